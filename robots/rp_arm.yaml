@@ -1,0 +1,42 @@
+# RP manipulator of Craig, Introduction to Robotics, Example 6.5 (Fig. 6.7),
+# eqs (6.78)-(6.89). Joint 1 revolute (theta1), joint 2 prismatic (d2) along
+# the arm. The centre of mass of link 1 is at l1 from the joint-1 axis, that
+# of link 2 at the variable distance d2 (the origin of frame {2}).
+#
+# Frames (modified DH): Z2 must be perpendicular to Z1, so the arm lies along
+# Y1 (alpha1 = -90 deg turns Z2 onto Y1). The offset theta = -90 deg on joint 1
+# makes the arm point along X0 at q1 = 0, so q1 is the book's theta1 measured
+# from X0; gravity is -Y0, giving u = g (m1 l1 + m2 d2) sin(theta1) as (6.84).
+#
+# The book's centre-of-mass frames (6.78) have Z parallel to joint 1 and X along
+# the arm. In frame {1} the arm is Y1, so Ixx1 and Iyy1 trade places; in frame
+# {2} X2 = X1 (across the arm), Y2 = -Z1 and Z2 is the arm, so the book's
+# (Ixx2, Iyy2, Izz2) are frame {2}'s (izz, ixx, iyy).
+symdyn: 1
+name: rp_arm
+convention: modified_dh
+gravity: [0, -g, 0]
+parameters:
+  m1: null
+  m2: null
+  l1: null
+  Ixx1: null
+  Iyy1: null
+  Izz1: null
+  Ixx2: null
+  Iyy2: null
+  Izz2: null
+  g: null
+links:
+  - name: link1
+    joint: revolute
+    theta: -pi/2
+    mass: m1
+    com: [0, l1, 0]
+    inertia: {ixx: Iyy1, iyy: Ixx1, izz: Izz1}
+  - name: link2
+    joint: prismatic
+    alpha: -pi/2
+    mass: m2
+    com: [0, 0, 0]
+    inertia: {ixx: Iyy2, iyy: Izz2, izz: Ixx2}

@@ -1,0 +1,27 @@
+"""symdyn: symbolic closed-form manipulator dynamics.
+
+Public API:
+    load_robot(path_or_text) -> Robot      read and validate a description
+    SymdynError                            one-line error with file and field path
+    Robot, Link, Tool, Task, Parameter     the frozen robot model
+"""
+
+from .description.load import load_robot
+from .errors import SymdynError, SymdynWarning
+from .model import DH, Friction, Link, Parameter, Robot, Task, Tool
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "load_robot",
+    "SymdynError",
+    "SymdynWarning",
+    "Robot",
+    "Link",
+    "Tool",
+    "Task",
+    "Parameter",
+    "DH",
+    "Friction",
+    "__version__",
+]

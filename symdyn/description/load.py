@@ -1,0 +1,414 @@
+"""Load and validate a robot description (schema version 1) into a :class:`Robot`.
+
+Every problem is reported as a :class:`SymdynError` naming the file, the field
+path and what is wrong; suspicious values become :class:`SymdynWarning`
+entries of ``Robot.warnings`` (errors under ``strict=True``).
+"""
+
+from __future__ import annotations
+
+import difflib
+import hashlib
+import math
+import os
+from pathlib import Path
+from typing import Any, Mapping
+
+import sympy as sp
+
+from .. import symbols as S
+from ..errors import SymdynError, SymdynWarning
+from ..model import DH, Friction, Link, Parameter, Robot, Task, Tool
+from . import inertia as inertia_lib
+from . import schema as K
+from .expressions import ExpressionError, number_to_sympy, parse_expression
+from .yamlio import Document, decode, join_path, read_yaml
+
+__all__ = ["load_robot", "read_description"]
+
+TWO_PI = 2 * math.pi
+LONG_LENGTH = 10.0  # metres; longer numeric lengths get a warning
+
+
+def read_description(source: str | os.PathLike | bytes | Mapping) -> tuple[str, str | None, Any]:
+    """Resolve ``load_robot``'s argument into (file label, text or None, data or None)."""
+    if isinstance(source, Mapping):
+        return "<dict>", None, source
+    if isinstance(source, bytes):
+        return "<string>", decode(source, "<string>"), None
+    if isinstance(source, os.PathLike) or (isinstance(source, str) and _looks_like_path(source)):
+        path = Path(source)
+        label = str(source)
+        try:
+            raw = path.read_bytes()
+        except FileNotFoundError:
+            raise SymdynError(label, "", "file not found") from None
+        except IsADirectoryError:
+            raise SymdynError(label, "", "is a directory, not a robot description") from None
+        except OSError as exc:
+            raise SymdynError(label, "", f"cannot read file ({exc.strerror or exc})") from None
+        return label, decode(raw, label), None
+    if isinstance(source, str):
+        return "<string>", source, None
+    raise TypeError(f"load_robot expects a path, YAML text, bytes or a mapping, got {type(source).__name__}")
+
+
+def _looks_like_path(text: str) -> bool:
+    """A one-line string naming an existing file or ending in .yaml/.yml is a path."""
+    if "\n" in text or not text.strip():
+        return False
+    return text.endswith((".yaml", ".yml")) or os.path.isfile(text)
+
+
+def load_robot(source: str | os.PathLike | bytes | Mapping, *, strict: bool = False) -> Robot:
+    """Load a robot description from a path, YAML text, bytes or a mapping.
+
+    Raises:
+        SymdynError: on any invalid input (and on warnings when ``strict``).
+    """
+    label, text, data = read_description(source)
+    if data is None:
+        doc = read_yaml(text, label)
+    else:
+        doc = Document(data)
+    sha = hashlib.sha256((text if text is not None else repr(data)).encode("utf-8")).hexdigest()
+    robot = _Loader(label, doc, sha).robot()
+    if strict and robot.warnings:
+        raise robot.warnings[0].as_error()
+    return robot
+
+
+def _kind(value: Any) -> str:
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return repr(value).lower()
+    if isinstance(value, (list, tuple)):
+        return repr(list(value)) if len(repr(value)) <= 40 else f"a list of {len(value)} items"
+    if isinstance(value, Mapping):
+        return "a mapping"
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+class _Loader:
+    def __init__(self, file: str, doc: Document, sha256: str):
+        self.file = file
+        self.doc = doc
+        self.sha256 = sha256
+        self.warnings: list[SymdynWarning] = []
+        self.names: dict[str, sp.Expr] = {}
+        self.params: list[Parameter] = []
+        self.values: dict[sp.Symbol, sp.Expr] = {}  # constants and runtime defaults
+        self.angle_unit = "rad"
+
+    # -- reporting ----------------------------------------------------------
+    def error(self, path: str, message: str) -> SymdynError:
+        return SymdynError(self.file, path, message, line=self.doc.line(path))
+
+    def warn(self, path: str, message: str) -> None:
+        self.warnings.append(SymdynWarning(self.file, path, message, line=self.doc.line(path)))
+
+    # -- generic shapes -----------------------------------------------------
+    def mapping(self, value: Any, path: str, keys: tuple[str, ...], required: tuple[str, ...] = (), what: str = "a mapping") -> Mapping:
+        if not isinstance(value, Mapping):
+            raise self.error(path, f"must be {what}, got {_kind(value)}")
+        for key in value:
+            if not isinstance(key, str):
+                raise self.error(path, f"keys must be names, got {key!r}")
+            if key not in keys:
+                hint = difflib.get_close_matches(key, keys, n=1, cutoff=0.6)
+                suggestion = f" (did you mean {hint[0]!r}?)" if hint else f" (allowed: {', '.join(keys)})"
+                raise self.error(join_path(path, key), f"unknown key {key!r}{suggestion}")
+        for key in required:
+            if key not in value:
+                raise self.error(join_path(path, key), "missing required field")
+        return value
+
+    def expr(self, value: Any, path: str) -> sp.Expr:
+        """A number or an expression string over declared parameters."""
+        try:
+            if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+                raise ExpressionError(f"must be a number or expression, got {_kind(value)}")
+            if isinstance(value, str):
+                if not value.strip():
+                    raise ExpressionError("must be a number or expression, got an empty string")
+                return parse_expression(value, self.names)
+            return number_to_sympy(value)
+        except ExpressionError as exc:
+            message = str(exc)
+            if isinstance(value, str) and not message.startswith("must be"):
+                shown = value if len(value) <= 40 else value[:37] + "..."
+                message = f"invalid expression {shown!r}: {message}"
+            raise self.error(path, message) from None
+
+    def vector3(self, value: Any, path: str) -> sp.ImmutableMatrix:
+        if not isinstance(value, (list, tuple)):
+            raise self.error(path, f"must be a list of 3 numbers or expressions, got {_kind(value)}")
+        if len(value) != 3:
+            raise self.error(path, f"must have length 3, got {len(value)} items")
+        return sp.ImmutableMatrix([self.expr(v, join_path(path, i)) for i, v in enumerate(value)])
+
+    def numeric(self, expr: sp.Expr) -> float | None:
+        v = expr.xreplace(self.values) if self.values else expr
+        if not v.is_number:
+            return None
+        try:
+            return float(v)
+        except (TypeError, ValueError):  # pragma: no cover - complex guarded by the parser
+            return None
+
+    # -- document -----------------------------------------------------------
+    def robot(self) -> Robot:
+        top = self.mapping(self.doc.data, "", K.TOP_KEYS, what="a mapping of robot description fields")
+        self.version(top)
+        for key in K.TOP_REQUIRED:
+            if key not in top:
+                raise self.error(key, "missing required field")
+        name = self.robot_name(top["name"])
+        convention = top.get("convention", "modified_dh")
+        if convention not in K.CONVENTIONS:
+            raise self.error("convention", f"unknown convention {_kind(convention)} (allowed: {', '.join(K.CONVENTIONS)})")
+        if "units" in top:
+            units = self.mapping(top["units"], "units", K.UNITS_KEYS)
+            self.angle_unit = units.get("angle", "rad")
+            if self.angle_unit not in K.ANGLE_UNITS:
+                raise self.error("units.angle", f"unknown angle unit {_kind(self.angle_unit)} (allowed: {', '.join(K.ANGLE_UNITS)})")
+        self.parameters(top.get("parameters"))
+        gravity = self.vector3(top["gravity"], "gravity") if "gravity" in top else sp.ImmutableMatrix([0, 0, 0])
+        links = self.links(top["links"])
+        tool = self.tool(top["tool"]) if top.get("tool") is not None else None
+        task = self.task(top["task"], len(links)) if top.get("task") is not None else None
+        return Robot(
+            name=name,
+            convention=convention,
+            links=links,
+            gravity=gravity,
+            parameters=tuple(self.params),
+            tool=tool,
+            task=task,
+            angle_unit=self.angle_unit,
+            source=self.file,
+            sha256=self.sha256,
+            warnings=tuple(self.warnings),
+        )
+
+    def version(self, top: Mapping) -> None:
+        if "symdyn" not in top:
+            raise self.error("symdyn", f"missing required field (the schema version: write 'symdyn: {K.SCHEMA_VERSION}' first)")
+        v = top["symdyn"]
+        if isinstance(v, bool) or v != K.SCHEMA_VERSION:
+            raise self.error("symdyn", f"unsupported schema version {_kind(v)} (this symdyn reads version {K.SCHEMA_VERSION})")
+
+    def robot_name(self, name: Any) -> str:
+        if not isinstance(name, str) or not K.ROBOT_NAME_RE.match(name):
+            raise self.error("name", f"must match [a-z_][a-z0-9_]* (lower case, digits, underscores; it is the C prefix), got {_kind(name)}")
+        if len(name) > K.MAX_NAME_LENGTH:
+            raise self.error("name", f"too long ({len(name)} characters, at most {K.MAX_NAME_LENGTH})")
+        reason = K.reserved_reason(name)
+        if reason:
+            raise self.error("name", f"cannot be used as the robot name: {reason}")
+        return name
+
+    # -- parameters ---------------------------------------------------------
+    def parameters(self, block: Any) -> None:
+        if block is None:
+            return
+        if not isinstance(block, Mapping):
+            raise self.error("parameters", f"must be a mapping of parameter names to values, got {_kind(block)}")
+        for name, spec in block.items():
+            path = join_path("parameters", str(name))
+            self.check_parameter_name(name, path)
+            runtime = False
+            if isinstance(spec, Mapping):
+                spec = self.mapping(spec, path, K.PARAMETER_KEYS)
+                runtime = spec.get("runtime", False)
+                if not isinstance(runtime, bool):
+                    raise self.error(join_path(path, "runtime"), f"must be true or false, got {_kind(runtime)}")
+                if "value" not in spec and not runtime:
+                    raise self.error(join_path(path, "value"), "missing required field (or write null for a symbolic parameter)")
+                raw, vpath = spec.get("value"), join_path(path, "value")
+            else:
+                raw, vpath = spec, path
+            if raw is None:
+                param = Parameter(name, "symbolic", None)
+            else:
+                value = self.parameter_value(raw, vpath)
+                param = Parameter(name, "runtime" if runtime else "constant", value)
+                self.values[param.symbol] = value
+            self.params.append(param)
+            self.names[name] = param.symbol
+
+    def check_parameter_name(self, name: Any, path: str) -> None:
+        if not isinstance(name, str) or not K.PARAMETER_NAME_RE.match(name):
+            raise self.error(path, f"invalid parameter name {_kind(name)} (letters, digits and underscores, starting with a letter)")
+        if len(name) > K.MAX_NAME_LENGTH:
+            raise self.error(path, f"parameter name too long (at most {K.MAX_NAME_LENGTH} characters)")
+        if S.is_joint_name(name):
+            raise self.error(path, f"parameter name {name!r} is reserved for joint variables (q1.., qd1.., qdd1..)")
+        reason = K.reserved_reason(name)
+        if reason:
+            raise self.error(path, f"parameter name {name!r} is not allowed: {reason}")
+
+    def parameter_value(self, raw: Any, path: str) -> sp.Expr:
+        """A parameter value: a number, or an expression over constants declared before it."""
+        constants = {p.name: p.value for p in self.params if p.kind == "constant"}
+        if isinstance(raw, str):
+            try:
+                value = parse_expression(raw, self.names)
+            except ExpressionError as exc:
+                raise self.error(path, f"invalid expression {raw!r}: {exc}") from None
+            value = value.xreplace({S.parameter(n): v for n, v in constants.items()})
+            if not value.is_number:
+                raise self.error(path, f"value {raw!r} must be a number or an expression of constant parameters declared before it")
+            return value
+        return self.expr(raw, path)
+
+    # -- links --------------------------------------------------------------
+    def links(self, block: Any) -> tuple[Link, ...]:
+        if not isinstance(block, list):
+            raise self.error("links", f"must be a list of links, got {_kind(block)}")
+        if not block:
+            raise self.error("links", "a robot needs at least one link")
+        if len(block) > K.MAX_LINKS:
+            raise self.error("links", f"too many links ({len(block)}, at most {K.MAX_LINKS})")
+        links = []
+        seen: dict[str, int] = {}
+        for i, item in enumerate(block):
+            link = self.link(item, i)
+            if link.name in seen:
+                raise self.error(f"links[{i}].name", f"duplicate link name {link.name!r} (also links[{seen[link.name]}])")
+            seen[link.name] = i
+            links.append(link)
+        return tuple(links)
+
+    def link(self, item: Any, i: int) -> Link:
+        path = f"links[{i}]"
+        item = self.mapping(item, path, K.LINK_KEYS, K.LINK_REQUIRED, what="a mapping of link fields")
+        name = item.get("name", f"link{i + 1}")
+        if not isinstance(name, str) or not K.LINK_NAME_RE.match(name):
+            raise self.error(f"{path}.name", f"invalid link name {_kind(name)} (letters, digits, '_', '-', '.')")
+        joint = item["joint"]
+        if joint not in K.JOINT_TYPES:
+            raise self.error(f"{path}.joint", f"unknown joint type {_kind(joint)} (allowed: {', '.join(K.JOINT_TYPES)})")
+        dh = self.dh(item, path)
+        mass = self.expr(item["mass"], f"{path}.mass")
+        m = self.numeric(mass)
+        if m is not None and not m > 0:
+            raise self.error(f"{path}.mass", f"mass must be positive, got {m:g}")
+        com = self.vector3(item["com"], f"{path}.com") if "com" in item else sp.ImmutableMatrix([0, 0, 0])
+        for k in range(3):
+            self.check_length(com[k], f"{path}.com[{k}]")
+        inertia = self.inertia(item.get("inertia", "point"), mass, f"{path}.inertia")
+        friction = Friction()
+        if item.get("friction") is not None:
+            fr = self.mapping(item["friction"], f"{path}.friction", K.FRICTION_KEYS)
+            friction = Friction(**{k: self.expr(fr[k], f"{path}.friction.{k}") for k in fr})
+            for k in fr:
+                v = self.numeric(getattr(friction, k))
+                if v is not None and v < 0:
+                    raise self.error(f"{path}.friction.{k}", f"friction coefficient must be non-negative, got {v:g}")
+        return Link(index=i + 1, name=name, joint=joint, dh=dh, mass=mass, com=com, inertia=inertia, friction=friction)
+
+    def dh(self, item: Mapping, path: str) -> DH:
+        values = {}
+        for key in K.DH_KEYS:
+            if key not in item:
+                values[key] = sp.S.Zero
+                continue
+            sub = f"{path}.{key}" if path else key
+            v = self.expr(item[key], sub)
+            if key in ("alpha", "theta"):
+                v = self.angle(v, item[key], sub)
+            else:
+                self.check_length(v, sub)
+            values[key] = v
+        return DH(**values)
+
+    def angle(self, v: sp.Expr, raw: Any, path: str) -> sp.Expr:
+        if self.angle_unit == "deg":
+            if v.has(sp.pi):
+                self.warn(path, f"angle {raw!r} contains pi in a file whose angles are degrees")
+            return v * sp.pi / 180
+        x = self.numeric(v)
+        if x is not None and abs(x) > TWO_PI + 1e-9:
+            self.warn(path, f"angle {x:g} rad is larger than 2*pi: degrees? (set 'units: {{angle: deg}}')")
+        return v
+
+    def check_length(self, v: sp.Expr, path: str) -> None:
+        x = self.numeric(v)
+        if x is not None and abs(x) > LONG_LENGTH:
+            self.warn(path, f"length {x:g} m is longer than {LONG_LENGTH:g} m: millimetres or inches?")
+
+    # -- inertia ------------------------------------------------------------
+    def inertia(self, spec: Any, mass: sp.Expr, path: str) -> sp.ImmutableMatrix:
+        if spec == "point" or spec is None:
+            return inertia_lib.point()
+        if isinstance(spec, str):
+            raise self.error(path, f"unknown inertia primitive {spec!r} (allowed: {', '.join(K.PRIMITIVES)}, or the keys {', '.join(K.INERTIA_KEYS)})")
+        if isinstance(spec, (list, tuple)):
+            raise self.error(path, "must be a mapping {ixx, iyy, izz, ixy, ixz, iyz} or a primitive, not a list (element orders differ between tools)")
+        if not isinstance(spec, Mapping):
+            raise self.error(path, f"must be a mapping of ixx, iyy, izz, ixy, ixz, iyz or a primitive, got {_kind(spec)}")
+        primitives = [k for k in spec if k in K.PRIMITIVE_KEYS]
+        if primitives:
+            if len(spec) != 1:
+                raise self.error(path, f"give either one primitive or the six elements, not both (found {', '.join(map(str, spec))})")
+            tensor = self.primitive(primitives[0], spec[primitives[0]], mass, f"{path}.{primitives[0]}")
+        else:
+            spec = self.mapping(spec, path, K.INERTIA_KEYS + tuple(K.PRIMITIVE_KEYS), K.INERTIA_REQUIRED)
+            elems = {k: self.expr(spec[k], f"{path}.{k}") if k in spec else sp.S.Zero for k in K.INERTIA_KEYS}
+            tensor = inertia_lib.tensor(**elems)
+        self.check_tensor(tensor, path)
+        return tensor
+
+    def primitive(self, kind: str, spec: Any, mass: sp.Expr, path: str) -> sp.ImmutableMatrix:
+        dims, optional = K.PRIMITIVE_KEYS[kind]
+        spec = self.mapping(spec, path, dims + optional, dims, what=f"a mapping of {', '.join(dims + optional)}")
+        values = {}
+        for key in dims:
+            v = self.expr(spec[key], f"{path}.{key}")
+            x = self.numeric(v)
+            if x is not None and not x > 0:
+                raise self.error(f"{path}.{key}", f"dimension must be positive, got {x:g}")
+            self.check_length(v, f"{path}.{key}")
+            values[key] = v
+        if "axis" in spec:
+            if spec["axis"] not in K.AXES:
+                raise self.error(f"{path}.axis", f"must be one of x, y, z, got {_kind(spec['axis'])}")
+            values["axis"] = spec["axis"]
+        return getattr(inertia_lib, kind)(mass, **values)
+
+    def check_tensor(self, tensor: sp.ImmutableMatrix, path: str) -> None:
+        numeric = tensor.xreplace(self.values) if self.values else tensor
+        if not all(e.is_number for e in numeric):
+            return
+        check = inertia_lib.check_physical(numeric)
+        if not check.psd:
+            moments = ", ".join(f"{x:.6g}" for x in check.principal)
+            raise self.error(path, f"inertia tensor is not positive semidefinite (principal moments {moments})")
+        if not check.triangle:
+            moments = ", ".join(f"{x:.6g}" for x in check.principal)
+            self.warn(path, f"principal moments {moments} violate the triangle inequality (no rigid body has them)")
+
+    # -- tool and task ------------------------------------------------------
+    def tool(self, block: Any) -> Tool:
+        block = self.mapping(block, "tool", K.TOOL_KEYS, what="a mapping of alpha, a, d, theta")
+        return Tool(self.dh(block, "tool"))
+
+    def task(self, block: Any, dof: int) -> Task:
+        block = self.mapping(block, "task", K.TASK_KEYS, ("components",))
+        frame = block.get("frame", "tool")
+        if frame not in K.TASK_FRAMES:
+            raise self.error("task.frame", f"unknown task frame {_kind(frame)} (allowed: {', '.join(K.TASK_FRAMES)})")
+        comps = block["components"]
+        if not isinstance(comps, list):
+            raise self.error("task.components", f"must be a list of components ({', '.join(K.TASK_COMPONENTS)}), got {_kind(comps)}")
+        for j, c in enumerate(comps):
+            if c not in K.TASK_COMPONENTS:
+                raise self.error(f"task.components[{j}]", f"unknown component {_kind(c)} (allowed: {', '.join(K.TASK_COMPONENTS)})")
+            if c in comps[:j]:
+                raise self.error(f"task.components[{j}]", f"component {c!r} repeated")
+        if len(comps) != dof:
+            raise self.error("task.components", f"needs exactly {dof} components (one per joint), got {len(comps)}")
+        return Task(frame, tuple(comps))

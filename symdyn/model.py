@@ -1,0 +1,192 @@
+"""The robot model: frozen data read from a description, separate from results.
+
+Every quantity is a sympy expression over the declared parameter symbols
+(see :mod:`symdyn.symbols`); angles are in radians whatever the file's unit.
+Constant parameters are *not* substituted here: the model keeps the general
+form (for LaTeX), and :meth:`Robot.constants` gives the values to fold in.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Mapping
+
+import sympy as sp
+
+from . import symbols as S
+from .errors import SymdynWarning
+
+__all__ = ["Parameter", "DH", "Friction", "Link", "Tool", "Task", "Robot", "JOINT_TYPES", "CONVENTIONS", "TASK_COMPONENTS"]
+
+JOINT_TYPES = ("revolute", "prismatic")
+CONVENTIONS = ("modified_dh", "standard_dh")
+TASK_COMPONENTS = ("vx", "vy", "vz", "wx", "wy", "wz")
+PARAMETER_KINDS = ("constant", "runtime", "symbolic")
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A declared parameter.
+
+    kind:
+        ``constant``: has a value that is folded into generated code;
+        ``runtime``: a field of the generated params struct, with a default value;
+        ``symbolic``: no value; a params field without default, a symbol in LaTeX.
+    value: exact sympy number (None for symbolic parameters).
+    """
+
+    name: str
+    kind: str
+    value: sp.Expr | None = None
+
+    @property
+    def symbol(self) -> sp.Symbol:
+        return S.parameter(self.name)
+
+    @property
+    def default(self) -> float | None:
+        """The value as a float (None for symbolic parameters)."""
+        return None if self.value is None else float(self.value)
+
+
+@dataclass(frozen=True)
+class DH:
+    """One Denavit–Hartenberg row (radians, lengths).
+
+    modified_dh (Craig 3.4): alpha_{i-1}, a_{i-1}, d_i, theta_i,
+        T = Rx(alpha) Tx(a) Rz(theta) Tz(d);
+    standard_dh: alpha_i, a_i, d_i, theta_i, T = Rz(theta) Tz(d) Tx(a) Rx(alpha).
+    For a joint row theta (revolute) or d (prismatic) is the constant offset
+    to which the joint variable is added.
+    """
+
+    alpha: sp.Expr = sp.S.Zero
+    a: sp.Expr = sp.S.Zero
+    d: sp.Expr = sp.S.Zero
+    theta: sp.Expr = sp.S.Zero
+
+
+@dataclass(frozen=True)
+class Friction:
+    """tau_f = viscous * qd + coulomb * sign(qd)  (6.110–6.112)."""
+
+    viscous: sp.Expr = sp.S.Zero
+    coulomb: sp.Expr = sp.S.Zero
+
+
+@dataclass(frozen=True)
+class Link:
+    """Link i (1-based) and the joint that moves it.
+
+    com: 3×1 centre of mass in frame {i}.
+    inertia: 3×3 inertia tensor about the centre of mass, axes parallel to
+        frame {i}; off-diagonal elements are tensor elements (``ixy`` =
+        −Craig's product of inertia I_xy of 6.17).
+    """
+
+    index: int
+    name: str
+    joint: str
+    dh: DH
+    mass: sp.Expr
+    com: sp.ImmutableMatrix
+    inertia: sp.ImmutableMatrix
+    friction: Friction = field(default_factory=Friction)
+
+    @property
+    def revolute(self) -> bool:
+        return self.joint == "revolute"
+
+    @property
+    def prismatic(self) -> bool:
+        return self.joint == "prismatic"
+
+
+@dataclass(frozen=True)
+class Tool:
+    """Frame {n+1} (the tool) relative to frame {n}, in the robot's convention."""
+
+    dh: DH = field(default_factory=DH)
+
+
+@dataclass(frozen=True)
+class Task:
+    """Cartesian task: the frame the task is written in and its components."""
+
+    frame: str  # "tool" | "base"
+    components: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Robot:
+    """A serial manipulator as described by a file (see README, schema version 1)."""
+
+    name: str
+    convention: str
+    links: tuple[Link, ...]
+    gravity: sp.ImmutableMatrix  # 3×1 gravity vector in {0}
+    parameters: tuple[Parameter, ...] = ()
+    tool: Tool | None = None
+    task: Task | None = None
+    angle_unit: str = "rad"
+    source: str | None = None  # file name (or <string>)
+    sha256: str = ""  # of the description text
+    warnings: tuple[SymdynWarning, ...] = ()
+
+    # -- joints -------------------------------------------------------------
+    @property
+    def dof(self) -> int:
+        return len(self.links)
+
+    @property
+    def joint_types(self) -> tuple[str, ...]:
+        return tuple(link.joint for link in self.links)
+
+    @property
+    def joint_letters(self) -> str:
+        """e.g. ``RRP``."""
+        return "".join("R" if link.revolute else "P" for link in self.links)
+
+    @property
+    def q(self) -> tuple[sp.Symbol, ...]:
+        return S.joint_symbols(self.dof)[0]
+
+    @property
+    def qd(self) -> tuple[sp.Symbol, ...]:
+        return S.joint_symbols(self.dof)[1]
+
+    @property
+    def qdd(self) -> tuple[sp.Symbol, ...]:
+        return S.joint_symbols(self.dof)[2]
+
+    # -- parameters ---------------------------------------------------------
+    def parameter(self, name: str) -> Parameter:
+        for p in self.parameters:
+            if p.name == name:
+                return p
+        raise KeyError(name)
+
+    def symbol(self, name: str) -> sp.Symbol:
+        """The symbol of a declared parameter."""
+        return self.parameter(name).symbol
+
+    def parameters_of_kind(self, kind: str) -> tuple[Parameter, ...]:
+        return tuple(p for p in self.parameters if p.kind == kind)
+
+    def constants(self) -> dict[sp.Symbol, sp.Expr]:
+        """Substitution folding the constant parameters."""
+        return {p.symbol: p.value for p in self.parameters if p.kind == "constant"}
+
+    def defaults(self) -> dict[sp.Symbol, sp.Expr]:
+        """Substitution with every known value: constants and runtime defaults."""
+        return {p.symbol: p.value for p in self.parameters if p.value is not None}
+
+    @property
+    def total_mass(self) -> sp.Expr:
+        return sp.Add(*(link.mass for link in self.links))
+
+    def numeric(self, expr: sp.Expr, values: Mapping[sp.Symbol, sp.Expr] | None = None) -> float | None:
+        """Float value of expr with known values substituted, or None if symbolic."""
+        values = self.defaults() if values is None else values
+        v = sp.sympify(expr).xreplace(dict(values))
+        return float(v) if v.is_number else None

@@ -1,0 +1,54 @@
+"""The symbols every symdyn output uses.
+
+Joint variables are ``q1..qn``, rates ``qd1..qdn`` and accelerations
+``qdd1..qddn`` (the same names in every output: sympy, C, numpy, LaTeX).
+Parameters of a description are real symbols named as declared.
+All symbols are created ``real=True`` so that ``symdyn.symbols.parameter("m1")``
+is the very symbol a loaded robot uses.
+"""
+
+from __future__ import annotations
+
+import re
+from functools import lru_cache
+
+import sympy as sp
+
+__all__ = ["q", "qd", "qdd", "joint_symbols", "parameter", "JOINT_NAME_RE", "is_joint_name"]
+
+#: names that look like joint variables (reserved for every n, not just the robot's dof)
+JOINT_NAME_RE = re.compile(r"^(q|qd|qdd)[0-9]+$")
+
+
+def is_joint_name(name: str) -> bool:
+    return bool(JOINT_NAME_RE.match(name))
+
+
+@lru_cache(maxsize=None)
+def parameter(name: str) -> sp.Symbol:
+    """The real symbol of a description parameter."""
+    return sp.Symbol(name, real=True)
+
+
+def q(i: int) -> sp.Symbol:
+    """Joint variable of joint i (1-based): theta_i (revolute) or d_i (prismatic)."""
+    return parameter(f"q{i}")
+
+
+def qd(i: int) -> sp.Symbol:
+    """Joint rate of joint i (1-based)."""
+    return parameter(f"qd{i}")
+
+
+def qdd(i: int) -> sp.Symbol:
+    """Joint acceleration of joint i (1-based)."""
+    return parameter(f"qdd{i}")
+
+
+def joint_symbols(n: int) -> tuple[tuple[sp.Symbol, ...], tuple[sp.Symbol, ...], tuple[sp.Symbol, ...]]:
+    """``(q, qd, qdd)`` tuples for an n-joint robot."""
+    return (
+        tuple(q(i) for i in range(1, n + 1)),
+        tuple(qd(i) for i in range(1, n + 1)),
+        tuple(qdd(i) for i in range(1, n + 1)),
+    )

@@ -1,0 +1,358 @@
+"""Plain numeric recursive Newton-Euler inverse dynamics (Craig, *Introduction to Robotics*, ch. 6).
+
+Independent reference implementation: numpy float64 only, no sympy.  Equation numbers
+in comments refer to Craig, 3rd edition, chapter 6 (and 5 for velocities/Jacobians).
+
+Conventions
+-----------
+* ``n`` = number of joints; every joint vector (q, qd, qdd, tau) has shape ``(n,)``.
+* Vectors are ``(3,)``, rotations ``(3, 3)``, homogeneous transforms ``(4, 4)``.
+* ``"modified_dh"`` (Craig 3.4): row i = (alpha_{i-1}, a_{i-1}, d_i, theta_i),
+  ``T_{i-1,i} = Rx(alpha) Tx(a) Rz(theta) Tz(d)``; joint i moves about/along Z_i.
+* ``"standard_dh"``: row i = (alpha_i, a_i, d_i, theta_i),
+  ``T_{i-1,i} = Rz(theta) Tz(d) Tx(a) Rx(alpha)``; joint i moves about/along z_{i-1}.
+* The joint variable is added to ``theta`` (revolute) or ``d`` (prismatic).
+
+Standard DH handling: the recursion always runs in Craig-style *joint frames* {i'}
+rigidly attached to link i with Z along joint i's axis.  For modified DH {i'} = {i}.
+For standard DH {i'} = {i-1} Rz(theta_i + q) Tz(d_i) (still attached to link i, because
+Rz/Tz are exactly the joint motion), and the link frame is {i} = {i'} Tx(a_i) Rx(alpha_i)
+(a constant offset "post_i").  Then T_{(i-1)',i'} = Tx(a_{i-1}) Rx(alpha_{i-1})
+Rz(theta_i) Tz(d_i), i.e. a modified-DH step, and Craig's equations apply verbatim after
+re-expressing each link's com / inertia from {i} into {i'}.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = [
+    "NumericLink", "NumericChain", "link_transforms", "tool_transform", "inverse_dynamics",
+    "link_accelerations", "mass_matrix", "gravity_terms", "velocity_terms", "friction_terms",
+    "kinetic_energy", "potential_energy", "jacobian", "forward_dynamics",
+]
+
+_JOINTS = ("revolute", "prismatic")
+_CONVENTIONS = ("modified_dh", "standard_dh")
+_Z = np.array([0.0, 0.0, 1.0])
+
+
+def _finite_array(x, shape, what):
+    try:
+        arr = np.array(x, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{what} must be numeric with shape {shape}: {exc}") from None
+    if arr.shape != shape:
+        raise ValueError(f"{what} must have shape {shape}, got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{what} must be finite, got {arr}")
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True)
+class NumericLink:
+    """One link + the joint that moves it.
+
+    joint: "revolute" | "prismatic".  alpha, a, d, theta: DH constants (rad, m) in the
+    chain's convention.  mass (kg).  com (3,): centre of mass in link frame {i} (m).
+    inertia (3,3): inertia tensor about the com, axes parallel to {i} (kg m^2),
+    ``[[Ixx, -Pxy, -Pxz], [-Pxy, Iyy, -Pyz], [-Pxz, -Pyz, Izz]]`` (Craig 6.16).
+    viscous, coulomb: friction tau_f = viscous*qd + coulomb*sign(qd) (6.112).
+    """
+
+    joint: str
+    alpha: float
+    a: float
+    d: float
+    theta: float
+    mass: float
+    com: np.ndarray
+    inertia: np.ndarray
+    viscous: float = 0.0
+    coulomb: float = 0.0
+
+    def __post_init__(self):
+        if self.joint not in _JOINTS:
+            raise ValueError(f"joint must be one of {_JOINTS}, got {self.joint!r}")
+        for name in ("alpha", "a", "d", "theta", "mass", "viscous", "coulomb"):
+            object.__setattr__(self, name, float(_finite_array(getattr(self, name), (), name)))
+        if self.mass < 0.0:
+            raise ValueError(f"mass must be >= 0, got {self.mass}")
+        object.__setattr__(self, "com", _finite_array(self.com, (3,), "com"))
+        inertia = _finite_array(self.inertia, (3, 3), "inertia")
+        if not np.allclose(inertia, inertia.T, rtol=1e-9, atol=1e-12):
+            raise ValueError(f"inertia tensor must be symmetric, got {inertia.tolist()}")
+        object.__setattr__(self, "inertia", inertia)
+
+
+@dataclass(frozen=True)
+class NumericChain:
+    """Serial chain: convention ("modified_dh" | "standard_dh"), links (n NumericLink),
+    gravity (3,) gravity vector in {0} (m/s^2), tool (alpha, a, d, theta) of the tool
+    frame {n+1} relative to {n} in the same convention (None = identity)."""
+
+    convention: str
+    links: tuple[NumericLink, ...]
+    gravity: np.ndarray
+    tool: tuple[float, float, float, float] | None = None
+
+    def __post_init__(self):
+        if self.convention not in _CONVENTIONS:
+            raise ValueError(f"convention must be one of {_CONVENTIONS}, got {self.convention!r}")
+        links = tuple(self.links)
+        if not links or not all(isinstance(lk, NumericLink) for lk in links):
+            raise ValueError("links must be a non-empty sequence of NumericLink")
+        object.__setattr__(self, "links", links)
+        object.__setattr__(self, "gravity", _finite_array(self.gravity, (3,), "gravity"))
+        if self.tool is not None:
+            object.__setattr__(self, "tool", tuple(float(v) for v in _finite_array(self.tool, (4,), "tool")))
+
+
+# ----------------------------------------------------------------------------- kinematics
+def _rx(al):
+    c, s = np.cos(al), np.sin(al)
+    return np.array([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1.0]])
+
+
+def _rz(th):
+    c, s = np.cos(th), np.sin(th)
+    return np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
+
+
+def _trans(x, y, z):
+    t = np.eye(4)
+    t[:3, 3] = (x, y, z)
+    return t
+
+
+def _dh(convention, alpha, a, d, theta):
+    """(4,4) transform of one DH row in the given convention."""
+    if convention == "modified_dh":
+        return _rx(alpha) @ _trans(a, 0, 0) @ _rz(theta) @ _trans(0, 0, d)   # Craig (3.6)
+    return _rz(theta) @ _trans(0, 0, d) @ _trans(a, 0, 0) @ _rx(alpha)
+
+
+def _post(chain, i):
+    """(4,4) constant transform from joint frame {i'} to link frame {i} (identity for modified DH)."""
+    if chain.convention == "modified_dh":
+        return np.eye(4)
+    lk = chain.links[i]
+    return _trans(lk.a, 0, 0) @ _rx(lk.alpha)
+
+
+def _vec(x, n, what):
+    return _finite_array(x, (n,), what)
+
+
+def _joint_steps(chain, q):
+    """List of n (4,4) transforms T_{(i-1)', i'}(q) between consecutive joint frames ({0'} = {0})."""
+    steps = []
+    for i, lk in enumerate(chain.links):
+        qr, qp = (q[i], 0.0) if lk.joint == "revolute" else (0.0, q[i])
+        if chain.convention == "modified_dh":
+            pre = _rx(lk.alpha) @ _trans(lk.a, 0, 0)
+        else:  # pre_i = post_{i-1} = Tx(a_{i-1}) Rx(alpha_{i-1}); identity for the first link
+            pre = _post(chain, i - 1) if i > 0 else np.eye(4)
+        steps.append(pre @ _rz(lk.theta + qr) @ _trans(0, 0, lk.d + qp))
+    return steps
+
+
+def _tool_step(chain):
+    """(4,4) transform of the tool frame in the last joint frame {n'}."""
+    tool = np.eye(4) if chain.tool is None else _dh(chain.convention, *chain.tool)
+    return _post(chain, len(chain.links) - 1) @ tool
+
+
+def _mass_props(chain):
+    """Per link (mass, com (3,), inertia (3,3)) re-expressed in joint frame {i'}."""
+    out = []
+    for i, lk in enumerate(chain.links):
+        e = _post(chain, i)
+        r, t = e[:3, :3], e[:3, 3]
+        out.append((lk.mass, r @ lk.com + t, r @ lk.inertia @ r.T))
+    return out
+
+
+def _joint_frames0(chain, q):
+    """(4,4) poses of the joint frames {i'} in {0}, i = 1..n."""
+    t, out = np.eye(4), []
+    for step in _joint_steps(chain, q):
+        t = t @ step
+        out.append(t)
+    return out
+
+
+def link_transforms(chain, q):
+    """List of n (4,4) transforms 0_T_i of link frames {i} (chain's convention) in {0}."""
+    q = _vec(q, len(chain.links), "q")
+    return [t @ _post(chain, i) for i, t in enumerate(_joint_frames0(chain, q))]
+
+
+def tool_transform(chain, q):
+    """(4,4) transform of the tool frame {n+1} in {0}."""
+    q = _vec(q, len(chain.links), "q")
+    return _joint_frames0(chain, q)[-1] @ _tool_step(chain)
+
+
+def jacobian(chain, q, frame="tool"):
+    """(6,n) geometric Jacobian of the tool-frame origin, rows (vx, vy, vz, wx, wy, wz),
+    expressed in the tool frame (frame="tool") or in {0} (frame="base").  Built column by
+    column from joint axes and origins in {0}, independently of the recursion."""
+    if frame not in ("tool", "base"):
+        raise ValueError(f"frame must be 'tool' or 'base', got {frame!r}")
+    q = _vec(q, len(chain.links), "q")
+    frames = _joint_frames0(chain, q)
+    tt = frames[-1] @ _tool_step(chain)
+    p_tool = tt[:3, 3]
+    jac = np.zeros((6, len(chain.links)))
+    for i, (lk, t) in enumerate(zip(chain.links, frames)):
+        z, o = t[:3, 2], t[:3, 3]          # joint axis (Z of {i'}) and a point on it, in {0}
+        if lk.joint == "revolute":
+            jac[:3, i], jac[3:, i] = np.cross(z, p_tool - o), z
+        else:
+            jac[:3, i] = z
+    if frame == "tool":
+        r = tt[:3, :3]
+        jac = np.vstack([r.T @ jac[:3], r.T @ jac[3:]])
+    return jac
+
+
+# ----------------------------------------------------------------------------- dynamics
+def _outward(chain, q, qd, qdd, vd0):
+    """Outward iterations (6.45-6.50, prismatic 6.33/6.35), all in joint frames {i'}.
+
+    Returns per link (w, wd, vd, vcd, F, N), each (3,): angular velocity, angular
+    acceleration, origin acceleration, com acceleration, inertial force and moment."""
+    w, wd, vd = np.zeros(3), np.zeros(3), vd0            # 0w0 = 0w0dot = 0, 0v0dot = vd0
+    out = []
+    for i, (step, (m, pc, ic)) in enumerate(zip(_joint_steps(chain, q), _mass_props(chain))):
+        rt, p = step[:3, :3].T, step[:3, 3]                # {i'}_R_{(i-1)'} and (i-1)'P_{i'}
+        vd_new = rt @ (np.cross(wd, p) + np.cross(w, np.cross(w, p)) + vd)   # (6.47) / (6.34)
+        if chain.links[i].joint == "revolute":
+            w_new = rt @ w + qd[i] * _Z                                          # (6.45)
+            wd_new = rt @ wd + np.cross(rt @ w, qd[i] * _Z) + qdd[i] * _Z       # (6.46)
+        else:
+            w_new = rt @ w                                                       # (6.31), no joint term
+            wd_new = rt @ wd                                                     # (6.33)
+            vd_new = vd_new + 2.0 * np.cross(w_new, qd[i] * _Z) + qdd[i] * _Z  # (6.35)
+        w, wd, vd = w_new, wd_new, vd_new
+        vcd = np.cross(wd, pc) + np.cross(w, np.cross(w, pc)) + vd              # (6.48)
+        out.append((w, wd, vd, vcd, m * vcd, ic @ wd + np.cross(w, ic @ w)))     # (6.49), (6.50)
+    return out
+
+
+def _state(chain, q, qd, qdd):
+    n = len(chain.links)
+    return _vec(q, n, "q"), _vec(qd, n, "qd"), _vec(qdd, n, "qdd")
+
+
+def inverse_dynamics(chain, q, qd, qdd, f_tip=None, *, gravity=True, friction=True):
+    """Joint torques/forces tau (n,) for joint positions q, velocities qd, accelerations qdd (n,).
+
+    f_tip (6,): force (first 3, N) and moment (last 3, N m) exerted BY the end effector ON the
+    environment at the tool origin, in the tool frame (Craig's f_{n+1}, n_{n+1}); None = 0.
+    gravity=True uses 0v0dot = -g (6.5 "Inclusion of gravity forces"); friction adds (6.112).
+    """
+    q, qd, qdd = _state(chain, q, qd, qdd)
+    wrench = np.zeros(6) if f_tip is None else _finite_array(f_tip, (6,), "f_tip")
+    vd0 = -chain.gravity if gravity else np.zeros(3)
+    links = _outward(chain, q, qd, qdd, vd0)
+    props = _mass_props(chain)
+    # "next" transforms: T_{i', (i+1)'} for i < n, and the tool for i = n
+    nexts = _joint_steps(chain, q)[1:] + [_tool_step(chain)]
+    f, nn = wrench[:3].copy(), wrench[3:].copy()          # (n+1)f_{n+1}, (n+1)n_{n+1}
+    tau = np.zeros(len(chain.links))
+    for i in reversed(range(len(chain.links))):           # inward iterations
+        r, p = nexts[i][:3, :3], nexts[i][:3, 3]           # i'_R_{i+1} and i'P_{i+1}
+        big_f, big_n = links[i][4], links[i][5]
+        pc = props[i][1]
+        rf = r @ f
+        nn = big_n + r @ nn + np.cross(pc, big_f) + np.cross(p, rf)            # (6.52)
+        f = rf + big_f                                                           # (6.51)
+        tau[i] = nn @ _Z if chain.links[i].joint == "revolute" else f @ _Z     # (6.53) / (6.44)
+    if friction:
+        tau = tau + friction_terms(chain, qd)                                    # (6.114)
+    return tau
+
+
+def link_accelerations(chain, q, qd, qdd, gravity=False):
+    """Per link i = 1..n a tuple (omega, omegadot, vdot, vcdot), each (3,) in link frame {i}:
+    angular velocity, angular acceleration, acceleration of the origin of {i}, acceleration
+    of the centre of mass.  gravity=True includes the fictitious base acceleration -g."""
+    q, qd, qdd = _state(chain, q, qd, qdd)
+    vd0 = -chain.gravity if gravity else np.zeros(3)
+    result = []
+    for i, (w, wd, vd, vcd, _, _) in enumerate(_outward(chain, q, qd, qdd, vd0)):
+        e = _post(chain, i)                                # {i} = {i'} e  (identity for modified DH)
+        rt, t = e[:3, :3].T, e[:3, 3]
+        vd_i = vd + np.cross(wd, t) + np.cross(w, np.cross(w, t))             # (6.12)
+        result.append((rt @ w, rt @ wd, rt @ vd_i, rt @ vcd))
+    return result
+
+
+def friction_terms(chain, qd):
+    """F (n,) = viscous*qd + coulomb*sign(qd) per joint (6.112); sign(0) = 0."""
+    qd = _vec(qd, len(chain.links), "qd")
+    v = np.array([lk.viscous for lk in chain.links])
+    c = np.array([lk.coulomb for lk in chain.links])
+    return v * qd + c * np.sign(qd)
+
+
+def mass_matrix(chain, q):
+    """M (n,n): column j = inverse_dynamics(q, 0, e_j) without gravity and friction (6.59)."""
+    n = len(chain.links)
+    zero = np.zeros(n)
+    return np.column_stack([
+        inverse_dynamics(chain, q, zero, np.eye(n)[j], gravity=False, friction=False)
+        for j in range(n)])
+
+
+def gravity_terms(chain, q):
+    """G (n,): inverse_dynamics(q, 0, 0) with gravity, without friction (6.59)."""
+    zero = np.zeros(len(chain.links))
+    return inverse_dynamics(chain, q, zero, zero, gravity=True, friction=False)
+
+
+def velocity_terms(chain, q, qd):
+    """V (n,): centrifugal + Coriolis terms, inverse_dynamics(q, qd, 0) without gravity/friction."""
+    zero = np.zeros(len(chain.links))
+    return inverse_dynamics(chain, q, qd, zero, gravity=False, friction=False)
+
+
+def forward_dynamics(chain, q, qd, tau):
+    """qdd (n,) = M^{-1} (tau - V - G - F) (6.114), solved with numpy.linalg.solve."""
+    n = len(chain.links)
+    tau = _vec(tau, n, "tau")
+    rhs = tau - velocity_terms(chain, q, qd) - gravity_terms(chain, q) - friction_terms(chain, qd)
+    return np.linalg.solve(mass_matrix(chain, q), rhs)
+
+
+def kinetic_energy(chain, q, qd):
+    """Kinetic energy (J) = sum 1/2 m v_c.v_c + 1/2 w.I w (6.69), from link velocities
+    propagated outward (Craig ch. 5), not from M."""
+    n = len(chain.links)
+    q, qd = _vec(q, n, "q"), _vec(qd, n, "qd")
+    w, v, k = np.zeros(3), np.zeros(3), 0.0
+    for i, (step, (m, pc, ic)) in enumerate(zip(_joint_steps(chain, q), _mass_props(chain))):
+        rt, p = step[:3, :3].T, step[:3, 3]
+        v = rt @ (v + np.cross(w, p))                  # origin velocity (ch. 5 propagation)
+        w = rt @ w
+        if chain.links[i].joint == "revolute":
+            w = w + qd[i] * _Z                          # cf. (6.31)
+        else:
+            v = v + qd[i] * _Z                          # sliding joint adds d_dot Z
+        vc = v + np.cross(w, pc)
+        k += 0.5 * m * vc @ vc + 0.5 * w @ ic @ w                                # (6.69)
+    return float(k)
+
+
+def potential_energy(chain, q):
+    """Potential energy (J) = -sum m_i g . 0P_Ci (6.73), reference constant 0."""
+    q = _vec(q, len(chain.links), "q")
+    u = 0.0
+    for t, (m, pc, _) in zip(_joint_frames0(chain, q), _mass_props(chain)):
+        u -= m * chain.gravity @ (t[:3, :3] @ pc + t[:3, 3])
+    return float(u)
