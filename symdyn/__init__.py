@@ -2,18 +2,23 @@
 
 Public API:
     load_robot(path_or_text) -> Robot      read and validate a description
+    derive(robot, method=..., cartesian=True) -> Dynamics   closed-form dynamics
     SymdynError                            one-line error with file and field path
     Robot, Link, Tool, Task, Parameter     the frozen robot model
 """
 
+from .derive import derive
 from .description.load import load_robot
 from .errors import SymdynError, SymdynWarning
 from .model import DH, Friction, Link, Parameter, Robot, Task, Tool
+from .result import Dynamics
 
 __version__ = "0.1.0"
 
 __all__ = [
     "load_robot",
+    "derive",
+    "Dynamics",
     "SymdynError",
     "SymdynWarning",
     "Robot",

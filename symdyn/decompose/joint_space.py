@@ -1,0 +1,111 @@
+"""Joint-space structure of the dynamics by probing the Newton–Euler recursion.
+
+    τ = M(Θ)Θ̈ + V(Θ,Θ̇) + G(Θ) + F(Θ,Θ̇)                     (6.59, 6.114)
+    V = B(Θ)[Θ̇Θ̇] + C(Θ)[Θ̇²]                                (6.63–6.65)
+    V = C_m(Θ,Θ̇) Θ̇,  Ṁ − 2 C_m skew-symmetric                  (Exercise 6.17)
+
+The recursion is linear in Θ̈ and in g and quadratic in Θ̇, so unit inputs
+isolate each term (SymPyBotics/SYMORO style):
+
+    G        = NE(Θ̇ = 0,         Θ̈ = 0,   g)
+    M[:, j]  = NE(Θ̇ = 0,         Θ̈ = e_j, no g)
+    V        = NE(Θ̇,             Θ̈ = 0,   no g)
+    C[:, j]  = NE(Θ̇ = e_j,       Θ̈ = 0,   no g)
+    B[:, jk] = NE(Θ̇ = e_j + e_k, Θ̈ = 0,   no g) − C[:, j] − C[:, k]
+
+The Christoffel symbols Γ_ijk = ½(∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k) are
+symmetric in (i, j), so V_k = Σ_ij Γ_ijk q̇_i q̇_j gives them from B and C
+(Γ_jjk = C_kj, Γ_ijk = ½ B_k,(ij) for i ≠ j), and C_m[k, j] = Σ_i Γ_ijk q̇_i.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from itertools import combinations
+
+import sympy as sp
+
+from .. import symbols as S
+from ..dynamics.newton_euler import newton_euler
+from ..dynamics.temporaries import Temporaries
+from ..kinematics.frames import Chain
+
+__all__ = ["JointSpace", "probe", "velocity_pairs", "christoffel_matrix", "friction_terms", "TIP_FORCE", "TIP_MOMENT"]
+
+#: placeholders for the tip wrench (force then moment, tool frame) in tau_wrench
+TIP_FORCE = tuple(sp.Symbol(f"_f{k}", real=True) for k in (1, 2, 3))
+TIP_MOMENT = tuple(sp.Symbol(f"_n{k}", real=True) for k in (1, 2, 3))
+
+
+def velocity_pairs(n: int) -> list[tuple[int, int]]:
+    """Index pairs of [Θ̇Θ̇] (6.64): (0,1), (0,2), ..., (0,n−1), (1,2), ... (0-based)."""
+    return list(combinations(range(n), 2))
+
+
+@dataclass(frozen=True)
+class JointSpace:
+    """Raw outputs over the temporaries of one pool."""
+
+    rigid_tau: sp.Matrix  # M Θ̈ + V + G (no friction)
+    M: sp.Matrix
+    V: sp.Matrix
+    G: sp.Matrix
+    B: sp.Matrix
+    C: sp.Matrix
+    wrench: sp.Matrix  # τ contribution of the tip wrench placeholders: J_toolᵀ [f; n]
+
+
+def probe(chain: Chain, pool: Temporaries) -> JointSpace:
+    """All joint-space terms of a chain by probing the recursion."""
+    n = chain.dof
+    _, qd, qdd = S.joint_symbols(n)
+    zero = [sp.S.Zero] * n
+
+    def unit(*idx: int) -> list[sp.Expr]:
+        v = list(zero)
+        for k in idx:
+            v[k] = sp.S.One
+        return v
+
+    def ne(rates, accels, gravity=False, **kw) -> sp.Matrix:
+        return sp.Matrix(newton_euler(chain, rates, accels, pool, gravity=gravity, **kw))
+
+    rigid_tau = ne(list(qd), list(qdd), gravity=True)
+    G = ne(zero, zero, gravity=True)
+    V = ne(list(qd), zero)
+    M = sp.zeros(n, n)
+    for j in range(n):
+        col = ne(zero, unit(j))
+        for i in range(j + 1):  # upper triangle from column j, mirrored: symmetric by construction
+            M[i, j] = M[j, i] = col[i]
+    C = sp.zeros(n, n)
+    for j in range(n):
+        C[:, j] = ne(unit(j), zero)
+    pairs = velocity_pairs(n)
+    B = sp.zeros(n, len(pairs))
+    for c, (j, k) in enumerate(pairs):
+        both = ne(unit(j, k), zero)
+        B[:, c] = (both - C[:, j] - C[:, k]).applyfunc(pool)
+    wrench = ne(zero, zero, tip_force=TIP_FORCE, tip_moment=TIP_MOMENT)
+    return JointSpace(rigid_tau=rigid_tau, M=M, V=V, G=G, B=B, C=C, wrench=wrench)
+
+
+def christoffel_matrix(B: sp.Matrix, C: sp.Matrix, qd) -> sp.Matrix:
+    """C_m with V = C_m Θ̇ and Ṁ − 2 C_m skew (Christoffel symbols from B and C)."""
+    n = C.shape[0]
+    pairs = {pair: c for c, pair in enumerate(velocity_pairs(n))}
+    Cm = sp.zeros(n, n)
+    for k in range(n):
+        for j in range(n):
+            entry = C[k, j] * qd[j]
+            for i in range(n):
+                if i != j:
+                    entry += B[k, pairs[(min(i, j), max(i, j))]] * qd[i] / 2
+            Cm[k, j] = entry
+    return Cm
+
+
+def friction_terms(chain: Chain) -> sp.Matrix:
+    """F = v Θ̇ + c sgn(Θ̇) per joint (6.110–6.112, 6.114)."""
+    _, qd, _ = S.joint_symbols(chain.dof)
+    return sp.Matrix([f.viscous * qd[i] + f.coulomb * sp.sign(qd[i]) for i, f in enumerate(chain.frames)])

@@ -1,0 +1,151 @@
+"""The derivation pipeline: robot → chain → dynamics → decomposition → Cartesian."""
+
+from __future__ import annotations
+
+import time
+from contextlib import contextmanager
+
+import sympy as sp
+
+from . import symbols as S
+from .decompose.cartesian import cartesian_closed, quadratic_coefficients
+from .decompose.joint_space import TIP_FORCE, TIP_MOMENT, friction_terms, probe
+from .dynamics.lagrange import lagrange
+from .dynamics.temporaries import Temporaries
+from .errors import SymdynError
+from .kinematics.frames import chain_of
+from .kinematics.jacobian import task_jacobian, tool_jacobian
+from .kinematics.transforms import position, rotation
+from .model import Robot
+from .result import Dynamics
+from .simplify import rational_canonical, size, tidy
+
+__all__ = ["derive", "METHODS", "CLOSED_FORM_MAX_DOF", "CLOSED_FORM_MAX_OPS"]
+
+METHODS = ("newton_euler", "lagrange")
+#: Cartesian closed forms are derived up to this dof ...
+CLOSED_FORM_MAX_DOF = 3
+#: ... and while M, V, G and J together stay below this many operations
+CLOSED_FORM_MAX_OPS = 3000
+#: joint-space outputs are put in canonical form up to this dof
+TIDY_MAX_DOF = 3
+
+
+@contextmanager
+def _stage(times: dict, name: str):
+    start = time.perf_counter()
+    yield
+    times[name] = times.get(name, 0.0) + time.perf_counter() - start
+
+
+def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True) -> Dynamics:
+    """Derive the closed-form dynamics of ``robot``.
+
+    Args:
+        robot: a loaded description (:func:`symdyn.load_robot`).
+        method: "newton_euler" (iterative, 6.45–6.53) or "lagrange" (6.69–6.77).
+        cartesian: derive the Cartesian terms (6.94–6.107) when the robot has a task.
+
+    Returns:
+        A frozen :class:`~symdyn.result.Dynamics`; constant parameters are substituted.
+    """
+    if method not in METHODS:
+        raise SymdynError(robot.source, "method", f"unknown method {method!r} (allowed: {', '.join(METHODS)})")
+    times: dict[str, float] = {}
+    n = robot.dof
+    q, qd, qdd = S.joint_symbols(n)
+    small = n <= TIDY_MAX_DOF
+    tidy_fn = tidy if small else (lambda e: e)
+
+    with _stage(times, "kinematics"):
+        chain = chain_of(robot)
+        joints = chain.joint_transforms()
+        link_T = [T * sp.Matrix(f.post) for T, f in zip(joints, chain.frames)]
+        tool_T = joints[-1] * sp.Matrix(chain.tool)
+        transforms = tuple(sp.ImmutableMatrix(T) for T in (*link_T, tool_T))
+        gravity = sp.Matrix(chain.gravity)
+        u = sp.S.Zero
+        for T, f in zip(joints, chain.frames):  # (6.73) in the joint frames
+            pc = rotation(T) * sp.Matrix(f.com) + position(T)
+            u += -f.mass * (gravity.T * pc)[0]
+
+    pool = Temporaries()
+    F = friction_terms(chain)
+    if method == "newton_euler":
+        with _stage(times, "newton_euler"):
+            js = probe(chain, pool)
+        raw = {
+            "rigid_tau": js.rigid_tau,
+            "M": js.M,
+            "V": js.V,
+            "G": js.G,
+            "F": F,
+            "B": js.B,
+            "C": js.C,
+            "wrench": js.wrench,
+        }
+        k = (sp.Matrix(qd).T * js.M * sp.Matrix(qd))[0] / 2
+        expand = pool.full
+    else:
+        with _stage(times, "lagrange"):
+            values = robot.constants()
+            terms = lagrange(robot, values, tidy_fn)
+        with _stage(times, "decomposition"):
+            B, C = quadratic_coefficients(terms.V, qd, tidy_fn)
+            J6 = tool_jacobian(chain, "tool", tidy_fn)
+            wrench = J6.T * sp.Matrix([*TIP_FORCE, *TIP_MOMENT])  # τ = Jᵀ F (6.92 / 5.105)
+        raw = {
+            "rigid_tau": terms.tau,
+            "M": terms.M,
+            "V": terms.V,
+            "G": terms.G,
+            "F": F,
+            "B": B,
+            "C": C,
+            "wrench": wrench,
+        }
+        k, u = terms.kinetic_energy, terms.potential_energy
+        expand = lambda e: e  # noqa: E731 - identity: Lagrange terms are explicit
+
+    jac = jdot = None
+    mode = None
+    cart_terms = None
+    if robot.task is not None:
+        with _stage(times, "cartesian"):
+            J = task_jacobian(chain, robot.task.frame, robot.task.components, tidy_fn)
+            Jdot = sp.zeros(*J.shape)
+            for i in range(n):
+                Jdot += J.diff(q[i]) * qd[i]
+            jdot_qd = (Jdot * sp.Matrix(qd)).applyfunc(tidy_fn)
+            jac, jdot = sp.ImmutableMatrix(J), sp.ImmutableMatrix(jdot_qd)
+            mode = "composed"
+            if cartesian and n <= CLOSED_FORM_MAX_DOF:
+                M_full = sp.Matrix(raw["M"]).applyfunc(lambda e: tidy_fn(expand(e)))
+                V_full = sp.Matrix(raw["V"]).applyfunc(lambda e: tidy_fn(expand(e)))
+                G_full = sp.Matrix(raw["G"]).applyfunc(lambda e: tidy_fn(expand(e)))
+                ops = sum(size(e) for m in (M_full, V_full, G_full, J) for e in m)
+                if ops <= CLOSED_FORM_MAX_OPS:
+                    cart_terms = cartesian_closed(M_full, V_full, G_full, J, jdot_qd, qd, rational_canonical)
+                    mode = "closed"
+            if not cartesian:
+                mode = "composed"
+
+    return Dynamics(
+        robot=robot,
+        method=method,
+        chain=chain,
+        q=q,
+        qd=qd,
+        qdd=qdd,
+        temporaries=tuple(pool.definitions),
+        raw={name: sp.ImmutableMatrix(m) for name, m in raw.items()},
+        energies=(k, u),
+        jacobian_raw=jac,
+        jdot_qd_raw=jdot,
+        transforms_raw=transforms,
+        cartesian=mode,
+        cartesian_terms=cart_terms,
+        stage_seconds=times,
+        expand=expand,
+        tidy=tidy_fn,
+    )

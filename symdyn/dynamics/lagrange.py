@@ -1,0 +1,96 @@
+"""Lagrangian dynamics (Craig 6.69–6.77), independent of the Newton–Euler recursion.
+
+Link frames come straight from the DH rows of the description (not from the
+joint frames the recursion uses), centre-of-mass velocities from
+differentiating their positions, angular velocities from the joint axes in
+{0}. Then
+
+    k = Σ ½ m_i v_Ciᵀ v_Ci + ½ ω_iᵀ I_i ω_i = ½ Θ̇ᵀ M Θ̇           (6.69–6.71)
+    u = −Σ m_i ⁰gᵀ ⁰P_Ci                                          (6.73–6.74)
+    τ = d/dt ∂k/∂Θ̇ − ∂k/∂Θ + ∂u/∂Θ                               (6.77)
+
+with M = Σ m J_vᵀ J_v + J_ωᵀ (⁰R I ⁰Rᵀ) J_ω, so that k is the quadratic form (6.71).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Mapping
+
+import sympy as sp
+
+from .. import symbols as S
+from ..kinematics.transforms import dh_modified, dh_standard, position, rotation
+from ..model import Robot
+
+__all__ = ["LagrangeTerms", "lagrange", "link_frames"]
+
+
+@dataclass(frozen=True)
+class LagrangeTerms:
+    """Energies and the torque of (6.77), without friction."""
+
+    kinetic_energy: sp.Expr
+    potential_energy: sp.Expr
+    M: sp.Matrix
+    G: sp.Matrix
+    V: sp.Matrix
+    tau: sp.Matrix  # M qdd + V + G
+
+
+def link_frames(robot: Robot, values: Mapping[sp.Symbol, sp.Expr]) -> list[sp.Matrix]:
+    """^0T_i of each link frame {i} from the DH rows, joint variables added."""
+    make = dh_modified if robot.convention == "modified_dh" else dh_standard
+    out, T = [], sp.eye(4)
+    for link in robot.links:
+        dh = link.dh
+        alpha, a, d, theta = (sp.sympify(x).xreplace(values) for x in (dh.alpha, dh.a, dh.d, dh.theta))
+        qi = S.q(link.index)
+        if link.revolute:
+            theta = theta + qi
+        else:
+            d = d + qi
+        T = T * make(alpha, a, d, theta)
+        out.append(T)
+    return out
+
+
+def lagrange(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], simplify: Callable[[sp.Expr], sp.Expr]) -> LagrangeTerms:
+    """Derive the Lagrangian terms; ``simplify`` tidies intermediate entries."""
+    n = robot.dof
+    q, qd, qdd = S.joint_symbols(n)
+    frames = link_frames(robot, values)
+    frames = [T.applyfunc(simplify) for T in frames]
+    # joint axes in {0}: Z_i (modified DH) or z_{i-1} (standard DH)
+    if robot.convention == "modified_dh":
+        axes = [T[:3, 2] for T in frames]
+    else:
+        axes = [sp.Matrix([0, 0, 1])] + [T[:3, 2] for T in frames[:-1]]
+    gravity = sp.Matrix(robot.gravity).xreplace(values)
+    M = sp.zeros(n, n)
+    u = sp.S.Zero
+    for i, (link, T) in enumerate(zip(robot.links, frames)):
+        m = sp.sympify(link.mass).xreplace(values)
+        R0 = rotation(T)
+        pc = (R0 * sp.Matrix(link.com).xreplace(values) + position(T)).applyfunc(simplify)
+        Jv = pc.jacobian(q).applyfunc(simplify)  # v_Ci = J_v Θ̇
+        Jw = sp.zeros(3, n)  # ω_i = J_ω Θ̇ (revolute joints up to i)
+        for j in range(i + 1):
+            if robot.links[j].revolute:
+                Jw[:, j] = axes[j]
+        I0 = (R0 * sp.Matrix(link.inertia).xreplace(values) * R0.T).applyfunc(simplify)
+        M += m * Jv.T * Jv + Jw.T * I0 * Jw
+        u += -m * (gravity.T * pc)[0]  # (6.73)
+    M = M.applyfunc(simplify)
+    qdv, qddv = sp.Matrix(qd), sp.Matrix(qdd)
+    k = simplify((qdv.T * M * qdv)[0] / 2)  # (6.71)
+    u = simplify(u)
+    G = sp.Matrix([simplify(sp.diff(u, qi)) for qi in q])  # ∂u/∂Θ
+    # d/dt ∂k/∂Θ̇ = M Θ̈ + Ṁ Θ̇ ;  Ṁ = Σ_k ∂M/∂q_k q̇_k
+    Mdot = sp.zeros(n, n)
+    for kk in range(n):
+        Mdot += M.diff(q[kk]) * qd[kk]
+    V = Mdot * qdv - sp.Matrix([sp.diff(k, qi) for qi in q])
+    V = V.applyfunc(simplify)
+    tau = (M * qddv + V + G).applyfunc(simplify)
+    return LagrangeTerms(kinetic_energy=k, potential_energy=u, M=M, G=G, V=V, tau=tau)

@@ -1,0 +1,175 @@
+"""Joint frames: one normal form of a serial chain for every convention.
+
+The dynamics algorithms run in *joint frames* {i'} that move with link i and
+have their Z axis along joint i, so that Craig's recursion (6.45–6.53) applies
+unchanged whatever the description's convention:
+
+* modified DH (Craig 3.4): {i'} is the link frame {i};
+  T_{(i-1)',i'} = Rx(alpha_{i-1}) Tx(a_{i-1}) · Rz(theta_i) Tz(d_i).
+* standard DH: {i'} = {i-1} Rz(theta_i) Tz(d_i) (joint i moves about z_{i-1})
+  and the link frame is {i} = {i'} Tx(a_i) Rx(alpha_i) ("post" offset), so
+  T_{(i-1)',i'} = Tx(a_{i-1}) Rx(alpha_{i-1}) · Rz(theta_i) Tz(d_i).
+
+Each link's centre of mass and inertia tensor are re-expressed in {i'}.
+The joint variable is added to theta (revolute) or d (prismatic).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Mapping
+
+import sympy as sp
+
+from .. import symbols as S
+from ..model import Robot
+from .transforms import dh_modified, dh_standard, position, rot_x, rot_z, rotation, trans
+
+__all__ = ["JointFrame", "Chain", "chain_of"]
+
+
+@dataclass(frozen=True)
+class JointFrame:
+    """Joint i (1-based) in its joint frame {i'}.
+
+    pre: constant 4×4 transform from {(i-1)'} to the frame before the joint motion.
+    theta, d: constant offsets; the motion is Rz(theta [+ q]) Tz(d [+ q]).
+    post: constant 4×4 transform from {i'} to the link frame {i}.
+    mass, com (3×1 in {i'}), inertia (3×3 tensor about the com, axes of {i'}).
+    """
+
+    index: int
+    joint: str
+    pre: sp.ImmutableMatrix
+    theta: sp.Expr
+    d: sp.Expr
+    post: sp.ImmutableMatrix
+    mass: sp.Expr
+    com: sp.ImmutableMatrix
+    inertia: sp.ImmutableMatrix
+    viscous: sp.Expr
+    coulomb: sp.Expr
+
+    @property
+    def revolute(self) -> bool:
+        return self.joint == "revolute"
+
+    @property
+    def q(self) -> sp.Symbol:
+        return S.q(self.index)
+
+    @property
+    def angle(self) -> sp.Expr:
+        """The rotation about Z of the joint motion (theta + q for a revolute joint)."""
+        return self.theta + self.q if self.revolute else self.theta
+
+    @property
+    def offset(self) -> sp.Expr:
+        """The translation along Z of the joint motion (d + q for a prismatic joint)."""
+        return self.d if self.revolute else self.d + self.q
+
+    def step(self) -> sp.Matrix:
+        """T_{(i-1)', i'}(q_i): the joint frame in the previous one (4×4)."""
+        return sp.Matrix(self.pre) * rot_z(self.angle) * trans(0, 0, self.offset)
+
+    def rotation(self) -> tuple[sp.Matrix, sp.Matrix]:
+        """(R, p) of :meth:`step` built without a 4×4 product: R = pre_R Rz, p = pre_R (0,0,offset) + pre_p."""
+        pre_R = rotation(self.pre)
+        c, s = sp.cos(self.angle), sp.sin(self.angle)
+        Rz = sp.Matrix([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+        R = pre_R * Rz
+        p = pre_R[:, 2] * self.offset + position(self.pre)
+        return R, p
+
+
+@dataclass(frozen=True)
+class Chain:
+    """A robot in joint-frame form, ready for the dynamics algorithms.
+
+    frames: the n joint frames; tool: 4×4 tool frame in {n'}; gravity: 3×1 in {0}.
+    """
+
+    name: str
+    convention: str
+    frames: tuple[JointFrame, ...]
+    tool: sp.ImmutableMatrix
+    gravity: sp.ImmutableMatrix
+
+    @property
+    def dof(self) -> int:
+        return len(self.frames)
+
+    def joint_transforms(self) -> list[sp.Matrix]:
+        """^0T_{i'} of every joint frame."""
+        out, T = [], sp.eye(4)
+        for f in self.frames:
+            T = T * f.step()
+            out.append(T)
+        return out
+
+
+def _immutable(m) -> sp.ImmutableMatrix:
+    return sp.ImmutableMatrix(m)
+
+
+def chain_of(robot: Robot, values: Mapping[sp.Symbol, sp.Expr] | None = None) -> Chain:
+    """The joint-frame form of a robot, with ``values`` substituted.
+
+    values: parameter substitution, by default the robot's constant parameters
+        (folded, as in generated code); pass ``{}`` to keep every parameter symbolic.
+    """
+    subs = robot.constants() if values is None else dict(values)
+
+    def v(e):
+        return sp.sympify(e).xreplace(subs) if subs else sp.sympify(e)
+
+    def vm(m):
+        return m.xreplace(subs) if subs else m
+
+    frames = []
+    n = robot.dof
+    prev_post = sp.eye(4)
+    for link in robot.links:
+        dh = link.dh
+        alpha, a, d, theta = v(dh.alpha), v(dh.a), v(dh.d), v(dh.theta)
+        if robot.convention == "modified_dh":
+            pre = rot_x(alpha) * trans(a, 0, 0)
+            post = sp.eye(4)
+        elif robot.convention == "standard_dh":
+            pre = prev_post
+            post = trans(a, 0, 0) * rot_x(alpha)
+        else:  # pragma: no cover - the loader only admits the conventions above
+            raise ValueError(f"unsupported convention {robot.convention!r}")
+        Rp, tp = rotation(post), position(post)
+        com = Rp * vm(link.com) + tp
+        inertia = Rp * vm(link.inertia) * Rp.T
+        frames.append(
+            JointFrame(
+                index=link.index,
+                joint=link.joint,
+                pre=_immutable(pre),
+                theta=theta,
+                d=d,
+                post=_immutable(post),
+                mass=v(link.mass),
+                com=_immutable(com),
+                inertia=_immutable(inertia.applyfunc(sp.expand)),
+                viscous=v(link.friction.viscous),
+                coulomb=v(link.friction.coulomb),
+            )
+        )
+        prev_post = post
+    if robot.tool is not None:
+        t = robot.tool.dh
+        make = dh_modified if robot.convention == "modified_dh" else dh_standard
+        tool_dh = make(v(t.alpha), v(t.a), v(t.d), v(t.theta))
+    else:
+        tool_dh = sp.eye(4)
+    tool = frames[-1].post * tool_dh if n else tool_dh
+    return Chain(
+        name=robot.name,
+        convention=robot.convention,
+        frames=tuple(frames),
+        tool=_immutable(tool),
+        gravity=_immutable(vm(robot.gravity)),
+    )

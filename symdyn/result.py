@@ -1,0 +1,172 @@
+"""The result of a derivation: :class:`Dynamics`, separate from the robot model."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Callable, Mapping, Sequence
+
+import sympy as sp
+
+from .decompose.cartesian import CartesianTerms
+from .decompose.joint_space import TIP_FORCE, TIP_MOMENT, christoffel_matrix
+from .kinematics.frames import Chain
+from .model import Robot
+
+__all__ = ["Dynamics"]
+
+
+def _matrix(m) -> sp.ImmutableMatrix:
+    return sp.ImmutableMatrix(m)
+
+
+@dataclass(frozen=True, eq=False)
+class Dynamics:
+    """Closed-form dynamics of a robot (sympy, over q, qd, qdd and the non-constant parameters).
+
+    Joint space (6.59, 6.63, 6.114), n joints:
+        tau (n×1) = M qdd + V + G + F;  M (n×n);  V, G, F (n×1);
+        B (n × n(n−1)/2, columns (1,2), (1,3), …, (1,n), (2,3), …) and C (n×n) with V = B[qd qd] + C[qd²];
+        coriolis_matrix (n×n, Christoffel form) with V = Cm qd and Ṁ − 2 Cm skew;
+        tau_wrench(f, n): tau with a tip force f and moment n (tool frame) applied by the end-effector.
+    Energy (6.69–6.74): kinetic_energy, potential_energy; transforms: ^0T of each link frame and the tool.
+    Cartesian (6.94–6.107), with a task: J (rows = task components, task frame), Jdot_qd,
+        Mx, Vx, Gx, Bx, Cx. ``cartesian`` says how: "closed" (closed forms, dof ≤ 3 and small),
+        "composed" (kept as J, M, V, G; the closed-form attributes are None) or None (no task).
+
+    Expressions of robots up to 3 dof are in canonical collected form (s12, c12, …); larger ones
+    are nested expressions over the Newton–Euler intermediates, whose straight-line program is
+    ``temporaries`` (the code generators use it directly).
+    """
+
+    robot: Robot
+    method: str
+    chain: Chain
+    q: tuple[sp.Symbol, ...]
+    qd: tuple[sp.Symbol, ...]
+    qdd: tuple[sp.Symbol, ...]
+    temporaries: tuple[tuple[sp.Symbol, sp.Expr], ...]
+    raw: Mapping[str, sp.ImmutableMatrix]
+    energies: tuple[sp.Expr, sp.Expr]
+    jacobian_raw: sp.ImmutableMatrix | None
+    jdot_qd_raw: sp.ImmutableMatrix | None
+    transforms_raw: tuple[sp.ImmutableMatrix, ...]
+    cartesian: str | None
+    cartesian_terms: CartesianTerms | None
+    stage_seconds: Mapping[str, float] = field(default_factory=dict)
+    expand: Callable[[sp.Expr], sp.Expr] = field(default=lambda e: e, repr=False)
+    tidy: Callable[[sp.Expr], sp.Expr] = field(default=lambda e: e, repr=False)
+
+    @property
+    def dof(self) -> int:
+        return len(self.q)
+
+    def full(self, m) -> sp.ImmutableMatrix:
+        """A raw matrix with the temporaries substituted and tidied."""
+        return _matrix(sp.Matrix(m).applyfunc(lambda e: self.tidy(self.expand(e))))
+
+    # -- joint space ----------------------------------------------------------------
+    @cached_property
+    def M(self) -> sp.ImmutableMatrix:
+        """Mass matrix M(Θ), n×n, symmetric positive definite (6.59–6.60)."""
+        return self.full(self.raw["M"])
+
+    @cached_property
+    def V(self) -> sp.ImmutableMatrix:
+        """Centrifugal and Coriolis terms V(Θ,Θ̇), n×1 (6.61)."""
+        return self.full(self.raw["V"])
+
+    @cached_property
+    def G(self) -> sp.ImmutableMatrix:
+        """Gravity terms G(Θ), n×1 (6.62)."""
+        return self.full(self.raw["G"])
+
+    @cached_property
+    def F(self) -> sp.ImmutableMatrix:
+        """Friction F(Θ̇) = v Θ̇ + c sgn(Θ̇), n×1 (6.110–6.114)."""
+        return _matrix(self.raw["F"])
+
+    @cached_property
+    def B(self) -> sp.ImmutableMatrix:
+        """Coriolis coefficients B(Θ), n × n(n−1)/2 (6.63–6.64)."""
+        return self.full(self.raw["B"])
+
+    @cached_property
+    def C(self) -> sp.ImmutableMatrix:
+        """Centrifugal coefficients C(Θ), n×n (6.63, 6.65)."""
+        return self.full(self.raw["C"])
+
+    @cached_property
+    def tau(self) -> sp.ImmutableMatrix:
+        """Joint torques (forces for prismatic joints) τ = M Θ̈ + V + G + F, n×1 (6.58, 6.114)."""
+        return self.full(sp.Matrix(self.raw["rigid_tau"]) + sp.Matrix(self.raw["F"]))
+
+    @cached_property
+    def coriolis_matrix(self) -> sp.ImmutableMatrix:
+        """Christoffel-form Coriolis matrix C_m(Θ,Θ̇), n×n: V = C_m Θ̇, Ṁ − 2 C_m skew (Exercise 6.17)."""
+        return self.full(christoffel_matrix(sp.Matrix(self.raw["B"]), sp.Matrix(self.raw["C"]), self.qd))
+
+    def tau_wrench(self, f: Sequence[sp.Expr], n: Sequence[sp.Expr]) -> sp.ImmutableMatrix:
+        """τ with the end-effector applying force f and moment n (3 each, tool frame) on the environment."""
+        if len(f) != 3 or len(n) != 3:
+            raise ValueError("tau_wrench needs a 3-vector force and a 3-vector moment")
+        subs = dict(zip(TIP_FORCE + TIP_MOMENT, [sp.sympify(x) for x in (*f, *n)]))
+        extra = self.full(self.raw["wrench"]).xreplace(subs)
+        return _matrix((sp.Matrix(self.tau) + sp.Matrix(extra)).applyfunc(self.tidy))
+
+    # -- energy and kinematics ------------------------------------------------------------
+    @cached_property
+    def kinetic_energy(self) -> sp.Expr:
+        """k(Θ,Θ̇) = ½ Θ̇ᵀ M Θ̇ (6.69–6.71)."""
+        return self.tidy(self.expand(self.energies[0]))
+
+    @cached_property
+    def potential_energy(self) -> sp.Expr:
+        """u(Θ) = −Σ m_i ⁰gᵀ ⁰P_Ci (6.73–6.74, reference 0)."""
+        return self.tidy(self.expand(self.energies[1]))
+
+    @cached_property
+    def transforms(self) -> tuple[sp.ImmutableMatrix, ...]:
+        """^0T_i of each link frame {1}..{n}, then the tool frame (4×4 each)."""
+        return tuple(self.full(T) for T in self.transforms_raw)
+
+    # -- Cartesian ---------------------------------------------------------------------------
+    @cached_property
+    def J(self) -> sp.ImmutableMatrix | None:
+        """Task Jacobian in the task frame, rows in the order of task.components (6.95)."""
+        return None if self.jacobian_raw is None else self.full(self.jacobian_raw)
+
+    @cached_property
+    def Jdot_qd(self) -> sp.ImmutableMatrix | None:
+        """J̇ Θ̇ (6.96), n×1."""
+        return None if self.jdot_qd_raw is None else self.full(self.jdot_qd_raw)
+
+    def _cart(self, name: str) -> sp.ImmutableMatrix | None:
+        if self.cartesian_terms is None:
+            return None
+        return _matrix(getattr(self.cartesian_terms, name))
+
+    @property
+    def Mx(self) -> sp.ImmutableMatrix | None:
+        """Cartesian mass matrix J⁻ᵀ M J⁻¹ (6.99)."""
+        return self._cart("Mx")
+
+    @property
+    def Vx(self) -> sp.ImmutableMatrix | None:
+        """Cartesian velocity terms J⁻ᵀ (V − M J⁻¹ J̇ Θ̇) (6.99)."""
+        return self._cart("Vx")
+
+    @property
+    def Gx(self) -> sp.ImmutableMatrix | None:
+        """Cartesian gravity terms J⁻ᵀ G (6.99)."""
+        return self._cart("Gx")
+
+    @property
+    def Bx(self) -> sp.ImmutableMatrix | None:
+        """Cartesian Coriolis coefficients, n × n(n−1)/2 (6.105)."""
+        return self._cart("Bx")
+
+    @property
+    def Cx(self) -> sp.ImmutableMatrix | None:
+        """Cartesian centrifugal coefficients, n×n (6.105)."""
+        return self._cart("Cx")

@@ -1,0 +1,110 @@
+"""Canonical forms for closed-form dynamics.
+
+``canonical`` expands an expression and rewrites every product and power of
+sines and cosines as sines and cosines of sums (product-to-sum), so that
+sin(q1)cos(q2) + cos(q1)sin(q2) becomes sin(q1 + q2): the collected form of
+the textbook (s12, c12, ...). The form is unique for trigonometric
+polynomials, so two expressions are equal exactly when the canonical form of
+their difference is 0. It is applied only below a size bound; larger
+expressions are left as nested temporaries (never ``simplify()`` on them).
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+from sympy.simplify.fu import TR8
+
+__all__ = ["canonical", "rational_canonical", "tidy", "is_zero", "size", "TIDY_LIMIT"]
+
+#: expressions with more operations than this are not canonicalised
+TIDY_LIMIT = 4000
+
+
+def size(expr: sp.Expr) -> int:
+    """Number of operations in the expression tree."""
+    return int(sp.count_ops(expr, visual=False))
+
+
+def canonical(expr: sp.Expr) -> sp.Expr:
+    """Expanded, product-to-sum form of a trigonometric polynomial (rational functions: numerator and denominator)."""
+    expr = sp.sympify(expr)
+    if expr.is_Atom:
+        return expr
+    num, den = sp.fraction(sp.together(expr))
+    num = _poly_canonical(num)
+    if den == 1:
+        return num
+    den = _poly_canonical(den)
+    return sp.cancel(num / den) if num != 0 else sp.S.Zero
+
+
+def _poly_canonical(expr: sp.Expr) -> sp.Expr:
+    expr = sp.expand(expr)
+    if expr.has(sp.sin, sp.cos):
+        expr = sp.expand(TR8(expr))
+    return expr
+
+
+def tidy(expr: sp.Expr, limit: int = TIDY_LIMIT) -> sp.Expr:
+    """canonical(expr) when it is small enough, else expr unchanged."""
+    expr = sp.sympify(expr)
+    if expr.is_Atom:
+        return expr
+    if size(expr) > limit:
+        return expr
+    return canonical(expr)
+
+
+def is_zero(expr: sp.Expr) -> bool:
+    """Exact zero test for trigonometric rational expressions."""
+    num, _ = sp.fraction(sp.together(sp.sympify(expr)))
+    return _poly_canonical(num) == 0
+
+
+def _trig_atoms(expr: sp.Expr) -> list[sp.Expr]:
+    """Arguments of the sines and cosines of expr, sorted for determinism."""
+    args = {f.args[0] for f in expr.atoms(sp.sin, sp.cos)}
+    return sorted(args, key=sp.default_sort_key)
+
+
+def rational_canonical(expr: sp.Expr) -> sp.Expr:
+    """Canonical form of a rational function of sines and cosines (Cartesian terms).
+
+    Sines and cosines of sums are expanded into those of single angles, which
+    become polynomial variables s, c reduced modulo s² + c² = 1 (so c appears
+    at most linearly); numerator and denominator are then cancelled. The
+    result is a quotient of reduced polynomials in s_i, c_i, e.g.
+    (−m1 l1² c2 − m2 l1 l2 s2²)/s2.
+    """
+    expr = sp.sympify(expr)
+    if expr.is_Atom:
+        return expr
+    expr = sp.expand_trig(expr)
+    angles = _trig_atoms(expr)
+    if not angles:
+        return sp.cancel(sp.together(expr))
+    s_syms = [sp.Dummy(f"s{k}") for k in range(len(angles))]
+    c_syms = [sp.Dummy(f"c{k}") for k in range(len(angles))]
+    to_poly = {}
+    for a, s, c in zip(angles, s_syms, c_syms):
+        to_poly[sp.sin(a)] = s
+        to_poly[sp.cos(a)] = c
+    back = {v: k for k, v in to_poly.items()}
+    e = expr.xreplace(to_poly)
+    num, den = sp.fraction(sp.together(e))
+    gens = [*c_syms, *s_syms]
+    ideal = [c**2 + s**2 - 1 for s, c in zip(s_syms, c_syms)]
+
+    def reduce(p):
+        p = sp.expand(p)
+        if p == 0:
+            return p
+        return sp.reduced(p, ideal, *gens, order="lex")[1]
+
+    num, den = reduce(num), reduce(den)
+    if num == 0:
+        return sp.S.Zero
+    q = sp.cancel(num / den)
+    num, den = sp.fraction(q)
+    num, den = reduce(num), reduce(den)
+    return (sp.expand(num) / sp.expand(den)).xreplace(back)

@@ -1,0 +1,79 @@
+"""Shared helpers: robots, random parameter values and states, numeric twins."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sympy as sp
+
+import symdyn
+from symdyn.verify.evaluate import evaluate_matrix
+from symdyn.verify.model import numeric_chain
+
+ROOT = Path(__file__).resolve().parent.parent
+SHIPPED = sorted(p.stem for p in (ROOT / "robots").glob("*.yaml"))
+TEST_ROBOTS = sorted(p.stem for p in (ROOT / "tests" / "robots").glob("*.yaml"))
+ALL_ROBOTS = SHIPPED + TEST_ROBOTS
+
+
+def robot_path(name: str) -> Path:
+    p = ROOT / "robots" / f"{name}.yaml"
+    return p if p.exists() else ROOT / "tests" / "robots" / f"{name}.yaml"
+
+
+@lru_cache(maxsize=None)
+def robot(name: str) -> symdyn.Robot:
+    return symdyn.load_robot(robot_path(name))
+
+
+@lru_cache(maxsize=None)
+def dynamics(name: str, method: str = "newton_euler") -> symdyn.Dynamics:
+    return symdyn.derive(robot(name), method=method)
+
+
+def parameter_values(r: symdyn.Robot, seed: int = 0) -> dict[sp.Symbol, float]:
+    """Defaults for constant/runtime parameters, seeded positive values for symbolic ones."""
+    rng = np.random.default_rng(seed)
+    values = {}
+    for p in r.parameters:
+        values[p.symbol] = float(p.value) if p.value is not None else float(rng.uniform(0.5, 2.0))
+    return values
+
+
+def random_states(n: int, count: int = 20, seed: int = 1):
+    """(q, qd, qdd), each of shape (count, n)."""
+    rng = np.random.default_rng(seed)
+    return (rng.uniform(-np.pi, np.pi, (count, n)), rng.uniform(-2, 2, (count, n)), rng.uniform(-3, 3, (count, n)))
+
+
+def bind(dyn: symdyn.Dynamics, values, q=None, qd=None, qdd=None) -> dict:
+    """Symbol values for evaluation: parameters plus joint states (arrays over states)."""
+    out = dict(values)
+    for syms, arr in ((dyn.q, q), (dyn.qd, qd), (dyn.qdd, qdd)):
+        if arr is not None:
+            arr = np.asarray(arr, dtype=float)
+            for i, s in enumerate(syms):
+                out[s] = arr[..., i]
+    return out
+
+
+def ev(dyn: symdyn.Dynamics, m, values, q=None, qd=None, qdd=None) -> np.ndarray:
+    """A Dynamics matrix evaluated at states: shape (count, rows, cols)."""
+    return evaluate_matrix(sp.Matrix(m), bind(dyn, values, q, qd, qdd))
+
+
+def twin(name: str, values):
+    return numeric_chain(robot(name), values)
+
+
+def rel_err(a, b) -> float:
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    return float(np.max(np.abs(a - b)) / max(1.0, float(np.max(np.abs(b)))))
+
+
+@pytest.fixture(params=ALL_ROBOTS)
+def robot_name(request):
+    return request.param
