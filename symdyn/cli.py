@@ -87,6 +87,109 @@ def validate(files: tuple[str, ...], strict: bool) -> None:
         sys.exit(1)
 
 
+def _targets(value: str) -> tuple[str, ...]:
+    from .codegen.emit import TARGETS
+
+    items = tuple(t.strip() for t in value.split(",") if t.strip())
+    bad = [t for t in items if t not in TARGETS]
+    if bad or not items:
+        raise click.BadParameter(f"unknown target(s) {', '.join(bad) or '(none)'}; choose from {', '.join(TARGETS)}")
+    return items
+
+
+def _load(path: str, strict: bool) -> Robot:
+    robot = load_robot(Path(path))
+    for warning in robot.warnings:
+        click.echo(str(warning) if not strict else str(warning.as_error()), err=True)
+    if strict and robot.warnings:
+        raise robot.warnings[0].as_error()
+    return robot
+
+
+METHOD = click.Choice(["newton_euler", "lagrange"])
+
+
+@cli.command()
+@click.argument("files", nargs=-1, required=True, type=click.Path(dir_okay=True, path_type=str))
+@click.option("-o", "--output", "out_dir", default="generated", show_default=True, type=click.Path(path_type=str), help="Output directory; files go to DIR/NAME/.")
+@click.option("--targets", default="c,python,report", show_default=True, help="Comma-separated: c, python, report.")
+@click.option("--method", default="newton_euler", show_default=True, type=METHOD, help="Derivation for the emitted code.")
+@click.option("--strict", is_flag=True, help="Treat description warnings as errors.")
+@click.option("--quiet", is_flag=True, help="No progress on stderr.")
+def derive(files: tuple[str, ...], out_dir: str, targets: str, method: str, strict: bool, quiet: bool) -> None:
+    """Derive the dynamics of robot FILES and emit a C header, a numpy module and a report.
+
+    Writes DIR/NAME/NAME_dynamics.h, DIR/NAME/NAME_dynamics.py and DIR/NAME/report.json
+    (atomically: a failure leaves earlier outputs intact).
+    """
+    import time
+
+    from .codegen.emit import generate
+    from .codegen.render import format_count
+
+    chosen = _targets(targets)
+    for path in files:
+        robot = _load(path, strict)
+        start = time.perf_counter()
+
+        def progress(stage: str, seconds: float, _name=robot.name) -> None:
+            if not quiet:
+                click.echo(f"{_name}: {stage} {seconds:.2f} s (elapsed {time.perf_counter() - start:.2f} s)", err=True)
+
+        gen, written = generate(robot, Path(out_dir), method=method, targets=chosen, progress=progress)
+        for f in written:
+            click.echo(f"wrote {f}")
+        for spec in gen.specs:
+            click.echo(f"  {robot.name}_{spec.name}: {format_count(spec.ops())}")
+
+
+@cli.command()
+@click.argument("file", type=click.Path(dir_okay=True, path_type=str))
+@click.option("--method", default="newton_euler", show_default=True, type=METHOD)
+def count(file: str, method: str) -> None:
+    """Operation counts of every emitted function of robot FILE, beside Craig's (6.13) general figures."""
+    from .codegen.emit import build
+    from .cost import craig_counts
+
+    robot = _load(file, False)
+    gen = build(robot, method=method, targets=())
+    calls_width = 34
+    click.echo(f"{robot.name} ({robot.dof} dof, {robot.joint_letters}), method {method}")
+    click.echo(f"{'function':<36} {'mul':>6} {'add':>6} {'div':>5}  {'calls':<{calls_width}}")
+    for spec in gen.specs:
+        c = spec.ops()
+        calls = " ".join(f"{k}:{v}" for k, v in sorted(c.calls.items())) or "-"
+        click.echo(f"{spec.name:<36} {c.mul:>6} {c.add:>6} {c.div:>5}  {calls:<{calls_width}}".rstrip())
+    mul, add = craig_counts(robot.dof)
+    click.echo(f"Craig (6.13), general iterative Newton-Euler for n = {robot.dof}: {mul} mul, {add} add (126n - 99, 106n - 92)")
+
+
+@cli.command()
+@click.argument("file", type=click.Path(dir_okay=True, path_type=str))
+@click.option("--states", default=20, show_default=True, type=click.IntRange(1, 100000), help="Random states to test.")
+@click.option("--seed", default=0, show_default=True, type=int, help="Seed of the random states.")
+def check(file: str, states: int, seed: int) -> None:
+    """Prove Newton-Euler = Lagrange, emit, compile and run every function of robot FILE.
+
+    Every C and numpy function is compared with the independent numeric Newton-Euler at
+    seeded random states; exit 1 when any relative error is above 1e-9.
+    """
+    from .verify.check import TOLERANCE, check_robot
+
+    robot = _load(file, False)
+    result = check_robot(robot, states=states, seed=seed, echo=click.echo)
+    click.echo(f"{'function':<36} {'C':>10} {'numpy':>10}")
+    for name, row in result.errors.items():
+        cols = ["skipped" if row[k] is None else f"{row[k]:.2e}" for k in ("c", "python")]
+        click.echo(f"{name:<36} {cols[0]:>10} {cols[1]:>10}")
+    worst = max((v for row in result.errors.values() for v in row.values() if v is not None), default=0.0)
+    if result.ok:
+        click.echo(f"{robot.name}: ok, largest relative error {worst:.2e} (tolerance {TOLERANCE:g}) at {states} states")
+    else:
+        click.echo(f"{robot.name}: FAILED, largest relative error {worst:.2e} above {TOLERANCE:g}", err=True)
+        sys.exit(1)
+
+
 def main() -> None:
     """Console entry point: map errors to one line and exit codes."""
     try:

@@ -77,3 +77,38 @@ def rel_err(a, b) -> float:
 @pytest.fixture(params=ALL_ROBOTS)
 def robot_name(request):
     return request.param
+
+
+# -- generated code -------------------------------------------------------------------------------
+
+import tempfile  # noqa: E402
+
+from symdyn.codegen.emit import build  # noqa: E402
+from symdyn.verify import check as CHK  # noqa: E402
+
+_WORK = Path(tempfile.mkdtemp(prefix="symdyn-tests-"))
+
+
+@lru_cache(maxsize=None)
+def generated(name: str):
+    """(Generated, header path, module path) of a robot, written once per test session."""
+    gen = build(robot(name))
+    out = _WORK / name
+    out.mkdir(parents=True, exist_ok=True)
+    for fname, text in gen.texts.items():
+        (out / fname).write_text(text)
+    return gen, out / f"{name}_dynamics.h", out / f"{name}_dynamics.py"
+
+
+@lru_cache(maxsize=None)
+def c_library(name: str, use_float: bool = False, cxx: bool = False):
+    if CHK.find_compiler(cxx) is None:
+        pytest.skip("no C/C++ compiler on this machine")
+    gen, header, _ = generated(name)
+    return CHK.compile_library(header, gen.specs, robot(name), _WORK / name / ("float" if use_float else "cxx" if cxx else "c"), use_float=use_float, cxx=cxx)
+
+
+@lru_cache(maxsize=None)
+def numpy_module(name: str):
+    _, _, path = generated(name)
+    return CHK.load_module(path)

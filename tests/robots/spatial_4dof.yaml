@@ -47,4 +47,4 @@ links:
     inertia: {ixx: 0.004, iyy: 0.005, izz: 0.003, ixy: 0.0005, ixz: 0.0002, iyz: -0.0004}
     friction: {viscous: 0.1, coulomb: 0.05}
 tool: {alpha: pi/2, a: 0.03, d: 0.08, theta: 0.2}
-task: {frame: tool, components: [vx, vy, vz, wz]}
+task: {frame: tool, components: [vx, vz, wy, wz]}

@@ -1,0 +1,1 @@
+"""Code generation: function specs, optimisation (CSE), printers, Jinja2 rendering."""

@@ -1,0 +1,147 @@
+"""Straight-line programs for emitted functions.
+
+From the output expressions of one function: every sine and cosine becomes a
+named local computed once (``s1 = sin(q1)``, ``c12 = cos(q1 + q2)``), common
+subexpressions are eliminated across all outputs (sympy ``cse``), and the
+non-trivial base of every integer power gets its own local so that powers
+print as plain products.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Iterable, Iterator, Sequence
+
+import sympy as sp
+
+from .. import symbols as S
+from ..cost import OpCount, count_program, power_kind
+
+__all__ = ["Program", "build_program"]
+
+
+@dataclass(frozen=True)
+class Program:
+    """assignments: (local, expression) in evaluation order; outputs: per array, its flat entries."""
+
+    assignments: tuple[tuple[sp.Symbol, sp.Expr], ...]
+    outputs: tuple[tuple[str, tuple[sp.Expr, ...]], ...]
+
+    def ops(self) -> OpCount:
+        return count_program([e for _, e in self.assignments] + [e for _, entries in self.outputs for e in entries])
+
+    def output(self, name: str) -> tuple[sp.Expr, ...]:
+        return dict(self.outputs)[name]
+
+    @property
+    def locals(self) -> tuple[sp.Symbol, ...]:
+        return tuple(s for s, _ in self.assignments)
+
+
+def _joint_index(sym: sp.Expr, n: int) -> int | None:
+    for i in range(1, n + 1):
+        if sym == S.q(i):
+            return i
+    return None
+
+
+def _trig_name(kind: str, arg: sp.Expr, n: int, used: set[str], counter: Iterator[int]) -> str:
+    """s1/c1 for q1 (+ constant), s12/c12 for q1 + q2, otherwise sa<k>/ca<k>."""
+    letter = "s" if kind == "sin" else "c"
+    name = None
+    const, rest = arg.as_independent(*S.joint_symbols(n)[0], as_Add=True)
+    terms = sp.Add.make_args(rest)
+    idx = [_joint_index(t, n) for t in terms]
+    if rest != 0 and all(i is not None for i in idx):
+        digits = "".join(str(i) for i in sorted(idx))
+        if n < 10 and const == 0:
+            name = f"{letter}{digits}"
+        elif len(idx) == 1:
+            name = f"{letter}{idx[0]}"
+    if name is None or name in used:
+        name = f"{letter}a{next(counter)}"
+    used.add(name)
+    return name
+
+
+def _hoist_powers(expr: sp.Expr, new_symbol, hoisted: list, cache: dict) -> sp.Expr:
+    """Replace non-atomic bases of integer powers by locals (appended to ``hoisted``)."""
+    if expr.is_Atom:
+        return expr
+    args = [_hoist_powers(a, new_symbol, hoisted, cache) for a in expr.args]
+    if expr.is_Pow and power_kind(expr) in ("mul", "recip"):
+        base = args[0]
+        inner_exp = expr.exp if expr.exp > 0 else -expr.exp
+        if not base.is_Atom and inner_exp.is_Integer and inner_exp >= 2:
+            sym = cache.get(base)
+            if sym is None:
+                sym = new_symbol()
+                cache[base] = sym
+                hoisted.append((sym, base))
+            return sp.Pow(sym, expr.exp)
+        return expr.func(*args) if args != list(expr.args) else expr
+    return expr.func(*args) if args != list(expr.args) else expr
+
+
+def build_program(outputs: Sequence[tuple[str, Sequence[sp.Expr]]], dof: int) -> Program:
+    """A straight-line program computing the named output arrays (flat, row-major)."""
+    names = [name for name, _ in outputs]
+    flat: list[sp.Expr] = [sp.sympify(e) for _, entries in outputs for e in entries]
+    # sines and cosines once each, named like the book
+    atoms: set[sp.Expr] = set()
+    for e in flat:
+        atoms |= e.atoms(sp.sin, sp.cos)
+    used: set[str] = set()
+    counter = iter(range(10**6))
+    trig: list[tuple[sp.Symbol, sp.Expr]] = []
+    trig_map: dict[sp.Expr, sp.Symbol] = {}
+    for atom in sorted(atoms, key=lambda a: (sp.default_sort_key(a.args[0]), type(a).__name__)):
+        name = _trig_name(type(atom).__name__, atom.args[0], dof, used, counter)
+        sym = sp.Symbol(name, real=True)
+        trig.append((sym, atom))
+        trig_map[atom] = sym
+    if trig_map:
+        flat = [e.xreplace(trig_map) for e in flat]
+    # common subexpressions across every output
+    gen = sp.numbered_symbols("x", real=True)
+    replacements, reduced = sp.cse(flat, symbols=gen, order="canonical")
+    # integer powers of compound bases: the base gets a local
+    assignments: list[tuple[sp.Symbol, sp.Expr]] = []
+    cache: dict[sp.Expr, sp.Symbol] = {}
+    new_symbol = lambda: next(gen)  # noqa: E731
+    for sym, e in replacements:
+        hoisted: list = []
+        e = _hoist_powers(e, new_symbol, hoisted, cache)
+        assignments.extend(hoisted)
+        assignments.append((sym, e))
+    final = []
+    for e in reduced:
+        hoisted = []
+        e = _hoist_powers(e, new_symbol, hoisted, cache)
+        assignments.extend(hoisted)
+        final.append(e)
+    # regroup the flat outputs by array
+    grouped, k = [], 0
+    for name, entries in outputs:
+        grouped.append((name, tuple(final[k : k + len(entries)])))
+        k += len(entries)
+    assert [g[0] for g in grouped] == names
+    return Program(assignments=tuple(trig) + tuple(assignments), outputs=tuple(grouped))
+
+
+def free_inputs(program: Program) -> set[sp.Symbol]:
+    """Symbols a program reads that it does not define (joint variables, parameters, wrench)."""
+    defined = set(program.locals)
+    free: set[sp.Symbol] = set()
+    for _, e in program.assignments:
+        free |= e.free_symbols
+    for _, entries in program.outputs:
+        for e in entries:
+            free |= e.free_symbols
+    return free - defined
+
+
+def iter_exprs(program: Program) -> Iterable[sp.Expr]:
+    yield from (e for _, e in program.assignments)
+    for _, entries in program.outputs:
+        yield from entries

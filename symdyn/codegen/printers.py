@@ -1,0 +1,141 @@
+"""Expression printers for C99 and numpy (expressions only; templates own the layout).
+
+Both print arithmetic by the same rules as :mod:`symdyn.cost` counts it:
+sums as ``a + b - c``, products as ``c*a*b/(d*e)``, integer powers as
+repeated products (no ``pow`` for integer exponents), numbers as
+round-trip float literals. Symbols print through a name map (joint
+variables, parameters, temporaries).
+"""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+import sympy as sp
+from sympy.printing.c import C99CodePrinter
+from sympy.printing.numpy import NumPyPrinter
+
+from ..cost import power_kind, split_mul
+
+__all__ = ["CPrinter", "NumpyPrinter", "literal"]
+
+
+def literal(x: sp.Expr) -> str:
+    """Shortest round-trip decimal literal of a real number, always with a point or exponent."""
+    text = repr(float(x))
+    if "inf" in text or "nan" in text:  # pragma: no cover - descriptions and folding keep values finite
+        raise ValueError(f"non-finite constant {x}")
+    return text
+
+
+class _Arithmetic:
+    """Printing rules shared by the C and numpy printers."""
+
+    names: Mapping[sp.Symbol, str]
+
+    def _call(self, name: str, arg: str) -> str:  # pragma: no cover - overridden
+        raise NotImplementedError
+
+    # -- atoms ------------------------------------------------------------------
+    def _print_Symbol(self, expr):
+        try:
+            return self.names[expr]
+        except KeyError:
+            raise KeyError(f"no name for symbol {expr}") from None
+
+    def _print_Integer(self, expr):
+        return literal(expr)
+
+    _print_Rational = _print_Integer
+    _print_Float = _print_Integer
+    _print_Zero = _print_Integer
+    _print_One = _print_Integer
+    _print_NegativeOne = _print_Integer
+    _print_Half = _print_Integer
+
+    def _print_Pi(self, expr):
+        return literal(sp.pi)
+
+    # -- arithmetic ---------------------------------------------------------------
+    def _print_Add(self, expr, order=None):
+        parts = []
+        for k, term in enumerate(expr.args):
+            neg = term.as_coeff_Mul()[0].is_negative
+            if k == 0:
+                parts.append(self._print(term))
+            elif neg:
+                parts.append(" - " + self._print(-term))
+            else:
+                parts.append(" + " + self._print(term))
+        return "".join(parts)
+
+    def _item(self, e) -> str:
+        text = self._print(e)
+        return f"({text})" if e.is_Add else text
+
+    def _print_Mul(self, expr):
+        negative, coeff, num, den = split_mul(expr)
+        items = ([literal(coeff)] if coeff is not None else []) + [self._item(f) for f in num]
+        text = "*".join(items) if items else literal(1)
+        if den:
+            if len(den) == 1 and not (den[0].is_Add or (den[0].is_Pow and power_kind(den[0]) == "mul")):
+                text += "/" + self._print(den[0])
+            else:
+                text += "/(" + "*".join(self._item(f) for f in den) + ")"
+        return ("-" + text) if negative else text
+
+    def _print_Pow(self, expr, rational=False):
+        kind = power_kind(expr)
+        base = expr.base
+        if kind == "mul":
+            b = self._item(base)
+            return "*".join([b] * int(expr.exp))
+        if kind == "recip":
+            inner = base if expr.exp == -1 else sp.Pow(base, -expr.exp, evaluate=False)
+            text = self._print(inner)
+            simple = inner.is_Atom or isinstance(inner, sp.Function) or (inner.is_Pow and power_kind(inner) == "sqrt")
+            return f"{literal(1)}/{text}" if simple else f"{literal(1)}/({text})"
+        if kind == "sqrt":
+            return self._call("sqrt", self._print(base))
+        return self._call("pow", f"{self._print(base)}, {self._print(expr.exp)}")
+
+    # -- functions -----------------------------------------------------------------
+    def _print_sin(self, expr):
+        return self._call("sin", self._print(expr.args[0]))
+
+    def _print_cos(self, expr):
+        return self._call("cos", self._print(expr.args[0]))
+
+    def _print_tan(self, expr):
+        return self._call("tan", self._print(expr.args[0]))
+
+    def _print_sign(self, expr):
+        return self._call("sign", self._print(expr.args[0]))
+
+    def _print_Abs(self, expr):
+        return self._call("fabs", self._print(expr.args[0]))
+
+
+class CPrinter(_Arithmetic, C99CodePrinter):
+    """C99 expressions; math calls go through the header's ``PREFIX_sin`` ... macros."""
+
+    def __init__(self, names: Mapping[sp.Symbol, str], prefix: str):
+        super().__init__({"strict": False})
+        self.names = names
+        self.prefix = prefix
+
+    def _call(self, name: str, arg: str) -> str:
+        return f"{self.prefix}_{name}({arg})"
+
+
+class NumpyPrinter(_Arithmetic, NumPyPrinter):
+    """numpy expressions (``np.sin`` ...), vectorised over leading batch axes."""
+
+    _NAMES = {"sin": "np.sin", "cos": "np.cos", "tan": "np.tan", "sqrt": "np.sqrt", "sign": "np.sign", "fabs": "np.abs", "pow": "np.power"}
+
+    def __init__(self, names: Mapping[sp.Symbol, str]):
+        super().__init__({"fully_qualified_modules": False})
+        self.names = names
+
+    def _call(self, name: str, arg: str) -> str:
+        return f"{self._NAMES[name]}({arg})"

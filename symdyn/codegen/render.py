@@ -1,0 +1,207 @@
+"""Render function specs through the Jinja2 templates of ``templates/``.
+
+Python prepares data only (printed expressions, array sizes, names); the
+templates own every file's layout. ``jinja2.StrictUndefined`` makes a missing
+value an error instead of an empty string.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+import jinja2
+import sympy as sp
+
+from .. import __version__
+from .. import symbols as S
+from ..cost import OpCount
+from ..result import Dynamics
+from .optimize import Program
+from .printers import CPrinter, NumpyPrinter, literal
+from .spec import Array, FunctionSpec, wrench_names
+
+__all__ = ["render_c", "render_python", "template_dir", "format_count", "SINGULAR_TOL"]
+
+SINGULAR_TOL = 1e-9
+
+
+def template_dir() -> Path:
+    """templates/ of a source checkout, or the copy installed with the package."""
+    package = Path(__file__).resolve().parent.parent
+    for candidate in (package.parent / "templates", package / "_templates"):
+        if (candidate / "c" / "dynamics.h.j2").is_file():
+            return candidate
+    raise FileNotFoundError(f"symdyn templates not found next to {package}")
+
+
+@lru_cache(maxsize=None)
+def _environment(path: str) -> jinja2.Environment:
+    return jinja2.Environment(
+        loader=jinja2.FileSystemLoader(path),
+        undefined=jinja2.StrictUndefined,
+        trim_blocks=True,
+        lstrip_blocks=True,
+        keep_trailing_newline=True,
+        autoescape=False,
+    )
+
+
+def _template(name: str) -> jinja2.Template:
+    return _environment(str(template_dir())).get_template(name)
+
+
+def format_count(c: OpCount) -> str:
+    calls = ", ".join(f"{k} {v}" for k, v in sorted(c.calls.items()))
+    return f"{c.mul} mul, {c.add} add, {c.div} div" + (f", calls: {calls}" if calls else "")
+
+
+@dataclass(frozen=True)
+class _Statement:
+    name: str
+    expr: str
+
+
+@dataclass(frozen=True)
+class _Store:
+    array: str
+    index: int
+    expr: str
+    py_index: str
+
+
+def _param_list(dyn: Dynamics):
+    out = []
+    for p in dyn.robot.parameters:
+        if p.kind in ("runtime", "symbolic"):
+            out.append({"name": p.name, "kind": p.kind, "default": None if p.value is None else literal(p.value)})
+    return out
+
+
+def _common(dyn: Dynamics, specs) -> dict:
+    r = dyn.robot
+    return {
+        "name": r.name,
+        "NAME": r.name.upper(),
+        "dof": r.dof,
+        "joints": r.joint_letters,
+        "version": __version__,
+        "source": Path(r.source).name if r.source else "<string>",
+        "sha256": r.sha256,
+        "convention": r.convention,
+        "method": dyn.method,
+        "params": _param_list(dyn),
+        "has_params": bool(_param_list(dyn)),
+        "param_kinds": ", ".join(sorted({p["kind"] for p in _param_list(dyn)})),
+        "has_task": r.task is not None,
+        "composed": any(s.post for s in specs),
+        "singular_tol": literal(SINGULAR_TOL),
+    }
+
+
+def _names(dyn: Dynamics, program: Program, target: str) -> dict[sp.Symbol, str]:
+    n = dyn.dof
+    names: dict[sp.Symbol, str] = {}
+    q, qd, qdd = S.joint_symbols(n)
+    for i in range(n):
+        if target == "c":
+            names[q[i]], names[qd[i]], names[qdd[i]] = f"q[{i}]", f"qd[{i}]", f"qdd[{i}]"
+        else:
+            names[q[i]], names[qd[i]], names[qdd[i]] = f"q{i + 1}", f"qd{i + 1}", f"qdd{i + 1}"
+    for sym, (arr, k) in wrench_names().items():
+        names[sym] = f"f_tip[{k}]" if target == "c" else f"f_tip{k}"
+    for p in dyn.robot.parameters:
+        if p.kind != "constant":
+            names[p.symbol] = f"p->{p.name}" if target == "c" else f"p_{p.name}"
+    for sym in program.locals:
+        names[sym] = sym.name
+    return names
+
+
+def _function_context(dyn: Dynamics, spec: FunctionSpec) -> dict:
+    program = spec.program
+    cnames = _names(dyn, program, "c")
+    pnames = _names(dyn, program, "py")
+    cp = CPrinter(cnames, dyn.robot.name)
+    npp = NumpyPrinter(pnames)
+    free = set()
+    for e in [e for _, e in program.assignments] + [e for _, es in program.outputs for e in es]:
+        free |= e.free_symbols
+    used_inputs = {a.name for a in spec.inputs if any(cnames.get(s, "").startswith(a.name + "[") for s in free)}
+    params = _param_list(dyn)
+    uses_params = any(cnames.get(s, "").startswith("p->") for s in free)
+    assignments = [_Statement(s.name, cp.doprint(e)) for s, e in program.assignments]
+    py_assignments = [_Statement(s.name, npp.doprint(e)) for s, e in program.assignments]
+    stores, py_stores = [], []
+    outputs = dict(program.outputs)
+    check = None
+    if spec.check:
+        (det,) = outputs.pop(spec.check)
+        assignments.append(_Statement(spec.check, cp.doprint(det)))
+        py_assignments.append(_Statement(spec.check, npp.doprint(det)))
+        check = spec.check
+    arrays = {a.name: a for a in (*spec.outputs, *spec.locals)}
+    for name, entries in outputs.items():
+        arr = arrays[name]
+        for k, e in enumerate(entries):
+            i, j = divmod(k, arr.cols)
+            py_index = f"[..., {k}]" if arr.cols == 1 else f"[..., {i}, {j}]"
+            if name in spec.symmetric and j < i:
+                mirror = j * arr.cols + i
+                stores.append(_Store(name, k, f"{name}[{mirror}]", py_index))
+                py_stores.append(_Store(name, k, f"{name}[..., {j}, {i}]", py_index))
+            else:
+                stores.append(_Store(name, k, cp.doprint(e), py_index))
+                py_stores.append(_Store(name, k, npp.doprint(e), py_index))
+    unpack = []
+    for sym in sorted(free, key=lambda s: pnames.get(s, s.name)):
+        nm = pnames.get(sym)
+        if nm is None or sym in program.locals:
+            continue
+        if nm.startswith("p_"):
+            unpack.append(_Statement(nm, f"p[{nm[2:]!r}]"))
+        elif nm.startswith("f_tip"):
+            unpack.append(_Statement(nm, f"f_tip[..., {int(nm[5:])}]"))
+        else:
+            base = nm.rstrip("0123456789")
+            unpack.append(_Statement(nm, f"{base}[..., {int(nm[len(base):]) - 1}]"))
+    unused = [a.name for a in spec.inputs if a.name not in used_inputs]
+    if params and not uses_params:
+        unused.append("p")
+    unused += [a.name for a in spec.outputs if a.size == 0]
+    return {
+        "name": spec.name,
+        "summary": spec.summary,
+        "equation": spec.equation,
+        "count": format_count(spec.ops()),
+        "status": spec.status,
+        "inputs": spec.inputs,
+        "outputs": spec.outputs,
+        "locals": [a for a in spec.locals if a.name != spec.check],
+        "assignments": assignments,
+        "stores": stores,
+        "check": check,
+        "post": spec.post,
+        "post_base": spec.post[0] if spec.post else None,
+        "unused": unused,
+        "with_params": bool(params),
+        "uses_params": uses_params,
+        "py_assignments": py_assignments,
+        "py_stores": py_stores,
+        "py_unpack": unpack,
+        "py_arrays": [a for a in (*spec.outputs, *spec.locals) if a.name != spec.check],
+    }
+
+
+def render_c(dyn: Dynamics, specs: list[FunctionSpec]) -> str:
+    ctx = _common(dyn, specs)
+    ctx["functions"] = [_function_context(dyn, s) for s in specs]
+    return _template("c/dynamics.h.j2").render(**ctx)
+
+
+def render_python(dyn: Dynamics, specs: list[FunctionSpec]) -> str:
+    ctx = _common(dyn, specs)
+    ctx["functions"] = [_function_context(dyn, s) for s in specs]
+    return _template("python/dynamics.py.j2").render(**ctx)

@@ -1,0 +1,205 @@
+"""One spec per emitted function; every target (C, numpy, report) renders the same specs.
+
+A :class:`FunctionSpec` names the function, its inputs and outputs (flat,
+row-major), the equation it implements, and the straight-line
+:class:`~symdyn.codegen.optimize.Program` computing it. Cartesian functions
+of robots whose closed forms are not derived ("composed") compute J, M, ...
+into local arrays and finish with a small numeric solve (``post``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from ..cost import OpCount
+from ..decompose.joint_space import TIP_FORCE, TIP_MOMENT, christoffel_matrix, velocity_pairs
+from ..result import Dynamics
+from .optimize import Program, build_program
+
+__all__ = ["Array", "FunctionSpec", "function_specs", "INPUT_SIZES"]
+
+
+@dataclass(frozen=True)
+class Array:
+    """A flat array argument or local: name, rows × cols (row-major)."""
+
+    name: str
+    rows: int
+    cols: int = 1
+
+    @property
+    def size(self) -> int:
+        return self.rows * self.cols
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return (self.rows,) if self.cols == 1 else (self.rows, self.cols)
+
+
+@dataclass(frozen=True)
+class FunctionSpec:
+    """An emitted function.
+
+    inputs / outputs: argument arrays in order; locals: arrays the program fills
+    for ``post``; program: the straight-line computation whose outputs are named
+    like the output (or local) arrays; symmetric: names of square outputs whose
+    lower triangle mirrors the upper one; status: returns 0, or 1 at a singular
+    configuration; check: local holding det J for the singularity test (closed
+    Cartesian forms); post: the numeric finishing step of composed Cartesian forms.
+    """
+
+    name: str
+    summary: str
+    equation: str
+    inputs: tuple[Array, ...]
+    outputs: tuple[Array, ...]
+    program: Program
+    locals: tuple[Array, ...] = ()
+    symmetric: tuple[str, ...] = ()
+    status: bool = False
+    check: str | None = None
+    post: str | None = None
+
+    def ops(self) -> OpCount:
+        return self.program.ops()
+
+    @property
+    def temporaries(self) -> int:
+        return len(self.program.assignments)
+
+
+def _total(c: OpCount) -> int:
+    return c.mul + c.add + c.div + sum(c.calls.values())
+
+
+def _pair_names(n: int) -> str:
+    """Column order of [qd qd] (6.64), 1-based."""
+    pairs = [f"({i + 1},{j + 1})" for i, j in velocity_pairs(n)]
+    if not pairs:
+        return "none (one joint)"
+    return ", ".join(pairs) if len(pairs) <= 4 else f"{pairs[0]}, {pairs[1]}, ..., {pairs[-1]}"
+
+
+def _upper(m: sp.MatrixBase) -> list[sp.Expr]:
+    """Row-major entries with the strict lower triangle set to 0 (mirrored when emitted)."""
+    n = m.shape[0]
+    m = sp.Matrix(m)
+    return [m[i, j] if j >= i else sp.S.Zero for i in range(n) for j in range(n)]
+
+
+def function_specs(dyn: Dynamics) -> list[FunctionSpec]:
+    """The specs of every function emitted for ``dyn``, in header order."""
+    n = dyn.dof
+    npairs = n * (n - 1) // 2
+    X = dyn.expand  # temporaries → expressions (identity for Lagrange)
+
+    def entries(m) -> list[sp.Expr]:
+        return [X(e) for e in sp.Matrix(m)]
+
+    q, qd, qdd = Array("q", n), Array("qd", n), Array("qdd", n)
+    raw = dyn.raw
+    rigid = sp.Matrix(raw["rigid_tau"])
+    F = sp.Matrix(raw["F"])
+    Cm = christoffel_matrix(sp.Matrix(raw["B"]), sp.Matrix(raw["C"]), dyn.qd)
+    T_tool = dyn.transforms_raw[-1]
+
+    def spec(name, summary, equation, inputs, outs, arrays, local_names=(), alternatives=(), **kw) -> FunctionSpec:
+        """A spec whose program is the cheapest of the given output forms."""
+        best = None
+        for candidate in (outs, *alternatives):
+            program = build_program([(a.name, e) for a, e in zip(arrays, candidate)], n)
+            cost = _total(program.ops())
+            if best is None or cost < best[0]:
+                best = (cost, program)
+        outputs = tuple(a for a in arrays if a.name not in local_names)
+        locals_ = tuple(a for a in arrays if a.name in local_names)
+        return FunctionSpec(name, summary, equation, tuple(inputs), outputs, best[1], locals=locals_, **kw)
+
+    # robots small enough for canonical forms also offer those (collected trigonometric sums)
+    tidy = dyn.dof <= 3
+
+    def alt(attr_or_matrix, transform=list):
+        if not tidy:
+            return ()
+        m = getattr(dyn, attr_or_matrix) if isinstance(attr_or_matrix, str) else attr_or_matrix
+        return ([transform(sp.Matrix(m))],)
+
+    specs = [
+        spec("inverse_dynamics", "joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd)", "(6.45)-(6.53), (6.114)",
+             [q, qd, qdd], [entries(rigid + F)], [Array("tau", n)], alternatives=alt("tau")),
+        spec("inverse_dynamics_wrench", "joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment",
+             "(6.45)-(6.53) with f_{n+1}, n_{n+1}", [q, qd, qdd, Array("f_tip", 6)], [entries(rigid + F + sp.Matrix(raw["wrench"]))], [Array("tau", n)],
+             alternatives=alt(dyn.tau_wrench(TIP_FORCE, TIP_MOMENT) if tidy else None)),
+        spec("mass_matrix", "mass matrix M(q), n x n, symmetric positive definite", "(6.59)-(6.60)",
+             [q], [_upper(sp.Matrix(n, n, entries(raw["M"])))], [Array("M", n, n)], symmetric=("M",), alternatives=alt("M", _upper)),
+        spec("velocity_terms", "centrifugal and Coriolis terms V(q, qd)", "(6.59), (6.61)", [q, qd], [entries(raw["V"])], [Array("V", n)], alternatives=alt("V")),
+        spec("gravity_terms", "gravity terms G(q)", "(6.59), (6.62)", [q], [entries(raw["G"])], [Array("G", n)], alternatives=alt("G")),
+        spec("friction_terms", "friction F(qd) = v qd + c sgn(qd)", "(6.110)-(6.112)", [qd], [entries(F)], [Array("F", n)]),
+        spec("coriolis_coefficients", f"Coriolis coefficients B(q), n x n(n-1)/2, columns {_pair_names(n)}",
+             "(6.63)-(6.64)", [q], [entries(raw["B"])], [Array("B", n, npairs)], alternatives=alt("B")),
+        spec("centrifugal_coefficients", "centrifugal coefficients C(q), n x n", "(6.63), (6.65)", [q], [entries(raw["C"])], [Array("C", n, n)], alternatives=alt("C")),
+        spec("coriolis_matrix", "Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew", "Exercise 6.17",
+             [q, qd], [entries(Cm)], [Array("Cm", n, n)], alternatives=alt("coriolis_matrix")),
+        spec("forward_kinematics", "tool frame in {0}, 4 x 4 homogeneous transform", "(3.6), chapter 3",
+             [q], [list(T_tool)], [Array("T", 4, 4)], alternatives=alt(dyn.transforms[-1] if tidy else None)),
+    ]
+    if dyn.robot.task is not None:
+        specs += _cartesian_specs(dyn, spec, entries, q, qd)
+    return specs
+
+
+def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[FunctionSpec]:
+    n = dyn.dof
+    npairs = n * (n - 1) // 2
+    J = sp.Matrix(dyn.jacobian_raw)
+    out = [spec("jacobian", f"task Jacobian ({', '.join(dyn.robot.task.components)}) in the {dyn.robot.task.frame} frame",
+                "(6.95), (5.66)", [q], [list(J)], [Array("J", n, n)])]
+    names = [
+        ("cartesian_mass_matrix", "Cartesian mass matrix Mx = J^-T M J^-1", "(6.99)", [q], "Mx", (n, n)),
+        ("cartesian_velocity_terms", "Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd)", "(6.99)", [q, qd], "Vx", (n, 1)),
+        ("cartesian_gravity_terms", "Cartesian gravity terms Gx = J^-T G", "(6.99)", [q], "Gx", (n, 1)),
+        ("cartesian_coriolis_coefficients", "Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2]", "(6.105)-(6.106)", [q], "Bx", (n, npairs)),
+        ("cartesian_centrifugal_coefficients", "Cartesian centrifugal coefficients Cx", "(6.105), (6.107)", [q], "Cx", (n, n)),
+    ]
+    if dyn.cartesian == "closed":
+        detJ = sp.Matrix(J).det()
+        for fname, summary, eq, inputs, attr, shape in names:
+            m = getattr(dyn.cartesian_terms, attr)
+            arrays = [Array(attr, *shape), Array("detJ", 1)]
+            out.append(spec(fname, summary, eq, inputs, [list(m), [detJ]], arrays, status=True, check="detJ", local_names=("detJ",)))
+        return out
+    # composed: straight-line J, M, ... into locals, then a numeric solve (post)
+    dJ = [J.diff(qk) for qk in dyn.q]
+    pairs = velocity_pairs(n)
+    HB = sp.zeros(n, npairs)
+    for c, (i, j) in enumerate(pairs):
+        HB[:, c] = dJ[i][:, j] + dJ[j][:, i]
+    HC = sp.zeros(n, n)
+    for j in range(n):
+        HC[:, j] = dJ[j][:, j]
+    raw = dyn.raw
+    needs = {
+        "Mx": [("J", J), ("M", raw["M"])],
+        "Vx": [("J", J), ("M", raw["M"]), ("V", raw["V"]), ("Jdqd", dyn.jdot_qd_raw)],
+        "Gx": [("J", J), ("G", raw["G"])],
+        "Bx": [("J", J), ("M", raw["M"]), ("B", raw["B"]), ("H", HB)],
+        "Cx": [("J", J), ("M", raw["M"]), ("C", raw["C"]), ("H", HC)],
+    }
+    for fname, summary, eq, inputs, attr, shape in names:
+        locs = [Array(lname, *sp.Matrix(m).shape) for lname, m in needs[attr]]
+        program = build_program([(lname, entries(m)) for lname, m in needs[attr]], n)
+        out.append(FunctionSpec(fname, summary + " (numeric solve)", eq, tuple(inputs), (Array(attr, *shape),), program,
+                                locals=tuple(locs), status=True, post=attr))
+    return out
+
+
+#: sizes of the input arrays by name, for drivers and checks
+def INPUT_SIZES(n: int) -> dict[str, int]:
+    return {"q": n, "qd": n, "qdd": n, "f_tip": 6}
+
+
+def wrench_names() -> dict[sp.Symbol, tuple[str, int]]:
+    """Tip-wrench placeholder symbols → (array, index)."""
+    return {s: ("f_tip", k) for k, s in enumerate(TIP_FORCE + TIP_MOMENT)}

@@ -1,0 +1,332 @@
+"""Compile and run emitted code against the independent numeric Newton–Euler.
+
+Used by ``symdyn check`` and by the tests: the C header is compiled into a
+shared library through a small driver (``templates/c/driver.c.j2``) and
+called with ctypes; the numpy module is imported from its file. References
+come from :mod:`symdyn.verify.numeric_ne` (M, G, V, F, B, C by numeric
+probing, J̇q̇ by Richardson-extrapolated central differences of J).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import importlib.util
+import os
+import shutil
+import subprocess
+import sys
+import uuid
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Mapping
+
+import numpy as np
+import sympy as sp
+
+from ..decompose.joint_space import velocity_pairs
+from ..kinematics.jacobian import COMPONENT_ROWS
+from ..model import Robot
+from . import numeric_ne as NE
+from .model import numeric_chain
+
+__all__ = [
+    "find_compiler", "compile_library", "CLibrary", "load_module", "reference", "check_values",
+    "C_FLAGS", "CXX_FLAGS", "relative_error", "random_inputs",
+]
+
+C_FLAGS = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2"]
+CXX_FLAGS = ["-std=c++17", "-Wall", "-Wextra", "-Werror"]
+
+
+def find_compiler(cxx: bool = False) -> str | None:
+    """The system C (or C++) compiler: $CC/$CXX, else cc/gcc/clang (c++/g++/clang++)."""
+    env = os.environ.get("CXX" if cxx else "CC")
+    names = [env] if env else []
+    names += ["c++", "g++", "clang++"] if cxx else ["cc", "gcc", "clang"]
+    for name in names:
+        path = shutil.which(name) if name else None
+        if path:
+            return path
+    return None
+
+
+def check_values(robot: Robot, seed: int = 0) -> dict[sp.Symbol, float]:
+    """Every parameter's value for a check: defaults, seeded values in [0.5, 2] for symbolic ones."""
+    rng = np.random.default_rng(seed)
+    return {p.symbol: (float(p.value) if p.value is not None else float(rng.uniform(0.5, 2.0))) for p in robot.parameters}
+
+
+def random_inputs(n: int, count: int, seed: int = 0) -> dict[str, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    return {
+        "q": rng.uniform(-np.pi, np.pi, (count, n)),
+        "qd": rng.uniform(-2.0, 2.0, (count, n)),
+        "qdd": rng.uniform(-3.0, 3.0, (count, n)),
+        "f_tip": rng.normal(size=(count, 6)),
+    }
+
+
+def relative_error(got, ref) -> float:
+    """max |got − ref| / max(1, max |ref|), NaN-aware (NaN where ref is NaN is agreement)."""
+    got, ref = np.asarray(got, float), np.asarray(ref, float)
+    both_nan = np.isnan(got) & np.isnan(ref)
+    diff = np.where(both_nan, 0.0, np.abs(got - ref))
+    if np.any(np.isnan(diff)):
+        return float("inf")
+    scale = max(1.0, float(np.max(np.abs(np.where(np.isnan(ref), 0.0, ref)), initial=0.0)))
+    return float(np.max(diff, initial=0.0) / scale)
+
+
+# -- C ---------------------------------------------------------------------------------------------
+
+
+@dataclass
+class CLibrary:
+    """A compiled driver: call(function name, inputs) -> (outputs, status)."""
+
+    lib: ctypes.CDLL
+    specs: dict
+    real: type
+    params_type: type | None
+    path: Path
+
+    def params(self, robot: Robot, values: Mapping[sp.Symbol, float]):
+        if self.params_type is None:
+            return None
+        p = self.params_type()
+        for prm in robot.parameters:
+            if prm.kind != "constant":
+                setattr(p, prm.name, values[prm.symbol])
+        return p
+
+    def call(self, name: str, inputs: Mapping[str, np.ndarray], params=None) -> tuple[list[np.ndarray], np.ndarray]:
+        """Run function ``name`` at every state: inputs[name] has shape (N, size)."""
+        spec = self.specs[name]
+        fn = getattr(self.lib, f"symdyn_{name}")
+        dtype = np.float32 if self.real is ctypes.c_float else np.float64
+        count = len(next(iter(inputs.values())))
+        outs = [np.zeros((count, a.size), dtype=dtype) for a in spec.outputs]
+        status = np.zeros(count, dtype=int)
+        ptr = ctypes.POINTER(self.real)
+        for k in range(count):
+            args = []
+            keep = []
+            for a in spec.inputs:
+                arr = np.ascontiguousarray(inputs[a.name][k], dtype=dtype)
+                keep.append(arr)
+                args.append(arr.ctypes.data_as(ptr))
+            if self.params_type is not None:
+                args.append(ctypes.byref(params))
+            row = [np.zeros(max(a.size, 1), dtype=dtype) for a in spec.outputs]
+            args += [r.ctypes.data_as(ptr) for r in row]
+            status[k] = fn(*args)
+            for o, r, a in zip(outs, row, spec.outputs):
+                o[k] = r[: a.size]
+        shaped = [o.reshape(count, *a.shape) if a.cols != 1 else o for o, a in zip(outs, spec.outputs)]
+        return [s.astype(np.float64) for s in shaped], status
+
+
+def compile_library(header: Path, gen_specs, robot: Robot, workdir: Path, *, use_float: bool = False, cxx: bool = False) -> CLibrary:
+    """Compile a ctypes driver for ``header`` (the flags of the contract, plus -shared -fPIC)."""
+    from ..codegen.render import _template  # templates own the driver layout
+
+    compiler = find_compiler(cxx)
+    if compiler is None:
+        raise FileNotFoundError("no C compiler found (install gcc or set CC)")
+    workdir.mkdir(parents=True, exist_ok=True)
+    tag = uuid.uuid4().hex[:8]
+    src = workdir / f"driver_{robot.name}_{tag}.{'cpp' if cxx else 'c'}"
+    has_params = any(p.kind != "constant" for p in robot.parameters)
+    text = _template("c/driver.c.j2").render(
+        name=robot.name, NAME=robot.name.upper(), header=str(Path(header).resolve()),
+        functions=gen_specs, with_params=has_params, use_float=use_float, cxx=cxx,
+    )
+    src.write_text(text)
+    lib_path = workdir / f"lib_{robot.name}_{tag}.so"
+    flags = CXX_FLAGS if cxx else C_FLAGS
+    cmd = [compiler, *flags, "-shared", "-fPIC", str(src), "-o", str(lib_path), "-lm"]
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise RuntimeError(f"compilation failed: {' '.join(cmd)}\n{proc.stderr}")
+    lib = ctypes.CDLL(str(lib_path))
+    real = ctypes.c_float if use_float else ctypes.c_double
+    params_type = None
+    if has_params:
+        fields = [(p.name, real) for p in robot.parameters if p.kind != "constant"]
+        params_type = type(f"{robot.name}_params", (ctypes.Structure,), {"_fields_": fields})
+        lib.symdyn_params_default.restype = params_type
+    for s in gen_specs:
+        getattr(lib, f"symdyn_{s.name}").restype = ctypes.c_int
+    return CLibrary(lib=lib, specs={s.name: s for s in gen_specs}, real=real, params_type=params_type, path=lib_path)
+
+
+def load_module(path: Path):
+    """Import a generated numpy module from its file (a fresh module object each call)."""
+    name = f"symdyn_generated_{Path(path).stem}_{uuid.uuid4().hex[:8]}"
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    try:
+        spec.loader.exec_module(module)
+    finally:
+        sys.modules.pop(name, None)
+    return module
+
+
+# -- references ------------------------------------------------------------------------------------
+
+
+def _jdot_qd(J, q, qd, h=1e-3):
+    """J̇ q̇ = d/dt J(q + t q̇) q̇ at t = 0, central differences with Richardson extrapolation."""
+    def d(step):
+        return (J(q + step * qd) - J(q - step * qd)) / (2 * step)
+
+    return ((4 * d(h / 2) - d(h)) / 3) @ qd
+
+
+def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs: Mapping[str, np.ndarray]) -> np.ndarray:
+    """The numeric-Newton–Euler value of emitted function ``name`` at every state."""
+    chain = numeric_chain(robot, values)
+    n = robot.dof
+    Q, QD, QDD, W = inputs["q"], inputs["qd"], inputs["qdd"], inputs["f_tip"]
+    eye = np.eye(n)
+
+    def V(q, qd):
+        return NE.velocity_terms(chain, q, qd)
+
+    def C(q):
+        return np.column_stack([V(q, eye[j]) for j in range(n)]) if n else np.zeros((n, n))
+
+    def B(q):
+        cols = [V(q, eye[i] + eye[j]) - V(q, eye[i]) - V(q, eye[j]) for i, j in velocity_pairs(n)]
+        return np.column_stack(cols) if cols else np.zeros((n, 0))
+
+    def Cm(q, qd):
+        Bq, Cq = B(q), C(q)
+        pairs = {p: c for c, p in enumerate(velocity_pairs(n))}
+        out = np.zeros((n, n))
+        for k in range(n):
+            for j in range(n):
+                out[k, j] = Cq[k, j] * qd[j] + sum(Bq[k, pairs[(min(i, j), max(i, j))]] * qd[i] / 2 for i in range(n) if i != j)
+        return out
+
+    task = robot.task
+    rows = [COMPONENT_ROWS[c] for c in task.components] if task else []
+
+    def J(q):
+        return NE.jacobian(chain, q, frame=task.frame)[rows]
+
+    def cart(q, qd, what):
+        Jq = J(q)
+        if abs(np.linalg.det(Jq)) < 1e-9:
+            size = {"Mx": (n, n), "Vx": (n,), "Gx": (n,), "Bx": (n, len(velocity_pairs(n))), "Cx": (n, n)}[what]
+            return np.full(size, np.nan)
+        Ji = np.linalg.inv(Jq)
+        M = NE.mass_matrix(chain, q)
+        if what == "Mx":
+            return Ji.T @ M @ Ji
+        if what == "Gx":
+            return Ji.T @ NE.gravity_terms(chain, q)
+        if what == "Vx":
+            return Ji.T @ (V(q, qd) - M @ Ji @ _jdot_qd(J, q, qd))
+        W_ = lambda v: V(q, v) - M @ Ji @ _jdot_qd(J, q, v)  # noqa: E731 - Jᵀ Vx, quadratic in qd
+        if what == "Cx":
+            return np.column_stack([W_(eye[j]) for j in range(n)])
+        return np.column_stack([W_(eye[i] + eye[j]) - W_(eye[i]) - W_(eye[j]) for i, j in velocity_pairs(n)])
+
+    table = {
+        "inverse_dynamics": lambda k: NE.inverse_dynamics(chain, Q[k], QD[k], QDD[k]),
+        "inverse_dynamics_wrench": lambda k: NE.inverse_dynamics(chain, Q[k], QD[k], QDD[k], f_tip=W[k]),
+        "mass_matrix": lambda k: NE.mass_matrix(chain, Q[k]),
+        "velocity_terms": lambda k: V(Q[k], QD[k]),
+        "gravity_terms": lambda k: NE.gravity_terms(chain, Q[k]),
+        "friction_terms": lambda k: NE.friction_terms(chain, QD[k]),
+        "coriolis_coefficients": lambda k: B(Q[k]),
+        "centrifugal_coefficients": lambda k: C(Q[k]),
+        "coriolis_matrix": lambda k: Cm(Q[k], QD[k]),
+        "forward_kinematics": lambda k: NE.tool_transform(chain, Q[k]),
+        "jacobian": lambda k: J(Q[k]),
+        "cartesian_mass_matrix": lambda k: cart(Q[k], QD[k], "Mx"),
+        "cartesian_velocity_terms": lambda k: cart(Q[k], QD[k], "Vx"),
+        "cartesian_gravity_terms": lambda k: cart(Q[k], QD[k], "Gx"),
+        "cartesian_coriolis_coefficients": lambda k: cart(Q[k], QD[k], "Bx"),
+        "cartesian_centrifugal_coefficients": lambda k: cart(Q[k], QD[k], "Cx"),
+    }
+    return np.array([table[name](k) for k in range(len(Q))])
+
+
+# -- the whole check -------------------------------------------------------------------------------
+
+
+@dataclass
+class CheckResult:
+    equal_methods: str  # how NE ≡ Lagrange was shown
+    errors: dict  # function -> {"c": err or None, "python": err}
+    compiler: str | None
+    ok: bool
+
+
+TOLERANCE = 1e-9
+
+
+def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s: None, workdir: Path | None = None) -> CheckResult:
+    """Both methods agree; every emitted C and numpy function matches the numeric Newton–Euler."""
+    import tempfile
+
+    from ..codegen.emit import build
+    from ..derive import derive
+    from ..simplify import is_zero
+    from .evaluate import evaluate_matrix
+
+    values = check_values(robot, seed)
+    n = robot.dof
+    inputs = random_inputs(n, states, seed)
+    ne = derive(robot)
+    la = derive(robot, method="lagrange", cartesian=False)
+    if n <= 3:
+        for attr in ("tau", "M", "V", "G", "F"):
+            a, b = getattr(ne, attr), getattr(la, attr)
+            if not all(is_zero(x - y) for x, y in zip(a, b)):
+                raise AssertionError(f"Newton-Euler and Lagrange differ in {attr}")
+        how = "symbolically (tau, M, V, G, F)"
+    else:
+        bind = dict(values)
+        for syms, key in ((ne.q, "q"), (ne.qd, "qd"), (ne.qdd, "qdd")):
+            for i, s in enumerate(syms):
+                bind[s] = inputs[key][:, i]
+        worst = 0.0
+        for attr in ("tau", "M", "V", "G"):
+            worst = max(worst, relative_error(evaluate_matrix(getattr(ne, attr), bind), evaluate_matrix(getattr(la, attr), bind)))
+        if worst > 1e-10:
+            raise AssertionError(f"Newton-Euler and Lagrange differ numerically (relative {worst:.3g})")
+        how = f"numerically at {states} states (largest relative difference {worst:.2g})"
+    echo(f"{robot.name}: Newton-Euler = Lagrange {how}")
+    gen = build(robot)
+    tmp = Path(tempfile.mkdtemp(prefix="symdyn-check-")) if workdir is None else workdir
+    header = tmp / f"{robot.name}_dynamics.h"
+    module_path = tmp / f"{robot.name}_dynamics.py"
+    header.write_text(gen.texts[header.name])
+    module_path.write_text(gen.texts[module_path.name])
+    compiler = find_compiler()
+    lib = None
+    if compiler is None:
+        echo(f"{robot.name}: no C compiler found (install gcc or set CC): skipping the C functions")
+    else:
+        lib = compile_library(header, gen.specs, robot, tmp)
+    module = load_module(module_path)
+    pvals = {p.name: values[p.symbol] for p in robot.parameters if p.kind != "constant"}
+    errors = {}
+    for spec in gen.specs:
+        ref = reference(robot, values, spec.name, inputs)
+        row = {"c": None, "python": None}
+        if lib is not None:
+            outs, _ = lib.call(spec.name, inputs, lib.params(robot, values))
+            row["c"] = relative_error(outs[0].reshape(ref.shape), ref)
+        args = [inputs[a.name] for a in spec.inputs]
+        got = getattr(module, spec.name)(*args, params=pvals or None)
+        if spec.status:
+            got = got[0]
+        row["python"] = relative_error(np.asarray(got).reshape(ref.shape), ref)
+        errors[spec.name] = row
+    ok = all((v is None or v <= TOLERANCE) for row in errors.values() for v in row.values())
+    return CheckResult(equal_methods=how, errors=errors, compiler=compiler, ok=ok)

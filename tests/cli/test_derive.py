@@ -1,0 +1,74 @@
+"""End-to-end `symdyn derive`, `symdyn count` and `symdyn check`."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from symdyn.cost import craig_counts
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def run(*args):
+    proc = subprocess.run([sys.executable, "-m", "symdyn", *args], capture_output=True, text=True, cwd=ROOT)
+    return proc.returncode, proc.stdout, proc.stderr
+
+
+def test_derive_writes_three_files_with_progress_and_summary(tmp_path):
+    code, out, err = run("derive", "robots/planar_2r.yaml", "-o", str(tmp_path))
+    assert code == 0, err
+    folder = tmp_path / "planar_2r"
+    assert sorted(p.name for p in folder.iterdir()) == ["planar_2r_dynamics.h", "planar_2r_dynamics.py", "report.json"]
+    for name in ("planar_2r_dynamics.h", "planar_2r_dynamics.py", "report.json"):
+        assert f"wrote {folder / name}" in out
+    report = json.loads((folder / "report.json").read_text())
+    for fn, c in report["functions"].items():
+        assert f"planar_2r_{fn}: {c['mul']} mul, {c['add']} add, {c['div']} div" in out
+    assert "planar_2r: newton_euler" in err and " s (elapsed " in err
+
+
+def test_quiet_targets_and_method(tmp_path):
+    code, out, err = run("derive", "robots/rp_arm.yaml", "-o", str(tmp_path), "--targets", "c", "--quiet", "--method", "lagrange")
+    assert code == 0 and err == ""
+    assert [p.name for p in (tmp_path / "rp_arm").iterdir()] == ["rp_arm_dynamics.h"]
+    assert "method:      lagrange" in (tmp_path / "rp_arm" / "rp_arm_dynamics.h").read_text()
+
+
+@pytest.mark.parametrize("args", [("derive", "robots/rp_arm.yaml", "--targets", "java"), ("derive", "robots/rp_arm.yaml", "--method", "hamilton"), ("derive",)])
+def test_usage_errors_exit_2(args):
+    code, _, err = run(*args)
+    assert code == 2 and "Usage:" in err
+
+
+def test_bad_input_exit_1_one_line(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("symdyn: 1\nname: bad\nlinks:\n  - {joint: revolute, mass: -1}\n")
+    code, out, err = run("derive", str(bad), "-o", str(tmp_path / "out"))
+    assert code == 1 and out == ""
+    assert err == f"{bad}: links[0].mass: mass must be positive, got -1\n"
+    blocker = tmp_path / "blocker"
+    blocker.write_text("")
+    code, _, err = run("derive", "robots/one_link.yaml", "-o", str(blocker), "--quiet")
+    assert code == 1 and err.count("\n") == 1 and "a file is in the way" in err
+
+
+def test_count_table_beside_craig():
+    code, out, err = run("count", "robots/planar_3r.yaml")
+    assert code == 0, err
+    lines = out.splitlines()
+    assert lines[1].split() == ["function", "mul", "add", "div", "calls"]
+    assert any(line.startswith("inverse_dynamics ") for line in lines)
+    mul, add = craig_counts(3)
+    assert f"{mul} mul, {add} add" in lines[-1]
+
+
+def test_check_passes_and_prints_errors():
+    code, out, err = run("check", "robots/planar_2r.yaml", "--states", "4", "--seed", "3")
+    assert code == 0, out + err
+    assert "Newton-Euler = Lagrange symbolically" in out
+    rows = [line.split() for line in out.splitlines() if line.startswith(("inverse_dynamics ", "cartesian_mass_matrix "))]
+    assert len(rows) == 2 and all(float(r[1]) < 1e-9 and float(r[2]) < 1e-9 for r in rows)
+    assert out.splitlines()[-1].startswith("planar_2r: ok, largest relative error")

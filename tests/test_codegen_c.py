@@ -1,0 +1,145 @@
+"""Emitted C headers: compile under the contract's flags (C99, C++17, float) and agree with
+the sympy expressions and the independent numeric Newton–Euler."""
+
+import ctypes
+import subprocess
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from symdyn.verify import check as CHK
+
+from conftest import ALL_ROBOTS, c_library, dynamics, ev, generated, robot
+
+CARTESIAN = {"cartesian_mass_matrix": "Mx", "cartesian_velocity_terms": "Vx", "cartesian_gravity_terms": "Gx",
+             "cartesian_coriolis_coefficients": "Bx", "cartesian_centrifugal_coefficients": "Cx"}
+
+
+def symbolic(d, name: str):
+    """The Dynamics matrix an emitted function implements (None where there is no closed form)."""
+    f, n = sp.symbols("_f1:4", real=True), sp.symbols("_n1:4", real=True)
+    table = {
+        "inverse_dynamics": lambda: d.tau,
+        "inverse_dynamics_wrench": lambda: d.tau_wrench(f, n),
+        "mass_matrix": lambda: d.M, "velocity_terms": lambda: d.V, "gravity_terms": lambda: d.G,
+        "friction_terms": lambda: d.F, "coriolis_coefficients": lambda: d.B,
+        "centrifugal_coefficients": lambda: d.C, "coriolis_matrix": lambda: d.coriolis_matrix,
+        "forward_kinematics": lambda: d.transforms[-1], "jacobian": lambda: d.J,
+    }
+    if name in table:
+        return table[name]()
+    return getattr(d, CARTESIAN[name])
+
+
+def sym_values(d, values, inputs, count):
+    from conftest import bind
+
+    out = bind(d, values, inputs["q"][:count], inputs["qd"][:count], inputs["qdd"][:count])
+    for k, s in enumerate(sp.symbols("_f1:4", real=True) + sp.symbols("_n1:4", real=True)):
+        out[s] = inputs["f_tip"][:count, k]
+    return out
+
+
+@pytest.mark.parametrize("name", ALL_ROBOTS)
+def test_c_functions_match_sympy_and_numeric_newton_euler(name):
+    gen, _, _ = generated(name)
+    lib = c_library(name)
+    r = robot(name)
+    d = dynamics(name)
+    values = CHK.check_values(r, seed=4)
+    count = 10
+    inputs = CHK.random_inputs(r.dof, count, seed=4)
+    params = lib.params(r, values)
+    from symdyn.verify.evaluate import evaluate_matrix
+
+    for spec in gen.specs:
+        (out,), status = lib.call(spec.name, inputs, params)
+        assert np.all(status == 0), spec.name
+        ref = CHK.reference(r, values, spec.name, inputs)
+        tol = 1e-9 if spec.name in ("cartesian_velocity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients") else 1e-12
+        assert CHK.relative_error(out.reshape(ref.shape), ref) < tol, spec.name
+        m = symbolic(d, spec.name)
+        if m is not None:
+            want = evaluate_matrix(sp.Matrix(m), sym_values(d, values, inputs, count))
+            assert CHK.relative_error(out.reshape(want.shape), want) < 1e-12, spec.name
+
+
+@pytest.mark.parametrize("name", ["planar_2r", "rp_arm", "spatial_4dof", "one_link"])
+def test_cxx_and_float_modes_compile_and_run(name):
+    r = robot(name)
+    values = CHK.check_values(r, seed=1)
+    inputs = CHK.random_inputs(r.dof, 5, seed=1)
+    double = c_library(name)
+    for lib, tol in ((c_library(name, cxx=True), 1e-15), (c_library(name, use_float=True), 2e-4)):
+        assert lib.real is (ctypes.c_float if tol > 1e-6 else ctypes.c_double)
+        for fname in ("inverse_dynamics", "mass_matrix", "forward_kinematics"):
+            (a,), _ = lib.call(fname, inputs, lib.params(r, values))
+            (b,), _ = double.call(fname, inputs, double.params(r, values))
+            assert CHK.relative_error(a, b) <= tol
+
+
+@pytest.mark.parametrize("flags", [CHK.C_FLAGS, ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2", "-DSPATIAL_4DOF_USE_FLOAT"]])
+def test_header_compiles_standalone_without_warnings(tmp_path, flags):
+    cc = CHK.find_compiler()
+    if cc is None:
+        pytest.skip("no C compiler")
+    _, header, _ = generated("spatial_4dof")
+    src = tmp_path / "main.c"
+    src.write_text(f'#include "{header}"\n#include "{header}"\nint main(void) {{ return SPATIAL_4DOF_DOF == 4 ? 0 : 1; }}\n')
+    proc = subprocess.run([cc, *flags, str(src), "-o", str(tmp_path / "a.out"), "-lm"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert subprocess.run([str(tmp_path / "a.out")]).returncode == 0
+
+
+def test_header_is_self_contained():
+    _, header, _ = generated("spatial_4dof")
+    text = header.read_text()
+    includes = [line for line in text.splitlines() if line.startswith("#include")]
+    assert includes == ["#include <math.h>"]
+    assert "malloc" not in text and "static inline" in text and 'extern "C"' in text
+    for word in ("\nstatic double", "\nstatic float", "\ndouble ", "\nfloat "):
+        assert word not in text  # no globals or static state
+
+
+@pytest.mark.parametrize("name", ["spatial_4dof", "planar_2r_steel"])
+def test_runtime_parameter_changes_result_as_predicted(name):
+    lib = c_library(name)
+    r = robot(name)
+    d = dynamics(name)
+    runtime = [p for p in r.parameters if p.kind == "runtime"]
+    assert runtime
+    inputs = CHK.random_inputs(r.dof, 6, seed=8)
+    base = CHK.check_values(r, seed=8)
+    changed = dict(base)
+    changed[runtime[0].symbol] = base[runtime[0].symbol] * 1.7 + 0.3
+    from symdyn.verify.evaluate import evaluate_matrix
+
+    outs = []
+    for vals in (base, changed):
+        (out,), _ = lib.call("inverse_dynamics", inputs, lib.params(r, vals))
+        want = evaluate_matrix(sp.Matrix(d.tau), sym_values(d, vals, inputs, 6))[..., 0]
+        assert CHK.relative_error(out, want) < 1e-12
+        outs.append(out)
+    assert np.max(np.abs(outs[0] - outs[1])) > 1e-6
+    # the defaults struct holds the file's defaults
+    p = lib.lib.symdyn_params_default()
+    assert getattr(p, runtime[0].name) == pytest.approx(float(runtime[0].value))
+
+
+def test_symbolic_parameter_default_is_nan():
+    lib = c_library("planar_2r")
+    p = lib.lib.symdyn_params_default()
+    assert np.isnan(p.m1) and np.isnan(p.g)
+
+
+def test_singular_configuration_returns_status_and_nan():
+    lib = c_library("planar_2r")
+    r = robot("planar_2r")
+    values = CHK.check_values(r, seed=0)
+    inputs = {"q": np.array([[0.3, 0.0], [0.3, 1e-13], [0.3, 0.7]]), "qd": np.ones((3, 2)), "qdd": np.zeros((3, 2)), "f_tip": np.zeros((3, 6))}
+    for fname in ("cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms",
+                  "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients"):
+        (out,), status = lib.call(fname, inputs, lib.params(r, values))
+        assert list(status) == [1, 1, 0], fname
+        assert np.all(np.isnan(out[:2])) and np.all(np.isfinite(out[2]))
