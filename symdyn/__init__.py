@@ -3,6 +3,7 @@
 Public API:
     load_robot(path_or_text) -> Robot      read and validate a description
     derive(robot, method=..., cartesian=True) -> Dynamics   closed-form dynamics
+    latex(dynamics, what=...) -> str       equations in the textbook's notation
     SymdynError                            one-line error with file and field path
     Robot, Link, Tool, Task, Parameter     the frozen robot model
 """
@@ -10,14 +11,16 @@ Public API:
 from .derive import derive
 from .description.load import load_robot
 from .errors import SymdynError, SymdynWarning
+from .latex import latex
 from .model import DH, Friction, Link, Parameter, Robot, Task, Tool
 from .result import Dynamics
 
-__version__ = "0.1.0"
+from ._version import __version__  # noqa: E402
 
 __all__ = [
     "load_robot",
     "derive",
+    "latex",
     "Dynamics",
     "SymdynError",
     "SymdynWarning",

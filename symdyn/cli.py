@@ -12,7 +12,7 @@ from pathlib import Path
 
 import click
 
-from . import __version__
+from ._version import __version__
 from .description.load import load_robot
 from .errors import SymdynError
 from .model import Robot
@@ -112,15 +112,16 @@ METHOD = click.Choice(["newton_euler", "lagrange"])
 @cli.command()
 @click.argument("files", nargs=-1, required=True, type=click.Path(dir_okay=True, path_type=str))
 @click.option("-o", "--output", "out_dir", default="generated", show_default=True, type=click.Path(path_type=str), help="Output directory; files go to DIR/NAME/.")
-@click.option("--targets", default="c,python,report", show_default=True, help="Comma-separated: c, python, report.")
+@click.option("--targets", default="c,python,report", show_default=True, help="Comma-separated: c, python, report, latex.")
 @click.option("--method", default="newton_euler", show_default=True, type=METHOD, help="Derivation for the emitted code.")
 @click.option("--strict", is_flag=True, help="Treat description warnings as errors.")
 @click.option("--quiet", is_flag=True, help="No progress on stderr.")
 def derive(files: tuple[str, ...], out_dir: str, targets: str, method: str, strict: bool, quiet: bool) -> None:
     """Derive the dynamics of robot FILES and emit a C header, a numpy module and a report.
 
-    Writes DIR/NAME/NAME_dynamics.h, DIR/NAME/NAME_dynamics.py and DIR/NAME/report.json
-    (atomically: a failure leaves earlier outputs intact).
+    Writes DIR/NAME/NAME_dynamics.h, DIR/NAME/NAME_dynamics.py, DIR/NAME/report.json and,
+    with the latex target, DIR/NAME/NAME_dynamics.tex (atomically: a failure leaves earlier
+    outputs intact).
     """
     import time
 
@@ -188,6 +189,29 @@ def check(file: str, states: int, seed: int) -> None:
     else:
         click.echo(f"{robot.name}: FAILED, largest relative error {worst:.2e} above {TOLERANCE:g}", err=True)
         sys.exit(1)
+
+
+@cli.command()
+@click.argument("file", type=click.Path(dir_okay=True, path_type=str))
+@click.option("-o", "--output", "out", default=None, type=click.Path(dir_okay=False, path_type=str), help="Write to OUT.tex (default: stdout).")
+@click.option("--what", default=None, help="Comma-separated terms: tau,M,V,G,F,B,C,Cm,Mx,Vx,Gx,Bx,Cx (default: all available).")
+@click.option("--standalone", is_flag=True, help="A complete article (amsmath only) instead of a snippet.")
+@click.option("--method", default="newton_euler", show_default=True, type=METHOD)
+def latex(file: str, out: str | None, what: str | None, standalone: bool, method: str) -> None:
+    """Equations of robot FILE in the textbook's notation (s_1, c_12, dotted joint variables)."""
+    from .codegen.files import write_atomic
+    from .derive import derive as derive_dynamics
+    from .latex import latex as to_latex
+
+    robot = _load(file, False)
+    wants_cartesian = what is None or any(w.strip() in ("Mx", "Vx", "Gx", "Bx", "Cx") for w in what.split(","))
+    dyn = derive_dynamics(robot, method=method, cartesian=wants_cartesian, fold_constants=False)
+    text = to_latex(dyn, what=what, standalone=standalone)
+    if out is None:
+        click.echo(text, nl=False)
+    else:
+        write_atomic(Path(out), text)
+        click.echo(f"wrote {out}")
 
 
 def main() -> None:

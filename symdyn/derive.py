@@ -18,7 +18,7 @@ from .kinematics.jacobian import task_jacobian, tool_jacobian
 from .kinematics.transforms import position, rotation
 from .model import Robot
 from .result import Dynamics
-from .simplify import rational_canonical, size, tidy
+from .simplify import rational_canonical, size, textbook_rational, tidy
 
 __all__ = ["derive", "METHODS", "CLOSED_FORM_MAX_DOF", "CLOSED_FORM_MAX_OPS"]
 
@@ -38,16 +38,18 @@ def _stage(times: dict, name: str):
     times[name] = times.get(name, 0.0) + time.perf_counter() - start
 
 
-def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True) -> Dynamics:
+def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True, fold_constants: bool = True) -> Dynamics:
     """Derive the closed-form dynamics of ``robot``.
 
     Args:
         robot: a loaded description (:func:`symdyn.load_robot`).
         method: "newton_euler" (iterative, 6.45–6.53) or "lagrange" (6.69–6.77).
         cartesian: derive the Cartesian terms (6.94–6.107) when the robot has a task.
+        fold_constants: substitute the constant parameters' values (as generated code does);
+            False keeps them as symbols (the general form, for LaTeX).
 
     Returns:
-        A frozen :class:`~symdyn.result.Dynamics`; constant parameters are substituted.
+        A frozen :class:`~symdyn.result.Dynamics`.
     """
     if method not in METHODS:
         raise SymdynError(robot.source, "method", f"unknown method {method!r} (allowed: {', '.join(METHODS)})")
@@ -58,7 +60,8 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
     tidy_fn = tidy if small else (lambda e: e)
 
     with _stage(times, "kinematics"):
-        chain = chain_of(robot)
+        values = robot.constants() if fold_constants else {}
+        chain = chain_of(robot, values)
         joints = chain.joint_transforms()
         link_T = [T * sp.Matrix(f.post) for T, f in zip(joints, chain.frames)]
         tool_T = joints[-1] * sp.Matrix(chain.tool)
@@ -88,7 +91,6 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
         expand = pool.full
     else:
         with _stage(times, "lagrange"):
-            values = robot.constants()
             terms = lagrange(robot, values, tidy_fn)
         with _stage(times, "decomposition"):
             B, C = quadratic_coefficients(terms.V, qd, tidy_fn)
@@ -125,7 +127,7 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
                 G_full = sp.Matrix(raw["G"]).applyfunc(lambda e: tidy_fn(expand(e)))
                 ops = sum(size(e) for m in (M_full, V_full, G_full, J) for e in m)
                 if ops <= CLOSED_FORM_MAX_OPS:
-                    cart_terms = cartesian_closed(M_full, V_full, G_full, J, jdot_qd, qd, rational_canonical)
+                    cart_terms = cartesian_closed(M_full, V_full, G_full, J, jdot_qd, qd, rational_canonical, textbook_rational)
                     mode = "closed"
             if not cartesian:
                 mode = "composed"
@@ -146,6 +148,7 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
         cartesian=mode,
         cartesian_terms=cart_terms,
         stage_seconds=times,
+        folded=fold_constants,
         expand=expand,
         tidy=tidy_fn,
     )

@@ -54,6 +54,7 @@ class Dynamics:
     cartesian: str | None
     cartesian_terms: CartesianTerms | None
     stage_seconds: Mapping[str, float] = field(default_factory=dict)
+    folded: bool = True  # constant parameters substituted
     expand: Callable[[sp.Expr], sp.Expr] = field(default=lambda e: e, repr=False)
     tidy: Callable[[sp.Expr], sp.Expr] = field(default=lambda e: e, repr=False)
 

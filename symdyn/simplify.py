@@ -14,10 +14,12 @@ from __future__ import annotations
 import sympy as sp
 from sympy.simplify.fu import TR8
 
-__all__ = ["canonical", "rational_canonical", "tidy", "is_zero", "size", "TIDY_LIMIT"]
+__all__ = ["canonical", "rational_canonical", "textbook_rational", "tidy", "is_zero", "size", "TIDY_LIMIT"]
 
 #: expressions with more operations than this are not canonicalised
 TIDY_LIMIT = 4000
+#: sums with more terms than this are not rewritten further into the textbook's form
+TEXTBOOK_TERMS = 16
 
 
 def size(expr: sp.Expr) -> int:
@@ -67,14 +69,15 @@ def _trig_atoms(expr: sp.Expr) -> list[sp.Expr]:
     return sorted(args, key=sp.default_sort_key)
 
 
-def rational_canonical(expr: sp.Expr) -> sp.Expr:
+def rational_canonical(expr: sp.Expr, eliminate: str = "c") -> sp.Expr:
     """Canonical form of a rational function of sines and cosines (Cartesian terms).
 
     Sines and cosines of sums are expanded into those of single angles, which
     become polynomial variables s, c reduced modulo s² + c² = 1 (so c appears
     at most linearly); numerator and denominator are then cancelled. The
     result is a quotient of reduced polynomials in s_i, c_i, e.g.
-    (−m1 l1² c2 − m2 l1 l2 s2²)/s2.
+    (−m1 l1² c2 − m2 l1 l2 s2²)/s2. ``eliminate`` says which of c² ("c") or s² ("s") is
+    rewritten.
     """
     expr = sp.sympify(expr)
     if expr.is_Atom:
@@ -92,7 +95,7 @@ def rational_canonical(expr: sp.Expr) -> sp.Expr:
     back = {v: k for k, v in to_poly.items()}
     e = expr.xreplace(to_poly)
     num, den = sp.fraction(sp.together(e))
-    gens = [*c_syms, *s_syms]
+    gens = [*c_syms, *s_syms] if eliminate == "c" else [*s_syms, *c_syms]
     ideal = [c**2 + s**2 - 1 for s, c in zip(s_syms, c_syms)]
 
     def reduce(p):
@@ -108,3 +111,26 @@ def rational_canonical(expr: sp.Expr) -> sp.Expr:
     num, den = sp.fraction(q)
     num, den = reduce(num), reduce(den)
     return (sp.expand(num) / sp.expand(den)).xreplace(back)
+
+
+def textbook_rational(expr: sp.Expr) -> sp.Expr:
+    """A rational trigonometric expression written as the book writes Cartesian terms (6.103):
+    the canonical quotient split into its terms, each cancelled, and products of sines and
+    cosines recombined into sines and cosines of sums, e.g. m1 g c1/s2 + m2 g s12."""
+    from sympy.simplify.fu import TR10i
+
+    best = None
+    for eliminate in ("c", "s"):
+        num, den = sp.fraction(rational_canonical(expr, eliminate))
+        numerators = [num] if len(sp.Add.make_args(num)) > TEXTBOOK_TERMS else [num, _poly_canonical(num)]
+        for numerator in numerators:
+            candidate = sp.Add(*(sp.cancel(t / den) for t in sp.Add.make_args(sp.expand(numerator))))
+            cost = size(candidate)
+            if best is None or cost < best[0]:
+                best = (cost, candidate)
+    result = best[1]
+    if len(sp.Add.make_args(result)) <= TEXTBOOK_TERMS:  # recombine s1 c2 + c1 s2 into s12 (small sums only)
+        combined = TR10i(result)
+        if size(combined) <= best[0]:
+            result = combined
+    return result

@@ -112,3 +112,7 @@ def c_library(name: str, use_float: bool = False, cxx: bool = False):
 def numpy_module(name: str):
     _, _, path = generated(name)
     return CHK.load_module(path)
+
+
+def pytest_addoption(parser):
+    parser.addoption("--update", action="store_true", default=False, help="refresh the golden files instead of comparing")

@@ -39,13 +39,13 @@
  *   planar_2r_jacobian                   (6.95), (5.66)
  *                                        2 mul, 1 add, 0 div, calls: cos 1, sin 1
  *   planar_2r_cartesian_mass_matrix      (6.99)
- *                                        4 mul, 1 add, 1 div, calls: sin 1
+ *                                        3 mul, 1 add, 1 div, calls: sin 1
  *   planar_2r_cartesian_velocity_terms   (6.99)
- *                                        23 mul, 6 add, 1 div, calls: cos 1, sin 1
+ *                                        20 mul, 6 add, 1 div, calls: cos 1, sin 1
  *   planar_2r_cartesian_gravity_terms    (6.99)
- *                                        12 mul, 3 add, 1 div, calls: cos 2, sin 2
+ *                                        7 mul, 3 add, 1 div, calls: cos 2, sin 2
  *   planar_2r_cartesian_coriolis_coefficients (6.105)-(6.106)
- *                                        9 mul, 1 add, 1 div, calls: cos 1, sin 1
+ *                                        6 mul, 1 add, 1 div, calls: cos 1, sin 1
  *   planar_2r_cartesian_centrifugal_coefficients (6.105), (6.107)
  *                                        3 mul, 0 add, 0 div, calls: sin 1
  */
@@ -280,13 +280,12 @@ static inline void planar_2r_jacobian(const planar_2r_real q[2], const planar_2r
 }
 
 /* Cartesian mass matrix Mx = J^-T M J^-1.
- * (6.99); 4 mul, 1 add, 1 div, calls: sin 1.
+ * (6.99); 3 mul, 1 add, 1 div, calls: sin 1.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_SINGULAR_TOL; outputs NaN).
  */
 static inline int planar_2r_cartesian_mass_matrix(const planar_2r_real q[2], const planar_2r_params *p, planar_2r_real Mx[4])
 {
     const planar_2r_real s2 = planar_2r_sin(q[1]);
-    const planar_2r_real x0 = s2*s2;
     const planar_2r_real detJ = p->l1*p->l2*s2;
     if (!(planar_2r_fabs(detJ) >= PLANAR_2R_SINGULAR_TOL)) {
         int i;
@@ -294,7 +293,7 @@ static inline int planar_2r_cartesian_mass_matrix(const planar_2r_real q[2], con
             Mx[i] = (planar_2r_real)NAN;
         return 1;
     }
-    Mx[0] = (p->m1 + p->m2*x0)/x0;
+    Mx[0] = p->m2 + p->m1/(s2*s2);
     Mx[1] = 0.0;
     Mx[2] = 0.0;
     Mx[3] = p->m2;
@@ -302,46 +301,43 @@ static inline int planar_2r_cartesian_mass_matrix(const planar_2r_real q[2], con
 }
 
 /* Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd).
- * (6.99); 23 mul, 6 add, 1 div, calls: cos 1, sin 1.
+ * (6.99); 20 mul, 6 add, 1 div, calls: cos 1, sin 1.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_SINGULAR_TOL; outputs NaN).
  */
 static inline int planar_2r_cartesian_velocity_terms(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_params *p, planar_2r_real Vx[2])
 {
     const planar_2r_real c2 = planar_2r_cos(q[1]);
     const planar_2r_real s2 = planar_2r_sin(q[1]);
-    const planar_2r_real x0 = s2*s2;
-    const planar_2r_real x1 = c2*p->l1;
+    const planar_2r_real x0 = qd[0]*qd[0];
+    const planar_2r_real x1 = p->l2*p->m2;
     const planar_2r_real x2 = qd[0]*qd[1];
-    const planar_2r_real x3 = x1*x2;
-    const planar_2r_real x4 = p->m2*qd[0]*qd[0];
-    const planar_2r_real x5 = p->l2*x0;
-    const planar_2r_real x6 = p->m2*x5;
-    const planar_2r_real x7 = p->l1*s2;
-    const planar_2r_real detJ = p->l2*x7;
+    const planar_2r_real x3 = c2*p->l1;
+    const planar_2r_real x4 = p->m2*x2;
+    const planar_2r_real x5 = p->m2*x0;
+    const planar_2r_real x6 = p->l1*s2;
+    const planar_2r_real detJ = p->l2*x6;
     if (!(planar_2r_fabs(detJ) >= PLANAR_2R_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
             Vx[i] = (planar_2r_real)NAN;
         return 1;
     }
-    Vx[0] = (-p->m1*x3 - x4*x5 - x6*qd[1]*qd[1] - 2.0*x2*x6 - p->m2*x0*x3 - x0*x1*x4)/x0;
-    Vx[1] = x4*x7 + p->m2*x2*x7;
+    Vx[0] = -x0*x1 - x1*qd[1]*qd[1] - x3*x4 - x3*x5 - 2.0*x1*x2 - p->m1*x2*x3/(s2*s2);
+    Vx[1] = x4*x6 + x5*x6;
     return 0;
 }
 
 /* Cartesian gravity terms Gx = J^-T G.
- * (6.99); 12 mul, 3 add, 1 div, calls: cos 2, sin 2.
+ * (6.99); 7 mul, 3 add, 1 div, calls: cos 2, sin 2.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_SINGULAR_TOL; outputs NaN).
  */
 static inline int planar_2r_cartesian_gravity_terms(const planar_2r_real q[2], const planar_2r_params *p, planar_2r_real Gx[2])
 {
     const planar_2r_real c1 = planar_2r_cos(q[0]);
-    const planar_2r_real s1 = planar_2r_sin(q[0]);
-    const planar_2r_real c2 = planar_2r_cos(q[1]);
     const planar_2r_real s2 = planar_2r_sin(q[1]);
-    const planar_2r_real x0 = c1*p->g;
-    const planar_2r_real x1 = p->g*p->m2*s1*s2;
-    const planar_2r_real x2 = p->m2*x0;
+    const planar_2r_real c12 = planar_2r_cos(q[0] + q[1]);
+    const planar_2r_real s12 = planar_2r_sin(q[0] + q[1]);
+    const planar_2r_real x0 = p->g*p->m2;
     const planar_2r_real detJ = p->l1*p->l2*s2;
     if (!(planar_2r_fabs(detJ) >= PLANAR_2R_SINGULAR_TOL)) {
         int i;
@@ -349,30 +345,30 @@ static inline int planar_2r_cartesian_gravity_terms(const planar_2r_real q[2], c
             Gx[i] = (planar_2r_real)NAN;
         return 1;
     }
-    Gx[0] = (c2*x1 + p->m1*x0 + x2*s2*s2)/s2;
-    Gx[1] = -x1 + c2*x2;
+    Gx[0] = s12*x0 + c1*p->g*p->m1/s2;
+    Gx[1] = c12*x0;
     return 0;
 }
 
 /* Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2].
- * (6.105)-(6.106); 9 mul, 1 add, 1 div, calls: cos 1, sin 1.
+ * (6.105)-(6.106); 6 mul, 1 add, 1 div, calls: cos 1, sin 1.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_SINGULAR_TOL; outputs NaN).
  */
 static inline int planar_2r_cartesian_coriolis_coefficients(const planar_2r_real q[2], const planar_2r_params *p, planar_2r_real Bx[2])
 {
     const planar_2r_real c2 = planar_2r_cos(q[1]);
     const planar_2r_real s2 = planar_2r_sin(q[1]);
-    const planar_2r_real x0 = p->l1*p->l2;
-    const planar_2r_real x1 = s2*x0;
-    const planar_2r_real detJ = x1;
+    const planar_2r_real x0 = p->l1*p->l2*s2;
+    const planar_2r_real x1 = p->m2*x0;
+    const planar_2r_real detJ = x0;
     if (!(planar_2r_fabs(detJ) >= PLANAR_2R_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
             Bx[i] = (planar_2r_real)NAN;
         return 1;
     }
-    Bx[0] = (-c2*p->m1*p->l1*p->l1 - p->m2*x0*s2*s2)/s2;
-    Bx[1] = p->m2*x1;
+    Bx[0] = -x1 - c2*p->m1*p->l1*p->l1/s2;
+    Bx[1] = x1;
     return 0;
 }
 

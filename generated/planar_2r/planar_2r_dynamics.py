@@ -39,13 +39,13 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   jacobian                             (6.95), (5.66)
                                        2 mul, 1 add, 0 div, calls: cos 1, sin 1
   cartesian_mass_matrix                (6.99)
-                                       4 mul, 1 add, 1 div, calls: sin 1
+                                       3 mul, 1 add, 1 div, calls: sin 1
   cartesian_velocity_terms             (6.99)
-                                       23 mul, 6 add, 1 div, calls: cos 1, sin 1
+                                       20 mul, 6 add, 1 div, calls: cos 1, sin 1
   cartesian_gravity_terms              (6.99)
-                                       12 mul, 3 add, 1 div, calls: cos 2, sin 2
+                                       7 mul, 3 add, 1 div, calls: cos 2, sin 2
   cartesian_coriolis_coefficients      (6.105)-(6.106)
-                                       9 mul, 1 add, 1 div, calls: cos 1, sin 1
+                                       6 mul, 1 add, 1 div, calls: cos 1, sin 1
   cartesian_centrifugal_coefficients   (6.105), (6.107)
                                        3 mul, 0 add, 0 div, calls: sin 1
 """
@@ -394,7 +394,7 @@ def jacobian(q, params=None):
 def cartesian_mass_matrix(q, params=None):
     """Cartesian mass matrix Mx = J^-T M J^-1.
 
-    (6.99); 4 mul, 1 add, 1 div, calls: sin 1.
+    (6.99); 3 mul, 1 add, 1 div, calls: sin 1.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -405,10 +405,9 @@ def cartesian_mass_matrix(q, params=None):
     p_m2 = p['m2']
     q2 = q[..., 1]
     s2 = np.sin(q2)
-    x0 = s2*s2
     detJ = p_l1*p_l2*s2
     Mx = np.empty(shape + (2, 2))
-    Mx[..., 0, 0] = (p_m1 + p_m2*x0)/x0
+    Mx[..., 0, 0] = p_m2 + p_m1/(s2*s2)
     Mx[..., 0, 1] = 0.0
     Mx[..., 1, 0] = 0.0
     Mx[..., 1, 1] = p_m2
@@ -422,7 +421,7 @@ def cartesian_mass_matrix(q, params=None):
 def cartesian_velocity_terms(q, qd, params=None):
     """Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd).
 
-    (6.99); 23 mul, 6 add, 1 div, calls: cos 1, sin 1.
+    (6.99); 20 mul, 6 add, 1 div, calls: cos 1, sin 1.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -437,18 +436,17 @@ def cartesian_velocity_terms(q, qd, params=None):
     qd2 = qd[..., 1]
     c2 = np.cos(q2)
     s2 = np.sin(q2)
-    x0 = s2*s2
-    x1 = c2*p_l1
+    x0 = qd1*qd1
+    x1 = p_l2*p_m2
     x2 = qd1*qd2
-    x3 = x1*x2
-    x4 = p_m2*qd1*qd1
-    x5 = p_l2*x0
-    x6 = p_m2*x5
-    x7 = p_l1*s2
-    detJ = p_l2*x7
+    x3 = c2*p_l1
+    x4 = p_m2*x2
+    x5 = p_m2*x0
+    x6 = p_l1*s2
+    detJ = p_l2*x6
     Vx = np.empty(shape + (2,))
-    Vx[..., 0] = (-p_m1*x3 - x4*x5 - x6*qd2*qd2 - 2.0*x2*x6 - p_m2*x0*x3 - x0*x1*x4)/x0
-    Vx[..., 1] = x4*x7 + p_m2*x2*x7
+    Vx[..., 0] = -x0*x1 - x1*qd2*qd2 - x3*x4 - x3*x5 - 2.0*x1*x2 - p_m1*x2*x3/(s2*s2)
+    Vx[..., 1] = x4*x6 + x5*x6
     singular = ~(np.abs(detJ) >= SINGULAR_TOL)
     Vx[np.broadcast_to(singular, shape)] = np.nan
     status = np.broadcast_to(singular, shape).astype(int)
@@ -459,7 +457,7 @@ def cartesian_velocity_terms(q, qd, params=None):
 def cartesian_gravity_terms(q, params=None):
     """Cartesian gravity terms Gx = J^-T G.
 
-    (6.99); 12 mul, 3 add, 1 div, calls: cos 2, sin 2.
+    (6.99); 7 mul, 3 add, 1 div, calls: cos 2, sin 2.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -472,16 +470,14 @@ def cartesian_gravity_terms(q, params=None):
     q1 = q[..., 0]
     q2 = q[..., 1]
     c1 = np.cos(q1)
-    s1 = np.sin(q1)
-    c2 = np.cos(q2)
     s2 = np.sin(q2)
-    x0 = c1*p_g
-    x1 = p_g*p_m2*s1*s2
-    x2 = p_m2*x0
+    c12 = np.cos(q1 + q2)
+    s12 = np.sin(q1 + q2)
+    x0 = p_g*p_m2
     detJ = p_l1*p_l2*s2
     Gx = np.empty(shape + (2,))
-    Gx[..., 0] = (c2*x1 + p_m1*x0 + x2*s2*s2)/s2
-    Gx[..., 1] = -x1 + c2*x2
+    Gx[..., 0] = s12*x0 + c1*p_g*p_m1/s2
+    Gx[..., 1] = c12*x0
     singular = ~(np.abs(detJ) >= SINGULAR_TOL)
     Gx[np.broadcast_to(singular, shape)] = np.nan
     status = np.broadcast_to(singular, shape).astype(int)
@@ -492,7 +488,7 @@ def cartesian_gravity_terms(q, params=None):
 def cartesian_coriolis_coefficients(q, params=None):
     """Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2].
 
-    (6.105)-(6.106); 9 mul, 1 add, 1 div, calls: cos 1, sin 1.
+    (6.105)-(6.106); 6 mul, 1 add, 1 div, calls: cos 1, sin 1.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -504,12 +500,12 @@ def cartesian_coriolis_coefficients(q, params=None):
     q2 = q[..., 1]
     c2 = np.cos(q2)
     s2 = np.sin(q2)
-    x0 = p_l1*p_l2
-    x1 = s2*x0
-    detJ = x1
+    x0 = p_l1*p_l2*s2
+    x1 = p_m2*x0
+    detJ = x0
     Bx = np.empty(shape + (2,))
-    Bx[..., 0] = (-c2*p_m1*p_l1*p_l1 - p_m2*x0*s2*s2)/s2
-    Bx[..., 1] = p_m2*x1
+    Bx[..., 0] = -x1 - c2*p_m1*p_l1*p_l1/s2
+    Bx[..., 1] = x1
     singular = ~(np.abs(detJ) >= SINGULAR_TOL)
     Bx[np.broadcast_to(singular, shape)] = np.nan
     status = np.broadcast_to(singular, shape).astype(int)

@@ -39,15 +39,15 @@
  *   planar_2r_steel_jacobian             (6.95), (5.66)
  *                                        2 mul, 4 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_steel_cartesian_mass_matrix (6.99)
- *                                        24 mul, 11 add, 1 div, calls: cos 3, sin 3
+ *                                        20 mul, 10 add, 2 div, calls: cos 3, sin 5
  *   planar_2r_steel_cartesian_velocity_terms (6.99)
- *                                        49 mul, 19 add, 1 div, calls: cos 3, sin 3
+ *                                        36 mul, 21 add, 1 div, calls: cos 4, sin 5
  *   planar_2r_steel_cartesian_gravity_terms (6.99)
- *                                        19 mul, 7 add, 1 div, calls: cos 3, sin 3
+ *                                        11 mul, 7 add, 1 div, calls: cos 4, sin 4
  *   planar_2r_steel_cartesian_coriolis_coefficients (6.105)-(6.106)
- *                                        9 mul, 4 add, 1 div, calls: cos 3, sin 3
+ *                                        7 mul, 4 add, 1 div, calls: cos 3, sin 3
  *   planar_2r_steel_cartesian_centrifugal_coefficients (6.105), (6.107)
- *                                        12 mul, 6 add, 1 div, calls: cos 3, sin 3
+ *                                        10 mul, 6 add, 1 div, calls: cos 3, sin 3
  */
 #ifndef PLANAR_2R_STEEL_DYNAMICS_H
 #define PLANAR_2R_STEEL_DYNAMICS_H
@@ -275,7 +275,7 @@ static inline void planar_2r_steel_jacobian(const planar_2r_steel_real q[2], con
 }
 
 /* Cartesian mass matrix Mx = J^-T M J^-1.
- * (6.99); 24 mul, 11 add, 1 div, calls: cos 3, sin 3.
+ * (6.99); 20 mul, 10 add, 2 div, calls: cos 3, sin 5.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL; outputs NaN).
  */
 static inline int planar_2r_steel_cartesian_mass_matrix(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real Mx[4])
@@ -283,18 +283,16 @@ static inline int planar_2r_steel_cartesian_mass_matrix(const planar_2r_steel_re
     (void)p;
     const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
     const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
+    const planar_2r_steel_real sa0 = planar_2r_steel_sin(2.0*q[0]);
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
-    const planar_2r_steel_real x0 = s2*s2;
+    const planar_2r_steel_real sa1 = planar_2r_steel_sin(2.0*q[0] + 2.0*q[1]);
+    const planar_2r_steel_real x0 = 1.0/(s2*s2);
     const planar_2r_steel_real x1 = s1*s1;
-    const planar_2r_steel_real x2 = 7288202.0*x0;
-    const planar_2r_steel_real x3 = c1*s1;
-    const planar_2r_steel_real x4 = 7288202.0*c2*s2;
-    const planar_2r_steel_real x5 = 3126303.0*x1 + x3*x4 - x1*x2;
-    const planar_2r_steel_real x6 = 3.125e-06/x0;
-    const planar_2r_steel_real x7 = x6*(-x1*x4 - x2*x3 + 3126303.0*c1*s1 + 3644101.0*c2*s2);
+    const planar_2r_steel_real x2 = -22.77563125*x1 + 9.769696875*x0*x1 + 22.77563125*c1*c2*s1/s2;
+    const planar_2r_steel_real x3 = -0.809059375*sa0*x0 + 5.6939078125*sa1*x0;
     const planar_2r_steel_real detJ = 0.5*c1*s12 - 0.5*c12*s1;
     if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
@@ -302,15 +300,15 @@ static inline int planar_2r_steel_cartesian_mass_matrix(const planar_2r_steel_re
             Mx[i] = (planar_2r_steel_real)NAN;
         return 1;
     }
-    Mx[0] = x6*(3126303.0 - x5 - 2082901.0*x0);
-    Mx[1] = x7;
-    Mx[2] = x7;
-    Mx[3] = x6*(x5 + 5205301.0*x0);
+    Mx[0] = -6.509065625 - x2 + 9.769696875*x0;
+    Mx[1] = x3;
+    Mx[2] = x3;
+    Mx[3] = 16.266565625 + x2;
     return 0;
 }
 
 /* Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd).
- * (6.99); 49 mul, 19 add, 1 div, calls: cos 3, sin 3.
+ * (6.99); 36 mul, 21 add, 1 div, calls: cos 4, sin 5.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL; outputs NaN).
  */
 static inline int planar_2r_steel_cartesian_velocity_terms(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_params *p, planar_2r_steel_real Vx[2])
@@ -318,24 +316,25 @@ static inline int planar_2r_steel_cartesian_velocity_terms(const planar_2r_steel
     (void)p;
     const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
     const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
-    const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
+    const planar_2r_steel_real ca0 = planar_2r_steel_cos(q[0] - q[1]);
+    const planar_2r_steel_real sa1 = planar_2r_steel_sin(q[0] - q[1]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
-    const planar_2r_steel_real x0 = qd[0]*qd[0];
-    const planar_2r_steel_real x1 = 7288202.0*s2;
-    const planar_2r_steel_real x2 = qd[0]*qd[1];
-    const planar_2r_steel_real x3 = s1*x2;
-    const planar_2r_steel_real x4 = qd[1]*qd[1];
-    const planar_2r_steel_real x5 = s1*x0;
-    const planar_2r_steel_real x6 = 3644101.0*s2;
-    const planar_2r_steel_real x7 = s1*x4;
-    const planar_2r_steel_real x8 = c2*x1;
-    const planar_2r_steel_real x9 = c1*x0;
-    const planar_2r_steel_real x10 = s2*s2;
-    const planar_2r_steel_real x11 = 7288202.0*x10;
-    const planar_2r_steel_real x12 = 1.5625e-06/x10;
-    const planar_2r_steel_real x13 = 3126303.0*c2;
+    const planar_2r_steel_real ca2 = planar_2r_steel_cos(q[0] + 2.0*q[1]);
+    const planar_2r_steel_real sa3 = planar_2r_steel_sin(q[0] + 2.0*q[1]);
+    const planar_2r_steel_real x0 = qd[0]*qd[1];
+    const planar_2r_steel_real x1 = 6770404.0*x0;
+    const planar_2r_steel_real x2 = 517798.0*x0;
+    const planar_2r_steel_real x3 = qd[0]*qd[0];
+    const planar_2r_steel_real x4 = 2608505.0*x3;
+    const planar_2r_steel_real x5 = 3385202.0*c12;
+    const planar_2r_steel_real x6 = qd[1]*qd[1];
+    const planar_2r_steel_real x7 = 258899.0*ca0;
+    const planar_2r_steel_real x8 = 3644101.0*x3;
+    const planar_2r_steel_real x9 = 1.5625e-06/(s2*s2);
+    const planar_2r_steel_real x10 = 3385202.0*s12;
+    const planar_2r_steel_real x11 = 258899.0*sa1;
     const planar_2r_steel_real detJ = 0.5*c1*s12 - 0.5*c12*s1;
     if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
@@ -343,13 +342,13 @@ static inline int planar_2r_steel_cartesian_velocity_terms(const planar_2r_steel
             Vx[i] = (planar_2r_steel_real)NAN;
         return 1;
     }
-    Vx[0] = x12*(-x1*x3 - x11*x9 - x5*x6 - x5*x8 - x6*x7 + 6252606.0*c1*x0 + 3126303.0*c1*c2*x0 + 3126303.0*c1*c2*x4 + 6252606.0*c1*c2*qd[0]*qd[1]);
-    Vx[1] = x12*(x13*x5 + x13*x7 + x6*x9 + x8*x9 - x11*x5 + 6252606.0*c2*x3 + 6252606.0*s1*x0 + c1*x1*x2 + c1*x4*x6);
+    Vx[0] = x9*(c1*x4 + c12*x1 + ca2*x8 + x3*x5 + x5*x6 - ca0*x2 - x3*x7 - x6*x7);
+    Vx[1] = x9*(s1*x4 + s12*x1 + sa3*x8 + x10*x3 + x10*x6 - sa1*x2 - x11*x3 - x11*x6);
     return 0;
 }
 
 /* Cartesian gravity terms Gx = J^-T G.
- * (6.99); 19 mul, 7 add, 1 div, calls: cos 3, sin 3.
+ * (6.99); 11 mul, 7 add, 1 div, calls: cos 4, sin 4.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL; outputs NaN).
  */
 static inline int planar_2r_steel_cartesian_gravity_terms(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real Gx[2])
@@ -360,12 +359,9 @@ static inline int planar_2r_steel_cartesian_gravity_terms(const planar_2r_steel_
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
-    const planar_2r_steel_real x0 = 11709.0*p->g;
-    const planar_2r_steel_real x1 = s2*x0;
-    const planar_2r_steel_real x2 = c1*s1;
-    const planar_2r_steel_real x3 = s1*s1;
-    const planar_2r_steel_real x4 = c2*x0;
-    const planar_2r_steel_real x5 = 0.00125/s2;
+    const planar_2r_steel_real ca0 = planar_2r_steel_cos(q[1] + 2.0*q[0]);
+    const planar_2r_steel_real sa1 = planar_2r_steel_sin(q[1] + 2.0*q[0]);
+    const planar_2r_steel_real x0 = 7.318125*p->g/s2;
     const planar_2r_steel_real detJ = 0.5*c1*s12 - 0.5*c12*s1;
     if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
@@ -373,13 +369,13 @@ static inline int planar_2r_steel_cartesian_gravity_terms(const planar_2r_steel_
             Gx[i] = (planar_2r_steel_real)NAN;
         return 1;
     }
-    Gx[0] = x5*(-x1*x2 - x3*x4 + 11709.0*c2*p->g);
-    Gx[1] = x5*(x2*x4 - x1*x3 + 15612.0*p->g*s2);
+    Gx[0] = c2*x0 + ca0*x0;
+    Gx[1] = 12.196875*p->g + sa1*x0;
     return 0;
 }
 
 /* Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2].
- * (6.105)-(6.106); 9 mul, 4 add, 1 div, calls: cos 3, sin 3.
+ * (6.105)-(6.106); 7 mul, 4 add, 1 div, calls: cos 3, sin 3.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL; outputs NaN).
  */
 static inline int planar_2r_steel_cartesian_coriolis_coefficients(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real Bx[2])
@@ -392,6 +388,7 @@ static inline int planar_2r_steel_cartesian_coriolis_coefficients(const planar_2
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
     const planar_2r_steel_real x0 = 1.0/s2;
+    const planar_2r_steel_real x1 = 0.809059375*c2*x0;
     const planar_2r_steel_real detJ = 0.5*c1*s12 - 0.5*c12*s1;
     if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
@@ -399,13 +396,13 @@ static inline int planar_2r_steel_cartesian_coriolis_coefficients(const planar_2
             Bx[i] = (planar_2r_steel_real)NAN;
         return 1;
     }
-    Bx[0] = 3.125e-06*x0*(3644101.0 + 258899.0*c2);
-    Bx[1] = 0.809059375*c2*x0;
+    Bx[0] = x1 + 11.387815625*x0;
+    Bx[1] = x1;
     return 0;
 }
 
 /* Cartesian centrifugal coefficients Cx.
- * (6.105), (6.107); 12 mul, 6 add, 1 div, calls: cos 3, sin 3.
+ * (6.105), (6.107); 10 mul, 6 add, 1 div, calls: cos 3, sin 3.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL; outputs NaN).
  */
 static inline int planar_2r_steel_cartesian_centrifugal_coefficients(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real Cx[4])
@@ -418,8 +415,8 @@ static inline int planar_2r_steel_cartesian_centrifugal_coefficients(const plana
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
     const planar_2r_steel_real x0 = 1.0/s2;
-    const planar_2r_steel_real x1 = 1.5625e-06*x0;
-    const planar_2r_steel_real x2 = 258899.0*c2;
+    const planar_2r_steel_real x1 = c2*x0;
+    const planar_2r_steel_real x2 = 0.4045296875*x1;
     const planar_2r_steel_real detJ = 0.5*c1*s12 - 0.5*c12*s1;
     if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
@@ -427,10 +424,10 @@ static inline int planar_2r_steel_cartesian_centrifugal_coefficients(const plana
             Cx[i] = (planar_2r_steel_real)NAN;
         return 1;
     }
-    Cx[0] = x1*(4161899.0 + 7547101.0*c2);
-    Cx[1] = x1*(3644101.0 + x2);
-    Cx[2] = x1*(517798.0 + x2);
-    Cx[3] = 0.4045296875*c2*x0;
+    Cx[0] = 6.5029671875*x0 + 11.7923453125*x1;
+    Cx[1] = x2 + 5.6939078125*x0;
+    Cx[2] = x2 + 0.809059375*x0;
+    Cx[3] = x2;
     return 0;
 }
 

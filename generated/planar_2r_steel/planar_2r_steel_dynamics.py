@@ -39,15 +39,15 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   jacobian                             (6.95), (5.66)
                                        2 mul, 4 add, 0 div, calls: cos 2, sin 2
   cartesian_mass_matrix                (6.99)
-                                       24 mul, 11 add, 1 div, calls: cos 3, sin 3
+                                       20 mul, 10 add, 2 div, calls: cos 3, sin 5
   cartesian_velocity_terms             (6.99)
-                                       49 mul, 19 add, 1 div, calls: cos 3, sin 3
+                                       36 mul, 21 add, 1 div, calls: cos 4, sin 5
   cartesian_gravity_terms              (6.99)
-                                       19 mul, 7 add, 1 div, calls: cos 3, sin 3
+                                       11 mul, 7 add, 1 div, calls: cos 4, sin 4
   cartesian_coriolis_coefficients      (6.105)-(6.106)
-                                       9 mul, 4 add, 1 div, calls: cos 3, sin 3
+                                       7 mul, 4 add, 1 div, calls: cos 3, sin 3
   cartesian_centrifugal_coefficients   (6.105), (6.107)
-                                       12 mul, 6 add, 1 div, calls: cos 3, sin 3
+                                       10 mul, 6 add, 1 div, calls: cos 3, sin 3
 """
 
 import math
@@ -348,7 +348,7 @@ def jacobian(q, params=None):
 def cartesian_mass_matrix(q, params=None):
     """Cartesian mass matrix Mx = J^-T M J^-1.
 
-    (6.99); 24 mul, 11 add, 1 div, calls: cos 3, sin 3.
+    (6.99); 20 mul, 10 add, 2 div, calls: cos 3, sin 5.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -356,24 +356,22 @@ def cartesian_mass_matrix(q, params=None):
     q2 = q[..., 1]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
+    sa0 = np.sin(2.0*q1)
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     c12 = np.cos(q1 + q2)
     s12 = np.sin(q1 + q2)
-    x0 = s2*s2
+    sa1 = np.sin(2.0*q1 + 2.0*q2)
+    x0 = 1.0/(s2*s2)
     x1 = s1*s1
-    x2 = 7288202.0*x0
-    x3 = c1*s1
-    x4 = 7288202.0*c2*s2
-    x5 = 3126303.0*x1 + x3*x4 - x1*x2
-    x6 = 3.125e-06/x0
-    x7 = x6*(-x1*x4 - x2*x3 + 3126303.0*c1*s1 + 3644101.0*c2*s2)
+    x2 = -22.77563125*x1 + 9.769696875*x0*x1 + 22.77563125*c1*c2*s1/s2
+    x3 = -0.809059375*sa0*x0 + 5.6939078125*sa1*x0
     detJ = 0.5*c1*s12 - 0.5*c12*s1
     Mx = np.empty(shape + (2, 2))
-    Mx[..., 0, 0] = x6*(3126303.0 - x5 - 2082901.0*x0)
-    Mx[..., 0, 1] = x7
-    Mx[..., 1, 0] = x7
-    Mx[..., 1, 1] = x6*(x5 + 5205301.0*x0)
+    Mx[..., 0, 0] = -6.509065625 - x2 + 9.769696875*x0
+    Mx[..., 0, 1] = x3
+    Mx[..., 1, 0] = x3
+    Mx[..., 1, 1] = 16.266565625 + x2
     singular = ~(np.abs(detJ) >= SINGULAR_TOL)
     Mx[np.broadcast_to(singular, shape)] = np.nan
     status = np.broadcast_to(singular, shape).astype(int)
@@ -384,7 +382,7 @@ def cartesian_mass_matrix(q, params=None):
 def cartesian_velocity_terms(q, qd, params=None):
     """Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd).
 
-    (6.99); 49 mul, 19 add, 1 div, calls: cos 3, sin 3.
+    (6.99); 36 mul, 21 add, 1 div, calls: cos 4, sin 5.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -395,28 +393,29 @@ def cartesian_velocity_terms(q, qd, params=None):
     qd2 = qd[..., 1]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
-    c2 = np.cos(q2)
     s2 = np.sin(q2)
+    ca0 = np.cos(q1 - q2)
+    sa1 = np.sin(q1 - q2)
     c12 = np.cos(q1 + q2)
     s12 = np.sin(q1 + q2)
-    x0 = qd1*qd1
-    x1 = 7288202.0*s2
-    x2 = qd1*qd2
-    x3 = s1*x2
-    x4 = qd2*qd2
-    x5 = s1*x0
-    x6 = 3644101.0*s2
-    x7 = s1*x4
-    x8 = c2*x1
-    x9 = c1*x0
-    x10 = s2*s2
-    x11 = 7288202.0*x10
-    x12 = 1.5625e-06/x10
-    x13 = 3126303.0*c2
+    ca2 = np.cos(q1 + 2.0*q2)
+    sa3 = np.sin(q1 + 2.0*q2)
+    x0 = qd1*qd2
+    x1 = 6770404.0*x0
+    x2 = 517798.0*x0
+    x3 = qd1*qd1
+    x4 = 2608505.0*x3
+    x5 = 3385202.0*c12
+    x6 = qd2*qd2
+    x7 = 258899.0*ca0
+    x8 = 3644101.0*x3
+    x9 = 1.5625e-06/(s2*s2)
+    x10 = 3385202.0*s12
+    x11 = 258899.0*sa1
     detJ = 0.5*c1*s12 - 0.5*c12*s1
     Vx = np.empty(shape + (2,))
-    Vx[..., 0] = x12*(-x1*x3 - x11*x9 - x5*x6 - x5*x8 - x6*x7 + 6252606.0*c1*x0 + 3126303.0*c1*c2*x0 + 3126303.0*c1*c2*x4 + 6252606.0*c1*c2*qd1*qd2)
-    Vx[..., 1] = x12*(x13*x5 + x13*x7 + x6*x9 + x8*x9 - x11*x5 + 6252606.0*c2*x3 + 6252606.0*s1*x0 + c1*x1*x2 + c1*x4*x6)
+    Vx[..., 0] = x9*(c1*x4 + c12*x1 + ca2*x8 + x3*x5 + x5*x6 - ca0*x2 - x3*x7 - x6*x7)
+    Vx[..., 1] = x9*(s1*x4 + s12*x1 + sa3*x8 + x10*x3 + x10*x6 - sa1*x2 - x11*x3 - x11*x6)
     singular = ~(np.abs(detJ) >= SINGULAR_TOL)
     Vx[np.broadcast_to(singular, shape)] = np.nan
     status = np.broadcast_to(singular, shape).astype(int)
@@ -427,7 +426,7 @@ def cartesian_velocity_terms(q, qd, params=None):
 def cartesian_gravity_terms(q, params=None):
     """Cartesian gravity terms Gx = J^-T G.
 
-    (6.99); 19 mul, 7 add, 1 div, calls: cos 3, sin 3.
+    (6.99); 11 mul, 7 add, 1 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -441,16 +440,13 @@ def cartesian_gravity_terms(q, params=None):
     s2 = np.sin(q2)
     c12 = np.cos(q1 + q2)
     s12 = np.sin(q1 + q2)
-    x0 = 11709.0*p_g
-    x1 = s2*x0
-    x2 = c1*s1
-    x3 = s1*s1
-    x4 = c2*x0
-    x5 = 0.00125/s2
+    ca0 = np.cos(q2 + 2.0*q1)
+    sa1 = np.sin(q2 + 2.0*q1)
+    x0 = 7.318125*p_g/s2
     detJ = 0.5*c1*s12 - 0.5*c12*s1
     Gx = np.empty(shape + (2,))
-    Gx[..., 0] = x5*(-x1*x2 - x3*x4 + 11709.0*c2*p_g)
-    Gx[..., 1] = x5*(x2*x4 - x1*x3 + 15612.0*p_g*s2)
+    Gx[..., 0] = c2*x0 + ca0*x0
+    Gx[..., 1] = 12.196875*p_g + sa1*x0
     singular = ~(np.abs(detJ) >= SINGULAR_TOL)
     Gx[np.broadcast_to(singular, shape)] = np.nan
     status = np.broadcast_to(singular, shape).astype(int)
@@ -461,7 +457,7 @@ def cartesian_gravity_terms(q, params=None):
 def cartesian_coriolis_coefficients(q, params=None):
     """Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2].
 
-    (6.105)-(6.106); 9 mul, 4 add, 1 div, calls: cos 3, sin 3.
+    (6.105)-(6.106); 7 mul, 4 add, 1 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -474,10 +470,11 @@ def cartesian_coriolis_coefficients(q, params=None):
     c12 = np.cos(q1 + q2)
     s12 = np.sin(q1 + q2)
     x0 = 1.0/s2
+    x1 = 0.809059375*c2*x0
     detJ = 0.5*c1*s12 - 0.5*c12*s1
     Bx = np.empty(shape + (2,))
-    Bx[..., 0] = 3.125e-06*x0*(3644101.0 + 258899.0*c2)
-    Bx[..., 1] = 0.809059375*c2*x0
+    Bx[..., 0] = x1 + 11.387815625*x0
+    Bx[..., 1] = x1
     singular = ~(np.abs(detJ) >= SINGULAR_TOL)
     Bx[np.broadcast_to(singular, shape)] = np.nan
     status = np.broadcast_to(singular, shape).astype(int)
@@ -488,7 +485,7 @@ def cartesian_coriolis_coefficients(q, params=None):
 def cartesian_centrifugal_coefficients(q, params=None):
     """Cartesian centrifugal coefficients Cx.
 
-    (6.105), (6.107); 12 mul, 6 add, 1 div, calls: cos 3, sin 3.
+    (6.105), (6.107); 10 mul, 6 add, 1 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -501,14 +498,14 @@ def cartesian_centrifugal_coefficients(q, params=None):
     c12 = np.cos(q1 + q2)
     s12 = np.sin(q1 + q2)
     x0 = 1.0/s2
-    x1 = 1.5625e-06*x0
-    x2 = 258899.0*c2
+    x1 = c2*x0
+    x2 = 0.4045296875*x1
     detJ = 0.5*c1*s12 - 0.5*c12*s1
     Cx = np.empty(shape + (2, 2))
-    Cx[..., 0, 0] = x1*(4161899.0 + 7547101.0*c2)
-    Cx[..., 0, 1] = x1*(3644101.0 + x2)
-    Cx[..., 1, 0] = x1*(517798.0 + x2)
-    Cx[..., 1, 1] = 0.4045296875*c2*x0
+    Cx[..., 0, 0] = 6.5029671875*x0 + 11.7923453125*x1
+    Cx[..., 0, 1] = x2 + 5.6939078125*x0
+    Cx[..., 1, 0] = x2 + 0.809059375*x0
+    Cx[..., 1, 1] = x2
     singular = ~(np.abs(detJ) >= SINGULAR_TOL)
     Cx[np.broadcast_to(singular, shape)] = np.nan
     status = np.broadcast_to(singular, shape).astype(int)

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Sequence
 
-from .. import __version__
+from .._version import __version__
 from ..derive import derive
 from ..model import Robot
 from ..result import Dynamics
@@ -18,7 +18,8 @@ from .spec import FunctionSpec, function_specs
 
 __all__ = ["TARGETS", "Generated", "generate", "report", "build"]
 
-TARGETS = ("c", "python", "report")
+TARGETS = ("c", "python", "report", "latex")
+DEFAULT_TARGETS = ("c", "python", "report")
 
 
 @dataclass
@@ -50,7 +51,7 @@ def report(dyn: Dynamics, specs: Sequence[FunctionSpec], seconds: dict[str, floa
     return json.dumps(data, indent=2, sort_keys=False) + "\n"
 
 
-def build(robot: Robot, *, method: str = "newton_euler", targets: Sequence[str] = TARGETS,
+def build(robot: Robot, *, method: str = "newton_euler", targets: Sequence[str] = DEFAULT_TARGETS,
           progress: Callable[[str, float], None] | None = None) -> Generated:
     """Derive and render in memory (nothing is written)."""
     seconds: dict[str, float] = {}
@@ -79,6 +80,12 @@ def build(robot: Robot, *, method: str = "newton_euler", targets: Sequence[str] 
         t = time.perf_counter()
         texts[f"{name}_dynamics.py"] = render_python(dyn, specs)
         stage("emit_python", t)
+    if "latex" in targets:
+        from ..latex import latex
+
+        t = time.perf_counter()
+        texts[f"{name}_dynamics.tex"] = latex(dyn, standalone=True)
+        stage("emit_latex", t)
     if "report" in targets:
         texts["report.json"] = report(dyn, specs, seconds)
     return Generated(robot, dyn, specs, texts, seconds)

@@ -15,7 +15,7 @@ from pathlib import Path
 import jinja2
 import sympy as sp
 
-from .. import __version__
+from .._version import __version__
 from .. import symbols as S
 from ..cost import OpCount
 from ..result import Dynamics

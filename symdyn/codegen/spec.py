@@ -166,9 +166,11 @@ def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[
     if dyn.cartesian == "closed":
         detJ = sp.Matrix(J).det()
         for fname, summary, eq, inputs, attr, shape in names:
-            m = getattr(dyn.cartesian_terms, attr)
+            m = sp.Matrix(getattr(dyn.cartesian_terms, attr))
             arrays = [Array(attr, *shape), Array("detJ", 1)]
-            out.append(spec(fname, summary, eq, inputs, [list(m), [detJ]], arrays, status=True, check="detJ", local_names=("detJ",)))
+            combined = [list(m.applyfunc(lambda e: sp.cancel(sp.together(e)))), [detJ]]
+            out.append(spec(fname, summary, eq, inputs, [list(m), [detJ]], arrays, status=True, check="detJ",
+                            local_names=("detJ",), alternatives=(combined,)))
         return out
     # composed: straight-line J, M, ... into locals, then a numeric solve (post)
     dJ = [J.diff(qk) for qk in dyn.q]

@@ -42,8 +42,8 @@ def quadratic_coefficients(W: sp.Matrix, qd, simplify: Callable) -> tuple[sp.Mat
     return B, C
 
 
-def cartesian_closed(M, V, G, J, Jdot_qd, qd, simplify: Callable) -> CartesianTerms:
-    """Closed forms of (6.99) and (6.105) for a square task Jacobian."""
+def cartesian_closed(M, V, G, J, Jdot_qd, qd, simplify: Callable, finish: Callable = lambda e: e) -> CartesianTerms:
+    """Closed forms of (6.99) and (6.105) for a square task Jacobian; ``finish`` writes each entry."""
     det = simplify(J.det())
     adj = J.adjugate().applyfunc(simplify)
     Jinv = adj / det
@@ -53,4 +53,4 @@ def cartesian_closed(M, V, G, J, Jdot_qd, qd, simplify: Callable) -> CartesianTe
     Vx = (JinvT * W).applyfunc(simplify)
     Gx = (JinvT * G).applyfunc(simplify)
     Bx, Cx = quadratic_coefficients(W, qd, simplify)
-    return CartesianTerms(Mx=Mx, Vx=Vx, Gx=Gx, Bx=Bx, Cx=Cx)
+    return CartesianTerms(*(m.applyfunc(finish) for m in (Mx, Vx, Gx, Bx, Cx)))
