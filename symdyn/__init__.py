@@ -4,6 +4,7 @@ Public API:
     load_robot(path_or_text) -> Robot      read and validate a description
     derive(robot, method=..., cartesian=True) -> Dynamics   closed-form dynamics
     latex(dynamics, what=...) -> str       equations in the textbook's notation
+    simulate(robot_or_module, q0, qd0, tau, t_end, dt, method=...) -> SimulationResult
     SymdynError                            one-line error with file and field path
     Robot, Link, Tool, Task, Parameter     the frozen robot model
 """
@@ -12,6 +13,7 @@ from .derive import derive
 from .description.load import load_robot
 from .errors import SymdynError, SymdynWarning
 from .latex import latex
+from .simulation import SimulationResult, Stepper, simulate
 from .model import DH, Friction, Link, Parameter, Robot, Task, Tool
 from .result import Dynamics
 
@@ -21,6 +23,9 @@ __all__ = [
     "load_robot",
     "derive",
     "latex",
+    "simulate",
+    "SimulationResult",
+    "Stepper",
     "Dynamics",
     "SymdynError",
     "SymdynWarning",

@@ -11,6 +11,7 @@ import sys
 from pathlib import Path
 
 import click
+import numpy as np
 
 from ._version import __version__
 from .description.load import load_robot
@@ -212,6 +213,103 @@ def latex(file: str, out: str | None, what: str | None, standalone: bool, method
     else:
         write_atomic(Path(out), text)
         click.echo(f"wrote {out}")
+
+
+def _floats(text: str | None, what: str) -> list[float] | None:
+    if text is None:
+        return None
+    try:
+        values = [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise click.BadParameter(f"{what} must be comma-separated numbers, got {text!r}") from None
+    if not all(np.isfinite(values)):
+        raise click.BadParameter(f"{what} must be finite numbers, got {text!r}")
+    return values
+
+
+@cli.command()
+@click.argument("file", type=click.Path(dir_okay=True, path_type=str))
+@click.option("--q0", required=True, help="Initial joint positions, comma-separated (rad/m, or deg with --deg).")
+@click.option("--qd0", default=None, help="Initial joint rates (default 0).")
+@click.option("--tau", "tau_text", default=None, help="Constant joint torques/forces, comma-separated.")
+@click.option("--tau-file", type=click.Path(exists=True, dir_okay=False, path_type=str), default=None,
+              help="CSV with columns t,tau1..taun (header row allowed), interpolated linearly.")
+@click.option("--duration", required=True, type=float, help="Simulated time T in seconds.")
+@click.option("--dt", default=1e-3, show_default=True, type=float, help="Integration step (largest step for rk45).")
+@click.option("--method", default="rk4", show_default=True, type=click.Choice(["euler", "rk4", "rk45"]))
+@click.option("--every", default=None, type=float, help="Sample period in seconds (default: every step).")
+@click.option("--deg", is_flag=True, help="--q0/--qd0 and plot axes in degrees (the CSV stays SI, radians).")
+@click.option("--set", "sets", multiple=True, help="Override a parameter for this run: NAME=VALUE (repeatable).")
+@click.option("--gravity", default=None, help="Gravity vector X,Y,Z in frame {0} for this run.")
+@click.option("--csv", "csv_path", default=None, type=click.Path(dir_okay=False, path_type=str), help="Write samples to OUT.csv.")
+@click.option("--plot", "plot_path", default=None, type=click.Path(dir_okay=False, path_type=str), help="Plot to OUT.png (needs matplotlib).")
+def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg, sets, gravity, csv_path, plot_path) -> None:
+    """Simulate robot FILE from rest or a given state under constant or tabulated torques (6.115-6.117)."""
+    import io
+    import time
+
+    from .codegen.files import write_atomic
+    from .simulation import simulate as run_simulation
+    from .simulation import with_overrides
+
+    if (tau_text is None) == (tau_file is None):
+        raise click.UsageError("give exactly one of --tau and --tau-file")
+    if plot_path:
+        from .simulation.plots import require_matplotlib
+
+        require_matplotlib()  # fail before the run, with the install hint
+    robot = _load(file, False)
+    overrides = {}
+    for item in sets:
+        name, sep, value = item.partition("=")
+        if not sep:
+            raise click.BadParameter(f"--set needs NAME=VALUE, got {item!r}")
+        overrides[name.strip()] = _floats(value, f"--set {name}")[0] if value.strip() else None
+        if overrides[name.strip()] is None:
+            raise click.BadParameter(f"--set {name} needs a value")
+    robot = with_overrides(robot, overrides, _floats(gravity, "--gravity"))
+    n = robot.dof
+    revolute = np.array([link.revolute for link in robot.links])
+    scale = np.where(revolute & deg, np.pi / 180, 1.0)
+    q = np.array(_floats(q0, "--q0"))
+    qd = np.array(_floats(qd0, "--qd0")) if qd0 else np.zeros(n)
+    for name, v in (("--q0", q), ("--qd0", qd)):
+        if v.shape != (n,):
+            raise click.BadParameter(f"{name} needs {n} values (one per joint), got {v.size}")
+    if tau_file:
+        data = np.genfromtxt(tau_file, delimiter=",", skip_header=0)
+        if data.ndim == 1:
+            data = data[None, :]
+        data = data[~np.isnan(data).any(axis=1)]
+        if data.shape[1] != n + 1 or len(data) == 0:
+            raise SymdynError(tau_file, "", f"needs rows t,tau1..tau{n} ({n + 1} columns), got {data.shape[1] if data.size else 0}")
+        table = data[np.argsort(data[:, 0])]
+        tau = lambda t, q_, qd_: np.array([np.interp(t, table[:, 0], table[:, 1 + k]) for k in range(n)])  # noqa: E731
+    else:
+        tau = np.array(_floats(tau_text, "--tau"))
+        if tau.shape != (n,):
+            raise click.BadParameter(f"--tau needs {n} values (one per joint), got {tau.size}")
+    start = time.perf_counter()
+
+    def progress(fraction: float) -> None:
+        if time.perf_counter() - start > 2.0:
+            click.echo(f"{robot.name}: simulated {fraction * 100:.0f}%", err=True)
+
+    result = run_simulation(robot, q * scale, qd * scale, tau, duration, dt, method, every, progress=progress)
+    click.echo(f"{robot.name}: {method}, dt = {dt:g} s, {len(result.t)} samples over {duration:g} s; "
+               f"energy {result.energy[0]:.6g} J -> {result.energy[-1]:.6g} J")
+    last = result.q[-1] / np.where(revolute & deg, np.pi / 180, 1.0)
+    click.echo(f"final q = [{', '.join(f'{v:.6g}' for v in last)}]{' (deg)' if deg else ''}")
+    if csv_path:
+        buf = io.StringIO()
+        np.savetxt(buf, result.table(), delimiter=",", header=",".join(result.columns()), comments="", fmt="%.17g")
+        write_atomic(Path(csv_path), buf.getvalue())
+        click.echo(f"wrote {csv_path}")
+    if plot_path:
+        from .simulation.plots import plot_simulation
+
+        plot_simulation(Path(plot_path), result, deg=deg, revolute=list(revolute), title=f"{robot.name}: {method}, dt = {dt:g} s")
+        click.echo(f"wrote {plot_path}")
 
 
 def main() -> None:

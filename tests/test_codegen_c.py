@@ -26,6 +26,8 @@ def symbolic(d, name: str):
         "friction_terms": lambda: d.F, "coriolis_coefficients": lambda: d.B,
         "centrifugal_coefficients": lambda: d.C, "coriolis_matrix": lambda: d.coriolis_matrix,
         "forward_kinematics": lambda: d.transforms[-1], "jacobian": lambda: d.J,
+        "forward_dynamics": lambda: None,
+        "kinetic_energy": lambda: sp.Matrix([d.kinetic_energy]), "potential_energy": lambda: sp.Matrix([d.potential_energy]),
     }
     if name in table:
         return table[name]()

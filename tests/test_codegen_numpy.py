@@ -28,7 +28,7 @@ def test_numpy_functions_single_and_batched(name):
         if spec.status:
             batch, status = batch
             assert status.shape == (count,) and np.all(status == 0)
-        out_shape = spec.outputs[0].shape
+        out_shape = () if spec.scalar else spec.outputs[0].shape
         assert batch.shape == (count, *out_shape), spec.name
         ref = CHK.reference(r, values, spec.name, inputs)
         tol = 1e-9 if spec.name in ("cartesian_velocity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients") else 1e-12

@@ -16,6 +16,8 @@
  * (after common-subexpression elimination: mul, add (subtraction included), div, calls):
  *   matlab_3r_inverse_dynamics           (6.45)-(6.53), (6.114)
  *                                        50 mul, 38 add, 0 div, calls: cos 3, sin 3
+ *   matlab_3r_forward_dynamics           (6.115)
+ *                                        57 mul, 47 add, 3 div, calls: cos 6, sin 3
  *   matlab_3r_inverse_dynamics_wrench    (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        59 mul, 46 add, 0 div, calls: cos 3, sin 3
  *   matlab_3r_mass_matrix                (6.59)-(6.60)
@@ -34,6 +36,10 @@
  *                                        11 mul, 12 add, 0 div, calls: sin 3
  *   matlab_3r_forward_kinematics         (3.6), chapter 3
  *                                        6 mul, 10 add, 0 div, calls: cos 3, sin 3
+ *   matlab_3r_kinetic_energy             (6.69)-(6.71)
+ *                                        27 mul, 16 add, 0 div, calls: cos 3
+ *   matlab_3r_potential_energy           (6.73)-(6.74)
+ *                                        3 mul, 5 add, 0 div, calls: sin 3
  */
 #ifndef MATLAB_3R_DYNAMICS_H
 #define MATLAB_3R_DYNAMICS_H
@@ -104,6 +110,85 @@ static inline void matlab_3r_inverse_dynamics(const matlab_3r_real q[3], const m
     tau[0] = x17 + 392.4*c1 + 124.55*qdd[0] + 4.0*c2*(-15.0*x3 + 15.0*x1 + 22.5*qdd[0] + 22.5*qdd[1] + c3*x13 + s3*x15) + 4.0*s2*(15.0*x8 + 15.0*x9 - 22.5*x7 + c3*x15 - s3*x13);
     tau[1] = x17 + 44.05*qdd[0];
     tau[2] = x16 + 10.1*qdd[0] + 10.1*qdd[1];
+}
+
+/* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
+ * (6.115); 57 mul, 47 add, 3 div, calls: cos 6, sin 3.
+ * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN).
+ */
+static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real tau[3], matlab_3r_real qdd[3])
+{
+    matlab_3r_real M[9];
+    matlab_3r_real h[3];
+    const matlab_3r_real c1 = matlab_3r_cos(q[0]);
+    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
+    const matlab_3r_real s2 = matlab_3r_sin(q[1]);
+    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
+    const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    const matlab_3r_real c12 = matlab_3r_cos(q[0] + q[1]);
+    const matlab_3r_real c23 = matlab_3r_cos(q[1] + q[2]);
+    const matlab_3r_real s23 = matlab_3r_sin(q[1] + q[2]);
+    const matlab_3r_real c123 = matlab_3r_cos(q[0] + q[1] + q[2]);
+    const matlab_3r_real x0 = 60.0*c3;
+    const matlab_3r_real x1 = 40.0*c23;
+    const matlab_3r_real x2 = 134.05 + x0;
+    const matlab_3r_real x3 = 10.1 + 30.0*c3;
+    const matlab_3r_real x4 = qd[0]*qd[1];
+    const matlab_3r_real x5 = 80.0*s23;
+    const matlab_3r_real x6 = qd[2]*x5;
+    const matlab_3r_real x7 = 60.0*s3;
+    const matlab_3r_real x8 = qd[2]*x7;
+    const matlab_3r_real x9 = qd[0]*x8;
+    const matlab_3r_real x10 = qd[1]*x8;
+    const matlab_3r_real x11 = qd[1]*qd[1];
+    const matlab_3r_real x12 = 210.0*s2;
+    const matlab_3r_real x13 = 40.0*s23;
+    const matlab_3r_real x14 = qd[2]*qd[2];
+    const matlab_3r_real x15 = 30.0*s3;
+    const matlab_3r_real x16 = x14*x15;
+    const matlab_3r_real x17 = qd[0]*qd[0];
+    const matlab_3r_real x18 = 98.1*c123 + x13*x17;
+    M[0] = 614.55 + x0 + 80.0*c23 + 420.0*c2;
+    M[1] = x1 + x2 + 210.0*c2;
+    M[2] = x1 + x3;
+    M[3] = M[1];
+    M[4] = x2;
+    M[5] = x3;
+    M[6] = M[2];
+    M[7] = M[5];
+    M[8] = 10.1;
+    h[0] = -x10 - x16 - x9 + 98.1*c123 + 1373.4*c1 + 515.025*c12 - qd[0]*x6 - qd[1]*x6 - x11*x12 - x11*x13 - x13*x14 - x4*x5 - 420.0*s2*x4;
+    h[1] = x18 - x10 - x16 - x9 + 515.025*c12 + x12*x17;
+    h[2] = x18 + x11*x15 + x15*x17 + x4*x7;
+    {
+        const matlab_3r_real d0 = M[0];
+        const matlab_3r_real r0 = 1.0/d0;
+        const matlab_3r_real l1_0 = M[1]*r0;
+        const matlab_3r_real l2_0 = M[2]*r0;
+        const matlab_3r_real e1_0 = d0*l1_0;
+        const matlab_3r_real d1 = M[4] - e1_0*l1_0;
+        const matlab_3r_real r1 = 1.0/d1;
+        const matlab_3r_real l2_1 = r1*(M[5] - e1_0*l2_0);
+        const matlab_3r_real e2_0 = d0*l2_0;
+        const matlab_3r_real e2_1 = d1*l2_1;
+        const matlab_3r_real d2 = M[8] - e2_0*l2_0 - e2_1*l2_1;
+        const matlab_3r_real r2 = 1.0/d2;
+        const matlab_3r_real z0 = tau[0] - h[0];
+        const matlab_3r_real z1 = tau[1] - h[1] - l1_0*z0;
+        const matlab_3r_real z2 = tau[2] - h[2] - l2_0*z0 - l2_1*z1;
+        const matlab_3r_real x_2 = r2*z2;
+        const matlab_3r_real x_1 = r1*z1 - l2_1*x_2;
+        if (!(d0 > 0) || !(d1 > 0) || !(d2 > 0)) {  /* M not positive definite */
+            int i;
+            for (i = 0; i < 3; ++i)
+                qdd[i] = (matlab_3r_real)NAN;
+            return 1;
+        }
+        qdd[0] = r0*z0 - l1_0*x_1 - l2_0*x_2;
+        qdd[1] = x_1;
+        qdd[2] = x_2;
+    }
+    return 0;
 }
 
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
@@ -321,6 +406,36 @@ static inline void matlab_3r_forward_kinematics(const matlab_3r_real q[3], matla
     T[13] = 0.0;
     T[14] = 0.0;
     T[15] = 1.0;
+}
+
+/* kinetic energy k = 1/2 qd^T M(q) qd.
+ * (6.69)-(6.71); 27 mul, 16 add, 0 div, calls: cos 3.
+ */
+static inline void matlab_3r_kinetic_energy(const matlab_3r_real q[3], const matlab_3r_real qd[3], matlab_3r_real k[1])
+{
+    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
+    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
+    const matlab_3r_real c23 = matlab_3r_cos(q[1] + q[2]);
+    const matlab_3r_real x0 = qd[0]*qd[1];
+    const matlab_3r_real x1 = 10.1*qd[2];
+    const matlab_3r_real x2 = qd[0]*qd[0];
+    const matlab_3r_real x3 = qd[1]*qd[1];
+    const matlab_3r_real x4 = 210.0*c2;
+    const matlab_3r_real x5 = 40.0*c23;
+    const matlab_3r_real x6 = 30.0*c3;
+    const matlab_3r_real x7 = qd[2]*x6;
+    k[0] = 5.05*qd[2]*qd[2] + 134.05*x0 + 67.025*x3 + 307.275*x2 + qd[0]*x1 + qd[0]*x7 + qd[1]*x1 + qd[1]*x7 + x0*x4 + x0*x5 + x2*x4 + x2*x5 + x2*x6 + x3*x6 + 60.0*c3*x0 + qd[0]*qd[2]*x5;
+}
+
+/* potential energy u = -sum m_i g^T P_Ci (reference 0).
+ * (6.73)-(6.74); 3 mul, 5 add, 0 div, calls: sin 3.
+ */
+static inline void matlab_3r_potential_energy(const matlab_3r_real q[3], matlab_3r_real u[1])
+{
+    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
+    const matlab_3r_real s12 = matlab_3r_sin(q[0] + q[1]);
+    const matlab_3r_real s123 = matlab_3r_sin(q[0] + q[1] + q[2]);
+    u[0] = 98.1*s123 + 1373.4*s1 + 515.025*s12;
 }
 
 #ifdef __cplusplus

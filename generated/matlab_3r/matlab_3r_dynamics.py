@@ -18,6 +18,8 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
                                        50 mul, 38 add, 0 div, calls: cos 3, sin 3
+  forward_dynamics                     (6.115)
+                                       57 mul, 47 add, 3 div, calls: cos 6, sin 3
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        59 mul, 46 add, 0 div, calls: cos 3, sin 3
   mass_matrix                          (6.59)-(6.60)
@@ -36,6 +38,10 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        11 mul, 12 add, 0 div, calls: sin 3
   forward_kinematics                   (3.6), chapter 3
                                        6 mul, 10 add, 0 div, calls: cos 3, sin 3
+  kinetic_energy                       (6.69)-(6.71)
+                                       27 mul, 16 add, 0 div, calls: cos 3
+  potential_energy                     (6.73)-(6.74)
+                                       3 mul, 5 add, 0 div, calls: sin 3
 """
 
 import math
@@ -47,7 +53,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-09
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "inverse_dynamics_wrench", "mass_matrix", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy"]
 
 
 def _vector(x, name, size):
@@ -75,6 +81,15 @@ def _params(params):
     if missing:
         raise ValueError(f"parameters {missing} have no default: pass them in params")
     return values
+
+
+def _quiet(function):
+    """Singular configurations divide by zero on purpose: their results are replaced by NaN."""
+    def wrapper(*args, **kwargs):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            return function(*args, **kwargs)
+    wrapper.__name__, wrapper.__doc__ = function.__name__, function.__doc__
+    return wrapper
 
 
 def inverse_dynamics(q, qd, qdd, params=None):
@@ -125,6 +140,91 @@ def inverse_dynamics(q, qd, qdd, params=None):
     tau[..., 1] = x17 + 44.05*qdd1
     tau[..., 2] = x16 + 10.1*qdd1 + 10.1*qdd2
     return tau
+
+
+@_quiet
+def forward_dynamics(q, qd, tau, params=None):
+    """Joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
+
+    (6.115); 57 mul, 47 add, 3 div, calls: cos 6, sin 3.
+    """
+    q = _vector(q, "q", 3)
+    qd = _vector(qd, "qd", 3)
+    tau = _vector(tau, "tau", 3)
+    shape = _batch(q, qd, tau)
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    q3 = q[..., 2]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qd3 = qd[..., 2]
+    c1 = np.cos(q1)
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    c3 = np.cos(q3)
+    s3 = np.sin(q3)
+    c12 = np.cos(q1 + q2)
+    c23 = np.cos(q2 + q3)
+    s23 = np.sin(q2 + q3)
+    c123 = np.cos(q1 + q2 + q3)
+    x0 = 60.0*c3
+    x1 = 40.0*c23
+    x2 = 134.05 + x0
+    x3 = 10.1 + 30.0*c3
+    x4 = qd1*qd2
+    x5 = 80.0*s23
+    x6 = qd3*x5
+    x7 = 60.0*s3
+    x8 = qd3*x7
+    x9 = qd1*x8
+    x10 = qd2*x8
+    x11 = qd2*qd2
+    x12 = 210.0*s2
+    x13 = 40.0*s23
+    x14 = qd3*qd3
+    x15 = 30.0*s3
+    x16 = x14*x15
+    x17 = qd1*qd1
+    x18 = 98.1*c123 + x13*x17
+    qdd = np.empty(shape + (3,))
+    M = np.empty(shape + (3, 3))
+    h = np.empty(shape + (3,))
+    M[..., 0, 0] = 614.55 + x0 + 80.0*c23 + 420.0*c2
+    M[..., 0, 1] = x1 + x2 + 210.0*c2
+    M[..., 0, 2] = x1 + x3
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = x2
+    M[..., 1, 2] = x3
+    M[..., 2, 0] = M[..., 0, 2]
+    M[..., 2, 1] = M[..., 1, 2]
+    M[..., 2, 2] = 10.1
+    h[..., 0] = -x10 - x16 - x9 + 98.1*c123 + 1373.4*c1 + 515.025*c12 - qd1*x6 - qd2*x6 - x11*x12 - x11*x13 - x13*x14 - x4*x5 - 420.0*s2*x4
+    h[..., 1] = x18 - x10 - x16 - x9 + 515.025*c12 + x12*x17
+    h[..., 2] = x18 + x11*x15 + x15*x17 + x4*x7
+    d0 = M[..., 0, 0]
+    r0 = 1.0/d0
+    l1_0 = M[..., 0, 1]*r0
+    l2_0 = M[..., 0, 2]*r0
+    e1_0 = d0*l1_0
+    d1 = M[..., 1, 1] - e1_0*l1_0
+    r1 = 1.0/d1
+    l2_1 = r1*(M[..., 1, 2] - e1_0*l2_0)
+    e2_0 = d0*l2_0
+    e2_1 = d1*l2_1
+    d2 = M[..., 2, 2] - e2_0*l2_0 - e2_1*l2_1
+    r2 = 1.0/d2
+    z0 = tau[..., 0] - h[..., 0]
+    z1 = tau[..., 1] - h[..., 1] - l1_0*z0
+    z2 = tau[..., 2] - h[..., 2] - l2_0*z0 - l2_1*z1
+    x_2 = r2*z2
+    x_1 = r1*z1 - l2_1*x_2
+    singular = ~(d0 > 0) | ~(d1 > 0) | ~(d2 > 0)
+    qdd[..., 0] = r0*z0 - l1_0*x_1 - l2_0*x_2
+    qdd[..., 1] = x_1
+    qdd[..., 2] = x_2
+    qdd[np.broadcast_to(singular, shape)] = np.nan
+    status = np.broadcast_to(singular, shape).astype(int)
+    return qdd, (int(status) if status.ndim == 0 else status)
 
 
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
@@ -416,3 +516,50 @@ def forward_kinematics(q, params=None):
     T[..., 3, 2] = 0.0
     T[..., 3, 3] = 1.0
     return T
+
+
+def kinetic_energy(q, qd, params=None):
+    """Kinetic energy k = 1/2 qd^T M(q) qd.
+
+    (6.69)-(6.71); 27 mul, 16 add, 0 div, calls: cos 3.
+    """
+    q = _vector(q, "q", 3)
+    qd = _vector(qd, "qd", 3)
+    shape = _batch(q, qd)
+    q2 = q[..., 1]
+    q3 = q[..., 2]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qd3 = qd[..., 2]
+    c2 = np.cos(q2)
+    c3 = np.cos(q3)
+    c23 = np.cos(q2 + q3)
+    x0 = qd1*qd2
+    x1 = 10.1*qd3
+    x2 = qd1*qd1
+    x3 = qd2*qd2
+    x4 = 210.0*c2
+    x5 = 40.0*c23
+    x6 = 30.0*c3
+    x7 = qd3*x6
+    k = np.empty(shape + (1,))
+    k[..., 0] = 5.05*qd3*qd3 + 134.05*x0 + 67.025*x3 + 307.275*x2 + qd1*x1 + qd1*x7 + qd2*x1 + qd2*x7 + x0*x4 + x0*x5 + x2*x4 + x2*x5 + x2*x6 + x3*x6 + 60.0*c3*x0 + qd1*qd3*x5
+    return k[..., 0]
+
+
+def potential_energy(q, params=None):
+    """Potential energy u = -sum m_i g^T P_Ci (reference 0).
+
+    (6.73)-(6.74); 3 mul, 5 add, 0 div, calls: sin 3.
+    """
+    q = _vector(q, "q", 3)
+    shape = _batch(q)
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    q3 = q[..., 2]
+    s1 = np.sin(q1)
+    s12 = np.sin(q1 + q2)
+    s123 = np.sin(q1 + q2 + q3)
+    u = np.empty(shape + (1,))
+    u[..., 0] = 98.1*s123 + 1373.4*s1 + 515.025*s12
+    return u[..., 0]

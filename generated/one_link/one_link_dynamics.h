@@ -16,6 +16,8 @@
  * (after common-subexpression elimination: mul, add (subtraction included), div, calls):
  *   one_link_inverse_dynamics            (6.45)-(6.53), (6.114)
  *                                        1 mul, 0 add, 0 div
+ *   one_link_forward_dynamics            (6.115)
+ *                                        1 mul, 1 add, 1 div
  *   one_link_inverse_dynamics_wrench     (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        1 mul, 1 add, 0 div
  *   one_link_mass_matrix                 (6.59)-(6.60)
@@ -34,6 +36,10 @@
  *                                        0 mul, 0 add, 0 div
  *   one_link_forward_kinematics          (3.6), chapter 3
  *                                        0 mul, 0 add, 0 div, calls: cos 1, sin 1
+ *   one_link_kinetic_energy              (6.69)-(6.71)
+ *                                        2 mul, 0 add, 0 div
+ *   one_link_potential_energy            (6.73)-(6.74)
+ *                                        0 mul, 0 add, 0 div
  */
 #ifndef ONE_LINK_DYNAMICS_H
 #define ONE_LINK_DYNAMICS_H
@@ -79,6 +85,33 @@ static inline void one_link_inverse_dynamics(const one_link_real q[1], const one
     (void)q;
     (void)qd;
     tau[0] = 6.0*qdd[0];
+}
+
+/* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
+ * (6.115); 1 mul, 1 add, 1 div.
+ * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN).
+ */
+static inline int one_link_forward_dynamics(const one_link_real q[1], const one_link_real qd[1], const one_link_real tau[1], one_link_real qdd[1])
+{
+    (void)q;
+    (void)qd;
+    one_link_real M[1];
+    one_link_real h[1];
+    M[0] = 6.0;
+    h[0] = 0.0;
+    {
+        const one_link_real d0 = M[0];
+        const one_link_real r0 = 1.0/d0;
+        const one_link_real z0 = tau[0] - h[0];
+        if (!(d0 > 0)) {  /* M not positive definite */
+            int i;
+            for (i = 0; i < 1; ++i)
+                qdd[i] = (one_link_real)NAN;
+            return 1;
+        }
+        qdd[0] = r0*z0;
+    }
+    return 0;
 }
 
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
@@ -179,6 +212,24 @@ static inline void one_link_forward_kinematics(const one_link_real q[1], one_lin
     T[13] = 0.0;
     T[14] = 0.0;
     T[15] = 1.0;
+}
+
+/* kinetic energy k = 1/2 qd^T M(q) qd.
+ * (6.69)-(6.71); 2 mul, 0 add, 0 div.
+ */
+static inline void one_link_kinetic_energy(const one_link_real q[1], const one_link_real qd[1], one_link_real k[1])
+{
+    (void)q;
+    k[0] = 3.0*qd[0]*qd[0];
+}
+
+/* potential energy u = -sum m_i g^T P_Ci (reference 0).
+ * (6.73)-(6.74); 0 mul, 0 add, 0 div.
+ */
+static inline void one_link_potential_energy(const one_link_real q[1], one_link_real u[1])
+{
+    (void)q;
+    u[0] = 0.0;
 }
 
 #ifdef __cplusplus

@@ -18,6 +18,8 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
                                        1 mul, 0 add, 0 div
+  forward_dynamics                     (6.115)
+                                       1 mul, 1 add, 1 div
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        1 mul, 1 add, 0 div
   mass_matrix                          (6.59)-(6.60)
@@ -36,6 +38,10 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        0 mul, 0 add, 0 div
   forward_kinematics                   (3.6), chapter 3
                                        0 mul, 0 add, 0 div, calls: cos 1, sin 1
+  kinetic_energy                       (6.69)-(6.71)
+                                       2 mul, 0 add, 0 div
+  potential_energy                     (6.73)-(6.74)
+                                       0 mul, 0 add, 0 div
 """
 
 import math
@@ -47,7 +53,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-09
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "inverse_dynamics_wrench", "mass_matrix", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy"]
 
 
 def _vector(x, name, size):
@@ -77,6 +83,15 @@ def _params(params):
     return values
 
 
+def _quiet(function):
+    """Singular configurations divide by zero on purpose: their results are replaced by NaN."""
+    def wrapper(*args, **kwargs):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            return function(*args, **kwargs)
+    wrapper.__name__, wrapper.__doc__ = function.__name__, function.__doc__
+    return wrapper
+
+
 def inverse_dynamics(q, qd, qdd, params=None):
     """Joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
 
@@ -90,6 +105,31 @@ def inverse_dynamics(q, qd, qdd, params=None):
     tau = np.empty(shape + (1,))
     tau[..., 0] = 6.0*qdd1
     return tau
+
+
+@_quiet
+def forward_dynamics(q, qd, tau, params=None):
+    """Joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
+
+    (6.115); 1 mul, 1 add, 1 div.
+    """
+    q = _vector(q, "q", 1)
+    qd = _vector(qd, "qd", 1)
+    tau = _vector(tau, "tau", 1)
+    shape = _batch(q, qd, tau)
+    qdd = np.empty(shape + (1,))
+    M = np.empty(shape + (1, 1))
+    h = np.empty(shape + (1,))
+    M[..., 0, 0] = 6.0
+    h[..., 0] = 0.0
+    d0 = M[..., 0, 0]
+    r0 = 1.0/d0
+    z0 = tau[..., 0] - h[..., 0]
+    singular = ~(d0 > 0)
+    qdd[..., 0] = r0*z0
+    qdd[np.broadcast_to(singular, shape)] = np.nan
+    status = np.broadcast_to(singular, shape).astype(int)
+    return qdd, (int(status) if status.ndim == 0 else status)
 
 
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
@@ -116,8 +156,8 @@ def mass_matrix(q, params=None):
     """
     q = _vector(q, "q", 1)
     shape = _batch(q)
-    M = np.empty(shape + (1,))
-    M[..., 0] = 6.0
+    M = np.empty(shape + (1, 1))
+    M[..., 0, 0] = 6.0
     return M
 
 
@@ -176,8 +216,8 @@ def centrifugal_coefficients(q, params=None):
     """
     q = _vector(q, "q", 1)
     shape = _batch(q)
-    C = np.empty(shape + (1,))
-    C[..., 0] = 0.0
+    C = np.empty(shape + (1, 1))
+    C[..., 0, 0] = 0.0
     return C
 
 
@@ -189,8 +229,8 @@ def coriolis_matrix(q, qd, params=None):
     q = _vector(q, "q", 1)
     qd = _vector(qd, "qd", 1)
     shape = _batch(q, qd)
-    Cm = np.empty(shape + (1,))
-    Cm[..., 0] = 0.0
+    Cm = np.empty(shape + (1, 1))
+    Cm[..., 0, 0] = 0.0
     return Cm
 
 
@@ -222,3 +262,29 @@ def forward_kinematics(q, params=None):
     T[..., 3, 2] = 0.0
     T[..., 3, 3] = 1.0
     return T
+
+
+def kinetic_energy(q, qd, params=None):
+    """Kinetic energy k = 1/2 qd^T M(q) qd.
+
+    (6.69)-(6.71); 2 mul, 0 add, 0 div.
+    """
+    q = _vector(q, "q", 1)
+    qd = _vector(qd, "qd", 1)
+    shape = _batch(q, qd)
+    qd1 = qd[..., 0]
+    k = np.empty(shape + (1,))
+    k[..., 0] = 3.0*qd1*qd1
+    return k[..., 0]
+
+
+def potential_energy(q, params=None):
+    """Potential energy u = -sum m_i g^T P_Ci (reference 0).
+
+    (6.73)-(6.74); 0 mul, 0 add, 0 div.
+    """
+    q = _vector(q, "q", 1)
+    shape = _batch(q)
+    u = np.empty(shape + (1,))
+    u[..., 0] = 0.0
+    return u[..., 0]

@@ -18,6 +18,8 @@
  * (after common-subexpression elimination: mul, add (subtraction included), div, calls):
  *   planar_2r_inverse_dynamics           (6.45)-(6.53), (6.114)
  *                                        20 mul, 11 add, 0 div, calls: cos 2, sin 2
+ *   planar_2r_forward_dynamics           (6.115)
+ *                                        31 mul, 15 add, 2 div, calls: cos 3, sin 1
  *   planar_2r_inverse_dynamics_wrench    (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        24 mul, 15 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_mass_matrix                (6.59)-(6.60)
@@ -36,6 +38,10 @@
  *                                        5 mul, 1 add, 0 div, calls: sin 1
  *   planar_2r_forward_kinematics         (3.6), chapter 3
  *                                        4 mul, 4 add, 0 div, calls: cos 2, sin 2
+ *   planar_2r_kinetic_energy             (6.69)-(6.71)
+ *                                        19 mul, 6 add, 0 div, calls: cos 1
+ *   planar_2r_potential_energy           (6.73)-(6.74)
+ *                                        7 mul, 3 add, 0 div, calls: sin 2
  *   planar_2r_jacobian                   (6.95), (5.66)
  *                                        2 mul, 1 add, 0 div, calls: cos 1, sin 1
  *   planar_2r_cartesian_mass_matrix      (6.99)
@@ -131,6 +137,54 @@ static inline void planar_2r_inverse_dynamics(const planar_2r_real q[2], const p
     const planar_2r_real x4 = qd[0] + qd[1];
     tau[0] = x3 + p->l1*(c2*x2 + p->m2*s2*(c2*x1 + s2*x0 - p->l2*x4*x4)) + p->l1*p->m1*x0;
     tau[1] = x3;
+}
+
+/* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
+ * (6.115); 31 mul, 15 add, 2 div, calls: cos 3, sin 1.
+ * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN).
+ */
+static inline int planar_2r_forward_dynamics(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_real tau[2], const planar_2r_params *p, planar_2r_real qdd[2])
+{
+    planar_2r_real M[4];
+    planar_2r_real h[2];
+    const planar_2r_real c1 = planar_2r_cos(q[0]);
+    const planar_2r_real c2 = planar_2r_cos(q[1]);
+    const planar_2r_real s2 = planar_2r_sin(q[1]);
+    const planar_2r_real c12 = planar_2r_cos(q[0] + q[1]);
+    const planar_2r_real x0 = p->l1*p->l1;
+    const planar_2r_real x1 = p->m2*p->l2*p->l2;
+    const planar_2r_real x2 = p->l1*p->m2;
+    const planar_2r_real x3 = p->l2*x2;
+    const planar_2r_real x4 = c2*x3;
+    const planar_2r_real x5 = c1*p->g;
+    const planar_2r_real x6 = c12*p->g*p->l2*p->m2;
+    const planar_2r_real x7 = s2*x3;
+    M[0] = x1 + 2.0*x4 + p->m1*x0 + p->m2*x0;
+    M[1] = x1 + x4;
+    M[2] = M[1];
+    M[3] = x1;
+    h[0] = x6 + x2*x5 - x7*qd[1]*qd[1] + p->l1*p->m1*x5 - 2.0*qd[0]*qd[1]*x7;
+    h[1] = x6 + x7*qd[0]*qd[0];
+    {
+        const planar_2r_real d0 = M[0];
+        const planar_2r_real r0 = 1.0/d0;
+        const planar_2r_real l1_0 = M[1]*r0;
+        const planar_2r_real e1_0 = d0*l1_0;
+        const planar_2r_real d1 = M[3] - e1_0*l1_0;
+        const planar_2r_real r1 = 1.0/d1;
+        const planar_2r_real z0 = tau[0] - h[0];
+        const planar_2r_real z1 = tau[1] - h[1] - l1_0*z0;
+        const planar_2r_real x_1 = r1*z1;
+        if (!(d0 > 0) || !(d1 > 0)) {  /* M not positive definite */
+            int i;
+            for (i = 0; i < 2; ++i)
+                qdd[i] = (planar_2r_real)NAN;
+            return 1;
+        }
+        qdd[0] = r0*z0 - l1_0*x_1;
+        qdd[1] = x_1;
+    }
+    return 0;
 }
 
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
@@ -264,6 +318,32 @@ static inline void planar_2r_forward_kinematics(const planar_2r_real q[2], const
     T[13] = 0.0;
     T[14] = 0.0;
     T[15] = 1.0;
+}
+
+/* kinetic energy k = 1/2 qd^T M(q) qd.
+ * (6.69)-(6.71); 19 mul, 6 add, 0 div, calls: cos 1.
+ */
+static inline void planar_2r_kinetic_energy(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_params *p, planar_2r_real k[1])
+{
+    const planar_2r_real c2 = planar_2r_cos(q[1]);
+    const planar_2r_real x0 = p->m2*p->l2*p->l2;
+    const planar_2r_real x1 = qd[0]*qd[1];
+    const planar_2r_real x2 = c2*p->l1*p->l2*p->m2;
+    const planar_2r_real x3 = qd[0]*qd[0];
+    const planar_2r_real x4 = 0.5*x3;
+    const planar_2r_real x5 = x4*p->l1*p->l1;
+    k[0] = p->m1*x5 + p->m2*x5 + x0*x1 + x0*x4 + x1*x2 + x2*x3 + 0.5*x0*qd[1]*qd[1];
+}
+
+/* potential energy u = -sum m_i g^T P_Ci (reference 0).
+ * (6.73)-(6.74); 7 mul, 3 add, 0 div, calls: sin 2.
+ */
+static inline void planar_2r_potential_energy(const planar_2r_real q[2], const planar_2r_params *p, planar_2r_real u[1])
+{
+    const planar_2r_real s1 = planar_2r_sin(q[0]);
+    const planar_2r_real s12 = planar_2r_sin(q[0] + q[1]);
+    const planar_2r_real x0 = p->g*p->l1*s1;
+    u[0] = p->m1*x0 + p->m2*x0 + p->g*p->l2*p->m2*s12;
 }
 
 /* task Jacobian (vx, vy) in the tool frame.

@@ -18,6 +18,8 @@
  * (after common-subexpression elimination: mul, add (subtraction included), div, calls):
  *   planar_2r_steel_inverse_dynamics     (6.45)-(6.53), (6.114)
  *                                        20 mul, 11 add, 0 div, calls: cos 3, sin 1
+ *   planar_2r_steel_forward_dynamics     (6.115)
+ *                                        21 mul, 12 add, 2 div, calls: cos 3, sin 1
  *   planar_2r_steel_inverse_dynamics_wrench (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        23 mul, 15 add, 0 div, calls: cos 3, sin 1
  *   planar_2r_steel_mass_matrix          (6.59)-(6.60)
@@ -36,6 +38,10 @@
  *                                        3 mul, 1 add, 0 div, calls: sin 1
  *   planar_2r_steel_forward_kinematics   (3.6), chapter 3
  *                                        2 mul, 4 add, 0 div, calls: cos 2, sin 2
+ *   planar_2r_steel_kinetic_energy       (6.69)-(6.71)
+ *                                        9 mul, 4 add, 0 div, calls: cos 1
+ *   planar_2r_steel_potential_energy     (6.73)-(6.74)
+ *                                        4 mul, 2 add, 0 div, calls: sin 2
  *   planar_2r_steel_jacobian             (6.95), (5.66)
  *                                        2 mul, 4 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_steel_cartesian_mass_matrix (6.99)
@@ -121,6 +127,48 @@ static inline void planar_2r_steel_inverse_dynamics(const planar_2r_steel_real q
     const planar_2r_steel_real x2 = 0.8151578125*qdd[1] + 2.439375*c12*p->g;
     tau[0] = x2 + 4.87875*x1 + 17.0817234375*qdd[0] - x0*qd[1]*qd[1] + 19.515*c1*p->g + 2.439375*c2*qdd[1] - 4.87875*qd[0]*qd[1]*s2;
     tau[1] = x2 + 2.439375*x1 + 0.8151578125*qdd[0] + x0*qd[0]*qd[0];
+}
+
+/* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
+ * (6.115); 21 mul, 12 add, 2 div, calls: cos 3, sin 1.
+ * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN).
+ */
+static inline int planar_2r_steel_forward_dynamics(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_real tau[2], const planar_2r_steel_params *p, planar_2r_steel_real qdd[2])
+{
+    planar_2r_steel_real M[4];
+    planar_2r_steel_real h[2];
+    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
+    const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
+    const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
+    const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
+    const planar_2r_steel_real x0 = 2.439375*c12*p->g;
+    const planar_2r_steel_real x1 = 2.439375*s2;
+    M[0] = 17.0817234375 + 4.87875*c2;
+    M[1] = 0.8151578125 + 2.439375*c2;
+    M[2] = M[1];
+    M[3] = 0.8151578125;
+    h[0] = x0 - x1*qd[1]*qd[1] + 19.515*c1*p->g - 4.87875*qd[0]*qd[1]*s2;
+    h[1] = x0 + x1*qd[0]*qd[0];
+    {
+        const planar_2r_steel_real d0 = M[0];
+        const planar_2r_steel_real r0 = 1.0/d0;
+        const planar_2r_steel_real l1_0 = M[1]*r0;
+        const planar_2r_steel_real e1_0 = d0*l1_0;
+        const planar_2r_steel_real d1 = M[3] - e1_0*l1_0;
+        const planar_2r_steel_real r1 = 1.0/d1;
+        const planar_2r_steel_real z0 = tau[0] - h[0];
+        const planar_2r_steel_real z1 = tau[1] - h[1] - l1_0*z0;
+        const planar_2r_steel_real x_1 = r1*z1;
+        if (!(d0 > 0) || !(d1 > 0)) {  /* M not positive definite */
+            int i;
+            for (i = 0; i < 2; ++i)
+                qdd[i] = (planar_2r_steel_real)NAN;
+            return 1;
+        }
+        qdd[0] = r0*z0 - l1_0*x_1;
+        qdd[1] = x_1;
+    }
+    return 0;
 }
 
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
@@ -254,6 +302,29 @@ static inline void planar_2r_steel_forward_kinematics(const planar_2r_steel_real
     T[13] = 0.0;
     T[14] = 0.0;
     T[15] = 1.0;
+}
+
+/* kinetic energy k = 1/2 qd^T M(q) qd.
+ * (6.69)-(6.71); 9 mul, 4 add, 0 div, calls: cos 1.
+ */
+static inline void planar_2r_steel_kinetic_energy(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_params *p, planar_2r_steel_real k[1])
+{
+    (void)p;
+    const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
+    const planar_2r_steel_real x0 = qd[0]*qd[1];
+    const planar_2r_steel_real x1 = qd[0]*qd[0];
+    const planar_2r_steel_real x2 = 2.439375*c2;
+    k[0] = 0.8151578125*x0 + 0.40757890625*qd[1]*qd[1] + 8.54086171875*x1 + x0*x2 + x1*x2;
+}
+
+/* potential energy u = -sum m_i g^T P_Ci (reference 0).
+ * (6.73)-(6.74); 4 mul, 2 add, 0 div, calls: sin 2.
+ */
+static inline void planar_2r_steel_potential_energy(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real u[1])
+{
+    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
+    const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
+    u[0] = 19.515*p->g*s1 + 2.439375*p->g*s12;
 }
 
 /* task Jacobian (vx, vy) in the base frame.

@@ -18,6 +18,8 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
                                        20 mul, 11 add, 0 div, calls: cos 3, sin 1
+  forward_dynamics                     (6.115)
+                                       21 mul, 12 add, 2 div, calls: cos 3, sin 1
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        23 mul, 15 add, 0 div, calls: cos 3, sin 1
   mass_matrix                          (6.59)-(6.60)
@@ -36,6 +38,10 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        3 mul, 1 add, 0 div, calls: sin 1
   forward_kinematics                   (3.6), chapter 3
                                        2 mul, 4 add, 0 div, calls: cos 2, sin 2
+  kinetic_energy                       (6.69)-(6.71)
+                                       9 mul, 4 add, 0 div, calls: cos 1
+  potential_energy                     (6.73)-(6.74)
+                                       4 mul, 2 add, 0 div, calls: sin 2
   jacobian                             (6.95), (5.66)
                                        2 mul, 4 add, 0 div, calls: cos 2, sin 2
   cartesian_mass_matrix                (6.99)
@@ -60,7 +66,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-09
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "inverse_dynamics_wrench", "mass_matrix", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients"]
 
 
 def _vector(x, name, size):
@@ -127,6 +133,54 @@ def inverse_dynamics(q, qd, qdd, params=None):
     tau[..., 0] = x2 + 4.87875*x1 + 17.0817234375*qdd1 - x0*qd2*qd2 + 19.515*c1*p_g + 2.439375*c2*qdd2 - 4.87875*qd1*qd2*s2
     tau[..., 1] = x2 + 2.439375*x1 + 0.8151578125*qdd1 + x0*qd1*qd1
     return tau
+
+
+@_quiet
+def forward_dynamics(q, qd, tau, params=None):
+    """Joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
+
+    (6.115); 21 mul, 12 add, 2 div, calls: cos 3, sin 1.
+    """
+    q = _vector(q, "q", 2)
+    qd = _vector(qd, "qd", 2)
+    tau = _vector(tau, "tau", 2)
+    shape = _batch(q, qd, tau)
+    p = _params(params)
+    p_g = p['g']
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    c1 = np.cos(q1)
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    c12 = np.cos(q1 + q2)
+    x0 = 2.439375*c12*p_g
+    x1 = 2.439375*s2
+    qdd = np.empty(shape + (2,))
+    M = np.empty(shape + (2, 2))
+    h = np.empty(shape + (2,))
+    M[..., 0, 0] = 17.0817234375 + 4.87875*c2
+    M[..., 0, 1] = 0.8151578125 + 2.439375*c2
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = 0.8151578125
+    h[..., 0] = x0 - x1*qd2*qd2 + 19.515*c1*p_g - 4.87875*qd1*qd2*s2
+    h[..., 1] = x0 + x1*qd1*qd1
+    d0 = M[..., 0, 0]
+    r0 = 1.0/d0
+    l1_0 = M[..., 0, 1]*r0
+    e1_0 = d0*l1_0
+    d1 = M[..., 1, 1] - e1_0*l1_0
+    r1 = 1.0/d1
+    z0 = tau[..., 0] - h[..., 0]
+    z1 = tau[..., 1] - h[..., 1] - l1_0*z0
+    x_1 = r1*z1
+    singular = ~(d0 > 0) | ~(d1 > 0)
+    qdd[..., 0] = r0*z0 - l1_0*x_1
+    qdd[..., 1] = x_1
+    qdd[np.broadcast_to(singular, shape)] = np.nan
+    status = np.broadcast_to(singular, shape).astype(int)
+    return qdd, (int(status) if status.ndim == 0 else status)
 
 
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
@@ -241,9 +295,9 @@ def coriolis_coefficients(q, params=None):
     shape = _batch(q)
     q2 = q[..., 1]
     s2 = np.sin(q2)
-    B = np.empty(shape + (2,))
-    B[..., 0] = -4.87875*s2
-    B[..., 1] = 0.0
+    B = np.empty(shape + (2, 1))
+    B[..., 0, 0] = -4.87875*s2
+    B[..., 1, 0] = 0.0
     return B
 
 
@@ -319,6 +373,44 @@ def forward_kinematics(q, params=None):
     T[..., 3, 2] = 0.0
     T[..., 3, 3] = 1.0
     return T
+
+
+def kinetic_energy(q, qd, params=None):
+    """Kinetic energy k = 1/2 qd^T M(q) qd.
+
+    (6.69)-(6.71); 9 mul, 4 add, 0 div, calls: cos 1.
+    """
+    q = _vector(q, "q", 2)
+    qd = _vector(qd, "qd", 2)
+    shape = _batch(q, qd)
+    q2 = q[..., 1]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    c2 = np.cos(q2)
+    x0 = qd1*qd2
+    x1 = qd1*qd1
+    x2 = 2.439375*c2
+    k = np.empty(shape + (1,))
+    k[..., 0] = 0.8151578125*x0 + 0.40757890625*qd2*qd2 + 8.54086171875*x1 + x0*x2 + x1*x2
+    return k[..., 0]
+
+
+def potential_energy(q, params=None):
+    """Potential energy u = -sum m_i g^T P_Ci (reference 0).
+
+    (6.73)-(6.74); 4 mul, 2 add, 0 div, calls: sin 2.
+    """
+    q = _vector(q, "q", 2)
+    shape = _batch(q)
+    p = _params(params)
+    p_g = p['g']
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    s1 = np.sin(q1)
+    s12 = np.sin(q1 + q2)
+    u = np.empty(shape + (1,))
+    u[..., 0] = 19.515*p_g*s1 + 2.439375*p_g*s12
+    return u[..., 0]
 
 
 def jacobian(q, params=None):
@@ -472,9 +564,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     x0 = 1.0/s2
     x1 = 0.809059375*c2*x0
     detJ = 0.5*c1*s12 - 0.5*c12*s1
-    Bx = np.empty(shape + (2,))
-    Bx[..., 0] = x1 + 11.387815625*x0
-    Bx[..., 1] = x1
+    Bx = np.empty(shape + (2, 1))
+    Bx[..., 0, 0] = x1 + 11.387815625*x0
+    Bx[..., 1, 0] = x1
     singular = ~(np.abs(detJ) >= SINGULAR_TOL)
     Bx[np.broadcast_to(singular, shape)] = np.nan
     status = np.broadcast_to(singular, shape).astype(int)

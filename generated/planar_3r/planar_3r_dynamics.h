@@ -16,6 +16,8 @@
  * (after common-subexpression elimination: mul, add (subtraction included), div, calls):
  *   planar_3r_inverse_dynamics           (6.45)-(6.53), (6.114)
  *                                        21 mul, 14 add, 0 div, calls: cos 3, sin 1
+ *   planar_3r_forward_dynamics           (6.115)
+ *                                        31 mul, 20 add, 3 div, calls: cos 3, sin 1
  *   planar_3r_inverse_dynamics_wrench    (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        27 mul, 21 add, 0 div, calls: cos 5, sin 3
  *   planar_3r_mass_matrix                (6.59)-(6.60)
@@ -34,6 +36,10 @@
  *                                        3 mul, 1 add, 0 div, calls: sin 1
  *   planar_3r_forward_kinematics         (3.6), chapter 3
  *                                        4 mul, 8 add, 0 div, calls: cos 3, sin 3
+ *   planar_3r_kinetic_energy             (6.69)-(6.71)
+ *                                        14 mul, 7 add, 0 div, calls: cos 1
+ *   planar_3r_potential_energy           (6.73)-(6.74)
+ *                                        2 mul, 2 add, 0 div, calls: sin 2
  */
 #ifndef PLANAR_3R_DYNAMICS_H
 #define PLANAR_3R_DYNAMICS_H
@@ -87,6 +93,63 @@ static inline void planar_3r_inverse_dynamics(const planar_3r_real q[3], const p
     tau[0] = x3 + 2.9*qdd[0] + 1.65*x1 + 38.71*c1 - x0*qd[1]*qd[1] + 0.825*c2*qdd[1] - 1.65*qd[0]*qd[1]*s2;
     tau[1] = x3 + 0.825*x1 + 0.925*qdd[0] + x0*qd[0]*qd[0];
     tau[2] = x2 + 0.1*qdd[0] + 0.1*qdd[1];
+}
+
+/* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
+ * (6.115); 31 mul, 20 add, 3 div, calls: cos 3, sin 1.
+ * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN).
+ */
+static inline int planar_3r_forward_dynamics(const planar_3r_real q[3], const planar_3r_real qd[3], const planar_3r_real tau[3], planar_3r_real qdd[3])
+{
+    planar_3r_real M[9];
+    planar_3r_real h[3];
+    const planar_3r_real c1 = planar_3r_cos(q[0]);
+    const planar_3r_real c2 = planar_3r_cos(q[1]);
+    const planar_3r_real s2 = planar_3r_sin(q[1]);
+    const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
+    const planar_3r_real x0 = 16.17*c12;
+    const planar_3r_real x1 = 0.825*s2;
+    M[0] = 2.9 + 1.65*c2;
+    M[1] = 0.925 + 0.825*c2;
+    M[2] = 0.1;
+    M[3] = M[1];
+    M[4] = 0.925;
+    M[5] = 0.1;
+    M[6] = M[2];
+    M[7] = M[5];
+    M[8] = 0.1;
+    h[0] = x0 + 38.71*c1 - x1*qd[1]*qd[1] - 1.65*qd[0]*qd[1]*s2;
+    h[1] = x0 + x1*qd[0]*qd[0];
+    h[2] = 0.0;
+    {
+        const planar_3r_real d0 = M[0];
+        const planar_3r_real r0 = 1.0/d0;
+        const planar_3r_real l1_0 = M[1]*r0;
+        const planar_3r_real l2_0 = M[2]*r0;
+        const planar_3r_real e1_0 = d0*l1_0;
+        const planar_3r_real d1 = M[4] - e1_0*l1_0;
+        const planar_3r_real r1 = 1.0/d1;
+        const planar_3r_real l2_1 = r1*(M[5] - e1_0*l2_0);
+        const planar_3r_real e2_0 = d0*l2_0;
+        const planar_3r_real e2_1 = d1*l2_1;
+        const planar_3r_real d2 = M[8] - e2_0*l2_0 - e2_1*l2_1;
+        const planar_3r_real r2 = 1.0/d2;
+        const planar_3r_real z0 = tau[0] - h[0];
+        const planar_3r_real z1 = tau[1] - h[1] - l1_0*z0;
+        const planar_3r_real z2 = tau[2] - h[2] - l2_0*z0 - l2_1*z1;
+        const planar_3r_real x_2 = r2*z2;
+        const planar_3r_real x_1 = r1*z1 - l2_1*x_2;
+        if (!(d0 > 0) || !(d1 > 0) || !(d2 > 0)) {  /* M not positive definite */
+            int i;
+            for (i = 0; i < 3; ++i)
+                qdd[i] = (planar_3r_real)NAN;
+            return 1;
+        }
+        qdd[0] = r0*z0 - l1_0*x_1 - l2_0*x_2;
+        qdd[1] = x_1;
+        qdd[2] = x_2;
+    }
+    return 0;
 }
 
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
@@ -248,6 +311,29 @@ static inline void planar_3r_forward_kinematics(const planar_3r_real q[3], plana
     T[13] = 0.0;
     T[14] = 0.0;
     T[15] = 1.0;
+}
+
+/* kinetic energy k = 1/2 qd^T M(q) qd.
+ * (6.69)-(6.71); 14 mul, 7 add, 0 div, calls: cos 1.
+ */
+static inline void planar_3r_kinetic_energy(const planar_3r_real q[3], const planar_3r_real qd[3], planar_3r_real k[1])
+{
+    const planar_3r_real c2 = planar_3r_cos(q[1]);
+    const planar_3r_real x0 = qd[0]*qd[1];
+    const planar_3r_real x1 = 0.1*qd[2];
+    const planar_3r_real x2 = qd[0]*qd[0];
+    const planar_3r_real x3 = 0.825*c2;
+    k[0] = 0.05*qd[2]*qd[2] + 1.45*x2 + 0.925*x0 + 0.4625*qd[1]*qd[1] + qd[0]*x1 + qd[1]*x1 + x0*x3 + x2*x3;
+}
+
+/* potential energy u = -sum m_i g^T P_Ci (reference 0).
+ * (6.73)-(6.74); 2 mul, 2 add, 0 div, calls: sin 2.
+ */
+static inline void planar_3r_potential_energy(const planar_3r_real q[3], planar_3r_real u[1])
+{
+    const planar_3r_real s1 = planar_3r_sin(q[0]);
+    const planar_3r_real s12 = planar_3r_sin(q[0] + q[1]);
+    u[0] = 16.17*s12 + 38.71*s1;
 }
 
 #ifdef __cplusplus

@@ -18,6 +18,8 @@
  * (after common-subexpression elimination: mul, add (subtraction included), div, calls):
  *   rp_arm_inverse_dynamics              (6.45)-(6.53), (6.114)
  *                                        15 mul, 8 add, 0 div, calls: cos 1, sin 1
+ *   rp_arm_forward_dynamics              (6.115)
+ *                                        24 mul, 11 add, 2 div, calls: cos 1, sin 1
  *   rp_arm_inverse_dynamics_wrench       (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        16 mul, 11 add, 0 div, calls: cos 1, sin 1
  *   rp_arm_mass_matrix                   (6.59)-(6.60)
@@ -36,6 +38,10 @@
  *                                        3 mul, 0 add, 0 div
  *   rp_arm_forward_kinematics            (3.6), chapter 3
  *                                        2 mul, 0 add, 0 div, calls: cos 1, sin 1
+ *   rp_arm_kinetic_energy                (6.69)-(6.71)
+ *                                        10 mul, 4 add, 0 div
+ *   rp_arm_potential_energy              (6.73)-(6.74)
+ *                                        5 mul, 1 add, 0 div, calls: sin 1
  */
 #ifndef RP_ARM_DYNAMICS_H
 #define RP_ARM_DYNAMICS_H
@@ -114,6 +120,46 @@ static inline void rp_arm_inverse_dynamics(const rp_arm_real q[2], const rp_arm_
     const rp_arm_real x0 = c1*p->g;
     tau[0] = p->Izz1*qdd[0] + p->Izz2*qdd[0] - p->l1*p->m1*(-x0 - p->l1*qdd[0]) - p->m2*q[1]*(-x0 - q[1]*qdd[0] - 2.0*qd[0]*qd[1]);
     tau[1] = p->m2*(qdd[1] + p->g*s1 - q[1]*qd[0]*qd[0]);
+}
+
+/* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
+ * (6.115); 24 mul, 11 add, 2 div, calls: cos 1, sin 1.
+ * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN).
+ */
+static inline int rp_arm_forward_dynamics(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_real tau[2], const rp_arm_params *p, rp_arm_real qdd[2])
+{
+    rp_arm_real M[4];
+    rp_arm_real h[2];
+    const rp_arm_real c1 = rp_arm_cos(q[0]);
+    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    const rp_arm_real x0 = p->g*p->m2;
+    const rp_arm_real x1 = p->m2*q[1];
+    M[0] = p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1 + p->m2*q[1]*q[1];
+    M[1] = 0.0;
+    M[2] = M[1];
+    M[3] = p->m2;
+    h[0] = c1*q[1]*x0 + 2.0*qd[0]*qd[1]*x1 + c1*p->g*p->l1*p->m1;
+    h[1] = s1*x0 - x1*qd[0]*qd[0];
+    {
+        const rp_arm_real d0 = M[0];
+        const rp_arm_real r0 = 1.0/d0;
+        const rp_arm_real l1_0 = M[1]*r0;
+        const rp_arm_real e1_0 = d0*l1_0;
+        const rp_arm_real d1 = M[3] - e1_0*l1_0;
+        const rp_arm_real r1 = 1.0/d1;
+        const rp_arm_real z0 = tau[0] - h[0];
+        const rp_arm_real z1 = tau[1] - h[1] - l1_0*z0;
+        const rp_arm_real x_1 = r1*z1;
+        if (!(d0 > 0) || !(d1 > 0)) {  /* M not positive definite */
+            int i;
+            for (i = 0; i < 2; ++i)
+                qdd[i] = (rp_arm_real)NAN;
+            return 1;
+        }
+        qdd[0] = r0*z0 - l1_0*x_1;
+        qdd[1] = x_1;
+    }
+    return 0;
 }
 
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
@@ -229,6 +275,24 @@ static inline void rp_arm_forward_kinematics(const rp_arm_real q[2], const rp_ar
     T[13] = 0.0;
     T[14] = 0.0;
     T[15] = 1.0;
+}
+
+/* kinetic energy k = 1/2 qd^T M(q) qd.
+ * (6.69)-(6.71); 10 mul, 4 add, 0 div.
+ */
+static inline void rp_arm_kinetic_energy(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_params *p, rp_arm_real k[1])
+{
+    k[0] = 0.5*p->m2*qd[1]*qd[1] + 0.5*qd[0]*qd[0]*(p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1 + p->m2*q[1]*q[1]);
+}
+
+/* potential energy u = -sum m_i g^T P_Ci (reference 0).
+ * (6.73)-(6.74); 5 mul, 1 add, 0 div, calls: sin 1.
+ */
+static inline void rp_arm_potential_energy(const rp_arm_real q[2], const rp_arm_params *p, rp_arm_real u[1])
+{
+    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    const rp_arm_real x0 = p->g*s1;
+    u[0] = p->l1*p->m1*x0 + p->m2*q[1]*x0;
 }
 
 #ifdef __cplusplus

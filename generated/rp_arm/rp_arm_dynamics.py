@@ -18,6 +18,8 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
                                        15 mul, 8 add, 0 div, calls: cos 1, sin 1
+  forward_dynamics                     (6.115)
+                                       24 mul, 11 add, 2 div, calls: cos 1, sin 1
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        16 mul, 11 add, 0 div, calls: cos 1, sin 1
   mass_matrix                          (6.59)-(6.60)
@@ -36,6 +38,10 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        3 mul, 0 add, 0 div
   forward_kinematics                   (3.6), chapter 3
                                        2 mul, 0 add, 0 div, calls: cos 1, sin 1
+  kinetic_energy                       (6.69)-(6.71)
+                                       10 mul, 4 add, 0 div
+  potential_energy                     (6.73)-(6.74)
+                                       5 mul, 1 add, 0 div, calls: sin 1
 """
 
 import math
@@ -57,7 +63,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-09
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "inverse_dynamics_wrench", "mass_matrix", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy"]
 
 
 def _vector(x, name, size):
@@ -85,6 +91,15 @@ def _params(params):
     if missing:
         raise ValueError(f"parameters {missing} have no default: pass them in params")
     return values
+
+
+def _quiet(function):
+    """Singular configurations divide by zero on purpose: their results are replaced by NaN."""
+    def wrapper(*args, **kwargs):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            return function(*args, **kwargs)
+    wrapper.__name__, wrapper.__doc__ = function.__name__, function.__doc__
+    return wrapper
 
 
 def inverse_dynamics(q, qd, qdd, params=None):
@@ -116,6 +131,57 @@ def inverse_dynamics(q, qd, qdd, params=None):
     tau[..., 0] = p_Izz1*qdd1 + p_Izz2*qdd1 - p_l1*p_m1*(-x0 - p_l1*qdd1) - p_m2*q2*(-x0 - q2*qdd1 - 2.0*qd1*qd2)
     tau[..., 1] = p_m2*(qdd2 + p_g*s1 - q2*qd1*qd1)
     return tau
+
+
+@_quiet
+def forward_dynamics(q, qd, tau, params=None):
+    """Joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
+
+    (6.115); 24 mul, 11 add, 2 div, calls: cos 1, sin 1.
+    """
+    q = _vector(q, "q", 2)
+    qd = _vector(qd, "qd", 2)
+    tau = _vector(tau, "tau", 2)
+    shape = _batch(q, qd, tau)
+    p = _params(params)
+    p_Izz1 = p['Izz1']
+    p_Izz2 = p['Izz2']
+    p_g = p['g']
+    p_l1 = p['l1']
+    p_m1 = p['m1']
+    p_m2 = p['m2']
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    x0 = p_g*p_m2
+    x1 = p_m2*q2
+    qdd = np.empty(shape + (2,))
+    M = np.empty(shape + (2, 2))
+    h = np.empty(shape + (2,))
+    M[..., 0, 0] = p_Izz1 + p_Izz2 + p_m1*p_l1*p_l1 + p_m2*q2*q2
+    M[..., 0, 1] = 0.0
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = p_m2
+    h[..., 0] = c1*q2*x0 + 2.0*qd1*qd2*x1 + c1*p_g*p_l1*p_m1
+    h[..., 1] = s1*x0 - x1*qd1*qd1
+    d0 = M[..., 0, 0]
+    r0 = 1.0/d0
+    l1_0 = M[..., 0, 1]*r0
+    e1_0 = d0*l1_0
+    d1 = M[..., 1, 1] - e1_0*l1_0
+    r1 = 1.0/d1
+    z0 = tau[..., 0] - h[..., 0]
+    z1 = tau[..., 1] - h[..., 1] - l1_0*z0
+    x_1 = r1*z1
+    singular = ~(d0 > 0) | ~(d1 > 0)
+    qdd[..., 0] = r0*z0 - l1_0*x_1
+    qdd[..., 1] = x_1
+    qdd[np.broadcast_to(singular, shape)] = np.nan
+    status = np.broadcast_to(singular, shape).astype(int)
+    return qdd, (int(status) if status.ndim == 0 else status)
 
 
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
@@ -241,9 +307,9 @@ def coriolis_coefficients(q, params=None):
     p = _params(params)
     p_m2 = p['m2']
     q2 = q[..., 1]
-    B = np.empty(shape + (2,))
-    B[..., 0] = 2.0*p_m2*q2
-    B[..., 1] = 0.0
+    B = np.empty(shape + (2, 1))
+    B[..., 0, 0] = 2.0*p_m2*q2
+    B[..., 1, 0] = 0.0
     return B
 
 
@@ -317,3 +383,46 @@ def forward_kinematics(q, params=None):
     T[..., 3, 2] = 0.0
     T[..., 3, 3] = 1.0
     return T
+
+
+def kinetic_energy(q, qd, params=None):
+    """Kinetic energy k = 1/2 qd^T M(q) qd.
+
+    (6.69)-(6.71); 10 mul, 4 add, 0 div.
+    """
+    q = _vector(q, "q", 2)
+    qd = _vector(qd, "qd", 2)
+    shape = _batch(q, qd)
+    p = _params(params)
+    p_Izz1 = p['Izz1']
+    p_Izz2 = p['Izz2']
+    p_l1 = p['l1']
+    p_m1 = p['m1']
+    p_m2 = p['m2']
+    q2 = q[..., 1]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    k = np.empty(shape + (1,))
+    k[..., 0] = 0.5*p_m2*qd2*qd2 + 0.5*qd1*qd1*(p_Izz1 + p_Izz2 + p_m1*p_l1*p_l1 + p_m2*q2*q2)
+    return k[..., 0]
+
+
+def potential_energy(q, params=None):
+    """Potential energy u = -sum m_i g^T P_Ci (reference 0).
+
+    (6.73)-(6.74); 5 mul, 1 add, 0 div, calls: sin 1.
+    """
+    q = _vector(q, "q", 2)
+    shape = _batch(q)
+    p = _params(params)
+    p_g = p['g']
+    p_l1 = p['l1']
+    p_m1 = p['m1']
+    p_m2 = p['m2']
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    s1 = np.sin(q1)
+    x0 = p_g*s1
+    u = np.empty(shape + (1,))
+    u[..., 0] = p_l1*p_m1*x0 + p_m2*q2*x0
+    return u[..., 0]

@@ -120,6 +120,19 @@ def _names(dyn: Dynamics, program: Program, target: str) -> dict[sp.Symbol, str]
     return names
 
 
+def _solve_names(n: int, solve: Program, target: str) -> dict[sp.Symbol, str]:
+    """Names inside the forward-dynamics solve: M entries, h, tau and the solve's locals."""
+    names: dict[sp.Symbol, str] = {}
+    for i in range(n):
+        for j in range(i, n):
+            names[sp.Symbol(f"_M{i}_{j}", real=True)] = f"M[{i * n + j}]" if target == "c" else f"M[..., {i}, {j}]"
+        names[sp.Symbol(f"_h{i}", real=True)] = f"h[{i}]" if target == "c" else f"h[..., {i}]"
+        names[sp.Symbol(f"_tau{i}", real=True)] = f"tau[{i}]" if target == "c" else f"tau[..., {i}]"
+    for sym in solve.locals:
+        names[sym] = sym.name
+    return names
+
+
 def _function_context(dyn: Dynamics, spec: FunctionSpec) -> dict:
     program = spec.program
     cnames = _names(dyn, program, "c")
@@ -129,7 +142,22 @@ def _function_context(dyn: Dynamics, spec: FunctionSpec) -> dict:
     free = set()
     for e in [e for _, e in program.assignments] + [e for _, es in program.outputs for e in es]:
         free |= e.free_symbols
-    used_inputs = {a.name for a in spec.inputs if any(cnames.get(s, "").startswith(a.name + "[") for s in free)}
+    solve_c = solve_py = []
+    solve_stores, solve_py_stores = [], []
+    used_names = {cnames.get(s, "") for s in free}
+    if spec.solve is not None:
+        sc = _solve_names(dyn.dof, spec.solve, "c")
+        sp_ = _solve_names(dyn.dof, spec.solve, "py")
+        csolve, pysolve = CPrinter(sc, dyn.robot.name), NumpyPrinter(sp_)
+        solve_c = [_Statement(sym.name, csolve.doprint(e)) for sym, e in spec.solve.assignments]
+        solve_py = [_Statement(sym.name, pysolve.doprint(e)) for sym, e in spec.solve.assignments]
+        for name, entries in spec.solve.outputs:
+            for k, e in enumerate(entries):
+                solve_stores.append(_Store(name, k, csolve.doprint(e), f"[..., {k}]"))
+                solve_py_stores.append(_Store(name, k, pysolve.doprint(e), f"[..., {k}]"))
+        for _, e in spec.solve.assignments:
+            used_names |= {sc.get(x, "") for x in e.free_symbols}
+    used_inputs = {a.name for a in spec.inputs if any(nm.startswith(a.name + "[") for nm in used_names)}
     params = _param_list(dyn)
     uses_params = any(cnames.get(s, "").startswith("p->") for s in free)
     assignments = [_Statement(s.name, cp.doprint(e)) for s, e in program.assignments]
@@ -147,7 +175,7 @@ def _function_context(dyn: Dynamics, spec: FunctionSpec) -> dict:
         arr = arrays[name]
         for k, e in enumerate(entries):
             i, j = divmod(k, arr.cols)
-            py_index = f"[..., {k}]" if arr.cols == 1 else f"[..., {i}, {j}]"
+            py_index = f"[..., {i}, {j}]" if arr.is_matrix else f"[..., {k}]"
             if name in spec.symmetric and j < i:
                 mirror = j * arr.cols + i
                 stores.append(_Store(name, k, f"{name}[{mirror}]", py_index))
@@ -192,6 +220,13 @@ def _function_context(dyn: Dynamics, spec: FunctionSpec) -> dict:
         "py_stores": py_stores,
         "py_unpack": unpack,
         "py_arrays": [a for a in (*spec.outputs, *spec.locals) if a.name != spec.check],
+        "solve": solve_c,
+        "solve_stores": solve_stores,
+        "py_solve": solve_py,
+        "py_solve_stores": solve_py_stores,
+        "positive": list(spec.positive),
+        "scalar": spec.scalar,
+        "status_doc": spec.status_doc,
     }
 
 

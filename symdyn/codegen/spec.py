@@ -28,14 +28,19 @@ class Array:
     name: str
     rows: int
     cols: int = 1
+    matrix: bool = False  # a matrix even when it has one column (1-dof robots)
 
     @property
     def size(self) -> int:
         return self.rows * self.cols
 
     @property
+    def is_matrix(self) -> bool:
+        return self.matrix or self.cols != 1
+
+    @property
     def shape(self) -> tuple[int, ...]:
-        return (self.rows,) if self.cols == 1 else (self.rows, self.cols)
+        return (self.rows, self.cols) if self.is_matrix else (self.rows,)
 
 
 @dataclass(frozen=True)
@@ -47,7 +52,10 @@ class FunctionSpec:
     like the output (or local) arrays; symmetric: names of square outputs whose
     lower triangle mirrors the upper one; status: returns 0, or 1 at a singular
     configuration; check: local holding det J for the singularity test (closed
-    Cartesian forms); post: the numeric finishing step of composed Cartesian forms.
+    Cartesian forms); post: the numeric finishing step of composed Cartesian forms;
+    solve: a second straight-line program over the locals (the unrolled LDLᵀ solve of
+    forward dynamics), whose locals named in ``positive`` must be > 0 (else status 1);
+    scalar: the single output is a number (numpy returns it without the last axis).
     """
 
     name: str
@@ -61,13 +69,20 @@ class FunctionSpec:
     status: bool = False
     check: str | None = None
     post: str | None = None
+    solve: Program | None = None
+    positive: tuple[str, ...] = ()
+    scalar: bool = False
+    status_doc: str = "at a singular configuration (|det J| < SINGULAR_TOL; outputs NaN)"
 
     def ops(self) -> OpCount:
-        return self.program.ops()
+        total = self.program.ops()
+        if self.solve is not None:
+            total += self.solve.ops()
+        return total
 
     @property
     def temporaries(self) -> int:
-        return len(self.program.assignments)
+        return len(self.program.assignments) + (len(self.solve.assignments) if self.solve is not None else 0)
 
 
 def _total(c: OpCount) -> int:
@@ -133,21 +148,80 @@ def function_specs(dyn: Dynamics) -> list[FunctionSpec]:
              "(6.45)-(6.53) with f_{n+1}, n_{n+1}", [q, qd, qdd, Array("f_tip", 6)], [entries(rigid + F + sp.Matrix(raw["wrench"]))], [Array("tau", n)],
              alternatives=alt(dyn.tau_wrench(TIP_FORCE, TIP_MOMENT) if tidy else None)),
         spec("mass_matrix", "mass matrix M(q), n x n, symmetric positive definite", "(6.59)-(6.60)",
-             [q], [_upper(sp.Matrix(n, n, entries(raw["M"])))], [Array("M", n, n)], symmetric=("M",), alternatives=alt("M", _upper)),
+             [q], [_upper(sp.Matrix(n, n, entries(raw["M"])))], [Array("M", n, n, True)], symmetric=("M",), alternatives=alt("M", _upper)),
         spec("velocity_terms", "centrifugal and Coriolis terms V(q, qd)", "(6.59), (6.61)", [q, qd], [entries(raw["V"])], [Array("V", n)], alternatives=alt("V")),
         spec("gravity_terms", "gravity terms G(q)", "(6.59), (6.62)", [q], [entries(raw["G"])], [Array("G", n)], alternatives=alt("G")),
         spec("friction_terms", "friction F(qd) = v qd + c sgn(qd)", "(6.110)-(6.112)", [qd], [entries(F)], [Array("F", n)]),
         spec("coriolis_coefficients", f"Coriolis coefficients B(q), n x n(n-1)/2, columns {_pair_names(n)}",
-             "(6.63)-(6.64)", [q], [entries(raw["B"])], [Array("B", n, npairs)], alternatives=alt("B")),
-        spec("centrifugal_coefficients", "centrifugal coefficients C(q), n x n", "(6.63), (6.65)", [q], [entries(raw["C"])], [Array("C", n, n)], alternatives=alt("C")),
+             "(6.63)-(6.64)", [q], [entries(raw["B"])], [Array("B", n, npairs, True)], alternatives=alt("B")),
+        spec("centrifugal_coefficients", "centrifugal coefficients C(q), n x n", "(6.63), (6.65)", [q], [entries(raw["C"])], [Array("C", n, n, True)], alternatives=alt("C")),
         spec("coriolis_matrix", "Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew", "Exercise 6.17",
-             [q, qd], [entries(Cm)], [Array("Cm", n, n)], alternatives=alt("coriolis_matrix")),
+             [q, qd], [entries(Cm)], [Array("Cm", n, n, True)], alternatives=alt("coriolis_matrix")),
         spec("forward_kinematics", "tool frame in {0}, 4 x 4 homogeneous transform", "(3.6), chapter 3",
-             [q], [list(T_tool)], [Array("T", 4, 4)], alternatives=alt(dyn.transforms[-1] if tidy else None)),
+             [q], [list(T_tool)], [Array("T", 4, 4, True)], alternatives=alt(dyn.transforms[-1] if tidy else None)),
+    ]
+    specs.insert(1, _forward_dynamics_spec(dyn, entries, q, qd))
+    M_raw = sp.Matrix(raw["M"])
+    qdv = sp.Matrix(dyn.qd)
+    k_raw = (qdv.T * M_raw * qdv)[0] / 2
+    specs += [
+        spec("kinetic_energy", "kinetic energy k = 1/2 qd^T M(q) qd", "(6.69)-(6.71)", [q, qd], [[X(k_raw)]], [Array("k", 1)],
+             scalar=True, alternatives=alt(sp.Matrix([dyn.kinetic_energy]) if tidy else None)),
+        spec("potential_energy", "potential energy u = -sum m_i g^T P_Ci (reference 0)", "(6.73)-(6.74)", [q], [[dyn.energies[1]]], [Array("u", 1)],
+             scalar=True, alternatives=alt(sp.Matrix([dyn.potential_energy]) if tidy else None)),
     ]
     if dyn.robot.task is not None:
         specs += _cartesian_specs(dyn, spec, entries, q, qd)
     return specs
+
+
+def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array) -> FunctionSpec:
+    """qdd = M^-1 (tau - V - G - F) (6.115): M and h = V + G + F by one program, then an
+    unrolled LDLᵀ solve (no square roots, one division per pivot)."""
+    n = dyn.dof
+    raw = dyn.raw
+    h = sp.Matrix(raw["V"]) + sp.Matrix(raw["G"]) + sp.Matrix(raw["F"])
+    candidates = [[_upper(sp.Matrix(n, n, entries(raw["M"]))), entries(h)]]
+    if n <= 3:  # canonical forms, when cheaper
+        candidates.append([_upper(dyn.M), list((sp.Matrix(dyn.V) + sp.Matrix(dyn.G) + sp.Matrix(dyn.F)).applyfunc(dyn.tidy))])
+    programs = [build_program([("M", c[0]), ("h", c[1])], n) for c in candidates]
+    program = min(programs, key=lambda p: _total(p.ops()))
+    m = [[sp.Symbol(f"_M{min(i, j)}_{max(i, j)}", real=True) for j in range(n)] for i in range(n)]
+    hs = [sp.Symbol(f"_h{i}", real=True) for i in range(n)]
+    tau = [sp.Symbol(f"_tau{i}", real=True) for i in range(n)]
+    assign: list[tuple[sp.Symbol, sp.Expr]] = []
+    L = [[None] * n for _ in range(n)]
+    E = [[None] * n for _ in range(n)]  # E[j][k] = L[j][k] D[k]
+    D, invD = [None] * n, [None] * n
+
+    def local(name, value):
+        sym = sp.Symbol(name, real=True)
+        assign.append((sym, value))
+        return sym
+
+    for j in range(n):
+        for k in range(j):
+            E[j][k] = local(f"e{j}_{k}", L[j][k] * D[k])
+        D[j] = local(f"d{j}", m[j][j] - sp.Add(*(L[j][k] * E[j][k] for k in range(j))))
+        invD[j] = local(f"r{j}", 1 / D[j])
+        for i in range(j + 1, n):
+            L[i][j] = local(f"l{i}_{j}", (m[i][j] - sp.Add(*(L[i][k] * E[j][k] for k in range(j)))) * invD[j])
+    z = [None] * n
+    for i in range(n):  # L z = tau - h
+        z[i] = local(f"z{i}", tau[i] - hs[i] - sp.Add(*(L[i][k] * z[k] for k in range(i))))
+    x = [None] * n
+    for i in reversed(range(n)):  # D Lᵀ x = z
+        value = z[i] * invD[i] - sp.Add(*(L[k][i] * x[k] for k in range(i + 1, n)))
+        x[i] = local(f"x_{i}", value) if i > 0 else value
+    outputs = tuple(x[i] if i > 0 else x[0] for i in range(n))
+    solve = Program(assignments=tuple(assign), outputs=(("qdd", outputs),))
+    return FunctionSpec(
+        "forward_dynamics", "joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve",
+        "(6.115)", (q, qd, Array("tau", n)), (Array("qdd", n),), program,
+        locals=(Array("M", n, n, True), Array("h", n)), symmetric=("M",), status=True, solve=solve,
+        positive=tuple(f"d{j}" for j in range(n)),
+        status_doc="when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN)",
+    )
 
 
 def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[FunctionSpec]:
@@ -155,7 +229,7 @@ def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[
     npairs = n * (n - 1) // 2
     J = sp.Matrix(dyn.jacobian_raw)
     out = [spec("jacobian", f"task Jacobian ({', '.join(dyn.robot.task.components)}) in the {dyn.robot.task.frame} frame",
-                "(6.95), (5.66)", [q], [list(J)], [Array("J", n, n)])]
+                "(6.95), (5.66)", [q], [list(J)], [Array("J", n, n, True)])]
     names = [
         ("cartesian_mass_matrix", "Cartesian mass matrix Mx = J^-T M J^-1", "(6.99)", [q], "Mx", (n, n)),
         ("cartesian_velocity_terms", "Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd)", "(6.99)", [q, qd], "Vx", (n, 1)),
@@ -167,7 +241,7 @@ def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[
         detJ = sp.Matrix(J).det()
         for fname, summary, eq, inputs, attr, shape in names:
             m = sp.Matrix(getattr(dyn.cartesian_terms, attr))
-            arrays = [Array(attr, *shape), Array("detJ", 1)]
+            arrays = [Array(attr, *shape, shape[1] != 1 or attr in ("Mx", "Cx", "Bx")), Array("detJ", 1)]
             combined = [list(m.applyfunc(lambda e: sp.cancel(sp.together(e)))), [detJ]]
             out.append(spec(fname, summary, eq, inputs, [list(m), [detJ]], arrays, status=True, check="detJ",
                             local_names=("detJ",), alternatives=(combined,)))
@@ -190,9 +264,9 @@ def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[
         "Cx": [("J", J), ("M", raw["M"]), ("C", raw["C"]), ("H", HC)],
     }
     for fname, summary, eq, inputs, attr, shape in names:
-        locs = [Array(lname, *sp.Matrix(m).shape) for lname, m in needs[attr]]
+        locs = [Array(lname, *sp.Matrix(m).shape, lname in ("J", "M", "B", "C", "H")) for lname, m in needs[attr]]
         program = build_program([(lname, entries(m)) for lname, m in needs[attr]], n)
-        out.append(FunctionSpec(fname, summary + " (numeric solve)", eq, tuple(inputs), (Array(attr, *shape),), program,
+        out.append(FunctionSpec(fname, summary + " (numeric solve)", eq, tuple(inputs), (Array(attr, *shape, shape[1] != 1 or attr in ("Mx", "Cx", "Bx")),), program,
                                 locals=tuple(locs), status=True, post=attr))
     return out
 

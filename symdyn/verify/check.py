@@ -63,6 +63,7 @@ def random_inputs(n: int, count: int, seed: int = 0) -> dict[str, np.ndarray]:
         "qd": rng.uniform(-2.0, 2.0, (count, n)),
         "qdd": rng.uniform(-3.0, 3.0, (count, n)),
         "f_tip": rng.normal(size=(count, 6)),
+        "tau": rng.uniform(-5.0, 5.0, (count, n)),
     }
 
 
@@ -122,7 +123,7 @@ class CLibrary:
             status[k] = fn(*args)
             for o, r, a in zip(outs, row, spec.outputs):
                 o[k] = r[: a.size]
-        shaped = [o.reshape(count, *a.shape) if a.cols != 1 else o for o, a in zip(outs, spec.outputs)]
+        shaped = [o.reshape(count, *a.shape) for o, a in zip(outs, spec.outputs)]
         return [s.astype(np.float64) for s in shaped], status
 
 
@@ -237,6 +238,9 @@ def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs
     table = {
         "inverse_dynamics": lambda k: NE.inverse_dynamics(chain, Q[k], QD[k], QDD[k]),
         "inverse_dynamics_wrench": lambda k: NE.inverse_dynamics(chain, Q[k], QD[k], QDD[k], f_tip=W[k]),
+        "forward_dynamics": lambda k: NE.forward_dynamics(chain, Q[k], QD[k], inputs["tau"][k]),
+        "kinetic_energy": lambda k: NE.kinetic_energy(chain, Q[k], QD[k]),
+        "potential_energy": lambda k: NE.potential_energy(chain, Q[k]),
         "mass_matrix": lambda k: NE.mass_matrix(chain, Q[k]),
         "velocity_terms": lambda k: V(Q[k], QD[k]),
         "gravity_terms": lambda k: NE.gravity_terms(chain, Q[k]),

@@ -1,0 +1,262 @@
+"""Dynamic simulation (Craig 6.12): integrate the generated forward dynamics.
+
+``simulate(robot_or_module, q0, qd0, tau, t_end, dt, method="rk4" | "euler" | "rk45", every=None)``
+integrates Θ̈ = M⁻¹(τ − V − G − F) (6.115) and samples time, joint positions,
+rates, accelerations, torques and energy. ``Stepper`` mirrors the UPDATE
+procedure of the Programming Exercise (Part 6).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from types import ModuleType
+from typing import Callable, Mapping, Sequence
+
+import numpy as np
+import sympy as sp
+
+from ..errors import SymdynError
+from ..model import Parameter, Robot
+from .integrators import dormand_prince, euler_step, rk4_step
+
+__all__ = ["simulate", "SimulationResult", "Stepper", "Model", "model_of", "with_overrides", "METHODS"]
+
+METHODS = ("euler", "rk4", "rk45")
+
+_MODULE_CACHE: dict = {}
+
+
+class Model:
+    """A generated numpy dynamics module with its parameter values."""
+
+    def __init__(self, module: ModuleType, params: Mapping[str, float] | None = None):
+        self.module = module
+        self.dof = int(module.DOF)
+        self.params = dict(params) if params else None
+        missing = [k for k, v in module.PARAMS.items() if v is None and not (self.params and k in self.params)]
+        if missing:
+            raise SymdynError(None, "params", f"parameters {', '.join(missing)} have no value: give them (CLI: --set NAME=VALUE)")
+
+    def accel(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray, t: float = 0.0) -> np.ndarray:
+        qdd, status = self.module.forward_dynamics(q, qd, tau, params=self.params)
+        if np.any(status):
+            raise SymdynError(None, "", f"mass matrix not positive definite at t = {t:.6g} s (q = {np.round(q, 6).tolist()})")
+        return qdd
+
+    def energy(self, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return (self.module.kinetic_energy(q, qd, params=self.params), self.module.potential_energy(q, params=self.params))
+
+    def inverse_dynamics(self, q, qd, qdd):
+        return self.module.inverse_dynamics(q, qd, qdd, params=self.params)
+
+
+def with_overrides(robot: Robot, values: Mapping[str, float] | None = None, gravity: Sequence[float] | None = None) -> Robot:
+    """A new robot with parameter values replaced (made constants) and/or another gravity vector."""
+    params = list(robot.parameters)
+    for name, value in (values or {}).items():
+        try:
+            idx = next(i for i, p in enumerate(params) if p.name == name)
+        except StopIteration:
+            known = ", ".join(p.name for p in params) or "none"
+            raise SymdynError(robot.source, f"--set {name}", f"unknown parameter {name!r} (declared: {known})") from None
+        params[idx] = Parameter(name, "constant", sp.Rational(repr(float(value))))
+    changes: dict = {"parameters": tuple(params)}
+    if gravity is not None:
+        if len(gravity) != 3:
+            raise SymdynError(robot.source, "--gravity", f"needs 3 components, got {len(gravity)}")
+        changes["gravity"] = sp.ImmutableMatrix([sp.Rational(repr(float(g))) for g in gravity])
+    return dataclasses.replace(robot, **changes)
+
+
+def model_of(source, params: Mapping[str, float] | None = None) -> Model:
+    """A Model from a Robot, a generated numpy module, or a path to a module or description."""
+    if isinstance(source, Model):
+        return source
+    if isinstance(source, ModuleType):
+        return Model(source, params)
+    if isinstance(source, (str, os.PathLike)) and str(source).endswith(".py"):
+        from ..verify.check import load_module
+
+        return Model(load_module(Path(source)), params)
+    if isinstance(source, (str, os.PathLike)):
+        from ..description.load import load_robot
+
+        source = load_robot(source)
+    if not isinstance(source, Robot):
+        raise TypeError(f"simulate needs a Robot, a generated numpy module or a path, got {type(source).__name__}")
+    key = (source.name, source.sha256, source.gravity, source.parameters)
+    module = _MODULE_CACHE.get(key)
+    if module is None:
+        from ..codegen.emit import build
+        from ..verify.check import load_module
+
+        gen = build(source, targets=("python",))
+        folder = Path(tempfile.mkdtemp(prefix="symdyn-sim-"))
+        path = folder / f"{source.name}_dynamics.py"
+        path.write_text(gen.texts[path.name])
+        module = load_module(path)
+        _MODULE_CACHE[key] = module
+    return Model(module, params)
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """Samples of a simulation: t (N,), q, qd, qdd, tau (N, n), energies (N,)."""
+
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    tau: np.ndarray
+    kinetic: np.ndarray
+    potential: np.ndarray
+    method: str
+    dt: float
+
+    @property
+    def energy(self) -> np.ndarray:
+        """Total energy k + u per sample (6.69–6.74)."""
+        return self.kinetic + self.potential
+
+    def columns(self) -> list[str]:
+        n = self.q.shape[1]
+        return ["t", *(f"{p}{i}" for p in ("q", "qd", "qdd", "tau") for i in range(1, n + 1))]
+
+    def table(self) -> np.ndarray:
+        return np.column_stack([self.t, self.q, self.qd, self.qdd, self.tau])
+
+
+def _torque_function(tau, n: int) -> Callable[[float, np.ndarray, np.ndarray], np.ndarray]:
+    if callable(tau):
+        def f(t, q, qd):
+            value = np.asarray(tau(t, q, qd), dtype=float)
+            if value.shape != (n,):
+                raise SymdynError(None, "tau", f"tau(t, q, qd) must return {n} values, got shape {value.shape}")
+            return value
+
+        return f
+    value = np.asarray(tau if tau is not None else np.zeros(n), dtype=float)
+    if value.shape != (n,):
+        raise SymdynError(None, "tau", f"needs {n} values, got {value.size}")
+    return lambda t, q, qd: value
+
+
+def _vector(x, n: int, name: str) -> np.ndarray:
+    v = np.asarray(x if x is not None else np.zeros(n), dtype=float)
+    if v.shape != (n,):
+        raise SymdynError(None, name, f"needs {n} values, got {v.size}")
+    if not np.all(np.isfinite(v)):
+        raise SymdynError(None, name, "must be finite")
+    return v
+
+
+def simulate(robot_or_module, q0, qd0=None, tau=None, t_end: float = 1.0, dt: float = 1e-3, method: str = "rk4",
+             every: float | None = None, *, params: Mapping[str, float] | None = None,
+             progress: Callable[[float], None] | None = None) -> SimulationResult:
+    """Integrate the forward dynamics (6.115) from (q0, qd0) for t_end seconds.
+
+    Args:
+        robot_or_module: a Robot, a generated numpy module, or a path to either.
+        q0, qd0: initial joint positions and rates (radians, metres); qd0 defaults to 0 (6.116).
+        tau: constant joint torques, or a callable tau(t, q, qd); None means zero.
+        t_end, dt: duration and integration step (seconds); for rk45, dt is the largest step.
+        method: "euler" (exactly 6.117), "rk4" or "rk45" (adaptive).
+        every: sample period in seconds (default: every step).
+        params: values of runtime/symbolic parameters of the generated module.
+    """
+    if method not in METHODS:
+        raise SymdynError(None, "method", f"unknown method {method!r} (allowed: {', '.join(METHODS)})")
+    if not (dt > 0 and np.isfinite(dt)) or not (t_end > 0 and np.isfinite(t_end)):
+        raise SymdynError(None, "dt", f"duration and step must be positive, got t_end={t_end}, dt={dt}")
+    model = model_of(robot_or_module, params)
+    n = model.dof
+    q, qd = _vector(q0, n, "q0"), _vector(qd0, n, "qd0")
+    torque = _torque_function(tau, n)
+    steps = int(round(t_end / dt))
+    if abs(steps * dt - t_end) > 1e-9 * max(1.0, t_end):
+        steps = int(np.ceil(t_end / dt))
+    stride = 1 if every is None else max(1, int(round(every / dt)))
+    sample_steps = list(range(0, steps + 1, stride))
+    if sample_steps[-1] != steps:
+        sample_steps.append(steps)
+    times = np.array([min(k * dt, t_end) for k in sample_steps])
+
+    def accel(t, qq, vv):
+        return model.accel(qq, vv, torque(t, qq, vv), t)
+
+    if method == "rk45":
+        Q, QD = _adaptive(accel, q, qd, times, dt)
+    else:
+        step = euler_step if method == "euler" else rk4_step
+        Q = np.empty((len(times), n))
+        QD = np.empty((len(times), n))
+        k = 0
+        t = 0.0
+        for s in range(steps + 1):
+            if k < len(sample_steps) and sample_steps[k] == s:
+                Q[k], QD[k] = q, qd
+                k += 1
+            if s == steps:
+                break
+            h = min(dt, t_end - s * dt) if s == steps - 1 else dt
+            q, qd = step(accel, t, q, qd, h)
+            t = (s + 1) * dt
+            if progress and s % max(1, steps // 10) == 0:
+                progress(t / t_end)
+    taus = np.array([torque(t, a, b) for t, a, b in zip(times, Q, QD)])
+    qdd = np.array([model.accel(a, b, c, t) for t, a, b, c in zip(times, Q, QD, taus)])
+    kin, pot = model.energy(Q, QD)
+    return SimulationResult(t=times, q=Q, qd=QD, qdd=qdd, tau=taus, kinetic=np.asarray(kin), potential=np.asarray(pot), method=method, dt=dt)
+
+
+def _adaptive(accel, q, qd, times, max_step):
+    n = len(q)
+
+    def f(t, y):
+        return np.concatenate([y[n:], accel(t, y[:n], y[n:])])
+
+    y0 = np.concatenate([q, qd])
+    try:
+        from scipy.integrate import solve_ivp
+    except ImportError:  # own Dormand–Prince
+        ys = dormand_prince(f, 0.0, y0, times, max_step=max_step)
+    else:
+        sol = solve_ivp(f, (0.0, float(times[-1])), y0, method="RK45", t_eval=times, rtol=1e-9, atol=1e-12, max_step=max_step)
+        if not sol.success:
+            raise SymdynError(None, "", f"rk45 failed: {sol.message}")
+        ys = sol.y.T
+    return ys[:, :n], ys[:, n:]
+
+
+class Stepper:
+    """UPDATE(tau, period) of the Programming Exercise (Part 6): advance the state by
+    ``period`` seconds with integration steps of ``dt`` under constant torques ``tau``."""
+
+    def __init__(self, robot_or_module, q, qd=None, *, dt: float = 1e-3, method: str = "euler", params=None):
+        if method not in ("euler", "rk4"):
+            raise SymdynError(None, "method", f"the stepper integrates with 'euler' or 'rk4', got {method!r}")
+        self.model = model_of(robot_or_module, params)
+        n = self.model.dof
+        self.q = _vector(q, n, "q")
+        self.qd = _vector(qd, n, "qd")
+        self.t = 0.0
+        self.dt = dt
+        self._step = euler_step if method == "euler" else rk4_step
+
+    def update(self, tau, period: float) -> tuple[np.ndarray, np.ndarray]:
+        """Advance by ``period`` seconds; returns (theta, thetadot)."""
+        torque = np.asarray(tau, dtype=float)
+        steps = max(1, int(round(period / self.dt)))
+        h = period / steps
+
+        def accel(t, q, qd):
+            return self.model.accel(q, qd, torque, t)
+
+        for _ in range(steps):
+            self.q, self.qd = self._step(accel, self.t, self.q, self.qd, h)
+            self.t += h
+        return self.q.copy(), self.qd.copy()

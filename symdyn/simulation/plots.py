@@ -1,0 +1,70 @@
+"""Plots of simulations (matplotlib is an optional extra: pip install 'symdyn[plot]')."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from ..errors import SymdynError
+
+__all__ = ["require_matplotlib", "plot_simulation", "plot_series"]
+
+PLOT_HINT = "plotting needs matplotlib: pip install 'symdyn[plot]' (or pip install matplotlib)"
+
+
+def require_matplotlib():
+    """matplotlib.pyplot with a file-only backend, or a one-line SymdynError."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        raise SymdynError(None, "--plot", PLOT_HINT) from None
+    return plt
+
+
+def plot_series(path: Path, t: np.ndarray, series: np.ndarray, *, title: str, ylabel: str, labels: Sequence[str], xlabel: str = "time t (s)") -> None:
+    """One labelled figure: a line and a legend entry per component."""
+    plt = require_matplotlib()
+    fig, ax = plt.subplots(figsize=(7, 4), dpi=110)
+    for k, label in enumerate(labels):
+        ax.plot(t, series[:, k], label=label)
+    ax.set_title(title)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def plot_simulation(path: Path, result, *, deg: bool = False, revolute: Sequence[bool] | None = None, title: str = "") -> None:
+    """Joint positions, rates and total energy of a simulation, one panel each."""
+    plt = require_matplotlib()
+    n = result.q.shape[1]
+    revolute = list(revolute) if revolute is not None else [True] * n
+    scale = np.array([180 / np.pi if (deg and r) else 1.0 for r in revolute])
+    unit = "deg" if deg else "rad"
+    fig, axes = plt.subplots(3, 1, figsize=(7, 8), dpi=110, sharex=True)
+    for k in range(n):
+        u = unit if revolute[k] else "m"
+        axes[0].plot(result.t, result.q[:, k] * scale[k], label=f"q{k + 1} ({u})")
+        axes[1].plot(result.t, result.qd[:, k] * scale[k], label=f"qd{k + 1} ({u}/s)")
+    axes[2].plot(result.t, result.energy, label="kinetic + potential", color="k")
+    axes[2].ticklabel_format(axis="y", useOffset=False)
+    axes[0].set_ylabel(f"joint position ({unit} / m)")
+    axes[1].set_ylabel(f"joint rate ({unit}/s / m/s)")
+    axes[2].set_ylabel("energy (J)")
+    axes[2].set_xlabel("time t (s)")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="best", fontsize=8)
+    if title:
+        axes[0].set_title(title)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
