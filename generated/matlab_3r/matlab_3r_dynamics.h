@@ -15,15 +15,15 @@
  * Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
  * (after common-subexpression elimination: mul, add (subtraction included), div, calls):
  *   matlab_3r_inverse_dynamics           (6.45)-(6.53), (6.114)
- *                                        50 mul, 38 add, 0 div, calls: cos 3, sin 3
+ *                                        37 mul, 29 add, 0 div, calls: cos 3, sin 3
  *   matlab_3r_forward_dynamics           (6.115)
  *                                        57 mul, 47 add, 3 div, calls: cos 6, sin 3
  *   matlab_3r_inverse_dynamics_wrench    (6.45)-(6.53) with f_{n+1}, n_{n+1}
- *                                        59 mul, 46 add, 0 div, calls: cos 3, sin 3
+ *                                        46 mul, 38 add, 0 div, calls: cos 3, sin 3
  *   matlab_3r_mass_matrix                (6.59)-(6.60)
  *                                        6 mul, 9 add, 0 div, calls: cos 3
  *   matlab_3r_velocity_terms             (6.59), (6.61)
- *                                        30 mul, 15 add, 0 div, calls: sin 3
+ *                                        25 mul, 15 add, 0 div, calls: cos 2, sin 2
  *   matlab_3r_gravity_terms              (6.59), (6.62)
  *                                        3 mul, 5 add, 0 div, calls: cos 3
  *   matlab_3r_friction_terms             (6.110)-(6.112)
@@ -78,7 +78,7 @@ static inline matlab_3r_real matlab_3r_sign(matlab_3r_real x)
 }
 
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
- * (6.45)-(6.53), (6.114); 50 mul, 38 add, 0 div, calls: cos 3, sin 3.
+ * (6.45)-(6.53), (6.114); 37 mul, 29 add, 0 div, calls: cos 3, sin 3.
  */
 static inline void matlab_3r_inverse_dynamics(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real qdd[3], matlab_3r_real tau[3])
 {
@@ -88,28 +88,39 @@ static inline void matlab_3r_inverse_dynamics(const matlab_3r_real q[3], const m
     const matlab_3r_real s2 = matlab_3r_sin(q[1]);
     const matlab_3r_real c3 = matlab_3r_cos(q[2]);
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
-    const matlab_3r_real x0 = 4.0*qdd[0] + 9.81*c1;
-    const matlab_3r_real x1 = c2*x0;
-    const matlab_3r_real x2 = -4.0*qd[0]*qd[0] + 9.81*s1;
-    const matlab_3r_real x3 = s2*x2;
-    const matlab_3r_real x4 = x1 - x3 + 3.0*qdd[0] + 3.0*qdd[1];
-    const matlab_3r_real x5 = c3*x4;
-    const matlab_3r_real x6 = qd[0] + qd[1];
-    const matlab_3r_real x7 = x6*x6;
-    const matlab_3r_real x8 = s2*x0;
-    const matlab_3r_real x9 = c2*x2;
-    const matlab_3r_real x10 = x8 + x9 - 3.0*x7;
-    const matlab_3r_real x11 = s3*x10;
-    const matlab_3r_real x12 = qdd[0] + qdd[1] + qdd[2] + x5 - x11;
-    const matlab_3r_real x13 = 10.0*x12;
-    const matlab_3r_real x18 = qd[2] + x6;
-    const matlab_3r_real x14 = -x18*x18 + c3*x10 + s3*x4;
-    const matlab_3r_real x15 = 10.0*x14;
-    const matlab_3r_real x16 = -10.0*x11 + 10.0*x5 + 10.1*qdd[2];
-    const matlab_3r_real x17 = x16 - 22.5*x3 + 22.5*x1 + 44.05*qdd[1] + 30.0*c3*x12 + 30.0*s3*x14;
-    tau[0] = x17 + 392.4*c1 + 124.55*qdd[0] + 4.0*c2*(-15.0*x3 + 15.0*x1 + 22.5*qdd[0] + 22.5*qdd[1] + c3*x13 + s3*x15) + 4.0*s2*(15.0*x8 + 15.0*x9 - 22.5*x7 + c3*x15 - s3*x13);
-    tau[1] = x17 + 44.05*qdd[0];
-    tau[2] = x16 + 10.1*qdd[0] + 10.1*qdd[1];
+    const matlab_3r_real x0 = 9.81*c1;
+    const matlab_3r_real t0 = x0 + 2.0*qdd[0];
+    const matlab_3r_real t1 = qd[0] + qd[1];
+    const matlab_3r_real t2 = qdd[0] + qdd[1];
+    const matlab_3r_real x1 = -4.0*qd[0]*qd[0] + 9.81*s1;
+    const matlab_3r_real x2 = x0 + 4.0*qdd[0];
+    const matlab_3r_real t3 = c2*x1 + s2*x2;
+    const matlab_3r_real t4 = c2*x2 - s2*x1;
+    const matlab_3r_real x3 = -t3;
+    const matlab_3r_real x4 = t1*t1;
+    const matlab_3r_real t5 = -x3 - 1.5*x4;
+    const matlab_3r_real t6 = t4 + 1.5*t2;
+    const matlab_3r_real t7 = qd[2] + t1;
+    const matlab_3r_real t8 = qdd[2] + t2;
+    const matlab_3r_real x5 = -x3 - 3.0*x4;
+    const matlab_3r_real x6 = t4 + 3.0*t2;
+    const matlab_3r_real t9 = c3*x5 + s3*x6;
+    const matlab_3r_real t10 = c3*x6 - s3*x5;
+    const matlab_3r_real t11 = t9 - t7*t7;
+    const matlab_3r_real t12 = t10 + t8;
+    const matlab_3r_real x7 = 10.0*t12;
+    const matlab_3r_real t13 = x7 + 0.1*t8;
+    const matlab_3r_real x8 = 10.0*t11;
+    const matlab_3r_real t14 = c3*x8 - s3*x7;
+    const matlab_3r_real t15 = c3*x7 + s3*x8;
+    const matlab_3r_real t16 = t13 + 3.0*t15 + 0.2*t2 + 22.5*t6;
+    const matlab_3r_real t17 = t14 + 15.0*t5;
+    const matlab_3r_real t18 = t15 + 15.0*t6;
+    const matlab_3r_real t19 = c2*t18 + s2*t17;
+    const matlab_3r_real t20 = t16 + 0.5*qdd[0] + 4.0*t19 + 40.0*t0;
+    tau[0] = t20;
+    tau[1] = t16;
+    tau[2] = t13;
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
@@ -192,7 +203,7 @@ static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const ma
 }
 
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
- * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 59 mul, 46 add, 0 div, calls: cos 3, sin 3.
+ * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 46 mul, 38 add, 0 div, calls: cos 3, sin 3.
  */
 static inline void matlab_3r_inverse_dynamics_wrench(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real qdd[3], const matlab_3r_real f_tip[6], matlab_3r_real tau[3])
 {
@@ -202,32 +213,45 @@ static inline void matlab_3r_inverse_dynamics_wrench(const matlab_3r_real q[3], 
     const matlab_3r_real s2 = matlab_3r_sin(q[1]);
     const matlab_3r_real c3 = matlab_3r_cos(q[2]);
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
-    const matlab_3r_real x0 = f_tip[0]*s3;
-    const matlab_3r_real x1 = f_tip[1]*c3;
-    const matlab_3r_real x2 = 4.0*c2;
-    const matlab_3r_real x3 = 4.0*qdd[0] + 9.81*c1;
-    const matlab_3r_real x4 = c2*x3;
-    const matlab_3r_real x5 = -4.0*qd[0]*qd[0] + 9.81*s1;
-    const matlab_3r_real x6 = s2*x5;
-    const matlab_3r_real x7 = x4 - x6 + 3.0*qdd[0] + 3.0*qdd[1];
-    const matlab_3r_real x8 = c3*x7;
-    const matlab_3r_real x9 = qd[0] + qd[1];
-    const matlab_3r_real x10 = x9*x9;
-    const matlab_3r_real x11 = s2*x3;
-    const matlab_3r_real x12 = c2*x5;
-    const matlab_3r_real x13 = x11 + x12 - 3.0*x10;
-    const matlab_3r_real x14 = s3*x13;
-    const matlab_3r_real x15 = qdd[0] + qdd[1] + qdd[2] + x8 - x14;
-    const matlab_3r_real x16 = 10.0*x15;
-    const matlab_3r_real x22 = qd[2] + x9;
-    const matlab_3r_real x17 = -x22*x22 + c3*x13 + s3*x7;
-    const matlab_3r_real x18 = 10.0*x17;
-    const matlab_3r_real x19 = 4.0*s2;
-    const matlab_3r_real x20 = f_tip[5] - 10.0*x14 + 2.0*f_tip[1] + 10.0*x8 + 10.1*qdd[2];
-    const matlab_3r_real x21 = x20 + 3.0*x0 + 3.0*x1 - 22.5*x6 + 22.5*x4 + 44.05*qdd[1] + 30.0*c3*x15 + 30.0*s3*x17;
-    tau[0] = x21 + 392.4*c1 + 124.55*qdd[0] + x19*(f_tip[0]*c3 - f_tip[1]*s3) + x19*(15.0*x11 + 15.0*x12 - 22.5*x10 + c3*x18 - s3*x16) + x2*(x0 + x1) + x2*(-15.0*x6 + 15.0*x4 + 22.5*qdd[0] + 22.5*qdd[1] + c3*x16 + s3*x18);
-    tau[1] = x21 + 44.05*qdd[0];
-    tau[2] = x20 + 10.1*qdd[0] + 10.1*qdd[1];
+    const matlab_3r_real x0 = 9.81*c1;
+    const matlab_3r_real t0 = x0 + 2.0*qdd[0];
+    const matlab_3r_real t1 = qd[0] + qd[1];
+    const matlab_3r_real t2 = qdd[0] + qdd[1];
+    const matlab_3r_real x1 = -4.0*qd[0]*qd[0] + 9.81*s1;
+    const matlab_3r_real x2 = x0 + 4.0*qdd[0];
+    const matlab_3r_real t3 = c2*x1 + s2*x2;
+    const matlab_3r_real t4 = c2*x2 - s2*x1;
+    const matlab_3r_real x3 = -t3;
+    const matlab_3r_real x4 = t1*t1;
+    const matlab_3r_real t5 = -x3 - 1.5*x4;
+    const matlab_3r_real t6 = t4 + 1.5*t2;
+    const matlab_3r_real t7 = qd[2] + t1;
+    const matlab_3r_real t8 = qdd[2] + t2;
+    const matlab_3r_real x5 = -x3 - 3.0*x4;
+    const matlab_3r_real x6 = t4 + 3.0*t2;
+    const matlab_3r_real t9 = c3*x5 + s3*x6;
+    const matlab_3r_real t10 = c3*x6 - s3*x5;
+    const matlab_3r_real t11 = t9 - t7*t7;
+    const matlab_3r_real t12 = t10 + t8;
+    const matlab_3r_real x7 = 10.0*t12;
+    const matlab_3r_real t13 = x7 + 0.1*t8;
+    const matlab_3r_real x8 = 10.0*t11;
+    const matlab_3r_real t14 = c3*x8 - s3*x7;
+    const matlab_3r_real t15 = c3*x7 + s3*x8;
+    const matlab_3r_real t16 = t13 + 3.0*t15 + 0.2*t2 + 22.5*t6;
+    const matlab_3r_real t17 = t14 + 15.0*t5;
+    const matlab_3r_real t18 = t15 + 15.0*t6;
+    const matlab_3r_real t19 = c2*t18 + s2*t17;
+    const matlab_3r_real t20 = t16 + 0.5*qdd[0] + 4.0*t19 + 40.0*t0;
+    const matlab_3r_real t21 = f_tip[5] + 2.0*f_tip[1];
+    const matlab_3r_real t22 = f_tip[0]*c3 - f_tip[1]*s3;
+    const matlab_3r_real t23 = f_tip[0]*s3 + f_tip[1]*c3;
+    const matlab_3r_real t24 = t21 + 3.0*t23;
+    const matlab_3r_real t25 = c2*t23 + s2*t22;
+    const matlab_3r_real t26 = t24 + 4.0*t25;
+    tau[0] = t20 + t26;
+    tau[1] = t16 + t24;
+    tau[2] = t13 + t21;
 }
 
 /* mass matrix M(q), n x n, symmetric positive definite.
@@ -254,27 +278,38 @@ static inline void matlab_3r_mass_matrix(const matlab_3r_real q[3], matlab_3r_re
 }
 
 /* centrifugal and Coriolis terms V(q, qd).
- * (6.59), (6.61); 30 mul, 15 add, 0 div, calls: sin 3.
+ * (6.59), (6.61); 25 mul, 15 add, 0 div, calls: cos 2, sin 2.
  */
 static inline void matlab_3r_velocity_terms(const matlab_3r_real q[3], const matlab_3r_real qd[3], matlab_3r_real V[3])
 {
+    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
     const matlab_3r_real s2 = matlab_3r_sin(q[1]);
+    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
-    const matlab_3r_real s23 = matlab_3r_sin(q[1] + q[2]);
-    const matlab_3r_real x0 = qd[1]*qd[1];
-    const matlab_3r_real x1 = 40.0*s23;
-    const matlab_3r_real x2 = qd[2]*qd[2];
-    const matlab_3r_real x3 = qd[0]*qd[1];
-    const matlab_3r_real x4 = 80.0*s23;
-    const matlab_3r_real x5 = qd[2]*x4;
-    const matlab_3r_real x6 = 30.0*s3;
-    const matlab_3r_real x7 = 60.0*s3;
-    const matlab_3r_real x8 = qd[2]*x7;
-    const matlab_3r_real x9 = qd[0]*x8 + qd[1]*x8 + x2*x6;
-    const matlab_3r_real x10 = qd[0]*qd[0];
-    V[0] = -x9 - qd[0]*x5 - qd[1]*x5 - x0*x1 - x1*x2 - x3*x4 - 420.0*s2*x3 - 210.0*s2*x0;
-    V[1] = -x9 + 40.0*s23*x10 + 210.0*s2*x10;
-    V[2] = x0*x6 + x1*x10 + x10*x6 + x3*x7;
+    const matlab_3r_real t0 = qd[0] + qd[1];
+    const matlab_3r_real t1 = qd[2] + t0;
+    const matlab_3r_real x0 = 4.0*qd[0]*qd[0];
+    const matlab_3r_real t2 = -c2*x0;
+    const matlab_3r_real t3 = s2*x0;
+    const matlab_3r_real x1 = -t2;
+    const matlab_3r_real x2 = t0*t0;
+    const matlab_3r_real t4 = -x1 - 1.5*x2;
+    const matlab_3r_real x3 = -x1 - 3.0*x2;
+    const matlab_3r_real t5 = c3*x3 + s3*t3;
+    const matlab_3r_real t6 = c3*t3 - s3*x3;
+    const matlab_3r_real t7 = t5 - t1*t1;
+    const matlab_3r_real x4 = 10.0*t6;
+    const matlab_3r_real x5 = 10.0*t7;
+    const matlab_3r_real t8 = c3*x5 - s3*x4;
+    const matlab_3r_real t9 = c3*x4 + s3*x5;
+    const matlab_3r_real t10 = x4 + 3.0*t9 + 22.5*t3;
+    const matlab_3r_real t11 = t8 + 15.0*t4;
+    const matlab_3r_real t12 = t9 + 15.0*t3;
+    const matlab_3r_real t13 = c2*t12 + s2*t11;
+    const matlab_3r_real t14 = t10 + 4.0*t13;
+    V[0] = t14;
+    V[1] = t10;
+    V[2] = x4;
 }
 
 /* gravity terms G(q).

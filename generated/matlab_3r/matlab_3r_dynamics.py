@@ -17,15 +17,15 @@ status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL.
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
-                                       50 mul, 38 add, 0 div, calls: cos 3, sin 3
+                                       37 mul, 29 add, 0 div, calls: cos 3, sin 3
   forward_dynamics                     (6.115)
                                        57 mul, 47 add, 3 div, calls: cos 6, sin 3
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
-                                       59 mul, 46 add, 0 div, calls: cos 3, sin 3
+                                       46 mul, 38 add, 0 div, calls: cos 3, sin 3
   mass_matrix                          (6.59)-(6.60)
                                        6 mul, 9 add, 0 div, calls: cos 3
   velocity_terms                       (6.59), (6.61)
-                                       30 mul, 15 add, 0 div, calls: sin 3
+                                       25 mul, 15 add, 0 div, calls: cos 2, sin 2
   gravity_terms                        (6.59), (6.62)
                                        3 mul, 5 add, 0 div, calls: cos 3
   friction_terms                       (6.110)-(6.112)
@@ -95,7 +95,7 @@ def _quiet(function):
 def inverse_dynamics(q, qd, qdd, params=None):
     """Joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
 
-    (6.45)-(6.53), (6.114); 50 mul, 38 add, 0 div, calls: cos 3, sin 3.
+    (6.45)-(6.53), (6.114); 37 mul, 29 add, 0 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -116,29 +116,40 @@ def inverse_dynamics(q, qd, qdd, params=None):
     s2 = np.sin(q2)
     c3 = np.cos(q3)
     s3 = np.sin(q3)
-    x0 = 4.0*qdd1 + 9.81*c1
-    x1 = c2*x0
-    x2 = -4.0*qd1*qd1 + 9.81*s1
-    x3 = s2*x2
-    x4 = x1 - x3 + 3.0*qdd1 + 3.0*qdd2
-    x5 = c3*x4
-    x6 = qd1 + qd2
-    x7 = x6*x6
-    x8 = s2*x0
-    x9 = c2*x2
-    x10 = x8 + x9 - 3.0*x7
-    x11 = s3*x10
-    x12 = qdd1 + qdd2 + qdd3 + x5 - x11
-    x13 = 10.0*x12
-    x18 = qd3 + x6
-    x14 = -x18*x18 + c3*x10 + s3*x4
-    x15 = 10.0*x14
-    x16 = -10.0*x11 + 10.0*x5 + 10.1*qdd3
-    x17 = x16 - 22.5*x3 + 22.5*x1 + 44.05*qdd2 + 30.0*c3*x12 + 30.0*s3*x14
+    x0 = 9.81*c1
+    t0 = x0 + 2.0*qdd1
+    t1 = qd1 + qd2
+    t2 = qdd1 + qdd2
+    x1 = -4.0*qd1*qd1 + 9.81*s1
+    x2 = x0 + 4.0*qdd1
+    t3 = c2*x1 + s2*x2
+    t4 = c2*x2 - s2*x1
+    x3 = -t3
+    x4 = t1*t1
+    t5 = -x3 - 1.5*x4
+    t6 = t4 + 1.5*t2
+    t7 = qd3 + t1
+    t8 = qdd3 + t2
+    x5 = -x3 - 3.0*x4
+    x6 = t4 + 3.0*t2
+    t9 = c3*x5 + s3*x6
+    t10 = c3*x6 - s3*x5
+    t11 = t9 - t7*t7
+    t12 = t10 + t8
+    x7 = 10.0*t12
+    t13 = x7 + 0.1*t8
+    x8 = 10.0*t11
+    t14 = c3*x8 - s3*x7
+    t15 = c3*x7 + s3*x8
+    t16 = t13 + 3.0*t15 + 0.2*t2 + 22.5*t6
+    t17 = t14 + 15.0*t5
+    t18 = t15 + 15.0*t6
+    t19 = c2*t18 + s2*t17
+    t20 = t16 + 0.5*qdd1 + 4.0*t19 + 40.0*t0
     tau = np.empty(shape + (3,))
-    tau[..., 0] = x17 + 392.4*c1 + 124.55*qdd1 + 4.0*c2*(-15.0*x3 + 15.0*x1 + 22.5*qdd1 + 22.5*qdd2 + c3*x13 + s3*x15) + 4.0*s2*(15.0*x8 + 15.0*x9 - 22.5*x7 + c3*x15 - s3*x13)
-    tau[..., 1] = x17 + 44.05*qdd1
-    tau[..., 2] = x16 + 10.1*qdd1 + 10.1*qdd2
+    tau[..., 0] = t20
+    tau[..., 1] = t16
+    tau[..., 2] = t13
     return tau
 
 
@@ -230,7 +241,7 @@ def forward_dynamics(q, qd, tau, params=None):
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     """Joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
 
-    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 59 mul, 46 add, 0 div, calls: cos 3, sin 3.
+    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 46 mul, 38 add, 0 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -255,33 +266,46 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     s2 = np.sin(q2)
     c3 = np.cos(q3)
     s3 = np.sin(q3)
-    x0 = f_tip0*s3
-    x1 = f_tip1*c3
-    x2 = 4.0*c2
-    x3 = 4.0*qdd1 + 9.81*c1
-    x4 = c2*x3
-    x5 = -4.0*qd1*qd1 + 9.81*s1
-    x6 = s2*x5
-    x7 = x4 - x6 + 3.0*qdd1 + 3.0*qdd2
-    x8 = c3*x7
-    x9 = qd1 + qd2
-    x10 = x9*x9
-    x11 = s2*x3
-    x12 = c2*x5
-    x13 = x11 + x12 - 3.0*x10
-    x14 = s3*x13
-    x15 = qdd1 + qdd2 + qdd3 + x8 - x14
-    x16 = 10.0*x15
-    x22 = qd3 + x9
-    x17 = -x22*x22 + c3*x13 + s3*x7
-    x18 = 10.0*x17
-    x19 = 4.0*s2
-    x20 = f_tip5 - 10.0*x14 + 2.0*f_tip1 + 10.0*x8 + 10.1*qdd3
-    x21 = x20 + 3.0*x0 + 3.0*x1 - 22.5*x6 + 22.5*x4 + 44.05*qdd2 + 30.0*c3*x15 + 30.0*s3*x17
+    x0 = 9.81*c1
+    t0 = x0 + 2.0*qdd1
+    t1 = qd1 + qd2
+    t2 = qdd1 + qdd2
+    x1 = -4.0*qd1*qd1 + 9.81*s1
+    x2 = x0 + 4.0*qdd1
+    t3 = c2*x1 + s2*x2
+    t4 = c2*x2 - s2*x1
+    x3 = -t3
+    x4 = t1*t1
+    t5 = -x3 - 1.5*x4
+    t6 = t4 + 1.5*t2
+    t7 = qd3 + t1
+    t8 = qdd3 + t2
+    x5 = -x3 - 3.0*x4
+    x6 = t4 + 3.0*t2
+    t9 = c3*x5 + s3*x6
+    t10 = c3*x6 - s3*x5
+    t11 = t9 - t7*t7
+    t12 = t10 + t8
+    x7 = 10.0*t12
+    t13 = x7 + 0.1*t8
+    x8 = 10.0*t11
+    t14 = c3*x8 - s3*x7
+    t15 = c3*x7 + s3*x8
+    t16 = t13 + 3.0*t15 + 0.2*t2 + 22.5*t6
+    t17 = t14 + 15.0*t5
+    t18 = t15 + 15.0*t6
+    t19 = c2*t18 + s2*t17
+    t20 = t16 + 0.5*qdd1 + 4.0*t19 + 40.0*t0
+    t21 = f_tip5 + 2.0*f_tip1
+    t22 = f_tip0*c3 - f_tip1*s3
+    t23 = f_tip0*s3 + f_tip1*c3
+    t24 = t21 + 3.0*t23
+    t25 = c2*t23 + s2*t22
+    t26 = t24 + 4.0*t25
     tau = np.empty(shape + (3,))
-    tau[..., 0] = x21 + 392.4*c1 + 124.55*qdd1 + x19*(f_tip0*c3 - f_tip1*s3) + x19*(15.0*x11 + 15.0*x12 - 22.5*x10 + c3*x18 - s3*x16) + x2*(x0 + x1) + x2*(-15.0*x6 + 15.0*x4 + 22.5*qdd1 + 22.5*qdd2 + c3*x16 + s3*x18)
-    tau[..., 1] = x21 + 44.05*qdd1
-    tau[..., 2] = x20 + 10.1*qdd1 + 10.1*qdd2
+    tau[..., 0] = t20 + t26
+    tau[..., 1] = t16 + t24
+    tau[..., 2] = t13 + t21
     return tau
 
 
@@ -317,7 +341,7 @@ def mass_matrix(q, params=None):
 def velocity_terms(q, qd, params=None):
     """Centrifugal and Coriolis terms V(q, qd).
 
-    (6.59), (6.61); 30 mul, 15 add, 0 div, calls: sin 3.
+    (6.59), (6.61); 25 mul, 15 add, 0 div, calls: cos 2, sin 2.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -327,24 +351,35 @@ def velocity_terms(q, qd, params=None):
     qd1 = qd[..., 0]
     qd2 = qd[..., 1]
     qd3 = qd[..., 2]
+    c2 = np.cos(q2)
     s2 = np.sin(q2)
+    c3 = np.cos(q3)
     s3 = np.sin(q3)
-    s23 = np.sin(q2 + q3)
-    x0 = qd2*qd2
-    x1 = 40.0*s23
-    x2 = qd3*qd3
-    x3 = qd1*qd2
-    x4 = 80.0*s23
-    x5 = qd3*x4
-    x6 = 30.0*s3
-    x7 = 60.0*s3
-    x8 = qd3*x7
-    x9 = qd1*x8 + qd2*x8 + x2*x6
-    x10 = qd1*qd1
+    t0 = qd1 + qd2
+    t1 = qd3 + t0
+    x0 = 4.0*qd1*qd1
+    t2 = -c2*x0
+    t3 = s2*x0
+    x1 = -t2
+    x2 = t0*t0
+    t4 = -x1 - 1.5*x2
+    x3 = -x1 - 3.0*x2
+    t5 = c3*x3 + s3*t3
+    t6 = c3*t3 - s3*x3
+    t7 = t5 - t1*t1
+    x4 = 10.0*t6
+    x5 = 10.0*t7
+    t8 = c3*x5 - s3*x4
+    t9 = c3*x4 + s3*x5
+    t10 = x4 + 3.0*t9 + 22.5*t3
+    t11 = t8 + 15.0*t4
+    t12 = t9 + 15.0*t3
+    t13 = c2*t12 + s2*t11
+    t14 = t10 + 4.0*t13
     V = np.empty(shape + (3,))
-    V[..., 0] = -x9 - qd1*x5 - qd2*x5 - x0*x1 - x1*x2 - x3*x4 - 420.0*s2*x3 - 210.0*s2*x0
-    V[..., 1] = -x9 + 40.0*s23*x10 + 210.0*s2*x10
-    V[..., 2] = x0*x6 + x1*x10 + x10*x6 + x3*x7
+    V[..., 0] = t14
+    V[..., 1] = t10
+    V[..., 2] = x4
     return V
 
 

@@ -130,13 +130,25 @@ static inline void planar_2r_inverse_dynamics(const planar_2r_real q[2], const p
     const planar_2r_real s1 = planar_2r_sin(q[0]);
     const planar_2r_real c2 = planar_2r_cos(q[1]);
     const planar_2r_real s2 = planar_2r_sin(q[1]);
-    const planar_2r_real x0 = c1*p->g + p->l1*qdd[0];
-    const planar_2r_real x1 = p->g*s1 - p->l1*qd[0]*qd[0];
-    const planar_2r_real x2 = p->m2*(c2*x0 + p->l2*(qdd[0] + qdd[1]) - s2*x1);
-    const planar_2r_real x3 = p->l2*x2;
-    const planar_2r_real x4 = qd[0] + qd[1];
-    tau[0] = x3 + p->l1*(c2*x2 + p->m2*s2*(c2*x1 + s2*x0 - p->l2*x4*x4)) + p->l1*p->m1*x0;
-    tau[1] = x3;
+    const planar_2r_real t0 = p->g*s1;
+    const planar_2r_real t1 = c1*p->g;
+    const planar_2r_real x0 = t1 + p->l1*qdd[0];
+    const planar_2r_real t2 = x0;
+    const planar_2r_real t3 = p->m1*t2;
+    const planar_2r_real t4 = qd[0] + qd[1];
+    const planar_2r_real t5 = qdd[0] + qdd[1];
+    const planar_2r_real x1 = t0 - p->l1*qd[0]*qd[0];
+    const planar_2r_real t6 = c2*x1 + s2*x0;
+    const planar_2r_real t7 = c2*x0 - s2*x1;
+    const planar_2r_real t8 = t6 - p->l2*t4*t4;
+    const planar_2r_real t9 = t7 + p->l2*t5;
+    const planar_2r_real t10 = p->m2*t8;
+    const planar_2r_real t11 = p->m2*t9;
+    const planar_2r_real t12 = p->l2*t11;
+    const planar_2r_real t13 = c2*t11 + s2*t10;
+    const planar_2r_real t14 = t12 + p->l1*t13 + p->l1*t3;
+    tau[0] = t14;
+    tau[1] = t12;
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.

@@ -134,14 +134,26 @@ def inverse_dynamics(q, qd, qdd, params=None):
     s1 = np.sin(q1)
     c2 = np.cos(q2)
     s2 = np.sin(q2)
-    x0 = c1*p_g + p_l1*qdd1
-    x1 = p_g*s1 - p_l1*qd1*qd1
-    x2 = p_m2*(c2*x0 + p_l2*(qdd1 + qdd2) - s2*x1)
-    x3 = p_l2*x2
-    x4 = qd1 + qd2
+    t0 = p_g*s1
+    t1 = c1*p_g
+    x0 = t1 + p_l1*qdd1
+    t2 = x0
+    t3 = p_m1*t2
+    t4 = qd1 + qd2
+    t5 = qdd1 + qdd2
+    x1 = t0 - p_l1*qd1*qd1
+    t6 = c2*x1 + s2*x0
+    t7 = c2*x0 - s2*x1
+    t8 = t6 - p_l2*t4*t4
+    t9 = t7 + p_l2*t5
+    t10 = p_m2*t8
+    t11 = p_m2*t9
+    t12 = p_l2*t11
+    t13 = c2*t11 + s2*t10
+    t14 = t12 + p_l1*t13 + p_l1*t3
     tau = np.empty(shape + (2,))
-    tau[..., 0] = x3 + p_l1*(c2*x2 + p_m2*s2*(c2*x1 + s2*x0 - p_l2*x4*x4)) + p_l1*p_m1*x0
-    tau[..., 1] = x3
+    tau[..., 0] = t14
+    tau[..., 1] = t12
     return tau
 
 

@@ -117,9 +117,20 @@ static inline void rp_arm_inverse_dynamics(const rp_arm_real q[2], const rp_arm_
 {
     const rp_arm_real c1 = rp_arm_cos(q[0]);
     const rp_arm_real s1 = rp_arm_sin(q[0]);
-    const rp_arm_real x0 = c1*p->g;
-    tau[0] = p->Izz1*qdd[0] + p->Izz2*qdd[0] - p->l1*p->m1*(-x0 - p->l1*qdd[0]) - p->m2*q[1]*(-x0 - q[1]*qdd[0] - 2.0*qd[0]*qd[1]);
-    tau[1] = p->m2*(qdd[1] + p->g*s1 - q[1]*qd[0]*qd[0]);
+    const rp_arm_real t0 = -c1*p->g;
+    const rp_arm_real t1 = p->g*s1;
+    const rp_arm_real x0 = -t0;
+    const rp_arm_real t2 = -x0 - p->l1*qdd[0];
+    const rp_arm_real t3 = p->m1*t2;
+    const rp_arm_real t4 = p->Izz1*qdd[0];
+    const rp_arm_real t5 = -x0 - q[1]*qdd[0] - 2.0*qd[0]*qd[1];
+    const rp_arm_real t6 = qdd[1] + t1 - q[1]*qd[0]*qd[0];
+    const rp_arm_real t7 = p->m2*t5;
+    const rp_arm_real t8 = p->m2*t6;
+    const rp_arm_real t9 = -p->Izz2*qdd[0];
+    const rp_arm_real t10 = t4 - t9 - p->l1*t3 - q[1]*t7;
+    tau[0] = t10;
+    tau[1] = t8;
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
@@ -169,9 +180,21 @@ static inline void rp_arm_inverse_dynamics_wrench(const rp_arm_real q[2], const 
 {
     const rp_arm_real c1 = rp_arm_cos(q[0]);
     const rp_arm_real s1 = rp_arm_sin(q[0]);
-    const rp_arm_real x0 = c1*p->g;
-    tau[0] = -f_tip[4] + p->Izz1*qdd[0] + p->Izz2*qdd[0] - f_tip[0]*q[1] - p->l1*p->m1*(-x0 - p->l1*qdd[0]) - p->m2*q[1]*(-x0 - q[1]*qdd[0] - 2.0*qd[0]*qd[1]);
-    tau[1] = f_tip[2] + p->m2*(qdd[1] + p->g*s1 - q[1]*qd[0]*qd[0]);
+    const rp_arm_real t0 = -c1*p->g;
+    const rp_arm_real t1 = p->g*s1;
+    const rp_arm_real x0 = -t0;
+    const rp_arm_real t2 = -x0 - p->l1*qdd[0];
+    const rp_arm_real t3 = p->m1*t2;
+    const rp_arm_real t4 = p->Izz1*qdd[0];
+    const rp_arm_real t5 = -x0 - q[1]*qdd[0] - 2.0*qd[0]*qd[1];
+    const rp_arm_real t6 = qdd[1] + t1 - q[1]*qd[0]*qd[0];
+    const rp_arm_real t7 = p->m2*t5;
+    const rp_arm_real t8 = p->m2*t6;
+    const rp_arm_real t9 = -p->Izz2*qdd[0];
+    const rp_arm_real t10 = t4 - t9 - p->l1*t3 - q[1]*t7;
+    const rp_arm_real t11 = -f_tip[4] - f_tip[0]*q[1];
+    tau[0] = t10 + t11;
+    tau[1] = f_tip[2] + t8;
 }
 
 /* mass matrix M(q), n x n, symmetric positive definite.
@@ -179,7 +202,10 @@ static inline void rp_arm_inverse_dynamics_wrench(const rp_arm_real q[2], const 
  */
 static inline void rp_arm_mass_matrix(const rp_arm_real q[2], const rp_arm_params *p, rp_arm_real M[4])
 {
-    M[0] = p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1 + p->m2*q[1]*q[1];
+    const rp_arm_real t0 = -p->l1*p->m1;
+    const rp_arm_real t1 = -p->m2*q[1];
+    const rp_arm_real t2 = p->Izz1 + p->Izz2 - p->l1*t0 - q[1]*t1;
+    M[0] = t2;
     M[1] = 0.0;
     M[2] = M[1];
     M[3] = p->m2;
@@ -202,9 +228,14 @@ static inline void rp_arm_gravity_terms(const rp_arm_real q[2], const rp_arm_par
 {
     const rp_arm_real c1 = rp_arm_cos(q[0]);
     const rp_arm_real s1 = rp_arm_sin(q[0]);
-    const rp_arm_real x0 = p->g*p->m2;
-    G[0] = c1*q[1]*x0 + c1*p->g*p->l1*p->m1;
-    G[1] = s1*x0;
+    const rp_arm_real t0 = -c1*p->g;
+    const rp_arm_real t1 = p->g*s1;
+    const rp_arm_real t2 = p->m1*t0;
+    const rp_arm_real t3 = p->m2*t0;
+    const rp_arm_real t4 = p->m2*t1;
+    const rp_arm_real t5 = -p->l1*t2 - q[1]*t3;
+    G[0] = t5;
+    G[1] = t4;
 }
 
 /* friction F(qd) = v qd + c sgn(qd).
@@ -223,7 +254,8 @@ static inline void rp_arm_friction_terms(const rp_arm_real qd[2], const rp_arm_p
  */
 static inline void rp_arm_coriolis_coefficients(const rp_arm_real q[2], const rp_arm_params *p, rp_arm_real B[2])
 {
-    B[0] = 2.0*p->m2*q[1];
+    const rp_arm_real t0 = 2.0*p->m2*q[1];
+    B[0] = t0;
     B[1] = 0.0;
 }
 
@@ -232,9 +264,10 @@ static inline void rp_arm_coriolis_coefficients(const rp_arm_real q[2], const rp
  */
 static inline void rp_arm_centrifugal_coefficients(const rp_arm_real q[2], const rp_arm_params *p, rp_arm_real C[4])
 {
+    const rp_arm_real t0 = -p->m2*q[1];
     C[0] = 0.0;
     C[1] = 0.0;
-    C[2] = -p->m2*q[1];
+    C[2] = t0;
     C[3] = 0.0;
 }
 
@@ -282,7 +315,10 @@ static inline void rp_arm_forward_kinematics(const rp_arm_real q[2], const rp_ar
  */
 static inline void rp_arm_kinetic_energy(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_params *p, rp_arm_real k[1])
 {
-    k[0] = 0.5*p->m2*qd[1]*qd[1] + 0.5*qd[0]*qd[0]*(p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1 + p->m2*q[1]*q[1]);
+    const rp_arm_real t0 = -p->l1*p->m1;
+    const rp_arm_real t1 = -p->m2*q[1];
+    const rp_arm_real t2 = p->Izz1 + p->Izz2 - p->l1*t0 - q[1]*t1;
+    k[0] = 0.5*p->m2*qd[1]*qd[1] + 0.5*t2*qd[0]*qd[0];
 }
 
 /* potential energy u = -sum m_i g^T P_Ci (reference 0).

@@ -126,10 +126,21 @@ def inverse_dynamics(q, qd, qdd, params=None):
     qdd2 = qdd[..., 1]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
-    x0 = c1*p_g
+    t0 = -c1*p_g
+    t1 = p_g*s1
+    x0 = -t0
+    t2 = -x0 - p_l1*qdd1
+    t3 = p_m1*t2
+    t4 = p_Izz1*qdd1
+    t5 = -x0 - q2*qdd1 - 2.0*qd1*qd2
+    t6 = qdd2 + t1 - q2*qd1*qd1
+    t7 = p_m2*t5
+    t8 = p_m2*t6
+    t9 = -p_Izz2*qdd1
+    t10 = t4 - t9 - p_l1*t3 - q2*t7
     tau = np.empty(shape + (2,))
-    tau[..., 0] = p_Izz1*qdd1 + p_Izz2*qdd1 - p_l1*p_m1*(-x0 - p_l1*qdd1) - p_m2*q2*(-x0 - q2*qdd1 - 2.0*qd1*qd2)
-    tau[..., 1] = p_m2*(qdd2 + p_g*s1 - q2*qd1*qd1)
+    tau[..., 0] = t10
+    tau[..., 1] = t8
     return tau
 
 
@@ -212,10 +223,22 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     qdd2 = qdd[..., 1]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
-    x0 = c1*p_g
+    t0 = -c1*p_g
+    t1 = p_g*s1
+    x0 = -t0
+    t2 = -x0 - p_l1*qdd1
+    t3 = p_m1*t2
+    t4 = p_Izz1*qdd1
+    t5 = -x0 - q2*qdd1 - 2.0*qd1*qd2
+    t6 = qdd2 + t1 - q2*qd1*qd1
+    t7 = p_m2*t5
+    t8 = p_m2*t6
+    t9 = -p_Izz2*qdd1
+    t10 = t4 - t9 - p_l1*t3 - q2*t7
+    t11 = -f_tip4 - f_tip0*q2
     tau = np.empty(shape + (2,))
-    tau[..., 0] = -f_tip4 + p_Izz1*qdd1 + p_Izz2*qdd1 - f_tip0*q2 - p_l1*p_m1*(-x0 - p_l1*qdd1) - p_m2*q2*(-x0 - q2*qdd1 - 2.0*qd1*qd2)
-    tau[..., 1] = f_tip2 + p_m2*(qdd2 + p_g*s1 - q2*qd1*qd1)
+    tau[..., 0] = t10 + t11
+    tau[..., 1] = f_tip2 + t8
     return tau
 
 
@@ -233,8 +256,11 @@ def mass_matrix(q, params=None):
     p_m1 = p['m1']
     p_m2 = p['m2']
     q2 = q[..., 1]
+    t0 = -p_l1*p_m1
+    t1 = -p_m2*q2
+    t2 = p_Izz1 + p_Izz2 - p_l1*t0 - q2*t1
     M = np.empty(shape + (2, 2))
-    M[..., 0, 0] = p_Izz1 + p_Izz2 + p_m1*p_l1*p_l1 + p_m2*q2*q2
+    M[..., 0, 0] = t2
     M[..., 0, 1] = 0.0
     M[..., 1, 0] = M[..., 0, 1]
     M[..., 1, 1] = p_m2
@@ -277,10 +303,15 @@ def gravity_terms(q, params=None):
     q2 = q[..., 1]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
-    x0 = p_g*p_m2
+    t0 = -c1*p_g
+    t1 = p_g*s1
+    t2 = p_m1*t0
+    t3 = p_m2*t0
+    t4 = p_m2*t1
+    t5 = -p_l1*t2 - q2*t3
     G = np.empty(shape + (2,))
-    G[..., 0] = c1*q2*x0 + c1*p_g*p_l1*p_m1
-    G[..., 1] = s1*x0
+    G[..., 0] = t5
+    G[..., 1] = t4
     return G
 
 
@@ -307,8 +338,9 @@ def coriolis_coefficients(q, params=None):
     p = _params(params)
     p_m2 = p['m2']
     q2 = q[..., 1]
+    t0 = 2.0*p_m2*q2
     B = np.empty(shape + (2, 1))
-    B[..., 0, 0] = 2.0*p_m2*q2
+    B[..., 0, 0] = t0
     B[..., 1, 0] = 0.0
     return B
 
@@ -323,10 +355,11 @@ def centrifugal_coefficients(q, params=None):
     p = _params(params)
     p_m2 = p['m2']
     q2 = q[..., 1]
+    t0 = -p_m2*q2
     C = np.empty(shape + (2, 2))
     C[..., 0, 0] = 0.0
     C[..., 0, 1] = 0.0
-    C[..., 1, 0] = -p_m2*q2
+    C[..., 1, 0] = t0
     C[..., 1, 1] = 0.0
     return C
 
@@ -402,8 +435,11 @@ def kinetic_energy(q, qd, params=None):
     q2 = q[..., 1]
     qd1 = qd[..., 0]
     qd2 = qd[..., 1]
+    t0 = -p_l1*p_m1
+    t1 = -p_m2*q2
+    t2 = p_Izz1 + p_Izz2 - p_l1*t0 - q2*t1
     k = np.empty(shape + (1,))
-    k[..., 0] = 0.5*p_m2*qd2*qd2 + 0.5*qd1*qd1*(p_Izz1 + p_Izz2 + p_m1*p_l1*p_l1 + p_m2*q2*q2)
+    k[..., 0] = 0.5*p_m2*qd2*qd2 + 0.5*t2*qd1*qd1
     return k[..., 0]
 
 

@@ -83,47 +83,95 @@ def _hoist_powers(expr: sp.Expr, new_symbol, hoisted: list, cache: dict) -> sp.E
     return expr.func(*args) if args != list(expr.args) else expr
 
 
-def build_program(outputs: Sequence[tuple[str, Sequence[sp.Expr]]], dof: int) -> Program:
-    """A straight-line program computing the named output arrays (flat, row-major)."""
-    names = [name for name, _ in outputs]
-    flat: list[sp.Expr] = [sp.sympify(e) for _, entries in outputs for e in entries]
-    # sines and cosines once each, named like the book
+def _trig_symbols(flat: Sequence[sp.Expr], dof: int) -> list[tuple[sp.Symbol, sp.Expr]]:
+    """A named local for every sine and cosine, in a deterministic order."""
     atoms: set[sp.Expr] = set()
     for e in flat:
         atoms |= e.atoms(sp.sin, sp.cos)
     used: set[str] = set()
     counter = iter(range(10**6))
-    trig: list[tuple[sp.Symbol, sp.Expr]] = []
-    trig_map: dict[sp.Expr, sp.Symbol] = {}
+    trig = []
     for atom in sorted(atoms, key=lambda a: (sp.default_sort_key(a.args[0]), type(a).__name__)):
-        name = _trig_name(type(atom).__name__, atom.args[0], dof, used, counter)
-        sym = sp.Symbol(name, real=True)
-        trig.append((sym, atom))
-        trig_map[atom] = sym
-    if trig_map:
+        trig.append((sp.Symbol(_trig_name(type(atom).__name__, atom.args[0], dof, used, counter), real=True), atom))
+    return trig
+
+
+def _needed(exprs: Sequence[sp.Expr], definitions: dict[sp.Symbol, sp.Expr]) -> set[sp.Symbol]:
+    """Temporaries the expressions depend on, directly or through other temporaries."""
+    need: set[sp.Symbol] = set()
+    stack = [x for e in exprs for x in e.free_symbols if x in definitions]
+    while stack:
+        x = stack.pop()
+        if x in need:
+            continue
+        need.add(x)
+        stack.extend(y for y in definitions[x].free_symbols if y in definitions)
+    return need
+
+
+def build_program(outputs: Sequence[tuple[str, Sequence[sp.Expr]]], dof: int,
+                  temporaries: Sequence[tuple[sp.Symbol, sp.Expr]] = ()) -> Program:
+    """A straight-line program computing the named output arrays (flat, row-major).
+
+    With ``temporaries`` (the Newton–Euler intermediates the outputs are written in), the
+    program keeps them as locals (``t0``, ``t1``, ...): dead ones are dropped and common
+    subexpressions eliminated across them and the outputs. Without, the outputs are explicit
+    expressions and CSE works on them alone.
+    """
+    names = [name for name, _ in outputs]
+    flat: list[sp.Expr] = [sp.sympify(e) for _, entries in outputs for e in entries]
+    definitions = dict(temporaries)
+    needed = _needed(flat, definitions) if definitions else set()
+    order = [sym for sym, _ in temporaries if sym in needed]
+    renamed = {sym: sp.Symbol(f"t{k}", real=True) for k, sym in enumerate(order)}
+    defs = [definitions[sym].xreplace(renamed) for sym in order]
+    flat = [e.xreplace(renamed) for e in flat] if renamed else flat
+    trig = _trig_symbols(defs + flat, dof)
+    if trig:
+        trig_map = {atom: sym for sym, atom in trig}
+        defs = [e.xreplace(trig_map) for e in defs]
         flat = [e.xreplace(trig_map) for e in flat]
-    # common subexpressions across every output
+    # common subexpressions across every intermediate and output
     gen = sp.numbered_symbols("x", real=True)
-    replacements, reduced = sp.cse(flat, symbols=gen, order="canonical")
+    replacements, reduced = sp.cse(defs + flat, symbols=gen, order="canonical" if not defs else "none")
+    reduced_defs, final = reduced[: len(defs)], reduced[len(defs):]
+    # order: each cse local right before its first use (its own inputs come earlier)
+    repl_index = {sym: k for k, (sym, _) in enumerate(replacements)}
+    emitted: set[sp.Symbol] = set()
+    sequence: list[tuple[sp.Symbol, sp.Expr]] = []
+
+    def emit_replacements(expr: sp.Expr) -> None:
+        for x in sorted((y for y in expr.free_symbols if y in repl_index and y not in emitted), key=repl_index.get):
+            if x in emitted:
+                continue
+            emit_replacements(replacements[repl_index[x]][1])
+            emitted.add(x)
+            sequence.append(replacements[repl_index[x]])
+
+    for sym, e in zip((renamed[s] for s in order), reduced_defs):
+        emit_replacements(e)
+        sequence.append((sym, e))
+    for e in final:
+        emit_replacements(e)
     # integer powers of compound bases: the base gets a local
     assignments: list[tuple[sp.Symbol, sp.Expr]] = []
     cache: dict[sp.Expr, sp.Symbol] = {}
     new_symbol = lambda: next(gen)  # noqa: E731
-    for sym, e in replacements:
+    for sym, e in sequence:
         hoisted: list = []
         e = _hoist_powers(e, new_symbol, hoisted, cache)
         assignments.extend(hoisted)
         assignments.append((sym, e))
-    final = []
-    for e in reduced:
+    out = []
+    for e in final:
         hoisted = []
         e = _hoist_powers(e, new_symbol, hoisted, cache)
         assignments.extend(hoisted)
-        final.append(e)
+        out.append(e)
     # regroup the flat outputs by array
     grouped, k = [], 0
     for name, entries in outputs:
-        grouped.append((name, tuple(final[k : k + len(entries)])))
+        grouped.append((name, tuple(out[k : k + len(entries)])))
         k += len(entries)
     assert [g[0] for g in grouped] == names
     return Program(assignments=tuple(trig) + tuple(assignments), outputs=tuple(grouped))

@@ -109,9 +109,12 @@ def function_specs(dyn: Dynamics) -> list[FunctionSpec]:
     n = dyn.dof
     npairs = n * (n - 1) // 2
     X = dyn.expand  # temporaries → expressions (identity for Lagrange)
+    temporaries = dyn.temporaries
+    small = n <= 3  # small enough to also try fully expanded and canonical forms
 
     def entries(m) -> list[sp.Expr]:
-        return [X(e) for e in sp.Matrix(m)]
+        """Raw entries: expressions over the Newton–Euler temporaries."""
+        return list(sp.Matrix(m))
 
     q, qd, qdd = Array("q", n), Array("qd", n), Array("qdd", n)
     raw = dyn.raw
@@ -123,8 +126,13 @@ def function_specs(dyn: Dynamics) -> list[FunctionSpec]:
     def spec(name, summary, equation, inputs, outs, arrays, local_names=(), alternatives=(), **kw) -> FunctionSpec:
         """A spec whose program is the cheapest of the given output forms."""
         best = None
-        for candidate in (outs, *alternatives):
-            program = build_program([(a.name, e) for a, e in zip(arrays, candidate)], n)
+        programs = [lambda: build_program([(a.name, e) for a, e in zip(arrays, outs)], n, temporaries)]
+        if small and temporaries:
+            programs.append(lambda: build_program([(a.name, [X(x) for x in e]) for a, e in zip(arrays, outs)], n))
+        for candidate in alternatives:
+            programs.append(lambda c=candidate: build_program([(a.name, e) for a, e in zip(arrays, c)], n))
+        for make in programs:
+            program = make()
             cost = _total(program.ops())
             if best is None or cost < best[0]:
                 best = (cost, program)
@@ -165,7 +173,7 @@ def function_specs(dyn: Dynamics) -> list[FunctionSpec]:
     qdv = sp.Matrix(dyn.qd)
     k_raw = (qdv.T * M_raw * qdv)[0] / 2
     specs += [
-        spec("kinetic_energy", "kinetic energy k = 1/2 qd^T M(q) qd", "(6.69)-(6.71)", [q, qd], [[X(k_raw)]], [Array("k", 1)],
+        spec("kinetic_energy", "kinetic energy k = 1/2 qd^T M(q) qd", "(6.69)-(6.71)", [q, qd], [[k_raw]], [Array("k", 1)],
              scalar=True, alternatives=alt(sp.Matrix([dyn.kinetic_energy]) if tidy else None)),
         spec("potential_energy", "potential energy u = -sum m_i g^T P_Ci (reference 0)", "(6.73)-(6.74)", [q], [[dyn.energies[1]]], [Array("u", 1)],
              scalar=True, alternatives=alt(sp.Matrix([dyn.potential_energy]) if tidy else None)),
@@ -181,10 +189,10 @@ def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array) -> Funct
     n = dyn.dof
     raw = dyn.raw
     h = sp.Matrix(raw["V"]) + sp.Matrix(raw["G"]) + sp.Matrix(raw["F"])
-    candidates = [[_upper(sp.Matrix(n, n, entries(raw["M"]))), entries(h)]]
+    programs = [build_program([("M", _upper(sp.Matrix(n, n, entries(raw["M"])))), ("h", entries(h))], n, dyn.temporaries)]
     if n <= 3:  # canonical forms, when cheaper
-        candidates.append([_upper(dyn.M), list((sp.Matrix(dyn.V) + sp.Matrix(dyn.G) + sp.Matrix(dyn.F)).applyfunc(dyn.tidy))])
-    programs = [build_program([("M", c[0]), ("h", c[1])], n) for c in candidates]
+        canonical = list((sp.Matrix(dyn.V) + sp.Matrix(dyn.G) + sp.Matrix(dyn.F)).applyfunc(dyn.tidy))
+        programs.append(build_program([("M", _upper(dyn.M)), ("h", canonical)], n))
     program = min(programs, key=lambda p: _total(p.ops()))
     m = [[sp.Symbol(f"_M{min(i, j)}_{max(i, j)}", real=True) for j in range(n)] for i in range(n)]
     hs = [sp.Symbol(f"_h{i}", real=True) for i in range(n)]
@@ -265,7 +273,7 @@ def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[
     }
     for fname, summary, eq, inputs, attr, shape in names:
         locs = [Array(lname, *sp.Matrix(m).shape, lname in ("J", "M", "B", "C", "H")) for lname, m in needs[attr]]
-        program = build_program([(lname, entries(m)) for lname, m in needs[attr]], n)
+        program = build_program([(lname, entries(m)) for lname, m in needs[attr]], n, dyn.temporaries)
         out.append(FunctionSpec(fname, summary + " (numeric solve)", eq, tuple(inputs), (Array(attr, *shape, shape[1] != 1 or attr in ("Mx", "Cx", "Bx")),), program,
                                 locals=tuple(locs), status=True, post=attr))
     return out
