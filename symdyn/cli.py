@@ -170,7 +170,9 @@ def count(file: str, method: str) -> None:
 @click.argument("file", type=click.Path(dir_okay=True, path_type=str))
 @click.option("--states", default=20, show_default=True, type=click.IntRange(1, 100000), help="Random states to test.")
 @click.option("--seed", default=0, show_default=True, type=int, help="Seed of the random states.")
-def check(file: str, states: int, seed: int) -> None:
+@click.option("--against", default="numeric", show_default=True, type=click.Choice(["numeric", "pinocchio"]),
+              help="Reference: symdyn's numeric Newton-Euler, or Pinocchio (needs the verify extra).")
+def check(file: str, states: int, seed: int, against: str) -> None:
     """Prove Newton-Euler = Lagrange, emit, compile and run every function of robot FILE.
 
     Every C and numpy function is compared with the independent numeric Newton-Euler at
@@ -179,7 +181,12 @@ def check(file: str, states: int, seed: int) -> None:
     from .verify.check import TOLERANCE, check_robot
 
     robot = _load(file, False)
-    result = check_robot(robot, states=states, seed=seed, echo=click.echo)
+    if against == "pinocchio":
+        try:
+            import pinocchio  # noqa: F401
+        except ImportError:
+            raise SymdynError(None, "--against", "pinocchio is not installed: pip install 'symdyn[verify]'") from None
+    result = check_robot(robot, states=states, seed=seed, echo=click.echo, against=against)
     click.echo(f"{'function':<36} {'C':>10} {'numpy':>10}")
     for name, row in result.errors.items():
         cols = ["skipped" if row[k] is None else f"{row[k]:.2e}" for k in ("c", "python")]
@@ -310,6 +317,29 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg
 
         plot_simulation(Path(plot_path), result, deg=deg, revolute=list(revolute), title=f"{robot.name}: {method}, dt = {dt:g} s")
         click.echo(f"wrote {plot_path}")
+
+
+@cli.command("import-urdf")
+@click.argument("urdf", type=click.Path(dir_okay=False, path_type=str))
+@click.option("--base", default=None, help="Base link (default: the root link).")
+@click.option("--tip", default=None, help="Tip link (default: the end of the unique chain of moving joints).")
+@click.option("-o", "--output", "out", default=None, type=click.Path(dir_okay=False, path_type=str), help="Write robots/NAME.yaml (default: stdout).")
+@click.option("--symbolic", is_flag=True, help="Masses, centres of mass and inertias as declared symbolic parameters.")
+@click.option("--name", default=None, help="Robot name (default: the URDF's, made a C identifier).")
+def import_urdf_command(urdf: str, base: str | None, tip: str | None, out: str | None, symbolic: bool, name: str | None) -> None:
+    """Import the serial chain of a URDF as a symdyn description (convention: urdf)."""
+    from .codegen.files import write_atomic
+    from .importers.urdf import import_urdf
+
+    text, warnings = import_urdf(urdf, base=base, tip=tip, symbolic=symbolic, name=name)
+    for w in warnings:
+        click.echo(f"{urdf}: warning: {w}", err=True)
+    load_robot(text)  # the importer's output is always a valid description
+    if out is None:
+        click.echo(text, nl=False)
+    else:
+        write_atomic(Path(out), text)
+        click.echo(f"wrote {out}")
 
 
 def main() -> None:

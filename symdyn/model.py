@@ -16,10 +16,10 @@ import sympy as sp
 from . import symbols as S
 from .errors import SymdynWarning
 
-__all__ = ["Parameter", "DH", "Friction", "Link", "Tool", "Task", "Robot", "JOINT_TYPES", "CONVENTIONS", "TASK_COMPONENTS"]
+__all__ = ["Parameter", "DH", "Origin", "Limits", "Friction", "Link", "Tool", "Task", "Robot", "JOINT_TYPES", "CONVENTIONS", "TASK_COMPONENTS"]
 
 JOINT_TYPES = ("revolute", "prismatic")
-CONVENTIONS = ("modified_dh", "standard_dh")
+CONVENTIONS = ("modified_dh", "standard_dh", "urdf")
 TASK_COMPONENTS = ("vx", "vy", "vz", "wx", "wy", "wz")
 PARAMETER_KINDS = ("constant", "runtime", "symbolic")
 
@@ -67,6 +67,25 @@ class DH:
 
 
 @dataclass(frozen=True)
+class Origin:
+    """A frame relative to another, URDF style: translation xyz, then fixed-axis roll–pitch–yaw
+    (R = Rz(yaw) Ry(pitch) Rx(roll))."""
+
+    xyz: tuple[sp.Expr, sp.Expr, sp.Expr] = (sp.S.Zero, sp.S.Zero, sp.S.Zero)
+    rpy: tuple[sp.Expr, sp.Expr, sp.Expr] = (sp.S.Zero, sp.S.Zero, sp.S.Zero)
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Joint limits carried over from URDF (informational: not used by the dynamics)."""
+
+    lower: float | None = None
+    upper: float | None = None
+    velocity: float | None = None
+    effort: float | None = None
+
+
+@dataclass(frozen=True)
 class Friction:
     """tau_f = viscous * qd + coulomb * sign(qd)  (6.110–6.112)."""
 
@@ -82,16 +101,22 @@ class Link:
     inertia: 3×3 inertia tensor about the centre of mass, axes parallel to
         frame {i}; off-diagonal elements are tensor elements (``ixy`` =
         −Craig's product of inertia I_xy of 6.17).
+    dh: the DH row (modified_dh, standard_dh); origin and axis (urdf): the joint
+        frame in the previous link frame and the unit joint axis in it; the link
+        frame {i} is the joint frame moved by the joint.
     """
 
     index: int
     name: str
     joint: str
-    dh: DH
+    dh: DH | None
     mass: sp.Expr
     com: sp.ImmutableMatrix
     inertia: sp.ImmutableMatrix
     friction: Friction = field(default_factory=Friction)
+    origin: Origin | None = None
+    axis: tuple[sp.Expr, sp.Expr, sp.Expr] | None = None
+    limits: Limits | None = None
 
     @property
     def revolute(self) -> bool:
@@ -104,9 +129,11 @@ class Link:
 
 @dataclass(frozen=True)
 class Tool:
-    """Frame {n+1} (the tool) relative to frame {n}, in the robot's convention."""
+    """Frame {n+1} (the tool) relative to frame {n}, in the robot's convention
+    (a DH row, or an Origin for urdf)."""
 
-    dh: DH = field(default_factory=DH)
+    dh: DH | None = field(default_factory=DH)
+    origin: Origin | None = None
 
 
 @dataclass(frozen=True)

@@ -59,12 +59,12 @@ def test_c_functions_match_sympy_and_numeric_newton_euler(name):
         (out,), status = lib.call(spec.name, inputs, params)
         assert np.all(status == 0), spec.name
         ref = CHK.reference(r, values, spec.name, inputs)
-        tol = 1e-9 if spec.name in ("cartesian_velocity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients") else 1e-12
+        tol = 1e-9 if spec.name.startswith("cartesian_") else 1e-12  # J^-1: conditioning, finite-difference Jdot
         assert CHK.relative_error(out.reshape(ref.shape), ref) < tol, spec.name
         m = symbolic(d, spec.name)
         if m is not None:
             want = evaluate_matrix(sp.Matrix(m), sym_values(d, values, inputs, count))
-            assert CHK.relative_error(out.reshape(want.shape), want) < 1e-12, spec.name
+            assert CHK.relative_error(out.reshape(want.shape), want) < tol, spec.name
 
 
 @pytest.mark.parametrize("name", ["planar_2r", "rp_arm", "spatial_4dof", "one_link"])

@@ -31,7 +31,7 @@ def test_numpy_functions_single_and_batched(name):
         out_shape = () if spec.scalar else spec.outputs[0].shape
         assert batch.shape == (count, *out_shape), spec.name
         ref = CHK.reference(r, values, spec.name, inputs)
-        tol = 1e-9 if spec.name in ("cartesian_velocity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients") else 1e-12
+        tol = 1e-9 if spec.name.startswith("cartesian_") else 1e-12
         assert CHK.relative_error(batch.reshape(ref.shape), ref) < tol, spec.name
         single = fn(*[a[0] for a in args], params=params)
         if spec.status:

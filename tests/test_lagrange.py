@@ -25,6 +25,22 @@ def test_newton_euler_equals_lagrange_symbolically(name):
 
 
 @pytest.mark.parametrize("name", LARGE)
+def test_newton_euler_equals_numeric_lagrange_twin(name):
+    from symdyn.verify import numeric_lagrange as NL
+    from conftest import twin
+
+    ne = dynamics(name)
+    values = parameter_values(robot(name))
+    chain = twin(name, values)
+    q, qd, qdd = random_states(ne.dof, 20, seed=12)
+    tau = ev(ne, ne.tau, values, q, qd, qdd)[..., 0]
+    want = np.array([NL.inverse_dynamics(chain, a, b, c) for a, b, c in zip(q, qd, qdd)])
+    assert rel_err(tau, want) < 1e-10
+    M = ev(ne, ne.M, values, q)
+    assert rel_err(M, np.array([NL.mass_matrix(chain, a).real for a in q])) < 1e-12
+
+
+@pytest.mark.parametrize("name", ["spatial_4dof"])
 def test_newton_euler_equals_lagrange_numerically(name):
     ne, la = dynamics(name), dynamics(name, "lagrange")
     values = parameter_values(robot(name))

@@ -18,7 +18,7 @@ import sympy as sp
 
 from .. import symbols as S
 from ..errors import SymdynError, SymdynWarning
-from ..model import DH, Friction, Link, Parameter, Robot, Task, Tool
+from ..model import DH, Friction, Limits, Link, Origin, Parameter, Robot, Task, Tool
 from . import inertia as inertia_lib
 from . import schema as K
 from .expressions import ExpressionError, number_to_sympy, parse_expression
@@ -101,6 +101,7 @@ class _Loader:
         self.params: list[Parameter] = []
         self.values: dict[sp.Symbol, sp.Expr] = {}  # constants and runtime defaults
         self.angle_unit = "rad"
+        self.convention = "modified_dh"
 
     # -- reporting ----------------------------------------------------------
     def error(self, path: str, message: str) -> SymdynError:
@@ -169,6 +170,7 @@ class _Loader:
         convention = top.get("convention", "modified_dh")
         if convention not in K.CONVENTIONS:
             raise self.error("convention", f"unknown convention {_kind(convention)} (allowed: {', '.join(K.CONVENTIONS)})")
+        self.convention = convention
         if "units" in top:
             units = self.mapping(top["units"], "units", K.UNITS_KEYS)
             self.angle_unit = units.get("angle", "rad")
@@ -284,14 +286,27 @@ class _Loader:
 
     def link(self, item: Any, i: int) -> Link:
         path = f"links[{i}]"
-        item = self.mapping(item, path, K.LINK_KEYS, K.LINK_REQUIRED, what="a mapping of link fields")
+        urdf = self.convention == "urdf"
+        if isinstance(item, Mapping):
+            for key in item:
+                if urdf and key in K.DH_KEYS:
+                    raise self.error(f"{path}.{key}", f"unknown key {key!r}: convention urdf places joints with origin and axis")
+                if not urdf and key in ("origin", "axis"):
+                    raise self.error(f"{path}.{key}", f"unknown key {key!r}: only convention urdf has origin and axis (this file uses {self.convention})")
+        item = self.mapping(item, path, K.URDF_LINK_KEYS if urdf else K.LINK_KEYS, K.LINK_REQUIRED, what="a mapping of link fields")
         name = item.get("name", f"link{i + 1}")
         if not isinstance(name, str) or not K.LINK_NAME_RE.match(name):
             raise self.error(f"{path}.name", f"invalid link name {_kind(name)} (letters, digits, '_', '-', '.')")
         joint = item["joint"]
         if joint not in K.JOINT_TYPES:
             raise self.error(f"{path}.joint", f"unknown joint type {_kind(joint)} (allowed: {', '.join(K.JOINT_TYPES)})")
-        dh = self.dh(item, path)
+        dh = origin = axis = None
+        if urdf:
+            origin = self.origin(item.get("origin"), f"{path}.origin")
+            axis = self.axis(item.get("axis", [0, 0, 1]), f"{path}.axis")
+        else:
+            dh = self.dh(item, path)
+        limits = self.limits(item["limits"], f"{path}.limits") if item.get("limits") is not None else None
         mass = self.expr(item["mass"], f"{path}.mass")
         m = self.numeric(mass)
         if m is not None and not m > 0:
@@ -308,7 +323,46 @@ class _Loader:
                 v = self.numeric(getattr(friction, k))
                 if v is not None and v < 0:
                     raise self.error(f"{path}.friction.{k}", f"friction coefficient must be non-negative, got {v:g}")
-        return Link(index=i + 1, name=name, joint=joint, dh=dh, mass=mass, com=com, inertia=inertia, friction=friction)
+        return Link(index=i + 1, name=name, joint=joint, dh=dh, mass=mass, com=com, inertia=inertia, friction=friction,
+                    origin=origin, axis=axis, limits=limits)
+
+    def origin(self, block: Any, path: str) -> Origin:
+        """{xyz: [x, y, z], rpy: [roll, pitch, yaw]} (URDF semantics), both optional."""
+        if block is None:
+            return Origin()
+        block = self.mapping(block, path, K.ORIGIN_KEYS, what="a mapping {xyz: [x, y, z], rpy: [r, p, y]}")
+        xyz = tuple(self.vector3(block["xyz"], f"{path}.xyz")) if "xyz" in block else Origin().xyz
+        for k, v in enumerate(xyz):
+            self.check_length(v, f"{path}.xyz[{k}]")
+        rpy = Origin().rpy
+        if "rpy" in block:
+            raw = block["rpy"]
+            rpy = tuple(self.angle(v, raw[k], f"{path}.rpy[{k}]") for k, v in enumerate(self.vector3(raw, f"{path}.rpy")))
+        return Origin(xyz=xyz, rpy=rpy)
+
+    def axis(self, raw: Any, path: str) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+        """The joint axis, normalised; an error when it is zero."""
+        v = self.vector3(raw, path)
+        norm2 = sum(c**2 for c in v)
+        x = self.numeric(norm2)
+        if x is not None and not x > 1e-24:
+            raise self.error(path, "joint axis must not be zero")
+        if norm2 == 1:
+            return tuple(v)
+        norm = sp.sqrt(norm2)
+        return tuple(c / norm for c in v)
+
+    def limits(self, block: Any, path: str) -> Limits:
+        block = self.mapping(block, path, K.LIMIT_KEYS)
+        values = {}
+        for k in block:
+            x = self.numeric(self.expr(block[k], f"{path}.{k}"))
+            if x is None:
+                raise self.error(f"{path}.{k}", "limits must be numeric")
+            values[k] = x
+        if values.get("lower") is not None and values.get("upper") is not None and values["lower"] > values["upper"]:
+            raise self.error(path, f"lower limit {values['lower']:g} is above the upper limit {values['upper']:g}")
+        return Limits(**values)
 
     def dh(self, item: Mapping, path: str) -> DH:
         values = {}
@@ -393,6 +447,8 @@ class _Loader:
 
     # -- tool and task ------------------------------------------------------
     def tool(self, block: Any) -> Tool:
+        if self.convention == "urdf":
+            return Tool(dh=None, origin=self.origin(block, "tool"))
         block = self.mapping(block, "tool", K.TOOL_KEYS, what="a mapping of alpha, a, d, theta")
         return Tool(self.dh(block, "tool"))
 

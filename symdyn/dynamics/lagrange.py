@@ -20,7 +20,7 @@ from typing import Callable, Mapping
 import sympy as sp
 
 from .. import symbols as S
-from ..kinematics.transforms import dh_modified, dh_standard, position, rotation
+from ..kinematics.transforms import axis_rotation, dh_modified, dh_standard, origin, position, rotation, trans
 from ..model import Robot
 
 __all__ = ["LagrangeTerms", "lagrange", "link_frames"]
@@ -39,10 +39,18 @@ class LagrangeTerms:
 
 
 def link_frames(robot: Robot, values: Mapping[sp.Symbol, sp.Expr]) -> list[sp.Matrix]:
-    """^0T_i of each link frame {i} from the DH rows, joint variables added."""
+    """^0T_i of each link frame {i} from the DH rows (or URDF origins and axes), joint variables added."""
     make = dh_modified if robot.convention == "modified_dh" else dh_standard
     out, T = [], sp.eye(4)
     for link in robot.links:
+        if robot.convention == "urdf":  # {i} = {i-1} · origin · Rot(axis, q) or Trans(axis q)
+            axis = [sp.sympify(c).xreplace(values) for c in link.axis]
+            place = origin([sp.sympify(c).xreplace(values) for c in link.origin.xyz], [sp.sympify(c).xreplace(values) for c in link.origin.rpy])
+            qi = S.q(link.index)
+            motion = axis_rotation(axis, qi) if link.revolute else trans(*(c * qi for c in axis))
+            T = T * place * motion
+            out.append(T)
+            continue
         dh = link.dh
         alpha, a, d, theta = (sp.sympify(x).xreplace(values) for x in (dh.alpha, dh.a, dh.d, dh.theta))
         qi = S.q(link.index)
@@ -61,8 +69,11 @@ def lagrange(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], simplify: Callab
     q, qd, qdd = S.joint_symbols(n)
     frames = link_frames(robot, values)
     frames = [T.applyfunc(simplify) for T in frames]
-    # joint axes in {0}: Z_i (modified DH) or z_{i-1} (standard DH)
-    if robot.convention == "modified_dh":
+    # joint axes in {0}: Z_i (modified DH), z_{i-1} (standard DH), R_0i axis_i (urdf)
+    if robot.convention == "urdf":
+        axes = [(rotation(T) * sp.Matrix([sp.sympify(c).xreplace(values) for c in link.axis])).applyfunc(simplify)
+                for T, link in zip(frames, robot.links)]
+    elif robot.convention == "modified_dh":
         axes = [T[:3, 2] for T in frames]
     else:
         axes = [sp.Matrix([0, 0, 1])] + [T[:3, 2] for T in frames[:-1]]

@@ -9,6 +9,9 @@ unchanged whatever the description's convention:
 * standard DH: {i'} = {i-1} Rz(theta_i) Tz(d_i) (joint i moves about z_{i-1})
   and the link frame is {i} = {i'} Tx(a_i) Rx(alpha_i) ("post" offset), so
   T_{(i-1)',i'} = Tx(a_{i-1}) Rx(alpha_{i-1}) · Rz(theta_i) Tz(d_i).
+* urdf: the joint frame is the link's <origin> in the previous link frame,
+  turned by a constant rotation A that takes Z onto the joint axis; the link
+  frame is {i} = {i'} Aᵀ, so that {i} = {i-1} · origin · Rot(axis, q).
 
 Each link's centre of mass and inertia tensor are re-expressed in {i'}.
 The joint variable is added to theta (revolute) or d (prismatic).
@@ -23,7 +26,7 @@ import sympy as sp
 
 from .. import symbols as S
 from ..model import Robot
-from .transforms import dh_modified, dh_standard, position, rot_x, rot_z, rotation, trans
+from .transforms import align_z, dh_modified, dh_standard, origin, position, rot_x, rot_z, rotation, trans
 
 __all__ = ["JointFrame", "Chain", "chain_of"]
 
@@ -130,12 +133,19 @@ def chain_of(robot: Robot, values: Mapping[sp.Symbol, sp.Expr] | None = None) ->
     n = robot.dof
     prev_post = sp.eye(4)
     for link in robot.links:
-        dh = link.dh
-        alpha, a, d, theta = v(dh.alpha), v(dh.a), v(dh.d), v(dh.theta)
-        if robot.convention == "modified_dh":
+        if robot.convention == "urdf":
+            A = align_z([v(c) for c in link.axis])
+            pre = prev_post * origin([v(c) for c in link.origin.xyz], [v(c) for c in link.origin.rpy]) * A
+            post = A.T
+            theta = d = sp.S.Zero
+        elif robot.convention == "modified_dh":
+            dh = link.dh
+            alpha, a, d, theta = v(dh.alpha), v(dh.a), v(dh.d), v(dh.theta)
             pre = rot_x(alpha) * trans(a, 0, 0)
             post = sp.eye(4)
         elif robot.convention == "standard_dh":
+            dh = link.dh
+            alpha, a, d, theta = v(dh.alpha), v(dh.a), v(dh.d), v(dh.theta)
             pre = prev_post
             post = trans(a, 0, 0) * rot_x(alpha)
         else:  # pragma: no cover - the loader only admits the conventions above
@@ -159,7 +169,10 @@ def chain_of(robot: Robot, values: Mapping[sp.Symbol, sp.Expr] | None = None) ->
             )
         )
         prev_post = post
-    if robot.tool is not None:
+    if robot.tool is not None and robot.tool.origin is not None:
+        o = robot.tool.origin
+        tool_dh = origin([v(c) for c in o.xyz], [v(c) for c in o.rpy])
+    elif robot.tool is not None:
         t = robot.tool.dh
         make = dh_modified if robot.convention == "modified_dh" else dh_standard
         tool_dh = make(v(t.alpha), v(t.a), v(t.d), v(t.theta))

@@ -273,8 +273,10 @@ class CheckResult:
 TOLERANCE = 1e-9
 
 
-def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s: None, workdir: Path | None = None) -> CheckResult:
-    """Both methods agree; every emitted C and numpy function matches the numeric Newton–Euler."""
+def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s: None, workdir: Path | None = None,
+                against: str = "numeric") -> CheckResult:
+    """Both methods agree; every emitted C and numpy function matches the numeric Newton–Euler
+    (``against="numeric"``) or Pinocchio where it has the quantity (``against="pinocchio"``)."""
     import tempfile
 
     from ..codegen.emit import build
@@ -286,24 +288,27 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
     n = robot.dof
     inputs = random_inputs(n, states, seed)
     ne = derive(robot)
-    la = derive(robot, method="lagrange", cartesian=False)
     if n <= 3:
+        la = derive(robot, method="lagrange", cartesian=False)
         for attr in ("tau", "M", "V", "G", "F"):
             a, b = getattr(ne, attr), getattr(la, attr)
             if not all(is_zero(x - y) for x, y in zip(a, b)):
                 raise AssertionError(f"Newton-Euler and Lagrange differ in {attr}")
         how = "symbolically (tau, M, V, G, F)"
-    else:
+    else:  # the symbolic Lagrange derivation is slow above 3 dof: the Lagrange twin is evaluated numerically
+        from . import numeric_lagrange as NL
+
         bind = dict(values)
         for syms, key in ((ne.q, "q"), (ne.qd, "qd"), (ne.qdd, "qdd")):
             for i, s in enumerate(syms):
                 bind[s] = inputs[key][:, i]
-        worst = 0.0
-        for attr in ("tau", "M", "V", "G"):
-            worst = max(worst, relative_error(evaluate_matrix(getattr(ne, attr), bind), evaluate_matrix(getattr(la, attr), bind)))
+        tau_ne = evaluate_matrix(ne.tau, bind)[..., 0]
+        chain = numeric_chain(robot, values)
+        tau_la = np.array([NL.inverse_dynamics(chain, a, b, c) for a, b, c in zip(inputs["q"], inputs["qd"], inputs["qdd"])])
+        worst = relative_error(tau_ne, tau_la)
         if worst > 1e-10:
             raise AssertionError(f"Newton-Euler and Lagrange differ numerically (relative {worst:.3g})")
-        how = f"numerically at {states} states (largest relative difference {worst:.2g})"
+        how = f"numerically at {states} states (Lagrange twin, complex-step derivatives; largest relative difference {worst:.2g})"
     echo(f"{robot.name}: Newton-Euler = Lagrange {how}")
     gen = build(robot)
     tmp = Path(tempfile.mkdtemp(prefix="symdyn-check-")) if workdir is None else workdir
@@ -320,8 +325,20 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
     module = load_module(module_path)
     pvals = {p.name: values[p.symbol] for p in robot.parameters if p.kind != "constant"}
     errors = {}
+    pin_twin = pin_names = None
+    if against == "pinocchio":
+        from . import pinocchio_twin as PT
+
+        pin_twin = PT.twin(robot, values)
+        pin_names = set(PT.functions(pin_twin))
+        import pinocchio
+
+        echo(f"{robot.name}: references from Pinocchio {pinocchio.__version__} where it has the quantity, else the numeric Newton-Euler")
     for spec in gen.specs:
-        ref = reference(robot, values, spec.name, inputs)
+        if pin_twin is not None and spec.name in pin_names:
+            ref = PT.reference(robot, values, spec.name, inputs, twin_=pin_twin)
+        else:
+            ref = reference(robot, values, spec.name, inputs)
         row = {"c": None, "python": None}
         if lib is not None:
             outs, _ = lib.call(spec.name, inputs, lib.params(robot, values))

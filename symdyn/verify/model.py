@@ -36,24 +36,33 @@ def _f(e, values) -> float:
 def numeric_chain(robot: Robot, values: Mapping[sp.Symbol, float]) -> NumericChain:
     """NumericChain of ``robot`` with all parameters given by ``values`` (symbol -> float)."""
     links = []
+    urdf = robot.convention == "urdf"
     for link in robot.links:
         dh = link.dh
+        extra = {}
+        if urdf:
+            extra = {"xyz": tuple(_f(c, values) for c in link.origin.xyz), "rpy": tuple(_f(c, values) for c in link.origin.rpy),
+                     "axis": tuple(_f(c, values) for c in link.axis)}
         links.append(
             NumericLink(
                 joint=link.joint,
-                alpha=_f(dh.alpha, values),
-                a=_f(dh.a, values),
-                d=_f(dh.d, values),
-                theta=_f(dh.theta, values),
+                alpha=0.0 if urdf else _f(dh.alpha, values),
+                a=0.0 if urdf else _f(dh.a, values),
+                d=0.0 if urdf else _f(dh.d, values),
+                theta=0.0 if urdf else _f(dh.theta, values),
                 mass=_f(link.mass, values),
                 com=np.array([_f(c, values) for c in link.com]),
                 inertia=np.array([[_f(link.inertia[i, j], values) for j in range(3)] for i in range(3)]),
                 viscous=_f(link.friction.viscous, values),
                 coulomb=_f(link.friction.coulomb, values),
+                **extra,
             )
         )
     tool = None
-    if robot.tool is not None:
+    if robot.tool is not None and robot.tool.origin is not None:
+        o = robot.tool.origin
+        tool = tuple(_f(x, values) for x in (*o.xyz, *o.rpy))
+    elif robot.tool is not None:
         t = robot.tool.dh
         tool = tuple(_f(x, values) for x in (t.alpha, t.a, t.d, t.theta))
     return NumericChain(

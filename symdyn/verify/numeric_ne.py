@@ -35,8 +35,13 @@ __all__ = [
 ]
 
 _JOINTS = ("revolute", "prismatic")
-_CONVENTIONS = ("modified_dh", "standard_dh")
+_CONVENTIONS = ("modified_dh", "standard_dh", "urdf")
 _Z = np.array([0.0, 0.0, 1.0])
+
+
+def _axis(chain, i):
+    """Joint i's axis in its (joint) frame: Z for DH chains, the given axis for urdf."""
+    return np.array(chain.links[i].axis) if chain.convention == "urdf" else _Z
 
 
 def _finite_array(x, shape, what):
@@ -73,8 +78,20 @@ class NumericLink:
     inertia: np.ndarray
     viscous: float = 0.0
     coulomb: float = 0.0
+    xyz: tuple | None = None   # urdf: joint origin translation in the previous link frame
+    rpy: tuple | None = None   # urdf: joint origin roll-pitch-yaw (R = Rz(y) Ry(p) Rx(r))
+    axis: tuple | None = None  # urdf: joint axis in the joint frame (normalised here)
 
     def __post_init__(self):
+        if self.xyz is not None or self.rpy is not None or self.axis is not None:
+            xyz = _finite_array(self.xyz if self.xyz is not None else (0, 0, 0), (3,), "xyz")
+            rpy = _finite_array(self.rpy if self.rpy is not None else (0, 0, 0), (3,), "rpy")
+            axis = np.array(_finite_array(self.axis if self.axis is not None else (0, 0, 1), (3,), "axis"))
+            if np.linalg.norm(axis) < 1e-12:
+                raise ValueError("axis must not be zero")
+            object.__setattr__(self, "xyz", tuple(xyz))
+            object.__setattr__(self, "rpy", tuple(rpy))
+            object.__setattr__(self, "axis", tuple(axis / np.linalg.norm(axis)))
         if self.joint not in _JOINTS:
             raise ValueError(f"joint must be one of {_JOINTS}, got {self.joint!r}")
         for name in ("alpha", "a", "d", "theta", "mass", "viscous", "coulomb"):
@@ -92,7 +109,8 @@ class NumericLink:
 class NumericChain:
     """Serial chain: convention ("modified_dh" | "standard_dh"), links (n NumericLink),
     gravity (3,) gravity vector in {0} (m/s^2), tool (alpha, a, d, theta) of the tool
-    frame {n+1} relative to {n} in the same convention (None = identity)."""
+    frame {n+1} relative to {n} in the same convention (None = identity). For "urdf" each
+    link gives xyz, rpy and axis, and the tool is (x, y, z, roll, pitch, yaw)."""
 
     convention: str
     links: tuple[NumericLink, ...]
@@ -108,7 +126,8 @@ class NumericChain:
         object.__setattr__(self, "links", links)
         object.__setattr__(self, "gravity", _finite_array(self.gravity, (3,), "gravity"))
         if self.tool is not None:
-            object.__setattr__(self, "tool", tuple(float(v) for v in _finite_array(self.tool, (4,), "tool")))
+            size = 6 if self.convention == "urdf" else 4
+            object.__setattr__(self, "tool", tuple(float(v) for v in _finite_array(self.tool, (size,), "tool")))
 
 
 # ----------------------------------------------------------------------------- kinematics
@@ -120,6 +139,22 @@ def _rx(al):
 def _rz(th):
     c, s = np.cos(th), np.sin(th)
     return np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
+
+
+def _rot(axis, angle):
+    """(4,4) rotation by angle about a unit axis (Rodrigues)."""
+    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    t = np.eye(4)
+    t[:3, :3] = np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * k @ k
+    return t
+
+
+def _urdf_origin(xyz, rpy):
+    """(4,4) URDF origin: translation, then R = Rz(yaw) Ry(pitch) Rx(roll)."""
+    r, p, y = rpy
+    t = _rot((0, 0, 1), y) @ _rot((0, 1, 0), p) @ _rot((1, 0, 0), r)
+    t[:3, 3] = xyz
+    return t
 
 
 def _trans(x, y, z):
@@ -136,8 +171,8 @@ def _dh(convention, alpha, a, d, theta):
 
 
 def _post(chain, i):
-    """(4,4) constant transform from joint frame {i'} to link frame {i} (identity for modified DH)."""
-    if chain.convention == "modified_dh":
+    """(4,4) constant transform from joint frame {i'} to link frame {i} (identity for modified DH and urdf)."""
+    if chain.convention in ("modified_dh", "urdf"):
         return np.eye(4)
     lk = chain.links[i]
     return _trans(lk.a, 0, 0) @ _rx(lk.alpha)
@@ -151,6 +186,11 @@ def _joint_steps(chain, q):
     """List of n (4,4) transforms T_{(i-1)', i'}(q) between consecutive joint frames ({0'} = {0})."""
     steps = []
     for i, lk in enumerate(chain.links):
+        if chain.convention == "urdf":  # {i} = {i-1} origin Rot(axis, q) (or Trans(axis q))
+            axis = np.array(lk.axis)
+            motion = _rot(axis, q[i]) if lk.joint == "revolute" else _trans(*(axis * q[i]))
+            steps.append(_urdf_origin(lk.xyz, lk.rpy) @ motion)
+            continue
         qr, qp = (q[i], 0.0) if lk.joint == "revolute" else (0.0, q[i])
         if chain.convention == "modified_dh":
             pre = _rx(lk.alpha) @ _trans(lk.a, 0, 0)
@@ -162,7 +202,12 @@ def _joint_steps(chain, q):
 
 def _tool_step(chain):
     """(4,4) transform of the tool frame in the last joint frame {n'}."""
-    tool = np.eye(4) if chain.tool is None else _dh(chain.convention, *chain.tool)
+    if chain.tool is None:
+        tool = np.eye(4)
+    elif chain.convention == "urdf":
+        tool = _urdf_origin(chain.tool[:3], chain.tool[3:])
+    else:
+        tool = _dh(chain.convention, *chain.tool)
     return _post(chain, len(chain.links) - 1) @ tool
 
 
@@ -209,7 +254,7 @@ def jacobian(chain, q, frame="tool"):
     p_tool = tt[:3, 3]
     jac = np.zeros((6, len(chain.links)))
     for i, (lk, t) in enumerate(zip(chain.links, frames)):
-        z, o = t[:3, 2], t[:3, 3]          # joint axis (Z of {i'}) and a point on it, in {0}
+        z, o = t[:3, :3] @ _axis(chain, i), t[:3, 3]   # joint axis and a point on it, in {0}
         if lk.joint == "revolute":
             jac[:3, i], jac[3:, i] = np.cross(z, p_tool - o), z
         else:
@@ -232,12 +277,14 @@ def _outward(chain, q, qd, qdd, vd0):
         rt, p = step[:3, :3].T, step[:3, 3]                # {i'}_R_{(i-1)'} and (i-1)'P_{i'}
         vd_new = rt @ (np.cross(wd, p) + np.cross(w, np.cross(w, p)) + vd)   # (6.47) / (6.34)
         if chain.links[i].joint == "revolute":
-            w_new = rt @ w + qd[i] * _Z                                          # (6.45)
-            wd_new = rt @ wd + np.cross(rt @ w, qd[i] * _Z) + qdd[i] * _Z       # (6.46)
+            z = _axis(chain, i)
+            w_new = rt @ w + qd[i] * z                                           # (6.45)
+            wd_new = rt @ wd + np.cross(rt @ w, qd[i] * z) + qdd[i] * z          # (6.46)
         else:
             w_new = rt @ w                                                       # (6.31), no joint term
             wd_new = rt @ wd                                                     # (6.33)
-            vd_new = vd_new + 2.0 * np.cross(w_new, qd[i] * _Z) + qdd[i] * _Z  # (6.35)
+            z = _axis(chain, i)
+            vd_new = vd_new + 2.0 * np.cross(w_new, qd[i] * z) + qdd[i] * z     # (6.35)
         w, wd, vd = w_new, wd_new, vd_new
         vcd = np.cross(wd, pc) + np.cross(w, np.cross(w, pc)) + vd              # (6.48)
         out.append((w, wd, vd, vcd, m * vcd, ic @ wd + np.cross(w, ic @ w)))     # (6.49), (6.50)
@@ -272,7 +319,8 @@ def inverse_dynamics(chain, q, qd, qdd, f_tip=None, *, gravity=True, friction=Tr
         rf = r @ f
         nn = big_n + r @ nn + np.cross(pc, big_f) + np.cross(p, rf)            # (6.52)
         f = rf + big_f                                                           # (6.51)
-        tau[i] = nn @ _Z if chain.links[i].joint == "revolute" else f @ _Z     # (6.53) / (6.44)
+        z = _axis(chain, i)
+        tau[i] = nn @ z if chain.links[i].joint == "revolute" else f @ z       # (6.53) / (6.44)
     if friction:
         tau = tau + friction_terms(chain, qd)                                    # (6.114)
     return tau
@@ -341,9 +389,9 @@ def kinetic_energy(chain, q, qd):
         v = rt @ (v + np.cross(w, p))                  # origin velocity (ch. 5 propagation)
         w = rt @ w
         if chain.links[i].joint == "revolute":
-            w = w + qd[i] * _Z                          # cf. (6.31)
+            w = w + qd[i] * _axis(chain, i)             # cf. (6.31)
         else:
-            v = v + qd[i] * _Z                          # sliding joint adds d_dot Z
+            v = v + qd[i] * _axis(chain, i)             # sliding joint adds d_dot Z
         vc = v + np.cross(w, pc)
         k += 0.5 * m * vc @ vc + 0.5 * w @ ic @ w                                # (6.69)
     return float(k)

@@ -1,0 +1,1 @@
+"""Importers of other robot formats into symdyn descriptions."""

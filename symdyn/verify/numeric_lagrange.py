@@ -1,0 +1,154 @@
+"""The Lagrangian formulation (6.69–6.77) evaluated numerically, as a second independent path.
+
+M(Θ) = Σ m_i J_viᵀ J_vi + J_ωiᵀ (⁰R_i I_i ⁰R_iᵀ) J_ωi from the geometric Jacobians of the
+centres of mass (link frames straight from the DH rows or URDF origins), so that
+k = ½ Θ̇ᵀ M Θ̇ (6.71); u = −Σ m_i gᵀ ⁰P_Ci (6.73). The derivatives the Euler–Lagrange
+equations need, ∂M/∂Θ and ∂u/∂Θ, are taken by the complex step (exact to rounding):
+f'(x) = Im f(x + ih)/h. Then, with the Christoffel symbols Γ_ijk,
+
+    τ_k = Σ_j M_kj Θ̈_j + Σ_ij Γ_ijk Θ̇_i Θ̇_j + ∂u/∂Θ_k + F_k            (6.76–6.77, 6.114)
+
+Used where the symbolic Lagrange derivation is too slow (above 3 dof).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .numeric_ne import NumericChain
+
+__all__ = ["mass_matrix", "potential_energy", "christoffel", "inverse_dynamics", "gravity_terms", "velocity_terms"]
+
+_H = 1e-30
+
+
+def _rx(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1]], dtype=complex)
+
+
+def _rz(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]], dtype=complex)
+
+
+def _tr(x, y, z):
+    t = np.eye(4, dtype=complex)
+    t[:3, 3] = (x, y, z)
+    return t
+
+
+def _rot(axis, angle):
+    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]], dtype=complex)
+    t = np.eye(4, dtype=complex)
+    t[:3, :3] = np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * k @ k
+    return t
+
+
+def _origin(xyz, rpy):
+    r, p, y = rpy
+    t = _rot((0, 0, 1), y) @ _rot((0, 1, 0), p) @ _rot((1, 0, 0), r)
+    t[:3, 3] = xyz
+    return t
+
+
+def _frames(chain: NumericChain, q):
+    """(link frames ⁰T_i, joint axes in {0}, a point on each axis) for complex q."""
+    T = np.eye(4, dtype=complex)
+    frames, axes, points = [], [], []
+    for i, lk in enumerate(chain.links):
+        rev = lk.joint == "revolute"
+        if chain.convention == "urdf":
+            T = T @ _origin(lk.xyz, lk.rpy)
+            a = np.array(lk.axis)
+            axes.append(T[:3, :3] @ a)
+            points.append(T[:3, 3].copy())
+            T = T @ (_rot(a, q[i]) if rev else _tr(*(a * q[i])))
+        elif chain.convention == "modified_dh":
+            T = T @ _rx(lk.alpha) @ _tr(lk.a, 0, 0) @ _rz(lk.theta + (q[i] if rev else 0)) @ _tr(0, 0, lk.d + (0 if rev else q[i]))
+            axes.append(T[:3, 2].copy())
+            points.append(T[:3, 3].copy())
+        else:  # standard DH: joint i moves about z_{i-1}
+            axes.append(T[:3, 2].copy())
+            points.append(T[:3, 3].copy())
+            T = T @ _rz(lk.theta + (q[i] if rev else 0)) @ _tr(0, 0, lk.d + (0 if rev else q[i])) @ _tr(lk.a, 0, 0) @ _rx(lk.alpha)
+        frames.append(T)
+    return frames, axes, points
+
+
+def mass_matrix(chain: NumericChain, q) -> np.ndarray:
+    """M(Θ) (n×n) as the quadratic form of the kinetic energy (6.69–6.71); complex q allowed."""
+    q = np.asarray(q, dtype=complex)
+    n = len(chain.links)
+    frames, axes, points = _frames(chain, q)
+    M = np.zeros((n, n), dtype=complex)
+    for i, (lk, T) in enumerate(zip(chain.links, frames)):
+        R = T[:3, :3]
+        pc = R @ lk.com + T[:3, 3]
+        Jv = np.zeros((3, n), dtype=complex)
+        Jw = np.zeros((3, n), dtype=complex)
+        for j in range(i + 1):
+            if chain.links[j].joint == "revolute":
+                Jv[:, j] = np.cross(axes[j], pc - points[j])
+                Jw[:, j] = axes[j]
+            else:
+                Jv[:, j] = axes[j]
+        M += lk.mass * Jv.T @ Jv + Jw.T @ (R @ lk.inertia @ R.T) @ Jw
+    return M
+
+
+def potential_energy(chain: NumericChain, q) -> complex:
+    """u(Θ) = −Σ m_i ⁰gᵀ ⁰P_Ci (6.73); complex q allowed."""
+    q = np.asarray(q, dtype=complex)
+    frames, _, _ = _frames(chain, q)
+    return -sum(lk.mass * chain.gravity @ (T[:3, :3] @ lk.com + T[:3, 3]) for lk, T in zip(chain.links, frames))
+
+
+def _dM(chain, q):
+    n = len(q)
+    out = []
+    for k in range(n):
+        dq = np.array(q, dtype=complex)
+        dq[k] += 1j * _H
+        out.append(mass_matrix(chain, dq).imag / _H)
+    return out  # out[k] = ∂M/∂q_k
+
+
+def christoffel(chain: NumericChain, q) -> np.ndarray:
+    """Γ[i, j, k] = ½(∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k)."""
+    dM = _dM(chain, q)
+    n = len(q)
+    G = np.zeros((n, n, n))
+    for i in range(n):
+        for j in range(n):
+            for k in range(n):
+                G[i, j, k] = 0.5 * (dM[i][k, j] + dM[j][k, i] - dM[k][i, j])
+    return G
+
+
+def gravity_terms(chain: NumericChain, q) -> np.ndarray:
+    """G = ∂u/∂Θ (complex step)."""
+    n = len(q)
+    out = np.zeros(n)
+    for k in range(n):
+        dq = np.array(q, dtype=complex)
+        dq[k] += 1j * _H
+        out[k] = potential_energy(chain, dq).imag / _H
+    return out
+
+
+def velocity_terms(chain: NumericChain, q, qd) -> np.ndarray:
+    """V_k = Σ_ij Γ_ijk q̇_i q̇_j."""
+    qd = np.asarray(qd, dtype=float)
+    return np.einsum("ijk,i,j->k", christoffel(chain, q), qd, qd)
+
+
+def inverse_dynamics(chain: NumericChain, q, qd, qdd, *, friction: bool = True) -> np.ndarray:
+    """τ by the Euler–Lagrange equations (6.77), plus friction (6.114)."""
+    q, qd, qdd = (np.asarray(x, dtype=float) for x in (q, qd, qdd))
+    tau = mass_matrix(chain, q).real @ qdd + velocity_terms(chain, q, qd) + gravity_terms(chain, q)
+    if friction:
+        v = np.array([lk.viscous for lk in chain.links])
+        c = np.array([lk.coulomb for lk in chain.links])
+        tau = tau + v * qd + c * np.sign(qd)
+    return tau

@@ -1,0 +1,576 @@
+"""Pinocchio twins of symdyn robots, and Pinocchio references for every emitted function.
+
+Pinocchio (the ``pin`` package, ``import pinocchio``) is the reference rigid-body library of
+the field; it is an optional dependency (the ``verify`` extra). This module imports it only
+inside its functions, so ``import symdyn.verify.pinocchio_twin`` works without it.
+
+A *twin* is a ``pinocchio.Model`` built joint by joint from a robot's description rows
+(DH rows, or URDF-style origins), **not** from symdyn's kinematics modules, so that it is
+an independent check of them:
+
+* ``modified_dh`` (Craig 3.4): the Pinocchio joint frame of joint i is Craig's link frame
+  {i}. Its placement in joint frame i-1 is ``Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)``
+  with the *constant* offsets theta_i, d_i; the joint variable is added by the joint
+  itself (``JointModelRZ`` rotates about Z after the placement, ``JointModelPZ``
+  translates along Z, and Rz, Tz commute). The link's centre of mass and inertia are
+  given in {i} and used as they are.
+* ``standard_dh``: joint i moves about/along z_{i-1}, so the Pinocchio joint frame of
+  joint i is {i'} = {i-1} Rz(theta_i) Tz(d_i) (attached to link i, Z on joint i's axis),
+  and the link frame is {i} = {i'} Tx(a_i) Rx(alpha_i). The placement of joint i in
+  joint frame i-1 is therefore ``Tx(a_{i-1}) Rx(alpha_{i-1}) Rz(theta_i) Tz(d_i)`` (for
+  i = 1 just ``Rz(theta_1) Tz(d_1)``), and the centre of mass and inertia of link i are
+  re-expressed from {i} into {i'}: ``c' = R c + p``, ``I' = R I R^T`` with
+  ``(R, p) = Tx(a_i) Rx(alpha_i)``.
+* ``urdf`` (joint placements given as ``origin: {xyz, rpy}`` and a unit ``axis``): the
+  joint frame of joint i is placed by ``origin`` in the link frame of joint i-1 and moves
+  about/along ``axis`` (``JointModelRevoluteUnaligned``/``JointModelPrismaticUnaligned``);
+  the link frame is the moving joint frame, as in URDF and Pinocchio.
+
+The tool frame {n+1} (frame {n} when the robot has none) is added as an ``OP_FRAME``
+named ``"tool"`` on the last joint; every link frame {i} is added as an ``OP_FRAME``
+named ``"link<i>"``. Gravity is ``model.gravity.linear`` = the robot's gravity vector in
+{0} (numeric). Joint friction is not part of Pinocchio's dynamics (``rnea`` ignores
+``model.damping``/``model.friction``): :func:`friction_torque` computes symdyn's
+``viscous * qd + coulomb * sign(qd)`` so that it can be added by hand.
+
+:func:`reference` gives, for every function symdyn emits, the value computed with
+Pinocchio's algorithms (``rnea``, ``crba``, ``aba``, ``computeGeneralizedGravity``,
+``computeCoriolisMatrix``, ``getFrameJacobian``, ...), with the signature of
+:func:`symdyn.verify.check.reference`, so that generated code can be checked against
+Pinocchio in the same way as against the numeric Newton–Euler.
+
+:func:`urdf_model` loads a URDF with ``pinocchio.buildModelFromUrdf`` (optionally
+dropping links, e.g. the Panda's hand), and :func:`example_robot_data_urdf` finds the
+URDF files of the ``example-robot-data`` package (UR5, Panda).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Mapping, Sequence
+
+import numpy as np
+import sympy as sp
+
+from ..model import Robot
+
+__all__ = [
+    "PinocchioTwin", "twin", "twin_model", "friction_torque", "reference", "functions",
+    "urdf_model", "example_robot_data_dir", "example_robot_data_urdf", "ur5_urdf_model",
+    "panda_arm_urdf_model", "PANDA_HAND_LINKS", "TOOL_FRAME",
+]
+
+TOOL_FRAME = "tool"
+#: Links of example-robot-data's panda.urdf beyond the flange (panda_link8): the Franka hand.
+PANDA_HAND_LINKS = ("panda_hand", "panda_hand_tcp", "panda_leftfinger", "panda_rightfinger")
+_ROWS = {"vx": 0, "vy": 1, "vz": 2, "wx": 3, "wy": 4, "wz": 5}
+
+
+def _pin():
+    try:
+        import pinocchio
+    except ImportError as exc:  # pragma: no cover - depends on the environment
+        raise ImportError("symdyn.verify.pinocchio_twin needs Pinocchio: pip install pin (the 'verify' extra)") from exc
+    return pinocchio
+
+
+# -- numbers ---------------------------------------------------------------------------------------
+
+
+def _values(robot: Robot, values=None, overrides=None) -> dict:
+    if values is None:
+        from .model import parameter_values
+
+        return parameter_values(robot, overrides)
+    return dict(values)
+
+
+def _f(expr, values) -> float:
+    v = sp.sympify(sp.sympify(expr).xreplace(values))
+    if not v.is_number:
+        raise KeyError(f"no value for {sorted(map(str, v.free_symbols))} in {expr}")
+    return float(v)
+
+
+def _rx(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def _ry(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def _rz(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _T(R=None, p=None) -> np.ndarray:
+    T = np.eye(4)
+    if R is not None:
+        T[:3, :3] = R
+    if p is not None:
+        T[:3, 3] = p
+    return T
+
+
+def _Rx(a):
+    return _T(R=_rx(a))
+
+
+def _Rz(a):
+    return _T(R=_rz(a))
+
+
+def _Tx(a):
+    return _T(p=[a, 0.0, 0.0])
+
+
+def _Tz(d):
+    return _T(p=[0.0, 0.0, d])
+
+
+def _dh(row, values):
+    """(alpha, a, d, theta) of a DH row as floats."""
+    return tuple(_f(getattr(row, k), values) for k in ("alpha", "a", "d", "theta"))
+
+
+def _origin(origin, values) -> np.ndarray:
+    """URDF origin: translation xyz, rotation Rz(yaw) Ry(pitch) Rx(roll)."""
+    xyz = [_f(x, values) for x in origin.xyz]
+    r, p, y = (_f(x, values) for x in origin.rpy)
+    return _T(R=_rz(y) @ _ry(p) @ _rx(r), p=xyz)
+
+
+def _se3(T):
+    pin = _pin()
+    return pin.SE3(np.array(T[:3, :3]), np.array(T[:3, 3]))
+
+
+# -- the twin --------------------------------------------------------------------------------------
+
+
+@dataclass
+class PinocchioTwin:
+    """A Pinocchio model of a symdyn robot.
+
+    model: the ``pinocchio.Model`` (one joint per link, in order; nq = nv = n);
+    data: a ``pinocchio.Data`` for it; tool: frame id of the tool frame;
+    links: frame ids of the link frames {1}..{n}; task_frame: "tool" | "base" | None;
+    task_rows: rows (of linear-then-angular) of the task components;
+    viscous, coulomb: friction coefficients per joint (not in the Pinocchio model).
+    """
+
+    model: object
+    data: object
+    tool: int
+    links: tuple[int, ...]
+    task_frame: str | None
+    task_rows: tuple[int, ...]
+    viscous: np.ndarray
+    coulomb: np.ndarray
+
+    @property
+    def dof(self) -> int:
+        return self.model.nv
+
+    @classmethod
+    def from_model(cls, model, tool: str | int, robot: Robot | None = None, values: Mapping[sp.Symbol, float] | None = None) -> "PinocchioTwin":
+        """Wrap any Pinocchio model (e.g. from :func:`urdf_model`) with the tool frame ``tool``
+        (name or id) so that :func:`reference` can use it; the task and the friction are
+        taken from ``robot`` (with parameter ``values``) when given, else none."""
+        tool_id = model.getFrameId(tool) if isinstance(tool, str) else int(tool)
+        if tool_id >= len(model.frames):
+            raise KeyError(f"no frame {tool!r} in the model")
+        n = model.nv
+        viscous = coulomb = np.zeros(n)
+        task_frame, rows = None, ()
+        if robot is not None:
+            if robot.dof != n:
+                raise ValueError(f"{robot.name} has {robot.dof} joints, the model {n}")
+            values = _values(robot, values)
+            viscous = np.array([_f(link.friction.viscous, values) for link in robot.links], float)
+            coulomb = np.array([_f(link.friction.coulomb, values) for link in robot.links], float)
+            if robot.task is not None:
+                task_frame, rows = robot.task.frame, tuple(_ROWS[c] for c in robot.task.components)
+        return cls(model=model, data=model.createData(), tool=tool_id, links=(), task_frame=task_frame,
+                   task_rows=rows, viscous=viscous, coulomb=coulomb)
+
+    def friction(self, qd) -> np.ndarray:
+        """symdyn's friction torque viscous*qd + coulomb*sign(qd) (6.110-6.112)."""
+        qd = np.asarray(qd, float)
+        return self.viscous * qd + self.coulomb * np.sign(qd)
+
+
+def twin_model(robot: Robot, values: Mapping[sp.Symbol, float] | None = None, *, overrides: Mapping[str, float] | None = None):
+    """``(pinocchio.Model, tool frame id)`` of ``robot`` (see the module docstring).
+
+    values: every parameter's value (symbol -> float), e.g. from
+    :func:`symdyn.verify.model.parameter_values` or :func:`symdyn.verify.check.check_values`;
+    without it the robot's defaults are used, with ``overrides`` (name -> float), which
+    symbolic parameters need.
+    """
+    t = twin(robot, values, overrides=overrides)
+    return t.model, t.tool
+
+
+def _link_placements(robot: Robot, values) -> tuple[list[np.ndarray], list[np.ndarray], np.ndarray]:
+    """Placements of each joint frame in the previous joint frame, of each link frame {i} in
+    its joint frame, and of the tool frame in the last joint frame (4x4 arrays)."""
+    conv = robot.convention
+    joint_in_parent, link_in_joint = [], []
+    if conv == "modified_dh":
+        for link in robot.links:
+            alpha, a, d, theta = _dh(link.dh, values)
+            joint_in_parent.append(_Rx(alpha) @ _Tx(a) @ _Rz(theta) @ _Tz(d))
+            link_in_joint.append(np.eye(4))
+        tool = np.eye(4)
+        if robot.tool is not None:
+            alpha, a, d, theta = _dh(robot.tool.dh, values)
+            tool = _Rx(alpha) @ _Tx(a) @ _Rz(theta) @ _Tz(d)
+    elif conv == "standard_dh":
+        post = np.eye(4)  # {i-1} in {(i-1)'}: Tx(a_{i-1}) Rx(alpha_{i-1}); identity for {0}
+        for link in robot.links:
+            alpha, a, d, theta = _dh(link.dh, values)
+            joint_in_parent.append(post @ _Rz(theta) @ _Tz(d))
+            post = _Tx(a) @ _Rx(alpha)
+            link_in_joint.append(post)
+        tool = post.copy()
+        if robot.tool is not None:
+            alpha, a, d, theta = _dh(robot.tool.dh, values)
+            tool = post @ _Rz(theta) @ _Tz(d) @ _Tx(a) @ _Rx(alpha)
+    elif conv == "urdf":
+        for link in robot.links:
+            joint_in_parent.append(_origin(link.origin, values))
+            link_in_joint.append(np.eye(4))
+        tool = np.eye(4)
+        if robot.tool is not None and getattr(robot.tool, "origin", None) is not None:
+            tool = _origin(robot.tool.origin, values)
+    else:
+        raise ValueError(f"unsupported convention {conv!r}")
+    return joint_in_parent, link_in_joint, tool
+
+
+def _joint_model(robot: Robot, link, values):
+    pin = _pin()
+    if robot.convention == "urdf":
+        axis = np.array([_f(x, values) for x in link.axis], float)
+        axis = axis / np.linalg.norm(axis)
+        for k, e in enumerate(np.eye(3)):
+            if np.array_equal(axis, e):
+                return (pin.JointModelRX, pin.JointModelRY, pin.JointModelRZ)[k]() if link.revolute else (pin.JointModelPX, pin.JointModelPY, pin.JointModelPZ)[k]()
+        return pin.JointModelRevoluteUnaligned(axis) if link.revolute else pin.JointModelPrismaticUnaligned(axis)
+    return pin.JointModelRZ() if link.revolute else pin.JointModelPZ()
+
+
+def twin(robot: Robot, values: Mapping[sp.Symbol, float] | None = None, *, overrides: Mapping[str, float] | None = None) -> PinocchioTwin:
+    """A :class:`PinocchioTwin` of ``robot`` with parameter ``values`` (see :func:`twin_model`)."""
+    pin = _pin()
+    values = _values(robot, values, overrides)
+    joint_in_parent, link_in_joint, tool = _link_placements(robot, values)
+    model = pin.Model()
+    model.name = robot.name
+    parent = 0
+    link_frames = []
+    for i, (link, placement, post) in enumerate(zip(robot.links, joint_in_parent, link_in_joint), start=1):
+        jid = model.addJoint(parent, _joint_model(robot, link, values), _se3(placement), f"joint{i}")
+        m = _f(link.mass, values)
+        com = np.array([_f(c, values) for c in link.com], float)
+        inertia = np.array([[_f(link.inertia[r, c], values) for c in range(3)] for r in range(3)], float)
+        R, p = post[:3, :3], post[:3, 3]
+        model.appendBodyToJoint(jid, pin.Inertia(m, R @ com + p, R @ inertia @ R.T), pin.SE3.Identity())
+        link_frames.append(model.addFrame(pin.Frame(f"link{i}", jid, _se3(post), pin.FrameType.OP_FRAME), False))
+        parent = jid
+    tool_id = model.addFrame(pin.Frame(TOOL_FRAME, parent, _se3(tool), pin.FrameType.OP_FRAME), False)
+    model.gravity.linear = np.array([_f(g, values) for g in robot.gravity], float)
+    task = robot.task
+    return PinocchioTwin(
+        model=model,
+        data=model.createData(),
+        tool=tool_id,
+        links=tuple(link_frames),
+        task_frame=task.frame if task else None,
+        task_rows=tuple(_ROWS[c] for c in task.components) if task else (),
+        viscous=np.array([_f(link.friction.viscous, values) for link in robot.links], float),
+        coulomb=np.array([_f(link.friction.coulomb, values) for link in robot.links], float),
+    )
+
+
+def friction_torque(robot: Robot, values: Mapping[sp.Symbol, float], qd) -> np.ndarray:
+    """symdyn's joint friction viscous*qd + coulomb*sign(qd) (Pinocchio's dynamics have none)."""
+    v = np.array([_f(link.friction.viscous, values) for link in robot.links], float)
+    c = np.array([_f(link.friction.coulomb, values) for link in robot.links], float)
+    qd = np.asarray(qd, float)
+    return v * qd + c * np.sign(qd)
+
+
+# -- references ------------------------------------------------------------------------------------
+
+
+def _velocity_pairs(n):
+    """(i, j), i < j, in the column order of B (6.63): (1,2), (1,3), ..., (n-1,n)."""
+    return [(i, j) for i in range(n) for j in range(i + 1, n)]
+
+
+class _Algorithms:
+    """Pinocchio evaluations for one twin (each at one state)."""
+
+    def __init__(self, t: PinocchioTwin):
+        self.t, self.pin = t, _pin()
+        self.m, self.d = t.model, t.data
+        self.n = t.model.nv
+
+    def tau(self, q, qd, qdd, f_tip=None):
+        pin = self.pin
+        if f_tip is None:
+            tau = pin.rnea(self.m, self.d, q, qd, qdd)
+        else:
+            # the end effector applies (f, moment) at the tool-frame origin, in tool-frame
+            # axes, on the environment: the environment applies the opposite on the last body
+            frame = self.m.frames[self.t.tool]
+            wrench = frame.placement.act(pin.Force(-np.asarray(f_tip[:3], float), -np.asarray(f_tip[3:], float)))
+            fext = [pin.Force.Zero() for _ in range(self.m.njoints)]
+            fext[frame.parentJoint] = wrench
+            tau = pin.rnea(self.m, self.d, q, qd, qdd, fext)
+        return np.array(tau) + self.t.friction(qd)
+
+    def M(self, q):
+        M = np.array(self.pin.crba(self.m, self.d, q))
+        return np.triu(M) + np.triu(M, 1).T  # crba fills the upper triangle
+
+    def G(self, q):
+        return np.array(self.pin.computeGeneralizedGravity(self.m, self.d, q))
+
+    def V(self, q, qd):
+        return np.array(self.pin.rnea(self.m, self.d, q, qd, np.zeros(self.n))) - self.G(q)
+
+    def Cm(self, q, qd):
+        return np.array(self.pin.computeCoriolisMatrix(self.m, self.d, q, qd))
+
+    def C(self, q):
+        eye = np.eye(self.n)
+        return np.column_stack([self.V(q, eye[j]) for j in range(self.n)]) if self.n else np.zeros((0, 0))
+
+    def B(self, q):
+        eye, n = np.eye(self.n), self.n
+        cols = [self.V(q, eye[i] + eye[j]) - self.V(q, eye[i]) - self.V(q, eye[j]) for i, j in _velocity_pairs(n)]
+        return np.column_stack(cols) if cols else np.zeros((n, 0))
+
+    def fd(self, q, qd, tau):
+        return np.array(self.pin.aba(self.m, self.d, q, qd, np.asarray(tau, float) - self.t.friction(qd)))
+
+    def fk(self, q):
+        self.pin.framesForwardKinematics(self.m, self.d, q)
+        return np.array(self.d.oMf[self.t.tool].homogeneous)
+
+    def _ref_frame(self):
+        pin = self.pin
+        return pin.ReferenceFrame.LOCAL if self.t.task_frame == "tool" else pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+    def J6(self, q):
+        """6 x n frame Jacobian of the tool, rows linear then angular, in the task frame."""
+        pin = self.pin
+        pin.computeJointJacobians(self.m, self.d, q)
+        pin.updateFramePlacements(self.m, self.d)
+        return np.array(pin.getFrameJacobian(self.m, self.d, self.t.tool, self._ref_frame()))
+
+    def J(self, q):
+        return self.J6(q)[list(self.t.task_rows)]
+
+    def Jdot_qd(self, q, qd):
+        """d/dt (J(q(t))) qd of the task Jacobian (rows of the task, in the task frame)."""
+        pin = self.pin
+        pin.computeJointJacobiansTimeVariation(self.m, self.d, q, qd)
+        pin.updateFramePlacements(self.m, self.d)
+        dJ = np.array(pin.getFrameJacobianTimeVariation(self.m, self.d, self.t.tool, self._ref_frame()))
+        return (dJ @ qd)[list(self.t.task_rows)]
+
+    def kinetic(self, q, qd):
+        return float(self.pin.computeKineticEnergy(self.m, self.d, q, qd))
+
+    def potential(self, q):
+        return float(self.pin.computePotentialEnergy(self.m, self.d, q))
+
+    def cartesian(self, q, qd, what):
+        n = self.n
+        Jq = self.J(q)
+        if abs(np.linalg.det(Jq)) < 1e-9:
+            size = {"Mx": (n, n), "Vx": (n,), "Gx": (n,), "Bx": (n, len(_velocity_pairs(n))), "Cx": (n, n)}[what]
+            return np.full(size, np.nan)
+        Ji = np.linalg.inv(Jq)
+        M = self.M(q)
+        if what == "Mx":
+            return Ji.T @ M @ Ji
+        if what == "Gx":
+            return Ji.T @ self.G(q)
+
+        def W(v):  # Jᵀ Vx at rates v, quadratic in v (6.99)
+            return self.V(q, v) - M @ Ji @ self.Jdot_qd(q, v)
+
+        if what == "Vx":
+            return Ji.T @ W(qd)
+        # Bx, Cx are the joint-space coefficients of (6.105): Jᵀ Vx = Bx[Θ̇Θ̇] + Cx[Θ̇²]
+        eye = np.eye(n)
+        if what == "Cx":
+            return np.column_stack([W(eye[j]) for j in range(n)])
+        return np.column_stack([W(eye[i] + eye[j]) - W(eye[i]) - W(eye[j]) for i, j in _velocity_pairs(n)])
+
+
+def functions(t: PinocchioTwin) -> dict:
+    """Emitted function name -> callable(k-th state of ``inputs``) factory; see :func:`reference`."""
+    A = _Algorithms(t)
+    table = {
+        "inverse_dynamics": lambda s: A.tau(s["q"], s["qd"], s["qdd"]),
+        "inverse_dynamics_wrench": lambda s: A.tau(s["q"], s["qd"], s["qdd"], s["f_tip"]),
+        "forward_dynamics": lambda s: A.fd(s["q"], s["qd"], s["tau"]),
+        "mass_matrix": lambda s: A.M(s["q"]),
+        "velocity_terms": lambda s: A.V(s["q"], s["qd"]),
+        "gravity_terms": lambda s: A.G(s["q"]),
+        "friction_terms": lambda s: t.friction(s["qd"]),
+        "coriolis_coefficients": lambda s: A.B(s["q"]),
+        "centrifugal_coefficients": lambda s: A.C(s["q"]),
+        "coriolis_matrix": lambda s: A.Cm(s["q"], s["qd"]),
+        "forward_kinematics": lambda s: A.fk(s["q"]),
+        "kinetic_energy": lambda s: A.kinetic(s["q"], s["qd"]),
+        "potential_energy": lambda s: A.potential(s["q"]),
+    }
+    if t.task_frame is not None:
+        table.update({
+            "jacobian": lambda s: A.J(s["q"]),
+            "cartesian_mass_matrix": lambda s: A.cartesian(s["q"], s["qd"], "Mx"),
+            "cartesian_velocity_terms": lambda s: A.cartesian(s["q"], s["qd"], "Vx"),
+            "cartesian_gravity_terms": lambda s: A.cartesian(s["q"], s["qd"], "Gx"),
+            "cartesian_coriolis_coefficients": lambda s: A.cartesian(s["q"], s["qd"], "Bx"),
+            "cartesian_centrifugal_coefficients": lambda s: A.cartesian(s["q"], s["qd"], "Cx"),
+        })
+    return table
+
+
+def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs: Mapping[str, np.ndarray], *, twin_: PinocchioTwin | None = None) -> np.ndarray:
+    """Pinocchio's value of emitted function ``name`` at every state of ``inputs``.
+
+    Same signature and result shapes as :func:`symdyn.verify.check.reference`: ``inputs``
+    holds arrays ``q``, ``qd``, ``qdd``, ``tau`` (count, n) and ``f_tip`` (count, 6), as made
+    by :func:`symdyn.verify.check.random_inputs`; the result has shape (count, ...).
+    Friction is added by hand (``inverse_dynamics``) or subtracted from tau
+    (``forward_dynamics``). The Cartesian functions are composed from Pinocchio's mass
+    matrix, velocity and gravity terms, task Jacobian and its time variation as
+    (6.99) and (6.105) (Bx, Cx are the coefficients of Jᵀ Vx, as symdyn emits them); at a
+    singular Jacobian (|det J| < 1e-9) they are NaN.
+    """
+    t = twin_ or twin(robot, values)
+    table = functions(t)
+    if name not in table:
+        raise KeyError(f"no Pinocchio reference for {name!r}")
+    fn = table[name]
+    return np.array([fn({key: np.asarray(arr[k], float) for key, arr in inputs.items()}) for k in range(len(inputs["q"]))])
+
+
+# -- URDF ------------------------------------------------------------------------------------------
+
+
+def example_robot_data_dir() -> Path:
+    """The ``robots`` folder of the example-robot-data package (pip ``example-robot-data``,
+    installed by the ``pin`` wheels' cmeel prefix), or ``$EXAMPLE_ROBOT_DATA_DIR``."""
+    env = os.environ.get("EXAMPLE_ROBOT_DATA_DIR")
+    candidates = [Path(env)] if env else []
+    try:
+        from importlib.metadata import distribution
+
+        dist = distribution("example-robot-data")
+        candidates.append(Path(dist.locate_file("cmeel.prefix/share/example-robot-data/robots")))
+    except Exception:  # noqa: BLE001 - not installed as a distribution
+        pass
+    try:  # older packaging: a Python module
+        import example_robot_data  # type: ignore
+
+        candidates.append(Path(example_robot_data.getModelPath("ur_description/urdf/ur5_robot.urdf")) / "robots")
+    except Exception:  # noqa: BLE001
+        pass
+    import sys
+
+    for entry in sys.path:
+        candidates.append(Path(entry) / "cmeel.prefix" / "share" / "example-robot-data" / "robots")
+    for c in candidates:
+        if c.is_dir():
+            return c
+    raise FileNotFoundError("example-robot-data not found (pip install example-robot-data, or set EXAMPLE_ROBOT_DATA_DIR)")
+
+
+_URDFS = {
+    "ur5": "ur_description/urdf/ur5_robot.urdf",
+    "panda": "panda_description/urdf/panda.urdf",
+}
+
+
+def example_robot_data_urdf(name: str) -> Path:
+    """Path of an example-robot-data URDF: ``"ur5"`` or ``"panda"``, or a path inside ``robots/``."""
+    rel = _URDFS.get(name, name)
+    path = example_robot_data_dir() / rel
+    if not path.is_file():
+        raise FileNotFoundError(path)
+    return path
+
+
+def _exact_right_angle(x: float, tol: float) -> float:
+    k = round(x / (math.pi / 2))
+    return k * (math.pi / 2) if abs(x - k * (math.pi / 2)) <= tol else x
+
+
+def urdf_model(path: str | os.PathLike, *, drop_links: Sequence[str] = (), exact_right_angles: bool = False, tol: float = 1e-9):
+    """``pinocchio.buildModelFromUrdf`` of ``path`` (fixed base; inertias of links on fixed
+    joints merged into their parent joint by Pinocchio).
+
+    drop_links: links removed from the URDF first, with every joint whose child they are
+        (e.g. :data:`PANDA_HAND_LINKS`).
+    exact_right_angles: replace every ``rpy`` angle within ``tol`` of a multiple of pi/2 by
+        that multiple in double precision. Many URDFs round pi/2 (the UR5 of
+        example-robot-data writes 1.57079632679, 4.9e-12 short), which alone makes them
+        differ from an exact DH model at the 1e-11 level; with this option such a
+        comparison can be made at round-off level.
+    With either option the edited tree is parsed with ``pinocchio.buildModelFromXML``.
+    """
+    pin = _pin()
+    if not drop_links and not exact_right_angles:
+        return pin.buildModelFromUrdf(str(path))
+    tree = ET.parse(str(path))
+    root = tree.getroot()
+    drop = set(drop_links)
+    known = {e.get("name") for e in root.findall("link")}
+    missing = drop - known
+    if missing:
+        raise KeyError(f"{path}: no links {sorted(missing)}")
+    for e in list(root):
+        if e.tag == "link" and e.get("name") in drop:
+            root.remove(e)
+        elif e.tag == "joint" and e.find("child") is not None and e.find("child").get("link") in drop:
+            root.remove(e)
+        elif e.tag in ("transmission", "gazebo"):
+            root.remove(e)
+    if exact_right_angles:
+        for origin in root.iter("origin"):
+            rpy = origin.get("rpy")
+            if rpy:
+                origin.set("rpy", " ".join(repr(_exact_right_angle(float(x), tol)) for x in rpy.split()))
+    return pin.buildModelFromXML(ET.tostring(root, encoding="unicode"))
+
+
+def ur5_urdf_model(exact_right_angles: bool = False):
+    """example-robot-data's UR5 (ur5_robot.urdf): 6 joints; world = base_link; frame
+    ``tool0`` is UR's flange (the frame {6} of UR's DH table). See :func:`urdf_model` for
+    ``exact_right_angles``."""
+    return urdf_model(example_robot_data_urdf("ur5"), exact_right_angles=exact_right_angles)
+
+
+def panda_arm_urdf_model(with_hand: bool = False):
+    """example-robot-data's Panda (panda.urdf). Without the hand (default): links
+    :data:`PANDA_HAND_LINKS` dropped, leaving the 7-joint arm with its flange frame
+    ``panda_link8``. With the hand: 9 joints (two prismatic fingers)."""
+    path = example_robot_data_urdf("panda")
+    return urdf_model(path) if with_hand else urdf_model(path, drop_links=PANDA_HAND_LINKS)
