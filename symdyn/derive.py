@@ -26,9 +26,44 @@ METHODS = ("newton_euler", "lagrange")
 #: Cartesian closed forms are derived up to this dof ...
 CLOSED_FORM_MAX_DOF = 3
 #: ... and while M, V, G and J together stay below this many operations
-CLOSED_FORM_MAX_OPS = 3000
+CLOSED_FORM_MAX_OPS = 1500
 #: joint-space outputs are put in canonical form up to this dof
 TIDY_MAX_DOF = 3
+
+
+class _TooLarge(Exception):
+    """A closed-form intermediate outgrew its bound: the Cartesian terms stay composed."""
+
+
+def _guarded(fn, ops: int = 800, terms: int = 5000):
+    from .simplify import expansion_terms
+
+    def run(e):
+        e = sp.sympify(e)
+        if not e.is_Atom and (size(e) > ops or expansion_terms(e) > terms):
+            raise _TooLarge
+        return fn(e)
+
+    return run
+
+
+def _check_task(robot: Robot, J: sp.Matrix) -> None:
+    """Refuse a task whose Jacobian is singular at every configuration (NaN everywhere otherwise)."""
+    import numpy as np
+
+    from .verify.evaluate import evaluate_matrix
+
+    rng = np.random.default_rng(0)
+    values = {p.symbol: (float(p.value) if p.value is not None else float(rng.uniform(0.5, 2.0))) for p in robot.parameters}
+    qs = rng.uniform(-np.pi, np.pi, (5, robot.dof))
+    for i, s in enumerate(S.joint_symbols(robot.dof)[0]):
+        values[s] = qs[:, i]
+    Js = evaluate_matrix(J, values)
+    sv = np.linalg.svd(Js, compute_uv=False)
+    if np.all(sv[:, -1] <= 1e-10 * np.maximum(1.0, sv[:, 0])):
+        raise SymdynError(robot.source, "task.components",
+                          f"the task Jacobian ({', '.join(robot.task.components)} in the {robot.task.frame} frame) is singular at every "
+                          "configuration: these components are not independent for this arm")
 
 
 @contextmanager
@@ -120,6 +155,7 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
                 Jdot += J.diff(q[i]) * qd[i]
             jdot_qd = (Jdot * sp.Matrix(qd)).applyfunc(tidy_fn)
             jac, jdot = sp.ImmutableMatrix(J), sp.ImmutableMatrix(jdot_qd)
+            _check_task(robot, J)
             mode = "composed"
             if cartesian and n <= CLOSED_FORM_MAX_DOF:
                 M_full = sp.Matrix(raw["M"]).applyfunc(lambda e: tidy_fn(expand(e)))
@@ -127,8 +163,11 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
                 G_full = sp.Matrix(raw["G"]).applyfunc(lambda e: tidy_fn(expand(e)))
                 ops = sum(size(e) for m in (M_full, V_full, G_full, J) for e in m)
                 if ops <= CLOSED_FORM_MAX_OPS:
-                    cart_terms = cartesian_closed(M_full, V_full, G_full, J, jdot_qd, qd, rational_canonical, textbook_rational)
-                    mode = "closed"
+                    try:
+                        cart_terms = cartesian_closed(M_full, V_full, G_full, J, jdot_qd, qd, _guarded(rational_canonical), textbook_rational)
+                        mode = "closed"
+                    except _TooLarge:
+                        cart_terms = None
             if not cartesian:
                 mode = "composed"
 

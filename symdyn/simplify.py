@@ -17,9 +17,13 @@ from sympy.simplify.fu import TR8
 __all__ = ["canonical", "rational_canonical", "textbook_rational", "tidy", "is_zero", "size", "TIDY_LIMIT"]
 
 #: expressions with more operations than this are not canonicalised
-TIDY_LIMIT = 4000
+TIDY_LIMIT = 400
+#: expressions whose full expansion would have more terms than this are not canonicalised
+EXPANSION_LIMIT = 20000
 #: sums with more terms than this are not rewritten further into the textbook's form
 TEXTBOOK_TERMS = 16
+#: larger rational expressions are left as they are
+TEXTBOOK_OPS = 600
 
 
 def size(expr: sp.Expr) -> int:
@@ -47,12 +51,33 @@ def _poly_canonical(expr: sp.Expr) -> sp.Expr:
     return expr
 
 
+def expansion_terms(expr: sp.Expr) -> float:
+    """An upper bound of the number of terms of expand(expr), computed without expanding."""
+    from math import comb
+
+    if expr.is_Atom:
+        return 1
+    if expr.is_Add:
+        return sum(expansion_terms(a) for a in expr.args)
+    if expr.is_Mul:
+        total = 1.0
+        for a in expr.args:
+            total *= expansion_terms(a)
+        return total
+    if expr.is_Pow and expr.exp.is_Integer and expr.exp > 0:
+        m = expansion_terms(expr.base)
+        return float(comb(int(min(m, 10**6)) + int(expr.exp) - 1, int(expr.exp)))
+    if isinstance(expr, (sp.sin, sp.cos)):
+        return 2  # product-to-sum can double terms
+    return 1
+
+
 def tidy(expr: sp.Expr, limit: int = TIDY_LIMIT) -> sp.Expr:
-    """canonical(expr) when it is small enough, else expr unchanged."""
+    """canonical(expr) when it is small enough (size and expansion bounded), else expr unchanged."""
     expr = sp.sympify(expr)
     if expr.is_Atom:
         return expr
-    if size(expr) > limit:
+    if size(expr) > limit or expansion_terms(expr) > EXPANSION_LIMIT:
         return expr
     return canonical(expr)
 
@@ -119,6 +144,8 @@ def textbook_rational(expr: sp.Expr) -> sp.Expr:
     cosines recombined into sines and cosines of sums, e.g. m1 g c1/s2 + m2 g s12."""
     from sympy.simplify.fu import TR10i
 
+    if size(expr) > TEXTBOOK_OPS or expansion_terms(expr) > EXPANSION_LIMIT:
+        return expr
     best = None
     for eliminate in ("c", "s"):
         num, den = sp.fraction(rational_canonical(expr, eliminate))

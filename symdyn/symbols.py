@@ -21,7 +21,7 @@ JOINT_NAME_RE = re.compile(r"^(q|qd|qdd)[0-9]+$")
 
 
 def is_joint_name(name: str) -> bool:
-    return bool(JOINT_NAME_RE.match(name))
+    return bool(JOINT_NAME_RE.fullmatch(name))
 
 
 @lru_cache(maxsize=None)

@@ -212,7 +212,7 @@ def test_empty_file(text):
         ({"name": "Planar-2R"}, "<string>: name: must match [a-z_][a-z0-9_]* (lower case, digits, underscores; it is the C prefix), got 'Planar-2R'"),
         ({"name": "2r"}, "<string>: name: must match [a-z_][a-z0-9_]* (lower case, digits, underscores; it is the C prefix), got '2r'"),
         ({"name": "int"}, "<string>: name: cannot be used as the robot name: 'int' is a C/C++ keyword"),
-        ({"convention": "dh"}, "<string>: convention: unknown convention 'dh' (allowed: modified_dh, standard_dh)"),
+        ({"convention": "dh"}, "<string>: convention: unknown convention 'dh' (allowed: modified_dh, standard_dh, urdf)"),
         ({"links.0.joint": "spherical"}, "<string>: links[0].joint: unknown joint type 'spherical' (allowed: revolute, prismatic)"),
         ({"links.1.inertia": {"ixx": [1, 2], "iyy": 1, "izz": 1}}, "<string>: links[1].inertia.ixx: must be a number or expression, got [1, 2]"),
         ({"links.0.d": True}, "<string>: links[0].d: must be a number or expression, got true"),
@@ -367,3 +367,60 @@ def test_no_warning_for_two_pi_or_degree_files():
 def test_pi_in_a_degree_file_warns():
     (w,) = load_robot(doc(units={"angle": "deg"})).warnings
     assert str(w) == "<string>: links[1].alpha: warning: angle '-pi/2' contains pi in a file whose angles are degrees"
+
+
+# -- review findings: values that only go wrong once constants are put in ----------------------
+
+
+@pytest.mark.parametrize(
+    "changes, expected",
+    [
+        ({"parameters.a0": 0, "links.1.inertia": {"ixx": "1/a0", "iyy": 1, "izz": 1}}, "<string>: links[1].inertia.ixx: not finite with the declared parameter values (division by zero?)"),
+        ({"parameters.a0": 0, "parameters.b0": "1/a0"}, "<string>: parameters.b0: not finite with the declared parameter values (division by zero?)"),
+        ({"parameters.a0": 0, "links.1.mass": "1/a0"}, "<string>: links[1].mass: not finite with the declared parameter values (division by zero?)"),
+        ({"links.1.mass": "(-8)**(1/3)"}, "<string>: links[1].mass: not real with the declared parameter values (square root or power of a negative number?)"),
+        ({"parameters.a0": -1, "links.0.com": ["sqrt(a0)", 0, 0]}, "<string>: links[0].com[0]: not real with the declared parameter values (square root or power of a negative number?)"),
+        ({"name": "t\n"}, "<string>: name: must match [a-z_][a-z0-9_]* (lower case, digits, underscores; it is the C prefix), got 't\\n'"),
+        ({"symdyn": 1.0}, "<string>: symdyn: unsupported schema version 1.0 (this symdyn reads version 1)"),
+    ],
+)
+def test_values_checked_after_substitution(changes, expected):
+    params = dict(BASE["parameters"])
+    other = {}
+    for k, v in changes.items():
+        if k.startswith("parameters."):
+            params[k.split(".", 1)[1]] = v
+        else:
+            other[k] = v
+    assert str(error_of(doc(parameters=params, **other))) == expected
+
+
+def test_link_and_parameter_names_cannot_end_in_newline():
+    with pytest.raises(SymdynError) as info:
+        load_robot(doc(**{"links.0.name": "a\n"}))
+    assert "invalid link name" in str(info.value)
+    with pytest.raises(SymdynError):
+        load_robot(doc(parameters={**BASE["parameters"], "q1\n": 1}))
+
+
+def test_symbolic_angles_in_degree_files_are_radians():
+    r = load_robot(doc(units={"angle": "deg"}, parameters={**BASE["parameters"], "th": None}, **{"links.0.theta": "th", "links.1.alpha": -90}))
+    assert r.links[0].dh.theta == r.symbol("th") and r.links[1].dh.alpha == -sp.pi / 2
+
+
+def test_expansion_bound_keeps_attribute_access_fast():
+    names = {f"p{k}": None for k in range(8)}
+    text = yaml.safe_dump({"symdyn": 1, "name": "big", "parameters": names,
+                           "links": [{"joint": "revolute", "mass": "(" + "+".join(names) + ")**64", "com": [1, 0, 0]}]})
+    start = time.perf_counter()
+    d = symdyn.derive(load_robot(text))
+    d.M
+    assert time.perf_counter() - start < 10
+
+
+def test_task_singular_everywhere_is_an_error():
+    text = yaml.safe_dump({"symdyn": 1, "name": "two", "links": [{"joint": "revolute", "mass": 1, "com": [0.3, 0, 0]},
+                                                                   {"joint": "revolute", "a": 0.3, "mass": 1, "com": [0.3, 0, 0]}],
+                           "tool": {"a": 0.3}, "task": {"frame": "tool", "components": ["wx", "vz"]}})
+    with pytest.raises(SymdynError, match=r"task.components: the task Jacobian \(wx, vz in the tool frame\) is singular at every configuration"):
+        symdyn.derive(load_robot(text))

@@ -33,7 +33,7 @@
  *   matlab_3r_centrifugal_coefficients   (6.63), (6.65)
  *                                        3 mul, 3 add, 0 div, calls: sin 3
  *   matlab_3r_coriolis_matrix            Exercise 6.17
- *                                        11 mul, 12 add, 0 div, calls: sin 3
+ *                                        86 mul, 71 add, 0 div, calls: cos 2, sin 3
  *   matlab_3r_forward_kinematics         (3.6), chapter 3
  *                                        6 mul, 10 add, 0 div, calls: cos 3, sin 3
  *   matlab_3r_kinetic_energy             (6.69)-(6.71)
@@ -385,32 +385,68 @@ static inline void matlab_3r_centrifugal_coefficients(const matlab_3r_real q[3],
 }
 
 /* Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
- * Exercise 6.17; 11 mul, 12 add, 0 div, calls: sin 3.
+ * Exercise 6.17; 86 mul, 71 add, 0 div, calls: cos 2, sin 3.
  */
 static inline void matlab_3r_coriolis_matrix(const matlab_3r_real q[3], const matlab_3r_real qd[3], matlab_3r_real Cm[9])
 {
+    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
     const matlab_3r_real s2 = matlab_3r_sin(q[1]);
+    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
     const matlab_3r_real s23 = matlab_3r_sin(q[1] + q[2]);
-    const matlab_3r_real x0 = 30.0*s3;
-    const matlab_3r_real x1 = qd[2]*x0;
-    const matlab_3r_real x2 = 210.0*s2;
-    const matlab_3r_real x3 = 40.0*s23;
-    const matlab_3r_real x4 = qd[1]*x3 + qd[2]*x3;
-    const matlab_3r_real x5 = x1 + x4 + qd[1]*x2;
-    const matlab_3r_real x6 = qd[0]*x3;
-    const matlab_3r_real x7 = x6 + qd[0]*x2;
-    const matlab_3r_real x8 = qd[0]*x0 + qd[1]*x0;
-    const matlab_3r_real x9 = x1 + x8;
-    const matlab_3r_real x10 = -x1;
-    Cm[0] = -x5;
-    Cm[1] = -x5 - x7;
-    Cm[2] = -x4 - x6 - x9;
-    Cm[3] = x10 + x7;
-    Cm[4] = x10;
-    Cm[5] = -x9;
-    Cm[6] = x6 + x8;
-    Cm[7] = x8;
+    const matlab_3r_real x0 = 40.0*c3*s2;
+    const matlab_3r_real x1 = 4.0*c2;
+    const matlab_3r_real x4 = 4.0*s2;
+    const matlab_3r_real x8 = 60.0*s2;
+    const matlab_3r_real x2 = -3.0 - x1;
+    const matlab_3r_real x3 = s3*x2;
+    const matlab_3r_real x9 = c3*x4;
+    const matlab_3r_real x10 = x9 - x3;
+    const matlab_3r_real x11 = 10.0*x10;
+    const matlab_3r_real x12 = x8 + c3*x11;
+    const matlab_3r_real x5 = s3*x4;
+    const matlab_3r_real x6 = x5 + c3*x2;
+    const matlab_3r_real x7 = -1.0 + x6;
+    const matlab_3r_real x13 = x1*(x12 + 10.0*s3*x7);
+    const matlab_3r_real x14 = 60.0*c2;
+    const matlab_3r_real x15 = 22.5 + x14 + s3*x11;
+    const matlab_3r_real x16 = x4*(-x15 + 10.0*c3*x7);
+    const matlab_3r_real x17 = 30.0*s3;
+    const matlab_3r_real x18 = x17*x7;
+    const matlab_3r_real x19 = x13 + x16 + x18 - 10.0*x3 + 30.0*c3*x10;
+    const matlab_3r_real x20 = -4.0 + x6;
+    const matlab_3r_real x21 = 10.0*s3;
+    const matlab_3r_real x22 = x0 + x17 + 40.0*c2*s3;
+    const matlab_3r_real x23 = 0.5*qd[2];
+    const matlab_3r_real x24 = -12.0 - x1;
+    const matlab_3r_real x25 = s3*x24;
+    const matlab_3r_real x26 = x9 - x25;
+    const matlab_3r_real x27 = -4.0 + x5 + c3*x24;
+    const matlab_3r_real x28 = 10.0*c3;
+    const matlab_3r_real x29 = 3.0*c3;
+    const matlab_3r_real x30 = 1.0 + x29;
+    const matlab_3r_real x31 = x17*x30;
+    const matlab_3r_real x32 = c3*x17;
+    const matlab_3r_real x33 = x1*(x32 - x21*x30);
+    const matlab_3r_real x34 = 22.5 + 30.0*s3*s3;
+    const matlab_3r_real x35 = x4*(x34 + x28*x30);
+    const matlab_3r_real x36 = x17 + x33 - x31 - x35 + 90.0*c3*s3;
+    const matlab_3r_real x37 = -5.0*x25 - 0.5*x19 - 0.5*x36 + 2.0*c2*(x8 + x21*x27 + x26*x28) + 2.0*s2*(-90.0 - x14 - x21*x26 + 10.0*c3*x27) + 15.0*c3*x26 + 15.0*s3*x27;
+    const matlab_3r_real x38 = -4.0 - x29;
+    const matlab_3r_real x39 = 40.0*s23;
+    const matlab_3r_real x40 = qd[0]*x39;
+    const matlab_3r_real x41 = qd[2]*x17;
+    const matlab_3r_real x42 = qd[0]*x17 + qd[1]*x17;
+    const matlab_3r_real x43 = x41 + x42;
+    const matlab_3r_real x44 = -x41;
+    Cm[0] = qd[0]*(x0 + x19 + 90.0*s2) + qd[1]*x37 + x23*(x22 - x13 - x16 - x18 + x1*(x12 + x20*x21) + x17*x20 + x4*(-x15 + 10.0*c3*x20));
+    Cm[1] = qd[0]*x37 + qd[1]*x36 + x23*(x22 + x31 + x35 - x33 + x1*(x32 + x21*x38) + x17*x38 + x4*(-x34 + 10.0*c3*x38));
+    Cm[2] = -x40 - x43 - qd[1]*x39 - qd[2]*x39;
+    Cm[3] = x40 + x44 + 210.0*qd[0]*s2;
+    Cm[4] = x44;
+    Cm[5] = -x43;
+    Cm[6] = x40 + x42;
+    Cm[7] = x42;
     Cm[8] = 0.0;
 }
 

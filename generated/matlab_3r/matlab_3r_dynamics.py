@@ -35,7 +35,7 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   centrifugal_coefficients             (6.63), (6.65)
                                        3 mul, 3 add, 0 div, calls: sin 3
   coriolis_matrix                      Exercise 6.17
-                                       11 mul, 12 add, 0 div, calls: sin 3
+                                       86 mul, 71 add, 0 div, calls: cos 2, sin 3
   forward_kinematics                   (3.6), chapter 3
                                        6 mul, 10 add, 0 div, calls: cos 3, sin 3
   kinetic_energy                       (6.69)-(6.71)
@@ -480,7 +480,7 @@ def centrifugal_coefficients(q, params=None):
 def coriolis_matrix(q, qd, params=None):
     """Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
 
-    Exercise 6.17; 11 mul, 12 add, 0 div, calls: sin 3.
+    Exercise 6.17; 86 mul, 71 add, 0 div, calls: cos 2, sin 3.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -490,29 +490,65 @@ def coriolis_matrix(q, qd, params=None):
     qd1 = qd[..., 0]
     qd2 = qd[..., 1]
     qd3 = qd[..., 2]
+    c2 = np.cos(q2)
     s2 = np.sin(q2)
+    c3 = np.cos(q3)
     s3 = np.sin(q3)
     s23 = np.sin(q2 + q3)
-    x0 = 30.0*s3
-    x1 = qd3*x0
-    x2 = 210.0*s2
-    x3 = 40.0*s23
-    x4 = qd2*x3 + qd3*x3
-    x5 = x1 + x4 + qd2*x2
-    x6 = qd1*x3
-    x7 = x6 + qd1*x2
-    x8 = qd1*x0 + qd2*x0
-    x9 = x1 + x8
-    x10 = -x1
+    x0 = 40.0*c3*s2
+    x1 = 4.0*c2
+    x4 = 4.0*s2
+    x8 = 60.0*s2
+    x2 = -3.0 - x1
+    x3 = s3*x2
+    x9 = c3*x4
+    x10 = x9 - x3
+    x11 = 10.0*x10
+    x12 = x8 + c3*x11
+    x5 = s3*x4
+    x6 = x5 + c3*x2
+    x7 = -1.0 + x6
+    x13 = x1*(x12 + 10.0*s3*x7)
+    x14 = 60.0*c2
+    x15 = 22.5 + x14 + s3*x11
+    x16 = x4*(-x15 + 10.0*c3*x7)
+    x17 = 30.0*s3
+    x18 = x17*x7
+    x19 = x13 + x16 + x18 - 10.0*x3 + 30.0*c3*x10
+    x20 = -4.0 + x6
+    x21 = 10.0*s3
+    x22 = x0 + x17 + 40.0*c2*s3
+    x23 = 0.5*qd3
+    x24 = -12.0 - x1
+    x25 = s3*x24
+    x26 = x9 - x25
+    x27 = -4.0 + x5 + c3*x24
+    x28 = 10.0*c3
+    x29 = 3.0*c3
+    x30 = 1.0 + x29
+    x31 = x17*x30
+    x32 = c3*x17
+    x33 = x1*(x32 - x21*x30)
+    x34 = 22.5 + 30.0*s3*s3
+    x35 = x4*(x34 + x28*x30)
+    x36 = x17 + x33 - x31 - x35 + 90.0*c3*s3
+    x37 = -5.0*x25 - 0.5*x19 - 0.5*x36 + 2.0*c2*(x8 + x21*x27 + x26*x28) + 2.0*s2*(-90.0 - x14 - x21*x26 + 10.0*c3*x27) + 15.0*c3*x26 + 15.0*s3*x27
+    x38 = -4.0 - x29
+    x39 = 40.0*s23
+    x40 = qd1*x39
+    x41 = qd3*x17
+    x42 = qd1*x17 + qd2*x17
+    x43 = x41 + x42
+    x44 = -x41
     Cm = np.empty(shape + (3, 3))
-    Cm[..., 0, 0] = -x5
-    Cm[..., 0, 1] = -x5 - x7
-    Cm[..., 0, 2] = -x4 - x6 - x9
-    Cm[..., 1, 0] = x10 + x7
-    Cm[..., 1, 1] = x10
-    Cm[..., 1, 2] = -x9
-    Cm[..., 2, 0] = x6 + x8
-    Cm[..., 2, 1] = x8
+    Cm[..., 0, 0] = qd1*(x0 + x19 + 90.0*s2) + qd2*x37 + x23*(x22 - x13 - x16 - x18 + x1*(x12 + x20*x21) + x17*x20 + x4*(-x15 + 10.0*c3*x20))
+    Cm[..., 0, 1] = qd1*x37 + qd2*x36 + x23*(x22 + x31 + x35 - x33 + x1*(x32 + x21*x38) + x17*x38 + x4*(-x34 + 10.0*c3*x38))
+    Cm[..., 0, 2] = -x40 - x43 - qd2*x39 - qd3*x39
+    Cm[..., 1, 0] = x40 + x44 + 210.0*qd1*s2
+    Cm[..., 1, 1] = x44
+    Cm[..., 1, 2] = -x43
+    Cm[..., 2, 0] = x40 + x42
+    Cm[..., 2, 1] = x42
     Cm[..., 2, 2] = 0.0
     return Cm
 

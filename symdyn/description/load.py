@@ -127,7 +127,20 @@ class _Loader:
         return value
 
     def expr(self, value: Any, path: str) -> sp.Expr:
-        """A number or an expression string over declared parameters."""
+        """A number or an expression string over declared parameters (finite and real with the known values)."""
+        e = self._expr(value, path)
+        self.check_value(e, path)
+        return e
+
+    def check_value(self, e: sp.Expr, path: str) -> None:
+        """Refuse an expression that is infinite or not real once the known values are put in."""
+        v = e.xreplace(self.values) if self.values else e
+        if v.has(sp.zoo, sp.oo, -sp.oo, sp.nan):
+            raise self.error(path, "not finite with the declared parameter values (division by zero?)")
+        if v.is_number and (v.has(sp.I) or v.is_real is False or not v.is_extended_real):
+            raise self.error(path, "not real with the declared parameter values (square root or power of a negative number?)")
+
+    def _expr(self, value: Any, path: str) -> sp.Expr:
         try:
             if isinstance(value, bool) or not isinstance(value, (int, float, str)):
                 raise ExpressionError(f"must be a number or expression, got {_kind(value)}")
@@ -156,7 +169,7 @@ class _Loader:
             return None
         try:
             return float(v)
-        except (TypeError, ValueError):  # pragma: no cover - complex guarded by the parser
+        except (TypeError, ValueError):  # pragma: no cover - check_value refuses complex and infinite values first
             return None
 
     # -- document -----------------------------------------------------------
@@ -199,11 +212,11 @@ class _Loader:
         if "symdyn" not in top:
             raise self.error("symdyn", f"missing required field (the schema version: write 'symdyn: {K.SCHEMA_VERSION}' first)")
         v = top["symdyn"]
-        if isinstance(v, bool) or v != K.SCHEMA_VERSION:
+        if type(v) is not int or v != K.SCHEMA_VERSION:
             raise self.error("symdyn", f"unsupported schema version {_kind(v)} (this symdyn reads version {K.SCHEMA_VERSION})")
 
     def robot_name(self, name: Any) -> str:
-        if not isinstance(name, str) or not K.ROBOT_NAME_RE.match(name):
+        if not isinstance(name, str) or not K.ROBOT_NAME_RE.fullmatch(name):
             raise self.error("name", f"must match [a-z_][a-z0-9_]* (lower case, digits, underscores; it is the C prefix), got {_kind(name)}")
         if len(name) > K.MAX_NAME_LENGTH:
             raise self.error("name", f"too long ({len(name)} characters, at most {K.MAX_NAME_LENGTH})")
@@ -242,7 +255,7 @@ class _Loader:
             self.names[name] = param.symbol
 
     def check_parameter_name(self, name: Any, path: str) -> None:
-        if not isinstance(name, str) or not K.PARAMETER_NAME_RE.match(name):
+        if not isinstance(name, str) or not K.PARAMETER_NAME_RE.fullmatch(name):
             raise self.error(path, f"invalid parameter name {_kind(name)} (letters, digits and underscores, starting with a letter)")
         if len(name) > K.MAX_NAME_LENGTH:
             raise self.error(path, f"parameter name too long (at most {K.MAX_NAME_LENGTH} characters)")
@@ -263,6 +276,7 @@ class _Loader:
             value = value.xreplace({S.parameter(n): v for n, v in constants.items()})
             if not value.is_number:
                 raise self.error(path, f"value {raw!r} must be a number or an expression of constant parameters declared before it")
+            self.check_value(value, path)
             return value
         return self.expr(raw, path)
 
@@ -295,7 +309,7 @@ class _Loader:
                     raise self.error(f"{path}.{key}", f"unknown key {key!r}: only convention urdf has origin and axis (this file uses {self.convention})")
         item = self.mapping(item, path, K.URDF_LINK_KEYS if urdf else K.LINK_KEYS, K.LINK_REQUIRED, what="a mapping of link fields")
         name = item.get("name", f"link{i + 1}")
-        if not isinstance(name, str) or not K.LINK_NAME_RE.match(name):
+        if not isinstance(name, str) or not K.LINK_NAME_RE.fullmatch(name):
             raise self.error(f"{path}.name", f"invalid link name {_kind(name)} (letters, digits, '_', '-', '.')")
         joint = item["joint"]
         if joint not in K.JOINT_TYPES:
@@ -381,6 +395,8 @@ class _Loader:
 
     def angle(self, v: sp.Expr, raw: Any, path: str) -> sp.Expr:
         if self.angle_unit == "deg":
+            if v.free_symbols:  # numeric angles are degrees; angles given by parameters are radians
+                return v
             if v.has(sp.pi):
                 self.warn(path, f"angle {raw!r} contains pi in a file whose angles are degrees")
             return v * sp.pi / 180
@@ -435,6 +451,9 @@ class _Loader:
 
     def check_tensor(self, tensor: sp.ImmutableMatrix, path: str) -> None:
         numeric = tensor.xreplace(self.values) if self.values else tensor
+        for k, e in enumerate(numeric):
+            if e.has(sp.zoo, sp.oo, -sp.oo, sp.nan) or (e.is_number and not e.is_extended_real):
+                raise self.error(path, "inertia tensor is not finite and real with the declared parameter values")
         if not all(e.is_number for e in numeric):
             return
         check = inertia_lib.check_physical(numeric)

@@ -217,6 +217,11 @@ def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs
     def J(q):
         return NE.jacobian(chain, q, frame=task.frame)[rows]
 
+    def jdot_qd(q, qd):  # exact: complex step on the geometric Jacobian
+        from .numeric_lagrange import jacobian_dot_qd
+
+        return jacobian_dot_qd(chain, q, qd, task.frame)[rows]
+
     def cart(q, qd, what):
         Jq = J(q)
         if abs(np.linalg.det(Jq)) < 1e-9:
@@ -229,8 +234,8 @@ def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs
         if what == "Gx":
             return Ji.T @ NE.gravity_terms(chain, q)
         if what == "Vx":
-            return Ji.T @ (V(q, qd) - M @ Ji @ _jdot_qd(J, q, qd))
-        W_ = lambda v: V(q, v) - M @ Ji @ _jdot_qd(J, q, v)  # noqa: E731 - Jᵀ Vx, quadratic in qd
+            return Ji.T @ (V(q, qd) - M @ Ji @ jdot_qd(q, qd))
+        W_ = lambda v: V(q, v) - M @ Ji @ jdot_qd(q, v)  # noqa: E731 - Jᵀ Vx, quadratic in qd
         if what == "Cx":
             return np.column_stack([W_(eye[j]) for j in range(n)])
         return np.column_stack([W_(eye[i] + eye[j]) - W_(eye[i]) - W_(eye[j]) for i, j in velocity_pairs(n)])

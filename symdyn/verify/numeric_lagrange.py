@@ -152,3 +152,42 @@ def inverse_dynamics(chain: NumericChain, q, qd, qdd, *, friction: bool = True) 
         c = np.array([lk.coulomb for lk in chain.links])
         tau = tau + v * qd + c * np.sign(qd)
     return tau
+
+
+def _tool(chain: NumericChain):
+    if chain.tool is None:
+        return np.eye(4, dtype=complex)
+    if chain.convention == "urdf":
+        return _origin(chain.tool[:3], chain.tool[3:])
+    alpha, a, d, theta = chain.tool
+    if chain.convention == "modified_dh":
+        return _rx(alpha) @ _tr(a, 0, 0) @ _rz(theta) @ _tr(0, 0, d)
+    return _rz(theta) @ _tr(0, 0, d) @ _tr(a, 0, 0) @ _rx(alpha)
+
+
+def jacobian(chain: NumericChain, q, frame: str = "tool") -> np.ndarray:
+    """6×n geometric Jacobian of the tool origin (rows v then ω) in {0} or the tool frame; complex q allowed."""
+    q = np.asarray(q, dtype=complex)
+    frames, axes, points = _frames(chain, q)
+    T = frames[-1] @ _tool(chain)
+    p = T[:3, 3]
+    n = len(chain.links)
+    J = np.zeros((6, n), dtype=complex)
+    for j, lk in enumerate(chain.links):
+        if lk.joint == "revolute":
+            J[:3, j] = np.cross(axes[j], p - points[j])
+            J[3:, j] = axes[j]
+        else:
+            J[:3, j] = axes[j]
+    if frame == "tool":
+        R = T[:3, :3]
+        J = np.vstack([R.T @ J[:3], R.T @ J[3:]])
+    return J
+
+
+def jacobian_dot_qd(chain: NumericChain, q, qd, frame: str = "tool") -> np.ndarray:
+    """J̇ q̇ = (d/dt J(q + t q̇)) q̇ by the complex step (exact to rounding), 6-vector."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    dJ = jacobian(chain, q + 1j * _H * qd, frame).imag / _H
+    return dJ @ qd
