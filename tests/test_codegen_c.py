@@ -10,7 +10,7 @@ import sympy as sp
 
 from symdyn.verify import check as CHK
 
-from conftest import ALL_ROBOTS, c_library, dynamics, ev, generated, robot
+from conftest import ALL_ROBOTS, c_library, dynamics, generated, robot
 
 CARTESIAN = {"cartesian_mass_matrix": "Mx", "cartesian_velocity_terms": "Vx", "cartesian_gravity_terms": "Gx",
              "cartesian_coriolis_coefficients": "Bx", "cartesian_centrifugal_coefficients": "Cx"}

@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from symdyn import symbols as S
 from symdyn.dynamics.newton_euler import newton_euler, outward
 from symdyn.dynamics.temporaries import Temporaries
 from symdyn.kinematics.frames import chain_of

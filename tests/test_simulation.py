@@ -10,7 +10,7 @@ from symdyn.verify import check as CHK
 from symdyn.verify import numeric_ne as NE
 from symdyn.verify.model import numeric_chain, parameter_values
 
-from conftest import ALL_ROBOTS, ROOT, c_library, generated, numpy_module, robot
+from conftest import ALL_ROBOTS, ROOT, c_library, numpy_module, robot
 
 
 def planar_3r(viscous=0.0):

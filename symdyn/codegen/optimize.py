@@ -10,7 +10,7 @@ print as plain products.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Iterable, Iterator, Sequence
+from typing import Iterator, Sequence
 
 import sympy as sp
 
@@ -175,21 +175,3 @@ def build_program(outputs: Sequence[tuple[str, Sequence[sp.Expr]]], dof: int,
         k += len(entries)
     assert [g[0] for g in grouped] == names
     return Program(assignments=tuple(trig) + tuple(assignments), outputs=tuple(grouped))
-
-
-def free_inputs(program: Program) -> set[sp.Symbol]:
-    """Symbols a program reads that it does not define (joint variables, parameters, wrench)."""
-    defined = set(program.locals)
-    free: set[sp.Symbol] = set()
-    for _, e in program.assignments:
-        free |= e.free_symbols
-    for _, entries in program.outputs:
-        for e in entries:
-            free |= e.free_symbols
-    return free - defined
-
-
-def iter_exprs(program: Program) -> Iterable[sp.Expr]:
-    yield from (e for _, e in program.assignments)
-    for _, entries in program.outputs:
-        yield from entries

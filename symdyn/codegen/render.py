@@ -7,7 +7,6 @@ value an error instead of an empty string.
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -21,7 +20,7 @@ from ..cost import OpCount
 from ..result import Dynamics
 from .optimize import Program
 from .printers import CPrinter, NumpyPrinter, literal
-from .spec import Array, FunctionSpec, wrench_names
+from .spec import FunctionSpec, wrench_names
 
 __all__ = ["render_c", "render_python", "template_dir", "format_count", "SINGULAR_TOL"]
 

@@ -18,7 +18,7 @@ from ..decompose.joint_space import TIP_FORCE, TIP_MOMENT, christoffel_matrix, v
 from ..result import Dynamics
 from .optimize import Program, build_program
 
-__all__ = ["Array", "FunctionSpec", "function_specs", "INPUT_SIZES"]
+__all__ = ["Array", "FunctionSpec", "function_specs", "wrench_names"]
 
 
 @dataclass(frozen=True)
@@ -277,11 +277,6 @@ def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[
         out.append(FunctionSpec(fname, summary + " (numeric solve)", eq, tuple(inputs), (Array(attr, *shape, shape[1] != 1 or attr in ("Mx", "Cx", "Bx")),), program,
                                 locals=tuple(locs), status=True, post=attr))
     return out
-
-
-#: sizes of the input arrays by name, for drivers and checks
-def INPUT_SIZES(n: int) -> dict[str, int]:
-    return {"q": n, "qd": n, "qdd": n, "f_tip": 6}
 
 
 def wrench_names() -> dict[sp.Symbol, tuple[str, int]]:

@@ -61,31 +61,9 @@ class Temporaries:
     def vector(self, v: sp.MatrixBase) -> sp.Matrix:
         return sp.Matrix([self(e) for e in v])
 
-    def symbols(self) -> set[sp.Symbol]:
-        return {s for s, _ in self.definitions}
-
     def full(self, expr: sp.Expr) -> sp.Expr:
         """expr with every temporary replaced by its definition, recursively (no expansion)."""
         if len(self._full) < len(self.definitions):
             for sym, definition in self.definitions[len(self._full):]:
                 self._full[sym] = definition.xreplace(self._full)
         return sp.sympify(expr).xreplace(self._full)
-
-    def used_by(self, exprs) -> list[tuple[sp.Symbol, sp.Expr]]:
-        """The definitions that ``exprs`` depend on, in order (dead ones dropped)."""
-        needed: set[sp.Symbol] = set()
-        stack = [s for e in exprs for s in sp.sympify(e).free_symbols if s in self._by_sym()]
-        defs = self._by_sym()
-        while stack:
-            s = stack.pop()
-            if s in needed:
-                continue
-            needed.add(s)
-            stack.extend(t for t in defs[s].free_symbols if t in defs)
-        return [(s, d) for s, d in self.definitions if s in needed]
-
-    def _by_sym(self) -> dict[sp.Symbol, sp.Expr]:
-        if getattr(self, "_defs_cache_len", -1) != len(self.definitions):
-            self._defs_cache = dict(self.definitions)
-            self._defs_cache_len = len(self.definitions)
-        return self._defs_cache

@@ -4,7 +4,7 @@ Used by ``symdyn check`` and by the tests: the C header is compiled into a
 shared library through a small driver (``templates/c/driver.c.j2``) and
 called with ctypes; the numpy module is imported from its file. References
 come from :mod:`symdyn.verify.numeric_ne` (M, G, V, F, B, C by numeric
-probing, J̇q̇ by Richardson-extrapolated central differences of J).
+probing, J̇q̇ exactly by the complex step on the geometric Jacobian).
 """
 
 from __future__ import annotations
@@ -175,14 +175,6 @@ def load_module(path: Path):
 
 
 # -- references ------------------------------------------------------------------------------------
-
-
-def _jdot_qd(J, q, qd, h=1e-3):
-    """J̇ q̇ = d/dt J(q + t q̇) q̇ at t = 0, central differences with Richardson extrapolation."""
-    def d(step):
-        return (J(q + step * qd) - J(q - step * qd)) / (2 * step)
-
-    return ((4 * d(h / 2) - d(h)) / 3) @ qd
 
 
 def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs: Mapping[str, np.ndarray]) -> np.ndarray:
