@@ -24,7 +24,7 @@ links:
   joint: revolute
   origin:
     xyz: [0, 0.13585, 0]
-    rpy: [0, 1.570796326794897, 0]
+    rpy: [0, 1.57079632679, 0]
   axis: [0, 1, 0]
   mass: 8.393
   com: [0, 0, 0.28]
@@ -44,7 +44,7 @@ links:
   joint: revolute
   origin:
     xyz: [0, 0, 0.39225]
-    rpy: [0, 1.570796326794897, 0]
+    rpy: [0, 1.57079632679, 0]
   axis: [0, 1, 0]
   mass: 1.219
   com: [0, 0, 0]

@@ -193,13 +193,18 @@ URDF_CASES = {
     "ur5_dh": (lambda: PT.ur5_urdf_model(exact_right_angles=True), "tool0", TOL, "URDF rpy snapped to exact multiples of pi/2"),
     "ur5_dh raw": (PT.ur5_urdf_model, "tool0", 1e-9, "the URDF writes pi/2 as 1.57079632679 (4.9e-12 short): differences ~1e-10"),
     "panda": (PT.panda_arm_urdf_model, "panda_link8", TOL, "URDF without the Franka Hand"),
+    # the importer's ur5.yaml (URDF joint frames; its last frame is wrist_3_link)
+    "ur5": (lambda: PT.ur5_urdf_model(exact_right_angles=True), "wrist_3_link", 1e-9, "URDF rpy snapped to pi/2 while ur5.yaml keeps the URDF's 1.57079632679: differences ~1e-10"),
+    "ur5 raw": (PT.ur5_urdf_model, "wrist_3_link", TOL, "the importer keeps the URDF's own numbers"),
 }
+URDF_CASES = {k: v for k, v in URDF_CASES.items() if k.split()[0] in ALL_ROBOTS}
 
 
 @pytest.mark.parametrize("case", sorted(URDF_CASES))
 def test_shipped_robot_matches_its_urdf(case):
-    """ur5_dh (UR's DH table, inertias re-expressed) and panda (Franka's DH table) against
-    example-robot-data's URDFs as Pinocchio loads them: same q, same {0}, same tool frame."""
+    """ur5_dh (UR's DH table, inertias re-expressed), panda (Franka's DH table) and the
+    imported ur5 against example-robot-data's URDFs as Pinocchio loads them: same q, same
+    {0}, same tool frame."""
     name = case.split()[0]
     loader, tool, tol, why = URDF_CASES[case]
     model = _urdf_or_skip(loader)

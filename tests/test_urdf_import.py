@@ -153,5 +153,6 @@ def test_ur5_from_urdf_agrees_with_ur5_dh():
     rng = np.random.default_rng(3)
     q, qd, qdd = rng.uniform(-3, 3, (20, 6)), rng.uniform(-2, 2, (20, 6)), rng.uniform(-2, 2, (20, 6))
     np.testing.assert_allclose(a.inverse_dynamics(q, qd, qdd), b.inverse_dynamics(q, qd, qdd), rtol=1e-10, atol=1e-10)
-    np.testing.assert_allclose(a.mass_matrix(q), b.mass_matrix(q), rtol=1e-10, atol=1e-12)
+    # the URDF writes pi/2 as 1.57079632679 (4.9e-12 short), the DH table has it exact
+    np.testing.assert_allclose(a.mass_matrix(q), b.mass_matrix(q), rtol=1e-10, atol=1e-10)
     assert load("ur5").convention == "urdf" and load("ur5_dh").convention == "standard_dh"

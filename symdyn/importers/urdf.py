@@ -259,6 +259,11 @@ def parse_urdf(path: str | Path, base: str | None = None, tip: str | None = None
                 chain[-1]["inertial"] = chain[-1]["inertial"] + collect_fixed(child, pending)
             continue
         jtype = el.get("type")
+        # the joint's own <origin> numbers are kept when no fixed transform is composed into it
+        o = el.find("origin")
+        raw = None
+        if np.array_equal(pending, np.eye(4)):
+            raw = (reader.numbers(o, "xyz", 3, f"joint {j!r} origin", (0, 0, 0)), reader.numbers(o, "rpy", 3, f"joint {j!r} origin", (0, 0, 0)))
         origin = pending @ T
         pending = np.eye(4)
         axis = np.array(reader.numbers(el.find("axis"), "xyz", 3, f"joint {j!r} axis", (1, 0, 0)))
@@ -283,6 +288,7 @@ def parse_urdf(path: str | Path, base: str | None = None, tip: str | None = None
             "damping": reader.number(dyn, "damping", f"joint {j!r} dynamics", 0.0) or 0.0,
             "friction": reader.number(dyn, "friction", f"joint {j!r} dynamics", 0.0) or 0.0,
             "inertial": body + collect_fixed(child, np.eye(4)),
+            "raw_origin": raw,
         })
     if not chain:
         raise SymdynError(path, "", f"no moving joint between {base!r} and {tip!r}")
@@ -320,7 +326,8 @@ def import_urdf(path: str | Path, *, base: str | None = None, tip: str | None = 
         entry: dict = {
             "name": j["link"],
             "joint": j["type"],
-            "origin": {"xyz": [_num(v) for v in T[:3, 3]], "rpy": [_num(v) for v in _to_rpy(T[:3, :3])]},
+            "origin": ({"xyz": [_num(v) for v in j["raw_origin"][0]], "rpy": [_num(v) for v in j["raw_origin"][1]]} if j["raw_origin"]
+                       else {"xyz": [_num(v) for v in T[:3, 3]], "rpy": [_num(v) for v in _to_rpy(T[:3, :3])]}),
             "axis": [_num(v) for v in j["axis"]],
         }
         I = body.inertia
