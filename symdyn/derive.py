@@ -9,7 +9,7 @@ import sympy as sp
 
 from . import symbols as S
 from .decompose.cartesian import cartesian_closed, quadratic_coefficients
-from .decompose.joint_space import TIP_FORCE, TIP_MOMENT, friction_terms, probe
+from .decompose.joint_space import TIP_FORCE, TIP_MOMENT, JointSpace, friction_terms, probe
 from .dynamics.lagrange import lagrange
 from .dynamics.temporaries import Temporaries
 from .errors import SymdynError
@@ -112,16 +112,6 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
     if method == "newton_euler":
         with _stage(times, "newton_euler"):
             js = probe(chain, pool)
-        raw = {
-            "rigid_tau": js.rigid_tau,
-            "M": js.M,
-            "V": js.V,
-            "G": js.G,
-            "F": F,
-            "B": js.B,
-            "C": js.C,
-            "wrench": js.wrench,
-        }
         k = (sp.Matrix(qd).T * js.M * sp.Matrix(qd))[0] / 2
         expand = pool.full
     else:
@@ -131,19 +121,11 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
             B, C = quadratic_coefficients(terms.V, qd, tidy_fn)
             J6 = tool_jacobian(chain, "tool", tidy_fn)
             wrench = J6.T * sp.Matrix([*TIP_FORCE, *TIP_MOMENT])  # τ = Jᵀ F (6.92 / 5.105)
-        raw = {
-            "rigid_tau": terms.tau,
-            "M": terms.M,
-            "V": terms.V,
-            "G": terms.G,
-            "F": F,
-            "B": B,
-            "C": C,
-            "wrench": wrench,
-        }
+        js = JointSpace(rigid_tau=terms.tau, M=terms.M, V=terms.V, G=terms.G, B=B, C=C, wrench=wrench)
         k, u = terms.kinetic_energy, terms.potential_energy
         expand = lambda e: e  # noqa: E731 - identity: Lagrange terms are explicit
 
+    raw = {"rigid_tau": js.rigid_tau, "M": js.M, "V": js.V, "G": js.G, "F": F, "B": js.B, "C": js.C, "wrench": js.wrench}
     jac = jdot = None
     mode = None
     cart_terms = None

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-__all__ = ["rot_x", "rot_y", "rot_z", "trans", "dh_modified", "dh_standard", "rotation", "position", "inverse",
+__all__ = ["rot_x", "rot_y", "rot_z", "trans", "dh_modified", "dh_standard", "rotation", "position",
            "rpy", "origin", "align_z", "axis_rotation", "homogeneous"]
 
 
@@ -43,15 +43,6 @@ def rotation(T: sp.MatrixBase) -> sp.Matrix:
 
 def position(T: sp.MatrixBase) -> sp.Matrix:
     return sp.Matrix(T[:3, 3])
-
-
-def inverse(T: sp.MatrixBase) -> sp.Matrix:
-    """Inverse of a rigid transform: [R^T, -R^T p]."""
-    R, p = rotation(T), position(T)
-    out = sp.eye(4)
-    out[:3, :3] = R.T
-    out[:3, 3] = -R.T * p
-    return out
 
 
 def homogeneous(R: sp.MatrixBase, p=(0, 0, 0)) -> sp.Matrix:
