@@ -1,17 +1,24 @@
-"""Derivation speed: seconds per stage for each shipped robot and for generic spatial chains.
+"""Derivation speed: seconds per stage and peak memory, shipped robots and generic chains.
 
-Run:  .venv/bin/python benchmarks/derive.py [--max-n 7] [--method newton_euler]
+Run:  .venv/bin/python benchmarks/derive.py [--max-n 10] [--robots puma560 panda] [--no-chains]
 
-For every robot it prints the stage times of `symdyn.derive` (kinematics,
-newton_euler or lagrange, cartesian), the time to build the full sympy
-expressions of tau, M, V, G, F, B, C and Cm from the Newton–Euler
-temporaries ("expressions"), the number of temporaries, and for the generic
-chains the fitted growth exponent of the derivation time in n.
+Every measurement runs in a fresh Python process (so that the peak RSS belongs to that
+robot alone and no cache is shared). It times the full job of ``symdyn derive``: the
+derivation stages (kinematics, newton_euler, cartesian), ``optimize`` (the straight-line
+programs of every function) and the emission of C and numpy (``emit_c``, ``emit_python``),
+and prints the total, the number of Newton-Euler temporaries and the peak resident memory.
+For generic spatial chains of n = 2 ... max-n links (numeric parameters, random twists of
+0 and +-90 degrees, one prismatic joint from n = 4) it fits the growth exponent of the
+total time in n. Targets (issue 8): puma560 <= 10 s (stretch 4 s), panda <= 60 s, growth
+no faster than n^3.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import resource
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -21,49 +28,67 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-import symdyn  # noqa: E402
-from symdyn.verify.chains import spatial_chain  # noqa: E402
-
-ATTRS = ("tau", "M", "V", "G", "F", "B", "C", "coriolis_matrix")
+STAGES = ("kinematics", "newton_euler", "cartesian", "optimize", "emit_c", "emit_python")
 
 
-def measure(robot: symdyn.Robot, method: str) -> dict:
+def measure_one(spec: str) -> dict:
+    """Build (derive + optimise + emit C and numpy) one robot in this process."""
+    import symdyn
+    from symdyn.codegen.emit import build
+    from symdyn.verify.chains import spatial_chain
+
+    if spec.startswith("chain:"):
+        n = int(spec.split(":")[1])
+        robot = symdyn.load_robot(spatial_chain(n, seed=n, prismatic=(n - 2,) if n > 3 else ()))
+    else:
+        robot = symdyn.load_robot(ROOT / "robots" / f"{spec}.yaml")
     start = time.perf_counter()
-    dyn = symdyn.derive(robot, method=method)
-    derive_s = time.perf_counter() - start
-    start = time.perf_counter()
-    for attr in ATTRS:
-        getattr(dyn, attr)
-    expr_s = time.perf_counter() - start
-    return {"derive": derive_s, "expressions": expr_s, "stages": dict(dyn.stage_seconds), "temporaries": len(dyn.temporaries), "cartesian": dyn.cartesian}
+    gen = build(robot, targets=("c", "python"))
+    total = time.perf_counter() - start
+    rss_kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return {"name": robot.name, "dof": robot.dof, "total": total, "stages": gen.seconds,
+            "temporaries": len(gen.dynamics.temporaries), "rss_mb": rss_kb / 1024.0}
 
 
-def row(name: str, dof: int, m: dict) -> str:
-    stages = ", ".join(f"{k} {v:.3f}" for k, v in m["stages"].items())
-    return f"{name:<18} {dof:>3} {m['derive']:>8.3f} {m['expressions']:>11.3f} {m['temporaries']:>6}   {stages}"
+def run(spec: str) -> dict:
+    done = subprocess.run([sys.executable, __file__, "--one", spec], capture_output=True, text=True)
+    if done.returncode != 0:
+        raise SystemExit(f"{spec}: {done.stderr.strip().splitlines()[-1] if done.stderr.strip() else 'failed'}")
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def row(m: dict) -> str:
+    stages = " ".join(f"{m['stages'].get(s, 0.0):>8.2f}" for s in STAGES)
+    return f"{m['name']:<16} {m['dof']:>3} {m['total']:>8.2f} {stages} {m['temporaries']:>6} {m['rss_mb']:>8.0f}"
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--max-n", type=int, default=7, help="largest generic chain (default 7)")
-    parser.add_argument("--method", default="newton_euler", choices=symdyn.derive.__globals__["METHODS"])
+    parser.add_argument("--max-n", type=int, default=10, help="largest generic chain (default 10)")
+    parser.add_argument("--robots", nargs="*", default=None, help="robots/NAME.yaml (default: every shipped robot)")
+    parser.add_argument("--no-chains", action="store_true", help="skip the generic chains")
+    parser.add_argument("--one", help=argparse.SUPPRESS)
     args = parser.parse_args()
-    header = f"{'robot':<18} {'dof':>3} {'derive s':>8} {'expressions':>11} {'temps':>6}   stages (s)"
-    print(header)
-    print("-" * len(header))
-    for path in sorted((ROOT / "robots").glob("*.yaml")):
-        robot = symdyn.load_robot(path)
-        print(row(robot.name, robot.dof, measure(robot, args.method)), flush=True)
+    if args.one:
+        print(json.dumps(measure_one(args.one)))
+        return
+    names = args.robots if args.robots is not None else sorted(p.stem for p in (ROOT / "robots").glob("*.yaml"))
+    header = f"{'robot':<16} {'dof':>3} {'total s':>8} " + " ".join(f"{s[:8]:>8}" for s in STAGES) + f" {'temps':>6} {'RSS MB':>8}"
+    print(header + "\n" + "-" * len(header))
+    for name in names:
+        print(row(run(name)), flush=True)
+    if args.no_chains:
+        return
     ns, times = [], []
     for n in range(2, args.max_n + 1):
-        robot = symdyn.load_robot(spatial_chain(n, seed=n, prismatic=(n - 2,) if n > 3 else ()))
-        m = measure(robot, args.method)
+        m = run(f"chain:{n}")
         ns.append(n)
-        times.append(m["derive"])
-        print(row(f"spatial_{n}", n, m), flush=True)
+        times.append(m["total"])
+        print(row(m), flush=True)
     if len(ns) >= 3:
         slope = np.polyfit(np.log(ns), np.log(times), 1)[0]
-        print(f"\nderivation time grows as n^{slope:.2f} over n = {ns[0]}..{ns[-1]} (generic spatial chains)")
+        tail = np.polyfit(np.log(ns[-4:]), np.log(times[-4:]), 1)[0] if len(ns) >= 4 else slope
+        print(f"\ntotal time grows as n^{slope:.2f} over n = {ns[0]}..{ns[-1]} (n^{tail:.2f} over the last four; target: at most n^3)")
 
 
 if __name__ == "__main__":

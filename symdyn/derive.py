@@ -121,11 +121,11 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
             B, C = quadratic_coefficients(terms.V, qd, tidy_fn)
             J6 = tool_jacobian(chain, "tool", tidy_fn)
             wrench = J6.T * sp.Matrix([*TIP_FORCE, *TIP_MOMENT])  # τ = Jᵀ F (6.92 / 5.105)
-        js = JointSpace(rigid_tau=terms.tau, M=terms.M, V=terms.V, G=terms.G, B=B, C=C, wrench=wrench)
+        js = JointSpace(rigid_tau=terms.tau, h=terms.V + terms.G, M=terms.M, V=terms.V, G=terms.G, B=B, C=C, wrench=wrench)
         k, u = terms.kinetic_energy, terms.potential_energy
         expand = lambda e: e  # noqa: E731 - identity: Lagrange terms are explicit
 
-    raw = {"rigid_tau": js.rigid_tau, "M": js.M, "V": js.V, "G": js.G, "F": F, "B": js.B, "C": js.C, "wrench": js.wrench}
+    raw = {"rigid_tau": js.rigid_tau, "h": js.h, "M": js.M, "V": js.V, "G": js.G, "F": F, "B": js.B, "C": js.C, "wrench": js.wrench}
     jac = jdot = None
     mode = None
     cart_terms = None

@@ -27,6 +27,7 @@ def symbolic(d, name: str):
         "centrifugal_coefficients": lambda: d.C, "coriolis_matrix": lambda: d.coriolis_matrix,
         "forward_kinematics": lambda: d.transforms[-1], "jacobian": lambda: d.J,
         "forward_dynamics": lambda: None,
+        "dynamics_terms": lambda: sp.Matrix([*d.M, *(sp.Matrix(d.V) + sp.Matrix(d.G) + sp.Matrix(d.F))]),
         "kinetic_energy": lambda: sp.Matrix([d.kinetic_energy]), "potential_energy": lambda: sp.Matrix([d.potential_energy]),
     }
     if name in table:
@@ -56,7 +57,8 @@ def test_c_functions_match_sympy_and_numeric_newton_euler(name):
     from symdyn.verify.evaluate import evaluate_matrix
 
     for spec in gen.specs:
-        (out,), status = lib.call(spec.name, inputs, params)
+        outs, status = lib.call(spec.name, inputs, params)
+        out = CHK.joined(outs)
         assert np.all(status == 0), spec.name
         ref = CHK.reference(r, values, spec.name, inputs)
         tol = 1e-9 if spec.name.startswith("cartesian_") else 1e-12  # J^-1: conditioning, finite-difference Jdot

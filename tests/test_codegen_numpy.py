@@ -28,6 +28,16 @@ def test_numpy_functions_single_and_batched(name):
         if spec.status:
             batch, status = batch
             assert status.shape == (count,) and np.all(status == 0)
+        if len(spec.outputs) > 1:  # dynamics_terms: (M, h)
+            assert isinstance(batch, tuple) and [b.shape for b in batch] == [(count, *a.shape) for a in spec.outputs], spec.name
+            single = fn(*[a[0] for a in args], params=params)
+            assert [x.shape for x in single] == [a.shape for a in spec.outputs]
+            for x, b in zip(single, batch):
+                np.testing.assert_array_equal(x, b[0])
+            batch = CHK.joined(batch)
+            ref = CHK.reference(r, values, spec.name, inputs)
+            assert CHK.relative_error(batch.reshape(ref.shape), ref) < 1e-12, spec.name
+            continue
         out_shape = () if spec.scalar else spec.outputs[0].shape
         assert batch.shape == (count, *out_shape), spec.name
         ref = CHK.reference(r, values, spec.name, inputs)

@@ -53,7 +53,7 @@ SEED = 7
 TOL = 1e-12
 #: functions compared at TOL; the Cartesian ones (numerically composed inverses) separately
 JOINT_SPACE = (
-    "inverse_dynamics", "inverse_dynamics_wrench", "forward_dynamics", "mass_matrix", "velocity_terms",
+    "inverse_dynamics", "inverse_dynamics_wrench", "forward_dynamics", "dynamics_terms", "mass_matrix", "velocity_terms",
     "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients",
     "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "jacobian",
 )
@@ -86,7 +86,7 @@ def _numpy_outputs(name, r, values, inputs):
             got, status = got
             if not spec.name.startswith("cartesian"):
                 assert np.all(np.asarray(status) == 0), spec.name
-        out[spec.name] = np.asarray(got, float)
+        out[spec.name] = CHK.joined(got).astype(float)
     return out
 
 
@@ -96,7 +96,8 @@ def _c_outputs(name, r, values, inputs):
     params = lib.params(r, values)
     out = {}
     for spec in gen.specs:
-        (got, *_), status = lib.call(spec.name, inputs, params)
+        outs, status = lib.call(spec.name, inputs, params)
+        got = CHK.joined(outs)
         if not spec.name.startswith("cartesian"):
             assert np.all(status == 0), spec.name
         out[spec.name] = got

@@ -17,11 +17,13 @@
  *   matlab_3r_inverse_dynamics           (6.45)-(6.53), (6.114)
  *                                        37 mul, 29 add, 0 div, calls: cos 3, sin 3
  *   matlab_3r_forward_dynamics           (6.115)
- *                                        57 mul, 47 add, 3 div, calls: cos 6, sin 3
+ *                                        58 mul, 41 add, 3 div, calls: cos 3, sin 3
  *   matlab_3r_inverse_dynamics_wrench    (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        46 mul, 38 add, 0 div, calls: cos 3, sin 3
  *   matlab_3r_mass_matrix                (6.59)-(6.60)
  *                                        6 mul, 9 add, 0 div, calls: cos 3
+ *   matlab_3r_dynamics_terms             (6.59), (6.114)
+ *                                        39 mul, 28 add, 0 div, calls: cos 3, sin 3
  *   matlab_3r_velocity_terms             (6.59), (6.61)
  *                                        25 mul, 15 add, 0 div, calls: cos 2, sin 2
  *   matlab_3r_gravity_terms              (6.59), (6.62)
@@ -33,11 +35,11 @@
  *   matlab_3r_centrifugal_coefficients   (6.63), (6.65)
  *                                        3 mul, 3 add, 0 div, calls: sin 3
  *   matlab_3r_coriolis_matrix            Exercise 6.17
- *                                        86 mul, 71 add, 0 div, calls: cos 2, sin 3
+ *                                        90 mul, 71 add, 0 div, calls: cos 2, sin 3
  *   matlab_3r_forward_kinematics         (3.6), chapter 3
  *                                        6 mul, 10 add, 0 div, calls: cos 3, sin 3
  *   matlab_3r_kinetic_energy             (6.69)-(6.71)
- *                                        27 mul, 16 add, 0 div, calls: cos 3
+ *                                        25 mul, 17 add, 0 div, calls: cos 2, sin 2
  *   matlab_3r_potential_energy           (6.73)-(6.74)
  *                                        3 mul, 5 add, 0 div, calls: sin 3
  */
@@ -124,7 +126,7 @@ static inline void matlab_3r_inverse_dynamics(const matlab_3r_real q[3], const m
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
- * (6.115); 57 mul, 47 add, 3 div, calls: cos 6, sin 3.
+ * (6.115); 58 mul, 41 add, 3 div, calls: cos 3, sin 3.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN).
  */
 static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real tau[3], matlab_3r_real qdd[3])
@@ -132,45 +134,55 @@ static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const ma
     matlab_3r_real M[9];
     matlab_3r_real h[3];
     const matlab_3r_real c1 = matlab_3r_cos(q[0]);
+    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
     const matlab_3r_real c2 = matlab_3r_cos(q[1]);
     const matlab_3r_real s2 = matlab_3r_sin(q[1]);
     const matlab_3r_real c3 = matlab_3r_cos(q[2]);
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
-    const matlab_3r_real c12 = matlab_3r_cos(q[0] + q[1]);
-    const matlab_3r_real c23 = matlab_3r_cos(q[1] + q[2]);
-    const matlab_3r_real s23 = matlab_3r_sin(q[1] + q[2]);
-    const matlab_3r_real c123 = matlab_3r_cos(q[0] + q[1] + q[2]);
-    const matlab_3r_real x0 = 60.0*c3;
-    const matlab_3r_real x1 = 40.0*c23;
-    const matlab_3r_real x2 = 134.05 + x0;
-    const matlab_3r_real x3 = 10.1 + 30.0*c3;
-    const matlab_3r_real x4 = qd[0]*qd[1];
-    const matlab_3r_real x5 = 80.0*s23;
-    const matlab_3r_real x6 = qd[2]*x5;
-    const matlab_3r_real x7 = 60.0*s3;
-    const matlab_3r_real x8 = qd[2]*x7;
-    const matlab_3r_real x9 = qd[0]*x8;
-    const matlab_3r_real x10 = qd[1]*x8;
-    const matlab_3r_real x11 = qd[1]*qd[1];
-    const matlab_3r_real x12 = 210.0*s2;
-    const matlab_3r_real x13 = 40.0*s23;
-    const matlab_3r_real x14 = qd[2]*qd[2];
-    const matlab_3r_real x15 = 30.0*s3;
-    const matlab_3r_real x16 = x14*x15;
-    const matlab_3r_real x17 = qd[0]*qd[0];
-    const matlab_3r_real x18 = 98.1*c123 + x13*x17;
-    M[0] = 614.55 + x0 + 80.0*c23 + 420.0*c2;
-    M[1] = x1 + x2 + 210.0*c2;
-    M[2] = x1 + x3;
+    const matlab_3r_real t0 = qd[0] + qd[1];
+    const matlab_3r_real t1 = qd[2] + t0;
+    const matlab_3r_real x0 = -4.0*qd[0]*qd[0] + 9.81*s1;
+    const matlab_3r_real x1 = 9.81*c1;
+    const matlab_3r_real t2 = c2*x0 + s2*x1;
+    const matlab_3r_real t3 = c2*x1 - s2*x0;
+    const matlab_3r_real x2 = -t2;
+    const matlab_3r_real x3 = t0*t0;
+    const matlab_3r_real t4 = -x2 - 1.5*x3;
+    const matlab_3r_real x4 = -x2 - 3.0*x3;
+    const matlab_3r_real t5 = c3*x4 + s3*t3;
+    const matlab_3r_real t6 = c3*t3 - s3*x4;
+    const matlab_3r_real t7 = t5 - t1*t1;
+    const matlab_3r_real x5 = 10.0*t6;
+    const matlab_3r_real x6 = 10.0*c3;
+    const matlab_3r_real t8 = t7*x6 - s3*x5;
+    const matlab_3r_real x7 = 10.0*s3;
+    const matlab_3r_real t9 = c3*x5 + t7*x7;
+    const matlab_3r_real t10 = x5 + 3.0*t9 + 22.5*t3;
+    const matlab_3r_real t11 = t8 + 15.0*t4;
+    const matlab_3r_real t12 = t9 + 15.0*t3;
+    const matlab_3r_real t13 = c2*t12 + s2*t11;
+    const matlab_3r_real t14 = t10 + 4.0*t13 + 392.4*c1;
+    const matlab_3r_real t15 = 52.5 + x6;
+    const matlab_3r_real t16 = 134.05 + 60.0*c3;
+    const matlab_3r_real x8 = -s2*x7;
+    const matlab_3r_real t17 = x8 + c2*t15;
+    const matlab_3r_real t18 = 480.5 + t16 + 8.0*t17;
+    const matlab_3r_real t19 = t16 + 4.0*t17;
+    const matlab_3r_real t20 = 10.1 + 30.0*c3;
+    const matlab_3r_real t21 = x8 + c2*x6;
+    const matlab_3r_real t22 = t20 + 4.0*t21;
+    M[0] = t18;
+    M[1] = t19;
+    M[2] = t22;
     M[3] = M[1];
-    M[4] = x2;
-    M[5] = x3;
+    M[4] = t16;
+    M[5] = t20;
     M[6] = M[2];
     M[7] = M[5];
     M[8] = 10.1;
-    h[0] = -x10 - x16 - x9 + 98.1*c123 + 1373.4*c1 + 515.025*c12 - qd[0]*x6 - qd[1]*x6 - x11*x12 - x11*x13 - x13*x14 - x4*x5 - 420.0*s2*x4;
-    h[1] = x18 - x10 - x16 - x9 + 515.025*c12 + x12*x17;
-    h[2] = x18 + x11*x15 + x15*x17 + x4*x7;
+    h[0] = t14;
+    h[1] = t10;
+    h[2] = x5;
     {
         const matlab_3r_real d0 = M[0];
         const matlab_3r_real r0 = 1.0/d0;
@@ -275,6 +287,63 @@ static inline void matlab_3r_mass_matrix(const matlab_3r_real q[3], matlab_3r_re
     M[6] = M[2];
     M[7] = M[5];
     M[8] = 10.1;
+}
+
+/* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
+ * (6.59), (6.114); 39 mul, 28 add, 0 div, calls: cos 3, sin 3.
+ */
+static inline void matlab_3r_dynamics_terms(const matlab_3r_real q[3], const matlab_3r_real qd[3], matlab_3r_real M[9], matlab_3r_real h[3])
+{
+    const matlab_3r_real c1 = matlab_3r_cos(q[0]);
+    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
+    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
+    const matlab_3r_real s2 = matlab_3r_sin(q[1]);
+    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
+    const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    const matlab_3r_real t0 = qd[0] + qd[1];
+    const matlab_3r_real t1 = qd[2] + t0;
+    const matlab_3r_real x0 = -4.0*qd[0]*qd[0] + 9.81*s1;
+    const matlab_3r_real x1 = 9.81*c1;
+    const matlab_3r_real t2 = c2*x0 + s2*x1;
+    const matlab_3r_real t3 = c2*x1 - s2*x0;
+    const matlab_3r_real x2 = -t2;
+    const matlab_3r_real x3 = t0*t0;
+    const matlab_3r_real t4 = -x2 - 1.5*x3;
+    const matlab_3r_real x4 = -x2 - 3.0*x3;
+    const matlab_3r_real t5 = c3*x4 + s3*t3;
+    const matlab_3r_real t6 = c3*t3 - s3*x4;
+    const matlab_3r_real t7 = t5 - t1*t1;
+    const matlab_3r_real x5 = 10.0*t6;
+    const matlab_3r_real x6 = 10.0*c3;
+    const matlab_3r_real t8 = t7*x6 - s3*x5;
+    const matlab_3r_real x7 = 10.0*s3;
+    const matlab_3r_real t9 = c3*x5 + t7*x7;
+    const matlab_3r_real t10 = x5 + 3.0*t9 + 22.5*t3;
+    const matlab_3r_real t11 = t8 + 15.0*t4;
+    const matlab_3r_real t12 = t9 + 15.0*t3;
+    const matlab_3r_real t13 = c2*t12 + s2*t11;
+    const matlab_3r_real t14 = t10 + 4.0*t13 + 392.4*c1;
+    const matlab_3r_real t15 = 52.5 + x6;
+    const matlab_3r_real t16 = 134.05 + 60.0*c3;
+    const matlab_3r_real x8 = -s2*x7;
+    const matlab_3r_real t17 = x8 + c2*t15;
+    const matlab_3r_real t18 = 480.5 + t16 + 8.0*t17;
+    const matlab_3r_real t19 = t16 + 4.0*t17;
+    const matlab_3r_real t20 = 10.1 + 30.0*c3;
+    const matlab_3r_real t21 = x8 + c2*x6;
+    const matlab_3r_real t22 = t20 + 4.0*t21;
+    M[0] = t18;
+    M[1] = t19;
+    M[2] = t22;
+    M[3] = M[1];
+    M[4] = t16;
+    M[5] = t20;
+    M[6] = M[2];
+    M[7] = M[5];
+    M[8] = 10.1;
+    h[0] = t14;
+    h[1] = t10;
+    h[2] = x5;
 }
 
 /* centrifugal and Coriolis terms V(q, qd).
@@ -385,7 +454,7 @@ static inline void matlab_3r_centrifugal_coefficients(const matlab_3r_real q[3],
 }
 
 /* Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
- * Exercise 6.17; 86 mul, 71 add, 0 div, calls: cos 2, sin 3.
+ * Exercise 6.17; 90 mul, 71 add, 0 div, calls: cos 2, sin 3.
  */
 static inline void matlab_3r_coriolis_matrix(const matlab_3r_real q[3], const matlab_3r_real qd[3], matlab_3r_real Cm[9])
 {
@@ -415,38 +484,37 @@ static inline void matlab_3r_coriolis_matrix(const matlab_3r_real q[3], const ma
     const matlab_3r_real x18 = x17*x7;
     const matlab_3r_real x19 = x13 + x16 + x18 - 10.0*x3 + 30.0*c3*x10;
     const matlab_3r_real x20 = -4.0 + x6;
-    const matlab_3r_real x21 = 10.0*s3;
-    const matlab_3r_real x22 = x0 + x17 + 40.0*c2*s3;
-    const matlab_3r_real x23 = 0.5*qd[2];
-    const matlab_3r_real x24 = -12.0 - x1;
-    const matlab_3r_real x25 = s3*x24;
-    const matlab_3r_real x26 = x9 - x25;
-    const matlab_3r_real x27 = -4.0 + x5 + c3*x24;
-    const matlab_3r_real x28 = 10.0*c3;
-    const matlab_3r_real x29 = 3.0*c3;
-    const matlab_3r_real x30 = 1.0 + x29;
-    const matlab_3r_real x31 = x17*x30;
-    const matlab_3r_real x32 = c3*x17;
-    const matlab_3r_real x33 = x1*(x32 - x21*x30);
-    const matlab_3r_real x34 = 22.5 + 30.0*s3*s3;
-    const matlab_3r_real x35 = x4*(x34 + x28*x30);
-    const matlab_3r_real x36 = x17 + x33 - x31 - x35 + 90.0*c3*s3;
-    const matlab_3r_real x37 = -5.0*x25 - 0.5*x19 - 0.5*x36 + 2.0*c2*(x8 + x21*x27 + x26*x28) + 2.0*s2*(-90.0 - x14 - x21*x26 + 10.0*c3*x27) + 15.0*c3*x26 + 15.0*s3*x27;
-    const matlab_3r_real x38 = -4.0 - x29;
-    const matlab_3r_real x39 = 40.0*s23;
-    const matlab_3r_real x40 = qd[0]*x39;
-    const matlab_3r_real x41 = qd[2]*x17;
-    const matlab_3r_real x42 = qd[0]*x17 + qd[1]*x17;
-    const matlab_3r_real x43 = x41 + x42;
-    const matlab_3r_real x44 = -x41;
-    Cm[0] = qd[0]*(x0 + x19 + 90.0*s2) + qd[1]*x37 + x23*(x22 - x13 - x16 - x18 + x1*(x12 + x20*x21) + x17*x20 + x4*(-x15 + 10.0*c3*x20));
-    Cm[1] = qd[0]*x37 + qd[1]*x36 + x23*(x22 + x31 + x35 - x33 + x1*(x32 + x21*x38) + x17*x38 + x4*(-x34 + 10.0*c3*x38));
-    Cm[2] = -x40 - x43 - qd[1]*x39 - qd[2]*x39;
-    Cm[3] = x40 + x44 + 210.0*qd[0]*s2;
-    Cm[4] = x44;
-    Cm[5] = -x43;
-    Cm[6] = x40 + x42;
-    Cm[7] = x42;
+    const matlab_3r_real x21 = x0 + x17 + 40.0*c2*s3;
+    const matlab_3r_real x22 = 0.5*qd[2];
+    const matlab_3r_real x23 = -12.0 - x1;
+    const matlab_3r_real x24 = s3*x23;
+    const matlab_3r_real x25 = x9 - x24;
+    const matlab_3r_real x26 = -4.0 + x5 + c3*x23;
+    const matlab_3r_real x27 = 10.0*x25;
+    const matlab_3r_real x28 = 3.0*c3;
+    const matlab_3r_real x29 = -1.0 - x28;
+    const matlab_3r_real x30 = x17*x29;
+    const matlab_3r_real x31 = c3*x17;
+    const matlab_3r_real x32 = x1*(x31 + 10.0*s3*x29);
+    const matlab_3r_real x33 = 22.5 + 30.0*s3*s3;
+    const matlab_3r_real x34 = x4*(-x33 + 10.0*c3*x29);
+    const matlab_3r_real x35 = x17 + x30 + x32 + x34 + 90.0*c3*s3;
+    const matlab_3r_real x36 = -5.0*x24 - 0.5*x19 - 0.5*x35 + 2.0*c2*(x8 + c3*x27 + 10.0*s3*x26) + 2.0*s2*(-90.0 - x14 - s3*x27 + 10.0*c3*x26) + 15.0*c3*x25 + 15.0*s3*x26;
+    const matlab_3r_real x37 = -4.0 - x28;
+    const matlab_3r_real x38 = 40.0*s23;
+    const matlab_3r_real x39 = qd[0]*x38;
+    const matlab_3r_real x40 = qd[2]*x17;
+    const matlab_3r_real x41 = qd[0]*x17 + qd[1]*x17;
+    const matlab_3r_real x42 = x40 + x41;
+    const matlab_3r_real x43 = -x40;
+    Cm[0] = qd[0]*(x0 + x19 + 90.0*s2) + qd[1]*x36 + x22*(x21 - x13 - x16 - x18 + x1*(x12 + 10.0*s3*x20) + x17*x20 + x4*(-x15 + 10.0*c3*x20));
+    Cm[1] = qd[0]*x36 + qd[1]*x35 + x22*(x21 - x30 - x32 - x34 + x1*(x31 + 10.0*s3*x37) + x17*x37 + x4*(-x33 + 10.0*c3*x37));
+    Cm[2] = -x39 - x42 - qd[1]*x38 - qd[2]*x38;
+    Cm[3] = x39 + x43 + 210.0*qd[0]*s2;
+    Cm[4] = x43;
+    Cm[5] = -x42;
+    Cm[6] = x39 + x41;
+    Cm[7] = x41;
     Cm[8] = 0.0;
 }
 
@@ -480,22 +548,25 @@ static inline void matlab_3r_forward_kinematics(const matlab_3r_real q[3], matla
 }
 
 /* kinetic energy k = 1/2 qd^T M(q) qd.
- * (6.69)-(6.71); 27 mul, 16 add, 0 div, calls: cos 3.
+ * (6.69)-(6.71); 25 mul, 17 add, 0 div, calls: cos 2, sin 2.
  */
 static inline void matlab_3r_kinetic_energy(const matlab_3r_real q[3], const matlab_3r_real qd[3], matlab_3r_real k[1])
 {
     const matlab_3r_real c2 = matlab_3r_cos(q[1]);
+    const matlab_3r_real s2 = matlab_3r_sin(q[1]);
     const matlab_3r_real c3 = matlab_3r_cos(q[2]);
-    const matlab_3r_real c23 = matlab_3r_cos(q[1] + q[2]);
-    const matlab_3r_real x0 = qd[0]*qd[1];
-    const matlab_3r_real x1 = 10.1*qd[2];
-    const matlab_3r_real x2 = qd[0]*qd[0];
-    const matlab_3r_real x3 = qd[1]*qd[1];
-    const matlab_3r_real x4 = 210.0*c2;
-    const matlab_3r_real x5 = 40.0*c23;
-    const matlab_3r_real x6 = 30.0*c3;
-    const matlab_3r_real x7 = qd[2]*x6;
-    k[0] = 5.05*qd[2]*qd[2] + 134.05*x0 + 67.025*x3 + 307.275*x2 + qd[0]*x1 + qd[0]*x7 + qd[1]*x1 + qd[1]*x7 + x0*x4 + x0*x5 + x2*x4 + x2*x5 + x2*x6 + x3*x6 + 60.0*c3*x0 + qd[0]*qd[2]*x5;
+    const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    const matlab_3r_real x0 = 10.0*c3;
+    const matlab_3r_real t0 = 52.5 + x0;
+    const matlab_3r_real t1 = 134.05 + 60.0*c3;
+    const matlab_3r_real x1 = -10.0*s2*s3;
+    const matlab_3r_real t2 = x1 + c2*t0;
+    const matlab_3r_real t3 = 480.5 + t1 + 8.0*t2;
+    const matlab_3r_real t4 = t1 + 4.0*t2;
+    const matlab_3r_real t5 = 10.1 + 30.0*c3;
+    const matlab_3r_real t6 = x1 + c2*x0;
+    const matlab_3r_real t7 = t5 + 4.0*t6;
+    k[0] = 0.5*qd[0]*(qd[0]*t3 + qd[1]*t4 + qd[2]*t7) + 0.5*qd[1]*(qd[0]*t4 + qd[1]*t1 + qd[2]*t5) + 0.5*qd[2]*(10.1*qd[2] + qd[0]*t7 + qd[1]*t5);
 }
 
 /* potential energy u = -sum m_i g^T P_Ci (reference 0).

@@ -13,17 +13,20 @@ Parameters that are not folded into the code are given by `params`, a
 mapping of names to values overriding PARAMS (symbolic parameters, whose
 default is None, must be given). Cartesian functions return (value,
 status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL.
+dynamics_terms returns the pair (M, h).
 
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
                                        37 mul, 29 add, 0 div, calls: cos 3, sin 3
   forward_dynamics                     (6.115)
-                                       57 mul, 47 add, 3 div, calls: cos 6, sin 3
+                                       58 mul, 41 add, 3 div, calls: cos 3, sin 3
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        46 mul, 38 add, 0 div, calls: cos 3, sin 3
   mass_matrix                          (6.59)-(6.60)
                                        6 mul, 9 add, 0 div, calls: cos 3
+  dynamics_terms                       (6.59), (6.114)
+                                       39 mul, 28 add, 0 div, calls: cos 3, sin 3
   velocity_terms                       (6.59), (6.61)
                                        25 mul, 15 add, 0 div, calls: cos 2, sin 2
   gravity_terms                        (6.59), (6.62)
@@ -35,11 +38,11 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   centrifugal_coefficients             (6.63), (6.65)
                                        3 mul, 3 add, 0 div, calls: sin 3
   coriolis_matrix                      Exercise 6.17
-                                       86 mul, 71 add, 0 div, calls: cos 2, sin 3
+                                       90 mul, 71 add, 0 div, calls: cos 2, sin 3
   forward_kinematics                   (3.6), chapter 3
                                        6 mul, 10 add, 0 div, calls: cos 3, sin 3
   kinetic_energy                       (6.69)-(6.71)
-                                       27 mul, 16 add, 0 div, calls: cos 3
+                                       25 mul, 17 add, 0 div, calls: cos 2, sin 2
   potential_energy                     (6.73)-(6.74)
                                        3 mul, 5 add, 0 div, calls: sin 3
 """
@@ -53,7 +56,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-09
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy"]
 
 
 def _vector(x, name, size):
@@ -112,40 +115,66 @@ def inverse_dynamics(q, qd, qdd, params=None):
     qdd3 = qdd[..., 2]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
+    del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c3 = np.cos(q3)
     s3 = np.sin(q3)
+    del q3
     x0 = 9.81*c1
+    del c1
     t0 = x0 + 2.0*qdd1
     t1 = qd1 + qd2
+    del qd2
     t2 = qdd1 + qdd2
+    del qdd2
     x1 = -4.0*qd1*qd1 + 9.81*s1
+    del qd1, s1
     x2 = x0 + 4.0*qdd1
+    del x0
     t3 = c2*x1 + s2*x2
     t4 = c2*x2 - s2*x1
+    del x1, x2
     x3 = -t3
+    del t3
     x4 = t1*t1
     t5 = -x3 - 1.5*x4
     t6 = t4 + 1.5*t2
     t7 = qd3 + t1
+    del qd3, t1
     t8 = qdd3 + t2
+    del qdd3
     x5 = -x3 - 3.0*x4
+    del x3, x4
     x6 = t4 + 3.0*t2
+    del t4
     t9 = c3*x5 + s3*x6
     t10 = c3*x6 - s3*x5
+    del x5, x6
     t11 = t9 - t7*t7
+    del t7, t9
     t12 = t10 + t8
+    del t10
     x7 = 10.0*t12
+    del t12
     t13 = x7 + 0.1*t8
+    del t8
     x8 = 10.0*t11
+    del t11
     t14 = c3*x8 - s3*x7
     t15 = c3*x7 + s3*x8
+    del c3, s3, x7, x8
     t16 = t13 + 3.0*t15 + 0.2*t2 + 22.5*t6
+    del t2
     t17 = t14 + 15.0*t5
+    del t14, t5
     t18 = t15 + 15.0*t6
+    del t15, t6
     t19 = c2*t18 + s2*t17
+    del c2, s2, t17, t18
     t20 = t16 + 0.5*qdd1 + 4.0*t19 + 40.0*t0
+    del qdd1, t0, t19
     tau = np.empty(shape + (3,))
     tau[..., 0] = t20
     tau[..., 1] = t16
@@ -157,7 +186,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
 def forward_dynamics(q, qd, tau, params=None):
     """Joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
 
-    (6.115); 57 mul, 47 add, 3 div, calls: cos 6, sin 3.
+    (6.115); 58 mul, 41 add, 3 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -170,48 +199,83 @@ def forward_dynamics(q, qd, tau, params=None):
     qd2 = qd[..., 1]
     qd3 = qd[..., 2]
     c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c3 = np.cos(q3)
     s3 = np.sin(q3)
-    c12 = np.cos(q1 + q2)
-    c23 = np.cos(q2 + q3)
-    s23 = np.sin(q2 + q3)
-    c123 = np.cos(q1 + q2 + q3)
-    x0 = 60.0*c3
-    x1 = 40.0*c23
-    x2 = 134.05 + x0
-    x3 = 10.1 + 30.0*c3
-    x4 = qd1*qd2
-    x5 = 80.0*s23
-    x6 = qd3*x5
-    x7 = 60.0*s3
-    x8 = qd3*x7
-    x9 = qd1*x8
-    x10 = qd2*x8
-    x11 = qd2*qd2
-    x12 = 210.0*s2
-    x13 = 40.0*s23
-    x14 = qd3*qd3
-    x15 = 30.0*s3
-    x16 = x14*x15
-    x17 = qd1*qd1
-    x18 = 98.1*c123 + x13*x17
+    del q3
+    t0 = qd1 + qd2
+    del qd2
+    t1 = qd3 + t0
+    del qd3
+    x0 = -4.0*qd1*qd1 + 9.81*s1
+    del qd1, s1
+    x1 = 9.81*c1
+    t2 = c2*x0 + s2*x1
+    t3 = c2*x1 - s2*x0
+    del x0, x1
+    x2 = -t2
+    del t2
+    x3 = t0*t0
+    del t0
+    t4 = -x2 - 1.5*x3
+    x4 = -x2 - 3.0*x3
+    del x2, x3
+    t5 = c3*x4 + s3*t3
+    t6 = c3*t3 - s3*x4
+    del x4
+    t7 = t5 - t1*t1
+    del t1, t5
+    x5 = 10.0*t6
+    del t6
+    x6 = 10.0*c3
+    t8 = t7*x6 - s3*x5
+    x7 = 10.0*s3
+    del s3
+    t9 = c3*x5 + t7*x7
+    del t7
+    t10 = x5 + 3.0*t9 + 22.5*t3
+    t11 = t8 + 15.0*t4
+    del t4, t8
+    t12 = t9 + 15.0*t3
+    del t3, t9
+    t13 = c2*t12 + s2*t11
+    del t11, t12
+    t14 = t10 + 4.0*t13 + 392.4*c1
+    del c1, t13
+    t15 = 52.5 + x6
+    t16 = 134.05 + 60.0*c3
+    x8 = -s2*x7
+    del s2, x7
+    t17 = x8 + c2*t15
+    del t15
+    t18 = 480.5 + t16 + 8.0*t17
+    t19 = t16 + 4.0*t17
+    del t17
+    t20 = 10.1 + 30.0*c3
+    del c3
+    t21 = x8 + c2*x6
+    del c2, x6, x8
+    t22 = t20 + 4.0*t21
+    del t21
     qdd = np.empty(shape + (3,))
     M = np.empty(shape + (3, 3))
     h = np.empty(shape + (3,))
-    M[..., 0, 0] = 614.55 + x0 + 80.0*c23 + 420.0*c2
-    M[..., 0, 1] = x1 + x2 + 210.0*c2
-    M[..., 0, 2] = x1 + x3
+    M[..., 0, 0] = t18
+    M[..., 0, 1] = t19
+    M[..., 0, 2] = t22
     M[..., 1, 0] = M[..., 0, 1]
-    M[..., 1, 1] = x2
-    M[..., 1, 2] = x3
+    M[..., 1, 1] = t16
+    M[..., 1, 2] = t20
     M[..., 2, 0] = M[..., 0, 2]
     M[..., 2, 1] = M[..., 1, 2]
     M[..., 2, 2] = 10.1
-    h[..., 0] = -x10 - x16 - x9 + 98.1*c123 + 1373.4*c1 + 515.025*c12 - qd1*x6 - qd2*x6 - x11*x12 - x11*x13 - x13*x14 - x4*x5 - 420.0*s2*x4
-    h[..., 1] = x18 - x10 - x16 - x9 + 515.025*c12 + x12*x17
-    h[..., 2] = x18 + x11*x15 + x15*x17 + x4*x7
+    h[..., 0] = t14
+    h[..., 1] = t10
+    h[..., 2] = x5
     d0 = M[..., 0, 0]
     r0 = 1.0/d0
     l1_0 = M[..., 0, 1]*r0
@@ -262,46 +326,76 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     qdd3 = qdd[..., 2]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
+    del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c3 = np.cos(q3)
     s3 = np.sin(q3)
+    del q3
     x0 = 9.81*c1
+    del c1
     t0 = x0 + 2.0*qdd1
     t1 = qd1 + qd2
+    del qd2
     t2 = qdd1 + qdd2
+    del qdd2
     x1 = -4.0*qd1*qd1 + 9.81*s1
+    del qd1, s1
     x2 = x0 + 4.0*qdd1
+    del x0
     t3 = c2*x1 + s2*x2
     t4 = c2*x2 - s2*x1
+    del x1, x2
     x3 = -t3
+    del t3
     x4 = t1*t1
     t5 = -x3 - 1.5*x4
     t6 = t4 + 1.5*t2
     t7 = qd3 + t1
+    del qd3, t1
     t8 = qdd3 + t2
+    del qdd3
     x5 = -x3 - 3.0*x4
+    del x3, x4
     x6 = t4 + 3.0*t2
+    del t4
     t9 = c3*x5 + s3*x6
     t10 = c3*x6 - s3*x5
+    del x5, x6
     t11 = t9 - t7*t7
+    del t7, t9
     t12 = t10 + t8
+    del t10
     x7 = 10.0*t12
+    del t12
     t13 = x7 + 0.1*t8
+    del t8
     x8 = 10.0*t11
+    del t11
     t14 = c3*x8 - s3*x7
     t15 = c3*x7 + s3*x8
+    del x7, x8
     t16 = t13 + 3.0*t15 + 0.2*t2 + 22.5*t6
+    del t2
     t17 = t14 + 15.0*t5
+    del t14, t5
     t18 = t15 + 15.0*t6
+    del t15, t6
     t19 = c2*t18 + s2*t17
+    del t17, t18
     t20 = t16 + 0.5*qdd1 + 4.0*t19 + 40.0*t0
+    del qdd1, t0, t19
     t21 = f_tip5 + 2.0*f_tip1
+    del f_tip5
     t22 = f_tip0*c3 - f_tip1*s3
     t23 = f_tip0*s3 + f_tip1*c3
+    del c3, f_tip0, f_tip1, s3
     t24 = t21 + 3.0*t23
     t25 = c2*t23 + s2*t22
+    del c2, s2, t22, t23
     t26 = t24 + 4.0*t25
+    del t25
     tau = np.empty(shape + (3,))
     tau[..., 0] = t20 + t26
     tau[..., 1] = t16 + t24
@@ -321,10 +415,12 @@ def mass_matrix(q, params=None):
     c2 = np.cos(q2)
     c3 = np.cos(q3)
     c23 = np.cos(q2 + q3)
+    del q2, q3
     x0 = 60.0*c3
     x1 = 40.0*c23
     x2 = 134.05 + x0
     x3 = 10.1 + 30.0*c3
+    del c3
     M = np.empty(shape + (3, 3))
     M[..., 0, 0] = 614.55 + x0 + 80.0*c23 + 420.0*c2
     M[..., 0, 1] = x1 + x2 + 210.0*c2
@@ -336,6 +432,100 @@ def mass_matrix(q, params=None):
     M[..., 2, 1] = M[..., 1, 2]
     M[..., 2, 2] = 10.1
     return M
+
+
+def dynamics_terms(q, qd, params=None):
+    """Mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
+
+    (6.59), (6.114); 39 mul, 28 add, 0 div, calls: cos 3, sin 3.
+    """
+    q = _vector(q, "q", 3)
+    qd = _vector(qd, "qd", 3)
+    shape = _batch(q, qd)
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    q3 = q[..., 2]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qd3 = qd[..., 2]
+    c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    del q2
+    c3 = np.cos(q3)
+    s3 = np.sin(q3)
+    del q3
+    t0 = qd1 + qd2
+    del qd2
+    t1 = qd3 + t0
+    del qd3
+    x0 = -4.0*qd1*qd1 + 9.81*s1
+    del qd1, s1
+    x1 = 9.81*c1
+    t2 = c2*x0 + s2*x1
+    t3 = c2*x1 - s2*x0
+    del x0, x1
+    x2 = -t2
+    del t2
+    x3 = t0*t0
+    del t0
+    t4 = -x2 - 1.5*x3
+    x4 = -x2 - 3.0*x3
+    del x2, x3
+    t5 = c3*x4 + s3*t3
+    t6 = c3*t3 - s3*x4
+    del x4
+    t7 = t5 - t1*t1
+    del t1, t5
+    x5 = 10.0*t6
+    del t6
+    x6 = 10.0*c3
+    t8 = t7*x6 - s3*x5
+    x7 = 10.0*s3
+    del s3
+    t9 = c3*x5 + t7*x7
+    del t7
+    t10 = x5 + 3.0*t9 + 22.5*t3
+    t11 = t8 + 15.0*t4
+    del t4, t8
+    t12 = t9 + 15.0*t3
+    del t3, t9
+    t13 = c2*t12 + s2*t11
+    del t11, t12
+    t14 = t10 + 4.0*t13 + 392.4*c1
+    del c1, t13
+    t15 = 52.5 + x6
+    t16 = 134.05 + 60.0*c3
+    x8 = -s2*x7
+    del s2, x7
+    t17 = x8 + c2*t15
+    del t15
+    t18 = 480.5 + t16 + 8.0*t17
+    t19 = t16 + 4.0*t17
+    del t17
+    t20 = 10.1 + 30.0*c3
+    del c3
+    t21 = x8 + c2*x6
+    del c2, x6, x8
+    t22 = t20 + 4.0*t21
+    del t21
+    M = np.empty(shape + (3, 3))
+    h = np.empty(shape + (3,))
+    M[..., 0, 0] = t18
+    M[..., 0, 1] = t19
+    M[..., 0, 2] = t22
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = t16
+    M[..., 1, 2] = t20
+    M[..., 2, 0] = M[..., 0, 2]
+    M[..., 2, 1] = M[..., 1, 2]
+    M[..., 2, 2] = 10.1
+    h[..., 0] = t14
+    h[..., 1] = t10
+    h[..., 2] = x5
+    return M, h
 
 
 def velocity_terms(q, qd, params=None):
@@ -353,29 +543,47 @@ def velocity_terms(q, qd, params=None):
     qd3 = qd[..., 2]
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c3 = np.cos(q3)
     s3 = np.sin(q3)
+    del q3
     t0 = qd1 + qd2
+    del qd2
     t1 = qd3 + t0
+    del qd3
     x0 = 4.0*qd1*qd1
+    del qd1
     t2 = -c2*x0
     t3 = s2*x0
+    del x0
     x1 = -t2
+    del t2
     x2 = t0*t0
+    del t0
     t4 = -x1 - 1.5*x2
     x3 = -x1 - 3.0*x2
+    del x1, x2
     t5 = c3*x3 + s3*t3
     t6 = c3*t3 - s3*x3
+    del x3
     t7 = t5 - t1*t1
+    del t1, t5
     x4 = 10.0*t6
+    del t6
     x5 = 10.0*t7
+    del t7
     t8 = c3*x5 - s3*x4
     t9 = c3*x4 + s3*x5
+    del c3, s3, x5
     t10 = x4 + 3.0*t9 + 22.5*t3
     t11 = t8 + 15.0*t4
+    del t4, t8
     t12 = t9 + 15.0*t3
+    del t3, t9
     t13 = c2*t12 + s2*t11
+    del c2, s2, t11, t12
     t14 = t10 + 4.0*t13
+    del t13
     V = np.empty(shape + (3,))
     V[..., 0] = t14
     V[..., 1] = t10
@@ -396,8 +604,11 @@ def gravity_terms(q, params=None):
     c1 = np.cos(q1)
     c12 = np.cos(q1 + q2)
     c123 = np.cos(q1 + q2 + q3)
+    del q1, q2, q3
     x0 = 98.1*c123
+    del c123
     x1 = x0 + 515.025*c12
+    del c12
     G = np.empty(shape + (3,))
     G[..., 0] = x1 + 1373.4*c1
     G[..., 1] = x1
@@ -431,8 +642,11 @@ def coriolis_coefficients(q, params=None):
     s2 = np.sin(q2)
     s3 = np.sin(q3)
     s23 = np.sin(q2 + q3)
+    del q2, q3
     x0 = 80.0*s23
+    del s23
     x1 = 60.0*s3
+    del s3
     x2 = -x0 - x1
     x3 = -x1
     B = np.empty(shape + (3, 3))
@@ -460,10 +674,15 @@ def centrifugal_coefficients(q, params=None):
     s2 = np.sin(q2)
     s3 = np.sin(q3)
     s23 = np.sin(q2 + q3)
+    del q2, q3
     x0 = 40.0*s23
+    del s23
     x1 = x0 + 210.0*s2
+    del s2
     x2 = 30.0*s3
+    del s3
     x3 = x0 + x2
+    del x0
     C = np.empty(shape + (3, 3))
     C[..., 0, 0] = 0.0
     C[..., 0, 1] = -x1
@@ -480,7 +699,7 @@ def centrifugal_coefficients(q, params=None):
 def coriolis_matrix(q, qd, params=None):
     """Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
 
-    Exercise 6.17; 86 mul, 71 add, 0 div, calls: cos 2, sin 3.
+    Exercise 6.17; 90 mul, 71 add, 0 div, calls: cos 2, sin 3.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -495,6 +714,7 @@ def coriolis_matrix(q, qd, params=None):
     c3 = np.cos(q3)
     s3 = np.sin(q3)
     s23 = np.sin(q2 + q3)
+    del q2, q3
     x0 = 40.0*c3*s2
     x1 = 4.0*c2
     x4 = 4.0*s2
@@ -507,48 +727,59 @@ def coriolis_matrix(q, qd, params=None):
     x12 = x8 + c3*x11
     x5 = s3*x4
     x6 = x5 + c3*x2
+    del x2
     x7 = -1.0 + x6
     x13 = x1*(x12 + 10.0*s3*x7)
     x14 = 60.0*c2
     x15 = 22.5 + x14 + s3*x11
+    del x11
     x16 = x4*(-x15 + 10.0*c3*x7)
     x17 = 30.0*s3
     x18 = x17*x7
+    del x7
     x19 = x13 + x16 + x18 - 10.0*x3 + 30.0*c3*x10
+    del x10, x3
     x20 = -4.0 + x6
-    x21 = 10.0*s3
-    x22 = x0 + x17 + 40.0*c2*s3
-    x23 = 0.5*qd3
-    x24 = -12.0 - x1
-    x25 = s3*x24
-    x26 = x9 - x25
-    x27 = -4.0 + x5 + c3*x24
-    x28 = 10.0*c3
-    x29 = 3.0*c3
-    x30 = 1.0 + x29
-    x31 = x17*x30
-    x32 = c3*x17
-    x33 = x1*(x32 - x21*x30)
-    x34 = 22.5 + 30.0*s3*s3
-    x35 = x4*(x34 + x28*x30)
-    x36 = x17 + x33 - x31 - x35 + 90.0*c3*s3
-    x37 = -5.0*x25 - 0.5*x19 - 0.5*x36 + 2.0*c2*(x8 + x21*x27 + x26*x28) + 2.0*s2*(-90.0 - x14 - x21*x26 + 10.0*c3*x27) + 15.0*c3*x26 + 15.0*s3*x27
-    x38 = -4.0 - x29
-    x39 = 40.0*s23
-    x40 = qd1*x39
-    x41 = qd3*x17
-    x42 = qd1*x17 + qd2*x17
-    x43 = x41 + x42
-    x44 = -x41
+    del x6
+    x21 = x0 + x17 + 40.0*c2*s3
+    x22 = 0.5*qd3
+    x23 = -12.0 - x1
+    x24 = s3*x23
+    x25 = x9 - x24
+    del x9
+    x26 = -4.0 + x5 + c3*x23
+    del x23, x5
+    x27 = 10.0*x25
+    x28 = 3.0*c3
+    x29 = -1.0 - x28
+    x30 = x17*x29
+    x31 = c3*x17
+    x32 = x1*(x31 + 10.0*s3*x29)
+    x33 = 22.5 + 30.0*s3*s3
+    x34 = x4*(-x33 + 10.0*c3*x29)
+    del x29
+    x35 = x17 + x30 + x32 + x34 + 90.0*c3*s3
+    x36 = -5.0*x24 - 0.5*x19 - 0.5*x35 + 2.0*c2*(x8 + c3*x27 + 10.0*s3*x26) + 2.0*s2*(-90.0 - x14 - s3*x27 + 10.0*c3*x26) + 15.0*c3*x25 + 15.0*s3*x26
+    del c2, x14, x24, x25, x26, x27, x8
+    x37 = -4.0 - x28
+    del x28
+    x38 = 40.0*s23
+    del s23
+    x39 = qd1*x38
+    x40 = qd3*x17
+    x41 = qd1*x17 + qd2*x17
+    x42 = x40 + x41
+    x43 = -x40
+    del x40
     Cm = np.empty(shape + (3, 3))
-    Cm[..., 0, 0] = qd1*(x0 + x19 + 90.0*s2) + qd2*x37 + x23*(x22 - x13 - x16 - x18 + x1*(x12 + x20*x21) + x17*x20 + x4*(-x15 + 10.0*c3*x20))
-    Cm[..., 0, 1] = qd1*x37 + qd2*x36 + x23*(x22 + x31 + x35 - x33 + x1*(x32 + x21*x38) + x17*x38 + x4*(-x34 + 10.0*c3*x38))
-    Cm[..., 0, 2] = -x40 - x43 - qd2*x39 - qd3*x39
-    Cm[..., 1, 0] = x40 + x44 + 210.0*qd1*s2
-    Cm[..., 1, 1] = x44
-    Cm[..., 1, 2] = -x43
-    Cm[..., 2, 0] = x40 + x42
-    Cm[..., 2, 1] = x42
+    Cm[..., 0, 0] = qd1*(x0 + x19 + 90.0*s2) + qd2*x36 + x22*(x21 - x13 - x16 - x18 + x1*(x12 + 10.0*s3*x20) + x17*x20 + x4*(-x15 + 10.0*c3*x20))
+    Cm[..., 0, 1] = qd1*x36 + qd2*x35 + x22*(x21 - x30 - x32 - x34 + x1*(x31 + 10.0*s3*x37) + x17*x37 + x4*(-x33 + 10.0*c3*x37))
+    Cm[..., 0, 2] = -x39 - x42 - qd2*x38 - qd3*x38
+    Cm[..., 1, 0] = x39 + x43 + 210.0*qd1*s2
+    Cm[..., 1, 1] = x43
+    Cm[..., 1, 2] = -x42
+    Cm[..., 2, 0] = x39 + x41
+    Cm[..., 2, 1] = x41
     Cm[..., 2, 2] = 0.0
     return Cm
 
@@ -569,6 +800,7 @@ def forward_kinematics(q, params=None):
     s12 = np.sin(q1 + q2)
     c123 = np.cos(q1 + q2 + q3)
     s123 = np.sin(q1 + q2 + q3)
+    del q1, q2, q3
     T = np.empty(shape + (4, 4))
     T[..., 0, 0] = c123
     T[..., 0, 1] = -s123
@@ -592,7 +824,7 @@ def forward_kinematics(q, params=None):
 def kinetic_energy(q, qd, params=None):
     """Kinetic energy k = 1/2 qd^T M(q) qd.
 
-    (6.69)-(6.71); 27 mul, 16 add, 0 div, calls: cos 3.
+    (6.69)-(6.71); 25 mul, 17 add, 0 div, calls: cos 2, sin 2.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -603,18 +835,29 @@ def kinetic_energy(q, qd, params=None):
     qd2 = qd[..., 1]
     qd3 = qd[..., 2]
     c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    del q2
     c3 = np.cos(q3)
-    c23 = np.cos(q2 + q3)
-    x0 = qd1*qd2
-    x1 = 10.1*qd3
-    x2 = qd1*qd1
-    x3 = qd2*qd2
-    x4 = 210.0*c2
-    x5 = 40.0*c23
-    x6 = 30.0*c3
-    x7 = qd3*x6
+    s3 = np.sin(q3)
+    del q3
+    x0 = 10.0*c3
+    t0 = 52.5 + x0
+    t1 = 134.05 + 60.0*c3
+    x1 = -10.0*s2*s3
+    del s2, s3
+    t2 = x1 + c2*t0
+    del t0
+    t3 = 480.5 + t1 + 8.0*t2
+    t4 = t1 + 4.0*t2
+    del t2
+    t5 = 10.1 + 30.0*c3
+    del c3
+    t6 = x1 + c2*x0
+    del c2, x0, x1
+    t7 = t5 + 4.0*t6
+    del t6
     k = np.empty(shape + (1,))
-    k[..., 0] = 5.05*qd3*qd3 + 134.05*x0 + 67.025*x3 + 307.275*x2 + qd1*x1 + qd1*x7 + qd2*x1 + qd2*x7 + x0*x4 + x0*x5 + x2*x4 + x2*x5 + x2*x6 + x3*x6 + 60.0*c3*x0 + qd1*qd3*x5
+    k[..., 0] = 0.5*qd1*(qd1*t3 + qd2*t4 + qd3*t7) + 0.5*qd2*(qd1*t4 + qd2*t1 + qd3*t5) + 0.5*qd3*(10.1*qd3 + qd1*t7 + qd2*t5)
     return k[..., 0]
 
 
@@ -631,6 +874,7 @@ def potential_energy(q, params=None):
     s1 = np.sin(q1)
     s12 = np.sin(q1 + q2)
     s123 = np.sin(q1 + q2 + q3)
+    del q1, q2, q3
     u = np.empty(shape + (1,))
     u[..., 0] = 98.1*s123 + 1373.4*s1 + 515.025*s12
     return u[..., 0]

@@ -22,6 +22,8 @@
  *                                        1 mul, 1 add, 0 div
  *   one_link_mass_matrix                 (6.59)-(6.60)
  *                                        0 mul, 0 add, 0 div
+ *   one_link_dynamics_terms              (6.59), (6.114)
+ *                                        0 mul, 0 add, 0 div
  *   one_link_velocity_terms              (6.59), (6.61)
  *                                        0 mul, 0 add, 0 div
  *   one_link_gravity_terms               (6.59), (6.62)
@@ -131,6 +133,17 @@ static inline void one_link_mass_matrix(const one_link_real q[1], one_link_real 
 {
     (void)q;
     M[0] = 6.0;
+}
+
+/* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
+ * (6.59), (6.114); 0 mul, 0 add, 0 div.
+ */
+static inline void one_link_dynamics_terms(const one_link_real q[1], const one_link_real qd[1], one_link_real M[1], one_link_real h[1])
+{
+    (void)q;
+    (void)qd;
+    M[0] = 6.0;
+    h[0] = 0.0;
 }
 
 /* centrifugal and Coriolis terms V(q, qd).

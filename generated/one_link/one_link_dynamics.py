@@ -13,6 +13,7 @@ Parameters that are not folded into the code are given by `params`, a
 mapping of names to values overriding PARAMS (symbolic parameters, whose
 default is None, must be given). Cartesian functions return (value,
 status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL.
+dynamics_terms returns the pair (M, h).
 
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
@@ -23,6 +24,8 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        1 mul, 1 add, 0 div
   mass_matrix                          (6.59)-(6.60)
+                                       0 mul, 0 add, 0 div
+  dynamics_terms                       (6.59), (6.114)
                                        0 mul, 0 add, 0 div
   velocity_terms                       (6.59), (6.61)
                                        0 mul, 0 add, 0 div
@@ -53,7 +56,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-09
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy"]
 
 
 def _vector(x, name, size):
@@ -161,6 +164,21 @@ def mass_matrix(q, params=None):
     return M
 
 
+def dynamics_terms(q, qd, params=None):
+    """Mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
+
+    (6.59), (6.114); 0 mul, 0 add, 0 div.
+    """
+    q = _vector(q, "q", 1)
+    qd = _vector(qd, "qd", 1)
+    shape = _batch(q, qd)
+    M = np.empty(shape + (1, 1))
+    h = np.empty(shape + (1,))
+    M[..., 0, 0] = 6.0
+    h[..., 0] = 0.0
+    return M, h
+
+
 def velocity_terms(q, qd, params=None):
     """Centrifugal and Coriolis terms V(q, qd).
 
@@ -244,6 +262,7 @@ def forward_kinematics(q, params=None):
     q1 = q[..., 0]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
+    del q1
     T = np.empty(shape + (4, 4))
     T[..., 0, 0] = c1
     T[..., 0, 1] = -s1

@@ -24,6 +24,8 @@
  *                                        24 mul, 15 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_mass_matrix                (6.59)-(6.60)
  *                                        9 mul, 4 add, 0 div, calls: cos 1
+ *   planar_2r_dynamics_terms             (6.59), (6.114)
+ *                                        24 mul, 10 add, 0 div, calls: cos 3, sin 1
  *   planar_2r_velocity_terms             (6.59), (6.61)
  *                                        10 mul, 1 add, 0 div, calls: sin 1
  *   planar_2r_gravity_terms              (6.59), (6.62)
@@ -39,7 +41,7 @@
  *   planar_2r_forward_kinematics         (3.6), chapter 3
  *                                        4 mul, 4 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_kinetic_energy             (6.69)-(6.71)
- *                                        19 mul, 6 add, 0 div, calls: cos 1
+ *                                        17 mul, 7 add, 0 div, calls: cos 1
  *   planar_2r_potential_energy           (6.73)-(6.74)
  *                                        7 mul, 3 add, 0 div, calls: sin 2
  *   planar_2r_jacobian                   (6.95), (5.66)
@@ -223,13 +225,42 @@ static inline void planar_2r_inverse_dynamics_wrench(const planar_2r_real q[2], 
 static inline void planar_2r_mass_matrix(const planar_2r_real q[2], const planar_2r_params *p, planar_2r_real M[4])
 {
     const planar_2r_real c2 = planar_2r_cos(q[1]);
+    const planar_2r_real t0 = p->l2*p->m2;
+    const planar_2r_real t1 = p->m2*p->l2*p->l2;
+    const planar_2r_real t2 = c2*t0;
+    const planar_2r_real x0 = p->l1*p->l1;
+    const planar_2r_real x1 = p->l1*t2;
+    const planar_2r_real t3 = t1 + 2.0*x1 + p->m1*x0 + p->m2*x0;
+    const planar_2r_real t4 = t1 + x1;
+    M[0] = t3;
+    M[1] = t4;
+    M[2] = M[1];
+    M[3] = t1;
+}
+
+/* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
+ * (6.59), (6.114); 24 mul, 10 add, 0 div, calls: cos 3, sin 1.
+ */
+static inline void planar_2r_dynamics_terms(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_params *p, planar_2r_real M[4], planar_2r_real h[2])
+{
+    const planar_2r_real c1 = planar_2r_cos(q[0]);
+    const planar_2r_real c2 = planar_2r_cos(q[1]);
+    const planar_2r_real s2 = planar_2r_sin(q[1]);
+    const planar_2r_real c12 = planar_2r_cos(q[0] + q[1]);
     const planar_2r_real x0 = p->l1*p->l1;
     const planar_2r_real x1 = p->m2*p->l2*p->l2;
-    const planar_2r_real x2 = c2*p->l1*p->l2*p->m2;
-    M[0] = x1 + 2.0*x2 + p->m1*x0 + p->m2*x0;
-    M[1] = x1 + x2;
+    const planar_2r_real x2 = p->l1*p->m2;
+    const planar_2r_real x3 = p->l2*x2;
+    const planar_2r_real x4 = c2*x3;
+    const planar_2r_real x5 = c1*p->g;
+    const planar_2r_real x6 = c12*p->g*p->l2*p->m2;
+    const planar_2r_real x7 = s2*x3;
+    M[0] = x1 + 2.0*x4 + p->m1*x0 + p->m2*x0;
+    M[1] = x1 + x4;
     M[2] = M[1];
     M[3] = x1;
+    h[0] = x6 + x2*x5 - x7*qd[1]*qd[1] + p->l1*p->m1*x5 - 2.0*qd[0]*qd[1]*x7;
+    h[1] = x6 + x7*qd[0]*qd[0];
 }
 
 /* centrifugal and Coriolis terms V(q, qd).
@@ -333,18 +364,19 @@ static inline void planar_2r_forward_kinematics(const planar_2r_real q[2], const
 }
 
 /* kinetic energy k = 1/2 qd^T M(q) qd.
- * (6.69)-(6.71); 19 mul, 6 add, 0 div, calls: cos 1.
+ * (6.69)-(6.71); 17 mul, 7 add, 0 div, calls: cos 1.
  */
 static inline void planar_2r_kinetic_energy(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_params *p, planar_2r_real k[1])
 {
     const planar_2r_real c2 = planar_2r_cos(q[1]);
-    const planar_2r_real x0 = p->m2*p->l2*p->l2;
-    const planar_2r_real x1 = qd[0]*qd[1];
-    const planar_2r_real x2 = c2*p->l1*p->l2*p->m2;
-    const planar_2r_real x3 = qd[0]*qd[0];
-    const planar_2r_real x4 = 0.5*x3;
-    const planar_2r_real x5 = x4*p->l1*p->l1;
-    k[0] = p->m1*x5 + p->m2*x5 + x0*x1 + x0*x4 + x1*x2 + x2*x3 + 0.5*x0*qd[1]*qd[1];
+    const planar_2r_real t0 = p->l2*p->m2;
+    const planar_2r_real t1 = p->m2*p->l2*p->l2;
+    const planar_2r_real t2 = c2*t0;
+    const planar_2r_real x0 = p->l1*p->l1;
+    const planar_2r_real x1 = p->l1*t2;
+    const planar_2r_real t3 = t1 + 2.0*x1 + p->m1*x0 + p->m2*x0;
+    const planar_2r_real t4 = t1 + x1;
+    k[0] = 0.5*qd[0]*(qd[0]*t3 + qd[1]*t4) + 0.5*qd[1]*(qd[0]*t4 + qd[1]*t1);
 }
 
 /* potential energy u = -sum m_i g^T P_Ci (reference 0).

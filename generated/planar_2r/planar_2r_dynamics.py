@@ -13,6 +13,7 @@ Parameters that are not folded into the code are given by `params`, a
 mapping of names to values overriding PARAMS (symbolic parameters, whose
 default is None, must be given). Cartesian functions return (value,
 status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL.
+dynamics_terms returns the pair (M, h).
 
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
@@ -24,6 +25,8 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        24 mul, 15 add, 0 div, calls: cos 2, sin 2
   mass_matrix                          (6.59)-(6.60)
                                        9 mul, 4 add, 0 div, calls: cos 1
+  dynamics_terms                       (6.59), (6.114)
+                                       24 mul, 10 add, 0 div, calls: cos 3, sin 1
   velocity_terms                       (6.59), (6.61)
                                        10 mul, 1 add, 0 div, calls: sin 1
   gravity_terms                        (6.59), (6.62)
@@ -39,7 +42,7 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   forward_kinematics                   (3.6), chapter 3
                                        4 mul, 4 add, 0 div, calls: cos 2, sin 2
   kinetic_energy                       (6.69)-(6.71)
-                                       19 mul, 6 add, 0 div, calls: cos 1
+                                       17 mul, 7 add, 0 div, calls: cos 1
   potential_energy                     (6.73)-(6.74)
                                        7 mul, 3 add, 0 div, calls: sin 2
   jacobian                             (6.95), (5.66)
@@ -70,7 +73,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-09
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients"]
 
 
 def _vector(x, name, size):
@@ -132,25 +135,42 @@ def inverse_dynamics(q, qd, qdd, params=None):
     qdd2 = qdd[..., 1]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
+    del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     t0 = p_g*s1
+    del s1
     t1 = c1*p_g
+    del c1, p_g
     x0 = t1 + p_l1*qdd1
+    del t1
     t2 = x0
     t3 = p_m1*t2
+    del p_m1, t2
     t4 = qd1 + qd2
+    del qd2
     t5 = qdd1 + qdd2
+    del qdd1, qdd2
     x1 = t0 - p_l1*qd1*qd1
+    del qd1, t0
     t6 = c2*x1 + s2*x0
     t7 = c2*x0 - s2*x1
+    del x0, x1
     t8 = t6 - p_l2*t4*t4
+    del t4, t6
     t9 = t7 + p_l2*t5
+    del t5, t7
     t10 = p_m2*t8
+    del t8
     t11 = p_m2*t9
+    del p_m2, t9
     t12 = p_l2*t11
+    del p_l2
     t13 = c2*t11 + s2*t10
+    del c2, s2, t10, t11
     t14 = t12 + p_l1*t13 + p_l1*t3
+    del p_l1, t13, t3
     tau = np.empty(shape + (2,))
     tau[..., 0] = t14
     tau[..., 1] = t12
@@ -181,14 +201,19 @@ def forward_dynamics(q, qd, tau, params=None):
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     c12 = np.cos(q1 + q2)
+    del q1, q2
     x0 = p_l1*p_l1
     x1 = p_m2*p_l2*p_l2
     x2 = p_l1*p_m2
     x3 = p_l2*x2
     x4 = c2*x3
+    del c2
     x5 = c1*p_g
+    del c1
     x6 = c12*p_g*p_l2*p_m2
+    del c12, p_g, p_l2
     x7 = s2*x3
+    del s2, x3
     qdd = np.empty(shape + (2,))
     M = np.empty(shape + (2, 2))
     h = np.empty(shape + (2,))
@@ -242,13 +267,20 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     qdd2 = qdd[..., 1]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
+    del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     x0 = c1*p_g + p_l1*qdd1
+    del c1
     x1 = p_g*s1 - p_l1*qd1*qd1
+    del p_g, s1
     x2 = p_m2*(c2*x0 + p_l2*(qdd1 + qdd2) - s2*x1)
+    del qdd1, qdd2
     x3 = f_tip5 + f_tip1*p_l2 + p_l2*x2
+    del f_tip5
     x4 = qd1 + qd2
+    del qd1, qd2
     tau = np.empty(shape + (2,))
     tau[..., 0] = x3 + p_l1*(f_tip0*s2 + f_tip1*c2) + p_l1*(c2*x2 + p_m2*s2*(c2*x1 + s2*x0 - p_l2*x4*x4)) + p_l1*p_m1*x0
     tau[..., 1] = x3
@@ -269,15 +301,71 @@ def mass_matrix(q, params=None):
     p_m2 = p['m2']
     q2 = q[..., 1]
     c2 = np.cos(q2)
+    del q2
+    t0 = p_l2*p_m2
+    t1 = p_m2*p_l2*p_l2
+    del p_l2
+    t2 = c2*t0
+    del c2, t0
+    x0 = p_l1*p_l1
+    x1 = p_l1*t2
+    del p_l1, t2
+    t3 = t1 + 2.0*x1 + p_m1*x0 + p_m2*x0
+    del p_m1, p_m2, x0
+    t4 = t1 + x1
+    del x1
+    M = np.empty(shape + (2, 2))
+    M[..., 0, 0] = t3
+    M[..., 0, 1] = t4
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = t1
+    return M
+
+
+def dynamics_terms(q, qd, params=None):
+    """Mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
+
+    (6.59), (6.114); 24 mul, 10 add, 0 div, calls: cos 3, sin 1.
+    """
+    q = _vector(q, "q", 2)
+    qd = _vector(qd, "qd", 2)
+    shape = _batch(q, qd)
+    p = _params(params)
+    p_g = p['g']
+    p_l1 = p['l1']
+    p_l2 = p['l2']
+    p_m1 = p['m1']
+    p_m2 = p['m2']
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    c1 = np.cos(q1)
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    c12 = np.cos(q1 + q2)
+    del q1, q2
     x0 = p_l1*p_l1
     x1 = p_m2*p_l2*p_l2
-    x2 = c2*p_l1*p_l2*p_m2
+    x2 = p_l1*p_m2
+    x3 = p_l2*x2
+    x4 = c2*x3
+    del c2
+    x5 = c1*p_g
+    del c1
+    x6 = c12*p_g*p_l2*p_m2
+    del c12, p_g, p_l2
+    x7 = s2*x3
+    del s2, x3
     M = np.empty(shape + (2, 2))
-    M[..., 0, 0] = x1 + 2.0*x2 + p_m1*x0 + p_m2*x0
-    M[..., 0, 1] = x1 + x2
+    h = np.empty(shape + (2,))
+    M[..., 0, 0] = x1 + 2.0*x4 + p_m1*x0 + p_m2*x0
+    M[..., 0, 1] = x1 + x4
     M[..., 1, 0] = M[..., 0, 1]
     M[..., 1, 1] = x1
-    return M
+    h[..., 0] = x6 + x2*x5 - x7*qd2*qd2 + p_l1*p_m1*x5 - 2.0*qd1*qd2*x7
+    h[..., 1] = x6 + x7*qd1*qd1
+    return M, h
 
 
 def velocity_terms(q, qd, params=None):
@@ -296,7 +384,9 @@ def velocity_terms(q, qd, params=None):
     qd1 = qd[..., 0]
     qd2 = qd[..., 1]
     s2 = np.sin(q2)
+    del q2
     x0 = p_l1*p_l2*p_m2*s2
+    del p_l1, p_l2, p_m2, s2
     V = np.empty(shape + (2,))
     V[..., 0] = -x0*qd2*qd2 - 2.0*qd1*qd2*x0
     V[..., 1] = x0*qd1*qd1
@@ -320,8 +410,11 @@ def gravity_terms(q, params=None):
     q2 = q[..., 1]
     c1 = np.cos(q1)
     c12 = np.cos(q1 + q2)
+    del q1, q2
     x0 = c1*p_g*p_l1
+    del c1, p_l1
     x1 = c12*p_g*p_l2*p_m2
+    del c12, p_g, p_l2
     G = np.empty(shape + (2,))
     G[..., 0] = x1 + p_m1*x0 + p_m2*x0
     G[..., 1] = x1
@@ -354,6 +447,7 @@ def coriolis_coefficients(q, params=None):
     p_m2 = p['m2']
     q2 = q[..., 1]
     s2 = np.sin(q2)
+    del q2
     B = np.empty(shape + (2, 1))
     B[..., 0, 0] = -2.0*p_l1*p_l2*p_m2*s2
     B[..., 1, 0] = 0.0
@@ -373,7 +467,9 @@ def centrifugal_coefficients(q, params=None):
     p_m2 = p['m2']
     q2 = q[..., 1]
     s2 = np.sin(q2)
+    del q2
     x0 = p_l1*p_l2*p_m2*s2
+    del p_l1, p_l2, p_m2, s2
     C = np.empty(shape + (2, 2))
     C[..., 0, 0] = 0.0
     C[..., 0, 1] = -x0
@@ -398,9 +494,13 @@ def coriolis_matrix(q, qd, params=None):
     qd1 = qd[..., 0]
     qd2 = qd[..., 1]
     s2 = np.sin(q2)
+    del q2
     x0 = p_l1*p_l2*p_m2*s2
+    del p_l1, p_l2, p_m2, s2
     x1 = qd2*x0
+    del qd2
     x2 = qd1*x0
+    del qd1, x0
     Cm = np.empty(shape + (2, 2))
     Cm[..., 0, 0] = -x1
     Cm[..., 0, 1] = -x1 - x2
@@ -425,6 +525,7 @@ def forward_kinematics(q, params=None):
     s1 = np.sin(q1)
     c12 = np.cos(q1 + q2)
     s12 = np.sin(q1 + q2)
+    del q1, q2
     T = np.empty(shape + (4, 4))
     T[..., 0, 0] = c12
     T[..., 0, 1] = -s12
@@ -448,7 +549,7 @@ def forward_kinematics(q, params=None):
 def kinetic_energy(q, qd, params=None):
     """Kinetic energy k = 1/2 qd^T M(q) qd.
 
-    (6.69)-(6.71); 19 mul, 6 add, 0 div, calls: cos 1.
+    (6.69)-(6.71); 17 mul, 7 add, 0 div, calls: cos 1.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -462,14 +563,21 @@ def kinetic_energy(q, qd, params=None):
     qd1 = qd[..., 0]
     qd2 = qd[..., 1]
     c2 = np.cos(q2)
-    x0 = p_m2*p_l2*p_l2
-    x1 = qd1*qd2
-    x2 = c2*p_l1*p_l2*p_m2
-    x3 = qd1*qd1
-    x4 = 0.5*x3
-    x5 = x4*p_l1*p_l1
+    del q2
+    t0 = p_l2*p_m2
+    t1 = p_m2*p_l2*p_l2
+    del p_l2
+    t2 = c2*t0
+    del c2, t0
+    x0 = p_l1*p_l1
+    x1 = p_l1*t2
+    del p_l1, t2
+    t3 = t1 + 2.0*x1 + p_m1*x0 + p_m2*x0
+    del p_m1, p_m2, x0
+    t4 = t1 + x1
+    del x1
     k = np.empty(shape + (1,))
-    k[..., 0] = p_m1*x5 + p_m2*x5 + x0*x1 + x0*x4 + x1*x2 + x2*x3 + 0.5*x0*qd2*qd2
+    k[..., 0] = 0.5*qd1*(qd1*t3 + qd2*t4) + 0.5*qd2*(qd1*t4 + qd2*t1)
     return k[..., 0]
 
 
@@ -490,7 +598,9 @@ def potential_energy(q, params=None):
     q2 = q[..., 1]
     s1 = np.sin(q1)
     s12 = np.sin(q1 + q2)
+    del q1, q2
     x0 = p_g*p_l1*s1
+    del p_l1, s1
     u = np.empty(shape + (1,))
     u[..., 0] = p_m1*x0 + p_m2*x0 + p_g*p_l2*p_m2*s12
     return u[..., 0]
@@ -509,6 +619,7 @@ def jacobian(q, params=None):
     q2 = q[..., 1]
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     J = np.empty(shape + (2, 2))
     J[..., 0, 0] = p_l1*s2
     J[..., 0, 1] = 0.0
@@ -532,7 +643,9 @@ def cartesian_mass_matrix(q, params=None):
     p_m2 = p['m2']
     q2 = q[..., 1]
     s2 = np.sin(q2)
+    del q2
     detJ = p_l1*p_l2*s2
+    del p_l1, p_l2
     Mx = np.empty(shape + (2, 2))
     Mx[..., 0, 0] = p_m2 + p_m1/(s2*s2)
     Mx[..., 0, 1] = 0.0
@@ -563,14 +676,20 @@ def cartesian_velocity_terms(q, qd, params=None):
     qd2 = qd[..., 1]
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     x0 = qd1*qd1
     x1 = p_l2*p_m2
     x2 = qd1*qd2
+    del qd1
     x3 = c2*p_l1
+    del c2
     x4 = p_m2*x2
     x5 = p_m2*x0
+    del p_m2
     x6 = p_l1*s2
+    del p_l1
     detJ = p_l2*x6
+    del p_l2
     Vx = np.empty(shape + (2,))
     Vx[..., 0] = -x0*x1 - x1*qd2*qd2 - x3*x4 - x3*x5 - 2.0*x1*x2 - p_m1*x2*x3/(s2*s2)
     Vx[..., 1] = x4*x6 + x5*x6
@@ -600,8 +719,11 @@ def cartesian_gravity_terms(q, params=None):
     s2 = np.sin(q2)
     c12 = np.cos(q1 + q2)
     s12 = np.sin(q1 + q2)
+    del q1, q2
     x0 = p_g*p_m2
+    del p_m2
     detJ = p_l1*p_l2*s2
+    del p_l1, p_l2
     Gx = np.empty(shape + (2,))
     Gx[..., 0] = s12*x0 + c1*p_g*p_m1/s2
     Gx[..., 1] = c12*x0
@@ -627,9 +749,13 @@ def cartesian_coriolis_coefficients(q, params=None):
     q2 = q[..., 1]
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     x0 = p_l1*p_l2*s2
+    del p_l2
     x1 = p_m2*x0
+    del p_m2
     detJ = x0
+    del x0
     Bx = np.empty(shape + (2, 1))
     Bx[..., 0, 0] = -x1 - c2*p_m1*p_l1*p_l1/s2
     Bx[..., 1, 0] = x1
@@ -653,9 +779,13 @@ def cartesian_centrifugal_coefficients(q, params=None):
     p_m2 = p['m2']
     q2 = q[..., 1]
     s2 = np.sin(q2)
+    del q2
     x0 = p_l1*p_l2*s2
+    del p_l1, p_l2, s2
     x1 = p_m2*x0
+    del p_m2
     detJ = x0
+    del x0
     Cx = np.empty(shape + (2, 2))
     Cx[..., 0, 0] = 0.0
     Cx[..., 0, 1] = -x1

@@ -24,6 +24,8 @@
  *                                        23 mul, 15 add, 0 div, calls: cos 3, sin 1
  *   planar_2r_steel_mass_matrix          (6.59)-(6.60)
  *                                        2 mul, 2 add, 0 div, calls: cos 1
+ *   planar_2r_steel_dynamics_terms       (6.59), (6.114)
+ *                                        14 mul, 7 add, 0 div, calls: cos 3, sin 1
  *   planar_2r_steel_velocity_terms       (6.59), (6.61)
  *                                        8 mul, 1 add, 0 div, calls: sin 1
  *   planar_2r_steel_gravity_terms        (6.59), (6.62)
@@ -194,10 +196,31 @@ static inline void planar_2r_steel_mass_matrix(const planar_2r_steel_real q[2], 
 {
     (void)p;
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
+    const planar_2r_steel_real t0 = 17.0817234375 + 4.87875*c2;
+    const planar_2r_steel_real t1 = 0.8151578125 + 2.439375*c2;
+    M[0] = t0;
+    M[1] = t1;
+    M[2] = M[1];
+    M[3] = 0.8151578125;
+}
+
+/* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
+ * (6.59), (6.114); 14 mul, 7 add, 0 div, calls: cos 3, sin 1.
+ */
+static inline void planar_2r_steel_dynamics_terms(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_params *p, planar_2r_steel_real M[4], planar_2r_steel_real h[2])
+{
+    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
+    const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
+    const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
+    const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
+    const planar_2r_steel_real x0 = 2.439375*c12*p->g;
+    const planar_2r_steel_real x1 = 2.439375*s2;
     M[0] = 17.0817234375 + 4.87875*c2;
     M[1] = 0.8151578125 + 2.439375*c2;
     M[2] = M[1];
     M[3] = 0.8151578125;
+    h[0] = x0 - x1*qd[1]*qd[1] + 19.515*c1*p->g - 4.87875*qd[0]*qd[1]*s2;
+    h[1] = x0 + x1*qd[0]*qd[0];
 }
 
 /* centrifugal and Coriolis terms V(q, qd).

@@ -13,6 +13,7 @@ Parameters that are not folded into the code are given by `params`, a
 mapping of names to values overriding PARAMS (symbolic parameters, whose
 default is None, must be given). Cartesian functions return (value,
 status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL.
+dynamics_terms returns the pair (M, h).
 
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
@@ -24,6 +25,8 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        23 mul, 15 add, 0 div, calls: cos 3, sin 1
   mass_matrix                          (6.59)-(6.60)
                                        2 mul, 2 add, 0 div, calls: cos 1
+  dynamics_terms                       (6.59), (6.114)
+                                       14 mul, 7 add, 0 div, calls: cos 3, sin 1
   velocity_terms                       (6.59), (6.61)
                                        8 mul, 1 add, 0 div, calls: sin 1
   gravity_terms                        (6.59), (6.62)
@@ -66,7 +69,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-09
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients"]
 
 
 def _vector(x, name, size):
@@ -126,9 +129,11 @@ def inverse_dynamics(q, qd, qdd, params=None):
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     c12 = np.cos(q1 + q2)
+    del q1, q2
     x0 = 2.439375*s2
     x1 = c2*qdd1
     x2 = 0.8151578125*qdd2 + 2.439375*c12*p_g
+    del c12
     tau = np.empty(shape + (2,))
     tau[..., 0] = x2 + 4.87875*x1 + 17.0817234375*qdd1 - x0*qd2*qd2 + 19.515*c1*p_g + 2.439375*c2*qdd2 - 4.87875*qd1*qd2*s2
     tau[..., 1] = x2 + 2.439375*x1 + 0.8151578125*qdd1 + x0*qd1*qd1
@@ -155,7 +160,9 @@ def forward_dynamics(q, qd, tau, params=None):
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     c12 = np.cos(q1 + q2)
+    del q1, q2
     x0 = 2.439375*c12*p_g
+    del c12
     x1 = 2.439375*s2
     qdd = np.empty(shape + (2,))
     M = np.empty(shape + (2, 2))
@@ -208,9 +215,11 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     c12 = np.cos(q1 + q2)
+    del q1, q2
     x0 = 2.439375*s2
     x1 = c2*qdd1
     x2 = f_tip5 + 0.5*f_tip1 + 0.8151578125*qdd2 + 2.439375*c12*p_g
+    del c12, f_tip5
     tau = np.empty(shape + (2,))
     tau[..., 0] = x2 + 4.87875*x1 + 17.0817234375*qdd1 + f_tip0*s2 + f_tip1*c2 - x0*qd2*qd2 + 19.515*c1*p_g + 2.439375*c2*qdd2 - 4.87875*qd1*qd2*s2
     tau[..., 1] = x2 + 2.439375*x1 + 0.8151578125*qdd1 + x0*qd1*qd1
@@ -226,12 +235,49 @@ def mass_matrix(q, params=None):
     shape = _batch(q)
     q2 = q[..., 1]
     c2 = np.cos(q2)
+    del q2
+    t0 = 17.0817234375 + 4.87875*c2
+    t1 = 0.8151578125 + 2.439375*c2
+    del c2
     M = np.empty(shape + (2, 2))
+    M[..., 0, 0] = t0
+    M[..., 0, 1] = t1
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = 0.8151578125
+    return M
+
+
+def dynamics_terms(q, qd, params=None):
+    """Mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
+
+    (6.59), (6.114); 14 mul, 7 add, 0 div, calls: cos 3, sin 1.
+    """
+    q = _vector(q, "q", 2)
+    qd = _vector(qd, "qd", 2)
+    shape = _batch(q, qd)
+    p = _params(params)
+    p_g = p['g']
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    c1 = np.cos(q1)
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    c12 = np.cos(q1 + q2)
+    del q1, q2
+    x0 = 2.439375*c12*p_g
+    del c12
+    x1 = 2.439375*s2
+    M = np.empty(shape + (2, 2))
+    h = np.empty(shape + (2,))
     M[..., 0, 0] = 17.0817234375 + 4.87875*c2
     M[..., 0, 1] = 0.8151578125 + 2.439375*c2
     M[..., 1, 0] = M[..., 0, 1]
     M[..., 1, 1] = 0.8151578125
-    return M
+    h[..., 0] = x0 - x1*qd2*qd2 + 19.515*c1*p_g - 4.87875*qd1*qd2*s2
+    h[..., 1] = x0 + x1*qd1*qd1
+    return M, h
 
 
 def velocity_terms(q, qd, params=None):
@@ -246,6 +292,7 @@ def velocity_terms(q, qd, params=None):
     qd1 = qd[..., 0]
     qd2 = qd[..., 1]
     s2 = np.sin(q2)
+    del q2
     x0 = 2.439375*s2
     V = np.empty(shape + (2,))
     V[..., 0] = -x0*qd2*qd2 - 4.87875*qd1*qd2*s2
@@ -266,7 +313,9 @@ def gravity_terms(q, params=None):
     q2 = q[..., 1]
     c1 = np.cos(q1)
     c12 = np.cos(q1 + q2)
+    del q1, q2
     x0 = 2.439375*c12*p_g
+    del c12
     G = np.empty(shape + (2,))
     G[..., 0] = x0 + 19.515*c1*p_g
     G[..., 1] = x0
@@ -295,6 +344,7 @@ def coriolis_coefficients(q, params=None):
     shape = _batch(q)
     q2 = q[..., 1]
     s2 = np.sin(q2)
+    del q2
     B = np.empty(shape + (2, 1))
     B[..., 0, 0] = -4.87875*s2
     B[..., 1, 0] = 0.0
@@ -310,7 +360,9 @@ def centrifugal_coefficients(q, params=None):
     shape = _batch(q)
     q2 = q[..., 1]
     s2 = np.sin(q2)
+    del q2
     x0 = 2.439375*s2
+    del s2
     C = np.empty(shape + (2, 2))
     C[..., 0, 0] = 0.0
     C[..., 0, 1] = -x0
@@ -331,9 +383,13 @@ def coriolis_matrix(q, qd, params=None):
     qd1 = qd[..., 0]
     qd2 = qd[..., 1]
     s2 = np.sin(q2)
+    del q2
     x0 = 2.439375*s2
+    del s2
     x1 = qd2*x0
+    del qd2
     x2 = qd1*x0
+    del qd1, x0
     Cm = np.empty(shape + (2, 2))
     Cm[..., 0, 0] = -x1
     Cm[..., 0, 1] = -x1 - x2
@@ -355,6 +411,7 @@ def forward_kinematics(q, params=None):
     s1 = np.sin(q1)
     c12 = np.cos(q1 + q2)
     s12 = np.sin(q1 + q2)
+    del q1, q2
     T = np.empty(shape + (4, 4))
     T[..., 0, 0] = c12
     T[..., 0, 1] = -s12
@@ -387,9 +444,12 @@ def kinetic_energy(q, qd, params=None):
     qd1 = qd[..., 0]
     qd2 = qd[..., 1]
     c2 = np.cos(q2)
+    del q2
     x0 = qd1*qd2
     x1 = qd1*qd1
+    del qd1
     x2 = 2.439375*c2
+    del c2
     k = np.empty(shape + (1,))
     k[..., 0] = 0.8151578125*x0 + 0.40757890625*qd2*qd2 + 8.54086171875*x1 + x0*x2 + x1*x2
     return k[..., 0]
@@ -408,6 +468,7 @@ def potential_energy(q, params=None):
     q2 = q[..., 1]
     s1 = np.sin(q1)
     s12 = np.sin(q1 + q2)
+    del q1, q2
     u = np.empty(shape + (1,))
     u[..., 0] = 19.515*p_g*s1 + 2.439375*p_g*s12
     return u[..., 0]
@@ -426,8 +487,11 @@ def jacobian(q, params=None):
     s1 = np.sin(q1)
     c12 = np.cos(q1 + q2)
     s12 = np.sin(q1 + q2)
+    del q1, q2
     x0 = 0.5*s12
+    del s12
     x1 = 0.5*c12
+    del c12
     J = np.empty(shape + (2, 2))
     J[..., 0, 0] = -s1 - x0
     J[..., 0, 1] = -x0
@@ -454,11 +518,15 @@ def cartesian_mass_matrix(q, params=None):
     c12 = np.cos(q1 + q2)
     s12 = np.sin(q1 + q2)
     sa1 = np.sin(2.0*q1 + 2.0*q2)
+    del q1, q2
     x0 = 1.0/(s2*s2)
     x1 = s1*s1
     x2 = -22.77563125*x1 + 9.769696875*x0*x1 + 22.77563125*c1*c2*s1/s2
+    del c2, s2, x1
     x3 = -0.809059375*sa0*x0 + 5.6939078125*sa1*x0
+    del sa0, sa1
     detJ = 0.5*c1*s12 - 0.5*c12*s1
+    del c1, c12, s1, s12
     Mx = np.empty(shape + (2, 2))
     Mx[..., 0, 0] = -6.509065625 - x2 + 9.769696875*x0
     Mx[..., 0, 1] = x3
@@ -492,16 +560,21 @@ def cartesian_velocity_terms(q, qd, params=None):
     s12 = np.sin(q1 + q2)
     ca2 = np.cos(q1 + 2.0*q2)
     sa3 = np.sin(q1 + 2.0*q2)
+    del q1, q2
     x0 = qd1*qd2
     x1 = 6770404.0*x0
     x2 = 517798.0*x0
+    del x0
     x3 = qd1*qd1
+    del qd1
     x4 = 2608505.0*x3
     x5 = 3385202.0*c12
     x6 = qd2*qd2
+    del qd2
     x7 = 258899.0*ca0
     x8 = 3644101.0*x3
     x9 = 1.5625e-06/(s2*s2)
+    del s2
     x10 = 3385202.0*s12
     x11 = 258899.0*sa1
     detJ = 0.5*c1*s12 - 0.5*c12*s1
@@ -534,8 +607,11 @@ def cartesian_gravity_terms(q, params=None):
     s12 = np.sin(q1 + q2)
     ca0 = np.cos(q2 + 2.0*q1)
     sa1 = np.sin(q2 + 2.0*q1)
+    del q1, q2
     x0 = 7.318125*p_g/s2
+    del s2
     detJ = 0.5*c1*s12 - 0.5*c12*s1
+    del c1, c12, s1, s12
     Gx = np.empty(shape + (2,))
     Gx[..., 0] = c2*x0 + ca0*x0
     Gx[..., 1] = 12.196875*p_g + sa1*x0
@@ -561,9 +637,13 @@ def cartesian_coriolis_coefficients(q, params=None):
     s2 = np.sin(q2)
     c12 = np.cos(q1 + q2)
     s12 = np.sin(q1 + q2)
+    del q1, q2
     x0 = 1.0/s2
+    del s2
     x1 = 0.809059375*c2*x0
+    del c2
     detJ = 0.5*c1*s12 - 0.5*c12*s1
+    del c1, c12, s1, s12
     Bx = np.empty(shape + (2, 1))
     Bx[..., 0, 0] = x1 + 11.387815625*x0
     Bx[..., 1, 0] = x1
@@ -589,10 +669,14 @@ def cartesian_centrifugal_coefficients(q, params=None):
     s2 = np.sin(q2)
     c12 = np.cos(q1 + q2)
     s12 = np.sin(q1 + q2)
+    del q1, q2
     x0 = 1.0/s2
+    del s2
     x1 = c2*x0
+    del c2
     x2 = 0.4045296875*x1
     detJ = 0.5*c1*s12 - 0.5*c12*s1
+    del c1, c12, s1, s12
     Cx = np.empty(shape + (2, 2))
     Cx[..., 0, 0] = 6.5029671875*x0 + 11.7923453125*x1
     Cx[..., 0, 1] = x2 + 5.6939078125*x0

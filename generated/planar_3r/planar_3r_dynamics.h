@@ -22,6 +22,8 @@
  *                                        27 mul, 21 add, 0 div, calls: cos 5, sin 3
  *   planar_3r_mass_matrix                (6.59)-(6.60)
  *                                        2 mul, 2 add, 0 div, calls: cos 1
+ *   planar_3r_dynamics_terms             (6.59), (6.114)
+ *                                        12 mul, 7 add, 0 div, calls: cos 3, sin 1
  *   planar_3r_velocity_terms             (6.59), (6.61)
  *                                        8 mul, 1 add, 0 div, calls: sin 1
  *   planar_3r_gravity_terms              (6.59), (6.62)
@@ -182,6 +184,30 @@ static inline void planar_3r_inverse_dynamics_wrench(const planar_3r_real q[3], 
 static inline void planar_3r_mass_matrix(const planar_3r_real q[3], planar_3r_real M[9])
 {
     const planar_3r_real c2 = planar_3r_cos(q[1]);
+    const planar_3r_real t0 = 2.9 + 1.65*c2;
+    const planar_3r_real t1 = 0.925 + 0.825*c2;
+    M[0] = t0;
+    M[1] = t1;
+    M[2] = 0.1;
+    M[3] = M[1];
+    M[4] = 0.925;
+    M[5] = 0.1;
+    M[6] = M[2];
+    M[7] = M[5];
+    M[8] = 0.1;
+}
+
+/* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
+ * (6.59), (6.114); 12 mul, 7 add, 0 div, calls: cos 3, sin 1.
+ */
+static inline void planar_3r_dynamics_terms(const planar_3r_real q[3], const planar_3r_real qd[3], planar_3r_real M[9], planar_3r_real h[3])
+{
+    const planar_3r_real c1 = planar_3r_cos(q[0]);
+    const planar_3r_real c2 = planar_3r_cos(q[1]);
+    const planar_3r_real s2 = planar_3r_sin(q[1]);
+    const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
+    const planar_3r_real x0 = 16.17*c12;
+    const planar_3r_real x1 = 0.825*s2;
     M[0] = 2.9 + 1.65*c2;
     M[1] = 0.925 + 0.825*c2;
     M[2] = 0.1;
@@ -191,6 +217,9 @@ static inline void planar_3r_mass_matrix(const planar_3r_real q[3], planar_3r_re
     M[6] = M[2];
     M[7] = M[5];
     M[8] = 0.1;
+    h[0] = x0 + 38.71*c1 - x1*qd[1]*qd[1] - 1.65*qd[0]*qd[1]*s2;
+    h[1] = x0 + x1*qd[0]*qd[0];
+    h[2] = 0.0;
 }
 
 /* centrifugal and Coriolis terms V(q, qd).

@@ -13,6 +13,7 @@ Parameters that are not folded into the code are given by `params`, a
 mapping of names to values overriding PARAMS (symbolic parameters, whose
 default is None, must be given). Cartesian functions return (value,
 status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL.
+dynamics_terms returns the pair (M, h).
 
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
@@ -24,6 +25,8 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        27 mul, 21 add, 0 div, calls: cos 5, sin 3
   mass_matrix                          (6.59)-(6.60)
                                        2 mul, 2 add, 0 div, calls: cos 1
+  dynamics_terms                       (6.59), (6.114)
+                                       12 mul, 7 add, 0 div, calls: cos 3, sin 1
   velocity_terms                       (6.59), (6.61)
                                        8 mul, 1 add, 0 div, calls: sin 1
   gravity_terms                        (6.59), (6.62)
@@ -53,7 +56,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-09
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy"]
 
 
 def _vector(x, name, size):
@@ -112,10 +115,13 @@ def inverse_dynamics(q, qd, qdd, params=None):
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     c12 = np.cos(q1 + q2)
+    del q1, q2
     x0 = 0.825*s2
     x1 = c2*qdd1
     x2 = 0.1*qdd3
+    del qdd3
     x3 = x2 + 0.925*qdd2 + 16.17*c12
+    del c12
     tau = np.empty(shape + (3,))
     tau[..., 0] = x3 + 2.9*qdd1 + 1.65*x1 + 38.71*c1 - x0*qd2*qd2 + 0.825*c2*qdd2 - 1.65*qd1*qd2*s2
     tau[..., 1] = x3 + 0.825*x1 + 0.925*qdd1 + x0*qd1*qd1
@@ -141,7 +147,9 @@ def forward_dynamics(q, qd, tau, params=None):
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     c12 = np.cos(q1 + q2)
+    del q1, q2
     x0 = 16.17*c12
+    del c12
     x1 = 0.825*s2
     qdd = np.empty(shape + (3,))
     M = np.empty(shape + (3, 3))
@@ -211,14 +219,20 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     c3 = np.cos(q3)
     s3 = np.sin(q3)
     c12 = np.cos(q1 + q2)
+    del q1
     c23 = np.cos(q2 + q3)
     s23 = np.sin(q2 + q3)
+    del q2, q3
     x0 = 0.5*f_tip0
+    del f_tip0
     x1 = 0.5*f_tip1
+    del f_tip1
     x2 = 0.825*s2
     x3 = c2*qdd1
     x4 = f_tip5 + 0.1*qdd3
+    del f_tip5, qdd3
     x5 = x4 + 0.925*qdd2 + 16.17*c12 + c3*x1 + s3*x0
+    del c12, c3, s3
     tau = np.empty(shape + (3,))
     tau[..., 0] = x5 + 2.9*qdd1 + 1.65*x3 + 38.71*c1 + c23*x1 + s23*x0 - x2*qd2*qd2 + 0.825*c2*qdd2 - 1.65*qd1*qd2*s2
     tau[..., 1] = x5 + 0.825*x3 + 0.925*qdd1 + x2*qd1*qd1
@@ -235,7 +249,45 @@ def mass_matrix(q, params=None):
     shape = _batch(q)
     q2 = q[..., 1]
     c2 = np.cos(q2)
+    del q2
+    t0 = 2.9 + 1.65*c2
+    t1 = 0.925 + 0.825*c2
+    del c2
     M = np.empty(shape + (3, 3))
+    M[..., 0, 0] = t0
+    M[..., 0, 1] = t1
+    M[..., 0, 2] = 0.1
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = 0.925
+    M[..., 1, 2] = 0.1
+    M[..., 2, 0] = M[..., 0, 2]
+    M[..., 2, 1] = M[..., 1, 2]
+    M[..., 2, 2] = 0.1
+    return M
+
+
+def dynamics_terms(q, qd, params=None):
+    """Mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
+
+    (6.59), (6.114); 12 mul, 7 add, 0 div, calls: cos 3, sin 1.
+    """
+    q = _vector(q, "q", 3)
+    qd = _vector(qd, "qd", 3)
+    shape = _batch(q, qd)
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    c1 = np.cos(q1)
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    c12 = np.cos(q1 + q2)
+    del q1, q2
+    x0 = 16.17*c12
+    del c12
+    x1 = 0.825*s2
+    M = np.empty(shape + (3, 3))
+    h = np.empty(shape + (3,))
     M[..., 0, 0] = 2.9 + 1.65*c2
     M[..., 0, 1] = 0.925 + 0.825*c2
     M[..., 0, 2] = 0.1
@@ -245,7 +297,10 @@ def mass_matrix(q, params=None):
     M[..., 2, 0] = M[..., 0, 2]
     M[..., 2, 1] = M[..., 1, 2]
     M[..., 2, 2] = 0.1
-    return M
+    h[..., 0] = x0 + 38.71*c1 - x1*qd2*qd2 - 1.65*qd1*qd2*s2
+    h[..., 1] = x0 + x1*qd1*qd1
+    h[..., 2] = 0.0
+    return M, h
 
 
 def velocity_terms(q, qd, params=None):
@@ -260,6 +315,7 @@ def velocity_terms(q, qd, params=None):
     qd1 = qd[..., 0]
     qd2 = qd[..., 1]
     s2 = np.sin(q2)
+    del q2
     x0 = 0.825*s2
     V = np.empty(shape + (3,))
     V[..., 0] = -x0*qd2*qd2 - 1.65*qd1*qd2*s2
@@ -279,7 +335,9 @@ def gravity_terms(q, params=None):
     q2 = q[..., 1]
     c1 = np.cos(q1)
     c12 = np.cos(q1 + q2)
+    del q1, q2
     x0 = 16.17*c12
+    del c12
     G = np.empty(shape + (3,))
     G[..., 0] = x0 + 38.71*c1
     G[..., 1] = x0
@@ -310,6 +368,7 @@ def coriolis_coefficients(q, params=None):
     shape = _batch(q)
     q2 = q[..., 1]
     s2 = np.sin(q2)
+    del q2
     B = np.empty(shape + (3, 3))
     B[..., 0, 0] = -1.65*s2
     B[..., 0, 1] = 0.0
@@ -332,7 +391,9 @@ def centrifugal_coefficients(q, params=None):
     shape = _batch(q)
     q2 = q[..., 1]
     s2 = np.sin(q2)
+    del q2
     x0 = 0.825*s2
+    del s2
     C = np.empty(shape + (3, 3))
     C[..., 0, 0] = 0.0
     C[..., 0, 1] = -x0
@@ -358,9 +419,13 @@ def coriolis_matrix(q, qd, params=None):
     qd1 = qd[..., 0]
     qd2 = qd[..., 1]
     s2 = np.sin(q2)
+    del q2
     x0 = 0.825*s2
+    del s2
     x1 = qd2*x0
+    del qd2
     x2 = qd1*x0
+    del qd1, x0
     Cm = np.empty(shape + (3, 3))
     Cm[..., 0, 0] = -x1
     Cm[..., 0, 1] = -x1 - x2
@@ -390,6 +455,7 @@ def forward_kinematics(q, params=None):
     s12 = np.sin(q1 + q2)
     c123 = np.cos(q1 + q2 + q3)
     s123 = np.sin(q1 + q2 + q3)
+    del q1, q2, q3
     T = np.empty(shape + (4, 4))
     T[..., 0, 0] = c123
     T[..., 0, 1] = -s123
@@ -423,10 +489,12 @@ def kinetic_energy(q, qd, params=None):
     qd2 = qd[..., 1]
     qd3 = qd[..., 2]
     c2 = np.cos(q2)
+    del q2
     x0 = qd1*qd2
     x1 = 0.1*qd3
     x2 = qd1*qd1
     x3 = 0.825*c2
+    del c2
     k = np.empty(shape + (1,))
     k[..., 0] = 0.05*qd3*qd3 + 1.45*x2 + 0.925*x0 + 0.4625*qd2*qd2 + qd1*x1 + qd2*x1 + x0*x3 + x2*x3
     return k[..., 0]
@@ -443,6 +511,7 @@ def potential_energy(q, params=None):
     q2 = q[..., 1]
     s1 = np.sin(q1)
     s12 = np.sin(q1 + q2)
+    del q1, q2
     u = np.empty(shape + (1,))
     u[..., 0] = 16.17*s12 + 38.71*s1
     return u[..., 0]

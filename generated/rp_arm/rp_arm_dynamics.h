@@ -19,15 +19,17 @@
  *   rp_arm_inverse_dynamics              (6.45)-(6.53), (6.114)
  *                                        15 mul, 8 add, 0 div, calls: cos 1, sin 1
  *   rp_arm_forward_dynamics              (6.115)
- *                                        24 mul, 11 add, 2 div, calls: cos 1, sin 1
+ *                                        22 mul, 11 add, 2 div, calls: cos 1, sin 1
  *   rp_arm_inverse_dynamics_wrench       (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        16 mul, 11 add, 0 div, calls: cos 1, sin 1
  *   rp_arm_mass_matrix                   (6.59)-(6.60)
  *                                        4 mul, 3 add, 0 div
+ *   rp_arm_dynamics_terms                (6.59), (6.114)
+ *                                        15 mul, 6 add, 0 div, calls: cos 1, sin 1
  *   rp_arm_velocity_terms                (6.59), (6.61)
  *                                        6 mul, 0 add, 0 div
  *   rp_arm_gravity_terms                 (6.59), (6.62)
- *                                        7 mul, 1 add, 0 div, calls: cos 1, sin 1
+ *                                        6 mul, 1 add, 0 div, calls: cos 1, sin 1
  *   rp_arm_friction_terms                (6.110)-(6.112)
  *                                        0 mul, 0 add, 0 div
  *   rp_arm_coriolis_coefficients         (6.63)-(6.64)
@@ -134,7 +136,7 @@ static inline void rp_arm_inverse_dynamics(const rp_arm_real q[2], const rp_arm_
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
- * (6.115); 24 mul, 11 add, 2 div, calls: cos 1, sin 1.
+ * (6.115); 22 mul, 11 add, 2 div, calls: cos 1, sin 1.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN).
  */
 static inline int rp_arm_forward_dynamics(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_real tau[2], const rp_arm_params *p, rp_arm_real qdd[2])
@@ -143,14 +145,21 @@ static inline int rp_arm_forward_dynamics(const rp_arm_real q[2], const rp_arm_r
     rp_arm_real h[2];
     const rp_arm_real c1 = rp_arm_cos(q[0]);
     const rp_arm_real s1 = rp_arm_sin(q[0]);
-    const rp_arm_real x0 = p->g*p->m2;
-    const rp_arm_real x1 = p->m2*q[1];
-    M[0] = p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1 + p->m2*q[1]*q[1];
+    const rp_arm_real t0 = -c1*p->g;
+    const rp_arm_real t1 = p->g*s1;
+    const rp_arm_real t2 = p->m1*t0;
+    const rp_arm_real t3 = t0 - 2.0*qd[0]*qd[1];
+    const rp_arm_real t4 = t1 - q[1]*qd[0]*qd[0];
+    const rp_arm_real t5 = p->m2*t3;
+    const rp_arm_real t6 = p->m2*t4;
+    const rp_arm_real t7 = -p->l1*t2 - q[1]*t5;
+    const rp_arm_real t8 = p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1 + p->m2*q[1]*q[1];
+    M[0] = t8;
     M[1] = 0.0;
     M[2] = M[1];
     M[3] = p->m2;
-    h[0] = c1*q[1]*x0 + 2.0*qd[0]*qd[1]*x1 + c1*p->g*p->l1*p->m1;
-    h[1] = s1*x0 - x1*qd[0]*qd[0];
+    h[0] = t7;
+    h[1] = t6;
     {
         const rp_arm_real d0 = M[0];
         const rp_arm_real r0 = 1.0/d0;
@@ -202,13 +211,35 @@ static inline void rp_arm_inverse_dynamics_wrench(const rp_arm_real q[2], const 
  */
 static inline void rp_arm_mass_matrix(const rp_arm_real q[2], const rp_arm_params *p, rp_arm_real M[4])
 {
-    const rp_arm_real t0 = -p->l1*p->m1;
-    const rp_arm_real t1 = -p->m2*q[1];
-    const rp_arm_real t2 = p->Izz1 + p->Izz2 - p->l1*t0 - q[1]*t1;
-    M[0] = t2;
+    const rp_arm_real t0 = p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1 + p->m2*q[1]*q[1];
+    M[0] = t0;
     M[1] = 0.0;
     M[2] = M[1];
     M[3] = p->m2;
+}
+
+/* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
+ * (6.59), (6.114); 15 mul, 6 add, 0 div, calls: cos 1, sin 1.
+ */
+static inline void rp_arm_dynamics_terms(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_params *p, rp_arm_real M[4], rp_arm_real h[2])
+{
+    const rp_arm_real c1 = rp_arm_cos(q[0]);
+    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    const rp_arm_real t0 = -c1*p->g;
+    const rp_arm_real t1 = p->g*s1;
+    const rp_arm_real t2 = p->m1*t0;
+    const rp_arm_real t3 = t0 - 2.0*qd[0]*qd[1];
+    const rp_arm_real t4 = t1 - q[1]*qd[0]*qd[0];
+    const rp_arm_real t5 = p->m2*t3;
+    const rp_arm_real t6 = p->m2*t4;
+    const rp_arm_real t7 = -p->l1*t2 - q[1]*t5;
+    const rp_arm_real t8 = p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1 + p->m2*q[1]*q[1];
+    M[0] = t8;
+    M[1] = 0.0;
+    M[2] = M[1];
+    M[3] = p->m2;
+    h[0] = t7;
+    h[1] = t6;
 }
 
 /* centrifugal and Coriolis terms V(q, qd).
@@ -222,7 +253,7 @@ static inline void rp_arm_velocity_terms(const rp_arm_real q[2], const rp_arm_re
 }
 
 /* gravity terms G(q).
- * (6.59), (6.62); 7 mul, 1 add, 0 div, calls: cos 1, sin 1.
+ * (6.59), (6.62); 6 mul, 1 add, 0 div, calls: cos 1, sin 1.
  */
 static inline void rp_arm_gravity_terms(const rp_arm_real q[2], const rp_arm_params *p, rp_arm_real G[2])
 {
@@ -230,11 +261,10 @@ static inline void rp_arm_gravity_terms(const rp_arm_real q[2], const rp_arm_par
     const rp_arm_real s1 = rp_arm_sin(q[0]);
     const rp_arm_real t0 = -c1*p->g;
     const rp_arm_real t1 = p->g*s1;
-    const rp_arm_real t2 = p->m1*t0;
-    const rp_arm_real t3 = p->m2*t0;
+    const rp_arm_real t2 = p->l1*p->m1 + p->m2*q[1];
+    const rp_arm_real t3 = -t0*t2;
     const rp_arm_real t4 = p->m2*t1;
-    const rp_arm_real t5 = -p->l1*t2 - q[1]*t3;
-    G[0] = t5;
+    G[0] = t3;
     G[1] = t4;
 }
 
@@ -315,10 +345,8 @@ static inline void rp_arm_forward_kinematics(const rp_arm_real q[2], const rp_ar
  */
 static inline void rp_arm_kinetic_energy(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_params *p, rp_arm_real k[1])
 {
-    const rp_arm_real t0 = -p->l1*p->m1;
-    const rp_arm_real t1 = -p->m2*q[1];
-    const rp_arm_real t2 = p->Izz1 + p->Izz2 - p->l1*t0 - q[1]*t1;
-    k[0] = 0.5*p->m2*qd[1]*qd[1] + 0.5*t2*qd[0]*qd[0];
+    const rp_arm_real t0 = p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1 + p->m2*q[1]*q[1];
+    k[0] = 0.5*p->m2*qd[1]*qd[1] + 0.5*t0*qd[0]*qd[0];
 }
 
 /* potential energy u = -sum m_i g^T P_Ci (reference 0).

@@ -13,21 +13,24 @@ Parameters that are not folded into the code are given by `params`, a
 mapping of names to values overriding PARAMS (symbolic parameters, whose
 default is None, must be given). Cartesian functions return (value,
 status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL.
+dynamics_terms returns the pair (M, h).
 
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
                                        15 mul, 8 add, 0 div, calls: cos 1, sin 1
   forward_dynamics                     (6.115)
-                                       24 mul, 11 add, 2 div, calls: cos 1, sin 1
+                                       22 mul, 11 add, 2 div, calls: cos 1, sin 1
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        16 mul, 11 add, 0 div, calls: cos 1, sin 1
   mass_matrix                          (6.59)-(6.60)
                                        4 mul, 3 add, 0 div
+  dynamics_terms                       (6.59), (6.114)
+                                       15 mul, 6 add, 0 div, calls: cos 1, sin 1
   velocity_terms                       (6.59), (6.61)
                                        6 mul, 0 add, 0 div
   gravity_terms                        (6.59), (6.62)
-                                       7 mul, 1 add, 0 div, calls: cos 1, sin 1
+                                       6 mul, 1 add, 0 div, calls: cos 1, sin 1
   friction_terms                       (6.110)-(6.112)
                                        0 mul, 0 add, 0 div
   coriolis_coefficients                (6.63)-(6.64)
@@ -63,7 +66,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-09
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy"]
 
 
 def _vector(x, name, size):
@@ -126,18 +129,30 @@ def inverse_dynamics(q, qd, qdd, params=None):
     qdd2 = qdd[..., 1]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
+    del q1
     t0 = -c1*p_g
+    del c1
     t1 = p_g*s1
+    del p_g, s1
     x0 = -t0
+    del t0
     t2 = -x0 - p_l1*qdd1
     t3 = p_m1*t2
+    del p_m1, t2
     t4 = p_Izz1*qdd1
+    del p_Izz1
     t5 = -x0 - q2*qdd1 - 2.0*qd1*qd2
+    del qd2, x0
     t6 = qdd2 + t1 - q2*qd1*qd1
+    del qd1, qdd2, t1
     t7 = p_m2*t5
+    del t5
     t8 = p_m2*t6
+    del p_m2, t6
     t9 = -p_Izz2*qdd1
+    del p_Izz2, qdd1
     t10 = t4 - t9 - p_l1*t3 - q2*t7
+    del p_l1, q2, t3, t4, t7, t9
     tau = np.empty(shape + (2,))
     tau[..., 0] = t10
     tau[..., 1] = t8
@@ -148,7 +163,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
 def forward_dynamics(q, qd, tau, params=None):
     """Joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
 
-    (6.115); 24 mul, 11 add, 2 div, calls: cos 1, sin 1.
+    (6.115); 22 mul, 11 add, 2 div, calls: cos 1, sin 1.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -167,17 +182,33 @@ def forward_dynamics(q, qd, tau, params=None):
     qd2 = qd[..., 1]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
-    x0 = p_g*p_m2
-    x1 = p_m2*q2
+    del q1
+    t0 = -c1*p_g
+    del c1
+    t1 = p_g*s1
+    del p_g, s1
+    t2 = p_m1*t0
+    t3 = t0 - 2.0*qd1*qd2
+    del qd2, t0
+    t4 = t1 - q2*qd1*qd1
+    del qd1, t1
+    t5 = p_m2*t3
+    del t3
+    t6 = p_m2*t4
+    del t4
+    t7 = -p_l1*t2 - q2*t5
+    del t2, t5
+    t8 = p_Izz1 + p_Izz2 + p_m1*p_l1*p_l1 + p_m2*q2*q2
+    del p_Izz1, p_Izz2, p_l1, p_m1, q2
     qdd = np.empty(shape + (2,))
     M = np.empty(shape + (2, 2))
     h = np.empty(shape + (2,))
-    M[..., 0, 0] = p_Izz1 + p_Izz2 + p_m1*p_l1*p_l1 + p_m2*q2*q2
+    M[..., 0, 0] = t8
     M[..., 0, 1] = 0.0
     M[..., 1, 0] = M[..., 0, 1]
     M[..., 1, 1] = p_m2
-    h[..., 0] = c1*q2*x0 + 2.0*qd1*qd2*x1 + c1*p_g*p_l1*p_m1
-    h[..., 1] = s1*x0 - x1*qd1*qd1
+    h[..., 0] = t7
+    h[..., 1] = t6
     d0 = M[..., 0, 0]
     r0 = 1.0/d0
     l1_0 = M[..., 0, 1]*r0
@@ -223,19 +254,32 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     qdd2 = qdd[..., 1]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
+    del q1
     t0 = -c1*p_g
+    del c1
     t1 = p_g*s1
+    del p_g, s1
     x0 = -t0
+    del t0
     t2 = -x0 - p_l1*qdd1
     t3 = p_m1*t2
+    del p_m1, t2
     t4 = p_Izz1*qdd1
+    del p_Izz1
     t5 = -x0 - q2*qdd1 - 2.0*qd1*qd2
+    del qd2, x0
     t6 = qdd2 + t1 - q2*qd1*qd1
+    del qd1, qdd2, t1
     t7 = p_m2*t5
+    del t5
     t8 = p_m2*t6
+    del p_m2, t6
     t9 = -p_Izz2*qdd1
+    del p_Izz2, qdd1
     t10 = t4 - t9 - p_l1*t3 - q2*t7
+    del p_l1, t3, t4, t7, t9
     t11 = -f_tip4 - f_tip0*q2
+    del f_tip0, f_tip4, q2
     tau = np.empty(shape + (2,))
     tau[..., 0] = t10 + t11
     tau[..., 1] = f_tip2 + t8
@@ -256,15 +300,64 @@ def mass_matrix(q, params=None):
     p_m1 = p['m1']
     p_m2 = p['m2']
     q2 = q[..., 1]
-    t0 = -p_l1*p_m1
-    t1 = -p_m2*q2
-    t2 = p_Izz1 + p_Izz2 - p_l1*t0 - q2*t1
+    t0 = p_Izz1 + p_Izz2 + p_m1*p_l1*p_l1 + p_m2*q2*q2
+    del p_Izz1, p_Izz2, p_l1, p_m1, q2
     M = np.empty(shape + (2, 2))
-    M[..., 0, 0] = t2
+    M[..., 0, 0] = t0
     M[..., 0, 1] = 0.0
     M[..., 1, 0] = M[..., 0, 1]
     M[..., 1, 1] = p_m2
     return M
+
+
+def dynamics_terms(q, qd, params=None):
+    """Mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
+
+    (6.59), (6.114); 15 mul, 6 add, 0 div, calls: cos 1, sin 1.
+    """
+    q = _vector(q, "q", 2)
+    qd = _vector(qd, "qd", 2)
+    shape = _batch(q, qd)
+    p = _params(params)
+    p_Izz1 = p['Izz1']
+    p_Izz2 = p['Izz2']
+    p_g = p['g']
+    p_l1 = p['l1']
+    p_m1 = p['m1']
+    p_m2 = p['m2']
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
+    t0 = -c1*p_g
+    del c1
+    t1 = p_g*s1
+    del p_g, s1
+    t2 = p_m1*t0
+    t3 = t0 - 2.0*qd1*qd2
+    del qd2, t0
+    t4 = t1 - q2*qd1*qd1
+    del qd1, t1
+    t5 = p_m2*t3
+    del t3
+    t6 = p_m2*t4
+    del t4
+    t7 = -p_l1*t2 - q2*t5
+    del t2, t5
+    t8 = p_Izz1 + p_Izz2 + p_m1*p_l1*p_l1 + p_m2*q2*q2
+    del p_Izz1, p_Izz2, p_l1, p_m1, q2
+    M = np.empty(shape + (2, 2))
+    h = np.empty(shape + (2,))
+    M[..., 0, 0] = t8
+    M[..., 0, 1] = 0.0
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = p_m2
+    h[..., 0] = t7
+    h[..., 1] = t6
+    return M, h
 
 
 def velocity_terms(q, qd, params=None):
@@ -281,6 +374,7 @@ def velocity_terms(q, qd, params=None):
     qd1 = qd[..., 0]
     qd2 = qd[..., 1]
     x0 = p_m2*q2
+    del p_m2, q2
     V = np.empty(shape + (2,))
     V[..., 0] = 2.0*qd1*qd2*x0
     V[..., 1] = -x0*qd1*qd1
@@ -290,7 +384,7 @@ def velocity_terms(q, qd, params=None):
 def gravity_terms(q, params=None):
     """Gravity terms G(q).
 
-    (6.59), (6.62); 7 mul, 1 add, 0 div, calls: cos 1, sin 1.
+    (6.59), (6.62); 6 mul, 1 add, 0 div, calls: cos 1, sin 1.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -303,14 +397,19 @@ def gravity_terms(q, params=None):
     q2 = q[..., 1]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
+    del q1
     t0 = -c1*p_g
+    del c1
     t1 = p_g*s1
-    t2 = p_m1*t0
-    t3 = p_m2*t0
+    del p_g, s1
+    t2 = p_l1*p_m1 + p_m2*q2
+    del p_l1, p_m1, q2
+    t3 = -t0*t2
+    del t0, t2
     t4 = p_m2*t1
-    t5 = -p_l1*t2 - q2*t3
+    del p_m2, t1
     G = np.empty(shape + (2,))
-    G[..., 0] = t5
+    G[..., 0] = t3
     G[..., 1] = t4
     return G
 
@@ -339,6 +438,7 @@ def coriolis_coefficients(q, params=None):
     p_m2 = p['m2']
     q2 = q[..., 1]
     t0 = 2.0*p_m2*q2
+    del p_m2, q2
     B = np.empty(shape + (2, 1))
     B[..., 0, 0] = t0
     B[..., 1, 0] = 0.0
@@ -356,6 +456,7 @@ def centrifugal_coefficients(q, params=None):
     p_m2 = p['m2']
     q2 = q[..., 1]
     t0 = -p_m2*q2
+    del p_m2, q2
     C = np.empty(shape + (2, 2))
     C[..., 0, 0] = 0.0
     C[..., 0, 1] = 0.0
@@ -378,7 +479,9 @@ def coriolis_matrix(q, qd, params=None):
     qd1 = qd[..., 0]
     qd2 = qd[..., 1]
     x0 = p_m2*q2
+    del p_m2, q2
     x1 = qd1*x0
+    del qd1
     Cm = np.empty(shape + (2, 2))
     Cm[..., 0, 0] = qd2*x0
     Cm[..., 0, 1] = x1
@@ -398,6 +501,7 @@ def forward_kinematics(q, params=None):
     q2 = q[..., 1]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
+    del q1
     T = np.empty(shape + (4, 4))
     T[..., 0, 0] = s1
     T[..., 0, 1] = 0.0
@@ -435,11 +539,10 @@ def kinetic_energy(q, qd, params=None):
     q2 = q[..., 1]
     qd1 = qd[..., 0]
     qd2 = qd[..., 1]
-    t0 = -p_l1*p_m1
-    t1 = -p_m2*q2
-    t2 = p_Izz1 + p_Izz2 - p_l1*t0 - q2*t1
+    t0 = p_Izz1 + p_Izz2 + p_m1*p_l1*p_l1 + p_m2*q2*q2
+    del p_Izz1, p_Izz2, p_l1, p_m1, q2
     k = np.empty(shape + (1,))
-    k[..., 0] = 0.5*p_m2*qd2*qd2 + 0.5*t2*qd1*qd1
+    k[..., 0] = 0.5*p_m2*qd2*qd2 + 0.5*t0*qd1*qd1
     return k[..., 0]
 
 
@@ -458,7 +561,9 @@ def potential_energy(q, params=None):
     q1 = q[..., 0]
     q2 = q[..., 1]
     s1 = np.sin(q1)
+    del q1
     x0 = p_g*s1
+    del p_g, s1
     u = np.empty(shape + (1,))
     u[..., 0] = p_l1*p_m1*x0 + p_m2*q2*x0
     return u[..., 0]

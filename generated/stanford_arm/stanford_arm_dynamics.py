@@ -13,21 +13,24 @@ Parameters that are not folded into the code are given by `params`, a
 mapping of names to values overriding PARAMS (symbolic parameters, whose
 default is None, must be given). Cartesian functions return (value,
 status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL.
+dynamics_terms returns the pair (M, h).
 
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
                                        197 mul, 140 add, 0 div, calls: cos 4, sin 4
   forward_dynamics                     (6.115)
-                                       607 mul, 392 add, 6 div, calls: cos 4, sin 4
+                                       362 mul, 241 add, 6 div, calls: cos 4, sin 4
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        230 mul, 165 add, 0 div, calls: cos 4, sin 4
   mass_matrix                          (6.59)-(6.60)
-                                       261 mul, 159 add, 0 div, calls: cos 4, sin 4
+                                       76 mul, 46 add, 0 div, calls: cos 4, sin 4
+  dynamics_terms                       (6.59), (6.114)
+                                       261 mul, 170 add, 0 div, calls: cos 4, sin 4
   velocity_terms                       (6.59), (6.61)
-                                       183 mul, 120 add, 0 div, calls: cos 4, sin 4
+                                       184 mul, 120 add, 0 div, calls: cos 4, sin 4
   gravity_terms                        (6.59), (6.62)
-                                       64 mul, 37 add, 0 div, calls: cos 4, sin 4
+                                       19 mul, 7 add, 0 div, calls: cos 3, sin 3
   friction_terms                       (6.110)-(6.112)
                                        0 mul, 0 add, 0 div
   coriolis_coefficients                (6.63)-(6.64)
@@ -39,21 +42,21 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   forward_kinematics                   (3.6), chapter 3
                                        48 mul, 25 add, 0 div, calls: cos 5, sin 5
   kinetic_energy                       (6.69)-(6.71)
-                                       303 mul, 188 add, 0 div, calls: cos 4, sin 4
+                                       116 mul, 73 add, 0 div, calls: cos 4, sin 4
   potential_energy                     (6.73)-(6.74)
                                        10 mul, 5 add, 0 div, calls: cos 3, sin 3
   jacobian                             (6.95), (5.66)
                                        133 mul, 73 add, 0 div, calls: cos 5, sin 5
   cartesian_mass_matrix                (6.99)
-                                       389 mul, 232 add, 0 div, calls: cos 5, sin 5
+                                       209 mul, 119 add, 0 div, calls: cos 5, sin 5
   cartesian_velocity_terms             (6.99)
-                                       1272 mul, 843 add, 0 div, calls: cos 5, sin 5
+                                       1097 mul, 730 add, 0 div, calls: cos 5, sin 5
   cartesian_gravity_terms              (6.99)
-                                       196 mul, 110 add, 0 div, calls: cos 5, sin 5
+                                       152 mul, 80 add, 0 div, calls: cos 5, sin 5
   cartesian_coriolis_coefficients      (6.105)-(6.106)
-                                       1788 mul, 1349 add, 0 div, calls: cos 5, sin 5
+                                       1634 mul, 1244 add, 0 div, calls: cos 5, sin 5
   cartesian_centrifugal_coefficients   (6.105), (6.107)
-                                       782 mul, 465 add, 0 div, calls: cos 5, sin 5
+                                       625 mul, 360 add, 0 div, calls: cos 5, sin 5
 """
 
 import math
@@ -65,7 +68,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-09
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients"]
 
 
 def _vector(x, name, size):
@@ -140,12 +143,16 @@ def inverse_dynamics(q, qd, qdd, params=None):
     qdd6 = qdd[..., 5]
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
+    del q4
     c5 = np.cos(q5)
     s5 = np.sin(q5)
+    del q5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
+    del q6
     t0 = -qd1*s2
     t1 = -c2*qd1
     x0 = qd2*t1
@@ -154,33 +161,48 @@ def inverse_dynamics(q, qd, qdd, params=None):
     x2 = qd2*t0
     t3 = -x1 - x2
     t4 = -9.81*s2 - 0.154*x1
+    del x1
     t5 = -9.81*c2 + 0.154*qdd1*s2
     t6 = -0.154*qd1*qd1
+    del qd1
     t7 = t4 - 0.0267716*t3 - 0.0267716*x2
     t8 = t5 - 0.0267716*x0 + 0.0267716*t2
     t9 = -0.082*x0 + 0.108*t2
     t10 = 0.1*t3 + 0.09*x2
+    del x2
     x3 = t0*t1
     t11 = -0.008*x3 + 0.018*qdd2
     x4 = 2.0*qd3
+    del qd3
     t12 = -t6 + q3*t2 + q3*x0 + t0*x4
+    del t6
     t13 = t4 + q3*qdd2 + qd2*x4 - q3*x3
+    del t4, x4
     x5 = qd2*qd2
     x6 = t0*t0
     t14 = qdd3 - t5 - q3*x5 - q3*x6
+    del qdd3, t5
     t15 = t12 - 0.1637538*t2 - 0.1637538*x0
     t16 = t13 - 0.1637538*qdd2 + 0.1637538*x3
+    del x3
     t17 = t14 + 0.1637538*x5 + 0.1637538*x6
+    del x5, x6
     t18 = -2.51*qdd2 + 2.504*t0*t1
     t19 = 2.51*t2 + 2.504*x0
+    del x0
     t20 = s4*t0 - c4*qd2
     t21 = c4*t0 + qd2*s4
+    del qd2, t0
     t22 = qd4 - t1
+    del t1
     t23 = qd4*t21 + s4*t2 - c4*qdd2
     t24 = c4*t2 + qdd2*s4 - qd4*t20
+    del qd4, qdd2, t2
     t25 = qdd4 - t3
+    del qdd4
     t26 = c4*t12 + s4*t13
     t27 = c4*t13 - s4*t12
+    del t12, t13
     x7 = t20*t22
     x8 = t20*t21
     t28 = t26 - 0.054*x8 - 0.092*t24 - 0.092*x7 + 0.054*t25
@@ -188,74 +210,128 @@ def inverse_dynamics(q, qd, qdd, params=None):
     x10 = -0.092*t21 + 0.054*t22
     t29 = t27 + 0.092*t23 + 0.054*x9 + t22*x10
     t30 = t14 - 0.054*t23 + 0.092*x9 - t21*x10
+    del x10, x9
     t31 = 0.001*t24 + 0.001*x7
+    del x7
     t32 = -0.001*x8 + 0.001*t25
+    del x8
     t33 = c5*t20 - s5*t22
     t34 = -c5*t22 - s5*t20
+    del t20, t22
     t35 = qd5 + t21
+    del t21
     t36 = c5*t23 + qd5*t34 - s5*t25
     t37 = -c5*t25 - qd5*t33 - s5*t23
+    del qd5, t25
     t38 = qdd5 + t24
+    del qdd5, t24
     t39 = c5*t26 - s5*t14
     t40 = -c5*t14 - s5*t26
+    del t14, t26
     x11 = 0.0143764*t34
     t41 = t39 + 0.0143764*t38 - t33*x11
     t42 = t40 + 0.0143764*t33*t33 + 0.0143764*t35*t35
     t43 = t27 - 0.0143764*t36 - t35*x11
+    del x11
     x12 = 0.0026*t34
     t44 = 0.003*t36 + t35*x12
     t45 = 0.003*t38 - t33*x12
+    del x12
     t46 = c6*t33 + s6*t35
     t47 = c6*t35 - s6*t33
+    del t33, t35
     t48 = qd6 - t34
+    del t34
     t49 = c6*t36 + qd6*t47 + s6*t38
     t50 = c6*t38 - qd6*t46 - s6*t36
+    del qd6, t36, t38
     t51 = qdd6 - t37
+    del qdd6
     t52 = c6*t39 + s6*t27
     t53 = c6*t27 - s6*t39
+    del t27, t39
     x13 = 0.0394716*t48
     t54 = t52 + 0.0394716*t50 + t46*x13
+    del t52
     t55 = t53 - 0.0394716*t49 + t47*x13
+    del t53, x13
     t56 = -t40 - 0.0394716*t46*t46 - 0.0394716*t47*t47
+    del t40
     x14 = 0.0127*t48
+    del t48
     t57 = 0.013*t49 - t47*x14
+    del t47, t49
     t58 = 0.013*t50 + t46*x14
+    del t46, t50, x14
     t59 = t57 - 0.020130516*t55
+    del t57
     t60 = t58 + 0.020130516*t54
+    del t58
     x15 = 0.51*t55
+    del t55
     x16 = 0.51*t54
+    del t54
     t61 = c6*x16 - s6*x15
     t62 = c6*x15 + s6*x16
+    del x15, x16
     t63 = t44 - 0.009057132*t43 + c6*t59 - s6*t60
+    del t44
     x17 = 0.0003*t51
+    del t51
     t64 = -x17 + 0.0004*t37
+    del t37
     t65 = t45 + 0.009057132*t41 + c6*t60 + s6*t59
+    del c6, s6, t45, t59, t60
     t66 = t61 + 0.63*t41
+    del t41, t61
     t67 = -0.51*t56 + 0.63*t42
+    del t42, t56
     t68 = t62 + 0.63*t43
+    del t43, t62
     t69 = c5*t66 - s5*t67
     t70 = -c5*t67 - s5*t66
+    del t66, t67
     t71 = -0.05832*t30 + 0.002*t23 + 0.09936*t29 + c5*t63 - s5*t64
+    del t23
     t72 = t31 + t65 - 0.09936*t28
+    del t31
     t73 = t32 + 0.05832*t28 - c5*t64 - s5*t63
+    del c5, s5, t32, t63, t64
     t74 = t69 + 1.08*t28
+    del t28, t69
     t75 = t68 + 1.08*t29
+    del t29, t68
     t76 = t70 + 1.08*t30
+    del t30, t70
     t77 = c4*t74 - s4*t75
     t78 = c4*t75 + s4*t74
+    del t74, t75
     t79 = t18 + 0.69595365*t16 + c4*t71 - s4*t72
+    del t18
     t80 = t19 - 0.69595365*t15 + c4*t72 + s4*t71
+    del c4, s4, t19, t71, t72
     t81 = t73 - 0.006*t3
+    del t3
     t82 = t77 + 4.25*t15
+    del t15, t77
     t83 = t78 + 4.25*t16
+    del t16, t78
     t84 = t76 + 4.25*t17
+    del t17, t76
     t85 = t80 + t9 + 0.134125716*t8 + q3*t82
+    del t80, t82, t9
     t86 = t10 - t81 - 0.134125716*t7
+    del t10, t81
     t87 = t11 - t79 + q3*t83
+    del q3, t11, t79
     t88 = t83 + 5.01*t7
+    del t7, t83
     t89 = -t84 + 5.01*t8
+    del t8
     t90 = c2*t88 - s2*t89
+    del t88, t89
     t91 = -0.154*t90 + 0.3684332225*qdd1 - c2*t86 - s2*t85
+    del c2, qdd1, s2, t85, t86, t90
     tau = np.empty(shape + (6,))
     tau[..., 0] = t91
     tau[..., 1] = t87
@@ -270,7 +346,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
 def forward_dynamics(q, qd, tau, params=None):
     """Joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
 
-    (6.115); 607 mul, 392 add, 6 div, calls: cos 4, sin 4.
+    (6.115); 362 mul, 241 add, 6 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -289,15 +365,20 @@ def forward_dynamics(q, qd, tau, params=None):
     qd6 = qd[..., 5]
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
+    del q4
     c5 = np.cos(q5)
     s5 = np.sin(q5)
+    del q5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
+    del q6
     t0 = -qd1*s2
     t1 = -c2*qd1
     t2 = -0.154*qd1*qd1
+    del qd1
     t3 = s4*t0 - c4*qd2
     t4 = c4*t0 + qd2*s4
     t5 = qd4 - t1
@@ -307,340 +388,278 @@ def forward_dynamics(q, qd, tau, params=None):
     t9 = c6*t6 + s6*t8
     t10 = c6*t8 - s6*t6
     t11 = qd6 - t7
-    x0 = s2*s4
-    t12 = -9.81*x0
-    x1 = c4*s2
-    t13 = -9.81*x1
-    x2 = c2*s5
-    t14 = -9.81*x2 + c5*t12
-    x3 = c2*c5
-    t15 = -9.81*x3 - s5*t12
-    t16 = c6*t14 + s6*t13
-    t17 = c6*t13 - s6*t14
-    x4 = 0.51*t17
-    x5 = 0.51*t16
-    t18 = c6*x5 - s6*x4
-    t19 = c6*x4 + s6*x5
-    x6 = 0.020130516*t17
-    x7 = 0.020130516*t16
-    t20 = -0.009057132*t13 - c6*x6 - s6*x7
-    t21 = 0.009057132*t14 + c6*x7 - s6*x6
-    t22 = t18 + 0.63*t14
-    t23 = t19 + 0.63*t13
-    x8 = 1.14*t15
-    t24 = c5*t22 - s5*x8
-    t25 = -c5*x8 - s5*t22
-    t26 = -0.5721192*c2 + 0.09936*t13 + c5*t20
-    t27 = t21 - 0.09936*t12
-    t28 = 0.05832*t12 - s5*t20
-    t29 = t24 + 1.08*t12
-    t30 = t23 + 1.08*t13
-    t31 = t25 + 10.5948*c2
-    t32 = c4*t29 - s4*t30
-    t33 = c4*t30 + s4*t29
-    t34 = -6.8273053065*s2 + c4*t26 - s4*t27
-    t35 = c4*t27 + s4*t26
-    t36 = t33 - 41.6925*s2
-    t37 = t31 + 41.6925*c2
-    t38 = t35 - 1.31577327396*c2 + q3*t32
-    t39 = -t28 + 1.31577327396*s2
-    t40 = -t34 + q3*t36
-    t41 = t36 - 49.1481*s2
-    t42 = -t37 - 49.1481*c2
-    t43 = c2*t41 - s2*t42
-    t44 = -0.154*t43 - c2*t39 - s2*t38
-    x9 = qd2*t1
-    t45 = x9
-    x10 = qd2*t0
-    t46 = -x10
-    t47 = -0.0267716*t46 - 0.0267716*x10
-    t48 = -0.0267716*x9 + 0.0267716*t45
-    t49 = -0.082*x9 + 0.108*t45
-    t50 = 0.1*t46 + 0.09*x10
-    x11 = t0*t1
-    t51 = -0.008*x11
-    t52 = -t2 + q3*t45 + q3*x9 + 2.0*qd3*t0
-    t53 = -q3*x11 + 2.0*qd2*qd3
-    x12 = qd2*qd2
-    x13 = t0*t0
-    t54 = -q3*x12 - q3*x13
-    t55 = t52 - 0.1637538*t45 - 0.1637538*x9
-    t56 = t53 + 0.1637538*x11
-    t57 = t54 + 0.1637538*x12 + 0.1637538*x13
-    t58 = 2.504*x11
-    t59 = 2.51*t45 + 2.504*x9
-    t60 = qd4*t4 + s4*t45
-    t61 = c4*t45 - qd4*t3
-    t62 = c4*t52 + s4*t53
-    t63 = c4*t53 - s4*t52
-    x14 = t3*t5
-    x15 = t3*t4
-    t64 = t62 - 0.054*t46 - 0.054*x15 - 0.092*t61 - 0.092*x14
-    x16 = t3*t3
-    x17 = -0.092*t4 + 0.054*t5
-    t65 = t63 + 0.092*t60 + 0.054*x16 + t5*x17
-    t66 = t54 - 0.054*t60 + 0.092*x16 - t4*x17
-    t67 = 0.001*t61 + 0.001*x14
-    t68 = -0.001*t46 - 0.001*x15
-    t69 = c5*t60 + qd5*t7 + s5*t46
-    t70 = c5*t46 - qd5*t6 - s5*t60
-    t71 = c5*t62 - s5*t54
-    t72 = -c5*t54 - s5*t62
-    x18 = 0.0143764*t7
-    t73 = t71 + 0.0143764*t61 - t6*x18
-    t74 = t72 + 0.0143764*t6*t6 + 0.0143764*t8*t8
-    t75 = t63 - 0.0143764*t69 - t8*x18
-    x19 = 0.0026*t7
-    t76 = 0.003*t69 + t8*x19
-    t77 = 0.003*t61 - t6*x19
-    t78 = c6*t69 + qd6*t10 + s6*t61
-    t79 = c6*t61 - qd6*t9 - s6*t69
-    t80 = c6*t71 + s6*t63
-    t81 = c6*t63 - s6*t71
-    x20 = 0.0394716*t11
-    t82 = t80 + 0.0394716*t79 + t9*x20
-    t83 = t81 - 0.0394716*t78 + t10*x20
-    t84 = -t72 - 0.0394716*t10*t10 - 0.0394716*t9*t9
-    x21 = 0.0127*t11
-    t85 = 0.013*t78 - t10*x21
-    t86 = 0.013*t79 + t9*x21
-    t87 = t85 - 0.020130516*t83
-    t88 = t86 + 0.020130516*t82
-    x22 = 0.51*t83
-    x23 = 0.51*t82
-    t89 = c6*x23 - s6*x22
-    t90 = c6*x22 + s6*x23
-    t91 = t76 - 0.009057132*t75 + c6*t87 - s6*t88
-    t92 = t77 + 0.009057132*t73 + c6*t88 + s6*t87
-    t93 = t89 + 0.63*t73
-    t94 = -0.51*t84 + 0.63*t74
-    t95 = t90 + 0.63*t75
-    t96 = c5*t93 - s5*t94
-    t97 = -c5*t94 - s5*t93
-    x24 = 0.0007*t70
-    t98 = -0.05832*t66 + 0.002*t60 + 0.09936*t65 + c5*t91 - s5*x24
-    t99 = t67 + t92 - 0.09936*t64
-    t100 = t68 + 0.05832*t64 - c5*x24 - s5*t91
-    t101 = t96 + 1.08*t64
-    t102 = t95 + 1.08*t65
-    t103 = t97 + 1.08*t66
-    t104 = c4*t101 - s4*t102
-    t105 = c4*t102 + s4*t101
-    t106 = t58 + 0.69595365*t56 + c4*t98 - s4*t99
-    t107 = t59 - 0.69595365*t55 + c4*t99 + s4*t98
-    t108 = t100 - 0.006*t46
-    t109 = t104 + 4.25*t55
-    t110 = t105 + 4.25*t56
-    t111 = t103 + 4.25*t57
-    t112 = t107 + t49 + 0.134125716*t48 + q3*t109
-    t113 = t50 - t108 - 0.134125716*t47
-    t114 = t51 - t106 + q3*t110
-    t115 = t110 + 5.01*t47
-    t116 = -t111 + 5.01*t48
-    t117 = c2*t115 - s2*t116
-    t118 = -0.154*t117 - c2*t113 - s2*t112
-    t119 = -q3*s2
-    t120 = t119 + 0.1637538*s2
-    t121 = -x0
-    t122 = -x1
-    x25 = 0.154*c2
-    t123 = c4*t119 - s4*x25
-    t124 = -c4*x25 - s4*t119
-    t125 = t123 - 0.092*t122 + 0.054*c2
-    t126 = t124 + 0.092*t121
-    x26 = 0.154*s2
-    t127 = -x26 - 0.054*t121
-    t128 = -x2 + c5*t121
-    t129 = -x3 - s5*t121
-    t130 = c5*t123 + s5*x26
-    t131 = c5*x26 - s5*t123
-    t132 = t130 + 0.0143764*t122
-    t133 = t124 - 0.0143764*t128
-    t134 = c6*t128 + s6*t122
-    t135 = c6*t122 - s6*t128
-    t136 = c6*t130 + s6*t124
-    t137 = c6*t124 - s6*t130
-    t138 = t136 + 0.0394716*t135
-    t139 = t137 - 0.0394716*t134
-    t140 = -0.020130516*t139 + 0.013*t134
-    t141 = 0.013*t135 + 0.020130516*t138
-    x27 = 0.51*t139
-    x28 = 0.51*t138
-    t142 = c6*x28 - s6*x27
-    t143 = c6*x27 + s6*x28
-    t144 = -0.009057132*t133 + 0.003*t128 + c6*t140 - s6*t141
-    t145 = 0.003*t122 + 0.009057132*t132 + c6*t141 + s6*t140
-    t146 = t142 + 0.63*t132
-    t147 = t143 + 0.63*t133
-    x29 = 1.14*t131
-    t148 = c5*t146 - s5*x29
-    t149 = -c5*x29 - s5*t146
-    x30 = 0.0007*t129
-    t150 = -0.05832*t127 + 0.002*t121 + 0.09936*t126 + c5*t144 - s5*x30
-    t151 = t145 - 0.09936*t125 + 0.001*t122
-    t152 = 0.001*c2 + 0.05832*t125 - c5*x30 - s5*t144
-    t153 = t148 + 1.08*t125
-    t154 = t147 + 1.08*t126
-    t155 = t149 + 1.08*t127
-    t156 = c4*t153 - s4*t154
-    t157 = c4*t154 + s4*t153
-    t158 = -0.69595365*t120 - 2.51*s2 + c4*t151 + s4*t150
-    t159 = t152 + 0.006*c2
-    t160 = t156 + 4.25*t120
-    t161 = t157 - 0.6545*c2
-    t162 = t155 - 0.6545*s2
-    t163 = t158 - 0.0909353997544656*s2 + q3*t160
-    t164 = -t159 - 0.0829353997544656*c2
-    t165 = t161 - 0.637414284*c2
-    t166 = -t162 + 0.637414284*s2
-    t167 = c2*t165 - s2*t166
-    t168 = 0.3684332225 - 0.154*t167 - c2*t164 - s2*t163
-    t169 = -0.1637538 + q3
-    t170 = q3*s4
-    t171 = c4*q3
-    t172 = t170 - 0.092*s4
-    t173 = t171 - 0.092*c4
-    t174 = -c4*c5
-    x31 = c4*s5
-    t175 = x31
-    t176 = c5*t170
-    t177 = -s5*t170
-    t178 = t176 + 0.0143764*s4
-    t179 = t171 - 0.0143764*t174
-    t180 = c6*t174 + s4*s6
-    t181 = c6*s4 - s6*t174
-    t182 = c6*t176 + s6*t171
-    t183 = c6*t171 - s6*t176
-    t184 = t182 + 0.0394716*t181
-    t185 = t183 - 0.0394716*t180
-    t186 = -0.020130516*t185 + 0.013*t180
-    t187 = 0.013*t181 + 0.020130516*t184
-    x32 = 0.51*t185
-    x33 = 0.51*t184
-    t188 = c6*x33 - s6*x32
-    t189 = c6*x32 + s6*x33
-    t190 = -0.009057132*t179 + 0.003*t174 + c6*t186 - s6*t187
-    t191 = 0.003*s4 + 0.009057132*t178 + c6*t187 + s6*t186
-    t192 = t188 + 0.63*t178
-    t193 = t189 + 0.63*t179
-    x34 = 1.14*t177
-    t194 = c5*t192 - s5*x34
-    t195 = -c5*x34 - s5*t192
-    x35 = 0.0007*t175
-    t196 = -0.00514928*c4 + 0.09936*t173 + c5*t190 - s5*x35
-    t197 = t191 - 0.09936*t172 + 0.001*s4
-    t198 = 0.05832*t172 - c5*x35 - s5*t190
-    t199 = t194 + 1.08*t172
-    t200 = t193 + 1.08*t173
-    t201 = t195 + 0.05832*c4
-    t202 = c4*t199 - s4*t200
-    t203 = c4*t200 + s4*t199
-    t204 = -2.51 + 0.69595365*t169 + c4*t196 - s4*t197
-    t205 = c4*t197 + s4*t196
-    t206 = t203 + 4.25*t169
-    t207 = t205 + q3*t202
-    t208 = 0.018 - t204 + q3*t206
-    t209 = c2*t206 + s2*t201
-    t210 = -0.154*t209 + c2*t198 - s2*t207
-    t211 = -c6*s5
-    t212 = s5*s6
-    x36 = 0.51*t212
-    x37 = 0.51*t211
-    t213 = c6*x37 - s6*x36
-    t214 = c6*x36 + s6*x37
-    x38 = 0.020130516*t212
-    x39 = 0.020130516*t211
-    t215 = -c6*x38 - s6*x39
-    x40 = 0.009057132*s5
-    x41 = c6*x39
-    x42 = s6*x38
-    t216 = x41 - x40 - x42
-    t217 = t213 - 0.63*s5
-    x43 = c5*s5
-    t218 = 1.14*x43 + c5*t217
-    x44 = c5*c5
-    t219 = 1.14*x44 - s5*t217
-    x45 = c5*t215
-    t220 = -0.05832 + x45
-    t221 = -s5*t215
-    t222 = 1.08 + t219
-    t223 = c4*t218 - s4*t214
-    t224 = c4*t214 + s4*t218
-    t225 = c4*t220 - s4*t216
-    t226 = c4*t216 + s4*t220
-    t227 = 4.25 + t222
-    t228 = t226 + q3*t223
-    t229 = -t225 + q3*t224
-    t230 = c2*t224 + s2*t227
-    t231 = -0.154*t230 + c2*t221 - s2*t228
-    t232 = x42 - x41
-    x46 = 0.0137945836753456*t212
-    t233 = -0.0031302089524848*s5 - s6*x46 + 0.0137945836753456*c6*t211
-    t234 = c6*x46 + 0.0137945836753456*s6*t211
-    t235 = t232 + x40
-    t236 = -x45
-    t237 = 0.0007*x43 + c5*t233
-    t238 = -0.00536544 + t234
-    t239 = 0.00414928 + 0.0007*x44 - s5*t233
-    t240 = 0.05832 + t236
-    t241 = c4*t240 - s4*t235
-    t242 = c4*t235 + s4*t240
-    t243 = c4*t237 - s4*t238
-    t244 = c4*t238 + s4*t237
-    t245 = t244 + q3*t241
-    t246 = -t243 + q3*t242
-    t247 = c2*t242 - s2*t221
-    t248 = -0.154*t247 + c2*t239 - s2*t245
-    x47 = c6*c6
-    x48 = s6*s6
-    t249 = 0.020130516*x47 + 0.020130516*x48
-    t250 = 0.0031302089524848 + 0.0137945836753456*x47 + 0.0137945836753456*x48
-    t251 = 0.009057132 + t249
-    t252 = c5*t251
-    t253 = -s5*t251
-    t254 = c4*t252
-    t255 = s4*t252
-    t256 = -s4*t250
-    t257 = c4*t250
-    t258 = t257 + q3*t254
-    t259 = -t256 + q3*t255
-    t260 = c2*t255 + s2*t253
-    t261 = -0.154*t260 - s2*t258
-    t262 = 0.0003*x31
-    t263 = 0.0003*s4*s5
-    t264 = 0.0003*x3 - s2*t263
+    x0 = qd2*t1
+    t12 = x0
+    x1 = qd2*t0
+    t13 = -x1
+    x2 = 9.81*s2
+    t14 = -x2 - 0.0267716*t13 - 0.0267716*x1
+    x3 = 9.81*c2
+    t15 = -x3 - 0.0267716*x0 + 0.0267716*t12
+    t16 = -0.082*x0 + 0.108*t12
+    t17 = 0.1*t13 + 0.09*x1
+    del x1
+    x4 = t0*t1
+    del t1
+    t18 = -0.008*x4
+    t19 = -t2 + q3*t12 + q3*x0 + 2.0*qd3*t0
+    del t2
+    t20 = -x2 - q3*x4 + 2.0*qd2*qd3
+    del qd3, x2
+    x5 = qd2*qd2
+    del qd2
+    x6 = t0*t0
+    del t0
+    t21 = x3 - q3*x5 - q3*x6
+    del x3
+    t22 = t19 - 0.1637538*t12 - 0.1637538*x0
+    t23 = t20 + 0.1637538*x4
+    t24 = t21 + 0.1637538*x5 + 0.1637538*x6
+    del x5, x6
+    t25 = 2.504*x4
+    del x4
+    t26 = 2.51*t12 + 2.504*x0
+    del x0
+    t27 = qd4*t4 + s4*t12
+    t28 = c4*t12 - qd4*t3
+    del qd4, t12
+    t29 = c4*t19 + s4*t20
+    t30 = c4*t20 - s4*t19
+    del t19, t20
+    x7 = t3*t5
+    x8 = t3*t4
+    t31 = t29 - 0.054*t13 - 0.054*x8 - 0.092*t28 - 0.092*x7
+    x9 = t3*t3
+    del t3
+    x10 = -0.092*t4 + 0.054*t5
+    t32 = t30 + 0.092*t27 + 0.054*x9 + t5*x10
+    del t5
+    t33 = t21 - 0.054*t27 + 0.092*x9 - t4*x10
+    del t4, x10, x9
+    t34 = 0.001*t28 + 0.001*x7
+    del x7
+    t35 = -0.001*t13 - 0.001*x8
+    del x8
+    t36 = c5*t27 + qd5*t7 + s5*t13
+    t37 = c5*t13 - qd5*t6 - s5*t27
+    del qd5
+    t38 = c5*t29 - s5*t21
+    t39 = -c5*t21 - s5*t29
+    del t21, t29
+    x11 = 0.0143764*t7
+    t40 = t38 + 0.0143764*t28 - t6*x11
+    t41 = t39 + 0.0143764*t6*t6 + 0.0143764*t8*t8
+    t42 = t30 - 0.0143764*t36 - t8*x11
+    del x11
+    x12 = 0.0026*t7
+    del t7
+    t43 = 0.003*t36 + t8*x12
+    del t8
+    t44 = 0.003*t28 - t6*x12
+    del t6, x12
+    t45 = c6*t36 + qd6*t10 + s6*t28
+    t46 = c6*t28 - qd6*t9 - s6*t36
+    del qd6, t28, t36
+    t47 = c6*t38 + s6*t30
+    t48 = c6*t30 - s6*t38
+    del t30, t38
+    x13 = 0.0394716*t11
+    t49 = t47 + 0.0394716*t46 + t9*x13
+    del t47
+    t50 = t48 - 0.0394716*t45 + t10*x13
+    del t48, x13
+    t51 = -t39 - 0.0394716*t10*t10 - 0.0394716*t9*t9
+    del t39
+    x14 = 0.0127*t11
+    del t11
+    t52 = 0.013*t45 - t10*x14
+    del t10, t45
+    t53 = 0.013*t46 + t9*x14
+    del t46, t9, x14
+    t54 = t52 - 0.020130516*t50
+    del t52
+    t55 = t53 + 0.020130516*t49
+    del t53
+    x15 = 0.51*t50
+    del t50
+    x16 = 0.51*t49
+    del t49
+    t56 = c6*x16 - s6*x15
+    t57 = c6*x15 + s6*x16
+    del x15, x16
+    t58 = t43 - 0.009057132*t42 + c6*t54 - s6*t55
+    del t43
+    t59 = t44 + 0.009057132*t40 + c6*t55 + s6*t54
+    del t44, t54, t55
+    t60 = t56 + 0.63*t40
+    del t40, t56
+    t61 = -0.51*t51 + 0.63*t41
+    del t41, t51
+    t62 = t57 + 0.63*t42
+    del t42, t57
+    t63 = c5*t60 - s5*t61
+    t64 = -c5*t61 - s5*t60
+    del t60, t61
+    x17 = 0.0007*t37
+    t65 = -0.05832*t33 + 0.002*t27 + 0.09936*t32 + c5*t58 - s5*x17
+    del t27
+    t66 = t34 + t59 - 0.09936*t31
+    del t34
+    t67 = t35 + 0.05832*t31 - c5*x17 - s5*t58
+    del t35, t58, x17
+    t68 = t63 + 1.08*t31
+    del t31, t63
+    t69 = t62 + 1.08*t32
+    del t32, t62
+    t70 = t64 + 1.08*t33
+    del t33, t64
+    t71 = c4*t68 - s4*t69
+    t72 = c4*t69 + s4*t68
+    del t68, t69
+    t73 = t25 + 0.69595365*t23 + c4*t65 - s4*t66
+    del t25
+    t74 = t26 - 0.69595365*t22 + c4*t66 + s4*t65
+    del t26, t65, t66
+    t75 = t67 - 0.006*t13
+    del t13
+    t76 = t71 + 4.25*t22
+    del t22, t71
+    t77 = t72 + 4.25*t23
+    del t23, t72
+    t78 = t70 + 4.25*t24
+    del t24, t70
+    t79 = t16 + t74 + 0.134125716*t15 + q3*t76
+    del t16, t74, t76
+    t80 = t17 - t75 - 0.134125716*t14
+    del t17, t75
+    t81 = t18 - t73 + q3*t77
+    del t18, t73
+    t82 = t77 + 5.01*t14
+    del t14, t77
+    t83 = -t78 + 5.01*t15
+    del t15
+    t84 = c2*t82 - s2*t83
+    del t82, t83
+    t85 = -0.154*t84 - c2*t80 - s2*t79
+    del t79, t80, t84
+    t86 = 0.0031302089524848 + 0.0137945836753456*c6*c6 + 0.0137945836753456*s6*s6
+    del c6, s6
+    t87 = c5*t86
+    t88 = -s5*t86
+    x18 = 0.029187648*c5
+    t89 = -0.09936 + x18
+    t90 = 0.0142904 + 0.0007*s5*s5 + c5*t87
+    t91 = -s5*t87 + 0.0007*c5*s5
+    del t87
+    t92 = 0.01014112 + t86
+    t93 = 0.00414928 + 0.0007*c5*c5 - s5*t88
+    del t88
+    x19 = 0.029187648*s5
+    t94 = 0.05832*s4 + c4*x19
+    t95 = -0.05832*c4 + 0.029187648*s4*s5
+    t96 = c4*t90
+    t97 = 0.00536544*s4 + c4*t91
+    t98 = -s4*t92
+    t99 = s4*t90
+    del t90
+    t100 = -0.00536544*c4 + s4*t91
+    del t91
+    t101 = c4*t92
+    del t92
+    t102 = -0.69595365 + t89
+    del t89
+    t103 = 2.62396505481137 + c4*t96 - s4*t98
+    t104 = c4*t98 + s4*t96
+    del t96, t98
+    t105 = 2.62396505481137 + c4*t101 + s4*t99
+    del t101, t99
+    t106 = 0.006 + t93
+    t107 = -t102 - 6.47*q3
+    t108 = -0.134125716 - t94
+    x20 = 6.47*q3*q3 + 2.0*q3*t102
+    del t102
+    t109 = 0.1115907600184656 + t105 + x20
+    del t105
+    t110 = -t100 + q3*t95
+    del t100
+    t111 = 0.1035907600184656 + t106
+    del t106
+    t112 = t97 - q3*t94
+    del t97
+    t113 = 0.018 + t103 + x20
+    del t103, x20
+    t114 = -c2*t107 - s2*t95
+    del t107
+    t115 = -c2*t110 - s2*t109
+    del t109
+    x21 = s2*t110
+    del t110
+    t116 = -x21 - c2*t111
+    del t111
+    t117 = 0.6406929025 + 0.308*t108 - c2*t116 - s2*t115
+    del t108, t115, t116
+    t118 = -0.154*t114 + s2*t104 - c2*t112
+    del t104, t114
+    t119 = -0.99638*s2 + s2*t94
+    t120 = c2*t94
+    del t94
+    t121 = x21 - 0.154*t120 + c2*t93
+    del t120, x21
+    t122 = c4*x18
+    t123 = s4*x18
+    del x18
+    t124 = -s4*t86
+    t125 = c4*t86
+    t126 = t125 + q3*t122
+    del t122, t125
+    t127 = -t124 + q3*t123
+    del q3, t124
+    t128 = c2*t123 - s2*x19
+    del t123
+    t129 = -0.154*t128 - s2*t126
+    del t126, t128
+    x22 = 0.0003*s5
+    del s5
+    t130 = c4*x22
+    del c4
+    t131 = s4*x22
+    del s4, x22
+    x23 = 0.0003*c5
+    del c5
+    t132 = c2*x23 - s2*t131
+    del c2, s2, t131
     qdd = np.empty(shape + (6,))
     M = np.empty(shape + (6, 6))
     h = np.empty(shape + (6,))
-    M[..., 0, 0] = t168
-    M[..., 0, 1] = t210
-    M[..., 0, 2] = t231
-    M[..., 0, 3] = t248
-    M[..., 0, 4] = t261
-    M[..., 0, 5] = t264
+    M[..., 0, 0] = t117
+    M[..., 0, 1] = t118
+    M[..., 0, 2] = t119
+    M[..., 0, 3] = t121
+    M[..., 0, 4] = t129
+    M[..., 0, 5] = t132
     M[..., 1, 0] = M[..., 0, 1]
-    M[..., 1, 1] = t208
-    M[..., 1, 2] = t229
-    M[..., 1, 3] = t246
-    M[..., 1, 4] = t259
-    M[..., 1, 5] = -t262
+    M[..., 1, 1] = t113
+    M[..., 1, 2] = -t95
+    M[..., 1, 3] = -t112
+    M[..., 1, 4] = t127
+    M[..., 1, 5] = -t130
     M[..., 2, 0] = M[..., 0, 2]
     M[..., 2, 1] = M[..., 1, 2]
-    M[..., 2, 2] = t227
-    M[..., 2, 3] = -t221
-    M[..., 2, 4] = t253
+    M[..., 2, 2] = 6.47
+    M[..., 2, 3] = 0.0
+    M[..., 2, 4] = -x19
     M[..., 2, 5] = 0.0
     M[..., 3, 0] = M[..., 0, 3]
     M[..., 3, 1] = M[..., 1, 3]
     M[..., 3, 2] = M[..., 2, 3]
-    M[..., 3, 3] = t239
+    M[..., 3, 3] = t93
     M[..., 3, 4] = 0.0
-    M[..., 3, 5] = 0.0003*c5
+    M[..., 3, 5] = x23
     M[..., 4, 0] = M[..., 0, 4]
     M[..., 4, 1] = M[..., 1, 4]
     M[..., 4, 2] = M[..., 2, 4]
     M[..., 4, 3] = M[..., 3, 4]
-    M[..., 4, 4] = t250
+    M[..., 4, 4] = t86
     M[..., 4, 5] = 0.0
     M[..., 5, 0] = M[..., 0, 5]
     M[..., 5, 1] = M[..., 1, 5]
@@ -648,12 +667,12 @@ def forward_dynamics(q, qd, tau, params=None):
     M[..., 5, 3] = M[..., 3, 5]
     M[..., 5, 4] = M[..., 4, 5]
     M[..., 5, 5] = 0.0003
-    h[..., 0] = t118 + t44
-    h[..., 1] = t114 + t40
-    h[..., 2] = t111 + t37
-    h[..., 3] = t100 + t28
-    h[..., 4] = t21 + t92
-    h[..., 5] = -0.0003*t70
+    h[..., 0] = t85
+    h[..., 1] = t81
+    h[..., 2] = t78
+    h[..., 3] = t67
+    h[..., 4] = t59
+    h[..., 5] = -0.0003*t37
     d0 = M[..., 0, 0]
     r0 = 1.0/d0
     l1_0 = M[..., 0, 1]*r0
@@ -754,12 +773,16 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     qdd6 = qdd[..., 5]
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
+    del q4
     c5 = np.cos(q5)
     s5 = np.sin(q5)
+    del q5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
+    del q6
     t0 = -qd1*s2
     t1 = -c2*qd1
     x0 = qd2*t1
@@ -768,33 +791,48 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     x2 = qd2*t0
     t3 = -x1 - x2
     t4 = -9.81*s2 - 0.154*x1
+    del x1
     t5 = -9.81*c2 + 0.154*qdd1*s2
     t6 = -0.154*qd1*qd1
+    del qd1
     t7 = t4 - 0.0267716*t3 - 0.0267716*x2
     t8 = t5 - 0.0267716*x0 + 0.0267716*t2
     t9 = -0.082*x0 + 0.108*t2
     t10 = 0.1*t3 + 0.09*x2
+    del x2
     x3 = t0*t1
     t11 = -0.008*x3 + 0.018*qdd2
     x4 = 2.0*qd3
+    del qd3
     t12 = -t6 + q3*t2 + q3*x0 + t0*x4
+    del t6
     t13 = t4 + q3*qdd2 + qd2*x4 - q3*x3
+    del t4, x4
     x5 = qd2*qd2
     x6 = t0*t0
     t14 = qdd3 - t5 - q3*x5 - q3*x6
+    del qdd3, t5
     t15 = t12 - 0.1637538*t2 - 0.1637538*x0
     t16 = t13 - 0.1637538*qdd2 + 0.1637538*x3
+    del x3
     t17 = t14 + 0.1637538*x5 + 0.1637538*x6
+    del x5, x6
     t18 = -2.51*qdd2 + 2.504*t0*t1
     t19 = 2.51*t2 + 2.504*x0
+    del x0
     t20 = s4*t0 - c4*qd2
     t21 = c4*t0 + qd2*s4
+    del qd2, t0
     t22 = qd4 - t1
+    del t1
     t23 = qd4*t21 + s4*t2 - c4*qdd2
     t24 = c4*t2 + qdd2*s4 - qd4*t20
+    del qd4, qdd2, t2
     t25 = qdd4 - t3
+    del qdd4
     t26 = c4*t12 + s4*t13
     t27 = c4*t13 - s4*t12
+    del t12, t13
     x7 = t20*t22
     x8 = t20*t21
     t28 = t26 - 0.054*x8 - 0.092*t24 - 0.092*x7 + 0.054*t25
@@ -802,92 +840,158 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     x10 = -0.092*t21 + 0.054*t22
     t29 = t27 + 0.092*t23 + 0.054*x9 + t22*x10
     t30 = t14 - 0.054*t23 + 0.092*x9 - t21*x10
+    del x10, x9
     t31 = 0.001*t24 + 0.001*x7
+    del x7
     t32 = -0.001*x8 + 0.001*t25
+    del x8
     t33 = c5*t20 - s5*t22
     t34 = -c5*t22 - s5*t20
+    del t20, t22
     t35 = qd5 + t21
+    del t21
     t36 = c5*t23 + qd5*t34 - s5*t25
     t37 = -c5*t25 - qd5*t33 - s5*t23
+    del qd5, t25
     t38 = qdd5 + t24
+    del qdd5, t24
     t39 = c5*t26 - s5*t14
     t40 = -c5*t14 - s5*t26
+    del t14, t26
     x11 = 0.0143764*t34
     t41 = t39 + 0.0143764*t38 - t33*x11
     t42 = t40 + 0.0143764*t33*t33 + 0.0143764*t35*t35
     t43 = t27 - 0.0143764*t36 - t35*x11
+    del x11
     x12 = 0.0026*t34
     t44 = 0.003*t36 + t35*x12
     t45 = 0.003*t38 - t33*x12
+    del x12
     t46 = c6*t33 + s6*t35
     t47 = c6*t35 - s6*t33
+    del t33, t35
     t48 = qd6 - t34
+    del t34
     t49 = c6*t36 + qd6*t47 + s6*t38
     t50 = c6*t38 - qd6*t46 - s6*t36
+    del qd6, t36, t38
     t51 = qdd6 - t37
+    del qdd6
     t52 = c6*t39 + s6*t27
     t53 = c6*t27 - s6*t39
+    del t27, t39
     x13 = 0.0394716*t48
     t54 = t52 + 0.0394716*t50 + t46*x13
+    del t52
     t55 = t53 - 0.0394716*t49 + t47*x13
+    del t53, x13
     t56 = -t40 - 0.0394716*t46*t46 - 0.0394716*t47*t47
+    del t40
     x14 = 0.0127*t48
+    del t48
     t57 = 0.013*t49 - t47*x14
+    del t47, t49
     t58 = 0.013*t50 + t46*x14
+    del t46, t50, x14
     t59 = t57 - 0.020130516*t55
+    del t57
     t60 = t58 + 0.020130516*t54
+    del t58
     x15 = 0.51*t55
+    del t55
     x16 = 0.51*t54
+    del t54
     t61 = c6*x16 - s6*x15
     t62 = c6*x15 + s6*x16
+    del x15, x16
     t63 = t44 - 0.009057132*t43 + c6*t59 - s6*t60
+    del t44
     x17 = 0.0003*t51
+    del t51
     t64 = -x17 + 0.0004*t37
+    del t37
     t65 = t45 + 0.009057132*t41 + c6*t60 + s6*t59
+    del t45, t59, t60
     t66 = t61 + 0.63*t41
+    del t41, t61
     t67 = -0.51*t56 + 0.63*t42
+    del t42, t56
     t68 = t62 + 0.63*t43
+    del t43, t62
     t69 = c5*t66 - s5*t67
     t70 = -c5*t67 - s5*t66
+    del t66, t67
     t71 = -0.05832*t30 + 0.002*t23 + 0.09936*t29 + c5*t63 - s5*t64
+    del t23
     t72 = t31 + t65 - 0.09936*t28
+    del t31
     t73 = t32 + 0.05832*t28 - c5*t64 - s5*t63
+    del t32, t63, t64
     t74 = t69 + 1.08*t28
+    del t28, t69
     t75 = t68 + 1.08*t29
+    del t29, t68
     t76 = t70 + 1.08*t30
+    del t30, t70
     t77 = c4*t74 - s4*t75
     t78 = c4*t75 + s4*t74
+    del t74, t75
     t79 = t18 + 0.69595365*t16 + c4*t71 - s4*t72
+    del t18
     t80 = t19 - 0.69595365*t15 + c4*t72 + s4*t71
+    del t19, t71, t72
     t81 = t73 - 0.006*t3
+    del t3
     t82 = t77 + 4.25*t15
+    del t15, t77
     t83 = t78 + 4.25*t16
+    del t16, t78
     t84 = t76 + 4.25*t17
+    del t17, t76
     t85 = t80 + t9 + 0.134125716*t8 + q3*t82
+    del t80, t82, t9
     t86 = t10 - t81 - 0.134125716*t7
+    del t10, t81
     t87 = t11 - t79 + q3*t83
+    del t11, t79
     t88 = t83 + 5.01*t7
+    del t7, t83
     t89 = -t84 + 5.01*t8
+    del t8
     t90 = c2*t88 - s2*t89
+    del t88, t89
     t91 = -0.154*t90 + 0.3684332225*qdd1 - c2*t86 - s2*t85
+    del qdd1, t85, t86, t90
     t92 = f_tip3 - 0.263*f_tip1
+    del f_tip3
     t93 = f_tip4 + 0.263*f_tip0
+    del f_tip4
     t94 = f_tip0*c6 - f_tip1*s6
     t95 = f_tip0*s6 + f_tip1*c6
+    del f_tip0, f_tip1
     t96 = c6*t92 - s6*t93
     t97 = c6*t93 + s6*t92
+    del c6, s6, t92, t93
     t98 = f_tip2*s5 + c5*t94
     t99 = f_tip2*c5 - s5*t94
+    del f_tip2, t94
     t100 = f_tip5*s5 + c5*t96
     t101 = f_tip5*c5 - s5*t96
+    del c5, s5, t96
     t102 = c4*t98 - s4*t95
     t103 = c4*t95 + s4*t98
+    del t95, t98
     t104 = c4*t100 - s4*t97
     t105 = c4*t97 + s4*t100
+    del c4, s4, t100
     t106 = t105 + q3*t102
+    del t102, t105
     t107 = -t104 + q3*t103
+    del q3, t104
     t108 = c2*t103 + s2*t99
+    del t103
     t109 = -0.154*t108 + c2*t101 - s2*t106
+    del c2, s2, t106, t108
     tau = np.empty(shape + (6,))
     tau[..., 0] = t109 + t91
     tau[..., 1] = t107 + t87
@@ -901,7 +1005,7 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
 def mass_matrix(q, params=None):
     """Mass matrix M(q), n x n, symmetric positive definite.
 
-    (6.59)-(6.60); 261 mul, 159 add, 0 div, calls: cos 4, sin 4.
+    (6.59)-(6.60); 76 mul, 46 add, 0 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -912,213 +1016,132 @@ def mass_matrix(q, params=None):
     q6 = q[..., 5]
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
+    del q4
     c5 = np.cos(q5)
     s5 = np.sin(q5)
+    del q5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
-    t0 = -q3*s2
-    t1 = t0 + 0.1637538*s2
-    t2 = -s2*s4
-    t3 = -c4*s2
-    x0 = 0.154*c2
-    t4 = c4*t0 - s4*x0
-    t5 = -c4*x0 - s4*t0
-    t6 = t4 - 0.092*t3 + 0.054*c2
-    t7 = t5 + 0.092*t2
-    x1 = 0.154*s2
-    t8 = -x1 - 0.054*t2
-    t9 = c5*t2 - c2*s5
-    x2 = c2*c5
-    t10 = -x2 - s5*t2
-    t11 = c5*t4 + s5*x1
-    t12 = c5*x1 - s5*t4
-    t13 = t11 + 0.0143764*t3
-    t14 = t5 - 0.0143764*t9
-    t15 = c6*t9 + s6*t3
-    t16 = c6*t3 - s6*t9
-    t17 = c6*t11 + s6*t5
-    t18 = c6*t5 - s6*t11
-    t19 = t17 + 0.0394716*t16
-    t20 = t18 - 0.0394716*t15
-    t21 = -0.020130516*t20 + 0.013*t15
-    t22 = 0.013*t16 + 0.020130516*t19
-    x3 = 0.51*t20
-    x4 = 0.51*t19
-    t23 = c6*x4 - s6*x3
-    t24 = c6*x3 + s6*x4
-    t25 = -0.009057132*t14 + 0.003*t9 + c6*t21 - s6*t22
-    t26 = 0.003*t3 + 0.009057132*t13 + c6*t22 + s6*t21
-    t27 = t23 + 0.63*t13
-    t28 = t24 + 0.63*t14
-    x5 = 1.14*t12
-    t29 = c5*t27 - s5*x5
-    t30 = -c5*x5 - s5*t27
-    x6 = 0.0007*t10
-    t31 = -0.05832*t8 + 0.002*t2 + 0.09936*t7 + c5*t25 - s5*x6
-    t32 = t26 - 0.09936*t6 + 0.001*t3
-    t33 = 0.001*c2 + 0.05832*t6 - c5*x6 - s5*t25
-    t34 = t29 + 1.08*t6
-    t35 = t28 + 1.08*t7
-    t36 = t30 + 1.08*t8
-    t37 = c4*t34 - s4*t35
-    t38 = c4*t35 + s4*t34
-    t39 = -0.69595365*t1 - 2.51*s2 + c4*t32 + s4*t31
-    t40 = t33 + 0.006*c2
-    t41 = t37 + 4.25*t1
-    t42 = t38 - 0.6545*c2
-    t43 = t36 - 0.6545*s2
-    t44 = t39 - 0.0909353997544656*s2 + q3*t41
-    t45 = -t40 - 0.0829353997544656*c2
-    t46 = t42 - 0.637414284*c2
-    t47 = -t43 + 0.637414284*s2
-    t48 = c2*t46 - s2*t47
-    t49 = 0.3684332225 - 0.154*t48 - c2*t45 - s2*t44
-    t50 = -0.1637538 + q3
-    t51 = q3*s4
-    t52 = c4*q3
-    t53 = t51 - 0.092*s4
-    t54 = t52 - 0.092*c4
-    t55 = -c4*c5
-    x7 = c4*s5
-    t56 = x7
-    t57 = c5*t51
-    t58 = -s5*t51
-    t59 = t57 + 0.0143764*s4
-    t60 = t52 - 0.0143764*t55
-    t61 = c6*t55 + s4*s6
-    t62 = c6*s4 - s6*t55
-    t63 = c6*t57 + s6*t52
-    t64 = c6*t52 - s6*t57
-    t65 = t63 + 0.0394716*t62
-    t66 = t64 - 0.0394716*t61
-    t67 = -0.020130516*t66 + 0.013*t61
-    t68 = 0.013*t62 + 0.020130516*t65
-    x8 = 0.51*t66
-    x9 = 0.51*t65
-    t69 = c6*x9 - s6*x8
-    t70 = c6*x8 + s6*x9
-    t71 = -0.009057132*t60 + 0.003*t55 + c6*t67 - s6*t68
-    t72 = 0.003*s4 + 0.009057132*t59 + c6*t68 + s6*t67
-    t73 = t69 + 0.63*t59
-    t74 = t70 + 0.63*t60
-    x10 = 1.14*t58
-    t75 = c5*t73 - s5*x10
-    t76 = -c5*x10 - s5*t73
-    x11 = 0.0007*t56
-    t77 = -0.00514928*c4 + 0.09936*t54 + c5*t71 - s5*x11
-    t78 = t72 - 0.09936*t53 + 0.001*s4
-    t79 = 0.05832*t53 - c5*x11 - s5*t71
-    t80 = t75 + 1.08*t53
-    t81 = t74 + 1.08*t54
-    t82 = t76 + 0.05832*c4
-    t83 = c4*t80 - s4*t81
-    t84 = c4*t81 + s4*t80
-    t85 = -2.51 + 0.69595365*t50 + c4*t77 - s4*t78
-    t86 = c4*t78 + s4*t77
-    t87 = t84 + 4.25*t50
-    t88 = t86 + q3*t83
-    t89 = 0.018 - t85 + q3*t87
-    t90 = c2*t87 + s2*t82
-    t91 = -0.154*t90 + c2*t79 - s2*t88
-    t92 = -c6*s5
-    t93 = s5*s6
-    x12 = 0.51*t93
-    x13 = 0.51*t92
-    t94 = c6*x13 - s6*x12
-    t95 = c6*x12 + s6*x13
-    x14 = 0.020130516*t93
-    x15 = 0.020130516*t92
-    t96 = -c6*x14 - s6*x15
-    x16 = 0.009057132*s5
-    x17 = c6*x15
-    x18 = s6*x14
-    t97 = x17 - x16 - x18
-    t98 = t94 - 0.63*s5
-    x19 = c5*s5
-    t99 = 1.14*x19 + c5*t98
-    x20 = c5*c5
-    t100 = 1.14*x20 - s5*t98
-    x21 = c5*t96
-    t101 = -0.05832 + x21
-    t102 = -s5*t96
-    t103 = 1.08 + t100
-    t104 = c4*t99 - s4*t95
-    t105 = c4*t95 + s4*t99
-    t106 = c4*t101 - s4*t97
-    t107 = c4*t97 + s4*t101
-    t108 = 4.25 + t103
-    t109 = t107 + q3*t104
-    t110 = -t106 + q3*t105
-    t111 = c2*t105 + s2*t108
-    t112 = -0.154*t111 + c2*t102 - s2*t109
-    t113 = x18 - x17
-    x22 = 0.0137945836753456*t93
-    t114 = -0.0031302089524848*s5 - s6*x22 + 0.0137945836753456*c6*t92
-    t115 = c6*x22 + 0.0137945836753456*s6*t92
-    t116 = t113 + x16
-    t117 = -x21
-    t118 = 0.0007*x19 + c5*t114
-    t119 = -0.00536544 + t115
-    t120 = 0.00414928 + 0.0007*x20 - s5*t114
-    t121 = 0.05832 + t117
-    t122 = c4*t121 - s4*t116
-    t123 = c4*t116 + s4*t121
-    t124 = c4*t118 - s4*t119
-    t125 = c4*t119 + s4*t118
-    t126 = t125 + q3*t122
-    t127 = -t124 + q3*t123
-    t128 = c2*t123 - s2*t102
-    t129 = -0.154*t128 + c2*t120 - s2*t126
-    x23 = c6*c6
-    x24 = s6*s6
-    t130 = 0.020130516*x23 + 0.020130516*x24
-    t131 = 0.0031302089524848 + 0.0137945836753456*x23 + 0.0137945836753456*x24
-    t132 = 0.009057132 + t130
-    t133 = c5*t132
-    t134 = -s5*t132
-    t135 = c4*t133
-    t136 = s4*t133
-    t137 = -s4*t131
-    t138 = c4*t131
-    t139 = t138 + q3*t135
-    t140 = -t137 + q3*t136
-    t141 = c2*t136 + s2*t134
-    t142 = -0.154*t141 - s2*t139
-    t143 = 0.0003*x7
-    t144 = 0.0003*s4*s5
-    t145 = 0.0003*x2 - s2*t144
+    del q6
+    t0 = 0.0031302089524848 + 0.0137945836753456*c6*c6 + 0.0137945836753456*s6*s6
+    del c6, s6
+    t1 = c5*t0
+    t2 = -s5*t0
+    x0 = 0.029187648*c5
+    t3 = -0.09936 + x0
+    t4 = 0.0142904 + 0.0007*s5*s5 + c5*t1
+    t5 = -s5*t1 + 0.0007*c5*s5
+    del t1
+    t6 = 0.01014112 + t0
+    t7 = 0.00414928 + 0.0007*c5*c5 - s5*t2
+    del t2
+    x1 = 0.029187648*s5
+    t8 = 0.05832*s4 + c4*x1
+    t9 = -0.05832*c4 + 0.029187648*s4*s5
+    t10 = c4*t4
+    t11 = 0.00536544*s4 + c4*t5
+    t12 = -s4*t6
+    t13 = s4*t4
+    del t4
+    t14 = -0.00536544*c4 + s4*t5
+    del t5
+    t15 = c4*t6
+    del t6
+    t16 = -0.69595365 + t3
+    del t3
+    t17 = 2.62396505481137 + c4*t10 - s4*t12
+    t18 = c4*t12 + s4*t10
+    del t10, t12
+    t19 = 2.62396505481137 + c4*t15 + s4*t13
+    del t13, t15
+    t20 = 0.006 + t7
+    t21 = -t16 - 6.47*q3
+    t22 = -0.134125716 - t8
+    x2 = 6.47*q3*q3 + 2.0*q3*t16
+    del t16
+    t23 = 0.1115907600184656 + t19 + x2
+    del t19
+    t24 = -t14 + q3*t9
+    del t14
+    t25 = 0.1035907600184656 + t20
+    del t20
+    t26 = t11 - q3*t8
+    del t11
+    t27 = 0.018 + t17 + x2
+    del t17, x2
+    t28 = -c2*t21 - s2*t9
+    del t21
+    t29 = -c2*t24 - s2*t23
+    del t23
+    x3 = s2*t24
+    del t24
+    t30 = -x3 - c2*t25
+    del t25
+    t31 = 0.6406929025 + 0.308*t22 - c2*t30 - s2*t29
+    del t22, t29, t30
+    t32 = -0.154*t28 + s2*t18 - c2*t26
+    del t18, t28
+    t33 = -0.99638*s2 + s2*t8
+    t34 = c2*t8
+    del t8
+    t35 = x3 - 0.154*t34 + c2*t7
+    del t34, x3
+    t36 = c4*x0
+    t37 = s4*x0
+    del x0
+    t38 = -s4*t0
+    t39 = c4*t0
+    t40 = t39 + q3*t36
+    del t36, t39
+    t41 = -t38 + q3*t37
+    del q3, t38
+    t42 = c2*t37 - s2*x1
+    del t37
+    t43 = -0.154*t42 - s2*t40
+    del t40, t42
+    x4 = 0.0003*s5
+    del s5
+    t44 = c4*x4
+    del c4
+    t45 = s4*x4
+    del s4, x4
+    x5 = 0.0003*c5
+    del c5
+    t46 = c2*x5 - s2*t45
+    del c2, s2, t45
     M = np.empty(shape + (6, 6))
-    M[..., 0, 0] = t49
-    M[..., 0, 1] = t91
-    M[..., 0, 2] = t112
-    M[..., 0, 3] = t129
-    M[..., 0, 4] = t142
-    M[..., 0, 5] = t145
+    M[..., 0, 0] = t31
+    M[..., 0, 1] = t32
+    M[..., 0, 2] = t33
+    M[..., 0, 3] = t35
+    M[..., 0, 4] = t43
+    M[..., 0, 5] = t46
     M[..., 1, 0] = M[..., 0, 1]
-    M[..., 1, 1] = t89
-    M[..., 1, 2] = t110
-    M[..., 1, 3] = t127
-    M[..., 1, 4] = t140
-    M[..., 1, 5] = -t143
+    M[..., 1, 1] = t27
+    M[..., 1, 2] = -t9
+    M[..., 1, 3] = -t26
+    M[..., 1, 4] = t41
+    M[..., 1, 5] = -t44
     M[..., 2, 0] = M[..., 0, 2]
     M[..., 2, 1] = M[..., 1, 2]
-    M[..., 2, 2] = t108
-    M[..., 2, 3] = -t102
-    M[..., 2, 4] = t134
+    M[..., 2, 2] = 6.47
+    M[..., 2, 3] = 0.0
+    M[..., 2, 4] = -x1
     M[..., 2, 5] = 0.0
     M[..., 3, 0] = M[..., 0, 3]
     M[..., 3, 1] = M[..., 1, 3]
     M[..., 3, 2] = M[..., 2, 3]
-    M[..., 3, 3] = t120
+    M[..., 3, 3] = t7
     M[..., 3, 4] = 0.0
-    M[..., 3, 5] = 0.0003*c5
+    M[..., 3, 5] = x5
     M[..., 4, 0] = M[..., 0, 4]
     M[..., 4, 1] = M[..., 1, 4]
     M[..., 4, 2] = M[..., 2, 4]
     M[..., 4, 3] = M[..., 3, 4]
-    M[..., 4, 4] = t131
+    M[..., 4, 4] = t0
     M[..., 4, 5] = 0.0
     M[..., 5, 0] = M[..., 0, 5]
     M[..., 5, 1] = M[..., 1, 5]
@@ -1129,10 +1152,10 @@ def mass_matrix(q, params=None):
     return M
 
 
-def velocity_terms(q, qd, params=None):
-    """Centrifugal and Coriolis terms V(q, qd).
+def dynamics_terms(q, qd, params=None):
+    """Mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
 
-    (6.59), (6.61); 183 mul, 120 add, 0 div, calls: cos 4, sin 4.
+    (6.59), (6.114); 261 mul, 170 add, 0 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -1150,15 +1173,20 @@ def velocity_terms(q, qd, params=None):
     qd6 = qd[..., 5]
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
+    del q4
     c5 = np.cos(q5)
     s5 = np.sin(q5)
+    del q5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
+    del q6
     t0 = -qd1*s2
     t1 = -c2*qd1
     t2 = -0.154*qd1*qd1
+    del qd1
     t3 = s4*t0 - c4*qd2
     t4 = c4*t0 + qd2*s4
     t5 = qd4 - t1
@@ -1172,106 +1200,496 @@ def velocity_terms(q, qd, params=None):
     t12 = x0
     x1 = qd2*t0
     t13 = -x1
-    t14 = -0.0267716*t13 - 0.0267716*x1
-    t15 = -0.0267716*x0 + 0.0267716*t12
+    x2 = 9.81*s2
+    t14 = -x2 - 0.0267716*t13 - 0.0267716*x1
+    x3 = 9.81*c2
+    t15 = -x3 - 0.0267716*x0 + 0.0267716*t12
     t16 = -0.082*x0 + 0.108*t12
     t17 = 0.1*t13 + 0.09*x1
-    x2 = t0*t1
-    t18 = -0.008*x2
+    del x1
+    x4 = t0*t1
+    del t1
+    t18 = -0.008*x4
     t19 = -t2 + q3*t12 + q3*x0 + 2.0*qd3*t0
-    t20 = -q3*x2 + 2.0*qd2*qd3
-    x3 = qd2*qd2
-    x4 = t0*t0
-    t21 = -q3*x3 - q3*x4
+    del t2
+    t20 = -x2 - q3*x4 + 2.0*qd2*qd3
+    del qd3, x2
+    x5 = qd2*qd2
+    del qd2
+    x6 = t0*t0
+    del t0
+    t21 = x3 - q3*x5 - q3*x6
+    del x3
     t22 = t19 - 0.1637538*t12 - 0.1637538*x0
-    t23 = t20 + 0.1637538*x2
-    t24 = t21 + 0.1637538*x3 + 0.1637538*x4
-    t25 = 2.504*x2
+    t23 = t20 + 0.1637538*x4
+    t24 = t21 + 0.1637538*x5 + 0.1637538*x6
+    del x5, x6
+    t25 = 2.504*x4
+    del x4
     t26 = 2.51*t12 + 2.504*x0
+    del x0
     t27 = qd4*t4 + s4*t12
     t28 = c4*t12 - qd4*t3
+    del qd4, t12
     t29 = c4*t19 + s4*t20
     t30 = c4*t20 - s4*t19
-    x5 = t3*t5
-    x6 = t3*t4
-    t31 = t29 - 0.054*t13 - 0.054*x6 - 0.092*t28 - 0.092*x5
-    x7 = t3*t3
-    x8 = -0.092*t4 + 0.054*t5
-    t32 = t30 + 0.092*t27 + 0.054*x7 + t5*x8
-    t33 = t21 - 0.054*t27 + 0.092*x7 - t4*x8
-    t34 = 0.001*t28 + 0.001*x5
-    t35 = -0.001*t13 - 0.001*x6
+    del t19, t20
+    x7 = t3*t5
+    x8 = t3*t4
+    t31 = t29 - 0.054*t13 - 0.054*x8 - 0.092*t28 - 0.092*x7
+    x9 = t3*t3
+    del t3
+    x10 = -0.092*t4 + 0.054*t5
+    t32 = t30 + 0.092*t27 + 0.054*x9 + t5*x10
+    del t5
+    t33 = t21 - 0.054*t27 + 0.092*x9 - t4*x10
+    del t4, x10, x9
+    t34 = 0.001*t28 + 0.001*x7
+    del x7
+    t35 = -0.001*t13 - 0.001*x8
+    del x8
     t36 = c5*t27 + qd5*t7 + s5*t13
     t37 = c5*t13 - qd5*t6 - s5*t27
+    del qd5
     t38 = c5*t29 - s5*t21
     t39 = -c5*t21 - s5*t29
-    x9 = 0.0143764*t7
-    t40 = t38 + 0.0143764*t28 - t6*x9
+    del t21, t29
+    x11 = 0.0143764*t7
+    t40 = t38 + 0.0143764*t28 - t6*x11
     t41 = t39 + 0.0143764*t6*t6 + 0.0143764*t8*t8
-    t42 = t30 - 0.0143764*t36 - t8*x9
-    x10 = 0.0026*t7
-    t43 = 0.003*t36 + t8*x10
-    t44 = 0.003*t28 - t6*x10
+    t42 = t30 - 0.0143764*t36 - t8*x11
+    del x11
+    x12 = 0.0026*t7
+    del t7
+    t43 = 0.003*t36 + t8*x12
+    del t8
+    t44 = 0.003*t28 - t6*x12
+    del t6, x12
     t45 = c6*t36 + qd6*t10 + s6*t28
     t46 = c6*t28 - qd6*t9 - s6*t36
+    del qd6, t28, t36
     t47 = c6*t38 + s6*t30
     t48 = c6*t30 - s6*t38
-    x11 = 0.0394716*t11
-    t49 = t47 + 0.0394716*t46 + t9*x11
-    t50 = t48 - 0.0394716*t45 + t10*x11
+    del t30, t38
+    x13 = 0.0394716*t11
+    t49 = t47 + 0.0394716*t46 + t9*x13
+    del t47
+    t50 = t48 - 0.0394716*t45 + t10*x13
+    del t48, x13
     t51 = -t39 - 0.0394716*t10*t10 - 0.0394716*t9*t9
-    x12 = 0.0127*t11
-    t52 = 0.013*t45 - t10*x12
-    t53 = 0.013*t46 + t9*x12
+    del t39
+    x14 = 0.0127*t11
+    del t11
+    t52 = 0.013*t45 - t10*x14
+    del t10, t45
+    t53 = 0.013*t46 + t9*x14
+    del t46, t9, x14
     t54 = t52 - 0.020130516*t50
+    del t52
     t55 = t53 + 0.020130516*t49
-    x13 = 0.51*t50
-    x14 = 0.51*t49
-    t56 = c6*x14 - s6*x13
-    t57 = c6*x13 + s6*x14
+    del t53
+    x15 = 0.51*t50
+    del t50
+    x16 = 0.51*t49
+    del t49
+    t56 = c6*x16 - s6*x15
+    t57 = c6*x15 + s6*x16
+    del x15, x16
     t58 = t43 - 0.009057132*t42 + c6*t54 - s6*t55
+    del t43
     t59 = t44 + 0.009057132*t40 + c6*t55 + s6*t54
+    del t44, t54, t55
     t60 = t56 + 0.63*t40
+    del t40, t56
     t61 = -0.51*t51 + 0.63*t41
+    del t41, t51
     t62 = t57 + 0.63*t42
+    del t42, t57
     t63 = c5*t60 - s5*t61
     t64 = -c5*t61 - s5*t60
-    x15 = 0.0007*t37
-    t65 = -0.05832*t33 + 0.002*t27 + 0.09936*t32 + c5*t58 - s5*x15
+    del t60, t61
+    x17 = 0.0007*t37
+    t65 = -0.05832*t33 + 0.002*t27 + 0.09936*t32 + c5*t58 - s5*x17
+    del t27
     t66 = t34 + t59 - 0.09936*t31
-    t67 = t35 + 0.05832*t31 - c5*x15 - s5*t58
+    del t34
+    t67 = t35 + 0.05832*t31 - c5*x17 - s5*t58
+    del t35, t58, x17
     t68 = t63 + 1.08*t31
+    del t31, t63
     t69 = t62 + 1.08*t32
+    del t32, t62
     t70 = t64 + 1.08*t33
+    del t33, t64
     t71 = c4*t68 - s4*t69
     t72 = c4*t69 + s4*t68
+    del t68, t69
     t73 = t25 + 0.69595365*t23 + c4*t65 - s4*t66
+    del t25
     t74 = t26 - 0.69595365*t22 + c4*t66 + s4*t65
+    del t26, t65, t66
     t75 = t67 - 0.006*t13
+    del t13
     t76 = t71 + 4.25*t22
+    del t22, t71
     t77 = t72 + 4.25*t23
+    del t23, t72
     t78 = t70 + 4.25*t24
+    del t24, t70
     t79 = t16 + t74 + 0.134125716*t15 + q3*t76
+    del t16, t74, t76
     t80 = t17 - t75 - 0.134125716*t14
+    del t17, t75
     t81 = t18 - t73 + q3*t77
+    del t18, t73
     t82 = t77 + 5.01*t14
+    del t14, t77
     t83 = -t78 + 5.01*t15
+    del t15
     t84 = c2*t82 - s2*t83
+    del t82, t83
     t85 = -0.154*t84 - c2*t80 - s2*t79
+    del t79, t80, t84
+    t86 = 0.0031302089524848 + 0.0137945836753456*c6*c6 + 0.0137945836753456*s6*s6
+    del c6, s6
+    t87 = c5*t86
+    t88 = -s5*t86
+    x18 = 0.029187648*c5
+    t89 = -0.09936 + x18
+    t90 = 0.0142904 + 0.0007*s5*s5 + c5*t87
+    t91 = -s5*t87 + 0.0007*c5*s5
+    del t87
+    t92 = 0.01014112 + t86
+    t93 = 0.00414928 + 0.0007*c5*c5 - s5*t88
+    del t88
+    x19 = 0.029187648*s5
+    t94 = 0.05832*s4 + c4*x19
+    t95 = -0.05832*c4 + 0.029187648*s4*s5
+    t96 = c4*t90
+    t97 = 0.00536544*s4 + c4*t91
+    t98 = -s4*t92
+    t99 = s4*t90
+    del t90
+    t100 = -0.00536544*c4 + s4*t91
+    del t91
+    t101 = c4*t92
+    del t92
+    t102 = -0.69595365 + t89
+    del t89
+    t103 = 2.62396505481137 + c4*t96 - s4*t98
+    t104 = c4*t98 + s4*t96
+    del t96, t98
+    t105 = 2.62396505481137 + c4*t101 + s4*t99
+    del t101, t99
+    t106 = 0.006 + t93
+    t107 = -t102 - 6.47*q3
+    t108 = -0.134125716 - t94
+    x20 = 6.47*q3*q3 + 2.0*q3*t102
+    del t102
+    t109 = 0.1115907600184656 + t105 + x20
+    del t105
+    t110 = -t100 + q3*t95
+    del t100
+    t111 = 0.1035907600184656 + t106
+    del t106
+    t112 = t97 - q3*t94
+    del t97
+    t113 = 0.018 + t103 + x20
+    del t103, x20
+    t114 = -c2*t107 - s2*t95
+    del t107
+    t115 = -c2*t110 - s2*t109
+    del t109
+    x21 = s2*t110
+    del t110
+    t116 = -x21 - c2*t111
+    del t111
+    t117 = 0.6406929025 + 0.308*t108 - c2*t116 - s2*t115
+    del t108, t115, t116
+    t118 = -0.154*t114 + s2*t104 - c2*t112
+    del t104, t114
+    t119 = -0.99638*s2 + s2*t94
+    t120 = c2*t94
+    del t94
+    t121 = x21 - 0.154*t120 + c2*t93
+    del t120, x21
+    t122 = c4*x18
+    t123 = s4*x18
+    del x18
+    t124 = -s4*t86
+    t125 = c4*t86
+    t126 = t125 + q3*t122
+    del t122, t125
+    t127 = -t124 + q3*t123
+    del q3, t124
+    t128 = c2*t123 - s2*x19
+    del t123
+    t129 = -0.154*t128 - s2*t126
+    del t126, t128
+    x22 = 0.0003*s5
+    del s5
+    t130 = c4*x22
+    del c4
+    t131 = s4*x22
+    del s4, x22
+    x23 = 0.0003*c5
+    del c5
+    t132 = c2*x23 - s2*t131
+    del c2, s2, t131
+    M = np.empty(shape + (6, 6))
+    h = np.empty(shape + (6,))
+    M[..., 0, 0] = t117
+    M[..., 0, 1] = t118
+    M[..., 0, 2] = t119
+    M[..., 0, 3] = t121
+    M[..., 0, 4] = t129
+    M[..., 0, 5] = t132
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = t113
+    M[..., 1, 2] = -t95
+    M[..., 1, 3] = -t112
+    M[..., 1, 4] = t127
+    M[..., 1, 5] = -t130
+    M[..., 2, 0] = M[..., 0, 2]
+    M[..., 2, 1] = M[..., 1, 2]
+    M[..., 2, 2] = 6.47
+    M[..., 2, 3] = 0.0
+    M[..., 2, 4] = -x19
+    M[..., 2, 5] = 0.0
+    M[..., 3, 0] = M[..., 0, 3]
+    M[..., 3, 1] = M[..., 1, 3]
+    M[..., 3, 2] = M[..., 2, 3]
+    M[..., 3, 3] = t93
+    M[..., 3, 4] = 0.0
+    M[..., 3, 5] = x23
+    M[..., 4, 0] = M[..., 0, 4]
+    M[..., 4, 1] = M[..., 1, 4]
+    M[..., 4, 2] = M[..., 2, 4]
+    M[..., 4, 3] = M[..., 3, 4]
+    M[..., 4, 4] = t86
+    M[..., 4, 5] = 0.0
+    M[..., 5, 0] = M[..., 0, 5]
+    M[..., 5, 1] = M[..., 1, 5]
+    M[..., 5, 2] = M[..., 2, 5]
+    M[..., 5, 3] = M[..., 3, 5]
+    M[..., 5, 4] = M[..., 4, 5]
+    M[..., 5, 5] = 0.0003
+    h[..., 0] = t85
+    h[..., 1] = t81
+    h[..., 2] = t78
+    h[..., 3] = t67
+    h[..., 4] = t59
+    h[..., 5] = -0.0003*t37
+    return M, h
+
+
+def velocity_terms(q, qd, params=None):
+    """Centrifugal and Coriolis terms V(q, qd).
+
+    (6.59), (6.61); 184 mul, 120 add, 0 div, calls: cos 4, sin 4.
+    """
+    q = _vector(q, "q", 6)
+    qd = _vector(qd, "qd", 6)
+    shape = _batch(q, qd)
+    q2 = q[..., 1]
+    q3 = q[..., 2]
+    q4 = q[..., 3]
+    q5 = q[..., 4]
+    q6 = q[..., 5]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qd3 = qd[..., 2]
+    qd4 = qd[..., 3]
+    qd5 = qd[..., 4]
+    qd6 = qd[..., 5]
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    del q2
+    c4 = np.cos(q4)
+    s4 = np.sin(q4)
+    del q4
+    c5 = np.cos(q5)
+    s5 = np.sin(q5)
+    del q5
+    c6 = np.cos(q6)
+    s6 = np.sin(q6)
+    del q6
+    t0 = -qd1*s2
+    t1 = -c2*qd1
+    t2 = -0.154*qd1*qd1
+    del qd1
+    t3 = s4*t0 - c4*qd2
+    t4 = c4*t0 + qd2*s4
+    t5 = qd4 - t1
+    t6 = c5*t3 - s5*t5
+    t7 = -c5*t5 - s5*t3
+    t8 = qd5 + t4
+    t9 = c6*t6 + s6*t8
+    t10 = c6*t8 - s6*t6
+    t11 = qd6 - t7
+    x0 = qd2*t1
+    t12 = x0
+    x1 = qd2*t0
+    t13 = -x1
+    t14 = -0.082*x0 + 0.108*t12
+    t15 = 0.1*t13 + 0.09*x1
+    x2 = t0*t1
+    del t1
+    t16 = -0.008*x2
+    t17 = -t2 + q3*t12 + q3*x0 + 2.0*qd3*t0
+    del t2
+    t18 = t17 - 0.1637538*t12 - 0.1637538*x0
+    t19 = 2.504*x2
+    t20 = 2.51*t12 + 2.504*x0
+    t21 = qd4*t4 + s4*t12
+    t22 = c4*t12 - qd4*t3
+    del qd4
+    x3 = 0.001*t3
+    t23 = 0.001*t22 + t5*x3
+    t24 = -0.001*t13 - t4*x3
+    del x3
+    t25 = c5*t21 + qd5*t7 + s5*t13
+    t26 = c5*t13 - qd5*t6 - s5*t21
+    del qd5
+    x4 = 0.0026*t7
+    t27 = 0.003*t25 + t8*x4
+    t28 = 0.003*t22 - t6*x4
+    del x4
+    t29 = c6*t25 + qd6*t10 + s6*t22
+    t30 = c6*t22 - qd6*t9 - s6*t25
+    del qd6
+    x5 = 0.0127*t11
+    t31 = 0.013*t29 - t10*x5
+    t32 = 0.013*t30 + t9*x5
+    del x5
+    t33 = -0.0267716*t13 - 0.0267716*x1
+    del x1
+    t34 = -0.0267716*x0 + 0.0267716*t12
+    del t12, x0
+    t35 = -q3*x2 + 2.0*qd2*qd3
+    del qd3
+    x6 = qd2*qd2
+    del qd2
+    x7 = t0*t0
+    del t0
+    t36 = -q3*x6 - q3*x7
+    t37 = t35 + 0.1637538*x2
+    del x2
+    t38 = t36 + 0.1637538*x6 + 0.1637538*x7
+    del x6, x7
+    t39 = c4*t17 + s4*t35
+    t40 = c4*t35 - s4*t17
+    del t17, t35
+    t41 = t39 - 0.054*t13 - 0.092*t22 - 0.054*t3*t4 - 0.092*t3*t5
+    x8 = t3*t3
+    del t3
+    x9 = -0.092*t4 + 0.054*t5
+    t42 = t40 + 0.092*t21 + 0.054*x8 + t5*x9
+    del t5
+    t43 = t36 - 0.054*t21 + 0.092*x8 - t4*x9
+    del t4, x8, x9
+    t44 = c5*t39 - s5*t36
+    t45 = -c5*t36 - s5*t39
+    del t36, t39
+    x10 = 0.0143764*t7
+    del t7
+    t46 = t44 + 0.0143764*t22 - t6*x10
+    del t22
+    t47 = t45 + 0.0143764*t6*t6 + 0.0143764*t8*t8
+    del t6
+    t48 = t40 - 0.0143764*t25 - t8*x10
+    del t25, t8, x10
+    t49 = c6*t44 + s6*t40
+    t50 = c6*t40 - s6*t44
+    del t40, t44
+    x11 = 0.0394716*t11
+    del t11
+    t51 = t49 + 0.0394716*t30 + t9*x11
+    del t30, t49
+    t52 = t50 - 0.0394716*t29 + t10*x11
+    del t29, t50, x11
+    t53 = -t45 - 0.0394716*t10*t10 - 0.0394716*t9*t9
+    del t10, t45, t9
+    t54 = t31 - 0.020130516*t52
+    del t31
+    t55 = t32 + 0.020130516*t51
+    del t32
+    x12 = 0.51*t52
+    del t52
+    x13 = 0.51*t51
+    del t51
+    t56 = c6*x13 - s6*x12
+    t57 = c6*x12 + s6*x13
+    del x12, x13
+    t58 = t27 - 0.009057132*t48 + c6*t54 - s6*t55
+    del t27
+    t59 = t28 + 0.009057132*t46 + c6*t55 + s6*t54
+    del c6, s6, t28, t54, t55
+    t60 = t56 + 0.63*t46
+    del t46, t56
+    t61 = -0.51*t53 + 0.63*t47
+    del t47, t53
+    t62 = t57 + 0.63*t48
+    del t48, t57
+    t63 = c5*t60 - s5*t61
+    t64 = -c5*t61 - s5*t60
+    del t60, t61
+    x14 = 0.0007*t26
+    t65 = -0.05832*t43 + 0.002*t21 + 0.09936*t42 + c5*t58 - s5*x14
+    del t21
+    t66 = t23 + t59 - 0.09936*t41
+    del t23
+    t67 = t24 + 0.05832*t41 - c5*x14 - s5*t58
+    del c5, s5, t24, t58, x14
+    t68 = t63 + 1.08*t41
+    del t41, t63
+    t69 = t62 + 1.08*t42
+    del t42, t62
+    t70 = t64 + 1.08*t43
+    del t43, t64
+    t71 = c4*t68 - s4*t69
+    t72 = c4*t69 + s4*t68
+    del t68, t69
+    t73 = t19 + 0.69595365*t37 + c4*t65 - s4*t66
+    del t19
+    t74 = t20 - 0.69595365*t18 + c4*t66 + s4*t65
+    del c4, s4, t20, t65, t66
+    t75 = t67 - 0.006*t13
+    del t13
+    t76 = t71 + 4.25*t18
+    del t18, t71
+    t77 = t72 + 4.25*t37
+    del t37, t72
+    t78 = t70 + 4.25*t38
+    del t38, t70
+    t79 = t14 + t74 + 0.134125716*t34 + q3*t76
+    del t14, t74, t76
+    t80 = t15 - t75 - 0.134125716*t33
+    del t15, t75
+    t81 = t16 - t73 + q3*t77
+    del q3, t16, t73
+    t82 = t77 + 5.01*t33
+    del t33, t77
+    t83 = -t78 + 5.01*t34
+    del t34
+    t84 = c2*t82 - s2*t83
+    del t82, t83
+    t85 = -0.154*t84 - c2*t80 - s2*t79
+    del c2, s2, t79, t80, t84
     V = np.empty(shape + (6,))
     V[..., 0] = t85
     V[..., 1] = t81
     V[..., 2] = t78
     V[..., 3] = t67
     V[..., 4] = t59
-    V[..., 5] = -0.0003*t37
+    V[..., 5] = -0.0003*t26
     return V
 
 
 def gravity_terms(q, params=None):
     """Gravity terms G(q).
 
-    (6.59), (6.62); 64 mul, 37 add, 0 div, calls: cos 4, sin 4.
+    (6.59), (6.62); 19 mul, 7 add, 0 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -1279,61 +1697,40 @@ def gravity_terms(q, params=None):
     q3 = q[..., 2]
     q4 = q[..., 3]
     q5 = q[..., 4]
-    q6 = q[..., 5]
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
+    del q4
     c5 = np.cos(q5)
     s5 = np.sin(q5)
-    c6 = np.cos(q6)
-    s6 = np.sin(q6)
-    x0 = 9.81*s2
-    t0 = -s4*x0
-    t1 = -c4*x0
-    x1 = 9.81*c2
-    t2 = c5*t0 - s5*x1
-    t3 = -c5*x1 - s5*t0
-    t4 = c6*t2 + s6*t1
-    t5 = c6*t1 - s6*t2
-    x2 = 0.51*t5
-    x3 = 0.51*t4
-    t6 = c6*x3 - s6*x2
-    t7 = c6*x2 + s6*x3
-    x4 = 0.020130516*t5
-    x5 = 0.020130516*t4
-    t8 = -0.009057132*t1 - c6*x4 - s6*x5
-    t9 = 0.009057132*t2 + c6*x5 - s6*x4
-    t10 = t6 + 0.63*t2
-    t11 = t7 + 0.63*t1
-    x6 = 1.14*t3
-    t12 = c5*t10 - s5*x6
-    t13 = -c5*x6 - s5*t10
-    t14 = -0.5721192*c2 + 0.09936*t1 + c5*t8
-    t15 = t9 - 0.09936*t0
-    t16 = 0.05832*t0 - s5*t8
-    t17 = t12 + 1.08*t0
-    t18 = t11 + 1.08*t1
-    t19 = t13 + 10.5948*c2
-    t20 = c4*t17 - s4*t18
-    t21 = c4*t18 + s4*t17
-    t22 = -6.8273053065*s2 + c4*t14 - s4*t15
-    t23 = c4*t15 + s4*t14
-    t24 = t21 - 41.6925*s2
-    t25 = t19 + 41.6925*c2
-    t26 = t23 - 1.31577327396*c2 + q3*t20
-    t27 = -t16 + 1.31577327396*s2
-    t28 = -t22 + q3*t24
-    t29 = t24 - 49.1481*s2
-    t30 = -t25 - 49.1481*c2
-    t31 = c2*t29 - s2*t30
-    t32 = -0.154*t31 - c2*t27 - s2*t26
+    del q5
+    t0 = -0.09936 + 0.029187648*c5
+    t1 = -0.05832*c4 + 0.029187648*s4*s5
+    t2 = -0.69595365 + t0
+    del t0
+    t3 = -t2 - 6.47*q3
+    del q3, t2
+    x0 = 9.81*c2
+    t4 = -t1*x0 + 9.81*s2*t3
+    del t1, t3
+    x1 = 9.81*s2
+    del s2
+    t5 = s4*x1
+    del s4
+    t6 = c4*x1
+    del c4, x1
+    t7 = -0.05832*t5 - 0.029187648*s5*t6
+    del t6
+    t8 = c5*t5 + s5*x0
+    del c5, s5, t5, x0
     G = np.empty(shape + (6,))
-    G[..., 0] = t32
-    G[..., 1] = t28
-    G[..., 2] = t25
-    G[..., 3] = t16
-    G[..., 4] = t9
+    G[..., 0] = 0.0
+    G[..., 1] = t4
+    G[..., 2] = 63.4707*c2
+    G[..., 3] = t7
+    G[..., 4] = -0.029187648*t8
     G[..., 5] = 0.0
     return G
 
@@ -1369,862 +1766,1404 @@ def coriolis_coefficients(q, params=None):
     q6 = q[..., 5]
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
+    del q4
     c5 = np.cos(q5)
     s5 = np.sin(q5)
+    del q5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
-    x0 = s2*s4
-    t0 = -x0
-    x1 = c4*s2
-    t1 = -x1
-    x2 = c2*s5
-    t2 = -x2 + c5*t0
-    x3 = c2*c5
-    x4 = s5*t0
-    t3 = -x3 - x4
-    x5 = c6*t2
-    x6 = s6*t1
-    t4 = x5 + x6
-    x7 = c6*t1
-    x8 = -s6*t2
-    t5 = x7 + x8
-    t6 = -0.1637538 + q3
-    x9 = c4*c5
-    t7 = -x9
-    x10 = c4*s5
-    t8 = x10
-    x11 = c6*t7
-    x12 = s4*s6
-    t9 = x11 + x12
-    x13 = c6*s4
-    x14 = -s6*t7
-    t10 = x13 + x14
-    x15 = c6*s5
-    t11 = -x15
-    x16 = s5*s6
-    t12 = x16
-    x17 = c2*s2
-    t13 = -0.008*x17
-    t14 = -q3*x17
-    x18 = s2*s2
-    x19 = q3*x18
-    t15 = -x19
-    t16 = t14 + 0.1637538*x17
-    x20 = 0.1637538*x18
-    t17 = t15 + x20
-    t18 = 2.504*x17
-    x21 = s4*t14
-    t19 = x21 + 0.154*c4
-    x22 = c4*t14
-    t20 = x22 - 0.154*s4
-    x23 = -t19
-    x24 = 0.092*t0
-    x25 = 0.054*t1
-    x26 = t0*x25
-    x27 = x26 + c2*x24
-    t21 = -x23 - x27
-    x28 = t0*t0
-    x29 = 0.054*x28
-    x30 = 0.092*t1
-    x31 = 0.054*c2
-    x32 = x31 - x30
-    x33 = x29 + c2*x32
-    t22 = t20 + x33
-    x34 = t15 + 0.092*x28
-    t23 = x34 - t1*x32
-    x35 = 0.001*t0
-    t24 = c2*x35
-    t25 = -t1*x35
-    x36 = -s5*t15
-    t26 = x36 + c5*t19
-    x37 = c5*t15
-    t27 = -x37 - s5*t19
-    x38 = -t26
-    x39 = 0.0143764*t3
-    x40 = t2*x39
-    t28 = -x38 - x40
-    x41 = 0.0143764*t1*t1
-    x42 = 0.0143764*t2*t2
-    x43 = x41 + x42
-    t29 = t27 + x43
-    x44 = -t20
-    x45 = t1*x39
-    t30 = -x44 - x45
-    x46 = 0.0026*t3
-    t31 = t1*x46
-    t32 = -t2*x46
-    t33 = c6*t26 + s6*t20
-    t34 = c6*t20 - s6*t26
-    x47 = 0.0394716*t4
-    x48 = t3*x47
-    t35 = t33 - x48
-    x49 = -t34
-    x50 = 0.0394716*t5
-    x51 = t3*x50
-    t36 = -x49 - x51
-    x52 = 0.0394716*t4*t4 + 0.0394716*t5*t5
-    t37 = -t27 - x52
-    x53 = 0.0127*t3
-    t38 = t5*x53
-    t39 = -t4*x53
-    x54 = -t38
-    t40 = -x54 - 0.020130516*t36
-    t41 = t39 + 0.020130516*t35
-    x55 = 0.51*t36
-    x56 = 0.51*t35
-    t42 = c6*x56 - s6*x55
-    t43 = c6*x55 + s6*x56
-    x57 = t31 - 0.009057132*t30
-    t44 = x57 + c6*t40 - s6*t41
-    x58 = t32 + 0.009057132*t28
-    t45 = x58 + c6*t41 + s6*t40
-    x59 = 0.63*t28
-    t46 = t42 + x59
-    t47 = -0.51*t37 + 0.63*t29
-    x60 = 0.63*t30
-    t48 = t43 + x60
-    x61 = -s5*t47
-    t49 = x61 + c5*t46
-    x62 = c5*t47
-    t50 = -x62 - s5*t46
-    x63 = -0.05832*t23
-    x64 = x63 + 0.09936*t22
-    t51 = x64 + c5*t44
-    x65 = t24 - 0.09936*t21
-    t52 = t45 + x65
-    x66 = t25 + 0.05832*t21
-    t53 = x66 - s5*t44
-    x67 = 1.08*t21
-    t54 = t49 + x67
-    x68 = 1.08*t22
-    t55 = t48 + x68
-    x69 = 1.08*t23
-    t56 = t50 + x69
-    t57 = c4*t54 - s4*t55
-    t58 = c4*t55 + s4*t54
-    x70 = t18 + 0.69595365*t16
-    t59 = x70 + c4*t51 - s4*t52
-    t60 = -0.1071768621 + c4*t52 + s4*t51
-    t61 = 0.6545 + t57
-    x71 = 4.25*t16
-    t62 = t58 + x71
-    x72 = 4.25*t17
-    t63 = t56 + x72
-    t64 = t60 + q3*t61
-    t65 = t13 - t59 + q3*t62
-    t66 = c2*t62 + s2*t63
-    t67 = -0.154*t66 + c2*t53 - s2*t64
-    x73 = 0.054*s4
-    x74 = c4*x73
-    t68 = x74
-    x75 = c4*c4
-    x76 = 0.054*x75
-    t69 = x76
-    x77 = s4*s4
-    t70 = -q3 + 0.092*x75 + 0.092*x77
-    t71 = 0.001*c4*s4
-    x78 = q3*s5
-    t72 = x78
-    x79 = c5*q3
-    t73 = x79
-    x80 = 0.0143764*t8
-    x81 = t7*x80
-    t74 = t72 - x81
-    x82 = 0.0143764*x77
-    x83 = 0.0143764*t7*t7
-    x84 = x82 + x83
-    t75 = t73 + x84
-    x85 = -s4*x80
-    t76 = x85
-    x86 = 0.0026*t8
-    t77 = s4*x86
-    t78 = -t7*x86
-    t79 = c6*t72
-    t80 = -s6*t72
-    x87 = 0.0394716*t9
-    x88 = -t8*x87
-    t81 = t79 + x88
-    x89 = -t80
-    x90 = 0.0394716*t10
-    x91 = t8*x90
-    t82 = -x89 - x91
-    x92 = 0.0394716*t10*t10 + 0.0394716*t9*t9
-    t83 = -t73 - x92
-    x93 = 0.0127*t8
-    t84 = t10*x93
-    t85 = -t9*x93
-    x94 = -t84
-    t86 = -x94 - 0.020130516*t82
-    t87 = t85 + 0.020130516*t81
-    x95 = 0.51*t82
-    x96 = 0.51*t81
-    t88 = c6*x96 - s6*x95
-    t89 = c6*x95 + s6*x96
-    x97 = t77 - 0.009057132*t76
-    t90 = x97 + c6*t86 - s6*t87
-    x98 = t78 + 0.009057132*t74
-    t91 = x98 + c6*t87 + s6*t86
-    x99 = 0.63*t74
-    t92 = t88 + x99
-    t93 = -0.51*t83 + 0.63*t75
-    x100 = 0.63*t76
-    t94 = t89 + x100
-    x101 = -s5*t93
-    t95 = x101 + c5*t92
-    x102 = c5*t93
-    t96 = -x102 - s5*t92
-    x103 = -0.05832*t70
-    x104 = x103 + 0.09936*t69
-    t97 = x104 + c5*t90
-    x105 = -t91
-    x106 = 0.09936*t68
-    t98 = -x105 - x106
-    x107 = t71 + 0.05832*t68
-    t99 = x107 - s5*t90
-    x108 = 1.08*t68
-    t100 = t95 + x108
-    x109 = 1.08*t69
-    t101 = t94 + x109
-    x110 = 1.08*t70
-    t102 = t96 + x110
-    t103 = c4*t100 - s4*t101
-    t104 = c4*t101 + s4*t100
-    t105 = c4*t97 - s4*t98
-    t106 = c4*t98 + s4*t97
-    x111 = -4.25*t6
-    t107 = t102 + x111
-    t108 = t106 + q3*t103
-    t109 = -t105 + q3*t104
-    t110 = c2*t104 + s2*t107
-    t111 = -0.154*t110 + c2*t99 - s2*t108
-    x112 = c5*s5
-    t112 = -0.0143764*x112
-    x113 = s5*s5
-    x114 = 0.0143764*x113
-    t113 = x114
-    t114 = -0.0026*x112
-    x115 = 0.0394716*t11
-    t115 = c5*x115
-    x116 = 0.0394716*t12
-    t116 = c5*x116
-    t117 = -0.0394716*t11*t11 - 0.0394716*t12*t12
-    x117 = 0.0127*c5
-    t118 = -t12*x117
-    t119 = t11*x117
+    del q6
+    x0 = c2*s2
+    t0 = -0.008*x0
+    t1 = -q3*x0
+    x1 = s2*s2
+    x2 = q3*x1
+    t2 = -x2
+    t3 = t1 + 0.1637538*x0
+    x3 = 0.1637538*x1
+    del x1
+    t4 = t2 + x3
+    t5 = 2.504*x0
+    del x0
+    x4 = s2*s4
+    t6 = -x4
+    x5 = c4*s2
+    t7 = -x5
+    x6 = s4*t1
+    t8 = x6 + 0.154*c4
+    x7 = c4*t1
+    del t1
+    t9 = x7 - 0.154*s4
+    x8 = -t8
+    x9 = 0.092*t6
+    x10 = 0.054*t7
+    x11 = t6*x10
+    x12 = x11 + c2*x9
+    t10 = -x12 - x8
+    x13 = t6*t6
+    x14 = 0.054*x13
+    x15 = 0.092*t7
+    x16 = -x15
+    x17 = 0.054*c2
+    x18 = x16 + x17
+    x19 = x14 + c2*x18
+    t11 = t9 + x19
+    x20 = t2 + 0.092*x13
+    del x13
+    t12 = x20 - t7*x18
+    del x18
+    x21 = 0.001*t6
+    t13 = c2*x21
+    t14 = -t7*x21
+    x22 = c2*s5
+    t15 = -x22 + c5*t6
+    x23 = c2*c5
+    x24 = s5*t6
+    t16 = -x23 - x24
+    x25 = -s5*t2
+    t17 = x25 + c5*t8
+    x26 = c5*t2
+    del t2
+    t18 = -x26 - s5*t8
+    del t8
+    x27 = -t17
+    x28 = 0.0143764*t16
+    x29 = t15*x28
+    t19 = -x27 - x29
+    x30 = 0.0143764*t15*t15
+    x31 = 0.0143764*t7*t7
+    x32 = x30 + x31
+    t20 = t18 + x32
+    x33 = -t9
+    x34 = t7*x28
+    t21 = -x33 - x34
+    x35 = 0.0026*t16
+    t22 = t7*x35
+    t23 = -t15*x35
+    x36 = c6*t15
+    x37 = s6*t7
+    t24 = x36 + x37
+    x38 = c6*t7
+    x39 = -s6*t15
+    t25 = x38 + x39
+    t26 = c6*t17 + s6*t9
+    t27 = c6*t9 - s6*t17
+    del t17
+    x40 = 0.0394716*t24
+    x41 = t16*x40
+    t28 = t26 - x41
+    x42 = -t27
+    x43 = 0.0394716*t25
+    x44 = t16*x43
+    t29 = -x42 - x44
+    x45 = 0.0394716*t24*t24 + 0.0394716*t25*t25
+    t30 = -t18 - x45
+    x46 = 0.0127*t16
+    t31 = t25*x46
+    t32 = -t24*x46
+    x47 = -t31
+    del t31
+    t33 = -x47 - 0.020130516*t29
+    t34 = t32 + 0.020130516*t28
+    x48 = 0.51*t29
+    del t29
+    x49 = 0.51*t28
+    del t28
+    t35 = c6*x49 - s6*x48
+    t36 = c6*x48 + s6*x49
+    del x48, x49
+    x50 = t22 - 0.009057132*t21
+    t37 = x50 + c6*t33 - s6*t34
+    x51 = t23 + 0.009057132*t19
+    t38 = x51 + c6*t34 + s6*t33
+    del t33, t34
+    x52 = 0.63*t19
+    del t19
+    t39 = t35 + x52
+    del t35
+    t40 = -0.51*t30 + 0.63*t20
+    del t20, t30
+    x53 = 0.63*t21
+    del t21
+    t41 = t36 + x53
+    del t36
+    x54 = -s5*t40
+    t42 = x54 + c5*t39
+    x55 = c5*t40
+    del t40
+    t43 = -x55 - s5*t39
+    del t39
+    x56 = -0.05832*t12
+    x57 = x56 + 0.09936*t11
+    t44 = x57 + c5*t37
+    x58 = t13 - 0.09936*t10
+    t45 = t38 + x58
+    x59 = t14 + 0.05832*t10
+    t46 = x59 - s5*t37
+    del t37
+    x60 = 1.08*t10
+    del t10
+    t47 = t42 + x60
+    del t42
+    x61 = 1.08*t11
+    del t11
+    t48 = t41 + x61
+    del t41
+    x62 = 1.08*t12
+    del t12
+    t49 = t43 + x62
+    del t43
+    t50 = c4*t47 - s4*t48
+    t51 = c4*t48 + s4*t47
+    del t47, t48
+    x63 = t5 + 0.69595365*t3
+    del t5
+    t52 = x63 + c4*t44 - s4*t45
+    t53 = -0.1071768621 + c4*t45 + s4*t44
+    del t44, t45
+    t54 = 0.6545 + t50
+    del t50
+    x64 = 4.25*t3
+    del t3
+    t55 = t51 + x64
+    del t51
+    x65 = 4.25*t4
+    del t4
+    t56 = t49 + x65
+    del t49
+    t57 = t53 + q3*t54
+    del t53, t54
+    t58 = t0 - t52 + q3*t55
+    del t52
+    t59 = c2*t55 + s2*t56
+    del t55
+    t60 = -0.154*t59 + c2*t46 - s2*t57
+    del t57, t59
+    t61 = 0.1637538 - q3
+    x66 = 0.054*s4
+    x67 = c4*x66
+    t62 = x67
+    x68 = c4*c4
+    x69 = 0.054*x68
+    t63 = x69
+    x70 = s4*s4
+    t64 = -q3 + 0.092*x68 + 0.092*x70
+    t65 = 0.001*c4*s4
+    x71 = c4*c5
+    t66 = -x71
+    x72 = c4*s5
+    t67 = x72
+    x73 = q3*s5
+    t68 = x73
+    x74 = c5*q3
+    t69 = x74
+    x75 = 0.0143764*t67
+    x76 = t66*x75
+    t70 = t68 - x76
+    x77 = 0.0143764*x70
+    del x70
+    x78 = 0.0143764*t66*t66
+    x79 = x77 + x78
+    t71 = t69 + x79
+    x80 = -s4*x75
+    t72 = x80
+    x81 = 0.0026*t67
+    t73 = s4*x81
+    t74 = -t66*x81
+    x82 = c6*t66
+    x83 = s4*s6
+    t75 = x82 + x83
+    x84 = c6*s4
+    x85 = -s6*t66
+    t76 = x84 + x85
+    t77 = c6*t68
+    t78 = -s6*t68
+    x86 = 0.0394716*t75
+    x87 = t67*x86
+    t79 = t77 - x87
+    x88 = -t78
+    x89 = 0.0394716*t76
+    x90 = t67*x89
+    t80 = -x88 - x90
+    x91 = 0.0394716*t75*t75 + 0.0394716*t76*t76
+    t81 = -t69 - x91
+    x92 = 0.0127*t67
+    t82 = t76*x92
+    t83 = -t75*x92
+    x93 = -t82
+    del t82
+    t84 = -x93 - 0.020130516*t80
+    t85 = t83 + 0.020130516*t79
+    x94 = 0.51*t80
+    del t80
+    x95 = 0.51*t79
+    del t79
+    t86 = c6*x95 - s6*x94
+    t87 = c6*x94 + s6*x95
+    del x94, x95
+    x96 = t73 - 0.009057132*t72
+    t88 = x96 + c6*t84 - s6*t85
+    x97 = t74 + 0.009057132*t70
+    t89 = x97 + c6*t85 + s6*t84
+    del t84, t85
+    x98 = 0.63*t70
+    del t70
+    t90 = t86 + x98
+    del t86
+    t91 = -0.51*t81 + 0.63*t71
+    del t71, t81
+    x99 = 0.63*t72
+    del t72
+    t92 = t87 + x99
+    del t87
+    x100 = -s5*t91
+    t93 = x100 + c5*t90
+    x101 = c5*t91
+    del t91
+    t94 = -x101 - s5*t90
+    del t90
+    x102 = -0.05832*t64
+    x103 = x102 + 0.09936*t63
+    t95 = x103 + c5*t88
+    x104 = -t89
+    x105 = 0.09936*t62
+    t96 = -x104 - x105
+    x106 = t65 + 0.05832*t62
+    t97 = x106 - s5*t88
+    del t88
+    x107 = 1.08*t62
+    t98 = t93 + x107
+    del t93
+    x108 = 1.08*t63
+    del t63
+    t99 = t92 + x108
+    del t92
+    x109 = 1.08*t64
+    del t64
+    t100 = t94 + x109
+    del t94
+    t101 = c4*t98 - s4*t99
+    t102 = c4*t99 + s4*t98
+    del t98, t99
+    t103 = c4*t95 - s4*t96
+    t104 = c4*t96 + s4*t95
+    del t95, t96
+    x110 = 4.25*t61
+    del t61
+    t105 = t100 + x110
+    del t100
+    t106 = t104 + q3*t101
+    del t101, t104
+    t107 = -t103 + q3*t102
+    del t103
+    t108 = c2*t102 + s2*t105
+    del t102
+    t109 = -0.154*t108 + c2*t97 - s2*t106
+    del t106, t108
+    x111 = c5*s5
+    t110 = -0.0143764*x111
+    x112 = s5*s5
+    x113 = 0.0143764*x112
+    t111 = x113
+    t112 = -0.0026*x111
+    x114 = c6*s5
+    t113 = -x114
+    x115 = s5*s6
+    t114 = x115
+    x116 = 0.0394716*t113
+    t115 = c5*x116
+    x117 = 0.0394716*t114
+    t116 = c5*x117
+    t117 = -0.0394716*t113*t113 - 0.0394716*t114*t114
+    x118 = 0.0127*c5
+    t118 = -t114*x118
+    t119 = t113*x118
     t120 = t118 - 0.020130516*t116
+    del t118
     t121 = t119 + 0.020130516*t115
-    x118 = 0.51*t116
-    x119 = 0.51*t115
-    t122 = c6*x119 - s6*x118
-    t123 = c6*x118 + s6*x119
+    del t119
+    x119 = 0.51*t116
+    del t116
+    x120 = 0.51*t115
+    del t115
+    t122 = c6*x120 - s6*x119
+    t123 = c6*x119 + s6*x120
+    del x119, x120
     t124 = c6*t120 - s6*t121
-    x120 = t114 + 0.009057132*t112
-    t125 = x120 + c6*t121 + s6*t120
-    x121 = 0.63*t112
-    t126 = t122 + x121
-    t127 = -0.51*t117 + 0.63*t113
-    x122 = -s5*t127
-    t128 = x122 + c5*t126
-    x123 = c5*t127
-    t129 = -x123 - s5*t126
+    x121 = t112 + 0.009057132*t110
+    del t112
+    t125 = x121 + c6*t121 + s6*t120
+    del t120, t121
+    x122 = 0.63*t110
+    del t110
+    t126 = t122 + x122
+    del t122
+    t127 = -0.51*t117 + 0.63*t111
+    del t111, t117
+    x123 = -s5*t127
+    t128 = x123 + c5*t126
+    x124 = c5*t127
+    del t127
+    t129 = -x124 - s5*t126
+    del t126
     t130 = 0.00536544 + c5*t124
     t131 = -s5*t124
+    del t124
     t132 = 0.05832 + t123
+    del t123
     t133 = c4*t128 - s4*t132
     t134 = c4*t132 + s4*t128
+    del t128, t132
     t135 = c4*t130 - s4*t125
     t136 = c4*t125 + s4*t130
+    del t130
     t137 = t136 + q3*t133
+    del t133, t136
     t138 = -t135 + q3*t134
+    del t135
     t139 = c2*t134 + s2*t129
+    del t134
     t140 = -0.154*t139 + c2*t131 - s2*t137
-    x124 = c6*c6
-    x125 = s6*s6
-    t141 = -0.0394716*x124 - 0.0394716*x125
+    del t137, t139
+    x125 = c6*c6
+    x126 = s6*s6
+    t141 = -0.0394716*x125 - 0.0394716*x126
     t142 = 0.009057132 - 0.51*t141
+    del t141
     t143 = -s5*t142
     t144 = -c5*t142
+    del t142
     t145 = c4*t143
     t146 = s4*t143
-    x126 = q3*t145
-    t147 = x126
-    x127 = q3*t146
-    t148 = x127
+    del t143
+    x127 = q3*t145
+    del t145
+    t147 = x127
+    x128 = q3*t146
+    t148 = x128
     t149 = c2*t146 + s2*t144
-    x128 = 0.154*t149
-    t150 = -x128 - s2*t147
+    del t146
+    x129 = 0.154*t149
+    del t149
+    t150 = -x129 - s2*t147
+    del t147
     t151 = 0.154 - 2.0*c2*q3
-    t152 = -q3 - x19
+    t152 = -q3 - x2
+    del x2
     t153 = t151 + 0.3275076*c2
-    t154 = 0.1637538 + t152 + x20
-    t155 = -c4 - x0
-    t156 = s4 - x1
+    t154 = 0.1637538 + t152 + x3
+    del x3
+    t155 = -c4 - x4
+    del x4
+    t156 = s4 - x5
+    del x5
     t157 = -c2*s4
     t158 = -c2*c4
-    t159 = x21 + c4*t151
-    t160 = x22 - s4*t151
-    x129 = c2*t155
-    x130 = t155*t156
-    t161 = t159 - 0.054*s2 - 0.054*x130 - 0.092*t158 - 0.092*x129
-    x131 = t155*t155
-    x132 = x31 - 0.092*t156
-    t162 = t160 + 0.092*t157 + 0.054*x131 + c2*x132
-    t163 = t152 - 0.054*t157 + 0.092*x131 - t156*x132
-    t164 = 0.001*t158 + 0.001*x129
-    t165 = -0.001*s2 - 0.001*x130
-    t166 = -x2 + c5*t155
-    t167 = -x3 - s5*t155
+    t159 = x6 + c4*t151
+    t160 = x7 - s4*t151
+    del t151
+    x130 = c2*t155
+    x131 = t155*t156
+    t161 = t159 - 0.054*s2 - 0.054*x131 - 0.092*t158 - 0.092*x130
+    x132 = t155*t155
+    x133 = x17 - 0.092*t156
+    del x17
+    t162 = t160 + 0.092*t157 + 0.054*x132 + c2*x133
+    t163 = t152 - 0.054*t157 + 0.092*x132 - t156*x133
+    del x132, x133
+    t164 = 0.001*t158 + 0.001*x130
+    del x130
+    t165 = -0.001*s2 - 0.001*x131
+    del x131
+    t166 = -x22 + c5*t155
+    del x22
+    t167 = -x23 - s5*t155
+    del t155, x23
     t168 = c5*t157 + s2*s5
     t169 = c5*s2 - s5*t157
     t170 = c5*t159 - s5*t152
     t171 = -c5*t152 - s5*t159
-    x133 = 0.0143764*t167
-    t172 = t170 + 0.0143764*t158 - t166*x133
+    del t152, t159
+    x134 = 0.0143764*t167
+    t172 = t170 + 0.0143764*t158 - t166*x134
     t173 = t171 + 0.0143764*t156*t156 + 0.0143764*t166*t166
-    t174 = t160 - 0.0143764*t168 - t156*x133
-    x134 = 0.0026*t167
-    t175 = 0.003*t168 + t156*x134
-    t176 = 0.003*t158 - t166*x134
+    t174 = t160 - 0.0143764*t168 - t156*x134
+    del x134
+    x135 = 0.0026*t167
+    t175 = 0.003*t168 + t156*x135
+    t176 = 0.003*t158 - t166*x135
+    del x135
     t177 = c6*t166 + s6*t156
     t178 = c6*t156 - s6*t166
+    del t156, t166
     t179 = c6*t168 + s6*t158
     t180 = c6*t158 - s6*t168
+    del t158, t168
     t181 = c6*t170 + s6*t160
     t182 = c6*t160 - s6*t170
-    x135 = 0.0394716*t167
-    t183 = t181 + 0.0394716*t180 - t177*x135
-    t184 = t182 - 0.0394716*t179 - t178*x135
+    del t160, t170
+    x136 = 0.0394716*t167
+    t183 = t181 + 0.0394716*t180 - t177*x136
+    del t181
+    t184 = t182 - 0.0394716*t179 - t178*x136
+    del t182, x136
     t185 = -t171 - 0.0394716*t177*t177 - 0.0394716*t178*t178
-    x136 = 0.0127*t167
-    t186 = 0.013*t179 + t178*x136
-    t187 = 0.013*t180 - t177*x136
+    del t171
+    x137 = 0.0127*t167
+    del t167
+    t186 = 0.013*t179 + t178*x137
+    del t178, t179
+    t187 = 0.013*t180 - t177*x137
+    del t177, t180, x137
     t188 = t186 - 0.020130516*t184
+    del t186
     t189 = t187 + 0.020130516*t183
-    x137 = 0.51*t184
-    x138 = 0.51*t183
-    t190 = c6*x138 - s6*x137
-    t191 = c6*x137 + s6*x138
+    del t187
+    x138 = 0.51*t184
+    del t184
+    x139 = 0.51*t183
+    del t183
+    t190 = c6*x139 - s6*x138
+    t191 = c6*x138 + s6*x139
+    del x138, x139
     t192 = t175 - 0.009057132*t174 + c6*t188 - s6*t189
+    del t175
     t193 = t176 + 0.009057132*t172 + c6*t189 + s6*t188
+    del t176, t188, t189
     t194 = t190 + 0.63*t172
+    del t172, t190
     t195 = -0.51*t185 + 0.63*t173
+    del t173, t185
     t196 = t191 + 0.63*t174
+    del t174, t191
     t197 = c5*t194 - s5*t195
     t198 = -c5*t195 - s5*t194
-    x139 = 0.0007*t169
-    t199 = -0.05832*t163 + 0.002*t157 + 0.09936*t162 + c5*t192 - s5*x139
+    del t194, t195
+    x140 = 0.0007*t169
+    t199 = -0.05832*t163 + 0.002*t157 + 0.09936*t162 + c5*t192 - s5*x140
+    del t157
     t200 = t164 + t193 - 0.09936*t161
-    t201 = t165 + 0.05832*t161 - c5*x139 - s5*t192
+    del t164
+    t201 = t165 + 0.05832*t161 - c5*x140 - s5*t192
+    del t165, t192, x140
     t202 = t197 + 1.08*t161
+    del t161, t197
     t203 = t196 + 1.08*t162
+    del t162, t196
     t204 = t198 + 1.08*t163
+    del t163, t198
     t205 = c4*t202 - s4*t203
     t206 = c4*t203 + s4*t202
-    t207 = x70 + c4*t199 - s4*t200
+    del t202, t203
+    t207 = x63 + c4*t199 - s4*t200
     t208 = -0.69595365*t153 - 5.014*c2 + c4*t200 + s4*t199
-    x140 = -t201
-    t209 = -x140 - 0.006*s2
+    del t199, t200
+    x141 = -t201
+    del t201
+    t209 = -x141 - 0.006*s2
     t210 = t205 + 4.25*t153
-    t211 = t206 + x71
+    del t153, t205
+    t211 = t206 + x64
+    del t206
     t212 = t204 + 4.25*t154
+    del t154, t204
     t213 = t208 - 0.026*c2 + q3*t210
+    del t208, t210
     t214 = -t209 + 0.01*s2
-    t215 = t13 - t207 + q3*t211
+    del t209
+    t215 = t0 - t207 + q3*t211
+    del t207
     t216 = c2*t211 + s2*t212
+    del t211
     t217 = -0.154*t216 - c2*t214 - s2*t213
-    t218 = t217 - t111 - t67
-    t219 = t215 - t109 - t65
-    t220 = t212 - t107 - t63
-    t221 = -t53 - t99 - x140
-    t222 = t193 - t45 - t91
+    del t213, t214, t216
+    t218 = t217 - t109 - t60
+    del t217
+    t219 = t215 - t107 - t58
+    del t215
+    t220 = t212 - t105 - t56
+    del t212
+    t221 = -t46 - t97 - x141
+    del x141
+    t222 = t193 - t38 - t89
+    del t193
     t223 = 0.154 - 2.0*s2
-    t224 = x21 + c4*t223
-    t225 = x22 - s4*t223
-    t226 = t224 - x27
-    t227 = t225 + x33
-    t228 = x36 + c5*t224
-    t229 = -x37 - s5*t224
-    t230 = t228 - x40
-    t231 = t229 + x43
-    t232 = t225 - x45
+    t224 = x6 + c4*t223
+    del x6
+    t225 = x7 - s4*t223
+    del x7
+    t226 = t224 - x12
+    del x12
+    t227 = t225 + x19
+    del x19
+    t228 = x25 + c5*t224
+    del x25
+    t229 = -x26 - s5*t224
+    del t224, x26
+    t230 = t228 - x29
+    del x29
+    t231 = t229 + x32
+    del x32
+    t232 = t225 - x34
+    del x34
     t233 = c6*t228 + s6*t225
     t234 = c6*t225 - s6*t228
-    t235 = t233 - x48
-    t236 = t234 - x51
-    t237 = -t229 - x52
-    t238 = -x54 - 0.020130516*t236
-    t239 = t39 + 0.020130516*t235
-    x141 = 0.51*t236
-    x142 = 0.51*t235
-    t240 = c6*x142 - s6*x141
-    t241 = c6*x141 + s6*x142
-    t242 = t31 - 0.009057132*t232 + c6*t238 - s6*t239
-    t243 = t32 + 0.009057132*t230 + c6*t239 + s6*t238
+    del t225, t228
+    t235 = t233 - x41
+    del t233, x41
+    t236 = t234 - x44
+    del t234, x44
+    t237 = -t229 - x45
+    del t229, x45
+    t238 = -x47 - 0.020130516*t236
+    del x47
+    t239 = t32 + 0.020130516*t235
+    del t32
+    x142 = 0.51*t236
+    del t236
+    x143 = 0.51*t235
+    del t235
+    t240 = c6*x143 - s6*x142
+    t241 = c6*x142 + s6*x143
+    del x142, x143
+    t242 = t22 - 0.009057132*t232 + c6*t238 - s6*t239
+    del t22
+    t243 = t23 + 0.009057132*t230 + c6*t239 + s6*t238
+    del t23, t238, t239
     t244 = t240 + 0.63*t230
+    del t230, t240
     t245 = -0.51*t237 + 0.63*t231
+    del t231, t237
     t246 = t241 + 0.63*t232
+    del t232, t241
     t247 = c5*t244 - s5*t245
     t248 = -c5*t245 - s5*t244
-    t249 = x63 + 0.09936*t227 + c5*t242
-    t250 = t24 + t243 - 0.09936*t226
-    t251 = t25 + 0.05832*t226 - s5*t242
+    del t244, t245
+    t249 = x56 + 0.09936*t227 + c5*t242
+    del x56
+    t250 = t13 + t243 - 0.09936*t226
+    del t13
+    t251 = t14 + 0.05832*t226 - s5*t242
+    del t242
     t252 = t247 + 1.08*t226
+    del t226, t247
     t253 = t246 + 1.08*t227
-    t254 = t248 + x69
+    del t227, t246
+    t254 = t248 + x62
+    del t248
     t255 = c4*t252 - s4*t253
     t256 = c4*t253 + s4*t252
-    t257 = x70 + c4*t249 - s4*t250
+    del t252, t253
+    t257 = x63 + c4*t249 - s4*t250
     t258 = -0.69595365*t223 + c4*t250 + s4*t249
+    del t249, t250
     t259 = t255 + 4.25*t223
-    t260 = t256 + x71
-    t261 = t254 + x72
+    del t223, t255
+    t260 = t256 + x64
+    del t256
+    t261 = t254 + x65
+    del t254
     t262 = t258 + q3*t259
-    t263 = t13 - t257 + q3*t260
+    del t258, t259
+    t263 = t0 - t257 + q3*t260
+    del t257
     t264 = c2*t260 + s2*t261
+    del t260
     t265 = -0.154*t264 + c2*t251 - s2*t262
-    x143 = -t67
-    t266 = t265 + x143
-    x144 = -t65
-    t267 = t263 + x144
-    x145 = -t63
-    t268 = t261 + x145
-    x146 = -t53
-    t269 = t251 + x146
-    x147 = -t45
-    t270 = t243 + x147
+    del t262, t264
+    x144 = -t60
+    t266 = t265 + x144
+    del t265
+    x145 = -t58
+    t267 = t263 + x145
+    del t263
+    x146 = -t56
+    t268 = t261 + x146
+    del t261
+    x147 = -t46
+    t269 = t251 + x147
+    del t251
+    x148 = -t38
+    t270 = t243 + x148
+    del t243
     t271 = 1.0 + c2
-    t272 = -x23 - x26 + 0.092*t0 - t271*x24
-    x148 = -x30 + 0.054*t271
-    t273 = t20 + x29 + x30 + t271*x148
-    t274 = x34 - x25 - t1*x148
-    t275 = -x35 + t271*x35
-    t276 = c5*t0 - s5*t271
-    t277 = -x4 - c5*t271
-    t278 = c5*t1
-    t279 = -s5*t1
-    x149 = 0.0143764*t277
-    t280 = -x38 - 0.0143764*t0 - t276*x149
-    t281 = t27 + x41 + 0.0143764*t276*t276
-    t282 = -x44 - 0.0143764*t278 - t1*x149
-    x150 = 0.0026*t277
-    t283 = 0.003*t278 + t1*x150
-    t284 = -0.003*t0 - t276*x150
-    t285 = x6 + c6*t276
-    t286 = x7 - s6*t276
-    t287 = c6*t278 - s6*t0
-    t288 = -c6*t0 - s6*t278
-    x151 = 0.0394716*t277
-    t289 = t33 + 0.0394716*t288 - t285*x151
-    t290 = -x49 - 0.0394716*t287 - t286*x151
-    t291 = -t27 - 0.0394716*t285*t285 - 0.0394716*t286*t286
-    x152 = 0.0127*t277
-    t292 = 0.013*t287 + t286*x152
-    t293 = 0.013*t288 - t285*x152
+    t272 = -x11 - x8 + 0.092*t6 - t271*x9
+    del x11, x8, x9
+    x149 = x16 + 0.054*t271
+    del x16
+    t273 = t9 + x14 + x15 + t271*x149
+    del t9, x14, x15
+    t274 = x20 - x10 - t7*x149
+    del x10, x149, x20
+    t275 = -x21 + t271*x21
+    del x21
+    t276 = c5*t6 - s5*t271
+    t277 = -x24 - c5*t271
+    del t271, x24
+    t278 = c5*t7
+    t279 = -s5*t7
+    x150 = 0.0143764*t277
+    t280 = -x27 - 0.0143764*t6 - t276*x150
+    del x27
+    t281 = t18 + x31 + 0.0143764*t276*t276
+    del x31
+    t282 = -x33 - 0.0143764*t278 - t7*x150
+    del x150
+    x151 = 0.0026*t277
+    t283 = 0.003*t278 + t7*x151
+    t284 = -0.003*t6 - t276*x151
+    del x151
+    t285 = x37 + c6*t276
+    del x37
+    t286 = x38 - s6*t276
+    del t276, x38
+    t287 = c6*t278 - s6*t6
+    t288 = -c6*t6 - s6*t278
+    del t278, t6
+    x152 = 0.0394716*t277
+    t289 = t26 + 0.0394716*t288 - t285*x152
+    t290 = -x42 - 0.0394716*t287 - t286*x152
+    del x152
+    t291 = -t18 - 0.0394716*t285*t285 - 0.0394716*t286*t286
+    x153 = 0.0127*t277
+    del t277
+    t292 = 0.013*t287 + t286*x153
+    del t286, t287
+    t293 = 0.013*t288 - t285*x153
+    del t285, t288, x153
     t294 = t292 - 0.020130516*t290
+    del t292
     t295 = t293 + 0.020130516*t289
-    x153 = 0.51*t290
-    x154 = 0.51*t289
-    t296 = c6*x154 - s6*x153
-    t297 = c6*x153 + s6*x154
+    del t293
+    x154 = 0.51*t290
+    del t290
+    x155 = 0.51*t289
+    del t289
+    t296 = c6*x155 - s6*x154
+    t297 = c6*x154 + s6*x155
+    del x154, x155
     t298 = t283 - 0.009057132*t282 + c6*t294 - s6*t295
+    del t283
     t299 = t284 + 0.009057132*t280 + c6*t295 + s6*t294
+    del t284, t294, t295
     t300 = t296 + 0.63*t280
+    del t280, t296
     t301 = -0.51*t291 + 0.63*t281
+    del t281, t291
     t302 = t297 + 0.63*t282
+    del t282, t297
     t303 = c5*t300 - s5*t301
     t304 = -c5*t301 - s5*t300
-    x155 = 0.0007*t279
-    t305 = -0.05832*t274 + 0.002*t1 + 0.09936*t273 + c5*t298 - s5*x155
+    del t300, t301
+    x156 = 0.0007*t279
+    t305 = -0.05832*t274 + 0.002*t7 + 0.09936*t273 + c5*t298 - s5*x156
     t306 = t275 + t299 - 0.09936*t272
-    t307 = t25 + 0.05832*t272 - c5*x155 - s5*t298
+    del t275
+    t307 = t14 + 0.05832*t272 - c5*x156 - s5*t298
+    del t14, t298, x156
     t308 = t303 + 1.08*t272
+    del t272, t303
     t309 = t302 + 1.08*t273
+    del t273, t302
     t310 = t304 + 1.08*t274
+    del t274, t304
     t311 = c4*t308 - s4*t309
     t312 = c4*t309 + s4*t308
-    t313 = x70 + c4*t305 - s4*t306
+    del t308, t309
+    t313 = x63 + c4*t305 - s4*t306
     t314 = -0.1071768621 + c4*t306 + s4*t305
+    del t305, t306
     t315 = 0.6545 + t311
-    t316 = t312 + x71
-    t317 = t310 + x72
+    del t311
+    t316 = t312 + x64
+    del t312
+    t317 = t310 + x65
+    del t310
     t318 = t314 + q3*t315
-    t319 = t13 - t313 + q3*t316
+    del t314, t315
+    t319 = t0 - t313 + q3*t316
+    del t313
     t320 = c2*t316 + s2*t317
+    del t316
     t321 = -0.154*t320 + c2*t307 - s2*t318
-    t322 = t321 - t140 - t67
-    t323 = t319 - t138 - t65
-    t324 = t317 - t129 - t63
-    t325 = t307 - t131 - t53
-    t326 = t299 - t125 - t45
-    t327 = 1.0 + t1
-    t328 = t27 + x42 + 0.0143764*t327*t327
-    t329 = -x39 - x44 - t327*x39
-    t330 = 0.003*t3 + t327*x46
-    t331 = x5 + s6*t327
-    t332 = x8 + c6*t327
-    t333 = c6*t3
-    t334 = -s6*t3
-    x156 = 0.0394716*t3
-    t335 = t33 + 0.0394716*t334 - t331*x156
-    t336 = -x49 - 0.0394716*t333 - t332*x156
-    t337 = -t27 - 0.0394716*t331*t331 - 0.0394716*t332*t332
-    t338 = 0.013*t333 + t332*x53
-    t339 = 0.013*t334 - t331*x53
+    del t318, t320
+    t322 = t321 - t140 - t60
+    del t321
+    t323 = t319 - t138 - t58
+    del t319
+    t324 = t317 - t129 - t56
+    del t317
+    t325 = t307 - t131 - t46
+    del t307, t46
+    t326 = t299 - t125 - t38
+    del t299
+    t327 = 1.0 + t7
+    del t7
+    t328 = t18 + x30 + 0.0143764*t327*t327
+    del x30
+    t329 = -x28 - x33 - t327*x28
+    del x28, x33
+    t330 = 0.003*t16 + t327*x35
+    del x35
+    t331 = x36 + s6*t327
+    del x36
+    t332 = x39 + c6*t327
+    del t327, x39
+    t333 = c6*t16
+    t334 = -s6*t16
+    x157 = 0.0394716*t16
+    t335 = t26 + 0.0394716*t334 - t331*x157
+    t336 = -x42 - 0.0394716*t333 - t332*x157
+    del x157, x42
+    t337 = -t18 - 0.0394716*t331*t331 - 0.0394716*t332*t332
+    del t18
+    t338 = 0.013*t333 + t332*x46
+    del t332, t333
+    t339 = 0.013*t334 - t331*x46
+    del t331, t334, x46
     t340 = t338 - 0.020130516*t336
+    del t338
     t341 = t339 + 0.020130516*t335
-    x157 = 0.51*t336
-    x158 = 0.51*t335
-    t342 = c6*x158 - s6*x157
-    t343 = c6*x157 + s6*x158
+    del t339
+    x158 = 0.51*t336
+    del t336
+    x159 = 0.51*t335
+    del t335
+    t342 = c6*x159 - s6*x158
+    t343 = c6*x158 + s6*x159
+    del x158, x159
     t344 = t330 - 0.009057132*t329 + c6*t340 - s6*t341
-    t345 = x58 + c6*t341 + s6*t340
-    t346 = t342 + x59
+    del t330
+    t345 = x51 + c6*t341 + s6*t340
+    del t340, t341
+    t346 = t342 + x52
+    del t342
     t347 = -0.51*t337 + 0.63*t328
+    del t328, t337
     t348 = t343 + 0.63*t329
+    del t329, t343
     t349 = c5*t346 - s5*t347
     t350 = -c5*t347 - s5*t346
-    x159 = 0.0007*t2
-    t351 = x64 + c5*t344 + s5*x159
-    t352 = t345 + x65
-    t353 = x66 + c5*x159 - s5*t344
-    t354 = t349 + x67
-    t355 = t348 + x68
-    t356 = t350 + x69
+    del t346, t347
+    x160 = 0.0007*t15
+    t351 = x57 + c5*t344 + s5*x160
+    t352 = t345 + x58
+    t353 = x59 + c5*x160 - s5*t344
+    del t344, x160
+    t354 = t349 + x60
+    del t349
+    t355 = t348 + x61
+    del t348
+    t356 = t350 + x62
+    del t350
     t357 = c4*t354 - s4*t355
     t358 = c4*t355 + s4*t354
-    t359 = x70 + c4*t351 - s4*t352
+    del t354, t355
+    t359 = x63 + c4*t351 - s4*t352
     t360 = -0.1071768621 + c4*t352 + s4*t351
+    del t351, t352
     t361 = 0.6545 + t357
-    t362 = t358 + x71
-    t363 = t356 + x72
+    del t357
+    t362 = t358 + x64
+    del t358
+    t363 = t356 + x65
+    del t356
     t364 = t360 + q3*t361
-    t365 = t13 - t359 + q3*t362
+    del t360, t361
+    t365 = t0 - t359 + q3*t362
+    del t359
     t366 = c2*t362 + s2*t363
+    del t362
     t367 = -0.154*t366 + c2*t353 - s2*t364
-    t368 = t367 - t150 - t67
-    t369 = t365 - t148 - t65
-    t370 = t363 - t144 - t63
-    t371 = t353 + x146
-    t372 = t345 + x147
-    t373 = 1.0 - t3
-    t374 = t33 - x47 + t373*x47
-    t375 = t34 - x50 + t373*x50
-    x160 = 0.0127*t373
-    t376 = 0.013*t5 - t5*x160
-    t377 = -0.013*t4 + t4*x160
+    del t364, t366
+    t368 = t367 - t150 - t60
+    del t367, t60
+    t369 = t365 - t148 - t58
+    del t365, t58
+    t370 = t363 - t144 - t56
+    del t363, t56
+    t371 = t353 + x147
+    del t353
+    t372 = t345 + x148
+    del t345, x148
+    t373 = 1.0 - t16
+    del t16
+    t374 = t26 - x40 + t373*x40
+    del t26, x40
+    t375 = t27 - x43 + t373*x43
+    del t27, x43
+    x161 = 0.0127*t373
+    del t373
+    t376 = 0.013*t25 - t25*x161
+    del t25
+    t377 = -0.013*t24 + t24*x161
+    del t24, x161
     t378 = t376 - 0.020130516*t375
+    del t376
     t379 = t377 + 0.020130516*t374
-    x161 = 0.51*t375
-    x162 = 0.51*t374
-    t380 = c6*x162 - s6*x161
-    t381 = c6*x161 + s6*x162
-    t382 = x57 + c6*t378 - s6*t379
-    t383 = x58 + c6*t379 + s6*t378
-    t384 = t380 + x59
-    t385 = t381 + x60
-    t386 = x61 + c5*t384
-    t387 = -x62 - s5*t384
-    t388 = x64 + c5*t382
-    t389 = t383 + x65
-    t390 = x66 - s5*t382
-    t391 = t386 + x67
-    t392 = t385 + x68
-    t393 = t387 + x69
+    del t377
+    x162 = 0.51*t375
+    del t375
+    x163 = 0.51*t374
+    del t374
+    t380 = c6*x163 - s6*x162
+    t381 = c6*x162 + s6*x163
+    del x162, x163
+    t382 = x50 + c6*t378 - s6*t379
+    del x50
+    t383 = x51 + c6*t379 + s6*t378
+    del t378, t379, x51
+    t384 = t380 + x52
+    del t380, x52
+    t385 = t381 + x53
+    del t381, x53
+    t386 = x54 + c5*t384
+    del x54
+    t387 = -x55 - s5*t384
+    del t384, x55
+    t388 = x57 + c5*t382
+    del x57
+    t389 = t383 + x58
+    del x58
+    t390 = x59 - s5*t382
+    del t382, x59
+    t391 = t386 + x60
+    del t386, x60
+    t392 = t385 + x61
+    del t385, x61
+    t393 = t387 + x62
+    del t387, x62
     t394 = c4*t391 - s4*t392
     t395 = c4*t392 + s4*t391
-    t396 = x70 + c4*t388 - s4*t389
+    del t391, t392
+    t396 = x63 + c4*t388 - s4*t389
+    del x63
     t397 = -0.1071768621 + c4*t389 + s4*t388
+    del t388, t389
     t398 = 0.6545 + t394
-    t399 = t395 + x71
-    t400 = t393 + x72
+    del t394
+    t399 = t395 + x64
+    del t395, x64
+    t400 = t393 + x65
+    del t393, x65
     t401 = t397 + q3*t398
-    t402 = t13 - t396 + q3*t399
+    del t397, t398
+    t402 = t0 - t396 + q3*t399
+    del t0, t396
     t403 = c2*t399 + s2*t400
+    del t399
     t404 = -0.154*t403 + c2*t390 - s2*t401
-    t405 = t404 + x143
-    t406 = t402 + x144
-    t407 = t400 + x145
-    t408 = t390 + x146
-    t409 = t383 + x147
-    x163 = 2.0*s4
-    t410 = x163 + x74
-    x164 = 2.0*c4
-    t411 = x164 + x76
-    t412 = x78 + c5*x163
-    t413 = x79 - s5*x163
-    t414 = t412 - x81
-    t415 = t413 + x84
-    t416 = x164 + x85
-    t417 = c6*t412 + s6*x164
-    t418 = c6*x164 - s6*t412
-    t419 = t417 + x88
-    t420 = t418 - x91
-    t421 = -t413 - x92
-    t422 = -x94 - 0.020130516*t420
-    t423 = t85 + 0.020130516*t419
-    x165 = 0.51*t420
-    x166 = 0.51*t419
-    t424 = c6*x166 - s6*x165
-    t425 = c6*x165 + s6*x166
-    t426 = t77 - 0.009057132*t416 + c6*t422 - s6*t423
-    t427 = t78 + 0.009057132*t414 + c6*t423 + s6*t422
+    del t401, t403
+    t405 = t404 + x144
+    del t404, x144
+    t406 = t402 + x145
+    del t402, x145
+    t407 = t400 + x146
+    del t400, x146
+    t408 = t390 + x147
+    del t390, x147
+    t409 = t383 - t38
+    del t38, t383
+    x164 = 2.0*s4
+    t410 = x164 + x67
+    del x67
+    x165 = 2.0*c4
+    t411 = x165 + x69
+    t412 = x73 + c5*x164
+    del x73
+    t413 = x74 - s5*x164
+    del x164, x74
+    t414 = t412 - x76
+    del x76
+    t415 = t413 + x79
+    del x79
+    t416 = x165 + x80
+    del x80
+    t417 = c6*t412 + s6*x165
+    t418 = c6*x165 - s6*t412
+    del t412, x165
+    t419 = t417 - x87
+    del t417, x87
+    t420 = t418 - x90
+    del t418, x90
+    t421 = -t413 - x91
+    del t413, x91
+    t422 = -x93 - 0.020130516*t420
+    del x93
+    t423 = t83 + 0.020130516*t419
+    del t83
+    x166 = 0.51*t420
+    del t420
+    x167 = 0.51*t419
+    del t419
+    t424 = c6*x167 - s6*x166
+    t425 = c6*x166 + s6*x167
+    del x166, x167
+    t426 = t73 - 0.009057132*t416 + c6*t422 - s6*t423
+    del t73
+    t427 = t74 + 0.009057132*t414 + c6*t423 + s6*t422
+    del t422, t423, t74
     t428 = t424 + 0.63*t414
+    del t414, t424
     t429 = -0.51*t421 + 0.63*t415
+    del t415, t421
     t430 = t425 + 0.63*t416
+    del t416, t425
     t431 = c5*t428 - s5*t429
     t432 = -c5*t429 - s5*t428
-    t433 = x103 + 0.09936*t411 + c5*t426
+    del t428, t429
+    t433 = x102 + 0.09936*t411 + c5*t426
+    del x102
     t434 = t427 - 0.09936*t410
-    t435 = t71 + 0.05832*t410 - s5*t426
+    t435 = t65 + 0.05832*t410 - s5*t426
+    del t426
     t436 = t431 + 1.08*t410
+    del t410, t431
     t437 = t430 + 1.08*t411
-    t438 = t432 + x110
+    del t411, t430
+    t438 = t432 + x109
+    del t432
     t439 = c4*t436 - s4*t437
     t440 = c4*t437 + s4*t436
+    del t436, t437
     t441 = 1.3919073 + c4*t433 - s4*t434
     t442 = c4*t434 + s4*t433
+    del t433, t434
     t443 = 8.5 + t440
-    t444 = t438 + x111
+    del t440
+    t444 = t438 + x110
+    del t438
     t445 = t442 + q3*t439
+    del t439, t442
     t446 = -t441 + q3*t443
+    del t441
     t447 = c2*t443 + s2*t444
+    del t443
     t448 = -0.154*t447 + c2*t435 - s2*t445
-    t449 = t448 - t111
-    t450 = t446 - t109
-    t451 = t444 - t107
-    x167 = -t99
-    t452 = t435 + x167
-    t453 = t427 + x105
-    t454 = 0.054 + x76
-    t455 = -q3 - x73 + 0.092*x75 - s4*(0.054 - 0.092*s4)
-    t456 = -s5 - x9
-    t457 = x10 - c5
+    del t445, t447
+    t449 = t448 - t109
+    del t448
+    t450 = t446 - t107
+    del t446
+    t451 = t444 - t105
+    del t444
+    x168 = -t97
+    t452 = t435 + x168
+    del t435
+    t453 = t427 + x104
+    del t427
+    t454 = 0.054 + x69
+    del x69
+    t455 = -q3 - x66 + 0.092*x68 - s4*(0.054 - 0.092*s4)
+    del x66, x68
+    t456 = -s5 - x71
+    del x71
+    t457 = x72 - c5
+    del x72
     t458 = c5*s4
     t459 = -s4*s5
-    x168 = 0.0143764*t457
-    t460 = t72 + 0.0143764*c4 - t456*x168
-    t461 = t73 + x82 + 0.0143764*t456*t456
-    t462 = -0.0143764*t458 - s4*x168
-    x169 = 0.0026*t457
-    t463 = 0.003*t458 + s4*x169
-    t464 = 0.003*c4 - t456*x169
-    t465 = x12 + c6*t456
-    t466 = x13 - s6*t456
+    x169 = 0.0143764*t457
+    t460 = t68 + 0.0143764*c4 - t456*x169
+    del t68
+    t461 = t69 + x77 + 0.0143764*t456*t456
+    del x77
+    t462 = -0.0143764*t458 - s4*x169
+    del x169
+    x170 = 0.0026*t457
+    t463 = 0.003*t458 + s4*x170
+    t464 = 0.003*c4 - t456*x170
+    del x170
+    t465 = x83 + c6*t456
+    del x83
+    t466 = x84 - s6*t456
+    del t456, x84
     t467 = c4*s6 + c6*t458
     t468 = c4*c6 - s6*t458
-    x170 = 0.0394716*t457
-    t469 = t79 + 0.0394716*t468 - t465*x170
-    t470 = -x89 - 0.0394716*t467 - t466*x170
-    t471 = -t73 - 0.0394716*t465*t465 - 0.0394716*t466*t466
-    x171 = 0.0127*t457
-    t472 = 0.013*t467 + t466*x171
-    t473 = 0.013*t468 - t465*x171
+    del t458
+    x171 = 0.0394716*t457
+    t469 = t77 + 0.0394716*t468 - t465*x171
+    t470 = -x88 - 0.0394716*t467 - t466*x171
+    del x171
+    t471 = -t69 - 0.0394716*t465*t465 - 0.0394716*t466*t466
+    x172 = 0.0127*t457
+    del t457
+    t472 = 0.013*t467 + t466*x172
+    del t466, t467
+    t473 = 0.013*t468 - t465*x172
+    del t465, t468, x172
     t474 = t472 - 0.020130516*t470
+    del t472
     t475 = t473 + 0.020130516*t469
-    x172 = 0.51*t470
-    x173 = 0.51*t469
-    t476 = c6*x173 - s6*x172
-    t477 = c6*x172 + s6*x173
+    del t473
+    x173 = 0.51*t470
+    del t470
+    x174 = 0.51*t469
+    del t469
+    t476 = c6*x174 - s6*x173
+    t477 = c6*x173 + s6*x174
+    del x173, x174
     t478 = t463 - 0.009057132*t462 + c6*t474 - s6*t475
+    del t463
     t479 = t464 + 0.009057132*t460 + c6*t475 + s6*t474
+    del t464, t474, t475
     t480 = t476 + 0.63*t460
+    del t460, t476
     t481 = -0.51*t471 + 0.63*t461
+    del t461, t471
     t482 = t477 + 0.63*t462
+    del t462, t477
     t483 = c5*t480 - s5*t481
     t484 = -c5*t481 - s5*t480
-    x174 = 0.0007*t459
-    t485 = -0.05832*t455 + 0.002*s4 + 0.09936*t454 + c5*t478 - s5*x174
-    x175 = -x106
-    t486 = t479 + x175
-    t487 = t71 + 0.05832*t68 - c5*x174 - s5*t478
-    t488 = t483 + x108
+    del t480, t481
+    x175 = 0.0007*t459
+    t485 = -0.05832*t455 + 0.002*s4 + 0.09936*t454 + c5*t478 - s5*x175
+    x176 = -x105
+    del x105
+    t486 = t479 + x176
+    t487 = t65 + 0.05832*t62 - c5*x175 - s5*t478
+    del t478, t62, t65, x175
+    t488 = t483 + x107
+    del t483
     t489 = t482 + 1.08*t454
+    del t454, t482
     t490 = t484 + 1.08*t455
+    del t455, t484
     t491 = c4*t488 - s4*t489
     t492 = c4*t489 + s4*t488
+    del t488, t489
     t493 = c4*t485 - s4*t486
     t494 = c4*t486 + s4*t485
-    t495 = t490 + x111
+    del t485, t486
+    t495 = t490 + x110
+    del t490
     t496 = t494 + q3*t491
+    del t491, t494
     t497 = -t493 + q3*t492
+    del t493
     t498 = c2*t492 + s2*t495
+    del t492
     t499 = -0.154*t498 + c2*t487 - s2*t496
-    t500 = t499 - t111 - t140
-    t501 = t497 - t109 - t138
-    t502 = t495 - t107 - t129
-    t503 = t487 - t131 - t99
-    t504 = t479 - t125 - t91
+    del t496, t498
+    t500 = t499 - t109 - t140
+    del t499
+    t501 = t497 - t107 - t138
+    del t497
+    t502 = t495 - t105 - t129
+    del t495
+    t503 = t487 - t131 - t97
+    del t487, t97
+    t504 = t479 - t125 - t89
+    del t479, t89
     t505 = 1.0 + s4
-    t506 = t73 + x83 + 0.0143764*t505*t505
-    t507 = -x80 - t505*x80
-    t508 = 0.003*t8 + t505*x86
-    t509 = x11 + s6*t505
-    t510 = x14 + c6*t505
-    t511 = c6*t8
-    t512 = -s6*t8
-    x176 = 0.0394716*t8
-    t513 = t79 + 0.0394716*t512 - t509*x176
-    t514 = -x89 - 0.0394716*t511 - t510*x176
-    t515 = -t73 - 0.0394716*t509*t509 - 0.0394716*t510*t510
-    t516 = 0.013*t511 + t510*x93
-    t517 = 0.013*t512 - t509*x93
+    t506 = t69 + x78 + 0.0143764*t505*t505
+    del x78
+    t507 = -x75 - t505*x75
+    del x75
+    t508 = 0.003*t67 + t505*x81
+    del x81
+    t509 = x82 + s6*t505
+    del x82
+    t510 = x85 + c6*t505
+    del t505, x85
+    t511 = c6*t67
+    t512 = -s6*t67
+    x177 = 0.0394716*t67
+    t513 = t77 + 0.0394716*t512 - t509*x177
+    t514 = -x88 - 0.0394716*t511 - t510*x177
+    del x177, x88
+    t515 = -t69 - 0.0394716*t509*t509 - 0.0394716*t510*t510
+    del t69
+    t516 = 0.013*t511 + t510*x92
+    del t510, t511
+    t517 = 0.013*t512 - t509*x92
+    del t509, t512, x92
     t518 = t516 - 0.020130516*t514
+    del t516
     t519 = t517 + 0.020130516*t513
-    x177 = 0.51*t514
-    x178 = 0.51*t513
-    t520 = c6*x178 - s6*x177
-    t521 = c6*x177 + s6*x178
+    del t517
+    x178 = 0.51*t514
+    del t514
+    x179 = 0.51*t513
+    del t513
+    t520 = c6*x179 - s6*x178
+    t521 = c6*x178 + s6*x179
+    del x178, x179
     t522 = t508 - 0.009057132*t507 + c6*t518 - s6*t519
-    t523 = x98 + c6*t519 + s6*t518
-    t524 = t520 + x99
+    del t508
+    t523 = x97 + c6*t519 + s6*t518
+    del t518, t519
+    t524 = t520 + x98
+    del t520
     t525 = -0.51*t515 + 0.63*t506
+    del t506, t515
     t526 = t521 + 0.63*t507
+    del t507, t521
     t527 = c5*t524 - s5*t525
     t528 = -c5*t525 - s5*t524
-    x179 = 0.0007*t7
-    t529 = x104 + c5*t522 + s5*x179
-    t530 = t523 + x175
-    t531 = x107 + c5*x179 - s5*t522
-    t532 = t527 + x108
-    t533 = t526 + x109
-    t534 = t528 + x110
+    del t524, t525
+    x180 = 0.0007*t66
+    t529 = x103 + c5*t522 + s5*x180
+    t530 = t523 + x176
+    t531 = x106 + c5*x180 - s5*t522
+    del t522, x180
+    t532 = t527 + x107
+    del t527
+    t533 = t526 + x108
+    del t526
+    t534 = t528 + x109
+    del t528
     t535 = c4*t532 - s4*t533
     t536 = c4*t533 + s4*t532
+    del t532, t533
     t537 = c4*t529 - s4*t530
     t538 = c4*t530 + s4*t529
-    t539 = t534 + x111
+    del t529, t530
+    t539 = t534 + x110
+    del t534
     t540 = t538 + q3*t535
+    del t535, t538
     t541 = -t537 + q3*t536
+    del t537
     t542 = c2*t536 + s2*t539
+    del t536
     t543 = -0.154*t542 + c2*t531 - s2*t540
-    t544 = t543 - t111 - t150
-    t545 = t541 - t109 - t148
-    t546 = t539 - t107 - t144
-    t547 = t531 + x167
-    t548 = t523 + x105
-    t549 = 1.0 - t8
-    t550 = t79 - x87 + t549*x87
-    t551 = t80 - x90 + t549*x90
-    x180 = 0.0127*t549
-    t552 = 0.013*t10 - t10*x180
-    t553 = -0.013*t9 + t9*x180
+    del t540, t542
+    t544 = t543 - t109 - t150
+    del t543
+    t545 = t541 - t107 - t148
+    del t541
+    t546 = t539 - t105 - t144
+    del t539
+    t547 = t531 + x168
+    del t531
+    t548 = t523 + x104
+    del t523
+    t549 = 1.0 - t67
+    del t67
+    t550 = t77 - x86 + t549*x86
+    del t77, x86
+    t551 = t78 - x89 + t549*x89
+    del t78, x89
+    x181 = 0.0127*t549
+    del t549
+    t552 = 0.013*t76 - t76*x181
+    del t76
+    t553 = -0.013*t75 + t75*x181
+    del t75, x181
     t554 = t552 - 0.020130516*t551
+    del t552
     t555 = t553 + 0.020130516*t550
-    x181 = 0.51*t551
-    x182 = 0.51*t550
-    t556 = c6*x182 - s6*x181
-    t557 = c6*x181 + s6*x182
-    t558 = x97 + c6*t554 - s6*t555
-    t559 = x98 + c6*t555 + s6*t554
-    t560 = t556 + x99
-    t561 = t557 + x100
-    t562 = x101 + c5*t560
-    t563 = -x102 - s5*t560
-    t564 = x104 + c5*t558
-    t565 = t559 + x175
-    t566 = x107 - s5*t558
-    t567 = t562 + x108
-    t568 = t561 + x109
-    t569 = t563 + x110
+    del t553
+    x182 = 0.51*t551
+    del t551
+    x183 = 0.51*t550
+    del t550
+    t556 = c6*x183 - s6*x182
+    t557 = c6*x182 + s6*x183
+    del x182, x183
+    t558 = x96 + c6*t554 - s6*t555
+    del x96
+    t559 = x97 + c6*t555 + s6*t554
+    del t554, t555, x97
+    t560 = t556 + x98
+    del t556, x98
+    t561 = t557 + x99
+    del t557, x99
+    t562 = x100 + c5*t560
+    del x100
+    t563 = -x101 - s5*t560
+    del t560, x101
+    t564 = x103 + c5*t558
+    del x103
+    t565 = t559 + x176
+    del x176
+    t566 = x106 - s5*t558
+    del t558, x106
+    t567 = t562 + x107
+    del t562, x107
+    t568 = t561 + x108
+    del t561, x108
+    t569 = t563 + x109
+    del t563, x109
     t570 = c4*t567 - s4*t568
     t571 = c4*t568 + s4*t567
+    del t567, t568
     t572 = c4*t564 - s4*t565
     t573 = c4*t565 + s4*t564
-    t574 = t569 + x111
+    del t564, t565
+    t574 = t569 + x110
+    del t569, x110
     t575 = t573 + q3*t570
+    del t570, t573
     t576 = -t572 + q3*t571
+    del t572
     t577 = c2*t571 + s2*t574
+    del t571
     t578 = -0.154*t577 + c2*t566 - s2*t575
-    t579 = t578 - t111
-    t580 = t576 - t109
-    t581 = t574 - t107
-    t582 = t566 + x167
-    t583 = t559 + x105
-    t584 = 0.0143764 + x114
-    t585 = s6 - x15
-    t586 = c6 + x16
+    del t575, t577
+    t579 = t578 - t109
+    del t109, t578
+    t580 = t576 - t107
+    del t107, t576
+    t581 = t574 - t105
+    del t105, t574
+    t582 = t566 + x168
+    del t566, x168
+    t583 = t559 + x104
+    del t559, x104
+    t584 = 0.0143764 + x113
+    del x113
+    t585 = s6 - x114
+    del x114
+    t586 = c6 + x115
+    del x115
     t587 = -c5*c6
     t588 = c5*s6
-    x183 = 0.0394716*c5
-    t589 = 0.0394716*t588 + t585*x183
-    t590 = -0.0394716*t587 + t586*x183
+    x184 = 0.0394716*c5
+    t589 = 0.0394716*t588 + t585*x184
+    t590 = -0.0394716*t587 + t586*x184
+    del x184
     t591 = -0.0394716*t585*t585 - 0.0394716*t586*t586
-    t592 = 0.013*t587 - t586*x117
-    t593 = 0.013*t588 + t585*x117
+    t592 = 0.013*t587 - t586*x118
+    del t586, t587
+    t593 = 0.013*t588 + t585*x118
+    del t585, t588, x118
     t594 = t592 - 0.020130516*t590
+    del t592
     t595 = t593 + 0.020130516*t589
-    x184 = 0.51*t590
-    x185 = 0.51*t589
-    t596 = c6*x185 - s6*x184
-    t597 = c6*x184 + s6*x185
+    del t593
+    x185 = 0.51*t590
+    del t590
+    x186 = 0.51*t589
+    del t589
+    t596 = c6*x186 - s6*x185
+    t597 = c6*x185 + s6*x186
+    del x185, x186
     t598 = -0.0058604179049696*c5 + c6*t594 - s6*t595
-    t599 = x120 + c6*t595 + s6*t594
-    t600 = t596 + x121
+    t599 = x121 + c6*t595 + s6*t594
+    del t594, t595
+    t600 = t596 + x122
+    del t596
     t601 = -0.51*t591 + 0.63*t584
+    del t584, t591
     t602 = t597 + 0.018114264*c5
+    del t597
     t603 = c5*t600 - s5*t601
     t604 = -c5*t601 - s5*t600
-    t605 = 0.00536544 - 0.0007*x113 + c5*t598
-    t606 = -0.0007*x112 - s5*t598
+    del t600, t601
+    t605 = 0.00536544 - 0.0007*x112 + c5*t598
+    del x112
+    t606 = -0.0007*x111 - s5*t598
+    del t598, x111
     t607 = 0.05832 + t602
+    del t602
     t608 = c4*t603 - s4*t607
     t609 = c4*t607 + s4*t603
+    del t603, t607
     t610 = c4*t605 - s4*t599
     t611 = c4*t599 + s4*t605
+    del t605
     t612 = t611 + q3*t608
+    del t608, t611
     t613 = -t610 + q3*t609
+    del t610
     t614 = c2*t609 + s2*t604
+    del t609
     t615 = -0.154*t614 + c2*t606 - s2*t612
+    del t612, t614
     t616 = t615 - t140 - t150
+    del t615
     t617 = t613 - t138 - t148
+    del t613
     t618 = t604 - t129 - t144
+    del t144, t604
     t619 = t606 - t131
+    del t606
     t620 = t599 - t125
+    del t599
     t621 = 1.0 + c5
-    t622 = -x115 + t621*x115
-    t623 = -x116 + t621*x116
-    x186 = 0.0127*t621
-    t624 = 0.013*t12 - t12*x186
-    t625 = -0.013*t11 + t11*x186
+    t622 = -x116 + t621*x116
+    del x116
+    t623 = -x117 + t621*x117
+    del x117
+    x187 = 0.0127*t621
+    del t621
+    t624 = 0.013*t114 - t114*x187
+    del t114
+    t625 = -0.013*t113 + t113*x187
+    del t113, x187
     t626 = t624 - 0.020130516*t623
+    del t624
     t627 = t625 + 0.020130516*t622
-    x187 = 0.51*t623
-    x188 = 0.51*t622
-    t628 = c6*x188 - s6*x187
-    t629 = c6*x187 + s6*x188
+    del t625
+    x188 = 0.51*t623
+    del t623
+    x189 = 0.51*t622
+    del t622
+    t628 = c6*x189 - s6*x188
+    t629 = c6*x188 + s6*x189
+    del x188, x189
     t630 = c6*t626 - s6*t627
-    t631 = x120 + c6*t627 + s6*t626
-    t632 = t628 + x121
-    t633 = x122 + c5*t632
-    t634 = -x123 - s5*t632
+    t631 = x121 + c6*t627 + s6*t626
+    del c6, s6, t626, t627, x121
+    t632 = t628 + x122
+    del t628, x122
+    t633 = x123 + c5*t632
+    del x123
+    t634 = -x124 - s5*t632
+    del t632, x124
     t635 = 0.00536544 + c5*t630
     t636 = -s5*t630
+    del t630
     t637 = 0.05832 + t629
+    del t629
     t638 = c4*t633 - s4*t637
     t639 = c4*t637 + s4*t633
+    del t633, t637
     t640 = c4*t635 - s4*t631
     t641 = c4*t631 + s4*t635
+    del t635
     t642 = t641 + q3*t638
+    del t638, t641
     t643 = -t640 + q3*t639
+    del q3, t640
     t644 = c2*t639 + s2*t634
+    del t639
     t645 = -0.154*t644 + c2*t636 - s2*t642
+    del t642, t644
     t646 = t645 - t140
+    del t140, t645
     t647 = t643 - t138
+    del t138, t643
     t648 = t634 - t129
+    del t129, t634
     t649 = t636 - t131
+    del t131, t636
     t650 = t631 - t125
-    t651 = 0.0003*x124 + 0.0003*x125
+    del t125, t631
+    t651 = 0.0003*x125 + 0.0003*x126
+    del x125, x126
     t652 = c5*t651
+    del c5
     t653 = -s5*t651
+    del t651
     t654 = c4*t652
+    del c4
     t655 = s4*t652
-    t656 = t655 + x126
-    t657 = x127 - t654
-    t658 = -x128 + c2*t653 - s2*t656
+    del s4, t652
+    t656 = t655 + x127
+    del t655, x127
+    t657 = x128 - t654
+    del t654, x128
+    t658 = -x129 + c2*t653 - s2*t656
+    del c2, s2, t656, x129
     t659 = t658 - t150
+    del t150, t658
     t660 = t657 - t148
+    del t148, t657
     B = np.empty(shape + (6, 15))
     B[..., 0, 0] = t218
     B[..., 0, 1] = t266
@@ -2304,11 +3243,11 @@ def coriolis_coefficients(q, params=None):
     B[..., 5, 0] = -0.0003*t169
     B[..., 5, 1] = 0.0
     B[..., 5, 2] = -0.0003*t279
-    B[..., 5, 3] = 0.0003*t2
+    B[..., 5, 3] = 0.0003*t15
     B[..., 5, 4] = 0.0
     B[..., 5, 5] = 0.0
     B[..., 5, 6] = -0.0003*t459
-    B[..., 5, 7] = 0.0003*t7
+    B[..., 5, 7] = 0.0003*t66
     B[..., 5, 8] = 0.0
     B[..., 5, 9] = 0.0
     B[..., 5, 10] = 0.0
@@ -2333,216 +3272,330 @@ def centrifugal_coefficients(q, params=None):
     q6 = q[..., 5]
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
+    del q4
     c5 = np.cos(q5)
     s5 = np.sin(q5)
+    del q5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
-    t0 = -s2*s4
-    t1 = -c4*s2
-    t2 = c5*t0 - c2*s5
-    t3 = -c2*c5 - s5*t0
-    t4 = c6*t2 + s6*t1
-    t5 = c6*t1 - s6*t2
-    t6 = -0.1637538 + q3
-    t7 = -c4*c5
-    t8 = c4*s5
-    t9 = c6*t7 + s4*s6
-    t10 = c6*s4 - s6*t7
-    t11 = -c6*s5
-    t12 = s5*s6
+    del q6
     x0 = c2*s2
-    t13 = -0.008*x0
-    t14 = -q3*x0
+    t0 = -0.008*x0
+    t1 = -q3*x0
     x1 = s2*s2
-    t15 = -q3*x1
-    t16 = t14 + 0.1637538*x0
-    t17 = t15 + 0.1637538*x1
-    t18 = 2.504*x0
-    t19 = 0.154*c4 + s4*t14
-    t20 = -0.154*s4 + c4*t14
-    x2 = c2*t0
-    x3 = t0*t1
-    t21 = t19 - 0.054*x3 - 0.092*x2
-    x4 = t0*t0
-    x5 = -0.092*t1 + 0.054*c2
-    t22 = t20 + 0.054*x4 + c2*x5
-    t23 = t15 + 0.092*x4 - t1*x5
-    t24 = 0.001*x2
-    t25 = -0.001*x3
-    t26 = c5*t19 - s5*t15
-    t27 = -c5*t15 - s5*t19
-    x6 = 0.0143764*t3
-    t28 = t26 - t2*x6
-    t29 = t27 + 0.0143764*t1*t1 + 0.0143764*t2*t2
-    t30 = t20 - t1*x6
-    x7 = 0.0026*t3
-    t31 = t1*x7
-    t32 = -t2*x7
-    t33 = c6*t26 + s6*t20
-    t34 = c6*t20 - s6*t26
-    x8 = 0.0394716*t3
-    t35 = t33 - t4*x8
-    t36 = t34 - t5*x8
-    t37 = -t27 - 0.0394716*t4*t4 - 0.0394716*t5*t5
-    x9 = 0.0127*t3
-    t38 = t5*x9
-    t39 = -t4*x9
-    t40 = t38 - 0.020130516*t36
-    t41 = t39 + 0.020130516*t35
-    x10 = 0.51*t36
-    x11 = 0.51*t35
-    t42 = c6*x11 - s6*x10
-    t43 = c6*x10 + s6*x11
-    t44 = t31 - 0.009057132*t30 + c6*t40 - s6*t41
-    t45 = t32 + 0.009057132*t28 + c6*t41 + s6*t40
-    t46 = t42 + 0.63*t28
-    t47 = -0.51*t37 + 0.63*t29
-    t48 = t43 + 0.63*t30
-    t49 = c5*t46 - s5*t47
-    t50 = -c5*t47 - s5*t46
-    t51 = -0.05832*t23 + 0.09936*t22 + c5*t44
-    t52 = t24 + t45 - 0.09936*t21
-    t53 = t25 + 0.05832*t21 - s5*t44
-    t54 = t49 + 1.08*t21
-    t55 = t48 + 1.08*t22
-    t56 = t50 + 1.08*t23
-    t57 = c4*t54 - s4*t55
-    t58 = c4*t55 + s4*t54
-    t59 = t18 + 0.69595365*t16 + c4*t51 - s4*t52
-    t60 = -0.1071768621 + c4*t52 + s4*t51
-    t61 = 0.6545 + t57
-    t62 = t58 + 4.25*t16
-    t63 = t56 + 4.25*t17
-    t64 = t60 + q3*t61
-    t65 = t13 - t59 + q3*t62
-    t66 = c2*t62 + s2*t63
-    t67 = -0.154*t66 + c2*t53 - s2*t64
+    t2 = -q3*x1
+    t3 = t1 + 0.1637538*x0
+    t4 = t2 + 0.1637538*x1
+    del x1
+    t5 = 2.504*x0
+    del x0
+    t6 = -s2*s4
+    t7 = -c4*s2
+    t8 = 0.154*c4 + s4*t1
+    t9 = -0.154*s4 + c4*t1
+    del t1
+    x2 = c2*t6
+    x3 = t6*t7
+    t10 = t8 - 0.054*x3 - 0.092*x2
+    x4 = t6*t6
+    x5 = -0.092*t7 + 0.054*c2
+    t11 = t9 + 0.054*x4 + c2*x5
+    t12 = t2 + 0.092*x4 - t7*x5
+    del x4, x5
+    t13 = 0.001*x2
+    del x2
+    t14 = -0.001*x3
+    del x3
+    t15 = c5*t6 - c2*s5
+    t16 = -c2*c5 - s5*t6
+    del t6
+    t17 = c5*t8 - s5*t2
+    t18 = -c5*t2 - s5*t8
+    del t2, t8
+    x6 = 0.0143764*t16
+    t19 = t17 - t15*x6
+    t20 = t18 + 0.0143764*t15*t15 + 0.0143764*t7*t7
+    t21 = t9 - t7*x6
+    del x6
+    x7 = 0.0026*t16
+    t22 = t7*x7
+    t23 = -t15*x7
+    del x7
+    t24 = c6*t15 + s6*t7
+    t25 = c6*t7 - s6*t15
+    del t15, t7
+    t26 = c6*t17 + s6*t9
+    t27 = c6*t9 - s6*t17
+    del t17, t9
+    x8 = 0.0394716*t16
+    t28 = t26 - t24*x8
+    del t26
+    t29 = t27 - t25*x8
+    del t27, x8
+    t30 = -t18 - 0.0394716*t24*t24 - 0.0394716*t25*t25
+    del t18
+    x9 = 0.0127*t16
+    del t16
+    t31 = t25*x9
+    del t25
+    t32 = -t24*x9
+    del t24, x9
+    t33 = t31 - 0.020130516*t29
+    del t31
+    t34 = t32 + 0.020130516*t28
+    del t32
+    x10 = 0.51*t29
+    del t29
+    x11 = 0.51*t28
+    del t28
+    t35 = c6*x11 - s6*x10
+    t36 = c6*x10 + s6*x11
+    del x10, x11
+    t37 = t22 - 0.009057132*t21 + c6*t33 - s6*t34
+    del t22
+    t38 = t23 + 0.009057132*t19 + c6*t34 + s6*t33
+    del t23, t33, t34
+    t39 = t35 + 0.63*t19
+    del t19, t35
+    t40 = -0.51*t30 + 0.63*t20
+    del t20, t30
+    t41 = t36 + 0.63*t21
+    del t21, t36
+    t42 = c5*t39 - s5*t40
+    t43 = -c5*t40 - s5*t39
+    del t39, t40
+    t44 = -0.05832*t12 + 0.09936*t11 + c5*t37
+    t45 = t13 + t38 - 0.09936*t10
+    del t13
+    t46 = t14 + 0.05832*t10 - s5*t37
+    del t14, t37
+    t47 = t42 + 1.08*t10
+    del t10, t42
+    t48 = t41 + 1.08*t11
+    del t11, t41
+    t49 = t43 + 1.08*t12
+    del t12, t43
+    t50 = c4*t47 - s4*t48
+    t51 = c4*t48 + s4*t47
+    del t47, t48
+    t52 = t5 + 0.69595365*t3 + c4*t44 - s4*t45
+    del t5
+    t53 = -0.1071768621 + c4*t45 + s4*t44
+    del t44, t45
+    t54 = 0.6545 + t50
+    del t50
+    t55 = t51 + 4.25*t3
+    del t3, t51
+    t56 = t49 + 4.25*t4
+    del t4, t49
+    t57 = t53 + q3*t54
+    del t53, t54
+    t58 = t0 - t52 + q3*t55
+    del t0, t52
+    t59 = c2*t55 + s2*t56
+    del t55
+    t60 = -0.154*t59 + c2*t46 - s2*t57
+    del t57, t59
+    t61 = 0.1637538 - q3
     x12 = c4*s4
-    t68 = 0.054*x12
+    t62 = 0.054*x12
     x13 = c4*c4
-    t69 = 0.054*x13
+    t63 = 0.054*x13
     x14 = s4*s4
-    t70 = -q3 + 0.092*x13 + 0.092*x14
-    t71 = 0.001*x12
-    t72 = q3*s5
-    t73 = c5*q3
-    x15 = 0.0143764*t8
-    t74 = t72 - t7*x15
-    t75 = t73 + 0.0143764*x14 + 0.0143764*t7*t7
-    t76 = -s4*x15
-    x16 = 0.0026*t8
-    t77 = s4*x16
-    t78 = -t7*x16
-    t79 = c6*t72
-    t80 = -s6*t72
-    x17 = 0.0394716*t8
-    t81 = t79 - t9*x17
-    t82 = t80 - t10*x17
-    t83 = -t73 - 0.0394716*t10*t10 - 0.0394716*t9*t9
-    x18 = 0.0127*t8
-    t84 = t10*x18
-    t85 = -t9*x18
-    t86 = t84 - 0.020130516*t82
-    t87 = t85 + 0.020130516*t81
-    x19 = 0.51*t82
-    x20 = 0.51*t81
-    t88 = c6*x20 - s6*x19
-    t89 = c6*x19 + s6*x20
-    t90 = t77 - 0.009057132*t76 + c6*t86 - s6*t87
-    t91 = t78 + 0.009057132*t74 + c6*t87 + s6*t86
-    t92 = t88 + 0.63*t74
-    t93 = -0.51*t83 + 0.63*t75
-    t94 = t89 + 0.63*t76
-    t95 = c5*t92 - s5*t93
-    t96 = -c5*t93 - s5*t92
-    t97 = -0.05832*t70 + 0.09936*t69 + c5*t90
-    t98 = t91 - 0.09936*t68
-    t99 = t71 + 0.05832*t68 - s5*t90
-    t100 = t95 + 1.08*t68
-    t101 = t94 + 1.08*t69
-    t102 = t96 + 1.08*t70
-    t103 = c4*t100 - s4*t101
-    t104 = c4*t101 + s4*t100
-    t105 = c4*t97 - s4*t98
-    t106 = c4*t98 + s4*t97
-    t107 = t102 - 4.25*t6
-    t108 = t106 + q3*t103
-    t109 = -t105 + q3*t104
-    t110 = c2*t104 + s2*t107
-    t111 = -0.154*t110 + c2*t99 - s2*t108
+    t64 = -q3 + 0.092*x13 + 0.092*x14
+    del x13
+    t65 = 0.001*x12
+    del x12
+    t66 = -c4*c5
+    t67 = c4*s5
+    t68 = q3*s5
+    t69 = c5*q3
+    x15 = 0.0143764*t67
+    t70 = t68 - t66*x15
+    t71 = t69 + 0.0143764*x14 + 0.0143764*t66*t66
+    del x14
+    t72 = -s4*x15
+    del x15
+    x16 = 0.0026*t67
+    t73 = s4*x16
+    t74 = -t66*x16
+    del x16
+    t75 = c6*t66 + s4*s6
+    t76 = c6*s4 - s6*t66
+    del t66
+    t77 = c6*t68
+    t78 = -s6*t68
+    del t68
+    x17 = 0.0394716*t67
+    t79 = t77 - t75*x17
+    del t77
+    t80 = t78 - t76*x17
+    del t78, x17
+    t81 = -t69 - 0.0394716*t75*t75 - 0.0394716*t76*t76
+    del t69
+    x18 = 0.0127*t67
+    del t67
+    t82 = t76*x18
+    del t76
+    t83 = -t75*x18
+    del t75, x18
+    t84 = t82 - 0.020130516*t80
+    del t82
+    t85 = t83 + 0.020130516*t79
+    del t83
+    x19 = 0.51*t80
+    del t80
+    x20 = 0.51*t79
+    del t79
+    t86 = c6*x20 - s6*x19
+    t87 = c6*x19 + s6*x20
+    del x19, x20
+    t88 = t73 - 0.009057132*t72 + c6*t84 - s6*t85
+    del t73
+    t89 = t74 + 0.009057132*t70 + c6*t85 + s6*t84
+    del t74, t84, t85
+    t90 = t86 + 0.63*t70
+    del t70, t86
+    t91 = -0.51*t81 + 0.63*t71
+    del t71, t81
+    t92 = t87 + 0.63*t72
+    del t72, t87
+    t93 = c5*t90 - s5*t91
+    t94 = -c5*t91 - s5*t90
+    del t90, t91
+    t95 = -0.05832*t64 + 0.09936*t63 + c5*t88
+    t96 = t89 - 0.09936*t62
+    t97 = t65 + 0.05832*t62 - s5*t88
+    del t65, t88
+    t98 = t93 + 1.08*t62
+    del t62, t93
+    t99 = t92 + 1.08*t63
+    del t63, t92
+    t100 = t94 + 1.08*t64
+    del t64, t94
+    t101 = c4*t98 - s4*t99
+    t102 = c4*t99 + s4*t98
+    del t98, t99
+    t103 = c4*t95 - s4*t96
+    t104 = c4*t96 + s4*t95
+    del t95, t96
+    t105 = t100 + 4.25*t61
+    del t100, t61
+    t106 = t104 + q3*t101
+    del t101, t104
+    t107 = -t103 + q3*t102
+    del t103
+    t108 = c2*t102 + s2*t105
+    del t102
+    t109 = -0.154*t108 + c2*t97 - s2*t106
+    del t106, t108
     x21 = c5*s5
-    t112 = -0.0143764*x21
-    t113 = 0.0143764*s5*s5
-    t114 = -0.0026*x21
+    t110 = -0.0143764*x21
+    t111 = 0.0143764*s5*s5
+    t112 = -0.0026*x21
+    del x21
+    t113 = -c6*s5
+    t114 = s5*s6
     x22 = 0.0394716*c5
-    t115 = t11*x22
-    t116 = t12*x22
-    t117 = -0.0394716*t11*t11 - 0.0394716*t12*t12
+    t115 = t113*x22
+    t116 = t114*x22
+    del x22
+    t117 = -0.0394716*t113*t113 - 0.0394716*t114*t114
     x23 = 0.0127*c5
-    t118 = -t12*x23
-    t119 = t11*x23
+    t118 = -t114*x23
+    del t114
+    t119 = t113*x23
+    del t113, x23
     t120 = t118 - 0.020130516*t116
+    del t118
     t121 = t119 + 0.020130516*t115
+    del t119
     x24 = 0.51*t116
+    del t116
     x25 = 0.51*t115
+    del t115
     t122 = c6*x25 - s6*x24
     t123 = c6*x24 + s6*x25
+    del x24, x25
     t124 = c6*t120 - s6*t121
-    t125 = t114 + 0.009057132*t112 + c6*t121 + s6*t120
-    t126 = t122 + 0.63*t112
-    t127 = -0.51*t117 + 0.63*t113
+    t125 = t112 + 0.009057132*t110 + c6*t121 + s6*t120
+    del t112, t120, t121
+    t126 = t122 + 0.63*t110
+    del t110, t122
+    t127 = -0.51*t117 + 0.63*t111
+    del t111, t117
     t128 = c5*t126 - s5*t127
     t129 = -c5*t127 - s5*t126
+    del t126, t127
     t130 = 0.00536544 + c5*t124
     t131 = -s5*t124
+    del t124
     t132 = 0.05832 + t123
+    del t123
     t133 = c4*t128 - s4*t132
     t134 = c4*t132 + s4*t128
+    del t128, t132
     t135 = c4*t130 - s4*t125
     t136 = c4*t125 + s4*t130
+    del t130
     t137 = t136 + q3*t133
+    del t133, t136
     t138 = -t135 + q3*t134
+    del t135
     t139 = c2*t134 + s2*t129
+    del t134
     t140 = -0.154*t139 + c2*t131 - s2*t137
+    del t137, t139
     t141 = -0.0394716*c6*c6 - 0.0394716*s6*s6
+    del c6, s6
     t142 = 0.009057132 - 0.51*t141
+    del t141
     t143 = -s5*t142
+    del s5
     t144 = -c5*t142
+    del c5, t142
     t145 = c4*t143
+    del c4
     t146 = s4*t143
+    del s4, t143
     t147 = q3*t145
+    del t145
     t148 = q3*t146
+    del q3
     t149 = c2*t146 + s2*t144
+    del c2, t146
     t150 = -0.154*t149 - s2*t147
+    del s2, t147, t149
     C = np.empty(shape + (6, 6))
-    C[..., 0, 0] = t67
-    C[..., 0, 1] = t111
+    C[..., 0, 0] = t60
+    C[..., 0, 1] = t109
     C[..., 0, 2] = 0.0
     C[..., 0, 3] = t140
     C[..., 0, 4] = t150
     C[..., 0, 5] = 0.0
-    C[..., 1, 0] = t65
-    C[..., 1, 1] = t109
+    C[..., 1, 0] = t58
+    C[..., 1, 1] = t107
     C[..., 1, 2] = 0.0
     C[..., 1, 3] = t138
     C[..., 1, 4] = t148
     C[..., 1, 5] = 0.0
-    C[..., 2, 0] = t63
-    C[..., 2, 1] = t107
+    C[..., 2, 0] = t56
+    C[..., 2, 1] = t105
     C[..., 2, 2] = 0.0
     C[..., 2, 3] = t129
     C[..., 2, 4] = t144
     C[..., 2, 5] = 0.0
-    C[..., 3, 0] = t53
-    C[..., 3, 1] = t99
+    C[..., 3, 0] = t46
+    C[..., 3, 1] = t97
     C[..., 3, 2] = 0.0
     C[..., 3, 3] = t131
     C[..., 3, 4] = 0.0
     C[..., 3, 5] = 0.0
-    C[..., 4, 0] = t45
-    C[..., 4, 1] = t91
+    C[..., 4, 0] = t38
+    C[..., 4, 1] = t89
     C[..., 4, 2] = 0.0
     C[..., 4, 3] = t125
     C[..., 4, 4] = 0.0
@@ -2577,909 +3630,1455 @@ def coriolis_matrix(q, qd, params=None):
     qd6 = qd[..., 5]
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
+    del q4
     c5 = np.cos(q5)
     s5 = np.sin(q5)
+    del q5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
-    x0 = s2*s4
-    t0 = -x0
-    x1 = c4*s2
-    t1 = -x1
-    x2 = c2*s5
-    t2 = -x2 + c5*t0
-    x3 = c2*c5
-    x4 = s5*t0
-    t3 = -x3 - x4
-    x5 = c6*t2
-    x6 = s6*t1
-    t4 = x5 + x6
-    x7 = c6*t1
-    x8 = -s6*t2
-    t5 = x7 + x8
-    t6 = -0.1637538 + q3
-    x9 = c4*c5
-    t7 = -x9
-    x10 = c4*s5
-    t8 = x10
-    x11 = c6*t7
-    x12 = s4*s6
-    t9 = x11 + x12
-    x13 = c6*s4
-    x14 = -s6*t7
-    t10 = x13 + x14
-    x15 = c6*s5
-    t11 = -x15
-    x16 = s5*s6
-    t12 = x16
-    x17 = c2*s2
-    t13 = -0.008*x17
-    t14 = -q3*x17
-    x18 = s2*s2
-    x19 = q3*x18
-    t15 = -x19
-    t16 = t14 + 0.1637538*x17
-    x20 = 0.1637538*x18
-    t17 = t15 + x20
-    t18 = 2.504*x17
-    x21 = s4*t14
-    t19 = x21 + 0.154*c4
-    x22 = c4*t14
-    t20 = x22 - 0.154*s4
-    x23 = -t19
-    x24 = 0.092*t0
-    x25 = 0.054*t1
-    x26 = t0*x25
-    x27 = x26 + c2*x24
-    t21 = -x23 - x27
-    x28 = t0*t0
-    x29 = 0.054*x28
-    x30 = 0.092*t1
-    x31 = 0.054*c2
-    x32 = x31 - x30
-    x33 = x29 + c2*x32
-    t22 = t20 + x33
-    x34 = t15 + 0.092*x28
-    t23 = x34 - t1*x32
-    x35 = 0.001*t0
-    t24 = c2*x35
-    t25 = -t1*x35
-    x36 = -s5*t15
-    t26 = x36 + c5*t19
-    x37 = c5*t15
-    t27 = -x37 - s5*t19
-    x38 = -t26
-    x39 = 0.0143764*t3
-    x40 = t2*x39
-    t28 = -x38 - x40
-    x41 = 0.0143764*t1*t1
-    x42 = 0.0143764*t2*t2
-    x43 = x41 + x42
-    t29 = t27 + x43
-    x44 = -t20
-    x45 = t1*x39
-    t30 = -x44 - x45
-    x46 = 0.0026*t3
-    t31 = t1*x46
-    t32 = -t2*x46
-    t33 = c6*t26 + s6*t20
-    t34 = c6*t20 - s6*t26
-    x47 = 0.0394716*t4
-    x48 = t3*x47
-    t35 = t33 - x48
-    x49 = -t34
-    x50 = 0.0394716*t5
-    x51 = t3*x50
-    t36 = -x49 - x51
-    x52 = 0.0394716*t4*t4 + 0.0394716*t5*t5
-    t37 = -t27 - x52
-    x53 = 0.0127*t3
-    t38 = t5*x53
-    t39 = -t4*x53
-    x54 = -t38
-    t40 = -x54 - 0.020130516*t36
-    t41 = t39 + 0.020130516*t35
-    x55 = 0.51*t36
-    x56 = 0.51*t35
-    t42 = c6*x56 - s6*x55
-    t43 = c6*x55 + s6*x56
-    x57 = t31 - 0.009057132*t30
-    t44 = x57 + c6*t40 - s6*t41
-    x58 = t32 + 0.009057132*t28
-    t45 = x58 + c6*t41 + s6*t40
-    x59 = 0.63*t28
-    t46 = t42 + x59
-    t47 = -0.51*t37 + 0.63*t29
-    x60 = 0.63*t30
-    t48 = t43 + x60
-    x61 = -s5*t47
-    t49 = x61 + c5*t46
-    x62 = c5*t47
-    t50 = -x62 - s5*t46
-    x63 = -0.05832*t23
-    x64 = x63 + 0.09936*t22
-    t51 = x64 + c5*t44
-    x65 = t24 - 0.09936*t21
-    t52 = t45 + x65
-    x66 = t25 + 0.05832*t21
-    t53 = x66 - s5*t44
-    x67 = 1.08*t21
-    t54 = t49 + x67
-    x68 = 1.08*t22
-    t55 = t48 + x68
-    x69 = 1.08*t23
-    t56 = t50 + x69
-    t57 = c4*t54 - s4*t55
-    t58 = c4*t55 + s4*t54
-    x70 = t18 + 0.69595365*t16
-    t59 = x70 + c4*t51 - s4*t52
-    t60 = -0.1071768621 + c4*t52 + s4*t51
-    t61 = 0.6545 + t57
-    x71 = 4.25*t16
-    t62 = t58 + x71
-    x72 = 4.25*t17
-    t63 = t56 + x72
-    t64 = t60 + q3*t61
-    t65 = t13 - t59 + q3*t62
-    t66 = c2*t62 + s2*t63
-    t67 = -0.154*t66 + c2*t53 - s2*t64
-    x73 = 0.054*s4
-    x74 = c4*x73
-    t68 = x74
-    x75 = c4*c4
-    x76 = 0.054*x75
-    t69 = x76
-    x77 = s4*s4
-    t70 = -q3 + 0.092*x75 + 0.092*x77
-    t71 = 0.001*c4*s4
-    x78 = q3*s5
-    t72 = x78
-    x79 = c5*q3
-    t73 = x79
-    x80 = 0.0143764*t8
-    x81 = t7*x80
-    t74 = t72 - x81
-    x82 = 0.0143764*x77
-    x83 = 0.0143764*t7*t7
-    x84 = x82 + x83
-    t75 = t73 + x84
-    x85 = -s4*x80
-    t76 = x85
-    x86 = 0.0026*t8
-    t77 = s4*x86
-    t78 = -t7*x86
-    t79 = c6*t72
-    t80 = -s6*t72
-    x87 = 0.0394716*t9
-    x88 = -t8*x87
-    t81 = t79 + x88
-    x89 = -t80
-    x90 = 0.0394716*t10
-    x91 = t8*x90
-    t82 = -x89 - x91
-    x92 = 0.0394716*t10*t10 + 0.0394716*t9*t9
-    t83 = -t73 - x92
-    x93 = 0.0127*t8
-    t84 = t10*x93
-    t85 = -t9*x93
-    x94 = -t84
-    t86 = -x94 - 0.020130516*t82
-    t87 = t85 + 0.020130516*t81
-    x95 = 0.51*t82
-    x96 = 0.51*t81
-    t88 = c6*x96 - s6*x95
-    t89 = c6*x95 + s6*x96
-    x97 = t77 - 0.009057132*t76
-    t90 = x97 + c6*t86 - s6*t87
-    x98 = t78 + 0.009057132*t74
-    t91 = x98 + c6*t87 + s6*t86
-    x99 = 0.63*t74
-    t92 = t88 + x99
-    t93 = -0.51*t83 + 0.63*t75
-    x100 = 0.63*t76
-    t94 = t89 + x100
-    x101 = -s5*t93
-    t95 = x101 + c5*t92
-    x102 = c5*t93
-    t96 = -x102 - s5*t92
-    x103 = -0.05832*t70
-    x104 = x103 + 0.09936*t69
-    t97 = x104 + c5*t90
-    x105 = -t91
-    x106 = 0.09936*t68
-    t98 = -x105 - x106
-    x107 = t71 + 0.05832*t68
-    t99 = x107 - s5*t90
-    x108 = 1.08*t68
-    t100 = t95 + x108
-    x109 = 1.08*t69
-    t101 = t94 + x109
-    x110 = 1.08*t70
-    t102 = t96 + x110
-    t103 = c4*t100 - s4*t101
-    t104 = c4*t101 + s4*t100
-    t105 = c4*t97 - s4*t98
-    t106 = c4*t98 + s4*t97
-    x111 = -4.25*t6
-    t107 = t102 + x111
-    t108 = t106 + q3*t103
-    t109 = -t105 + q3*t104
-    t110 = c2*t104 + s2*t107
-    t111 = -0.154*t110 + c2*t99 - s2*t108
-    x112 = c5*s5
-    t112 = -0.0143764*x112
-    x113 = s5*s5
-    x114 = 0.0143764*x113
-    t113 = x114
-    t114 = -0.0026*x112
-    x115 = 0.0394716*t11
-    t115 = c5*x115
-    x116 = 0.0394716*t12
-    t116 = c5*x116
-    t117 = -0.0394716*t11*t11 - 0.0394716*t12*t12
-    x117 = 0.0127*c5
-    t118 = -t12*x117
-    t119 = t11*x117
+    del q6
+    x0 = c2*s2
+    t0 = -0.008*x0
+    t1 = -q3*x0
+    x1 = s2*s2
+    x2 = q3*x1
+    t2 = -x2
+    t3 = t1 + 0.1637538*x0
+    x3 = 0.1637538*x1
+    del x1
+    t4 = t2 + x3
+    t5 = 2.504*x0
+    del x0
+    x4 = s2*s4
+    t6 = -x4
+    x5 = c4*s2
+    t7 = -x5
+    x6 = s4*t1
+    t8 = x6 + 0.154*c4
+    x7 = c4*t1
+    del t1
+    t9 = x7 - 0.154*s4
+    x8 = -t8
+    x9 = 0.092*t6
+    x10 = 0.054*t7
+    x11 = t6*x10
+    x12 = x11 + c2*x9
+    t10 = -x12 - x8
+    x13 = t6*t6
+    x14 = 0.054*x13
+    x15 = 0.092*t7
+    x16 = -x15
+    x17 = 0.054*c2
+    x18 = x16 + x17
+    x19 = x14 + c2*x18
+    t11 = t9 + x19
+    x20 = t2 + 0.092*x13
+    del x13
+    t12 = x20 - t7*x18
+    del x18
+    x21 = 0.001*t6
+    t13 = c2*x21
+    t14 = -t7*x21
+    x22 = c2*s5
+    t15 = -x22 + c5*t6
+    x23 = c2*c5
+    x24 = s5*t6
+    t16 = -x23 - x24
+    x25 = -s5*t2
+    t17 = x25 + c5*t8
+    x26 = c5*t2
+    del t2
+    t18 = -x26 - s5*t8
+    del t8
+    x27 = -t17
+    x28 = 0.0143764*t16
+    x29 = t15*x28
+    t19 = -x27 - x29
+    x30 = 0.0143764*t15*t15
+    x31 = 0.0143764*t7*t7
+    x32 = x30 + x31
+    t20 = t18 + x32
+    x33 = -t9
+    x34 = t7*x28
+    t21 = -x33 - x34
+    x35 = 0.0026*t16
+    t22 = t7*x35
+    t23 = -t15*x35
+    x36 = c6*t15
+    x37 = s6*t7
+    t24 = x36 + x37
+    x38 = c6*t7
+    x39 = -s6*t15
+    t25 = x38 + x39
+    t26 = c6*t17 + s6*t9
+    t27 = c6*t9 - s6*t17
+    del t17
+    x40 = 0.0394716*t24
+    x41 = t16*x40
+    t28 = t26 - x41
+    x42 = -t27
+    x43 = 0.0394716*t25
+    x44 = t16*x43
+    t29 = -x42 - x44
+    x45 = 0.0394716*t24*t24 + 0.0394716*t25*t25
+    t30 = -t18 - x45
+    x46 = 0.0127*t16
+    t31 = t25*x46
+    t32 = -t24*x46
+    x47 = -t31
+    del t31
+    t33 = -x47 - 0.020130516*t29
+    t34 = t32 + 0.020130516*t28
+    x48 = 0.51*t29
+    del t29
+    x49 = 0.51*t28
+    del t28
+    t35 = c6*x49 - s6*x48
+    t36 = c6*x48 + s6*x49
+    del x48, x49
+    x50 = t22 - 0.009057132*t21
+    t37 = x50 + c6*t33 - s6*t34
+    x51 = t23 + 0.009057132*t19
+    t38 = x51 + c6*t34 + s6*t33
+    del t33, t34
+    x52 = 0.63*t19
+    del t19
+    t39 = t35 + x52
+    del t35
+    t40 = -0.51*t30 + 0.63*t20
+    del t20, t30
+    x53 = 0.63*t21
+    del t21
+    t41 = t36 + x53
+    del t36
+    x54 = -s5*t40
+    t42 = x54 + c5*t39
+    x55 = c5*t40
+    del t40
+    t43 = -x55 - s5*t39
+    del t39
+    x56 = -0.05832*t12
+    x57 = x56 + 0.09936*t11
+    t44 = x57 + c5*t37
+    x58 = t13 - 0.09936*t10
+    t45 = t38 + x58
+    x59 = t14 + 0.05832*t10
+    t46 = x59 - s5*t37
+    del t37
+    x60 = 1.08*t10
+    del t10
+    t47 = t42 + x60
+    del t42
+    x61 = 1.08*t11
+    del t11
+    t48 = t41 + x61
+    del t41
+    x62 = 1.08*t12
+    del t12
+    t49 = t43 + x62
+    del t43
+    t50 = c4*t47 - s4*t48
+    t51 = c4*t48 + s4*t47
+    del t47, t48
+    x63 = t5 + 0.69595365*t3
+    del t5
+    t52 = x63 + c4*t44 - s4*t45
+    t53 = -0.1071768621 + c4*t45 + s4*t44
+    del t44, t45
+    t54 = 0.6545 + t50
+    del t50
+    x64 = 4.25*t3
+    del t3
+    t55 = t51 + x64
+    del t51
+    x65 = 4.25*t4
+    del t4
+    t56 = t49 + x65
+    del t49
+    t57 = t53 + q3*t54
+    del t53, t54
+    t58 = t0 - t52 + q3*t55
+    del t52
+    t59 = c2*t55 + s2*t56
+    del t55
+    t60 = -0.154*t59 + c2*t46 - s2*t57
+    del t57, t59
+    t61 = 0.1637538 - q3
+    x66 = 0.054*s4
+    x67 = c4*x66
+    t62 = x67
+    x68 = c4*c4
+    x69 = 0.054*x68
+    t63 = x69
+    x70 = s4*s4
+    t64 = -q3 + 0.092*x68 + 0.092*x70
+    t65 = 0.001*c4*s4
+    x71 = c4*c5
+    t66 = -x71
+    x72 = c4*s5
+    t67 = x72
+    x73 = q3*s5
+    t68 = x73
+    x74 = c5*q3
+    t69 = x74
+    x75 = 0.0143764*t67
+    x76 = t66*x75
+    t70 = t68 - x76
+    x77 = 0.0143764*x70
+    del x70
+    x78 = 0.0143764*t66*t66
+    x79 = x77 + x78
+    t71 = t69 + x79
+    x80 = -s4*x75
+    t72 = x80
+    x81 = 0.0026*t67
+    t73 = s4*x81
+    t74 = -t66*x81
+    x82 = c6*t66
+    x83 = s4*s6
+    t75 = x82 + x83
+    x84 = c6*s4
+    x85 = -s6*t66
+    t76 = x84 + x85
+    t77 = c6*t68
+    t78 = -s6*t68
+    x86 = 0.0394716*t75
+    x87 = t67*x86
+    t79 = t77 - x87
+    x88 = -t78
+    x89 = 0.0394716*t76
+    x90 = t67*x89
+    t80 = -x88 - x90
+    x91 = 0.0394716*t75*t75 + 0.0394716*t76*t76
+    t81 = -t69 - x91
+    x92 = 0.0127*t67
+    t82 = t76*x92
+    t83 = -t75*x92
+    x93 = -t82
+    del t82
+    t84 = -x93 - 0.020130516*t80
+    t85 = t83 + 0.020130516*t79
+    x94 = 0.51*t80
+    del t80
+    x95 = 0.51*t79
+    del t79
+    t86 = c6*x95 - s6*x94
+    t87 = c6*x94 + s6*x95
+    del x94, x95
+    x96 = t73 - 0.009057132*t72
+    t88 = x96 + c6*t84 - s6*t85
+    x97 = t74 + 0.009057132*t70
+    t89 = x97 + c6*t85 + s6*t84
+    del t84, t85
+    x98 = 0.63*t70
+    del t70
+    t90 = t86 + x98
+    del t86
+    t91 = -0.51*t81 + 0.63*t71
+    del t71, t81
+    x99 = 0.63*t72
+    del t72
+    t92 = t87 + x99
+    del t87
+    x100 = -s5*t91
+    t93 = x100 + c5*t90
+    x101 = c5*t91
+    del t91
+    t94 = -x101 - s5*t90
+    del t90
+    x102 = -0.05832*t64
+    x103 = x102 + 0.09936*t63
+    t95 = x103 + c5*t88
+    x104 = -t89
+    x105 = 0.09936*t62
+    t96 = -x104 - x105
+    x106 = t65 + 0.05832*t62
+    t97 = x106 - s5*t88
+    del t88
+    x107 = 1.08*t62
+    t98 = t93 + x107
+    del t93
+    x108 = 1.08*t63
+    del t63
+    t99 = t92 + x108
+    del t92
+    x109 = 1.08*t64
+    del t64
+    t100 = t94 + x109
+    del t94
+    t101 = c4*t98 - s4*t99
+    t102 = c4*t99 + s4*t98
+    del t98, t99
+    t103 = c4*t95 - s4*t96
+    t104 = c4*t96 + s4*t95
+    del t95, t96
+    x110 = 4.25*t61
+    del t61
+    t105 = t100 + x110
+    del t100
+    t106 = t104 + q3*t101
+    del t101, t104
+    t107 = -t103 + q3*t102
+    del t103
+    t108 = c2*t102 + s2*t105
+    del t102
+    t109 = -0.154*t108 + c2*t97 - s2*t106
+    del t106, t108
+    x111 = c5*s5
+    t110 = -0.0143764*x111
+    x112 = s5*s5
+    x113 = 0.0143764*x112
+    t111 = x113
+    t112 = -0.0026*x111
+    x114 = c6*s5
+    t113 = -x114
+    x115 = s5*s6
+    t114 = x115
+    x116 = 0.0394716*t113
+    t115 = c5*x116
+    x117 = 0.0394716*t114
+    t116 = c5*x117
+    t117 = -0.0394716*t113*t113 - 0.0394716*t114*t114
+    x118 = 0.0127*c5
+    t118 = -t114*x118
+    t119 = t113*x118
     t120 = t118 - 0.020130516*t116
+    del t118
     t121 = t119 + 0.020130516*t115
-    x118 = 0.51*t116
-    x119 = 0.51*t115
-    t122 = c6*x119 - s6*x118
-    t123 = c6*x118 + s6*x119
+    del t119
+    x119 = 0.51*t116
+    del t116
+    x120 = 0.51*t115
+    del t115
+    t122 = c6*x120 - s6*x119
+    t123 = c6*x119 + s6*x120
+    del x119, x120
     t124 = c6*t120 - s6*t121
-    x120 = t114 + 0.009057132*t112
-    t125 = x120 + c6*t121 + s6*t120
-    x121 = 0.63*t112
-    t126 = t122 + x121
-    t127 = -0.51*t117 + 0.63*t113
-    x122 = -s5*t127
-    t128 = x122 + c5*t126
-    x123 = c5*t127
-    t129 = -x123 - s5*t126
+    x121 = t112 + 0.009057132*t110
+    del t112
+    t125 = x121 + c6*t121 + s6*t120
+    del t120, t121
+    x122 = 0.63*t110
+    del t110
+    t126 = t122 + x122
+    del t122
+    t127 = -0.51*t117 + 0.63*t111
+    del t111, t117
+    x123 = -s5*t127
+    t128 = x123 + c5*t126
+    x124 = c5*t127
+    del t127
+    t129 = -x124 - s5*t126
+    del t126
     t130 = 0.00536544 + c5*t124
     t131 = -s5*t124
+    del t124
     t132 = 0.05832 + t123
+    del t123
     t133 = c4*t128 - s4*t132
     t134 = c4*t132 + s4*t128
+    del t128, t132
     t135 = c4*t130 - s4*t125
     t136 = c4*t125 + s4*t130
+    del t130
     t137 = t136 + q3*t133
+    del t133, t136
     t138 = -t135 + q3*t134
+    del t135
     t139 = c2*t134 + s2*t129
+    del t134
     t140 = -0.154*t139 + c2*t131 - s2*t137
-    x124 = c6*c6
-    x125 = s6*s6
-    t141 = -0.0394716*x124 - 0.0394716*x125
+    del t137, t139
+    x125 = c6*c6
+    x126 = s6*s6
+    t141 = -0.0394716*x125 - 0.0394716*x126
     t142 = 0.009057132 - 0.51*t141
+    del t141
     t143 = -s5*t142
     t144 = -c5*t142
+    del t142
     t145 = c4*t143
     t146 = s4*t143
-    x126 = q3*t145
-    t147 = x126
-    x127 = q3*t146
-    t148 = x127
+    del t143
+    x127 = q3*t145
+    del t145
+    t147 = x127
+    x128 = q3*t146
+    t148 = x128
     t149 = c2*t146 + s2*t144
-    x128 = 0.154*t149
-    t150 = -x128 - s2*t147
+    del t146
+    x129 = 0.154*t149
+    del t149
+    t150 = -x129 - s2*t147
+    del t147
     t151 = 0.154 - 2.0*c2*q3
-    t152 = -q3 - x19
+    t152 = -q3 - x2
+    del x2
     t153 = t151 + 0.3275076*c2
-    t154 = 0.1637538 + t152 + x20
-    t155 = -c4 - x0
-    t156 = s4 - x1
+    t154 = 0.1637538 + t152 + x3
+    del x3
+    t155 = -c4 - x4
+    del x4
+    t156 = s4 - x5
+    del x5
     t157 = -c2*s4
     t158 = -c2*c4
-    t159 = x21 + c4*t151
-    t160 = x22 - s4*t151
-    x129 = c2*t155
-    x130 = t155*t156
-    t161 = t159 - 0.054*s2 - 0.054*x130 - 0.092*t158 - 0.092*x129
-    x131 = t155*t155
-    x132 = x31 - 0.092*t156
-    t162 = t160 + 0.092*t157 + 0.054*x131 + c2*x132
-    t163 = t152 - 0.054*t157 + 0.092*x131 - t156*x132
-    t164 = 0.001*t158 + 0.001*x129
-    t165 = -0.001*s2 - 0.001*x130
-    t166 = -x2 + c5*t155
-    t167 = -x3 - s5*t155
+    t159 = x6 + c4*t151
+    t160 = x7 - s4*t151
+    del t151
+    x130 = c2*t155
+    x131 = t155*t156
+    t161 = t159 - 0.054*s2 - 0.054*x131 - 0.092*t158 - 0.092*x130
+    x132 = t155*t155
+    x133 = x17 - 0.092*t156
+    del x17
+    t162 = t160 + 0.092*t157 + 0.054*x132 + c2*x133
+    t163 = t152 - 0.054*t157 + 0.092*x132 - t156*x133
+    del x132, x133
+    t164 = 0.001*t158 + 0.001*x130
+    del x130
+    t165 = -0.001*s2 - 0.001*x131
+    del x131
+    t166 = -x22 + c5*t155
+    del x22
+    t167 = -x23 - s5*t155
+    del t155, x23
     t168 = c5*t157 + s2*s5
     t169 = c5*s2 - s5*t157
     t170 = c5*t159 - s5*t152
     t171 = -c5*t152 - s5*t159
-    x133 = 0.0143764*t167
-    t172 = t170 + 0.0143764*t158 - t166*x133
+    del t152, t159
+    x134 = 0.0143764*t167
+    t172 = t170 + 0.0143764*t158 - t166*x134
     t173 = t171 + 0.0143764*t156*t156 + 0.0143764*t166*t166
-    t174 = t160 - 0.0143764*t168 - t156*x133
-    x134 = 0.0026*t167
-    t175 = 0.003*t168 + t156*x134
-    t176 = 0.003*t158 - t166*x134
+    t174 = t160 - 0.0143764*t168 - t156*x134
+    del x134
+    x135 = 0.0026*t167
+    t175 = 0.003*t168 + t156*x135
+    t176 = 0.003*t158 - t166*x135
+    del x135
     t177 = c6*t166 + s6*t156
     t178 = c6*t156 - s6*t166
+    del t156, t166
     t179 = c6*t168 + s6*t158
     t180 = c6*t158 - s6*t168
+    del t158, t168
     t181 = c6*t170 + s6*t160
     t182 = c6*t160 - s6*t170
-    x135 = 0.0394716*t167
-    t183 = t181 + 0.0394716*t180 - t177*x135
-    t184 = t182 - 0.0394716*t179 - t178*x135
+    del t160, t170
+    x136 = 0.0394716*t167
+    t183 = t181 + 0.0394716*t180 - t177*x136
+    del t181
+    t184 = t182 - 0.0394716*t179 - t178*x136
+    del t182, x136
     t185 = -t171 - 0.0394716*t177*t177 - 0.0394716*t178*t178
-    x136 = 0.0127*t167
-    t186 = 0.013*t179 + t178*x136
-    t187 = 0.013*t180 - t177*x136
+    del t171
+    x137 = 0.0127*t167
+    del t167
+    t186 = 0.013*t179 + t178*x137
+    del t178, t179
+    t187 = 0.013*t180 - t177*x137
+    del t177, t180, x137
     t188 = t186 - 0.020130516*t184
+    del t186
     t189 = t187 + 0.020130516*t183
-    x137 = 0.51*t184
-    x138 = 0.51*t183
-    t190 = c6*x138 - s6*x137
-    t191 = c6*x137 + s6*x138
+    del t187
+    x138 = 0.51*t184
+    del t184
+    x139 = 0.51*t183
+    del t183
+    t190 = c6*x139 - s6*x138
+    t191 = c6*x138 + s6*x139
+    del x138, x139
     t192 = t175 - 0.009057132*t174 + c6*t188 - s6*t189
+    del t175
     t193 = t176 + 0.009057132*t172 + c6*t189 + s6*t188
+    del t176, t188, t189
     t194 = t190 + 0.63*t172
+    del t172, t190
     t195 = -0.51*t185 + 0.63*t173
+    del t173, t185
     t196 = t191 + 0.63*t174
+    del t174, t191
     t197 = c5*t194 - s5*t195
     t198 = -c5*t195 - s5*t194
-    x139 = 0.0007*t169
-    t199 = -0.05832*t163 + 0.002*t157 + 0.09936*t162 + c5*t192 - s5*x139
+    del t194, t195
+    x140 = 0.0007*t169
+    t199 = -0.05832*t163 + 0.002*t157 + 0.09936*t162 + c5*t192 - s5*x140
+    del t157
     t200 = t164 + t193 - 0.09936*t161
-    t201 = t165 + 0.05832*t161 - c5*x139 - s5*t192
+    del t164
+    t201 = t165 + 0.05832*t161 - c5*x140 - s5*t192
+    del t165, t192, x140
     t202 = t197 + 1.08*t161
+    del t161, t197
     t203 = t196 + 1.08*t162
+    del t162, t196
     t204 = t198 + 1.08*t163
+    del t163, t198
     t205 = c4*t202 - s4*t203
     t206 = c4*t203 + s4*t202
-    t207 = x70 + c4*t199 - s4*t200
+    del t202, t203
+    t207 = x63 + c4*t199 - s4*t200
     t208 = -0.69595365*t153 - 5.014*c2 + c4*t200 + s4*t199
-    x140 = -t201
-    t209 = -x140 - 0.006*s2
+    del t199, t200
+    x141 = -t201
+    del t201
+    t209 = -x141 - 0.006*s2
     t210 = t205 + 4.25*t153
-    t211 = t206 + x71
+    del t153, t205
+    t211 = t206 + x64
+    del t206
     t212 = t204 + 4.25*t154
+    del t154, t204
     t213 = t208 - 0.026*c2 + q3*t210
+    del t208, t210
     t214 = -t209 + 0.01*s2
-    t215 = t13 - t207 + q3*t211
+    del t209
+    t215 = t0 - t207 + q3*t211
+    del t207
     t216 = c2*t211 + s2*t212
+    del t211
     t217 = -0.154*t216 - c2*t214 - s2*t213
-    t218 = t217 - t111 - t67
-    t219 = t215 - t109 - t65
-    t220 = t212 - t107 - t63
-    t221 = -t53 - t99 - x140
-    t222 = t193 - t45 - t91
+    del t213, t214, t216
+    t218 = t217 - t109 - t60
+    del t217
+    t219 = t215 - t107 - t58
+    del t215
+    t220 = t212 - t105 - t56
+    del t212
+    t221 = -t46 - t97 - x141
+    del x141
+    t222 = t193 - t38 - t89
+    del t193
     t223 = 0.154 - 2.0*s2
-    t224 = x21 + c4*t223
-    t225 = x22 - s4*t223
-    t226 = t224 - x27
-    t227 = t225 + x33
-    t228 = x36 + c5*t224
-    t229 = -x37 - s5*t224
-    t230 = t228 - x40
-    t231 = t229 + x43
-    t232 = t225 - x45
+    t224 = x6 + c4*t223
+    del x6
+    t225 = x7 - s4*t223
+    del x7
+    t226 = t224 - x12
+    del x12
+    t227 = t225 + x19
+    del x19
+    t228 = x25 + c5*t224
+    del x25
+    t229 = -x26 - s5*t224
+    del t224, x26
+    t230 = t228 - x29
+    del x29
+    t231 = t229 + x32
+    del x32
+    t232 = t225 - x34
+    del x34
     t233 = c6*t228 + s6*t225
     t234 = c6*t225 - s6*t228
-    t235 = t233 - x48
-    t236 = t234 - x51
-    t237 = -t229 - x52
-    t238 = -x54 - 0.020130516*t236
-    t239 = t39 + 0.020130516*t235
-    x141 = 0.51*t236
-    x142 = 0.51*t235
-    t240 = c6*x142 - s6*x141
-    t241 = c6*x141 + s6*x142
-    t242 = t31 - 0.009057132*t232 + c6*t238 - s6*t239
-    t243 = t32 + 0.009057132*t230 + c6*t239 + s6*t238
+    del t225, t228
+    t235 = t233 - x41
+    del t233, x41
+    t236 = t234 - x44
+    del t234, x44
+    t237 = -t229 - x45
+    del t229, x45
+    t238 = -x47 - 0.020130516*t236
+    del x47
+    t239 = t32 + 0.020130516*t235
+    del t32
+    x142 = 0.51*t236
+    del t236
+    x143 = 0.51*t235
+    del t235
+    t240 = c6*x143 - s6*x142
+    t241 = c6*x142 + s6*x143
+    del x142, x143
+    t242 = t22 - 0.009057132*t232 + c6*t238 - s6*t239
+    del t22
+    t243 = t23 + 0.009057132*t230 + c6*t239 + s6*t238
+    del t23, t238, t239
     t244 = t240 + 0.63*t230
+    del t230, t240
     t245 = -0.51*t237 + 0.63*t231
+    del t231, t237
     t246 = t241 + 0.63*t232
+    del t232, t241
     t247 = c5*t244 - s5*t245
     t248 = -c5*t245 - s5*t244
-    t249 = x63 + 0.09936*t227 + c5*t242
-    t250 = t24 + t243 - 0.09936*t226
-    t251 = t25 + 0.05832*t226 - s5*t242
+    del t244, t245
+    t249 = x56 + 0.09936*t227 + c5*t242
+    del x56
+    t250 = t13 + t243 - 0.09936*t226
+    del t13
+    t251 = t14 + 0.05832*t226 - s5*t242
+    del t242
     t252 = t247 + 1.08*t226
+    del t226, t247
     t253 = t246 + 1.08*t227
-    t254 = t248 + x69
+    del t227, t246
+    t254 = t248 + x62
+    del t248
     t255 = c4*t252 - s4*t253
     t256 = c4*t253 + s4*t252
-    t257 = x70 + c4*t249 - s4*t250
+    del t252, t253
+    t257 = x63 + c4*t249 - s4*t250
     t258 = -0.69595365*t223 + c4*t250 + s4*t249
+    del t249, t250
     t259 = t255 + 4.25*t223
-    t260 = t256 + x71
-    t261 = t254 + x72
+    del t223, t255
+    t260 = t256 + x64
+    del t256
+    t261 = t254 + x65
+    del t254
     t262 = t258 + q3*t259
-    t263 = t13 - t257 + q3*t260
+    del t258, t259
+    t263 = t0 - t257 + q3*t260
+    del t257
     t264 = c2*t260 + s2*t261
+    del t260
     t265 = -0.154*t264 + c2*t251 - s2*t262
-    x143 = -t67
-    t266 = t265 + x143
-    x144 = -t65
-    t267 = t263 + x144
-    x145 = -t63
-    t268 = t261 + x145
-    x146 = -t53
-    t269 = t251 + x146
-    x147 = -t45
-    t270 = t243 + x147
+    del t262, t264
+    x144 = -t60
+    t266 = t265 + x144
+    del t265
+    x145 = -t58
+    t267 = t263 + x145
+    del t263
+    x146 = -t56
+    t268 = t261 + x146
+    del t261
+    x147 = -t46
+    t269 = t251 + x147
+    del t251
+    x148 = -t38
+    t270 = t243 + x148
+    del t243
     t271 = 1.0 + c2
-    t272 = -x23 - x26 + 0.092*t0 - t271*x24
-    x148 = -x30 + 0.054*t271
-    t273 = t20 + x29 + x30 + t271*x148
-    t274 = x34 - x25 - t1*x148
-    t275 = -x35 + t271*x35
-    t276 = c5*t0 - s5*t271
-    t277 = -x4 - c5*t271
-    t278 = c5*t1
-    t279 = -s5*t1
-    x149 = 0.0143764*t277
-    t280 = -x38 - 0.0143764*t0 - t276*x149
-    t281 = t27 + x41 + 0.0143764*t276*t276
-    t282 = -x44 - 0.0143764*t278 - t1*x149
-    x150 = 0.0026*t277
-    t283 = 0.003*t278 + t1*x150
-    t284 = -0.003*t0 - t276*x150
-    t285 = x6 + c6*t276
-    t286 = x7 - s6*t276
-    t287 = c6*t278 - s6*t0
-    t288 = -c6*t0 - s6*t278
-    x151 = 0.0394716*t277
-    t289 = t33 + 0.0394716*t288 - t285*x151
-    t290 = -x49 - 0.0394716*t287 - t286*x151
-    t291 = -t27 - 0.0394716*t285*t285 - 0.0394716*t286*t286
-    x152 = 0.0127*t277
-    t292 = 0.013*t287 + t286*x152
-    t293 = 0.013*t288 - t285*x152
+    t272 = -x11 - x8 + 0.092*t6 - t271*x9
+    del x11, x8, x9
+    x149 = x16 + 0.054*t271
+    del x16
+    t273 = t9 + x14 + x15 + t271*x149
+    del t9, x14, x15
+    t274 = x20 - x10 - t7*x149
+    del x10, x149, x20
+    t275 = -x21 + t271*x21
+    del x21
+    t276 = c5*t6 - s5*t271
+    t277 = -x24 - c5*t271
+    del t271, x24
+    t278 = c5*t7
+    t279 = -s5*t7
+    x150 = 0.0143764*t277
+    t280 = -x27 - 0.0143764*t6 - t276*x150
+    del x27
+    t281 = t18 + x31 + 0.0143764*t276*t276
+    del x31
+    t282 = -x33 - 0.0143764*t278 - t7*x150
+    del x150
+    x151 = 0.0026*t277
+    t283 = 0.003*t278 + t7*x151
+    t284 = -0.003*t6 - t276*x151
+    del x151
+    t285 = x37 + c6*t276
+    del x37
+    t286 = x38 - s6*t276
+    del t276, x38
+    t287 = c6*t278 - s6*t6
+    t288 = -c6*t6 - s6*t278
+    del t278, t6
+    x152 = 0.0394716*t277
+    t289 = t26 + 0.0394716*t288 - t285*x152
+    t290 = -x42 - 0.0394716*t287 - t286*x152
+    del x152
+    t291 = -t18 - 0.0394716*t285*t285 - 0.0394716*t286*t286
+    x153 = 0.0127*t277
+    del t277
+    t292 = 0.013*t287 + t286*x153
+    del t286, t287
+    t293 = 0.013*t288 - t285*x153
+    del t285, t288, x153
     t294 = t292 - 0.020130516*t290
+    del t292
     t295 = t293 + 0.020130516*t289
-    x153 = 0.51*t290
-    x154 = 0.51*t289
-    t296 = c6*x154 - s6*x153
-    t297 = c6*x153 + s6*x154
+    del t293
+    x154 = 0.51*t290
+    del t290
+    x155 = 0.51*t289
+    del t289
+    t296 = c6*x155 - s6*x154
+    t297 = c6*x154 + s6*x155
+    del x154, x155
     t298 = t283 - 0.009057132*t282 + c6*t294 - s6*t295
+    del t283
     t299 = t284 + 0.009057132*t280 + c6*t295 + s6*t294
+    del t284, t294, t295
     t300 = t296 + 0.63*t280
+    del t280, t296
     t301 = -0.51*t291 + 0.63*t281
+    del t281, t291
     t302 = t297 + 0.63*t282
+    del t282, t297
     t303 = c5*t300 - s5*t301
     t304 = -c5*t301 - s5*t300
-    x155 = 0.0007*t279
-    t305 = -0.05832*t274 + 0.002*t1 + 0.09936*t273 + c5*t298 - s5*x155
+    del t300, t301
+    x156 = 0.0007*t279
+    t305 = -0.05832*t274 + 0.002*t7 + 0.09936*t273 + c5*t298 - s5*x156
     t306 = t275 + t299 - 0.09936*t272
-    t307 = t25 + 0.05832*t272 - c5*x155 - s5*t298
+    del t275
+    t307 = t14 + 0.05832*t272 - c5*x156 - s5*t298
+    del t14, t298, x156
     t308 = t303 + 1.08*t272
+    del t272, t303
     t309 = t302 + 1.08*t273
+    del t273, t302
     t310 = t304 + 1.08*t274
+    del t274, t304
     t311 = c4*t308 - s4*t309
     t312 = c4*t309 + s4*t308
-    t313 = x70 + c4*t305 - s4*t306
+    del t308, t309
+    t313 = x63 + c4*t305 - s4*t306
     t314 = -0.1071768621 + c4*t306 + s4*t305
+    del t305, t306
     t315 = 0.6545 + t311
-    t316 = t312 + x71
-    t317 = t310 + x72
+    del t311
+    t316 = t312 + x64
+    del t312
+    t317 = t310 + x65
+    del t310
     t318 = t314 + q3*t315
-    t319 = t13 - t313 + q3*t316
+    del t314, t315
+    t319 = t0 - t313 + q3*t316
+    del t313
     t320 = c2*t316 + s2*t317
+    del t316
     t321 = -0.154*t320 + c2*t307 - s2*t318
-    t322 = t321 - t140 - t67
-    t323 = t319 - t138 - t65
-    t324 = t317 - t129 - t63
-    t325 = t307 - t131 - t53
-    t326 = t299 - t125 - t45
-    t327 = 1.0 + t1
-    t328 = t27 + x42 + 0.0143764*t327*t327
-    t329 = -x39 - x44 - t327*x39
-    t330 = 0.003*t3 + t327*x46
-    t331 = x5 + s6*t327
-    t332 = x8 + c6*t327
-    t333 = c6*t3
-    t334 = -s6*t3
-    x156 = 0.0394716*t3
-    t335 = t33 + 0.0394716*t334 - t331*x156
-    t336 = -x49 - 0.0394716*t333 - t332*x156
-    t337 = -t27 - 0.0394716*t331*t331 - 0.0394716*t332*t332
-    t338 = 0.013*t333 + t332*x53
-    t339 = 0.013*t334 - t331*x53
+    del t318, t320
+    t322 = t321 - t140 - t60
+    del t321
+    t323 = t319 - t138 - t58
+    del t319
+    t324 = t317 - t129 - t56
+    del t317
+    t325 = t307 - t131 - t46
+    del t307
+    t326 = t299 - t125 - t38
+    del t299
+    t327 = 1.0 + t7
+    del t7
+    t328 = t18 + x30 + 0.0143764*t327*t327
+    del x30
+    t329 = -x28 - x33 - t327*x28
+    del x28, x33
+    t330 = 0.003*t16 + t327*x35
+    del x35
+    t331 = x36 + s6*t327
+    del x36
+    t332 = x39 + c6*t327
+    del t327, x39
+    t333 = c6*t16
+    t334 = -s6*t16
+    x157 = 0.0394716*t16
+    t335 = t26 + 0.0394716*t334 - t331*x157
+    t336 = -x42 - 0.0394716*t333 - t332*x157
+    del x157, x42
+    t337 = -t18 - 0.0394716*t331*t331 - 0.0394716*t332*t332
+    del t18
+    t338 = 0.013*t333 + t332*x46
+    del t332, t333
+    t339 = 0.013*t334 - t331*x46
+    del t331, t334, x46
     t340 = t338 - 0.020130516*t336
+    del t338
     t341 = t339 + 0.020130516*t335
-    x157 = 0.51*t336
-    x158 = 0.51*t335
-    t342 = c6*x158 - s6*x157
-    t343 = c6*x157 + s6*x158
+    del t339
+    x158 = 0.51*t336
+    del t336
+    x159 = 0.51*t335
+    del t335
+    t342 = c6*x159 - s6*x158
+    t343 = c6*x158 + s6*x159
+    del x158, x159
     t344 = t330 - 0.009057132*t329 + c6*t340 - s6*t341
-    t345 = x58 + c6*t341 + s6*t340
-    t346 = t342 + x59
+    del t330
+    t345 = x51 + c6*t341 + s6*t340
+    del t340, t341
+    t346 = t342 + x52
+    del t342
     t347 = -0.51*t337 + 0.63*t328
+    del t328, t337
     t348 = t343 + 0.63*t329
+    del t329, t343
     t349 = c5*t346 - s5*t347
     t350 = -c5*t347 - s5*t346
-    x159 = 0.0007*t2
-    t351 = x64 + c5*t344 + s5*x159
-    t352 = t345 + x65
-    t353 = x66 + c5*x159 - s5*t344
-    t354 = t349 + x67
-    t355 = t348 + x68
-    t356 = t350 + x69
+    del t346, t347
+    x160 = 0.0007*t15
+    t351 = x57 + c5*t344 + s5*x160
+    t352 = t345 + x58
+    t353 = x59 + c5*x160 - s5*t344
+    del t344, x160
+    t354 = t349 + x60
+    del t349
+    t355 = t348 + x61
+    del t348
+    t356 = t350 + x62
+    del t350
     t357 = c4*t354 - s4*t355
     t358 = c4*t355 + s4*t354
-    t359 = x70 + c4*t351 - s4*t352
+    del t354, t355
+    t359 = x63 + c4*t351 - s4*t352
     t360 = -0.1071768621 + c4*t352 + s4*t351
+    del t351, t352
     t361 = 0.6545 + t357
-    t362 = t358 + x71
-    t363 = t356 + x72
+    del t357
+    t362 = t358 + x64
+    del t358
+    t363 = t356 + x65
+    del t356
     t364 = t360 + q3*t361
-    t365 = t13 - t359 + q3*t362
+    del t360, t361
+    t365 = t0 - t359 + q3*t362
+    del t359
     t366 = c2*t362 + s2*t363
+    del t362
     t367 = -0.154*t366 + c2*t353 - s2*t364
-    t368 = t367 - t150 - t67
-    t369 = t365 - t148 - t65
-    t370 = t363 - t144 - t63
-    t371 = t353 + x146
-    t372 = t345 + x147
-    t373 = 1.0 - t3
-    t374 = t33 - x47 + t373*x47
-    t375 = t34 - x50 + t373*x50
-    x160 = 0.0127*t373
-    t376 = 0.013*t5 - t5*x160
-    t377 = -0.013*t4 + t4*x160
+    del t364, t366
+    t368 = t367 - t150 - t60
+    del t367
+    t369 = t365 - t148 - t58
+    del t365
+    t370 = t363 - t144 - t56
+    del t363
+    t371 = t353 + x147
+    del t353
+    t372 = t345 + x148
+    del t345, x148
+    t373 = 1.0 - t16
+    del t16
+    t374 = t26 - x40 + t373*x40
+    del t26, x40
+    t375 = t27 - x43 + t373*x43
+    del t27, x43
+    x161 = 0.0127*t373
+    del t373
+    t376 = 0.013*t25 - t25*x161
+    del t25
+    t377 = -0.013*t24 + t24*x161
+    del t24, x161
     t378 = t376 - 0.020130516*t375
+    del t376
     t379 = t377 + 0.020130516*t374
-    x161 = 0.51*t375
-    x162 = 0.51*t374
-    t380 = c6*x162 - s6*x161
-    t381 = c6*x161 + s6*x162
-    t382 = x57 + c6*t378 - s6*t379
-    t383 = x58 + c6*t379 + s6*t378
-    t384 = t380 + x59
-    t385 = t381 + x60
-    t386 = x61 + c5*t384
-    t387 = -x62 - s5*t384
-    t388 = x64 + c5*t382
-    t389 = t383 + x65
-    t390 = x66 - s5*t382
-    t391 = t386 + x67
-    t392 = t385 + x68
-    t393 = t387 + x69
+    del t377
+    x162 = 0.51*t375
+    del t375
+    x163 = 0.51*t374
+    del t374
+    t380 = c6*x163 - s6*x162
+    t381 = c6*x162 + s6*x163
+    del x162, x163
+    t382 = x50 + c6*t378 - s6*t379
+    del x50
+    t383 = x51 + c6*t379 + s6*t378
+    del t378, t379, x51
+    t384 = t380 + x52
+    del t380, x52
+    t385 = t381 + x53
+    del t381, x53
+    t386 = x54 + c5*t384
+    del x54
+    t387 = -x55 - s5*t384
+    del t384, x55
+    t388 = x57 + c5*t382
+    del x57
+    t389 = t383 + x58
+    del x58
+    t390 = x59 - s5*t382
+    del t382, x59
+    t391 = t386 + x60
+    del t386, x60
+    t392 = t385 + x61
+    del t385, x61
+    t393 = t387 + x62
+    del t387, x62
     t394 = c4*t391 - s4*t392
     t395 = c4*t392 + s4*t391
-    t396 = x70 + c4*t388 - s4*t389
+    del t391, t392
+    t396 = x63 + c4*t388 - s4*t389
+    del x63
     t397 = -0.1071768621 + c4*t389 + s4*t388
+    del t388, t389
     t398 = 0.6545 + t394
-    t399 = t395 + x71
-    t400 = t393 + x72
+    del t394
+    t399 = t395 + x64
+    del t395, x64
+    t400 = t393 + x65
+    del t393, x65
     t401 = t397 + q3*t398
-    t402 = t13 - t396 + q3*t399
+    del t397, t398
+    t402 = t0 - t396 + q3*t399
+    del t0, t396
     t403 = c2*t399 + s2*t400
+    del t399
     t404 = -0.154*t403 + c2*t390 - s2*t401
-    t405 = t404 + x143
-    t406 = t402 + x144
-    t407 = t400 + x145
-    t408 = t390 + x146
-    t409 = t383 + x147
-    x163 = 2.0*s4
-    t410 = x163 + x74
-    x164 = 2.0*c4
-    t411 = x164 + x76
-    t412 = x78 + c5*x163
-    t413 = x79 - s5*x163
-    t414 = t412 - x81
-    t415 = t413 + x84
-    t416 = x164 + x85
-    t417 = c6*t412 + s6*x164
-    t418 = c6*x164 - s6*t412
-    t419 = t417 + x88
-    t420 = t418 - x91
-    t421 = -t413 - x92
-    t422 = -x94 - 0.020130516*t420
-    t423 = t85 + 0.020130516*t419
-    x165 = 0.51*t420
-    x166 = 0.51*t419
-    t424 = c6*x166 - s6*x165
-    t425 = c6*x165 + s6*x166
-    t426 = t77 - 0.009057132*t416 + c6*t422 - s6*t423
-    t427 = t78 + 0.009057132*t414 + c6*t423 + s6*t422
+    del t401, t403
+    t405 = t404 + x144
+    del t404, x144
+    t406 = t402 + x145
+    del t402, x145
+    t407 = t400 + x146
+    del t400, x146
+    t408 = t390 + x147
+    del t390, x147
+    t409 = t383 - t38
+    del t383
+    x164 = 2.0*s4
+    t410 = x164 + x67
+    del x67
+    x165 = 2.0*c4
+    t411 = x165 + x69
+    t412 = x73 + c5*x164
+    del x73
+    t413 = x74 - s5*x164
+    del x164, x74
+    t414 = t412 - x76
+    del x76
+    t415 = t413 + x79
+    del x79
+    t416 = x165 + x80
+    del x80
+    t417 = c6*t412 + s6*x165
+    t418 = c6*x165 - s6*t412
+    del t412, x165
+    t419 = t417 - x87
+    del t417, x87
+    t420 = t418 - x90
+    del t418, x90
+    t421 = -t413 - x91
+    del t413, x91
+    t422 = -x93 - 0.020130516*t420
+    del x93
+    t423 = t83 + 0.020130516*t419
+    del t83
+    x166 = 0.51*t420
+    del t420
+    x167 = 0.51*t419
+    del t419
+    t424 = c6*x167 - s6*x166
+    t425 = c6*x166 + s6*x167
+    del x166, x167
+    t426 = t73 - 0.009057132*t416 + c6*t422 - s6*t423
+    del t73
+    t427 = t74 + 0.009057132*t414 + c6*t423 + s6*t422
+    del t422, t423, t74
     t428 = t424 + 0.63*t414
+    del t414, t424
     t429 = -0.51*t421 + 0.63*t415
+    del t415, t421
     t430 = t425 + 0.63*t416
+    del t416, t425
     t431 = c5*t428 - s5*t429
     t432 = -c5*t429 - s5*t428
-    t433 = x103 + 0.09936*t411 + c5*t426
+    del t428, t429
+    t433 = x102 + 0.09936*t411 + c5*t426
+    del x102
     t434 = t427 - 0.09936*t410
-    t435 = t71 + 0.05832*t410 - s5*t426
+    t435 = t65 + 0.05832*t410 - s5*t426
+    del t426
     t436 = t431 + 1.08*t410
+    del t410, t431
     t437 = t430 + 1.08*t411
-    t438 = t432 + x110
+    del t411, t430
+    t438 = t432 + x109
+    del t432
     t439 = c4*t436 - s4*t437
     t440 = c4*t437 + s4*t436
+    del t436, t437
     t441 = 1.3919073 + c4*t433 - s4*t434
     t442 = c4*t434 + s4*t433
+    del t433, t434
     t443 = 8.5 + t440
-    t444 = t438 + x111
+    del t440
+    t444 = t438 + x110
+    del t438
     t445 = t442 + q3*t439
+    del t439, t442
     t446 = -t441 + q3*t443
+    del t441
     t447 = c2*t443 + s2*t444
+    del t443
     t448 = -0.154*t447 + c2*t435 - s2*t445
-    t449 = t448 - t111
-    t450 = t446 - t109
-    t451 = t444 - t107
-    x167 = -t99
-    t452 = t435 + x167
-    t453 = t427 + x105
-    t454 = 0.054 + x76
-    t455 = -q3 - x73 + 0.092*x75 - s4*(0.054 - 0.092*s4)
-    t456 = -s5 - x9
-    t457 = x10 - c5
+    del t445, t447
+    t449 = t448 - t109
+    del t448
+    t450 = t446 - t107
+    del t446
+    t451 = t444 - t105
+    del t444
+    x168 = -t97
+    t452 = t435 + x168
+    del t435
+    t453 = t427 + x104
+    del t427
+    t454 = 0.054 + x69
+    del x69
+    t455 = -q3 - x66 + 0.092*x68 - s4*(0.054 - 0.092*s4)
+    del x66, x68
+    t456 = -s5 - x71
+    del x71
+    t457 = x72 - c5
+    del x72
     t458 = c5*s4
     t459 = -s4*s5
-    x168 = 0.0143764*t457
-    t460 = t72 + 0.0143764*c4 - t456*x168
-    t461 = t73 + x82 + 0.0143764*t456*t456
-    t462 = -0.0143764*t458 - s4*x168
-    x169 = 0.0026*t457
-    t463 = 0.003*t458 + s4*x169
-    t464 = 0.003*c4 - t456*x169
-    t465 = x12 + c6*t456
-    t466 = x13 - s6*t456
+    x169 = 0.0143764*t457
+    t460 = t68 + 0.0143764*c4 - t456*x169
+    del t68
+    t461 = t69 + x77 + 0.0143764*t456*t456
+    del x77
+    t462 = -0.0143764*t458 - s4*x169
+    del x169
+    x170 = 0.0026*t457
+    t463 = 0.003*t458 + s4*x170
+    t464 = 0.003*c4 - t456*x170
+    del x170
+    t465 = x83 + c6*t456
+    del x83
+    t466 = x84 - s6*t456
+    del t456, x84
     t467 = c4*s6 + c6*t458
     t468 = c4*c6 - s6*t458
-    x170 = 0.0394716*t457
-    t469 = t79 + 0.0394716*t468 - t465*x170
-    t470 = -x89 - 0.0394716*t467 - t466*x170
-    t471 = -t73 - 0.0394716*t465*t465 - 0.0394716*t466*t466
-    x171 = 0.0127*t457
-    t472 = 0.013*t467 + t466*x171
-    t473 = 0.013*t468 - t465*x171
+    del t458
+    x171 = 0.0394716*t457
+    t469 = t77 + 0.0394716*t468 - t465*x171
+    t470 = -x88 - 0.0394716*t467 - t466*x171
+    del x171
+    t471 = -t69 - 0.0394716*t465*t465 - 0.0394716*t466*t466
+    x172 = 0.0127*t457
+    del t457
+    t472 = 0.013*t467 + t466*x172
+    del t466, t467
+    t473 = 0.013*t468 - t465*x172
+    del t465, t468, x172
     t474 = t472 - 0.020130516*t470
+    del t472
     t475 = t473 + 0.020130516*t469
-    x172 = 0.51*t470
-    x173 = 0.51*t469
-    t476 = c6*x173 - s6*x172
-    t477 = c6*x172 + s6*x173
+    del t473
+    x173 = 0.51*t470
+    del t470
+    x174 = 0.51*t469
+    del t469
+    t476 = c6*x174 - s6*x173
+    t477 = c6*x173 + s6*x174
+    del x173, x174
     t478 = t463 - 0.009057132*t462 + c6*t474 - s6*t475
+    del t463
     t479 = t464 + 0.009057132*t460 + c6*t475 + s6*t474
+    del t464, t474, t475
     t480 = t476 + 0.63*t460
+    del t460, t476
     t481 = -0.51*t471 + 0.63*t461
+    del t461, t471
     t482 = t477 + 0.63*t462
+    del t462, t477
     t483 = c5*t480 - s5*t481
     t484 = -c5*t481 - s5*t480
-    x174 = 0.0007*t459
-    t485 = -0.05832*t455 + 0.002*s4 + 0.09936*t454 + c5*t478 - s5*x174
-    x175 = -x106
-    t486 = t479 + x175
-    t487 = t71 + 0.05832*t68 - c5*x174 - s5*t478
-    t488 = t483 + x108
+    del t480, t481
+    x175 = 0.0007*t459
+    t485 = -0.05832*t455 + 0.002*s4 + 0.09936*t454 + c5*t478 - s5*x175
+    x176 = -x105
+    del x105
+    t486 = t479 + x176
+    t487 = t65 + 0.05832*t62 - c5*x175 - s5*t478
+    del t478, t62, t65, x175
+    t488 = t483 + x107
+    del t483
     t489 = t482 + 1.08*t454
+    del t454, t482
     t490 = t484 + 1.08*t455
+    del t455, t484
     t491 = c4*t488 - s4*t489
     t492 = c4*t489 + s4*t488
+    del t488, t489
     t493 = c4*t485 - s4*t486
     t494 = c4*t486 + s4*t485
-    t495 = t490 + x111
+    del t485, t486
+    t495 = t490 + x110
+    del t490
     t496 = t494 + q3*t491
+    del t491, t494
     t497 = -t493 + q3*t492
+    del t493
     t498 = c2*t492 + s2*t495
+    del t492
     t499 = -0.154*t498 + c2*t487 - s2*t496
-    t500 = t499 - t111 - t140
-    t501 = t497 - t109 - t138
-    t502 = t495 - t107 - t129
-    t503 = t487 - t131 - t99
-    t504 = t479 - t125 - t91
+    del t496, t498
+    t500 = t499 - t109 - t140
+    del t499
+    t501 = t497 - t107 - t138
+    del t497
+    t502 = t495 - t105 - t129
+    del t495
+    t503 = t487 - t131 - t97
+    del t487
+    t504 = t479 - t125 - t89
+    del t479
     t505 = 1.0 + s4
-    t506 = t73 + x83 + 0.0143764*t505*t505
-    t507 = -x80 - t505*x80
-    t508 = 0.003*t8 + t505*x86
-    t509 = x11 + s6*t505
-    t510 = x14 + c6*t505
-    t511 = c6*t8
-    t512 = -s6*t8
-    x176 = 0.0394716*t8
-    t513 = t79 + 0.0394716*t512 - t509*x176
-    t514 = -x89 - 0.0394716*t511 - t510*x176
-    t515 = -t73 - 0.0394716*t509*t509 - 0.0394716*t510*t510
-    t516 = 0.013*t511 + t510*x93
-    t517 = 0.013*t512 - t509*x93
+    t506 = t69 + x78 + 0.0143764*t505*t505
+    del x78
+    t507 = -x75 - t505*x75
+    del x75
+    t508 = 0.003*t67 + t505*x81
+    del x81
+    t509 = x82 + s6*t505
+    del x82
+    t510 = x85 + c6*t505
+    del t505, x85
+    t511 = c6*t67
+    t512 = -s6*t67
+    x177 = 0.0394716*t67
+    t513 = t77 + 0.0394716*t512 - t509*x177
+    t514 = -x88 - 0.0394716*t511 - t510*x177
+    del x177, x88
+    t515 = -t69 - 0.0394716*t509*t509 - 0.0394716*t510*t510
+    del t69
+    t516 = 0.013*t511 + t510*x92
+    del t510, t511
+    t517 = 0.013*t512 - t509*x92
+    del t509, t512, x92
     t518 = t516 - 0.020130516*t514
+    del t516
     t519 = t517 + 0.020130516*t513
-    x177 = 0.51*t514
-    x178 = 0.51*t513
-    t520 = c6*x178 - s6*x177
-    t521 = c6*x177 + s6*x178
+    del t517
+    x178 = 0.51*t514
+    del t514
+    x179 = 0.51*t513
+    del t513
+    t520 = c6*x179 - s6*x178
+    t521 = c6*x178 + s6*x179
+    del x178, x179
     t522 = t508 - 0.009057132*t507 + c6*t518 - s6*t519
-    t523 = x98 + c6*t519 + s6*t518
-    t524 = t520 + x99
+    del t508
+    t523 = x97 + c6*t519 + s6*t518
+    del t518, t519
+    t524 = t520 + x98
+    del t520
     t525 = -0.51*t515 + 0.63*t506
+    del t506, t515
     t526 = t521 + 0.63*t507
+    del t507, t521
     t527 = c5*t524 - s5*t525
     t528 = -c5*t525 - s5*t524
-    x179 = 0.0007*t7
-    t529 = x104 + c5*t522 + s5*x179
-    t530 = t523 + x175
-    t531 = x107 + c5*x179 - s5*t522
-    t532 = t527 + x108
-    t533 = t526 + x109
-    t534 = t528 + x110
+    del t524, t525
+    x180 = 0.0007*t66
+    t529 = x103 + c5*t522 + s5*x180
+    t530 = t523 + x176
+    t531 = x106 + c5*x180 - s5*t522
+    del t522, x180
+    t532 = t527 + x107
+    del t527
+    t533 = t526 + x108
+    del t526
+    t534 = t528 + x109
+    del t528
     t535 = c4*t532 - s4*t533
     t536 = c4*t533 + s4*t532
+    del t532, t533
     t537 = c4*t529 - s4*t530
     t538 = c4*t530 + s4*t529
-    t539 = t534 + x111
+    del t529, t530
+    t539 = t534 + x110
+    del t534
     t540 = t538 + q3*t535
+    del t535, t538
     t541 = -t537 + q3*t536
+    del t537
     t542 = c2*t536 + s2*t539
+    del t536
     t543 = -0.154*t542 + c2*t531 - s2*t540
-    t544 = t543 - t111 - t150
-    t545 = t541 - t109 - t148
-    t546 = t539 - t107 - t144
-    t547 = t531 + x167
-    t548 = t523 + x105
-    t549 = 1.0 - t8
-    t550 = t79 - x87 + t549*x87
-    t551 = t80 - x90 + t549*x90
-    x180 = 0.0127*t549
-    t552 = 0.013*t10 - t10*x180
-    t553 = -0.013*t9 + t9*x180
+    del t540, t542
+    t544 = t543 - t109 - t150
+    del t543
+    t545 = t541 - t107 - t148
+    del t541
+    t546 = t539 - t105 - t144
+    del t539
+    t547 = t531 + x168
+    del t531
+    t548 = t523 + x104
+    del t523
+    t549 = 1.0 - t67
+    del t67
+    t550 = t77 - x86 + t549*x86
+    del t77, x86
+    t551 = t78 - x89 + t549*x89
+    del t78, x89
+    x181 = 0.0127*t549
+    del t549
+    t552 = 0.013*t76 - t76*x181
+    del t76
+    t553 = -0.013*t75 + t75*x181
+    del t75, x181
     t554 = t552 - 0.020130516*t551
+    del t552
     t555 = t553 + 0.020130516*t550
-    x181 = 0.51*t551
-    x182 = 0.51*t550
-    t556 = c6*x182 - s6*x181
-    t557 = c6*x181 + s6*x182
-    t558 = x97 + c6*t554 - s6*t555
-    t559 = x98 + c6*t555 + s6*t554
-    t560 = t556 + x99
-    t561 = t557 + x100
-    t562 = x101 + c5*t560
-    t563 = -x102 - s5*t560
-    t564 = x104 + c5*t558
-    t565 = t559 + x175
-    t566 = x107 - s5*t558
-    t567 = t562 + x108
-    t568 = t561 + x109
-    t569 = t563 + x110
+    del t553
+    x182 = 0.51*t551
+    del t551
+    x183 = 0.51*t550
+    del t550
+    t556 = c6*x183 - s6*x182
+    t557 = c6*x182 + s6*x183
+    del x182, x183
+    t558 = x96 + c6*t554 - s6*t555
+    del x96
+    t559 = x97 + c6*t555 + s6*t554
+    del t554, t555, x97
+    t560 = t556 + x98
+    del t556, x98
+    t561 = t557 + x99
+    del t557, x99
+    t562 = x100 + c5*t560
+    del x100
+    t563 = -x101 - s5*t560
+    del t560, x101
+    t564 = x103 + c5*t558
+    del x103
+    t565 = t559 + x176
+    del x176
+    t566 = x106 - s5*t558
+    del t558, x106
+    t567 = t562 + x107
+    del t562, x107
+    t568 = t561 + x108
+    del t561, x108
+    t569 = t563 + x109
+    del t563, x109
     t570 = c4*t567 - s4*t568
     t571 = c4*t568 + s4*t567
+    del t567, t568
     t572 = c4*t564 - s4*t565
     t573 = c4*t565 + s4*t564
-    t574 = t569 + x111
+    del t564, t565
+    t574 = t569 + x110
+    del t569, x110
     t575 = t573 + q3*t570
+    del t570, t573
     t576 = -t572 + q3*t571
+    del t572
     t577 = c2*t571 + s2*t574
+    del t571
     t578 = -0.154*t577 + c2*t566 - s2*t575
-    t579 = t578 - t111
-    t580 = t576 - t109
-    t581 = t574 - t107
-    t582 = t566 + x167
-    t583 = t559 + x105
-    t584 = 0.0143764 + x114
-    t585 = s6 - x15
-    t586 = c6 + x16
+    del t575, t577
+    t579 = t578 - t109
+    del t578
+    t580 = t576 - t107
+    del t576
+    t581 = t574 - t105
+    del t574
+    t582 = t566 + x168
+    del t566, x168
+    t583 = t559 + x104
+    del t559, x104
+    t584 = 0.0143764 + x113
+    del x113
+    t585 = s6 - x114
+    del x114
+    t586 = c6 + x115
+    del x115
     t587 = -c5*c6
     t588 = c5*s6
-    x183 = 0.0394716*c5
-    t589 = 0.0394716*t588 + t585*x183
-    t590 = -0.0394716*t587 + t586*x183
+    x184 = 0.0394716*c5
+    t589 = 0.0394716*t588 + t585*x184
+    t590 = -0.0394716*t587 + t586*x184
+    del x184
     t591 = -0.0394716*t585*t585 - 0.0394716*t586*t586
-    t592 = 0.013*t587 - t586*x117
-    t593 = 0.013*t588 + t585*x117
+    t592 = 0.013*t587 - t586*x118
+    del t586, t587
+    t593 = 0.013*t588 + t585*x118
+    del t585, t588, x118
     t594 = t592 - 0.020130516*t590
+    del t592
     t595 = t593 + 0.020130516*t589
-    x184 = 0.51*t590
-    x185 = 0.51*t589
-    t596 = c6*x185 - s6*x184
-    t597 = c6*x184 + s6*x185
+    del t593
+    x185 = 0.51*t590
+    del t590
+    x186 = 0.51*t589
+    del t589
+    t596 = c6*x186 - s6*x185
+    t597 = c6*x185 + s6*x186
+    del x185, x186
     t598 = -0.0058604179049696*c5 + c6*t594 - s6*t595
-    t599 = x120 + c6*t595 + s6*t594
-    t600 = t596 + x121
+    t599 = x121 + c6*t595 + s6*t594
+    del t594, t595
+    t600 = t596 + x122
+    del t596
     t601 = -0.51*t591 + 0.63*t584
+    del t584, t591
     t602 = t597 + 0.018114264*c5
+    del t597
     t603 = c5*t600 - s5*t601
     t604 = -c5*t601 - s5*t600
-    t605 = 0.00536544 - 0.0007*x113 + c5*t598
-    t606 = -0.0007*x112 - s5*t598
+    del t600, t601
+    t605 = 0.00536544 - 0.0007*x112 + c5*t598
+    del x112
+    t606 = -0.0007*x111 - s5*t598
+    del t598, x111
     t607 = 0.05832 + t602
+    del t602
     t608 = c4*t603 - s4*t607
     t609 = c4*t607 + s4*t603
+    del t603, t607
     t610 = c4*t605 - s4*t599
     t611 = c4*t599 + s4*t605
+    del t605
     t612 = t611 + q3*t608
+    del t608, t611
     t613 = -t610 + q3*t609
+    del t610
     t614 = c2*t609 + s2*t604
+    del t609
     t615 = -0.154*t614 + c2*t606 - s2*t612
+    del t612, t614
     t616 = t615 - t140 - t150
+    del t615
     t617 = t613 - t138 - t148
+    del t613
     t618 = t604 - t129 - t144
+    del t604
     t619 = t606 - t131
+    del t606
     t620 = t599 - t125
+    del t599
     t621 = 1.0 + c5
-    t622 = -x115 + t621*x115
-    t623 = -x116 + t621*x116
-    x186 = 0.0127*t621
-    t624 = 0.013*t12 - t12*x186
-    t625 = -0.013*t11 + t11*x186
+    t622 = -x116 + t621*x116
+    del x116
+    t623 = -x117 + t621*x117
+    del x117
+    x187 = 0.0127*t621
+    del t621
+    t624 = 0.013*t114 - t114*x187
+    del t114
+    t625 = -0.013*t113 + t113*x187
+    del t113, x187
     t626 = t624 - 0.020130516*t623
+    del t624
     t627 = t625 + 0.020130516*t622
-    x187 = 0.51*t623
-    x188 = 0.51*t622
-    t628 = c6*x188 - s6*x187
-    t629 = c6*x187 + s6*x188
+    del t625
+    x188 = 0.51*t623
+    del t623
+    x189 = 0.51*t622
+    del t622
+    t628 = c6*x189 - s6*x188
+    t629 = c6*x188 + s6*x189
+    del x188, x189
     t630 = c6*t626 - s6*t627
-    t631 = x120 + c6*t627 + s6*t626
-    t632 = t628 + x121
-    t633 = x122 + c5*t632
-    t634 = -x123 - s5*t632
+    t631 = x121 + c6*t627 + s6*t626
+    del c6, s6, t626, t627, x121
+    t632 = t628 + x122
+    del t628, x122
+    t633 = x123 + c5*t632
+    del x123
+    t634 = -x124 - s5*t632
+    del t632, x124
     t635 = 0.00536544 + c5*t630
     t636 = -s5*t630
+    del t630
     t637 = 0.05832 + t629
+    del t629
     t638 = c4*t633 - s4*t637
     t639 = c4*t637 + s4*t633
+    del t633, t637
     t640 = c4*t635 - s4*t631
     t641 = c4*t631 + s4*t635
+    del t635
     t642 = t641 + q3*t638
+    del t638, t641
     t643 = -t640 + q3*t639
+    del q3, t640
     t644 = c2*t639 + s2*t634
+    del t639
     t645 = -0.154*t644 + c2*t636 - s2*t642
+    del t642, t644
     t646 = t645 - t140
+    del t645
     t647 = t643 - t138
+    del t643
     t648 = t634 - t129
+    del t634
     t649 = t636 - t131
+    del t636
     t650 = t631 - t125
-    t651 = 0.0003*x124 + 0.0003*x125
+    del t631
+    t651 = 0.0003*x125 + 0.0003*x126
+    del x125, x126
     t652 = c5*t651
+    del c5
     t653 = -s5*t651
+    del t651
     t654 = c4*t652
+    del c4
     t655 = s4*t652
-    t656 = t655 + x126
-    t657 = x127 - t654
-    t658 = -x128 + c2*t653 - s2*t656
+    del s4, t652
+    t656 = t655 + x127
+    del t655, x127
+    t657 = x128 - t654
+    del t654, x128
+    t658 = -x129 + c2*t653 - s2*t656
+    del c2, s2, t656, x129
     t659 = t658 - t150
+    del t658
     t660 = t657 - t148
-    x189 = 0.5*t218
-    x190 = 0.5*qd3
-    x191 = 0.5*qd4
-    x192 = 0.5*qd5
-    x193 = 0.5*qd6
-    x194 = 0.5*qd1
-    x195 = 0.5*qd2
-    x196 = 0.00015*t169
-    x197 = 0.00015*qd4
-    x198 = 0.00015*qd1
-    x199 = 0.00015*qd2
+    del t657
+    x190 = 0.5*t218
+    del t218
+    x191 = 0.5*qd3
+    del qd3
+    x192 = 0.5*qd4
+    x193 = 0.5*qd5
+    x194 = 0.5*qd6
+    del qd6
+    x195 = 0.5*qd1
+    x196 = 0.5*qd2
+    x197 = 0.00015*t169
+    del t169
+    x198 = 0.00015*qd4
+    x199 = 0.00015*qd1
+    x200 = 0.00015*qd2
     Cm = np.empty(shape + (6, 6))
-    Cm[..., 0, 0] = qd1*t67 + qd2*x189 + t266*x190 + t322*x191 + t368*x192 + t405*x193
-    Cm[..., 0, 1] = qd1*x189 + qd2*t111 + t449*x190 + t500*x191 + t544*x192 + t579*x193
-    Cm[..., 0, 2] = t266*x194 + t449*x195
-    Cm[..., 0, 3] = qd4*t140 + t322*x194 + t500*x195 + t616*x192 + t646*x193
-    Cm[..., 0, 4] = qd5*t150 + t368*x194 + t544*x195 + t616*x191 + t659*x193
-    Cm[..., 0, 5] = t405*x194 + t579*x195 + t646*x191 + t659*x192
-    Cm[..., 1, 0] = qd1*t65 + t219*x195 + t267*x190 + t323*x191 + t369*x192 + t406*x193
-    Cm[..., 1, 1] = qd2*t109 + t219*x194 + t450*x190 + t501*x191 + t545*x192 + t580*x193
-    Cm[..., 1, 2] = t267*x194 + t450*x195
-    Cm[..., 1, 3] = qd4*t138 + t323*x194 + t501*x195 + t617*x192 + t647*x193
-    Cm[..., 1, 4] = qd5*t148 + t369*x194 + t545*x195 + t617*x191 + t660*x193
-    Cm[..., 1, 5] = t406*x194 + t580*x195 + t647*x191 + t660*x192
-    Cm[..., 2, 0] = qd1*t63 + t220*x195 + t268*x190 + t324*x191 + t370*x192 + t407*x193
-    Cm[..., 2, 1] = qd2*t107 + t220*x194 + t451*x190 + t502*x191 + t546*x192 + t581*x193
-    Cm[..., 2, 2] = t268*x194 + t451*x195
-    Cm[..., 2, 3] = qd4*t129 + t324*x194 + t502*x195 + t618*x192 + t648*x193
-    Cm[..., 2, 4] = qd5*t144 + t370*x194 + t546*x195 + t618*x191
-    Cm[..., 2, 5] = t407*x194 + t581*x195 + t648*x191
-    Cm[..., 3, 0] = qd1*t53 + t221*x195 + t269*x190 + t325*x191 + t371*x192 + t408*x193
-    Cm[..., 3, 1] = qd2*t99 + t221*x194 + t452*x190 + t503*x191 + t547*x192 + t582*x193
-    Cm[..., 3, 2] = t269*x194 + t452*x195
-    Cm[..., 3, 3] = qd4*t131 + t325*x194 + t503*x195 + t619*x192 + t649*x193
-    Cm[..., 3, 4] = t371*x194 + t547*x195 + t619*x191 + t653*x193
-    Cm[..., 3, 5] = t408*x194 + t582*x195 + t649*x191 + t653*x192
-    Cm[..., 4, 0] = qd1*t45 + t222*x195 + t270*x190 + t326*x191 + t372*x192 + t409*x193
-    Cm[..., 4, 1] = qd2*t91 + t222*x194 + t453*x190 + t504*x191 + t548*x192 + t583*x193
-    Cm[..., 4, 2] = t270*x194 + t453*x195
-    Cm[..., 4, 3] = qd4*t125 + t326*x194 + t504*x195 + t620*x192 + t650*x193
-    Cm[..., 4, 4] = t372*x194 + t548*x195 + t620*x191
-    Cm[..., 4, 5] = t409*x194 + t583*x195 + t650*x191
-    Cm[..., 5, 0] = -qd2*x196 - t279*x197 + 0.00015*qd5*t2
-    Cm[..., 5, 1] = -qd1*x196 - t459*x197 + 0.00015*qd5*t7
+    Cm[..., 0, 0] = qd1*t60 + qd2*x190 + t266*x191 + t322*x192 + t368*x193 + t405*x194
+    Cm[..., 0, 1] = qd1*x190 + qd2*t109 + t449*x191 + t500*x192 + t544*x193 + t579*x194
+    Cm[..., 0, 2] = t266*x195 + t449*x196
+    Cm[..., 0, 3] = qd4*t140 + t322*x195 + t500*x196 + t616*x193 + t646*x194
+    Cm[..., 0, 4] = qd5*t150 + t368*x195 + t544*x196 + t616*x192 + t659*x194
+    Cm[..., 0, 5] = t405*x195 + t579*x196 + t646*x192 + t659*x193
+    Cm[..., 1, 0] = qd1*t58 + t219*x196 + t267*x191 + t323*x192 + t369*x193 + t406*x194
+    Cm[..., 1, 1] = qd2*t107 + t219*x195 + t450*x191 + t501*x192 + t545*x193 + t580*x194
+    Cm[..., 1, 2] = t267*x195 + t450*x196
+    Cm[..., 1, 3] = qd4*t138 + t323*x195 + t501*x196 + t617*x193 + t647*x194
+    Cm[..., 1, 4] = qd5*t148 + t369*x195 + t545*x196 + t617*x192 + t660*x194
+    Cm[..., 1, 5] = t406*x195 + t580*x196 + t647*x192 + t660*x193
+    Cm[..., 2, 0] = qd1*t56 + t220*x196 + t268*x191 + t324*x192 + t370*x193 + t407*x194
+    Cm[..., 2, 1] = qd2*t105 + t220*x195 + t451*x191 + t502*x192 + t546*x193 + t581*x194
+    Cm[..., 2, 2] = t268*x195 + t451*x196
+    Cm[..., 2, 3] = qd4*t129 + t324*x195 + t502*x196 + t618*x193 + t648*x194
+    Cm[..., 2, 4] = qd5*t144 + t370*x195 + t546*x196 + t618*x192
+    Cm[..., 2, 5] = t407*x195 + t581*x196 + t648*x192
+    Cm[..., 3, 0] = qd1*t46 + t221*x196 + t269*x191 + t325*x192 + t371*x193 + t408*x194
+    Cm[..., 3, 1] = qd2*t97 + t221*x195 + t452*x191 + t503*x192 + t547*x193 + t582*x194
+    Cm[..., 3, 2] = t269*x195 + t452*x196
+    Cm[..., 3, 3] = qd4*t131 + t325*x195 + t503*x196 + t619*x193 + t649*x194
+    Cm[..., 3, 4] = t371*x195 + t547*x196 + t619*x192 + t653*x194
+    Cm[..., 3, 5] = t408*x195 + t582*x196 + t649*x192 + t653*x193
+    Cm[..., 4, 0] = qd1*t38 + t222*x196 + t270*x191 + t326*x192 + t372*x193 + t409*x194
+    Cm[..., 4, 1] = qd2*t89 + t222*x195 + t453*x191 + t504*x192 + t548*x193 + t583*x194
+    Cm[..., 4, 2] = t270*x195 + t453*x196
+    Cm[..., 4, 3] = qd4*t125 + t326*x195 + t504*x196 + t620*x193 + t650*x194
+    Cm[..., 4, 4] = t372*x195 + t548*x196 + t620*x192
+    Cm[..., 4, 5] = t409*x195 + t583*x196 + t650*x192
+    Cm[..., 5, 0] = -qd2*x197 - t279*x198 + 0.00015*qd5*t15
+    Cm[..., 5, 1] = -qd1*x197 - t459*x198 + 0.00015*qd5*t66
     Cm[..., 5, 2] = 0.0
-    Cm[..., 5, 3] = -t279*x198 - t459*x199 - 0.00015*qd5*s5
-    Cm[..., 5, 4] = t2*x198 + t7*x199 - s5*x197
+    Cm[..., 5, 3] = -t279*x199 - t459*x200 - 0.00015*qd5*s5
+    Cm[..., 5, 4] = t15*x199 + t66*x200 - s5*x198
     Cm[..., 5, 5] = 0.0
     return Cm
 
@@ -3499,14 +5098,19 @@ def forward_kinematics(q, params=None):
     q6 = q[..., 5]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
+    del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
+    del q4
     c5 = np.cos(q5)
     s5 = np.sin(q5)
+    del q5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
+    del q6
     x0 = c1*c4
     x1 = c2*x0 - s1*s4
     x2 = c1*s2
@@ -3516,17 +5120,25 @@ def forward_kinematics(q, params=None):
     x6 = c5*x5 - s5*x2
     x7 = c5*x2
     x8 = s5*x5
+    del x5
     x9 = x4 + c2*x3
+    del x3, x4
     x10 = s1*s2
     x11 = -x0 + c2*s1*s4
+    del x0
     x12 = c5*x11 - s5*x10
     x13 = c5*x10
     x14 = s5*x11
+    del x11
     x15 = c4*s2
+    del c4
     x16 = s2*s4
+    del s2, s4
     x17 = -c2*s5 - c5*x16
     x18 = c2*c5
+    del c5
     x19 = s5*x16
+    del s5, x16
     T = np.empty(shape + (4, 4))
     T[..., 0, 0] = c6*x6 + s6*x1
     T[..., 0, 1] = c6*x1 - s6*x6
@@ -3550,7 +5162,7 @@ def forward_kinematics(q, params=None):
 def kinetic_energy(q, qd, params=None):
     """Kinetic energy k = 1/2 qd^T M(q) qd.
 
-    (6.69)-(6.71); 303 mul, 188 add, 0 div, calls: cos 4, sin 4.
+    (6.69)-(6.71); 116 mul, 73 add, 0 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -3568,186 +5180,104 @@ def kinetic_energy(q, qd, params=None):
     qd6 = qd[..., 5]
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
+    del q4
     c5 = np.cos(q5)
     s5 = np.sin(q5)
+    del q5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
-    t0 = -q3*s2
-    t1 = t0 + 0.1637538*s2
-    t2 = -s2*s4
-    t3 = -c4*s2
-    x0 = 0.154*c2
-    t4 = c4*t0 - s4*x0
-    t5 = -c4*x0 - s4*t0
-    t6 = t4 - 0.092*t3 + 0.054*c2
-    t7 = t5 + 0.092*t2
-    x1 = 0.154*s2
-    t8 = -x1 - 0.054*t2
-    t9 = c5*t2 - c2*s5
-    x2 = c2*c5
-    t10 = -x2 - s5*t2
-    t11 = c5*t4 + s5*x1
-    t12 = c5*x1 - s5*t4
-    t13 = t11 + 0.0143764*t3
-    t14 = t5 - 0.0143764*t9
-    t15 = c6*t9 + s6*t3
-    t16 = c6*t3 - s6*t9
-    t17 = c6*t11 + s6*t5
-    t18 = c6*t5 - s6*t11
-    t19 = t17 + 0.0394716*t16
-    t20 = t18 - 0.0394716*t15
-    t21 = -0.020130516*t20 + 0.013*t15
-    t22 = 0.013*t16 + 0.020130516*t19
-    x3 = 0.51*t20
-    x4 = 0.51*t19
-    t23 = c6*x4 - s6*x3
-    t24 = c6*x3 + s6*x4
-    t25 = -0.009057132*t14 + 0.003*t9 + c6*t21 - s6*t22
-    t26 = 0.003*t3 + 0.009057132*t13 + c6*t22 + s6*t21
-    t27 = t23 + 0.63*t13
-    t28 = t24 + 0.63*t14
-    x5 = 1.14*t12
-    t29 = c5*t27 - s5*x5
-    t30 = -c5*x5 - s5*t27
-    x6 = 0.0007*t10
-    t31 = -0.05832*t8 + 0.002*t2 + 0.09936*t7 + c5*t25 - s5*x6
-    t32 = t26 - 0.09936*t6 + 0.001*t3
-    t33 = 0.001*c2 + 0.05832*t6 - c5*x6 - s5*t25
-    t34 = t29 + 1.08*t6
-    t35 = t28 + 1.08*t7
-    t36 = t30 + 1.08*t8
-    t37 = c4*t34 - s4*t35
-    t38 = c4*t35 + s4*t34
-    t39 = -0.69595365*t1 - 2.51*s2 + c4*t32 + s4*t31
-    t40 = t33 + 0.006*c2
-    t41 = t37 + 4.25*t1
-    t42 = t38 - 0.6545*c2
-    t43 = t36 - 0.6545*s2
-    t44 = t39 - 0.0909353997544656*s2 + q3*t41
-    t45 = -t40 - 0.0829353997544656*c2
-    t46 = t42 - 0.637414284*c2
-    t47 = -t43 + 0.637414284*s2
-    t48 = c2*t46 - s2*t47
-    t49 = 0.3684332225 - 0.154*t48 - c2*t45 - s2*t44
-    t50 = -0.1637538 + q3
-    t51 = q3*s4
-    t52 = c4*q3
-    t53 = t51 - 0.092*s4
-    t54 = t52 - 0.092*c4
-    t55 = -c4*c5
-    x7 = c4*s5
-    t56 = x7
-    t57 = c5*t51
-    t58 = -s5*t51
-    t59 = t57 + 0.0143764*s4
-    t60 = t52 - 0.0143764*t55
-    t61 = c6*t55 + s4*s6
-    t62 = c6*s4 - s6*t55
-    t63 = c6*t57 + s6*t52
-    t64 = c6*t52 - s6*t57
-    t65 = t63 + 0.0394716*t62
-    t66 = t64 - 0.0394716*t61
-    t67 = -0.020130516*t66 + 0.013*t61
-    t68 = 0.013*t62 + 0.020130516*t65
-    x8 = 0.51*t66
-    x9 = 0.51*t65
-    t69 = c6*x9 - s6*x8
-    t70 = c6*x8 + s6*x9
-    t71 = -0.009057132*t60 + 0.003*t55 + c6*t67 - s6*t68
-    t72 = 0.003*s4 + 0.009057132*t59 + c6*t68 + s6*t67
-    t73 = t69 + 0.63*t59
-    t74 = t70 + 0.63*t60
-    x10 = 1.14*t58
-    t75 = c5*t73 - s5*x10
-    t76 = -c5*x10 - s5*t73
-    x11 = 0.0007*t56
-    t77 = -0.00514928*c4 + 0.09936*t54 + c5*t71 - s5*x11
-    t78 = t72 - 0.09936*t53 + 0.001*s4
-    t79 = 0.05832*t53 - c5*x11 - s5*t71
-    t80 = t75 + 1.08*t53
-    t81 = t74 + 1.08*t54
-    t82 = t76 + 0.05832*c4
-    t83 = c4*t80 - s4*t81
-    t84 = c4*t81 + s4*t80
-    t85 = -2.51 + 0.69595365*t50 + c4*t77 - s4*t78
-    t86 = c4*t78 + s4*t77
-    t87 = t84 + 4.25*t50
-    t88 = t86 + q3*t83
-    t89 = 0.018 - t85 + q3*t87
-    t90 = c2*t87 + s2*t82
-    t91 = -0.154*t90 + c2*t79 - s2*t88
-    t92 = -c6*s5
-    t93 = s5*s6
-    x12 = 0.51*t93
-    x13 = 0.51*t92
-    t94 = c6*x13 - s6*x12
-    t95 = c6*x12 + s6*x13
-    x14 = 0.020130516*t93
-    x15 = 0.020130516*t92
-    t96 = -c6*x14 - s6*x15
-    x16 = 0.009057132*s5
-    x17 = c6*x15
-    x18 = s6*x14
-    t97 = x17 - x16 - x18
-    t98 = t94 - 0.63*s5
-    x19 = c5*s5
-    t99 = 1.14*x19 + c5*t98
-    x20 = c5*c5
-    t100 = 1.14*x20 - s5*t98
-    x21 = c5*t96
-    t101 = -0.05832 + x21
-    t102 = -s5*t96
-    t103 = 1.08 + t100
-    t104 = c4*t99 - s4*t95
-    t105 = c4*t95 + s4*t99
-    t106 = c4*t101 - s4*t97
-    t107 = c4*t97 + s4*t101
-    t108 = 4.25 + t103
-    t109 = t107 + q3*t104
-    t110 = -t106 + q3*t105
-    t111 = c2*t105 + s2*t108
-    t112 = -0.154*t111 + c2*t102 - s2*t109
-    t113 = x18 - x17
-    x22 = 0.0137945836753456*t93
-    t114 = -0.0031302089524848*s5 - s6*x22 + 0.0137945836753456*c6*t92
-    t115 = c6*x22 + 0.0137945836753456*s6*t92
-    t116 = t113 + x16
-    t117 = -x21
-    t118 = 0.0007*x19 + c5*t114
-    t119 = -0.00536544 + t115
-    t120 = 0.00414928 + 0.0007*x20 - s5*t114
-    t121 = 0.05832 + t117
-    t122 = c4*t121 - s4*t116
-    t123 = c4*t116 + s4*t121
-    t124 = c4*t118 - s4*t119
-    t125 = c4*t119 + s4*t118
-    t126 = t125 + q3*t122
-    t127 = -t124 + q3*t123
-    t128 = c2*t123 - s2*t102
-    t129 = -0.154*t128 + c2*t120 - s2*t126
-    x23 = c6*c6
-    x24 = s6*s6
-    t130 = 0.020130516*x23 + 0.020130516*x24
-    t131 = 0.0031302089524848 + 0.0137945836753456*x23 + 0.0137945836753456*x24
-    t132 = 0.009057132 + t130
-    t133 = c5*t132
-    t134 = -s5*t132
-    t135 = c4*t133
-    t136 = s4*t133
-    t137 = -s4*t131
-    t138 = c4*t131
-    t139 = t138 + q3*t135
-    t140 = -t137 + q3*t136
-    t141 = c2*t136 + s2*t134
-    t142 = -0.154*t141 - s2*t139
-    t143 = 0.0003*x7
-    t144 = 0.0003*s4*s5
-    t145 = 0.0003*x2 - s2*t144
-    x25 = 0.0003*qd6
+    del q6
+    t0 = 0.0031302089524848 + 0.0137945836753456*c6*c6 + 0.0137945836753456*s6*s6
+    del c6, s6
+    t1 = c5*t0
+    t2 = -s5*t0
+    x0 = 0.029187648*c5
+    t3 = -0.09936 + x0
+    t4 = 0.0142904 + 0.0007*s5*s5 + c5*t1
+    t5 = -s5*t1 + 0.0007*c5*s5
+    del t1
+    t6 = 0.01014112 + t0
+    t7 = 0.00414928 + 0.0007*c5*c5 - s5*t2
+    del t2
+    x1 = 0.029187648*s5
+    t8 = 0.05832*s4 + c4*x1
+    t9 = -0.05832*c4 + 0.029187648*s4*s5
+    t10 = c4*t4
+    t11 = 0.00536544*s4 + c4*t5
+    t12 = -s4*t6
+    t13 = s4*t4
+    del t4
+    t14 = -0.00536544*c4 + s4*t5
+    del t5
+    t15 = c4*t6
+    del t6
+    t16 = -0.69595365 + t3
+    del t3
+    t17 = 2.62396505481137 + c4*t10 - s4*t12
+    t18 = c4*t12 + s4*t10
+    del t10, t12
+    t19 = 2.62396505481137 + c4*t15 + s4*t13
+    del t13, t15
+    t20 = 0.006 + t7
+    t21 = -t16 - 6.47*q3
+    t22 = -0.134125716 - t8
+    x2 = 6.47*q3*q3 + 2.0*q3*t16
+    del t16
+    t23 = 0.1115907600184656 + t19 + x2
+    del t19
+    t24 = -t14 + q3*t9
+    del t14
+    t25 = 0.1035907600184656 + t20
+    del t20
+    t26 = t11 - q3*t8
+    del t11
+    t27 = 0.018 + t17 + x2
+    del t17, x2
+    t28 = -c2*t21 - s2*t9
+    del t21
+    t29 = -c2*t24 - s2*t23
+    del t23
+    x3 = s2*t24
+    del t24
+    t30 = -x3 - c2*t25
+    del t25
+    t31 = 0.6406929025 + 0.308*t22 - c2*t30 - s2*t29
+    del t22, t29, t30
+    t32 = -0.154*t28 + s2*t18 - c2*t26
+    del t18, t28
+    t33 = -0.99638*s2 + s2*t8
+    t34 = c2*t8
+    del t8
+    t35 = x3 - 0.154*t34 + c2*t7
+    del t34, x3
+    t36 = c4*x0
+    t37 = s4*x0
+    del x0
+    t38 = -s4*t0
+    t39 = c4*t0
+    t40 = t39 + q3*t36
+    del t36, t39
+    t41 = -t38 + q3*t37
+    del q3, t38
+    t42 = c2*t37 - s2*x1
+    del t37
+    t43 = -0.154*t42 - s2*t40
+    del t40, t42
+    x4 = 0.0003*s5
+    del s5
+    t44 = c4*x4
+    del c4
+    t45 = s4*x4
+    del s4, x4
+    x5 = 0.0003*c5
+    t46 = c2*x5 - s2*t45
+    del c2, s2, t45
+    x6 = 0.0003*qd6
     k = np.empty(shape + (1,))
-    k[..., 0] = 0.5*qd1*(qd1*t49 + qd2*t91 + qd3*t112 + qd4*t129 + qd5*t142 + qd6*t145) + 0.5*qd2*(qd1*t91 + qd2*t89 + qd3*t110 + qd4*t127 + qd5*t140 - qd6*t143) + 0.5*qd3*(qd1*t112 + qd2*t110 + qd3*t108 + qd5*t134 - qd4*t102) + 0.5*qd4*(c5*x25 + qd1*t129 + qd2*t127 + qd4*t120 - qd3*t102) + 0.5*qd5*(qd1*t142 + qd2*t140 + qd3*t134 + qd5*t131) + 0.5*qd6*(x25 + qd1*t145 - qd2*t143 + 0.0003*c5*qd4)
+    k[..., 0] = 0.5*qd1*(qd1*t31 + qd2*t32 + qd3*t33 + qd4*t35 + qd5*t43 + qd6*t46) + 0.5*qd2*(qd1*t32 + qd2*t27 + qd5*t41 - qd3*t9 - qd4*t26 - qd6*t44) + 0.5*qd3*(6.47*qd3 + qd1*t33 - qd2*t9 - qd5*x1) + 0.5*qd4*(c5*x6 + qd1*t35 + qd4*t7 - qd2*t26) + 0.5*qd5*(qd1*t43 + qd2*t41 + qd5*t0 - qd3*x1) + 0.5*qd6*(x6 + qd1*t46 + qd4*x5 - qd2*t44)
     return k[..., 0]
 
 
@@ -3764,10 +5294,13 @@ def potential_energy(q, params=None):
     q5 = q[..., 4]
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
+    del q4
     c5 = np.cos(q5)
     s5 = np.sin(q5)
+    del q5
     u = np.empty(shape + (1,))
     u[..., 0] = 82.35166365 - 7.8020269065*c2 + 63.4707*c2*q3 + 0.5721192*c4*s2 + 0.28633082688*c2*c5 - 0.28633082688*s2*s4*s5
     return u[..., 0]
@@ -3788,14 +5321,19 @@ def jacobian(q, params=None):
     q6 = q[..., 5]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
+    del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
+    del q4
     c5 = np.cos(q5)
     s5 = np.sin(q5)
+    del q5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
+    del q6
     x0 = q3*s2
     x1 = c5*s2
     x2 = 0.263*x1
@@ -3805,6 +5343,7 @@ def jacobian(q, params=None):
     x6 = s5*x5
     x7 = -0.154*s1 + 0.263*x6 + c1*x0 + c1*x2
     x8 = x4 + c2*x3
+    del x3
     x9 = s2*s5
     x10 = s1*x9
     x11 = c1*c4
@@ -3815,45 +5354,66 @@ def jacobian(q, params=None):
     x16 = x15 - x10
     x17 = c6*x16 + s6*x8
     x18 = -0.154*c1 - s1*x0 - s1*x2 + 0.263*s5*x13
+    del x13
     x19 = -x12 + c2*x11
+    del x11
     x20 = c1*x9
     x21 = -x20 + c5*x5
     x22 = c6*x21 + s6*x19
     x23 = c2*s5
     x24 = 0.263*x23
     x25 = -x0 - x2 - s4*x24
+    del x0, x2
     x26 = c4*s2
     x27 = s4*x1
     x28 = -x23 - x27
+    del x23
     x29 = c6*x28 - s6*x26
     x30 = c2*q3
+    del q3
     x31 = c2*c5
     x32 = 0.263*x31
     x33 = 0.263*x9
     x34 = s1*x30 + s1*x32 - x12*x33
+    del x12
     x35 = c1*x30 + c1*x32 - x33*x4
+    del x30, x32, x4
     x36 = c1*s2
     x37 = s1*s2
+    del s2
     x38 = c2*x29 + x17*x37 + x22*x36
     x39 = c4*x33
+    del c4, x33
     x40 = x17*x8
     x41 = 0.263*s5
     x42 = x19*x22
     x43 = -x24 - 0.263*x27
+    del x24, x27
     x44 = -0.263*x20 + 0.263*c5*x5
+    del c5, x20, x5
     x45 = -0.263*x10 + 0.263*x15
+    del x10, x15
     x46 = c6*x8 - s6*x16
+    del x16
     x47 = c6*x19 - s6*x21
+    del x21
     x48 = -c6*x26 - s6*x28
+    del c6, s6, x28
     x49 = c2*x48 + x36*x47 + x37*x46
     x50 = x46*x8
     x51 = x19*x47
     x52 = s1*x1 + s5*x14
+    del s5, x14
     x53 = x6 + c1*x1
+    del x1, x6
     x54 = x31 - s4*x9
+    del s4, x31, x9
     x55 = c2*x54 + x36*x53 + x37*x52
+    del c2, x36, x37
     x56 = x52*x8
+    del x8
     x57 = x19*x53
+    del x19
     J = np.empty(shape + (6, 6))
     J[..., 0, 0] = x17*x7 + x18*x22
     J[..., 0, 1] = x17*x34 + x22*x35 + x25*x29
@@ -3898,7 +5458,7 @@ def jacobian(q, params=None):
 def cartesian_mass_matrix(q, params=None):
     """Cartesian mass matrix Mx = J^-T M J^-1 (numeric solve).
 
-    (6.99); 389 mul, 232 add, 0 div, calls: cos 5, sin 5.
+    (6.99); 209 mul, 119 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -3910,321 +5470,263 @@ def cartesian_mass_matrix(q, params=None):
     q6 = q[..., 5]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
+    del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
+    del q4
     c5 = np.cos(q5)
     s5 = np.sin(q5)
+    del q5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
-    x0 = q3*s2
-    t0 = -x0
-    t1 = t0 + 0.1637538*s2
-    x1 = s2*s4
-    t2 = -x1
-    x2 = c4*s2
-    t3 = -x2
-    x3 = 0.154*c2
-    t4 = c4*t0 - s4*x3
-    t5 = -c4*x3 - s4*t0
-    t6 = t4 - 0.092*t3 + 0.054*c2
-    t7 = t5 + 0.092*t2
-    x4 = 0.154*s2
-    t8 = -x4 - 0.054*t2
-    x5 = c2*s5
-    t9 = -x5 + c5*t2
-    x6 = c2*c5
-    t10 = -x6 - s5*t2
-    t11 = c5*t4 + s5*x4
-    t12 = c5*x4 - s5*t4
-    t13 = t11 + 0.0143764*t3
-    t14 = t5 - 0.0143764*t9
-    t15 = c6*t9 + s6*t3
-    t16 = c6*t3 - s6*t9
-    t17 = c6*t11 + s6*t5
-    t18 = c6*t5 - s6*t11
-    t19 = t17 + 0.0394716*t16
-    t20 = t18 - 0.0394716*t15
-    t21 = -0.020130516*t20 + 0.013*t15
-    t22 = 0.013*t16 + 0.020130516*t19
-    x7 = 0.51*t20
-    x8 = 0.51*t19
-    t23 = c6*x8 - s6*x7
-    t24 = c6*x7 + s6*x8
-    t25 = -0.009057132*t14 + 0.003*t9 + c6*t21 - s6*t22
-    t26 = 0.003*t3 + 0.009057132*t13 + c6*t22 + s6*t21
-    t27 = t23 + 0.63*t13
-    t28 = t24 + 0.63*t14
-    x9 = 1.14*t12
-    t29 = c5*t27 - s5*x9
-    t30 = -c5*x9 - s5*t27
-    x10 = 0.0007*t10
-    t31 = -0.05832*t8 + 0.002*t2 + 0.09936*t7 + c5*t25 - s5*x10
-    t32 = t26 - 0.09936*t6 + 0.001*t3
-    t33 = 0.001*c2 + 0.05832*t6 - c5*x10 - s5*t25
-    t34 = t29 + 1.08*t6
-    t35 = t28 + 1.08*t7
-    t36 = t30 + 1.08*t8
-    t37 = c4*t34 - s4*t35
-    t38 = c4*t35 + s4*t34
-    t39 = -0.69595365*t1 - 2.51*s2 + c4*t32 + s4*t31
-    t40 = t33 + 0.006*c2
-    t41 = t37 + 4.25*t1
-    t42 = t38 - 0.6545*c2
-    t43 = t36 - 0.6545*s2
-    t44 = t39 - 0.0909353997544656*s2 + q3*t41
-    t45 = -t40 - 0.0829353997544656*c2
-    t46 = t42 - 0.637414284*c2
-    t47 = -t43 + 0.637414284*s2
-    t48 = c2*t46 - s2*t47
-    t49 = 0.3684332225 - 0.154*t48 - c2*t45 - s2*t44
-    t50 = -0.1637538 + q3
-    t51 = q3*s4
-    t52 = c4*q3
-    t53 = t51 - 0.092*s4
-    t54 = t52 - 0.092*c4
-    t55 = -c4*c5
-    x11 = c4*s5
-    t56 = x11
-    t57 = c5*t51
-    t58 = -s5*t51
-    t59 = t57 + 0.0143764*s4
-    t60 = t52 - 0.0143764*t55
-    t61 = c6*t55 + s4*s6
-    t62 = c6*s4 - s6*t55
-    t63 = c6*t57 + s6*t52
-    t64 = c6*t52 - s6*t57
-    t65 = t63 + 0.0394716*t62
-    t66 = t64 - 0.0394716*t61
-    t67 = -0.020130516*t66 + 0.013*t61
-    t68 = 0.013*t62 + 0.020130516*t65
-    x12 = 0.51*t66
-    x13 = 0.51*t65
-    t69 = c6*x13 - s6*x12
-    t70 = c6*x12 + s6*x13
-    t71 = -0.009057132*t60 + 0.003*t55 + c6*t67 - s6*t68
-    t72 = 0.003*s4 + 0.009057132*t59 + c6*t68 + s6*t67
-    t73 = t69 + 0.63*t59
-    t74 = t70 + 0.63*t60
-    x14 = 1.14*t58
-    t75 = c5*t73 - s5*x14
-    t76 = -c5*x14 - s5*t73
-    x15 = 0.0007*t56
-    t77 = -0.00514928*c4 + 0.09936*t54 + c5*t71 - s5*x15
-    t78 = t72 - 0.09936*t53 + 0.001*s4
-    t79 = 0.05832*t53 - c5*x15 - s5*t71
-    t80 = t75 + 1.08*t53
-    t81 = t74 + 1.08*t54
-    t82 = t76 + 0.05832*c4
-    t83 = c4*t80 - s4*t81
-    t84 = c4*t81 + s4*t80
-    t85 = -2.51 + 0.69595365*t50 + c4*t77 - s4*t78
-    t86 = c4*t78 + s4*t77
-    t87 = t84 + 4.25*t50
-    t88 = t86 + q3*t83
-    t89 = 0.018 - t85 + q3*t87
-    t90 = c2*t87 + s2*t82
-    t91 = -0.154*t90 + c2*t79 - s2*t88
-    t92 = -c6*s5
-    t93 = s5*s6
-    x16 = 0.51*t93
-    x17 = 0.51*t92
-    t94 = c6*x17 - s6*x16
-    t95 = c6*x16 + s6*x17
-    x18 = 0.020130516*t93
-    x19 = 0.020130516*t92
-    t96 = -c6*x18 - s6*x19
-    x20 = 0.009057132*s5
-    x21 = c6*x19
-    x22 = s6*x18
-    t97 = x21 - x20 - x22
-    t98 = t94 - 0.63*s5
-    x23 = c5*s5
-    t99 = 1.14*x23 + c5*t98
-    x24 = c5*c5
-    t100 = 1.14*x24 - s5*t98
-    x25 = c5*t96
-    t101 = -0.05832 + x25
-    t102 = -s5*t96
-    t103 = 1.08 + t100
-    t104 = c4*t99 - s4*t95
-    t105 = c4*t95 + s4*t99
-    t106 = c4*t101 - s4*t97
-    t107 = c4*t97 + s4*t101
-    t108 = 4.25 + t103
-    t109 = t107 + q3*t104
-    t110 = -t106 + q3*t105
-    t111 = c2*t105 + s2*t108
-    t112 = -0.154*t111 + c2*t102 - s2*t109
-    t113 = x22 - x21
-    x26 = 0.0137945836753456*t93
-    t114 = -0.0031302089524848*s5 - s6*x26 + 0.0137945836753456*c6*t92
-    t115 = c6*x26 + 0.0137945836753456*s6*t92
-    t116 = t113 + x20
-    t117 = -x25
-    t118 = 0.0007*x23 + c5*t114
-    t119 = -0.00536544 + t115
-    t120 = 0.00414928 + 0.0007*x24 - s5*t114
-    t121 = 0.05832 + t117
-    t122 = c4*t121 - s4*t116
-    t123 = c4*t116 + s4*t121
-    t124 = c4*t118 - s4*t119
-    t125 = c4*t119 + s4*t118
-    t126 = t125 + q3*t122
-    t127 = -t124 + q3*t123
-    t128 = c2*t123 - s2*t102
-    t129 = -0.154*t128 + c2*t120 - s2*t126
-    x27 = c6*c6
-    x28 = s6*s6
-    t130 = 0.020130516*x27 + 0.020130516*x28
-    t131 = 0.0031302089524848 + 0.0137945836753456*x27 + 0.0137945836753456*x28
-    t132 = 0.009057132 + t130
-    t133 = c5*t132
-    t134 = -s5*t132
-    t135 = c4*t133
-    t136 = s4*t133
-    t137 = -s4*t131
-    t138 = c4*t131
-    t139 = t138 + q3*t135
-    t140 = -t137 + q3*t136
-    t141 = c2*t136 + s2*t134
-    t142 = -0.154*t141 - s2*t139
-    t143 = 0.0003*x11
-    t144 = 0.0003*s4*s5
-    t145 = 0.0003*x6 - s2*t144
-    x29 = c4*s1
-    x30 = c1*s4
-    x31 = x29 + c2*x30
-    x32 = s2*s5
-    x33 = c1*x32
-    x34 = -x33 + c5*x31
-    x35 = s1*s4
-    x36 = c1*c4
-    x37 = -x35 + c2*x36
-    x38 = c6*x34 + s6*x37
-    x39 = x36 - c2*x35
-    x40 = c5*s2
-    x41 = 0.263*x40
-    x42 = -0.154*c1 - s1*x0 - s1*x41 + 0.263*s5*x39
-    x43 = -x39
-    x44 = c5*x43
-    x45 = s1*x32
-    x46 = x44 - x45
-    x47 = x30 + c2*x29
-    x48 = c6*x46 + s6*x47
-    x49 = s5*x31
-    x50 = -0.154*s1 + 0.263*x49 + c1*x0 + c1*x41
-    x51 = c2*q3
-    x52 = 0.263*x6
-    x53 = 0.263*s5
-    x54 = x1*x53
-    x55 = c1*x51 + c1*x52 - c1*x54
-    x56 = s1*x51 + s1*x52 - s1*x54
-    x57 = c5*x1
-    x58 = -x5 - x57
-    x59 = c6*x58 - s6*x2
-    x60 = 0.263*x5
-    x61 = -x0 - x41 - s4*x60
-    x62 = c1*s2
-    x63 = s1*s2
-    x64 = c2*x59 + x38*x62 + x48*x63
-    x65 = x47*x48
-    x66 = x37*x38
-    x67 = x2*x59
-    x68 = -0.263*x33 + 0.263*c5*x31
-    x69 = -0.263*x45 + 0.263*x44
-    x70 = -x60 - 0.263*x57
-    x71 = c6*x47 - s6*x46
-    x72 = c6*x37 - s6*x34
-    x73 = -c6*x2 - s6*x58
-    x74 = c2*x73 + x62*x72 + x63*x71
-    x75 = x47*x71
-    x76 = x37*x72
-    x77 = x2*x73
-    x78 = x49 + c1*x40
-    x79 = s1*x40 + s5*x43
-    x80 = x6 - s5*x1
-    x81 = c2*x80 + x62*x78 + x63*x79
-    x82 = x47*x79
-    x83 = x37*x78
-    x84 = x2*x80
-    x85 = -t143
-    x86 = -t102
-    x87 = 0.0003*c5
+    del q6
+    t0 = 0.0031302089524848 + 0.0137945836753456*c6*c6 + 0.0137945836753456*s6*s6
+    t1 = c5*t0
+    t2 = -s5*t0
+    x0 = 0.029187648*c5
+    t3 = -0.09936 + x0
+    t4 = 0.0142904 + 0.0007*s5*s5 + c5*t1
+    t5 = -s5*t1 + 0.0007*c5*s5
+    del t1
+    t6 = 0.01014112 + t0
+    t7 = 0.00414928 + 0.0007*c5*c5 - s5*t2
+    del t2
+    x1 = 0.029187648*s5
+    t8 = 0.05832*s4 + c4*x1
+    t9 = -0.05832*c4 + 0.029187648*s4*s5
+    t10 = c4*t4
+    t11 = 0.00536544*s4 + c4*t5
+    t12 = -s4*t6
+    t13 = s4*t4
+    del t4
+    t14 = -0.00536544*c4 + s4*t5
+    del t5
+    t15 = c4*t6
+    del t6
+    t16 = -0.69595365 + t3
+    del t3
+    t17 = 2.62396505481137 + c4*t10 - s4*t12
+    t18 = c4*t12 + s4*t10
+    del t10, t12
+    t19 = 2.62396505481137 + c4*t15 + s4*t13
+    del t13, t15
+    t20 = 0.006 + t7
+    t21 = -t16 - 6.47*q3
+    t22 = -0.134125716 - t8
+    x2 = 6.47*q3*q3 + 2.0*q3*t16
+    del t16
+    t23 = 0.1115907600184656 + t19 + x2
+    del t19
+    t24 = -t14 + q3*t9
+    del t14
+    t25 = 0.1035907600184656 + t20
+    del t20
+    t26 = t11 - q3*t8
+    del t11
+    t27 = 0.018 + t17 + x2
+    del t17, x2
+    t28 = -c2*t21 - s2*t9
+    del t21
+    t29 = -c2*t24 - s2*t23
+    del t23
+    x3 = s2*t24
+    del t24
+    t30 = -x3 - c2*t25
+    del t25
+    t31 = 0.6406929025 + 0.308*t22 - c2*t30 - s2*t29
+    del t22, t29, t30
+    t32 = -0.154*t28 + s2*t18 - c2*t26
+    del t18, t28
+    t33 = -0.99638*s2 + s2*t8
+    t34 = c2*t8
+    del t8
+    t35 = x3 - 0.154*t34 + c2*t7
+    del t34, x3
+    t36 = c4*x0
+    t37 = s4*x0
+    del x0
+    t38 = -s4*t0
+    t39 = c4*t0
+    t40 = t39 + q3*t36
+    del t36, t39
+    t41 = -t38 + q3*t37
+    del t38
+    t42 = c2*t37 - s2*x1
+    del t37
+    t43 = -0.154*t42 - s2*t40
+    del t40, t42
+    x4 = 0.0003*s5
+    t44 = c4*x4
+    t45 = s4*x4
+    del x4
+    x5 = c2*c5
+    t46 = 0.0003*x5 - s2*t45
+    del t45
+    x6 = c4*s1
+    x7 = c1*s4
+    x8 = x6 + c2*x7
+    x9 = s2*s5
+    x10 = c1*x9
+    x11 = -x10 + c5*x8
+    x12 = s1*s4
+    x13 = c1*c4
+    x14 = -x12 + c2*x13
+    x15 = c6*x11 + s6*x14
+    x16 = x13 - c2*x12
+    del x13
+    x17 = q3*s2
+    x18 = c5*s2
+    x19 = 0.263*x18
+    x20 = -0.154*c1 - s1*x17 - s1*x19 + 0.263*s5*x16
+    x21 = -x16
+    del x16
+    x22 = c5*x21
+    x23 = s1*x9
+    x24 = x22 - x23
+    x25 = x7 + c2*x6
+    del x6
+    x26 = c6*x24 + s6*x25
+    x27 = s5*x8
+    x28 = -0.154*s1 + 0.263*x27 + c1*x17 + c1*x19
+    x29 = c2*q3
+    del q3
+    x30 = 0.263*x5
+    x31 = 0.263*x9
+    x32 = c1*x29 + c1*x30 - x31*x7
+    del x7
+    x33 = s1*x29 + s1*x30 - x12*x31
+    del x12, x29, x30
+    x34 = c2*s5
+    x35 = s4*x18
+    x36 = -x34 - x35
+    x37 = c4*s2
+    x38 = c6*x36 - s6*x37
+    x39 = 0.263*x34
+    del x34
+    x40 = -x17 - x19 - s4*x39
+    del x17, x19
+    x41 = c1*s2
+    x42 = s1*s2
+    del s2
+    x43 = c2*x38 + x15*x41 + x26*x42
+    x44 = x25*x26
+    x45 = 0.263*s5
+    x46 = x14*x15
+    x47 = c4*x31
+    del c4, x31
+    x48 = -0.263*x10 + 0.263*c5*x8
+    del x10, x8
+    x49 = -0.263*x23 + 0.263*x22
+    del x22, x23
+    x50 = -x39 - 0.263*x35
+    del x35, x39
+    x51 = c6*x25 - s6*x24
+    del x24
+    x52 = c6*x14 - s6*x11
+    del x11
+    x53 = -c6*x37 - s6*x36
+    del c6, s6, x36
+    x54 = c2*x53 + x41*x52 + x42*x51
+    x55 = x25*x51
+    x56 = x14*x52
+    x57 = x27 + c1*x18
+    del x27
+    x58 = s1*x18 + s5*x21
+    del s5, x18, x21
+    x59 = x5 - s4*x9
+    del s4, x5, x9
+    x60 = c2*x59 + x41*x57 + x42*x58
+    del c2, x41, x42
+    x61 = x25*x58
+    del x25
+    x62 = x14*x57
+    del x14
+    x63 = -t9
+    del t9
+    x64 = -t26
+    del t26
+    x65 = -t44
+    del t44
+    x66 = -x1
+    del x1
+    x67 = 0.0003*c5
+    del c5
     Mx = np.empty(shape + (6, 6))
     J = np.empty(shape + (6, 6))
     M = np.empty(shape + (6, 6))
-    J[..., 0, 0] = x38*x42 + x48*x50
-    J[..., 0, 1] = x38*x55 + x48*x56 + x59*x61
-    J[..., 0, 2] = x64
-    J[..., 0, 3] = x53*x65 + x53*x66 - x53*x67
-    J[..., 0, 4] = x38*x68 + x48*x69 + x59*x70
+    J[..., 0, 0] = x15*x20 + x26*x28
+    J[..., 0, 1] = x15*x32 + x26*x33 + x38*x40
+    J[..., 0, 2] = x43
+    J[..., 0, 3] = x44*x45 + x45*x46 - x38*x47
+    J[..., 0, 4] = x15*x48 + x26*x49 + x38*x50
     J[..., 0, 5] = 0.0
-    J[..., 1, 0] = x42*x72 + x50*x71
-    J[..., 1, 1] = x55*x72 + x56*x71 + x61*x73
-    J[..., 1, 2] = x74
-    J[..., 1, 3] = x53*x75 + x53*x76 - x53*x77
-    J[..., 1, 4] = x68*x72 + x69*x71 + x70*x73
+    J[..., 1, 0] = x20*x52 + x28*x51
+    J[..., 1, 1] = x32*x52 + x33*x51 + x40*x53
+    J[..., 1, 2] = x54
+    J[..., 1, 3] = x45*x55 + x45*x56 - x47*x53
+    J[..., 1, 4] = x48*x52 + x49*x51 + x50*x53
     J[..., 1, 5] = 0.0
-    J[..., 2, 0] = x42*x78 + x50*x79
-    J[..., 2, 1] = x55*x78 + x56*x79 + x61*x80
-    J[..., 2, 2] = x81
-    J[..., 2, 3] = x53*x82 + x53*x83 - x53*x84
-    J[..., 2, 4] = x68*x78 + x69*x79 + x70*x80
+    J[..., 2, 0] = x20*x57 + x28*x58
+    J[..., 2, 1] = x32*x57 + x33*x58 + x40*x59
+    J[..., 2, 2] = x60
+    J[..., 2, 3] = x45*x61 + x45*x62 - x47*x59
+    J[..., 2, 4] = x48*x57 + x49*x58 + x50*x59
     J[..., 2, 5] = 0.0
-    J[..., 3, 0] = x59
-    J[..., 3, 1] = c1*x48 - s1*x38
+    J[..., 3, 0] = x38
+    J[..., 3, 1] = c1*x26 - s1*x15
     J[..., 3, 2] = 0.0
-    J[..., 3, 3] = x64
-    J[..., 3, 4] = x65 + x66 - x67
-    J[..., 3, 5] = x38*x78 + x48*x79 + x59*x80
-    J[..., 4, 0] = x73
-    J[..., 4, 1] = c1*x71 - s1*x72
+    J[..., 3, 3] = x43
+    J[..., 3, 4] = x44 + x46 - x37*x38
+    J[..., 3, 5] = x15*x57 + x26*x58 + x38*x59
+    J[..., 4, 0] = x53
+    J[..., 4, 1] = c1*x51 - s1*x52
     J[..., 4, 2] = 0.0
-    J[..., 4, 3] = x74
-    J[..., 4, 4] = x75 + x76 - x77
-    J[..., 4, 5] = x71*x79 + x72*x78 + x73*x80
-    J[..., 5, 0] = x80
-    J[..., 5, 1] = c1*x79 - s1*x78
+    J[..., 4, 3] = x54
+    J[..., 4, 4] = x55 + x56 - x37*x53
+    J[..., 4, 5] = x51*x58 + x52*x57 + x53*x59
+    J[..., 5, 0] = x59
+    J[..., 5, 1] = c1*x58 - s1*x57
     J[..., 5, 2] = 0.0
-    J[..., 5, 3] = x81
-    J[..., 5, 4] = x82 + x83 - x84
-    J[..., 5, 5] = x78*x78 + x79*x79 + x80*x80
-    M[..., 0, 0] = t49
-    M[..., 0, 1] = t91
-    M[..., 0, 2] = t112
-    M[..., 0, 3] = t129
-    M[..., 0, 4] = t142
-    M[..., 0, 5] = t145
-    M[..., 1, 0] = t91
-    M[..., 1, 1] = t89
-    M[..., 1, 2] = t110
-    M[..., 1, 3] = t127
-    M[..., 1, 4] = t140
-    M[..., 1, 5] = x85
-    M[..., 2, 0] = t112
-    M[..., 2, 1] = t110
-    M[..., 2, 2] = t108
-    M[..., 2, 3] = x86
-    M[..., 2, 4] = t134
+    J[..., 5, 3] = x60
+    J[..., 5, 4] = x61 + x62 - x37*x59
+    J[..., 5, 5] = x57*x57 + x58*x58 + x59*x59
+    M[..., 0, 0] = t31
+    M[..., 0, 1] = t32
+    M[..., 0, 2] = t33
+    M[..., 0, 3] = t35
+    M[..., 0, 4] = t43
+    M[..., 0, 5] = t46
+    M[..., 1, 0] = t32
+    M[..., 1, 1] = t27
+    M[..., 1, 2] = x63
+    M[..., 1, 3] = x64
+    M[..., 1, 4] = t41
+    M[..., 1, 5] = x65
+    M[..., 2, 0] = t33
+    M[..., 2, 1] = x63
+    M[..., 2, 2] = 6.47
+    M[..., 2, 3] = 0.0
+    M[..., 2, 4] = x66
     M[..., 2, 5] = 0.0
-    M[..., 3, 0] = t129
-    M[..., 3, 1] = t127
-    M[..., 3, 2] = x86
-    M[..., 3, 3] = t120
+    M[..., 3, 0] = t35
+    M[..., 3, 1] = x64
+    M[..., 3, 2] = 0.0
+    M[..., 3, 3] = t7
     M[..., 3, 4] = 0.0
-    M[..., 3, 5] = x87
-    M[..., 4, 0] = t142
-    M[..., 4, 1] = t140
-    M[..., 4, 2] = t134
+    M[..., 3, 5] = x67
+    M[..., 4, 0] = t43
+    M[..., 4, 1] = t41
+    M[..., 4, 2] = x66
     M[..., 4, 3] = 0.0
-    M[..., 4, 4] = t131
+    M[..., 4, 4] = t0
     M[..., 4, 5] = 0.0
-    M[..., 5, 0] = t145
-    M[..., 5, 1] = x85
+    M[..., 5, 0] = t46
+    M[..., 5, 1] = x65
     M[..., 5, 2] = 0.0
-    M[..., 5, 3] = x87
+    M[..., 5, 3] = x67
     M[..., 5, 4] = 0.0
     M[..., 5, 5] = 0.0003
     Jinv, singular = _solve_cartesian(J)
@@ -4237,7 +5739,7 @@ def cartesian_mass_matrix(q, params=None):
 def cartesian_velocity_terms(q, qd, params=None):
     """Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd) (numeric solve).
 
-    (6.99); 1272 mul, 843 add, 0 div, calls: cos 5, sin 5.
+    (6.99); 1097 mul, 730 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -4256,14 +5758,19 @@ def cartesian_velocity_terms(q, qd, params=None):
     qd6 = qd[..., 5]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
+    del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
+    del q4
     c5 = np.cos(q5)
     s5 = np.sin(q5)
+    del q5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
+    del q6
     t0 = -qd1*s2
     t1 = -c2*qd1
     t2 = -0.154*qd1*qd1
@@ -4280,576 +5787,583 @@ def cartesian_velocity_terms(q, qd, params=None):
     t12 = x0
     x1 = qd2*t0
     t13 = -x1
-    t14 = -0.0267716*t13 - 0.0267716*x1
-    t15 = -0.0267716*x0 + 0.0267716*t12
-    t16 = -0.082*x0 + 0.108*t12
-    t17 = 0.1*t13 + 0.09*x1
+    t14 = -0.082*x0 + 0.108*t12
+    t15 = 0.1*t13 + 0.09*x1
     x2 = t0*t1
-    t18 = -0.008*x2
-    t19 = -t2 + q3*t12 + q3*x0 + 2.0*qd3*t0
-    t20 = -q3*x2 + 2.0*qd2*qd3
-    x3 = qd2*qd2
-    x4 = t0*t0
-    t21 = -q3*x3 - q3*x4
-    t22 = t19 - 0.1637538*t12 - 0.1637538*x0
-    t23 = t20 + 0.1637538*x2
-    t24 = t21 + 0.1637538*x3 + 0.1637538*x4
-    t25 = 2.504*x2
-    t26 = 2.51*t12 + 2.504*x0
-    t27 = qd4*t4 + s4*t12
-    t28 = c4*t12 - qd4*t3
-    t29 = c4*t19 + s4*t20
-    t30 = c4*t20 - s4*t19
-    x5 = t3*t5
-    x6 = t3*t4
-    t31 = t29 - 0.054*t13 - 0.054*x6 - 0.092*t28 - 0.092*x5
-    x7 = t3*t3
-    x8 = -0.092*t4 + 0.054*t5
-    t32 = t30 + 0.092*t27 + 0.054*x7 + t5*x8
-    t33 = t21 - 0.054*t27 + 0.092*x7 - t4*x8
-    t34 = 0.001*t28 + 0.001*x5
-    t35 = -0.001*t13 - 0.001*x6
-    t36 = c5*t27 + qd5*t7 + s5*t13
-    t37 = c5*t13 - qd5*t6 - s5*t27
-    t38 = c5*t29 - s5*t21
-    t39 = -c5*t21 - s5*t29
-    x9 = 0.0143764*t7
-    t40 = t38 + 0.0143764*t28 - t6*x9
-    t41 = t39 + 0.0143764*t6*t6 + 0.0143764*t8*t8
-    t42 = t30 - 0.0143764*t36 - t8*x9
-    x10 = 0.0026*t7
-    t43 = 0.003*t36 + t8*x10
-    t44 = 0.003*t28 - t6*x10
-    t45 = c6*t36 + qd6*t10 + s6*t28
-    t46 = c6*t28 - qd6*t9 - s6*t36
-    t47 = c6*t38 + s6*t30
-    t48 = c6*t30 - s6*t38
+    del t1
+    t16 = -0.008*x2
+    t17 = -t2 + q3*t12 + q3*x0 + 2.0*qd3*t0
+    del t2
+    t18 = t17 - 0.1637538*t12 - 0.1637538*x0
+    t19 = 2.504*x2
+    t20 = 2.51*t12 + 2.504*x0
+    t21 = qd4*t4 + s4*t12
+    t22 = c4*t12 - qd4*t3
+    x3 = 0.001*t3
+    t23 = 0.001*t22 + t5*x3
+    t24 = -0.001*t13 - t4*x3
+    del x3
+    t25 = c5*t21 + qd5*t7 + s5*t13
+    t26 = c5*t13 - qd5*t6 - s5*t21
+    x4 = 0.0026*t7
+    t27 = 0.003*t25 + t8*x4
+    t28 = 0.003*t22 - t6*x4
+    del x4
+    t29 = c6*t25 + qd6*t10 + s6*t22
+    t30 = c6*t22 - qd6*t9 - s6*t25
+    x5 = 0.0127*t11
+    t31 = 0.013*t29 - t10*x5
+    t32 = 0.013*t30 + t9*x5
+    del x5
+    t33 = -0.0267716*t13 - 0.0267716*x1
+    del x1
+    t34 = -0.0267716*x0 + 0.0267716*t12
+    del t12, x0
+    t35 = -q3*x2 + 2.0*qd2*qd3
+    x6 = qd2*qd2
+    x7 = t0*t0
+    del t0
+    t36 = -q3*x6 - q3*x7
+    t37 = t35 + 0.1637538*x2
+    del x2
+    t38 = t36 + 0.1637538*x6 + 0.1637538*x7
+    del x6, x7
+    t39 = c4*t17 + s4*t35
+    t40 = c4*t35 - s4*t17
+    del t17, t35
+    t41 = t39 - 0.054*t13 - 0.092*t22 - 0.054*t3*t4 - 0.092*t3*t5
+    x8 = t3*t3
+    del t3
+    x9 = -0.092*t4 + 0.054*t5
+    t42 = t40 + 0.092*t21 + 0.054*x8 + t5*x9
+    del t5
+    t43 = t36 - 0.054*t21 + 0.092*x8 - t4*x9
+    del t4, x8, x9
+    t44 = c5*t39 - s5*t36
+    t45 = -c5*t36 - s5*t39
+    del t36, t39
+    x10 = 0.0143764*t7
+    del t7
+    t46 = t44 + 0.0143764*t22 - t6*x10
+    del t22
+    t47 = t45 + 0.0143764*t6*t6 + 0.0143764*t8*t8
+    del t6
+    t48 = t40 - 0.0143764*t25 - t8*x10
+    del t25, t8, x10
+    t49 = c6*t44 + s6*t40
+    t50 = c6*t40 - s6*t44
+    del t40, t44
     x11 = 0.0394716*t11
-    t49 = t47 + 0.0394716*t46 + t9*x11
-    t50 = t48 - 0.0394716*t45 + t10*x11
-    t51 = -t39 - 0.0394716*t10*t10 - 0.0394716*t9*t9
-    x12 = 0.0127*t11
-    t52 = 0.013*t45 - t10*x12
-    t53 = 0.013*t46 + t9*x12
-    t54 = t52 - 0.020130516*t50
-    t55 = t53 + 0.020130516*t49
-    x13 = 0.51*t50
-    x14 = 0.51*t49
-    t56 = c6*x14 - s6*x13
-    t57 = c6*x13 + s6*x14
-    t58 = t43 - 0.009057132*t42 + c6*t54 - s6*t55
-    t59 = t44 + 0.009057132*t40 + c6*t55 + s6*t54
-    t60 = t56 + 0.63*t40
-    t61 = -0.51*t51 + 0.63*t41
-    t62 = t57 + 0.63*t42
+    del t11
+    t51 = t49 + 0.0394716*t30 + t9*x11
+    del t30, t49
+    t52 = t50 - 0.0394716*t29 + t10*x11
+    del t29, t50, x11
+    t53 = -t45 - 0.0394716*t10*t10 - 0.0394716*t9*t9
+    del t10, t45, t9
+    t54 = t31 - 0.020130516*t52
+    del t31
+    t55 = t32 + 0.020130516*t51
+    del t32
+    x12 = 0.51*t52
+    del t52
+    x13 = 0.51*t51
+    del t51
+    t56 = c6*x13 - s6*x12
+    t57 = c6*x12 + s6*x13
+    del x12, x13
+    t58 = t27 - 0.009057132*t48 + c6*t54 - s6*t55
+    del t27
+    t59 = t28 + 0.009057132*t46 + c6*t55 + s6*t54
+    del t28, t54, t55
+    t60 = t56 + 0.63*t46
+    del t46, t56
+    t61 = -0.51*t53 + 0.63*t47
+    del t47, t53
+    t62 = t57 + 0.63*t48
+    del t48, t57
     t63 = c5*t60 - s5*t61
     t64 = -c5*t61 - s5*t60
-    x15 = 0.0007*t37
-    t65 = -0.05832*t33 + 0.002*t27 + 0.09936*t32 + c5*t58 - s5*x15
-    t66 = t34 + t59 - 0.09936*t31
-    t67 = t35 + 0.05832*t31 - c5*x15 - s5*t58
-    t68 = t63 + 1.08*t31
-    t69 = t62 + 1.08*t32
-    t70 = t64 + 1.08*t33
+    del t60, t61
+    x14 = 0.0007*t26
+    t65 = -0.05832*t43 + 0.002*t21 + 0.09936*t42 + c5*t58 - s5*x14
+    del t21
+    t66 = t23 + t59 - 0.09936*t41
+    del t23
+    t67 = t24 + 0.05832*t41 - c5*x14 - s5*t58
+    del t24, t58, x14
+    t68 = t63 + 1.08*t41
+    del t41, t63
+    t69 = t62 + 1.08*t42
+    del t42, t62
+    t70 = t64 + 1.08*t43
+    del t43, t64
     t71 = c4*t68 - s4*t69
     t72 = c4*t69 + s4*t68
-    t73 = t25 + 0.69595365*t23 + c4*t65 - s4*t66
-    t74 = t26 - 0.69595365*t22 + c4*t66 + s4*t65
+    del t68, t69
+    t73 = t19 + 0.69595365*t37 + c4*t65 - s4*t66
+    del t19
+    t74 = t20 - 0.69595365*t18 + c4*t66 + s4*t65
+    del t20, t65, t66
     t75 = t67 - 0.006*t13
-    t76 = t71 + 4.25*t22
-    t77 = t72 + 4.25*t23
-    t78 = t70 + 4.25*t24
-    t79 = t16 + t74 + 0.134125716*t15 + q3*t76
-    t80 = t17 - t75 - 0.134125716*t14
-    t81 = t18 - t73 + q3*t77
-    t82 = t77 + 5.01*t14
-    t83 = -t78 + 5.01*t15
+    del t13
+    t76 = t71 + 4.25*t18
+    del t18, t71
+    t77 = t72 + 4.25*t37
+    del t37, t72
+    t78 = t70 + 4.25*t38
+    del t38, t70
+    t79 = t14 + t74 + 0.134125716*t34 + q3*t76
+    del t14, t74, t76
+    t80 = t15 - t75 - 0.134125716*t33
+    del t15, t75
+    t81 = t16 - t73 + q3*t77
+    del t16, t73
+    t82 = t77 + 5.01*t33
+    del t33, t77
+    t83 = -t78 + 5.01*t34
+    del t34
     t84 = c2*t82 - s2*t83
+    del t82, t83
     t85 = -0.154*t84 - c2*t80 - s2*t79
-    x16 = q3*s2
-    t86 = -x16
-    t87 = t86 + 0.1637538*s2
-    x17 = s2*s4
-    t88 = -x17
-    x18 = c4*s2
-    t89 = -x18
-    x19 = 0.154*c2
-    t90 = c4*t86 - s4*x19
-    t91 = -c4*x19 - s4*t86
-    t92 = t90 - 0.092*t89 + 0.054*c2
-    t93 = t91 + 0.092*t88
-    x20 = 0.154*s2
-    t94 = -x20 - 0.054*t88
-    x21 = c2*s5
-    t95 = -x21 + c5*t88
-    x22 = c2*c5
-    t96 = -x22 - s5*t88
-    t97 = c5*t90 + s5*x20
-    t98 = c5*x20 - s5*t90
-    t99 = t97 + 0.0143764*t89
-    t100 = t91 - 0.0143764*t95
-    t101 = c6*t95 + s6*t89
-    t102 = c6*t89 - s6*t95
-    t103 = c6*t97 + s6*t91
-    t104 = c6*t91 - s6*t97
-    t105 = t103 + 0.0394716*t102
-    t106 = t104 - 0.0394716*t101
-    t107 = -0.020130516*t106 + 0.013*t101
-    t108 = 0.013*t102 + 0.020130516*t105
-    x23 = 0.51*t106
-    x24 = 0.51*t105
-    t109 = c6*x24 - s6*x23
-    t110 = c6*x23 + s6*x24
-    t111 = -0.009057132*t100 + 0.003*t95 + c6*t107 - s6*t108
-    t112 = 0.003*t89 + 0.009057132*t99 + c6*t108 + s6*t107
-    t113 = t109 + 0.63*t99
-    t114 = t110 + 0.63*t100
-    x25 = 1.14*t98
-    t115 = c5*t113 - s5*x25
-    t116 = -c5*x25 - s5*t113
-    x26 = 0.0007*t96
-    t117 = -0.05832*t94 + 0.002*t88 + 0.09936*t93 + c5*t111 - s5*x26
-    t118 = t112 - 0.09936*t92 + 0.001*t89
-    t119 = 0.001*c2 + 0.05832*t92 - c5*x26 - s5*t111
-    t120 = t115 + 1.08*t92
-    t121 = t114 + 1.08*t93
-    t122 = t116 + 1.08*t94
-    t123 = c4*t120 - s4*t121
-    t124 = c4*t121 + s4*t120
-    t125 = -0.69595365*t87 - 2.51*s2 + c4*t118 + s4*t117
-    t126 = t119 + 0.006*c2
-    t127 = t123 + 4.25*t87
-    t128 = t124 - 0.6545*c2
-    t129 = t122 - 0.6545*s2
-    t130 = t125 - 0.0909353997544656*s2 + q3*t127
-    t131 = -t126 - 0.0829353997544656*c2
-    t132 = t128 - 0.637414284*c2
-    t133 = -t129 + 0.637414284*s2
-    t134 = c2*t132 - s2*t133
-    t135 = 0.3684332225 - 0.154*t134 - c2*t131 - s2*t130
-    t136 = -0.1637538 + q3
-    t137 = q3*s4
-    t138 = c4*q3
-    t139 = t137 - 0.092*s4
-    t140 = t138 - 0.092*c4
-    t141 = -c4*c5
-    x27 = c4*s5
-    t142 = x27
-    t143 = c5*t137
-    t144 = -s5*t137
-    t145 = t143 + 0.0143764*s4
-    t146 = t138 - 0.0143764*t141
-    t147 = c6*t141 + s4*s6
-    t148 = c6*s4 - s6*t141
-    t149 = c6*t143 + s6*t138
-    t150 = c6*t138 - s6*t143
-    t151 = t149 + 0.0394716*t148
-    t152 = t150 - 0.0394716*t147
-    t153 = -0.020130516*t152 + 0.013*t147
-    t154 = 0.013*t148 + 0.020130516*t151
-    x28 = 0.51*t152
-    x29 = 0.51*t151
-    t155 = c6*x29 - s6*x28
-    t156 = c6*x28 + s6*x29
-    t157 = -0.009057132*t146 + 0.003*t141 + c6*t153 - s6*t154
-    t158 = 0.003*s4 + 0.009057132*t145 + c6*t154 + s6*t153
-    t159 = t155 + 0.63*t145
-    t160 = t156 + 0.63*t146
-    x30 = 1.14*t144
-    t161 = c5*t159 - s5*x30
-    t162 = -c5*x30 - s5*t159
-    x31 = 0.0007*t142
-    t163 = -0.00514928*c4 + 0.09936*t140 + c5*t157 - s5*x31
-    t164 = t158 - 0.09936*t139 + 0.001*s4
-    t165 = 0.05832*t139 - c5*x31 - s5*t157
-    t166 = t161 + 1.08*t139
-    t167 = t160 + 1.08*t140
-    t168 = t162 + 0.05832*c4
-    t169 = c4*t166 - s4*t167
-    t170 = c4*t167 + s4*t166
-    t171 = -2.51 + 0.69595365*t136 + c4*t163 - s4*t164
-    t172 = c4*t164 + s4*t163
-    t173 = t170 + 4.25*t136
-    t174 = t172 + q3*t169
-    t175 = 0.018 - t171 + q3*t173
-    t176 = c2*t173 + s2*t168
-    t177 = -0.154*t176 + c2*t165 - s2*t174
-    x32 = c6*s5
-    t178 = -x32
-    x33 = s5*s6
-    t179 = x33
-    x34 = 0.51*t179
-    x35 = 0.51*t178
-    t180 = c6*x35 - s6*x34
-    t181 = c6*x34 + s6*x35
-    x36 = 0.020130516*t179
-    x37 = 0.020130516*t178
-    t182 = -c6*x36 - s6*x37
-    x38 = 0.009057132*s5
-    x39 = c6*x37
-    x40 = s6*x36
-    t183 = x39 - x38 - x40
-    t184 = t180 - 0.63*s5
-    x41 = c5*s5
-    t185 = 1.14*x41 + c5*t184
-    x42 = c5*c5
-    t186 = 1.14*x42 - s5*t184
-    x43 = c5*t182
-    t187 = -0.05832 + x43
-    t188 = -s5*t182
-    t189 = 1.08 + t186
-    t190 = c4*t185 - s4*t181
-    t191 = c4*t181 + s4*t185
-    t192 = c4*t187 - s4*t183
-    t193 = c4*t183 + s4*t187
-    t194 = 4.25 + t189
-    t195 = t193 + q3*t190
-    t196 = -t192 + q3*t191
-    t197 = c2*t191 + s2*t194
-    t198 = -0.154*t197 + c2*t188 - s2*t195
-    t199 = x40 - x39
-    x44 = 0.0137945836753456*t179
-    t200 = -0.0031302089524848*s5 - s6*x44 + 0.0137945836753456*c6*t178
-    t201 = c6*x44 + 0.0137945836753456*s6*t178
-    t202 = t199 + x38
-    t203 = -x43
-    t204 = 0.0007*x41 + c5*t200
-    t205 = -0.00536544 + t201
-    t206 = 0.00414928 + 0.0007*x42 - s5*t200
-    t207 = 0.05832 + t203
-    t208 = c4*t207 - s4*t202
-    t209 = c4*t202 + s4*t207
-    t210 = c4*t204 - s4*t205
-    t211 = c4*t205 + s4*t204
-    t212 = t211 + q3*t208
-    t213 = -t210 + q3*t209
-    t214 = c2*t209 - s2*t188
-    t215 = -0.154*t214 + c2*t206 - s2*t212
-    x45 = c6*c6
-    x46 = s6*s6
-    t216 = 0.020130516*x45 + 0.020130516*x46
-    t217 = 0.0031302089524848 + 0.0137945836753456*x45 + 0.0137945836753456*x46
-    t218 = 0.009057132 + t216
-    t219 = c5*t218
-    t220 = -s5*t218
-    t221 = c4*t219
-    t222 = s4*t219
-    t223 = -s4*t217
-    t224 = c4*t217
-    t225 = t224 + q3*t221
-    t226 = -t223 + q3*t222
-    t227 = c2*t222 + s2*t220
-    t228 = -0.154*t227 - s2*t225
-    t229 = 0.0003*x27
-    t230 = 0.0003*s4*s5
-    t231 = 0.0003*x22 - s2*t230
-    x47 = c4*s1
-    x48 = c1*s4
-    x49 = x47 + c2*x48
-    x50 = s2*s5
-    x51 = c1*x50
-    x52 = -x51 + c5*x49
-    x53 = s1*s4
-    x54 = c1*c4
-    x55 = -x53 + c2*x54
-    x56 = s6*x55
-    x57 = x56 + c6*x52
-    x58 = x54 - c2*x53
-    x59 = c5*s2
-    x60 = 0.263*x59
-    x61 = s1*x60
-    x62 = x61 + s1*x16
-    x63 = -x62 - 0.154*c1 + 0.263*s5*x58
-    x64 = -x58
-    x65 = c5*x64
-    x66 = s1*x50
-    x67 = x65 - x66
-    x68 = x48 + c2*x47
-    x69 = s6*x68
-    x70 = x69 + c6*x67
-    x71 = c1*x16
-    x72 = -0.154*s1
-    x73 = s5*x49
-    x74 = c1*x60
-    x75 = x74 + 0.263*x73
-    x76 = x71 + x72 + x75
-    x77 = c2*q3
-    x78 = 0.263*x22
-    x79 = s5*x17
-    x80 = 0.263*x79
-    x81 = c1*x77 + c1*x78 - c1*x80
-    x82 = s1*x77 + s1*x78 - s1*x80
-    x83 = c5*x17
-    x84 = -x21 - x83
-    x85 = s6*x18
-    x86 = x85 - c6*x84
-    x87 = -x86
-    x88 = 0.263*x21
-    x89 = -x16 - x60 - s4*x88
-    x90 = c2*x87
-    x91 = c1*s2
-    x92 = s1*x70
-    x93 = x90 + s2*x92 + x57*x91
-    x94 = x68*x70
-    x95 = 0.263*s5
-    x96 = x55*x57
-    x97 = x18*x87
-    x98 = -0.263*x51 + 0.263*c5*x49
-    x99 = 0.263*x66
-    x100 = -x99 + 0.263*x65
-    x101 = 0.263*x83
-    x102 = -x101 - x88
-    x103 = c6*x68
-    x104 = x103 - s6*x67
-    x105 = c6*x55
-    x106 = x105 - s6*x52
-    x107 = x104*x76 + x106*x63
-    x108 = c6*x18
-    x109 = -x108 - s6*x84
-    x110 = x104*x82 + x106*x81 + x109*x89
-    x111 = c2*x109
-    x112 = s1*x104
-    x113 = x111 + s2*x112 + x106*x91
-    x114 = x104*x68
-    x115 = x106*x55
-    x116 = x109*x18
-    x117 = x114*x95 + x115*x95 - x116*x95
-    x118 = x100*x104 + x102*x109 + x106*x98
-    x119 = c1*x59
-    x120 = x119 + x73
-    x121 = s5*x64
-    x122 = s1*x59
-    x123 = x121 + x122
-    x124 = x22 - x79
-    x125 = c2*x124
-    x126 = s1*x123
-    x127 = x125 + s2*x126 + x120*x91
-    x128 = x123*x68
-    x129 = x120*x55
-    x130 = x124*x18
-    x131 = c1*x70
-    x132 = s1*x57
-    x133 = c1*x104
-    x134 = s1*x106
-    x135 = x133 - x134
-    x136 = x114 + x115 - x116
-    x137 = x104*x123 + x106*x120 + x109*x124
-    x138 = c1*x123
-    x139 = s1*x120
-    x140 = -t229
-    x141 = -t188
-    x142 = 0.0003*c5
-    x143 = c5*x58
-    x144 = x143 + x66
-    x145 = -x68
-    x146 = c6*x144 + s6*x145
-    x147 = -x49
-    x148 = x71 + x74
-    x149 = -x148 - x72 + 0.263*s5*x147
-    x150 = -c1*x21 - c1*x83
-    x151 = c6*x150 - c1*x85
-    x152 = -s1*x21 - s1*x83
-    x153 = c6*x152 - s1*x85
-    x154 = -x82
-    x155 = x154*x57 + x70*x81
-    x156 = s2*x131
-    x157 = c5*x103 + s6*x58
-    x158 = c5*x105 + s6*x147
-    x159 = x145*x57
-    x160 = x55*x70
-    x161 = x159*x95 + x160*x95
-    x162 = -x120
-    x163 = c6*x162
-    x164 = -x123
-    x165 = c6*x164
-    x166 = x99 + 0.263*x143
-    x167 = x166*x57 + x70*x98
-    x168 = -x148 - x48*x88
-    x169 = -x62 - x53*x88
-    x170 = s4*x22
-    x171 = -x170 + s2*s5
-    x172 = c2*c4
-    x173 = c6*x171 - s6*x172
-    x174 = x78 - 0.263*s2*s4*s5
-    x175 = -x174 - x77
-    x176 = c1*c2
-    x177 = c2*x92 + x176*x57 - s2*x87
-    x178 = -c5*x108 + s2*s4*s6
-    x179 = c4*x88
-    x180 = c1*x18
-    x181 = x180*x57
-    x182 = x18*x92
-    x183 = x179*x87 + x181*x95 + x182*x95
-    x184 = -x124
-    x185 = c6*x184
-    x186 = -c1*x101 - c1*x88
-    x187 = -s1*x101 - s1*x88
-    x188 = -0.263*x170 + 0.263*s2*s5
-    x189 = x186*x57 + x187*x70 + x188*x87
-    x190 = s1*s2
-    x191 = qd1*(x156 + x146*x91) + qd2*(x177 + c2*x173 + x151*x91 + x153*x190) + qd4*(c2*x178 + x157*x190 + x158*x91) + qd5*(c2*x185 + x163*x91 + x165*x190) + qd6*x113
-    x192 = x57*x68
-    x193 = x146*x55
-    x194 = x173*x18
-    x195 = 0.263*s5*x58
-    x196 = x157*x68
-    x197 = x147*x57
-    x198 = x158*x55
-    x199 = x178*x18
-    x200 = 0.263*x32
-    x201 = x164*x68
-    x202 = x162*x55
-    x203 = 0.263*c5
-    x204 = x203*x94 + x203*x96 - x203*x97
-    x205 = -x75
-    x206 = -x61 - 0.263*x121
-    x207 = -x174
-    x208 = c6*x145 - s6*x144
-    x209 = -c1*x108 - s6*x150
-    x210 = -s1*x108 - s6*x152
-    x211 = x104*x81 + x106*x154
-    x212 = s2*x133
-    x213 = c6*x58 - c5*x69
-    x214 = c6*x147 - c5*x56
-    x215 = x104*x55
-    x216 = x106*x145
-    x217 = x215*x95 + x216*x95
-    x218 = s6*x162
-    x219 = s6*x164
-    x220 = -x57
-    x221 = -x70
-    x222 = -c6*x172 - s6*x171
-    x223 = c2*x112 + x106*x176 - s2*x109
-    x224 = c5*x85 + c6*x17
-    x225 = x106*x180
-    x226 = x112*x18
-    x227 = x109*x179 + x225*x95 + x226*x95
-    x228 = s6*x184
-    x229 = qd1*(x212 + x208*x91) + qd2*(x223 + c2*x222 + x190*x210 + x209*x91) + qd4*(c2*x224 + x190*x213 + x214*x91) + qd5*(-c2*x228 - x190*x219 - x218*x91) + qd6*(c2*x86 + x190*x221 + x220*x91)
-    x230 = x106*x68
-    x231 = x208*x55
-    x232 = x18*x222
-    x233 = x213*x68
-    x234 = x214*x55
-    x235 = x106*x147
-    x236 = x18*x224
-    x237 = x116*x203
-    x238 = 0.263*x33
-    x239 = x221*x68
-    x240 = x220*x55
-    x241 = x18*x86
-    x242 = -x122 + s5*x58
-    x243 = c1*x22
-    x244 = c1*x79
-    x245 = x243 - x244
-    x246 = s1*x22
-    x247 = s1*x79
-    x248 = x246 - x247
-    x249 = x120*x154 + x123*x81
-    x250 = s2*x138
-    x251 = s5*x68
-    x252 = s5*x55
-    x253 = x120*x145
-    x254 = x123*x55
-    x255 = x253*x95 + x254*x95
-    x256 = x120*x166 + x123*x98
-    x257 = s4*x21
-    x258 = -x257 - x59
-    x259 = c2*x126 + x120*x176 - s2*x124
-    x260 = s5*x18
-    x261 = x120*x180
-    x262 = x126*x18
-    x263 = x124*x179 + x261*x95 + x262*x95
-    x264 = x120*x186 + x123*x187 + x124*x188
-    x265 = qd1*(x250 + x242*x91) + qd2*(x259 + c2*x258 + x190*x248 + x245*x91) + qd4*(x51*x55 + x66*x68 - x18*x21) + qd5*(c2*x84 + x190*x67 + x52*x91)
-    x266 = x120*x68
-    x267 = x242*x55
-    x268 = x18*x258
-    x269 = x68*x68
-    x270 = 0.263*s5*s5
-    x271 = x55*x55
-    x272 = x120*x147
-    x273 = c4*c4*s2*s2
-    x274 = x67*x68
-    x275 = x52*x55
-    x276 = x18*x84
-    x277 = x128*x203 + x129*x203 - x130*x203
-    x278 = 2.0*s5
+    del t79, t80, t84
+    t86 = 0.0031302089524848 + 0.0137945836753456*c6*c6 + 0.0137945836753456*s6*s6
+    t87 = c5*t86
+    t88 = -s5*t86
+    x15 = 0.029187648*c5
+    t89 = -0.09936 + x15
+    x16 = s5*s5
+    t90 = 0.0142904 + 0.0007*x16 + c5*t87
+    t91 = -s5*t87 + 0.0007*c5*s5
+    del t87
+    t92 = 0.01014112 + t86
+    t93 = 0.00414928 + 0.0007*c5*c5 - s5*t88
+    del t88
+    x17 = 0.029187648*s5
+    t94 = 0.05832*s4 + c4*x17
+    t95 = -0.05832*c4 + 0.029187648*s4*s5
+    t96 = c4*t90
+    t97 = 0.00536544*s4 + c4*t91
+    t98 = -s4*t92
+    t99 = s4*t90
+    del t90
+    t100 = -0.00536544*c4 + s4*t91
+    del t91
+    t101 = c4*t92
+    del t92
+    t102 = -0.69595365 + t89
+    del t89
+    t103 = 2.62396505481137 + c4*t96 - s4*t98
+    t104 = c4*t98 + s4*t96
+    del t96, t98
+    t105 = 2.62396505481137 + c4*t101 + s4*t99
+    del t101, t99
+    t106 = 0.006 + t93
+    t107 = -t102 - 6.47*q3
+    t108 = -0.134125716 - t94
+    x18 = 6.47*q3*q3 + 2.0*q3*t102
+    del t102
+    t109 = 0.1115907600184656 + t105 + x18
+    del t105
+    t110 = -t100 + q3*t95
+    del t100
+    t111 = 0.1035907600184656 + t106
+    del t106
+    t112 = t97 - q3*t94
+    del t97
+    t113 = 0.018 + t103 + x18
+    del t103, x18
+    t114 = -c2*t107 - s2*t95
+    del t107
+    t115 = -c2*t110 - s2*t109
+    del t109
+    x19 = s2*t110
+    del t110
+    t116 = -x19 - c2*t111
+    del t111
+    t117 = 0.6406929025 + 0.308*t108 - c2*t116 - s2*t115
+    del t108, t115, t116
+    t118 = -0.154*t114 + s2*t104 - c2*t112
+    del t104, t114
+    t119 = -0.99638*s2 + s2*t94
+    t120 = c2*t94
+    del t94
+    t121 = x19 - 0.154*t120 + c2*t93
+    del t120, x19
+    t122 = c4*x15
+    t123 = s4*x15
+    del x15
+    t124 = -s4*t86
+    t125 = c4*t86
+    t126 = t125 + q3*t122
+    del t122, t125
+    t127 = -t124 + q3*t123
+    del t124
+    t128 = c2*t123 - s2*x17
+    del t123
+    t129 = -0.154*t128 - s2*t126
+    del t126, t128
+    x20 = 0.0003*s5
+    t130 = c4*x20
+    t131 = s4*x20
+    del x20
+    x21 = c2*c5
+    t132 = 0.0003*x21 - s2*t131
+    del t131
+    x22 = c4*s1
+    x23 = c1*s4
+    x24 = x22 + c2*x23
+    x25 = s2*s5
+    x26 = c1*x25
+    x27 = -x26 + c5*x24
+    x28 = s1*s4
+    x29 = c1*c4
+    x30 = -x28 + c2*x29
+    x31 = s6*x30
+    x32 = x31 + c6*x27
+    x33 = x29 - c2*x28
+    x34 = c5*s2
+    x35 = 0.263*x34
+    x36 = s1*x35
+    x37 = q3*s2
+    x38 = x36 + s1*x37
+    x39 = -x38 - 0.154*c1 + 0.263*s5*x33
+    x40 = -x33
+    x41 = c5*x40
+    x42 = s1*x25
+    x43 = x41 - x42
+    x44 = x23 + c2*x22
+    x45 = s6*x44
+    x46 = x45 + c6*x43
+    x47 = c1*x37
+    x48 = -0.154*s1
+    x49 = s5*x24
+    x50 = c1*x35
+    x51 = x50 + 0.263*x49
+    x52 = x47 + x48 + x51
+    x53 = c2*q3
+    del q3
+    x54 = 0.263*x21
+    x55 = 0.263*x25
+    x56 = c1*x53 + c1*x54 - x23*x55
+    x57 = s1*x53 + s1*x54 - x28*x55
+    x58 = c2*s5
+    x59 = s4*x34
+    x60 = -x58 - x59
+    x61 = c4*s2
+    x62 = s6*x61 - c6*x60
+    x63 = -x62
+    x64 = 0.263*x58
+    x65 = -x35 - x37 - s4*x64
+    del x37
+    x66 = c2*x63
+    x67 = c1*s2
+    x68 = s1*x46
+    x69 = x66 + s2*x68 + x32*x67
+    x70 = x44*x46
+    x71 = 0.263*s5
+    x72 = x30*x32
+    x73 = c4*x55
+    x74 = -0.263*x26 + 0.263*c5*x24
+    x75 = 0.263*x42
+    x76 = -x75 + 0.263*x41
+    x77 = -x64 - 0.263*x59
+    x78 = c6*x44
+    x79 = x78 - s6*x43
+    x80 = c6*x30
+    x81 = x80 - s6*x27
+    x82 = x39*x81 + x52*x79
+    x83 = c6*x61
+    x84 = -x83 - s6*x60
+    x85 = x56*x81 + x57*x79 + x65*x84
+    x86 = c2*x84
+    x87 = s1*x79
+    x88 = x86 + s2*x87 + x67*x81
+    x89 = x44*x79
+    x90 = x30*x81
+    x91 = x71*x89 + x71*x90 - x73*x84
+    x92 = x74*x81 + x76*x79 + x77*x84
+    x93 = c1*x34
+    x94 = x49 + x93
+    x95 = s5*x40
+    del x40
+    x96 = s1*x34
+    x97 = x95 + x96
+    x98 = s4*x25
+    x99 = x21 - x98
+    x100 = c2*x99
+    x101 = s1*x97
+    x102 = x100 + s2*x101 + x67*x94
+    x103 = x44*x97
+    x104 = x30*x94
+    x105 = c1*x46
+    x106 = s1*x32
+    x107 = s2*x63
+    x108 = c4*x107
+    x109 = c1*x79
+    x110 = s1*x81
+    x111 = x109 - x110
+    x112 = s2*x84
+    x113 = c4*x112
+    x114 = x89 + x90 - x113
+    x115 = x79*x97 + x81*x94 + x84*x99
+    x116 = c1*x97
+    x117 = s1*x94
+    x118 = s2*x99
+    x119 = -t95
+    del t95
+    x120 = -t112
+    del t112
+    x121 = -t130
+    del t130
+    x122 = -x17
+    del x17
+    x123 = 0.0003*c5
+    x124 = c5*x33
+    x125 = x124 + x42
+    x126 = -x44
+    x127 = c6*x125 + s6*x126
+    x128 = -x24
+    x129 = x47 + x50
+    del x47, x50
+    x130 = -x129 - x48 + 0.263*s5*x128
+    del x48
+    x131 = -c1*x58 - x23*x34
+    x132 = s2*s6
+    x133 = c6*x131 - x132*x29
+    x134 = -s1*x58 - x28*x34
+    x135 = c6*x134 - x132*x22
+    del x132
+    x136 = -x57
+    x137 = x136*x32 + x46*x56
+    x138 = s2*x105
+    x139 = c5*x78 + s6*x33
+    x140 = c5*x80 + s6*x128
+    x141 = x126*x32
+    x142 = x30*x46
+    x143 = x141*x71 + x142*x71
+    x144 = -x94
+    x145 = c6*x144
+    x146 = -x97
+    x147 = c6*x146
+    x148 = x75 + 0.263*x124
+    del x124, x75
+    x149 = x148*x32 + x46*x74
+    x150 = -x129 - x23*x64
+    del x129
+    x151 = -x38 - x28*x64
+    del x38
+    x152 = s4*x21
+    x153 = -x152 + s2*s5
+    x154 = c2*c4
+    x155 = c6*x153 - s6*x154
+    x156 = x54 - 0.263*s2*s4*s5
+    del x54
+    x157 = -x156 - x53
+    del x53
+    x158 = c1*c2
+    x159 = -x107 + c2*x68 + x158*x32
+    x160 = c4*x34
+    x161 = -c6*x160 + s2*s4*s6
+    x162 = c4*x64
+    x163 = x29*x55
+    x164 = x22*x55
+    del x55
+    x165 = x162*x63 + x163*x32 + x164*x46
+    x166 = -x99
+    x167 = c6*x166
+    x168 = -c1*x64 - x23*x35
+    x169 = -s1*x64 - x28*x35
+    del x64
+    x170 = -0.263*x152 + 0.263*s2*s5
+    del x152
+    x171 = x168*x32 + x169*x46 + x170*x63
+    x172 = s1*s2
+    x173 = qd1*(x138 + x127*x67) + qd2*(x159 + c2*x155 + x133*x67 + x135*x172) + qd4*(c2*x161 + x139*x172 + x140*x67) + qd5*(c2*x167 + x145*x67 + x147*x172) + qd6*x88
+    x174 = x32*x44
+    x175 = x127*x30
+    x176 = 0.263*s5*x33
+    x177 = x139*x44
+    x178 = x128*x32
+    x179 = x140*x30
+    x180 = 0.263*x98
+    del x98
+    x181 = x146*x78
+    del x78
+    x182 = x144*x80
+    del x80
+    x183 = 0.263*c5
+    x184 = x183*x70 + x183*x72 - x108*x183
+    x185 = -x51
+    del x51
+    x186 = -x36 - 0.263*x95
+    del x36, x95
+    x187 = -x156
+    del x156
+    x188 = c6*x126 - s6*x125
+    del x125
+    x189 = c6*s2
+    x190 = -s6*x131 - x189*x29
+    del x131
+    x191 = -s6*x134 - x189*x22
+    del x134, x189
+    x192 = x136*x81 + x56*x79
+    x193 = s2*x109
+    del x109
+    x194 = c6*x33 - c5*x45
+    x195 = c6*x128 - c5*x31
+    x196 = x30*x79
+    x197 = x126*x81
+    x198 = x196*x71 + x197*x71
+    x199 = s6*x144
+    x200 = s6*x146
+    x201 = -x32
+    x202 = -x46
+    x203 = -c6*x154 - s6*x153
+    del x153, x154
+    x204 = -x112 + c2*x87 + x158*x81
+    x205 = s6*x160 + c6*s2*s4
+    del c6, x160
+    x206 = x162*x84 + x163*x81 + x164*x79
+    x207 = s6*x166
+    x208 = qd1*(x193 + x188*x67) + qd2*(x204 + c2*x203 + x172*x191 + x190*x67) + qd4*(c2*x205 + x172*x194 + x195*x67) + qd5*(-c2*x207 - x172*x200 - x199*x67) + qd6*(c2*x62 + x172*x202 + x201*x67)
+    x209 = x44*x81
+    x210 = x188*x30
+    x211 = x194*x44
+    x212 = x195*x30
+    x213 = x128*x81
+    x214 = x113*x183
+    del x113
+    x215 = x146*x45
+    del x146, x45
+    x216 = x144*x31
+    del x31
+    x217 = x202*x44
+    x218 = x201*x30
+    x219 = -x96 + s5*x33
+    x220 = c1*x21
+    x221 = x23*x25
+    del x23
+    x222 = x220 - x221
+    x223 = s1*x21
+    del x21
+    x224 = x25*x28
+    del x28
+    x225 = x223 - x224
+    x226 = x136*x94 + x56*x97
+    del x136
+    x227 = s2*x116
+    x228 = s5*x44
+    x229 = s5*x30
+    x230 = x126*x94
+    del x126
+    x231 = x30*x97
+    x232 = x230*x71 + x231*x71
+    x233 = x148*x94 + x74*x97
+    x234 = s4*x58
+    x235 = -x234 - x34
+    x236 = -x118 + c2*x101 + x158*x94
+    del x158
+    x237 = c4*x25
+    del x25
+    x238 = x162*x99 + x163*x94 + x164*x97
+    del x162, x163, x164
+    x239 = x168*x94 + x169*x97 + x170*x99
+    x240 = qd1*(x227 + x219*x67) + qd2*(x236 + c2*x235 + x172*x225 + x222*x67) + qd4*(x26*x30 + x42*x44 - x58*x61) + qd5*(c2*x60 + x172*x43 + x27*x67)
+    del c2, x172, x67
+    x241 = x44*x94
+    x242 = x219*x30
+    x243 = x44*x44
+    x244 = 0.263*x16
+    del x16
+    x245 = x30*x30
+    x246 = x128*x94
+    del x128
+    x247 = c4*c4*s2*s2
+    x248 = x43*x44
+    x249 = x27*x30
+    x250 = x103*x183 + x104*x183 - c4*x35*x99
+    del x35
+    x251 = s2*x29
+    del x29
+    x252 = s2*x22
+    del x22
+    x253 = 2.0*s5
     Vx = np.empty(shape + (6,))
     J = np.empty(shape + (6, 6))
     M = np.empty(shape + (6, 6))
     V = np.empty(shape + (6,))
     Jdqd = np.empty(shape + (6,))
-    J[..., 0, 0] = x57*x63 + x70*x76
-    J[..., 0, 1] = x57*x81 + x70*x82 + x87*x89
-    J[..., 0, 2] = x93
-    J[..., 0, 3] = x94*x95 + x95*x96 - x95*x97
-    J[..., 0, 4] = x100*x70 + x102*x87 + x57*x98
+    J[..., 0, 0] = x32*x39 + x46*x52
+    J[..., 0, 1] = x32*x56 + x46*x57 + x63*x65
+    J[..., 0, 2] = x69
+    J[..., 0, 3] = x70*x71 + x71*x72 - x63*x73
+    J[..., 0, 4] = x32*x74 + x46*x76 + x63*x77
     J[..., 0, 5] = 0.0
-    J[..., 1, 0] = x107
-    J[..., 1, 1] = x110
-    J[..., 1, 2] = x113
-    J[..., 1, 3] = x117
-    J[..., 1, 4] = x118
+    J[..., 1, 0] = x82
+    J[..., 1, 1] = x85
+    J[..., 1, 2] = x88
+    J[..., 1, 3] = x91
+    J[..., 1, 4] = x92
     J[..., 1, 5] = 0.0
-    J[..., 2, 0] = x120*x63 + x123*x76
-    J[..., 2, 1] = x120*x81 + x123*x82 + x124*x89
-    J[..., 2, 2] = x127
-    J[..., 2, 3] = x128*x95 + x129*x95 - x130*x95
-    J[..., 2, 4] = x100*x123 + x102*x124 + x120*x98
+    J[..., 2, 0] = x39*x94 + x52*x97
+    J[..., 2, 1] = x56*x94 + x57*x97 + x65*x99
+    J[..., 2, 2] = x102
+    J[..., 2, 3] = x103*x71 + x104*x71 - x73*x99
+    J[..., 2, 4] = x74*x94 + x76*x97 + x77*x99
     J[..., 2, 5] = 0.0
-    J[..., 3, 0] = x87
-    J[..., 3, 1] = x131 - x132
+    J[..., 3, 0] = x63
+    J[..., 3, 1] = x105 - x106
     J[..., 3, 2] = 0.0
-    J[..., 3, 3] = x93
-    J[..., 3, 4] = x94 + x96 - x97
-    J[..., 3, 5] = x120*x57 + x123*x70 + x124*x87
-    J[..., 4, 0] = x109
-    J[..., 4, 1] = x135
+    J[..., 3, 3] = x69
+    J[..., 3, 4] = x70 + x72 - x108
+    J[..., 3, 5] = x32*x94 + x46*x97 + x63*x99
+    J[..., 4, 0] = x84
+    J[..., 4, 1] = x111
     J[..., 4, 2] = 0.0
-    J[..., 4, 3] = x113
-    J[..., 4, 4] = x136
-    J[..., 4, 5] = x137
-    J[..., 5, 0] = x124
-    J[..., 5, 1] = x138 - x139
+    J[..., 4, 3] = x88
+    J[..., 4, 4] = x114
+    J[..., 4, 5] = x115
+    J[..., 5, 0] = x99
+    J[..., 5, 1] = x116 - x117
     J[..., 5, 2] = 0.0
-    J[..., 5, 3] = x127
-    J[..., 5, 4] = x128 + x129 - x130
-    J[..., 5, 5] = x120*x120 + x123*x123 + x124*x124
-    M[..., 0, 0] = t135
-    M[..., 0, 1] = t177
-    M[..., 0, 2] = t198
-    M[..., 0, 3] = t215
-    M[..., 0, 4] = t228
-    M[..., 0, 5] = t231
-    M[..., 1, 0] = t177
-    M[..., 1, 1] = t175
-    M[..., 1, 2] = t196
-    M[..., 1, 3] = t213
-    M[..., 1, 4] = t226
-    M[..., 1, 5] = x140
-    M[..., 2, 0] = t198
-    M[..., 2, 1] = t196
-    M[..., 2, 2] = t194
-    M[..., 2, 3] = x141
-    M[..., 2, 4] = t220
+    J[..., 5, 3] = x102
+    J[..., 5, 4] = x103 + x104 - c4*x118
+    J[..., 5, 5] = x94*x94 + x97*x97 + x99*x99
+    M[..., 0, 0] = t117
+    M[..., 0, 1] = t118
+    M[..., 0, 2] = t119
+    M[..., 0, 3] = t121
+    M[..., 0, 4] = t129
+    M[..., 0, 5] = t132
+    M[..., 1, 0] = t118
+    M[..., 1, 1] = t113
+    M[..., 1, 2] = x119
+    M[..., 1, 3] = x120
+    M[..., 1, 4] = t127
+    M[..., 1, 5] = x121
+    M[..., 2, 0] = t119
+    M[..., 2, 1] = x119
+    M[..., 2, 2] = 6.47
+    M[..., 2, 3] = 0.0
+    M[..., 2, 4] = x122
     M[..., 2, 5] = 0.0
-    M[..., 3, 0] = t215
-    M[..., 3, 1] = t213
-    M[..., 3, 2] = x141
-    M[..., 3, 3] = t206
+    M[..., 3, 0] = t121
+    M[..., 3, 1] = x120
+    M[..., 3, 2] = 0.0
+    M[..., 3, 3] = t93
     M[..., 3, 4] = 0.0
-    M[..., 3, 5] = x142
-    M[..., 4, 0] = t228
-    M[..., 4, 1] = t226
-    M[..., 4, 2] = t220
+    M[..., 3, 5] = x123
+    M[..., 4, 0] = t129
+    M[..., 4, 1] = t127
+    M[..., 4, 2] = x122
     M[..., 4, 3] = 0.0
-    M[..., 4, 4] = t217
+    M[..., 4, 4] = t86
     M[..., 4, 5] = 0.0
-    M[..., 5, 0] = t231
-    M[..., 5, 1] = x140
+    M[..., 5, 0] = t132
+    M[..., 5, 1] = x121
     M[..., 5, 2] = 0.0
-    M[..., 5, 3] = x142
+    M[..., 5, 3] = x123
     M[..., 5, 4] = 0.0
     M[..., 5, 5] = 0.0003
     V[..., 0] = t85
@@ -4857,13 +6371,13 @@ def cartesian_velocity_terms(q, qd, params=None):
     V[..., 2] = t78
     V[..., 3] = t67
     V[..., 4] = t59
-    V[..., 5] = -0.0003*t37
-    Jdqd[..., 0] = qd1*(qd1*(x146*x63 + x149*x57 + x57*x76 + x63*x70) + qd2*(x155 + x151*x63 + x153*x76) + qd3*(x156 - s2*x132) + qd4*(x161 + x157*x76 + x158*x63) + qd5*(x167 + x163*x63 + x165*x76) + qd6*x107) + qd2*(qd1*(x155 + x146*x81 + x57*x82) + qd2*(x151*x81 + x153*x82 + x168*x57 + x169*x70 + x173*x89 + x175*x87) + qd3*x177 + qd4*(-x183 + x157*x82 + x158*x81 + x178*x89) + qd5*(x189 + x163*x81 + x165*x82 + x185*x89) + qd6*x110) + qd3*x191 + qd4*(qd1*(x161 + x192*x95 + x193*x95) + qd2*(-x183 - x194*x95 + 0.263*s5*x151*x55 + 0.263*s5*x153*x68) + qd4*(x195*x70 + x196*x95 + x197*x95 + x198*x95 + x80*x87 - x199*x95) + qd5*(x204 + x200*x201 + x200*x202 - x18*x184*x200) + qd6*x117) + qd5*(qd1*(x167 + x100*x57 + x146*x98) + qd2*(x189 + x100*x153 + x102*x173 + x151*x98) + qd4*(x204 + x100*x157 + x102*x178 + x158*x98) + qd5*(x100*x165 + x102*x185 + x163*x98 + x205*x57 + x206*x70 + x207*x87) + qd6*x118)
-    Jdqd[..., 1] = qd1*(qd1*(x104*x63 + x106*x149 + x106*x76 + x208*x63) + qd2*(x211 + x209*x63 + x210*x76) + qd3*(x212 - s2*x134) + qd4*(x217 + x213*x76 + x214*x63) + qd5*(x104*x98 + x106*x166 - x218*x63 - x219*x76) + qd6*(x220*x63 + x221*x76)) + qd2*(qd1*(x211 + x106*x82 + x208*x81) + qd2*(x104*x169 + x106*x168 + x109*x175 + x209*x81 + x210*x82 + x222*x89) + qd3*x223 + qd4*(-x227 + x213*x82 + x214*x81 + x224*x89) + qd5*(x104*x187 + x106*x186 + x109*x188 - x218*x81 - x219*x82 - x228*x89) + qd6*(x220*x81 + x221*x82 + x86*x89)) + qd3*x229 + qd4*(qd1*(x217 + x230*x95 + x231*x95) + qd2*(-x227 - x232*x95 + 0.263*s5*x209*x55 + 0.263*s5*x210*x68) + qd4*(x104*x195 + x109*x80 + x233*x95 + x234*x95 + x235*x95 - x236*x95) + qd5*(-x237 - x201*x238 - x202*x238 + 0.263*c5*x104*x68 + 0.263*c5*x106*x55 + 0.263*c4*s2*s5*s6*x184) + qd6*(x239*x95 + x240*x95 - x241*x95)) + qd5*(qd1*(x100*x106 + x104*x98 + x106*x166 + x208*x98) + qd2*(x100*x210 + x102*x222 + x104*x187 + x106*x186 + x109*x188 + x209*x98) + qd4*(-x237 + x100*x213 + x102*x224 + x114*x203 + x115*x203 + x214*x98) + qd5*(x104*x206 + x106*x205 + x109*x207 - x100*x219 - x102*x228 - x218*x98) + qd6*(x100*x221 + x102*x86 + x220*x98))
-    Jdqd[..., 2] = qd1*(qd1*(x120*x149 + x120*x76 + x123*x63 + x242*x63) + qd2*(x249 + x245*x63 + x248*x76) + qd3*(x250 - s2*x139) + qd4*(x255 + x251*x76 + x252*x63) + qd5*(x256 + x52*x63 + x67*x76)) + qd2*(qd1*(x249 + x120*x82 + x242*x81) + qd2*(x120*x168 + x123*x169 + x124*x175 + x245*x81 + x248*x82 + x258*x89) + qd3*x259 + qd4*(-x263 - x260*x89 + s5*x55*x81 + s5*x68*x82) + qd5*(x264 + x52*x81 + x67*x82 + x84*x89)) + qd3*x265 + qd4*(qd1*(x255 + x266*x95 + x267*x95) + qd2*(-x263 - x268*x95 + 0.263*s5*x245*x55 + 0.263*s5*x248*x68) + qd4*(x123*x195 + x124*x80 + x269*x270 + x270*x271 + x270*x273 + x272*x95) + qd5*(x277 + x274*x95 + x275*x95 - x276*x95)) + qd5*(qd1*(x256 + x100*x120 + x242*x98) + qd2*(x264 + x100*x248 + x102*x258 + x245*x98) + qd4*(x277 + x100*x251 + x252*x98 - x102*x260) + qd5*(x100*x67 + x102*x84 + x120*x205 + x123*x206 + x124*x207 + x52*x98))
-    Jdqd[..., 3] = qd1*(qd2*x173 + qd4*x178 + qd5*x185 + qd6*x109) + qd2*(qd1*(-x92 - s1*x146) + qd2*(c1*x153 - s1*x151) + qd4*(c1*x157 - s1*x158) + qd5*(c1*x165 - s1*x163) + qd6*x135) + qd4*x191 + qd5*(qd1*(x159 + x160 + x192 + x193) + qd2*(-x181 - x182 - x194 + x151*x55 + x153*x68 - c4*x90) + qd4*(x196 + x197 + x198 - x199 + x17*x87 + x58*x70) + qd5*(x103*x164 + x105*x162 - x108*x184) + qd6*x136) + qd6*(qd1*(x120*x146 + x120*x70 + x123*x57 + x242*x57) + qd2*(x120*x151 + x123*x153 + x124*x173 + x245*x57 + x248*x70 + x258*x87) + qd4*(s5*x94 + s5*x96 + x120*x158 + x123*x157 + x124*x178 - s5*x97) + qd5*(x120*x163 + x123*x165 + x124*x185 + x52*x57 + x67*x70 + x84*x87) + qd6*x137)
-    Jdqd[..., 4] = qd1*(qd2*x222 + qd4*x224 + qd6*x86 - qd5*x228) + qd2*(qd1*(-x112 - s1*x208) + qd2*(c1*x210 - s1*x209) + qd4*(c1*x213 - s1*x214) + qd5*(-c1*x219 + s1*s6*x162) + qd6*(c1*x221 - s1*x220)) + qd4*x229 + qd5*(qd1*(x215 + x216 + x230 + x231) + qd2*(-x225 - x226 - x232 + x209*x55 + x210*x68 - c4*x111) + qd4*(x233 + x234 + x235 - x236 + x104*x58 + x109*x17) + qd5*(-x162*x56 - x164*x69 + c4*s2*s6*x184) + qd6*(x239 + x240 - x241)) + qd6*(qd1*(x104*x120 + x106*x123 + x106*x242 + x120*x208) + qd2*(x104*x248 + x106*x245 + x109*x258 + x120*x209 + x123*x210 + x124*x222) + qd4*(s5*x114 + s5*x115 + x120*x214 + x123*x213 + x124*x224 - s5*x116) + qd5*(x104*x67 + x106*x52 + x109*x84 - x120*x218 - x123*x219 - x124*x228) + qd6*(x120*x220 + x123*x221 + x124*x86))
-    Jdqd[..., 5] = qd1*(qd2*x258 + qd5*x84 - qd4*x260) + qd2*(qd1*(-x126 - s1*x242) + qd2*(c1*x248 - s1*x245) + qd4*(c1*x251 - s1*x252) + qd5*(c1*x67 - s1*x52)) + qd4*x265 + qd5*(qd1*(x253 + x254 + x266 + x267) + qd2*(-x261 - x262 - x268 + x245*x55 + x248*x68 - c4*x125) + qd4*(x272 + s5*x269 + s5*x271 + s5*x273 + x123*x58 + x124*x17) + qd5*(x274 + x275 - x276)) + qd6*(qd1*(x120*(-2.0*x122 + 2.0*s5*x58) + x123*(2.0*x119 + 2.0*x73)) + qd2*(x120*(-2.0*x244 + 2.0*x243) + x123*(-2.0*x247 + 2.0*x246) + x124*(-2.0*x257 - 2.0*x59)) + qd4*(x128*x278 + x129*x278 - x130*x278) + qd5*(x120*(-2.0*x51 + 2.0*c5*x49) + x123*(-2.0*x66 + 2.0*x65) + x124*(-2.0*x21 - 2.0*x83)))
+    V[..., 5] = -0.0003*t26
+    Jdqd[..., 0] = qd1*(qd1*(x127*x39 + x130*x32 + x32*x52 + x39*x46) + qd2*(x137 + x133*x39 + x135*x52) + qd3*(x138 - s2*x106) + qd4*(x143 + x139*x52 + x140*x39) + qd5*(x149 + x145*x39 + x147*x52) + qd6*x82) + qd2*(qd1*(x137 + x127*x56 + x32*x57) + qd2*(x133*x56 + x135*x57 + x150*x32 + x151*x46 + x155*x65 + x157*x63) + qd3*x159 + qd4*(-x165 + x139*x57 + x140*x56 + x161*x65) + qd5*(x171 + x145*x56 + x147*x57 + x167*x65) + qd6*x85) + qd3*x173 + qd4*(qd1*(x143 + x174*x71 + x175*x71) + qd2*(-x165 - x155*x73 + 0.263*s5*x133*x30 + 0.263*s5*x135*x44) + qd4*(x176*x46 + x177*x71 + x178*x71 + x179*x71 + x180*x63 - x161*x73) + qd5*(x184 + x181*x71 + x182*x71 - x167*x73) + qd6*x91) + qd5*(qd1*(x149 + x127*x74 + x32*x76) + qd2*(x171 + x133*x74 + x135*x76 + x155*x77) + qd4*(x184 + x139*x76 + x140*x74 + x161*x77) + qd5*(x145*x74 + x147*x76 + x167*x77 + x185*x32 + x186*x46 + x187*x63) + qd6*x92)
+    Jdqd[..., 1] = qd1*(qd1*(x130*x81 + x188*x39 + x39*x79 + x52*x81) + qd2*(x192 + x190*x39 + x191*x52) + qd3*(x193 - s2*x110) + qd4*(x198 + x194*x52 + x195*x39) + qd5*(x148*x81 + x74*x79 - x199*x39 - x200*x52) + qd6*(x201*x39 + x202*x52)) + qd2*(qd1*(x192 + x188*x56 + x57*x81) + qd2*(x150*x81 + x151*x79 + x157*x84 + x190*x56 + x191*x57 + x203*x65) + qd3*x204 + qd4*(-x206 + x194*x57 + x195*x56 + x205*x65) + qd5*(x168*x81 + x169*x79 + x170*x84 - x199*x56 - x200*x57 - x207*x65) + qd6*(x201*x56 + x202*x57 + x62*x65)) + qd3*x208 + qd4*(qd1*(x198 + x209*x71 + x210*x71) + qd2*(-x206 - x203*x73 + 0.263*s5*x190*x30 + 0.263*s5*x191*x44) + qd4*(x176*x79 + x180*x84 + x211*x71 + x212*x71 + x213*x71 - x205*x73) + qd5*(-x214 - x215*x71 - x216*x71 + 0.263*c5*x30*x81 + 0.263*c5*x44*x79 + 0.263*c4*s2*s5*s6*x166) + qd6*(x217*x71 + x218*x71 - x62*x73)) + qd5*(qd1*(x148*x81 + x188*x74 + x74*x79 + x76*x81) + qd2*(x168*x81 + x169*x79 + x170*x84 + x190*x74 + x191*x76 + x203*x77) + qd4*(-x214 + x183*x89 + x183*x90 + x194*x76 + x195*x74 + x205*x77) + qd5*(x185*x81 + x186*x79 + x187*x84 - x199*x74 - x200*x76 - x207*x77) + qd6*(x201*x74 + x202*x76 + x62*x77))
+    Jdqd[..., 2] = qd1*(qd1*(x130*x94 + x219*x39 + x39*x97 + x52*x94) + qd2*(x226 + x222*x39 + x225*x52) + qd3*(x227 - s2*x117) + qd4*(x232 + x228*x52 + x229*x39) + qd5*(x233 + x27*x39 + x43*x52)) + qd2*(qd1*(x226 + x219*x56 + x57*x94) + qd2*(x150*x94 + x151*x97 + x157*x99 + x222*x56 + x225*x57 + x235*x65) + qd3*x236 + qd4*(-x238 - x237*x65 + s5*x30*x56 + s5*x44*x57) + qd5*(x239 + x27*x56 + x43*x57 + x60*x65)) + qd3*x240 + qd4*(qd1*(x232 + x241*x71 + x242*x71) + qd2*(-x238 - x235*x73 + 0.263*s5*x222*x30 + 0.263*s5*x225*x44) + qd4*(x176*x97 + x180*x99 + x243*x244 + x244*x245 + x244*x247 + x246*x71) + qd5*(x250 + x248*x71 + x249*x71 - x60*x73)) + qd5*(qd1*(x233 + x219*x74 + x76*x94) + qd2*(x239 + x222*x74 + x225*x76 + x235*x77) + qd4*(x250 + x228*x76 + x229*x74 - x237*x77) + qd5*(x185*x94 + x186*x97 + x187*x99 + x27*x74 + x43*x76 + x60*x77))
+    Jdqd[..., 3] = qd1*(qd2*x155 + qd4*x161 + qd5*x167 + qd6*x84) + qd2*(qd1*(-x68 - s1*x127) + qd2*(c1*x135 - s1*x133) + qd4*(c1*x139 - s1*x140) + qd5*(c1*x147 - s1*x145) + qd6*x111) + qd4*x173 + qd5*(qd1*(x141 + x142 + x174 + x175) + qd2*(x133*x30 + x135*x44 - c4*x66 - x155*x61 - x251*x32 - x252*x46) + qd4*(x177 + x178 + x179 + s4*x107 + x33*x46 - x161*x61) + qd5*(x181 + x182 - x166*x83) + qd6*x114) + qd6*(qd1*(x127*x94 + x219*x32 + x32*x97 + x46*x94) + qd2*(x133*x94 + x135*x97 + x155*x99 + x222*x32 + x225*x46 + x235*x63) + qd4*(s5*x70 + s5*x72 + x139*x97 + x140*x94 + x161*x99 - x237*x63) + qd5*(x145*x94 + x147*x97 + x167*x99 + x27*x32 + x43*x46 + x60*x63) + qd6*x115)
+    Jdqd[..., 4] = qd1*(qd2*x203 + qd4*x205 + qd6*x62 - qd5*x207) + qd2*(qd1*(-x87 - s1*x188) + qd2*(c1*x191 - s1*x190) + qd4*(c1*x194 - s1*x195) + qd5*(-c1*x200 + s1*s6*x144) + qd6*(c1*x202 - s1*x201)) + qd4*x208 + qd5*(qd1*(x196 + x197 + x209 + x210) + qd2*(x190*x30 + x191*x44 - c4*x86 - x203*x61 - x251*x81 - x252*x79) + qd4*(x211 + x212 + x213 + s4*x112 + x33*x79 - x205*x61) + qd5*(-x215 - x216 + c4*s2*s6*x166) + qd6*(x217 + x218 - x61*x62)) + qd6*(qd1*(x188*x94 + x219*x81 + x79*x94 + x81*x97) + qd2*(x190*x94 + x191*x97 + x203*x99 + x222*x81 + x225*x79 + x235*x84) + qd4*(s5*x89 + s5*x90 + x194*x97 + x195*x94 + x205*x99 - x237*x84) + qd5*(x27*x81 + x43*x79 + x60*x84 - x199*x94 - x200*x97 - x207*x99) + qd6*(x201*x94 + x202*x97 + x62*x99))
+    Jdqd[..., 5] = qd1*(qd2*x235 + qd5*x60 - qd4*x237) + qd2*(qd1*(-x101 - s1*x219) + qd2*(c1*x225 - s1*x222) + qd4*(c1*x228 - s1*x229) + qd5*(c1*x43 - s1*x27)) + qd4*x240 + qd5*(qd1*(x230 + x231 + x241 + x242) + qd2*(x222*x30 + x225*x44 - c4*x100 - x235*x61 - x251*x94 - x252*x97) + qd4*(x246 + s4*x118 + s5*x243 + s5*x245 + s5*x247 + x33*x97) + qd5*(x248 + x249 - x60*x61)) + qd6*(qd1*(x94*(-2.0*x96 + 2.0*s5*x33) + x97*(2.0*x49 + 2.0*x93)) + qd2*(x94*(-2.0*x221 + 2.0*x220) + x97*(-2.0*x224 + 2.0*x223) + x99*(-2.0*x234 - 2.0*x34)) + qd4*(x103*x253 + x104*x253 - 2.0*x237*x99) + qd5*(x94*(-2.0*x26 + 2.0*c5*x24) + x97*(-2.0*x42 + 2.0*x41) + x99*(-2.0*x58 - 2.0*x59)))
     Jinv, singular = _solve_cartesian(J)
     out = (np.swapaxes(Jinv, -1, -2) @ (V - (M @ (Jinv @ Jdqd[..., None]))[..., 0])[..., None])[..., 0]
     out[singular] = np.nan
@@ -4874,7 +6388,7 @@ def cartesian_velocity_terms(q, qd, params=None):
 def cartesian_gravity_terms(q, params=None):
     """Cartesian gravity terms Gx = J^-T G (numeric solve).
 
-    (6.99); 196 mul, 110 add, 0 div, calls: cos 5, sin 5.
+    (6.99); 152 mul, 80 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -4886,155 +6400,159 @@ def cartesian_gravity_terms(q, params=None):
     q6 = q[..., 5]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
+    del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
+    del q4
     c5 = np.cos(q5)
     s5 = np.sin(q5)
+    del q5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
+    del q6
+    t0 = -0.09936 + 0.029187648*c5
+    t1 = -0.05832*c4 + 0.029187648*s4*s5
+    t2 = -0.69595365 + t0
+    del t0
+    t3 = -t2 - 6.47*q3
+    del t2
+    t4 = -9.81*c2*t1 + 9.81*s2*t3
+    del t1, t3
     x0 = 9.81*s2
-    t0 = -s4*x0
-    t1 = -c4*x0
+    t5 = s4*x0
+    t6 = c4*x0
+    del x0
+    t7 = -0.05832*t5 - 0.029187648*s5*t6
+    del t6
     x1 = c2*s5
-    t2 = -9.81*x1 + c5*t0
-    x2 = c2*c5
-    t3 = -9.81*x2 - s5*t0
-    t4 = c6*t2 + s6*t1
-    t5 = c6*t1 - s6*t2
-    x3 = 0.51*t5
-    x4 = 0.51*t4
-    t6 = c6*x4 - s6*x3
-    t7 = c6*x3 + s6*x4
-    x5 = 0.020130516*t5
-    x6 = 0.020130516*t4
-    t8 = -0.009057132*t1 - c6*x5 - s6*x6
-    t9 = 0.009057132*t2 + c6*x6 - s6*x5
-    t10 = t6 + 0.63*t2
-    t11 = t7 + 0.63*t1
-    x7 = 1.14*t3
-    t12 = c5*t10 - s5*x7
-    t13 = -c5*x7 - s5*t10
-    t14 = -0.5721192*c2 + 0.09936*t1 + c5*t8
-    t15 = t9 - 0.09936*t0
-    t16 = 0.05832*t0 - s5*t8
-    t17 = t12 + 1.08*t0
-    t18 = t11 + 1.08*t1
-    t19 = t13 + 10.5948*c2
-    t20 = c4*t17 - s4*t18
-    t21 = c4*t18 + s4*t17
-    t22 = -6.8273053065*s2 + c4*t14 - s4*t15
-    t23 = c4*t15 + s4*t14
-    t24 = t21 - 41.6925*s2
-    t25 = t19 + 41.6925*c2
-    t26 = t23 - 1.31577327396*c2 + q3*t20
-    t27 = -t16 + 1.31577327396*s2
-    t28 = -t22 + q3*t24
-    t29 = t24 - 49.1481*s2
-    t30 = -t25 - 49.1481*c2
-    t31 = c2*t29 - s2*t30
-    t32 = -0.154*t31 - c2*t27 - s2*t26
-    x8 = c4*s1
-    x9 = c1*s4
-    x10 = x8 + c2*x9
-    x11 = s2*s5
-    x12 = c1*x11
-    x13 = -x12 + c5*x10
-    x14 = s1*s4
-    x15 = c1*c4
-    x16 = -x14 + c2*x15
-    x17 = c6*x13 + s6*x16
-    x18 = x15 - c2*x14
-    x19 = q3*s2
-    x20 = c5*s2
-    x21 = 0.263*x20
-    x22 = -0.154*c1 - s1*x19 - s1*x21 + 0.263*s5*x18
-    x23 = -x18
-    x24 = c5*x23
-    x25 = s1*x11
-    x26 = x24 - x25
-    x27 = x9 + c2*x8
-    x28 = c6*x26 + s6*x27
-    x29 = s5*x10
-    x30 = -0.154*s1 + 0.263*x29 + c1*x19 + c1*x21
-    x31 = c2*q3
-    x32 = 0.263*x2
-    x33 = 0.263*x11
-    x34 = c1*x31 + c1*x32 - x33*x9
-    x35 = s1*x31 + s1*x32 - x14*x33
-    x36 = s4*x20
-    x37 = -x1 - x36
-    x38 = c4*s2
-    x39 = c6*x37 - s6*x38
-    x40 = 0.263*x1
-    x41 = -x19 - x21 - s4*x40
-    x42 = c1*s2
-    x43 = s1*s2
-    x44 = c2*x39 + x17*x42 + x28*x43
-    x45 = x27*x28
-    x46 = 0.263*s5
-    x47 = x16*x17
-    x48 = c4*x33
-    x49 = -0.263*x12 + 0.263*c5*x10
-    x50 = -0.263*x25 + 0.263*x24
-    x51 = -x40 - 0.263*x36
-    x52 = c6*x27 - s6*x26
-    x53 = c6*x16 - s6*x13
-    x54 = -c6*x38 - s6*x37
-    x55 = c2*x54 + x42*x53 + x43*x52
-    x56 = x27*x52
-    x57 = x16*x53
-    x58 = x29 + c1*x20
-    x59 = s1*x20 + s5*x23
-    x60 = x2 - s4*x11
-    x61 = c2*x60 + x42*x58 + x43*x59
-    x62 = x27*x59
-    x63 = x16*x58
+    t8 = 9.81*x1 + c5*t5
+    del t5
+    x2 = c4*s1
+    x3 = c1*s4
+    x4 = x2 + c2*x3
+    x5 = s2*s5
+    x6 = c1*x5
+    x7 = -x6 + c5*x4
+    x8 = s1*s4
+    x9 = c1*c4
+    x10 = -x8 + c2*x9
+    x11 = c6*x7 + s6*x10
+    x12 = x9 - c2*x8
+    del x9
+    x13 = q3*s2
+    x14 = c5*s2
+    x15 = 0.263*x14
+    x16 = -0.154*c1 - s1*x13 - s1*x15 + 0.263*s5*x12
+    x17 = -x12
+    del x12
+    x18 = c5*x17
+    x19 = s1*x5
+    x20 = x18 - x19
+    x21 = x3 + c2*x2
+    del x2
+    x22 = c6*x20 + s6*x21
+    x23 = s5*x4
+    x24 = -0.154*s1 + 0.263*x23 + c1*x13 + c1*x15
+    x25 = c2*q3
+    del q3
+    x26 = c2*c5
+    x27 = 0.263*x26
+    x28 = 0.263*x5
+    x29 = c1*x25 + c1*x27 - x28*x3
+    del x3
+    x30 = s1*x25 + s1*x27 - x28*x8
+    del x25, x27, x8
+    x31 = s4*x14
+    x32 = -x1 - x31
+    x33 = c4*s2
+    x34 = c6*x32 - s6*x33
+    x35 = 0.263*x1
+    del x1
+    x36 = -x13 - x15 - s4*x35
+    del x13, x15
+    x37 = c1*s2
+    x38 = s1*s2
+    del s2
+    x39 = c2*x34 + x11*x37 + x22*x38
+    x40 = x21*x22
+    x41 = 0.263*s5
+    x42 = x10*x11
+    x43 = c4*x28
+    del c4, x28
+    x44 = -0.263*x6 + 0.263*c5*x4
+    del c5, x4, x6
+    x45 = -0.263*x19 + 0.263*x18
+    del x18, x19
+    x46 = -x35 - 0.263*x31
+    del x31, x35
+    x47 = c6*x21 - s6*x20
+    del x20
+    x48 = c6*x10 - s6*x7
+    del x7
+    x49 = -c6*x33 - s6*x32
+    del c6, s6, x32
+    x50 = c2*x49 + x37*x48 + x38*x47
+    x51 = x21*x47
+    x52 = x10*x48
+    x53 = x23 + c1*x14
+    del x23
+    x54 = s1*x14 + s5*x17
+    del s5, x14, x17
+    x55 = x26 - s4*x5
+    del s4, x26, x5
+    x56 = c2*x55 + x37*x53 + x38*x54
+    del x37, x38
+    x57 = x21*x54
+    del x21
+    x58 = x10*x53
+    del x10
     Gx = np.empty(shape + (6,))
     J = np.empty(shape + (6, 6))
     G = np.empty(shape + (6,))
-    J[..., 0, 0] = x17*x22 + x28*x30
-    J[..., 0, 1] = x17*x34 + x28*x35 + x39*x41
-    J[..., 0, 2] = x44
-    J[..., 0, 3] = x45*x46 + x46*x47 - x39*x48
-    J[..., 0, 4] = x17*x49 + x28*x50 + x39*x51
+    J[..., 0, 0] = x11*x16 + x22*x24
+    J[..., 0, 1] = x11*x29 + x22*x30 + x34*x36
+    J[..., 0, 2] = x39
+    J[..., 0, 3] = x40*x41 + x41*x42 - x34*x43
+    J[..., 0, 4] = x11*x44 + x22*x45 + x34*x46
     J[..., 0, 5] = 0.0
-    J[..., 1, 0] = x22*x53 + x30*x52
-    J[..., 1, 1] = x34*x53 + x35*x52 + x41*x54
-    J[..., 1, 2] = x55
-    J[..., 1, 3] = x46*x56 + x46*x57 - x48*x54
-    J[..., 1, 4] = x49*x53 + x50*x52 + x51*x54
+    J[..., 1, 0] = x16*x48 + x24*x47
+    J[..., 1, 1] = x29*x48 + x30*x47 + x36*x49
+    J[..., 1, 2] = x50
+    J[..., 1, 3] = x41*x51 + x41*x52 - x43*x49
+    J[..., 1, 4] = x44*x48 + x45*x47 + x46*x49
     J[..., 1, 5] = 0.0
-    J[..., 2, 0] = x22*x58 + x30*x59
-    J[..., 2, 1] = x34*x58 + x35*x59 + x41*x60
-    J[..., 2, 2] = x61
-    J[..., 2, 3] = x46*x62 + x46*x63 - x48*x60
-    J[..., 2, 4] = x49*x58 + x50*x59 + x51*x60
+    J[..., 2, 0] = x16*x53 + x24*x54
+    J[..., 2, 1] = x29*x53 + x30*x54 + x36*x55
+    J[..., 2, 2] = x56
+    J[..., 2, 3] = x41*x57 + x41*x58 - x43*x55
+    J[..., 2, 4] = x44*x53 + x45*x54 + x46*x55
     J[..., 2, 5] = 0.0
-    J[..., 3, 0] = x39
-    J[..., 3, 1] = c1*x28 - s1*x17
+    J[..., 3, 0] = x34
+    J[..., 3, 1] = c1*x22 - s1*x11
     J[..., 3, 2] = 0.0
-    J[..., 3, 3] = x44
-    J[..., 3, 4] = x45 + x47 - x38*x39
-    J[..., 3, 5] = x17*x58 + x28*x59 + x39*x60
-    J[..., 4, 0] = x54
-    J[..., 4, 1] = c1*x52 - s1*x53
+    J[..., 3, 3] = x39
+    J[..., 3, 4] = x40 + x42 - x33*x34
+    J[..., 3, 5] = x11*x53 + x22*x54 + x34*x55
+    J[..., 4, 0] = x49
+    J[..., 4, 1] = c1*x47 - s1*x48
     J[..., 4, 2] = 0.0
-    J[..., 4, 3] = x55
-    J[..., 4, 4] = x56 + x57 - x38*x54
-    J[..., 4, 5] = x52*x59 + x53*x58 + x54*x60
-    J[..., 5, 0] = x60
-    J[..., 5, 1] = c1*x59 - s1*x58
+    J[..., 4, 3] = x50
+    J[..., 4, 4] = x51 + x52 - x33*x49
+    J[..., 4, 5] = x47*x54 + x48*x53 + x49*x55
+    J[..., 5, 0] = x55
+    J[..., 5, 1] = c1*x54 - s1*x53
     J[..., 5, 2] = 0.0
-    J[..., 5, 3] = x61
-    J[..., 5, 4] = x62 + x63 - x38*x60
-    J[..., 5, 5] = x58*x58 + x59*x59 + x60*x60
-    G[..., 0] = t32
-    G[..., 1] = t28
-    G[..., 2] = t25
-    G[..., 3] = t16
-    G[..., 4] = t9
+    J[..., 5, 3] = x56
+    J[..., 5, 4] = x57 + x58 - x33*x55
+    J[..., 5, 5] = x53*x53 + x54*x54 + x55*x55
+    G[..., 0] = 0.0
+    G[..., 1] = t4
+    G[..., 2] = 63.4707*c2
+    G[..., 3] = t7
+    G[..., 4] = -0.029187648*t8
     G[..., 5] = 0.0
     Jinv, singular = _solve_cartesian(J)
     out = (np.swapaxes(Jinv, -1, -2) @ G[..., None])[..., 0]
@@ -5046,7 +6564,7 @@ def cartesian_gravity_terms(q, params=None):
 def cartesian_coriolis_coefficients(q, params=None):
     """Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2] (numeric solve).
 
-    (6.105)-(6.106); 1788 mul, 1349 add, 0 div, calls: cos 5, sin 5.
+    (6.105)-(6.106); 1634 mul, 1244 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -5058,1373 +6576,1865 @@ def cartesian_coriolis_coefficients(q, params=None):
     q6 = q[..., 5]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
+    del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
+    del q4
     c5 = np.cos(q5)
     s5 = np.sin(q5)
+    del q5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
-    x0 = q3*s2
-    t0 = -x0
-    x1 = 0.1637538*s2
-    t1 = t0 + x1
-    x2 = s2*s4
-    t2 = -x2
-    x3 = c4*s2
-    t3 = -x3
-    x4 = 0.154*s4
-    t4 = c4*t0 - c2*x4
-    x5 = 0.154*c4
-    t5 = -c2*x5 - s4*t0
-    x6 = 0.092*t3
-    x7 = 0.054*c2
-    x8 = x7 - x6
-    t6 = t4 + x8
-    x9 = 0.092*t2
-    t7 = t5 + x9
-    x10 = 0.054*t2
-    x11 = 0.154*s2
-    t8 = -x10 - x11
-    x12 = c2*s5
-    t9 = -x12 + c5*t2
+    del q6
+    x0 = c6*c6
+    x1 = s6*s6
+    t0 = 0.0031302089524848 + 0.0137945836753456*x0 + 0.0137945836753456*x1
+    t1 = c5*t0
+    t2 = -s5*t0
+    x2 = 0.029187648*c5
+    t3 = -0.09936 + x2
+    x3 = s5*s5
+    x4 = 0.0007*x3
+    t4 = 0.0142904 + x4 + c5*t1
+    x5 = c5*s5
+    x6 = 0.0007*x5
+    t5 = x6 - s5*t1
+    del t1
+    t6 = 0.01014112 + t0
+    t7 = 0.00414928 + 0.0007*c5*c5 - s5*t2
+    del t2
+    x7 = c4*s5
+    t8 = 0.05832*s4 + 0.029187648*x7
+    t9 = -0.05832*c4 + 0.029187648*s4*s5
+    t10 = c4*t4
+    t11 = 0.00536544*s4 + c4*t5
+    t12 = -s4*t6
+    t13 = s4*t4
+    del t4
+    t14 = -0.00536544*c4 + s4*t5
+    del t5
+    t15 = c4*t6
+    del t6
+    t16 = -0.69595365 + t3
+    del t3
+    t17 = 2.62396505481137 + c4*t10 - s4*t12
+    t18 = c4*t12 + s4*t10
+    del t10, t12
+    t19 = 2.62396505481137 + c4*t15 + s4*t13
+    del t13, t15
+    t20 = 0.006 + t7
+    t21 = -t16 - 6.47*q3
+    t22 = -0.134125716 - t8
+    x8 = 2.0*q3
+    x9 = 6.47*q3*q3 + t16*x8
+    del t16
+    t23 = 0.1115907600184656 + t19 + x9
+    del t19
+    t24 = -t14 + q3*t9
+    del t14
+    t25 = 0.1035907600184656 + t20
+    del t20
+    t26 = t11 - q3*t8
+    del t11
+    t27 = 0.018 + t17 + x9
+    del t17, x9
+    t28 = -c2*t21 - s2*t9
+    del t21
+    t29 = -c2*t24 - s2*t23
+    del t23
+    x10 = s2*t24
+    del t24
+    t30 = -x10 - c2*t25
+    del t25
+    t31 = 0.6406929025 + 0.308*t22 - c2*t30 - s2*t29
+    del t22, t29, t30
+    t32 = -0.154*t28 + s2*t18 - c2*t26
+    del t18, t28
+    t33 = -0.99638*s2 + s2*t8
+    t34 = c2*t8
+    del t8
+    t35 = x10 - 0.154*t34 + c2*t7
+    del t34, x10
+    t36 = c4*x2
+    t37 = s4*x2
+    del x2
+    t38 = -s4*t0
+    t39 = c4*t0
+    t40 = t39 + q3*t36
+    del t36, t39
+    t41 = -t38 + q3*t37
+    del t38
+    x11 = s2*s5
+    t42 = -0.029187648*x11 + c2*t37
+    del t37
+    t43 = -0.154*t42 - s2*t40
+    del t40, t42
+    t44 = 0.0003*x7
+    x12 = s4*s5
+    t45 = 0.0003*x12
     x13 = c2*c5
-    x14 = s5*t2
-    t10 = -x13 - x14
-    t11 = c5*t4 + s5*x11
-    t12 = c5*x11 - s5*t4
-    x15 = 0.0143764*t3
-    t13 = t11 + x15
-    x16 = 0.0143764*t9
-    t14 = t5 - x16
-    x17 = c6*t9
-    x18 = s6*t3
-    t15 = x17 + x18
-    x19 = c6*t3
-    x20 = -s6*t9
-    t16 = x19 + x20
-    t17 = c6*t11 + s6*t5
-    t18 = c6*t5 - s6*t11
-    x21 = 0.0394716*t16
-    t19 = t17 + x21
-    x22 = 0.0394716*t15
-    t20 = t18 - x22
-    x23 = 0.013*t15
-    t21 = x23 - 0.020130516*t20
-    t22 = 0.013*t16 + 0.020130516*t19
-    x24 = 0.51*t20
-    x25 = 0.51*t19
-    t23 = c6*x25 - s6*x24
-    t24 = c6*x24 + s6*x25
-    t25 = -0.009057132*t14 + 0.003*t9 + c6*t21 - s6*t22
-    t26 = 0.003*t3 + 0.009057132*t13 + c6*t22 + s6*t21
-    t27 = t23 + 0.63*t13
-    t28 = t24 + 0.63*t14
-    x26 = 1.14*t12
-    t29 = c5*t27 - s5*x26
-    t30 = -c5*x26 - s5*t27
-    x27 = 0.0007*t10
-    t31 = -0.05832*t8 + 0.002*t2 + 0.09936*t7 + c5*t25 - s5*x27
-    x28 = 0.001*t3
-    t32 = t26 + x28 - 0.09936*t6
-    x29 = 0.001*c2
-    t33 = x29 + 0.05832*t6 - c5*x27 - s5*t25
-    t34 = t29 + 1.08*t6
-    t35 = t28 + 1.08*t7
-    t36 = t30 + 1.08*t8
-    t37 = c4*t34 - s4*t35
-    t38 = c4*t35 + s4*t34
-    t39 = -0.69595365*t1 - 2.51*s2 + c4*t32 + s4*t31
-    t40 = t33 + 0.006*c2
-    t41 = t37 + 4.25*t1
-    t42 = t38 - 0.6545*c2
-    t43 = t36 - 0.6545*s2
-    t44 = t39 - 0.0909353997544656*s2 + q3*t41
-    t45 = -t40 - 0.0829353997544656*c2
-    t46 = t42 - 0.637414284*c2
-    t47 = -t43 + 0.637414284*s2
-    t48 = c2*t46 - s2*t47
-    t49 = 0.3684332225 - 0.154*t48 - c2*t45 - s2*t44
-    t50 = -0.1637538 + q3
-    t51 = q3*s4
-    t52 = c4*q3
-    x30 = 0.092*s4
-    t53 = t51 - x30
-    t54 = t52 - 0.092*c4
-    x31 = c4*c5
-    t55 = -x31
-    x32 = c4*s5
-    t56 = x32
-    t57 = c5*t51
-    t58 = -s5*t51
-    x33 = 0.0143764*s4
-    t59 = t57 + x33
-    x34 = 0.0143764*t55
-    t60 = t52 - x34
-    x35 = c6*t55
-    x36 = s4*s6
-    t61 = x35 + x36
-    x37 = c6*s4
-    x38 = -s6*t55
-    t62 = x37 + x38
-    t63 = c6*t57 + s6*t52
-    t64 = c6*t52 - s6*t57
-    x39 = 0.0394716*t62
-    t65 = t63 + x39
-    x40 = 0.0394716*t61
-    t66 = t64 - x40
-    x41 = 0.013*t61
-    t67 = x41 - 0.020130516*t66
-    t68 = 0.013*t62 + 0.020130516*t65
-    x42 = 0.51*t66
-    x43 = 0.51*t65
-    t69 = c6*x43 - s6*x42
-    t70 = c6*x42 + s6*x43
-    t71 = -0.009057132*t60 + 0.003*t55 + c6*t67 - s6*t68
-    t72 = 0.003*s4 + 0.009057132*t59 + c6*t68 + s6*t67
-    t73 = t69 + 0.63*t59
-    t74 = t70 + 0.63*t60
-    x44 = 1.14*t58
-    t75 = c5*t73 - s5*x44
-    t76 = -c5*x44 - s5*t73
-    x45 = 0.0007*t56
-    t77 = -0.00514928*c4 + 0.09936*t54 + c5*t71 - s5*x45
-    x46 = 0.001*s4
-    t78 = t72 + x46 - 0.09936*t53
-    t79 = 0.05832*t53 - c5*x45 - s5*t71
-    t80 = t75 + 1.08*t53
-    t81 = t74 + 1.08*t54
-    t82 = t76 + 0.05832*c4
-    t83 = c4*t80 - s4*t81
-    t84 = c4*t81 + s4*t80
-    t85 = -2.51 + 0.69595365*t50 + c4*t77 - s4*t78
-    t86 = c4*t78 + s4*t77
-    x47 = 4.25*t50
-    t87 = t84 + x47
-    t88 = t86 + q3*t83
-    t89 = 0.018 - t85 + q3*t87
-    t90 = c2*t87 + s2*t82
-    t91 = -0.154*t90 + c2*t79 - s2*t88
-    x48 = c6*s5
-    t92 = -x48
-    x49 = s5*s6
-    t93 = x49
-    x50 = 0.51*t93
-    x51 = 0.51*t92
-    t94 = c6*x51 - s6*x50
-    t95 = c6*x50 + s6*x51
-    x52 = 0.020130516*t93
-    x53 = 0.020130516*t92
-    t96 = -c6*x52 - s6*x53
-    x54 = 0.009057132*s5
-    x55 = c6*x53
-    x56 = s6*x52
-    t97 = x55 - x54 - x56
-    t98 = t94 - 0.63*s5
-    x57 = c5*s5
-    t99 = 1.14*x57 + c5*t98
-    x58 = c5*c5
-    t100 = 1.14*x58 - s5*t98
-    x59 = c5*t96
-    t101 = -0.05832 + x59
-    t102 = -s5*t96
-    t103 = 1.08 + t100
-    t104 = c4*t99 - s4*t95
-    t105 = c4*t95 + s4*t99
-    t106 = c4*t101 - s4*t97
-    t107 = c4*t97 + s4*t101
-    t108 = 4.25 + t103
-    t109 = t107 + q3*t104
-    t110 = -t106 + q3*t105
-    t111 = c2*t105 + s2*t108
-    t112 = -0.154*t111 + c2*t102 - s2*t109
-    t113 = x56 - x55
-    x60 = 0.0137945836753456*t93
-    t114 = -0.0031302089524848*s5 - s6*x60 + 0.0137945836753456*c6*t92
-    t115 = c6*x60 + 0.0137945836753456*s6*t92
-    t116 = t113 + x54
-    t117 = -x59
-    x61 = 0.0007*x57
-    t118 = x61 + c5*t114
-    t119 = -0.00536544 + t115
-    t120 = 0.00414928 + 0.0007*x58 - s5*t114
-    t121 = 0.05832 + t117
-    t122 = c4*t121 - s4*t116
-    t123 = c4*t116 + s4*t121
-    t124 = c4*t118 - s4*t119
-    t125 = c4*t119 + s4*t118
-    t126 = t125 + q3*t122
-    t127 = -t124 + q3*t123
-    t128 = c2*t123 - s2*t102
-    t129 = -0.154*t128 + c2*t120 - s2*t126
-    x62 = c6*c6
-    x63 = s6*s6
-    t130 = 0.020130516*x62 + 0.020130516*x63
-    t131 = 0.0031302089524848 + 0.0137945836753456*x62 + 0.0137945836753456*x63
-    t132 = 0.009057132 + t130
-    t133 = c5*t132
-    t134 = -s5*t132
-    t135 = c4*t133
-    t136 = s4*t133
-    t137 = -s4*t131
-    t138 = c4*t131
-    t139 = t138 + q3*t135
-    t140 = -t137 + q3*t136
-    t141 = c2*t136 + s2*t134
-    t142 = -0.154*t141 - s2*t139
-    t143 = 0.0003*x32
-    x64 = s4*s5
-    t144 = 0.0003*x64
-    t145 = 0.0003*x13 - s2*t144
-    x65 = c2*s2
-    t146 = -0.008*x65
-    t147 = -c2*x0
-    x66 = s2*s2
-    x67 = q3*x66
-    t148 = -x67
-    t149 = t147 + c2*x1
-    x68 = 0.1637538*x66
-    t150 = t148 + x68
-    t151 = 2.504*x65
-    x69 = s4*t147
-    t152 = x5 + x69
-    x70 = c4*t147
-    t153 = x70 - x4
-    x71 = t3*x10
-    x72 = x71 + c2*x9
-    t154 = t152 - x72
-    x73 = t2*t2
-    x74 = 0.054*x73
-    x75 = x74 + c2*x8
-    t155 = t153 + x75
-    x76 = t148 + 0.092*x73
-    t156 = x76 - t3*x8
-    t157 = t2*x29
-    t158 = -t2*x28
-    x77 = -s5*t148
-    t159 = x77 + c5*t152
-    x78 = c5*t148
-    t160 = -x78 - s5*t152
-    x79 = -t159
-    x80 = t10*x16
-    t161 = -x79 - x80
-    x81 = 0.0143764*t3*t3
-    x82 = 0.0143764*t9*t9
-    x83 = x81 + x82
-    t162 = t160 + x83
-    x84 = -t153
-    x85 = t10*x15
-    t163 = -x84 - x85
-    x86 = 0.0026*t10
-    t164 = t3*x86
-    t165 = -t9*x86
-    t166 = c6*t159 + s6*t153
-    t167 = c6*t153 - s6*t159
-    x87 = t10*x22
-    t168 = t166 - x87
-    x88 = -t167
-    x89 = t10*x21
-    t169 = -x88 - x89
-    x90 = 0.0394716*t15*t15 + 0.0394716*t16*t16
-    t170 = -t160 - x90
-    x91 = 0.0127*t10
-    t171 = t16*x91
-    t172 = -t15*x91
-    t173 = t171 - 0.020130516*t169
-    t174 = t172 + 0.020130516*t168
-    x92 = 0.51*t169
-    x93 = 0.51*t168
-    t175 = c6*x93 - s6*x92
-    t176 = c6*x92 + s6*x93
-    x94 = t164 - 0.009057132*t163
-    t177 = x94 + c6*t173 - s6*t174
-    x95 = t165 + 0.009057132*t161
-    t178 = x95 + c6*t174 + s6*t173
-    x96 = 0.63*t161
-    t179 = t175 + x96
-    t180 = -0.51*t170 + 0.63*t162
-    x97 = 0.63*t163
-    t181 = t176 + x97
-    x98 = -s5*t180
-    t182 = x98 + c5*t179
-    x99 = c5*t180
-    t183 = -x99 - s5*t179
-    x100 = -0.05832*t156
-    x101 = x100 + 0.09936*t155
-    t184 = x101 + c5*t177
-    x102 = t157 - 0.09936*t154
-    t185 = t178 + x102
-    x103 = t158 + 0.05832*t154
-    t186 = x103 - s5*t177
-    x104 = 1.08*t154
-    t187 = t182 + x104
-    x105 = 1.08*t155
-    t188 = t181 + x105
-    x106 = 1.08*t156
-    t189 = t183 + x106
-    t190 = c4*t187 - s4*t188
-    t191 = c4*t188 + s4*t187
-    x107 = t151 + 0.69595365*t149
-    t192 = x107 + c4*t184 - s4*t185
-    t193 = -0.1071768621 + c4*t185 + s4*t184
-    t194 = 0.6545 + t190
-    x108 = 4.25*t149
-    t195 = t191 + x108
-    x109 = 4.25*t150
-    t196 = t189 + x109
-    t197 = t193 + q3*t194
-    t198 = t146 - t192 + q3*t195
-    t199 = c2*t195 + s2*t196
-    t200 = -0.154*t199 + c2*t186 - s2*t197
-    x110 = 0.054*s4
-    x111 = c4*x110
-    t201 = x111
-    x112 = c4*c4
-    x113 = 0.054*x112
-    t202 = x113
-    x114 = s4*s4
-    t203 = -q3 + 0.092*x112 + 0.092*x114
-    t204 = c4*x46
-    x115 = q3*s5
-    t205 = x115
-    x116 = c5*q3
-    t206 = x116
-    x117 = -t56*x34
-    t207 = t205 + x117
-    x118 = 0.0143764*x114
-    x119 = 0.0143764*t55*t55
-    x120 = x118 + x119
-    t208 = t206 + x120
-    x121 = -t56*x33
-    t209 = x121
-    x122 = 0.0026*t56
-    t210 = s4*x122
-    t211 = -t55*x122
-    t212 = c6*t205
-    t213 = -s6*t205
-    x123 = -t56*x40
-    t214 = t212 + x123
-    x124 = -t56*x39
-    t215 = t213 + x124
-    x125 = 0.0394716*t61*t61 + 0.0394716*t62*t62
-    t216 = -t206 - x125
-    x126 = 0.0127*t56
-    t217 = t62*x126
-    t218 = -t61*x126
-    t219 = t217 - 0.020130516*t215
-    t220 = t218 + 0.020130516*t214
-    x127 = 0.51*t215
-    x128 = 0.51*t214
-    t221 = c6*x128 - s6*x127
-    t222 = c6*x127 + s6*x128
-    x129 = t210 - 0.009057132*t209
-    t223 = x129 + c6*t219 - s6*t220
-    x130 = t211 + 0.009057132*t207
-    t224 = x130 + c6*t220 + s6*t219
-    x131 = 0.63*t207
-    t225 = t221 + x131
-    t226 = -0.51*t216 + 0.63*t208
-    x132 = 0.63*t209
-    t227 = t222 + x132
-    x133 = -s5*t226
-    t228 = x133 + c5*t225
-    x134 = c5*t226
-    t229 = -x134 - s5*t225
-    x135 = -0.05832*t203
-    x136 = x135 + 0.09936*t202
-    t230 = x136 + c5*t223
-    x137 = 0.09936*t201
-    t231 = t224 - x137
-    x138 = t204 + 0.05832*t201
-    t232 = x138 - s5*t223
-    x139 = 1.08*t201
-    t233 = t228 + x139
-    x140 = 1.08*t202
-    t234 = t227 + x140
-    x141 = 1.08*t203
-    t235 = t229 + x141
-    t236 = c4*t233 - s4*t234
-    t237 = c4*t234 + s4*t233
-    t238 = c4*t230 - s4*t231
-    t239 = c4*t231 + s4*t230
-    t240 = t235 - x47
-    t241 = t239 + q3*t236
-    t242 = -t238 + q3*t237
-    t243 = c2*t237 + s2*t240
-    t244 = -0.154*t243 + c2*t232 - s2*t241
-    t245 = -0.0143764*x57
-    x142 = s5*s5
-    x143 = 0.0143764*x142
-    t246 = x143
-    t247 = -0.0026*x57
-    x144 = 0.0394716*t92
-    t248 = c5*x144
-    x145 = 0.0394716*t93
-    t249 = c5*x145
-    t250 = -0.0394716*t92*t92 - 0.0394716*t93*t93
-    x146 = 0.0127*c5
-    t251 = -t93*x146
-    t252 = t92*x146
-    t253 = t251 - 0.020130516*t249
-    t254 = t252 + 0.020130516*t248
-    x147 = 0.51*t249
-    x148 = 0.51*t248
-    t255 = c6*x148 - s6*x147
-    t256 = c6*x147 + s6*x148
-    t257 = c6*t253 - s6*t254
-    x149 = t247 + 0.009057132*t245
-    t258 = x149 + c6*t254 + s6*t253
-    x150 = 0.63*t245
-    t259 = t255 + x150
-    t260 = -0.51*t250 + 0.63*t246
-    x151 = -s5*t260
-    t261 = x151 + c5*t259
-    x152 = c5*t260
-    t262 = -x152 - s5*t259
-    t263 = 0.00536544 + c5*t257
-    t264 = -s5*t257
-    t265 = 0.05832 + t256
-    t266 = c4*t261 - s4*t265
-    t267 = c4*t265 + s4*t261
-    t268 = c4*t263 - s4*t258
-    t269 = c4*t258 + s4*t263
-    t270 = t269 + q3*t266
-    t271 = -t268 + q3*t267
-    t272 = c2*t267 + s2*t262
-    t273 = -0.154*t272 + c2*t264 - s2*t270
-    t274 = -0.0394716*x62 - 0.0394716*x63
-    t275 = 0.009057132 - 0.51*t274
-    t276 = -s5*t275
-    t277 = -c5*t275
-    t278 = c4*t276
-    t279 = s4*t276
-    x153 = q3*t278
-    t280 = x153
-    x154 = q3*t279
-    t281 = x154
-    t282 = c2*t279 + s2*t277
-    x155 = 0.154*t282
-    t283 = -x155 - s2*t280
-    x156 = c2*q3
-    t284 = 0.154 - 2.0*x156
-    t285 = -q3 - x67
-    t286 = t284 + 0.3275076*c2
-    t287 = 0.1637538 + t285 + x68
-    t288 = -c4 - x2
-    t289 = s4 - x3
-    x157 = c2*s4
-    t290 = -x157
-    x158 = c2*c4
-    t291 = -x158
-    t292 = x69 + c4*t284
-    t293 = x70 - s4*t284
-    x159 = t288*t289
-    t294 = t292 - 0.054*s2 - 0.054*x159 - 0.092*t291 - 0.092*c2*t288
-    x160 = t288*t288
-    x161 = x7 - 0.092*t289
-    t295 = t293 + 0.092*t290 + 0.054*x160 + c2*x161
-    t296 = t285 - 0.054*t290 + 0.092*x160 - t289*x161
-    t297 = 0.001*t291 + t288*x29
-    t298 = -0.001*s2 - 0.001*x159
-    t299 = -x12 + c5*t288
-    t300 = -x13 - s5*t288
-    x162 = s2*s5
-    t301 = x162 + c5*t290
-    x163 = c5*s2
-    t302 = x163 - s5*t290
-    t303 = c5*t292 - s5*t285
-    t304 = -c5*t285 - s5*t292
-    x164 = 0.0143764*t300
-    t305 = t303 + 0.0143764*t291 - t299*x164
-    t306 = t304 + 0.0143764*t289*t289 + 0.0143764*t299*t299
-    t307 = t293 - 0.0143764*t301 - t289*x164
-    x165 = 0.0026*t300
-    t308 = 0.003*t301 + t289*x165
-    t309 = 0.003*t291 - t299*x165
-    t310 = c6*t299 + s6*t289
-    t311 = c6*t289 - s6*t299
-    t312 = c6*t301 + s6*t291
-    t313 = c6*t291 - s6*t301
-    t314 = c6*t303 + s6*t293
-    t315 = c6*t293 - s6*t303
-    x166 = 0.0394716*t300
-    t316 = t314 + 0.0394716*t313 - t310*x166
-    t317 = t315 - 0.0394716*t312 - t311*x166
-    t318 = -t304 - 0.0394716*t310*t310 - 0.0394716*t311*t311
-    x167 = 0.0127*t300
-    t319 = 0.013*t312 + t311*x167
-    t320 = 0.013*t313 - t310*x167
-    t321 = t319 - 0.020130516*t317
-    t322 = t320 + 0.020130516*t316
-    x168 = 0.51*t317
-    x169 = 0.51*t316
-    t323 = c6*x169 - s6*x168
-    t324 = c6*x168 + s6*x169
-    t325 = t308 - 0.009057132*t307 + c6*t321 - s6*t322
-    t326 = t309 + 0.009057132*t305 + c6*t322 + s6*t321
-    t327 = t323 + 0.63*t305
-    t328 = -0.51*t318 + 0.63*t306
-    t329 = t324 + 0.63*t307
-    t330 = c5*t327 - s5*t328
-    t331 = -c5*t328 - s5*t327
-    x170 = 0.0007*t302
-    t332 = -0.05832*t296 + 0.002*t290 + 0.09936*t295 + c5*t325 - s5*x170
-    t333 = t297 + t326 - 0.09936*t294
-    t334 = t298 + 0.05832*t294 - c5*x170 - s5*t325
-    t335 = t330 + 1.08*t294
-    t336 = t329 + 1.08*t295
-    t337 = t331 + 1.08*t296
-    t338 = c4*t335 - s4*t336
-    t339 = c4*t336 + s4*t335
-    t340 = x107 + c4*t332 - s4*t333
-    t341 = -0.69595365*t286 - 5.014*c2 + c4*t333 + s4*t332
-    x171 = -t334
-    t342 = -x171 - 0.006*s2
-    t343 = t338 + 4.25*t286
-    t344 = t339 + x108
-    t345 = t337 + 4.25*t287
-    t346 = t341 - 0.026*c2 + q3*t343
-    t347 = -t342 + 0.01*s2
-    t348 = t146 - t340 + q3*t344
-    t349 = c2*t344 + s2*t345
-    t350 = -0.154*t349 - c2*t347 - s2*t346
-    t351 = t350 - t200 - t244
-    t352 = t348 - t198 - t242
-    t353 = t345 - t196 - t240
-    t354 = -t186 - t232 - x171
-    t355 = t326 - t178 - t224
-    x172 = 2.0*s2
-    t356 = 0.154 - x172
-    t357 = x69 + c4*t356
-    t358 = x70 - s4*t356
-    t359 = t357 - x72
-    t360 = t358 + x75
-    t361 = x77 + c5*t357
-    t362 = -x78 - s5*t357
-    t363 = t361 - x80
-    t364 = t362 + x83
-    t365 = t358 - x85
-    t366 = c6*t361 + s6*t358
-    t367 = c6*t358 - s6*t361
-    t368 = t366 - x87
-    t369 = t367 - x89
-    t370 = -t362 - x90
-    t371 = t171 - 0.020130516*t369
-    t372 = t172 + 0.020130516*t368
-    x173 = 0.51*t369
-    x174 = 0.51*t368
-    t373 = c6*x174 - s6*x173
-    t374 = c6*x173 + s6*x174
-    t375 = t164 - 0.009057132*t365 + c6*t371 - s6*t372
-    t376 = t165 + 0.009057132*t363 + c6*t372 + s6*t371
-    t377 = t373 + 0.63*t363
-    t378 = -0.51*t370 + 0.63*t364
-    t379 = t374 + 0.63*t365
-    t380 = c5*t377 - s5*t378
-    t381 = -c5*t378 - s5*t377
-    t382 = x100 + 0.09936*t360 + c5*t375
-    t383 = t157 + t376 - 0.09936*t359
-    t384 = t158 + 0.05832*t359 - s5*t375
-    t385 = t380 + 1.08*t359
-    t386 = t379 + 1.08*t360
-    t387 = t381 + x106
-    t388 = c4*t385 - s4*t386
-    t389 = c4*t386 + s4*t385
-    t390 = x107 + c4*t382 - s4*t383
-    t391 = -0.69595365*t356 + c4*t383 + s4*t382
-    t392 = t388 + 4.25*t356
-    t393 = t389 + x108
-    t394 = t387 + x109
-    t395 = t391 + q3*t392
-    t396 = t146 - t390 + q3*t393
-    t397 = c2*t393 + s2*t394
-    t398 = -0.154*t397 + c2*t384 - s2*t395
-    t399 = t398 - t200
-    t400 = t396 - t198
-    t401 = t394 - t196
-    t402 = t384 - t186
-    t403 = t376 - t178
-    t404 = 1.0 + c2
-    t405 = t152 + x9 - x71 - t404*x9
-    x175 = -x6 + 0.054*t404
-    t406 = t153 + x6 + x74 + t404*x175
-    t407 = x76 - 0.054*t3 - t3*x175
-    x176 = 0.001*t2
-    t408 = -x176 + t404*x176
-    t409 = c5*t2 - s5*t404
-    t410 = -x14 - c5*t404
-    t411 = c5*t3
-    t412 = -s5*t3
-    x177 = t409*t410
-    t413 = -x79 - 0.0143764*t2 - 0.0143764*x177
-    t414 = t160 + x81 + 0.0143764*t409*t409
-    t415 = -x84 - 0.0143764*t411 - t410*x15
-    t416 = 0.003*t411 + 0.0026*t3*t410
-    t417 = -0.0026*x177 - 0.003*t2
-    t418 = x18 + c6*t409
-    t419 = x19 - s6*t409
-    t420 = c6*t411 - s6*t2
-    t421 = -c6*t2 - s6*t411
-    x178 = 0.0394716*t410
-    t422 = t166 + 0.0394716*t421 - t418*x178
-    t423 = -x88 - 0.0394716*t420 - t419*x178
-    t424 = -t160 - 0.0394716*t418*t418 - 0.0394716*t419*t419
-    x179 = 0.0127*t410
-    t425 = 0.013*t420 + t419*x179
-    t426 = 0.013*t421 - t418*x179
-    t427 = t425 - 0.020130516*t423
-    t428 = t426 + 0.020130516*t422
-    x180 = 0.51*t423
-    x181 = 0.51*t422
-    t429 = c6*x181 - s6*x180
-    t430 = c6*x180 + s6*x181
-    t431 = t416 - 0.009057132*t415 + c6*t427 - s6*t428
-    t432 = t417 + 0.009057132*t413 + c6*t428 + s6*t427
-    t433 = t429 + 0.63*t413
-    t434 = -0.51*t424 + 0.63*t414
-    t435 = t430 + 0.63*t415
-    t436 = c5*t433 - s5*t434
-    t437 = -c5*t434 - s5*t433
-    x182 = 0.0007*t412
-    t438 = -0.05832*t407 + 0.002*t3 + 0.09936*t406 + c5*t431 - s5*x182
-    t439 = t408 + t432 - 0.09936*t405
-    t440 = t158 + 0.05832*t405 - c5*x182 - s5*t431
-    t441 = t436 + 1.08*t405
-    t442 = t435 + 1.08*t406
-    t443 = t437 + 1.08*t407
-    t444 = c4*t441 - s4*t442
-    t445 = c4*t442 + s4*t441
-    t446 = x107 + c4*t438 - s4*t439
-    t447 = -0.1071768621 + c4*t439 + s4*t438
-    t448 = 0.6545 + t444
-    t449 = t445 + x108
-    t450 = t443 + x109
-    t451 = t447 + q3*t448
-    t452 = t146 - t446 + q3*t449
-    t453 = c2*t449 + s2*t450
-    t454 = -0.154*t453 + c2*t440 - s2*t451
-    t455 = t454 - t200 - t273
-    t456 = t452 - t198 - t271
-    t457 = t450 - t196 - t262
-    t458 = t440 - t186 - t264
-    t459 = t432 - t178 - t258
-    t460 = 1.0 + t3
-    t461 = t160 + x82 + 0.0143764*t460*t460
-    x183 = 0.0143764*t10
-    t462 = -x183 - x84 - t460*x183
-    t463 = 0.003*t10 + t460*x86
-    t464 = x17 + s6*t460
-    t465 = x20 + c6*t460
-    t466 = c6*t10
-    t467 = -s6*t10
-    x184 = 0.0394716*t10
-    t468 = t166 + 0.0394716*t467 - t464*x184
-    t469 = -x88 - 0.0394716*t466 - t465*x184
-    t470 = -t160 - 0.0394716*t464*t464 - 0.0394716*t465*t465
-    t471 = 0.013*t466 + t465*x91
-    t472 = 0.013*t467 - t464*x91
-    t473 = t471 - 0.020130516*t469
-    t474 = t472 + 0.020130516*t468
-    x185 = 0.51*t469
-    x186 = 0.51*t468
-    t475 = c6*x186 - s6*x185
-    t476 = c6*x185 + s6*x186
-    t477 = t463 - 0.009057132*t462 + c6*t473 - s6*t474
-    t478 = x95 + c6*t474 + s6*t473
-    t479 = t475 + x96
-    t480 = -0.51*t470 + 0.63*t461
-    t481 = t476 + 0.63*t462
-    t482 = c5*t479 - s5*t480
-    t483 = -c5*t480 - s5*t479
-    x187 = 0.0007*t9
-    t484 = x101 + c5*t477 + s5*x187
-    t485 = t478 + x102
-    t486 = x103 + c5*x187 - s5*t477
-    t487 = t482 + x104
-    t488 = t481 + x105
-    t489 = t483 + x106
-    t490 = c4*t487 - s4*t488
-    t491 = c4*t488 + s4*t487
-    t492 = x107 + c4*t484 - s4*t485
-    t493 = -0.1071768621 + c4*t485 + s4*t484
-    t494 = 0.6545 + t490
-    t495 = t491 + x108
-    t496 = t489 + x109
-    t497 = t493 + q3*t494
-    t498 = t146 - t492 + q3*t495
-    t499 = c2*t495 + s2*t496
-    t500 = -0.154*t499 + c2*t486 - s2*t497
-    t501 = t500 - t200 - t283
-    t502 = t498 - t198 - t281
-    t503 = t496 - t196 - t277
-    t504 = t486 - t186
-    t505 = t478 - t178
-    t506 = 1.0 - t10
-    t507 = t166 - x22 + t506*x22
-    t508 = t167 - x21 + t506*x21
-    x188 = 0.0127*t506
-    t509 = 0.013*t16 - t16*x188
-    t510 = -x23 + t15*x188
-    t511 = t509 - 0.020130516*t508
-    t512 = t510 + 0.020130516*t507
-    x189 = 0.51*t508
-    x190 = 0.51*t507
-    t513 = c6*x190 - s6*x189
-    t514 = c6*x189 + s6*x190
-    t515 = x94 + c6*t511 - s6*t512
-    t516 = x95 + c6*t512 + s6*t511
-    t517 = t513 + x96
-    t518 = t514 + x97
-    t519 = x98 + c5*t517
-    t520 = -x99 - s5*t517
-    t521 = x101 + c5*t515
-    t522 = t516 + x102
-    t523 = x103 - s5*t515
-    t524 = t519 + x104
-    t525 = t518 + x105
-    t526 = t520 + x106
-    t527 = c4*t524 - s4*t525
-    t528 = c4*t525 + s4*t524
-    t529 = x107 + c4*t521 - s4*t522
-    t530 = -0.1071768621 + c4*t522 + s4*t521
-    t531 = 0.6545 + t527
-    t532 = t528 + x108
-    t533 = t526 + x109
-    t534 = t530 + q3*t531
-    t535 = t146 - t529 + q3*t532
-    t536 = c2*t532 + s2*t533
-    t537 = -0.154*t536 + c2*t523 - s2*t534
-    t538 = t537 - t200
-    t539 = t535 - t198
-    t540 = t533 - t196
-    t541 = t523 - t186
-    t542 = t516 - t178
-    x191 = 2.0*s4
-    t543 = x111 + x191
-    x192 = 2.0*c4
-    t544 = x113 + x192
-    t545 = x115 + c5*x191
-    t546 = x116 - s5*x191
-    t547 = t545 + x117
-    t548 = t546 + x120
-    t549 = x121 + x192
-    t550 = c6*t545 + s6*x192
-    t551 = c6*x192 - s6*t545
-    t552 = t550 + x123
-    t553 = t551 + x124
-    t554 = -t546 - x125
-    t555 = t217 - 0.020130516*t553
-    t556 = t218 + 0.020130516*t552
-    x193 = 0.51*t553
-    x194 = 0.51*t552
-    t557 = c6*x194 - s6*x193
-    t558 = c6*x193 + s6*x194
-    t559 = t210 - 0.009057132*t549 + c6*t555 - s6*t556
-    t560 = t211 + 0.009057132*t547 + c6*t556 + s6*t555
-    t561 = t557 + 0.63*t547
-    t562 = -0.51*t554 + 0.63*t548
-    t563 = t558 + 0.63*t549
-    t564 = c5*t561 - s5*t562
-    t565 = -c5*t562 - s5*t561
-    t566 = x135 + 0.09936*t544 + c5*t559
-    x195 = -t560
-    t567 = -x195 - 0.09936*t543
-    t568 = t204 + 0.05832*t543 - s5*t559
-    t569 = t564 + 1.08*t543
-    t570 = t563 + 1.08*t544
-    t571 = t565 + x141
-    t572 = c4*t569 - s4*t570
-    t573 = c4*t570 + s4*t569
-    t574 = 1.3919073 + c4*t566 - s4*t567
-    t575 = c4*t567 + s4*t566
-    t576 = 8.5 + t573
-    t577 = t571 - x47
-    t578 = t575 + q3*t572
-    t579 = -t574 + q3*t576
-    t580 = c2*t576 + s2*t577
-    t581 = -0.154*t580 + c2*t568 - s2*t578
-    t582 = t581 - t244
-    t583 = t579 - t242
-    t584 = t577 - t240
-    t585 = t568 - t232
-    t586 = -t224 - x195
-    t587 = 0.054 + x113
-    t588 = -q3 - x110 + 0.092*x112 - s4*(0.054 - x30)
-    t589 = -s5 - x31
-    t590 = x32 - c5
-    t591 = c5*s4
-    t592 = -x64
-    x196 = t589*t590
-    t593 = t205 - 0.0143764*x196 + 0.0143764*c4
-    t594 = t206 + x118 + 0.0143764*t589*t589
-    t595 = -0.0143764*t591 - t590*x33
-    t596 = 0.003*t591 + 0.0026*s4*t590
-    t597 = -0.0026*x196 + 0.003*c4
-    t598 = x36 + c6*t589
-    t599 = x37 - s6*t589
-    t600 = c4*s6 + c6*t591
-    t601 = c4*c6 - s6*t591
-    x197 = 0.0394716*t590
-    t602 = t212 + 0.0394716*t601 - t598*x197
-    x198 = -t213
-    t603 = -x198 - 0.0394716*t600 - t599*x197
-    t604 = -t206 - 0.0394716*t598*t598 - 0.0394716*t599*t599
-    x199 = 0.0127*t590
-    t605 = 0.013*t600 + t599*x199
-    t606 = 0.013*t601 - t598*x199
-    t607 = t605 - 0.020130516*t603
-    t608 = t606 + 0.020130516*t602
-    x200 = 0.51*t603
-    x201 = 0.51*t602
-    t609 = c6*x201 - s6*x200
-    t610 = c6*x200 + s6*x201
-    t611 = t596 - 0.009057132*t595 + c6*t607 - s6*t608
-    t612 = t597 + 0.009057132*t593 + c6*t608 + s6*t607
-    t613 = t609 + 0.63*t593
-    t614 = -0.51*t604 + 0.63*t594
-    t615 = t610 + 0.63*t595
-    t616 = c5*t613 - s5*t614
-    t617 = -c5*t614 - s5*t613
-    x202 = 0.0007*t592
-    t618 = -0.05832*t588 + 0.002*s4 + 0.09936*t587 + c5*t611 - s5*x202
-    x203 = -t612
-    t619 = -x137 - x203
-    t620 = t204 + 0.05832*t201 - c5*x202 - s5*t611
-    t621 = t616 + x139
-    t622 = t615 + 1.08*t587
-    t623 = t617 + 1.08*t588
-    t624 = c4*t621 - s4*t622
-    t625 = c4*t622 + s4*t621
-    t626 = c4*t618 - s4*t619
-    t627 = c4*t619 + s4*t618
-    t628 = t623 - x47
-    t629 = t627 + q3*t624
-    t630 = -t626 + q3*t625
-    t631 = c2*t625 + s2*t628
-    t632 = -0.154*t631 + c2*t620 - s2*t629
-    t633 = t632 - t244 - t273
-    t634 = t630 - t242 - t271
-    t635 = t628 - t240 - t262
-    t636 = t620 - t232 - t264
-    t637 = -t224 - t258 - x203
-    t638 = 1.0 + s4
-    t639 = t206 + x119 + 0.0143764*t638*t638
-    x204 = 0.0143764*t56
-    t640 = -x204 - t638*x204
-    t641 = 0.003*t56 + t638*x122
-    t642 = x35 + s6*t638
-    t643 = x38 + c6*t638
-    t644 = c6*t56
-    t645 = -s6*t56
-    x205 = 0.0394716*t56
-    t646 = t212 + 0.0394716*t645 - t642*x205
-    t647 = -x198 - 0.0394716*t644 - t643*x205
-    t648 = -t206 - 0.0394716*t642*t642 - 0.0394716*t643*t643
-    t649 = 0.013*t644 + t643*x126
-    t650 = 0.013*t645 - t642*x126
-    t651 = t649 - 0.020130516*t647
-    t652 = t650 + 0.020130516*t646
-    x206 = 0.51*t647
-    x207 = 0.51*t646
-    t653 = c6*x207 - s6*x206
-    t654 = c6*x206 + s6*x207
-    t655 = t641 - 0.009057132*t640 + c6*t651 - s6*t652
-    t656 = x130 + c6*t652 + s6*t651
-    t657 = t653 + x131
-    t658 = -0.51*t648 + 0.63*t639
-    t659 = t654 + 0.63*t640
-    t660 = c5*t657 - s5*t658
-    t661 = -c5*t658 - s5*t657
-    x208 = 0.0007*t55
-    t662 = x136 + c5*t655 + s5*x208
-    x209 = -t656
-    t663 = -x137 - x209
-    t664 = x138 + c5*x208 - s5*t655
-    t665 = t660 + x139
-    t666 = t659 + x140
-    t667 = t661 + x141
-    t668 = c4*t665 - s4*t666
-    t669 = c4*t666 + s4*t665
-    t670 = c4*t662 - s4*t663
-    t671 = c4*t663 + s4*t662
-    t672 = t667 - x47
-    t673 = t671 + q3*t668
-    t674 = -t670 + q3*t669
-    t675 = c2*t669 + s2*t672
-    t676 = -0.154*t675 + c2*t664 - s2*t673
-    t677 = t676 - t244 - t283
-    t678 = t674 - t242 - t281
-    t679 = t672 - t240 - t277
-    t680 = t664 - t232
-    t681 = -t224 - x209
-    t682 = 1.0 - t56
-    t683 = t212 - x40 + t682*x40
-    t684 = t213 - x39 + t682*x39
-    x210 = 0.0127*t682
-    t685 = 0.013*t62 - t62*x210
-    t686 = -x41 + t61*x210
-    t687 = t685 - 0.020130516*t684
-    t688 = t686 + 0.020130516*t683
-    x211 = 0.51*t684
-    x212 = 0.51*t683
-    t689 = c6*x212 - s6*x211
-    t690 = c6*x211 + s6*x212
-    t691 = x129 + c6*t687 - s6*t688
-    t692 = x130 + c6*t688 + s6*t687
-    t693 = t689 + x131
-    t694 = t690 + x132
-    t695 = x133 + c5*t693
-    t696 = -x134 - s5*t693
-    t697 = x136 + c5*t691
-    x213 = -t692
-    t698 = -x137 - x213
-    t699 = x138 - s5*t691
-    t700 = t695 + x139
-    t701 = t694 + x140
-    t702 = t696 + x141
-    t703 = c4*t700 - s4*t701
-    t704 = c4*t701 + s4*t700
-    t705 = c4*t697 - s4*t698
-    t706 = c4*t698 + s4*t697
-    t707 = t702 - x47
-    t708 = t706 + q3*t703
-    t709 = -t705 + q3*t704
-    t710 = c2*t704 + s2*t707
-    t711 = -0.154*t710 + c2*t699 - s2*t708
-    t712 = t711 - t244
-    t713 = t709 - t242
-    t714 = t707 - t240
-    t715 = t699 - t232
-    t716 = -t224 - x213
-    t717 = 0.0143764 + x143
-    t718 = s6 - x48
-    t719 = c6 + x49
-    x214 = c5*c6
-    t720 = -x214
-    x215 = c5*s6
-    t721 = x215
-    x216 = 0.0394716*c5
-    t722 = 0.0394716*t721 + t718*x216
-    t723 = -0.0394716*t720 + t719*x216
-    t724 = -0.0394716*t718*t718 - 0.0394716*t719*t719
-    t725 = 0.013*t720 - t719*x146
-    t726 = 0.013*t721 + t718*x146
-    t727 = t725 - 0.020130516*t723
-    t728 = t726 + 0.020130516*t722
-    x217 = 0.51*t723
-    x218 = 0.51*t722
-    t729 = c6*x218 - s6*x217
-    t730 = c6*x217 + s6*x218
-    t731 = -0.0058604179049696*c5 + c6*t727 - s6*t728
-    t732 = x149 + c6*t728 + s6*t727
-    t733 = t729 + x150
-    t734 = -0.51*t724 + 0.63*t717
-    t735 = t730 + 0.018114264*c5
-    t736 = c5*t733 - s5*t734
-    t737 = -c5*t734 - s5*t733
-    t738 = 0.00536544 - 0.0007*x142 + c5*t731
-    t739 = -x61 - s5*t731
-    t740 = 0.05832 + t735
-    t741 = c4*t736 - s4*t740
-    t742 = c4*t740 + s4*t736
-    t743 = c4*t738 - s4*t732
-    t744 = c4*t732 + s4*t738
-    t745 = t744 + q3*t741
-    t746 = -t743 + q3*t742
-    t747 = c2*t742 + s2*t737
-    t748 = -0.154*t747 + c2*t739 - s2*t745
-    t749 = t748 - t273 - t283
-    t750 = t746 - t271 - t281
-    t751 = t737 - t262 - t277
-    t752 = t739 - t264
-    t753 = t732 - t258
-    t754 = 1.0 + c5
-    t755 = -x144 + t754*x144
-    t756 = -x145 + t754*x145
-    x219 = 0.0127*t754
-    t757 = 0.013*t93 - t93*x219
-    t758 = -0.013*t92 + t92*x219
-    t759 = t757 - 0.020130516*t756
-    t760 = t758 + 0.020130516*t755
-    x220 = 0.51*t756
-    x221 = 0.51*t755
-    t761 = c6*x221 - s6*x220
-    t762 = c6*x220 + s6*x221
-    t763 = c6*t759 - s6*t760
-    t764 = x149 + c6*t760 + s6*t759
-    t765 = t761 + x150
-    t766 = x151 + c5*t765
-    t767 = -x152 - s5*t765
-    t768 = 0.00536544 + c5*t763
-    t769 = -s5*t763
-    t770 = 0.05832 + t762
-    t771 = c4*t766 - s4*t770
-    t772 = c4*t770 + s4*t766
-    t773 = c4*t768 - s4*t764
-    t774 = c4*t764 + s4*t768
-    t775 = t774 + q3*t771
-    t776 = -t773 + q3*t772
-    t777 = c2*t772 + s2*t767
-    t778 = -0.154*t777 + c2*t769 - s2*t775
-    t779 = t778 - t273
-    t780 = t776 - t271
-    t781 = t767 - t262
-    t782 = t769 - t264
-    t783 = t764 - t258
-    t784 = 0.0003*x62 + 0.0003*x63
-    t785 = c5*t784
-    t786 = -s5*t784
-    t787 = c4*t785
-    t788 = s4*t785
-    t789 = t788 + x153
-    t790 = x154 - t787
-    t791 = -x155 + c2*t786 - s2*t789
-    t792 = t791 - t283
-    t793 = t790 - t281
-    x222 = c1*x157 + c4*s1
-    x223 = c1*x162
-    x224 = -x223 + c5*x222
-    x225 = c1*x158 - s1*s4
-    x226 = c6*x224 + s6*x225
-    x227 = c1*c4 - s1*x157
-    x228 = 0.263*x163
-    x229 = -0.154*c1 - s1*x0 - s1*x228 + 0.263*s5*x227
-    x230 = -x227
-    x231 = c5*x230
-    x232 = s1*x162
-    x233 = x231 - x232
-    x234 = c1*s4 + s1*x158
-    x235 = c6*x233 + s6*x234
-    x236 = s5*x222
-    x237 = -0.154*s1 + 0.263*x236 + c1*x0 + c1*x228
-    x238 = c1*x13
-    x239 = s5*x2
-    x240 = c1*x239
-    x241 = -0.263*x240 + 0.263*x238 + c1*x156
-    x242 = s1*x13
-    x243 = s1*x239
-    x244 = -0.263*x243 + 0.263*x242 + s1*x156
-    x245 = c5*x2
-    x246 = -x12 - x245
-    x247 = s6*x3
-    x248 = x247 - c6*x246
-    x249 = -x248
-    x250 = 0.263*x12
-    x251 = -x0 - x228 - s4*x250
-    x252 = c1*s2
-    x253 = s1*x235
-    x254 = c2*x249 + s2*x253 + x226*x252
-    x255 = x234*x235
-    x256 = s5*x255
-    x257 = x225*x226
-    x258 = s5*x257
-    x259 = x249*x3
-    x260 = 0.263*s5
-    x261 = -0.263*x223 + 0.263*c5*x222
-    x262 = 0.263*x232
-    x263 = -x262 + 0.263*x231
-    x264 = 0.263*x245
-    x265 = -x250 - x264
-    x266 = c6*x234 - s6*x233
-    x267 = c6*x225 - s6*x224
-    x268 = x229*x267 + x237*x266
-    x269 = s6*x246
-    x270 = c6*x3
-    x271 = -x269 - x270
-    x272 = x241*x267 + x244*x266 + x251*x271
-    x273 = s1*x266
-    x274 = c2*x271 + s2*x273 + x252*x267
-    x275 = x234*x266
-    x276 = s5*x275
-    x277 = x225*x267
-    x278 = s5*x277
-    x279 = x271*x3
-    x280 = 0.263*x276 + 0.263*x278 - x260*x279
-    x281 = x261*x267 + x263*x266 + x265*x271
-    x282 = c1*x163
-    x283 = x236 + x282
-    x284 = s1*x163
-    x285 = x284 + s5*x230
-    x286 = x13 - x239
-    x287 = s1*x285
-    x288 = c2*x286 + s2*x287 + x252*x283
-    x289 = x234*x285
-    x290 = x225*x283
-    x291 = x286*x3
-    x292 = c1*x235
-    x293 = s1*x226
-    x294 = c1*x266
-    x295 = s1*x267
-    x296 = x294 - x295
-    x297 = x275 + x277 - x279
-    x298 = c1*x285
-    x299 = s1*x283
-    x300 = -t143
-    x301 = -t102
-    x302 = 0.0003*c5
-    x303 = c5*x227
-    x304 = x232 + x303
-    x305 = -x234
-    x306 = c6*x304 + s6*x305
-    x307 = -c1*x12 - c1*x245
-    x308 = c6*x307 - c1*x247
-    x309 = -s1*x12 - s1*x245
-    x310 = c6*x309 - s1*x247
-    x311 = -x244
-    x312 = 2.0*x226
-    x313 = 2.0*x235
-    x314 = x252*x306
-    x315 = s6*x227 + x214*x234
-    x316 = -x222
-    x317 = s6*x316 + x214*x225
-    x318 = x226*x305
-    x319 = 0.526*s5
-    x320 = x225*x235
-    x321 = x226*x234
-    x322 = x225*x306
-    x323 = x262 + 0.263*x303
-    x324 = -x283
-    x325 = c6*x324
-    x326 = -x285
-    x327 = c6*x326
-    x328 = c1*c2
-    x329 = c2*x253
-    x330 = s4*x13
-    x331 = -x330 + s2*s5
-    x332 = s6*x158 - c6*x331
-    x333 = -x332
-    x334 = s1*s2
-    x335 = c2*x333 + x252*x308 + x310*x334
-    x336 = x214*x3
-    x337 = -x336 + s2*s4*s6
-    x338 = 0.526*c4*x12
-    x339 = x3*x333
-    x340 = s5*x3
-    x341 = 0.526*x340
-    x342 = c1*x341
-    x343 = -c1*x250 - c1*x264
-    x344 = -s1*x250 - s1*x264
-    x345 = -0.526*x330 + 0.526*s2*s5
-    x346 = -x286
-    x347 = c6*x346
-    x348 = c2*x347 + x252*x325 + x327*x334
-    x349 = 0.526*c5
-    x350 = 0.263*x48
-    x351 = x234*x326
-    x352 = x225*x324
-    x353 = x3*x346
-    x354 = c6*x305 - s6*x304
-    x355 = -c1*x270 - s6*x307
-    x356 = -s1*x270 - s6*x309
-    x357 = 2.0*x266
-    x358 = 2.0*x267
-    x359 = x252*x354
-    x360 = c6*x227 - x215*x234
-    x361 = c6*x316 - x215*x225
-    x362 = x225*x266
-    x363 = x267*x305
-    x364 = x234*x267
-    x365 = x225*x354
-    x366 = s6*x324
-    x367 = s6*x326
-    x368 = -x226
-    x369 = -x235
-    x370 = c2*x273
-    x371 = c6*x158 + s6*x331
-    x372 = -x371
-    x373 = c2*x372 + x252*x355 + x334*x356
-    x374 = c6*x2 + x215*x3
-    x375 = x3*x372
-    x376 = s6*x346
-    x377 = c2*x376
-    x378 = x252*x366
-    x379 = x334*x367
-    x380 = c2*x248 + x252*x368 + x334*x369
-    x381 = 0.263*x49
-    x382 = x234*x369
-    x383 = x225*x368
-    x384 = x248*x3
-    x385 = -x284 + s5*x227
-    x386 = x238 - x240
-    x387 = x242 - x243
-    x388 = 2.0*x283
-    x389 = 2.0*x285
-    x390 = x252*x385
-    x391 = s5*x234
-    x392 = s5*x225
-    x393 = x283*x305
-    x394 = x225*x285
-    x395 = x234*x283
-    x396 = x225*x385
-    x397 = c2*x287
-    x398 = x163 + s4*x12
-    x399 = -x398
-    x400 = c2*x399 + x252*x386 + x334*x387
-    x401 = 0.263*x340
-    x402 = c2*x246 + x224*x252 + x233*x334
-    x403 = c1*x3
-    x404 = 2.0*s5
+    t46 = 0.0003*x13 - s2*t45
+    del t45
+    x14 = c2*s2
+    t47 = -0.008*x14
+    x15 = q3*s2
+    t48 = -c2*x15
+    x16 = s2*s2
+    x17 = q3*x16
+    t49 = -x17
+    t50 = t48 + 0.1637538*x14
+    x18 = 0.1637538*x16
+    t51 = t49 + x18
+    t52 = 2.504*x14
+    del x14
+    x19 = s2*s4
+    t53 = -x19
+    x20 = c4*s2
+    t54 = -x20
+    x21 = s4*t48
+    t55 = x21 + 0.154*c4
+    x22 = c4*t48
+    del t48
+    t56 = x22 - 0.154*s4
+    x23 = -t55
+    x24 = 0.092*t53
+    x25 = 0.054*t54
+    x26 = t53*x25
+    x27 = x26 + c2*x24
+    t57 = -x23 - x27
+    x28 = t53*t53
+    x29 = 0.054*x28
+    x30 = 0.092*t54
+    x31 = -x30
+    x32 = 0.054*c2
+    x33 = x31 + x32
+    x34 = x29 + c2*x33
+    t58 = t56 + x34
+    x35 = t49 + 0.092*x28
+    del x28
+    t59 = x35 - t54*x33
+    del x33
+    x36 = 0.001*t53
+    t60 = c2*x36
+    t61 = -t54*x36
+    x37 = c2*s5
+    t62 = -x37 + c5*t53
+    x38 = s5*t53
+    t63 = -x13 - x38
+    x39 = -s5*t49
+    t64 = x39 + c5*t55
+    x40 = c5*t49
+    del t49
+    t65 = -x40 - s5*t55
+    del t55
+    x41 = -t64
+    x42 = 0.0143764*t63
+    x43 = t62*x42
+    t66 = -x41 - x43
+    x44 = 0.0143764*t54*t54
+    x45 = 0.0143764*t62*t62
+    x46 = x44 + x45
+    t67 = t65 + x46
+    x47 = -t56
+    x48 = t54*x42
+    t68 = -x47 - x48
+    x49 = 0.0026*t63
+    t69 = t54*x49
+    t70 = -t62*x49
+    x50 = c6*t62
+    x51 = s6*t54
+    t71 = x50 + x51
+    x52 = c6*t54
+    x53 = -s6*t62
+    t72 = x52 + x53
+    t73 = c6*t64 + s6*t56
+    t74 = c6*t56 - s6*t64
+    del t64
+    x54 = 0.0394716*t71
+    x55 = t63*x54
+    t75 = t73 - x55
+    x56 = -t74
+    x57 = 0.0394716*t72
+    x58 = t63*x57
+    t76 = -x56 - x58
+    x59 = 0.0394716*t71*t71 + 0.0394716*t72*t72
+    t77 = -t65 - x59
+    x60 = 0.0127*t63
+    t78 = t72*x60
+    t79 = -t71*x60
+    x61 = -t78
+    del t78
+    t80 = -x61 - 0.020130516*t76
+    t81 = t79 + 0.020130516*t75
+    x62 = 0.51*t76
+    del t76
+    x63 = 0.51*t75
+    del t75
+    t82 = c6*x63 - s6*x62
+    t83 = c6*x62 + s6*x63
+    del x62, x63
+    x64 = t69 - 0.009057132*t68
+    t84 = x64 + c6*t80 - s6*t81
+    x65 = t70 + 0.009057132*t66
+    t85 = x65 + c6*t81 + s6*t80
+    del t80, t81
+    x66 = 0.63*t66
+    del t66
+    t86 = t82 + x66
+    del t82
+    t87 = -0.51*t77 + 0.63*t67
+    del t67, t77
+    x67 = 0.63*t68
+    del t68
+    t88 = t83 + x67
+    del t83
+    x68 = -s5*t87
+    t89 = x68 + c5*t86
+    x69 = c5*t87
+    del t87
+    t90 = -x69 - s5*t86
+    del t86
+    x70 = -0.05832*t59
+    x71 = x70 + 0.09936*t58
+    t91 = x71 + c5*t84
+    x72 = t60 - 0.09936*t57
+    t92 = t85 + x72
+    x73 = t61 + 0.05832*t57
+    t93 = x73 - s5*t84
+    del t84
+    x74 = 1.08*t57
+    del t57
+    t94 = t89 + x74
+    del t89
+    x75 = 1.08*t58
+    del t58
+    t95 = t88 + x75
+    del t88
+    x76 = 1.08*t59
+    del t59
+    t96 = t90 + x76
+    del t90
+    t97 = c4*t94 - s4*t95
+    t98 = c4*t95 + s4*t94
+    del t94, t95
+    x77 = t52 + 0.69595365*t50
+    del t52
+    t99 = x77 + c4*t91 - s4*t92
+    t100 = -0.1071768621 + c4*t92 + s4*t91
+    del t91, t92
+    t101 = 0.6545 + t97
+    del t97
+    x78 = 4.25*t50
+    del t50
+    t102 = t98 + x78
+    del t98
+    x79 = 4.25*t51
+    del t51
+    t103 = t96 + x79
+    del t96
+    t104 = t100 + q3*t101
+    del t100, t101
+    t105 = t47 - t99 + q3*t102
+    del t99
+    t106 = c2*t102 + s2*t103
+    del t102
+    t107 = -0.154*t106 + c2*t93 - s2*t104
+    del t104, t106
+    t108 = 0.1637538 - q3
+    x80 = 0.054*s4
+    x81 = c4*x80
+    t109 = x81
+    x82 = c4*c4
+    x83 = 0.054*x82
+    t110 = x83
+    x84 = s4*s4
+    t111 = -q3 + 0.092*x82 + 0.092*x84
+    t112 = 0.001*c4*s4
+    x85 = c4*c5
+    t113 = -x85
+    t114 = x7
+    x86 = q3*s5
+    t115 = x86
+    x87 = c5*q3
+    t116 = x87
+    x88 = 0.0143764*t114
+    x89 = t113*x88
+    t117 = t115 - x89
+    x90 = 0.0143764*x84
+    del x84
+    x91 = 0.0143764*t113*t113
+    x92 = x90 + x91
+    t118 = t116 + x92
+    x93 = -s4*x88
+    t119 = x93
+    x94 = 0.0026*t114
+    t120 = s4*x94
+    t121 = -t113*x94
+    x95 = c6*t113
+    x96 = s4*s6
+    t122 = x95 + x96
+    x97 = c6*s4
+    x98 = -s6*t113
+    t123 = x97 + x98
+    t124 = c6*t115
+    t125 = -s6*t115
+    x99 = 0.0394716*t122
+    x100 = t114*x99
+    t126 = t124 - x100
+    x101 = -t125
+    x102 = 0.0394716*t123
+    x103 = t114*x102
+    t127 = -x101 - x103
+    x104 = 0.0394716*t122*t122 + 0.0394716*t123*t123
+    t128 = -t116 - x104
+    x105 = 0.0127*t114
+    t129 = t123*x105
+    t130 = -t122*x105
+    t131 = t129 - 0.020130516*t127
+    t132 = t130 + 0.020130516*t126
+    x106 = 0.51*t127
+    del t127
+    x107 = 0.51*t126
+    del t126
+    t133 = c6*x107 - s6*x106
+    t134 = c6*x106 + s6*x107
+    del x106, x107
+    x108 = t120 - 0.009057132*t119
+    t135 = x108 + c6*t131 - s6*t132
+    x109 = t121 + 0.009057132*t117
+    t136 = x109 + c6*t132 + s6*t131
+    del t131, t132
+    x110 = 0.63*t117
+    del t117
+    t137 = t133 + x110
+    del t133
+    t138 = -0.51*t128 + 0.63*t118
+    del t118, t128
+    x111 = 0.63*t119
+    del t119
+    t139 = t134 + x111
+    del t134
+    x112 = -s5*t138
+    t140 = x112 + c5*t137
+    x113 = c5*t138
+    del t138
+    t141 = -x113 - s5*t137
+    del t137
+    x114 = -0.05832*t111
+    x115 = x114 + 0.09936*t110
+    t142 = x115 + c5*t135
+    x116 = 0.09936*t109
+    t143 = t136 - x116
+    x117 = t112 + 0.05832*t109
+    t144 = x117 - s5*t135
+    del t135
+    x118 = 1.08*t109
+    t145 = t140 + x118
+    del t140
+    x119 = 1.08*t110
+    del t110
+    t146 = t139 + x119
+    del t139
+    x120 = 1.08*t111
+    del t111
+    t147 = t141 + x120
+    del t141
+    t148 = c4*t145 - s4*t146
+    t149 = c4*t146 + s4*t145
+    del t145, t146
+    t150 = c4*t142 - s4*t143
+    t151 = c4*t143 + s4*t142
+    del t142, t143
+    x121 = 4.25*t108
+    del t108
+    t152 = t147 + x121
+    del t147
+    t153 = t151 + q3*t148
+    del t148, t151
+    t154 = -t150 + q3*t149
+    del t150
+    t155 = c2*t149 + s2*t152
+    del t149
+    t156 = -0.154*t155 + c2*t144 - s2*t153
+    del t153, t155
+    t157 = -0.0143764*x5
+    x122 = 0.0143764*x3
+    del x3
+    t158 = x122
+    t159 = -0.0026*x5
+    del x5
+    x123 = c6*s5
+    t160 = -x123
+    x124 = s5*s6
+    t161 = x124
+    x125 = 0.0394716*t160
+    t162 = c5*x125
+    x126 = 0.0394716*t161
+    t163 = c5*x126
+    t164 = -0.0394716*t160*t160 - 0.0394716*t161*t161
+    x127 = 0.0127*c5
+    t165 = -t161*x127
+    t166 = t160*x127
+    t167 = t165 - 0.020130516*t163
+    del t165
+    t168 = t166 + 0.020130516*t162
+    del t166
+    x128 = 0.51*t163
+    del t163
+    x129 = 0.51*t162
+    del t162
+    t169 = c6*x129 - s6*x128
+    t170 = c6*x128 + s6*x129
+    del x128, x129
+    t171 = c6*t167 - s6*t168
+    x130 = t159 + 0.009057132*t157
+    del t159
+    t172 = x130 + c6*t168 + s6*t167
+    del t167, t168
+    x131 = 0.63*t157
+    del t157
+    t173 = t169 + x131
+    del t169
+    t174 = -0.51*t164 + 0.63*t158
+    del t158, t164
+    x132 = -s5*t174
+    t175 = x132 + c5*t173
+    x133 = c5*t174
+    del t174
+    t176 = -x133 - s5*t173
+    del t173
+    t177 = 0.00536544 + c5*t171
+    t178 = -s5*t171
+    del t171
+    t179 = 0.05832 + t170
+    del t170
+    t180 = c4*t175 - s4*t179
+    t181 = c4*t179 + s4*t175
+    del t175, t179
+    t182 = c4*t177 - s4*t172
+    t183 = c4*t172 + s4*t177
+    del t177
+    t184 = t183 + q3*t180
+    del t180, t183
+    t185 = -t182 + q3*t181
+    del t182
+    t186 = c2*t181 + s2*t176
+    del t181
+    t187 = -0.154*t186 + c2*t178 - s2*t184
+    del t184, t186
+    t188 = -0.0394716*x0 - 0.0394716*x1
+    t189 = 0.009057132 - 0.51*t188
+    del t188
+    t190 = -s5*t189
+    t191 = -c5*t189
+    del t189
+    t192 = c4*t190
+    t193 = s4*t190
+    del t190
+    x134 = q3*t192
+    del t192
+    t194 = x134
+    x135 = q3*t193
+    t195 = x135
+    t196 = c2*t193 + s2*t191
+    del t193
+    x136 = 0.154*t196
+    del t196
+    t197 = -x136 - s2*t194
+    del t194
+    t198 = 0.154 - c2*x8
+    del x8
+    t199 = -q3 - x17
+    del x17
+    t200 = t198 + 0.3275076*c2
+    t201 = 0.1637538 + t199 + x18
+    del x18
+    t202 = -c4 - x19
+    t203 = s4 - x20
+    x137 = c2*s4
+    t204 = -x137
+    x138 = c2*c4
+    t205 = -x138
+    t206 = x21 + c4*t198
+    t207 = x22 - s4*t198
+    del t198
+    x139 = c2*t202
+    x140 = t202*t203
+    t208 = t206 - 0.054*s2 - 0.054*x140 - 0.092*t205 - 0.092*x139
+    x141 = t202*t202
+    x142 = x32 - 0.092*t203
+    del x32
+    t209 = t207 + 0.092*t204 + 0.054*x141 + c2*x142
+    t210 = t199 - 0.054*t204 + 0.092*x141 - t203*x142
+    del x141, x142
+    t211 = 0.001*t205 + 0.001*x139
+    del x139
+    t212 = -0.001*s2 - 0.001*x140
+    del x140
+    t213 = -x37 + c5*t202
+    t214 = -x13 - s5*t202
+    del t202
+    t215 = x11 + c5*t204
+    x143 = c5*s2
+    t216 = x143 - s5*t204
+    t217 = c5*t206 - s5*t199
+    t218 = -c5*t199 - s5*t206
+    del t199, t206
+    x144 = 0.0143764*t214
+    t219 = t217 + 0.0143764*t205 - t213*x144
+    t220 = t218 + 0.0143764*t203*t203 + 0.0143764*t213*t213
+    t221 = t207 - 0.0143764*t215 - t203*x144
+    del x144
+    x145 = 0.0026*t214
+    t222 = 0.003*t215 + t203*x145
+    t223 = 0.003*t205 - t213*x145
+    del x145
+    t224 = c6*t213 + s6*t203
+    t225 = c6*t203 - s6*t213
+    del t203, t213
+    t226 = c6*t215 + s6*t205
+    t227 = c6*t205 - s6*t215
+    del t205, t215
+    t228 = c6*t217 + s6*t207
+    t229 = c6*t207 - s6*t217
+    del t207, t217
+    x146 = 0.0394716*t214
+    t230 = t228 + 0.0394716*t227 - t224*x146
+    del t228
+    t231 = t229 - 0.0394716*t226 - t225*x146
+    del t229, x146
+    t232 = -t218 - 0.0394716*t224*t224 - 0.0394716*t225*t225
+    del t218
+    x147 = 0.0127*t214
+    del t214
+    t233 = 0.013*t226 + t225*x147
+    del t225, t226
+    t234 = 0.013*t227 - t224*x147
+    del t224, t227, x147
+    t235 = t233 - 0.020130516*t231
+    del t233
+    t236 = t234 + 0.020130516*t230
+    del t234
+    x148 = 0.51*t231
+    del t231
+    x149 = 0.51*t230
+    del t230
+    t237 = c6*x149 - s6*x148
+    t238 = c6*x148 + s6*x149
+    del x148, x149
+    t239 = t222 - 0.009057132*t221 + c6*t235 - s6*t236
+    del t222
+    t240 = t223 + 0.009057132*t219 + c6*t236 + s6*t235
+    del t223, t235, t236
+    t241 = t237 + 0.63*t219
+    del t219, t237
+    t242 = -0.51*t232 + 0.63*t220
+    del t220, t232
+    t243 = t238 + 0.63*t221
+    del t221, t238
+    t244 = c5*t241 - s5*t242
+    t245 = -c5*t242 - s5*t241
+    del t241, t242
+    x150 = 0.0007*t216
+    t246 = -0.05832*t210 + 0.002*t204 + 0.09936*t209 + c5*t239 - s5*x150
+    del t204
+    t247 = t211 + t240 - 0.09936*t208
+    del t211
+    t248 = t212 + 0.05832*t208 - c5*x150 - s5*t239
+    del t212, t239, x150
+    t249 = t244 + 1.08*t208
+    del t208, t244
+    t250 = t243 + 1.08*t209
+    del t209, t243
+    t251 = t245 + 1.08*t210
+    del t210, t245
+    t252 = c4*t249 - s4*t250
+    t253 = c4*t250 + s4*t249
+    del t249, t250
+    t254 = x77 + c4*t246 - s4*t247
+    t255 = -0.69595365*t200 - 5.014*c2 + c4*t247 + s4*t246
+    del t246, t247
+    x151 = -t248
+    del t248
+    t256 = -x151 - 0.006*s2
+    t257 = t252 + 4.25*t200
+    del t200, t252
+    t258 = t253 + x78
+    del t253
+    t259 = t251 + 4.25*t201
+    del t201, t251
+    t260 = t255 - 0.026*c2 + q3*t257
+    del t255, t257
+    t261 = -t256 + 0.01*s2
+    del t256
+    t262 = t47 - t254 + q3*t258
+    del t254
+    t263 = c2*t258 + s2*t259
+    del t258
+    t264 = -0.154*t263 - c2*t261 - s2*t260
+    del t260, t261, t263
+    t265 = t264 - t107 - t156
+    del t264
+    t266 = t262 - t105 - t154
+    del t262
+    t267 = t259 - t103 - t152
+    del t259
+    t268 = -t144 - t93 - x151
+    del x151
+    t269 = t240 - t136 - t85
+    del t240
+    x152 = 2.0*s2
+    t270 = 0.154 - x152
+    t271 = x21 + c4*t270
+    del x21
+    t272 = x22 - s4*t270
+    del x22
+    t273 = t271 - x27
+    del x27
+    t274 = t272 + x34
+    del x34
+    t275 = x39 + c5*t271
+    del x39
+    t276 = -x40 - s5*t271
+    del t271, x40
+    t277 = t275 - x43
+    del x43
+    t278 = t276 + x46
+    del x46
+    t279 = t272 - x48
+    del x48
+    t280 = c6*t275 + s6*t272
+    t281 = c6*t272 - s6*t275
+    del t272, t275
+    t282 = t280 - x55
+    del t280, x55
+    t283 = t281 - x58
+    del t281, x58
+    t284 = -t276 - x59
+    del t276, x59
+    t285 = -x61 - 0.020130516*t283
+    del x61
+    t286 = t79 + 0.020130516*t282
+    del t79
+    x153 = 0.51*t283
+    del t283
+    x154 = 0.51*t282
+    del t282
+    t287 = c6*x154 - s6*x153
+    t288 = c6*x153 + s6*x154
+    del x153, x154
+    t289 = t69 - 0.009057132*t279 + c6*t285 - s6*t286
+    del t69
+    t290 = t70 + 0.009057132*t277 + c6*t286 + s6*t285
+    del t285, t286, t70
+    t291 = t287 + 0.63*t277
+    del t277, t287
+    t292 = -0.51*t284 + 0.63*t278
+    del t278, t284
+    t293 = t288 + 0.63*t279
+    del t279, t288
+    t294 = c5*t291 - s5*t292
+    t295 = -c5*t292 - s5*t291
+    del t291, t292
+    t296 = x70 + 0.09936*t274 + c5*t289
+    del x70
+    t297 = t290 + t60 - 0.09936*t273
+    del t60
+    t298 = t61 + 0.05832*t273 - s5*t289
+    del t289
+    t299 = t294 + 1.08*t273
+    del t273, t294
+    t300 = t293 + 1.08*t274
+    del t274, t293
+    t301 = t295 + x76
+    del t295
+    t302 = c4*t299 - s4*t300
+    t303 = c4*t300 + s4*t299
+    del t299, t300
+    t304 = x77 + c4*t296 - s4*t297
+    t305 = -0.69595365*t270 + c4*t297 + s4*t296
+    del t296, t297
+    t306 = t302 + 4.25*t270
+    del t270, t302
+    t307 = t303 + x78
+    del t303
+    t308 = t301 + x79
+    del t301
+    t309 = t305 + q3*t306
+    del t305, t306
+    t310 = t47 - t304 + q3*t307
+    del t304
+    t311 = c2*t307 + s2*t308
+    del t307
+    t312 = -0.154*t311 + c2*t298 - s2*t309
+    del t309, t311
+    t313 = t312 - t107
+    del t312
+    t314 = t310 - t105
+    del t310
+    t315 = t308 - t103
+    del t308
+    x155 = -t93
+    t316 = t298 + x155
+    del t298
+    x156 = -t85
+    t317 = t290 + x156
+    del t290
+    t318 = 1.0 + c2
+    t319 = -x23 - x26 + 0.092*t53 - t318*x24
+    del x23, x24, x26
+    x157 = x31 + 0.054*t318
+    del x31
+    t320 = t56 + x29 + x30 + t318*x157
+    del t56, x29, x30
+    t321 = x35 - x25 - t54*x157
+    del x157, x25, x35
+    t322 = -x36 + t318*x36
+    del x36
+    t323 = c5*t53 - s5*t318
+    t324 = -x38 - c5*t318
+    del t318, x38
+    t325 = c5*t54
+    t326 = -s5*t54
+    x158 = 0.0143764*t324
+    t327 = -x41 - 0.0143764*t53 - t323*x158
+    del x41
+    t328 = t65 + x44 + 0.0143764*t323*t323
+    del x44
+    t329 = -x47 - 0.0143764*t325 - t54*x158
+    del x158
+    x159 = 0.0026*t324
+    t330 = 0.003*t325 + t54*x159
+    t331 = -0.003*t53 - t323*x159
+    del x159
+    t332 = x51 + c6*t323
+    del x51
+    t333 = x52 - s6*t323
+    del t323, x52
+    t334 = c6*t325 - s6*t53
+    t335 = -c6*t53 - s6*t325
+    del t325, t53
+    x160 = 0.0394716*t324
+    t336 = t73 + 0.0394716*t335 - t332*x160
+    t337 = -x56 - 0.0394716*t334 - t333*x160
+    del x160
+    t338 = -t65 - 0.0394716*t332*t332 - 0.0394716*t333*t333
+    x161 = 0.0127*t324
+    del t324
+    t339 = 0.013*t334 + t333*x161
+    del t333, t334
+    t340 = 0.013*t335 - t332*x161
+    del t332, t335, x161
+    t341 = t339 - 0.020130516*t337
+    del t339
+    t342 = t340 + 0.020130516*t336
+    del t340
+    x162 = 0.51*t337
+    del t337
+    x163 = 0.51*t336
+    del t336
+    t343 = c6*x163 - s6*x162
+    t344 = c6*x162 + s6*x163
+    del x162, x163
+    t345 = t330 - 0.009057132*t329 + c6*t341 - s6*t342
+    del t330
+    t346 = t331 + 0.009057132*t327 + c6*t342 + s6*t341
+    del t331, t341, t342
+    t347 = t343 + 0.63*t327
+    del t327, t343
+    t348 = -0.51*t338 + 0.63*t328
+    del t328, t338
+    t349 = t344 + 0.63*t329
+    del t329, t344
+    t350 = c5*t347 - s5*t348
+    t351 = -c5*t348 - s5*t347
+    del t347, t348
+    x164 = 0.0007*t326
+    t352 = -0.05832*t321 + 0.002*t54 + 0.09936*t320 + c5*t345 - s5*x164
+    t353 = t322 + t346 - 0.09936*t319
+    del t322
+    t354 = t61 + 0.05832*t319 - c5*x164 - s5*t345
+    del t345, t61, x164
+    t355 = t350 + 1.08*t319
+    del t319, t350
+    t356 = t349 + 1.08*t320
+    del t320, t349
+    t357 = t351 + 1.08*t321
+    del t321, t351
+    t358 = c4*t355 - s4*t356
+    t359 = c4*t356 + s4*t355
+    del t355, t356
+    t360 = x77 + c4*t352 - s4*t353
+    t361 = -0.1071768621 + c4*t353 + s4*t352
+    del t352, t353
+    t362 = 0.6545 + t358
+    del t358
+    t363 = t359 + x78
+    del t359
+    t364 = t357 + x79
+    del t357
+    t365 = t361 + q3*t362
+    del t361, t362
+    t366 = t47 - t360 + q3*t363
+    del t360
+    t367 = c2*t363 + s2*t364
+    del t363
+    t368 = -0.154*t367 + c2*t354 - s2*t365
+    del t365, t367
+    t369 = t368 - t107 - t187
+    del t368
+    t370 = t366 - t105 - t185
+    del t366
+    t371 = t364 - t103 - t176
+    del t364
+    t372 = t354 - t178 - t93
+    del t354, t93
+    t373 = t346 - t172 - t85
+    del t346, t85
+    t374 = 1.0 + t54
+    del t54
+    t375 = t65 + x45 + 0.0143764*t374*t374
+    del x45
+    t376 = -x42 - x47 - t374*x42
+    del x42, x47
+    t377 = 0.003*t63 + t374*x49
+    del x49
+    t378 = x50 + s6*t374
+    del x50
+    t379 = x53 + c6*t374
+    del t374, x53
+    t380 = c6*t63
+    t381 = -s6*t63
+    x165 = 0.0394716*t63
+    t382 = t73 + 0.0394716*t381 - t378*x165
+    t383 = -x56 - 0.0394716*t380 - t379*x165
+    del x165, x56
+    t384 = -t65 - 0.0394716*t378*t378 - 0.0394716*t379*t379
+    del t65
+    t385 = 0.013*t380 + t379*x60
+    del t379, t380
+    t386 = 0.013*t381 - t378*x60
+    del t378, t381, x60
+    t387 = t385 - 0.020130516*t383
+    del t385
+    t388 = t386 + 0.020130516*t382
+    del t386
+    x166 = 0.51*t383
+    del t383
+    x167 = 0.51*t382
+    del t382
+    t389 = c6*x167 - s6*x166
+    t390 = c6*x166 + s6*x167
+    del x166, x167
+    t391 = t377 - 0.009057132*t376 + c6*t387 - s6*t388
+    del t377
+    t392 = x65 + c6*t388 + s6*t387
+    del t387, t388
+    t393 = t389 + x66
+    del t389
+    t394 = -0.51*t384 + 0.63*t375
+    del t375, t384
+    t395 = t390 + 0.63*t376
+    del t376, t390
+    t396 = c5*t393 - s5*t394
+    t397 = -c5*t394 - s5*t393
+    del t393, t394
+    x168 = 0.0007*t62
+    t398 = x71 + c5*t391 + s5*x168
+    t399 = t392 + x72
+    t400 = x73 + c5*x168 - s5*t391
+    del t391, x168
+    t401 = t396 + x74
+    del t396
+    t402 = t395 + x75
+    del t395
+    t403 = t397 + x76
+    del t397
+    t404 = c4*t401 - s4*t402
+    t405 = c4*t402 + s4*t401
+    del t401, t402
+    t406 = x77 + c4*t398 - s4*t399
+    t407 = -0.1071768621 + c4*t399 + s4*t398
+    del t398, t399
+    t408 = 0.6545 + t404
+    del t404
+    t409 = t405 + x78
+    del t405
+    t410 = t403 + x79
+    del t403
+    t411 = t407 + q3*t408
+    del t407, t408
+    t412 = t47 - t406 + q3*t409
+    del t406
+    t413 = c2*t409 + s2*t410
+    del t409
+    t414 = -0.154*t413 + c2*t400 - s2*t411
+    del t411, t413
+    t415 = t414 - t107 - t197
+    del t414
+    t416 = t412 - t105 - t195
+    del t412
+    t417 = t410 - t103 - t191
+    del t410
+    t418 = t400 + x155
+    del t400
+    t419 = t392 + x156
+    del t392
+    t420 = 1.0 - t63
+    del t63
+    t421 = t73 - x54 + t420*x54
+    del t73, x54
+    t422 = t74 - x57 + t420*x57
+    del t74, x57
+    x169 = 0.0127*t420
+    del t420
+    t423 = 0.013*t72 - t72*x169
+    del t72
+    t424 = -0.013*t71 + t71*x169
+    del t71, x169
+    t425 = t423 - 0.020130516*t422
+    del t423
+    t426 = t424 + 0.020130516*t421
+    del t424
+    x170 = 0.51*t422
+    del t422
+    x171 = 0.51*t421
+    del t421
+    t427 = c6*x171 - s6*x170
+    t428 = c6*x170 + s6*x171
+    del x170, x171
+    t429 = x64 + c6*t425 - s6*t426
+    del x64
+    t430 = x65 + c6*t426 + s6*t425
+    del t425, t426, x65
+    t431 = t427 + x66
+    del t427, x66
+    t432 = t428 + x67
+    del t428, x67
+    t433 = x68 + c5*t431
+    del x68
+    t434 = -x69 - s5*t431
+    del t431, x69
+    t435 = x71 + c5*t429
+    del x71
+    t436 = t430 + x72
+    del x72
+    t437 = x73 - s5*t429
+    del t429, x73
+    t438 = t433 + x74
+    del t433, x74
+    t439 = t432 + x75
+    del t432, x75
+    t440 = t434 + x76
+    del t434, x76
+    t441 = c4*t438 - s4*t439
+    t442 = c4*t439 + s4*t438
+    del t438, t439
+    t443 = x77 + c4*t435 - s4*t436
+    del x77
+    t444 = -0.1071768621 + c4*t436 + s4*t435
+    del t435, t436
+    t445 = 0.6545 + t441
+    del t441
+    t446 = t442 + x78
+    del t442, x78
+    t447 = t440 + x79
+    del t440, x79
+    t448 = t444 + q3*t445
+    del t444, t445
+    t449 = t47 - t443 + q3*t446
+    del t443, t47
+    t450 = c2*t446 + s2*t447
+    del t446
+    t451 = -0.154*t450 + c2*t437 - s2*t448
+    del t448, t450
+    t452 = t451 - t107
+    del t107, t451
+    t453 = t449 - t105
+    del t105, t449
+    t454 = t447 - t103
+    del t103, t447
+    t455 = t437 + x155
+    del t437, x155
+    t456 = t430 + x156
+    del t430, x156
+    x172 = 2.0*s4
+    t457 = x172 + x81
+    del x81
+    x173 = 2.0*c4
+    t458 = x173 + x83
+    t459 = x86 + c5*x172
+    del x86
+    t460 = x87 - s5*x172
+    del x87
+    t461 = t459 - x89
+    del x89
+    t462 = t460 + x92
+    del x92
+    t463 = x173 + x93
+    del x93
+    t464 = c6*t459 + s6*x173
+    t465 = c6*x173 - s6*t459
+    del t459, x173
+    t466 = t464 - x100
+    del t464, x100
+    t467 = t465 - x103
+    del t465, x103
+    t468 = -t460 - x104
+    del t460, x104
+    t469 = t129 - 0.020130516*t467
+    del t129
+    t470 = t130 + 0.020130516*t466
+    del t130
+    x174 = 0.51*t467
+    del t467
+    x175 = 0.51*t466
+    del t466
+    t471 = c6*x175 - s6*x174
+    t472 = c6*x174 + s6*x175
+    del x174, x175
+    t473 = t120 - 0.009057132*t463 + c6*t469 - s6*t470
+    del t120
+    t474 = t121 + 0.009057132*t461 + c6*t470 + s6*t469
+    del t121, t469, t470
+    t475 = t471 + 0.63*t461
+    del t461, t471
+    t476 = -0.51*t468 + 0.63*t462
+    del t462, t468
+    t477 = t472 + 0.63*t463
+    del t463, t472
+    t478 = c5*t475 - s5*t476
+    t479 = -c5*t476 - s5*t475
+    del t475, t476
+    t480 = x114 + 0.09936*t458 + c5*t473
+    del x114
+    x176 = -t474
+    del t474
+    t481 = -x176 - 0.09936*t457
+    t482 = t112 + 0.05832*t457 - s5*t473
+    del t473
+    t483 = t478 + 1.08*t457
+    del t457, t478
+    t484 = t477 + 1.08*t458
+    del t458, t477
+    t485 = t479 + x120
+    del t479
+    t486 = c4*t483 - s4*t484
+    t487 = c4*t484 + s4*t483
+    del t483, t484
+    t488 = 1.3919073 + c4*t480 - s4*t481
+    t489 = c4*t481 + s4*t480
+    del t480, t481
+    t490 = 8.5 + t487
+    del t487
+    t491 = t485 + x121
+    del t485
+    t492 = t489 + q3*t486
+    del t486, t489
+    t493 = -t488 + q3*t490
+    del t488
+    t494 = c2*t490 + s2*t491
+    del t490
+    t495 = -0.154*t494 + c2*t482 - s2*t492
+    del t492, t494
+    t496 = t495 - t156
+    del t495
+    t497 = t493 - t154
+    del t493
+    t498 = t491 - t152
+    del t491
+    t499 = t482 - t144
+    del t482
+    t500 = -t136 - x176
+    del x176
+    t501 = 0.054 + x83
+    del x83
+    t502 = -q3 - x80 + 0.092*x82 - s4*(0.054 - 0.092*s4)
+    del x80
+    t503 = -s5 - x85
+    del x85
+    t504 = x7 - c5
+    del x7
+    t505 = c5*s4
+    t506 = -x12
+    del x12
+    x177 = 0.0143764*t504
+    t507 = t115 + 0.0143764*c4 - t503*x177
+    del t115
+    t508 = t116 + x90 + 0.0143764*t503*t503
+    del x90
+    t509 = -0.0143764*t505 - s4*x177
+    del x177
+    x178 = 0.0026*t504
+    t510 = 0.003*t505 + s4*x178
+    t511 = 0.003*c4 - t503*x178
+    del x178
+    t512 = x96 + c6*t503
+    del x96
+    t513 = x97 - s6*t503
+    del t503, x97
+    t514 = c4*s6 + c6*t505
+    t515 = c4*c6 - s6*t505
+    del t505
+    x179 = 0.0394716*t504
+    t516 = t124 + 0.0394716*t515 - t512*x179
+    t517 = -x101 - 0.0394716*t514 - t513*x179
+    del x179
+    t518 = -t116 - 0.0394716*t512*t512 - 0.0394716*t513*t513
+    x180 = 0.0127*t504
+    del t504
+    t519 = 0.013*t514 + t513*x180
+    del t513, t514
+    t520 = 0.013*t515 - t512*x180
+    del t512, t515, x180
+    t521 = t519 - 0.020130516*t517
+    del t519
+    t522 = t520 + 0.020130516*t516
+    del t520
+    x181 = 0.51*t517
+    del t517
+    x182 = 0.51*t516
+    del t516
+    t523 = c6*x182 - s6*x181
+    t524 = c6*x181 + s6*x182
+    del x181, x182
+    t525 = t510 - 0.009057132*t509 + c6*t521 - s6*t522
+    del t510
+    t526 = t511 + 0.009057132*t507 + c6*t522 + s6*t521
+    del t511, t521, t522
+    t527 = t523 + 0.63*t507
+    del t507, t523
+    t528 = -0.51*t518 + 0.63*t508
+    del t508, t518
+    t529 = t524 + 0.63*t509
+    del t509, t524
+    t530 = c5*t527 - s5*t528
+    t531 = -c5*t528 - s5*t527
+    del t527, t528
+    x183 = 0.0007*t506
+    t532 = -0.05832*t502 + 0.002*s4 + 0.09936*t501 + c5*t525 - s5*x183
+    x184 = -t526
+    del t526
+    t533 = -x116 - x184
+    t534 = t112 + 0.05832*t109 - c5*x183 - s5*t525
+    del t109, t112, t525, x183
+    t535 = t530 + x118
+    del t530
+    t536 = t529 + 1.08*t501
+    del t501, t529
+    t537 = t531 + 1.08*t502
+    del t502, t531
+    t538 = c4*t535 - s4*t536
+    t539 = c4*t536 + s4*t535
+    del t535, t536
+    t540 = c4*t532 - s4*t533
+    t541 = c4*t533 + s4*t532
+    del t532, t533
+    t542 = t537 + x121
+    del t537
+    t543 = t541 + q3*t538
+    del t538, t541
+    t544 = -t540 + q3*t539
+    del t540
+    t545 = c2*t539 + s2*t542
+    del t539
+    t546 = -0.154*t545 + c2*t534 - s2*t543
+    del t543, t545
+    t547 = t546 - t156 - t187
+    del t546
+    t548 = t544 - t154 - t185
+    del t544
+    t549 = t542 - t152 - t176
+    del t542
+    t550 = t534 - t144 - t178
+    del t534
+    t551 = -t136 - t172 - x184
+    del x184
+    t552 = 1.0 + s4
+    t553 = t116 + x91 + 0.0143764*t552*t552
+    del x91
+    t554 = -x88 - t552*x88
+    del x88
+    t555 = 0.003*t114 + t552*x94
+    del x94
+    t556 = x95 + s6*t552
+    del x95
+    t557 = x98 + c6*t552
+    del t552, x98
+    t558 = c6*t114
+    t559 = -s6*t114
+    x185 = 0.0394716*t114
+    t560 = t124 + 0.0394716*t559 - t556*x185
+    t561 = -x101 - 0.0394716*t558 - t557*x185
+    del x101, x185
+    t562 = -t116 - 0.0394716*t556*t556 - 0.0394716*t557*t557
+    del t116
+    t563 = 0.013*t558 + t557*x105
+    del t557, t558
+    t564 = 0.013*t559 - t556*x105
+    del t556, t559, x105
+    t565 = t563 - 0.020130516*t561
+    del t563
+    t566 = t564 + 0.020130516*t560
+    del t564
+    x186 = 0.51*t561
+    del t561
+    x187 = 0.51*t560
+    del t560
+    t567 = c6*x187 - s6*x186
+    t568 = c6*x186 + s6*x187
+    del x186, x187
+    t569 = t555 - 0.009057132*t554 + c6*t565 - s6*t566
+    del t555
+    t570 = x109 + c6*t566 + s6*t565
+    del t565, t566
+    t571 = t567 + x110
+    del t567
+    t572 = -0.51*t562 + 0.63*t553
+    del t553, t562
+    t573 = t568 + 0.63*t554
+    del t554, t568
+    t574 = c5*t571 - s5*t572
+    t575 = -c5*t572 - s5*t571
+    del t571, t572
+    x188 = 0.0007*t113
+    t576 = x115 + c5*t569 + s5*x188
+    x189 = -t570
+    del t570
+    t577 = -x116 - x189
+    t578 = x117 + c5*x188 - s5*t569
+    del t569, x188
+    t579 = t574 + x118
+    del t574
+    t580 = t573 + x119
+    del t573
+    t581 = t575 + x120
+    del t575
+    t582 = c4*t579 - s4*t580
+    t583 = c4*t580 + s4*t579
+    del t579, t580
+    t584 = c4*t576 - s4*t577
+    t585 = c4*t577 + s4*t576
+    del t576, t577
+    t586 = t581 + x121
+    del t581
+    t587 = t585 + q3*t582
+    del t582, t585
+    t588 = -t584 + q3*t583
+    del t584
+    t589 = c2*t583 + s2*t586
+    del t583
+    t590 = -0.154*t589 + c2*t578 - s2*t587
+    del t587, t589
+    t591 = t590 - t156 - t197
+    del t590
+    t592 = t588 - t154 - t195
+    del t588
+    t593 = t586 - t152 - t191
+    del t586
+    t594 = t578 - t144
+    del t578
+    t595 = -t136 - x189
+    del x189
+    t596 = 1.0 - t114
+    del t114
+    t597 = t124 - x99 + t596*x99
+    del t124, x99
+    t598 = t125 - x102 + t596*x102
+    del t125, x102
+    x190 = 0.0127*t596
+    del t596
+    t599 = 0.013*t123 - t123*x190
+    del t123
+    t600 = -0.013*t122 + t122*x190
+    del t122, x190
+    t601 = t599 - 0.020130516*t598
+    del t599
+    t602 = t600 + 0.020130516*t597
+    del t600
+    x191 = 0.51*t598
+    del t598
+    x192 = 0.51*t597
+    del t597
+    t603 = c6*x192 - s6*x191
+    t604 = c6*x191 + s6*x192
+    del x191, x192
+    t605 = x108 + c6*t601 - s6*t602
+    del x108
+    t606 = x109 + c6*t602 + s6*t601
+    del t601, t602, x109
+    t607 = t603 + x110
+    del t603, x110
+    t608 = t604 + x111
+    del t604, x111
+    t609 = x112 + c5*t607
+    del x112
+    t610 = -x113 - s5*t607
+    del t607, x113
+    t611 = x115 + c5*t605
+    del x115
+    x193 = -t606
+    del t606
+    t612 = -x116 - x193
+    del x116
+    t613 = x117 - s5*t605
+    del t605, x117
+    t614 = t609 + x118
+    del t609, x118
+    t615 = t608 + x119
+    del t608, x119
+    t616 = t610 + x120
+    del t610, x120
+    t617 = c4*t614 - s4*t615
+    t618 = c4*t615 + s4*t614
+    del t614, t615
+    t619 = c4*t611 - s4*t612
+    t620 = c4*t612 + s4*t611
+    del t611, t612
+    t621 = t616 + x121
+    del t616, x121
+    t622 = t620 + q3*t617
+    del t617, t620
+    t623 = -t619 + q3*t618
+    del t619
+    t624 = c2*t618 + s2*t621
+    del t618
+    t625 = -0.154*t624 + c2*t613 - s2*t622
+    del t622, t624
+    t626 = t625 - t156
+    del t156, t625
+    t627 = t623 - t154
+    del t154, t623
+    t628 = t621 - t152
+    del t152, t621
+    t629 = t613 - t144
+    del t144, t613
+    t630 = -t136 - x193
+    del t136, x193
+    t631 = 0.0143764 + x122
+    del x122
+    t632 = s6 - x123
+    t633 = c6 + x124
+    x194 = c5*c6
+    t634 = -x194
+    x195 = c5*s6
+    t635 = x195
+    x196 = 0.0394716*c5
+    t636 = 0.0394716*t635 + t632*x196
+    t637 = -0.0394716*t634 + t633*x196
+    del x196
+    t638 = -0.0394716*t632*t632 - 0.0394716*t633*t633
+    t639 = 0.013*t634 - t633*x127
+    del t633, t634
+    t640 = 0.013*t635 + t632*x127
+    del t632, t635, x127
+    t641 = t639 - 0.020130516*t637
+    del t639
+    t642 = t640 + 0.020130516*t636
+    del t640
+    x197 = 0.51*t637
+    del t637
+    x198 = 0.51*t636
+    del t636
+    t643 = c6*x198 - s6*x197
+    t644 = c6*x197 + s6*x198
+    del x197, x198
+    t645 = -0.0058604179049696*c5 + c6*t641 - s6*t642
+    t646 = x130 + c6*t642 + s6*t641
+    del t641, t642
+    t647 = t643 + x131
+    del t643
+    t648 = -0.51*t638 + 0.63*t631
+    del t631, t638
+    t649 = t644 + 0.018114264*c5
+    del t644
+    t650 = c5*t647 - s5*t648
+    t651 = -c5*t648 - s5*t647
+    del t647, t648
+    t652 = 0.00536544 - x4 + c5*t645
+    del x4
+    t653 = -x6 - s5*t645
+    del t645, x6
+    t654 = 0.05832 + t649
+    del t649
+    t655 = c4*t650 - s4*t654
+    t656 = c4*t654 + s4*t650
+    del t650, t654
+    t657 = c4*t652 - s4*t646
+    t658 = c4*t646 + s4*t652
+    del t652
+    t659 = t658 + q3*t655
+    del t655, t658
+    t660 = -t657 + q3*t656
+    del t657
+    t661 = c2*t656 + s2*t651
+    del t656
+    t662 = -0.154*t661 + c2*t653 - s2*t659
+    del t659, t661
+    t663 = t662 - t187 - t197
+    del t662
+    t664 = t660 - t185 - t195
+    del t660
+    t665 = t651 - t176 - t191
+    del t191, t651
+    t666 = t653 - t178
+    del t653
+    t667 = t646 - t172
+    del t646
+    t668 = 1.0 + c5
+    t669 = -x125 + t668*x125
+    del x125
+    t670 = -x126 + t668*x126
+    del x126
+    x199 = 0.0127*t668
+    del t668
+    t671 = 0.013*t161 - t161*x199
+    del t161
+    t672 = -0.013*t160 + t160*x199
+    del t160, x199
+    t673 = t671 - 0.020130516*t670
+    del t671
+    t674 = t672 + 0.020130516*t669
+    del t672
+    x200 = 0.51*t670
+    del t670
+    x201 = 0.51*t669
+    del t669
+    t675 = c6*x201 - s6*x200
+    t676 = c6*x200 + s6*x201
+    del x200, x201
+    t677 = c6*t673 - s6*t674
+    t678 = x130 + c6*t674 + s6*t673
+    del t673, t674, x130
+    t679 = t675 + x131
+    del t675, x131
+    t680 = x132 + c5*t679
+    del x132
+    t681 = -x133 - s5*t679
+    del t679, x133
+    t682 = 0.00536544 + c5*t677
+    t683 = -s5*t677
+    del t677
+    t684 = 0.05832 + t676
+    del t676
+    t685 = c4*t680 - s4*t684
+    t686 = c4*t684 + s4*t680
+    del t680, t684
+    t687 = c4*t682 - s4*t678
+    t688 = c4*t678 + s4*t682
+    del t682
+    t689 = t688 + q3*t685
+    del t685, t688
+    t690 = -t687 + q3*t686
+    del t687
+    t691 = c2*t686 + s2*t681
+    del t686
+    t692 = -0.154*t691 + c2*t683 - s2*t689
+    del t689, t691
+    t693 = t692 - t187
+    del t187, t692
+    t694 = t690 - t185
+    del t185, t690
+    t695 = t681 - t176
+    del t176, t681
+    t696 = t683 - t178
+    del t178, t683
+    t697 = t678 - t172
+    del t172, t678
+    t698 = 0.0003*x0 + 0.0003*x1
+    del x0, x1
+    t699 = c5*t698
+    t700 = -s5*t698
+    del t698
+    t701 = c4*t699
+    t702 = s4*t699
+    del t699
+    t703 = t702 + x134
+    del t702, x134
+    t704 = x135 - t701
+    del t701, x135
+    t705 = -x136 + c2*t700 - s2*t703
+    del t703, x136
+    t706 = t705 - t197
+    del t197, t705
+    t707 = t704 - t195
+    del t195, t704
+    x202 = c1*x137 + c4*s1
+    x203 = c1*x11
+    x204 = -x203 + c5*x202
+    x205 = c1*x138 - s1*s4
+    x206 = c6*x204 + s6*x205
+    x207 = c1*c4 - s1*x137
+    del x137
+    x208 = 0.263*x143
+    x209 = -0.154*c1 - s1*x15 - s1*x208 + 0.263*s5*x207
+    x210 = -x207
+    x211 = c5*x210
+    x212 = s1*x11
+    del x11
+    x213 = x211 - x212
+    x214 = c1*s4 + s1*x138
+    x215 = c6*x213 + s6*x214
+    x216 = s5*x202
+    x217 = -0.154*s1 + 0.263*x216 + c1*x15 + c1*x208
+    x218 = c2*q3
+    del q3
+    x219 = c1*x13
+    x220 = s5*x19
+    x221 = c1*x220
+    x222 = -0.263*x221 + 0.263*x219 + c1*x218
+    x223 = s1*x13
+    x224 = s1*x220
+    x225 = -0.263*x224 + 0.263*x223 + s1*x218
+    del x218
+    x226 = c5*x19
+    x227 = -x226 - x37
+    x228 = s6*x20
+    x229 = x228 - c6*x227
+    x230 = -x229
+    x231 = 0.263*x37
+    x232 = -x15 - x208 - s4*x231
+    del x15, x208
+    x233 = c1*s2
+    x234 = s1*x215
+    x235 = c2*x230 + s2*x234 + x206*x233
+    x236 = x214*x215
+    x237 = s5*x236
+    x238 = x205*x206
+    x239 = s5*x238
+    x240 = x20*x230
+    x241 = 0.263*s5
+    x242 = -0.263*x203 + 0.263*c5*x202
+    x243 = 0.263*x212
+    x244 = -x243 + 0.263*x211
+    x245 = 0.263*x226
+    x246 = -x231 - x245
+    x247 = c6*x214 - s6*x213
+    x248 = c6*x205 - s6*x204
+    x249 = x209*x248 + x217*x247
+    x250 = s6*x227
+    x251 = c6*x20
+    x252 = -x250 - x251
+    x253 = x222*x248 + x225*x247 + x232*x252
+    x254 = s1*x247
+    x255 = c2*x252 + s2*x254 + x233*x248
+    x256 = x214*x247
+    x257 = s5*x256
+    x258 = x205*x248
+    x259 = s5*x258
+    x260 = x20*x252
+    x261 = 0.263*x257 + 0.263*x259 - x241*x260
+    x262 = x242*x248 + x244*x247 + x246*x252
+    x263 = c1*x143
+    x264 = x216 + x263
+    x265 = s1*x143
+    x266 = x265 + s5*x210
+    del x210
+    x267 = x13 - x220
+    del x220
+    x268 = s1*x266
+    x269 = c2*x267 + s2*x268 + x233*x264
+    x270 = x214*x266
+    x271 = x205*x264
+    x272 = x20*x267
+    x273 = c1*x215
+    x274 = s1*x206
+    x275 = c1*x247
+    x276 = s1*x248
+    x277 = x275 - x276
+    x278 = x256 + x258 - x260
+    x279 = c1*x266
+    x280 = s1*x264
+    x281 = -t9
+    del t9
+    x282 = -t26
+    del t26
+    x283 = -t44
+    del t44
+    x284 = -0.029187648*s5
+    x285 = 0.0003*c5
+    x286 = c5*x207
+    x287 = x212 + x286
+    x288 = -x214
+    x289 = c6*x287 + s6*x288
+    x290 = -c1*x226 - c1*x37
+    x291 = c6*x290 - c1*x228
+    x292 = -s1*x226 - s1*x37
+    x293 = c6*x292 - s1*x228
+    del x228
+    x294 = -x225
+    x295 = 2.0*x206
+    x296 = 2.0*x215
+    x297 = x233*x289
+    x298 = s6*x207 + x194*x214
+    x299 = -x202
+    x300 = s6*x299 + x194*x205
+    x301 = x206*x288
+    x302 = 0.526*s5
+    x303 = x205*x215
+    x304 = x206*x214
+    x305 = x205*x289
+    x306 = x243 + 0.263*x286
+    del x243, x286
+    x307 = -x264
+    x308 = c6*x307
+    x309 = -x266
+    x310 = c6*x309
+    x311 = c1*c2
+    x312 = c2*x234
+    x313 = s4*x13
+    del x13
+    x314 = -x313 + s2*s5
+    x315 = s6*x138 - c6*x314
+    x316 = -x315
+    x317 = s1*s2
+    x318 = c2*x316 + x233*x291 + x293*x317
+    x319 = x194*x20
+    del x194
+    x320 = -x319 + s2*s4*s6
+    x321 = 0.526*c4*x37
+    del c4
+    x322 = x20*x316
+    x323 = s5*x20
+    x324 = 0.526*x323
+    x325 = c1*x324
+    x326 = -c1*x231 - c1*x245
+    x327 = -s1*x231 - s1*x245
+    del x231, x245
+    x328 = -0.526*x313 + 0.526*s2*s5
+    del x313
+    x329 = -x267
+    x330 = c6*x329
+    x331 = c2*x330 + x233*x308 + x310*x317
+    x332 = 0.526*c5
+    x333 = 0.263*x123
+    del x123
+    x334 = x214*x309
+    x335 = x205*x307
+    x336 = x20*x329
+    x337 = c6*x288 - s6*x287
+    del x287
+    x338 = -c1*x251 - s6*x290
+    del x290
+    x339 = -s1*x251 - s6*x292
+    del x292
+    x340 = 2.0*x247
+    x341 = 2.0*x248
+    x342 = x233*x337
+    x343 = c6*x207 - x195*x214
+    x344 = c6*x299 - x195*x205
+    x345 = x205*x247
+    x346 = x248*x288
+    x347 = x214*x248
+    x348 = x205*x337
+    x349 = s6*x307
+    x350 = s6*x309
+    x351 = -x206
+    x352 = -x215
+    x353 = c2*x254
+    x354 = c6*x138 + s6*x314
+    del x314
+    x355 = -x354
+    x356 = c2*x355 + x233*x338 + x317*x339
+    x357 = c6*x19 + x195*x20
+    del x195
+    x358 = x20*x355
+    x359 = s6*x329
+    del x329
+    x360 = c2*x359
+    x361 = x233*x349
+    x362 = x317*x350
+    x363 = c2*x229 + x233*x351 + x317*x352
+    x364 = 0.263*x124
+    del x124
+    x365 = x214*x352
+    x366 = x205*x351
+    x367 = x20*x229
+    x368 = -x265 + s5*x207
+    x369 = x219 - x221
+    x370 = x223 - x224
+    x371 = 2.0*x264
+    x372 = 2.0*x266
+    x373 = x233*x368
+    x374 = s5*x214
+    x375 = s5*x205
+    x376 = x264*x288
+    del x288
+    x377 = x205*x266
+    x378 = x214*x264
+    x379 = x205*x368
+    x380 = c2*x268
+    x381 = x143 + s4*x37
+    del s4
+    x382 = -x381
+    x383 = c2*x382 + x233*x369 + x317*x370
+    x384 = 0.263*x323
+    x385 = c2*x227 + x204*x233 + x213*x317
+    x386 = c1*x20
+    x387 = 2.0*s5
     Bx = np.empty(shape + (6, 15))
     J = np.empty(shape + (6, 6))
     M = np.empty(shape + (6, 6))
     B = np.empty(shape + (6, 15))
     H = np.empty(shape + (6, 15))
-    J[..., 0, 0] = x226*x229 + x235*x237
-    J[..., 0, 1] = x226*x241 + x235*x244 + x249*x251
-    J[..., 0, 2] = x254
-    J[..., 0, 3] = 0.263*x256 + 0.263*x258 - x259*x260
-    J[..., 0, 4] = x226*x261 + x235*x263 + x249*x265
+    J[..., 0, 0] = x206*x209 + x215*x217
+    J[..., 0, 1] = x206*x222 + x215*x225 + x230*x232
+    J[..., 0, 2] = x235
+    J[..., 0, 3] = 0.263*x237 + 0.263*x239 - x240*x241
+    J[..., 0, 4] = x206*x242 + x215*x244 + x230*x246
     J[..., 0, 5] = 0.0
-    J[..., 1, 0] = x268
-    J[..., 1, 1] = x272
-    J[..., 1, 2] = x274
-    J[..., 1, 3] = x280
-    J[..., 1, 4] = x281
+    J[..., 1, 0] = x249
+    J[..., 1, 1] = x253
+    J[..., 1, 2] = x255
+    J[..., 1, 3] = x261
+    J[..., 1, 4] = x262
     J[..., 1, 5] = 0.0
-    J[..., 2, 0] = x229*x283 + x237*x285
-    J[..., 2, 1] = x241*x283 + x244*x285 + x251*x286
-    J[..., 2, 2] = x288
-    J[..., 2, 3] = x260*x289 + x260*x290 - x260*x291
-    J[..., 2, 4] = x261*x283 + x263*x285 + x265*x286
+    J[..., 2, 0] = x209*x264 + x217*x266
+    J[..., 2, 1] = x222*x264 + x225*x266 + x232*x267
+    J[..., 2, 2] = x269
+    J[..., 2, 3] = x241*x270 + x241*x271 - x241*x272
+    J[..., 2, 4] = x242*x264 + x244*x266 + x246*x267
     J[..., 2, 5] = 0.0
-    J[..., 3, 0] = x249
-    J[..., 3, 1] = x292 - x293
+    J[..., 3, 0] = x230
+    J[..., 3, 1] = x273 - x274
     J[..., 3, 2] = 0.0
-    J[..., 3, 3] = x254
-    J[..., 3, 4] = x255 + x257 - x259
-    J[..., 3, 5] = x226*x283 + x235*x285 + x249*x286
-    J[..., 4, 0] = x271
-    J[..., 4, 1] = x296
+    J[..., 3, 3] = x235
+    J[..., 3, 4] = x236 + x238 - x240
+    J[..., 3, 5] = x206*x264 + x215*x266 + x230*x267
+    J[..., 4, 0] = x252
+    J[..., 4, 1] = x277
     J[..., 4, 2] = 0.0
-    J[..., 4, 3] = x274
-    J[..., 4, 4] = x297
-    J[..., 4, 5] = x266*x285 + x267*x283 + x271*x286
-    J[..., 5, 0] = x286
-    J[..., 5, 1] = x298 - x299
+    J[..., 4, 3] = x255
+    J[..., 4, 4] = x278
+    J[..., 4, 5] = x247*x266 + x248*x264 + x252*x267
+    J[..., 5, 0] = x267
+    J[..., 5, 1] = x279 - x280
     J[..., 5, 2] = 0.0
-    J[..., 5, 3] = x288
-    J[..., 5, 4] = x289 + x290 - x291
-    J[..., 5, 5] = x283*x283 + x285*x285 + x286*x286
-    M[..., 0, 0] = t49
-    M[..., 0, 1] = t91
-    M[..., 0, 2] = t112
-    M[..., 0, 3] = t129
-    M[..., 0, 4] = t142
-    M[..., 0, 5] = t145
-    M[..., 1, 0] = t91
-    M[..., 1, 1] = t89
-    M[..., 1, 2] = t110
-    M[..., 1, 3] = t127
-    M[..., 1, 4] = t140
-    M[..., 1, 5] = x300
-    M[..., 2, 0] = t112
-    M[..., 2, 1] = t110
-    M[..., 2, 2] = t108
-    M[..., 2, 3] = x301
-    M[..., 2, 4] = t134
+    J[..., 5, 3] = x269
+    J[..., 5, 4] = x270 + x271 - x272
+    J[..., 5, 5] = x264*x264 + x266*x266 + x267*x267
+    M[..., 0, 0] = t31
+    M[..., 0, 1] = t32
+    M[..., 0, 2] = t33
+    M[..., 0, 3] = t35
+    M[..., 0, 4] = t43
+    M[..., 0, 5] = t46
+    M[..., 1, 0] = t32
+    M[..., 1, 1] = t27
+    M[..., 1, 2] = x281
+    M[..., 1, 3] = x282
+    M[..., 1, 4] = t41
+    M[..., 1, 5] = x283
+    M[..., 2, 0] = t33
+    M[..., 2, 1] = x281
+    M[..., 2, 2] = 6.47
+    M[..., 2, 3] = 0.0
+    M[..., 2, 4] = x284
     M[..., 2, 5] = 0.0
-    M[..., 3, 0] = t129
-    M[..., 3, 1] = t127
-    M[..., 3, 2] = x301
-    M[..., 3, 3] = t120
+    M[..., 3, 0] = t35
+    M[..., 3, 1] = x282
+    M[..., 3, 2] = 0.0
+    M[..., 3, 3] = t7
     M[..., 3, 4] = 0.0
-    M[..., 3, 5] = x302
-    M[..., 4, 0] = t142
-    M[..., 4, 1] = t140
-    M[..., 4, 2] = t134
+    M[..., 3, 5] = x285
+    M[..., 4, 0] = t43
+    M[..., 4, 1] = t41
+    M[..., 4, 2] = x284
     M[..., 4, 3] = 0.0
-    M[..., 4, 4] = t131
+    M[..., 4, 4] = t0
     M[..., 4, 5] = 0.0
-    M[..., 5, 0] = t145
-    M[..., 5, 1] = x300
+    M[..., 5, 0] = t46
+    M[..., 5, 1] = x283
     M[..., 5, 2] = 0.0
-    M[..., 5, 3] = x302
+    M[..., 5, 3] = x285
     M[..., 5, 4] = 0.0
     M[..., 5, 5] = 0.0003
-    B[..., 0, 0] = t351
-    B[..., 0, 1] = t399
-    B[..., 0, 2] = t455
-    B[..., 0, 3] = t501
-    B[..., 0, 4] = t538
-    B[..., 0, 5] = t582
-    B[..., 0, 6] = t633
-    B[..., 0, 7] = t677
-    B[..., 0, 8] = t712
+    B[..., 0, 0] = t265
+    B[..., 0, 1] = t313
+    B[..., 0, 2] = t369
+    B[..., 0, 3] = t415
+    B[..., 0, 4] = t452
+    B[..., 0, 5] = t496
+    B[..., 0, 6] = t547
+    B[..., 0, 7] = t591
+    B[..., 0, 8] = t626
     B[..., 0, 9] = 0.0
     B[..., 0, 10] = 0.0
     B[..., 0, 11] = 0.0
-    B[..., 0, 12] = t749
-    B[..., 0, 13] = t779
-    B[..., 0, 14] = t792
-    B[..., 1, 0] = t352
-    B[..., 1, 1] = t400
-    B[..., 1, 2] = t456
-    B[..., 1, 3] = t502
-    B[..., 1, 4] = t539
-    B[..., 1, 5] = t583
-    B[..., 1, 6] = t634
-    B[..., 1, 7] = t678
-    B[..., 1, 8] = t713
+    B[..., 0, 12] = t663
+    B[..., 0, 13] = t693
+    B[..., 0, 14] = t706
+    B[..., 1, 0] = t266
+    B[..., 1, 1] = t314
+    B[..., 1, 2] = t370
+    B[..., 1, 3] = t416
+    B[..., 1, 4] = t453
+    B[..., 1, 5] = t497
+    B[..., 1, 6] = t548
+    B[..., 1, 7] = t592
+    B[..., 1, 8] = t627
     B[..., 1, 9] = 0.0
     B[..., 1, 10] = 0.0
     B[..., 1, 11] = 0.0
-    B[..., 1, 12] = t750
-    B[..., 1, 13] = t780
-    B[..., 1, 14] = t793
-    B[..., 2, 0] = t353
-    B[..., 2, 1] = t401
-    B[..., 2, 2] = t457
-    B[..., 2, 3] = t503
-    B[..., 2, 4] = t540
-    B[..., 2, 5] = t584
-    B[..., 2, 6] = t635
-    B[..., 2, 7] = t679
-    B[..., 2, 8] = t714
+    B[..., 1, 12] = t664
+    B[..., 1, 13] = t694
+    B[..., 1, 14] = t707
+    B[..., 2, 0] = t267
+    B[..., 2, 1] = t315
+    B[..., 2, 2] = t371
+    B[..., 2, 3] = t417
+    B[..., 2, 4] = t454
+    B[..., 2, 5] = t498
+    B[..., 2, 6] = t549
+    B[..., 2, 7] = t593
+    B[..., 2, 8] = t628
     B[..., 2, 9] = 0.0
     B[..., 2, 10] = 0.0
     B[..., 2, 11] = 0.0
-    B[..., 2, 12] = t751
-    B[..., 2, 13] = t781
+    B[..., 2, 12] = t665
+    B[..., 2, 13] = t695
     B[..., 2, 14] = 0.0
-    B[..., 3, 0] = t354
-    B[..., 3, 1] = t402
-    B[..., 3, 2] = t458
-    B[..., 3, 3] = t504
-    B[..., 3, 4] = t541
-    B[..., 3, 5] = t585
-    B[..., 3, 6] = t636
-    B[..., 3, 7] = t680
-    B[..., 3, 8] = t715
+    B[..., 3, 0] = t268
+    B[..., 3, 1] = t316
+    B[..., 3, 2] = t372
+    B[..., 3, 3] = t418
+    B[..., 3, 4] = t455
+    B[..., 3, 5] = t499
+    B[..., 3, 6] = t550
+    B[..., 3, 7] = t594
+    B[..., 3, 8] = t629
     B[..., 3, 9] = 0.0
     B[..., 3, 10] = 0.0
     B[..., 3, 11] = 0.0
-    B[..., 3, 12] = t752
-    B[..., 3, 13] = t782
-    B[..., 3, 14] = t786
-    B[..., 4, 0] = t355
-    B[..., 4, 1] = t403
-    B[..., 4, 2] = t459
-    B[..., 4, 3] = t505
-    B[..., 4, 4] = t542
-    B[..., 4, 5] = t586
-    B[..., 4, 6] = t637
-    B[..., 4, 7] = t681
-    B[..., 4, 8] = t716
+    B[..., 3, 12] = t666
+    B[..., 3, 13] = t696
+    B[..., 3, 14] = t700
+    B[..., 4, 0] = t269
+    B[..., 4, 1] = t317
+    B[..., 4, 2] = t373
+    B[..., 4, 3] = t419
+    B[..., 4, 4] = t456
+    B[..., 4, 5] = t500
+    B[..., 4, 6] = t551
+    B[..., 4, 7] = t595
+    B[..., 4, 8] = t630
     B[..., 4, 9] = 0.0
     B[..., 4, 10] = 0.0
     B[..., 4, 11] = 0.0
-    B[..., 4, 12] = t753
-    B[..., 4, 13] = t783
+    B[..., 4, 12] = t667
+    B[..., 4, 13] = t697
     B[..., 4, 14] = 0.0
-    B[..., 5, 0] = -0.0003*t302
+    B[..., 5, 0] = -0.0003*t216
     B[..., 5, 1] = 0.0
-    B[..., 5, 2] = -0.0003*t412
-    B[..., 5, 3] = 0.0003*t9
+    B[..., 5, 2] = -0.0003*t326
+    B[..., 5, 3] = 0.0003*t62
     B[..., 5, 4] = 0.0
     B[..., 5, 5] = 0.0
-    B[..., 5, 6] = -0.0003*t592
-    B[..., 5, 7] = 0.0003*t55
+    B[..., 5, 6] = -0.0003*t506
+    B[..., 5, 7] = 0.0003*t113
     B[..., 5, 8] = 0.0
     B[..., 5, 9] = 0.0
     B[..., 5, 10] = 0.0
@@ -6432,96 +8442,96 @@ def cartesian_coriolis_coefficients(q, params=None):
     B[..., 5, 12] = -0.0003*s5
     B[..., 5, 13] = 0.0
     B[..., 5, 14] = 0.0
-    H[..., 0, 0] = x226*x244 + x229*x308 + x237*x310 + x241*x306 + x241*x313 + x311*x312
-    H[..., 0, 1] = x314 + x172*x292 - s2*x293
-    H[..., 0, 2] = x229*x317 + x237*x315 + x260*x321 + x260*x322 + x318*x319 + x319*x320
-    H[..., 0, 3] = x226*x263 + x229*x325 + x237*x327 + x261*x306 + x261*x313 + x312*x323
-    H[..., 0, 4] = x268
-    H[..., 0, 5] = x335 + 2.0*x329 + x312*x328 - x172*x249
-    H[..., 0, 6] = x241*x317 + x244*x315 + x251*x337 - x226*x342 - x249*x338 - x253*x341 - x260*x339 + x225*x260*x308 + x234*x260*x310
-    H[..., 0, 7] = x241*x325 + x244*x327 + x249*x345 + x251*x347 + x261*x308 + x263*x310 + x265*x333 + x312*x343 + x313*x344
-    H[..., 0, 8] = x272
-    H[..., 0, 9] = c2*x337 + x252*x317 + x315*x334
-    H[..., 0, 10] = x348
-    H[..., 0, 11] = x274
-    H[..., 0, 12] = x255*x349 + x257*x349 + x261*x317 + x263*x315 + x265*x337 + x350*x351 + x350*x352 - x259*x349 - x350*x353
-    H[..., 0, 13] = x280
-    H[..., 0, 14] = x281
-    H[..., 1, 0] = x229*x355 + x237*x356 + x241*x354 + x241*x357 + x244*x267 + x311*x358
-    H[..., 1, 1] = x359 + x172*x294 - s2*x295
-    H[..., 1, 2] = x229*x361 + x237*x360 + x260*x364 + x260*x365 + x319*x362 + x319*x363
-    H[..., 1, 3] = x261*x354 + x261*x357 + x263*x267 + x323*x358 - x229*x366 - x237*x367
-    H[..., 1, 4] = x229*x368 + x237*x369
-    H[..., 1, 5] = x373 + 2.0*x370 + x328*x358 - x172*x271
-    H[..., 1, 6] = x241*x361 + x244*x360 + x251*x374 - x260*x375 - x267*x342 - x271*x338 - x273*x341 + x225*x260*x355 + x234*x260*x356
-    H[..., 1, 7] = x261*x355 + x263*x356 + x265*x372 + x271*x345 + x343*x358 + x344*x357 - x241*x366 - x244*x367 - x251*x376
-    H[..., 1, 8] = x241*x368 + x244*x369 + x248*x251
-    H[..., 1, 9] = c2*x374 + x252*x361 + x334*x360
-    H[..., 1, 10] = -x377 - x378 - x379
-    H[..., 1, 11] = x380
-    H[..., 1, 12] = x261*x361 + x263*x360 + x265*x374 + x275*x349 + x277*x349 + x353*x381 - x279*x349 - x351*x381 - x352*x381
-    H[..., 1, 13] = x260*x382 + x260*x383 - x260*x384
-    H[..., 1, 14] = x248*x265 + x261*x368 + x263*x369
-    H[..., 2, 0] = x229*x386 + x237*x387 + x241*x385 + x241*x389 + x244*x283 + x311*x388
-    H[..., 2, 1] = x390 + x172*x298 - s2*x299
-    H[..., 2, 2] = x229*x392 + x237*x391 + x260*x395 + x260*x396 + x319*x393 + x319*x394
-    H[..., 2, 3] = x224*x229 + x233*x237 + x261*x385 + x261*x389 + x263*x283 + x323*x388
+    H[..., 0, 0] = x206*x225 + x209*x291 + x217*x293 + x222*x289 + x222*x296 + x294*x295
+    H[..., 0, 1] = x297 + x152*x273 - s2*x274
+    H[..., 0, 2] = x209*x300 + x217*x298 + x241*x304 + x241*x305 + x301*x302 + x302*x303
+    H[..., 0, 3] = x206*x244 + x209*x308 + x217*x310 + x242*x289 + x242*x296 + x295*x306
+    H[..., 0, 4] = x249
+    H[..., 0, 5] = x318 + 2.0*x312 + x295*x311 - x152*x230
+    H[..., 0, 6] = x222*x300 + x225*x298 + x232*x320 - x206*x325 - x230*x321 - x234*x324 - x241*x322 + x205*x241*x291 + x214*x241*x293
+    H[..., 0, 7] = x222*x308 + x225*x310 + x230*x328 + x232*x330 + x242*x291 + x244*x293 + x246*x316 + x295*x326 + x296*x327
+    H[..., 0, 8] = x253
+    H[..., 0, 9] = c2*x320 + x233*x300 + x298*x317
+    H[..., 0, 10] = x331
+    H[..., 0, 11] = x255
+    H[..., 0, 12] = x236*x332 + x238*x332 + x242*x300 + x244*x298 + x246*x320 + x333*x334 + x333*x335 - x240*x332 - x333*x336
+    H[..., 0, 13] = x261
+    H[..., 0, 14] = x262
+    H[..., 1, 0] = x209*x338 + x217*x339 + x222*x337 + x222*x340 + x225*x248 + x294*x341
+    H[..., 1, 1] = x342 + x152*x275 - s2*x276
+    H[..., 1, 2] = x209*x344 + x217*x343 + x241*x347 + x241*x348 + x302*x345 + x302*x346
+    H[..., 1, 3] = x242*x337 + x242*x340 + x244*x248 + x306*x341 - x209*x349 - x217*x350
+    H[..., 1, 4] = x209*x351 + x217*x352
+    H[..., 1, 5] = x356 + 2.0*x353 + x311*x341 - x152*x252
+    H[..., 1, 6] = x222*x344 + x225*x343 + x232*x357 - x241*x358 - x248*x325 - x252*x321 - x254*x324 + x205*x241*x338 + x214*x241*x339
+    H[..., 1, 7] = x242*x338 + x244*x339 + x246*x355 + x252*x328 + x326*x341 + x327*x340 - x222*x349 - x225*x350 - x232*x359
+    H[..., 1, 8] = x222*x351 + x225*x352 + x229*x232
+    H[..., 1, 9] = c2*x357 + x233*x344 + x317*x343
+    H[..., 1, 10] = -x360 - x361 - x362
+    H[..., 1, 11] = x363
+    H[..., 1, 12] = x242*x344 + x244*x343 + x246*x357 + x256*x332 + x258*x332 + x336*x364 - x260*x332 - x334*x364 - x335*x364
+    H[..., 1, 13] = x241*x365 + x241*x366 - x241*x367
+    H[..., 1, 14] = x229*x246 + x242*x351 + x244*x352
+    H[..., 2, 0] = x209*x369 + x217*x370 + x222*x368 + x222*x372 + x225*x264 + x294*x371
+    H[..., 2, 1] = x373 + x152*x279 - s2*x280
+    H[..., 2, 2] = x209*x375 + x217*x374 + x241*x378 + x241*x379 + x302*x376 + x302*x377
+    H[..., 2, 3] = x204*x209 + x213*x217 + x242*x368 + x242*x372 + x244*x264 + x306*x371
     H[..., 2, 4] = 0.0
-    H[..., 2, 5] = x400 + 2.0*x397 + x328*x388 - x172*x286
-    H[..., 2, 6] = -x251*x340 - x283*x342 - x286*x338 - x287*x341 - x399*x401 + s5*x225*x241 + s5*x234*x244 + 0.263*s5*x225*x386 + 0.263*s5*x234*x387
-    H[..., 2, 7] = x224*x241 + x233*x244 + x246*x251 + x261*x386 + x263*x387 + x265*x399 + x286*x345 + x343*x388 + x344*x389
+    H[..., 2, 5] = x383 + 2.0*x380 + x311*x371 - x152*x267
+    H[..., 2, 6] = -x232*x323 - x264*x325 - x267*x321 - x268*x324 - x382*x384 + s5*x205*x222 + s5*x214*x225 + 0.263*s5*x205*x369 + 0.263*s5*x214*x370
+    H[..., 2, 7] = x204*x222 + x213*x225 + x227*x232 + x242*x369 + x244*x370 + x246*x382 + x267*x328 + x326*x371 + x327*x372
     H[..., 2, 8] = 0.0
-    H[..., 2, 9] = x223*x225 + x232*x234 - x12*x3
-    H[..., 2, 10] = x402
+    H[..., 2, 9] = x203*x205 + x212*x214 - x20*x37
+    H[..., 2, 10] = x385
     H[..., 2, 11] = 0.0
-    H[..., 2, 12] = x261*x392 + x263*x391 + x289*x349 + x290*x349 - x246*x401 - x265*x340 - x291*x349 + 0.263*x224*x392 + 0.263*x233*x391
+    H[..., 2, 12] = x242*x375 + x244*x374 + x270*x332 + x271*x332 - x227*x384 - x246*x323 - x272*x332 + 0.263*x204*x375 + 0.263*x213*x374
     H[..., 2, 13] = 0.0
     H[..., 2, 14] = 0.0
-    H[..., 3, 0] = -x253 - x332 - s1*x306
+    H[..., 3, 0] = -x234 - x315 - s1*x289
     H[..., 3, 1] = 0.0
-    H[..., 3, 2] = x314 - x336 + s2*x292 + s6*x2
-    H[..., 3, 3] = x318 + x320 + x321 + x322 + x347
-    H[..., 3, 4] = -x269 - x270 + x226*x285 + x226*x385 + x235*x283 + x283*x306
+    H[..., 3, 2] = x297 - x319 + s2*x273 + s6*x19
+    H[..., 3, 3] = x301 + x303 + x304 + x305 + x330
+    H[..., 3, 4] = -x250 - x251 + x206*x266 + x206*x368 + x215*x264 + x264*x289
     H[..., 3, 5] = 0.0
-    H[..., 3, 6] = x329 + x335 + c1*x315 + x226*x328 - s1*x317 - s2*x249
-    H[..., 3, 7] = -x339 + x225*x308 + x234*x310 - s1*x325 - x158*x249 - x226*x403 - x253*x3 + c1*c6*x326
-    H[..., 3, 8] = x296 + x226*x386 + x235*x387 + x249*x399 + x283*x308 + x285*x310 + x286*x333
+    H[..., 3, 6] = x312 + x318 + c1*x298 + x206*x311 - s1*x300 - s2*x230
+    H[..., 3, 7] = -x322 + x205*x291 + x214*x293 - s1*x308 - x138*x230 - x20*x234 - x206*x386 + c1*c6*x309
+    H[..., 3, 8] = x277 + x206*x369 + x215*x370 + x230*x382 + x264*x291 + x266*x293 + x267*x316
     H[..., 3, 9] = 0.0
     H[..., 3, 10] = 0.0
     H[..., 3, 11] = 0.0
-    H[..., 3, 12] = x348 + x2*x249 + x225*x317 + x226*x316 + x227*x235 + x234*x315 - x3*x337
-    H[..., 3, 13] = x256 + x258 + x274 + x283*x317 + x285*x315 + x286*x337 - s5*x259
-    H[..., 3, 14] = x297 + x224*x226 + x233*x235 + x246*x249 + x283*x325 + x285*x327 + x286*x347
-    H[..., 4, 0] = -x273 - x371 - s1*x354
+    H[..., 3, 12] = x331 + x19*x230 + x205*x300 + x206*x299 + x207*x215 + x214*x298 - x20*x320
+    H[..., 3, 13] = x237 + x239 + x255 + x264*x300 + x266*x298 + x267*x320 - s5*x240
+    H[..., 3, 14] = x278 + x204*x206 + x213*x215 + x227*x230 + x264*x308 + x266*x310 + x267*x330
+    H[..., 4, 0] = -x254 - x354 - s1*x337
     H[..., 4, 1] = 0.0
-    H[..., 4, 2] = x359 + x374 + s2*x294
-    H[..., 4, 3] = x362 + x363 + x364 + x365 - x376
-    H[..., 4, 4] = x248 + x266*x283 + x267*x285 + x267*x385 + x283*x354
+    H[..., 4, 2] = x342 + x357 + s2*x275
+    H[..., 4, 3] = x345 + x346 + x347 + x348 - x359
+    H[..., 4, 4] = x229 + x247*x264 + x248*x266 + x248*x368 + x264*x337
     H[..., 4, 5] = 0.0
-    H[..., 4, 6] = x370 + x373 + c1*x360 + x267*x328 - s1*x361 - s2*x271
-    H[..., 4, 7] = -x375 + x225*x355 + x234*x356 - c1*x367 - x158*x271 - x267*x403 - x273*x3 + s1*s6*x324
-    H[..., 4, 8] = c1*x369 + x266*x387 + x267*x386 + x271*x399 + x283*x355 + x285*x356 + x286*x372 - s1*x368
+    H[..., 4, 6] = x353 + x356 + c1*x343 + x248*x311 - s1*x344 - s2*x252
+    H[..., 4, 7] = -x358 + x205*x338 + x214*x339 - c1*x350 - x138*x252 - x20*x254 - x248*x386 + s1*s6*x307
+    H[..., 4, 8] = c1*x352 + x247*x370 + x248*x369 + x252*x382 + x264*x338 + x266*x339 + x267*x355 - s1*x351
     H[..., 4, 9] = 0.0
     H[..., 4, 10] = 0.0
     H[..., 4, 11] = 0.0
-    H[..., 4, 12] = -x377 - x378 - x379 + x2*x271 + x225*x361 + x227*x266 + x234*x360 + x267*x316 - x3*x374
-    H[..., 4, 13] = x276 + x278 + x380 + x283*x361 + x285*x360 + x286*x374 - s5*x279
-    H[..., 4, 14] = x382 + x383 - x384 + x224*x267 + x233*x266 + x246*x271 - x283*x366 - x285*x367 - x286*x376
-    H[..., 5, 0] = -x287 - x398 - s1*x385
+    H[..., 4, 12] = -x360 - x361 - x362 + x19*x252 + x205*x344 + x207*x247 + x214*x343 + x248*x299 - x20*x357
+    H[..., 4, 13] = x257 + x259 + x363 + x264*x344 + x266*x343 + x267*x357 - s5*x260
+    H[..., 4, 14] = x365 + x366 - x367 + x204*x248 + x213*x247 + x227*x252 - x264*x349 - x266*x350 - x267*x359
+    H[..., 5, 0] = -x268 - x381 - s1*x368
     H[..., 5, 1] = 0.0
-    H[..., 5, 2] = x390 - x340 + s2*x298
-    H[..., 5, 3] = x393 + x394 + x395 + x396 - x12 - x245
-    H[..., 5, 4] = x283*(-2.0*x284 + 2.0*s5*x227) + x285*(2.0*x236 + 2.0*x282)
+    H[..., 5, 2] = x373 - x323 + s2*x279
+    H[..., 5, 3] = x376 + x377 + x378 + x379 - x226 - x37
+    H[..., 5, 4] = x264*(-2.0*x265 + 2.0*s5*x207) + x266*(2.0*x216 + 2.0*x263)
     H[..., 5, 5] = 0.0
-    H[..., 5, 6] = x397 + x400 + c1*x391 + x283*x328 - s1*x392 - s2*x286
-    H[..., 5, 7] = c1*x233 + x225*x386 + x234*x387 - s1*x224 - x158*x286 - x283*x403 - x287*x3 - x3*x399
-    H[..., 5, 8] = x283*(-2.0*x240 + 2.0*x238) + x285*(-2.0*x243 + 2.0*x242) + x286*(-2.0*x163 - x12*x191)
+    H[..., 5, 6] = x380 + x383 + c1*x374 + x264*x311 - s1*x375 - s2*x267
+    H[..., 5, 7] = c1*x213 + x205*x369 + x214*x370 - s1*x204 - x138*x267 - x20*x268 - x20*x382 - x264*x386
+    H[..., 5, 8] = x264*(-2.0*x221 + 2.0*x219) + x266*(-2.0*x224 + 2.0*x223) + x267*(-2.0*x143 - x172*x37)
     H[..., 5, 9] = 0.0
     H[..., 5, 10] = 0.0
     H[..., 5, 11] = 0.0
-    H[..., 5, 12] = x402 + s5*x225*x225 + s5*x234*x234 + x2*x286 + x227*x285 + x283*x316 + s5*x112*x66
-    H[..., 5, 13] = x289*x404 + x290*x404 - x291*x404
-    H[..., 5, 14] = x283*(-2.0*x223 + 2.0*c5*x222) + x285*(-2.0*x232 + 2.0*x231) + x286*(-2.0*x12 - 2.0*x245)
+    H[..., 5, 12] = x385 + s5*x205*x205 + s5*x214*x214 + x19*x267 + x207*x266 + x264*x299 + s5*x16*x82
+    H[..., 5, 13] = x270*x387 + x271*x387 - x272*x387
+    H[..., 5, 14] = x264*(-2.0*x203 + 2.0*c5*x202) + x266*(-2.0*x212 + 2.0*x211) + x267*(-2.0*x226 - 2.0*x37)
     Jinv, singular = _solve_cartesian(J)
     out = B - M @ (Jinv @ H)
     out[singular] = np.nan
@@ -6532,7 +8542,7 @@ def cartesian_coriolis_coefficients(q, params=None):
 def cartesian_centrifugal_coefficients(q, params=None):
     """Cartesian centrifugal coefficients Cx (numeric solve).
 
-    (6.105), (6.107); 782 mul, 465 add, 0 div, calls: cos 5, sin 5.
+    (6.105), (6.107); 625 mul, 360 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -6544,583 +8554,642 @@ def cartesian_centrifugal_coefficients(q, params=None):
     q6 = q[..., 5]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
+    del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
+    del q4
     c5 = np.cos(q5)
     s5 = np.sin(q5)
+    del q5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
-    x0 = q3*s2
-    t0 = -x0
-    x1 = 0.1637538*s2
-    t1 = t0 + x1
-    x2 = s2*s4
-    t2 = -x2
-    x3 = c4*s2
-    t3 = -x3
-    x4 = 0.154*s4
-    t4 = c4*t0 - c2*x4
-    x5 = 0.154*c4
-    t5 = -c2*x5 - s4*t0
-    x6 = -0.092*t3 + 0.054*c2
-    t6 = t4 + x6
-    x7 = 0.092*t2
-    t7 = t5 + x7
-    x8 = 0.054*t2
-    x9 = 0.154*s2
-    t8 = -x8 - x9
-    x10 = c2*s5
-    t9 = -x10 + c5*t2
-    x11 = c2*c5
-    t10 = -x11 - s5*t2
-    t11 = c5*t4 + s5*x9
-    t12 = c5*x9 - s5*t4
-    x12 = 0.0143764*t3
-    t13 = t11 + x12
-    x13 = 0.0143764*t9
-    t14 = t5 - x13
-    t15 = c6*t9 + s6*t3
-    t16 = c6*t3 - s6*t9
-    t17 = c6*t11 + s6*t5
-    t18 = c6*t5 - s6*t11
-    x14 = 0.0394716*t16
-    t19 = t17 + x14
-    x15 = 0.0394716*t15
-    t20 = t18 - x15
-    t21 = -0.020130516*t20 + 0.013*t15
-    t22 = 0.013*t16 + 0.020130516*t19
-    x16 = 0.51*t20
-    x17 = 0.51*t19
-    t23 = c6*x17 - s6*x16
-    t24 = c6*x16 + s6*x17
-    t25 = -0.009057132*t14 + 0.003*t9 + c6*t21 - s6*t22
-    t26 = 0.003*t3 + 0.009057132*t13 + c6*t22 + s6*t21
-    t27 = t23 + 0.63*t13
-    t28 = t24 + 0.63*t14
-    x18 = 1.14*t12
-    t29 = c5*t27 - s5*x18
-    t30 = -c5*x18 - s5*t27
-    x19 = 0.0007*t10
-    t31 = -0.05832*t8 + 0.002*t2 + 0.09936*t7 + c5*t25 - s5*x19
-    x20 = 0.001*t3
-    t32 = t26 + x20 - 0.09936*t6
-    x21 = 0.001*c2
-    t33 = x21 + 0.05832*t6 - c5*x19 - s5*t25
-    t34 = t29 + 1.08*t6
-    t35 = t28 + 1.08*t7
-    t36 = t30 + 1.08*t8
-    t37 = c4*t34 - s4*t35
-    t38 = c4*t35 + s4*t34
-    t39 = -0.69595365*t1 - 2.51*s2 + c4*t32 + s4*t31
-    t40 = t33 + 0.006*c2
-    t41 = t37 + 4.25*t1
-    t42 = t38 - 0.6545*c2
-    t43 = t36 - 0.6545*s2
-    t44 = t39 - 0.0909353997544656*s2 + q3*t41
-    t45 = -t40 - 0.0829353997544656*c2
-    t46 = t42 - 0.637414284*c2
-    t47 = -t43 + 0.637414284*s2
-    t48 = c2*t46 - s2*t47
-    t49 = 0.3684332225 - 0.154*t48 - c2*t45 - s2*t44
-    t50 = -0.1637538 + q3
-    t51 = q3*s4
-    t52 = c4*q3
-    t53 = t51 - 0.092*s4
-    t54 = t52 - 0.092*c4
-    t55 = -c4*c5
-    x22 = c4*s5
-    t56 = x22
-    t57 = c5*t51
-    t58 = -s5*t51
-    x23 = 0.0143764*s4
-    t59 = t57 + x23
-    x24 = 0.0143764*t55
-    t60 = t52 - x24
-    t61 = c6*t55 + s4*s6
-    t62 = c6*s4 - s6*t55
-    t63 = c6*t57 + s6*t52
-    t64 = c6*t52 - s6*t57
-    x25 = 0.0394716*t62
-    t65 = t63 + x25
-    x26 = 0.0394716*t61
-    t66 = t64 - x26
-    t67 = -0.020130516*t66 + 0.013*t61
-    t68 = 0.013*t62 + 0.020130516*t65
-    x27 = 0.51*t66
-    x28 = 0.51*t65
-    t69 = c6*x28 - s6*x27
-    t70 = c6*x27 + s6*x28
-    t71 = -0.009057132*t60 + 0.003*t55 + c6*t67 - s6*t68
-    t72 = 0.003*s4 + 0.009057132*t59 + c6*t68 + s6*t67
-    t73 = t69 + 0.63*t59
-    t74 = t70 + 0.63*t60
-    x29 = 1.14*t58
-    t75 = c5*t73 - s5*x29
-    t76 = -c5*x29 - s5*t73
-    x30 = 0.0007*t56
-    t77 = -0.00514928*c4 + 0.09936*t54 + c5*t71 - s5*x30
-    x31 = 0.001*s4
-    t78 = t72 + x31 - 0.09936*t53
-    t79 = 0.05832*t53 - c5*x30 - s5*t71
-    t80 = t75 + 1.08*t53
-    t81 = t74 + 1.08*t54
-    t82 = t76 + 0.05832*c4
-    t83 = c4*t80 - s4*t81
-    t84 = c4*t81 + s4*t80
-    t85 = -2.51 + 0.69595365*t50 + c4*t77 - s4*t78
-    t86 = c4*t78 + s4*t77
-    x32 = 4.25*t50
-    t87 = t84 + x32
-    t88 = t86 + q3*t83
-    t89 = 0.018 - t85 + q3*t87
-    t90 = c2*t87 + s2*t82
-    t91 = -0.154*t90 + c2*t79 - s2*t88
-    t92 = -c6*s5
-    t93 = s5*s6
-    x33 = 0.51*t93
-    x34 = 0.51*t92
-    t94 = c6*x34 - s6*x33
-    t95 = c6*x33 + s6*x34
-    x35 = 0.020130516*t93
-    x36 = 0.020130516*t92
-    t96 = -c6*x35 - s6*x36
-    x37 = 0.009057132*s5
-    x38 = c6*x36
-    x39 = s6*x35
-    t97 = x38 - x37 - x39
-    t98 = t94 - 0.63*s5
-    x40 = c5*s5
-    t99 = 1.14*x40 + c5*t98
-    x41 = c5*c5
-    t100 = 1.14*x41 - s5*t98
-    x42 = c5*t96
-    t101 = -0.05832 + x42
-    t102 = -s5*t96
-    t103 = 1.08 + t100
-    t104 = c4*t99 - s4*t95
-    t105 = c4*t95 + s4*t99
-    t106 = c4*t101 - s4*t97
-    t107 = c4*t97 + s4*t101
-    t108 = 4.25 + t103
-    t109 = t107 + q3*t104
-    t110 = -t106 + q3*t105
-    t111 = c2*t105 + s2*t108
-    t112 = -0.154*t111 + c2*t102 - s2*t109
-    t113 = x39 - x38
-    x43 = 0.0137945836753456*t93
-    t114 = -0.0031302089524848*s5 - s6*x43 + 0.0137945836753456*c6*t92
-    t115 = c6*x43 + 0.0137945836753456*s6*t92
-    t116 = t113 + x37
-    t117 = -x42
-    t118 = 0.0007*x40 + c5*t114
-    t119 = -0.00536544 + t115
-    t120 = 0.00414928 + 0.0007*x41 - s5*t114
-    t121 = 0.05832 + t117
-    t122 = c4*t121 - s4*t116
-    t123 = c4*t116 + s4*t121
-    t124 = c4*t118 - s4*t119
-    t125 = c4*t119 + s4*t118
-    t126 = t125 + q3*t122
-    t127 = -t124 + q3*t123
-    t128 = c2*t123 - s2*t102
-    t129 = -0.154*t128 + c2*t120 - s2*t126
-    x44 = c6*c6
-    x45 = s6*s6
-    t130 = 0.020130516*x44 + 0.020130516*x45
-    t131 = 0.0031302089524848 + 0.0137945836753456*x44 + 0.0137945836753456*x45
-    t132 = 0.009057132 + t130
-    t133 = c5*t132
-    t134 = -s5*t132
-    t135 = c4*t133
-    t136 = s4*t133
-    t137 = -s4*t131
-    t138 = c4*t131
-    t139 = t138 + q3*t135
-    t140 = -t137 + q3*t136
-    t141 = c2*t136 + s2*t134
-    t142 = -0.154*t141 - s2*t139
-    t143 = 0.0003*x22
-    t144 = 0.0003*s4*s5
-    t145 = 0.0003*x11 - s2*t144
-    x46 = c2*s2
-    t146 = -0.008*x46
-    t147 = -c2*x0
-    x47 = s2*s2
-    t148 = -q3*x47
-    t149 = t147 + c2*x1
-    t150 = t148 + 0.1637538*x47
-    t151 = 2.504*x46
-    t152 = x5 + s4*t147
-    t153 = -x4 + c4*t147
-    t154 = t152 - c2*x7 - t3*x8
-    x48 = t2*t2
-    t155 = t153 + 0.054*x48 + c2*x6
-    t156 = t148 + 0.092*x48 - t3*x6
-    t157 = t2*x21
-    t158 = -t2*x20
-    t159 = c5*t152 - s5*t148
-    t160 = -c5*t148 - s5*t152
-    t161 = t159 - t10*x13
-    t162 = t160 + 0.0143764*t3*t3 + 0.0143764*t9*t9
-    t163 = t153 - t10*x12
-    x49 = 0.0026*t10
-    t164 = t3*x49
-    t165 = -t9*x49
-    t166 = c6*t159 + s6*t153
-    t167 = c6*t153 - s6*t159
-    t168 = t166 - t10*x15
-    t169 = t167 - t10*x14
-    t170 = -t160 - 0.0394716*t15*t15 - 0.0394716*t16*t16
-    x50 = 0.0127*t10
-    t171 = t16*x50
-    t172 = -t15*x50
-    t173 = t171 - 0.020130516*t169
-    t174 = t172 + 0.020130516*t168
-    x51 = 0.51*t169
-    x52 = 0.51*t168
-    t175 = c6*x52 - s6*x51
-    t176 = c6*x51 + s6*x52
-    t177 = t164 - 0.009057132*t163 + c6*t173 - s6*t174
-    t178 = t165 + 0.009057132*t161 + c6*t174 + s6*t173
-    t179 = t175 + 0.63*t161
-    t180 = -0.51*t170 + 0.63*t162
-    t181 = t176 + 0.63*t163
-    t182 = c5*t179 - s5*t180
-    t183 = -c5*t180 - s5*t179
-    t184 = -0.05832*t156 + 0.09936*t155 + c5*t177
-    t185 = t157 + t178 - 0.09936*t154
-    t186 = t158 + 0.05832*t154 - s5*t177
-    t187 = t182 + 1.08*t154
-    t188 = t181 + 1.08*t155
-    t189 = t183 + 1.08*t156
-    t190 = c4*t187 - s4*t188
-    t191 = c4*t188 + s4*t187
-    t192 = t151 + 0.69595365*t149 + c4*t184 - s4*t185
-    t193 = -0.1071768621 + c4*t185 + s4*t184
-    t194 = 0.6545 + t190
-    t195 = t191 + 4.25*t149
-    t196 = t189 + 4.25*t150
-    t197 = t193 + q3*t194
-    t198 = t146 - t192 + q3*t195
-    t199 = c2*t195 + s2*t196
-    t200 = -0.154*t199 + c2*t186 - s2*t197
-    t201 = 0.054*c4*s4
-    x53 = c4*c4
-    t202 = 0.054*x53
-    x54 = s4*s4
-    t203 = -q3 + 0.092*x53 + 0.092*x54
-    t204 = c4*x31
-    t205 = q3*s5
-    t206 = c5*q3
-    t207 = t205 - t56*x24
-    t208 = t206 + 0.0143764*x54 + 0.0143764*t55*t55
-    t209 = -t56*x23
-    x55 = 0.0026*t56
-    t210 = s4*x55
-    t211 = -t55*x55
-    t212 = c6*t205
-    t213 = -s6*t205
-    t214 = t212 - t56*x26
-    t215 = t213 - t56*x25
-    t216 = -t206 - 0.0394716*t61*t61 - 0.0394716*t62*t62
-    x56 = 0.0127*t56
-    t217 = t62*x56
-    t218 = -t61*x56
-    t219 = t217 - 0.020130516*t215
-    t220 = t218 + 0.020130516*t214
-    x57 = 0.51*t215
-    x58 = 0.51*t214
-    t221 = c6*x58 - s6*x57
-    t222 = c6*x57 + s6*x58
-    t223 = t210 - 0.009057132*t209 + c6*t219 - s6*t220
-    t224 = t211 + 0.009057132*t207 + c6*t220 + s6*t219
-    t225 = t221 + 0.63*t207
-    t226 = -0.51*t216 + 0.63*t208
-    t227 = t222 + 0.63*t209
-    t228 = c5*t225 - s5*t226
-    t229 = -c5*t226 - s5*t225
-    t230 = -0.05832*t203 + 0.09936*t202 + c5*t223
-    t231 = t224 - 0.09936*t201
-    t232 = t204 + 0.05832*t201 - s5*t223
-    t233 = t228 + 1.08*t201
-    t234 = t227 + 1.08*t202
-    t235 = t229 + 1.08*t203
-    t236 = c4*t233 - s4*t234
-    t237 = c4*t234 + s4*t233
-    t238 = c4*t230 - s4*t231
-    t239 = c4*t231 + s4*t230
-    t240 = t235 - x32
-    t241 = t239 + q3*t236
-    t242 = -t238 + q3*t237
-    t243 = c2*t237 + s2*t240
-    t244 = -0.154*t243 + c2*t232 - s2*t241
-    t245 = -0.0143764*x40
-    x59 = s5*s5
-    t246 = 0.0143764*x59
-    t247 = -0.0026*x40
-    x60 = 0.0394716*c5
-    t248 = t92*x60
-    t249 = t93*x60
-    t250 = -0.0394716*t92*t92 - 0.0394716*t93*t93
-    x61 = 0.0127*c5
-    t251 = -t93*x61
-    t252 = t92*x61
-    t253 = t251 - 0.020130516*t249
-    t254 = t252 + 0.020130516*t248
-    x62 = 0.51*t249
-    x63 = 0.51*t248
-    t255 = c6*x63 - s6*x62
-    t256 = c6*x62 + s6*x63
-    t257 = c6*t253 - s6*t254
-    t258 = t247 + 0.009057132*t245 + c6*t254 + s6*t253
-    t259 = t255 + 0.63*t245
-    t260 = -0.51*t250 + 0.63*t246
-    t261 = c5*t259 - s5*t260
-    t262 = -c5*t260 - s5*t259
-    t263 = 0.00536544 + c5*t257
-    t264 = -s5*t257
-    t265 = 0.05832 + t256
-    t266 = c4*t261 - s4*t265
-    t267 = c4*t265 + s4*t261
-    t268 = c4*t263 - s4*t258
-    t269 = c4*t258 + s4*t263
-    t270 = t269 + q3*t266
-    t271 = -t268 + q3*t267
-    t272 = c2*t267 + s2*t262
-    t273 = -0.154*t272 + c2*t264 - s2*t270
-    t274 = -0.0394716*x44 - 0.0394716*x45
-    t275 = 0.009057132 - 0.51*t274
-    t276 = -s5*t275
-    t277 = -c5*t275
-    t278 = c4*t276
-    t279 = s4*t276
-    t280 = q3*t278
-    t281 = q3*t279
-    t282 = c2*t279 + s2*t277
-    t283 = -0.154*t282 - s2*t280
-    x64 = c4*s1
-    x65 = c1*s4
-    x66 = x64 + c2*x65
-    x67 = s2*s5
-    x68 = c1*x67
-    x69 = -x68 + c5*x66
-    x70 = s1*s4
-    x71 = c1*c4
-    x72 = -x70 + c2*x71
-    x73 = s6*x72
-    x74 = x73 + c6*x69
-    x75 = x71 - c2*x70
-    x76 = c5*s2
-    x77 = 0.263*x76
-    x78 = s1*x77
-    x79 = x78 + s1*x0
-    x80 = -x79 - 0.154*c1 + 0.263*s5*x75
-    x81 = -x75
-    x82 = c5*x81
-    x83 = s1*x67
-    x84 = x82 - x83
-    x85 = x65 + c2*x64
-    x86 = s6*x85
-    x87 = x86 + c6*x84
-    x88 = c1*x0
-    x89 = -0.154*s1
-    x90 = s5*x66
-    x91 = c1*x77
-    x92 = x91 + 0.263*x90
-    x93 = x88 + x89 + x92
-    x94 = c2*q3
-    x95 = 0.263*x11
-    x96 = s5*x2
-    x97 = 0.263*x96
-    x98 = c1*x94 + c1*x95 - c1*x97
-    x99 = s1*x94 + s1*x95 - s1*x97
-    x100 = c5*x2
-    x101 = -x10 - x100
-    x102 = s6*x3
-    x103 = x102 - c6*x101
-    x104 = -x103
-    x105 = 0.263*x10
-    x106 = -x0 - x77 - s4*x105
-    x107 = c1*s2
-    x108 = s1*s2
-    x109 = c2*x104 + x107*x74 + x108*x87
-    x110 = x85*x87
-    x111 = 0.263*s5
-    x112 = x72*x74
-    x113 = x104*x3
-    x114 = -0.263*x68 + 0.263*c5*x66
-    x115 = -0.263*x83 + 0.263*x82
-    x116 = -x105 - 0.263*x100
-    x117 = c6*x85
-    x118 = x117 - s6*x84
-    x119 = c6*x72
-    x120 = x119 - s6*x69
-    x121 = c6*x3
-    x122 = -x121 - s6*x101
-    x123 = c2*x122 + x107*x120 + x108*x118
-    x124 = x118*x85
-    x125 = x120*x72
-    x126 = x122*x3
-    x127 = x90 + c1*x76
-    x128 = s5*x81
-    x129 = s1*x76
-    x130 = x128 + x129
-    x131 = x11 - x96
-    x132 = c2*x131 + x107*x127 + x108*x130
-    x133 = x130*x85
-    x134 = x127*x72
-    x135 = x131*x3
-    x136 = x118*x130 + x120*x127 + x122*x131
-    x137 = -t143
-    x138 = -t102
-    x139 = 0.0003*c5
-    x140 = x83 + c5*x75
-    x141 = -x85
-    x142 = -x66
-    x143 = x88 + x91
-    x144 = -x143 - x89 + 0.263*s5*x142
-    x145 = -x143 - x105*x65
-    x146 = -x79 - x105*x70
-    x147 = s2*s5 - s4*x11
-    x148 = c2*c4
-    x149 = x95 - 0.263*s2*s4*s5
-    x150 = -x149 - x94
-    x151 = -c1*x10 - c1*x100
-    x152 = c6*x151 - c1*x102
-    x153 = -s1*x10 - s1*x100
-    x154 = c6*x153 - s1*x102
-    x155 = 0.263*s5*x75
-    x156 = c5*x117 + s6*x75
-    x157 = x111*x85
-    x158 = x111*x142
-    x159 = c5*x119 + s6*x142
-    x160 = x111*x72
-    x161 = -c5*x121 + s2*s4*s6
-    x162 = x111*x3
-    x163 = -x92
-    x164 = -x78 - 0.263*x128
-    x165 = -x149
-    x166 = -x131
-    x167 = x116*x166
-    x168 = -x127
-    x169 = x114*x168
-    x170 = -x130
-    x171 = x115*x170
-    x172 = -c1*x121 - s6*x151
-    x173 = -s1*x121 - s6*x153
-    x174 = c6*x75 - c5*x86
-    x175 = c6*x142 - c5*x73
-    x176 = c5*x102 + c6*x2
-    x177 = c1*x11 - c1*x96
-    x178 = s1*x11 - s1*x96
-    x179 = 0.263*x59
+    del q6
+    x0 = c6*c6
+    x1 = s6*s6
+    t0 = 0.0031302089524848 + 0.0137945836753456*x0 + 0.0137945836753456*x1
+    t1 = c5*t0
+    t2 = -s5*t0
+    x2 = 0.029187648*c5
+    t3 = -0.09936 + x2
+    x3 = s5*s5
+    t4 = 0.0142904 + 0.0007*x3 + c5*t1
+    x4 = c5*s5
+    t5 = 0.0007*x4 - s5*t1
+    del t1
+    t6 = 0.01014112 + t0
+    t7 = 0.00414928 + 0.0007*c5*c5 - s5*t2
+    del t2
+    x5 = c4*s5
+    t8 = 0.05832*s4 + 0.029187648*x5
+    t9 = -0.05832*c4 + 0.029187648*s4*s5
+    t10 = c4*t4
+    t11 = 0.00536544*s4 + c4*t5
+    t12 = -s4*t6
+    t13 = s4*t4
+    del t4
+    t14 = -0.00536544*c4 + s4*t5
+    del t5
+    t15 = c4*t6
+    del t6
+    t16 = -0.69595365 + t3
+    del t3
+    t17 = 2.62396505481137 + c4*t10 - s4*t12
+    t18 = c4*t12 + s4*t10
+    del t10, t12
+    t19 = 2.62396505481137 + c4*t15 + s4*t13
+    del t13, t15
+    t20 = 0.006 + t7
+    t21 = -t16 - 6.47*q3
+    t22 = -0.134125716 - t8
+    x6 = 6.47*q3*q3 + 2.0*q3*t16
+    del t16
+    t23 = 0.1115907600184656 + t19 + x6
+    del t19
+    t24 = -t14 + q3*t9
+    del t14
+    t25 = 0.1035907600184656 + t20
+    del t20
+    t26 = t11 - q3*t8
+    del t11
+    t27 = 0.018 + t17 + x6
+    del t17, x6
+    t28 = -c2*t21 - s2*t9
+    del t21
+    t29 = -c2*t24 - s2*t23
+    del t23
+    x7 = s2*t24
+    del t24
+    t30 = -x7 - c2*t25
+    del t25
+    t31 = 0.6406929025 + 0.308*t22 - c2*t30 - s2*t29
+    del t22, t29, t30
+    t32 = -0.154*t28 + s2*t18 - c2*t26
+    del t18, t28
+    t33 = -0.99638*s2 + s2*t8
+    t34 = c2*t8
+    del t8
+    t35 = x7 - 0.154*t34 + c2*t7
+    del t34, x7
+    t36 = c4*x2
+    t37 = s4*x2
+    del x2
+    t38 = -s4*t0
+    t39 = c4*t0
+    t40 = t39 + q3*t36
+    del t36, t39
+    t41 = -t38 + q3*t37
+    del t38
+    x8 = 0.029187648*s5
+    t42 = c2*t37 - s2*x8
+    del t37
+    t43 = -0.154*t42 - s2*t40
+    del t40, t42
+    t44 = 0.0003*x5
+    t45 = 0.0003*s4*s5
+    x9 = c2*c5
+    t46 = 0.0003*x9 - s2*t45
+    del t45
+    x10 = c2*s2
+    t47 = -0.008*x10
+    x11 = q3*s2
+    t48 = -c2*x11
+    x12 = s2*s2
+    t49 = -q3*x12
+    t50 = t48 + 0.1637538*x10
+    t51 = t49 + 0.1637538*x12
+    t52 = 2.504*x10
+    del x10
+    x13 = s2*s4
+    t53 = -x13
+    x14 = c4*s2
+    t54 = -x14
+    t55 = 0.154*c4 + s4*t48
+    t56 = -0.154*s4 + c4*t48
+    del t48
+    x15 = c2*t53
+    x16 = t53*t54
+    t57 = t55 - 0.054*x16 - 0.092*x15
+    x17 = t53*t53
+    x18 = -0.092*t54 + 0.054*c2
+    t58 = t56 + 0.054*x17 + c2*x18
+    t59 = t49 + 0.092*x17 - t54*x18
+    del x17, x18
+    t60 = 0.001*x15
+    del x15
+    t61 = -0.001*x16
+    del x16
+    x19 = c2*s5
+    t62 = -x19 + c5*t53
+    t63 = -x9 - s5*t53
+    del t53
+    t64 = c5*t55 - s5*t49
+    t65 = -c5*t49 - s5*t55
+    del t49, t55
+    x20 = 0.0143764*t63
+    t66 = t64 - t62*x20
+    t67 = t65 + 0.0143764*t54*t54 + 0.0143764*t62*t62
+    t68 = t56 - t54*x20
+    del x20
+    x21 = 0.0026*t63
+    t69 = t54*x21
+    t70 = -t62*x21
+    del x21
+    t71 = c6*t62 + s6*t54
+    t72 = c6*t54 - s6*t62
+    del t54, t62
+    t73 = c6*t64 + s6*t56
+    t74 = c6*t56 - s6*t64
+    del t56, t64
+    x22 = 0.0394716*t63
+    t75 = t73 - t71*x22
+    del t73
+    t76 = t74 - t72*x22
+    del t74, x22
+    t77 = -t65 - 0.0394716*t71*t71 - 0.0394716*t72*t72
+    del t65
+    x23 = 0.0127*t63
+    del t63
+    t78 = t72*x23
+    del t72
+    t79 = -t71*x23
+    del t71, x23
+    t80 = t78 - 0.020130516*t76
+    del t78
+    t81 = t79 + 0.020130516*t75
+    del t79
+    x24 = 0.51*t76
+    del t76
+    x25 = 0.51*t75
+    del t75
+    t82 = c6*x25 - s6*x24
+    t83 = c6*x24 + s6*x25
+    del x24, x25
+    t84 = t69 - 0.009057132*t68 + c6*t80 - s6*t81
+    del t69
+    t85 = t70 + 0.009057132*t66 + c6*t81 + s6*t80
+    del t70, t80, t81
+    t86 = t82 + 0.63*t66
+    del t66, t82
+    t87 = -0.51*t77 + 0.63*t67
+    del t67, t77
+    t88 = t83 + 0.63*t68
+    del t68, t83
+    t89 = c5*t86 - s5*t87
+    t90 = -c5*t87 - s5*t86
+    del t86, t87
+    t91 = -0.05832*t59 + 0.09936*t58 + c5*t84
+    t92 = t60 + t85 - 0.09936*t57
+    del t60
+    t93 = t61 + 0.05832*t57 - s5*t84
+    del t61, t84
+    t94 = t89 + 1.08*t57
+    del t57, t89
+    t95 = t88 + 1.08*t58
+    del t58, t88
+    t96 = t90 + 1.08*t59
+    del t59, t90
+    t97 = c4*t94 - s4*t95
+    t98 = c4*t95 + s4*t94
+    del t94, t95
+    t99 = t52 + 0.69595365*t50 + c4*t91 - s4*t92
+    del t52
+    t100 = -0.1071768621 + c4*t92 + s4*t91
+    del t91, t92
+    t101 = 0.6545 + t97
+    del t97
+    t102 = t98 + 4.25*t50
+    del t50, t98
+    t103 = t96 + 4.25*t51
+    del t51, t96
+    t104 = t100 + q3*t101
+    del t100, t101
+    t105 = t47 - t99 + q3*t102
+    del t47, t99
+    t106 = c2*t102 + s2*t103
+    del t102
+    t107 = -0.154*t106 + c2*t93 - s2*t104
+    del t104, t106
+    t108 = 0.1637538 - q3
+    x26 = c4*s4
+    t109 = 0.054*x26
+    x27 = c4*c4
+    t110 = 0.054*x27
+    x28 = s4*s4
+    t111 = -q3 + 0.092*x27 + 0.092*x28
+    t112 = 0.001*x26
+    del x26
+    t113 = -c4*c5
+    t114 = x5
+    del x5
+    t115 = q3*s5
+    t116 = c5*q3
+    x29 = 0.0143764*t114
+    t117 = t115 - t113*x29
+    t118 = t116 + 0.0143764*x28 + 0.0143764*t113*t113
+    del x28
+    t119 = -s4*x29
+    del x29
+    x30 = 0.0026*t114
+    t120 = s4*x30
+    t121 = -t113*x30
+    del x30
+    t122 = c6*t113 + s4*s6
+    t123 = c6*s4 - s6*t113
+    del t113
+    t124 = c6*t115
+    t125 = -s6*t115
+    del t115
+    x31 = 0.0394716*t114
+    t126 = t124 - t122*x31
+    del t124
+    t127 = t125 - t123*x31
+    del t125, x31
+    t128 = -t116 - 0.0394716*t122*t122 - 0.0394716*t123*t123
+    del t116
+    x32 = 0.0127*t114
+    del t114
+    t129 = t123*x32
+    del t123
+    t130 = -t122*x32
+    del t122, x32
+    t131 = t129 - 0.020130516*t127
+    del t129
+    t132 = t130 + 0.020130516*t126
+    del t130
+    x33 = 0.51*t127
+    del t127
+    x34 = 0.51*t126
+    del t126
+    t133 = c6*x34 - s6*x33
+    t134 = c6*x33 + s6*x34
+    del x33, x34
+    t135 = t120 - 0.009057132*t119 + c6*t131 - s6*t132
+    del t120
+    t136 = t121 + 0.009057132*t117 + c6*t132 + s6*t131
+    del t121, t131, t132
+    t137 = t133 + 0.63*t117
+    del t117, t133
+    t138 = -0.51*t128 + 0.63*t118
+    del t118, t128
+    t139 = t134 + 0.63*t119
+    del t119, t134
+    t140 = c5*t137 - s5*t138
+    t141 = -c5*t138 - s5*t137
+    del t137, t138
+    t142 = -0.05832*t111 + 0.09936*t110 + c5*t135
+    t143 = t136 - 0.09936*t109
+    t144 = t112 + 0.05832*t109 - s5*t135
+    del t112, t135
+    t145 = t140 + 1.08*t109
+    del t109, t140
+    t146 = t139 + 1.08*t110
+    del t110, t139
+    t147 = t141 + 1.08*t111
+    del t111, t141
+    t148 = c4*t145 - s4*t146
+    t149 = c4*t146 + s4*t145
+    del t145, t146
+    t150 = c4*t142 - s4*t143
+    t151 = c4*t143 + s4*t142
+    del t142, t143
+    t152 = t147 + 4.25*t108
+    del t108, t147
+    t153 = t151 + q3*t148
+    del t148, t151
+    t154 = -t150 + q3*t149
+    del t150
+    t155 = c2*t149 + s2*t152
+    del t149
+    t156 = -0.154*t155 + c2*t144 - s2*t153
+    del t153, t155
+    t157 = -0.0143764*x4
+    t158 = 0.0143764*x3
+    t159 = -0.0026*x4
+    del x4
+    t160 = -c6*s5
+    t161 = s5*s6
+    x35 = 0.0394716*c5
+    t162 = t160*x35
+    t163 = t161*x35
+    del x35
+    t164 = -0.0394716*t160*t160 - 0.0394716*t161*t161
+    x36 = 0.0127*c5
+    t165 = -t161*x36
+    del t161
+    t166 = t160*x36
+    del t160, x36
+    t167 = t165 - 0.020130516*t163
+    del t165
+    t168 = t166 + 0.020130516*t162
+    del t166
+    x37 = 0.51*t163
+    del t163
+    x38 = 0.51*t162
+    del t162
+    t169 = c6*x38 - s6*x37
+    t170 = c6*x37 + s6*x38
+    del x37, x38
+    t171 = c6*t167 - s6*t168
+    t172 = t159 + 0.009057132*t157 + c6*t168 + s6*t167
+    del t159, t167, t168
+    t173 = t169 + 0.63*t157
+    del t157, t169
+    t174 = -0.51*t164 + 0.63*t158
+    del t158, t164
+    t175 = c5*t173 - s5*t174
+    t176 = -c5*t174 - s5*t173
+    del t173, t174
+    t177 = 0.00536544 + c5*t171
+    t178 = -s5*t171
+    del t171
+    t179 = 0.05832 + t170
+    del t170
+    t180 = c4*t175 - s4*t179
+    t181 = c4*t179 + s4*t175
+    del t175, t179
+    t182 = c4*t177 - s4*t172
+    t183 = c4*t172 + s4*t177
+    del t177
+    t184 = t183 + q3*t180
+    del t180, t183
+    t185 = -t182 + q3*t181
+    del t182
+    t186 = c2*t181 + s2*t176
+    del t181
+    t187 = -0.154*t186 + c2*t178 - s2*t184
+    del t184, t186
+    t188 = -0.0394716*x0 - 0.0394716*x1
+    del x0, x1
+    t189 = 0.009057132 - 0.51*t188
+    del t188
+    t190 = -s5*t189
+    t191 = -c5*t189
+    del t189
+    t192 = c4*t190
+    t193 = s4*t190
+    del t190
+    t194 = q3*t192
+    del t192
+    t195 = q3*t193
+    t196 = c2*t193 + s2*t191
+    del t193
+    t197 = -0.154*t196 - s2*t194
+    del t194, t196
+    x39 = c4*s1
+    x40 = c1*s4
+    x41 = x39 + c2*x40
+    x42 = s2*s5
+    x43 = c1*x42
+    x44 = -x43 + c5*x41
+    x45 = s1*s4
+    x46 = c1*c4
+    x47 = -x45 + c2*x46
+    x48 = s6*x47
+    x49 = x48 + c6*x44
+    x50 = x46 - c2*x45
+    del x46
+    x51 = c5*s2
+    x52 = 0.263*x51
+    x53 = s1*x52
+    x54 = x53 + s1*x11
+    x55 = -x54 - 0.154*c1 + 0.263*s5*x50
+    x56 = -x50
+    x57 = c5*x56
+    x58 = s1*x42
+    del x42
+    x59 = x57 - x58
+    x60 = x40 + c2*x39
+    del x39
+    x61 = s6*x60
+    x62 = x61 + c6*x59
+    x63 = c1*x11
+    x64 = -0.154*s1
+    x65 = s5*x41
+    x66 = c1*x52
+    x67 = x66 + 0.263*x65
+    x68 = x63 + x64 + x67
+    x69 = c2*q3
+    del q3
+    x70 = 0.263*x9
+    x71 = s5*x13
+    x72 = 0.263*x71
+    x73 = c1*x69 + c1*x70 - c1*x72
+    x74 = s1*x69 + s1*x70 - s1*x72
+    x75 = c5*x13
+    x76 = -x19 - x75
+    x77 = s6*x14
+    x78 = x77 - c6*x76
+    x79 = -x78
+    x80 = 0.263*x19
+    x81 = -x11 - x52 - s4*x80
+    del x11, x52
+    x82 = c1*s2
+    x83 = s1*s2
+    x84 = c2*x79 + x49*x82 + x62*x83
+    x85 = x60*x62
+    x86 = 0.263*s5
+    x87 = x47*x49
+    x88 = x14*x79
+    x89 = -0.263*x43 + 0.263*c5*x41
+    x90 = -0.263*x58 + 0.263*x57
+    del x57
+    x91 = -x80 - 0.263*x75
+    x92 = c6*x60
+    x93 = x92 - s6*x59
+    x94 = c6*x47
+    x95 = x94 - s6*x44
+    x96 = c6*x14
+    x97 = -x96 - s6*x76
+    x98 = c2*x97 + x82*x95 + x83*x93
+    x99 = x60*x93
+    x100 = x47*x95
+    x101 = x14*x97
+    x102 = x65 + c1*x51
+    del x65
+    x103 = s5*x56
+    del x56
+    x104 = s1*x51
+    x105 = x103 + x104
+    x106 = x9 - x71
+    x107 = c2*x106 + x102*x82 + x105*x83
+    x108 = x105*x60
+    x109 = x102*x47
+    x110 = x106*x14
+    x111 = x102*x95 + x105*x93 + x106*x97
+    x112 = -t9
+    del t9
+    x113 = -t26
+    del t26
+    x114 = -t44
+    del t44
+    x115 = -x8
+    del x8
+    x116 = 0.0003*c5
+    x117 = x58 + c5*x50
+    x118 = -x60
+    x119 = -x41
+    del x41
+    x120 = x63 + x66
+    del x63, x66
+    x121 = -x120 - x64 + 0.263*s5*x119
+    del x64
+    x122 = -x120 - x40*x80
+    del x120, x40
+    x123 = -x54 - x45*x80
+    del x45, x54, x80
+    x124 = s2*s5 - s4*x9
+    x125 = c2*c4
+    x126 = x70 - 0.263*s2*s4*s5
+    del x70
+    x127 = -x126 - x69
+    del x69
+    x128 = -c1*x19 - c1*x75
+    x129 = c6*x128 - c1*x77
+    x130 = -s1*x19 - s1*x75
+    del x75
+    x131 = c6*x130 - s1*x77
+    x132 = 0.263*s5*x50
+    x133 = c5*x92 + s6*x50
+    x134 = x60*x86
+    x135 = x119*x86
+    x136 = c5*x94 + s6*x119
+    x137 = x47*x86
+    x138 = -c5*x96 + s2*s4*s6
+    x139 = x14*x86
+    x140 = -x67
+    del x67
+    x141 = -x53 - 0.263*x103
+    del x103, x53
+    x142 = -x126
+    del x126
+    x143 = -x106
+    x144 = x143*x91
+    x145 = -x102
+    x146 = x145*x89
+    x147 = -x105
+    x148 = x147*x90
+    x149 = -c1*x96 - s6*x128
+    del x128
+    x150 = -s1*x96 - s6*x130
+    del x130
+    x151 = c6*x50 - c5*x61
+    x152 = c6*x119 - c5*x48
+    del x119
+    x153 = c5*x77 + c6*x13
+    del c5, x13, x77
+    x154 = c1*x9 - c1*x71
+    x155 = s1*x9 - s1*x71
+    del x71, x9
+    x156 = 0.263*x3
+    del x3
     Cx = np.empty(shape + (6, 6))
     J = np.empty(shape + (6, 6))
     M = np.empty(shape + (6, 6))
     C = np.empty(shape + (6, 6))
     H = np.empty(shape + (6, 6))
-    J[..., 0, 0] = x74*x80 + x87*x93
-    J[..., 0, 1] = x104*x106 + x74*x98 + x87*x99
-    J[..., 0, 2] = x109
-    J[..., 0, 3] = x110*x111 + x111*x112 - x111*x113
-    J[..., 0, 4] = x104*x116 + x114*x74 + x115*x87
+    J[..., 0, 0] = x49*x55 + x62*x68
+    J[..., 0, 1] = x49*x73 + x62*x74 + x79*x81
+    J[..., 0, 2] = x84
+    J[..., 0, 3] = x85*x86 + x86*x87 - x86*x88
+    J[..., 0, 4] = x49*x89 + x62*x90 + x79*x91
     J[..., 0, 5] = 0.0
-    J[..., 1, 0] = x118*x93 + x120*x80
-    J[..., 1, 1] = x106*x122 + x118*x99 + x120*x98
-    J[..., 1, 2] = x123
-    J[..., 1, 3] = x111*x124 + x111*x125 - x111*x126
-    J[..., 1, 4] = x114*x120 + x115*x118 + x116*x122
+    J[..., 1, 0] = x55*x95 + x68*x93
+    J[..., 1, 1] = x73*x95 + x74*x93 + x81*x97
+    J[..., 1, 2] = x98
+    J[..., 1, 3] = x100*x86 + x86*x99 - x101*x86
+    J[..., 1, 4] = x89*x95 + x90*x93 + x91*x97
     J[..., 1, 5] = 0.0
-    J[..., 2, 0] = x127*x80 + x130*x93
-    J[..., 2, 1] = x106*x131 + x127*x98 + x130*x99
-    J[..., 2, 2] = x132
-    J[..., 2, 3] = x111*x133 + x111*x134 - x111*x135
-    J[..., 2, 4] = x114*x127 + x115*x130 + x116*x131
+    J[..., 2, 0] = x102*x55 + x105*x68
+    J[..., 2, 1] = x102*x73 + x105*x74 + x106*x81
+    J[..., 2, 2] = x107
+    J[..., 2, 3] = x108*x86 + x109*x86 - x110*x86
+    J[..., 2, 4] = x102*x89 + x105*x90 + x106*x91
     J[..., 2, 5] = 0.0
-    J[..., 3, 0] = x104
-    J[..., 3, 1] = c1*x87 - s1*x74
+    J[..., 3, 0] = x79
+    J[..., 3, 1] = c1*x62 - s1*x49
     J[..., 3, 2] = 0.0
-    J[..., 3, 3] = x109
-    J[..., 3, 4] = x110 + x112 - x113
-    J[..., 3, 5] = x104*x131 + x127*x74 + x130*x87
-    J[..., 4, 0] = x122
-    J[..., 4, 1] = c1*x118 - s1*x120
+    J[..., 3, 3] = x84
+    J[..., 3, 4] = x85 + x87 - x88
+    J[..., 3, 5] = x102*x49 + x105*x62 + x106*x79
+    J[..., 4, 0] = x97
+    J[..., 4, 1] = c1*x93 - s1*x95
     J[..., 4, 2] = 0.0
-    J[..., 4, 3] = x123
-    J[..., 4, 4] = x124 + x125 - x126
-    J[..., 4, 5] = x136
-    J[..., 5, 0] = x131
-    J[..., 5, 1] = c1*x130 - s1*x127
+    J[..., 4, 3] = x98
+    J[..., 4, 4] = x100 + x99 - x101
+    J[..., 4, 5] = x111
+    J[..., 5, 0] = x106
+    J[..., 5, 1] = c1*x105 - s1*x102
     J[..., 5, 2] = 0.0
-    J[..., 5, 3] = x132
-    J[..., 5, 4] = x133 + x134 - x135
-    J[..., 5, 5] = x127*x127 + x130*x130 + x131*x131
-    M[..., 0, 0] = t49
-    M[..., 0, 1] = t91
-    M[..., 0, 2] = t112
-    M[..., 0, 3] = t129
-    M[..., 0, 4] = t142
-    M[..., 0, 5] = t145
-    M[..., 1, 0] = t91
-    M[..., 1, 1] = t89
-    M[..., 1, 2] = t110
-    M[..., 1, 3] = t127
-    M[..., 1, 4] = t140
-    M[..., 1, 5] = x137
-    M[..., 2, 0] = t112
-    M[..., 2, 1] = t110
-    M[..., 2, 2] = t108
-    M[..., 2, 3] = x138
-    M[..., 2, 4] = t134
+    J[..., 5, 3] = x107
+    J[..., 5, 4] = x108 + x109 - x110
+    J[..., 5, 5] = x102*x102 + x105*x105 + x106*x106
+    M[..., 0, 0] = t31
+    M[..., 0, 1] = t32
+    M[..., 0, 2] = t33
+    M[..., 0, 3] = t35
+    M[..., 0, 4] = t43
+    M[..., 0, 5] = t46
+    M[..., 1, 0] = t32
+    M[..., 1, 1] = t27
+    M[..., 1, 2] = x112
+    M[..., 1, 3] = x113
+    M[..., 1, 4] = t41
+    M[..., 1, 5] = x114
+    M[..., 2, 0] = t33
+    M[..., 2, 1] = x112
+    M[..., 2, 2] = 6.47
+    M[..., 2, 3] = 0.0
+    M[..., 2, 4] = x115
     M[..., 2, 5] = 0.0
-    M[..., 3, 0] = t129
-    M[..., 3, 1] = t127
-    M[..., 3, 2] = x138
-    M[..., 3, 3] = t120
+    M[..., 3, 0] = t35
+    M[..., 3, 1] = x113
+    M[..., 3, 2] = 0.0
+    M[..., 3, 3] = t7
     M[..., 3, 4] = 0.0
-    M[..., 3, 5] = x139
-    M[..., 4, 0] = t142
-    M[..., 4, 1] = t140
-    M[..., 4, 2] = t134
+    M[..., 3, 5] = x116
+    M[..., 4, 0] = t43
+    M[..., 4, 1] = t41
+    M[..., 4, 2] = x115
     M[..., 4, 3] = 0.0
-    M[..., 4, 4] = t131
+    M[..., 4, 4] = t0
     M[..., 4, 5] = 0.0
-    M[..., 5, 0] = t145
-    M[..., 5, 1] = x137
+    M[..., 5, 0] = t46
+    M[..., 5, 1] = x114
     M[..., 5, 2] = 0.0
-    M[..., 5, 3] = x139
+    M[..., 5, 3] = x116
     M[..., 5, 4] = 0.0
     M[..., 5, 5] = 0.0003
-    C[..., 0, 0] = t200
-    C[..., 0, 1] = t244
+    C[..., 0, 0] = t107
+    C[..., 0, 1] = t156
     C[..., 0, 2] = 0.0
-    C[..., 0, 3] = t273
-    C[..., 0, 4] = t283
+    C[..., 0, 3] = t187
+    C[..., 0, 4] = t197
     C[..., 0, 5] = 0.0
-    C[..., 1, 0] = t198
-    C[..., 1, 1] = t242
+    C[..., 1, 0] = t105
+    C[..., 1, 1] = t154
     C[..., 1, 2] = 0.0
-    C[..., 1, 3] = t271
-    C[..., 1, 4] = t281
+    C[..., 1, 3] = t185
+    C[..., 1, 4] = t195
     C[..., 1, 5] = 0.0
-    C[..., 2, 0] = t196
-    C[..., 2, 1] = t240
+    C[..., 2, 0] = t103
+    C[..., 2, 1] = t152
     C[..., 2, 2] = 0.0
-    C[..., 2, 3] = t262
-    C[..., 2, 4] = t277
+    C[..., 2, 3] = t176
+    C[..., 2, 4] = t191
     C[..., 2, 5] = 0.0
-    C[..., 3, 0] = t186
-    C[..., 3, 1] = t232
+    C[..., 3, 0] = t93
+    C[..., 3, 1] = t144
     C[..., 3, 2] = 0.0
-    C[..., 3, 3] = t264
+    C[..., 3, 3] = t178
     C[..., 3, 4] = 0.0
     C[..., 3, 5] = 0.0
-    C[..., 4, 0] = t178
-    C[..., 4, 1] = t224
+    C[..., 4, 0] = t85
+    C[..., 4, 1] = t136
     C[..., 4, 2] = 0.0
-    C[..., 4, 3] = t258
+    C[..., 4, 3] = t172
     C[..., 4, 4] = 0.0
     C[..., 4, 5] = 0.0
     C[..., 5, 0] = 0.0
@@ -7129,41 +9198,41 @@ def cartesian_centrifugal_coefficients(q, params=None):
     C[..., 5, 3] = 0.0
     C[..., 5, 4] = 0.0
     C[..., 5, 5] = 0.0
-    H[..., 0, 0] = x144*x74 + x74*x93 + x80*x87 + x80*(c6*x140 + s6*x141)
-    H[..., 0, 1] = x104*x150 + x106*(c6*x147 - s6*x148) + x145*x74 + x146*x87 + x152*x98 + x154*x99
+    H[..., 0, 0] = x121*x49 + x49*x68 + x55*x62 + x55*(c6*x117 + s6*x118)
+    H[..., 0, 1] = x122*x49 + x123*x62 + x127*x79 + x129*x73 + x131*x74 + x81*(c6*x124 - s6*x125)
     H[..., 0, 2] = 0.0
-    H[..., 0, 3] = x104*x97 + x155*x87 + x156*x157 + x158*x74 + x159*x160 - x161*x162
-    H[..., 0, 4] = c6*x167 + c6*x169 + c6*x171 + x104*x165 + x163*x74 + x164*x87
+    H[..., 0, 3] = x132*x62 + x133*x134 + x135*x49 + x136*x137 + x72*x79 - x138*x139
+    H[..., 0, 4] = c6*x144 + c6*x146 + c6*x148 + x140*x49 + x141*x62 + x142*x79
     H[..., 0, 5] = 0.0
-    H[..., 1, 0] = x118*x80 + x120*x144 + x120*x93 + x80*(c6*x141 - s6*x140)
-    H[..., 1, 1] = x106*(-c6*x148 - s6*x147) + x118*x146 + x120*x145 + x122*x150 + x172*x98 + x173*x99
+    H[..., 1, 0] = x121*x95 + x55*x93 + x55*(c6*x118 - s6*x117) + x68*x95
+    H[..., 1, 1] = x122*x95 + x123*x93 + x127*x97 + x149*x73 + x150*x74 + x81*(-c6*x125 - s6*x124)
     H[..., 1, 2] = 0.0
-    H[..., 1, 3] = x118*x155 + x120*x158 + x122*x97 + x157*x174 + x160*x175 - x162*x176
-    H[..., 1, 4] = x118*x164 + x120*x163 + x122*x165 - s6*x167 - s6*x169 - s6*x171
+    H[..., 1, 3] = x132*x93 + x134*x151 + x135*x95 + x137*x152 + x72*x97 - x139*x153
+    H[..., 1, 4] = x140*x95 + x141*x93 + x142*x97 - s6*x144 - s6*x146 - s6*x148
     H[..., 1, 5] = 0.0
-    H[..., 2, 0] = x127*x144 + x127*x93 + x130*x80 + x80*(-x129 + s5*x75)
-    H[..., 2, 1] = x106*(-x76 - s4*x10) + x127*x145 + x130*x146 + x131*x150 + x177*x98 + x178*x99
+    H[..., 2, 0] = x102*x121 + x102*x68 + x105*x55 + x55*(-x104 + s5*x50)
+    H[..., 2, 1] = x102*x122 + x105*x123 + x106*x127 + x154*x73 + x155*x74 + x81*(-x51 - s4*x19)
     H[..., 2, 2] = 0.0
-    H[..., 2, 3] = x127*x158 + x130*x155 + x131*x97 + x179*x72*x72 + x179*x85*x85 + x179*x47*x53
-    H[..., 2, 4] = x101*x116 + x114*x69 + x115*x84 + x127*x163 + x130*x164 + x131*x165
+    H[..., 2, 3] = x102*x135 + x105*x132 + x106*x72 + x156*x47*x47 + x156*x60*x60 + x12*x156*x27
+    H[..., 2, 4] = x102*x140 + x105*x141 + x106*x142 + x44*x89 + x59*x90 + x76*x91
     H[..., 2, 5] = 0.0
     H[..., 3, 0] = 0.0
-    H[..., 3, 1] = c1*x154 - s1*x152
+    H[..., 3, 1] = c1*x131 - s1*x129
     H[..., 3, 2] = 0.0
-    H[..., 3, 3] = c2*x161 + x107*x159 + x108*x156
-    H[..., 3, 4] = x117*x170 + x119*x168 - x121*x166
-    H[..., 3, 5] = x136
+    H[..., 3, 3] = c2*x138 + x133*x83 + x136*x82
+    H[..., 3, 4] = x145*x94 + x147*x92 - x143*x96
+    H[..., 3, 5] = x111
     H[..., 4, 0] = 0.0
-    H[..., 4, 1] = c1*x173 - s1*x172
+    H[..., 4, 1] = c1*x150 - s1*x149
     H[..., 4, 2] = 0.0
-    H[..., 4, 3] = c2*x176 + x107*x175 + x108*x174
-    H[..., 4, 4] = -x168*x73 - x170*x86 + c4*s2*s6*x166
-    H[..., 4, 5] = x103*x131 - x127*x74 - x130*x87
+    H[..., 4, 3] = c2*x153 + x151*x83 + x152*x82
+    H[..., 4, 4] = -x145*x48 - x147*x61 + c4*s2*s6*x143
+    H[..., 4, 5] = x106*x78 - x102*x49 - x105*x62
     H[..., 5, 0] = 0.0
-    H[..., 5, 1] = c1*x178 - s1*x177
+    H[..., 5, 1] = c1*x155 - s1*x154
     H[..., 5, 2] = 0.0
-    H[..., 5, 3] = x68*x72 + x83*x85 - x10*x3
-    H[..., 5, 4] = x69*x72 + x84*x85 - x101*x3
+    H[..., 5, 3] = x43*x47 + x58*x60 - x14*x19
+    H[..., 5, 4] = x44*x47 + x59*x60 - x14*x76
     H[..., 5, 5] = 0.0
     Jinv, singular = _solve_cartesian(J)
     out = C - M @ (Jinv @ H)

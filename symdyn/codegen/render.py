@@ -61,6 +61,23 @@ def format_count(c: OpCount) -> str:
 class _Statement:
     name: str
     expr: str
+    dead: tuple[str, ...] = ()  # numpy: locals whose last use this is (deleted right after)
+
+
+def _with_deletions(statements: list[_Statement], reads: list[set[str]], keep: set[str]) -> list[_Statement]:
+    """numpy: free every local array right after its last use (``del``), so that a batched call
+    holds only the live arrays instead of all of them (less memory, fewer page faults).
+    ``reads``: the names each statement reads; ``keep``: names read after the statements."""
+    last: dict[str, int] = {}
+    for k, names in enumerate(reads):
+        for nm in names:
+            last[nm] = k
+    defined = {st.name for st in statements}
+    out = []
+    for k, st in enumerate(statements):
+        dead = tuple(sorted(nm for nm, at in last.items() if at == k and nm in defined and nm not in keep))
+        out.append(_Statement(st.name, st.expr, dead))
+    return out
 
 
 @dataclass(frozen=True)
@@ -194,6 +211,22 @@ def _function_context(dyn: Dynamics, spec: FunctionSpec) -> dict:
         else:
             base = nm.rstrip("0123456789")
             unpack.append(_Statement(nm, f"{base}[..., {int(nm[len(base):]) - 1}]"))
+    # numpy liveness: unpacked inputs and locals die after their last use in the assignments
+    py_names = lambda e: {pnames[x] for x in e.free_symbols if x in pnames}  # noqa: E731
+    later: set[str] = set()
+    for _, es in outputs.items():
+        for e in es:
+            later |= py_names(e)
+    if check:
+        later.add(check)
+    if spec.solve is not None or spec.post:
+        later |= {a.name for a in (*spec.outputs, *spec.locals)}
+    statements = unpack + py_assignments
+    reads = [set()] * len(unpack) + [py_names(e) for _, e in program.assignments]
+    if check:
+        reads.append(py_names(det))
+    statements = _with_deletions(statements, reads, later)
+    unpack, py_assignments = statements[: len(unpack)], statements[len(unpack):]
     unused = [a.name for a in spec.inputs if a.name not in used_inputs]
     if params and not uses_params:
         unused.append("p")

@@ -168,7 +168,9 @@ def function_specs(dyn: Dynamics) -> list[FunctionSpec]:
         spec("forward_kinematics", "tool frame in {0}, 4 x 4 homogeneous transform", "(3.6), chapter 3",
              [q], [list(T_tool)], [Array("T", 4, 4, True)], alternatives=alt(dyn.transforms[-1] if tidy else None)),
     ]
-    specs.insert(1, _forward_dynamics_spec(dyn, entries, q, qd))
+    fd, terms = _forward_dynamics_spec(dyn, entries, q, qd)
+    specs.insert(1, fd)
+    specs.insert(4, terms)
     M_raw = sp.Matrix(raw["M"])
     qdv = sp.Matrix(dyn.qd)
     k_raw = (qdv.T * M_raw * qdv)[0] / 2
@@ -183,13 +185,18 @@ def function_specs(dyn: Dynamics) -> list[FunctionSpec]:
     return specs
 
 
-def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array) -> FunctionSpec:
+def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array) -> tuple[FunctionSpec, FunctionSpec]:
     """qdd = M^-1 (tau - V - G - F) (6.115): M and h = V + G + F by one program, then an
-    unrolled LDLᵀ solve (no square roots, one division per pivot)."""
+    unrolled LDLᵀ solve (no square roots, one division per pivot).
+
+    Also returns ``dynamics_terms``: the same program on its own, M and h together (what a
+    model-based controller needs every cycle), sharing the kinematics and temporaries."""
     n = dyn.dof
     raw = dyn.raw
-    h = sp.Matrix(raw["V"]) + sp.Matrix(raw["G"]) + sp.Matrix(raw["F"])
-    programs = [build_program([("M", _upper(sp.Matrix(n, n, entries(raw["M"])))), ("h", entries(h))], n, dyn.temporaries)]
+    M_upper = _upper(sp.Matrix(n, n, entries(raw["M"])))
+    # h = V + G + F: one recursion with rates and gravity, or V and G apart (whichever is cheaper)
+    programs = [build_program([("M", M_upper), ("h", entries(sp.Matrix(h) + sp.Matrix(raw["F"])))], n, dyn.temporaries)
+                for h in (raw["h"], sp.Matrix(raw["V"]) + sp.Matrix(raw["G"]))]
     if n <= 3:  # canonical forms, when cheaper
         canonical = list((sp.Matrix(dyn.V) + sp.Matrix(dyn.G) + sp.Matrix(dyn.F)).applyfunc(dyn.tidy))
         programs.append(build_program([("M", _upper(dyn.M)), ("h", canonical)], n))
@@ -223,13 +230,17 @@ def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array) -> Funct
         x[i] = local(f"x_{i}", value) if i > 0 else value
     outputs = tuple(x[i] if i > 0 else x[0] for i in range(n))
     solve = Program(assignments=tuple(assign), outputs=(("qdd", outputs),))
+    terms = FunctionSpec(
+        "dynamics_terms", "mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression",
+        "(6.59), (6.114)", (q, qd), (Array("M", n, n, True), Array("h", n)), program, symmetric=("M",),
+    )
     return FunctionSpec(
         "forward_dynamics", "joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve",
         "(6.115)", (q, qd, Array("tau", n)), (Array("qdd", n),), program,
         locals=(Array("M", n, n, True), Array("h", n)), symmetric=("M",), status=True, solve=solve,
         positive=tuple(f"d{j}" for j in range(n)),
         status_doc="when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN)",
-    )
+    ), terms
 
 
 def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[FunctionSpec]:

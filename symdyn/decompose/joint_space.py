@@ -9,6 +9,7 @@ isolate each term (SymPyBotics/SYMORO style):
 
     G        = NE(Θ̇ = 0,         Θ̈ = 0,   g)
     M[:, j]  = NE(Θ̇ = 0,         Θ̈ = e_j, no g)
+    h        = NE(Θ̇,             Θ̈ = 0,   g)      (V + G, for forward dynamics)
     V        = NE(Θ̇,             Θ̈ = 0,   no g)
     C[:, j]  = NE(Θ̇ = e_j,       Θ̈ = 0,   no g)
     B[:, jk] = NE(Θ̇ = e_j + e_k, Θ̈ = 0,   no g) − C[:, j] − C[:, k]
@@ -16,6 +17,10 @@ isolate each term (SymPyBotics/SYMORO style):
 The Christoffel symbols Γ_ijk = ½(∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k) are
 symmetric in (i, j), so V_k = Σ_ij Γ_ijk q̇_i q̇_j gives them from B and C
 (Γ_jjk = C_kj, Γ_ijk = ½ B_k,(ij) for i ≠ j), and C_m[k, j] = Σ_i Γ_ijk q̇_i.
+
+M and G are the same quantities computed more cheaply by the composite-body recursions
+of :mod:`symdyn.dynamics.composite` (no outward pass per column); the probed forms
+(:func:`probed_mass_gravity`) stay as the definition the tests hold them to.
 """
 
 from __future__ import annotations
@@ -26,11 +31,12 @@ from itertools import combinations
 import sympy as sp
 
 from .. import symbols as S
+from ..dynamics.composite import gravity_terms, mass_matrix
 from ..dynamics.newton_euler import newton_euler
 from ..dynamics.temporaries import Temporaries
 from ..kinematics.frames import Chain
 
-__all__ = ["JointSpace", "probe", "velocity_pairs", "christoffel_matrix", "friction_terms", "TIP_FORCE", "TIP_MOMENT"]
+__all__ = ["JointSpace", "probe", "probed_mass_gravity", "velocity_pairs", "christoffel_matrix", "friction_terms", "TIP_FORCE", "TIP_MOMENT"]
 
 #: placeholders for the tip wrench (force then moment, tool frame) in tau_wrench
 TIP_FORCE = tuple(sp.Symbol(f"_f{k}", real=True) for k in (1, 2, 3))
@@ -47,6 +53,7 @@ class JointSpace:
     """Raw outputs over the temporaries of one pool."""
 
     rigid_tau: sp.Matrix  # M Θ̈ + V + G (no friction)
+    h: sp.Matrix  # V + G (no friction)
     M: sp.Matrix
     V: sp.Matrix
     G: sp.Matrix
@@ -55,29 +62,42 @@ class JointSpace:
     wrench: sp.Matrix  # τ contribution of the tip wrench placeholders: J_toolᵀ [f; n]
 
 
+def _unit(n: int, *idx: int) -> list[sp.Expr]:
+    v = [sp.S.Zero] * n
+    for k in idx:
+        v[k] = sp.S.One
+    return v
+
+
+def probed_mass_gravity(chain: Chain, pool: Temporaries) -> tuple[sp.Matrix, sp.Matrix]:
+    """(M, G) by probing: M[:, j] = NE(0, e_j, no g), G = NE(0, 0, g) (the definition)."""
+    n = chain.dof
+    zero = [sp.S.Zero] * n
+    G = sp.Matrix(newton_euler(chain, zero, zero, pool, gravity=True))
+    M = sp.zeros(n, n)
+    for j in range(n):
+        col = newton_euler(chain, zero, _unit(n, j), pool, gravity=False)
+        for i in range(j + 1):  # upper triangle from column j, mirrored: symmetric by construction
+            M[i, j] = M[j, i] = col[i]
+    return M, G
+
+
 def probe(chain: Chain, pool: Temporaries) -> JointSpace:
-    """All joint-space terms of a chain by probing the recursion."""
+    """All joint-space terms of a chain: τ, V, B, C and the wrench term by probing the
+    recursion, M and G by the composite-body recursions."""
     n = chain.dof
     _, qd, qdd = S.joint_symbols(n)
     zero = [sp.S.Zero] * n
-
-    def unit(*idx: int) -> list[sp.Expr]:
-        v = list(zero)
-        for k in idx:
-            v[k] = sp.S.One
-        return v
+    unit = lambda *idx: _unit(n, *idx)  # noqa: E731
 
     def ne(rates, accels, gravity=False, **kw) -> sp.Matrix:
         return sp.Matrix(newton_euler(chain, rates, accels, pool, gravity=gravity, **kw))
 
     rigid_tau = ne(list(qd), list(qdd), gravity=True)
-    G = ne(zero, zero, gravity=True)
+    h = ne(list(qd), zero, gravity=True)
     V = ne(list(qd), zero)
-    M = sp.zeros(n, n)
-    for j in range(n):
-        col = ne(zero, unit(j))
-        for i in range(j + 1):  # upper triangle from column j, mirrored: symmetric by construction
-            M[i, j] = M[j, i] = col[i]
+    M = mass_matrix(chain, pool)
+    G = gravity_terms(chain, pool)
     C = sp.zeros(n, n)
     for j in range(n):
         C[:, j] = ne(unit(j), zero)
@@ -87,7 +107,7 @@ def probe(chain: Chain, pool: Temporaries) -> JointSpace:
         both = ne(unit(j, k), zero)
         B[:, c] = (both - C[:, j] - C[:, k]).applyfunc(pool)
     wrench = ne(zero, zero, tip_force=TIP_FORCE, tip_moment=TIP_MOMENT)
-    return JointSpace(rigid_tau=rigid_tau, M=M, V=V, G=G, B=B, C=C, wrench=wrench)
+    return JointSpace(rigid_tau=rigid_tau, h=h, M=M, V=V, G=G, B=B, C=C, wrench=wrench)
 
 
 def christoffel_matrix(B: sp.Matrix, C: sp.Matrix, qd) -> sp.Matrix:

@@ -67,6 +67,19 @@ def random_inputs(n: int, count: int, seed: int = 0) -> dict[str, np.ndarray]:
     }
 
 
+def joined(parts, batch: bool = True) -> np.ndarray:
+    """The outputs of a function with several (``dynamics_terms``: M, h) as one array, each
+    flattened per state and concatenated in order: shape (N, total), or (total,) for one
+    state (``batch=False``); a single output array is returned as it is."""
+    if not isinstance(parts, (tuple, list)):
+        return np.asarray(parts)
+    if len(parts) == 1:
+        return np.asarray(parts[0])
+    if batch:
+        return np.concatenate([np.asarray(p).reshape(len(p), -1) for p in parts], axis=1)
+    return np.concatenate([np.ravel(p) for p in parts])
+
+
 def relative_error(got, ref) -> float:
     """max |got − ref| / max(1, max |ref|), NaN-aware (NaN where ref is NaN is agreement)."""
     got, ref = np.asarray(got, float), np.asarray(ref, float)
@@ -239,6 +252,7 @@ def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs
         "kinetic_energy": lambda k: NE.kinetic_energy(chain, Q[k], QD[k]),
         "potential_energy": lambda k: NE.potential_energy(chain, Q[k]),
         "mass_matrix": lambda k: NE.mass_matrix(chain, Q[k]),
+        "dynamics_terms": lambda k: np.concatenate([NE.mass_matrix(chain, Q[k]).ravel(), NE.inverse_dynamics(chain, Q[k], QD[k], np.zeros(n))]),
         "velocity_terms": lambda k: V(Q[k], QD[k]),
         "gravity_terms": lambda k: NE.gravity_terms(chain, Q[k]),
         "friction_terms": lambda k: NE.friction_terms(chain, QD[k]),
@@ -339,11 +353,12 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
         row = {"c": None, "python": None}
         if lib is not None:
             outs, _ = lib.call(spec.name, inputs, lib.params(robot, values))
-            row["c"] = relative_error(outs[0].reshape(ref.shape), ref)
+            row["c"] = relative_error(joined(outs).reshape(ref.shape), ref)
         args = [inputs[a.name] for a in spec.inputs]
         got = getattr(module, spec.name)(*args, params=pvals or None)
         if spec.status:
             got = got[0]
+        got = joined(got)
         row["python"] = relative_error(np.asarray(got).reshape(ref.shape), ref)
         errors[spec.name] = row
     ok = all((v is None or v <= TOLERANCE) for row in errors.values() for v in row.values())

@@ -430,6 +430,7 @@ def functions(t: PinocchioTwin) -> dict:
         "inverse_dynamics_wrench": lambda s: A.tau(s["q"], s["qd"], s["qdd"], s["f_tip"]),
         "forward_dynamics": lambda s: A.fd(s["q"], s["qd"], s["tau"]),
         "mass_matrix": lambda s: A.M(s["q"]),
+        "dynamics_terms": lambda s: np.concatenate([A.M(s["q"]).ravel(), A.tau(s["q"], s["qd"], np.zeros_like(s["qd"]))]),
         "velocity_terms": lambda s: A.V(s["q"], s["qd"]),
         "gravity_terms": lambda s: A.G(s["q"]),
         "friction_terms": lambda s: t.friction(s["qd"]),

@@ -1,0 +1,78 @@
+"""Operation counts of the generated functions, per robot, against the figures of issue 8.
+
+Run:  .venv/bin/python benchmarks/ops.py [--robots puma560 panda ...] [--all-functions]
+
+Counts are those of report.json (and of the generated files' header comments): the
+straight-line programs after common-subexpression elimination, counted on the expression
+trees as the printers emit them (a subtraction is an addition, x**2 one multiplication).
+For the PUMA 560 the targets are: inverse dynamics <= 200 mul and <= 180 add (must: <= 250 /
+<= 220), mass matrix <= 250 mul, gravity <= 60 mul. References for inverse dynamics at
+n = 6: SymPyBotics 402 mul / 303 add for the PUMA, the general recursive Newton-Euler
+93n - 108 = 450 mul, Craig's count (6.13) 126n - 99 = 657 mul / 106n - 92 = 544 add.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+import symdyn  # noqa: E402
+from symdyn.codegen.spec import function_specs  # noqa: E402
+from symdyn.cost import craig_counts  # noqa: E402
+
+MAIN = ("inverse_dynamics", "mass_matrix", "gravity_terms", "velocity_terms", "dynamics_terms", "forward_dynamics")
+#: robot -> function -> (target mul, target add or None, must mul, must add)
+TARGETS = {
+    "puma560": {
+        "inverse_dynamics": (200, 180, 250, 220),
+        "mass_matrix": (250, None, None, None),
+        "gravity_terms": (60, None, None, None),
+    },
+}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--robots", nargs="+", default=None, help="robots/NAME.yaml (default: every shipped robot)")
+    parser.add_argument("--all-functions", action="store_true", help="every emitted function, not only the main ones")
+    args = parser.parse_args()
+    names = args.robots or sorted(p.stem for p in (ROOT / "robots").glob("*.yaml"))
+    header = f"{'robot':<16} {'dof':>3} {'function':<26} {'mul':>6} {'add':>6} {'div':>4} {'calls':>6}   target"
+    print(header + "\n" + "-" * (len(header) + 30))
+    short = []
+    for name in names:
+        robot = symdyn.load_robot(ROOT / "robots" / f"{name}.yaml")
+        start = time.perf_counter()
+        specs = function_specs(symdyn.derive(robot))
+        seconds = time.perf_counter() - start
+        for spec in specs:
+            if not args.all_functions and spec.name not in MAIN:
+                continue
+            c = spec.ops()
+            note = ""
+            target = TARGETS.get(name, {}).get(spec.name)
+            if target:
+                tm, ta, mm, ma = target
+                ok = c.mul <= tm and (ta is None or c.add <= ta)
+                must = mm is None or (c.mul <= mm and (ma is None or c.add <= ma))
+                goal = f"<= {tm} mul" + (f", <= {ta} add" if ta else "")
+                mustgoal = f" (must <= {mm}/{ma})" if mm else ""
+                note = f"{goal}{mustgoal}: " + ("met" if ok else ("must met, stretch SHORT" if must and mm else "SHORT"))
+                if not ok:
+                    short.append(f"{name} {spec.name} {c.mul}/{c.add}")
+            print(f"{name:<16} {robot.dof:>3} {spec.name:<26} {c.mul:>6} {c.add:>6} {c.div:>4} {sum(c.calls.values()):>6}   {note}")
+        if robot.dof:
+            mul, add = craig_counts(robot.dof)
+            print(f"{'':<16} {'':>3} {'(Craig 6.13 for n = %d)' % robot.dof:<26} {mul:>6} {add:>6}   "
+                  f"93n-108 = {93 * robot.dof - 108} mul; derived and optimised in {seconds:.1f} s")
+    print("\nreferences (PUMA 560, inverse dynamics): SymPyBotics 402 mul / 303 add; recursive NE 93n - 108 = 450 mul; Craig 126n - 99 = 657 mul")
+    print("all targets met" if not short else "short of target: " + "; ".join(short))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,123 @@
+"""Composite-body recursions: the mass matrix and the gravity terms without the full recursion.
+
+Both run one loop inward over *composite bodies* (link i and everything outboard of it),
+kept about the origin of the joint frame {i'} and expressed in it:
+
+    μ_i = m_i + μ_{i+1}                                              (mass)
+    h_i = m_i P_Ci + R h_{i+1} + μ_{i+1} P                           (first moment, μ_i × centre)
+    J_i = J°_i + R J_{i+1} Rᵀ + μ_{i+1} (PᵀP 1 − P Pᵀ)
+              + 2 (P · R h_{i+1}) 1 − (P (R h_{i+1})ᵀ + (R h_{i+1}) Pᵀ)  (inertia about the origin)
+
+with R = ^{i}_{i+1}R, P = ^{i}P_{i+1} (the kinematics of 6.45–6.47) and
+J°_i = ^{C}I_i + m_i (P_Cᵀ P_C 1 − P_C P_Cᵀ) (the parallel-axis theorem, 6.25).
+
+Mass matrix (the composite-rigid-body algorithm; Walker and Orin 1982, Featherstone's
+CRBA in 3-vector form). A unit acceleration of joint j, all other joints at rest and no
+velocity (column j of M, 6.59), moves composite body j rigidly; the force and moment it
+needs at the origin of {j'} are
+
+    revolute:   n = J_j Ẑ,      f = Ẑ × h_j
+    prismatic:  n = h_j × Ẑ,    f = μ_j Ẑ
+
+and they pass inward unchanged except for the change of frame (6.51–6.52 without inertial
+terms): f ← R f, n ← R n + P × (R f). M_ij = n · Ẑ (revolute i) or f · Ẑ (prismatic i), i ≤ j.
+
+Gravity terms (6.62): with ^{i}g = Rᵀ ^{i−1}g the gravity vector in {i'}, the joints hold
+the composite bodies against gravity:
+
+    G_i = −(h_i × ^{i}g) · Ẑ   (revolute),      G_i = −μ_i ^{i}g · Ẑ   (prismatic).
+
+Both give exactly the probed Newton–Euler terms (NE with Θ̇ = 0, Θ̈ = e_j, no gravity, and
+NE with Θ̇ = Θ̈ = 0), which the tests check; they are cheaper because nothing is
+propagated outward per column.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from ..kinematics.frames import Chain
+from .temporaries import Temporaries
+
+__all__ = ["composite_bodies", "mass_matrix", "gravity_terms"]
+
+_Z = sp.Matrix([0, 0, 1])
+
+
+def _cross(a: sp.Matrix, b: sp.Matrix) -> sp.Matrix:
+    return sp.Matrix([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def _symmetric(pool: Temporaries, m: sp.Matrix) -> sp.Matrix:
+    """m (symmetric) entry by entry through the pool, the lower triangle mirrored."""
+    out = sp.zeros(3, 3)
+    for r in range(3):
+        for c in range(r, 3):
+            out[r, c] = out[c, r] = pool(sp.expand(m[r, c]) if m[r, c].is_number else m[r, c])
+    return out
+
+
+def _steps(chain: Chain) -> list[tuple[sp.Matrix, sp.Matrix]]:
+    """(^{i}_{i+1}R, ^{i}P_{i+1}) for i = 0..n−2 (0-based frames)."""
+    return [chain.frames[i + 1].rotation() for i in range(chain.dof - 1)]
+
+
+def composite_bodies(chain: Chain, pool: Temporaries, *, inertia: bool = True):
+    """(μ_i, h_i, J_i) of every composite body, in {i'} about its origin (J_i None without ``inertia``)."""
+    n = chain.dof
+    steps = _steps(chain)
+    mu: list = [None] * n
+    h: list = [None] * n
+    J: list = [None] * n
+    eye = sp.eye(3)
+    for i in reversed(range(n)):  # one loop in
+        f = chain.frames[i]
+        m, pc = f.mass, sp.Matrix(f.com)
+        mu_i, h_i = m, m * pc
+        J_i = (sp.Matrix(f.inertia) + m * ((pc.T * pc)[0] * eye - pc * pc.T)) if inertia else None
+        if i + 1 < n:
+            R, P = steps[i]
+            Rh = pool.vector(R * h[i + 1])
+            mu_i = mu_i + mu[i + 1]
+            h_i = h_i + Rh + mu[i + 1] * P
+            if inertia:
+                RJ = (R * J[i + 1]).applyfunc(pool)
+                J_i = (J_i + RJ * R.T + mu[i + 1] * ((P.T * P)[0] * eye - P * P.T)
+                       + 2 * (P.T * Rh)[0] * eye - (P * Rh.T + Rh * P.T))
+        mu[i] = sp.sympify(mu_i)
+        h[i] = pool.vector(h_i)
+        J[i] = _symmetric(pool, J_i) if inertia else None
+    return mu, h, J
+
+
+def mass_matrix(chain: Chain, pool: Temporaries) -> sp.Matrix:
+    """M(Θ) (6.59–6.60) by the composite-rigid-body recursion; symmetric by construction."""
+    n = chain.dof
+    mu, h, J = composite_bodies(chain, pool)
+    steps = _steps(chain)
+    M = sp.zeros(n, n)
+    for j in range(n):
+        if chain.frames[j].revolute:
+            nn, f = J[j] * _Z, _cross(_Z, h[j])
+        else:
+            nn, f = _cross(h[j], _Z), mu[j] * _Z
+        M[j, j] = nn[2] if chain.frames[j].revolute else f[2]
+        for i in reversed(range(j)):  # inward: change of frame only (6.51-6.52)
+            R, P = steps[i]
+            f = pool.vector(R * f)
+            nn = pool.vector(R * nn + _cross(P, f))
+            M[i, j] = M[j, i] = nn[2] if chain.frames[i].revolute else f[2]
+    return M
+
+
+def gravity_terms(chain: Chain, pool: Temporaries) -> sp.Matrix:
+    """G(Θ) (6.62) from the composite first moments and the gravity vector in each frame."""
+    n = chain.dof
+    mu, h, _ = composite_bodies(chain, pool, inertia=False)
+    g = sp.Matrix(chain.gravity)
+    G = sp.zeros(n, 1)
+    for i, f in enumerate(chain.frames):  # ^{i}g = Rᵀ ^{i-1}g, outward
+        R, _ = f.rotation()
+        g = pool.vector(R.T * g)
+        G[i] = pool(-(h[i][0] * g[1] - h[i][1] * g[0])) if f.revolute else pool(-mu[i] * g[2])
+    return G
