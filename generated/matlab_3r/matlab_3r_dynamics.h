@@ -35,11 +35,11 @@
  *   matlab_3r_centrifugal_coefficients   (6.63), (6.65)
  *                                        3 mul, 3 add, 0 div, calls: sin 3
  *   matlab_3r_coriolis_matrix            Exercise 6.17
- *                                        90 mul, 71 add, 0 div, calls: cos 2, sin 3
+ *                                        87 mul, 71 add, 0 div, calls: cos 2, sin 3
  *   matlab_3r_forward_kinematics         (3.6), chapter 3
  *                                        6 mul, 10 add, 0 div, calls: cos 3, sin 3
  *   matlab_3r_kinetic_energy             (6.69)-(6.71)
- *                                        25 mul, 17 add, 0 div, calls: cos 2, sin 2
+ *                                        23 mul, 17 add, 0 div, calls: cos 2, sin 2
  *   matlab_3r_potential_energy           (6.73)-(6.74)
  *                                        3 mul, 5 add, 0 div, calls: sin 3
  */
@@ -454,7 +454,7 @@ static inline void matlab_3r_centrifugal_coefficients(const matlab_3r_real q[3],
 }
 
 /* Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
- * Exercise 6.17; 90 mul, 71 add, 0 div, calls: cos 2, sin 3.
+ * Exercise 6.17; 87 mul, 71 add, 0 div, calls: cos 2, sin 3.
  */
 static inline void matlab_3r_coriolis_matrix(const matlab_3r_real q[3], const matlab_3r_real qd[3], matlab_3r_real Cm[9])
 {
@@ -499,7 +499,10 @@ static inline void matlab_3r_coriolis_matrix(const matlab_3r_real q[3], const ma
     const matlab_3r_real x33 = 22.5 + 30.0*s3*s3;
     const matlab_3r_real x34 = x4*(-x33 + 10.0*c3*x29);
     const matlab_3r_real x35 = x17 + x30 + x32 + x34 + 90.0*c3*s3;
-    const matlab_3r_real x36 = -5.0*x24 - 0.5*x19 - 0.5*x35 + 2.0*c2*(x8 + c3*x27 + 10.0*s3*x26) + 2.0*s2*(-90.0 - x14 - s3*x27 + 10.0*c3*x26) + 15.0*c3*x25 + 15.0*s3*x26;
+    const matlab_3r_real x44 = x19 + x35;
+    const matlab_3r_real x45 = c2*(x8 + c3*x27 + 10.0*s3*x26) + s2*(-90.0 - x14 - s3*x27 + 10.0*c3*x26);
+    const matlab_3r_real x46 = c3*x25 + s3*x26;
+    const matlab_3r_real x36 = -5.0*x24 + 2.0*x45 + 15.0*x46 - 0.5*x44;
     const matlab_3r_real x37 = -4.0 - x28;
     const matlab_3r_real x38 = 40.0*s23;
     const matlab_3r_real x39 = qd[0]*x38;
@@ -548,7 +551,7 @@ static inline void matlab_3r_forward_kinematics(const matlab_3r_real q[3], matla
 }
 
 /* kinetic energy k = 1/2 qd^T M(q) qd.
- * (6.69)-(6.71); 25 mul, 17 add, 0 div, calls: cos 2, sin 2.
+ * (6.69)-(6.71); 23 mul, 17 add, 0 div, calls: cos 2, sin 2.
  */
 static inline void matlab_3r_kinetic_energy(const matlab_3r_real q[3], const matlab_3r_real qd[3], matlab_3r_real k[1])
 {
@@ -566,7 +569,8 @@ static inline void matlab_3r_kinetic_energy(const matlab_3r_real q[3], const mat
     const matlab_3r_real t5 = 10.1 + 30.0*c3;
     const matlab_3r_real t6 = x1 + c2*x0;
     const matlab_3r_real t7 = t5 + 4.0*t6;
-    k[0] = 0.5*qd[0]*(qd[0]*t3 + qd[1]*t4 + qd[2]*t7) + 0.5*qd[1]*(qd[0]*t4 + qd[1]*t1 + qd[2]*t5) + 0.5*qd[2]*(10.1*qd[2] + qd[0]*t7 + qd[1]*t5);
+    const matlab_3r_real x2 = qd[0]*(qd[0]*t3 + qd[1]*t4 + qd[2]*t7) + qd[1]*(qd[0]*t4 + qd[1]*t1 + qd[2]*t5) + qd[2]*(10.1*qd[2] + qd[0]*t7 + qd[1]*t5);
+    k[0] = 0.5*x2;
 }
 
 /* potential energy u = -sum m_i g^T P_Ci (reference 0).

@@ -38,11 +38,11 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   centrifugal_coefficients             (6.63), (6.65)
                                        3 mul, 3 add, 0 div, calls: sin 3
   coriolis_matrix                      Exercise 6.17
-                                       90 mul, 71 add, 0 div, calls: cos 2, sin 3
+                                       87 mul, 71 add, 0 div, calls: cos 2, sin 3
   forward_kinematics                   (3.6), chapter 3
                                        6 mul, 10 add, 0 div, calls: cos 3, sin 3
   kinetic_energy                       (6.69)-(6.71)
-                                       25 mul, 17 add, 0 div, calls: cos 2, sin 2
+                                       23 mul, 17 add, 0 div, calls: cos 2, sin 2
   potential_energy                     (6.73)-(6.74)
                                        3 mul, 5 add, 0 div, calls: sin 3
 """
@@ -699,7 +699,7 @@ def centrifugal_coefficients(q, params=None):
 def coriolis_matrix(q, qd, params=None):
     """Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
 
-    Exercise 6.17; 90 mul, 71 add, 0 div, calls: cos 2, sin 3.
+    Exercise 6.17; 87 mul, 71 add, 0 div, calls: cos 2, sin 3.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -759,8 +759,13 @@ def coriolis_matrix(q, qd, params=None):
     x34 = x4*(-x33 + 10.0*c3*x29)
     del x29
     x35 = x17 + x30 + x32 + x34 + 90.0*c3*s3
-    x36 = -5.0*x24 - 0.5*x19 - 0.5*x35 + 2.0*c2*(x8 + c3*x27 + 10.0*s3*x26) + 2.0*s2*(-90.0 - x14 - s3*x27 + 10.0*c3*x26) + 15.0*c3*x25 + 15.0*s3*x26
-    del c2, x14, x24, x25, x26, x27, x8
+    x44 = x19 + x35
+    x45 = c2*(x8 + c3*x27 + 10.0*s3*x26) + s2*(-90.0 - x14 - s3*x27 + 10.0*c3*x26)
+    del c2, x14, x27, x8
+    x46 = c3*x25 + s3*x26
+    del x25, x26
+    x36 = -5.0*x24 + 2.0*x45 + 15.0*x46 - 0.5*x44
+    del x24, x44, x45, x46
     x37 = -4.0 - x28
     del x28
     x38 = 40.0*s23
@@ -824,7 +829,7 @@ def forward_kinematics(q, params=None):
 def kinetic_energy(q, qd, params=None):
     """Kinetic energy k = 1/2 qd^T M(q) qd.
 
-    (6.69)-(6.71); 25 mul, 17 add, 0 div, calls: cos 2, sin 2.
+    (6.69)-(6.71); 23 mul, 17 add, 0 div, calls: cos 2, sin 2.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -856,8 +861,10 @@ def kinetic_energy(q, qd, params=None):
     del c2, x0, x1
     t7 = t5 + 4.0*t6
     del t6
+    x2 = qd1*(qd1*t3 + qd2*t4 + qd3*t7) + qd2*(qd1*t4 + qd2*t1 + qd3*t5) + qd3*(10.1*qd3 + qd1*t7 + qd2*t5)
+    del qd1, qd2, qd3, t1, t3, t4, t5, t7
     k = np.empty(shape + (1,))
-    k[..., 0] = 0.5*qd1*(qd1*t3 + qd2*t4 + qd3*t7) + 0.5*qd2*(qd1*t4 + qd2*t1 + qd3*t5) + 0.5*qd3*(10.1*qd3 + qd1*t7 + qd2*t5)
+    k[..., 0] = 0.5*x2
     return k[..., 0]
 
 

@@ -15,33 +15,33 @@
  * Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
  * (after common-subexpression elimination: mul, add (subtraction included), div, calls):
  *   panda_inverse_dynamics               (6.45)-(6.53), (6.114)
- *                                        483 mul, 375 add, 0 div, calls: cos 6, sin 6
+ *                                        474 mul, 375 add, 0 div, calls: cos 6, sin 6
  *   panda_forward_dynamics               (6.115)
- *                                        844 mul, 647 add, 7 div, calls: cos 6, sin 6
+ *                                        836 mul, 647 add, 7 div, calls: cos 6, sin 6
  *   panda_inverse_dynamics_wrench        (6.45)-(6.53) with f_{n+1}, n_{n+1}
- *                                        536 mul, 415 add, 0 div, calls: cos 6, sin 6
+ *                                        527 mul, 415 add, 0 div, calls: cos 6, sin 6
  *   panda_mass_matrix                    (6.59)-(6.60)
  *                                        229 mul, 185 add, 0 div, calls: cos 6, sin 6
  *   panda_dynamics_terms                 (6.59), (6.114)
- *                                        697 mul, 542 add, 0 div, calls: cos 6, sin 6
+ *                                        689 mul, 542 add, 0 div, calls: cos 6, sin 6
  *   panda_velocity_terms                 (6.59), (6.61)
- *                                        465 mul, 353 add, 0 div, calls: cos 6, sin 6
+ *                                        457 mul, 353 add, 0 div, calls: cos 6, sin 6
  *   panda_gravity_terms                  (6.59), (6.62)
  *                                        51 mul, 36 add, 0 div, calls: cos 6, sin 6
  *   panda_friction_terms                 (6.110)-(6.112)
  *                                        0 mul, 0 add, 0 div
  *   panda_coriolis_coefficients          (6.63)-(6.64)
- *                                        5088 mul, 4515 add, 0 div, calls: cos 6, sin 6
+ *                                        5070 mul, 4515 add, 0 div, calls: cos 6, sin 6
  *   panda_centrifugal_coefficients       (6.63), (6.65)
- *                                        1222 mul, 837 add, 0 div, calls: cos 6, sin 6
+ *                                        1212 mul, 837 add, 0 div, calls: cos 6, sin 6
  *   panda_coriolis_matrix                Exercise 6.17
- *                                        5438 mul, 4808 add, 0 div, calls: cos 6, sin 6
+ *                                        5420 mul, 4808 add, 0 div, calls: cos 6, sin 6
  *   panda_forward_kinematics             (3.6), chapter 3
- *                                        96 mul, 58 add, 0 div, calls: cos 7, sin 7
+ *                                        79 mul, 58 add, 0 div, calls: cos 7, sin 7
  *   panda_kinetic_energy                 (6.69)-(6.71)
- *                                        292 mul, 233 add, 0 div, calls: cos 6, sin 6
+ *                                        286 mul, 233 add, 0 div, calls: cos 6, sin 6
  *   panda_potential_energy               (6.73)-(6.74)
- *                                        39 mul, 25 add, 0 div, calls: cos 6, sin 6
+ *                                        31 mul, 25 add, 0 div, calls: cos 6, sin 6
  */
 #ifndef PANDA_DYNAMICS_H
 #define PANDA_DYNAMICS_H
@@ -80,7 +80,7 @@ static inline panda_real panda_sign(panda_real x)
 }
 
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
- * (6.45)-(6.53), (6.114); 483 mul, 375 add, 0 div, calls: cos 6, sin 6.
+ * (6.45)-(6.53), (6.114); 474 mul, 375 add, 0 div, calls: cos 6, sin 6.
  */
 static inline void panda_inverse_dynamics(const panda_real q[7], const panda_real qd[7], const panda_real qdd[7], panda_real tau[7])
 {
@@ -124,11 +124,14 @@ static inline void panda_inverse_dynamics(const panda_real q[7], const panda_rea
     const panda_real t18 = c3*t4 + qd[2]*t16 + qdd[1]*s3;
     const panda_real t19 = c3*qdd[1] - qd[2]*t15 - s3*t4;
     const panda_real t20 = qdd[2] - t5;
-    const panda_real x7 = -x2 + 0.316*qdd[1] - 0.316*t2*t3;
-    const panda_real x8 = -0.316*t4 - 0.316*x1;
+    const panda_real x37 = qdd[1] - t2*t3;
+    const panda_real x7 = -x2 + 0.316*x37;
+    const panda_real x38 = t4 + x1;
+    const panda_real x8 = -0.316*x38;
     const panda_real t21 = c3*x7 + s3*x8;
     const panda_real t22 = c3*x8 - s3*x7;
-    const panda_real t23 = x5 - 0.316*qd[1]*qd[1] - 0.316*t2*t2;
+    const panda_real x39 = qd[1]*qd[1] + t2*t2;
+    const panda_real t23 = x5 - 0.316*x39;
     const panda_real x9 = -t21;
     const panda_real x10 = 0.027518*t17 + 0.066502*t15;
     const panda_real x11 = -0.027518*t16 + 0.039252*t15;
@@ -148,7 +151,8 @@ static inline void panda_inverse_dynamics(const panda_real q[7], const panda_rea
     const panda_real t36 = c4*t18 + qd[3]*t34 + s4*t20;
     const panda_real t37 = c4*t20 - qd[3]*t33 - s4*t18;
     const panda_real t38 = qdd[3] - t19;
-    const panda_real x13 = -x9 - 0.0825*t16*t16 - 0.0825*t17*t17;
+    const panda_real x40 = t16*t16 + t17*t17;
+    const panda_real x13 = -x9 - 0.0825*x40;
     const panda_real x14 = 0.0825*t15;
     const panda_real x15 = t23 - 0.0825*t19 + t17*x14;
     const panda_real t39 = c4*x13 + s4*x15;
@@ -176,7 +180,9 @@ static inline void panda_inverse_dynamics(const panda_real q[7], const panda_rea
     const panda_real x20 = t35*t35;
     const panda_real x21 = 0.0825*t34 + 0.384*t33;
     const panda_real x22 = t39 - 0.384*t38 + 0.0825*x20 + t34*x21;
-    const panda_real x23 = t41 + 0.0825*t37 + 0.384*t36 - 0.0825*t33*t35 + 0.384*t34*t35;
+    const panda_real x41 = t37 - t33*t35;
+    const panda_real x42 = t36 + t34*t35;
+    const panda_real x23 = t41 + 0.0825*x41 + 0.384*x42;
     const panda_real t57 = c5*x22 - s5*x23;
     const panda_real t58 = -c5*x23 - s5*x22;
     const panda_real t59 = -x18 - 0.384*x20 - 0.0825*t38 - t33*x21;
@@ -218,11 +224,14 @@ static inline void panda_inverse_dynamics(const panda_real q[7], const panda_rea
     const panda_real t89 = c7*t72 + qd[6]*t87 + s7*t74;
     const panda_real t90 = c7*t74 - qd[6]*t86 - s7*t72;
     const panda_real t91 = qdd[6] - t73;
-    const panda_real x30 = t75 - 0.088*t70*t70 - 0.088*t71*t71;
-    const panda_real x31 = -t58 - 0.088*t73 + 0.088*t69*t71;
+    const panda_real x43 = t70*t70 + t71*t71;
+    const panda_real x30 = t75 - 0.088*x43;
+    const panda_real x44 = -t73 + t69*t71;
+    const panda_real x31 = -t58 + 0.088*x44;
     const panda_real t92 = c7*x30 + s7*x31;
     const panda_real t93 = c7*x31 - s7*x30;
-    const panda_real t94 = -t76 - 0.088*t74 - 0.088*t69*t70;
+    const panda_real x45 = t74 + t69*t70;
+    const panda_real t94 = -t76 - 0.088*x45;
     const panda_real x32 = -0.010517*t87 - 0.004252*t86;
     const panda_real x33 = -0.061597*t86 + 0.010517*t88;
     const panda_real t95 = t92 + 0.004252*t91 + 0.061597*t90 + t87*x32 - t88*x33;
@@ -287,7 +296,7 @@ static inline void panda_inverse_dynamics(const panda_real q[7], const panda_rea
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
- * (6.115); 844 mul, 647 add, 7 div, calls: cos 6, sin 6.
+ * (6.115); 836 mul, 647 add, 7 div, calls: cos 6, sin 6.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN).
  */
 static inline int panda_forward_dynamics(const panda_real q[7], const panda_real qd[7], const panda_real tau[7], panda_real qdd[7])
@@ -315,7 +324,8 @@ static inline int panda_forward_dynamics(const panda_real q[7], const panda_real
     const panda_real t6 = c3*qd[1] - s3*t0;
     const panda_real t7 = qd[2] - t1;
     const panda_real x0 = 9.81*c2;
-    const panda_real t8 = x0 - 0.316*qd[1]*qd[1] - 0.316*t0*t0;
+    const panda_real x64 = qd[1]*qd[1] + t0*t0;
+    const panda_real t8 = x0 - 0.316*x64;
     const panda_real t9 = -0.004761*t6 - 0.011396*t7 + 0.037242*t5;
     const panda_real t10 = -0.004761*t5 - 0.012805*t7 + 0.036155*t6;
     const panda_real t11 = -0.011396*t5 - 0.012805*t6 + 0.01083*t7;
@@ -362,7 +372,8 @@ static inline int panda_forward_dynamics(const panda_real q[7], const panda_real
     const panda_real t46 = c3*t38 + qd[2]*t6;
     const panda_real t47 = -qd[2]*t5 - s3*t38;
     const panda_real x7 = -x3 - 0.316*t0*t1;
-    const panda_real x8 = -0.316*t38 - 0.316*x2;
+    const panda_real x65 = t38 + x2;
+    const panda_real x8 = -0.316*x65;
     const panda_real t48 = c3*x7 + s3*x8;
     const panda_real t49 = c3*x8 - s3*x7;
     const panda_real x9 = -0.027518*t6 + 0.039252*t5;
@@ -376,7 +387,8 @@ static inline int panda_forward_dynamics(const panda_real q[7], const panda_real
     const panda_real t55 = -0.011396*t46 - 0.012805*t47 - 0.01083*t39 + t10*t5 - t6*t9;
     const panda_real t56 = c4*t46 + qd[3]*t13 - s4*t39;
     const panda_real t57 = -c4*t39 - qd[3]*t12 - s4*t46;
-    const panda_real x12 = t48 - 0.0825*t6*t6 - 0.0825*t7*t7;
+    const panda_real x66 = t6*t6 + t7*t7;
+    const panda_real x12 = t48 - 0.0825*x66;
     const panda_real x13 = -0.0825*t47;
     const panda_real x14 = 0.0825*t5;
     const panda_real x15 = t8 + x13 + t7*x14;
@@ -397,7 +409,9 @@ static inline int panda_forward_dynamics(const panda_real q[7], const panda_real
     const panda_real x19 = t14*t14;
     const panda_real x20 = 0.0825*t13 + 0.384*t12;
     const panda_real x21 = t58 + 0.0825*x19 + 0.384*t47 + t13*x20;
-    const panda_real x22 = t60 + 0.0825*t57 + 0.384*t56 - 0.0825*t12*t14 + 0.384*t13*t14;
+    const panda_real x67 = t57 - t12*t14;
+    const panda_real x68 = t56 + t13*t14;
+    const panda_real x22 = t60 + 0.0825*x67 + 0.384*x68;
     const panda_real t69 = c5*x21 - s5*x22;
     const panda_real t70 = -c5*x22 - s5*x21;
     const panda_real t71 = t59 - x13 - 0.384*x19 - t12*x20;
@@ -427,11 +441,14 @@ static inline int panda_forward_dynamics(const panda_real q[7], const panda_real
     const panda_real t87 = -0.005433*t68 - 0.001158*t78 + 0.000341*t79 + t24*t28 - t25*t27;
     const panda_real t88 = c7*t78 + qd[6]*t31 - s7*t68;
     const panda_real t89 = -c7*t68 - qd[6]*t30 - s7*t78;
-    const panda_real x31 = -x26 - 0.088*t25*t25 - 0.088*t26*t26;
-    const panda_real x32 = -t70 - 0.088*t79 + 0.088*t24*t26;
+    const panda_real x69 = t25*t25 + t26*t26;
+    const panda_real x31 = -x26 - 0.088*x69;
+    const panda_real x70 = -t79 + t24*t26;
+    const panda_real x32 = -t70 + 0.088*x70;
     const panda_real t90 = c7*x31 + s7*x32;
     const panda_real t91 = c7*x32 - s7*x31;
-    const panda_real t92 = -t81 + 0.088*t68 - 0.088*t24*t25;
+    const panda_real x71 = t68 - t24*t25;
+    const panda_real t92 = -t81 + 0.088*x71;
     const panda_real x33 = -0.010517*t31 - 0.004252*t30;
     const panda_real x34 = -0.061597*t30 + 0.010517*t32;
     const panda_real t93 = t90 - 0.004252*t79 + 0.061597*t89 + t31*x33 - t32*x34;
@@ -793,7 +810,7 @@ static inline int panda_forward_dynamics(const panda_real q[7], const panda_real
 }
 
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
- * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 536 mul, 415 add, 0 div, calls: cos 6, sin 6.
+ * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 527 mul, 415 add, 0 div, calls: cos 6, sin 6.
  */
 static inline void panda_inverse_dynamics_wrench(const panda_real q[7], const panda_real qd[7], const panda_real qdd[7], const panda_real f_tip[6], panda_real tau[7])
 {
@@ -837,11 +854,14 @@ static inline void panda_inverse_dynamics_wrench(const panda_real q[7], const pa
     const panda_real t18 = c3*t4 + qd[2]*t16 + qdd[1]*s3;
     const panda_real t19 = c3*qdd[1] - qd[2]*t15 - s3*t4;
     const panda_real t20 = qdd[2] - t5;
-    const panda_real x7 = -x2 + 0.316*qdd[1] - 0.316*t2*t3;
-    const panda_real x8 = -0.316*t4 - 0.316*x1;
+    const panda_real x38 = qdd[1] - t2*t3;
+    const panda_real x7 = -x2 + 0.316*x38;
+    const panda_real x39 = t4 + x1;
+    const panda_real x8 = -0.316*x39;
     const panda_real t21 = c3*x7 + s3*x8;
     const panda_real t22 = c3*x8 - s3*x7;
-    const panda_real t23 = x5 - 0.316*qd[1]*qd[1] - 0.316*t2*t2;
+    const panda_real x40 = qd[1]*qd[1] + t2*t2;
+    const panda_real t23 = x5 - 0.316*x40;
     const panda_real x9 = -t21;
     const panda_real x10 = 0.027518*t17 + 0.066502*t15;
     const panda_real x11 = -0.027518*t16 + 0.039252*t15;
@@ -861,7 +881,8 @@ static inline void panda_inverse_dynamics_wrench(const panda_real q[7], const pa
     const panda_real t36 = c4*t18 + qd[3]*t34 + s4*t20;
     const panda_real t37 = c4*t20 - qd[3]*t33 - s4*t18;
     const panda_real t38 = qdd[3] - t19;
-    const panda_real x13 = -x9 - 0.0825*t16*t16 - 0.0825*t17*t17;
+    const panda_real x41 = t16*t16 + t17*t17;
+    const panda_real x13 = -x9 - 0.0825*x41;
     const panda_real x14 = 0.0825*t15;
     const panda_real x15 = t23 - 0.0825*t19 + t17*x14;
     const panda_real t39 = c4*x13 + s4*x15;
@@ -889,7 +910,9 @@ static inline void panda_inverse_dynamics_wrench(const panda_real q[7], const pa
     const panda_real x20 = t35*t35;
     const panda_real x21 = 0.0825*t34 + 0.384*t33;
     const panda_real x22 = t39 - 0.384*t38 + 0.0825*x20 + t34*x21;
-    const panda_real x23 = t41 + 0.0825*t37 + 0.384*t36 - 0.0825*t33*t35 + 0.384*t34*t35;
+    const panda_real x42 = t37 - t33*t35;
+    const panda_real x43 = t36 + t34*t35;
+    const panda_real x23 = t41 + 0.0825*x42 + 0.384*x43;
     const panda_real t57 = c5*x22 - s5*x23;
     const panda_real t58 = -c5*x23 - s5*x22;
     const panda_real t59 = -x18 - 0.384*x20 - 0.0825*t38 - t33*x21;
@@ -931,11 +954,14 @@ static inline void panda_inverse_dynamics_wrench(const panda_real q[7], const pa
     const panda_real t89 = c7*t72 + qd[6]*t87 + s7*t74;
     const panda_real t90 = c7*t74 - qd[6]*t86 - s7*t72;
     const panda_real t91 = qdd[6] - t73;
-    const panda_real x30 = t75 - 0.088*t70*t70 - 0.088*t71*t71;
-    const panda_real x31 = -t58 - 0.088*t73 + 0.088*t69*t71;
+    const panda_real x44 = t70*t70 + t71*t71;
+    const panda_real x30 = t75 - 0.088*x44;
+    const panda_real x45 = -t73 + t69*t71;
+    const panda_real x31 = -t58 + 0.088*x45;
     const panda_real t92 = c7*x30 + s7*x31;
     const panda_real t93 = c7*x31 - s7*x30;
-    const panda_real t94 = -t76 - 0.088*t74 - 0.088*t69*t70;
+    const panda_real x46 = t74 + t69*t70;
+    const panda_real t94 = -t76 - 0.088*x46;
     const panda_real x32 = -0.010517*t87 - 0.004252*t86;
     const panda_real x33 = -0.061597*t86 + 0.010517*t88;
     const panda_real t95 = t92 + 0.004252*t91 + 0.061597*t90 + t87*x32 - t88*x33;
@@ -1261,7 +1287,7 @@ static inline void panda_mass_matrix(const panda_real q[7], panda_real M[49])
 }
 
 /* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
- * (6.59), (6.114); 697 mul, 542 add, 0 div, calls: cos 6, sin 6.
+ * (6.59), (6.114); 689 mul, 542 add, 0 div, calls: cos 6, sin 6.
  */
 static inline void panda_dynamics_terms(const panda_real q[7], const panda_real qd[7], panda_real M[49], panda_real h[7])
 {
@@ -1286,7 +1312,8 @@ static inline void panda_dynamics_terms(const panda_real q[7], const panda_real 
     const panda_real t6 = c3*qd[1] - s3*t0;
     const panda_real t7 = qd[2] - t1;
     const panda_real x0 = 9.81*c2;
-    const panda_real t8 = x0 - 0.316*qd[1]*qd[1] - 0.316*t0*t0;
+    const panda_real x64 = qd[1]*qd[1] + t0*t0;
+    const panda_real t8 = x0 - 0.316*x64;
     const panda_real t9 = -0.004761*t6 - 0.011396*t7 + 0.037242*t5;
     const panda_real t10 = -0.004761*t5 - 0.012805*t7 + 0.036155*t6;
     const panda_real t11 = -0.011396*t5 - 0.012805*t6 + 0.01083*t7;
@@ -1333,7 +1360,8 @@ static inline void panda_dynamics_terms(const panda_real q[7], const panda_real 
     const panda_real t46 = c3*t38 + qd[2]*t6;
     const panda_real t47 = -qd[2]*t5 - s3*t38;
     const panda_real x7 = -x3 - 0.316*t0*t1;
-    const panda_real x8 = -0.316*t38 - 0.316*x2;
+    const panda_real x65 = t38 + x2;
+    const panda_real x8 = -0.316*x65;
     const panda_real t48 = c3*x7 + s3*x8;
     const panda_real t49 = c3*x8 - s3*x7;
     const panda_real x9 = -0.027518*t6 + 0.039252*t5;
@@ -1347,7 +1375,8 @@ static inline void panda_dynamics_terms(const panda_real q[7], const panda_real 
     const panda_real t55 = -0.011396*t46 - 0.012805*t47 - 0.01083*t39 + t10*t5 - t6*t9;
     const panda_real t56 = c4*t46 + qd[3]*t13 - s4*t39;
     const panda_real t57 = -c4*t39 - qd[3]*t12 - s4*t46;
-    const panda_real x12 = t48 - 0.0825*t6*t6 - 0.0825*t7*t7;
+    const panda_real x66 = t6*t6 + t7*t7;
+    const panda_real x12 = t48 - 0.0825*x66;
     const panda_real x13 = -0.0825*t47;
     const panda_real x14 = 0.0825*t5;
     const panda_real x15 = t8 + x13 + t7*x14;
@@ -1368,7 +1397,9 @@ static inline void panda_dynamics_terms(const panda_real q[7], const panda_real 
     const panda_real x19 = t14*t14;
     const panda_real x20 = 0.0825*t13 + 0.384*t12;
     const panda_real x21 = t58 + 0.0825*x19 + 0.384*t47 + t13*x20;
-    const panda_real x22 = t60 + 0.0825*t57 + 0.384*t56 - 0.0825*t12*t14 + 0.384*t13*t14;
+    const panda_real x67 = t57 - t12*t14;
+    const panda_real x68 = t56 + t13*t14;
+    const panda_real x22 = t60 + 0.0825*x67 + 0.384*x68;
     const panda_real t69 = c5*x21 - s5*x22;
     const panda_real t70 = -c5*x22 - s5*x21;
     const panda_real t71 = t59 - x13 - 0.384*x19 - t12*x20;
@@ -1398,11 +1429,14 @@ static inline void panda_dynamics_terms(const panda_real q[7], const panda_real 
     const panda_real t87 = -0.005433*t68 - 0.001158*t78 + 0.000341*t79 + t24*t28 - t25*t27;
     const panda_real t88 = c7*t78 + qd[6]*t31 - s7*t68;
     const panda_real t89 = -c7*t68 - qd[6]*t30 - s7*t78;
-    const panda_real x31 = -x26 - 0.088*t25*t25 - 0.088*t26*t26;
-    const panda_real x32 = -t70 - 0.088*t79 + 0.088*t24*t26;
+    const panda_real x69 = t25*t25 + t26*t26;
+    const panda_real x31 = -x26 - 0.088*x69;
+    const panda_real x70 = -t79 + t24*t26;
+    const panda_real x32 = -t70 + 0.088*x70;
     const panda_real t90 = c7*x31 + s7*x32;
     const panda_real t91 = c7*x32 - s7*x31;
-    const panda_real t92 = -t81 + 0.088*t68 - 0.088*t24*t25;
+    const panda_real x71 = t68 - t24*t25;
+    const panda_real t92 = -t81 + 0.088*x71;
     const panda_real x33 = -0.010517*t31 - 0.004252*t30;
     const panda_real x34 = -0.061597*t30 + 0.010517*t32;
     const panda_real t93 = t90 - 0.004252*t79 + 0.061597*t89 + t31*x33 - t32*x34;
@@ -1679,7 +1713,7 @@ static inline void panda_dynamics_terms(const panda_real q[7], const panda_real 
 }
 
 /* centrifugal and Coriolis terms V(q, qd).
- * (6.59), (6.61); 465 mul, 353 add, 0 div, calls: cos 6, sin 6.
+ * (6.59), (6.61); 457 mul, 353 add, 0 div, calls: cos 6, sin 6.
  */
 static inline void panda_velocity_terms(const panda_real q[7], const panda_real qd[7], panda_real V[7])
 {
@@ -1772,18 +1806,21 @@ static inline void panda_velocity_terms(const panda_real q[7], const panda_real 
     const panda_real x6 = -0.02872*t0 + 0.003141*t1;
     const panda_real t68 = 0.003495*t38 + t1*x6 - qd[1]*x4;
     const panda_real t69 = -0.003495*t37 + qd[1]*x5 - t0*x6;
-    const panda_real x7 = -0.316*t37 - 0.316*x3;
+    const panda_real x38 = t37 + x3;
+    const panda_real x7 = -0.316*x38;
     const panda_real x8 = 0.316*t1;
     const panda_real t70 = s3*x7 - x0*x8;
     const panda_real t71 = c3*x7 + x1*x8;
-    const panda_real t72 = -0.316*qd[1]*qd[1] - 0.316*t0*t0;
+    const panda_real x39 = qd[1]*qd[1] + t0*t0;
+    const panda_real t72 = -0.316*x39;
     const panda_real x9 = -0.027518*t6 + 0.039252*t5;
     const panda_real x10 = 0.027518*t7 + 0.066502*t5;
     const panda_real t73 = t70 - 0.066502*t44 + 0.039252*t38 + t6*x9 - t7*x10;
     const panda_real x11 = -0.066502*t6 - 0.039252*t7;
     const panda_real t74 = t71 - 0.027518*t38 + 0.066502*t43 + t7*x11 - t5*x9;
     const panda_real t75 = t72 - 0.027518*t44 + 0.039252*t43 + t5*x10 - t6*x11;
-    const panda_real x12 = t70 - 0.0825*t6*t6 - 0.0825*t7*t7;
+    const panda_real x40 = t6*t6 + t7*t7;
+    const panda_real x12 = t70 - 0.0825*x40;
     const panda_real x13 = -0.0825*t44;
     const panda_real x14 = 0.0825*t5;
     const panda_real x15 = t72 + x13 + t7*x14;
@@ -1799,7 +1836,9 @@ static inline void panda_velocity_terms(const panda_real q[7], const panda_real 
     const panda_real x19 = t13*t13;
     const panda_real x20 = 0.0825*t12 + 0.384*t11;
     const panda_real x21 = t76 + 0.0825*x19 + 0.384*t44 + t12*x20;
-    const panda_real x22 = t78 + 0.0825*t49 + 0.384*t48 - 0.0825*t11*t13 + 0.384*t12*t13;
+    const panda_real x41 = t49 - t11*t13;
+    const panda_real x42 = t48 + t12*t13;
+    const panda_real x22 = t78 + 0.0825*x41 + 0.384*x42;
     const panda_real t82 = c5*x21 - s5*x22;
     const panda_real t83 = -c5*x22 - s5*x21;
     const panda_real t84 = t77 - x13 - 0.384*x19 - t11*x20;
@@ -1819,11 +1858,14 @@ static inline void panda_velocity_terms(const panda_real q[7], const panda_real 
     const panda_real x30 = -0.010517*t24 + 0.014117*t25;
     const panda_real t91 = t89 - 0.060149*t54 + 0.010517*t58 + t25*x30 - t23*x29;
     const panda_real t92 = -t83 - 0.060149*t59 - 0.014117*t58 + t23*x28 - t24*x30;
-    const panda_real x31 = -x26 - 0.088*t24*t24 - 0.088*t25*t25;
-    const panda_real x32 = -t83 - 0.088*t59 + 0.088*t23*t25;
+    const panda_real x43 = t24*t24 + t25*t25;
+    const panda_real x31 = -x26 - 0.088*x43;
+    const panda_real x44 = -t59 + t23*t25;
+    const panda_real x32 = -t83 + 0.088*x44;
     const panda_real t93 = c7*x31 + s7*x32;
     const panda_real t94 = c7*x32 - s7*x31;
-    const panda_real t95 = -t89 + 0.088*t54 - 0.088*t23*t24;
+    const panda_real x45 = t54 - t23*t24;
+    const panda_real t95 = -t89 + 0.088*x45;
     const panda_real x33 = -0.010517*t30 - 0.004252*t29;
     const panda_real x34 = -0.061597*t29 + 0.010517*t31;
     const panda_real t96 = t93 - 0.004252*t59 + 0.061597*t64 + t30*x33 - t31*x34;
@@ -1963,7 +2005,7 @@ static inline void panda_friction_terms(const panda_real qd[7], panda_real F[7])
 }
 
 /* Coriolis coefficients B(q), n x n(n-1)/2, columns (1,2), (1,3), ..., (6,7).
- * (6.63)-(6.64); 5088 mul, 4515 add, 0 div, calls: cos 6, sin 6.
+ * (6.63)-(6.64); 5070 mul, 4515 add, 0 div, calls: cos 6, sin 6.
  */
 static inline void panda_coriolis_coefficients(const panda_real q[7], panda_real B[147])
 {
@@ -1990,7 +2032,8 @@ static inline void panda_coriolis_coefficients(const panda_real q[7], panda_real
     const panda_real t5 = x2;
     const panda_real x3 = c2*c2;
     const panda_real x4 = s2*s2;
-    const panda_real t6 = -0.003495*x3 - 0.003495*x4;
+    const panda_real x785 = x3 + x4;
+    const panda_real t6 = -0.003495*x785;
     const panda_real x5 = 0.003925*c2;
     const panda_real x6 = x5 - 0.007962*s2;
     const panda_real t7 = x6;
@@ -2266,7 +2309,8 @@ static inline void panda_coriolis_coefficients(const panda_real q[7], panda_real
     const panda_real x161 = s3*x159;
     const panda_real t123 = -x161;
     const panda_real x162 = c3*c3;
-    const panda_real t124 = -0.316 + 0.066502*x162 + 0.066502*s3*s3;
+    const panda_real x786 = x162 + s3*s3;
+    const panda_real t124 = -0.316 + 0.066502*x786;
     const panda_real x163 = 0.004761*c3;
     const panda_real x164 = x163 - 0.037242*s3;
     const panda_real t125 = -x164;
@@ -2498,7 +2542,8 @@ static inline void panda_coriolis_coefficients(const panda_real q[7], panda_real
     const panda_real x289 = -0.0825*s4;
     const panda_real x290 = x289 + s4*x287;
     const panda_real t227 = -x290;
-    const panda_real t228 = -0.027454*c4*c4 - 0.027454*s4*s4;
+    const panda_real x787 = c4*c4 + s4*s4;
+    const panda_real t228 = -0.027454*x787;
     const panda_real x291 = 0.007796*c4;
     const panda_real x292 = x291 + 0.025853*s4;
     const panda_real t229 = x292;
@@ -2682,7 +2727,8 @@ static inline void panda_coriolis_coefficients(const panda_real q[7], panda_real
     const panda_real x384 = -x383;
     const panda_real t316 = x384 + s5*x381;
     const panda_real x385 = c5*c5;
-    const panda_real t317 = -0.384 + 0.038437*x385 + 0.038437*s5*s5;
+    const panda_real x788 = x385 + s5*s5;
+    const panda_real t317 = -0.384 + 0.038437*x788;
     const panda_real x386 = 0.035549*s5;
     const panda_real x387 = 0.002117*c5;
     const panda_real t318 = x387 - x386;
@@ -2821,7 +2867,8 @@ static inline void panda_coriolis_coefficients(const panda_real q[7], panda_real
     const panda_real x451 = s6*x449;
     const panda_real t388 = -x451;
     const panda_real x452 = c6*c6;
-    const panda_real t389 = 0.010517*x452 + 0.010517*s6*s6;
+    const panda_real x789 = x452 + s6*s6;
+    const panda_real t389 = 0.010517*x789;
     const panda_real x453 = 0.000109*c6;
     const panda_real x454 = x453 + 0.001964*s6;
     const panda_real t390 = x454;
@@ -2913,7 +2960,8 @@ static inline void panda_coriolis_coefficients(const panda_real q[7], panda_real
     const panda_real t443 = -x461 + c7*x487;
     const panda_real x488 = s7*x487;
     const panda_real t444 = -x488 + 0.088*s7;
-    const panda_real t445 = -0.061597*c7*c7 - 0.061597*s7*s7;
+    const panda_real x790 = c7*c7 + s7*s7;
+    const panda_real t445 = -0.061597*x790;
     const panda_real x489 = 0.000428*c7;
     const panda_real x490 = x489 - 0.012516*s7;
     const panda_real t446 = -x490;
@@ -3037,7 +3085,9 @@ static inline void panda_coriolis_coefficients(const panda_real q[7], panda_real
     const panda_real t544 = c5*t512 - s5*t527;
     const panda_real x511 = 0.0825*t526 + 0.384*t525;
     const panda_real x512 = t529 + x502 + 0.384*t512 + t526*x511;
-    const panda_real x513 = t531 + 0.0825*t528 + 0.384*t527 - 0.384*t510*t526 + 0.0825*t510*t525;
+    const panda_real x791 = t528 + t510*t525;
+    const panda_real x792 = t527 - t510*t526;
+    const panda_real x513 = t531 + 0.0825*x791 + 0.384*x792;
     const panda_real t545 = c5*x512 - s5*x513;
     const panda_real t546 = -c5*x513 - s5*x512;
     const panda_real t547 = -x504 - x509 - 0.384*x501 - t525*x511;
@@ -3077,7 +3127,8 @@ static inline void panda_coriolis_coefficients(const panda_real q[7], panda_real
     const panda_real t573 = -c7*t542 - s7*t557;
     const panda_real t574 = c7*t559 - s7*t544;
     const panda_real t575 = -c7*t544 - s7*t559;
-    const panda_real x522 = t561 - 0.088*t542*t542 - 0.088*t558*t558;
+    const panda_real x793 = t542*t542 + t558*t558;
+    const panda_real x522 = t561 - 0.088*x793;
     const panda_real x523 = 0.088*t557;
     const panda_real x524 = -t546 - 0.088*t560 - t542*x523;
     const panda_real t576 = c7*x522 + s7*x524;
@@ -3184,7 +3235,9 @@ static inline void panda_coriolis_coefficients(const panda_real q[7], panda_real
     const panda_real t663 = -c5*t13 - s5*t647;
     const panda_real x539 = 0.0825*t646 + 0.384*t645;
     const panda_real x540 = t649 + x39 - 0.384*t13 + t646*x539;
-    const panda_real x541 = t31 + 0.0825*t648 + 0.384*t647 - 0.384*t14*t646 + 0.0825*t14*t645;
+    const panda_real x794 = t648 + t14*t645;
+    const panda_real x795 = t647 - t14*t646;
+    const panda_real x541 = t31 + 0.0825*x794 + 0.384*x795;
     const panda_real t664 = c5*x540 - s5*x541;
     const panda_real t665 = -c5*x541 - s5*x540;
     const panda_real t666 = -x42 - x537 - x70 - t645*x539;
@@ -3224,7 +3277,8 @@ static inline void panda_coriolis_coefficients(const panda_real q[7], panda_real
     const panda_real t692 = -c7*t661 - s7*t676;
     const panda_real t693 = c7*t678 - s7*t663;
     const panda_real t694 = -c7*t663 - s7*t678;
-    const panda_real x550 = t680 - 0.088*t661*t661 - 0.088*t677*t677;
+    const panda_real x796 = t661*t661 + t677*t677;
+    const panda_real x550 = t680 - 0.088*x796;
     const panda_real x551 = 0.088*t676;
     const panda_real x552 = -t665 - 0.088*t679 - t661*x551;
     const panda_real t695 = c7*x550 + s7*x552;
@@ -3350,7 +3404,8 @@ static inline void panda_coriolis_coefficients(const panda_real q[7], panda_real
     const panda_real t796 = -c7*t765 - s7*t780;
     const panda_real t797 = c7*t782 - s7*t767;
     const panda_real t798 = -c7*t767 - s7*t782;
-    const panda_real x572 = t784 - 0.088*t765*t765 - 0.088*t781*t781;
+    const panda_real x797 = t765*t765 + t781*t781;
+    const panda_real x572 = t784 - 0.088*x797;
     const panda_real x573 = 0.088*t780;
     const panda_real x574 = -t769 - 0.088*t783 - t765*x573;
     const panda_real t799 = c7*x572 + s7*x574;
@@ -3703,7 +3758,9 @@ static inline void panda_coriolis_coefficients(const panda_real q[7], panda_real
     const panda_real t1100 = -c5*s3 - s5*t1084;
     const panda_real x621 = 0.0825*t1083 + 0.384*t1082;
     const panda_real x622 = t1086 + x169 - 0.384*s3 + t1083*x621;
-    const panda_real x623 = t135 + 0.0825*t1085 + 0.384*t1084 - 0.384*c3*t1083 + 0.0825*c3*t1082;
+    const panda_real x798 = t1085 + c3*t1082;
+    const panda_real x799 = t1084 - c3*t1083;
+    const panda_real x623 = t135 + 0.0825*x798 + 0.384*x799;
     const panda_real t1101 = c5*x622 - s5*x623;
     const panda_real t1102 = -c5*x623 - s5*x622;
     const panda_real t1103 = -x170 - x198 - x619 - t1082*x621;
@@ -3743,7 +3800,8 @@ static inline void panda_coriolis_coefficients(const panda_real q[7], panda_real
     const panda_real t1129 = -c7*t1098 - s7*t1113;
     const panda_real t1130 = c7*t1115 - s7*t1100;
     const panda_real t1131 = -c7*t1100 - s7*t1115;
-    const panda_real x632 = t1117 - 0.088*t1098*t1098 - 0.088*t1114*t1114;
+    const panda_real x800 = t1098*t1098 + t1114*t1114;
+    const panda_real x632 = t1117 - 0.088*x800;
     const panda_real x633 = 0.088*t1113;
     const panda_real x634 = -t1102 - 0.088*t1116 - t1098*x633;
     const panda_real t1132 = c7*x632 + s7*x634;
@@ -3869,7 +3927,8 @@ static inline void panda_coriolis_coefficients(const panda_real q[7], panda_real
     const panda_real t1233 = -c7*t1202 - s7*t1217;
     const panda_real t1234 = c7*t1219 - s7*t1204;
     const panda_real t1235 = -c7*t1204 - s7*t1219;
-    const panda_real x654 = t1221 - 0.088*t1202*t1202 - 0.088*t1218*t1218;
+    const panda_real x801 = t1202*t1202 + t1218*t1218;
+    const panda_real x654 = t1221 - 0.088*x801;
     const panda_real x655 = 0.088*t1217;
     const panda_real x656 = -t1206 - 0.088*t1220 - t1202*x655;
     const panda_real t1236 = c7*x654 + s7*x656;
@@ -4235,7 +4294,8 @@ static inline void panda_coriolis_coefficients(const panda_real q[7], panda_real
     const panda_real t1551 = -c7*t1520 - s7*t1535;
     const panda_real t1552 = c7*t1537 - s7*t1522;
     const panda_real t1553 = -c7*t1522 - s7*t1537;
-    const panda_real x702 = t1539 - 0.088*t1520*t1520 - 0.088*t1536*t1536;
+    const panda_real x802 = t1520*t1520 + t1536*t1536;
+    const panda_real x702 = t1539 - 0.088*x802;
     const panda_real x703 = 0.088*t1535;
     const panda_real x704 = -t1524 - 0.088*t1538 - t1520*x703;
     const panda_real t1554 = c7*x702 + s7*x704;
@@ -5099,7 +5159,7 @@ static inline void panda_coriolis_coefficients(const panda_real q[7], panda_real
 }
 
 /* centrifugal coefficients C(q), n x n.
- * (6.63), (6.65); 1222 mul, 837 add, 0 div, calls: cos 6, sin 6.
+ * (6.63), (6.65); 1212 mul, 837 add, 0 div, calls: cos 6, sin 6.
  */
 static inline void panda_centrifugal_coefficients(const panda_real q[7], panda_real C[49])
 {
@@ -5124,7 +5184,8 @@ static inline void panda_centrifugal_coefficients(const panda_real q[7], panda_r
     const panda_real t5 = s2*x0;
     const panda_real x1 = c2*c2;
     const panda_real x2 = s2*s2;
-    const panda_real t6 = -0.003495*x1 - 0.003495*x2;
+    const panda_real x115 = x1 + x2;
+    const panda_real t6 = -0.003495*x115;
     const panda_real t7 = -0.007962*s2 + 0.003925*c2;
     const panda_real t8 = -0.02811*c2 + 0.003925*s2;
     const panda_real t9 = -0.010254*s2 - 0.000704*c2;
@@ -5213,7 +5274,8 @@ static inline void panda_centrifugal_coefficients(const panda_real q[7], panda_r
     const panda_real t67 = t55*t63 - t56*t62;
     const panda_real t68 = c7*t55 - s7*t42;
     const panda_real t69 = -c7*t42 - s7*t55;
-    const panda_real x28 = t57 - 0.088*t42*t42 - 0.088*t56*t56;
+    const panda_real x116 = t42*t42 + t56*t56;
+    const panda_real x28 = t57 - 0.088*x116;
     const panda_real x29 = 0.088*t55;
     const panda_real x30 = -t44 - t42*x29;
     const panda_real t70 = c7*x28 + s7*x30;
@@ -5277,7 +5339,8 @@ static inline void panda_centrifugal_coefficients(const panda_real q[7], panda_r
     const panda_real t122 = c3*x36;
     const panda_real t123 = -s3*x36;
     const panda_real x37 = c3*c3;
-    const panda_real t124 = -0.316 + 0.066502*x37 + 0.066502*s3*s3;
+    const panda_real x117 = x37 + s3*s3;
+    const panda_real t124 = -0.316 + 0.066502*x117;
     const panda_real t125 = -0.004761*c3 + 0.037242*s3;
     const panda_real t126 = -0.004761*s3 + 0.036155*c3;
     const panda_real t127 = -0.011396*s3 - 0.012805*c3;
@@ -5343,7 +5406,8 @@ static inline void panda_centrifugal_coefficients(const panda_real q[7], panda_r
     const panda_real t171 = t159*t167 - t160*t166;
     const panda_real t172 = c7*t159 - s7*t146;
     const panda_real t173 = -c7*t146 - s7*t159;
-    const panda_real x54 = t161 - 0.088*t146*t146 - 0.088*t160*t160;
+    const panda_real x118 = t146*t146 + t160*t160;
+    const panda_real x54 = t161 - 0.088*x118;
     const panda_real x55 = 0.088*t159;
     const panda_real x56 = -t148 - t146*x55;
     const panda_real t174 = c7*x54 + s7*x56;
@@ -5409,7 +5473,8 @@ static inline void panda_centrifugal_coefficients(const panda_real q[7], panda_r
     const panda_real t226 = x63 + c4*x64;
     const panda_real x65 = -0.0825*s4;
     const panda_real t227 = -x65 - s4*x64;
-    const panda_real t228 = -0.027454*c4*c4 - 0.027454*s4*s4;
+    const panda_real x119 = c4*c4 + s4*s4;
+    const panda_real t228 = -0.027454*x119;
     const panda_real t229 = 0.007796*c4 + 0.025853*s4;
     const panda_real t230 = 0.019552*c4 + 0.007796*s4;
     const panda_real t231 = -0.001332*s4 + 0.008641*c4;
@@ -5454,7 +5519,8 @@ static inline void panda_centrifugal_coefficients(const panda_real q[7], panda_r
     const panda_real t261 = t249*t257 - t250*t256;
     const panda_real t262 = c7*t249 - s7*t236;
     const panda_real t263 = -c7*t236 - s7*t249;
-    const panda_real x75 = t251 - 0.088*t236*t236 - 0.088*t250*t250;
+    const panda_real x120 = t236*t236 + t250*t250;
+    const panda_real x75 = t251 - 0.088*x120;
     const panda_real x76 = 0.088*t249;
     const panda_real x77 = -t238 - t236*x76;
     const panda_real t264 = c7*x75 + s7*x77;
@@ -5518,7 +5584,8 @@ static inline void panda_centrifugal_coefficients(const panda_real q[7], panda_r
     const panda_real x84 = 0.0825*s5;
     const panda_real t316 = -x84 + s5*x83;
     const panda_real x85 = c5*c5;
-    const panda_real t317 = -0.384 + 0.038437*x85 + 0.038437*s5*s5;
+    const panda_real x121 = x85 + s5*s5;
+    const panda_real t317 = -0.384 + 0.038437*x121;
     const panda_real t318 = -0.035549*s5 + 0.002117*c5;
     const panda_real t319 = -0.029474*c5 + 0.002117*s5;
     const panda_real t320 = -0.000229*c5 + 0.004037*s5;
@@ -5545,7 +5612,8 @@ static inline void panda_centrifugal_coefficients(const panda_real q[7], panda_r
     const panda_real t336 = t324*t332 - t325*t331;
     const panda_real t337 = c5*s7 + c7*t324;
     const panda_real t338 = c5*c7 - s7*t324;
-    const panda_real x91 = t326 - 0.088*x85 - 0.088*t325*t325;
+    const panda_real x122 = x85 + t325*t325;
+    const panda_real x91 = t326 - 0.088*x122;
     const panda_real x92 = 0.088*t324;
     const panda_real x93 = x84 + c5*x92;
     const panda_real t339 = c7*x91 + s7*x93;
@@ -5606,7 +5674,8 @@ static inline void panda_centrifugal_coefficients(const panda_real q[7], panda_r
     const panda_real t387 = c6*x100;
     const panda_real t388 = -s6*x100;
     const panda_real x101 = c6*c6;
-    const panda_real t389 = 0.010517*x101 + 0.010517*s6*s6;
+    const panda_real x123 = x101 + s6*s6;
+    const panda_real t389 = 0.010517*x123;
     const panda_real t390 = 0.000109*c6 + 0.001964*s6;
     const panda_real t391 = 0.000109*s6 + 0.004354*c6;
     const panda_real t392 = -0.001158*s6 + 0.000341*c6;
@@ -5671,7 +5740,8 @@ static inline void panda_centrifugal_coefficients(const panda_real q[7], panda_r
     const panda_real x110 = -0.010517*c7 - 0.004252*s7;
     const panda_real t443 = -x102 + c7*x110;
     const panda_real t444 = 0.088*s7 - s7*x110;
-    const panda_real t445 = -0.061597*c7*c7 - 0.061597*s7*s7;
+    const panda_real x124 = c7*c7 + s7*s7;
+    const panda_real t445 = -0.061597*x124;
     const panda_real t446 = -0.000428*c7 + 0.012516*s7;
     const panda_real t447 = -0.000428*s7 + 0.010027*c7;
     const panda_real t448 = -0.000741*c7 - 0.001196*s7;
@@ -5782,7 +5852,7 @@ static inline void panda_centrifugal_coefficients(const panda_real q[7], panda_r
 }
 
 /* Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
- * Exercise 6.17; 5438 mul, 4808 add, 0 div, calls: cos 6, sin 6.
+ * Exercise 6.17; 5420 mul, 4808 add, 0 div, calls: cos 6, sin 6.
  */
 static inline void panda_coriolis_matrix(const panda_real q[7], const panda_real qd[7], panda_real Cm[49])
 {
@@ -5809,7 +5879,8 @@ static inline void panda_coriolis_matrix(const panda_real q[7], const panda_real
     const panda_real t5 = x2;
     const panda_real x3 = c2*c2;
     const panda_real x4 = s2*s2;
-    const panda_real t6 = -0.003495*x3 - 0.003495*x4;
+    const panda_real x793 = x3 + x4;
+    const panda_real t6 = -0.003495*x793;
     const panda_real x5 = 0.003925*c2;
     const panda_real x6 = x5 - 0.007962*s2;
     const panda_real t7 = x6;
@@ -6085,7 +6156,8 @@ static inline void panda_coriolis_matrix(const panda_real q[7], const panda_real
     const panda_real x161 = s3*x159;
     const panda_real t123 = -x161;
     const panda_real x162 = c3*c3;
-    const panda_real t124 = -0.316 + 0.066502*x162 + 0.066502*s3*s3;
+    const panda_real x794 = x162 + s3*s3;
+    const panda_real t124 = -0.316 + 0.066502*x794;
     const panda_real x163 = 0.004761*c3;
     const panda_real x164 = x163 - 0.037242*s3;
     const panda_real t125 = -x164;
@@ -6317,7 +6389,8 @@ static inline void panda_coriolis_matrix(const panda_real q[7], const panda_real
     const panda_real x289 = -0.0825*s4;
     const panda_real x290 = x289 + s4*x287;
     const panda_real t227 = -x290;
-    const panda_real t228 = -0.027454*c4*c4 - 0.027454*s4*s4;
+    const panda_real x795 = c4*c4 + s4*s4;
+    const panda_real t228 = -0.027454*x795;
     const panda_real x291 = 0.007796*c4;
     const panda_real x292 = x291 + 0.025853*s4;
     const panda_real t229 = x292;
@@ -6501,7 +6574,8 @@ static inline void panda_coriolis_matrix(const panda_real q[7], const panda_real
     const panda_real x384 = -x383;
     const panda_real t316 = x384 + s5*x381;
     const panda_real x385 = c5*c5;
-    const panda_real t317 = -0.384 + 0.038437*x385 + 0.038437*s5*s5;
+    const panda_real x796 = x385 + s5*s5;
+    const panda_real t317 = -0.384 + 0.038437*x796;
     const panda_real x386 = 0.035549*s5;
     const panda_real x387 = 0.002117*c5;
     const panda_real t318 = x387 - x386;
@@ -6640,7 +6714,8 @@ static inline void panda_coriolis_matrix(const panda_real q[7], const panda_real
     const panda_real x451 = s6*x449;
     const panda_real t388 = -x451;
     const panda_real x452 = c6*c6;
-    const panda_real t389 = 0.010517*x452 + 0.010517*s6*s6;
+    const panda_real x797 = x452 + s6*s6;
+    const panda_real t389 = 0.010517*x797;
     const panda_real x453 = 0.000109*c6;
     const panda_real x454 = x453 + 0.001964*s6;
     const panda_real t390 = x454;
@@ -6732,7 +6807,8 @@ static inline void panda_coriolis_matrix(const panda_real q[7], const panda_real
     const panda_real t443 = -x461 + c7*x487;
     const panda_real x488 = s7*x487;
     const panda_real t444 = -x488 + 0.088*s7;
-    const panda_real t445 = -0.061597*c7*c7 - 0.061597*s7*s7;
+    const panda_real x798 = c7*c7 + s7*s7;
+    const panda_real t445 = -0.061597*x798;
     const panda_real x489 = 0.000428*c7;
     const panda_real x490 = x489 - 0.012516*s7;
     const panda_real t446 = -x490;
@@ -6856,7 +6932,9 @@ static inline void panda_coriolis_matrix(const panda_real q[7], const panda_real
     const panda_real t544 = c5*t512 - s5*t527;
     const panda_real x511 = 0.0825*t526 + 0.384*t525;
     const panda_real x512 = t529 + x502 + 0.384*t512 + t526*x511;
-    const panda_real x513 = t531 + 0.0825*t528 + 0.384*t527 - 0.384*t510*t526 + 0.0825*t510*t525;
+    const panda_real x799 = t528 + t510*t525;
+    const panda_real x800 = t527 - t510*t526;
+    const panda_real x513 = t531 + 0.0825*x799 + 0.384*x800;
     const panda_real t545 = c5*x512 - s5*x513;
     const panda_real t546 = -c5*x513 - s5*x512;
     const panda_real t547 = -x504 - x509 - 0.384*x501 - t525*x511;
@@ -6896,7 +6974,8 @@ static inline void panda_coriolis_matrix(const panda_real q[7], const panda_real
     const panda_real t573 = -c7*t542 - s7*t557;
     const panda_real t574 = c7*t559 - s7*t544;
     const panda_real t575 = -c7*t544 - s7*t559;
-    const panda_real x522 = t561 - 0.088*t542*t542 - 0.088*t558*t558;
+    const panda_real x801 = t542*t542 + t558*t558;
+    const panda_real x522 = t561 - 0.088*x801;
     const panda_real x523 = 0.088*t557;
     const panda_real x524 = -t546 - 0.088*t560 - t542*x523;
     const panda_real t576 = c7*x522 + s7*x524;
@@ -7003,7 +7082,9 @@ static inline void panda_coriolis_matrix(const panda_real q[7], const panda_real
     const panda_real t663 = -c5*t13 - s5*t647;
     const panda_real x539 = 0.0825*t646 + 0.384*t645;
     const panda_real x540 = t649 + x39 - 0.384*t13 + t646*x539;
-    const panda_real x541 = t31 + 0.0825*t648 + 0.384*t647 - 0.384*t14*t646 + 0.0825*t14*t645;
+    const panda_real x802 = t648 + t14*t645;
+    const panda_real x803 = t647 - t14*t646;
+    const panda_real x541 = t31 + 0.0825*x802 + 0.384*x803;
     const panda_real t664 = c5*x540 - s5*x541;
     const panda_real t665 = -c5*x541 - s5*x540;
     const panda_real t666 = -x42 - x537 - x70 - t645*x539;
@@ -7043,7 +7124,8 @@ static inline void panda_coriolis_matrix(const panda_real q[7], const panda_real
     const panda_real t692 = -c7*t661 - s7*t676;
     const panda_real t693 = c7*t678 - s7*t663;
     const panda_real t694 = -c7*t663 - s7*t678;
-    const panda_real x550 = t680 - 0.088*t661*t661 - 0.088*t677*t677;
+    const panda_real x804 = t661*t661 + t677*t677;
+    const panda_real x550 = t680 - 0.088*x804;
     const panda_real x551 = 0.088*t676;
     const panda_real x552 = -t665 - 0.088*t679 - t661*x551;
     const panda_real t695 = c7*x550 + s7*x552;
@@ -7169,7 +7251,8 @@ static inline void panda_coriolis_matrix(const panda_real q[7], const panda_real
     const panda_real t796 = -c7*t765 - s7*t780;
     const panda_real t797 = c7*t782 - s7*t767;
     const panda_real t798 = -c7*t767 - s7*t782;
-    const panda_real x572 = t784 - 0.088*t765*t765 - 0.088*t781*t781;
+    const panda_real x805 = t765*t765 + t781*t781;
+    const panda_real x572 = t784 - 0.088*x805;
     const panda_real x573 = 0.088*t780;
     const panda_real x574 = -t769 - 0.088*t783 - t765*x573;
     const panda_real t799 = c7*x572 + s7*x574;
@@ -7522,7 +7605,9 @@ static inline void panda_coriolis_matrix(const panda_real q[7], const panda_real
     const panda_real t1100 = -c5*s3 - s5*t1084;
     const panda_real x621 = 0.0825*t1083 + 0.384*t1082;
     const panda_real x622 = t1086 + x169 - 0.384*s3 + t1083*x621;
-    const panda_real x623 = t135 + 0.0825*t1085 + 0.384*t1084 - 0.384*c3*t1083 + 0.0825*c3*t1082;
+    const panda_real x806 = t1085 + c3*t1082;
+    const panda_real x807 = t1084 - c3*t1083;
+    const panda_real x623 = t135 + 0.0825*x806 + 0.384*x807;
     const panda_real t1101 = c5*x622 - s5*x623;
     const panda_real t1102 = -c5*x623 - s5*x622;
     const panda_real t1103 = -x170 - x198 - x619 - t1082*x621;
@@ -7562,7 +7647,8 @@ static inline void panda_coriolis_matrix(const panda_real q[7], const panda_real
     const panda_real t1129 = -c7*t1098 - s7*t1113;
     const panda_real t1130 = c7*t1115 - s7*t1100;
     const panda_real t1131 = -c7*t1100 - s7*t1115;
-    const panda_real x632 = t1117 - 0.088*t1098*t1098 - 0.088*t1114*t1114;
+    const panda_real x808 = t1098*t1098 + t1114*t1114;
+    const panda_real x632 = t1117 - 0.088*x808;
     const panda_real x633 = 0.088*t1113;
     const panda_real x634 = -t1102 - 0.088*t1116 - t1098*x633;
     const panda_real t1132 = c7*x632 + s7*x634;
@@ -7688,7 +7774,8 @@ static inline void panda_coriolis_matrix(const panda_real q[7], const panda_real
     const panda_real t1233 = -c7*t1202 - s7*t1217;
     const panda_real t1234 = c7*t1219 - s7*t1204;
     const panda_real t1235 = -c7*t1204 - s7*t1219;
-    const panda_real x654 = t1221 - 0.088*t1202*t1202 - 0.088*t1218*t1218;
+    const panda_real x809 = t1202*t1202 + t1218*t1218;
+    const panda_real x654 = t1221 - 0.088*x809;
     const panda_real x655 = 0.088*t1217;
     const panda_real x656 = -t1206 - 0.088*t1220 - t1202*x655;
     const panda_real t1236 = c7*x654 + s7*x656;
@@ -8054,7 +8141,8 @@ static inline void panda_coriolis_matrix(const panda_real q[7], const panda_real
     const panda_real t1551 = -c7*t1520 - s7*t1535;
     const panda_real t1552 = c7*t1537 - s7*t1522;
     const panda_real t1553 = -c7*t1522 - s7*t1537;
-    const panda_real x702 = t1539 - 0.088*t1520*t1520 - 0.088*t1536*t1536;
+    const panda_real x810 = t1520*t1520 + t1536*t1536;
+    const panda_real x702 = t1539 - 0.088*x810;
     const panda_real x703 = 0.088*t1535;
     const panda_real x704 = -t1524 - 0.088*t1538 - t1520*x703;
     const panda_real t1554 = c7*x702 + s7*x704;
@@ -8828,7 +8916,7 @@ static inline void panda_coriolis_matrix(const panda_real q[7], const panda_real
 }
 
 /* tool frame in {0}, 4 x 4 homogeneous transform.
- * (3.6), chapter 3; 96 mul, 58 add, 0 div, calls: cos 7, sin 7.
+ * (3.6), chapter 3; 79 mul, 58 add, 0 div, calls: cos 7, sin 7.
  */
 static inline void panda_forward_kinematics(const panda_real q[7], panda_real T[16])
 {
@@ -8896,18 +8984,30 @@ static inline void panda_forward_kinematics(const panda_real q[7], panda_real T[
     const panda_real x47 = c6*x46;
     const panda_real x48 = x45 + x47;
     const panda_real x49 = c6*x44;
+    const panda_real x50 = x7 - x4 - x5 - x9;
+    const panda_real x51 = x15 + x17;
+    const panda_real x52 = -x19 + s6*x16;
+    const panda_real x53 = x12 - x13;
+    const panda_real x54 = x1 + x23 - x22 - x25;
+    const panda_real x55 = x31 + x33;
+    const panda_real x56 = -x35 + s6*x32;
+    const panda_real x57 = x28 - x29;
+    const panda_real x58 = x39 - x37 - x38;
+    const panda_real x59 = x45 + x47;
+    const panda_real x60 = -x49 + s6*x46;
+    const panda_real x61 = x42 + x43;
     T[0] = c7*x18 + s7*x11;
     T[1] = c7*x11 - s7*x18;
     T[2] = -x19 + s6*x16;
-    T[3] = -0.107*x19 - 0.384*x13 - 0.0825*x4 - 0.0825*x5 - 0.0825*x9 + 0.088*x15 + 0.088*x17 + 0.0825*x7 + 0.384*x12 + 0.316*x3 + 0.107*s6*x16;
+    T[3] = 0.088*x51 + 0.0825*x50 + 0.384*x53 + 0.316*x3 + 0.107*x52;
     T[4] = c7*x34 + s7*x27;
     T[5] = c7*x27 - s7*x34;
     T[6] = -x35 + s6*x32;
-    T[7] = -0.107*x35 - 0.384*x29 - 0.0825*x22 - 0.0825*x25 + 0.088*x31 + 0.088*x33 + 0.0825*x1 + 0.0825*x23 + 0.384*x28 + 0.316*x21 + 0.107*s6*x32;
+    T[7] = 0.088*x55 + 0.0825*x54 + 0.384*x57 + 0.316*x21 + 0.107*x56;
     T[8] = c7*x48 + s7*x41;
     T[9] = c7*x41 - s7*x48;
     T[10] = -x49 + s6*x46;
-    T[11] = 0.333 - 0.107*x49 - 0.0825*x37 - 0.0825*x38 + 0.088*x45 + 0.088*x47 + 0.0825*x39 + 0.384*x42 + 0.384*x43 + 0.316*c2 + 0.107*s6*x46;
+    T[11] = 0.333 + 0.088*x59 + 0.0825*x58 + 0.384*x61 + 0.316*c2 + 0.107*x60;
     T[12] = 0.0;
     T[13] = 0.0;
     T[14] = 0.0;
@@ -8915,7 +9015,7 @@ static inline void panda_forward_kinematics(const panda_real q[7], panda_real T[
 }
 
 /* kinetic energy k = 1/2 qd^T M(q) qd.
- * (6.69)-(6.71); 292 mul, 233 add, 0 div, calls: cos 6, sin 6.
+ * (6.69)-(6.71); 286 mul, 233 add, 0 div, calls: cos 6, sin 6.
  */
 static inline void panda_kinetic_energy(const panda_real q[7], const panda_real qd[7], panda_real k[1])
 {
@@ -9097,11 +9197,12 @@ static inline void panda_kinetic_energy(const panda_real q[7], const panda_real 
     const panda_real t137 = -0.316*t136 + c3*t132 - s3*t133;
     const panda_real t138 = 0.316*t135 + c3*t133 + s3*t132;
     const panda_real t139 = c2*t134 - s2*t137;
-    k[0] = 0.5*qd[0]*(qd[0]*t82 + qd[1]*t81 + qd[2]*t85 + qd[3]*t91 + qd[4]*t104 + qd[5]*t119 + qd[6]*t139) + 0.5*qd[1]*(qd[0]*t81 + qd[1]*t78 + qd[2]*t84 + qd[3]*t90 + qd[4]*t103 + qd[5]*t118 + qd[6]*t138) + 0.5*qd[2]*(qd[0]*t85 + qd[1]*t84 + qd[2]*t65 + qd[3]*t56 + qd[4]*t99 + qd[5]*t114 + qd[6]*t134) + 0.5*qd[3]*(qd[0]*t91 + qd[1]*t90 + qd[2]*t56 + qd[3]*t48 + qd[4]*t94 + qd[5]*t109 + qd[6]*t129) + 0.5*qd[4]*(qd[0]*t104 + qd[1]*t103 + qd[2]*t99 + qd[3]*t94 + qd[4]*t32 + qd[5]*t23 + qd[6]*t124) + 0.5*qd[5]*(qd[0]*t119 + qd[1]*t118 + qd[2]*t114 + qd[3]*t109 + qd[4]*t23 + qd[5]*t15 + qd[6]*t7) + 0.5*qd[6]*(0.004909651967360946*qd[6] + qd[0]*t139 + qd[1]*t138 + qd[2]*t134 + qd[3]*t129 + qd[4]*t124 + qd[5]*t7);
+    const panda_real x26 = qd[0]*(qd[0]*t82 + qd[1]*t81 + qd[2]*t85 + qd[3]*t91 + qd[4]*t104 + qd[5]*t119 + qd[6]*t139) + qd[1]*(qd[0]*t81 + qd[1]*t78 + qd[2]*t84 + qd[3]*t90 + qd[4]*t103 + qd[5]*t118 + qd[6]*t138) + qd[2]*(qd[0]*t85 + qd[1]*t84 + qd[2]*t65 + qd[3]*t56 + qd[4]*t99 + qd[5]*t114 + qd[6]*t134) + qd[3]*(qd[0]*t91 + qd[1]*t90 + qd[2]*t56 + qd[3]*t48 + qd[4]*t94 + qd[5]*t109 + qd[6]*t129) + qd[4]*(qd[0]*t104 + qd[1]*t103 + qd[2]*t99 + qd[3]*t94 + qd[4]*t32 + qd[5]*t23 + qd[6]*t124) + qd[5]*(qd[0]*t119 + qd[1]*t118 + qd[2]*t114 + qd[3]*t109 + qd[4]*t23 + qd[5]*t15 + qd[6]*t7) + qd[6]*(0.004909651967360946*qd[6] + qd[0]*t139 + qd[1]*t138 + qd[2]*t134 + qd[3]*t129 + qd[4]*t124 + qd[5]*t7);
+    k[0] = 0.5*x26;
 }
 
 /* potential energy u = -sum m_i g^T P_Ci (reference 0).
- * (6.73)-(6.74); 39 mul, 25 add, 0 div, calls: cos 6, sin 6.
+ * (6.73)-(6.74); 31 mul, 25 add, 0 div, calls: cos 6, sin 6.
  */
 static inline void panda_potential_energy(const panda_real q[7], panda_real u[1])
 {
@@ -9133,7 +9234,15 @@ static inline void panda_potential_energy(const panda_real q[7], panda_real u[1]
     const panda_real x13 = c6*x12;
     const panda_real x14 = -x6 + s5*x10;
     const panda_real x15 = x13 + x9;
-    u[0] = 50.1485825022552 - 6.71158958634432*x2 - 4.8076874943165*x1 - 0.14375311619778*x11 - 0.14375311619778*x7 + 0.01993386669246*s2 + 0.66581089427925*x6 + 4.8076874943165*x4 + 0.27690780075318*x3 + 1.61833169193795*x13 + 1.61833169193795*x9 + 30.45357582685272*c2 + 16.87990566084543*x0 + 16.87990566084543*x5 - 0.67524884163189*c6*x8 - 0.66581089427925*s5*x10 - 0.03068018192664*c7*x14 + 0.03068018192664*s7*x15 + 0.07588510661394*c7*x15 + 0.07588510661394*s7*x14 + 0.67524884163189*s6*x12;
+    const panda_real x16 = s7*x15 - c7*x14;
+    const panda_real x17 = c7*x15 + s7*x14;
+    const panda_real x18 = x11 + x7;
+    const panda_real x19 = x6 - s5*x10;
+    const panda_real x20 = s6*x12 - c6*x8;
+    const panda_real x21 = x13 + x9;
+    const panda_real x22 = x4 - x1;
+    const panda_real x23 = x0 + x5;
+    u[0] = 50.1485825022552 - 6.71158958634432*x2 - 0.14375311619778*x18 + 0.03068018192664*x16 + 0.01993386669246*s2 + 0.66581089427925*x19 + 0.07588510661394*x17 + 4.8076874943165*x22 + 0.27690780075318*x3 + 1.61833169193795*x21 + 0.67524884163189*x20 + 30.45357582685272*c2 + 16.87990566084543*x23;
 }
 
 #ifdef __cplusplus

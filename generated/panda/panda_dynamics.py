@@ -18,33 +18,33 @@ dynamics_terms returns the pair (M, h).
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
-                                       483 mul, 375 add, 0 div, calls: cos 6, sin 6
+                                       474 mul, 375 add, 0 div, calls: cos 6, sin 6
   forward_dynamics                     (6.115)
-                                       844 mul, 647 add, 7 div, calls: cos 6, sin 6
+                                       836 mul, 647 add, 7 div, calls: cos 6, sin 6
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
-                                       536 mul, 415 add, 0 div, calls: cos 6, sin 6
+                                       527 mul, 415 add, 0 div, calls: cos 6, sin 6
   mass_matrix                          (6.59)-(6.60)
                                        229 mul, 185 add, 0 div, calls: cos 6, sin 6
   dynamics_terms                       (6.59), (6.114)
-                                       697 mul, 542 add, 0 div, calls: cos 6, sin 6
+                                       689 mul, 542 add, 0 div, calls: cos 6, sin 6
   velocity_terms                       (6.59), (6.61)
-                                       465 mul, 353 add, 0 div, calls: cos 6, sin 6
+                                       457 mul, 353 add, 0 div, calls: cos 6, sin 6
   gravity_terms                        (6.59), (6.62)
                                        51 mul, 36 add, 0 div, calls: cos 6, sin 6
   friction_terms                       (6.110)-(6.112)
                                        0 mul, 0 add, 0 div
   coriolis_coefficients                (6.63)-(6.64)
-                                       5088 mul, 4515 add, 0 div, calls: cos 6, sin 6
+                                       5070 mul, 4515 add, 0 div, calls: cos 6, sin 6
   centrifugal_coefficients             (6.63), (6.65)
-                                       1222 mul, 837 add, 0 div, calls: cos 6, sin 6
+                                       1212 mul, 837 add, 0 div, calls: cos 6, sin 6
   coriolis_matrix                      Exercise 6.17
-                                       5438 mul, 4808 add, 0 div, calls: cos 6, sin 6
+                                       5420 mul, 4808 add, 0 div, calls: cos 6, sin 6
   forward_kinematics                   (3.6), chapter 3
-                                       96 mul, 58 add, 0 div, calls: cos 7, sin 7
+                                       79 mul, 58 add, 0 div, calls: cos 7, sin 7
   kinetic_energy                       (6.69)-(6.71)
-                                       292 mul, 233 add, 0 div, calls: cos 6, sin 6
+                                       286 mul, 233 add, 0 div, calls: cos 6, sin 6
   potential_energy                     (6.73)-(6.74)
-                                       39 mul, 25 add, 0 div, calls: cos 6, sin 6
+                                       31 mul, 25 add, 0 div, calls: cos 6, sin 6
 """
 
 import math
@@ -98,7 +98,7 @@ def _quiet(function):
 def inverse_dynamics(q, qd, qdd, params=None):
     """Joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
 
-    (6.45)-(6.53), (6.114); 483 mul, 375 add, 0 div, calls: cos 6, sin 6.
+    (6.45)-(6.53), (6.114); 474 mul, 375 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 7)
     qd = _vector(qd, "qd", 7)
@@ -178,15 +178,21 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del qd3
     t20 = qdd3 - t5
     del qdd3, t5
-    x7 = -x2 + 0.316*qdd2 - 0.316*t2*t3
-    del qdd2, t3, x2
-    x8 = -0.316*t4 - 0.316*x1
+    x37 = qdd2 - t2*t3
+    del qdd2, t3
+    x7 = -x2 + 0.316*x37
+    del x2, x37
+    x38 = t4 + x1
     del t4, x1
+    x8 = -0.316*x38
+    del x38
     t21 = c3*x7 + s3*x8
     t22 = c3*x8 - s3*x7
     del x7, x8
-    t23 = x5 - 0.316*qd2*qd2 - 0.316*t2*t2
-    del qd2, t2, x5
+    x39 = qd2*qd2 + t2*t2
+    del qd2, t2
+    t23 = x5 - 0.316*x39
+    del x39, x5
     x9 = -t21
     del t21
     x10 = 0.027518*t17 + 0.066502*t15
@@ -213,8 +219,9 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del qd4, t18
     t38 = qdd4 - t19
     del qdd4
-    x13 = -x9 - 0.0825*t16*t16 - 0.0825*t17*t17
-    del x9
+    x40 = t16*t16 + t17*t17
+    x13 = -x9 - 0.0825*x40
+    del x40, x9
     x14 = 0.0825*t15
     del t15
     x15 = t23 - 0.0825*t19 + t17*x14
@@ -254,8 +261,12 @@ def inverse_dynamics(q, qd, qdd, params=None):
     x21 = 0.0825*t34 + 0.384*t33
     x22 = t39 - 0.384*t38 + 0.0825*x20 + t34*x21
     del t39
-    x23 = t41 + 0.0825*t37 + 0.384*t36 - 0.0825*t33*t35 + 0.384*t34*t35
-    del t34, t35, t36, t37, t41
+    x41 = t37 - t33*t35
+    del t37
+    x42 = t36 + t34*t35
+    del t34, t35, t36
+    x23 = t41 + 0.0825*x41 + 0.384*x42
+    del t41, x41, x42
     t57 = c5*x22 - s5*x23
     t58 = -c5*x23 - s5*x22
     del x22, x23
@@ -314,15 +325,20 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del qd7, t72
     t91 = qdd7 - t73
     del qdd7
-    x30 = t75 - 0.088*t70*t70 - 0.088*t71*t71
-    del t75
-    x31 = -t58 - 0.088*t73 + 0.088*t69*t71
-    del t58, t71, t73
+    x43 = t70*t70 + t71*t71
+    x30 = t75 - 0.088*x43
+    del t75, x43
+    x44 = -t73 + t69*t71
+    del t71, t73
+    x31 = -t58 + 0.088*x44
+    del t58, x44
     t92 = c7*x30 + s7*x31
     t93 = c7*x31 - s7*x30
     del x30, x31
-    t94 = -t76 - 0.088*t74 - 0.088*t69*t70
-    del t69, t70, t74, t76
+    x45 = t74 + t69*t70
+    del t69, t70, t74
+    t94 = -t76 - 0.088*x45
+    del t76, x45
     x32 = -0.010517*t87 - 0.004252*t86
     x33 = -0.061597*t86 + 0.010517*t88
     t95 = t92 + 0.004252*t91 + 0.061597*t90 + t87*x32 - t88*x33
@@ -434,7 +450,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
 def forward_dynamics(q, qd, tau, params=None):
     """Joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
 
-    (6.115); 844 mul, 647 add, 7 div, calls: cos 6, sin 6.
+    (6.115); 836 mul, 647 add, 7 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 7)
     qd = _vector(qd, "qd", 7)
@@ -480,7 +496,9 @@ def forward_dynamics(q, qd, tau, params=None):
     t6 = c3*qd2 - s3*t0
     t7 = qd3 - t1
     x0 = 9.81*c2
-    t8 = x0 - 0.316*qd2*qd2 - 0.316*t0*t0
+    x64 = qd2*qd2 + t0*t0
+    t8 = x0 - 0.316*x64
+    del x64
     t9 = -0.004761*t6 - 0.011396*t7 + 0.037242*t5
     t10 = -0.004761*t5 - 0.012805*t7 + 0.036155*t6
     t11 = -0.011396*t5 - 0.012805*t6 + 0.01083*t7
@@ -535,8 +553,10 @@ def forward_dynamics(q, qd, tau, params=None):
     del qd3
     x7 = -x3 - 0.316*t0*t1
     del t0, t1, x3
-    x8 = -0.316*t38 - 0.316*x2
+    x65 = t38 + x2
     del t38, x2
+    x8 = -0.316*x65
+    del x65
     t48 = c3*x7 + s3*x8
     t49 = c3*x8 - s3*x7
     del x7, x8
@@ -556,8 +576,9 @@ def forward_dynamics(q, qd, tau, params=None):
     t56 = c4*t46 + qd4*t13 - s4*t39
     t57 = -c4*t39 - qd4*t12 - s4*t46
     del qd4, t46
-    x12 = t48 - 0.0825*t6*t6 - 0.0825*t7*t7
-    del t48
+    x66 = t6*t6 + t7*t7
+    x12 = t48 - 0.0825*x66
+    del t48, x66
     x13 = -0.0825*t47
     x14 = 0.0825*t5
     del t5
@@ -588,8 +609,11 @@ def forward_dynamics(q, qd, tau, params=None):
     x20 = 0.0825*t13 + 0.384*t12
     x21 = t58 + 0.0825*x19 + 0.384*t47 + t13*x20
     del t47, t58
-    x22 = t60 + 0.0825*t57 + 0.384*t56 - 0.0825*t12*t14 + 0.384*t13*t14
-    del t13, t14, t56, t60
+    x67 = t57 - t12*t14
+    x68 = t56 + t13*t14
+    del t13, t14, t56
+    x22 = t60 + 0.0825*x67 + 0.384*x68
+    del t60, x67, x68
     t69 = c5*x21 - s5*x22
     t70 = -c5*x22 - s5*x21
     del x21, x22
@@ -633,15 +657,20 @@ def forward_dynamics(q, qd, tau, params=None):
     t88 = c7*t78 + qd7*t31 - s7*t68
     t89 = -c7*t68 - qd7*t30 - s7*t78
     del qd7, t78
-    x31 = -x26 - 0.088*t25*t25 - 0.088*t26*t26
-    del x26
-    x32 = -t70 - 0.088*t79 + 0.088*t24*t26
-    del t26, t70
+    x69 = t25*t25 + t26*t26
+    x31 = -x26 - 0.088*x69
+    del x26, x69
+    x70 = -t79 + t24*t26
+    del t26
+    x32 = -t70 + 0.088*x70
+    del t70, x70
     t90 = c7*x31 + s7*x32
     t91 = c7*x32 - s7*x31
     del x31, x32
-    t92 = -t81 + 0.088*t68 - 0.088*t24*t25
-    del t24, t25, t68, t81
+    x71 = t68 - t24*t25
+    del t24, t25, t68
+    t92 = -t81 + 0.088*x71
+    del t81, x71
     x33 = -0.010517*t31 - 0.004252*t30
     x34 = -0.061597*t30 + 0.010517*t32
     t93 = t90 - 0.004252*t79 + 0.061597*t89 + t31*x33 - t32*x34
@@ -1127,7 +1156,7 @@ def forward_dynamics(q, qd, tau, params=None):
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     """Joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
 
-    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 536 mul, 415 add, 0 div, calls: cos 6, sin 6.
+    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 527 mul, 415 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 7)
     qd = _vector(qd, "qd", 7)
@@ -1214,15 +1243,21 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del qd3
     t20 = qdd3 - t5
     del qdd3, t5
-    x7 = -x2 + 0.316*qdd2 - 0.316*t2*t3
-    del qdd2, t3, x2
-    x8 = -0.316*t4 - 0.316*x1
+    x38 = qdd2 - t2*t3
+    del qdd2, t3
+    x7 = -x2 + 0.316*x38
+    del x2, x38
+    x39 = t4 + x1
     del t4, x1
+    x8 = -0.316*x39
+    del x39
     t21 = c3*x7 + s3*x8
     t22 = c3*x8 - s3*x7
     del x7, x8
-    t23 = x5 - 0.316*qd2*qd2 - 0.316*t2*t2
-    del qd2, t2, x5
+    x40 = qd2*qd2 + t2*t2
+    del qd2, t2
+    t23 = x5 - 0.316*x40
+    del x40, x5
     x9 = -t21
     del t21
     x10 = 0.027518*t17 + 0.066502*t15
@@ -1249,8 +1284,9 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del qd4, t18
     t38 = qdd4 - t19
     del qdd4
-    x13 = -x9 - 0.0825*t16*t16 - 0.0825*t17*t17
-    del x9
+    x41 = t16*t16 + t17*t17
+    x13 = -x9 - 0.0825*x41
+    del x41, x9
     x14 = 0.0825*t15
     del t15
     x15 = t23 - 0.0825*t19 + t17*x14
@@ -1290,8 +1326,12 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     x21 = 0.0825*t34 + 0.384*t33
     x22 = t39 - 0.384*t38 + 0.0825*x20 + t34*x21
     del t39
-    x23 = t41 + 0.0825*t37 + 0.384*t36 - 0.0825*t33*t35 + 0.384*t34*t35
-    del t34, t35, t36, t37, t41
+    x42 = t37 - t33*t35
+    del t37
+    x43 = t36 + t34*t35
+    del t34, t35, t36
+    x23 = t41 + 0.0825*x42 + 0.384*x43
+    del t41, x42, x43
     t57 = c5*x22 - s5*x23
     t58 = -c5*x23 - s5*x22
     del x22, x23
@@ -1350,15 +1390,20 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del qd7, t72
     t91 = qdd7 - t73
     del qdd7
-    x30 = t75 - 0.088*t70*t70 - 0.088*t71*t71
-    del t75
-    x31 = -t58 - 0.088*t73 + 0.088*t69*t71
-    del t58, t71, t73
+    x44 = t70*t70 + t71*t71
+    x30 = t75 - 0.088*x44
+    del t75, x44
+    x45 = -t73 + t69*t71
+    del t71, t73
+    x31 = -t58 + 0.088*x45
+    del t58, x45
     t92 = c7*x30 + s7*x31
     t93 = c7*x31 - s7*x30
     del x30, x31
-    t94 = -t76 - 0.088*t74 - 0.088*t69*t70
-    del t69, t70, t74, t76
+    x46 = t74 + t69*t70
+    del t69, t70, t74
+    t94 = -t76 - 0.088*x46
+    del t76, x46
     x32 = -0.010517*t87 - 0.004252*t86
     x33 = -0.061597*t86 + 0.010517*t88
     t95 = t92 + 0.004252*t91 + 0.061597*t90 + t87*x32 - t88*x33
@@ -1843,7 +1888,7 @@ def mass_matrix(q, params=None):
 def dynamics_terms(q, qd, params=None):
     """Mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
 
-    (6.59), (6.114); 697 mul, 542 add, 0 div, calls: cos 6, sin 6.
+    (6.59), (6.114); 689 mul, 542 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 7)
     qd = _vector(qd, "qd", 7)
@@ -1888,7 +1933,9 @@ def dynamics_terms(q, qd, params=None):
     t6 = c3*qd2 - s3*t0
     t7 = qd3 - t1
     x0 = 9.81*c2
-    t8 = x0 - 0.316*qd2*qd2 - 0.316*t0*t0
+    x64 = qd2*qd2 + t0*t0
+    t8 = x0 - 0.316*x64
+    del x64
     t9 = -0.004761*t6 - 0.011396*t7 + 0.037242*t5
     t10 = -0.004761*t5 - 0.012805*t7 + 0.036155*t6
     t11 = -0.011396*t5 - 0.012805*t6 + 0.01083*t7
@@ -1943,8 +1990,10 @@ def dynamics_terms(q, qd, params=None):
     del qd3
     x7 = -x3 - 0.316*t0*t1
     del t0, t1, x3
-    x8 = -0.316*t38 - 0.316*x2
+    x65 = t38 + x2
     del t38, x2
+    x8 = -0.316*x65
+    del x65
     t48 = c3*x7 + s3*x8
     t49 = c3*x8 - s3*x7
     del x7, x8
@@ -1964,8 +2013,9 @@ def dynamics_terms(q, qd, params=None):
     t56 = c4*t46 + qd4*t13 - s4*t39
     t57 = -c4*t39 - qd4*t12 - s4*t46
     del qd4, t46
-    x12 = t48 - 0.0825*t6*t6 - 0.0825*t7*t7
-    del t48
+    x66 = t6*t6 + t7*t7
+    x12 = t48 - 0.0825*x66
+    del t48, x66
     x13 = -0.0825*t47
     x14 = 0.0825*t5
     del t5
@@ -1996,8 +2046,11 @@ def dynamics_terms(q, qd, params=None):
     x20 = 0.0825*t13 + 0.384*t12
     x21 = t58 + 0.0825*x19 + 0.384*t47 + t13*x20
     del t47, t58
-    x22 = t60 + 0.0825*t57 + 0.384*t56 - 0.0825*t12*t14 + 0.384*t13*t14
-    del t13, t14, t56, t60
+    x67 = t57 - t12*t14
+    x68 = t56 + t13*t14
+    del t13, t14, t56
+    x22 = t60 + 0.0825*x67 + 0.384*x68
+    del t60, x67, x68
     t69 = c5*x21 - s5*x22
     t70 = -c5*x22 - s5*x21
     del x21, x22
@@ -2041,15 +2094,20 @@ def dynamics_terms(q, qd, params=None):
     t88 = c7*t78 + qd7*t31 - s7*t68
     t89 = -c7*t68 - qd7*t30 - s7*t78
     del qd7, t78
-    x31 = -x26 - 0.088*t25*t25 - 0.088*t26*t26
-    del x26
-    x32 = -t70 - 0.088*t79 + 0.088*t24*t26
-    del t26, t70
+    x69 = t25*t25 + t26*t26
+    x31 = -x26 - 0.088*x69
+    del x26, x69
+    x70 = -t79 + t24*t26
+    del t26
+    x32 = -t70 + 0.088*x70
+    del t70, x70
     t90 = c7*x31 + s7*x32
     t91 = c7*x32 - s7*x31
     del x31, x32
-    t92 = -t81 + 0.088*t68 - 0.088*t24*t25
-    del t24, t25, t68, t81
+    x71 = t68 - t24*t25
+    del t24, t25, t68
+    t92 = -t81 + 0.088*x71
+    del t81, x71
     x33 = -0.010517*t31 - 0.004252*t30
     x34 = -0.061597*t30 + 0.010517*t32
     t93 = t90 - 0.004252*t79 + 0.061597*t89 + t31*x33 - t32*x34
@@ -2455,7 +2513,7 @@ def dynamics_terms(q, qd, params=None):
 def velocity_terms(q, qd, params=None):
     """Centrifugal and Coriolis terms V(q, qd).
 
-    (6.59), (6.61); 465 mul, 353 add, 0 div, calls: cos 6, sin 6.
+    (6.59), (6.61); 457 mul, 353 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 7)
     qd = _vector(qd, "qd", 7)
@@ -2589,16 +2647,20 @@ def velocity_terms(q, qd, params=None):
     del x4
     t69 = -0.003495*t37 + qd2*x5 - t0*x6
     del x5, x6
-    x7 = -0.316*t37 - 0.316*x3
+    x38 = t37 + x3
     del t37, x3
+    x7 = -0.316*x38
+    del x38
     x8 = 0.316*t1
     del t1
     t70 = s3*x7 - x0*x8
     del x0
     t71 = c3*x7 + x1*x8
     del x1, x7, x8
-    t72 = -0.316*qd2*qd2 - 0.316*t0*t0
+    x39 = qd2*qd2 + t0*t0
     del qd2, t0
+    t72 = -0.316*x39
+    del x39
     x9 = -0.027518*t6 + 0.039252*t5
     x10 = 0.027518*t7 + 0.066502*t5
     t73 = t70 - 0.066502*t44 + 0.039252*t38 + t6*x9 - t7*x10
@@ -2607,8 +2669,9 @@ def velocity_terms(q, qd, params=None):
     del x9
     t75 = t72 - 0.027518*t44 + 0.039252*t43 + t5*x10 - t6*x11
     del t43, x10, x11
-    x12 = t70 - 0.0825*t6*t6 - 0.0825*t7*t7
-    del t70
+    x40 = t6*t6 + t7*t7
+    x12 = t70 - 0.0825*x40
+    del t70, x40
     x13 = -0.0825*t44
     x14 = 0.0825*t5
     del t5
@@ -2631,8 +2694,11 @@ def velocity_terms(q, qd, params=None):
     x20 = 0.0825*t12 + 0.384*t11
     x21 = t76 + 0.0825*x19 + 0.384*t44 + t12*x20
     del t44, t76
-    x22 = t78 + 0.0825*t49 + 0.384*t48 - 0.0825*t11*t13 + 0.384*t12*t13
-    del t12, t13, t48, t78
+    x41 = t49 - t11*t13
+    x42 = t48 + t12*t13
+    del t12, t13, t48
+    x22 = t78 + 0.0825*x41 + 0.384*x42
+    del t78, x41, x42
     t82 = c5*x21 - s5*x22
     t83 = -c5*x22 - s5*x21
     del x21, x22
@@ -2660,15 +2726,20 @@ def velocity_terms(q, qd, params=None):
     del x29
     t92 = -t83 - 0.060149*t59 - 0.014117*t58 + t23*x28 - t24*x30
     del t58, x28, x30
-    x31 = -x26 - 0.088*t24*t24 - 0.088*t25*t25
-    del x26
-    x32 = -t83 - 0.088*t59 + 0.088*t23*t25
-    del t25, t83
+    x43 = t24*t24 + t25*t25
+    x31 = -x26 - 0.088*x43
+    del x26, x43
+    x44 = -t59 + t23*t25
+    del t25
+    x32 = -t83 + 0.088*x44
+    del t83, x44
     t93 = c7*x31 + s7*x32
     t94 = c7*x32 - s7*x31
     del x31, x32
-    t95 = -t89 + 0.088*t54 - 0.088*t23*t24
-    del t23, t24, t54, t89
+    x45 = t54 - t23*t24
+    del t23, t24, t54
+    t95 = -t89 + 0.088*x45
+    del t89, x45
     x33 = -0.010517*t30 - 0.004252*t29
     x34 = -0.061597*t29 + 0.010517*t31
     t96 = t93 - 0.004252*t59 + 0.061597*t64 + t30*x33 - t31*x34
@@ -2898,7 +2969,7 @@ def friction_terms(qd, params=None):
 def coriolis_coefficients(q, params=None):
     """Coriolis coefficients B(q), n x n(n-1)/2, columns (1,2), (1,3), ..., (6,7).
 
-    (6.63)-(6.64); 5088 mul, 4515 add, 0 div, calls: cos 6, sin 6.
+    (6.63)-(6.64); 5070 mul, 4515 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 7)
     shape = _batch(q)
@@ -2938,7 +3009,9 @@ def coriolis_coefficients(q, params=None):
     t5 = x2
     x3 = c2*c2
     x4 = s2*s2
-    t6 = -0.003495*x3 - 0.003495*x4
+    x785 = x3 + x4
+    t6 = -0.003495*x785
+    del x785
     x5 = 0.003925*c2
     x6 = x5 - 0.007962*s2
     t7 = x6
@@ -3299,7 +3372,9 @@ def coriolis_coefficients(q, params=None):
     del x159
     t123 = -x161
     x162 = c3*c3
-    t124 = -0.316 + 0.066502*x162 + 0.066502*s3*s3
+    x786 = x162 + s3*s3
+    t124 = -0.316 + 0.066502*x786
+    del x786
     x163 = 0.004761*c3
     x164 = x163 - 0.037242*s3
     t125 = -x164
@@ -3603,7 +3678,9 @@ def coriolis_coefficients(q, params=None):
     x290 = x289 + s4*x287
     del x287
     t227 = -x290
-    t228 = -0.027454*c4*c4 - 0.027454*s4*s4
+    x787 = c4*c4 + s4*s4
+    t228 = -0.027454*x787
+    del x787
     x291 = 0.007796*c4
     x292 = x291 + 0.025853*s4
     t229 = x292
@@ -3850,7 +3927,9 @@ def coriolis_coefficients(q, params=None):
     x384 = -x383
     t316 = x384 + s5*x381
     x385 = c5*c5
-    t317 = -0.384 + 0.038437*x385 + 0.038437*s5*s5
+    x788 = x385 + s5*s5
+    t317 = -0.384 + 0.038437*x788
+    del x788
     x386 = 0.035549*s5
     x387 = 0.002117*c5
     t318 = x387 - x386
@@ -4038,7 +4117,9 @@ def coriolis_coefficients(q, params=None):
     del x449
     t388 = -x451
     x452 = c6*c6
-    t389 = 0.010517*x452 + 0.010517*s6*s6
+    x789 = x452 + s6*s6
+    t389 = 0.010517*x789
+    del x789
     x453 = 0.000109*c6
     x454 = x453 + 0.001964*s6
     t390 = x454
@@ -4163,7 +4244,9 @@ def coriolis_coefficients(q, params=None):
     t443 = -x461 + c7*x487
     x488 = s7*x487
     t444 = -x488 + 0.088*s7
-    t445 = -0.061597*c7*c7 - 0.061597*s7*s7
+    x790 = c7*c7 + s7*s7
+    t445 = -0.061597*x790
+    del x790
     x489 = 0.000428*c7
     x490 = x489 - 0.012516*s7
     t446 = -x490
@@ -4357,8 +4440,11 @@ def coriolis_coefficients(q, params=None):
     x511 = 0.0825*t526 + 0.384*t525
     x512 = t529 + x502 + 0.384*t512 + t526*x511
     del t512, t529, x502
-    x513 = t531 + 0.0825*t528 + 0.384*t527 - 0.384*t510*t526 + 0.0825*t510*t525
-    del t510, t527, t531
+    x791 = t528 + t510*t525
+    x792 = t527 - t510*t526
+    del t510, t527
+    x513 = t531 + 0.0825*x791 + 0.384*x792
+    del t531, x791, x792
     t545 = c5*x512 - s5*x513
     t546 = -c5*x513 - s5*x512
     del x512, x513
@@ -4412,8 +4498,9 @@ def coriolis_coefficients(q, params=None):
     t574 = c7*t559 - s7*t544
     t575 = -c7*t544 - s7*t559
     del t559
-    x522 = t561 - 0.088*t542*t542 - 0.088*t558*t558
-    del t561
+    x793 = t542*t542 + t558*t558
+    x522 = t561 - 0.088*x793
+    del t561, x793
     x523 = 0.088*t557
     del t557
     x524 = -t546 - 0.088*t560 - t542*x523
@@ -4602,8 +4689,11 @@ def coriolis_coefficients(q, params=None):
     x539 = 0.0825*t646 + 0.384*t645
     x540 = t649 + x39 - 0.384*t13 + t646*x539
     del t13, t649, x39
-    x541 = t31 + 0.0825*t648 + 0.384*t647 - 0.384*t14*t646 + 0.0825*t14*t645
+    x794 = t648 + t14*t645
+    x795 = t647 - t14*t646
     del t647
+    x541 = t31 + 0.0825*x794 + 0.384*x795
+    del x794, x795
     t664 = c5*x540 - s5*x541
     t665 = -c5*x541 - s5*x540
     del x540, x541
@@ -4657,8 +4747,9 @@ def coriolis_coefficients(q, params=None):
     t693 = c7*t678 - s7*t663
     t694 = -c7*t663 - s7*t678
     del t678
-    x550 = t680 - 0.088*t661*t661 - 0.088*t677*t677
-    del t680
+    x796 = t661*t661 + t677*t677
+    x550 = t680 - 0.088*x796
+    del t680, x796
     x551 = 0.088*t676
     del t676
     x552 = -t665 - 0.088*t679 - t661*x551
@@ -4872,8 +4963,9 @@ def coriolis_coefficients(q, params=None):
     t797 = c7*t782 - s7*t767
     t798 = -c7*t767 - s7*t782
     del t782
-    x572 = t784 - 0.088*t765*t765 - 0.088*t781*t781
-    del t784
+    x797 = t765*t765 + t781*t781
+    x572 = t784 - 0.088*x797
+    del t784, x797
     x573 = 0.088*t780
     del t780
     x574 = -t769 - 0.088*t783 - t765*x573
@@ -5497,8 +5589,11 @@ def coriolis_coefficients(q, params=None):
     x621 = 0.0825*t1083 + 0.384*t1082
     x622 = t1086 + x169 - 0.384*s3 + t1083*x621
     del t1086, x169
-    x623 = t135 + 0.0825*t1085 + 0.384*t1084 - 0.384*c3*t1083 + 0.0825*c3*t1082
+    x798 = t1085 + c3*t1082
+    x799 = t1084 - c3*t1083
     del t1084
+    x623 = t135 + 0.0825*x798 + 0.384*x799
+    del x798, x799
     t1101 = c5*x622 - s5*x623
     t1102 = -c5*x623 - s5*x622
     del x622, x623
@@ -5552,8 +5647,9 @@ def coriolis_coefficients(q, params=None):
     t1130 = c7*t1115 - s7*t1100
     t1131 = -c7*t1100 - s7*t1115
     del t1115
-    x632 = t1117 - 0.088*t1098*t1098 - 0.088*t1114*t1114
-    del t1117
+    x800 = t1098*t1098 + t1114*t1114
+    x632 = t1117 - 0.088*x800
+    del t1117, x800
     x633 = 0.088*t1113
     del t1113
     x634 = -t1102 - 0.088*t1116 - t1098*x633
@@ -5766,8 +5862,9 @@ def coriolis_coefficients(q, params=None):
     t1234 = c7*t1219 - s7*t1204
     t1235 = -c7*t1204 - s7*t1219
     del t1219
-    x654 = t1221 - 0.088*t1202*t1202 - 0.088*t1218*t1218
-    del t1221
+    x801 = t1202*t1202 + t1218*t1218
+    x654 = t1221 - 0.088*x801
+    del t1221, x801
     x655 = 0.088*t1217
     del t1217
     x656 = -t1206 - 0.088*t1220 - t1202*x655
@@ -6408,8 +6505,9 @@ def coriolis_coefficients(q, params=None):
     t1552 = c7*t1537 - s7*t1522
     t1553 = -c7*t1522 - s7*t1537
     del t1537
-    x702 = t1539 - 0.088*t1520*t1520 - 0.088*t1536*t1536
-    del t1539
+    x802 = t1520*t1520 + t1536*t1536
+    x702 = t1539 - 0.088*x802
+    del t1539, x802
     x703 = 0.088*t1535
     del t1535
     x704 = -t1524 - 0.088*t1538 - t1520*x703
@@ -7823,7 +7921,7 @@ def coriolis_coefficients(q, params=None):
 def centrifugal_coefficients(q, params=None):
     """Centrifugal coefficients C(q), n x n.
 
-    (6.63), (6.65); 1222 mul, 837 add, 0 div, calls: cos 6, sin 6.
+    (6.63), (6.65); 1212 mul, 837 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 7)
     shape = _batch(q)
@@ -7861,7 +7959,9 @@ def centrifugal_coefficients(q, params=None):
     del x0
     x1 = c2*c2
     x2 = s2*s2
-    t6 = -0.003495*x1 - 0.003495*x2
+    x115 = x1 + x2
+    t6 = -0.003495*x115
+    del x115
     t7 = -0.007962*s2 + 0.003925*c2
     t8 = -0.02811*c2 + 0.003925*s2
     t9 = -0.010254*s2 - 0.000704*c2
@@ -7983,8 +8083,9 @@ def centrifugal_coefficients(q, params=None):
     del t62, t63
     t68 = c7*t55 - s7*t42
     t69 = -c7*t42 - s7*t55
-    x28 = t57 - 0.088*t42*t42 - 0.088*t56*t56
-    del t57
+    x116 = t42*t42 + t56*t56
+    x28 = t57 - 0.088*x116
+    del t57, x116
     x29 = 0.088*t55
     del t55
     x30 = -t44 - t42*x29
@@ -8096,7 +8197,9 @@ def centrifugal_coefficients(q, params=None):
     t123 = -s3*x36
     del x36
     x37 = c3*c3
-    t124 = -0.316 + 0.066502*x37 + 0.066502*s3*s3
+    x117 = x37 + s3*s3
+    t124 = -0.316 + 0.066502*x117
+    del x117
     t125 = -0.004761*c3 + 0.037242*s3
     t126 = -0.004761*s3 + 0.036155*c3
     t127 = -0.011396*s3 - 0.012805*c3
@@ -8183,8 +8286,9 @@ def centrifugal_coefficients(q, params=None):
     del t166, t167
     t172 = c7*t159 - s7*t146
     t173 = -c7*t146 - s7*t159
-    x54 = t161 - 0.088*t146*t146 - 0.088*t160*t160
-    del t161
+    x118 = t146*t146 + t160*t160
+    x54 = t161 - 0.088*x118
+    del t161, x118
     x55 = 0.088*t159
     del t159
     x56 = -t148 - t146*x55
@@ -8297,7 +8401,9 @@ def centrifugal_coefficients(q, params=None):
     x65 = -0.0825*s4
     t227 = -x65 - s4*x64
     del x64
-    t228 = -0.027454*c4*c4 - 0.027454*s4*s4
+    x119 = c4*c4 + s4*s4
+    t228 = -0.027454*x119
+    del x119
     t229 = 0.007796*c4 + 0.025853*s4
     t230 = 0.019552*c4 + 0.007796*s4
     t231 = -0.001332*s4 + 0.008641*c4
@@ -8358,8 +8464,9 @@ def centrifugal_coefficients(q, params=None):
     del t256, t257
     t262 = c7*t249 - s7*t236
     t263 = -c7*t236 - s7*t249
-    x75 = t251 - 0.088*t236*t236 - 0.088*t250*t250
-    del t251
+    x120 = t236*t236 + t250*t250
+    x75 = t251 - 0.088*x120
+    del t251, x120
     x76 = 0.088*t249
     del t249
     x77 = -t238 - t236*x76
@@ -8469,7 +8576,9 @@ def centrifugal_coefficients(q, params=None):
     t316 = -x84 + s5*x83
     del x83
     x85 = c5*c5
-    t317 = -0.384 + 0.038437*x85 + 0.038437*s5*s5
+    x121 = x85 + s5*s5
+    t317 = -0.384 + 0.038437*x121
+    del x121
     t318 = -0.035549*s5 + 0.002117*c5
     t319 = -0.029474*c5 + 0.002117*s5
     t320 = -0.000229*c5 + 0.004037*s5
@@ -8503,8 +8612,10 @@ def centrifugal_coefficients(q, params=None):
     del t331, t332
     t337 = c5*s7 + c7*t324
     t338 = c5*c7 - s7*t324
-    x91 = t326 - 0.088*x85 - 0.088*t325*t325
-    del t326, x85
+    x122 = x85 + t325*t325
+    del x85
+    x91 = t326 - 0.088*x122
+    del t326, x122
     x92 = 0.088*t324
     del t324
     x93 = x84 + c5*x92
@@ -8606,7 +8717,9 @@ def centrifugal_coefficients(q, params=None):
     t388 = -s6*x100
     del x100
     x101 = c6*c6
-    t389 = 0.010517*x101 + 0.010517*s6*s6
+    x123 = x101 + s6*s6
+    t389 = 0.010517*x123
+    del x123
     t390 = 0.000109*c6 + 0.001964*s6
     t391 = 0.000109*s6 + 0.004354*c6
     t392 = -0.001158*s6 + 0.000341*c6
@@ -8706,7 +8819,9 @@ def centrifugal_coefficients(q, params=None):
     del x102
     t444 = 0.088*s7 - s7*x110
     del x110
-    t445 = -0.061597*c7*c7 - 0.061597*s7*s7
+    x124 = c7*c7 + s7*s7
+    t445 = -0.061597*x124
+    del x124
     t446 = -0.000428*c7 + 0.012516*s7
     t447 = -0.000428*s7 + 0.010027*c7
     t448 = -0.000741*c7 - 0.001196*s7
@@ -8855,7 +8970,7 @@ def centrifugal_coefficients(q, params=None):
 def coriolis_matrix(q, qd, params=None):
     """Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
 
-    Exercise 6.17; 5438 mul, 4808 add, 0 div, calls: cos 6, sin 6.
+    Exercise 6.17; 5420 mul, 4808 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 7)
     qd = _vector(qd, "qd", 7)
@@ -8903,7 +9018,9 @@ def coriolis_matrix(q, qd, params=None):
     t5 = x2
     x3 = c2*c2
     x4 = s2*s2
-    t6 = -0.003495*x3 - 0.003495*x4
+    x793 = x3 + x4
+    t6 = -0.003495*x793
+    del x793
     x5 = 0.003925*c2
     x6 = x5 - 0.007962*s2
     t7 = x6
@@ -9264,7 +9381,9 @@ def coriolis_matrix(q, qd, params=None):
     del x159
     t123 = -x161
     x162 = c3*c3
-    t124 = -0.316 + 0.066502*x162 + 0.066502*s3*s3
+    x794 = x162 + s3*s3
+    t124 = -0.316 + 0.066502*x794
+    del x794
     x163 = 0.004761*c3
     x164 = x163 - 0.037242*s3
     t125 = -x164
@@ -9568,7 +9687,9 @@ def coriolis_matrix(q, qd, params=None):
     x290 = x289 + s4*x287
     del x287
     t227 = -x290
-    t228 = -0.027454*c4*c4 - 0.027454*s4*s4
+    x795 = c4*c4 + s4*s4
+    t228 = -0.027454*x795
+    del x795
     x291 = 0.007796*c4
     x292 = x291 + 0.025853*s4
     t229 = x292
@@ -9815,7 +9936,9 @@ def coriolis_matrix(q, qd, params=None):
     x384 = -x383
     t316 = x384 + s5*x381
     x385 = c5*c5
-    t317 = -0.384 + 0.038437*x385 + 0.038437*s5*s5
+    x796 = x385 + s5*s5
+    t317 = -0.384 + 0.038437*x796
+    del x796
     x386 = 0.035549*s5
     x387 = 0.002117*c5
     t318 = x387 - x386
@@ -10003,7 +10126,9 @@ def coriolis_matrix(q, qd, params=None):
     del x449
     t388 = -x451
     x452 = c6*c6
-    t389 = 0.010517*x452 + 0.010517*s6*s6
+    x797 = x452 + s6*s6
+    t389 = 0.010517*x797
+    del x797
     x453 = 0.000109*c6
     x454 = x453 + 0.001964*s6
     t390 = x454
@@ -10128,7 +10253,9 @@ def coriolis_matrix(q, qd, params=None):
     t443 = -x461 + c7*x487
     x488 = s7*x487
     t444 = -x488 + 0.088*s7
-    t445 = -0.061597*c7*c7 - 0.061597*s7*s7
+    x798 = c7*c7 + s7*s7
+    t445 = -0.061597*x798
+    del x798
     x489 = 0.000428*c7
     x490 = x489 - 0.012516*s7
     t446 = -x490
@@ -10322,8 +10449,11 @@ def coriolis_matrix(q, qd, params=None):
     x511 = 0.0825*t526 + 0.384*t525
     x512 = t529 + x502 + 0.384*t512 + t526*x511
     del t512, t529, x502
-    x513 = t531 + 0.0825*t528 + 0.384*t527 - 0.384*t510*t526 + 0.0825*t510*t525
-    del t510, t527, t531
+    x799 = t528 + t510*t525
+    x800 = t527 - t510*t526
+    del t510, t527
+    x513 = t531 + 0.0825*x799 + 0.384*x800
+    del t531, x799, x800
     t545 = c5*x512 - s5*x513
     t546 = -c5*x513 - s5*x512
     del x512, x513
@@ -10377,8 +10507,9 @@ def coriolis_matrix(q, qd, params=None):
     t574 = c7*t559 - s7*t544
     t575 = -c7*t544 - s7*t559
     del t559
-    x522 = t561 - 0.088*t542*t542 - 0.088*t558*t558
-    del t561
+    x801 = t542*t542 + t558*t558
+    x522 = t561 - 0.088*x801
+    del t561, x801
     x523 = 0.088*t557
     del t557
     x524 = -t546 - 0.088*t560 - t542*x523
@@ -10567,8 +10698,11 @@ def coriolis_matrix(q, qd, params=None):
     x539 = 0.0825*t646 + 0.384*t645
     x540 = t649 + x39 - 0.384*t13 + t646*x539
     del t13, t649, x39
-    x541 = t31 + 0.0825*t648 + 0.384*t647 - 0.384*t14*t646 + 0.0825*t14*t645
+    x802 = t648 + t14*t645
+    x803 = t647 - t14*t646
     del t647
+    x541 = t31 + 0.0825*x802 + 0.384*x803
+    del x802, x803
     t664 = c5*x540 - s5*x541
     t665 = -c5*x541 - s5*x540
     del x540, x541
@@ -10622,8 +10756,9 @@ def coriolis_matrix(q, qd, params=None):
     t693 = c7*t678 - s7*t663
     t694 = -c7*t663 - s7*t678
     del t678
-    x550 = t680 - 0.088*t661*t661 - 0.088*t677*t677
-    del t680
+    x804 = t661*t661 + t677*t677
+    x550 = t680 - 0.088*x804
+    del t680, x804
     x551 = 0.088*t676
     del t676
     x552 = -t665 - 0.088*t679 - t661*x551
@@ -10837,8 +10972,9 @@ def coriolis_matrix(q, qd, params=None):
     t797 = c7*t782 - s7*t767
     t798 = -c7*t767 - s7*t782
     del t782
-    x572 = t784 - 0.088*t765*t765 - 0.088*t781*t781
-    del t784
+    x805 = t765*t765 + t781*t781
+    x572 = t784 - 0.088*x805
+    del t784, x805
     x573 = 0.088*t780
     del t780
     x574 = -t769 - 0.088*t783 - t765*x573
@@ -11462,8 +11598,11 @@ def coriolis_matrix(q, qd, params=None):
     x621 = 0.0825*t1083 + 0.384*t1082
     x622 = t1086 + x169 - 0.384*s3 + t1083*x621
     del t1086, x169
-    x623 = t135 + 0.0825*t1085 + 0.384*t1084 - 0.384*c3*t1083 + 0.0825*c3*t1082
+    x806 = t1085 + c3*t1082
+    x807 = t1084 - c3*t1083
     del t1084
+    x623 = t135 + 0.0825*x806 + 0.384*x807
+    del x806, x807
     t1101 = c5*x622 - s5*x623
     t1102 = -c5*x623 - s5*x622
     del x622, x623
@@ -11517,8 +11656,9 @@ def coriolis_matrix(q, qd, params=None):
     t1130 = c7*t1115 - s7*t1100
     t1131 = -c7*t1100 - s7*t1115
     del t1115
-    x632 = t1117 - 0.088*t1098*t1098 - 0.088*t1114*t1114
-    del t1117
+    x808 = t1098*t1098 + t1114*t1114
+    x632 = t1117 - 0.088*x808
+    del t1117, x808
     x633 = 0.088*t1113
     del t1113
     x634 = -t1102 - 0.088*t1116 - t1098*x633
@@ -11731,8 +11871,9 @@ def coriolis_matrix(q, qd, params=None):
     t1234 = c7*t1219 - s7*t1204
     t1235 = -c7*t1204 - s7*t1219
     del t1219
-    x654 = t1221 - 0.088*t1202*t1202 - 0.088*t1218*t1218
-    del t1221
+    x809 = t1202*t1202 + t1218*t1218
+    x654 = t1221 - 0.088*x809
+    del t1221, x809
     x655 = 0.088*t1217
     del t1217
     x656 = -t1206 - 0.088*t1220 - t1202*x655
@@ -12373,8 +12514,9 @@ def coriolis_matrix(q, qd, params=None):
     t1552 = c7*t1537 - s7*t1522
     t1553 = -c7*t1522 - s7*t1537
     del t1537
-    x702 = t1539 - 0.088*t1520*t1520 - 0.088*t1536*t1536
-    del t1539
+    x810 = t1520*t1520 + t1536*t1536
+    x702 = t1539 - 0.088*x810
+    del t1539, x810
     x703 = 0.088*t1535
     del t1535
     x704 = -t1524 - 0.088*t1538 - t1520*x703
@@ -13699,7 +13841,7 @@ def coriolis_matrix(q, qd, params=None):
 def forward_kinematics(q, params=None):
     """Tool frame in {0}, 4 x 4 homogeneous transform.
 
-    (3.6), chapter 3; 96 mul, 58 add, 0 div, calls: cos 7, sin 7.
+    (3.6), chapter 3; 79 mul, 58 add, 0 div, calls: cos 7, sin 7.
     """
     q = _vector(q, "q", 7)
     shape = _batch(q)
@@ -13797,19 +13939,40 @@ def forward_kinematics(q, params=None):
     x48 = x45 + x47
     x49 = c6*x44
     del c6, x44
+    x50 = x7 - x4 - x5 - x9
+    del x4, x5, x7, x9
+    x51 = x15 + x17
+    del x15, x17
+    x52 = -x19 + s6*x16
+    x53 = x12 - x13
+    del x12, x13
+    x54 = x1 + x23 - x22 - x25
+    del x1, x22, x23, x25
+    x55 = x31 + x33
+    del x31, x33
+    x56 = -x35 + s6*x32
+    x57 = x28 - x29
+    del x28, x29
+    x58 = x39 - x37 - x38
+    del x37, x38, x39
+    x59 = x45 + x47
+    del x45, x47
+    x60 = -x49 + s6*x46
+    x61 = x42 + x43
+    del x42, x43
     T = np.empty(shape + (4, 4))
     T[..., 0, 0] = c7*x18 + s7*x11
     T[..., 0, 1] = c7*x11 - s7*x18
     T[..., 0, 2] = -x19 + s6*x16
-    T[..., 0, 3] = -0.107*x19 - 0.384*x13 - 0.0825*x4 - 0.0825*x5 - 0.0825*x9 + 0.088*x15 + 0.088*x17 + 0.0825*x7 + 0.384*x12 + 0.316*x3 + 0.107*s6*x16
+    T[..., 0, 3] = 0.088*x51 + 0.0825*x50 + 0.384*x53 + 0.316*x3 + 0.107*x52
     T[..., 1, 0] = c7*x34 + s7*x27
     T[..., 1, 1] = c7*x27 - s7*x34
     T[..., 1, 2] = -x35 + s6*x32
-    T[..., 1, 3] = -0.107*x35 - 0.384*x29 - 0.0825*x22 - 0.0825*x25 + 0.088*x31 + 0.088*x33 + 0.0825*x1 + 0.0825*x23 + 0.384*x28 + 0.316*x21 + 0.107*s6*x32
+    T[..., 1, 3] = 0.088*x55 + 0.0825*x54 + 0.384*x57 + 0.316*x21 + 0.107*x56
     T[..., 2, 0] = c7*x48 + s7*x41
     T[..., 2, 1] = c7*x41 - s7*x48
     T[..., 2, 2] = -x49 + s6*x46
-    T[..., 2, 3] = 0.333 - 0.107*x49 - 0.0825*x37 - 0.0825*x38 + 0.088*x45 + 0.088*x47 + 0.0825*x39 + 0.384*x42 + 0.384*x43 + 0.316*c2 + 0.107*s6*x46
+    T[..., 2, 3] = 0.333 + 0.088*x59 + 0.0825*x58 + 0.384*x61 + 0.316*c2 + 0.107*x60
     T[..., 3, 0] = 0.0
     T[..., 3, 1] = 0.0
     T[..., 3, 2] = 0.0
@@ -13820,7 +13983,7 @@ def forward_kinematics(q, params=None):
 def kinetic_energy(q, qd, params=None):
     """Kinetic energy k = 1/2 qd^T M(q) qd.
 
-    (6.69)-(6.71); 292 mul, 233 add, 0 div, calls: cos 6, sin 6.
+    (6.69)-(6.71); 286 mul, 233 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 7)
     qd = _vector(qd, "qd", 7)
@@ -14104,15 +14267,17 @@ def kinetic_energy(q, qd, params=None):
     del c3, s3, t132, t133, t135
     t139 = c2*t134 - s2*t137
     del c2, s2, t137
+    x26 = qd1*(qd1*t82 + qd2*t81 + qd3*t85 + qd4*t91 + qd5*t104 + qd6*t119 + qd7*t139) + qd2*(qd1*t81 + qd2*t78 + qd3*t84 + qd4*t90 + qd5*t103 + qd6*t118 + qd7*t138) + qd3*(qd1*t85 + qd2*t84 + qd3*t65 + qd4*t56 + qd5*t99 + qd6*t114 + qd7*t134) + qd4*(qd1*t91 + qd2*t90 + qd3*t56 + qd4*t48 + qd5*t94 + qd6*t109 + qd7*t129) + qd5*(qd1*t104 + qd2*t103 + qd3*t99 + qd4*t94 + qd5*t32 + qd6*t23 + qd7*t124) + qd6*(qd1*t119 + qd2*t118 + qd3*t114 + qd4*t109 + qd5*t23 + qd6*t15 + qd7*t7) + qd7*(0.004909651967360946*qd7 + qd1*t139 + qd2*t138 + qd3*t134 + qd4*t129 + qd5*t124 + qd6*t7)
+    del qd1, qd2, qd3, qd4, qd5, qd6, qd7, t103, t104, t109, t114, t118, t119, t124, t129, t134, t138, t139, t15, t23, t32, t48, t56, t65, t7, t78, t81, t82, t84, t85, t90, t91, t94, t99
     k = np.empty(shape + (1,))
-    k[..., 0] = 0.5*qd1*(qd1*t82 + qd2*t81 + qd3*t85 + qd4*t91 + qd5*t104 + qd6*t119 + qd7*t139) + 0.5*qd2*(qd1*t81 + qd2*t78 + qd3*t84 + qd4*t90 + qd5*t103 + qd6*t118 + qd7*t138) + 0.5*qd3*(qd1*t85 + qd2*t84 + qd3*t65 + qd4*t56 + qd5*t99 + qd6*t114 + qd7*t134) + 0.5*qd4*(qd1*t91 + qd2*t90 + qd3*t56 + qd4*t48 + qd5*t94 + qd6*t109 + qd7*t129) + 0.5*qd5*(qd1*t104 + qd2*t103 + qd3*t99 + qd4*t94 + qd5*t32 + qd6*t23 + qd7*t124) + 0.5*qd6*(qd1*t119 + qd2*t118 + qd3*t114 + qd4*t109 + qd5*t23 + qd6*t15 + qd7*t7) + 0.5*qd7*(0.004909651967360946*qd7 + qd1*t139 + qd2*t138 + qd3*t134 + qd4*t129 + qd5*t124 + qd6*t7)
+    k[..., 0] = 0.5*x26
     return k[..., 0]
 
 
 def potential_energy(q, params=None):
     """Potential energy u = -sum m_i g^T P_Ci (reference 0).
 
-    (6.73)-(6.74); 39 mul, 25 add, 0 div, calls: cos 6, sin 6.
+    (6.73)-(6.74); 31 mul, 25 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 7)
     shape = _batch(q)
@@ -14161,6 +14326,21 @@ def potential_energy(q, params=None):
     x13 = c6*x12
     x14 = -x6 + s5*x10
     x15 = x13 + x9
+    x16 = s7*x15 - c7*x14
+    x17 = c7*x15 + s7*x14
+    del c7, s7, x14, x15
+    x18 = x11 + x7
+    del x11, x7
+    x19 = x6 - s5*x10
+    del s5, x10, x6
+    x20 = s6*x12 - c6*x8
+    del c6, s6, x12, x8
+    x21 = x13 + x9
+    del x13, x9
+    x22 = x4 - x1
+    del x1, x4
+    x23 = x0 + x5
+    del x0, x5
     u = np.empty(shape + (1,))
-    u[..., 0] = 50.1485825022552 - 6.71158958634432*x2 - 4.8076874943165*x1 - 0.14375311619778*x11 - 0.14375311619778*x7 + 0.01993386669246*s2 + 0.66581089427925*x6 + 4.8076874943165*x4 + 0.27690780075318*x3 + 1.61833169193795*x13 + 1.61833169193795*x9 + 30.45357582685272*c2 + 16.87990566084543*x0 + 16.87990566084543*x5 - 0.67524884163189*c6*x8 - 0.66581089427925*s5*x10 - 0.03068018192664*c7*x14 + 0.03068018192664*s7*x15 + 0.07588510661394*c7*x15 + 0.07588510661394*s7*x14 + 0.67524884163189*s6*x12
+    u[..., 0] = 50.1485825022552 - 6.71158958634432*x2 - 0.14375311619778*x18 + 0.03068018192664*x16 + 0.01993386669246*s2 + 0.66581089427925*x19 + 0.07588510661394*x17 + 4.8076874943165*x22 + 0.27690780075318*x3 + 1.61833169193795*x21 + 0.67524884163189*x20 + 30.45357582685272*c2 + 16.87990566084543*x23
     return u[..., 0]

@@ -41,7 +41,7 @@
  *   planar_2r_forward_kinematics         (3.6), chapter 3
  *                                        4 mul, 4 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_kinetic_energy             (6.69)-(6.71)
- *                                        17 mul, 7 add, 0 div, calls: cos 1
+ *                                        16 mul, 7 add, 0 div, calls: cos 1
  *   planar_2r_potential_energy           (6.73)-(6.74)
  *                                        7 mul, 3 add, 0 div, calls: sin 2
  *   planar_2r_jacobian                   (6.95), (5.66)
@@ -364,7 +364,7 @@ static inline void planar_2r_forward_kinematics(const planar_2r_real q[2], const
 }
 
 /* kinetic energy k = 1/2 qd^T M(q) qd.
- * (6.69)-(6.71); 17 mul, 7 add, 0 div, calls: cos 1.
+ * (6.69)-(6.71); 16 mul, 7 add, 0 div, calls: cos 1.
  */
 static inline void planar_2r_kinetic_energy(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_params *p, planar_2r_real k[1])
 {
@@ -376,7 +376,8 @@ static inline void planar_2r_kinetic_energy(const planar_2r_real q[2], const pla
     const planar_2r_real x1 = p->l1*t2;
     const planar_2r_real t3 = t1 + 2.0*x1 + p->m1*x0 + p->m2*x0;
     const planar_2r_real t4 = t1 + x1;
-    k[0] = 0.5*qd[0]*(qd[0]*t3 + qd[1]*t4) + 0.5*qd[1]*(qd[0]*t4 + qd[1]*t1);
+    const planar_2r_real x2 = qd[0]*(qd[0]*t3 + qd[1]*t4) + qd[1]*(qd[0]*t4 + qd[1]*t1);
+    k[0] = 0.5*x2;
 }
 
 /* potential energy u = -sum m_i g^T P_Ci (reference 0).

@@ -42,7 +42,7 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   forward_kinematics                   (3.6), chapter 3
                                        4 mul, 4 add, 0 div, calls: cos 2, sin 2
   kinetic_energy                       (6.69)-(6.71)
-                                       17 mul, 7 add, 0 div, calls: cos 1
+                                       16 mul, 7 add, 0 div, calls: cos 1
   potential_energy                     (6.73)-(6.74)
                                        7 mul, 3 add, 0 div, calls: sin 2
   jacobian                             (6.95), (5.66)
@@ -549,7 +549,7 @@ def forward_kinematics(q, params=None):
 def kinetic_energy(q, qd, params=None):
     """Kinetic energy k = 1/2 qd^T M(q) qd.
 
-    (6.69)-(6.71); 17 mul, 7 add, 0 div, calls: cos 1.
+    (6.69)-(6.71); 16 mul, 7 add, 0 div, calls: cos 1.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -576,8 +576,10 @@ def kinetic_energy(q, qd, params=None):
     del p_m1, p_m2, x0
     t4 = t1 + x1
     del x1
+    x2 = qd1*(qd1*t3 + qd2*t4) + qd2*(qd1*t4 + qd2*t1)
+    del qd1, qd2, t1, t3, t4
     k = np.empty(shape + (1,))
-    k[..., 0] = 0.5*qd1*(qd1*t3 + qd2*t4) + 0.5*qd2*(qd1*t4 + qd2*t1)
+    k[..., 0] = 0.5*x2
     return k[..., 0]
 
 

@@ -17,11 +17,11 @@
  * Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
  * (after common-subexpression elimination: mul, add (subtraction included), div, calls):
  *   planar_2r_steel_inverse_dynamics     (6.45)-(6.53), (6.114)
- *                                        20 mul, 11 add, 0 div, calls: cos 3, sin 1
+ *                                        19 mul, 11 add, 0 div, calls: cos 3, sin 1
  *   planar_2r_steel_forward_dynamics     (6.115)
  *                                        21 mul, 12 add, 2 div, calls: cos 3, sin 1
  *   planar_2r_steel_inverse_dynamics_wrench (6.45)-(6.53) with f_{n+1}, n_{n+1}
- *                                        23 mul, 15 add, 0 div, calls: cos 3, sin 1
+ *                                        22 mul, 15 add, 0 div, calls: cos 3, sin 1
  *   planar_2r_steel_mass_matrix          (6.59)-(6.60)
  *                                        2 mul, 2 add, 0 div, calls: cos 1
  *   planar_2r_steel_dynamics_terms       (6.59), (6.114)
@@ -47,15 +47,15 @@
  *   planar_2r_steel_jacobian             (6.95), (5.66)
  *                                        2 mul, 4 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_steel_cartesian_mass_matrix (6.99)
- *                                        20 mul, 10 add, 2 div, calls: cos 3, sin 5
+ *                                        18 mul, 10 add, 2 div, calls: cos 3, sin 5
  *   planar_2r_steel_cartesian_velocity_terms (6.99)
- *                                        36 mul, 21 add, 1 div, calls: cos 4, sin 5
+ *                                        35 mul, 21 add, 1 div, calls: cos 4, sin 5
  *   planar_2r_steel_cartesian_gravity_terms (6.99)
- *                                        11 mul, 7 add, 1 div, calls: cos 4, sin 4
+ *                                        10 mul, 7 add, 1 div, calls: cos 4, sin 4
  *   planar_2r_steel_cartesian_coriolis_coefficients (6.105)-(6.106)
- *                                        7 mul, 4 add, 1 div, calls: cos 3, sin 3
+ *                                        6 mul, 4 add, 1 div, calls: cos 3, sin 3
  *   planar_2r_steel_cartesian_centrifugal_coefficients (6.105), (6.107)
- *                                        10 mul, 6 add, 1 div, calls: cos 3, sin 3
+ *                                        9 mul, 6 add, 1 div, calls: cos 3, sin 3
  */
 #ifndef PLANAR_2R_STEEL_DYNAMICS_H
 #define PLANAR_2R_STEEL_DYNAMICS_H
@@ -116,7 +116,7 @@ static inline planar_2r_steel_params planar_2r_steel_params_default(void)
 }
 
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
- * (6.45)-(6.53), (6.114); 20 mul, 11 add, 0 div, calls: cos 3, sin 1.
+ * (6.45)-(6.53), (6.114); 19 mul, 11 add, 0 div, calls: cos 3, sin 1.
  */
 static inline void planar_2r_steel_inverse_dynamics(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_real qdd[2], const planar_2r_steel_params *p, planar_2r_steel_real tau[2])
 {
@@ -127,7 +127,8 @@ static inline void planar_2r_steel_inverse_dynamics(const planar_2r_steel_real q
     const planar_2r_steel_real x0 = 2.439375*s2;
     const planar_2r_steel_real x1 = c2*qdd[0];
     const planar_2r_steel_real x2 = 0.8151578125*qdd[1] + 2.439375*c12*p->g;
-    tau[0] = x2 + 4.87875*x1 + 17.0817234375*qdd[0] - x0*qd[1]*qd[1] + 19.515*c1*p->g + 2.439375*c2*qdd[1] - 4.87875*qd[0]*qd[1]*s2;
+    const planar_2r_steel_real x3 = x1 - qd[0]*qd[1]*s2;
+    tau[0] = x2 + 4.87875*x3 + 17.0817234375*qdd[0] - x0*qd[1]*qd[1] + 19.515*c1*p->g + 2.439375*c2*qdd[1];
     tau[1] = x2 + 2.439375*x1 + 0.8151578125*qdd[0] + x0*qd[0]*qd[0];
 }
 
@@ -174,7 +175,7 @@ static inline int planar_2r_steel_forward_dynamics(const planar_2r_steel_real q[
 }
 
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
- * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 23 mul, 15 add, 0 div, calls: cos 3, sin 1.
+ * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 22 mul, 15 add, 0 div, calls: cos 3, sin 1.
  */
 static inline void planar_2r_steel_inverse_dynamics_wrench(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_real qdd[2], const planar_2r_steel_real f_tip[6], const planar_2r_steel_params *p, planar_2r_steel_real tau[2])
 {
@@ -185,7 +186,8 @@ static inline void planar_2r_steel_inverse_dynamics_wrench(const planar_2r_steel
     const planar_2r_steel_real x0 = 2.439375*s2;
     const planar_2r_steel_real x1 = c2*qdd[0];
     const planar_2r_steel_real x2 = f_tip[5] + 0.5*f_tip[1] + 0.8151578125*qdd[1] + 2.439375*c12*p->g;
-    tau[0] = x2 + 4.87875*x1 + 17.0817234375*qdd[0] + f_tip[0]*s2 + f_tip[1]*c2 - x0*qd[1]*qd[1] + 19.515*c1*p->g + 2.439375*c2*qdd[1] - 4.87875*qd[0]*qd[1]*s2;
+    const planar_2r_steel_real x3 = x1 - qd[0]*qd[1]*s2;
+    tau[0] = x2 + 4.87875*x3 + 17.0817234375*qdd[0] + f_tip[0]*s2 + f_tip[1]*c2 - x0*qd[1]*qd[1] + 19.515*c1*p->g + 2.439375*c2*qdd[1];
     tau[1] = x2 + 2.439375*x1 + 0.8151578125*qdd[0] + x0*qd[0]*qd[0];
 }
 
@@ -369,7 +371,7 @@ static inline void planar_2r_steel_jacobian(const planar_2r_steel_real q[2], con
 }
 
 /* Cartesian mass matrix Mx = J^-T M J^-1.
- * (6.99); 20 mul, 10 add, 2 div, calls: cos 3, sin 5.
+ * (6.99); 18 mul, 10 add, 2 div, calls: cos 3, sin 5.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL; outputs NaN).
  */
 static inline int planar_2r_steel_cartesian_mass_matrix(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real Mx[4])
@@ -385,9 +387,11 @@ static inline int planar_2r_steel_cartesian_mass_matrix(const planar_2r_steel_re
     const planar_2r_steel_real sa1 = planar_2r_steel_sin(2.0*q[0] + 2.0*q[1]);
     const planar_2r_steel_real x0 = 1.0/(s2*s2);
     const planar_2r_steel_real x1 = s1*s1;
-    const planar_2r_steel_real x2 = -22.77563125*x1 + 9.769696875*x0*x1 + 22.77563125*c1*c2*s1/s2;
+    const planar_2r_steel_real x4 = -x1 + c1*c2*s1/s2;
+    const planar_2r_steel_real x2 = 22.77563125*x4 + 9.769696875*x0*x1;
     const planar_2r_steel_real x3 = -0.809059375*sa0*x0 + 5.6939078125*sa1*x0;
-    const planar_2r_steel_real detJ = 0.5*c1*s12 - 0.5*c12*s1;
+    const planar_2r_steel_real x5 = c1*s12 - c12*s1;
+    const planar_2r_steel_real detJ = 0.5*x5;
     if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 4; ++i)
@@ -402,7 +406,7 @@ static inline int planar_2r_steel_cartesian_mass_matrix(const planar_2r_steel_re
 }
 
 /* Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd).
- * (6.99); 36 mul, 21 add, 1 div, calls: cos 4, sin 5.
+ * (6.99); 35 mul, 21 add, 1 div, calls: cos 4, sin 5.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL; outputs NaN).
  */
 static inline int planar_2r_steel_cartesian_velocity_terms(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_params *p, planar_2r_steel_real Vx[2])
@@ -429,7 +433,8 @@ static inline int planar_2r_steel_cartesian_velocity_terms(const planar_2r_steel
     const planar_2r_steel_real x9 = 1.5625e-06/(s2*s2);
     const planar_2r_steel_real x10 = 3385202.0*s12;
     const planar_2r_steel_real x11 = 258899.0*sa1;
-    const planar_2r_steel_real detJ = 0.5*c1*s12 - 0.5*c12*s1;
+    const planar_2r_steel_real x12 = c1*s12 - c12*s1;
+    const planar_2r_steel_real detJ = 0.5*x12;
     if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
@@ -442,7 +447,7 @@ static inline int planar_2r_steel_cartesian_velocity_terms(const planar_2r_steel
 }
 
 /* Cartesian gravity terms Gx = J^-T G.
- * (6.99); 11 mul, 7 add, 1 div, calls: cos 4, sin 4.
+ * (6.99); 10 mul, 7 add, 1 div, calls: cos 4, sin 4.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL; outputs NaN).
  */
 static inline int planar_2r_steel_cartesian_gravity_terms(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real Gx[2])
@@ -456,7 +461,8 @@ static inline int planar_2r_steel_cartesian_gravity_terms(const planar_2r_steel_
     const planar_2r_steel_real ca0 = planar_2r_steel_cos(q[1] + 2.0*q[0]);
     const planar_2r_steel_real sa1 = planar_2r_steel_sin(q[1] + 2.0*q[0]);
     const planar_2r_steel_real x0 = 7.318125*p->g/s2;
-    const planar_2r_steel_real detJ = 0.5*c1*s12 - 0.5*c12*s1;
+    const planar_2r_steel_real x1 = c1*s12 - c12*s1;
+    const planar_2r_steel_real detJ = 0.5*x1;
     if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
@@ -469,7 +475,7 @@ static inline int planar_2r_steel_cartesian_gravity_terms(const planar_2r_steel_
 }
 
 /* Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2].
- * (6.105)-(6.106); 7 mul, 4 add, 1 div, calls: cos 3, sin 3.
+ * (6.105)-(6.106); 6 mul, 4 add, 1 div, calls: cos 3, sin 3.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL; outputs NaN).
  */
 static inline int planar_2r_steel_cartesian_coriolis_coefficients(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real Bx[2])
@@ -483,7 +489,8 @@ static inline int planar_2r_steel_cartesian_coriolis_coefficients(const planar_2
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
     const planar_2r_steel_real x0 = 1.0/s2;
     const planar_2r_steel_real x1 = 0.809059375*c2*x0;
-    const planar_2r_steel_real detJ = 0.5*c1*s12 - 0.5*c12*s1;
+    const planar_2r_steel_real x2 = c1*s12 - c12*s1;
+    const planar_2r_steel_real detJ = 0.5*x2;
     if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
@@ -496,7 +503,7 @@ static inline int planar_2r_steel_cartesian_coriolis_coefficients(const planar_2
 }
 
 /* Cartesian centrifugal coefficients Cx.
- * (6.105), (6.107); 10 mul, 6 add, 1 div, calls: cos 3, sin 3.
+ * (6.105), (6.107); 9 mul, 6 add, 1 div, calls: cos 3, sin 3.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL; outputs NaN).
  */
 static inline int planar_2r_steel_cartesian_centrifugal_coefficients(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real Cx[4])
@@ -511,7 +518,8 @@ static inline int planar_2r_steel_cartesian_centrifugal_coefficients(const plana
     const planar_2r_steel_real x0 = 1.0/s2;
     const planar_2r_steel_real x1 = c2*x0;
     const planar_2r_steel_real x2 = 0.4045296875*x1;
-    const planar_2r_steel_real detJ = 0.5*c1*s12 - 0.5*c12*s1;
+    const planar_2r_steel_real x3 = c1*s12 - c12*s1;
+    const planar_2r_steel_real detJ = 0.5*x3;
     if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 4; ++i)

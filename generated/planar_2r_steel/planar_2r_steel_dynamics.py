@@ -18,11 +18,11 @@ dynamics_terms returns the pair (M, h).
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
-                                       20 mul, 11 add, 0 div, calls: cos 3, sin 1
+                                       19 mul, 11 add, 0 div, calls: cos 3, sin 1
   forward_dynamics                     (6.115)
                                        21 mul, 12 add, 2 div, calls: cos 3, sin 1
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
-                                       23 mul, 15 add, 0 div, calls: cos 3, sin 1
+                                       22 mul, 15 add, 0 div, calls: cos 3, sin 1
   mass_matrix                          (6.59)-(6.60)
                                        2 mul, 2 add, 0 div, calls: cos 1
   dynamics_terms                       (6.59), (6.114)
@@ -48,15 +48,15 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   jacobian                             (6.95), (5.66)
                                        2 mul, 4 add, 0 div, calls: cos 2, sin 2
   cartesian_mass_matrix                (6.99)
-                                       20 mul, 10 add, 2 div, calls: cos 3, sin 5
+                                       18 mul, 10 add, 2 div, calls: cos 3, sin 5
   cartesian_velocity_terms             (6.99)
-                                       36 mul, 21 add, 1 div, calls: cos 4, sin 5
+                                       35 mul, 21 add, 1 div, calls: cos 4, sin 5
   cartesian_gravity_terms              (6.99)
-                                       11 mul, 7 add, 1 div, calls: cos 4, sin 4
+                                       10 mul, 7 add, 1 div, calls: cos 4, sin 4
   cartesian_coriolis_coefficients      (6.105)-(6.106)
-                                       7 mul, 4 add, 1 div, calls: cos 3, sin 3
+                                       6 mul, 4 add, 1 div, calls: cos 3, sin 3
   cartesian_centrifugal_coefficients   (6.105), (6.107)
-                                       10 mul, 6 add, 1 div, calls: cos 3, sin 3
+                                       9 mul, 6 add, 1 div, calls: cos 3, sin 3
 """
 
 import math
@@ -111,7 +111,7 @@ def _quiet(function):
 def inverse_dynamics(q, qd, qdd, params=None):
     """Joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
 
-    (6.45)-(6.53), (6.114); 20 mul, 11 add, 0 div, calls: cos 3, sin 1.
+    (6.45)-(6.53), (6.114); 19 mul, 11 add, 0 div, calls: cos 3, sin 1.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -134,8 +134,10 @@ def inverse_dynamics(q, qd, qdd, params=None):
     x1 = c2*qdd1
     x2 = 0.8151578125*qdd2 + 2.439375*c12*p_g
     del c12
+    x3 = x1 - qd1*qd2*s2
+    del s2
     tau = np.empty(shape + (2,))
-    tau[..., 0] = x2 + 4.87875*x1 + 17.0817234375*qdd1 - x0*qd2*qd2 + 19.515*c1*p_g + 2.439375*c2*qdd2 - 4.87875*qd1*qd2*s2
+    tau[..., 0] = x2 + 4.87875*x3 + 17.0817234375*qdd1 - x0*qd2*qd2 + 19.515*c1*p_g + 2.439375*c2*qdd2
     tau[..., 1] = x2 + 2.439375*x1 + 0.8151578125*qdd1 + x0*qd1*qd1
     return tau
 
@@ -193,7 +195,7 @@ def forward_dynamics(q, qd, tau, params=None):
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     """Joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
 
-    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 23 mul, 15 add, 0 div, calls: cos 3, sin 1.
+    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 22 mul, 15 add, 0 div, calls: cos 3, sin 1.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -220,8 +222,9 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     x1 = c2*qdd1
     x2 = f_tip5 + 0.5*f_tip1 + 0.8151578125*qdd2 + 2.439375*c12*p_g
     del c12, f_tip5
+    x3 = x1 - qd1*qd2*s2
     tau = np.empty(shape + (2,))
-    tau[..., 0] = x2 + 4.87875*x1 + 17.0817234375*qdd1 + f_tip0*s2 + f_tip1*c2 - x0*qd2*qd2 + 19.515*c1*p_g + 2.439375*c2*qdd2 - 4.87875*qd1*qd2*s2
+    tau[..., 0] = x2 + 4.87875*x3 + 17.0817234375*qdd1 + f_tip0*s2 + f_tip1*c2 - x0*qd2*qd2 + 19.515*c1*p_g + 2.439375*c2*qdd2
     tau[..., 1] = x2 + 2.439375*x1 + 0.8151578125*qdd1 + x0*qd1*qd1
     return tau
 
@@ -504,7 +507,7 @@ def jacobian(q, params=None):
 def cartesian_mass_matrix(q, params=None):
     """Cartesian mass matrix Mx = J^-T M J^-1.
 
-    (6.99); 20 mul, 10 add, 2 div, calls: cos 3, sin 5.
+    (6.99); 18 mul, 10 add, 2 div, calls: cos 3, sin 5.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -521,12 +524,16 @@ def cartesian_mass_matrix(q, params=None):
     del q1, q2
     x0 = 1.0/(s2*s2)
     x1 = s1*s1
-    x2 = -22.77563125*x1 + 9.769696875*x0*x1 + 22.77563125*c1*c2*s1/s2
-    del c2, s2, x1
+    x4 = -x1 + c1*c2*s1/s2
+    del c2, s2
+    x2 = 22.77563125*x4 + 9.769696875*x0*x1
+    del x1, x4
     x3 = -0.809059375*sa0*x0 + 5.6939078125*sa1*x0
     del sa0, sa1
-    detJ = 0.5*c1*s12 - 0.5*c12*s1
+    x5 = c1*s12 - c12*s1
     del c1, c12, s1, s12
+    detJ = 0.5*x5
+    del x5
     Mx = np.empty(shape + (2, 2))
     Mx[..., 0, 0] = -6.509065625 - x2 + 9.769696875*x0
     Mx[..., 0, 1] = x3
@@ -542,7 +549,7 @@ def cartesian_mass_matrix(q, params=None):
 def cartesian_velocity_terms(q, qd, params=None):
     """Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd).
 
-    (6.99); 36 mul, 21 add, 1 div, calls: cos 4, sin 5.
+    (6.99); 35 mul, 21 add, 1 div, calls: cos 4, sin 5.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -577,7 +584,9 @@ def cartesian_velocity_terms(q, qd, params=None):
     del s2
     x10 = 3385202.0*s12
     x11 = 258899.0*sa1
-    detJ = 0.5*c1*s12 - 0.5*c12*s1
+    x12 = c1*s12 - c12*s1
+    detJ = 0.5*x12
+    del x12
     Vx = np.empty(shape + (2,))
     Vx[..., 0] = x9*(c1*x4 + c12*x1 + ca2*x8 + x3*x5 + x5*x6 - ca0*x2 - x3*x7 - x6*x7)
     Vx[..., 1] = x9*(s1*x4 + s12*x1 + sa3*x8 + x10*x3 + x10*x6 - sa1*x2 - x11*x3 - x11*x6)
@@ -591,7 +600,7 @@ def cartesian_velocity_terms(q, qd, params=None):
 def cartesian_gravity_terms(q, params=None):
     """Cartesian gravity terms Gx = J^-T G.
 
-    (6.99); 11 mul, 7 add, 1 div, calls: cos 4, sin 4.
+    (6.99); 10 mul, 7 add, 1 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -610,8 +619,10 @@ def cartesian_gravity_terms(q, params=None):
     del q1, q2
     x0 = 7.318125*p_g/s2
     del s2
-    detJ = 0.5*c1*s12 - 0.5*c12*s1
+    x1 = c1*s12 - c12*s1
     del c1, c12, s1, s12
+    detJ = 0.5*x1
+    del x1
     Gx = np.empty(shape + (2,))
     Gx[..., 0] = c2*x0 + ca0*x0
     Gx[..., 1] = 12.196875*p_g + sa1*x0
@@ -625,7 +636,7 @@ def cartesian_gravity_terms(q, params=None):
 def cartesian_coriolis_coefficients(q, params=None):
     """Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2].
 
-    (6.105)-(6.106); 7 mul, 4 add, 1 div, calls: cos 3, sin 3.
+    (6.105)-(6.106); 6 mul, 4 add, 1 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -642,8 +653,10 @@ def cartesian_coriolis_coefficients(q, params=None):
     del s2
     x1 = 0.809059375*c2*x0
     del c2
-    detJ = 0.5*c1*s12 - 0.5*c12*s1
+    x2 = c1*s12 - c12*s1
     del c1, c12, s1, s12
+    detJ = 0.5*x2
+    del x2
     Bx = np.empty(shape + (2, 1))
     Bx[..., 0, 0] = x1 + 11.387815625*x0
     Bx[..., 1, 0] = x1
@@ -657,7 +670,7 @@ def cartesian_coriolis_coefficients(q, params=None):
 def cartesian_centrifugal_coefficients(q, params=None):
     """Cartesian centrifugal coefficients Cx.
 
-    (6.105), (6.107); 10 mul, 6 add, 1 div, calls: cos 3, sin 3.
+    (6.105), (6.107); 9 mul, 6 add, 1 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -675,8 +688,10 @@ def cartesian_centrifugal_coefficients(q, params=None):
     x1 = c2*x0
     del c2
     x2 = 0.4045296875*x1
-    detJ = 0.5*c1*s12 - 0.5*c12*s1
+    x3 = c1*s12 - c12*s1
     del c1, c12, s1, s12
+    detJ = 0.5*x3
+    del x3
     Cx = np.empty(shape + (2, 2))
     Cx[..., 0, 0] = 6.5029671875*x0 + 11.7923453125*x1
     Cx[..., 0, 1] = x2 + 5.6939078125*x0

@@ -15,11 +15,11 @@
  * Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
  * (after common-subexpression elimination: mul, add (subtraction included), div, calls):
  *   planar_3r_inverse_dynamics           (6.45)-(6.53), (6.114)
- *                                        21 mul, 14 add, 0 div, calls: cos 3, sin 1
+ *                                        19 mul, 14 add, 0 div, calls: cos 3, sin 1
  *   planar_3r_forward_dynamics           (6.115)
  *                                        31 mul, 20 add, 3 div, calls: cos 3, sin 1
  *   planar_3r_inverse_dynamics_wrench    (6.45)-(6.53) with f_{n+1}, n_{n+1}
- *                                        27 mul, 21 add, 0 div, calls: cos 5, sin 3
+ *                                        25 mul, 21 add, 0 div, calls: cos 5, sin 3
  *   planar_3r_mass_matrix                (6.59)-(6.60)
  *                                        2 mul, 2 add, 0 div, calls: cos 1
  *   planar_3r_dynamics_terms             (6.59), (6.114)
@@ -37,7 +37,7 @@
  *   planar_3r_coriolis_matrix            Exercise 6.17
  *                                        3 mul, 1 add, 0 div, calls: sin 1
  *   planar_3r_forward_kinematics         (3.6), chapter 3
- *                                        4 mul, 8 add, 0 div, calls: cos 3, sin 3
+ *                                        2 mul, 8 add, 0 div, calls: cos 3, sin 3
  *   planar_3r_kinetic_energy             (6.69)-(6.71)
  *                                        14 mul, 7 add, 0 div, calls: cos 1
  *   planar_3r_potential_energy           (6.73)-(6.74)
@@ -80,7 +80,7 @@ static inline planar_3r_real planar_3r_sign(planar_3r_real x)
 }
 
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
- * (6.45)-(6.53), (6.114); 21 mul, 14 add, 0 div, calls: cos 3, sin 1.
+ * (6.45)-(6.53), (6.114); 19 mul, 14 add, 0 div, calls: cos 3, sin 1.
  */
 static inline void planar_3r_inverse_dynamics(const planar_3r_real q[3], const planar_3r_real qd[3], const planar_3r_real qdd[3], planar_3r_real tau[3])
 {
@@ -92,9 +92,11 @@ static inline void planar_3r_inverse_dynamics(const planar_3r_real q[3], const p
     const planar_3r_real x1 = c2*qdd[0];
     const planar_3r_real x2 = 0.1*qdd[2];
     const planar_3r_real x3 = x2 + 0.925*qdd[1] + 16.17*c12;
-    tau[0] = x3 + 2.9*qdd[0] + 1.65*x1 + 38.71*c1 - x0*qd[1]*qd[1] + 0.825*c2*qdd[1] - 1.65*qd[0]*qd[1]*s2;
+    const planar_3r_real x4 = x1 - qd[0]*qd[1]*s2;
+    const planar_3r_real x5 = qdd[0] + qdd[1];
+    tau[0] = x3 + 2.9*qdd[0] + 1.65*x4 + 38.71*c1 - x0*qd[1]*qd[1] + 0.825*c2*qdd[1];
     tau[1] = x3 + 0.825*x1 + 0.925*qdd[0] + x0*qd[0]*qd[0];
-    tau[2] = x2 + 0.1*qdd[0] + 0.1*qdd[1];
+    tau[2] = x2 + 0.1*x5;
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
@@ -155,7 +157,7 @@ static inline int planar_3r_forward_dynamics(const planar_3r_real q[3], const pl
 }
 
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
- * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 27 mul, 21 add, 0 div, calls: cos 5, sin 3.
+ * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 25 mul, 21 add, 0 div, calls: cos 5, sin 3.
  */
 static inline void planar_3r_inverse_dynamics_wrench(const planar_3r_real q[3], const planar_3r_real qd[3], const planar_3r_real qdd[3], const planar_3r_real f_tip[6], planar_3r_real tau[3])
 {
@@ -173,9 +175,11 @@ static inline void planar_3r_inverse_dynamics_wrench(const planar_3r_real q[3], 
     const planar_3r_real x3 = c2*qdd[0];
     const planar_3r_real x4 = f_tip[5] + 0.1*qdd[2];
     const planar_3r_real x5 = x4 + 0.925*qdd[1] + 16.17*c12 + c3*x1 + s3*x0;
-    tau[0] = x5 + 2.9*qdd[0] + 1.65*x3 + 38.71*c1 + c23*x1 + s23*x0 - x2*qd[1]*qd[1] + 0.825*c2*qdd[1] - 1.65*qd[0]*qd[1]*s2;
+    const planar_3r_real x6 = x3 - qd[0]*qd[1]*s2;
+    const planar_3r_real x7 = qdd[0] + qdd[1];
+    tau[0] = x5 + 2.9*qdd[0] + 1.65*x6 + 38.71*c1 + c23*x1 + s23*x0 - x2*qd[1]*qd[1] + 0.825*c2*qdd[1];
     tau[1] = x5 + 0.825*x3 + 0.925*qdd[0] + x2*qd[0]*qd[0];
-    tau[2] = x4 + 0.1*qdd[0] + 0.1*qdd[1];
+    tau[2] = x4 + 0.1*x7;
 }
 
 /* mass matrix M(q), n x n, symmetric positive definite.
@@ -314,7 +318,7 @@ static inline void planar_3r_coriolis_matrix(const planar_3r_real q[3], const pl
 }
 
 /* tool frame in {0}, 4 x 4 homogeneous transform.
- * (3.6), chapter 3; 4 mul, 8 add, 0 div, calls: cos 3, sin 3.
+ * (3.6), chapter 3; 2 mul, 8 add, 0 div, calls: cos 3, sin 3.
  */
 static inline void planar_3r_forward_kinematics(const planar_3r_real q[3], planar_3r_real T[16])
 {
@@ -324,14 +328,16 @@ static inline void planar_3r_forward_kinematics(const planar_3r_real q[3], plana
     const planar_3r_real s12 = planar_3r_sin(q[0] + q[1]);
     const planar_3r_real c123 = planar_3r_cos(q[0] + q[1] + q[2]);
     const planar_3r_real s123 = planar_3r_sin(q[0] + q[1] + q[2]);
+    const planar_3r_real x0 = c1 + c12;
+    const planar_3r_real x1 = s1 + s12;
     T[0] = c123;
     T[1] = -s123;
     T[2] = 0.0;
-    T[3] = 0.5*c1 + 0.5*c12;
+    T[3] = 0.5*x0;
     T[4] = s123;
     T[5] = c123;
     T[6] = 0.0;
-    T[7] = 0.5*s1 + 0.5*s12;
+    T[7] = 0.5*x1;
     T[8] = 0.0;
     T[9] = 0.0;
     T[10] = 1.0;

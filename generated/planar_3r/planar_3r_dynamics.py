@@ -18,11 +18,11 @@ dynamics_terms returns the pair (M, h).
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
-                                       21 mul, 14 add, 0 div, calls: cos 3, sin 1
+                                       19 mul, 14 add, 0 div, calls: cos 3, sin 1
   forward_dynamics                     (6.115)
                                        31 mul, 20 add, 3 div, calls: cos 3, sin 1
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
-                                       27 mul, 21 add, 0 div, calls: cos 5, sin 3
+                                       25 mul, 21 add, 0 div, calls: cos 5, sin 3
   mass_matrix                          (6.59)-(6.60)
                                        2 mul, 2 add, 0 div, calls: cos 1
   dynamics_terms                       (6.59), (6.114)
@@ -40,7 +40,7 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   coriolis_matrix                      Exercise 6.17
                                        3 mul, 1 add, 0 div, calls: sin 1
   forward_kinematics                   (3.6), chapter 3
-                                       4 mul, 8 add, 0 div, calls: cos 3, sin 3
+                                       2 mul, 8 add, 0 div, calls: cos 3, sin 3
   kinetic_energy                       (6.69)-(6.71)
                                        14 mul, 7 add, 0 div, calls: cos 1
   potential_energy                     (6.73)-(6.74)
@@ -98,7 +98,7 @@ def _quiet(function):
 def inverse_dynamics(q, qd, qdd, params=None):
     """Joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
 
-    (6.45)-(6.53), (6.114); 21 mul, 14 add, 0 div, calls: cos 3, sin 1.
+    (6.45)-(6.53), (6.114); 19 mul, 14 add, 0 div, calls: cos 3, sin 1.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -122,10 +122,13 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del qdd3
     x3 = x2 + 0.925*qdd2 + 16.17*c12
     del c12
+    x4 = x1 - qd1*qd2*s2
+    del s2
+    x5 = qdd1 + qdd2
     tau = np.empty(shape + (3,))
-    tau[..., 0] = x3 + 2.9*qdd1 + 1.65*x1 + 38.71*c1 - x0*qd2*qd2 + 0.825*c2*qdd2 - 1.65*qd1*qd2*s2
+    tau[..., 0] = x3 + 2.9*qdd1 + 1.65*x4 + 38.71*c1 - x0*qd2*qd2 + 0.825*c2*qdd2
     tau[..., 1] = x3 + 0.825*x1 + 0.925*qdd1 + x0*qd1*qd1
-    tau[..., 2] = x2 + 0.1*qdd1 + 0.1*qdd2
+    tau[..., 2] = x2 + 0.1*x5
     return tau
 
 
@@ -195,7 +198,7 @@ def forward_dynamics(q, qd, tau, params=None):
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     """Joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
 
-    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 27 mul, 21 add, 0 div, calls: cos 5, sin 3.
+    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 25 mul, 21 add, 0 div, calls: cos 5, sin 3.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -233,10 +236,13 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del f_tip5, qdd3
     x5 = x4 + 0.925*qdd2 + 16.17*c12 + c3*x1 + s3*x0
     del c12, c3, s3
+    x6 = x3 - qd1*qd2*s2
+    del s2
+    x7 = qdd1 + qdd2
     tau = np.empty(shape + (3,))
-    tau[..., 0] = x5 + 2.9*qdd1 + 1.65*x3 + 38.71*c1 + c23*x1 + s23*x0 - x2*qd2*qd2 + 0.825*c2*qdd2 - 1.65*qd1*qd2*s2
+    tau[..., 0] = x5 + 2.9*qdd1 + 1.65*x6 + 38.71*c1 + c23*x1 + s23*x0 - x2*qd2*qd2 + 0.825*c2*qdd2
     tau[..., 1] = x5 + 0.825*x3 + 0.925*qdd1 + x2*qd1*qd1
-    tau[..., 2] = x4 + 0.1*qdd1 + 0.1*qdd2
+    tau[..., 2] = x4 + 0.1*x7
     return tau
 
 
@@ -442,7 +448,7 @@ def coriolis_matrix(q, qd, params=None):
 def forward_kinematics(q, params=None):
     """Tool frame in {0}, 4 x 4 homogeneous transform.
 
-    (3.6), chapter 3; 4 mul, 8 add, 0 div, calls: cos 3, sin 3.
+    (3.6), chapter 3; 2 mul, 8 add, 0 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 3)
     shape = _batch(q)
@@ -456,15 +462,19 @@ def forward_kinematics(q, params=None):
     c123 = np.cos(q1 + q2 + q3)
     s123 = np.sin(q1 + q2 + q3)
     del q1, q2, q3
+    x0 = c1 + c12
+    del c1, c12
+    x1 = s1 + s12
+    del s1, s12
     T = np.empty(shape + (4, 4))
     T[..., 0, 0] = c123
     T[..., 0, 1] = -s123
     T[..., 0, 2] = 0.0
-    T[..., 0, 3] = 0.5*c1 + 0.5*c12
+    T[..., 0, 3] = 0.5*x0
     T[..., 1, 0] = s123
     T[..., 1, 1] = c123
     T[..., 1, 2] = 0.0
-    T[..., 1, 3] = 0.5*s1 + 0.5*s12
+    T[..., 1, 3] = 0.5*x1
     T[..., 2, 0] = 0.0
     T[..., 2, 1] = 0.0
     T[..., 2, 2] = 1.0

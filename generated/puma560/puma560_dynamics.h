@@ -15,33 +15,33 @@
  * Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
  * (after common-subexpression elimination: mul, add (subtraction included), div, calls):
  *   puma560_inverse_dynamics             (6.45)-(6.53), (6.114)
- *                                        241 mul, 172 add, 0 div, calls: cos 5, sin 5
+ *                                        233 mul, 172 add, 0 div, calls: cos 5, sin 5
  *   puma560_forward_dynamics             (6.115)
- *                                        449 mul, 314 add, 6 div, calls: cos 5, sin 5
+ *                                        442 mul, 314 add, 6 div, calls: cos 5, sin 5
  *   puma560_inverse_dynamics_wrench      (6.45)-(6.53) with f_{n+1}, n_{n+1}
- *                                        282 mul, 203 add, 0 div, calls: cos 5, sin 5
+ *                                        274 mul, 203 add, 0 div, calls: cos 5, sin 5
  *   puma560_mass_matrix                  (6.59)-(6.60)
- *                                        118 mul, 88 add, 0 div, calls: cos 5, sin 5
+ *                                        117 mul, 88 add, 0 div, calls: cos 5, sin 5
  *   puma560_dynamics_terms               (6.59), (6.114)
- *                                        348 mul, 243 add, 0 div, calls: cos 5, sin 5
+ *                                        341 mul, 243 add, 0 div, calls: cos 5, sin 5
  *   puma560_velocity_terms               (6.59), (6.61)
- *                                        227 mul, 151 add, 0 div, calls: cos 5, sin 5
+ *                                        221 mul, 151 add, 0 div, calls: cos 5, sin 5
  *   puma560_gravity_terms                (6.59), (6.62)
  *                                        24 mul, 12 add, 0 div, calls: cos 4, sin 4
  *   puma560_friction_terms               (6.110)-(6.112)
  *                                        0 mul, 0 add, 0 div
  *   puma560_coriolis_coefficients        (6.63)-(6.64)
- *                                        1359 mul, 1135 add, 0 div, calls: cos 5, sin 5
+ *                                        1342 mul, 1135 add, 0 div, calls: cos 5, sin 5
  *   puma560_centrifugal_coefficients     (6.63), (6.65)
- *                                        387 mul, 226 add, 0 div, calls: cos 5, sin 5
+ *                                        377 mul, 226 add, 0 div, calls: cos 5, sin 5
  *   puma560_coriolis_matrix              Exercise 6.17
- *                                        1557 mul, 1287 add, 0 div, calls: cos 5, sin 5
+ *                                        1540 mul, 1287 add, 0 div, calls: cos 5, sin 5
  *   puma560_forward_kinematics           (3.6), chapter 3
- *                                        69 mul, 36 add, 0 div, calls: cos 6, sin 6
+ *                                        60 mul, 36 add, 0 div, calls: cos 6, sin 6
  *   puma560_kinetic_energy               (6.69)-(6.71)
- *                                        161 mul, 119 add, 0 div, calls: cos 5, sin 5
+ *                                        155 mul, 119 add, 0 div, calls: cos 5, sin 5
  *   puma560_potential_energy             (6.73)-(6.74)
- *                                        16 mul, 9 add, 0 div, calls: cos 4, sin 3
+ *                                        13 mul, 9 add, 0 div, calls: cos 4, sin 3
  */
 #ifndef PUMA560_DYNAMICS_H
 #define PUMA560_DYNAMICS_H
@@ -80,7 +80,7 @@ static inline puma560_real puma560_sign(puma560_real x)
 }
 
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
- * (6.45)-(6.53), (6.114); 241 mul, 172 add, 0 div, calls: cos 5, sin 5.
+ * (6.45)-(6.53), (6.114); 233 mul, 172 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void puma560_inverse_dynamics(const puma560_real q[6], const puma560_real qd[6], const puma560_real qdd[6], puma560_real tau[6])
 {
@@ -121,13 +121,17 @@ static inline void puma560_inverse_dynamics(const puma560_real q[6], const puma5
     const puma560_real x8 = t1*t1;
     const puma560_real x9 = -0.15005*t0 + 0.4318*qd[1];
     const puma560_real x10 = -x2 - 0.4318*x8 + 0.15005*t3 - qd[1]*x9;
-    const puma560_real x11 = -x5 - 0.15005*t2 + 0.4318*qdd[1] + 0.4318*x7 + 0.15005*x0;
+    const puma560_real x30 = x0 - t2;
+    const puma560_real x31 = qdd[1] + x7;
+    const puma560_real x11 = -x5 + 0.4318*x31 + 0.15005*x30;
     const puma560_real t16 = c3*x10 + s3*x11;
     const puma560_real t17 = c3*x11 - s3*x10;
     const puma560_real t18 = -0.15005*x8 - 0.4318*t3 + t0*x9;
     const puma560_real x12 = t10*t11;
     const puma560_real x13 = t10*t12;
-    const puma560_real t19 = t16 - 0.07*t15 + 0.07*x12 + 0.0141*t14 + 0.0141*x13;
+    const puma560_real x32 = t14 + x13;
+    const puma560_real x33 = x12 - t15;
+    const puma560_real t19 = t16 + 0.07*x33 + 0.0141*x32;
     const puma560_real x14 = -t17;
     const puma560_real x15 = t10*t10;
     const puma560_real x16 = -0.07*t12 + 0.0141*t11;
@@ -145,14 +149,17 @@ static inline void puma560_inverse_dynamics(const puma560_real q[6], const puma5
     const puma560_real x18 = t12*t12;
     const puma560_real x19 = -0.0203*t11 + 0.4318*t10;
     const puma560_real x20 = t16 - 0.4318*t15 - 0.0203*x18 + t11*x19;
-    const puma560_real x21 = t18 - 0.0203*t14 + 0.0203*x13 + 0.4318*t13 + 0.4318*x17;
+    const puma560_real x34 = x13 - t14;
+    const puma560_real x35 = t13 + x17;
+    const puma560_real x21 = t18 + 0.0203*x34 + 0.4318*x35;
     const puma560_real t30 = c4*x20 - s4*x21;
     const puma560_real t31 = -c4*x21 - s4*x20;
     const puma560_real t32 = -x14 - 0.4318*x18 + 0.0203*t15 - t10*x19;
     const puma560_real x22 = 0.019*t26;
     const puma560_real t33 = t30 + 0.019*t28 + t24*x22;
     const puma560_real t34 = t31 - 0.019*t27 + t25*x22;
-    const puma560_real t35 = t32 - 0.019*t24*t24 - 0.019*t25*t25;
+    const puma560_real x36 = t24*t24 + t25*t25;
+    const puma560_real t35 = t32 - 0.019*x36;
     const puma560_real x23 = 0.0005*t26;
     const puma560_real t36 = 0.0018*t27 - t25*x23;
     const puma560_real t37 = 0.0018*t28 + t24*x23;
@@ -178,7 +185,8 @@ static inline void puma560_inverse_dynamics(const puma560_real q[6], const puma5
     const puma560_real x25 = 0.032*t50;
     const puma560_real t56 = t54 + 0.032*t52 + t48*x25;
     const puma560_real t57 = t55 - 0.032*t51 + t49*x25;
-    const puma560_real t58 = t45 - 0.032*t48*t48 - 0.032*t49*t49;
+    const puma560_real x37 = t48*t48 + t49*t49;
+    const puma560_real t58 = t45 - 0.032*x37;
     const puma560_real x26 = 0.00011*t50;
     const puma560_real t59 = 0.00015*t51 - t49*x26;
     const puma560_real t60 = 0.00015*t52 + t48*x26;
@@ -226,7 +234,7 @@ static inline void puma560_inverse_dynamics(const puma560_real q[6], const puma5
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
- * (6.115); 449 mul, 314 add, 6 div, calls: cos 5, sin 5.
+ * (6.115); 442 mul, 314 add, 6 div, calls: cos 5, sin 5.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN).
  */
 static inline int puma560_forward_dynamics(const puma560_real q[6], const puma560_real qd[6], const puma560_real tau[6], puma560_real qdd[6])
@@ -277,13 +285,15 @@ static inline int puma560_forward_dynamics(const puma560_real q[6], const puma56
     const puma560_real x7 = t1*t1;
     const puma560_real x8 = -0.15005*t0 + 0.4318*qd[1];
     const puma560_real x9 = -x2 - 0.4318*x7 + 0.15005*t15 - qd[1]*x8;
-    const puma560_real x10 = -x5 - 0.15005*t14 + 0.4318*t0*t1 + 0.15005*qd[1]*t1;
+    const puma560_real x49 = -t14 + qd[1]*t1;
+    const puma560_real x10 = -x5 + 0.15005*x49 + 0.4318*t0*t1;
     const puma560_real t24 = c3*x9 + s3*x10;
     const puma560_real t25 = c3*x10 - s3*x9;
     const puma560_real t26 = -0.15005*x7 - 0.4318*t15 + t0*x8;
     const puma560_real x11 = t2*t3;
     const puma560_real x12 = t2*t4;
-    const puma560_real t27 = t24 + 0.07*x11 + 0.0141*t23 + 0.0141*x12;
+    const puma560_real x50 = t23 + x12;
+    const puma560_real t27 = t24 + 0.07*x11 + 0.0141*x50;
     const puma560_real x13 = -t25;
     const puma560_real x14 = t2*t2;
     const puma560_real x15 = -0.07*t4 + 0.0141*t3;
@@ -297,14 +307,17 @@ static inline int puma560_forward_dynamics(const puma560_real q[6], const puma56
     const puma560_real x17 = t4*t4;
     const puma560_real x18 = -0.0203*t3 + 0.4318*t2;
     const puma560_real x19 = t24 - 0.0203*x17 + t3*x18;
-    const puma560_real x20 = t26 - 0.0203*t23 + 0.0203*x12 + 0.4318*t22 + 0.4318*x16;
+    const puma560_real x51 = x12 - t23;
+    const puma560_real x52 = t22 + x16;
+    const puma560_real x20 = t26 + 0.0203*x51 + 0.4318*x52;
     const puma560_real t34 = c4*x19 - s4*x20;
     const puma560_real t35 = -c4*x20 - s4*x19;
     const puma560_real t36 = -x13 - 0.4318*x17 - t2*x18;
     const puma560_real x21 = 0.019*t7;
     const puma560_real t37 = t34 + 0.019*t33 + t5*x21;
     const puma560_real t38 = t35 - 0.019*t32 + t6*x21;
-    const puma560_real t39 = t36 - 0.019*t5*t5 - 0.019*t6*t6;
+    const puma560_real x53 = t5*t5 + t6*t6;
+    const puma560_real t39 = t36 - 0.019*x53;
     const puma560_real x22 = 0.0005*t7;
     const puma560_real t40 = 0.0018*t32 - t6*x22;
     const puma560_real t41 = 0.0018*t33 + t5*x22;
@@ -322,7 +335,8 @@ static inline int puma560_forward_dynamics(const puma560_real q[6], const puma56
     const puma560_real x24 = 0.032*t13;
     const puma560_real t52 = t50 + 0.032*t49 + t11*x24;
     const puma560_real t53 = t51 - 0.032*t48 + t12*x24;
-    const puma560_real t54 = t45 - 0.032*t11*t11 - 0.032*t12*t12;
+    const puma560_real x54 = t11*t11 + t12*t12;
+    const puma560_real t54 = t45 - 0.032*x54;
     const puma560_real x25 = 0.00011*t13;
     const puma560_real t55 = 0.00015*t48 - t12*x25;
     const puma560_real t56 = 0.00015*t49 + t11*x25;
@@ -361,7 +375,8 @@ static inline int puma560_forward_dynamics(const puma560_real q[6], const puma56
     const puma560_real t86 = t20 - 0.4318*t82 - 1.1832*t18 + 0.15005*t83 + 3.9585*t16 + c3*t78 + s3*t77;
     const puma560_real t87 = t21 + t79 - 0.1044*t16 + 1.1832*t17 + 0.4318*t84;
     const puma560_real t88 = -c2*t86 - s2*t85;
-    const puma560_real x29 = 0.00024216*c6*c6 + 0.00024216*s6*s6;
+    const puma560_real x55 = c6*c6 + s6*s6;
+    const puma560_real x29 = 0.00024216*x55;
     const puma560_real t89 = 0.0003 + x29;
     const puma560_real t90 = 0.0004 + x29;
     const puma560_real t91 = c5*t89;
@@ -565,7 +580,7 @@ static inline int puma560_forward_dynamics(const puma560_real q[6], const puma56
 }
 
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
- * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 282 mul, 203 add, 0 div, calls: cos 5, sin 5.
+ * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 274 mul, 203 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void puma560_inverse_dynamics_wrench(const puma560_real q[6], const puma560_real qd[6], const puma560_real qdd[6], const puma560_real f_tip[6], puma560_real tau[6])
 {
@@ -606,13 +621,17 @@ static inline void puma560_inverse_dynamics_wrench(const puma560_real q[6], cons
     const puma560_real x8 = t1*t1;
     const puma560_real x9 = -0.15005*t0 + 0.4318*qd[1];
     const puma560_real x10 = -x2 - 0.4318*x8 + 0.15005*t3 - qd[1]*x9;
-    const puma560_real x11 = -x5 - 0.15005*t2 + 0.4318*qdd[1] + 0.4318*x7 + 0.15005*x0;
+    const puma560_real x31 = x0 - t2;
+    const puma560_real x32 = qdd[1] + x7;
+    const puma560_real x11 = -x5 + 0.4318*x32 + 0.15005*x31;
     const puma560_real t16 = c3*x10 + s3*x11;
     const puma560_real t17 = c3*x11 - s3*x10;
     const puma560_real t18 = -0.15005*x8 - 0.4318*t3 + t0*x9;
     const puma560_real x12 = t10*t11;
     const puma560_real x13 = t10*t12;
-    const puma560_real t19 = t16 - 0.07*t15 + 0.07*x12 + 0.0141*t14 + 0.0141*x13;
+    const puma560_real x33 = t14 + x13;
+    const puma560_real x34 = x12 - t15;
+    const puma560_real t19 = t16 + 0.07*x34 + 0.0141*x33;
     const puma560_real x14 = -t17;
     const puma560_real x15 = t10*t10;
     const puma560_real x16 = -0.07*t12 + 0.0141*t11;
@@ -630,14 +649,17 @@ static inline void puma560_inverse_dynamics_wrench(const puma560_real q[6], cons
     const puma560_real x18 = t12*t12;
     const puma560_real x19 = -0.0203*t11 + 0.4318*t10;
     const puma560_real x20 = t16 - 0.4318*t15 - 0.0203*x18 + t11*x19;
-    const puma560_real x21 = t18 - 0.0203*t14 + 0.0203*x13 + 0.4318*t13 + 0.4318*x17;
+    const puma560_real x35 = x13 - t14;
+    const puma560_real x36 = t13 + x17;
+    const puma560_real x21 = t18 + 0.0203*x35 + 0.4318*x36;
     const puma560_real t30 = c4*x20 - s4*x21;
     const puma560_real t31 = -c4*x21 - s4*x20;
     const puma560_real t32 = -x14 - 0.4318*x18 + 0.0203*t15 - t10*x19;
     const puma560_real x22 = 0.019*t26;
     const puma560_real t33 = t30 + 0.019*t28 + t24*x22;
     const puma560_real t34 = t31 - 0.019*t27 + t25*x22;
-    const puma560_real t35 = t32 - 0.019*t24*t24 - 0.019*t25*t25;
+    const puma560_real x37 = t24*t24 + t25*t25;
+    const puma560_real t35 = t32 - 0.019*x37;
     const puma560_real x23 = 0.0005*t26;
     const puma560_real t36 = 0.0018*t27 - t25*x23;
     const puma560_real t37 = 0.0018*t28 + t24*x23;
@@ -663,7 +685,8 @@ static inline void puma560_inverse_dynamics_wrench(const puma560_real q[6], cons
     const puma560_real x25 = 0.032*t50;
     const puma560_real t56 = t54 + 0.032*t52 + t48*x25;
     const puma560_real t57 = t55 - 0.032*t51 + t49*x25;
-    const puma560_real t58 = t45 - 0.032*t48*t48 - 0.032*t49*t49;
+    const puma560_real x38 = t48*t48 + t49*t49;
+    const puma560_real t58 = t45 - 0.032*x38;
     const puma560_real x26 = 0.00011*t50;
     const puma560_real t59 = 0.00015*t51 - t49*x26;
     const puma560_real t60 = 0.00015*t52 + t48*x26;
@@ -731,7 +754,7 @@ static inline void puma560_inverse_dynamics_wrench(const puma560_real q[6], cons
 }
 
 /* mass matrix M(q), n x n, symmetric positive definite.
- * (6.59)-(6.60); 118 mul, 88 add, 0 div, calls: cos 5, sin 5.
+ * (6.59)-(6.60); 117 mul, 88 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void puma560_mass_matrix(const puma560_real q[6], puma560_real M[36])
 {
@@ -745,7 +768,8 @@ static inline void puma560_mass_matrix(const puma560_real q[6], puma560_real M[3
     const puma560_real s5 = puma560_sin(q[4]);
     const puma560_real c6 = puma560_cos(q[5]);
     const puma560_real s6 = puma560_sin(q[5]);
-    const puma560_real x0 = 0.00024216*c6*c6 + 0.00024216*s6*s6;
+    const puma560_real x20 = c6*c6 + s6*s6;
+    const puma560_real x0 = 0.00024216*x20;
     const puma560_real t0 = 0.0003 + x0;
     const puma560_real t1 = 0.0004 + x0;
     const puma560_real t2 = c5*t0;
@@ -875,7 +899,7 @@ static inline void puma560_mass_matrix(const puma560_real q[6], puma560_real M[3
 }
 
 /* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
- * (6.59), (6.114); 348 mul, 243 add, 0 div, calls: cos 5, sin 5.
+ * (6.59), (6.114); 341 mul, 243 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void puma560_dynamics_terms(const puma560_real q[6], const puma560_real qd[6], puma560_real M[36], puma560_real h[6])
 {
@@ -923,13 +947,15 @@ static inline void puma560_dynamics_terms(const puma560_real q[6], const puma560
     const puma560_real x7 = t1*t1;
     const puma560_real x8 = -0.15005*t0 + 0.4318*qd[1];
     const puma560_real x9 = -x2 - 0.4318*x7 + 0.15005*t15 - qd[1]*x8;
-    const puma560_real x10 = -x5 - 0.15005*t14 + 0.4318*t0*t1 + 0.15005*qd[1]*t1;
+    const puma560_real x49 = -t14 + qd[1]*t1;
+    const puma560_real x10 = -x5 + 0.15005*x49 + 0.4318*t0*t1;
     const puma560_real t24 = c3*x9 + s3*x10;
     const puma560_real t25 = c3*x10 - s3*x9;
     const puma560_real t26 = -0.15005*x7 - 0.4318*t15 + t0*x8;
     const puma560_real x11 = t2*t3;
     const puma560_real x12 = t2*t4;
-    const puma560_real t27 = t24 + 0.07*x11 + 0.0141*t23 + 0.0141*x12;
+    const puma560_real x50 = t23 + x12;
+    const puma560_real t27 = t24 + 0.07*x11 + 0.0141*x50;
     const puma560_real x13 = -t25;
     const puma560_real x14 = t2*t2;
     const puma560_real x15 = -0.07*t4 + 0.0141*t3;
@@ -943,14 +969,17 @@ static inline void puma560_dynamics_terms(const puma560_real q[6], const puma560
     const puma560_real x17 = t4*t4;
     const puma560_real x18 = -0.0203*t3 + 0.4318*t2;
     const puma560_real x19 = t24 - 0.0203*x17 + t3*x18;
-    const puma560_real x20 = t26 - 0.0203*t23 + 0.0203*x12 + 0.4318*t22 + 0.4318*x16;
+    const puma560_real x51 = x12 - t23;
+    const puma560_real x52 = t22 + x16;
+    const puma560_real x20 = t26 + 0.0203*x51 + 0.4318*x52;
     const puma560_real t34 = c4*x19 - s4*x20;
     const puma560_real t35 = -c4*x20 - s4*x19;
     const puma560_real t36 = -x13 - 0.4318*x17 - t2*x18;
     const puma560_real x21 = 0.019*t7;
     const puma560_real t37 = t34 + 0.019*t33 + t5*x21;
     const puma560_real t38 = t35 - 0.019*t32 + t6*x21;
-    const puma560_real t39 = t36 - 0.019*t5*t5 - 0.019*t6*t6;
+    const puma560_real x53 = t5*t5 + t6*t6;
+    const puma560_real t39 = t36 - 0.019*x53;
     const puma560_real x22 = 0.0005*t7;
     const puma560_real t40 = 0.0018*t32 - t6*x22;
     const puma560_real t41 = 0.0018*t33 + t5*x22;
@@ -968,7 +997,8 @@ static inline void puma560_dynamics_terms(const puma560_real q[6], const puma560
     const puma560_real x24 = 0.032*t13;
     const puma560_real t52 = t50 + 0.032*t49 + t11*x24;
     const puma560_real t53 = t51 - 0.032*t48 + t12*x24;
-    const puma560_real t54 = t45 - 0.032*t11*t11 - 0.032*t12*t12;
+    const puma560_real x54 = t11*t11 + t12*t12;
+    const puma560_real t54 = t45 - 0.032*x54;
     const puma560_real x25 = 0.00011*t13;
     const puma560_real t55 = 0.00015*t48 - t12*x25;
     const puma560_real t56 = 0.00015*t49 + t11*x25;
@@ -1007,7 +1037,8 @@ static inline void puma560_dynamics_terms(const puma560_real q[6], const puma560
     const puma560_real t86 = t20 - 0.4318*t82 - 1.1832*t18 + 0.15005*t83 + 3.9585*t16 + c3*t78 + s3*t77;
     const puma560_real t87 = t21 + t79 - 0.1044*t16 + 1.1832*t17 + 0.4318*t84;
     const puma560_real t88 = -c2*t86 - s2*t85;
-    const puma560_real x29 = 0.00024216*c6*c6 + 0.00024216*s6*s6;
+    const puma560_real x55 = c6*c6 + s6*s6;
+    const puma560_real x29 = 0.00024216*x55;
     const puma560_real t89 = 0.0003 + x29;
     const puma560_real t90 = 0.0004 + x29;
     const puma560_real t91 = c5*t89;
@@ -1143,7 +1174,7 @@ static inline void puma560_dynamics_terms(const puma560_real q[6], const puma560
 }
 
 /* centrifugal and Coriolis terms V(q, qd).
- * (6.59), (6.61); 227 mul, 151 add, 0 div, calls: cos 5, sin 5.
+ * (6.59), (6.61); 221 mul, 151 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void puma560_velocity_terms(const puma560_real q[6], const puma560_real qd[6], puma560_real V[6])
 {
@@ -1214,24 +1245,29 @@ static inline void puma560_velocity_terms(const puma560_real q[6], const puma560
     const puma560_real t39 = 0.2275*t15 + t1*x14 - qd[1]*x2;
     const puma560_real t40 = -0.2275*t14 + qd[1]*x3 - t0*x14;
     const puma560_real x15 = -0.4318*x5 + 0.15005*t15 - qd[1]*x6;
-    const puma560_real x16 = -0.15005*t14 + 0.4318*x4 + 0.15005*x0;
+    const puma560_real x27 = x0 - t14;
+    const puma560_real x16 = 0.4318*x4 + 0.15005*x27;
     const puma560_real t41 = c3*x15 + s3*x16;
     const puma560_real t42 = c3*x16 - s3*x15;
     const puma560_real x17 = t2*t4;
-    const puma560_real t43 = t41 + 0.0141*t21 + 0.0141*x17 + 0.07*t2*t3;
+    const puma560_real x28 = t21 + x17;
+    const puma560_real t43 = t41 + 0.0141*x28 + 0.07*t2*t3;
     const puma560_real x18 = -t42;
     const puma560_real t44 = -x18 - 0.0141*t20 - 0.07*x7 + t4*x8;
     const puma560_real x19 = t4*t4;
     const puma560_real x20 = -0.0203*t3 + 0.4318*t2;
     const puma560_real x21 = t41 - 0.0203*x19 + t3*x20;
-    const puma560_real x22 = t22 - 0.0203*t21 + 0.0203*x17 + 0.4318*t20 + 0.4318*t3*t4;
+    const puma560_real x29 = x17 - t21;
+    const puma560_real x30 = t20 + t3*t4;
+    const puma560_real x22 = t22 + 0.0203*x29 + 0.4318*x30;
     const puma560_real t45 = c4*x21 - s4*x22;
     const puma560_real t46 = -c4*x22 - s4*x21;
     const puma560_real t47 = -x18 - 0.4318*x19 - t2*x20;
     const puma560_real x23 = 0.019*t7;
     const puma560_real t48 = t45 + 0.019*t27 + t5*x23;
     const puma560_real t49 = t46 - 0.019*t26 + t6*x23;
-    const puma560_real t50 = t47 - 0.019*t5*t5 - 0.019*t6*t6;
+    const puma560_real x31 = t5*t5 + t6*t6;
+    const puma560_real t50 = t47 - 0.019*x31;
     const puma560_real t51 = c5*t45 + s5*t47;
     const puma560_real t52 = c5*t47 - s5*t45;
     const puma560_real t53 = c6*t51 + s6*t46;
@@ -1239,7 +1275,8 @@ static inline void puma560_velocity_terms(const puma560_real q[6], const puma560
     const puma560_real x24 = 0.032*t13;
     const puma560_real t55 = t53 + 0.032*t35 + t11*x24;
     const puma560_real t56 = t54 - 0.032*t34 + t12*x24;
-    const puma560_real t57 = t52 - 0.032*t11*t11 - 0.032*t12*t12;
+    const puma560_real x32 = t11*t11 + t12*t12;
+    const puma560_real t57 = t52 - 0.032*x32;
     const puma560_real t58 = t36 - 0.00288*t56;
     const puma560_real t59 = t37 + 0.00288*t55;
     const puma560_real x25 = 0.09*t56;
@@ -1336,7 +1373,7 @@ static inline void puma560_friction_terms(const puma560_real qd[6], puma560_real
 }
 
 /* Coriolis coefficients B(q), n x n(n-1)/2, columns (1,2), (1,3), ..., (5,6).
- * (6.63)-(6.64); 1359 mul, 1135 add, 0 div, calls: cos 5, sin 5.
+ * (6.63)-(6.64); 1342 mul, 1135 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void puma560_coriolis_coefficients(const puma560_real q[6], puma560_real B[90])
 {
@@ -1357,7 +1394,8 @@ static inline void puma560_coriolis_coefficients(const puma560_real q[6], puma56
     const puma560_real t1 = x2;
     const puma560_real x3 = c2*c2;
     const puma560_real x4 = s2*s2;
-    const puma560_real t2 = -0.2275*x3 - 0.2275*x4;
+    const puma560_real x255 = x3 + x4;
+    const puma560_real t2 = -0.2275*x255;
     const puma560_real t3 = 0.394*c2*s2;
     const puma560_real x5 = c2*s3;
     const puma560_real x6 = c3*s2;
@@ -1398,7 +1436,8 @@ static inline void puma560_coriolis_coefficients(const puma560_real q[6], puma56
     const puma560_real t18 = t15 + t5*x26;
     const puma560_real x27 = 0.019*t14;
     const puma560_real t19 = t16 + t5*x27;
-    const puma560_real t20 = t17 - 0.019*t13*t13 - 0.019*t14*t14;
+    const puma560_real x256 = t13*t13 + t14*t14;
+    const puma560_real t20 = t17 - 0.019*x256;
     const puma560_real x28 = 0.0005*t5;
     const puma560_real t21 = -t14*x28;
     const puma560_real t22 = t13*x28;
@@ -1426,7 +1465,8 @@ static inline void puma560_coriolis_coefficients(const puma560_real q[6], puma56
     const puma560_real x39 = 0.032*t30;
     const puma560_real t34 = t32 + t24*x39;
     const puma560_real x40 = -t26;
-    const puma560_real t35 = -x40 - 0.032*t29*t29 - 0.032*t30*t30;
+    const puma560_real x257 = t29*t29 + t30*t30;
+    const puma560_real t35 = -x40 - 0.032*x257;
     const puma560_real x41 = 0.00011*t24;
     const puma560_real t36 = -t30*x41;
     const puma560_real t37 = t29*x41;
@@ -1493,7 +1533,8 @@ static inline void puma560_coriolis_coefficients(const puma560_real q[6], puma56
     const puma560_real t72 = -0.4318 + x8;
     const puma560_real x68 = c4*c4;
     const puma560_real x69 = s4*s4;
-    const puma560_real x70 = 0.019*x68 + 0.019*x69;
+    const puma560_real x258 = x68 + x69;
+    const puma560_real x70 = 0.019*x258;
     const puma560_real t73 = t72 - x70;
     const puma560_real x71 = c5*s4;
     const puma560_real t74 = -x71;
@@ -1518,7 +1559,8 @@ static inline void puma560_coriolis_coefficients(const puma560_real q[6], puma56
     const puma560_real x80 = t75*x79;
     const puma560_real t85 = t83 + x80;
     const puma560_real x81 = -t77;
-    const puma560_real x82 = 0.032*t80*t80 + 0.032*t81*t81;
+    const puma560_real x259 = t80*t80 + t81*t81;
+    const puma560_real x82 = 0.032*x259;
     const puma560_real t86 = -x81 - x82;
     const puma560_real x83 = 0.00011*t75;
     const puma560_real t87 = -t81*x83;
@@ -1639,7 +1681,8 @@ static inline void puma560_coriolis_coefficients(const puma560_real q[6], puma56
     const puma560_real t158 = c5*x127;
     const puma560_real x128 = 0.032*t157;
     const puma560_real t159 = c5*x128;
-    const puma560_real t160 = -0.032*t156*t156 - 0.032*t157*t157;
+    const puma560_real x260 = t156*t156 + t157*t157;
+    const puma560_real t160 = -0.032*x260;
     const puma560_real x129 = 0.00011*c5;
     const puma560_real t161 = -t157*x129;
     const puma560_real t162 = t156*x129;
@@ -1672,7 +1715,8 @@ static inline void puma560_coriolis_coefficients(const puma560_real q[6], puma56
     const puma560_real t183 = -c2*t181 - s2*t180;
     const puma560_real x136 = c6*c6;
     const puma560_real x137 = s6*s6;
-    const puma560_real t184 = -0.032*x136 - 0.032*x137;
+    const puma560_real x261 = x136 + x137;
+    const puma560_real t184 = -0.032*x261;
     const puma560_real x138 = 0.09*t184;
     const puma560_real t185 = -s5*x138;
     const puma560_real t186 = c5*x138;
@@ -1718,7 +1762,8 @@ static inline void puma560_coriolis_coefficients(const puma560_real q[6], puma56
     const puma560_real t212 = t209 + x152;
     const puma560_real x153 = -0.019*t207 + t206*x151;
     const puma560_real t213 = t210 + x153;
-    const puma560_real x154 = 0.019*t205*t205 + 0.019*t206*t206;
+    const puma560_real x262 = t205*t205 + t206*t206;
+    const puma560_real x154 = 0.019*x262;
     const puma560_real t214 = t211 - x154;
     const puma560_real t215 = 0.0018*t207 - t206*x28;
     const puma560_real t216 = 0.0018*t208 + t205*x28;
@@ -1742,7 +1787,8 @@ static inline void puma560_coriolis_coefficients(const puma560_real q[6], puma56
     const puma560_real t231 = t229 + x157;
     const puma560_real x158 = -0.032*t227 + t226*x156;
     const puma560_real t232 = t230 + x158;
-    const puma560_real x159 = 0.032*t225*t225 + 0.032*t226*t226;
+    const puma560_real x263 = t225*t225 + t226*t226;
+    const puma560_real x159 = 0.032*x263;
     const puma560_real t233 = t222 - x159;
     const puma560_real x160 = 0.00011*t218;
     const puma560_real t234 = 0.00015*t227 - t226*x160;
@@ -1868,7 +1914,8 @@ static inline void puma560_coriolis_coefficients(const puma560_real q[6], puma56
     const puma560_real x176 = 0.032*t330;
     const puma560_real t339 = t31 + 0.032*t338 + t335*x176;
     const puma560_real t340 = t32 - 0.032*t337 + t336*x176;
-    const puma560_real t341 = -x40 - 0.032*t335*t335 - 0.032*t336*t336;
+    const puma560_real x264 = t335*t335 + t336*t336;
+    const puma560_real t341 = -x40 - 0.032*x264;
     const puma560_real x177 = 0.00011*t330;
     const puma560_real t342 = 0.00015*t337 - t336*x177;
     const puma560_real t343 = 0.00015*t338 + t335*x177;
@@ -1924,7 +1971,8 @@ static inline void puma560_coriolis_coefficients(const puma560_real q[6], puma56
     const puma560_real x183 = 0.032*t24;
     const puma560_real t388 = t31 + 0.032*t387 + t384*x183;
     const puma560_real t389 = t32 - 0.032*t386 + t385*x183;
-    const puma560_real t390 = -x40 - 0.032*t384*t384 - 0.032*t385*t385;
+    const puma560_real x265 = t384*t384 + t385*t385;
+    const puma560_real t390 = -x40 - 0.032*x265;
     const puma560_real t391 = 0.00015*t386 - t385*x41;
     const puma560_real t392 = 0.00015*t387 + t384*x41;
     const puma560_real t393 = t391 - 0.00288*t389;
@@ -2017,7 +2065,8 @@ static inline void puma560_coriolis_coefficients(const puma560_real q[6], puma56
     const puma560_real t471 = c4*x192;
     const puma560_real t472 = -s4*x192;
     const puma560_real t473 = -1.7272 + x8;
-    const puma560_real t474 = t473 - 0.076*x68 - 0.076*x69;
+    const puma560_real x266 = x68 + x69;
+    const puma560_real t474 = t473 - 0.076*x266;
     const puma560_real t475 = -2.0*x71;
     const puma560_real t476 = 2.0*x72;
     const puma560_real t477 = c5*t471 + s5*t473;
@@ -2032,7 +2081,8 @@ static inline void puma560_coriolis_coefficients(const puma560_real q[6], puma56
     const puma560_real x194 = 0.032*t476;
     const puma560_real t485 = t483 + t481*x194;
     const puma560_real t486 = t484 + t482*x194;
-    const puma560_real t487 = t478 - 0.032*t481*t481 - 0.032*t482*t482;
+    const puma560_real x267 = t481*t481 + t482*t482;
+    const puma560_real t487 = t478 - 0.032*x267;
     const puma560_real x195 = 0.00011*t476;
     const puma560_real t488 = -t482*x195;
     const puma560_real t489 = t481*x195;
@@ -2091,7 +2141,8 @@ static inline void puma560_coriolis_coefficients(const puma560_real q[6], puma56
     const puma560_real t535 = t82 + x202;
     const puma560_real x203 = -0.032*t533 + t532*x201;
     const puma560_real t536 = t83 + x203;
-    const puma560_real x204 = 0.032*t531*t531 + 0.032*t532*t532;
+    const puma560_real x268 = t531*t531 + t532*t532;
+    const puma560_real x204 = 0.032*x268;
     const puma560_real t537 = -x204 - x81;
     const puma560_real x205 = 0.00011*t526;
     const puma560_real t538 = 0.00015*t533 - t532*x205;
@@ -2156,7 +2207,8 @@ static inline void puma560_coriolis_coefficients(const puma560_real q[6], puma56
     const puma560_real t583 = t82 + x219;
     const puma560_real x220 = -0.032*t581 + t580*x218;
     const puma560_real t584 = t83 + x220;
-    const puma560_real x221 = 0.032*t579*t579 + 0.032*t580*t580;
+    const puma560_real x269 = t579*t579 + t580*t580;
+    const puma560_real x221 = 0.032*x269;
     const puma560_real t585 = -x221 - x81;
     const puma560_real t586 = 0.00015*t581 - t580*x83;
     const puma560_real t587 = 0.00015*t582 + t579*x83;
@@ -2375,7 +2427,8 @@ static inline void puma560_coriolis_coefficients(const puma560_real q[6], puma56
     const puma560_real x246 = 0.032*c5;
     const puma560_real t776 = 0.032*t775 + t772*x246;
     const puma560_real t777 = -0.032*t774 + t773*x246;
-    const puma560_real t778 = -0.032*t772*t772 - 0.032*t773*t773;
+    const puma560_real x270 = t772*t772 + t773*t773;
+    const puma560_real t778 = -0.032*x270;
     const puma560_real t779 = 0.00015*t774 - t773*x129;
     const puma560_real t780 = 0.00015*t775 + t772*x129;
     const puma560_real t781 = t779 - 0.00288*t777;
@@ -2443,7 +2496,8 @@ static inline void puma560_coriolis_coefficients(const puma560_real q[6], puma56
     const puma560_real t835 = t826 - t177;
     const puma560_real t836 = t821 - t172;
     const puma560_real t837 = t817 - t168;
-    const puma560_real t838 = -4e-05*x136 - 4e-05*x137;
+    const puma560_real x271 = x136 + x137;
+    const puma560_real t838 = -4e-05*x271;
     const puma560_real t839 = c5*t838;
     const puma560_real t840 = s5*t838;
     const puma560_real t841 = x142 + c4*t839;
@@ -2549,7 +2603,7 @@ static inline void puma560_coriolis_coefficients(const puma560_real q[6], puma56
 }
 
 /* centrifugal coefficients C(q), n x n.
- * (6.63), (6.65); 387 mul, 226 add, 0 div, calls: cos 5, sin 5.
+ * (6.63), (6.65); 377 mul, 226 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void puma560_centrifugal_coefficients(const puma560_real q[6], puma560_real C[36])
 {
@@ -2568,7 +2622,8 @@ static inline void puma560_centrifugal_coefficients(const puma560_real q[6], pum
     const puma560_real t1 = s2*x0;
     const puma560_real x1 = c2*c2;
     const puma560_real x2 = s2*s2;
-    const puma560_real t2 = -0.2275*x1 - 0.2275*x2;
+    const puma560_real x45 = x1 + x2;
+    const puma560_real t2 = -0.2275*x45;
     const puma560_real t3 = 0.394*c2*s2;
     const puma560_real x3 = c3*s2;
     const puma560_real t4 = -x3 - c2*s3;
@@ -2577,13 +2632,15 @@ static inline void puma560_centrifugal_coefficients(const puma560_real q[6], pum
     const puma560_real t6 = -x1*x4 + 0.4318*c2*s2*s3;
     const puma560_real x5 = 0.4318*s3;
     const puma560_real t7 = x1*x5 + 0.4318*c2*x3;
-    const puma560_real t8 = -0.15005*x1 - 0.15005*x2;
+    const puma560_real x46 = x1 + x2;
+    const puma560_real t8 = -0.15005*x46;
     const puma560_real x6 = t4*t5;
     const puma560_real t9 = t6 + 0.07*x6;
     const puma560_real x7 = -t7;
     const puma560_real x8 = t4*t4;
     const puma560_real t10 = -x7 - 0.07*x8;
-    const puma560_real t11 = t8 - 0.0141*x8 - 0.0141*t5*t5;
+    const puma560_real x47 = x8 + t5*t5;
+    const puma560_real t11 = t8 - 0.0141*x47;
     const puma560_real t12 = -0.0535*x6;
     const puma560_real t13 = c4*t4;
     const puma560_real t14 = -s4*t4;
@@ -2595,7 +2652,8 @@ static inline void puma560_centrifugal_coefficients(const puma560_real q[6], pum
     const puma560_real x11 = 0.019*t5;
     const puma560_real t18 = t15 + t13*x11;
     const puma560_real t19 = t16 + t14*x11;
-    const puma560_real t20 = t17 - 0.019*t13*t13 - 0.019*t14*t14;
+    const puma560_real x48 = t13*t13 + t14*t14;
+    const puma560_real t20 = t17 - 0.019*x48;
     const puma560_real x12 = 0.0005*t5;
     const puma560_real t21 = -t14*x12;
     const puma560_real t22 = t13*x12;
@@ -2613,7 +2671,8 @@ static inline void puma560_centrifugal_coefficients(const puma560_real q[6], pum
     const puma560_real x14 = 0.032*t24;
     const puma560_real t33 = t31 + t29*x14;
     const puma560_real t34 = t32 + t30*x14;
-    const puma560_real t35 = t26 - 0.032*t29*t29 - 0.032*t30*t30;
+    const puma560_real x49 = t29*t29 + t30*t30;
+    const puma560_real t35 = t26 - 0.032*x49;
     const puma560_real x15 = 0.00011*t24;
     const puma560_real t36 = -t30*x15;
     const puma560_real t37 = t29*x15;
@@ -2655,7 +2714,8 @@ static inline void puma560_centrifugal_coefficients(const puma560_real q[6], pum
     const puma560_real t70 = c4*x18;
     const puma560_real t71 = -s4*x18;
     const puma560_real t72 = -0.4318 + x5;
-    const puma560_real x19 = 0.019*c4*c4 + 0.019*s4*s4;
+    const puma560_real x50 = c4*c4 + s4*s4;
+    const puma560_real x19 = 0.019*x50;
     const puma560_real t73 = t72 - x19;
     const puma560_real t74 = -c5*s4;
     const puma560_real t75 = s4*s5;
@@ -2673,7 +2733,8 @@ static inline void puma560_centrifugal_coefficients(const puma560_real q[6], pum
     const puma560_real t84 = t82 + x22;
     const puma560_real x23 = t81*x21;
     const puma560_real t85 = t83 + x23;
-    const puma560_real x24 = 0.032*t80*t80 + 0.032*t81*t81;
+    const puma560_real x51 = t80*t80 + t81*t81;
+    const puma560_real x24 = 0.032*x51;
     const puma560_real t86 = t77 - x24;
     const puma560_real x25 = 0.00011*t75;
     const puma560_real t87 = -t81*x25;
@@ -2761,7 +2822,8 @@ static inline void puma560_centrifugal_coefficients(const puma560_real q[6], pum
     const puma560_real x37 = 0.032*c5;
     const puma560_real t158 = t156*x37;
     const puma560_real t159 = t157*x37;
-    const puma560_real t160 = -0.032*t156*t156 - 0.032*t157*t157;
+    const puma560_real x52 = t156*t156 + t157*t157;
+    const puma560_real t160 = -0.032*x52;
     const puma560_real x38 = 0.00011*c5;
     const puma560_real t161 = -t157*x38;
     const puma560_real t162 = t156*x38;
@@ -2790,7 +2852,8 @@ static inline void puma560_centrifugal_coefficients(const puma560_real q[6], pum
     const puma560_real t181 = -x42 + 0.15005*t178 + c3*t176 + s3*t175;
     const puma560_real t182 = t177 + 0.4318*t179;
     const puma560_real t183 = -c2*t181 - s2*t180;
-    const puma560_real t184 = -0.032*c6*c6 - 0.032*s6*s6;
+    const puma560_real x53 = c6*c6 + s6*s6;
+    const puma560_real t184 = -0.032*x53;
     const puma560_real x43 = 0.09*t184;
     const puma560_real t185 = -s5*x43;
     const puma560_real t186 = c5*x43;
@@ -2801,7 +2864,8 @@ static inline void puma560_centrifugal_coefficients(const puma560_real q[6], pum
     const puma560_real t191 = c3*t186 + s3*t187;
     const puma560_real x44 = 0.0203*t188;
     const puma560_real t192 = -0.15005*t191 + s3*x44 + t188*x4;
-    const puma560_real t193 = -0.4318*t188 + 0.15005*t190 - c3*x44 + 0.4318*s3*t188;
+    const puma560_real x54 = -t188 + s3*t188;
+    const puma560_real t193 = 0.4318*x54 + 0.15005*t190 - c3*x44;
     const puma560_real t194 = t189 + 0.4318*t191;
     const puma560_real t195 = -c2*t193 - s2*t192;
     C[0] = t68;
@@ -2843,7 +2907,7 @@ static inline void puma560_centrifugal_coefficients(const puma560_real q[6], pum
 }
 
 /* Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
- * Exercise 6.17; 1557 mul, 1287 add, 0 div, calls: cos 5, sin 5.
+ * Exercise 6.17; 1540 mul, 1287 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma560_real qd[6], puma560_real Cm[36])
 {
@@ -2864,7 +2928,8 @@ static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma56
     const puma560_real t1 = x2;
     const puma560_real x3 = c2*c2;
     const puma560_real x4 = s2*s2;
-    const puma560_real t2 = -0.2275*x3 - 0.2275*x4;
+    const puma560_real x264 = x3 + x4;
+    const puma560_real t2 = -0.2275*x264;
     const puma560_real t3 = 0.394*c2*s2;
     const puma560_real x5 = c2*s3;
     const puma560_real x6 = c3*s2;
@@ -2905,7 +2970,8 @@ static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma56
     const puma560_real t18 = t15 + t5*x26;
     const puma560_real x27 = 0.019*t14;
     const puma560_real t19 = t16 + t5*x27;
-    const puma560_real t20 = t17 - 0.019*t13*t13 - 0.019*t14*t14;
+    const puma560_real x265 = t13*t13 + t14*t14;
+    const puma560_real t20 = t17 - 0.019*x265;
     const puma560_real x28 = 0.0005*t5;
     const puma560_real t21 = -t14*x28;
     const puma560_real t22 = t13*x28;
@@ -2933,7 +2999,8 @@ static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma56
     const puma560_real x39 = 0.032*t30;
     const puma560_real t34 = t32 + t24*x39;
     const puma560_real x40 = -t26;
-    const puma560_real t35 = -x40 - 0.032*t29*t29 - 0.032*t30*t30;
+    const puma560_real x266 = t29*t29 + t30*t30;
+    const puma560_real t35 = -x40 - 0.032*x266;
     const puma560_real x41 = 0.00011*t24;
     const puma560_real t36 = -t30*x41;
     const puma560_real t37 = t29*x41;
@@ -3000,7 +3067,8 @@ static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma56
     const puma560_real t72 = -0.4318 + x8;
     const puma560_real x68 = c4*c4;
     const puma560_real x69 = s4*s4;
-    const puma560_real x70 = 0.019*x68 + 0.019*x69;
+    const puma560_real x267 = x68 + x69;
+    const puma560_real x70 = 0.019*x267;
     const puma560_real t73 = t72 - x70;
     const puma560_real x71 = c5*s4;
     const puma560_real t74 = -x71;
@@ -3025,7 +3093,8 @@ static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma56
     const puma560_real x80 = t75*x79;
     const puma560_real t85 = t83 + x80;
     const puma560_real x81 = -t77;
-    const puma560_real x82 = 0.032*t80*t80 + 0.032*t81*t81;
+    const puma560_real x268 = t80*t80 + t81*t81;
+    const puma560_real x82 = 0.032*x268;
     const puma560_real t86 = -x81 - x82;
     const puma560_real x83 = 0.00011*t75;
     const puma560_real t87 = -t81*x83;
@@ -3146,7 +3215,8 @@ static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma56
     const puma560_real t158 = c5*x127;
     const puma560_real x128 = 0.032*t157;
     const puma560_real t159 = c5*x128;
-    const puma560_real t160 = -0.032*t156*t156 - 0.032*t157*t157;
+    const puma560_real x269 = t156*t156 + t157*t157;
+    const puma560_real t160 = -0.032*x269;
     const puma560_real x129 = 0.00011*c5;
     const puma560_real t161 = -t157*x129;
     const puma560_real t162 = t156*x129;
@@ -3179,7 +3249,8 @@ static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma56
     const puma560_real t183 = -c2*t181 - s2*t180;
     const puma560_real x136 = c6*c6;
     const puma560_real x137 = s6*s6;
-    const puma560_real t184 = -0.032*x136 - 0.032*x137;
+    const puma560_real x270 = x136 + x137;
+    const puma560_real t184 = -0.032*x270;
     const puma560_real x138 = 0.09*t184;
     const puma560_real t185 = -s5*x138;
     const puma560_real t186 = c5*x138;
@@ -3225,7 +3296,8 @@ static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma56
     const puma560_real t212 = t209 + x152;
     const puma560_real x153 = -0.019*t207 + t206*x151;
     const puma560_real t213 = t210 + x153;
-    const puma560_real x154 = 0.019*t205*t205 + 0.019*t206*t206;
+    const puma560_real x271 = t205*t205 + t206*t206;
+    const puma560_real x154 = 0.019*x271;
     const puma560_real t214 = t211 - x154;
     const puma560_real t215 = 0.0018*t207 - t206*x28;
     const puma560_real t216 = 0.0018*t208 + t205*x28;
@@ -3249,7 +3321,8 @@ static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma56
     const puma560_real t231 = t229 + x157;
     const puma560_real x158 = -0.032*t227 + t226*x156;
     const puma560_real t232 = t230 + x158;
-    const puma560_real x159 = 0.032*t225*t225 + 0.032*t226*t226;
+    const puma560_real x272 = t225*t225 + t226*t226;
+    const puma560_real x159 = 0.032*x272;
     const puma560_real t233 = t222 - x159;
     const puma560_real x160 = 0.00011*t218;
     const puma560_real t234 = 0.00015*t227 - t226*x160;
@@ -3374,7 +3447,8 @@ static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma56
     const puma560_real x175 = 0.032*t330;
     const puma560_real t339 = t31 + 0.032*t338 + t335*x175;
     const puma560_real t340 = t32 - 0.032*t337 + t336*x175;
-    const puma560_real t341 = -x40 - 0.032*t335*t335 - 0.032*t336*t336;
+    const puma560_real x273 = t335*t335 + t336*t336;
+    const puma560_real t341 = -x40 - 0.032*x273;
     const puma560_real x176 = 0.00011*t330;
     const puma560_real t342 = 0.00015*t337 - t336*x176;
     const puma560_real t343 = 0.00015*t338 + t335*x176;
@@ -3429,7 +3503,8 @@ static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma56
     const puma560_real x181 = 0.032*t24;
     const puma560_real t388 = t31 + 0.032*t387 + t384*x181;
     const puma560_real t389 = t32 - 0.032*t386 + t385*x181;
-    const puma560_real t390 = -x40 - 0.032*t384*t384 - 0.032*t385*t385;
+    const puma560_real x274 = t384*t384 + t385*t385;
+    const puma560_real t390 = -x40 - 0.032*x274;
     const puma560_real t391 = 0.00015*t386 - t385*x41;
     const puma560_real t392 = 0.00015*t387 + t384*x41;
     const puma560_real t393 = t391 - 0.00288*t389;
@@ -3521,7 +3596,8 @@ static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma56
     const puma560_real t471 = c4*x189;
     const puma560_real t472 = -s4*x189;
     const puma560_real t473 = -1.7272 + x8;
-    const puma560_real t474 = t473 - 0.076*x68 - 0.076*x69;
+    const puma560_real x275 = x68 + x69;
+    const puma560_real t474 = t473 - 0.076*x275;
     const puma560_real t475 = -2.0*x71;
     const puma560_real t476 = 2.0*x72;
     const puma560_real t477 = c5*t471 + s5*t473;
@@ -3536,7 +3612,8 @@ static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma56
     const puma560_real x191 = 0.032*t476;
     const puma560_real t485 = t483 + t481*x191;
     const puma560_real t486 = t484 + t482*x191;
-    const puma560_real t487 = t478 - 0.032*t481*t481 - 0.032*t482*t482;
+    const puma560_real x276 = t481*t481 + t482*t482;
+    const puma560_real t487 = t478 - 0.032*x276;
     const puma560_real x192 = 0.00011*t476;
     const puma560_real t488 = -t482*x192;
     const puma560_real t489 = t481*x192;
@@ -3595,7 +3672,8 @@ static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma56
     const puma560_real t535 = t82 + x199;
     const puma560_real x200 = -0.032*t533 + t532*x198;
     const puma560_real t536 = t83 + x200;
-    const puma560_real x201 = 0.032*t531*t531 + 0.032*t532*t532;
+    const puma560_real x277 = t531*t531 + t532*t532;
+    const puma560_real x201 = 0.032*x277;
     const puma560_real t537 = -x201 - x81;
     const puma560_real x202 = 0.00011*t526;
     const puma560_real t538 = 0.00015*t533 - t532*x202;
@@ -3659,7 +3737,8 @@ static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma56
     const puma560_real t583 = t82 + x215;
     const puma560_real x216 = -0.032*t581 + t580*x214;
     const puma560_real t584 = t83 + x216;
-    const puma560_real x217 = 0.032*t579*t579 + 0.032*t580*t580;
+    const puma560_real x278 = t579*t579 + t580*t580;
+    const puma560_real x217 = 0.032*x278;
     const puma560_real t585 = -x217 - x81;
     const puma560_real t586 = 0.00015*t581 - t580*x83;
     const puma560_real t587 = 0.00015*t582 + t579*x83;
@@ -3877,7 +3956,8 @@ static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma56
     const puma560_real x241 = 0.032*c5;
     const puma560_real t776 = 0.032*t775 + t772*x241;
     const puma560_real t777 = -0.032*t774 + t773*x241;
-    const puma560_real t778 = -0.032*t772*t772 - 0.032*t773*t773;
+    const puma560_real x279 = t772*t772 + t773*t773;
+    const puma560_real t778 = -0.032*x279;
     const puma560_real t779 = 0.00015*t774 - t773*x129;
     const puma560_real t780 = 0.00015*t775 + t772*x129;
     const puma560_real t781 = t779 - 0.00288*t777;
@@ -3945,7 +4025,8 @@ static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma56
     const puma560_real t835 = t826 - t177;
     const puma560_real t836 = t821 - t172;
     const puma560_real t837 = t817 - t168;
-    const puma560_real t838 = -4e-05*x136 - 4e-05*x137;
+    const puma560_real x280 = x136 + x137;
+    const puma560_real t838 = -4e-05*x280;
     const puma560_real t839 = c5*t838;
     const puma560_real t840 = s5*t838;
     const puma560_real t841 = x142 + c4*t839;
@@ -4011,7 +4092,7 @@ static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma56
 }
 
 /* tool frame in {0}, 4 x 4 homogeneous transform.
- * (3.6), chapter 3; 69 mul, 36 add, 0 div, calls: cos 6, sin 6.
+ * (3.6), chapter 3; 60 mul, 36 add, 0 div, calls: cos 6, sin 6.
  */
 static inline void puma560_forward_kinematics(const puma560_real q[6], puma560_real T[16])
 {
@@ -4053,18 +4134,24 @@ static inline void puma560_forward_kinematics(const puma560_real q[6], puma560_r
     const puma560_real x23 = -x0 + s2*s3;
     const puma560_real x24 = c4*x21;
     const puma560_real x25 = c5*x24 + s5*x23;
+    const puma560_real x26 = -x2 + c1*c2*c3;
+    const puma560_real x27 = -x6 - x8 + c1*c2;
+    const puma560_real x28 = x12 - x13;
+    const puma560_real x29 = -x16 - x17 + c2*s1;
+    const puma560_real x30 = x5 + x7;
+    const puma560_real x31 = -s2 - x0 + s2*s3;
     T[0] = c6*x11 - s6*x4;
     T[1] = -c6*x4 - s6*x11;
     T[2] = c5*x9 - s5*x10;
-    T[3] = -0.15005*s1 - 0.4318*x6 - 0.4318*x8 - 0.0203*x2 + 0.4318*c1*c2 + 0.0203*c1*c2*c3;
+    T[3] = -0.15005*s1 + 0.0203*x26 + 0.4318*x27;
     T[4] = c6*x20 - s6*x15;
     T[5] = -c6*x15 - s6*x20;
     T[6] = c5*x18 - s5*x19;
-    T[7] = -0.4318*x16 - 0.4318*x17 - 0.0203*x13 + 0.0203*x12 + 0.15005*c1 + 0.4318*c2*s1;
+    T[7] = 0.0203*x28 + 0.4318*x29 + 0.15005*c1;
     T[8] = c6*x25 - s6*x22;
     T[9] = -c6*x22 - s6*x25;
     T[10] = c5*x23 - s5*x24;
-    T[11] = -0.4318*s2 - 0.4318*x0 - 0.0203*x5 - 0.0203*x7 + 0.4318*s2*s3;
+    T[11] = -0.0203*x30 + 0.4318*x31;
     T[12] = 0.0;
     T[13] = 0.0;
     T[14] = 0.0;
@@ -4072,7 +4159,7 @@ static inline void puma560_forward_kinematics(const puma560_real q[6], puma560_r
 }
 
 /* kinetic energy k = 1/2 qd^T M(q) qd.
- * (6.69)-(6.71); 161 mul, 119 add, 0 div, calls: cos 5, sin 5.
+ * (6.69)-(6.71); 155 mul, 119 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void puma560_kinetic_energy(const puma560_real q[6], const puma560_real qd[6], puma560_real k[1])
 {
@@ -4086,7 +4173,8 @@ static inline void puma560_kinetic_energy(const puma560_real q[6], const puma560
     const puma560_real s5 = puma560_sin(q[4]);
     const puma560_real c6 = puma560_cos(q[5]);
     const puma560_real s6 = puma560_sin(q[5]);
-    const puma560_real x0 = 0.00024216*c6*c6 + 0.00024216*s6*s6;
+    const puma560_real x22 = c6*c6 + s6*s6;
+    const puma560_real x0 = 0.00024216*x22;
     const puma560_real t0 = 0.0003 + x0;
     const puma560_real t1 = 0.0004 + x0;
     const puma560_real t2 = c5*t0;
@@ -4179,11 +4267,12 @@ static inline void puma560_kinetic_energy(const puma560_real q[6], const puma560
     const puma560_real t70 = -c2*t69 - s2*t68;
     const puma560_real x20 = qd[5]*t67;
     const puma560_real x21 = 4e-05*qd[5];
-    k[0] = 0.5*qd[0]*(qd[0]*t42 + qd[1]*t41 + qd[2]*t46 + qd[3]*t55 + qd[4]*t65 + qd[5]*t70) + 0.5*qd[1]*(x20 + qd[0]*t41 + qd[1]*t38 + qd[2]*t45 + qd[3]*t54 + qd[4]*t64) + 0.5*qd[2]*(x20 + qd[0]*t46 + qd[1]*t45 + qd[2]*t24 + qd[3]*t49 + qd[4]*t59) + 0.5*qd[3]*(c5*x21 + qd[0]*t55 + qd[1]*t54 + qd[2]*t49 + qd[3]*t8) + 0.5*qd[4]*(qd[0]*t65 + qd[1]*t64 + qd[2]*t59 + qd[4]*t1) + 0.5*qd[5]*(x21 + qd[0]*t70 + qd[1]*t67 + qd[2]*t67 + qd[3]*x19);
+    const puma560_real x23 = qd[0]*(qd[0]*t42 + qd[1]*t41 + qd[2]*t46 + qd[3]*t55 + qd[4]*t65 + qd[5]*t70) + qd[1]*(x20 + qd[0]*t41 + qd[1]*t38 + qd[2]*t45 + qd[3]*t54 + qd[4]*t64) + qd[2]*(x20 + qd[0]*t46 + qd[1]*t45 + qd[2]*t24 + qd[3]*t49 + qd[4]*t59) + qd[3]*(c5*x21 + qd[0]*t55 + qd[1]*t54 + qd[2]*t49 + qd[3]*t8) + qd[4]*(qd[0]*t65 + qd[1]*t64 + qd[2]*t59 + qd[4]*t1) + qd[5]*(x21 + qd[0]*t70 + qd[1]*t67 + qd[2]*t67 + qd[3]*x19);
+    k[0] = 0.5*x23;
 }
 
 /* potential energy u = -sum m_i g^T P_Ci (reference 0).
- * (6.73)-(6.74); 16 mul, 9 add, 0 div, calls: cos 4, sin 3.
+ * (6.73)-(6.74); 13 mul, 9 add, 0 div, calls: cos 4, sin 3.
  */
 static inline void puma560_potential_energy(const puma560_real q[6], puma560_real u[1])
 {
@@ -4197,7 +4286,10 @@ static inline void puma560_potential_energy(const puma560_real q[6], puma560_rea
     const puma560_real x0 = c2*c3;
     const puma560_real x1 = c2*s3;
     const puma560_real x2 = c3*s2;
-    u[0] = -37.2347379*s2 - 8.7439473*x0 - 1.024164*c2 - 0.24892875*x1 - 0.24892875*x2 + 0.0282528*c5*(-x0 + s2*s3) + 8.7439473*s2*s3 - 0.0282528*c4*s5*(-x1 - x2);
+    const puma560_real x3 = c5*(-x0 + s2*s3) - c4*s5*(-x1 - x2);
+    const puma560_real x4 = x1 + x2;
+    const puma560_real x5 = -x0 + s2*s3;
+    u[0] = -37.2347379*s2 - 1.024164*c2 - 0.24892875*x4 + 0.0282528*x3 + 8.7439473*x5;
 }
 
 #ifdef __cplusplus

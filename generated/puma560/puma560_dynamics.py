@@ -18,33 +18,33 @@ dynamics_terms returns the pair (M, h).
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
-                                       241 mul, 172 add, 0 div, calls: cos 5, sin 5
+                                       233 mul, 172 add, 0 div, calls: cos 5, sin 5
   forward_dynamics                     (6.115)
-                                       449 mul, 314 add, 6 div, calls: cos 5, sin 5
+                                       442 mul, 314 add, 6 div, calls: cos 5, sin 5
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
-                                       282 mul, 203 add, 0 div, calls: cos 5, sin 5
+                                       274 mul, 203 add, 0 div, calls: cos 5, sin 5
   mass_matrix                          (6.59)-(6.60)
-                                       118 mul, 88 add, 0 div, calls: cos 5, sin 5
+                                       117 mul, 88 add, 0 div, calls: cos 5, sin 5
   dynamics_terms                       (6.59), (6.114)
-                                       348 mul, 243 add, 0 div, calls: cos 5, sin 5
+                                       341 mul, 243 add, 0 div, calls: cos 5, sin 5
   velocity_terms                       (6.59), (6.61)
-                                       227 mul, 151 add, 0 div, calls: cos 5, sin 5
+                                       221 mul, 151 add, 0 div, calls: cos 5, sin 5
   gravity_terms                        (6.59), (6.62)
                                        24 mul, 12 add, 0 div, calls: cos 4, sin 4
   friction_terms                       (6.110)-(6.112)
                                        0 mul, 0 add, 0 div
   coriolis_coefficients                (6.63)-(6.64)
-                                       1359 mul, 1135 add, 0 div, calls: cos 5, sin 5
+                                       1342 mul, 1135 add, 0 div, calls: cos 5, sin 5
   centrifugal_coefficients             (6.63), (6.65)
-                                       387 mul, 226 add, 0 div, calls: cos 5, sin 5
+                                       377 mul, 226 add, 0 div, calls: cos 5, sin 5
   coriolis_matrix                      Exercise 6.17
-                                       1557 mul, 1287 add, 0 div, calls: cos 5, sin 5
+                                       1540 mul, 1287 add, 0 div, calls: cos 5, sin 5
   forward_kinematics                   (3.6), chapter 3
-                                       69 mul, 36 add, 0 div, calls: cos 6, sin 6
+                                       60 mul, 36 add, 0 div, calls: cos 6, sin 6
   kinetic_energy                       (6.69)-(6.71)
-                                       161 mul, 119 add, 0 div, calls: cos 5, sin 5
+                                       155 mul, 119 add, 0 div, calls: cos 5, sin 5
   potential_energy                     (6.73)-(6.74)
-                                       16 mul, 9 add, 0 div, calls: cos 4, sin 3
+                                       13 mul, 9 add, 0 div, calls: cos 4, sin 3
 """
 
 import math
@@ -98,7 +98,7 @@ def _quiet(function):
 def inverse_dynamics(q, qd, qdd, params=None):
     """Joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
 
-    (6.45)-(6.53), (6.114); 241 mul, 172 add, 0 div, calls: cos 5, sin 5.
+    (6.45)-(6.53), (6.114); 233 mul, 172 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -171,8 +171,12 @@ def inverse_dynamics(q, qd, qdd, params=None):
     x9 = -0.15005*t0 + 0.4318*qd2
     x10 = -x2 - 0.4318*x8 + 0.15005*t3 - qd2*x9
     del qd2, x2
-    x11 = -x5 - 0.15005*t2 + 0.4318*qdd2 + 0.4318*x7 + 0.15005*x0
-    del qdd2, t2, x0, x5, x7
+    x30 = x0 - t2
+    del t2, x0
+    x31 = qdd2 + x7
+    del qdd2, x7
+    x11 = -x5 + 0.4318*x31 + 0.15005*x30
+    del x30, x31, x5
     t16 = c3*x10 + s3*x11
     t17 = c3*x11 - s3*x10
     del x10, x11
@@ -180,7 +184,10 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del t0, t3, x8, x9
     x12 = t10*t11
     x13 = t10*t12
-    t19 = t16 - 0.07*t15 + 0.07*x12 + 0.0141*t14 + 0.0141*x13
+    x32 = t14 + x13
+    x33 = x12 - t15
+    t19 = t16 + 0.07*x33 + 0.0141*x32
+    del x32, x33
     x14 = -t17
     del t17
     x15 = t10*t10
@@ -205,8 +212,12 @@ def inverse_dynamics(q, qd, qdd, params=None):
     x19 = -0.0203*t11 + 0.4318*t10
     x20 = t16 - 0.4318*t15 - 0.0203*x18 + t11*x19
     del t11, t16
-    x21 = t18 - 0.0203*t14 + 0.0203*x13 + 0.4318*t13 + 0.4318*x17
-    del t13, t18, x13, x17
+    x34 = x13 - t14
+    del x13
+    x35 = t13 + x17
+    del t13, x17
+    x21 = t18 + 0.0203*x34 + 0.4318*x35
+    del t18, x34, x35
     t30 = c4*x20 - s4*x21
     t31 = -c4*x21 - s4*x20
     del x20, x21
@@ -216,7 +227,9 @@ def inverse_dynamics(q, qd, qdd, params=None):
     t33 = t30 + 0.019*t28 + t24*x22
     t34 = t31 - 0.019*t27 + t25*x22
     del x22
-    t35 = t32 - 0.019*t24*t24 - 0.019*t25*t25
+    x36 = t24*t24 + t25*t25
+    t35 = t32 - 0.019*x36
+    del x36
     x23 = 0.0005*t26
     t36 = 0.0018*t27 - t25*x23
     t37 = 0.0018*t28 + t24*x23
@@ -255,7 +268,9 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del t54
     t57 = t55 - 0.032*t51 + t49*x25
     del t55, x25
-    t58 = t45 - 0.032*t48*t48 - 0.032*t49*t49
+    x37 = t48*t48 + t49*t49
+    t58 = t45 - 0.032*x37
+    del x37
     x26 = 0.00011*t50
     del t50
     t59 = 0.00015*t51 - t49*x26
@@ -342,7 +357,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
 def forward_dynamics(q, qd, tau, params=None):
     """Joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
 
-    (6.115); 449 mul, 314 add, 6 div, calls: cos 5, sin 5.
+    (6.115); 442 mul, 314 add, 6 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -415,8 +430,10 @@ def forward_dynamics(q, qd, tau, params=None):
     x8 = -0.15005*t0 + 0.4318*qd2
     x9 = -x2 - 0.4318*x7 + 0.15005*t15 - qd2*x8
     del x2
-    x10 = -x5 - 0.15005*t14 + 0.4318*t0*t1 + 0.15005*qd2*t1
-    del qd2, t1, t14, x5
+    x49 = -t14 + qd2*t1
+    del qd2, t14
+    x10 = -x5 + 0.15005*x49 + 0.4318*t0*t1
+    del t1, x49, x5
     t24 = c3*x9 + s3*x10
     t25 = c3*x10 - s3*x9
     del x10, x9
@@ -424,7 +441,9 @@ def forward_dynamics(q, qd, tau, params=None):
     del t0, t15, x7, x8
     x11 = t2*t3
     x12 = t2*t4
-    t27 = t24 + 0.07*x11 + 0.0141*t23 + 0.0141*x12
+    x50 = t23 + x12
+    t27 = t24 + 0.07*x11 + 0.0141*x50
+    del x50
     x13 = -t25
     del t25
     x14 = t2*t2
@@ -444,8 +463,12 @@ def forward_dynamics(q, qd, tau, params=None):
     x18 = -0.0203*t3 + 0.4318*t2
     x19 = t24 - 0.0203*x17 + t3*x18
     del t24, t3
-    x20 = t26 - 0.0203*t23 + 0.0203*x12 + 0.4318*t22 + 0.4318*x16
-    del t22, t26, x12, x16
+    x51 = x12 - t23
+    del x12
+    x52 = t22 + x16
+    del t22, x16
+    x20 = t26 + 0.0203*x51 + 0.4318*x52
+    del t26, x51, x52
     t34 = c4*x19 - s4*x20
     t35 = -c4*x20 - s4*x19
     del x19, x20
@@ -455,7 +478,9 @@ def forward_dynamics(q, qd, tau, params=None):
     t37 = t34 + 0.019*t33 + t5*x21
     t38 = t35 - 0.019*t32 + t6*x21
     del x21
-    t39 = t36 - 0.019*t5*t5 - 0.019*t6*t6
+    x53 = t5*t5 + t6*t6
+    t39 = t36 - 0.019*x53
+    del x53
     x22 = 0.0005*t7
     del t7
     t40 = 0.0018*t32 - t6*x22
@@ -484,7 +509,9 @@ def forward_dynamics(q, qd, tau, params=None):
     del t50
     t53 = t51 - 0.032*t48 + t12*x24
     del t51, x24
-    t54 = t45 - 0.032*t11*t11 - 0.032*t12*t12
+    x54 = t11*t11 + t12*t12
+    t54 = t45 - 0.032*x54
+    del x54
     x25 = 0.00011*t13
     del t13
     t55 = 0.00015*t48 - t12*x25
@@ -557,8 +584,10 @@ def forward_dynamics(q, qd, tau, params=None):
     del t16, t17, t21, t84
     t88 = -c2*t86 - s2*t85
     del t85, t86
-    x29 = 0.00024216*c6*c6 + 0.00024216*s6*s6
+    x55 = c6*c6 + s6*s6
     del c6, s6
+    x29 = 0.00024216*x55
+    del x55
     t89 = 0.0003 + x29
     t90 = 0.0004 + x29
     del x29
@@ -810,7 +839,7 @@ def forward_dynamics(q, qd, tau, params=None):
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     """Joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
 
-    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 282 mul, 203 add, 0 div, calls: cos 5, sin 5.
+    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 274 mul, 203 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -890,8 +919,12 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     x9 = -0.15005*t0 + 0.4318*qd2
     x10 = -x2 - 0.4318*x8 + 0.15005*t3 - qd2*x9
     del qd2, x2
-    x11 = -x5 - 0.15005*t2 + 0.4318*qdd2 + 0.4318*x7 + 0.15005*x0
-    del qdd2, t2, x0, x5, x7
+    x31 = x0 - t2
+    del t2, x0
+    x32 = qdd2 + x7
+    del qdd2, x7
+    x11 = -x5 + 0.4318*x32 + 0.15005*x31
+    del x31, x32, x5
     t16 = c3*x10 + s3*x11
     t17 = c3*x11 - s3*x10
     del x10, x11
@@ -899,7 +932,10 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del t0, t3, x8, x9
     x12 = t10*t11
     x13 = t10*t12
-    t19 = t16 - 0.07*t15 + 0.07*x12 + 0.0141*t14 + 0.0141*x13
+    x33 = t14 + x13
+    x34 = x12 - t15
+    t19 = t16 + 0.07*x34 + 0.0141*x33
+    del x33, x34
     x14 = -t17
     del t17
     x15 = t10*t10
@@ -924,8 +960,12 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     x19 = -0.0203*t11 + 0.4318*t10
     x20 = t16 - 0.4318*t15 - 0.0203*x18 + t11*x19
     del t11, t16
-    x21 = t18 - 0.0203*t14 + 0.0203*x13 + 0.4318*t13 + 0.4318*x17
-    del t13, t18, x13, x17
+    x35 = x13 - t14
+    del x13
+    x36 = t13 + x17
+    del t13, x17
+    x21 = t18 + 0.0203*x35 + 0.4318*x36
+    del t18, x35, x36
     t30 = c4*x20 - s4*x21
     t31 = -c4*x21 - s4*x20
     del x20, x21
@@ -935,7 +975,9 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t33 = t30 + 0.019*t28 + t24*x22
     t34 = t31 - 0.019*t27 + t25*x22
     del x22
-    t35 = t32 - 0.019*t24*t24 - 0.019*t25*t25
+    x37 = t24*t24 + t25*t25
+    t35 = t32 - 0.019*x37
+    del x37
     x23 = 0.0005*t26
     t36 = 0.0018*t27 - t25*x23
     t37 = 0.0018*t28 + t24*x23
@@ -974,7 +1016,9 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del t54
     t57 = t55 - 0.032*t51 + t49*x25
     del t55, x25
-    t58 = t45 - 0.032*t48*t48 - 0.032*t49*t49
+    x38 = t48*t48 + t49*t49
+    t58 = t45 - 0.032*x38
+    del x38
     x26 = 0.00011*t50
     del t50
     t59 = 0.00015*t51 - t49*x26
@@ -1091,7 +1135,7 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
 def mass_matrix(q, params=None):
     """Mass matrix M(q), n x n, symmetric positive definite.
 
-    (6.59)-(6.60); 118 mul, 88 add, 0 div, calls: cos 5, sin 5.
+    (6.59)-(6.60); 117 mul, 88 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -1115,8 +1159,10 @@ def mass_matrix(q, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    x0 = 0.00024216*c6*c6 + 0.00024216*s6*s6
+    x20 = c6*c6 + s6*s6
     del c6, s6
+    x0 = 0.00024216*x20
+    del x20
     t0 = 0.0003 + x0
     t1 = 0.0004 + x0
     del x0
@@ -1298,7 +1344,7 @@ def mass_matrix(q, params=None):
 def dynamics_terms(q, qd, params=None):
     """Mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
 
-    (6.59), (6.114); 348 mul, 243 add, 0 div, calls: cos 5, sin 5.
+    (6.59), (6.114); 341 mul, 243 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -1370,8 +1416,10 @@ def dynamics_terms(q, qd, params=None):
     x8 = -0.15005*t0 + 0.4318*qd2
     x9 = -x2 - 0.4318*x7 + 0.15005*t15 - qd2*x8
     del x2
-    x10 = -x5 - 0.15005*t14 + 0.4318*t0*t1 + 0.15005*qd2*t1
-    del qd2, t1, t14, x5
+    x49 = -t14 + qd2*t1
+    del qd2, t14
+    x10 = -x5 + 0.15005*x49 + 0.4318*t0*t1
+    del t1, x49, x5
     t24 = c3*x9 + s3*x10
     t25 = c3*x10 - s3*x9
     del x10, x9
@@ -1379,7 +1427,9 @@ def dynamics_terms(q, qd, params=None):
     del t0, t15, x7, x8
     x11 = t2*t3
     x12 = t2*t4
-    t27 = t24 + 0.07*x11 + 0.0141*t23 + 0.0141*x12
+    x50 = t23 + x12
+    t27 = t24 + 0.07*x11 + 0.0141*x50
+    del x50
     x13 = -t25
     del t25
     x14 = t2*t2
@@ -1399,8 +1449,12 @@ def dynamics_terms(q, qd, params=None):
     x18 = -0.0203*t3 + 0.4318*t2
     x19 = t24 - 0.0203*x17 + t3*x18
     del t24, t3
-    x20 = t26 - 0.0203*t23 + 0.0203*x12 + 0.4318*t22 + 0.4318*x16
-    del t22, t26, x12, x16
+    x51 = x12 - t23
+    del x12
+    x52 = t22 + x16
+    del t22, x16
+    x20 = t26 + 0.0203*x51 + 0.4318*x52
+    del t26, x51, x52
     t34 = c4*x19 - s4*x20
     t35 = -c4*x20 - s4*x19
     del x19, x20
@@ -1410,7 +1464,9 @@ def dynamics_terms(q, qd, params=None):
     t37 = t34 + 0.019*t33 + t5*x21
     t38 = t35 - 0.019*t32 + t6*x21
     del x21
-    t39 = t36 - 0.019*t5*t5 - 0.019*t6*t6
+    x53 = t5*t5 + t6*t6
+    t39 = t36 - 0.019*x53
+    del x53
     x22 = 0.0005*t7
     del t7
     t40 = 0.0018*t32 - t6*x22
@@ -1439,7 +1495,9 @@ def dynamics_terms(q, qd, params=None):
     del t50
     t53 = t51 - 0.032*t48 + t12*x24
     del t51, x24
-    t54 = t45 - 0.032*t11*t11 - 0.032*t12*t12
+    x54 = t11*t11 + t12*t12
+    t54 = t45 - 0.032*x54
+    del x54
     x25 = 0.00011*t13
     del t13
     t55 = 0.00015*t48 - t12*x25
@@ -1512,8 +1570,10 @@ def dynamics_terms(q, qd, params=None):
     del t16, t17, t21, t84
     t88 = -c2*t86 - s2*t85
     del t85, t86
-    x29 = 0.00024216*c6*c6 + 0.00024216*s6*s6
+    x55 = c6*c6 + s6*s6
     del c6, s6
+    x29 = 0.00024216*x55
+    del x55
     t89 = 0.0003 + x29
     t90 = 0.0004 + x29
     del x29
@@ -1702,7 +1762,7 @@ def dynamics_terms(q, qd, params=None):
 def velocity_terms(q, qd, params=None):
     """Centrifugal and Coriolis terms V(q, qd).
 
-    (6.59), (6.61); 227 mul, 151 add, 0 div, calls: cos 5, sin 5.
+    (6.59), (6.61); 221 mul, 151 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -1807,13 +1867,17 @@ def velocity_terms(q, qd, params=None):
     del t0, x14, x3
     x15 = -0.4318*x5 + 0.15005*t15 - qd2*x6
     del qd2, t15, x5, x6
-    x16 = -0.15005*t14 + 0.4318*x4 + 0.15005*x0
-    del t14, x0, x4
+    x27 = x0 - t14
+    del t14, x0
+    x16 = 0.4318*x4 + 0.15005*x27
+    del x27, x4
     t41 = c3*x15 + s3*x16
     t42 = c3*x16 - s3*x15
     del x15, x16
     x17 = t2*t4
-    t43 = t41 + 0.0141*t21 + 0.0141*x17 + 0.07*t2*t3
+    x28 = t21 + x17
+    t43 = t41 + 0.0141*x28 + 0.07*t2*t3
+    del x28
     x18 = -t42
     del t42
     t44 = -x18 - 0.0141*t20 - 0.07*x7 + t4*x8
@@ -1822,8 +1886,12 @@ def velocity_terms(q, qd, params=None):
     x20 = -0.0203*t3 + 0.4318*t2
     x21 = t41 - 0.0203*x19 + t3*x20
     del t41
-    x22 = t22 - 0.0203*t21 + 0.0203*x17 + 0.4318*t20 + 0.4318*t3*t4
-    del t20, t22, t3, t4, x17
+    x29 = x17 - t21
+    del x17
+    x30 = t20 + t3*t4
+    del t20, t3, t4
+    x22 = t22 + 0.0203*x29 + 0.4318*x30
+    del t22, x29, x30
     t45 = c4*x21 - s4*x22
     t46 = -c4*x22 - s4*x21
     del x21, x22
@@ -1834,8 +1902,10 @@ def velocity_terms(q, qd, params=None):
     t48 = t45 + 0.019*t27 + t5*x23
     t49 = t46 - 0.019*t26 + t6*x23
     del t26, x23
-    t50 = t47 - 0.019*t5*t5 - 0.019*t6*t6
+    x31 = t5*t5 + t6*t6
     del t5, t6
+    t50 = t47 - 0.019*x31
+    del x31
     t51 = c5*t45 + s5*t47
     t52 = c5*t47 - s5*t45
     del t45, t47
@@ -1847,8 +1917,10 @@ def velocity_terms(q, qd, params=None):
     del t35, t53
     t56 = t54 - 0.032*t34 + t12*x24
     del t34, t54, x24
-    t57 = t52 - 0.032*t11*t11 - 0.032*t12*t12
+    x32 = t11*t11 + t12*t12
     del t11, t12
+    t57 = t52 - 0.032*x32
+    del x32
     t58 = t36 - 0.00288*t56
     del t36
     t59 = t37 + 0.00288*t55
@@ -2006,7 +2078,7 @@ def friction_terms(qd, params=None):
 def coriolis_coefficients(q, params=None):
     """Coriolis coefficients B(q), n x n(n-1)/2, columns (1,2), (1,3), ..., (5,6).
 
-    (6.63)-(6.64); 1359 mul, 1135 add, 0 div, calls: cos 5, sin 5.
+    (6.63)-(6.64); 1342 mul, 1135 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -2038,7 +2110,9 @@ def coriolis_coefficients(q, params=None):
     t1 = x2
     x3 = c2*c2
     x4 = s2*s2
-    t2 = -0.2275*x3 - 0.2275*x4
+    x255 = x3 + x4
+    t2 = -0.2275*x255
+    del x255
     t3 = 0.394*c2*s2
     x5 = c2*s3
     x6 = c3*s2
@@ -2086,7 +2160,9 @@ def coriolis_coefficients(q, params=None):
     t18 = t15 + t5*x26
     x27 = 0.019*t14
     t19 = t16 + t5*x27
-    t20 = t17 - 0.019*t13*t13 - 0.019*t14*t14
+    x256 = t13*t13 + t14*t14
+    t20 = t17 - 0.019*x256
+    del x256
     x28 = 0.0005*t5
     t21 = -t14*x28
     t22 = t13*x28
@@ -2115,7 +2191,9 @@ def coriolis_coefficients(q, params=None):
     x39 = 0.032*t30
     t34 = t32 + t24*x39
     x40 = -t26
-    t35 = -x40 - 0.032*t29*t29 - 0.032*t30*t30
+    x257 = t29*t29 + t30*t30
+    t35 = -x40 - 0.032*x257
+    del x257
     x41 = 0.00011*t24
     t36 = -t30*x41
     t37 = t29*x41
@@ -2221,7 +2299,9 @@ def coriolis_coefficients(q, params=None):
     t72 = -0.4318 + x8
     x68 = c4*c4
     x69 = s4*s4
-    x70 = 0.019*x68 + 0.019*x69
+    x258 = x68 + x69
+    x70 = 0.019*x258
+    del x258
     t73 = t72 - x70
     x71 = c5*s4
     t74 = -x71
@@ -2247,7 +2327,9 @@ def coriolis_coefficients(q, params=None):
     x80 = t75*x79
     t85 = t83 + x80
     x81 = -t77
-    x82 = 0.032*t80*t80 + 0.032*t81*t81
+    x259 = t80*t80 + t81*t81
+    x82 = 0.032*x259
+    del x259
     t86 = -x81 - x82
     x83 = 0.00011*t75
     t87 = -t81*x83
@@ -2427,7 +2509,9 @@ def coriolis_coefficients(q, params=None):
     t158 = c5*x127
     x128 = 0.032*t157
     t159 = c5*x128
-    t160 = -0.032*t156*t156 - 0.032*t157*t157
+    x260 = t156*t156 + t157*t157
+    t160 = -0.032*x260
+    del x260
     x129 = 0.00011*c5
     t161 = -t157*x129
     t162 = t156*x129
@@ -2477,7 +2561,9 @@ def coriolis_coefficients(q, params=None):
     del t180, t181
     x136 = c6*c6
     x137 = s6*s6
-    t184 = -0.032*x136 - 0.032*x137
+    x261 = x136 + x137
+    t184 = -0.032*x261
+    del x261
     x138 = 0.09*t184
     del t184
     t185 = -s5*x138
@@ -2547,7 +2633,9 @@ def coriolis_coefficients(q, params=None):
     x153 = -0.019*t207 + t206*x151
     del x151
     t213 = t210 + x153
-    x154 = 0.019*t205*t205 + 0.019*t206*t206
+    x262 = t205*t205 + t206*t206
+    x154 = 0.019*x262
+    del x262
     t214 = t211 - x154
     t215 = 0.0018*t207 - t206*x28
     t216 = 0.0018*t208 + t205*x28
@@ -2582,7 +2670,9 @@ def coriolis_coefficients(q, params=None):
     del x156
     t232 = t230 + x158
     del t230
-    x159 = 0.032*t225*t225 + 0.032*t226*t226
+    x263 = t225*t225 + t226*t226
+    x159 = 0.032*x263
+    del x263
     t233 = t222 - x159
     x160 = 0.00011*t218
     del t218
@@ -2802,7 +2892,9 @@ def coriolis_coefficients(q, params=None):
     t339 = t31 + 0.032*t338 + t335*x176
     t340 = t32 - 0.032*t337 + t336*x176
     del x176
-    t341 = -x40 - 0.032*t335*t335 - 0.032*t336*t336
+    x264 = t335*t335 + t336*t336
+    t341 = -x40 - 0.032*x264
+    del x264
     x177 = 0.00011*t330
     del t330
     t342 = 0.00015*t337 - t336*x177
@@ -2900,8 +2992,9 @@ def coriolis_coefficients(q, params=None):
     t388 = t31 + 0.032*t387 + t384*x183
     t389 = t32 - 0.032*t386 + t385*x183
     del x183
-    t390 = -x40 - 0.032*t384*t384 - 0.032*t385*t385
-    del x40
+    x265 = t384*t384 + t385*t385
+    t390 = -x40 - 0.032*x265
+    del x265, x40
     t391 = 0.00015*t386 - t385*x41
     del t385, t386
     t392 = 0.00015*t387 + t384*x41
@@ -3073,8 +3166,10 @@ def coriolis_coefficients(q, params=None):
     del x192
     t473 = -1.7272 + x8
     del x8
-    t474 = t473 - 0.076*x68 - 0.076*x69
+    x266 = x68 + x69
     del x68, x69
+    t474 = t473 - 0.076*x266
+    del x266
     t475 = -2.0*x71
     t476 = 2.0*x72
     t477 = c5*t471 + s5*t473
@@ -3094,7 +3189,9 @@ def coriolis_coefficients(q, params=None):
     del t483
     t486 = t484 + t482*x194
     del t484, x194
-    t487 = t478 - 0.032*t481*t481 - 0.032*t482*t482
+    x267 = t481*t481 + t482*t482
+    t487 = t478 - 0.032*x267
+    del x267
     x195 = 0.00011*t476
     del t476
     t488 = -t482*x195
@@ -3197,7 +3294,9 @@ def coriolis_coefficients(q, params=None):
     x203 = -0.032*t533 + t532*x201
     del x201
     t536 = t83 + x203
-    x204 = 0.032*t531*t531 + 0.032*t532*t532
+    x268 = t531*t531 + t532*t532
+    x204 = 0.032*x268
+    del x268
     t537 = -x204 - x81
     x205 = 0.00011*t526
     del t526
@@ -3302,7 +3401,9 @@ def coriolis_coefficients(q, params=None):
     x220 = -0.032*t581 + t580*x218
     del x218
     t584 = t83 + x220
-    x221 = 0.032*t579*t579 + 0.032*t580*t580
+    x269 = t579*t579 + t580*t580
+    x221 = 0.032*x269
+    del x269
     t585 = -x221 - x81
     del x81
     t586 = 0.00015*t581 - t580*x83
@@ -3693,7 +3794,9 @@ def coriolis_coefficients(q, params=None):
     t776 = 0.032*t775 + t772*x246
     t777 = -0.032*t774 + t773*x246
     del x246
-    t778 = -0.032*t772*t772 - 0.032*t773*t773
+    x270 = t772*t772 + t773*t773
+    t778 = -0.032*x270
+    del x270
     t779 = 0.00015*t774 - t773*x129
     del t773, t774
     t780 = 0.00015*t775 + t772*x129
@@ -3810,8 +3913,10 @@ def coriolis_coefficients(q, params=None):
     del t172, t821
     t837 = t817 - t168
     del t168, t817
-    t838 = -4e-05*x136 - 4e-05*x137
+    x271 = x136 + x137
     del x136, x137
+    t838 = -4e-05*x271
+    del x271
     t839 = c5*t838
     del c5
     t840 = s5*t838
@@ -3933,7 +4038,7 @@ def coriolis_coefficients(q, params=None):
 def centrifugal_coefficients(q, params=None):
     """Centrifugal coefficients C(q), n x n.
 
-    (6.63), (6.65); 387 mul, 226 add, 0 div, calls: cos 5, sin 5.
+    (6.63), (6.65); 377 mul, 226 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -3963,7 +4068,9 @@ def centrifugal_coefficients(q, params=None):
     del x0
     x1 = c2*c2
     x2 = s2*s2
-    t2 = -0.2275*x1 - 0.2275*x2
+    x45 = x1 + x2
+    t2 = -0.2275*x45
+    del x45
     t3 = 0.394*c2*s2
     x3 = c3*s2
     t4 = -x3 - c2*s3
@@ -3973,16 +4080,20 @@ def centrifugal_coefficients(q, params=None):
     x5 = 0.4318*s3
     t7 = x1*x5 + 0.4318*c2*x3
     del x3
-    t8 = -0.15005*x1 - 0.15005*x2
+    x46 = x1 + x2
     del x1, x2
+    t8 = -0.15005*x46
+    del x46
     x6 = t4*t5
     t9 = t6 + 0.07*x6
     x7 = -t7
     del t7
     x8 = t4*t4
     t10 = -x7 - 0.07*x8
-    t11 = t8 - 0.0141*x8 - 0.0141*t5*t5
+    x47 = x8 + t5*t5
     del x8
+    t11 = t8 - 0.0141*x47
+    del x47
     t12 = -0.0535*x6
     del x6
     t13 = c4*t4
@@ -3999,7 +4110,9 @@ def centrifugal_coefficients(q, params=None):
     t18 = t15 + t13*x11
     t19 = t16 + t14*x11
     del x11
-    t20 = t17 - 0.019*t13*t13 - 0.019*t14*t14
+    x48 = t13*t13 + t14*t14
+    t20 = t17 - 0.019*x48
+    del x48
     x12 = 0.0005*t5
     t21 = -t14*x12
     t22 = t13*x12
@@ -4024,7 +4137,9 @@ def centrifugal_coefficients(q, params=None):
     del t31
     t34 = t32 + t30*x14
     del t32, x14
-    t35 = t26 - 0.032*t29*t29 - 0.032*t30*t30
+    x49 = t29*t29 + t30*t30
+    t35 = t26 - 0.032*x49
+    del x49
     x15 = 0.00011*t24
     del t24
     t36 = -t30*x15
@@ -4097,7 +4212,9 @@ def centrifugal_coefficients(q, params=None):
     del x18
     t72 = -0.4318 + x5
     del x5
-    x19 = 0.019*c4*c4 + 0.019*s4*s4
+    x50 = c4*c4 + s4*s4
+    x19 = 0.019*x50
+    del x50
     t73 = t72 - x19
     t74 = -c5*s4
     t75 = s4*s5
@@ -4121,7 +4238,9 @@ def centrifugal_coefficients(q, params=None):
     del x21
     t85 = t83 + x23
     del t83
-    x24 = 0.032*t80*t80 + 0.032*t81*t81
+    x51 = t80*t80 + t81*t81
+    x24 = 0.032*x51
+    del x51
     t86 = t77 - x24
     x25 = 0.00011*t75
     del t75
@@ -4266,7 +4385,9 @@ def centrifugal_coefficients(q, params=None):
     t158 = t156*x37
     t159 = t157*x37
     del x37
-    t160 = -0.032*t156*t156 - 0.032*t157*t157
+    x52 = t156*t156 + t157*t157
+    t160 = -0.032*x52
+    del x52
     x38 = 0.00011*c5
     t161 = -t157*x38
     del t157
@@ -4313,8 +4434,10 @@ def centrifugal_coefficients(q, params=None):
     del t179
     t183 = -c2*t181 - s2*t180
     del t180, t181
-    t184 = -0.032*c6*c6 - 0.032*s6*s6
+    x53 = c6*c6 + s6*s6
     del c6, s6
+    t184 = -0.032*x53
+    del x53
     x43 = 0.09*t184
     del t184
     t185 = -s5*x43
@@ -4332,8 +4455,10 @@ def centrifugal_coefficients(q, params=None):
     x44 = 0.0203*t188
     t192 = -0.15005*t191 + s3*x44 + t188*x4
     del x4
-    t193 = -0.4318*t188 + 0.15005*t190 - c3*x44 + 0.4318*s3*t188
-    del c3, s3, t188, t190, x44
+    x54 = -t188 + s3*t188
+    del s3, t188
+    t193 = 0.4318*x54 + 0.15005*t190 - c3*x44
+    del c3, t190, x44, x54
     t194 = t189 + 0.4318*t191
     del t191
     t195 = -c2*t193 - s2*t192
@@ -4381,7 +4506,7 @@ def centrifugal_coefficients(q, params=None):
 def coriolis_matrix(q, qd, params=None):
     """Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
 
-    Exercise 6.17; 1557 mul, 1287 add, 0 div, calls: cos 5, sin 5.
+    Exercise 6.17; 1540 mul, 1287 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -4420,7 +4545,9 @@ def coriolis_matrix(q, qd, params=None):
     t1 = x2
     x3 = c2*c2
     x4 = s2*s2
-    t2 = -0.2275*x3 - 0.2275*x4
+    x264 = x3 + x4
+    t2 = -0.2275*x264
+    del x264
     t3 = 0.394*c2*s2
     x5 = c2*s3
     x6 = c3*s2
@@ -4468,7 +4595,9 @@ def coriolis_matrix(q, qd, params=None):
     t18 = t15 + t5*x26
     x27 = 0.019*t14
     t19 = t16 + t5*x27
-    t20 = t17 - 0.019*t13*t13 - 0.019*t14*t14
+    x265 = t13*t13 + t14*t14
+    t20 = t17 - 0.019*x265
+    del x265
     x28 = 0.0005*t5
     t21 = -t14*x28
     t22 = t13*x28
@@ -4497,7 +4626,9 @@ def coriolis_matrix(q, qd, params=None):
     x39 = 0.032*t30
     t34 = t32 + t24*x39
     x40 = -t26
-    t35 = -x40 - 0.032*t29*t29 - 0.032*t30*t30
+    x266 = t29*t29 + t30*t30
+    t35 = -x40 - 0.032*x266
+    del x266
     x41 = 0.00011*t24
     t36 = -t30*x41
     t37 = t29*x41
@@ -4603,7 +4734,9 @@ def coriolis_matrix(q, qd, params=None):
     t72 = -0.4318 + x8
     x68 = c4*c4
     x69 = s4*s4
-    x70 = 0.019*x68 + 0.019*x69
+    x267 = x68 + x69
+    x70 = 0.019*x267
+    del x267
     t73 = t72 - x70
     x71 = c5*s4
     t74 = -x71
@@ -4629,7 +4762,9 @@ def coriolis_matrix(q, qd, params=None):
     x80 = t75*x79
     t85 = t83 + x80
     x81 = -t77
-    x82 = 0.032*t80*t80 + 0.032*t81*t81
+    x268 = t80*t80 + t81*t81
+    x82 = 0.032*x268
+    del x268
     t86 = -x81 - x82
     x83 = 0.00011*t75
     t87 = -t81*x83
@@ -4809,7 +4944,9 @@ def coriolis_matrix(q, qd, params=None):
     t158 = c5*x127
     x128 = 0.032*t157
     t159 = c5*x128
-    t160 = -0.032*t156*t156 - 0.032*t157*t157
+    x269 = t156*t156 + t157*t157
+    t160 = -0.032*x269
+    del x269
     x129 = 0.00011*c5
     t161 = -t157*x129
     t162 = t156*x129
@@ -4859,7 +4996,9 @@ def coriolis_matrix(q, qd, params=None):
     del t180, t181
     x136 = c6*c6
     x137 = s6*s6
-    t184 = -0.032*x136 - 0.032*x137
+    x270 = x136 + x137
+    t184 = -0.032*x270
+    del x270
     x138 = 0.09*t184
     del t184
     t185 = -s5*x138
@@ -4929,7 +5068,9 @@ def coriolis_matrix(q, qd, params=None):
     x153 = -0.019*t207 + t206*x151
     del x151
     t213 = t210 + x153
-    x154 = 0.019*t205*t205 + 0.019*t206*t206
+    x271 = t205*t205 + t206*t206
+    x154 = 0.019*x271
+    del x271
     t214 = t211 - x154
     t215 = 0.0018*t207 - t206*x28
     t216 = 0.0018*t208 + t205*x28
@@ -4964,7 +5105,9 @@ def coriolis_matrix(q, qd, params=None):
     del x156
     t232 = t230 + x158
     del t230
-    x159 = 0.032*t225*t225 + 0.032*t226*t226
+    x272 = t225*t225 + t226*t226
+    x159 = 0.032*x272
+    del x272
     t233 = t222 - x159
     x160 = 0.00011*t218
     del t218
@@ -5182,7 +5325,9 @@ def coriolis_matrix(q, qd, params=None):
     t339 = t31 + 0.032*t338 + t335*x175
     t340 = t32 - 0.032*t337 + t336*x175
     del x175
-    t341 = -x40 - 0.032*t335*t335 - 0.032*t336*t336
+    x273 = t335*t335 + t336*t336
+    t341 = -x40 - 0.032*x273
+    del x273
     x176 = 0.00011*t330
     del t330
     t342 = 0.00015*t337 - t336*x176
@@ -5278,8 +5423,9 @@ def coriolis_matrix(q, qd, params=None):
     t388 = t31 + 0.032*t387 + t384*x181
     t389 = t32 - 0.032*t386 + t385*x181
     del x181
-    t390 = -x40 - 0.032*t384*t384 - 0.032*t385*t385
-    del x40
+    x274 = t384*t384 + t385*t385
+    t390 = -x40 - 0.032*x274
+    del x274, x40
     t391 = 0.00015*t386 - t385*x41
     del t385, t386
     t392 = 0.00015*t387 + t384*x41
@@ -5448,8 +5594,10 @@ def coriolis_matrix(q, qd, params=None):
     del x189
     t473 = -1.7272 + x8
     del x8
-    t474 = t473 - 0.076*x68 - 0.076*x69
+    x275 = x68 + x69
     del x68, x69
+    t474 = t473 - 0.076*x275
+    del x275
     t475 = -2.0*x71
     t476 = 2.0*x72
     t477 = c5*t471 + s5*t473
@@ -5469,7 +5617,9 @@ def coriolis_matrix(q, qd, params=None):
     del t483
     t486 = t484 + t482*x191
     del t484, x191
-    t487 = t478 - 0.032*t481*t481 - 0.032*t482*t482
+    x276 = t481*t481 + t482*t482
+    t487 = t478 - 0.032*x276
+    del x276
     x192 = 0.00011*t476
     del t476
     t488 = -t482*x192
@@ -5572,7 +5722,9 @@ def coriolis_matrix(q, qd, params=None):
     x200 = -0.032*t533 + t532*x198
     del x198
     t536 = t83 + x200
-    x201 = 0.032*t531*t531 + 0.032*t532*t532
+    x277 = t531*t531 + t532*t532
+    x201 = 0.032*x277
+    del x277
     t537 = -x201 - x81
     x202 = 0.00011*t526
     del t526
@@ -5675,7 +5827,9 @@ def coriolis_matrix(q, qd, params=None):
     x216 = -0.032*t581 + t580*x214
     del x214
     t584 = t83 + x216
-    x217 = 0.032*t579*t579 + 0.032*t580*t580
+    x278 = t579*t579 + t580*t580
+    x217 = 0.032*x278
+    del x278
     t585 = -x217 - x81
     del x81
     t586 = 0.00015*t581 - t580*x83
@@ -6064,7 +6218,9 @@ def coriolis_matrix(q, qd, params=None):
     t776 = 0.032*t775 + t772*x241
     t777 = -0.032*t774 + t773*x241
     del x241
-    t778 = -0.032*t772*t772 - 0.032*t773*t773
+    x279 = t772*t772 + t773*t773
+    t778 = -0.032*x279
+    del x279
     t779 = 0.00015*t774 - t773*x129
     del t773, t774
     t780 = 0.00015*t775 + t772*x129
@@ -6181,8 +6337,10 @@ def coriolis_matrix(q, qd, params=None):
     del t821
     t837 = t817 - t168
     del t817
-    t838 = -4e-05*x136 - 4e-05*x137
+    x280 = x136 + x137
     del x136, x137
+    t838 = -4e-05*x280
+    del x280
     t839 = c5*t838
     del c5
     t840 = s5*t838
@@ -6269,7 +6427,7 @@ def coriolis_matrix(q, qd, params=None):
 def forward_kinematics(q, params=None):
     """Tool frame in {0}, 4 x 4 homogeneous transform.
 
-    (3.6), chapter 3; 69 mul, 36 add, 0 div, calls: cos 6, sin 6.
+    (3.6), chapter 3; 60 mul, 36 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -6328,19 +6486,31 @@ def forward_kinematics(q, params=None):
     x24 = c4*x21
     del c4, x21
     x25 = c5*x24 + s5*x23
+    x26 = -x2 + c1*c2*c3
+    del c3, x2
+    x27 = -x6 - x8 + c1*c2
+    del x6, x8
+    x28 = x12 - x13
+    del x12, x13
+    x29 = -x16 - x17 + c2*s1
+    del c2, x16, x17
+    x30 = x5 + x7
+    del x5, x7
+    x31 = -s2 - x0 + s2*s3
+    del s2, s3, x0
     T = np.empty(shape + (4, 4))
     T[..., 0, 0] = c6*x11 - s6*x4
     T[..., 0, 1] = -c6*x4 - s6*x11
     T[..., 0, 2] = c5*x9 - s5*x10
-    T[..., 0, 3] = -0.15005*s1 - 0.4318*x6 - 0.4318*x8 - 0.0203*x2 + 0.4318*c1*c2 + 0.0203*c1*c2*c3
+    T[..., 0, 3] = -0.15005*s1 + 0.0203*x26 + 0.4318*x27
     T[..., 1, 0] = c6*x20 - s6*x15
     T[..., 1, 1] = -c6*x15 - s6*x20
     T[..., 1, 2] = c5*x18 - s5*x19
-    T[..., 1, 3] = -0.4318*x16 - 0.4318*x17 - 0.0203*x13 + 0.0203*x12 + 0.15005*c1 + 0.4318*c2*s1
+    T[..., 1, 3] = 0.0203*x28 + 0.4318*x29 + 0.15005*c1
     T[..., 2, 0] = c6*x25 - s6*x22
     T[..., 2, 1] = -c6*x22 - s6*x25
     T[..., 2, 2] = c5*x23 - s5*x24
-    T[..., 2, 3] = -0.4318*s2 - 0.4318*x0 - 0.0203*x5 - 0.0203*x7 + 0.4318*s2*s3
+    T[..., 2, 3] = -0.0203*x30 + 0.4318*x31
     T[..., 3, 0] = 0.0
     T[..., 3, 1] = 0.0
     T[..., 3, 2] = 0.0
@@ -6351,7 +6521,7 @@ def forward_kinematics(q, params=None):
 def kinetic_energy(q, qd, params=None):
     """Kinetic energy k = 1/2 qd^T M(q) qd.
 
-    (6.69)-(6.71); 161 mul, 119 add, 0 div, calls: cos 5, sin 5.
+    (6.69)-(6.71); 155 mul, 119 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -6382,8 +6552,10 @@ def kinetic_energy(q, qd, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    x0 = 0.00024216*c6*c6 + 0.00024216*s6*s6
+    x22 = c6*c6 + s6*s6
     del c6, s6
+    x0 = 0.00024216*x22
+    del x22
     t0 = 0.0003 + x0
     t1 = 0.0004 + x0
     del x0
@@ -6523,15 +6695,17 @@ def kinetic_energy(q, qd, params=None):
     del c2, s2, t68, t69
     x20 = qd6*t67
     x21 = 4e-05*qd6
+    x23 = qd1*(qd1*t42 + qd2*t41 + qd3*t46 + qd4*t55 + qd5*t65 + qd6*t70) + qd2*(x20 + qd1*t41 + qd2*t38 + qd3*t45 + qd4*t54 + qd5*t64) + qd3*(x20 + qd1*t46 + qd2*t45 + qd3*t24 + qd4*t49 + qd5*t59) + qd4*(c5*x21 + qd1*t55 + qd2*t54 + qd3*t49 + qd4*t8) + qd5*(qd1*t65 + qd2*t64 + qd3*t59 + qd5*t1) + qd6*(x21 + qd1*t70 + qd2*t67 + qd3*t67 + qd4*x19)
+    del c5, qd1, qd2, qd3, qd4, qd5, qd6, t1, t24, t38, t41, t42, t45, t46, t49, t54, t55, t59, t64, t65, t67, t70, t8, x19, x20, x21
     k = np.empty(shape + (1,))
-    k[..., 0] = 0.5*qd1*(qd1*t42 + qd2*t41 + qd3*t46 + qd4*t55 + qd5*t65 + qd6*t70) + 0.5*qd2*(x20 + qd1*t41 + qd2*t38 + qd3*t45 + qd4*t54 + qd5*t64) + 0.5*qd3*(x20 + qd1*t46 + qd2*t45 + qd3*t24 + qd4*t49 + qd5*t59) + 0.5*qd4*(c5*x21 + qd1*t55 + qd2*t54 + qd3*t49 + qd4*t8) + 0.5*qd5*(qd1*t65 + qd2*t64 + qd3*t59 + qd5*t1) + 0.5*qd6*(x21 + qd1*t70 + qd2*t67 + qd3*t67 + qd4*x19)
+    k[..., 0] = 0.5*x23
     return k[..., 0]
 
 
 def potential_energy(q, params=None):
     """Potential energy u = -sum m_i g^T P_Ci (reference 0).
 
-    (6.73)-(6.74); 16 mul, 9 add, 0 div, calls: cos 4, sin 3.
+    (6.73)-(6.74); 13 mul, 9 add, 0 div, calls: cos 4, sin 3.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -6554,6 +6728,12 @@ def potential_energy(q, params=None):
     x1 = c2*s3
     x2 = c3*s2
     del c3
+    x3 = c5*(-x0 + s2*s3) - c4*s5*(-x1 - x2)
+    del c4, c5, s5
+    x4 = x1 + x2
+    del x1, x2
+    x5 = -x0 + s2*s3
+    del s3, x0
     u = np.empty(shape + (1,))
-    u[..., 0] = -37.2347379*s2 - 8.7439473*x0 - 1.024164*c2 - 0.24892875*x1 - 0.24892875*x2 + 0.0282528*c5*(-x0 + s2*s3) + 8.7439473*s2*s3 - 0.0282528*c4*s5*(-x1 - x2)
+    u[..., 0] = -37.2347379*s2 - 1.024164*c2 - 0.24892875*x4 + 0.0282528*x3 + 8.7439473*x5
     return u[..., 0]

@@ -41,7 +41,7 @@
  *   rp_arm_forward_kinematics            (3.6), chapter 3
  *                                        2 mul, 0 add, 0 div, calls: cos 1, sin 1
  *   rp_arm_kinetic_energy                (6.69)-(6.71)
- *                                        10 mul, 4 add, 0 div
+ *                                        9 mul, 4 add, 0 div
  *   rp_arm_potential_energy              (6.73)-(6.74)
  *                                        5 mul, 1 add, 0 div, calls: sin 1
  */
@@ -341,12 +341,13 @@ static inline void rp_arm_forward_kinematics(const rp_arm_real q[2], const rp_ar
 }
 
 /* kinetic energy k = 1/2 qd^T M(q) qd.
- * (6.69)-(6.71); 10 mul, 4 add, 0 div.
+ * (6.69)-(6.71); 9 mul, 4 add, 0 div.
  */
 static inline void rp_arm_kinetic_energy(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_params *p, rp_arm_real k[1])
 {
     const rp_arm_real t0 = p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1 + p->m2*q[1]*q[1];
-    k[0] = 0.5*p->m2*qd[1]*qd[1] + 0.5*t0*qd[0]*qd[0];
+    const rp_arm_real x0 = p->m2*qd[1]*qd[1] + t0*qd[0]*qd[0];
+    k[0] = 0.5*x0;
 }
 
 /* potential energy u = -sum m_i g^T P_Ci (reference 0).

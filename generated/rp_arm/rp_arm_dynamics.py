@@ -42,7 +42,7 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   forward_kinematics                   (3.6), chapter 3
                                        2 mul, 0 add, 0 div, calls: cos 1, sin 1
   kinetic_energy                       (6.69)-(6.71)
-                                       10 mul, 4 add, 0 div
+                                       9 mul, 4 add, 0 div
   potential_energy                     (6.73)-(6.74)
                                        5 mul, 1 add, 0 div, calls: sin 1
 """
@@ -525,7 +525,7 @@ def forward_kinematics(q, params=None):
 def kinetic_energy(q, qd, params=None):
     """Kinetic energy k = 1/2 qd^T M(q) qd.
 
-    (6.69)-(6.71); 10 mul, 4 add, 0 div.
+    (6.69)-(6.71); 9 mul, 4 add, 0 div.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -541,8 +541,10 @@ def kinetic_energy(q, qd, params=None):
     qd2 = qd[..., 1]
     t0 = p_Izz1 + p_Izz2 + p_m1*p_l1*p_l1 + p_m2*q2*q2
     del p_Izz1, p_Izz2, p_l1, p_m1, q2
+    x0 = p_m2*qd2*qd2 + t0*qd1*qd1
+    del p_m2, qd1, qd2, t0
     k = np.empty(shape + (1,))
-    k[..., 0] = 0.5*p_m2*qd2*qd2 + 0.5*t0*qd1*qd1
+    k[..., 0] = 0.5*x0
     return k[..., 0]
 
 

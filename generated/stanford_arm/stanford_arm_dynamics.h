@@ -15,45 +15,45 @@
  * Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
  * (after common-subexpression elimination: mul, add (subtraction included), div, calls):
  *   stanford_arm_inverse_dynamics        (6.45)-(6.53), (6.114)
- *                                        197 mul, 140 add, 0 div, calls: cos 4, sin 4
+ *                                        186 mul, 140 add, 0 div, calls: cos 4, sin 4
  *   stanford_arm_forward_dynamics        (6.115)
- *                                        362 mul, 241 add, 6 div, calls: cos 4, sin 4
+ *                                        351 mul, 241 add, 6 div, calls: cos 4, sin 4
  *   stanford_arm_inverse_dynamics_wrench (6.45)-(6.53) with f_{n+1}, n_{n+1}
- *                                        230 mul, 165 add, 0 div, calls: cos 4, sin 4
+ *                                        219 mul, 165 add, 0 div, calls: cos 4, sin 4
  *   stanford_arm_mass_matrix             (6.59)-(6.60)
- *                                        76 mul, 46 add, 0 div, calls: cos 4, sin 4
+ *                                        75 mul, 46 add, 0 div, calls: cos 4, sin 4
  *   stanford_arm_dynamics_terms          (6.59), (6.114)
- *                                        261 mul, 170 add, 0 div, calls: cos 4, sin 4
+ *                                        250 mul, 170 add, 0 div, calls: cos 4, sin 4
  *   stanford_arm_velocity_terms          (6.59), (6.61)
- *                                        184 mul, 120 add, 0 div, calls: cos 4, sin 4
+ *                                        176 mul, 120 add, 0 div, calls: cos 4, sin 4
  *   stanford_arm_gravity_terms           (6.59), (6.62)
  *                                        19 mul, 7 add, 0 div, calls: cos 3, sin 3
  *   stanford_arm_friction_terms          (6.110)-(6.112)
  *                                        0 mul, 0 add, 0 div
  *   stanford_arm_coriolis_coefficients   (6.63)-(6.64)
- *                                        993 mul, 795 add, 0 div, calls: cos 4, sin 4
+ *                                        976 mul, 795 add, 0 div, calls: cos 4, sin 4
  *   stanford_arm_centrifugal_coefficients (6.63), (6.65)
- *                                        265 mul, 140 add, 0 div, calls: cos 4, sin 4
+ *                                        258 mul, 140 add, 0 div, calls: cos 4, sin 4
  *   stanford_arm_coriolis_matrix         Exercise 6.17
- *                                        1147 mul, 907 add, 0 div, calls: cos 4, sin 4
+ *                                        1130 mul, 907 add, 0 div, calls: cos 4, sin 4
  *   stanford_arm_forward_kinematics      (3.6), chapter 3
- *                                        48 mul, 25 add, 0 div, calls: cos 5, sin 5
+ *                                        45 mul, 25 add, 0 div, calls: cos 5, sin 5
  *   stanford_arm_kinetic_energy          (6.69)-(6.71)
- *                                        116 mul, 73 add, 0 div, calls: cos 4, sin 4
+ *                                        110 mul, 73 add, 0 div, calls: cos 4, sin 4
  *   stanford_arm_potential_energy        (6.73)-(6.74)
- *                                        10 mul, 5 add, 0 div, calls: cos 3, sin 3
+ *                                        9 mul, 5 add, 0 div, calls: cos 3, sin 3
  *   stanford_arm_jacobian                (6.95), (5.66)
- *                                        133 mul, 73 add, 0 div, calls: cos 5, sin 5
+ *                                        131 mul, 73 add, 0 div, calls: cos 5, sin 5
  *   stanford_arm_cartesian_mass_matrix   (6.99)
- *                                        209 mul, 119 add, 0 div, calls: cos 5, sin 5
+ *                                        206 mul, 119 add, 0 div, calls: cos 5, sin 5
  *   stanford_arm_cartesian_velocity_terms (6.99)
- *                                        1097 mul, 730 add, 0 div, calls: cos 5, sin 5
+ *                                        1066 mul, 730 add, 0 div, calls: cos 5, sin 5
  *   stanford_arm_cartesian_gravity_terms (6.99)
- *                                        152 mul, 80 add, 0 div, calls: cos 5, sin 5
+ *                                        149 mul, 80 add, 0 div, calls: cos 5, sin 5
  *   stanford_arm_cartesian_coriolis_coefficients (6.105)-(6.106)
- *                                        1634 mul, 1244 add, 0 div, calls: cos 5, sin 5
+ *                                        1597 mul, 1244 add, 0 div, calls: cos 5, sin 5
  *   stanford_arm_cartesian_centrifugal_coefficients (6.105), (6.107)
- *                                        625 mul, 360 add, 0 div, calls: cos 5, sin 5
+ *                                        615 mul, 360 add, 0 div, calls: cos 5, sin 5
  */
 #ifndef STANFORD_ARM_DYNAMICS_H
 #define STANFORD_ARM_DYNAMICS_H
@@ -164,7 +164,7 @@ static inline void stanford_arm_matmul_(const stanford_arm_real *A, int transpos
 }
 
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
- * (6.45)-(6.53), (6.114); 197 mul, 140 add, 0 div, calls: cos 4, sin 4.
+ * (6.45)-(6.53), (6.114); 186 mul, 140 add, 0 div, calls: cos 4, sin 4.
  */
 static inline void stanford_arm_inverse_dynamics(const stanford_arm_real q[6], const stanford_arm_real qd[6], const stanford_arm_real qdd[6], stanford_arm_real tau[6])
 {
@@ -186,8 +186,10 @@ static inline void stanford_arm_inverse_dynamics(const stanford_arm_real q[6], c
     const stanford_arm_real t4 = -9.81*s2 - 0.154*x1;
     const stanford_arm_real t5 = -9.81*c2 + 0.154*qdd[0]*s2;
     const stanford_arm_real t6 = -0.154*qd[0]*qd[0];
-    const stanford_arm_real t7 = t4 - 0.0267716*t3 - 0.0267716*x2;
-    const stanford_arm_real t8 = t5 - 0.0267716*x0 + 0.0267716*t2;
+    const stanford_arm_real x18 = t3 + x2;
+    const stanford_arm_real t7 = t4 - 0.0267716*x18;
+    const stanford_arm_real x19 = t2 - x0;
+    const stanford_arm_real t8 = t5 + 0.0267716*x19;
     const stanford_arm_real t9 = -0.082*x0 + 0.108*t2;
     const stanford_arm_real t10 = 0.1*t3 + 0.09*x2;
     const stanford_arm_real x3 = t0*t1;
@@ -198,9 +200,12 @@ static inline void stanford_arm_inverse_dynamics(const stanford_arm_real q[6], c
     const stanford_arm_real x5 = qd[1]*qd[1];
     const stanford_arm_real x6 = t0*t0;
     const stanford_arm_real t14 = qdd[2] - t5 - q[2]*x5 - q[2]*x6;
-    const stanford_arm_real t15 = t12 - 0.1637538*t2 - 0.1637538*x0;
-    const stanford_arm_real t16 = t13 - 0.1637538*qdd[1] + 0.1637538*x3;
-    const stanford_arm_real t17 = t14 + 0.1637538*x5 + 0.1637538*x6;
+    const stanford_arm_real x20 = t2 + x0;
+    const stanford_arm_real t15 = t12 - 0.1637538*x20;
+    const stanford_arm_real x21 = x3 - qdd[1];
+    const stanford_arm_real t16 = t13 + 0.1637538*x21;
+    const stanford_arm_real x22 = x5 + x6;
+    const stanford_arm_real t17 = t14 + 0.1637538*x22;
     const stanford_arm_real t18 = -2.51*qdd[1] + 2.504*t0*t1;
     const stanford_arm_real t19 = 2.51*t2 + 2.504*x0;
     const stanford_arm_real t20 = s4*t0 - c4*qd[1];
@@ -213,13 +218,17 @@ static inline void stanford_arm_inverse_dynamics(const stanford_arm_real q[6], c
     const stanford_arm_real t27 = c4*t13 - s4*t12;
     const stanford_arm_real x7 = t20*t22;
     const stanford_arm_real x8 = t20*t21;
-    const stanford_arm_real t28 = t26 - 0.054*x8 - 0.092*t24 - 0.092*x7 + 0.054*t25;
+    const stanford_arm_real x23 = t25 - x8;
+    const stanford_arm_real x24 = t24 + x7;
+    const stanford_arm_real t28 = t26 - 0.092*x24 + 0.054*x23;
     const stanford_arm_real x9 = t20*t20;
     const stanford_arm_real x10 = -0.092*t21 + 0.054*t22;
     const stanford_arm_real t29 = t27 + 0.092*t23 + 0.054*x9 + t22*x10;
     const stanford_arm_real t30 = t14 - 0.054*t23 + 0.092*x9 - t21*x10;
-    const stanford_arm_real t31 = 0.001*t24 + 0.001*x7;
-    const stanford_arm_real t32 = -0.001*x8 + 0.001*t25;
+    const stanford_arm_real x25 = t24 + x7;
+    const stanford_arm_real t31 = 0.001*x25;
+    const stanford_arm_real x26 = t25 - x8;
+    const stanford_arm_real t32 = 0.001*x26;
     const stanford_arm_real t33 = c5*t20 - s5*t22;
     const stanford_arm_real t34 = -c5*t22 - s5*t20;
     const stanford_arm_real t35 = qd[4] + t21;
@@ -230,7 +239,8 @@ static inline void stanford_arm_inverse_dynamics(const stanford_arm_real q[6], c
     const stanford_arm_real t40 = -c5*t14 - s5*t26;
     const stanford_arm_real x11 = 0.0143764*t34;
     const stanford_arm_real t41 = t39 + 0.0143764*t38 - t33*x11;
-    const stanford_arm_real t42 = t40 + 0.0143764*t33*t33 + 0.0143764*t35*t35;
+    const stanford_arm_real x27 = t33*t33 + t35*t35;
+    const stanford_arm_real t42 = t40 + 0.0143764*x27;
     const stanford_arm_real t43 = t27 - 0.0143764*t36 - t35*x11;
     const stanford_arm_real x12 = 0.0026*t34;
     const stanford_arm_real t44 = 0.003*t36 + t35*x12;
@@ -246,7 +256,8 @@ static inline void stanford_arm_inverse_dynamics(const stanford_arm_real q[6], c
     const stanford_arm_real x13 = 0.0394716*t48;
     const stanford_arm_real t54 = t52 + 0.0394716*t50 + t46*x13;
     const stanford_arm_real t55 = t53 - 0.0394716*t49 + t47*x13;
-    const stanford_arm_real t56 = -t40 - 0.0394716*t46*t46 - 0.0394716*t47*t47;
+    const stanford_arm_real x28 = t46*t46 + t47*t47;
+    const stanford_arm_real t56 = -t40 - 0.0394716*x28;
     const stanford_arm_real x14 = 0.0127*t48;
     const stanford_arm_real t57 = 0.013*t49 - t47*x14;
     const stanford_arm_real t58 = 0.013*t50 + t46*x14;
@@ -295,7 +306,7 @@ static inline void stanford_arm_inverse_dynamics(const stanford_arm_real q[6], c
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
- * (6.115); 362 mul, 241 add, 6 div, calls: cos 4, sin 4.
+ * (6.115); 351 mul, 241 add, 6 div, calls: cos 4, sin 4.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN).
  */
 static inline int stanford_arm_forward_dynamics(const stanford_arm_real q[6], const stanford_arm_real qd[6], const stanford_arm_real tau[6], stanford_arm_real qdd[6])
@@ -327,9 +338,11 @@ static inline int stanford_arm_forward_dynamics(const stanford_arm_real q[6], co
     const stanford_arm_real x1 = qd[1]*t0;
     const stanford_arm_real t13 = -x1;
     const stanford_arm_real x2 = 9.81*s2;
-    const stanford_arm_real t14 = -x2 - 0.0267716*t13 - 0.0267716*x1;
+    const stanford_arm_real x24 = t13 + x1;
+    const stanford_arm_real t14 = -x2 - 0.0267716*x24;
     const stanford_arm_real x3 = 9.81*c2;
-    const stanford_arm_real t15 = -x3 - 0.0267716*x0 + 0.0267716*t12;
+    const stanford_arm_real x25 = t12 - x0;
+    const stanford_arm_real t15 = -x3 + 0.0267716*x25;
     const stanford_arm_real t16 = -0.082*x0 + 0.108*t12;
     const stanford_arm_real t17 = 0.1*t13 + 0.09*x1;
     const stanford_arm_real x4 = t0*t1;
@@ -339,9 +352,11 @@ static inline int stanford_arm_forward_dynamics(const stanford_arm_real q[6], co
     const stanford_arm_real x5 = qd[1]*qd[1];
     const stanford_arm_real x6 = t0*t0;
     const stanford_arm_real t21 = x3 - q[2]*x5 - q[2]*x6;
-    const stanford_arm_real t22 = t19 - 0.1637538*t12 - 0.1637538*x0;
+    const stanford_arm_real x26 = t12 + x0;
+    const stanford_arm_real t22 = t19 - 0.1637538*x26;
     const stanford_arm_real t23 = t20 + 0.1637538*x4;
-    const stanford_arm_real t24 = t21 + 0.1637538*x5 + 0.1637538*x6;
+    const stanford_arm_real x27 = x5 + x6;
+    const stanford_arm_real t24 = t21 + 0.1637538*x27;
     const stanford_arm_real t25 = 2.504*x4;
     const stanford_arm_real t26 = 2.51*t12 + 2.504*x0;
     const stanford_arm_real t27 = qd[3]*t4 + s4*t12;
@@ -350,20 +365,25 @@ static inline int stanford_arm_forward_dynamics(const stanford_arm_real q[6], co
     const stanford_arm_real t30 = c4*t20 - s4*t19;
     const stanford_arm_real x7 = t3*t5;
     const stanford_arm_real x8 = t3*t4;
-    const stanford_arm_real t31 = t29 - 0.054*t13 - 0.054*x8 - 0.092*t28 - 0.092*x7;
+    const stanford_arm_real x28 = t13 + x8;
+    const stanford_arm_real x29 = t28 + x7;
+    const stanford_arm_real t31 = t29 - 0.054*x28 - 0.092*x29;
     const stanford_arm_real x9 = t3*t3;
     const stanford_arm_real x10 = -0.092*t4 + 0.054*t5;
     const stanford_arm_real t32 = t30 + 0.092*t27 + 0.054*x9 + t5*x10;
     const stanford_arm_real t33 = t21 - 0.054*t27 + 0.092*x9 - t4*x10;
-    const stanford_arm_real t34 = 0.001*t28 + 0.001*x7;
-    const stanford_arm_real t35 = -0.001*t13 - 0.001*x8;
+    const stanford_arm_real x30 = t28 + x7;
+    const stanford_arm_real t34 = 0.001*x30;
+    const stanford_arm_real x31 = t13 + x8;
+    const stanford_arm_real t35 = -0.001*x31;
     const stanford_arm_real t36 = c5*t27 + qd[4]*t7 + s5*t13;
     const stanford_arm_real t37 = c5*t13 - qd[4]*t6 - s5*t27;
     const stanford_arm_real t38 = c5*t29 - s5*t21;
     const stanford_arm_real t39 = -c5*t21 - s5*t29;
     const stanford_arm_real x11 = 0.0143764*t7;
     const stanford_arm_real t40 = t38 + 0.0143764*t28 - t6*x11;
-    const stanford_arm_real t41 = t39 + 0.0143764*t6*t6 + 0.0143764*t8*t8;
+    const stanford_arm_real x32 = t6*t6 + t8*t8;
+    const stanford_arm_real t41 = t39 + 0.0143764*x32;
     const stanford_arm_real t42 = t30 - 0.0143764*t36 - t8*x11;
     const stanford_arm_real x12 = 0.0026*t7;
     const stanford_arm_real t43 = 0.003*t36 + t8*x12;
@@ -375,7 +395,8 @@ static inline int stanford_arm_forward_dynamics(const stanford_arm_real q[6], co
     const stanford_arm_real x13 = 0.0394716*t11;
     const stanford_arm_real t49 = t47 + 0.0394716*t46 + t9*x13;
     const stanford_arm_real t50 = t48 - 0.0394716*t45 + t10*x13;
-    const stanford_arm_real t51 = -t39 - 0.0394716*t10*t10 - 0.0394716*t9*t9;
+    const stanford_arm_real x33 = t10*t10 + t9*t9;
+    const stanford_arm_real t51 = -t39 - 0.0394716*x33;
     const stanford_arm_real x14 = 0.0127*t11;
     const stanford_arm_real t52 = 0.013*t45 - t10*x14;
     const stanford_arm_real t53 = 0.013*t46 + t9*x14;
@@ -414,7 +435,8 @@ static inline int stanford_arm_forward_dynamics(const stanford_arm_real q[6], co
     const stanford_arm_real t83 = -t78 + 5.01*t15;
     const stanford_arm_real t84 = c2*t82 - s2*t83;
     const stanford_arm_real t85 = -0.154*t84 - c2*t80 - s2*t79;
-    const stanford_arm_real t86 = 0.0031302089524848 + 0.0137945836753456*c6*c6 + 0.0137945836753456*s6*s6;
+    const stanford_arm_real x34 = c6*c6 + s6*s6;
+    const stanford_arm_real t86 = 0.0031302089524848 + 0.0137945836753456*x34;
     const stanford_arm_real t87 = c5*t86;
     const stanford_arm_real t88 = -s5*t86;
     const stanford_arm_real x18 = 0.029187648*c5;
@@ -580,7 +602,7 @@ static inline int stanford_arm_forward_dynamics(const stanford_arm_real q[6], co
 }
 
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
- * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 230 mul, 165 add, 0 div, calls: cos 4, sin 4.
+ * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 219 mul, 165 add, 0 div, calls: cos 4, sin 4.
  */
 static inline void stanford_arm_inverse_dynamics_wrench(const stanford_arm_real q[6], const stanford_arm_real qd[6], const stanford_arm_real qdd[6], const stanford_arm_real f_tip[6], stanford_arm_real tau[6])
 {
@@ -602,8 +624,10 @@ static inline void stanford_arm_inverse_dynamics_wrench(const stanford_arm_real 
     const stanford_arm_real t4 = -9.81*s2 - 0.154*x1;
     const stanford_arm_real t5 = -9.81*c2 + 0.154*qdd[0]*s2;
     const stanford_arm_real t6 = -0.154*qd[0]*qd[0];
-    const stanford_arm_real t7 = t4 - 0.0267716*t3 - 0.0267716*x2;
-    const stanford_arm_real t8 = t5 - 0.0267716*x0 + 0.0267716*t2;
+    const stanford_arm_real x18 = t3 + x2;
+    const stanford_arm_real t7 = t4 - 0.0267716*x18;
+    const stanford_arm_real x19 = t2 - x0;
+    const stanford_arm_real t8 = t5 + 0.0267716*x19;
     const stanford_arm_real t9 = -0.082*x0 + 0.108*t2;
     const stanford_arm_real t10 = 0.1*t3 + 0.09*x2;
     const stanford_arm_real x3 = t0*t1;
@@ -614,9 +638,12 @@ static inline void stanford_arm_inverse_dynamics_wrench(const stanford_arm_real 
     const stanford_arm_real x5 = qd[1]*qd[1];
     const stanford_arm_real x6 = t0*t0;
     const stanford_arm_real t14 = qdd[2] - t5 - q[2]*x5 - q[2]*x6;
-    const stanford_arm_real t15 = t12 - 0.1637538*t2 - 0.1637538*x0;
-    const stanford_arm_real t16 = t13 - 0.1637538*qdd[1] + 0.1637538*x3;
-    const stanford_arm_real t17 = t14 + 0.1637538*x5 + 0.1637538*x6;
+    const stanford_arm_real x20 = t2 + x0;
+    const stanford_arm_real t15 = t12 - 0.1637538*x20;
+    const stanford_arm_real x21 = x3 - qdd[1];
+    const stanford_arm_real t16 = t13 + 0.1637538*x21;
+    const stanford_arm_real x22 = x5 + x6;
+    const stanford_arm_real t17 = t14 + 0.1637538*x22;
     const stanford_arm_real t18 = -2.51*qdd[1] + 2.504*t0*t1;
     const stanford_arm_real t19 = 2.51*t2 + 2.504*x0;
     const stanford_arm_real t20 = s4*t0 - c4*qd[1];
@@ -629,13 +656,17 @@ static inline void stanford_arm_inverse_dynamics_wrench(const stanford_arm_real 
     const stanford_arm_real t27 = c4*t13 - s4*t12;
     const stanford_arm_real x7 = t20*t22;
     const stanford_arm_real x8 = t20*t21;
-    const stanford_arm_real t28 = t26 - 0.054*x8 - 0.092*t24 - 0.092*x7 + 0.054*t25;
+    const stanford_arm_real x23 = t25 - x8;
+    const stanford_arm_real x24 = t24 + x7;
+    const stanford_arm_real t28 = t26 - 0.092*x24 + 0.054*x23;
     const stanford_arm_real x9 = t20*t20;
     const stanford_arm_real x10 = -0.092*t21 + 0.054*t22;
     const stanford_arm_real t29 = t27 + 0.092*t23 + 0.054*x9 + t22*x10;
     const stanford_arm_real t30 = t14 - 0.054*t23 + 0.092*x9 - t21*x10;
-    const stanford_arm_real t31 = 0.001*t24 + 0.001*x7;
-    const stanford_arm_real t32 = -0.001*x8 + 0.001*t25;
+    const stanford_arm_real x25 = t24 + x7;
+    const stanford_arm_real t31 = 0.001*x25;
+    const stanford_arm_real x26 = t25 - x8;
+    const stanford_arm_real t32 = 0.001*x26;
     const stanford_arm_real t33 = c5*t20 - s5*t22;
     const stanford_arm_real t34 = -c5*t22 - s5*t20;
     const stanford_arm_real t35 = qd[4] + t21;
@@ -646,7 +677,8 @@ static inline void stanford_arm_inverse_dynamics_wrench(const stanford_arm_real 
     const stanford_arm_real t40 = -c5*t14 - s5*t26;
     const stanford_arm_real x11 = 0.0143764*t34;
     const stanford_arm_real t41 = t39 + 0.0143764*t38 - t33*x11;
-    const stanford_arm_real t42 = t40 + 0.0143764*t33*t33 + 0.0143764*t35*t35;
+    const stanford_arm_real x27 = t33*t33 + t35*t35;
+    const stanford_arm_real t42 = t40 + 0.0143764*x27;
     const stanford_arm_real t43 = t27 - 0.0143764*t36 - t35*x11;
     const stanford_arm_real x12 = 0.0026*t34;
     const stanford_arm_real t44 = 0.003*t36 + t35*x12;
@@ -662,7 +694,8 @@ static inline void stanford_arm_inverse_dynamics_wrench(const stanford_arm_real 
     const stanford_arm_real x13 = 0.0394716*t48;
     const stanford_arm_real t54 = t52 + 0.0394716*t50 + t46*x13;
     const stanford_arm_real t55 = t53 - 0.0394716*t49 + t47*x13;
-    const stanford_arm_real t56 = -t40 - 0.0394716*t46*t46 - 0.0394716*t47*t47;
+    const stanford_arm_real x28 = t46*t46 + t47*t47;
+    const stanford_arm_real t56 = -t40 - 0.0394716*x28;
     const stanford_arm_real x14 = 0.0127*t48;
     const stanford_arm_real t57 = 0.013*t49 - t47*x14;
     const stanford_arm_real t58 = 0.013*t50 + t46*x14;
@@ -729,7 +762,7 @@ static inline void stanford_arm_inverse_dynamics_wrench(const stanford_arm_real 
 }
 
 /* mass matrix M(q), n x n, symmetric positive definite.
- * (6.59)-(6.60); 76 mul, 46 add, 0 div, calls: cos 4, sin 4.
+ * (6.59)-(6.60); 75 mul, 46 add, 0 div, calls: cos 4, sin 4.
  */
 static inline void stanford_arm_mass_matrix(const stanford_arm_real q[6], stanford_arm_real M[36])
 {
@@ -741,7 +774,8 @@ static inline void stanford_arm_mass_matrix(const stanford_arm_real q[6], stanfo
     const stanford_arm_real s5 = stanford_arm_sin(q[4]);
     const stanford_arm_real c6 = stanford_arm_cos(q[5]);
     const stanford_arm_real s6 = stanford_arm_sin(q[5]);
-    const stanford_arm_real t0 = 0.0031302089524848 + 0.0137945836753456*c6*c6 + 0.0137945836753456*s6*s6;
+    const stanford_arm_real x6 = c6*c6 + s6*s6;
+    const stanford_arm_real t0 = 0.0031302089524848 + 0.0137945836753456*x6;
     const stanford_arm_real t1 = c5*t0;
     const stanford_arm_real t2 = -s5*t0;
     const stanford_arm_real x0 = 0.029187648*c5;
@@ -833,7 +867,7 @@ static inline void stanford_arm_mass_matrix(const stanford_arm_real q[6], stanfo
 }
 
 /* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
- * (6.59), (6.114); 261 mul, 170 add, 0 div, calls: cos 4, sin 4.
+ * (6.59), (6.114); 250 mul, 170 add, 0 div, calls: cos 4, sin 4.
  */
 static inline void stanford_arm_dynamics_terms(const stanford_arm_real q[6], const stanford_arm_real qd[6], stanford_arm_real M[36], stanford_arm_real h[6])
 {
@@ -862,9 +896,11 @@ static inline void stanford_arm_dynamics_terms(const stanford_arm_real q[6], con
     const stanford_arm_real x1 = qd[1]*t0;
     const stanford_arm_real t13 = -x1;
     const stanford_arm_real x2 = 9.81*s2;
-    const stanford_arm_real t14 = -x2 - 0.0267716*t13 - 0.0267716*x1;
+    const stanford_arm_real x24 = t13 + x1;
+    const stanford_arm_real t14 = -x2 - 0.0267716*x24;
     const stanford_arm_real x3 = 9.81*c2;
-    const stanford_arm_real t15 = -x3 - 0.0267716*x0 + 0.0267716*t12;
+    const stanford_arm_real x25 = t12 - x0;
+    const stanford_arm_real t15 = -x3 + 0.0267716*x25;
     const stanford_arm_real t16 = -0.082*x0 + 0.108*t12;
     const stanford_arm_real t17 = 0.1*t13 + 0.09*x1;
     const stanford_arm_real x4 = t0*t1;
@@ -874,9 +910,11 @@ static inline void stanford_arm_dynamics_terms(const stanford_arm_real q[6], con
     const stanford_arm_real x5 = qd[1]*qd[1];
     const stanford_arm_real x6 = t0*t0;
     const stanford_arm_real t21 = x3 - q[2]*x5 - q[2]*x6;
-    const stanford_arm_real t22 = t19 - 0.1637538*t12 - 0.1637538*x0;
+    const stanford_arm_real x26 = t12 + x0;
+    const stanford_arm_real t22 = t19 - 0.1637538*x26;
     const stanford_arm_real t23 = t20 + 0.1637538*x4;
-    const stanford_arm_real t24 = t21 + 0.1637538*x5 + 0.1637538*x6;
+    const stanford_arm_real x27 = x5 + x6;
+    const stanford_arm_real t24 = t21 + 0.1637538*x27;
     const stanford_arm_real t25 = 2.504*x4;
     const stanford_arm_real t26 = 2.51*t12 + 2.504*x0;
     const stanford_arm_real t27 = qd[3]*t4 + s4*t12;
@@ -885,20 +923,25 @@ static inline void stanford_arm_dynamics_terms(const stanford_arm_real q[6], con
     const stanford_arm_real t30 = c4*t20 - s4*t19;
     const stanford_arm_real x7 = t3*t5;
     const stanford_arm_real x8 = t3*t4;
-    const stanford_arm_real t31 = t29 - 0.054*t13 - 0.054*x8 - 0.092*t28 - 0.092*x7;
+    const stanford_arm_real x28 = t13 + x8;
+    const stanford_arm_real x29 = t28 + x7;
+    const stanford_arm_real t31 = t29 - 0.054*x28 - 0.092*x29;
     const stanford_arm_real x9 = t3*t3;
     const stanford_arm_real x10 = -0.092*t4 + 0.054*t5;
     const stanford_arm_real t32 = t30 + 0.092*t27 + 0.054*x9 + t5*x10;
     const stanford_arm_real t33 = t21 - 0.054*t27 + 0.092*x9 - t4*x10;
-    const stanford_arm_real t34 = 0.001*t28 + 0.001*x7;
-    const stanford_arm_real t35 = -0.001*t13 - 0.001*x8;
+    const stanford_arm_real x30 = t28 + x7;
+    const stanford_arm_real t34 = 0.001*x30;
+    const stanford_arm_real x31 = t13 + x8;
+    const stanford_arm_real t35 = -0.001*x31;
     const stanford_arm_real t36 = c5*t27 + qd[4]*t7 + s5*t13;
     const stanford_arm_real t37 = c5*t13 - qd[4]*t6 - s5*t27;
     const stanford_arm_real t38 = c5*t29 - s5*t21;
     const stanford_arm_real t39 = -c5*t21 - s5*t29;
     const stanford_arm_real x11 = 0.0143764*t7;
     const stanford_arm_real t40 = t38 + 0.0143764*t28 - t6*x11;
-    const stanford_arm_real t41 = t39 + 0.0143764*t6*t6 + 0.0143764*t8*t8;
+    const stanford_arm_real x32 = t6*t6 + t8*t8;
+    const stanford_arm_real t41 = t39 + 0.0143764*x32;
     const stanford_arm_real t42 = t30 - 0.0143764*t36 - t8*x11;
     const stanford_arm_real x12 = 0.0026*t7;
     const stanford_arm_real t43 = 0.003*t36 + t8*x12;
@@ -910,7 +953,8 @@ static inline void stanford_arm_dynamics_terms(const stanford_arm_real q[6], con
     const stanford_arm_real x13 = 0.0394716*t11;
     const stanford_arm_real t49 = t47 + 0.0394716*t46 + t9*x13;
     const stanford_arm_real t50 = t48 - 0.0394716*t45 + t10*x13;
-    const stanford_arm_real t51 = -t39 - 0.0394716*t10*t10 - 0.0394716*t9*t9;
+    const stanford_arm_real x33 = t10*t10 + t9*t9;
+    const stanford_arm_real t51 = -t39 - 0.0394716*x33;
     const stanford_arm_real x14 = 0.0127*t11;
     const stanford_arm_real t52 = 0.013*t45 - t10*x14;
     const stanford_arm_real t53 = 0.013*t46 + t9*x14;
@@ -949,7 +993,8 @@ static inline void stanford_arm_dynamics_terms(const stanford_arm_real q[6], con
     const stanford_arm_real t83 = -t78 + 5.01*t15;
     const stanford_arm_real t84 = c2*t82 - s2*t83;
     const stanford_arm_real t85 = -0.154*t84 - c2*t80 - s2*t79;
-    const stanford_arm_real t86 = 0.0031302089524848 + 0.0137945836753456*c6*c6 + 0.0137945836753456*s6*s6;
+    const stanford_arm_real x34 = c6*c6 + s6*s6;
+    const stanford_arm_real t86 = 0.0031302089524848 + 0.0137945836753456*x34;
     const stanford_arm_real t87 = c5*t86;
     const stanford_arm_real t88 = -s5*t86;
     const stanford_arm_real x18 = 0.029187648*c5;
@@ -1047,7 +1092,7 @@ static inline void stanford_arm_dynamics_terms(const stanford_arm_real q[6], con
 }
 
 /* centrifugal and Coriolis terms V(q, qd).
- * (6.59), (6.61); 184 mul, 120 add, 0 div, calls: cos 4, sin 4.
+ * (6.59), (6.61); 176 mul, 120 add, 0 div, calls: cos 4, sin 4.
  */
 static inline void stanford_arm_velocity_terms(const stanford_arm_real q[6], const stanford_arm_real qd[6], stanford_arm_real V[6])
 {
@@ -1080,7 +1125,8 @@ static inline void stanford_arm_velocity_terms(const stanford_arm_real q[6], con
     const stanford_arm_real x2 = t0*t1;
     const stanford_arm_real t16 = -0.008*x2;
     const stanford_arm_real t17 = -t2 + q[2]*t12 + q[2]*x0 + 2.0*qd[2]*t0;
-    const stanford_arm_real t18 = t17 - 0.1637538*t12 - 0.1637538*x0;
+    const stanford_arm_real x15 = t12 + x0;
+    const stanford_arm_real t18 = t17 - 0.1637538*x15;
     const stanford_arm_real t19 = 2.504*x2;
     const stanford_arm_real t20 = 2.51*t12 + 2.504*x0;
     const stanford_arm_real t21 = qd[3]*t4 + s4*t12;
@@ -1098,17 +1144,22 @@ static inline void stanford_arm_velocity_terms(const stanford_arm_real q[6], con
     const stanford_arm_real x5 = 0.0127*t11;
     const stanford_arm_real t31 = 0.013*t29 - t10*x5;
     const stanford_arm_real t32 = 0.013*t30 + t9*x5;
-    const stanford_arm_real t33 = -0.0267716*t13 - 0.0267716*x1;
-    const stanford_arm_real t34 = -0.0267716*x0 + 0.0267716*t12;
+    const stanford_arm_real x16 = t13 + x1;
+    const stanford_arm_real t33 = -0.0267716*x16;
+    const stanford_arm_real x17 = t12 - x0;
+    const stanford_arm_real t34 = 0.0267716*x17;
     const stanford_arm_real t35 = -q[2]*x2 + 2.0*qd[1]*qd[2];
     const stanford_arm_real x6 = qd[1]*qd[1];
     const stanford_arm_real x7 = t0*t0;
     const stanford_arm_real t36 = -q[2]*x6 - q[2]*x7;
     const stanford_arm_real t37 = t35 + 0.1637538*x2;
-    const stanford_arm_real t38 = t36 + 0.1637538*x6 + 0.1637538*x7;
+    const stanford_arm_real x18 = x6 + x7;
+    const stanford_arm_real t38 = t36 + 0.1637538*x18;
     const stanford_arm_real t39 = c4*t17 + s4*t35;
     const stanford_arm_real t40 = c4*t35 - s4*t17;
-    const stanford_arm_real t41 = t39 - 0.054*t13 - 0.092*t22 - 0.054*t3*t4 - 0.092*t3*t5;
+    const stanford_arm_real x19 = t13 + t3*t4;
+    const stanford_arm_real x20 = t22 + t3*t5;
+    const stanford_arm_real t41 = t39 - 0.054*x19 - 0.092*x20;
     const stanford_arm_real x8 = t3*t3;
     const stanford_arm_real x9 = -0.092*t4 + 0.054*t5;
     const stanford_arm_real t42 = t40 + 0.092*t21 + 0.054*x8 + t5*x9;
@@ -1117,14 +1168,16 @@ static inline void stanford_arm_velocity_terms(const stanford_arm_real q[6], con
     const stanford_arm_real t45 = -c5*t36 - s5*t39;
     const stanford_arm_real x10 = 0.0143764*t7;
     const stanford_arm_real t46 = t44 + 0.0143764*t22 - t6*x10;
-    const stanford_arm_real t47 = t45 + 0.0143764*t6*t6 + 0.0143764*t8*t8;
+    const stanford_arm_real x21 = t6*t6 + t8*t8;
+    const stanford_arm_real t47 = t45 + 0.0143764*x21;
     const stanford_arm_real t48 = t40 - 0.0143764*t25 - t8*x10;
     const stanford_arm_real t49 = c6*t44 + s6*t40;
     const stanford_arm_real t50 = c6*t40 - s6*t44;
     const stanford_arm_real x11 = 0.0394716*t11;
     const stanford_arm_real t51 = t49 + 0.0394716*t30 + t9*x11;
     const stanford_arm_real t52 = t50 - 0.0394716*t29 + t10*x11;
-    const stanford_arm_real t53 = -t45 - 0.0394716*t10*t10 - 0.0394716*t9*t9;
+    const stanford_arm_real x22 = t10*t10 + t9*t9;
+    const stanford_arm_real t53 = -t45 - 0.0394716*x22;
     const stanford_arm_real t54 = t31 - 0.020130516*t52;
     const stanford_arm_real t55 = t32 + 0.020130516*t51;
     const stanford_arm_real x12 = 0.51*t52;
@@ -1213,7 +1266,7 @@ static inline void stanford_arm_friction_terms(const stanford_arm_real qd[6], st
 }
 
 /* Coriolis coefficients B(q), n x n(n-1)/2, columns (1,2), (1,3), ..., (5,6).
- * (6.63)-(6.64); 993 mul, 795 add, 0 div, calls: cos 4, sin 4.
+ * (6.63)-(6.64); 976 mul, 795 add, 0 div, calls: cos 4, sin 4.
  */
 static inline void stanford_arm_coriolis_coefficients(const stanford_arm_real q[6], stanford_arm_real B[90])
 {
@@ -1300,7 +1353,8 @@ static inline void stanford_arm_coriolis_coefficients(const stanford_arm_real q[
     const stanford_arm_real x43 = 0.0394716*t25;
     const stanford_arm_real x44 = t16*x43;
     const stanford_arm_real t29 = -x42 - x44;
-    const stanford_arm_real x45 = 0.0394716*t24*t24 + 0.0394716*t25*t25;
+    const stanford_arm_real x190 = t24*t24 + t25*t25;
+    const stanford_arm_real x45 = 0.0394716*x190;
     const stanford_arm_real t30 = -t18 - x45;
     const stanford_arm_real x46 = 0.0127*t16;
     const stanford_arm_real t31 = t25*x46;
@@ -1360,7 +1414,8 @@ static inline void stanford_arm_coriolis_coefficients(const stanford_arm_real q[
     const stanford_arm_real x69 = 0.054*x68;
     const stanford_arm_real t63 = x69;
     const stanford_arm_real x70 = s4*s4;
-    const stanford_arm_real t64 = -q[2] + 0.092*x68 + 0.092*x70;
+    const stanford_arm_real x191 = x68 + x70;
+    const stanford_arm_real t64 = -q[2] + 0.092*x191;
     const stanford_arm_real t65 = 0.001*c4*s4;
     const stanford_arm_real x71 = c4*c5;
     const stanford_arm_real t66 = -x71;
@@ -1397,7 +1452,8 @@ static inline void stanford_arm_coriolis_coefficients(const stanford_arm_real q[
     const stanford_arm_real x89 = 0.0394716*t76;
     const stanford_arm_real x90 = t67*x89;
     const stanford_arm_real t80 = -x88 - x90;
-    const stanford_arm_real x91 = 0.0394716*t75*t75 + 0.0394716*t76*t76;
+    const stanford_arm_real x192 = t75*t75 + t76*t76;
+    const stanford_arm_real x91 = 0.0394716*x192;
     const stanford_arm_real t81 = -t69 - x91;
     const stanford_arm_real x92 = 0.0127*t67;
     const stanford_arm_real t82 = t76*x92;
@@ -1460,7 +1516,8 @@ static inline void stanford_arm_coriolis_coefficients(const stanford_arm_real q[
     const stanford_arm_real t115 = c5*x116;
     const stanford_arm_real x117 = 0.0394716*t114;
     const stanford_arm_real t116 = c5*x117;
-    const stanford_arm_real t117 = -0.0394716*t113*t113 - 0.0394716*t114*t114;
+    const stanford_arm_real x193 = t113*t113 + t114*t114;
+    const stanford_arm_real t117 = -0.0394716*x193;
     const stanford_arm_real x118 = 0.0127*c5;
     const stanford_arm_real t118 = -t114*x118;
     const stanford_arm_real t119 = t113*x118;
@@ -1493,7 +1550,8 @@ static inline void stanford_arm_coriolis_coefficients(const stanford_arm_real q[
     const stanford_arm_real t140 = -0.154*t139 + c2*t131 - s2*t137;
     const stanford_arm_real x125 = c6*c6;
     const stanford_arm_real x126 = s6*s6;
-    const stanford_arm_real t141 = -0.0394716*x125 - 0.0394716*x126;
+    const stanford_arm_real x194 = x125 + x126;
+    const stanford_arm_real t141 = -0.0394716*x194;
     const stanford_arm_real t142 = 0.009057132 - 0.51*t141;
     const stanford_arm_real t143 = -s5*t142;
     const stanford_arm_real t144 = -c5*t142;
@@ -1518,13 +1576,17 @@ static inline void stanford_arm_coriolis_coefficients(const stanford_arm_real q[
     const stanford_arm_real t160 = x7 - s4*t151;
     const stanford_arm_real x130 = c2*t155;
     const stanford_arm_real x131 = t155*t156;
-    const stanford_arm_real t161 = t159 - 0.054*s2 - 0.054*x131 - 0.092*t158 - 0.092*x130;
+    const stanford_arm_real x195 = s2 + x131;
+    const stanford_arm_real x196 = t158 + x130;
+    const stanford_arm_real t161 = t159 - 0.054*x195 - 0.092*x196;
     const stanford_arm_real x132 = t155*t155;
     const stanford_arm_real x133 = x17 - 0.092*t156;
     const stanford_arm_real t162 = t160 + 0.092*t157 + 0.054*x132 + c2*x133;
     const stanford_arm_real t163 = t152 - 0.054*t157 + 0.092*x132 - t156*x133;
-    const stanford_arm_real t164 = 0.001*t158 + 0.001*x130;
-    const stanford_arm_real t165 = -0.001*s2 - 0.001*x131;
+    const stanford_arm_real x197 = t158 + x130;
+    const stanford_arm_real t164 = 0.001*x197;
+    const stanford_arm_real x198 = s2 + x131;
+    const stanford_arm_real t165 = -0.001*x198;
     const stanford_arm_real t166 = -x22 + c5*t155;
     const stanford_arm_real t167 = -x23 - s5*t155;
     const stanford_arm_real t168 = c5*t157 + s2*s5;
@@ -1533,7 +1595,8 @@ static inline void stanford_arm_coriolis_coefficients(const stanford_arm_real q[
     const stanford_arm_real t171 = -c5*t152 - s5*t159;
     const stanford_arm_real x134 = 0.0143764*t167;
     const stanford_arm_real t172 = t170 + 0.0143764*t158 - t166*x134;
-    const stanford_arm_real t173 = t171 + 0.0143764*t156*t156 + 0.0143764*t166*t166;
+    const stanford_arm_real x199 = t156*t156 + t166*t166;
+    const stanford_arm_real t173 = t171 + 0.0143764*x199;
     const stanford_arm_real t174 = t160 - 0.0143764*t168 - t156*x134;
     const stanford_arm_real x135 = 0.0026*t167;
     const stanford_arm_real t175 = 0.003*t168 + t156*x135;
@@ -1547,7 +1610,8 @@ static inline void stanford_arm_coriolis_coefficients(const stanford_arm_real q[
     const stanford_arm_real x136 = 0.0394716*t167;
     const stanford_arm_real t183 = t181 + 0.0394716*t180 - t177*x136;
     const stanford_arm_real t184 = t182 - 0.0394716*t179 - t178*x136;
-    const stanford_arm_real t185 = -t171 - 0.0394716*t177*t177 - 0.0394716*t178*t178;
+    const stanford_arm_real x200 = t177*t177 + t178*t178;
+    const stanford_arm_real t185 = -t171 - 0.0394716*x200;
     const stanford_arm_real x137 = 0.0127*t167;
     const stanford_arm_real t186 = 0.013*t179 + t178*x137;
     const stanford_arm_real t187 = 0.013*t180 - t177*x137;
@@ -1669,7 +1733,8 @@ static inline void stanford_arm_coriolis_coefficients(const stanford_arm_real q[
     const stanford_arm_real x152 = 0.0394716*t277;
     const stanford_arm_real t289 = t26 + 0.0394716*t288 - t285*x152;
     const stanford_arm_real t290 = -x42 - 0.0394716*t287 - t286*x152;
-    const stanford_arm_real t291 = -t18 - 0.0394716*t285*t285 - 0.0394716*t286*t286;
+    const stanford_arm_real x201 = t285*t285 + t286*t286;
+    const stanford_arm_real t291 = -t18 - 0.0394716*x201;
     const stanford_arm_real x153 = 0.0127*t277;
     const stanford_arm_real t292 = 0.013*t287 + t286*x153;
     const stanford_arm_real t293 = 0.013*t288 - t285*x153;
@@ -1720,7 +1785,8 @@ static inline void stanford_arm_coriolis_coefficients(const stanford_arm_real q[
     const stanford_arm_real x157 = 0.0394716*t16;
     const stanford_arm_real t335 = t26 + 0.0394716*t334 - t331*x157;
     const stanford_arm_real t336 = -x42 - 0.0394716*t333 - t332*x157;
-    const stanford_arm_real t337 = -t18 - 0.0394716*t331*t331 - 0.0394716*t332*t332;
+    const stanford_arm_real x202 = t331*t331 + t332*t332;
+    const stanford_arm_real t337 = -t18 - 0.0394716*x202;
     const stanford_arm_real t338 = 0.013*t333 + t332*x46;
     const stanford_arm_real t339 = 0.013*t334 - t331*x46;
     const stanford_arm_real t340 = t338 - 0.020130516*t336;
@@ -1868,7 +1934,8 @@ static inline void stanford_arm_coriolis_coefficients(const stanford_arm_real q[
     const stanford_arm_real x171 = 0.0394716*t457;
     const stanford_arm_real t469 = t77 + 0.0394716*t468 - t465*x171;
     const stanford_arm_real t470 = -x88 - 0.0394716*t467 - t466*x171;
-    const stanford_arm_real t471 = -t69 - 0.0394716*t465*t465 - 0.0394716*t466*t466;
+    const stanford_arm_real x203 = t465*t465 + t466*t466;
+    const stanford_arm_real t471 = -t69 - 0.0394716*x203;
     const stanford_arm_real x172 = 0.0127*t457;
     const stanford_arm_real t472 = 0.013*t467 + t466*x172;
     const stanford_arm_real t473 = 0.013*t468 - t465*x172;
@@ -1918,7 +1985,8 @@ static inline void stanford_arm_coriolis_coefficients(const stanford_arm_real q[
     const stanford_arm_real x177 = 0.0394716*t67;
     const stanford_arm_real t513 = t77 + 0.0394716*t512 - t509*x177;
     const stanford_arm_real t514 = -x88 - 0.0394716*t511 - t510*x177;
-    const stanford_arm_real t515 = -t69 - 0.0394716*t509*t509 - 0.0394716*t510*t510;
+    const stanford_arm_real x204 = t509*t509 + t510*t510;
+    const stanford_arm_real t515 = -t69 - 0.0394716*x204;
     const stanford_arm_real t516 = 0.013*t511 + t510*x92;
     const stanford_arm_real t517 = 0.013*t512 - t509*x92;
     const stanford_arm_real t518 = t516 - 0.020130516*t514;
@@ -2001,7 +2069,8 @@ static inline void stanford_arm_coriolis_coefficients(const stanford_arm_real q[
     const stanford_arm_real x184 = 0.0394716*c5;
     const stanford_arm_real t589 = 0.0394716*t588 + t585*x184;
     const stanford_arm_real t590 = -0.0394716*t587 + t586*x184;
-    const stanford_arm_real t591 = -0.0394716*t585*t585 - 0.0394716*t586*t586;
+    const stanford_arm_real x205 = t585*t585 + t586*t586;
+    const stanford_arm_real t591 = -0.0394716*x205;
     const stanford_arm_real t592 = 0.013*t587 - t586*x118;
     const stanford_arm_real t593 = 0.013*t588 + t585*x118;
     const stanford_arm_real t594 = t592 - 0.020130516*t590;
@@ -2066,7 +2135,8 @@ static inline void stanford_arm_coriolis_coefficients(const stanford_arm_real q[
     const stanford_arm_real t648 = t634 - t129;
     const stanford_arm_real t649 = t636 - t131;
     const stanford_arm_real t650 = t631 - t125;
-    const stanford_arm_real t651 = 0.0003*x125 + 0.0003*x126;
+    const stanford_arm_real x206 = x125 + x126;
+    const stanford_arm_real t651 = 0.0003*x206;
     const stanford_arm_real t652 = c5*t651;
     const stanford_arm_real t653 = -s5*t651;
     const stanford_arm_real t654 = c4*t652;
@@ -2169,7 +2239,7 @@ static inline void stanford_arm_coriolis_coefficients(const stanford_arm_real q[
 }
 
 /* centrifugal coefficients C(q), n x n.
- * (6.63), (6.65); 265 mul, 140 add, 0 div, calls: cos 4, sin 4.
+ * (6.63), (6.65); 258 mul, 140 add, 0 div, calls: cos 4, sin 4.
  */
 static inline void stanford_arm_centrifugal_coefficients(const stanford_arm_real q[6], stanford_arm_real C[36])
 {
@@ -2208,7 +2278,8 @@ static inline void stanford_arm_centrifugal_coefficients(const stanford_arm_real
     const stanford_arm_real t18 = -c5*t2 - s5*t8;
     const stanford_arm_real x6 = 0.0143764*t16;
     const stanford_arm_real t19 = t17 - t15*x6;
-    const stanford_arm_real t20 = t18 + 0.0143764*t15*t15 + 0.0143764*t7*t7;
+    const stanford_arm_real x26 = t15*t15 + t7*t7;
+    const stanford_arm_real t20 = t18 + 0.0143764*x26;
     const stanford_arm_real t21 = t9 - t7*x6;
     const stanford_arm_real x7 = 0.0026*t16;
     const stanford_arm_real t22 = t7*x7;
@@ -2220,7 +2291,8 @@ static inline void stanford_arm_centrifugal_coefficients(const stanford_arm_real
     const stanford_arm_real x8 = 0.0394716*t16;
     const stanford_arm_real t28 = t26 - t24*x8;
     const stanford_arm_real t29 = t27 - t25*x8;
-    const stanford_arm_real t30 = -t18 - 0.0394716*t24*t24 - 0.0394716*t25*t25;
+    const stanford_arm_real x27 = t24*t24 + t25*t25;
+    const stanford_arm_real t30 = -t18 - 0.0394716*x27;
     const stanford_arm_real x9 = 0.0127*t16;
     const stanford_arm_real t31 = t25*x9;
     const stanford_arm_real t32 = -t24*x9;
@@ -2260,7 +2332,8 @@ static inline void stanford_arm_centrifugal_coefficients(const stanford_arm_real
     const stanford_arm_real x13 = c4*c4;
     const stanford_arm_real t63 = 0.054*x13;
     const stanford_arm_real x14 = s4*s4;
-    const stanford_arm_real t64 = -q[2] + 0.092*x13 + 0.092*x14;
+    const stanford_arm_real x28 = x13 + x14;
+    const stanford_arm_real t64 = -q[2] + 0.092*x28;
     const stanford_arm_real t65 = 0.001*x12;
     const stanford_arm_real t66 = -c4*c5;
     const stanford_arm_real t67 = c4*s5;
@@ -2268,7 +2341,8 @@ static inline void stanford_arm_centrifugal_coefficients(const stanford_arm_real
     const stanford_arm_real t69 = c5*q[2];
     const stanford_arm_real x15 = 0.0143764*t67;
     const stanford_arm_real t70 = t68 - t66*x15;
-    const stanford_arm_real t71 = t69 + 0.0143764*x14 + 0.0143764*t66*t66;
+    const stanford_arm_real x29 = x14 + t66*t66;
+    const stanford_arm_real t71 = t69 + 0.0143764*x29;
     const stanford_arm_real t72 = -s4*x15;
     const stanford_arm_real x16 = 0.0026*t67;
     const stanford_arm_real t73 = s4*x16;
@@ -2280,7 +2354,8 @@ static inline void stanford_arm_centrifugal_coefficients(const stanford_arm_real
     const stanford_arm_real x17 = 0.0394716*t67;
     const stanford_arm_real t79 = t77 - t75*x17;
     const stanford_arm_real t80 = t78 - t76*x17;
-    const stanford_arm_real t81 = -t69 - 0.0394716*t75*t75 - 0.0394716*t76*t76;
+    const stanford_arm_real x30 = t75*t75 + t76*t76;
+    const stanford_arm_real t81 = -t69 - 0.0394716*x30;
     const stanford_arm_real x18 = 0.0127*t67;
     const stanford_arm_real t82 = t76*x18;
     const stanford_arm_real t83 = -t75*x18;
@@ -2321,7 +2396,8 @@ static inline void stanford_arm_centrifugal_coefficients(const stanford_arm_real
     const stanford_arm_real x22 = 0.0394716*c5;
     const stanford_arm_real t115 = t113*x22;
     const stanford_arm_real t116 = t114*x22;
-    const stanford_arm_real t117 = -0.0394716*t113*t113 - 0.0394716*t114*t114;
+    const stanford_arm_real x31 = t113*t113 + t114*t114;
+    const stanford_arm_real t117 = -0.0394716*x31;
     const stanford_arm_real x23 = 0.0127*c5;
     const stanford_arm_real t118 = -t114*x23;
     const stanford_arm_real t119 = t113*x23;
@@ -2348,7 +2424,8 @@ static inline void stanford_arm_centrifugal_coefficients(const stanford_arm_real
     const stanford_arm_real t138 = -t135 + q[2]*t134;
     const stanford_arm_real t139 = c2*t134 + s2*t129;
     const stanford_arm_real t140 = -0.154*t139 + c2*t131 - s2*t137;
-    const stanford_arm_real t141 = -0.0394716*c6*c6 - 0.0394716*s6*s6;
+    const stanford_arm_real x32 = c6*c6 + s6*s6;
+    const stanford_arm_real t141 = -0.0394716*x32;
     const stanford_arm_real t142 = 0.009057132 - 0.51*t141;
     const stanford_arm_real t143 = -s5*t142;
     const stanford_arm_real t144 = -c5*t142;
@@ -2397,7 +2474,7 @@ static inline void stanford_arm_centrifugal_coefficients(const stanford_arm_real
 }
 
 /* Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
- * Exercise 6.17; 1147 mul, 907 add, 0 div, calls: cos 4, sin 4.
+ * Exercise 6.17; 1130 mul, 907 add, 0 div, calls: cos 4, sin 4.
  */
 static inline void stanford_arm_coriolis_matrix(const stanford_arm_real q[6], const stanford_arm_real qd[6], stanford_arm_real Cm[36])
 {
@@ -2484,7 +2561,8 @@ static inline void stanford_arm_coriolis_matrix(const stanford_arm_real q[6], co
     const stanford_arm_real x43 = 0.0394716*t25;
     const stanford_arm_real x44 = t16*x43;
     const stanford_arm_real t29 = -x42 - x44;
-    const stanford_arm_real x45 = 0.0394716*t24*t24 + 0.0394716*t25*t25;
+    const stanford_arm_real x201 = t24*t24 + t25*t25;
+    const stanford_arm_real x45 = 0.0394716*x201;
     const stanford_arm_real t30 = -t18 - x45;
     const stanford_arm_real x46 = 0.0127*t16;
     const stanford_arm_real t31 = t25*x46;
@@ -2544,7 +2622,8 @@ static inline void stanford_arm_coriolis_matrix(const stanford_arm_real q[6], co
     const stanford_arm_real x69 = 0.054*x68;
     const stanford_arm_real t63 = x69;
     const stanford_arm_real x70 = s4*s4;
-    const stanford_arm_real t64 = -q[2] + 0.092*x68 + 0.092*x70;
+    const stanford_arm_real x202 = x68 + x70;
+    const stanford_arm_real t64 = -q[2] + 0.092*x202;
     const stanford_arm_real t65 = 0.001*c4*s4;
     const stanford_arm_real x71 = c4*c5;
     const stanford_arm_real t66 = -x71;
@@ -2581,7 +2660,8 @@ static inline void stanford_arm_coriolis_matrix(const stanford_arm_real q[6], co
     const stanford_arm_real x89 = 0.0394716*t76;
     const stanford_arm_real x90 = t67*x89;
     const stanford_arm_real t80 = -x88 - x90;
-    const stanford_arm_real x91 = 0.0394716*t75*t75 + 0.0394716*t76*t76;
+    const stanford_arm_real x203 = t75*t75 + t76*t76;
+    const stanford_arm_real x91 = 0.0394716*x203;
     const stanford_arm_real t81 = -t69 - x91;
     const stanford_arm_real x92 = 0.0127*t67;
     const stanford_arm_real t82 = t76*x92;
@@ -2644,7 +2724,8 @@ static inline void stanford_arm_coriolis_matrix(const stanford_arm_real q[6], co
     const stanford_arm_real t115 = c5*x116;
     const stanford_arm_real x117 = 0.0394716*t114;
     const stanford_arm_real t116 = c5*x117;
-    const stanford_arm_real t117 = -0.0394716*t113*t113 - 0.0394716*t114*t114;
+    const stanford_arm_real x204 = t113*t113 + t114*t114;
+    const stanford_arm_real t117 = -0.0394716*x204;
     const stanford_arm_real x118 = 0.0127*c5;
     const stanford_arm_real t118 = -t114*x118;
     const stanford_arm_real t119 = t113*x118;
@@ -2677,7 +2758,8 @@ static inline void stanford_arm_coriolis_matrix(const stanford_arm_real q[6], co
     const stanford_arm_real t140 = -0.154*t139 + c2*t131 - s2*t137;
     const stanford_arm_real x125 = c6*c6;
     const stanford_arm_real x126 = s6*s6;
-    const stanford_arm_real t141 = -0.0394716*x125 - 0.0394716*x126;
+    const stanford_arm_real x205 = x125 + x126;
+    const stanford_arm_real t141 = -0.0394716*x205;
     const stanford_arm_real t142 = 0.009057132 - 0.51*t141;
     const stanford_arm_real t143 = -s5*t142;
     const stanford_arm_real t144 = -c5*t142;
@@ -2702,13 +2784,17 @@ static inline void stanford_arm_coriolis_matrix(const stanford_arm_real q[6], co
     const stanford_arm_real t160 = x7 - s4*t151;
     const stanford_arm_real x130 = c2*t155;
     const stanford_arm_real x131 = t155*t156;
-    const stanford_arm_real t161 = t159 - 0.054*s2 - 0.054*x131 - 0.092*t158 - 0.092*x130;
+    const stanford_arm_real x206 = s2 + x131;
+    const stanford_arm_real x207 = t158 + x130;
+    const stanford_arm_real t161 = t159 - 0.054*x206 - 0.092*x207;
     const stanford_arm_real x132 = t155*t155;
     const stanford_arm_real x133 = x17 - 0.092*t156;
     const stanford_arm_real t162 = t160 + 0.092*t157 + 0.054*x132 + c2*x133;
     const stanford_arm_real t163 = t152 - 0.054*t157 + 0.092*x132 - t156*x133;
-    const stanford_arm_real t164 = 0.001*t158 + 0.001*x130;
-    const stanford_arm_real t165 = -0.001*s2 - 0.001*x131;
+    const stanford_arm_real x208 = t158 + x130;
+    const stanford_arm_real t164 = 0.001*x208;
+    const stanford_arm_real x209 = s2 + x131;
+    const stanford_arm_real t165 = -0.001*x209;
     const stanford_arm_real t166 = -x22 + c5*t155;
     const stanford_arm_real t167 = -x23 - s5*t155;
     const stanford_arm_real t168 = c5*t157 + s2*s5;
@@ -2717,7 +2803,8 @@ static inline void stanford_arm_coriolis_matrix(const stanford_arm_real q[6], co
     const stanford_arm_real t171 = -c5*t152 - s5*t159;
     const stanford_arm_real x134 = 0.0143764*t167;
     const stanford_arm_real t172 = t170 + 0.0143764*t158 - t166*x134;
-    const stanford_arm_real t173 = t171 + 0.0143764*t156*t156 + 0.0143764*t166*t166;
+    const stanford_arm_real x210 = t156*t156 + t166*t166;
+    const stanford_arm_real t173 = t171 + 0.0143764*x210;
     const stanford_arm_real t174 = t160 - 0.0143764*t168 - t156*x134;
     const stanford_arm_real x135 = 0.0026*t167;
     const stanford_arm_real t175 = 0.003*t168 + t156*x135;
@@ -2731,7 +2818,8 @@ static inline void stanford_arm_coriolis_matrix(const stanford_arm_real q[6], co
     const stanford_arm_real x136 = 0.0394716*t167;
     const stanford_arm_real t183 = t181 + 0.0394716*t180 - t177*x136;
     const stanford_arm_real t184 = t182 - 0.0394716*t179 - t178*x136;
-    const stanford_arm_real t185 = -t171 - 0.0394716*t177*t177 - 0.0394716*t178*t178;
+    const stanford_arm_real x211 = t177*t177 + t178*t178;
+    const stanford_arm_real t185 = -t171 - 0.0394716*x211;
     const stanford_arm_real x137 = 0.0127*t167;
     const stanford_arm_real t186 = 0.013*t179 + t178*x137;
     const stanford_arm_real t187 = 0.013*t180 - t177*x137;
@@ -2853,7 +2941,8 @@ static inline void stanford_arm_coriolis_matrix(const stanford_arm_real q[6], co
     const stanford_arm_real x152 = 0.0394716*t277;
     const stanford_arm_real t289 = t26 + 0.0394716*t288 - t285*x152;
     const stanford_arm_real t290 = -x42 - 0.0394716*t287 - t286*x152;
-    const stanford_arm_real t291 = -t18 - 0.0394716*t285*t285 - 0.0394716*t286*t286;
+    const stanford_arm_real x212 = t285*t285 + t286*t286;
+    const stanford_arm_real t291 = -t18 - 0.0394716*x212;
     const stanford_arm_real x153 = 0.0127*t277;
     const stanford_arm_real t292 = 0.013*t287 + t286*x153;
     const stanford_arm_real t293 = 0.013*t288 - t285*x153;
@@ -2904,7 +2993,8 @@ static inline void stanford_arm_coriolis_matrix(const stanford_arm_real q[6], co
     const stanford_arm_real x157 = 0.0394716*t16;
     const stanford_arm_real t335 = t26 + 0.0394716*t334 - t331*x157;
     const stanford_arm_real t336 = -x42 - 0.0394716*t333 - t332*x157;
-    const stanford_arm_real t337 = -t18 - 0.0394716*t331*t331 - 0.0394716*t332*t332;
+    const stanford_arm_real x213 = t331*t331 + t332*t332;
+    const stanford_arm_real t337 = -t18 - 0.0394716*x213;
     const stanford_arm_real t338 = 0.013*t333 + t332*x46;
     const stanford_arm_real t339 = 0.013*t334 - t331*x46;
     const stanford_arm_real t340 = t338 - 0.020130516*t336;
@@ -3052,7 +3142,8 @@ static inline void stanford_arm_coriolis_matrix(const stanford_arm_real q[6], co
     const stanford_arm_real x171 = 0.0394716*t457;
     const stanford_arm_real t469 = t77 + 0.0394716*t468 - t465*x171;
     const stanford_arm_real t470 = -x88 - 0.0394716*t467 - t466*x171;
-    const stanford_arm_real t471 = -t69 - 0.0394716*t465*t465 - 0.0394716*t466*t466;
+    const stanford_arm_real x214 = t465*t465 + t466*t466;
+    const stanford_arm_real t471 = -t69 - 0.0394716*x214;
     const stanford_arm_real x172 = 0.0127*t457;
     const stanford_arm_real t472 = 0.013*t467 + t466*x172;
     const stanford_arm_real t473 = 0.013*t468 - t465*x172;
@@ -3102,7 +3193,8 @@ static inline void stanford_arm_coriolis_matrix(const stanford_arm_real q[6], co
     const stanford_arm_real x177 = 0.0394716*t67;
     const stanford_arm_real t513 = t77 + 0.0394716*t512 - t509*x177;
     const stanford_arm_real t514 = -x88 - 0.0394716*t511 - t510*x177;
-    const stanford_arm_real t515 = -t69 - 0.0394716*t509*t509 - 0.0394716*t510*t510;
+    const stanford_arm_real x215 = t509*t509 + t510*t510;
+    const stanford_arm_real t515 = -t69 - 0.0394716*x215;
     const stanford_arm_real t516 = 0.013*t511 + t510*x92;
     const stanford_arm_real t517 = 0.013*t512 - t509*x92;
     const stanford_arm_real t518 = t516 - 0.020130516*t514;
@@ -3185,7 +3277,8 @@ static inline void stanford_arm_coriolis_matrix(const stanford_arm_real q[6], co
     const stanford_arm_real x184 = 0.0394716*c5;
     const stanford_arm_real t589 = 0.0394716*t588 + t585*x184;
     const stanford_arm_real t590 = -0.0394716*t587 + t586*x184;
-    const stanford_arm_real t591 = -0.0394716*t585*t585 - 0.0394716*t586*t586;
+    const stanford_arm_real x216 = t585*t585 + t586*t586;
+    const stanford_arm_real t591 = -0.0394716*x216;
     const stanford_arm_real t592 = 0.013*t587 - t586*x118;
     const stanford_arm_real t593 = 0.013*t588 + t585*x118;
     const stanford_arm_real t594 = t592 - 0.020130516*t590;
@@ -3250,7 +3343,8 @@ static inline void stanford_arm_coriolis_matrix(const stanford_arm_real q[6], co
     const stanford_arm_real t648 = t634 - t129;
     const stanford_arm_real t649 = t636 - t131;
     const stanford_arm_real t650 = t631 - t125;
-    const stanford_arm_real t651 = 0.0003*x125 + 0.0003*x126;
+    const stanford_arm_real x217 = x125 + x126;
+    const stanford_arm_real t651 = 0.0003*x217;
     const stanford_arm_real t652 = c5*t651;
     const stanford_arm_real t653 = -s5*t651;
     const stanford_arm_real t654 = c4*t652;
@@ -3310,7 +3404,7 @@ static inline void stanford_arm_coriolis_matrix(const stanford_arm_real q[6], co
 }
 
 /* tool frame in {0}, 4 x 4 homogeneous transform.
- * (3.6), chapter 3; 48 mul, 25 add, 0 div, calls: cos 5, sin 5.
+ * (3.6), chapter 3; 45 mul, 25 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void stanford_arm_forward_kinematics(const stanford_arm_real q[6], stanford_arm_real T[16])
 {
@@ -3344,18 +3438,21 @@ static inline void stanford_arm_forward_kinematics(const stanford_arm_real q[6],
     const stanford_arm_real x17 = -c2*s5 - c5*x16;
     const stanford_arm_real x18 = c2*c5;
     const stanford_arm_real x19 = s5*x16;
+    const stanford_arm_real x20 = x7 + x8;
+    const stanford_arm_real x21 = x13 + x14;
+    const stanford_arm_real x22 = x18 - x19;
     T[0] = c6*x6 + s6*x1;
     T[1] = c6*x1 - s6*x6;
     T[2] = x7 + x8;
-    T[3] = -0.154*s1 + 0.263*x7 + 0.263*x8 + q[2]*x2;
+    T[3] = -0.154*s1 + 0.263*x20 + q[2]*x2;
     T[4] = c6*x12 + s6*x9;
     T[5] = c6*x9 - s6*x12;
     T[6] = x13 + x14;
-    T[7] = 0.154*c1 + 0.263*x13 + 0.263*x14 + q[2]*x10;
+    T[7] = 0.154*c1 + 0.263*x21 + q[2]*x10;
     T[8] = c6*x17 - s6*x15;
     T[9] = -c6*x15 - s6*x17;
     T[10] = x18 - x19;
-    T[11] = 0.412 - 0.263*x19 + 0.263*x18 + c2*q[2];
+    T[11] = 0.412 + 0.263*x22 + c2*q[2];
     T[12] = 0.0;
     T[13] = 0.0;
     T[14] = 0.0;
@@ -3363,7 +3460,7 @@ static inline void stanford_arm_forward_kinematics(const stanford_arm_real q[6],
 }
 
 /* kinetic energy k = 1/2 qd^T M(q) qd.
- * (6.69)-(6.71); 116 mul, 73 add, 0 div, calls: cos 4, sin 4.
+ * (6.69)-(6.71); 110 mul, 73 add, 0 div, calls: cos 4, sin 4.
  */
 static inline void stanford_arm_kinetic_energy(const stanford_arm_real q[6], const stanford_arm_real qd[6], stanford_arm_real k[1])
 {
@@ -3375,7 +3472,8 @@ static inline void stanford_arm_kinetic_energy(const stanford_arm_real q[6], con
     const stanford_arm_real s5 = stanford_arm_sin(q[4]);
     const stanford_arm_real c6 = stanford_arm_cos(q[5]);
     const stanford_arm_real s6 = stanford_arm_sin(q[5]);
-    const stanford_arm_real t0 = 0.0031302089524848 + 0.0137945836753456*c6*c6 + 0.0137945836753456*s6*s6;
+    const stanford_arm_real x7 = c6*c6 + s6*s6;
+    const stanford_arm_real t0 = 0.0031302089524848 + 0.0137945836753456*x7;
     const stanford_arm_real t1 = c5*t0;
     const stanford_arm_real t2 = -s5*t0;
     const stanford_arm_real x0 = 0.029187648*c5;
@@ -3429,11 +3527,12 @@ static inline void stanford_arm_kinetic_energy(const stanford_arm_real q[6], con
     const stanford_arm_real x5 = 0.0003*c5;
     const stanford_arm_real t46 = c2*x5 - s2*t45;
     const stanford_arm_real x6 = 0.0003*qd[5];
-    k[0] = 0.5*qd[0]*(qd[0]*t31 + qd[1]*t32 + qd[2]*t33 + qd[3]*t35 + qd[4]*t43 + qd[5]*t46) + 0.5*qd[1]*(qd[0]*t32 + qd[1]*t27 + qd[4]*t41 - qd[2]*t9 - qd[3]*t26 - qd[5]*t44) + 0.5*qd[2]*(6.47*qd[2] + qd[0]*t33 - qd[1]*t9 - qd[4]*x1) + 0.5*qd[3]*(c5*x6 + qd[0]*t35 + qd[3]*t7 - qd[1]*t26) + 0.5*qd[4]*(qd[0]*t43 + qd[1]*t41 + qd[4]*t0 - qd[2]*x1) + 0.5*qd[5]*(x6 + qd[0]*t46 + qd[3]*x5 - qd[1]*t44);
+    const stanford_arm_real x8 = qd[0]*(qd[0]*t31 + qd[1]*t32 + qd[2]*t33 + qd[3]*t35 + qd[4]*t43 + qd[5]*t46) + qd[1]*(qd[0]*t32 + qd[1]*t27 + qd[4]*t41 - qd[2]*t9 - qd[3]*t26 - qd[5]*t44) + qd[2]*(6.47*qd[2] + qd[0]*t33 - qd[1]*t9 - qd[4]*x1) + qd[3]*(c5*x6 + qd[0]*t35 + qd[3]*t7 - qd[1]*t26) + qd[4]*(qd[0]*t43 + qd[1]*t41 + qd[4]*t0 - qd[2]*x1) + qd[5]*(x6 + qd[0]*t46 + qd[3]*x5 - qd[1]*t44);
+    k[0] = 0.5*x8;
 }
 
 /* potential energy u = -sum m_i g^T P_Ci (reference 0).
- * (6.73)-(6.74); 10 mul, 5 add, 0 div, calls: cos 3, sin 3.
+ * (6.73)-(6.74); 9 mul, 5 add, 0 div, calls: cos 3, sin 3.
  */
 static inline void stanford_arm_potential_energy(const stanford_arm_real q[6], stanford_arm_real u[1])
 {
@@ -3443,11 +3542,12 @@ static inline void stanford_arm_potential_energy(const stanford_arm_real q[6], s
     const stanford_arm_real s4 = stanford_arm_sin(q[3]);
     const stanford_arm_real c5 = stanford_arm_cos(q[4]);
     const stanford_arm_real s5 = stanford_arm_sin(q[4]);
-    u[0] = 82.35166365 - 7.8020269065*c2 + 63.4707*c2*q[2] + 0.5721192*c4*s2 + 0.28633082688*c2*c5 - 0.28633082688*s2*s4*s5;
+    const stanford_arm_real x0 = c2*c5 - s2*s4*s5;
+    u[0] = 82.35166365 - 7.8020269065*c2 + 0.28633082688*x0 + 63.4707*c2*q[2] + 0.5721192*c4*s2;
 }
 
 /* task Jacobian (vx, vy, vz, wx, wy, wz) in the tool frame.
- * (6.95), (5.66); 133 mul, 73 add, 0 div, calls: cos 5, sin 5.
+ * (6.95), (5.66); 131 mul, 73 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void stanford_arm_jacobian(const stanford_arm_real q[6], stanford_arm_real J[36])
 {
@@ -3505,8 +3605,10 @@ static inline void stanford_arm_jacobian(const stanford_arm_real q[6], stanford_
     const stanford_arm_real x41 = 0.263*s5;
     const stanford_arm_real x42 = x19*x22;
     const stanford_arm_real x43 = -x24 - 0.263*x27;
-    const stanford_arm_real x44 = -0.263*x20 + 0.263*c5*x5;
-    const stanford_arm_real x45 = -0.263*x10 + 0.263*x15;
+    const stanford_arm_real x58 = -x20 + c5*x5;
+    const stanford_arm_real x44 = 0.263*x58;
+    const stanford_arm_real x59 = x15 - x10;
+    const stanford_arm_real x45 = 0.263*x59;
     const stanford_arm_real x46 = c6*x8 - s6*x16;
     const stanford_arm_real x47 = c6*x19 - s6*x21;
     const stanford_arm_real x48 = -c6*x26 - s6*x28;
@@ -3558,7 +3660,7 @@ static inline void stanford_arm_jacobian(const stanford_arm_real q[6], stanford_
 }
 
 /* Cartesian mass matrix Mx = J^-T M J^-1 (numeric solve).
- * (6.99); 209 mul, 119 add, 0 div, calls: cos 5, sin 5.
+ * (6.99); 206 mul, 119 add, 0 div, calls: cos 5, sin 5.
  * Returns 0, or 1 at a singular configuration (|det J| < STANFORD_ARM_SINGULAR_TOL; outputs NaN).
  */
 static inline int stanford_arm_cartesian_mass_matrix(const stanford_arm_real q[6], stanford_arm_real Mx[36])
@@ -3575,7 +3677,8 @@ static inline int stanford_arm_cartesian_mass_matrix(const stanford_arm_real q[6
     const stanford_arm_real s5 = stanford_arm_sin(q[4]);
     const stanford_arm_real c6 = stanford_arm_cos(q[5]);
     const stanford_arm_real s6 = stanford_arm_sin(q[5]);
-    const stanford_arm_real t0 = 0.0031302089524848 + 0.0137945836753456*c6*c6 + 0.0137945836753456*s6*s6;
+    const stanford_arm_real x68 = c6*c6 + s6*s6;
+    const stanford_arm_real t0 = 0.0031302089524848 + 0.0137945836753456*x68;
     const stanford_arm_real t1 = c5*t0;
     const stanford_arm_real t2 = -s5*t0;
     const stanford_arm_real x0 = 0.029187648*c5;
@@ -3670,8 +3773,10 @@ static inline int stanford_arm_cartesian_mass_matrix(const stanford_arm_real q[6
     const stanford_arm_real x45 = 0.263*s5;
     const stanford_arm_real x46 = x14*x15;
     const stanford_arm_real x47 = c4*x31;
-    const stanford_arm_real x48 = -0.263*x10 + 0.263*c5*x8;
-    const stanford_arm_real x49 = -0.263*x23 + 0.263*x22;
+    const stanford_arm_real x69 = -x10 + c5*x8;
+    const stanford_arm_real x48 = 0.263*x69;
+    const stanford_arm_real x70 = x22 - x23;
+    const stanford_arm_real x49 = 0.263*x70;
     const stanford_arm_real x50 = -x39 - 0.263*x35;
     const stanford_arm_real x51 = c6*x25 - s6*x24;
     const stanford_arm_real x52 = c6*x14 - s6*x11;
@@ -3780,7 +3885,7 @@ static inline int stanford_arm_cartesian_mass_matrix(const stanford_arm_real q[6
 }
 
 /* Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd) (numeric solve).
- * (6.99); 1097 mul, 730 add, 0 div, calls: cos 5, sin 5.
+ * (6.99); 1066 mul, 730 add, 0 div, calls: cos 5, sin 5.
  * Returns 0, or 1 at a singular configuration (|det J| < STANFORD_ARM_SINGULAR_TOL; outputs NaN).
  */
 static inline int stanford_arm_cartesian_velocity_terms(const stanford_arm_real q[6], const stanford_arm_real qd[6], stanford_arm_real Vx[6])
@@ -3820,7 +3925,8 @@ static inline int stanford_arm_cartesian_velocity_terms(const stanford_arm_real 
     const stanford_arm_real x2 = t0*t1;
     const stanford_arm_real t16 = -0.008*x2;
     const stanford_arm_real t17 = -t2 + q[2]*t12 + q[2]*x0 + 2.0*qd[2]*t0;
-    const stanford_arm_real t18 = t17 - 0.1637538*t12 - 0.1637538*x0;
+    const stanford_arm_real x254 = t12 + x0;
+    const stanford_arm_real t18 = t17 - 0.1637538*x254;
     const stanford_arm_real t19 = 2.504*x2;
     const stanford_arm_real t20 = 2.51*t12 + 2.504*x0;
     const stanford_arm_real t21 = qd[3]*t4 + s4*t12;
@@ -3838,17 +3944,22 @@ static inline int stanford_arm_cartesian_velocity_terms(const stanford_arm_real 
     const stanford_arm_real x5 = 0.0127*t11;
     const stanford_arm_real t31 = 0.013*t29 - t10*x5;
     const stanford_arm_real t32 = 0.013*t30 + t9*x5;
-    const stanford_arm_real t33 = -0.0267716*t13 - 0.0267716*x1;
-    const stanford_arm_real t34 = -0.0267716*x0 + 0.0267716*t12;
+    const stanford_arm_real x255 = t13 + x1;
+    const stanford_arm_real t33 = -0.0267716*x255;
+    const stanford_arm_real x256 = t12 - x0;
+    const stanford_arm_real t34 = 0.0267716*x256;
     const stanford_arm_real t35 = -q[2]*x2 + 2.0*qd[1]*qd[2];
     const stanford_arm_real x6 = qd[1]*qd[1];
     const stanford_arm_real x7 = t0*t0;
     const stanford_arm_real t36 = -q[2]*x6 - q[2]*x7;
     const stanford_arm_real t37 = t35 + 0.1637538*x2;
-    const stanford_arm_real t38 = t36 + 0.1637538*x6 + 0.1637538*x7;
+    const stanford_arm_real x257 = x6 + x7;
+    const stanford_arm_real t38 = t36 + 0.1637538*x257;
     const stanford_arm_real t39 = c4*t17 + s4*t35;
     const stanford_arm_real t40 = c4*t35 - s4*t17;
-    const stanford_arm_real t41 = t39 - 0.054*t13 - 0.092*t22 - 0.054*t3*t4 - 0.092*t3*t5;
+    const stanford_arm_real x258 = t13 + t3*t4;
+    const stanford_arm_real x259 = t22 + t3*t5;
+    const stanford_arm_real t41 = t39 - 0.054*x258 - 0.092*x259;
     const stanford_arm_real x8 = t3*t3;
     const stanford_arm_real x9 = -0.092*t4 + 0.054*t5;
     const stanford_arm_real t42 = t40 + 0.092*t21 + 0.054*x8 + t5*x9;
@@ -3857,14 +3968,16 @@ static inline int stanford_arm_cartesian_velocity_terms(const stanford_arm_real 
     const stanford_arm_real t45 = -c5*t36 - s5*t39;
     const stanford_arm_real x10 = 0.0143764*t7;
     const stanford_arm_real t46 = t44 + 0.0143764*t22 - t6*x10;
-    const stanford_arm_real t47 = t45 + 0.0143764*t6*t6 + 0.0143764*t8*t8;
+    const stanford_arm_real x260 = t6*t6 + t8*t8;
+    const stanford_arm_real t47 = t45 + 0.0143764*x260;
     const stanford_arm_real t48 = t40 - 0.0143764*t25 - t8*x10;
     const stanford_arm_real t49 = c6*t44 + s6*t40;
     const stanford_arm_real t50 = c6*t40 - s6*t44;
     const stanford_arm_real x11 = 0.0394716*t11;
     const stanford_arm_real t51 = t49 + 0.0394716*t30 + t9*x11;
     const stanford_arm_real t52 = t50 - 0.0394716*t29 + t10*x11;
-    const stanford_arm_real t53 = -t45 - 0.0394716*t10*t10 - 0.0394716*t9*t9;
+    const stanford_arm_real x261 = t10*t10 + t9*t9;
+    const stanford_arm_real t53 = -t45 - 0.0394716*x261;
     const stanford_arm_real t54 = t31 - 0.020130516*t52;
     const stanford_arm_real t55 = t32 + 0.020130516*t51;
     const stanford_arm_real x12 = 0.51*t52;
@@ -3900,7 +4013,8 @@ static inline int stanford_arm_cartesian_velocity_terms(const stanford_arm_real 
     const stanford_arm_real t83 = -t78 + 5.01*t34;
     const stanford_arm_real t84 = c2*t82 - s2*t83;
     const stanford_arm_real t85 = -0.154*t84 - c2*t80 - s2*t79;
-    const stanford_arm_real t86 = 0.0031302089524848 + 0.0137945836753456*c6*c6 + 0.0137945836753456*s6*s6;
+    const stanford_arm_real x262 = c6*c6 + s6*s6;
+    const stanford_arm_real t86 = 0.0031302089524848 + 0.0137945836753456*x262;
     const stanford_arm_real t87 = c5*t86;
     const stanford_arm_real t88 = -s5*t86;
     const stanford_arm_real x15 = 0.029187648*c5;
@@ -4006,7 +4120,8 @@ static inline int stanford_arm_cartesian_velocity_terms(const stanford_arm_real 
     const stanford_arm_real x71 = 0.263*s5;
     const stanford_arm_real x72 = x30*x32;
     const stanford_arm_real x73 = c4*x55;
-    const stanford_arm_real x74 = -0.263*x26 + 0.263*c5*x24;
+    const stanford_arm_real x263 = -x26 + c5*x24;
+    const stanford_arm_real x74 = 0.263*x263;
     const stanford_arm_real x75 = 0.263*x42;
     const stanford_arm_real x76 = -x75 + 0.263*x41;
     const stanford_arm_real x77 = -x64 - 0.263*x59;
@@ -4102,7 +4217,8 @@ static inline int stanford_arm_cartesian_velocity_terms(const stanford_arm_real 
     const stanford_arm_real x167 = c6*x166;
     const stanford_arm_real x168 = -c1*x64 - x23*x35;
     const stanford_arm_real x169 = -s1*x64 - x28*x35;
-    const stanford_arm_real x170 = -0.263*x152 + 0.263*s2*s5;
+    const stanford_arm_real x264 = -x152 + s2*s5;
+    const stanford_arm_real x170 = 0.263*x264;
     const stanford_arm_real x171 = x168*x32 + x169*x46 + x170*x63;
     const stanford_arm_real x172 = s1*s2;
     const stanford_arm_real x173 = qd[0]*(x138 + x127*x67) + qd[1]*(x159 + c2*x155 + x133*x67 + x135*x172) + qd[3]*(c2*x161 + x139*x172 + x140*x67) + qd[4]*(c2*x167 + x145*x67 + x147*x172) + qd[5]*x88;
@@ -4186,6 +4302,22 @@ static inline int stanford_arm_cartesian_velocity_terms(const stanford_arm_real 
     const stanford_arm_real x251 = s2*x29;
     const stanford_arm_real x252 = s2*x22;
     const stanford_arm_real x253 = 2.0*s5;
+    const stanford_arm_real x265 = s5*x133*x30 + s5*x135*x44;
+    const stanford_arm_real x266 = s5*x190*x30 + s5*x191*x44;
+    const stanford_arm_real x267 = c5*x30*x81 + c5*x44*x79 + c4*s2*s5*s6*x166;
+    const stanford_arm_real x268 = s5*x222*x30 + s5*x225*x44;
+    const stanford_arm_real x269 = -x96 + s5*x33;
+    const stanford_arm_real x270 = x49 + x93;
+    const stanford_arm_real x271 = x269*x94 + x270*x97;
+    const stanford_arm_real x272 = x220 - x221;
+    const stanford_arm_real x273 = x223 - x224;
+    const stanford_arm_real x274 = x234 + x34;
+    const stanford_arm_real x275 = x272*x94 + x273*x97 - x274*x99;
+    const stanford_arm_real x276 = -x26 + c5*x24;
+    const stanford_arm_real x277 = x41 - x42;
+    const stanford_arm_real x278 = x58 + x59;
+    const stanford_arm_real x279 = x276*x94 + x277*x97 - x278*x99;
+    const stanford_arm_real x280 = qd[0]*x271 + qd[1]*x275 + qd[4]*x279;
     J[0] = x32*x39 + x46*x52;
     J[1] = x32*x56 + x46*x57 + x63*x65;
     J[2] = x69;
@@ -4264,12 +4396,12 @@ static inline int stanford_arm_cartesian_velocity_terms(const stanford_arm_real 
     V[3] = t67;
     V[4] = t59;
     V[5] = -0.0003*t26;
-    Jdqd[0] = qd[0]*(qd[0]*(x127*x39 + x130*x32 + x32*x52 + x39*x46) + qd[1]*(x137 + x133*x39 + x135*x52) + qd[2]*(x138 - s2*x106) + qd[3]*(x143 + x139*x52 + x140*x39) + qd[4]*(x149 + x145*x39 + x147*x52) + qd[5]*x82) + qd[1]*(qd[0]*(x137 + x127*x56 + x32*x57) + qd[1]*(x133*x56 + x135*x57 + x150*x32 + x151*x46 + x155*x65 + x157*x63) + qd[2]*x159 + qd[3]*(-x165 + x139*x57 + x140*x56 + x161*x65) + qd[4]*(x171 + x145*x56 + x147*x57 + x167*x65) + qd[5]*x85) + qd[2]*x173 + qd[3]*(qd[0]*(x143 + x174*x71 + x175*x71) + qd[1]*(-x165 - x155*x73 + 0.263*s5*x133*x30 + 0.263*s5*x135*x44) + qd[3]*(x176*x46 + x177*x71 + x178*x71 + x179*x71 + x180*x63 - x161*x73) + qd[4]*(x184 + x181*x71 + x182*x71 - x167*x73) + qd[5]*x91) + qd[4]*(qd[0]*(x149 + x127*x74 + x32*x76) + qd[1]*(x171 + x133*x74 + x135*x76 + x155*x77) + qd[3]*(x184 + x139*x76 + x140*x74 + x161*x77) + qd[4]*(x145*x74 + x147*x76 + x167*x77 + x185*x32 + x186*x46 + x187*x63) + qd[5]*x92);
-    Jdqd[1] = qd[0]*(qd[0]*(x130*x81 + x188*x39 + x39*x79 + x52*x81) + qd[1]*(x192 + x190*x39 + x191*x52) + qd[2]*(x193 - s2*x110) + qd[3]*(x198 + x194*x52 + x195*x39) + qd[4]*(x148*x81 + x74*x79 - x199*x39 - x200*x52) + qd[5]*(x201*x39 + x202*x52)) + qd[1]*(qd[0]*(x192 + x188*x56 + x57*x81) + qd[1]*(x150*x81 + x151*x79 + x157*x84 + x190*x56 + x191*x57 + x203*x65) + qd[2]*x204 + qd[3]*(-x206 + x194*x57 + x195*x56 + x205*x65) + qd[4]*(x168*x81 + x169*x79 + x170*x84 - x199*x56 - x200*x57 - x207*x65) + qd[5]*(x201*x56 + x202*x57 + x62*x65)) + qd[2]*x208 + qd[3]*(qd[0]*(x198 + x209*x71 + x210*x71) + qd[1]*(-x206 - x203*x73 + 0.263*s5*x190*x30 + 0.263*s5*x191*x44) + qd[3]*(x176*x79 + x180*x84 + x211*x71 + x212*x71 + x213*x71 - x205*x73) + qd[4]*(-x214 - x215*x71 - x216*x71 + 0.263*c5*x30*x81 + 0.263*c5*x44*x79 + 0.263*c4*s2*s5*s6*x166) + qd[5]*(x217*x71 + x218*x71 - x62*x73)) + qd[4]*(qd[0]*(x148*x81 + x188*x74 + x74*x79 + x76*x81) + qd[1]*(x168*x81 + x169*x79 + x170*x84 + x190*x74 + x191*x76 + x203*x77) + qd[3]*(-x214 + x183*x89 + x183*x90 + x194*x76 + x195*x74 + x205*x77) + qd[4]*(x185*x81 + x186*x79 + x187*x84 - x199*x74 - x200*x76 - x207*x77) + qd[5]*(x201*x74 + x202*x76 + x62*x77));
-    Jdqd[2] = qd[0]*(qd[0]*(x130*x94 + x219*x39 + x39*x97 + x52*x94) + qd[1]*(x226 + x222*x39 + x225*x52) + qd[2]*(x227 - s2*x117) + qd[3]*(x232 + x228*x52 + x229*x39) + qd[4]*(x233 + x27*x39 + x43*x52)) + qd[1]*(qd[0]*(x226 + x219*x56 + x57*x94) + qd[1]*(x150*x94 + x151*x97 + x157*x99 + x222*x56 + x225*x57 + x235*x65) + qd[2]*x236 + qd[3]*(-x238 - x237*x65 + s5*x30*x56 + s5*x44*x57) + qd[4]*(x239 + x27*x56 + x43*x57 + x60*x65)) + qd[2]*x240 + qd[3]*(qd[0]*(x232 + x241*x71 + x242*x71) + qd[1]*(-x238 - x235*x73 + 0.263*s5*x222*x30 + 0.263*s5*x225*x44) + qd[3]*(x176*x97 + x180*x99 + x243*x244 + x244*x245 + x244*x247 + x246*x71) + qd[4]*(x250 + x248*x71 + x249*x71 - x60*x73)) + qd[4]*(qd[0]*(x233 + x219*x74 + x76*x94) + qd[1]*(x239 + x222*x74 + x225*x76 + x235*x77) + qd[3]*(x250 + x228*x76 + x229*x74 - x237*x77) + qd[4]*(x185*x94 + x186*x97 + x187*x99 + x27*x74 + x43*x76 + x60*x77));
+    Jdqd[0] = qd[0]*(qd[0]*(x127*x39 + x130*x32 + x32*x52 + x39*x46) + qd[1]*(x137 + x133*x39 + x135*x52) + qd[2]*(x138 - s2*x106) + qd[3]*(x143 + x139*x52 + x140*x39) + qd[4]*(x149 + x145*x39 + x147*x52) + qd[5]*x82) + qd[1]*(qd[0]*(x137 + x127*x56 + x32*x57) + qd[1]*(x133*x56 + x135*x57 + x150*x32 + x151*x46 + x155*x65 + x157*x63) + qd[2]*x159 + qd[3]*(-x165 + x139*x57 + x140*x56 + x161*x65) + qd[4]*(x171 + x145*x56 + x147*x57 + x167*x65) + qd[5]*x85) + qd[2]*x173 + qd[3]*(qd[0]*(x143 + x174*x71 + x175*x71) + qd[1]*(-x165 + 0.263*x265 - x155*x73) + qd[3]*(x176*x46 + x177*x71 + x178*x71 + x179*x71 + x180*x63 - x161*x73) + qd[4]*(x184 + x181*x71 + x182*x71 - x167*x73) + qd[5]*x91) + qd[4]*(qd[0]*(x149 + x127*x74 + x32*x76) + qd[1]*(x171 + x133*x74 + x135*x76 + x155*x77) + qd[3]*(x184 + x139*x76 + x140*x74 + x161*x77) + qd[4]*(x145*x74 + x147*x76 + x167*x77 + x185*x32 + x186*x46 + x187*x63) + qd[5]*x92);
+    Jdqd[1] = qd[0]*(qd[0]*(x130*x81 + x188*x39 + x39*x79 + x52*x81) + qd[1]*(x192 + x190*x39 + x191*x52) + qd[2]*(x193 - s2*x110) + qd[3]*(x198 + x194*x52 + x195*x39) + qd[4]*(x148*x81 + x74*x79 - x199*x39 - x200*x52) + qd[5]*(x201*x39 + x202*x52)) + qd[1]*(qd[0]*(x192 + x188*x56 + x57*x81) + qd[1]*(x150*x81 + x151*x79 + x157*x84 + x190*x56 + x191*x57 + x203*x65) + qd[2]*x204 + qd[3]*(-x206 + x194*x57 + x195*x56 + x205*x65) + qd[4]*(x168*x81 + x169*x79 + x170*x84 - x199*x56 - x200*x57 - x207*x65) + qd[5]*(x201*x56 + x202*x57 + x62*x65)) + qd[2]*x208 + qd[3]*(qd[0]*(x198 + x209*x71 + x210*x71) + qd[1]*(-x206 + 0.263*x266 - x203*x73) + qd[3]*(x176*x79 + x180*x84 + x211*x71 + x212*x71 + x213*x71 - x205*x73) + qd[4]*(-x214 + 0.263*x267 - x215*x71 - x216*x71) + qd[5]*(x217*x71 + x218*x71 - x62*x73)) + qd[4]*(qd[0]*(x148*x81 + x188*x74 + x74*x79 + x76*x81) + qd[1]*(x168*x81 + x169*x79 + x170*x84 + x190*x74 + x191*x76 + x203*x77) + qd[3]*(-x214 + x183*x89 + x183*x90 + x194*x76 + x195*x74 + x205*x77) + qd[4]*(x185*x81 + x186*x79 + x187*x84 - x199*x74 - x200*x76 - x207*x77) + qd[5]*(x201*x74 + x202*x76 + x62*x77));
+    Jdqd[2] = qd[0]*(qd[0]*(x130*x94 + x219*x39 + x39*x97 + x52*x94) + qd[1]*(x226 + x222*x39 + x225*x52) + qd[2]*(x227 - s2*x117) + qd[3]*(x232 + x228*x52 + x229*x39) + qd[4]*(x233 + x27*x39 + x43*x52)) + qd[1]*(qd[0]*(x226 + x219*x56 + x57*x94) + qd[1]*(x150*x94 + x151*x97 + x157*x99 + x222*x56 + x225*x57 + x235*x65) + qd[2]*x236 + qd[3]*(-x238 - x237*x65 + s5*x30*x56 + s5*x44*x57) + qd[4]*(x239 + x27*x56 + x43*x57 + x60*x65)) + qd[2]*x240 + qd[3]*(qd[0]*(x232 + x241*x71 + x242*x71) + qd[1]*(-x238 + 0.263*x268 - x235*x73) + qd[3]*(x176*x97 + x180*x99 + x243*x244 + x244*x245 + x244*x247 + x246*x71) + qd[4]*(x250 + x248*x71 + x249*x71 - x60*x73)) + qd[4]*(qd[0]*(x233 + x219*x74 + x76*x94) + qd[1]*(x239 + x222*x74 + x225*x76 + x235*x77) + qd[3]*(x250 + x228*x76 + x229*x74 - x237*x77) + qd[4]*(x185*x94 + x186*x97 + x187*x99 + x27*x74 + x43*x76 + x60*x77));
     Jdqd[3] = qd[0]*(qd[1]*x155 + qd[3]*x161 + qd[4]*x167 + qd[5]*x84) + qd[1]*(qd[0]*(-x68 - s1*x127) + qd[1]*(c1*x135 - s1*x133) + qd[3]*(c1*x139 - s1*x140) + qd[4]*(c1*x147 - s1*x145) + qd[5]*x111) + qd[3]*x173 + qd[4]*(qd[0]*(x141 + x142 + x174 + x175) + qd[1]*(x133*x30 + x135*x44 - c4*x66 - x155*x61 - x251*x32 - x252*x46) + qd[3]*(x177 + x178 + x179 + s4*x107 + x33*x46 - x161*x61) + qd[4]*(x181 + x182 - x166*x83) + qd[5]*x114) + qd[5]*(qd[0]*(x127*x94 + x219*x32 + x32*x97 + x46*x94) + qd[1]*(x133*x94 + x135*x97 + x155*x99 + x222*x32 + x225*x46 + x235*x63) + qd[3]*(s5*x70 + s5*x72 + x139*x97 + x140*x94 + x161*x99 - x237*x63) + qd[4]*(x145*x94 + x147*x97 + x167*x99 + x27*x32 + x43*x46 + x60*x63) + qd[5]*x115);
     Jdqd[4] = qd[0]*(qd[1]*x203 + qd[3]*x205 + qd[5]*x62 - qd[4]*x207) + qd[1]*(qd[0]*(-x87 - s1*x188) + qd[1]*(c1*x191 - s1*x190) + qd[3]*(c1*x194 - s1*x195) + qd[4]*(-c1*x200 + s1*s6*x144) + qd[5]*(c1*x202 - s1*x201)) + qd[3]*x208 + qd[4]*(qd[0]*(x196 + x197 + x209 + x210) + qd[1]*(x190*x30 + x191*x44 - c4*x86 - x203*x61 - x251*x81 - x252*x79) + qd[3]*(x211 + x212 + x213 + s4*x112 + x33*x79 - x205*x61) + qd[4]*(-x215 - x216 + c4*s2*s6*x166) + qd[5]*(x217 + x218 - x61*x62)) + qd[5]*(qd[0]*(x188*x94 + x219*x81 + x79*x94 + x81*x97) + qd[1]*(x190*x94 + x191*x97 + x203*x99 + x222*x81 + x225*x79 + x235*x84) + qd[3]*(s5*x89 + s5*x90 + x194*x97 + x195*x94 + x205*x99 - x237*x84) + qd[4]*(x27*x81 + x43*x79 + x60*x84 - x199*x94 - x200*x97 - x207*x99) + qd[5]*(x201*x94 + x202*x97 + x62*x99));
-    Jdqd[5] = qd[0]*(qd[1]*x235 + qd[4]*x60 - qd[3]*x237) + qd[1]*(qd[0]*(-x101 - s1*x219) + qd[1]*(c1*x225 - s1*x222) + qd[3]*(c1*x228 - s1*x229) + qd[4]*(c1*x43 - s1*x27)) + qd[3]*x240 + qd[4]*(qd[0]*(x230 + x231 + x241 + x242) + qd[1]*(x222*x30 + x225*x44 - c4*x100 - x235*x61 - x251*x94 - x252*x97) + qd[3]*(x246 + s4*x118 + s5*x243 + s5*x245 + s5*x247 + x33*x97) + qd[4]*(x248 + x249 - x60*x61)) + qd[5]*(qd[0]*(x94*(-2.0*x96 + 2.0*s5*x33) + x97*(2.0*x49 + 2.0*x93)) + qd[1]*(x94*(-2.0*x221 + 2.0*x220) + x97*(-2.0*x224 + 2.0*x223) + x99*(-2.0*x234 - 2.0*x34)) + qd[3]*(x103*x253 + x104*x253 - 2.0*x237*x99) + qd[4]*(x94*(-2.0*x26 + 2.0*c5*x24) + x97*(-2.0*x42 + 2.0*x41) + x99*(-2.0*x58 - 2.0*x59)));
+    Jdqd[5] = qd[0]*(qd[1]*x235 + qd[4]*x60 - qd[3]*x237) + qd[1]*(qd[0]*(-x101 - s1*x219) + qd[1]*(c1*x225 - s1*x222) + qd[3]*(c1*x228 - s1*x229) + qd[4]*(c1*x43 - s1*x27)) + qd[3]*x240 + qd[4]*(qd[0]*(x230 + x231 + x241 + x242) + qd[1]*(x222*x30 + x225*x44 - c4*x100 - x235*x61 - x251*x94 - x252*x97) + qd[3]*(x246 + s4*x118 + s5*x243 + s5*x245 + s5*x247 + x33*x97) + qd[4]*(x248 + x249 - x60*x61)) + qd[5]*(2.0*x280 + qd[3]*(x103*x253 + x104*x253 - 2.0*x237*x99));
     {
         stanford_arm_real Jinv[36];
         if (stanford_arm_invert_(J, Jinv)) {
@@ -4292,7 +4424,7 @@ static inline int stanford_arm_cartesian_velocity_terms(const stanford_arm_real 
 }
 
 /* Cartesian gravity terms Gx = J^-T G (numeric solve).
- * (6.99); 152 mul, 80 add, 0 div, calls: cos 5, sin 5.
+ * (6.99); 149 mul, 80 add, 0 div, calls: cos 5, sin 5.
  * Returns 0, or 1 at a singular configuration (|det J| < STANFORD_ARM_SINGULAR_TOL; outputs NaN).
  */
 static inline int stanford_arm_cartesian_gravity_terms(const stanford_arm_real q[6], stanford_arm_real Gx[6])
@@ -4313,7 +4445,8 @@ static inline int stanford_arm_cartesian_gravity_terms(const stanford_arm_real q
     const stanford_arm_real t1 = -0.05832*c4 + 0.029187648*s4*s5;
     const stanford_arm_real t2 = -0.69595365 + t0;
     const stanford_arm_real t3 = -t2 - 6.47*q[2];
-    const stanford_arm_real t4 = -9.81*c2*t1 + 9.81*s2*t3;
+    const stanford_arm_real x59 = s2*t3 - c2*t1;
+    const stanford_arm_real t4 = 9.81*x59;
     const stanford_arm_real x0 = 9.81*s2;
     const stanford_arm_real t5 = s4*x0;
     const stanford_arm_real t6 = c4*x0;
@@ -4362,8 +4495,10 @@ static inline int stanford_arm_cartesian_gravity_terms(const stanford_arm_real q
     const stanford_arm_real x41 = 0.263*s5;
     const stanford_arm_real x42 = x10*x11;
     const stanford_arm_real x43 = c4*x28;
-    const stanford_arm_real x44 = -0.263*x6 + 0.263*c5*x4;
-    const stanford_arm_real x45 = -0.263*x19 + 0.263*x18;
+    const stanford_arm_real x60 = -x6 + c5*x4;
+    const stanford_arm_real x44 = 0.263*x60;
+    const stanford_arm_real x61 = x18 - x19;
+    const stanford_arm_real x45 = 0.263*x61;
     const stanford_arm_real x46 = -x35 - 0.263*x31;
     const stanford_arm_real x47 = c6*x21 - s6*x20;
     const stanford_arm_real x48 = c6*x10 - s6*x7;
@@ -4433,7 +4568,7 @@ static inline int stanford_arm_cartesian_gravity_terms(const stanford_arm_real q
 }
 
 /* Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2] (numeric solve).
- * (6.105)-(6.106); 1634 mul, 1244 add, 0 div, calls: cos 5, sin 5.
+ * (6.105)-(6.106); 1597 mul, 1244 add, 0 div, calls: cos 5, sin 5.
  * Returns 0, or 1 at a singular configuration (|det J| < STANFORD_ARM_SINGULAR_TOL; outputs NaN).
  */
 static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_arm_real q[6], stanford_arm_real Bx[90])
@@ -4454,7 +4589,8 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     const stanford_arm_real s6 = stanford_arm_sin(q[5]);
     const stanford_arm_real x0 = c6*c6;
     const stanford_arm_real x1 = s6*s6;
-    const stanford_arm_real t0 = 0.0031302089524848 + 0.0137945836753456*x0 + 0.0137945836753456*x1;
+    const stanford_arm_real x388 = x0 + x1;
+    const stanford_arm_real t0 = 0.0031302089524848 + 0.0137945836753456*x388;
     const stanford_arm_real t1 = c5*t0;
     const stanford_arm_real t2 = -s5*t0;
     const stanford_arm_real x2 = 0.029187648*c5;
@@ -4588,7 +4724,8 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     const stanford_arm_real x57 = 0.0394716*t72;
     const stanford_arm_real x58 = t63*x57;
     const stanford_arm_real t76 = -x56 - x58;
-    const stanford_arm_real x59 = 0.0394716*t71*t71 + 0.0394716*t72*t72;
+    const stanford_arm_real x389 = t71*t71 + t72*t72;
+    const stanford_arm_real x59 = 0.0394716*x389;
     const stanford_arm_real t77 = -t65 - x59;
     const stanford_arm_real x60 = 0.0127*t63;
     const stanford_arm_real t78 = t72*x60;
@@ -4648,7 +4785,8 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     const stanford_arm_real x83 = 0.054*x82;
     const stanford_arm_real t110 = x83;
     const stanford_arm_real x84 = s4*s4;
-    const stanford_arm_real t111 = -q[2] + 0.092*x82 + 0.092*x84;
+    const stanford_arm_real x390 = x82 + x84;
+    const stanford_arm_real t111 = -q[2] + 0.092*x390;
     const stanford_arm_real t112 = 0.001*c4*s4;
     const stanford_arm_real x85 = c4*c5;
     const stanford_arm_real t113 = -x85;
@@ -4684,7 +4822,8 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     const stanford_arm_real x102 = 0.0394716*t123;
     const stanford_arm_real x103 = t114*x102;
     const stanford_arm_real t127 = -x101 - x103;
-    const stanford_arm_real x104 = 0.0394716*t122*t122 + 0.0394716*t123*t123;
+    const stanford_arm_real x391 = t122*t122 + t123*t123;
+    const stanford_arm_real x104 = 0.0394716*x391;
     const stanford_arm_real t128 = -t116 - x104;
     const stanford_arm_real x105 = 0.0127*t114;
     const stanford_arm_real t129 = t123*x105;
@@ -4743,7 +4882,8 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     const stanford_arm_real t162 = c5*x125;
     const stanford_arm_real x126 = 0.0394716*t161;
     const stanford_arm_real t163 = c5*x126;
-    const stanford_arm_real t164 = -0.0394716*t160*t160 - 0.0394716*t161*t161;
+    const stanford_arm_real x392 = t160*t160 + t161*t161;
+    const stanford_arm_real t164 = -0.0394716*x392;
     const stanford_arm_real x127 = 0.0127*c5;
     const stanford_arm_real t165 = -t161*x127;
     const stanford_arm_real t166 = t160*x127;
@@ -4774,7 +4914,8 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     const stanford_arm_real t185 = -t182 + q[2]*t181;
     const stanford_arm_real t186 = c2*t181 + s2*t176;
     const stanford_arm_real t187 = -0.154*t186 + c2*t178 - s2*t184;
-    const stanford_arm_real t188 = -0.0394716*x0 - 0.0394716*x1;
+    const stanford_arm_real x393 = x0 + x1;
+    const stanford_arm_real t188 = -0.0394716*x393;
     const stanford_arm_real t189 = 0.009057132 - 0.51*t188;
     const stanford_arm_real t190 = -s5*t189;
     const stanford_arm_real t191 = -c5*t189;
@@ -4801,13 +4942,17 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     const stanford_arm_real t207 = x22 - s4*t198;
     const stanford_arm_real x139 = c2*t202;
     const stanford_arm_real x140 = t202*t203;
-    const stanford_arm_real t208 = t206 - 0.054*s2 - 0.054*x140 - 0.092*t205 - 0.092*x139;
+    const stanford_arm_real x394 = s2 + x140;
+    const stanford_arm_real x395 = t205 + x139;
+    const stanford_arm_real t208 = t206 - 0.054*x394 - 0.092*x395;
     const stanford_arm_real x141 = t202*t202;
     const stanford_arm_real x142 = x32 - 0.092*t203;
     const stanford_arm_real t209 = t207 + 0.092*t204 + 0.054*x141 + c2*x142;
     const stanford_arm_real t210 = t199 - 0.054*t204 + 0.092*x141 - t203*x142;
-    const stanford_arm_real t211 = 0.001*t205 + 0.001*x139;
-    const stanford_arm_real t212 = -0.001*s2 - 0.001*x140;
+    const stanford_arm_real x396 = t205 + x139;
+    const stanford_arm_real t211 = 0.001*x396;
+    const stanford_arm_real x397 = s2 + x140;
+    const stanford_arm_real t212 = -0.001*x397;
     const stanford_arm_real t213 = -x37 + c5*t202;
     const stanford_arm_real t214 = -x13 - s5*t202;
     const stanford_arm_real t215 = x11 + c5*t204;
@@ -4817,7 +4962,8 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     const stanford_arm_real t218 = -c5*t199 - s5*t206;
     const stanford_arm_real x144 = 0.0143764*t214;
     const stanford_arm_real t219 = t217 + 0.0143764*t205 - t213*x144;
-    const stanford_arm_real t220 = t218 + 0.0143764*t203*t203 + 0.0143764*t213*t213;
+    const stanford_arm_real x398 = t203*t203 + t213*t213;
+    const stanford_arm_real t220 = t218 + 0.0143764*x398;
     const stanford_arm_real t221 = t207 - 0.0143764*t215 - t203*x144;
     const stanford_arm_real x145 = 0.0026*t214;
     const stanford_arm_real t222 = 0.003*t215 + t203*x145;
@@ -4831,7 +4977,8 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     const stanford_arm_real x146 = 0.0394716*t214;
     const stanford_arm_real t230 = t228 + 0.0394716*t227 - t224*x146;
     const stanford_arm_real t231 = t229 - 0.0394716*t226 - t225*x146;
-    const stanford_arm_real t232 = -t218 - 0.0394716*t224*t224 - 0.0394716*t225*t225;
+    const stanford_arm_real x399 = t224*t224 + t225*t225;
+    const stanford_arm_real t232 = -t218 - 0.0394716*x399;
     const stanford_arm_real x147 = 0.0127*t214;
     const stanford_arm_real t233 = 0.013*t226 + t225*x147;
     const stanford_arm_real t234 = 0.013*t227 - t224*x147;
@@ -4951,7 +5098,8 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     const stanford_arm_real x160 = 0.0394716*t324;
     const stanford_arm_real t336 = t73 + 0.0394716*t335 - t332*x160;
     const stanford_arm_real t337 = -x56 - 0.0394716*t334 - t333*x160;
-    const stanford_arm_real t338 = -t65 - 0.0394716*t332*t332 - 0.0394716*t333*t333;
+    const stanford_arm_real x400 = t332*t332 + t333*t333;
+    const stanford_arm_real t338 = -t65 - 0.0394716*x400;
     const stanford_arm_real x161 = 0.0127*t324;
     const stanford_arm_real t339 = 0.013*t334 + t333*x161;
     const stanford_arm_real t340 = 0.013*t335 - t332*x161;
@@ -5002,7 +5150,8 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     const stanford_arm_real x165 = 0.0394716*t63;
     const stanford_arm_real t382 = t73 + 0.0394716*t381 - t378*x165;
     const stanford_arm_real t383 = -x56 - 0.0394716*t380 - t379*x165;
-    const stanford_arm_real t384 = -t65 - 0.0394716*t378*t378 - 0.0394716*t379*t379;
+    const stanford_arm_real x401 = t378*t378 + t379*t379;
+    const stanford_arm_real t384 = -t65 - 0.0394716*x401;
     const stanford_arm_real t385 = 0.013*t380 + t379*x60;
     const stanford_arm_real t386 = 0.013*t381 - t378*x60;
     const stanford_arm_real t387 = t385 - 0.020130516*t383;
@@ -5150,7 +5299,8 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     const stanford_arm_real x179 = 0.0394716*t504;
     const stanford_arm_real t516 = t124 + 0.0394716*t515 - t512*x179;
     const stanford_arm_real t517 = -x101 - 0.0394716*t514 - t513*x179;
-    const stanford_arm_real t518 = -t116 - 0.0394716*t512*t512 - 0.0394716*t513*t513;
+    const stanford_arm_real x402 = t512*t512 + t513*t513;
+    const stanford_arm_real t518 = -t116 - 0.0394716*x402;
     const stanford_arm_real x180 = 0.0127*t504;
     const stanford_arm_real t519 = 0.013*t514 + t513*x180;
     const stanford_arm_real t520 = 0.013*t515 - t512*x180;
@@ -5200,7 +5350,8 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     const stanford_arm_real x185 = 0.0394716*t114;
     const stanford_arm_real t560 = t124 + 0.0394716*t559 - t556*x185;
     const stanford_arm_real t561 = -x101 - 0.0394716*t558 - t557*x185;
-    const stanford_arm_real t562 = -t116 - 0.0394716*t556*t556 - 0.0394716*t557*t557;
+    const stanford_arm_real x403 = t556*t556 + t557*t557;
+    const stanford_arm_real t562 = -t116 - 0.0394716*x403;
     const stanford_arm_real t563 = 0.013*t558 + t557*x105;
     const stanford_arm_real t564 = 0.013*t559 - t556*x105;
     const stanford_arm_real t565 = t563 - 0.020130516*t561;
@@ -5287,7 +5438,8 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     const stanford_arm_real x196 = 0.0394716*c5;
     const stanford_arm_real t636 = 0.0394716*t635 + t632*x196;
     const stanford_arm_real t637 = -0.0394716*t634 + t633*x196;
-    const stanford_arm_real t638 = -0.0394716*t632*t632 - 0.0394716*t633*t633;
+    const stanford_arm_real x404 = t632*t632 + t633*t633;
+    const stanford_arm_real t638 = -0.0394716*x404;
     const stanford_arm_real t639 = 0.013*t634 - t633*x127;
     const stanford_arm_real t640 = 0.013*t635 + t632*x127;
     const stanford_arm_real t641 = t639 - 0.020130516*t637;
@@ -5352,7 +5504,8 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     const stanford_arm_real t695 = t681 - t176;
     const stanford_arm_real t696 = t683 - t178;
     const stanford_arm_real t697 = t678 - t172;
-    const stanford_arm_real t698 = 0.0003*x0 + 0.0003*x1;
+    const stanford_arm_real x405 = x0 + x1;
+    const stanford_arm_real t698 = 0.0003*x405;
     const stanford_arm_real t699 = c5*t698;
     const stanford_arm_real t700 = -s5*t698;
     const stanford_arm_real t701 = c4*t699;
@@ -5382,10 +5535,12 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     const stanford_arm_real x219 = c1*x13;
     const stanford_arm_real x220 = s5*x19;
     const stanford_arm_real x221 = c1*x220;
-    const stanford_arm_real x222 = -0.263*x221 + 0.263*x219 + c1*x218;
+    const stanford_arm_real x406 = x219 - x221;
+    const stanford_arm_real x222 = 0.263*x406 + c1*x218;
     const stanford_arm_real x223 = s1*x13;
     const stanford_arm_real x224 = s1*x220;
-    const stanford_arm_real x225 = -0.263*x224 + 0.263*x223 + s1*x218;
+    const stanford_arm_real x407 = x223 - x224;
+    const stanford_arm_real x225 = 0.263*x407 + s1*x218;
     const stanford_arm_real x226 = c5*x19;
     const stanford_arm_real x227 = -x226 - x37;
     const stanford_arm_real x228 = s6*x20;
@@ -5402,7 +5557,8 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     const stanford_arm_real x239 = s5*x238;
     const stanford_arm_real x240 = x20*x230;
     const stanford_arm_real x241 = 0.263*s5;
-    const stanford_arm_real x242 = -0.263*x203 + 0.263*c5*x202;
+    const stanford_arm_real x408 = -x203 + c5*x202;
+    const stanford_arm_real x242 = 0.263*x408;
     const stanford_arm_real x243 = 0.263*x212;
     const stanford_arm_real x244 = -x243 + 0.263*x211;
     const stanford_arm_real x245 = 0.263*x226;
@@ -5421,7 +5577,8 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     const stanford_arm_real x258 = x205*x248;
     const stanford_arm_real x259 = s5*x258;
     const stanford_arm_real x260 = x20*x252;
-    const stanford_arm_real x261 = 0.263*x257 + 0.263*x259 - x241*x260;
+    const stanford_arm_real x409 = x257 + x259;
+    const stanford_arm_real x261 = 0.263*x409 - x241*x260;
     const stanford_arm_real x262 = x242*x248 + x244*x247 + x246*x252;
     const stanford_arm_real x263 = c1*x143;
     const stanford_arm_real x264 = x216 + x263;
@@ -5488,7 +5645,8 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     const stanford_arm_real x325 = c1*x324;
     const stanford_arm_real x326 = -c1*x231 - c1*x245;
     const stanford_arm_real x327 = -s1*x231 - s1*x245;
-    const stanford_arm_real x328 = -0.526*x313 + 0.526*s2*s5;
+    const stanford_arm_real x410 = -x313 + s2*s5;
+    const stanford_arm_real x328 = 0.526*x410;
     const stanford_arm_real x329 = -x267;
     const stanford_arm_real x330 = c6*x329;
     const stanford_arm_real x331 = c2*x330 + x233*x308 + x310*x317;
@@ -5548,10 +5706,23 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     const stanford_arm_real x385 = c2*x227 + x204*x233 + x213*x317;
     const stanford_arm_real x386 = c1*x20;
     const stanford_arm_real x387 = 2.0*s5;
+    const stanford_arm_real x411 = x237 + x239;
+    const stanford_arm_real x412 = s5*x205*x369 + s5*x214*x370;
+    const stanford_arm_real x413 = x204*x375 + x213*x374;
+    const stanford_arm_real x414 = -x265 + s5*x207;
+    const stanford_arm_real x415 = x216 + x263;
+    const stanford_arm_real x416 = x264*x414 + x266*x415;
+    const stanford_arm_real x417 = x219 - x221;
+    const stanford_arm_real x418 = x223 - x224;
+    const stanford_arm_real x419 = x264*x417 + x266*x418;
+    const stanford_arm_real x420 = -x203 + c5*x202;
+    const stanford_arm_real x421 = x211 - x212;
+    const stanford_arm_real x422 = x226 + x37;
+    const stanford_arm_real x423 = x264*x420 + x266*x421 - x267*x422;
     J[0] = x206*x209 + x215*x217;
     J[1] = x206*x222 + x215*x225 + x230*x232;
     J[2] = x235;
-    J[3] = 0.263*x237 + 0.263*x239 - x240*x241;
+    J[3] = 0.263*x411 - x240*x241;
     J[4] = x206*x242 + x215*x244 + x230*x246;
     J[5] = 0.0;
     J[6] = x249;
@@ -5746,13 +5917,13 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     H[33] = x204*x209 + x213*x217 + x242*x368 + x242*x372 + x244*x264 + x306*x371;
     H[34] = 0.0;
     H[35] = x383 + 2.0*x380 + x311*x371 - x152*x267;
-    H[36] = -x232*x323 - x264*x325 - x267*x321 - x268*x324 - x382*x384 + s5*x205*x222 + s5*x214*x225 + 0.263*s5*x205*x369 + 0.263*s5*x214*x370;
+    H[36] = 0.263*x412 - x232*x323 - x264*x325 - x267*x321 - x268*x324 - x382*x384 + s5*x205*x222 + s5*x214*x225;
     H[37] = x204*x222 + x213*x225 + x227*x232 + x242*x369 + x244*x370 + x246*x382 + x267*x328 + x326*x371 + x327*x372;
     H[38] = 0.0;
     H[39] = x203*x205 + x212*x214 - x20*x37;
     H[40] = x385;
     H[41] = 0.0;
-    H[42] = x242*x375 + x244*x374 + x270*x332 + x271*x332 - x227*x384 - x246*x323 - x272*x332 + 0.263*x204*x375 + 0.263*x213*x374;
+    H[42] = 0.263*x413 + x242*x375 + x244*x374 + x270*x332 + x271*x332 - x227*x384 - x246*x323 - x272*x332;
     H[43] = 0.0;
     H[44] = 0.0;
     H[45] = -x234 - x315 - s1*x289;
@@ -5789,17 +5960,17 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     H[76] = 0.0;
     H[77] = x373 - x323 + s2*x279;
     H[78] = x376 + x377 + x378 + x379 - x226 - x37;
-    H[79] = x264*(-2.0*x265 + 2.0*s5*x207) + x266*(2.0*x216 + 2.0*x263);
+    H[79] = 2.0*x416;
     H[80] = 0.0;
     H[81] = x380 + x383 + c1*x374 + x264*x311 - s1*x375 - s2*x267;
     H[82] = c1*x213 + x205*x369 + x214*x370 - s1*x204 - x138*x267 - x20*x268 - x20*x382 - x264*x386;
-    H[83] = x264*(-2.0*x221 + 2.0*x219) + x266*(-2.0*x224 + 2.0*x223) + x267*(-2.0*x143 - x172*x37);
+    H[83] = 2.0*x419 + x267*(-2.0*x143 - x172*x37);
     H[84] = 0.0;
     H[85] = 0.0;
     H[86] = 0.0;
     H[87] = x385 + s5*x205*x205 + s5*x214*x214 + x19*x267 + x207*x266 + x264*x299 + s5*x16*x82;
     H[88] = x270*x387 + x271*x387 - x272*x387;
-    H[89] = x264*(-2.0*x203 + 2.0*c5*x202) + x266*(-2.0*x212 + 2.0*x211) + x267*(-2.0*x226 - 2.0*x37);
+    H[89] = 2.0*x423;
     {
         stanford_arm_real Jinv[36];
         if (stanford_arm_invert_(J, Jinv)) {
@@ -5821,7 +5992,7 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
 }
 
 /* Cartesian centrifugal coefficients Cx (numeric solve).
- * (6.105), (6.107); 625 mul, 360 add, 0 div, calls: cos 5, sin 5.
+ * (6.105), (6.107); 615 mul, 360 add, 0 div, calls: cos 5, sin 5.
  * Returns 0, or 1 at a singular configuration (|det J| < STANFORD_ARM_SINGULAR_TOL; outputs NaN).
  */
 static inline int stanford_arm_cartesian_centrifugal_coefficients(const stanford_arm_real q[6], stanford_arm_real Cx[36])
@@ -5842,7 +6013,8 @@ static inline int stanford_arm_cartesian_centrifugal_coefficients(const stanford
     const stanford_arm_real s6 = stanford_arm_sin(q[5]);
     const stanford_arm_real x0 = c6*c6;
     const stanford_arm_real x1 = s6*s6;
-    const stanford_arm_real t0 = 0.0031302089524848 + 0.0137945836753456*x0 + 0.0137945836753456*x1;
+    const stanford_arm_real x157 = x0 + x1;
+    const stanford_arm_real t0 = 0.0031302089524848 + 0.0137945836753456*x157;
     const stanford_arm_real t1 = c5*t0;
     const stanford_arm_real t2 = -s5*t0;
     const stanford_arm_real x2 = 0.029187648*c5;
@@ -5928,7 +6100,8 @@ static inline int stanford_arm_cartesian_centrifugal_coefficients(const stanford
     const stanford_arm_real t65 = -c5*t49 - s5*t55;
     const stanford_arm_real x20 = 0.0143764*t63;
     const stanford_arm_real t66 = t64 - t62*x20;
-    const stanford_arm_real t67 = t65 + 0.0143764*t54*t54 + 0.0143764*t62*t62;
+    const stanford_arm_real x158 = t54*t54 + t62*t62;
+    const stanford_arm_real t67 = t65 + 0.0143764*x158;
     const stanford_arm_real t68 = t56 - t54*x20;
     const stanford_arm_real x21 = 0.0026*t63;
     const stanford_arm_real t69 = t54*x21;
@@ -5940,7 +6113,8 @@ static inline int stanford_arm_cartesian_centrifugal_coefficients(const stanford
     const stanford_arm_real x22 = 0.0394716*t63;
     const stanford_arm_real t75 = t73 - t71*x22;
     const stanford_arm_real t76 = t74 - t72*x22;
-    const stanford_arm_real t77 = -t65 - 0.0394716*t71*t71 - 0.0394716*t72*t72;
+    const stanford_arm_real x159 = t71*t71 + t72*t72;
+    const stanford_arm_real t77 = -t65 - 0.0394716*x159;
     const stanford_arm_real x23 = 0.0127*t63;
     const stanford_arm_real t78 = t72*x23;
     const stanford_arm_real t79 = -t71*x23;
@@ -5980,7 +6154,8 @@ static inline int stanford_arm_cartesian_centrifugal_coefficients(const stanford
     const stanford_arm_real x27 = c4*c4;
     const stanford_arm_real t110 = 0.054*x27;
     const stanford_arm_real x28 = s4*s4;
-    const stanford_arm_real t111 = -q[2] + 0.092*x27 + 0.092*x28;
+    const stanford_arm_real x160 = x27 + x28;
+    const stanford_arm_real t111 = -q[2] + 0.092*x160;
     const stanford_arm_real t112 = 0.001*x26;
     const stanford_arm_real t113 = -c4*c5;
     const stanford_arm_real t114 = x5;
@@ -5988,7 +6163,8 @@ static inline int stanford_arm_cartesian_centrifugal_coefficients(const stanford
     const stanford_arm_real t116 = c5*q[2];
     const stanford_arm_real x29 = 0.0143764*t114;
     const stanford_arm_real t117 = t115 - t113*x29;
-    const stanford_arm_real t118 = t116 + 0.0143764*x28 + 0.0143764*t113*t113;
+    const stanford_arm_real x161 = x28 + t113*t113;
+    const stanford_arm_real t118 = t116 + 0.0143764*x161;
     const stanford_arm_real t119 = -s4*x29;
     const stanford_arm_real x30 = 0.0026*t114;
     const stanford_arm_real t120 = s4*x30;
@@ -6000,7 +6176,8 @@ static inline int stanford_arm_cartesian_centrifugal_coefficients(const stanford
     const stanford_arm_real x31 = 0.0394716*t114;
     const stanford_arm_real t126 = t124 - t122*x31;
     const stanford_arm_real t127 = t125 - t123*x31;
-    const stanford_arm_real t128 = -t116 - 0.0394716*t122*t122 - 0.0394716*t123*t123;
+    const stanford_arm_real x162 = t122*t122 + t123*t123;
+    const stanford_arm_real t128 = -t116 - 0.0394716*x162;
     const stanford_arm_real x32 = 0.0127*t114;
     const stanford_arm_real t129 = t123*x32;
     const stanford_arm_real t130 = -t122*x32;
@@ -6040,7 +6217,8 @@ static inline int stanford_arm_cartesian_centrifugal_coefficients(const stanford
     const stanford_arm_real x35 = 0.0394716*c5;
     const stanford_arm_real t162 = t160*x35;
     const stanford_arm_real t163 = t161*x35;
-    const stanford_arm_real t164 = -0.0394716*t160*t160 - 0.0394716*t161*t161;
+    const stanford_arm_real x163 = t160*t160 + t161*t161;
+    const stanford_arm_real t164 = -0.0394716*x163;
     const stanford_arm_real x36 = 0.0127*c5;
     const stanford_arm_real t165 = -t161*x36;
     const stanford_arm_real t166 = t160*x36;
@@ -6067,7 +6245,8 @@ static inline int stanford_arm_cartesian_centrifugal_coefficients(const stanford
     const stanford_arm_real t185 = -t182 + q[2]*t181;
     const stanford_arm_real t186 = c2*t181 + s2*t176;
     const stanford_arm_real t187 = -0.154*t186 + c2*t178 - s2*t184;
-    const stanford_arm_real t188 = -0.0394716*x0 - 0.0394716*x1;
+    const stanford_arm_real x164 = x0 + x1;
+    const stanford_arm_real t188 = -0.0394716*x164;
     const stanford_arm_real t189 = 0.009057132 - 0.51*t188;
     const stanford_arm_real t190 = -s5*t189;
     const stanford_arm_real t191 = -c5*t189;
@@ -6127,8 +6306,10 @@ static inline int stanford_arm_cartesian_centrifugal_coefficients(const stanford
     const stanford_arm_real x86 = 0.263*s5;
     const stanford_arm_real x87 = x47*x49;
     const stanford_arm_real x88 = x14*x79;
-    const stanford_arm_real x89 = -0.263*x43 + 0.263*c5*x41;
-    const stanford_arm_real x90 = -0.263*x58 + 0.263*x57;
+    const stanford_arm_real x165 = -x43 + c5*x41;
+    const stanford_arm_real x89 = 0.263*x165;
+    const stanford_arm_real x166 = x57 - x58;
+    const stanford_arm_real x90 = 0.263*x166;
     const stanford_arm_real x91 = -x80 - 0.263*x75;
     const stanford_arm_real x92 = c6*x60;
     const stanford_arm_real x93 = x92 - s6*x59;

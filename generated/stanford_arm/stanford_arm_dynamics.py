@@ -18,45 +18,45 @@ dynamics_terms returns the pair (M, h).
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
-                                       197 mul, 140 add, 0 div, calls: cos 4, sin 4
+                                       186 mul, 140 add, 0 div, calls: cos 4, sin 4
   forward_dynamics                     (6.115)
-                                       362 mul, 241 add, 6 div, calls: cos 4, sin 4
+                                       351 mul, 241 add, 6 div, calls: cos 4, sin 4
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
-                                       230 mul, 165 add, 0 div, calls: cos 4, sin 4
+                                       219 mul, 165 add, 0 div, calls: cos 4, sin 4
   mass_matrix                          (6.59)-(6.60)
-                                       76 mul, 46 add, 0 div, calls: cos 4, sin 4
+                                       75 mul, 46 add, 0 div, calls: cos 4, sin 4
   dynamics_terms                       (6.59), (6.114)
-                                       261 mul, 170 add, 0 div, calls: cos 4, sin 4
+                                       250 mul, 170 add, 0 div, calls: cos 4, sin 4
   velocity_terms                       (6.59), (6.61)
-                                       184 mul, 120 add, 0 div, calls: cos 4, sin 4
+                                       176 mul, 120 add, 0 div, calls: cos 4, sin 4
   gravity_terms                        (6.59), (6.62)
                                        19 mul, 7 add, 0 div, calls: cos 3, sin 3
   friction_terms                       (6.110)-(6.112)
                                        0 mul, 0 add, 0 div
   coriolis_coefficients                (6.63)-(6.64)
-                                       993 mul, 795 add, 0 div, calls: cos 4, sin 4
+                                       976 mul, 795 add, 0 div, calls: cos 4, sin 4
   centrifugal_coefficients             (6.63), (6.65)
-                                       265 mul, 140 add, 0 div, calls: cos 4, sin 4
+                                       258 mul, 140 add, 0 div, calls: cos 4, sin 4
   coriolis_matrix                      Exercise 6.17
-                                       1147 mul, 907 add, 0 div, calls: cos 4, sin 4
+                                       1130 mul, 907 add, 0 div, calls: cos 4, sin 4
   forward_kinematics                   (3.6), chapter 3
-                                       48 mul, 25 add, 0 div, calls: cos 5, sin 5
+                                       45 mul, 25 add, 0 div, calls: cos 5, sin 5
   kinetic_energy                       (6.69)-(6.71)
-                                       116 mul, 73 add, 0 div, calls: cos 4, sin 4
+                                       110 mul, 73 add, 0 div, calls: cos 4, sin 4
   potential_energy                     (6.73)-(6.74)
-                                       10 mul, 5 add, 0 div, calls: cos 3, sin 3
+                                       9 mul, 5 add, 0 div, calls: cos 3, sin 3
   jacobian                             (6.95), (5.66)
-                                       133 mul, 73 add, 0 div, calls: cos 5, sin 5
+                                       131 mul, 73 add, 0 div, calls: cos 5, sin 5
   cartesian_mass_matrix                (6.99)
-                                       209 mul, 119 add, 0 div, calls: cos 5, sin 5
+                                       206 mul, 119 add, 0 div, calls: cos 5, sin 5
   cartesian_velocity_terms             (6.99)
-                                       1097 mul, 730 add, 0 div, calls: cos 5, sin 5
+                                       1066 mul, 730 add, 0 div, calls: cos 5, sin 5
   cartesian_gravity_terms              (6.99)
-                                       152 mul, 80 add, 0 div, calls: cos 5, sin 5
+                                       149 mul, 80 add, 0 div, calls: cos 5, sin 5
   cartesian_coriolis_coefficients      (6.105)-(6.106)
-                                       1634 mul, 1244 add, 0 div, calls: cos 5, sin 5
+                                       1597 mul, 1244 add, 0 div, calls: cos 5, sin 5
   cartesian_centrifugal_coefficients   (6.105), (6.107)
-                                       625 mul, 360 add, 0 div, calls: cos 5, sin 5
+                                       615 mul, 360 add, 0 div, calls: cos 5, sin 5
 """
 
 import math
@@ -118,7 +118,7 @@ def _solve_cartesian(J):
 def inverse_dynamics(q, qd, qdd, params=None):
     """Joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
 
-    (6.45)-(6.53), (6.114); 197 mul, 140 add, 0 div, calls: cos 4, sin 4.
+    (6.45)-(6.53), (6.114); 186 mul, 140 add, 0 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -165,8 +165,12 @@ def inverse_dynamics(q, qd, qdd, params=None):
     t5 = -9.81*c2 + 0.154*qdd1*s2
     t6 = -0.154*qd1*qd1
     del qd1
-    t7 = t4 - 0.0267716*t3 - 0.0267716*x2
-    t8 = t5 - 0.0267716*x0 + 0.0267716*t2
+    x18 = t3 + x2
+    t7 = t4 - 0.0267716*x18
+    del x18
+    x19 = t2 - x0
+    t8 = t5 + 0.0267716*x19
+    del x19
     t9 = -0.082*x0 + 0.108*t2
     t10 = 0.1*t3 + 0.09*x2
     del x2
@@ -182,11 +186,17 @@ def inverse_dynamics(q, qd, qdd, params=None):
     x6 = t0*t0
     t14 = qdd3 - t5 - q3*x5 - q3*x6
     del qdd3, t5
-    t15 = t12 - 0.1637538*t2 - 0.1637538*x0
-    t16 = t13 - 0.1637538*qdd2 + 0.1637538*x3
+    x20 = t2 + x0
+    t15 = t12 - 0.1637538*x20
+    del x20
+    x21 = x3 - qdd2
     del x3
-    t17 = t14 + 0.1637538*x5 + 0.1637538*x6
+    t16 = t13 + 0.1637538*x21
+    del x21
+    x22 = x5 + x6
     del x5, x6
+    t17 = t14 + 0.1637538*x22
+    del x22
     t18 = -2.51*qdd2 + 2.504*t0*t1
     t19 = 2.51*t2 + 2.504*x0
     del x0
@@ -205,16 +215,23 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del t12, t13
     x7 = t20*t22
     x8 = t20*t21
-    t28 = t26 - 0.054*x8 - 0.092*t24 - 0.092*x7 + 0.054*t25
+    x23 = t25 - x8
+    x24 = t24 + x7
+    t28 = t26 - 0.092*x24 + 0.054*x23
+    del x23, x24
     x9 = t20*t20
     x10 = -0.092*t21 + 0.054*t22
     t29 = t27 + 0.092*t23 + 0.054*x9 + t22*x10
     t30 = t14 - 0.054*t23 + 0.092*x9 - t21*x10
     del x10, x9
-    t31 = 0.001*t24 + 0.001*x7
+    x25 = t24 + x7
     del x7
-    t32 = -0.001*x8 + 0.001*t25
+    t31 = 0.001*x25
+    del x25
+    x26 = t25 - x8
     del x8
+    t32 = 0.001*x26
+    del x26
     t33 = c5*t20 - s5*t22
     t34 = -c5*t22 - s5*t20
     del t20, t22
@@ -230,7 +247,9 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del t14, t26
     x11 = 0.0143764*t34
     t41 = t39 + 0.0143764*t38 - t33*x11
-    t42 = t40 + 0.0143764*t33*t33 + 0.0143764*t35*t35
+    x27 = t33*t33 + t35*t35
+    t42 = t40 + 0.0143764*x27
+    del x27
     t43 = t27 - 0.0143764*t36 - t35*x11
     del x11
     x12 = 0.0026*t34
@@ -255,8 +274,9 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del t52
     t55 = t53 - 0.0394716*t49 + t47*x13
     del t53, x13
-    t56 = -t40 - 0.0394716*t46*t46 - 0.0394716*t47*t47
-    del t40
+    x28 = t46*t46 + t47*t47
+    t56 = -t40 - 0.0394716*x28
+    del t40, x28
     x14 = 0.0127*t48
     del t48
     t57 = 0.013*t49 - t47*x14
@@ -346,7 +366,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
 def forward_dynamics(q, qd, tau, params=None):
     """Joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
 
-    (6.115); 362 mul, 241 add, 6 div, calls: cos 4, sin 4.
+    (6.115); 351 mul, 241 add, 6 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -393,9 +413,13 @@ def forward_dynamics(q, qd, tau, params=None):
     x1 = qd2*t0
     t13 = -x1
     x2 = 9.81*s2
-    t14 = -x2 - 0.0267716*t13 - 0.0267716*x1
+    x24 = t13 + x1
+    t14 = -x2 - 0.0267716*x24
+    del x24
     x3 = 9.81*c2
-    t15 = -x3 - 0.0267716*x0 + 0.0267716*t12
+    x25 = t12 - x0
+    t15 = -x3 + 0.0267716*x25
+    del x25
     t16 = -0.082*x0 + 0.108*t12
     t17 = 0.1*t13 + 0.09*x1
     del x1
@@ -412,10 +436,14 @@ def forward_dynamics(q, qd, tau, params=None):
     del t0
     t21 = x3 - q3*x5 - q3*x6
     del x3
-    t22 = t19 - 0.1637538*t12 - 0.1637538*x0
+    x26 = t12 + x0
+    t22 = t19 - 0.1637538*x26
+    del x26
     t23 = t20 + 0.1637538*x4
-    t24 = t21 + 0.1637538*x5 + 0.1637538*x6
+    x27 = x5 + x6
     del x5, x6
+    t24 = t21 + 0.1637538*x27
+    del x27
     t25 = 2.504*x4
     del x4
     t26 = 2.51*t12 + 2.504*x0
@@ -428,7 +456,10 @@ def forward_dynamics(q, qd, tau, params=None):
     del t19, t20
     x7 = t3*t5
     x8 = t3*t4
-    t31 = t29 - 0.054*t13 - 0.054*x8 - 0.092*t28 - 0.092*x7
+    x28 = t13 + x8
+    x29 = t28 + x7
+    t31 = t29 - 0.054*x28 - 0.092*x29
+    del x28, x29
     x9 = t3*t3
     del t3
     x10 = -0.092*t4 + 0.054*t5
@@ -436,10 +467,14 @@ def forward_dynamics(q, qd, tau, params=None):
     del t5
     t33 = t21 - 0.054*t27 + 0.092*x9 - t4*x10
     del t4, x10, x9
-    t34 = 0.001*t28 + 0.001*x7
+    x30 = t28 + x7
     del x7
-    t35 = -0.001*t13 - 0.001*x8
+    t34 = 0.001*x30
+    del x30
+    x31 = t13 + x8
     del x8
+    t35 = -0.001*x31
+    del x31
     t36 = c5*t27 + qd5*t7 + s5*t13
     t37 = c5*t13 - qd5*t6 - s5*t27
     del qd5
@@ -448,7 +483,9 @@ def forward_dynamics(q, qd, tau, params=None):
     del t21, t29
     x11 = 0.0143764*t7
     t40 = t38 + 0.0143764*t28 - t6*x11
-    t41 = t39 + 0.0143764*t6*t6 + 0.0143764*t8*t8
+    x32 = t6*t6 + t8*t8
+    t41 = t39 + 0.0143764*x32
+    del x32
     t42 = t30 - 0.0143764*t36 - t8*x11
     del x11
     x12 = 0.0026*t7
@@ -468,8 +505,9 @@ def forward_dynamics(q, qd, tau, params=None):
     del t47
     t50 = t48 - 0.0394716*t45 + t10*x13
     del t48, x13
-    t51 = -t39 - 0.0394716*t10*t10 - 0.0394716*t9*t9
-    del t39
+    x33 = t10*t10 + t9*t9
+    t51 = -t39 - 0.0394716*x33
+    del t39, x33
     x14 = 0.0127*t11
     del t11
     t52 = 0.013*t45 - t10*x14
@@ -542,8 +580,10 @@ def forward_dynamics(q, qd, tau, params=None):
     del t82, t83
     t85 = -0.154*t84 - c2*t80 - s2*t79
     del t79, t80, t84
-    t86 = 0.0031302089524848 + 0.0137945836753456*c6*c6 + 0.0137945836753456*s6*s6
+    x34 = c6*c6 + s6*s6
     del c6, s6
+    t86 = 0.0031302089524848 + 0.0137945836753456*x34
+    del x34
     t87 = c5*t86
     t88 = -s5*t86
     x18 = 0.029187648*c5
@@ -741,7 +781,7 @@ def forward_dynamics(q, qd, tau, params=None):
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     """Joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
 
-    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 230 mul, 165 add, 0 div, calls: cos 4, sin 4.
+    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 219 mul, 165 add, 0 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -795,8 +835,12 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t5 = -9.81*c2 + 0.154*qdd1*s2
     t6 = -0.154*qd1*qd1
     del qd1
-    t7 = t4 - 0.0267716*t3 - 0.0267716*x2
-    t8 = t5 - 0.0267716*x0 + 0.0267716*t2
+    x18 = t3 + x2
+    t7 = t4 - 0.0267716*x18
+    del x18
+    x19 = t2 - x0
+    t8 = t5 + 0.0267716*x19
+    del x19
     t9 = -0.082*x0 + 0.108*t2
     t10 = 0.1*t3 + 0.09*x2
     del x2
@@ -812,11 +856,17 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     x6 = t0*t0
     t14 = qdd3 - t5 - q3*x5 - q3*x6
     del qdd3, t5
-    t15 = t12 - 0.1637538*t2 - 0.1637538*x0
-    t16 = t13 - 0.1637538*qdd2 + 0.1637538*x3
+    x20 = t2 + x0
+    t15 = t12 - 0.1637538*x20
+    del x20
+    x21 = x3 - qdd2
     del x3
-    t17 = t14 + 0.1637538*x5 + 0.1637538*x6
+    t16 = t13 + 0.1637538*x21
+    del x21
+    x22 = x5 + x6
     del x5, x6
+    t17 = t14 + 0.1637538*x22
+    del x22
     t18 = -2.51*qdd2 + 2.504*t0*t1
     t19 = 2.51*t2 + 2.504*x0
     del x0
@@ -835,16 +885,23 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del t12, t13
     x7 = t20*t22
     x8 = t20*t21
-    t28 = t26 - 0.054*x8 - 0.092*t24 - 0.092*x7 + 0.054*t25
+    x23 = t25 - x8
+    x24 = t24 + x7
+    t28 = t26 - 0.092*x24 + 0.054*x23
+    del x23, x24
     x9 = t20*t20
     x10 = -0.092*t21 + 0.054*t22
     t29 = t27 + 0.092*t23 + 0.054*x9 + t22*x10
     t30 = t14 - 0.054*t23 + 0.092*x9 - t21*x10
     del x10, x9
-    t31 = 0.001*t24 + 0.001*x7
+    x25 = t24 + x7
     del x7
-    t32 = -0.001*x8 + 0.001*t25
+    t31 = 0.001*x25
+    del x25
+    x26 = t25 - x8
     del x8
+    t32 = 0.001*x26
+    del x26
     t33 = c5*t20 - s5*t22
     t34 = -c5*t22 - s5*t20
     del t20, t22
@@ -860,7 +917,9 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del t14, t26
     x11 = 0.0143764*t34
     t41 = t39 + 0.0143764*t38 - t33*x11
-    t42 = t40 + 0.0143764*t33*t33 + 0.0143764*t35*t35
+    x27 = t33*t33 + t35*t35
+    t42 = t40 + 0.0143764*x27
+    del x27
     t43 = t27 - 0.0143764*t36 - t35*x11
     del x11
     x12 = 0.0026*t34
@@ -885,8 +944,9 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del t52
     t55 = t53 - 0.0394716*t49 + t47*x13
     del t53, x13
-    t56 = -t40 - 0.0394716*t46*t46 - 0.0394716*t47*t47
-    del t40
+    x28 = t46*t46 + t47*t47
+    t56 = -t40 - 0.0394716*x28
+    del t40, x28
     x14 = 0.0127*t48
     del t48
     t57 = 0.013*t49 - t47*x14
@@ -1005,7 +1065,7 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
 def mass_matrix(q, params=None):
     """Mass matrix M(q), n x n, symmetric positive definite.
 
-    (6.59)-(6.60); 76 mul, 46 add, 0 div, calls: cos 4, sin 4.
+    (6.59)-(6.60); 75 mul, 46 add, 0 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -1026,8 +1086,10 @@ def mass_matrix(q, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    t0 = 0.0031302089524848 + 0.0137945836753456*c6*c6 + 0.0137945836753456*s6*s6
+    x6 = c6*c6 + s6*s6
     del c6, s6
+    t0 = 0.0031302089524848 + 0.0137945836753456*x6
+    del x6
     t1 = c5*t0
     t2 = -s5*t0
     x0 = 0.029187648*c5
@@ -1155,7 +1217,7 @@ def mass_matrix(q, params=None):
 def dynamics_terms(q, qd, params=None):
     """Mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
 
-    (6.59), (6.114); 261 mul, 170 add, 0 div, calls: cos 4, sin 4.
+    (6.59), (6.114); 250 mul, 170 add, 0 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -1201,9 +1263,13 @@ def dynamics_terms(q, qd, params=None):
     x1 = qd2*t0
     t13 = -x1
     x2 = 9.81*s2
-    t14 = -x2 - 0.0267716*t13 - 0.0267716*x1
+    x24 = t13 + x1
+    t14 = -x2 - 0.0267716*x24
+    del x24
     x3 = 9.81*c2
-    t15 = -x3 - 0.0267716*x0 + 0.0267716*t12
+    x25 = t12 - x0
+    t15 = -x3 + 0.0267716*x25
+    del x25
     t16 = -0.082*x0 + 0.108*t12
     t17 = 0.1*t13 + 0.09*x1
     del x1
@@ -1220,10 +1286,14 @@ def dynamics_terms(q, qd, params=None):
     del t0
     t21 = x3 - q3*x5 - q3*x6
     del x3
-    t22 = t19 - 0.1637538*t12 - 0.1637538*x0
+    x26 = t12 + x0
+    t22 = t19 - 0.1637538*x26
+    del x26
     t23 = t20 + 0.1637538*x4
-    t24 = t21 + 0.1637538*x5 + 0.1637538*x6
+    x27 = x5 + x6
     del x5, x6
+    t24 = t21 + 0.1637538*x27
+    del x27
     t25 = 2.504*x4
     del x4
     t26 = 2.51*t12 + 2.504*x0
@@ -1236,7 +1306,10 @@ def dynamics_terms(q, qd, params=None):
     del t19, t20
     x7 = t3*t5
     x8 = t3*t4
-    t31 = t29 - 0.054*t13 - 0.054*x8 - 0.092*t28 - 0.092*x7
+    x28 = t13 + x8
+    x29 = t28 + x7
+    t31 = t29 - 0.054*x28 - 0.092*x29
+    del x28, x29
     x9 = t3*t3
     del t3
     x10 = -0.092*t4 + 0.054*t5
@@ -1244,10 +1317,14 @@ def dynamics_terms(q, qd, params=None):
     del t5
     t33 = t21 - 0.054*t27 + 0.092*x9 - t4*x10
     del t4, x10, x9
-    t34 = 0.001*t28 + 0.001*x7
+    x30 = t28 + x7
     del x7
-    t35 = -0.001*t13 - 0.001*x8
+    t34 = 0.001*x30
+    del x30
+    x31 = t13 + x8
     del x8
+    t35 = -0.001*x31
+    del x31
     t36 = c5*t27 + qd5*t7 + s5*t13
     t37 = c5*t13 - qd5*t6 - s5*t27
     del qd5
@@ -1256,7 +1333,9 @@ def dynamics_terms(q, qd, params=None):
     del t21, t29
     x11 = 0.0143764*t7
     t40 = t38 + 0.0143764*t28 - t6*x11
-    t41 = t39 + 0.0143764*t6*t6 + 0.0143764*t8*t8
+    x32 = t6*t6 + t8*t8
+    t41 = t39 + 0.0143764*x32
+    del x32
     t42 = t30 - 0.0143764*t36 - t8*x11
     del x11
     x12 = 0.0026*t7
@@ -1276,8 +1355,9 @@ def dynamics_terms(q, qd, params=None):
     del t47
     t50 = t48 - 0.0394716*t45 + t10*x13
     del t48, x13
-    t51 = -t39 - 0.0394716*t10*t10 - 0.0394716*t9*t9
-    del t39
+    x33 = t10*t10 + t9*t9
+    t51 = -t39 - 0.0394716*x33
+    del t39, x33
     x14 = 0.0127*t11
     del t11
     t52 = 0.013*t45 - t10*x14
@@ -1350,8 +1430,10 @@ def dynamics_terms(q, qd, params=None):
     del t82, t83
     t85 = -0.154*t84 - c2*t80 - s2*t79
     del t79, t80, t84
-    t86 = 0.0031302089524848 + 0.0137945836753456*c6*c6 + 0.0137945836753456*s6*s6
+    x34 = c6*c6 + s6*s6
     del c6, s6
+    t86 = 0.0031302089524848 + 0.0137945836753456*x34
+    del x34
     t87 = c5*t86
     t88 = -s5*t86
     x18 = 0.029187648*c5
@@ -1486,7 +1568,7 @@ def dynamics_terms(q, qd, params=None):
 def velocity_terms(q, qd, params=None):
     """Centrifugal and Coriolis terms V(q, qd).
 
-    (6.59), (6.61); 184 mul, 120 add, 0 div, calls: cos 4, sin 4.
+    (6.59), (6.61); 176 mul, 120 add, 0 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -1538,7 +1620,9 @@ def velocity_terms(q, qd, params=None):
     t16 = -0.008*x2
     t17 = -t2 + q3*t12 + q3*x0 + 2.0*qd3*t0
     del t2
-    t18 = t17 - 0.1637538*t12 - 0.1637538*x0
+    x15 = t12 + x0
+    t18 = t17 - 0.1637538*x15
+    del x15
     t19 = 2.504*x2
     t20 = 2.51*t12 + 2.504*x0
     t21 = qd4*t4 + s4*t12
@@ -1562,10 +1646,14 @@ def velocity_terms(q, qd, params=None):
     t31 = 0.013*t29 - t10*x5
     t32 = 0.013*t30 + t9*x5
     del x5
-    t33 = -0.0267716*t13 - 0.0267716*x1
+    x16 = t13 + x1
     del x1
-    t34 = -0.0267716*x0 + 0.0267716*t12
+    t33 = -0.0267716*x16
+    del x16
+    x17 = t12 - x0
     del t12, x0
+    t34 = 0.0267716*x17
+    del x17
     t35 = -q3*x2 + 2.0*qd2*qd3
     del qd3
     x6 = qd2*qd2
@@ -1575,12 +1663,17 @@ def velocity_terms(q, qd, params=None):
     t36 = -q3*x6 - q3*x7
     t37 = t35 + 0.1637538*x2
     del x2
-    t38 = t36 + 0.1637538*x6 + 0.1637538*x7
+    x18 = x6 + x7
     del x6, x7
+    t38 = t36 + 0.1637538*x18
+    del x18
     t39 = c4*t17 + s4*t35
     t40 = c4*t35 - s4*t17
     del t17, t35
-    t41 = t39 - 0.054*t13 - 0.092*t22 - 0.054*t3*t4 - 0.092*t3*t5
+    x19 = t13 + t3*t4
+    x20 = t22 + t3*t5
+    t41 = t39 - 0.054*x19 - 0.092*x20
+    del x19, x20
     x8 = t3*t3
     del t3
     x9 = -0.092*t4 + 0.054*t5
@@ -1595,8 +1688,10 @@ def velocity_terms(q, qd, params=None):
     del t7
     t46 = t44 + 0.0143764*t22 - t6*x10
     del t22
-    t47 = t45 + 0.0143764*t6*t6 + 0.0143764*t8*t8
+    x21 = t6*t6 + t8*t8
     del t6
+    t47 = t45 + 0.0143764*x21
+    del x21
     t48 = t40 - 0.0143764*t25 - t8*x10
     del t25, t8, x10
     t49 = c6*t44 + s6*t40
@@ -1608,8 +1703,10 @@ def velocity_terms(q, qd, params=None):
     del t30, t49
     t52 = t50 - 0.0394716*t29 + t10*x11
     del t29, t50, x11
-    t53 = -t45 - 0.0394716*t10*t10 - 0.0394716*t9*t9
-    del t10, t45, t9
+    x22 = t10*t10 + t9*t9
+    del t10, t9
+    t53 = -t45 - 0.0394716*x22
+    del t45, x22
     t54 = t31 - 0.020130516*t52
     del t31
     t55 = t32 + 0.020130516*t51
@@ -1755,7 +1852,7 @@ def friction_terms(qd, params=None):
 def coriolis_coefficients(q, params=None):
     """Coriolis coefficients B(q), n x n(n-1)/2, columns (1,2), (1,3), ..., (5,6).
 
-    (6.63)-(6.64); 993 mul, 795 add, 0 div, calls: cos 4, sin 4.
+    (6.63)-(6.64); 976 mul, 795 add, 0 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -1859,7 +1956,9 @@ def coriolis_coefficients(q, params=None):
     x43 = 0.0394716*t25
     x44 = t16*x43
     t29 = -x42 - x44
-    x45 = 0.0394716*t24*t24 + 0.0394716*t25*t25
+    x190 = t24*t24 + t25*t25
+    x45 = 0.0394716*x190
+    del x190
     t30 = -t18 - x45
     x46 = 0.0127*t16
     t31 = t25*x46
@@ -1950,7 +2049,9 @@ def coriolis_coefficients(q, params=None):
     x69 = 0.054*x68
     t63 = x69
     x70 = s4*s4
-    t64 = -q3 + 0.092*x68 + 0.092*x70
+    x191 = x68 + x70
+    t64 = -q3 + 0.092*x191
+    del x191
     t65 = 0.001*c4*s4
     x71 = c4*c5
     t66 = -x71
@@ -1988,7 +2089,9 @@ def coriolis_coefficients(q, params=None):
     x89 = 0.0394716*t76
     x90 = t67*x89
     t80 = -x88 - x90
-    x91 = 0.0394716*t75*t75 + 0.0394716*t76*t76
+    x192 = t75*t75 + t76*t76
+    x91 = 0.0394716*x192
+    del x192
     t81 = -t69 - x91
     x92 = 0.0127*t67
     t82 = t76*x92
@@ -2077,7 +2180,9 @@ def coriolis_coefficients(q, params=None):
     t115 = c5*x116
     x117 = 0.0394716*t114
     t116 = c5*x117
-    t117 = -0.0394716*t113*t113 - 0.0394716*t114*t114
+    x193 = t113*t113 + t114*t114
+    t117 = -0.0394716*x193
+    del x193
     x118 = 0.0127*c5
     t118 = -t114*x118
     t119 = t113*x118
@@ -2130,7 +2235,9 @@ def coriolis_coefficients(q, params=None):
     del t137, t139
     x125 = c6*c6
     x126 = s6*s6
-    t141 = -0.0394716*x125 - 0.0394716*x126
+    x194 = x125 + x126
+    t141 = -0.0394716*x194
+    del x194
     t142 = 0.009057132 - 0.51*t141
     del t141
     t143 = -s5*t142
@@ -2167,17 +2274,24 @@ def coriolis_coefficients(q, params=None):
     del t151
     x130 = c2*t155
     x131 = t155*t156
-    t161 = t159 - 0.054*s2 - 0.054*x131 - 0.092*t158 - 0.092*x130
+    x195 = s2 + x131
+    x196 = t158 + x130
+    t161 = t159 - 0.054*x195 - 0.092*x196
+    del x195, x196
     x132 = t155*t155
     x133 = x17 - 0.092*t156
     del x17
     t162 = t160 + 0.092*t157 + 0.054*x132 + c2*x133
     t163 = t152 - 0.054*t157 + 0.092*x132 - t156*x133
     del x132, x133
-    t164 = 0.001*t158 + 0.001*x130
+    x197 = t158 + x130
     del x130
-    t165 = -0.001*s2 - 0.001*x131
+    t164 = 0.001*x197
+    del x197
+    x198 = s2 + x131
     del x131
+    t165 = -0.001*x198
+    del x198
     t166 = -x22 + c5*t155
     del x22
     t167 = -x23 - s5*t155
@@ -2189,7 +2303,9 @@ def coriolis_coefficients(q, params=None):
     del t152, t159
     x134 = 0.0143764*t167
     t172 = t170 + 0.0143764*t158 - t166*x134
-    t173 = t171 + 0.0143764*t156*t156 + 0.0143764*t166*t166
+    x199 = t156*t156 + t166*t166
+    t173 = t171 + 0.0143764*x199
+    del x199
     t174 = t160 - 0.0143764*t168 - t156*x134
     del x134
     x135 = 0.0026*t167
@@ -2210,8 +2326,9 @@ def coriolis_coefficients(q, params=None):
     del t181
     t184 = t182 - 0.0394716*t179 - t178*x136
     del t182, x136
-    t185 = -t171 - 0.0394716*t177*t177 - 0.0394716*t178*t178
-    del t171
+    x200 = t177*t177 + t178*t178
+    t185 = -t171 - 0.0394716*x200
+    del t171, x200
     x137 = 0.0127*t167
     del t167
     t186 = 0.013*t179 + t178*x137
@@ -2427,7 +2544,9 @@ def coriolis_coefficients(q, params=None):
     t289 = t26 + 0.0394716*t288 - t285*x152
     t290 = -x42 - 0.0394716*t287 - t286*x152
     del x152
-    t291 = -t18 - 0.0394716*t285*t285 - 0.0394716*t286*t286
+    x201 = t285*t285 + t286*t286
+    t291 = -t18 - 0.0394716*x201
+    del x201
     x153 = 0.0127*t277
     del t277
     t292 = 0.013*t287 + t286*x153
@@ -2518,8 +2637,9 @@ def coriolis_coefficients(q, params=None):
     t335 = t26 + 0.0394716*t334 - t331*x157
     t336 = -x42 - 0.0394716*t333 - t332*x157
     del x157, x42
-    t337 = -t18 - 0.0394716*t331*t331 - 0.0394716*t332*t332
-    del t18
+    x202 = t331*t331 + t332*t332
+    t337 = -t18 - 0.0394716*x202
+    del t18, x202
     t338 = 0.013*t333 + t332*x46
     del t332, t333
     t339 = 0.013*t334 - t331*x46
@@ -2787,7 +2907,9 @@ def coriolis_coefficients(q, params=None):
     t469 = t77 + 0.0394716*t468 - t465*x171
     t470 = -x88 - 0.0394716*t467 - t466*x171
     del x171
-    t471 = -t69 - 0.0394716*t465*t465 - 0.0394716*t466*t466
+    x203 = t465*t465 + t466*t466
+    t471 = -t69 - 0.0394716*x203
+    del x203
     x172 = 0.0127*t457
     del t457
     t472 = 0.013*t467 + t466*x172
@@ -2874,8 +2996,9 @@ def coriolis_coefficients(q, params=None):
     t513 = t77 + 0.0394716*t512 - t509*x177
     t514 = -x88 - 0.0394716*t511 - t510*x177
     del x177, x88
-    t515 = -t69 - 0.0394716*t509*t509 - 0.0394716*t510*t510
-    del t69
+    x204 = t509*t509 + t510*t510
+    t515 = -t69 - 0.0394716*x204
+    del t69, x204
     t516 = 0.013*t511 + t510*x92
     del t510, t511
     t517 = 0.013*t512 - t509*x92
@@ -3026,7 +3149,9 @@ def coriolis_coefficients(q, params=None):
     t589 = 0.0394716*t588 + t585*x184
     t590 = -0.0394716*t587 + t586*x184
     del x184
-    t591 = -0.0394716*t585*t585 - 0.0394716*t586*t586
+    x205 = t585*t585 + t586*t586
+    t591 = -0.0394716*x205
+    del x205
     t592 = 0.013*t587 - t586*x118
     del t586, t587
     t593 = 0.013*t588 + t585*x118
@@ -3144,8 +3269,10 @@ def coriolis_coefficients(q, params=None):
     del t131, t636
     t650 = t631 - t125
     del t125, t631
-    t651 = 0.0003*x125 + 0.0003*x126
+    x206 = x125 + x126
     del x125, x126
+    t651 = 0.0003*x206
+    del x206
     t652 = c5*t651
     del c5
     t653 = -s5*t651
@@ -3261,7 +3388,7 @@ def coriolis_coefficients(q, params=None):
 def centrifugal_coefficients(q, params=None):
     """Centrifugal coefficients C(q), n x n.
 
-    (6.63), (6.65); 265 mul, 140 add, 0 div, calls: cos 4, sin 4.
+    (6.63), (6.65); 258 mul, 140 add, 0 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -3317,7 +3444,9 @@ def centrifugal_coefficients(q, params=None):
     del t2, t8
     x6 = 0.0143764*t16
     t19 = t17 - t15*x6
-    t20 = t18 + 0.0143764*t15*t15 + 0.0143764*t7*t7
+    x26 = t15*t15 + t7*t7
+    t20 = t18 + 0.0143764*x26
+    del x26
     t21 = t9 - t7*x6
     del x6
     x7 = 0.0026*t16
@@ -3335,8 +3464,9 @@ def centrifugal_coefficients(q, params=None):
     del t26
     t29 = t27 - t25*x8
     del t27, x8
-    t30 = -t18 - 0.0394716*t24*t24 - 0.0394716*t25*t25
-    del t18
+    x27 = t24*t24 + t25*t25
+    t30 = -t18 - 0.0394716*x27
+    del t18, x27
     x9 = 0.0127*t16
     del t16
     t31 = t25*x9
@@ -3405,8 +3535,10 @@ def centrifugal_coefficients(q, params=None):
     x13 = c4*c4
     t63 = 0.054*x13
     x14 = s4*s4
-    t64 = -q3 + 0.092*x13 + 0.092*x14
+    x28 = x13 + x14
     del x13
+    t64 = -q3 + 0.092*x28
+    del x28
     t65 = 0.001*x12
     del x12
     t66 = -c4*c5
@@ -3415,8 +3547,10 @@ def centrifugal_coefficients(q, params=None):
     t69 = c5*q3
     x15 = 0.0143764*t67
     t70 = t68 - t66*x15
-    t71 = t69 + 0.0143764*x14 + 0.0143764*t66*t66
+    x29 = x14 + t66*t66
     del x14
+    t71 = t69 + 0.0143764*x29
+    del x29
     t72 = -s4*x15
     del x15
     x16 = 0.0026*t67
@@ -3434,8 +3568,9 @@ def centrifugal_coefficients(q, params=None):
     del t77
     t80 = t78 - t76*x17
     del t78, x17
-    t81 = -t69 - 0.0394716*t75*t75 - 0.0394716*t76*t76
-    del t69
+    x30 = t75*t75 + t76*t76
+    t81 = -t69 - 0.0394716*x30
+    del t69, x30
     x18 = 0.0127*t67
     del t67
     t82 = t76*x18
@@ -3503,7 +3638,9 @@ def centrifugal_coefficients(q, params=None):
     t115 = t113*x22
     t116 = t114*x22
     del x22
-    t117 = -0.0394716*t113*t113 - 0.0394716*t114*t114
+    x31 = t113*t113 + t114*t114
+    t117 = -0.0394716*x31
+    del x31
     x23 = 0.0127*c5
     t118 = -t114*x23
     del t114
@@ -3549,8 +3686,10 @@ def centrifugal_coefficients(q, params=None):
     del t134
     t140 = -0.154*t139 + c2*t131 - s2*t137
     del t137, t139
-    t141 = -0.0394716*c6*c6 - 0.0394716*s6*s6
+    x32 = c6*c6 + s6*s6
     del c6, s6
+    t141 = -0.0394716*x32
+    del x32
     t142 = 0.009057132 - 0.51*t141
     del t141
     t143 = -s5*t142
@@ -3612,7 +3751,7 @@ def centrifugal_coefficients(q, params=None):
 def coriolis_matrix(q, qd, params=None):
     """Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
 
-    Exercise 6.17; 1147 mul, 907 add, 0 div, calls: cos 4, sin 4.
+    Exercise 6.17; 1130 mul, 907 add, 0 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -3723,7 +3862,9 @@ def coriolis_matrix(q, qd, params=None):
     x43 = 0.0394716*t25
     x44 = t16*x43
     t29 = -x42 - x44
-    x45 = 0.0394716*t24*t24 + 0.0394716*t25*t25
+    x201 = t24*t24 + t25*t25
+    x45 = 0.0394716*x201
+    del x201
     t30 = -t18 - x45
     x46 = 0.0127*t16
     t31 = t25*x46
@@ -3814,7 +3955,9 @@ def coriolis_matrix(q, qd, params=None):
     x69 = 0.054*x68
     t63 = x69
     x70 = s4*s4
-    t64 = -q3 + 0.092*x68 + 0.092*x70
+    x202 = x68 + x70
+    t64 = -q3 + 0.092*x202
+    del x202
     t65 = 0.001*c4*s4
     x71 = c4*c5
     t66 = -x71
@@ -3852,7 +3995,9 @@ def coriolis_matrix(q, qd, params=None):
     x89 = 0.0394716*t76
     x90 = t67*x89
     t80 = -x88 - x90
-    x91 = 0.0394716*t75*t75 + 0.0394716*t76*t76
+    x203 = t75*t75 + t76*t76
+    x91 = 0.0394716*x203
+    del x203
     t81 = -t69 - x91
     x92 = 0.0127*t67
     t82 = t76*x92
@@ -3941,7 +4086,9 @@ def coriolis_matrix(q, qd, params=None):
     t115 = c5*x116
     x117 = 0.0394716*t114
     t116 = c5*x117
-    t117 = -0.0394716*t113*t113 - 0.0394716*t114*t114
+    x204 = t113*t113 + t114*t114
+    t117 = -0.0394716*x204
+    del x204
     x118 = 0.0127*c5
     t118 = -t114*x118
     t119 = t113*x118
@@ -3994,7 +4141,9 @@ def coriolis_matrix(q, qd, params=None):
     del t137, t139
     x125 = c6*c6
     x126 = s6*s6
-    t141 = -0.0394716*x125 - 0.0394716*x126
+    x205 = x125 + x126
+    t141 = -0.0394716*x205
+    del x205
     t142 = 0.009057132 - 0.51*t141
     del t141
     t143 = -s5*t142
@@ -4031,17 +4180,24 @@ def coriolis_matrix(q, qd, params=None):
     del t151
     x130 = c2*t155
     x131 = t155*t156
-    t161 = t159 - 0.054*s2 - 0.054*x131 - 0.092*t158 - 0.092*x130
+    x206 = s2 + x131
+    x207 = t158 + x130
+    t161 = t159 - 0.054*x206 - 0.092*x207
+    del x206, x207
     x132 = t155*t155
     x133 = x17 - 0.092*t156
     del x17
     t162 = t160 + 0.092*t157 + 0.054*x132 + c2*x133
     t163 = t152 - 0.054*t157 + 0.092*x132 - t156*x133
     del x132, x133
-    t164 = 0.001*t158 + 0.001*x130
+    x208 = t158 + x130
     del x130
-    t165 = -0.001*s2 - 0.001*x131
+    t164 = 0.001*x208
+    del x208
+    x209 = s2 + x131
     del x131
+    t165 = -0.001*x209
+    del x209
     t166 = -x22 + c5*t155
     del x22
     t167 = -x23 - s5*t155
@@ -4053,7 +4209,9 @@ def coriolis_matrix(q, qd, params=None):
     del t152, t159
     x134 = 0.0143764*t167
     t172 = t170 + 0.0143764*t158 - t166*x134
-    t173 = t171 + 0.0143764*t156*t156 + 0.0143764*t166*t166
+    x210 = t156*t156 + t166*t166
+    t173 = t171 + 0.0143764*x210
+    del x210
     t174 = t160 - 0.0143764*t168 - t156*x134
     del x134
     x135 = 0.0026*t167
@@ -4074,8 +4232,9 @@ def coriolis_matrix(q, qd, params=None):
     del t181
     t184 = t182 - 0.0394716*t179 - t178*x136
     del t182, x136
-    t185 = -t171 - 0.0394716*t177*t177 - 0.0394716*t178*t178
-    del t171
+    x211 = t177*t177 + t178*t178
+    t185 = -t171 - 0.0394716*x211
+    del t171, x211
     x137 = 0.0127*t167
     del t167
     t186 = 0.013*t179 + t178*x137
@@ -4291,7 +4450,9 @@ def coriolis_matrix(q, qd, params=None):
     t289 = t26 + 0.0394716*t288 - t285*x152
     t290 = -x42 - 0.0394716*t287 - t286*x152
     del x152
-    t291 = -t18 - 0.0394716*t285*t285 - 0.0394716*t286*t286
+    x212 = t285*t285 + t286*t286
+    t291 = -t18 - 0.0394716*x212
+    del x212
     x153 = 0.0127*t277
     del t277
     t292 = 0.013*t287 + t286*x153
@@ -4382,8 +4543,9 @@ def coriolis_matrix(q, qd, params=None):
     t335 = t26 + 0.0394716*t334 - t331*x157
     t336 = -x42 - 0.0394716*t333 - t332*x157
     del x157, x42
-    t337 = -t18 - 0.0394716*t331*t331 - 0.0394716*t332*t332
-    del t18
+    x213 = t331*t331 + t332*t332
+    t337 = -t18 - 0.0394716*x213
+    del t18, x213
     t338 = 0.013*t333 + t332*x46
     del t332, t333
     t339 = 0.013*t334 - t331*x46
@@ -4651,7 +4813,9 @@ def coriolis_matrix(q, qd, params=None):
     t469 = t77 + 0.0394716*t468 - t465*x171
     t470 = -x88 - 0.0394716*t467 - t466*x171
     del x171
-    t471 = -t69 - 0.0394716*t465*t465 - 0.0394716*t466*t466
+    x214 = t465*t465 + t466*t466
+    t471 = -t69 - 0.0394716*x214
+    del x214
     x172 = 0.0127*t457
     del t457
     t472 = 0.013*t467 + t466*x172
@@ -4738,8 +4902,9 @@ def coriolis_matrix(q, qd, params=None):
     t513 = t77 + 0.0394716*t512 - t509*x177
     t514 = -x88 - 0.0394716*t511 - t510*x177
     del x177, x88
-    t515 = -t69 - 0.0394716*t509*t509 - 0.0394716*t510*t510
-    del t69
+    x215 = t509*t509 + t510*t510
+    t515 = -t69 - 0.0394716*x215
+    del t69, x215
     t516 = 0.013*t511 + t510*x92
     del t510, t511
     t517 = 0.013*t512 - t509*x92
@@ -4890,7 +5055,9 @@ def coriolis_matrix(q, qd, params=None):
     t589 = 0.0394716*t588 + t585*x184
     t590 = -0.0394716*t587 + t586*x184
     del x184
-    t591 = -0.0394716*t585*t585 - 0.0394716*t586*t586
+    x216 = t585*t585 + t586*t586
+    t591 = -0.0394716*x216
+    del x216
     t592 = 0.013*t587 - t586*x118
     del t586, t587
     t593 = 0.013*t588 + t585*x118
@@ -5008,8 +5175,10 @@ def coriolis_matrix(q, qd, params=None):
     del t636
     t650 = t631 - t125
     del t631
-    t651 = 0.0003*x125 + 0.0003*x126
+    x217 = x125 + x126
     del x125, x126
+    t651 = 0.0003*x217
+    del x217
     t652 = c5*t651
     del c5
     t653 = -s5*t651
@@ -5086,7 +5255,7 @@ def coriolis_matrix(q, qd, params=None):
 def forward_kinematics(q, params=None):
     """Tool frame in {0}, 4 x 4 homogeneous transform.
 
-    (3.6), chapter 3; 48 mul, 25 add, 0 div, calls: cos 5, sin 5.
+    (3.6), chapter 3; 45 mul, 25 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -5139,19 +5308,22 @@ def forward_kinematics(q, params=None):
     del c5
     x19 = s5*x16
     del s5, x16
+    x20 = x7 + x8
+    x21 = x13 + x14
+    x22 = x18 - x19
     T = np.empty(shape + (4, 4))
     T[..., 0, 0] = c6*x6 + s6*x1
     T[..., 0, 1] = c6*x1 - s6*x6
     T[..., 0, 2] = x7 + x8
-    T[..., 0, 3] = -0.154*s1 + 0.263*x7 + 0.263*x8 + q3*x2
+    T[..., 0, 3] = -0.154*s1 + 0.263*x20 + q3*x2
     T[..., 1, 0] = c6*x12 + s6*x9
     T[..., 1, 1] = c6*x9 - s6*x12
     T[..., 1, 2] = x13 + x14
-    T[..., 1, 3] = 0.154*c1 + 0.263*x13 + 0.263*x14 + q3*x10
+    T[..., 1, 3] = 0.154*c1 + 0.263*x21 + q3*x10
     T[..., 2, 0] = c6*x17 - s6*x15
     T[..., 2, 1] = -c6*x15 - s6*x17
     T[..., 2, 2] = x18 - x19
-    T[..., 2, 3] = 0.412 - 0.263*x19 + 0.263*x18 + c2*q3
+    T[..., 2, 3] = 0.412 + 0.263*x22 + c2*q3
     T[..., 3, 0] = 0.0
     T[..., 3, 1] = 0.0
     T[..., 3, 2] = 0.0
@@ -5162,7 +5334,7 @@ def forward_kinematics(q, params=None):
 def kinetic_energy(q, qd, params=None):
     """Kinetic energy k = 1/2 qd^T M(q) qd.
 
-    (6.69)-(6.71); 116 mul, 73 add, 0 div, calls: cos 4, sin 4.
+    (6.69)-(6.71); 110 mul, 73 add, 0 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -5190,8 +5362,10 @@ def kinetic_energy(q, qd, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    t0 = 0.0031302089524848 + 0.0137945836753456*c6*c6 + 0.0137945836753456*s6*s6
+    x7 = c6*c6 + s6*s6
     del c6, s6
+    t0 = 0.0031302089524848 + 0.0137945836753456*x7
+    del x7
     t1 = c5*t0
     t2 = -s5*t0
     x0 = 0.029187648*c5
@@ -5276,15 +5450,17 @@ def kinetic_energy(q, qd, params=None):
     t46 = c2*x5 - s2*t45
     del c2, s2, t45
     x6 = 0.0003*qd6
+    x8 = qd1*(qd1*t31 + qd2*t32 + qd3*t33 + qd4*t35 + qd5*t43 + qd6*t46) + qd2*(qd1*t32 + qd2*t27 + qd5*t41 - qd3*t9 - qd4*t26 - qd6*t44) + qd3*(6.47*qd3 + qd1*t33 - qd2*t9 - qd5*x1) + qd4*(c5*x6 + qd1*t35 + qd4*t7 - qd2*t26) + qd5*(qd1*t43 + qd2*t41 + qd5*t0 - qd3*x1) + qd6*(x6 + qd1*t46 + qd4*x5 - qd2*t44)
+    del c5, qd1, qd2, qd3, qd4, qd5, qd6, t0, t26, t27, t31, t32, t33, t35, t41, t43, t44, t46, t7, t9, x1, x5, x6
     k = np.empty(shape + (1,))
-    k[..., 0] = 0.5*qd1*(qd1*t31 + qd2*t32 + qd3*t33 + qd4*t35 + qd5*t43 + qd6*t46) + 0.5*qd2*(qd1*t32 + qd2*t27 + qd5*t41 - qd3*t9 - qd4*t26 - qd6*t44) + 0.5*qd3*(6.47*qd3 + qd1*t33 - qd2*t9 - qd5*x1) + 0.5*qd4*(c5*x6 + qd1*t35 + qd4*t7 - qd2*t26) + 0.5*qd5*(qd1*t43 + qd2*t41 + qd5*t0 - qd3*x1) + 0.5*qd6*(x6 + qd1*t46 + qd4*x5 - qd2*t44)
+    k[..., 0] = 0.5*x8
     return k[..., 0]
 
 
 def potential_energy(q, params=None):
     """Potential energy u = -sum m_i g^T P_Ci (reference 0).
 
-    (6.73)-(6.74); 10 mul, 5 add, 0 div, calls: cos 3, sin 3.
+    (6.73)-(6.74); 9 mul, 5 add, 0 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -5301,15 +5477,17 @@ def potential_energy(q, params=None):
     c5 = np.cos(q5)
     s5 = np.sin(q5)
     del q5
+    x0 = c2*c5 - s2*s4*s5
+    del c5, s4, s5
     u = np.empty(shape + (1,))
-    u[..., 0] = 82.35166365 - 7.8020269065*c2 + 63.4707*c2*q3 + 0.5721192*c4*s2 + 0.28633082688*c2*c5 - 0.28633082688*s2*s4*s5
+    u[..., 0] = 82.35166365 - 7.8020269065*c2 + 0.28633082688*x0 + 63.4707*c2*q3 + 0.5721192*c4*s2
     return u[..., 0]
 
 
 def jacobian(q, params=None):
     """Task Jacobian (vx, vy, vz, wx, wy, wz) in the tool frame.
 
-    (6.95), (5.66); 133 mul, 73 add, 0 div, calls: cos 5, sin 5.
+    (6.95), (5.66); 131 mul, 73 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -5389,10 +5567,14 @@ def jacobian(q, params=None):
     x42 = x19*x22
     x43 = -x24 - 0.263*x27
     del x24, x27
-    x44 = -0.263*x20 + 0.263*c5*x5
+    x58 = -x20 + c5*x5
     del c5, x20, x5
-    x45 = -0.263*x10 + 0.263*x15
+    x44 = 0.263*x58
+    del x58
+    x59 = x15 - x10
     del x10, x15
+    x45 = 0.263*x59
+    del x59
     x46 = c6*x8 - s6*x16
     del x16
     x47 = c6*x19 - s6*x21
@@ -5458,7 +5640,7 @@ def jacobian(q, params=None):
 def cartesian_mass_matrix(q, params=None):
     """Cartesian mass matrix Mx = J^-T M J^-1 (numeric solve).
 
-    (6.99); 209 mul, 119 add, 0 div, calls: cos 5, sin 5.
+    (6.99); 206 mul, 119 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -5483,7 +5665,9 @@ def cartesian_mass_matrix(q, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    t0 = 0.0031302089524848 + 0.0137945836753456*c6*c6 + 0.0137945836753456*s6*s6
+    x68 = c6*c6 + s6*s6
+    t0 = 0.0031302089524848 + 0.0137945836753456*x68
+    del x68
     t1 = c5*t0
     t2 = -s5*t0
     x0 = 0.029187648*c5
@@ -5617,10 +5801,14 @@ def cartesian_mass_matrix(q, params=None):
     x46 = x14*x15
     x47 = c4*x31
     del c4, x31
-    x48 = -0.263*x10 + 0.263*c5*x8
+    x69 = -x10 + c5*x8
     del x10, x8
-    x49 = -0.263*x23 + 0.263*x22
+    x48 = 0.263*x69
+    del x69
+    x70 = x22 - x23
     del x22, x23
+    x49 = 0.263*x70
+    del x70
     x50 = -x39 - 0.263*x35
     del x35, x39
     x51 = c6*x25 - s6*x24
@@ -5739,7 +5927,7 @@ def cartesian_mass_matrix(q, params=None):
 def cartesian_velocity_terms(q, qd, params=None):
     """Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd) (numeric solve).
 
-    (6.99); 1097 mul, 730 add, 0 div, calls: cos 5, sin 5.
+    (6.99); 1066 mul, 730 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -5794,7 +5982,9 @@ def cartesian_velocity_terms(q, qd, params=None):
     t16 = -0.008*x2
     t17 = -t2 + q3*t12 + q3*x0 + 2.0*qd3*t0
     del t2
-    t18 = t17 - 0.1637538*t12 - 0.1637538*x0
+    x254 = t12 + x0
+    t18 = t17 - 0.1637538*x254
+    del x254
     t19 = 2.504*x2
     t20 = 2.51*t12 + 2.504*x0
     t21 = qd4*t4 + s4*t12
@@ -5815,10 +6005,14 @@ def cartesian_velocity_terms(q, qd, params=None):
     t31 = 0.013*t29 - t10*x5
     t32 = 0.013*t30 + t9*x5
     del x5
-    t33 = -0.0267716*t13 - 0.0267716*x1
+    x255 = t13 + x1
     del x1
-    t34 = -0.0267716*x0 + 0.0267716*t12
+    t33 = -0.0267716*x255
+    del x255
+    x256 = t12 - x0
     del t12, x0
+    t34 = 0.0267716*x256
+    del x256
     t35 = -q3*x2 + 2.0*qd2*qd3
     x6 = qd2*qd2
     x7 = t0*t0
@@ -5826,12 +6020,17 @@ def cartesian_velocity_terms(q, qd, params=None):
     t36 = -q3*x6 - q3*x7
     t37 = t35 + 0.1637538*x2
     del x2
-    t38 = t36 + 0.1637538*x6 + 0.1637538*x7
+    x257 = x6 + x7
     del x6, x7
+    t38 = t36 + 0.1637538*x257
+    del x257
     t39 = c4*t17 + s4*t35
     t40 = c4*t35 - s4*t17
     del t17, t35
-    t41 = t39 - 0.054*t13 - 0.092*t22 - 0.054*t3*t4 - 0.092*t3*t5
+    x258 = t13 + t3*t4
+    x259 = t22 + t3*t5
+    t41 = t39 - 0.054*x258 - 0.092*x259
+    del x258, x259
     x8 = t3*t3
     del t3
     x9 = -0.092*t4 + 0.054*t5
@@ -5846,8 +6045,10 @@ def cartesian_velocity_terms(q, qd, params=None):
     del t7
     t46 = t44 + 0.0143764*t22 - t6*x10
     del t22
-    t47 = t45 + 0.0143764*t6*t6 + 0.0143764*t8*t8
+    x260 = t6*t6 + t8*t8
     del t6
+    t47 = t45 + 0.0143764*x260
+    del x260
     t48 = t40 - 0.0143764*t25 - t8*x10
     del t25, t8, x10
     t49 = c6*t44 + s6*t40
@@ -5859,8 +6060,10 @@ def cartesian_velocity_terms(q, qd, params=None):
     del t30, t49
     t52 = t50 - 0.0394716*t29 + t10*x11
     del t29, t50, x11
-    t53 = -t45 - 0.0394716*t10*t10 - 0.0394716*t9*t9
-    del t10, t45, t9
+    x261 = t10*t10 + t9*t9
+    del t10, t9
+    t53 = -t45 - 0.0394716*x261
+    del t45, x261
     t54 = t31 - 0.020130516*t52
     del t31
     t55 = t32 + 0.020130516*t51
@@ -5927,7 +6130,9 @@ def cartesian_velocity_terms(q, qd, params=None):
     del t82, t83
     t85 = -0.154*t84 - c2*t80 - s2*t79
     del t79, t80, t84
-    t86 = 0.0031302089524848 + 0.0137945836753456*c6*c6 + 0.0137945836753456*s6*s6
+    x262 = c6*c6 + s6*s6
+    t86 = 0.0031302089524848 + 0.0137945836753456*x262
+    del x262
     t87 = c5*t86
     t88 = -s5*t86
     x15 = 0.029187648*c5
@@ -6064,7 +6269,9 @@ def cartesian_velocity_terms(q, qd, params=None):
     x71 = 0.263*s5
     x72 = x30*x32
     x73 = c4*x55
-    x74 = -0.263*x26 + 0.263*c5*x24
+    x263 = -x26 + c5*x24
+    x74 = 0.263*x263
+    del x263
     x75 = 0.263*x42
     x76 = -x75 + 0.263*x41
     x77 = -x64 - 0.263*x59
@@ -6175,8 +6382,10 @@ def cartesian_velocity_terms(q, qd, params=None):
     x168 = -c1*x64 - x23*x35
     x169 = -s1*x64 - x28*x35
     del x64
-    x170 = -0.263*x152 + 0.263*s2*s5
+    x264 = -x152 + s2*s5
     del x152
+    x170 = 0.263*x264
+    del x264
     x171 = x168*x32 + x169*x46 + x170*x63
     x172 = s1*s2
     x173 = qd1*(x138 + x127*x67) + qd2*(x159 + c2*x155 + x133*x67 + x135*x172) + qd4*(c2*x161 + x139*x172 + x140*x67) + qd5*(c2*x167 + x145*x67 + x147*x172) + qd6*x88
@@ -6289,6 +6498,34 @@ def cartesian_velocity_terms(q, qd, params=None):
     x252 = s2*x22
     del x22
     x253 = 2.0*s5
+    x265 = s5*x133*x30 + s5*x135*x44
+    x266 = s5*x190*x30 + s5*x191*x44
+    x267 = c5*x30*x81 + c5*x44*x79 + c4*s2*s5*s6*x166
+    x268 = s5*x222*x30 + s5*x225*x44
+    x269 = -x96 + s5*x33
+    del x96
+    x270 = x49 + x93
+    del x49, x93
+    x271 = x269*x94 + x270*x97
+    del x269, x270
+    x272 = x220 - x221
+    del x220, x221
+    x273 = x223 - x224
+    del x223, x224
+    x274 = x234 + x34
+    del x234, x34
+    x275 = x272*x94 + x273*x97 - x274*x99
+    del x272, x273, x274
+    x276 = -x26 + c5*x24
+    del c5, x24, x26
+    x277 = x41 - x42
+    del x41, x42
+    x278 = x58 + x59
+    del x58, x59
+    x279 = x276*x94 + x277*x97 - x278*x99
+    del x276, x277, x278
+    x280 = qd1*x271 + qd2*x275 + qd5*x279
+    del x271, x275, x279
     Vx = np.empty(shape + (6,))
     J = np.empty(shape + (6, 6))
     M = np.empty(shape + (6, 6))
@@ -6372,12 +6609,12 @@ def cartesian_velocity_terms(q, qd, params=None):
     V[..., 3] = t67
     V[..., 4] = t59
     V[..., 5] = -0.0003*t26
-    Jdqd[..., 0] = qd1*(qd1*(x127*x39 + x130*x32 + x32*x52 + x39*x46) + qd2*(x137 + x133*x39 + x135*x52) + qd3*(x138 - s2*x106) + qd4*(x143 + x139*x52 + x140*x39) + qd5*(x149 + x145*x39 + x147*x52) + qd6*x82) + qd2*(qd1*(x137 + x127*x56 + x32*x57) + qd2*(x133*x56 + x135*x57 + x150*x32 + x151*x46 + x155*x65 + x157*x63) + qd3*x159 + qd4*(-x165 + x139*x57 + x140*x56 + x161*x65) + qd5*(x171 + x145*x56 + x147*x57 + x167*x65) + qd6*x85) + qd3*x173 + qd4*(qd1*(x143 + x174*x71 + x175*x71) + qd2*(-x165 - x155*x73 + 0.263*s5*x133*x30 + 0.263*s5*x135*x44) + qd4*(x176*x46 + x177*x71 + x178*x71 + x179*x71 + x180*x63 - x161*x73) + qd5*(x184 + x181*x71 + x182*x71 - x167*x73) + qd6*x91) + qd5*(qd1*(x149 + x127*x74 + x32*x76) + qd2*(x171 + x133*x74 + x135*x76 + x155*x77) + qd4*(x184 + x139*x76 + x140*x74 + x161*x77) + qd5*(x145*x74 + x147*x76 + x167*x77 + x185*x32 + x186*x46 + x187*x63) + qd6*x92)
-    Jdqd[..., 1] = qd1*(qd1*(x130*x81 + x188*x39 + x39*x79 + x52*x81) + qd2*(x192 + x190*x39 + x191*x52) + qd3*(x193 - s2*x110) + qd4*(x198 + x194*x52 + x195*x39) + qd5*(x148*x81 + x74*x79 - x199*x39 - x200*x52) + qd6*(x201*x39 + x202*x52)) + qd2*(qd1*(x192 + x188*x56 + x57*x81) + qd2*(x150*x81 + x151*x79 + x157*x84 + x190*x56 + x191*x57 + x203*x65) + qd3*x204 + qd4*(-x206 + x194*x57 + x195*x56 + x205*x65) + qd5*(x168*x81 + x169*x79 + x170*x84 - x199*x56 - x200*x57 - x207*x65) + qd6*(x201*x56 + x202*x57 + x62*x65)) + qd3*x208 + qd4*(qd1*(x198 + x209*x71 + x210*x71) + qd2*(-x206 - x203*x73 + 0.263*s5*x190*x30 + 0.263*s5*x191*x44) + qd4*(x176*x79 + x180*x84 + x211*x71 + x212*x71 + x213*x71 - x205*x73) + qd5*(-x214 - x215*x71 - x216*x71 + 0.263*c5*x30*x81 + 0.263*c5*x44*x79 + 0.263*c4*s2*s5*s6*x166) + qd6*(x217*x71 + x218*x71 - x62*x73)) + qd5*(qd1*(x148*x81 + x188*x74 + x74*x79 + x76*x81) + qd2*(x168*x81 + x169*x79 + x170*x84 + x190*x74 + x191*x76 + x203*x77) + qd4*(-x214 + x183*x89 + x183*x90 + x194*x76 + x195*x74 + x205*x77) + qd5*(x185*x81 + x186*x79 + x187*x84 - x199*x74 - x200*x76 - x207*x77) + qd6*(x201*x74 + x202*x76 + x62*x77))
-    Jdqd[..., 2] = qd1*(qd1*(x130*x94 + x219*x39 + x39*x97 + x52*x94) + qd2*(x226 + x222*x39 + x225*x52) + qd3*(x227 - s2*x117) + qd4*(x232 + x228*x52 + x229*x39) + qd5*(x233 + x27*x39 + x43*x52)) + qd2*(qd1*(x226 + x219*x56 + x57*x94) + qd2*(x150*x94 + x151*x97 + x157*x99 + x222*x56 + x225*x57 + x235*x65) + qd3*x236 + qd4*(-x238 - x237*x65 + s5*x30*x56 + s5*x44*x57) + qd5*(x239 + x27*x56 + x43*x57 + x60*x65)) + qd3*x240 + qd4*(qd1*(x232 + x241*x71 + x242*x71) + qd2*(-x238 - x235*x73 + 0.263*s5*x222*x30 + 0.263*s5*x225*x44) + qd4*(x176*x97 + x180*x99 + x243*x244 + x244*x245 + x244*x247 + x246*x71) + qd5*(x250 + x248*x71 + x249*x71 - x60*x73)) + qd5*(qd1*(x233 + x219*x74 + x76*x94) + qd2*(x239 + x222*x74 + x225*x76 + x235*x77) + qd4*(x250 + x228*x76 + x229*x74 - x237*x77) + qd5*(x185*x94 + x186*x97 + x187*x99 + x27*x74 + x43*x76 + x60*x77))
+    Jdqd[..., 0] = qd1*(qd1*(x127*x39 + x130*x32 + x32*x52 + x39*x46) + qd2*(x137 + x133*x39 + x135*x52) + qd3*(x138 - s2*x106) + qd4*(x143 + x139*x52 + x140*x39) + qd5*(x149 + x145*x39 + x147*x52) + qd6*x82) + qd2*(qd1*(x137 + x127*x56 + x32*x57) + qd2*(x133*x56 + x135*x57 + x150*x32 + x151*x46 + x155*x65 + x157*x63) + qd3*x159 + qd4*(-x165 + x139*x57 + x140*x56 + x161*x65) + qd5*(x171 + x145*x56 + x147*x57 + x167*x65) + qd6*x85) + qd3*x173 + qd4*(qd1*(x143 + x174*x71 + x175*x71) + qd2*(-x165 + 0.263*x265 - x155*x73) + qd4*(x176*x46 + x177*x71 + x178*x71 + x179*x71 + x180*x63 - x161*x73) + qd5*(x184 + x181*x71 + x182*x71 - x167*x73) + qd6*x91) + qd5*(qd1*(x149 + x127*x74 + x32*x76) + qd2*(x171 + x133*x74 + x135*x76 + x155*x77) + qd4*(x184 + x139*x76 + x140*x74 + x161*x77) + qd5*(x145*x74 + x147*x76 + x167*x77 + x185*x32 + x186*x46 + x187*x63) + qd6*x92)
+    Jdqd[..., 1] = qd1*(qd1*(x130*x81 + x188*x39 + x39*x79 + x52*x81) + qd2*(x192 + x190*x39 + x191*x52) + qd3*(x193 - s2*x110) + qd4*(x198 + x194*x52 + x195*x39) + qd5*(x148*x81 + x74*x79 - x199*x39 - x200*x52) + qd6*(x201*x39 + x202*x52)) + qd2*(qd1*(x192 + x188*x56 + x57*x81) + qd2*(x150*x81 + x151*x79 + x157*x84 + x190*x56 + x191*x57 + x203*x65) + qd3*x204 + qd4*(-x206 + x194*x57 + x195*x56 + x205*x65) + qd5*(x168*x81 + x169*x79 + x170*x84 - x199*x56 - x200*x57 - x207*x65) + qd6*(x201*x56 + x202*x57 + x62*x65)) + qd3*x208 + qd4*(qd1*(x198 + x209*x71 + x210*x71) + qd2*(-x206 + 0.263*x266 - x203*x73) + qd4*(x176*x79 + x180*x84 + x211*x71 + x212*x71 + x213*x71 - x205*x73) + qd5*(-x214 + 0.263*x267 - x215*x71 - x216*x71) + qd6*(x217*x71 + x218*x71 - x62*x73)) + qd5*(qd1*(x148*x81 + x188*x74 + x74*x79 + x76*x81) + qd2*(x168*x81 + x169*x79 + x170*x84 + x190*x74 + x191*x76 + x203*x77) + qd4*(-x214 + x183*x89 + x183*x90 + x194*x76 + x195*x74 + x205*x77) + qd5*(x185*x81 + x186*x79 + x187*x84 - x199*x74 - x200*x76 - x207*x77) + qd6*(x201*x74 + x202*x76 + x62*x77))
+    Jdqd[..., 2] = qd1*(qd1*(x130*x94 + x219*x39 + x39*x97 + x52*x94) + qd2*(x226 + x222*x39 + x225*x52) + qd3*(x227 - s2*x117) + qd4*(x232 + x228*x52 + x229*x39) + qd5*(x233 + x27*x39 + x43*x52)) + qd2*(qd1*(x226 + x219*x56 + x57*x94) + qd2*(x150*x94 + x151*x97 + x157*x99 + x222*x56 + x225*x57 + x235*x65) + qd3*x236 + qd4*(-x238 - x237*x65 + s5*x30*x56 + s5*x44*x57) + qd5*(x239 + x27*x56 + x43*x57 + x60*x65)) + qd3*x240 + qd4*(qd1*(x232 + x241*x71 + x242*x71) + qd2*(-x238 + 0.263*x268 - x235*x73) + qd4*(x176*x97 + x180*x99 + x243*x244 + x244*x245 + x244*x247 + x246*x71) + qd5*(x250 + x248*x71 + x249*x71 - x60*x73)) + qd5*(qd1*(x233 + x219*x74 + x76*x94) + qd2*(x239 + x222*x74 + x225*x76 + x235*x77) + qd4*(x250 + x228*x76 + x229*x74 - x237*x77) + qd5*(x185*x94 + x186*x97 + x187*x99 + x27*x74 + x43*x76 + x60*x77))
     Jdqd[..., 3] = qd1*(qd2*x155 + qd4*x161 + qd5*x167 + qd6*x84) + qd2*(qd1*(-x68 - s1*x127) + qd2*(c1*x135 - s1*x133) + qd4*(c1*x139 - s1*x140) + qd5*(c1*x147 - s1*x145) + qd6*x111) + qd4*x173 + qd5*(qd1*(x141 + x142 + x174 + x175) + qd2*(x133*x30 + x135*x44 - c4*x66 - x155*x61 - x251*x32 - x252*x46) + qd4*(x177 + x178 + x179 + s4*x107 + x33*x46 - x161*x61) + qd5*(x181 + x182 - x166*x83) + qd6*x114) + qd6*(qd1*(x127*x94 + x219*x32 + x32*x97 + x46*x94) + qd2*(x133*x94 + x135*x97 + x155*x99 + x222*x32 + x225*x46 + x235*x63) + qd4*(s5*x70 + s5*x72 + x139*x97 + x140*x94 + x161*x99 - x237*x63) + qd5*(x145*x94 + x147*x97 + x167*x99 + x27*x32 + x43*x46 + x60*x63) + qd6*x115)
     Jdqd[..., 4] = qd1*(qd2*x203 + qd4*x205 + qd6*x62 - qd5*x207) + qd2*(qd1*(-x87 - s1*x188) + qd2*(c1*x191 - s1*x190) + qd4*(c1*x194 - s1*x195) + qd5*(-c1*x200 + s1*s6*x144) + qd6*(c1*x202 - s1*x201)) + qd4*x208 + qd5*(qd1*(x196 + x197 + x209 + x210) + qd2*(x190*x30 + x191*x44 - c4*x86 - x203*x61 - x251*x81 - x252*x79) + qd4*(x211 + x212 + x213 + s4*x112 + x33*x79 - x205*x61) + qd5*(-x215 - x216 + c4*s2*s6*x166) + qd6*(x217 + x218 - x61*x62)) + qd6*(qd1*(x188*x94 + x219*x81 + x79*x94 + x81*x97) + qd2*(x190*x94 + x191*x97 + x203*x99 + x222*x81 + x225*x79 + x235*x84) + qd4*(s5*x89 + s5*x90 + x194*x97 + x195*x94 + x205*x99 - x237*x84) + qd5*(x27*x81 + x43*x79 + x60*x84 - x199*x94 - x200*x97 - x207*x99) + qd6*(x201*x94 + x202*x97 + x62*x99))
-    Jdqd[..., 5] = qd1*(qd2*x235 + qd5*x60 - qd4*x237) + qd2*(qd1*(-x101 - s1*x219) + qd2*(c1*x225 - s1*x222) + qd4*(c1*x228 - s1*x229) + qd5*(c1*x43 - s1*x27)) + qd4*x240 + qd5*(qd1*(x230 + x231 + x241 + x242) + qd2*(x222*x30 + x225*x44 - c4*x100 - x235*x61 - x251*x94 - x252*x97) + qd4*(x246 + s4*x118 + s5*x243 + s5*x245 + s5*x247 + x33*x97) + qd5*(x248 + x249 - x60*x61)) + qd6*(qd1*(x94*(-2.0*x96 + 2.0*s5*x33) + x97*(2.0*x49 + 2.0*x93)) + qd2*(x94*(-2.0*x221 + 2.0*x220) + x97*(-2.0*x224 + 2.0*x223) + x99*(-2.0*x234 - 2.0*x34)) + qd4*(x103*x253 + x104*x253 - 2.0*x237*x99) + qd5*(x94*(-2.0*x26 + 2.0*c5*x24) + x97*(-2.0*x42 + 2.0*x41) + x99*(-2.0*x58 - 2.0*x59)))
+    Jdqd[..., 5] = qd1*(qd2*x235 + qd5*x60 - qd4*x237) + qd2*(qd1*(-x101 - s1*x219) + qd2*(c1*x225 - s1*x222) + qd4*(c1*x228 - s1*x229) + qd5*(c1*x43 - s1*x27)) + qd4*x240 + qd5*(qd1*(x230 + x231 + x241 + x242) + qd2*(x222*x30 + x225*x44 - c4*x100 - x235*x61 - x251*x94 - x252*x97) + qd4*(x246 + s4*x118 + s5*x243 + s5*x245 + s5*x247 + x33*x97) + qd5*(x248 + x249 - x60*x61)) + qd6*(2.0*x280 + qd4*(x103*x253 + x104*x253 - 2.0*x237*x99))
     Jinv, singular = _solve_cartesian(J)
     out = (np.swapaxes(Jinv, -1, -2) @ (V - (M @ (Jinv @ Jdqd[..., None]))[..., 0])[..., None])[..., 0]
     out[singular] = np.nan
@@ -6388,7 +6625,7 @@ def cartesian_velocity_terms(q, qd, params=None):
 def cartesian_gravity_terms(q, params=None):
     """Cartesian gravity terms Gx = J^-T G (numeric solve).
 
-    (6.99); 152 mul, 80 add, 0 div, calls: cos 5, sin 5.
+    (6.99); 149 mul, 80 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -6419,8 +6656,10 @@ def cartesian_gravity_terms(q, params=None):
     del t0
     t3 = -t2 - 6.47*q3
     del t2
-    t4 = -9.81*c2*t1 + 9.81*s2*t3
+    x59 = s2*t3 - c2*t1
     del t1, t3
+    t4 = 9.81*x59
+    del x59
     x0 = 9.81*s2
     t5 = s4*x0
     t6 = c4*x0
@@ -6482,10 +6721,14 @@ def cartesian_gravity_terms(q, params=None):
     x42 = x10*x11
     x43 = c4*x28
     del c4, x28
-    x44 = -0.263*x6 + 0.263*c5*x4
+    x60 = -x6 + c5*x4
     del c5, x4, x6
-    x45 = -0.263*x19 + 0.263*x18
+    x44 = 0.263*x60
+    del x60
+    x61 = x18 - x19
     del x18, x19
+    x45 = 0.263*x61
+    del x61
     x46 = -x35 - 0.263*x31
     del x31, x35
     x47 = c6*x21 - s6*x20
@@ -6564,7 +6807,7 @@ def cartesian_gravity_terms(q, params=None):
 def cartesian_coriolis_coefficients(q, params=None):
     """Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2] (numeric solve).
 
-    (6.105)-(6.106); 1634 mul, 1244 add, 0 div, calls: cos 5, sin 5.
+    (6.105)-(6.106); 1597 mul, 1244 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -6591,7 +6834,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     del q6
     x0 = c6*c6
     x1 = s6*s6
-    t0 = 0.0031302089524848 + 0.0137945836753456*x0 + 0.0137945836753456*x1
+    x388 = x0 + x1
+    t0 = 0.0031302089524848 + 0.0137945836753456*x388
+    del x388
     t1 = c5*t0
     t2 = -s5*t0
     x2 = 0.029187648*c5
@@ -6760,7 +7005,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     x57 = 0.0394716*t72
     x58 = t63*x57
     t76 = -x56 - x58
-    x59 = 0.0394716*t71*t71 + 0.0394716*t72*t72
+    x389 = t71*t71 + t72*t72
+    x59 = 0.0394716*x389
+    del x389
     t77 = -t65 - x59
     x60 = 0.0127*t63
     t78 = t72*x60
@@ -6851,7 +7098,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     x83 = 0.054*x82
     t110 = x83
     x84 = s4*s4
-    t111 = -q3 + 0.092*x82 + 0.092*x84
+    x390 = x82 + x84
+    t111 = -q3 + 0.092*x390
+    del x390
     t112 = 0.001*c4*s4
     x85 = c4*c5
     t113 = -x85
@@ -6888,7 +7137,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     x102 = 0.0394716*t123
     x103 = t114*x102
     t127 = -x101 - x103
-    x104 = 0.0394716*t122*t122 + 0.0394716*t123*t123
+    x391 = t122*t122 + t123*t123
+    x104 = 0.0394716*x391
+    del x391
     t128 = -t116 - x104
     x105 = 0.0127*t114
     t129 = t123*x105
@@ -6974,7 +7225,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     t162 = c5*x125
     x126 = 0.0394716*t161
     t163 = c5*x126
-    t164 = -0.0394716*t160*t160 - 0.0394716*t161*t161
+    x392 = t160*t160 + t161*t161
+    t164 = -0.0394716*x392
+    del x392
     x127 = 0.0127*c5
     t165 = -t161*x127
     t166 = t160*x127
@@ -7025,7 +7278,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t181
     t187 = -0.154*t186 + c2*t178 - s2*t184
     del t184, t186
-    t188 = -0.0394716*x0 - 0.0394716*x1
+    x393 = x0 + x1
+    t188 = -0.0394716*x393
+    del x393
     t189 = 0.009057132 - 0.51*t188
     del t188
     t190 = -s5*t189
@@ -7063,17 +7318,24 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t198
     x139 = c2*t202
     x140 = t202*t203
-    t208 = t206 - 0.054*s2 - 0.054*x140 - 0.092*t205 - 0.092*x139
+    x394 = s2 + x140
+    x395 = t205 + x139
+    t208 = t206 - 0.054*x394 - 0.092*x395
+    del x394, x395
     x141 = t202*t202
     x142 = x32 - 0.092*t203
     del x32
     t209 = t207 + 0.092*t204 + 0.054*x141 + c2*x142
     t210 = t199 - 0.054*t204 + 0.092*x141 - t203*x142
     del x141, x142
-    t211 = 0.001*t205 + 0.001*x139
+    x396 = t205 + x139
     del x139
-    t212 = -0.001*s2 - 0.001*x140
+    t211 = 0.001*x396
+    del x396
+    x397 = s2 + x140
     del x140
+    t212 = -0.001*x397
+    del x397
     t213 = -x37 + c5*t202
     t214 = -x13 - s5*t202
     del t202
@@ -7085,7 +7347,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t199, t206
     x144 = 0.0143764*t214
     t219 = t217 + 0.0143764*t205 - t213*x144
-    t220 = t218 + 0.0143764*t203*t203 + 0.0143764*t213*t213
+    x398 = t203*t203 + t213*t213
+    t220 = t218 + 0.0143764*x398
+    del x398
     t221 = t207 - 0.0143764*t215 - t203*x144
     del x144
     x145 = 0.0026*t214
@@ -7106,8 +7370,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t228
     t231 = t229 - 0.0394716*t226 - t225*x146
     del t229, x146
-    t232 = -t218 - 0.0394716*t224*t224 - 0.0394716*t225*t225
-    del t218
+    x399 = t224*t224 + t225*t225
+    t232 = -t218 - 0.0394716*x399
+    del t218, x399
     x147 = 0.0127*t214
     del t214
     t233 = 0.013*t226 + t225*x147
@@ -7321,7 +7586,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     t336 = t73 + 0.0394716*t335 - t332*x160
     t337 = -x56 - 0.0394716*t334 - t333*x160
     del x160
-    t338 = -t65 - 0.0394716*t332*t332 - 0.0394716*t333*t333
+    x400 = t332*t332 + t333*t333
+    t338 = -t65 - 0.0394716*x400
+    del x400
     x161 = 0.0127*t324
     del t324
     t339 = 0.013*t334 + t333*x161
@@ -7412,8 +7679,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     t382 = t73 + 0.0394716*t381 - t378*x165
     t383 = -x56 - 0.0394716*t380 - t379*x165
     del x165, x56
-    t384 = -t65 - 0.0394716*t378*t378 - 0.0394716*t379*t379
-    del t65
+    x401 = t378*t378 + t379*t379
+    t384 = -t65 - 0.0394716*x401
+    del t65, x401
     t385 = 0.013*t380 + t379*x60
     del t379, t380
     t386 = 0.013*t381 - t378*x60
@@ -7683,7 +7951,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     t516 = t124 + 0.0394716*t515 - t512*x179
     t517 = -x101 - 0.0394716*t514 - t513*x179
     del x179
-    t518 = -t116 - 0.0394716*t512*t512 - 0.0394716*t513*t513
+    x402 = t512*t512 + t513*t513
+    t518 = -t116 - 0.0394716*x402
+    del x402
     x180 = 0.0127*t504
     del t504
     t519 = 0.013*t514 + t513*x180
@@ -7770,8 +8040,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     t560 = t124 + 0.0394716*t559 - t556*x185
     t561 = -x101 - 0.0394716*t558 - t557*x185
     del x101, x185
-    t562 = -t116 - 0.0394716*t556*t556 - 0.0394716*t557*t557
-    del t116
+    x403 = t556*t556 + t557*t557
+    t562 = -t116 - 0.0394716*x403
+    del t116, x403
     t563 = 0.013*t558 + t557*x105
     del t557, t558
     t564 = 0.013*t559 - t556*x105
@@ -7926,7 +8197,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     t636 = 0.0394716*t635 + t632*x196
     t637 = -0.0394716*t634 + t633*x196
     del x196
-    t638 = -0.0394716*t632*t632 - 0.0394716*t633*t633
+    x404 = t632*t632 + t633*t633
+    t638 = -0.0394716*x404
+    del x404
     t639 = 0.013*t634 - t633*x127
     del t633, t634
     t640 = 0.013*t635 + t632*x127
@@ -8044,8 +8317,10 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t178, t683
     t697 = t678 - t172
     del t172, t678
-    t698 = 0.0003*x0 + 0.0003*x1
+    x405 = x0 + x1
     del x0, x1
+    t698 = 0.0003*x405
+    del x405
     t699 = c5*t698
     t700 = -s5*t698
     del t698
@@ -8085,11 +8360,14 @@ def cartesian_coriolis_coefficients(q, params=None):
     x219 = c1*x13
     x220 = s5*x19
     x221 = c1*x220
-    x222 = -0.263*x221 + 0.263*x219 + c1*x218
+    x406 = x219 - x221
+    x222 = 0.263*x406 + c1*x218
+    del x406
     x223 = s1*x13
     x224 = s1*x220
-    x225 = -0.263*x224 + 0.263*x223 + s1*x218
-    del x218
+    x407 = x223 - x224
+    x225 = 0.263*x407 + s1*x218
+    del x218, x407
     x226 = c5*x19
     x227 = -x226 - x37
     x228 = s6*x20
@@ -8107,7 +8385,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     x239 = s5*x238
     x240 = x20*x230
     x241 = 0.263*s5
-    x242 = -0.263*x203 + 0.263*c5*x202
+    x408 = -x203 + c5*x202
+    x242 = 0.263*x408
+    del x408
     x243 = 0.263*x212
     x244 = -x243 + 0.263*x211
     x245 = 0.263*x226
@@ -8126,7 +8406,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     x258 = x205*x248
     x259 = s5*x258
     x260 = x20*x252
-    x261 = 0.263*x257 + 0.263*x259 - x241*x260
+    x409 = x257 + x259
+    x261 = 0.263*x409 - x241*x260
+    del x409
     x262 = x242*x248 + x244*x247 + x246*x252
     x263 = c1*x143
     x264 = x216 + x263
@@ -8204,8 +8486,10 @@ def cartesian_coriolis_coefficients(q, params=None):
     x326 = -c1*x231 - c1*x245
     x327 = -s1*x231 - s1*x245
     del x231, x245
-    x328 = -0.526*x313 + 0.526*s2*s5
+    x410 = -x313 + s2*s5
     del x313
+    x328 = 0.526*x410
+    del x410
     x329 = -x267
     x330 = c6*x329
     x331 = c2*x330 + x233*x308 + x310*x317
@@ -8275,6 +8559,28 @@ def cartesian_coriolis_coefficients(q, params=None):
     x385 = c2*x227 + x204*x233 + x213*x317
     x386 = c1*x20
     x387 = 2.0*s5
+    x411 = x237 + x239
+    x412 = s5*x205*x369 + s5*x214*x370
+    x413 = x204*x375 + x213*x374
+    x414 = -x265 + s5*x207
+    del x265
+    x415 = x216 + x263
+    del x216, x263
+    x416 = x264*x414 + x266*x415
+    del x414, x415
+    x417 = x219 - x221
+    del x219, x221
+    x418 = x223 - x224
+    del x223, x224
+    x419 = x264*x417 + x266*x418
+    del x417, x418
+    x420 = -x203 + c5*x202
+    del c5, x202
+    x421 = x211 - x212
+    del x211
+    x422 = x226 + x37
+    x423 = x264*x420 + x266*x421 - x267*x422
+    del x420, x421, x422
     Bx = np.empty(shape + (6, 15))
     J = np.empty(shape + (6, 6))
     M = np.empty(shape + (6, 6))
@@ -8283,7 +8589,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     J[..., 0, 0] = x206*x209 + x215*x217
     J[..., 0, 1] = x206*x222 + x215*x225 + x230*x232
     J[..., 0, 2] = x235
-    J[..., 0, 3] = 0.263*x237 + 0.263*x239 - x240*x241
+    J[..., 0, 3] = 0.263*x411 - x240*x241
     J[..., 0, 4] = x206*x242 + x215*x244 + x230*x246
     J[..., 0, 5] = 0.0
     J[..., 1, 0] = x249
@@ -8478,13 +8784,13 @@ def cartesian_coriolis_coefficients(q, params=None):
     H[..., 2, 3] = x204*x209 + x213*x217 + x242*x368 + x242*x372 + x244*x264 + x306*x371
     H[..., 2, 4] = 0.0
     H[..., 2, 5] = x383 + 2.0*x380 + x311*x371 - x152*x267
-    H[..., 2, 6] = -x232*x323 - x264*x325 - x267*x321 - x268*x324 - x382*x384 + s5*x205*x222 + s5*x214*x225 + 0.263*s5*x205*x369 + 0.263*s5*x214*x370
+    H[..., 2, 6] = 0.263*x412 - x232*x323 - x264*x325 - x267*x321 - x268*x324 - x382*x384 + s5*x205*x222 + s5*x214*x225
     H[..., 2, 7] = x204*x222 + x213*x225 + x227*x232 + x242*x369 + x244*x370 + x246*x382 + x267*x328 + x326*x371 + x327*x372
     H[..., 2, 8] = 0.0
     H[..., 2, 9] = x203*x205 + x212*x214 - x20*x37
     H[..., 2, 10] = x385
     H[..., 2, 11] = 0.0
-    H[..., 2, 12] = x242*x375 + x244*x374 + x270*x332 + x271*x332 - x227*x384 - x246*x323 - x272*x332 + 0.263*x204*x375 + 0.263*x213*x374
+    H[..., 2, 12] = 0.263*x413 + x242*x375 + x244*x374 + x270*x332 + x271*x332 - x227*x384 - x246*x323 - x272*x332
     H[..., 2, 13] = 0.0
     H[..., 2, 14] = 0.0
     H[..., 3, 0] = -x234 - x315 - s1*x289
@@ -8521,17 +8827,17 @@ def cartesian_coriolis_coefficients(q, params=None):
     H[..., 5, 1] = 0.0
     H[..., 5, 2] = x373 - x323 + s2*x279
     H[..., 5, 3] = x376 + x377 + x378 + x379 - x226 - x37
-    H[..., 5, 4] = x264*(-2.0*x265 + 2.0*s5*x207) + x266*(2.0*x216 + 2.0*x263)
+    H[..., 5, 4] = 2.0*x416
     H[..., 5, 5] = 0.0
     H[..., 5, 6] = x380 + x383 + c1*x374 + x264*x311 - s1*x375 - s2*x267
     H[..., 5, 7] = c1*x213 + x205*x369 + x214*x370 - s1*x204 - x138*x267 - x20*x268 - x20*x382 - x264*x386
-    H[..., 5, 8] = x264*(-2.0*x221 + 2.0*x219) + x266*(-2.0*x224 + 2.0*x223) + x267*(-2.0*x143 - x172*x37)
+    H[..., 5, 8] = 2.0*x419 + x267*(-2.0*x143 - x172*x37)
     H[..., 5, 9] = 0.0
     H[..., 5, 10] = 0.0
     H[..., 5, 11] = 0.0
     H[..., 5, 12] = x385 + s5*x205*x205 + s5*x214*x214 + x19*x267 + x207*x266 + x264*x299 + s5*x16*x82
     H[..., 5, 13] = x270*x387 + x271*x387 - x272*x387
-    H[..., 5, 14] = x264*(-2.0*x203 + 2.0*c5*x202) + x266*(-2.0*x212 + 2.0*x211) + x267*(-2.0*x226 - 2.0*x37)
+    H[..., 5, 14] = 2.0*x423
     Jinv, singular = _solve_cartesian(J)
     out = B - M @ (Jinv @ H)
     out[singular] = np.nan
@@ -8542,7 +8848,7 @@ def cartesian_coriolis_coefficients(q, params=None):
 def cartesian_centrifugal_coefficients(q, params=None):
     """Cartesian centrifugal coefficients Cx (numeric solve).
 
-    (6.105), (6.107); 625 mul, 360 add, 0 div, calls: cos 5, sin 5.
+    (6.105), (6.107); 615 mul, 360 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -8569,7 +8875,9 @@ def cartesian_centrifugal_coefficients(q, params=None):
     del q6
     x0 = c6*c6
     x1 = s6*s6
-    t0 = 0.0031302089524848 + 0.0137945836753456*x0 + 0.0137945836753456*x1
+    x157 = x0 + x1
+    t0 = 0.0031302089524848 + 0.0137945836753456*x157
+    del x157
     t1 = c5*t0
     t2 = -s5*t0
     x2 = 0.029187648*c5
@@ -8690,7 +8998,9 @@ def cartesian_centrifugal_coefficients(q, params=None):
     del t49, t55
     x20 = 0.0143764*t63
     t66 = t64 - t62*x20
-    t67 = t65 + 0.0143764*t54*t54 + 0.0143764*t62*t62
+    x158 = t54*t54 + t62*t62
+    t67 = t65 + 0.0143764*x158
+    del x158
     t68 = t56 - t54*x20
     del x20
     x21 = 0.0026*t63
@@ -8708,8 +9018,9 @@ def cartesian_centrifugal_coefficients(q, params=None):
     del t73
     t76 = t74 - t72*x22
     del t74, x22
-    t77 = -t65 - 0.0394716*t71*t71 - 0.0394716*t72*t72
-    del t65
+    x159 = t71*t71 + t72*t72
+    t77 = -t65 - 0.0394716*x159
+    del t65, x159
     x23 = 0.0127*t63
     del t63
     t78 = t72*x23
@@ -8778,7 +9089,9 @@ def cartesian_centrifugal_coefficients(q, params=None):
     x27 = c4*c4
     t110 = 0.054*x27
     x28 = s4*s4
-    t111 = -q3 + 0.092*x27 + 0.092*x28
+    x160 = x27 + x28
+    t111 = -q3 + 0.092*x160
+    del x160
     t112 = 0.001*x26
     del x26
     t113 = -c4*c5
@@ -8788,8 +9101,10 @@ def cartesian_centrifugal_coefficients(q, params=None):
     t116 = c5*q3
     x29 = 0.0143764*t114
     t117 = t115 - t113*x29
-    t118 = t116 + 0.0143764*x28 + 0.0143764*t113*t113
+    x161 = x28 + t113*t113
     del x28
+    t118 = t116 + 0.0143764*x161
+    del x161
     t119 = -s4*x29
     del x29
     x30 = 0.0026*t114
@@ -8807,8 +9122,9 @@ def cartesian_centrifugal_coefficients(q, params=None):
     del t124
     t127 = t125 - t123*x31
     del t125, x31
-    t128 = -t116 - 0.0394716*t122*t122 - 0.0394716*t123*t123
-    del t116
+    x162 = t122*t122 + t123*t123
+    t128 = -t116 - 0.0394716*x162
+    del t116, x162
     x32 = 0.0127*t114
     del t114
     t129 = t123*x32
@@ -8875,7 +9191,9 @@ def cartesian_centrifugal_coefficients(q, params=None):
     t162 = t160*x35
     t163 = t161*x35
     del x35
-    t164 = -0.0394716*t160*t160 - 0.0394716*t161*t161
+    x163 = t160*t160 + t161*t161
+    t164 = -0.0394716*x163
+    del x163
     x36 = 0.0127*c5
     t165 = -t161*x36
     del t161
@@ -8921,8 +9239,10 @@ def cartesian_centrifugal_coefficients(q, params=None):
     del t181
     t187 = -0.154*t186 + c2*t178 - s2*t184
     del t184, t186
-    t188 = -0.0394716*x0 - 0.0394716*x1
+    x164 = x0 + x1
     del x0, x1
+    t188 = -0.0394716*x164
+    del x164
     t189 = 0.009057132 - 0.51*t188
     del t188
     t190 = -s5*t189
@@ -8993,9 +9313,13 @@ def cartesian_centrifugal_coefficients(q, params=None):
     x86 = 0.263*s5
     x87 = x47*x49
     x88 = x14*x79
-    x89 = -0.263*x43 + 0.263*c5*x41
-    x90 = -0.263*x58 + 0.263*x57
+    x165 = -x43 + c5*x41
+    x89 = 0.263*x165
+    del x165
+    x166 = x57 - x58
     del x57
+    x90 = 0.263*x166
+    del x166
     x91 = -x80 - 0.263*x75
     x92 = c6*x60
     x93 = x92 - s6*x59

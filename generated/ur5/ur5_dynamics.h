@@ -15,33 +15,33 @@
  * Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
  * (after common-subexpression elimination: mul, add (subtraction included), div, calls):
  *   ur5_inverse_dynamics                 (6.45)-(6.53), (6.114)
- *                                        230 mul, 158 add, 0 div, calls: cos 6, sin 6
+ *                                        219 mul, 158 add, 0 div, calls: cos 6, sin 6
  *   ur5_forward_dynamics                 (6.115)
- *                                        431 mul, 293 add, 6 div, calls: cos 6, sin 6
+ *                                        420 mul, 293 add, 6 div, calls: cos 6, sin 6
  *   ur5_inverse_dynamics_wrench          (6.45)-(6.53) with f_{n+1}, n_{n+1}
- *                                        277 mul, 193 add, 0 div, calls: cos 6, sin 6
+ *                                        266 mul, 193 add, 0 div, calls: cos 6, sin 6
  *   ur5_mass_matrix                      (6.59)-(6.60)
- *                                        124 mul, 86 add, 0 div, calls: cos 6, sin 6
+ *                                        122 mul, 86 add, 0 div, calls: cos 6, sin 6
  *   ur5_dynamics_terms                   (6.59), (6.114)
- *                                        330 mul, 222 add, 0 div, calls: cos 6, sin 6
+ *                                        319 mul, 222 add, 0 div, calls: cos 6, sin 6
  *   ur5_velocity_terms                   (6.59), (6.61)
- *                                        208 mul, 134 add, 0 div, calls: cos 6, sin 6
+ *                                        199 mul, 134 add, 0 div, calls: cos 6, sin 6
  *   ur5_gravity_terms                    (6.59), (6.62)
- *                                        31 mul, 15 add, 0 div, calls: cos 4, sin 4
+ *                                        29 mul, 15 add, 0 div, calls: cos 4, sin 4
  *   ur5_friction_terms                   (6.110)-(6.112)
  *                                        0 mul, 0 add, 0 div
  *   ur5_coriolis_coefficients            (6.63)-(6.64)
- *                                        948 mul, 834 add, 0 div, calls: cos 6, sin 6
+ *                                        938 mul, 834 add, 0 div, calls: cos 6, sin 6
  *   ur5_centrifugal_coefficients         (6.63), (6.65)
- *                                        325 mul, 184 add, 0 div, calls: cos 6, sin 6
+ *                                        318 mul, 184 add, 0 div, calls: cos 6, sin 6
  *   ur5_coriolis_matrix                  Exercise 6.17
- *                                        1134 mul, 991 add, 0 div, calls: cos 6, sin 6
+ *                                        1124 mul, 991 add, 0 div, calls: cos 6, sin 6
  *   ur5_forward_kinematics               (3.6), chapter 3
- *                                        81 mul, 42 add, 0 div, calls: cos 7, sin 7
+ *                                        74 mul, 42 add, 0 div, calls: cos 7, sin 7
  *   ur5_kinetic_energy                   (6.69)-(6.71)
- *                                        166 mul, 117 add, 0 div, calls: cos 6, sin 6
+ *                                        159 mul, 117 add, 0 div, calls: cos 6, sin 6
  *   ur5_potential_energy                 (6.73)-(6.74)
- *                                        23 mul, 12 add, 0 div, calls: cos 4, sin 4
+ *                                        20 mul, 12 add, 0 div, calls: cos 4, sin 4
  */
 #ifndef UR5_DYNAMICS_H
 #define UR5_DYNAMICS_H
@@ -80,7 +80,7 @@ static inline ur5_real ur5_sign(ur5_real x)
 }
 
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
- * (6.45)-(6.53), (6.114); 230 mul, 158 add, 0 div, calls: cos 6, sin 6.
+ * (6.45)-(6.53), (6.114); 219 mul, 158 add, 0 div, calls: cos 6, sin 6.
  */
 static inline void ur5_inverse_dynamics(const ur5_real q[6], const ur5_real qd[6], const ur5_real qdd[6], ur5_real tau[6])
 {
@@ -109,14 +109,19 @@ static inline void ur5_inverse_dynamics(const ur5_real q[6], const ur5_real qd[6
     const ur5_real t2 = x6 + x7;
     const ur5_real x8 = qd[1]*t0;
     const ur5_real t3 = -x8 + qdd[0]*x5;
-    const ur5_real t4 = -9.81*x0 - 9.81*x1 - 0.13585*qdd[0]*x4;
-    const ur5_real t5 = -0.13585*x7 - 9.81*x3 + 9.81*s2*sa1;
+    const ur5_real x37 = x0 + x1;
+    const ur5_real t4 = -9.81*x37 - 0.13585*qdd[0]*x4;
+    const ur5_real x38 = -x3 + s2*sa1;
+    const ur5_real t5 = -0.13585*x7 + 9.81*x38;
     const ur5_real t6 = -0.13585*qd[0]*qd[0];
     const ur5_real x9 = t0*t1;
-    const ur5_real t7 = t4 - 0.28*x9 + 0.28*qdd[1];
+    const ur5_real x39 = qdd[1] - x9;
+    const ur5_real t7 = t4 + 0.28*x39;
     const ur5_real x10 = t0*t0;
-    const ur5_real t8 = t5 + 0.28*x10 + 0.28*qd[1]*qd[1];
-    const ur5_real t9 = t6 - 0.28*t2 - 0.28*x6;
+    const ur5_real x40 = x10 + qd[1]*qd[1];
+    const ur5_real t8 = t5 + 0.28*x40;
+    const ur5_real x41 = t2 + x6;
+    const ur5_real t9 = t6 - 0.28*x41;
     const ur5_real t10 = 0.21178327591*x6 + 0.22689067591*t2;
     const ur5_real t11 = -0.21178327591*x9 + 0.22689067591*qdd[1];
     const ur5_real t12 = c3*t0 + s3*t1;
@@ -125,7 +130,9 @@ static inline void ur5_inverse_dynamics(const ur5_real q[6], const ur5_real qd[6
     const ur5_real t15 = c3*t2 + qd[2]*t13 + s3*t3;
     const ur5_real t16 = c3*t3 - qd[2]*t12 - s3*t2;
     const ur5_real t17 = qdd[1] + qdd[2];
-    const ur5_real x11 = t4 - 0.1197*t3 - 0.1197*x8 - 0.425*x9 + 0.425*qdd[1];
+    const ur5_real x42 = t3 + x8;
+    const ur5_real x43 = qdd[1] - x9;
+    const ur5_real x11 = t4 - 0.1197*x42 + 0.425*x43;
     const ur5_real x12 = -0.1197*t1 + 0.425*qd[1];
     const ur5_real x13 = t5 + 0.425*x10 + 0.1197*t2 + qd[1]*x12;
     const ur5_real t18 = c3*x11 + s3*x13;
@@ -135,7 +142,8 @@ static inline void ur5_inverse_dynamics(const ur5_real q[6], const ur5_real qd[6
     const ur5_real t21 = t18 + 0.25*t17 - t12*x14;
     const ur5_real x15 = t12*t12;
     const ur5_real x16 = t14*t14;
-    const ur5_real t22 = t19 + 0.25*x15 + 0.25*x16;
+    const ur5_real x44 = x15 + x16;
+    const ur5_real t22 = t19 + 0.25*x44;
     const ur5_real x17 = -t20;
     const ur5_real t23 = -x17 - 0.25*t15 - t14*x14;
     const ur5_real x18 = 0.045348313556*t13;
@@ -152,7 +160,8 @@ static inline void ur5_inverse_dynamics(const ur5_real q[6], const ur5_real qd[6
     const ur5_real t31 = qdd[3] + t17;
     const ur5_real x22 = 0.39225*t13;
     const ur5_real x23 = t18 + 0.39225*t17 - t12*x22;
-    const ur5_real x24 = t19 + 0.39225*x15 + 0.39225*x16;
+    const ur5_real x45 = x15 + x16;
+    const ur5_real x24 = t19 + 0.39225*x45;
     const ur5_real t32 = x19*x23 + x20*x24;
     const ur5_real t33 = x19*x24 + x21*x23;
     const ur5_real t34 = -x17 - 0.39225*t15 - t14*x22;
@@ -167,7 +176,8 @@ static inline void ur5_inverse_dynamics(const ur5_real q[6], const ur5_real qd[6
     const ur5_real t42 = qdd[4] - t30;
     const ur5_real x26 = 0.093*t28;
     const ur5_real x27 = t32 + 0.093*t30 + t26*x26;
-    const ur5_real x28 = t34 - 0.093*t26*t26 - 0.093*t27*t27;
+    const ur5_real x46 = t26*t26 + t27*t27;
+    const ur5_real x28 = t34 - 0.093*x46;
     const ur5_real t43 = c5*x27 + s5*x28;
     const ur5_real t44 = c5*x28 - s5*x27;
     const ur5_real t45 = -t33 + 0.093*t29 - t27*x26;
@@ -182,7 +192,8 @@ static inline void ur5_inverse_dynamics(const ur5_real q[6], const ur5_real qd[6
     const ur5_real t53 = qdd[5] + t41;
     const ur5_real x30 = 0.09465*t39;
     const ur5_real x31 = t43 + 0.09465*t41 + t37*x30;
-    const ur5_real x32 = t45 - 0.09465*t37*t37 - 0.09465*t38*t38;
+    const ur5_real x47 = t37*t37 + t38*t38;
+    const ur5_real x32 = t45 - 0.09465*x47;
     const ur5_real t54 = c6*x31 - s6*x32;
     const ur5_real t55 = -c6*x32 - s6*x31;
     const ur5_real t56 = t44 - 0.09465*t40 + t38*x30;
@@ -234,7 +245,7 @@ static inline void ur5_inverse_dynamics(const ur5_real q[6], const ur5_real qd[6
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
- * (6.115); 431 mul, 293 add, 6 div, calls: cos 6, sin 6.
+ * (6.115); 420 mul, 293 add, 6 div, calls: cos 6, sin 6.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN).
  */
 static inline int ur5_forward_dynamics(const ur5_real q[6], const ur5_real qd[6], const ur5_real tau[6], ur5_real qdd[6])
@@ -284,19 +295,24 @@ static inline int ur5_forward_dynamics(const ur5_real q[6], const ur5_real qd[6]
     const ur5_real t15 = x12;
     const ur5_real x13 = qd[1]*t0;
     const ur5_real t16 = -x13;
-    const ur5_real t17 = -9.81*x0 - 9.81*x1;
-    const ur5_real t18 = -9.81*x3 + 9.81*s2*sa1;
+    const ur5_real x61 = x0 + x1;
+    const ur5_real t17 = -9.81*x61;
+    const ur5_real x62 = -x3 + s2*sa1;
+    const ur5_real t18 = 9.81*x62;
     const ur5_real x14 = -t17;
     const ur5_real x15 = t0*t1;
     const ur5_real t19 = -x14 - 0.28*x15;
     const ur5_real x16 = t0*t0;
-    const ur5_real t20 = t18 + 0.28*x16 + 0.28*qd[1]*qd[1];
-    const ur5_real t21 = t2 - 0.28*t15 - 0.28*x12;
+    const ur5_real x63 = x16 + qd[1]*qd[1];
+    const ur5_real t20 = t18 + 0.28*x63;
+    const ur5_real x64 = t15 + x12;
+    const ur5_real t21 = t2 - 0.28*x64;
     const ur5_real t22 = 0.21178327591*x12 + 0.22689067591*t15;
     const ur5_real t23 = -0.21178327591*x15;
     const ur5_real t24 = c3*t15 + qd[2]*t4 + s3*t16;
     const ur5_real t25 = c3*t16 - qd[2]*t3 - s3*t15;
-    const ur5_real x17 = -x14 - 0.1197*t16 - 0.1197*x13 - 0.425*x15;
+    const ur5_real x65 = t16 + x13;
+    const ur5_real x17 = -x14 - 0.1197*x65 - 0.425*x15;
     const ur5_real x18 = -0.1197*t1 + 0.425*qd[1];
     const ur5_real x19 = t18 + 0.425*x16 + 0.1197*t15 + qd[1]*x18;
     const ur5_real t26 = c3*x17 + s3*x19;
@@ -306,7 +322,8 @@ static inline int ur5_forward_dynamics(const ur5_real q[6], const ur5_real qd[6]
     const ur5_real t29 = t26 - t3*x20;
     const ur5_real x21 = t3*t3;
     const ur5_real x22 = t5*t5;
-    const ur5_real t30 = t27 + 0.25*x21 + 0.25*x22;
+    const ur5_real x66 = x21 + x22;
+    const ur5_real t30 = t27 + 0.25*x66;
     const ur5_real x23 = -t28;
     const ur5_real t31 = -x23 - 0.25*t24 - t5*x20;
     const ur5_real x24 = 0.045348313556*t4;
@@ -316,7 +333,8 @@ static inline int ur5_forward_dynamics(const ur5_real q[6], const ur5_real qd[6]
     const ur5_real t35 = t24*x11 + t25*x7 - qd[3]*t6;
     const ur5_real x25 = 0.39225*t4;
     const ur5_real x26 = t26 - t3*x25;
-    const ur5_real x27 = t27 + 0.39225*x21 + 0.39225*x22;
+    const ur5_real x67 = x21 + x22;
+    const ur5_real x27 = t27 + 0.39225*x67;
     const ur5_real t36 = x10*x27 + x26*x7;
     const ur5_real t37 = x11*x26 + x27*x7;
     const ur5_real t38 = -x23 - 0.39225*t24 - t5*x25;
@@ -327,7 +345,8 @@ static inline int ur5_forward_dynamics(const ur5_real q[6], const ur5_real qd[6]
     const ur5_real t42 = -qd[4]*t9 - s5*t34;
     const ur5_real x29 = 0.093*t8;
     const ur5_real x30 = t36 + 0.093*t35 + t6*x29;
-    const ur5_real x31 = t38 - 0.093*t6*t6 - 0.093*t7*t7;
+    const ur5_real x68 = t6*t6 + t7*t7;
+    const ur5_real x31 = t38 - 0.093*x68;
     const ur5_real t43 = c5*x30 + s5*x31;
     const ur5_real t44 = c5*x31 - s5*x30;
     const ur5_real t45 = -t37 + 0.093*t34 - t7*x29;
@@ -338,7 +357,8 @@ static inline int ur5_forward_dynamics(const ur5_real q[6], const ur5_real qd[6]
     const ur5_real t49 = c6*t35 - qd[5]*t12 - s6*t41;
     const ur5_real x33 = 0.09465*t11;
     const ur5_real x34 = t43 + 0.09465*t42 + t9*x33;
-    const ur5_real x35 = t45 - 0.09465*t10*t10 - 0.09465*t9*t9;
+    const ur5_real x69 = t10*t10 + t9*t9;
+    const ur5_real x35 = t45 - 0.09465*x69;
     const ur5_real t50 = c6*x34 - s6*x35;
     const ur5_real t51 = -c6*x35 - s6*x34;
     const ur5_real t52 = t44 - 0.09465*t41 + t10*x33;
@@ -397,8 +417,10 @@ static inline int ur5_forward_dynamics(const ur5_real q[6], const ur5_real qd[6]
     const ur5_real t97 = 0.2315882781 + t90;
     const ur5_real t98 = 0.001653980355 - x43;
     const ur5_real t99 = 0.111172755531 + 0.12999255384415*c5*c5 + s5*t93;
-    const ur5_real t100 = 0.017784735*x8 + 0.017784735*x9;
-    const ur5_real t101 = -0.017784735*x6 + 0.017784735*s4*sa1;
+    const ur5_real x70 = x8 + x9;
+    const ur5_real t100 = 0.017784735*x70;
+    const ur5_real x71 = -x6 + s4*sa1;
+    const ur5_real t101 = 0.017784735*x71;
     const ur5_real t102 = t95*x7 - t92*x11;
     const ur5_real x44 = t92*x7;
     const ur5_real t103 = -x44 + t97*x11;
@@ -584,7 +606,7 @@ static inline int ur5_forward_dynamics(const ur5_real q[6], const ur5_real qd[6]
 }
 
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
- * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 277 mul, 193 add, 0 div, calls: cos 6, sin 6.
+ * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 266 mul, 193 add, 0 div, calls: cos 6, sin 6.
  */
 static inline void ur5_inverse_dynamics_wrench(const ur5_real q[6], const ur5_real qd[6], const ur5_real qdd[6], const ur5_real f_tip[6], ur5_real tau[6])
 {
@@ -613,14 +635,19 @@ static inline void ur5_inverse_dynamics_wrench(const ur5_real q[6], const ur5_re
     const ur5_real t2 = x6 + x7;
     const ur5_real x8 = qd[1]*t0;
     const ur5_real t3 = -x8 + qdd[0]*x5;
-    const ur5_real t4 = -9.81*x0 - 9.81*x1 - 0.13585*qdd[0]*x4;
-    const ur5_real t5 = -0.13585*x7 - 9.81*x3 + 9.81*s2*sa1;
+    const ur5_real x37 = x0 + x1;
+    const ur5_real t4 = -9.81*x37 - 0.13585*qdd[0]*x4;
+    const ur5_real x38 = -x3 + s2*sa1;
+    const ur5_real t5 = -0.13585*x7 + 9.81*x38;
     const ur5_real t6 = -0.13585*qd[0]*qd[0];
     const ur5_real x9 = t0*t1;
-    const ur5_real t7 = t4 - 0.28*x9 + 0.28*qdd[1];
+    const ur5_real x39 = qdd[1] - x9;
+    const ur5_real t7 = t4 + 0.28*x39;
     const ur5_real x10 = t0*t0;
-    const ur5_real t8 = t5 + 0.28*x10 + 0.28*qd[1]*qd[1];
-    const ur5_real t9 = t6 - 0.28*t2 - 0.28*x6;
+    const ur5_real x40 = x10 + qd[1]*qd[1];
+    const ur5_real t8 = t5 + 0.28*x40;
+    const ur5_real x41 = t2 + x6;
+    const ur5_real t9 = t6 - 0.28*x41;
     const ur5_real t10 = 0.21178327591*x6 + 0.22689067591*t2;
     const ur5_real t11 = -0.21178327591*x9 + 0.22689067591*qdd[1];
     const ur5_real t12 = c3*t0 + s3*t1;
@@ -629,7 +656,9 @@ static inline void ur5_inverse_dynamics_wrench(const ur5_real q[6], const ur5_re
     const ur5_real t15 = c3*t2 + qd[2]*t13 + s3*t3;
     const ur5_real t16 = c3*t3 - qd[2]*t12 - s3*t2;
     const ur5_real t17 = qdd[1] + qdd[2];
-    const ur5_real x11 = t4 - 0.1197*t3 - 0.1197*x8 - 0.425*x9 + 0.425*qdd[1];
+    const ur5_real x42 = t3 + x8;
+    const ur5_real x43 = qdd[1] - x9;
+    const ur5_real x11 = t4 - 0.1197*x42 + 0.425*x43;
     const ur5_real x12 = -0.1197*t1 + 0.425*qd[1];
     const ur5_real x13 = t5 + 0.425*x10 + 0.1197*t2 + qd[1]*x12;
     const ur5_real t18 = c3*x11 + s3*x13;
@@ -639,7 +668,8 @@ static inline void ur5_inverse_dynamics_wrench(const ur5_real q[6], const ur5_re
     const ur5_real t21 = t18 + 0.25*t17 - t12*x14;
     const ur5_real x15 = t12*t12;
     const ur5_real x16 = t14*t14;
-    const ur5_real t22 = t19 + 0.25*x15 + 0.25*x16;
+    const ur5_real x44 = x15 + x16;
+    const ur5_real t22 = t19 + 0.25*x44;
     const ur5_real x17 = -t20;
     const ur5_real t23 = -x17 - 0.25*t15 - t14*x14;
     const ur5_real x18 = 0.045348313556*t13;
@@ -656,7 +686,8 @@ static inline void ur5_inverse_dynamics_wrench(const ur5_real q[6], const ur5_re
     const ur5_real t31 = qdd[3] + t17;
     const ur5_real x22 = 0.39225*t13;
     const ur5_real x23 = t18 + 0.39225*t17 - t12*x22;
-    const ur5_real x24 = t19 + 0.39225*x15 + 0.39225*x16;
+    const ur5_real x45 = x15 + x16;
+    const ur5_real x24 = t19 + 0.39225*x45;
     const ur5_real t32 = x19*x23 + x20*x24;
     const ur5_real t33 = x19*x24 + x21*x23;
     const ur5_real t34 = -x17 - 0.39225*t15 - t14*x22;
@@ -671,7 +702,8 @@ static inline void ur5_inverse_dynamics_wrench(const ur5_real q[6], const ur5_re
     const ur5_real t42 = qdd[4] - t30;
     const ur5_real x26 = 0.093*t28;
     const ur5_real x27 = t32 + 0.093*t30 + t26*x26;
-    const ur5_real x28 = t34 - 0.093*t26*t26 - 0.093*t27*t27;
+    const ur5_real x46 = t26*t26 + t27*t27;
+    const ur5_real x28 = t34 - 0.093*x46;
     const ur5_real t43 = c5*x27 + s5*x28;
     const ur5_real t44 = c5*x28 - s5*x27;
     const ur5_real t45 = -t33 + 0.093*t29 - t27*x26;
@@ -686,7 +718,8 @@ static inline void ur5_inverse_dynamics_wrench(const ur5_real q[6], const ur5_re
     const ur5_real t53 = qdd[5] + t41;
     const ur5_real x30 = 0.09465*t39;
     const ur5_real x31 = t43 + 0.09465*t41 + t37*x30;
-    const ur5_real x32 = t45 - 0.09465*t37*t37 - 0.09465*t38*t38;
+    const ur5_real x47 = t37*t37 + t38*t38;
+    const ur5_real x32 = t45 - 0.09465*x47;
     const ur5_real t54 = c6*x31 - s6*x32;
     const ur5_real t55 = -c6*x32 - s6*x31;
     const ur5_real t56 = t44 - 0.09465*t40 + t38*x30;
@@ -760,7 +793,7 @@ static inline void ur5_inverse_dynamics_wrench(const ur5_real q[6], const ur5_re
 }
 
 /* mass matrix M(q), n x n, symmetric positive definite.
- * (6.59)-(6.60); 124 mul, 86 add, 0 div, calls: cos 6, sin 6.
+ * (6.59)-(6.60); 122 mul, 86 add, 0 div, calls: cos 6, sin 6.
  */
 static inline void ur5_mass_matrix(const ur5_real q[6], ur5_real M[36])
 {
@@ -793,9 +826,11 @@ static inline void ur5_mass_matrix(const ur5_real q[6], ur5_real M[36])
     const ur5_real t11 = 0.111172755531 + 0.12999255384415*c5*c5 + s5*t5;
     const ur5_real x3 = c4*sa1;
     const ur5_real x4 = ca0*s4;
-    const ur5_real t12 = 0.017784735*x3 + 0.017784735*x4;
+    const ur5_real x29 = x3 + x4;
+    const ur5_real t12 = 0.017784735*x29;
     const ur5_real x5 = c4*ca0;
-    const ur5_real t13 = -0.017784735*x5 + 0.017784735*s4*sa1;
+    const ur5_real x30 = -x5 + s4*sa1;
+    const ur5_real t13 = 0.017784735*x30;
     const ur5_real x6 = x3 + x4;
     const ur5_real x7 = -x6;
     const ur5_real x8 = x5 - s4*sa1;
@@ -913,7 +948,7 @@ static inline void ur5_mass_matrix(const ur5_real q[6], ur5_real M[36])
 }
 
 /* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
- * (6.59), (6.114); 330 mul, 222 add, 0 div, calls: cos 6, sin 6.
+ * (6.59), (6.114); 319 mul, 222 add, 0 div, calls: cos 6, sin 6.
  */
 static inline void ur5_dynamics_terms(const ur5_real q[6], const ur5_real qd[6], ur5_real M[36], ur5_real h[6])
 {
@@ -960,19 +995,24 @@ static inline void ur5_dynamics_terms(const ur5_real q[6], const ur5_real qd[6],
     const ur5_real t15 = x12;
     const ur5_real x13 = qd[1]*t0;
     const ur5_real t16 = -x13;
-    const ur5_real t17 = -9.81*x0 - 9.81*x1;
-    const ur5_real t18 = -9.81*x3 + 9.81*s2*sa1;
+    const ur5_real x61 = x0 + x1;
+    const ur5_real t17 = -9.81*x61;
+    const ur5_real x62 = -x3 + s2*sa1;
+    const ur5_real t18 = 9.81*x62;
     const ur5_real x14 = -t17;
     const ur5_real x15 = t0*t1;
     const ur5_real t19 = -x14 - 0.28*x15;
     const ur5_real x16 = t0*t0;
-    const ur5_real t20 = t18 + 0.28*x16 + 0.28*qd[1]*qd[1];
-    const ur5_real t21 = t2 - 0.28*t15 - 0.28*x12;
+    const ur5_real x63 = x16 + qd[1]*qd[1];
+    const ur5_real t20 = t18 + 0.28*x63;
+    const ur5_real x64 = t15 + x12;
+    const ur5_real t21 = t2 - 0.28*x64;
     const ur5_real t22 = 0.21178327591*x12 + 0.22689067591*t15;
     const ur5_real t23 = -0.21178327591*x15;
     const ur5_real t24 = c3*t15 + qd[2]*t4 + s3*t16;
     const ur5_real t25 = c3*t16 - qd[2]*t3 - s3*t15;
-    const ur5_real x17 = -x14 - 0.1197*t16 - 0.1197*x13 - 0.425*x15;
+    const ur5_real x65 = t16 + x13;
+    const ur5_real x17 = -x14 - 0.1197*x65 - 0.425*x15;
     const ur5_real x18 = -0.1197*t1 + 0.425*qd[1];
     const ur5_real x19 = t18 + 0.425*x16 + 0.1197*t15 + qd[1]*x18;
     const ur5_real t26 = c3*x17 + s3*x19;
@@ -982,7 +1022,8 @@ static inline void ur5_dynamics_terms(const ur5_real q[6], const ur5_real qd[6],
     const ur5_real t29 = t26 - t3*x20;
     const ur5_real x21 = t3*t3;
     const ur5_real x22 = t5*t5;
-    const ur5_real t30 = t27 + 0.25*x21 + 0.25*x22;
+    const ur5_real x66 = x21 + x22;
+    const ur5_real t30 = t27 + 0.25*x66;
     const ur5_real x23 = -t28;
     const ur5_real t31 = -x23 - 0.25*t24 - t5*x20;
     const ur5_real x24 = 0.045348313556*t4;
@@ -992,7 +1033,8 @@ static inline void ur5_dynamics_terms(const ur5_real q[6], const ur5_real qd[6],
     const ur5_real t35 = t24*x11 + t25*x7 - qd[3]*t6;
     const ur5_real x25 = 0.39225*t4;
     const ur5_real x26 = t26 - t3*x25;
-    const ur5_real x27 = t27 + 0.39225*x21 + 0.39225*x22;
+    const ur5_real x67 = x21 + x22;
+    const ur5_real x27 = t27 + 0.39225*x67;
     const ur5_real t36 = x10*x27 + x26*x7;
     const ur5_real t37 = x11*x26 + x27*x7;
     const ur5_real t38 = -x23 - 0.39225*t24 - t5*x25;
@@ -1003,7 +1045,8 @@ static inline void ur5_dynamics_terms(const ur5_real q[6], const ur5_real qd[6],
     const ur5_real t42 = -qd[4]*t9 - s5*t34;
     const ur5_real x29 = 0.093*t8;
     const ur5_real x30 = t36 + 0.093*t35 + t6*x29;
-    const ur5_real x31 = t38 - 0.093*t6*t6 - 0.093*t7*t7;
+    const ur5_real x68 = t6*t6 + t7*t7;
+    const ur5_real x31 = t38 - 0.093*x68;
     const ur5_real t43 = c5*x30 + s5*x31;
     const ur5_real t44 = c5*x31 - s5*x30;
     const ur5_real t45 = -t37 + 0.093*t34 - t7*x29;
@@ -1014,7 +1057,8 @@ static inline void ur5_dynamics_terms(const ur5_real q[6], const ur5_real qd[6],
     const ur5_real t49 = c6*t35 - qd[5]*t12 - s6*t41;
     const ur5_real x33 = 0.09465*t11;
     const ur5_real x34 = t43 + 0.09465*t42 + t9*x33;
-    const ur5_real x35 = t45 - 0.09465*t10*t10 - 0.09465*t9*t9;
+    const ur5_real x69 = t10*t10 + t9*t9;
+    const ur5_real x35 = t45 - 0.09465*x69;
     const ur5_real t50 = c6*x34 - s6*x35;
     const ur5_real t51 = -c6*x35 - s6*x34;
     const ur5_real t52 = t44 - 0.09465*t41 + t10*x33;
@@ -1073,8 +1117,10 @@ static inline void ur5_dynamics_terms(const ur5_real q[6], const ur5_real qd[6],
     const ur5_real t97 = 0.2315882781 + t90;
     const ur5_real t98 = 0.001653980355 - x43;
     const ur5_real t99 = 0.111172755531 + 0.12999255384415*c5*c5 + s5*t93;
-    const ur5_real t100 = 0.017784735*x8 + 0.017784735*x9;
-    const ur5_real t101 = -0.017784735*x6 + 0.017784735*s4*sa1;
+    const ur5_real x70 = x8 + x9;
+    const ur5_real t100 = 0.017784735*x70;
+    const ur5_real x71 = -x6 + s4*sa1;
+    const ur5_real t101 = 0.017784735*x71;
     const ur5_real t102 = t95*x7 - t92*x11;
     const ur5_real x44 = t92*x7;
     const ur5_real t103 = -x44 + t97*x11;
@@ -1192,7 +1238,7 @@ static inline void ur5_dynamics_terms(const ur5_real q[6], const ur5_real qd[6],
 }
 
 /* centrifugal and Coriolis terms V(q, qd).
- * (6.59), (6.61); 208 mul, 134 add, 0 div, calls: cos 6, sin 6.
+ * (6.59), (6.61); 199 mul, 134 add, 0 div, calls: cos 6, sin 6.
  */
 static inline void ur5_velocity_terms(const ur5_real q[6], const ur5_real qd[6], ur5_real V[6])
 {
@@ -1233,7 +1279,8 @@ static inline void ur5_velocity_terms(const ur5_real q[6], const ur5_real qd[6],
     const ur5_real t15 = x6;
     const ur5_real x7 = qd[1]*t0;
     const ur5_real t16 = -x7;
-    const ur5_real t17 = t2 - 0.28*t15 - 0.28*x6;
+    const ur5_real x34 = t15 + x6;
+    const ur5_real t17 = t2 - 0.28*x34;
     const ur5_real t18 = 0.21178327591*x6 + 0.22689067591*t15;
     const ur5_real x8 = t0*t1;
     const ur5_real t19 = -0.21178327591*x8;
@@ -1244,13 +1291,15 @@ static inline void ur5_velocity_terms(const ur5_real q[6], const ur5_real qd[6],
     const ur5_real t22 = t2 - 0.425*t15 + 0.1197*x9 - t1*x10;
     const ur5_real x11 = -t22;
     const ur5_real x12 = t4*t5;
-    const ur5_real t23 = -x11 - 0.25*t20 - 0.25*x12;
+    const ur5_real x35 = t20 + x12;
+    const ur5_real t23 = -x11 - 0.25*x35;
     const ur5_real t24 = 0.045348313556*x12 + 0.049443313556*t20;
     const ur5_real x13 = t3*t4;
     const ur5_real t25 = -0.045348313556*x13;
     const ur5_real t26 = qd[3]*t7 + t20*x3 + t21*x4;
     const ur5_real t27 = t20*x5 + t21*x3 - qd[3]*t6;
-    const ur5_real t28 = -x11 - 0.39225*t20 - 0.39225*x12;
+    const ur5_real x36 = t20 + x12;
+    const ur5_real t28 = -x11 - 0.39225*x36;
     const ur5_real x14 = 0.108247244469*t7;
     const ur5_real t29 = 0.111172755531*t26 - t8*x14;
     const ur5_real t30 = t6*x14;
@@ -1268,8 +1317,10 @@ static inline void ur5_velocity_terms(const ur5_real q[6], const ur5_real qd[6],
     const ur5_real x18 = 0.033822*t36;
     const ur5_real t39 = -x17 - c6*x18 - s6*t37;
     const ur5_real t40 = -0.28*x8;
-    const ur5_real t41 = 0.28*x9 + 0.28*qd[1]*qd[1];
-    const ur5_real x19 = -0.1197*t16 - 0.1197*x7 - 0.425*x8;
+    const ur5_real x37 = x9 + qd[1]*qd[1];
+    const ur5_real t41 = 0.28*x37;
+    const ur5_real x38 = t16 + x7;
+    const ur5_real x19 = -0.1197*x38 - 0.425*x8;
     const ur5_real x20 = 0.425*x9 + 0.1197*t15 + qd[1]*x10;
     const ur5_real t42 = c3*x19 + s3*x20;
     const ur5_real t43 = c3*x20 - s3*x19;
@@ -1277,20 +1328,24 @@ static inline void ur5_velocity_terms(const ur5_real q[6], const ur5_real qd[6],
     const ur5_real t44 = -x21 - 0.25*x13;
     const ur5_real x22 = t3*t3;
     const ur5_real x23 = t5*t5;
-    const ur5_real t45 = t43 + 0.25*x22 + 0.25*x23;
+    const ur5_real x39 = x22 + x23;
+    const ur5_real t45 = t43 + 0.25*x39;
     const ur5_real x24 = -x21 - 0.39225*x13;
-    const ur5_real x25 = t43 + 0.39225*x22 + 0.39225*x23;
+    const ur5_real x40 = x22 + x23;
+    const ur5_real x25 = t43 + 0.39225*x40;
     const ur5_real t46 = x24*x3 + x25*x4;
     const ur5_real t47 = x24*x5 + x25*x3;
     const ur5_real x26 = 0.093*t8;
     const ur5_real x27 = t46 + 0.093*t27 + t6*x26;
-    const ur5_real x28 = t28 - 0.093*t6*t6 - 0.093*t7*t7;
+    const ur5_real x41 = t6*t6 + t7*t7;
+    const ur5_real x28 = t28 - 0.093*x41;
     const ur5_real t48 = c5*x27 + s5*x28;
     const ur5_real t49 = c5*x28 - s5*x27;
     const ur5_real t50 = -t47 + 0.093*t26 - t7*x26;
     const ur5_real x29 = 0.09465*t11;
     const ur5_real x30 = t48 + 0.09465*t32 + t9*x29;
-    const ur5_real x31 = t50 - 0.09465*t10*t10 - 0.09465*t9*t9;
+    const ur5_real x42 = t10*t10 + t9*t9;
+    const ur5_real x31 = t50 - 0.09465*x42;
     const ur5_real t51 = c6*x30 - s6*x31;
     const ur5_real t52 = -c6*x31 - s6*x30;
     const ur5_real t53 = t49 - 0.09465*t31 + t10*x29;
@@ -1337,7 +1392,7 @@ static inline void ur5_velocity_terms(const ur5_real q[6], const ur5_real qd[6],
 }
 
 /* gravity terms G(q).
- * (6.59), (6.62); 31 mul, 15 add, 0 div, calls: cos 4, sin 4.
+ * (6.59), (6.62); 29 mul, 15 add, 0 div, calls: cos 4, sin 4.
  */
 static inline void ur5_gravity_terms(const ur5_real q[6], ur5_real G[6])
 {
@@ -1354,9 +1409,11 @@ static inline void ur5_gravity_terms(const ur5_real q[6], ur5_real G[6])
     const ur5_real t1 = -ca0*x0 + 9.81*s2*sa1;
     const ur5_real x1 = c4*sa1;
     const ur5_real x2 = ca0*s4;
-    const ur5_real t2 = 0.017784735*x1 + 0.017784735*x2;
+    const ur5_real x4 = x1 + x2;
+    const ur5_real t2 = 0.017784735*x4;
     const ur5_real x3 = c4*ca0;
-    const ur5_real t3 = -0.017784735*x3 + 0.017784735*s4*sa1;
+    const ur5_real x5 = -x3 + s4*sa1;
+    const ur5_real t3 = 0.017784735*x5;
     const ur5_real t4 = -1.598759275 + t3;
     const ur5_real t5 = c3*t2 - s3*t4;
     const ur5_real t6 = c3*t4 + s3*t2;
@@ -1389,7 +1446,7 @@ static inline void ur5_friction_terms(const ur5_real qd[6], ur5_real F[6])
 }
 
 /* Coriolis coefficients B(q), n x n(n-1)/2, columns (1,2), (1,3), ..., (5,6).
- * (6.63)-(6.64); 948 mul, 834 add, 0 div, calls: cos 6, sin 6.
+ * (6.63)-(6.64); 938 mul, 834 add, 0 div, calls: cos 6, sin 6.
  */
 static inline void ur5_coriolis_coefficients(const ur5_real q[6], ur5_real B[90])
 {
@@ -1432,7 +1489,8 @@ static inline void ur5_coriolis_coefficients(const ur5_real q[6], ur5_real B[90]
     const ur5_real x13 = 0.425*c3;
     const ur5_real x14 = 0.425*t3*x10;
     const ur5_real t11 = x14 + x13*x7;
-    const ur5_real t12 = -0.13585 + 0.1197*x7 + 0.1197*t4*t4;
+    const ur5_real x226 = x7 + t4*t4;
+    const ur5_real t12 = -0.13585 + 0.1197*x226;
     const ur5_real x15 = t8*t9;
     const ur5_real x16 = -0.25*x15;
     const ur5_real t13 = t10 + x16;
@@ -1465,7 +1523,8 @@ static inline void ur5_coriolis_coefficients(const ur5_real q[6], ur5_real B[90]
     const ur5_real t21 = x35;
     const ur5_real x36 = -s5*t16;
     const ur5_real t22 = x36;
-    const ur5_real x37 = 0.093*t16*t16 + 0.093*t17*t17;
+    const ur5_real x227 = t16*t16 + t17*t17;
+    const ur5_real x37 = 0.093*x227;
     const ur5_real x38 = t12 - x37;
     const ur5_real t23 = c5*t18 + s5*x38;
     const ur5_real t24 = c5*x38 - s5*t18;
@@ -1479,7 +1538,8 @@ static inline void ur5_coriolis_coefficients(const ur5_real q[6], ur5_real B[90]
     const ur5_real t28 = x41 - x42;
     const ur5_real x43 = 0.09465*t21;
     const ur5_real x44 = t23 - t17*x43;
-    const ur5_real x45 = -t19 - 0.09465*t21*t21 - 0.09465*t22*t22;
+    const ur5_real x228 = t21*t21 + t22*t22;
+    const ur5_real x45 = -t19 - 0.09465*x228;
     const ur5_real x46 = -s6*x45;
     const ur5_real t29 = x46 + c6*x44;
     const ur5_real x47 = c6*x45;
@@ -1564,7 +1624,8 @@ static inline void ur5_coriolis_coefficients(const ur5_real q[6], ur5_real B[90]
     const ur5_real x82 = c6*t70;
     const ur5_real x83 = c5*c5;
     const ur5_real x84 = s5*s5;
-    const ur5_real x85 = 0.09465*x83 + 0.09465*x84;
+    const ur5_real x229 = x83 + x84;
+    const ur5_real x85 = 0.09465*x229;
     const ur5_real x86 = -t69 - x85;
     const ur5_real t74 = x82 - s6*x86;
     const ur5_real x87 = s6*t70;
@@ -1625,8 +1686,10 @@ static inline void ur5_coriolis_coefficients(const ur5_real q[6], ur5_real B[90]
     const ur5_real t105 = t104*x3 + t99*x4;
     const ur5_real x112 = -0.13585*t105;
     const ur5_real t106 = x112 + t101*x3 + t102*x5;
-    const ur5_real t107 = 0.39225*x24 + 0.39225*x25;
-    const ur5_real t108 = -0.39225*x21 + 0.39225*x20;
+    const ur5_real x230 = x24 + x25;
+    const ur5_real t107 = 0.39225*x230;
+    const ur5_real x231 = x20 - x21;
+    const ur5_real t108 = 0.39225*x231;
     const ur5_real t109 = c5*t107;
     const ur5_real t110 = -s5*t107;
     const ur5_real x113 = c6*t109;
@@ -1746,12 +1809,14 @@ static inline void ur5_coriolis_coefficients(const ur5_real q[6], ur5_real B[90]
     const ur5_real t182 = c5 + x36;
     const ur5_real t183 = c5*t175;
     const ur5_real t184 = -s5*t175;
-    const ur5_real x156 = 0.093*t16 + 0.093*t176;
+    const ur5_real x232 = t16 + t176;
+    const ur5_real x156 = 0.093*x232;
     const ur5_real x157 = t177 + x156;
     const ur5_real x158 = t179 - x37;
     const ur5_real t185 = c5*x157 + s5*x158;
     const ur5_real t186 = c5*x158 - s5*x157;
-    const ur5_real x159 = -0.093*t175 + 0.093*t17;
+    const ur5_real x233 = t17 - t175;
+    const ur5_real x159 = 0.093*x233;
     const ur5_real t187 = -t178 - x159;
     const ur5_real x160 = t182*x34;
     const ur5_real t188 = -x160 + 0.111172755531*t183;
@@ -1765,7 +1830,8 @@ static inline void ur5_coriolis_coefficients(const ur5_real q[6], ur5_real B[90]
     const ur5_real x163 = -t181*x162;
     const ur5_real x164 = x163 + 0.09465*t184;
     const ur5_real x165 = t185 + x164;
-    const ur5_real x166 = 0.09465*t181*t181 + 0.09465*t182*t182;
+    const ur5_real x234 = t181*t181 + t182*t182;
+    const ur5_real x166 = 0.09465*x234;
     const ur5_real x167 = t187 - x166;
     const ur5_real t194 = c6*x165 - s6*x167;
     const ur5_real t195 = -c6*x167 - s6*x165;
@@ -2022,7 +2088,8 @@ static inline void ur5_coriolis_coefficients(const ur5_real q[6], ur5_real B[90]
     const ur5_real t409 = -s5*t406;
     const ur5_real t410 = 2.0*x80;
     const ur5_real t411 = -2.0*x81;
-    const ur5_real x205 = 0.3786*x83 + 0.3786*x84;
+    const ur5_real x235 = x83 + x84;
+    const ur5_real x205 = 0.3786*x235;
     const ur5_real x206 = -t407 - x205;
     const ur5_real t412 = c6*t408 - s6*x206;
     const ur5_real t413 = -c6*x206 - s6*t408;
@@ -2358,7 +2425,7 @@ static inline void ur5_coriolis_coefficients(const ur5_real q[6], ur5_real B[90]
 }
 
 /* centrifugal coefficients C(q), n x n.
- * (6.63), (6.65); 325 mul, 184 add, 0 div, calls: cos 6, sin 6.
+ * (6.63), (6.65); 318 mul, 184 add, 0 div, calls: cos 6, sin 6.
  */
 static inline void ur5_centrifugal_coefficients(const ur5_real q[6], ur5_real C[36])
 {
@@ -2391,10 +2458,12 @@ static inline void ur5_centrifugal_coefficients(const ur5_real q[6], ur5_real C[
     const ur5_real x6 = s3*t4;
     const ur5_real t8 = x5 + x6;
     const ur5_real t9 = c3*t4 - s3*t3;
-    const ur5_real t10 = -0.425*t4*x5 + 0.425*s3*x4;
+    const ur5_real x47 = s3*x4 - t4*x5;
+    const ur5_real t10 = 0.425*x47;
     const ur5_real x7 = 0.425*c3;
     const ur5_real t11 = x4*x7 + 0.425*t3*x6;
-    const ur5_real t12 = -0.13585 + 0.1197*x4 + 0.1197*t4*t4;
+    const ur5_real x48 = x4 + t4*t4;
+    const ur5_real t12 = -0.13585 + 0.1197*x48;
     const ur5_real x8 = t8*t9;
     const ur5_real t13 = t10 - 0.25*x8;
     const ur5_real x9 = t8*t8;
@@ -2417,7 +2486,8 @@ static inline void ur5_centrifugal_coefficients(const ur5_real q[6], ur5_real C[
     const ur5_real t20 = t16*x19;
     const ur5_real t21 = c5*t16;
     const ur5_real t22 = -s5*t16;
-    const ur5_real x20 = t12 - 0.093*t16*t16 - 0.093*t17*t17;
+    const ur5_real x49 = t16*t16 + t17*t17;
+    const ur5_real x20 = t12 - 0.093*x49;
     const ur5_real t23 = c5*t18 + s5*x20;
     const ur5_real t24 = c5*x20 - s5*t18;
     const ur5_real t25 = -t22*x19;
@@ -2426,7 +2496,8 @@ static inline void ur5_centrifugal_coefficients(const ur5_real q[6], ur5_real C[
     const ur5_real t28 = c6*t17 - s6*t21;
     const ur5_real x21 = 0.09465*t17;
     const ur5_real x22 = t23 - t21*x21;
-    const ur5_real x23 = -t19 - 0.09465*t21*t21 - 0.09465*t22*t22;
+    const ur5_real x50 = t21*t21 + t22*t22;
+    const ur5_real x23 = -t19 - 0.09465*x50;
     const ur5_real t29 = c6*x22 - s6*x23;
     const ur5_real t30 = -c6*x23 - s6*x22;
     const ur5_real t31 = t24 - t22*x21;
@@ -2478,7 +2549,8 @@ static inline void ur5_centrifugal_coefficients(const ur5_real q[6], ur5_real C[
     const ur5_real t71 = -s5*t68;
     const ur5_real t72 = c6*s5;
     const ur5_real t73 = -s5*s6;
-    const ur5_real x30 = 0.09465*c5*c5 + 0.09465*s5*s5;
+    const ur5_real x51 = c5*c5 + s5*s5;
+    const ur5_real x30 = 0.09465*x51;
     const ur5_real x31 = -t69 - x30;
     const ur5_real t74 = c6*t70 - s6*x31;
     const ur5_real t75 = -c6*x31 - s6*t70;
@@ -2519,8 +2591,10 @@ static inline void ur5_centrifugal_coefficients(const ur5_real q[6], ur5_real C[
     const ur5_real t104 = 2.35004 + t100;
     const ur5_real t105 = t104*x0 + t99*x1;
     const ur5_real t106 = -0.13585*t105 + t101*x0 + t102*x2;
-    const ur5_real t107 = 0.39225*x13 + 0.39225*x14;
-    const ur5_real t108 = -0.39225*x11 + 0.39225*x10;
+    const ur5_real x52 = x13 + x14;
+    const ur5_real t107 = 0.39225*x52;
+    const ur5_real x53 = x10 - x11;
+    const ur5_real t108 = 0.39225*x53;
     const ur5_real t109 = c5*t107;
     const ur5_real t110 = -s5*t107;
     const ur5_real x38 = -t108 - x30;
@@ -2627,7 +2701,7 @@ static inline void ur5_centrifugal_coefficients(const ur5_real q[6], ur5_real C[
 }
 
 /* Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
- * Exercise 6.17; 1134 mul, 991 add, 0 div, calls: cos 6, sin 6.
+ * Exercise 6.17; 1124 mul, 991 add, 0 div, calls: cos 6, sin 6.
  */
 static inline void ur5_coriolis_matrix(const ur5_real q[6], const ur5_real qd[6], ur5_real Cm[36])
 {
@@ -2670,7 +2744,8 @@ static inline void ur5_coriolis_matrix(const ur5_real q[6], const ur5_real qd[6]
     const ur5_real x13 = 0.425*c3;
     const ur5_real x14 = 0.425*t3*x10;
     const ur5_real t11 = x14 + x13*x7;
-    const ur5_real t12 = -0.13585 + 0.1197*x7 + 0.1197*t4*t4;
+    const ur5_real x244 = x7 + t4*t4;
+    const ur5_real t12 = -0.13585 + 0.1197*x244;
     const ur5_real x15 = t8*t9;
     const ur5_real x16 = -0.25*x15;
     const ur5_real t13 = t10 + x16;
@@ -2703,7 +2778,8 @@ static inline void ur5_coriolis_matrix(const ur5_real q[6], const ur5_real qd[6]
     const ur5_real t21 = x35;
     const ur5_real x36 = -s5*t16;
     const ur5_real t22 = x36;
-    const ur5_real x37 = 0.093*t16*t16 + 0.093*t17*t17;
+    const ur5_real x245 = t16*t16 + t17*t17;
+    const ur5_real x37 = 0.093*x245;
     const ur5_real x38 = t12 - x37;
     const ur5_real t23 = c5*t18 + s5*x38;
     const ur5_real t24 = c5*x38 - s5*t18;
@@ -2717,7 +2793,8 @@ static inline void ur5_coriolis_matrix(const ur5_real q[6], const ur5_real qd[6]
     const ur5_real t28 = x41 - x42;
     const ur5_real x43 = 0.09465*t21;
     const ur5_real x44 = t23 - t17*x43;
-    const ur5_real x45 = -t19 - 0.09465*t21*t21 - 0.09465*t22*t22;
+    const ur5_real x246 = t21*t21 + t22*t22;
+    const ur5_real x45 = -t19 - 0.09465*x246;
     const ur5_real x46 = -s6*x45;
     const ur5_real t29 = x46 + c6*x44;
     const ur5_real x47 = c6*x45;
@@ -2802,7 +2879,8 @@ static inline void ur5_coriolis_matrix(const ur5_real q[6], const ur5_real qd[6]
     const ur5_real x82 = c6*t70;
     const ur5_real x83 = c5*c5;
     const ur5_real x84 = s5*s5;
-    const ur5_real x85 = 0.09465*x83 + 0.09465*x84;
+    const ur5_real x247 = x83 + x84;
+    const ur5_real x85 = 0.09465*x247;
     const ur5_real x86 = -t69 - x85;
     const ur5_real t74 = x82 - s6*x86;
     const ur5_real x87 = s6*t70;
@@ -2863,8 +2941,10 @@ static inline void ur5_coriolis_matrix(const ur5_real q[6], const ur5_real qd[6]
     const ur5_real t105 = t104*x3 + t99*x4;
     const ur5_real x112 = -0.13585*t105;
     const ur5_real t106 = x112 + t101*x3 + t102*x5;
-    const ur5_real t107 = 0.39225*x24 + 0.39225*x25;
-    const ur5_real t108 = -0.39225*x21 + 0.39225*x20;
+    const ur5_real x248 = x24 + x25;
+    const ur5_real t107 = 0.39225*x248;
+    const ur5_real x249 = x20 - x21;
+    const ur5_real t108 = 0.39225*x249;
     const ur5_real t109 = c5*t107;
     const ur5_real t110 = -s5*t107;
     const ur5_real x113 = c6*t109;
@@ -2984,12 +3064,14 @@ static inline void ur5_coriolis_matrix(const ur5_real q[6], const ur5_real qd[6]
     const ur5_real t182 = c5 + x36;
     const ur5_real t183 = c5*t175;
     const ur5_real t184 = -s5*t175;
-    const ur5_real x156 = 0.093*t16 + 0.093*t176;
+    const ur5_real x250 = t16 + t176;
+    const ur5_real x156 = 0.093*x250;
     const ur5_real x157 = t177 + x156;
     const ur5_real x158 = t179 - x37;
     const ur5_real t185 = c5*x157 + s5*x158;
     const ur5_real t186 = c5*x158 - s5*x157;
-    const ur5_real x159 = -0.093*t175 + 0.093*t17;
+    const ur5_real x251 = t17 - t175;
+    const ur5_real x159 = 0.093*x251;
     const ur5_real t187 = -t178 - x159;
     const ur5_real x160 = t182*x34;
     const ur5_real t188 = -x160 + 0.111172755531*t183;
@@ -3003,7 +3085,8 @@ static inline void ur5_coriolis_matrix(const ur5_real q[6], const ur5_real qd[6]
     const ur5_real x163 = -t181*x162;
     const ur5_real x164 = x163 + 0.09465*t184;
     const ur5_real x165 = t185 + x164;
-    const ur5_real x166 = 0.09465*t181*t181 + 0.09465*t182*t182;
+    const ur5_real x252 = t181*t181 + t182*t182;
+    const ur5_real x166 = 0.09465*x252;
     const ur5_real x167 = t187 - x166;
     const ur5_real t194 = c6*x165 - s6*x167;
     const ur5_real t195 = -c6*x167 - s6*x165;
@@ -3260,7 +3343,8 @@ static inline void ur5_coriolis_matrix(const ur5_real q[6], const ur5_real qd[6]
     const ur5_real t409 = -s5*t406;
     const ur5_real t410 = 2.0*x80;
     const ur5_real t411 = -2.0*x81;
-    const ur5_real x205 = 0.3786*x83 + 0.3786*x84;
+    const ur5_real x253 = x83 + x84;
+    const ur5_real x205 = 0.3786*x253;
     const ur5_real x206 = -t407 - x205;
     const ur5_real t412 = c6*t408 - s6*x206;
     const ur5_real t413 = -c6*x206 - s6*t408;
@@ -3560,7 +3644,7 @@ static inline void ur5_coriolis_matrix(const ur5_real q[6], const ur5_real qd[6]
 }
 
 /* tool frame in {0}, 4 x 4 homogeneous transform.
- * (3.6), chapter 3; 81 mul, 42 add, 0 div, calls: cos 7, sin 7.
+ * (3.6), chapter 3; 74 mul, 42 add, 0 div, calls: cos 7, sin 7.
  */
 static inline void ur5_forward_kinematics(const ur5_real q[6], ur5_real T[16])
 {
@@ -3614,18 +3698,25 @@ static inline void ur5_forward_kinematics(const ur5_real q[6], ur5_real T[16])
     const ur5_real x33 = x0*x29;
     const ur5_real x34 = x10*x30;
     const ur5_real x35 = -x33 - x34;
+    const ur5_real x36 = x13 + x8;
+    const ur5_real x37 = -x3 + c1*s3*x5;
+    const ur5_real x38 = x21 + x23;
+    const ur5_real x39 = -x18 + s1*s3*x5;
+    const ur5_real x40 = x33 + x34;
+    const ur5_real x41 = -x28 + s3*x1;
+    const ur5_real x42 = -x4 + c2*ca0;
     T[0] = c6*x16 - s6*x14;
     T[1] = -c5*s1 - s5*x15;
     T[2] = c6*x14 + s6*x16;
-    T[3] = -0.10915*s1 - 0.09465*x13 - 0.09465*x8 - 0.39225*x3 - c1*x17 + 0.39225*c1*s3*x5;
+    T[3] = -0.10915*s1 - 0.09465*x36 + 0.39225*x37 - c1*x17;
     T[4] = c6*x26 - s6*x24;
     T[5] = c1*c5 - s5*x25;
     T[6] = c6*x24 + s6*x26;
-    T[7] = -0.09465*x21 - 0.09465*x23 - 0.39225*x18 + 0.10915*c1 - s1*x17 + 0.39225*s1*s3*x5;
+    T[7] = -0.09465*x38 + 0.39225*x39 + 0.10915*c1 - s1*x17;
     T[8] = c6*x32 - s6*x35;
     T[9] = -s5*x31;
     T[10] = c6*x35 + s6*x32;
-    T[11] = 0.089159 - 0.09465*x33 - 0.09465*x34 - 0.39225*x28 - 0.425*x4 + 0.425*c2*ca0 + 0.39225*s3*x1;
+    T[11] = 0.089159 - 0.09465*x40 + 0.425*x42 + 0.39225*x41;
     T[12] = 0.0;
     T[13] = 0.0;
     T[14] = 0.0;
@@ -3633,7 +3724,7 @@ static inline void ur5_forward_kinematics(const ur5_real q[6], ur5_real T[16])
 }
 
 /* kinetic energy k = 1/2 qd^T M(q) qd.
- * (6.69)-(6.71); 166 mul, 117 add, 0 div, calls: cos 6, sin 6.
+ * (6.69)-(6.71); 159 mul, 117 add, 0 div, calls: cos 6, sin 6.
  */
 static inline void ur5_kinetic_energy(const ur5_real q[6], const ur5_real qd[6], ur5_real k[1])
 {
@@ -3666,9 +3757,11 @@ static inline void ur5_kinetic_energy(const ur5_real q[6], const ur5_real qd[6],
     const ur5_real t11 = 0.111172755531 + 0.12999255384415*c5*c5 + s5*t5;
     const ur5_real x3 = c4*sa1;
     const ur5_real x4 = ca0*s4;
-    const ur5_real t12 = 0.017784735*x3 + 0.017784735*x4;
+    const ur5_real x31 = x3 + x4;
+    const ur5_real t12 = 0.017784735*x31;
     const ur5_real x5 = c4*ca0;
-    const ur5_real t13 = -0.017784735*x5 + 0.017784735*s4*sa1;
+    const ur5_real x32 = -x5 + s4*sa1;
+    const ur5_real t13 = 0.017784735*x32;
     const ur5_real x6 = x3 + x4;
     const ur5_real x7 = -x6;
     const ur5_real x8 = x5 - s4*sa1;
@@ -3749,11 +3842,12 @@ static inline void ur5_kinetic_energy(const ur5_real q[6], const ur5_real qd[6],
     const ur5_real x28 = 0.0171364731454*qd[5];
     const ur5_real x29 = c5*x28 + qd[4]*t6;
     const ur5_real x30 = 0.0171364731454*c5;
-    k[0] = 0.5*qd[0]*(qd[0]*t43 + qd[1]*t45 + qd[2]*t50 + qd[3]*t58 + qd[4]*t63 + qd[5]*t68) + 0.5*qd[1]*(x29 + qd[0]*t45 + qd[1]*t40 + qd[2]*t48 + qd[3]*t56) + 0.5*qd[2]*(x29 + qd[0]*t50 + qd[1]*t48 + qd[2]*t25 + qd[3]*t51) + 0.5*qd[3]*(x29 + qd[0]*t58 + qd[1]*t56 + qd[2]*t51 + qd[3]*t11) + 0.5*qd[4]*(qd[0]*t63 + qd[1]*t6 + qd[2]*t6 + qd[3]*t6 + qd[4]*t2) + 0.5*qd[5]*(x28 + qd[0]*t68 + qd[1]*x30 + qd[2]*x30 + qd[3]*x30);
+    const ur5_real x33 = qd[0]*(qd[0]*t43 + qd[1]*t45 + qd[2]*t50 + qd[3]*t58 + qd[4]*t63 + qd[5]*t68) + qd[1]*(x29 + qd[0]*t45 + qd[1]*t40 + qd[2]*t48 + qd[3]*t56) + qd[2]*(x29 + qd[0]*t50 + qd[1]*t48 + qd[2]*t25 + qd[3]*t51) + qd[3]*(x29 + qd[0]*t58 + qd[1]*t56 + qd[2]*t51 + qd[3]*t11) + qd[4]*(qd[0]*t63 + qd[1]*t6 + qd[2]*t6 + qd[3]*t6 + qd[4]*t2) + qd[5]*(x28 + qd[0]*t68 + qd[1]*x30 + qd[2]*x30 + qd[3]*x30);
+    k[0] = 0.5*x33;
 }
 
 /* potential energy u = -sum m_i g^T P_Ci (reference 0).
- * (6.73)-(6.74); 23 mul, 12 add, 0 div, calls: cos 4, sin 4.
+ * (6.73)-(6.74); 20 mul, 12 add, 0 div, calls: cos 4, sin 4.
  */
 static inline void ur5_potential_energy(const ur5_real q[6], ur5_real u[1])
 {
@@ -3768,7 +3862,10 @@ static inline void ur5_potential_energy(const ur5_real q[6], ur5_real u[1])
     const ur5_real x0 = s2*sa1 - c2*ca0;
     const ur5_real x1 = c3*x0;
     const ur5_real x2 = -c2*sa1 - ca0*s2;
-    u[0] = 14.863711066281 - 15.68382848775*x1 - 0.17446825035*(x1 - s3*x2)*(c4*ca0 - s4*sa1) - 0.17446825035*(c3*x2 + s3*x0)*(-c4*sa1 - ca0*s4) - 43.486969725*s2*sa1 + 43.486969725*c2*ca0 + 15.68382848775*s3*x2;
+    const ur5_real x3 = (x1 - s3*x2)*(c4*ca0 - s4*sa1) + (c3*x2 + s3*x0)*(-c4*sa1 - ca0*s4);
+    const ur5_real x4 = -x1 + s3*x2;
+    const ur5_real x5 = c2*ca0 - s2*sa1;
+    u[0] = 14.863711066281 - 0.17446825035*x3 + 43.486969725*x5 + 15.68382848775*x4;
 }
 
 #ifdef __cplusplus

@@ -18,33 +18,33 @@ dynamics_terms returns the pair (M, h).
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
-                                       230 mul, 158 add, 0 div, calls: cos 6, sin 6
+                                       219 mul, 158 add, 0 div, calls: cos 6, sin 6
   forward_dynamics                     (6.115)
-                                       431 mul, 293 add, 6 div, calls: cos 6, sin 6
+                                       420 mul, 293 add, 6 div, calls: cos 6, sin 6
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
-                                       277 mul, 193 add, 0 div, calls: cos 6, sin 6
+                                       266 mul, 193 add, 0 div, calls: cos 6, sin 6
   mass_matrix                          (6.59)-(6.60)
-                                       124 mul, 86 add, 0 div, calls: cos 6, sin 6
+                                       122 mul, 86 add, 0 div, calls: cos 6, sin 6
   dynamics_terms                       (6.59), (6.114)
-                                       330 mul, 222 add, 0 div, calls: cos 6, sin 6
+                                       319 mul, 222 add, 0 div, calls: cos 6, sin 6
   velocity_terms                       (6.59), (6.61)
-                                       208 mul, 134 add, 0 div, calls: cos 6, sin 6
+                                       199 mul, 134 add, 0 div, calls: cos 6, sin 6
   gravity_terms                        (6.59), (6.62)
-                                       31 mul, 15 add, 0 div, calls: cos 4, sin 4
+                                       29 mul, 15 add, 0 div, calls: cos 4, sin 4
   friction_terms                       (6.110)-(6.112)
                                        0 mul, 0 add, 0 div
   coriolis_coefficients                (6.63)-(6.64)
-                                       948 mul, 834 add, 0 div, calls: cos 6, sin 6
+                                       938 mul, 834 add, 0 div, calls: cos 6, sin 6
   centrifugal_coefficients             (6.63), (6.65)
-                                       325 mul, 184 add, 0 div, calls: cos 6, sin 6
+                                       318 mul, 184 add, 0 div, calls: cos 6, sin 6
   coriolis_matrix                      Exercise 6.17
-                                       1134 mul, 991 add, 0 div, calls: cos 6, sin 6
+                                       1124 mul, 991 add, 0 div, calls: cos 6, sin 6
   forward_kinematics                   (3.6), chapter 3
-                                       81 mul, 42 add, 0 div, calls: cos 7, sin 7
+                                       74 mul, 42 add, 0 div, calls: cos 7, sin 7
   kinetic_energy                       (6.69)-(6.71)
-                                       166 mul, 117 add, 0 div, calls: cos 6, sin 6
+                                       159 mul, 117 add, 0 div, calls: cos 6, sin 6
   potential_energy                     (6.73)-(6.74)
-                                       23 mul, 12 add, 0 div, calls: cos 4, sin 4
+                                       20 mul, 12 add, 0 div, calls: cos 4, sin 4
 """
 
 import math
@@ -98,7 +98,7 @@ def _quiet(function):
 def inverse_dynamics(q, qd, qdd, params=None):
     """Joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
 
-    (6.45)-(6.53), (6.114); 230 mul, 158 add, 0 div, calls: cos 6, sin 6.
+    (6.45)-(6.53), (6.114); 219 mul, 158 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -152,17 +152,27 @@ def inverse_dynamics(q, qd, qdd, params=None):
     t2 = x6 + x7
     x8 = qd2*t0
     t3 = -x8 + qdd1*x5
-    t4 = -9.81*x0 - 9.81*x1 - 0.13585*qdd1*x4
+    x37 = x0 + x1
     del x0, x1
-    t5 = -0.13585*x7 - 9.81*x3 + 9.81*s2*sa1
-    del s2, x3, x7
+    t4 = -9.81*x37 - 0.13585*qdd1*x4
+    del x37
+    x38 = -x3 + s2*sa1
+    del s2, x3
+    t5 = -0.13585*x7 + 9.81*x38
+    del x38, x7
     t6 = -0.13585*qd1*qd1
     del qd1
     x9 = t0*t1
-    t7 = t4 - 0.28*x9 + 0.28*qdd2
+    x39 = qdd2 - x9
+    t7 = t4 + 0.28*x39
+    del x39
     x10 = t0*t0
-    t8 = t5 + 0.28*x10 + 0.28*qd2*qd2
-    t9 = t6 - 0.28*t2 - 0.28*x6
+    x40 = x10 + qd2*qd2
+    t8 = t5 + 0.28*x40
+    del x40
+    x41 = t2 + x6
+    t9 = t6 - 0.28*x41
+    del x41
     t10 = 0.21178327591*x6 + 0.22689067591*t2
     del x6
     t11 = -0.21178327591*x9 + 0.22689067591*qdd2
@@ -175,8 +185,12 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del qd3
     t17 = qdd2 + qdd3
     del qdd3
-    x11 = t4 - 0.1197*t3 - 0.1197*x8 - 0.425*x9 + 0.425*qdd2
-    del qdd2, t4, x8, x9
+    x42 = t3 + x8
+    del x8
+    x43 = qdd2 - x9
+    del qdd2, x9
+    x11 = t4 - 0.1197*x42 + 0.425*x43
+    del t4, x42, x43
     x12 = -0.1197*t1 + 0.425*qd2
     x13 = t5 + 0.425*x10 + 0.1197*t2 + qd2*x12
     del qd2, t5
@@ -189,7 +203,9 @@ def inverse_dynamics(q, qd, qdd, params=None):
     t21 = t18 + 0.25*t17 - t12*x14
     x15 = t12*t12
     x16 = t14*t14
-    t22 = t19 + 0.25*x15 + 0.25*x16
+    x44 = x15 + x16
+    t22 = t19 + 0.25*x44
+    del x44
     x17 = -t20
     del t20
     t23 = -x17 - 0.25*t15 - t14*x14
@@ -214,8 +230,10 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del t13
     x23 = t18 + 0.39225*t17 - t12*x22
     del t12, t17, t18
-    x24 = t19 + 0.39225*x15 + 0.39225*x16
-    del t19, x15, x16
+    x45 = x15 + x16
+    del x15, x16
+    x24 = t19 + 0.39225*x45
+    del t19, x45
     t32 = x19*x23 + x20*x24
     t33 = x19*x24 + x21*x23
     del x23, x24
@@ -236,8 +254,10 @@ def inverse_dynamics(q, qd, qdd, params=None):
     x26 = 0.093*t28
     del t28
     x27 = t32 + 0.093*t30 + t26*x26
-    x28 = t34 - 0.093*t26*t26 - 0.093*t27*t27
+    x46 = t26*t26 + t27*t27
     del t26
+    x28 = t34 - 0.093*x46
+    del x46
     t43 = c5*x27 + s5*x28
     t44 = c5*x28 - s5*x27
     del x27, x28
@@ -259,8 +279,10 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del t39
     x31 = t43 + 0.09465*t41 + t37*x30
     del t41
-    x32 = t45 - 0.09465*t37*t37 - 0.09465*t38*t38
+    x47 = t37*t37 + t38*t38
     del t37
+    x32 = t45 - 0.09465*x47
+    del x47
     t54 = c6*x31 - s6*x32
     t55 = -c6*x32 - s6*x31
     del x31, x32
@@ -354,7 +376,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
 def forward_dynamics(q, qd, tau, params=None):
     """Joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
 
-    (6.115); 431 mul, 293 add, 6 div, calls: cos 6, sin 6.
+    (6.115); 420 mul, 293 add, 6 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -423,26 +445,36 @@ def forward_dynamics(q, qd, tau, params=None):
     t15 = x12
     x13 = qd2*t0
     t16 = -x13
-    t17 = -9.81*x0 - 9.81*x1
+    x61 = x0 + x1
     del x0, x1
-    t18 = -9.81*x3 + 9.81*s2*sa1
+    t17 = -9.81*x61
+    del x61
+    x62 = -x3 + s2*sa1
     del s2, x3
+    t18 = 9.81*x62
+    del x62
     x14 = -t17
     del t17
     x15 = t0*t1
     t19 = -x14 - 0.28*x15
     x16 = t0*t0
     del t0
-    t20 = t18 + 0.28*x16 + 0.28*qd2*qd2
-    t21 = t2 - 0.28*t15 - 0.28*x12
+    x63 = x16 + qd2*qd2
+    t20 = t18 + 0.28*x63
+    del x63
+    x64 = t15 + x12
+    t21 = t2 - 0.28*x64
+    del x64
     t22 = 0.21178327591*x12 + 0.22689067591*t15
     del x12
     t23 = -0.21178327591*x15
     t24 = c3*t15 + qd3*t4 + s3*t16
     t25 = c3*t16 - qd3*t3 - s3*t15
     del qd3
-    x17 = -x14 - 0.1197*t16 - 0.1197*x13 - 0.425*x15
-    del x13, x14, x15
+    x65 = t16 + x13
+    del x13
+    x17 = -x14 - 0.1197*x65 - 0.425*x15
+    del x14, x15, x65
     x18 = -0.1197*t1 + 0.425*qd2
     x19 = t18 + 0.425*x16 + 0.1197*t15 + qd2*x18
     del qd2, t18
@@ -455,7 +487,9 @@ def forward_dynamics(q, qd, tau, params=None):
     t29 = t26 - t3*x20
     x21 = t3*t3
     x22 = t5*t5
-    t30 = t27 + 0.25*x21 + 0.25*x22
+    x66 = x21 + x22
+    t30 = t27 + 0.25*x66
+    del x66
     x23 = -t28
     del t28
     t31 = -x23 - 0.25*t24 - t5*x20
@@ -471,8 +505,10 @@ def forward_dynamics(q, qd, tau, params=None):
     del t4
     x26 = t26 - t3*x25
     del t26, t3
-    x27 = t27 + 0.39225*x21 + 0.39225*x22
-    del t27, x21, x22
+    x67 = x21 + x22
+    del x21, x22
+    x27 = t27 + 0.39225*x67
+    del t27, x67
     t36 = x10*x27 + x26*x7
     t37 = x11*x26 + x27*x7
     del x26, x27
@@ -488,8 +524,10 @@ def forward_dynamics(q, qd, tau, params=None):
     x29 = 0.093*t8
     del t8
     x30 = t36 + 0.093*t35 + t6*x29
-    x31 = t38 - 0.093*t6*t6 - 0.093*t7*t7
+    x68 = t6*t6 + t7*t7
     del t6
+    x31 = t38 - 0.093*x68
+    del x68
     t43 = c5*x30 + s5*x31
     t44 = c5*x31 - s5*x30
     del x30, x31
@@ -505,8 +543,10 @@ def forward_dynamics(q, qd, tau, params=None):
     x33 = 0.09465*t11
     del t11
     x34 = t43 + 0.09465*t42 + t9*x33
-    x35 = t45 - 0.09465*t10*t10 - 0.09465*t9*t9
+    x69 = t10*t10 + t9*t9
     del t9
+    x35 = t45 - 0.09465*x69
+    del x69
     t50 = c6*x34 - s6*x35
     t51 = -c6*x35 - s6*x34
     del x34, x35
@@ -610,10 +650,14 @@ def forward_dynamics(q, qd, tau, params=None):
     del x43
     t99 = 0.111172755531 + 0.12999255384415*c5*c5 + s5*t93
     del t93
-    t100 = 0.017784735*x8 + 0.017784735*x9
+    x70 = x8 + x9
     del x8, x9
-    t101 = -0.017784735*x6 + 0.017784735*s4*sa1
+    t100 = 0.017784735*x70
+    del x70
+    x71 = -x6 + s4*sa1
     del s4, sa1, x6
+    t101 = 0.017784735*x71
+    del x71
     t102 = t95*x7 - t92*x11
     x44 = t92*x7
     t103 = -x44 + t97*x11
@@ -844,7 +888,7 @@ def forward_dynamics(q, qd, tau, params=None):
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     """Joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
 
-    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 277 mul, 193 add, 0 div, calls: cos 6, sin 6.
+    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 266 mul, 193 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -905,17 +949,27 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t2 = x6 + x7
     x8 = qd2*t0
     t3 = -x8 + qdd1*x5
-    t4 = -9.81*x0 - 9.81*x1 - 0.13585*qdd1*x4
+    x37 = x0 + x1
     del x0, x1
-    t5 = -0.13585*x7 - 9.81*x3 + 9.81*s2*sa1
-    del s2, x3, x7
+    t4 = -9.81*x37 - 0.13585*qdd1*x4
+    del x37
+    x38 = -x3 + s2*sa1
+    del s2, x3
+    t5 = -0.13585*x7 + 9.81*x38
+    del x38, x7
     t6 = -0.13585*qd1*qd1
     del qd1
     x9 = t0*t1
-    t7 = t4 - 0.28*x9 + 0.28*qdd2
+    x39 = qdd2 - x9
+    t7 = t4 + 0.28*x39
+    del x39
     x10 = t0*t0
-    t8 = t5 + 0.28*x10 + 0.28*qd2*qd2
-    t9 = t6 - 0.28*t2 - 0.28*x6
+    x40 = x10 + qd2*qd2
+    t8 = t5 + 0.28*x40
+    del x40
+    x41 = t2 + x6
+    t9 = t6 - 0.28*x41
+    del x41
     t10 = 0.21178327591*x6 + 0.22689067591*t2
     del x6
     t11 = -0.21178327591*x9 + 0.22689067591*qdd2
@@ -928,8 +982,12 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del qd3
     t17 = qdd2 + qdd3
     del qdd3
-    x11 = t4 - 0.1197*t3 - 0.1197*x8 - 0.425*x9 + 0.425*qdd2
-    del qdd2, t4, x8, x9
+    x42 = t3 + x8
+    del x8
+    x43 = qdd2 - x9
+    del qdd2, x9
+    x11 = t4 - 0.1197*x42 + 0.425*x43
+    del t4, x42, x43
     x12 = -0.1197*t1 + 0.425*qd2
     x13 = t5 + 0.425*x10 + 0.1197*t2 + qd2*x12
     del qd2, t5
@@ -942,7 +1000,9 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t21 = t18 + 0.25*t17 - t12*x14
     x15 = t12*t12
     x16 = t14*t14
-    t22 = t19 + 0.25*x15 + 0.25*x16
+    x44 = x15 + x16
+    t22 = t19 + 0.25*x44
+    del x44
     x17 = -t20
     del t20
     t23 = -x17 - 0.25*t15 - t14*x14
@@ -967,8 +1027,10 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del t13
     x23 = t18 + 0.39225*t17 - t12*x22
     del t12, t17, t18
-    x24 = t19 + 0.39225*x15 + 0.39225*x16
-    del t19, x15, x16
+    x45 = x15 + x16
+    del x15, x16
+    x24 = t19 + 0.39225*x45
+    del t19, x45
     t32 = x19*x23 + x20*x24
     t33 = x19*x24 + x21*x23
     del x23, x24
@@ -989,8 +1051,10 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     x26 = 0.093*t28
     del t28
     x27 = t32 + 0.093*t30 + t26*x26
-    x28 = t34 - 0.093*t26*t26 - 0.093*t27*t27
+    x46 = t26*t26 + t27*t27
     del t26
+    x28 = t34 - 0.093*x46
+    del x46
     t43 = c5*x27 + s5*x28
     t44 = c5*x28 - s5*x27
     del x27, x28
@@ -1012,8 +1076,10 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del t39
     x31 = t43 + 0.09465*t41 + t37*x30
     del t41
-    x32 = t45 - 0.09465*t37*t37 - 0.09465*t38*t38
+    x47 = t37*t37 + t38*t38
     del t37
+    x32 = t45 - 0.09465*x47
+    del x47
     t54 = c6*x31 - s6*x32
     t55 = -c6*x32 - s6*x31
     del x31, x32
@@ -1140,7 +1206,7 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
 def mass_matrix(q, params=None):
     """Mass matrix M(q), n x n, symmetric positive definite.
 
-    (6.59)-(6.60); 124 mul, 86 add, 0 div, calls: cos 6, sin 6.
+    (6.59)-(6.60); 122 mul, 86 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -1190,10 +1256,14 @@ def mass_matrix(q, params=None):
     del t5
     x3 = c4*sa1
     x4 = ca0*s4
-    t12 = 0.017784735*x3 + 0.017784735*x4
+    x29 = x3 + x4
+    t12 = 0.017784735*x29
+    del x29
     x5 = c4*ca0
     del c4
-    t13 = -0.017784735*x5 + 0.017784735*s4*sa1
+    x30 = -x5 + s4*sa1
+    t13 = 0.017784735*x30
+    del x30
     x6 = x3 + x4
     del x3, x4
     x7 = -x6
@@ -1363,7 +1433,7 @@ def mass_matrix(q, params=None):
 def dynamics_terms(q, qd, params=None):
     """Mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
 
-    (6.59), (6.114); 330 mul, 222 add, 0 div, calls: cos 6, sin 6.
+    (6.59), (6.114); 319 mul, 222 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -1431,26 +1501,36 @@ def dynamics_terms(q, qd, params=None):
     t15 = x12
     x13 = qd2*t0
     t16 = -x13
-    t17 = -9.81*x0 - 9.81*x1
+    x61 = x0 + x1
     del x0, x1
-    t18 = -9.81*x3 + 9.81*s2*sa1
+    t17 = -9.81*x61
+    del x61
+    x62 = -x3 + s2*sa1
     del s2, x3
+    t18 = 9.81*x62
+    del x62
     x14 = -t17
     del t17
     x15 = t0*t1
     t19 = -x14 - 0.28*x15
     x16 = t0*t0
     del t0
-    t20 = t18 + 0.28*x16 + 0.28*qd2*qd2
-    t21 = t2 - 0.28*t15 - 0.28*x12
+    x63 = x16 + qd2*qd2
+    t20 = t18 + 0.28*x63
+    del x63
+    x64 = t15 + x12
+    t21 = t2 - 0.28*x64
+    del x64
     t22 = 0.21178327591*x12 + 0.22689067591*t15
     del x12
     t23 = -0.21178327591*x15
     t24 = c3*t15 + qd3*t4 + s3*t16
     t25 = c3*t16 - qd3*t3 - s3*t15
     del qd3
-    x17 = -x14 - 0.1197*t16 - 0.1197*x13 - 0.425*x15
-    del x13, x14, x15
+    x65 = t16 + x13
+    del x13
+    x17 = -x14 - 0.1197*x65 - 0.425*x15
+    del x14, x15, x65
     x18 = -0.1197*t1 + 0.425*qd2
     x19 = t18 + 0.425*x16 + 0.1197*t15 + qd2*x18
     del qd2, t18
@@ -1463,7 +1543,9 @@ def dynamics_terms(q, qd, params=None):
     t29 = t26 - t3*x20
     x21 = t3*t3
     x22 = t5*t5
-    t30 = t27 + 0.25*x21 + 0.25*x22
+    x66 = x21 + x22
+    t30 = t27 + 0.25*x66
+    del x66
     x23 = -t28
     del t28
     t31 = -x23 - 0.25*t24 - t5*x20
@@ -1479,8 +1561,10 @@ def dynamics_terms(q, qd, params=None):
     del t4
     x26 = t26 - t3*x25
     del t26, t3
-    x27 = t27 + 0.39225*x21 + 0.39225*x22
-    del t27, x21, x22
+    x67 = x21 + x22
+    del x21, x22
+    x27 = t27 + 0.39225*x67
+    del t27, x67
     t36 = x10*x27 + x26*x7
     t37 = x11*x26 + x27*x7
     del x26, x27
@@ -1496,8 +1580,10 @@ def dynamics_terms(q, qd, params=None):
     x29 = 0.093*t8
     del t8
     x30 = t36 + 0.093*t35 + t6*x29
-    x31 = t38 - 0.093*t6*t6 - 0.093*t7*t7
+    x68 = t6*t6 + t7*t7
     del t6
+    x31 = t38 - 0.093*x68
+    del x68
     t43 = c5*x30 + s5*x31
     t44 = c5*x31 - s5*x30
     del x30, x31
@@ -1513,8 +1599,10 @@ def dynamics_terms(q, qd, params=None):
     x33 = 0.09465*t11
     del t11
     x34 = t43 + 0.09465*t42 + t9*x33
-    x35 = t45 - 0.09465*t10*t10 - 0.09465*t9*t9
+    x69 = t10*t10 + t9*t9
     del t9
+    x35 = t45 - 0.09465*x69
+    del x69
     t50 = c6*x34 - s6*x35
     t51 = -c6*x35 - s6*x34
     del x34, x35
@@ -1618,10 +1706,14 @@ def dynamics_terms(q, qd, params=None):
     del x43
     t99 = 0.111172755531 + 0.12999255384415*c5*c5 + s5*t93
     del t93
-    t100 = 0.017784735*x8 + 0.017784735*x9
+    x70 = x8 + x9
     del x8, x9
-    t101 = -0.017784735*x6 + 0.017784735*s4*sa1
+    t100 = 0.017784735*x70
+    del x70
+    x71 = -x6 + s4*sa1
     del s4, sa1, x6
+    t101 = 0.017784735*x71
+    del x71
     t102 = t95*x7 - t92*x11
     x44 = t92*x7
     t103 = -x44 + t97*x11
@@ -1789,7 +1881,7 @@ def dynamics_terms(q, qd, params=None):
 def velocity_terms(q, qd, params=None):
     """Centrifugal and Coriolis terms V(q, qd).
 
-    (6.59), (6.61); 208 mul, 134 add, 0 div, calls: cos 6, sin 6.
+    (6.59), (6.61); 199 mul, 134 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -1850,7 +1942,9 @@ def velocity_terms(q, qd, params=None):
     t15 = x6
     x7 = qd2*t0
     t16 = -x7
-    t17 = t2 - 0.28*t15 - 0.28*x6
+    x34 = t15 + x6
+    t17 = t2 - 0.28*x34
+    del x34
     t18 = 0.21178327591*x6 + 0.22689067591*t15
     del x6
     x8 = t0*t1
@@ -1866,7 +1960,9 @@ def velocity_terms(q, qd, params=None):
     x11 = -t22
     del t22
     x12 = t4*t5
-    t23 = -x11 - 0.25*t20 - 0.25*x12
+    x35 = t20 + x12
+    t23 = -x11 - 0.25*x35
+    del x35
     t24 = 0.045348313556*x12 + 0.049443313556*t20
     x13 = t3*t4
     del t4
@@ -1874,8 +1970,10 @@ def velocity_terms(q, qd, params=None):
     t26 = qd4*t7 + t20*x3 + t21*x4
     t27 = t20*x5 + t21*x3 - qd4*t6
     del qd4
-    t28 = -x11 - 0.39225*t20 - 0.39225*x12
-    del t20, x11, x12
+    x36 = t20 + x12
+    del t20, x12
+    t28 = -x11 - 0.39225*x36
+    del x11, x36
     x14 = 0.108247244469*t7
     t29 = 0.111172755531*t26 - t8*x14
     t30 = t6*x14
@@ -1901,9 +1999,13 @@ def velocity_terms(q, qd, params=None):
     del t36
     t39 = -x17 - c6*x18 - s6*t37
     t40 = -0.28*x8
-    t41 = 0.28*x9 + 0.28*qd2*qd2
-    x19 = -0.1197*t16 - 0.1197*x7 - 0.425*x8
-    del x7, x8
+    x37 = x9 + qd2*qd2
+    t41 = 0.28*x37
+    del x37
+    x38 = t16 + x7
+    del x7
+    x19 = -0.1197*x38 - 0.425*x8
+    del x38, x8
     x20 = 0.425*x9 + 0.1197*t15 + qd2*x10
     del qd2, t15, x10, x9
     t42 = c3*x19 + s3*x20
@@ -1916,11 +2018,15 @@ def velocity_terms(q, qd, params=None):
     del t3
     x23 = t5*t5
     del t5
-    t45 = t43 + 0.25*x22 + 0.25*x23
+    x39 = x22 + x23
+    t45 = t43 + 0.25*x39
+    del x39
     x24 = -x21 - 0.39225*x13
     del x13, x21
-    x25 = t43 + 0.39225*x22 + 0.39225*x23
-    del t43, x22, x23
+    x40 = x22 + x23
+    del x22, x23
+    x25 = t43 + 0.39225*x40
+    del t43, x40
     t46 = x24*x3 + x25*x4
     t47 = x24*x5 + x25*x3
     del x24, x25
@@ -1928,8 +2034,10 @@ def velocity_terms(q, qd, params=None):
     del t8
     x27 = t46 + 0.093*t27 + t6*x26
     del t27
-    x28 = t28 - 0.093*t6*t6 - 0.093*t7*t7
+    x41 = t6*t6 + t7*t7
     del t6
+    x28 = t28 - 0.093*x41
+    del x41
     t48 = c5*x27 + s5*x28
     t49 = c5*x28 - s5*x27
     del x27, x28
@@ -1939,8 +2047,10 @@ def velocity_terms(q, qd, params=None):
     del t11
     x30 = t48 + 0.09465*t32 + t9*x29
     del t32
-    x31 = t50 - 0.09465*t10*t10 - 0.09465*t9*t9
+    x42 = t10*t10 + t9*t9
     del t9
+    x31 = t50 - 0.09465*x42
+    del x42
     t51 = c6*x30 - s6*x31
     t52 = -c6*x31 - s6*x30
     del x30, x31
@@ -2023,7 +2133,7 @@ def velocity_terms(q, qd, params=None):
 def gravity_terms(q, params=None):
     """Gravity terms G(q).
 
-    (6.59), (6.62); 31 mul, 15 add, 0 div, calls: cos 4, sin 4.
+    (6.59), (6.62); 29 mul, 15 add, 0 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -2048,10 +2158,14 @@ def gravity_terms(q, params=None):
     del s2, x0
     x1 = c4*sa1
     x2 = ca0*s4
-    t2 = 0.017784735*x1 + 0.017784735*x2
+    x4 = x1 + x2
+    t2 = 0.017784735*x4
+    del x4
     x3 = c4*ca0
     del c4, ca0
-    t3 = -0.017784735*x3 + 0.017784735*s4*sa1
+    x5 = -x3 + s4*sa1
+    t3 = 0.017784735*x5
+    del x5
     t4 = -1.598759275 + t3
     del t3
     t5 = c3*t2 - s3*t4
@@ -2097,7 +2211,7 @@ def friction_terms(qd, params=None):
 def coriolis_coefficients(q, params=None):
     """Coriolis coefficients B(q), n x n(n-1)/2, columns (1,2), (1,3), ..., (5,6).
 
-    (6.63)-(6.64); 948 mul, 834 add, 0 div, calls: cos 6, sin 6.
+    (6.63)-(6.64); 938 mul, 834 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -2154,7 +2268,9 @@ def coriolis_coefficients(q, params=None):
     x14 = 0.425*t3*x10
     del x10
     t11 = x14 + x13*x7
-    t12 = -0.13585 + 0.1197*x7 + 0.1197*t4*t4
+    x226 = x7 + t4*t4
+    t12 = -0.13585 + 0.1197*x226
+    del x226
     x15 = t8*t9
     x16 = -0.25*x15
     t13 = t10 + x16
@@ -2194,7 +2310,9 @@ def coriolis_coefficients(q, params=None):
     t21 = x35
     x36 = -s5*t16
     t22 = x36
-    x37 = 0.093*t16*t16 + 0.093*t17*t17
+    x227 = t16*t16 + t17*t17
+    x37 = 0.093*x227
+    del x227
     x38 = t12 - x37
     t23 = c5*t18 + s5*x38
     t24 = c5*x38 - s5*t18
@@ -2209,7 +2327,9 @@ def coriolis_coefficients(q, params=None):
     t28 = x41 - x42
     x43 = 0.09465*t21
     x44 = t23 - t17*x43
-    x45 = -t19 - 0.09465*t21*t21 - 0.09465*t22*t22
+    x228 = t21*t21 + t22*t22
+    x45 = -t19 - 0.09465*x228
+    del x228
     x46 = -s6*x45
     t29 = x46 + c6*x44
     x47 = c6*x45
@@ -2332,7 +2452,9 @@ def coriolis_coefficients(q, params=None):
     x82 = c6*t70
     x83 = c5*c5
     x84 = s5*s5
-    x85 = 0.09465*x83 + 0.09465*x84
+    x229 = x83 + x84
+    x85 = 0.09465*x229
+    del x229
     x86 = -t69 - x85
     t74 = x82 - s6*x86
     x87 = s6*t70
@@ -2421,10 +2543,14 @@ def coriolis_coefficients(q, params=None):
     del t105
     t106 = x112 + t101*x3 + t102*x5
     del t101, t102
-    t107 = 0.39225*x24 + 0.39225*x25
+    x230 = x24 + x25
     del x24, x25
-    t108 = -0.39225*x21 + 0.39225*x20
+    t107 = 0.39225*x230
+    del x230
+    x231 = x20 - x21
     del x20, x21
+    t108 = 0.39225*x231
+    del x231
     t109 = c5*t107
     t110 = -s5*t107
     x113 = c6*t109
@@ -2601,14 +2727,18 @@ def coriolis_coefficients(q, params=None):
     del x36
     t183 = c5*t175
     t184 = -s5*t175
-    x156 = 0.093*t16 + 0.093*t176
+    x232 = t16 + t176
+    x156 = 0.093*x232
+    del x232
     x157 = t177 + x156
     x158 = t179 - x37
     t185 = c5*x157 + s5*x158
     t186 = c5*x158 - s5*x157
     del x157, x158
-    x159 = -0.093*t175 + 0.093*t17
+    x233 = t17 - t175
     del t175
+    x159 = 0.093*x233
+    del x233
     t187 = -t178 - x159
     x160 = t182*x34
     t188 = -x160 + 0.111172755531*t183
@@ -2625,8 +2755,10 @@ def coriolis_coefficients(q, params=None):
     x163 = -t181*x162
     x164 = x163 + 0.09465*t184
     x165 = t185 + x164
-    x166 = 0.09465*t181*t181 + 0.09465*t182*t182
+    x234 = t181*t181 + t182*t182
     del t181
+    x166 = 0.09465*x234
+    del x234
     x167 = t187 - x166
     t194 = c6*x165 - s6*x167
     t195 = -c6*x167 - s6*x165
@@ -3087,8 +3219,10 @@ def coriolis_coefficients(q, params=None):
     t409 = -s5*t406
     t410 = 2.0*x80
     t411 = -2.0*x81
-    x205 = 0.3786*x83 + 0.3786*x84
+    x235 = x83 + x84
     del x83, x84
+    x205 = 0.3786*x235
+    del x235
     x206 = -t407 - x205
     t412 = c6*t408 - s6*x206
     t413 = -c6*x206 - s6*t408
@@ -3614,7 +3748,7 @@ def coriolis_coefficients(q, params=None):
 def centrifugal_coefficients(q, params=None):
     """Centrifugal coefficients C(q), n x n.
 
-    (6.63), (6.65); 325 mul, 184 add, 0 div, calls: cos 6, sin 6.
+    (6.63), (6.65); 318 mul, 184 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -3659,13 +3793,17 @@ def centrifugal_coefficients(q, params=None):
     x6 = s3*t4
     t8 = x5 + x6
     t9 = c3*t4 - s3*t3
-    t10 = -0.425*t4*x5 + 0.425*s3*x4
+    x47 = s3*x4 - t4*x5
     del x5
+    t10 = 0.425*x47
+    del x47
     x7 = 0.425*c3
     t11 = x4*x7 + 0.425*t3*x6
     del t3, x6
-    t12 = -0.13585 + 0.1197*x4 + 0.1197*t4*t4
+    x48 = x4 + t4*t4
     del t4, x4
+    t12 = -0.13585 + 0.1197*x48
+    del x48
     x8 = t8*t9
     t13 = t10 - 0.25*x8
     x9 = t8*t8
@@ -3694,8 +3832,10 @@ def centrifugal_coefficients(q, params=None):
     t20 = t16*x19
     t21 = c5*t16
     t22 = -s5*t16
-    x20 = t12 - 0.093*t16*t16 - 0.093*t17*t17
+    x49 = t16*t16 + t17*t17
     del t16
+    x20 = t12 - 0.093*x49
+    del x49
     t23 = c5*t18 + s5*x20
     t24 = c5*x20 - s5*t18
     del x20
@@ -3707,8 +3847,10 @@ def centrifugal_coefficients(q, params=None):
     x21 = 0.09465*t17
     del t17
     x22 = t23 - t21*x21
-    x23 = -t19 - 0.09465*t21*t21 - 0.09465*t22*t22
+    x50 = t21*t21 + t22*t22
     del t21
+    x23 = -t19 - 0.09465*x50
+    del x50
     t29 = c6*x22 - s6*x23
     t30 = -c6*x23 - s6*x22
     del x22, x23
@@ -3796,7 +3938,9 @@ def centrifugal_coefficients(q, params=None):
     t71 = -s5*t68
     t72 = c6*s5
     t73 = -s5*s6
-    x30 = 0.09465*c5*c5 + 0.09465*s5*s5
+    x51 = c5*c5 + s5*s5
+    x30 = 0.09465*x51
+    del x51
     x31 = -t69 - x30
     t74 = c6*t70 - s6*x31
     t75 = -c6*x31 - s6*t70
@@ -3862,10 +4006,14 @@ def centrifugal_coefficients(q, params=None):
     del t104, t99
     t106 = -0.13585*t105 + t101*x0 + t102*x2
     del t101, t102, t105
-    t107 = 0.39225*x13 + 0.39225*x14
+    x52 = x13 + x14
     del x13, x14
-    t108 = -0.39225*x11 + 0.39225*x10
+    t107 = 0.39225*x52
+    del x52
+    x53 = x10 - x11
     del x10, x11
+    t108 = 0.39225*x53
+    del x53
     t109 = c5*t107
     t110 = -s5*t107
     x38 = -t108 - x30
@@ -4017,7 +4165,7 @@ def centrifugal_coefficients(q, params=None):
 def coriolis_matrix(q, qd, params=None):
     """Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
 
-    Exercise 6.17; 1134 mul, 991 add, 0 div, calls: cos 6, sin 6.
+    Exercise 6.17; 1124 mul, 991 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -4081,7 +4229,9 @@ def coriolis_matrix(q, qd, params=None):
     x14 = 0.425*t3*x10
     del x10
     t11 = x14 + x13*x7
-    t12 = -0.13585 + 0.1197*x7 + 0.1197*t4*t4
+    x244 = x7 + t4*t4
+    t12 = -0.13585 + 0.1197*x244
+    del x244
     x15 = t8*t9
     x16 = -0.25*x15
     t13 = t10 + x16
@@ -4121,7 +4271,9 @@ def coriolis_matrix(q, qd, params=None):
     t21 = x35
     x36 = -s5*t16
     t22 = x36
-    x37 = 0.093*t16*t16 + 0.093*t17*t17
+    x245 = t16*t16 + t17*t17
+    x37 = 0.093*x245
+    del x245
     x38 = t12 - x37
     t23 = c5*t18 + s5*x38
     t24 = c5*x38 - s5*t18
@@ -4136,7 +4288,9 @@ def coriolis_matrix(q, qd, params=None):
     t28 = x41 - x42
     x43 = 0.09465*t21
     x44 = t23 - t17*x43
-    x45 = -t19 - 0.09465*t21*t21 - 0.09465*t22*t22
+    x246 = t21*t21 + t22*t22
+    x45 = -t19 - 0.09465*x246
+    del x246
     x46 = -s6*x45
     t29 = x46 + c6*x44
     x47 = c6*x45
@@ -4259,7 +4413,9 @@ def coriolis_matrix(q, qd, params=None):
     x82 = c6*t70
     x83 = c5*c5
     x84 = s5*s5
-    x85 = 0.09465*x83 + 0.09465*x84
+    x247 = x83 + x84
+    x85 = 0.09465*x247
+    del x247
     x86 = -t69 - x85
     t74 = x82 - s6*x86
     x87 = s6*t70
@@ -4348,10 +4504,14 @@ def coriolis_matrix(q, qd, params=None):
     del t105
     t106 = x112 + t101*x3 + t102*x5
     del t101, t102
-    t107 = 0.39225*x24 + 0.39225*x25
+    x248 = x24 + x25
     del x24, x25
-    t108 = -0.39225*x21 + 0.39225*x20
+    t107 = 0.39225*x248
+    del x248
+    x249 = x20 - x21
     del x20, x21
+    t108 = 0.39225*x249
+    del x249
     t109 = c5*t107
     t110 = -s5*t107
     x113 = c6*t109
@@ -4528,14 +4688,18 @@ def coriolis_matrix(q, qd, params=None):
     del x36
     t183 = c5*t175
     t184 = -s5*t175
-    x156 = 0.093*t16 + 0.093*t176
+    x250 = t16 + t176
+    x156 = 0.093*x250
+    del x250
     x157 = t177 + x156
     x158 = t179 - x37
     t185 = c5*x157 + s5*x158
     t186 = c5*x158 - s5*x157
     del x157, x158
-    x159 = -0.093*t175 + 0.093*t17
+    x251 = t17 - t175
     del t175
+    x159 = 0.093*x251
+    del x251
     t187 = -t178 - x159
     x160 = t182*x34
     t188 = -x160 + 0.111172755531*t183
@@ -4552,8 +4716,10 @@ def coriolis_matrix(q, qd, params=None):
     x163 = -t181*x162
     x164 = x163 + 0.09465*t184
     x165 = t185 + x164
-    x166 = 0.09465*t181*t181 + 0.09465*t182*t182
+    x252 = t181*t181 + t182*t182
     del t181
+    x166 = 0.09465*x252
+    del x252
     x167 = t187 - x166
     t194 = c6*x165 - s6*x167
     t195 = -c6*x167 - s6*x165
@@ -5014,8 +5180,10 @@ def coriolis_matrix(q, qd, params=None):
     t409 = -s5*t406
     t410 = 2.0*x80
     t411 = -2.0*x81
-    x205 = 0.3786*x83 + 0.3786*x84
+    x253 = x83 + x84
     del x83, x84
+    x205 = 0.3786*x253
+    del x253
     x206 = -t407 - x205
     t412 = c6*t408 - s6*x206
     t413 = -c6*x206 - s6*t408
@@ -5510,7 +5678,7 @@ def coriolis_matrix(q, qd, params=None):
 def forward_kinematics(q, params=None):
     """Tool frame in {0}, 4 x 4 homogeneous transform.
 
-    (3.6), chapter 3; 81 mul, 42 add, 0 div, calls: cos 7, sin 7.
+    (3.6), chapter 3; 74 mul, 42 add, 0 div, calls: cos 7, sin 7.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -5588,19 +5756,33 @@ def forward_kinematics(q, params=None):
     x34 = x10*x30
     del x10, x30
     x35 = -x33 - x34
+    x36 = x13 + x8
+    del x13, x8
+    x37 = -x3 + c1*s3*x5
+    del x3
+    x38 = x21 + x23
+    del x21, x23
+    x39 = -x18 + s1*s3*x5
+    del x18, x5
+    x40 = x33 + x34
+    del x33, x34
+    x41 = -x28 + s3*x1
+    del s3, x1, x28
+    x42 = -x4 + c2*ca0
+    del c2, ca0, x4
     T = np.empty(shape + (4, 4))
     T[..., 0, 0] = c6*x16 - s6*x14
     T[..., 0, 1] = -c5*s1 - s5*x15
     T[..., 0, 2] = c6*x14 + s6*x16
-    T[..., 0, 3] = -0.10915*s1 - 0.09465*x13 - 0.09465*x8 - 0.39225*x3 - c1*x17 + 0.39225*c1*s3*x5
+    T[..., 0, 3] = -0.10915*s1 - 0.09465*x36 + 0.39225*x37 - c1*x17
     T[..., 1, 0] = c6*x26 - s6*x24
     T[..., 1, 1] = c1*c5 - s5*x25
     T[..., 1, 2] = c6*x24 + s6*x26
-    T[..., 1, 3] = -0.09465*x21 - 0.09465*x23 - 0.39225*x18 + 0.10915*c1 - s1*x17 + 0.39225*s1*s3*x5
+    T[..., 1, 3] = -0.09465*x38 + 0.39225*x39 + 0.10915*c1 - s1*x17
     T[..., 2, 0] = c6*x32 - s6*x35
     T[..., 2, 1] = -s5*x31
     T[..., 2, 2] = c6*x35 + s6*x32
-    T[..., 2, 3] = 0.089159 - 0.09465*x33 - 0.09465*x34 - 0.39225*x28 - 0.425*x4 + 0.425*c2*ca0 + 0.39225*s3*x1
+    T[..., 2, 3] = 0.089159 - 0.09465*x40 + 0.425*x42 + 0.39225*x41
     T[..., 3, 0] = 0.0
     T[..., 3, 1] = 0.0
     T[..., 3, 2] = 0.0
@@ -5611,7 +5793,7 @@ def forward_kinematics(q, params=None):
 def kinetic_energy(q, qd, params=None):
     """Kinetic energy k = 1/2 qd^T M(q) qd.
 
-    (6.69)-(6.71); 166 mul, 117 add, 0 div, calls: cos 6, sin 6.
+    (6.69)-(6.71); 159 mul, 117 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -5668,10 +5850,14 @@ def kinetic_energy(q, qd, params=None):
     del t5
     x3 = c4*sa1
     x4 = ca0*s4
-    t12 = 0.017784735*x3 + 0.017784735*x4
+    x31 = x3 + x4
+    t12 = 0.017784735*x31
+    del x31
     x5 = c4*ca0
     del c4
-    t13 = -0.017784735*x5 + 0.017784735*s4*sa1
+    x32 = -x5 + s4*sa1
+    t13 = 0.017784735*x32
+    del x32
     x6 = x3 + x4
     del x3, x4
     x7 = -x6
@@ -5800,15 +5986,17 @@ def kinetic_energy(q, qd, params=None):
     x29 = c5*x28 + qd5*t6
     x30 = 0.0171364731454*c5
     del c5
+    x33 = qd1*(qd1*t43 + qd2*t45 + qd3*t50 + qd4*t58 + qd5*t63 + qd6*t68) + qd2*(x29 + qd1*t45 + qd2*t40 + qd3*t48 + qd4*t56) + qd3*(x29 + qd1*t50 + qd2*t48 + qd3*t25 + qd4*t51) + qd4*(x29 + qd1*t58 + qd2*t56 + qd3*t51 + qd4*t11) + qd5*(qd1*t63 + qd2*t6 + qd3*t6 + qd4*t6 + qd5*t2) + qd6*(x28 + qd1*t68 + qd2*x30 + qd3*x30 + qd4*x30)
+    del qd1, qd2, qd3, qd4, qd5, qd6, t11, t2, t25, t40, t43, t45, t48, t50, t51, t56, t58, t6, t63, t68, x28, x29, x30
     k = np.empty(shape + (1,))
-    k[..., 0] = 0.5*qd1*(qd1*t43 + qd2*t45 + qd3*t50 + qd4*t58 + qd5*t63 + qd6*t68) + 0.5*qd2*(x29 + qd1*t45 + qd2*t40 + qd3*t48 + qd4*t56) + 0.5*qd3*(x29 + qd1*t50 + qd2*t48 + qd3*t25 + qd4*t51) + 0.5*qd4*(x29 + qd1*t58 + qd2*t56 + qd3*t51 + qd4*t11) + 0.5*qd5*(qd1*t63 + qd2*t6 + qd3*t6 + qd4*t6 + qd5*t2) + 0.5*qd6*(x28 + qd1*t68 + qd2*x30 + qd3*x30 + qd4*x30)
+    k[..., 0] = 0.5*x33
     return k[..., 0]
 
 
 def potential_energy(q, params=None):
     """Potential energy u = -sum m_i g^T P_Ci (reference 0).
 
-    (6.73)-(6.74); 23 mul, 12 add, 0 div, calls: cos 4, sin 4.
+    (6.73)-(6.74); 20 mul, 12 add, 0 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -5829,6 +6017,12 @@ def potential_energy(q, params=None):
     x0 = s2*sa1 - c2*ca0
     x1 = c3*x0
     x2 = -c2*sa1 - ca0*s2
+    x3 = (x1 - s3*x2)*(c4*ca0 - s4*sa1) + (c3*x2 + s3*x0)*(-c4*sa1 - ca0*s4)
+    del c3, c4, s4, x0
+    x4 = -x1 + s3*x2
+    del s3, x1, x2
+    x5 = c2*ca0 - s2*sa1
+    del c2, ca0, s2, sa1
     u = np.empty(shape + (1,))
-    u[..., 0] = 14.863711066281 - 15.68382848775*x1 - 0.17446825035*(x1 - s3*x2)*(c4*ca0 - s4*sa1) - 0.17446825035*(c3*x2 + s3*x0)*(-c4*sa1 - ca0*s4) - 43.486969725*s2*sa1 + 43.486969725*c2*ca0 + 15.68382848775*s3*x2
+    u[..., 0] = 14.863711066281 - 0.17446825035*x3 + 43.486969725*x5 + 15.68382848775*x4
     return u[..., 0]

@@ -15,45 +15,45 @@
  * Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
  * (after common-subexpression elimination: mul, add (subtraction included), div, calls):
  *   ur5_dh_inverse_dynamics              (6.45)-(6.53), (6.114)
- *                                        255 mul, 181 add, 0 div, calls: cos 5, sin 5
+ *                                        241 mul, 181 add, 0 div, calls: cos 5, sin 5
  *   ur5_dh_forward_dynamics              (6.115)
- *                                        444 mul, 306 add, 6 div, calls: cos 5, sin 5
+ *                                        434 mul, 306 add, 6 div, calls: cos 5, sin 5
  *   ur5_dh_inverse_dynamics_wrench       (6.45)-(6.53) with f_{n+1}, n_{n+1}
- *                                        297 mul, 213 add, 0 div, calls: cos 5, sin 5
+ *                                        283 mul, 213 add, 0 div, calls: cos 5, sin 5
  *   ur5_dh_mass_matrix                   (6.59)-(6.60)
  *                                        103 mul, 71 add, 0 div, calls: cos 5, sin 5
  *   ur5_dh_dynamics_terms                (6.59), (6.114)
- *                                        343 mul, 235 add, 0 div, calls: cos 5, sin 5
+ *                                        333 mul, 235 add, 0 div, calls: cos 5, sin 5
  *   ur5_dh_velocity_terms                (6.59), (6.61)
- *                                        240 mul, 160 add, 0 div, calls: cos 5, sin 5
+ *                                        230 mul, 160 add, 0 div, calls: cos 5, sin 5
  *   ur5_dh_gravity_terms                 (6.59), (6.62)
  *                                        20 mul, 9 add, 0 div, calls: cos 3, sin 3
  *   ur5_dh_friction_terms                (6.110)-(6.112)
  *                                        0 mul, 0 add, 0 div
  *   ur5_dh_coriolis_coefficients         (6.63)-(6.64)
- *                                        1301 mul, 1180 add, 0 div, calls: cos 5, sin 5
+ *                                        1289 mul, 1180 add, 0 div, calls: cos 5, sin 5
  *   ur5_dh_centrifugal_coefficients      (6.63), (6.65)
- *                                        394 mul, 242 add, 0 div, calls: cos 5, sin 5
+ *                                        384 mul, 242 add, 0 div, calls: cos 5, sin 5
  *   ur5_dh_coriolis_matrix               Exercise 6.17
- *                                        1500 mul, 1342 add, 0 div, calls: cos 5, sin 5
+ *                                        1488 mul, 1342 add, 0 div, calls: cos 5, sin 5
  *   ur5_dh_forward_kinematics            (3.6), chapter 3
- *                                        79 mul, 42 add, 0 div, calls: cos 6, sin 6
+ *                                        71 mul, 42 add, 0 div, calls: cos 6, sin 6
  *   ur5_dh_kinetic_energy                (6.69)-(6.71)
- *                                        145 mul, 102 add, 0 div, calls: cos 5, sin 5
+ *                                        140 mul, 102 add, 0 div, calls: cos 5, sin 5
  *   ur5_dh_potential_energy              (6.73)-(6.74)
- *                                        11 mul, 7 add, 0 div, calls: cos 3, sin 3
+ *                                        9 mul, 7 add, 0 div, calls: cos 3, sin 3
  *   ur5_dh_jacobian                      (6.95), (5.66)
- *                                        98 mul, 55 add, 0 div, calls: cos 5, sin 5
+ *                                        87 mul, 55 add, 0 div, calls: cos 5, sin 5
  *   ur5_dh_cartesian_mass_matrix         (6.99)
- *                                        201 mul, 126 add, 0 div, calls: cos 6, sin 6
+ *                                        190 mul, 126 add, 0 div, calls: cos 6, sin 6
  *   ur5_dh_cartesian_velocity_terms      (6.99)
- *                                        600 mul, 413 add, 0 div, calls: cos 6, sin 6
+ *                                        576 mul, 413 add, 0 div, calls: cos 6, sin 6
  *   ur5_dh_cartesian_gravity_terms       (6.99)
- *                                        118 mul, 64 add, 0 div, calls: cos 5, sin 5
+ *                                        104 mul, 64 add, 0 div, calls: cos 5, sin 5
  *   ur5_dh_cartesian_coriolis_coefficients (6.105)-(6.106)
- *                                        1558 mul, 1348 add, 0 div, calls: cos 6, sin 6
+ *                                        1519 mul, 1348 add, 0 div, calls: cos 6, sin 6
  *   ur5_dh_cartesian_centrifugal_coefficients (6.105), (6.107)
- *                                        601 mul, 387 add, 0 div, calls: cos 6, sin 6
+ *                                        578 mul, 387 add, 0 div, calls: cos 6, sin 6
  */
 #ifndef UR5_DH_DYNAMICS_H
 #define UR5_DH_DYNAMICS_H
@@ -164,7 +164,7 @@ static inline void ur5_dh_matmul_(const ur5_dh_real *A, int transposed, const ur
 }
 
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
- * (6.45)-(6.53), (6.114); 255 mul, 181 add, 0 div, calls: cos 5, sin 5.
+ * (6.45)-(6.53), (6.114); 241 mul, 181 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void ur5_dh_inverse_dynamics(const ur5_dh_real q[6], const ur5_dh_real qd[6], const ur5_dh_real qdd[6], ur5_dh_real tau[6])
 {
@@ -189,7 +189,9 @@ static inline void ur5_dh_inverse_dynamics(const ur5_dh_real q[6], const ur5_dh_
     const ur5_dh_real t4 = x2 + 0.28*x1 + 0.13585*t3 - qd[1]*x3;
     const ur5_dh_real x4 = -9.81*c2;
     const ur5_dh_real x5 = t0*t1;
-    const ur5_dh_real t5 = -x4 - 0.13585*t2 - 0.28*qdd[1] - 0.28*x5 + 0.13585*qd[1]*t1;
+    const ur5_dh_real x31 = -t2 + qd[1]*t1;
+    const ur5_dh_real x32 = qdd[1] + x5;
+    const ur5_dh_real t5 = -x4 - 0.28*x32 + 0.13585*x31;
     const ur5_dh_real t6 = -0.13585*x1 + 0.28*t3 + t0*x3;
     const ur5_dh_real t7 = -0.21178327591*x0 + 0.22689067591*t3;
     const ur5_dh_real t8 = 0.21178327591*x5 + 0.22689067591*qdd[1];
@@ -199,17 +201,22 @@ static inline void ur5_dh_inverse_dynamics(const ur5_dh_real q[6], const ur5_dh_
     const ur5_dh_real t12 = c3*t2 + qd[2]*t10 + s3*t3;
     const ur5_dh_real t13 = c3*t3 - qd[2]*t9 - s3*t2;
     const ur5_dh_real t14 = qdd[1] + qdd[2];
-    const ur5_dh_real x6 = x2 + 0.425*x1 + 0.425*qd[1]*qd[1];
-    const ur5_dh_real x7 = -x4 - 0.425*qdd[1] - 0.425*x5;
+    const ur5_dh_real x33 = x1 + qd[1]*qd[1];
+    const ur5_dh_real x6 = x2 + 0.425*x33;
+    const ur5_dh_real x34 = qdd[1] + x5;
+    const ur5_dh_real x7 = -x4 - 0.425*x34;
     const ur5_dh_real t15 = c3*x6 + s3*x7;
     const ur5_dh_real t16 = c3*x7 - s3*x6;
-    const ur5_dh_real t17 = -0.425*x0 + 0.425*t3;
+    const ur5_dh_real x35 = t3 - x0;
+    const ur5_dh_real t17 = 0.425*x35;
     const ur5_dh_real x8 = t10*t10;
     const ur5_dh_real x9 = -0.01615*t9 - 0.25*t11;
     const ur5_dh_real t18 = t15 + 0.25*x8 + 0.01615*t13 - t11*x9;
     const ur5_dh_real x10 = -t16;
     const ur5_dh_real x11 = t10*t9;
-    const ur5_dh_real t19 = -x10 - 0.01615*t12 - 0.25*t14 - 0.25*x11 + 0.01615*t10*t11;
+    const ur5_dh_real x36 = -t12 + t10*t11;
+    const ur5_dh_real x37 = t14 + x11;
+    const ur5_dh_real t19 = -x10 - 0.25*x37 + 0.01615*x36;
     const ur5_dh_real t20 = t17 - 0.01615*x8 + 0.25*t13 + t9*x9;
     const ur5_dh_real t21 = 0.049443313556*t13 - 0.045348313556*t11*t9;
     const ur5_dh_real t22 = 0.045348313556*x11 + 0.049443313556*t14;
@@ -221,7 +228,9 @@ static inline void ur5_dh_inverse_dynamics(const ur5_dh_real q[6], const ur5_dh_
     const ur5_dh_real t28 = qdd[3] + t14;
     const ur5_dh_real x12 = -0.10915*t9 - 0.39225*t11;
     const ur5_dh_real x13 = t15 + 0.39225*x8 + 0.10915*t13 - t11*x12;
-    const ur5_dh_real x14 = -x10 - 0.10915*t12 - 0.39225*t14 - 0.39225*x11 + 0.10915*t10*t11;
+    const ur5_dh_real x38 = -t12 + t10*t11;
+    const ur5_dh_real x39 = t14 + x11;
+    const ur5_dh_real x14 = -x10 - 0.39225*x39 + 0.10915*x38;
     const ur5_dh_real t29 = c4*x13 + s4*x14;
     const ur5_dh_real t30 = c4*x14 - s4*x13;
     const ur5_dh_real t31 = t17 - 0.10915*x8 + 0.39225*t13 + t9*x12;
@@ -229,7 +238,8 @@ static inline void ur5_dh_inverse_dynamics(const ur5_dh_real q[6], const ur5_dh_
     const ur5_dh_real t32 = t29 - 0.093*t27 - t23*x15;
     const ur5_dh_real t33 = t30 + 0.093*t26 - t24*x15;
     const ur5_dh_real x16 = t23*t23;
-    const ur5_dh_real t34 = t31 + 0.093*x16 + 0.093*t24*t24;
+    const ur5_dh_real x40 = x16 + t24*t24;
+    const ur5_dh_real t34 = t31 + 0.093*x40;
     const ur5_dh_real x17 = 0.108247244469*t24;
     const ur5_dh_real t35 = 0.111172755531*t26 - t25*x17;
     const ur5_dh_real t36 = 0.111172755531*t28 + t23*x17;
@@ -244,12 +254,14 @@ static inline void ur5_dh_inverse_dynamics(const ur5_dh_real q[6], const ur5_dh_
     const ur5_dh_real x20 = t31 - 0.09465*t26 - t25*x18;
     const ur5_dh_real t43 = c5*x19 + s5*x20;
     const ur5_dh_real t44 = c5*x20 - s5*x19;
-    const ur5_dh_real t45 = -t30 - 0.09465*x16 - 0.09465*t25*t25;
+    const ur5_dh_real x41 = x16 + t25*t25;
+    const ur5_dh_real t45 = -t30 - 0.09465*x41;
     const ur5_dh_real x21 = 0.09465*t39;
     const ur5_dh_real t46 = t43 - 0.09465*t41 - t37*x21;
     const ur5_dh_real t47 = t44 + 0.09465*t40 - t38*x21;
     const ur5_dh_real x22 = t37*t37;
-    const ur5_dh_real t48 = t45 + 0.09465*x22 + 0.09465*t38*t38;
+    const ur5_dh_real x42 = x22 + t38*t38;
+    const ur5_dh_real t48 = t45 + 0.09465*x42;
     const ur5_dh_real x23 = 0.108247244469*t39;
     const ur5_dh_real t49 = 0.111172755531*t40 + t38*x23;
     const ur5_dh_real t50 = 0.111172755531*t41 - t37*x23;
@@ -264,11 +276,13 @@ static inline void ur5_dh_inverse_dynamics(const ur5_dh_real q[6], const ur5_dh_
     const ur5_dh_real x26 = t45 + 0.0823*t40 + t39*x24;
     const ur5_dh_real t57 = c6*x25 - s6*x26;
     const ur5_dh_real t58 = -c6*x26 - s6*x25;
-    const ur5_dh_real t59 = t44 - 0.0823*x22 - 0.0823*t39*t39;
+    const ur5_dh_real x43 = x22 + t39*t39;
+    const ur5_dh_real t59 = t44 - 0.0823*x43;
     const ur5_dh_real x27 = 0.0823*t53;
     const ur5_dh_real t60 = t57 - 0.0823*t55 - t51*x27;
     const ur5_dh_real t61 = t58 + 0.0823*t54 - t52*x27;
-    const ur5_dh_real t62 = t59 + 0.0823*t51*t51 + 0.0823*t52*t52;
+    const ur5_dh_real x44 = t51*t51 + t52*t52;
+    const ur5_dh_real t62 = t59 + 0.0823*x44;
     const ur5_dh_real x28 = 0.0166855268546*t52;
     const ur5_dh_real t63 = 0.0171364731454*t54 - t53*x28;
     const ur5_dh_real t64 = 0.0171364731454*t56 + t51*x28;
@@ -314,7 +328,7 @@ static inline void ur5_dh_inverse_dynamics(const ur5_dh_real q[6], const ur5_dh_
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
- * (6.115); 444 mul, 306 add, 6 div, calls: cos 5, sin 5.
+ * (6.115); 434 mul, 306 add, 6 div, calls: cos 5, sin 5.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN).
  */
 static inline int ur5_dh_forward_dynamics(const ur5_dh_real q[6], const ur5_dh_real qd[6], const ur5_dh_real tau[6], ur5_dh_real qdd[6])
@@ -355,23 +369,27 @@ static inline int ur5_dh_forward_dynamics(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real t16 = x3 + 0.28*x2 + 0.13585*t15 - qd[1]*x4;
     const ur5_dh_real x5 = 9.81*c2;
     const ur5_dh_real x6 = t0*t1;
-    const ur5_dh_real t17 = x5 - 0.13585*t14 - 0.28*x6 + 0.13585*x0;
+    const ur5_dh_real x52 = x0 - t14;
+    const ur5_dh_real t17 = x5 - 0.28*x6 + 0.13585*x52;
     const ur5_dh_real t18 = -0.13585*x2 + 0.28*t15 + t0*x4;
     const ur5_dh_real t19 = -0.21178327591*x1 + 0.22689067591*t15;
     const ur5_dh_real t20 = 0.21178327591*x6;
     const ur5_dh_real t21 = c3*t14 + qd[2]*t3 + s3*t15;
     const ur5_dh_real t22 = c3*t15 - qd[2]*t2 - s3*t14;
-    const ur5_dh_real x7 = x3 + 0.425*x2 + 0.425*qd[1]*qd[1];
+    const ur5_dh_real x53 = x2 + qd[1]*qd[1];
+    const ur5_dh_real x7 = x3 + 0.425*x53;
     const ur5_dh_real x8 = x5 - 0.425*x6;
     const ur5_dh_real t23 = c3*x7 + s3*x8;
     const ur5_dh_real t24 = c3*x8 - s3*x7;
-    const ur5_dh_real t25 = -0.425*x1 + 0.425*t15;
+    const ur5_dh_real x54 = t15 - x1;
+    const ur5_dh_real t25 = 0.425*x54;
     const ur5_dh_real x9 = t3*t3;
     const ur5_dh_real x10 = -0.01615*t2 - 0.25*t4;
     const ur5_dh_real t26 = t23 + 0.25*x9 + 0.01615*t22 - t4*x10;
     const ur5_dh_real x11 = -t24;
     const ur5_dh_real x12 = t2*t3;
-    const ur5_dh_real t27 = -x11 - 0.01615*t21 - 0.25*x12 + 0.01615*t3*t4;
+    const ur5_dh_real x55 = -t21 + t3*t4;
+    const ur5_dh_real t27 = -x11 - 0.25*x12 + 0.01615*x55;
     const ur5_dh_real t28 = t25 - 0.01615*x9 + 0.25*t22 + t2*x10;
     const ur5_dh_real t29 = 0.049443313556*t22 - 0.045348313556*t2*t4;
     const ur5_dh_real t30 = 0.045348313556*x12;
@@ -379,7 +397,8 @@ static inline int ur5_dh_forward_dynamics(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real t32 = c4*t22 - qd[3]*t5 - s4*t21;
     const ur5_dh_real x13 = -0.10915*t2 - 0.39225*t4;
     const ur5_dh_real x14 = t23 + 0.39225*x9 + 0.10915*t22 - t4*x13;
-    const ur5_dh_real x15 = -x11 - 0.10915*t21 - 0.39225*x12 + 0.10915*t3*t4;
+    const ur5_dh_real x56 = -t21 + t3*t4;
+    const ur5_dh_real x15 = -x11 - 0.39225*x12 + 0.10915*x56;
     const ur5_dh_real t33 = c4*x14 + s4*x15;
     const ur5_dh_real t34 = c4*x15 - s4*x14;
     const ur5_dh_real t35 = t25 - 0.10915*x9 + 0.39225*t22 + t2*x13;
@@ -387,7 +406,8 @@ static inline int ur5_dh_forward_dynamics(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real t36 = t33 - 0.093*t32 - t5*x16;
     const ur5_dh_real t37 = t34 + 0.093*t31 - t6*x16;
     const ur5_dh_real x17 = t5*t5;
-    const ur5_dh_real t38 = t35 + 0.093*x17 + 0.093*t6*t6;
+    const ur5_dh_real x57 = x17 + t6*t6;
+    const ur5_dh_real t38 = t35 + 0.093*x57;
     const ur5_dh_real x18 = 0.108247244469*t6;
     const ur5_dh_real t39 = 0.111172755531*t31 - t7*x18;
     const ur5_dh_real t40 = t5*x18;
@@ -398,12 +418,14 @@ static inline int ur5_dh_forward_dynamics(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real x21 = t35 - 0.09465*t31 - t7*x19;
     const ur5_dh_real t43 = c5*x20 + s5*x21;
     const ur5_dh_real t44 = c5*x21 - s5*x20;
-    const ur5_dh_real t45 = -t34 - 0.09465*x17 - 0.09465*t7*t7;
+    const ur5_dh_real x58 = x17 + t7*t7;
+    const ur5_dh_real t45 = -t34 - 0.09465*x58;
     const ur5_dh_real x22 = 0.09465*t10;
     const ur5_dh_real t46 = t43 - 0.09465*t42 - t8*x22;
     const ur5_dh_real t47 = t44 + 0.09465*t41 - t9*x22;
     const ur5_dh_real x23 = t8*t8;
-    const ur5_dh_real t48 = t45 + 0.09465*x23 + 0.09465*t9*t9;
+    const ur5_dh_real x59 = x23 + t9*t9;
+    const ur5_dh_real t48 = t45 + 0.09465*x59;
     const ur5_dh_real x24 = 0.108247244469*t10;
     const ur5_dh_real t49 = 0.111172755531*t41 + t9*x24;
     const ur5_dh_real t50 = 0.111172755531*t42 - t8*x24;
@@ -414,11 +436,13 @@ static inline int ur5_dh_forward_dynamics(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real x27 = t45 + 0.0823*t41 + t10*x25;
     const ur5_dh_real t53 = c6*x26 - s6*x27;
     const ur5_dh_real t54 = -c6*x27 - s6*x26;
-    const ur5_dh_real t55 = t44 - 0.0823*x23 - 0.0823*t10*t10;
+    const ur5_dh_real x60 = x23 + t10*t10;
+    const ur5_dh_real t55 = t44 - 0.0823*x60;
     const ur5_dh_real x28 = 0.0823*t13;
     const ur5_dh_real t56 = t53 - 0.0823*t52 - t11*x28;
     const ur5_dh_real t57 = t54 + 0.0823*t51 - t12*x28;
-    const ur5_dh_real t58 = t55 + 0.0823*t11*t11 + 0.0823*t12*t12;
+    const ur5_dh_real x61 = t11*t11 + t12*t12;
+    const ur5_dh_real t58 = t55 + 0.0823*x61;
     const ur5_dh_real x29 = 0.0166855268546*t12;
     const ur5_dh_real t59 = 0.0171364731454*t51 - t13*x29;
     const ur5_dh_real t60 = 0.0171364731454*t42 + t11*x29;
@@ -649,7 +673,7 @@ static inline int ur5_dh_forward_dynamics(const ur5_dh_real q[6], const ur5_dh_r
 }
 
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
- * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 297 mul, 213 add, 0 div, calls: cos 5, sin 5.
+ * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 283 mul, 213 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void ur5_dh_inverse_dynamics_wrench(const ur5_dh_real q[6], const ur5_dh_real qd[6], const ur5_dh_real qdd[6], const ur5_dh_real f_tip[6], ur5_dh_real tau[6])
 {
@@ -674,7 +698,9 @@ static inline void ur5_dh_inverse_dynamics_wrench(const ur5_dh_real q[6], const 
     const ur5_dh_real t4 = x2 + 0.28*x1 + 0.13585*t3 - qd[1]*x3;
     const ur5_dh_real x4 = -9.81*c2;
     const ur5_dh_real x5 = t0*t1;
-    const ur5_dh_real t5 = -x4 - 0.13585*t2 - 0.28*qdd[1] - 0.28*x5 + 0.13585*qd[1]*t1;
+    const ur5_dh_real x31 = -t2 + qd[1]*t1;
+    const ur5_dh_real x32 = qdd[1] + x5;
+    const ur5_dh_real t5 = -x4 - 0.28*x32 + 0.13585*x31;
     const ur5_dh_real t6 = -0.13585*x1 + 0.28*t3 + t0*x3;
     const ur5_dh_real t7 = -0.21178327591*x0 + 0.22689067591*t3;
     const ur5_dh_real t8 = 0.21178327591*x5 + 0.22689067591*qdd[1];
@@ -684,17 +710,22 @@ static inline void ur5_dh_inverse_dynamics_wrench(const ur5_dh_real q[6], const 
     const ur5_dh_real t12 = c3*t2 + qd[2]*t10 + s3*t3;
     const ur5_dh_real t13 = c3*t3 - qd[2]*t9 - s3*t2;
     const ur5_dh_real t14 = qdd[1] + qdd[2];
-    const ur5_dh_real x6 = x2 + 0.425*x1 + 0.425*qd[1]*qd[1];
-    const ur5_dh_real x7 = -x4 - 0.425*qdd[1] - 0.425*x5;
+    const ur5_dh_real x33 = x1 + qd[1]*qd[1];
+    const ur5_dh_real x6 = x2 + 0.425*x33;
+    const ur5_dh_real x34 = qdd[1] + x5;
+    const ur5_dh_real x7 = -x4 - 0.425*x34;
     const ur5_dh_real t15 = c3*x6 + s3*x7;
     const ur5_dh_real t16 = c3*x7 - s3*x6;
-    const ur5_dh_real t17 = -0.425*x0 + 0.425*t3;
+    const ur5_dh_real x35 = t3 - x0;
+    const ur5_dh_real t17 = 0.425*x35;
     const ur5_dh_real x8 = t10*t10;
     const ur5_dh_real x9 = -0.01615*t9 - 0.25*t11;
     const ur5_dh_real t18 = t15 + 0.25*x8 + 0.01615*t13 - t11*x9;
     const ur5_dh_real x10 = -t16;
     const ur5_dh_real x11 = t10*t9;
-    const ur5_dh_real t19 = -x10 - 0.01615*t12 - 0.25*t14 - 0.25*x11 + 0.01615*t10*t11;
+    const ur5_dh_real x36 = -t12 + t10*t11;
+    const ur5_dh_real x37 = t14 + x11;
+    const ur5_dh_real t19 = -x10 - 0.25*x37 + 0.01615*x36;
     const ur5_dh_real t20 = t17 - 0.01615*x8 + 0.25*t13 + t9*x9;
     const ur5_dh_real t21 = 0.049443313556*t13 - 0.045348313556*t11*t9;
     const ur5_dh_real t22 = 0.045348313556*x11 + 0.049443313556*t14;
@@ -706,7 +737,9 @@ static inline void ur5_dh_inverse_dynamics_wrench(const ur5_dh_real q[6], const 
     const ur5_dh_real t28 = qdd[3] + t14;
     const ur5_dh_real x12 = -0.10915*t9 - 0.39225*t11;
     const ur5_dh_real x13 = t15 + 0.39225*x8 + 0.10915*t13 - t11*x12;
-    const ur5_dh_real x14 = -x10 - 0.10915*t12 - 0.39225*t14 - 0.39225*x11 + 0.10915*t10*t11;
+    const ur5_dh_real x38 = -t12 + t10*t11;
+    const ur5_dh_real x39 = t14 + x11;
+    const ur5_dh_real x14 = -x10 - 0.39225*x39 + 0.10915*x38;
     const ur5_dh_real t29 = c4*x13 + s4*x14;
     const ur5_dh_real t30 = c4*x14 - s4*x13;
     const ur5_dh_real t31 = t17 - 0.10915*x8 + 0.39225*t13 + t9*x12;
@@ -714,7 +747,8 @@ static inline void ur5_dh_inverse_dynamics_wrench(const ur5_dh_real q[6], const 
     const ur5_dh_real t32 = t29 - 0.093*t27 - t23*x15;
     const ur5_dh_real t33 = t30 + 0.093*t26 - t24*x15;
     const ur5_dh_real x16 = t23*t23;
-    const ur5_dh_real t34 = t31 + 0.093*x16 + 0.093*t24*t24;
+    const ur5_dh_real x40 = x16 + t24*t24;
+    const ur5_dh_real t34 = t31 + 0.093*x40;
     const ur5_dh_real x17 = 0.108247244469*t24;
     const ur5_dh_real t35 = 0.111172755531*t26 - t25*x17;
     const ur5_dh_real t36 = 0.111172755531*t28 + t23*x17;
@@ -729,12 +763,14 @@ static inline void ur5_dh_inverse_dynamics_wrench(const ur5_dh_real q[6], const 
     const ur5_dh_real x20 = t31 - 0.09465*t26 - t25*x18;
     const ur5_dh_real t43 = c5*x19 + s5*x20;
     const ur5_dh_real t44 = c5*x20 - s5*x19;
-    const ur5_dh_real t45 = -t30 - 0.09465*x16 - 0.09465*t25*t25;
+    const ur5_dh_real x41 = x16 + t25*t25;
+    const ur5_dh_real t45 = -t30 - 0.09465*x41;
     const ur5_dh_real x21 = 0.09465*t39;
     const ur5_dh_real t46 = t43 - 0.09465*t41 - t37*x21;
     const ur5_dh_real t47 = t44 + 0.09465*t40 - t38*x21;
     const ur5_dh_real x22 = t37*t37;
-    const ur5_dh_real t48 = t45 + 0.09465*x22 + 0.09465*t38*t38;
+    const ur5_dh_real x42 = x22 + t38*t38;
+    const ur5_dh_real t48 = t45 + 0.09465*x42;
     const ur5_dh_real x23 = 0.108247244469*t39;
     const ur5_dh_real t49 = 0.111172755531*t40 + t38*x23;
     const ur5_dh_real t50 = 0.111172755531*t41 - t37*x23;
@@ -749,11 +785,13 @@ static inline void ur5_dh_inverse_dynamics_wrench(const ur5_dh_real q[6], const 
     const ur5_dh_real x26 = t45 + 0.0823*t40 + t39*x24;
     const ur5_dh_real t57 = c6*x25 - s6*x26;
     const ur5_dh_real t58 = -c6*x26 - s6*x25;
-    const ur5_dh_real t59 = t44 - 0.0823*x22 - 0.0823*t39*t39;
+    const ur5_dh_real x43 = x22 + t39*t39;
+    const ur5_dh_real t59 = t44 - 0.0823*x43;
     const ur5_dh_real x27 = 0.0823*t53;
     const ur5_dh_real t60 = t57 - 0.0823*t55 - t51*x27;
     const ur5_dh_real t61 = t58 + 0.0823*t54 - t52*x27;
-    const ur5_dh_real t62 = t59 + 0.0823*t51*t51 + 0.0823*t52*t52;
+    const ur5_dh_real x44 = t51*t51 + t52*t52;
+    const ur5_dh_real t62 = t59 + 0.0823*x44;
     const ur5_dh_real x28 = 0.0166855268546*t52;
     const ur5_dh_real t63 = 0.0171364731454*t54 - t53*x28;
     const ur5_dh_real t64 = 0.0171364731454*t56 + t51*x28;
@@ -950,7 +988,7 @@ static inline void ur5_dh_mass_matrix(const ur5_dh_real q[6], ur5_dh_real M[36])
 }
 
 /* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
- * (6.59), (6.114); 343 mul, 235 add, 0 div, calls: cos 5, sin 5.
+ * (6.59), (6.114); 333 mul, 235 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void ur5_dh_dynamics_terms(const ur5_dh_real q[6], const ur5_dh_real qd[6], ur5_dh_real M[36], ur5_dh_real h[6])
 {
@@ -988,23 +1026,27 @@ static inline void ur5_dh_dynamics_terms(const ur5_dh_real q[6], const ur5_dh_re
     const ur5_dh_real t16 = x3 + 0.28*x2 + 0.13585*t15 - qd[1]*x4;
     const ur5_dh_real x5 = 9.81*c2;
     const ur5_dh_real x6 = t0*t1;
-    const ur5_dh_real t17 = x5 - 0.13585*t14 - 0.28*x6 + 0.13585*x0;
+    const ur5_dh_real x52 = x0 - t14;
+    const ur5_dh_real t17 = x5 - 0.28*x6 + 0.13585*x52;
     const ur5_dh_real t18 = -0.13585*x2 + 0.28*t15 + t0*x4;
     const ur5_dh_real t19 = -0.21178327591*x1 + 0.22689067591*t15;
     const ur5_dh_real t20 = 0.21178327591*x6;
     const ur5_dh_real t21 = c3*t14 + qd[2]*t3 + s3*t15;
     const ur5_dh_real t22 = c3*t15 - qd[2]*t2 - s3*t14;
-    const ur5_dh_real x7 = x3 + 0.425*x2 + 0.425*qd[1]*qd[1];
+    const ur5_dh_real x53 = x2 + qd[1]*qd[1];
+    const ur5_dh_real x7 = x3 + 0.425*x53;
     const ur5_dh_real x8 = x5 - 0.425*x6;
     const ur5_dh_real t23 = c3*x7 + s3*x8;
     const ur5_dh_real t24 = c3*x8 - s3*x7;
-    const ur5_dh_real t25 = -0.425*x1 + 0.425*t15;
+    const ur5_dh_real x54 = t15 - x1;
+    const ur5_dh_real t25 = 0.425*x54;
     const ur5_dh_real x9 = t3*t3;
     const ur5_dh_real x10 = -0.01615*t2 - 0.25*t4;
     const ur5_dh_real t26 = t23 + 0.25*x9 + 0.01615*t22 - t4*x10;
     const ur5_dh_real x11 = -t24;
     const ur5_dh_real x12 = t2*t3;
-    const ur5_dh_real t27 = -x11 - 0.01615*t21 - 0.25*x12 + 0.01615*t3*t4;
+    const ur5_dh_real x55 = -t21 + t3*t4;
+    const ur5_dh_real t27 = -x11 - 0.25*x12 + 0.01615*x55;
     const ur5_dh_real t28 = t25 - 0.01615*x9 + 0.25*t22 + t2*x10;
     const ur5_dh_real t29 = 0.049443313556*t22 - 0.045348313556*t2*t4;
     const ur5_dh_real t30 = 0.045348313556*x12;
@@ -1012,7 +1054,8 @@ static inline void ur5_dh_dynamics_terms(const ur5_dh_real q[6], const ur5_dh_re
     const ur5_dh_real t32 = c4*t22 - qd[3]*t5 - s4*t21;
     const ur5_dh_real x13 = -0.10915*t2 - 0.39225*t4;
     const ur5_dh_real x14 = t23 + 0.39225*x9 + 0.10915*t22 - t4*x13;
-    const ur5_dh_real x15 = -x11 - 0.10915*t21 - 0.39225*x12 + 0.10915*t3*t4;
+    const ur5_dh_real x56 = -t21 + t3*t4;
+    const ur5_dh_real x15 = -x11 - 0.39225*x12 + 0.10915*x56;
     const ur5_dh_real t33 = c4*x14 + s4*x15;
     const ur5_dh_real t34 = c4*x15 - s4*x14;
     const ur5_dh_real t35 = t25 - 0.10915*x9 + 0.39225*t22 + t2*x13;
@@ -1020,7 +1063,8 @@ static inline void ur5_dh_dynamics_terms(const ur5_dh_real q[6], const ur5_dh_re
     const ur5_dh_real t36 = t33 - 0.093*t32 - t5*x16;
     const ur5_dh_real t37 = t34 + 0.093*t31 - t6*x16;
     const ur5_dh_real x17 = t5*t5;
-    const ur5_dh_real t38 = t35 + 0.093*x17 + 0.093*t6*t6;
+    const ur5_dh_real x57 = x17 + t6*t6;
+    const ur5_dh_real t38 = t35 + 0.093*x57;
     const ur5_dh_real x18 = 0.108247244469*t6;
     const ur5_dh_real t39 = 0.111172755531*t31 - t7*x18;
     const ur5_dh_real t40 = t5*x18;
@@ -1031,12 +1075,14 @@ static inline void ur5_dh_dynamics_terms(const ur5_dh_real q[6], const ur5_dh_re
     const ur5_dh_real x21 = t35 - 0.09465*t31 - t7*x19;
     const ur5_dh_real t43 = c5*x20 + s5*x21;
     const ur5_dh_real t44 = c5*x21 - s5*x20;
-    const ur5_dh_real t45 = -t34 - 0.09465*x17 - 0.09465*t7*t7;
+    const ur5_dh_real x58 = x17 + t7*t7;
+    const ur5_dh_real t45 = -t34 - 0.09465*x58;
     const ur5_dh_real x22 = 0.09465*t10;
     const ur5_dh_real t46 = t43 - 0.09465*t42 - t8*x22;
     const ur5_dh_real t47 = t44 + 0.09465*t41 - t9*x22;
     const ur5_dh_real x23 = t8*t8;
-    const ur5_dh_real t48 = t45 + 0.09465*x23 + 0.09465*t9*t9;
+    const ur5_dh_real x59 = x23 + t9*t9;
+    const ur5_dh_real t48 = t45 + 0.09465*x59;
     const ur5_dh_real x24 = 0.108247244469*t10;
     const ur5_dh_real t49 = 0.111172755531*t41 + t9*x24;
     const ur5_dh_real t50 = 0.111172755531*t42 - t8*x24;
@@ -1047,11 +1093,13 @@ static inline void ur5_dh_dynamics_terms(const ur5_dh_real q[6], const ur5_dh_re
     const ur5_dh_real x27 = t45 + 0.0823*t41 + t10*x25;
     const ur5_dh_real t53 = c6*x26 - s6*x27;
     const ur5_dh_real t54 = -c6*x27 - s6*x26;
-    const ur5_dh_real t55 = t44 - 0.0823*x23 - 0.0823*t10*t10;
+    const ur5_dh_real x60 = x23 + t10*t10;
+    const ur5_dh_real t55 = t44 - 0.0823*x60;
     const ur5_dh_real x28 = 0.0823*t13;
     const ur5_dh_real t56 = t53 - 0.0823*t52 - t11*x28;
     const ur5_dh_real t57 = t54 + 0.0823*t51 - t12*x28;
-    const ur5_dh_real t58 = t55 + 0.0823*t11*t11 + 0.0823*t12*t12;
+    const ur5_dh_real x61 = t11*t11 + t12*t12;
+    const ur5_dh_real t58 = t55 + 0.0823*x61;
     const ur5_dh_real x29 = 0.0166855268546*t12;
     const ur5_dh_real t59 = 0.0171364731454*t51 - t13*x29;
     const ur5_dh_real t60 = 0.0171364731454*t42 + t11*x29;
@@ -1214,7 +1262,7 @@ static inline void ur5_dh_dynamics_terms(const ur5_dh_real q[6], const ur5_dh_re
 }
 
 /* centrifugal and Coriolis terms V(q, qd).
- * (6.59), (6.61); 240 mul, 160 add, 0 div, calls: cos 5, sin 5.
+ * (6.59), (6.61); 230 mul, 160 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void ur5_dh_velocity_terms(const ur5_dh_real q[6], const ur5_dh_real qd[6], ur5_dh_real V[6])
 {
@@ -1255,7 +1303,8 @@ static inline void ur5_dh_velocity_terms(const ur5_dh_real q[6], const ur5_dh_re
     const ur5_dh_real t18 = 0.21178327591*x5;
     const ur5_dh_real t19 = c3*t14 + qd[2]*t3 + s3*t15;
     const ur5_dh_real t20 = c3*t15 - qd[2]*t2 - s3*t14;
-    const ur5_dh_real t21 = -0.425*x2 + 0.425*t15;
+    const ur5_dh_real x32 = t15 - x2;
+    const ur5_dh_real t21 = 0.425*x32;
     const ur5_dh_real x6 = t3*t3;
     const ur5_dh_real x7 = -0.01615*t2 - 0.25*t4;
     const ur5_dh_real t22 = t21 - 0.01615*x6 + 0.25*t20 + t2*x7;
@@ -1267,7 +1316,8 @@ static inline void ur5_dh_velocity_terms(const ur5_dh_real q[6], const ur5_dh_re
     const ur5_dh_real x9 = -0.10915*t2 - 0.39225*t4;
     const ur5_dh_real t27 = t21 - 0.10915*x6 + 0.39225*t20 + t2*x9;
     const ur5_dh_real x10 = t5*t5;
-    const ur5_dh_real t28 = t27 + 0.093*x10 + 0.093*t6*t6;
+    const ur5_dh_real x33 = x10 + t6*t6;
+    const ur5_dh_real t28 = t27 + 0.093*x33;
     const ur5_dh_real x11 = 0.108247244469*t6;
     const ur5_dh_real t29 = 0.111172755531*t25 - t7*x11;
     const ur5_dh_real t30 = t5*x11;
@@ -1282,16 +1332,20 @@ static inline void ur5_dh_velocity_terms(const ur5_dh_real q[6], const ur5_dh_re
     const ur5_dh_real t37 = 0.0171364731454*t35 - t13*x13;
     const ur5_dh_real t38 = 0.0171364731454*t32 + t11*x13;
     const ur5_dh_real t39 = 0.28*x3 + 0.13585*t15 - qd[1]*x4;
-    const ur5_dh_real t40 = -0.13585*t14 - 0.28*x5 + 0.13585*qd[1]*t1;
-    const ur5_dh_real x14 = 0.425*x3 + 0.425*qd[1]*qd[1];
+    const ur5_dh_real x34 = -t14 + qd[1]*t1;
+    const ur5_dh_real t40 = -0.28*x5 + 0.13585*x34;
+    const ur5_dh_real x35 = x3 + qd[1]*qd[1];
+    const ur5_dh_real x14 = 0.425*x35;
     const ur5_dh_real t41 = c3*x14 - 0.425*t0*x1;
     const ur5_dh_real t42 = -s3*x14 - 0.425*t1*x0;
     const ur5_dh_real t43 = t41 + 0.25*x6 + 0.01615*t20 - t4*x7;
     const ur5_dh_real x15 = -t42;
     const ur5_dh_real x16 = t2*t3;
-    const ur5_dh_real t44 = -x15 - 0.01615*t19 - 0.25*x16 + 0.01615*t3*t4;
+    const ur5_dh_real x36 = -t19 + t3*t4;
+    const ur5_dh_real t44 = -x15 - 0.25*x16 + 0.01615*x36;
     const ur5_dh_real x17 = t41 + 0.39225*x6 + 0.10915*t20 - t4*x9;
-    const ur5_dh_real x18 = -x15 - 0.10915*t19 - 0.39225*x16 + 0.10915*t3*t4;
+    const ur5_dh_real x37 = -t19 + t3*t4;
+    const ur5_dh_real x18 = -x15 - 0.39225*x16 + 0.10915*x37;
     const ur5_dh_real t45 = c4*x17 + s4*x18;
     const ur5_dh_real t46 = c4*x18 - s4*x17;
     const ur5_dh_real x19 = 0.093*t7;
@@ -1302,22 +1356,26 @@ static inline void ur5_dh_velocity_terms(const ur5_dh_real q[6], const ur5_dh_re
     const ur5_dh_real x22 = t27 - 0.09465*t25 - t7*x20;
     const ur5_dh_real t49 = c5*x21 + s5*x22;
     const ur5_dh_real t50 = c5*x22 - s5*x21;
-    const ur5_dh_real t51 = -t46 - 0.09465*x10 - 0.09465*t7*t7;
+    const ur5_dh_real x38 = x10 + t7*t7;
+    const ur5_dh_real t51 = -t46 - 0.09465*x38;
     const ur5_dh_real x23 = 0.09465*t10;
     const ur5_dh_real t52 = t49 - 0.09465*t32 - t8*x23;
     const ur5_dh_real t53 = t50 + 0.09465*t31 - t9*x23;
     const ur5_dh_real x24 = t8*t8;
-    const ur5_dh_real t54 = t51 + 0.09465*x24 + 0.09465*t9*t9;
+    const ur5_dh_real x39 = x24 + t9*t9;
+    const ur5_dh_real t54 = t51 + 0.09465*x39;
     const ur5_dh_real x25 = 0.0823*t9;
     const ur5_dh_real x26 = t49 + 0.0823*t26 + t8*x25;
     const ur5_dh_real x27 = t51 + 0.0823*t31 + t10*x25;
     const ur5_dh_real t55 = c6*x26 - s6*x27;
     const ur5_dh_real t56 = -c6*x27 - s6*x26;
-    const ur5_dh_real t57 = t50 - 0.0823*x24 - 0.0823*t10*t10;
+    const ur5_dh_real x40 = x24 + t10*t10;
+    const ur5_dh_real t57 = t50 - 0.0823*x40;
     const ur5_dh_real x28 = 0.0823*t13;
     const ur5_dh_real t58 = t55 - 0.0823*t36 - t11*x28;
     const ur5_dh_real t59 = t56 + 0.0823*t35 - t12*x28;
-    const ur5_dh_real t60 = t57 + 0.0823*t11*t11 + 0.0823*t12*t12;
+    const ur5_dh_real x41 = t11*t11 + t12*t12;
+    const ur5_dh_real t60 = t57 + 0.0823*x41;
     const ur5_dh_real t61 = t37 + 0.01546417*t59;
     const ur5_dh_real t62 = -0.01546417*t58 + 0.033822*t36;
     const ur5_dh_real x29 = 0.1879*t59;
@@ -1407,7 +1465,7 @@ static inline void ur5_dh_friction_terms(const ur5_dh_real qd[6], ur5_dh_real F[
 }
 
 /* Coriolis coefficients B(q), n x n(n-1)/2, columns (1,2), (1,3), ..., (5,6).
- * (6.63)-(6.64); 1301 mul, 1180 add, 0 div, calls: cos 5, sin 5.
+ * (6.63)-(6.64); 1289 mul, 1180 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void ur5_dh_coriolis_coefficients(const ur5_dh_real q[6], ur5_dh_real B[90])
 {
@@ -1468,7 +1526,8 @@ static inline void ur5_dh_coriolis_coefficients(const ur5_dh_real q[6], ur5_dh_r
     const ur5_dh_real t17 = -x26 - 0.10915*x17;
     const ur5_dh_real x27 = t13*t13;
     const ur5_dh_real x28 = t14*t14;
-    const ur5_dh_real x29 = 0.093*x27 + 0.093*x28;
+    const ur5_dh_real x276 = x27 + x28;
+    const ur5_dh_real x29 = 0.093*x276;
     const ur5_dh_real t18 = t17 + x29;
     const ur5_dh_real x30 = t13*t14;
     const ur5_dh_real t19 = 0.108247244469*x30;
@@ -1490,7 +1549,8 @@ static inline void ur5_dh_coriolis_coefficients(const ur5_dh_real q[6], ur5_dh_r
     const ur5_dh_real x40 = 0.09465*t21;
     const ur5_dh_real t26 = t23 + t14*x40;
     const ur5_dh_real x41 = t20*t20;
-    const ur5_dh_real t27 = t24 + 0.09465*x41 + 0.09465*t21*t21;
+    const ur5_dh_real x277 = x41 + t21*t21;
+    const ur5_dh_real t27 = t24 + 0.09465*x277;
     const ur5_dh_real x42 = 0.108247244469*t14;
     const ur5_dh_real t28 = -t21*x42;
     const ur5_dh_real t29 = t20*x42;
@@ -1512,7 +1572,8 @@ static inline void ur5_dh_coriolis_coefficients(const ur5_dh_real q[6], ur5_dh_r
     const ur5_dh_real t34 = -x52 - x53;
     const ur5_dh_real t35 = t32 - t30*x47;
     const ur5_dh_real t36 = t33 - t31*x47;
-    const ur5_dh_real t37 = t34 + 0.0823*t30*t30 + 0.0823*t31*t31;
+    const ur5_dh_real x278 = t30*t30 + t31*t31;
+    const ur5_dh_real t37 = t34 + 0.0823*x278;
     const ur5_dh_real x54 = 0.0166855268546*t31;
     const ur5_dh_real t38 = -t21*x54;
     const ur5_dh_real t39 = t30*x54;
@@ -1583,7 +1644,8 @@ static inline void ur5_dh_coriolis_coefficients(const ur5_dh_real q[6], ur5_dh_r
     const ur5_dh_real t75 = -0.09465 - t72;
     const ur5_dh_real x84 = c5*c5;
     const ur5_dh_real x85 = s5*s5;
-    const ur5_dh_real x86 = 0.09465*x84 + 0.09465*x85;
+    const ur5_dh_real x279 = x84 + x85;
+    const ur5_dh_real x86 = 0.09465*x279;
     const ur5_dh_real t76 = t75 + x86;
     const ur5_dh_real x87 = c6*s5;
     const ur5_dh_real t77 = x87;
@@ -1606,7 +1668,8 @@ static inline void ur5_dh_coriolis_coefficients(const ur5_dh_real q[6], ur5_dh_r
     const ur5_dh_real x99 = 0.0823*t78;
     const ur5_dh_real x100 = c5*x99;
     const ur5_dh_real t83 = t80 - x100;
-    const ur5_dh_real x101 = 0.0823*t77*t77 + 0.0823*t78*t78;
+    const ur5_dh_real x280 = t77*t77 + t78*t78;
+    const ur5_dh_real x101 = 0.0823*x280;
     const ur5_dh_real t84 = t81 + x101;
     const ur5_dh_real x102 = 0.0166855268546*t78;
     const ur5_dh_real t85 = -c5*x102;
@@ -1758,7 +1821,8 @@ static inline void ur5_dh_coriolis_coefficients(const ur5_dh_real q[6], ur5_dh_r
     const ur5_dh_real t178 = c2*t176 + s2*t175;
     const ur5_dh_real x156 = c6*c6;
     const ur5_dh_real x157 = s6*s6;
-    const ur5_dh_real t179 = -0.0823 + 0.0823*x156 + 0.0823*x157;
+    const ur5_dh_real x281 = x156 + x157;
+    const ur5_dh_real t179 = -0.0823 + 0.0823*x281;
     const ur5_dh_real x158 = 0.1879*t179;
     const ur5_dh_real t180 = -s5*x158;
     const ur5_dh_real t181 = c5*x158;
@@ -1815,7 +1879,8 @@ static inline void ur5_dh_coriolis_coefficients(const ur5_dh_real q[6], ur5_dh_r
     const ur5_dh_real x178 = 0.09465*t207 + t206*x176;
     const ur5_dh_real t213 = t210 + x178;
     const ur5_dh_real x179 = t205*t205;
-    const ur5_dh_real x180 = 0.09465*x179 + 0.09465*t206*t206;
+    const ur5_dh_real x282 = x179 + t206*t206;
+    const ur5_dh_real x180 = 0.09465*x282;
     const ur5_dh_real t214 = t211 + x180;
     const ur5_dh_real t215 = 0.111172755531*t207 - t206*x42;
     const ur5_dh_real t216 = 0.111172755531*t208 + t205*x42;
@@ -1836,7 +1901,8 @@ static inline void ur5_dh_coriolis_coefficients(const ur5_dh_real q[6], ur5_dh_r
     const ur5_dh_real t224 = t221 - x187;
     const ur5_dh_real x188 = 0.0823*t219 - t218*x181;
     const ur5_dh_real t225 = t222 + x188;
-    const ur5_dh_real x189 = 0.0823*t217*t217 + 0.0823*t218*t218;
+    const ur5_dh_real x283 = t217*t217 + t218*t218;
+    const ur5_dh_real x189 = 0.0823*x283;
     const ur5_dh_real t226 = t223 + x189;
     const ur5_dh_real x190 = 0.0166855268546*t218;
     const ur5_dh_real t227 = 0.0171364731454*t219 - t206*x190;
@@ -2022,7 +2088,8 @@ static inline void ur5_dh_coriolis_coefficients(const ur5_dh_real q[6], ur5_dh_r
     const ur5_dh_real t379 = -x53 - 0.0823*t368*t368;
     const ur5_dh_real t380 = t377 - 0.0823*t376 - t373*x47;
     const ur5_dh_real t381 = t378 + 0.0823*t375 - t374*x47;
-    const ur5_dh_real t382 = t379 + 0.0823*t373*t373 + 0.0823*t374*t374;
+    const ur5_dh_real x284 = t373*t373 + t374*t374;
+    const ur5_dh_real t382 = t379 + 0.0823*x284;
     const ur5_dh_real t383 = 0.0171364731454*t375 - 0.0166855268546*t21*t374;
     const ur5_dh_real t384 = -0.0171364731454*t20 + 0.0166855268546*t373*t374;
     const ur5_dh_real t385 = t383 + 0.01546417*t381;
@@ -2116,7 +2183,8 @@ static inline void ur5_dh_coriolis_coefficients(const ur5_dh_real q[6], ur5_dh_r
     const ur5_dh_real t463 = c5*t461;
     const ur5_dh_real t464 = -s5*t461;
     const ur5_dh_real t465 = -0.3786 - t462;
-    const ur5_dh_real x229 = 0.3786*x84 + 0.3786*x85;
+    const ur5_dh_real x285 = x84 + x85;
+    const ur5_dh_real x229 = 0.3786*x285;
     const ur5_dh_real t466 = t465 + x229;
     const ur5_dh_real t467 = 2.0*x87;
     const ur5_dh_real t468 = -2.0*x88;
@@ -2131,7 +2199,8 @@ static inline void ur5_dh_coriolis_coefficients(const ur5_dh_real q[6], ur5_dh_r
     const ur5_dh_real t472 = t469 - x234;
     const ur5_dh_real x235 = t468*x233;
     const ur5_dh_real t473 = t470 - x235;
-    const ur5_dh_real x236 = 0.0823*t467*t467 + 0.0823*t468*t468;
+    const ur5_dh_real x286 = t467*t467 + t468*t468;
+    const ur5_dh_real x236 = 0.0823*x286;
     const ur5_dh_real t474 = t471 + x236;
     const ur5_dh_real t475 = -0.0333710537092*c5*t468;
     const ur5_dh_real t476 = 0.0166855268546*t467*t468;
@@ -2229,7 +2298,8 @@ static inline void ur5_dh_coriolis_coefficients(const ur5_dh_real q[6], ur5_dh_r
     const ur5_dh_real t559 = t556 - x245;
     const ur5_dh_real x246 = 0.0823*t554 - t553*x145;
     const ur5_dh_real t560 = t557 + x246;
-    const ur5_dh_real x247 = 0.0823*t552*t552 + 0.0823*t553*t553;
+    const ur5_dh_real x287 = t552*t552 + t553*t553;
+    const ur5_dh_real x247 = 0.0823*x287;
     const ur5_dh_real t561 = t558 + x247;
     const ur5_dh_real t562 = 0.0171364731454*t554 - 0.0166855268546*c5*t553;
     const ur5_dh_real t563 = -0.0171364731454*s5 + 0.0166855268546*t552*t553;
@@ -2613,7 +2683,7 @@ static inline void ur5_dh_coriolis_coefficients(const ur5_dh_real q[6], ur5_dh_r
 }
 
 /* centrifugal coefficients C(q), n x n.
- * (6.63), (6.65); 394 mul, 242 add, 0 div, calls: cos 5, sin 5.
+ * (6.63), (6.65); 384 mul, 242 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void ur5_dh_centrifugal_coefficients(const ur5_dh_real q[6], ur5_dh_real C[36])
 {
@@ -2632,7 +2702,8 @@ static inline void ur5_dh_centrifugal_coefficients(const ur5_dh_real q[6], ur5_d
     const ur5_dh_real t1 = 0.28*x0;
     const ur5_dh_real x1 = c2*s2;
     const ur5_dh_real t2 = -0.28*x1;
-    const ur5_dh_real t3 = -0.13585*x0 - 0.13585*s2*s2;
+    const ur5_dh_real x49 = x0 + s2*s2;
+    const ur5_dh_real t3 = -0.13585*x49;
     const ur5_dh_real t4 = 0.21178327591*x1;
     const ur5_dh_real x2 = c2*s3;
     const ur5_dh_real x3 = c3*s2;
@@ -2648,7 +2719,8 @@ static inline void ur5_dh_centrifugal_coefficients(const ur5_dh_real q[6], ur5_d
     const ur5_dh_real x8 = t5*t6;
     const ur5_dh_real t10 = -x7 - 0.25*x8;
     const ur5_dh_real x9 = t5*t5;
-    const ur5_dh_real t11 = -0.01615*x6 - 0.01615*x9;
+    const ur5_dh_real x50 = x6 + x9;
+    const ur5_dh_real t11 = -0.01615*x50;
     const ur5_dh_real t12 = 0.045348313556*x8;
     const ur5_dh_real t13 = c4*t5 + s4*t6;
     const ur5_dh_real t14 = c4*t6 - s4*t5;
@@ -2656,10 +2728,12 @@ static inline void ur5_dh_centrifugal_coefficients(const ur5_dh_real q[6], ur5_d
     const ur5_dh_real x11 = -x7 - 0.39225*x8;
     const ur5_dh_real t15 = c4*x10 + s4*x11;
     const ur5_dh_real t16 = c4*x11 - s4*x10;
-    const ur5_dh_real t17 = -0.10915*x6 - 0.10915*x9;
+    const ur5_dh_real x51 = x6 + x9;
+    const ur5_dh_real t17 = -0.10915*x51;
     const ur5_dh_real x12 = t13*t13;
     const ur5_dh_real x13 = t14*t14;
-    const ur5_dh_real t18 = t17 + 0.093*x12 + 0.093*x13;
+    const ur5_dh_real x52 = x12 + x13;
+    const ur5_dh_real t18 = t17 + 0.093*x52;
     const ur5_dh_real x14 = t13*t14;
     const ur5_dh_real t19 = 0.108247244469*x14;
     const ur5_dh_real t20 = c5*t13;
@@ -2672,7 +2746,8 @@ static inline void ur5_dh_centrifugal_coefficients(const ur5_dh_real q[6], ur5_d
     const ur5_dh_real t25 = t22 + t20*x16;
     const ur5_dh_real t26 = t23 + t21*x16;
     const ur5_dh_real x17 = t20*t20;
-    const ur5_dh_real t27 = t24 + 0.09465*x17 + 0.09465*t21*t21;
+    const ur5_dh_real x53 = x17 + t21*t21;
+    const ur5_dh_real t27 = t24 + 0.09465*x53;
     const ur5_dh_real x18 = 0.108247244469*t14;
     const ur5_dh_real t28 = -t21*x18;
     const ur5_dh_real t29 = t20*x18;
@@ -2683,10 +2758,12 @@ static inline void ur5_dh_centrifugal_coefficients(const ur5_dh_real q[6], ur5_d
     const ur5_dh_real x21 = t24 - t14*x19;
     const ur5_dh_real t32 = c6*x20 - s6*x21;
     const ur5_dh_real t33 = -c6*x21 - s6*x20;
-    const ur5_dh_real t34 = t23 - 0.0823*x13 - 0.0823*x17;
+    const ur5_dh_real x54 = x13 + x17;
+    const ur5_dh_real t34 = t23 - 0.0823*x54;
     const ur5_dh_real t35 = t32 - t30*x19;
     const ur5_dh_real t36 = t33 - t31*x19;
-    const ur5_dh_real t37 = t34 + 0.0823*t30*t30 + 0.0823*t31*t31;
+    const ur5_dh_real x55 = t30*t30 + t31*t31;
+    const ur5_dh_real t37 = t34 + 0.0823*x55;
     const ur5_dh_real x22 = 0.0166855268546*t31;
     const ur5_dh_real t38 = -t21*x22;
     const ur5_dh_real t39 = t30*x22;
@@ -2730,7 +2807,8 @@ static inline void ur5_dh_centrifugal_coefficients(const ur5_dh_real q[6], ur5_d
     const ur5_dh_real t74 = -s5*t71;
     const ur5_dh_real t75 = -0.09465 - t72;
     const ur5_dh_real x26 = s5*s5;
-    const ur5_dh_real x27 = 0.09465*x26 + 0.09465*c5*c5;
+    const ur5_dh_real x56 = x26 + c5*c5;
+    const ur5_dh_real x27 = 0.09465*x56;
     const ur5_dh_real t76 = t75 + x27;
     const ur5_dh_real x28 = c6*s5;
     const ur5_dh_real t77 = x28;
@@ -2747,7 +2825,8 @@ static inline void ur5_dh_centrifugal_coefficients(const ur5_dh_real q[6], ur5_d
     const ur5_dh_real t82 = t79 - x34;
     const ur5_dh_real x35 = t78*x30;
     const ur5_dh_real t83 = t80 - x35;
-    const ur5_dh_real x36 = 0.0823*t77*t77 + 0.0823*t78*t78;
+    const ur5_dh_real x57 = t77*t77 + t78*t78;
+    const ur5_dh_real x36 = 0.0823*x57;
     const ur5_dh_real t84 = t81 + x36;
     const ur5_dh_real x37 = 0.0166855268546*t78;
     const ur5_dh_real t85 = -c5*x37;
@@ -2854,7 +2933,8 @@ static inline void ur5_dh_centrifugal_coefficients(const ur5_dh_real q[6], ur5_d
     const ur5_dh_real t176 = 0.425*t166 + c3*t172 + s3*t171;
     const ur5_dh_real t177 = t173 - 0.425*t174;
     const ur5_dh_real t178 = c2*t176 + s2*t175;
-    const ur5_dh_real t179 = -0.0823 + 0.0823*c6*c6 + 0.0823*s6*s6;
+    const ur5_dh_real x58 = c6*c6 + s6*s6;
+    const ur5_dh_real t179 = -0.0823 + 0.0823*x58;
     const ur5_dh_real x48 = 0.1879*t179;
     const ur5_dh_real t180 = -s5*x48;
     const ur5_dh_real t181 = c5*x48;
@@ -2909,7 +2989,7 @@ static inline void ur5_dh_centrifugal_coefficients(const ur5_dh_real q[6], ur5_d
 }
 
 /* Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
- * Exercise 6.17; 1500 mul, 1342 add, 0 div, calls: cos 5, sin 5.
+ * Exercise 6.17; 1488 mul, 1342 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_real qd[6], ur5_dh_real Cm[36])
 {
@@ -2970,7 +3050,8 @@ static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real t17 = -x26 - 0.10915*x17;
     const ur5_dh_real x27 = t13*t13;
     const ur5_dh_real x28 = t14*t14;
-    const ur5_dh_real x29 = 0.093*x27 + 0.093*x28;
+    const ur5_dh_real x288 = x27 + x28;
+    const ur5_dh_real x29 = 0.093*x288;
     const ur5_dh_real t18 = t17 + x29;
     const ur5_dh_real x30 = t13*t14;
     const ur5_dh_real t19 = 0.108247244469*x30;
@@ -2992,7 +3073,8 @@ static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real x40 = 0.09465*t21;
     const ur5_dh_real t26 = t23 + t14*x40;
     const ur5_dh_real x41 = t20*t20;
-    const ur5_dh_real t27 = t24 + 0.09465*x41 + 0.09465*t21*t21;
+    const ur5_dh_real x289 = x41 + t21*t21;
+    const ur5_dh_real t27 = t24 + 0.09465*x289;
     const ur5_dh_real x42 = 0.108247244469*t14;
     const ur5_dh_real t28 = -t21*x42;
     const ur5_dh_real t29 = t20*x42;
@@ -3014,7 +3096,8 @@ static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real t34 = -x52 - x53;
     const ur5_dh_real t35 = t32 - t30*x47;
     const ur5_dh_real t36 = t33 - t31*x47;
-    const ur5_dh_real t37 = t34 + 0.0823*t30*t30 + 0.0823*t31*t31;
+    const ur5_dh_real x290 = t30*t30 + t31*t31;
+    const ur5_dh_real t37 = t34 + 0.0823*x290;
     const ur5_dh_real x54 = 0.0166855268546*t31;
     const ur5_dh_real t38 = -t21*x54;
     const ur5_dh_real t39 = t30*x54;
@@ -3085,7 +3168,8 @@ static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real t75 = -0.09465 - t72;
     const ur5_dh_real x84 = c5*c5;
     const ur5_dh_real x85 = s5*s5;
-    const ur5_dh_real x86 = 0.09465*x84 + 0.09465*x85;
+    const ur5_dh_real x291 = x84 + x85;
+    const ur5_dh_real x86 = 0.09465*x291;
     const ur5_dh_real t76 = t75 + x86;
     const ur5_dh_real x87 = c6*s5;
     const ur5_dh_real t77 = x87;
@@ -3108,7 +3192,8 @@ static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real x99 = 0.0823*t78;
     const ur5_dh_real x100 = c5*x99;
     const ur5_dh_real t83 = t80 - x100;
-    const ur5_dh_real x101 = 0.0823*t77*t77 + 0.0823*t78*t78;
+    const ur5_dh_real x292 = t77*t77 + t78*t78;
+    const ur5_dh_real x101 = 0.0823*x292;
     const ur5_dh_real t84 = t81 + x101;
     const ur5_dh_real x102 = 0.0166855268546*t78;
     const ur5_dh_real t85 = -c5*x102;
@@ -3260,7 +3345,8 @@ static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real t178 = c2*t176 + s2*t175;
     const ur5_dh_real x156 = c6*c6;
     const ur5_dh_real x157 = s6*s6;
-    const ur5_dh_real t179 = -0.0823 + 0.0823*x156 + 0.0823*x157;
+    const ur5_dh_real x293 = x156 + x157;
+    const ur5_dh_real t179 = -0.0823 + 0.0823*x293;
     const ur5_dh_real x158 = 0.1879*t179;
     const ur5_dh_real t180 = -s5*x158;
     const ur5_dh_real t181 = c5*x158;
@@ -3317,7 +3403,8 @@ static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real x178 = 0.09465*t207 + t206*x176;
     const ur5_dh_real t213 = t210 + x178;
     const ur5_dh_real x179 = t205*t205;
-    const ur5_dh_real x180 = 0.09465*x179 + 0.09465*t206*t206;
+    const ur5_dh_real x294 = x179 + t206*t206;
+    const ur5_dh_real x180 = 0.09465*x294;
     const ur5_dh_real t214 = t211 + x180;
     const ur5_dh_real t215 = 0.111172755531*t207 - t206*x42;
     const ur5_dh_real t216 = 0.111172755531*t208 + t205*x42;
@@ -3338,7 +3425,8 @@ static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real t224 = t221 - x187;
     const ur5_dh_real x188 = 0.0823*t219 - t218*x181;
     const ur5_dh_real t225 = t222 + x188;
-    const ur5_dh_real x189 = 0.0823*t217*t217 + 0.0823*t218*t218;
+    const ur5_dh_real x295 = t217*t217 + t218*t218;
+    const ur5_dh_real x189 = 0.0823*x295;
     const ur5_dh_real t226 = t223 + x189;
     const ur5_dh_real x190 = 0.0166855268546*t218;
     const ur5_dh_real t227 = 0.0171364731454*t219 - t206*x190;
@@ -3524,7 +3612,8 @@ static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real t379 = -x53 - 0.0823*t368*t368;
     const ur5_dh_real t380 = t377 - 0.0823*t376 - t373*x47;
     const ur5_dh_real t381 = t378 + 0.0823*t375 - t374*x47;
-    const ur5_dh_real t382 = t379 + 0.0823*t373*t373 + 0.0823*t374*t374;
+    const ur5_dh_real x296 = t373*t373 + t374*t374;
+    const ur5_dh_real t382 = t379 + 0.0823*x296;
     const ur5_dh_real t383 = 0.0171364731454*t375 - 0.0166855268546*t21*t374;
     const ur5_dh_real t384 = -0.0171364731454*t20 + 0.0166855268546*t373*t374;
     const ur5_dh_real t385 = t383 + 0.01546417*t381;
@@ -3618,7 +3707,8 @@ static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real t463 = c5*t461;
     const ur5_dh_real t464 = -s5*t461;
     const ur5_dh_real t465 = -0.3786 - t462;
-    const ur5_dh_real x229 = 0.3786*x84 + 0.3786*x85;
+    const ur5_dh_real x297 = x84 + x85;
+    const ur5_dh_real x229 = 0.3786*x297;
     const ur5_dh_real t466 = t465 + x229;
     const ur5_dh_real t467 = 2.0*x87;
     const ur5_dh_real t468 = -2.0*x88;
@@ -3633,7 +3723,8 @@ static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real t472 = t469 - x234;
     const ur5_dh_real x235 = t468*x233;
     const ur5_dh_real t473 = t470 - x235;
-    const ur5_dh_real x236 = 0.0823*t467*t467 + 0.0823*t468*t468;
+    const ur5_dh_real x298 = t467*t467 + t468*t468;
+    const ur5_dh_real x236 = 0.0823*x298;
     const ur5_dh_real t474 = t471 + x236;
     const ur5_dh_real t475 = -0.0333710537092*c5*t468;
     const ur5_dh_real t476 = 0.0166855268546*t467*t468;
@@ -3731,7 +3822,8 @@ static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real t559 = t556 - x245;
     const ur5_dh_real x246 = 0.0823*t554 - t553*x145;
     const ur5_dh_real t560 = t557 + x246;
-    const ur5_dh_real x247 = 0.0823*t552*t552 + 0.0823*t553*t553;
+    const ur5_dh_real x299 = t552*t552 + t553*t553;
+    const ur5_dh_real x247 = 0.0823*x299;
     const ur5_dh_real t561 = t558 + x247;
     const ur5_dh_real t562 = 0.0171364731454*t554 - 0.0166855268546*c5*t553;
     const ur5_dh_real t563 = -0.0171364731454*s5 + 0.0166855268546*t552*t553;
@@ -4073,7 +4165,7 @@ static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_r
 }
 
 /* tool frame in {0}, 4 x 4 homogeneous transform.
- * (3.6), chapter 3; 79 mul, 42 add, 0 div, calls: cos 6, sin 6.
+ * (3.6), chapter 3; 71 mul, 42 add, 0 div, calls: cos 6, sin 6.
  */
 static inline void ur5_dh_forward_kinematics(const ur5_dh_real q[6], ur5_dh_real T[16])
 {
@@ -4117,18 +4209,26 @@ static inline void ur5_dh_forward_kinematics(const ur5_dh_real q[6], ur5_dh_real
     const ur5_dh_real x25 = c4*x22;
     const ur5_dh_real x26 = -x25 + s4*x21;
     const ur5_dh_real x27 = s5*x23;
+    const ur5_dh_real x28 = x10 + x9;
+    const ur5_dh_real x29 = -x3 + s4*x5;
+    const ur5_dh_real x30 = -c1*x11 + c1*c2*c3;
+    const ur5_dh_real x31 = x19 - x20;
+    const ur5_dh_real x32 = -x13 + s4*x15;
+    const ur5_dh_real x33 = x14 - s1*x11;
+    const ur5_dh_real x34 = -x25 + s4*x21;
+    const ur5_dh_real x35 = x0 + x1;
     T[0] = c6*x8 - s6*x6;
     T[1] = -c6*x6 - s6*x8;
     T[2] = -x10 - x9;
-    T[3] = -0.10915*s1 - 0.09465*x3 - 0.0823*x10 - 0.0823*x9 - 0.39225*c1*x11 + 0.425*c1*c2 + 0.09465*s4*x5 + 0.39225*c1*c2*c3;
+    T[3] = -0.10915*s1 - 0.0823*x28 + 0.39225*x30 + 0.09465*x29 + 0.425*c1*c2;
     T[4] = c6*x18 - s6*x16;
     T[5] = -c6*x16 - s6*x18;
     T[6] = x19 - x20;
-    T[7] = -0.09465*x13 - 0.0823*x20 + 0.0823*x19 + 0.39225*x14 + 0.10915*c1 - 0.39225*s1*x11 + 0.425*c2*s1 + 0.09465*s4*x15;
+    T[7] = 0.0823*x31 + 0.39225*x33 + 0.09465*x32 + 0.10915*c1 + 0.425*c2*s1;
     T[8] = c6*x24 - s6*x26;
     T[9] = -c6*x26 - s6*x24;
     T[10] = -x27;
-    T[11] = 0.089159 - 0.09465*x25 - 0.39225*x0 - 0.39225*x1 - 0.0823*x27 - 0.425*s2 + 0.09465*s4*x21;
+    T[11] = 0.089159 - 0.39225*x35 - 0.0823*x27 - 0.425*s2 + 0.09465*x34;
     T[12] = 0.0;
     T[13] = 0.0;
     T[14] = 0.0;
@@ -4136,7 +4236,7 @@ static inline void ur5_dh_forward_kinematics(const ur5_dh_real q[6], ur5_dh_real
 }
 
 /* kinetic energy k = 1/2 qd^T M(q) qd.
- * (6.69)-(6.71); 145 mul, 102 add, 0 div, calls: cos 5, sin 5.
+ * (6.69)-(6.71); 140 mul, 102 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void ur5_dh_kinetic_energy(const ur5_dh_real q[6], const ur5_dh_real qd[6], ur5_dh_real k[1])
 {
@@ -4232,11 +4332,12 @@ static inline void ur5_dh_kinetic_energy(const ur5_dh_real q[6], const ur5_dh_re
     const ur5_dh_real x18 = 0.0171364731454*qd[5];
     const ur5_dh_real x19 = c5*x18 + qd[4]*t6;
     const ur5_dh_real x20 = 0.0171364731454*c5;
-    k[0] = 0.5*qd[0]*(qd[0]*t40 + qd[1]*t39 + qd[2]*t42 + qd[3]*t50 + qd[4]*t55 + qd[5]*t60) + 0.5*qd[1]*(x19 + qd[0]*t39 + qd[1]*t36 + qd[2]*t41 + qd[3]*t49) + 0.5*qd[2]*(x19 + qd[0]*t42 + qd[1]*t41 + qd[2]*t23 + qd[3]*t45) + 0.5*qd[3]*(x19 + qd[0]*t50 + qd[1]*t49 + qd[2]*t45 + qd[3]*t10) + 0.5*qd[4]*(qd[0]*t55 + qd[1]*t6 + qd[2]*t6 + qd[3]*t6 + qd[4]*t2) + 0.5*qd[5]*(x18 + qd[0]*t60 + qd[1]*x20 + qd[2]*x20 + qd[3]*x20);
+    const ur5_dh_real x21 = qd[0]*(qd[0]*t40 + qd[1]*t39 + qd[2]*t42 + qd[3]*t50 + qd[4]*t55 + qd[5]*t60) + qd[1]*(x19 + qd[0]*t39 + qd[1]*t36 + qd[2]*t41 + qd[3]*t49) + qd[2]*(x19 + qd[0]*t42 + qd[1]*t41 + qd[2]*t23 + qd[3]*t45) + qd[3]*(x19 + qd[0]*t50 + qd[1]*t49 + qd[2]*t45 + qd[3]*t10) + qd[4]*(qd[0]*t55 + qd[1]*t6 + qd[2]*t6 + qd[3]*t6 + qd[4]*t2) + qd[5]*(x18 + qd[0]*t60 + qd[1]*x20 + qd[2]*x20 + qd[3]*x20);
+    k[0] = 0.5*x21;
 }
 
 /* potential energy u = -sum m_i g^T P_Ci (reference 0).
- * (6.73)-(6.74); 11 mul, 7 add, 0 div, calls: cos 3, sin 3.
+ * (6.73)-(6.74); 9 mul, 7 add, 0 div, calls: cos 3, sin 3.
  */
 static inline void ur5_dh_potential_energy(const ur5_dh_real q[6], ur5_dh_real u[1])
 {
@@ -4248,11 +4349,13 @@ static inline void ur5_dh_potential_energy(const ur5_dh_real q[6], ur5_dh_real u
     const ur5_dh_real s4 = ur5_dh_sin(q[3]);
     const ur5_dh_real x0 = c2*s3;
     const ur5_dh_real x1 = c3*s2;
-    u[0] = 14.863711066281 - 15.68382848775*x0 - 15.68382848775*x1 - 43.486969725*s2 - 0.17446825035*c4*(c2*c3 - s2*s3) + 0.17446825035*s4*(x0 + x1);
+    const ur5_dh_real x2 = s4*(x0 + x1) - c4*(c2*c3 - s2*s3);
+    const ur5_dh_real x3 = x0 + x1;
+    u[0] = 14.863711066281 - 15.68382848775*x3 - 43.486969725*s2 + 0.17446825035*x2;
 }
 
 /* task Jacobian (vx, vy, vz, wx, wy, wz) in the base frame.
- * (6.95), (5.66); 98 mul, 55 add, 0 div, calls: cos 5, sin 5.
+ * (6.95), (5.66); 87 mul, 55 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void ur5_dh_jacobian(const ur5_dh_real q[6], ur5_dh_real J[36])
 {
@@ -4288,7 +4391,8 @@ static inline void ur5_dh_jacobian(const ur5_dh_real q[6], ur5_dh_real J[36])
     const ur5_dh_real x19 = c1*x4;
     const ur5_dh_real x20 = -x19 + c1*x2;
     const ur5_dh_real x21 = c4*x18;
-    const ur5_dh_real x22 = 0.39225*x16 + 0.39225*x17 + x12*x20 + x14*(x21 + s4*x20) - 0.09465*s4*x18;
+    const ur5_dh_real x48 = x16 + x17;
+    const ur5_dh_real x22 = 0.39225*x48 + x12*x20 + x14*(x21 + s4*x20) - 0.09465*s4*x18;
     const ur5_dh_real x23 = s4*x18;
     const ur5_dh_real x24 = -x20;
     const ur5_dh_real x25 = c4*x24;
@@ -4298,7 +4402,9 @@ static inline void ur5_dh_jacobian(const ur5_dh_real q[6], ur5_dh_real J[36])
     const ur5_dh_real x29 = c5*s1;
     const ur5_dh_real x30 = s5*x27;
     const ur5_dh_real x31 = c4*x10;
-    const ur5_dh_real x32 = 0.39225*x7 + 0.39225*x9 + 0.09465*x13 + x14*(x31 + s4*x5) - 0.09465*s4*x10;
+    const ur5_dh_real x49 = x13 - s4*x10;
+    const ur5_dh_real x50 = x7 + x9;
+    const ur5_dh_real x32 = 0.39225*x50 + 0.09465*x49 + x14*(x31 + s4*x5);
     const ur5_dh_real x33 = s4*x10;
     const ur5_dh_real x34 = -x5;
     const ur5_dh_real x35 = c4*x34;
@@ -4308,28 +4414,36 @@ static inline void ur5_dh_jacobian(const ur5_dh_real q[6], ur5_dh_real J[36])
     const ur5_dh_real x39 = x6 + x8;
     const ur5_dh_real x40 = -x39;
     const ur5_dh_real x41 = c4*x38;
-    const ur5_dh_real x42 = 0.39225*x2 + x12*x40 + x14*(x41 + s4*x40) - 0.09465*s4*x38 - 0.39225*s2*s3;
+    const ur5_dh_real x51 = x2 - s2*s3;
+    const ur5_dh_real x42 = 0.39225*x51 + x12*x40 + x14*(x41 + s4*x40) - 0.09465*s4*x38;
     const ur5_dh_real x43 = c4*x39;
     const ur5_dh_real x44 = s4*x38;
     const ur5_dh_real x45 = x41 - s4*x39;
     const ur5_dh_real x46 = x43 + x44;
     const ur5_dh_real x47 = -s1;
-    J[0] = -0.10915*c1 - 0.39225*x3 - 0.0823*x0 - s1*x1 - x11*x12 - x14*(x13 + s4*x11) + 0.09465*s4*x5 + 0.39225*s1*s2*s3;
+    const ur5_dh_real x52 = -x3 + s1*s2*s3;
+    const ur5_dh_real x53 = x23 + x25;
+    const ur5_dh_real x54 = x29 + x30;
+    const ur5_dh_real x55 = -x21 + s4*x24;
+    const ur5_dh_real x56 = -x19 + c1*c2*c3;
+    const ur5_dh_real x57 = x33 + x35;
+    const ur5_dh_real x58 = x43 + x44;
+    J[0] = -0.10915*c1 - 0.0823*x0 + 0.39225*x52 - s1*x1 - x11*x12 - x14*(x13 + s4*x11) + 0.09465*s4*x5;
     J[1] = -x22 - c1*x15;
     J[2] = -x22;
-    J[3] = 0.09465*x23 + 0.09465*x25 - x14*x26;
+    J[3] = 0.09465*x53 - x14*x26;
     J[4] = -x27*x28 + 0.0823*s1*s5;
     J[5] = 0.0;
-    J[6] = -0.10915*s1 - 0.09465*x21 - 0.39225*x19 - 0.0823*x29 - 0.0823*x30 + 0.425*c1*c2 + 0.09465*s4*x24 + 0.39225*c1*c2*c3;
+    J[6] = -0.10915*s1 - 0.0823*x54 + 0.39225*x56 + 0.09465*x55 + 0.425*c1*c2;
     J[7] = -x32 - s1*x15;
     J[8] = -x32;
-    J[9] = 0.09465*x33 + 0.09465*x35 - x14*x36;
+    J[9] = 0.09465*x57 - x14*x36;
     J[10] = -c1*x14 - x28*x37;
     J[11] = 0.0;
     J[12] = 0.0;
     J[13] = -x1 - x42;
     J[14] = -x42;
-    J[15] = 0.09465*x43 + 0.09465*x44 - x14*x45;
+    J[15] = 0.09465*x58 - x14*x45;
     J[16] = -x28*x46;
     J[17] = 0.0;
     J[18] = 0.0;
@@ -4353,7 +4467,7 @@ static inline void ur5_dh_jacobian(const ur5_dh_real q[6], ur5_dh_real J[36])
 }
 
 /* Cartesian mass matrix Mx = J^-T M J^-1 (numeric solve).
- * (6.99); 201 mul, 126 add, 0 div, calls: cos 6, sin 6.
+ * (6.99); 190 mul, 126 add, 0 div, calls: cos 6, sin 6.
  * Returns 0, or 1 at a singular configuration (|det J| < UR5_DH_SINGULAR_TOL; outputs NaN).
  */
 static inline int ur5_dh_cartesian_mass_matrix(const ur5_dh_real q[6], ur5_dh_real Mx[36])
@@ -4473,7 +4587,8 @@ static inline int ur5_dh_cartesian_mass_matrix(const ur5_dh_real q[6], ur5_dh_re
     const ur5_dh_real x37 = c4*x36;
     const ur5_dh_real x38 = c1*x20;
     const ur5_dh_real x39 = -x38 + c1*x18;
-    const ur5_dh_real x40 = 0.39225*x34 + 0.39225*x35 + x31*(x37 + s4*x39) + x32*x39 - 0.09465*s4*x36;
+    const ur5_dh_real x67 = x34 + x35;
+    const ur5_dh_real x40 = 0.39225*x67 + x31*(x37 + s4*x39) + x32*x39 - 0.09465*s4*x36;
     const ur5_dh_real x41 = -x39;
     const ur5_dh_real x42 = x37 - s4*x41;
     const ur5_dh_real x43 = c4*x41;
@@ -4483,7 +4598,9 @@ static inline int ur5_dh_cartesian_mass_matrix(const ur5_dh_real q[6], ur5_dh_re
     const ur5_dh_real x47 = c5*s1;
     const ur5_dh_real x48 = s5*x45;
     const ur5_dh_real x49 = c4*x29;
-    const ur5_dh_real x50 = 0.39225*x26 + 0.39225*x28 + 0.09465*x24 + x31*(x49 + s4*x21) - 0.09465*s4*x29;
+    const ur5_dh_real x68 = x24 - s4*x29;
+    const ur5_dh_real x69 = x26 + x28;
+    const ur5_dh_real x50 = 0.39225*x69 + 0.09465*x68 + x31*(x49 + s4*x21);
     const ur5_dh_real x51 = -x21;
     const ur5_dh_real x52 = x49 - s4*x51;
     const ur5_dh_real x53 = c4*x51;
@@ -4493,29 +4610,37 @@ static inline int ur5_dh_cartesian_mass_matrix(const ur5_dh_real q[6], ur5_dh_re
     const ur5_dh_real x57 = c4*x56;
     const ur5_dh_real x58 = x25 + x27;
     const ur5_dh_real x59 = -x58;
-    const ur5_dh_real x60 = 0.39225*x18 + x31*(x57 + s4*x59) + x32*x59 - 0.09465*s4*x56 - 0.39225*s2*s3;
+    const ur5_dh_real x70 = x18 - s2*s3;
+    const ur5_dh_real x60 = 0.39225*x70 + x31*(x57 + s4*x59) + x32*x59 - 0.09465*s4*x56;
     const ur5_dh_real x61 = x57 - s4*x58;
     const ur5_dh_real x62 = c4*x58;
     const ur5_dh_real x63 = s4*x56;
     const ur5_dh_real x64 = x62 + x63;
     const ur5_dh_real x65 = -s1;
     const ur5_dh_real x66 = 0.0171364731454*c5;
-    J[0] = -0.10915*c1 - 0.39225*x19 - 0.0823*x23 - s1*x22 - x30*x32 - x31*(x24 + s4*x30) + 0.09465*s4*x21 + 0.39225*s1*s2*s3;
+    const ur5_dh_real x71 = -x19 + s1*s2*s3;
+    const ur5_dh_real x72 = x43 + x44;
+    const ur5_dh_real x73 = x47 + x48;
+    const ur5_dh_real x74 = -x37 + s4*x41;
+    const ur5_dh_real x75 = -x38 + c1*c2*c3;
+    const ur5_dh_real x76 = x53 + x54;
+    const ur5_dh_real x77 = x62 + x63;
+    J[0] = -0.10915*c1 - 0.0823*x23 + 0.39225*x71 - s1*x22 - x30*x32 - x31*(x24 + s4*x30) + 0.09465*s4*x21;
     J[1] = -x40 - c1*x33;
     J[2] = -x40;
-    J[3] = 0.09465*x43 + 0.09465*x44 - x31*x42;
+    J[3] = 0.09465*x72 - x31*x42;
     J[4] = -x45*x46 + 0.0823*s1*s5;
     J[5] = 0.0;
-    J[6] = -0.10915*s1 - 0.09465*x37 - 0.39225*x38 - 0.0823*x47 - 0.0823*x48 + 0.425*c1*c2 + 0.09465*s4*x41 + 0.39225*c1*c2*c3;
+    J[6] = -0.10915*s1 - 0.0823*x73 + 0.39225*x75 + 0.09465*x74 + 0.425*c1*c2;
     J[7] = -x50 - s1*x33;
     J[8] = -x50;
-    J[9] = 0.09465*x53 + 0.09465*x54 - x31*x52;
+    J[9] = 0.09465*x76 - x31*x52;
     J[10] = -c1*x31 - x46*x55;
     J[11] = 0.0;
     J[12] = 0.0;
     J[13] = -x22 - x60;
     J[14] = -x60;
-    J[15] = 0.09465*x62 + 0.09465*x63 - x31*x61;
+    J[15] = 0.09465*x77 - x31*x61;
     J[16] = -x46*x64;
     J[17] = 0.0;
     J[18] = 0.0;
@@ -4590,7 +4715,7 @@ static inline int ur5_dh_cartesian_mass_matrix(const ur5_dh_real q[6], ur5_dh_re
 }
 
 /* Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd) (numeric solve).
- * (6.99); 600 mul, 413 add, 0 div, calls: cos 6, sin 6.
+ * (6.99); 576 mul, 413 add, 0 div, calls: cos 6, sin 6.
  * Returns 0, or 1 at a singular configuration (|det J| < UR5_DH_SINGULAR_TOL; outputs NaN).
  */
 static inline int ur5_dh_cartesian_velocity_terms(const ur5_dh_real q[6], const ur5_dh_real qd[6], ur5_dh_real Vx[6])
@@ -4638,7 +4763,8 @@ static inline int ur5_dh_cartesian_velocity_terms(const ur5_dh_real q[6], const 
     const ur5_dh_real t18 = 0.21178327591*x5;
     const ur5_dh_real t19 = c3*t14 + qd[2]*t3 + s3*t15;
     const ur5_dh_real t20 = c3*t15 - qd[2]*t2 - s3*t14;
-    const ur5_dh_real t21 = -0.425*x2 + 0.425*t15;
+    const ur5_dh_real x178 = t15 - x2;
+    const ur5_dh_real t21 = 0.425*x178;
     const ur5_dh_real x6 = t3*t3;
     const ur5_dh_real x7 = -0.01615*t2 - 0.25*t4;
     const ur5_dh_real t22 = t21 - 0.01615*x6 + 0.25*t20 + t2*x7;
@@ -4650,7 +4776,8 @@ static inline int ur5_dh_cartesian_velocity_terms(const ur5_dh_real q[6], const 
     const ur5_dh_real x9 = -0.10915*t2 - 0.39225*t4;
     const ur5_dh_real t27 = t21 - 0.10915*x6 + 0.39225*t20 + t2*x9;
     const ur5_dh_real x10 = t5*t5;
-    const ur5_dh_real t28 = t27 + 0.093*x10 + 0.093*t6*t6;
+    const ur5_dh_real x179 = x10 + t6*t6;
+    const ur5_dh_real t28 = t27 + 0.093*x179;
     const ur5_dh_real x11 = 0.108247244469*t6;
     const ur5_dh_real t29 = 0.111172755531*t25 - t7*x11;
     const ur5_dh_real t30 = t5*x11;
@@ -4665,16 +4792,20 @@ static inline int ur5_dh_cartesian_velocity_terms(const ur5_dh_real q[6], const 
     const ur5_dh_real t37 = 0.0171364731454*t35 - t13*x13;
     const ur5_dh_real t38 = 0.0171364731454*t32 + t11*x13;
     const ur5_dh_real t39 = 0.28*x3 + 0.13585*t15 - qd[1]*x4;
-    const ur5_dh_real t40 = -0.13585*t14 - 0.28*x5 + 0.13585*qd[1]*t1;
-    const ur5_dh_real x14 = 0.425*x3 + 0.425*qd[1]*qd[1];
+    const ur5_dh_real x180 = -t14 + qd[1]*t1;
+    const ur5_dh_real t40 = -0.28*x5 + 0.13585*x180;
+    const ur5_dh_real x181 = x3 + qd[1]*qd[1];
+    const ur5_dh_real x14 = 0.425*x181;
     const ur5_dh_real t41 = c3*x14 - 0.425*t0*x1;
     const ur5_dh_real t42 = -s3*x14 - 0.425*t1*x0;
     const ur5_dh_real t43 = t41 + 0.25*x6 + 0.01615*t20 - t4*x7;
     const ur5_dh_real x15 = -t42;
     const ur5_dh_real x16 = t2*t3;
-    const ur5_dh_real t44 = -x15 - 0.01615*t19 - 0.25*x16 + 0.01615*t3*t4;
+    const ur5_dh_real x182 = -t19 + t3*t4;
+    const ur5_dh_real t44 = -x15 - 0.25*x16 + 0.01615*x182;
     const ur5_dh_real x17 = t41 + 0.39225*x6 + 0.10915*t20 - t4*x9;
-    const ur5_dh_real x18 = -x15 - 0.10915*t19 - 0.39225*x16 + 0.10915*t3*t4;
+    const ur5_dh_real x183 = -t19 + t3*t4;
+    const ur5_dh_real x18 = -x15 - 0.39225*x16 + 0.10915*x183;
     const ur5_dh_real t45 = c4*x17 + s4*x18;
     const ur5_dh_real t46 = c4*x18 - s4*x17;
     const ur5_dh_real x19 = 0.093*t7;
@@ -4685,22 +4816,26 @@ static inline int ur5_dh_cartesian_velocity_terms(const ur5_dh_real q[6], const 
     const ur5_dh_real x22 = t27 - 0.09465*t25 - t7*x20;
     const ur5_dh_real t49 = c5*x21 + s5*x22;
     const ur5_dh_real t50 = c5*x22 - s5*x21;
-    const ur5_dh_real t51 = -t46 - 0.09465*x10 - 0.09465*t7*t7;
+    const ur5_dh_real x184 = x10 + t7*t7;
+    const ur5_dh_real t51 = -t46 - 0.09465*x184;
     const ur5_dh_real x23 = 0.09465*t10;
     const ur5_dh_real t52 = t49 - 0.09465*t32 - t8*x23;
     const ur5_dh_real t53 = t50 + 0.09465*t31 - t9*x23;
     const ur5_dh_real x24 = t8*t8;
-    const ur5_dh_real t54 = t51 + 0.09465*x24 + 0.09465*t9*t9;
+    const ur5_dh_real x185 = x24 + t9*t9;
+    const ur5_dh_real t54 = t51 + 0.09465*x185;
     const ur5_dh_real x25 = 0.0823*t9;
     const ur5_dh_real x26 = t49 + 0.0823*t26 + t8*x25;
     const ur5_dh_real x27 = t51 + 0.0823*t31 + t10*x25;
     const ur5_dh_real t55 = c6*x26 - s6*x27;
     const ur5_dh_real t56 = -c6*x27 - s6*x26;
-    const ur5_dh_real t57 = t50 - 0.0823*x24 - 0.0823*t10*t10;
+    const ur5_dh_real x186 = x24 + t10*t10;
+    const ur5_dh_real t57 = t50 - 0.0823*x186;
     const ur5_dh_real x28 = 0.0823*t13;
     const ur5_dh_real t58 = t55 - 0.0823*t36 - t11*x28;
     const ur5_dh_real t59 = t56 + 0.0823*t35 - t12*x28;
-    const ur5_dh_real t60 = t57 + 0.0823*t11*t11 + 0.0823*t12*t12;
+    const ur5_dh_real x187 = t11*t11 + t12*t12;
+    const ur5_dh_real t60 = t57 + 0.0823*x187;
     const ur5_dh_real t61 = t37 + 0.01546417*t59;
     const ur5_dh_real t62 = -0.01546417*t58 + 0.033822*t36;
     const ur5_dh_real x29 = 0.1879*t59;
@@ -4832,7 +4967,9 @@ static inline int ur5_dh_cartesian_velocity_terms(const ur5_dh_real q[6], const 
     const ur5_dh_real x65 = x57 + x64;
     const ur5_dh_real x66 = s5*x65;
     const ur5_dh_real x67 = c4*x63;
-    const ur5_dh_real x68 = 0.0823*x66 + 0.39225*x54 + 0.09465*x67 - 0.09465*s4*x56 - 0.39225*s1*s2*s3;
+    const ur5_dh_real x188 = x67 - s4*x56;
+    const ur5_dh_real x189 = x54 - s1*s2*s3;
+    const ur5_dh_real x68 = 0.0823*x66 + 0.39225*x189 + 0.09465*x188;
     const ur5_dh_real x69 = x68 + s1*x52;
     const ur5_dh_real x70 = -x51 - x69 - 0.10915*c1;
     const ur5_dh_real x71 = 0.425*s2;
@@ -4847,7 +4984,9 @@ static inline int ur5_dh_cartesian_velocity_terms(const ur5_dh_real q[6], const 
     const ur5_dh_real x80 = x75 + x79;
     const ur5_dh_real x81 = 0.0823*s5;
     const ur5_dh_real x82 = c4*x78;
-    const ur5_dh_real x83 = 0.39225*x72 + 0.39225*x73 + 0.09465*x82 + x80*x81 - 0.09465*s4*x74;
+    const ur5_dh_real x190 = x82 - s4*x74;
+    const ur5_dh_real x191 = x72 + x73;
+    const ur5_dh_real x83 = 0.39225*x191 + 0.09465*x190 + x80*x81;
     const ur5_dh_real x84 = -x83 - c1*x71;
     const ur5_dh_real x85 = -x83;
     const ur5_dh_real x86 = -x78;
@@ -4855,10 +4994,12 @@ static inline int ur5_dh_cartesian_velocity_terms(const ur5_dh_real q[6], const 
     const ur5_dh_real x88 = x75 - x87;
     const ur5_dh_real x89 = c4*x86;
     const ur5_dh_real x90 = s4*x74;
-    const ur5_dh_real x91 = 0.09465*x89 + 0.09465*x90 - x81*x88;
+    const ur5_dh_real x192 = x89 + x90;
+    const ur5_dh_real x91 = 0.09465*x192 - x81*x88;
     const ur5_dh_real x92 = x89 + x90;
     const ur5_dh_real x93 = c5*x92;
-    const ur5_dh_real x94 = -0.0823*x93 + 0.0823*s1*s5;
+    const ur5_dh_real x193 = -x93 + s1*s5;
+    const ur5_dh_real x94 = 0.0823*x193;
     const ur5_dh_real x95 = 0.09465*x75;
     const ur5_dh_real x96 = 0.10915*s1;
     const ur5_dh_real x97 = 0.09465*x87;
@@ -4874,7 +5015,8 @@ static inline int ur5_dh_cartesian_velocity_terms(const ur5_dh_real q[6], const 
     const ur5_dh_real x107 = c4*x62;
     const ur5_dh_real x108 = s4*x56;
     const ur5_dh_real x109 = x107 + x108;
-    const ur5_dh_real x110 = 0.39225*x59 + 0.39225*x61;
+    const ur5_dh_real x194 = x59 + x61;
+    const ur5_dh_real x110 = 0.39225*x194;
     const ur5_dh_real x111 = x106 + x110 + x109*x81 - 0.09465*s4*x62;
     const ur5_dh_real x112 = -x56;
     const ur5_dh_real x113 = s4*x112;
@@ -4893,7 +5035,9 @@ static inline int ur5_dh_cartesian_velocity_terms(const ur5_dh_real q[6], const 
     const ur5_dh_real x126 = s4*x125;
     const ur5_dh_real x127 = x123 + x126;
     const ur5_dh_real x128 = c4*x125;
-    const ur5_dh_real x129 = 0.39225*x53 + 0.09465*x128 + x127*x81 - 0.09465*s4*x122 - 0.39225*s2*s3;
+    const ur5_dh_real x195 = x128 - s4*x122;
+    const ur5_dh_real x196 = x53 - s2*s3;
+    const ur5_dh_real x129 = 0.39225*x196 + 0.09465*x195 + x127*x81;
     const ur5_dh_real x130 = s4*x124;
     const ur5_dh_real x131 = x123 - x130;
     const ur5_dh_real x132 = c4*x124;
@@ -4923,12 +5067,14 @@ static inline int ur5_dh_cartesian_velocity_terms(const ur5_dh_real q[6], const 
     const ur5_dh_real x156 = qd[3]*x135;
     const ur5_dh_real x157 = -x68;
     const ur5_dh_real x158 = x57 - x117;
-    const ur5_dh_real x159 = 0.09465*x107 + 0.09465*x108 - x158*x81;
+    const ur5_dh_real x197 = x107 + x108;
+    const ur5_dh_real x159 = 0.09465*x197 - x158*x81;
     const ur5_dh_real x160 = qd[2]*x157 + qd[3]*x159 - x109*x153;
     const ur5_dh_real x161 = x109*x135;
     const ur5_dh_real x162 = -x122;
     const ur5_dh_real x163 = 0.09465*x126;
-    const ur5_dh_real x164 = x163 + 0.39225*x58 + 0.39225*x60 - x141*x162 - x81*(x128 + s4*x162);
+    const ur5_dh_real x198 = x58 + x60;
+    const ur5_dh_real x164 = x163 + 0.39225*x198 - x141*x162 - x81*(x128 + s4*x162);
     const ur5_dh_real x165 = x128 - x133;
     const ur5_dh_real x166 = x163 + 0.09465*x123 - x165*x81;
     const ur5_dh_real x167 = qd[2]*x164 + qd[3]*x166 - x127*x153;
@@ -4942,6 +5088,9 @@ static inline int ur5_dh_cartesian_velocity_terms(const ur5_dh_real q[6], const 
     const ur5_dh_real x175 = qd[0]*s1;
     const ur5_dh_real x176 = -x165;
     const ur5_dh_real x177 = s5*x127;
+    const ur5_dh_real x199 = x132 + x133;
+    const ur5_dh_real x200 = -x113 + c4*x62;
+    const ur5_dh_real x201 = -x130 + c4*x122;
     J[0] = x70;
     J[1] = x84;
     J[2] = x85;
@@ -4957,7 +5106,7 @@ static inline int ur5_dh_cartesian_velocity_terms(const ur5_dh_real q[6], const 
     J[12] = 0.0;
     J[13] = -x129 - x52;
     J[14] = -x129;
-    J[15] = 0.09465*x132 + 0.09465*x133 - x131*x81;
+    J[15] = 0.09465*x199 - x131*x81;
     J[16] = -x134*x135;
     J[17] = 0.0;
     J[18] = 0.0;
@@ -5021,8 +5170,8 @@ static inline int ur5_dh_cartesian_velocity_terms(const ur5_dh_real q[6], const 
     V[4] = t67;
     V[5] = t38;
     Jdqd[0] = qd[0]*(qd[0]*(x102 + x96 - x143) + qd[1]*x146 + qd[2]*x145 + qd[3]*x148 + qd[4]*x149) + qd[1]*(x154 + qd[0]*x146 - qd[1]*x143) + qd[2]*(x154 + qd[0]*x145 + qd[1]*x150) + qd[3]*(qd[0]*x148 + qd[1]*x152 + qd[2]*x152 + qd[3]*(x95 - x97 + x81*x92) - x153*x88) + qd[4]*(qd[0]*x149 + qd[4]*x104 - qd[1]*x155 - qd[2]*x155 - x156*x88);
-    Jdqd[1] = qd[0]*(qd[0]*x70 + qd[1]*x84 + qd[2]*x85 + qd[3]*x91 + qd[4]*x94) + qd[1]*(x160 + qd[0]*x84 - qd[1]*x69) + qd[2]*(x160 + qd[0]*x85 + qd[1]*x157) + qd[3]*(qd[0]*x91 + qd[1]*x159 + qd[2]*x159 + qd[3]*(-0.09465*x113 + x120*x81 + 0.09465*c4*x62) - x114*x153) + qd[4]*(qd[0]*x94 + qd[4]*(-x51 + 0.0823*s5*x120) - qd[1]*x161 - qd[2]*x161 - x114*x156);
-    Jdqd[2] = qd[1]*(x167 + qd[1]*(x164 + x71)) + qd[2]*(x167 + qd[1]*x164) + qd[3]*(qd[1]*x166 + qd[2]*x166 + qd[3]*(-0.09465*x130 + x134*x81 + 0.09465*c4*x122) - x131*x153) + qd[4]*(-qd[1]*x168 - qd[2]*x168 - x131*x156 + 0.0823*qd[4]*s5*x134);
+    Jdqd[1] = qd[0]*(qd[0]*x70 + qd[1]*x84 + qd[2]*x85 + qd[3]*x91 + qd[4]*x94) + qd[1]*(x160 + qd[0]*x84 - qd[1]*x69) + qd[2]*(x160 + qd[0]*x85 + qd[1]*x157) + qd[3]*(qd[0]*x91 + qd[1]*x159 + qd[2]*x159 + qd[3]*(0.09465*x200 + x120*x81) - x114*x153) + qd[4]*(qd[0]*x94 + qd[4]*(-x51 + 0.0823*s5*x120) - qd[1]*x161 - qd[2]*x161 - x114*x156);
+    Jdqd[2] = qd[1]*(x167 + qd[1]*(x164 + x71)) + qd[2]*(x167 + qd[1]*x164) + qd[3]*(qd[1]*x166 + qd[2]*x166 + qd[3]*(0.09465*x201 + x134*x81) - x131*x153) + qd[4]*(-qd[1]*x168 - qd[2]*x168 - x131*x156 + 0.0823*qd[4]*s5*x134);
     Jdqd[3] = qd[4]*(qd[1]*x169 + qd[2]*x169 + qd[3]*x92 - qd[0]*x147) + qd[5]*(qd[0]*(-x50 - x66) + qd[4]*(-x93 + s1*s5) - qd[1]*x170 - qd[2]*x170 - x171*x88) - qd[1]*x172 - qd[2]*x172 - qd[3]*x172;
     Jdqd[4] = qd[4]*(qd[0]*x137 + qd[1]*x173 + qd[2]*x173 + qd[3]*x120) + qd[5]*(qd[0]*x138 + qd[4]*(-x118 - x121) - qd[1]*x174 - qd[2]*x174 - x114*x171) - qd[1]*x175 - qd[2]*x175 - qd[3]*x175;
     Jdqd[5] = qd[4]*(qd[1]*x176 + qd[2]*x176 + qd[3]*x134) + qd[5]*(-qd[1]*x177 - qd[2]*x177 - x131*x171 - c5*qd[4]*x134);
@@ -5048,7 +5197,7 @@ static inline int ur5_dh_cartesian_velocity_terms(const ur5_dh_real q[6], const 
 }
 
 /* Cartesian gravity terms Gx = J^-T G (numeric solve).
- * (6.99); 118 mul, 64 add, 0 div, calls: cos 5, sin 5.
+ * (6.99); 104 mul, 64 add, 0 div, calls: cos 5, sin 5.
  * Returns 0, or 1 at a singular configuration (|det J| < UR5_DH_SINGULAR_TOL; outputs NaN).
  */
 static inline int ur5_dh_cartesian_gravity_terms(const ur5_dh_real q[6], ur5_dh_real Gx[6])
@@ -5070,12 +5219,15 @@ static inline int ur5_dh_cartesian_gravity_terms(const ur5_dh_real q[6], ur5_dh_
     const ur5_dh_real t1 = c3*t0 + s3*x0;
     const ur5_dh_real t2 = s3*t0 - c3*x0;
     const ur5_dh_real t3 = -4.4329225 + t1;
-    const ur5_dh_real t4 = -9.81*s2*t2 + 9.81*c2*t3;
+    const ur5_dh_real x50 = c2*t3 - s2*t2;
+    const ur5_dh_real t4 = 9.81*x50;
     const ur5_dh_real x1 = c2*s3;
     const ur5_dh_real x2 = c3*s2;
-    const ur5_dh_real t5 = -9.81*x1 - 9.81*x2;
+    const ur5_dh_real x51 = x1 + x2;
+    const ur5_dh_real t5 = -9.81*x51;
     const ur5_dh_real x3 = c2*c3;
-    const ur5_dh_real t6 = -9.81*x3 + 9.81*s2*s3;
+    const ur5_dh_real x52 = -x3 + s2*s3;
+    const ur5_dh_real t6 = 9.81*x52;
     const ur5_dh_real x4 = c4*t5;
     const ur5_dh_real t7 = -0.017784735*x4 - t0*t6;
     const ur5_dh_real t8 = x4 + s4*t6;
@@ -5098,7 +5250,8 @@ static inline int ur5_dh_cartesian_gravity_terms(const ur5_dh_real q[6], ur5_dh_
     const ur5_dh_real x21 = c4*x20;
     const ur5_dh_real x22 = c1*x6;
     const ur5_dh_real x23 = -x22 + c1*x3;
-    const ur5_dh_real x24 = 0.39225*x18 + 0.39225*x19 + x15*(x21 + s4*x23) + x16*x23 - 0.09465*s4*x20;
+    const ur5_dh_real x53 = x18 + x19;
+    const ur5_dh_real x24 = 0.39225*x53 + x15*(x21 + s4*x23) + x16*x23 - 0.09465*s4*x20;
     const ur5_dh_real x25 = -x23;
     const ur5_dh_real x26 = x21 - s4*x25;
     const ur5_dh_real x27 = c4*x25;
@@ -5108,7 +5261,9 @@ static inline int ur5_dh_cartesian_gravity_terms(const ur5_dh_real q[6], ur5_dh_
     const ur5_dh_real x31 = c5*s1;
     const ur5_dh_real x32 = s5*x29;
     const ur5_dh_real x33 = c4*x13;
-    const ur5_dh_real x34 = 0.39225*x11 + 0.39225*x12 + 0.09465*x10 + x15*(x33 + s4*x7) - 0.09465*s4*x13;
+    const ur5_dh_real x54 = x10 - s4*x13;
+    const ur5_dh_real x55 = x11 + x12;
+    const ur5_dh_real x34 = 0.39225*x55 + 0.09465*x54 + x15*(x33 + s4*x7);
     const ur5_dh_real x35 = -x7;
     const ur5_dh_real x36 = x33 - s4*x35;
     const ur5_dh_real x37 = c4*x35;
@@ -5118,28 +5273,36 @@ static inline int ur5_dh_cartesian_gravity_terms(const ur5_dh_real q[6], ur5_dh_
     const ur5_dh_real x41 = c4*x40;
     const ur5_dh_real x42 = x1 + x2;
     const ur5_dh_real x43 = -x42;
-    const ur5_dh_real x44 = 0.39225*x3 + x15*(x41 + s4*x43) + x16*x43 - 0.09465*s4*x40 - 0.39225*s2*s3;
+    const ur5_dh_real x56 = x3 - s2*s3;
+    const ur5_dh_real x44 = 0.39225*x56 + x15*(x41 + s4*x43) + x16*x43 - 0.09465*s4*x40;
     const ur5_dh_real x45 = x41 - s4*x42;
     const ur5_dh_real x46 = c4*x42;
     const ur5_dh_real x47 = s4*x40;
     const ur5_dh_real x48 = x46 + x47;
     const ur5_dh_real x49 = -s1;
-    J[0] = -0.10915*c1 - 0.39225*x5 - 0.0823*x9 - s1*x8 - x14*x16 - x15*(x10 + s4*x14) + 0.09465*s4*x7 + 0.39225*s1*s2*s3;
+    const ur5_dh_real x57 = -x5 + s1*s2*s3;
+    const ur5_dh_real x58 = x27 + x28;
+    const ur5_dh_real x59 = x31 + x32;
+    const ur5_dh_real x60 = -x21 + s4*x25;
+    const ur5_dh_real x61 = -x22 + c1*c2*c3;
+    const ur5_dh_real x62 = x37 + x38;
+    const ur5_dh_real x63 = x46 + x47;
+    J[0] = -0.10915*c1 - 0.0823*x9 + 0.39225*x57 - s1*x8 - x14*x16 - x15*(x10 + s4*x14) + 0.09465*s4*x7;
     J[1] = -x24 - c1*x17;
     J[2] = -x24;
-    J[3] = 0.09465*x27 + 0.09465*x28 - x15*x26;
+    J[3] = 0.09465*x58 - x15*x26;
     J[4] = -x29*x30 + 0.0823*s1*s5;
     J[5] = 0.0;
-    J[6] = -0.10915*s1 - 0.09465*x21 - 0.39225*x22 - 0.0823*x31 - 0.0823*x32 + 0.425*c1*c2 + 0.09465*s4*x25 + 0.39225*c1*c2*c3;
+    J[6] = -0.10915*s1 - 0.0823*x59 + 0.39225*x61 + 0.09465*x60 + 0.425*c1*c2;
     J[7] = -x34 - s1*x17;
     J[8] = -x34;
-    J[9] = 0.09465*x37 + 0.09465*x38 - x15*x36;
+    J[9] = 0.09465*x62 - x15*x36;
     J[10] = -c1*x15 - x30*x39;
     J[11] = 0.0;
     J[12] = 0.0;
     J[13] = -x44 - x8;
     J[14] = -x44;
-    J[15] = 0.09465*x46 + 0.09465*x47 - x15*x45;
+    J[15] = 0.09465*x63 - x15*x45;
     J[16] = -x30*x48;
     J[17] = 0.0;
     J[18] = 0.0;
@@ -5180,7 +5343,7 @@ static inline int ur5_dh_cartesian_gravity_terms(const ur5_dh_real q[6], ur5_dh_
 }
 
 /* Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2] (numeric solve).
- * (6.105)-(6.106); 1558 mul, 1348 add, 0 div, calls: cos 6, sin 6.
+ * (6.105)-(6.106); 1519 mul, 1348 add, 0 div, calls: cos 6, sin 6.
  * Returns 0, or 1 at a singular configuration (|det J| < UR5_DH_SINGULAR_TOL; outputs NaN).
  */
 static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6], ur5_dh_real Bx[90])
@@ -5337,7 +5500,8 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
     const ur5_dh_real t77 = -x55 - 0.10915*x46;
     const ur5_dh_real x56 = t73*t73;
     const ur5_dh_real x57 = t74*t74;
-    const ur5_dh_real x58 = 0.093*x56 + 0.093*x57;
+    const ur5_dh_real x381 = x56 + x57;
+    const ur5_dh_real x58 = 0.093*x381;
     const ur5_dh_real t78 = t77 + x58;
     const ur5_dh_real x59 = t73*t74;
     const ur5_dh_real t79 = 0.108247244469*x59;
@@ -5359,7 +5523,8 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
     const ur5_dh_real x69 = 0.09465*t81;
     const ur5_dh_real t86 = t83 + t74*x69;
     const ur5_dh_real x70 = t80*t80;
-    const ur5_dh_real t87 = t84 + 0.09465*x70 + 0.09465*t81*t81;
+    const ur5_dh_real x382 = x70 + t81*t81;
+    const ur5_dh_real t87 = t84 + 0.09465*x382;
     const ur5_dh_real x71 = 0.108247244469*t74;
     const ur5_dh_real t88 = -t81*x71;
     const ur5_dh_real t89 = t80*x71;
@@ -5381,7 +5546,8 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
     const ur5_dh_real t94 = -x81 - x82;
     const ur5_dh_real t95 = t92 - t90*x76;
     const ur5_dh_real t96 = t93 - t91*x76;
-    const ur5_dh_real t97 = t94 + 0.0823*t90*t90 + 0.0823*t91*t91;
+    const ur5_dh_real x383 = t90*t90 + t91*t91;
+    const ur5_dh_real t97 = t94 + 0.0823*x383;
     const ur5_dh_real x83 = 0.0166855268546*t91;
     const ur5_dh_real t98 = -t81*x83;
     const ur5_dh_real t99 = t90*x83;
@@ -5448,7 +5614,8 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
     const ur5_dh_real t133 = c5*t131;
     const ur5_dh_real t134 = -s5*t131;
     const ur5_dh_real t135 = -0.09465 - t132;
-    const ur5_dh_real x111 = 0.09465*x5 + 0.09465*x7;
+    const ur5_dh_real x384 = x5 + x7;
+    const ur5_dh_real x111 = 0.09465*x384;
     const ur5_dh_real t136 = t135 + x111;
     const ur5_dh_real x112 = c6*s5;
     const ur5_dh_real t137 = x112;
@@ -5470,7 +5637,8 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
     const ur5_dh_real x123 = 0.0823*t138;
     const ur5_dh_real x124 = c5*x123;
     const ur5_dh_real t143 = t140 - x124;
-    const ur5_dh_real x125 = 0.0823*t137*t137 + 0.0823*t138*t138;
+    const ur5_dh_real x385 = t137*t137 + t138*t138;
+    const ur5_dh_real x125 = 0.0823*x385;
     const ur5_dh_real t144 = t141 + x125;
     const ur5_dh_real x126 = 0.0166855268546*t138;
     const ur5_dh_real t145 = -c5*x126;
@@ -5620,7 +5788,8 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
     const ur5_dh_real t236 = 0.425*t226 + c3*t232 + s3*t231;
     const ur5_dh_real t237 = t233 - 0.425*t234;
     const ur5_dh_real t238 = c2*t236 + s2*t235;
-    const ur5_dh_real t239 = -0.0823 + 0.0823*x0 + 0.0823*x1;
+    const ur5_dh_real x386 = x0 + x1;
+    const ur5_dh_real t239 = -0.0823 + 0.0823*x386;
     const ur5_dh_real x180 = 0.1879*t239;
     const ur5_dh_real t240 = -s5*x180;
     const ur5_dh_real t241 = c5*x180;
@@ -5679,7 +5848,8 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
     const ur5_dh_real x202 = 0.09465*t267 + t266*x200;
     const ur5_dh_real t273 = t270 + x202;
     const ur5_dh_real x203 = t265*t265;
-    const ur5_dh_real x204 = 0.09465*x203 + 0.09465*t266*t266;
+    const ur5_dh_real x387 = x203 + t266*t266;
+    const ur5_dh_real x204 = 0.09465*x387;
     const ur5_dh_real t274 = t271 + x204;
     const ur5_dh_real t275 = 0.111172755531*t267 - t266*x71;
     const ur5_dh_real t276 = 0.111172755531*t268 + t265*x71;
@@ -5700,7 +5870,8 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
     const ur5_dh_real t284 = t281 - x211;
     const ur5_dh_real x212 = 0.0823*t279 - t278*x205;
     const ur5_dh_real t285 = t282 + x212;
-    const ur5_dh_real x213 = 0.0823*t277*t277 + 0.0823*t278*t278;
+    const ur5_dh_real x388 = t277*t277 + t278*t278;
+    const ur5_dh_real x213 = 0.0823*x388;
     const ur5_dh_real t286 = t283 + x213;
     const ur5_dh_real x214 = 0.0166855268546*t278;
     const ur5_dh_real t287 = 0.0171364731454*t279 - t266*x214;
@@ -5882,7 +6053,8 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
     const ur5_dh_real t439 = -x82 - 0.0823*t428*t428;
     const ur5_dh_real t440 = t437 - 0.0823*t436 - t433*x76;
     const ur5_dh_real t441 = t438 + 0.0823*t435 - t434*x76;
-    const ur5_dh_real t442 = t439 + 0.0823*t433*t433 + 0.0823*t434*t434;
+    const ur5_dh_real x389 = t433*t433 + t434*t434;
+    const ur5_dh_real t442 = t439 + 0.0823*x389;
     const ur5_dh_real x239 = 0.0166855268546*t434;
     const ur5_dh_real t443 = 0.0171364731454*t435 - t81*x239;
     const ur5_dh_real t444 = -0.0171364731454*t80 + t433*x239;
@@ -5974,7 +6146,8 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
     const ur5_dh_real t523 = c5*t521;
     const ur5_dh_real t524 = -s5*t521;
     const ur5_dh_real t525 = -0.3786 - t522;
-    const ur5_dh_real x247 = 0.3786*x5 + 0.3786*x7;
+    const ur5_dh_real x390 = x5 + x7;
+    const ur5_dh_real x247 = 0.3786*x390;
     const ur5_dh_real t526 = t525 + x247;
     const ur5_dh_real t527 = 2.0*x112;
     const ur5_dh_real t528 = -2.0*x113;
@@ -5989,7 +6162,8 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
     const ur5_dh_real t532 = t529 - x252;
     const ur5_dh_real x253 = t528*x251;
     const ur5_dh_real t533 = t530 - x253;
-    const ur5_dh_real x254 = 0.0823*t527*t527 + 0.0823*t528*t528;
+    const ur5_dh_real x391 = t527*t527 + t528*t528;
+    const ur5_dh_real x254 = 0.0823*x391;
     const ur5_dh_real t534 = t531 + x254;
     const ur5_dh_real t535 = -0.0333710537092*c5*t528;
     const ur5_dh_real t536 = 0.0166855268546*t527*t528;
@@ -6086,7 +6260,8 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
     const ur5_dh_real t619 = t616 - x262;
     const ur5_dh_real x263 = 0.0823*t614 - t613*x169;
     const ur5_dh_real t620 = t617 + x263;
-    const ur5_dh_real x264 = 0.0823*t612*t612 + 0.0823*t613*t613;
+    const ur5_dh_real x392 = t612*t612 + t613*t613;
+    const ur5_dh_real x264 = 0.0823*x392;
     const ur5_dh_real t621 = t618 + x264;
     const ur5_dh_real t622 = 0.0171364731454*t614 - 0.0166855268546*c5*t613;
     const ur5_dh_real t623 = -x23 + 0.0166855268546*t612*t613;
@@ -6399,7 +6574,9 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
     const ur5_dh_real x312 = x307 + x311;
     const ur5_dh_real x313 = s5*x312;
     const ur5_dh_real x314 = c4*x310;
-    const ur5_dh_real x315 = 0.0823*x313 + 0.39225*x304 + 0.39225*x305 + 0.09465*x314 - 0.09465*s4*x306;
+    const ur5_dh_real x393 = x314 - s4*x306;
+    const ur5_dh_real x394 = x304 + x305;
+    const ur5_dh_real x315 = 0.0823*x313 + 0.39225*x394 + 0.09465*x393;
     const ur5_dh_real x316 = -x310;
     const ur5_dh_real x317 = x307 - s4*x316;
     const ur5_dh_real x318 = s5*x317;
@@ -6413,7 +6590,9 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
     const ur5_dh_real x326 = s4*x293;
     const ur5_dh_real x327 = x325 + x326;
     const ur5_dh_real x328 = s5*x327;
-    const ur5_dh_real x329 = 0.0823*x328 + 0.39225*x296 + 0.39225*x297 + 0.09465*x295 - 0.09465*s4*x298;
+    const ur5_dh_real x395 = x295 - s4*x298;
+    const ur5_dh_real x396 = x296 + x297;
+    const ur5_dh_real x329 = 0.0823*x328 + 0.39225*x396 + 0.09465*x395;
     const ur5_dh_real x330 = -x293;
     const ur5_dh_real x331 = s4*x330;
     const ur5_dh_real x332 = x325 - x331;
@@ -6429,7 +6608,9 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
     const ur5_dh_real x342 = x339 + x341;
     const ur5_dh_real x343 = s5*x342;
     const ur5_dh_real x344 = c4*x340;
-    const ur5_dh_real x345 = 0.0823*x343 + 0.39225*x31 + 0.09465*x344 - 0.09465*s4*x33 - 0.39225*s2*s3;
+    const ur5_dh_real x397 = x344 - s4*x33;
+    const ur5_dh_real x398 = x31 - s2*s3;
+    const ur5_dh_real x345 = 0.0823*x343 + 0.39225*x398 + 0.09465*x397;
     const ur5_dh_real x346 = x339 - s4*x30;
     const ur5_dh_real x347 = s5*x346;
     const ur5_dh_real x348 = c4*x30;
@@ -6442,16 +6623,21 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
     const ur5_dh_real x355 = 0.0171364731454*c5;
     const ur5_dh_real x356 = 0.1646*s5;
     const ur5_dh_real x357 = 0.1893*x300;
-    const ur5_dh_real x358 = x357 - 0.1893*x334 + 0.7845*x296 + 0.7845*x297 - x356*(x303 + x331);
+    const ur5_dh_real x399 = x296 + x297;
+    const ur5_dh_real x358 = x357 - 0.1893*x334 + 0.7845*x399 - x356*(x303 + x331);
     const ur5_dh_real x359 = x303 - x326;
     const ur5_dh_real x360 = -x306;
     const ur5_dh_real x361 = 0.1893*c4;
     const ur5_dh_real x362 = x314 - x320;
-    const ur5_dh_real x363 = 0.1893*x307 + 0.1893*x311 - x356*x362;
+    const ur5_dh_real x400 = x307 + x311;
+    const ur5_dh_real x363 = 0.1893*x400 - x356*x362;
     const ur5_dh_real x364 = -x251*x312;
-    const ur5_dh_real x365 = 0.1646*x313 + 0.7845*x304 + 0.7845*x305 + 0.1893*x314 - 0.1893*s4*x306;
+    const ur5_dh_real x401 = x314 - s4*x306;
+    const ur5_dh_real x402 = x304 + x305;
+    const ur5_dh_real x365 = 0.1646*x313 + 0.7845*x402 + 0.1893*x401;
     const ur5_dh_real x366 = x295 - x335;
-    const ur5_dh_real x367 = 0.1893*x325 + 0.1893*x326 - x356*x366;
+    const ur5_dh_real x403 = x325 + x326;
+    const ur5_dh_real x367 = 0.1893*x403 - x356*x366;
     const ur5_dh_real x368 = -x251*x327;
     const ur5_dh_real x369 = -x33;
     const ur5_dh_real x370 = 0.1893*x341;
@@ -6465,22 +6651,38 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
     const ur5_dh_real x378 = -x328;
     const ur5_dh_real x379 = -x371;
     const ur5_dh_real x380 = -x343;
-    J[0] = -0.10915*c1 - 0.09465*x303 - 0.39225*x292 - 0.0823*x294 - 0.0823*x302 - s1*x38 + 0.09465*s4*x293 + 0.39225*s1*s2*s3;
+    const ur5_dh_real x404 = x294 + x302;
+    const ur5_dh_real x405 = -x303 + s4*x293;
+    const ur5_dh_real x406 = -x292 + s1*s2*s3;
+    const ur5_dh_real x407 = x319 + x320;
+    const ur5_dh_real x408 = -x322 + s1*s5;
+    const ur5_dh_real x409 = x323 + x324;
+    const ur5_dh_real x410 = -x307 + s4*x316;
+    const ur5_dh_real x411 = -x309 + c1*c2*c3;
+    const ur5_dh_real x412 = x334 + x335;
+    const ur5_dh_real x413 = x336 + x338;
+    const ur5_dh_real x414 = x348 + x349;
+    const ur5_dh_real x415 = -x308 + c1*s2*s3;
+    const ur5_dh_real x416 = x319 + x320;
+    const ur5_dh_real x417 = -x303 + s4*x293;
+    const ur5_dh_real x418 = -x292 + s1*s2*s3;
+    const ur5_dh_real x419 = x28 + x29;
+    J[0] = -0.10915*c1 - 0.0823*x404 + 0.39225*x406 + 0.09465*x405 - s1*x38;
     J[1] = -x315 - c1*x35;
     J[2] = -x315;
-    J[3] = -0.0823*x318 + 0.09465*x319 + 0.09465*x320;
-    J[4] = -0.0823*x322 + 0.0823*s1*s5;
+    J[3] = -0.0823*x318 + 0.09465*x407;
+    J[4] = 0.0823*x408;
     J[5] = 0.0;
-    J[6] = -0.10915*s1 - 0.09465*x307 - 0.39225*x309 - 0.0823*x323 - 0.0823*x324 + 0.425*c1*c2 + 0.09465*s4*x316 + 0.39225*c1*c2*c3;
+    J[6] = -0.10915*s1 - 0.0823*x409 + 0.39225*x411 + 0.09465*x410 + 0.425*c1*c2;
     J[7] = -x329 - s1*x35;
     J[8] = -x329;
-    J[9] = -0.0823*x333 + 0.09465*x334 + 0.09465*x335;
-    J[10] = -0.0823*x336 - 0.0823*x338;
+    J[9] = -0.0823*x333 + 0.09465*x412;
+    J[10] = -0.0823*x413;
     J[11] = 0.0;
     J[12] = 0.0;
     J[13] = -x345 - x38;
     J[14] = -x345;
-    J[15] = -0.0823*x347 + 0.09465*x348 + 0.09465*x349;
+    J[15] = -0.0823*x347 + 0.09465*x414;
     J[16] = -0.0823*x351;
     J[17] = 0.0;
     J[18] = 0.0;
@@ -6632,7 +6834,7 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
     H[2] = x357 + 0.1893*x295 - x356*x359;
     H[3] = 0.1646*x336 - x251*x301;
     H[4] = 0.0;
-    H[5] = -0.7845*x308 - x356*(x314 + s4*x360) - x360*x361 + 0.1893*s4*x310 + 0.7845*c1*s2*s3;
+    H[5] = 0.7845*x415 - x356*(x314 + s4*x360) - x360*x361 + 0.1893*s4*x310;
     H[6] = x363;
     H[7] = x364;
     H[8] = 0.0;
@@ -6644,10 +6846,10 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
     H[14] = 0.0;
     H[15] = -x365 - c1*x189;
     H[16] = -x365;
-    H[17] = -0.1646*x318 + 0.1893*x319 + 0.1893*x320;
+    H[17] = -0.1646*x318 + 0.1893*x416;
     H[18] = -x251*x321 + 0.1646*s1*s5;
     H[19] = 0.0;
-    H[20] = -0.1893*x303 - 0.7845*x292 - 0.1646*x302 + 0.1893*s4*x293 + 0.7845*s1*s2*s3;
+    H[20] = -0.1646*x302 + 0.7845*x418 + 0.1893*x417;
     H[21] = x367;
     H[22] = x368;
     H[23] = 0.0;
@@ -6662,7 +6864,7 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
     H[32] = 0.0;
     H[33] = 0.0;
     H[34] = 0.0;
-    H[35] = x370 + 0.7845*x28 + 0.7845*x29 - x356*(x344 + s4*x369) - x361*x369;
+    H[35] = x370 + 0.7845*x419 - x356*(x344 + s4*x369) - x361*x369;
     H[36] = x372;
     H[37] = x373;
     H[38] = 0.0;
@@ -6738,7 +6940,7 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
 }
 
 /* Cartesian centrifugal coefficients Cx (numeric solve).
- * (6.105), (6.107); 601 mul, 387 add, 0 div, calls: cos 6, sin 6.
+ * (6.105), (6.107); 578 mul, 387 add, 0 div, calls: cos 6, sin 6.
  * Returns 0, or 1 at a singular configuration (|det J| < UR5_DH_SINGULAR_TOL; outputs NaN).
  */
 static inline int ur5_dh_cartesian_centrifugal_coefficients(const ur5_dh_real q[6], ur5_dh_real Cx[36])
@@ -6847,7 +7049,8 @@ static inline int ur5_dh_cartesian_centrifugal_coefficients(const ur5_dh_real q[
     const ur5_dh_real t61 = 0.28*x23;
     const ur5_dh_real x24 = c2*s2;
     const ur5_dh_real t62 = -0.28*x24;
-    const ur5_dh_real t63 = -0.13585*x23 - 0.13585*s2*s2;
+    const ur5_dh_real x141 = x23 + s2*s2;
+    const ur5_dh_real t63 = -0.13585*x141;
     const ur5_dh_real t64 = 0.21178327591*x24;
     const ur5_dh_real x25 = c2*s3;
     const ur5_dh_real x26 = c3*s2;
@@ -6869,7 +7072,8 @@ static inline int ur5_dh_cartesian_centrifugal_coefficients(const ur5_dh_real q[
     const ur5_dh_real x37 = t65*t66;
     const ur5_dh_real t70 = -x36 - 0.25*x37;
     const ur5_dh_real x38 = t65*t65;
-    const ur5_dh_real t71 = -0.01615*x35 - 0.01615*x38;
+    const ur5_dh_real x142 = x35 + x38;
+    const ur5_dh_real t71 = -0.01615*x142;
     const ur5_dh_real t72 = 0.045348313556*x37;
     const ur5_dh_real t73 = c4*t65 + s4*t66;
     const ur5_dh_real t74 = c4*t66 - s4*t65;
@@ -6877,10 +7081,12 @@ static inline int ur5_dh_cartesian_centrifugal_coefficients(const ur5_dh_real q[
     const ur5_dh_real x40 = -x36 - 0.39225*x37;
     const ur5_dh_real t75 = c4*x39 + s4*x40;
     const ur5_dh_real t76 = c4*x40 - s4*x39;
-    const ur5_dh_real t77 = -0.10915*x35 - 0.10915*x38;
+    const ur5_dh_real x143 = x35 + x38;
+    const ur5_dh_real t77 = -0.10915*x143;
     const ur5_dh_real x41 = t73*t73;
     const ur5_dh_real x42 = t74*t74;
-    const ur5_dh_real t78 = t77 + 0.093*x41 + 0.093*x42;
+    const ur5_dh_real x144 = x41 + x42;
+    const ur5_dh_real t78 = t77 + 0.093*x144;
     const ur5_dh_real x43 = t73*t74;
     const ur5_dh_real t79 = 0.108247244469*x43;
     const ur5_dh_real t80 = c5*t73;
@@ -6893,7 +7099,8 @@ static inline int ur5_dh_cartesian_centrifugal_coefficients(const ur5_dh_real q[
     const ur5_dh_real t85 = t82 + t80*x45;
     const ur5_dh_real t86 = t83 + t81*x45;
     const ur5_dh_real x46 = t80*t80;
-    const ur5_dh_real t87 = t84 + 0.09465*x46 + 0.09465*t81*t81;
+    const ur5_dh_real x145 = x46 + t81*t81;
+    const ur5_dh_real t87 = t84 + 0.09465*x145;
     const ur5_dh_real x47 = 0.108247244469*t74;
     const ur5_dh_real t88 = -t81*x47;
     const ur5_dh_real t89 = t80*x47;
@@ -6904,10 +7111,12 @@ static inline int ur5_dh_cartesian_centrifugal_coefficients(const ur5_dh_real q[
     const ur5_dh_real x50 = t84 - t74*x48;
     const ur5_dh_real t92 = c6*x49 - s6*x50;
     const ur5_dh_real t93 = -c6*x50 - s6*x49;
-    const ur5_dh_real t94 = t83 - 0.0823*x42 - 0.0823*x46;
+    const ur5_dh_real x146 = x42 + x46;
+    const ur5_dh_real t94 = t83 - 0.0823*x146;
     const ur5_dh_real t95 = t92 - t90*x48;
     const ur5_dh_real t96 = t93 - t91*x48;
-    const ur5_dh_real t97 = t94 + 0.0823*t90*t90 + 0.0823*t91*t91;
+    const ur5_dh_real x147 = t90*t90 + t91*t91;
+    const ur5_dh_real t97 = t94 + 0.0823*x147;
     const ur5_dh_real x51 = 0.0166855268546*t91;
     const ur5_dh_real t98 = -t81*x51;
     const ur5_dh_real t99 = t90*x51;
@@ -6950,7 +7159,8 @@ static inline int ur5_dh_cartesian_centrifugal_coefficients(const ur5_dh_real q[
     const ur5_dh_real t133 = c5*t131;
     const ur5_dh_real t134 = -s5*t131;
     const ur5_dh_real t135 = -0.09465 - t132;
-    const ur5_dh_real x55 = 0.09465*x4 + 0.09465*x6;
+    const ur5_dh_real x148 = x4 + x6;
+    const ur5_dh_real x55 = 0.09465*x148;
     const ur5_dh_real t136 = t135 + x55;
     const ur5_dh_real x56 = c6*s5;
     const ur5_dh_real t137 = x56;
@@ -6967,7 +7177,8 @@ static inline int ur5_dh_cartesian_centrifugal_coefficients(const ur5_dh_real q[
     const ur5_dh_real t142 = t139 - x62;
     const ur5_dh_real x63 = t138*x61;
     const ur5_dh_real t143 = t140 - x63;
-    const ur5_dh_real x64 = 0.0823*t137*t137 + 0.0823*t138*t138;
+    const ur5_dh_real x149 = t137*t137 + t138*t138;
+    const ur5_dh_real x64 = 0.0823*x149;
     const ur5_dh_real t144 = t141 + x64;
     const ur5_dh_real x65 = 0.0166855268546*t138;
     const ur5_dh_real t145 = -c5*x65;
@@ -7073,7 +7284,8 @@ static inline int ur5_dh_cartesian_centrifugal_coefficients(const ur5_dh_real q[
     const ur5_dh_real t236 = 0.425*t226 + c3*t232 + s3*t231;
     const ur5_dh_real t237 = t233 - 0.425*t234;
     const ur5_dh_real t238 = c2*t236 + s2*t235;
-    const ur5_dh_real t239 = -0.0823 + 0.0823*x0 + 0.0823*x1;
+    const ur5_dh_real x150 = x0 + x1;
+    const ur5_dh_real t239 = -0.0823 + 0.0823*x150;
     const ur5_dh_real x75 = 0.1879*t239;
     const ur5_dh_real t240 = -s5*x75;
     const ur5_dh_real t241 = c5*x75;
@@ -7100,7 +7312,8 @@ static inline int ur5_dh_cartesian_centrifugal_coefficients(const ur5_dh_real q[
     const ur5_dh_real x84 = -x83;
     const ur5_dh_real x85 = 0.0823*s5;
     const ur5_dh_real x86 = 0.09465*c4;
-    const ur5_dh_real x87 = 0.39225*x78 + x84*x86 + x85*(x80 + s4*x84) - 0.09465*s4*x79 - 0.39225*s1*s2*s3;
+    const ur5_dh_real x151 = x78 - s1*s2*s3;
+    const ur5_dh_real x87 = 0.39225*x151 + x84*x86 + x85*(x80 + s4*x84) - 0.09465*s4*x79;
     const ur5_dh_real x88 = x87 + s1*x34;
     const ur5_dh_real x89 = -x77 - x88 - 0.10915*c1;
     const ur5_dh_real x90 = c1*x25;
@@ -7111,7 +7324,9 @@ static inline int ur5_dh_cartesian_centrifugal_coefficients(const ur5_dh_real q[
     const ur5_dh_real x95 = c1*x29;
     const ur5_dh_real x96 = x94 - x95;
     const ur5_dh_real x97 = c4*x96;
-    const ur5_dh_real x98 = 0.39225*x90 + 0.39225*x91 + 0.09465*x97 + x85*(x93 + s4*x96) - 0.09465*s4*x92;
+    const ur5_dh_real x152 = x97 - s4*x92;
+    const ur5_dh_real x153 = x90 + x91;
+    const ur5_dh_real x98 = 0.39225*x153 + 0.09465*x152 + x85*(x93 + s4*x96);
     const ur5_dh_real x99 = -x96;
     const ur5_dh_real x100 = s4*x99;
     const ur5_dh_real x101 = x93 - x100;
@@ -7129,7 +7344,9 @@ static inline int ur5_dh_cartesian_centrifugal_coefficients(const ur5_dh_real q[
     const ur5_dh_real x113 = s5*x104;
     const ur5_dh_real x114 = x112 + 0.0823*x113;
     const ur5_dh_real x115 = c4*x83;
-    const ur5_dh_real x116 = 0.39225*x81 + 0.39225*x82 + 0.09465*x80 + x85*(x115 + s4*x79) - 0.09465*s4*x83;
+    const ur5_dh_real x154 = x80 - s4*x83;
+    const ur5_dh_real x155 = x81 + x82;
+    const ur5_dh_real x116 = 0.39225*x155 + 0.09465*x154 + x85*(x115 + s4*x79);
     const ur5_dh_real x117 = -x79;
     const ur5_dh_real x118 = s4*x117;
     const ur5_dh_real x119 = x115 - x118;
@@ -7140,7 +7357,9 @@ static inline int ur5_dh_cartesian_centrifugal_coefficients(const ur5_dh_real q[
     const ur5_dh_real x124 = -x27;
     const ur5_dh_real x125 = s4*x124;
     const ur5_dh_real x126 = c4*x124;
-    const ur5_dh_real x127 = 0.39225*x28 + 0.09465*x126 + x85*(x123 + x125) - 0.09465*s4*x30 - 0.39225*s2*s3;
+    const ur5_dh_real x156 = x126 - s4*x30;
+    const ur5_dh_real x157 = x28 - s2*s3;
+    const ur5_dh_real x127 = 0.39225*x157 + 0.09465*x156 + x85*(x123 + x125);
     const ur5_dh_real x128 = s4*x27;
     const ur5_dh_real x129 = x123 - x128;
     const ur5_dh_real x130 = c4*x27;
@@ -7153,23 +7372,29 @@ static inline int ur5_dh_cartesian_centrifugal_coefficients(const ur5_dh_real q[
     const ur5_dh_real x137 = x109 - x110 + x136*x86 + x85*(x97 + s4*x136) - 0.09465*s4*x96;
     const ur5_dh_real x138 = x107 + x137;
     const ur5_dh_real x139 = -x30;
-    const ur5_dh_real x140 = 0.39225*x25 + 0.39225*x26 + 0.09465*x125 - x139*x86 - x85*(x126 + s4*x139);
+    const ur5_dh_real x158 = x25 + x26;
+    const ur5_dh_real x140 = 0.39225*x158 + 0.09465*x125 - x139*x86 - x85*(x126 + s4*x139);
+    const ur5_dh_real x159 = x102 + x103;
+    const ur5_dh_real x160 = x120 + x121;
+    const ur5_dh_real x161 = x130 + x131;
+    const ur5_dh_real x162 = -x118 + c4*x83;
+    const ur5_dh_real x163 = -x128 + c4*x30;
     J[0] = x89;
     J[1] = -x98 - c1*x32;
     J[2] = -x98;
-    J[3] = 0.09465*x102 + 0.09465*x103 - x101*x85;
+    J[3] = 0.09465*x159 - x101*x85;
     J[4] = -x104*x61 + 0.0823*s1*s5;
     J[5] = 0.0;
     J[6] = x106 + x107 + x109 - x105 - x108 - x110 - x114;
     J[7] = -x116 - s1*x32;
     J[8] = -x116;
-    J[9] = 0.09465*x120 + 0.09465*x121 - x119*x85;
+    J[9] = 0.09465*x160 - x119*x85;
     J[10] = -c1*x85 - x122*x61;
     J[11] = 0.0;
     J[12] = 0.0;
     J[13] = -x127 - x34;
     J[14] = -x127;
-    J[15] = 0.09465*x130 + 0.09465*x131 - x129*x85;
+    J[15] = 0.09465*x161 - x129*x85;
     J[16] = -x132*x61;
     J[17] = 0.0;
     J[18] = 0.0;
@@ -7271,13 +7496,13 @@ static inline int ur5_dh_cartesian_centrifugal_coefficients(const ur5_dh_real q[
     H[6] = x89;
     H[7] = -x88;
     H[8] = -x87;
-    H[9] = -0.09465*x118 + x122*x85 + 0.09465*c4*x83;
+    H[9] = 0.09465*x162 + x122*x85;
     H[10] = -x77 + 0.0823*s5*x122;
     H[11] = 0.0;
     H[12] = 0.0;
     H[13] = x140 + x32;
     H[14] = x140;
-    H[15] = -0.09465*x128 + x132*x85 + 0.09465*c4*x30;
+    H[15] = 0.09465*x163 + x132*x85;
     H[16] = 0.0823*x134;
     H[17] = 0.0;
     H[18] = 0.0;

@@ -18,45 +18,45 @@ dynamics_terms returns the pair (M, h).
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
-                                       255 mul, 181 add, 0 div, calls: cos 5, sin 5
+                                       241 mul, 181 add, 0 div, calls: cos 5, sin 5
   forward_dynamics                     (6.115)
-                                       444 mul, 306 add, 6 div, calls: cos 5, sin 5
+                                       434 mul, 306 add, 6 div, calls: cos 5, sin 5
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
-                                       297 mul, 213 add, 0 div, calls: cos 5, sin 5
+                                       283 mul, 213 add, 0 div, calls: cos 5, sin 5
   mass_matrix                          (6.59)-(6.60)
                                        103 mul, 71 add, 0 div, calls: cos 5, sin 5
   dynamics_terms                       (6.59), (6.114)
-                                       343 mul, 235 add, 0 div, calls: cos 5, sin 5
+                                       333 mul, 235 add, 0 div, calls: cos 5, sin 5
   velocity_terms                       (6.59), (6.61)
-                                       240 mul, 160 add, 0 div, calls: cos 5, sin 5
+                                       230 mul, 160 add, 0 div, calls: cos 5, sin 5
   gravity_terms                        (6.59), (6.62)
                                        20 mul, 9 add, 0 div, calls: cos 3, sin 3
   friction_terms                       (6.110)-(6.112)
                                        0 mul, 0 add, 0 div
   coriolis_coefficients                (6.63)-(6.64)
-                                       1301 mul, 1180 add, 0 div, calls: cos 5, sin 5
+                                       1289 mul, 1180 add, 0 div, calls: cos 5, sin 5
   centrifugal_coefficients             (6.63), (6.65)
-                                       394 mul, 242 add, 0 div, calls: cos 5, sin 5
+                                       384 mul, 242 add, 0 div, calls: cos 5, sin 5
   coriolis_matrix                      Exercise 6.17
-                                       1500 mul, 1342 add, 0 div, calls: cos 5, sin 5
+                                       1488 mul, 1342 add, 0 div, calls: cos 5, sin 5
   forward_kinematics                   (3.6), chapter 3
-                                       79 mul, 42 add, 0 div, calls: cos 6, sin 6
+                                       71 mul, 42 add, 0 div, calls: cos 6, sin 6
   kinetic_energy                       (6.69)-(6.71)
-                                       145 mul, 102 add, 0 div, calls: cos 5, sin 5
+                                       140 mul, 102 add, 0 div, calls: cos 5, sin 5
   potential_energy                     (6.73)-(6.74)
-                                       11 mul, 7 add, 0 div, calls: cos 3, sin 3
+                                       9 mul, 7 add, 0 div, calls: cos 3, sin 3
   jacobian                             (6.95), (5.66)
-                                       98 mul, 55 add, 0 div, calls: cos 5, sin 5
+                                       87 mul, 55 add, 0 div, calls: cos 5, sin 5
   cartesian_mass_matrix                (6.99)
-                                       201 mul, 126 add, 0 div, calls: cos 6, sin 6
+                                       190 mul, 126 add, 0 div, calls: cos 6, sin 6
   cartesian_velocity_terms             (6.99)
-                                       600 mul, 413 add, 0 div, calls: cos 6, sin 6
+                                       576 mul, 413 add, 0 div, calls: cos 6, sin 6
   cartesian_gravity_terms              (6.99)
-                                       118 mul, 64 add, 0 div, calls: cos 5, sin 5
+                                       104 mul, 64 add, 0 div, calls: cos 5, sin 5
   cartesian_coriolis_coefficients      (6.105)-(6.106)
-                                       1558 mul, 1348 add, 0 div, calls: cos 6, sin 6
+                                       1519 mul, 1348 add, 0 div, calls: cos 6, sin 6
   cartesian_centrifugal_coefficients   (6.105), (6.107)
-                                       601 mul, 387 add, 0 div, calls: cos 6, sin 6
+                                       578 mul, 387 add, 0 div, calls: cos 6, sin 6
 """
 
 import math
@@ -118,7 +118,7 @@ def _solve_cartesian(J):
 def inverse_dynamics(q, qd, qdd, params=None):
     """Joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
 
-    (6.45)-(6.53), (6.114); 255 mul, 181 add, 0 div, calls: cos 5, sin 5.
+    (6.45)-(6.53), (6.114); 241 mul, 181 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -168,7 +168,10 @@ def inverse_dynamics(q, qd, qdd, params=None):
     t4 = x2 + 0.28*x1 + 0.13585*t3 - qd2*x3
     x4 = -9.81*c2
     x5 = t0*t1
-    t5 = -x4 - 0.13585*t2 - 0.28*qdd2 - 0.28*x5 + 0.13585*qd2*t1
+    x31 = -t2 + qd2*t1
+    x32 = qdd2 + x5
+    t5 = -x4 - 0.28*x32 + 0.13585*x31
+    del x31, x32
     t6 = -0.13585*x1 + 0.28*t3 + t0*x3
     del x3
     t7 = -0.21178327591*x0 + 0.22689067591*t3
@@ -182,22 +185,31 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del qd3
     t14 = qdd2 + qdd3
     del qdd3
-    x6 = x2 + 0.425*x1 + 0.425*qd2*qd2
-    del qd2, x1, x2
-    x7 = -x4 - 0.425*qdd2 - 0.425*x5
-    del qdd2, x4, x5
+    x33 = x1 + qd2*qd2
+    del qd2, x1
+    x6 = x2 + 0.425*x33
+    del x2, x33
+    x34 = qdd2 + x5
+    del qdd2, x5
+    x7 = -x4 - 0.425*x34
+    del x34, x4
     t15 = c3*x6 + s3*x7
     t16 = c3*x7 - s3*x6
     del x6, x7
-    t17 = -0.425*x0 + 0.425*t3
+    x35 = t3 - x0
     del t3, x0
+    t17 = 0.425*x35
+    del x35
     x8 = t10*t10
     x9 = -0.01615*t9 - 0.25*t11
     t18 = t15 + 0.25*x8 + 0.01615*t13 - t11*x9
     x10 = -t16
     del t16
     x11 = t10*t9
-    t19 = -x10 - 0.01615*t12 - 0.25*t14 - 0.25*x11 + 0.01615*t10*t11
+    x36 = -t12 + t10*t11
+    x37 = t14 + x11
+    t19 = -x10 - 0.25*x37 + 0.01615*x36
+    del x36, x37
     t20 = t17 - 0.01615*x8 + 0.25*t13 + t9*x9
     del x9
     t21 = 0.049443313556*t13 - 0.045348313556*t11*t9
@@ -213,8 +225,12 @@ def inverse_dynamics(q, qd, qdd, params=None):
     x12 = -0.10915*t9 - 0.39225*t11
     x13 = t15 + 0.39225*x8 + 0.10915*t13 - t11*x12
     del t15
-    x14 = -x10 - 0.10915*t12 - 0.39225*t14 - 0.39225*x11 + 0.10915*t10*t11
-    del t10, t11, t14, x10, x11
+    x38 = -t12 + t10*t11
+    del t10, t11
+    x39 = t14 + x11
+    del t14, x11
+    x14 = -x10 - 0.39225*x39 + 0.10915*x38
+    del x10, x38, x39
     t29 = c4*x13 + s4*x14
     t30 = c4*x14 - s4*x13
     del x13, x14
@@ -225,7 +241,9 @@ def inverse_dynamics(q, qd, qdd, params=None):
     t33 = t30 + 0.093*t26 - t24*x15
     del x15
     x16 = t23*t23
-    t34 = t31 + 0.093*x16 + 0.093*t24*t24
+    x40 = x16 + t24*t24
+    t34 = t31 + 0.093*x40
+    del x40
     x17 = 0.108247244469*t24
     t35 = 0.111172755531*t26 - t25*x17
     t36 = 0.111172755531*t28 + t23*x17
@@ -247,14 +265,18 @@ def inverse_dynamics(q, qd, qdd, params=None):
     t43 = c5*x19 + s5*x20
     t44 = c5*x20 - s5*x19
     del x19, x20
-    t45 = -t30 - 0.09465*x16 - 0.09465*t25*t25
-    del t25, t30, x16
+    x41 = x16 + t25*t25
+    del t25, x16
+    t45 = -t30 - 0.09465*x41
+    del t30, x41
     x21 = 0.09465*t39
     t46 = t43 - 0.09465*t41 - t37*x21
     t47 = t44 + 0.09465*t40 - t38*x21
     del x21
     x22 = t37*t37
-    t48 = t45 + 0.09465*x22 + 0.09465*t38*t38
+    x42 = x22 + t38*t38
+    t48 = t45 + 0.09465*x42
+    del x42
     x23 = 0.108247244469*t39
     t49 = 0.111172755531*t40 + t38*x23
     t50 = 0.111172755531*t41 - t37*x23
@@ -276,15 +298,18 @@ def inverse_dynamics(q, qd, qdd, params=None):
     t57 = c6*x25 - s6*x26
     t58 = -c6*x26 - s6*x25
     del x25, x26
-    t59 = t44 - 0.0823*x22 - 0.0823*t39*t39
-    del t39, t44, x22
+    x43 = x22 + t39*t39
+    del t39, x22
+    t59 = t44 - 0.0823*x43
+    del t44, x43
     x27 = 0.0823*t53
     t60 = t57 - 0.0823*t55 - t51*x27
     del t57
     t61 = t58 + 0.0823*t54 - t52*x27
     del t58, x27
-    t62 = t59 + 0.0823*t51*t51 + 0.0823*t52*t52
-    del t59
+    x44 = t51*t51 + t52*t52
+    t62 = t59 + 0.0823*x44
+    del t59, x44
     x28 = 0.0166855268546*t52
     del t52
     t63 = 0.0171364731454*t54 - t53*x28
@@ -368,7 +393,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
 def forward_dynamics(q, qd, tau, params=None):
     """Joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
 
-    (6.115); 444 mul, 306 add, 6 div, calls: cos 5, sin 5.
+    (6.115); 434 mul, 306 add, 6 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -426,8 +451,10 @@ def forward_dynamics(q, qd, tau, params=None):
     x5 = 9.81*c2
     x6 = t0*t1
     del t1
-    t17 = x5 - 0.13585*t14 - 0.28*x6 + 0.13585*x0
+    x52 = x0 - t14
     del x0
+    t17 = x5 - 0.28*x6 + 0.13585*x52
+    del x52
     t18 = -0.13585*x2 + 0.28*t15 + t0*x4
     del t0, x4
     t19 = -0.21178327591*x1 + 0.22689067591*t15
@@ -435,22 +462,28 @@ def forward_dynamics(q, qd, tau, params=None):
     t21 = c3*t14 + qd3*t3 + s3*t15
     t22 = c3*t15 - qd3*t2 - s3*t14
     del qd3
-    x7 = x3 + 0.425*x2 + 0.425*qd2*qd2
-    del qd2, x2, x3
+    x53 = x2 + qd2*qd2
+    del qd2, x2
+    x7 = x3 + 0.425*x53
+    del x3, x53
     x8 = x5 - 0.425*x6
     del x5, x6
     t23 = c3*x7 + s3*x8
     t24 = c3*x8 - s3*x7
     del x7, x8
-    t25 = -0.425*x1 + 0.425*t15
+    x54 = t15 - x1
     del t15, x1
+    t25 = 0.425*x54
+    del x54
     x9 = t3*t3
     x10 = -0.01615*t2 - 0.25*t4
     t26 = t23 + 0.25*x9 + 0.01615*t22 - t4*x10
     x11 = -t24
     del t24
     x12 = t2*t3
-    t27 = -x11 - 0.01615*t21 - 0.25*x12 + 0.01615*t3*t4
+    x55 = -t21 + t3*t4
+    t27 = -x11 - 0.25*x12 + 0.01615*x55
+    del x55
     t28 = t25 - 0.01615*x9 + 0.25*t22 + t2*x10
     del x10
     t29 = 0.049443313556*t22 - 0.045348313556*t2*t4
@@ -461,8 +494,10 @@ def forward_dynamics(q, qd, tau, params=None):
     x13 = -0.10915*t2 - 0.39225*t4
     x14 = t23 + 0.39225*x9 + 0.10915*t22 - t4*x13
     del t23
-    x15 = -x11 - 0.10915*t21 - 0.39225*x12 + 0.10915*t3*t4
-    del t3, t4, x11, x12
+    x56 = -t21 + t3*t4
+    del t3, t4
+    x15 = -x11 - 0.39225*x12 + 0.10915*x56
+    del x11, x12, x56
     t33 = c4*x14 + s4*x15
     t34 = c4*x15 - s4*x14
     del x14, x15
@@ -473,7 +508,9 @@ def forward_dynamics(q, qd, tau, params=None):
     t37 = t34 + 0.093*t31 - t6*x16
     del x16
     x17 = t5*t5
-    t38 = t35 + 0.093*x17 + 0.093*t6*t6
+    x57 = x17 + t6*t6
+    t38 = t35 + 0.093*x57
+    del x57
     x18 = 0.108247244469*t6
     t39 = 0.111172755531*t31 - t7*x18
     t40 = t5*x18
@@ -490,14 +527,18 @@ def forward_dynamics(q, qd, tau, params=None):
     t43 = c5*x20 + s5*x21
     t44 = c5*x21 - s5*x20
     del x20, x21
-    t45 = -t34 - 0.09465*x17 - 0.09465*t7*t7
-    del t34, t7, x17
+    x58 = x17 + t7*t7
+    del t7, x17
+    t45 = -t34 - 0.09465*x58
+    del t34, x58
     x22 = 0.09465*t10
     t46 = t43 - 0.09465*t42 - t8*x22
     t47 = t44 + 0.09465*t41 - t9*x22
     del x22
     x23 = t8*t8
-    t48 = t45 + 0.09465*x23 + 0.09465*t9*t9
+    x59 = x23 + t9*t9
+    t48 = t45 + 0.09465*x59
+    del x59
     x24 = 0.108247244469*t10
     t49 = 0.111172755531*t41 + t9*x24
     t50 = 0.111172755531*t42 - t8*x24
@@ -514,15 +555,18 @@ def forward_dynamics(q, qd, tau, params=None):
     t53 = c6*x26 - s6*x27
     t54 = -c6*x27 - s6*x26
     del x26, x27
-    t55 = t44 - 0.0823*x23 - 0.0823*t10*t10
-    del t10, t44, x23
+    x60 = x23 + t10*t10
+    del t10, x23
+    t55 = t44 - 0.0823*x60
+    del t44, x60
     x28 = 0.0823*t13
     t56 = t53 - 0.0823*t52 - t11*x28
     del t53
     t57 = t54 + 0.0823*t51 - t12*x28
     del t54, x28
-    t58 = t55 + 0.0823*t11*t11 + 0.0823*t12*t12
-    del t55
+    x61 = t11*t11 + t12*t12
+    t58 = t55 + 0.0823*x61
+    del t55, x61
     x29 = 0.0166855268546*t12
     del t12
     t59 = 0.0171364731454*t51 - t13*x29
@@ -833,7 +877,7 @@ def forward_dynamics(q, qd, tau, params=None):
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     """Joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
 
-    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 297 mul, 213 add, 0 div, calls: cos 5, sin 5.
+    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 283 mul, 213 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -890,7 +934,10 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t4 = x2 + 0.28*x1 + 0.13585*t3 - qd2*x3
     x4 = -9.81*c2
     x5 = t0*t1
-    t5 = -x4 - 0.13585*t2 - 0.28*qdd2 - 0.28*x5 + 0.13585*qd2*t1
+    x31 = -t2 + qd2*t1
+    x32 = qdd2 + x5
+    t5 = -x4 - 0.28*x32 + 0.13585*x31
+    del x31, x32
     t6 = -0.13585*x1 + 0.28*t3 + t0*x3
     del x3
     t7 = -0.21178327591*x0 + 0.22689067591*t3
@@ -904,22 +951,31 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del qd3
     t14 = qdd2 + qdd3
     del qdd3
-    x6 = x2 + 0.425*x1 + 0.425*qd2*qd2
-    del qd2, x1, x2
-    x7 = -x4 - 0.425*qdd2 - 0.425*x5
-    del qdd2, x4, x5
+    x33 = x1 + qd2*qd2
+    del qd2, x1
+    x6 = x2 + 0.425*x33
+    del x2, x33
+    x34 = qdd2 + x5
+    del qdd2, x5
+    x7 = -x4 - 0.425*x34
+    del x34, x4
     t15 = c3*x6 + s3*x7
     t16 = c3*x7 - s3*x6
     del x6, x7
-    t17 = -0.425*x0 + 0.425*t3
+    x35 = t3 - x0
     del t3, x0
+    t17 = 0.425*x35
+    del x35
     x8 = t10*t10
     x9 = -0.01615*t9 - 0.25*t11
     t18 = t15 + 0.25*x8 + 0.01615*t13 - t11*x9
     x10 = -t16
     del t16
     x11 = t10*t9
-    t19 = -x10 - 0.01615*t12 - 0.25*t14 - 0.25*x11 + 0.01615*t10*t11
+    x36 = -t12 + t10*t11
+    x37 = t14 + x11
+    t19 = -x10 - 0.25*x37 + 0.01615*x36
+    del x36, x37
     t20 = t17 - 0.01615*x8 + 0.25*t13 + t9*x9
     del x9
     t21 = 0.049443313556*t13 - 0.045348313556*t11*t9
@@ -935,8 +991,12 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     x12 = -0.10915*t9 - 0.39225*t11
     x13 = t15 + 0.39225*x8 + 0.10915*t13 - t11*x12
     del t15
-    x14 = -x10 - 0.10915*t12 - 0.39225*t14 - 0.39225*x11 + 0.10915*t10*t11
-    del t10, t11, t14, x10, x11
+    x38 = -t12 + t10*t11
+    del t10, t11
+    x39 = t14 + x11
+    del t14, x11
+    x14 = -x10 - 0.39225*x39 + 0.10915*x38
+    del x10, x38, x39
     t29 = c4*x13 + s4*x14
     t30 = c4*x14 - s4*x13
     del x13, x14
@@ -947,7 +1007,9 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t33 = t30 + 0.093*t26 - t24*x15
     del x15
     x16 = t23*t23
-    t34 = t31 + 0.093*x16 + 0.093*t24*t24
+    x40 = x16 + t24*t24
+    t34 = t31 + 0.093*x40
+    del x40
     x17 = 0.108247244469*t24
     t35 = 0.111172755531*t26 - t25*x17
     t36 = 0.111172755531*t28 + t23*x17
@@ -969,14 +1031,18 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t43 = c5*x19 + s5*x20
     t44 = c5*x20 - s5*x19
     del x19, x20
-    t45 = -t30 - 0.09465*x16 - 0.09465*t25*t25
-    del t25, t30, x16
+    x41 = x16 + t25*t25
+    del t25, x16
+    t45 = -t30 - 0.09465*x41
+    del t30, x41
     x21 = 0.09465*t39
     t46 = t43 - 0.09465*t41 - t37*x21
     t47 = t44 + 0.09465*t40 - t38*x21
     del x21
     x22 = t37*t37
-    t48 = t45 + 0.09465*x22 + 0.09465*t38*t38
+    x42 = x22 + t38*t38
+    t48 = t45 + 0.09465*x42
+    del x42
     x23 = 0.108247244469*t39
     t49 = 0.111172755531*t40 + t38*x23
     t50 = 0.111172755531*t41 - t37*x23
@@ -998,15 +1064,18 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t57 = c6*x25 - s6*x26
     t58 = -c6*x26 - s6*x25
     del x25, x26
-    t59 = t44 - 0.0823*x22 - 0.0823*t39*t39
-    del t39, t44, x22
+    x43 = x22 + t39*t39
+    del t39, x22
+    t59 = t44 - 0.0823*x43
+    del t44, x43
     x27 = 0.0823*t53
     t60 = t57 - 0.0823*t55 - t51*x27
     del t57
     t61 = t58 + 0.0823*t54 - t52*x27
     del t58, x27
-    t62 = t59 + 0.0823*t51*t51 + 0.0823*t52*t52
-    del t59
+    x44 = t51*t51 + t52*t52
+    t62 = t59 + 0.0823*x44
+    del t59, x44
     x28 = 0.0166855268546*t52
     del t52
     t63 = 0.0171364731454*t54 - t53*x28
@@ -1310,7 +1379,7 @@ def mass_matrix(q, params=None):
 def dynamics_terms(q, qd, params=None):
     """Mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
 
-    (6.59), (6.114); 343 mul, 235 add, 0 div, calls: cos 5, sin 5.
+    (6.59), (6.114); 333 mul, 235 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -1367,8 +1436,10 @@ def dynamics_terms(q, qd, params=None):
     x5 = 9.81*c2
     x6 = t0*t1
     del t1
-    t17 = x5 - 0.13585*t14 - 0.28*x6 + 0.13585*x0
+    x52 = x0 - t14
     del x0
+    t17 = x5 - 0.28*x6 + 0.13585*x52
+    del x52
     t18 = -0.13585*x2 + 0.28*t15 + t0*x4
     del t0, x4
     t19 = -0.21178327591*x1 + 0.22689067591*t15
@@ -1376,22 +1447,28 @@ def dynamics_terms(q, qd, params=None):
     t21 = c3*t14 + qd3*t3 + s3*t15
     t22 = c3*t15 - qd3*t2 - s3*t14
     del qd3
-    x7 = x3 + 0.425*x2 + 0.425*qd2*qd2
-    del qd2, x2, x3
+    x53 = x2 + qd2*qd2
+    del qd2, x2
+    x7 = x3 + 0.425*x53
+    del x3, x53
     x8 = x5 - 0.425*x6
     del x5, x6
     t23 = c3*x7 + s3*x8
     t24 = c3*x8 - s3*x7
     del x7, x8
-    t25 = -0.425*x1 + 0.425*t15
+    x54 = t15 - x1
     del t15, x1
+    t25 = 0.425*x54
+    del x54
     x9 = t3*t3
     x10 = -0.01615*t2 - 0.25*t4
     t26 = t23 + 0.25*x9 + 0.01615*t22 - t4*x10
     x11 = -t24
     del t24
     x12 = t2*t3
-    t27 = -x11 - 0.01615*t21 - 0.25*x12 + 0.01615*t3*t4
+    x55 = -t21 + t3*t4
+    t27 = -x11 - 0.25*x12 + 0.01615*x55
+    del x55
     t28 = t25 - 0.01615*x9 + 0.25*t22 + t2*x10
     del x10
     t29 = 0.049443313556*t22 - 0.045348313556*t2*t4
@@ -1402,8 +1479,10 @@ def dynamics_terms(q, qd, params=None):
     x13 = -0.10915*t2 - 0.39225*t4
     x14 = t23 + 0.39225*x9 + 0.10915*t22 - t4*x13
     del t23
-    x15 = -x11 - 0.10915*t21 - 0.39225*x12 + 0.10915*t3*t4
-    del t3, t4, x11, x12
+    x56 = -t21 + t3*t4
+    del t3, t4
+    x15 = -x11 - 0.39225*x12 + 0.10915*x56
+    del x11, x12, x56
     t33 = c4*x14 + s4*x15
     t34 = c4*x15 - s4*x14
     del x14, x15
@@ -1414,7 +1493,9 @@ def dynamics_terms(q, qd, params=None):
     t37 = t34 + 0.093*t31 - t6*x16
     del x16
     x17 = t5*t5
-    t38 = t35 + 0.093*x17 + 0.093*t6*t6
+    x57 = x17 + t6*t6
+    t38 = t35 + 0.093*x57
+    del x57
     x18 = 0.108247244469*t6
     t39 = 0.111172755531*t31 - t7*x18
     t40 = t5*x18
@@ -1431,14 +1512,18 @@ def dynamics_terms(q, qd, params=None):
     t43 = c5*x20 + s5*x21
     t44 = c5*x21 - s5*x20
     del x20, x21
-    t45 = -t34 - 0.09465*x17 - 0.09465*t7*t7
-    del t34, t7, x17
+    x58 = x17 + t7*t7
+    del t7, x17
+    t45 = -t34 - 0.09465*x58
+    del t34, x58
     x22 = 0.09465*t10
     t46 = t43 - 0.09465*t42 - t8*x22
     t47 = t44 + 0.09465*t41 - t9*x22
     del x22
     x23 = t8*t8
-    t48 = t45 + 0.09465*x23 + 0.09465*t9*t9
+    x59 = x23 + t9*t9
+    t48 = t45 + 0.09465*x59
+    del x59
     x24 = 0.108247244469*t10
     t49 = 0.111172755531*t41 + t9*x24
     t50 = 0.111172755531*t42 - t8*x24
@@ -1455,15 +1540,18 @@ def dynamics_terms(q, qd, params=None):
     t53 = c6*x26 - s6*x27
     t54 = -c6*x27 - s6*x26
     del x26, x27
-    t55 = t44 - 0.0823*x23 - 0.0823*t10*t10
-    del t10, t44, x23
+    x60 = x23 + t10*t10
+    del t10, x23
+    t55 = t44 - 0.0823*x60
+    del t44, x60
     x28 = 0.0823*t13
     t56 = t53 - 0.0823*t52 - t11*x28
     del t53
     t57 = t54 + 0.0823*t51 - t12*x28
     del t54, x28
-    t58 = t55 + 0.0823*t11*t11 + 0.0823*t12*t12
-    del t55
+    x61 = t11*t11 + t12*t12
+    t58 = t55 + 0.0823*x61
+    del t55, x61
     x29 = 0.0166855268546*t12
     del t12
     t59 = 0.0171364731454*t51 - t13*x29
@@ -1711,7 +1799,7 @@ def dynamics_terms(q, qd, params=None):
 def velocity_terms(q, qd, params=None):
     """Centrifugal and Coriolis terms V(q, qd).
 
-    (6.59), (6.61); 240 mul, 160 add, 0 div, calls: cos 5, sin 5.
+    (6.59), (6.61); 230 mul, 160 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -1771,8 +1859,10 @@ def velocity_terms(q, qd, params=None):
     t19 = c3*t14 + qd3*t3 + s3*t15
     t20 = c3*t15 - qd3*t2 - s3*t14
     del qd3
-    t21 = -0.425*x2 + 0.425*t15
+    x32 = t15 - x2
     del x2
+    t21 = 0.425*x32
+    del x32
     x6 = t3*t3
     x7 = -0.01615*t2 - 0.25*t4
     t22 = t21 - 0.01615*x6 + 0.25*t20 + t2*x7
@@ -1787,7 +1877,9 @@ def velocity_terms(q, qd, params=None):
     t27 = t21 - 0.10915*x6 + 0.39225*t20 + t2*x9
     del t21
     x10 = t5*t5
-    t28 = t27 + 0.093*x10 + 0.093*t6*t6
+    x33 = x10 + t6*t6
+    t28 = t27 + 0.093*x33
+    del x33
     x11 = 0.108247244469*t6
     t29 = 0.111172755531*t25 - t7*x11
     t30 = t5*x11
@@ -1808,10 +1900,13 @@ def velocity_terms(q, qd, params=None):
     del x13
     t39 = 0.28*x3 + 0.13585*t15 - qd2*x4
     del t15, x4
-    t40 = -0.13585*t14 - 0.28*x5 + 0.13585*qd2*t1
-    del x5
-    x14 = 0.425*x3 + 0.425*qd2*qd2
+    x34 = -t14 + qd2*t1
+    t40 = -0.28*x5 + 0.13585*x34
+    del x34, x5
+    x35 = x3 + qd2*qd2
     del qd2, x3
+    x14 = 0.425*x35
+    del x35
     t41 = c3*x14 - 0.425*t0*x1
     del t0, x1
     t42 = -s3*x14 - 0.425*t1*x0
@@ -1822,11 +1917,15 @@ def velocity_terms(q, qd, params=None):
     del t42
     x16 = t2*t3
     del t2
-    t44 = -x15 - 0.01615*t19 - 0.25*x16 + 0.01615*t3*t4
+    x36 = -t19 + t3*t4
+    t44 = -x15 - 0.25*x16 + 0.01615*x36
+    del x36
     x17 = t41 + 0.39225*x6 + 0.10915*t20 - t4*x9
     del t20, t41, x6, x9
-    x18 = -x15 - 0.10915*t19 - 0.39225*x16 + 0.10915*t3*t4
-    del t3, t4, x15, x16
+    x37 = -t19 + t3*t4
+    del t3, t4
+    x18 = -x15 - 0.39225*x16 + 0.10915*x37
+    del x15, x16, x37
     t45 = c4*x17 + s4*x18
     t46 = c4*x18 - s4*x17
     del x17, x18
@@ -1843,15 +1942,19 @@ def velocity_terms(q, qd, params=None):
     t49 = c5*x21 + s5*x22
     t50 = c5*x22 - s5*x21
     del x21, x22
-    t51 = -t46 - 0.09465*x10 - 0.09465*t7*t7
-    del t46, t7, x10
+    x38 = x10 + t7*t7
+    del t7, x10
+    t51 = -t46 - 0.09465*x38
+    del t46, x38
     x23 = 0.09465*t10
     t52 = t49 - 0.09465*t32 - t8*x23
     del t32
     t53 = t50 + 0.09465*t31 - t9*x23
     del x23
     x24 = t8*t8
-    t54 = t51 + 0.09465*x24 + 0.09465*t9*t9
+    x39 = x24 + t9*t9
+    t54 = t51 + 0.09465*x39
+    del x39
     x25 = 0.0823*t9
     del t9
     x26 = t49 + 0.0823*t26 + t8*x25
@@ -1861,16 +1964,20 @@ def velocity_terms(q, qd, params=None):
     t55 = c6*x26 - s6*x27
     t56 = -c6*x27 - s6*x26
     del x26, x27
-    t57 = t50 - 0.0823*x24 - 0.0823*t10*t10
-    del t10, t50, x24
+    x40 = x24 + t10*t10
+    del t10, x24
+    t57 = t50 - 0.0823*x40
+    del t50, x40
     x28 = 0.0823*t13
     del t13
     t58 = t55 - 0.0823*t36 - t11*x28
     del t55
     t59 = t56 + 0.0823*t35 - t12*x28
     del t35, t56, x28
-    t60 = t57 + 0.0823*t11*t11 + 0.0823*t12*t12
-    del t11, t12, t57
+    x41 = t11*t11 + t12*t12
+    del t11, t12
+    t60 = t57 + 0.0823*x41
+    del t57, x41
     t61 = t37 + 0.01546417*t59
     del t37
     t62 = -0.01546417*t58 + 0.033822*t36
@@ -2017,7 +2124,7 @@ def friction_terms(qd, params=None):
 def coriolis_coefficients(q, params=None):
     """Coriolis coefficients B(q), n x n(n-1)/2, columns (1,2), (1,3), ..., (5,6).
 
-    (6.63)-(6.64); 1301 mul, 1180 add, 0 div, calls: cos 5, sin 5.
+    (6.63)-(6.64); 1289 mul, 1180 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -2097,7 +2204,9 @@ def coriolis_coefficients(q, params=None):
     del x17
     x27 = t13*t13
     x28 = t14*t14
-    x29 = 0.093*x27 + 0.093*x28
+    x276 = x27 + x28
+    x29 = 0.093*x276
+    del x276
     t18 = t17 + x29
     x30 = t13*t14
     t19 = 0.108247244469*x30
@@ -2122,7 +2231,9 @@ def coriolis_coefficients(q, params=None):
     x40 = 0.09465*t21
     t26 = t23 + t14*x40
     x41 = t20*t20
-    t27 = t24 + 0.09465*x41 + 0.09465*t21*t21
+    x277 = x41 + t21*t21
+    t27 = t24 + 0.09465*x277
+    del x277
     x42 = 0.108247244469*t14
     t28 = -t21*x42
     t29 = t20*x42
@@ -2148,8 +2259,9 @@ def coriolis_coefficients(q, params=None):
     t34 = -x52 - x53
     t35 = t32 - t30*x47
     t36 = t33 - t31*x47
-    t37 = t34 + 0.0823*t30*t30 + 0.0823*t31*t31
-    del t34
+    x278 = t30*t30 + t31*t31
+    t37 = t34 + 0.0823*x278
+    del t34, x278
     x54 = 0.0166855268546*t31
     t38 = -t21*x54
     t39 = t30*x54
@@ -2257,7 +2369,9 @@ def coriolis_coefficients(q, params=None):
     t75 = -0.09465 - t72
     x84 = c5*c5
     x85 = s5*s5
-    x86 = 0.09465*x84 + 0.09465*x85
+    x279 = x84 + x85
+    x86 = 0.09465*x279
+    del x279
     t76 = t75 + x86
     x87 = c6*s5
     t77 = x87
@@ -2281,7 +2395,9 @@ def coriolis_coefficients(q, params=None):
     x99 = 0.0823*t78
     x100 = c5*x99
     t83 = t80 - x100
-    x101 = 0.0823*t77*t77 + 0.0823*t78*t78
+    x280 = t77*t77 + t78*t78
+    x101 = 0.0823*x280
+    del x280
     t84 = t81 + x101
     del t81
     x102 = 0.0166855268546*t78
@@ -2504,7 +2620,9 @@ def coriolis_coefficients(q, params=None):
     del t175, t176
     x156 = c6*c6
     x157 = s6*s6
-    t179 = -0.0823 + 0.0823*x156 + 0.0823*x157
+    x281 = x156 + x157
+    t179 = -0.0823 + 0.0823*x281
+    del x281
     x158 = 0.1879*t179
     del t179
     t180 = -s5*x158
@@ -2589,7 +2707,9 @@ def coriolis_coefficients(q, params=None):
     del x176
     t213 = t210 + x178
     x179 = t205*t205
-    x180 = 0.09465*x179 + 0.09465*t206*t206
+    x282 = x179 + t206*t206
+    x180 = 0.09465*x282
+    del x282
     t214 = t211 + x180
     t215 = 0.111172755531*t207 - t206*x42
     t216 = 0.111172755531*t208 + t205*x42
@@ -2623,7 +2743,9 @@ def coriolis_coefficients(q, params=None):
     del x181
     t225 = t222 + x188
     del t222
-    x189 = 0.0823*t217*t217 + 0.0823*t218*t218
+    x283 = t217*t217 + t218*t218
+    x189 = 0.0823*x283
+    del x283
     t226 = t223 + x189
     del t223
     x190 = 0.0166855268546*t218
@@ -2954,8 +3076,9 @@ def coriolis_coefficients(q, params=None):
     del t377
     t381 = t378 + 0.0823*t375 - t374*x47
     del t378, x47
-    t382 = t379 + 0.0823*t373*t373 + 0.0823*t374*t374
-    del t379
+    x284 = t373*t373 + t374*t374
+    t382 = t379 + 0.0823*x284
+    del t379, x284
     t383 = 0.0171364731454*t375 - 0.0166855268546*t21*t374
     del t375
     t384 = -0.0171364731454*t20 + 0.0166855268546*t373*t374
@@ -3127,8 +3250,10 @@ def coriolis_coefficients(q, params=None):
     t463 = c5*t461
     t464 = -s5*t461
     t465 = -0.3786 - t462
-    x229 = 0.3786*x84 + 0.3786*x85
+    x285 = x84 + x85
     del x84
+    x229 = 0.3786*x285
+    del x285
     t466 = t465 + x229
     t467 = 2.0*x87
     t468 = -2.0*x88
@@ -3148,7 +3273,9 @@ def coriolis_coefficients(q, params=None):
     x235 = t468*x233
     t473 = t470 - x235
     del t470
-    x236 = 0.0823*t467*t467 + 0.0823*t468*t468
+    x286 = t467*t467 + t468*t468
+    x236 = 0.0823*x286
+    del x286
     t474 = t471 + x236
     del t471
     t475 = -0.0333710537092*c5*t468
@@ -3311,7 +3438,9 @@ def coriolis_coefficients(q, params=None):
     del x145
     t560 = t557 + x246
     del t557
-    x247 = 0.0823*t552*t552 + 0.0823*t553*t553
+    x287 = t552*t552 + t553*t553
+    x247 = 0.0823*x287
+    del x287
     t561 = t558 + x247
     del t558
     t562 = 0.0171364731454*t554 - 0.0166855268546*c5*t553
@@ -3929,7 +4058,7 @@ def coriolis_coefficients(q, params=None):
 def centrifugal_coefficients(q, params=None):
     """Centrifugal coefficients C(q), n x n.
 
-    (6.63), (6.65); 394 mul, 242 add, 0 div, calls: cos 5, sin 5.
+    (6.63), (6.65); 384 mul, 242 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -3958,7 +4087,9 @@ def centrifugal_coefficients(q, params=None):
     t1 = 0.28*x0
     x1 = c2*s2
     t2 = -0.28*x1
-    t3 = -0.13585*x0 - 0.13585*s2*s2
+    x49 = x0 + s2*s2
+    t3 = -0.13585*x49
+    del x49
     t4 = 0.21178327591*x1
     del x1
     x2 = c2*s3
@@ -3978,7 +4109,9 @@ def centrifugal_coefficients(q, params=None):
     x8 = t5*t6
     t10 = -x7 - 0.25*x8
     x9 = t5*t5
-    t11 = -0.01615*x6 - 0.01615*x9
+    x50 = x6 + x9
+    t11 = -0.01615*x50
+    del x50
     t12 = 0.045348313556*x8
     t13 = c4*t5 + s4*t6
     t14 = c4*t6 - s4*t5
@@ -3990,11 +4123,15 @@ def centrifugal_coefficients(q, params=None):
     t15 = c4*x10 + s4*x11
     t16 = c4*x11 - s4*x10
     del x10, x11
-    t17 = -0.10915*x6 - 0.10915*x9
+    x51 = x6 + x9
     del x6, x9
+    t17 = -0.10915*x51
+    del x51
     x12 = t13*t13
     x13 = t14*t14
-    t18 = t17 + 0.093*x12 + 0.093*x13
+    x52 = x12 + x13
+    t18 = t17 + 0.093*x52
+    del x52
     x14 = t13*t14
     t19 = 0.108247244469*x14
     t20 = c5*t13
@@ -4012,7 +4149,9 @@ def centrifugal_coefficients(q, params=None):
     t26 = t23 + t21*x16
     del x16
     x17 = t20*t20
-    t27 = t24 + 0.09465*x17 + 0.09465*t21*t21
+    x53 = x17 + t21*t21
+    t27 = t24 + 0.09465*x53
+    del x53
     x18 = 0.108247244469*t14
     t28 = -t21*x18
     t29 = t20*x18
@@ -4027,14 +4166,17 @@ def centrifugal_coefficients(q, params=None):
     t32 = c6*x20 - s6*x21
     t33 = -c6*x21 - s6*x20
     del x20, x21
-    t34 = t23 - 0.0823*x13 - 0.0823*x17
-    del t23, x13, x17
+    x54 = x13 + x17
+    del x13, x17
+    t34 = t23 - 0.0823*x54
+    del t23, x54
     t35 = t32 - t30*x19
     del t32
     t36 = t33 - t31*x19
     del t33, x19
-    t37 = t34 + 0.0823*t30*t30 + 0.0823*t31*t31
-    del t34
+    x55 = t30*t30 + t31*t31
+    t37 = t34 + 0.0823*x55
+    del t34, x55
     x22 = 0.0166855268546*t31
     del t31
     t38 = -t21*x22
@@ -4107,7 +4249,9 @@ def centrifugal_coefficients(q, params=None):
     t74 = -s5*t71
     t75 = -0.09465 - t72
     x26 = s5*s5
-    x27 = 0.09465*x26 + 0.09465*c5*c5
+    x56 = x26 + c5*c5
+    x27 = 0.09465*x56
+    del x56
     t76 = t75 + x27
     x28 = c6*s5
     t77 = x28
@@ -4128,7 +4272,9 @@ def centrifugal_coefficients(q, params=None):
     x35 = t78*x30
     t83 = t80 - x35
     del t80
-    x36 = 0.0823*t77*t77 + 0.0823*t78*t78
+    x57 = t77*t77 + t78*t78
+    x36 = 0.0823*x57
+    del x57
     t84 = t81 + x36
     del t81
     x37 = 0.0166855268546*t78
@@ -4301,8 +4447,10 @@ def centrifugal_coefficients(q, params=None):
     del t174
     t178 = c2*t176 + s2*t175
     del t175, t176
-    t179 = -0.0823 + 0.0823*c6*c6 + 0.0823*s6*s6
+    x58 = c6*c6 + s6*s6
     del c6, s6
+    t179 = -0.0823 + 0.0823*x58
+    del x58
     x48 = 0.1879*t179
     del t179
     t180 = -s5*x48
@@ -4372,7 +4520,7 @@ def centrifugal_coefficients(q, params=None):
 def coriolis_matrix(q, qd, params=None):
     """Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
 
-    Exercise 6.17; 1500 mul, 1342 add, 0 div, calls: cos 5, sin 5.
+    Exercise 6.17; 1488 mul, 1342 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -4459,7 +4607,9 @@ def coriolis_matrix(q, qd, params=None):
     del x17
     x27 = t13*t13
     x28 = t14*t14
-    x29 = 0.093*x27 + 0.093*x28
+    x288 = x27 + x28
+    x29 = 0.093*x288
+    del x288
     t18 = t17 + x29
     x30 = t13*t14
     t19 = 0.108247244469*x30
@@ -4484,7 +4634,9 @@ def coriolis_matrix(q, qd, params=None):
     x40 = 0.09465*t21
     t26 = t23 + t14*x40
     x41 = t20*t20
-    t27 = t24 + 0.09465*x41 + 0.09465*t21*t21
+    x289 = x41 + t21*t21
+    t27 = t24 + 0.09465*x289
+    del x289
     x42 = 0.108247244469*t14
     t28 = -t21*x42
     t29 = t20*x42
@@ -4510,8 +4662,9 @@ def coriolis_matrix(q, qd, params=None):
     t34 = -x52 - x53
     t35 = t32 - t30*x47
     t36 = t33 - t31*x47
-    t37 = t34 + 0.0823*t30*t30 + 0.0823*t31*t31
-    del t34
+    x290 = t30*t30 + t31*t31
+    t37 = t34 + 0.0823*x290
+    del t34, x290
     x54 = 0.0166855268546*t31
     t38 = -t21*x54
     t39 = t30*x54
@@ -4619,7 +4772,9 @@ def coriolis_matrix(q, qd, params=None):
     t75 = -0.09465 - t72
     x84 = c5*c5
     x85 = s5*s5
-    x86 = 0.09465*x84 + 0.09465*x85
+    x291 = x84 + x85
+    x86 = 0.09465*x291
+    del x291
     t76 = t75 + x86
     x87 = c6*s5
     t77 = x87
@@ -4643,7 +4798,9 @@ def coriolis_matrix(q, qd, params=None):
     x99 = 0.0823*t78
     x100 = c5*x99
     t83 = t80 - x100
-    x101 = 0.0823*t77*t77 + 0.0823*t78*t78
+    x292 = t77*t77 + t78*t78
+    x101 = 0.0823*x292
+    del x292
     t84 = t81 + x101
     del t81
     x102 = 0.0166855268546*t78
@@ -4866,7 +5023,9 @@ def coriolis_matrix(q, qd, params=None):
     del t175, t176
     x156 = c6*c6
     x157 = s6*s6
-    t179 = -0.0823 + 0.0823*x156 + 0.0823*x157
+    x293 = x156 + x157
+    t179 = -0.0823 + 0.0823*x293
+    del x293
     x158 = 0.1879*t179
     del t179
     t180 = -s5*x158
@@ -4951,7 +5110,9 @@ def coriolis_matrix(q, qd, params=None):
     del x176
     t213 = t210 + x178
     x179 = t205*t205
-    x180 = 0.09465*x179 + 0.09465*t206*t206
+    x294 = x179 + t206*t206
+    x180 = 0.09465*x294
+    del x294
     t214 = t211 + x180
     t215 = 0.111172755531*t207 - t206*x42
     t216 = 0.111172755531*t208 + t205*x42
@@ -4985,7 +5146,9 @@ def coriolis_matrix(q, qd, params=None):
     del x181
     t225 = t222 + x188
     del t222
-    x189 = 0.0823*t217*t217 + 0.0823*t218*t218
+    x295 = t217*t217 + t218*t218
+    x189 = 0.0823*x295
+    del x295
     t226 = t223 + x189
     del t223
     x190 = 0.0166855268546*t218
@@ -5316,8 +5479,9 @@ def coriolis_matrix(q, qd, params=None):
     del t377
     t381 = t378 + 0.0823*t375 - t374*x47
     del t378, x47
-    t382 = t379 + 0.0823*t373*t373 + 0.0823*t374*t374
-    del t379
+    x296 = t373*t373 + t374*t374
+    t382 = t379 + 0.0823*x296
+    del t379, x296
     t383 = 0.0171364731454*t375 - 0.0166855268546*t21*t374
     del t375
     t384 = -0.0171364731454*t20 + 0.0166855268546*t373*t374
@@ -5488,8 +5652,10 @@ def coriolis_matrix(q, qd, params=None):
     t463 = c5*t461
     t464 = -s5*t461
     t465 = -0.3786 - t462
-    x229 = 0.3786*x84 + 0.3786*x85
+    x297 = x84 + x85
     del x84
+    x229 = 0.3786*x297
+    del x297
     t466 = t465 + x229
     t467 = 2.0*x87
     t468 = -2.0*x88
@@ -5509,7 +5675,9 @@ def coriolis_matrix(q, qd, params=None):
     x235 = t468*x233
     t473 = t470 - x235
     del t470
-    x236 = 0.0823*t467*t467 + 0.0823*t468*t468
+    x298 = t467*t467 + t468*t468
+    x236 = 0.0823*x298
+    del x298
     t474 = t471 + x236
     del t471
     t475 = -0.0333710537092*c5*t468
@@ -5672,7 +5840,9 @@ def coriolis_matrix(q, qd, params=None):
     del x145
     t560 = t557 + x246
     del t557
-    x247 = 0.0823*t552*t552 + 0.0823*t553*t553
+    x299 = t552*t552 + t553*t553
+    x247 = 0.0823*x299
+    del x299
     t561 = t558 + x247
     del t558
     t562 = 0.0171364731454*t554 - 0.0166855268546*c5*t553
@@ -6250,7 +6420,7 @@ def coriolis_matrix(q, qd, params=None):
 def forward_kinematics(q, params=None):
     """Tool frame in {0}, 4 x 4 homogeneous transform.
 
-    (3.6), chapter 3; 79 mul, 42 add, 0 div, calls: cos 6, sin 6.
+    (3.6), chapter 3; 71 mul, 42 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -6315,19 +6485,33 @@ def forward_kinematics(q, params=None):
     x26 = -x25 + s4*x21
     x27 = s5*x23
     del s5, x23
+    x28 = x10 + x9
+    x29 = -x3 + s4*x5
+    del x3, x5
+    x30 = -c1*x11 + c1*c2*c3
+    del c3
+    x31 = x19 - x20
+    x32 = -x13 + s4*x15
+    del x13, x15
+    x33 = x14 - s1*x11
+    del x11, x14
+    x34 = -x25 + s4*x21
+    del s4, x21, x25
+    x35 = x0 + x1
+    del x0, x1
     T = np.empty(shape + (4, 4))
     T[..., 0, 0] = c6*x8 - s6*x6
     T[..., 0, 1] = -c6*x6 - s6*x8
     T[..., 0, 2] = -x10 - x9
-    T[..., 0, 3] = -0.10915*s1 - 0.09465*x3 - 0.0823*x10 - 0.0823*x9 - 0.39225*c1*x11 + 0.425*c1*c2 + 0.09465*s4*x5 + 0.39225*c1*c2*c3
+    T[..., 0, 3] = -0.10915*s1 - 0.0823*x28 + 0.39225*x30 + 0.09465*x29 + 0.425*c1*c2
     T[..., 1, 0] = c6*x18 - s6*x16
     T[..., 1, 1] = -c6*x16 - s6*x18
     T[..., 1, 2] = x19 - x20
-    T[..., 1, 3] = -0.09465*x13 - 0.0823*x20 + 0.0823*x19 + 0.39225*x14 + 0.10915*c1 - 0.39225*s1*x11 + 0.425*c2*s1 + 0.09465*s4*x15
+    T[..., 1, 3] = 0.0823*x31 + 0.39225*x33 + 0.09465*x32 + 0.10915*c1 + 0.425*c2*s1
     T[..., 2, 0] = c6*x24 - s6*x26
     T[..., 2, 1] = -c6*x26 - s6*x24
     T[..., 2, 2] = -x27
-    T[..., 2, 3] = 0.089159 - 0.09465*x25 - 0.39225*x0 - 0.39225*x1 - 0.0823*x27 - 0.425*s2 + 0.09465*s4*x21
+    T[..., 2, 3] = 0.089159 - 0.39225*x35 - 0.0823*x27 - 0.425*s2 + 0.09465*x34
     T[..., 3, 0] = 0.0
     T[..., 3, 1] = 0.0
     T[..., 3, 2] = 0.0
@@ -6338,7 +6522,7 @@ def forward_kinematics(q, params=None):
 def kinetic_energy(q, qd, params=None):
     """Kinetic energy k = 1/2 qd^T M(q) qd.
 
-    (6.69)-(6.71); 145 mul, 102 add, 0 div, calls: cos 5, sin 5.
+    (6.69)-(6.71); 140 mul, 102 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -6497,15 +6681,17 @@ def kinetic_energy(q, qd, params=None):
     x19 = c5*x18 + qd5*t6
     x20 = 0.0171364731454*c5
     del c5
+    x21 = qd1*(qd1*t40 + qd2*t39 + qd3*t42 + qd4*t50 + qd5*t55 + qd6*t60) + qd2*(x19 + qd1*t39 + qd2*t36 + qd3*t41 + qd4*t49) + qd3*(x19 + qd1*t42 + qd2*t41 + qd3*t23 + qd4*t45) + qd4*(x19 + qd1*t50 + qd2*t49 + qd3*t45 + qd4*t10) + qd5*(qd1*t55 + qd2*t6 + qd3*t6 + qd4*t6 + qd5*t2) + qd6*(x18 + qd1*t60 + qd2*x20 + qd3*x20 + qd4*x20)
+    del qd1, qd2, qd3, qd4, qd5, qd6, t10, t2, t23, t36, t39, t40, t41, t42, t45, t49, t50, t55, t6, t60, x18, x19, x20
     k = np.empty(shape + (1,))
-    k[..., 0] = 0.5*qd1*(qd1*t40 + qd2*t39 + qd3*t42 + qd4*t50 + qd5*t55 + qd6*t60) + 0.5*qd2*(x19 + qd1*t39 + qd2*t36 + qd3*t41 + qd4*t49) + 0.5*qd3*(x19 + qd1*t42 + qd2*t41 + qd3*t23 + qd4*t45) + 0.5*qd4*(x19 + qd1*t50 + qd2*t49 + qd3*t45 + qd4*t10) + 0.5*qd5*(qd1*t55 + qd2*t6 + qd3*t6 + qd4*t6 + qd5*t2) + 0.5*qd6*(x18 + qd1*t60 + qd2*x20 + qd3*x20 + qd4*x20)
+    k[..., 0] = 0.5*x21
     return k[..., 0]
 
 
 def potential_energy(q, params=None):
     """Potential energy u = -sum m_i g^T P_Ci (reference 0).
 
-    (6.73)-(6.74); 11 mul, 7 add, 0 div, calls: cos 3, sin 3.
+    (6.73)-(6.74); 9 mul, 7 add, 0 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -6523,15 +6709,19 @@ def potential_energy(q, params=None):
     del q4
     x0 = c2*s3
     x1 = c3*s2
+    x2 = s4*(x0 + x1) - c4*(c2*c3 - s2*s3)
+    del c2, c3, c4, s3, s4
+    x3 = x0 + x1
+    del x0, x1
     u = np.empty(shape + (1,))
-    u[..., 0] = 14.863711066281 - 15.68382848775*x0 - 15.68382848775*x1 - 43.486969725*s2 - 0.17446825035*c4*(c2*c3 - s2*s3) + 0.17446825035*s4*(x0 + x1)
+    u[..., 0] = 14.863711066281 - 15.68382848775*x3 - 43.486969725*s2 + 0.17446825035*x2
     return u[..., 0]
 
 
 def jacobian(q, params=None):
     """Task Jacobian (vx, vy, vz, wx, wy, wz) in the base frame.
 
-    (6.95), (5.66); 98 mul, 55 add, 0 div, calls: cos 5, sin 5.
+    (6.95), (5.66); 87 mul, 55 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -6577,8 +6767,10 @@ def jacobian(q, params=None):
     x19 = c1*x4
     x20 = -x19 + c1*x2
     x21 = c4*x18
-    x22 = 0.39225*x16 + 0.39225*x17 + x12*x20 + x14*(x21 + s4*x20) - 0.09465*s4*x18
+    x48 = x16 + x17
     del x16, x17
+    x22 = 0.39225*x48 + x12*x20 + x14*(x21 + s4*x20) - 0.09465*s4*x18
+    del x48
     x23 = s4*x18
     del x18
     x24 = -x20
@@ -6591,8 +6783,11 @@ def jacobian(q, params=None):
     del c5
     x30 = s5*x27
     x31 = c4*x10
-    x32 = 0.39225*x7 + 0.39225*x9 + 0.09465*x13 + x14*(x31 + s4*x5) - 0.09465*s4*x10
+    x49 = x13 - s4*x10
+    x50 = x7 + x9
     del x7, x9
+    x32 = 0.39225*x50 + 0.09465*x49 + x14*(x31 + s4*x5)
+    del x49, x50
     x33 = s4*x10
     del x10
     x34 = -x5
@@ -6606,8 +6801,10 @@ def jacobian(q, params=None):
     del x6, x8
     x40 = -x39
     x41 = c4*x38
-    x42 = 0.39225*x2 + x12*x40 + x14*(x41 + s4*x40) - 0.09465*s4*x38 - 0.39225*s2*s3
-    del x2, x40
+    x51 = x2 - s2*s3
+    del x2
+    x42 = 0.39225*x51 + x12*x40 + x14*(x41 + s4*x40) - 0.09465*s4*x38
+    del x40, x51
     x43 = c4*x39
     del c4
     x44 = s4*x38
@@ -6616,23 +6813,36 @@ def jacobian(q, params=None):
     del x39, x41
     x46 = x43 + x44
     x47 = -s1
+    x52 = -x3 + s1*s2*s3
+    del s2, s3, x3
+    x53 = x23 + x25
+    del x23, x25
+    x54 = x29 + x30
+    x55 = -x21 + s4*x24
+    del x21, x24
+    x56 = -x19 + c1*c2*c3
+    del c3, x19
+    x57 = x33 + x35
+    del x33, x35
+    x58 = x43 + x44
+    del x43, x44
     J = np.empty(shape + (6, 6))
-    J[..., 0, 0] = -0.10915*c1 - 0.39225*x3 - 0.0823*x0 - s1*x1 - x11*x12 - x14*(x13 + s4*x11) + 0.09465*s4*x5 + 0.39225*s1*s2*s3
+    J[..., 0, 0] = -0.10915*c1 - 0.0823*x0 + 0.39225*x52 - s1*x1 - x11*x12 - x14*(x13 + s4*x11) + 0.09465*s4*x5
     J[..., 0, 1] = -x22 - c1*x15
     J[..., 0, 2] = -x22
-    J[..., 0, 3] = 0.09465*x23 + 0.09465*x25 - x14*x26
+    J[..., 0, 3] = 0.09465*x53 - x14*x26
     J[..., 0, 4] = -x27*x28 + 0.0823*s1*s5
     J[..., 0, 5] = 0.0
-    J[..., 1, 0] = -0.10915*s1 - 0.09465*x21 - 0.39225*x19 - 0.0823*x29 - 0.0823*x30 + 0.425*c1*c2 + 0.09465*s4*x24 + 0.39225*c1*c2*c3
+    J[..., 1, 0] = -0.10915*s1 - 0.0823*x54 + 0.39225*x56 + 0.09465*x55 + 0.425*c1*c2
     J[..., 1, 1] = -x32 - s1*x15
     J[..., 1, 2] = -x32
-    J[..., 1, 3] = 0.09465*x33 + 0.09465*x35 - x14*x36
+    J[..., 1, 3] = 0.09465*x57 - x14*x36
     J[..., 1, 4] = -c1*x14 - x28*x37
     J[..., 1, 5] = 0.0
     J[..., 2, 0] = 0.0
     J[..., 2, 1] = -x1 - x42
     J[..., 2, 2] = -x42
-    J[..., 2, 3] = 0.09465*x43 + 0.09465*x44 - x14*x45
+    J[..., 2, 3] = 0.09465*x58 - x14*x45
     J[..., 2, 4] = -x28*x46
     J[..., 2, 5] = 0.0
     J[..., 3, 0] = 0.0
@@ -6660,7 +6870,7 @@ def jacobian(q, params=None):
 def cartesian_mass_matrix(q, params=None):
     """Cartesian mass matrix Mx = J^-T M J^-1 (numeric solve).
 
-    (6.99); 201 mul, 126 add, 0 div, calls: cos 6, sin 6.
+    (6.99); 190 mul, 126 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -6832,8 +7042,10 @@ def cartesian_mass_matrix(q, params=None):
     x37 = c4*x36
     x38 = c1*x20
     x39 = -x38 + c1*x18
-    x40 = 0.39225*x34 + 0.39225*x35 + x31*(x37 + s4*x39) + x32*x39 - 0.09465*s4*x36
+    x67 = x34 + x35
     del x34, x35
+    x40 = 0.39225*x67 + x31*(x37 + s4*x39) + x32*x39 - 0.09465*s4*x36
+    del x67
     x41 = -x39
     del x39
     x42 = x37 - s4*x41
@@ -6845,8 +7057,11 @@ def cartesian_mass_matrix(q, params=None):
     x47 = c5*s1
     x48 = s5*x45
     x49 = c4*x29
-    x50 = 0.39225*x26 + 0.39225*x28 + 0.09465*x24 + x31*(x49 + s4*x21) - 0.09465*s4*x29
+    x68 = x24 - s4*x29
+    x69 = x26 + x28
     del x26, x28
+    x50 = 0.39225*x69 + 0.09465*x68 + x31*(x49 + s4*x21)
+    del x68, x69
     x51 = -x21
     x52 = x49 - s4*x51
     del x49
@@ -6861,8 +7076,10 @@ def cartesian_mass_matrix(q, params=None):
     x58 = x25 + x27
     del x25, x27
     x59 = -x58
-    x60 = 0.39225*x18 + x31*(x57 + s4*x59) + x32*x59 - 0.09465*s4*x56 - 0.39225*s2*s3
-    del x18, x59
+    x70 = x18 - s2*s3
+    del x18
+    x60 = 0.39225*x70 + x31*(x57 + s4*x59) + x32*x59 - 0.09465*s4*x56
+    del x59, x70
     x61 = x57 - s4*x58
     del x57
     x62 = c4*x58
@@ -6873,25 +7090,38 @@ def cartesian_mass_matrix(q, params=None):
     x65 = -s1
     x66 = 0.0171364731454*c5
     del c5
+    x71 = -x19 + s1*s2*s3
+    del s2, s3, x19
+    x72 = x43 + x44
+    del x43, x44
+    x73 = x47 + x48
+    x74 = -x37 + s4*x41
+    del x37, x41
+    x75 = -x38 + c1*c2*c3
+    del c3, x38
+    x76 = x53 + x54
+    del x53, x54
+    x77 = x62 + x63
+    del x62, x63
     Mx = np.empty(shape + (6, 6))
     J = np.empty(shape + (6, 6))
     M = np.empty(shape + (6, 6))
-    J[..., 0, 0] = -0.10915*c1 - 0.39225*x19 - 0.0823*x23 - s1*x22 - x30*x32 - x31*(x24 + s4*x30) + 0.09465*s4*x21 + 0.39225*s1*s2*s3
+    J[..., 0, 0] = -0.10915*c1 - 0.0823*x23 + 0.39225*x71 - s1*x22 - x30*x32 - x31*(x24 + s4*x30) + 0.09465*s4*x21
     J[..., 0, 1] = -x40 - c1*x33
     J[..., 0, 2] = -x40
-    J[..., 0, 3] = 0.09465*x43 + 0.09465*x44 - x31*x42
+    J[..., 0, 3] = 0.09465*x72 - x31*x42
     J[..., 0, 4] = -x45*x46 + 0.0823*s1*s5
     J[..., 0, 5] = 0.0
-    J[..., 1, 0] = -0.10915*s1 - 0.09465*x37 - 0.39225*x38 - 0.0823*x47 - 0.0823*x48 + 0.425*c1*c2 + 0.09465*s4*x41 + 0.39225*c1*c2*c3
+    J[..., 1, 0] = -0.10915*s1 - 0.0823*x73 + 0.39225*x75 + 0.09465*x74 + 0.425*c1*c2
     J[..., 1, 1] = -x50 - s1*x33
     J[..., 1, 2] = -x50
-    J[..., 1, 3] = 0.09465*x53 + 0.09465*x54 - x31*x52
+    J[..., 1, 3] = 0.09465*x76 - x31*x52
     J[..., 1, 4] = -c1*x31 - x46*x55
     J[..., 1, 5] = 0.0
     J[..., 2, 0] = 0.0
     J[..., 2, 1] = -x22 - x60
     J[..., 2, 2] = -x60
-    J[..., 2, 3] = 0.09465*x62 + 0.09465*x63 - x31*x61
+    J[..., 2, 3] = 0.09465*x77 - x31*x61
     J[..., 2, 4] = -x46*x64
     J[..., 2, 5] = 0.0
     J[..., 3, 0] = 0.0
@@ -6958,7 +7188,7 @@ def cartesian_mass_matrix(q, params=None):
 def cartesian_velocity_terms(q, qd, params=None):
     """Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd) (numeric solve).
 
-    (6.99); 600 mul, 413 add, 0 div, calls: cos 6, sin 6.
+    (6.99); 576 mul, 413 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -7020,8 +7250,10 @@ def cartesian_velocity_terms(q, qd, params=None):
     t18 = 0.21178327591*x5
     t19 = c3*t14 + qd3*t3 + s3*t15
     t20 = c3*t15 - qd3*t2 - s3*t14
-    t21 = -0.425*x2 + 0.425*t15
+    x178 = t15 - x2
     del x2
+    t21 = 0.425*x178
+    del x178
     x6 = t3*t3
     x7 = -0.01615*t2 - 0.25*t4
     t22 = t21 - 0.01615*x6 + 0.25*t20 + t2*x7
@@ -7035,7 +7267,9 @@ def cartesian_velocity_terms(q, qd, params=None):
     t27 = t21 - 0.10915*x6 + 0.39225*t20 + t2*x9
     del t21
     x10 = t5*t5
-    t28 = t27 + 0.093*x10 + 0.093*t6*t6
+    x179 = x10 + t6*t6
+    t28 = t27 + 0.093*x179
+    del x179
     x11 = 0.108247244469*t6
     t29 = 0.111172755531*t25 - t7*x11
     t30 = t5*x11
@@ -7054,10 +7288,13 @@ def cartesian_velocity_terms(q, qd, params=None):
     del x13
     t39 = 0.28*x3 + 0.13585*t15 - qd2*x4
     del t15, x4
-    t40 = -0.13585*t14 - 0.28*x5 + 0.13585*qd2*t1
-    del x5
-    x14 = 0.425*x3 + 0.425*qd2*qd2
+    x180 = -t14 + qd2*t1
+    t40 = -0.28*x5 + 0.13585*x180
+    del x180, x5
+    x181 = x3 + qd2*qd2
     del x3
+    x14 = 0.425*x181
+    del x181
     t41 = c3*x14 - 0.425*t0*x1
     del t0, x1
     t42 = -s3*x14 - 0.425*t1*x0
@@ -7068,11 +7305,15 @@ def cartesian_velocity_terms(q, qd, params=None):
     del t42
     x16 = t2*t3
     del t2
-    t44 = -x15 - 0.01615*t19 - 0.25*x16 + 0.01615*t3*t4
+    x182 = -t19 + t3*t4
+    t44 = -x15 - 0.25*x16 + 0.01615*x182
+    del x182
     x17 = t41 + 0.39225*x6 + 0.10915*t20 - t4*x9
     del t20, t41, x6, x9
-    x18 = -x15 - 0.10915*t19 - 0.39225*x16 + 0.10915*t3*t4
-    del t3, t4, x15, x16
+    x183 = -t19 + t3*t4
+    del t3, t4
+    x18 = -x15 - 0.39225*x16 + 0.10915*x183
+    del x15, x16, x183
     t45 = c4*x17 + s4*x18
     t46 = c4*x18 - s4*x17
     del x17, x18
@@ -7089,15 +7330,19 @@ def cartesian_velocity_terms(q, qd, params=None):
     t49 = c5*x21 + s5*x22
     t50 = c5*x22 - s5*x21
     del x21, x22
-    t51 = -t46 - 0.09465*x10 - 0.09465*t7*t7
-    del t46, t7, x10
+    x184 = x10 + t7*t7
+    del t7, x10
+    t51 = -t46 - 0.09465*x184
+    del t46, x184
     x23 = 0.09465*t10
     t52 = t49 - 0.09465*t32 - t8*x23
     del t32
     t53 = t50 + 0.09465*t31 - t9*x23
     del x23
     x24 = t8*t8
-    t54 = t51 + 0.09465*x24 + 0.09465*t9*t9
+    x185 = x24 + t9*t9
+    t54 = t51 + 0.09465*x185
+    del x185
     x25 = 0.0823*t9
     del t9
     x26 = t49 + 0.0823*t26 + t8*x25
@@ -7107,16 +7352,20 @@ def cartesian_velocity_terms(q, qd, params=None):
     t55 = c6*x26 - s6*x27
     t56 = -c6*x27 - s6*x26
     del x26, x27
-    t57 = t50 - 0.0823*x24 - 0.0823*t10*t10
-    del t10, t50, x24
+    x186 = x24 + t10*t10
+    del t10, x24
+    t57 = t50 - 0.0823*x186
+    del t50, x186
     x28 = 0.0823*t13
     del t13
     t58 = t55 - 0.0823*t36 - t11*x28
     del t55
     t59 = t56 + 0.0823*t35 - t12*x28
     del t35, t56, x28
-    t60 = t57 + 0.0823*t11*t11 + 0.0823*t12*t12
-    del t11, t12, t57
+    x187 = t11*t11 + t12*t12
+    del t11, t12
+    t60 = t57 + 0.0823*x187
+    del t57, x187
     t61 = t37 + 0.01546417*t59
     del t37
     t62 = -0.01546417*t58 + 0.033822*t36
@@ -7325,8 +7574,11 @@ def cartesian_velocity_terms(q, qd, params=None):
     x66 = s5*x65
     x67 = c4*x63
     del x63
-    x68 = 0.0823*x66 + 0.39225*x54 + 0.09465*x67 - 0.09465*s4*x56 - 0.39225*s1*s2*s3
+    x188 = x67 - s4*x56
+    x189 = x54 - s1*s2*s3
     del x54
+    x68 = 0.0823*x66 + 0.39225*x189 + 0.09465*x188
+    del x188, x189
     x69 = x68 + s1*x52
     x70 = -x51 - x69 - 0.10915*c1
     x71 = 0.425*s2
@@ -7341,8 +7593,11 @@ def cartesian_velocity_terms(q, qd, params=None):
     x80 = x75 + x79
     x81 = 0.0823*s5
     x82 = c4*x78
-    x83 = 0.39225*x72 + 0.39225*x73 + 0.09465*x82 + x80*x81 - 0.09465*s4*x74
+    x190 = x82 - s4*x74
+    x191 = x72 + x73
     del x72, x73
+    x83 = 0.39225*x191 + 0.09465*x190 + x80*x81
+    del x190, x191
     x84 = -x83 - c1*x71
     x85 = -x83
     del x83
@@ -7352,11 +7607,15 @@ def cartesian_velocity_terms(q, qd, params=None):
     x89 = c4*x86
     del x86
     x90 = s4*x74
-    x91 = 0.09465*x89 + 0.09465*x90 - x81*x88
+    x192 = x89 + x90
+    x91 = 0.09465*x192 - x81*x88
+    del x192
     x92 = x89 + x90
     del x89
     x93 = c5*x92
-    x94 = -0.0823*x93 + 0.0823*s1*s5
+    x193 = -x93 + s1*s5
+    x94 = 0.0823*x193
+    del x193
     x95 = 0.09465*x75
     del x75
     x96 = 0.10915*s1
@@ -7376,8 +7635,10 @@ def cartesian_velocity_terms(q, qd, params=None):
     x107 = c4*x62
     x108 = s4*x56
     x109 = x107 + x108
-    x110 = 0.39225*x59 + 0.39225*x61
+    x194 = x59 + x61
     del x59, x61
+    x110 = 0.39225*x194
+    del x194
     x111 = x106 + x110 + x109*x81 - 0.09465*s4*x62
     x112 = -x56
     del x56
@@ -7401,8 +7662,11 @@ def cartesian_velocity_terms(q, qd, params=None):
     x127 = x123 + x126
     x128 = c4*x125
     del x125
-    x129 = 0.39225*x53 + 0.09465*x128 + x127*x81 - 0.09465*s4*x122 - 0.39225*s2*s3
+    x195 = x128 - s4*x122
+    x196 = x53 - s2*s3
     del s2, s3, x53
+    x129 = 0.39225*x196 + 0.09465*x195 + x127*x81
+    del x195, x196
     x130 = s4*x124
     x131 = x123 - x130
     x132 = c4*x124
@@ -7446,15 +7710,19 @@ def cartesian_velocity_terms(q, qd, params=None):
     del x68
     x158 = x57 - x117
     del x57
-    x159 = 0.09465*x107 + 0.09465*x108 - x158*x81
+    x197 = x107 + x108
     del x107, x108
+    x159 = 0.09465*x197 - x158*x81
+    del x197
     x160 = qd3*x157 + qd4*x159 - x109*x153
     x161 = x109*x135
     x162 = -x122
     x163 = 0.09465*x126
     del x126
-    x164 = x163 + 0.39225*x58 + 0.39225*x60 - x141*x162 - x81*(x128 + s4*x162)
-    del s4, x141, x162, x58, x60
+    x198 = x58 + x60
+    del x58, x60
+    x164 = x163 + 0.39225*x198 - x141*x162 - x81*(x128 + s4*x162)
+    del s4, x141, x162, x198
     x165 = x128 - x133
     del x128
     x166 = x163 + 0.09465*x123 - x165*x81
@@ -7476,6 +7744,12 @@ def cartesian_velocity_terms(q, qd, params=None):
     del x165
     x177 = s5*x127
     del x127
+    x199 = x132 + x133
+    del x132, x133
+    x200 = -x113 + c4*x62
+    del x113, x62
+    x201 = -x130 + c4*x122
+    del c4, x122, x130
     Vx = np.empty(shape + (6,))
     J = np.empty(shape + (6, 6))
     M = np.empty(shape + (6, 6))
@@ -7496,7 +7770,7 @@ def cartesian_velocity_terms(q, qd, params=None):
     J[..., 2, 0] = 0.0
     J[..., 2, 1] = -x129 - x52
     J[..., 2, 2] = -x129
-    J[..., 2, 3] = 0.09465*x132 + 0.09465*x133 - x131*x81
+    J[..., 2, 3] = 0.09465*x199 - x131*x81
     J[..., 2, 4] = -x134*x135
     J[..., 2, 5] = 0.0
     J[..., 3, 0] = 0.0
@@ -7560,8 +7834,8 @@ def cartesian_velocity_terms(q, qd, params=None):
     V[..., 4] = t67
     V[..., 5] = t38
     Jdqd[..., 0] = qd1*(qd1*(x102 + x96 - x143) + qd2*x146 + qd3*x145 + qd4*x148 + qd5*x149) + qd2*(x154 + qd1*x146 - qd2*x143) + qd3*(x154 + qd1*x145 + qd2*x150) + qd4*(qd1*x148 + qd2*x152 + qd3*x152 + qd4*(x95 - x97 + x81*x92) - x153*x88) + qd5*(qd1*x149 + qd5*x104 - qd2*x155 - qd3*x155 - x156*x88)
-    Jdqd[..., 1] = qd1*(qd1*x70 + qd2*x84 + qd3*x85 + qd4*x91 + qd5*x94) + qd2*(x160 + qd1*x84 - qd2*x69) + qd3*(x160 + qd1*x85 + qd2*x157) + qd4*(qd1*x91 + qd2*x159 + qd3*x159 + qd4*(-0.09465*x113 + x120*x81 + 0.09465*c4*x62) - x114*x153) + qd5*(qd1*x94 + qd5*(-x51 + 0.0823*s5*x120) - qd2*x161 - qd3*x161 - x114*x156)
-    Jdqd[..., 2] = qd2*(x167 + qd2*(x164 + x71)) + qd3*(x167 + qd2*x164) + qd4*(qd2*x166 + qd3*x166 + qd4*(-0.09465*x130 + x134*x81 + 0.09465*c4*x122) - x131*x153) + qd5*(-qd2*x168 - qd3*x168 - x131*x156 + 0.0823*qd5*s5*x134)
+    Jdqd[..., 1] = qd1*(qd1*x70 + qd2*x84 + qd3*x85 + qd4*x91 + qd5*x94) + qd2*(x160 + qd1*x84 - qd2*x69) + qd3*(x160 + qd1*x85 + qd2*x157) + qd4*(qd1*x91 + qd2*x159 + qd3*x159 + qd4*(0.09465*x200 + x120*x81) - x114*x153) + qd5*(qd1*x94 + qd5*(-x51 + 0.0823*s5*x120) - qd2*x161 - qd3*x161 - x114*x156)
+    Jdqd[..., 2] = qd2*(x167 + qd2*(x164 + x71)) + qd3*(x167 + qd2*x164) + qd4*(qd2*x166 + qd3*x166 + qd4*(0.09465*x201 + x134*x81) - x131*x153) + qd5*(-qd2*x168 - qd3*x168 - x131*x156 + 0.0823*qd5*s5*x134)
     Jdqd[..., 3] = qd5*(qd2*x169 + qd3*x169 + qd4*x92 - qd1*x147) + qd6*(qd1*(-x50 - x66) + qd5*(-x93 + s1*s5) - qd2*x170 - qd3*x170 - x171*x88) - qd2*x172 - qd3*x172 - qd4*x172
     Jdqd[..., 4] = qd5*(qd1*x137 + qd2*x173 + qd3*x173 + qd4*x120) + qd6*(qd1*x138 + qd5*(-x118 - x121) - qd2*x174 - qd3*x174 - x114*x171) - qd2*x175 - qd3*x175 - qd4*x175
     Jdqd[..., 5] = qd5*(qd2*x176 + qd3*x176 + qd4*x134) + qd6*(-qd2*x177 - qd3*x177 - x131*x171 - c5*qd5*x134)
@@ -7575,7 +7849,7 @@ def cartesian_velocity_terms(q, qd, params=None):
 def cartesian_gravity_terms(q, params=None):
     """Cartesian gravity terms Gx = J^-T G (numeric solve).
 
-    (6.99); 118 mul, 64 add, 0 div, calls: cos 5, sin 5.
+    (6.99); 104 mul, 64 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -7606,13 +7880,19 @@ def cartesian_gravity_terms(q, params=None):
     del x0
     t3 = -4.4329225 + t1
     del t1
-    t4 = -9.81*s2*t2 + 9.81*c2*t3
+    x50 = c2*t3 - s2*t2
     del t2, t3
+    t4 = 9.81*x50
+    del x50
     x1 = c2*s3
     x2 = c3*s2
-    t5 = -9.81*x1 - 9.81*x2
+    x51 = x1 + x2
+    t5 = -9.81*x51
+    del x51
     x3 = c2*c3
-    t6 = -9.81*x3 + 9.81*s2*s3
+    x52 = -x3 + s2*s3
+    t6 = 9.81*x52
+    del x52
     x4 = c4*t5
     del t5
     t7 = -0.017784735*x4 - t0*t6
@@ -7638,8 +7918,10 @@ def cartesian_gravity_terms(q, params=None):
     x21 = c4*x20
     x22 = c1*x6
     x23 = -x22 + c1*x3
-    x24 = 0.39225*x18 + 0.39225*x19 + x15*(x21 + s4*x23) + x16*x23 - 0.09465*s4*x20
+    x53 = x18 + x19
     del x18, x19
+    x24 = 0.39225*x53 + x15*(x21 + s4*x23) + x16*x23 - 0.09465*s4*x20
+    del x53
     x25 = -x23
     del x23
     x26 = x21 - s4*x25
@@ -7652,8 +7934,11 @@ def cartesian_gravity_terms(q, params=None):
     del c5
     x32 = s5*x29
     x33 = c4*x13
-    x34 = 0.39225*x11 + 0.39225*x12 + 0.09465*x10 + x15*(x33 + s4*x7) - 0.09465*s4*x13
+    x54 = x10 - s4*x13
+    x55 = x11 + x12
     del x11, x12
+    x34 = 0.39225*x55 + 0.09465*x54 + x15*(x33 + s4*x7)
+    del x54, x55
     x35 = -x7
     x36 = x33 - s4*x35
     del x33
@@ -7668,8 +7953,10 @@ def cartesian_gravity_terms(q, params=None):
     x42 = x1 + x2
     del x1, x2
     x43 = -x42
-    x44 = 0.39225*x3 + x15*(x41 + s4*x43) + x16*x43 - 0.09465*s4*x40 - 0.39225*s2*s3
-    del x3, x43
+    x56 = x3 - s2*s3
+    del x3
+    x44 = 0.39225*x56 + x15*(x41 + s4*x43) + x16*x43 - 0.09465*s4*x40
+    del x43, x56
     x45 = x41 - s4*x42
     del x41
     x46 = c4*x42
@@ -7678,25 +7965,38 @@ def cartesian_gravity_terms(q, params=None):
     del x40
     x48 = x46 + x47
     x49 = -s1
+    x57 = -x5 + s1*s2*s3
+    del s2, s3, x5
+    x58 = x27 + x28
+    del x27, x28
+    x59 = x31 + x32
+    x60 = -x21 + s4*x25
+    del x21, x25
+    x61 = -x22 + c1*c2*c3
+    del c3, x22
+    x62 = x37 + x38
+    del x37, x38
+    x63 = x46 + x47
+    del x46, x47
     Gx = np.empty(shape + (6,))
     J = np.empty(shape + (6, 6))
     G = np.empty(shape + (6,))
-    J[..., 0, 0] = -0.10915*c1 - 0.39225*x5 - 0.0823*x9 - s1*x8 - x14*x16 - x15*(x10 + s4*x14) + 0.09465*s4*x7 + 0.39225*s1*s2*s3
+    J[..., 0, 0] = -0.10915*c1 - 0.0823*x9 + 0.39225*x57 - s1*x8 - x14*x16 - x15*(x10 + s4*x14) + 0.09465*s4*x7
     J[..., 0, 1] = -x24 - c1*x17
     J[..., 0, 2] = -x24
-    J[..., 0, 3] = 0.09465*x27 + 0.09465*x28 - x15*x26
+    J[..., 0, 3] = 0.09465*x58 - x15*x26
     J[..., 0, 4] = -x29*x30 + 0.0823*s1*s5
     J[..., 0, 5] = 0.0
-    J[..., 1, 0] = -0.10915*s1 - 0.09465*x21 - 0.39225*x22 - 0.0823*x31 - 0.0823*x32 + 0.425*c1*c2 + 0.09465*s4*x25 + 0.39225*c1*c2*c3
+    J[..., 1, 0] = -0.10915*s1 - 0.0823*x59 + 0.39225*x61 + 0.09465*x60 + 0.425*c1*c2
     J[..., 1, 1] = -x34 - s1*x17
     J[..., 1, 2] = -x34
-    J[..., 1, 3] = 0.09465*x37 + 0.09465*x38 - x15*x36
+    J[..., 1, 3] = 0.09465*x62 - x15*x36
     J[..., 1, 4] = -c1*x15 - x30*x39
     J[..., 1, 5] = 0.0
     J[..., 2, 0] = 0.0
     J[..., 2, 1] = -x44 - x8
     J[..., 2, 2] = -x44
-    J[..., 2, 3] = 0.09465*x46 + 0.09465*x47 - x15*x45
+    J[..., 2, 3] = 0.09465*x63 - x15*x45
     J[..., 2, 4] = -x30*x48
     J[..., 2, 5] = 0.0
     J[..., 3, 0] = 0.0
@@ -7733,7 +8033,7 @@ def cartesian_gravity_terms(q, params=None):
 def cartesian_coriolis_coefficients(q, params=None):
     """Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2] (numeric solve).
 
-    (6.105)-(6.106); 1558 mul, 1348 add, 0 div, calls: cos 6, sin 6.
+    (6.105)-(6.106); 1519 mul, 1348 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -7943,7 +8243,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     del x46
     x56 = t73*t73
     x57 = t74*t74
-    x58 = 0.093*x56 + 0.093*x57
+    x381 = x56 + x57
+    x58 = 0.093*x381
+    del x381
     t78 = t77 + x58
     x59 = t73*t74
     t79 = 0.108247244469*x59
@@ -7968,7 +8270,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     x69 = 0.09465*t81
     t86 = t83 + t74*x69
     x70 = t80*t80
-    t87 = t84 + 0.09465*x70 + 0.09465*t81*t81
+    x382 = x70 + t81*t81
+    t87 = t84 + 0.09465*x382
+    del x382
     x71 = 0.108247244469*t74
     t88 = -t81*x71
     t89 = t80*x71
@@ -7994,8 +8298,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     t94 = -x81 - x82
     t95 = t92 - t90*x76
     t96 = t93 - t91*x76
-    t97 = t94 + 0.0823*t90*t90 + 0.0823*t91*t91
-    del t94
+    x383 = t90*t90 + t91*t91
+    t97 = t94 + 0.0823*x383
+    del t94, x383
     x83 = 0.0166855268546*t91
     t98 = -t81*x83
     t99 = t90*x83
@@ -8099,7 +8404,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     t133 = c5*t131
     t134 = -s5*t131
     t135 = -0.09465 - t132
-    x111 = 0.09465*x5 + 0.09465*x7
+    x384 = x5 + x7
+    x111 = 0.09465*x384
+    del x384
     t136 = t135 + x111
     x112 = c6*s5
     t137 = x112
@@ -8122,7 +8429,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     x123 = 0.0823*t138
     x124 = c5*x123
     t143 = t140 - x124
-    x125 = 0.0823*t137*t137 + 0.0823*t138*t138
+    x385 = t137*t137 + t138*t138
+    x125 = 0.0823*x385
+    del x385
     t144 = t141 + x125
     del t141
     x126 = 0.0166855268546*t138
@@ -8342,7 +8651,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t234
     t238 = c2*t236 + s2*t235
     del t235, t236
-    t239 = -0.0823 + 0.0823*x0 + 0.0823*x1
+    x386 = x0 + x1
+    t239 = -0.0823 + 0.0823*x386
+    del x386
     x180 = 0.1879*t239
     del t239
     t240 = -s5*x180
@@ -8431,7 +8742,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     del x200
     t273 = t270 + x202
     x203 = t265*t265
-    x204 = 0.09465*x203 + 0.09465*t266*t266
+    x387 = x203 + t266*t266
+    x204 = 0.09465*x387
+    del x387
     t274 = t271 + x204
     t275 = 0.111172755531*t267 - t266*x71
     t276 = 0.111172755531*t268 + t265*x71
@@ -8465,7 +8778,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     del x205
     t285 = t282 + x212
     del t282
-    x213 = 0.0823*t277*t277 + 0.0823*t278*t278
+    x388 = t277*t277 + t278*t278
+    x213 = 0.0823*x388
+    del x388
     t286 = t283 + x213
     del t283
     x214 = 0.0166855268546*t278
@@ -8788,8 +9103,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t437
     t441 = t438 + 0.0823*t435 - t434*x76
     del t438, x76
-    t442 = t439 + 0.0823*t433*t433 + 0.0823*t434*t434
-    del t439
+    x389 = t433*t433 + t434*t434
+    t442 = t439 + 0.0823*x389
+    del t439, x389
     x239 = 0.0166855268546*t434
     del t434
     t443 = 0.0171364731454*t435 - t81*x239
@@ -8957,8 +9273,10 @@ def cartesian_coriolis_coefficients(q, params=None):
     t523 = c5*t521
     t524 = -s5*t521
     t525 = -0.3786 - t522
-    x247 = 0.3786*x5 + 0.3786*x7
+    x390 = x5 + x7
     del x7
+    x247 = 0.3786*x390
+    del x390
     t526 = t525 + x247
     t527 = 2.0*x112
     t528 = -2.0*x113
@@ -8978,7 +9296,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     x253 = t528*x251
     t533 = t530 - x253
     del t530
-    x254 = 0.0823*t527*t527 + 0.0823*t528*t528
+    x391 = t527*t527 + t528*t528
+    x254 = 0.0823*x391
+    del x391
     t534 = t531 + x254
     del t531
     t535 = -0.0333710537092*c5*t528
@@ -9140,7 +9460,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     del x169
     t620 = t617 + x263
     del t617
-    x264 = 0.0823*t612*t612 + 0.0823*t613*t613
+    x392 = t612*t612 + t613*t613
+    x264 = 0.0823*x392
+    del x392
     t621 = t618 + x264
     del t618
     t622 = 0.0171364731454*t614 - 0.0166855268546*c5*t613
@@ -9683,7 +10005,10 @@ def cartesian_coriolis_coefficients(q, params=None):
     x312 = x307 + x311
     x313 = s5*x312
     x314 = c4*x310
-    x315 = 0.0823*x313 + 0.39225*x304 + 0.39225*x305 + 0.09465*x314 - 0.09465*s4*x306
+    x393 = x314 - s4*x306
+    x394 = x304 + x305
+    x315 = 0.0823*x313 + 0.39225*x394 + 0.09465*x393
+    del x393, x394
     x316 = -x310
     x317 = x307 - s4*x316
     x318 = s5*x317
@@ -9697,7 +10022,10 @@ def cartesian_coriolis_coefficients(q, params=None):
     x326 = s4*x293
     x327 = x325 + x326
     x328 = s5*x327
-    x329 = 0.0823*x328 + 0.39225*x296 + 0.39225*x297 + 0.09465*x295 - 0.09465*s4*x298
+    x395 = x295 - s4*x298
+    x396 = x296 + x297
+    x329 = 0.0823*x328 + 0.39225*x396 + 0.09465*x395
+    del x395, x396
     x330 = -x293
     x331 = s4*x330
     x332 = x325 - x331
@@ -9716,8 +10044,11 @@ def cartesian_coriolis_coefficients(q, params=None):
     x343 = s5*x342
     x344 = c4*x340
     del x340
-    x345 = 0.0823*x343 + 0.39225*x31 + 0.09465*x344 - 0.09465*s4*x33 - 0.39225*s2*s3
+    x397 = x344 - s4*x33
+    x398 = x31 - s2*s3
     del x31
+    x345 = 0.0823*x343 + 0.39225*x398 + 0.09465*x397
+    del x397, x398
     x346 = x339 - s4*x30
     x347 = s5*x346
     x348 = c4*x30
@@ -9733,22 +10064,32 @@ def cartesian_coriolis_coefficients(q, params=None):
     x356 = 0.1646*s5
     x357 = 0.1893*x300
     del x300
-    x358 = x357 - 0.1893*x334 + 0.7845*x296 + 0.7845*x297 - x356*(x303 + x331)
-    del x296, x297, x331
+    x399 = x296 + x297
+    del x296, x297
+    x358 = x357 - 0.1893*x334 + 0.7845*x399 - x356*(x303 + x331)
+    del x331, x399
     x359 = x303 - x326
     x360 = -x306
     x361 = 0.1893*c4
     del c4
     x362 = x314 - x320
-    x363 = 0.1893*x307 + 0.1893*x311 - x356*x362
+    x400 = x307 + x311
     del x311
+    x363 = 0.1893*x400 - x356*x362
+    del x400
     x364 = -x251*x312
     del x312
-    x365 = 0.1646*x313 + 0.7845*x304 + 0.7845*x305 + 0.1893*x314 - 0.1893*s4*x306
-    del x304, x305, x306
+    x401 = x314 - s4*x306
+    del x306
+    x402 = x304 + x305
+    del x304, x305
+    x365 = 0.1646*x313 + 0.7845*x402 + 0.1893*x401
+    del x401, x402
     x366 = x295 - x335
-    x367 = 0.1893*x325 + 0.1893*x326 - x356*x366
+    x403 = x325 + x326
     del x325, x326
+    x367 = 0.1893*x403 - x356*x366
+    del x403
     x368 = -x251*x327
     del x327
     x369 = -x33
@@ -9773,27 +10114,53 @@ def cartesian_coriolis_coefficients(q, params=None):
     del x371
     x380 = -x343
     del x343
+    x404 = x294 + x302
+    x405 = -x303 + s4*x293
+    x406 = -x292 + s1*s2*s3
+    x407 = x319 + x320
+    x408 = -x322 + s1*s5
+    x409 = x323 + x324
+    del x323, x324
+    x410 = -x307 + s4*x316
+    del x307, x316
+    x411 = -x309 + c1*c2*c3
+    del c3, x309
+    x412 = x334 + x335
+    del x334, x335
+    x413 = x336 + x338
+    x414 = x348 + x349
+    del x348, x349
+    x415 = -x308 + c1*s2*s3
+    del x308
+    x416 = x319 + x320
+    del x319, x320
+    x417 = -x303 + s4*x293
+    del x293, x303
+    x418 = -x292 + s1*s2*s3
+    del s2, s3, x292
+    x419 = x28 + x29
+    del x28, x29
     Bx = np.empty(shape + (6, 15))
     J = np.empty(shape + (6, 6))
     M = np.empty(shape + (6, 6))
     B = np.empty(shape + (6, 15))
     H = np.empty(shape + (6, 15))
-    J[..., 0, 0] = -0.10915*c1 - 0.09465*x303 - 0.39225*x292 - 0.0823*x294 - 0.0823*x302 - s1*x38 + 0.09465*s4*x293 + 0.39225*s1*s2*s3
+    J[..., 0, 0] = -0.10915*c1 - 0.0823*x404 + 0.39225*x406 + 0.09465*x405 - s1*x38
     J[..., 0, 1] = -x315 - c1*x35
     J[..., 0, 2] = -x315
-    J[..., 0, 3] = -0.0823*x318 + 0.09465*x319 + 0.09465*x320
-    J[..., 0, 4] = -0.0823*x322 + 0.0823*s1*s5
+    J[..., 0, 3] = -0.0823*x318 + 0.09465*x407
+    J[..., 0, 4] = 0.0823*x408
     J[..., 0, 5] = 0.0
-    J[..., 1, 0] = -0.10915*s1 - 0.09465*x307 - 0.39225*x309 - 0.0823*x323 - 0.0823*x324 + 0.425*c1*c2 + 0.09465*s4*x316 + 0.39225*c1*c2*c3
+    J[..., 1, 0] = -0.10915*s1 - 0.0823*x409 + 0.39225*x411 + 0.09465*x410 + 0.425*c1*c2
     J[..., 1, 1] = -x329 - s1*x35
     J[..., 1, 2] = -x329
-    J[..., 1, 3] = -0.0823*x333 + 0.09465*x334 + 0.09465*x335
-    J[..., 1, 4] = -0.0823*x336 - 0.0823*x338
+    J[..., 1, 3] = -0.0823*x333 + 0.09465*x412
+    J[..., 1, 4] = -0.0823*x413
     J[..., 1, 5] = 0.0
     J[..., 2, 0] = 0.0
     J[..., 2, 1] = -x345 - x38
     J[..., 2, 2] = -x345
-    J[..., 2, 3] = -0.0823*x347 + 0.09465*x348 + 0.09465*x349
+    J[..., 2, 3] = -0.0823*x347 + 0.09465*x414
     J[..., 2, 4] = -0.0823*x351
     J[..., 2, 5] = 0.0
     J[..., 3, 0] = 0.0
@@ -9945,7 +10312,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     H[..., 0, 2] = x357 + 0.1893*x295 - x356*x359
     H[..., 0, 3] = 0.1646*x336 - x251*x301
     H[..., 0, 4] = 0.0
-    H[..., 0, 5] = -0.7845*x308 - x356*(x314 + s4*x360) - x360*x361 + 0.1893*s4*x310 + 0.7845*c1*s2*s3
+    H[..., 0, 5] = 0.7845*x415 - x356*(x314 + s4*x360) - x360*x361 + 0.1893*s4*x310
     H[..., 0, 6] = x363
     H[..., 0, 7] = x364
     H[..., 0, 8] = 0.0
@@ -9957,10 +10324,10 @@ def cartesian_coriolis_coefficients(q, params=None):
     H[..., 0, 14] = 0.0
     H[..., 1, 0] = -x365 - c1*x189
     H[..., 1, 1] = -x365
-    H[..., 1, 2] = -0.1646*x318 + 0.1893*x319 + 0.1893*x320
+    H[..., 1, 2] = -0.1646*x318 + 0.1893*x416
     H[..., 1, 3] = -x251*x321 + 0.1646*s1*s5
     H[..., 1, 4] = 0.0
-    H[..., 1, 5] = -0.1893*x303 - 0.7845*x292 - 0.1646*x302 + 0.1893*s4*x293 + 0.7845*s1*s2*s3
+    H[..., 1, 5] = -0.1646*x302 + 0.7845*x418 + 0.1893*x417
     H[..., 1, 6] = x367
     H[..., 1, 7] = x368
     H[..., 1, 8] = 0.0
@@ -9975,7 +10342,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     H[..., 2, 2] = 0.0
     H[..., 2, 3] = 0.0
     H[..., 2, 4] = 0.0
-    H[..., 2, 5] = x370 + 0.7845*x28 + 0.7845*x29 - x356*(x344 + s4*x369) - x361*x369
+    H[..., 2, 5] = x370 + 0.7845*x419 - x356*(x344 + s4*x369) - x361*x369
     H[..., 2, 6] = x372
     H[..., 2, 7] = x373
     H[..., 2, 8] = 0.0
@@ -10040,7 +10407,7 @@ def cartesian_coriolis_coefficients(q, params=None):
 def cartesian_centrifugal_coefficients(q, params=None):
     """Cartesian centrifugal coefficients Cx (numeric solve).
 
-    (6.105), (6.107); 601 mul, 387 add, 0 div, calls: cos 6, sin 6.
+    (6.105), (6.107); 578 mul, 387 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -10196,7 +10563,9 @@ def cartesian_centrifugal_coefficients(q, params=None):
     t61 = 0.28*x23
     x24 = c2*s2
     t62 = -0.28*x24
-    t63 = -0.13585*x23 - 0.13585*s2*s2
+    x141 = x23 + s2*s2
+    t63 = -0.13585*x141
+    del x141
     t64 = 0.21178327591*x24
     del x24
     x25 = c2*s3
@@ -10221,7 +10590,9 @@ def cartesian_centrifugal_coefficients(q, params=None):
     x37 = t65*t66
     t70 = -x36 - 0.25*x37
     x38 = t65*t65
-    t71 = -0.01615*x35 - 0.01615*x38
+    x142 = x35 + x38
+    t71 = -0.01615*x142
+    del x142
     t72 = 0.045348313556*x37
     t73 = c4*t65 + s4*t66
     t74 = c4*t66 - s4*t65
@@ -10233,11 +10604,15 @@ def cartesian_centrifugal_coefficients(q, params=None):
     t75 = c4*x39 + s4*x40
     t76 = c4*x40 - s4*x39
     del x39, x40
-    t77 = -0.10915*x35 - 0.10915*x38
+    x143 = x35 + x38
     del x35, x38
+    t77 = -0.10915*x143
+    del x143
     x41 = t73*t73
     x42 = t74*t74
-    t78 = t77 + 0.093*x41 + 0.093*x42
+    x144 = x41 + x42
+    t78 = t77 + 0.093*x144
+    del x144
     x43 = t73*t74
     t79 = 0.108247244469*x43
     t80 = c5*t73
@@ -10255,7 +10630,9 @@ def cartesian_centrifugal_coefficients(q, params=None):
     t86 = t83 + t81*x45
     del x45
     x46 = t80*t80
-    t87 = t84 + 0.09465*x46 + 0.09465*t81*t81
+    x145 = x46 + t81*t81
+    t87 = t84 + 0.09465*x145
+    del x145
     x47 = 0.108247244469*t74
     t88 = -t81*x47
     t89 = t80*x47
@@ -10270,14 +10647,17 @@ def cartesian_centrifugal_coefficients(q, params=None):
     t92 = c6*x49 - s6*x50
     t93 = -c6*x50 - s6*x49
     del x49, x50
-    t94 = t83 - 0.0823*x42 - 0.0823*x46
-    del t83, x42, x46
+    x146 = x42 + x46
+    del x42, x46
+    t94 = t83 - 0.0823*x146
+    del t83, x146
     t95 = t92 - t90*x48
     del t92
     t96 = t93 - t91*x48
     del t93, x48
-    t97 = t94 + 0.0823*t90*t90 + 0.0823*t91*t91
-    del t94
+    x147 = t90*t90 + t91*t91
+    t97 = t94 + 0.0823*x147
+    del t94, x147
     x51 = 0.0166855268546*t91
     del t91
     t98 = -t81*x51
@@ -10349,8 +10729,10 @@ def cartesian_centrifugal_coefficients(q, params=None):
     t133 = c5*t131
     t134 = -s5*t131
     t135 = -0.09465 - t132
-    x55 = 0.09465*x4 + 0.09465*x6
+    x148 = x4 + x6
     del x6
+    x55 = 0.09465*x148
+    del x148
     t136 = t135 + x55
     x56 = c6*s5
     t137 = x56
@@ -10372,7 +10754,9 @@ def cartesian_centrifugal_coefficients(q, params=None):
     x63 = t138*x61
     t143 = t140 - x63
     del t140
-    x64 = 0.0823*t137*t137 + 0.0823*t138*t138
+    x149 = t137*t137 + t138*t138
+    x64 = 0.0823*x149
+    del x149
     t144 = t141 + x64
     del t141
     x65 = 0.0166855268546*t138
@@ -10543,8 +10927,10 @@ def cartesian_centrifugal_coefficients(q, params=None):
     del t234
     t238 = c2*t236 + s2*t235
     del t235, t236
-    t239 = -0.0823 + 0.0823*x0 + 0.0823*x1
+    x150 = x0 + x1
     del x0, x1
+    t239 = -0.0823 + 0.0823*x150
+    del x150
     x75 = 0.1879*t239
     del t239
     t240 = -s5*x75
@@ -10581,8 +10967,10 @@ def cartesian_centrifugal_coefficients(q, params=None):
     x84 = -x83
     x85 = 0.0823*s5
     x86 = 0.09465*c4
-    x87 = 0.39225*x78 + x84*x86 + x85*(x80 + s4*x84) - 0.09465*s4*x79 - 0.39225*s1*s2*s3
-    del x78, x84
+    x151 = x78 - s1*s2*s3
+    del x78
+    x87 = 0.39225*x151 + x84*x86 + x85*(x80 + s4*x84) - 0.09465*s4*x79
+    del x151, x84
     x88 = x87 + s1*x34
     x89 = -x77 - x88 - 0.10915*c1
     x90 = c1*x25
@@ -10594,8 +10982,11 @@ def cartesian_centrifugal_coefficients(q, params=None):
     del x29
     x96 = x94 - x95
     x97 = c4*x96
-    x98 = 0.39225*x90 + 0.39225*x91 + 0.09465*x97 + x85*(x93 + s4*x96) - 0.09465*s4*x92
+    x152 = x97 - s4*x92
+    x153 = x90 + x91
     del x90, x91
+    x98 = 0.39225*x153 + 0.09465*x152 + x85*(x93 + s4*x96)
+    del x152, x153
     x99 = -x96
     x100 = s4*x99
     x101 = x93 - x100
@@ -10618,8 +11009,12 @@ def cartesian_centrifugal_coefficients(q, params=None):
     x113 = s5*x104
     x114 = x112 + 0.0823*x113
     x115 = c4*x83
-    x116 = 0.39225*x81 + 0.39225*x82 + 0.09465*x80 + x85*(x115 + s4*x79) - 0.09465*s4*x83
-    del x80, x81, x82
+    x154 = x80 - s4*x83
+    del x80
+    x155 = x81 + x82
+    del x81, x82
+    x116 = 0.39225*x155 + 0.09465*x154 + x85*(x115 + s4*x79)
+    del x154, x155
     x117 = -x79
     del x79
     x118 = s4*x117
@@ -10634,8 +11029,11 @@ def cartesian_centrifugal_coefficients(q, params=None):
     x125 = s4*x124
     x126 = c4*x124
     del x124
-    x127 = 0.39225*x28 + 0.09465*x126 + x85*(x123 + x125) - 0.09465*s4*x30 - 0.39225*s2*s3
+    x156 = x126 - s4*x30
+    x157 = x28 - s2*s3
     del s2, s3, x28
+    x127 = 0.39225*x157 + 0.09465*x156 + x85*(x123 + x125)
+    del x156, x157
     x128 = s4*x27
     x129 = x123 - x128
     del x123
@@ -10653,8 +11051,20 @@ def cartesian_centrifugal_coefficients(q, params=None):
     del x136, x96, x97
     x138 = x107 + x137
     x139 = -x30
-    x140 = 0.39225*x25 + 0.39225*x26 + 0.09465*x125 - x139*x86 - x85*(x126 + s4*x139)
-    del s4, x125, x126, x139, x25, x26, x86
+    x158 = x25 + x26
+    del x25, x26
+    x140 = 0.39225*x158 + 0.09465*x125 - x139*x86 - x85*(x126 + s4*x139)
+    del s4, x125, x126, x139, x158, x86
+    x159 = x102 + x103
+    del x102, x103
+    x160 = x120 + x121
+    del x120, x121
+    x161 = x130 + x131
+    del x130, x131
+    x162 = -x118 + c4*x83
+    del x118, x83
+    x163 = -x128 + c4*x30
+    del c4, x128, x30
     Cx = np.empty(shape + (6, 6))
     J = np.empty(shape + (6, 6))
     M = np.empty(shape + (6, 6))
@@ -10663,19 +11073,19 @@ def cartesian_centrifugal_coefficients(q, params=None):
     J[..., 0, 0] = x89
     J[..., 0, 1] = -x98 - c1*x32
     J[..., 0, 2] = -x98
-    J[..., 0, 3] = 0.09465*x102 + 0.09465*x103 - x101*x85
+    J[..., 0, 3] = 0.09465*x159 - x101*x85
     J[..., 0, 4] = -x104*x61 + 0.0823*s1*s5
     J[..., 0, 5] = 0.0
     J[..., 1, 0] = x106 + x107 + x109 - x105 - x108 - x110 - x114
     J[..., 1, 1] = -x116 - s1*x32
     J[..., 1, 2] = -x116
-    J[..., 1, 3] = 0.09465*x120 + 0.09465*x121 - x119*x85
+    J[..., 1, 3] = 0.09465*x160 - x119*x85
     J[..., 1, 4] = -c1*x85 - x122*x61
     J[..., 1, 5] = 0.0
     J[..., 2, 0] = 0.0
     J[..., 2, 1] = -x127 - x34
     J[..., 2, 2] = -x127
-    J[..., 2, 3] = 0.09465*x130 + 0.09465*x131 - x129*x85
+    J[..., 2, 3] = 0.09465*x161 - x129*x85
     J[..., 2, 4] = -x132*x61
     J[..., 2, 5] = 0.0
     J[..., 3, 0] = 0.0
@@ -10777,13 +11187,13 @@ def cartesian_centrifugal_coefficients(q, params=None):
     H[..., 1, 0] = x89
     H[..., 1, 1] = -x88
     H[..., 1, 2] = -x87
-    H[..., 1, 3] = -0.09465*x118 + x122*x85 + 0.09465*c4*x83
+    H[..., 1, 3] = 0.09465*x162 + x122*x85
     H[..., 1, 4] = -x77 + 0.0823*s5*x122
     H[..., 1, 5] = 0.0
     H[..., 2, 0] = 0.0
     H[..., 2, 1] = x140 + x32
     H[..., 2, 2] = x140
-    H[..., 2, 3] = -0.09465*x128 + x132*x85 + 0.09465*c4*x30
+    H[..., 2, 3] = 0.09465*x163 + x132*x85
     H[..., 2, 4] = 0.0823*x134
     H[..., 2, 5] = 0.0
     H[..., 3, 0] = 0.0

@@ -83,6 +83,36 @@ def _hoist_powers(expr: sp.Expr, new_symbol, hoisted: list, cache: dict) -> sp.E
     return expr.func(*args) if args != list(expr.args) else expr
 
 
+def _factor_coefficients(expr: sp.Expr, new_symbol, hoisted: list) -> sp.Expr:
+    """c*a + c*b − c*d → c*x with a new local x = a + b − d (one multiplication instead of
+    three): terms of a sum sharing a numeric coefficient ±c (c ≠ ±1) are grouped."""
+    if expr.is_Atom:
+        return expr
+    args = [_factor_coefficients(a, new_symbol, hoisted) for a in expr.args]
+    if expr.is_Add:
+        groups: dict[sp.Expr, list[tuple[sp.Expr, sp.Expr]]] = {}
+        rest = []
+        for a in args:
+            coeff, term = a.as_coeff_Mul()
+            if coeff.is_Number and abs(coeff) != 1 and term != 1:
+                groups.setdefault(abs(coeff), []).append((sp.sign(coeff), term))
+            else:
+                rest.append(a)
+        if any(len(g) >= 2 for g in groups.values()):
+            for c in sorted(groups, key=sp.default_sort_key):
+                g = groups[c]
+                if len(g) == 1:
+                    rest.append(g[0][0] * c * g[0][1])
+                    continue
+                if all(sign < 0 for sign, _ in g):  # −c a − c b = −c (a + b)
+                    c, g = -c, [(-sign, t) for sign, t in g]
+                sym = new_symbol()
+                hoisted.append((sym, sp.Add(*(sign * t for sign, t in g))))
+                rest.append(c * sym)
+            return sp.Add(*rest)
+    return expr.func(*args) if args != list(expr.args) else expr
+
+
 def _trig_symbols(flat: Sequence[sp.Expr], dof: int) -> list[tuple[sp.Symbol, sp.Expr]]:
     """A named local for every sine and cosine, in a deterministic order."""
     atoms: set[sp.Expr] = set()
@@ -159,12 +189,14 @@ def build_program(outputs: Sequence[tuple[str, Sequence[sp.Expr]]], dof: int,
     new_symbol = lambda: next(gen)  # noqa: E731
     for sym, e in sequence:
         hoisted: list = []
+        e = _factor_coefficients(e, new_symbol, hoisted)
         e = _hoist_powers(e, new_symbol, hoisted, cache)
         assignments.extend(hoisted)
         assignments.append((sym, e))
     out = []
     for e in final:
         hoisted = []
+        e = _factor_coefficients(e, new_symbol, hoisted)
         e = _hoist_powers(e, new_symbol, hoisted, cache)
         assignments.extend(hoisted)
         out.append(e)

@@ -73,11 +73,11 @@ def _with_deletions(statements: list[_Statement], reads: list[set[str]], keep: s
         for nm in names:
             last[nm] = k
     defined = {st.name for st in statements}
-    out = []
-    for k, st in enumerate(statements):
-        dead = tuple(sorted(nm for nm, at in last.items() if at == k and nm in defined and nm not in keep))
-        out.append(_Statement(st.name, st.expr, dead))
-    return out
+    dies: dict[int, list[str]] = {}
+    for nm, k in last.items():
+        if nm in defined and nm not in keep:
+            dies.setdefault(k, []).append(nm)
+    return [_Statement(st.name, st.expr, tuple(sorted(dies.get(k, ())))) for k, st in enumerate(statements)]
 
 
 @dataclass(frozen=True)
@@ -200,9 +200,10 @@ def _function_context(dyn: Dynamics, spec: FunctionSpec) -> dict:
                 stores.append(_Store(name, k, cp.doprint(e), py_index))
                 py_stores.append(_Store(name, k, npp.doprint(e), py_index))
     unpack = []
+    local_set = set(program.locals)
     for sym in sorted(free, key=lambda s: pnames.get(s, s.name)):
         nm = pnames.get(sym)
-        if nm is None or sym in program.locals:
+        if nm is None or sym in local_set:
             continue
         if nm.startswith("p_"):
             unpack.append(_Statement(nm, f"p[{nm[2:]!r}]"))

@@ -10,6 +10,7 @@ into local arrays and finish with a small numeric solve (``post``).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable, Sequence
 
 import sympy as sp
 
@@ -18,7 +19,10 @@ from ..decompose.joint_space import TIP_FORCE, TIP_MOMENT, christoffel_matrix, v
 from ..result import Dynamics
 from .optimize import Program, build_program
 
-__all__ = ["Array", "FunctionSpec", "function_specs", "wrench_names"]
+__all__ = ["Array", "FunctionSpec", "function_specs", "function_names", "wrench_names", "CARTESIAN_FUNCTIONS"]
+
+CARTESIAN_FUNCTIONS = ("cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms",
+                       "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients")
 
 
 @dataclass(frozen=True)
@@ -104,8 +108,8 @@ def _upper(m: sp.MatrixBase) -> list[sp.Expr]:
     return [m[i, j] if j >= i else sp.S.Zero for i in range(n) for j in range(n)]
 
 
-def function_specs(dyn: Dynamics) -> list[FunctionSpec]:
-    """The specs of every function emitted for ``dyn``, in header order."""
+def function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[FunctionSpec]:
+    """The specs of every function emitted for ``dyn`` (or of those in ``names``), in header order."""
     n = dyn.dof
     npairs = n * (n - 1) // 2
     X = dyn.expand  # temporaries → expressions (identity for Lagrange)
@@ -149,40 +153,74 @@ def function_specs(dyn: Dynamics) -> list[FunctionSpec]:
         m = getattr(dyn, attr_or_matrix) if isinstance(attr_or_matrix, str) else attr_or_matrix
         return ([transform(sp.Matrix(m))],)
 
-    specs = [
-        spec("inverse_dynamics", "joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd)", "(6.45)-(6.53), (6.114)",
-             [q, qd, qdd], [entries(rigid + F)], [Array("tau", n)], alternatives=alt("tau")),
-        spec("inverse_dynamics_wrench", "joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment",
-             "(6.45)-(6.53) with f_{n+1}, n_{n+1}", [q, qd, qdd, Array("f_tip", 6)], [entries(rigid + F + sp.Matrix(raw["wrench"]))], [Array("tau", n)],
-             alternatives=alt(dyn.tau_wrench(TIP_FORCE, TIP_MOMENT) if tidy else None)),
-        spec("mass_matrix", "mass matrix M(q), n x n, symmetric positive definite", "(6.59)-(6.60)",
-             [q], [_upper(sp.Matrix(n, n, entries(raw["M"])))], [Array("M", n, n, True)], symmetric=("M",), alternatives=alt("M", _upper)),
-        spec("velocity_terms", "centrifugal and Coriolis terms V(q, qd)", "(6.59), (6.61)", [q, qd], [entries(raw["V"])], [Array("V", n)], alternatives=alt("V")),
-        spec("gravity_terms", "gravity terms G(q)", "(6.59), (6.62)", [q], [entries(raw["G"])], [Array("G", n)], alternatives=alt("G")),
-        spec("friction_terms", "friction F(qd) = v qd + c sgn(qd)", "(6.110)-(6.112)", [qd], [entries(F)], [Array("F", n)]),
-        spec("coriolis_coefficients", f"Coriolis coefficients B(q), n x n(n-1)/2, columns {_pair_names(n)}",
-             "(6.63)-(6.64)", [q], [entries(raw["B"])], [Array("B", n, npairs, True)], alternatives=alt("B")),
-        spec("centrifugal_coefficients", "centrifugal coefficients C(q), n x n", "(6.63), (6.65)", [q], [entries(raw["C"])], [Array("C", n, n, True)], alternatives=alt("C")),
-        spec("coriolis_matrix", "Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew", "Exercise 6.17",
-             [q, qd], [entries(Cm)], [Array("Cm", n, n, True)], alternatives=alt("coriolis_matrix")),
-        spec("forward_kinematics", "tool frame in {0}, 4 x 4 homogeneous transform", "(3.6), chapter 3",
-             [q], [list(T_tool)], [Array("T", 4, 4, True)], alternatives=alt(dyn.transforms[-1] if tidy else None)),
-    ]
-    fd, terms = _forward_dynamics_spec(dyn, entries, q, qd)
-    specs.insert(1, fd)
-    specs.insert(4, terms)
-    M_raw = sp.Matrix(raw["M"])
-    qdv = sp.Matrix(dyn.qd)
-    k_raw = (qdv.T * M_raw * qdv)[0] / 2
-    specs += [
-        spec("kinetic_energy", "kinetic energy k = 1/2 qd^T M(q) qd", "(6.69)-(6.71)", [q, qd], [[k_raw]], [Array("k", 1)],
-             scalar=True, alternatives=alt(sp.Matrix([dyn.kinetic_energy]) if tidy else None)),
-        spec("potential_energy", "potential energy u = -sum m_i g^T P_Ci (reference 0)", "(6.73)-(6.74)", [q], [[dyn.energies[1]]], [Array("u", 1)],
-             scalar=True, alternatives=alt(sp.Matrix([dyn.potential_energy]) if tidy else None)),
+    fd_pair: list = []
+
+    def fd_or_terms(k: int) -> FunctionSpec:
+        if not fd_pair:  # forward_dynamics and dynamics_terms share one program
+            fd_pair.extend(_forward_dynamics_spec(dyn, entries, q, qd))
+        return fd_pair[k]
+
+    def energy_k() -> FunctionSpec:
+        qdv = sp.Matrix(dyn.qd)
+        k_raw = (qdv.T * sp.Matrix(raw["M"]) * qdv)[0] / 2
+        return spec("kinetic_energy", "kinetic energy k = 1/2 qd^T M(q) qd", "(6.69)-(6.71)", [q, qd], [[k_raw]], [Array("k", 1)],
+                    scalar=True, alternatives=alt(sp.Matrix([dyn.kinetic_energy]) if tidy else None))
+
+    makers: list[tuple[str, Callable[[], FunctionSpec]]] = [
+        ("inverse_dynamics", lambda: spec(
+            "inverse_dynamics", "joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd)", "(6.45)-(6.53), (6.114)",
+            [q, qd, qdd], [entries(rigid + F)], [Array("tau", n)], alternatives=alt("tau"))),
+        ("forward_dynamics", lambda: fd_or_terms(0)),
+        ("inverse_dynamics_wrench", lambda: spec(
+            "inverse_dynamics_wrench", "joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment",
+            "(6.45)-(6.53) with f_{n+1}, n_{n+1}", [q, qd, qdd, Array("f_tip", 6)], [entries(rigid + F + sp.Matrix(raw["wrench"]))], [Array("tau", n)],
+            alternatives=alt(dyn.tau_wrench(TIP_FORCE, TIP_MOMENT) if tidy else None))),
+        ("mass_matrix", lambda: spec(
+            "mass_matrix", "mass matrix M(q), n x n, symmetric positive definite", "(6.59)-(6.60)",
+            [q], [_upper(sp.Matrix(n, n, entries(raw["M"])))], [Array("M", n, n, True)], symmetric=("M",), alternatives=alt("M", _upper))),
+        ("dynamics_terms", lambda: fd_or_terms(1)),
+        ("velocity_terms", lambda: spec(
+            "velocity_terms", "centrifugal and Coriolis terms V(q, qd)", "(6.59), (6.61)", [q, qd], [entries(raw["V"])], [Array("V", n)], alternatives=alt("V"))),
+        ("gravity_terms", lambda: spec(
+            "gravity_terms", "gravity terms G(q)", "(6.59), (6.62)", [q], [entries(raw["G"])], [Array("G", n)], alternatives=alt("G"))),
+        ("friction_terms", lambda: spec(
+            "friction_terms", "friction F(qd) = v qd + c sgn(qd)", "(6.110)-(6.112)", [qd], [entries(F)], [Array("F", n)])),
+        ("coriolis_coefficients", lambda: spec(
+            "coriolis_coefficients", f"Coriolis coefficients B(q), n x n(n-1)/2, columns {_pair_names(n)}",
+            "(6.63)-(6.64)", [q], [entries(raw["B"])], [Array("B", n, npairs, True)], alternatives=alt("B"))),
+        ("centrifugal_coefficients", lambda: spec(
+            "centrifugal_coefficients", "centrifugal coefficients C(q), n x n", "(6.63), (6.65)", [q], [entries(raw["C"])], [Array("C", n, n, True)],
+            alternatives=alt("C"))),
+        ("coriolis_matrix", lambda: spec(
+            "coriolis_matrix", "Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew", "Exercise 6.17",
+            [q, qd], [entries(Cm)], [Array("Cm", n, n, True)], alternatives=alt("coriolis_matrix"))),
+        ("forward_kinematics", lambda: spec(
+            "forward_kinematics", "tool frame in {0}, 4 x 4 homogeneous transform", "(3.6), chapter 3",
+            [q], [list(T_tool)], [Array("T", 4, 4, True)], alternatives=alt(dyn.transforms[-1] if tidy else None))),
+        ("kinetic_energy", energy_k),
+        ("potential_energy", lambda: spec(
+            "potential_energy", "potential energy u = -sum m_i g^T P_Ci (reference 0)", "(6.73)-(6.74)", [q], [[dyn.energies[1]]], [Array("u", 1)],
+            scalar=True, alternatives=alt(sp.Matrix([dyn.potential_energy]) if tidy else None))),
     ]
     if dyn.robot.task is not None:
-        specs += _cartesian_specs(dyn, spec, entries, q, qd)
-    return specs
+        makers += _cartesian_specs(dyn, spec, entries, q, qd)
+    if names is None:
+        return [make() for _, make in makers]
+    known = [name for name, _ in makers]
+    unknown = sorted(set(names) - set(known))
+    if unknown:
+        raise KeyError(f"no emitted function {unknown[0]!r} for {dyn.robot.name} (known: {', '.join(known)})")
+    return [make() for name, make in makers if name in set(names)]
+
+
+def function_names(dyn: Dynamics) -> list[str]:
+    """Names of the functions emitted for ``dyn``, in header order (nothing is built)."""
+    names = ["inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms",
+             "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients",
+             "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy"]
+    if dyn.robot.task is not None:
+        names += ["jacobian", *CARTESIAN_FUNCTIONS]
+    return names
 
 
 def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array) -> tuple[FunctionSpec, FunctionSpec]:
@@ -243,12 +281,13 @@ def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array) -> tuple
     ), terms
 
 
-def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[FunctionSpec]:
+def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[tuple[str, Callable[[], FunctionSpec]]]:
+    """(name, builder) of the task Jacobian and the five Cartesian functions."""
     n = dyn.dof
     npairs = n * (n - 1) // 2
     J = sp.Matrix(dyn.jacobian_raw)
-    out = [spec("jacobian", f"task Jacobian ({', '.join(dyn.robot.task.components)}) in the {dyn.robot.task.frame} frame",
-                "(6.95), (5.66)", [q], [list(J)], [Array("J", n, n, True)])]
+    out = [("jacobian", lambda: spec("jacobian", f"task Jacobian ({', '.join(dyn.robot.task.components)}) in the {dyn.robot.task.frame} frame",
+                                     "(6.95), (5.66)", [q], [list(J)], [Array("J", n, n, True)]))]
     names = [
         ("cartesian_mass_matrix", "Cartesian mass matrix Mx = J^-T M J^-1", "(6.99)", [q], "Mx", (n, n)),
         ("cartesian_velocity_terms", "Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd)", "(6.99)", [q, qd], "Vx", (n, 1)),
@@ -256,38 +295,46 @@ def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[
         ("cartesian_coriolis_coefficients", "Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2]", "(6.105)-(6.106)", [q], "Bx", (n, npairs)),
         ("cartesian_centrifugal_coefficients", "Cartesian centrifugal coefficients Cx", "(6.105), (6.107)", [q], "Cx", (n, n)),
     ]
+    assert tuple(nm for nm, *_ in names) == CARTESIAN_FUNCTIONS
     if dyn.cartesian == "closed":
-        detJ = sp.Matrix(J).det()
-        for fname, summary, eq, inputs, attr, shape in names:
+        def closed(fname, summary, eq, inputs, attr, shape) -> FunctionSpec:
+            detJ = sp.Matrix(J).det()
             m = sp.Matrix(getattr(dyn.cartesian_terms, attr))
             arrays = [Array(attr, *shape, shape[1] != 1 or attr in ("Mx", "Cx", "Bx")), Array("detJ", 1)]
             combined = [list(m.applyfunc(lambda e: sp.cancel(sp.together(e)))), [detJ]]
-            out.append(spec(fname, summary, eq, inputs, [list(m), [detJ]], arrays, status=True, check="detJ",
-                            local_names=("detJ",), alternatives=(combined,)))
-        return out
+            return spec(fname, summary, eq, inputs, [list(m), [detJ]], arrays, status=True, check="detJ",
+                        local_names=("detJ",), alternatives=(combined,))
+
+        return out + [(row[0], lambda row=row: closed(*row)) for row in names]
+
     # composed: straight-line J, M, ... into locals, then a numeric solve (post)
-    dJ = [J.diff(qk) for qk in dyn.q]
-    pairs = velocity_pairs(n)
-    HB = sp.zeros(n, npairs)
-    for c, (i, j) in enumerate(pairs):
-        HB[:, c] = dJ[i][:, j] + dJ[j][:, i]
-    HC = sp.zeros(n, n)
-    for j in range(n):
-        HC[:, j] = dJ[j][:, j]
-    raw = dyn.raw
-    needs = {
-        "Mx": [("J", J), ("M", raw["M"])],
-        "Vx": [("J", J), ("M", raw["M"]), ("V", raw["V"]), ("Jdqd", dyn.jdot_qd_raw)],
-        "Gx": [("J", J), ("G", raw["G"])],
-        "Bx": [("J", J), ("M", raw["M"]), ("B", raw["B"]), ("H", HB)],
-        "Cx": [("J", J), ("M", raw["M"]), ("C", raw["C"]), ("H", HC)],
-    }
-    for fname, summary, eq, inputs, attr, shape in names:
-        locs = [Array(lname, *sp.Matrix(m).shape, lname in ("J", "M", "B", "C", "H")) for lname, m in needs[attr]]
-        program = build_program([(lname, entries(m)) for lname, m in needs[attr]], n, dyn.temporaries)
-        out.append(FunctionSpec(fname, summary + " (numeric solve)", eq, tuple(inputs), (Array(attr, *shape, shape[1] != 1 or attr in ("Mx", "Cx", "Bx")),), program,
-                                locals=tuple(locs), status=True, post=attr))
-    return out
+    def composed(fname, summary, eq, inputs, attr, shape) -> FunctionSpec:
+        raw = dyn.raw
+        need: list[tuple[str, sp.MatrixBase]] = [("J", J)]
+        if attr != "Gx":
+            need.append(("M", raw["M"]))
+        if attr in ("Vx", "Bx", "Cx"):
+            dJ = [J.diff(qk) for qk in dyn.q]
+            if attr == "Vx":
+                need += [("V", raw["V"]), ("Jdqd", dyn.jdot_qd_raw)]
+            elif attr == "Bx":
+                HB = sp.zeros(n, npairs)
+                for c, (i, j) in enumerate(velocity_pairs(n)):
+                    HB[:, c] = dJ[i][:, j] + dJ[j][:, i]
+                need += [("B", raw["B"]), ("H", HB)]
+            else:
+                HC = sp.zeros(n, n)
+                for j in range(n):
+                    HC[:, j] = dJ[j][:, j]
+                need += [("C", raw["C"]), ("H", HC)]
+        elif attr == "Gx":
+            need.append(("G", raw["G"]))
+        locs = [Array(lname, *sp.Matrix(m).shape, lname in ("J", "M", "B", "C", "H")) for lname, m in need]
+        program = build_program([(lname, entries(m)) for lname, m in need], n, dyn.temporaries)
+        return FunctionSpec(fname, summary + " (numeric solve)", eq, tuple(inputs), (Array(attr, *shape, shape[1] != 1 or attr in ("Mx", "Cx", "Bx")),), program,
+                            locals=tuple(locs), status=True, post=attr)
+
+    return out + [(row[0], lambda row=row: composed(*row)) for row in names]
 
 
 def wrench_names() -> dict[sp.Symbol, tuple[str, int]]:
