@@ -117,28 +117,38 @@ METHOD = click.Choice(["newton_euler", "lagrange"])
 @click.option("--method", default="newton_euler", show_default=True, type=METHOD, help="Derivation for the emitted code.")
 @click.option("--strict", is_flag=True, help="Treat description warnings as errors.")
 @click.option("--quiet", is_flag=True, help="No progress on stderr.")
-def derive(files: tuple[str, ...], out_dir: str, targets: str, method: str, strict: bool, quiet: bool) -> None:
+@click.option("-j", "--jobs", type=click.IntRange(1, 256), default=None,
+              help="Processes building the functions in parallel (default: the machine's cores above 4 dof, else 1).")
+@click.pass_context
+def derive(ctx: click.Context, files: tuple[str, ...], out_dir: str, targets: str, method: str, strict: bool, quiet: bool,
+           jobs: int | None) -> None:
     """Derive the dynamics of robot FILES and emit a C header, a numpy module and a report.
 
     Writes DIR/NAME/NAME_dynamics.h, DIR/NAME/NAME_dynamics.py, DIR/NAME/report.json and,
-    with the latex target, DIR/NAME/NAME_dynamics.tex (atomically: a failure leaves earlier
-    outputs intact).
+    with the latex target, DIR/NAME/NAME_dynamics.tex, atomically: every file is staged as
+    a temporary file and renamed into place when all are written, so a failure or Ctrl-C
+    leaves earlier outputs intact. A DIR given with -o is created if its parent exists; the
+    default generated/ is always created. The output is byte-identical for every --jobs.
     """
     import time
 
     from .codegen.emit import generate
+    from .codegen.files import check_output_directory
     from .codegen.render import format_count
 
     chosen = _targets(targets)
-    for path in files:
-        robot = _load(path, strict)
+    robots = [_load(path, strict) for path in files]  # every description is checked before any work
+    create = ctx.get_parameter_source("out_dir") == click.core.ParameterSource.DEFAULT
+    if not create:
+        check_output_directory(Path(out_dir))
+    for robot in robots:
         start = time.perf_counter()
 
         def progress(stage: str, seconds: float, _name=robot.name) -> None:
             if not quiet:
                 click.echo(f"{_name}: {stage} {seconds:.2f} s (elapsed {time.perf_counter() - start:.2f} s)", err=True)
 
-        gen, written = generate(robot, Path(out_dir), method=method, targets=chosen, progress=progress)
+        gen, written = generate(robot, Path(out_dir), create=create, method=method, targets=chosen, progress=progress, jobs=jobs)
         for f in written:
             click.echo(f"wrote {f}")
         for spec in gen.specs:

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import os
+import signal
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -10,13 +12,14 @@ from typing import Callable, Sequence
 
 from .._version import __version__
 from ..derive import derive
+from ..errors import SymdynError
 from ..model import Robot
 from ..result import Dynamics
-from .files import ensure_directory, write_atomic
-from .render import render_c, render_python
-from .spec import FunctionSpec, function_specs
+from .files import check_output_directory, ensure_directory, write_all_atomic
+from .render import function_context, render_c, render_python
+from .spec import FunctionSpec, function_names, function_specs
 
-__all__ = ["TARGETS", "Generated", "generate", "report", "build"]
+__all__ = ["TARGETS", "Generated", "generate", "report", "build", "default_jobs"]
 
 TARGETS = ("c", "python", "report", "latex")
 DEFAULT_TARGETS = ("c", "python", "report")
@@ -51,9 +54,71 @@ def report(dyn: Dynamics, specs: Sequence[FunctionSpec], seconds: dict[str, floa
     return json.dumps(data, indent=2, sort_keys=False) + "\n"
 
 
+#: (dynamics, targets) of the build the forked workers serve (inherited, never pickled)
+_WORK: tuple | None = None
+#: functions built in the same task: they share one program
+_TOGETHER = (("forward_dynamics", "dynamics_terms"),)
+
+
+def default_jobs(robot: Robot) -> int:
+    """The machine's cores for robots above 4 dof, else 1."""
+    return max(1, os.cpu_count() or 1) if robot.dof > 4 else 1
+
+
+def _worker_init() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
+
+
+def _build_some(names: tuple[str, ...]) -> list[tuple[FunctionSpec, dict | None]]:
+    dyn, targets = _WORK
+    printed = "c" in targets or "python" in targets
+    return [(spec, function_context(dyn, spec) if printed else None) for spec in function_specs(dyn, names)]
+
+
+def _tasks(names: list[str]) -> list[tuple[str, ...]]:
+    tasks, seen = [], set()
+    for name in names:
+        if name in seen:
+            continue
+        group = next((g for g in _TOGETHER if name in g), (name,))
+        group = tuple(g for g in group if g in names)
+        seen.update(group)
+        tasks.append(group)
+    return tasks
+
+
+def _parallel(dyn: Dynamics, targets: Sequence[str], jobs: int):
+    """Specs and rendering contexts of every function, built by ``jobs`` forked processes."""
+    import concurrent.futures as cf
+    import multiprocessing as mp
+
+    global _WORK
+    names = function_names(dyn)
+    tasks = _tasks(names)
+    _WORK = (dyn, tuple(targets))
+    pool = cf.ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=mp.get_context("fork"), initializer=_worker_init)
+    try:
+        results = list(pool.map(_build_some, tasks))
+    except BaseException:
+        pool.shutdown(wait=False, cancel_futures=True)
+        for proc in list(getattr(pool, "_processes", {}).values()):  # do not wait for running tasks
+            proc.terminate()
+        raise
+    finally:
+        _WORK = None
+    pool.shutdown(wait=True)
+    by_name = {spec.name: (spec, ctx) for chunk in results for spec, ctx in chunk}
+    ordered = [by_name[name] for name in names]
+    return [spec for spec, _ in ordered], [ctx for _, ctx in ordered]
+
+
 def build(robot: Robot, *, method: str = "newton_euler", targets: Sequence[str] = DEFAULT_TARGETS,
-          progress: Callable[[str, float], None] | None = None) -> Generated:
-    """Derive and render in memory (nothing is written)."""
+          progress: Callable[[str, float], None] | None = None, jobs: int | None = 1) -> Generated:
+    """Derive and render in memory (nothing is written).
+
+    jobs: processes building the functions in parallel (None: :func:`default_jobs`); the
+    output is byte-identical for every value.
+    """
     seconds: dict[str, float] = {}
 
     def stage(name: str, start: float) -> None:
@@ -67,18 +132,27 @@ def build(robot: Robot, *, method: str = "newton_euler", targets: Sequence[str] 
         seconds[k] = v
         if progress:
             progress(k, v)
+    jobs = default_jobs(robot) if jobs is None else max(1, int(jobs))
+    if jobs > 1 and "fork" not in _start_methods():
+        jobs = 1  # the workers inherit the derivation by fork; elsewhere build in this process
     t = time.perf_counter()
-    specs = function_specs(dyn)
-    stage("optimize", t)
+    c_ctx = py_ctx = None
+    if jobs > 1:
+        specs, contexts = _parallel(dyn, targets, jobs)
+        c_ctx = py_ctx = contexts if "c" in targets or "python" in targets else None
+        stage("optimize", t)  # (the workers also print the code)
+    else:
+        specs = function_specs(dyn)
+        stage("optimize", t)
     texts: dict[str, str] = {}
     name = robot.name
     if "c" in targets:
         t = time.perf_counter()
-        texts[f"{name}_dynamics.h"] = render_c(dyn, specs)
+        texts[f"{name}_dynamics.h"] = render_c(dyn, specs, c_ctx)
         stage("emit_c", t)
     if "python" in targets:
         t = time.perf_counter()
-        texts[f"{name}_dynamics.py"] = render_python(dyn, specs)
+        texts[f"{name}_dynamics.py"] = render_python(dyn, specs, py_ctx)
         stage("emit_python", t)
     if "latex" in targets:
         from ..latex import latex
@@ -91,15 +165,28 @@ def build(robot: Robot, *, method: str = "newton_euler", targets: Sequence[str] 
     return Generated(robot, dyn, specs, texts, seconds)
 
 
-def generate(robot: Robot, out_dir: Path, **kw) -> tuple[Generated, list[Path]]:
-    """Build and write ``out_dir/NAME/…`` atomically; returns the files written."""
+def generate(robot: Robot, out_dir: Path, *, create: bool = True, **kw) -> tuple[Generated, list[Path]]:
+    """Build and write ``out_dir/NAME/…`` atomically; returns the files written.
+
+    create: make ``out_dir`` (and parents) when missing; False applies the checks of
+    :func:`~symdyn.codegen.files.check_output_directory` first (the CLI's ``-o DIR``). Every file is staged as a temporary file and
+    renamed into place only when all are written, so a failure or Ctrl-C leaves the
+    previous outputs intact and no temporary file behind.
+    """
+    out_dir = Path(out_dir)
+    if not create:
+        check_output_directory(out_dir)
+    ensure_directory(out_dir)
+    target = out_dir / robot.name
+    if target.exists() and not target.is_dir():
+        raise SymdynError(str(target), "", "cannot write outputs: a file is in the way of the output directory")
     gen = build(robot, **kw)
-    ensure_directory(Path(out_dir))
-    target = Path(out_dir) / robot.name
     ensure_directory(target)
-    written = []
-    for fname, text in gen.texts.items():
-        path = target / fname
-        write_atomic(path, text)
-        written.append(path)
+    written = write_all_atomic({target / fname: text for fname, text in gen.texts.items()})
     return gen, written
+
+
+def _start_methods() -> list[str]:
+    import multiprocessing as mp
+
+    return mp.get_all_start_methods()

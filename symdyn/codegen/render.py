@@ -22,7 +22,7 @@ from .optimize import Program
 from .printers import CPrinter, NumpyPrinter, literal
 from .spec import FunctionSpec, wrench_names
 
-__all__ = ["render_c", "render_python", "template_dir", "format_count", "SINGULAR_TOL"]
+__all__ = ["render_c", "render_python", "function_context", "template_dir", "format_count", "SINGULAR_TOL"]
 
 SINGULAR_TOL = 1e-9
 
@@ -263,13 +263,19 @@ def _function_context(dyn: Dynamics, spec: FunctionSpec) -> dict:
     }
 
 
-def render_c(dyn: Dynamics, specs: list[FunctionSpec]) -> str:
+def function_context(dyn: Dynamics, spec: FunctionSpec) -> dict:
+    """The template values of one function: its code printed for C and for numpy (plain
+    strings, so that parallel builds can send them between processes)."""
+    return _function_context(dyn, spec)
+
+
+def render_c(dyn: Dynamics, specs: list[FunctionSpec], contexts: list[dict] | None = None) -> str:
     ctx = _common(dyn, specs)
-    ctx["functions"] = [_function_context(dyn, s) for s in specs]
+    ctx["functions"] = contexts if contexts is not None else [_function_context(dyn, s) for s in specs]
     return _template("c/dynamics.h.j2").render(**ctx)
 
 
-def render_python(dyn: Dynamics, specs: list[FunctionSpec]) -> str:
+def render_python(dyn: Dynamics, specs: list[FunctionSpec], contexts: list[dict] | None = None) -> str:
     ctx = _common(dyn, specs)
-    ctx["functions"] = [_function_context(dyn, s) for s in specs]
+    ctx["functions"] = contexts if contexts is not None else [_function_context(dyn, s) for s in specs]
     return _template("python/dynamics.py.j2").render(**ctx)
