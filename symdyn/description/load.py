@@ -28,6 +28,7 @@ __all__ = ["load_robot", "read_description"]
 
 TWO_PI = 2 * math.pi
 LONG_LENGTH = 10.0  # metres; longer numeric lengths get a warning
+MAX_MAGNITUDE = 1e300  # any number (given or computed from the parameters) above this is refused
 
 
 def read_description(source: str | os.PathLike | bytes | Mapping) -> tuple[str, str | None, Any]:
@@ -102,6 +103,7 @@ class _Loader:
         self.values: dict[sp.Symbol, sp.Expr] = {}  # constants and runtime defaults
         self.angle_unit = "rad"
         self.convention = "modified_dh"
+        self.used: set[str] = set()  # declared names that occur in some expression
 
     # -- reporting ----------------------------------------------------------
     def error(self, path: str, message: str) -> SymdynError:
@@ -137,6 +139,13 @@ class _Loader:
         v = e.xreplace(self.values) if self.values else e
         if v.has(sp.zoo, sp.oo, -sp.oo, sp.nan):
             raise self.error(path, "not finite with the declared parameter values (division by zero?)")
+        for number in (v.atoms(sp.Number) | ({v} if v.is_number else set())):
+            try:
+                x = abs(complex(number))
+            except (OverflowError, TypeError, ValueError):
+                x = math.inf
+            if not x <= MAX_MAGNITUDE:
+                raise self.error(path, f"out of range: magnitude above {MAX_MAGNITUDE:g} (generated code computes in double precision)")
         if v.is_number and (v.has(sp.I) or v.is_real is False or not v.is_extended_real):
             raise self.error(path, "not real with the declared parameter values (square root or power of a negative number?)")
 
@@ -147,7 +156,7 @@ class _Loader:
             if isinstance(value, str):
                 if not value.strip():
                     raise ExpressionError("must be a number or expression, got an empty string")
-                return parse_expression(value, self.names)
+                return parse_expression(value, self.names, used=self.used)
             return number_to_sympy(value)
         except ExpressionError as exc:
             message = str(exc)
@@ -194,6 +203,9 @@ class _Loader:
         links = self.links(top["links"])
         tool = self.tool(top["tool"]) if top.get("tool") is not None else None
         task = self.task(top["task"], len(links)) if top.get("task") is not None else None
+        for p in self.params:
+            if p.name not in self.used:
+                self.warn(join_path("parameters", p.name), f"parameter {p.name!r} is declared but never used")
         return Robot(
             name=name,
             convention=convention,
