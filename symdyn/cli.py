@@ -361,7 +361,10 @@ def main() -> None:
     except click.UsageError as exc:
         exc.show()
         sys.exit(2)
-    except click.Abort:
+    except click.Abort as exc:
+        if isinstance(exc.__cause__ or exc.__context__, KeyboardInterrupt):  # click turns Ctrl-C into Abort
+            click.echo("symdyn: interrupted", err=True)
+            sys.exit(130)
         click.echo("symdyn: aborted", err=True)
         sys.exit(1)
     except SymdynError as exc:

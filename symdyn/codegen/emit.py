@@ -88,25 +88,28 @@ def _tasks(names: list[str]) -> list[tuple[str, ...]]:
 
 
 def _parallel(dyn: Dynamics, targets: Sequence[str], jobs: int):
-    """Specs and rendering contexts of every function, built by ``jobs`` forked processes."""
-    import concurrent.futures as cf
+    """Specs and rendering contexts of every function, built by ``jobs`` forked processes.
+
+    A ``multiprocessing`` pool rather than ``concurrent.futures``: on Ctrl-C the pool is
+    terminated at once (the workers ignore SIGINT; the parent stops them), which
+    ProcessPoolExecutor cannot do cleanly (terminating its workers races its manager thread).
+    """
     import multiprocessing as mp
 
     global _WORK
     names = function_names(dyn)
     tasks = _tasks(names)
     _WORK = (dyn, tuple(targets))
-    pool = cf.ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=mp.get_context("fork"), initializer=_worker_init)
+    pool = mp.get_context("fork").Pool(processes=min(jobs, len(tasks)), initializer=_worker_init)
     try:
-        results = list(pool.map(_build_some, tasks))
+        results = pool.map(_build_some, tasks, chunksize=1)
+        pool.close()
     except BaseException:
-        pool.shutdown(wait=False, cancel_futures=True)
-        for proc in list(getattr(pool, "_processes", {}).values()):  # do not wait for running tasks
-            proc.terminate()
+        pool.terminate()
         raise
     finally:
+        pool.join()
         _WORK = None
-    pool.shutdown(wait=True)
     by_name = {spec.name: (spec, ctx) for chunk in results for spec, ctx in chunk}
     ordered = [by_name[name] for name in names]
     return [spec for spec, _ in ordered], [ctx for _, ctx in ordered]
