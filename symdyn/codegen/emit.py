@@ -16,6 +16,7 @@ from ..errors import SymdynError
 from ..model import Robot
 from ..result import Dynamics
 from .files import check_output_directory, ensure_directory, write_all_atomic
+from .printers import ConstantOutOfRange
 from .render import function_context, render_c, render_python
 from .spec import FunctionSpec, function_names, function_specs
 
@@ -129,6 +130,13 @@ def build(robot: Robot, *, method: str = "newton_euler", targets: Sequence[str] 
         if progress:
             progress(name, seconds[name])
 
+    try:
+        return _build(robot, method, targets, progress, jobs, seconds, stage)
+    except ConstantOutOfRange as exc:
+        raise SymdynError(robot.source or "<robot>", "", str(exc)) from None
+
+
+def _build(robot, method, targets, progress, jobs, seconds, stage) -> Generated:
     t = time.perf_counter()
     dyn = derive(robot, method=method)
     for k, v in dyn.stage_seconds.items():

@@ -17,14 +17,23 @@ from sympy.printing.numpy import NumPyPrinter
 
 from ..cost import power_kind, split_mul
 
-__all__ = ["CPrinter", "NumpyPrinter", "literal"]
+__all__ = ["CPrinter", "NumpyPrinter", "literal", "ConstantOutOfRange"]
+
+
+class ConstantOutOfRange(ValueError):
+    """A folded constant of the generated code is not a finite double."""
 
 
 def literal(x: sp.Expr) -> str:
     """Shortest round-trip decimal literal of a real number, always with a point or exponent."""
-    text = repr(float(x))
-    if "inf" in text or "nan" in text:  # pragma: no cover - descriptions and folding keep values finite
-        raise ValueError(f"non-finite constant {x}")
+    try:
+        text = repr(float(x))
+    except OverflowError:
+        text = "inf"
+    if "inf" in text or "nan" in text:
+        shown = str(x) if len(str(x)) <= 30 else f"about 1e{len(str(abs(sp.Integer(sp.floor(abs(x)))))) - 1}"
+        raise ConstantOutOfRange(f"a constant of the generated code ({shown}) is beyond double precision range: "
+                                 "check the magnitudes in the description")
     return text
 
 

@@ -122,10 +122,10 @@ def number_to_sympy(value: int | float | str, *, rules: ExpressionRules = DEFAUL
         if abs(value) >= 10 ** rules.max_literal_exponent:
             raise ExpressionError("number out of range")
         return sp.Integer(value)
-    if isinstance(value, float):
+    if isinstance(value, float):  # a double already: any finite one is fine
         if not math.isfinite(value):
             raise ExpressionError(f"must be finite, got {value!r}")
-        value = repr(value)
+        return sp.Rational(repr(value))
     text = str(value)
     mant, _, exp = text.lower().partition("e")
     if exp and abs(int(exp)) > rules.max_literal_exponent:

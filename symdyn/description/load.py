@@ -373,6 +373,10 @@ class _Loader:
         x = self.numeric(norm2)
         if x is not None and not x > 1e-24:
             raise self.error(path, "joint axis must not be zero")
+        if x is not None:  # components below double resolution of the axis are zero in any case
+            big = max(abs(float(c.xreplace(self.values))) for c in v)
+            v = sp.ImmutableMatrix([sp.S.Zero if abs(float(c.xreplace(self.values))) < 1e-16 * big else c for c in v])
+            norm2 = sum(c**2 for c in v)
         if norm2 == 1:
             return tuple(v)
         norm = sp.sqrt(norm2)
