@@ -352,6 +352,41 @@ def import_urdf_command(urdf: str, base: str | None, tip: str | None, out: str |
         click.echo(f"wrote {out}")
 
 
+@cli.command()
+@click.argument("file", type=click.Path(dir_okay=True, path_type=str))
+@click.option("--latex", "as_latex", is_flag=True, help="Print the base parameters as a LaTeX align environment.")
+def regressor(file: str, as_latex: bool) -> None:
+    """Print the base parameters of robot FILE: tau = Yb(q, qd, qdd) pb.
+
+    pi holds, per link, m, mx, my, mz (first moments m*com) and Ixx, Ixy, Ixz, Iyy, Iyz, Izz
+    (inertia tensor about the link-frame origin), then fv, fc per joint; each base parameter
+    is a combination of them (Gautier's QR method, stated exactly where possible).
+    """
+    from .derive import derive
+    from .identification import latex_name
+
+    robot = _load(file, False)
+    R = derive(robot, cartesian=False).regressor
+    n = robot.dof
+    how = "exact" if R.exact else "coefficients from double precision (URDF rotations or oblique axes)"
+    if as_latex:
+        import sympy as sp
+
+        names = {s: latex_name(s) for s in R.parameters}
+        click.echo(r"\begin{align*}")
+        for k, e in enumerate(R.base_parameters):
+            end = r" \\" if k + 1 < R.p else ""
+            click.echo(rf"  \pi_{{b,{k + 1}}} &= {sp.latex(e, symbol_names=names)}{end}")
+        click.echo(r"\end{align*}")
+        return
+    click.echo(f"{robot.name}: {R.p} base parameters of {12 * n} (10 inertial per link, 2 friction per joint); {how}")
+    values = R.base_values
+    width = len(str(R.p))
+    for k, (e, v) in enumerate(zip(R.base_parameters, values)):
+        shown = f"{float(v):.6g}" if getattr(v, "is_number", False) else str(v)
+        click.echo(f"  pb{k + 1:<{width}} = {e}    [{shown}]")
+
+
 def main() -> None:
     """Console entry point: map errors to one line and exit codes."""
     try:

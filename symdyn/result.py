@@ -62,6 +62,15 @@ class Dynamics:
     def dof(self) -> int:
         return len(self.q)
 
+    @cached_property
+    def regressor(self):
+        """τ = Y π and the base parameters (:class:`symdyn.identification.Regressor`), computed
+        on first access: ``regressor.Y`` (n × 12n), ``regressor.base_parameters``,
+        ``regressor.Yb`` (n × p), ``regressor.base_values``."""
+        from .identification import regressor
+
+        return regressor(self)
+
     def full(self, m) -> sp.ImmutableMatrix:
         """A raw matrix with the temporaries substituted and tidied."""
         return _matrix(sp.Matrix(m).applyfunc(lambda e: self.tidy(self.expand(e))))

@@ -116,3 +116,17 @@ def numpy_module(name: str):
 
 def pytest_addoption(parser):
     parser.addoption("--update", action="store_true", default=False, help="refresh the golden files instead of comparing")
+    parser.addoption("--slow", action="store_true", default=False, help="also run the tests marked slow (large robots)")
+
+
+def pytest_collection_modifyitems(config, items):
+    """Tests marked slow run with --slow, or when SYMDYN_SLOW=1 or CI is set (.ci/run sets both
+    SYMDYN_SLOW and HYPOTHESIS_PROFILE=ci); the default run skips them."""
+    import os
+
+    if config.getoption("--slow") or os.environ.get("SYMDYN_SLOW") or os.environ.get("CI"):
+        return
+    skip = pytest.mark.skip(reason="slow: run with --slow (or SYMDYN_SLOW=1)")
+    for item in items:
+        if "slow" in item.keywords:
+            item.add_marker(skip)

@@ -39,6 +39,10 @@ def test_numpy_functions_single_and_batched(name):
             assert CHK.relative_error(batch.reshape(ref.shape), ref) < 1e-12, spec.name
             continue
         out_shape = () if spec.scalar else spec.outputs[0].shape
+        if not spec.inputs:  # base_parameters(params): no state
+            ref = CHK.reference(r, values, spec.name, inputs)[0]
+            assert batch.shape == out_shape and CHK.relative_error(batch, ref) < 1e-12, spec.name
+            continue
         assert batch.shape == (count, *out_shape), spec.name
         ref = CHK.reference(r, values, spec.name, inputs)
         tol = 1e-9 if spec.name.startswith("cartesian_") else 1e-12

@@ -42,6 +42,12 @@
  *                                        23 mul, 17 add, 0 div, calls: cos 2, sin 2
  *   matlab_3r_potential_energy           (6.73)-(6.74)
  *                                        3 mul, 5 add, 0 div, calls: sin 3
+ *   matlab_3r_regressor                  (6.45)-(6.53) linear in pi, (6.112)
+ *                                        46 mul, 29 add, 0 div, calls: cos 3, sign 3, sin 3
+ *   matlab_3r_base_regressor             (6.45)-(6.53) linear in the base parameters
+ *                                        35 mul, 24 add, 0 div, calls: cos 3, sign 3, sin 3
+ *   matlab_3r_base_parameters            tau = Yb pb
+ *                                        0 mul, 0 add, 0 div
  */
 #ifndef MATLAB_3R_DYNAMICS_H
 #define MATLAB_3R_DYNAMICS_H
@@ -582,6 +588,275 @@ static inline void matlab_3r_potential_energy(const matlab_3r_real q[3], matlab_
     const matlab_3r_real s12 = matlab_3r_sin(q[0] + q[1]);
     const matlab_3r_real s123 = matlab_3r_sin(q[0] + q[1] + q[2]);
     u[0] = 98.1*s123 + 1373.4*s1 + 515.025*s12;
+}
+
+/* regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.
+ * (6.45)-(6.53) linear in pi, (6.112); 46 mul, 29 add, 0 div, calls: cos 3, sign 3, sin 3.
+ */
+static inline void matlab_3r_regressor(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real qdd[3], matlab_3r_real Y[108])
+{
+    const matlab_3r_real c1 = matlab_3r_cos(q[0]);
+    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
+    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
+    const matlab_3r_real s2 = matlab_3r_sin(q[1]);
+    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
+    const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    const matlab_3r_real t0 = qd[0] + qd[1];
+    const matlab_3r_real t1 = qdd[0] + qdd[1];
+    const matlab_3r_real x0 = -9.81*s1;
+    const matlab_3r_real x1 = -x0 - 4.0*qd[0]*qd[0];
+    const matlab_3r_real x2 = 9.81*c1;
+    const matlab_3r_real x3 = x2 + 4.0*qdd[0];
+    const matlab_3r_real t2 = c2*x1 + s2*x3;
+    const matlab_3r_real t3 = c2*x3 - s2*x1;
+    const matlab_3r_real t4 = qd[2] + t0;
+    const matlab_3r_real t5 = qdd[2] + t1;
+    const matlab_3r_real x4 = -t2;
+    const matlab_3r_real x5 = t0*t0;
+    const matlab_3r_real x6 = -x4 - 3.0*x5;
+    const matlab_3r_real x7 = t3 + 3.0*t1;
+    const matlab_3r_real t6 = c3*x6 + s3*x7;
+    const matlab_3r_real t7 = c3*x7 - s3*x6;
+    const matlab_3r_real t8 = c2*t3 + s2*t2;
+    const matlab_3r_real t9 = -x5;
+    const matlab_3r_real t10 = c2*t9 - s2*t1;
+    const matlab_3r_real t11 = c2*t1 + s2*t9;
+    const matlab_3r_real t12 = t3 + 4.0*t11;
+    const matlab_3r_real t13 = x4 + 4.0*t10;
+    const matlab_3r_real t14 = c3*t6 - s3*t7;
+    const matlab_3r_real t15 = c3*t7 + s3*t6;
+    const matlab_3r_real t16 = c2*t15 + s2*t14;
+    const matlab_3r_real x8 = 3.0*t15;
+    const matlab_3r_real t17 = x8 + 4.0*t16;
+    const matlab_3r_real t18 = -t4*t4;
+    const matlab_3r_real t19 = c3*t18 - s3*t5;
+    const matlab_3r_real t20 = c3*t5 + s3*t18;
+    const matlab_3r_real t21 = t7 + 3.0*t20;
+    const matlab_3r_real t22 = c2*t19 - s2*t20;
+    const matlab_3r_real t23 = c2*t20 + s2*t19;
+    const matlab_3r_real t24 = t21 + 4.0*t23;
+    const matlab_3r_real x9 = -t6;
+    const matlab_3r_real t25 = x9 + 3.0*t19;
+    const matlab_3r_real t26 = t25 + 4.0*t22;
+    Y[0] = 0.0;
+    Y[1] = x2;
+    Y[2] = x0;
+    Y[3] = 0.0;
+    Y[4] = 0.0;
+    Y[5] = 0.0;
+    Y[6] = 0.0;
+    Y[7] = 0.0;
+    Y[8] = 0.0;
+    Y[9] = qdd[0];
+    Y[10] = 4.0*t8;
+    Y[11] = t12;
+    Y[12] = t13;
+    Y[13] = 0.0;
+    Y[14] = 0.0;
+    Y[15] = 0.0;
+    Y[16] = 0.0;
+    Y[17] = 0.0;
+    Y[18] = 0.0;
+    Y[19] = t1;
+    Y[20] = t17;
+    Y[21] = t24;
+    Y[22] = t26;
+    Y[23] = 0.0;
+    Y[24] = 0.0;
+    Y[25] = 0.0;
+    Y[26] = 0.0;
+    Y[27] = 0.0;
+    Y[28] = 0.0;
+    Y[29] = t5;
+    Y[30] = qd[0];
+    Y[31] = matlab_3r_sign(qd[0]);
+    Y[32] = 0.0;
+    Y[33] = 0.0;
+    Y[34] = 0.0;
+    Y[35] = 0.0;
+    Y[36] = 0.0;
+    Y[37] = 0.0;
+    Y[38] = 0.0;
+    Y[39] = 0.0;
+    Y[40] = 0.0;
+    Y[41] = 0.0;
+    Y[42] = 0.0;
+    Y[43] = 0.0;
+    Y[44] = 0.0;
+    Y[45] = 0.0;
+    Y[46] = 0.0;
+    Y[47] = t3;
+    Y[48] = x4;
+    Y[49] = 0.0;
+    Y[50] = 0.0;
+    Y[51] = 0.0;
+    Y[52] = 0.0;
+    Y[53] = 0.0;
+    Y[54] = 0.0;
+    Y[55] = t1;
+    Y[56] = x8;
+    Y[57] = t21;
+    Y[58] = t25;
+    Y[59] = 0.0;
+    Y[60] = 0.0;
+    Y[61] = 0.0;
+    Y[62] = 0.0;
+    Y[63] = 0.0;
+    Y[64] = 0.0;
+    Y[65] = t5;
+    Y[66] = 0.0;
+    Y[67] = 0.0;
+    Y[68] = qd[1];
+    Y[69] = matlab_3r_sign(qd[1]);
+    Y[70] = 0.0;
+    Y[71] = 0.0;
+    Y[72] = 0.0;
+    Y[73] = 0.0;
+    Y[74] = 0.0;
+    Y[75] = 0.0;
+    Y[76] = 0.0;
+    Y[77] = 0.0;
+    Y[78] = 0.0;
+    Y[79] = 0.0;
+    Y[80] = 0.0;
+    Y[81] = 0.0;
+    Y[82] = 0.0;
+    Y[83] = 0.0;
+    Y[84] = 0.0;
+    Y[85] = 0.0;
+    Y[86] = 0.0;
+    Y[87] = 0.0;
+    Y[88] = 0.0;
+    Y[89] = 0.0;
+    Y[90] = 0.0;
+    Y[91] = 0.0;
+    Y[92] = 0.0;
+    Y[93] = t7;
+    Y[94] = x9;
+    Y[95] = 0.0;
+    Y[96] = 0.0;
+    Y[97] = 0.0;
+    Y[98] = 0.0;
+    Y[99] = 0.0;
+    Y[100] = 0.0;
+    Y[101] = t5;
+    Y[102] = 0.0;
+    Y[103] = 0.0;
+    Y[104] = 0.0;
+    Y[105] = 0.0;
+    Y[106] = qd[2];
+    Y[107] = matlab_3r_sign(qd[2]);
+}
+
+/* base regressor Yb(q, qd, qdd), n x 15: tau = Yb pb (the independent columns of Y).
+ * (6.45)-(6.53) linear in the base parameters; 35 mul, 24 add, 0 div, calls: cos 3, sign 3, sin 3.
+ */
+static inline void matlab_3r_base_regressor(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real qdd[3], matlab_3r_real Yb[45])
+{
+    const matlab_3r_real c1 = matlab_3r_cos(q[0]);
+    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
+    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
+    const matlab_3r_real s2 = matlab_3r_sin(q[1]);
+    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
+    const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    const matlab_3r_real t0 = qd[0] + qd[1];
+    const matlab_3r_real t1 = qdd[0] + qdd[1];
+    const matlab_3r_real x0 = -9.81*s1;
+    const matlab_3r_real x1 = -x0 - 4.0*qd[0]*qd[0];
+    const matlab_3r_real x2 = 9.81*c1;
+    const matlab_3r_real x3 = x2 + 4.0*qdd[0];
+    const matlab_3r_real t2 = c2*x1 + s2*x3;
+    const matlab_3r_real t3 = c2*x3 - s2*x1;
+    const matlab_3r_real t4 = qd[2] + t0;
+    const matlab_3r_real t5 = qdd[2] + t1;
+    const matlab_3r_real x4 = -t2;
+    const matlab_3r_real x5 = t0*t0;
+    const matlab_3r_real x6 = -x4 - 3.0*x5;
+    const matlab_3r_real x7 = t3 + 3.0*t1;
+    const matlab_3r_real t6 = c3*x6 + s3*x7;
+    const matlab_3r_real t7 = c3*x7 - s3*x6;
+    const matlab_3r_real t8 = -x5;
+    const matlab_3r_real t9 = c2*t8 - s2*t1;
+    const matlab_3r_real t10 = c2*t1 + s2*t8;
+    const matlab_3r_real t11 = t3 + 4.0*t10;
+    const matlab_3r_real t12 = -t2 + 4.0*t9;
+    const matlab_3r_real t13 = -t4*t4;
+    const matlab_3r_real t14 = c3*t13 - s3*t5;
+    const matlab_3r_real t15 = c3*t5 + s3*t13;
+    const matlab_3r_real t16 = t7 + 3.0*t15;
+    const matlab_3r_real t17 = c2*t14 - s2*t15;
+    const matlab_3r_real t18 = c2*t15 + s2*t14;
+    const matlab_3r_real t19 = t16 + 4.0*t18;
+    const matlab_3r_real x8 = -t6;
+    const matlab_3r_real t20 = x8 + 3.0*t14;
+    const matlab_3r_real t21 = t20 + 4.0*t17;
+    Yb[0] = x2;
+    Yb[1] = x0;
+    Yb[2] = qdd[0];
+    Yb[3] = t11;
+    Yb[4] = t12;
+    Yb[5] = t1;
+    Yb[6] = t19;
+    Yb[7] = t21;
+    Yb[8] = t5;
+    Yb[9] = qd[0];
+    Yb[10] = matlab_3r_sign(qd[0]);
+    Yb[11] = 0.0;
+    Yb[12] = 0.0;
+    Yb[13] = 0.0;
+    Yb[14] = 0.0;
+    Yb[15] = 0.0;
+    Yb[16] = 0.0;
+    Yb[17] = 0.0;
+    Yb[18] = t3;
+    Yb[19] = x4;
+    Yb[20] = t1;
+    Yb[21] = t16;
+    Yb[22] = t20;
+    Yb[23] = t5;
+    Yb[24] = 0.0;
+    Yb[25] = 0.0;
+    Yb[26] = qd[1];
+    Yb[27] = matlab_3r_sign(qd[1]);
+    Yb[28] = 0.0;
+    Yb[29] = 0.0;
+    Yb[30] = 0.0;
+    Yb[31] = 0.0;
+    Yb[32] = 0.0;
+    Yb[33] = 0.0;
+    Yb[34] = 0.0;
+    Yb[35] = 0.0;
+    Yb[36] = t7;
+    Yb[37] = x8;
+    Yb[38] = t5;
+    Yb[39] = 0.0;
+    Yb[40] = 0.0;
+    Yb[41] = 0.0;
+    Yb[42] = 0.0;
+    Yb[43] = qd[2];
+    Yb[44] = matlab_3r_sign(qd[2]);
+}
+
+/* base parameters pb (15) of the description: pb = beta pi.
+ * tau = Yb pb; 0 mul, 0 add, 0 div.
+ */
+static inline void matlab_3r_base_parameters(matlab_3r_real pb[15])
+{
+    pb[0] = 140.0;
+    pb[1] = 0.0;
+    pb[2] = 480.5;
+    pb[3] = 52.5;
+    pb[4] = 0.0;
+    pb[5] = 123.95;
+    pb[6] = 10.0;
+    pb[7] = 0.0;
+    pb[8] = 10.1;
+    pb[9] = 0.0;
+    pb[10] = 0.0;
+    pb[11] = 0.0;
+    pb[12] = 0.0;
+    pb[13] = 0.0;
+    pb[14] = 0.0;
 }
 
 #ifdef __cplusplus

@@ -45,6 +45,12 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        23 mul, 17 add, 0 div, calls: cos 2, sin 2
   potential_energy                     (6.73)-(6.74)
                                        3 mul, 5 add, 0 div, calls: sin 3
+  regressor                            (6.45)-(6.53) linear in pi, (6.112)
+                                       46 mul, 29 add, 0 div, calls: cos 3, sign 3, sin 3
+  base_regressor                       (6.45)-(6.53) linear in the base parameters
+                                       35 mul, 24 add, 0 div, calls: cos 3, sign 3, sin 3
+  base_parameters                      tau = Yb pb
+                                       0 mul, 0 add, 0 div
 """
 
 import math
@@ -56,7 +62,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-09
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "regressor", "base_regressor", "base_parameters"]
 
 
 def _vector(x, name, size):
@@ -885,3 +891,351 @@ def potential_energy(q, params=None):
     u = np.empty(shape + (1,))
     u[..., 0] = 98.1*s123 + 1373.4*s1 + 515.025*s12
     return u[..., 0]
+
+
+def regressor(q, qd, qdd, params=None):
+    """Regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.
+
+    (6.45)-(6.53) linear in pi, (6.112); 46 mul, 29 add, 0 div, calls: cos 3, sign 3, sin 3.
+    """
+    q = _vector(q, "q", 3)
+    qd = _vector(qd, "qd", 3)
+    qdd = _vector(qdd, "qdd", 3)
+    shape = _batch(q, qd, qdd)
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    q3 = q[..., 2]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qd3 = qd[..., 2]
+    qdd1 = qdd[..., 0]
+    qdd2 = qdd[..., 1]
+    qdd3 = qdd[..., 2]
+    c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    del q2
+    c3 = np.cos(q3)
+    s3 = np.sin(q3)
+    del q3
+    t0 = qd1 + qd2
+    t1 = qdd1 + qdd2
+    del qdd2
+    x0 = -9.81*s1
+    del s1
+    x1 = -x0 - 4.0*qd1*qd1
+    x2 = 9.81*c1
+    del c1
+    x3 = x2 + 4.0*qdd1
+    t2 = c2*x1 + s2*x3
+    t3 = c2*x3 - s2*x1
+    del x1, x3
+    t4 = qd3 + t0
+    t5 = qdd3 + t1
+    del qdd3
+    x4 = -t2
+    x5 = t0*t0
+    del t0
+    x6 = -x4 - 3.0*x5
+    x7 = t3 + 3.0*t1
+    t6 = c3*x6 + s3*x7
+    t7 = c3*x7 - s3*x6
+    del x6, x7
+    t8 = c2*t3 + s2*t2
+    del t2
+    t9 = -x5
+    del x5
+    t10 = c2*t9 - s2*t1
+    t11 = c2*t1 + s2*t9
+    del t9
+    t12 = t3 + 4.0*t11
+    del t11
+    t13 = x4 + 4.0*t10
+    del t10
+    t14 = c3*t6 - s3*t7
+    t15 = c3*t7 + s3*t6
+    t16 = c2*t15 + s2*t14
+    del t14
+    x8 = 3.0*t15
+    del t15
+    t17 = x8 + 4.0*t16
+    del t16
+    t18 = -t4*t4
+    del t4
+    t19 = c3*t18 - s3*t5
+    t20 = c3*t5 + s3*t18
+    del c3, s3, t18
+    t21 = t7 + 3.0*t20
+    t22 = c2*t19 - s2*t20
+    t23 = c2*t20 + s2*t19
+    del c2, s2, t20
+    t24 = t21 + 4.0*t23
+    del t23
+    x9 = -t6
+    del t6
+    t25 = x9 + 3.0*t19
+    del t19
+    t26 = t25 + 4.0*t22
+    del t22
+    Y = np.empty(shape + (3, 36))
+    Y[..., 0, 0] = 0.0
+    Y[..., 0, 1] = x2
+    Y[..., 0, 2] = x0
+    Y[..., 0, 3] = 0.0
+    Y[..., 0, 4] = 0.0
+    Y[..., 0, 5] = 0.0
+    Y[..., 0, 6] = 0.0
+    Y[..., 0, 7] = 0.0
+    Y[..., 0, 8] = 0.0
+    Y[..., 0, 9] = qdd1
+    Y[..., 0, 10] = 4.0*t8
+    Y[..., 0, 11] = t12
+    Y[..., 0, 12] = t13
+    Y[..., 0, 13] = 0.0
+    Y[..., 0, 14] = 0.0
+    Y[..., 0, 15] = 0.0
+    Y[..., 0, 16] = 0.0
+    Y[..., 0, 17] = 0.0
+    Y[..., 0, 18] = 0.0
+    Y[..., 0, 19] = t1
+    Y[..., 0, 20] = t17
+    Y[..., 0, 21] = t24
+    Y[..., 0, 22] = t26
+    Y[..., 0, 23] = 0.0
+    Y[..., 0, 24] = 0.0
+    Y[..., 0, 25] = 0.0
+    Y[..., 0, 26] = 0.0
+    Y[..., 0, 27] = 0.0
+    Y[..., 0, 28] = 0.0
+    Y[..., 0, 29] = t5
+    Y[..., 0, 30] = qd1
+    Y[..., 0, 31] = np.sign(qd1)
+    Y[..., 0, 32] = 0.0
+    Y[..., 0, 33] = 0.0
+    Y[..., 0, 34] = 0.0
+    Y[..., 0, 35] = 0.0
+    Y[..., 1, 0] = 0.0
+    Y[..., 1, 1] = 0.0
+    Y[..., 1, 2] = 0.0
+    Y[..., 1, 3] = 0.0
+    Y[..., 1, 4] = 0.0
+    Y[..., 1, 5] = 0.0
+    Y[..., 1, 6] = 0.0
+    Y[..., 1, 7] = 0.0
+    Y[..., 1, 8] = 0.0
+    Y[..., 1, 9] = 0.0
+    Y[..., 1, 10] = 0.0
+    Y[..., 1, 11] = t3
+    Y[..., 1, 12] = x4
+    Y[..., 1, 13] = 0.0
+    Y[..., 1, 14] = 0.0
+    Y[..., 1, 15] = 0.0
+    Y[..., 1, 16] = 0.0
+    Y[..., 1, 17] = 0.0
+    Y[..., 1, 18] = 0.0
+    Y[..., 1, 19] = t1
+    Y[..., 1, 20] = x8
+    Y[..., 1, 21] = t21
+    Y[..., 1, 22] = t25
+    Y[..., 1, 23] = 0.0
+    Y[..., 1, 24] = 0.0
+    Y[..., 1, 25] = 0.0
+    Y[..., 1, 26] = 0.0
+    Y[..., 1, 27] = 0.0
+    Y[..., 1, 28] = 0.0
+    Y[..., 1, 29] = t5
+    Y[..., 1, 30] = 0.0
+    Y[..., 1, 31] = 0.0
+    Y[..., 1, 32] = qd2
+    Y[..., 1, 33] = np.sign(qd2)
+    Y[..., 1, 34] = 0.0
+    Y[..., 1, 35] = 0.0
+    Y[..., 2, 0] = 0.0
+    Y[..., 2, 1] = 0.0
+    Y[..., 2, 2] = 0.0
+    Y[..., 2, 3] = 0.0
+    Y[..., 2, 4] = 0.0
+    Y[..., 2, 5] = 0.0
+    Y[..., 2, 6] = 0.0
+    Y[..., 2, 7] = 0.0
+    Y[..., 2, 8] = 0.0
+    Y[..., 2, 9] = 0.0
+    Y[..., 2, 10] = 0.0
+    Y[..., 2, 11] = 0.0
+    Y[..., 2, 12] = 0.0
+    Y[..., 2, 13] = 0.0
+    Y[..., 2, 14] = 0.0
+    Y[..., 2, 15] = 0.0
+    Y[..., 2, 16] = 0.0
+    Y[..., 2, 17] = 0.0
+    Y[..., 2, 18] = 0.0
+    Y[..., 2, 19] = 0.0
+    Y[..., 2, 20] = 0.0
+    Y[..., 2, 21] = t7
+    Y[..., 2, 22] = x9
+    Y[..., 2, 23] = 0.0
+    Y[..., 2, 24] = 0.0
+    Y[..., 2, 25] = 0.0
+    Y[..., 2, 26] = 0.0
+    Y[..., 2, 27] = 0.0
+    Y[..., 2, 28] = 0.0
+    Y[..., 2, 29] = t5
+    Y[..., 2, 30] = 0.0
+    Y[..., 2, 31] = 0.0
+    Y[..., 2, 32] = 0.0
+    Y[..., 2, 33] = 0.0
+    Y[..., 2, 34] = qd3
+    Y[..., 2, 35] = np.sign(qd3)
+    return Y
+
+
+def base_regressor(q, qd, qdd, params=None):
+    """Base regressor Yb(q, qd, qdd), n x 15: tau = Yb pb (the independent columns of Y).
+
+    (6.45)-(6.53) linear in the base parameters; 35 mul, 24 add, 0 div, calls: cos 3, sign 3, sin 3.
+    """
+    q = _vector(q, "q", 3)
+    qd = _vector(qd, "qd", 3)
+    qdd = _vector(qdd, "qdd", 3)
+    shape = _batch(q, qd, qdd)
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    q3 = q[..., 2]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qd3 = qd[..., 2]
+    qdd1 = qdd[..., 0]
+    qdd2 = qdd[..., 1]
+    qdd3 = qdd[..., 2]
+    c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    del q2
+    c3 = np.cos(q3)
+    s3 = np.sin(q3)
+    del q3
+    t0 = qd1 + qd2
+    t1 = qdd1 + qdd2
+    del qdd2
+    x0 = -9.81*s1
+    del s1
+    x1 = -x0 - 4.0*qd1*qd1
+    x2 = 9.81*c1
+    del c1
+    x3 = x2 + 4.0*qdd1
+    t2 = c2*x1 + s2*x3
+    t3 = c2*x3 - s2*x1
+    del x1, x3
+    t4 = qd3 + t0
+    t5 = qdd3 + t1
+    del qdd3
+    x4 = -t2
+    x5 = t0*t0
+    del t0
+    x6 = -x4 - 3.0*x5
+    x7 = t3 + 3.0*t1
+    t6 = c3*x6 + s3*x7
+    t7 = c3*x7 - s3*x6
+    del x6, x7
+    t8 = -x5
+    del x5
+    t9 = c2*t8 - s2*t1
+    t10 = c2*t1 + s2*t8
+    del t8
+    t11 = t3 + 4.0*t10
+    del t10
+    t12 = -t2 + 4.0*t9
+    del t2, t9
+    t13 = -t4*t4
+    del t4
+    t14 = c3*t13 - s3*t5
+    t15 = c3*t5 + s3*t13
+    del c3, s3, t13
+    t16 = t7 + 3.0*t15
+    t17 = c2*t14 - s2*t15
+    t18 = c2*t15 + s2*t14
+    del c2, s2, t15
+    t19 = t16 + 4.0*t18
+    del t18
+    x8 = -t6
+    del t6
+    t20 = x8 + 3.0*t14
+    del t14
+    t21 = t20 + 4.0*t17
+    del t17
+    Yb = np.empty(shape + (3, 15))
+    Yb[..., 0, 0] = x2
+    Yb[..., 0, 1] = x0
+    Yb[..., 0, 2] = qdd1
+    Yb[..., 0, 3] = t11
+    Yb[..., 0, 4] = t12
+    Yb[..., 0, 5] = t1
+    Yb[..., 0, 6] = t19
+    Yb[..., 0, 7] = t21
+    Yb[..., 0, 8] = t5
+    Yb[..., 0, 9] = qd1
+    Yb[..., 0, 10] = np.sign(qd1)
+    Yb[..., 0, 11] = 0.0
+    Yb[..., 0, 12] = 0.0
+    Yb[..., 0, 13] = 0.0
+    Yb[..., 0, 14] = 0.0
+    Yb[..., 1, 0] = 0.0
+    Yb[..., 1, 1] = 0.0
+    Yb[..., 1, 2] = 0.0
+    Yb[..., 1, 3] = t3
+    Yb[..., 1, 4] = x4
+    Yb[..., 1, 5] = t1
+    Yb[..., 1, 6] = t16
+    Yb[..., 1, 7] = t20
+    Yb[..., 1, 8] = t5
+    Yb[..., 1, 9] = 0.0
+    Yb[..., 1, 10] = 0.0
+    Yb[..., 1, 11] = qd2
+    Yb[..., 1, 12] = np.sign(qd2)
+    Yb[..., 1, 13] = 0.0
+    Yb[..., 1, 14] = 0.0
+    Yb[..., 2, 0] = 0.0
+    Yb[..., 2, 1] = 0.0
+    Yb[..., 2, 2] = 0.0
+    Yb[..., 2, 3] = 0.0
+    Yb[..., 2, 4] = 0.0
+    Yb[..., 2, 5] = 0.0
+    Yb[..., 2, 6] = t7
+    Yb[..., 2, 7] = x8
+    Yb[..., 2, 8] = t5
+    Yb[..., 2, 9] = 0.0
+    Yb[..., 2, 10] = 0.0
+    Yb[..., 2, 11] = 0.0
+    Yb[..., 2, 12] = 0.0
+    Yb[..., 2, 13] = qd3
+    Yb[..., 2, 14] = np.sign(qd3)
+    return Yb
+
+
+def base_parameters(params=None):
+    """Base parameters pb (15) of the description: pb = beta pi.
+
+    tau = Yb pb; 0 mul, 0 add, 0 div.
+    """
+    shape = _batch()
+    pb = np.empty(shape + (15,))
+    pb[..., 0] = 140.0
+    pb[..., 1] = 0.0
+    pb[..., 2] = 480.5
+    pb[..., 3] = 52.5
+    pb[..., 4] = 0.0
+    pb[..., 5] = 123.95
+    pb[..., 6] = 10.0
+    pb[..., 7] = 0.0
+    pb[..., 8] = 10.1
+    pb[..., 9] = 0.0
+    pb[..., 10] = 0.0
+    pb[..., 11] = 0.0
+    pb[..., 12] = 0.0
+    pb[..., 13] = 0.0
+    pb[..., 14] = 0.0
+    return pb

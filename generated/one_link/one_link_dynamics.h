@@ -42,6 +42,12 @@
  *                                        2 mul, 0 add, 0 div
  *   one_link_potential_energy            (6.73)-(6.74)
  *                                        0 mul, 0 add, 0 div
+ *   one_link_regressor                   (6.45)-(6.53) linear in pi, (6.112)
+ *                                        0 mul, 0 add, 0 div, calls: sign 1
+ *   one_link_base_regressor              (6.45)-(6.53) linear in the base parameters
+ *                                        0 mul, 0 add, 0 div, calls: sign 1
+ *   one_link_base_parameters             tau = Yb pb
+ *                                        0 mul, 0 add, 0 div
  */
 #ifndef ONE_LINK_DYNAMICS_H
 #define ONE_LINK_DYNAMICS_H
@@ -243,6 +249,47 @@ static inline void one_link_potential_energy(const one_link_real q[1], one_link_
 {
     (void)q;
     u[0] = 0.0;
+}
+
+/* regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.
+ * (6.45)-(6.53) linear in pi, (6.112); 0 mul, 0 add, 0 div, calls: sign 1.
+ */
+static inline void one_link_regressor(const one_link_real q[1], const one_link_real qd[1], const one_link_real qdd[1], one_link_real Y[12])
+{
+    (void)q;
+    Y[0] = 0.0;
+    Y[1] = 0.0;
+    Y[2] = 0.0;
+    Y[3] = 0.0;
+    Y[4] = 0.0;
+    Y[5] = 0.0;
+    Y[6] = 0.0;
+    Y[7] = 0.0;
+    Y[8] = 0.0;
+    Y[9] = qdd[0];
+    Y[10] = qd[0];
+    Y[11] = one_link_sign(qd[0]);
+}
+
+/* base regressor Yb(q, qd, qdd), n x 3: tau = Yb pb (the independent columns of Y).
+ * (6.45)-(6.53) linear in the base parameters; 0 mul, 0 add, 0 div, calls: sign 1.
+ */
+static inline void one_link_base_regressor(const one_link_real q[1], const one_link_real qd[1], const one_link_real qdd[1], one_link_real Yb[3])
+{
+    (void)q;
+    Yb[0] = qdd[0];
+    Yb[1] = qd[0];
+    Yb[2] = one_link_sign(qd[0]);
+}
+
+/* base parameters pb (3) of the description: pb = beta pi.
+ * tau = Yb pb; 0 mul, 0 add, 0 div.
+ */
+static inline void one_link_base_parameters(one_link_real pb[3])
+{
+    pb[0] = 6.0;
+    pb[1] = 0.0;
+    pb[2] = 0.0;
 }
 
 #ifdef __cplusplus

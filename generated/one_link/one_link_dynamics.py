@@ -45,6 +45,12 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        2 mul, 0 add, 0 div
   potential_energy                     (6.73)-(6.74)
                                        0 mul, 0 add, 0 div
+  regressor                            (6.45)-(6.53) linear in pi, (6.112)
+                                       0 mul, 0 add, 0 div, calls: sign 1
+  base_regressor                       (6.45)-(6.53) linear in the base parameters
+                                       0 mul, 0 add, 0 div, calls: sign 1
+  base_parameters                      tau = Yb pb
+                                       0 mul, 0 add, 0 div
 """
 
 import math
@@ -56,7 +62,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-09
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "regressor", "base_regressor", "base_parameters"]
 
 
 def _vector(x, name, size):
@@ -307,3 +313,61 @@ def potential_energy(q, params=None):
     u = np.empty(shape + (1,))
     u[..., 0] = 0.0
     return u[..., 0]
+
+
+def regressor(q, qd, qdd, params=None):
+    """Regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.
+
+    (6.45)-(6.53) linear in pi, (6.112); 0 mul, 0 add, 0 div, calls: sign 1.
+    """
+    q = _vector(q, "q", 1)
+    qd = _vector(qd, "qd", 1)
+    qdd = _vector(qdd, "qdd", 1)
+    shape = _batch(q, qd, qdd)
+    qd1 = qd[..., 0]
+    qdd1 = qdd[..., 0]
+    Y = np.empty(shape + (1, 12))
+    Y[..., 0, 0] = 0.0
+    Y[..., 0, 1] = 0.0
+    Y[..., 0, 2] = 0.0
+    Y[..., 0, 3] = 0.0
+    Y[..., 0, 4] = 0.0
+    Y[..., 0, 5] = 0.0
+    Y[..., 0, 6] = 0.0
+    Y[..., 0, 7] = 0.0
+    Y[..., 0, 8] = 0.0
+    Y[..., 0, 9] = qdd1
+    Y[..., 0, 10] = qd1
+    Y[..., 0, 11] = np.sign(qd1)
+    return Y
+
+
+def base_regressor(q, qd, qdd, params=None):
+    """Base regressor Yb(q, qd, qdd), n x 3: tau = Yb pb (the independent columns of Y).
+
+    (6.45)-(6.53) linear in the base parameters; 0 mul, 0 add, 0 div, calls: sign 1.
+    """
+    q = _vector(q, "q", 1)
+    qd = _vector(qd, "qd", 1)
+    qdd = _vector(qdd, "qdd", 1)
+    shape = _batch(q, qd, qdd)
+    qd1 = qd[..., 0]
+    qdd1 = qdd[..., 0]
+    Yb = np.empty(shape + (1, 3))
+    Yb[..., 0, 0] = qdd1
+    Yb[..., 0, 1] = qd1
+    Yb[..., 0, 2] = np.sign(qd1)
+    return Yb
+
+
+def base_parameters(params=None):
+    """Base parameters pb (3) of the description: pb = beta pi.
+
+    tau = Yb pb; 0 mul, 0 add, 0 div.
+    """
+    shape = _batch()
+    pb = np.empty(shape + (3,))
+    pb[..., 0] = 6.0
+    pb[..., 1] = 0.0
+    pb[..., 2] = 0.0
+    return pb

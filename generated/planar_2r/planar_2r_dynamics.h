@@ -56,6 +56,12 @@
  *                                        6 mul, 1 add, 1 div, calls: cos 1, sin 1
  *   planar_2r_cartesian_centrifugal_coefficients (6.105), (6.107)
  *                                        3 mul, 0 add, 0 div, calls: sin 1
+ *   planar_2r_regressor                  (6.45)-(6.53) linear in pi, (6.112)
+ *                                        19 mul, 11 add, 0 div, calls: cos 2, sign 2, sin 2
+ *   planar_2r_base_regressor             (6.45)-(6.53) linear in the base parameters
+ *                                        16 mul, 10 add, 0 div, calls: cos 2, sign 2, sin 2
+ *   planar_2r_base_parameters            tau = Yb pb
+ *                                        8 mul, 2 add, 0 div
  */
 #ifndef PLANAR_2R_DYNAMICS_H
 #define PLANAR_2R_DYNAMICS_H
@@ -518,6 +524,146 @@ static inline int planar_2r_cartesian_centrifugal_coefficients(const planar_2r_r
     Cx[2] = x1;
     Cx[3] = 0.0;
     return 0;
+}
+
+/* regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.
+ * (6.45)-(6.53) linear in pi, (6.112); 19 mul, 11 add, 0 div, calls: cos 2, sign 2, sin 2.
+ */
+static inline void planar_2r_regressor(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_real qdd[2], const planar_2r_params *p, planar_2r_real Y[48])
+{
+    const planar_2r_real c1 = planar_2r_cos(q[0]);
+    const planar_2r_real s1 = planar_2r_sin(q[0]);
+    const planar_2r_real c2 = planar_2r_cos(q[1]);
+    const planar_2r_real s2 = planar_2r_sin(q[1]);
+    const planar_2r_real t0 = p->g*s1;
+    const planar_2r_real t1 = c1*p->g;
+    const planar_2r_real t2 = qd[0] + qd[1];
+    const planar_2r_real t3 = qdd[0] + qdd[1];
+    const planar_2r_real x0 = -t0;
+    const planar_2r_real x1 = -x0 - p->l1*qd[0]*qd[0];
+    const planar_2r_real x2 = t1 + p->l1*qdd[0];
+    const planar_2r_real t4 = c2*x1 + s2*x2;
+    const planar_2r_real t5 = c2*x2 - s2*x1;
+    const planar_2r_real t6 = c2*t5 + s2*t4;
+    const planar_2r_real t7 = p->l1*t6;
+    const planar_2r_real t8 = -t2*t2;
+    const planar_2r_real t9 = c2*t8 - s2*t3;
+    const planar_2r_real t10 = c2*t3 + s2*t8;
+    const planar_2r_real t11 = t5 + p->l1*t10;
+    const planar_2r_real x3 = -t4;
+    const planar_2r_real t12 = x3 + p->l1*t9;
+    Y[0] = 0.0;
+    Y[1] = t1;
+    Y[2] = x0;
+    Y[3] = 0.0;
+    Y[4] = 0.0;
+    Y[5] = 0.0;
+    Y[6] = 0.0;
+    Y[7] = 0.0;
+    Y[8] = 0.0;
+    Y[9] = qdd[0];
+    Y[10] = t7;
+    Y[11] = t11;
+    Y[12] = t12;
+    Y[13] = 0.0;
+    Y[14] = 0.0;
+    Y[15] = 0.0;
+    Y[16] = 0.0;
+    Y[17] = 0.0;
+    Y[18] = 0.0;
+    Y[19] = t3;
+    Y[20] = qd[0];
+    Y[21] = planar_2r_sign(qd[0]);
+    Y[22] = 0.0;
+    Y[23] = 0.0;
+    Y[24] = 0.0;
+    Y[25] = 0.0;
+    Y[26] = 0.0;
+    Y[27] = 0.0;
+    Y[28] = 0.0;
+    Y[29] = 0.0;
+    Y[30] = 0.0;
+    Y[31] = 0.0;
+    Y[32] = 0.0;
+    Y[33] = 0.0;
+    Y[34] = 0.0;
+    Y[35] = t5;
+    Y[36] = x3;
+    Y[37] = 0.0;
+    Y[38] = 0.0;
+    Y[39] = 0.0;
+    Y[40] = 0.0;
+    Y[41] = 0.0;
+    Y[42] = 0.0;
+    Y[43] = t3;
+    Y[44] = 0.0;
+    Y[45] = 0.0;
+    Y[46] = qd[1];
+    Y[47] = planar_2r_sign(qd[1]);
+}
+
+/* base regressor Yb(q, qd, qdd), n x 10: tau = Yb pb (the independent columns of Y).
+ * (6.45)-(6.53) linear in the base parameters; 16 mul, 10 add, 0 div, calls: cos 2, sign 2, sin 2.
+ */
+static inline void planar_2r_base_regressor(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_real qdd[2], const planar_2r_params *p, planar_2r_real Yb[20])
+{
+    const planar_2r_real c1 = planar_2r_cos(q[0]);
+    const planar_2r_real s1 = planar_2r_sin(q[0]);
+    const planar_2r_real c2 = planar_2r_cos(q[1]);
+    const planar_2r_real s2 = planar_2r_sin(q[1]);
+    const planar_2r_real t0 = p->g*s1;
+    const planar_2r_real t1 = c1*p->g;
+    const planar_2r_real t2 = qd[0] + qd[1];
+    const planar_2r_real t3 = qdd[0] + qdd[1];
+    const planar_2r_real x0 = -t0;
+    const planar_2r_real x1 = -x0 - p->l1*qd[0]*qd[0];
+    const planar_2r_real x2 = t1 + p->l1*qdd[0];
+    const planar_2r_real t4 = c2*x1 + s2*x2;
+    const planar_2r_real t5 = c2*x2 - s2*x1;
+    const planar_2r_real t6 = -t2*t2;
+    const planar_2r_real t7 = c2*t6 - s2*t3;
+    const planar_2r_real t8 = c2*t3 + s2*t6;
+    const planar_2r_real t9 = t5 + p->l1*t8;
+    const planar_2r_real x3 = -t4;
+    const planar_2r_real t10 = x3 + p->l1*t7;
+    Yb[0] = t1;
+    Yb[1] = x0;
+    Yb[2] = qdd[0];
+    Yb[3] = t9;
+    Yb[4] = t10;
+    Yb[5] = t3;
+    Yb[6] = qd[0];
+    Yb[7] = planar_2r_sign(qd[0]);
+    Yb[8] = 0.0;
+    Yb[9] = 0.0;
+    Yb[10] = 0.0;
+    Yb[11] = 0.0;
+    Yb[12] = 0.0;
+    Yb[13] = t5;
+    Yb[14] = x3;
+    Yb[15] = t3;
+    Yb[16] = 0.0;
+    Yb[17] = 0.0;
+    Yb[18] = qd[1];
+    Yb[19] = planar_2r_sign(qd[1]);
+}
+
+/* base parameters pb (10) of the description: pb = beta pi.
+ * tau = Yb pb; 8 mul, 2 add, 0 div.
+ */
+static inline void planar_2r_base_parameters(const planar_2r_params *p, planar_2r_real pb[10])
+{
+    const planar_2r_real x0 = p->l1*p->l1;
+    pb[0] = p->l1*p->m1 + p->l1*p->m2;
+    pb[1] = 0.0;
+    pb[2] = p->m1*x0 + p->m2*x0;
+    pb[3] = p->l2*p->m2;
+    pb[4] = 0.0;
+    pb[5] = p->m2*p->l2*p->l2;
+    pb[6] = 0.0;
+    pb[7] = 0.0;
+    pb[8] = 0.0;
+    pb[9] = 0.0;
 }
 
 #ifdef __cplusplus

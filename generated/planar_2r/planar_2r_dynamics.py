@@ -57,6 +57,12 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        6 mul, 1 add, 1 div, calls: cos 1, sin 1
   cartesian_centrifugal_coefficients   (6.105), (6.107)
                                        3 mul, 0 add, 0 div, calls: sin 1
+  regressor                            (6.45)-(6.53) linear in pi, (6.112)
+                                       19 mul, 11 add, 0 div, calls: cos 2, sign 2, sin 2
+  base_regressor                       (6.45)-(6.53) linear in the base parameters
+                                       16 mul, 10 add, 0 div, calls: cos 2, sign 2, sin 2
+  base_parameters                      tau = Yb pb
+                                       8 mul, 2 add, 0 div
 """
 
 import math
@@ -73,7 +79,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-09
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients", "regressor", "base_regressor", "base_parameters"]
 
 
 def _vector(x, name, size):
@@ -797,3 +803,206 @@ def cartesian_centrifugal_coefficients(q, params=None):
     Cx[np.broadcast_to(singular, shape)] = np.nan
     status = np.broadcast_to(singular, shape).astype(int)
     return Cx, (int(status) if status.ndim == 0 else status)
+
+
+def regressor(q, qd, qdd, params=None):
+    """Regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.
+
+    (6.45)-(6.53) linear in pi, (6.112); 19 mul, 11 add, 0 div, calls: cos 2, sign 2, sin 2.
+    """
+    q = _vector(q, "q", 2)
+    qd = _vector(qd, "qd", 2)
+    qdd = _vector(qdd, "qdd", 2)
+    shape = _batch(q, qd, qdd)
+    p = _params(params)
+    p_g = p['g']
+    p_l1 = p['l1']
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qdd1 = qdd[..., 0]
+    qdd2 = qdd[..., 1]
+    c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    del q2
+    t0 = p_g*s1
+    del s1
+    t1 = c1*p_g
+    del c1, p_g
+    t2 = qd1 + qd2
+    t3 = qdd1 + qdd2
+    del qdd2
+    x0 = -t0
+    del t0
+    x1 = -x0 - p_l1*qd1*qd1
+    x2 = t1 + p_l1*qdd1
+    t4 = c2*x1 + s2*x2
+    t5 = c2*x2 - s2*x1
+    del x1, x2
+    t6 = c2*t5 + s2*t4
+    t7 = p_l1*t6
+    del t6
+    t8 = -t2*t2
+    del t2
+    t9 = c2*t8 - s2*t3
+    t10 = c2*t3 + s2*t8
+    del c2, s2, t8
+    t11 = t5 + p_l1*t10
+    del t10
+    x3 = -t4
+    del t4
+    t12 = x3 + p_l1*t9
+    del p_l1, t9
+    Y = np.empty(shape + (2, 24))
+    Y[..., 0, 0] = 0.0
+    Y[..., 0, 1] = t1
+    Y[..., 0, 2] = x0
+    Y[..., 0, 3] = 0.0
+    Y[..., 0, 4] = 0.0
+    Y[..., 0, 5] = 0.0
+    Y[..., 0, 6] = 0.0
+    Y[..., 0, 7] = 0.0
+    Y[..., 0, 8] = 0.0
+    Y[..., 0, 9] = qdd1
+    Y[..., 0, 10] = t7
+    Y[..., 0, 11] = t11
+    Y[..., 0, 12] = t12
+    Y[..., 0, 13] = 0.0
+    Y[..., 0, 14] = 0.0
+    Y[..., 0, 15] = 0.0
+    Y[..., 0, 16] = 0.0
+    Y[..., 0, 17] = 0.0
+    Y[..., 0, 18] = 0.0
+    Y[..., 0, 19] = t3
+    Y[..., 0, 20] = qd1
+    Y[..., 0, 21] = np.sign(qd1)
+    Y[..., 0, 22] = 0.0
+    Y[..., 0, 23] = 0.0
+    Y[..., 1, 0] = 0.0
+    Y[..., 1, 1] = 0.0
+    Y[..., 1, 2] = 0.0
+    Y[..., 1, 3] = 0.0
+    Y[..., 1, 4] = 0.0
+    Y[..., 1, 5] = 0.0
+    Y[..., 1, 6] = 0.0
+    Y[..., 1, 7] = 0.0
+    Y[..., 1, 8] = 0.0
+    Y[..., 1, 9] = 0.0
+    Y[..., 1, 10] = 0.0
+    Y[..., 1, 11] = t5
+    Y[..., 1, 12] = x3
+    Y[..., 1, 13] = 0.0
+    Y[..., 1, 14] = 0.0
+    Y[..., 1, 15] = 0.0
+    Y[..., 1, 16] = 0.0
+    Y[..., 1, 17] = 0.0
+    Y[..., 1, 18] = 0.0
+    Y[..., 1, 19] = t3
+    Y[..., 1, 20] = 0.0
+    Y[..., 1, 21] = 0.0
+    Y[..., 1, 22] = qd2
+    Y[..., 1, 23] = np.sign(qd2)
+    return Y
+
+
+def base_regressor(q, qd, qdd, params=None):
+    """Base regressor Yb(q, qd, qdd), n x 10: tau = Yb pb (the independent columns of Y).
+
+    (6.45)-(6.53) linear in the base parameters; 16 mul, 10 add, 0 div, calls: cos 2, sign 2, sin 2.
+    """
+    q = _vector(q, "q", 2)
+    qd = _vector(qd, "qd", 2)
+    qdd = _vector(qdd, "qdd", 2)
+    shape = _batch(q, qd, qdd)
+    p = _params(params)
+    p_g = p['g']
+    p_l1 = p['l1']
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qdd1 = qdd[..., 0]
+    qdd2 = qdd[..., 1]
+    c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    del q2
+    t0 = p_g*s1
+    del s1
+    t1 = c1*p_g
+    del c1, p_g
+    t2 = qd1 + qd2
+    t3 = qdd1 + qdd2
+    del qdd2
+    x0 = -t0
+    del t0
+    x1 = -x0 - p_l1*qd1*qd1
+    x2 = t1 + p_l1*qdd1
+    t4 = c2*x1 + s2*x2
+    t5 = c2*x2 - s2*x1
+    del x1, x2
+    t6 = -t2*t2
+    del t2
+    t7 = c2*t6 - s2*t3
+    t8 = c2*t3 + s2*t6
+    del c2, s2, t6
+    t9 = t5 + p_l1*t8
+    del t8
+    x3 = -t4
+    del t4
+    t10 = x3 + p_l1*t7
+    del p_l1, t7
+    Yb = np.empty(shape + (2, 10))
+    Yb[..., 0, 0] = t1
+    Yb[..., 0, 1] = x0
+    Yb[..., 0, 2] = qdd1
+    Yb[..., 0, 3] = t9
+    Yb[..., 0, 4] = t10
+    Yb[..., 0, 5] = t3
+    Yb[..., 0, 6] = qd1
+    Yb[..., 0, 7] = np.sign(qd1)
+    Yb[..., 0, 8] = 0.0
+    Yb[..., 0, 9] = 0.0
+    Yb[..., 1, 0] = 0.0
+    Yb[..., 1, 1] = 0.0
+    Yb[..., 1, 2] = 0.0
+    Yb[..., 1, 3] = t5
+    Yb[..., 1, 4] = x3
+    Yb[..., 1, 5] = t3
+    Yb[..., 1, 6] = 0.0
+    Yb[..., 1, 7] = 0.0
+    Yb[..., 1, 8] = qd2
+    Yb[..., 1, 9] = np.sign(qd2)
+    return Yb
+
+
+def base_parameters(params=None):
+    """Base parameters pb (10) of the description: pb = beta pi.
+
+    tau = Yb pb; 8 mul, 2 add, 0 div.
+    """
+    shape = _batch()
+    p = _params(params)
+    p_l1 = p['l1']
+    p_l2 = p['l2']
+    p_m1 = p['m1']
+    p_m2 = p['m2']
+    x0 = p_l1*p_l1
+    pb = np.empty(shape + (10,))
+    pb[..., 0] = p_l1*p_m1 + p_l1*p_m2
+    pb[..., 1] = 0.0
+    pb[..., 2] = p_m1*x0 + p_m2*x0
+    pb[..., 3] = p_l2*p_m2
+    pb[..., 4] = 0.0
+    pb[..., 5] = p_m2*p_l2*p_l2
+    pb[..., 6] = 0.0
+    pb[..., 7] = 0.0
+    pb[..., 8] = 0.0
+    pb[..., 9] = 0.0
+    return pb

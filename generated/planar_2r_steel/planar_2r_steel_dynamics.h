@@ -56,6 +56,12 @@
  *                                        6 mul, 4 add, 1 div, calls: cos 3, sin 3
  *   planar_2r_steel_cartesian_centrifugal_coefficients (6.105), (6.107)
  *                                        9 mul, 6 add, 1 div, calls: cos 3, sin 3
+ *   planar_2r_steel_regressor            (6.45)-(6.53) linear in pi, (6.112)
+ *                                        14 mul, 11 add, 0 div, calls: cos 2, sign 2, sin 2
+ *   planar_2r_steel_base_regressor       (6.45)-(6.53) linear in the base parameters
+ *                                        12 mul, 10 add, 0 div, calls: cos 2, sign 2, sin 2
+ *   planar_2r_steel_base_parameters      tau = Yb pb
+ *                                        0 mul, 0 add, 0 div
  */
 #ifndef PLANAR_2R_STEEL_DYNAMICS_H
 #define PLANAR_2R_STEEL_DYNAMICS_H
@@ -531,6 +537,143 @@ static inline int planar_2r_steel_cartesian_centrifugal_coefficients(const plana
     Cx[2] = x2 + 0.809059375*x0;
     Cx[3] = x2;
     return 0;
+}
+
+/* regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.
+ * (6.45)-(6.53) linear in pi, (6.112); 14 mul, 11 add, 0 div, calls: cos 2, sign 2, sin 2.
+ */
+static inline void planar_2r_steel_regressor(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_real qdd[2], const planar_2r_steel_params *p, planar_2r_steel_real Y[48])
+{
+    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
+    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
+    const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
+    const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
+    const planar_2r_steel_real t0 = p->g*s1;
+    const planar_2r_steel_real t1 = c1*p->g;
+    const planar_2r_steel_real t2 = qd[0] + qd[1];
+    const planar_2r_steel_real t3 = qdd[0] + qdd[1];
+    const planar_2r_steel_real x0 = -t0;
+    const planar_2r_steel_real x1 = -x0 - qd[0]*qd[0];
+    const planar_2r_steel_real x2 = qdd[0] + t1;
+    const planar_2r_steel_real t4 = c2*x1 + s2*x2;
+    const planar_2r_steel_real t5 = c2*x2 - s2*x1;
+    const planar_2r_steel_real t6 = c2*t5 + s2*t4;
+    const planar_2r_steel_real t7 = -t2*t2;
+    const planar_2r_steel_real t8 = c2*t7 - s2*t3;
+    const planar_2r_steel_real t9 = c2*t3 + s2*t7;
+    const planar_2r_steel_real t10 = t5 + t9;
+    const planar_2r_steel_real t11 = t8 - t4;
+    Y[0] = 0.0;
+    Y[1] = t1;
+    Y[2] = x0;
+    Y[3] = 0.0;
+    Y[4] = 0.0;
+    Y[5] = 0.0;
+    Y[6] = 0.0;
+    Y[7] = 0.0;
+    Y[8] = 0.0;
+    Y[9] = qdd[0];
+    Y[10] = t6;
+    Y[11] = t10;
+    Y[12] = t11;
+    Y[13] = 0.0;
+    Y[14] = 0.0;
+    Y[15] = 0.0;
+    Y[16] = 0.0;
+    Y[17] = 0.0;
+    Y[18] = 0.0;
+    Y[19] = t3;
+    Y[20] = qd[0];
+    Y[21] = planar_2r_steel_sign(qd[0]);
+    Y[22] = 0.0;
+    Y[23] = 0.0;
+    Y[24] = 0.0;
+    Y[25] = 0.0;
+    Y[26] = 0.0;
+    Y[27] = 0.0;
+    Y[28] = 0.0;
+    Y[29] = 0.0;
+    Y[30] = 0.0;
+    Y[31] = 0.0;
+    Y[32] = 0.0;
+    Y[33] = 0.0;
+    Y[34] = 0.0;
+    Y[35] = t5;
+    Y[36] = -t4;
+    Y[37] = 0.0;
+    Y[38] = 0.0;
+    Y[39] = 0.0;
+    Y[40] = 0.0;
+    Y[41] = 0.0;
+    Y[42] = 0.0;
+    Y[43] = t3;
+    Y[44] = 0.0;
+    Y[45] = 0.0;
+    Y[46] = qd[1];
+    Y[47] = planar_2r_steel_sign(qd[1]);
+}
+
+/* base regressor Yb(q, qd, qdd), n x 10: tau = Yb pb (the independent columns of Y).
+ * (6.45)-(6.53) linear in the base parameters; 12 mul, 10 add, 0 div, calls: cos 2, sign 2, sin 2.
+ */
+static inline void planar_2r_steel_base_regressor(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_real qdd[2], const planar_2r_steel_params *p, planar_2r_steel_real Yb[20])
+{
+    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
+    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
+    const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
+    const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
+    const planar_2r_steel_real t0 = p->g*s1;
+    const planar_2r_steel_real t1 = c1*p->g;
+    const planar_2r_steel_real t2 = qd[0] + qd[1];
+    const planar_2r_steel_real t3 = qdd[0] + qdd[1];
+    const planar_2r_steel_real x0 = -t0;
+    const planar_2r_steel_real x1 = -x0 - qd[0]*qd[0];
+    const planar_2r_steel_real x2 = qdd[0] + t1;
+    const planar_2r_steel_real t4 = c2*x1 + s2*x2;
+    const planar_2r_steel_real t5 = c2*x2 - s2*x1;
+    const planar_2r_steel_real t6 = -t2*t2;
+    const planar_2r_steel_real t7 = c2*t6 - s2*t3;
+    const planar_2r_steel_real t8 = c2*t3 + s2*t6;
+    const planar_2r_steel_real t9 = t5 + t8;
+    const planar_2r_steel_real t10 = t7 - t4;
+    Yb[0] = t1;
+    Yb[1] = x0;
+    Yb[2] = qdd[0];
+    Yb[3] = t9;
+    Yb[4] = t10;
+    Yb[5] = t3;
+    Yb[6] = qd[0];
+    Yb[7] = planar_2r_steel_sign(qd[0]);
+    Yb[8] = 0.0;
+    Yb[9] = 0.0;
+    Yb[10] = 0.0;
+    Yb[11] = 0.0;
+    Yb[12] = 0.0;
+    Yb[13] = t5;
+    Yb[14] = -t4;
+    Yb[15] = t3;
+    Yb[16] = 0.0;
+    Yb[17] = 0.0;
+    Yb[18] = qd[1];
+    Yb[19] = planar_2r_steel_sign(qd[1]);
+}
+
+/* base parameters pb (10) of the description: pb = beta pi.
+ * tau = Yb pb; 0 mul, 0 add, 0 div.
+ */
+static inline void planar_2r_steel_base_parameters(const planar_2r_steel_params *p, planar_2r_steel_real pb[10])
+{
+    (void)p;
+    pb[0] = 19.515;
+    pb[1] = 0.0;
+    pb[2] = 16.266565625;
+    pb[3] = 2.439375;
+    pb[4] = 0.0;
+    pb[5] = 0.8151578125;
+    pb[6] = 0.0;
+    pb[7] = 0.0;
+    pb[8] = 0.0;
+    pb[9] = 0.0;
 }
 
 #ifdef __cplusplus

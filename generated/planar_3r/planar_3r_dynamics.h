@@ -42,6 +42,12 @@
  *                                        14 mul, 7 add, 0 div, calls: cos 1
  *   planar_3r_potential_energy           (6.73)-(6.74)
  *                                        2 mul, 2 add, 0 div, calls: sin 2
+ *   planar_3r_regressor                  (6.45)-(6.53) linear in pi, (6.112)
+ *                                        46 mul, 29 add, 0 div, calls: cos 3, sign 3, sin 3
+ *   planar_3r_base_regressor             (6.45)-(6.53) linear in the base parameters
+ *                                        35 mul, 24 add, 0 div, calls: cos 3, sign 3, sin 3
+ *   planar_3r_base_parameters            tau = Yb pb
+ *                                        0 mul, 0 add, 0 div
  */
 #ifndef PLANAR_3R_DYNAMICS_H
 #define PLANAR_3R_DYNAMICS_H
@@ -369,6 +375,275 @@ static inline void planar_3r_potential_energy(const planar_3r_real q[3], planar_
     const planar_3r_real s1 = planar_3r_sin(q[0]);
     const planar_3r_real s12 = planar_3r_sin(q[0] + q[1]);
     u[0] = 16.17*s12 + 38.71*s1;
+}
+
+/* regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.
+ * (6.45)-(6.53) linear in pi, (6.112); 46 mul, 29 add, 0 div, calls: cos 3, sign 3, sin 3.
+ */
+static inline void planar_3r_regressor(const planar_3r_real q[3], const planar_3r_real qd[3], const planar_3r_real qdd[3], planar_3r_real Y[108])
+{
+    const planar_3r_real c1 = planar_3r_cos(q[0]);
+    const planar_3r_real s1 = planar_3r_sin(q[0]);
+    const planar_3r_real c2 = planar_3r_cos(q[1]);
+    const planar_3r_real s2 = planar_3r_sin(q[1]);
+    const planar_3r_real c3 = planar_3r_cos(q[2]);
+    const planar_3r_real s3 = planar_3r_sin(q[2]);
+    const planar_3r_real t0 = qd[0] + qd[1];
+    const planar_3r_real t1 = qdd[0] + qdd[1];
+    const planar_3r_real x0 = -9.8*s1;
+    const planar_3r_real x1 = -x0 - 0.5*qd[0]*qd[0];
+    const planar_3r_real x2 = 9.8*c1;
+    const planar_3r_real x3 = x2 + 0.5*qdd[0];
+    const planar_3r_real t2 = c2*x1 + s2*x3;
+    const planar_3r_real t3 = c2*x3 - s2*x1;
+    const planar_3r_real t4 = qd[2] + t0;
+    const planar_3r_real t5 = qdd[2] + t1;
+    const planar_3r_real x4 = t0*t0;
+    const planar_3r_real x5 = -t2;
+    const planar_3r_real x6 = -x5 - 0.5*x4;
+    const planar_3r_real x7 = t3 + 0.5*t1;
+    const planar_3r_real t6 = c3*x6 + s3*x7;
+    const planar_3r_real t7 = c3*x7 - s3*x6;
+    const planar_3r_real t8 = c3*t6 - s3*t7;
+    const planar_3r_real t9 = c3*t7 + s3*t6;
+    const planar_3r_real t10 = c2*t3 + s2*t2;
+    const planar_3r_real t11 = -x4;
+    const planar_3r_real t12 = c2*t11 - s2*t1;
+    const planar_3r_real t13 = c2*t1 + s2*t11;
+    const planar_3r_real t14 = t3 + 0.5*t13;
+    const planar_3r_real t15 = x5 + 0.5*t12;
+    const planar_3r_real t16 = c2*t9 + s2*t8;
+    const planar_3r_real x8 = 0.5*t9;
+    const planar_3r_real t17 = x8 + 0.5*t16;
+    const planar_3r_real t18 = -t4*t4;
+    const planar_3r_real t19 = c3*t18 - s3*t5;
+    const planar_3r_real t20 = c3*t5 + s3*t18;
+    const planar_3r_real t21 = t7 + 0.5*t20;
+    const planar_3r_real t22 = c2*t19 - s2*t20;
+    const planar_3r_real t23 = c2*t20 + s2*t19;
+    const planar_3r_real t24 = t21 + 0.5*t23;
+    const planar_3r_real x9 = -t6;
+    const planar_3r_real t25 = x9 + 0.5*t19;
+    const planar_3r_real t26 = t25 + 0.5*t22;
+    Y[0] = 0.0;
+    Y[1] = x2;
+    Y[2] = x0;
+    Y[3] = 0.0;
+    Y[4] = 0.0;
+    Y[5] = 0.0;
+    Y[6] = 0.0;
+    Y[7] = 0.0;
+    Y[8] = 0.0;
+    Y[9] = qdd[0];
+    Y[10] = 0.5*t10;
+    Y[11] = t14;
+    Y[12] = t15;
+    Y[13] = 0.0;
+    Y[14] = 0.0;
+    Y[15] = 0.0;
+    Y[16] = 0.0;
+    Y[17] = 0.0;
+    Y[18] = 0.0;
+    Y[19] = t1;
+    Y[20] = t17;
+    Y[21] = t24;
+    Y[22] = t26;
+    Y[23] = 0.0;
+    Y[24] = 0.0;
+    Y[25] = 0.0;
+    Y[26] = 0.0;
+    Y[27] = 0.0;
+    Y[28] = 0.0;
+    Y[29] = t5;
+    Y[30] = qd[0];
+    Y[31] = planar_3r_sign(qd[0]);
+    Y[32] = 0.0;
+    Y[33] = 0.0;
+    Y[34] = 0.0;
+    Y[35] = 0.0;
+    Y[36] = 0.0;
+    Y[37] = 0.0;
+    Y[38] = 0.0;
+    Y[39] = 0.0;
+    Y[40] = 0.0;
+    Y[41] = 0.0;
+    Y[42] = 0.0;
+    Y[43] = 0.0;
+    Y[44] = 0.0;
+    Y[45] = 0.0;
+    Y[46] = 0.0;
+    Y[47] = t3;
+    Y[48] = x5;
+    Y[49] = 0.0;
+    Y[50] = 0.0;
+    Y[51] = 0.0;
+    Y[52] = 0.0;
+    Y[53] = 0.0;
+    Y[54] = 0.0;
+    Y[55] = t1;
+    Y[56] = x8;
+    Y[57] = t21;
+    Y[58] = t25;
+    Y[59] = 0.0;
+    Y[60] = 0.0;
+    Y[61] = 0.0;
+    Y[62] = 0.0;
+    Y[63] = 0.0;
+    Y[64] = 0.0;
+    Y[65] = t5;
+    Y[66] = 0.0;
+    Y[67] = 0.0;
+    Y[68] = qd[1];
+    Y[69] = planar_3r_sign(qd[1]);
+    Y[70] = 0.0;
+    Y[71] = 0.0;
+    Y[72] = 0.0;
+    Y[73] = 0.0;
+    Y[74] = 0.0;
+    Y[75] = 0.0;
+    Y[76] = 0.0;
+    Y[77] = 0.0;
+    Y[78] = 0.0;
+    Y[79] = 0.0;
+    Y[80] = 0.0;
+    Y[81] = 0.0;
+    Y[82] = 0.0;
+    Y[83] = 0.0;
+    Y[84] = 0.0;
+    Y[85] = 0.0;
+    Y[86] = 0.0;
+    Y[87] = 0.0;
+    Y[88] = 0.0;
+    Y[89] = 0.0;
+    Y[90] = 0.0;
+    Y[91] = 0.0;
+    Y[92] = 0.0;
+    Y[93] = t7;
+    Y[94] = x9;
+    Y[95] = 0.0;
+    Y[96] = 0.0;
+    Y[97] = 0.0;
+    Y[98] = 0.0;
+    Y[99] = 0.0;
+    Y[100] = 0.0;
+    Y[101] = t5;
+    Y[102] = 0.0;
+    Y[103] = 0.0;
+    Y[104] = 0.0;
+    Y[105] = 0.0;
+    Y[106] = qd[2];
+    Y[107] = planar_3r_sign(qd[2]);
+}
+
+/* base regressor Yb(q, qd, qdd), n x 15: tau = Yb pb (the independent columns of Y).
+ * (6.45)-(6.53) linear in the base parameters; 35 mul, 24 add, 0 div, calls: cos 3, sign 3, sin 3.
+ */
+static inline void planar_3r_base_regressor(const planar_3r_real q[3], const planar_3r_real qd[3], const planar_3r_real qdd[3], planar_3r_real Yb[45])
+{
+    const planar_3r_real c1 = planar_3r_cos(q[0]);
+    const planar_3r_real s1 = planar_3r_sin(q[0]);
+    const planar_3r_real c2 = planar_3r_cos(q[1]);
+    const planar_3r_real s2 = planar_3r_sin(q[1]);
+    const planar_3r_real c3 = planar_3r_cos(q[2]);
+    const planar_3r_real s3 = planar_3r_sin(q[2]);
+    const planar_3r_real t0 = qd[0] + qd[1];
+    const planar_3r_real t1 = qdd[0] + qdd[1];
+    const planar_3r_real x0 = -9.8*s1;
+    const planar_3r_real x1 = -x0 - 0.5*qd[0]*qd[0];
+    const planar_3r_real x2 = 9.8*c1;
+    const planar_3r_real x3 = x2 + 0.5*qdd[0];
+    const planar_3r_real t2 = c2*x1 + s2*x3;
+    const planar_3r_real t3 = c2*x3 - s2*x1;
+    const planar_3r_real t4 = qd[2] + t0;
+    const planar_3r_real t5 = qdd[2] + t1;
+    const planar_3r_real x4 = t0*t0;
+    const planar_3r_real x5 = -t2;
+    const planar_3r_real x6 = -x5 - 0.5*x4;
+    const planar_3r_real x7 = t3 + 0.5*t1;
+    const planar_3r_real t6 = c3*x6 + s3*x7;
+    const planar_3r_real t7 = c3*x7 - s3*x6;
+    const planar_3r_real t8 = -x4;
+    const planar_3r_real t9 = c2*t8 - s2*t1;
+    const planar_3r_real t10 = c2*t1 + s2*t8;
+    const planar_3r_real t11 = t3 + 0.5*t10;
+    const planar_3r_real t12 = 0.5*t9 - t2;
+    const planar_3r_real t13 = -t4*t4;
+    const planar_3r_real t14 = c3*t13 - s3*t5;
+    const planar_3r_real t15 = c3*t5 + s3*t13;
+    const planar_3r_real t16 = t7 + 0.5*t15;
+    const planar_3r_real t17 = c2*t14 - s2*t15;
+    const planar_3r_real t18 = c2*t15 + s2*t14;
+    const planar_3r_real t19 = t16 + 0.5*t18;
+    const planar_3r_real x8 = -t6;
+    const planar_3r_real t20 = x8 + 0.5*t14;
+    const planar_3r_real t21 = t20 + 0.5*t17;
+    Yb[0] = x2;
+    Yb[1] = x0;
+    Yb[2] = qdd[0];
+    Yb[3] = t11;
+    Yb[4] = t12;
+    Yb[5] = t1;
+    Yb[6] = t19;
+    Yb[7] = t21;
+    Yb[8] = t5;
+    Yb[9] = qd[0];
+    Yb[10] = planar_3r_sign(qd[0]);
+    Yb[11] = 0.0;
+    Yb[12] = 0.0;
+    Yb[13] = 0.0;
+    Yb[14] = 0.0;
+    Yb[15] = 0.0;
+    Yb[16] = 0.0;
+    Yb[17] = 0.0;
+    Yb[18] = t3;
+    Yb[19] = x5;
+    Yb[20] = t1;
+    Yb[21] = t16;
+    Yb[22] = t20;
+    Yb[23] = t5;
+    Yb[24] = 0.0;
+    Yb[25] = 0.0;
+    Yb[26] = qd[1];
+    Yb[27] = planar_3r_sign(qd[1]);
+    Yb[28] = 0.0;
+    Yb[29] = 0.0;
+    Yb[30] = 0.0;
+    Yb[31] = 0.0;
+    Yb[32] = 0.0;
+    Yb[33] = 0.0;
+    Yb[34] = 0.0;
+    Yb[35] = 0.0;
+    Yb[36] = t7;
+    Yb[37] = x8;
+    Yb[38] = t5;
+    Yb[39] = 0.0;
+    Yb[40] = 0.0;
+    Yb[41] = 0.0;
+    Yb[42] = 0.0;
+    Yb[43] = qd[2];
+    Yb[44] = planar_3r_sign(qd[2]);
+}
+
+/* base parameters pb (15) of the description: pb = beta pi.
+ * tau = Yb pb; 0 mul, 0 add, 0 div.
+ */
+static inline void planar_3r_base_parameters(planar_3r_real pb[15])
+{
+    pb[0] = 3.95;
+    pb[1] = 0.0;
+    pb[2] = 1.975;
+    pb[3] = 1.65;
+    pb[4] = 0.0;
+    pb[5] = 0.825;
+    pb[6] = 0.0;
+    pb[7] = 0.0;
+    pb[8] = 0.1;
+    pb[9] = 0.0;
+    pb[10] = 0.0;
+    pb[11] = 0.0;
+    pb[12] = 0.0;
+    pb[13] = 0.0;
+    pb[14] = 0.0;
 }
 
 #ifdef __cplusplus

@@ -44,6 +44,12 @@
  *                                        9 mul, 4 add, 0 div
  *   rp_arm_potential_energy              (6.73)-(6.74)
  *                                        5 mul, 1 add, 0 div, calls: sin 1
+ *   rp_arm_regressor                     (6.45)-(6.53) linear in pi, (6.112)
+ *                                        9 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1
+ *   rp_arm_base_regressor                (6.45)-(6.53) linear in the base parameters
+ *                                        9 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1
+ *   rp_arm_base_parameters               tau = Yb pb
+ *                                        3 mul, 2 add, 0 div
  */
 #ifndef RP_ARM_DYNAMICS_H
 #define RP_ARM_DYNAMICS_H
@@ -358,6 +364,131 @@ static inline void rp_arm_potential_energy(const rp_arm_real q[2], const rp_arm_
     const rp_arm_real s1 = rp_arm_sin(q[0]);
     const rp_arm_real x0 = p->g*s1;
     u[0] = p->l1*p->m1*x0 + p->m2*q[1]*x0;
+}
+
+/* regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.
+ * (6.45)-(6.53) linear in pi, (6.112); 9 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1.
+ */
+static inline void rp_arm_regressor(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_real qdd[2], const rp_arm_params *p, rp_arm_real Y[48])
+{
+    const rp_arm_real c1 = rp_arm_cos(q[0]);
+    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    const rp_arm_real t0 = -c1*p->g;
+    const rp_arm_real t1 = p->g*s1;
+    const rp_arm_real x0 = -t0;
+    const rp_arm_real x1 = q[1]*qdd[0];
+    const rp_arm_real t2 = -x0 - x1 - 2.0*qd[0]*qd[1];
+    const rp_arm_real x2 = qd[0]*qd[0];
+    const rp_arm_real t3 = qdd[1] + t1 - q[1]*x2;
+    const rp_arm_real t4 = -x2;
+    const rp_arm_real t5 = -q[1]*t2;
+    const rp_arm_real t6 = t3 - q[1]*t4;
+    const rp_arm_real t7 = x1 - t2;
+    Y[0] = 0.0;
+    Y[1] = t1;
+    Y[2] = x0;
+    Y[3] = 0.0;
+    Y[4] = 0.0;
+    Y[5] = 0.0;
+    Y[6] = 0.0;
+    Y[7] = 0.0;
+    Y[8] = 0.0;
+    Y[9] = qdd[0];
+    Y[10] = t5;
+    Y[11] = t6;
+    Y[12] = 0.0;
+    Y[13] = t7;
+    Y[14] = 0.0;
+    Y[15] = 0.0;
+    Y[16] = 0.0;
+    Y[17] = qdd[0];
+    Y[18] = 0.0;
+    Y[19] = 0.0;
+    Y[20] = qd[0];
+    Y[21] = rp_arm_sign(qd[0]);
+    Y[22] = 0.0;
+    Y[23] = 0.0;
+    Y[24] = 0.0;
+    Y[25] = 0.0;
+    Y[26] = 0.0;
+    Y[27] = 0.0;
+    Y[28] = 0.0;
+    Y[29] = 0.0;
+    Y[30] = 0.0;
+    Y[31] = 0.0;
+    Y[32] = 0.0;
+    Y[33] = 0.0;
+    Y[34] = t3;
+    Y[35] = qdd[0];
+    Y[36] = 0.0;
+    Y[37] = t4;
+    Y[38] = 0.0;
+    Y[39] = 0.0;
+    Y[40] = 0.0;
+    Y[41] = 0.0;
+    Y[42] = 0.0;
+    Y[43] = 0.0;
+    Y[44] = 0.0;
+    Y[45] = 0.0;
+    Y[46] = qd[1];
+    Y[47] = rp_arm_sign(qd[1]);
+}
+
+/* base regressor Yb(q, qd, qdd), n x 10: tau = Yb pb (the independent columns of Y).
+ * (6.45)-(6.53) linear in the base parameters; 9 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1.
+ */
+static inline void rp_arm_base_regressor(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_real qdd[2], const rp_arm_params *p, rp_arm_real Yb[20])
+{
+    const rp_arm_real c1 = rp_arm_cos(q[0]);
+    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    const rp_arm_real t0 = -c1*p->g;
+    const rp_arm_real t1 = p->g*s1;
+    const rp_arm_real x0 = -t0;
+    const rp_arm_real x1 = q[1]*qdd[0];
+    const rp_arm_real t2 = -x0 - x1 - 2.0*qd[0]*qd[1];
+    const rp_arm_real x2 = qd[0]*qd[0];
+    const rp_arm_real t3 = qdd[1] + t1 - q[1]*x2;
+    const rp_arm_real t4 = -x2;
+    const rp_arm_real t5 = -q[1]*t2;
+    const rp_arm_real t6 = t3 - q[1]*t4;
+    const rp_arm_real t7 = x1 - t2;
+    Yb[0] = t1;
+    Yb[1] = x0;
+    Yb[2] = qdd[0];
+    Yb[3] = t5;
+    Yb[4] = t6;
+    Yb[5] = t7;
+    Yb[6] = qd[0];
+    Yb[7] = rp_arm_sign(qd[0]);
+    Yb[8] = 0.0;
+    Yb[9] = 0.0;
+    Yb[10] = 0.0;
+    Yb[11] = 0.0;
+    Yb[12] = 0.0;
+    Yb[13] = t3;
+    Yb[14] = qdd[0];
+    Yb[15] = t4;
+    Yb[16] = 0.0;
+    Yb[17] = 0.0;
+    Yb[18] = qd[1];
+    Yb[19] = rp_arm_sign(qd[1]);
+}
+
+/* base parameters pb (10) of the description: pb = beta pi.
+ * tau = Yb pb; 3 mul, 2 add, 0 div.
+ */
+static inline void rp_arm_base_parameters(const rp_arm_params *p, rp_arm_real pb[10])
+{
+    pb[0] = 0.0;
+    pb[1] = p->l1*p->m1;
+    pb[2] = p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1;
+    pb[3] = p->m2;
+    pb[4] = 0.0;
+    pb[5] = 0.0;
+    pb[6] = 0.0;
+    pb[7] = 0.0;
+    pb[8] = 0.0;
+    pb[9] = 0.0;
 }
 
 #ifdef __cplusplus

@@ -45,6 +45,12 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        9 mul, 4 add, 0 div
   potential_energy                     (6.73)-(6.74)
                                        5 mul, 1 add, 0 div, calls: sin 1
+  regressor                            (6.45)-(6.53) linear in pi, (6.112)
+                                       9 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1
+  base_regressor                       (6.45)-(6.53) linear in the base parameters
+                                       9 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1
+  base_parameters                      tau = Yb pb
+                                       3 mul, 2 add, 0 div
 """
 
 import math
@@ -66,7 +72,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-09
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "regressor", "base_regressor", "base_parameters"]
 
 
 def _vector(x, name, size):
@@ -569,3 +575,181 @@ def potential_energy(q, params=None):
     u = np.empty(shape + (1,))
     u[..., 0] = p_l1*p_m1*x0 + p_m2*q2*x0
     return u[..., 0]
+
+
+def regressor(q, qd, qdd, params=None):
+    """Regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.
+
+    (6.45)-(6.53) linear in pi, (6.112); 9 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1.
+    """
+    q = _vector(q, "q", 2)
+    qd = _vector(qd, "qd", 2)
+    qdd = _vector(qdd, "qdd", 2)
+    shape = _batch(q, qd, qdd)
+    p = _params(params)
+    p_g = p['g']
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qdd1 = qdd[..., 0]
+    qdd2 = qdd[..., 1]
+    c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
+    t0 = -c1*p_g
+    del c1
+    t1 = p_g*s1
+    del p_g, s1
+    x0 = -t0
+    del t0
+    x1 = q2*qdd1
+    t2 = -x0 - x1 - 2.0*qd1*qd2
+    x2 = qd1*qd1
+    t3 = qdd2 + t1 - q2*x2
+    del qdd2
+    t4 = -x2
+    del x2
+    t5 = -q2*t2
+    t6 = t3 - q2*t4
+    del q2
+    t7 = x1 - t2
+    del t2, x1
+    Y = np.empty(shape + (2, 24))
+    Y[..., 0, 0] = 0.0
+    Y[..., 0, 1] = t1
+    Y[..., 0, 2] = x0
+    Y[..., 0, 3] = 0.0
+    Y[..., 0, 4] = 0.0
+    Y[..., 0, 5] = 0.0
+    Y[..., 0, 6] = 0.0
+    Y[..., 0, 7] = 0.0
+    Y[..., 0, 8] = 0.0
+    Y[..., 0, 9] = qdd1
+    Y[..., 0, 10] = t5
+    Y[..., 0, 11] = t6
+    Y[..., 0, 12] = 0.0
+    Y[..., 0, 13] = t7
+    Y[..., 0, 14] = 0.0
+    Y[..., 0, 15] = 0.0
+    Y[..., 0, 16] = 0.0
+    Y[..., 0, 17] = qdd1
+    Y[..., 0, 18] = 0.0
+    Y[..., 0, 19] = 0.0
+    Y[..., 0, 20] = qd1
+    Y[..., 0, 21] = np.sign(qd1)
+    Y[..., 0, 22] = 0.0
+    Y[..., 0, 23] = 0.0
+    Y[..., 1, 0] = 0.0
+    Y[..., 1, 1] = 0.0
+    Y[..., 1, 2] = 0.0
+    Y[..., 1, 3] = 0.0
+    Y[..., 1, 4] = 0.0
+    Y[..., 1, 5] = 0.0
+    Y[..., 1, 6] = 0.0
+    Y[..., 1, 7] = 0.0
+    Y[..., 1, 8] = 0.0
+    Y[..., 1, 9] = 0.0
+    Y[..., 1, 10] = t3
+    Y[..., 1, 11] = qdd1
+    Y[..., 1, 12] = 0.0
+    Y[..., 1, 13] = t4
+    Y[..., 1, 14] = 0.0
+    Y[..., 1, 15] = 0.0
+    Y[..., 1, 16] = 0.0
+    Y[..., 1, 17] = 0.0
+    Y[..., 1, 18] = 0.0
+    Y[..., 1, 19] = 0.0
+    Y[..., 1, 20] = 0.0
+    Y[..., 1, 21] = 0.0
+    Y[..., 1, 22] = qd2
+    Y[..., 1, 23] = np.sign(qd2)
+    return Y
+
+
+def base_regressor(q, qd, qdd, params=None):
+    """Base regressor Yb(q, qd, qdd), n x 10: tau = Yb pb (the independent columns of Y).
+
+    (6.45)-(6.53) linear in the base parameters; 9 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1.
+    """
+    q = _vector(q, "q", 2)
+    qd = _vector(qd, "qd", 2)
+    qdd = _vector(qdd, "qdd", 2)
+    shape = _batch(q, qd, qdd)
+    p = _params(params)
+    p_g = p['g']
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qdd1 = qdd[..., 0]
+    qdd2 = qdd[..., 1]
+    c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
+    t0 = -c1*p_g
+    del c1
+    t1 = p_g*s1
+    del p_g, s1
+    x0 = -t0
+    del t0
+    x1 = q2*qdd1
+    t2 = -x0 - x1 - 2.0*qd1*qd2
+    x2 = qd1*qd1
+    t3 = qdd2 + t1 - q2*x2
+    del qdd2
+    t4 = -x2
+    del x2
+    t5 = -q2*t2
+    t6 = t3 - q2*t4
+    del q2
+    t7 = x1 - t2
+    del t2, x1
+    Yb = np.empty(shape + (2, 10))
+    Yb[..., 0, 0] = t1
+    Yb[..., 0, 1] = x0
+    Yb[..., 0, 2] = qdd1
+    Yb[..., 0, 3] = t5
+    Yb[..., 0, 4] = t6
+    Yb[..., 0, 5] = t7
+    Yb[..., 0, 6] = qd1
+    Yb[..., 0, 7] = np.sign(qd1)
+    Yb[..., 0, 8] = 0.0
+    Yb[..., 0, 9] = 0.0
+    Yb[..., 1, 0] = 0.0
+    Yb[..., 1, 1] = 0.0
+    Yb[..., 1, 2] = 0.0
+    Yb[..., 1, 3] = t3
+    Yb[..., 1, 4] = qdd1
+    Yb[..., 1, 5] = t4
+    Yb[..., 1, 6] = 0.0
+    Yb[..., 1, 7] = 0.0
+    Yb[..., 1, 8] = qd2
+    Yb[..., 1, 9] = np.sign(qd2)
+    return Yb
+
+
+def base_parameters(params=None):
+    """Base parameters pb (10) of the description: pb = beta pi.
+
+    tau = Yb pb; 3 mul, 2 add, 0 div.
+    """
+    shape = _batch()
+    p = _params(params)
+    p_Izz1 = p['Izz1']
+    p_Izz2 = p['Izz2']
+    p_l1 = p['l1']
+    p_m1 = p['m1']
+    p_m2 = p['m2']
+    pb = np.empty(shape + (10,))
+    pb[..., 0] = 0.0
+    pb[..., 1] = p_l1*p_m1
+    pb[..., 2] = p_Izz1 + p_Izz2 + p_m1*p_l1*p_l1
+    pb[..., 3] = p_m2
+    pb[..., 4] = 0.0
+    pb[..., 5] = 0.0
+    pb[..., 6] = 0.0
+    pb[..., 7] = 0.0
+    pb[..., 8] = 0.0
+    pb[..., 9] = 0.0
+    return pb

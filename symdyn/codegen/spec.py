@@ -19,8 +19,9 @@ from ..decompose.joint_space import TIP_FORCE, TIP_MOMENT, christoffel_matrix, v
 from ..result import Dynamics
 from .optimize import Program, build_program
 
-__all__ = ["Array", "FunctionSpec", "function_specs", "function_names", "wrench_names", "CARTESIAN_FUNCTIONS"]
+__all__ = ["Array", "FunctionSpec", "function_specs", "function_names", "wrench_names", "CARTESIAN_FUNCTIONS", "IDENTIFICATION_FUNCTIONS"]
 
+IDENTIFICATION_FUNCTIONS = ("regressor", "base_regressor", "base_parameters")
 CARTESIAN_FUNCTIONS = ("cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms",
                        "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients")
 
@@ -204,6 +205,7 @@ def function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[Fu
     ]
     if dyn.robot.task is not None:
         makers += _cartesian_specs(dyn, spec, entries, q, qd)
+    makers += _identification_specs(dyn, q, qd, qdd)
     if names is None:
         return [make() for _, make in makers]
     known = [name for name, _ in makers]
@@ -220,7 +222,31 @@ def function_names(dyn: Dynamics) -> list[str]:
              "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy"]
     if dyn.robot.task is not None:
         names += ["jacobian", *CARTESIAN_FUNCTIONS]
-    return names
+    return names + list(IDENTIFICATION_FUNCTIONS)
+
+
+def _identification_specs(dyn: Dynamics, q: Array, qd: Array, qdd: Array) -> list[tuple[str, Callable[[], FunctionSpec]]]:
+    """The regressor Y (n x 12n), the base regressor Y_b (n x p) and the base parameters π_b."""
+    n = dyn.dof
+
+    def regressor() -> FunctionSpec:
+        R = dyn.regressor
+        return FunctionSpec("regressor", f"regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) "
+                            "per link about its frame origin, then (fv, fc) per joint", "(6.45)-(6.53) linear in pi, (6.112)",
+                            (q, qd, qdd), (Array("Y", n, 12 * n, True),), build_program([("Y", list(R.raw))], n, R.temporaries))
+
+    def base_regressor() -> FunctionSpec:
+        R = dyn.regressor
+        return FunctionSpec("base_regressor", f"base regressor Yb(q, qd, qdd), n x {R.p}: tau = Yb pb (the independent columns of Y)",
+                            "(6.45)-(6.53) linear in the base parameters", (q, qd, qdd), (Array("Yb", n, R.p, True),),
+                            build_program([("Yb", list(R.base_raw))], n, R.temporaries))
+
+    def base_parameters() -> FunctionSpec:
+        R = dyn.regressor
+        return FunctionSpec("base_parameters", f"base parameters pb ({R.p}) of the description: pb = beta pi", "tau = Yb pb",
+                            (), (Array("pb", R.p),), build_program([("pb", list(R.base_values))], n))
+
+    return [("regressor", regressor), ("base_regressor", base_regressor), ("base_parameters", base_parameters)]
 
 
 def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array) -> tuple[FunctionSpec, FunctionSpec]:

@@ -46,8 +46,12 @@ class Document:
 
 
 def join_path(base: str, key: str | int) -> str:
+    """links[0].mass; a key with spaces, control characters or path punctuation is quoted
+    (links[0]['a b'], ['\\n']) so that a path is always one unambiguous line."""
     if isinstance(key, int):
         return f"{base}[{key}]"
+    if not isinstance(key, str) or key == "" or any(ch.isspace() or not ch.isprintable() or ch in ".[]'\"" for ch in key):
+        return f"{base}[{key!r}]"
     return f"{base}.{key}" if base else key
 
 

@@ -9,6 +9,8 @@ probing, J̇q̇ exactly by the complex step on the geometric Jacobian).
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import ctypes
 import importlib.util
 import os
@@ -65,6 +67,14 @@ def random_inputs(n: int, count: int, seed: int = 0) -> dict[str, np.ndarray]:
         "f_tip": rng.normal(size=(count, 6)),
         "tau": rng.uniform(-5.0, 5.0, (count, n)),
     }
+
+
+def base_values(robot: Robot, values: Mapping[sp.Symbol, float]) -> np.ndarray:
+    """π_b = β π of the description, numerically: β from symdyn's base-parameter analysis,
+    π from the numeric chain (:func:`chain_parameters`)."""
+    R = _identification(robot)
+    beta = np.array(sp.Matrix(R.beta).xreplace(dict(values)).evalf(), dtype=float)
+    return beta @ chain_parameters(numeric_chain(robot, values))
 
 
 def joined(parts, batch: bool = True) -> np.ndarray:
@@ -190,6 +200,56 @@ def load_module(path: Path):
 # -- references ------------------------------------------------------------------------------------
 
 
+def chain_parameters(chain) -> np.ndarray:
+    """π (12n) of a numeric chain: per link m, m·P_C, the tensor about the link-frame origin
+    (Ixx, Ixy, Ixz, Iyy, Iyz, Izz, tensor elements, 6.25); then fv, fc per joint."""
+    out = []
+    for lk in chain.links:
+        c = np.asarray(lk.com, float)
+        J = np.asarray(lk.inertia, float) + lk.mass * (c @ c * np.eye(3) - np.outer(c, c))
+        out += [lk.mass, *(lk.mass * c), J[0, 0], J[0, 1], J[0, 2], J[1, 1], J[1, 2], J[2, 2]]
+    for lk in chain.links:
+        out += [lk.viscous, lk.coulomb]
+    return np.array(out, float)
+
+
+def chain_with_parameters(chain, pi: np.ndarray):
+    """The chain with link parameters π (each mass must be nonzero: com = h/m)."""
+    import dataclasses
+
+    n = len(chain.links)
+    links = []
+    for i, lk in enumerate(chain.links):
+        m, h = pi[10 * i], np.asarray(pi[10 * i + 1: 10 * i + 4])
+        Ixx, Ixy, Ixz, Iyy, Iyz, Izz = pi[10 * i + 4: 10 * i + 10]
+        J = np.array([[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]])
+        c = h / m
+        Ic = J - m * (c @ c * np.eye(3) - np.outer(c, c))
+        links.append(dataclasses.replace(lk, mass=m, com=c, inertia=Ic, viscous=pi[10 * n + 2 * i], coulomb=pi[10 * n + 2 * i + 1]))
+    return dataclasses.replace(chain, links=tuple(links))
+
+
+def numeric_regressor(chain, q, qd, qdd) -> np.ndarray:
+    """Y (n × 12n) from the numeric Newton–Euler alone: τ is linear in π, so column k is
+    τ(π₀ + e_k) − τ(π₀) around the chain's own parameters π₀ (masses stay nonzero)."""
+    pi0 = chain_parameters(chain)
+    tau0 = NE.inverse_dynamics(chain, q, qd, qdd)
+    cols = []
+    for k in range(len(pi0)):
+        pi = pi0.copy()
+        pi[k] += 1.0
+        cols.append(NE.inverse_dynamics(chain_with_parameters(chain, pi), q, qd, qdd) - tau0)
+    return np.column_stack(cols)
+
+
+@lru_cache(maxsize=16)
+def _identification(robot: Robot):
+    from ..derive import derive
+
+    return derive(robot, cartesian=False).regressor
+
+
+
 def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs: Mapping[str, np.ndarray]) -> np.ndarray:
     """The numeric-Newton–Euler value of emitted function ``name`` at every state."""
     chain = numeric_chain(robot, values)
@@ -251,6 +311,9 @@ def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs
         "forward_dynamics": lambda k: NE.forward_dynamics(chain, Q[k], QD[k], inputs["tau"][k]),
         "kinetic_energy": lambda k: NE.kinetic_energy(chain, Q[k], QD[k]),
         "potential_energy": lambda k: NE.potential_energy(chain, Q[k]),
+        "regressor": lambda k: numeric_regressor(chain, Q[k], QD[k], QDD[k]),
+        "base_regressor": lambda k: numeric_regressor(chain, Q[k], QD[k], QDD[k])[:, list(_identification(robot).base)],
+        "base_parameters": lambda k: base_values(robot, values),
         "mass_matrix": lambda k: NE.mass_matrix(chain, Q[k]),
         "dynamics_terms": lambda k: np.concatenate([NE.mass_matrix(chain, Q[k]).ravel(), NE.inverse_dynamics(chain, Q[k], QD[k], np.zeros(n))]),
         "velocity_terms": lambda k: V(Q[k], QD[k]),
@@ -359,6 +422,8 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
         if spec.status:
             got = got[0]
         got = joined(got)
+        if not spec.inputs:  # base_parameters(params): the same values for every state
+            got = np.broadcast_to(got, ref.shape)
         row["python"] = relative_error(np.asarray(got).reshape(ref.shape), ref)
         errors[spec.name] = row
     ok = all((v is None or v <= TOLERANCE) for row in errors.values() for v in row.values())

@@ -1,0 +1,122 @@
+"""The dynamic regressor: τ = Y(Θ, Θ̇, Θ̈) π, linear in the inertial and friction parameters.
+
+Newton–Euler about the link-frame origins (rather than the centres of mass, 6.49–6.50) is
+linear in each link's ten inertial parameters
+
+    π_i = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz)_i
+
+(the first moments m·P_C and the inertia tensor about the origin of the link frame {i},
+tensor elements, in {i}):
+
+    F_i = m v̇_i + ω̇_i × h_i + ω_i × (ω_i × h_i)                      (6.49 about the origin)
+    N_i = J_i ω̇_i + ω_i × (J_i ω_i) + h_i × v̇_i                      (6.50 about the origin)
+
+so column k of Y is the torque with π = e_k (the probing of the joint-space split, now on
+the parameters). The outward iteration (6.45–6.47, with gravity as ^0v̇_0 = −g) does not
+depend on π and is shared by all columns; a unit parameter of link j only loads link j, so
+its column is F_j, N_j passed inward unchanged except for the change of frame (6.51–6.52):
+f ← R f, n ← R n + P × (R f); τ_i = n·Ẑ (revolute) or f·Ẑ (prismatic) for i ≤ j, 0 beyond.
+Friction adds the columns Θ̇_i and sgn(Θ̇_i) for fv_i, fc_i (6.110–6.112).
+
+The recursion runs in the joint frames {i'}: with (R_p, P_p) = ^{i'}T_i (the constant
+"post" offset), a parameter set given in {i} becomes m' = m, h' = R_p h + m P_p and
+J' = R_p J R_pᵀ + m (P_pᵀP_p 1 − P_p P_pᵀ) + 2 (P_p · R_p h) 1 − (P_p (R_p h)ᵀ + (R_p h) P_pᵀ)
+(the parallel-axis theorem, 6.25, for a first moment that is not zero), linear in π.
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import sympy as sp
+
+from ..kinematics.frames import Chain
+from ..kinematics.transforms import position, rotation
+from .newton_euler import outward
+from .temporaries import Temporaries
+
+__all__ = ["PARAMETER_NAMES", "parameter_symbols", "regressor_columns", "link_parameters"]
+
+#: the ten inertial parameters of a link, in column order
+PARAMETER_NAMES = ("m", "mx", "my", "mz", "Ixx", "Ixy", "Ixz", "Iyy", "Iyz", "Izz")
+_TENSOR = {"Ixx": (0, 0), "Ixy": (0, 1), "Ixz": (0, 2), "Iyy": (1, 1), "Iyz": (1, 2), "Izz": (2, 2)}
+
+
+def parameter_symbols(n: int) -> tuple[sp.Symbol, ...]:
+    """π: m1, mx1, …, Izz1, m2, …, Izz_n, then fv1, fc1, …, fv_n, fc_n (12n symbols).
+
+    Plain (assumption-free) symbols, so that they never coincide with a description's
+    parameters of the same name."""
+    inertial = [sp.Symbol(f"{name}{i + 1}") for i in range(n) for name in PARAMETER_NAMES]
+    friction = [sp.Symbol(f"{kind}{i + 1}") for i in range(n) for kind in ("fv", "fc")]
+    return tuple(inertial + friction)
+
+
+def _cross(a: sp.Matrix, b: sp.Matrix) -> sp.Matrix:
+    return sp.Matrix([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def _unit(name: str) -> tuple[sp.Expr, sp.Matrix, sp.Matrix]:
+    """(m, h, J) in {i} for π = e_name."""
+    m, h, J = sp.S.Zero, sp.zeros(3, 1), sp.zeros(3, 3)
+    if name == "m":
+        m = sp.S.One
+    elif name in ("mx", "my", "mz"):
+        h[("mx", "my", "mz").index(name)] = 1
+    else:
+        r, c = _TENSOR[name]
+        J[r, c] = J[c, r] = 1
+    return m, h, J
+
+
+def _to_joint_frame(post: sp.MatrixBase, m, h: sp.Matrix, J: sp.Matrix) -> tuple[sp.Expr, sp.Matrix, sp.Matrix]:
+    """(m, h, J) about the origin of {i} in {i} → about the origin of {i'} in {i'}."""
+    R, P = rotation(post), position(post)
+    Rh = R * h
+    eye = sp.eye(3)
+    J2 = R * J * R.T + m * ((P.T * P)[0] * eye - P * P.T) + 2 * (P.T * Rh)[0] * eye - (P * Rh.T + Rh * P.T)
+    return m, Rh + m * P, J2
+
+
+def regressor_columns(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr], pool: Temporaries) -> sp.Matrix:
+    """Y (n × 12n) over the pool's temporaries, with gravity (^0v̇_0 = −g) and friction columns."""
+    n = chain.dof
+    links = outward(chain, qd, qdd, pool, gravity=True)  # ω, ω̇, v̇ of each link (independent of π)
+    steps = [chain.frames[i + 1].rotation() for i in range(n - 1)]
+    Y = sp.zeros(n, 12 * n)
+    for j, frame in enumerate(chain.frames):
+        w, wd, vd = links[j].w, links[j].wd, links[j].vd
+        for k, name in enumerate(PARAMETER_NAMES):
+            m, h, J = _to_joint_frame(frame.post, *_unit(name))
+            # link j's force and moment about the origin of {j'} (6.49-6.50 about the origin)
+            f = pool.vector(m * vd + _cross(wd, h) + _cross(w, _cross(w, h)))
+            nn = pool.vector(J * wd + _cross(w, J * w) + _cross(h, vd))
+            col = 10 * j + k
+            Y[j, col] = nn[2] if frame.revolute else f[2]
+            for i in reversed(range(j)):  # inward: change of frame only (6.51-6.52)
+                R, P = steps[i]
+                f = pool.vector(R * f)
+                nn = pool.vector(R * nn + _cross(P, f))
+                Y[i, col] = nn[2] if chain.frames[i].revolute else f[2]
+    for i in range(n):  # friction (6.112): fv_i qd_i + fc_i sgn(qd_i)
+        Y[i, 10 * n + 2 * i] = qd[i]
+        Y[i, 10 * n + 2 * i + 1] = sp.sign(qd[i])
+    return Y
+
+
+def link_parameters(robot, values) -> tuple[sp.Expr, ...]:
+    """π of a description (12n values, expressions over its non-constant parameters): the mass,
+    first moments m·P_C and inertia tensor about the link-frame origin (6.25) of each link in
+    its own frame {i}, then the viscous and Coulomb friction coefficients."""
+    out: list[sp.Expr] = []
+    eye = sp.eye(3)
+    sub = (lambda e: sp.sympify(e).xreplace(values)) if values else sp.sympify
+    for link in robot.links:
+        m = sub(link.mass)
+        c = sp.Matrix([sub(x) for x in link.com])
+        Ic = sp.Matrix(link.inertia).applyfunc(sub)
+        Jo = Ic + m * ((c.T * c)[0] * eye - c * c.T)
+        out += [m, m * c[0], m * c[1], m * c[2]] + [Jo[r, cc] for r, cc in (_TENSOR[nm] for nm in PARAMETER_NAMES[4:])]
+    for link in robot.links:
+        out += [sub(link.friction.viscous), sub(link.friction.coulomb)]
+    return tuple(sp.expand(e) for e in out)

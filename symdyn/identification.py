@@ -1,0 +1,300 @@
+"""Identification: the regressor τ = Y π and the base parameters τ = Y_b π_b.
+
+``Dynamics.regressor`` (computed on first access) is a :class:`Regressor`:
+
+* ``Y`` (n × 12n): column order π = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) of link 1,
+  …, of link n, then fv_1, fc_1, …, fv_n, fc_n (:mod:`symdyn.dynamics.regressor`);
+* base parameters (Gautier's method): Y is evaluated at random states and stacked, W;
+  numeric QR with column pivoting gives its rank p; the base columns are the first p
+  independent columns in the natural order (the diagonal of the QR factor of W, columns
+  normalised), so that the classical groupings appear (Izz1 + Iyy2 + m2 l1² …). Each other
+  column is a combination of the base columns, W_d = W_b β_d, so τ = Y_b π_b with
+  π_b = π_base + β π_dep.
+* β is stated exactly: the regressor is evaluated in exact arithmetic (rationals, and the
+  description's symbolic parameters as symbols) at states whose sines and cosines are
+  rational (sin = 2t/(1+t²), cos = (1−t²)/(1+t²)), and W_b β = W_d is solved exactly on p
+  independent rows. Where the regressor holds trigonometric functions of constant angles or
+  square roots (URDF rotations, oblique axes), β is the double-precision solution instead
+  (``exact`` is False).
+"""
+
+from __future__ import annotations
+
+import random as _random
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+import sympy as sp
+
+from .decompose.joint_space import TIP_FORCE, TIP_MOMENT
+from .dynamics.regressor import link_parameters, parameter_symbols, regressor_columns
+from .dynamics.temporaries import Temporaries
+
+__all__ = ["Regressor", "regressor", "pivoted_rank", "latex_name"]
+
+
+def latex_name(symbol: sp.Symbol) -> str:
+    """LaTeX of a π symbol: m1 → m_{1}, mx2 → m_{x,2}, Izz3 → I_{zz,3}, fv1 → f_{v,1}."""
+    name = symbol.name
+    head = name.rstrip("0123456789")
+    index = name[len(head):]
+    if head == "m":
+        return f"m_{{{index}}}"
+    if head.startswith("m"):
+        return f"m_{{{head[1:]},{index}}}"
+    if head.startswith("I"):
+        return f"I_{{{head[1:]},{index}}}"
+    return f"f_{{{head[1:]},{index}}}"
+
+RANK_TOL = 1e-8
+WRENCH = TIP_FORCE + TIP_MOMENT
+
+
+@dataclass(frozen=True, eq=False)
+class Regressor:
+    """τ = Y π = Y_b π_b for one robot (see the module docs).
+
+    parameters: π (12n symbols); values: π of the description (over its non-constant
+    parameters); raw: Y over ``temporaries``; base: indices of the base columns;
+    beta: p × 12n, π_b = beta π (identity on the base columns); base_parameters: π_b as
+    expressions of the π symbols; exact: beta found in exact arithmetic.
+    """
+
+    dof: int
+    parameters: tuple[sp.Symbol, ...]
+    values: tuple[sp.Expr, ...]
+    raw: sp.ImmutableMatrix
+    temporaries: tuple[tuple[sp.Symbol, sp.Expr], ...]
+    base: tuple[int, ...]
+    beta: sp.ImmutableMatrix
+    exact: bool
+    _expand: object = None
+
+    @property
+    def p(self) -> int:
+        return len(self.base)
+
+    @cached_property
+    def base_parameters(self) -> tuple[sp.Expr, ...]:
+        pi = sp.Matrix(self.parameters)
+        return tuple(sp.expand(e) for e in self.beta * pi)
+
+    @cached_property
+    def base_values(self) -> tuple[sp.Expr, ...]:
+        """π_b of the description."""
+        return tuple(sp.expand(e) for e in self.beta * sp.Matrix(self.values))
+
+    @property
+    def base_raw(self) -> sp.ImmutableMatrix:
+        return sp.ImmutableMatrix(self.raw[:, list(self.base)])
+
+    @cached_property
+    def Y(self) -> sp.ImmutableMatrix:
+        """Y with the temporaries substituted (n × 12n)."""
+        return sp.ImmutableMatrix(self.raw.applyfunc(self._expand))
+
+    @cached_property
+    def Yb(self) -> sp.ImmutableMatrix:
+        return sp.ImmutableMatrix(self.Y[:, list(self.base)])
+
+
+def pivoted_rank(W: np.ndarray, tol: float = RANK_TOL) -> int:
+    """Rank by Householder QR with column pivoting (largest remaining column first)."""
+    A = np.array(W, dtype=float, copy=True)
+    m, k = A.shape
+    norms = np.sum(A * A, axis=0)
+    first = None
+    for j in range(min(m, k)):
+        piv = j + int(np.argmax(norms[j:]))
+        A[:, [j, piv]] = A[:, [piv, j]]
+        norms[[j, piv]] = norms[[piv, j]]
+        x = A[j:, j]
+        alpha = -np.copysign(np.linalg.norm(x), x[0] if x[0] != 0 else 1.0)
+        if first is None:
+            first = abs(alpha)
+        if abs(alpha) <= tol * max(first, 1e-300):
+            return j
+        v = x.copy()
+        v[0] -= alpha
+        v /= np.linalg.norm(v)
+        A[j:, j:] -= 2.0 * np.outer(v, v @ A[j:, j:])
+        norms[j + 1:] = np.sum(A[j + 1:, j + 1:] ** 2, axis=0)
+    return min(m, k)
+
+
+def _numeric(raw, temporaries, binding: dict) -> np.ndarray:
+    from .verify.evaluate import evaluate_matrix
+
+    return evaluate_matrix(raw, binding, temporaries=temporaries)
+
+
+def regressor(dyn) -> Regressor:
+    """The regressor and base parameters of a derivation (Newton–Euler temporaries reused)."""
+    n = dyn.dof
+    pool = Temporaries()
+    for sym, e in dyn.temporaries:  # the outward kinematics are already there
+        pool.definitions.append((sym, e))
+        pool._by_expr[e] = sym
+    q, qd, qdd = dyn.q, dyn.qd, dyn.qdd
+    Y = regressor_columns(dyn.chain, qd, qdd, pool)
+    temporaries = tuple(pool.definitions)
+    values = dyn.robot.constants() if dyn.folded else {}
+    pi_values = link_parameters(dyn.robot, values)
+    symbols = parameter_symbols(n)
+    ncol = Y.shape[1]
+    # -- structure: numeric, at random states and random values of free parameters --------------
+    rng = np.random.default_rng(12345)
+    state_syms = set(q) | set(qd) | set(qdd)
+    defined = {sym for sym, _ in temporaries}
+    seen = set().union(*(e.free_symbols for e in Y), *(e.free_symbols for _, e in temporaries))
+    free = sorted(seen - state_syms - defined - set(WRENCH), key=str)
+    K = max(8, (3 * ncol) // max(n, 1) + 2)
+    binding = {s: rng.uniform(0.5, 2.0) for s in free}
+    for syms, lo, hi in ((q, -np.pi, np.pi), (qd, -2.0, 2.0), (qdd, -3.0, 3.0)):
+        for s in syms:
+            binding[s] = rng.uniform(lo, hi, K)
+    for s in WRENCH:
+        binding[s] = np.zeros(K)
+    W = _numeric(Y, temporaries, binding).reshape(K * n, ncol) if n else np.zeros((0, ncol))
+    norms = np.linalg.norm(W, axis=0)
+    scale = np.where(norms > 0, norms, 1.0)
+    Wn = W / scale
+    nonzero = norms > RANK_TOL * max(1.0, float(norms.max(initial=0.0)))
+    rank = pivoted_rank(Wn[:, nonzero]) if nonzero.any() else 0
+    base: list[int] = []
+    for c in range(ncol):  # first independent columns in the natural order
+        if not nonzero[c]:
+            continue
+        trial = base + [c]
+        if len(trial) > rank:
+            break
+        if pivoted_rank(Wn[:, trial]) == len(trial):
+            base = trial
+    assert len(base) == rank, (len(base), rank)
+    dep = [c for c in range(ncol) if c not in base]
+    # -- exact combinations ----------------------------------------------------------------------
+    beta = sp.zeros(len(base), ncol)
+    for k, c in enumerate(base):
+        beta[k, c] = 1
+    exact = True
+    if dep and base:
+        coeffs = _exact_beta(Y, temporaries, base, dep, n, q, qd, qdd, W, nonzero)
+        if coeffs is None:
+            exact = False
+            coeffs = _numeric_beta(W, base, dep)
+        for jj, c in enumerate(dep):
+            for k in range(len(base)):
+                beta[k, c] = coeffs[k, jj]
+    return Regressor(dof=n, parameters=symbols, values=pi_values, raw=sp.ImmutableMatrix(Y), temporaries=temporaries,
+                     base=tuple(base), beta=sp.ImmutableMatrix(beta), exact=exact, _expand=pool.full)
+
+
+def _numeric_beta(W: np.ndarray, base: list[int], dep: list[int]) -> sp.Matrix:
+    """β by least squares in double precision; entries within 1e-9 of a short decimal (or of
+    0) are snapped to it when the snapped β still reproduces the dependent columns."""
+    Wb, Wd = W[:, base], W[:, dep]
+    num = np.linalg.lstsq(Wb, Wd, rcond=None)[0]
+    big = max(1.0, float(np.abs(num).max(initial=0.0)))
+
+    def snap(x: float) -> sp.Expr:
+        if abs(x) <= 1e-10 * big:
+            return sp.S.Zero
+        for digits in range(1, 13):
+            r = round(float(x), digits)
+            if abs(r - x) <= 1e-10 * max(1.0, abs(x)):
+                return sp.Rational(repr(r))
+        return sp.Float(x, 17)
+
+    snapped = np.vectorize(lambda x: float(snap(x)))(num) if num.size else num
+    scale = max(1.0, float(np.abs(Wd).max(initial=0.0)))
+    use = snapped if np.abs(Wb @ snapped - Wd).max(initial=0.0) <= 1e-9 * scale else num
+    if use is snapped:
+        return sp.Matrix(len(base), len(dep), [snap(x) for x in num.ravel()])
+    return sp.Matrix(len(base), len(dep), [sp.Float(x, 17) for x in num.ravel()])
+
+
+def _rational_states(n: int, count: int, seed: int):
+    rnd = _random.Random(seed)
+    out = []
+    for _ in range(count):
+        t = [sp.Rational(rnd.randint(-9, 9), rnd.randint(1, 9)) for _ in range(n)]
+        out.append((t, [sp.Rational(rnd.randint(-20, 20), rnd.randint(1, 7)) for _ in range(n)],
+                    [sp.Rational(rnd.randint(-20, 20), rnd.randint(1, 7)) for _ in range(n)]))
+    return out
+
+
+def _exact_beta(Y, temporaries, base, dep, n, q, qd, qdd, W, nonzero):
+    """β (p × d) in exact arithmetic, or None when the regressor is not rational in sin, cos."""
+    # the program must hold trigonometric functions of single joint angles only
+    trig_ok = True
+    for _, e in temporaries:
+        for f in e.atoms(sp.sin, sp.cos, sp.tan, sp.Pow):
+            if isinstance(f, sp.Pow):
+                if not f.exp.is_Integer:
+                    trig_ok = False
+            elif f.args[0] not in q:
+                trig_ok = False
+        if not trig_ok:
+            return None
+    for e in Y:
+        for f in e.atoms(sp.sin, sp.cos, sp.tan):
+            if f.args[0] not in q:
+                return None
+    p = len(base)
+    count = max(4, -(-p // max(n, 1)) + 3)
+    states = _rational_states(n, count, 7)
+    rows = []
+    for t, rate, acc in states:
+        binding = {}
+        for i in range(n):
+            ti = t[i]
+            binding[sp.sin(q[i])] = 2 * ti / (1 + ti**2)
+            binding[sp.cos(q[i])] = (1 - ti**2) / (1 + ti**2)
+            binding[q[i]] = ti  # a prismatic joint's variable (after the sines and cosines are replaced)
+            binding[qd[i]] = rate[i]
+            binding[qdd[i]] = acc[i]
+        binding.update({s: 0 for s in WRENCH})
+        # sign(qd) of the friction columns: exact ±1
+        Ys = _substitute_trig(Y, temporaries, binding, q)
+        for r in range(n):
+            rows.append(Ys.row(r))
+    Wx = sp.Matrix.vstack(*rows)
+    Wb, Wd = Wx[:, base], Wx[:, dep]
+    # p independent rows, chosen numerically on the exact matrix
+    Wbn = np.array(Wb.evalf(30).subs({s: 1.3 for s in Wb.free_symbols}), dtype=float) if Wb.free_symbols else np.array(Wb, dtype=float)
+    chosen: list[int] = []
+    for r in range(Wbn.shape[0]):
+        trial = chosen + [r]
+        if np.linalg.matrix_rank(Wbn[trial, :] / np.maximum(1, np.abs(Wbn).max())) == len(trial):
+            chosen = trial
+        if len(chosen) == p:
+            break
+    if len(chosen) < p:
+        return None
+    A, B = Wb[chosen, :], Wd[chosen, :]
+    sol = A.LUsolve(B)
+    sol = sol.applyfunc(lambda e: sp.factor(sp.cancel(e)) if e.free_symbols else e)
+    # every row (not only the chosen ones) must be satisfied exactly
+    residual = (Wb * sol - Wd).applyfunc(lambda e: sp.cancel(e))
+    if any(e != 0 for e in residual):
+        return None
+    return sol.applyfunc(sp.expand)
+
+
+def _substitute_trig(Y, temporaries, binding, q):
+    env = {}
+    trig = {k: v for k, v in binding.items() if isinstance(k, (sp.sin, sp.cos))}
+    plain = {k: v for k, v in binding.items() if not isinstance(k, (sp.sin, sp.cos))}
+    defs = dict(temporaries)
+    needed, stack = set(), [s for e in Y for s in e.free_symbols]
+    while stack:
+        s = stack.pop()
+        if s in defs and s not in needed:
+            needed.add(s)
+            stack.extend(defs[s].free_symbols)
+    env.update(plain)
+    for sym, e in temporaries:
+        if sym in needed:
+            env[sym] = e.xreplace(trig).xreplace(env)
+    return sp.Matrix(Y).applyfunc(lambda e: e.xreplace(trig).xreplace(env))
