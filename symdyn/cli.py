@@ -215,13 +215,24 @@ def check(file: str, states: int, seed: int, against: str) -> None:
 @click.option("--what", default=None, help="Comma-separated terms: tau,M,V,G,F,B,C,Cm,Mx,Vx,Gx,Bx,Cx (default: all available).")
 @click.option("--standalone", is_flag=True, help="A complete article (amsmath only) instead of a snippet.")
 @click.option("--method", default="newton_euler", show_default=True, type=METHOD)
-def latex(file: str, out: str | None, what: str | None, standalone: bool, method: str) -> None:
+@click.option("--text", "as_text", is_flag=True, help="The plain-text twin: tau1 = ... lines, an equation file for symdyn grade --robot.")
+def latex(file: str, out: str | None, what: str | None, standalone: bool, method: str, as_text: bool) -> None:
     """Equations of robot FILE in the textbook's notation (s_1, c_12, dotted joint variables)."""
     from .codegen.files import write_atomic
     from .derive import derive as derive_dynamics
     from .latex import latex as to_latex
 
     robot = _load(file, False)
+    if as_text:
+        from .grade import plain_equations
+
+        text = plain_equations(derive_dynamics(robot, method=method, cartesian=False, fold_constants=False))
+        if out is None:
+            click.echo(text, nl=False)
+        else:
+            write_atomic(Path(out), text)
+            click.echo(f"wrote {out}")
+        return
     wants_cartesian = what is None or any(w.strip() in ("Mx", "Vx", "Gx", "Bx", "Cx") for w in what.split(","))
     dyn = derive_dynamics(robot, method=method, cartesian=wants_cartesian, fold_constants=False)
     text = to_latex(dyn, what=what, standalone=standalone)
@@ -385,6 +396,48 @@ def regressor(file: str, as_latex: bool) -> None:
     for k, (e, v) in enumerate(zip(R.base_parameters, values)):
         shown = f"{float(v):.6g}" if getattr(v, "is_number", False) else str(v)
         click.echo(f"  pb{k + 1:<{width}} = {e}    [{shown}]")
+
+
+@cli.command()
+@click.argument("equations", type=click.Path(dir_okay=False, path_type=str))
+@click.option("--robot", "robot_file", default=None, type=click.Path(dir_okay=False, path_type=str),
+              help="Also compare each tau_i with the one derived for this description.")
+@click.option("--rename", default=None, help="NAME=ROBOTNAME,... (e.g. theta1=q1,d2=q2: rates and accelerations follow).")
+@click.option("--json", "as_json", is_flag=True, help="Findings as a JSON list of {equation, term, kind, found, expected}.")
+def grade(equations: str, robot_file: str | None, rename: str | None, as_json: bool) -> None:
+    """Find the wrong terms of hand-derived equations in EQUATIONS (Exercise 6.14 and homework).
+
+    Every additive term must have the units of its joint's generalised force (kg m^2/s^2 or
+    kg m/s^2), angles must be dimensionless and sums must add like units; with --robot, each
+    tau_i is also compared term by term with symdyn's derivation. Exit 0: nothing wrong;
+    3: findings; 1: bad input; 2: usage.
+    """
+    from .grade import grade as run_grade
+    from .grade import report
+
+    path = Path(equations)
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise SymdynError(equations, "", f"cannot read the equation file ({exc.strerror or exc})") from None
+    if len(raw) > 1_000_000:
+        raise SymdynError(equations, "", "equation file too large (at most 1000000 bytes)")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise SymdynError(equations, "", "not valid UTF-8 text") from None
+    mapping = {}
+    if rename:
+        for item in filter(None, (x.strip() for x in rename.split(","))):
+            old, sep, new = item.partition("=")
+            if not sep or not old.strip() or not new.strip():
+                raise click.UsageError(f"--rename: expected NAME=ROBOTNAME, got {item!r}")
+            mapping[old.strip()] = new.strip()
+    robot = _load(robot_file, False) if robot_file else None
+    findings = run_grade(text, equations, robot=robot, rename=mapping)
+    click.echo(report(findings, as_json), nl=False)
+    if findings:
+        sys.exit(3)
 
 
 def main() -> None:

@@ -21,7 +21,6 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -167,7 +166,7 @@ def test_random_robots_all_paths_agree(description, seed):
     values = CHK.check_values(r)
     chain = numeric_chain(r, values)
     x = CHK.random_inputs(n, 4, seed)
-    Q, QD, QDD, TAU = x["q"], x["qd"], x["qdd"], x["tau"]
+    Q, QD, QDD = x["q"], x["qd"], x["qdd"]
     with tempfile.TemporaryDirectory(prefix="symdyn-fuzz-") as tmp:
         tmp = Path(tmp)
         (tmp / "fuzz_dynamics.py").write_text(render_python(dyn, specs))

@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 import sympy as sp
 
-import symdyn
 from conftest import ALL_ROBOTS, dynamics, robot
 from symdyn.verify import check as CHK
 from symdyn.verify import numeric_ne as NE

@@ -231,7 +231,7 @@ def _identification_specs(dyn: Dynamics, q: Array, qd: Array, qdd: Array) -> lis
 
     def regressor() -> FunctionSpec:
         R = dyn.regressor
-        return FunctionSpec("regressor", f"regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) "
+        return FunctionSpec("regressor", "regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) "
                             "per link about its frame origin, then (fv, fc) per joint", "(6.45)-(6.53) linear in pi, (6.112)",
                             (q, qd, qdd), (Array("Y", n, 12 * n, True),), build_program([("Y", list(R.raw))], n, R.temporaries))
 

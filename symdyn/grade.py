@@ -1,0 +1,389 @@
+"""``symdyn grade``: find the wrong terms of hand-derived equations (Exercise 6.14, homework).
+
+Equation file (plain text, one statement a line, ``#`` starts a comment)::
+
+    joint theta1 revolute          # declares theta1, theta1_dot, theta1_ddot
+    joint d2 prismatic
+    units m1=kg, m2=kg, d1=m       # kg m s rad N, integer powers: kg*m^2, m/s^2; g is m/s^2
+    tau1 = m1*(d1^2 + d2)*theta1_ddot + ...
+    tau2 = ...
+
+1. Dimensional check (always): every additive term of every equation, after products of
+   sums are expanded, must have the units of the joint's generalised force (kg m^2/s^2 for a
+   revolute joint, kg m/s^2 for a prismatic one); the arguments of sin, cos and tan must be
+   dimensionless; every sum of unlike units is reported where it occurs. Radians are
+   dimensionless (SI), so θ̇ is 1/s.
+2. With a robot description: each τ_i is compared with the derived one after a canonical
+   normalisation (trigonometric functions of sums expanded, products expanded, terms
+   collected by their q̈, q̇ and g factors): missing terms, extra terms and wrong
+   coefficients (a sign error when the coefficient is exactly negated).
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Mapping
+
+import sympy as sp
+
+from .description.expressions import FUNCTIONS, ExpressionError, ExpressionRules, parse_expression
+from .errors import SymdynError
+
+__all__ = ["Units", "parse_units", "format_units", "EquationFile", "read_equations", "Finding", "grade", "plain_equations"]
+
+#: (kg, m, s) exponents
+Units = tuple[Fraction, Fraction, Fraction]
+ONE: Units = (Fraction(0), Fraction(0), Fraction(0))
+_BASE = {"kg": (1, 0, 0), "m": (0, 1, 0), "s": (0, 0, 1), "rad": (0, 0, 0), "N": (1, 1, -2), "1": (0, 0, 0)}
+TORQUE: Units = (Fraction(1), Fraction(2), Fraction(-2))
+FORCE: Units = (Fraction(1), Fraction(1), Fraction(-2))
+RULES = ExpressionRules(functions={**FUNCTIONS, "sign": sp.sign}, caret_power=True, max_length=20000, max_tokens=5000)
+
+
+def _mul(a: Units, b: Units, k: Fraction | int = 1) -> Units:
+    return tuple(x + k * y for x, y in zip(a, b))  # type: ignore[return-value]
+
+
+def parse_units(text: str) -> Units:
+    """'kg*m^2/s^2' → (1, 2, −2); factors kg m s rad N (or 1) with integer powers (^ or **)."""
+    t = text.strip()
+    if not t:
+        raise ValueError("empty unit")
+    if not re.fullmatch(r"[A-Za-z0-9_*/^ .()-]+", t):
+        raise ValueError(f"unknown unit {text.strip()!r}")
+    out = ONE
+    for sign, part in re.findall(r"([*/]?)\s*([^*/]+)", t.replace("**", "^")):
+        if not part.strip():
+            raise ValueError(f"malformed unit {text.strip()!r}")
+        name, _, power = part.strip().partition("^")
+        name = name.strip()
+        if name not in _BASE:
+            raise ValueError(f"unknown unit {name!r} (allowed: kg, m, s, rad, N)")
+        try:
+            k = int(power) if power else 1
+        except ValueError:
+            raise ValueError(f"unit power must be an integer, got {power!r}") from None
+        out = _mul(out, tuple(Fraction(v) for v in _BASE[name]), -k if sign == "/" else k)
+    return out
+
+
+def format_units(u: Units) -> str:
+    """(1, 2, −2) → 'kg*m^2/s^2'; dimensionless → '1'."""
+    def part(name, k):
+        return name if k == 1 else f"{name}^{k}" if k.denominator == 1 else f"{name}^({k})"
+
+    num = [part(n, k) for n, k in zip(("kg", "m", "s"), u) if k > 0]
+    den = [part(n, -k) for n, k in zip(("kg", "m", "s"), u) if k < 0]
+    text = "*".join(num) if num else "1"
+    if den:
+        text += "/" + ("*".join(den) if len(den) == 1 else "(" + "*".join(den) + ")")
+    return text
+
+
+def _expected_name(u: Units) -> str:
+    return {TORQUE: "torque", FORCE: "force"}.get(u, "")
+
+
+@dataclass
+class EquationFile:
+    """joints: name → "revolute" | "prismatic" (in order); units: symbol name → Units;
+    equations: joint number (1-based) → (expression, line number, text); symbols: name → symbol."""
+
+    path: str
+    joints: dict[str, str] = field(default_factory=dict)
+    units: dict[str, Units] = field(default_factory=dict)
+    equations: dict[int, tuple[sp.Expr, int, str]] = field(default_factory=dict)
+    symbols: dict[str, sp.Symbol] = field(default_factory=dict)
+
+
+def _error(path: str, line: int, message: str) -> SymdynError:
+    return SymdynError(path, f"line {line}", message)
+
+
+def read_equations(text: str, path: str = "<equations>", *, declared: Mapping[str, tuple[sp.Symbol, Units | None]] | None = None,
+                   joints: Mapping[str, str] | None = None, rename: Mapping[str, str] | None = None) -> EquationFile:
+    """Parse an equation file. ``declared``/``joints`` pre-declare names (from a robot);
+    ``rename`` maps names of the file to declared ones (a joint's _dot/_ddot follow it)."""
+    eq = EquationFile(path)
+    for name, kind in (joints or {}).items():
+        eq.joints[name] = kind
+    for name, (sym, unit) in (declared or {}).items():
+        eq.symbols[name] = sym
+        if unit is not None:
+            eq.units[name] = unit
+    if "g" not in eq.units and "g" not in eq.symbols:
+        eq.symbols["g"] = sp.Symbol("g")
+        eq.units["g"] = (Fraction(0), Fraction(1), Fraction(-2))
+    pending: list[tuple[int, int, str]] = []
+    for number, raw in enumerate(text.splitlines(), start=1):
+        line = raw.split("#", 1)[0].strip()
+        if not line:
+            continue
+        words = line.split(None, 1)
+        if words[0] == "joint":
+            m = re.fullmatch(r"joint\s+([A-Za-z][A-Za-z0-9_]*)\s+(revolute|prismatic)", line)
+            if not m:
+                raise _error(path, number, f"malformed joint declaration {line!r} (write: joint NAME revolute|prismatic)")
+            name, kind = m.groups()
+            if name in eq.joints or name in eq.symbols:
+                raise _error(path, number, f"{name!r} is declared twice")
+            eq.joints[name] = kind
+            unit = (Fraction(0),) * 3 if kind == "revolute" else (Fraction(0), Fraction(1), Fraction(0))
+            for suffix, ds in (("", 0), ("_dot", 1), ("_ddot", 2)):
+                eq.symbols[name + suffix] = sp.Symbol(name + suffix)
+                eq.units[name + suffix] = _mul(unit, (Fraction(0), Fraction(0), Fraction(1)), -ds)
+        elif words[0] == "units":
+            body = words[1] if len(words) > 1 else ""
+            for item in filter(None, (x.strip() for x in body.split(","))):
+                name, eqs, unit = item.partition("=")
+                name = name.strip()
+                if not eqs or not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", name):
+                    raise _error(path, number, f"malformed units declaration {item!r} (write: units NAME=UNIT, ...)")
+                try:
+                    eq.units[name] = parse_units(unit)
+                except ValueError as exc:
+                    raise _error(path, number, f"{name}: {exc}") from None
+                eq.symbols.setdefault(name, sp.Symbol(name))
+        elif re.match(r"tau\d+\s*=", line):
+            m = re.match(r"tau(\d+)\s*=(.*)$", line)
+            pending.append((number, int(m.group(1)), m.group(2)))
+        else:
+            raise _error(path, number, f"malformed line {line[:40]!r} (expected 'joint', 'units' or 'tauN = ...')")
+    names = dict(eq.symbols)
+    for old, new in (rename or {}).items():
+        if new not in names:
+            raise SymdynError(path, "--rename", f"{old}={new}: {new!r} is not a name of the robot")
+        names[old] = names[new]
+        for suffix, rsuffix in (("_dot", "d"), ("_ddot", "dd")):  # theta1=q1 also maps theta1_dot → qd1
+            m = re.fullmatch(r"q(\d+)", new)
+            if m and f"q{rsuffix}{m.group(1)}" in names:
+                names.setdefault(old + suffix, names[f"q{rsuffix}{m.group(1)}"])
+        if new in eq.units:
+            eq.units[old] = eq.units[new]
+    n = len(eq.joints)
+    for number, index, body in pending:
+        if not 1 <= index <= n:
+            raise _error(path, number, f"tau{index}: there is no joint {index} ({n} joint{'s' if n != 1 else ''} declared)")
+        if index in eq.equations:
+            raise _error(path, number, f"tau{index} is given twice")
+        if not body.strip():
+            raise _error(path, number, f"tau{index}: empty expression")
+        try:
+            expr = parse_expression(body, names, rules=RULES)
+        except ExpressionError as exc:
+            raise _error(path, number, f"tau{index}: {exc}") from None
+        eq.equations[index] = (expr, number, body.strip())
+    eq.symbols = names
+    return eq
+
+
+@dataclass(frozen=True)
+class Finding:
+    equation: str
+    term: str
+    kind: str  # "units" | "unlike-sum" | "angle" | "missing" | "extra" | "coefficient" | "sign"
+    found: str
+    expected: str
+
+    def line(self) -> str:
+        if self.kind == "units":
+            return f"{self.equation}: term {self.term} has units {self.found}, expected {self.expected}"
+        if self.kind == "unlike-sum":
+            return f"{self.equation}: sum {self.term} adds unlike units ({self.found}); {self.expected}"
+        if self.kind == "angle":
+            return f"{self.equation}: argument of {self.term} has units {self.found}, expected {self.expected}"
+        if self.kind == "missing":
+            return f"{self.equation}: missing term {self.expected}"
+        if self.kind == "extra":
+            return f"{self.equation}: extra term {self.found} (not in the derived equation)"
+        if self.kind == "sign":
+            return f"{self.equation}: sign error in the {self.term} term: found {self.found}, expected {self.expected}"
+        return f"{self.equation}: wrong coefficient of the {self.term} term: found {self.found}, expected {self.expected}"
+
+    def as_dict(self) -> dict:
+        return {"equation": self.equation, "term": self.term, "kind": self.kind, "found": self.found, "expected": self.expected}
+
+
+class _Dims:
+    """Units of expressions; records sums of unlike units and non-dimensionless angles."""
+
+    def __init__(self, units: Mapping[sp.Symbol, Units], equation: str):
+        self.units = units
+        self.equation = equation
+        self.findings: list[Finding] = []
+
+    def of(self, e: sp.Expr) -> Units | None:
+        if e.is_Number or e in (sp.pi, sp.E):
+            return ONE
+        if e.is_Symbol:
+            return self.units.get(e)
+        if e.is_Mul:
+            out = ONE
+            for a in e.args:
+                u = self.of(a)
+                if u is None:
+                    return None
+                out = _mul(out, u)
+            return out
+        if e.is_Pow:
+            u = self.of(e.base)
+            if u is None or not e.exp.is_Rational:
+                return None if u is None else ONE
+            return _mul(ONE, u, Fraction(int(e.exp.p), int(e.exp.q)))
+        if e.is_Add:
+            parts = [self.of(a) for a in e.args]
+            known = [u for u in parts if u is not None]
+            if len(set(known)) > 1:
+                shown = " + ".join(format_units(u) for u in dict.fromkeys(known))
+                self.findings.append(Finding(self.equation, str(e), "unlike-sum", shown, "the terms of a sum must have the same units"))
+            return known[0] if known else None
+        if isinstance(e, (sp.sin, sp.cos, sp.tan)):
+            u = self.of(e.args[0])
+            if u is not None and u != ONE:
+                self.findings.append(Finding(self.equation, str(e.func), "angle", format_units(u), "1 (an angle in rad)"))
+            return ONE
+        if isinstance(e, sp.sign):
+            self.of(e.args[0])
+            return ONE
+        return None
+
+
+def _dimensional(eq: EquationFile) -> list[Finding]:
+    units = {eq.symbols[name]: u for name, u in eq.units.items() if name in eq.symbols}
+    kinds = list(eq.joints.values())
+    out: list[Finding] = []
+    for index in sorted(eq.equations):
+        expr, _, _ = eq.equations[index]
+        name = f"tau{index}"
+        expected = TORQUE if kinds[index - 1] == "revolute" else FORCE
+        dims = _Dims(units, name)
+        for sub in sp.Add.make_args(expr):  # sums inside each unexpanded term (the terms themselves are judged below)
+            dims.of(sub)
+        for term in sp.Add.make_args(sp.expand(expr)):
+            u = _Dims(units, name).of(term)
+            if u is not None and u != expected:
+                out.append(Finding(name, str(term), "units", format_units(u), f"{format_units(expected)} ({_expected_name(expected)})"))
+        seen = set()
+        for f in dims.findings:
+            if (f.kind, f.term) not in seen:
+                seen.add((f.kind, f.term))
+                out.append(f)
+    return out
+
+
+# -- comparison with a derivation ------------------------------------------------------------------
+
+
+def _normal(e: sp.Expr) -> sp.Expr:
+    return sp.expand(sp.expand_trig(sp.expand(e)))
+
+
+def _by_rates(e: sp.Expr, rates: list[sp.Symbol]) -> dict[sp.Expr, sp.Expr]:
+    """e = Σ key·coefficient with key a monomial of q̇, q̈ and g (1 for the rest)."""
+    out: dict[sp.Expr, sp.Expr] = {}
+    for term in sp.Add.make_args(_normal(e)):
+        key, coeff = sp.S.One, sp.S.One
+        for factor in sp.Mul.make_args(term):
+            base = factor.base if factor.is_Pow else factor
+            if base in rates or (isinstance(base, sp.sign) and base.args[0] in rates):
+                key *= factor
+            else:
+                coeff *= factor
+        out[key] = out.get(key, sp.S.Zero) + coeff
+    return {k: v for k, v in out.items() if sp.simplify(v) != 0}
+
+
+def _compare(eq: EquationFile, derived: list[sp.Expr], rates: list[sp.Symbol]) -> list[Finding]:
+    out = []
+    for index in sorted(eq.equations):
+        name = f"tau{index}"
+        got = _by_rates(eq.equations[index][0], rates)
+        want = _by_rates(derived[index - 1], rates)
+        for key in sorted(set(got) | set(want), key=sp.default_sort_key):
+            g, w = got.get(key), want.get(key)
+            if g is None:
+                out.append(Finding(name, str(key), "missing", "0", str(sp.factor_terms(w * key))))
+            elif w is None:
+                out.append(Finding(name, str(key), "extra", str(sp.factor_terms(g * key)), "0"))
+            elif sp.simplify(g - w) != 0:
+                kind = "sign" if sp.simplify(g + w) == 0 else "coefficient"
+                out.append(Finding(name, str(key), kind, str(sp.factor_terms(g)), str(sp.factor_terms(w))))
+    return out
+
+
+def robot_names(robot, dyn) -> tuple[dict[str, tuple[sp.Symbol, Units | None]], dict[str, str]]:
+    """Names a robot declares for an equation file: q1, qd1, qdd1, … and its non-constant
+    parameters, with units from their roles (masses kg, lengths m, inertias kg m^2, angles)."""
+    declared: dict[str, tuple[sp.Symbol, Units | None]] = {}
+    joints: dict[str, str] = {}
+    for i, link in enumerate(robot.links):
+        kind = link.joint
+        joints[f"q{i + 1}"] = kind
+        base = ONE if kind == "revolute" else (Fraction(0), Fraction(1), Fraction(0))
+        for sym, ds in ((dyn.q[i], 0), (dyn.qd[i], 1), (dyn.qdd[i], 2)):
+            declared[sym.name] = (sym, _mul(base, (Fraction(0), Fraction(0), Fraction(1)), -ds))
+    roles: dict[sp.Symbol, Units] = {}
+
+    def role(expr, unit):
+        e = sp.sympify(expr)
+        if e.is_Symbol:
+            roles.setdefault(e, unit)
+        elif e.is_Mul and len(e.args) == 2 and e.args[0].is_Number and e.args[1].is_Symbol:
+            roles.setdefault(e.args[1], unit)
+
+    kgm2 = (Fraction(1), Fraction(2), Fraction(0))
+    metre = (Fraction(0), Fraction(1), Fraction(0))
+    for link in robot.links:
+        role(link.mass, (Fraction(1), Fraction(0), Fraction(0)))
+        for c in link.com:
+            role(c, metre)
+        for e in link.inertia:
+            role(e, kgm2)
+        if link.dh is not None:
+            role(link.dh.a, metre)
+            role(link.dh.d, metre)
+            role(link.dh.alpha, ONE)
+            role(link.dh.theta, ONE)
+    for gcomp in robot.gravity:
+        role(gcomp, (Fraction(0), Fraction(1), Fraction(-2)))
+    for p in robot.parameters:
+        declared[p.name] = (p.symbol, roles.get(p.symbol))
+    return declared, joints
+
+
+def grade(text: str, path: str, *, robot=None, rename: Mapping[str, str] | None = None) -> list[Finding]:
+    """Every finding for the equation file ``text`` (dimensional, and against ``robot``)."""
+    if robot is None:
+        eq = read_equations(text, path)
+        if not eq.joints:
+            raise SymdynError(path, "", "no joint declared (write: joint NAME revolute|prismatic)")
+        return _dimensional(eq)
+    from .derive import derive
+
+    dyn = derive(robot, cartesian=False, fold_constants=False)  # parameters stay names, with units
+    declared, joints = robot_names(robot, dyn)
+    eq = read_equations(text, path, declared=declared, joints=joints, rename=rename)
+    findings = _dimensional(eq)
+    # an equation whose units are wrong is not compared term by term: its unit findings say it
+    inconsistent = {f.equation for f in findings}
+    keep = EquationFile(eq.path, eq.joints, eq.units, {i: v for i, v in eq.equations.items() if f"tau{i}" not in inconsistent}, eq.symbols)
+    rates = list(dyn.qd) + list(dyn.qdd) + [p.symbol for p in robot.parameters if p.name == "g"]
+    return findings + _compare(keep, list(dyn.tau), rates)
+
+
+def plain_equations(dyn) -> str:
+    """The derived equations as an equation file (the plain-text twin of ``symdyn latex``)."""
+    lines = [f"# {dyn.robot.name}: tau = M(q) qdd + V(q, qd) + G(q) + F(qd), derived by symdyn",
+             f"# joints q1..q{dyn.dof} (rates qd1.., accelerations qdd1..) and parameters come from the description"]
+    for i, e in enumerate(dyn.tau, start=1):
+        lines.append(f"tau{i} = {sp.sstr(e)}")
+    return "\n".join(lines) + "\n"
+
+
+def report(findings: list[Finding], as_json: bool) -> str:
+    if as_json:
+        return json.dumps([f.as_dict() for f in findings], indent=2) + "\n"
+    return "".join(f.line() + "\n" for f in findings)

@@ -1,0 +1,140 @@
+"""symdyn grade: dimensional findings (Exercise 6.14), comparison with the derivation, bad input."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import symdyn
+from symdyn.errors import SymdynError
+from symdyn.grade import format_units, grade, parse_units, plain_equations
+
+ROOT = Path(__file__).resolve().parent.parent
+
+EXERCISE_6_14 = """\
+# Exercise 6.14 (Craig): "The following equations were derived for a 2-DOF RP manipulator"
+joint theta1 revolute
+joint d2 prismatic
+units m1=kg, m2=kg, d1=m
+tau1 = m1*(d1^2 + d2)*theta1_ddot + m2*d2^2*theta1_ddot + 2*m2*d2*d2_dot*theta1_dot + g*cos(theta1)*(m1*(d1 + d2*theta1_dot) + m2*(d2 + d2_dot))
+tau2 = m1*d2_dot*theta1_ddot + m2*d2_ddot - m1*d1*d2_dot - m2*d2*theta1_dot^2 + m2*(d2 + 1)*g*sin(theta1)
+"""
+
+
+def cli(*args, stdin=None):
+    return subprocess.run([sys.executable, "-m", "symdyn", *args], capture_output=True, text=True, cwd=ROOT, input=stdin, timeout=300)
+
+
+def test_units_parse_and_print():
+    assert parse_units("kg*m^2/s^2") == parse_units("N*m") == parse_units("kg*m**2*s^-2")
+    assert format_units(parse_units("kg*m/s^3")) == "kg*m/s^3" and format_units(parse_units("rad")) == "1"
+    with pytest.raises(ValueError, match="unknown unit 'furlong'"):
+        parse_units("furlong/s")
+
+
+def test_exercise_6_14_flags_every_inconsistent_term_and_nothing_else():
+    found = {(f.equation, f.kind, f.term, f.found) for f in grade(EXERCISE_6_14, "ex614.txt")}
+    expected = {
+        # tau1 is a torque, kg*m^2/s^2
+        ("tau1", "unlike-sum", "d1**2 + d2", "m + m^2"),                              # m1 (d1^2 + d2): a length squared plus a length
+        ("tau1", "units", "d2*m1*theta1_ddot", "kg*m/s^2"),                           # ... so m1 d2 theta1_ddot is a force, not a torque
+        ("tau1", "unlike-sum", "d1 + d2*theta1_dot", "m + m/s"),                      # m1 (d1 + d2 theta1_dot): a length plus a velocity
+        ("tau1", "units", "d2*g*m1*theta1_dot*cos(theta1)", "kg*m^2/s^3"),            # ... so g c1 m1 d2 theta1_dot is off by 1/s
+        ("tau1", "unlike-sum", "d2 + d2_dot", "m + m/s"),                             # m2 (d2 + d2_dot): a length plus a velocity
+        ("tau1", "units", "d2_dot*g*m2*cos(theta1)", "kg*m^2/s^3"),                   # ... so g c1 m2 d2_dot is off by 1/s
+        # tau2 is a force, kg*m/s^2
+        ("tau2", "units", "d2_dot*m1*theta1_ddot", "kg*m/s^3"),                       # m1 d2_dot theta1_ddot: off by 1/s
+        ("tau2", "units", "-d1*d2_dot*m1", "kg*m^2/s"),                               # m1 d1 d2_dot: a momentum times a length
+        ("tau2", "unlike-sum", "d2 + 1", "1 + m"),                                    # m2 (d2 + 1) g s1: a length plus a number
+        ("tau2", "units", "d2*g*m2*sin(theta1)", "kg*m^2/s^2"),                       # ... so m2 d2 g s1 is a torque, not a force
+    }
+    assert found == expected
+    # the terms that are right are not flagged: m1 d1^2 theta1_ddot, m2 d2^2 theta1_ddot, 2 m2 d2 d2_dot theta1_dot,
+    # g c1 m1 d1, g c1 m2 d2, m2 d2_ddot, m2 d2 theta1_dot^2, m2 g s1
+
+
+def test_cli_exit_codes_and_json(tmp_path):
+    path = tmp_path / "ex614.txt"
+    path.write_text(EXERCISE_6_14)
+    done = cli("grade", str(path))
+    assert done.returncode == 3 and len(done.stdout.splitlines()) == 10
+    assert "tau2: term d2_dot*m1*theta1_ddot has units kg*m/s^3, expected kg*m/s^2 (force)" in done.stdout
+    data = json.loads(cli("grade", str(path), "--json").stdout)
+    assert len(data) == 10 and set(data[0]) == {"equation", "term", "kind", "found", "expected"}
+    good = tmp_path / "good.txt"
+    good.write_text("joint theta1 revolute\nunits m1=kg, l1=m\ntau1 = m1*l1^2*theta1_ddot + m1*l1*g*cos(theta1)\n")
+    done = cli("grade", str(good))
+    assert done.returncode == 0 and done.stdout == ""
+    assert cli("grade").returncode == 2
+    assert cli("grade", str(good), "--rename", "nonsense").returncode == 2
+
+
+def _variants(name: str):
+    robot = symdyn.load_robot(ROOT / "robots" / f"{name}.yaml")
+    text = plain_equations(symdyn.derive(robot, cartesian=False, fold_constants=False))
+    return robot, text
+
+
+@pytest.mark.parametrize("name", ["planar_2r", "rp_arm"])
+def test_correct_equations_have_no_findings(name, tmp_path):
+    robot, text = _variants(name)
+    assert grade(text, "eq.txt", robot=robot) == []
+    path = tmp_path / "eq.txt"
+    path.write_text(text)
+    done = cli("latex", f"robots/{name}.yaml", "--text")
+    assert done.returncode == 0 and done.stdout == text
+    assert cli("grade", str(path), "--robot", f"robots/{name}.yaml").returncode == 0
+
+
+# (robot, replace this, by that, expected (equation, kind, term))
+VARIANTS = [
+    ("planar_2r", "- l1*l2*m2*qd2**2*sin(q2) ", " ", ("tau1", "missing", "qd2**2")),
+    ("planar_2r", "2*l1*l2*m2*qdd1*cos(q2)", "3*l1*l2*m2*qdd1*cos(q2)", ("tau1", "coefficient", "qdd1")),
+    ("planar_2r", "- l1*l2*m2*qd2**2*sin(q2)", "+ l1*l2*m2*qd2**2*sin(q2)", ("tau1", "sign", "qd2**2")),
+    ("planar_2r", "tau2 = g*l2*m2*cos(q1 + q2)", "tau2 = g*m2*cos(q1 + q2)", ("tau2", "units", "g*m2*cos(q1 + q2)")),
+    ("rp_arm", "+ 2*m2*q2*qd1*qd2", "", ("tau1", "missing", "qd1*qd2")),
+    ("rp_arm", "- m2*q2*qd1**2", "- 2*m2*q2*qd1**2", ("tau2", "coefficient", "qd1**2")),
+    ("rp_arm", "g*m2*sin(q1)", "-g*m2*sin(q1)", ("tau2", "sign", "g")),
+    ("rp_arm", "+ m2*qdd2", "+ m2*q2*qdd2", ("tau2", "units", "m2*q2*qdd2")),
+]
+
+
+@pytest.mark.parametrize("name, old, new, want", VARIANTS)
+def test_one_error_gives_exactly_the_right_finding(name, old, new, want):
+    robot, text = _variants(name)
+    assert old in text
+    findings = grade(text.replace(old, new, 1), "eq.txt", robot=robot)
+    assert [(f.equation, f.kind, f.term) for f in findings] == [want], [f.line() for f in findings]
+
+
+def test_an_extra_term_and_renamed_symbols():
+    robot, _ = _variants("planar_2r")
+    text = ("joint theta1 revolute\njoint theta2 revolute\n"
+            "tau1 = (m1 + m2)*l1^2*theta1_ddot\n")
+    findings = grade(text + "tau2 = l2^2*m2*(theta1_ddot + theta2_ddot) + l1*m2*g*cos(theta1)\n", "hw.txt", robot=robot,
+                     rename={"theta1": "q1", "theta2": "q2"})
+    kinds = {(f.equation, f.kind) for f in findings}
+    assert ("tau2", "extra") in kinds and ("tau1", "missing") in kinds
+
+
+@pytest.mark.parametrize("text, words", [
+    ("joint theta1 revolute\ntau1 = m1*theta1_ddot\n", "line 2: tau1: undeclared symbol 'm1'"),
+    ("joint theta1 revolute\nunits m1=pound\ntau1 = m1*theta1_ddot\n", "line 2: m1: unknown unit 'pound'"),
+    ("joint theta1 revolute\nthis is not an equation\n", "line 2: malformed line"),
+    ("joint theta1 revolute\ntau2 = theta1_ddot\n", "line 2: tau2: there is no joint 2 (1 joint declared)"),
+    ("joint theta1 spherical\n", "line 1: malformed joint declaration"),
+    ("joint theta1 revolute\ntau1 = __import__('os')\n", "line 2: tau1:"),
+    ("joint theta1 revolute\ntau1 = theta1_ddot**999\n", "too large"),
+])
+def test_bad_input_is_one_line_with_the_line_number(tmp_path, text, words):
+    with pytest.raises(SymdynError) as info:
+        grade(text, "hw.txt")
+    assert words in str(info.value) and "\n" not in str(info.value)
+    path = tmp_path / "hw.txt"
+    path.write_text(text)
+    done = cli("grade", str(path))
+    assert done.returncode == 1 and done.stderr.count("\n") == 1 and words in done.stderr and "Traceback" not in done.stderr
