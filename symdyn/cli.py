@@ -377,7 +377,7 @@ def regressor(file: str, as_latex: bool) -> None:
     from .identification import latex_name
 
     robot = _load(file, False)
-    R = derive(robot, cartesian=False).regressor
+    R = derive(robot, cartesian=False).identification
     n = robot.dof
     how = "exact" if R.exact else "coefficients from double precision (URDF rotations or oblique axes)"
     if as_latex:

@@ -63,13 +63,28 @@ class Dynamics:
         return len(self.q)
 
     @cached_property
-    def regressor(self):
-        """τ = Y π and the base parameters (:class:`symdyn.identification.Regressor`), computed
-        on first access: ``regressor.Y`` (n × 12n), ``regressor.base_parameters``,
-        ``regressor.Yb`` (n × p), ``regressor.base_values``."""
+    def identification(self):
+        """τ = Y π = Y_b π_b (:class:`symdyn.identification.Regressor`), computed on first access:
+        π symbols (``parameters``), base columns, β, the description's values, raw forms."""
         from .identification import regressor
 
         return regressor(self)
+
+    @property
+    def regressor(self) -> sp.ImmutableMatrix:
+        """Y (n × 12n) with τ = Y π; π = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link
+        (first moments and inertia about the link-frame origin, in {i}), then fv_i, fc_i."""
+        return self.identification.Y
+
+    @property
+    def base_regressor(self) -> sp.ImmutableMatrix:
+        """Y_b (n × p), the independent columns of Y: τ = Y_b π_b."""
+        return self.identification.Yb
+
+    @property
+    def base_parameters(self) -> sp.ImmutableMatrix:
+        """π_b (p × 1): linear combinations of the π symbols (e.g. Izz1 + l1**2*m2)."""
+        return sp.ImmutableMatrix(self.identification.base_parameters)
 
     def full(self, m) -> sp.ImmutableMatrix:
         """A raw matrix with the temporaries substituted and tidied."""

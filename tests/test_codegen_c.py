@@ -28,7 +28,7 @@ def symbolic(d, name: str):
         "forward_kinematics": lambda: d.transforms[-1], "jacobian": lambda: d.J,
         "forward_dynamics": lambda: None,
         "dynamics_terms": lambda: sp.Matrix([*d.M, *(sp.Matrix(d.V) + sp.Matrix(d.G) + sp.Matrix(d.F))]),
-        "regressor": lambda: d.regressor.Y if d.dof <= 3 else None, "base_regressor": lambda: d.regressor.Yb if d.dof <= 3 else None,
+        "regressor": lambda: d.regressor if d.dof <= 3 else None, "base_regressor": lambda: d.base_regressor if d.dof <= 3 else None,
         "base_parameters": lambda: None,
         "kinetic_energy": lambda: sp.Matrix([d.kinetic_energy]), "potential_energy": lambda: sp.Matrix([d.potential_energy]),
     }

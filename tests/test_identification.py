@@ -25,7 +25,7 @@ def _Y(d, R, values, x):
 @pytest.mark.parametrize("name", ALL_ROBOTS)
 def test_regressor_times_parameters_is_tau_and_base_form_too(name):
     r, d = robot(name), dynamics(name)
-    R = d.regressor
+    R = d.identification
     n = r.dof
     values = CHK.check_values(r, seed=2)
     chain = numeric_chain(r, values)
@@ -55,7 +55,7 @@ def test_regressor_times_parameters_is_tau_and_base_form_too(name):
 
 
 def _count(name):
-    R = dynamics(name).regressor
+    R = dynamics(name).identification
     return R.p - 2 * robot(name).dof, R  # inertial base parameters (each joint adds fv, fc)
 
 
@@ -89,7 +89,7 @@ def test_base_parameter_count_of_a_six_revolute_arm():
 
 def test_base_parameters_hold_symbolically_for_the_planar_arm():
     d = dynamics("planar_2r")
-    R = d.regressor
+    R = d.identification
     pi = sp.Matrix(R.parameters)
     lhs = sp.Matrix(R.Yb) * sp.Matrix(R.base_parameters)
     rhs = sp.Matrix(R.Y) * pi
@@ -101,7 +101,7 @@ def test_identification_round_trip_recovers_base_parameters():
     π_b = β π_true to within the noise."""
     name = "puma560"
     r, d = robot(name), dynamics(name)
-    R = d.regressor
+    R = d.identification
     values = CHK.check_values(r)
     chain = numeric_chain(r, values)
     rng = np.random.default_rng(11)
@@ -131,3 +131,14 @@ def test_regressor_command_prints_the_base_parameters():
     assert lines[1].split("=")[1].split("[")[0].strip() == "l1*m2 + mx1"
     tex = CliRunner().invoke(cli, ["regressor", "robots/planar_2r.yaml", "--latex"])
     assert tex.exit_code == 0 and tex.output.startswith("\\begin{align*}") and "I_{zz,1} + l_{1}^{2} m_{2}" in tex.output
+
+
+def test_dynamics_attributes_of_the_contract():
+    d = dynamics("planar_2r")
+    n = d.dof
+    assert d.regressor.shape == (n, 12 * n) and d.base_regressor.shape == (n, d.identification.p)
+    assert d.base_parameters.shape == (d.identification.p, 1)
+    pi = sp.Matrix(d.identification.parameters)
+    assert [str(s) for s in pi[:10]] == ["m1", "mx1", "my1", "mz1", "Ixx1", "Ixy1", "Ixz1", "Iyy1", "Iyz1", "Izz1"]
+    assert [str(s) for s in pi[20:]] == ["fv1", "fc1", "fv2", "fc2"]
+    assert all(sp.simplify(e) == 0 for e in (d.base_regressor * d.base_parameters - d.regressor * pi))

@@ -71,7 +71,8 @@ def _case(name: str):
     inputs = CHK.random_inputs(r.dof, STATES, seed=SEED)
     t = PT.twin(r, values)
     gen, _, _ = generated(name)
-    refs = {s.name: PT.reference(r, values, s.name, inputs, twin_=t) for s in gen.specs}
+    known = PT.functions(t)  # Pinocchio has no regressor in symdyn's parameter order: those are checked in test_identification
+    refs = {s.name: PT.reference(r, values, s.name, inputs, twin_=t) for s in gen.specs if s.name in known}
     return r, values, inputs, t, refs
 
 

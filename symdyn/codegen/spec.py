@@ -230,19 +230,19 @@ def _identification_specs(dyn: Dynamics, q: Array, qd: Array, qdd: Array) -> lis
     n = dyn.dof
 
     def regressor() -> FunctionSpec:
-        R = dyn.regressor
+        R = dyn.identification
         return FunctionSpec("regressor", "regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) "
                             "per link about its frame origin, then (fv, fc) per joint", "(6.45)-(6.53) linear in pi, (6.112)",
                             (q, qd, qdd), (Array("Y", n, 12 * n, True),), build_program([("Y", list(R.raw))], n, R.temporaries))
 
     def base_regressor() -> FunctionSpec:
-        R = dyn.regressor
+        R = dyn.identification
         return FunctionSpec("base_regressor", f"base regressor Yb(q, qd, qdd), n x {R.p}: tau = Yb pb (the independent columns of Y)",
                             "(6.45)-(6.53) linear in the base parameters", (q, qd, qdd), (Array("Yb", n, R.p, True),),
                             build_program([("Yb", list(R.base_raw))], n, R.temporaries))
 
     def base_parameters() -> FunctionSpec:
-        R = dyn.regressor
+        R = dyn.identification
         return FunctionSpec("base_parameters", f"base parameters pb ({R.p}) of the description: pb = beta pi", "tau = Yb pb",
                             (), (Array("pb", R.p),), build_program([("pb", list(R.base_values))], n))
 

@@ -246,7 +246,7 @@ def numeric_regressor(chain, q, qd, qdd) -> np.ndarray:
 def _identification(robot: Robot):
     from ..derive import derive
 
-    return derive(robot, cartesian=False).regressor
+    return derive(robot, cartesian=False).identification
 
 
 
