@@ -30,6 +30,7 @@ import sympy as sp
 from .decompose.joint_space import TIP_FORCE, TIP_MOMENT
 from .dynamics.regressor import link_parameters, parameter_symbols, regressor_columns
 from .dynamics.temporaries import Temporaries
+from .verify.evaluate import evaluate_matrix
 
 __all__ = ["Regressor", "regressor", "pivoted_rank", "latex_name"]
 
@@ -123,12 +124,6 @@ def pivoted_rank(W: np.ndarray, tol: float = RANK_TOL) -> int:
     return min(m, k)
 
 
-def _numeric(raw, temporaries, binding: dict) -> np.ndarray:
-    from .verify.evaluate import evaluate_matrix
-
-    return evaluate_matrix(raw, binding, temporaries=temporaries)
-
-
 def regressor(dyn) -> Regressor:
     """The regressor and base parameters of a derivation (Newton–Euler temporaries reused)."""
     n = dyn.dof
@@ -156,7 +151,7 @@ def regressor(dyn) -> Regressor:
             binding[s] = rng.uniform(lo, hi, K)
     for s in WRENCH:
         binding[s] = np.zeros(K)
-    W = _numeric(Y, temporaries, binding).reshape(K * n, ncol) if n else np.zeros((0, ncol))
+    W = evaluate_matrix(Y, binding, temporaries=temporaries).reshape(K * n, ncol) if n else np.zeros((0, ncol))
     norms = np.linalg.norm(W, axis=0)
     scale = np.where(norms > 0, norms, 1.0)
     Wn = W / scale
@@ -256,7 +251,7 @@ def _exact_beta(Y, temporaries, base, dep, n, q, qd, qdd, W, nonzero):
             binding[qdd[i]] = acc[i]
         binding.update({s: 0 for s in WRENCH})
         # sign(qd) of the friction columns: exact ±1
-        Ys = _substitute_trig(Y, temporaries, binding, q)
+        Ys = _substitute_trig(Y, temporaries, binding)
         for r in range(n):
             rows.append(Ys.row(r))
     Wx = sp.Matrix.vstack(*rows)
@@ -282,7 +277,7 @@ def _exact_beta(Y, temporaries, base, dep, n, q, qd, qdd, W, nonzero):
     return sol.applyfunc(sp.expand)
 
 
-def _substitute_trig(Y, temporaries, binding, q):
+def _substitute_trig(Y, temporaries, binding):
     env = {}
     trig = {k: v for k, v in binding.items() if isinstance(k, (sp.sin, sp.cos))}
     plain = {k: v for k, v in binding.items() if not isinstance(k, (sp.sin, sp.cos))}

@@ -146,24 +146,25 @@ def _build(robot, method, targets, progress, jobs, seconds, stage) -> Generated:
     jobs = default_jobs(robot) if jobs is None else max(1, int(jobs))
     if jobs > 1 and "fork" not in _start_methods():
         jobs = 1  # the workers inherit the derivation by fork; elsewhere build in this process
+    printed = "c" in targets or "python" in targets
     t = time.perf_counter()
-    c_ctx = py_ctx = None
+    contexts = None
     if jobs > 1:
-        specs, contexts = _parallel(dyn, targets, jobs)
-        c_ctx = py_ctx = contexts if "c" in targets or "python" in targets else None
-        stage("optimize", t)  # (the workers also print the code)
+        specs, contexts = _parallel(dyn, targets, jobs)  # the workers also print the code
     else:
         specs = function_specs(dyn)
-        stage("optimize", t)
+    stage("optimize", t)
     texts: dict[str, str] = {}
     name = robot.name
+    t = time.perf_counter()
+    if printed and contexts is None:  # both targets' code printed once, in the first emit stage
+        contexts = [function_context(dyn, s) for s in specs]
     if "c" in targets:
-        t = time.perf_counter()
-        texts[f"{name}_dynamics.h"] = render_c(dyn, specs, c_ctx)
+        texts[f"{name}_dynamics.h"] = render_c(dyn, specs, contexts)
         stage("emit_c", t)
-    if "python" in targets:
         t = time.perf_counter()
-        texts[f"{name}_dynamics.py"] = render_python(dyn, specs, py_ctx)
+    if "python" in targets:
+        texts[f"{name}_dynamics.py"] = render_python(dyn, specs, contexts)
         stage("emit_python", t)
     if "latex" in targets:
         from ..latex import latex

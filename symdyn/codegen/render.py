@@ -149,7 +149,9 @@ def _solve_names(n: int, solve: Program, target: str) -> dict[sp.Symbol, str]:
     return names
 
 
-def _function_context(dyn: Dynamics, spec: FunctionSpec) -> dict:
+def function_context(dyn: Dynamics, spec: FunctionSpec) -> dict:
+    """The template values of one function: its code printed for C and for numpy (plain
+    strings, shared by both templates and sent between processes by parallel builds)."""
     program = spec.program
     cnames = _names(dyn, program, "c")
     pnames = _names(dyn, program, "py")
@@ -263,19 +265,13 @@ def _function_context(dyn: Dynamics, spec: FunctionSpec) -> dict:
     }
 
 
-def function_context(dyn: Dynamics, spec: FunctionSpec) -> dict:
-    """The template values of one function: its code printed for C and for numpy (plain
-    strings, so that parallel builds can send them between processes)."""
-    return _function_context(dyn, spec)
-
-
 def render_c(dyn: Dynamics, specs: list[FunctionSpec], contexts: list[dict] | None = None) -> str:
     ctx = _common(dyn, specs)
-    ctx["functions"] = contexts if contexts is not None else [_function_context(dyn, s) for s in specs]
+    ctx["functions"] = contexts if contexts is not None else [function_context(dyn, s) for s in specs]
     return _template("c/dynamics.h.j2").render(**ctx)
 
 
 def render_python(dyn: Dynamics, specs: list[FunctionSpec], contexts: list[dict] | None = None) -> str:
     ctx = _common(dyn, specs)
-    ctx["functions"] = contexts if contexts is not None else [_function_context(dyn, s) for s in specs]
+    ctx["functions"] = contexts if contexts is not None else [function_context(dyn, s) for s in specs]
     return _template("python/dynamics.py.j2").render(**ctx)

@@ -323,8 +323,12 @@ def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[
     ]
     assert tuple(nm for nm, *_ in names) == CARTESIAN_FUNCTIONS
     if dyn.cartesian == "closed":
+        det_cache: list[sp.Expr] = []
+
         def closed(fname, summary, eq, inputs, attr, shape) -> FunctionSpec:
-            detJ = sp.Matrix(J).det()
+            if not det_cache:  # det J once for the five functions
+                det_cache.append(sp.Matrix(J).det())
+            detJ = det_cache[0]
             m = sp.Matrix(getattr(dyn.cartesian_terms, attr))
             arrays = [Array(attr, *shape, shape[1] != 1 or attr in ("Mx", "Cx", "Bx")), Array("detJ", 1)]
             combined = [list(m.applyfunc(lambda e: sp.cancel(sp.together(e)))), [detJ]]

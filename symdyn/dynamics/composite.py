@@ -37,15 +37,20 @@ from __future__ import annotations
 import sympy as sp
 
 from ..kinematics.frames import Chain
+from .newton_euler import Z as _Z
+from .newton_euler import _cross
 from .temporaries import Temporaries
 
-__all__ = ["composite_bodies", "mass_matrix", "gravity_terms"]
-
-_Z = sp.Matrix([0, 0, 1])
+__all__ = ["composite_bodies", "mass_matrix", "gravity_terms", "shifted_inertia"]
 
 
-def _cross(a: sp.Matrix, b: sp.Matrix) -> sp.Matrix:
-    return sp.Matrix([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+def shifted_inertia(J_rotated: sp.Matrix, m, P: sp.Matrix, h: sp.Matrix) -> sp.Matrix:
+    """Inertia about a point B from the inertia about A (already in B's axes, ``J_rotated``),
+    the mass m and first moment h about A, with P the position of A relative to B
+    (parallel-axis theorem, 6.25, for a first moment that is not zero):
+    J_B = J_A + m (PᵀP 1 − P Pᵀ) + 2 (P · h) 1 − (P hᵀ + h Pᵀ)."""
+    eye = sp.eye(3)
+    return J_rotated + m * ((P.T * P)[0] * eye - P * P.T) + 2 * (P.T * h)[0] * eye - (P * h.T + h * P.T)
 
 
 def _symmetric(pool: Temporaries, m: sp.Matrix) -> sp.Matrix:
@@ -69,12 +74,11 @@ def composite_bodies(chain: Chain, pool: Temporaries, *, inertia: bool = True):
     mu: list = [None] * n
     h: list = [None] * n
     J: list = [None] * n
-    eye = sp.eye(3)
     for i in reversed(range(n)):  # one loop in
         f = chain.frames[i]
         m, pc = f.mass, sp.Matrix(f.com)
         mu_i, h_i = m, m * pc
-        J_i = (sp.Matrix(f.inertia) + m * ((pc.T * pc)[0] * eye - pc * pc.T)) if inertia else None
+        J_i = shifted_inertia(sp.Matrix(f.inertia), m, pc, sp.zeros(3, 1)) if inertia else None  # J°_i
         if i + 1 < n:
             R, P = steps[i]
             Rh = pool.vector(R * h[i + 1])
@@ -82,8 +86,7 @@ def composite_bodies(chain: Chain, pool: Temporaries, *, inertia: bool = True):
             h_i = h_i + Rh + mu[i + 1] * P
             if inertia:
                 RJ = (R * J[i + 1]).applyfunc(pool)
-                J_i = (J_i + RJ * R.T + mu[i + 1] * ((P.T * P)[0] * eye - P * P.T)
-                       + 2 * (P.T * Rh)[0] * eye - (P * Rh.T + Rh * P.T))
+                J_i = J_i + shifted_inertia(RJ * R.T, mu[i + 1], P, Rh)
         mu[i] = sp.sympify(mu_i)
         h[i] = pool.vector(h_i)
         J[i] = _symmetric(pool, J_i) if inertia else None

@@ -32,7 +32,8 @@ import sympy as sp
 
 from ..kinematics.frames import Chain
 from ..kinematics.transforms import position, rotation
-from .newton_euler import outward
+from .composite import shifted_inertia
+from .newton_euler import _cross, outward
 from .temporaries import Temporaries
 
 __all__ = ["PARAMETER_NAMES", "parameter_symbols", "regressor_columns", "link_parameters"]
@@ -52,10 +53,6 @@ def parameter_symbols(n: int) -> tuple[sp.Symbol, ...]:
     return tuple(inertial + friction)
 
 
-def _cross(a: sp.Matrix, b: sp.Matrix) -> sp.Matrix:
-    return sp.Matrix([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
-
-
 def _unit(name: str) -> tuple[sp.Expr, sp.Matrix, sp.Matrix]:
     """(m, h, J) in {i} for π = e_name."""
     m, h, J = sp.S.Zero, sp.zeros(3, 1), sp.zeros(3, 3)
@@ -73,9 +70,7 @@ def _to_joint_frame(post: sp.MatrixBase, m, h: sp.Matrix, J: sp.Matrix) -> tuple
     """(m, h, J) about the origin of {i} in {i} → about the origin of {i'} in {i'}."""
     R, P = rotation(post), position(post)
     Rh = R * h
-    eye = sp.eye(3)
-    J2 = R * J * R.T + m * ((P.T * P)[0] * eye - P * P.T) + 2 * (P.T * Rh)[0] * eye - (P * Rh.T + Rh * P.T)
-    return m, Rh + m * P, J2
+    return m, Rh + m * P, shifted_inertia(R * J * R.T, m, P, Rh)
 
 
 def regressor_columns(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr], pool: Temporaries) -> sp.Matrix:
@@ -109,13 +104,12 @@ def link_parameters(robot, values) -> tuple[sp.Expr, ...]:
     first moments m·P_C and inertia tensor about the link-frame origin (6.25) of each link in
     its own frame {i}, then the viscous and Coulomb friction coefficients."""
     out: list[sp.Expr] = []
-    eye = sp.eye(3)
     sub = (lambda e: sp.sympify(e).xreplace(values)) if values else sp.sympify
     for link in robot.links:
         m = sub(link.mass)
         c = sp.Matrix([sub(x) for x in link.com])
         Ic = sp.Matrix(link.inertia).applyfunc(sub)
-        Jo = Ic + m * ((c.T * c)[0] * eye - c * c.T)
+        Jo = shifted_inertia(Ic, m, c, sp.zeros(3, 1))  # about the origin of {i} (6.25)
         out += [m, m * c[0], m * c[1], m * c[2]] + [Jo[r, cc] for r, cc in (_TENSOR[nm] for nm in PARAMETER_NAMES[4:])]
     for link in robot.links:
         out += [sub(link.friction.viscous), sub(link.friction.coulomb)]
