@@ -110,6 +110,19 @@ def _load(path: str, strict: bool) -> Robot:
 METHOD = click.Choice(["newton_euler", "lagrange"])
 
 
+def _tolerance_option(f):
+    return click.option(
+        "--tolerance", default=1e-9, show_default=True, type=click.FloatRange(0, 0.1, max_open=True), metavar="RAD",
+        help="Structure recovery: numeric angles within RAD of a multiple of pi/2, axis components within it of 0 or +-1 "
+             "and rotations within it of axis-aligned ones are taken as exact (0: every number as given).")(f)
+
+
+def _structure_note(dyn) -> None:
+    line = dyn.structure.summary()
+    if line:
+        click.echo(f"{dyn.robot.name}: {line}", err=True)
+
+
 @cli.command()
 @click.argument("files", nargs=-1, required=True, type=click.Path(dir_okay=True, path_type=str))
 @click.option("-o", "--output", "out_dir", default="generated", show_default=True, type=click.Path(path_type=str), help="Output directory; files go to DIR/NAME/.")
@@ -119,9 +132,10 @@ METHOD = click.Choice(["newton_euler", "lagrange"])
 @click.option("--quiet", is_flag=True, help="No progress on stderr.")
 @click.option("-j", "--jobs", type=click.IntRange(1, 256), default=None,
               help="Processes building the functions in parallel (default: the machine's cores above 4 dof, else 1).")
+@_tolerance_option
 @click.pass_context
 def derive(ctx: click.Context, files: tuple[str, ...], out_dir: str, targets: str, method: str, strict: bool, quiet: bool,
-           jobs: int | None) -> None:
+           jobs: int | None, tolerance: float) -> None:
     """Derive the dynamics of robot FILES and emit a C header, a numpy module and a report.
 
     Writes DIR/NAME/NAME_dynamics.h, DIR/NAME/NAME_dynamics.py, DIR/NAME/report.json and,
@@ -148,7 +162,9 @@ def derive(ctx: click.Context, files: tuple[str, ...], out_dir: str, targets: st
             if not quiet:
                 click.echo(f"{_name}: {stage} {seconds:.2f} s (elapsed {time.perf_counter() - start:.2f} s)", err=True)
 
-        gen, written = generate(robot, Path(out_dir), create=create, method=method, targets=chosen, progress=progress, jobs=jobs)
+        gen, written = generate(robot, Path(out_dir), create=create, method=method, targets=chosen, progress=progress, jobs=jobs,
+                                tolerance=tolerance)
+        _structure_note(gen.dynamics)
         for f in written:
             click.echo(f"wrote {f}")
         for spec in gen.specs:
@@ -158,13 +174,15 @@ def derive(ctx: click.Context, files: tuple[str, ...], out_dir: str, targets: st
 @cli.command()
 @click.argument("file", type=click.Path(dir_okay=True, path_type=str))
 @click.option("--method", default="newton_euler", show_default=True, type=METHOD)
-def count(file: str, method: str) -> None:
+@_tolerance_option
+def count(file: str, method: str, tolerance: float) -> None:
     """Operation counts of every emitted function of robot FILE, beside Craig's (6.13) general figures."""
     from .codegen.emit import build
     from .cost import craig_counts
 
     robot = _load(file, False)
-    gen = build(robot, method=method, targets=())
+    gen = build(robot, method=method, targets=(), tolerance=tolerance)
+    _structure_note(gen.dynamics)
     calls_width = 34
     click.echo(f"{robot.name} ({robot.dof} dof, {robot.joint_letters}), method {method}")
     click.echo(f"{'function':<36} {'mul':>6} {'add':>6} {'div':>5}  {'calls':<{calls_width}}")
@@ -182,7 +200,8 @@ def count(file: str, method: str) -> None:
 @click.option("--seed", default=0, show_default=True, type=int, help="Seed of the random states.")
 @click.option("--against", default="numeric", show_default=True, type=click.Choice(["numeric", "pinocchio"]),
               help="Reference: symdyn's numeric Newton-Euler, or Pinocchio (needs the verify extra).")
-def check(file: str, states: int, seed: int, against: str) -> None:
+@_tolerance_option
+def check(file: str, states: int, seed: int, against: str, tolerance: float) -> None:
     """Prove Newton-Euler = Lagrange, emit, compile and run every function of robot FILE.
 
     Every C and numpy function is compared with the independent numeric Newton-Euler at
@@ -196,7 +215,7 @@ def check(file: str, states: int, seed: int, against: str) -> None:
             import pinocchio  # noqa: F401
         except ImportError:
             raise SymdynError(None, "--against", "pinocchio is not installed: pip install 'symdyn[verify]'") from None
-    result = check_robot(robot, states=states, seed=seed, echo=click.echo, against=against)
+    result = check_robot(robot, states=states, seed=seed, echo=click.echo, against=against, tolerance=tolerance)
     click.echo(f"{'function':<36} {'C':>10} {'numpy':>10}")
     for name, row in result.errors.items():
         cols = ["skipped" if row[k] is None else f"{row[k]:.2e}" for k in ("c", "python")]
@@ -216,7 +235,8 @@ def check(file: str, states: int, seed: int, against: str) -> None:
 @click.option("--standalone", is_flag=True, help="A complete article (amsmath only) instead of a snippet.")
 @click.option("--method", default="newton_euler", show_default=True, type=METHOD)
 @click.option("--text", "as_text", is_flag=True, help="The plain-text twin: tau1 = ... lines, an equation file for symdyn grade --robot.")
-def latex(file: str, out: str | None, what: str | None, standalone: bool, method: str, as_text: bool) -> None:
+@_tolerance_option
+def latex(file: str, out: str | None, what: str | None, standalone: bool, method: str, as_text: bool, tolerance: float) -> None:
     """Equations of robot FILE in the textbook's notation (s_1, c_12, dotted joint variables)."""
     from .codegen.files import write_atomic
     from .derive import derive as derive_dynamics
@@ -226,7 +246,7 @@ def latex(file: str, out: str | None, what: str | None, standalone: bool, method
     if as_text:
         from .grade import plain_equations
 
-        text = plain_equations(derive_dynamics(robot, method=method, cartesian=False, fold_constants=False))
+        text = plain_equations(derive_dynamics(robot, method=method, cartesian=False, fold_constants=False, tolerance=tolerance))
         if out is None:
             click.echo(text, nl=False)
         else:
@@ -234,7 +254,7 @@ def latex(file: str, out: str | None, what: str | None, standalone: bool, method
             click.echo(f"wrote {out}")
         return
     wants_cartesian = what is None or any(w.strip() in ("Mx", "Vx", "Gx", "Bx", "Cx") for w in what.split(","))
-    dyn = derive_dynamics(robot, method=method, cartesian=wants_cartesian, fold_constants=False)
+    dyn = derive_dynamics(robot, method=method, cartesian=wants_cartesian, fold_constants=False, tolerance=tolerance)
     text = to_latex(dyn, what=what, standalone=standalone)
     if out is None:
         click.echo(text, nl=False)
@@ -340,27 +360,66 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg
         click.echo(f"wrote {plot_path}")
 
 
+def _lock_option(items: tuple[str, ...]) -> dict[str, float]:
+    from .description.expressions import ExpressionError, parse_expression
+
+    locks: dict[str, float] = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        name = name.strip()
+        if not sep or not name or not value.strip():
+            raise click.BadParameter(f"needs JOINT=VALUE, got {item!r}", param_hint="--lock")
+        try:
+            number = parse_expression(value.strip(), {})
+        except ExpressionError as exc:
+            raise click.BadParameter(f"{name}: {exc}", param_hint="--lock") from None
+        if not number.is_number or not number.is_real:
+            raise click.BadParameter(f"{name}: the value must be a number, got {value!r}", param_hint="--lock")
+        if name in locks:
+            raise click.BadParameter(f"joint {name!r} is locked twice", param_hint="--lock")
+        locks[name] = float(number)
+    return locks
+
+
 @cli.command("import-urdf")
 @click.argument("urdf", type=click.Path(dir_okay=False, path_type=str))
-@click.option("--base", default=None, help="Base link (default: the root link).")
+@click.option("--base", default=None, help="Base link (default: the root link). Joints above it are ignored; its orientation sets gravity.")
 @click.option("--tip", default=None, help="Tip link (default: the end of the unique chain of moving joints).")
+@click.option("--lock", "locks", multiple=True, metavar="JOINT=VALUE",
+              help="Lock a joint off the chain at VALUE (rad or m; default 0; repeatable). Joints off the chain are locked and their bodies merged.")
+@click.option("--drop", "drops", multiple=True, metavar="LINK", help="Leave the subtree at LINK out (repeatable).")
+@click.option("--task", default=None, metavar="COMPONENTS", help="Cartesian task in the tool frame, e.g. vx,vy,vz,wx,wy,wz (one per joint).")
 @click.option("-o", "--output", "out", default=None, type=click.Path(dir_okay=False, path_type=str), help="Write robots/NAME.yaml (default: stdout).")
 @click.option("--symbolic", is_flag=True, help="Masses, centres of mass and inertias as declared symbolic parameters.")
 @click.option("--name", default=None, help="Robot name (default: the URDF's, made a C identifier).")
-def import_urdf_command(urdf: str, base: str | None, tip: str | None, out: str | None, symbolic: bool, name: str | None) -> None:
-    """Import the serial chain of a URDF as a symdyn description (convention: urdf)."""
-    from .codegen.files import write_atomic
-    from .importers.urdf import import_urdf
+def import_urdf_command(urdf: str, base: str | None, tip: str | None, locks: tuple[str, ...], drops: tuple[str, ...], task: str | None,
+                        out: str | None, symbolic: bool, name: str | None) -> None:
+    """Import a URDF robot as a symdyn description (convention: urdf).
 
-    text, warnings = import_urdf(urdf, base=base, tip=tip, symbolic=symbolic, name=name)
-    for w in warnings:
+    The chain from --base to --tip moves; every other joint below the base is locked (at 0,
+    its --lock value, or its mimic leader's) and the bodies it carries are merged into the
+    chain link they hang from, unless --drop leaves them out. Prints what it took, locked,
+    merged, dropped and ignored.
+    """
+    from .codegen.files import write_atomic
+    from .importers.urdf import read_urdf
+
+    components = [c for c in task.split(",")] if task is not None else None
+    result = read_urdf(urdf, base=base, tip=tip, lock=_lock_option(locks), drop=list(drops), task=components,
+                       symbolic=symbolic, name=name)
+    for w in result.warnings:
         click.echo(f"{urdf}: warning: {w}", err=True)
-    load_robot(text)  # the importer's output is always a valid description
-    if out is None:
-        click.echo(text, nl=False)
+    robot = load_robot(result.text)  # the importer's output is always a valid description
+    for w in robot.warnings:
+        click.echo(f"{urdf}: warning: {w.path}: {w.message}" if w.path else f"{urdf}: warning: {w.message}", err=True)
+    to_stdout = out is None
+    if to_stdout:
+        click.echo(result.text, nl=False)
     else:
-        write_atomic(Path(out), text)
+        write_atomic(Path(out), result.text)
         click.echo(f"wrote {out}")
+    for line in result.summary:
+        click.echo(line, err=to_stdout)
 
 
 @cli.command()
@@ -390,7 +449,9 @@ def regressor(file: str, as_latex: bool) -> None:
             click.echo(rf"  \pi_{{b,{k + 1}}} &= {sp.latex(e, symbol_names=names)}{end}")
         click.echo(r"\end{align*}")
         return
-    click.echo(f"{robot.name}: {R.p} base parameters of {12 * n} (10 inertial per link, 2 friction per joint); {how}")
+    extra = len(R.parameters) - 12 * n
+    drives = f", {extra} drive-train (armature, negative Coulomb level)" if extra else ""
+    click.echo(f"{robot.name}: {R.p} base parameters of {len(R.parameters)} (10 inertial per link, 2 friction per joint{drives}); {how}")
     values = R.base_values
     width = len(str(R.p))
     for k, (e, v) in enumerate(zip(R.base_parameters, values)):

@@ -14,15 +14,17 @@ from .dynamics.lagrange import lagrange
 from .dynamics.temporaries import Temporaries
 from .errors import SymdynError
 from .kinematics.frames import chain_of
+from .kinematics.structure import DEFAULT_TOLERANCE
 from .kinematics.jacobian import task_jacobian, tool_jacobian
 from .kinematics.transforms import position, rotation
 from .model import Robot
 from .result import Dynamics
 from .simplify import rational_canonical, size, textbook_rational, tidy
 
-__all__ = ["derive", "METHODS", "CLOSED_FORM_MAX_DOF", "CLOSED_FORM_MAX_OPS"]
+__all__ = ["derive", "METHODS", "FRAMES", "CLOSED_FORM_MAX_DOF", "CLOSED_FORM_MAX_OPS"]
 
 METHODS = ("newton_euler", "lagrange")
+FRAMES = ("auto", "description", "modified_dh")
 #: Cartesian closed forms are derived up to this dof ...
 CLOSED_FORM_MAX_DOF = 3
 #: ... and while M, V, G and J together stay below this many operations
@@ -73,7 +75,46 @@ def _stage(times: dict, name: str):
     times[name] = times.get(name, 0.0) + time.perf_counter() - start
 
 
-def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True, fold_constants: bool = True) -> Dynamics:
+def _cost(chain, js: JointSpace, pool: Temporaries) -> int:
+    """Operations of the inverse dynamics, mass matrix and gravity programs of a probed chain."""
+    from .codegen.optimize import build_program
+
+    total = 0
+    for name, m in (("tau", js.rigid_tau), ("M", js.M), ("G", js.G)):
+        c = build_program([(name, list(m))], chain.dof, tuple(pool.definitions)).ops()
+        total += c.mul + c.add + c.div
+    return total
+
+
+def _frames(robot: Robot, chain, frames: str, tolerance: float, times: dict):
+    """(chain, probed joint space, pool) in the joint frames asked for; ``auto`` measures the
+    description's frames against modified-DH frames (URDF chains) and keeps the cheaper."""
+    from .kinematics.reframe import modified_dh_frames
+
+    candidates = [chain]
+    if frames == "modified_dh" or (frames == "auto" and robot.convention == "urdf" and robot.dof > 1):
+        with _stage(times, "frames"):
+            alt = modified_dh_frames(chain, tolerance)
+        if alt is not None:
+            candidates = [alt] if frames == "modified_dh" else [chain, alt]
+    best = None
+    for c in candidates:
+        pool = Temporaries()
+        with _stage(times, "newton_euler"):
+            js = probe(c, pool)
+        if len(candidates) > 1:
+            with _stage(times, "frames"):
+                cost = _cost(c, js, pool)
+            if best is not None and cost >= best[0]:
+                continue
+            best = (cost, c, js, pool)
+        else:
+            best = (0, c, js, pool)
+    return best[1], best[2], best[3]
+
+
+def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True, fold_constants: bool = True,
+           tolerance: float = DEFAULT_TOLERANCE, frames: str = "auto") -> Dynamics:
     """Derive the closed-form dynamics of ``robot``.
 
     Args:
@@ -82,12 +123,23 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
         cartesian: derive the Cartesian terms (6.94–6.107) when the robot has a task.
         fold_constants: substitute the constant parameters' values (as generated code does);
             False keeps them as symbols (the general form, for LaTeX).
+        tolerance: numeric angles within this many radians of a multiple of π/2, axis
+            components within it of 0 or ±1 and rotations within it of a signed permutation
+            are taken as exact (structure recovery, :mod:`symdyn.kinematics.structure`;
+            ``dyn.structure`` records each change); 0 takes every number as given.
+        frames: the joint frames the recursion runs in: "description" (the description's own
+            frames, Z on each joint axis), "modified_dh" (Khalil–Kleinfinger frames on the
+            common normals, :mod:`symdyn.kinematics.reframe`) or "auto" (for URDF chains both
+            are measured and the one whose inverse dynamics, mass matrix and gravity cost fewer
+            operations is kept; ``dyn.joint_frames`` says which). The outputs are the same.
 
     Returns:
         A frozen :class:`~symdyn.result.Dynamics`.
     """
     if method not in METHODS:
         raise SymdynError(robot.source, "method", f"unknown method {method!r} (allowed: {', '.join(METHODS)})")
+    if frames not in FRAMES:
+        raise SymdynError(robot.source, "frames", f"unknown frames {frames!r} (allowed: {', '.join(FRAMES)})")
     times: dict[str, float] = {}
     n = robot.dof
     q, qd, qdd = S.joint_symbols(n)
@@ -96,7 +148,14 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
 
     with _stage(times, "kinematics"):
         values = robot.constants() if fold_constants else {}
-        chain = chain_of(robot, values)
+        if not (isinstance(tolerance, (int, float)) and 0 <= tolerance < 0.1):
+            raise SymdynError(robot.source, "tolerance", f"must be a number in [0, 0.1) rad, got {tolerance!r}")
+        chain = chain_of(robot, values, tolerance=float(tolerance))
+
+    pool = Temporaries()
+    if method == "newton_euler":
+        chain, js, pool = _frames(robot, chain, frames, float(tolerance), times)
+    with _stage(times, "kinematics"):
         joints = chain.joint_transforms()
         link_T = [T * sp.Matrix(f.post) for T, f in zip(joints, chain.frames)]
         tool_T = joints[-1] * sp.Matrix(chain.tool)
@@ -107,16 +166,13 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
             pc = rotation(T) * sp.Matrix(f.com) + position(T)
             u += -f.mass * (gravity.T * pc)[0]
 
-    pool = Temporaries()
     F = friction_terms(chain)
     if method == "newton_euler":
-        with _stage(times, "newton_euler"):
-            js = probe(chain, pool)
         k = (sp.Matrix(qd).T * js.M * sp.Matrix(qd))[0] / 2
         expand = pool.full
     else:
         with _stage(times, "lagrange"):
-            terms = lagrange(robot, values, tidy_fn)
+            terms = lagrange(robot, values, tidy_fn, float(tolerance))
         with _stage(times, "decomposition"):
             B, C = quadratic_coefficients(terms.V, qd, tidy_fn)
             J6 = tool_jacobian(chain, "tool", tidy_fn)

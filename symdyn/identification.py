@@ -2,7 +2,8 @@
 
 ``Dynamics.regressor`` (computed on first access) is a :class:`Regressor`:
 
-* ``Y`` (n × 12n): column order π = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) of link 1,
+* ``Y`` (n × 12n, plus one column per drive-train parameter of
+  :func:`~symdyn.dynamics.regressor.drive_columns`): column order π = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) of link 1,
   …, of link n, then fv_1, fc_1, …, fv_n, fc_n (:mod:`symdyn.dynamics.regressor`);
 * base parameters (Gautier's method): Y is evaluated at random states and stacked, W;
   numeric QR with column pivoting gives its rank p; the base columns are the first p
@@ -28,7 +29,7 @@ import numpy as np
 import sympy as sp
 
 from .decompose.joint_space import TIP_FORCE, TIP_MOMENT
-from .dynamics.regressor import link_parameters, parameter_symbols, regressor_columns
+from .dynamics.regressor import drive_columns, link_parameters, parameter_symbols, regressor_columns
 from .dynamics.temporaries import Temporaries
 from .verify.evaluate import evaluate_matrix
 
@@ -56,9 +57,9 @@ WRENCH = TIP_FORCE + TIP_MOMENT
 class Regressor:
     """τ = Y π = Y_b π_b for one robot (see the module docs).
 
-    parameters: π (12n symbols); values: π of the description (over its non-constant
+    parameters: π (12n symbols, then the drive-train ones); values: π of the description (over its non-constant
     parameters); raw: Y over ``temporaries``; base: indices of the base columns;
-    beta: p × 12n, π_b = beta π (identity on the base columns); base_parameters: π_b as
+    beta: p × len(π), π_b = beta π (identity on the base columns); base_parameters: π_b as
     expressions of the π symbols; exact: beta found in exact arithmetic.
     """
 
@@ -92,7 +93,7 @@ class Regressor:
 
     @cached_property
     def Y(self) -> sp.ImmutableMatrix:
-        """Y with the temporaries substituted (n × 12n)."""
+        """Y with the temporaries substituted (n × len(π))."""
         return sp.ImmutableMatrix(self.raw.applyfunc(self._expand))
 
     @cached_property
@@ -132,11 +133,12 @@ def regressor(dyn) -> Regressor:
         pool.definitions.append((sym, e))
         pool._by_expr[e] = sym
     q, qd, qdd = dyn.q, dyn.qd, dyn.qdd
-    Y = regressor_columns(dyn.chain, qd, qdd, pool)
+    drives = drive_columns(dyn.robot)
+    Y = regressor_columns(dyn.chain, qd, qdd, pool, drives)
     temporaries = tuple(pool.definitions)
     values = dyn.robot.constants() if dyn.folded else {}
     pi_values = link_parameters(dyn.robot, values)
-    symbols = parameter_symbols(n)
+    symbols = parameter_symbols(n, drives)
     ncol = Y.shape[1]
     # -- structure: numeric, at random states and random values of free parameters --------------
     rng = np.random.default_rng(12345)

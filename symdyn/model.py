@@ -87,10 +87,26 @@ class Limits:
 
 @dataclass(frozen=True)
 class Friction:
-    """tau_f = viscous * qd + coulomb * sign(qd)  (6.110–6.112)."""
+    """Joint friction (6.110–6.112): tau_f = viscous·qd + coulomb for qd > 0,
+    viscous·qd − coulomb_negative for qd < 0, 0 at rest.
+
+    coulomb_negative: the Coulomb level for negative rates (asymmetric friction, as the
+    Robotics Toolbox's Tc = [Tc+, Tc−] reflected to the joint); None means equal to coulomb.
+    """
 
     viscous: sp.Expr = sp.S.Zero
     coulomb: sp.Expr = sp.S.Zero
+    coulomb_negative: sp.Expr | None = None
+
+    @property
+    def negative(self) -> sp.Expr:
+        """The Coulomb level for qd < 0 (coulomb unless coulomb_negative is given)."""
+        return self.coulomb if self.coulomb_negative is None else self.coulomb_negative
+
+    @property
+    def asymmetric(self) -> bool:
+        """coulomb_negative is given and not identical to coulomb."""
+        return self.coulomb_negative is not None and sp.simplify(self.coulomb_negative - self.coulomb) != 0
 
 
 @dataclass(frozen=True)
@@ -104,6 +120,10 @@ class Link:
     dh: the DH row (modified_dh, standard_dh); origin and axis (urdf): the joint
         frame in the previous link frame and the unit joint axis in it; the link
         frame {i} is the joint frame moved by the joint.
+    armature: reflected rotor inertia of the joint's drive (J_m G², kg·m² for a revolute
+        joint, kg for a prismatic one): tau_i gains armature·qdd_i and M_ii gains
+        armature, as Pinocchio's ``model.armature``.
+    A link of mass 0 is massless (its inertia is zero).
     """
 
     index: int
@@ -117,6 +137,7 @@ class Link:
     origin: Origin | None = None
     axis: tuple[sp.Expr, sp.Expr, sp.Expr] | None = None
     limits: Limits | None = None
+    armature: sp.Expr = sp.S.Zero
 
     @property
     def revolute(self) -> bool:

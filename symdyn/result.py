@@ -62,6 +62,18 @@ class Dynamics:
     def dof(self) -> int:
         return len(self.q)
 
+    @property
+    def structure(self):
+        """The numbers taken as exact right angles, unit axes and axis-aligned rotations
+        (:class:`symdyn.kinematics.structure.Structure`: tolerance, each change, the largest)."""
+        return self.chain.structure
+
+    @property
+    def joint_frames(self) -> str:
+        """Where the recursion's joint frames sit: "description" or "modified_dh"
+        (:func:`symdyn.derive`'s ``frames``)."""
+        return self.chain.placement
+
     @cached_property
     def identification(self):
         """τ = Y π = Y_b π_b (:class:`symdyn.identification.Regressor`), computed on first access:
@@ -73,7 +85,9 @@ class Dynamics:
     @property
     def regressor(self) -> sp.ImmutableMatrix:
         """Y (n × 12n) with τ = Y π; π = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link
-        (first moments and inertia about the link-frame origin, in {i}), then fv_i, fc_i."""
+        (first moments and inertia about the link-frame origin, in {i}), then fv_i, fc_i; robots
+        with drive-train terms have one more column per armature (Ia_i) and per negative Coulomb
+        level (fcn_i), after those."""
         return self.identification.Y
 
     @property

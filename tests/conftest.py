@@ -69,6 +69,26 @@ def twin(name: str, values):
     return numeric_chain(robot(name), values)
 
 
+@lru_cache(maxsize=None)
+def structure_change(name: str) -> float:
+    """The largest change structure recovery makes to the robot's numbers (right angles, unit
+    axes, in the description's frames or in modified-DH frames)."""
+    from symdyn.kinematics.frames import chain_of
+    from symdyn.kinematics.reframe import modified_dh_frames
+
+    r = robot(name)
+    chain = chain_of(r)
+    alt = modified_dh_frames(chain, chain.structure.tolerance) if r.convention == "urdf" else None
+    return max(chain.structure.largest, alt.structure.largest if alt is not None else 0.0)
+
+
+def tolerance(name: str, base: float = 1e-12) -> float:
+    """``base``, or 100 times the structure-recovery change of the robot's numbers, whichever is
+    larger: the references are computed from the description's own numbers (e.g. the UR5 URDF's
+    1.57079632679, which the derivation takes as pi/2: a change of 4.9e-12)."""
+    return max(base, 100 * structure_change(name))
+
+
 def rel_err(a, b) -> float:
     a, b = np.asarray(a, float), np.asarray(b, float)
     return float(np.max(np.abs(a - b)) / max(1.0, float(np.max(np.abs(b)))))

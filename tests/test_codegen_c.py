@@ -10,7 +10,7 @@ import sympy as sp
 
 from symdyn.verify import check as CHK
 
-from conftest import ALL_ROBOTS, c_library, dynamics, generated, robot
+from conftest import ALL_ROBOTS, c_library, dynamics, generated, robot, tolerance
 
 CARTESIAN = {"cartesian_mass_matrix": "Mx", "cartesian_velocity_terms": "Vx", "cartesian_gravity_terms": "Gx",
              "cartesian_coriolis_coefficients": "Bx", "cartesian_centrifugal_coefficients": "Cx"}
@@ -63,7 +63,7 @@ def test_c_functions_match_sympy_and_numeric_newton_euler(name):
         out = CHK.joined(outs)
         assert np.all(status == 0), spec.name
         ref = CHK.reference(r, values, spec.name, inputs)
-        tol = 1e-9 if spec.name.startswith("cartesian_") else 1e-12  # J^-1: conditioning, finite-difference Jdot
+        tol = 1e-9 if spec.name.startswith("cartesian_") else tolerance(name)  # J^-1: conditioning, finite-difference Jdot
         assert CHK.relative_error(out.reshape(ref.shape), ref) < tol, spec.name
         m = symbolic(d, spec.name)
         if m is not None:

@@ -7,7 +7,7 @@ import pytest
 
 from symdyn.verify import check as CHK
 
-from conftest import ALL_ROBOTS, generated, numpy_module, robot
+from conftest import ALL_ROBOTS, generated, numpy_module, robot, tolerance
 
 
 @pytest.mark.parametrize("name", ALL_ROBOTS)
@@ -36,16 +36,16 @@ def test_numpy_functions_single_and_batched(name):
                 np.testing.assert_array_equal(x, b[0])
             batch = CHK.joined(batch)
             ref = CHK.reference(r, values, spec.name, inputs)
-            assert CHK.relative_error(batch.reshape(ref.shape), ref) < 1e-12, spec.name
+            assert CHK.relative_error(batch.reshape(ref.shape), ref) < tolerance(name), spec.name
             continue
         out_shape = () if spec.scalar else spec.outputs[0].shape
         if not spec.inputs:  # base_parameters(params): no state
             ref = CHK.reference(r, values, spec.name, inputs)[0]
-            assert batch.shape == out_shape and CHK.relative_error(batch, ref) < 1e-12, spec.name
+            assert batch.shape == out_shape and CHK.relative_error(batch, ref) < tolerance(name), spec.name
             continue
         assert batch.shape == (count, *out_shape), spec.name
         ref = CHK.reference(r, values, spec.name, inputs)
-        tol = 1e-9 if spec.name.startswith("cartesian_") else 1e-12
+        tol = 1e-9 if spec.name.startswith("cartesian_") else tolerance(name)
         assert CHK.relative_error(batch.reshape(ref.shape), ref) < tol, spec.name
         single = fn(*[a[0] for a in args], params=params)
         if spec.status:

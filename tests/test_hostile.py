@@ -67,7 +67,7 @@ CASES = [
     ("name_main", "symdyn: 1\nname: main\nlinks:\n  - joint: revolute\n    mass: 1.0\n", "name", "reserved"),
     ("name_invalid_c", "symdyn: 1\nname: 2fast\nlinks:\n  - joint: revolute\n    mass: 1.0\n", "name", ""),
     ("undeclared", BASE.replace("{A}", "l2"), "links[0].a", "undeclared symbol 'l2'"),
-    ("negative_mass", "symdyn: 1\nname: h\nlinks:\n  - {joint: revolute, mass: -1}\n", "links[0].mass", "positive"),
+    ("negative_mass", "symdyn: 1\nname: h\nlinks:\n  - {joint: revolute, mass: -1}\n", "links[0].mass", "negative"),
     ("negative_inertia", "symdyn: 1\nname: h\nlinks:\n  - {joint: revolute, mass: 1, inertia: {ixx: -1, iyy: 1, izz: 1}}\n", "links[0].inertia", ""),
     ("duplicate_key", "symdyn: 1\nname: h\nname: g\nlinks:\n  - {joint: revolute, mass: 1}\n", "name", "duplicate"),
     ("not_a_mapping", "- 1\n- 2\n", "", ""),
@@ -130,7 +130,7 @@ def test_hostile_bytes_are_refused_in_one_line(tmp_path, name, data, words):
 
 def test_unused_parameter_is_a_warning_and_strict_makes_it_an_error(tmp_path):
     path = tmp_path / "unused.yaml"
-    path.write_text("symdyn: 1\nname: h\nparameters:\n  l1: 1.0\n  spare: 2.0\nlinks:\n  - {joint: revolute, a: l1, mass: 1.0}\n")
+    path.write_text("symdyn: 1\nname: h\nparameters:\n  l1: 1.0\n  spare: 2.0\nlinks:\n  - {joint: revolute, a: l1, mass: 1.0, com: [l1, 0, 0]}\n")
     code, out, err, _ = run_limited("validate", str(path), cwd=tmp_path)
     assert code == 0 and "parameters.spare" in err and "unused" in err and "Traceback" not in err
     code, out, err, _ = run_limited("validate", "--strict", str(path), cwd=tmp_path)

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from conftest import ALL_ROBOTS, dynamics, robot
+from conftest import ALL_ROBOTS, dynamics, robot, tolerance
+from symdyn.dynamics.regressor import drive_columns
 from symdyn.verify import check as CHK
 from symdyn.verify import numeric_ne as NE
 from symdyn.verify.evaluate import evaluate_matrix
@@ -31,22 +32,23 @@ def test_regressor_times_parameters_is_tau_and_base_form_too(name):
     chain = numeric_chain(r, values)
     x = CHK.random_inputs(n, 40, seed=2)  # 40 n rows: enough for the rank of the stacked regressor
     Y = _Y(d, R, values, x)
-    assert Y.shape == (40, n, 12 * n)
+    drives = drive_columns(r)
+    assert Y.shape == (40, n, 12 * n + len(drives))
     tau = np.array([NE.inverse_dynamics(chain, *s) for s in zip(x["q"], x["qd"], x["qdd"])])
-    pi = CHK.chain_parameters(chain)
-    assert CHK.relative_error(Y @ pi, tau) < 1e-12
+    pi = CHK.chain_parameters(chain, drives)
+    assert CHK.relative_error(Y @ pi, tau) < tolerance(name)
     # any parameters, not only the description's (τ is linear in π): a perturbed chain
     rng = np.random.default_rng(3)
     pi2 = pi * rng.uniform(0.7, 1.3, pi.size) + rng.uniform(0.0, 0.01, pi.size)
-    chain2 = CHK.chain_with_parameters(chain, pi2)
+    chain2 = CHK.chain_with_parameters(chain, pi2, drives)
     tau2 = np.array([NE.inverse_dynamics(chain2, *s) for s in zip(x["q"], x["qd"], x["qdd"])])
-    assert CHK.relative_error(Y @ pi2, tau2) < 1e-11
+    assert CHK.relative_error(Y @ pi2, tau2) < tolerance(name, 1e-11)
     # base form: Y_b π_b = τ with π_b = β π
     beta = np.array(sp.Matrix(R.beta).xreplace(values).evalf(), dtype=float)
     Yb = Y[:, :, list(R.base)]
     assert CHK.relative_error(Yb @ (beta @ pi2), tau2) < 1e-9
     # the stacked regressor has rank p, and so has its base part
-    W = Y.reshape(-1, 12 * n)
+    W = Y.reshape(-1, Y.shape[-1])
     norms = np.linalg.norm(W, axis=0)
     acting = norms > 1e-9 * norms.max()  # columns of parameters that act at all (others are rounding noise)
     Wn = W[:, acting] / norms[acting]

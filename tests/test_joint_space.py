@@ -7,7 +7,7 @@ import sympy as sp
 from symdyn.decompose.joint_space import velocity_pairs
 from symdyn.verify import numeric_ne as NE
 
-from conftest import ALL_ROBOTS, dynamics, ev, parameter_values, random_states, rel_err, robot, twin
+from conftest import ALL_ROBOTS, dynamics, ev, parameter_values, random_states, rel_err, robot, tolerance, twin
 
 
 def test_planar_2r_B_and_C_are_6_67_and_6_68():
@@ -75,6 +75,6 @@ def test_identities_at_random_states(name):
     # kinetic energy: ½ qdᵀ M qd equals the numeric link-velocity sum (6.69)
     chain = twin(name, values)
     k = ev(d, sp.Matrix([d.kinetic_energy]), values, q, qd)[:, 0, 0]
-    assert rel_err(k, [NE.kinetic_energy(chain, a, b) for a, b in zip(q, qd)]) < 1e-12
+    assert rel_err(k, [NE.kinetic_energy(chain, a, b) for a, b in zip(q, qd)]) < tolerance(name)
     u = ev(d, sp.Matrix([d.potential_energy]), values, q)[:, 0, 0]
-    assert rel_err(u, [NE.potential_energy(chain, a) for a in q]) < 1e-12
+    assert rel_err(u, [NE.potential_energy(chain, a) for a in q]) < tolerance(name)

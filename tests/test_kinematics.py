@@ -5,7 +5,7 @@ import pytest
 
 from symdyn.verify import numeric_ne as NE
 
-from conftest import ALL_ROBOTS, dynamics, ev, parameter_values, random_states, rel_err, robot, twin
+from conftest import ALL_ROBOTS, dynamics, ev, parameter_values, random_states, rel_err, robot, tolerance, twin
 
 
 @pytest.mark.parametrize("name", ALL_ROBOTS)
@@ -20,7 +20,7 @@ def test_transforms_match_numeric_twin(name):
             want = np.array([NE.link_transforms(chain, a)[i] for a in q])
         else:
             want = np.array([NE.tool_transform(chain, a) for a in q])
-        assert rel_err(got, want) < 1e-12
+        assert rel_err(got, want) < tolerance(name)
 
 
 def test_standard_dh_joint_frames_put_the_axis_on_z():

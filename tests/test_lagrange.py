@@ -6,7 +6,7 @@ import sympy as sp
 
 from symdyn.simplify import is_zero
 
-from conftest import ALL_ROBOTS, dynamics, ev, parameter_values, random_states, rel_err, robot
+from conftest import ALL_ROBOTS, dynamics, ev, parameter_values, random_states, rel_err, robot, tolerance
 
 SMALL = [n for n in ALL_ROBOTS if robot(n).dof <= 3]
 LARGE = [n for n in ALL_ROBOTS if robot(n).dof > 3]
@@ -35,9 +35,9 @@ def test_newton_euler_equals_numeric_lagrange_twin(name):
     q, qd, qdd = random_states(ne.dof, 20, seed=12)
     tau = ev(ne, ne.tau, values, q, qd, qdd)[..., 0]
     want = np.array([NL.inverse_dynamics(chain, a, b, c) for a, b, c in zip(q, qd, qdd)])
-    assert rel_err(tau, want) < 1e-10
+    assert rel_err(tau, want) < tolerance(name, 1e-10)
     M = ev(ne, ne.M, values, q)
-    assert rel_err(M, np.array([NL.mass_matrix(chain, a).real for a in q])) < 1e-12
+    assert rel_err(M, np.array([NL.mass_matrix(chain, a).real for a in q])) < tolerance(name)
 
 
 @pytest.mark.parametrize("name", ["spatial_4dof"])

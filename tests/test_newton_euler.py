@@ -10,7 +10,7 @@ from symdyn.kinematics.frames import chain_of
 from symdyn.simplify import is_zero
 from symdyn.verify import numeric_ne as NE
 
-from conftest import ALL_ROBOTS, dynamics, ev, parameter_values, random_states, rel_err, robot, twin
+from conftest import ALL_ROBOTS, dynamics, ev, parameter_values, random_states, rel_err, robot, tolerance, twin
 
 
 def equal(a, b) -> bool:
@@ -89,7 +89,7 @@ def test_symbolic_tau_equals_numeric_newton_euler(name):
     q, qd, qdd = random_states(d.dof, 20, seed=3)
     tau = ev(d, d.tau, values, q, qd, qdd)[..., 0]
     ref = np.array([NE.inverse_dynamics(chain, *s) for s in zip(q, qd, qdd)])
-    assert rel_err(tau, ref) < 1e-12
+    assert rel_err(tau, ref) < tolerance(name)
     # the terms, each against the numeric recursion
     checks = [
         (d.M, lambda s: NE.mass_matrix(chain, s[0])),
@@ -100,7 +100,7 @@ def test_symbolic_tau_equals_numeric_newton_euler(name):
     for m, f in checks:
         got = ev(d, m, values, q, qd, qdd)
         want = np.array([f(s) for s in zip(q, qd, qdd)])
-        assert rel_err(got, want) < 1e-12
+        assert rel_err(got, want) < tolerance(name)
 
 
 @pytest.mark.parametrize("name", ["planar_2r", "spatial_4dof", "spatial_3dof_std"])

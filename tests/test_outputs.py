@@ -174,8 +174,11 @@ def test_ctrl_c_during_derive_leaves_no_partial_or_temporary_files(previous, job
     out, before = previous
     shutil.copytree(ROOT / "generated" / "panda", out / "panda")
     before = snapshot(out)
+    # Ctrl-C must reach the child even when this test runs in a worker that ignores SIGINT
+    # (pytest-xdist's workers do, and an ignored signal stays ignored across exec)
     proc = subprocess.Popen([sys.executable, "-m", "symdyn", "derive", "robots/panda.yaml", "-o", str(out), "--jobs", jobs],
-                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 120
     line = ""
     while "newton_euler" not in line and time.monotonic() < deadline:  # the derivation is under way

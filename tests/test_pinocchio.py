@@ -31,7 +31,7 @@ import symdyn
 from symdyn.verify import check as CHK
 from symdyn.verify import pinocchio_twin as PT
 
-from conftest import ALL_ROBOTS, c_library, generated, numpy_module, robot, robot_path
+from conftest import ALL_ROBOTS, c_library, generated, numpy_module, robot, robot_path, tolerance
 
 if os.environ.get("CI"):
     try:
@@ -121,7 +121,7 @@ def test_generated_code_matches_pinocchio(name, target):
     # V also against Pinocchio's Christoffel matrix times qd
     cm_qd = np.einsum("kij,kj->ki", refs["coriolis_matrix"], inputs["qd"])
     errors["velocity_terms = Cm qd"] = CHK.relative_error(got["velocity_terms"].reshape(cm_qd.shape), cm_qd)
-    bad = {f: e for f, e in errors.items() if not e <= TOL}
+    bad = {f: e for f, e in errors.items() if not e <= tolerance(name, TOL)}
     assert not bad, f"{name} ({target}) differs from Pinocchio: " + ", ".join(f"{f} {e:.3g}" for f, e in bad.items())
 
 
@@ -195,9 +195,10 @@ URDF_CASES = {
     "ur5_dh": (lambda: PT.ur5_urdf_model(exact_right_angles=True), "tool0", TOL, "URDF rpy snapped to exact multiples of pi/2"),
     "ur5_dh raw": (PT.ur5_urdf_model, "tool0", 1e-9, "the URDF writes pi/2 as 1.57079632679 (4.9e-12 short): differences ~1e-10"),
     "panda": (PT.panda_arm_urdf_model, "panda_link8", TOL, "URDF without the Franka Hand"),
-    # the importer's ur5.yaml (URDF joint frames; its last frame is wrist_3_link)
-    "ur5": (lambda: PT.ur5_urdf_model(exact_right_angles=True), "wrist_3_link", 1e-9, "URDF rpy snapped to pi/2 while ur5.yaml keeps the URDF's 1.57079632679: differences ~1e-10"),
-    "ur5 raw": (PT.ur5_urdf_model, "wrist_3_link", TOL, "the importer keeps the URDF's own numbers"),
+    # the importer's ur5.yaml (URDF joint frames; its last frame is wrist_3_link): it keeps the
+    # URDF's 1.57079632679, which the derivation takes as pi/2 (structure recovery)
+    "ur5": (lambda: PT.ur5_urdf_model(exact_right_angles=True), "wrist_3_link", TOL, "URDF rpy snapped to pi/2, as the derivation does"),
+    "ur5 raw": (PT.ur5_urdf_model, "wrist_3_link", 1e-10, "the URDF's own 1.57079632679 (4.9e-12 short of pi/2): differences ~1e-11"),
 }
 URDF_CASES = {k: v for k, v in URDF_CASES.items() if k.split()[0] in ALL_ROBOTS}
 

@@ -103,8 +103,15 @@ def _sym(M):
      '<link name="c">' + INERTIAL.format(c="0 0 0", r="0 0 0", m=1, i=0.1) + '</link>'
      '<joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint>'
      '<joint name="j2" type="revolute"><parent link="a"/><child link="c"/><axis xyz="0 0 1"/></joint>', "the chain branches (to b, c): choose the end with --tip LINK"),
-    ('<link name="a"/><link name="b"/><joint name="j" type="floating"><parent link="a"/><child link="b"/></joint>', "unsupported joint type 'floating' (supported: revolute, continuous, prismatic, fixed"),
-    ('<link name="a"/><link name="b"/><joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint>', "link 'b': moving link (child of joint 'j') has no <inertial>"),
+    ('<link name="a"/><link name="b"/><joint name="j" type="floating"><parent link="a"/><child link="b"/></joint>', "no moving (revolute, continuous or prismatic) joint below link 'a'"),
+    ('<link name="a"/><link name="b"/><joint name="j" type="ball"><parent link="a"/><child link="b"/></joint>', "joint 'j': unknown joint type 'ball' (URDF joint types: revolute, continuous, prismatic, fixed, floating, planar)"),
+    ('<link name="a"/><link name="b"/><link name="c"/><joint name="j" type="revolute"><parent link="a"/><child link="b"/></joint>'
+     '<joint name="j" type="revolute"><parent link="b"/><child link="c"/></joint>', "joint 'j': defined twice (joint names must be unique)"),
+    ('<link name="a"/><link name="b"/><joint type="revolute"><parent link="a"/><child link="b"/></joint>', "joint: a <joint> without a name"),
+    ('<link name="a"/><link name="b"/><joint name="j" type="revolute"><parent link="a"/><child link="b"/></joint>'
+     '<joint name="k" type="revolute"><parent link="b"/><child link="a"/></joint>', "no root link: every link has a parent (a cycle)"),
+    (f'<link name="a"/><link name="b"><inertial><mass value="-1"/><inertia ixx="1" iyy="1" izz="1"/></inertial></link>'
+     '<joint name="j" type="revolute"><parent link="a"/><child link="b"/></joint>', "link 'b' inertial mass: must not be negative, got -1"),
     (f'<link name="a"/><link name="b">{INERTIAL.format(c="0 0 0", r="0 0 0", m=1, i=0.1)}</link><joint name="j" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0 zero 0"/><axis xyz="0 0 1"/></joint>', "joint 'j' origin: xyz: malformed number in '0 zero 0'"),
     (f'<link name="a"/><link name="b">{INERTIAL.format(c="0 0 0", r="0 0 0", m=1, i=0.1)}</link><joint name="j1" type="revolute"><parent link="a"/><child link="b"/></joint><joint name="j2" type="revolute"><parent link="b"/><child link="b"/></joint>', "two parent joints (a closed loop)"),
 ])
@@ -156,3 +163,203 @@ def test_ur5_from_urdf_agrees_with_ur5_dh():
     # the URDF writes pi/2 as 1.57079632679 (4.9e-12 short), the DH table has it exact
     np.testing.assert_allclose(a.mass_matrix(q), b.mass_matrix(q), rtol=1e-10, atol=1e-10)
     assert load("ur5").convention == "urdf" and load("ur5_dh").convention == "standard_dh"
+
+
+# -- the whole robot: locked joints, merged bodies, tilted bases, massless links ----------------
+
+GRIPPER = f"""
+<link name="world"/>
+<link name="torso">{INERTIAL.format(c="0 0 0.2", r="0 0 0", m=10, i=0.5)}</link>
+<link name="chest">{INERTIAL.format(c="0 0 0.1", r="0 0 0", m=4, i=0.1)}</link>
+<link name="head">{INERTIAL.format(c="0 0 0.1", r="0 0 0", m=2, i=0.01)}</link>
+<link name="virtual"/>
+<link name="upper">{INERTIAL.format(c="0.15 0 0", r="0 0 0", m=1.5, i=0.01)}</link>
+<link name="fore">{INERTIAL.format(c="0.1 0.01 0", r="0.1 0 0", m=1.0, i=0.005)}</link>
+<link name="sensor">{INERTIAL.format(c="0 0 0.01", r="0 0 0", m=0.2, i=0.0001)}</link>
+<link name="palm">{INERTIAL.format(c="0 0 0.03", r="0 0 0", m=0.4, i=0.0005)}</link>
+<link name="finger_l">{INERTIAL.format(c="0 0.01 0.02", r="0 0 0", m=0.05, i=0.00001)}</link>
+<link name="finger_r">{INERTIAL.format(c="0 -0.01 0.02", r="0 0 0", m=0.05, i=0.00001)}</link>
+<link name="camera">{INERTIAL.format(c="0 0 0", r="0 0 0", m=0.3, i=0.0002)}</link>
+<joint name="float" type="floating"><parent link="world"/><child link="torso"/></joint>
+<joint name="waist" type="revolute"><parent link="torso"/><child link="chest"/><origin xyz="0 0 0.4" rpy="0 0.2 0"/><axis xyz="0 1 0"/>
+  <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+<joint name="neck" type="revolute"><parent link="chest"/><child link="head"/><origin xyz="0 0 0.3"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+<joint name="shoulder_z" type="revolute"><parent link="chest"/><child link="virtual"/><origin xyz="0 0.2 0.2" rpy="1.2 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+<joint name="shoulder_x" type="revolute"><parent link="virtual"/><child link="upper"/><axis xyz="1 0 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+<joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="0.3 0 0" rpy="0 0 0.3"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+<joint name="ft" type="fixed"><parent link="fore"/><child link="sensor"/><origin xyz="0.25 0 0" rpy="0 1.5707963267948966 0"/></joint>
+<joint name="wrist" type="fixed"><parent link="sensor"/><child link="palm"/><origin xyz="0 0 0.02"/></joint>
+<joint name="grip" type="prismatic"><parent link="palm"/><child link="finger_l"/><origin xyz="0 0 0.06"/><axis xyz="0 1 0"/><limit lower="0" upper="0.04" effort="1" velocity="1"/></joint>
+<joint name="grip_mimic" type="prismatic"><parent link="palm"/><child link="finger_r"/><origin xyz="0 0 0.06"/><axis xyz="0 -1 0"/><limit lower="0" upper="0.04" effort="1" velocity="1"/>
+  <mimic joint="grip" multiplier="1" offset="0"/></joint>
+<joint name="cam" type="fixed"><parent link="chest"/><child link="camera"/><origin xyz="0.1 0 0.3"/></joint>
+"""
+
+
+def _reduced_pinocchio(path, chain_joints, locked):
+    """Pinocchio's model of the URDF with every joint but the chain's locked (buildReducedModel)."""
+    pin = _pin_or_skip()
+    model = pin.buildModelFromUrdf(str(path))
+    q = pin.neutral(model)
+    lock = []
+    for jid in range(1, model.njoints):
+        name = model.names[jid]
+        if name in chain_joints:
+            continue
+        lock.append(jid)
+        if name in locked and model.joints[jid].nq == 1:
+            q[model.joints[jid].idx_q] = locked[name]
+    return pin.buildReducedModel(model, lock, q)
+
+
+def test_whole_robot_import_locks_merges_and_tilts_gravity(tmp_path):
+    from symdyn.importers.urdf import read_urdf
+
+    path = urdf(tmp_path, GRIPPER, "body")
+    res = read_urdf(path, base="chest", tip="sensor", lock={"waist": 0.3, "grip": 0.02})
+    assert res.joints == ["shoulder_z", "shoulder_x", "elbow"]
+    assert res.locked == {"grip": 0.02, "grip_mimic": 0.02, "neck": 0.0}
+    assert res.merged == {"sensor": "fore", "palm": "fore", "finger_l": "fore", "finger_r": "fore"}
+    assert res.mass == pytest.approx(1.5 + 1.0 + 0.2 + 0.4 + 0.1)
+    assert res.ignored == ["float", "waist"]
+    # the chest is tilted by the waist (0.2 + 0.3 rad about y): gravity in the chest frame
+    assert np.allclose(res.gravity, [np.sin(0.5), 0, -np.cos(0.5)], atol=1e-15)  # Ry(0.5)ᵀ (0, 0, -1)
+    text = "\n".join(res.summary)
+    assert "locked:   neck=0, grip=0.02, grip_mimic=0.02 (follows grip)" in text  # in the order of the file
+    assert "merged:   sensor, palm, finger_l, finger_r into fore" in text
+    assert "2 joints above the base (float, waist)" in text and "bodies fixed to the base (head, camera)" in text
+    r = symdyn.load_robot(res.text)
+    assert r.links[0].mass == 0 and r.links[0].name == "virtual"  # a massless virtual link
+    assert not r.warnings
+    red = _reduced_pinocchio(path, set(res.joints), {"waist": 0.3, "grip": 0.02, "grip_mimic": 0.02})
+    pin = _pin_or_skip()
+    data = red.createData()
+    chain = numeric_chain(r, parameter_values(r))
+    rng = np.random.default_rng(4)
+    for _ in range(10):
+        q, v, a = rng.uniform(-2, 2, (3, 3))
+        np.testing.assert_allclose(NE.inverse_dynamics(chain, q, v, a), pin.rnea(red, data, q, v, a), rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(NE.mass_matrix(chain, q), _sym(pin.crba(red, data, q)), rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(NE.gravity_terms(chain, q), pin.computeGeneralizedGravity(red, data, q), rtol=1e-12, atol=1e-12)
+
+
+def test_drop_leaves_a_subtree_out_and_the_lock_and_drop_errors(tmp_path):
+    from symdyn.importers.urdf import read_urdf
+
+    path = urdf(tmp_path, GRIPPER, "body")
+    res = read_urdf(path, base="chest", tip="sensor", drop=["palm"])
+    assert res.dropped == ["palm"] and "finger_l" not in res.merged and res.mass == pytest.approx(2.7)
+    assert "grip" not in res.locked
+    cases = [
+        (dict(lock={"nope": 1}), "--lock nope: no joint named 'nope'"),
+        (dict(lock={"elbow": 1}), "--lock elbow: joint 'elbow' is on the chain from the base to the tip"),
+        (dict(lock={"grip_mimic": 0.01}), "--lock grip_mimic: joint 'grip_mimic' follows joint 'grip' (mimic): lock 'grip' instead"),
+        (dict(lock={"cam": 0.1}), "--lock cam: joint 'cam' is fixed"),
+        (dict(drop=["torso"]), "--drop torso: link 'torso' is not below the base 'chest'"),
+        (dict(drop=["upper"]), "--drop upper: link 'upper' is on the chain from 'chest' to 'sensor'"),
+        (dict(drop=["hand"]), "--drop hand: no link named 'hand'"),
+        (dict(task=["vx", "vy"]), "--task: needs exactly 3 components (one per joint of the chain), got 2"),
+        (dict(task=["vx", "vy", "vq"]), "--task: unknown component 'vq'"),
+    ]
+    for kw, fragment in cases:
+        with pytest.raises(symdyn.SymdynError) as info:
+            read_urdf(path, base="chest", tip="sensor", **kw)
+        assert fragment in str(info.value) and str(path) in str(info.value), (kw, str(info.value))
+    res = read_urdf(path, base="chest", tip="sensor", lock={"grip": 0.5}, task=["vx", "vy", "vz"])
+    assert res.warnings == ["--lock grip=0.5 is outside the joint's limits [0, 0.04]"]
+    assert symdyn.load_robot(res.text).task.components == ("vx", "vy", "vz")
+    with pytest.raises(symdyn.SymdynError, match="a floating joint is on the chain"):
+        read_urdf(path, base="world", tip="sensor")
+
+
+def test_numbers_are_written_to_the_last_digit(tmp_path):
+    from symdyn.importers.urdf import read_urdf
+
+    one = urdf(tmp_path, '<link name="a"/><link name="b"><inertial><mass value="0.123456789012345678"/>'
+                         '<inertia ixx="1.74209664e-07" iyy="1e-7" izz="2.0000000000000004e-07"/></inertial></link>'
+                         '<joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>'
+                         '<origin xyz="0.1 0.2 0.30000000000000004"/></joint>', "one")
+    d = yaml.safe_load(read_urdf(one).text)["links"][0]
+    assert d["mass"] == 0.123456789012345678 and d["inertia"]["ixx"] == 1.74209664e-07 and d["inertia"]["izz"] == 2.0000000000000004e-07
+    assert d["origin"]["xyz"] == [0.1, 0.2, 0.30000000000000004]
+    # composed values (a fixed joint folded into the next origin) keep every digit of their double
+    res = read_urdf(urdf(tmp_path, ARM), tip="flange")
+    T = yaml.safe_load(res.text)["links"][2]["origin"]
+    from symdyn.importers.urdf import _rpy
+
+    R = _rpy(0.0, 0.5, 0.0)
+    want = np.array([0.3, 0, 0]) + R @ np.array([0.05, 0, 0])
+    assert T["xyz"] == [float(x) for x in want] and T["rpy"][0] == 0 == T["rpy"][2] and abs(T["rpy"][1] - 0.5) <= 1e-16
+
+
+def test_rpy_extraction_is_exact_near_gimbal_lock():
+    from symdyn.importers.urdf import _rpy, rpy_of
+
+    rng = np.random.default_rng(9)
+    worst = 0.0
+    for _ in range(2000):
+        r, y = rng.uniform(-np.pi, np.pi, 2)
+        p = rng.choice([-1, 1]) * (np.pi / 2 - 10.0 ** rng.uniform(-16, -2))
+        R = _rpy(r, p, y)
+        worst = max(worst, np.abs(_rpy(*rpy_of(R)) - R).max())
+    assert worst < 1e-15
+    R = _rpy(0.3, np.pi / 2, 0.7)  # exactly at gimbal lock
+    assert np.abs(_rpy(*rpy_of(R)) - R).max() < 1e-15
+
+
+def test_names_cannot_inject_yaml(tmp_path):
+    from symdyn.importers.urdf import read_urdf
+
+    body = ARM.replace('name="j1"', 'name="j1&#10;tool: {xyz: [9, 9, 9]}&#10;task: x"').replace('name="l2"', 'name="l2: [1]&#10;x"').replace('link="l2"', 'link="l2: [1]&#10;x"')
+    res = read_urdf(urdf(tmp_path, body, "evil"), tip="flange")
+    doc = yaml.safe_load(res.text)
+    assert set(doc) == {"symdyn", "name", "convention", "gravity", "parameters", "links", "tool"}
+    assert doc["tool"]["xyz"] != [9, 9, 9]
+    assert all(line.startswith("#") or not line.startswith(("tool", "task")) or line.startswith("tool:") for line in res.text.splitlines())
+    header = [line for line in res.text.splitlines() if line.startswith("#")]
+    assert len(header) == 4 and all("\n" not in h for h in header)
+    assert doc["links"][1]["name"] == "l2___1__x"
+    r = symdyn.load_robot(res.text)
+    assert r.links[1].name == "l2___1__x" and any("is written as" in w for w in res.warnings)
+
+
+def test_massless_links_and_a_floating_root(tmp_path):
+    from symdyn.importers.urdf import read_urdf
+
+    body = ('<link name="world"/><link name="base"/><link name="v1"/><link name="v2"/><link name="arm">'
+            + INERTIAL.format(c="0.2 0 0", r="0 0 0", m=1, i=0.01) + '</link>'
+            '<joint name="free" type="floating"><parent link="world"/><child link="base"/></joint>'
+            '<joint name="z" type="revolute"><parent link="base"/><child link="v1"/><axis xyz="0 0 1"/></joint>'
+            '<joint name="x" type="revolute"><parent link="v1"/><child link="v2"/><axis xyz="1 0 0"/></joint>'
+            '<joint name="y" type="revolute"><parent link="v2"/><child link="arm"/><axis xyz="0 1 0"/></joint>')
+    res = read_urdf(urdf(tmp_path, body, "ball"), base="base")
+    r = symdyn.load_robot(res.text)
+    assert [float(l.mass) for l in r.links] == [0, 0, 1] and res.ignored == ["free"]
+    # a spherical shoulder of massless virtual links: M is singular only where the axes align
+    assert not any("singular" in w.message for w in r.warnings)
+    end = urdf(tmp_path, body.replace('<link name="arm">' + INERTIAL.format(c="0.2 0 0", r="0 0 0", m=1, i=0.01) + '</link>', '<link name="arm"/>'), "empty")
+    r2 = symdyn.load_robot(read_urdf(end, base="base").text)
+    assert any("mass matrix is singular" in w.message for w in r2.warnings)
+
+
+def test_cli_import_prints_what_it_did(tmp_path):
+    path = urdf(tmp_path, GRIPPER, "body")
+    out = tmp_path / "arm.yaml"
+    proc = subprocess.run([sys.executable, "-m", "symdyn", "import-urdf", str(path), "--base", "chest", "--tip", "sensor",
+                           "--lock", "grip=0.01", "--lock", "waist=pi/10", "--task", "vx,vy,vz", "-o", str(out)], capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.splitlines()
+    assert lines[0] == f"wrote {out}" and lines[1].startswith("  chain:    chest -> sensor, 3 dof (RRR): shoulder_z, shoulder_x, elbow")
+    assert "  locked:   neck=0, grip=0.01, grip_mimic=0.01 (follows grip)" in lines
+    tilt = 0.2 + np.pi / 10  # the waist's origin pitch and its lock value
+    assert f"  gravity:  g * [{np.sin(tilt):.6g}, 0, {-np.cos(tilt):.6g}] in chest" in lines
+    assert symdyn.load_robot(out).task.components == ("vx", "vy", "vz")
+    for args, message in (
+        (["--lock", "nope=1"], "--lock nope: no joint named 'nope'"),
+        (["--drop", "torso"], "--drop torso: link 'torso' is not below the base 'chest'"),
+        (["--lock", "grip"], "needs JOINT=VALUE"),
+    ):
+        proc = subprocess.run([sys.executable, "-m", "symdyn", "import-urdf", str(path), "--base", "chest", "--tip", "sensor", *args,
+                               "-o", str(tmp_path / "bad.yaml")], capture_output=True, text=True, cwd=ROOT)
+        assert proc.returncode in (1, 2) and message in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
+        assert not (tmp_path / "bad.yaml").exists()

@@ -18,37 +18,37 @@ dynamics_terms returns the pair (M, h).
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
-                                       219 mul, 158 add, 0 div, calls: cos 6, sin 6
+                                       211 mul, 152 add, 0 div, calls: cos 5, sin 5
   forward_dynamics                     (6.115)
-                                       420 mul, 293 add, 6 div, calls: cos 6, sin 6
+                                       409 mul, 286 add, 6 div, calls: cos 5, sin 5
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
-                                       266 mul, 193 add, 0 div, calls: cos 6, sin 6
+                                       258 mul, 187 add, 0 div, calls: cos 5, sin 5
   mass_matrix                          (6.59)-(6.60)
-                                       122 mul, 86 add, 0 div, calls: cos 6, sin 6
+                                       112 mul, 81 add, 0 div, calls: cos 5, sin 5
   dynamics_terms                       (6.59), (6.114)
-                                       319 mul, 222 add, 0 div, calls: cos 6, sin 6
+                                       308 mul, 215 add, 0 div, calls: cos 5, sin 5
   velocity_terms                       (6.59), (6.61)
-                                       199 mul, 134 add, 0 div, calls: cos 6, sin 6
+                                       191 mul, 130 add, 0 div, calls: cos 5, sin 5
   gravity_terms                        (6.59), (6.62)
-                                       29 mul, 15 add, 0 div, calls: cos 4, sin 4
+                                       19 mul, 9 add, 0 div, calls: cos 3, sin 3
   friction_terms                       (6.110)-(6.112)
                                        0 mul, 0 add, 0 div
   coriolis_coefficients                (6.63)-(6.64)
-                                       938 mul, 834 add, 0 div, calls: cos 6, sin 6
+                                       904 mul, 803 add, 0 div, calls: cos 5, sin 5
   centrifugal_coefficients             (6.63), (6.65)
-                                       318 mul, 184 add, 0 div, calls: cos 6, sin 6
+                                       311 mul, 178 add, 0 div, calls: cos 5, sin 5
   coriolis_matrix                      Exercise 6.17
-                                       1124 mul, 991 add, 0 div, calls: cos 6, sin 6
+                                       1088 mul, 960 add, 0 div, calls: cos 5, sin 5
   forward_kinematics                   (3.6), chapter 3
-                                       74 mul, 42 add, 0 div, calls: cos 7, sin 7
+                                       65 mul, 37 add, 0 div, calls: cos 6, sin 6
   kinetic_energy                       (6.69)-(6.71)
-                                       159 mul, 117 add, 0 div, calls: cos 6, sin 6
+                                       149 mul, 112 add, 0 div, calls: cos 5, sin 5
   potential_energy                     (6.73)-(6.74)
-                                       20 mul, 12 add, 0 div, calls: cos 4, sin 4
+                                       9 mul, 7 add, 0 div, calls: cos 3, sin 3
   regressor                            (6.45)-(6.53) linear in pi, (6.112)
-                                       856 mul, 570 add, 0 div, calls: cos 6, sign 6, sin 6
+                                       832 mul, 561 add, 0 div, calls: cos 5, sign 6, sin 5
   base_regressor                       (6.45)-(6.53) linear in the base parameters
-                                       593 mul, 407 add, 0 div, calls: cos 6, sign 6, sin 6
+                                       580 mul, 401 add, 0 div, calls: cos 5, sign 6, sin 5
   base_parameters                      tau = Yb pb
                                        0 mul, 0 add, 0 div
 """
@@ -104,7 +104,7 @@ def _quiet(function):
 def inverse_dynamics(q, qd, qdd, params=None):
     """Joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
 
-    (6.45)-(6.53), (6.114); 219 mul, 158 add, 0 div, calls: cos 6, sin 6.
+    (6.45)-(6.53), (6.114); 211 mul, 152 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -127,8 +127,6 @@ def inverse_dynamics(q, qd, qdd, params=None):
     qdd4 = qdd[..., 3]
     qdd5 = qdd[..., 4]
     qdd6 = qdd[..., 5]
-    ca0 = np.cos(1.57079632679)
-    sa1 = np.sin(1.57079632679)
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -144,44 +142,32 @@ def inverse_dynamics(q, qd, qdd, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    x0 = c2*sa1
-    x1 = ca0*s2
-    x2 = -x0 - x1
-    t0 = qd1*x2
-    x3 = c2*ca0
-    del c2
-    x4 = x3 - s2*sa1
-    x5 = -x4
-    t1 = qd1*x5
-    x6 = qd2*t1
-    x7 = qdd1*x2
-    t2 = x6 + x7
-    x8 = qd2*t0
-    t3 = -x8 + qdd1*x5
-    x37 = x0 + x1
-    del x0, x1
-    t4 = -9.81*x37 - 0.13585*qdd1*x4
-    del x37
-    x38 = -x3 + s2*sa1
-    del s2, x3
-    t5 = -0.13585*x7 + 9.81*x38
-    del x38, x7
+    t0 = -c2*qd1
+    t1 = qd1*s2
+    x0 = c2*qdd1
+    t2 = -x0 + qd2*t1
+    x1 = qd2*t0
+    t3 = -x1 + qdd1*s2
+    t4 = -9.81*c2 + 0.13585*qdd1*s2
+    t5 = 9.81*s2 + 0.13585*x0
+    del x0
     t6 = -0.13585*qd1*qd1
     del qd1
-    x9 = t0*t1
-    x39 = qdd2 - x9
-    t7 = t4 + 0.28*x39
-    del x39
-    x10 = t0*t0
-    x40 = x10 + qd2*qd2
-    t8 = t5 + 0.28*x40
-    del x40
-    x41 = t2 + x6
-    t9 = t6 - 0.28*x41
-    del x41
-    t10 = 0.21178327591*x6 + 0.22689067591*t2
-    del x6
-    t11 = -0.21178327591*x9 + 0.22689067591*qdd2
+    x2 = t0*t1
+    x28 = qdd2 - x2
+    t7 = t4 + 0.28*x28
+    del x28
+    x3 = t0*t0
+    x29 = x3 + qd2*qd2
+    t8 = t5 + 0.28*x29
+    del x29
+    x4 = qd2*t1
+    x30 = t2 + x4
+    t9 = t6 - 0.28*x30
+    del x30
+    t10 = 0.21178327591*x4 + 0.22689067591*t2
+    del x4
+    t11 = -0.21178327591*x2 + 0.22689067591*qdd2
     t12 = c3*t0 + s3*t1
     t13 = c3*t1 - s3*t0
     del t0
@@ -191,64 +177,60 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del qd3
     t17 = qdd2 + qdd3
     del qdd3
-    x42 = t3 + x8
-    del x8
-    x43 = qdd2 - x9
-    del qdd2, x9
-    x11 = t4 - 0.1197*x42 + 0.425*x43
-    del t4, x42, x43
-    x12 = -0.1197*t1 + 0.425*qd2
-    x13 = t5 + 0.425*x10 + 0.1197*t2 + qd2*x12
+    x31 = t3 + x1
+    del x1
+    x32 = qdd2 - x2
+    del qdd2, x2
+    x5 = t4 - 0.1197*x31 + 0.425*x32
+    del t4, x31, x32
+    x6 = -0.1197*t1 + 0.425*qd2
+    x7 = t5 + 0.425*x3 + 0.1197*t2 + qd2*x6
     del qd2, t5
-    t18 = c3*x11 + s3*x13
-    t19 = c3*x13 - s3*x11
-    del x11, x13
-    t20 = t6 - 0.425*t2 + 0.1197*x10 - t1*x12
-    del t1, t2, t6, x10, x12
-    x14 = 0.25*t13
-    t21 = t18 + 0.25*t17 - t12*x14
-    x15 = t12*t12
-    x16 = t14*t14
-    x44 = x15 + x16
-    t22 = t19 + 0.25*x44
-    del x44
-    x17 = -t20
+    t18 = c3*x5 + s3*x7
+    t19 = c3*x7 - s3*x5
+    del x5, x7
+    t20 = t6 - 0.425*t2 + 0.1197*x3 - t1*x6
+    del t1, t2, t6, x3, x6
+    x8 = 0.25*t13
+    t21 = t18 + 0.25*t17 - t12*x8
+    x9 = t12*t12
+    x10 = t14*t14
+    x33 = x10 + x9
+    t22 = t19 + 0.25*x33
+    del x33
+    x11 = -t20
     del t20
-    t23 = -x17 - 0.25*t15 - t14*x14
-    del x14
-    x18 = 0.045348313556*t13
-    t24 = 0.049443313556*t15 + t14*x18
-    t25 = 0.049443313556*t17 - t12*x18
-    del x18
-    x19 = c4*ca0 - s4*sa1
-    x20 = c4*sa1 + ca0*s4
-    del c4, ca0, s4, sa1
-    t26 = t12*x19 + t13*x20
-    x21 = -x20
-    t27 = t12*x21 + t13*x19
+    t23 = -x11 - 0.25*t15 - t14*x8
+    del x8
+    x12 = 0.045348313556*t13
+    t24 = 0.049443313556*t15 + t14*x12
+    t25 = 0.049443313556*t17 - t12*x12
+    del x12
+    t26 = c4*t13 - s4*t12
+    t27 = -c4*t12 - s4*t13
     t28 = qd4 + t14
-    t29 = qd4*t27 + t15*x19 + t16*x20
-    t30 = t15*x21 + t16*x19 - qd4*t26
+    t29 = c4*t16 + qd4*t27 - s4*t15
+    t30 = -c4*t15 - qd4*t26 - s4*t16
     del qd4
     t31 = qdd4 + t17
     del qdd4
-    x22 = 0.39225*t13
+    x34 = x10 + x9
+    del x10, x9
+    x13 = t19 + 0.39225*x34
+    del t19, x34
+    x14 = 0.39225*t13
     del t13
-    x23 = t18 + 0.39225*t17 - t12*x22
+    x15 = t18 + 0.39225*t17 - t12*x14
     del t12, t17, t18
-    x45 = x15 + x16
-    del x15, x16
-    x24 = t19 + 0.39225*x45
-    del t19, x45
-    t32 = x19*x23 + x20*x24
-    t33 = x19*x24 + x21*x23
-    del x23, x24
-    t34 = -x17 - 0.39225*t15 - t14*x22
-    del t14, t15, x17, x22
-    x25 = 0.108247244469*t27
-    t35 = 0.111172755531*t29 - t28*x25
-    t36 = 0.111172755531*t31 + t26*x25
-    del x25
+    t32 = c4*x13 - s4*x15
+    t33 = -c4*x15 - s4*x13
+    del x13, x15
+    t34 = -x11 - 0.39225*t15 - t14*x14
+    del t14, t15, x11, x14
+    x16 = 0.108247244469*t27
+    t35 = 0.111172755531*t29 - t28*x16
+    t36 = 0.111172755531*t31 + t26*x16
+    del x16
     t37 = c5*t26 + s5*t28
     t38 = c5*t28 - s5*t26
     t39 = qd5 - t27
@@ -257,22 +239,22 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del qd5, t31
     t42 = qdd5 - t30
     del qdd5
-    x26 = 0.093*t28
+    x17 = 0.093*t28
     del t28
-    x27 = t32 + 0.093*t30 + t26*x26
-    x46 = t26*t26 + t27*t27
+    x18 = t32 + 0.093*t30 + t26*x17
+    x35 = t26*t26 + t27*t27
     del t26
-    x28 = t34 - 0.093*x46
-    del x46
-    t43 = c5*x27 + s5*x28
-    t44 = c5*x28 - s5*x27
-    del x27, x28
-    t45 = -t33 + 0.093*t29 - t27*x26
-    del t27, t29, x26
-    x29 = 0.108247244469*t39
-    t46 = 0.111172755531*t40 + t38*x29
-    t47 = 0.111172755531*t41 - t37*x29
-    del x29
+    x19 = t34 - 0.093*x35
+    del x35
+    t43 = c5*x18 + s5*x19
+    t44 = c5*x19 - s5*x18
+    del x18, x19
+    t45 = -t33 + 0.093*t29 - t27*x17
+    del t27, t29, x17
+    x20 = 0.108247244469*t39
+    t46 = 0.111172755531*t40 + t38*x20
+    t47 = 0.111172755531*t41 - t37*x20
+    del x20
     t48 = c6*t37 - s6*t39
     t49 = -c6*t39 - s6*t37
     t50 = qd6 + t38
@@ -281,40 +263,40 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del qd6
     t53 = qdd6 + t41
     del qdd6
-    x30 = 0.09465*t39
+    x21 = 0.09465*t39
     del t39
-    x31 = t43 + 0.09465*t41 + t37*x30
+    x22 = t43 + 0.09465*t41 + t37*x21
     del t41
-    x47 = t37*t37 + t38*t38
+    x36 = t37*t37 + t38*t38
     del t37
-    x32 = t45 - 0.09465*x47
-    del x47
-    t54 = c6*x31 - s6*x32
-    t55 = -c6*x32 - s6*x31
-    del x31, x32
-    t56 = t44 - 0.09465*t40 + t38*x30
-    del t38, t40, x30
-    x33 = 0.0166855268546*t49
+    x23 = t45 - 0.09465*x36
+    del x36
+    t54 = c6*x22 - s6*x23
+    t55 = -c6*x23 - s6*x22
+    del x22, x23
+    t56 = t44 - 0.09465*t40 + t38*x21
+    del t38, t40, x21
+    x24 = 0.0166855268546*t49
     del t49
-    t57 = 0.0171364731454*t51 - t50*x33
+    t57 = 0.0171364731454*t51 - t50*x24
     del t50, t51
-    t58 = 0.0171364731454*t53 + t48*x33
-    del t48, t53, x33
-    x34 = 0.1879*t55
+    t58 = 0.0171364731454*t53 + t48*x24
+    del t48, t53, x24
+    x25 = 0.1879*t55
     del t55
-    x35 = 0.1879*t54
+    x26 = 0.1879*t54
     del t54
-    t59 = c6*x35 - s6*x34
-    t60 = -c6*x34 - s6*x35
-    del x34, x35
-    x36 = 0.033822*t52
+    t59 = c6*x26 - s6*x25
+    t60 = -c6*x25 - s6*x26
+    del x25, x26
+    x27 = 0.033822*t52
     del t52
-    t61 = t46 - 0.017784735*t56 + c6*t57 - s6*x36
+    t61 = t46 - 0.017784735*t56 + c6*t57 - s6*x27
     del t46
     t62 = t47 + t58 + 0.09465*t59
     del t47
-    t63 = 0.21942*t42 - c6*x36 - s6*t57
-    del c6, s6, t42, t57, x36
+    t63 = 0.21942*t42 - c6*x27 - s6*t57
+    del c6, s6, t42, t57, x27
     t64 = t59 + 1.219*t43
     del t43, t59
     t65 = 1.219*t44 + 0.1879*t56
@@ -336,13 +318,13 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del t33, t66
     t74 = t68 + 1.219*t34
     del t34, t68
-    t75 = t72*x19 + t73*x21
-    t76 = t72*x20 + t73*x19
+    t75 = -c4*t73 - s4*t72
+    t76 = c4*t72 - s4*t73
     del t72, t73
-    t77 = t24 - 0.39225*t74 - 0.56875*t23 + t69*x19 + t70*x21
-    del t24, x21
-    t78 = 0.004095*t16 + t69*x20 + t70*x19
-    del t16, t69, t70, x19, x20
+    t77 = t24 - 0.39225*t74 - 0.56875*t23 - c4*t70 - s4*t69
+    del t24
+    t78 = 0.004095*t16 + c4*t69 - s4*t70
+    del c4, s4, t16, t69, t70
     t79 = t25 + t71 + 0.56875*t21 + 0.39225*t75
     del t25
     t80 = t75 + 2.275*t21
@@ -364,10 +346,10 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del t7, t83
     t89 = t84 + 8.393*t8
     del t8, t84
-    t90 = t88*x4 + t89*x2
-    del t88, t89, x4
-    t91 = -0.13585*t90 + 0.00666*qdd1 + t85*x2 + t86*x5
-    del qdd1, t85, t86, t90, x2, x5
+    t90 = -c2*t89 - s2*t88
+    del t88, t89
+    t91 = -0.13585*t90 + 0.00666*qdd1 + s2*t86 - c2*t85
+    del c2, qdd1, s2, t85, t86, t90
     tau = np.empty(shape + (6,))
     tau[..., 0] = t91
     tau[..., 1] = t87
@@ -382,7 +364,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
 def forward_dynamics(q, qd, tau, params=None):
     """Joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
 
-    (6.115); 420 mul, 293 add, 6 div, calls: cos 6, sin 6.
+    (6.115); 409 mul, 286 add, 6 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -399,8 +381,6 @@ def forward_dynamics(q, qd, tau, params=None):
     qd4 = qd[..., 3]
     qd5 = qd[..., 4]
     qd6 = qd[..., 5]
-    ca0 = np.cos(1.57079632679)
-    sa1 = np.sin(1.57079632679)
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -416,30 +396,15 @@ def forward_dynamics(q, qd, tau, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    x0 = c2*sa1
-    x1 = ca0*s2
-    x2 = -x0 - x1
-    t0 = qd1*x2
-    x3 = c2*ca0
-    del c2
-    x4 = x3 - s2*sa1
-    x5 = -x4
-    t1 = qd1*x5
+    t0 = -c2*qd1
+    t1 = qd1*s2
     t2 = -0.13585*qd1*qd1
     del qd1
     t3 = c3*t0 + s3*t1
     t4 = c3*t1 - s3*t0
     t5 = qd2 + qd3
-    x6 = c4*ca0
-    x7 = x6 - s4*sa1
-    x8 = c4*sa1
-    del c4
-    x9 = ca0*s4
-    del ca0
-    x10 = x8 + x9
-    t6 = t3*x7 + t4*x10
-    x11 = -x10
-    t7 = t3*x11 + t4*x7
+    t6 = c4*t4 - s4*t3
+    t7 = -c4*t3 - s4*t4
     t8 = qd4 + t5
     t9 = c5*t6 + s5*t8
     t10 = c5*t8 - s5*t6
@@ -447,372 +412,359 @@ def forward_dynamics(q, qd, tau, params=None):
     t12 = c6*t9 - s6*t11
     t13 = -c6*t11 - s6*t9
     t14 = qd6 + t10
-    x12 = qd2*t1
-    t15 = x12
-    x13 = qd2*t0
-    t16 = -x13
-    x61 = x0 + x1
-    del x0, x1
-    t17 = -9.81*x61
-    del x61
-    x62 = -x3 + s2*sa1
-    del s2, x3
-    t18 = 9.81*x62
-    del x62
-    x14 = -t17
-    del t17
-    x15 = t0*t1
-    t19 = -x14 - 0.28*x15
-    x16 = t0*t0
+    x0 = qd2*t1
+    t15 = x0
+    x1 = qd2*t0
+    t16 = -x1
+    x2 = 9.81*c2
+    x3 = t0*t1
+    t17 = -x2 - 0.28*x3
+    x4 = t0*t0
     del t0
-    x63 = x16 + qd2*qd2
-    t20 = t18 + 0.28*x63
-    del x63
-    x64 = t15 + x12
-    t21 = t2 - 0.28*x64
-    del x64
-    t22 = 0.21178327591*x12 + 0.22689067591*t15
-    del x12
-    t23 = -0.21178327591*x15
-    t24 = c3*t15 + qd3*t4 + s3*t16
-    t25 = c3*t16 - qd3*t3 - s3*t15
+    x5 = 9.81*s2
+    x53 = x4 + qd2*qd2
+    t18 = x5 + 0.28*x53
+    del x53
+    x54 = t15 + x0
+    t19 = t2 - 0.28*x54
+    del x54
+    t20 = 0.21178327591*x0 + 0.22689067591*t15
+    del x0
+    t21 = -0.21178327591*x3
+    t22 = c3*t15 + qd3*t4 + s3*t16
+    t23 = c3*t16 - qd3*t3 - s3*t15
     del qd3
-    x65 = t16 + x13
+    x55 = t16 + x1
+    del x1
+    x6 = -x2 - 0.1197*x55 - 0.425*x3
+    del x2, x3, x55
+    x7 = -0.1197*t1 + 0.425*qd2
+    x8 = x5 + 0.425*x4 + 0.1197*t15 + qd2*x7
+    del qd2, x5
+    t24 = c3*x6 + s3*x8
+    t25 = c3*x8 - s3*x6
+    del x6, x8
+    t26 = t2 - 0.425*t15 + 0.1197*x4 - t1*x7
+    del t1, t15, t2, x4, x7
+    x9 = 0.25*t4
+    t27 = t24 - t3*x9
+    x10 = t3*t3
+    x11 = t5*t5
+    x56 = x10 + x11
+    t28 = t25 + 0.25*x56
+    del x56
+    x12 = -t26
+    del t26
+    t29 = -x12 - 0.25*t22 - t5*x9
+    del x9
+    x13 = 0.045348313556*t4
+    t30 = 0.049443313556*t22 + t5*x13
+    t31 = -t3*x13
     del x13
-    x17 = -x14 - 0.1197*x65 - 0.425*x15
-    del x14, x15, x65
-    x18 = -0.1197*t1 + 0.425*qd2
-    x19 = t18 + 0.425*x16 + 0.1197*t15 + qd2*x18
-    del qd2, t18
-    t26 = c3*x17 + s3*x19
-    t27 = c3*x19 - s3*x17
-    del x17, x19
-    t28 = t2 - 0.425*t15 + 0.1197*x16 - t1*x18
-    del t1, t15, t2, x16, x18
-    x20 = 0.25*t4
-    t29 = t26 - t3*x20
-    x21 = t3*t3
-    x22 = t5*t5
-    x66 = x21 + x22
-    t30 = t27 + 0.25*x66
-    del x66
-    x23 = -t28
-    del t28
-    t31 = -x23 - 0.25*t24 - t5*x20
-    del x20
-    x24 = 0.045348313556*t4
-    t32 = 0.049443313556*t24 + t5*x24
-    t33 = -t3*x24
-    del x24
-    t34 = qd4*t7 + t24*x7 + t25*x10
-    t35 = t24*x11 + t25*x7 - qd4*t6
+    t32 = c4*t23 + qd4*t7 - s4*t22
+    t33 = -c4*t22 - qd4*t6 - s4*t23
     del qd4
-    x25 = 0.39225*t4
+    x57 = x10 + x11
+    del x10, x11
+    x14 = t25 + 0.39225*x57
+    del t25, x57
+    x15 = 0.39225*t4
     del t4
-    x26 = t26 - t3*x25
-    del t26, t3
-    x67 = x21 + x22
-    del x21, x22
-    x27 = t27 + 0.39225*x67
-    del t27, x67
-    t36 = x10*x27 + x26*x7
-    t37 = x11*x26 + x27*x7
-    del x26, x27
-    t38 = -x23 - 0.39225*t24 - t5*x25
-    del t24, t5, x23, x25
-    x28 = 0.108247244469*t7
-    t39 = 0.111172755531*t34 - t8*x28
-    t40 = t6*x28
-    del x28
-    t41 = c5*t34 + qd5*t10
-    t42 = -qd5*t9 - s5*t34
+    x16 = t24 - t3*x15
+    del t24, t3
+    t34 = c4*x14 - s4*x16
+    t35 = -c4*x16 - s4*x14
+    del x14, x16
+    t36 = -x12 - 0.39225*t22 - t5*x15
+    del t22, t5, x12, x15
+    x17 = 0.108247244469*t7
+    t37 = 0.111172755531*t32 - t8*x17
+    t38 = t6*x17
+    del x17
+    t39 = c5*t32 + qd5*t10
+    t40 = -qd5*t9 - s5*t32
     del qd5
-    x29 = 0.093*t8
+    x18 = 0.093*t8
     del t8
-    x30 = t36 + 0.093*t35 + t6*x29
-    x68 = t6*t6 + t7*t7
+    x19 = t34 + 0.093*t33 + t6*x18
+    x58 = t6*t6 + t7*t7
     del t6
-    x31 = t38 - 0.093*x68
-    del x68
-    t43 = c5*x30 + s5*x31
-    t44 = c5*x31 - s5*x30
-    del x30, x31
-    t45 = -t37 + 0.093*t34 - t7*x29
-    del t34, t7, x29
-    x32 = 0.108247244469*t11
-    t46 = 0.111172755531*t41 + t10*x32
-    t47 = 0.111172755531*t42 - t9*x32
-    del x32
-    t48 = c6*t41 + qd6*t13 + s6*t35
-    t49 = c6*t35 - qd6*t12 - s6*t41
+    x20 = t36 - 0.093*x58
+    del x58
+    t41 = c5*x19 + s5*x20
+    t42 = c5*x20 - s5*x19
+    del x19, x20
+    t43 = -t35 + 0.093*t32 - t7*x18
+    del t32, t7, x18
+    x21 = 0.108247244469*t11
+    t44 = 0.111172755531*t39 + t10*x21
+    t45 = 0.111172755531*t40 - t9*x21
+    del x21
+    t46 = c6*t39 + qd6*t13 + s6*t33
+    t47 = c6*t33 - qd6*t12 - s6*t39
     del qd6
-    x33 = 0.09465*t11
+    x22 = 0.09465*t11
     del t11
-    x34 = t43 + 0.09465*t42 + t9*x33
-    x69 = t10*t10 + t9*t9
+    x23 = t41 + 0.09465*t40 + t9*x22
+    x59 = t10*t10 + t9*t9
     del t9
-    x35 = t45 - 0.09465*x69
-    del x69
-    t50 = c6*x34 - s6*x35
-    t51 = -c6*x35 - s6*x34
-    del x34, x35
-    t52 = t44 - 0.09465*t41 + t10*x33
-    del t10, t41, x33
-    x36 = 0.0166855268546*t13
+    x24 = t43 - 0.09465*x59
+    del x59
+    t48 = c6*x23 - s6*x24
+    t49 = -c6*x24 - s6*x23
+    del x23, x24
+    t50 = t42 - 0.09465*t39 + t10*x22
+    del t10, t39, x22
+    x25 = 0.0166855268546*t13
     del t13
-    t53 = 0.0171364731454*t48 - t14*x36
-    del t14, t48
-    t54 = 0.0171364731454*t42 + t12*x36
-    del t12, t42, x36
-    x37 = 0.1879*t51
-    del t51
-    x38 = 0.1879*t50
-    del t50
-    t55 = c6*x38 - s6*x37
-    t56 = -c6*x37 - s6*x38
-    del x37, x38
-    x39 = 0.033822*t49
+    t51 = 0.0171364731454*t46 - t14*x25
+    del t14, t46
+    t52 = 0.0171364731454*t40 + t12*x25
+    del t12, t40, x25
+    x26 = 0.1879*t49
     del t49
-    t57 = t46 - 0.017784735*t52 + c6*t53 - s6*x39
-    del t46
-    t58 = t47 + t54 + 0.09465*t55
+    x27 = 0.1879*t48
+    del t48
+    t53 = c6*x27 - s6*x26
+    t54 = -c6*x26 - s6*x27
+    del x26, x27
+    x28 = 0.033822*t47
     del t47
-    x40 = 0.21942*t35
-    del t35
-    t59 = -x40 - c6*x39 - s6*t53
-    del t53, x39
-    t60 = t55 + 1.219*t43
-    del t43, t55
-    t61 = 1.219*t44 + 0.1879*t52
-    del t44, t52
-    t62 = t56 + 1.219*t45
-    del t45, t56
-    t63 = c5*t60 - s5*t61
-    t64 = c5*t61 + s5*t60
-    del t60, t61
-    t65 = t39 + 0.093*t62 + c5*t57 - s5*t58
-    del t39
-    t66 = x40 - t59 + 0.093*t63
-    del x40
-    t67 = t40 + c5*t58 + s5*t57
-    del t40, t57, t58
-    t68 = t63 + 1.219*t36
-    del t36, t63
-    t69 = -t62 + 1.219*t37
-    del t37, t62
-    t70 = t64 + 1.219*t38
-    del t38, t64
-    t71 = t68*x7 + t69*x11
-    t72 = t68*x10 + t69*x7
-    del t68, t69
-    t73 = t32 - 0.39225*t70 - 0.56875*t31 + t65*x7 + t66*x11
-    del t32
-    t74 = 0.004095*t25 + t65*x10 + t66*x7
-    del t25, t65, t66
-    t75 = t33 + t67 + 0.56875*t29 + 0.39225*t71
+    t55 = t44 - 0.017784735*t50 + c6*t51 - s6*x28
+    del t44
+    t56 = t45 + t52 + 0.09465*t53
+    del t45
+    x29 = 0.21942*t33
     del t33
-    t76 = t71 + 2.275*t29
-    del t29, t71
-    t77 = t72 + 2.275*t30
-    del t30, t72
-    t78 = t70 + 2.275*t31
-    del t31, t70
-    t79 = c3*t76 - s3*t77
-    t80 = c3*t77 + s3*t76
-    del t76, t77
-    t81 = t22 - 2.35004*t21 - 0.425*t78 + 0.1197*t80 + c3*t73 - s3*t74
-    del t21, t22, t78
-    t82 = -0.1197*t79 + 0.0151074*t16 + c3*t74 + s3*t73
-    del t16, t73, t74
-    t83 = t23 + t75 + 0.425*t79 + 2.35004*t19
-    del t23
-    t84 = t79 + 8.393*t19
-    del t19, t79
-    t85 = t80 + 8.393*t20
-    del t20, t80
-    t86 = t84*x4 + t85*x2
-    del t84, t85
-    t87 = -0.13585*t86 + t81*x2 + t82*x5
-    del t81, t82, t86
-    x41 = s6*s6
-    x42 = c6*c6
-    t88 = 0.11285608069875 + 0.033822*x41 + 0.0171364731454*x42
-    t89 = 0.0166855268546*c6*s6
+    t57 = -x29 - c6*x28 - s6*t51
+    del t51, x28
+    t58 = t53 + 1.219*t41
+    del t41, t53
+    t59 = 1.219*t42 + 0.1879*t50
+    del t42, t50
+    t60 = t54 + 1.219*t43
+    del t43, t54
+    t61 = c5*t58 - s5*t59
+    t62 = c5*t59 + s5*t58
+    del t58, t59
+    t63 = t37 + 0.093*t60 + c5*t55 - s5*t56
+    del t37
+    t64 = x29 - t57 + 0.093*t61
+    del x29
+    t65 = t38 + c5*t56 + s5*t55
+    del t38, t55, t56
+    t66 = t61 + 1.219*t34
+    del t34, t61
+    t67 = -t60 + 1.219*t35
+    del t35, t60
+    t68 = t62 + 1.219*t36
+    del t36, t62
+    t69 = -c4*t67 - s4*t66
+    t70 = c4*t66 - s4*t67
+    del t66, t67
+    t71 = t30 - 0.39225*t68 - 0.56875*t29 - c4*t64 - s4*t63
+    del t30
+    t72 = 0.004095*t23 + c4*t63 - s4*t64
+    del t23, t63, t64
+    t73 = t31 + t65 + 0.56875*t27 + 0.39225*t69
+    del t31
+    t74 = t69 + 2.275*t27
+    del t27, t69
+    t75 = t70 + 2.275*t28
+    del t28, t70
+    t76 = t68 + 2.275*t29
+    del t29, t68
+    t77 = c3*t74 - s3*t75
+    t78 = c3*t75 + s3*t74
+    del t74, t75
+    t79 = t20 - 2.35004*t19 - 0.425*t76 + 0.1197*t78 + c3*t71 - s3*t72
+    del t19, t20, t76
+    t80 = -0.1197*t77 + 0.0151074*t16 + c3*t72 + s3*t71
+    del t16, t71, t72
+    t81 = t21 + t73 + 0.425*t77 + 2.35004*t17
+    del t21
+    t82 = t77 + 8.393*t17
+    del t17, t77
+    t83 = t78 + 8.393*t18
+    del t18, t78
+    t84 = -c2*t83 - s2*t82
+    del t82, t83
+    t85 = -0.13585*t84 + s2*t80 - c2*t79
+    del t79, t80, t84
+    x30 = s6*s6
+    x31 = c6*c6
+    t86 = 0.11285608069875 + 0.033822*x30 + 0.0171364731454*x31
+    t87 = 0.0166855268546*c6*s6
     del c6, s6
-    t90 = 0.21942 + 0.033822*x42 + 0.0171364731454*x41
-    del x41, x42
-    t91 = c5*t88
-    t92 = c5*t89
-    t93 = s5*t88
-    del t88
-    x43 = s5*t89
+    t88 = 0.21942 + 0.033822*x31 + 0.0171364731454*x30
+    del x30, x31
+    t89 = c5*t86
+    t90 = c5*t87
+    t91 = s5*t86
+    del t86
+    x32 = s5*t87
+    del t87
+    t92 = x32
+    t93 = 0.123341033631 + 0.12999255384415*s5*s5 + c5*t89
+    t94 = s5*t89 - 0.12999255384415*c5*s5
     del t89
-    t94 = x43
-    t95 = 0.123341033631 + 0.12999255384415*s5*s5 + c5*t91
-    t96 = s5*t91 - 0.12999255384415*c5*s5
+    t95 = 0.2315882781 + t88
+    t96 = 0.001653980355 - x32
+    del x32
+    t97 = 0.111172755531 + 0.12999255384415*c5*c5 + s5*t91
     del t91
-    t97 = 0.2315882781 + t90
-    t98 = 0.001653980355 - x43
-    del x43
-    t99 = 0.111172755531 + 0.12999255384415*c5*c5 + s5*t93
-    del t93
-    x70 = x8 + x9
-    del x8, x9
-    t100 = 0.017784735*x70
-    del x70
-    x71 = -x6 + s4*sa1
-    del s4, sa1, x6
-    t101 = 0.017784735*x71
-    del x71
-    t102 = t95*x7 - t92*x11
-    x44 = t92*x7
-    t103 = -x44 + t97*x11
-    t104 = t96*x7 + t98*x11
-    t105 = -x44 + t95*x10
+    x33 = c4*t90
+    t98 = x33 - s4*t93
+    x34 = s4*t90
+    del t90
+    x35 = -x34
+    t99 = -x35 - c4*t95
+    t100 = -c4*t96 - s4*t94
+    t101 = x34 + c4*t93
+    del t93, x34
+    t102 = -x33 - s4*t95
     del t95
-    x45 = t92*x10
-    del t92
-    t106 = -x45 + t97*x7
-    del t97
-    t107 = t96*x10 + t98*x7
-    del t96, t98
-    t108 = -1.598759275 + t101
-    x46 = 0.59565195167475 - 0.7845*t101
-    t109 = x46 + t102*x7 + t103*x11
-    t110 = 0.39225*t100 + t102*x10 + t103*x7
-    del t102, t103
-    t111 = 0.004095 + t105*x10 + t106*x7
-    del t105, t106
-    t112 = 0.051322656825 + t107
-    t113 = t99 + x46
-    del x46
-    x47 = c3*t100
-    t114 = x47 - s3*t108
-    x48 = s3*t100
-    del t100
-    t115 = x48 + c3*t108
-    del t108
-    x49 = s3*t110
-    t116 = -x49 + c3*t109
-    x50 = c3*t110
-    del t110
-    t117 = x50 - s3*t111
-    x51 = c3*t104
-    x52 = x51 - s3*t112
-    t118 = x52
-    t119 = x50 + s3*t109
-    del t109, x50
-    t120 = x49 + c3*t111
-    del t111, x49
-    x53 = s3*t104
+    t103 = c4*t94 - s4*t96
+    del t94, t96
+    x36 = 0.017784735*s4
+    t104 = -1.598759275 + x36
+    x37 = 0.0139521246075*s4
+    t105 = 0.59565195167475 - x37 - c4*t99 - s4*t98
+    t106 = 0.00697606230375*c4 + c4*t98 - s4*t99
+    del t98, t99
+    t107 = 0.004095 + c4*t101 - s4*t102
+    del t101, t102
+    t108 = 0.051322656825 + t103
+    t109 = 0.59565195167475 + t97 - x37
+    del x37
+    x38 = 0.017784735*c4
+    x39 = c3*x38
+    t110 = x39 - s3*t104
+    x40 = s3*x38
+    del x38
+    t111 = x40 + c3*t104
     del t104
-    x54 = x53 + c3*t112
-    del t112
-    t121 = x54
-    t122 = -4.4329225 + t115
-    x55 = -0.85*t115
-    t123 = 1.809023971711 + x55 + c3*t116 - s3*t117
-    t124 = 0.425*t114 + c3*t117 + s3*t116
-    del t116, t117
-    x56 = 0.1197*t114
-    t125 = t118 + x56
-    del t118
-    t126 = 0.054004433301 + c3*t120 + s3*t119
-    del t119, t120
-    x57 = 0.1197*t115
-    t127 = -0.19371331275 + t121 + x57
-    del t121
-    t128 = 1.77012693841 + t113 + x55
-    del x55
-    t129 = t123*x2 + t124*x5
-    del t123
-    t130 = t124*x2 + t126*x5
-    del t124, t126
-    t131 = 0.12816210104175 + t129*x2 + t130*x5
-    del t129, t130
-    x58 = t114*x2
+    x41 = s3*t106
+    t112 = -x41 + c3*t105
+    x42 = c3*t106
+    del t106
+    t113 = x42 - s3*t107
+    x43 = c3*t100
+    x44 = x43 - s3*t108
+    t114 = x44
+    t115 = x42 + s3*t105
+    del t105, x42
+    t116 = x41 + c3*t107
+    del t107, x41
+    x45 = s3*t100
+    del t100
+    x46 = x45 + c3*t108
+    del t108
+    t117 = x46
+    t118 = -4.4329225 + t111
+    x47 = -0.85*t111
+    t119 = 1.809023971711 + x47 + c3*t112 - s3*t113
+    t120 = 0.425*t110 + c3*t113 + s3*t112
+    del t112, t113
+    x48 = 0.1197*t110
+    t121 = t114 + x48
     del t114
-    t132 = x58 - t122*x4
-    del t122
-    t133 = -0.13585*t132 + t125*x2 + t127*x5
-    del t125, t127, t132
-    t134 = x52 + x56
-    del x52, x56
-    t135 = x54 + x57
-    del x54, x57
-    t136 = t113 - 0.425*t115
-    t137 = x58 - t115*x4
-    del t115, x58
-    t138 = -0.13585*t137 + t134*x2 + t135*x5
-    del t134, t135, t137
-    t139 = t99 - 0.39225*t101
-    t140 = -x48 - c3*t101
-    del x48
-    t141 = x47 - s3*t101
-    del t101, x47
-    t142 = x51 + 0.1197*t141 - s3*t107
-    del x51
-    t143 = x53 - 0.1197*t140 + c3*t107
-    del t107, x53
-    t144 = t139 + 0.425*t140
-    t145 = t140*x4 + t141*x2
-    del t140, t141, x4
-    t146 = -0.13585*t145 + t142*x2 + t143*x5
-    del t142, t143, t145
-    t147 = x44 - t90*x11
-    del x11, x44
-    t148 = x45 - t90*x7
-    del x45
-    t149 = c3*t147 - s3*t148
-    t150 = c3*t148 + s3*t147
-    del t147, t148
-    t151 = t149*x2 + t150*x5
-    del t149, t150
-    x59 = 0.0171364731454*s5
+    t122 = 0.054004433301 + c3*t116 + s3*t115
+    del t115, t116
+    x49 = 0.1197*t111
+    t123 = -0.19371331275 + t117 + x49
+    del t117
+    t124 = 1.77012693841 + t109 + x47
+    del x47
+    x50 = c2*t110
+    del t110
+    t125 = -x50 + s2*t118
+    del t118
+    t126 = s2*t120 - c2*t119
+    del t119
+    t127 = s2*t122 - c2*t120
+    del t120, t122
+    t128 = -0.13585*t125 + s2*t123 - c2*t121
+    del t121, t123, t125
+    t129 = 0.12816210104175 + s2*t127 - c2*t126
+    del t126, t127
+    t130 = x44 + x48
+    del x44, x48
+    t131 = x46 + x49
+    del x46, x49
+    t132 = t109 - 0.425*t111
+    t133 = -x50 + s2*t111
+    del t111, x50
+    t134 = -0.13585*t133 + s2*t131 - c2*t130
+    del t130, t131, t133
+    t135 = t97 - 0.00697606230375*s4
+    t136 = -x40 - c3*x36
+    del x40
+    t137 = x39 - s3*x36
+    del x36, x39
+    t138 = x43 + 0.1197*t137 - s3*t103
+    del x43
+    t139 = x45 - 0.1197*t136 + c3*t103
+    del t103, x45
+    t140 = t135 + 0.425*t136
+    t141 = -c2*t137 - s2*t136
+    del t136, t137
+    t142 = -0.13585*t141 + s2*t139 - c2*t138
+    del t138, t139, t141
+    t143 = x35 + c4*t88
+    del x35
+    t144 = x33 + s4*t88
+    del x33
+    t145 = c3*t143 - s3*t144
+    t146 = c3*t144 + s3*t143
+    del t143, t144
+    t147 = s2*t146 - c2*t145
+    del t145, t146
+    x51 = 0.0171364731454*s5
     del s5
-    t152 = -x59*x7
-    del x7
-    t153 = -x10*x59
-    del x10, x59
-    t154 = c3*t152 - s3*t153
-    t155 = c3*t153 + s3*t152
-    del c3, s3, t152, t153
-    t156 = t154*x2 + t155*x5
-    del t154, t155, x2, x5
-    x60 = 0.0171364731454*c5
+    t148 = s4*x51
+    del s4
+    t149 = -c4*x51
+    del c4, x51
+    t150 = c3*t148 - s3*t149
+    t151 = c3*t149 + s3*t148
+    del c3, s3, t148, t149
+    t152 = s2*t151 - c2*t150
+    del c2, s2, t150, t151
+    x52 = 0.0171364731454*c5
     del c5
     qdd = np.empty(shape + (6,))
     M = np.empty(shape + (6, 6))
     h = np.empty(shape + (6,))
-    M[..., 0, 0] = t131
-    M[..., 0, 1] = t133
-    M[..., 0, 2] = t138
-    M[..., 0, 3] = t146
-    M[..., 0, 4] = t151
-    M[..., 0, 5] = t156
+    M[..., 0, 0] = t129
+    M[..., 0, 1] = t128
+    M[..., 0, 2] = t134
+    M[..., 0, 3] = t142
+    M[..., 0, 4] = t147
+    M[..., 0, 5] = t152
     M[..., 1, 0] = M[..., 0, 1]
-    M[..., 1, 1] = t128
-    M[..., 1, 2] = t136
-    M[..., 1, 3] = t144
-    M[..., 1, 4] = t94
-    M[..., 1, 5] = x60
+    M[..., 1, 1] = t124
+    M[..., 1, 2] = t132
+    M[..., 1, 3] = t140
+    M[..., 1, 4] = t92
+    M[..., 1, 5] = x52
     M[..., 2, 0] = M[..., 0, 2]
     M[..., 2, 1] = M[..., 1, 2]
-    M[..., 2, 2] = t113
-    M[..., 2, 3] = t139
-    M[..., 2, 4] = t94
-    M[..., 2, 5] = x60
+    M[..., 2, 2] = t109
+    M[..., 2, 3] = t135
+    M[..., 2, 4] = t92
+    M[..., 2, 5] = x52
     M[..., 3, 0] = M[..., 0, 3]
     M[..., 3, 1] = M[..., 1, 3]
     M[..., 3, 2] = M[..., 2, 3]
-    M[..., 3, 3] = t99
-    M[..., 3, 4] = t94
-    M[..., 3, 5] = x60
+    M[..., 3, 3] = t97
+    M[..., 3, 4] = t92
+    M[..., 3, 5] = x52
     M[..., 4, 0] = M[..., 0, 4]
     M[..., 4, 1] = M[..., 1, 4]
     M[..., 4, 2] = M[..., 2, 4]
     M[..., 4, 3] = M[..., 3, 4]
-    M[..., 4, 4] = t90
+    M[..., 4, 4] = t88
     M[..., 4, 5] = 0.0
     M[..., 5, 0] = M[..., 0, 5]
     M[..., 5, 1] = M[..., 1, 5]
@@ -820,12 +772,12 @@ def forward_dynamics(q, qd, tau, params=None):
     M[..., 5, 3] = M[..., 3, 5]
     M[..., 5, 4] = M[..., 4, 5]
     M[..., 5, 5] = 0.0171364731454
-    h[..., 0] = t87
-    h[..., 1] = t83
-    h[..., 2] = t75
-    h[..., 3] = t67
-    h[..., 4] = t59
-    h[..., 5] = t54
+    h[..., 0] = t85
+    h[..., 1] = t81
+    h[..., 2] = t73
+    h[..., 3] = t65
+    h[..., 4] = t57
+    h[..., 5] = t52
     d0 = M[..., 0, 0]
     r0 = 1.0/d0
     l1_0 = M[..., 0, 1]*r0
@@ -894,7 +846,7 @@ def forward_dynamics(q, qd, tau, params=None):
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     """Joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
 
-    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 266 mul, 193 add, 0 div, calls: cos 6, sin 6.
+    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 258 mul, 187 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -924,8 +876,6 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     qdd4 = qdd[..., 3]
     qdd5 = qdd[..., 4]
     qdd6 = qdd[..., 5]
-    ca0 = np.cos(1.57079632679)
-    sa1 = np.sin(1.57079632679)
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -941,44 +891,32 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    x0 = c2*sa1
-    x1 = ca0*s2
-    x2 = -x0 - x1
-    t0 = qd1*x2
-    x3 = c2*ca0
-    del c2
-    x4 = x3 - s2*sa1
-    x5 = -x4
-    t1 = qd1*x5
-    x6 = qd2*t1
-    x7 = qdd1*x2
-    t2 = x6 + x7
-    x8 = qd2*t0
-    t3 = -x8 + qdd1*x5
-    x37 = x0 + x1
-    del x0, x1
-    t4 = -9.81*x37 - 0.13585*qdd1*x4
-    del x37
-    x38 = -x3 + s2*sa1
-    del s2, x3
-    t5 = -0.13585*x7 + 9.81*x38
-    del x38, x7
+    t0 = -c2*qd1
+    t1 = qd1*s2
+    x0 = c2*qdd1
+    t2 = -x0 + qd2*t1
+    x1 = qd2*t0
+    t3 = -x1 + qdd1*s2
+    t4 = -9.81*c2 + 0.13585*qdd1*s2
+    t5 = 9.81*s2 + 0.13585*x0
+    del x0
     t6 = -0.13585*qd1*qd1
     del qd1
-    x9 = t0*t1
-    x39 = qdd2 - x9
-    t7 = t4 + 0.28*x39
-    del x39
-    x10 = t0*t0
-    x40 = x10 + qd2*qd2
-    t8 = t5 + 0.28*x40
-    del x40
-    x41 = t2 + x6
-    t9 = t6 - 0.28*x41
-    del x41
-    t10 = 0.21178327591*x6 + 0.22689067591*t2
-    del x6
-    t11 = -0.21178327591*x9 + 0.22689067591*qdd2
+    x2 = t0*t1
+    x28 = qdd2 - x2
+    t7 = t4 + 0.28*x28
+    del x28
+    x3 = t0*t0
+    x29 = x3 + qd2*qd2
+    t8 = t5 + 0.28*x29
+    del x29
+    x4 = qd2*t1
+    x30 = t2 + x4
+    t9 = t6 - 0.28*x30
+    del x30
+    t10 = 0.21178327591*x4 + 0.22689067591*t2
+    del x4
+    t11 = -0.21178327591*x2 + 0.22689067591*qdd2
     t12 = c3*t0 + s3*t1
     t13 = c3*t1 - s3*t0
     del t0
@@ -988,64 +926,60 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del qd3
     t17 = qdd2 + qdd3
     del qdd3
-    x42 = t3 + x8
-    del x8
-    x43 = qdd2 - x9
-    del qdd2, x9
-    x11 = t4 - 0.1197*x42 + 0.425*x43
-    del t4, x42, x43
-    x12 = -0.1197*t1 + 0.425*qd2
-    x13 = t5 + 0.425*x10 + 0.1197*t2 + qd2*x12
+    x31 = t3 + x1
+    del x1
+    x32 = qdd2 - x2
+    del qdd2, x2
+    x5 = t4 - 0.1197*x31 + 0.425*x32
+    del t4, x31, x32
+    x6 = -0.1197*t1 + 0.425*qd2
+    x7 = t5 + 0.425*x3 + 0.1197*t2 + qd2*x6
     del qd2, t5
-    t18 = c3*x11 + s3*x13
-    t19 = c3*x13 - s3*x11
-    del x11, x13
-    t20 = t6 - 0.425*t2 + 0.1197*x10 - t1*x12
-    del t1, t2, t6, x10, x12
-    x14 = 0.25*t13
-    t21 = t18 + 0.25*t17 - t12*x14
-    x15 = t12*t12
-    x16 = t14*t14
-    x44 = x15 + x16
-    t22 = t19 + 0.25*x44
-    del x44
-    x17 = -t20
+    t18 = c3*x5 + s3*x7
+    t19 = c3*x7 - s3*x5
+    del x5, x7
+    t20 = t6 - 0.425*t2 + 0.1197*x3 - t1*x6
+    del t1, t2, t6, x3, x6
+    x8 = 0.25*t13
+    t21 = t18 + 0.25*t17 - t12*x8
+    x9 = t12*t12
+    x10 = t14*t14
+    x33 = x10 + x9
+    t22 = t19 + 0.25*x33
+    del x33
+    x11 = -t20
     del t20
-    t23 = -x17 - 0.25*t15 - t14*x14
-    del x14
-    x18 = 0.045348313556*t13
-    t24 = 0.049443313556*t15 + t14*x18
-    t25 = 0.049443313556*t17 - t12*x18
-    del x18
-    x19 = c4*ca0 - s4*sa1
-    x20 = c4*sa1 + ca0*s4
-    del c4, ca0, s4, sa1
-    t26 = t12*x19 + t13*x20
-    x21 = -x20
-    t27 = t12*x21 + t13*x19
+    t23 = -x11 - 0.25*t15 - t14*x8
+    del x8
+    x12 = 0.045348313556*t13
+    t24 = 0.049443313556*t15 + t14*x12
+    t25 = 0.049443313556*t17 - t12*x12
+    del x12
+    t26 = c4*t13 - s4*t12
+    t27 = -c4*t12 - s4*t13
     t28 = qd4 + t14
-    t29 = qd4*t27 + t15*x19 + t16*x20
-    t30 = t15*x21 + t16*x19 - qd4*t26
+    t29 = c4*t16 + qd4*t27 - s4*t15
+    t30 = -c4*t15 - qd4*t26 - s4*t16
     del qd4
     t31 = qdd4 + t17
     del qdd4
-    x22 = 0.39225*t13
+    x34 = x10 + x9
+    del x10, x9
+    x13 = t19 + 0.39225*x34
+    del t19, x34
+    x14 = 0.39225*t13
     del t13
-    x23 = t18 + 0.39225*t17 - t12*x22
+    x15 = t18 + 0.39225*t17 - t12*x14
     del t12, t17, t18
-    x45 = x15 + x16
-    del x15, x16
-    x24 = t19 + 0.39225*x45
-    del t19, x45
-    t32 = x19*x23 + x20*x24
-    t33 = x19*x24 + x21*x23
-    del x23, x24
-    t34 = -x17 - 0.39225*t15 - t14*x22
-    del t14, t15, x17, x22
-    x25 = 0.108247244469*t27
-    t35 = 0.111172755531*t29 - t28*x25
-    t36 = 0.111172755531*t31 + t26*x25
-    del x25
+    t32 = c4*x13 - s4*x15
+    t33 = -c4*x15 - s4*x13
+    del x13, x15
+    t34 = -x11 - 0.39225*t15 - t14*x14
+    del t14, t15, x11, x14
+    x16 = 0.108247244469*t27
+    t35 = 0.111172755531*t29 - t28*x16
+    t36 = 0.111172755531*t31 + t26*x16
+    del x16
     t37 = c5*t26 + s5*t28
     t38 = c5*t28 - s5*t26
     t39 = qd5 - t27
@@ -1054,22 +988,22 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del qd5, t31
     t42 = qdd5 - t30
     del qdd5
-    x26 = 0.093*t28
+    x17 = 0.093*t28
     del t28
-    x27 = t32 + 0.093*t30 + t26*x26
-    x46 = t26*t26 + t27*t27
+    x18 = t32 + 0.093*t30 + t26*x17
+    x35 = t26*t26 + t27*t27
     del t26
-    x28 = t34 - 0.093*x46
-    del x46
-    t43 = c5*x27 + s5*x28
-    t44 = c5*x28 - s5*x27
-    del x27, x28
-    t45 = -t33 + 0.093*t29 - t27*x26
-    del t27, t29, x26
-    x29 = 0.108247244469*t39
-    t46 = 0.111172755531*t40 + t38*x29
-    t47 = 0.111172755531*t41 - t37*x29
-    del x29
+    x19 = t34 - 0.093*x35
+    del x35
+    t43 = c5*x18 + s5*x19
+    t44 = c5*x19 - s5*x18
+    del x18, x19
+    t45 = -t33 + 0.093*t29 - t27*x17
+    del t27, t29, x17
+    x20 = 0.108247244469*t39
+    t46 = 0.111172755531*t40 + t38*x20
+    t47 = 0.111172755531*t41 - t37*x20
+    del x20
     t48 = c6*t37 - s6*t39
     t49 = -c6*t39 - s6*t37
     t50 = qd6 + t38
@@ -1078,40 +1012,40 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del qd6
     t53 = qdd6 + t41
     del qdd6
-    x30 = 0.09465*t39
+    x21 = 0.09465*t39
     del t39
-    x31 = t43 + 0.09465*t41 + t37*x30
+    x22 = t43 + 0.09465*t41 + t37*x21
     del t41
-    x47 = t37*t37 + t38*t38
+    x36 = t37*t37 + t38*t38
     del t37
-    x32 = t45 - 0.09465*x47
-    del x47
-    t54 = c6*x31 - s6*x32
-    t55 = -c6*x32 - s6*x31
-    del x31, x32
-    t56 = t44 - 0.09465*t40 + t38*x30
-    del t38, t40, x30
-    x33 = 0.0166855268546*t49
+    x23 = t45 - 0.09465*x36
+    del x36
+    t54 = c6*x22 - s6*x23
+    t55 = -c6*x23 - s6*x22
+    del x22, x23
+    t56 = t44 - 0.09465*t40 + t38*x21
+    del t38, t40, x21
+    x24 = 0.0166855268546*t49
     del t49
-    t57 = 0.0171364731454*t51 - t50*x33
+    t57 = 0.0171364731454*t51 - t50*x24
     del t50, t51
-    t58 = 0.0171364731454*t53 + t48*x33
-    del t48, t53, x33
-    x34 = 0.1879*t55
+    t58 = 0.0171364731454*t53 + t48*x24
+    del t48, t53, x24
+    x25 = 0.1879*t55
     del t55
-    x35 = 0.1879*t54
+    x26 = 0.1879*t54
     del t54
-    t59 = c6*x35 - s6*x34
-    t60 = -c6*x34 - s6*x35
-    del x34, x35
-    x36 = 0.033822*t52
+    t59 = c6*x26 - s6*x25
+    t60 = -c6*x25 - s6*x26
+    del x25, x26
+    x27 = 0.033822*t52
     del t52
-    t61 = t46 - 0.017784735*t56 + c6*t57 - s6*x36
+    t61 = t46 - 0.017784735*t56 + c6*t57 - s6*x27
     del t46
     t62 = t47 + t58 + 0.09465*t59
     del t47
-    t63 = 0.21942*t42 - c6*x36 - s6*t57
-    del t42, t57, x36
+    t63 = 0.21942*t42 - c6*x27 - s6*t57
+    del t42, t57, x27
     t64 = t59 + 1.219*t43
     del t43, t59
     t65 = 1.219*t44 + 0.1879*t56
@@ -1133,12 +1067,12 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del t33, t66
     t74 = t68 + 1.219*t34
     del t34, t68
-    t75 = t72*x19 + t73*x21
-    t76 = t72*x20 + t73*x19
+    t75 = -c4*t73 - s4*t72
+    t76 = c4*t72 - s4*t73
     del t72, t73
-    t77 = t24 - 0.39225*t74 - 0.56875*t23 + t69*x19 + t70*x21
+    t77 = t24 - 0.39225*t74 - 0.56875*t23 - c4*t70 - s4*t69
     del t24
-    t78 = 0.004095*t16 + t69*x20 + t70*x19
+    t78 = 0.004095*t16 + c4*t69 - s4*t70
     del t16, t69, t70
     t79 = t25 + t71 + 0.56875*t21 + 0.39225*t75
     del t25
@@ -1161,9 +1095,9 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del t7, t83
     t89 = t84 + 8.393*t8
     del t8, t84
-    t90 = t88*x4 + t89*x2
+    t90 = -c2*t89 - s2*t88
     del t88, t89
-    t91 = -0.13585*t90 + 0.00666*qdd1 + t85*x2 + t86*x5
+    t91 = -0.13585*t90 + 0.00666*qdd1 + s2*t86 - c2*t85
     del qdd1, t85, t86, t90
     t92 = f_tip0*c6 + f_tip2*s6
     t93 = f_tip2*c6 - f_tip0*s6
@@ -1179,13 +1113,12 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t100 = -t96 + 0.093*t97
     t101 = c5*t95 + s5*t94
     del c5, s5, t94, t95
-    t102 = t97*x19 - t93*x21
-    t103 = t97*x20 - t93*x19
+    t102 = c4*t93 - s4*t97
+    t103 = c4*t97 + s4*t93
     del t93, t97
-    t104 = -0.39225*t98 + t100*x21 + t99*x19
-    del x21
-    t105 = t100*x19 + t99*x20
-    del t100, t99, x19, x20
+    t104 = -0.39225*t98 - c4*t100 - s4*t99
+    t105 = c4*t99 - s4*t100
+    del c4, s4, t100, t99
     t106 = t101 + 0.39225*t102
     t107 = c3*t102 - s3*t103
     t108 = c3*t103 + s3*t102
@@ -1195,10 +1128,10 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t110 = -0.1197*t107 + c3*t105 + s3*t104
     del c3, s3, t104, t105
     t111 = t106 + 0.425*t107
-    t112 = t107*x4 + t108*x2
-    del t107, t108, x4
-    t113 = -0.13585*t112 + t109*x2 + t110*x5
-    del t109, t110, t112, x2, x5
+    t112 = -c2*t108 - s2*t107
+    del t107, t108
+    t113 = -0.13585*t112 + s2*t110 - c2*t109
+    del c2, s2, t109, t110, t112
     tau = np.empty(shape + (6,))
     tau[..., 0] = t113 + t91
     tau[..., 1] = t111 + t87
@@ -1212,7 +1145,7 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
 def mass_matrix(q, params=None):
     """Mass matrix M(q), n x n, symmetric positive definite.
 
-    (6.59)-(6.60); 122 mul, 86 add, 0 div, calls: cos 6, sin 6.
+    (6.59)-(6.60); 112 mul, 81 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -1221,8 +1154,6 @@ def mass_matrix(q, params=None):
     q4 = q[..., 3]
     q5 = q[..., 4]
     q6 = q[..., 5]
-    ca0 = np.cos(1.57079632679)
-    sa1 = np.sin(1.57079632679)
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -1260,167 +1191,151 @@ def mass_matrix(q, params=None):
     del x2
     t11 = 0.111172755531 + 0.12999255384415*c5*c5 + s5*t5
     del t5
-    x3 = c4*sa1
-    x4 = ca0*s4
-    x29 = x3 + x4
-    t12 = 0.017784735*x29
-    del x29
-    x5 = c4*ca0
-    del c4
-    x30 = -x5 + s4*sa1
-    t13 = 0.017784735*x30
-    del x30
-    x6 = x3 + x4
-    del x3, x4
-    x7 = -x6
-    x8 = x5 - s4*sa1
-    del s4, x5
-    t14 = t7*x8 - t4*x7
-    x9 = t4*x8
-    t15 = -x9 + t9*x7
-    t16 = t10*x7 + t8*x8
-    t17 = -x9 + t7*x6
-    del t7
-    x10 = t4*x6
+    x3 = c4*t4
+    t12 = x3 - s4*t7
+    x4 = s4*t4
     del t4
-    t18 = -x10 + t9*x8
+    x5 = -x4
+    t13 = -x5 - c4*t9
+    t14 = -c4*t10 - s4*t8
+    t15 = x4 + c4*t7
+    del t7, x4
+    t16 = -x3 - s4*t9
     del t9
-    t19 = t10*x8 + t8*x6
+    t17 = c4*t8 - s4*t10
     del t10, t8
-    t20 = -1.598759275 + t13
-    x11 = 0.59565195167475 - 0.7845*t13
-    t21 = x11 + t14*x8 + t15*x7
-    t22 = 0.39225*t12 + t14*x6 + t15*x8
-    del t14, t15
-    t23 = 0.004095 + t17*x6 + t18*x8
-    del t17, t18
-    t24 = 0.051322656825 + t19
-    t25 = t11 + x11
-    del x11
-    x12 = c3*t12
-    t26 = x12 - s3*t20
-    x13 = s3*t12
-    del t12
-    t27 = x13 + c3*t20
-    del t20
-    x14 = s3*t22
-    t28 = -x14 + c3*t21
-    x15 = c3*t22
-    del t22
-    t29 = x15 - s3*t23
-    x16 = c3*t16
-    x17 = x16 - s3*t24
-    t30 = x17
-    t31 = x15 + s3*t21
-    del t21, x15
-    t32 = x14 + c3*t23
-    del t23, x14
-    x18 = s3*t16
-    del t16
-    x19 = x18 + c3*t24
-    del t24
-    t33 = x19
-    t34 = -4.4329225 + t27
-    x20 = -0.85*t27
-    t35 = 1.809023971711 + x20 + c3*t28 - s3*t29
-    t36 = 0.425*t26 + c3*t29 + s3*t28
-    del t28, t29
-    x21 = 0.1197*t26
-    t37 = t30 + x21
-    del t30
-    t38 = 0.054004433301 + c3*t32 + s3*t31
-    del t31, t32
-    x22 = 0.1197*t27
-    t39 = -0.19371331275 + t33 + x22
-    del t33
-    t40 = 1.77012693841 + t25 + x20
-    del x20
-    x23 = -c2*sa1 - ca0*s2
-    x24 = c2*ca0 - s2*sa1
-    del c2, ca0, s2, sa1
-    x25 = -x24
-    t41 = t35*x23 + t36*x25
-    del t35
-    t42 = t36*x23 + t38*x25
-    del t36, t38
-    t43 = 0.12816210104175 + t41*x23 + t42*x25
-    del t41, t42
-    x26 = t26*x23
-    del t26
-    t44 = x26 - t34*x24
-    del t34
-    t45 = -0.13585*t44 + t37*x23 + t39*x25
-    del t37, t39, t44
-    t46 = x17 + x21
-    del x17, x21
-    t47 = x19 + x22
-    del x19, x22
-    t48 = t25 - 0.425*t27
-    t49 = x26 - t27*x24
-    del t27, x26
-    t50 = -0.13585*t49 + t46*x23 + t47*x25
-    del t46, t47, t49
-    t51 = t11 - 0.39225*t13
-    t52 = -x13 - c3*t13
-    del x13
-    t53 = x12 - s3*t13
-    del t13, x12
-    t54 = x16 + 0.1197*t53 - s3*t19
-    del x16
-    t55 = x18 - 0.1197*t52 + c3*t19
-    del t19, x18
-    t56 = t51 + 0.425*t52
-    t57 = t52*x24 + t53*x23
-    del t52, t53, x24
-    t58 = -0.13585*t57 + t54*x23 + t55*x25
-    del t54, t55, t57
-    t59 = x9 - t2*x7
-    del x7, x9
-    t60 = x10 - t2*x8
-    del x10
-    t61 = c3*t59 - s3*t60
-    t62 = c3*t60 + s3*t59
-    del t59, t60
-    t63 = t61*x23 + t62*x25
-    del t61, t62
-    x27 = 0.0171364731454*s5
-    del s5
-    t64 = -x27*x8
+    x6 = 0.017784735*s4
+    t18 = -1.598759275 + x6
+    x7 = 0.0139521246075*s4
+    t19 = 0.59565195167475 - x7 - c4*t13 - s4*t12
+    t20 = 0.00697606230375*c4 + c4*t12 - s4*t13
+    del t12, t13
+    t21 = 0.004095 + c4*t15 - s4*t16
+    del t15, t16
+    t22 = 0.051322656825 + t17
+    t23 = 0.59565195167475 + t11 - x7
+    del x7
+    x8 = 0.017784735*c4
+    x9 = c3*x8
+    t24 = x9 - s3*t18
+    x10 = s3*x8
     del x8
-    t65 = -x27*x6
-    del x27, x6
-    t66 = c3*t64 - s3*t65
-    t67 = c3*t65 + s3*t64
-    del c3, s3, t64, t65
-    t68 = t66*x23 + t67*x25
-    del t66, t67, x23, x25
-    x28 = 0.0171364731454*c5
+    t25 = x10 + c3*t18
+    del t18
+    x11 = s3*t20
+    t26 = -x11 + c3*t19
+    x12 = c3*t20
+    del t20
+    t27 = x12 - s3*t21
+    x13 = c3*t14
+    x14 = x13 - s3*t22
+    t28 = x14
+    t29 = x12 + s3*t19
+    del t19, x12
+    t30 = x11 + c3*t21
+    del t21, x11
+    x15 = s3*t14
+    del t14
+    x16 = x15 + c3*t22
+    del t22
+    t31 = x16
+    t32 = -4.4329225 + t25
+    x17 = -0.85*t25
+    t33 = 1.809023971711 + x17 + c3*t26 - s3*t27
+    t34 = 0.425*t24 + c3*t27 + s3*t26
+    del t26, t27
+    x18 = 0.1197*t24
+    t35 = t28 + x18
+    del t28
+    t36 = 0.054004433301 + c3*t30 + s3*t29
+    del t29, t30
+    x19 = 0.1197*t25
+    t37 = -0.19371331275 + t31 + x19
+    del t31
+    t38 = 1.77012693841 + t23 + x17
+    del x17
+    x20 = c2*t24
+    del t24
+    t39 = -x20 + s2*t32
+    del t32
+    t40 = s2*t34 - c2*t33
+    del t33
+    t41 = s2*t36 - c2*t34
+    del t34, t36
+    t42 = -0.13585*t39 + s2*t37 - c2*t35
+    del t35, t37, t39
+    t43 = 0.12816210104175 + s2*t41 - c2*t40
+    del t40, t41
+    t44 = x14 + x18
+    del x14, x18
+    t45 = x16 + x19
+    del x16, x19
+    t46 = t23 - 0.425*t25
+    t47 = -x20 + s2*t25
+    del t25, x20
+    t48 = -0.13585*t47 + s2*t45 - c2*t44
+    del t44, t45, t47
+    t49 = t11 - 0.00697606230375*s4
+    t50 = -x10 - c3*x6
+    del x10
+    t51 = x9 - s3*x6
+    del x6, x9
+    t52 = x13 + 0.1197*t51 - s3*t17
+    del x13
+    t53 = x15 - 0.1197*t50 + c3*t17
+    del t17, x15
+    t54 = t49 + 0.425*t50
+    t55 = -c2*t51 - s2*t50
+    del t50, t51
+    t56 = -0.13585*t55 + s2*t53 - c2*t52
+    del t52, t53, t55
+    t57 = x5 + c4*t2
+    del x5
+    t58 = x3 + s4*t2
+    del x3
+    t59 = c3*t57 - s3*t58
+    t60 = c3*t58 + s3*t57
+    del t57, t58
+    t61 = s2*t60 - c2*t59
+    del t59, t60
+    x21 = 0.0171364731454*s5
+    del s5
+    t62 = s4*x21
+    del s4
+    t63 = -c4*x21
+    del c4, x21
+    t64 = c3*t62 - s3*t63
+    t65 = c3*t63 + s3*t62
+    del c3, s3, t62, t63
+    t66 = s2*t65 - c2*t64
+    del c2, s2, t64, t65
+    x22 = 0.0171364731454*c5
     del c5
     M = np.empty(shape + (6, 6))
     M[..., 0, 0] = t43
-    M[..., 0, 1] = t45
-    M[..., 0, 2] = t50
-    M[..., 0, 3] = t58
-    M[..., 0, 4] = t63
-    M[..., 0, 5] = t68
+    M[..., 0, 1] = t42
+    M[..., 0, 2] = t48
+    M[..., 0, 3] = t56
+    M[..., 0, 4] = t61
+    M[..., 0, 5] = t66
     M[..., 1, 0] = M[..., 0, 1]
-    M[..., 1, 1] = t40
-    M[..., 1, 2] = t48
-    M[..., 1, 3] = t56
+    M[..., 1, 1] = t38
+    M[..., 1, 2] = t46
+    M[..., 1, 3] = t54
     M[..., 1, 4] = t6
-    M[..., 1, 5] = x28
+    M[..., 1, 5] = x22
     M[..., 2, 0] = M[..., 0, 2]
     M[..., 2, 1] = M[..., 1, 2]
-    M[..., 2, 2] = t25
-    M[..., 2, 3] = t51
+    M[..., 2, 2] = t23
+    M[..., 2, 3] = t49
     M[..., 2, 4] = t6
-    M[..., 2, 5] = x28
+    M[..., 2, 5] = x22
     M[..., 3, 0] = M[..., 0, 3]
     M[..., 3, 1] = M[..., 1, 3]
     M[..., 3, 2] = M[..., 2, 3]
     M[..., 3, 3] = t11
     M[..., 3, 4] = t6
-    M[..., 3, 5] = x28
+    M[..., 3, 5] = x22
     M[..., 4, 0] = M[..., 0, 4]
     M[..., 4, 1] = M[..., 1, 4]
     M[..., 4, 2] = M[..., 2, 4]
@@ -1439,7 +1354,7 @@ def mass_matrix(q, params=None):
 def dynamics_terms(q, qd, params=None):
     """Mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
 
-    (6.59), (6.114); 319 mul, 222 add, 0 div, calls: cos 6, sin 6.
+    (6.59), (6.114); 308 mul, 215 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -1455,8 +1370,6 @@ def dynamics_terms(q, qd, params=None):
     qd4 = qd[..., 3]
     qd5 = qd[..., 4]
     qd6 = qd[..., 5]
-    ca0 = np.cos(1.57079632679)
-    sa1 = np.sin(1.57079632679)
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -1472,30 +1385,15 @@ def dynamics_terms(q, qd, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    x0 = c2*sa1
-    x1 = ca0*s2
-    x2 = -x0 - x1
-    t0 = qd1*x2
-    x3 = c2*ca0
-    del c2
-    x4 = x3 - s2*sa1
-    x5 = -x4
-    t1 = qd1*x5
+    t0 = -c2*qd1
+    t1 = qd1*s2
     t2 = -0.13585*qd1*qd1
     del qd1
     t3 = c3*t0 + s3*t1
     t4 = c3*t1 - s3*t0
     t5 = qd2 + qd3
-    x6 = c4*ca0
-    x7 = x6 - s4*sa1
-    x8 = c4*sa1
-    del c4
-    x9 = ca0*s4
-    del ca0
-    x10 = x8 + x9
-    t6 = t3*x7 + t4*x10
-    x11 = -x10
-    t7 = t3*x11 + t4*x7
+    t6 = c4*t4 - s4*t3
+    t7 = -c4*t3 - s4*t4
     t8 = qd4 + t5
     t9 = c5*t6 + s5*t8
     t10 = c5*t8 - s5*t6
@@ -1503,371 +1401,358 @@ def dynamics_terms(q, qd, params=None):
     t12 = c6*t9 - s6*t11
     t13 = -c6*t11 - s6*t9
     t14 = qd6 + t10
-    x12 = qd2*t1
-    t15 = x12
-    x13 = qd2*t0
-    t16 = -x13
-    x61 = x0 + x1
-    del x0, x1
-    t17 = -9.81*x61
-    del x61
-    x62 = -x3 + s2*sa1
-    del s2, x3
-    t18 = 9.81*x62
-    del x62
-    x14 = -t17
-    del t17
-    x15 = t0*t1
-    t19 = -x14 - 0.28*x15
-    x16 = t0*t0
+    x0 = qd2*t1
+    t15 = x0
+    x1 = qd2*t0
+    t16 = -x1
+    x2 = 9.81*c2
+    x3 = t0*t1
+    t17 = -x2 - 0.28*x3
+    x4 = t0*t0
     del t0
-    x63 = x16 + qd2*qd2
-    t20 = t18 + 0.28*x63
-    del x63
-    x64 = t15 + x12
-    t21 = t2 - 0.28*x64
-    del x64
-    t22 = 0.21178327591*x12 + 0.22689067591*t15
-    del x12
-    t23 = -0.21178327591*x15
-    t24 = c3*t15 + qd3*t4 + s3*t16
-    t25 = c3*t16 - qd3*t3 - s3*t15
+    x5 = 9.81*s2
+    x53 = x4 + qd2*qd2
+    t18 = x5 + 0.28*x53
+    del x53
+    x54 = t15 + x0
+    t19 = t2 - 0.28*x54
+    del x54
+    t20 = 0.21178327591*x0 + 0.22689067591*t15
+    del x0
+    t21 = -0.21178327591*x3
+    t22 = c3*t15 + qd3*t4 + s3*t16
+    t23 = c3*t16 - qd3*t3 - s3*t15
     del qd3
-    x65 = t16 + x13
+    x55 = t16 + x1
+    del x1
+    x6 = -x2 - 0.1197*x55 - 0.425*x3
+    del x2, x3, x55
+    x7 = -0.1197*t1 + 0.425*qd2
+    x8 = x5 + 0.425*x4 + 0.1197*t15 + qd2*x7
+    del qd2, x5
+    t24 = c3*x6 + s3*x8
+    t25 = c3*x8 - s3*x6
+    del x6, x8
+    t26 = t2 - 0.425*t15 + 0.1197*x4 - t1*x7
+    del t1, t15, t2, x4, x7
+    x9 = 0.25*t4
+    t27 = t24 - t3*x9
+    x10 = t3*t3
+    x11 = t5*t5
+    x56 = x10 + x11
+    t28 = t25 + 0.25*x56
+    del x56
+    x12 = -t26
+    del t26
+    t29 = -x12 - 0.25*t22 - t5*x9
+    del x9
+    x13 = 0.045348313556*t4
+    t30 = 0.049443313556*t22 + t5*x13
+    t31 = -t3*x13
     del x13
-    x17 = -x14 - 0.1197*x65 - 0.425*x15
-    del x14, x15, x65
-    x18 = -0.1197*t1 + 0.425*qd2
-    x19 = t18 + 0.425*x16 + 0.1197*t15 + qd2*x18
-    del qd2, t18
-    t26 = c3*x17 + s3*x19
-    t27 = c3*x19 - s3*x17
-    del x17, x19
-    t28 = t2 - 0.425*t15 + 0.1197*x16 - t1*x18
-    del t1, t15, t2, x16, x18
-    x20 = 0.25*t4
-    t29 = t26 - t3*x20
-    x21 = t3*t3
-    x22 = t5*t5
-    x66 = x21 + x22
-    t30 = t27 + 0.25*x66
-    del x66
-    x23 = -t28
-    del t28
-    t31 = -x23 - 0.25*t24 - t5*x20
-    del x20
-    x24 = 0.045348313556*t4
-    t32 = 0.049443313556*t24 + t5*x24
-    t33 = -t3*x24
-    del x24
-    t34 = qd4*t7 + t24*x7 + t25*x10
-    t35 = t24*x11 + t25*x7 - qd4*t6
+    t32 = c4*t23 + qd4*t7 - s4*t22
+    t33 = -c4*t22 - qd4*t6 - s4*t23
     del qd4
-    x25 = 0.39225*t4
+    x57 = x10 + x11
+    del x10, x11
+    x14 = t25 + 0.39225*x57
+    del t25, x57
+    x15 = 0.39225*t4
     del t4
-    x26 = t26 - t3*x25
-    del t26, t3
-    x67 = x21 + x22
-    del x21, x22
-    x27 = t27 + 0.39225*x67
-    del t27, x67
-    t36 = x10*x27 + x26*x7
-    t37 = x11*x26 + x27*x7
-    del x26, x27
-    t38 = -x23 - 0.39225*t24 - t5*x25
-    del t24, t5, x23, x25
-    x28 = 0.108247244469*t7
-    t39 = 0.111172755531*t34 - t8*x28
-    t40 = t6*x28
-    del x28
-    t41 = c5*t34 + qd5*t10
-    t42 = -qd5*t9 - s5*t34
+    x16 = t24 - t3*x15
+    del t24, t3
+    t34 = c4*x14 - s4*x16
+    t35 = -c4*x16 - s4*x14
+    del x14, x16
+    t36 = -x12 - 0.39225*t22 - t5*x15
+    del t22, t5, x12, x15
+    x17 = 0.108247244469*t7
+    t37 = 0.111172755531*t32 - t8*x17
+    t38 = t6*x17
+    del x17
+    t39 = c5*t32 + qd5*t10
+    t40 = -qd5*t9 - s5*t32
     del qd5
-    x29 = 0.093*t8
+    x18 = 0.093*t8
     del t8
-    x30 = t36 + 0.093*t35 + t6*x29
-    x68 = t6*t6 + t7*t7
+    x19 = t34 + 0.093*t33 + t6*x18
+    x58 = t6*t6 + t7*t7
     del t6
-    x31 = t38 - 0.093*x68
-    del x68
-    t43 = c5*x30 + s5*x31
-    t44 = c5*x31 - s5*x30
-    del x30, x31
-    t45 = -t37 + 0.093*t34 - t7*x29
-    del t34, t7, x29
-    x32 = 0.108247244469*t11
-    t46 = 0.111172755531*t41 + t10*x32
-    t47 = 0.111172755531*t42 - t9*x32
-    del x32
-    t48 = c6*t41 + qd6*t13 + s6*t35
-    t49 = c6*t35 - qd6*t12 - s6*t41
+    x20 = t36 - 0.093*x58
+    del x58
+    t41 = c5*x19 + s5*x20
+    t42 = c5*x20 - s5*x19
+    del x19, x20
+    t43 = -t35 + 0.093*t32 - t7*x18
+    del t32, t7, x18
+    x21 = 0.108247244469*t11
+    t44 = 0.111172755531*t39 + t10*x21
+    t45 = 0.111172755531*t40 - t9*x21
+    del x21
+    t46 = c6*t39 + qd6*t13 + s6*t33
+    t47 = c6*t33 - qd6*t12 - s6*t39
     del qd6
-    x33 = 0.09465*t11
+    x22 = 0.09465*t11
     del t11
-    x34 = t43 + 0.09465*t42 + t9*x33
-    x69 = t10*t10 + t9*t9
+    x23 = t41 + 0.09465*t40 + t9*x22
+    x59 = t10*t10 + t9*t9
     del t9
-    x35 = t45 - 0.09465*x69
-    del x69
-    t50 = c6*x34 - s6*x35
-    t51 = -c6*x35 - s6*x34
-    del x34, x35
-    t52 = t44 - 0.09465*t41 + t10*x33
-    del t10, t41, x33
-    x36 = 0.0166855268546*t13
+    x24 = t43 - 0.09465*x59
+    del x59
+    t48 = c6*x23 - s6*x24
+    t49 = -c6*x24 - s6*x23
+    del x23, x24
+    t50 = t42 - 0.09465*t39 + t10*x22
+    del t10, t39, x22
+    x25 = 0.0166855268546*t13
     del t13
-    t53 = 0.0171364731454*t48 - t14*x36
-    del t14, t48
-    t54 = 0.0171364731454*t42 + t12*x36
-    del t12, t42, x36
-    x37 = 0.1879*t51
-    del t51
-    x38 = 0.1879*t50
-    del t50
-    t55 = c6*x38 - s6*x37
-    t56 = -c6*x37 - s6*x38
-    del x37, x38
-    x39 = 0.033822*t49
+    t51 = 0.0171364731454*t46 - t14*x25
+    del t14, t46
+    t52 = 0.0171364731454*t40 + t12*x25
+    del t12, t40, x25
+    x26 = 0.1879*t49
     del t49
-    t57 = t46 - 0.017784735*t52 + c6*t53 - s6*x39
-    del t46
-    t58 = t47 + t54 + 0.09465*t55
+    x27 = 0.1879*t48
+    del t48
+    t53 = c6*x27 - s6*x26
+    t54 = -c6*x26 - s6*x27
+    del x26, x27
+    x28 = 0.033822*t47
     del t47
-    x40 = 0.21942*t35
-    del t35
-    t59 = -x40 - c6*x39 - s6*t53
-    del t53, x39
-    t60 = t55 + 1.219*t43
-    del t43, t55
-    t61 = 1.219*t44 + 0.1879*t52
-    del t44, t52
-    t62 = t56 + 1.219*t45
-    del t45, t56
-    t63 = c5*t60 - s5*t61
-    t64 = c5*t61 + s5*t60
-    del t60, t61
-    t65 = t39 + 0.093*t62 + c5*t57 - s5*t58
-    del t39
-    t66 = x40 - t59 + 0.093*t63
-    del x40
-    t67 = t40 + c5*t58 + s5*t57
-    del t40, t57, t58
-    t68 = t63 + 1.219*t36
-    del t36, t63
-    t69 = -t62 + 1.219*t37
-    del t37, t62
-    t70 = t64 + 1.219*t38
-    del t38, t64
-    t71 = t68*x7 + t69*x11
-    t72 = t68*x10 + t69*x7
-    del t68, t69
-    t73 = t32 - 0.39225*t70 - 0.56875*t31 + t65*x7 + t66*x11
-    del t32
-    t74 = 0.004095*t25 + t65*x10 + t66*x7
-    del t25, t65, t66
-    t75 = t33 + t67 + 0.56875*t29 + 0.39225*t71
+    t55 = t44 - 0.017784735*t50 + c6*t51 - s6*x28
+    del t44
+    t56 = t45 + t52 + 0.09465*t53
+    del t45
+    x29 = 0.21942*t33
     del t33
-    t76 = t71 + 2.275*t29
-    del t29, t71
-    t77 = t72 + 2.275*t30
-    del t30, t72
-    t78 = t70 + 2.275*t31
-    del t31, t70
-    t79 = c3*t76 - s3*t77
-    t80 = c3*t77 + s3*t76
-    del t76, t77
-    t81 = t22 - 2.35004*t21 - 0.425*t78 + 0.1197*t80 + c3*t73 - s3*t74
-    del t21, t22, t78
-    t82 = -0.1197*t79 + 0.0151074*t16 + c3*t74 + s3*t73
-    del t16, t73, t74
-    t83 = t23 + t75 + 0.425*t79 + 2.35004*t19
-    del t23
-    t84 = t79 + 8.393*t19
-    del t19, t79
-    t85 = t80 + 8.393*t20
-    del t20, t80
-    t86 = t84*x4 + t85*x2
-    del t84, t85
-    t87 = -0.13585*t86 + t81*x2 + t82*x5
-    del t81, t82, t86
-    x41 = s6*s6
-    x42 = c6*c6
-    t88 = 0.11285608069875 + 0.033822*x41 + 0.0171364731454*x42
-    t89 = 0.0166855268546*c6*s6
+    t57 = -x29 - c6*x28 - s6*t51
+    del t51, x28
+    t58 = t53 + 1.219*t41
+    del t41, t53
+    t59 = 1.219*t42 + 0.1879*t50
+    del t42, t50
+    t60 = t54 + 1.219*t43
+    del t43, t54
+    t61 = c5*t58 - s5*t59
+    t62 = c5*t59 + s5*t58
+    del t58, t59
+    t63 = t37 + 0.093*t60 + c5*t55 - s5*t56
+    del t37
+    t64 = x29 - t57 + 0.093*t61
+    del x29
+    t65 = t38 + c5*t56 + s5*t55
+    del t38, t55, t56
+    t66 = t61 + 1.219*t34
+    del t34, t61
+    t67 = -t60 + 1.219*t35
+    del t35, t60
+    t68 = t62 + 1.219*t36
+    del t36, t62
+    t69 = -c4*t67 - s4*t66
+    t70 = c4*t66 - s4*t67
+    del t66, t67
+    t71 = t30 - 0.39225*t68 - 0.56875*t29 - c4*t64 - s4*t63
+    del t30
+    t72 = 0.004095*t23 + c4*t63 - s4*t64
+    del t23, t63, t64
+    t73 = t31 + t65 + 0.56875*t27 + 0.39225*t69
+    del t31
+    t74 = t69 + 2.275*t27
+    del t27, t69
+    t75 = t70 + 2.275*t28
+    del t28, t70
+    t76 = t68 + 2.275*t29
+    del t29, t68
+    t77 = c3*t74 - s3*t75
+    t78 = c3*t75 + s3*t74
+    del t74, t75
+    t79 = t20 - 2.35004*t19 - 0.425*t76 + 0.1197*t78 + c3*t71 - s3*t72
+    del t19, t20, t76
+    t80 = -0.1197*t77 + 0.0151074*t16 + c3*t72 + s3*t71
+    del t16, t71, t72
+    t81 = t21 + t73 + 0.425*t77 + 2.35004*t17
+    del t21
+    t82 = t77 + 8.393*t17
+    del t17, t77
+    t83 = t78 + 8.393*t18
+    del t18, t78
+    t84 = -c2*t83 - s2*t82
+    del t82, t83
+    t85 = -0.13585*t84 + s2*t80 - c2*t79
+    del t79, t80, t84
+    x30 = s6*s6
+    x31 = c6*c6
+    t86 = 0.11285608069875 + 0.033822*x30 + 0.0171364731454*x31
+    t87 = 0.0166855268546*c6*s6
     del c6, s6
-    t90 = 0.21942 + 0.033822*x42 + 0.0171364731454*x41
-    del x41, x42
-    t91 = c5*t88
-    t92 = c5*t89
-    t93 = s5*t88
-    del t88
-    x43 = s5*t89
+    t88 = 0.21942 + 0.033822*x31 + 0.0171364731454*x30
+    del x30, x31
+    t89 = c5*t86
+    t90 = c5*t87
+    t91 = s5*t86
+    del t86
+    x32 = s5*t87
+    del t87
+    t92 = x32
+    t93 = 0.123341033631 + 0.12999255384415*s5*s5 + c5*t89
+    t94 = s5*t89 - 0.12999255384415*c5*s5
     del t89
-    t94 = x43
-    t95 = 0.123341033631 + 0.12999255384415*s5*s5 + c5*t91
-    t96 = s5*t91 - 0.12999255384415*c5*s5
+    t95 = 0.2315882781 + t88
+    t96 = 0.001653980355 - x32
+    del x32
+    t97 = 0.111172755531 + 0.12999255384415*c5*c5 + s5*t91
     del t91
-    t97 = 0.2315882781 + t90
-    t98 = 0.001653980355 - x43
-    del x43
-    t99 = 0.111172755531 + 0.12999255384415*c5*c5 + s5*t93
-    del t93
-    x70 = x8 + x9
-    del x8, x9
-    t100 = 0.017784735*x70
-    del x70
-    x71 = -x6 + s4*sa1
-    del s4, sa1, x6
-    t101 = 0.017784735*x71
-    del x71
-    t102 = t95*x7 - t92*x11
-    x44 = t92*x7
-    t103 = -x44 + t97*x11
-    t104 = t96*x7 + t98*x11
-    t105 = -x44 + t95*x10
+    x33 = c4*t90
+    t98 = x33 - s4*t93
+    x34 = s4*t90
+    del t90
+    x35 = -x34
+    t99 = -x35 - c4*t95
+    t100 = -c4*t96 - s4*t94
+    t101 = x34 + c4*t93
+    del t93, x34
+    t102 = -x33 - s4*t95
     del t95
-    x45 = t92*x10
-    del t92
-    t106 = -x45 + t97*x7
-    del t97
-    t107 = t96*x10 + t98*x7
-    del t96, t98
-    t108 = -1.598759275 + t101
-    x46 = 0.59565195167475 - 0.7845*t101
-    t109 = x46 + t102*x7 + t103*x11
-    t110 = 0.39225*t100 + t102*x10 + t103*x7
-    del t102, t103
-    t111 = 0.004095 + t105*x10 + t106*x7
-    del t105, t106
-    t112 = 0.051322656825 + t107
-    t113 = t99 + x46
-    del x46
-    x47 = c3*t100
-    t114 = x47 - s3*t108
-    x48 = s3*t100
-    del t100
-    t115 = x48 + c3*t108
-    del t108
-    x49 = s3*t110
-    t116 = -x49 + c3*t109
-    x50 = c3*t110
-    del t110
-    t117 = x50 - s3*t111
-    x51 = c3*t104
-    x52 = x51 - s3*t112
-    t118 = x52
-    t119 = x50 + s3*t109
-    del t109, x50
-    t120 = x49 + c3*t111
-    del t111, x49
-    x53 = s3*t104
+    t103 = c4*t94 - s4*t96
+    del t94, t96
+    x36 = 0.017784735*s4
+    t104 = -1.598759275 + x36
+    x37 = 0.0139521246075*s4
+    t105 = 0.59565195167475 - x37 - c4*t99 - s4*t98
+    t106 = 0.00697606230375*c4 + c4*t98 - s4*t99
+    del t98, t99
+    t107 = 0.004095 + c4*t101 - s4*t102
+    del t101, t102
+    t108 = 0.051322656825 + t103
+    t109 = 0.59565195167475 + t97 - x37
+    del x37
+    x38 = 0.017784735*c4
+    x39 = c3*x38
+    t110 = x39 - s3*t104
+    x40 = s3*x38
+    del x38
+    t111 = x40 + c3*t104
     del t104
-    x54 = x53 + c3*t112
-    del t112
-    t121 = x54
-    t122 = -4.4329225 + t115
-    x55 = -0.85*t115
-    t123 = 1.809023971711 + x55 + c3*t116 - s3*t117
-    t124 = 0.425*t114 + c3*t117 + s3*t116
-    del t116, t117
-    x56 = 0.1197*t114
-    t125 = t118 + x56
-    del t118
-    t126 = 0.054004433301 + c3*t120 + s3*t119
-    del t119, t120
-    x57 = 0.1197*t115
-    t127 = -0.19371331275 + t121 + x57
-    del t121
-    t128 = 1.77012693841 + t113 + x55
-    del x55
-    t129 = t123*x2 + t124*x5
-    del t123
-    t130 = t124*x2 + t126*x5
-    del t124, t126
-    t131 = 0.12816210104175 + t129*x2 + t130*x5
-    del t129, t130
-    x58 = t114*x2
+    x41 = s3*t106
+    t112 = -x41 + c3*t105
+    x42 = c3*t106
+    del t106
+    t113 = x42 - s3*t107
+    x43 = c3*t100
+    x44 = x43 - s3*t108
+    t114 = x44
+    t115 = x42 + s3*t105
+    del t105, x42
+    t116 = x41 + c3*t107
+    del t107, x41
+    x45 = s3*t100
+    del t100
+    x46 = x45 + c3*t108
+    del t108
+    t117 = x46
+    t118 = -4.4329225 + t111
+    x47 = -0.85*t111
+    t119 = 1.809023971711 + x47 + c3*t112 - s3*t113
+    t120 = 0.425*t110 + c3*t113 + s3*t112
+    del t112, t113
+    x48 = 0.1197*t110
+    t121 = t114 + x48
     del t114
-    t132 = x58 - t122*x4
-    del t122
-    t133 = -0.13585*t132 + t125*x2 + t127*x5
-    del t125, t127, t132
-    t134 = x52 + x56
-    del x52, x56
-    t135 = x54 + x57
-    del x54, x57
-    t136 = t113 - 0.425*t115
-    t137 = x58 - t115*x4
-    del t115, x58
-    t138 = -0.13585*t137 + t134*x2 + t135*x5
-    del t134, t135, t137
-    t139 = t99 - 0.39225*t101
-    t140 = -x48 - c3*t101
-    del x48
-    t141 = x47 - s3*t101
-    del t101, x47
-    t142 = x51 + 0.1197*t141 - s3*t107
-    del x51
-    t143 = x53 - 0.1197*t140 + c3*t107
-    del t107, x53
-    t144 = t139 + 0.425*t140
-    t145 = t140*x4 + t141*x2
-    del t140, t141, x4
-    t146 = -0.13585*t145 + t142*x2 + t143*x5
-    del t142, t143, t145
-    t147 = x44 - t90*x11
-    del x11, x44
-    t148 = x45 - t90*x7
-    del x45
-    t149 = c3*t147 - s3*t148
-    t150 = c3*t148 + s3*t147
-    del t147, t148
-    t151 = t149*x2 + t150*x5
-    del t149, t150
-    x59 = 0.0171364731454*s5
+    t122 = 0.054004433301 + c3*t116 + s3*t115
+    del t115, t116
+    x49 = 0.1197*t111
+    t123 = -0.19371331275 + t117 + x49
+    del t117
+    t124 = 1.77012693841 + t109 + x47
+    del x47
+    x50 = c2*t110
+    del t110
+    t125 = -x50 + s2*t118
+    del t118
+    t126 = s2*t120 - c2*t119
+    del t119
+    t127 = s2*t122 - c2*t120
+    del t120, t122
+    t128 = -0.13585*t125 + s2*t123 - c2*t121
+    del t121, t123, t125
+    t129 = 0.12816210104175 + s2*t127 - c2*t126
+    del t126, t127
+    t130 = x44 + x48
+    del x44, x48
+    t131 = x46 + x49
+    del x46, x49
+    t132 = t109 - 0.425*t111
+    t133 = -x50 + s2*t111
+    del t111, x50
+    t134 = -0.13585*t133 + s2*t131 - c2*t130
+    del t130, t131, t133
+    t135 = t97 - 0.00697606230375*s4
+    t136 = -x40 - c3*x36
+    del x40
+    t137 = x39 - s3*x36
+    del x36, x39
+    t138 = x43 + 0.1197*t137 - s3*t103
+    del x43
+    t139 = x45 - 0.1197*t136 + c3*t103
+    del t103, x45
+    t140 = t135 + 0.425*t136
+    t141 = -c2*t137 - s2*t136
+    del t136, t137
+    t142 = -0.13585*t141 + s2*t139 - c2*t138
+    del t138, t139, t141
+    t143 = x35 + c4*t88
+    del x35
+    t144 = x33 + s4*t88
+    del x33
+    t145 = c3*t143 - s3*t144
+    t146 = c3*t144 + s3*t143
+    del t143, t144
+    t147 = s2*t146 - c2*t145
+    del t145, t146
+    x51 = 0.0171364731454*s5
     del s5
-    t152 = -x59*x7
-    del x7
-    t153 = -x10*x59
-    del x10, x59
-    t154 = c3*t152 - s3*t153
-    t155 = c3*t153 + s3*t152
-    del c3, s3, t152, t153
-    t156 = t154*x2 + t155*x5
-    del t154, t155, x2, x5
-    x60 = 0.0171364731454*c5
+    t148 = s4*x51
+    del s4
+    t149 = -c4*x51
+    del c4, x51
+    t150 = c3*t148 - s3*t149
+    t151 = c3*t149 + s3*t148
+    del c3, s3, t148, t149
+    t152 = s2*t151 - c2*t150
+    del c2, s2, t150, t151
+    x52 = 0.0171364731454*c5
     del c5
     M = np.empty(shape + (6, 6))
     h = np.empty(shape + (6,))
-    M[..., 0, 0] = t131
-    M[..., 0, 1] = t133
-    M[..., 0, 2] = t138
-    M[..., 0, 3] = t146
-    M[..., 0, 4] = t151
-    M[..., 0, 5] = t156
+    M[..., 0, 0] = t129
+    M[..., 0, 1] = t128
+    M[..., 0, 2] = t134
+    M[..., 0, 3] = t142
+    M[..., 0, 4] = t147
+    M[..., 0, 5] = t152
     M[..., 1, 0] = M[..., 0, 1]
-    M[..., 1, 1] = t128
-    M[..., 1, 2] = t136
-    M[..., 1, 3] = t144
-    M[..., 1, 4] = t94
-    M[..., 1, 5] = x60
+    M[..., 1, 1] = t124
+    M[..., 1, 2] = t132
+    M[..., 1, 3] = t140
+    M[..., 1, 4] = t92
+    M[..., 1, 5] = x52
     M[..., 2, 0] = M[..., 0, 2]
     M[..., 2, 1] = M[..., 1, 2]
-    M[..., 2, 2] = t113
-    M[..., 2, 3] = t139
-    M[..., 2, 4] = t94
-    M[..., 2, 5] = x60
+    M[..., 2, 2] = t109
+    M[..., 2, 3] = t135
+    M[..., 2, 4] = t92
+    M[..., 2, 5] = x52
     M[..., 3, 0] = M[..., 0, 3]
     M[..., 3, 1] = M[..., 1, 3]
     M[..., 3, 2] = M[..., 2, 3]
-    M[..., 3, 3] = t99
-    M[..., 3, 4] = t94
-    M[..., 3, 5] = x60
+    M[..., 3, 3] = t97
+    M[..., 3, 4] = t92
+    M[..., 3, 5] = x52
     M[..., 4, 0] = M[..., 0, 4]
     M[..., 4, 1] = M[..., 1, 4]
     M[..., 4, 2] = M[..., 2, 4]
     M[..., 4, 3] = M[..., 3, 4]
-    M[..., 4, 4] = t90
+    M[..., 4, 4] = t88
     M[..., 4, 5] = 0.0
     M[..., 5, 0] = M[..., 0, 5]
     M[..., 5, 1] = M[..., 1, 5]
@@ -1875,19 +1760,19 @@ def dynamics_terms(q, qd, params=None):
     M[..., 5, 3] = M[..., 3, 5]
     M[..., 5, 4] = M[..., 4, 5]
     M[..., 5, 5] = 0.0171364731454
-    h[..., 0] = t87
-    h[..., 1] = t83
-    h[..., 2] = t75
-    h[..., 3] = t67
-    h[..., 4] = t59
-    h[..., 5] = t54
+    h[..., 0] = t85
+    h[..., 1] = t81
+    h[..., 2] = t73
+    h[..., 3] = t65
+    h[..., 4] = t57
+    h[..., 5] = t52
     return M, h
 
 
 def velocity_terms(q, qd, params=None):
     """Centrifugal and Coriolis terms V(q, qd).
 
-    (6.59), (6.61); 199 mul, 134 add, 0 div, calls: cos 6, sin 6.
+    (6.59), (6.61); 191 mul, 130 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -1903,8 +1788,6 @@ def velocity_terms(q, qd, params=None):
     qd4 = qd[..., 3]
     qd5 = qd[..., 4]
     qd6 = qd[..., 5]
-    ca0 = np.cos(1.57079632679)
-    sa1 = np.sin(1.57079632679)
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -1920,23 +1803,15 @@ def velocity_terms(q, qd, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    x0 = -c2*sa1 - ca0*s2
-    t0 = qd1*x0
-    x1 = c2*ca0 - s2*sa1
-    del c2, s2
-    x2 = -x1
-    t1 = qd1*x2
+    t0 = -c2*qd1
+    t1 = qd1*s2
     t2 = -0.13585*qd1*qd1
     del qd1
     t3 = c3*t0 + s3*t1
     t4 = c3*t1 - s3*t0
     t5 = qd2 + qd3
-    x3 = c4*ca0 - s4*sa1
-    x4 = c4*sa1 + ca0*s4
-    del c4, ca0, s4, sa1
-    t6 = t3*x3 + t4*x4
-    x5 = -x4
-    t7 = t3*x5 + t4*x3
+    t6 = c4*t4 - s4*t3
+    t7 = -c4*t3 - s4*t4
     t8 = qd4 + t5
     t9 = c5*t6 + s5*t8
     t10 = c5*t8 - s5*t6
@@ -1944,133 +1819,133 @@ def velocity_terms(q, qd, params=None):
     t12 = c6*t9 - s6*t11
     t13 = -c6*t11 - s6*t9
     t14 = qd6 + t10
-    x6 = qd2*t1
-    t15 = x6
-    x7 = qd2*t0
-    t16 = -x7
-    x34 = t15 + x6
-    t17 = t2 - 0.28*x34
-    del x34
-    t18 = 0.21178327591*x6 + 0.22689067591*t15
-    del x6
-    x8 = t0*t1
-    t19 = -0.21178327591*x8
+    x0 = qd2*t1
+    t15 = x0
+    x1 = qd2*t0
+    t16 = -x1
+    x28 = t15 + x0
+    t17 = t2 - 0.28*x28
+    del x28
+    t18 = 0.21178327591*x0 + 0.22689067591*t15
+    del x0
+    x2 = t0*t1
+    t19 = -0.21178327591*x2
     t20 = c3*t15 + qd3*t4 + s3*t16
     t21 = c3*t16 - qd3*t3 - s3*t15
     del qd3
-    x9 = t0*t0
+    x3 = t0*t0
     del t0
-    x10 = -0.1197*t1 + 0.425*qd2
-    t22 = t2 - 0.425*t15 + 0.1197*x9 - t1*x10
+    x4 = -0.1197*t1 + 0.425*qd2
+    t22 = t2 - 0.425*t15 + 0.1197*x3 - t1*x4
     del t1, t2
-    x11 = -t22
+    x5 = -t22
     del t22
-    x12 = t4*t5
-    x35 = t20 + x12
-    t23 = -x11 - 0.25*x35
-    del x35
-    t24 = 0.045348313556*x12 + 0.049443313556*t20
-    x13 = t3*t4
+    x6 = t4*t5
+    x29 = t20 + x6
+    t23 = -x5 - 0.25*x29
+    del x29
+    t24 = 0.045348313556*x6 + 0.049443313556*t20
+    x7 = t3*t4
     del t4
-    t25 = -0.045348313556*x13
-    t26 = qd4*t7 + t20*x3 + t21*x4
-    t27 = t20*x5 + t21*x3 - qd4*t6
+    t25 = -0.045348313556*x7
+    t26 = c4*t21 + qd4*t7 - s4*t20
+    t27 = -c4*t20 - qd4*t6 - s4*t21
     del qd4
-    x36 = t20 + x12
-    del t20, x12
-    t28 = -x11 - 0.39225*x36
-    del x11, x36
-    x14 = 0.108247244469*t7
-    t29 = 0.111172755531*t26 - t8*x14
-    t30 = t6*x14
-    del x14
+    x30 = t20 + x6
+    del t20, x6
+    t28 = -x5 - 0.39225*x30
+    del x30, x5
+    x8 = 0.108247244469*t7
+    t29 = 0.111172755531*t26 - t8*x8
+    t30 = t6*x8
+    del x8
     t31 = c5*t26 + qd5*t10
     t32 = -qd5*t9 - s5*t26
     del qd5
-    x15 = 0.108247244469*t11
-    t33 = 0.111172755531*t31 + t10*x15
-    t34 = 0.111172755531*t32 - t9*x15
-    del x15
+    x9 = 0.108247244469*t11
+    t33 = 0.111172755531*t31 + t10*x9
+    t34 = 0.111172755531*t32 - t9*x9
+    del x9
     t35 = c6*t31 + qd6*t13 + s6*t27
     t36 = c6*t27 - qd6*t12 - s6*t31
     del qd6
-    x16 = 0.0166855268546*t13
+    x10 = 0.0166855268546*t13
     del t13
-    t37 = 0.0171364731454*t35 - t14*x16
+    t37 = 0.0171364731454*t35 - t14*x10
     del t14, t35
-    t38 = 0.0171364731454*t32 + t12*x16
-    del t12, x16
-    x17 = 0.21942*t27
-    x18 = 0.033822*t36
+    t38 = 0.0171364731454*t32 + t12*x10
+    del t12, x10
+    x11 = 0.21942*t27
+    x12 = 0.033822*t36
     del t36
-    t39 = -x17 - c6*x18 - s6*t37
-    t40 = -0.28*x8
-    x37 = x9 + qd2*qd2
-    t41 = 0.28*x37
-    del x37
-    x38 = t16 + x7
-    del x7
-    x19 = -0.1197*x38 - 0.425*x8
-    del x38, x8
-    x20 = 0.425*x9 + 0.1197*t15 + qd2*x10
-    del qd2, t15, x10, x9
-    t42 = c3*x19 + s3*x20
-    t43 = c3*x20 - s3*x19
-    del x19, x20
-    x21 = -t42
+    t39 = -x11 - c6*x12 - s6*t37
+    t40 = -0.28*x2
+    x31 = x3 + qd2*qd2
+    t41 = 0.28*x31
+    del x31
+    x32 = t16 + x1
+    del x1
+    x13 = -0.1197*x32 - 0.425*x2
+    del x2, x32
+    x14 = 0.425*x3 + 0.1197*t15 + qd2*x4
+    del qd2, t15, x3, x4
+    t42 = c3*x13 + s3*x14
+    t43 = c3*x14 - s3*x13
+    del x13, x14
+    x15 = -t42
     del t42
-    t44 = -x21 - 0.25*x13
-    x22 = t3*t3
+    t44 = -x15 - 0.25*x7
+    x16 = t3*t3
     del t3
-    x23 = t5*t5
+    x17 = t5*t5
     del t5
-    x39 = x22 + x23
-    t45 = t43 + 0.25*x39
-    del x39
-    x24 = -x21 - 0.39225*x13
-    del x13, x21
-    x40 = x22 + x23
-    del x22, x23
-    x25 = t43 + 0.39225*x40
-    del t43, x40
-    t46 = x24*x3 + x25*x4
-    t47 = x24*x5 + x25*x3
-    del x24, x25
-    x26 = 0.093*t8
+    x33 = x16 + x17
+    t45 = t43 + 0.25*x33
+    del x33
+    x34 = x16 + x17
+    del x16, x17
+    x18 = t43 + 0.39225*x34
+    del t43, x34
+    x19 = -x15 - 0.39225*x7
+    del x15, x7
+    t46 = c4*x18 - s4*x19
+    t47 = -c4*x19 - s4*x18
+    del x18, x19
+    x20 = 0.093*t8
     del t8
-    x27 = t46 + 0.093*t27 + t6*x26
+    x21 = t46 + 0.093*t27 + t6*x20
     del t27
-    x41 = t6*t6 + t7*t7
+    x35 = t6*t6 + t7*t7
     del t6
-    x28 = t28 - 0.093*x41
-    del x41
-    t48 = c5*x27 + s5*x28
-    t49 = c5*x28 - s5*x27
-    del x27, x28
-    t50 = -t47 + 0.093*t26 - t7*x26
-    del t26, t7, x26
-    x29 = 0.09465*t11
+    x22 = t28 - 0.093*x35
+    del x35
+    t48 = c5*x21 + s5*x22
+    t49 = c5*x22 - s5*x21
+    del x21, x22
+    t50 = -t47 + 0.093*t26 - t7*x20
+    del t26, t7, x20
+    x23 = 0.09465*t11
     del t11
-    x30 = t48 + 0.09465*t32 + t9*x29
+    x24 = t48 + 0.09465*t32 + t9*x23
     del t32
-    x42 = t10*t10 + t9*t9
+    x36 = t10*t10 + t9*t9
     del t9
-    x31 = t50 - 0.09465*x42
-    del x42
-    t51 = c6*x30 - s6*x31
-    t52 = -c6*x31 - s6*x30
-    del x30, x31
-    t53 = t49 - 0.09465*t31 + t10*x29
-    del t10, t31, x29
-    x32 = 0.1879*t52
+    x25 = t50 - 0.09465*x36
+    del x36
+    t51 = c6*x24 - s6*x25
+    t52 = -c6*x25 - s6*x24
+    del x24, x25
+    t53 = t49 - 0.09465*t31 + t10*x23
+    del t10, t31, x23
+    x26 = 0.1879*t52
     del t52
-    x33 = 0.1879*t51
+    x27 = 0.1879*t51
     del t51
-    t54 = c6*x33 - s6*x32
-    t55 = -c6*x32 - s6*x33
-    del x32, x33
-    t56 = t33 - 0.017784735*t53 + c6*t37 - s6*x18
-    del c6, s6, t33, t37, x18
+    t54 = c6*x27 - s6*x26
+    t55 = -c6*x26 - s6*x27
+    del x26, x27
+    t56 = t33 - 0.017784735*t53 + c6*t37 - s6*x12
+    del c6, s6, t33, t37, x12
     t57 = t34 + t38 + 0.09465*t54
     del t34
     t58 = t54 + 1.219*t48
@@ -2084,8 +1959,8 @@ def velocity_terms(q, qd, params=None):
     del t58, t59
     t63 = t29 + 0.093*t60 + c5*t56 - s5*t57
     del t29
-    t64 = x17 - t39 + 0.093*t61
-    del x17
+    t64 = x11 - t39 + 0.093*t61
+    del x11
     t65 = t30 + c5*t57 + s5*t56
     del c5, s5, t30, t56, t57
     t66 = t61 + 1.219*t46
@@ -2094,13 +1969,13 @@ def velocity_terms(q, qd, params=None):
     del t47, t60
     t68 = t62 + 1.219*t28
     del t28, t62
-    t69 = t66*x3 + t67*x5
-    t70 = t66*x4 + t67*x3
+    t69 = -c4*t67 - s4*t66
+    t70 = c4*t66 - s4*t67
     del t66, t67
-    t71 = t24 - 0.39225*t68 - 0.56875*t23 + t63*x3 + t64*x5
-    del t24, x5
-    t72 = 0.004095*t21 + t63*x4 + t64*x3
-    del t21, t63, t64, x3, x4
+    t71 = t24 - 0.39225*t68 - 0.56875*t23 - c4*t64 - s4*t63
+    del t24
+    t72 = 0.004095*t21 + c4*t63 - s4*t64
+    del c4, s4, t21, t63, t64
     t73 = t25 + t65 + 0.56875*t44 + 0.39225*t69
     del t25
     t74 = t69 + 2.275*t44
@@ -2122,10 +1997,10 @@ def velocity_terms(q, qd, params=None):
     del t40, t77
     t83 = t78 + 8.393*t41
     del t41, t78
-    t84 = t82*x1 + t83*x0
-    del t82, t83, x1
-    t85 = -0.13585*t84 + t79*x0 + t80*x2
-    del t79, t80, t84, x0, x2
+    t84 = -c2*t83 - s2*t82
+    del t82, t83
+    t85 = -0.13585*t84 + s2*t80 - c2*t79
+    del c2, s2, t79, t80, t84
     V = np.empty(shape + (6,))
     V[..., 0] = t85
     V[..., 1] = t81
@@ -2139,15 +2014,13 @@ def velocity_terms(q, qd, params=None):
 def gravity_terms(q, params=None):
     """Gravity terms G(q).
 
-    (6.59), (6.62); 29 mul, 15 add, 0 div, calls: cos 4, sin 4.
+    (6.59), (6.62); 19 mul, 9 add, 0 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
     q2 = q[..., 1]
     q3 = q[..., 2]
     q4 = q[..., 3]
-    ca0 = np.cos(1.57079632679)
-    sa1 = np.sin(1.57079632679)
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -2157,41 +2030,33 @@ def gravity_terms(q, params=None):
     c4 = np.cos(q4)
     s4 = np.sin(q4)
     del q4
-    x0 = 9.81*c2
+    t0 = -1.598759275 + 0.017784735*s4
+    x0 = 0.017784735*c4
+    t1 = c3*x0 - s3*t0
+    t2 = c3*t0 + s3*x0
+    del x0
+    t3 = -4.4329225 + t2
+    del t2
+    x1 = 9.81*c2
     del c2
-    t0 = -sa1*x0 - 9.81*ca0*s2
-    t1 = -ca0*x0 + 9.81*s2*sa1
-    del s2, x0
-    x1 = c4*sa1
-    x2 = ca0*s4
-    x4 = x1 + x2
-    t2 = 0.017784735*x4
-    del x4
-    x3 = c4*ca0
-    del c4, ca0
-    x5 = -x3 + s4*sa1
-    t3 = 0.017784735*x5
-    del x5
-    t4 = -1.598759275 + t3
-    del t3
-    t5 = c3*t2 - s3*t4
-    t6 = c3*t4 + s3*t2
-    t7 = -4.4329225 + t6
-    del t6
-    t8 = t1*t5 - t0*t7
-    del t5, t7
-    t9 = -c3*t0 - s3*t1
-    t10 = s3*t0 - c3*t1
-    del c3, s3, t0, t1
-    t11 = t4*t9 - t10*t2
-    del t2, t4
-    t12 = t10*(x1 + x2) + t9*(x3 - s4*sa1)
-    del s4, sa1, t10, t9, x1, x2, x3
+    x2 = 9.81*s2
+    del s2
+    t4 = t1*x2 + t3*x1
+    del t1, t3
+    t5 = c3*x1 - s3*x2
+    t6 = -c3*x2 - s3*x1
+    del c3, s3, x1, x2
+    x3 = c4*t6
+    del c4, t6
+    t7 = -0.017784735*x3 + t0*t5
+    del t0
+    t8 = x3 - s4*t5
+    del s4, t5, x3
     G = np.empty(shape + (6,))
     G[..., 0] = 0.0
-    G[..., 1] = t8
-    G[..., 2] = t11
-    G[..., 3] = -0.017784735*t12
+    G[..., 1] = t4
+    G[..., 2] = t7
+    G[..., 3] = -0.017784735*t8
     G[..., 4] = 0.0
     G[..., 5] = 0.0
     return G
@@ -2217,7 +2082,7 @@ def friction_terms(qd, params=None):
 def coriolis_coefficients(q, params=None):
     """Coriolis coefficients B(q), n x n(n-1)/2, columns (1,2), (1,3), ..., (5,6).
 
-    (6.63)-(6.64); 938 mul, 834 add, 0 div, calls: cos 6, sin 6.
+    (6.63)-(6.64); 904 mul, 803 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -2226,8 +2091,6 @@ def coriolis_coefficients(q, params=None):
     q4 = q[..., 3]
     q5 = q[..., 4]
     q6 = q[..., 5]
-    ca0 = np.cos(1.57079632679)
-    sa1 = np.sin(1.57079632679)
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -2249,1503 +2112,1430 @@ def coriolis_coefficients(q, params=None):
     t1 = x1
     x2 = s5*t0
     t2 = x2
-    x3 = -c2*sa1 - ca0*s2
-    t3 = x3
-    x4 = c2*ca0 - s2*sa1
-    del c2, s2
-    x5 = -x4
+    x3 = c2*s2
+    t3 = 0.28*x3
+    x4 = c2*c2
+    x5 = 0.28*x4
     t4 = x5
-    x6 = t3*t4
-    t5 = -0.28*x6
-    x7 = t3*t3
-    x8 = 0.28*x7
-    t6 = x8
-    t7 = -0.21178327591*x6
+    t5 = 0.21178327591*x3
+    del x3
+    x6 = c2*c3
+    t6 = -x6 + s2*s3
+    t7 = c2*s3 + c3*s2
+    x7 = 0.425*x4
+    x8 = 0.425*s2
+    x9 = x6*x8
     del x6
-    x9 = c3*t3
-    x10 = s3*t4
-    t8 = x10 + x9
-    t9 = c3*t4 - s3*t3
-    x11 = 0.425*t4
-    x12 = x11*x9
-    del x9
-    t10 = -x12 + 0.425*s3*x7
-    x13 = 0.425*c3
-    x14 = 0.425*t3*x10
-    del x10
-    t11 = x14 + x13*x7
-    x226 = x7 + t4*t4
-    t12 = -0.13585 + 0.1197*x226
-    del x226
-    x15 = t8*t9
-    x16 = -0.25*x15
-    t13 = t10 + x16
-    x17 = t8*t8
-    x18 = 0.25*x17
-    x19 = t11 + x18
-    t14 = x19
-    t15 = -0.045348313556*x15
-    x20 = c4*ca0
-    x21 = s4*sa1
-    x22 = x20 - x21
-    x23 = t8*x22
-    x24 = c4*sa1
-    del c4, sa1
-    x25 = ca0*s4
-    del ca0, s4
-    x26 = x24 + x25
-    t16 = x23 + t9*x26
-    x27 = -x26
-    t17 = t8*x27 + t9*x22
-    x28 = -0.39225*x15
-    del x15
-    x29 = t10 + x28
-    del t10
-    x30 = x22*x29
-    x31 = 0.39225*x17
-    del x17
-    x32 = t11 + x31
-    del t11
-    t18 = x30 + x26*x32
-    x33 = x27*x29
-    del x29
-    t19 = x33 + x22*x32
-    x34 = 0.108247244469*t17
-    t20 = t16*x34
-    x35 = c5*t16
-    t21 = x35
-    x36 = -s5*t16
-    t22 = x36
-    x227 = t16*t16 + t17*t17
-    x37 = 0.093*x227
-    del x227
-    x38 = t12 - x37
-    t23 = c5*t18 + s5*x38
-    t24 = c5*x38 - s5*t18
-    del x38
-    t25 = -t22*x34
-    t26 = t21*x34
-    x39 = c6*t21
-    x40 = s6*t17
-    t27 = x39 + x40
-    x41 = c6*t17
-    x42 = s6*t21
-    t28 = x41 - x42
-    x43 = 0.09465*t21
-    x44 = t23 - t17*x43
-    x228 = t21*t21 + t22*t22
-    x45 = -t19 - 0.09465*x228
-    del x228
-    x46 = -s6*x45
-    t29 = x46 + c6*x44
-    x47 = c6*x45
-    del x45
-    t30 = -x47 - s6*x44
-    del x44
-    x48 = -t24
-    x49 = 0.09465*t22
-    t31 = -x48 - t17*x49
-    x50 = 0.0166855268546*t28
-    t32 = -t22*x50
-    t33 = t27*x50
-    x51 = 0.1879*t30
-    del t30
-    x52 = 0.1879*t29
-    del t29
-    t34 = c6*x52 - s6*x51
-    t35 = -c6*x51 - s6*x52
-    del x51, x52
-    x53 = t25 - 0.017784735*t31
-    del t25
-    t36 = x53 + c6*t32
-    t37 = t26 + t33 + 0.09465*t34
-    del t26
-    t38 = -s6*t32
-    del t32
-    x54 = 1.219*t23
-    t39 = t34 + x54
-    del t34
-    x55 = 1.219*t24
-    t40 = x55 + 0.1879*t31
-    del t31
-    x56 = 1.219*t19
-    t41 = t35 - x56
-    del t35
-    t42 = c5*t39 - s5*t40
-    t43 = c5*t40 + s5*t39
-    del t39, t40
-    x57 = 0.093*t41 - s5*t37
-    t44 = x57 + c5*t36
-    x58 = -0.093*t42
-    t45 = -t38 - x58
-    x59 = t20 + c5*t37
-    del t37
-    t46 = x59 + s5*t36
-    del t36
-    x60 = 1.219*t18
-    del t18
-    t47 = t42 + x60
-    del t42
-    t48 = x56 - t41
-    del t41
-    x61 = 1.219*t12
-    t49 = t43 + x61
-    del t43
-    t50 = t47*x22 + t48*x27
-    t51 = t47*x26 + t48*x22
-    del t47, t48
-    x62 = 0.56875*t12
-    x63 = x62 + 0.39225*t49
-    t52 = -x63 + t44*x22 + t45*x27
-    t53 = t44*x26 + t45*x22
-    del t44, t45
-    x64 = t15 + 0.56875*t13
-    x65 = x64 + 0.39225*t50
-    t54 = t46 + x65
-    x66 = 2.275*t13
-    del t13
-    t55 = t50 + x66
-    del t50
-    x67 = 2.275*t14
-    del t14
-    t56 = t51 + x67
-    del t51
-    x68 = 2.275*t12
-    t57 = t49 + x68
-    del t49
-    t58 = c3*t55 - s3*t56
-    t59 = c3*t56 + s3*t55
-    del t55, t56
-    x69 = 0.319252934 - 0.425*t57 + 0.1197*t59
-    del t57
-    t60 = x69 + c3*t52 - s3*t53
-    x70 = -0.1197*t58
-    t61 = x70 + c3*t53 + s3*t52
-    del t52, t53
-    x71 = t7 + 2.35004*t5
-    del t7
-    x72 = x71 + 0.425*t58
-    t62 = t54 + x72
-    x73 = 8.393*t5
-    del t5
-    t63 = t58 + x73
-    del t58
-    x74 = 8.393*t6
-    del t6
-    t64 = t59 + x74
-    del t59
-    t65 = t63*x4 + t64*x3
-    del t63, t64
-    x75 = -0.13585*t65
-    del t65
-    t66 = x75 + t60*x3 + t61*x5
-    del t60, t61
-    t67 = 0.25 + x13
-    x76 = 0.39225 + x13
-    x77 = 0.425*s3
-    x78 = x22*x77
-    t68 = x78 + x26*x76
-    x79 = x27*x77
-    del x77
-    t69 = x79 + x22*x76
-    del x76
-    t70 = c5*t68
-    t71 = -s5*t68
-    x80 = c6*s5
-    t72 = x80
-    x81 = s5*s6
-    t73 = -x81
-    x82 = c6*t70
-    x83 = c5*c5
-    x84 = s5*s5
-    x229 = x83 + x84
-    x85 = 0.09465*x229
-    del x229
-    x86 = -t69 - x85
-    t74 = x82 - s6*x86
-    x87 = s6*t70
-    t75 = -x87 - c6*x86
-    del x86
-    x88 = 0.0166855268546*t73
-    t76 = -c5*x88
-    t77 = t72*x88
-    x89 = 0.1879*t75
-    del t75
-    x90 = 0.1879*t74
-    del t74
-    t78 = c6*x90 - s6*x89
-    t79 = -c6*x89 - s6*x90
-    del x89, x90
-    x91 = -0.017784735*t71
-    x92 = c6*t76
-    t80 = x91 + x92
-    x93 = 0.09465*t78
-    t81 = t77 + x93
-    t82 = -s6*t76
-    del t76
-    x94 = 1.219*t70
-    del t70
-    t83 = t78 + x94
-    del t78
-    x95 = 1.219*t69
-    t84 = t79 - x95
-    del t79
-    x96 = 1.4069*t71
-    del t71
-    x97 = -s5*x96
-    t85 = x97 + c5*t83
-    x98 = c5*x96
-    del x96
-    t86 = x98 + s5*t83
-    del t83
-    x99 = 0.093*t84
-    x100 = x99 - s5*t81
-    t87 = x100 + c5*t80
-    x101 = -0.093*t85
-    t88 = -t82 - x101
-    x102 = c5*t81
-    del t81
-    t89 = x102 + s5*t80
-    del t80
-    x103 = 1.219*t68
-    del t68
-    t90 = t85 + x103
-    del t85
-    t91 = x95 - t84
-    del t84
-    t92 = t90*x22 + t91*x27
-    t93 = t90*x26 + t91*x22
-    del t90, t91
-    x104 = -0.39225*t86
-    t94 = x104 + t87*x22 + t88*x27
-    t95 = t87*x26 + t88*x22
-    del t87, t88
-    x105 = 0.24171875*s3
-    x106 = x105 + 0.39225*t92
-    t96 = t89 + x106
-    x107 = 0.966875*s3
-    t97 = t92 + x107
-    del t92
-    x108 = 2.275*t67
-    del t67
-    t98 = t93 + x108
-    del t93
-    t99 = c3*t97 - s3*t98
-    t100 = c3*t98 + s3*t97
-    del t97, t98
-    x109 = -0.425*t86 + 0.1197*t100
-    del t86
-    t101 = x109 + c3*t94 - s3*t95
-    x110 = -0.1197*t99
-    t102 = x110 + c3*t95 + s3*t94
-    del t94, t95
-    x111 = 0.425*t99
-    t103 = t96 + x111
-    t104 = 2.35004 + t100
-    del t100
-    t105 = t104*x3 + t99*x4
-    del t104, t99
-    x112 = -0.13585*t105
-    del t105
-    t106 = x112 + t101*x3 + t102*x5
-    del t101, t102
-    x230 = x24 + x25
-    del x24, x25
-    t107 = 0.39225*x230
-    del x230
-    x231 = x20 - x21
-    del x20, x21
-    t108 = 0.39225*x231
-    del x231
-    t109 = c5*t107
-    t110 = -s5*t107
-    x113 = c6*t109
-    x114 = -t108 - x85
-    t111 = x113 - s6*x114
-    x115 = s6*t109
-    t112 = -x115 - c6*x114
-    del x114
-    x116 = 0.1879*t112
-    del t112
-    x117 = 0.1879*t111
-    del t111
-    t113 = c6*x117 - s6*x116
-    t114 = -c6*x116 - s6*x117
-    del x116, x117
-    x118 = -0.017784735*t110
-    t115 = x118 + x92
-    x119 = 0.09465*t113
-    t116 = t77 + x119
-    x120 = 1.219*t109
-    del t109
-    t117 = t113 + x120
-    del t113
-    x121 = 1.219*t108
-    t118 = t114 - x121
-    del t114
-    x122 = 1.4069*t110
-    del t110
-    x123 = -s5*x122
-    t119 = x123 + c5*t117
-    x124 = c5*x122
-    del x122
-    t120 = x124 + s5*t117
-    del t117
-    x125 = 0.093*t118
-    x126 = x125 - s5*t116
-    t121 = x126 + c5*t115
-    x127 = -t82
-    x128 = 0.093*t119
-    t122 = x127 + x128
-    x129 = c5*t116
-    del t116
-    t123 = x129 + s5*t115
-    del t115
-    x130 = 1.219*t107
-    del t107
-    t124 = t119 + x130
-    del t119
-    t125 = x121 - t118
-    del t118
-    t126 = t124*x22 + t125*x27
-    t127 = t124*x26 + t125*x22
-    del t124, t125
-    x131 = -0.39225*t120
-    t128 = x131 + t121*x22 + t122*x27
-    t129 = t121*x26 + t122*x22
-    del t121, t122
-    x132 = 0.39225*t126
-    t130 = t123 + x132
-    t131 = 0.56875 + t127
-    del t127
-    t132 = c3*t126 - s3*t131
-    t133 = c3*t131 + s3*t126
-    del t126, t131
-    x133 = -0.425*t120 + 0.1197*t133
-    del t120
-    t134 = x133 + c3*t128 - s3*t129
-    x134 = -0.1197*t132
-    t135 = x134 + c3*t129 + s3*t128
-    del t128, t129
-    x135 = 0.425*t132
-    t136 = t130 + x135
-    t137 = t132*x4 + t133*x3
-    del t132, t133
-    x136 = -0.13585*t137
-    del t137
-    t138 = x136 + t134*x3 + t135*x5
-    del t134, t135
-    x137 = -x85
-    del x85
-    t139 = -s6*x137
-    t140 = -c6*x137
-    del x137
-    x138 = 0.1879*t140
-    del t140
-    x139 = 0.1879*t139
-    del t139
-    t141 = c6*x139 - s6*x138
-    t142 = -c6*x138 - s6*x139
-    del x138, x139
-    t143 = x92
-    del x92
-    x140 = 0.09465*t141
-    t144 = t77 + x140
-    t145 = c5*t141
-    t146 = s5*t141
-    del t141
-    x141 = 0.093*t142
-    x142 = x141 - s5*t144
-    t147 = x142 + c5*t143
-    x143 = 0.093*t145
-    t148 = x127 + x143
-    x144 = c5*t144
-    del t144
-    t149 = x144 + s5*t143
-    del t143
-    t150 = t145*x22 - t142*x27
-    t151 = t145*x26 - t142*x22
-    del t142, t145
-    x145 = -0.39225*t146
-    t152 = x145 + t147*x22 + t148*x27
-    t153 = t147*x26 + t148*x22
-    del t147, t148
-    x146 = 0.39225*t150
-    t154 = t149 + x146
-    t155 = c3*t150 - s3*t151
-    t156 = c3*t151 + s3*t150
-    del t150, t151
-    x147 = -0.425*t146 + 0.1197*t156
-    del t146
-    t157 = x147 + c3*t152 - s3*t153
-    x148 = -0.1197*t155
-    t158 = x148 + c3*t153 + s3*t152
-    del t152, t153
-    x149 = 0.425*t155
-    t159 = t154 + x149
-    t160 = t155*x4 + t156*x3
-    del t155, t156
-    x150 = -0.13585*t160
-    del t160
-    t161 = x150 + t157*x3 + t158*x5
-    del t157, t158
-    t162 = -t2*x22
-    t163 = -t2*x26
-    del t2
-    t164 = c3*t162 - s3*t163
-    t165 = c3*t163 + s3*t162
-    del t162, t163
-    t166 = t164*x3 + t165*x5
-    del t164, t165
-    t167 = 0.28 + x8
-    del x8
-    t168 = -0.13585 - 0.56*t4
-    x151 = 0.425 + 0.425*x7
-    t169 = -x12 + s3*x151
-    del x12
-    t170 = x14 + c3*x151
-    del x14, x151
-    t171 = -0.13585 - x11 + 0.1197*x7 - t4*(0.425 - 0.1197*t4)
-    del x11, x7
-    t172 = t169 + x16
-    del x16
-    t173 = 0.25 + t170 + x18
-    del x18
-    x152 = -0.5*t9
-    t174 = t171 + x152
-    t175 = t9*x22 - t8*x26
-    t176 = -x23 + t9*x27
-    del x23
-    x153 = t169 + x28
-    del t169, x28
-    x154 = 0.39225 + t170 + x31
-    del t170, x31
-    t177 = x153*x22 + x154*x26
-    t178 = x153*x27 + x154*x22
-    del x153, x154
-    x155 = -0.7845*t9
-    t179 = t171 + x155
-    del t171
-    t180 = -x34 + 0.111172755531*t175
-    t181 = s5 + x35
-    del x35
-    t182 = c5 + x36
-    del x36
-    t183 = c5*t175
-    t184 = -s5*t175
-    x232 = t16 + t176
-    x156 = 0.093*x232
-    del x232
-    x157 = t177 + x156
-    x158 = t179 - x37
-    t185 = c5*x157 + s5*x158
-    t186 = c5*x158 - s5*x157
-    del x157, x158
-    x233 = t17 - t175
-    del t175
-    x159 = 0.093*x233
-    del x233
-    t187 = -t178 - x159
-    x160 = t182*x34
-    t188 = -x160 + 0.111172755531*t183
-    x161 = t181*x34
-    del x34
-    t189 = x161 + 0.111172755531*t184
-    t190 = x40 + c6*t181
-    del x40
-    t191 = x41 - s6*t181
-    del x41
-    t192 = c6*t183 + s6*t176
-    t193 = c6*t176 - s6*t183
-    x162 = 0.09465*t17
-    x163 = -t181*x162
-    x164 = x163 + 0.09465*t184
-    x165 = t185 + x164
-    x234 = t181*t181 + t182*t182
-    del t181
-    x166 = 0.09465*x234
-    del x234
-    x167 = t187 - x166
-    t194 = c6*x165 - s6*x167
-    t195 = -c6*x167 - s6*x165
-    del x165, x167
-    x168 = t182*x162
-    del x162
-    x169 = x168 + 0.09465*t183
-    del t183
-    t196 = t186 - x169
-    x170 = 0.0166855268546*t191
-    del t191
-    x171 = t182*x170
-    del t182
-    t197 = -x171 + 0.0171364731454*t192
-    del t192
-    x172 = t190*x170
-    del t190, x170
-    t198 = x172 + 0.0171364731454*t184
-    del t184
-    x173 = 0.1879*t195
-    del t195
-    x174 = 0.1879*t194
-    del t194
-    t199 = c6*x174 - s6*x173
-    t200 = -c6*x173 - s6*x174
-    del x173, x174
-    x175 = 0.033822*t193
-    del t193
-    x176 = t188 + c6*t197 - s6*x175
-    del t188
-    t201 = x176 - 0.017784735*t196
-    x177 = t189 + t198
-    del t189
-    t202 = x177 + 0.09465*t199
-    x178 = 0.21942*t176
-    del t176
-    t203 = -x178 - c6*x175 - s6*t197
-    del t197, x175
-    t204 = t199 + 1.219*t185
-    del t185, t199
-    t205 = 1.219*t186 + 0.1879*t196
-    del t186, t196
-    t206 = t200 + 1.219*t187
-    del t187, t200
-    t207 = c5*t204 - s5*t205
-    t208 = c5*t205 + s5*t204
-    del t204, t205
-    t209 = t180 + 0.093*t206 + c5*t201 - s5*t202
-    x179 = -t203
-    del t203
-    x180 = x178 + x179
-    del x178
-    t210 = x180 + 0.093*t207
-    t211 = t20 + c5*t202 + s5*t201
-    del t201, t202
-    t212 = t207 + 1.219*t177
-    del t177, t207
-    t213 = -t206 + 1.219*t178
-    del t178, t206
-    t214 = t208 + 1.219*t179
-    del t179, t208
-    t215 = t212*x22 + t213*x27
-    t216 = t212*x26 + t213*x22
-    del t212, t213
-    x181 = 0.094791627112*t9
-    del t9
-    t217 = x181 - 0.39225*t214 - 0.56875*t174 + t209*x22 + t210*x27
-    x182 = -0.004095*t8
-    del t8
-    t218 = x182 + t209*x26 + t210*x22
-    del t209, t210
-    t219 = t15 + t211 + 0.56875*t172 + 0.39225*t215
-    del t15
-    t220 = t215 + 2.275*t172
-    del t172, t215
-    t221 = t216 + 2.275*t173
-    del t173, t216
-    t222 = t214 + 2.275*t174
-    del t174, t214
-    t223 = c3*t220 - s3*t221
-    t224 = c3*t221 + s3*t220
-    del t220, t221
-    t225 = -2.35004*t168 - 0.425*t222 + 0.1197*t224 + 0.43867395182*t4 + c3*t217 - s3*t218
-    del t168, t222, t4
-    t226 = -0.0151074*t3 - 0.1197*t223 + c3*t218 + s3*t217
-    del t217, t218, t3
-    t227 = t219 + x71 + 0.425*t223
-    t228 = t223 + x73
-    del t223
-    t229 = t224 + 8.393*t167
-    del t167, t224
-    t230 = t228*x4 + t229*x3
-    del t228, t229
-    t231 = -0.13585*t230 + t225*x3 + t226*x5
-    del t225, t226, t230
-    t232 = t231 - t106 - t66
-    del t231
-    t233 = t227 - t103 - t62
-    del t227
-    t234 = t219 - t54 - t96
-    del t219
-    t235 = t211 - t46 - t89
-    del t211
-    x183 = t38 + t82
-    t236 = -x179 - x183
-    del x179
-    x184 = t33 + t77
-    t237 = t198 - x184
-    del t198
-    t238 = 0.25 + x19
-    del x19
-    t239 = t12 + x152
-    del x152
-    x185 = 0.39225 + x32
-    del x32
-    t240 = x30 + x185*x26
-    del x30
-    t241 = x33 + x185*x22
-    del x185, x33
-    t242 = t12 + x155
-    del t12, x155
-    x186 = t240 + x156
-    del x156
-    x187 = t242 - x37
-    del x37
-    t243 = c5*x186 + s5*x187
-    t244 = c5*x187 - s5*x186
-    del x186, x187
-    t245 = -t241 - x159
-    del x159
-    x188 = t243 + x164
-    del x164
-    x189 = t245 - x166
-    t246 = c6*x188 - s6*x189
-    t247 = -c6*x189 - s6*x188
-    del x188, x189
-    t248 = t244 - x169
-    del x169
-    x190 = 0.1879*t247
-    del t247
-    x191 = 0.1879*t246
-    del t246
-    t249 = c6*x191 - s6*x190
-    t250 = -c6*x190 - s6*x191
-    del x190, x191
-    t251 = x176 - 0.017784735*t248
-    del x176
-    t252 = x177 + 0.09465*t249
-    del x177
-    t253 = t249 + 1.219*t243
-    del t243, t249
-    t254 = 1.219*t244 + 0.1879*t248
-    del t244, t248
-    t255 = t250 + 1.219*t245
-    del t245, t250
-    t256 = c5*t253 - s5*t254
-    t257 = c5*t254 + s5*t253
-    del t253, t254
-    t258 = t180 + 0.093*t255 + c5*t251 - s5*t252
-    del t180
-    t259 = x180 + 0.093*t256
-    del x180
-    t260 = t20 + c5*t252 + s5*t251
-    del t251, t252
-    t261 = t256 + 1.219*t240
-    del t240, t256
-    t262 = -t255 + 1.219*t241
-    del t241, t255
-    t263 = t257 + 1.219*t242
-    del t242, t257
-    t264 = t261*x22 + t262*x27
-    t265 = t261*x26 + t262*x22
-    del t261, t262
-    t266 = x181 - 0.39225*t263 - 0.56875*t239 + t258*x22 + t259*x27
-    del x181
-    t267 = x182 + t258*x26 + t259*x22
-    del t258, t259, x182
-    t268 = t260 + x64 + 0.39225*t264
-    t269 = t264 + x66
-    del t264
-    t270 = t265 + 2.275*t238
-    del t238, t265
-    t271 = t263 + 2.275*t239
-    del t239, t263
-    t272 = c3*t269 - s3*t270
-    t273 = c3*t270 + s3*t269
-    del t269, t270
-    t274 = 0.319252934 - 0.425*t271 + 0.1197*t273 + c3*t266 - s3*t267
-    del t271
-    t275 = -0.1197*t272 + c3*t267 + s3*t266
-    del t266, t267
-    t276 = t268 + x71 + 0.425*t272
-    t277 = t272 + x73
-    del t272
-    t278 = t273 + x74
-    del t273
-    t279 = t277*x4 + t278*x3
-    del t277, t278
-    t280 = -0.13585*t279 + t274*x3 + t275*x5
-    del t274, t275, t279
-    t281 = t280 - t138 - t66
-    del t280
-    t282 = t276 - t136 - t62
-    del t276
-    t283 = t268 - t130 - t54
-    del t268
-    t284 = t260 - t123 - t46
-    del t260
-    t285 = c5*t17
-    t286 = -s5*t17
-    t287 = -x160 + 0.111172755531*t285
-    del x160
-    t288 = x161 + 0.111172755531*t286
-    del x161
-    t289 = c6*t285 - s6*t16
-    t290 = -c6*t16 - s6*t285
-    x192 = t23 + x163 + 0.09465*t286
-    del x163
-    x193 = -t19 - x166
-    del t19, x166
-    t291 = c6*x192 - s6*x193
-    t292 = -c6*x193 - s6*x192
-    del x192, x193
-    t293 = -x168 - x48 - 0.09465*t285
-    del t285, x168, x48
-    t294 = -x171 + 0.0171364731454*t289
-    del t289, x171
-    t295 = x172 + 0.0171364731454*t286
-    del t286, x172
-    x194 = 0.1879*t292
-    del t292
-    x195 = 0.1879*t291
-    del t291
-    t296 = c6*x195 - s6*x194
-    t297 = -c6*x194 - s6*x195
-    del x194, x195
-    x196 = 0.033822*t290
-    del t290
-    t298 = t287 - 0.017784735*t293 + c6*t294 - s6*x196
-    del t287
-    t299 = t288 + t295 + 0.09465*t296
-    del t288
-    x197 = 0.21942*t16
-    del t16
-    t300 = x197 - c6*x196 - s6*t294
-    del t294, x196
-    t301 = t296 + x54
-    del t296
-    t302 = x55 + 0.1879*t293
-    del t293
-    t303 = t297 - x56
-    del t297
-    t304 = c5*t301 - s5*t302
-    t305 = c5*t302 + s5*t301
-    del t301, t302
-    t306 = 0.093*t303 + 0.002925511062*t17 + c5*t298 - s5*t299
-    t307 = -t300 - x197 + 0.093*t304
-    del x197
-    t308 = t20 + c5*t299 + s5*t298
-    del t298, t299
-    t309 = t304 + x60
-    del t304
-    t310 = x56 - t303
-    del t303
-    t311 = t305 + x61
-    del t305
-    t312 = t309*x22 + t310*x27
-    t313 = t309*x26 + t310*x22
-    del t309, t310
-    t314 = -x62 - 0.39225*t311 + t306*x22 + t307*x27
-    t315 = t306*x26 + t307*x22
-    del t306, t307
-    t316 = t308 + x64 + 0.39225*t312
-    t317 = t312 + x66
-    del t312
-    t318 = t313 + x67
-    del t313
-    t319 = t311 + x68
-    del t311
-    t320 = c3*t317 - s3*t318
-    t321 = c3*t318 + s3*t317
-    del t317, t318
-    t322 = 0.319252934 - 0.425*t319 + 0.1197*t321 + c3*t314 - s3*t315
-    del t319
-    t323 = -0.1197*t320 + c3*t315 + s3*t314
-    del t314, t315
-    t324 = t316 + x71 + 0.425*t320
-    t325 = t320 + x73
-    del t320
-    t326 = t321 + x74
-    del t321
-    t327 = t325*x4 + t326*x3
-    del t325, t326
-    t328 = -0.13585*t327 + t322*x3 + t323*x5
-    del t322, t323, t327
-    t329 = t328 - t161 - t66
-    del t328
-    t330 = t324 - t159 - t62
-    del t324
-    t331 = t316 - t154 - t54
-    del t316
-    t332 = t308 - t149 - t46
-    del t308
-    t333 = t300 - x183
-    del t300, x183
-    t334 = t295 - x184
-    del t295, x184
-    t335 = 1.0 - t17
-    del t17
-    x198 = 0.108247244469*t335
-    t336 = 0.111172755531*t22 + t22*x198
-    t337 = -0.111172755531*t21 - t21*x198
-    del x198
-    t338 = x39 - s6*t335
-    del x39
-    t339 = -x42 - c6*t335
-    del x42
-    t340 = c6*t22
-    t341 = -s6*t22
-    x199 = t23 - x43 + t335*x43
-    del t23, x43
-    t342 = x46 + c6*x199
-    del x46
-    t343 = -x47 - s6*x199
-    del x199, x47
-    t344 = t24 - x49 + t335*x49
-    del t24, t335, x49
-    t345 = 0.0171364731454*t340 - 0.0166855268546*t22*t339
-    del t340
-    t346 = -0.0171364731454*t21 + 0.0166855268546*t338*t339
-    del t21, t338, t339
-    x200 = 0.1879*t343
-    del t343
-    x201 = 0.1879*t342
-    del t342
-    t347 = c6*x201 - s6*x200
-    t348 = -c6*x200 - s6*x201
-    del x200, x201
-    x202 = 0.033822*t341
-    del t341
-    t349 = t336 - 0.017784735*t344 + c6*t345 - s6*x202
-    del t336
-    t350 = t337 + t346 + 0.09465*t347
-    del t337
-    t351 = -c6*x202 - s6*t345
-    del t345, x202
-    t352 = t347 + x54
-    del t347, x54
-    t353 = x55 + 0.1879*t344
-    del t344, x55
-    t354 = t348 - x56
-    del t348
-    t355 = c5*t352 - s5*t353
-    t356 = c5*t353 + s5*t352
-    del t352, t353
-    t357 = 0.093*t354 + c5*t349 - s5*t350
-    t358 = -t351 + 0.093*t355
-    t359 = t20 + c5*t350 + s5*t349
-    del t20, t349, t350
-    t360 = t355 + x60
-    del t355, x60
-    t361 = x56 - t354
-    del t354, x56
-    t362 = t356 + x61
-    del t356, x61
-    t363 = t360*x22 + t361*x27
-    t364 = t360*x26 + t361*x22
-    del t360, t361
-    t365 = -x62 - 0.39225*t362 + t357*x22 + t358*x27
-    del x62
-    t366 = t357*x26 + t358*x22
-    del t357, t358
-    t367 = t359 + x64 + 0.39225*t363
-    del x64
-    t368 = t363 + x66
-    del t363, x66
-    t369 = t364 + x67
-    del t364, x67
-    t370 = t362 + x68
-    del t362, x68
-    t371 = c3*t368 - s3*t369
-    t372 = c3*t369 + s3*t368
-    del t368, t369
-    t373 = 0.319252934 - 0.425*t370 + 0.1197*t372 + c3*t365 - s3*t366
-    del t370
-    t374 = -0.1197*t371 + c3*t366 + s3*t365
-    del t365, t366
-    t375 = t367 + x71 + 0.425*t371
-    del x71
-    t376 = t371 + x73
-    del t371, x73
-    t377 = t372 + x74
-    del t372, x74
-    t378 = t376*x4 + t377*x3
-    del t376, t377
-    t379 = -0.13585*t378 + t373*x3 + t374*x5
-    del t373, t374, t378
-    t380 = t379 - t166 - t66
-    del t379
-    t381 = t375 - t1 - t62
-    del t375
-    t382 = t367 - t1 - t54
-    del t367
-    t383 = t359 - t1 - t46
-    del t359
-    t384 = t346 - t0 - t33
-    del t33, t346
-    t385 = t351 - t38
-    del t351
-    t386 = 1.0 + t22
-    del t22
-    t387 = 0.0171364731454*t28 - t386*x50
-    del t28, t386, x50
-    x203 = 0.033822*t27
-    del t27
-    t388 = x53 + c6*t387 + s6*x203
-    del x53
-    t389 = c6*x203 - s6*t387
-    del t387, x203
-    t390 = x57 + c5*t388
-    del x57
-    t391 = -t389 - x58
-    del x58
-    t392 = x59 + s5*t388
-    del t388, x59
-    t393 = -x63 + t390*x22 + t391*x27
-    del x63
-    t394 = t390*x26 + t391*x22
-    del t390, t391
-    t395 = t392 + x65
-    del x65
-    t396 = x69 + c3*t393 - s3*t394
-    del x69
-    t397 = x70 + c3*t394 + s3*t393
-    del t393, t394, x70
-    t398 = t395 + x72
-    del x72
-    t399 = x75 + t396*x3 + t397*x5
-    del t396, t397, x75
-    t400 = t399 - t66
-    del t399, t66
-    t401 = t398 - t62
-    del t398, t62
-    t402 = t395 - t54
-    del t395, t54
-    t403 = t392 - t46
-    del t392, t46
-    t404 = t389 - t38
-    del t38, t389
-    t405 = 1.0 + x13
-    x204 = 1.569 + x13
-    del x13
-    t406 = x78 + x204*x26
-    del x78
-    t407 = x79 + x204*x22
-    del x204, x79
-    t408 = c5*t406
-    t409 = -s5*t406
-    t410 = 2.0*x80
-    t411 = -2.0*x81
-    x235 = x83 + x84
-    del x83, x84
-    x205 = 0.3786*x235
-    del x235
-    x206 = -t407 - x205
-    t412 = c6*t408 - s6*x206
-    t413 = -c6*x206 - s6*t408
+    t8 = x9 + s3*x7
+    x10 = 0.425*c3
+    x11 = 0.425*c2*s2*s3
+    t9 = -x11 + x10*x4
+    x206 = x4 + s2*s2
+    t10 = -0.13585 + 0.1197*x206
     del x206
-    t414 = -0.0333710537092*c5*t411
-    t415 = 0.0166855268546*t410*t411
-    del t410, t411
-    x207 = 0.1879*t413
-    del t413
-    x208 = 0.1879*t412
-    del t412
-    t416 = c6*x208 - s6*x207
-    t417 = -c6*x207 - s6*x208
-    del x207, x208
-    x209 = c6*t414
-    t418 = x209 - 0.017784735*t409
-    t419 = t415 + 0.09465*t416
-    t420 = -s6*t414
-    del t414
-    t421 = t416 + 1.219*t408
-    del t408, t416
-    x210 = 1.219*t407
-    del t407
-    t422 = t417 - x210
-    del t417
-    x211 = 1.4069*t409
-    del t409
-    t423 = c5*t421 - s5*x211
-    t424 = c5*x211 + s5*t421
-    del t421, x211
-    t425 = 0.093*t422 + c5*t418 - s5*t419
-    t426 = -t420 + 0.093*t423
-    t427 = c5*t419 + s5*t418
-    del t418, t419
-    t428 = t423 + 1.219*t406
-    del t406, t423
-    t429 = x210 - t422
-    del t422, x210
-    t430 = t428*x22 + t429*x27
-    t431 = t428*x26 + t429*x22
-    del t428, t429
-    t432 = -0.39225*t424 + t425*x22 + t426*x27
-    t433 = t425*x26 + t426*x22
-    del t425, t426
-    t434 = t427 + x105 + 0.39225*t430
-    t435 = t430 + x107
-    del t430
-    t436 = t431 + 2.275*t405
-    del t405, t431
-    t437 = c3*t435 - s3*t436
-    t438 = c3*t436 + s3*t435
-    del t435, t436
-    t439 = -0.425*t424 + 0.1197*t438 + c3*t432 - s3*t433
-    del t424
-    t440 = -0.1197*t437 + c3*t433 + s3*t432
-    del t432, t433
-    t441 = t434 + 0.425*t437
-    t442 = 2.35004 + t438
-    del t438
-    t443 = t437*x4 + t442*x3
-    del t437, t442
-    t444 = -0.13585*t443 + t439*x3 + t440*x5
-    del t439, t440, t443
-    t445 = t444 - t106 - t138
-    del t444
-    t446 = t441 - t103 - t136
-    del t441
-    t447 = t434 - t130 - t96
-    del t434
-    t448 = t427 - t123 - t89
-    del t427
-    t449 = t420 - 2.0*t82
-    del t82
-    t450 = t415 - 2.0*t77
-    x212 = -t69 - x205
-    del t69
-    t451 = x82 - s6*x212
-    del x82
-    t452 = -x87 - c6*x212
-    del x212, x87
-    x213 = 0.1879*t452
-    del t452
-    x214 = 0.1879*t451
-    del t451
-    t453 = c6*x214 - s6*x213
-    t454 = -c6*x213 - s6*x214
-    del x213, x214
-    t455 = x209 + x91
-    t456 = t415 + 0.09465*t453
-    t457 = t453 + x94
-    del t453, x94
-    x215 = -x95
-    del x95
-    t458 = t454 + x215
-    del t454
-    t459 = x97 + c5*t457
-    del x97
-    t460 = x98 + s5*t457
-    del t457, x98
-    t461 = 0.093*t458 + c5*t455 - s5*t456
-    t462 = -t420 + 0.093*t459
-    t463 = c5*t456 + s5*t455
-    del t455, t456
-    t464 = t459 + x103
-    del t459, x103
-    t465 = -t458 - x215
-    del t458, x215
-    t466 = t464*x22 + t465*x27
-    t467 = t464*x26 + t465*x22
-    del t464, t465
-    t468 = -0.39225*t460 + t461*x22 + t462*x27
-    t469 = t461*x26 + t462*x22
-    del t461, t462
-    t470 = t463 + x105 + 0.39225*t466
-    del x105
-    t471 = t466 + x107
-    del t466, x107
-    t472 = t467 + x108
-    del t467, x108
-    t473 = c3*t471 - s3*t472
-    t474 = c3*t472 + s3*t471
-    del t471, t472
-    t475 = -0.425*t460 + 0.1197*t474 + c3*t468 - s3*t469
-    del t460
-    t476 = -0.1197*t473 + c3*t469 + s3*t468
-    del t468, t469
-    t477 = t470 + 0.425*t473
-    t478 = 2.35004 + t474
-    del t474
-    t479 = t473*x4 + t478*x3
-    del t473, t478
-    t480 = -0.13585*t479 + t475*x3 + t476*x5
-    del t475, t476, t479
-    t481 = t480 - t106 - t161
-    del t480
-    t482 = t477 - t103 - t159
-    del t477
-    t483 = t470 - t154 - t96
-    del t470
-    t484 = t463 - t149 - t89
-    del t463
-    t485 = x80 - s6
-    del x80
-    t486 = -c6 - x81
-    del x81
-    t487 = c5*c6
-    t488 = -c5*s6
-    t489 = 0.0171364731454*t487 - 0.0166855268546*c5*t486
-    del t487
-    t490 = -0.0171364731454*s5 + 0.0166855268546*t485*t486
-    del t485, t486
-    x216 = 0.033822*t488
-    del t488
-    x217 = 0.21942*c5 + c6*t489 - s6*x216
-    t491 = x217 + x91
-    x218 = t490 - 0.21942*s5
-    t492 = x218 + x93
-    del x93
-    t493 = -c6*x216 - s6*t489
-    del t489, x216
-    t494 = x99 + c5*t491 - s5*t492
-    del x99
-    t495 = -t493 - x101
-    t496 = c5*t492 + s5*t491
-    del t491, t492
-    t497 = x104 + t494*x22 + t495*x27
-    t498 = t494*x26 + t495*x22
-    del t494, t495
-    t499 = t496 + x106
-    t500 = x109 + c3*t497 - s3*t498
-    t501 = x110 + c3*t498 + s3*t497
-    del t497, t498
-    t502 = t499 + x111
-    t503 = x112 + t500*x3 + t501*x5
-    del t500, t501
-    t504 = t503 - t106 - t166
-    del t503
-    t505 = t502 - t1 - t103
-    del t502
-    t506 = t499 - t1 - t96
-    del t499
-    t507 = t496 - t1 - t89
-    del t496
-    t508 = t490 - t0 - t77
-    del t0, t490, t77
-    t509 = t493 + x127
-    t510 = 1.0 + c5
-    t511 = 0.0171364731454*t73 - t510*x88
-    del t510, t73, x88
-    x219 = 0.033822*t72
-    del t72
-    x220 = c6*t511 + s6*x219
-    t512 = x220 + x91
-    del x91
-    t513 = c6*x219 - s6*t511
-    del t511, x219
-    t514 = x100 + c5*t512
-    del x100
-    t515 = -t513 - x101
-    del x101
-    t516 = x102 + s5*t512
-    del t512, x102
-    t517 = x104 + t514*x22 + t515*x27
-    del x104
-    t518 = t514*x26 + t515*x22
-    del t514, t515
-    t519 = t516 + x106
-    del x106
-    t520 = x109 + c3*t517 - s3*t518
-    del x109
-    t521 = x110 + c3*t518 + s3*t517
-    del t517, t518, x110
-    t522 = t519 + x111
-    del x111
-    t523 = x112 + t520*x3 + t521*x5
-    del t520, t521, x112
-    t524 = t523 - t106
-    del t106, t523
-    t525 = t522 - t103
-    del t103, t522
-    t526 = t519 - t96
-    del t519, t96
-    t527 = t516 - t89
-    del t516, t89
-    t528 = t513 + x127
-    del x127
-    x221 = -t108 - x205
-    del t108, x205
-    t529 = x113 - s6*x221
-    del x113
-    t530 = -x115 - c6*x221
-    del x115, x221
-    x222 = 0.1879*t530
-    del t530
-    x223 = 0.1879*t529
-    del t529
-    t531 = c6*x223 - s6*x222
-    t532 = -c6*x222 - s6*x223
-    del x222, x223
-    t533 = x118 + x209
+    x12 = -t8
+    del t8
+    x13 = t6*t7
+    x14 = 0.25*x13
+    t11 = -x12 - x14
+    x15 = t6*t6
+    x16 = 0.25*x15
+    x17 = t9 + x16
+    t12 = x17
+    t13 = -0.045348313556*x13
+    t14 = c4*t7 - s4*t6
+    t15 = -c4*t6 - s4*t7
+    x18 = 0.39225*x15
+    del x15
+    x19 = t9 + x18
+    del t9
+    x20 = 0.39225*x13
+    del x13
+    x21 = -x12 - x20
+    del x12
+    x22 = -s4*x21
+    t16 = x22 + c4*x19
+    x23 = c4*x21
+    del x21
+    t17 = -x23 - s4*x19
+    x24 = 0.108247244469*t15
+    t18 = t14*x24
+    x25 = c5*t14
+    t19 = x25
+    x26 = -s5*t14
+    t20 = x26
+    x207 = t14*t14 + t15*t15
+    x27 = 0.093*x207
+    del x207
+    x28 = t10 - x27
+    t21 = c5*t16 + s5*x28
+    t22 = c5*x28 - s5*t16
+    del x28
+    t23 = -t20*x24
+    t24 = t19*x24
+    x29 = c6*t19
+    x30 = s6*t15
+    t25 = x29 + x30
+    x31 = c6*t15
+    x32 = s6*t19
+    t26 = x31 - x32
+    x33 = 0.09465*t19
+    x34 = t21 - t15*x33
+    x208 = t19*t19 + t20*t20
+    x35 = -t17 - 0.09465*x208
+    del x208
+    x36 = -s6*x35
+    t27 = x36 + c6*x34
+    x37 = c6*x35
+    del x35
+    t28 = -x37 - s6*x34
+    del x34
+    x38 = -t22
+    x39 = 0.09465*t20
+    t29 = -x38 - t15*x39
+    x40 = 0.0166855268546*t26
+    t30 = -t20*x40
+    t31 = t25*x40
+    x41 = 0.1879*t28
+    del t28
+    x42 = 0.1879*t27
+    del t27
+    t32 = c6*x42 - s6*x41
+    t33 = -c6*x41 - s6*x42
+    del x41, x42
+    x43 = t23 - 0.017784735*t29
+    del t23
+    t34 = x43 + c6*t30
+    t35 = t24 + t31 + 0.09465*t32
+    del t24
+    t36 = -s6*t30
+    del t30
+    x44 = 1.219*t21
+    t37 = t32 + x44
+    del t32
+    x45 = 1.219*t22
+    t38 = x45 + 0.1879*t29
+    del t29
+    x46 = 1.219*t17
+    t39 = t33 - x46
+    del t33
+    t40 = c5*t37 - s5*t38
+    t41 = c5*t38 + s5*t37
+    del t37, t38
+    x47 = 0.093*t39 - s5*t35
+    t42 = x47 + c5*t34
+    x48 = -0.093*t40
+    t43 = -t36 - x48
+    x49 = t18 + c5*t35
+    del t35
+    t44 = x49 + s5*t34
+    del t34
+    x50 = 1.219*t16
+    del t16
+    t45 = t40 + x50
+    del t40
+    t46 = x46 - t39
+    del t39
+    x51 = 1.219*t10
+    t47 = t41 + x51
+    del t41
+    t48 = -c4*t46 - s4*t45
+    t49 = c4*t45 - s4*t46
+    del t45, t46
+    x52 = 0.56875*t10
+    x53 = x52 + 0.39225*t47
+    t50 = -x53 - c4*t43 - s4*t42
+    t51 = c4*t42 - s4*t43
+    del t42, t43
+    x54 = t13 + 0.56875*t11
+    x55 = x54 + 0.39225*t48
+    t52 = t44 + x55
+    x56 = 2.275*t11
+    del t11
+    t53 = t48 + x56
+    del t48
+    x57 = 2.275*t12
+    del t12
+    t54 = t49 + x57
+    del t49
+    x58 = 2.275*t10
+    t55 = t47 + x58
+    del t47
+    t56 = c3*t53 - s3*t54
+    t57 = c3*t54 + s3*t53
+    del t53, t54
+    x59 = 0.319252934 - 0.425*t55 + 0.1197*t57
+    del t55
+    t58 = x59 + c3*t50 - s3*t51
+    x60 = -0.1197*t56
+    t59 = x60 + c3*t51 + s3*t50
+    del t50, t51
+    x61 = t5 + 2.35004*t3
+    del t5
+    x62 = x61 + 0.425*t56
+    t60 = t52 + x62
+    x63 = 8.393*t3
+    del t3
+    t61 = t56 + x63
+    del t56
+    x64 = 8.393*t4
+    del t4
+    t62 = t57 + x64
+    del t57
+    t63 = -c2*t62 - s2*t61
+    del t61, t62
+    x65 = 0.13585*t63
+    del t63
+    t64 = -x65 + s2*t59 - c2*t58
+    del t58, t59
+    t65 = 0.25 + x10
+    x66 = 0.39225 + x10
+    x67 = 0.425*s3
+    x68 = -s4*x67
+    t66 = x68 + c4*x66
+    x69 = c4*x67
+    del x67
+    t67 = -x69 - s4*x66
+    del x66
+    t68 = c5*t66
+    t69 = -s5*t66
+    x70 = c6*s5
+    t70 = x70
+    x71 = s5*s6
+    t71 = -x71
+    x72 = c6*t68
+    x73 = c5*c5
+    x74 = s5*s5
+    x209 = x73 + x74
+    x75 = 0.09465*x209
     del x209
-    t534 = t415 + 0.09465*t531
-    del t415
-    t535 = t531 + x120
-    del t531, x120
-    t536 = t532 - x121
-    del t532
-    t537 = x123 + c5*t535
-    del x123
-    t538 = x124 + s5*t535
-    del t535, x124
-    t539 = 0.093*t536 + c5*t533 - s5*t534
-    t540 = -t420 + 0.093*t537
-    del t420
-    t541 = c5*t534 + s5*t533
-    del t533, t534
-    t542 = t537 + x130
-    del t537, x130
-    t543 = x121 - t536
-    del t536, x121
-    t544 = t542*x22 + t543*x27
-    t545 = t542*x26 + t543*x22
-    del t542, t543
-    t546 = -0.39225*t538 + t539*x22 + t540*x27
-    t547 = t539*x26 + t540*x22
-    del t539, t540
-    t548 = t541 + 0.39225*t544
-    t549 = 0.56875 + t545
-    del t545
-    t550 = c3*t544 - s3*t549
-    t551 = c3*t549 + s3*t544
-    del t544, t549
-    t552 = -0.425*t538 + 0.1197*t551 + c3*t546 - s3*t547
-    del t538
-    t553 = -0.1197*t550 + c3*t547 + s3*t546
-    del t546, t547
-    t554 = t548 + 0.425*t550
-    t555 = t550*x4 + t551*x3
-    del t550, t551, x4
-    t556 = -0.13585*t555 + t552*x3 + t553*x5
-    del t552, t553, t555
-    t557 = t556 - t138 - t161
-    del t556
-    t558 = t554 - t136 - t159
-    del t554
-    t559 = t548 - t130 - t154
-    del t548
-    t560 = t541 - t123 - t149
-    del t541
-    t561 = x118 + x217
-    t562 = x119 + x218
-    del x119
-    t563 = x125 + c5*t561 - s5*t562
-    del x125
-    x224 = -t493
-    del t493
-    t564 = x128 + x224
-    t565 = c5*t562 + s5*t561
-    del t561, t562
-    t566 = x131 + t563*x22 + t564*x27
-    t567 = t563*x26 + t564*x22
-    del t563, t564
-    t568 = t565 + x132
-    t569 = x133 + c3*t566 - s3*t567
-    t570 = x134 + c3*t567 + s3*t566
-    del t566, t567
-    t571 = t568 + x135
-    t572 = x136 + t569*x3 + t570*x5
-    del t569, t570
-    t573 = t572 - t138 - t166
-    del t572
-    t574 = t571 - t1 - t136
-    del t571
-    t575 = t568 - t1 - t130
-    del t568
-    t576 = t565 - t1 - t123
-    del t565
-    t577 = x118 + x220
-    del x118
-    t578 = x126 + c5*t577
-    del x126
-    x225 = -t513
-    del t513
-    t579 = x128 + x225
-    del x128
-    t580 = x129 + s5*t577
-    del t577, x129
-    t581 = x131 + t578*x22 + t579*x27
-    del x131
-    t582 = t578*x26 + t579*x22
-    del t578, t579
-    t583 = t580 + x132
-    del x132
-    t584 = x133 + c3*t581 - s3*t582
-    del x133
-    t585 = x134 + c3*t582 + s3*t581
-    del t581, t582, x134
-    t586 = t583 + x135
-    del x135
-    t587 = x136 + t584*x3 + t585*x5
-    del t584, t585, x136
-    t588 = t587 - t138
-    del t138, t587
-    t589 = t586 - t136
-    del t136, t586
-    t590 = t583 - t130
-    del t130, t583
-    t591 = t580 - t123
-    del t123, t580
-    t592 = x217
-    del x217
-    t593 = x140 + x218
-    del x140, x218
-    t594 = x141 + c5*t592 - s5*t593
-    del x141
-    t595 = x143 + x224
-    del x224
-    t596 = c5*t593 + s5*t592
-    del t592, t593
-    t597 = x145 + t594*x22 + t595*x27
-    t598 = t594*x26 + t595*x22
-    del t594, t595
-    t599 = t596 + x146
-    t600 = x147 + c3*t597 - s3*t598
-    t601 = x148 + c3*t598 + s3*t597
-    del t597, t598
-    t602 = t599 + x149
-    t603 = x150 + t600*x3 + t601*x5
-    del t600, t601
-    t604 = t603 - t161 - t166
-    del t603
-    t605 = t602 - t1 - t159
-    del t602
-    t606 = t599 - t1 - t154
-    del t599
-    t607 = t596 - t1 - t149
-    del t596
-    t608 = x220
-    del x220
-    t609 = x142 + c5*t608
-    del x142
-    t610 = x143 + x225
-    del x143, x225
-    t611 = x144 + s5*t608
-    del t608, x144
-    t612 = x145 + t609*x22 + t610*x27
-    del x145
-    t613 = t609*x26 + t610*x22
-    del t609, t610
-    t614 = t611 + x146
-    del x146
-    t615 = x147 + c3*t612 - s3*t613
-    del x147
-    t616 = x148 + c3*t613 + s3*t612
-    del t612, t613, x148
-    t617 = t614 + x149
-    del x149
-    t618 = x150 + t615*x3 + t616*x5
-    del t615, t616, x150
-    t619 = t618 - t161
-    del t161, t618
-    t620 = t617 - t159
-    del t159, t617
-    t621 = t614 - t154
-    del t154, t614
-    t622 = t611 - t149
-    del t149, t611
-    t623 = -0.0004509462908*c6*c6 - 0.033822*s6*s6
-    del c6, s6
-    t624 = -0.0333710537092*x0
-    del x0
-    t625 = -x2 + c5*t623
-    del c5, x2
-    t626 = x1 + s5*t623
-    del s5, t623, x1
-    t627 = t625*x22 - t624*x27
+    x76 = -t67 - x75
+    t72 = x72 - s6*x76
+    x77 = s6*t68
+    t73 = -x77 - c6*x76
+    del x76
+    x78 = 0.0166855268546*t71
+    t74 = -c5*x78
+    t75 = t70*x78
+    x79 = 0.1879*t73
+    del t73
+    x80 = 0.1879*t72
+    del t72
+    t76 = c6*x80 - s6*x79
+    t77 = -c6*x79 - s6*x80
+    del x79, x80
+    x81 = -0.017784735*t69
+    x82 = c6*t74
+    t78 = x81 + x82
+    x83 = 0.09465*t76
+    t79 = t75 + x83
+    t80 = -s6*t74
+    del t74
+    x84 = 1.219*t68
+    del t68
+    t81 = t76 + x84
+    del t76
+    x85 = 1.219*t67
+    t82 = t77 - x85
+    del t77
+    x86 = 1.4069*t69
+    del t69
+    x87 = -s5*x86
+    t83 = x87 + c5*t81
+    x88 = c5*x86
+    del x86
+    t84 = x88 + s5*t81
+    del t81
+    x89 = 0.093*t82
+    x90 = x89 - s5*t79
+    t85 = x90 + c5*t78
+    x91 = -0.093*t83
+    t86 = -t80 - x91
+    x92 = c5*t79
+    del t79
+    t87 = x92 + s5*t78
+    del t78
+    x93 = 1.219*t66
+    del t66
+    t88 = t83 + x93
+    del t83
+    t89 = x85 - t82
+    del t82
+    t90 = -c4*t89 - s4*t88
+    t91 = c4*t88 - s4*t89
+    del t88, t89
+    x94 = 0.39225*t84
+    t92 = -x94 - c4*t86 - s4*t85
+    t93 = c4*t85 - s4*t86
+    del t85, t86
+    x95 = 0.24171875*s3
+    x96 = x95 + 0.39225*t90
+    t94 = t87 + x96
+    x97 = 0.966875*s3
+    t95 = t90 + x97
+    del t90
+    x98 = 2.275*t65
+    del t65
+    t96 = t91 + x98
+    del t91
+    t97 = c3*t95 - s3*t96
+    t98 = c3*t96 + s3*t95
+    del t95, t96
+    x99 = -0.425*t84 + 0.1197*t98
+    del t84
+    t99 = x99 + c3*t92 - s3*t93
+    x100 = -0.1197*t97
+    t100 = x100 + c3*t93 + s3*t92
+    del t92, t93
+    x101 = 0.425*t97
+    t101 = t94 + x101
+    t102 = 2.35004 + t98
+    del t98
+    t103 = -c2*t102 - s2*t97
+    del t102, t97
+    x102 = 0.13585*t103
+    del t103
+    t104 = -x102 + s2*t100 - c2*t99
+    del t100, t99
+    x103 = 0.39225*c4
+    t105 = c5*x103
+    t106 = -s5*x103
+    del x103
+    x104 = c6*t105
+    x105 = -0.39225*s4
+    x106 = -x105 - x75
+    t107 = x104 - s6*x106
+    x107 = s6*t105
+    t108 = -x107 - c6*x106
+    del x106
+    x108 = 0.1879*t108
+    del t108
+    x109 = 0.1879*t107
+    del t107
+    t109 = c6*x109 - s6*x108
+    t110 = -c6*x108 - s6*x109
+    del x108, x109
+    x110 = -0.017784735*t106
+    t111 = x110 + x82
+    x111 = 0.09465*t109
+    t112 = t75 + x111
+    x112 = 1.219*t105
+    del t105
+    t113 = t109 + x112
+    del t109
+    x113 = 0.47815275*s4
+    t114 = t110 + x113
+    del t110
+    x114 = 1.4069*t106
+    del t106
+    x115 = -s5*x114
+    t115 = x115 + c5*t113
+    x116 = c5*x114
+    del x114
+    t116 = x116 + s5*t113
+    del t113
+    x117 = 0.093*t114
+    x118 = x117 - s5*t112
+    t117 = x118 + c5*t111
+    x119 = -t80
+    x120 = 0.093*t115
+    t118 = x119 + x120
+    x121 = c5*t112
+    del t112
+    t119 = x121 + s5*t111
+    del t111
+    x122 = 0.47815275*c4
+    t120 = t115 + x122
+    del t115
+    t121 = -t114 - x113
+    del t114
+    t122 = -c4*t121 - s4*t120
+    t123 = c4*t120 - s4*t121
+    del t120, t121
+    x123 = 0.39225*t116
+    t124 = -x123 - c4*t118 - s4*t117
+    t125 = c4*t117 - s4*t118
+    del t117, t118
+    x124 = 0.39225*t122
+    t126 = t119 + x124
+    t127 = 0.56875 + t123
+    del t123
+    t128 = c3*t122 - s3*t127
+    t129 = c3*t127 + s3*t122
+    del t122, t127
+    x125 = -0.425*t116 + 0.1197*t129
+    del t116
+    t130 = x125 + c3*t124 - s3*t125
+    x126 = -0.1197*t128
+    t131 = x126 + c3*t125 + s3*t124
+    del t124, t125
+    x127 = 0.425*t128
+    t132 = t126 + x127
+    t133 = -c2*t129 - s2*t128
+    del t128, t129
+    x128 = 0.13585*t133
+    del t133
+    t134 = -x128 + s2*t131 - c2*t130
+    del t130, t131
+    x129 = -x75
+    del x75
+    t135 = -s6*x129
+    t136 = -c6*x129
+    del x129
+    x130 = 0.1879*t136
+    del t136
+    x131 = 0.1879*t135
+    del t135
+    t137 = c6*x131 - s6*x130
+    t138 = -c6*x130 - s6*x131
+    del x130, x131
+    t139 = x82
+    del x82
+    x132 = 0.09465*t137
+    t140 = t75 + x132
+    t141 = c5*t137
+    t142 = s5*t137
+    del t137
+    x133 = 0.093*t138
+    x134 = x133 - s5*t140
+    t143 = x134 + c5*t139
+    x135 = 0.093*t141
+    t144 = x119 + x135
+    x136 = c5*t140
+    del t140
+    t145 = x136 + s5*t139
+    del t139
+    t146 = c4*t138 - s4*t141
+    t147 = c4*t141 + s4*t138
+    del t138, t141
+    x137 = 0.39225*t142
+    t148 = -x137 - c4*t144 - s4*t143
+    t149 = c4*t143 - s4*t144
+    del t143, t144
+    x138 = 0.39225*t146
+    t150 = t145 + x138
+    t151 = c3*t146 - s3*t147
+    t152 = c3*t147 + s3*t146
+    del t146, t147
+    x139 = -0.425*t142 + 0.1197*t152
+    del t142
+    t153 = x139 + c3*t148 - s3*t149
+    x140 = -0.1197*t151
+    t154 = x140 + c3*t149 + s3*t148
+    del t148, t149
+    x141 = 0.425*t151
+    t155 = t150 + x141
+    t156 = -c2*t152 - s2*t151
+    del t151, t152
+    x142 = 0.13585*t156
+    del t156
+    t157 = -x142 + s2*t154 - c2*t153
+    del t153, t154
+    t158 = s4*t2
+    t159 = -c4*t2
+    del t2
+    t160 = c3*t158 - s3*t159
+    t161 = c3*t159 + s3*t158
+    del t158, t159
+    t162 = s2*t161 - c2*t160
+    del t160, t161
+    t163 = 0.28 + x5
+    del x5
+    t164 = -0.13585 - 0.56*s2
+    x143 = 0.425 + x7
+    del x7
+    t165 = x9 + s3*x143
+    del x9
+    t166 = -x11 + c3*x143
+    del x11, x143
+    t167 = -0.13585 - x8 + 0.1197*x4 - s2*(0.425 - 0.1197*s2)
+    del x4, x8
+    t168 = t165 - x14
+    del x14
+    t169 = 0.25 + t166 + x16
+    del x16
+    x144 = -0.5*t7
+    t170 = t167 + x144
+    x145 = 0.39225 + t166 + x18
+    del t166, x18
+    x146 = t165 - x20
+    del t165, x20
+    t171 = c4*x145 - s4*x146
+    t172 = -c4*x146 - s4*x145
+    del x145, x146
+    x147 = -0.7845*t7
+    t173 = t167 + x147
+    del t167
+    t174 = s5 + x25
+    del x25
+    t175 = c5 + x26
+    del x26
+    t176 = c5*t15
+    t177 = -s5*t15
+    x148 = t173 - x27
+    t178 = c5*t171 + s5*x148
+    t179 = c5*x148 - s5*t171
+    del x148
+    t180 = 0.111172755531*t176 - t175*x24
+    t181 = 0.111172755531*t177 + t174*x24
+    del x24
+    t182 = x30 + c6*t174
+    del x30
+    t183 = x31 - s6*t174
+    del x31
+    t184 = c6*t176 - s6*t14
+    t185 = -c6*t14 - s6*t176
+    x149 = 0.09465*t15
+    x150 = 0.09465*t177 - t174*x149
+    x151 = t178 + x150
+    x210 = t174*t174 + t175*t175
+    del t174
+    x152 = 0.09465*x210
+    del x210
+    x153 = -t172 - x152
+    t186 = c6*x151 - s6*x153
+    t187 = -c6*x153 - s6*x151
+    del x151, x153
+    x154 = 0.09465*t176 + t175*x149
+    del t176, x149
+    t188 = t179 - x154
+    x155 = 0.0166855268546*t183
+    del t183
+    t189 = 0.0171364731454*t184 - t175*x155
+    del t175, t184
+    t190 = 0.0171364731454*t177 + t182*x155
+    del t177, t182, x155
+    x156 = 0.1879*t187
+    del t187
+    x157 = 0.1879*t186
+    del t186
+    t191 = c6*x157 - s6*x156
+    t192 = -c6*x156 - s6*x157
+    del x156, x157
+    x158 = 0.033822*t185
+    del t185
+    x159 = t180 + c6*t189 - s6*x158
+    del t180
+    t193 = x159 - 0.017784735*t188
+    x160 = t181 + t190
+    del t181
+    t194 = x160 + 0.09465*t191
+    x161 = 0.21942*t14
+    del t14
+    t195 = x161 - c6*x158 - s6*t189
+    del t189, x158
+    t196 = t191 + 1.219*t178
+    del t178, t191
+    t197 = 1.219*t179 + 0.1879*t188
+    del t179, t188
+    x162 = 1.219*t172
+    del t172
+    t198 = t192 - x162
+    del t192
+    t199 = c5*t196 - s5*t197
+    t200 = c5*t197 + s5*t196
+    del t196, t197
+    x163 = 0.002925511062*t15
+    t201 = x163 + 0.093*t198 + c5*t193 - s5*t194
+    x164 = t195 + x161
+    del x161
+    t202 = -x164 + 0.093*t199
+    t203 = t18 + c5*t194 + s5*t193
+    del t193, t194
+    t204 = t199 + 1.219*t171
+    del t171, t199
+    t205 = x162 - t198
+    del t198, x162
+    t206 = t200 + 1.219*t173
+    del t173, t200
+    t207 = -c4*t205 - s4*t204
+    t208 = c4*t204 - s4*t205
+    del t204, t205
+    x165 = -0.094791627112*t7
+    del t7
+    t209 = -x165 - 0.39225*t206 - 0.56875*t170 - c4*t202 - s4*t201
+    x166 = 0.004095*t6
+    del t6
+    t210 = -x166 + c4*t201 - s4*t202
+    del t201, t202
+    t211 = t13 + t203 + 0.56875*t168 + 0.39225*t207
+    del t13
+    t212 = t207 + 2.275*t168
+    del t168, t207
+    t213 = t208 + 2.275*t169
+    del t169, t208
+    t214 = t206 + 2.275*t170
+    del t170, t206
+    t215 = c3*t212 - s3*t213
+    t216 = c3*t213 + s3*t212
+    del t212, t213
+    t217 = -2.35004*t164 - 0.425*t214 + 0.1197*t216 + 0.43867395182*s2 + c3*t209 - s3*t210
+    del t164, t214
+    t218 = -0.1197*t215 + 0.0151074*c2 + c3*t210 + s3*t209
+    del t209, t210
+    t219 = t211 + x61 + 0.425*t215
+    t220 = t215 + x63
+    del t215
+    t221 = t216 + 8.393*t163
+    del t163, t216
+    t222 = -c2*t221 - s2*t220
+    del t220, t221
+    t223 = -0.13585*t222 + s2*t218 - c2*t217
+    del t217, t218, t222
+    t224 = t223 - t104 - t64
+    del t223
+    t225 = t219 - t101 - t60
+    del t219
+    t226 = t211 - t52 - t94
+    del t211
+    t227 = t203 - t44 - t87
+    del t203
+    t228 = t195 - t36 - t80
+    del t195
+    t229 = t190 - t31 - t75
+    del t190
+    t230 = 0.25 + x17
+    del x17
+    t231 = t10 + x144
+    del x144
+    x167 = 0.39225 + x19
+    del x19
+    t232 = x22 + c4*x167
+    del x22
+    t233 = -x23 - s4*x167
+    del x167, x23
+    t234 = t10 + x147
+    del t10, x147
+    x168 = t234 - x27
     del x27
-    t628 = t625*x26 - t624*x22
-    del t625, x22, x26
-    t629 = c3*t627 - s3*t628
-    t630 = c3*t628 + s3*t627
-    del c3, s3, t627, t628
-    t631 = t629*x3 + t630*x5
-    del t629, t630, x3, x5
-    t632 = t631 - t166
-    del t166, t631
-    t633 = t626 - t1
-    del t1, t626
+    t235 = c5*t232 + s5*x168
+    t236 = c5*x168 - s5*t232
+    del x168
+    x169 = t235 + x150
+    x170 = -t233 - x152
+    t237 = c6*x169 - s6*x170
+    t238 = -c6*x170 - s6*x169
+    del x169, x170
+    t239 = t236 - x154
+    x171 = 0.1879*t238
+    del t238
+    x172 = 0.1879*t237
+    del t237
+    t240 = c6*x172 - s6*x171
+    t241 = -c6*x171 - s6*x172
+    del x171, x172
+    t242 = x159 - 0.017784735*t239
+    t243 = x160 + 0.09465*t240
+    t244 = t240 + 1.219*t235
+    del t235, t240
+    t245 = 1.219*t236 + 0.1879*t239
+    del t236, t239
+    x173 = 1.219*t233
+    del t233
+    t246 = t241 - x173
+    del t241
+    t247 = c5*t244 - s5*t245
+    t248 = c5*t245 + s5*t244
+    del t244, t245
+    t249 = x163 + 0.093*t246 + c5*t242 - s5*t243
+    t250 = -x164 + 0.093*t247
+    t251 = t18 + c5*t243 + s5*t242
+    del t242, t243
+    t252 = t247 + 1.219*t232
+    del t232, t247
+    t253 = x173 - t246
+    del t246, x173
+    t254 = t248 + 1.219*t234
+    del t234, t248
+    t255 = -c4*t253 - s4*t252
+    t256 = c4*t252 - s4*t253
+    del t252, t253
+    t257 = -x165 - 0.39225*t254 - 0.56875*t231 - c4*t250 - s4*t249
+    del x165
+    t258 = -x166 + c4*t249 - s4*t250
+    del t249, t250, x166
+    t259 = t251 + x54 + 0.39225*t255
+    t260 = t255 + x56
+    del t255
+    t261 = t256 + 2.275*t230
+    del t230, t256
+    t262 = t254 + 2.275*t231
+    del t231, t254
+    t263 = c3*t260 - s3*t261
+    t264 = c3*t261 + s3*t260
+    del t260, t261
+    t265 = 0.319252934 - 0.425*t262 + 0.1197*t264 + c3*t257 - s3*t258
+    del t262
+    t266 = -0.1197*t263 + c3*t258 + s3*t257
+    del t257, t258
+    t267 = t259 + x61 + 0.425*t263
+    t268 = t263 + x63
+    del t263
+    t269 = t264 + x64
+    del t264
+    t270 = -c2*t269 - s2*t268
+    del t268, t269
+    t271 = -0.13585*t270 + s2*t266 - c2*t265
+    del t265, t266, t270
+    t272 = t271 - t134 - t64
+    del t271
+    t273 = t267 - t132 - t60
+    del t267
+    t274 = t259 - t126 - t52
+    del t259
+    t275 = t251 - t119 - t44
+    del t251
+    x174 = t21 + x150
+    del x150
+    x175 = -t17 - x152
+    del t17, x152
+    t276 = c6*x174 - s6*x175
+    t277 = -c6*x175 - s6*x174
+    del x174, x175
+    t278 = -x154 - x38
+    del x154, x38
+    x176 = 0.1879*t277
+    del t277
+    x177 = 0.1879*t276
+    del t276
+    t279 = c6*x177 - s6*x176
+    t280 = -c6*x176 - s6*x177
+    del x176, x177
+    t281 = x159 - 0.017784735*t278
+    del x159
+    t282 = x160 + 0.09465*t279
+    del x160
+    t283 = t279 + x44
+    del t279
+    t284 = x45 + 0.1879*t278
+    del t278
+    t285 = t280 - x46
+    del t280
+    t286 = c5*t283 - s5*t284
+    t287 = c5*t284 + s5*t283
+    del t283, t284
+    t288 = x163 + 0.093*t285 + c5*t281 - s5*t282
+    del x163
+    t289 = -x164 + 0.093*t286
+    del x164
+    t290 = t18 + c5*t282 + s5*t281
+    del t281, t282
+    t291 = t286 + x50
+    del t286
+    t292 = x46 - t285
+    del t285
+    t293 = t287 + x51
+    del t287
+    t294 = -c4*t292 - s4*t291
+    t295 = c4*t291 - s4*t292
+    del t291, t292
+    t296 = -x52 - 0.39225*t293 - c4*t289 - s4*t288
+    t297 = c4*t288 - s4*t289
+    del t288, t289
+    t298 = t290 + x54 + 0.39225*t294
+    t299 = t294 + x56
+    del t294
+    t300 = t295 + x57
+    del t295
+    t301 = t293 + x58
+    del t293
+    t302 = c3*t299 - s3*t300
+    t303 = c3*t300 + s3*t299
+    del t299, t300
+    t304 = 0.319252934 - 0.425*t301 + 0.1197*t303 + c3*t296 - s3*t297
+    del t301
+    t305 = -0.1197*t302 + c3*t297 + s3*t296
+    del t296, t297
+    t306 = t298 + x61 + 0.425*t302
+    t307 = t302 + x63
+    del t302
+    t308 = t303 + x64
+    del t303
+    t309 = -c2*t308 - s2*t307
+    del t307, t308
+    t310 = -0.13585*t309 + s2*t305 - c2*t304
+    del t304, t305, t309
+    t311 = t310 - t157 - t64
+    del t310
+    t312 = t306 - t155 - t60
+    del t306
+    t313 = t298 - t150 - t52
+    del t298
+    t314 = t290 - t145 - t44
+    del t290
+    t315 = 1.0 - t15
+    del t15
+    x178 = 0.108247244469*t315
+    t316 = 0.111172755531*t20 + t20*x178
+    t317 = -0.111172755531*t19 - t19*x178
+    del x178
+    t318 = x29 - s6*t315
+    del x29
+    t319 = -x32 - c6*t315
+    del x32
+    t320 = c6*t20
+    t321 = -s6*t20
+    x179 = t21 - x33 + t315*x33
+    del t21, x33
+    t322 = x36 + c6*x179
+    del x36
+    t323 = -x37 - s6*x179
+    del x179, x37
+    t324 = t22 - x39 + t315*x39
+    del t22, t315, x39
+    t325 = 0.0171364731454*t320 - 0.0166855268546*t20*t319
+    del t320
+    t326 = -0.0171364731454*t19 + 0.0166855268546*t318*t319
+    del t19, t318, t319
+    x180 = 0.1879*t323
+    del t323
+    x181 = 0.1879*t322
+    del t322
+    t327 = c6*x181 - s6*x180
+    t328 = -c6*x180 - s6*x181
+    del x180, x181
+    x182 = 0.033822*t321
+    del t321
+    t329 = t316 - 0.017784735*t324 + c6*t325 - s6*x182
+    del t316
+    t330 = t317 + t326 + 0.09465*t327
+    del t317
+    t331 = -c6*x182 - s6*t325
+    del t325, x182
+    t332 = t327 + x44
+    del t327, x44
+    t333 = x45 + 0.1879*t324
+    del t324, x45
+    t334 = t328 - x46
+    del t328
+    t335 = c5*t332 - s5*t333
+    t336 = c5*t333 + s5*t332
+    del t332, t333
+    t337 = 0.093*t334 + c5*t329 - s5*t330
+    t338 = -t331 + 0.093*t335
+    t339 = t18 + c5*t330 + s5*t329
+    del t18, t329, t330
+    t340 = t335 + x50
+    del t335, x50
+    t341 = x46 - t334
+    del t334, x46
+    t342 = t336 + x51
+    del t336, x51
+    t343 = -c4*t341 - s4*t340
+    t344 = c4*t340 - s4*t341
+    del t340, t341
+    t345 = -x52 - 0.39225*t342 - c4*t338 - s4*t337
+    del x52
+    t346 = c4*t337 - s4*t338
+    del t337, t338
+    t347 = t339 + x54 + 0.39225*t343
+    del x54
+    t348 = t343 + x56
+    del t343, x56
+    t349 = t344 + x57
+    del t344, x57
+    t350 = t342 + x58
+    del t342, x58
+    t351 = c3*t348 - s3*t349
+    t352 = c3*t349 + s3*t348
+    del t348, t349
+    t353 = 0.319252934 - 0.425*t350 + 0.1197*t352 + c3*t345 - s3*t346
+    del t350
+    t354 = -0.1197*t351 + c3*t346 + s3*t345
+    del t345, t346
+    t355 = t347 + x61 + 0.425*t351
+    del x61
+    t356 = t351 + x63
+    del t351, x63
+    t357 = t352 + x64
+    del t352, x64
+    t358 = -c2*t357 - s2*t356
+    del t356, t357
+    t359 = -0.13585*t358 + s2*t354 - c2*t353
+    del t353, t354, t358
+    t360 = t359 - t162 - t64
+    del t359
+    t361 = t355 - t1 - t60
+    del t355
+    t362 = t347 - t1 - t52
+    del t347
+    t363 = t339 - t1 - t44
+    del t339
+    t364 = t326 - t0 - t31
+    del t31, t326
+    t365 = t331 - t36
+    del t331
+    t366 = 1.0 + t20
+    del t20
+    t367 = 0.0171364731454*t26 - t366*x40
+    del t26, t366, x40
+    x183 = 0.033822*t25
+    del t25
+    t368 = x43 + c6*t367 + s6*x183
+    del x43
+    t369 = c6*x183 - s6*t367
+    del t367, x183
+    t370 = x47 + c5*t368
+    del x47
+    t371 = -t369 - x48
+    del x48
+    t372 = x49 + s5*t368
+    del t368, x49
+    t373 = -x53 - c4*t371 - s4*t370
+    del x53
+    t374 = c4*t370 - s4*t371
+    del t370, t371
+    t375 = t372 + x55
+    del x55
+    t376 = x59 + c3*t373 - s3*t374
+    del x59
+    t377 = x60 + c3*t374 + s3*t373
+    del t373, t374, x60
+    t378 = t375 + x62
+    del x62
+    t379 = -x65 + s2*t377 - c2*t376
+    del t376, t377, x65
+    t380 = t379 - t64
+    del t379, t64
+    t381 = t378 - t60
+    del t378, t60
+    t382 = t375 - t52
+    del t375, t52
+    t383 = t372 - t44
+    del t372, t44
+    t384 = t369 - t36
+    del t36, t369
+    t385 = 1.0 + x10
+    x184 = 1.569 + x10
+    del x10
+    t386 = x68 + c4*x184
+    del x68
+    t387 = -x69 - s4*x184
+    del x184, x69
+    t388 = c5*t386
+    t389 = -s5*t386
+    t390 = 2.0*x70
+    t391 = -2.0*x71
+    x211 = x73 + x74
+    del x73, x74
+    x185 = 0.3786*x211
+    del x211
+    x186 = -t387 - x185
+    t392 = c6*t388 - s6*x186
+    t393 = -c6*x186 - s6*t388
+    del x186
+    t394 = -0.0333710537092*c5*t391
+    t395 = 0.0166855268546*t390*t391
+    del t390, t391
+    x187 = 0.1879*t393
+    del t393
+    x188 = 0.1879*t392
+    del t392
+    t396 = c6*x188 - s6*x187
+    t397 = -c6*x187 - s6*x188
+    del x187, x188
+    x189 = c6*t394
+    t398 = x189 - 0.017784735*t389
+    t399 = t395 + 0.09465*t396
+    t400 = -s6*t394
+    del t394
+    t401 = t396 + 1.219*t388
+    del t388, t396
+    x190 = 1.219*t387
+    del t387
+    t402 = t397 - x190
+    del t397
+    x191 = 1.4069*t389
+    del t389
+    t403 = c5*t401 - s5*x191
+    t404 = c5*x191 + s5*t401
+    del t401, x191
+    t405 = 0.093*t402 + c5*t398 - s5*t399
+    t406 = -t400 + 0.093*t403
+    t407 = c5*t399 + s5*t398
+    del t398, t399
+    t408 = t403 + 1.219*t386
+    del t386, t403
+    t409 = x190 - t402
+    del t402, x190
+    t410 = -c4*t409 - s4*t408
+    t411 = c4*t408 - s4*t409
+    del t408, t409
+    t412 = -0.39225*t404 - c4*t406 - s4*t405
+    t413 = c4*t405 - s4*t406
+    del t405, t406
+    t414 = t407 + x95 + 0.39225*t410
+    t415 = t410 + x97
+    del t410
+    t416 = t411 + 2.275*t385
+    del t385, t411
+    t417 = c3*t415 - s3*t416
+    t418 = c3*t416 + s3*t415
+    del t415, t416
+    t419 = -0.425*t404 + 0.1197*t418 + c3*t412 - s3*t413
+    del t404
+    t420 = -0.1197*t417 + c3*t413 + s3*t412
+    del t412, t413
+    t421 = t414 + 0.425*t417
+    t422 = 2.35004 + t418
+    del t418
+    t423 = -c2*t422 - s2*t417
+    del t417, t422
+    t424 = -0.13585*t423 + s2*t420 - c2*t419
+    del t419, t420, t423
+    t425 = t424 - t104 - t134
+    del t424
+    t426 = t421 - t101 - t132
+    del t421
+    t427 = t414 - t126 - t94
+    del t414
+    t428 = t407 - t119 - t87
+    del t407
+    t429 = t400 - 2.0*t80
+    del t80
+    t430 = t395 - 2.0*t75
+    x192 = -t67 - x185
+    del t67
+    t431 = x72 - s6*x192
+    del x72
+    t432 = -x77 - c6*x192
+    del x192, x77
+    x193 = 0.1879*t432
+    del t432
+    x194 = 0.1879*t431
+    del t431
+    t433 = c6*x194 - s6*x193
+    t434 = -c6*x193 - s6*x194
+    del x193, x194
+    t435 = x189 + x81
+    t436 = t395 + 0.09465*t433
+    t437 = t433 + x84
+    del t433, x84
+    x195 = -x85
+    del x85
+    t438 = t434 + x195
+    del t434
+    t439 = x87 + c5*t437
+    del x87
+    t440 = x88 + s5*t437
+    del t437, x88
+    t441 = 0.093*t438 + c5*t435 - s5*t436
+    t442 = -t400 + 0.093*t439
+    t443 = c5*t436 + s5*t435
+    del t435, t436
+    t444 = t439 + x93
+    del t439, x93
+    t445 = -t438 - x195
+    del t438, x195
+    t446 = -c4*t445 - s4*t444
+    t447 = c4*t444 - s4*t445
+    del t444, t445
+    t448 = -0.39225*t440 - c4*t442 - s4*t441
+    t449 = c4*t441 - s4*t442
+    del t441, t442
+    t450 = t443 + x95 + 0.39225*t446
+    del x95
+    t451 = t446 + x97
+    del t446, x97
+    t452 = t447 + x98
+    del t447, x98
+    t453 = c3*t451 - s3*t452
+    t454 = c3*t452 + s3*t451
+    del t451, t452
+    t455 = -0.425*t440 + 0.1197*t454 + c3*t448 - s3*t449
+    del t440
+    t456 = -0.1197*t453 + c3*t449 + s3*t448
+    del t448, t449
+    t457 = t450 + 0.425*t453
+    t458 = 2.35004 + t454
+    del t454
+    t459 = -c2*t458 - s2*t453
+    del t453, t458
+    t460 = -0.13585*t459 + s2*t456 - c2*t455
+    del t455, t456, t459
+    t461 = t460 - t104 - t157
+    del t460
+    t462 = t457 - t101 - t155
+    del t457
+    t463 = t450 - t150 - t94
+    del t450
+    t464 = t443 - t145 - t87
+    del t443
+    t465 = x70 - s6
+    del x70
+    t466 = -c6 - x71
+    del x71
+    t467 = c5*c6
+    t468 = -c5*s6
+    t469 = 0.0171364731454*t467 - 0.0166855268546*c5*t466
+    del t467
+    t470 = -0.0171364731454*s5 + 0.0166855268546*t465*t466
+    del t465, t466
+    x196 = 0.033822*t468
+    del t468
+    x197 = 0.21942*c5 + c6*t469 - s6*x196
+    t471 = x197 + x81
+    x198 = t470 - 0.21942*s5
+    t472 = x198 + x83
+    del x83
+    t473 = -c6*x196 - s6*t469
+    del t469, x196
+    t474 = x89 + c5*t471 - s5*t472
+    del x89
+    t475 = -t473 - x91
+    t476 = c5*t472 + s5*t471
+    del t471, t472
+    t477 = -x94 - c4*t475 - s4*t474
+    t478 = c4*t474 - s4*t475
+    del t474, t475
+    t479 = t476 + x96
+    t480 = x99 + c3*t477 - s3*t478
+    t481 = x100 + c3*t478 + s3*t477
+    del t477, t478
+    t482 = t479 + x101
+    t483 = -x102 + s2*t481 - c2*t480
+    del t480, t481
+    t484 = t483 - t104 - t162
+    del t483
+    t485 = t482 - t1 - t101
+    del t482
+    t486 = t479 - t1 - t94
+    del t479
+    t487 = t476 - t1 - t87
+    del t476
+    t488 = t470 - t0 - t75
+    del t0, t470, t75
+    t489 = t473 + x119
+    t490 = 1.0 + c5
+    t491 = 0.0171364731454*t71 - t490*x78
+    del t490, t71, x78
+    x199 = 0.033822*t70
+    del t70
+    x200 = c6*t491 + s6*x199
+    t492 = x200 + x81
+    del x81
+    t493 = c6*x199 - s6*t491
+    del t491, x199
+    t494 = x90 + c5*t492
+    del x90
+    t495 = -t493 - x91
+    del x91
+    t496 = x92 + s5*t492
+    del t492, x92
+    t497 = -x94 - c4*t495 - s4*t494
+    del x94
+    t498 = c4*t494 - s4*t495
+    del t494, t495
+    t499 = t496 + x96
+    del x96
+    t500 = x99 + c3*t497 - s3*t498
+    del x99
+    t501 = x100 + c3*t498 + s3*t497
+    del t497, t498, x100
+    t502 = t499 + x101
+    del x101
+    t503 = -x102 + s2*t501 - c2*t500
+    del t500, t501, x102
+    t504 = t503 - t104
+    del t104, t503
+    t505 = t502 - t101
+    del t101, t502
+    t506 = t499 - t94
+    del t499, t94
+    t507 = t496 - t87
+    del t496, t87
+    t508 = t493 + x119
+    del x119
+    x201 = -x105 - x185
+    del x105, x185
+    t509 = x104 - s6*x201
+    del x104
+    t510 = -x107 - c6*x201
+    del x107, x201
+    x202 = 0.1879*t510
+    del t510
+    x203 = 0.1879*t509
+    del t509
+    t511 = c6*x203 - s6*x202
+    t512 = -c6*x202 - s6*x203
+    del x202, x203
+    t513 = x110 + x189
+    del x189
+    t514 = t395 + 0.09465*t511
+    del t395
+    t515 = t511 + x112
+    del t511, x112
+    t516 = t512 + x113
+    del t512
+    t517 = x115 + c5*t515
+    del x115
+    t518 = x116 + s5*t515
+    del t515, x116
+    t519 = 0.093*t516 + c5*t513 - s5*t514
+    t520 = -t400 + 0.093*t517
+    del t400
+    t521 = c5*t514 + s5*t513
+    del t513, t514
+    t522 = t517 + x122
+    del t517, x122
+    t523 = -t516 - x113
+    del t516, x113
+    t524 = -c4*t523 - s4*t522
+    t525 = c4*t522 - s4*t523
+    del t522, t523
+    t526 = -0.39225*t518 - c4*t520 - s4*t519
+    t527 = c4*t519 - s4*t520
+    del t519, t520
+    t528 = t521 + 0.39225*t524
+    t529 = 0.56875 + t525
+    del t525
+    t530 = c3*t524 - s3*t529
+    t531 = c3*t529 + s3*t524
+    del t524, t529
+    t532 = -0.425*t518 + 0.1197*t531 + c3*t526 - s3*t527
+    del t518
+    t533 = -0.1197*t530 + c3*t527 + s3*t526
+    del t526, t527
+    t534 = t528 + 0.425*t530
+    t535 = -c2*t531 - s2*t530
+    del t530, t531
+    t536 = -0.13585*t535 + s2*t533 - c2*t532
+    del t532, t533, t535
+    t537 = t536 - t134 - t157
+    del t536
+    t538 = t534 - t132 - t155
+    del t534
+    t539 = t528 - t126 - t150
+    del t528
+    t540 = t521 - t119 - t145
+    del t521
+    t541 = x110 + x197
+    t542 = x111 + x198
+    del x111
+    t543 = x117 + c5*t541 - s5*t542
+    del x117
+    x204 = -t473
+    del t473
+    t544 = x120 + x204
+    t545 = c5*t542 + s5*t541
+    del t541, t542
+    t546 = -x123 - c4*t544 - s4*t543
+    t547 = c4*t543 - s4*t544
+    del t543, t544
+    t548 = t545 + x124
+    t549 = x125 + c3*t546 - s3*t547
+    t550 = x126 + c3*t547 + s3*t546
+    del t546, t547
+    t551 = t548 + x127
+    t552 = -x128 + s2*t550 - c2*t549
+    del t549, t550
+    t553 = t552 - t134 - t162
+    del t552
+    t554 = t551 - t1 - t132
+    del t551
+    t555 = t548 - t1 - t126
+    del t548
+    t556 = t545 - t1 - t119
+    del t545
+    t557 = x110 + x200
+    del x110
+    t558 = x118 + c5*t557
+    del x118
+    x205 = -t493
+    del t493
+    t559 = x120 + x205
+    del x120
+    t560 = x121 + s5*t557
+    del t557, x121
+    t561 = -x123 - c4*t559 - s4*t558
+    del x123
+    t562 = c4*t558 - s4*t559
+    del t558, t559
+    t563 = t560 + x124
+    del x124
+    t564 = x125 + c3*t561 - s3*t562
+    del x125
+    t565 = x126 + c3*t562 + s3*t561
+    del t561, t562, x126
+    t566 = t563 + x127
+    del x127
+    t567 = -x128 + s2*t565 - c2*t564
+    del t564, t565, x128
+    t568 = t567 - t134
+    del t134, t567
+    t569 = t566 - t132
+    del t132, t566
+    t570 = t563 - t126
+    del t126, t563
+    t571 = t560 - t119
+    del t119, t560
+    t572 = x197
+    del x197
+    t573 = x132 + x198
+    del x132, x198
+    t574 = x133 + c5*t572 - s5*t573
+    del x133
+    t575 = x135 + x204
+    del x204
+    t576 = c5*t573 + s5*t572
+    del t572, t573
+    t577 = -x137 - c4*t575 - s4*t574
+    t578 = c4*t574 - s4*t575
+    del t574, t575
+    t579 = t576 + x138
+    t580 = x139 + c3*t577 - s3*t578
+    t581 = x140 + c3*t578 + s3*t577
+    del t577, t578
+    t582 = t579 + x141
+    t583 = -x142 + s2*t581 - c2*t580
+    del t580, t581
+    t584 = t583 - t157 - t162
+    del t583
+    t585 = t582 - t1 - t155
+    del t582
+    t586 = t579 - t1 - t150
+    del t579
+    t587 = t576 - t1 - t145
+    del t576
+    t588 = x200
+    del x200
+    t589 = x134 + c5*t588
+    del x134
+    t590 = x135 + x205
+    del x135, x205
+    t591 = x136 + s5*t588
+    del t588, x136
+    t592 = -x137 - c4*t590 - s4*t589
+    del x137
+    t593 = c4*t589 - s4*t590
+    del t589, t590
+    t594 = t591 + x138
+    del x138
+    t595 = x139 + c3*t592 - s3*t593
+    del x139
+    t596 = x140 + c3*t593 + s3*t592
+    del t592, t593, x140
+    t597 = t594 + x141
+    del x141
+    t598 = -x142 + s2*t596 - c2*t595
+    del t595, t596, x142
+    t599 = t598 - t157
+    del t157, t598
+    t600 = t597 - t155
+    del t155, t597
+    t601 = t594 - t150
+    del t150, t594
+    t602 = t591 - t145
+    del t145, t591
+    t603 = -0.0004509462908*c6*c6 - 0.033822*s6*s6
+    del c6, s6
+    t604 = -0.0333710537092*x0
+    del x0
+    t605 = -x2 + c5*t603
+    del c5, x2
+    t606 = x1 + s5*t603
+    del s5, t603, x1
+    t607 = c4*t604 - s4*t605
+    t608 = c4*t605 + s4*t604
+    del c4, s4, t605
+    t609 = c3*t607 - s3*t608
+    t610 = c3*t608 + s3*t607
+    del c3, s3, t607, t608
+    t611 = s2*t610 - c2*t609
+    del c2, s2, t609, t610
+    t612 = t611 - t162
+    del t162, t611
+    t613 = t606 - t1
+    del t1, t606
     B = np.empty(shape + (6, 15))
-    B[..., 0, 0] = t232
-    B[..., 0, 1] = t281
-    B[..., 0, 2] = t329
-    B[..., 0, 3] = t380
-    B[..., 0, 4] = t400
-    B[..., 0, 5] = t445
-    B[..., 0, 6] = t481
-    B[..., 0, 7] = t504
-    B[..., 0, 8] = t524
-    B[..., 0, 9] = t557
-    B[..., 0, 10] = t573
-    B[..., 0, 11] = t588
-    B[..., 0, 12] = t604
-    B[..., 0, 13] = t619
-    B[..., 0, 14] = t632
-    B[..., 1, 0] = t233
-    B[..., 1, 1] = t282
-    B[..., 1, 2] = t330
-    B[..., 1, 3] = t381
-    B[..., 1, 4] = t401
-    B[..., 1, 5] = t446
-    B[..., 1, 6] = t482
-    B[..., 1, 7] = t505
-    B[..., 1, 8] = t525
-    B[..., 1, 9] = t558
-    B[..., 1, 10] = t574
-    B[..., 1, 11] = t589
-    B[..., 1, 12] = t605
-    B[..., 1, 13] = t620
-    B[..., 1, 14] = t633
-    B[..., 2, 0] = t234
-    B[..., 2, 1] = t283
-    B[..., 2, 2] = t331
-    B[..., 2, 3] = t382
-    B[..., 2, 4] = t402
-    B[..., 2, 5] = t447
-    B[..., 2, 6] = t483
-    B[..., 2, 7] = t506
-    B[..., 2, 8] = t526
-    B[..., 2, 9] = t559
-    B[..., 2, 10] = t575
-    B[..., 2, 11] = t590
-    B[..., 2, 12] = t606
-    B[..., 2, 13] = t621
-    B[..., 2, 14] = t633
-    B[..., 3, 0] = t235
-    B[..., 3, 1] = t284
-    B[..., 3, 2] = t332
-    B[..., 3, 3] = t383
-    B[..., 3, 4] = t403
-    B[..., 3, 5] = t448
-    B[..., 3, 6] = t484
-    B[..., 3, 7] = t507
-    B[..., 3, 8] = t527
-    B[..., 3, 9] = t560
-    B[..., 3, 10] = t576
-    B[..., 3, 11] = t591
-    B[..., 3, 12] = t607
-    B[..., 3, 13] = t622
-    B[..., 3, 14] = t633
-    B[..., 4, 0] = t236
-    B[..., 4, 1] = t236
-    B[..., 4, 2] = t333
-    B[..., 4, 3] = t385
-    B[..., 4, 4] = t404
-    B[..., 4, 5] = t449
-    B[..., 4, 6] = t449
-    B[..., 4, 7] = t509
-    B[..., 4, 8] = t528
-    B[..., 4, 9] = t449
-    B[..., 4, 10] = t509
-    B[..., 4, 11] = t528
-    B[..., 4, 12] = t509
-    B[..., 4, 13] = t528
-    B[..., 4, 14] = t624
-    B[..., 5, 0] = t237
-    B[..., 5, 1] = t237
-    B[..., 5, 2] = t334
-    B[..., 5, 3] = t384
+    B[..., 0, 0] = t224
+    B[..., 0, 1] = t272
+    B[..., 0, 2] = t311
+    B[..., 0, 3] = t360
+    B[..., 0, 4] = t380
+    B[..., 0, 5] = t425
+    B[..., 0, 6] = t461
+    B[..., 0, 7] = t484
+    B[..., 0, 8] = t504
+    B[..., 0, 9] = t537
+    B[..., 0, 10] = t553
+    B[..., 0, 11] = t568
+    B[..., 0, 12] = t584
+    B[..., 0, 13] = t599
+    B[..., 0, 14] = t612
+    B[..., 1, 0] = t225
+    B[..., 1, 1] = t273
+    B[..., 1, 2] = t312
+    B[..., 1, 3] = t361
+    B[..., 1, 4] = t381
+    B[..., 1, 5] = t426
+    B[..., 1, 6] = t462
+    B[..., 1, 7] = t485
+    B[..., 1, 8] = t505
+    B[..., 1, 9] = t538
+    B[..., 1, 10] = t554
+    B[..., 1, 11] = t569
+    B[..., 1, 12] = t585
+    B[..., 1, 13] = t600
+    B[..., 1, 14] = t613
+    B[..., 2, 0] = t226
+    B[..., 2, 1] = t274
+    B[..., 2, 2] = t313
+    B[..., 2, 3] = t362
+    B[..., 2, 4] = t382
+    B[..., 2, 5] = t427
+    B[..., 2, 6] = t463
+    B[..., 2, 7] = t486
+    B[..., 2, 8] = t506
+    B[..., 2, 9] = t539
+    B[..., 2, 10] = t555
+    B[..., 2, 11] = t570
+    B[..., 2, 12] = t586
+    B[..., 2, 13] = t601
+    B[..., 2, 14] = t613
+    B[..., 3, 0] = t227
+    B[..., 3, 1] = t275
+    B[..., 3, 2] = t314
+    B[..., 3, 3] = t363
+    B[..., 3, 4] = t383
+    B[..., 3, 5] = t428
+    B[..., 3, 6] = t464
+    B[..., 3, 7] = t487
+    B[..., 3, 8] = t507
+    B[..., 3, 9] = t540
+    B[..., 3, 10] = t556
+    B[..., 3, 11] = t571
+    B[..., 3, 12] = t587
+    B[..., 3, 13] = t602
+    B[..., 3, 14] = t613
+    B[..., 4, 0] = t228
+    B[..., 4, 1] = t228
+    B[..., 4, 2] = t228
+    B[..., 4, 3] = t365
+    B[..., 4, 4] = t384
+    B[..., 4, 5] = t429
+    B[..., 4, 6] = t429
+    B[..., 4, 7] = t489
+    B[..., 4, 8] = t508
+    B[..., 4, 9] = t429
+    B[..., 4, 10] = t489
+    B[..., 4, 11] = t508
+    B[..., 4, 12] = t489
+    B[..., 4, 13] = t508
+    B[..., 4, 14] = t604
+    B[..., 5, 0] = t229
+    B[..., 5, 1] = t229
+    B[..., 5, 2] = t229
+    B[..., 5, 3] = t364
     B[..., 5, 4] = 0.0
-    B[..., 5, 5] = t450
-    B[..., 5, 6] = t450
-    B[..., 5, 7] = t508
+    B[..., 5, 5] = t430
+    B[..., 5, 6] = t430
+    B[..., 5, 7] = t488
     B[..., 5, 8] = 0.0
-    B[..., 5, 9] = t450
-    B[..., 5, 10] = t508
+    B[..., 5, 9] = t430
+    B[..., 5, 10] = t488
     B[..., 5, 11] = 0.0
-    B[..., 5, 12] = t508
+    B[..., 5, 12] = t488
     B[..., 5, 13] = 0.0
     B[..., 5, 14] = 0.0
     return B
@@ -3754,7 +3544,7 @@ def coriolis_coefficients(q, params=None):
 def centrifugal_coefficients(q, params=None):
     """Centrifugal coefficients C(q), n x n.
 
-    (6.63), (6.65); 318 mul, 184 add, 0 div, calls: cos 6, sin 6.
+    (6.63), (6.65); 311 mul, 178 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -3763,8 +3553,6 @@ def centrifugal_coefficients(q, params=None):
     q4 = q[..., 3]
     q5 = q[..., 4]
     q6 = q[..., 5]
-    ca0 = np.cos(1.57079632679)
-    sa1 = np.sin(1.57079632679)
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -3783,386 +3571,361 @@ def centrifugal_coefficients(q, params=None):
     t0 = 0.0166855268546*c6*s6
     t1 = c5*t0
     t2 = s5*t0
-    x0 = -c2*sa1 - ca0*s2
-    t3 = x0
-    x1 = c2*ca0 - s2*sa1
-    del c2, s2
-    x2 = -x1
-    t4 = x2
-    x3 = t3*t4
-    t5 = -0.28*x3
-    x4 = t3*t3
-    t6 = 0.28*x4
-    t7 = -0.21178327591*x3
-    del x3
-    x5 = c3*t3
-    x6 = s3*t4
-    t8 = x5 + x6
-    t9 = c3*t4 - s3*t3
-    x47 = s3*x4 - t4*x5
-    del x5
-    t10 = 0.425*x47
-    del x47
-    x7 = 0.425*c3
-    t11 = x4*x7 + 0.425*t3*x6
-    del t3, x6
-    x48 = x4 + t4*t4
-    del t4, x4
-    t12 = -0.13585 + 0.1197*x48
-    del x48
-    x8 = t8*t9
-    t13 = t10 - 0.25*x8
-    x9 = t8*t8
-    t14 = t11 + 0.25*x9
-    t15 = -0.045348313556*x8
-    x10 = c4*ca0
-    x11 = s4*sa1
-    x12 = x10 - x11
-    x13 = c4*sa1
-    del c4, sa1
-    x14 = ca0*s4
-    del ca0, s4
-    x15 = x13 + x14
-    t16 = t8*x12 + t9*x15
-    x16 = -x15
-    t17 = t8*x16 + t9*x12
-    del t8, t9
-    x17 = t10 - 0.39225*x8
-    del t10, x8
-    x18 = t11 + 0.39225*x9
-    del t11, x9
-    t18 = x12*x17 + x15*x18
-    t19 = x12*x18 + x16*x17
-    del x17, x18
-    x19 = 0.108247244469*t17
-    t20 = t16*x19
-    t21 = c5*t16
-    t22 = -s5*t16
-    x49 = t16*t16 + t17*t17
-    del t16
-    x20 = t12 - 0.093*x49
-    del x49
-    t23 = c5*t18 + s5*x20
-    t24 = c5*x20 - s5*t18
-    del x20
-    t25 = -t22*x19
-    t26 = t21*x19
-    del x19
-    t27 = c6*t21 + s6*t17
-    t28 = c6*t17 - s6*t21
-    x21 = 0.09465*t17
-    del t17
-    x22 = t23 - t21*x21
-    x50 = t21*t21 + t22*t22
-    del t21
-    x23 = -t19 - 0.09465*x50
-    del x50
-    t29 = c6*x22 - s6*x23
-    t30 = -c6*x23 - s6*x22
-    del x22, x23
-    t31 = t24 - t22*x21
-    del x21
-    x24 = 0.0166855268546*t28
-    del t28
-    t32 = -t22*x24
-    del t22
-    t33 = t27*x24
-    del t27, x24
-    x25 = 0.1879*t30
-    del t30
-    x26 = 0.1879*t29
-    del t29
-    t34 = c6*x26 - s6*x25
-    t35 = -c6*x25 - s6*x26
-    del x25, x26
-    t36 = t25 - 0.017784735*t31 + c6*t32
-    del t25
-    t37 = t26 + t33 + 0.09465*t34
-    del t26
-    t38 = -s6*t32
-    del t32
-    t39 = t34 + 1.219*t23
-    del t23, t34
-    t40 = 1.219*t24 + 0.1879*t31
-    del t24, t31
-    x27 = 1.219*t19
-    del t19
-    t41 = t35 - x27
-    del t35
-    t42 = c5*t39 - s5*t40
-    t43 = c5*t40 + s5*t39
-    del t39, t40
-    t44 = 0.093*t41 + c5*t36 - s5*t37
-    t45 = -t38 + 0.093*t42
-    t46 = t20 + c5*t37 + s5*t36
-    del t20, t36, t37
-    t47 = t42 + 1.219*t18
-    del t18, t42
-    t48 = x27 - t41
-    del t41, x27
-    t49 = t43 + 1.219*t12
-    del t43
-    t50 = t47*x12 + t48*x16
-    t51 = t47*x15 + t48*x12
-    del t47, t48
-    t52 = -0.39225*t49 - 0.56875*t12 + t44*x12 + t45*x16
-    t53 = t44*x15 + t45*x12
-    del t44, t45
-    t54 = t15 + t46 + 0.56875*t13 + 0.39225*t50
-    del t15
-    t55 = t50 + 2.275*t13
-    del t13, t50
-    t56 = t51 + 2.275*t14
-    del t14, t51
-    t57 = t49 + 2.275*t12
-    del t12, t49
-    t58 = c3*t55 - s3*t56
-    t59 = c3*t56 + s3*t55
-    del t55, t56
-    t60 = 0.319252934 - 0.425*t57 + 0.1197*t59 + c3*t52 - s3*t53
-    del t57
-    t61 = -0.1197*t58 + c3*t53 + s3*t52
-    del t52, t53
-    t62 = t54 + t7 + 0.425*t58 + 2.35004*t5
-    del t7
-    t63 = t58 + 8.393*t5
-    del t5, t58
-    t64 = t59 + 8.393*t6
-    del t59, t6
-    t65 = t63*x1 + t64*x0
-    del t63, t64
-    t66 = -0.13585*t65 + t60*x0 + t61*x2
-    del t60, t61, t65
-    t67 = 0.25 + x7
-    x28 = 0.39225 + x7
-    del x7
-    x29 = 0.425*s3
-    t68 = x12*x29 + x15*x28
-    t69 = x12*x28 + x16*x29
-    del x28, x29
-    t70 = c5*t68
-    t71 = -s5*t68
-    t72 = c6*s5
-    t73 = -s5*s6
-    x51 = c5*c5 + s5*s5
-    x30 = 0.09465*x51
-    del x51
-    x31 = -t69 - x30
-    t74 = c6*t70 - s6*x31
-    t75 = -c6*x31 - s6*t70
-    del x31
-    x32 = 0.0166855268546*t73
-    del t73
-    t76 = -c5*x32
-    t77 = t72*x32
-    del t72, x32
-    x33 = 0.1879*t75
-    del t75
-    x34 = 0.1879*t74
-    del t74
-    t78 = c6*x34 - s6*x33
-    t79 = -c6*x33 - s6*x34
-    del x33, x34
-    x35 = c6*t76
-    t80 = x35 - 0.017784735*t71
-    t81 = t77 + 0.09465*t78
-    t82 = -s6*t76
-    del t76
-    t83 = t78 + 1.219*t70
-    del t70, t78
-    x36 = 1.219*t69
-    del t69
-    t84 = t79 - x36
-    del t79
-    x37 = 1.4069*t71
-    del t71
-    t85 = c5*t83 - s5*x37
-    t86 = c5*x37 + s5*t83
-    del t83, x37
-    t87 = 0.093*t84 + c5*t80 - s5*t81
-    t88 = -t82 + 0.093*t85
-    t89 = c5*t81 + s5*t80
-    del t80, t81
-    t90 = t85 + 1.219*t68
-    del t68, t85
-    t91 = x36 - t84
-    del t84, x36
-    t92 = t90*x12 + t91*x16
-    t93 = t90*x15 + t91*x12
-    del t90, t91
-    t94 = -0.39225*t86 + t87*x12 + t88*x16
-    t95 = t87*x15 + t88*x12
-    del t87, t88
-    t96 = t89 + 0.24171875*s3 + 0.39225*t92
-    t97 = t92 + 0.966875*s3
-    del t92
-    t98 = t93 + 2.275*t67
-    del t67, t93
-    t99 = c3*t97 - s3*t98
-    t100 = c3*t98 + s3*t97
-    del t97, t98
-    t101 = -0.425*t86 + 0.1197*t100 + c3*t94 - s3*t95
-    del t86
-    t102 = -0.1197*t99 + c3*t95 + s3*t94
-    del t94, t95
-    t103 = t96 + 0.425*t99
-    t104 = 2.35004 + t100
-    del t100
-    t105 = t104*x0 + t99*x1
-    del t104, t99
-    t106 = -0.13585*t105 + t101*x0 + t102*x2
-    del t101, t102, t105
-    x52 = x13 + x14
-    del x13, x14
-    t107 = 0.39225*x52
-    del x52
-    x53 = x10 - x11
-    del x10, x11
-    t108 = 0.39225*x53
-    del x53
-    t109 = c5*t107
-    t110 = -s5*t107
-    x38 = -t108 - x30
-    t111 = c6*t109 - s6*x38
-    t112 = -c6*x38 - s6*t109
+    x0 = c2*s2
+    t3 = 0.28*x0
+    x1 = c2*c2
+    t4 = 0.28*x1
+    t5 = 0.21178327591*x0
+    del x0
+    x2 = c2*c3
+    t6 = -x2 + s2*s3
+    t7 = c2*s3 + c3*s2
+    x3 = 0.425*s3
+    t8 = x1*x3 + 0.425*s2*x2
+    del x2
+    x4 = 0.425*c3
+    t9 = x1*x4 - 0.425*c2*s2*s3
+    x38 = x1 + s2*s2
+    del x1
+    t10 = -0.13585 + 0.1197*x38
     del x38
-    x39 = 0.1879*t112
-    del t112
-    x40 = 0.1879*t111
-    del t111
-    t113 = c6*x40 - s6*x39
-    t114 = -c6*x39 - s6*x40
-    del x39, x40
-    t115 = x35 - 0.017784735*t110
-    t116 = t77 + 0.09465*t113
-    t117 = t113 + 1.219*t109
-    del t109, t113
-    x41 = 1.219*t108
-    del t108
-    t118 = t114 - x41
-    del t114
-    x42 = 1.4069*t110
-    del t110
-    t119 = c5*t117 - s5*x42
-    t120 = c5*x42 + s5*t117
-    del t117, x42
-    t121 = 0.093*t118 + c5*t115 - s5*t116
-    x43 = -t82
-    t122 = x43 + 0.093*t119
-    t123 = c5*t116 + s5*t115
-    del t115, t116
-    t124 = t119 + 1.219*t107
-    del t107, t119
-    t125 = x41 - t118
-    del t118, x41
-    t126 = t124*x12 + t125*x16
-    t127 = t124*x15 + t125*x12
-    del t124, t125
-    t128 = -0.39225*t120 + t121*x12 + t122*x16
-    t129 = t121*x15 + t122*x12
-    del t121, t122
-    t130 = t123 + 0.39225*t126
-    t131 = 0.56875 + t127
-    del t127
-    t132 = c3*t126 - s3*t131
-    t133 = c3*t131 + s3*t126
-    del t126, t131
-    t134 = -0.425*t120 + 0.1197*t133 + c3*t128 - s3*t129
-    del t120
-    t135 = -0.1197*t132 + c3*t129 + s3*t128
-    del t128, t129
-    t136 = t130 + 0.425*t132
-    t137 = t132*x1 + t133*x0
-    del t132, t133
-    t138 = -0.13585*t137 + t134*x0 + t135*x2
-    del t134, t135, t137
-    x44 = -x30
-    del x30
-    t139 = -s6*x44
-    t140 = -c6*x44
-    del x44
-    x45 = 0.1879*t140
-    del t140
-    x46 = 0.1879*t139
-    del t139
-    t141 = c6*x46 - s6*x45
-    t142 = -c6*x45 - s6*x46
-    del c6, s6, x45, x46
-    t143 = x35
-    del x35
-    t144 = t77 + 0.09465*t141
-    t145 = c5*t141
-    t146 = s5*t141
-    del t141
-    t147 = 0.093*t142 + c5*t143 - s5*t144
-    t148 = x43 + 0.093*t145
-    del x43
-    t149 = c5*t144 + s5*t143
-    del c5, s5, t143, t144
-    t150 = t145*x12 - t142*x16
-    t151 = t145*x15 - t142*x12
-    del t142, t145
-    t152 = -0.39225*t146 + t147*x12 + t148*x16
-    del x16
-    t153 = t147*x15 + t148*x12
-    del t147, t148
-    t154 = t149 + 0.39225*t150
-    t155 = c3*t150 - s3*t151
-    t156 = c3*t151 + s3*t150
-    del t150, t151
-    t157 = -0.425*t146 + 0.1197*t156 + c3*t152 - s3*t153
-    del t146
-    t158 = -0.1197*t155 + c3*t153 + s3*t152
-    del t152, t153
-    t159 = t154 + 0.425*t155
-    t160 = t155*x1 + t156*x0
-    del t155, t156, x1
-    t161 = -0.13585*t160 + t157*x0 + t158*x2
-    del t157, t158, t160
-    t162 = -t2*x12
+    x5 = -t8
+    del t8
+    x6 = t6*t7
+    t11 = -x5 - 0.25*x6
+    x7 = t6*t6
+    t12 = t9 + 0.25*x7
+    t13 = -0.045348313556*x6
+    t14 = c4*t7 - s4*t6
+    t15 = -c4*t6 - s4*t7
+    del t6, t7
+    x8 = t9 + 0.39225*x7
+    del t9, x7
+    x9 = -x5 - 0.39225*x6
+    del x5, x6
+    t16 = c4*x8 - s4*x9
+    t17 = -c4*x9 - s4*x8
+    del x8, x9
+    x10 = 0.108247244469*t15
+    t18 = t14*x10
+    t19 = c5*t14
+    t20 = -s5*t14
+    x39 = t14*t14 + t15*t15
+    del t14
+    x11 = t10 - 0.093*x39
+    del x39
+    t21 = c5*t16 + s5*x11
+    t22 = c5*x11 - s5*t16
+    del x11
+    t23 = -t20*x10
+    t24 = t19*x10
+    del x10
+    t25 = c6*t19 + s6*t15
+    t26 = c6*t15 - s6*t19
+    x12 = 0.09465*t15
+    del t15
+    x13 = t21 - t19*x12
+    x40 = t19*t19 + t20*t20
+    del t19
+    x14 = -t17 - 0.09465*x40
+    del x40
+    t27 = c6*x13 - s6*x14
+    t28 = -c6*x14 - s6*x13
+    del x13, x14
+    t29 = t22 - t20*x12
     del x12
-    t163 = -t2*x15
-    del t2, x15
-    t164 = c3*t162 - s3*t163
-    t165 = c3*t163 + s3*t162
-    del c3, s3, t162, t163
-    t166 = t164*x0 + t165*x2
-    del t164, t165, x0, x2
+    x15 = 0.0166855268546*t26
+    del t26
+    t30 = -t20*x15
+    del t20
+    t31 = t25*x15
+    del t25, x15
+    x16 = 0.1879*t28
+    del t28
+    x17 = 0.1879*t27
+    del t27
+    t32 = c6*x17 - s6*x16
+    t33 = -c6*x16 - s6*x17
+    del x16, x17
+    t34 = t23 - 0.017784735*t29 + c6*t30
+    del t23
+    t35 = t24 + t31 + 0.09465*t32
+    del t24
+    t36 = -s6*t30
+    del t30
+    t37 = t32 + 1.219*t21
+    del t21, t32
+    t38 = 1.219*t22 + 0.1879*t29
+    del t22, t29
+    x18 = 1.219*t17
+    del t17
+    t39 = t33 - x18
+    del t33
+    t40 = c5*t37 - s5*t38
+    t41 = c5*t38 + s5*t37
+    del t37, t38
+    t42 = 0.093*t39 + c5*t34 - s5*t35
+    t43 = -t36 + 0.093*t40
+    t44 = t18 + c5*t35 + s5*t34
+    del t18, t34, t35
+    t45 = t40 + 1.219*t16
+    del t16, t40
+    t46 = x18 - t39
+    del t39, x18
+    t47 = t41 + 1.219*t10
+    del t41
+    t48 = -c4*t46 - s4*t45
+    t49 = c4*t45 - s4*t46
+    del t45, t46
+    t50 = -0.39225*t47 - 0.56875*t10 - c4*t43 - s4*t42
+    t51 = c4*t42 - s4*t43
+    del t42, t43
+    t52 = t13 + t44 + 0.56875*t11 + 0.39225*t48
+    del t13
+    t53 = t48 + 2.275*t11
+    del t11, t48
+    t54 = t49 + 2.275*t12
+    del t12, t49
+    t55 = t47 + 2.275*t10
+    del t10, t47
+    t56 = c3*t53 - s3*t54
+    t57 = c3*t54 + s3*t53
+    del t53, t54
+    t58 = 0.319252934 - 0.425*t55 + 0.1197*t57 + c3*t50 - s3*t51
+    del t55
+    t59 = -0.1197*t56 + c3*t51 + s3*t50
+    del t50, t51
+    t60 = t5 + t52 + 0.425*t56 + 2.35004*t3
+    del t5
+    t61 = t56 + 8.393*t3
+    del t3, t56
+    t62 = t57 + 8.393*t4
+    del t4, t57
+    t63 = -c2*t62 - s2*t61
+    del t61, t62
+    t64 = -0.13585*t63 + s2*t59 - c2*t58
+    del t58, t59, t63
+    t65 = 0.25 + x4
+    x19 = 0.39225 + x4
+    del x4
+    t66 = c4*x19 - s4*x3
+    t67 = -c4*x3 - s4*x19
+    del x19, x3
+    t68 = c5*t66
+    t69 = -s5*t66
+    t70 = c6*s5
+    t71 = -s5*s6
+    x41 = c5*c5 + s5*s5
+    x20 = 0.09465*x41
+    del x41
+    x21 = -t67 - x20
+    t72 = c6*t68 - s6*x21
+    t73 = -c6*x21 - s6*t68
+    del x21
+    x22 = 0.0166855268546*t71
+    del t71
+    t74 = -c5*x22
+    t75 = t70*x22
+    del t70, x22
+    x23 = 0.1879*t73
+    del t73
+    x24 = 0.1879*t72
+    del t72
+    t76 = c6*x24 - s6*x23
+    t77 = -c6*x23 - s6*x24
+    del x23, x24
+    x25 = c6*t74
+    t78 = x25 - 0.017784735*t69
+    t79 = t75 + 0.09465*t76
+    t80 = -s6*t74
+    del t74
+    t81 = t76 + 1.219*t68
+    del t68, t76
+    x26 = 1.219*t67
+    del t67
+    t82 = t77 - x26
+    del t77
+    x27 = 1.4069*t69
+    del t69
+    t83 = c5*t81 - s5*x27
+    t84 = c5*x27 + s5*t81
+    del t81, x27
+    t85 = 0.093*t82 + c5*t78 - s5*t79
+    t86 = -t80 + 0.093*t83
+    t87 = c5*t79 + s5*t78
+    del t78, t79
+    t88 = t83 + 1.219*t66
+    del t66, t83
+    t89 = x26 - t82
+    del t82, x26
+    t90 = -c4*t89 - s4*t88
+    t91 = c4*t88 - s4*t89
+    del t88, t89
+    t92 = -0.39225*t84 - c4*t86 - s4*t85
+    t93 = c4*t85 - s4*t86
+    del t85, t86
+    t94 = t87 + 0.24171875*s3 + 0.39225*t90
+    t95 = t90 + 0.966875*s3
+    del t90
+    t96 = t91 + 2.275*t65
+    del t65, t91
+    t97 = c3*t95 - s3*t96
+    t98 = c3*t96 + s3*t95
+    del t95, t96
+    t99 = -0.425*t84 + 0.1197*t98 + c3*t92 - s3*t93
+    del t84
+    t100 = -0.1197*t97 + c3*t93 + s3*t92
+    del t92, t93
+    t101 = t94 + 0.425*t97
+    t102 = 2.35004 + t98
+    del t98
+    t103 = -c2*t102 - s2*t97
+    del t102, t97
+    t104 = -0.13585*t103 + s2*t100 - c2*t99
+    del t100, t103, t99
+    x28 = 0.39225*c4
+    t105 = c5*x28
+    t106 = -s5*x28
+    del x28
+    x29 = -x20 + 0.39225*s4
+    t107 = c6*t105 - s6*x29
+    t108 = -c6*x29 - s6*t105
+    del x29
+    x30 = 0.1879*t108
+    del t108
+    x31 = 0.1879*t107
+    del t107
+    t109 = c6*x31 - s6*x30
+    t110 = -c6*x30 - s6*x31
+    del x30, x31
+    t111 = x25 - 0.017784735*t106
+    t112 = t75 + 0.09465*t109
+    t113 = t109 + 1.219*t105
+    del t105, t109
+    x32 = 0.47815275*s4
+    t114 = t110 + x32
+    del t110
+    x33 = 1.4069*t106
+    del t106
+    t115 = c5*t113 - s5*x33
+    t116 = c5*x33 + s5*t113
+    del t113, x33
+    t117 = 0.093*t114 + c5*t111 - s5*t112
+    x34 = -t80
+    t118 = x34 + 0.093*t115
+    t119 = c5*t112 + s5*t111
+    del t111, t112
+    t120 = t115 + 0.47815275*c4
+    del t115
+    t121 = -t114 - x32
+    del t114, x32
+    t122 = -c4*t121 - s4*t120
+    t123 = c4*t120 - s4*t121
+    del t120, t121
+    t124 = -0.39225*t116 - c4*t118 - s4*t117
+    t125 = c4*t117 - s4*t118
+    del t117, t118
+    t126 = t119 + 0.39225*t122
+    t127 = 0.56875 + t123
+    del t123
+    t128 = c3*t122 - s3*t127
+    t129 = c3*t127 + s3*t122
+    del t122, t127
+    t130 = -0.425*t116 + 0.1197*t129 + c3*t124 - s3*t125
+    del t116
+    t131 = -0.1197*t128 + c3*t125 + s3*t124
+    del t124, t125
+    t132 = t126 + 0.425*t128
+    t133 = -c2*t129 - s2*t128
+    del t128, t129
+    t134 = -0.13585*t133 + s2*t131 - c2*t130
+    del t130, t131, t133
+    x35 = -x20
+    del x20
+    t135 = -s6*x35
+    t136 = -c6*x35
+    del x35
+    x36 = 0.1879*t136
+    del t136
+    x37 = 0.1879*t135
+    del t135
+    t137 = c6*x37 - s6*x36
+    t138 = -c6*x36 - s6*x37
+    del c6, s6, x36, x37
+    t139 = x25
+    del x25
+    t140 = t75 + 0.09465*t137
+    t141 = c5*t137
+    t142 = s5*t137
+    del t137
+    t143 = 0.093*t138 + c5*t139 - s5*t140
+    t144 = x34 + 0.093*t141
+    del x34
+    t145 = c5*t140 + s5*t139
+    del c5, s5, t139, t140
+    t146 = c4*t138 - s4*t141
+    t147 = c4*t141 + s4*t138
+    del t138, t141
+    t148 = -0.39225*t142 - c4*t144 - s4*t143
+    t149 = c4*t143 - s4*t144
+    del t143, t144
+    t150 = t145 + 0.39225*t146
+    t151 = c3*t146 - s3*t147
+    t152 = c3*t147 + s3*t146
+    del t146, t147
+    t153 = -0.425*t142 + 0.1197*t152 + c3*t148 - s3*t149
+    del t142
+    t154 = -0.1197*t151 + c3*t149 + s3*t148
+    del t148, t149
+    t155 = t150 + 0.425*t151
+    t156 = -c2*t152 - s2*t151
+    del t151, t152
+    t157 = -0.13585*t156 + s2*t154 - c2*t153
+    del t153, t154, t156
+    t158 = s4*t2
+    del s4
+    t159 = -c4*t2
+    del c4, t2
+    t160 = c3*t158 - s3*t159
+    t161 = c3*t159 + s3*t158
+    del c3, s3, t158, t159
+    t162 = s2*t161 - c2*t160
+    del c2, s2, t160, t161
     C = np.empty(shape + (6, 6))
-    C[..., 0, 0] = t66
-    C[..., 0, 1] = t106
-    C[..., 0, 2] = t138
-    C[..., 0, 3] = t161
-    C[..., 0, 4] = t166
+    C[..., 0, 0] = t64
+    C[..., 0, 1] = t104
+    C[..., 0, 2] = t134
+    C[..., 0, 3] = t157
+    C[..., 0, 4] = t162
     C[..., 0, 5] = 0.0
-    C[..., 1, 0] = t62
-    C[..., 1, 1] = t103
-    C[..., 1, 2] = t136
-    C[..., 1, 3] = t159
+    C[..., 1, 0] = t60
+    C[..., 1, 1] = t101
+    C[..., 1, 2] = t132
+    C[..., 1, 3] = t155
     C[..., 1, 4] = t1
     C[..., 1, 5] = 0.0
-    C[..., 2, 0] = t54
-    C[..., 2, 1] = t96
-    C[..., 2, 2] = t130
-    C[..., 2, 3] = t154
+    C[..., 2, 0] = t52
+    C[..., 2, 1] = t94
+    C[..., 2, 2] = t126
+    C[..., 2, 3] = t150
     C[..., 2, 4] = t1
     C[..., 2, 5] = 0.0
-    C[..., 3, 0] = t46
-    C[..., 3, 1] = t89
-    C[..., 3, 2] = t123
-    C[..., 3, 3] = t149
+    C[..., 3, 0] = t44
+    C[..., 3, 1] = t87
+    C[..., 3, 2] = t119
+    C[..., 3, 3] = t145
     C[..., 3, 4] = t1
     C[..., 3, 5] = 0.0
-    C[..., 4, 0] = t38
-    C[..., 4, 1] = t82
-    C[..., 4, 2] = t82
-    C[..., 4, 3] = t82
+    C[..., 4, 0] = t36
+    C[..., 4, 1] = t80
+    C[..., 4, 2] = t80
+    C[..., 4, 3] = t80
     C[..., 4, 4] = 0.0
     C[..., 4, 5] = 0.0
-    C[..., 5, 0] = t33
-    C[..., 5, 1] = t77
-    C[..., 5, 2] = t77
-    C[..., 5, 3] = t77
+    C[..., 5, 0] = t31
+    C[..., 5, 1] = t75
+    C[..., 5, 2] = t75
+    C[..., 5, 3] = t75
     C[..., 5, 4] = t0
     C[..., 5, 5] = 0.0
     return C
@@ -4171,7 +3934,7 @@ def centrifugal_coefficients(q, params=None):
 def coriolis_matrix(q, qd, params=None):
     """Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
 
-    Exercise 6.17; 1124 mul, 991 add, 0 div, calls: cos 6, sin 6.
+    Exercise 6.17; 1088 mul, 960 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -4187,8 +3950,6 @@ def coriolis_matrix(q, qd, params=None):
     qd4 = qd[..., 3]
     qd5 = qd[..., 4]
     qd6 = qd[..., 5]
-    ca0 = np.cos(1.57079632679)
-    sa1 = np.sin(1.57079632679)
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -4210,1473 +3971,1402 @@ def coriolis_matrix(q, qd, params=None):
     t1 = x1
     x2 = s5*t0
     t2 = x2
-    x3 = -c2*sa1 - ca0*s2
-    t3 = x3
-    x4 = c2*ca0 - s2*sa1
-    del c2, s2
-    x5 = -x4
+    x3 = c2*s2
+    t3 = 0.28*x3
+    x4 = c2*c2
+    x5 = 0.28*x4
     t4 = x5
-    x6 = t3*t4
-    t5 = -0.28*x6
-    x7 = t3*t3
-    x8 = 0.28*x7
-    t6 = x8
-    t7 = -0.21178327591*x6
+    t5 = 0.21178327591*x3
+    del x3
+    x6 = c2*c3
+    t6 = -x6 + s2*s3
+    t7 = c2*s3 + c3*s2
+    x7 = 0.425*x4
+    x8 = 0.425*s2
+    x9 = x6*x8
     del x6
-    x9 = c3*t3
-    x10 = s3*t4
-    t8 = x10 + x9
-    t9 = c3*t4 - s3*t3
-    x11 = 0.425*t4
-    x12 = x11*x9
-    del x9
-    t10 = -x12 + 0.425*s3*x7
-    x13 = 0.425*c3
-    x14 = 0.425*t3*x10
-    del x10
-    t11 = x14 + x13*x7
-    x244 = x7 + t4*t4
-    t12 = -0.13585 + 0.1197*x244
-    del x244
-    x15 = t8*t9
-    x16 = -0.25*x15
-    t13 = t10 + x16
-    x17 = t8*t8
-    x18 = 0.25*x17
-    x19 = t11 + x18
-    t14 = x19
-    t15 = -0.045348313556*x15
-    x20 = c4*ca0
-    x21 = s4*sa1
-    x22 = x20 - x21
-    x23 = t8*x22
-    x24 = c4*sa1
-    del c4, sa1
-    x25 = ca0*s4
-    del ca0, s4
-    x26 = x24 + x25
-    t16 = x23 + t9*x26
-    x27 = -x26
-    t17 = t8*x27 + t9*x22
-    x28 = -0.39225*x15
-    del x15
-    x29 = t10 + x28
-    del t10
-    x30 = x22*x29
-    x31 = 0.39225*x17
-    del x17
-    x32 = t11 + x31
-    del t11
-    t18 = x30 + x26*x32
-    x33 = x27*x29
-    del x29
-    t19 = x33 + x22*x32
-    x34 = 0.108247244469*t17
-    t20 = t16*x34
-    x35 = c5*t16
-    t21 = x35
-    x36 = -s5*t16
-    t22 = x36
-    x245 = t16*t16 + t17*t17
-    x37 = 0.093*x245
-    del x245
-    x38 = t12 - x37
-    t23 = c5*t18 + s5*x38
-    t24 = c5*x38 - s5*t18
-    del x38
-    t25 = -t22*x34
-    t26 = t21*x34
-    x39 = c6*t21
-    x40 = s6*t17
-    t27 = x39 + x40
-    x41 = c6*t17
-    x42 = s6*t21
-    t28 = x41 - x42
-    x43 = 0.09465*t21
-    x44 = t23 - t17*x43
-    x246 = t21*t21 + t22*t22
-    x45 = -t19 - 0.09465*x246
-    del x246
-    x46 = -s6*x45
-    t29 = x46 + c6*x44
-    x47 = c6*x45
-    del x45
-    t30 = -x47 - s6*x44
-    del x44
-    x48 = -t24
-    x49 = 0.09465*t22
-    t31 = -x48 - t17*x49
-    x50 = 0.0166855268546*t28
-    t32 = -t22*x50
-    t33 = t27*x50
-    x51 = 0.1879*t30
-    del t30
-    x52 = 0.1879*t29
-    del t29
-    t34 = c6*x52 - s6*x51
-    t35 = -c6*x51 - s6*x52
-    del x51, x52
-    x53 = t25 - 0.017784735*t31
-    del t25
-    t36 = x53 + c6*t32
-    t37 = t26 + t33 + 0.09465*t34
-    del t26
-    t38 = -s6*t32
-    del t32
-    x54 = 1.219*t23
-    t39 = t34 + x54
-    del t34
-    x55 = 1.219*t24
-    t40 = x55 + 0.1879*t31
-    del t31
-    x56 = 1.219*t19
-    t41 = t35 - x56
-    del t35
-    t42 = c5*t39 - s5*t40
-    t43 = c5*t40 + s5*t39
-    del t39, t40
-    x57 = 0.093*t41 - s5*t37
-    t44 = x57 + c5*t36
-    x58 = -0.093*t42
-    t45 = -t38 - x58
-    x59 = t20 + c5*t37
-    del t37
-    t46 = x59 + s5*t36
-    del t36
-    x60 = 1.219*t18
-    del t18
-    t47 = t42 + x60
-    del t42
-    t48 = x56 - t41
-    del t41
-    x61 = 1.219*t12
-    t49 = t43 + x61
-    del t43
-    t50 = t47*x22 + t48*x27
-    t51 = t47*x26 + t48*x22
-    del t47, t48
-    x62 = 0.56875*t12
-    x63 = x62 + 0.39225*t49
-    t52 = -x63 + t44*x22 + t45*x27
-    t53 = t44*x26 + t45*x22
-    del t44, t45
-    x64 = t15 + 0.56875*t13
-    x65 = x64 + 0.39225*t50
-    t54 = t46 + x65
-    x66 = 2.275*t13
-    del t13
-    t55 = t50 + x66
-    del t50
-    x67 = 2.275*t14
-    del t14
-    t56 = t51 + x67
-    del t51
-    x68 = 2.275*t12
-    t57 = t49 + x68
-    del t49
-    t58 = c3*t55 - s3*t56
-    t59 = c3*t56 + s3*t55
-    del t55, t56
-    x69 = 0.319252934 - 0.425*t57 + 0.1197*t59
-    del t57
-    t60 = x69 + c3*t52 - s3*t53
-    x70 = -0.1197*t58
-    t61 = x70 + c3*t53 + s3*t52
-    del t52, t53
-    x71 = t7 + 2.35004*t5
-    del t7
-    x72 = x71 + 0.425*t58
-    t62 = t54 + x72
-    x73 = 8.393*t5
-    del t5
-    t63 = t58 + x73
-    del t58
-    x74 = 8.393*t6
-    del t6
-    t64 = t59 + x74
-    del t59
-    t65 = t63*x4 + t64*x3
-    del t63, t64
-    x75 = -0.13585*t65
-    del t65
-    t66 = x75 + t60*x3 + t61*x5
-    del t60, t61
-    t67 = 0.25 + x13
-    x76 = 0.39225 + x13
-    x77 = 0.425*s3
-    x78 = x22*x77
-    t68 = x78 + x26*x76
-    x79 = x27*x77
-    del x77
-    t69 = x79 + x22*x76
-    del x76
-    t70 = c5*t68
-    t71 = -s5*t68
-    x80 = c6*s5
-    t72 = x80
-    x81 = s5*s6
-    t73 = -x81
-    x82 = c6*t70
-    x83 = c5*c5
-    x84 = s5*s5
-    x247 = x83 + x84
-    x85 = 0.09465*x247
-    del x247
-    x86 = -t69 - x85
-    t74 = x82 - s6*x86
-    x87 = s6*t70
-    t75 = -x87 - c6*x86
-    del x86
-    x88 = 0.0166855268546*t73
-    t76 = -c5*x88
-    t77 = t72*x88
-    x89 = 0.1879*t75
-    del t75
-    x90 = 0.1879*t74
-    del t74
-    t78 = c6*x90 - s6*x89
-    t79 = -c6*x89 - s6*x90
-    del x89, x90
-    x91 = -0.017784735*t71
-    x92 = c6*t76
-    t80 = x91 + x92
-    x93 = 0.09465*t78
-    t81 = t77 + x93
-    t82 = -s6*t76
-    del t76
-    x94 = 1.219*t70
-    del t70
-    t83 = t78 + x94
-    del t78
-    x95 = 1.219*t69
-    t84 = t79 - x95
-    del t79
-    x96 = 1.4069*t71
-    del t71
-    x97 = -s5*x96
-    t85 = x97 + c5*t83
-    x98 = c5*x96
-    del x96
-    t86 = x98 + s5*t83
-    del t83
-    x99 = 0.093*t84
-    x100 = x99 - s5*t81
-    t87 = x100 + c5*t80
-    x101 = -0.093*t85
-    t88 = -t82 - x101
-    x102 = c5*t81
-    del t81
-    t89 = x102 + s5*t80
-    del t80
-    x103 = 1.219*t68
-    del t68
-    t90 = t85 + x103
-    del t85
-    t91 = x95 - t84
-    del t84
-    t92 = t90*x22 + t91*x27
-    t93 = t90*x26 + t91*x22
-    del t90, t91
-    x104 = -0.39225*t86
-    t94 = x104 + t87*x22 + t88*x27
-    t95 = t87*x26 + t88*x22
-    del t87, t88
-    x105 = 0.24171875*s3
-    x106 = x105 + 0.39225*t92
-    t96 = t89 + x106
-    x107 = 0.966875*s3
-    t97 = t92 + x107
-    del t92
-    x108 = 2.275*t67
-    del t67
-    t98 = t93 + x108
-    del t93
-    t99 = c3*t97 - s3*t98
-    t100 = c3*t98 + s3*t97
-    del t97, t98
-    x109 = -0.425*t86 + 0.1197*t100
-    del t86
-    t101 = x109 + c3*t94 - s3*t95
-    x110 = -0.1197*t99
-    t102 = x110 + c3*t95 + s3*t94
-    del t94, t95
-    x111 = 0.425*t99
-    t103 = t96 + x111
-    t104 = 2.35004 + t100
-    del t100
-    t105 = t104*x3 + t99*x4
-    del t104, t99
-    x112 = -0.13585*t105
-    del t105
-    t106 = x112 + t101*x3 + t102*x5
-    del t101, t102
-    x248 = x24 + x25
-    del x24, x25
-    t107 = 0.39225*x248
-    del x248
-    x249 = x20 - x21
-    del x20, x21
-    t108 = 0.39225*x249
-    del x249
-    t109 = c5*t107
-    t110 = -s5*t107
-    x113 = c6*t109
-    x114 = -t108 - x85
-    t111 = x113 - s6*x114
-    x115 = s6*t109
-    t112 = -x115 - c6*x114
-    del x114
-    x116 = 0.1879*t112
-    del t112
-    x117 = 0.1879*t111
-    del t111
-    t113 = c6*x117 - s6*x116
-    t114 = -c6*x116 - s6*x117
-    del x116, x117
-    x118 = -0.017784735*t110
-    t115 = x118 + x92
-    x119 = 0.09465*t113
-    t116 = t77 + x119
-    x120 = 1.219*t109
-    del t109
-    t117 = t113 + x120
-    del t113
-    x121 = 1.219*t108
-    t118 = t114 - x121
-    del t114
-    x122 = 1.4069*t110
-    del t110
-    x123 = -s5*x122
-    t119 = x123 + c5*t117
-    x124 = c5*x122
-    del x122
-    t120 = x124 + s5*t117
-    del t117
-    x125 = 0.093*t118
-    x126 = x125 - s5*t116
-    t121 = x126 + c5*t115
-    x127 = -t82
-    x128 = 0.093*t119
-    t122 = x127 + x128
-    x129 = c5*t116
-    del t116
-    t123 = x129 + s5*t115
-    del t115
-    x130 = 1.219*t107
-    del t107
-    t124 = t119 + x130
-    del t119
-    t125 = x121 - t118
-    del t118
-    t126 = t124*x22 + t125*x27
-    t127 = t124*x26 + t125*x22
-    del t124, t125
-    x131 = -0.39225*t120
-    t128 = x131 + t121*x22 + t122*x27
-    t129 = t121*x26 + t122*x22
-    del t121, t122
-    x132 = 0.39225*t126
-    t130 = t123 + x132
-    t131 = 0.56875 + t127
-    del t127
-    t132 = c3*t126 - s3*t131
-    t133 = c3*t131 + s3*t126
-    del t126, t131
-    x133 = -0.425*t120 + 0.1197*t133
-    del t120
-    t134 = x133 + c3*t128 - s3*t129
-    x134 = -0.1197*t132
-    t135 = x134 + c3*t129 + s3*t128
-    del t128, t129
-    x135 = 0.425*t132
-    t136 = t130 + x135
-    t137 = t132*x4 + t133*x3
-    del t132, t133
-    x136 = -0.13585*t137
-    del t137
-    t138 = x136 + t134*x3 + t135*x5
-    del t134, t135
-    x137 = -x85
-    del x85
-    t139 = -s6*x137
-    t140 = -c6*x137
-    del x137
-    x138 = 0.1879*t140
-    del t140
-    x139 = 0.1879*t139
-    del t139
-    t141 = c6*x139 - s6*x138
-    t142 = -c6*x138 - s6*x139
-    del x138, x139
-    t143 = x92
-    del x92
-    x140 = 0.09465*t141
-    t144 = t77 + x140
-    t145 = c5*t141
-    t146 = s5*t141
-    del t141
-    x141 = 0.093*t142
-    x142 = x141 - s5*t144
-    t147 = x142 + c5*t143
-    x143 = 0.093*t145
-    t148 = x127 + x143
-    x144 = c5*t144
-    del t144
-    t149 = x144 + s5*t143
-    del t143
-    t150 = t145*x22 - t142*x27
-    t151 = t145*x26 - t142*x22
-    del t142, t145
-    x145 = -0.39225*t146
-    t152 = x145 + t147*x22 + t148*x27
-    t153 = t147*x26 + t148*x22
-    del t147, t148
-    x146 = 0.39225*t150
-    t154 = t149 + x146
-    t155 = c3*t150 - s3*t151
-    t156 = c3*t151 + s3*t150
-    del t150, t151
-    x147 = -0.425*t146 + 0.1197*t156
-    del t146
-    t157 = x147 + c3*t152 - s3*t153
-    x148 = -0.1197*t155
-    t158 = x148 + c3*t153 + s3*t152
-    del t152, t153
-    x149 = 0.425*t155
-    t159 = t154 + x149
-    t160 = t155*x4 + t156*x3
-    del t155, t156
-    x150 = -0.13585*t160
-    del t160
-    t161 = x150 + t157*x3 + t158*x5
-    del t157, t158
-    t162 = -t2*x22
-    t163 = -t2*x26
-    del t2
-    t164 = c3*t162 - s3*t163
-    t165 = c3*t163 + s3*t162
-    del t162, t163
-    t166 = t164*x3 + t165*x5
-    del t164, t165
-    t167 = 0.28 + x8
-    del x8
-    t168 = -0.13585 - 0.56*t4
-    x151 = 0.425 + 0.425*x7
-    t169 = -x12 + s3*x151
-    del x12
-    t170 = x14 + c3*x151
-    del x14, x151
-    t171 = -0.13585 - x11 + 0.1197*x7 - t4*(0.425 - 0.1197*t4)
-    del x11, x7
-    t172 = t169 + x16
-    del x16
-    t173 = 0.25 + t170 + x18
-    del x18
-    x152 = -0.5*t9
-    t174 = t171 + x152
-    t175 = t9*x22 - t8*x26
-    t176 = -x23 + t9*x27
-    del x23
-    x153 = t169 + x28
-    del t169, x28
-    x154 = 0.39225 + t170 + x31
-    del t170, x31
-    t177 = x153*x22 + x154*x26
-    t178 = x153*x27 + x154*x22
-    del x153, x154
-    x155 = -0.7845*t9
-    t179 = t171 + x155
-    del t171
-    t180 = -x34 + 0.111172755531*t175
-    t181 = s5 + x35
-    del x35
-    t182 = c5 + x36
-    del x36
-    t183 = c5*t175
-    t184 = -s5*t175
-    x250 = t16 + t176
-    x156 = 0.093*x250
-    del x250
-    x157 = t177 + x156
-    x158 = t179 - x37
-    t185 = c5*x157 + s5*x158
-    t186 = c5*x158 - s5*x157
-    del x157, x158
-    x251 = t17 - t175
-    del t175
-    x159 = 0.093*x251
-    del x251
-    t187 = -t178 - x159
-    x160 = t182*x34
-    t188 = -x160 + 0.111172755531*t183
-    x161 = t181*x34
-    del x34
-    t189 = x161 + 0.111172755531*t184
-    t190 = x40 + c6*t181
-    del x40
-    t191 = x41 - s6*t181
-    del x41
-    t192 = c6*t183 + s6*t176
-    t193 = c6*t176 - s6*t183
-    x162 = 0.09465*t17
-    x163 = -t181*x162
-    x164 = x163 + 0.09465*t184
-    x165 = t185 + x164
-    x252 = t181*t181 + t182*t182
-    del t181
-    x166 = 0.09465*x252
-    del x252
-    x167 = t187 - x166
-    t194 = c6*x165 - s6*x167
-    t195 = -c6*x167 - s6*x165
-    del x165, x167
-    x168 = t182*x162
-    del x162
-    x169 = x168 + 0.09465*t183
-    del t183
-    t196 = t186 - x169
-    x170 = 0.0166855268546*t191
-    del t191
-    x171 = t182*x170
-    del t182
-    t197 = -x171 + 0.0171364731454*t192
-    del t192
-    x172 = t190*x170
-    del t190, x170
-    t198 = x172 + 0.0171364731454*t184
-    del t184
-    x173 = 0.1879*t195
-    del t195
-    x174 = 0.1879*t194
-    del t194
-    t199 = c6*x174 - s6*x173
-    t200 = -c6*x173 - s6*x174
-    del x173, x174
-    x175 = 0.033822*t193
-    del t193
-    x176 = t188 + c6*t197 - s6*x175
-    del t188
-    t201 = x176 - 0.017784735*t196
-    x177 = t189 + t198
-    del t189
-    t202 = x177 + 0.09465*t199
-    x178 = 0.21942*t176
-    del t176
-    t203 = -x178 - c6*x175 - s6*t197
-    del t197, x175
-    t204 = t199 + 1.219*t185
-    del t185, t199
-    t205 = 1.219*t186 + 0.1879*t196
-    del t186, t196
-    t206 = t200 + 1.219*t187
-    del t187, t200
-    t207 = c5*t204 - s5*t205
-    t208 = c5*t205 + s5*t204
-    del t204, t205
-    t209 = t180 + 0.093*t206 + c5*t201 - s5*t202
-    x179 = -t203
-    del t203
-    x180 = x178 + x179
-    del x178
-    t210 = x180 + 0.093*t207
-    t211 = t20 + c5*t202 + s5*t201
-    del t201, t202
-    t212 = t207 + 1.219*t177
-    del t177, t207
-    t213 = -t206 + 1.219*t178
-    del t178, t206
-    t214 = t208 + 1.219*t179
-    del t179, t208
-    t215 = t212*x22 + t213*x27
-    t216 = t212*x26 + t213*x22
-    del t212, t213
-    x181 = 0.094791627112*t9
-    del t9
-    t217 = x181 - 0.39225*t214 - 0.56875*t174 + t209*x22 + t210*x27
-    x182 = -0.004095*t8
+    t8 = x9 + s3*x7
+    x10 = 0.425*c3
+    x11 = 0.425*c2*s2*s3
+    t9 = -x11 + x10*x4
+    x226 = x4 + s2*s2
+    t10 = -0.13585 + 0.1197*x226
+    del x226
+    x12 = -t8
     del t8
-    t218 = x182 + t209*x26 + t210*x22
-    del t209, t210
-    t219 = t15 + t211 + 0.56875*t172 + 0.39225*t215
-    del t15
-    t220 = t215 + 2.275*t172
-    del t172, t215
-    t221 = t216 + 2.275*t173
-    del t173, t216
-    t222 = t214 + 2.275*t174
-    del t174, t214
-    t223 = c3*t220 - s3*t221
-    t224 = c3*t221 + s3*t220
-    del t220, t221
-    t225 = -2.35004*t168 - 0.425*t222 + 0.1197*t224 + 0.43867395182*t4 + c3*t217 - s3*t218
-    del t168, t222, t4
-    t226 = -0.0151074*t3 - 0.1197*t223 + c3*t218 + s3*t217
-    del t217, t218, t3
-    t227 = t219 + x71 + 0.425*t223
-    t228 = t223 + x73
-    del t223
-    t229 = t224 + 8.393*t167
-    del t167, t224
-    t230 = t228*x4 + t229*x3
-    del t228, t229
-    t231 = -0.13585*t230 + t225*x3 + t226*x5
-    del t225, t226, t230
-    t232 = t231 - t106 - t66
-    del t231
-    t233 = t227 - t103 - t62
-    del t227
-    t234 = t219 - t54 - t96
-    del t219
-    t235 = t211 - t46 - t89
-    del t211
-    x183 = t38 + t82
-    t236 = -x179 - x183
-    del x179
-    x184 = t33 + t77
-    t237 = t198 - x184
-    del t198
-    t238 = 0.25 + x19
-    del x19
-    t239 = t12 + x152
-    del x152
-    x185 = 0.39225 + x32
-    del x32
-    t240 = x30 + x185*x26
-    del x30
-    t241 = x33 + x185*x22
-    del x185, x33
-    t242 = t12 + x155
-    del t12, x155
-    x186 = t240 + x156
-    del x156
-    x187 = t242 - x37
-    del x37
-    t243 = c5*x186 + s5*x187
-    t244 = c5*x187 - s5*x186
-    del x186, x187
-    t245 = -t241 - x159
-    del x159
-    x188 = t243 + x164
-    del x164
-    x189 = t245 - x166
-    t246 = c6*x188 - s6*x189
-    t247 = -c6*x189 - s6*x188
-    del x188, x189
-    t248 = t244 - x169
-    del x169
-    x190 = 0.1879*t247
-    del t247
-    x191 = 0.1879*t246
-    del t246
-    t249 = c6*x191 - s6*x190
-    t250 = -c6*x190 - s6*x191
-    del x190, x191
-    t251 = x176 - 0.017784735*t248
-    del x176
-    t252 = x177 + 0.09465*t249
-    del x177
-    t253 = t249 + 1.219*t243
-    del t243, t249
-    t254 = 1.219*t244 + 0.1879*t248
-    del t244, t248
-    t255 = t250 + 1.219*t245
-    del t245, t250
-    t256 = c5*t253 - s5*t254
-    t257 = c5*t254 + s5*t253
-    del t253, t254
-    t258 = t180 + 0.093*t255 + c5*t251 - s5*t252
-    del t180
-    t259 = x180 + 0.093*t256
-    del x180
-    t260 = t20 + c5*t252 + s5*t251
-    del t251, t252
-    t261 = t256 + 1.219*t240
-    del t240, t256
-    t262 = -t255 + 1.219*t241
-    del t241, t255
-    t263 = t257 + 1.219*t242
-    del t242, t257
-    t264 = t261*x22 + t262*x27
-    t265 = t261*x26 + t262*x22
-    del t261, t262
-    t266 = x181 - 0.39225*t263 - 0.56875*t239 + t258*x22 + t259*x27
-    del x181
-    t267 = x182 + t258*x26 + t259*x22
-    del t258, t259, x182
-    t268 = t260 + x64 + 0.39225*t264
-    t269 = t264 + x66
-    del t264
-    t270 = t265 + 2.275*t238
-    del t238, t265
-    t271 = t263 + 2.275*t239
-    del t239, t263
-    t272 = c3*t269 - s3*t270
-    t273 = c3*t270 + s3*t269
-    del t269, t270
-    t274 = 0.319252934 - 0.425*t271 + 0.1197*t273 + c3*t266 - s3*t267
-    del t271
-    t275 = -0.1197*t272 + c3*t267 + s3*t266
-    del t266, t267
-    t276 = t268 + x71 + 0.425*t272
-    t277 = t272 + x73
-    del t272
-    t278 = t273 + x74
-    del t273
-    t279 = t277*x4 + t278*x3
-    del t277, t278
-    t280 = -0.13585*t279 + t274*x3 + t275*x5
-    del t274, t275, t279
-    t281 = t280 - t138 - t66
-    del t280
-    t282 = t276 - t136 - t62
-    del t276
-    t283 = t268 - t130 - t54
-    del t268
-    t284 = t260 - t123 - t46
-    del t260
-    t285 = c5*t17
-    t286 = -s5*t17
-    t287 = -x160 + 0.111172755531*t285
-    del x160
-    t288 = x161 + 0.111172755531*t286
-    del x161
-    t289 = c6*t285 - s6*t16
-    t290 = -c6*t16 - s6*t285
-    x192 = t23 + x163 + 0.09465*t286
-    del x163
-    x193 = -t19 - x166
-    del t19, x166
-    t291 = c6*x192 - s6*x193
-    t292 = -c6*x193 - s6*x192
-    del x192, x193
-    t293 = -x168 - x48 - 0.09465*t285
-    del t285, x168, x48
-    t294 = -x171 + 0.0171364731454*t289
-    del t289, x171
-    t295 = x172 + 0.0171364731454*t286
-    del t286, x172
-    x194 = 0.1879*t292
-    del t292
-    x195 = 0.1879*t291
-    del t291
-    t296 = c6*x195 - s6*x194
-    t297 = -c6*x194 - s6*x195
-    del x194, x195
-    x196 = 0.033822*t290
-    del t290
-    t298 = t287 - 0.017784735*t293 + c6*t294 - s6*x196
-    del t287
-    t299 = t288 + t295 + 0.09465*t296
-    del t288
-    x197 = 0.21942*t16
-    del t16
-    t300 = x197 - c6*x196 - s6*t294
-    del t294, x196
-    t301 = t296 + x54
-    del t296
-    t302 = x55 + 0.1879*t293
-    del t293
-    t303 = t297 - x56
-    del t297
-    t304 = c5*t301 - s5*t302
-    t305 = c5*t302 + s5*t301
-    del t301, t302
-    t306 = 0.093*t303 + 0.002925511062*t17 + c5*t298 - s5*t299
-    t307 = -t300 - x197 + 0.093*t304
-    del x197
-    t308 = t20 + c5*t299 + s5*t298
-    del t298, t299
-    t309 = t304 + x60
-    del t304
-    t310 = x56 - t303
-    del t303
-    t311 = t305 + x61
-    del t305
-    t312 = t309*x22 + t310*x27
-    t313 = t309*x26 + t310*x22
-    del t309, t310
-    t314 = -x62 - 0.39225*t311 + t306*x22 + t307*x27
-    t315 = t306*x26 + t307*x22
-    del t306, t307
-    t316 = t308 + x64 + 0.39225*t312
-    t317 = t312 + x66
-    del t312
-    t318 = t313 + x67
-    del t313
-    t319 = t311 + x68
-    del t311
-    t320 = c3*t317 - s3*t318
-    t321 = c3*t318 + s3*t317
-    del t317, t318
-    t322 = 0.319252934 - 0.425*t319 + 0.1197*t321 + c3*t314 - s3*t315
-    del t319
-    t323 = -0.1197*t320 + c3*t315 + s3*t314
-    del t314, t315
-    t324 = t316 + x71 + 0.425*t320
-    t325 = t320 + x73
-    del t320
-    t326 = t321 + x74
-    del t321
-    t327 = t325*x4 + t326*x3
-    del t325, t326
-    t328 = -0.13585*t327 + t322*x3 + t323*x5
-    del t322, t323, t327
-    t329 = t328 - t161 - t66
-    del t328
-    t330 = t324 - t159 - t62
-    del t324
-    t331 = t316 - t154 - t54
-    del t316
-    t332 = t308 - t149 - t46
-    del t308
-    t333 = t300 - x183
-    del t300, x183
-    t334 = t295 - x184
-    del t295, x184
-    t335 = 1.0 - t17
-    del t17
-    x198 = 0.108247244469*t335
-    t336 = 0.111172755531*t22 + t22*x198
-    t337 = -0.111172755531*t21 - t21*x198
-    del x198
-    t338 = x39 - s6*t335
-    del x39
-    t339 = -x42 - c6*t335
-    del x42
-    t340 = c6*t22
-    t341 = -s6*t22
-    x199 = t23 - x43 + t335*x43
-    del t23, x43
-    t342 = x46 + c6*x199
-    del x46
-    t343 = -x47 - s6*x199
-    del x199, x47
-    t344 = t24 - x49 + t335*x49
-    del t24, t335, x49
-    t345 = 0.0171364731454*t340 - 0.0166855268546*t22*t339
-    del t340
-    t346 = -0.0171364731454*t21 + 0.0166855268546*t338*t339
-    del t21, t338, t339
-    x200 = 0.1879*t343
-    del t343
-    x201 = 0.1879*t342
-    del t342
-    t347 = c6*x201 - s6*x200
-    t348 = -c6*x200 - s6*x201
-    del x200, x201
-    x202 = 0.033822*t341
-    del t341
-    t349 = t336 - 0.017784735*t344 + c6*t345 - s6*x202
-    del t336
-    t350 = t337 + t346 + 0.09465*t347
-    del t337
-    t351 = -c6*x202 - s6*t345
-    del t345, x202
-    t352 = t347 + x54
-    del t347, x54
-    t353 = x55 + 0.1879*t344
-    del t344, x55
-    t354 = t348 - x56
-    del t348
-    t355 = c5*t352 - s5*t353
-    t356 = c5*t353 + s5*t352
-    del t352, t353
-    t357 = 0.093*t354 + c5*t349 - s5*t350
-    t358 = -t351 + 0.093*t355
-    t359 = t20 + c5*t350 + s5*t349
-    del t20, t349, t350
-    t360 = t355 + x60
-    del t355, x60
-    t361 = x56 - t354
-    del t354, x56
-    t362 = t356 + x61
-    del t356, x61
-    t363 = t360*x22 + t361*x27
-    t364 = t360*x26 + t361*x22
-    del t360, t361
-    t365 = -x62 - 0.39225*t362 + t357*x22 + t358*x27
-    del x62
-    t366 = t357*x26 + t358*x22
-    del t357, t358
-    t367 = t359 + x64 + 0.39225*t363
-    del x64
-    t368 = t363 + x66
-    del t363, x66
-    t369 = t364 + x67
-    del t364, x67
-    t370 = t362 + x68
-    del t362, x68
-    t371 = c3*t368 - s3*t369
-    t372 = c3*t369 + s3*t368
-    del t368, t369
-    t373 = 0.319252934 - 0.425*t370 + 0.1197*t372 + c3*t365 - s3*t366
-    del t370
-    t374 = -0.1197*t371 + c3*t366 + s3*t365
-    del t365, t366
-    t375 = t367 + x71 + 0.425*t371
-    del x71
-    t376 = t371 + x73
-    del t371, x73
-    t377 = t372 + x74
-    del t372, x74
-    t378 = t376*x4 + t377*x3
-    del t376, t377
-    t379 = -0.13585*t378 + t373*x3 + t374*x5
-    del t373, t374, t378
-    t380 = t379 - t166 - t66
-    del t379
-    t381 = t375 - t1 - t62
-    del t375
-    t382 = t367 - t1 - t54
-    del t367
-    t383 = t359 - t1 - t46
-    del t359
-    t384 = t346 - t0 - t33
-    del t346
-    t385 = t351 - t38
-    del t351
-    t386 = 1.0 + t22
-    del t22
-    t387 = 0.0171364731454*t28 - t386*x50
-    del t28, t386, x50
-    x203 = 0.033822*t27
-    del t27
-    t388 = x53 + c6*t387 + s6*x203
-    del x53
-    t389 = c6*x203 - s6*t387
-    del t387, x203
-    t390 = x57 + c5*t388
-    del x57
-    t391 = -t389 - x58
-    del x58
-    t392 = x59 + s5*t388
-    del t388, x59
-    t393 = -x63 + t390*x22 + t391*x27
-    del x63
-    t394 = t390*x26 + t391*x22
-    del t390, t391
-    t395 = t392 + x65
-    del x65
-    t396 = x69 + c3*t393 - s3*t394
-    del x69
-    t397 = x70 + c3*t394 + s3*t393
-    del t393, t394, x70
-    t398 = t395 + x72
-    del x72
-    t399 = x75 + t396*x3 + t397*x5
-    del t396, t397, x75
-    t400 = t399 - t66
-    del t399
-    t401 = t398 - t62
-    del t398
-    t402 = t395 - t54
-    del t395
-    t403 = t392 - t46
-    del t392
-    t404 = t389 - t38
-    del t389
-    t405 = 1.0 + x13
-    x204 = 1.569 + x13
+    x13 = t6*t7
+    x14 = 0.25*x13
+    t11 = -x12 - x14
+    x15 = t6*t6
+    x16 = 0.25*x15
+    x17 = t9 + x16
+    t12 = x17
+    t13 = -0.045348313556*x13
+    t14 = c4*t7 - s4*t6
+    t15 = -c4*t6 - s4*t7
+    x18 = 0.39225*x15
+    del x15
+    x19 = t9 + x18
+    del t9
+    x20 = 0.39225*x13
     del x13
-    t406 = x78 + x204*x26
-    del x78
-    t407 = x79 + x204*x22
-    del x204, x79
-    t408 = c5*t406
-    t409 = -s5*t406
-    t410 = 2.0*x80
-    t411 = -2.0*x81
-    x253 = x83 + x84
-    del x83, x84
-    x205 = 0.3786*x253
-    del x253
-    x206 = -t407 - x205
-    t412 = c6*t408 - s6*x206
-    t413 = -c6*x206 - s6*t408
-    del x206
-    t414 = -0.0333710537092*c5*t411
-    t415 = 0.0166855268546*t410*t411
-    del t410, t411
-    x207 = 0.1879*t413
-    del t413
-    x208 = 0.1879*t412
-    del t412
-    t416 = c6*x208 - s6*x207
-    t417 = -c6*x207 - s6*x208
-    del x207, x208
-    x209 = c6*t414
-    t418 = x209 - 0.017784735*t409
-    t419 = t415 + 0.09465*t416
-    t420 = -s6*t414
-    del t414
-    t421 = t416 + 1.219*t408
-    del t408, t416
-    x210 = 1.219*t407
-    del t407
-    t422 = t417 - x210
-    del t417
-    x211 = 1.4069*t409
-    del t409
-    t423 = c5*t421 - s5*x211
-    t424 = c5*x211 + s5*t421
-    del t421, x211
-    t425 = 0.093*t422 + c5*t418 - s5*t419
-    t426 = -t420 + 0.093*t423
-    t427 = c5*t419 + s5*t418
-    del t418, t419
-    t428 = t423 + 1.219*t406
-    del t406, t423
-    t429 = x210 - t422
-    del t422, x210
-    t430 = t428*x22 + t429*x27
-    t431 = t428*x26 + t429*x22
-    del t428, t429
-    t432 = -0.39225*t424 + t425*x22 + t426*x27
-    t433 = t425*x26 + t426*x22
-    del t425, t426
-    t434 = t427 + x105 + 0.39225*t430
-    t435 = t430 + x107
-    del t430
-    t436 = t431 + 2.275*t405
-    del t405, t431
-    t437 = c3*t435 - s3*t436
-    t438 = c3*t436 + s3*t435
-    del t435, t436
-    t439 = -0.425*t424 + 0.1197*t438 + c3*t432 - s3*t433
-    del t424
-    t440 = -0.1197*t437 + c3*t433 + s3*t432
-    del t432, t433
-    t441 = t434 + 0.425*t437
-    t442 = 2.35004 + t438
-    del t438
-    t443 = t437*x4 + t442*x3
-    del t437, t442
-    t444 = -0.13585*t443 + t439*x3 + t440*x5
-    del t439, t440, t443
-    t445 = t444 - t106 - t138
-    del t444
-    t446 = t441 - t103 - t136
-    del t441
-    t447 = t434 - t130 - t96
-    del t434
-    t448 = t427 - t123 - t89
-    del t427
-    t449 = t420 - 2.0*t82
-    t450 = t415 - 2.0*t77
-    x212 = -t69 - x205
-    del t69
-    t451 = x82 - s6*x212
-    del x82
-    t452 = -x87 - c6*x212
-    del x212, x87
-    x213 = 0.1879*t452
-    del t452
-    x214 = 0.1879*t451
-    del t451
-    t453 = c6*x214 - s6*x213
-    t454 = -c6*x213 - s6*x214
-    del x213, x214
-    t455 = x209 + x91
-    t456 = t415 + 0.09465*t453
-    t457 = t453 + x94
-    del t453, x94
-    x215 = -x95
-    del x95
-    t458 = t454 + x215
-    del t454
-    t459 = x97 + c5*t457
-    del x97
-    t460 = x98 + s5*t457
-    del t457, x98
-    t461 = 0.093*t458 + c5*t455 - s5*t456
-    t462 = -t420 + 0.093*t459
-    t463 = c5*t456 + s5*t455
-    del t455, t456
-    t464 = t459 + x103
-    del t459, x103
-    t465 = -t458 - x215
-    del t458, x215
-    t466 = t464*x22 + t465*x27
-    t467 = t464*x26 + t465*x22
-    del t464, t465
-    t468 = -0.39225*t460 + t461*x22 + t462*x27
-    t469 = t461*x26 + t462*x22
-    del t461, t462
-    t470 = t463 + x105 + 0.39225*t466
-    del x105
-    t471 = t466 + x107
-    del t466, x107
-    t472 = t467 + x108
-    del t467, x108
-    t473 = c3*t471 - s3*t472
-    t474 = c3*t472 + s3*t471
-    del t471, t472
-    t475 = -0.425*t460 + 0.1197*t474 + c3*t468 - s3*t469
-    del t460
-    t476 = -0.1197*t473 + c3*t469 + s3*t468
-    del t468, t469
-    t477 = t470 + 0.425*t473
-    t478 = 2.35004 + t474
-    del t474
-    t479 = t473*x4 + t478*x3
-    del t473, t478
-    t480 = -0.13585*t479 + t475*x3 + t476*x5
-    del t475, t476, t479
-    t481 = t480 - t106 - t161
-    del t480
-    t482 = t477 - t103 - t159
-    del t477
-    t483 = t470 - t154 - t96
-    del t470
-    t484 = t463 - t149 - t89
-    del t463
-    t485 = x80 - s6
-    del x80
-    t486 = -c6 - x81
-    del x81
-    t487 = c5*c6
-    t488 = -c5*s6
-    t489 = 0.0171364731454*t487 - 0.0166855268546*c5*t486
-    del t487
-    t490 = -0.0171364731454*s5 + 0.0166855268546*t485*t486
-    del t485, t486
-    x216 = 0.033822*t488
-    del t488
-    x217 = 0.21942*c5 + c6*t489 - s6*x216
-    t491 = x217 + x91
-    x218 = t490 - 0.21942*s5
-    t492 = x218 + x93
-    del x93
-    t493 = -c6*x216 - s6*t489
-    del t489, x216
-    t494 = x99 + c5*t491 - s5*t492
-    del x99
-    t495 = -t493 - x101
-    t496 = c5*t492 + s5*t491
-    del t491, t492
-    t497 = x104 + t494*x22 + t495*x27
-    t498 = t494*x26 + t495*x22
-    del t494, t495
-    t499 = t496 + x106
-    t500 = x109 + c3*t497 - s3*t498
-    t501 = x110 + c3*t498 + s3*t497
-    del t497, t498
-    t502 = t499 + x111
-    t503 = x112 + t500*x3 + t501*x5
-    del t500, t501
-    t504 = t503 - t106 - t166
-    del t503
-    t505 = t502 - t1 - t103
-    del t502
-    t506 = t499 - t1 - t96
-    del t499
-    t507 = t496 - t1 - t89
-    del t496
-    t508 = t490 - t0 - t77
-    del t490
-    t509 = t493 + x127
-    t510 = 1.0 + c5
-    t511 = 0.0171364731454*t73 - t510*x88
-    del t510, t73, x88
-    x219 = 0.033822*t72
+    x21 = -x12 - x20
+    del x12
+    x22 = -s4*x21
+    t16 = x22 + c4*x19
+    x23 = c4*x21
+    del x21
+    t17 = -x23 - s4*x19
+    x24 = 0.108247244469*t15
+    t18 = t14*x24
+    x25 = c5*t14
+    t19 = x25
+    x26 = -s5*t14
+    t20 = x26
+    x227 = t14*t14 + t15*t15
+    x27 = 0.093*x227
+    del x227
+    x28 = t10 - x27
+    t21 = c5*t16 + s5*x28
+    t22 = c5*x28 - s5*t16
+    del x28
+    t23 = -t20*x24
+    t24 = t19*x24
+    x29 = c6*t19
+    x30 = s6*t15
+    t25 = x29 + x30
+    x31 = c6*t15
+    x32 = s6*t19
+    t26 = x31 - x32
+    x33 = 0.09465*t19
+    x34 = t21 - t15*x33
+    x228 = t19*t19 + t20*t20
+    x35 = -t17 - 0.09465*x228
+    del x228
+    x36 = -s6*x35
+    t27 = x36 + c6*x34
+    x37 = c6*x35
+    del x35
+    t28 = -x37 - s6*x34
+    del x34
+    x38 = -t22
+    x39 = 0.09465*t20
+    t29 = -x38 - t15*x39
+    x40 = 0.0166855268546*t26
+    t30 = -t20*x40
+    t31 = t25*x40
+    x41 = 0.1879*t28
+    del t28
+    x42 = 0.1879*t27
+    del t27
+    t32 = c6*x42 - s6*x41
+    t33 = -c6*x41 - s6*x42
+    del x41, x42
+    x43 = t23 - 0.017784735*t29
+    del t23
+    t34 = x43 + c6*t30
+    t35 = t24 + t31 + 0.09465*t32
+    del t24
+    t36 = -s6*t30
+    del t30
+    x44 = 1.219*t21
+    t37 = t32 + x44
+    del t32
+    x45 = 1.219*t22
+    t38 = x45 + 0.1879*t29
+    del t29
+    x46 = 1.219*t17
+    t39 = t33 - x46
+    del t33
+    t40 = c5*t37 - s5*t38
+    t41 = c5*t38 + s5*t37
+    del t37, t38
+    x47 = 0.093*t39 - s5*t35
+    t42 = x47 + c5*t34
+    x48 = -0.093*t40
+    t43 = -t36 - x48
+    x49 = t18 + c5*t35
+    del t35
+    t44 = x49 + s5*t34
+    del t34
+    x50 = 1.219*t16
+    del t16
+    t45 = t40 + x50
+    del t40
+    t46 = x46 - t39
+    del t39
+    x51 = 1.219*t10
+    t47 = t41 + x51
+    del t41
+    t48 = -c4*t46 - s4*t45
+    t49 = c4*t45 - s4*t46
+    del t45, t46
+    x52 = 0.56875*t10
+    x53 = x52 + 0.39225*t47
+    t50 = -x53 - c4*t43 - s4*t42
+    t51 = c4*t42 - s4*t43
+    del t42, t43
+    x54 = t13 + 0.56875*t11
+    x55 = x54 + 0.39225*t48
+    t52 = t44 + x55
+    x56 = 2.275*t11
+    del t11
+    t53 = t48 + x56
+    del t48
+    x57 = 2.275*t12
+    del t12
+    t54 = t49 + x57
+    del t49
+    x58 = 2.275*t10
+    t55 = t47 + x58
+    del t47
+    t56 = c3*t53 - s3*t54
+    t57 = c3*t54 + s3*t53
+    del t53, t54
+    x59 = 0.319252934 - 0.425*t55 + 0.1197*t57
+    del t55
+    t58 = x59 + c3*t50 - s3*t51
+    x60 = -0.1197*t56
+    t59 = x60 + c3*t51 + s3*t50
+    del t50, t51
+    x61 = t5 + 2.35004*t3
+    del t5
+    x62 = x61 + 0.425*t56
+    t60 = t52 + x62
+    x63 = 8.393*t3
+    del t3
+    t61 = t56 + x63
+    del t56
+    x64 = 8.393*t4
+    del t4
+    t62 = t57 + x64
+    del t57
+    t63 = -c2*t62 - s2*t61
+    del t61, t62
+    x65 = 0.13585*t63
+    del t63
+    t64 = -x65 + s2*t59 - c2*t58
+    del t58, t59
+    t65 = 0.25 + x10
+    x66 = 0.39225 + x10
+    x67 = 0.425*s3
+    x68 = -s4*x67
+    t66 = x68 + c4*x66
+    x69 = c4*x67
+    del x67
+    t67 = -x69 - s4*x66
+    del x66
+    t68 = c5*t66
+    t69 = -s5*t66
+    x70 = c6*s5
+    t70 = x70
+    x71 = s5*s6
+    t71 = -x71
+    x72 = c6*t68
+    x73 = c5*c5
+    x74 = s5*s5
+    x229 = x73 + x74
+    x75 = 0.09465*x229
+    del x229
+    x76 = -t67 - x75
+    t72 = x72 - s6*x76
+    x77 = s6*t68
+    t73 = -x77 - c6*x76
+    del x76
+    x78 = 0.0166855268546*t71
+    t74 = -c5*x78
+    t75 = t70*x78
+    x79 = 0.1879*t73
+    del t73
+    x80 = 0.1879*t72
     del t72
-    x220 = c6*t511 + s6*x219
-    t512 = x220 + x91
-    del x91
-    t513 = c6*x219 - s6*t511
-    del t511, x219
-    t514 = x100 + c5*t512
-    del x100
-    t515 = -t513 - x101
-    del x101
-    t516 = x102 + s5*t512
-    del t512, x102
-    t517 = x104 + t514*x22 + t515*x27
-    del x104
-    t518 = t514*x26 + t515*x22
-    del t514, t515
-    t519 = t516 + x106
+    t76 = c6*x80 - s6*x79
+    t77 = -c6*x79 - s6*x80
+    del x79, x80
+    x81 = -0.017784735*t69
+    x82 = c6*t74
+    t78 = x81 + x82
+    x83 = 0.09465*t76
+    t79 = t75 + x83
+    t80 = -s6*t74
+    del t74
+    x84 = 1.219*t68
+    del t68
+    t81 = t76 + x84
+    del t76
+    x85 = 1.219*t67
+    t82 = t77 - x85
+    del t77
+    x86 = 1.4069*t69
+    del t69
+    x87 = -s5*x86
+    t83 = x87 + c5*t81
+    x88 = c5*x86
+    del x86
+    t84 = x88 + s5*t81
+    del t81
+    x89 = 0.093*t82
+    x90 = x89 - s5*t79
+    t85 = x90 + c5*t78
+    x91 = -0.093*t83
+    t86 = -t80 - x91
+    x92 = c5*t79
+    del t79
+    t87 = x92 + s5*t78
+    del t78
+    x93 = 1.219*t66
+    del t66
+    t88 = t83 + x93
+    del t83
+    t89 = x85 - t82
+    del t82
+    t90 = -c4*t89 - s4*t88
+    t91 = c4*t88 - s4*t89
+    del t88, t89
+    x94 = 0.39225*t84
+    t92 = -x94 - c4*t86 - s4*t85
+    t93 = c4*t85 - s4*t86
+    del t85, t86
+    x95 = 0.24171875*s3
+    x96 = x95 + 0.39225*t90
+    t94 = t87 + x96
+    x97 = 0.966875*s3
+    t95 = t90 + x97
+    del t90
+    x98 = 2.275*t65
+    del t65
+    t96 = t91 + x98
+    del t91
+    t97 = c3*t95 - s3*t96
+    t98 = c3*t96 + s3*t95
+    del t95, t96
+    x99 = -0.425*t84 + 0.1197*t98
+    del t84
+    t99 = x99 + c3*t92 - s3*t93
+    x100 = -0.1197*t97
+    t100 = x100 + c3*t93 + s3*t92
+    del t92, t93
+    x101 = 0.425*t97
+    t101 = t94 + x101
+    t102 = 2.35004 + t98
+    del t98
+    t103 = -c2*t102 - s2*t97
+    del t102, t97
+    x102 = 0.13585*t103
+    del t103
+    t104 = -x102 + s2*t100 - c2*t99
+    del t100, t99
+    x103 = 0.39225*c4
+    t105 = c5*x103
+    t106 = -s5*x103
+    del x103
+    x104 = c6*t105
+    x105 = -0.39225*s4
+    x106 = -x105 - x75
+    t107 = x104 - s6*x106
+    x107 = s6*t105
+    t108 = -x107 - c6*x106
     del x106
-    t520 = x109 + c3*t517 - s3*t518
-    del x109
-    t521 = x110 + c3*t518 + s3*t517
-    del t517, t518, x110
-    t522 = t519 + x111
-    del x111
-    t523 = x112 + t520*x3 + t521*x5
-    del t520, t521, x112
-    t524 = t523 - t106
-    del t523
-    t525 = t522 - t103
-    del t522
-    t526 = t519 - t96
-    del t519
-    t527 = t516 - t89
-    del t516
-    t528 = t513 + x127
-    del x127
-    x221 = -t108 - x205
-    del t108, x205
-    t529 = x113 - s6*x221
-    del x113
-    t530 = -x115 - c6*x221
-    del x115, x221
-    x222 = 0.1879*t530
-    del t530
-    x223 = 0.1879*t529
-    del t529
-    t531 = c6*x223 - s6*x222
-    t532 = -c6*x222 - s6*x223
-    del x222, x223
-    t533 = x118 + x209
-    del x209
-    t534 = t415 + 0.09465*t531
-    del t415
-    t535 = t531 + x120
-    del t531, x120
-    t536 = t532 - x121
-    del t532
-    t537 = x123 + c5*t535
-    del x123
-    t538 = x124 + s5*t535
-    del t535, x124
-    t539 = 0.093*t536 + c5*t533 - s5*t534
-    t540 = -t420 + 0.093*t537
-    del t420
-    t541 = c5*t534 + s5*t533
-    del t533, t534
-    t542 = t537 + x130
-    del t537, x130
-    t543 = x121 - t536
-    del t536, x121
-    t544 = t542*x22 + t543*x27
-    t545 = t542*x26 + t543*x22
-    del t542, t543
-    t546 = -0.39225*t538 + t539*x22 + t540*x27
-    t547 = t539*x26 + t540*x22
-    del t539, t540
-    t548 = t541 + 0.39225*t544
-    t549 = 0.56875 + t545
-    del t545
-    t550 = c3*t544 - s3*t549
-    t551 = c3*t549 + s3*t544
-    del t544, t549
-    t552 = -0.425*t538 + 0.1197*t551 + c3*t546 - s3*t547
-    del t538
-    t553 = -0.1197*t550 + c3*t547 + s3*t546
-    del t546, t547
-    t554 = t548 + 0.425*t550
-    t555 = t550*x4 + t551*x3
-    del t550, t551, x4
-    t556 = -0.13585*t555 + t552*x3 + t553*x5
-    del t552, t553, t555
-    t557 = t556 - t138 - t161
-    del t556
-    t558 = t554 - t136 - t159
-    del t554
-    t559 = t548 - t130 - t154
-    del t548
-    t560 = t541 - t123 - t149
-    del t541
-    t561 = x118 + x217
-    t562 = x119 + x218
-    del x119
-    t563 = x125 + c5*t561 - s5*t562
-    del x125
-    x224 = -t493
-    del t493
-    t564 = x128 + x224
-    t565 = c5*t562 + s5*t561
-    del t561, t562
-    t566 = x131 + t563*x22 + t564*x27
-    t567 = t563*x26 + t564*x22
-    del t563, t564
-    t568 = t565 + x132
-    t569 = x133 + c3*t566 - s3*t567
-    t570 = x134 + c3*t567 + s3*t566
-    del t566, t567
-    t571 = t568 + x135
-    t572 = x136 + t569*x3 + t570*x5
-    del t569, t570
-    t573 = t572 - t138 - t166
-    del t572
-    t574 = t571 - t1 - t136
-    del t571
-    t575 = t568 - t1 - t130
-    del t568
-    t576 = t565 - t1 - t123
-    del t565
-    t577 = x118 + x220
-    del x118
-    t578 = x126 + c5*t577
-    del x126
-    x225 = -t513
-    del t513
-    t579 = x128 + x225
-    del x128
-    t580 = x129 + s5*t577
-    del t577, x129
-    t581 = x131 + t578*x22 + t579*x27
-    del x131
-    t582 = t578*x26 + t579*x22
-    del t578, t579
-    t583 = t580 + x132
-    del x132
-    t584 = x133 + c3*t581 - s3*t582
-    del x133
-    t585 = x134 + c3*t582 + s3*t581
-    del t581, t582, x134
-    t586 = t583 + x135
-    del x135
-    t587 = x136 + t584*x3 + t585*x5
-    del t584, t585, x136
-    t588 = t587 - t138
-    del t587
-    t589 = t586 - t136
-    del t586
-    t590 = t583 - t130
-    del t583
-    t591 = t580 - t123
-    del t580
-    t592 = x217
-    del x217
-    t593 = x140 + x218
-    del x140, x218
-    t594 = x141 + c5*t592 - s5*t593
-    del x141
-    t595 = x143 + x224
-    del x224
-    t596 = c5*t593 + s5*t592
-    del t592, t593
-    t597 = x145 + t594*x22 + t595*x27
-    t598 = t594*x26 + t595*x22
-    del t594, t595
-    t599 = t596 + x146
-    t600 = x147 + c3*t597 - s3*t598
-    t601 = x148 + c3*t598 + s3*t597
-    del t597, t598
-    t602 = t599 + x149
-    t603 = x150 + t600*x3 + t601*x5
-    del t600, t601
-    t604 = t603 - t161 - t166
-    del t603
-    t605 = t602 - t1 - t159
-    del t602
-    t606 = t599 - t1 - t154
-    del t599
-    t607 = t596 - t1 - t149
-    del t596
-    t608 = x220
-    del x220
-    t609 = x142 + c5*t608
-    del x142
-    t610 = x143 + x225
-    del x143, x225
-    t611 = x144 + s5*t608
-    del t608, x144
-    t612 = x145 + t609*x22 + t610*x27
-    del x145
-    t613 = t609*x26 + t610*x22
-    del t609, t610
-    t614 = t611 + x146
-    del x146
-    t615 = x147 + c3*t612 - s3*t613
-    del x147
-    t616 = x148 + c3*t613 + s3*t612
-    del t612, t613, x148
-    t617 = t614 + x149
-    del x149
-    t618 = x150 + t615*x3 + t616*x5
-    del t615, t616, x150
-    t619 = t618 - t161
-    del t618
-    t620 = t617 - t159
-    del t617
-    t621 = t614 - t154
-    del t614
-    t622 = t611 - t149
-    del t611
-    t623 = -0.0004509462908*c6*c6 - 0.033822*s6*s6
-    del c6, s6
-    t624 = -0.0333710537092*x0
-    del x0
-    t625 = -x2 + c5*t623
-    del c5, x2
-    t626 = x1 + s5*t623
-    del s5, t623, x1
-    t627 = t625*x22 - t624*x27
+    x108 = 0.1879*t108
+    del t108
+    x109 = 0.1879*t107
+    del t107
+    t109 = c6*x109 - s6*x108
+    t110 = -c6*x108 - s6*x109
+    del x108, x109
+    x110 = -0.017784735*t106
+    t111 = x110 + x82
+    x111 = 0.09465*t109
+    t112 = t75 + x111
+    x112 = 1.219*t105
+    del t105
+    t113 = t109 + x112
+    del t109
+    x113 = 0.47815275*s4
+    t114 = t110 + x113
+    del t110
+    x114 = 1.4069*t106
+    del t106
+    x115 = -s5*x114
+    t115 = x115 + c5*t113
+    x116 = c5*x114
+    del x114
+    t116 = x116 + s5*t113
+    del t113
+    x117 = 0.093*t114
+    x118 = x117 - s5*t112
+    t117 = x118 + c5*t111
+    x119 = -t80
+    x120 = 0.093*t115
+    t118 = x119 + x120
+    x121 = c5*t112
+    del t112
+    t119 = x121 + s5*t111
+    del t111
+    x122 = 0.47815275*c4
+    t120 = t115 + x122
+    del t115
+    t121 = -t114 - x113
+    del t114
+    t122 = -c4*t121 - s4*t120
+    t123 = c4*t120 - s4*t121
+    del t120, t121
+    x123 = 0.39225*t116
+    t124 = -x123 - c4*t118 - s4*t117
+    t125 = c4*t117 - s4*t118
+    del t117, t118
+    x124 = 0.39225*t122
+    t126 = t119 + x124
+    t127 = 0.56875 + t123
+    del t123
+    t128 = c3*t122 - s3*t127
+    t129 = c3*t127 + s3*t122
+    del t122, t127
+    x125 = -0.425*t116 + 0.1197*t129
+    del t116
+    t130 = x125 + c3*t124 - s3*t125
+    x126 = -0.1197*t128
+    t131 = x126 + c3*t125 + s3*t124
+    del t124, t125
+    x127 = 0.425*t128
+    t132 = t126 + x127
+    t133 = -c2*t129 - s2*t128
+    del t128, t129
+    x128 = 0.13585*t133
+    del t133
+    t134 = -x128 + s2*t131 - c2*t130
+    del t130, t131
+    x129 = -x75
+    del x75
+    t135 = -s6*x129
+    t136 = -c6*x129
+    del x129
+    x130 = 0.1879*t136
+    del t136
+    x131 = 0.1879*t135
+    del t135
+    t137 = c6*x131 - s6*x130
+    t138 = -c6*x130 - s6*x131
+    del x130, x131
+    t139 = x82
+    del x82
+    x132 = 0.09465*t137
+    t140 = t75 + x132
+    t141 = c5*t137
+    t142 = s5*t137
+    del t137
+    x133 = 0.093*t138
+    x134 = x133 - s5*t140
+    t143 = x134 + c5*t139
+    x135 = 0.093*t141
+    t144 = x119 + x135
+    x136 = c5*t140
+    del t140
+    t145 = x136 + s5*t139
+    del t139
+    t146 = c4*t138 - s4*t141
+    t147 = c4*t141 + s4*t138
+    del t138, t141
+    x137 = 0.39225*t142
+    t148 = -x137 - c4*t144 - s4*t143
+    t149 = c4*t143 - s4*t144
+    del t143, t144
+    x138 = 0.39225*t146
+    t150 = t145 + x138
+    t151 = c3*t146 - s3*t147
+    t152 = c3*t147 + s3*t146
+    del t146, t147
+    x139 = -0.425*t142 + 0.1197*t152
+    del t142
+    t153 = x139 + c3*t148 - s3*t149
+    x140 = -0.1197*t151
+    t154 = x140 + c3*t149 + s3*t148
+    del t148, t149
+    x141 = 0.425*t151
+    t155 = t150 + x141
+    t156 = -c2*t152 - s2*t151
+    del t151, t152
+    x142 = 0.13585*t156
+    del t156
+    t157 = -x142 + s2*t154 - c2*t153
+    del t153, t154
+    t158 = s4*t2
+    t159 = -c4*t2
+    del t2
+    t160 = c3*t158 - s3*t159
+    t161 = c3*t159 + s3*t158
+    del t158, t159
+    t162 = s2*t161 - c2*t160
+    del t160, t161
+    t163 = 0.28 + x5
+    del x5
+    t164 = -0.13585 - 0.56*s2
+    x143 = 0.425 + x7
+    del x7
+    t165 = x9 + s3*x143
+    del x9
+    t166 = -x11 + c3*x143
+    del x11, x143
+    t167 = -0.13585 - x8 + 0.1197*x4 - s2*(0.425 - 0.1197*s2)
+    del x4, x8
+    t168 = t165 - x14
+    del x14
+    t169 = 0.25 + t166 + x16
+    del x16
+    x144 = -0.5*t7
+    t170 = t167 + x144
+    x145 = 0.39225 + t166 + x18
+    del t166, x18
+    x146 = t165 - x20
+    del t165, x20
+    t171 = c4*x145 - s4*x146
+    t172 = -c4*x146 - s4*x145
+    del x145, x146
+    x147 = -0.7845*t7
+    t173 = t167 + x147
+    del t167
+    t174 = s5 + x25
+    del x25
+    t175 = c5 + x26
+    del x26
+    t176 = c5*t15
+    t177 = -s5*t15
+    x148 = t173 - x27
+    t178 = c5*t171 + s5*x148
+    t179 = c5*x148 - s5*t171
+    del x148
+    t180 = 0.111172755531*t176 - t175*x24
+    t181 = 0.111172755531*t177 + t174*x24
+    del x24
+    t182 = x30 + c6*t174
+    del x30
+    t183 = x31 - s6*t174
+    del x31
+    t184 = c6*t176 - s6*t14
+    t185 = -c6*t14 - s6*t176
+    x149 = 0.09465*t15
+    x150 = 0.09465*t177 - t174*x149
+    x151 = t178 + x150
+    x230 = t174*t174 + t175*t175
+    del t174
+    x152 = 0.09465*x230
+    del x230
+    x153 = -t172 - x152
+    t186 = c6*x151 - s6*x153
+    t187 = -c6*x153 - s6*x151
+    del x151, x153
+    x154 = 0.09465*t176 + t175*x149
+    del t176, x149
+    t188 = t179 - x154
+    x155 = 0.0166855268546*t183
+    del t183
+    t189 = 0.0171364731454*t184 - t175*x155
+    del t175, t184
+    t190 = 0.0171364731454*t177 + t182*x155
+    del t177, t182, x155
+    x156 = 0.1879*t187
+    del t187
+    x157 = 0.1879*t186
+    del t186
+    t191 = c6*x157 - s6*x156
+    t192 = -c6*x156 - s6*x157
+    del x156, x157
+    x158 = 0.033822*t185
+    del t185
+    x159 = t180 + c6*t189 - s6*x158
+    del t180
+    t193 = x159 - 0.017784735*t188
+    x160 = t181 + t190
+    del t181
+    t194 = x160 + 0.09465*t191
+    x161 = 0.21942*t14
+    del t14
+    t195 = x161 - c6*x158 - s6*t189
+    del t189, x158
+    t196 = t191 + 1.219*t178
+    del t178, t191
+    t197 = 1.219*t179 + 0.1879*t188
+    del t179, t188
+    x162 = 1.219*t172
+    del t172
+    t198 = t192 - x162
+    del t192
+    t199 = c5*t196 - s5*t197
+    t200 = c5*t197 + s5*t196
+    del t196, t197
+    x163 = 0.002925511062*t15
+    t201 = x163 + 0.093*t198 + c5*t193 - s5*t194
+    x164 = t195 + x161
+    del x161
+    t202 = -x164 + 0.093*t199
+    t203 = t18 + c5*t194 + s5*t193
+    del t193, t194
+    t204 = t199 + 1.219*t171
+    del t171, t199
+    t205 = x162 - t198
+    del t198, x162
+    t206 = t200 + 1.219*t173
+    del t173, t200
+    t207 = -c4*t205 - s4*t204
+    t208 = c4*t204 - s4*t205
+    del t204, t205
+    x165 = -0.094791627112*t7
+    del t7
+    t209 = -x165 - 0.39225*t206 - 0.56875*t170 - c4*t202 - s4*t201
+    x166 = 0.004095*t6
+    del t6
+    t210 = -x166 + c4*t201 - s4*t202
+    del t201, t202
+    t211 = t13 + t203 + 0.56875*t168 + 0.39225*t207
+    del t13
+    t212 = t207 + 2.275*t168
+    del t168, t207
+    t213 = t208 + 2.275*t169
+    del t169, t208
+    t214 = t206 + 2.275*t170
+    del t170, t206
+    t215 = c3*t212 - s3*t213
+    t216 = c3*t213 + s3*t212
+    del t212, t213
+    t217 = -2.35004*t164 - 0.425*t214 + 0.1197*t216 + 0.43867395182*s2 + c3*t209 - s3*t210
+    del t164, t214
+    t218 = -0.1197*t215 + 0.0151074*c2 + c3*t210 + s3*t209
+    del t209, t210
+    t219 = t211 + x61 + 0.425*t215
+    t220 = t215 + x63
+    del t215
+    t221 = t216 + 8.393*t163
+    del t163, t216
+    t222 = -c2*t221 - s2*t220
+    del t220, t221
+    t223 = -0.13585*t222 + s2*t218 - c2*t217
+    del t217, t218, t222
+    t224 = t223 - t104 - t64
+    del t223
+    t225 = t219 - t101 - t60
+    del t219
+    t226 = t211 - t52 - t94
+    del t211
+    t227 = t203 - t44 - t87
+    del t203
+    t228 = t195 - t36 - t80
+    del t195
+    t229 = t190 - t31 - t75
+    del t190
+    t230 = 0.25 + x17
+    del x17
+    t231 = t10 + x144
+    del x144
+    x167 = 0.39225 + x19
+    del x19
+    t232 = x22 + c4*x167
+    del x22
+    t233 = -x23 - s4*x167
+    del x167, x23
+    t234 = t10 + x147
+    del t10, x147
+    x168 = t234 - x27
     del x27
-    t628 = t625*x26 - t624*x22
-    del t625, x22, x26
-    t629 = c3*t627 - s3*t628
-    t630 = c3*t628 + s3*t627
-    del c3, s3, t627, t628
-    t631 = t629*x3 + t630*x5
-    del t629, t630, x3, x5
-    t632 = t631 - t166
-    del t631
-    t633 = t626 - t1
-    del t626
-    x226 = 0.5*t232
-    del t232
-    x227 = 0.5*qd3
-    x228 = 0.5*qd4
-    x229 = 0.5*qd5
-    x230 = 0.5*qd6
-    del qd6
-    x231 = 0.5*qd1
-    x232 = 0.5*qd2
-    x233 = qd5*t1 + t633*x230
-    del t1
-    x234 = t633*x229
-    del t633
-    x235 = t509*x229
-    x236 = t528*x230
-    x237 = x235 + x236 + t449*x227
-    x238 = t236*x231 + t449*x228
-    x239 = t449*x232
-    del t449
-    x240 = t508*x229
-    x241 = x240 + t450*x227
-    x242 = t237*x231 + t450*x228
-    x243 = t450*x232
+    t235 = c5*t232 + s5*x168
+    t236 = c5*x168 - s5*t232
+    del x168
+    x169 = t235 + x150
+    x170 = -t233 - x152
+    t237 = c6*x169 - s6*x170
+    t238 = -c6*x170 - s6*x169
+    del x169, x170
+    t239 = t236 - x154
+    x171 = 0.1879*t238
+    del t238
+    x172 = 0.1879*t237
+    del t237
+    t240 = c6*x172 - s6*x171
+    t241 = -c6*x171 - s6*x172
+    del x171, x172
+    t242 = x159 - 0.017784735*t239
+    t243 = x160 + 0.09465*t240
+    t244 = t240 + 1.219*t235
+    del t235, t240
+    t245 = 1.219*t236 + 0.1879*t239
+    del t236, t239
+    x173 = 1.219*t233
+    del t233
+    t246 = t241 - x173
+    del t241
+    t247 = c5*t244 - s5*t245
+    t248 = c5*t245 + s5*t244
+    del t244, t245
+    t249 = x163 + 0.093*t246 + c5*t242 - s5*t243
+    t250 = -x164 + 0.093*t247
+    t251 = t18 + c5*t243 + s5*t242
+    del t242, t243
+    t252 = t247 + 1.219*t232
+    del t232, t247
+    t253 = x173 - t246
+    del t246, x173
+    t254 = t248 + 1.219*t234
+    del t234, t248
+    t255 = -c4*t253 - s4*t252
+    t256 = c4*t252 - s4*t253
+    del t252, t253
+    t257 = -x165 - 0.39225*t254 - 0.56875*t231 - c4*t250 - s4*t249
+    del x165
+    t258 = -x166 + c4*t249 - s4*t250
+    del t249, t250, x166
+    t259 = t251 + x54 + 0.39225*t255
+    t260 = t255 + x56
+    del t255
+    t261 = t256 + 2.275*t230
+    del t230, t256
+    t262 = t254 + 2.275*t231
+    del t231, t254
+    t263 = c3*t260 - s3*t261
+    t264 = c3*t261 + s3*t260
+    del t260, t261
+    t265 = 0.319252934 - 0.425*t262 + 0.1197*t264 + c3*t257 - s3*t258
+    del t262
+    t266 = -0.1197*t263 + c3*t258 + s3*t257
+    del t257, t258
+    t267 = t259 + x61 + 0.425*t263
+    t268 = t263 + x63
+    del t263
+    t269 = t264 + x64
+    del t264
+    t270 = -c2*t269 - s2*t268
+    del t268, t269
+    t271 = -0.13585*t270 + s2*t266 - c2*t265
+    del t265, t266, t270
+    t272 = t271 - t134 - t64
+    del t271
+    t273 = t267 - t132 - t60
+    del t267
+    t274 = t259 - t126 - t52
+    del t259
+    t275 = t251 - t119 - t44
+    del t251
+    x174 = t21 + x150
+    del x150
+    x175 = -t17 - x152
+    del t17, x152
+    t276 = c6*x174 - s6*x175
+    t277 = -c6*x175 - s6*x174
+    del x174, x175
+    t278 = -x154 - x38
+    del x154, x38
+    x176 = 0.1879*t277
+    del t277
+    x177 = 0.1879*t276
+    del t276
+    t279 = c6*x177 - s6*x176
+    t280 = -c6*x176 - s6*x177
+    del x176, x177
+    t281 = x159 - 0.017784735*t278
+    del x159
+    t282 = x160 + 0.09465*t279
+    del x160
+    t283 = t279 + x44
+    del t279
+    t284 = x45 + 0.1879*t278
+    del t278
+    t285 = t280 - x46
+    del t280
+    t286 = c5*t283 - s5*t284
+    t287 = c5*t284 + s5*t283
+    del t283, t284
+    t288 = x163 + 0.093*t285 + c5*t281 - s5*t282
+    del x163
+    t289 = -x164 + 0.093*t286
+    del x164
+    t290 = t18 + c5*t282 + s5*t281
+    del t281, t282
+    t291 = t286 + x50
+    del t286
+    t292 = x46 - t285
+    del t285
+    t293 = t287 + x51
+    del t287
+    t294 = -c4*t292 - s4*t291
+    t295 = c4*t291 - s4*t292
+    del t291, t292
+    t296 = -x52 - 0.39225*t293 - c4*t289 - s4*t288
+    t297 = c4*t288 - s4*t289
+    del t288, t289
+    t298 = t290 + x54 + 0.39225*t294
+    t299 = t294 + x56
+    del t294
+    t300 = t295 + x57
+    del t295
+    t301 = t293 + x58
+    del t293
+    t302 = c3*t299 - s3*t300
+    t303 = c3*t300 + s3*t299
+    del t299, t300
+    t304 = 0.319252934 - 0.425*t301 + 0.1197*t303 + c3*t296 - s3*t297
+    del t301
+    t305 = -0.1197*t302 + c3*t297 + s3*t296
+    del t296, t297
+    t306 = t298 + x61 + 0.425*t302
+    t307 = t302 + x63
+    del t302
+    t308 = t303 + x64
+    del t303
+    t309 = -c2*t308 - s2*t307
+    del t307, t308
+    t310 = -0.13585*t309 + s2*t305 - c2*t304
+    del t304, t305, t309
+    t311 = t310 - t157 - t64
+    del t310
+    t312 = t306 - t155 - t60
+    del t306
+    t313 = t298 - t150 - t52
+    del t298
+    t314 = t290 - t145 - t44
+    del t290
+    t315 = 1.0 - t15
+    del t15
+    x178 = 0.108247244469*t315
+    t316 = 0.111172755531*t20 + t20*x178
+    t317 = -0.111172755531*t19 - t19*x178
+    del x178
+    t318 = x29 - s6*t315
+    del x29
+    t319 = -x32 - c6*t315
+    del x32
+    t320 = c6*t20
+    t321 = -s6*t20
+    x179 = t21 - x33 + t315*x33
+    del t21, x33
+    t322 = x36 + c6*x179
+    del x36
+    t323 = -x37 - s6*x179
+    del x179, x37
+    t324 = t22 - x39 + t315*x39
+    del t22, t315, x39
+    t325 = 0.0171364731454*t320 - 0.0166855268546*t20*t319
+    del t320
+    t326 = -0.0171364731454*t19 + 0.0166855268546*t318*t319
+    del t19, t318, t319
+    x180 = 0.1879*t323
+    del t323
+    x181 = 0.1879*t322
+    del t322
+    t327 = c6*x181 - s6*x180
+    t328 = -c6*x180 - s6*x181
+    del x180, x181
+    x182 = 0.033822*t321
+    del t321
+    t329 = t316 - 0.017784735*t324 + c6*t325 - s6*x182
+    del t316
+    t330 = t317 + t326 + 0.09465*t327
+    del t317
+    t331 = -c6*x182 - s6*t325
+    del t325, x182
+    t332 = t327 + x44
+    del t327, x44
+    t333 = x45 + 0.1879*t324
+    del t324, x45
+    t334 = t328 - x46
+    del t328
+    t335 = c5*t332 - s5*t333
+    t336 = c5*t333 + s5*t332
+    del t332, t333
+    t337 = 0.093*t334 + c5*t329 - s5*t330
+    t338 = -t331 + 0.093*t335
+    t339 = t18 + c5*t330 + s5*t329
+    del t18, t329, t330
+    t340 = t335 + x50
+    del t335, x50
+    t341 = x46 - t334
+    del t334, x46
+    t342 = t336 + x51
+    del t336, x51
+    t343 = -c4*t341 - s4*t340
+    t344 = c4*t340 - s4*t341
+    del t340, t341
+    t345 = -x52 - 0.39225*t342 - c4*t338 - s4*t337
+    del x52
+    t346 = c4*t337 - s4*t338
+    del t337, t338
+    t347 = t339 + x54 + 0.39225*t343
+    del x54
+    t348 = t343 + x56
+    del t343, x56
+    t349 = t344 + x57
+    del t344, x57
+    t350 = t342 + x58
+    del t342, x58
+    t351 = c3*t348 - s3*t349
+    t352 = c3*t349 + s3*t348
+    del t348, t349
+    t353 = 0.319252934 - 0.425*t350 + 0.1197*t352 + c3*t345 - s3*t346
+    del t350
+    t354 = -0.1197*t351 + c3*t346 + s3*t345
+    del t345, t346
+    t355 = t347 + x61 + 0.425*t351
+    del x61
+    t356 = t351 + x63
+    del t351, x63
+    t357 = t352 + x64
+    del t352, x64
+    t358 = -c2*t357 - s2*t356
+    del t356, t357
+    t359 = -0.13585*t358 + s2*t354 - c2*t353
+    del t353, t354, t358
+    t360 = t359 - t162 - t64
+    del t359
+    t361 = t355 - t1 - t60
+    del t355
+    t362 = t347 - t1 - t52
+    del t347
+    t363 = t339 - t1 - t44
+    del t339
+    t364 = t326 - t0 - t31
+    del t326
+    t365 = t331 - t36
+    del t331
+    t366 = 1.0 + t20
+    del t20
+    t367 = 0.0171364731454*t26 - t366*x40
+    del t26, t366, x40
+    x183 = 0.033822*t25
+    del t25
+    t368 = x43 + c6*t367 + s6*x183
+    del x43
+    t369 = c6*x183 - s6*t367
+    del t367, x183
+    t370 = x47 + c5*t368
+    del x47
+    t371 = -t369 - x48
+    del x48
+    t372 = x49 + s5*t368
+    del t368, x49
+    t373 = -x53 - c4*t371 - s4*t370
+    del x53
+    t374 = c4*t370 - s4*t371
+    del t370, t371
+    t375 = t372 + x55
+    del x55
+    t376 = x59 + c3*t373 - s3*t374
+    del x59
+    t377 = x60 + c3*t374 + s3*t373
+    del t373, t374, x60
+    t378 = t375 + x62
+    del x62
+    t379 = -x65 + s2*t377 - c2*t376
+    del t376, t377, x65
+    t380 = t379 - t64
+    del t379
+    t381 = t378 - t60
+    del t378
+    t382 = t375 - t52
+    del t375
+    t383 = t372 - t44
+    del t372
+    t384 = t369 - t36
+    del t369
+    t385 = 1.0 + x10
+    x184 = 1.569 + x10
+    del x10
+    t386 = x68 + c4*x184
+    del x68
+    t387 = -x69 - s4*x184
+    del x184, x69
+    t388 = c5*t386
+    t389 = -s5*t386
+    t390 = 2.0*x70
+    t391 = -2.0*x71
+    x231 = x73 + x74
+    del x73, x74
+    x185 = 0.3786*x231
+    del x231
+    x186 = -t387 - x185
+    t392 = c6*t388 - s6*x186
+    t393 = -c6*x186 - s6*t388
+    del x186
+    t394 = -0.0333710537092*c5*t391
+    t395 = 0.0166855268546*t390*t391
+    del t390, t391
+    x187 = 0.1879*t393
+    del t393
+    x188 = 0.1879*t392
+    del t392
+    t396 = c6*x188 - s6*x187
+    t397 = -c6*x187 - s6*x188
+    del x187, x188
+    x189 = c6*t394
+    t398 = x189 - 0.017784735*t389
+    t399 = t395 + 0.09465*t396
+    t400 = -s6*t394
+    del t394
+    t401 = t396 + 1.219*t388
+    del t388, t396
+    x190 = 1.219*t387
+    del t387
+    t402 = t397 - x190
+    del t397
+    x191 = 1.4069*t389
+    del t389
+    t403 = c5*t401 - s5*x191
+    t404 = c5*x191 + s5*t401
+    del t401, x191
+    t405 = 0.093*t402 + c5*t398 - s5*t399
+    t406 = -t400 + 0.093*t403
+    t407 = c5*t399 + s5*t398
+    del t398, t399
+    t408 = t403 + 1.219*t386
+    del t386, t403
+    t409 = x190 - t402
+    del t402, x190
+    t410 = -c4*t409 - s4*t408
+    t411 = c4*t408 - s4*t409
+    del t408, t409
+    t412 = -0.39225*t404 - c4*t406 - s4*t405
+    t413 = c4*t405 - s4*t406
+    del t405, t406
+    t414 = t407 + x95 + 0.39225*t410
+    t415 = t410 + x97
+    del t410
+    t416 = t411 + 2.275*t385
+    del t385, t411
+    t417 = c3*t415 - s3*t416
+    t418 = c3*t416 + s3*t415
+    del t415, t416
+    t419 = -0.425*t404 + 0.1197*t418 + c3*t412 - s3*t413
+    del t404
+    t420 = -0.1197*t417 + c3*t413 + s3*t412
+    del t412, t413
+    t421 = t414 + 0.425*t417
+    t422 = 2.35004 + t418
+    del t418
+    t423 = -c2*t422 - s2*t417
+    del t417, t422
+    t424 = -0.13585*t423 + s2*t420 - c2*t419
+    del t419, t420, t423
+    t425 = t424 - t104 - t134
+    del t424
+    t426 = t421 - t101 - t132
+    del t421
+    t427 = t414 - t126 - t94
+    del t414
+    t428 = t407 - t119 - t87
+    del t407
+    t429 = t400 - 2.0*t80
+    t430 = t395 - 2.0*t75
+    x192 = -t67 - x185
+    del t67
+    t431 = x72 - s6*x192
+    del x72
+    t432 = -x77 - c6*x192
+    del x192, x77
+    x193 = 0.1879*t432
+    del t432
+    x194 = 0.1879*t431
+    del t431
+    t433 = c6*x194 - s6*x193
+    t434 = -c6*x193 - s6*x194
+    del x193, x194
+    t435 = x189 + x81
+    t436 = t395 + 0.09465*t433
+    t437 = t433 + x84
+    del t433, x84
+    x195 = -x85
+    del x85
+    t438 = t434 + x195
+    del t434
+    t439 = x87 + c5*t437
+    del x87
+    t440 = x88 + s5*t437
+    del t437, x88
+    t441 = 0.093*t438 + c5*t435 - s5*t436
+    t442 = -t400 + 0.093*t439
+    t443 = c5*t436 + s5*t435
+    del t435, t436
+    t444 = t439 + x93
+    del t439, x93
+    t445 = -t438 - x195
+    del t438, x195
+    t446 = -c4*t445 - s4*t444
+    t447 = c4*t444 - s4*t445
+    del t444, t445
+    t448 = -0.39225*t440 - c4*t442 - s4*t441
+    t449 = c4*t441 - s4*t442
+    del t441, t442
+    t450 = t443 + x95 + 0.39225*t446
+    del x95
+    t451 = t446 + x97
+    del t446, x97
+    t452 = t447 + x98
+    del t447, x98
+    t453 = c3*t451 - s3*t452
+    t454 = c3*t452 + s3*t451
+    del t451, t452
+    t455 = -0.425*t440 + 0.1197*t454 + c3*t448 - s3*t449
+    del t440
+    t456 = -0.1197*t453 + c3*t449 + s3*t448
+    del t448, t449
+    t457 = t450 + 0.425*t453
+    t458 = 2.35004 + t454
+    del t454
+    t459 = -c2*t458 - s2*t453
+    del t453, t458
+    t460 = -0.13585*t459 + s2*t456 - c2*t455
+    del t455, t456, t459
+    t461 = t460 - t104 - t157
+    del t460
+    t462 = t457 - t101 - t155
+    del t457
+    t463 = t450 - t150 - t94
     del t450
+    t464 = t443 - t145 - t87
+    del t443
+    t465 = x70 - s6
+    del x70
+    t466 = -c6 - x71
+    del x71
+    t467 = c5*c6
+    t468 = -c5*s6
+    t469 = 0.0171364731454*t467 - 0.0166855268546*c5*t466
+    del t467
+    t470 = -0.0171364731454*s5 + 0.0166855268546*t465*t466
+    del t465, t466
+    x196 = 0.033822*t468
+    del t468
+    x197 = 0.21942*c5 + c6*t469 - s6*x196
+    t471 = x197 + x81
+    x198 = t470 - 0.21942*s5
+    t472 = x198 + x83
+    del x83
+    t473 = -c6*x196 - s6*t469
+    del t469, x196
+    t474 = x89 + c5*t471 - s5*t472
+    del x89
+    t475 = -t473 - x91
+    t476 = c5*t472 + s5*t471
+    del t471, t472
+    t477 = -x94 - c4*t475 - s4*t474
+    t478 = c4*t474 - s4*t475
+    del t474, t475
+    t479 = t476 + x96
+    t480 = x99 + c3*t477 - s3*t478
+    t481 = x100 + c3*t478 + s3*t477
+    del t477, t478
+    t482 = t479 + x101
+    t483 = -x102 + s2*t481 - c2*t480
+    del t480, t481
+    t484 = t483 - t104 - t162
+    del t483
+    t485 = t482 - t1 - t101
+    del t482
+    t486 = t479 - t1 - t94
+    del t479
+    t487 = t476 - t1 - t87
+    del t476
+    t488 = t470 - t0 - t75
+    del t470
+    t489 = t473 + x119
+    t490 = 1.0 + c5
+    t491 = 0.0171364731454*t71 - t490*x78
+    del t490, t71, x78
+    x199 = 0.033822*t70
+    del t70
+    x200 = c6*t491 + s6*x199
+    t492 = x200 + x81
+    del x81
+    t493 = c6*x199 - s6*t491
+    del t491, x199
+    t494 = x90 + c5*t492
+    del x90
+    t495 = -t493 - x91
+    del x91
+    t496 = x92 + s5*t492
+    del t492, x92
+    t497 = -x94 - c4*t495 - s4*t494
+    del x94
+    t498 = c4*t494 - s4*t495
+    del t494, t495
+    t499 = t496 + x96
+    del x96
+    t500 = x99 + c3*t497 - s3*t498
+    del x99
+    t501 = x100 + c3*t498 + s3*t497
+    del t497, t498, x100
+    t502 = t499 + x101
+    del x101
+    t503 = -x102 + s2*t501 - c2*t500
+    del t500, t501, x102
+    t504 = t503 - t104
+    del t503
+    t505 = t502 - t101
+    del t502
+    t506 = t499 - t94
+    del t499
+    t507 = t496 - t87
+    del t496
+    t508 = t493 + x119
+    del x119
+    x201 = -x105 - x185
+    del x105, x185
+    t509 = x104 - s6*x201
+    del x104
+    t510 = -x107 - c6*x201
+    del x107, x201
+    x202 = 0.1879*t510
+    del t510
+    x203 = 0.1879*t509
+    del t509
+    t511 = c6*x203 - s6*x202
+    t512 = -c6*x202 - s6*x203
+    del x202, x203
+    t513 = x110 + x189
+    del x189
+    t514 = t395 + 0.09465*t511
+    del t395
+    t515 = t511 + x112
+    del t511, x112
+    t516 = t512 + x113
+    del t512
+    t517 = x115 + c5*t515
+    del x115
+    t518 = x116 + s5*t515
+    del t515, x116
+    t519 = 0.093*t516 + c5*t513 - s5*t514
+    t520 = -t400 + 0.093*t517
+    del t400
+    t521 = c5*t514 + s5*t513
+    del t513, t514
+    t522 = t517 + x122
+    del t517, x122
+    t523 = -t516 - x113
+    del t516, x113
+    t524 = -c4*t523 - s4*t522
+    t525 = c4*t522 - s4*t523
+    del t522, t523
+    t526 = -0.39225*t518 - c4*t520 - s4*t519
+    t527 = c4*t519 - s4*t520
+    del t519, t520
+    t528 = t521 + 0.39225*t524
+    t529 = 0.56875 + t525
+    del t525
+    t530 = c3*t524 - s3*t529
+    t531 = c3*t529 + s3*t524
+    del t524, t529
+    t532 = -0.425*t518 + 0.1197*t531 + c3*t526 - s3*t527
+    del t518
+    t533 = -0.1197*t530 + c3*t527 + s3*t526
+    del t526, t527
+    t534 = t528 + 0.425*t530
+    t535 = -c2*t531 - s2*t530
+    del t530, t531
+    t536 = -0.13585*t535 + s2*t533 - c2*t532
+    del t532, t533, t535
+    t537 = t536 - t134 - t157
+    del t536
+    t538 = t534 - t132 - t155
+    del t534
+    t539 = t528 - t126 - t150
+    del t528
+    t540 = t521 - t119 - t145
+    del t521
+    t541 = x110 + x197
+    t542 = x111 + x198
+    del x111
+    t543 = x117 + c5*t541 - s5*t542
+    del x117
+    x204 = -t473
+    del t473
+    t544 = x120 + x204
+    t545 = c5*t542 + s5*t541
+    del t541, t542
+    t546 = -x123 - c4*t544 - s4*t543
+    t547 = c4*t543 - s4*t544
+    del t543, t544
+    t548 = t545 + x124
+    t549 = x125 + c3*t546 - s3*t547
+    t550 = x126 + c3*t547 + s3*t546
+    del t546, t547
+    t551 = t548 + x127
+    t552 = -x128 + s2*t550 - c2*t549
+    del t549, t550
+    t553 = t552 - t134 - t162
+    del t552
+    t554 = t551 - t1 - t132
+    del t551
+    t555 = t548 - t1 - t126
+    del t548
+    t556 = t545 - t1 - t119
+    del t545
+    t557 = x110 + x200
+    del x110
+    t558 = x118 + c5*t557
+    del x118
+    x205 = -t493
+    del t493
+    t559 = x120 + x205
+    del x120
+    t560 = x121 + s5*t557
+    del t557, x121
+    t561 = -x123 - c4*t559 - s4*t558
+    del x123
+    t562 = c4*t558 - s4*t559
+    del t558, t559
+    t563 = t560 + x124
+    del x124
+    t564 = x125 + c3*t561 - s3*t562
+    del x125
+    t565 = x126 + c3*t562 + s3*t561
+    del t561, t562, x126
+    t566 = t563 + x127
+    del x127
+    t567 = -x128 + s2*t565 - c2*t564
+    del t564, t565, x128
+    t568 = t567 - t134
+    del t567
+    t569 = t566 - t132
+    del t566
+    t570 = t563 - t126
+    del t563
+    t571 = t560 - t119
+    del t560
+    t572 = x197
+    del x197
+    t573 = x132 + x198
+    del x132, x198
+    t574 = x133 + c5*t572 - s5*t573
+    del x133
+    t575 = x135 + x204
+    del x204
+    t576 = c5*t573 + s5*t572
+    del t572, t573
+    t577 = -x137 - c4*t575 - s4*t574
+    t578 = c4*t574 - s4*t575
+    del t574, t575
+    t579 = t576 + x138
+    t580 = x139 + c3*t577 - s3*t578
+    t581 = x140 + c3*t578 + s3*t577
+    del t577, t578
+    t582 = t579 + x141
+    t583 = -x142 + s2*t581 - c2*t580
+    del t580, t581
+    t584 = t583 - t157 - t162
+    del t583
+    t585 = t582 - t1 - t155
+    del t582
+    t586 = t579 - t1 - t150
+    del t579
+    t587 = t576 - t1 - t145
+    del t576
+    t588 = x200
+    del x200
+    t589 = x134 + c5*t588
+    del x134
+    t590 = x135 + x205
+    del x135, x205
+    t591 = x136 + s5*t588
+    del t588, x136
+    t592 = -x137 - c4*t590 - s4*t589
+    del x137
+    t593 = c4*t589 - s4*t590
+    del t589, t590
+    t594 = t591 + x138
+    del x138
+    t595 = x139 + c3*t592 - s3*t593
+    del x139
+    t596 = x140 + c3*t593 + s3*t592
+    del t592, t593, x140
+    t597 = t594 + x141
+    del x141
+    t598 = -x142 + s2*t596 - c2*t595
+    del t595, t596, x142
+    t599 = t598 - t157
+    del t598
+    t600 = t597 - t155
+    del t597
+    t601 = t594 - t150
+    del t594
+    t602 = t591 - t145
+    del t591
+    t603 = -0.0004509462908*c6*c6 - 0.033822*s6*s6
+    del c6, s6
+    t604 = -0.0333710537092*x0
+    del x0
+    t605 = -x2 + c5*t603
+    del c5, x2
+    t606 = x1 + s5*t603
+    del s5, t603, x1
+    t607 = c4*t604 - s4*t605
+    t608 = c4*t605 + s4*t604
+    del c4, s4, t605
+    t609 = c3*t607 - s3*t608
+    t610 = c3*t608 + s3*t607
+    del c3, s3, t607, t608
+    t611 = s2*t610 - c2*t609
+    del c2, s2, t609, t610
+    t612 = t611 - t162
+    del t611
+    t613 = t606 - t1
+    del t606
+    x206 = 0.5*t224
+    del t224
+    x207 = 0.5*qd3
+    x208 = 0.5*qd4
+    x209 = 0.5*qd5
+    x210 = 0.5*qd6
+    del qd6
+    x211 = 0.5*qd1
+    x212 = 0.5*qd2
+    x213 = qd5*t1 + t613*x210
+    del t1
+    x214 = t613*x209
+    del t613
+    x215 = t429*x207
+    x216 = t228*x211
+    x217 = t489*x209
+    x218 = t508*x210
+    x219 = x216 + x217 + x218 + t429*x208
+    x220 = t429*x212
+    del t429
+    x221 = t430*x207
+    x222 = t229*x211
+    x223 = t488*x209
+    x224 = x222 + x223 + t430*x208
+    x225 = t430*x212
+    del t430
     Cm = np.empty(shape + (6, 6))
-    Cm[..., 0, 0] = qd1*t66 + qd2*x226 + t281*x227 + t329*x228 + t380*x229 + t400*x230
-    Cm[..., 0, 1] = qd1*x226 + qd2*t106 + t445*x227 + t481*x228 + t504*x229 + t524*x230
-    Cm[..., 0, 2] = qd3*t138 + t281*x231 + t445*x232 + t557*x228 + t573*x229 + t588*x230
-    Cm[..., 0, 3] = qd4*t161 + t329*x231 + t481*x232 + t557*x227 + t604*x229 + t619*x230
-    Cm[..., 0, 4] = qd5*t166 + t380*x231 + t504*x232 + t573*x227 + t604*x228 + t632*x230
-    Cm[..., 0, 5] = t400*x231 + t524*x232 + t588*x227 + t619*x228 + t632*x229
-    Cm[..., 1, 0] = qd1*t62 + t233*x232 + t282*x227 + t330*x228 + t381*x229 + t401*x230
-    Cm[..., 1, 1] = qd2*t103 + t233*x231 + t446*x227 + t482*x228 + t505*x229 + t525*x230
-    Cm[..., 1, 2] = qd3*t136 + t282*x231 + t446*x232 + t558*x228 + t574*x229 + t589*x230
-    Cm[..., 1, 3] = qd4*t159 + t330*x231 + t482*x232 + t558*x227 + t605*x229 + t620*x230
-    Cm[..., 1, 4] = x233 + t381*x231 + t505*x232 + t574*x227 + t605*x228
-    Cm[..., 1, 5] = x234 + t401*x231 + t525*x232 + t589*x227 + t620*x228
-    Cm[..., 2, 0] = qd1*t54 + t234*x232 + t283*x227 + t331*x228 + t382*x229 + t402*x230
-    Cm[..., 2, 1] = qd2*t96 + t234*x231 + t447*x227 + t483*x228 + t506*x229 + t526*x230
-    Cm[..., 2, 2] = qd3*t130 + t283*x231 + t447*x232 + t559*x228 + t575*x229 + t590*x230
-    Cm[..., 2, 3] = qd4*t154 + t331*x231 + t483*x232 + t559*x227 + t606*x229 + t621*x230
-    Cm[..., 2, 4] = x233 + t382*x231 + t506*x232 + t575*x227 + t606*x228
-    Cm[..., 2, 5] = x234 + t402*x231 + t526*x232 + t590*x227 + t621*x228
-    Cm[..., 3, 0] = qd1*t46 + t235*x232 + t284*x227 + t332*x228 + t383*x229 + t403*x230
-    Cm[..., 3, 1] = qd2*t89 + t235*x231 + t448*x227 + t484*x228 + t507*x229 + t527*x230
-    Cm[..., 3, 2] = qd3*t123 + t284*x231 + t448*x232 + t560*x228 + t576*x229 + t591*x230
-    Cm[..., 3, 3] = qd4*t149 + t332*x231 + t484*x232 + t560*x227 + t607*x229 + t622*x230
-    Cm[..., 3, 4] = x233 + t383*x231 + t507*x232 + t576*x227 + t607*x228
-    Cm[..., 3, 5] = x234 + t403*x231 + t527*x232 + t591*x227 + t622*x228
-    Cm[..., 4, 0] = qd1*t38 + t236*x227 + t236*x232 + t333*x228 + t385*x229 + t404*x230
-    Cm[..., 4, 1] = x237 + x238 + qd2*t82
-    Cm[..., 4, 2] = x235 + x236 + x238 + x239 + qd3*t82
-    Cm[..., 4, 3] = x237 + x239 + qd4*t82 + t333*x231
-    Cm[..., 4, 4] = t385*x231 + t509*x227 + t509*x228 + t509*x232 + t624*x230
-    Cm[..., 4, 5] = t404*x231 + t528*x227 + t528*x228 + t528*x232 + t624*x229
-    Cm[..., 5, 0] = qd1*t33 + t237*x227 + t237*x232 + t334*x228 + t384*x229
-    Cm[..., 5, 1] = x241 + x242 + qd2*t77
-    Cm[..., 5, 2] = x240 + x242 + x243 + qd3*t77
-    Cm[..., 5, 3] = x241 + x243 + qd4*t77 + t334*x231
-    Cm[..., 5, 4] = qd5*t0 + t384*x231 + t508*x227 + t508*x228 + t508*x232
+    Cm[..., 0, 0] = qd1*t64 + qd2*x206 + t272*x207 + t311*x208 + t360*x209 + t380*x210
+    Cm[..., 0, 1] = qd1*x206 + qd2*t104 + t425*x207 + t461*x208 + t484*x209 + t504*x210
+    Cm[..., 0, 2] = qd3*t134 + t272*x211 + t425*x212 + t537*x208 + t553*x209 + t568*x210
+    Cm[..., 0, 3] = qd4*t157 + t311*x211 + t461*x212 + t537*x207 + t584*x209 + t599*x210
+    Cm[..., 0, 4] = qd5*t162 + t360*x211 + t484*x212 + t553*x207 + t584*x208 + t612*x210
+    Cm[..., 0, 5] = t380*x211 + t504*x212 + t568*x207 + t599*x208 + t612*x209
+    Cm[..., 1, 0] = qd1*t60 + t225*x212 + t273*x207 + t312*x208 + t361*x209 + t381*x210
+    Cm[..., 1, 1] = qd2*t101 + t225*x211 + t426*x207 + t462*x208 + t485*x209 + t505*x210
+    Cm[..., 1, 2] = qd3*t132 + t273*x211 + t426*x212 + t538*x208 + t554*x209 + t569*x210
+    Cm[..., 1, 3] = qd4*t155 + t312*x211 + t462*x212 + t538*x207 + t585*x209 + t600*x210
+    Cm[..., 1, 4] = x213 + t361*x211 + t485*x212 + t554*x207 + t585*x208
+    Cm[..., 1, 5] = x214 + t381*x211 + t505*x212 + t569*x207 + t600*x208
+    Cm[..., 2, 0] = qd1*t52 + t226*x212 + t274*x207 + t313*x208 + t362*x209 + t382*x210
+    Cm[..., 2, 1] = qd2*t94 + t226*x211 + t427*x207 + t463*x208 + t486*x209 + t506*x210
+    Cm[..., 2, 2] = qd3*t126 + t274*x211 + t427*x212 + t539*x208 + t555*x209 + t570*x210
+    Cm[..., 2, 3] = qd4*t150 + t313*x211 + t463*x212 + t539*x207 + t586*x209 + t601*x210
+    Cm[..., 2, 4] = x213 + t362*x211 + t486*x212 + t555*x207 + t586*x208
+    Cm[..., 2, 5] = x214 + t382*x211 + t506*x212 + t570*x207 + t601*x208
+    Cm[..., 3, 0] = qd1*t44 + t227*x212 + t275*x207 + t314*x208 + t363*x209 + t383*x210
+    Cm[..., 3, 1] = qd2*t87 + t227*x211 + t428*x207 + t464*x208 + t487*x209 + t507*x210
+    Cm[..., 3, 2] = qd3*t119 + t275*x211 + t428*x212 + t540*x208 + t556*x209 + t571*x210
+    Cm[..., 3, 3] = qd4*t145 + t314*x211 + t464*x212 + t540*x207 + t587*x209 + t602*x210
+    Cm[..., 3, 4] = x213 + t363*x211 + t487*x212 + t556*x207 + t587*x208
+    Cm[..., 3, 5] = x214 + t383*x211 + t507*x212 + t571*x207 + t602*x208
+    Cm[..., 4, 0] = qd1*t36 + t228*x207 + t228*x208 + t228*x212 + t365*x209 + t384*x210
+    Cm[..., 4, 1] = x215 + x219 + qd2*t80
+    Cm[..., 4, 2] = x219 + x220 + qd3*t80
+    Cm[..., 4, 3] = x215 + x216 + x217 + x218 + x220 + qd4*t80
+    Cm[..., 4, 4] = t365*x211 + t489*x207 + t489*x208 + t489*x212 + t604*x210
+    Cm[..., 4, 5] = t384*x211 + t508*x207 + t508*x208 + t508*x212 + t604*x209
+    Cm[..., 5, 0] = qd1*t31 + t229*x207 + t229*x208 + t229*x212 + t364*x209
+    Cm[..., 5, 1] = x221 + x224 + qd2*t75
+    Cm[..., 5, 2] = x224 + x225 + qd3*t75
+    Cm[..., 5, 3] = x221 + x222 + x223 + x225 + qd4*t75
+    Cm[..., 5, 4] = qd5*t0 + t364*x211 + t488*x207 + t488*x208 + t488*x212
     Cm[..., 5, 5] = 0.0
     return Cm
 
@@ -5684,7 +5374,7 @@ def coriolis_matrix(q, qd, params=None):
 def forward_kinematics(q, params=None):
     """Tool frame in {0}, 4 x 4 homogeneous transform.
 
-    (3.6), chapter 3; 74 mul, 42 add, 0 div, calls: cos 7, sin 7.
+    (3.6), chapter 3; 65 mul, 37 add, 0 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -5694,8 +5384,6 @@ def forward_kinematics(q, params=None):
     q4 = q[..., 3]
     q5 = q[..., 4]
     q6 = q[..., 5]
-    ca0 = np.cos(1.57079632679)
-    sa1 = np.sin(1.57079632679)
     c1 = np.cos(q1)
     s1 = np.sin(q1)
     del q1
@@ -5714,81 +5402,62 @@ def forward_kinematics(q, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    x0 = c4*ca0 - s4*sa1
-    x1 = -c2*sa1 - ca0*s2
-    x2 = c3*x1
-    x3 = c1*x2
-    x4 = s2*sa1
-    del s2
-    x5 = -x4 + c2*ca0
-    x6 = c1*x5
-    x7 = x3 - s3*x6
-    x8 = x0*x7
-    x9 = c4*sa1 + ca0*s4
-    del c4, s4, sa1
-    x10 = -x9
-    x11 = s3*x1
-    x12 = c1*x11 + c3*x6
-    del x6
-    x13 = x10*x12
-    x14 = -x13 - x8
-    x15 = x0*x12 + x7*x9
-    del x12, x7
-    x16 = c5*x15 - s1*s5
-    x17 = 0.425*x1
-    x18 = s1*x2
-    x19 = s1*x5
-    x20 = x18 - s3*x19
-    x21 = x0*x20
-    x22 = c3*x19 + s1*x11
-    del x19
-    x23 = x10*x22
-    x24 = -x21 - x23
-    x25 = x0*x22 + x20*x9
-    del x20, x22
-    x26 = c1*s5 + c5*x25
-    x27 = -x5
-    x28 = c3*x27
+    x0 = c2*c3
+    x1 = c1*x0
+    x2 = -x1 + c1*s2*s3
+    x3 = s4*x2
+    x4 = c2*s3
+    x5 = c3*s2
     del c3
-    x29 = x28 - x11
-    del x11
-    x30 = x2 + s3*x27
-    del x2, x27
-    x31 = x0*x30 + x29*x9
-    del x9
-    x32 = c5*x31
-    x33 = x0*x29
-    del x0, x29
-    x34 = x10*x30
-    del x10, x30
-    x35 = -x33 - x34
-    x36 = x13 + x8
-    del x13, x8
-    x37 = -x3 + c1*s3*x5
-    del x3
-    x38 = x21 + x23
-    del x21, x23
-    x39 = -x18 + s1*s3*x5
-    del x18, x5
-    x40 = x33 + x34
-    del x33, x34
-    x41 = -x28 + s3*x1
-    del s3, x1, x28
-    x42 = -x4 + c2*ca0
-    del c2, ca0, x4
+    x6 = -c1*x4 - c1*x5
+    x7 = c4*x6
+    x8 = x3 + x7
+    x9 = c4*x2 - s4*x6
+    del x2, x6
+    x10 = c5*x9 - s1*s5
+    x11 = 0.425*c2
+    del c2
+    x12 = s2*s3
+    x13 = s1*x0
+    x14 = -x13 + s1*s2*s3
+    x15 = s4*x14
+    x16 = -s1*x4 - s1*x5
+    x17 = c4*x16
+    x18 = x15 + x17
+    x19 = c4*x14 - s4*x16
+    del x14, x16
+    x20 = c1*s5 + c5*x19
+    x21 = x4 + x5
+    x22 = -x0 + s2*s3
+    del s3, x0
+    x23 = c4*x22 + s4*x21
+    x24 = c4*x21 - s4*x22
+    x25 = c5*x24
+    x26 = x3 + x7
+    del x3, x7
+    x27 = x1 - c1*x12
+    del x1
+    x28 = x15 + x17
+    del x15, x17
+    x29 = x13 - s1*x12
+    del x12, x13
+    x30 = c4*x22 + s4*x21
+    del c4, s4, x21, x22
+    x31 = x4 + x5
+    del x4, x5
     T = np.empty(shape + (4, 4))
-    T[..., 0, 0] = c6*x16 - s6*x14
-    T[..., 0, 1] = -c5*s1 - s5*x15
-    T[..., 0, 2] = c6*x14 + s6*x16
-    T[..., 0, 3] = -0.10915*s1 - 0.09465*x36 + 0.39225*x37 - c1*x17
-    T[..., 1, 0] = c6*x26 - s6*x24
-    T[..., 1, 1] = c1*c5 - s5*x25
-    T[..., 1, 2] = c6*x24 + s6*x26
-    T[..., 1, 3] = -0.09465*x38 + 0.39225*x39 + 0.10915*c1 - s1*x17
-    T[..., 2, 0] = c6*x32 - s6*x35
-    T[..., 2, 1] = -s5*x31
-    T[..., 2, 2] = c6*x35 + s6*x32
-    T[..., 2, 3] = 0.089159 - 0.09465*x40 + 0.425*x42 + 0.39225*x41
+    T[..., 0, 0] = c6*x10 - s6*x8
+    T[..., 0, 1] = -c5*s1 - s5*x9
+    T[..., 0, 2] = c6*x8 + s6*x10
+    T[..., 0, 3] = -0.10915*s1 + 0.39225*x27 + 0.09465*x26 + c1*x11
+    T[..., 1, 0] = c6*x20 - s6*x18
+    T[..., 1, 1] = c1*c5 - s5*x19
+    T[..., 1, 2] = c6*x18 + s6*x20
+    T[..., 1, 3] = 0.39225*x29 + 0.09465*x28 + 0.10915*c1 + s1*x11
+    T[..., 2, 0] = c6*x25 - s6*x23
+    T[..., 2, 1] = -s5*x24
+    T[..., 2, 2] = c6*x23 + s6*x25
+    T[..., 2, 3] = 0.089159 - 0.39225*x31 - 0.425*s2 + 0.09465*x30
     T[..., 3, 0] = 0.0
     T[..., 3, 1] = 0.0
     T[..., 3, 2] = 0.0
@@ -5799,7 +5468,7 @@ def forward_kinematics(q, params=None):
 def kinetic_energy(q, qd, params=None):
     """Kinetic energy k = 1/2 qd^T M(q) qd.
 
-    (6.69)-(6.71); 159 mul, 117 add, 0 div, calls: cos 6, sin 6.
+    (6.69)-(6.71); 149 mul, 112 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -5815,8 +5484,6 @@ def kinetic_energy(q, qd, params=None):
     qd4 = qd[..., 3]
     qd5 = qd[..., 4]
     qd6 = qd[..., 5]
-    ca0 = np.cos(1.57079632679)
-    sa1 = np.sin(1.57079632679)
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -5854,163 +5521,145 @@ def kinetic_energy(q, qd, params=None):
     del x2
     t11 = 0.111172755531 + 0.12999255384415*c5*c5 + s5*t5
     del t5
-    x3 = c4*sa1
-    x4 = ca0*s4
-    x31 = x3 + x4
-    t12 = 0.017784735*x31
-    del x31
-    x5 = c4*ca0
-    del c4
-    x32 = -x5 + s4*sa1
-    t13 = 0.017784735*x32
-    del x32
-    x6 = x3 + x4
-    del x3, x4
-    x7 = -x6
-    x8 = x5 - s4*sa1
-    del s4, x5
-    t14 = t7*x8 - t4*x7
-    x9 = t4*x8
-    t15 = -x9 + t9*x7
-    t16 = t10*x7 + t8*x8
-    t17 = -x9 + t7*x6
-    del t7
-    x10 = t4*x6
+    x3 = c4*t4
+    t12 = x3 - s4*t7
+    x4 = s4*t4
     del t4
-    t18 = -x10 + t9*x8
+    x5 = -x4
+    t13 = -x5 - c4*t9
+    t14 = -c4*t10 - s4*t8
+    t15 = x4 + c4*t7
+    del t7, x4
+    t16 = -x3 - s4*t9
     del t9
-    t19 = t10*x8 + t8*x6
+    t17 = c4*t8 - s4*t10
     del t10, t8
-    t20 = -1.598759275 + t13
-    x11 = 0.59565195167475 - 0.7845*t13
-    t21 = x11 + t14*x8 + t15*x7
-    t22 = 0.39225*t12 + t14*x6 + t15*x8
-    del t14, t15
-    t23 = 0.004095 + t17*x6 + t18*x8
-    del t17, t18
-    t24 = 0.051322656825 + t19
-    t25 = t11 + x11
-    del x11
-    x12 = c3*t12
-    t26 = x12 - s3*t20
-    x13 = s3*t12
-    del t12
-    t27 = x13 + c3*t20
-    del t20
-    x14 = s3*t22
-    t28 = -x14 + c3*t21
-    x15 = c3*t22
-    del t22
-    t29 = x15 - s3*t23
-    x16 = c3*t16
-    x17 = x16 - s3*t24
-    t30 = x17
-    t31 = x15 + s3*t21
-    del t21, x15
-    t32 = x14 + c3*t23
-    del t23, x14
-    x18 = s3*t16
-    del t16
-    x19 = x18 + c3*t24
-    del t24
-    t33 = x19
-    t34 = -4.4329225 + t27
-    x20 = -0.85*t27
-    t35 = 1.809023971711 + x20 + c3*t28 - s3*t29
-    t36 = 0.425*t26 + c3*t29 + s3*t28
-    del t28, t29
-    x21 = 0.1197*t26
-    t37 = t30 + x21
-    del t30
-    t38 = 0.054004433301 + c3*t32 + s3*t31
-    del t31, t32
-    x22 = 0.1197*t27
-    t39 = -0.19371331275 + t33 + x22
-    del t33
-    t40 = 1.77012693841 + t25 + x20
-    del x20
-    x23 = -c2*sa1 - ca0*s2
-    x24 = c2*ca0 - s2*sa1
-    del c2, ca0, s2, sa1
-    x25 = -x24
-    t41 = t35*x23 + t36*x25
-    del t35
-    t42 = t36*x23 + t38*x25
-    del t36, t38
-    t43 = 0.12816210104175 + t41*x23 + t42*x25
-    del t41, t42
-    x26 = t26*x23
-    del t26
-    t44 = x26 - t34*x24
-    del t34
-    t45 = -0.13585*t44 + t37*x23 + t39*x25
-    del t37, t39, t44
-    t46 = x17 + x21
-    del x17, x21
-    t47 = x19 + x22
-    del x19, x22
-    t48 = t25 - 0.425*t27
-    t49 = x26 - t27*x24
-    del t27, x26
-    t50 = -0.13585*t49 + t46*x23 + t47*x25
-    del t46, t47, t49
-    t51 = t11 - 0.39225*t13
-    t52 = -x13 - c3*t13
-    del x13
-    t53 = x12 - s3*t13
-    del t13, x12
-    t54 = x16 + 0.1197*t53 - s3*t19
-    del x16
-    t55 = x18 - 0.1197*t52 + c3*t19
-    del t19, x18
-    t56 = t51 + 0.425*t52
-    t57 = t52*x24 + t53*x23
-    del t52, t53, x24
-    t58 = -0.13585*t57 + t54*x23 + t55*x25
-    del t54, t55, t57
-    t59 = x9 - t2*x7
-    del x7, x9
-    t60 = x10 - t2*x8
-    del x10
-    t61 = c3*t59 - s3*t60
-    t62 = c3*t60 + s3*t59
-    del t59, t60
-    t63 = t61*x23 + t62*x25
-    del t61, t62
-    x27 = 0.0171364731454*s5
-    del s5
-    t64 = -x27*x8
+    x6 = 0.017784735*s4
+    t18 = -1.598759275 + x6
+    x7 = 0.0139521246075*s4
+    t19 = 0.59565195167475 - x7 - c4*t13 - s4*t12
+    t20 = 0.00697606230375*c4 + c4*t12 - s4*t13
+    del t12, t13
+    t21 = 0.004095 + c4*t15 - s4*t16
+    del t15, t16
+    t22 = 0.051322656825 + t17
+    t23 = 0.59565195167475 + t11 - x7
+    del x7
+    x8 = 0.017784735*c4
+    x9 = c3*x8
+    t24 = x9 - s3*t18
+    x10 = s3*x8
     del x8
-    t65 = -x27*x6
-    del x27, x6
-    t66 = c3*t64 - s3*t65
-    t67 = c3*t65 + s3*t64
-    del c3, s3, t64, t65
-    t68 = t66*x23 + t67*x25
-    del t66, t67, x23, x25
-    x28 = 0.0171364731454*qd6
-    x29 = c5*x28 + qd5*t6
-    x30 = 0.0171364731454*c5
+    t25 = x10 + c3*t18
+    del t18
+    x11 = s3*t20
+    t26 = -x11 + c3*t19
+    x12 = c3*t20
+    del t20
+    t27 = x12 - s3*t21
+    x13 = c3*t14
+    x14 = x13 - s3*t22
+    t28 = x14
+    t29 = x12 + s3*t19
+    del t19, x12
+    t30 = x11 + c3*t21
+    del t21, x11
+    x15 = s3*t14
+    del t14
+    x16 = x15 + c3*t22
+    del t22
+    t31 = x16
+    t32 = -4.4329225 + t25
+    x17 = -0.85*t25
+    t33 = 1.809023971711 + x17 + c3*t26 - s3*t27
+    t34 = 0.425*t24 + c3*t27 + s3*t26
+    del t26, t27
+    x18 = 0.1197*t24
+    t35 = t28 + x18
+    del t28
+    t36 = 0.054004433301 + c3*t30 + s3*t29
+    del t29, t30
+    x19 = 0.1197*t25
+    t37 = -0.19371331275 + t31 + x19
+    del t31
+    t38 = 1.77012693841 + t23 + x17
+    del x17
+    x20 = c2*t24
+    del t24
+    t39 = -x20 + s2*t32
+    del t32
+    t40 = s2*t34 - c2*t33
+    del t33
+    t41 = s2*t36 - c2*t34
+    del t34, t36
+    t42 = -0.13585*t39 + s2*t37 - c2*t35
+    del t35, t37, t39
+    t43 = 0.12816210104175 + s2*t41 - c2*t40
+    del t40, t41
+    t44 = x14 + x18
+    del x14, x18
+    t45 = x16 + x19
+    del x16, x19
+    t46 = t23 - 0.425*t25
+    t47 = -x20 + s2*t25
+    del t25, x20
+    t48 = -0.13585*t47 + s2*t45 - c2*t44
+    del t44, t45, t47
+    t49 = t11 - 0.00697606230375*s4
+    t50 = -x10 - c3*x6
+    del x10
+    t51 = x9 - s3*x6
+    del x6, x9
+    t52 = x13 + 0.1197*t51 - s3*t17
+    del x13
+    t53 = x15 - 0.1197*t50 + c3*t17
+    del t17, x15
+    t54 = t49 + 0.425*t50
+    t55 = -c2*t51 - s2*t50
+    del t50, t51
+    t56 = -0.13585*t55 + s2*t53 - c2*t52
+    del t52, t53, t55
+    t57 = x5 + c4*t2
+    del x5
+    t58 = x3 + s4*t2
+    del x3
+    t59 = c3*t57 - s3*t58
+    t60 = c3*t58 + s3*t57
+    del t57, t58
+    t61 = s2*t60 - c2*t59
+    del t59, t60
+    x21 = 0.0171364731454*s5
+    del s5
+    t62 = s4*x21
+    del s4
+    t63 = -c4*x21
+    del c4, x21
+    t64 = c3*t62 - s3*t63
+    t65 = c3*t63 + s3*t62
+    del c3, s3, t62, t63
+    t66 = s2*t65 - c2*t64
+    del c2, s2, t64, t65
+    x22 = 0.0171364731454*qd6
+    x23 = c5*x22 + qd5*t6
+    x24 = 0.0171364731454*c5
     del c5
-    x33 = qd1*(qd1*t43 + qd2*t45 + qd3*t50 + qd4*t58 + qd5*t63 + qd6*t68) + qd2*(x29 + qd1*t45 + qd2*t40 + qd3*t48 + qd4*t56) + qd3*(x29 + qd1*t50 + qd2*t48 + qd3*t25 + qd4*t51) + qd4*(x29 + qd1*t58 + qd2*t56 + qd3*t51 + qd4*t11) + qd5*(qd1*t63 + qd2*t6 + qd3*t6 + qd4*t6 + qd5*t2) + qd6*(x28 + qd1*t68 + qd2*x30 + qd3*x30 + qd4*x30)
-    del qd1, qd2, qd3, qd4, qd5, qd6, t11, t2, t25, t40, t43, t45, t48, t50, t51, t56, t58, t6, t63, t68, x28, x29, x30
+    x25 = qd1*(qd1*t43 + qd2*t42 + qd3*t48 + qd4*t56 + qd5*t61 + qd6*t66) + qd2*(x23 + qd1*t42 + qd2*t38 + qd3*t46 + qd4*t54) + qd3*(x23 + qd1*t48 + qd2*t46 + qd3*t23 + qd4*t49) + qd4*(x23 + qd1*t56 + qd2*t54 + qd3*t49 + qd4*t11) + qd5*(qd1*t61 + qd2*t6 + qd3*t6 + qd4*t6 + qd5*t2) + qd6*(x22 + qd1*t66 + qd2*x24 + qd3*x24 + qd4*x24)
+    del qd1, qd2, qd3, qd4, qd5, qd6, t11, t2, t23, t38, t42, t43, t46, t48, t49, t54, t56, t6, t61, t66, x22, x23, x24
     k = np.empty(shape + (1,))
-    k[..., 0] = 0.5*x33
+    k[..., 0] = 0.5*x25
     return k[..., 0]
 
 
 def potential_energy(q, params=None):
     """Potential energy u = -sum m_i g^T P_Ci (reference 0).
 
-    (6.73)-(6.74); 20 mul, 12 add, 0 div, calls: cos 4, sin 4.
+    (6.73)-(6.74); 9 mul, 7 add, 0 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
     q2 = q[..., 1]
     q3 = q[..., 2]
     q4 = q[..., 3]
-    ca0 = np.cos(1.57079632679)
-    sa1 = np.sin(1.57079632679)
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -6020,24 +5669,21 @@ def potential_energy(q, params=None):
     c4 = np.cos(q4)
     s4 = np.sin(q4)
     del q4
-    x0 = s2*sa1 - c2*ca0
-    x1 = c3*x0
-    x2 = -c2*sa1 - ca0*s2
-    x3 = (x1 - s3*x2)*(c4*ca0 - s4*sa1) + (c3*x2 + s3*x0)*(-c4*sa1 - ca0*s4)
-    del c3, c4, s4, x0
-    x4 = -x1 + s3*x2
-    del s3, x1, x2
-    x5 = c2*ca0 - s2*sa1
-    del c2, ca0, s2, sa1
+    x0 = c2*s3
+    x1 = c3*s2
+    x2 = c4*(s2*s3 - c2*c3) + s4*(x0 + x1)
+    del c2, c3, c4, s3, s4
+    x3 = x0 + x1
+    del x0, x1
     u = np.empty(shape + (1,))
-    u[..., 0] = 14.863711066281 - 0.17446825035*x3 + 43.486969725*x5 + 15.68382848775*x4
+    u[..., 0] = 14.863711066281 - 15.68382848775*x3 - 43.486969725*s2 + 0.17446825035*x2
     return u[..., 0]
 
 
 def regressor(q, qd, qdd, params=None):
     """Regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.
 
-    (6.45)-(6.53) linear in pi, (6.112); 856 mul, 570 add, 0 div, calls: cos 6, sign 6, sin 6.
+    (6.45)-(6.53) linear in pi, (6.112); 832 mul, 561 add, 0 div, calls: cos 5, sign 6, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -6060,8 +5706,6 @@ def regressor(q, qd, qdd, params=None):
     qdd4 = qdd[..., 3]
     qdd5 = qdd[..., 4]
     qdd6 = qdd[..., 5]
-    ca0 = np.cos(1.57079632679)
-    sa1 = np.sin(1.57079632679)
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -6077,28 +5721,16 @@ def regressor(q, qd, qdd, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    x0 = c2*sa1
-    x1 = ca0*s2
-    x2 = -x0 - x1
-    t0 = qd1*x2
-    x3 = c2*ca0
-    del c2
-    x4 = x3 - s2*sa1
-    x5 = -x4
-    t1 = qd1*x5
-    x6 = qd2*t1
-    x7 = qdd1*x2
-    t2 = x6 + x7
-    x8 = qd2*t0
-    t3 = -x8 + qdd1*x5
-    x127 = x0 + x1
-    del x0, x1
-    t4 = -9.81*x127 - 0.13585*qdd1*x4
-    del x127
-    x128 = -x3 + s2*sa1
-    del s2, x3
-    t5 = -0.13585*x7 + 9.81*x128
-    del x128, x7
+    t0 = -c2*qd1
+    t1 = qd1*s2
+    x0 = c2*qdd1
+    x1 = qd2*t1
+    t2 = x1 - x0
+    x2 = qd2*t0
+    t3 = -x2 + qdd1*s2
+    t4 = -9.81*c2 + 0.13585*qdd1*s2
+    t5 = 9.81*s2 + 0.13585*x0
+    del x0
     t6 = -0.13585*qd1*qd1
     t7 = c3*t0 + s3*t1
     t8 = c3*t1 - s3*t0
@@ -6107,45 +5739,41 @@ def regressor(q, qd, qdd, params=None):
     t11 = c3*t3 - qd3*t7 - s3*t2
     t12 = qdd2 + qdd3
     del qdd3
-    x9 = t0*t1
-    x129 = t3 + x8
-    x130 = qdd2 - x9
-    x10 = t4 - 0.1197*x129 + 0.425*x130
+    x3 = t0*t1
+    x129 = t3 + x2
+    x130 = qdd2 - x3
+    x4 = t4 - 0.1197*x129 + 0.425*x130
     del x129, x130
-    x11 = t0*t0
+    x5 = t0*t0
     del t0
-    x12 = -0.1197*t1 + 0.425*qd2
-    x13 = t5 + 0.425*x11 + 0.1197*t2 + qd2*x12
-    t13 = c3*x10 + s3*x13
-    t14 = c3*x13 - s3*x10
-    del x10, x13
-    t15 = t6 - 0.425*t2 + 0.1197*x11 - t1*x12
-    del x12
-    x14 = c4*ca0 - s4*sa1
-    x15 = c4*sa1 + ca0*s4
-    del c4, ca0, s4, sa1
-    t16 = t7*x14 + t8*x15
-    x16 = -x15
-    t17 = t7*x16 + t8*x14
+    x6 = -0.1197*t1 + 0.425*qd2
+    x7 = t5 + 0.425*x5 + 0.1197*t2 + qd2*x6
+    t13 = c3*x4 + s3*x7
+    t14 = c3*x7 - s3*x4
+    del x4, x7
+    t15 = t6 - 0.425*t2 + 0.1197*x5 - t1*x6
+    del x6
+    t16 = c4*t8 - s4*t7
+    t17 = -c4*t7 - s4*t8
     t18 = qd4 + t9
-    t19 = qd4*t17 + t10*x14 + t11*x15
-    t20 = t10*x16 + t11*x14 - qd4*t16
+    t19 = c4*t11 + qd4*t17 - s4*t10
+    t20 = -c4*t10 - qd4*t16 - s4*t11
     t21 = qdd4 + t12
     del qdd4
-    x17 = t7*t8
-    x131 = t12 - x17
-    x18 = t13 + 0.39225*x131
+    x8 = t7*t7
+    x9 = t9*t9
+    x131 = x8 + x9
+    x10 = t14 + 0.39225*x131
     del x131
-    x19 = t7*t7
-    x20 = t9*t9
-    x132 = x19 + x20
-    x21 = t14 + 0.39225*x132
+    x11 = t7*t8
+    x132 = t12 - x11
+    x12 = t13 + 0.39225*x132
     del x132
-    t22 = x14*x18 + x15*x21
-    t23 = x14*x21 + x16*x18
-    del x18, x21
-    x22 = t8*t9
-    x133 = t10 + x22
+    t22 = c4*x10 - s4*x12
+    t23 = -c4*x12 - s4*x10
+    del x10, x12
+    x13 = t8*t9
+    x133 = t10 + x13
     t24 = t15 - 0.39225*x133
     del x133
     t25 = c5*t16 + s5*t18
@@ -6153,23 +5781,23 @@ def regressor(q, qd, qdd, params=None):
     t27 = qd5 - t17
     t28 = c5*t19 + qd5*t26 + s5*t21
     t29 = c5*t21 - qd5*t25 - s5*t19
-    x23 = -t20
-    t30 = qdd5 + x23
+    x14 = -t20
+    t30 = qdd5 + x14
     del qdd5
-    x24 = t16*t18
-    x134 = t20 + x24
-    x25 = t22 + 0.093*x134
+    x15 = t16*t18
+    x134 = t20 + x15
+    x16 = t22 + 0.093*x134
     del x134
-    x26 = t16*t16
-    x27 = t17*t17
-    x135 = x26 + x27
-    x28 = t24 - 0.093*x135
+    x17 = t16*t16
+    x18 = t17*t17
+    x135 = x17 + x18
+    x19 = t24 - 0.093*x135
     del x135
-    t31 = c5*x25 + s5*x28
-    t32 = c5*x28 - s5*x25
-    del x25, x28
-    x29 = t17*t18
-    x136 = t19 - x29
+    t31 = c5*x16 + s5*x19
+    t32 = c5*x19 - s5*x16
+    del x16, x19
+    x20 = t17*t18
+    x136 = t19 - x20
     t33 = -t23 + 0.093*x136
     del x136
     t34 = c6*t25 - s6*t27
@@ -6179,230 +5807,238 @@ def regressor(q, qd, qdd, params=None):
     t38 = -c6*t30 - qd6*t34 - s6*t28
     t39 = qdd6 + t29
     del qdd6
-    x30 = t25*t27
-    x137 = t29 + x30
-    x31 = t31 + 0.09465*x137
+    x21 = t25*t27
+    x137 = t29 + x21
+    x22 = t31 + 0.09465*x137
     del x137
-    x32 = t25*t25
-    x33 = t26*t26
-    x138 = x32 + x33
-    x34 = t33 - 0.09465*x138
+    x23 = t25*t25
+    x24 = t26*t26
+    x138 = x23 + x24
+    x25 = t33 - 0.09465*x138
     del x138
-    t40 = c6*x31 - s6*x34
-    t41 = -c6*x34 - s6*x31
-    del x31, x34
-    x35 = t26*t27
-    x139 = x35 - t28
+    t40 = c6*x22 - s6*x25
+    t41 = -c6*x25 - s6*x22
+    del x22, x25
+    x26 = t26*t27
+    x139 = x26 - t28
     t42 = t32 + 0.09465*x139
     del x139
-    t43 = x6
-    t44 = -x8
-    x36 = t5*x2
-    t45 = x36 + t4*x4
-    x37 = qd2*qd2
-    x38 = t1*t1
+    t43 = x1
+    t44 = -x2
+    x27 = c2*t5 + s2*t4
+    t45 = -x27
+    x28 = qd2*qd2
+    x29 = t1*t1
     del t1
-    t46 = -x37 - x38
-    t47 = qdd2 + x9
-    t48 = x8 - t3
-    x39 = t47*x2
+    t46 = -x28 - x29
+    t47 = qdd2 + x3
+    t48 = x2 - t3
+    x30 = c2*t47
     del t47
-    t49 = x39 + t46*x4
+    t49 = -x30 - s2*t46
     del t46
-    t50 = -0.13585*t49 - t6*x5
+    t50 = -0.13585*t49 - s2*t6
     del t49
-    t51 = t3 + x8
-    del x8
-    t52 = x6 - t2
-    t53 = t51*x4 + t52*x2
-    t54 = -x36 - 0.13585*t53 + t4*x5
-    del t53, x36
-    x40 = -x9
-    del x9
-    t55 = qdd2 + x40
-    t56 = x11 + x37
-    t57 = -t2 - x6
-    del x6
-    t58 = t55*x4 + t56*x2
+    t51 = t3 + x2
+    del x2
+    t52 = x1 - t2
+    t53 = -c2*t52 - s2*t51
+    t54 = x27 - 0.13585*t53
+    del t53, x27
+    x31 = -x3
+    del x3
+    t55 = qdd2 + x31
+    t56 = x28 + x5
+    t57 = -t2 - x1
+    del x1
+    x32 = s2*t55
+    del t55
+    t58 = -x32 - c2*t56
     del t56
-    t59 = -0.13585*t58 - t6*x2
+    t59 = -0.13585*t58 + c2*t6
     del t58, t6
-    t60 = x40
-    del x40
-    x41 = t44*x5
+    t60 = x31
+    del x31
+    x33 = s2*t44
     del t44
-    t61 = -x41 + t2*x2
+    t61 = -x33 - c2*t2
     del t2
-    t62 = x37 - x11
-    t63 = x39 + t62*x5
-    del t62, x39
-    x42 = -x38
-    del x38
-    t64 = -x11 - x42
-    del x11
-    t65 = t48*x2 + t57*x5
+    t62 = x28 - x5
+    t63 = -x30 + s2*t62
+    del t62, x30
+    x34 = -x29
+    del x29
+    t64 = -x34 - x5
+    del x5
+    t65 = s2*t57 - c2*t48
     del t48, t57
-    x43 = t43*x2
+    x35 = c2*t43
     del t43
-    t66 = x41 + x43
-    del x41
-    t67 = x37 + x42
-    del x37, x42
-    t68 = t67*x2 - t55*x5
-    del t55, t67
-    t69 = -x43 + t3*x5
-    del t3, x43
-    x44 = s3*t14
-    t70 = -x44 + c3*t13
-    x45 = c3*t14 + s3*t13
-    t71 = x45
+    t66 = x33 - x35
+    del x33
+    t67 = x28 + x34
+    del x28, x34
+    t68 = -x32 - c2*t67
+    del t67, x32
+    t69 = x35 + s2*t3
+    del t3, x35
+    x36 = s3*t14
+    t70 = -x36 + c3*t13
+    x37 = c3*t14 + s3*t13
+    t71 = x37
     t72 = -0.425*t15 + 0.1197*t71
-    t73 = t70*x4 + t71*x2
+    x38 = s2*t70
+    t73 = -x38 - c2*t71
     del t71
-    t74 = -0.13585*t73 + t72*x2 - 0.1197*t70*x5
-    del t72, t73
-    x46 = t8*t8
+    t74 = -0.13585*t73 - 0.1197*x38 - c2*t72
+    del t72, t73, x38
+    x39 = t8*t8
     del t8
-    t75 = -x20 - x46
-    t76 = t12 + x17
+    t75 = -x39 - x9
+    t76 = t12 + x11
     t77 = -t11 + t7*t9
-    x47 = s3*t76
-    t78 = -x47 + c3*t75
-    x48 = c3*t76
+    x40 = s3*t76
+    t78 = -x40 + c3*t75
+    x41 = c3*t76
     del t76
-    t79 = x48 + s3*t75
+    t79 = x41 + s3*t75
     del t75
-    x49 = s3*t15
-    t80 = x49 - 0.425*t77 + 0.1197*t79
-    x50 = c3*t15
+    x42 = s3*t15
+    t80 = x42 - 0.425*t77 + 0.1197*t79
+    x43 = c3*t15
     del t15
-    t81 = -x50 - 0.1197*t78
+    t81 = -x43 - 0.1197*t78
     t82 = t14 + 0.425*t78
-    t83 = t78*x4 + t79*x2
+    t83 = -c2*t79 - s2*t78
     del t78, t79
-    t84 = -0.13585*t83 + t80*x2 + t81*x5
+    t84 = -0.13585*t83 + s2*t81 - c2*t80
     del t80, t81, t83
-    x51 = t7*t9
+    x44 = t7*t9
     del t7, t9
-    t85 = t11 + x51
-    t86 = x22 - t10
-    t87 = -x19 - x46
+    t85 = t11 + x44
+    t86 = x13 - t10
+    t87 = -x39 - x8
     t88 = c3*t85 - s3*t86
     t89 = c3*t86 + s3*t85
-    t90 = -x45 - 0.425*t87 + 0.1197*t89
-    del t87, x45
-    t91 = -x44 - 0.1197*t88 + c3*t13
-    del x44
-    t92 = t88*x4 + t89*x2
+    t90 = -x37 - 0.425*t87 + 0.1197*t89
+    del t87, x37
+    t91 = -x36 - 0.1197*t88 + c3*t13
+    del x36
+    t92 = -c2*t89 - s2*t88
     del t89
-    t93 = -0.13585*t92 + t90*x2 + t91*x5
+    t93 = -0.13585*t92 + s2*t91 - c2*t90
     del t90, t91, t92
-    x52 = -x17
-    del x17
-    t94 = t12 + x52
-    t95 = x19 + x20
-    t96 = -t10 - x22
-    x53 = c3*t94
-    t97 = x53 - s3*t95
-    x54 = s3*t94
+    x45 = -x11
+    del x11
+    t94 = t12 + x45
+    t95 = x8 + x9
+    t96 = -t10 - x13
+    x46 = c3*t94
+    t97 = x46 - s3*t95
+    x47 = s3*t94
     del t94
-    t98 = x54 + c3*t95
+    t98 = x47 + c3*t95
     del t95
-    t99 = -x50 - 0.425*t96 + 0.1197*t98
-    del x50
-    t100 = -x49 - 0.1197*t97
-    del x49
+    t99 = -x43 - 0.425*t96 + 0.1197*t98
+    del x43
+    t100 = -x42 - 0.1197*t97
+    del x42
     t101 = t13 + 0.425*t97
-    t102 = t97*x4 + t98*x2
+    t102 = -c2*t98 - s2*t97
     del t97, t98
-    t103 = -0.13585*t102 + t100*x5 + t99*x2
+    t103 = -0.13585*t102 + s2*t100 - c2*t99
     del t100, t102, t99
-    t104 = x51
-    del x51
-    t105 = x52
-    del x52
-    x55 = s3*t104
-    t106 = -x55 + c3*t10
-    x56 = c3*t104
+    t104 = x44
+    del x44
+    t105 = x45
+    del x45
+    x48 = s3*t104
+    t106 = -x48 + c3*t10
+    x49 = c3*t104
     del t104
-    t107 = x56 + s3*t10
+    t107 = x49 + s3*t10
     del t10
-    t108 = t106*x2 + t107*x5
+    t108 = s2*t107 - c2*t106
     del t106, t107
-    x57 = -x20
-    del x20
-    t109 = -x19 - x57
-    t110 = x48 - s3*t109
-    del x48
-    t111 = x47 + c3*t109
-    del t109, x47
-    t112 = t110*x2 + t111*x5
+    x50 = -x9
+    del x9
+    t109 = -x50 - x8
+    t110 = x41 - s3*t109
+    del x41
+    t111 = x40 + c3*t109
+    del t109, x40
+    t112 = s2*t111 - c2*t110
     del t110, t111
-    t113 = x46 - x19
-    del x19
+    t113 = x39 - x8
+    del x8
     t114 = c3*t77 - s3*t96
     t115 = c3*t96 + s3*t77
     del t77, t96
-    t116 = t114*x2 + t115*x5
+    t116 = s2*t115 - c2*t114
     del t114, t115
-    t117 = x22
-    del x22
-    x58 = c3*t117
-    t118 = x55 + x58
-    del x55
-    x59 = -s3*t117
+    t117 = x13
+    del x13
+    x51 = c3*t117
+    t118 = x48 + x51
+    del x48
+    x52 = -s3*t117
     del t117
-    t119 = -x56 - x59
-    del x56
-    t120 = t118*x2 + t119*x5
+    t119 = -x49 - x52
+    del x49
+    t120 = s2*t119 - c2*t118
     del t118, t119
-    t121 = -x46 - x57
-    del x46, x57
-    t122 = x54 + c3*t121
-    del x54
-    t123 = -x53 + s3*t121
-    del t121, x53
-    t124 = t122*x2 + t123*x5
+    t121 = -x39 - x50
+    del x39, x50
+    t122 = x47 + c3*t121
+    del x47
+    t123 = -x46 + s3*t121
+    del t121, x46
+    t124 = s2*t123 - c2*t122
     del t122, t123
-    t125 = -x58 - s3*t11
-    del x58
-    t126 = x59 + c3*t11
-    del t11, x59
-    t127 = t125*x2 + t126*x5
+    t125 = -x51 - s3*t11
+    del x51
+    t126 = x52 + c3*t11
+    del t11, x52
+    t127 = s2*t126 - c2*t125
     del t125, t126
-    x60 = t22*x14
-    t128 = x60 + t23*x16
-    x61 = t23*x14
-    t129 = x61 + t22*x15
-    t130 = c3*t128 - s3*t129
-    t131 = c3*t129 + s3*t128
+    t128 = -c4*t23 - s4*t22
+    x53 = c4*t22 - s4*t23
+    t129 = x53
+    x54 = c3*t128
+    t130 = x54 - s3*t129
+    x55 = s3*t128
+    t131 = x55 + c3*t129
     del t129
-    x62 = 0.39225*t24
-    t132 = -0.425*t24 + 0.1197*t131 - c3*x62
-    t133 = -0.1197*t130 - s3*x62
-    del x62
-    x63 = 0.39225*t128
+    x56 = 0.39225*t24
+    t132 = -0.425*t24 + 0.1197*t131 - c3*x56
+    t133 = -0.1197*t130 - s3*x56
+    del x56
+    x57 = 0.39225*t128
     del t128
-    t134 = x63 + 0.425*t130
-    t135 = t130*x4 + t131*x2
+    t134 = x57 + 0.425*t130
+    t135 = -c2*t131 - s2*t130
     del t130, t131
-    t136 = -0.13585*t135 + t132*x2 + t133*x5
+    t136 = -0.13585*t135 + s2*t133 - c2*t132
     del t132, t133, t135
-    x64 = t18*t18
+    x58 = t18*t18
     del t18
-    t137 = -x27 - x64
-    x65 = t16*t17
+    t137 = -x18 - x58
+    x59 = t16*t17
     del t16, t17
-    t138 = t21 + x65
-    t139 = x23 + x24
-    del x23
-    t140 = t137*x14 + t138*x16
-    x66 = t138*x14
-    t141 = x66 + t137*x15
+    t138 = t21 + x59
+    t139 = x14 + x15
+    del x14
+    x60 = c4*t138
+    t140 = -x60 - s4*t137
+    x61 = s4*t138
+    del t138
+    t141 = -x61 + c4*t137
     del t137
-    t142 = -0.39225*t139 - t24*x16
-    x67 = t24*x14
-    t143 = -x67
+    x62 = c4*t24
+    t142 = x62 - 0.39225*t139
+    x63 = s4*t24
+    del t24
+    t143 = x63
     t144 = t23 + 0.39225*t140
     t145 = c3*t140 - s3*t141
     t146 = c3*t141 + s3*t140
@@ -6411,627 +6047,636 @@ def regressor(q, qd, qdd, params=None):
     t148 = -0.1197*t145 + c3*t143 + s3*t142
     del t142, t143
     t149 = t144 + 0.425*t145
-    t150 = t145*x4 + t146*x2
+    t150 = -c2*t146 - s2*t145
     del t145, t146
-    t151 = -0.13585*t150 + t147*x2 + t148*x5
+    t151 = -0.13585*t150 + s2*t148 - c2*t147
     del t147, t148, t150
-    t152 = t20 + x24
-    t153 = x29 - t19
-    t154 = -x26 - x27
-    t155 = t152*x14 + t153*x16
-    t156 = t152*x15 + t153*x14
-    t157 = -x61 - 0.39225*t154 + t22*x16
-    del x61
-    t158 = x60 - t23*x15
-    del x60
-    t159 = c3*t155 - s3*t156
-    t160 = c3*t156 + s3*t155
+    t152 = t20 + x15
+    t153 = x20 - t19
+    t154 = -x17 - x18
+    t155 = -c4*t153 - s4*t152
+    t156 = c4*t152 - s4*t153
+    t157 = -x53 - 0.39225*t154
+    del x53
+    t158 = c3*t155 - s3*t156
+    t159 = c3*t156 + s3*t155
     del t156
-    t161 = -0.425*t154 + 0.1197*t160 + c3*t157 - s3*t158
-    del t154
-    t162 = -0.1197*t159 + c3*t158 + s3*t157
-    del t157, t158
-    x68 = 0.39225*t155
+    t160 = -x55 - 0.425*t154 + 0.1197*t159 + c3*t157
+    del t154, x55
+    t161 = x54 - 0.1197*t158 + s3*t157
+    del t157, x54
+    x64 = 0.39225*t155
     del t155
-    t163 = x68 + 0.425*t159
-    t164 = t159*x4 + t160*x2
-    del t159, t160
-    t165 = -0.13585*t164 + t161*x2 + t162*x5
-    del t161, t162, t164
-    t166 = t21 - x65
-    t167 = x26 + x64
-    t168 = -t19 - x29
-    x69 = t166*x14
-    t169 = x69 + t167*x16
-    t170 = t166*x15 + t167*x14
-    del t167
-    t171 = -x67 - 0.39225*t168
-    del x67
-    t172 = -t24*x15
-    del t24
-    t173 = t22 + 0.39225*t169
-    t174 = c3*t169 - s3*t170
-    t175 = c3*t170 + s3*t169
-    del t169, t170
-    t176 = -0.425*t168 + 0.1197*t175 + c3*t171 - s3*t172
-    t177 = -0.1197*t174 + c3*t172 + s3*t171
-    del t171, t172
-    t178 = t173 + 0.425*t174
-    t179 = t174*x4 + t175*x2
-    del t174, t175
-    t180 = -0.13585*t179 + t176*x2 + t177*x5
-    del t176, t177, t179
-    t181 = x24
-    del x24
-    t182 = -x65
-    del x65
-    x70 = t181*x16
-    t183 = x70 + t19*x14
-    x71 = t181*x14
-    del t181
-    t184 = x71 + t19*x15
-    del t19
-    t185 = c3*t183 - s3*t184
-    t186 = c3*t184 + s3*t183
-    del t183, t184
-    t187 = t185*x2 + t186*x5
-    del t185, t186
-    x72 = -x64
-    del x64
-    t188 = -x26 - x72
-    t189 = x66 + t188*x16
-    del x66
-    t190 = t138*x15 + t188*x14
-    del t138, t188
-    t191 = c3*t189 - s3*t190
-    t192 = c3*t190 + s3*t189
-    del t189, t190
-    t193 = t191*x2 + t192*x5
-    del t191, t192
-    t194 = x27 - x26
-    del x26
-    t195 = t139*x14 + t168*x16
-    t196 = t139*x15 + t168*x14
-    del t139, t168
-    t197 = c3*t195 - s3*t196
-    t198 = c3*t196 + s3*t195
-    del t195, t196
-    t199 = t197*x2 + t198*x5
-    del t197, t198
-    t200 = x29
-    del x29
-    x73 = -t200*x14
-    t201 = -x70 - x73
-    del x70
-    x74 = -t200*x15
-    del t200
-    t202 = -x71 - x74
-    del x71
-    t203 = c3*t201 - s3*t202
-    t204 = c3*t202 + s3*t201
-    del t201, t202
-    t205 = t203*x2 + t204*x5
-    del t203, t204
-    t206 = -x27 - x72
-    del x27, x72
-    t207 = t206*x14 - t166*x16
+    t162 = x64 + 0.425*t158
+    t163 = -c2*t159 - s2*t158
+    del t158, t159
+    t164 = -0.13585*t163 + s2*t161 - c2*t160
+    del t160, t161, t163
+    t165 = t21 - x59
+    t166 = x17 + x58
+    t167 = -t19 - x20
+    x65 = s4*t165
+    t168 = -x65 - c4*t166
+    x66 = c4*t165
+    del t165
+    t169 = x66 - s4*t166
     del t166
-    t208 = -x69 + t206*x15
-    del t206, x69
-    t209 = c3*t207 - s3*t208
-    t210 = c3*t208 + s3*t207
-    del t207, t208
-    t211 = t209*x2 + t210*x5
-    del t209, t210
-    t212 = x73 + t20*x16
-    del x73
-    t213 = x74 + t20*x14
-    del t20, x74
-    t214 = c3*t212 - s3*t213
-    t215 = c3*t213 + s3*t212
-    del t212, t213
-    t216 = t214*x2 + t215*x5
-    del t214, t215
-    t217 = c5*t31 - s5*t32
-    x75 = c5*t32 + s5*t31
-    t218 = x75
-    x76 = t217*x14
-    t219 = x76 - t33*x16
-    x77 = t33*x14
-    t220 = -x77 + t217*x15
-    x78 = 0.093*x16
-    t221 = -0.39225*t218 + 0.093*x77 + t217*x78
-    del x77
-    x140 = x76 + t33*x15
-    del x76
-    t222 = 0.093*x140
+    t170 = x63 - 0.39225*t167
+    del x63
+    t171 = -x62
+    del x62
+    t172 = t22 + 0.39225*t168
+    t173 = c3*t168 - s3*t169
+    t174 = c3*t169 + s3*t168
+    del t168, t169
+    t175 = -0.425*t167 + 0.1197*t174 + c3*t170 - s3*t171
+    t176 = -0.1197*t173 + c3*t171 + s3*t170
+    del t170, t171
+    t177 = t172 + 0.425*t173
+    t178 = -c2*t174 - s2*t173
+    del t173, t174
+    t179 = -0.13585*t178 + s2*t176 - c2*t175
+    del t175, t176, t178
+    t180 = x15
+    del x15
+    t181 = -x59
+    del x59
+    x67 = c4*t180
+    t182 = -x67 - s4*t19
+    x68 = s4*t180
+    del t180
+    t183 = -x68 + c4*t19
+    del t19
+    t184 = c3*t182 - s3*t183
+    t185 = c3*t183 + s3*t182
+    del t182, t183
+    t186 = s2*t185 - c2*t184
+    del t184, t185
+    x69 = -x58
+    del x58
+    t187 = -x17 - x69
+    t188 = -x61 - c4*t187
+    del x61
+    t189 = x60 - s4*t187
+    del t187, x60
+    t190 = c3*t188 - s3*t189
+    t191 = c3*t189 + s3*t188
+    del t188, t189
+    t192 = s2*t191 - c2*t190
+    del t190, t191
+    t193 = x18 - x17
+    del x17
+    t194 = -c4*t167 - s4*t139
+    t195 = c4*t139 - s4*t167
+    del t139, t167
+    t196 = c3*t194 - s3*t195
+    t197 = c3*t195 + s3*t194
+    del t194, t195
+    t198 = s2*t197 - c2*t196
+    del t196, t197
+    t199 = x20
+    del x20
+    x70 = -s4*t199
+    t200 = x67 + x70
+    del x67
+    x71 = c4*t199
+    del t199
+    t201 = x68 + x71
+    del x68
+    t202 = c3*t200 - s3*t201
+    t203 = c3*t201 + s3*t200
+    del t200, t201
+    t204 = s2*t203 - c2*t202
+    del t202, t203
+    t205 = -x18 - x69
+    del x18, x69
+    t206 = x66 - s4*t205
+    del x66
+    t207 = x65 + c4*t205
+    del t205, x65
+    t208 = c3*t206 - s3*t207
+    t209 = c3*t207 + s3*t206
+    del t206, t207
+    t210 = s2*t209 - c2*t208
+    del t208, t209
+    t211 = -x70 - c4*t20
+    del x70
+    t212 = -x71 - s4*t20
+    del t20, x71
+    t213 = c3*t211 - s3*t212
+    t214 = c3*t212 + s3*t211
+    del t211, t212
+    t215 = s2*t214 - c2*t213
+    del t213, t214
+    t216 = c5*t31 - s5*t32
+    x72 = c5*t32 + s5*t31
+    t217 = x72
+    x73 = c4*t33
+    x74 = s4*t216
+    t218 = x73 - x74
+    x75 = c4*t216
+    x76 = s4*t33
+    t219 = x75 + x76
+    x140 = x75 + x76
+    del x75, x76
+    t220 = -0.39225*t217 - 0.093*x140
     del x140
-    t223 = c3*t219 - s3*t220
-    t224 = c3*t220 + s3*t219
-    del t220
-    t225 = -0.425*t218 + 0.1197*t224 + c3*t221 - s3*t222
-    del t218
-    t226 = -0.1197*t223 + c3*t222 + s3*t221
-    del t221, t222
-    x79 = 0.39225*t219
-    del t219
-    t227 = x79 + 0.425*t223
-    t228 = t223*x4 + t224*x2
-    del t223, t224
-    t229 = -0.13585*t228 + t225*x2 + t226*x5
-    del t225, t226, t228
-    x80 = t27*t27
-    del t27
-    t230 = -x33 - x80
-    x81 = t25*t26
-    del t25, t26
-    t231 = t30 + x81
-    t232 = x30 - t29
-    x82 = s5*t231
-    t233 = -x82 + c5*t230
-    x83 = c5*t231
-    del t231
-    t234 = x83 + s5*t230
-    del t230
-    x84 = s5*t33
-    t235 = x84 + 0.093*t232
-    t236 = -t32 + 0.093*t233
-    x85 = c5*t33
-    del t33
-    t237 = -x85
-    t238 = t233*x14 - t232*x16
-    t239 = t233*x15 - t232*x14
-    del t233
-    t240 = -0.39225*t234 + t235*x14 + t236*x16
-    t241 = t235*x15 + t236*x14
-    del t235, t236
-    t242 = t237 + 0.39225*t238
-    t243 = c3*t238 - s3*t239
-    t244 = c3*t239 + s3*t238
-    del t238, t239
-    t245 = -0.425*t234 + 0.1197*t244 + c3*t240 - s3*t241
-    del t234
-    t246 = -0.1197*t243 + c3*t241 + s3*t240
-    del t240, t241
-    t247 = t242 + 0.425*t243
-    t248 = t243*x4 + t244*x2
-    del t243, t244
-    t249 = -0.13585*t248 + t245*x2 + t246*x5
-    del t245, t246, t248
-    t250 = x81 - t30
-    t251 = -x32 - x80
-    t252 = t28 + x35
-    x86 = c5*t250
-    t253 = x86 - s5*t251
-    x87 = s5*t250
-    del t250
-    t254 = x87 + c5*t251
-    del t251
-    t255 = x85 + 0.093*t252
-    del x85
-    t256 = t31 + 0.093*t253
-    t257 = x84
-    del x84
-    t258 = t253*x14 - t252*x16
-    t259 = t253*x15 - t252*x14
-    del t253
-    t260 = -0.39225*t254 + t255*x14 + t256*x16
-    t261 = t255*x15 + t256*x14
-    del t255, t256
-    t262 = t257 + 0.39225*t258
-    t263 = c3*t258 - s3*t259
-    t264 = c3*t259 + s3*t258
-    del t258, t259
-    t265 = -0.425*t254 + 0.1197*t264 + c3*t260 - s3*t261
-    del t254
-    t266 = -0.1197*t263 + c3*t261 + s3*t260
-    del t260, t261
-    t267 = t262 + 0.425*t263
-    t268 = t263*x4 + t264*x2
-    del t263, t264
-    t269 = -0.13585*t268 + t265*x2 + t266*x5
-    del t265, t266, t268
-    t270 = t29 + x30
-    t271 = x35 - t28
-    t272 = -x32 - x33
-    t273 = c5*t270 - s5*t271
-    t274 = c5*t271 + s5*t270
-    t275 = -x75 + 0.093*t272
-    del x75
-    t276 = t273*x14 - t272*x16
-    t277 = t273*x15 - t272*x14
-    del t272
-    t278 = -0.39225*t274 + t273*x78 + t275*x14
-    t279 = t275*x15 + 0.093*t273*x14
-    del t273, t275
-    t280 = t217 + 0.39225*t276
-    t281 = c3*t276 - s3*t277
-    t282 = c3*t277 + s3*t276
-    del t276, t277
-    t283 = -0.425*t274 + 0.1197*t282 + c3*t278 - s3*t279
-    del t274
-    t284 = -0.1197*t281 + c3*t279 + s3*t278
-    del t278, t279
-    t285 = t280 + 0.425*t281
-    t286 = t281*x4 + t282*x2
-    del t281, t282
-    t287 = -0.13585*t286 + t283*x2 + t284*x5
-    del t283, t284, t286
-    t288 = x30
-    del x30
-    t289 = -x81
-    del x81
-    x88 = -s5*t288
-    t290 = x88 + c5*t28
-    x89 = c5*t288
-    del t288
-    t291 = x89 + s5*t28
-    del t28
-    x90 = t289*x16
-    t292 = -x90 + t290*x14
-    x91 = t289*x14
-    t293 = -x91 + t290*x15
-    del t290
-    t294 = c3*t292 - s3*t293
-    t295 = c3*t293 + s3*t292
-    del t292, t293
-    t296 = t294*x2 + t295*x5
-    del t294, t295
-    t297 = x32 - x33
-    t298 = -c5*t232 - s5*t252
-    t299 = c5*t252 - s5*t232
-    del t232, t252
-    t300 = t298*x14 - t297*x16
-    t301 = t298*x15 - t297*x14
-    del t298
-    t302 = c3*t300 - s3*t301
-    t303 = c3*t301 + s3*t300
-    del t300, t301
-    t304 = t302*x2 + t303*x5
-    del t302, t303
-    x92 = -x80
-    del x80
-    t305 = -x32 - x92
-    del x32
-    t306 = x83 - s5*t305
-    del x83
-    t307 = x82 + c5*t305
-    del t305, x82
-    t308 = t271*x16 + t306*x14
-    t309 = t271*x14 + t306*x15
-    del t306
-    t310 = c3*t308 - s3*t309
-    t311 = c3*t309 + s3*t308
-    del t308, t309
-    t312 = t310*x2 + t311*x5
-    del t310, t311
-    t313 = -x35
-    del x35
-    x93 = c5*t313
-    t314 = x93 - s5*t29
-    x94 = s5*t313
-    del t313
-    t315 = x94 + c5*t29
-    del t29
-    t316 = x90 + t314*x14
-    del x90
-    t317 = x91 + t314*x15
-    del t314, x91
-    t318 = c3*t316 - s3*t317
-    t319 = c3*t317 + s3*t316
-    del t316, t317
-    t320 = t318*x2 + t319*x5
-    del t318, t319
-    t321 = x33 + x92
-    del x33, x92
-    t322 = x87 + c5*t321
-    del x87
-    t323 = -x86 + s5*t321
-    del t321, x86
-    t324 = t322*x14 - t270*x16
-    t325 = t322*x15 - t270*x14
-    del t322
-    t326 = c3*t324 - s3*t325
-    t327 = c3*t325 + s3*t324
-    del t324, t325
-    t328 = t326*x2 + t327*x5
-    del t326, t327
-    t329 = -x88 - x93
-    del x88, x93
-    t330 = -x89 - x94
-    del x89, x94
-    t331 = t329*x14 - t30*x16
-    t332 = t329*x15 - t30*x14
-    del t329
-    t333 = c3*t331 - s3*t332
-    t334 = c3*t332 + s3*t331
-    del t331, t332
-    t335 = t333*x2 + t334*x5
-    del t333, t334
-    t336 = c6*t40 - s6*t41
-    x95 = c6*t41 + s6*t40
-    t337 = -x95
-    x96 = c5*t336
-    x97 = s5*t42
-    t338 = x96 - x97
-    x98 = c5*t42
-    x99 = s5*t336
-    t339 = x98 + x99
-    x141 = x98 + x99
-    del x98, x99
-    t340 = -0.09465*x141 + 0.093*t337
+    x141 = x73 - x74
+    del x73, x74
+    t221 = 0.093*x141
     del x141
-    x142 = x96 - x97
-    del x96, x97
-    t341 = 0.09465*x142
-    del x142
-    t342 = t338*x14 - t337*x16
-    t343 = t338*x15 - t337*x14
-    del t337
-    t344 = -0.39225*t339 + t338*x78 + t340*x14
+    t222 = c3*t218 - s3*t219
+    t223 = c3*t219 + s3*t218
+    del t219
+    t224 = -0.425*t217 + 0.1197*t223 + c3*t220 - s3*t221
+    del t217
+    t225 = -0.1197*t222 + c3*t221 + s3*t220
+    del t220, t221
+    x77 = 0.39225*t218
+    del t218
+    t226 = x77 + 0.425*t222
+    t227 = -c2*t223 - s2*t222
+    del t222, t223
+    t228 = -0.13585*t227 + s2*t225 - c2*t224
+    del t224, t225, t227
+    x78 = t27*t27
+    del t27
+    t229 = -x24 - x78
+    x79 = t25*t26
+    del t25, t26
+    t230 = t30 + x79
+    t231 = x21 - t29
+    x80 = s5*t230
+    t232 = -x80 + c5*t229
+    x81 = c5*t230
+    del t230
+    t233 = x81 + s5*t229
+    del t229
+    x82 = s5*t33
+    t234 = x82 + 0.093*t231
+    t235 = -t32 + 0.093*t232
+    x83 = c5*t33
+    del t33
+    t236 = -x83
+    t237 = c4*t231 - s4*t232
+    t238 = c4*t232 + s4*t231
+    del t232
+    t239 = -0.39225*t233 - c4*t235 - s4*t234
+    t240 = c4*t234 - s4*t235
+    del t234, t235
+    t241 = t236 + 0.39225*t237
+    t242 = c3*t237 - s3*t238
+    t243 = c3*t238 + s3*t237
+    del t237, t238
+    t244 = -0.425*t233 + 0.1197*t243 + c3*t239 - s3*t240
+    del t233
+    t245 = -0.1197*t242 + c3*t240 + s3*t239
+    del t239, t240
+    t246 = t241 + 0.425*t242
+    t247 = -c2*t243 - s2*t242
+    del t242, t243
+    t248 = -0.13585*t247 + s2*t245 - c2*t244
+    del t244, t245, t247
+    t249 = x79 - t30
+    t250 = -x23 - x78
+    t251 = t28 + x26
+    x84 = c5*t249
+    t252 = x84 - s5*t250
+    x85 = s5*t249
+    del t249
+    t253 = x85 + c5*t250
+    del t250
+    t254 = x83 + 0.093*t251
+    del x83
+    t255 = t31 + 0.093*t252
+    t256 = x82
+    del x82
+    t257 = c4*t251 - s4*t252
+    t258 = c4*t252 + s4*t251
+    del t252
+    t259 = -0.39225*t253 - c4*t255 - s4*t254
+    t260 = c4*t254 - s4*t255
+    del t254, t255
+    t261 = t256 + 0.39225*t257
+    t262 = c3*t257 - s3*t258
+    t263 = c3*t258 + s3*t257
+    del t257, t258
+    t264 = -0.425*t253 + 0.1197*t263 + c3*t259 - s3*t260
+    del t253
+    t265 = -0.1197*t262 + c3*t260 + s3*t259
+    del t259, t260
+    t266 = t261 + 0.425*t262
+    t267 = -c2*t263 - s2*t262
+    del t262, t263
+    t268 = -0.13585*t267 + s2*t265 - c2*t264
+    del t264, t265, t267
+    t269 = t29 + x21
+    t270 = x26 - t28
+    t271 = -x23 - x24
+    t272 = c5*t269 - s5*t270
+    t273 = c5*t270 + s5*t269
+    t274 = -x72 + 0.093*t271
+    del x72
+    x86 = s4*t272
+    t275 = -x86 + c4*t271
+    x87 = c4*t272
+    del t272
+    t276 = x87 + s4*t271
+    del t271
+    t277 = -0.39225*t273 - 0.093*x87 - s4*t274
+    del x87
+    t278 = -0.093*x86 + c4*t274
+    del t274, x86
+    t279 = t216 + 0.39225*t275
+    t280 = c3*t275 - s3*t276
+    t281 = c3*t276 + s3*t275
+    del t275, t276
+    t282 = -0.425*t273 + 0.1197*t281 + c3*t277 - s3*t278
+    del t273
+    t283 = -0.1197*t280 + c3*t278 + s3*t277
+    del t277, t278
+    t284 = t279 + 0.425*t280
+    t285 = -c2*t281 - s2*t280
+    del t280, t281
+    t286 = -0.13585*t285 + s2*t283 - c2*t282
+    del t282, t283, t285
+    t287 = x21
+    del x21
+    t288 = -x79
+    del x79
+    x88 = -s5*t287
+    t289 = x88 + c5*t28
+    x89 = c5*t287
+    del t287
+    t290 = x89 + s5*t28
+    del t28
+    x90 = c4*t288
+    t291 = x90 - s4*t289
+    x91 = s4*t288
+    t292 = x91 + c4*t289
+    del t289
+    t293 = c3*t291 - s3*t292
+    t294 = c3*t292 + s3*t291
+    del t291, t292
+    t295 = s2*t294 - c2*t293
+    del t293, t294
+    t296 = x23 - x24
+    t297 = -c5*t231 - s5*t251
+    t298 = c5*t251 - s5*t231
+    del t231, t251
+    t299 = c4*t296 - s4*t297
+    t300 = c4*t297 + s4*t296
+    del t297
+    t301 = c3*t299 - s3*t300
+    t302 = c3*t300 + s3*t299
+    del t299, t300
+    t303 = s2*t302 - c2*t301
+    del t301, t302
+    x92 = -x78
     del x78
-    t345 = t340*x15 + 0.093*t338*x14
-    del t338, t340
-    t346 = t341 + 0.39225*t342
-    t347 = c3*t342 - s3*t343
-    t348 = c3*t343 + s3*t342
-    del t342, t343
-    t349 = -0.425*t339 + 0.1197*t348 + c3*t344 - s3*t345
-    del t339
-    t350 = -0.1197*t347 + c3*t345 + s3*t344
-    del t344, t345
-    t351 = t346 + 0.425*t347
-    t352 = t347*x4 + t348*x2
-    del t347, t348
-    t353 = -0.13585*t352 + t349*x2 + t350*x5
-    del t349, t350, t352
-    x100 = t35*t35
-    x101 = t36*t36
-    t354 = -x100 - x101
-    x102 = t34*t35
-    t355 = t39 + x102
-    x103 = t34*t36
-    t356 = x103 - t38
-    x104 = s6*t355
-    t357 = -x104 + c6*t354
-    x105 = c6*t355
-    del t355
-    t358 = -x105 - s6*t354
-    del t354
-    x106 = s6*t42
-    t359 = x106 - 0.09465*t356
-    t360 = t41 + 0.09465*t357
-    x107 = c6*t42
-    del t42
-    t361 = x107
-    t362 = c5*t357 - s5*t356
-    t363 = c5*t356 + s5*t357
-    del t357
-    t364 = 0.093*t358 + c5*t359 - s5*t360
-    t365 = -t361 + 0.093*t362
-    t366 = c5*t360 + s5*t359
-    del t359, t360
-    t367 = t362*x14 - t358*x16
-    t368 = t362*x15 - t358*x14
-    del t358, t362
-    t369 = -0.39225*t363 + t364*x14 + t365*x16
-    t370 = t364*x15 + t365*x14
-    del t364, t365
-    t371 = t366 + 0.39225*t367
-    t372 = c3*t367 - s3*t368
-    t373 = c3*t368 + s3*t367
-    del t367, t368
-    t374 = -0.425*t363 + 0.1197*t373 + c3*t369 - s3*t370
-    del t363
-    t375 = -0.1197*t372 + c3*t370 + s3*t369
-    del t369, t370
-    t376 = t371 + 0.425*t372
-    t377 = t372*x4 + t373*x2
-    del t372, t373
-    t378 = -0.13585*t377 + t374*x2 + t375*x5
-    del t374, t375, t377
-    t379 = t38 + x103
-    x108 = t35*t36
-    del t35, t36
-    t380 = x108 - t37
-    x109 = t34*t34
-    del t34
-    t381 = -x100 - x109
-    t382 = c6*t379 - s6*t380
-    t383 = -c6*t380 - s6*t379
-    t384 = -x95 - 0.09465*t381
-    del x95
-    x110 = c5*t382
-    t385 = x110 - s5*t381
-    x111 = s5*t382
-    del t382
-    t386 = x111 + c5*t381
-    del t381
-    t387 = -0.09465*x111 + 0.093*t383 + c5*t384
-    del x111
-    t388 = t336 + 0.093*t385
-    t389 = 0.09465*x110 + s5*t384
-    del t384, x110
-    t390 = t385*x14 - t383*x16
-    t391 = t385*x15 - t383*x14
-    del t383, t385
-    t392 = -0.39225*t386 + t387*x14 + t388*x16
-    t393 = t387*x15 + t388*x14
-    del t387, t388
-    t394 = t389 + 0.39225*t390
-    t395 = c3*t390 - s3*t391
-    t396 = c3*t391 + s3*t390
-    del t390, t391
-    t397 = -0.425*t386 + 0.1197*t396 + c3*t392 - s3*t393
-    del t386
-    t398 = -0.1197*t395 + c3*t393 + s3*t392
-    del t392, t393
-    t399 = t394 + 0.425*t395
-    t400 = t395*x4 + t396*x2
-    del t395, t396
-    t401 = -0.13585*t400 + t397*x2 + t398*x5
-    del t397, t398, t400
-    t402 = t39 - x102
-    t403 = x101 + x109
-    t404 = -t37 - x108
-    x112 = c6*t402
-    t405 = x112 - s6*t403
-    x113 = s6*t402
-    del t402
-    t406 = -x113 - c6*t403
-    del t403
-    t407 = -x107 - 0.09465*t404
-    del x107
-    t408 = t40 + 0.09465*t405
-    t409 = x106
-    del x106
-    t410 = c5*t405 - s5*t404
-    t411 = c5*t404 + s5*t405
-    del t405
-    t412 = 0.093*t406 + c5*t407 - s5*t408
-    t413 = -t409 + 0.093*t410
-    t414 = c5*t408 + s5*t407
-    del t407, t408
-    t415 = t410*x14 - t406*x16
-    t416 = t410*x15 - t406*x14
-    del t406, t410
-    t417 = -0.39225*t411 + t412*x14 + t413*x16
-    t418 = t412*x15 + t413*x14
-    del t412, t413
-    t419 = t414 + 0.39225*t415
-    t420 = c3*t415 - s3*t416
-    t421 = c3*t416 + s3*t415
-    del t415, t416
-    t422 = -0.425*t411 + 0.1197*t421 + c3*t417 - s3*t418
-    del t411
-    t423 = -0.1197*t420 + c3*t418 + s3*t417
-    del t417, t418
-    t424 = t419 + 0.425*t420
-    t425 = t420*x4 + t421*x2
-    del t420, t421, x4
-    t426 = -0.13585*t425 + t422*x2 + t423*x5
-    del t422, t423, t425
-    t427 = x103
-    del x103
-    t428 = -x102
-    del x102
-    x114 = s6*t427
-    t429 = -x114 + c6*t37
-    x115 = c6*t427
-    del t427
-    t430 = -x115 - s6*t37
-    del t37
-    x116 = s5*t428
-    t431 = -x116 + c5*t429
-    x117 = c5*t428
-    t432 = x117 + s5*t429
-    del t429
-    t433 = t431*x14 - t430*x16
-    t434 = t431*x15 - t430*x14
-    del t431
-    t435 = c3*t433 - s3*t434
-    t436 = c3*t434 + s3*t433
-    del t433, t434
-    t437 = t435*x2 + t436*x5
-    del t435, t436
-    x118 = -x101
+    t304 = -x23 - x92
+    del x23
+    t305 = x81 - s5*t304
+    del x81
+    t306 = x80 + c5*t304
+    del t304, x80
+    t307 = -c4*t270 - s4*t305
+    t308 = c4*t305 - s4*t270
+    del t305
+    t309 = c3*t307 - s3*t308
+    t310 = c3*t308 + s3*t307
+    del t307, t308
+    t311 = s2*t310 - c2*t309
+    del t309, t310
+    t312 = -x26
+    del x26
+    x93 = c5*t312
+    t313 = x93 - s5*t29
+    x94 = s5*t312
+    del t312
+    t314 = x94 + c5*t29
+    del t29
+    t315 = -x90 - s4*t313
+    del x90
+    t316 = -x91 + c4*t313
+    del t313, x91
+    t317 = c3*t315 - s3*t316
+    t318 = c3*t316 + s3*t315
+    del t315, t316
+    t319 = s2*t318 - c2*t317
+    del t317, t318
+    t320 = x24 + x92
+    del x24, x92
+    t321 = x85 + c5*t320
+    del x85
+    t322 = -x84 + s5*t320
+    del t320, x84
+    t323 = c4*t269 - s4*t321
+    t324 = c4*t321 + s4*t269
+    del t321
+    t325 = c3*t323 - s3*t324
+    t326 = c3*t324 + s3*t323
+    del t323, t324
+    t327 = s2*t326 - c2*t325
+    del t325, t326
+    t328 = -x88 - x93
+    del x88, x93
+    t329 = -x89 - x94
+    del x89, x94
+    t330 = c4*t30 - s4*t328
+    t331 = c4*t328 + s4*t30
+    del t328
+    t332 = c3*t330 - s3*t331
+    t333 = c3*t331 + s3*t330
+    del t330, t331
+    t334 = s2*t333 - c2*t332
+    del t332, t333
+    t335 = c6*t40 - s6*t41
+    x95 = c6*t41 + s6*t40
+    t336 = -x95
+    x96 = c5*t335
+    x97 = s5*t42
+    t337 = x96 - x97
+    x98 = c5*t42
+    x99 = s5*t335
+    t338 = x98 + x99
+    x142 = x98 + x99
+    del x98, x99
+    t339 = -0.09465*x142 + 0.093*t336
+    del x142
+    x143 = x96 - x97
+    del x96, x97
+    t340 = 0.09465*x143
+    del x143
+    x100 = s4*t337
+    t341 = -x100 + c4*t336
+    x101 = c4*t337
+    del t337
+    t342 = x101 + s4*t336
+    del t336
+    t343 = -0.39225*t338 - 0.093*x101 - s4*t339
     del x101
-    t438 = -x109 - x118
-    t439 = x105 - s6*t438
-    del x105
-    t440 = -x104 - c6*t438
-    del t438, x104
-    t441 = c5*t439 + s5*t380
-    t442 = s5*t439 - c5*t380
-    del t439
-    t443 = t441*x14 - t440*x16
-    t444 = t441*x15 - t440*x14
-    del t441
-    t445 = c3*t443 - s3*t444
-    t446 = c3*t444 + s3*t443
-    del t443, t444
-    t447 = t445*x2 + t446*x5
-    del t445, t446
-    t448 = x100 - x109
-    del x109
-    t449 = c6*t356 - s6*t404
-    t450 = -c6*t404 - s6*t356
-    del t356, t404
-    t451 = c5*t449 - s5*t448
-    t452 = c5*t448 + s5*t449
-    del t449
-    t453 = t451*x14 - t450*x16
-    t454 = t451*x15 - t450*x14
-    del t451
-    t455 = c3*t453 - s3*t454
-    t456 = c3*t454 + s3*t453
-    del t453, t454
-    t457 = t455*x2 + t456*x5
-    del t455, t456
-    t458 = x108
-    del x108
-    x119 = c6*t458
-    t459 = x114 + x119
-    del x114
-    x120 = -s6*t458
-    del t458
-    t460 = x115 + x120
-    del x115
-    t461 = c5*t459 - s5*t39
-    t462 = c5*t39 + s5*t459
-    del t459
-    t463 = t461*x14 - t460*x16
-    t464 = t461*x15 - t460*x14
-    del t461
-    t465 = c3*t463 - s3*t464
-    t466 = c3*t464 + s3*t463
-    del t463, t464
-    t467 = t465*x2 + t466*x5
-    del t465, t466
-    t468 = -x100 - x118
-    del x100, x118
-    t469 = x113 + c6*t468
+    t344 = -0.093*x100 + c4*t339
+    del t339, x100
+    t345 = t340 + 0.39225*t341
+    t346 = c3*t341 - s3*t342
+    t347 = c3*t342 + s3*t341
+    del t341, t342
+    t348 = -0.425*t338 + 0.1197*t347 + c3*t343 - s3*t344
+    del t338
+    t349 = -0.1197*t346 + c3*t344 + s3*t343
+    del t343, t344
+    t350 = t345 + 0.425*t346
+    t351 = -c2*t347 - s2*t346
+    del t346, t347
+    t352 = -0.13585*t351 + s2*t349 - c2*t348
+    del t348, t349, t351
+    x102 = t35*t35
+    x103 = t36*t36
+    t353 = -x102 - x103
+    x104 = t34*t35
+    t354 = t39 + x104
+    x105 = t34*t36
+    t355 = x105 - t38
+    x106 = s6*t354
+    t356 = -x106 + c6*t353
+    x107 = c6*t354
+    del t354
+    t357 = -x107 - s6*t353
+    del t353
+    x108 = s6*t42
+    t358 = x108 - 0.09465*t355
+    t359 = t41 + 0.09465*t356
+    x109 = c6*t42
+    del t42
+    t360 = x109
+    t361 = c5*t356 - s5*t355
+    t362 = c5*t355 + s5*t356
+    del t356
+    t363 = 0.093*t357 + c5*t358 - s5*t359
+    t364 = -t360 + 0.093*t361
+    t365 = c5*t359 + s5*t358
+    del t358, t359
+    t366 = c4*t357 - s4*t361
+    t367 = c4*t361 + s4*t357
+    del t357, t361
+    t368 = -0.39225*t362 - c4*t364 - s4*t363
+    t369 = c4*t363 - s4*t364
+    del t363, t364
+    t370 = t365 + 0.39225*t366
+    t371 = c3*t366 - s3*t367
+    t372 = c3*t367 + s3*t366
+    del t366, t367
+    t373 = -0.425*t362 + 0.1197*t372 + c3*t368 - s3*t369
+    del t362
+    t374 = -0.1197*t371 + c3*t369 + s3*t368
+    del t368, t369
+    t375 = t370 + 0.425*t371
+    t376 = -c2*t372 - s2*t371
+    del t371, t372
+    t377 = -0.13585*t376 + s2*t374 - c2*t373
+    del t373, t374, t376
+    t378 = t38 + x105
+    x110 = t35*t36
+    del t35, t36
+    t379 = x110 - t37
+    x111 = t34*t34
+    del t34
+    t380 = -x102 - x111
+    t381 = c6*t378 - s6*t379
+    t382 = -c6*t379 - s6*t378
+    t383 = -x95 - 0.09465*t380
+    del x95
+    x112 = c5*t381
+    t384 = x112 - s5*t380
+    x113 = s5*t381
+    del t381
+    t385 = x113 + c5*t380
+    del t380
+    t386 = -0.09465*x113 + 0.093*t382 + c5*t383
     del x113
-    t470 = x112 - s6*t468
-    del t468, x112
-    t471 = c5*t469 + s5*t379
-    t472 = s5*t469 - c5*t379
-    del t469
-    t473 = t471*x14 - t470*x16
-    t474 = t471*x15 - t470*x14
-    del t471
-    t475 = c3*t473 - s3*t474
-    t476 = c3*t474 + s3*t473
-    del t473, t474
-    t477 = t475*x2 + t476*x5
-    del t475, t476
-    t478 = -x119 - s6*t38
-    del s6, x119
-    t479 = -x120 - c6*t38
-    del c6, t38, x120
-    t480 = x116 + c5*t478
-    del c5, x116
-    t481 = -x117 + s5*t478
-    del s5, t478, x117
-    t482 = t480*x14 - t479*x16
-    del x16
-    t483 = t480*x15 - t479*x14
-    del t480, x14, x15
-    t484 = c3*t482 - s3*t483
-    t485 = c3*t483 + s3*t482
-    del c3, s3, t482, t483
-    t486 = t484*x2 + t485*x5
-    del t484, t485, x2, x5
-    x121 = -t86
+    t387 = t335 + 0.093*t384
+    t388 = 0.09465*x112 + s5*t383
+    del t383, x112
+    t389 = c4*t382 - s4*t384
+    t390 = c4*t384 + s4*t382
+    del t382, t384
+    t391 = -0.39225*t385 - c4*t387 - s4*t386
+    t392 = c4*t386 - s4*t387
+    del t386, t387
+    t393 = t388 + 0.39225*t389
+    t394 = c3*t389 - s3*t390
+    t395 = c3*t390 + s3*t389
+    del t389, t390
+    t396 = -0.425*t385 + 0.1197*t395 + c3*t391 - s3*t392
+    del t385
+    t397 = -0.1197*t394 + c3*t392 + s3*t391
+    del t391, t392
+    t398 = t393 + 0.425*t394
+    t399 = -c2*t395 - s2*t394
+    del t394, t395
+    t400 = -0.13585*t399 + s2*t397 - c2*t396
+    del t396, t397, t399
+    t401 = t39 - x104
+    t402 = x103 + x111
+    t403 = -t37 - x110
+    x114 = c6*t401
+    t404 = x114 - s6*t402
+    x115 = s6*t401
+    del t401
+    t405 = -x115 - c6*t402
+    del t402
+    t406 = -x109 - 0.09465*t403
+    del x109
+    t407 = t40 + 0.09465*t404
+    t408 = x108
+    del x108
+    t409 = c5*t404 - s5*t403
+    t410 = c5*t403 + s5*t404
+    del t404
+    t411 = 0.093*t405 + c5*t406 - s5*t407
+    t412 = -t408 + 0.093*t409
+    t413 = c5*t407 + s5*t406
+    del t406, t407
+    t414 = c4*t405 - s4*t409
+    t415 = c4*t409 + s4*t405
+    del t405, t409
+    t416 = -0.39225*t410 - c4*t412 - s4*t411
+    t417 = c4*t411 - s4*t412
+    del t411, t412
+    t418 = t413 + 0.39225*t414
+    t419 = c3*t414 - s3*t415
+    t420 = c3*t415 + s3*t414
+    del t414, t415
+    t421 = -0.425*t410 + 0.1197*t420 + c3*t416 - s3*t417
+    del t410
+    t422 = -0.1197*t419 + c3*t417 + s3*t416
+    del t416, t417
+    t423 = t418 + 0.425*t419
+    t424 = -c2*t420 - s2*t419
+    del t419, t420
+    t425 = -0.13585*t424 + s2*t422 - c2*t421
+    del t421, t422, t424
+    t426 = x105
+    del x105
+    t427 = -x104
+    del x104
+    x116 = s6*t426
+    t428 = -x116 + c6*t37
+    x117 = c6*t426
+    del t426
+    t429 = -x117 - s6*t37
+    del t37
+    x118 = s5*t427
+    t430 = -x118 + c5*t428
+    x119 = c5*t427
+    t431 = x119 + s5*t428
+    del t428
+    t432 = c4*t429 - s4*t430
+    t433 = c4*t430 + s4*t429
+    del t430
+    t434 = c3*t432 - s3*t433
+    t435 = c3*t433 + s3*t432
+    del t432, t433
+    t436 = s2*t435 - c2*t434
+    del t434, t435
+    x120 = -x103
+    del x103
+    t437 = -x111 - x120
+    t438 = x107 - s6*t437
+    del x107
+    t439 = -x106 - c6*t437
+    del t437, x106
+    t440 = c5*t438 + s5*t379
+    t441 = s5*t438 - c5*t379
+    del t438
+    t442 = c4*t439 - s4*t440
+    t443 = c4*t440 + s4*t439
+    del t440
+    t444 = c3*t442 - s3*t443
+    t445 = c3*t443 + s3*t442
+    del t442, t443
+    t446 = s2*t445 - c2*t444
+    del t444, t445
+    t447 = x102 - x111
+    del x111
+    t448 = c6*t355 - s6*t403
+    t449 = -c6*t403 - s6*t355
+    del t355, t403
+    t450 = c5*t448 - s5*t447
+    t451 = c5*t447 + s5*t448
+    del t448
+    t452 = c4*t449 - s4*t450
+    t453 = c4*t450 + s4*t449
+    del t450
+    t454 = c3*t452 - s3*t453
+    t455 = c3*t453 + s3*t452
+    del t452, t453
+    t456 = s2*t455 - c2*t454
+    del t454, t455
+    t457 = x110
+    del x110
+    x121 = c6*t457
+    t458 = x116 + x121
+    del x116
+    x122 = -s6*t457
+    del t457
+    t459 = x117 + x122
+    del x117
+    t460 = c5*t458 - s5*t39
+    t461 = c5*t39 + s5*t458
+    del t458
+    t462 = c4*t459 - s4*t460
+    t463 = c4*t460 + s4*t459
+    del t460
+    t464 = c3*t462 - s3*t463
+    t465 = c3*t463 + s3*t462
+    del t462, t463
+    t466 = s2*t465 - c2*t464
+    del t464, t465
+    t467 = -x102 - x120
+    del x102, x120
+    t468 = x115 + c6*t467
+    del x115
+    t469 = x114 - s6*t467
+    del t467, x114
+    t470 = c5*t468 + s5*t378
+    t471 = s5*t468 - c5*t378
+    del t468
+    t472 = c4*t469 - s4*t470
+    t473 = c4*t470 + s4*t469
+    del t470
+    t474 = c3*t472 - s3*t473
+    t475 = c3*t473 + s3*t472
+    del t472, t473
+    t476 = s2*t475 - c2*t474
+    del t474, t475
+    t477 = -x121 - s6*t38
+    del s6, x121
+    t478 = -x122 - c6*t38
+    del c6, t38, x122
+    t479 = x118 + c5*t477
+    del c5, x118
+    t480 = -x119 + s5*t477
+    del s5, t477, x119
+    t481 = c4*t478 - s4*t479
+    t482 = c4*t479 + s4*t478
+    del c4, s4, t479
+    t483 = c3*t481 - s3*t482
+    t484 = c3*t482 + s3*t481
+    del c3, s3, t481, t482
+    t485 = s2*t484 - c2*t483
+    del c2, s2, t483, t484
+    x123 = -t86
     del t86
-    x122 = -t85
+    x124 = -t85
     del t85
-    x123 = -t105
-    x124 = -t153
+    x125 = -t105
+    x126 = -t153
     del t153
-    x125 = -t152
+    x127 = -t152
     del t152
-    x126 = -t182
+    x128 = -t181
     Y = np.empty(shape + (6, 72))
     Y[..., 0, 0] = 0.0
     Y[..., 0, 1] = 0.0
@@ -7065,34 +6710,34 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 0, 29] = t127
     Y[..., 0, 30] = t136
     Y[..., 0, 31] = t151
-    Y[..., 0, 32] = t165
-    Y[..., 0, 33] = t180
-    Y[..., 0, 34] = t187
-    Y[..., 0, 35] = t193
-    Y[..., 0, 36] = t199
-    Y[..., 0, 37] = t205
-    Y[..., 0, 38] = t211
-    Y[..., 0, 39] = t216
-    Y[..., 0, 40] = t229
-    Y[..., 0, 41] = t249
-    Y[..., 0, 42] = t269
-    Y[..., 0, 43] = t287
-    Y[..., 0, 44] = t296
-    Y[..., 0, 45] = t304
-    Y[..., 0, 46] = t312
-    Y[..., 0, 47] = t320
-    Y[..., 0, 48] = t328
-    Y[..., 0, 49] = t335
-    Y[..., 0, 50] = t353
-    Y[..., 0, 51] = t378
-    Y[..., 0, 52] = t401
-    Y[..., 0, 53] = t426
-    Y[..., 0, 54] = t437
-    Y[..., 0, 55] = t447
-    Y[..., 0, 56] = t457
-    Y[..., 0, 57] = t467
-    Y[..., 0, 58] = t477
-    Y[..., 0, 59] = t486
+    Y[..., 0, 32] = t164
+    Y[..., 0, 33] = t179
+    Y[..., 0, 34] = t186
+    Y[..., 0, 35] = t192
+    Y[..., 0, 36] = t198
+    Y[..., 0, 37] = t204
+    Y[..., 0, 38] = t210
+    Y[..., 0, 39] = t215
+    Y[..., 0, 40] = t228
+    Y[..., 0, 41] = t248
+    Y[..., 0, 42] = t268
+    Y[..., 0, 43] = t286
+    Y[..., 0, 44] = t295
+    Y[..., 0, 45] = t303
+    Y[..., 0, 46] = t311
+    Y[..., 0, 47] = t319
+    Y[..., 0, 48] = t327
+    Y[..., 0, 49] = t334
+    Y[..., 0, 50] = t352
+    Y[..., 0, 51] = t377
+    Y[..., 0, 52] = t400
+    Y[..., 0, 53] = t425
+    Y[..., 0, 54] = t436
+    Y[..., 0, 55] = t446
+    Y[..., 0, 56] = t456
+    Y[..., 0, 57] = t466
+    Y[..., 0, 58] = t476
+    Y[..., 0, 59] = t485
     Y[..., 0, 60] = qd1
     Y[..., 0, 61] = np.sign(qd1)
     Y[..., 0, 62] = 0.0
@@ -7130,41 +6775,41 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 1, 22] = 0.425*t88
     Y[..., 1, 23] = t101
     Y[..., 1, 24] = t105
-    Y[..., 1, 25] = x121
+    Y[..., 1, 25] = x123
     Y[..., 1, 26] = t113
     Y[..., 1, 27] = t12
-    Y[..., 1, 28] = x122
-    Y[..., 1, 29] = x123
+    Y[..., 1, 28] = x124
+    Y[..., 1, 29] = x125
     Y[..., 1, 30] = t134
     Y[..., 1, 31] = t149
-    Y[..., 1, 32] = t163
-    Y[..., 1, 33] = t178
-    Y[..., 1, 34] = t182
-    Y[..., 1, 35] = x124
-    Y[..., 1, 36] = t194
+    Y[..., 1, 32] = t162
+    Y[..., 1, 33] = t177
+    Y[..., 1, 34] = t181
+    Y[..., 1, 35] = x126
+    Y[..., 1, 36] = t193
     Y[..., 1, 37] = t21
-    Y[..., 1, 38] = x125
-    Y[..., 1, 39] = x126
-    Y[..., 1, 40] = t227
-    Y[..., 1, 41] = t247
-    Y[..., 1, 42] = t267
-    Y[..., 1, 43] = t285
-    Y[..., 1, 44] = t291
-    Y[..., 1, 45] = t299
-    Y[..., 1, 46] = t307
-    Y[..., 1, 47] = t315
-    Y[..., 1, 48] = t323
-    Y[..., 1, 49] = t330
-    Y[..., 1, 50] = t351
-    Y[..., 1, 51] = t376
-    Y[..., 1, 52] = t399
-    Y[..., 1, 53] = t424
-    Y[..., 1, 54] = t432
-    Y[..., 1, 55] = t442
-    Y[..., 1, 56] = t452
-    Y[..., 1, 57] = t462
-    Y[..., 1, 58] = t472
-    Y[..., 1, 59] = t481
+    Y[..., 1, 38] = x127
+    Y[..., 1, 39] = x128
+    Y[..., 1, 40] = t226
+    Y[..., 1, 41] = t246
+    Y[..., 1, 42] = t266
+    Y[..., 1, 43] = t284
+    Y[..., 1, 44] = t290
+    Y[..., 1, 45] = t298
+    Y[..., 1, 46] = t306
+    Y[..., 1, 47] = t314
+    Y[..., 1, 48] = t322
+    Y[..., 1, 49] = t329
+    Y[..., 1, 50] = t350
+    Y[..., 1, 51] = t375
+    Y[..., 1, 52] = t398
+    Y[..., 1, 53] = t423
+    Y[..., 1, 54] = t431
+    Y[..., 1, 55] = t441
+    Y[..., 1, 56] = t451
+    Y[..., 1, 57] = t461
+    Y[..., 1, 58] = t471
+    Y[..., 1, 59] = t480
     Y[..., 1, 60] = 0.0
     Y[..., 1, 61] = 0.0
     Y[..., 1, 62] = qd2
@@ -7202,41 +6847,41 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 2, 22] = 0.0
     Y[..., 2, 23] = t13
     Y[..., 2, 24] = t105
-    Y[..., 2, 25] = x121
+    Y[..., 2, 25] = x123
     Y[..., 2, 26] = t113
     Y[..., 2, 27] = t12
-    Y[..., 2, 28] = x122
-    Y[..., 2, 29] = x123
-    Y[..., 2, 30] = x63
+    Y[..., 2, 28] = x124
+    Y[..., 2, 29] = x125
+    Y[..., 2, 30] = x57
     Y[..., 2, 31] = t144
-    Y[..., 2, 32] = x68
-    Y[..., 2, 33] = t173
-    Y[..., 2, 34] = t182
-    Y[..., 2, 35] = x124
-    Y[..., 2, 36] = t194
+    Y[..., 2, 32] = x64
+    Y[..., 2, 33] = t172
+    Y[..., 2, 34] = t181
+    Y[..., 2, 35] = x126
+    Y[..., 2, 36] = t193
     Y[..., 2, 37] = t21
-    Y[..., 2, 38] = x125
-    Y[..., 2, 39] = x126
-    Y[..., 2, 40] = x79
-    Y[..., 2, 41] = t242
-    Y[..., 2, 42] = t262
-    Y[..., 2, 43] = t280
-    Y[..., 2, 44] = t291
-    Y[..., 2, 45] = t299
-    Y[..., 2, 46] = t307
-    Y[..., 2, 47] = t315
-    Y[..., 2, 48] = t323
-    Y[..., 2, 49] = t330
-    Y[..., 2, 50] = t346
-    Y[..., 2, 51] = t371
-    Y[..., 2, 52] = t394
-    Y[..., 2, 53] = t419
-    Y[..., 2, 54] = t432
-    Y[..., 2, 55] = t442
-    Y[..., 2, 56] = t452
-    Y[..., 2, 57] = t462
-    Y[..., 2, 58] = t472
-    Y[..., 2, 59] = t481
+    Y[..., 2, 38] = x127
+    Y[..., 2, 39] = x128
+    Y[..., 2, 40] = x77
+    Y[..., 2, 41] = t241
+    Y[..., 2, 42] = t261
+    Y[..., 2, 43] = t279
+    Y[..., 2, 44] = t290
+    Y[..., 2, 45] = t298
+    Y[..., 2, 46] = t306
+    Y[..., 2, 47] = t314
+    Y[..., 2, 48] = t322
+    Y[..., 2, 49] = t329
+    Y[..., 2, 50] = t345
+    Y[..., 2, 51] = t370
+    Y[..., 2, 52] = t393
+    Y[..., 2, 53] = t418
+    Y[..., 2, 54] = t431
+    Y[..., 2, 55] = t441
+    Y[..., 2, 56] = t451
+    Y[..., 2, 57] = t461
+    Y[..., 2, 58] = t471
+    Y[..., 2, 59] = t480
     Y[..., 2, 60] = 0.0
     Y[..., 2, 61] = 0.0
     Y[..., 2, 62] = 0.0
@@ -7283,32 +6928,32 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 3, 31] = t23
     Y[..., 3, 32] = 0.0
     Y[..., 3, 33] = t22
-    Y[..., 3, 34] = t182
-    Y[..., 3, 35] = x124
-    Y[..., 3, 36] = t194
+    Y[..., 3, 34] = t181
+    Y[..., 3, 35] = x126
+    Y[..., 3, 36] = t193
     Y[..., 3, 37] = t21
-    Y[..., 3, 38] = x125
-    Y[..., 3, 39] = x126
+    Y[..., 3, 38] = x127
+    Y[..., 3, 39] = x128
     Y[..., 3, 40] = 0.0
-    Y[..., 3, 41] = t237
-    Y[..., 3, 42] = t257
-    Y[..., 3, 43] = t217
-    Y[..., 3, 44] = t291
-    Y[..., 3, 45] = t299
-    Y[..., 3, 46] = t307
-    Y[..., 3, 47] = t315
-    Y[..., 3, 48] = t323
-    Y[..., 3, 49] = t330
-    Y[..., 3, 50] = t341
-    Y[..., 3, 51] = t366
-    Y[..., 3, 52] = t389
-    Y[..., 3, 53] = t414
-    Y[..., 3, 54] = t432
-    Y[..., 3, 55] = t442
-    Y[..., 3, 56] = t452
-    Y[..., 3, 57] = t462
-    Y[..., 3, 58] = t472
-    Y[..., 3, 59] = t481
+    Y[..., 3, 41] = t236
+    Y[..., 3, 42] = t256
+    Y[..., 3, 43] = t216
+    Y[..., 3, 44] = t290
+    Y[..., 3, 45] = t298
+    Y[..., 3, 46] = t306
+    Y[..., 3, 47] = t314
+    Y[..., 3, 48] = t322
+    Y[..., 3, 49] = t329
+    Y[..., 3, 50] = t340
+    Y[..., 3, 51] = t365
+    Y[..., 3, 52] = t388
+    Y[..., 3, 53] = t413
+    Y[..., 3, 54] = t431
+    Y[..., 3, 55] = t441
+    Y[..., 3, 56] = t451
+    Y[..., 3, 57] = t461
+    Y[..., 3, 58] = t471
+    Y[..., 3, 59] = t480
     Y[..., 3, 60] = 0.0
     Y[..., 3, 61] = 0.0
     Y[..., 3, 62] = 0.0
@@ -7365,22 +7010,22 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 4, 41] = t32
     Y[..., 4, 42] = -t31
     Y[..., 4, 43] = 0.0
-    Y[..., 4, 44] = t289
-    Y[..., 4, 45] = t297
-    Y[..., 4, 46] = -t271
-    Y[..., 4, 47] = -t289
-    Y[..., 4, 48] = t270
+    Y[..., 4, 44] = t288
+    Y[..., 4, 45] = t296
+    Y[..., 4, 46] = -t270
+    Y[..., 4, 47] = -t288
+    Y[..., 4, 48] = t269
     Y[..., 4, 49] = t30
     Y[..., 4, 50] = 0.0
-    Y[..., 4, 51] = t361
-    Y[..., 4, 52] = -t336
-    Y[..., 4, 53] = t409
-    Y[..., 4, 54] = t430
-    Y[..., 4, 55] = t440
-    Y[..., 4, 56] = t450
-    Y[..., 4, 57] = t460
-    Y[..., 4, 58] = t470
-    Y[..., 4, 59] = t479
+    Y[..., 4, 51] = t360
+    Y[..., 4, 52] = -t335
+    Y[..., 4, 53] = t408
+    Y[..., 4, 54] = t429
+    Y[..., 4, 55] = t439
+    Y[..., 4, 56] = t449
+    Y[..., 4, 57] = t459
+    Y[..., 4, 58] = t469
+    Y[..., 4, 59] = t478
     Y[..., 4, 60] = 0.0
     Y[..., 4, 61] = 0.0
     Y[..., 4, 62] = 0.0
@@ -7447,12 +7092,12 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 5, 51] = t41
     Y[..., 5, 52] = 0.0
     Y[..., 5, 53] = t40
-    Y[..., 5, 54] = t428
-    Y[..., 5, 55] = -t380
-    Y[..., 5, 56] = t448
+    Y[..., 5, 54] = t427
+    Y[..., 5, 55] = -t379
+    Y[..., 5, 56] = t447
     Y[..., 5, 57] = t39
-    Y[..., 5, 58] = -t379
-    Y[..., 5, 59] = -t428
+    Y[..., 5, 58] = -t378
+    Y[..., 5, 59] = -t427
     Y[..., 5, 60] = 0.0
     Y[..., 5, 61] = 0.0
     Y[..., 5, 62] = 0.0
@@ -7471,7 +7116,7 @@ def regressor(q, qd, qdd, params=None):
 def base_regressor(q, qd, qdd, params=None):
     """Base regressor Yb(q, qd, qdd), n x 48: tau = Yb pb (the independent columns of Y).
 
-    (6.45)-(6.53) linear in the base parameters; 593 mul, 407 add, 0 div, calls: cos 6, sign 6, sin 6.
+    (6.45)-(6.53) linear in the base parameters; 580 mul, 401 add, 0 div, calls: cos 5, sign 6, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -7494,8 +7139,6 @@ def base_regressor(q, qd, qdd, params=None):
     qdd4 = qdd[..., 3]
     qdd5 = qdd[..., 4]
     qdd6 = qdd[..., 5]
-    ca0 = np.cos(1.57079632679)
-    sa1 = np.sin(1.57079632679)
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -7511,28 +7154,16 @@ def base_regressor(q, qd, qdd, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    x0 = c2*sa1
-    x1 = ca0*s2
-    x2 = -x0 - x1
-    t0 = qd1*x2
-    x3 = c2*ca0
-    del c2
-    x4 = x3 - s2*sa1
-    x5 = -x4
-    t1 = qd1*x5
-    x6 = qd2*t1
-    x7 = qdd1*x2
-    t2 = x6 + x7
-    x8 = qd2*t0
-    t3 = -x8 + qdd1*x5
-    x92 = x0 + x1
-    del x0, x1
-    t4 = -9.81*x92 - 0.13585*qdd1*x4
-    del x92
-    x93 = -x3 + s2*sa1
-    del s2, x3
-    t5 = -0.13585*x7 + 9.81*x93
-    del x7, x93
+    t0 = -c2*qd1
+    t1 = qd1*s2
+    x0 = c2*qdd1
+    x1 = qd2*t1
+    t2 = x1 - x0
+    x2 = qd2*t0
+    t3 = -x2 + qdd1*s2
+    t4 = -9.81*c2 + 0.13585*qdd1*s2
+    t5 = 9.81*s2 + 0.13585*x0
+    del x0
     t6 = -0.13585*qd1*qd1
     t7 = c3*t0 + s3*t1
     t8 = c3*t1 - s3*t0
@@ -7541,71 +7172,67 @@ def base_regressor(q, qd, qdd, params=None):
     t11 = c3*t3 - qd3*t7 - s3*t2
     t12 = qdd2 + qdd3
     del qdd3
-    x9 = t0*t1
-    x94 = t3 + x8
-    x95 = qdd2 - x9
-    x10 = t4 - 0.1197*x94 + 0.425*x95
-    del x94, x95
-    x11 = t0*t0
+    x3 = t0*t1
+    x87 = t3 + x2
+    x88 = qdd2 - x3
+    x4 = t4 - 0.1197*x87 + 0.425*x88
+    del x87, x88
+    x5 = t0*t0
     del t0
-    x12 = -0.1197*t1 + 0.425*qd2
-    x13 = t5 + 0.425*x11 + 0.1197*t2 + qd2*x12
-    t13 = c3*x10 + s3*x13
-    t14 = c3*x13 - s3*x10
-    del x10, x13
-    t15 = t6 - 0.425*t2 + 0.1197*x11 - t1*x12
-    del x12
-    x14 = c4*ca0 - s4*sa1
-    x15 = c4*sa1 + ca0*s4
-    del c4, ca0, s4, sa1
-    t16 = t7*x14 + t8*x15
-    x16 = -x15
-    t17 = t7*x16 + t8*x14
+    x6 = -0.1197*t1 + 0.425*qd2
+    x7 = t5 + 0.425*x5 + 0.1197*t2 + qd2*x6
+    t13 = c3*x4 + s3*x7
+    t14 = c3*x7 - s3*x4
+    del x4, x7
+    t15 = t6 - 0.425*t2 + 0.1197*x5 - t1*x6
+    del x6
+    t16 = c4*t8 - s4*t7
+    t17 = -c4*t7 - s4*t8
     t18 = qd4 + t9
-    t19 = qd4*t17 + t10*x14 + t11*x15
-    t20 = t10*x16 + t11*x14 - qd4*t16
+    t19 = c4*t11 + qd4*t17 - s4*t10
+    t20 = -c4*t10 - qd4*t16 - s4*t11
     t21 = qdd4 + t12
     del qdd4
-    x17 = t7*t8
-    x96 = t12 - x17
-    x18 = t13 + 0.39225*x96
-    del x96
-    x19 = t7*t7
-    x20 = t9*t9
-    x97 = x19 + x20
-    x21 = t14 + 0.39225*x97
-    del x97
-    t22 = x14*x18 + x15*x21
-    t23 = x14*x21 + x16*x18
-    del x18, x21
-    x22 = t8*t9
-    x98 = t10 + x22
-    t24 = t15 - 0.39225*x98
-    del x98
+    x8 = t7*t7
+    x9 = t9*t9
+    x89 = x8 + x9
+    x10 = t14 + 0.39225*x89
+    del x89
+    x11 = t7*t8
+    x90 = t12 - x11
+    x12 = t13 + 0.39225*x90
+    del x90
+    t22 = c4*x10 - s4*x12
+    t23 = -c4*x12 - s4*x10
+    del x10, x12
+    x13 = t8*t9
+    x91 = t10 + x13
+    t24 = t15 - 0.39225*x91
+    del x91
     t25 = c5*t16 + s5*t18
     t26 = c5*t18 - s5*t16
     t27 = qd5 - t17
     t28 = c5*t19 + qd5*t26 + s5*t21
     t29 = c5*t21 - qd5*t25 - s5*t19
-    x23 = -t20
-    t30 = qdd5 + x23
+    x14 = -t20
+    t30 = qdd5 + x14
     del qdd5
-    x24 = t16*t18
-    x99 = t20 + x24
-    x25 = t22 + 0.093*x99
-    del x99
-    x26 = t16*t16
-    x27 = t17*t17
-    x100 = x26 + x27
-    x28 = t24 - 0.093*x100
-    del x100
-    t31 = c5*x25 + s5*x28
-    t32 = c5*x28 - s5*x25
-    del x25, x28
-    x29 = t17*t18
-    x101 = t19 - x29
-    t33 = -t23 + 0.093*x101
-    del x101
+    x15 = t16*t18
+    x92 = t20 + x15
+    x16 = t22 + 0.093*x92
+    del x92
+    x17 = t16*t16
+    x18 = t17*t17
+    x93 = x17 + x18
+    x19 = t24 - 0.093*x93
+    del x93
+    t31 = c5*x16 + s5*x19
+    t32 = c5*x19 - s5*x16
+    del x16, x19
+    x20 = t17*t18
+    x94 = t19 - x20
+    t33 = -t23 + 0.093*x94
+    del x94
     t34 = c6*t25 - s6*t27
     t35 = -c6*t27 - s6*t25
     t36 = qd6 + t26
@@ -7613,175 +7240,181 @@ def base_regressor(q, qd, qdd, params=None):
     t38 = -c6*t30 - qd6*t34 - s6*t28
     t39 = qdd6 + t29
     del qdd6
-    x30 = t25*t27
-    x102 = t29 + x30
-    x31 = t31 + 0.09465*x102
-    del x102
-    x32 = t25*t25
-    x33 = t26*t26
-    x103 = x32 + x33
-    x34 = t33 - 0.09465*x103
-    del x103
-    t40 = c6*x31 - s6*x34
-    t41 = -c6*x34 - s6*x31
-    del x31, x34
-    x35 = t26*t27
-    x104 = x35 - t28
-    t42 = t32 + 0.09465*x104
-    del x104
-    t43 = x6
-    t44 = -x8
-    x36 = qd2*qd2
-    x37 = t1*t1
+    x21 = t25*t27
+    x95 = t29 + x21
+    x22 = t31 + 0.09465*x95
+    del x95
+    x23 = t25*t25
+    x24 = t26*t26
+    x96 = x23 + x24
+    x25 = t33 - 0.09465*x96
+    del x96
+    t40 = c6*x22 - s6*x25
+    t41 = -c6*x25 - s6*x22
+    del x22, x25
+    x26 = t26*t27
+    x97 = x26 - t28
+    t42 = t32 + 0.09465*x97
+    del x97
+    t43 = x1
+    t44 = -x2
+    x27 = qd2*qd2
+    x28 = t1*t1
     del t1
-    t45 = -x36 - x37
-    t46 = qdd2 + x9
-    t47 = x8 - t3
-    x38 = t46*x2
+    t45 = -x27 - x28
+    t46 = qdd2 + x3
+    t47 = x2 - t3
+    x29 = c2*t46
     del t46
-    t48 = x38 + t45*x4
+    t48 = -x29 - s2*t45
     del t45
-    t49 = -0.13585*t48 - t6*x5
+    t49 = -0.13585*t48 - s2*t6
     del t48
-    t50 = t3 + x8
-    del t3, x8
-    t51 = x6 - t2
-    x39 = -x9
-    del x9
-    t52 = qdd2 + x39
-    t53 = x11 + x36
-    t54 = -t2 - x6
-    del x6
-    t55 = t52*x4 + t53*x2
+    t50 = t3 + x2
+    del t3, x2
+    t51 = x1 - t2
+    x30 = -x3
+    del x3
+    t52 = qdd2 + x30
+    t53 = x27 + x5
+    t54 = -t2 - x1
+    del x1
+    x31 = s2*t52
+    del t52
+    t55 = -x31 - c2*t53
     del t53
-    t56 = -0.13585*t55 - t6*x2
+    t56 = -0.13585*t55 + c2*t6
     del t55, t6
-    t57 = x39
-    del x39
-    x40 = t44*x5
+    t57 = x30
+    del x30
+    x32 = s2*t44
     del t44
-    t58 = -x40 + t2*x2
+    t58 = -x32 - c2*t2
     del t2
-    t59 = x36 - x11
-    t60 = x38 + t59*x5
-    del t59, x38
-    x41 = -x37
-    del x37
-    t61 = -x11 - x41
-    del x11
-    t62 = t47*x2 + t54*x5
+    t59 = x27 - x5
+    t60 = -x29 + s2*t59
+    del t59, x29
+    x33 = -x28
+    del x28
+    t61 = -x33 - x5
+    del x5
+    t62 = s2*t54 - c2*t47
     del t47, t54
-    t63 = x40 + t43*x2
-    del t43, x40
-    t64 = x36 + x41
-    del x36, x41
-    t65 = t64*x2 - t52*x5
-    del t52, t64
-    x42 = t8*t8
+    t63 = x32 - c2*t43
+    del t43, x32
+    t64 = x27 + x33
+    del x27, x33
+    t65 = -x31 - c2*t64
+    del t64, x31
+    x34 = t8*t8
     del t8
-    t66 = -x20 - x42
-    t67 = t12 + x17
+    t66 = -x34 - x9
+    t67 = t12 + x11
     t68 = -t11 + t7*t9
-    x43 = s3*t67
-    t69 = -x43 + c3*t66
-    x44 = c3*t67
+    x35 = s3*t67
+    t69 = -x35 + c3*t66
+    x36 = c3*t67
     del t67
-    t70 = x44 + s3*t66
+    t70 = x36 + s3*t66
     del t66
-    x45 = s3*t15
-    t71 = x45 - 0.425*t68 + 0.1197*t70
-    x46 = c3*t15
+    x37 = s3*t15
+    t71 = x37 - 0.425*t68 + 0.1197*t70
+    x38 = c3*t15
     del t15
-    t72 = -x46 - 0.1197*t69
+    t72 = -x38 - 0.1197*t69
     t73 = t14 + 0.425*t69
-    t74 = t69*x4 + t70*x2
+    t74 = -c2*t70 - s2*t69
     del t69, t70
-    t75 = -0.13585*t74 + t71*x2 + t72*x5
+    t75 = -0.13585*t74 + s2*t72 - c2*t71
     del t71, t72, t74
-    x47 = t7*t9
+    x39 = t7*t9
     del t7, t9
-    t76 = t11 + x47
+    t76 = t11 + x39
     del t11
-    t77 = x22 - t10
-    x48 = -x17
-    del x17
-    t78 = t12 + x48
-    t79 = x19 + x20
-    t80 = -t10 - x22
-    x49 = c3*t78
-    t81 = x49 - s3*t79
-    x50 = s3*t78
+    t77 = x13 - t10
+    x40 = -x11
+    del x11
+    t78 = t12 + x40
+    t79 = x8 + x9
+    t80 = -t10 - x13
+    x41 = c3*t78
+    t81 = x41 - s3*t79
+    x42 = s3*t78
     del t78
-    t82 = x50 + c3*t79
+    t82 = x42 + c3*t79
     del t79
-    t83 = -x46 - 0.425*t80 + 0.1197*t82
-    del x46
-    t84 = -x45 - 0.1197*t81
-    del x45
+    t83 = -x38 - 0.425*t80 + 0.1197*t82
+    del x38
+    t84 = -x37 - 0.1197*t81
+    del x37
     t85 = t13 + 0.425*t81
-    t86 = t81*x4 + t82*x2
+    t86 = -c2*t82 - s2*t81
     del t81, t82
-    t87 = -0.13585*t86 + t83*x2 + t84*x5
+    t87 = -0.13585*t86 + s2*t84 - c2*t83
     del t83, t84, t86
-    t88 = x47
-    del x47
-    t89 = x48
-    del x48
-    x51 = s3*t88
-    t90 = -x51 + c3*t10
-    x52 = c3*t88
+    t88 = x39
+    del x39
+    t89 = x40
+    del x40
+    x43 = s3*t88
+    t90 = -x43 + c3*t10
+    x44 = c3*t88
     del t88
-    t91 = x52 + s3*t10
+    t91 = x44 + s3*t10
     del t10
-    t92 = t90*x2 + t91*x5
+    t92 = s2*t91 - c2*t90
     del t90, t91
-    x53 = -x20
-    del x20
-    t93 = -x19 - x53
-    t94 = x44 - s3*t93
-    del x44
-    t95 = x43 + c3*t93
-    del t93, x43
-    t96 = t94*x2 + t95*x5
+    x45 = -x9
+    del x9
+    t93 = -x45 - x8
+    t94 = x36 - s3*t93
+    del x36
+    t95 = x35 + c3*t93
+    del t93, x35
+    t96 = s2*t95 - c2*t94
     del t94, t95
-    t97 = x42 - x19
-    del x19
+    t97 = x34 - x8
+    del x8
     t98 = c3*t68 - s3*t80
     t99 = c3*t80 + s3*t68
     del t68, t80
-    t100 = t98*x2 + t99*x5
+    t100 = s2*t99 - c2*t98
     del t98, t99
-    t101 = x22
-    del x22
-    t102 = x51 + c3*t101
-    del x51
-    t103 = -x52 + s3*t101
-    del t101, x52
-    t104 = t102*x2 + t103*x5
+    t101 = x13
+    del x13
+    t102 = x43 + c3*t101
+    del x43
+    t103 = -x44 + s3*t101
+    del t101, x44
+    t104 = s2*t103 - c2*t102
     del t102, t103
-    t105 = -x42 - x53
-    del x42, x53
-    t106 = x50 + c3*t105
-    del x50
-    t107 = -x49 + s3*t105
-    del t105, x49
-    t108 = t106*x2 + t107*x5
+    t105 = -x34 - x45
+    del x34, x45
+    t106 = x42 + c3*t105
+    del x42
+    t107 = -x41 + s3*t105
+    del t105, x41
+    t108 = s2*t107 - c2*t106
     del t106, t107
-    x54 = t18*t18
+    x46 = t18*t18
     del t18
-    t109 = -x27 - x54
-    x55 = t16*t17
+    t109 = -x18 - x46
+    x47 = t16*t17
     del t16, t17
-    t110 = t21 + x55
-    t111 = x23 + x24
-    del x23
-    t112 = t109*x14 + t110*x16
-    x56 = t110*x14
-    t113 = x56 + t109*x15
+    t110 = t21 + x47
+    t111 = x14 + x15
+    del x14
+    x48 = c4*t110
+    t112 = -x48 - s4*t109
+    x49 = s4*t110
+    del t110
+    t113 = -x49 + c4*t109
     del t109
-    t114 = -0.39225*t111 - t24*x16
-    x57 = t24*x14
-    t115 = -x57
+    x50 = c4*t24
+    t114 = x50 - 0.39225*t111
+    x51 = s4*t24
+    del t24
+    t115 = x51
     t116 = t23 + 0.39225*t112
     t117 = c3*t112 - s3*t113
     t118 = c3*t113 + s3*t112
@@ -7790,24 +7423,26 @@ def base_regressor(q, qd, qdd, params=None):
     t120 = -0.1197*t117 + c3*t115 + s3*t114
     del t114, t115
     t121 = t116 + 0.425*t117
-    t122 = t117*x4 + t118*x2
+    t122 = -c2*t118 - s2*t117
     del t117, t118
-    t123 = -0.13585*t122 + t119*x2 + t120*x5
+    t123 = -0.13585*t122 + s2*t120 - c2*t119
     del t119, t120, t122
-    t124 = t20 + x24
+    t124 = t20 + x15
     del t20
-    t125 = x29 - t19
-    t126 = t21 - x55
-    t127 = x26 + x54
-    t128 = -t19 - x29
-    x58 = t126*x14
-    t129 = x58 + t127*x16
-    t130 = t126*x15 + t127*x14
+    t125 = x20 - t19
+    t126 = t21 - x47
+    t127 = x17 + x46
+    t128 = -t19 - x20
+    x52 = s4*t126
+    t129 = -x52 - c4*t127
+    x53 = c4*t126
+    del t126
+    t130 = x53 - s4*t127
     del t127
-    t131 = -x57 - 0.39225*t128
-    del x57
-    t132 = -t24*x15
-    del t24
+    t131 = x51 - 0.39225*t128
+    del x51
+    t132 = -x50
+    del x50
     t133 = t22 + 0.39225*t129
     t134 = c3*t129 - s3*t130
     t135 = c3*t130 + s3*t129
@@ -7816,93 +7451,93 @@ def base_regressor(q, qd, qdd, params=None):
     t137 = -0.1197*t134 + c3*t132 + s3*t131
     del t131, t132
     t138 = t133 + 0.425*t134
-    t139 = t134*x4 + t135*x2
+    t139 = -c2*t135 - s2*t134
     del t134, t135
-    t140 = -0.13585*t139 + t136*x2 + t137*x5
+    t140 = -0.13585*t139 + s2*t137 - c2*t136
     del t136, t137, t139
-    t141 = x24
-    del x24
-    t142 = -x55
-    del x55
-    x59 = t141*x16
-    t143 = x59 + t19*x14
-    x60 = t141*x14
+    t141 = x15
+    del x15
+    t142 = -x47
+    del x47
+    x54 = c4*t141
+    t143 = -x54 - s4*t19
+    x55 = s4*t141
     del t141
-    t144 = x60 + t19*x15
+    t144 = -x55 + c4*t19
     del t19
     t145 = c3*t143 - s3*t144
     t146 = c3*t144 + s3*t143
     del t143, t144
-    t147 = t145*x2 + t146*x5
+    t147 = s2*t146 - c2*t145
     del t145, t146
-    x61 = -x54
-    del x54
-    t148 = -x26 - x61
-    t149 = x56 + t148*x16
-    del x56
-    t150 = t110*x15 + t148*x14
-    del t110, t148
+    x56 = -x46
+    del x46
+    t148 = -x17 - x56
+    t149 = -x49 - c4*t148
+    del x49
+    t150 = x48 - s4*t148
+    del t148, x48
     t151 = c3*t149 - s3*t150
     t152 = c3*t150 + s3*t149
     del t149, t150
-    t153 = t151*x2 + t152*x5
+    t153 = s2*t152 - c2*t151
     del t151, t152
-    t154 = x27 - x26
-    del x26
-    t155 = t111*x14 + t128*x16
-    t156 = t111*x15 + t128*x14
+    t154 = x18 - x17
+    del x17
+    t155 = -c4*t128 - s4*t111
+    t156 = c4*t111 - s4*t128
     del t111, t128
     t157 = c3*t155 - s3*t156
     t158 = c3*t156 + s3*t155
     del t155, t156
-    t159 = t157*x2 + t158*x5
+    t159 = s2*t158 - c2*t157
     del t157, t158
-    t160 = x29
-    del x29
-    t161 = -x59 + t160*x14
-    del x59
-    t162 = -x60 + t160*x15
-    del t160, x60
+    t160 = x20
+    del x20
+    t161 = x54 - s4*t160
+    del x54
+    t162 = x55 + c4*t160
+    del t160, x55
     t163 = c3*t161 - s3*t162
     t164 = c3*t162 + s3*t161
     del t161, t162
-    t165 = t163*x2 + t164*x5
+    t165 = s2*t164 - c2*t163
     del t163, t164
-    t166 = -x27 - x61
-    del x27, x61
-    t167 = t166*x14 - t126*x16
-    del t126
-    t168 = -x58 + t166*x15
-    del t166, x58
+    t166 = -x18 - x56
+    del x18, x56
+    t167 = x53 - s4*t166
+    del x53
+    t168 = x52 + c4*t166
+    del t166, x52
     t169 = c3*t167 - s3*t168
     t170 = c3*t168 + s3*t167
     del t167, t168
-    t171 = t169*x2 + t170*x5
+    t171 = s2*t170 - c2*t169
     del t169, t170
-    x62 = t27*t27
+    x57 = t27*t27
     del t27
-    t172 = -x33 - x62
-    x63 = t25*t26
+    t172 = -x24 - x57
+    x58 = t25*t26
     del t25, t26
-    t173 = t30 + x63
-    t174 = x30 - t29
-    x64 = s5*t173
-    t175 = -x64 + c5*t172
-    x65 = c5*t173
+    t173 = t30 + x58
+    t174 = x21 - t29
+    x59 = s5*t173
+    t175 = -x59 + c5*t172
+    x60 = c5*t173
     del t173
-    t176 = x65 + s5*t172
+    t176 = x60 + s5*t172
     del t172
-    x66 = s5*t33
-    t177 = x66 + 0.093*t174
+    x61 = s5*t33
+    t177 = x61 + 0.093*t174
     t178 = -t32 + 0.093*t175
-    x67 = c5*t33
+    x62 = c5*t33
     del t33
-    t179 = -x67
-    t180 = t175*x14 - t174*x16
-    t181 = t175*x15 - t174*x14
+    t179 = -x62
+    t180 = c4*t174 - s4*t175
+    t181 = c4*t175 + s4*t174
     del t175
-    t182 = -0.39225*t176 + t177*x14 + t178*x16
-    t183 = t177*x15 + t178*x14
+    t182 = -0.39225*t176 - c4*t178 - s4*t177
+    t183 = c4*t177 - s4*t178
     del t177, t178
     t184 = t179 + 0.39225*t180
     t185 = c3*t180 - s3*t181
@@ -7913,29 +7548,29 @@ def base_regressor(q, qd, qdd, params=None):
     t188 = -0.1197*t185 + c3*t183 + s3*t182
     del t182, t183
     t189 = t184 + 0.425*t185
-    t190 = t185*x4 + t186*x2
+    t190 = -c2*t186 - s2*t185
     del t185, t186
-    t191 = -0.13585*t190 + t187*x2 + t188*x5
+    t191 = -0.13585*t190 + s2*t188 - c2*t187
     del t187, t188, t190
-    t192 = x63 - t30
-    t193 = -x32 - x62
-    t194 = t28 + x35
-    x68 = c5*t192
-    t195 = x68 - s5*t193
-    x69 = s5*t192
+    t192 = x58 - t30
+    t193 = -x23 - x57
+    t194 = t28 + x26
+    x63 = c5*t192
+    t195 = x63 - s5*t193
+    x64 = s5*t192
     del t192
-    t196 = x69 + c5*t193
+    t196 = x64 + c5*t193
     del t193
-    t197 = x67 + 0.093*t194
-    del x67
+    t197 = x62 + 0.093*t194
+    del x62
     t198 = t31 + 0.093*t195
-    t199 = x66
-    del x66
-    t200 = t195*x14 - t194*x16
-    t201 = t195*x15 - t194*x14
+    t199 = x61
+    del x61
+    t200 = c4*t194 - s4*t195
+    t201 = c4*t195 + s4*t194
     del t195
-    t202 = -0.39225*t196 + t197*x14 + t198*x16
-    t203 = t197*x15 + t198*x14
+    t202 = -0.39225*t196 - c4*t198 - s4*t197
+    t203 = c4*t197 - s4*t198
     del t197, t198
     t204 = t199 + 0.39225*t200
     t205 = c3*t200 - s3*t201
@@ -7946,106 +7581,106 @@ def base_regressor(q, qd, qdd, params=None):
     t208 = -0.1197*t205 + c3*t203 + s3*t202
     del t202, t203
     t209 = t204 + 0.425*t205
-    t210 = t205*x4 + t206*x2
+    t210 = -c2*t206 - s2*t205
     del t205, t206
-    t211 = -0.13585*t210 + t207*x2 + t208*x5
+    t211 = -0.13585*t210 + s2*t208 - c2*t207
     del t207, t208, t210
-    t212 = t29 + x30
+    t212 = t29 + x21
     del t29
-    t213 = x35 - t28
-    t214 = x30
-    del x30
-    t215 = -x63
-    del x63
-    x70 = -s5*t214
-    t216 = x70 + c5*t28
-    x71 = c5*t214
+    t213 = x26 - t28
+    t214 = x21
+    del x21
+    t215 = -x58
+    del x58
+    x65 = -s5*t214
+    t216 = x65 + c5*t28
+    x66 = c5*t214
     del t214
-    t217 = x71 + s5*t28
+    t217 = x66 + s5*t28
     del t28
-    t218 = t216*x14 - t215*x16
-    t219 = t216*x15 - t215*x14
+    t218 = c4*t215 - s4*t216
+    t219 = c4*t216 + s4*t215
     del t216
     t220 = c3*t218 - s3*t219
     t221 = c3*t219 + s3*t218
     del t218, t219
-    t222 = t220*x2 + t221*x5
+    t222 = s2*t221 - c2*t220
     del t220, t221
-    t223 = x32 - x33
+    t223 = x23 - x24
     t224 = -c5*t174 - s5*t194
     t225 = c5*t194 - s5*t174
     del t174, t194
-    t226 = t224*x14 - t223*x16
-    t227 = t224*x15 - t223*x14
+    t226 = c4*t223 - s4*t224
+    t227 = c4*t224 + s4*t223
     del t224
     t228 = c3*t226 - s3*t227
     t229 = c3*t227 + s3*t226
     del t226, t227
-    t230 = t228*x2 + t229*x5
+    t230 = s2*t229 - c2*t228
     del t228, t229
-    x72 = -x62
-    del x62
-    t231 = -x32 - x72
-    del x32
-    t232 = x65 - s5*t231
-    del x65
-    t233 = x64 + c5*t231
-    del t231, x64
-    t234 = t213*x16 + t232*x14
-    t235 = t213*x14 + t232*x15
+    x67 = -x57
+    del x57
+    t231 = -x23 - x67
+    del x23
+    t232 = x60 - s5*t231
+    del x60
+    t233 = x59 + c5*t231
+    del t231, x59
+    t234 = -c4*t213 - s4*t232
+    t235 = c4*t232 - s4*t213
     del t232
     t236 = c3*t234 - s3*t235
     t237 = c3*t235 + s3*t234
     del t234, t235
-    t238 = t236*x2 + t237*x5
+    t238 = s2*t237 - c2*t236
     del t236, t237
-    t239 = -x35
-    del x35
-    t240 = x33 + x72
-    del x33, x72
-    t241 = x69 + c5*t240
-    del x69
-    t242 = -x68 + s5*t240
-    del t240, x68
-    t243 = t241*x14 - t212*x16
-    t244 = t241*x15 - t212*x14
+    t239 = -x26
+    del x26
+    t240 = x24 + x67
+    del x24, x67
+    t241 = x64 + c5*t240
+    del x64
+    t242 = -x63 + s5*t240
+    del t240, x63
+    t243 = c4*t212 - s4*t241
+    t244 = c4*t241 + s4*t212
     del t241
     t245 = c3*t243 - s3*t244
     t246 = c3*t244 + s3*t243
     del t243, t244
-    t247 = t245*x2 + t246*x5
+    t247 = s2*t246 - c2*t245
     del t245, t246
-    t248 = -x70 - c5*t239
-    del x70
-    t249 = -x71 - s5*t239
-    del t239, x71
-    t250 = t248*x14 - t30*x16
-    t251 = t248*x15 - t30*x14
+    t248 = -x65 - c5*t239
+    del x65
+    t249 = -x66 - s5*t239
+    del t239, x66
+    t250 = c4*t30 - s4*t248
+    t251 = c4*t248 + s4*t30
     del t248
     t252 = c3*t250 - s3*t251
     t253 = c3*t251 + s3*t250
     del t250, t251
-    t254 = t252*x2 + t253*x5
+    t254 = s2*t253 - c2*t252
     del t252, t253
-    x73 = t35*t35
-    x74 = t36*t36
-    t255 = -x73 - x74
-    x75 = t34*t35
-    t256 = t39 + x75
-    x76 = t34*t36
-    t257 = x76 - t38
-    x77 = s6*t256
-    t258 = -x77 + c6*t255
-    x78 = c6*t256
+    x68 = t35*t35
+    x69 = t36*t36
+    t255 = -x68 - x69
+    x70 = t34*t35
+    t256 = t39 + x70
+    x71 = t34*t36
+    t257 = x71 - t38
+    x72 = s6*t256
+    t258 = -x72 + c6*t255
+    x73 = c6*t256
     del t256
-    t259 = -x78 - s6*t255
+    t259 = -x73 - s6*t255
     del t255
-    x79 = s6*t42
-    t260 = x79 - 0.09465*t257
+    x74 = s6*t42
+    t260 = x74 - 0.09465*t257
     t261 = t41 + 0.09465*t258
-    x80 = c6*t42
+    x75 = c6*t42
     del t42
-    t262 = x80
+    t262 = x75
     t263 = c5*t258 - s5*t257
     t264 = c5*t257 + s5*t258
     del t258
@@ -8053,11 +7688,11 @@ def base_regressor(q, qd, qdd, params=None):
     t266 = -t262 + 0.093*t263
     t267 = c5*t261 + s5*t260
     del t260, t261
-    t268 = t263*x14 - t259*x16
-    t269 = t263*x15 - t259*x14
+    t268 = c4*t259 - s4*t263
+    t269 = c4*t263 + s4*t259
     del t259, t263
-    t270 = -0.39225*t264 + t265*x14 + t266*x16
-    t271 = t265*x15 + t266*x14
+    t270 = -0.39225*t264 - c4*t266 - s4*t265
+    t271 = c4*t265 - s4*t266
     del t265, t266
     t272 = t267 + 0.39225*t268
     t273 = c3*t268 - s3*t269
@@ -8068,31 +7703,31 @@ def base_regressor(q, qd, qdd, params=None):
     t276 = -0.1197*t273 + c3*t271 + s3*t270
     del t270, t271
     t277 = t272 + 0.425*t273
-    t278 = t273*x4 + t274*x2
+    t278 = -c2*t274 - s2*t273
     del t273, t274
-    t279 = -0.13585*t278 + t275*x2 + t276*x5
+    t279 = -0.13585*t278 + s2*t276 - c2*t275
     del t275, t276, t278
-    t280 = t38 + x76
+    t280 = t38 + x71
     del t38
-    x81 = t35*t36
+    x76 = t35*t36
     del t35, t36
-    t281 = x81 - t37
-    t282 = t39 - x75
-    x82 = t34*t34
+    t281 = x76 - t37
+    t282 = t39 - x70
+    x77 = t34*t34
     del t34
-    t283 = x74 + x82
-    t284 = -t37 - x81
-    x83 = c6*t282
-    t285 = x83 - s6*t283
-    x84 = s6*t282
+    t283 = x69 + x77
+    t284 = -t37 - x76
+    x78 = c6*t282
+    t285 = x78 - s6*t283
+    x79 = s6*t282
     del t282
-    t286 = -x84 - c6*t283
+    t286 = -x79 - c6*t283
     del t283
-    t287 = -x80 - 0.09465*t284
-    del x80
+    t287 = -x75 - 0.09465*t284
+    del x75
     t288 = t40 + 0.09465*t285
-    t289 = x79
-    del x79
+    t289 = x74
+    del x74
     t290 = c5*t285 - s5*t284
     t291 = c5*t284 + s5*t285
     del t285
@@ -8100,11 +7735,11 @@ def base_regressor(q, qd, qdd, params=None):
     t293 = -t289 + 0.093*t290
     t294 = c5*t288 + s5*t287
     del t287, t288
-    t295 = t290*x14 - t286*x16
-    t296 = t290*x15 - t286*x14
+    t295 = c4*t286 - s4*t290
+    t296 = c4*t290 + s4*t286
     del t286, t290
-    t297 = -0.39225*t291 + t292*x14 + t293*x16
-    t298 = t292*x15 + t293*x14
+    t297 = -0.39225*t291 - c4*t293 - s4*t292
+    t298 = c4*t292 - s4*t293
     del t292, t293
     t299 = t294 + 0.39225*t295
     t300 = c3*t295 - s3*t296
@@ -8115,107 +7750,106 @@ def base_regressor(q, qd, qdd, params=None):
     t303 = -0.1197*t300 + c3*t298 + s3*t297
     del t297, t298
     t304 = t299 + 0.425*t300
-    t305 = t300*x4 + t301*x2
-    del t300, t301, x4
-    t306 = -0.13585*t305 + t302*x2 + t303*x5
+    t305 = -c2*t301 - s2*t300
+    del t300, t301
+    t306 = -0.13585*t305 + s2*t303 - c2*t302
     del t302, t303, t305
-    t307 = x76
-    del x76
-    t308 = -x75
-    del x75
-    x85 = s6*t307
-    t309 = -x85 + c6*t37
-    x86 = c6*t307
+    t307 = x71
+    del x71
+    t308 = -x70
+    del x70
+    x80 = s6*t307
+    t309 = -x80 + c6*t37
+    x81 = c6*t307
     del t307
-    t310 = -x86 - s6*t37
+    t310 = -x81 - s6*t37
     del t37
     t311 = c5*t309 - s5*t308
     t312 = c5*t308 + s5*t309
     del t309
-    t313 = t311*x14 - t310*x16
-    t314 = t311*x15 - t310*x14
+    t313 = c4*t310 - s4*t311
+    t314 = c4*t311 + s4*t310
     del t311
     t315 = c3*t313 - s3*t314
     t316 = c3*t314 + s3*t313
     del t313, t314
-    t317 = t315*x2 + t316*x5
+    t317 = s2*t316 - c2*t315
     del t315, t316
-    x87 = -x74
-    del x74
-    t318 = -x82 - x87
-    t319 = x78 - s6*t318
-    del x78
-    t320 = -x77 - c6*t318
-    del t318, x77
+    x82 = -x69
+    del x69
+    t318 = -x77 - x82
+    t319 = x73 - s6*t318
+    del x73
+    t320 = -x72 - c6*t318
+    del t318, x72
     t321 = c5*t319 + s5*t281
     t322 = s5*t319 - c5*t281
     del t319
-    t323 = t321*x14 - t320*x16
-    t324 = t321*x15 - t320*x14
+    t323 = c4*t320 - s4*t321
+    t324 = c4*t321 + s4*t320
     del t321
     t325 = c3*t323 - s3*t324
     t326 = c3*t324 + s3*t323
     del t323, t324
-    t327 = t325*x2 + t326*x5
+    t327 = s2*t326 - c2*t325
     del t325, t326
-    t328 = x73 - x82
-    del x82
+    t328 = x68 - x77
+    del x77
     t329 = c6*t257 - s6*t284
     t330 = -c6*t284 - s6*t257
     del t257, t284
     t331 = c5*t329 - s5*t328
     t332 = c5*t328 + s5*t329
     del t329
-    t333 = t331*x14 - t330*x16
-    t334 = t331*x15 - t330*x14
+    t333 = c4*t330 - s4*t331
+    t334 = c4*t331 + s4*t330
     del t331
     t335 = c3*t333 - s3*t334
     t336 = c3*t334 + s3*t333
     del t333, t334
-    t337 = t335*x2 + t336*x5
+    t337 = s2*t336 - c2*t335
     del t335, t336
-    t338 = x81
-    del x81
-    t339 = x85 + c6*t338
-    del x85
-    t340 = x86 - s6*t338
-    del t338, x86
+    t338 = x76
+    del x76
+    t339 = x80 + c6*t338
+    del x80
+    t340 = x81 - s6*t338
+    del t338, x81
     t341 = c5*t339 - s5*t39
     t342 = c5*t39 + s5*t339
     del t339
-    t343 = t341*x14 - t340*x16
-    t344 = t341*x15 - t340*x14
+    t343 = c4*t340 - s4*t341
+    t344 = c4*t341 + s4*t340
     del t341
     t345 = c3*t343 - s3*t344
     t346 = c3*t344 + s3*t343
     del t343, t344
-    t347 = t345*x2 + t346*x5
+    t347 = s2*t346 - c2*t345
     del t345, t346
-    t348 = -x73 - x87
-    del x73, x87
-    t349 = x84 + c6*t348
-    del c6, x84
-    t350 = x83 - s6*t348
-    del s6, t348, x83
+    t348 = -x68 - x82
+    del x68, x82
+    t349 = x79 + c6*t348
+    del c6, x79
+    t350 = x78 - s6*t348
+    del s6, t348, x78
     t351 = c5*t349 + s5*t280
     t352 = s5*t349 - c5*t280
     del c5, s5, t349
-    t353 = t351*x14 - t350*x16
-    del x16
-    t354 = t351*x15 - t350*x14
-    del t351, x14, x15
+    t353 = c4*t350 - s4*t351
+    t354 = c4*t351 + s4*t350
+    del c4, s4, t351
     t355 = c3*t353 - s3*t354
     t356 = c3*t354 + s3*t353
     del c3, s3, t353, t354
-    t357 = t355*x2 + t356*x5
-    del t355, t356, x2, x5
-    x88 = -t77
+    t357 = s2*t356 - c2*t355
+    del c2, s2, t355, t356
+    x83 = -t77
     del t77
-    x89 = -t76
+    x84 = -t76
     del t76
-    x90 = -t125
+    x85 = -t125
     del t125
-    x91 = -t124
+    x86 = -t124
     del t124
     Yb = np.empty(shape + (6, 48))
     Yb[..., 0, 0] = qdd1
@@ -8277,17 +7911,17 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 1, 8] = t73
     Yb[..., 1, 9] = t85
     Yb[..., 1, 10] = t89
-    Yb[..., 1, 11] = x88
+    Yb[..., 1, 11] = x83
     Yb[..., 1, 12] = t97
     Yb[..., 1, 13] = t12
-    Yb[..., 1, 14] = x89
+    Yb[..., 1, 14] = x84
     Yb[..., 1, 15] = t121
     Yb[..., 1, 16] = t138
     Yb[..., 1, 17] = t142
-    Yb[..., 1, 18] = x90
+    Yb[..., 1, 18] = x85
     Yb[..., 1, 19] = t154
     Yb[..., 1, 20] = t21
-    Yb[..., 1, 21] = x91
+    Yb[..., 1, 21] = x86
     Yb[..., 1, 22] = t189
     Yb[..., 1, 23] = t209
     Yb[..., 1, 24] = t217
@@ -8325,17 +7959,17 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 2, 8] = t14
     Yb[..., 2, 9] = t13
     Yb[..., 2, 10] = t89
-    Yb[..., 2, 11] = x88
+    Yb[..., 2, 11] = x83
     Yb[..., 2, 12] = t97
     Yb[..., 2, 13] = t12
-    Yb[..., 2, 14] = x89
+    Yb[..., 2, 14] = x84
     Yb[..., 2, 15] = t116
     Yb[..., 2, 16] = t133
     Yb[..., 2, 17] = t142
-    Yb[..., 2, 18] = x90
+    Yb[..., 2, 18] = x85
     Yb[..., 2, 19] = t154
     Yb[..., 2, 20] = t21
-    Yb[..., 2, 21] = x91
+    Yb[..., 2, 21] = x86
     Yb[..., 2, 22] = t184
     Yb[..., 2, 23] = t204
     Yb[..., 2, 24] = t217
@@ -8380,10 +8014,10 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 3, 15] = t23
     Yb[..., 3, 16] = t22
     Yb[..., 3, 17] = t142
-    Yb[..., 3, 18] = x90
+    Yb[..., 3, 18] = x85
     Yb[..., 3, 19] = t154
     Yb[..., 3, 20] = t21
-    Yb[..., 3, 21] = x91
+    Yb[..., 3, 21] = x86
     Yb[..., 3, 22] = t179
     Yb[..., 3, 23] = t199
     Yb[..., 3, 24] = t217

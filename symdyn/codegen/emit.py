@@ -12,6 +12,7 @@ from typing import Callable, Sequence
 
 from .._version import __version__
 from ..derive import derive
+from ..kinematics.structure import DEFAULT_TOLERANCE
 from ..errors import SymdynError
 from ..model import Robot
 from ..result import Dynamics
@@ -38,7 +39,9 @@ class Generated:
 
 
 def report(dyn: Dynamics, specs: Sequence[FunctionSpec], seconds: dict[str, float]) -> str:
-    """report.json: robot, dof, version, method, stage seconds, op counts per function."""
+    """report.json: robot, dof, version, method, structure recovery (tolerance, how many numbers
+    were taken as exact, the largest change and where, the joint frames used), stage seconds,
+    op counts per function."""
     functions = {}
     for s in specs:
         c = s.ops().as_dict()
@@ -49,6 +52,7 @@ def report(dyn: Dynamics, specs: Sequence[FunctionSpec], seconds: dict[str, floa
         "dof": dyn.dof,
         "symdyn_version": __version__,
         "method": dyn.method,
+        "structure": {**dyn.structure.as_dict(), "joint_frames": dyn.joint_frames},
         "derivation_seconds": {k: round(v, 4) for k, v in seconds.items()},
         "functions": functions,
     }
@@ -117,11 +121,13 @@ def _parallel(dyn: Dynamics, targets: Sequence[str], jobs: int):
 
 
 def build(robot: Robot, *, method: str = "newton_euler", targets: Sequence[str] = DEFAULT_TARGETS,
-          progress: Callable[[str, float], None] | None = None, jobs: int | None = 1) -> Generated:
+          progress: Callable[[str, float], None] | None = None, jobs: int | None = 1,
+          tolerance: float = DEFAULT_TOLERANCE) -> Generated:
     """Derive and render in memory (nothing is written).
 
     jobs: processes building the functions in parallel (None: :func:`default_jobs`); the
     output is byte-identical for every value.
+    tolerance: structure recovery (:func:`symdyn.derive`).
     """
     seconds: dict[str, float] = {}
 
@@ -131,14 +137,14 @@ def build(robot: Robot, *, method: str = "newton_euler", targets: Sequence[str] 
             progress(name, seconds[name])
 
     try:
-        return _build(robot, method, targets, progress, jobs, seconds, stage)
+        return _build(robot, method, targets, progress, jobs, seconds, stage, tolerance)
     except ConstantOutOfRange as exc:
         raise SymdynError(robot.source or "<robot>", "", str(exc)) from None
 
 
-def _build(robot, method, targets, progress, jobs, seconds, stage) -> Generated:
+def _build(robot, method, targets, progress, jobs, seconds, stage, tolerance) -> Generated:
     t = time.perf_counter()
-    dyn = derive(robot, method=method)
+    dyn = derive(robot, method=method, tolerance=tolerance)
     for k, v in dyn.stage_seconds.items():
         seconds[k] = v
         if progress:

@@ -1,10 +1,11 @@
 """Straight-line programs for emitted functions.
 
-From the output expressions of one function: every sine and cosine becomes a
+From the output expressions of one function: numeric subexpressions (cos of a constant
+angle, square roots of constants) are folded into doubles, every sine and cosine becomes a
 named local computed once (``s1 = sin(q1)``, ``c12 = cos(q1 + q2)``), common
-subexpressions are eliminated across all outputs (sympy ``cse``), and the
-non-trivial base of every integer power gets its own local so that powers
-print as plain products.
+subexpressions are eliminated across all outputs (sympy ``cse``), the non-trivial base of
+every integer power gets its own local so that powers print as plain products, and locals
+that nothing reads are dropped.
 """
 
 from __future__ import annotations
@@ -126,6 +127,37 @@ def _trig_symbols(flat: Sequence[sp.Expr], dof: int) -> list[tuple[sp.Symbol, sp
     return trig
 
 
+def _fold_numbers(expr: sp.Expr, cache: dict) -> sp.Expr:
+    """Every numeric subexpression that is not already a plain number (cos(0.3), sqrt(2)/2,
+    products of those) folded into its double: the constants of a robot cost nothing at run time."""
+    if expr.is_Atom:
+        return expr
+    hit = cache.get(expr)
+    if hit is not None:
+        return hit
+    if expr.is_number:
+        value = sp.Float(float(sp.N(expr, 30)), precision=53)
+        cache[expr] = value
+        return value
+    args = [_fold_numbers(a, cache) for a in expr.args]
+    out = expr.func(*args) if args != list(expr.args) else expr
+    cache[expr] = out
+    return out
+
+
+def _live(assignments: Sequence[tuple[sp.Symbol, sp.Expr]], outputs: Sequence[sp.Expr]) -> list[tuple[sp.Symbol, sp.Expr]]:
+    """The assignments the outputs depend on (dead ones dropped: terms that cancelled in CSE
+    can leave a local, a sine of a constant say, that nothing reads)."""
+    used = set().union(*(e.free_symbols for e in outputs)) if outputs else set()
+    kept = []
+    for sym, e in reversed(assignments):
+        if sym in used:
+            kept.append((sym, e))
+            used |= e.free_symbols
+    kept.reverse()
+    return kept
+
+
 def _needed(exprs: Sequence[sp.Expr], definitions: dict[sp.Symbol, sp.Expr]) -> set[sp.Symbol]:
     """Temporaries the expressions depend on, directly or through other temporaries."""
     need: set[sp.Symbol] = set()
@@ -156,6 +188,9 @@ def build_program(outputs: Sequence[tuple[str, Sequence[sp.Expr]]], dof: int,
     renamed = {sym: sp.Symbol(f"t{k}", real=True) for k, sym in enumerate(order)}
     defs = [definitions[sym].xreplace(renamed) for sym in order]
     flat = [e.xreplace(renamed) for e in flat] if renamed else flat
+    numbers: dict = {}
+    defs = [_fold_numbers(e, numbers) for e in defs]
+    flat = [_fold_numbers(e, numbers) for e in flat]
     trig = _trig_symbols(defs + flat, dof)
     if trig:
         trig_map = {atom: sym for sym, atom in trig}
@@ -206,4 +241,5 @@ def build_program(outputs: Sequence[tuple[str, Sequence[sp.Expr]]], dof: int,
         grouped.append((name, tuple(out[k : k + len(entries)])))
         k += len(entries)
     assert [g[0] for g in grouped] == names
-    return Program(assignments=tuple(trig) + tuple(assignments), outputs=tuple(grouped))
+    live = _live(list(trig) + assignments, out)
+    return Program(assignments=tuple(live), outputs=tuple(grouped))

@@ -226,14 +226,18 @@ def function_names(dyn: Dynamics) -> list[str]:
 
 
 def _identification_specs(dyn: Dynamics, q: Array, qd: Array, qdd: Array) -> list[tuple[str, Callable[[], FunctionSpec]]]:
-    """The regressor Y (n x 12n), the base regressor Y_b (n x p) and the base parameters π_b."""
+    """The regressor Y (n x 12n, plus the drive-train columns), the base regressor Y_b (n x p) and the base parameters π_b."""
     n = dyn.dof
 
     def regressor() -> FunctionSpec:
         R = dyn.identification
-        return FunctionSpec("regressor", "regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) "
-                            "per link about its frame origin, then (fv, fc) per joint", "(6.45)-(6.53) linear in pi, (6.112)",
-                            (q, qd, qdd), (Array("Y", n, 12 * n, True),), build_program([("Y", list(R.raw))], n, R.temporaries))
+        cols = R.raw.shape[1]
+        extra = cols - 12 * n
+        drives = f", then {', '.join(str(s) for s in R.parameters[12 * n:])} (drive train)" if extra else ""
+        return FunctionSpec("regressor", f"regressor Y(q, qd, qdd), n x {'12n' if not extra else f'(12n + {extra})'}: tau = Y pi, "
+                            "pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint"
+                            + drives, "(6.45)-(6.53) linear in pi, (6.112)",
+                            (q, qd, qdd), (Array("Y", n, cols, True),), build_program([("Y", list(R.raw))], n, R.temporaries))
 
     def base_regressor() -> FunctionSpec:
         R = dyn.identification

@@ -18,6 +18,9 @@ The Christoffel symbols Γ_ijk = ½(∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/
 symmetric in (i, j), so V_k = Σ_ij Γ_ijk q̇_i q̇_j gives them from B and C
 (Γ_jjk = C_kj, Γ_ijk = ½ B_k,(ij) for i ≠ j), and C_m[k, j] = Σ_i Γ_ijk q̇_i.
 
+Drive armature (reflected rotor inertia) adds armature_i·Θ̈_i to τ_i and armature_i to
+M_ii; it does not enter V, G, B or C.
+
 M and G are the same quantities computed more cheaply by the composite-body recursions
 of :mod:`symdyn.dynamics.composite` (no outward pass per column); the probed forms
 (:func:`probed_mass_gravity`) stay as the definition the tests hold them to.
@@ -36,7 +39,8 @@ from ..dynamics.newton_euler import newton_euler
 from ..dynamics.temporaries import Temporaries
 from ..kinematics.frames import Chain
 
-__all__ = ["JointSpace", "probe", "probed_mass_gravity", "velocity_pairs", "christoffel_matrix", "friction_terms", "TIP_FORCE", "TIP_MOMENT"]
+__all__ = ["JointSpace", "probe", "probed_mass_gravity", "velocity_pairs", "christoffel_matrix", "friction_terms", "coulomb_term",
+           "armature_terms", "TIP_FORCE", "TIP_MOMENT"]
 
 #: placeholders for the tip wrench (force then moment, tool frame) in tau_wrench
 TIP_FORCE = tuple(sp.Symbol(f"_f{k}", real=True) for k in (1, 2, 3))
@@ -70,13 +74,13 @@ def _unit(n: int, *idx: int) -> list[sp.Expr]:
 
 
 def probed_mass_gravity(chain: Chain, pool: Temporaries) -> tuple[sp.Matrix, sp.Matrix]:
-    """(M, G) by probing: M[:, j] = NE(0, e_j, no g), G = NE(0, 0, g) (the definition)."""
+    """(M, G) by probing: M[:, j] = NE(0, e_j, no g) + armature, G = NE(0, 0, g) (the definition)."""
     n = chain.dof
     zero = [sp.S.Zero] * n
     G = sp.Matrix(newton_euler(chain, zero, zero, pool, gravity=True))
     M = sp.zeros(n, n)
     for j in range(n):
-        col = newton_euler(chain, zero, _unit(n, j), pool, gravity=False)
+        col = sp.Matrix(newton_euler(chain, zero, _unit(n, j), pool, gravity=False)) + armature_terms(chain, _unit(n, j))
         for i in range(j + 1):  # upper triangle from column j, mirrored: symmetric by construction
             M[i, j] = M[j, i] = col[i]
     return M, G
@@ -93,7 +97,7 @@ def probe(chain: Chain, pool: Temporaries) -> JointSpace:
     def ne(rates, accels, gravity=False, **kw) -> sp.Matrix:
         return sp.Matrix(newton_euler(chain, rates, accels, pool, gravity=gravity, **kw))
 
-    rigid_tau = ne(list(qd), list(qdd), gravity=True)
+    rigid_tau = ne(list(qd), list(qdd), gravity=True) + armature_terms(chain, qdd)
     h = ne(list(qd), zero, gravity=True)
     V = ne(list(qd), zero)
     M = mass_matrix(chain, pool)
@@ -125,7 +129,22 @@ def christoffel_matrix(B: sp.Matrix, C: sp.Matrix, qd) -> sp.Matrix:
     return Cm
 
 
+def coulomb_term(positive: sp.Expr, negative: sp.Expr, rate: sp.Expr) -> sp.Expr:
+    """Coulomb friction: ``positive`` for rate > 0, −``negative`` for rate < 0, 0 at rest
+    (6.111); c sgn(θ̇) when the two levels are equal, else
+    ½(c⁺ + c⁻) sgn(θ̇) + ½(c⁺ − c⁻) sgn(θ̇)²."""
+    s = sp.sign(rate)
+    if sp.expand(positive - negative) == 0:
+        return positive * s
+    return (positive + negative) / 2 * s + (positive - negative) / 2 * s**2
+
+
 def friction_terms(chain: Chain) -> sp.Matrix:
-    """F = v Θ̇ + c sgn(Θ̇) per joint (6.110–6.112, 6.114)."""
+    """F = v Θ̇ + Coulomb per joint (6.110–6.112, 6.114), asymmetric Coulomb levels allowed."""
     _, qd, _ = S.joint_symbols(chain.dof)
-    return sp.Matrix([f.viscous * qd[i] + f.coulomb * sp.sign(qd[i]) for i, f in enumerate(chain.frames)])
+    return sp.Matrix([f.viscous * qd[i] + coulomb_term(f.coulomb, f.coulomb_negative, qd[i]) for i, f in enumerate(chain.frames)])
+
+
+def armature_terms(chain: Chain, qdd) -> sp.Matrix:
+    """τ of the drives' reflected rotor inertias: armature_i · q̈_i (Pinocchio's model.armature)."""
+    return sp.Matrix([f.armature * qdd[i] for i, f in enumerate(chain.frames)])

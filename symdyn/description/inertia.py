@@ -188,14 +188,19 @@ class PhysicalCheck:
         return self.psd and self.triangle
 
 
+#: principal moments below this (kg m², a 1 g body of 0.03 mm radius) are rounding noise
+NEGLIGIBLE_INERTIA = 1e-18
+
+
 def check_physical(I: Matrix3, tol: float = 1e-9) -> PhysicalCheck:
     """Check that a numeric tensor can belong to a physical body.
 
-    ``scale`` is the largest absolute principal moment (1 if all are zero).
+    Principal moments may fall short by ``tol`` times the largest absolute one (1 if all are
+    zero), or by :data:`NEGLIGIBLE_INERTIA`.
     Raises ``ValueError`` for a non-numeric tensor (see :func:`principal_moments`).
     """
     p = principal_moments(I)
-    eps = tol * (max(abs(x) for x in p) or 1.0)
+    eps = max(tol * (max(abs(x) for x in p) or 1.0), NEGLIGIBLE_INERTIA)
     psd = all(x >= -eps for x in p)
     triangle = all(p[i] <= p[(i + 1) % 3] + p[(i + 2) % 3] + eps for i in range(3))
     return PhysicalCheck(principal=p, psd=psd, triangle=triangle)

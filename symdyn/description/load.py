@@ -7,6 +7,7 @@ entries of ``Robot.warnings`` (errors under ``strict=True``).
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import hashlib
 import math
@@ -18,6 +19,7 @@ import sympy as sp
 
 from .. import symbols as S
 from ..errors import SymdynError, SymdynWarning
+from ..kinematics.structure import DEFAULT_TOLERANCE, NEAR_MISS, near_right_angle
 from ..model import DH, Friction, Limits, Link, Origin, Parameter, Robot, Task, Tool
 from . import inertia as inertia_lib
 from . import schema as K
@@ -74,9 +76,42 @@ def load_robot(source: str | os.PathLike | bytes | Mapping, *, strict: bool = Fa
         doc = Document(data)
     sha = hashlib.sha256((text if text is not None else repr(data)).encode("utf-8")).hexdigest()
     robot = _Loader(label, doc, sha).robot()
+    singular = _singular_mass_matrix(robot)
+    if singular is not None:
+        robot = dataclasses.replace(robot, warnings=robot.warnings + (singular,))
     if strict and robot.warnings:
         raise robot.warnings[0].as_error()
     return robot
+
+
+def _singular_mass_matrix(robot: Robot) -> SymdynWarning | None:
+    """A warning when M(q) is singular at a random configuration (massless links at the end of
+    the chain, a point mass on its own joint axis, ...): forward dynamics then fails. Only for
+    robots whose parameters all have values."""
+    import numpy as np
+
+    from ..verify.model import numeric_chain
+    from ..verify.numeric_ne import mass_matrix
+
+    if any(p.value is None for p in robot.parameters):
+        return None
+    values = {p.symbol: float(p.value) for p in robot.parameters}
+    try:
+        chain = numeric_chain(robot, values)
+        q = np.random.default_rng(20261215).uniform(-1.0, 1.0, robot.dof)
+        M = mass_matrix(chain, q)
+        eig = np.linalg.eigvalsh((M + M.T) / 2)
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError):  # pragma: no cover - values were checked
+        return None
+    if not np.all(np.isfinite(eig)):
+        return None
+    scale = max(float(np.abs(eig).max()), 1e-300)
+    if eig.min() > 1e-10 * scale:
+        return None
+    k = int(np.argmin(eig))
+    return SymdynWarning(robot.source, "links", f"the mass matrix is singular at a random configuration (eigenvalue {eig[k]:.3g} of "
+                         f"{scale:.3g}): forward dynamics and simulation will fail; massless links at the end of the chain, "
+                         "or a point mass on its own joint axis?")
 
 
 def _kind(value: Any) -> str:
@@ -335,12 +370,16 @@ class _Loader:
         limits = self.limits(item["limits"], f"{path}.limits") if item.get("limits") is not None else None
         mass = self.expr(item["mass"], f"{path}.mass")
         m = self.numeric(mass)
-        if m is not None and not m > 0:
-            raise self.error(f"{path}.mass", f"mass must be positive, got {m:g}")
+        if m is not None and m < 0:
+            raise self.error(f"{path}.mass", f"mass must not be negative, got {m:g}")
         com = self.vector3(item["com"], f"{path}.com") if "com" in item else sp.ImmutableMatrix([0, 0, 0])
         for k in range(3):
             self.check_length(com[k], f"{path}.com[{k}]")
         inertia = self.inertia(item.get("inertia", "point"), mass, f"{path}.inertia")
+        if m == 0:
+            numeric = inertia.xreplace(self.values) if self.values else inertia
+            if any(not (e.is_number and e == 0) for e in numeric):
+                raise self.error(f"{path}.inertia", "a massless link (mass 0) must have a zero inertia tensor")
         friction = Friction()
         if item.get("friction") is not None:
             fr = self.mapping(item["friction"], f"{path}.friction", K.FRICTION_KEYS)
@@ -349,8 +388,14 @@ class _Loader:
                 v = self.numeric(getattr(friction, k))
                 if v is not None and v < 0:
                     raise self.error(f"{path}.friction.{k}", f"friction coefficient must be non-negative, got {v:g}")
+        armature = sp.S.Zero
+        if item.get("armature") is not None:
+            armature = self.expr(item["armature"], f"{path}.armature")
+            v = self.numeric(armature)
+            if v is not None and v < 0:
+                raise self.error(f"{path}.armature", f"armature (reflected rotor inertia) must be non-negative, got {v:g}")
         return Link(index=i + 1, name=name, joint=joint, dh=dh, mass=mass, com=com, inertia=inertia, friction=friction,
-                    origin=origin, axis=axis, limits=limits)
+                    origin=origin, axis=axis, limits=limits, armature=armature)
 
     def origin(self, block: Any, path: str) -> Origin:
         """{xyz: [x, y, z], rpy: [roll, pitch, yaw]} (URDF semantics), both optional."""
@@ -419,6 +464,12 @@ class _Loader:
         x = self.numeric(v)
         if x is not None and abs(x) > TWO_PI + 1e-9:
             self.warn(path, f"angle {x:g} rad is larger than 2*pi: degrees? (set 'units: {{angle: deg}}')")
+        elif x is not None:
+            k, off = near_right_angle(x)
+            if k != 0 and DEFAULT_TOLERANCE < off <= NEAR_MISS:
+                exact = {1: "pi/2", -1: "-pi/2", 2: "pi", -2: "-pi"}.get(k, f"{k}*pi/2")
+                self.warn(path, f"angle {x!r} is {off:.2g} rad from {exact}: write {exact} if that is meant "
+                                f"(angles within {DEFAULT_TOLERANCE:g} rad of a multiple of pi/2 are taken as exact)")
         return v
 
     def check_length(self, v: sp.Expr, path: str) -> None:

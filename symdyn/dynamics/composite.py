@@ -94,7 +94,8 @@ def composite_bodies(chain: Chain, pool: Temporaries, *, inertia: bool = True):
 
 
 def mass_matrix(chain: Chain, pool: Temporaries) -> sp.Matrix:
-    """M(Θ) (6.59–6.60) by the composite-rigid-body recursion; symmetric by construction."""
+    """M(Θ) (6.59–6.60) by the composite-rigid-body recursion, the drives' armature on the
+    diagonal; symmetric by construction."""
     n = chain.dof
     mu, h, J = composite_bodies(chain, pool)
     steps = _steps(chain)
@@ -104,7 +105,7 @@ def mass_matrix(chain: Chain, pool: Temporaries) -> sp.Matrix:
             nn, f = J[j] * _Z, _cross(_Z, h[j])
         else:
             nn, f = _cross(h[j], _Z), mu[j] * _Z
-        M[j, j] = nn[2] if chain.frames[j].revolute else f[2]
+        M[j, j] = (nn[2] if chain.frames[j].revolute else f[2]) + chain.frames[j].armature  # + reflected rotor inertia
         for i in reversed(range(j)):  # inward: change of frame only (6.51-6.52)
             R, P = steps[i]
             f = pool.vector(R * f)

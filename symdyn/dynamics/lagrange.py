@@ -9,7 +9,8 @@ differentiating their positions, angular velocities from the joint axes in
     u = −Σ m_i ⁰gᵀ ⁰P_Ci                                          (6.73–6.74)
     τ = d/dt ∂k/∂Θ̇ − ∂k/∂Θ + ∂u/∂Θ                               (6.77)
 
-with M = Σ m J_vᵀ J_v + J_ωᵀ (⁰R I ⁰Rᵀ) J_ω, so that k is the quadratic form (6.71).
+with M = Σ m J_vᵀ J_v + J_ωᵀ (⁰R I ⁰Rᵀ) J_ω + diag(armature), so that k is the quadratic form
+(6.71) (the drives' reflected rotor inertias add ½ armature_i Θ̇_i² each).
 """
 
 from __future__ import annotations
@@ -20,7 +21,9 @@ from typing import Callable, Mapping
 import sympy as sp
 
 from .. import symbols as S
-from ..kinematics.transforms import axis_rotation, dh_modified, dh_standard, origin, position, rotation, trans
+from ..kinematics.frames import exact_origin
+from ..kinematics.structure import DEFAULT_TOLERANCE, Recovery
+from ..kinematics.transforms import axis_rotation, dh_modified, dh_standard, position, rotation, trans
 from ..model import Robot
 
 __all__ = ["LagrangeTerms", "lagrange", "link_frames"]
@@ -38,14 +41,18 @@ class LagrangeTerms:
     tau: sp.Matrix  # M qdd + V + G
 
 
-def link_frames(robot: Robot, values: Mapping[sp.Symbol, sp.Expr]) -> list[sp.Matrix]:
-    """^0T_i of each link frame {i} from the DH rows (or URDF origins and axes), joint variables added."""
+def link_frames(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], tolerance: float = DEFAULT_TOLERANCE) -> list[sp.Matrix]:
+    """^0T_i of each link frame {i} from the DH rows (or URDF origins and axes), joint variables
+    added; numeric right angles and unit axes within ``tolerance`` taken as exact, as in
+    :func:`~symdyn.kinematics.frames.chain_of`."""
     make = dh_modified if robot.convention == "modified_dh" else dh_standard
+    rec = Recovery(tolerance)
     out, T = [], sp.eye(4)
-    for link in robot.links:
+    for i, link in enumerate(robot.links):
         if robot.convention == "urdf":  # {i} = {i-1} · origin · Rot(axis, q) or Trans(axis q)
-            axis = [sp.sympify(c).xreplace(values) for c in link.axis]
-            place = origin([sp.sympify(c).xreplace(values) for c in link.origin.xyz], [sp.sympify(c).xreplace(values) for c in link.origin.rpy])
+            axis = link_axis(robot, i, values, rec)
+            place = exact_origin(rec, [sp.sympify(c).xreplace(values) for c in link.origin.xyz],
+                                 [sp.sympify(c).xreplace(values) for c in link.origin.rpy], f"links[{i}].origin")
             qi = S.q(link.index)
             motion = axis_rotation(axis, qi) if link.revolute else trans(*(c * qi for c in axis))
             T = T * place * motion
@@ -53,6 +60,7 @@ def link_frames(robot: Robot, values: Mapping[sp.Symbol, sp.Expr]) -> list[sp.Ma
             continue
         dh = link.dh
         alpha, a, d, theta = (sp.sympify(x).xreplace(values) for x in (dh.alpha, dh.a, dh.d, dh.theta))
+        alpha, theta = rec.angle(alpha, f"links[{i}].alpha"), rec.angle(theta, f"links[{i}].theta")
         qi = S.q(link.index)
         if link.revolute:
             theta = theta + qi
@@ -63,16 +71,23 @@ def link_frames(robot: Robot, values: Mapping[sp.Symbol, sp.Expr]) -> list[sp.Ma
     return out
 
 
-def lagrange(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], simplify: Callable[[sp.Expr], sp.Expr]) -> LagrangeTerms:
-    """Derive the Lagrangian terms; ``simplify`` tidies intermediate entries."""
+def link_axis(robot: Robot, i: int, values, rec: Recovery) -> tuple[sp.Expr, ...]:
+    """The unit axis of URDF joint i with the values substituted, made exact as in the chain."""
+    return rec.axis([sp.sympify(c).xreplace(values) for c in robot.links[i].axis], f"links[{i}].axis")
+
+
+def lagrange(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], simplify: Callable[[sp.Expr], sp.Expr],
+             tolerance: float = DEFAULT_TOLERANCE) -> LagrangeTerms:
+    """Derive the Lagrangian terms; ``simplify`` tidies intermediate entries; ``tolerance`` as in
+    :func:`~symdyn.kinematics.frames.chain_of`."""
     n = robot.dof
     q, qd, qdd = S.joint_symbols(n)
-    frames = link_frames(robot, values)
+    frames = link_frames(robot, values, tolerance)
     frames = [T.applyfunc(simplify) for T in frames]
     # joint axes in {0}: Z_i (modified DH), z_{i-1} (standard DH), R_0i axis_i (urdf)
     if robot.convention == "urdf":
-        axes = [(rotation(T) * sp.Matrix([sp.sympify(c).xreplace(values) for c in link.axis])).applyfunc(simplify)
-                for T, link in zip(frames, robot.links)]
+        rec = Recovery(tolerance)
+        axes = [(rotation(T) * sp.Matrix(link_axis(robot, i, values, rec))).applyfunc(simplify) for i, T in enumerate(frames)]
     elif robot.convention == "modified_dh":
         axes = [T[:3, 2] for T in frames]
     else:
@@ -92,6 +107,8 @@ def lagrange(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], simplify: Callab
         I0 = (R0 * sp.Matrix(link.inertia).xreplace(values) * R0.T).applyfunc(simplify)
         M += m * Jv.T * Jv + Jw.T * I0 * Jw
         u += -m * (gravity.T * pc)[0]  # (6.73)
+    for i, link in enumerate(robot.links):  # the drives' reflected rotor inertia: k += ½ armature q̇²
+        M[i, i] += sp.sympify(link.armature).xreplace(values)
     M = M.applyfunc(simplify)
     qdv, qddv = sp.Matrix(qd), sp.Matrix(qdd)
     k = simplify((qdv.T * M * qdv)[0] / 2)  # (6.71)

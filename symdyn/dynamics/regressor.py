@@ -18,6 +18,12 @@ its column is F_j, N_j passed inward unchanged except for the change of frame (6
 f ← R f, n ← R n + P × (R f); τ_i = n·Ẑ (revolute) or f·Ẑ (prismatic) for i ≤ j, 0 beyond.
 Friction adds the columns Θ̇_i and sgn(Θ̇_i) for fv_i, fc_i (6.110–6.112).
 
+Drive-train terms add columns after these 12n, in joint order, only for the joints that have
+them (:func:`drive_columns`): Ia_i (armature, column Θ̈_i e_i) for a joint with an armature,
+and fcn_i for a joint with ``coulomb_negative``, whose Coulomb friction is then
+fc_i [Θ̇_i > 0] − fcn_i [Θ̇_i < 0]: its fc_i column becomes [Θ̇_i > 0] = ½(sgn + sgn²) and the
+fcn_i column is −[Θ̇_i < 0] = ½(sgn − sgn²).
+
 The recursion runs in the joint frames {i'}: with (R_p, P_p) = ^{i'}T_i (the constant
 "post" offset), a parameter set given in {i} becomes m' = m, h' = R_p h + m P_p and
 J' = R_p J R_pᵀ + m (P_pᵀP_p 1 − P_p P_pᵀ) + 2 (P_p · R_p h) 1 − (P_p (R_p h)ᵀ + (R_p h) P_pᵀ)
@@ -36,21 +42,34 @@ from .composite import shifted_inertia
 from .newton_euler import _cross, outward
 from .temporaries import Temporaries
 
-__all__ = ["PARAMETER_NAMES", "parameter_symbols", "regressor_columns", "link_parameters"]
+__all__ = ["PARAMETER_NAMES", "parameter_symbols", "regressor_columns", "link_parameters", "drive_columns"]
 
 #: the ten inertial parameters of a link, in column order
 PARAMETER_NAMES = ("m", "mx", "my", "mz", "Ixx", "Ixy", "Ixz", "Iyy", "Iyz", "Izz")
 _TENSOR = {"Ixx": (0, 0), "Ixy": (0, 1), "Ixz": (0, 2), "Iyy": (1, 1), "Iyz": (1, 2), "Izz": (2, 2)}
 
 
-def parameter_symbols(n: int) -> tuple[sp.Symbol, ...]:
-    """π: m1, mx1, …, Izz1, m2, …, Izz_n, then fv1, fc1, …, fv_n, fc_n (12n symbols).
+def drive_columns(robot) -> tuple[tuple[str, int], ...]:
+    """The drive-train parameters beyond the 12n, in order: ("Ia", i) for each joint i (0-based)
+    whose armature is not zero, ("fcn", i) for each joint that gives ``coulomb_negative``."""
+    out = []
+    for i, link in enumerate(robot.links):
+        if sp.sympify(link.armature) != 0:
+            out.append(("Ia", i))
+        if link.friction.coulomb_negative is not None:
+            out.append(("fcn", i))
+    return tuple(out)
+
+
+def parameter_symbols(n: int, drives: Sequence[tuple[str, int]] = ()) -> tuple[sp.Symbol, ...]:
+    """π: m1, mx1, …, Izz1, m2, …, Izz_n, then fv1, fc1, …, fv_n, fc_n (12n symbols), then the
+    drive-train parameters Ia_i, fcn_i of :func:`drive_columns`.
 
     Plain (assumption-free) symbols, so that they never coincide with a description's
     parameters of the same name."""
     inertial = [sp.Symbol(f"{name}{i + 1}") for i in range(n) for name in PARAMETER_NAMES]
     friction = [sp.Symbol(f"{kind}{i + 1}") for i in range(n) for kind in ("fv", "fc")]
-    return tuple(inertial + friction)
+    return tuple(inertial + friction + [sp.Symbol(f"{kind}{i + 1}") for kind, i in drives])
 
 
 def _unit(name: str) -> tuple[sp.Expr, sp.Matrix, sp.Matrix]:
@@ -73,12 +92,14 @@ def _to_joint_frame(post: sp.MatrixBase, m, h: sp.Matrix, J: sp.Matrix) -> tuple
     return m, Rh + m * P, shifted_inertia(R * J * R.T, m, P, Rh)
 
 
-def regressor_columns(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr], pool: Temporaries) -> sp.Matrix:
-    """Y (n × 12n) over the pool's temporaries, with gravity (^0v̇_0 = −g) and friction columns."""
+def regressor_columns(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr], pool: Temporaries,
+                      drives: Sequence[tuple[str, int]] = ()) -> sp.Matrix:
+    """Y (n × (12n + drive columns)) over the pool's temporaries, with gravity (^0v̇_0 = −g),
+    friction and drive-train columns."""
     n = chain.dof
     links = outward(chain, qd, qdd, pool, gravity=True)  # ω, ω̇, v̇ of each link (independent of π)
     steps = [chain.frames[i + 1].rotation() for i in range(n - 1)]
-    Y = sp.zeros(n, 12 * n)
+    Y = sp.zeros(n, 12 * n + len(drives))
     for j, frame in enumerate(chain.frames):
         w, wd, vd = links[j].w, links[j].wd, links[j].vd
         for k, name in enumerate(PARAMETER_NAMES):
@@ -93,16 +114,23 @@ def regressor_columns(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr
                 f = pool.vector(R * f)
                 nn = pool.vector(R * nn + _cross(P, f))
                 Y[i, col] = nn[2] if chain.frames[i].revolute else f[2]
+    split = {i for kind, i in drives if kind == "fcn"}
     for i in range(n):  # friction (6.112): fv_i qd_i + fc_i sgn(qd_i)
+        s = sp.sign(qd[i])
         Y[i, 10 * n + 2 * i] = qd[i]
-        Y[i, 10 * n + 2 * i + 1] = sp.sign(qd[i])
+        Y[i, 10 * n + 2 * i + 1] = (s + s**2) / 2 if i in split else s  # [qd > 0] with an fcn_i
+    for c, (kind, i) in enumerate(drives, start=12 * n):
+        s = sp.sign(qd[i])
+        Y[i, c] = qdd[i] if kind == "Ia" else (s - s**2) / 2  # armature q̈_i; −[qd < 0]
     return Y
 
 
 def link_parameters(robot, values) -> tuple[sp.Expr, ...]:
-    """π of a description (12n values, expressions over its non-constant parameters): the mass,
-    first moments m·P_C and inertia tensor about the link-frame origin (6.25) of each link in
-    its own frame {i}, then the viscous and Coulomb friction coefficients."""
+    """π of a description (12n values and the drive-train ones, expressions over its
+    non-constant parameters): the mass, first moments m·P_C and inertia tensor about the
+    link-frame origin (6.25) of each link in its own frame {i}, then the viscous and Coulomb
+    friction coefficients, then the armatures and negative Coulomb levels of
+    :func:`drive_columns`."""
     out: list[sp.Expr] = []
     sub = (lambda e: sp.sympify(e).xreplace(values)) if values else sp.sympify
     for link in robot.links:
@@ -113,4 +141,7 @@ def link_parameters(robot, values) -> tuple[sp.Expr, ...]:
         out += [m, m * c[0], m * c[1], m * c[2]] + [Jo[r, cc] for r, cc in (_TENSOR[nm] for nm in PARAMETER_NAMES[4:])]
     for link in robot.links:
         out += [sub(link.friction.viscous), sub(link.friction.coulomb)]
+    for kind, i in drive_columns(robot):
+        link = robot.links[i]
+        out.append(sub(link.armature) if kind == "Ia" else sub(link.friction.coulomb_negative))
     return tuple(sp.expand(e) for e in out)

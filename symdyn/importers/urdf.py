@@ -1,13 +1,26 @@
-"""Import a serial chain from a URDF file into a symdyn description (convention: urdf).
+"""Import a robot from a URDF file into a symdyn description (convention: urdf), whole.
 
-The chain runs from the base link to the tip link through revolute, continuous
-and prismatic joints. Fixed joints are merged: a link attached by fixed joints
-is folded into the moving link it hangs from (masses added, centres of mass
-combined, inertias moved with the parallel-axis theorem (6.26) and rotated into
-the link frame), and the fixed transforms are composed into the next joint's
-origin or into the tool. Inertial origins with rpy are rotated into the link
-frame. Joint limits, damping (→ friction.viscous) and friction (→ coulomb) are
-carried over. The XML is read with the standard library's parser.
+The moving chain runs from the base link to the tip link through revolute, continuous and
+prismatic joints. Everything else of the robot below the base is kept as rigid mass:
+
+* every joint of the base's subtree that is not on the base→tip route is *locked* (at 0, at
+  its ``--lock`` value, or, for a mimic joint, at ``multiplier·leader + offset``), and the
+  bodies it carries are merged into the chain link they are then rigidly attached to
+  (masses added, centres of mass combined, inertias moved with the parallel-axis theorem
+  (6.26) and rotated into that link's frame), like the links on fixed joints;
+* ``drop`` leaves the subtree at a link out on purpose (e.g. a gripper the user models as a
+  payload);
+* joints above the base, of any type (floating and planar included), are ignored; the
+  base's orientation in the root frame, with those joints at 0 (or their ``--lock``
+  values), sets the gravity vector written into the description (URDF's root frame has
+  gravity along −Z);
+* links without ``<inertial>`` or with zero mass are massless.
+
+Fixed transforms between moving joints are composed into the next joint's origin or into
+the tool. Joint limits, damping (→ friction.viscous) and friction (→ friction.coulomb) are
+carried over. Numbers are written as the shortest decimal that reads back as the same
+double. The XML is read with the standard library's parser; the description is written by
+the YAML emitter (no text is formatted into YAML), so no name can inject keys.
 """
 
 from __future__ import annotations
@@ -21,29 +34,38 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from ..description.inertia import NEGLIGIBLE_INERTIA
 from ..errors import SymdynError
 
-__all__ = ["import_urdf", "UrdfChain"]
+__all__ = ["import_urdf", "read_urdf", "UrdfImport", "URDF_JOINT_TYPES", "rpy_of"]
 
 MOVING = ("revolute", "continuous", "prismatic")
-SUPPORTED = ("revolute", "continuous", "prismatic", "fixed")
+URDF_JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
+TASK_COMPONENTS = ("vx", "vy", "vz", "wx", "wy", "wz")
+#: URDF root frames have gravity along -Z
+ROOT_GRAVITY = np.array([0.0, 0.0, -1.0])
+MAX_FILE_BYTES = 50_000_000
 
 
 @dataclass
 class _Inertial:
+    """A rigid body: mass, centre of mass and inertia about it (in some frame's axes)."""
+
     mass: float = 0.0
     com: np.ndarray = field(default_factory=lambda: np.zeros(3))
-    inertia: np.ndarray = field(default_factory=lambda: np.zeros((3, 3)))  # about the com, link axes
+    inertia: np.ndarray = field(default_factory=lambda: np.zeros((3, 3)))
 
     def moved(self, T: np.ndarray) -> "_Inertial":
-        """The same body seen from a frame in which this one sits at T (4×4)."""
+        """The same body seen from a frame in which this one's frame sits at T (4×4)."""
         R, p = T[:3, :3], T[:3, 3]
         return _Inertial(self.mass, R @ self.com + p, R @ self.inertia @ R.T)
 
     def __add__(self, other: "_Inertial") -> "_Inertial":
+        if other.mass == 0:
+            return self
+        if self.mass == 0:
+            return other
         m = self.mass + other.mass
-        if m == 0:
-            return _Inertial()
         c = (self.mass * self.com + other.mass * other.com) / m
         total = np.zeros((3, 3))
         for body in (self, other):
@@ -52,13 +74,24 @@ class _Inertial:
         return _Inertial(m, c, total)
 
 
+def _rx(a: float) -> np.ndarray:
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def _ry(a: float) -> np.ndarray:
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def _rz(a: float) -> np.ndarray:
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
 def _rpy(r: float, p: float, y: float) -> np.ndarray:
-    cr, sr, cp, sp_, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
-    return np.array([
-        [cy * cp, cy * sp_ * sr - sy * cr, cy * sp_ * cr + sy * sr],
-        [sy * cp, sy * sp_ * sr + cy * cr, sy * sp_ * cr - cy * sr],
-        [-sp_, cp * sr, cp * cr],
-    ])
+    """URDF fixed-axis roll, pitch, yaw: R = Rz(y) Ry(p) Rx(r)."""
+    return _rz(y) @ _ry(p) @ _rx(r)
 
 
 def _transform(xyz, rpy) -> np.ndarray:
@@ -68,24 +101,73 @@ def _transform(xyz, rpy) -> np.ndarray:
     return T
 
 
-def _to_rpy(R: np.ndarray) -> tuple[float, float, float]:
-    """Fixed-axis roll, pitch, yaw of R = Rz(y) Ry(p) Rx(r)."""
-    sp_ = -R[2, 0]
-    if abs(sp_) < 1 - 1e-12:
-        return (math.atan2(R[2, 1], R[2, 2]), math.asin(sp_), math.atan2(R[1, 0], R[0, 0]))
-    # gimbal lock: yaw absorbs the roll
-    p = math.copysign(math.pi / 2, sp_)
-    return (0.0, p, math.atan2(-R[0, 1], R[1, 1]))
+def rpy_of(R: np.ndarray) -> tuple[float, float, float]:
+    """Fixed-axis roll, pitch, yaw with R = Rz(y) Ry(p) Rx(r), accurate everywhere.
+
+    The pitch comes from atan2(−R20, ‖(R00, R10)‖), exact to rounding even at ±π/2; the roll
+    from the last row (cos p times that of the roll: near gimbal lock the roll carries an
+    error δ of about 1e-16 / cos p); the yaw is then fitted to the whole matrix (Rz(y) = R
+    Rx(r)ᵀ Ry(p)ᵀ), which absorbs δ but for a residual of about δ cos p ≈ 1e-16, so the rebuilt
+    rotation matches R to rounding.
+    """
+    R = np.asarray(R, float)
+    cp = math.hypot(R[0, 0], R[1, 0])
+    p = math.atan2(-R[2, 0], cp)
+    r = math.atan2(R[2, 1], R[2, 2]) if (R[2, 1], R[2, 2]) != (0.0, 0.0) else 0.0  # ill-conditioned near lock, but the yaw fit absorbs it
+    M = R @ _rx(r).T @ _ry(p).T
+    y = math.atan2(M[1, 0], M[0, 0])
+    return (r, p, y)
+
+
+def _motion(kind: str, axis: np.ndarray, value: float) -> np.ndarray:
+    """The joint's motion (4×4) at ``value``: a rotation about or a translation along ``axis``."""
+    T = np.eye(4)
+    if value == 0 or kind not in MOVING:
+        return T
+    if kind == "prismatic":
+        T[:3, 3] = axis * value
+        return T
+    K = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
+    T[:3, :3] = np.eye(3) + math.sin(value) * K + (1 - math.cos(value)) * (K @ K)
+    return T
 
 
 @dataclass
-class UrdfChain:
-    """The parsed chain: name, moving joints (with their child links' inertials) and the tool."""
-
+class _Joint:
     name: str
-    joints: list[dict]
-    tool: np.ndarray
+    kind: str
+    parent: str
+    child: str
+    origin: np.ndarray  # 4×4
+    raw_origin: tuple[list[float], list[float]]  # the file's xyz and rpy numbers
+    axis: np.ndarray
+    element: ET.Element
+    mimic: tuple[str, float, float] | None = None  # (leader, multiplier, offset)
+
+
+@dataclass
+class UrdfImport:
+    """What :func:`read_urdf` made of a URDF.
+
+    text: the description (YAML); warnings: one line each; summary: lines for the user
+    (chain, locked, merged, dropped, ignored, gravity); the other fields are the data behind
+    the summary: the chain's joints, locked joints with their values, merged and dropped
+    links, ignored joints, the total moving mass and the gravity direction in the base.
+    """
+
+    text: str
     warnings: list[str]
+    summary: list[str]
+    name: str
+    base: str
+    tip: str
+    joints: list[str]
+    locked: dict[str, float]
+    merged: dict[str, str]
+    dropped: list[str]
+    ignored: list[str]
+    mass: float
+    gravity: tuple[float, float, float]
 
 
 class _Reader:
@@ -105,11 +187,11 @@ class _Reader:
         try:
             values = [float(x) for x in parts]
         except ValueError:
-            raise self.fail(where, f"{attr}: malformed number in {text!r}") from None
+            raise self.fail(where, f"{attr}: malformed number in {_shown(text)}") from None
         if len(values) != count:
-            raise self.fail(where, f"{attr}: needs {count} numbers, got {len(values)} in {text!r}")
+            raise self.fail(where, f"{attr}: needs {count} numbers, got {len(values)} in {_shown(text)}")
         if not all(math.isfinite(v) for v in values):
-            raise self.fail(where, f"{attr}: numbers must be finite, got {text!r}")
+            raise self.fail(where, f"{attr}: numbers must be finite, got {_shown(text)}")
         return values
 
     def number(self, el, attr: str, where: str, default=None) -> float | None:
@@ -117,252 +199,551 @@ class _Reader:
             return default
         return self.numbers(el, attr, 1, where)[0]
 
-    def origin(self, el, where: str) -> np.ndarray:
+    def origin(self, el, where: str) -> tuple[np.ndarray, tuple[list[float], list[float]]]:
         o = el.find("origin") if el is not None else None
-        return _transform(self.numbers(o, "xyz", 3, f"{where} origin", (0, 0, 0)), self.numbers(o, "rpy", 3, f"{where} origin", (0, 0, 0)))
+        xyz = self.numbers(o, "xyz", 3, f"{where} origin", (0, 0, 0))
+        rpy = self.numbers(o, "rpy", 3, f"{where} origin", (0, 0, 0))
+        return _transform(xyz, rpy), (xyz, rpy)
 
-    def inertial(self, link, where: str) -> _Inertial | None:
+    def inertial(self, link: ET.Element, where: str, warnings: list[str]) -> _Inertial:
+        """The link's body in its own frame; massless (zero) without <inertial> or with mass 0."""
         el = link.find("inertial")
         if el is None:
-            return None
-        T = self.origin(el, f"{where} inertial")
-        mass_el = el.find("mass")
-        mass = self.number(mass_el, "value", f"{where} inertial mass")
+            return _Inertial()
+        T, _ = self.origin(el, f"{where} inertial")
+        mass = self.number(el.find("mass"), "value", f"{where} inertial mass")
         if mass is None:
             raise self.fail(f"{where} inertial", "missing <mass value=...>")
         if mass < 0:
             raise self.fail(f"{where} inertial mass", f"must not be negative, got {mass:g}")
         ie = el.find("inertia")
-        if ie is None:
-            raise self.fail(f"{where} inertial", "missing <inertia>")
         v = {k: self.number(ie, k, f"{where} inertia", 0.0) for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
         I = np.array([[v["ixx"], v["ixy"], v["ixz"]], [v["ixy"], v["iyy"], v["iyz"]], [v["ixz"], v["iyz"], v["izz"]]])
+        if mass == 0:
+            if np.any(I != 0):
+                warnings.append(f"{where} has mass 0 and a non-zero inertia: taken as massless")
+            return _Inertial()
+        if ie is None:
+            raise self.fail(f"{where} inertial", "missing <inertia>")
+        eig = np.linalg.eigvalsh(I)
+        if np.abs(eig).max() <= NEGLIGIBLE_INERTIA:  # rounding noise: a point mass
+            I = np.zeros((3, 3))
+        elif eig.min() < -max(1e-9 * np.abs(eig).max(), NEGLIGIBLE_INERTIA):
+            raise self.fail(f"{where} inertia", f"inertia tensor is not positive semidefinite (principal moments {', '.join(f'{x:.6g}' for x in eig)})")
         R = T[:3, :3]
         return _Inertial(mass, T[:3, 3].copy(), R @ I @ R.T)
 
 
+def _shown(text: str) -> str:
+    text = text if len(text) <= 40 else text[:37] + "..."
+    return repr(text)
+
+
 def _safe_name(name: str) -> str:
+    """A robot name: [a-z_][a-z0-9_]*."""
     n = re.sub(r"[^a-z0-9_]", "_", name.lower())
     if not n or not re.match(r"[a-z_]", n[0]):
         n = "robot_" + n
+    return n[:64]
+
+
+_LINK_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_.\-]*")
+
+
+def _link_name(name: str, taken: set[str]) -> str:
+    """A description link name (letters, digits, '_', '-', '.'), unique."""
+    n = name if _LINK_NAME.fullmatch(name) and len(name) <= 64 else re.sub(r"[^A-Za-z0-9_.\-]", "_", name)[:64]
+    if not n or not re.match(r"[A-Za-z_]", n[0]):
+        n = "link_" + n
+    base, k = n, 2
+    while n in taken:
+        n = f"{base}_{k}"
+        k += 1
+    taken.add(n)
     return n
 
 
-def parse_urdf(path: str | Path, base: str | None = None, tip: str | None = None) -> UrdfChain:
-    """Parse a URDF into a serial chain of moving joints (fixed joints merged)."""
-    path = str(path)
-    reader = _Reader(path)
-    try:
-        root = ET.parse(path).getroot()
-    except FileNotFoundError:
-        raise SymdynError(path, "", "file not found") from None
-    except ET.ParseError as exc:
-        raise SymdynError(path, f"line {exc.position[0]}", f"XML syntax error: {exc}") from None
-    if root.tag != "robot":
-        raise SymdynError(path, "", f"not a URDF: the root element is <{root.tag}>, expected <robot>")
-    links = {}
-    for el in root.findall("link"):
-        name = el.get("name")
-        if not name:
-            raise SymdynError(path, "link", "a <link> without a name")
-        if name in links:
-            raise SymdynError(path, f"link {name!r}", "defined twice")
-        links[name] = el
-    joints = {}
-    parent_of: dict[str, str] = {}
-    children: dict[str, list[str]] = {name: [] for name in links}
-    for el in root.findall("joint"):
-        jname = el.get("name") or "?"
-        jtype = el.get("type")
-        if jtype not in SUPPORTED:
-            raise SymdynError(path, f"joint {jname!r}", f"unsupported joint type {jtype!r} (supported: {', '.join(SUPPORTED)}; floating, planar and spherical joints are not serial-arm joints)")
-        p, c = el.find("parent"), el.find("child")
-        if p is None or c is None or p.get("link") not in links or c.get("link") not in links:
-            raise SymdynError(path, f"joint {jname!r}", "parent and child must name links of this file")
-        child = c.get("link")
-        if child in parent_of:
-            raise SymdynError(path, f"joint {jname!r}", f"link {child!r} has two parent joints (a closed loop): symdyn handles serial chains")
-        parent_of[child] = jname
-        children[p.get("link")].append(jname)
-        joints[jname] = el
-    roots = [name for name in links if name not in parent_of]
-    if base is None:
-        if len(roots) != 1:
-            raise SymdynError(path, "", f"{len(roots)} root links ({', '.join(roots)}): the file is not one tree")
-        base = roots[0]
-    elif base not in links:
-        raise SymdynError(path, "--base", f"no link named {base!r}")
-    # the path from base to tip
-    if tip is None:
-        node, route = base, []
-        while True:
-            moving_below = [j for j in children[node] if _has_moving(j, joints, children)]
-            if not moving_below:
-                break
-            if len(moving_below) > 1:
-                names = ", ".join(joints[j].find("child").get("link") for j in moving_below)
-                raise SymdynError(path, f"link {node!r}", f"the chain branches (to {names}): choose the end with --tip LINK")
-            route.append(moving_below[0])
-            node = joints[moving_below[0]].find("child").get("link")
-        # continue through a unique fixed tail (flange, tool) to the tip
-        while True:
-            fixed = [j for j in children[node] if joints[j].get("type") == "fixed"]
-            if len(fixed) != 1:
-                break
-            route.append(fixed[0])
-            node = joints[fixed[0]].find("child").get("link")
-        tip = node
-    elif tip not in links:
-        raise SymdynError(path, "--tip", f"no link named {tip!r}")
-    route = []
-    node = tip
-    while node != base:
-        if node not in parent_of:
-            raise SymdynError(path, "--tip", f"link {tip!r} is not below link {base!r}")
-        j = parent_of[node]
-        route.append(j)
-        node = joints[j].find("parent").get("link")
-    route.reverse()
-    on_route = {joints[j].find("child").get("link") for j in route} | {base}
-    warnings: list[str] = []
-
-    def collect_fixed(link: str, T: np.ndarray) -> _Inertial:
-        """Inertials of links hanging from ``link`` by fixed joints off the route, in the frame where link sits at T."""
-        total = _Inertial()
-        for j in children[link]:
-            el = joints[j]
-            child = el.find("child").get("link")
-            if child in on_route:
-                continue
-            if el.get("type") != "fixed" or _has_moving(j, joints, children):
-                warnings.append(f"link {child!r} (below joint {j!r}) is off the chain and is left out")
-                continue
-            Tc = T @ reader.origin(el, f"joint {j!r}")
-            body = reader.inertial(links[child], f"link {child!r}")
-            if body is not None:
-                total = total + body.moved(Tc)
-            total = total + collect_fixed(child, Tc)
-        return total
-
-    chain: list[dict] = []
-    pending = np.eye(4)  # fixed transforms since the last moving link frame
-    for j in route:
-        el = joints[j]
-        child = el.find("child").get("link")
-        T = reader.origin(el, f"joint {j!r}")
-        if el.get("type") == "fixed":
-            pending = pending @ T
-            if chain:  # merged into the moving link it hangs from
-                body = reader.inertial(links[child], f"link {child!r}")
-                if body is not None:
-                    chain[-1]["inertial"] = chain[-1]["inertial"] + body.moved(pending)
-                chain[-1]["inertial"] = chain[-1]["inertial"] + collect_fixed(child, pending)
-            continue
-        jtype = el.get("type")
-        # the joint's own <origin> numbers are kept when no fixed transform is composed into it
-        o = el.find("origin")
-        raw = None
-        if np.array_equal(pending, np.eye(4)):
-            raw = (reader.numbers(o, "xyz", 3, f"joint {j!r} origin", (0, 0, 0)), reader.numbers(o, "rpy", 3, f"joint {j!r} origin", (0, 0, 0)))
-        origin = pending @ T
-        pending = np.eye(4)
-        axis = np.array(reader.numbers(el.find("axis"), "xyz", 3, f"joint {j!r} axis", (1, 0, 0)))
-        if np.linalg.norm(axis) < 1e-12:
-            raise SymdynError(path, f"joint {j!r} axis", "must not be zero")
-        body = reader.inertial(links[child], f"link {child!r}")
-        if body is None:
-            raise SymdynError(path, f"link {child!r}", f"moving link (child of joint {j!r}) has no <inertial>")
-        limit, dyn = el.find("limit"), el.find("dynamics")
-        limits = {}
-        if limit is not None:
-            for k in ("lower", "upper", "velocity", "effort"):
-                if limit.get(k) is not None and not (jtype == "continuous" and k in ("lower", "upper")):
-                    limits[k] = reader.number(limit, k, f"joint {j!r} limit")
-        chain.append({
-            "joint": j,
-            "type": "revolute" if jtype in ("revolute", "continuous") else "prismatic",
-            "link": child,
-            "origin": origin,
-            "axis": axis / np.linalg.norm(axis),
-            "limits": limits,
-            "damping": reader.number(dyn, "damping", f"joint {j!r} dynamics", 0.0) or 0.0,
-            "friction": reader.number(dyn, "friction", f"joint {j!r} dynamics", 0.0) or 0.0,
-            "inertial": body + collect_fixed(child, np.eye(4)),
-            "raw_origin": raw,
-        })
-    if not chain:
-        raise SymdynError(path, "", f"no moving joint between {base!r} and {tip!r}")
-    for entry in chain:
-        if entry["inertial"].mass <= 0:
-            raise SymdynError(path, f"link {entry['link']!r}", "moving link has zero mass")
-    return UrdfChain(name=_safe_name(root.get("name") or Path(path).stem), joints=chain, tool=pending, warnings=warnings)
-
-
-def _has_moving(joint: str, joints: dict, children: dict) -> bool:
-    el = joints[joint]
-    if el.get("type") in MOVING:
-        return True
-    child = el.find("child").get("link")
-    return any(_has_moving(j, joints, children) for j in children[child])
+def _plain(text: str) -> str:
+    """A name as it may appear in a comment line: printable, one line, bounded."""
+    s = "".join(ch if ch.isprintable() else "?" for ch in str(text))
+    return s if len(s) <= 80 else s[:77] + "..."
 
 
 def _num(x: float) -> float | int:
+    """The double itself (YAML writes its shortest round-trip repr); integers as ints."""
     x = float(x)
-    if abs(x) < 1e-15:
+    if x == 0:
         return 0
-    r = float(repr(round(x, 15)))
-    return int(r) if r.is_integer() and abs(r) < 1e15 else r
+    return int(x) if x.is_integer() and abs(x) < 1e15 else x
 
 
-def import_urdf(path: str | Path, *, base: str | None = None, tip: str | None = None, symbolic: bool = False, name: str | None = None) -> tuple[str, list[str]]:
-    """A symdyn description (YAML text) of the URDF chain, and the importer's warnings."""
-    chain = parse_urdf(path, base, tip)
-    robot_name = _safe_name(name) if name else chain.name
+def _snap_rotation(R: np.ndarray) -> np.ndarray:
+    """Entries within rounding (1e-15) of 0 or ±1 made exact: composed rotations stay clean."""
+    out = R.copy()
+    for target in (0.0, 1.0, -1.0):
+        out[np.abs(out - target) < 1e-15] = target
+    return out
+
+
+class _Urdf:
+    """The parsed file: links, joints, and the tree between them."""
+
+    def __init__(self, path: str):
+        self.path = path
+        self.reader = _Reader(path)
+        p = Path(path)
+        try:
+            size = p.stat().st_size
+        except FileNotFoundError:
+            raise SymdynError(path, "", "file not found") from None
+        except OSError as exc:
+            raise SymdynError(path, "", f"cannot read file ({exc.strerror or exc})") from None
+        if p.is_dir():
+            raise SymdynError(path, "", "is a directory, not a URDF file")
+        if size > MAX_FILE_BYTES:
+            raise SymdynError(path, "", f"file too large ({size} bytes, at most {MAX_FILE_BYTES})")
+        try:
+            root = ET.parse(path).getroot()
+        except ET.ParseError as exc:
+            raise SymdynError(path, f"line {exc.position[0]}", f"XML syntax error: {exc}") from None
+        except OSError as exc:
+            raise SymdynError(path, "", f"cannot read file ({exc.strerror or exc})") from None
+        if root.tag != "robot":
+            raise SymdynError(path, "", f"not a URDF: the root element is <{_plain(root.tag)}>, expected <robot>")
+        self.robot_name = root.get("name") or p.stem
+        self.links: dict[str, ET.Element] = {}
+        for el in root.findall("link"):
+            name = el.get("name")
+            if not name:
+                raise SymdynError(path, "link", "a <link> without a name")
+            if name in self.links:
+                raise SymdynError(path, f"link {name!r}", "defined twice")
+            self.links[name] = el
+        self.joints: dict[str, _Joint] = {}
+        self.parent_joint: dict[str, str] = {}
+        self.children: dict[str, list[str]] = {name: [] for name in self.links}
+        for el in root.findall("joint"):
+            jname = el.get("name")
+            if not jname:
+                raise SymdynError(path, "joint", "a <joint> without a name")
+            where = f"joint {jname!r}"
+            if jname in self.joints:
+                raise SymdynError(path, where, "defined twice (joint names must be unique)")
+            kind = el.get("type")
+            if kind not in URDF_JOINT_TYPES:
+                raise SymdynError(path, where, f"unknown joint type {_shown(str(kind))} (URDF joint types: {', '.join(URDF_JOINT_TYPES)})")
+            pe, ce = el.find("parent"), el.find("child")
+            parent = pe.get("link") if pe is not None else None
+            child = ce.get("link") if ce is not None else None
+            if parent not in self.links or child not in self.links:
+                raise SymdynError(path, where, "parent and child must name links of this file")
+            if child in self.parent_joint:
+                raise SymdynError(path, where, f"link {child!r} has two parent joints (a closed loop): symdyn handles tree-shaped robots")
+            if child == parent:
+                raise SymdynError(path, where, f"link {child!r} is its own parent")
+            T, raw = self.reader.origin(el, where)
+            axis = np.array(self.reader.numbers(el.find("axis"), "xyz", 3, f"{where} axis", (1, 0, 0)))
+            if kind in MOVING:
+                norm = float(np.linalg.norm(axis))
+                if not norm > 1e-12:
+                    raise SymdynError(path, f"{where} axis", "must not be zero")
+                axis = axis / norm
+            mimic = None
+            me = el.find("mimic")
+            if me is not None and kind in MOVING:
+                leader = me.get("joint")
+                if not leader:
+                    raise SymdynError(path, f"{where} mimic", "missing attribute 'joint'")
+                mimic = (leader, self.reader.number(me, "multiplier", f"{where} mimic", 1.0),
+                         self.reader.number(me, "offset", f"{where} mimic", 0.0))
+            self.parent_joint[child] = jname
+            self.children[parent].append(jname)
+            self.joints[jname] = _Joint(jname, kind, parent, child, T, raw, axis, el, mimic)
+        for jname, j in self.joints.items():
+            if j.mimic and j.mimic[0] not in self.joints:
+                raise SymdynError(path, f"joint {jname!r} mimic", f"no joint named {j.mimic[0]!r} to follow")
+        self.roots = [name for name in self.links if name not in self.parent_joint]
+        if not self.roots:
+            raise SymdynError(path, "", "no root link: every link has a parent (a cycle)")
+
+    def ancestors(self, link: str) -> list[str]:
+        """Joints from the root down to ``link`` (root first); cycles are refused."""
+        route, seen, node = [], set(), link
+        while node in self.parent_joint:
+            if node in seen:
+                raise SymdynError(self.path, f"link {node!r}", "the links form a cycle")
+            seen.add(node)
+            j = self.parent_joint[node]
+            route.append(j)
+            node = self.joints[j].parent
+        route.reverse()
+        return route
+
+    def subtree(self, link: str) -> list[str]:
+        """Links below ``link`` (itself first), depth first."""
+        out, stack = [], [link]
+        while stack:
+            node = stack.pop()
+            out.append(node)
+            stack.extend(self.joints[j].child for j in reversed(self.children[node]))
+        return out
+
+    def has_moving(self, joint: str) -> bool:
+        return any(self.joints[j].kind in MOVING for j in self._joints_from(joint))
+
+    def _joints_from(self, joint: str) -> list[str]:
+        out, stack = [], [joint]
+        while stack:
+            j = stack.pop()
+            out.append(j)
+            stack.extend(self.children[self.joints[j].child])
+        return out
+
+
+def _default_tip(u: _Urdf, base: str) -> str:
+    """The end of the unique chain of moving joints below ``base``, then its unique fixed tail."""
+    node = base
+    while True:
+        moving_below = [j for j in u.children[node] if u.has_moving(j)]
+        if not moving_below:
+            break
+        if len(moving_below) > 1:
+            names = ", ".join(u.joints[j].child for j in moving_below)
+            raise SymdynError(u.path, f"link {node!r}", f"the chain branches (to {names}): choose the end with --tip LINK")
+        node = u.joints[moving_below[0]].child
+    while True:  # a unique fixed tail (flange, tool) to the tip
+        fixed = [j for j in u.children[node] if u.joints[j].kind == "fixed"]
+        if len(fixed) != 1 or len(u.children[node]) != 1:
+            break
+        node = u.joints[fixed[0]].child
+    return node
+
+
+def _lock_values(u: _Urdf, locks: dict[str, float], route: set[str], relevant: set[str], warnings: list[str]) -> dict[str, float]:
+    """The value of every ``relevant`` joint that does not move with the chain: 0, its --lock
+    value, or for a mimic joint multiplier·leader + offset."""
+    for name, value in locks.items():
+        if name not in u.joints:
+            raise SymdynError(u.path, f"--lock {name}", f"no joint named {name!r}{_close(name, u.joints)}")
+        j = u.joints[name]
+        if name in route:
+            raise SymdynError(u.path, f"--lock {name}", f"joint {name!r} is on the chain from the base to the tip: it moves (choose another --base or --tip to lock it)")
+        if j.kind not in MOVING:
+            raise SymdynError(u.path, f"--lock {name}", f"joint {name!r} is {j.kind}: only revolute, continuous and prismatic joints take a lock value")
+        if j.mimic is not None:
+            raise SymdynError(u.path, f"--lock {name}", f"joint {name!r} follows joint {j.mimic[0]!r} (mimic): lock {j.mimic[0]!r} instead")
+        if not math.isfinite(value):
+            raise SymdynError(u.path, f"--lock {name}", f"value must be finite, got {value!r}")
+        if name not in relevant and not any(u.joints[m].mimic and u.joints[m].mimic[0] == name for m in relevant):
+            warnings.append(f"--lock {name}: the joint is neither below nor above the base (or is dropped): the value has no effect")
+        limit = j.element.find("limit")
+        if j.kind != "continuous" and limit is not None:
+            lo = u.reader.number(limit, "lower", f"joint {name!r} limit")
+            hi = u.reader.number(limit, "upper", f"joint {name!r} limit")
+            if lo is not None and hi is not None and lo <= hi and not (lo - 1e-12 <= value <= hi + 1e-12):
+                warnings.append(f"--lock {name}={value:g} is outside the joint's limits [{lo:g}, {hi:g}]")
+    values: dict[str, float] = {}
+
+    def value_of(name: str, stack: tuple[str, ...] = ()) -> float:
+        if name in values:
+            return values[name]
+        j = u.joints[name]
+        if j.mimic is None:
+            v = locks.get(name, 0.0)
+        else:
+            leader = j.mimic[0]
+            if leader in route:
+                raise SymdynError(u.path, f"joint {name!r} mimic", f"follows joint {leader!r} of the chain: coupled joints are not supported (leave it out with --drop {j.child})")
+            if leader in stack or leader == name:
+                raise SymdynError(u.path, f"joint {name!r} mimic", "mimic joints follow each other in a cycle")
+            v = j.mimic[1] * value_of(leader, stack + (name,)) + j.mimic[2]
+        values[name] = v
+        return v
+
+    for name in sorted(relevant):
+        if name not in route and u.joints[name].kind in MOVING:
+            value_of(name)
+    return values
+
+
+def _close(name: str, known) -> str:
+    import difflib
+
+    hint = difflib.get_close_matches(name, list(known), n=1, cutoff=0.6)
+    return f" (did you mean {hint[0]!r}?)" if hint else ""
+
+
+def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = None, lock: dict[str, float] | None = None,
+              drop: list[str] | tuple[str, ...] = (), task: list[str] | tuple[str, ...] | None = None,
+              symbolic: bool = False, name: str | None = None) -> UrdfImport:
+    """The whole robot below ``base`` as a symdyn description: the base→tip chain moving,
+    every other joint locked and its bodies merged (see the module docstring).
+
+    Args:
+        path: the URDF file.
+        base, tip: links; default the root link and the end of the unique moving chain.
+        lock: joint name → value (rad or m) for joints that do not move with the chain.
+        drop: links whose whole subtree is left out.
+        task: Cartesian task components (vx vy vz wx wy wz) in the tool frame.
+        symbolic: masses, centres of mass and inertias as declared symbolic parameters.
+        name: the robot name (default: the URDF's robot name, made a C identifier).
+    """
+    path = str(path)
+    u = _Urdf(path)
+    warnings: list[str] = []
+    locks = dict(lock or {})
+    if base is None:
+        if len(u.roots) != 1:
+            raise SymdynError(path, "", f"{len(u.roots)} root links ({', '.join(u.roots[:5])}{', ...' if len(u.roots) > 5 else ''}): the file is not one tree (choose --base LINK)")
+        base = u.roots[0]
+    elif base not in u.links:
+        raise SymdynError(path, "--base", f"no link named {base!r}{_close(base, u.links)}")
+    below_base = set(u.subtree(base))
+    if tip is None:
+        tip = _default_tip(u, base)
+    elif tip not in u.links:
+        raise SymdynError(path, "--tip", f"no link named {tip!r}{_close(tip, u.links)}")
+    if tip not in below_base:
+        raise SymdynError(path, "--tip", f"link {tip!r} is not below link {base!r}")
+    above = u.ancestors(base)
+    route_joints = u.ancestors(tip)[len(above):]
+    route = set(route_joints)
+    route_links = {base} | {u.joints[j].child for j in route_joints}
+    for j in route_joints:
+        kind = u.joints[j].kind
+        if kind in ("floating", "planar"):
+            raise SymdynError(path, f"joint {j!r}", f"a {kind} joint is on the chain from {base!r} to {tip!r}: symdyn handles revolute and prismatic joints (choose a --base below it)")
+        if u.joints[j].mimic is not None:
+            raise SymdynError(path, f"joint {j!r}", f"follows joint {u.joints[j].mimic[0]!r} (mimic) and is on the chain: coupled joints are not supported")
+    dropped: list[str] = []
+    for link in drop:
+        if link not in u.links:
+            raise SymdynError(path, f"--drop {link}", f"no link named {link!r}{_close(link, u.links)}")
+        if link not in below_base or link == base:
+            raise SymdynError(path, f"--drop {link}", f"link {link!r} is not below the base {base!r}")
+        if link in route_links:
+            raise SymdynError(path, f"--drop {link}", f"link {link!r} is on the chain from {base!r} to {tip!r} (choose a --tip above it)")
+        dropped.append(link)
+    below = _joints_below(u, base, dropped)
+    values = _lock_values(u, locks, route, below | set(above), warnings)
+    moving = [j for j in route_joints if u.joints[j].kind in MOVING]
+    if not moving:
+        if tip == base:
+            raise SymdynError(path, "", f"no moving (revolute, continuous or prismatic) joint below link {base!r}")
+        raise SymdynError(path, "", f"no moving joint between {base!r} and {tip!r}")
+    index = {j: k for k, j in enumerate(moving, start=1)}
+
+    # -- one walk down the subtree: each link's owner (0 = the base, k = chain link k) and its
+    #    frame in the owner's frame, with the locked joints at their values
+    owner: dict[str, int] = {base: 0}
+    frame: dict[str, np.ndarray] = {base: np.eye(4)}
+    skipped: set[str] = set()
+    for link in u.subtree(base):
+        if link in skipped:
+            continue
+        for jname in u.children[link]:
+            j = u.joints[jname]
+            if j.child in dropped:
+                skipped.update(u.subtree(j.child))
+                continue
+            if jname in index:
+                owner[j.child], frame[j.child] = index[jname], np.eye(4)
+            else:
+                T = frame[link] @ j.origin @ _motion(j.kind, j.axis, values.get(jname, 0.0))
+                T[:3, :3] = _snap_rotation(T[:3, :3])
+                owner[j.child], frame[j.child] = owner[link], T
+    bodies = [_Inertial() for _ in range(len(moving) + 1)]
+    merged: dict[str, str] = {}
+    on_base: list[str] = []
+    for link in u.subtree(base):
+        if link not in owner or link == base:
+            continue
+        k = owner[link]
+        body = u.reader.inertial(u.links[link], f"link {link!r}", warnings)
+        if k == 0:
+            if link not in route_links and body.mass > 0:
+                on_base.append(link)
+            continue
+        bodies[k] = bodies[k] + body.moved(frame[link])
+        chain_link = u.joints[moving[k - 1]].child
+        if link != chain_link:
+            merged[link] = chain_link
+
+    # -- gravity: the base's orientation in the root frame, the joints above it at their values
+    R_base = np.eye(3)
+    for jname in above:
+        j = u.joints[jname]
+        R_base = R_base @ (j.origin @ _motion(j.kind, j.axis, values.get(jname, 0.0)))[:3, :3]
+    R_base = _snap_rotation(R_base)
+    gdir = R_base.T @ ROOT_GRAVITY
+    gdir = np.where(np.abs(gdir) < 1e-15, 0.0, gdir)
+
+    # -- the description
+    taken: set[str] = set()
     params: dict = {"g": 9.81}
     links = []
-    for i, j in enumerate(chain.joints, start=1):
-        T = j["origin"]
-        body = j["inertial"]
+    for k, jname in enumerate(moving, start=1):
+        j = u.joints[jname]
+        parent_frame = frame[j.parent]
+        if owner[j.parent] != k - 1:  # pragma: no cover - the route is a path
+            raise AssertionError(jname)
+        if np.array_equal(parent_frame, np.eye(4)):
+            xyz, rpy = j.raw_origin  # the file's own numbers
+        else:
+            T = parent_frame @ j.origin
+            xyz, rpy = T[:3, 3], rpy_of(T[:3, :3])
+        child_name = _link_name(j.child, taken)
+        if child_name != j.child:
+            warnings.append(f"link {_plain(j.child)!r} is written as {child_name!r} (description link names are letters, digits, '_', '-', '.')")
         entry: dict = {
-            "name": j["link"],
-            "joint": j["type"],
-            "origin": ({"xyz": [_num(v) for v in j["raw_origin"][0]], "rpy": [_num(v) for v in j["raw_origin"][1]]} if j["raw_origin"]
-                       else {"xyz": [_num(v) for v in T[:3, 3]], "rpy": [_num(v) for v in _to_rpy(T[:3, :3])]}),
-            "axis": [_num(v) for v in j["axis"]],
+            "name": child_name,
+            "joint": "prismatic" if j.kind == "prismatic" else "revolute",
+            "origin": {"xyz": [_num(v) for v in xyz], "rpy": [_num(v) for v in rpy]},
+            "axis": [_num(v) for v in j.axis],
         }
+        body = bodies[k]
         I = body.inertia
         if symbolic:
             keys = {"m": body.mass, "cx": body.com[0], "cy": body.com[1], "cz": body.com[2],
                     "Ixx": I[0, 0], "Iyy": I[1, 1], "Izz": I[2, 2], "Ixy": I[0, 1], "Ixz": I[0, 2], "Iyz": I[1, 2]}
-            for k in keys:
-                params[f"{k}{i}"] = None
-            entry["mass"] = f"m{i}"
-            entry["com"] = [f"cx{i}", f"cy{i}", f"cz{i}"]
-            entry["inertia"] = {k.lower(): f"{k}{i}" for k in ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")}
+            for key in keys:
+                params[f"{key}{k}"] = None
+            entry["mass"] = f"m{k}"
+            entry["com"] = [f"cx{k}", f"cy{k}", f"cz{k}"]
+            entry["inertia"] = {key.lower(): f"{key}{k}" for key in ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")}
         else:
             entry["mass"] = _num(body.mass)
-            entry["com"] = [_num(v) for v in body.com]
+            entry["com"] = [_num(v) for v in body.com] if body.mass > 0 else [0, 0, 0]
             entry["inertia"] = {"ixx": _num(I[0, 0]), "iyy": _num(I[1, 1]), "izz": _num(I[2, 2]),
                                 "ixy": _num(I[0, 1]), "ixz": _num(I[0, 2]), "iyz": _num(I[1, 2])}
-        if j["damping"] or j["friction"]:
-            entry["friction"] = {"viscous": _num(j["damping"]), "coulomb": _num(j["friction"])}
-        if j["limits"]:
-            entry["limits"] = {k: _num(v) for k, v in j["limits"].items()}
+        dyn = j.element.find("dynamics")
+        damping = u.reader.number(dyn, "damping", f"joint {jname!r} dynamics", 0.0) or 0.0
+        friction = u.reader.number(dyn, "friction", f"joint {jname!r} dynamics", 0.0) or 0.0
+        if damping < 0 or friction < 0:
+            raise SymdynError(path, f"joint {jname!r} dynamics", "damping and friction must not be negative")
+        if damping or friction:
+            entry["friction"] = {"viscous": _num(damping), "coulomb": _num(friction)}
+        limit = j.element.find("limit")
+        limits = {}
+        if limit is not None:
+            for key in ("lower", "upper", "velocity", "effort"):
+                if limit.get(key) is not None and not (j.kind == "continuous" and key in ("lower", "upper")):
+                    limits[key] = _num(u.reader.number(limit, key, f"joint {jname!r} limit"))
+            if "lower" in limits and "upper" in limits and limits["lower"] > limits["upper"]:
+                warnings.append(f"joint {_plain(jname)!r}: lower limit above the upper limit, limits left out")
+                limits = {key: v for key, v in limits.items() if key not in ("lower", "upper")}
+        if limits:
+            entry["limits"] = limits
         links.append(entry)
-    doc = {
+    robot_name = _safe_name(name) if name else _safe_name(u.robot_name)
+    doc: dict = {
         "symdyn": 1,
         "name": robot_name,
         "convention": "urdf",
-        "gravity": [0, 0, "-g"],
+        "gravity": [_gravity_component(c) for c in gdir],
         "parameters": params,
         "links": links,
     }
-    if not np.allclose(chain.tool, np.eye(4), atol=1e-15):
-        doc["tool"] = {"xyz": [_num(v) for v in chain.tool[:3, 3]], "rpy": [_num(v) for v in _to_rpy(chain.tool[:3, :3])]}
+    tool = frame[tip]
+    if not np.array_equal(tool, np.eye(4)):
+        doc["tool"] = {"xyz": [_num(v) for v in tool[:3, 3]], "rpy": [_num(v) for v in rpy_of(tool[:3, :3])]}
+    if task is not None:
+        comps = [c.strip() for c in task if c.strip()]
+        for c in comps:
+            if c not in TASK_COMPONENTS:
+                raise SymdynError(path, "--task", f"unknown component {c!r} (allowed: {', '.join(TASK_COMPONENTS)})")
+        if len(set(comps)) != len(comps):
+            raise SymdynError(path, "--task", "a component is repeated")
+        if len(comps) != len(moving):
+            raise SymdynError(path, "--task", f"needs exactly {len(moving)} components (one per joint of the chain), got {len(comps)}")
+        doc["task"] = {"frame": "tool", "components": comps}
+
+    locked = {jn: values.get(jn, 0.0) for jn in u.joints if jn in below and jn not in route and u.joints[jn].kind != "fixed"}
+    everything_below = _joints_below(u, base, [])
+    ignored = list(above) + [jn for jn in u.joints if jn not in above and jn not in everything_below]
+    mass = float(sum(b.mass for b in bodies[1:]))
+    summary = _summary(u, base, tip, moving, locked, merged, dropped, above, on_base, mass, gdir, len(ignored) - len(above))
+    names = ", ".join(_plain(j) for j in moving)
+    root = u.joints[above[0]].parent if above else base
     header = (
-        f"# Imported by `symdyn import-urdf` from {Path(path).name}: the serial chain of\n"
-        f"# {len(links)} moving joints ({', '.join(j['joint'] for j in chain.joints)}), fixed joints merged.\n"
+        f"# Imported by `symdyn import-urdf` from {_plain(Path(path).name)} (robot {_plain(u.robot_name)}):\n"
+        f"# the chain {_plain(base)} -> {_plain(tip)} of {len(moving)} moving joints ({names}).\n"
+        f"# {len(locked)} joints locked, {len(merged)} links merged into the chain links, dropped: "
+        f"{', '.join(_plain(d) for d in dropped) or 'none'}; gravity: -Z of the root link {_plain(root)}.\n"
         "# Joint origins, axes, centres of mass and inertias are in the URDF's link frames.\n"
     )
-    text = header + yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=100)
-    return text, chain.warnings
+    text = header + yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=100, allow_unicode=False)
+    return UrdfImport(text=text, warnings=warnings, summary=summary, name=robot_name, base=base, tip=tip, joints=moving,
+                      locked=locked, merged=merged, dropped=dropped, ignored=ignored, mass=mass, gravity=tuple(float(c) for c in gdir))
+
+
+def _joints_below(u: _Urdf, base: str, dropped) -> set[str]:
+    out: set[str] = set()
+    skip: set[str] = set()
+    for link in u.subtree(base):
+        if link in skip:
+            continue
+        for j in u.children[link]:
+            if u.joints[j].child in dropped:
+                skip.update(u.subtree(u.joints[j].child))
+            else:
+                out.add(j)
+    return out
+
+
+def _gravity_component(c: float):
+    """A component of the gravity direction times g, as an expression string or 0."""
+    if c == 0:
+        return 0
+    if c == 1:
+        return "g"
+    if c == -1:
+        return "-g"
+    return f"{float(c)!r}*g"
+
+
+def _summary(u: _Urdf, base, tip, moving, locked, merged, dropped, above, on_base, mass, gdir, outside) -> list[str]:
+    kinds = "".join("P" if u.joints[j].kind == "prismatic" else "R" for j in moving)
+    lines = [f"  chain:    {_plain(base)} -> {_plain(tip)}, {len(moving)} dof ({kinds}): {', '.join(_plain(j) for j in moving)}",
+             f"  mass:     {mass:.6g} kg moving"]
+    if locked:
+        items = []
+        for jn, v in locked.items():
+            j = u.joints[jn]
+            how = f" (follows {_plain(j.mimic[0])})" if j.mimic else ""
+            items.append(f"{_plain(jn)}={v:g}{how}" if j.kind in MOVING else f"{_plain(jn)} ({j.kind}, at its origin)")
+        lines.append(f"  locked:   {_listing(items)}")
+    else:
+        lines.append("  locked:   none")
+    if merged:
+        by_target: dict[str, list[str]] = {}
+        for link, target in merged.items():
+            by_target.setdefault(target, []).append(link)
+        lines.append("  merged:   " + "; ".join(f"{_listing([_plain(x) for x in links_])} into {_plain(t)}" for t, links_ in by_target.items()))
+    else:
+        lines.append("  merged:   none")
+    lines.append(f"  dropped:  {_listing([_plain(d) for d in dropped]) if dropped else 'none'}")
+    ignored = []
+    if above:
+        ignored.append(f"{len(above)} joints above the base ({_listing([_plain(j) for j in above])})")
+    if on_base:
+        ignored.append(f"bodies fixed to the base ({_listing([_plain(x) for x in on_base])})")
+    if outside:
+        ignored.append(f"{outside} joints outside the base's subtree")
+    lines.append(f"  ignored:  {'; '.join(ignored) if ignored else 'none'}")
+    g = ", ".join("0" if c == 0 else f"{c:.6g}" for c in gdir)
+    lines.append(f"  gravity:  g * [{g}] in {_plain(base)}")
+    return lines
+
+
+def _listing(items: list[str], limit: int = 8) -> str:
+    if len(items) <= limit:
+        return ", ".join(items)
+    return ", ".join(items[:limit]) + f", ... ({len(items)} in all)"
+
+
+def import_urdf(path: str | Path, *, base: str | None = None, tip: str | None = None, symbolic: bool = False,
+                name: str | None = None, lock: dict[str, float] | None = None, drop=(), task=None) -> tuple[str, list[str]]:
+    """A symdyn description (YAML text) of the URDF robot, and the importer's warnings (see :func:`read_urdf`)."""
+    result = read_urdf(path, base=base, tip=tip, lock=lock, drop=drop, task=task, symbolic=symbolic, name=name)
+    return result.text, result.warnings

@@ -26,7 +26,8 @@ import sympy as sp
 
 from .. import symbols as S
 from ..model import Robot
-from .transforms import align_z, dh_modified, dh_standard, origin, position, rot_x, rot_z, rotation, trans
+from .structure import DEFAULT_TOLERANCE, Recovery, Structure
+from .transforms import align_z, dh_modified, dh_standard, homogeneous, origin, position, rot_x, rot_z, rotation, trans
 
 __all__ = ["JointFrame", "Chain", "chain_of"]
 
@@ -39,6 +40,8 @@ class JointFrame:
     theta, d: constant offsets; the motion is Rz(theta [+ q]) Tz(d [+ q]).
     post: constant 4×4 transform from {i'} to the link frame {i}.
     mass, com (3×1 in {i'}), inertia (3×3 tensor about the com, axes of {i'}).
+    viscous, coulomb, coulomb_negative: friction (6.110–6.112; Coulomb level for qd > 0 and
+    for qd < 0); armature: reflected rotor inertia (τ_i += armature·q̈_i).
     """
 
     index: int
@@ -52,6 +55,8 @@ class JointFrame:
     inertia: sp.ImmutableMatrix
     viscous: sp.Expr
     coulomb: sp.Expr
+    coulomb_negative: sp.Expr = sp.S.Zero
+    armature: sp.Expr = sp.S.Zero
 
     @property
     def revolute(self) -> bool:
@@ -89,7 +94,10 @@ class JointFrame:
 class Chain:
     """A robot in joint-frame form, ready for the dynamics algorithms.
 
-    frames: the n joint frames; tool: 4×4 tool frame in {n'}; gravity: 3×1 in {0}.
+    frames: the n joint frames; tool: 4×4 tool frame in {n'}; gravity: 3×1 in {0};
+    structure: the numbers taken as exact right angles and unit axes (:mod:`.structure`);
+    placement: where the joint frames sit: "description" (the description's own frames) or
+    "modified_dh" (moved onto the common normals, :mod:`.reframe`).
     """
 
     name: str
@@ -97,6 +105,8 @@ class Chain:
     frames: tuple[JointFrame, ...]
     tool: sp.ImmutableMatrix
     gravity: sp.ImmutableMatrix
+    structure: Structure = Structure()
+    placement: str = "description"
 
     @property
     def dof(self) -> int:
@@ -115,13 +125,24 @@ def _immutable(m) -> sp.ImmutableMatrix:
     return sp.ImmutableMatrix(m)
 
 
-def chain_of(robot: Robot, values: Mapping[sp.Symbol, sp.Expr] | None = None) -> Chain:
+def exact_origin(rec: Recovery, xyz, rpy, where: str) -> sp.Matrix:
+    """A URDF origin (4×4) with its angles, and then its rotation, made exact where they are
+    within the tolerance of right angles and axis-aligned rotations."""
+    T = origin(xyz, [rec.angle(a, f"{where}.rpy[{k}]") for k, a in enumerate(rpy)])
+    return homogeneous(rec.rotation(rotation(T), f"{where}.rpy"), position(T))
+
+
+def chain_of(robot: Robot, values: Mapping[sp.Symbol, sp.Expr] | None = None, *, tolerance: float = DEFAULT_TOLERANCE) -> Chain:
     """The joint-frame form of a robot, with ``values`` substituted.
 
     values: parameter substitution, by default the robot's constant parameters
         (folded, as in generated code); pass ``{}`` to keep every parameter symbolic.
+    tolerance: numeric angles within this many radians of a multiple of π/2, axis components
+        within it of 0 or ±1 and rotations within it of a signed permutation are taken as
+        exact (:mod:`.structure`); 0 takes every number as given.
     """
     subs = robot.constants() if values is None else dict(values)
+    rec = Recovery(tolerance)
 
     def v(e):
         return sp.sympify(e).xreplace(subs) if subs else sp.sympify(e)
@@ -132,20 +153,21 @@ def chain_of(robot: Robot, values: Mapping[sp.Symbol, sp.Expr] | None = None) ->
     frames = []
     n = robot.dof
     prev_post = sp.eye(4)
-    for link in robot.links:
+    for i, link in enumerate(robot.links):
+        where = f"links[{i}]"
         if robot.convention == "urdf":
-            A = align_z([v(c) for c in link.axis])
-            pre = prev_post * origin([v(c) for c in link.origin.xyz], [v(c) for c in link.origin.rpy]) * A
+            A = align_z(rec.axis([v(c) for c in link.axis], f"{where}.axis"))
+            pre = prev_post * exact_origin(rec, [v(c) for c in link.origin.xyz], [v(c) for c in link.origin.rpy], f"{where}.origin") * A
             post = A.T
             theta = d = sp.S.Zero
         elif robot.convention == "modified_dh":
             dh = link.dh
-            alpha, a, d, theta = v(dh.alpha), v(dh.a), v(dh.d), v(dh.theta)
+            alpha, a, d, theta = rec.angle(v(dh.alpha), f"{where}.alpha"), v(dh.a), v(dh.d), rec.angle(v(dh.theta), f"{where}.theta")
             pre = rot_x(alpha) * trans(a, 0, 0)
             post = sp.eye(4)
         elif robot.convention == "standard_dh":
             dh = link.dh
-            alpha, a, d, theta = v(dh.alpha), v(dh.a), v(dh.d), v(dh.theta)
+            alpha, a, d, theta = rec.angle(v(dh.alpha), f"{where}.alpha"), v(dh.a), v(dh.d), rec.angle(v(dh.theta), f"{where}.theta")
             pre = prev_post
             post = trans(a, 0, 0) * rot_x(alpha)
         else:  # pragma: no cover - the loader only admits the conventions above
@@ -166,16 +188,18 @@ def chain_of(robot: Robot, values: Mapping[sp.Symbol, sp.Expr] | None = None) ->
                 inertia=_immutable(inertia.applyfunc(sp.expand)),
                 viscous=v(link.friction.viscous),
                 coulomb=v(link.friction.coulomb),
+                coulomb_negative=v(link.friction.negative),
+                armature=v(link.armature),
             )
         )
         prev_post = post
     if robot.tool is not None and robot.tool.origin is not None:
         o = robot.tool.origin
-        tool_dh = origin([v(c) for c in o.xyz], [v(c) for c in o.rpy])
+        tool_dh = exact_origin(rec, [v(c) for c in o.xyz], [v(c) for c in o.rpy], "tool")
     elif robot.tool is not None:
         t = robot.tool.dh
         make = dh_modified if robot.convention == "modified_dh" else dh_standard
-        tool_dh = make(v(t.alpha), v(t.a), v(t.d), v(t.theta))
+        tool_dh = make(rec.angle(v(t.alpha), "tool.alpha"), v(t.a), v(t.d), rec.angle(v(t.theta), "tool.theta"))
     else:
         tool_dh = sp.eye(4)
     tool = frames[-1].post * tool_dh if n else tool_dh
@@ -185,4 +209,5 @@ def chain_of(robot: Robot, values: Mapping[sp.Symbol, sp.Expr] | None = None) ->
         frames=tuple(frames),
         tool=_immutable(tool),
         gravity=_immutable(vm(robot.gravity)),
+        structure=rec.result(),
     )

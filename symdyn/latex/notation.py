@@ -95,4 +95,5 @@ class TextbookPrinter(LatexPrinter):
         return f"{text}^{{{exp}}}" if exp else text
 
     def _print_sign(self, expr, exp=None):
-        return f"\\operatorname{{sgn}}\\left({self._print(expr.args[0])}\\right)"
+        power = f"^{{{exp}}}" if exp else ""
+        return f"\\operatorname{{sgn}}{power}\\left({self._print(expr.args[0])}\\right)"

@@ -26,6 +26,7 @@ import numpy as np
 import sympy as sp
 
 from ..decompose.joint_space import velocity_pairs
+from ..dynamics.regressor import drive_columns
 from ..kinematics.jacobian import COMPONENT_ROWS
 from ..model import Robot
 from . import numeric_ne as NE
@@ -74,7 +75,7 @@ def base_values(robot: Robot, values: Mapping[sp.Symbol, float]) -> np.ndarray:
     π from the numeric chain (:func:`chain_parameters`)."""
     R = _identification(robot)
     beta = np.array(sp.Matrix(R.beta).xreplace(dict(values)).evalf(), dtype=float)
-    return beta @ chain_parameters(numeric_chain(robot, values))
+    return beta @ chain_parameters(numeric_chain(robot, values), drive_columns(robot))
 
 
 def joined(parts, batch: bool = True) -> np.ndarray:
@@ -200,9 +201,11 @@ def load_module(path: Path):
 # -- references ------------------------------------------------------------------------------------
 
 
-def chain_parameters(chain) -> np.ndarray:
-    """π (12n) of a numeric chain: per link m, m·P_C, the tensor about the link-frame origin
-    (Ixx, Ixy, Ixz, Iyy, Iyz, Izz, tensor elements, 6.25); then fv, fc per joint."""
+def chain_parameters(chain, drives=()) -> np.ndarray:
+    """π (12n, then the drive-train ones) of a numeric chain: per link m, m·P_C, the tensor
+    about the link-frame origin (Ixx, Ixy, Ixz, Iyy, Iyz, Izz, tensor elements, 6.25); then
+    fv, fc per joint; then armature (``("Ia", i)``) and negative Coulomb level (``("fcn", i)``)
+    for each entry of ``drives`` (:func:`symdyn.dynamics.regressor.drive_columns`)."""
     out = []
     for lk in chain.links:
         c = np.asarray(lk.com, float)
@@ -210,14 +213,18 @@ def chain_parameters(chain) -> np.ndarray:
         out += [lk.mass, *(lk.mass * c), J[0, 0], J[0, 1], J[0, 2], J[1, 1], J[1, 2], J[2, 2]]
     for lk in chain.links:
         out += [lk.viscous, lk.coulomb]
+    for kind, i in drives:
+        out.append(chain.links[i].armature if kind == "Ia" else chain.links[i].coulomb_negative)
     return np.array(out, float)
 
 
-def chain_with_parameters(chain, pi: np.ndarray):
-    """The chain with link parameters π (each mass must be nonzero: com = h/m)."""
+def chain_with_parameters(chain, pi: np.ndarray, drives=()):
+    """The chain with link parameters π (each mass must be nonzero: com = h/m); joints without
+    an fcn entry in ``drives`` get a symmetric Coulomb friction, without an Ia entry no armature."""
     import dataclasses
 
     n = len(chain.links)
+    extra = {(kind, i): pi[12 * n + k] for k, (kind, i) in enumerate(drives)}
     links = []
     for i, lk in enumerate(chain.links):
         m, h = pi[10 * i], np.asarray(pi[10 * i + 1: 10 * i + 4])
@@ -225,20 +232,25 @@ def chain_with_parameters(chain, pi: np.ndarray):
         J = np.array([[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]])
         c = h / m
         Ic = J - m * (c @ c * np.eye(3) - np.outer(c, c))
-        links.append(dataclasses.replace(lk, mass=m, com=c, inertia=Ic, viscous=pi[10 * n + 2 * i], coulomb=pi[10 * n + 2 * i + 1]))
+        coulomb = pi[10 * n + 2 * i + 1]
+        links.append(dataclasses.replace(lk, mass=m, com=c, inertia=Ic, viscous=pi[10 * n + 2 * i], coulomb=coulomb,
+                                         coulomb_negative=extra.get(("fcn", i), coulomb), armature=extra.get(("Ia", i), 0.0)))
     return dataclasses.replace(chain, links=tuple(links))
 
 
-def numeric_regressor(chain, q, qd, qdd) -> np.ndarray:
-    """Y (n × 12n) from the numeric Newton–Euler alone: τ is linear in π, so column k is
-    τ(π₀ + e_k) − τ(π₀) around the chain's own parameters π₀ (masses stay nonzero)."""
-    pi0 = chain_parameters(chain)
-    tau0 = NE.inverse_dynamics(chain, q, qd, qdd)
+def numeric_regressor(chain, q, qd, qdd, drives=()) -> np.ndarray:
+    """Y (n × len(π)) from the numeric Newton–Euler alone: τ is affine in π, so column k is
+    τ(π₀ + e_k) − τ(π₀) around a point π₀ (the chain's own parameters with every mass raised
+    by 1, so that no mass is zero)."""
+    n = len(chain.links)
+    pi0 = chain_parameters(chain, drives)
+    pi0[[10 * i for i in range(n)]] += 1.0
+    tau0 = NE.inverse_dynamics(chain_with_parameters(chain, pi0, drives), q, qd, qdd)
     cols = []
     for k in range(len(pi0)):
         pi = pi0.copy()
         pi[k] += 1.0
-        cols.append(NE.inverse_dynamics(chain_with_parameters(chain, pi), q, qd, qdd) - tau0)
+        cols.append(NE.inverse_dynamics(chain_with_parameters(chain, pi, drives), q, qd, qdd) - tau0)
     return np.column_stack(cols)
 
 
@@ -253,6 +265,7 @@ def _identification(robot: Robot):
 def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs: Mapping[str, np.ndarray]) -> np.ndarray:
     """The numeric-Newton–Euler value of emitted function ``name`` at every state."""
     chain = numeric_chain(robot, values)
+    drives = drive_columns(robot)
     n = robot.dof
     Q, QD, QDD, W = inputs["q"], inputs["qd"], inputs["qdd"], inputs["f_tip"]
     eye = np.eye(n)
@@ -311,8 +324,8 @@ def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs
         "forward_dynamics": lambda k: NE.forward_dynamics(chain, Q[k], QD[k], inputs["tau"][k]),
         "kinetic_energy": lambda k: NE.kinetic_energy(chain, Q[k], QD[k]),
         "potential_energy": lambda k: NE.potential_energy(chain, Q[k]),
-        "regressor": lambda k: numeric_regressor(chain, Q[k], QD[k], QDD[k]),
-        "base_regressor": lambda k: numeric_regressor(chain, Q[k], QD[k], QDD[k])[:, list(_identification(robot).base)],
+        "regressor": lambda k: numeric_regressor(chain, Q[k], QD[k], QDD[k], drives),
+        "base_regressor": lambda k: numeric_regressor(chain, Q[k], QD[k], QDD[k], drives)[:, list(_identification(robot).base)],
         "base_parameters": lambda k: base_values(robot, values),
         "mass_matrix": lambda k: NE.mass_matrix(chain, Q[k]),
         "dynamics_terms": lambda k: np.concatenate([NE.mass_matrix(chain, Q[k]).ravel(), NE.inverse_dynamics(chain, Q[k], QD[k], np.zeros(n))]),
@@ -348,7 +361,7 @@ TOLERANCE = 1e-9
 
 
 def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s: None, workdir: Path | None = None,
-                against: str = "numeric") -> CheckResult:
+                against: str = "numeric", tolerance: float | None = None) -> CheckResult:
     """Both methods agree; every emitted C and numpy function matches the numeric Newton–Euler
     (``against="numeric"``) or Pinocchio where it has the quantity (``against="pinocchio"``)."""
     import tempfile
@@ -361,9 +374,14 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
     values = check_values(robot, seed)
     n = robot.dof
     inputs = random_inputs(n, states, seed)
-    ne = derive(robot)
+    from ..kinematics.structure import DEFAULT_TOLERANCE
+
+    tolerance = DEFAULT_TOLERANCE if tolerance is None else tolerance
+    ne = derive(robot, tolerance=tolerance)
+    if ne.structure.summary():
+        echo(f"{robot.name}: {ne.structure.summary()}")
     if n <= 3:
-        la = derive(robot, method="lagrange", cartesian=False)
+        la = derive(robot, method="lagrange", cartesian=False, tolerance=tolerance)
         for attr in ("tau", "M", "V", "G", "F"):
             a, b = getattr(ne, attr), getattr(la, attr)
             if not all(is_zero(x - y) for x, y in zip(a, b)):
@@ -384,7 +402,7 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
             raise AssertionError(f"Newton-Euler and Lagrange differ numerically (relative {worst:.3g})")
         how = f"numerically at {states} states (Lagrange twin, complex-step derivatives; largest relative difference {worst:.2g})"
     echo(f"{robot.name}: Newton-Euler = Lagrange {how}")
-    gen = build(robot)
+    gen = build(robot, tolerance=tolerance)
     tmp = Path(tempfile.mkdtemp(prefix="symdyn-check-")) if workdir is None else workdir
     header = tmp / f"{robot.name}_dynamics.h"
     module_path = tmp / f"{robot.name}_dynamics.py"

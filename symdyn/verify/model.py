@@ -55,6 +55,8 @@ def numeric_chain(robot: Robot, values: Mapping[sp.Symbol, float]) -> NumericCha
                 inertia=np.array([[_f(link.inertia[i, j], values) for j in range(3)] for i in range(3)]),
                 viscous=_f(link.friction.viscous, values),
                 coulomb=_f(link.friction.coulomb, values),
+                coulomb_negative=_f(link.friction.negative, values),
+                armature=_f(link.armature, values),
                 **extra,
             )
         )

@@ -94,7 +94,7 @@ def mass_matrix(chain: NumericChain, q) -> np.ndarray:
             else:
                 Jv[:, j] = axes[j]
         M += lk.mass * Jv.T @ Jv + Jw.T @ (R @ lk.inertia @ R.T) @ Jw
-    return M
+    return M + np.diag([lk.armature for lk in chain.links])  # k += ½ armature q̇² per drive
 
 
 def potential_energy(chain: NumericChain, q) -> complex:
@@ -149,8 +149,9 @@ def inverse_dynamics(chain: NumericChain, q, qd, qdd, *, friction: bool = True) 
     tau = mass_matrix(chain, q).real @ qdd + velocity_terms(chain, q, qd) + gravity_terms(chain, q)
     if friction:
         v = np.array([lk.viscous for lk in chain.links])
-        c = np.array([lk.coulomb for lk in chain.links])
-        tau = tau + v * qd + c * np.sign(qd)
+        cp = np.array([lk.coulomb for lk in chain.links])
+        cn = np.array([lk.coulomb_negative for lk in chain.links])
+        tau = tau + v * qd + np.where(qd > 0, cp, 0.0) - np.where(qd < 0, cn, 0.0)
     return tau
 
 

@@ -65,7 +65,10 @@ class NumericLink:
     chain's convention.  mass (kg).  com (3,): centre of mass in link frame {i} (m).
     inertia (3,3): inertia tensor about the com, axes parallel to {i} (kg m^2),
     ``[[Ixx, -Pxy, -Pxz], [-Pxy, Iyy, -Pyz], [-Pxz, -Pyz, Izz]]`` (Craig 6.16).
-    viscous, coulomb: friction tau_f = viscous*qd + coulomb*sign(qd) (6.112).
+    viscous, coulomb: friction tau_f = viscous*qd + coulomb*sign(qd) (6.112);
+    coulomb_negative: the Coulomb level for qd < 0 when it differs (tau_f = viscous*qd -
+    coulomb_negative there); None = coulomb.
+    armature: reflected rotor inertia of the drive, tau_i += armature*qdd_i (kg m^2 or kg).
     """
 
     joint: str
@@ -81,6 +84,8 @@ class NumericLink:
     xyz: tuple | None = None   # urdf: joint origin translation in the previous link frame
     rpy: tuple | None = None   # urdf: joint origin roll-pitch-yaw (R = Rz(y) Ry(p) Rx(r))
     axis: tuple | None = None  # urdf: joint axis in the joint frame (normalised here)
+    coulomb_negative: float | None = None
+    armature: float = 0.0
 
     def __post_init__(self):
         if self.xyz is not None or self.rpy is not None or self.axis is not None:
@@ -94,10 +99,14 @@ class NumericLink:
             object.__setattr__(self, "axis", tuple(axis / np.linalg.norm(axis)))
         if self.joint not in _JOINTS:
             raise ValueError(f"joint must be one of {_JOINTS}, got {self.joint!r}")
-        for name in ("alpha", "a", "d", "theta", "mass", "viscous", "coulomb"):
+        if self.coulomb_negative is None:
+            object.__setattr__(self, "coulomb_negative", self.coulomb)
+        for name in ("alpha", "a", "d", "theta", "mass", "viscous", "coulomb", "coulomb_negative", "armature"):
             object.__setattr__(self, name, float(_finite_array(getattr(self, name), (), name)))
         if self.mass < 0.0:
             raise ValueError(f"mass must be >= 0, got {self.mass}")
+        if self.armature < 0.0:
+            raise ValueError(f"armature must be >= 0, got {self.armature}")
         object.__setattr__(self, "com", _finite_array(self.com, (3,), "com"))
         inertia = _finite_array(self.inertia, (3, 3), "inertia")
         if not np.allclose(inertia, inertia.T, rtol=1e-9, atol=1e-12):
@@ -321,6 +330,7 @@ def inverse_dynamics(chain, q, qd, qdd, f_tip=None, *, gravity=True, friction=Tr
         f = rf + big_f                                                           # (6.51)
         z = _axis(chain, i)
         tau[i] = nn @ z if chain.links[i].joint == "revolute" else f @ z       # (6.53) / (6.44)
+    tau = tau + np.array([lk.armature for lk in chain.links]) * qdd                # drives' rotor inertia
     if friction:
         tau = tau + friction_terms(chain, qd)                                    # (6.114)
     return tau
@@ -342,15 +352,16 @@ def link_accelerations(chain, q, qd, qdd, gravity=False):
 
 
 def friction_terms(chain, qd):
-    """F (n,) = viscous*qd + coulomb*sign(qd) per joint (6.112); sign(0) = 0."""
+    """F (n,) = viscous*qd + coulomb (qd > 0), - coulomb_negative (qd < 0), 0 at rest (6.112)."""
     qd = _vec(qd, len(chain.links), "qd")
     v = np.array([lk.viscous for lk in chain.links])
-    c = np.array([lk.coulomb for lk in chain.links])
-    return v * qd + c * np.sign(qd)
+    cp = np.array([lk.coulomb for lk in chain.links])
+    cn = np.array([lk.coulomb_negative for lk in chain.links])
+    return v * qd + np.where(qd > 0, cp, 0.0) - np.where(qd < 0, cn, 0.0)
 
 
 def mass_matrix(chain, q):
-    """M (n,n): column j = inverse_dynamics(q, 0, e_j) without gravity and friction (6.59)."""
+    """M (n,n): column j = inverse_dynamics(q, 0, e_j) without gravity and friction (6.59), armature included."""
     n = len(chain.links)
     zero = np.zeros(n)
     return np.column_stack([
@@ -394,6 +405,7 @@ def kinetic_energy(chain, q, qd):
             v = v + qd[i] * _axis(chain, i)             # sliding joint adds d_dot Z
         vc = v + np.cross(w, pc)
         k += 0.5 * m * vc @ vc + 0.5 * w @ ic @ w                                # (6.69)
+        k += 0.5 * chain.links[i].armature * qd[i] ** 2                           # the drive's rotor
     return float(k)
 
 

@@ -29,9 +29,11 @@ an independent check of them:
 The tool frame {n+1} (frame {n} when the robot has none) is added as an ``OP_FRAME``
 named ``"tool"`` on the last joint; every link frame {i} is added as an ``OP_FRAME``
 named ``"link<i>"``. Gravity is ``model.gravity.linear`` = the robot's gravity vector in
-{0} (numeric). Joint friction is not part of Pinocchio's dynamics (``rnea`` ignores
-``model.damping``/``model.friction``): :func:`friction_torque` computes symdyn's
-``viscous * qd + coulomb * sign(qd)`` so that it can be added by hand.
+{0} (numeric). The drives' armature (reflected rotor inertia) is ``model.armature``, which
+Pinocchio's ``rnea``, ``crba``, ``aba`` and kinetic energy include. Joint friction is not part
+of Pinocchio's dynamics (``rnea`` ignores ``model.damping``/``model.friction``):
+:func:`friction_torque` computes symdyn's ``viscous * qd`` plus the Coulomb level
+(``coulomb`` for qd > 0, ``-coulomb_negative`` for qd < 0) so that it can be added by hand.
 
 :func:`reference` gives, for every function symdyn emits, the value computed with
 Pinocchio's algorithms (``rnea``, ``crba``, ``aba``, ``computeGeneralizedGravity``,
@@ -60,7 +62,7 @@ from ..model import Robot
 
 __all__ = [
     "PinocchioTwin", "twin", "twin_model", "friction_torque", "reference", "functions",
-    "urdf_model", "example_robot_data_dir", "example_robot_data_urdf", "ur5_urdf_model",
+    "urdf_model", "urdf_reduced_model", "configuration", "EXAMPLE_ROBOTS", "example_robot", "example_robot_data_dir", "example_robot_data_urdf", "ur5_urdf_model",
     "panda_arm_urdf_model", "PANDA_HAND_LINKS", "TOOL_FRAME",
 ]
 
@@ -164,7 +166,8 @@ class PinocchioTwin:
     data: a ``pinocchio.Data`` for it; tool: frame id of the tool frame;
     links: frame ids of the link frames {1}..{n}; task_frame: "tool" | "base" | None;
     task_rows: rows (of linear-then-angular) of the task components;
-    viscous, coulomb: friction coefficients per joint (not in the Pinocchio model).
+    viscous, coulomb, coulomb_negative: friction coefficients per joint (not in the Pinocchio
+    model; coulomb_negative None means equal to coulomb).
     """
 
     model: object
@@ -175,6 +178,7 @@ class PinocchioTwin:
     task_rows: tuple[int, ...]
     viscous: np.ndarray
     coulomb: np.ndarray
+    coulomb_negative: np.ndarray | None = None
 
     @property
     def dof(self) -> int:
@@ -184,28 +188,40 @@ class PinocchioTwin:
     def from_model(cls, model, tool: str | int, robot: Robot | None = None, values: Mapping[sp.Symbol, float] | None = None) -> "PinocchioTwin":
         """Wrap any Pinocchio model (e.g. from :func:`urdf_model`) with the tool frame ``tool``
         (name or id) so that :func:`reference` can use it; the task and the friction are
-        taken from ``robot`` (with parameter ``values``) when given, else none."""
+        taken from ``robot`` (with parameter ``values``) when given, else none, and so is the
+        armature (set into ``model.armature``)."""
         tool_id = model.getFrameId(tool) if isinstance(tool, str) else int(tool)
         if tool_id >= len(model.frames):
             raise KeyError(f"no frame {tool!r} in the model")
         n = model.nv
-        viscous = coulomb = np.zeros(n)
+        viscous = coulomb = negative = np.zeros(n)
         task_frame, rows = None, ()
         if robot is not None:
             if robot.dof != n:
                 raise ValueError(f"{robot.name} has {robot.dof} joints, the model {n}")
             values = _values(robot, values)
-            viscous = np.array([_f(link.friction.viscous, values) for link in robot.links], float)
-            coulomb = np.array([_f(link.friction.coulomb, values) for link in robot.links], float)
+            viscous, coulomb, negative = _friction(robot, values)
+            armature = np.array([_f(link.armature, values) for link in robot.links], float)
+            if np.any(armature):
+                model.armature = armature
             if robot.task is not None:
                 task_frame, rows = robot.task.frame, tuple(_ROWS[c] for c in robot.task.components)
         return cls(model=model, data=model.createData(), tool=tool_id, links=(), task_frame=task_frame,
-                   task_rows=rows, viscous=viscous, coulomb=coulomb)
+                   task_rows=rows, viscous=viscous, coulomb=coulomb, coulomb_negative=negative)
 
     def friction(self, qd) -> np.ndarray:
-        """symdyn's friction torque viscous*qd + coulomb*sign(qd) (6.110-6.112)."""
+        """symdyn's friction torque (6.110-6.112): viscous*qd, plus coulomb for qd > 0 and
+        -coulomb_negative for qd < 0."""
         qd = np.asarray(qd, float)
-        return self.viscous * qd + self.coulomb * np.sign(qd)
+        negative = self.coulomb if self.coulomb_negative is None else self.coulomb_negative
+        return self.viscous * qd + np.where(qd > 0, self.coulomb, 0.0) - np.where(qd < 0, negative, 0.0)
+
+
+def _friction(robot: Robot, values) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(viscous, coulomb, coulomb_negative) per joint as floats."""
+    rows = [(_f(link.friction.viscous, values), _f(link.friction.coulomb, values), _f(link.friction.negative, values))
+            for link in robot.links]
+    return tuple(np.array(col, float).reshape(len(rows)) for col in zip(*rows)) if rows else (np.zeros(0),) * 3
 
 
 def twin_model(robot: Robot, values: Mapping[sp.Symbol, float] | None = None, *, overrides: Mapping[str, float] | None = None):
@@ -289,7 +305,9 @@ def twin(robot: Robot, values: Mapping[sp.Symbol, float] | None = None, *, overr
         parent = jid
     tool_id = model.addFrame(pin.Frame(TOOL_FRAME, parent, _se3(tool), pin.FrameType.OP_FRAME), False)
     model.gravity.linear = np.array([_f(g, values) for g in robot.gravity], float)
+    model.armature = np.array([_f(link.armature, values) for link in robot.links], float)
     task = robot.task
+    viscous, coulomb, negative = _friction(robot, values)
     return PinocchioTwin(
         model=model,
         data=model.createData(),
@@ -297,17 +315,18 @@ def twin(robot: Robot, values: Mapping[sp.Symbol, float] | None = None, *, overr
         links=tuple(link_frames),
         task_frame=task.frame if task else None,
         task_rows=tuple(_ROWS[c] for c in task.components) if task else (),
-        viscous=np.array([_f(link.friction.viscous, values) for link in robot.links], float),
-        coulomb=np.array([_f(link.friction.coulomb, values) for link in robot.links], float),
+        viscous=viscous,
+        coulomb=coulomb,
+        coulomb_negative=negative,
     )
 
 
 def friction_torque(robot: Robot, values: Mapping[sp.Symbol, float], qd) -> np.ndarray:
-    """symdyn's joint friction viscous*qd + coulomb*sign(qd) (Pinocchio's dynamics have none)."""
-    v = np.array([_f(link.friction.viscous, values) for link in robot.links], float)
-    c = np.array([_f(link.friction.coulomb, values) for link in robot.links], float)
+    """symdyn's joint friction: viscous*qd plus coulomb (qd > 0) or -coulomb_negative (qd < 0)
+    (Pinocchio's dynamics have none)."""
+    v, c, cn = _friction(robot, values)
     qd = np.asarray(qd, float)
-    return v * qd + c * np.sign(qd)
+    return v * qd + np.where(qd > 0, c, 0.0) - np.where(qd < 0, cn, 0.0)
 
 
 # -- references ------------------------------------------------------------------------------------
@@ -510,6 +529,44 @@ _URDFS = {
 }
 
 
+#: whole robots of example-robot-data as ``symdyn import-urdf`` takes them:
+#: name -> (URDF inside robots/, --base, --tip, --lock); every other joint below the base locked
+EXAMPLE_ROBOTS = {
+    "panda_hand": ("panda_description/urdf/panda.urdf", None, "panda_link8", {}),
+    "panda_tcp_open": ("panda_description/urdf/panda.urdf", None, "panda_hand_tcp", {"panda_finger_joint1": 0.03}),
+    "ur3": ("ur_description/urdf/ur3_robot.urdf", None, "tool0", {}),
+    "ur5": ("ur_description/urdf/ur5_robot.urdf", None, "tool0", {}),
+    "ur10": ("ur_description/urdf/ur10_robot.urdf", None, "tool0", {}),
+    "kinova": ("kinova_description/robots/kinova.urdf", None, "j2s6s200_end_effector", {}),
+    "z1": ("z1_description/urdf/z1.urdf", None, "link06", {"jointGripper": -0.5}),
+    "xarm7": ("xarm_description/urdf/xarm7.urdf", None, None, {}),
+    "so100": ("so_arm_description/urdf/so100.urdf", None, "gripper", {}),
+    "so101": ("so_arm_description/urdf/so101.urdf", None, "gripper_link", {}),
+    "talos_left_arm": ("talos_data/robots/talos_left_arm.urdf", None, "arm_left_7_link", {}),
+    "baxter_left_arm": ("baxter_description/urdf/baxter.urdf", "torso", "left_wrist", {}),
+    "tiago_arm": ("tiago_description/robots/tiago.urdf", "torso_lift_link", "arm_tool_link", {}),
+    "tiago_pro_arm": ("tiago_pro_description/robots/tiago_pro.urdf", "torso_lift_link", "arm_left_tool_link", {}),
+    "pr2_right_arm": ("pr2_description/urdf/pr2.urdf", "torso_lift_link", "r_gripper_palm_link", {}),
+    "romeo_left_arm": ("romeo_description/urdf/romeo.urdf", "torso", "l_wrist", {}),
+    "icub_left_arm": ("icub_description/robots/icub.urdf", "chest", "l_hand", {}),
+    "icub_left_arm_bent": ("icub_description/robots/icub.urdf", "chest", "l_hand", {"torso_pitch": 0.4, "torso_yaw": -0.3}),
+    "b1_z1": ("b1_description/urdf/b1-z1.urdf", "link00", "link06", {}),
+    "human_left_arm": ("human_description/robots/human.urdf", "middle_thorax", "left_hand", {}),
+}
+
+
+def example_robot(name: str, **kw):
+    """(robot, import result, URDF path) of an :data:`EXAMPLE_ROBOTS` entry, imported whole
+    (``kw`` goes to :func:`symdyn.importers.urdf.read_urdf`, e.g. ``drop``)."""
+    from ..description.load import load_robot
+    from ..importers.urdf import read_urdf
+
+    rel, base, tip, lock = EXAMPLE_ROBOTS[name]
+    path = example_robot_data_dir() / rel
+    res = read_urdf(path, base=base, tip=tip, lock=lock, name=kw.pop("name", name), **kw)
+    return load_robot(res.text), res, path
+
+
 def example_robot_data_urdf(name: str) -> Path:
     """Path of an example-robot-data URDF: ``"ur5"`` or ``"panda"``, or a path inside ``robots/``."""
     rel = _URDFS.get(name, name)
@@ -560,6 +617,58 @@ def urdf_model(path: str | os.PathLike, *, drop_links: Sequence[str] = (), exact
             if rpy:
                 origin.set("rpy", " ".join(repr(_exact_right_angle(float(x), tol)) for x in rpy.split()))
     return pin.buildModelFromXML(ET.tostring(root, encoding="unicode"))
+
+
+def urdf_reduced_model(path: str | os.PathLike, moving: Sequence[str], locked: Mapping[str, float] | None = None):
+    """Pinocchio's model of a whole URDF robot with every joint but ``moving`` locked
+    (``pinocchio.buildReducedModel``): the reference for :func:`symdyn.importers.urdf.read_urdf`,
+    built from the file by Pinocchio's own parser. ``locked`` gives joint values (default 0;
+    continuous joints as angles). Joints that share a name with a link are renamed for
+    Pinocchio (its reduction refuses such files). Returns the reduced model, whose joints are
+    ``moving`` in order; :func:`configuration` maps joint angles to its configuration vector."""
+    pin = _pin()
+    root = ET.parse(str(path)).getroot()
+    links = {e.get("name") for e in root.findall("link")}
+    rename = {}
+    for j in root.findall("joint"):
+        if j.get("name") in links:
+            rename[j.get("name")] = j.get("name") + "__joint"
+            j.set("name", rename[j.get("name")])
+    for m in root.iter("mimic"):
+        if m.get("joint") in rename:
+            m.set("joint", rename[m.get("joint")])
+    back = {v: k for k, v in rename.items()}
+    model = pin.buildModelFromXML(ET.tostring(root, encoding="unicode"))
+    q = pin.neutral(model)
+    locked = dict(locked or {})
+    lock = []
+    for jid in range(1, model.njoints):
+        name = back.get(model.names[jid], model.names[jid])
+        if name in moving:
+            continue
+        lock.append(jid)
+        if name in locked:
+            j = model.joints[jid]
+            if j.nq == 1:
+                q[j.idx_q] = locked[name]
+            elif j.nq == 2:  # continuous: (cos, sin)
+                q[j.idx_q], q[j.idx_q + 1] = math.cos(locked[name]), math.sin(locked[name])
+    reduced = pin.buildReducedModel(model, lock, q)
+    names = [back.get(reduced.names[i], reduced.names[i]) for i in range(1, reduced.njoints)]
+    if names != list(moving):
+        raise ValueError(f"{path}: the reduced model's joints {names} are not {list(moving)}")
+    return reduced
+
+
+def configuration(model, q) -> np.ndarray:
+    """Pinocchio's configuration vector for one angle (or length) per joint: continuous joints
+    (nq = 2) take (cos q, sin q)."""
+    out = []
+    for jid in range(1, model.njoints):
+        j = model.joints[jid]
+        x = float(q[j.idx_v])
+        out += [x] if j.nq == 1 else [math.cos(x), math.sin(x)]
+    return np.array(out)
 
 
 def ur5_urdf_model(exact_right_angles: bool = False):

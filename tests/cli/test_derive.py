@@ -48,7 +48,7 @@ def test_bad_input_exit_1_one_line(tmp_path):
     bad.write_text("symdyn: 1\nname: bad\nlinks:\n  - {joint: revolute, mass: -1}\n")
     code, out, err = run("derive", str(bad), "-o", str(tmp_path / "out"))
     assert code == 1 and out == ""
-    assert err == f"{bad}: links[0].mass: mass must be positive, got -1\n"
+    assert err == f"{bad}: links[0].mass: mass must not be negative, got -1\n"
     blocker = tmp_path / "blocker"
     blocker.write_text("")
     code, _, err = run("derive", "robots/one_link.yaml", "-o", str(blocker), "--quiet")

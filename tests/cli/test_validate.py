@@ -79,7 +79,7 @@ def test_mixed_files_report_each_and_fail(tmp_path):
 
 def test_warning_exit_0_but_strict_exit_1(tmp_path):
     f = tmp_path / "w.yaml"
-    f.write_text("symdyn: 1\nname: w\nlinks:\n  - {joint: revolute, mass: 1, theta: 90}\n")
+    f.write_text("symdyn: 1\nname: w\nlinks:\n  - {joint: revolute, mass: 1, com: [1, 0, 0], theta: 90}\n")
     code, out, err = run("validate", str(f))
     assert code == 0 and ": ok" in out
     assert err == f"{f}: links[0].theta: warning: angle 90 rad is larger than 2*pi: degrees? (set 'units: {{angle: deg}}')\n"
