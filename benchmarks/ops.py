@@ -9,6 +9,13 @@ For the PUMA 560 the targets are: inverse dynamics <= 200 mul and <= 180 add (mu
 <= 220), mass matrix <= 250 mul, gravity <= 60 mul. References for inverse dynamics at
 n = 6: SymPyBotics 402 mul / 303 add for the PUMA, the general recursive Newton-Euler
 93n - 108 = 450 mul, Craig's count (6.13) 126n - 99 = 657 mul / 106n - 92 = 544 add.
+
+URDF robots (``--urdf NAME ...``, default ``panda_arm``): whole robots of example-robot-data as
+``symdyn import-urdf`` takes them (symdyn/verify/pinocchio_twin.py, EXAMPLE_ROBOTS), with the
+structure recovered and the joint frames chosen by the derivation. ``panda_arm`` is issue 15's
+figure: ``panda.urdf --tip panda_link8 --drop panda_hand`` must cost at most 1.05x the
+operations of robots/panda.yaml (the same link frames and inertias, Franka's modified-DH table)
+for inverse dynamics, mass matrix and gravity. Needs example-robot-data (the verify extra).
 """
 
 from __future__ import annotations
@@ -36,20 +43,39 @@ TARGETS = {
 }
 
 
+#: URDF robot -> (shipped robot it must match, factor) for inverse dynamics, mass matrix, gravity
+URDF_TARGETS = {"panda_arm": ("panda", 1.05)}
+CORE = ("inverse_dynamics", "mass_matrix", "gravity_terms")
+
+
+def _urdf_robot(name: str):
+    from symdyn.verify import pinocchio_twin as PT
+
+    return PT.example_robot(name)[0]  # panda_arm: the arm without its hand, as robots/panda.yaml models it
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--robots", nargs="+", default=None, help="robots/NAME.yaml (default: every shipped robot)")
+    parser.add_argument("--robots", nargs="*", default=None, help="robots/NAME.yaml (default: every shipped robot)")
+    parser.add_argument("--urdf", nargs="*", default=["panda_arm"], metavar="NAME",
+                        help="URDF robots of example-robot-data (default: panda_arm; 'none' for none)")
     parser.add_argument("--all-functions", action="store_true", help="every emitted function, not only the main ones")
     args = parser.parse_args()
-    names = args.robots or sorted(p.stem for p in (ROOT / "robots").glob("*.yaml"))
+    names = args.robots if args.robots is not None else sorted(p.stem for p in (ROOT / "robots").glob("*.yaml"))
+    urdf = [] if args.urdf in (["none"], []) else args.urdf
+    counts: dict[str, dict] = {}
     header = f"{'robot':<16} {'dof':>3} {'function':<26} {'mul':>6} {'add':>6} {'div':>4} {'calls':>6}   target"
     print(header + "\n" + "-" * (len(header) + 30))
     short = []
-    for name in names:
-        robot = symdyn.load_robot(ROOT / "robots" / f"{name}.yaml")
+    robots = [(name, lambda n=name: symdyn.load_robot(ROOT / "robots" / f"{n}.yaml")) for name in names]
+    robots += [(f"{name} (URDF)", lambda n=name: _urdf_robot(n)) for name in urdf]
+    for name, load in robots:
+        robot = load()
         start = time.perf_counter()
-        specs = function_specs(symdyn.derive(robot))
+        dyn = symdyn.derive(robot)
+        specs = function_specs(dyn)
         seconds = time.perf_counter() - start
+        counts[name] = {s.name: s.ops() for s in specs}
         for spec in specs:
             if not args.all_functions and spec.name not in MAIN:
                 continue
@@ -68,8 +94,23 @@ def main() -> None:
             print(f"{name:<16} {robot.dof:>3} {spec.name:<26} {c.mul:>6} {c.add:>6} {c.div:>4} {sum(c.calls.values()):>6}   {note}")
         if robot.dof:
             mul, add = craig_counts(robot.dof)
+            frames = f"; {dyn.joint_frames} frames" + (f", {len(dyn.structure.snaps)} numbers made exact" if dyn.structure.snaps else "")
             print(f"{'':<16} {'':>3} {'(Craig 6.13 for n = %d)' % robot.dof:<26} {mul:>6} {add:>6}   "
-                  f"93n-108 = {93 * robot.dof - 108} mul; derived and optimised in {seconds:.1f} s")
+                  f"93n-108 = {93 * robot.dof - 108} mul; derived and optimised in {seconds:.1f} s{frames}")
+    for name in urdf:
+        if name not in URDF_TARGETS:
+            continue
+        ref, factor = URDF_TARGETS[name]
+        if ref not in counts:
+            counts[ref] = {s.name: s.ops() for s in function_specs(symdyn.derive(symdyn.load_robot(ROOT / "robots" / f"{ref}.yaml")), names=list(CORE))}
+        print(f"\n{name} (URDF) against robots/{ref}.yaml (target <= {factor:g}x):")
+        for fn in CORE:
+            a, b = counts[f"{name} (URDF)"][fn], counts[ref][fn]
+            ratio = max(a.mul / max(b.mul, 1), a.add / max(b.add, 1))
+            ok = ratio <= factor
+            if not ok:
+                short.append(f"{name} {fn} {ratio:.2f}x of {ref}")
+            print(f"  {fn:<18} {a.mul:>5} mul {a.add:>5} add   vs {b.mul:>5} / {b.add:>5}   {ratio:.3f}x {'met' if ok else 'SHORT'}")
     print("\nreferences (PUMA 560, inverse dynamics): SymPyBotics 402 mul / 303 add; recursive NE 93n - 108 = 450 mul; Craig 126n - 99 = 657 mul")
     print("all targets met" if not short else "short of target: " + "; ".join(short))
 

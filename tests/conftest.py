@@ -140,10 +140,19 @@ def pytest_addoption(parser):
 
 
 def pytest_collection_modifyitems(config, items):
-    """Tests marked slow run with --slow, or when SYMDYN_SLOW=1 or CI is set (.ci/run sets both
-    SYMDYN_SLOW and HYPOTHESIS_PROFILE=ci); the default run skips them."""
+    """Tests of one shipped robot share a group, so that pytest-xdist (``--dist loadgroup``, the
+    default of pyproject.toml) runs them in one worker, which derives and compiles that robot
+    once. Tests marked slow run with --slow, or when SYMDYN_SLOW=1 or CI is set (.ci/run sets
+    both SYMDYN_SLOW and HYPOTHESIS_PROFILE=ci); the default run skips them."""
     import os
 
+    known = set(ALL_ROBOTS)
+    for item in items:
+        params = getattr(getattr(item, "callspec", None), "params", {})
+        # a robot's name, or a case named after it ("ur5_dh raw")
+        robot_param = next((v.split()[0] for v in params.values() if isinstance(v, str) and v.split() and v.split()[0] in known), None)
+        if robot_param is not None:
+            item.add_marker(pytest.mark.xdist_group(robot_param))
     if config.getoption("--slow") or os.environ.get("SYMDYN_SLOW") or os.environ.get("CI"):
         return
     skip = pytest.mark.skip(reason="slow: run with --slow (or SYMDYN_SLOW=1)")

@@ -55,13 +55,13 @@ def test_numpy_functions_single_and_batched(name):
         np.testing.assert_array_equal(single, batch[0])
 
 
-def test_module_imports_only_numpy_and_math():
-    for name in ALL_ROBOTS:
-        _, _, path = generated(name)
-        tree = ast.parse(path.read_text())
-        imported = {a.name.split(".")[0] for node in ast.walk(tree) if isinstance(node, ast.Import) for a in node.names}
-        imported |= {node.module.split(".")[0] for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)}
-        assert imported <= {"numpy", "math"}, name
+@pytest.mark.parametrize("name", ALL_ROBOTS)
+def test_module_imports_only_numpy_and_math(name):
+    _, _, path = generated(name)
+    tree = ast.parse(path.read_text())
+    imported = {a.name.split(".")[0] for node in ast.walk(tree) if isinstance(node, ast.Import) for a in node.names}
+    imported |= {node.module.split(".")[0] for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)}
+    assert imported <= {"numpy", "math"}, name
 
 
 def test_batches_are_vectorised_not_loops():

@@ -163,9 +163,8 @@ def test_massless_link_is_accepted_and_a_singular_mass_matrix_warns():
 
 
 def test_puma560_drive_is_puma560_plus_its_drives():
-    from conftest import numpy_module
-
-    a, b = numpy_module("puma560_drive"), numpy_module("puma560")
+    # the committed modules (tests/test_generated.py holds them to a fresh derivation)
+    a, b = (CHK.load_module(ROOT / "generated" / n / f"{n}_dynamics.py") for n in ("puma560_drive", "puma560"))
     r = symdyn.load_robot(ROOT / "robots" / "puma560_drive.yaml")
     arm = np.array([float(l.armature.xreplace(r.constants())) for l in r.links])
     np.testing.assert_allclose(arm, [0.78403, 2.32481, 0.57687, 0.19079, 0.17071, 0.19406], rtol=1e-4)

@@ -183,11 +183,11 @@ def test_modified_dh_frames_need_numeric_geometry():
 def test_panda_from_its_urdf_costs_what_the_dh_panda_costs():
     """Issue 15's target: panda.urdf --tip panda_link8 --drop panda_hand within 1.05x of robots/panda.yaml."""
     pytest.importorskip("pinocchio")
-    from symdyn.importers.urdf import read_urdf
-    from symdyn.verify.pinocchio_twin import example_robot_data_urdf
+    from symdyn.verify import pinocchio_twin as PT
     from conftest import ROOT
 
-    urdf = symdyn.load_robot(read_urdf(example_robot_data_urdf("panda"), tip="panda_link8", drop=["panda_hand"]).text)
+    urdf = PT.example_robot("panda_arm")[0]
+    assert urdf.dof == 7 and sum(float(link.mass) for link in urdf.links) == pytest.approx(16.0621, abs=1e-4)
     dh = symdyn.load_robot(ROOT / "robots" / "panda.yaml")
     a, b = _ops(symdyn.derive(urdf, cartesian=False)), _ops(symdyn.derive(dh, cartesian=False))
     for name in CORE:

@@ -39,7 +39,7 @@ from symdyn.verify import pinocchio_twin as PT  # noqa: E402
 CASES = PT.EXAMPLE_ROBOTS
 #: derived symbolically in the default run (the others with --slow / in CI): modified-DH frames
 #: (iCub, TIAGo), a tilted base, a gripper locked and merged, massless virtual links
-QUICK = ("icub_left_arm_bent", "tiago_arm", "human_left_arm", "b1_z1")
+QUICK = ("panda_arm", "icub_left_arm_bent", "tiago_arm", "human_left_arm", "b1_z1")
 STATES = 8
 TOL = 1e-10
 NAMES = ("inverse_dynamics", "mass_matrix", "gravity_terms", "coriolis_matrix", "forward_dynamics")
@@ -48,7 +48,7 @@ NAMES = ("inverse_dynamics", "mass_matrix", "gravity_terms", "coriolis_matrix", 
 @lru_cache(maxsize=None)
 def _case(name: str):
     robot, res, path = PT.example_robot(name)
-    reduced = PT.urdf_reduced_model(path, res.joints, {**res.locked, **CASES[name][3]})
+    reduced = PT.urdf_reduced_model(path, res.joints, {**res.locked, **CASES[name][3]}, drop=res.dropped)
     return robot, res, reduced
 
 
@@ -125,7 +125,7 @@ def test_gravity_of_a_tilted_base_is_that_of_the_upright_robot(name):
     """iCub's arm from its chest (turned against the root link, the torso upright or bent): the
     gravity written is the root's -Z seen in the chest frame, by Pinocchio's placement of it."""
     _, res, _ = _case(name)
-    rel, base, _, lock = CASES[name]
+    rel, base, _, lock, *_ = CASES[name]
     model = pin.buildModelFromUrdf(str(PT.example_robot_data_dir() / rel))
     data = model.createData()
     q = pin.neutral(model)

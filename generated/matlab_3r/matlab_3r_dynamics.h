@@ -6,6 +6,7 @@
  *   sha256:      35bf0e762ebbc60161cccb7eea66f5e48fd3dee4ada75b5e3b0a452cdcd15bf6
  *   convention:  modified_dh
  *   method:      newton_euler
+ *   structure:   no number changed (tolerance 1e-09); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type matlab_3r_real is double, or float when MATLAB_3R_USE_FLOAT is defined.

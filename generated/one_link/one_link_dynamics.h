@@ -6,6 +6,7 @@
  *   sha256:      66a2e3a988b4e3375c76ce4fa3c47faf75cb713d79414f13b5dd7a361da3aba6
  *   convention:  modified_dh
  *   method:      newton_euler
+ *   structure:   no number changed (tolerance 1e-09); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type one_link_real is double, or float when ONE_LINK_USE_FLOAT is defined.

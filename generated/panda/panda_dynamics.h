@@ -6,6 +6,7 @@
  *   sha256:      aa45857395d3e878b52f7662179ba08c89c6aef6f3fdfbf01775e9132c7624da
  *   convention:  modified_dh
  *   method:      newton_euler
+ *   structure:   no number changed (tolerance 1e-09); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type panda_real is double, or float when PANDA_USE_FLOAT is defined.

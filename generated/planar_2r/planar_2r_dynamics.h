@@ -6,6 +6,7 @@
  *   sha256:      b517b118d9476888aafb69ea3aa51695a3c17116dcb361bb63d1f6a12aa9b093
  *   convention:  modified_dh
  *   method:      newton_euler
+ *   structure:   no number changed (tolerance 1e-09); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type planar_2r_real is double, or float when PLANAR_2R_USE_FLOAT is defined.

@@ -6,6 +6,7 @@
  *   sha256:      17153db8efb3810c2b8e188f85ea75b8b193c0f94b7a6b6abd1fbba976814162
  *   convention:  modified_dh
  *   method:      newton_euler
+ *   structure:   no number changed (tolerance 1e-09); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type planar_2r_steel_real is double, or float when PLANAR_2R_STEEL_USE_FLOAT is defined.

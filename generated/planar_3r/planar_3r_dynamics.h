@@ -6,6 +6,7 @@
  *   sha256:      c8affe9a5f6e620e42e8c80b946cd239b11e31f9ae7a45bb15cb19683516d745
  *   convention:  modified_dh
  *   method:      newton_euler
+ *   structure:   no number changed (tolerance 1e-09); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type planar_3r_real is double, or float when PLANAR_3R_USE_FLOAT is defined.

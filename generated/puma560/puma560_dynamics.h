@@ -6,6 +6,7 @@
  *   sha256:      9f6598411f2f55399006b4e83631c1a74111157140af8b64e51504b1a4dca96e
  *   convention:  modified_dh
  *   method:      newton_euler
+ *   structure:   no number changed (tolerance 1e-09); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type puma560_real is double, or float when PUMA560_USE_FLOAT is defined.

@@ -6,6 +6,7 @@
  *   sha256:      9d63cf9e1354d827f1333877c15d3ad73f9ef10e0d631bd76dfdddd228c765d2
  *   convention:  modified_dh
  *   method:      newton_euler
+ *   structure:   no number changed (tolerance 1e-09); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type puma560_drive_real is double, or float when PUMA560_DRIVE_USE_FLOAT is defined.

@@ -6,6 +6,7 @@
  *   sha256:      4c87d1f6b07a93c84d50a98840759b3a4a29e9c85e2fbe3c38eb1e6073ef639c
  *   convention:  modified_dh
  *   method:      newton_euler
+ *   structure:   no number changed (tolerance 1e-09); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type rp_arm_real is double, or float when RP_ARM_USE_FLOAT is defined.

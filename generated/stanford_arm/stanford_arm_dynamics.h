@@ -6,6 +6,7 @@
  *   sha256:      f36a353c9db93dda3a3d73b9020199d94a055f09d422b5561ba27d2b79ac5cca
  *   convention:  standard_dh
  *   method:      newton_euler
+ *   structure:   no number changed (tolerance 1e-09); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type stanford_arm_real is double, or float when STANFORD_ARM_USE_FLOAT is defined.

@@ -6,6 +6,7 @@
  *   sha256:      8af08fd0cf9e3aa7f24e16f6ef8e13b99456f6fa1f78935786fcc060141aa7aa
  *   convention:  urdf
  *   method:      newton_euler
+ *   structure:   2 numbers taken as exact (largest change 4.9e-12; tolerance 1e-09); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type ur5_real is double, or float when UR5_USE_FLOAT is defined.

@@ -6,6 +6,7 @@
  *   sha256:      0f242aa4b585bf540c033e8e4de8f34432ed3978368db2317c268ab55774a4a4
  *   convention:  standard_dh
  *   method:      newton_euler
+ *   structure:   no number changed (tolerance 1e-09); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type ur5_dh_real is double, or float when UR5_DH_USE_FLOAT is defined.

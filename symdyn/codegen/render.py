@@ -96,6 +96,14 @@ def _param_list(dyn: Dynamics):
     return out
 
 
+def _structure_line(dyn: Dynamics) -> str:
+    """Structure recovery and joint frames, for the header comment."""
+    st = dyn.structure
+    exact = (f"{len(st.snaps)} numbers taken as exact (largest change {st.largest:.2g}; tolerance {st.tolerance:g})"
+             if st.snaps else f"no number changed (tolerance {st.tolerance:g})")
+    return f"{exact}; joint frames: {dyn.joint_frames}"
+
+
 def _common(dyn: Dynamics, specs) -> dict:
     r = dyn.robot
     return {
@@ -108,6 +116,7 @@ def _common(dyn: Dynamics, specs) -> dict:
         "sha256": r.sha256,
         "convention": r.convention,
         "method": dyn.method,
+        "structure": _structure_line(dyn),
         "params": _param_list(dyn),
         "has_params": bool(_param_list(dyn)),
         "param_kinds": ", ".join(sorted({p["kind"] for p in _param_list(dyn)})),

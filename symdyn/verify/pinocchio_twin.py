@@ -530,8 +530,9 @@ _URDFS = {
 
 
 #: whole robots of example-robot-data as ``symdyn import-urdf`` takes them:
-#: name -> (URDF inside robots/, --base, --tip, --lock); every other joint below the base locked
+#: name -> (URDF inside robots/, --base, --tip, --lock[, --drop]); every other joint below the base locked
 EXAMPLE_ROBOTS = {
+    "panda_arm": ("panda_description/urdf/panda.urdf", None, "panda_link8", {}, ("panda_hand",)),
     "panda_hand": ("panda_description/urdf/panda.urdf", None, "panda_link8", {}),
     "panda_tcp_open": ("panda_description/urdf/panda.urdf", None, "panda_hand_tcp", {"panda_finger_joint1": 0.03}),
     "ur3": ("ur_description/urdf/ur3_robot.urdf", None, "tool0", {}),
@@ -561,8 +562,9 @@ def example_robot(name: str, **kw):
     from ..description.load import load_robot
     from ..importers.urdf import read_urdf
 
-    rel, base, tip, lock = EXAMPLE_ROBOTS[name]
+    rel, base, tip, lock, *drop = EXAMPLE_ROBOTS[name]
     path = example_robot_data_dir() / rel
+    kw.setdefault("drop", list(drop[0]) if drop else [])
     res = read_urdf(path, base=base, tip=tip, lock=lock, name=kw.pop("name", name), **kw)
     return load_robot(res.text), res, path
 
@@ -619,15 +621,29 @@ def urdf_model(path: str | os.PathLike, *, drop_links: Sequence[str] = (), exact
     return pin.buildModelFromXML(ET.tostring(root, encoding="unicode"))
 
 
-def urdf_reduced_model(path: str | os.PathLike, moving: Sequence[str], locked: Mapping[str, float] | None = None):
+def urdf_reduced_model(path: str | os.PathLike, moving: Sequence[str], locked: Mapping[str, float] | None = None,
+                       drop: Sequence[str] = ()):
     """Pinocchio's model of a whole URDF robot with every joint but ``moving`` locked
     (``pinocchio.buildReducedModel``): the reference for :func:`symdyn.importers.urdf.read_urdf`,
     built from the file by Pinocchio's own parser. ``locked`` gives joint values (default 0;
     continuous joints as angles). Joints that share a name with a link are renamed for
     Pinocchio (its reduction refuses such files). Returns the reduced model, whose joints are
-    ``moving`` in order; :func:`configuration` maps joint angles to its configuration vector."""
+    ``moving`` in order; :func:`configuration` maps joint angles to its configuration vector.
+    ``drop``: links whose subtrees are removed from the file first (``--drop``)."""
     pin = _pin()
     root = ET.parse(str(path)).getroot()
+    if drop:
+        children: dict[str, list] = {}
+        for j in root.findall("joint"):
+            children.setdefault(j.find("parent").get("link"), []).append(j)
+        gone, stack = set(), list(drop)
+        while stack:
+            link = stack.pop()
+            gone.add(link)
+            stack.extend(j.find("child").get("link") for j in children.get(link, []))
+        for e in list(root):
+            if (e.tag == "link" and e.get("name") in gone) or (e.tag == "joint" and e.find("child").get("link") in gone):
+                root.remove(e)
     links = {e.get("name") for e in root.findall("link")}
     rename = {}
     for j in root.findall("joint"):
