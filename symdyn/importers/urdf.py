@@ -456,6 +456,8 @@ def _lock_values(u: _Urdf, locks: dict[str, float], route: set[str], relevant: s
                 raise SymdynError(u.path, f"joint {name!r} mimic", f"follows joint {leader!r} of the chain: coupled joints are not supported (leave it out with --drop {j.child})")
             if leader in stack or leader == name:
                 raise SymdynError(u.path, f"joint {name!r} mimic", "mimic joints follow each other in a cycle")
+            if len(stack) >= 64:
+                raise SymdynError(u.path, f"joint {name!r} mimic", "more than 64 mimic joints follow each other")
             v = j.mimic[1] * value_of(leader, stack + (name,)) + j.mimic[2]
         values[name] = v
         return v
@@ -499,6 +501,7 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
     elif base not in u.links:
         raise SymdynError(path, "--base", f"no link named {base!r}{_close(base, u.links)}")
     below_base = set(u.subtree(base))
+    tip_given = tip is not None
     if tip is None:
         tip = _default_tip(u, base)
     elif tip not in u.links:
@@ -528,7 +531,7 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
     values = _lock_values(u, locks, route, below | set(above), warnings)
     moving = [j for j in route_joints if u.joints[j].kind in MOVING]
     if not moving:
-        if tip == base:
+        if not tip_given:
             raise SymdynError(path, "", f"no moving (revolute, continuous or prismatic) joint below link {base!r}")
         raise SymdynError(path, "", f"no moving joint between {base!r} and {tip!r}")
     index = {j: k for k, j in enumerate(moving, start=1)}
