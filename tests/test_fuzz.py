@@ -179,11 +179,14 @@ def test_random_robots_all_paths_agree(description, seed):
         tau_np = module.inverse_dynamics(Q, QD, QDD)
         tau_ne = np.array([NE.inverse_dynamics(chain, *s) for s in zip(Q, QD, QDD)])
         tau_la = np.array([NL.inverse_dynamics(chain, *s) for s in zip(Q, QD, QDD)])
-        assert CHK.relative_error(tau_np, tau_ne) < 1e-10
+        # the references take the description's numbers as given; the derivation takes angles
+        # within 1e-9 rad of right angles as exact (a theta of 1e-9 becomes 0): the change counts
+        tol = max(1e-10, 100 * dyn.structure.largest)
+        assert CHK.relative_error(tau_np, tau_ne) < tol
         assert CHK.relative_error(tau_la, tau_ne) < 1e-9
         M = module.mass_matrix(Q)
-        assert CHK.relative_error(M, np.array([NE.mass_matrix(chain, q) for q in Q])) < 1e-10
-        assert CHK.relative_error(module.gravity_terms(Q), np.array([NE.gravity_terms(chain, q) for q in Q])) < 1e-10
+        assert CHK.relative_error(M, np.array([NE.mass_matrix(chain, q) for q in Q])) < tol
+        assert CHK.relative_error(module.gravity_terms(Q), np.array([NE.gravity_terms(chain, q) for q in Q])) < tol
         if lib is not None:
             for name, want in (("inverse_dynamics", tau_np), ("mass_matrix", M)):
                 (got,), _ = lib.call(name, x)

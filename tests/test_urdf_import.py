@@ -363,3 +363,16 @@ def test_cli_import_prints_what_it_did(tmp_path):
                                "-o", str(tmp_path / "bad.yaml")], capture_output=True, text=True, cwd=ROOT)
         assert proc.returncode in (1, 2) and message in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
         assert not (tmp_path / "bad.yaml").exists()
+
+
+def test_a_cycle_apart_from_the_tree_is_refused_when_used(tmp_path):
+    from symdyn.importers.urdf import read_urdf
+
+    body = (f'<link name="r"/><link name="a">{INERTIAL.format(c="0.1 0 0", r="0 0 0", m=1, i=0.01)}</link><link name="b"/><link name="c"/>'
+            '<joint name="j0" type="revolute"><parent link="r"/><child link="a"/></joint>'
+            '<joint name="j1" type="revolute"><parent link="b"/><child link="c"/></joint>'
+            '<joint name="j2" type="revolute"><parent link="c"/><child link="b"/></joint>')
+    path = urdf(tmp_path, body, "cyc")
+    assert read_urdf(path, base="r").joints == ["j0"]
+    with pytest.raises(symdyn.SymdynError, match="link 'b': the links form a cycle"):
+        read_urdf(path, base="b")

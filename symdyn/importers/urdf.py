@@ -380,10 +380,13 @@ class _Urdf:
         return route
 
     def subtree(self, link: str) -> list[str]:
-        """Links below ``link`` (itself first), depth first."""
-        out, stack = [], [link]
+        """Links below ``link`` (itself first), depth first; cycles are refused."""
+        out, stack, seen = [], [link], set()
         while stack:
             node = stack.pop()
+            if node in seen:
+                raise SymdynError(self.path, f"link {node!r}", "the links form a cycle")
+            seen.add(node)
             out.append(node)
             stack.extend(self.joints[j].child for j in reversed(self.children[node]))
         return out

@@ -583,6 +583,17 @@ def _exact_right_angle(x: float, tol: float) -> float:
     return k * (math.pi / 2) if abs(x - k * (math.pi / 2)) <= tol else x
 
 
+def _remove_links(root: ET.Element, links: set[str]) -> None:
+    """Remove the links, the joints whose child they are, and transmission/gazebo elements."""
+    for e in list(root):
+        if e.tag == "link" and e.get("name") in links:
+            root.remove(e)
+        elif e.tag == "joint" and e.find("child") is not None and e.find("child").get("link") in links:
+            root.remove(e)
+        elif e.tag in ("transmission", "gazebo"):
+            root.remove(e)
+
+
 def urdf_model(path: str | os.PathLike, *, drop_links: Sequence[str] = (), exact_right_angles: bool = False, tol: float = 1e-9):
     """``pinocchio.buildModelFromUrdf`` of ``path`` (fixed base; inertias of links on fixed
     joints merged into their parent joint by Pinocchio).
@@ -606,13 +617,7 @@ def urdf_model(path: str | os.PathLike, *, drop_links: Sequence[str] = (), exact
     missing = drop - known
     if missing:
         raise KeyError(f"{path}: no links {sorted(missing)}")
-    for e in list(root):
-        if e.tag == "link" and e.get("name") in drop:
-            root.remove(e)
-        elif e.tag == "joint" and e.find("child") is not None and e.find("child").get("link") in drop:
-            root.remove(e)
-        elif e.tag in ("transmission", "gazebo"):
-            root.remove(e)
+    _remove_links(root, drop)
     if exact_right_angles:
         for origin in root.iter("origin"):
             rpy = origin.get("rpy")
@@ -641,9 +646,7 @@ def urdf_reduced_model(path: str | os.PathLike, moving: Sequence[str], locked: M
             link = stack.pop()
             gone.add(link)
             stack.extend(j.find("child").get("link") for j in children.get(link, []))
-        for e in list(root):
-            if (e.tag == "link" and e.get("name") in gone) or (e.tag == "joint" and e.find("child").get("link") in gone):
-                root.remove(e)
+        _remove_links(root, gone)
     links = {e.get("name") for e in root.findall("link")}
     rename = {}
     for j in root.findall("joint"):
