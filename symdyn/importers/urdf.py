@@ -471,6 +471,15 @@ def _lock_values(u: _Urdf, locks: dict[str, float], route: set[str], relevant: s
     return values
 
 
+def _has_mass(link: ET.Element) -> bool:
+    """The link declares a positive mass (read leniently: bodies on the base are only listed)."""
+    mass = link.find("inertial/mass")
+    try:
+        return mass is not None and float(mass.get("value", "0")) > 0
+    except ValueError:
+        return False
+
+
 def _close(name: str, known) -> str:
     import difflib
 
@@ -565,11 +574,11 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
         if link not in owner or link == base:
             continue
         k = owner[link]
-        body = u.reader.inertial(u.links[link], f"link {link!r}", warnings)
-        if k == 0:
-            if link not in route_links and body.mass > 0:
+        if k == 0:  # fixed to the base: it never moves, and its data are not used (nor checked)
+            if link not in route_links and _has_mass(u.links[link]):
                 on_base.append(link)
             continue
+        body = u.reader.inertial(u.links[link], f"link {link!r}", warnings)
         bodies[k] = bodies[k] + body.moved(frame[link])
         chain_link = u.joints[moving[k - 1]].child
         if link != chain_link:

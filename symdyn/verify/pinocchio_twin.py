@@ -546,6 +546,8 @@ EXAMPLE_ROBOTS = {
     "talos_left_arm": ("talos_data/robots/talos_left_arm.urdf", None, "arm_left_7_link", {}),
     "baxter_left_arm": ("baxter_description/urdf/baxter.urdf", "torso", "left_wrist", {}),
     "tiago_arm": ("tiago_description/robots/tiago.urdf", "torso_lift_link", "arm_tool_link", {}),
+    # from the mobile base: the torso's prismatic lift moves too; a wheel locked off zero
+    "tiago_torso_arm": ("tiago_description/robots/tiago.urdf", None, "arm_tool_link", {"wheel_left_joint": 0.3}),
     "tiago_pro_arm": ("tiago_pro_description/robots/tiago_pro.urdf", "torso_lift_link", "arm_left_tool_link", {}),
     "pr2_right_arm": ("pr2_description/urdf/pr2.urdf", "torso_lift_link", "r_gripper_palm_link", {}),
     "romeo_left_arm": ("romeo_description/urdf/romeo.urdf", "torso", "l_wrist", {}),
