@@ -103,11 +103,6 @@ class Friction:
         """The Coulomb level for qd < 0 (coulomb unless coulomb_negative is given)."""
         return self.coulomb if self.coulomb_negative is None else self.coulomb_negative
 
-    @property
-    def asymmetric(self) -> bool:
-        """coulomb_negative is given and not identical to coulomb."""
-        return self.coulomb_negative is not None and sp.simplify(self.coulomb_negative - self.coulomb) != 0
-
 
 @dataclass(frozen=True)
 class Link:
