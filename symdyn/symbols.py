@@ -14,7 +14,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-__all__ = ["q", "qd", "qdd", "joint_symbols", "parameter", "JOINT_NAME_RE", "is_joint_name"]
+__all__ = ["q", "qd", "qdd", "joint_symbols", "parameter", "JOINT_NAME_RE", "is_joint_name", "Local", "local"]
 
 #: names that look like joint variables (reserved for every n, not just the robot's dof)
 JOINT_NAME_RE = re.compile(r"^(q|qd|qdd)[0-9]+$")
@@ -22,6 +22,20 @@ JOINT_NAME_RE = re.compile(r"^(q|qd|qdd)[0-9]+$")
 
 def is_joint_name(name: str) -> bool:
     return bool(JOINT_NAME_RE.fullmatch(name))
+
+
+class Local(sp.Symbol):
+    """A name the generated code makes for itself (``t0``, ``x3``, ``s1``, ``c12``, ``d0``, ...).
+
+    sympy compares the class of symbols, so a Local is never the symbol of a description
+    parameter with the same name: a parameter called ``c1`` or ``t0`` stays itself (printed
+    ``p->c1`` in C, ``p_c1`` in numpy) however the code names its cosines and temporaries.
+    """
+
+
+def local(name: str) -> Local:
+    """The generated code's own real symbol ``name`` (see :class:`Local`)."""
+    return Local(name, real=True)
 
 
 @lru_cache(maxsize=None)

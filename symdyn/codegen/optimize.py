@@ -123,7 +123,7 @@ def _trig_symbols(flat: Sequence[sp.Expr], dof: int) -> list[tuple[sp.Symbol, sp
     counter = iter(range(10**6))
     trig = []
     for atom in sorted(atoms, key=lambda a: (sp.default_sort_key(a.args[0]), type(a).__name__)):
-        trig.append((sp.Symbol(_trig_name(type(atom).__name__, atom.args[0], dof, used, counter), real=True), atom))
+        trig.append((S.local(_trig_name(type(atom).__name__, atom.args[0], dof, used, counter)), atom))
     return trig
 
 
@@ -185,7 +185,7 @@ def build_program(outputs: Sequence[tuple[str, Sequence[sp.Expr]]], dof: int,
     definitions = dict(temporaries)
     needed = _needed(flat, definitions) if definitions else set()
     order = [sym for sym, _ in temporaries if sym in needed]
-    renamed = {sym: sp.Symbol(f"t{k}", real=True) for k, sym in enumerate(order)}
+    renamed = {sym: S.local(f"t{k}") for k, sym in enumerate(order)}
     defs = [definitions[sym].xreplace(renamed) for sym in order]
     flat = [e.xreplace(renamed) for e in flat] if renamed else flat
     numbers: dict = {}
@@ -197,7 +197,7 @@ def build_program(outputs: Sequence[tuple[str, Sequence[sp.Expr]]], dof: int,
         defs = [e.xreplace(trig_map) for e in defs]
         flat = [e.xreplace(trig_map) for e in flat]
     # common subexpressions across every intermediate and output
-    gen = sp.numbered_symbols("x", real=True)
+    gen = sp.numbered_symbols("x", cls=S.Local, real=True)
     replacements, reduced = sp.cse(defs + flat, symbols=gen, order="canonical" if not defs else "none")
     reduced_defs, final = reduced[: len(defs)], reduced[len(defs):]
     # order: each cse local right before its first use (its own inputs come earlier)

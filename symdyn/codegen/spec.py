@@ -14,6 +14,7 @@ from typing import Callable, Sequence
 
 import sympy as sp
 
+from .. import symbols as S
 from ..cost import OpCount
 from ..decompose.joint_space import TIP_FORCE, TIP_MOMENT, christoffel_matrix, velocity_pairs
 from ..result import Dynamics
@@ -278,7 +279,7 @@ def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array) -> tuple
     D, invD = [None] * n, [None] * n
 
     def local(name, value):
-        sym = sp.Symbol(name, real=True)
+        sym = S.local(name)
         assign.append((sym, value))
         return sym
 

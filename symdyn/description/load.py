@@ -134,6 +134,7 @@ class _Loader:
         self.sha256 = sha256
         self.warnings: list[SymdynWarning] = []
         self.names: dict[str, sp.Expr] = {}
+        self.robot_prefix: str | None = None
         self.params: list[Parameter] = []
         self.values: dict[sp.Symbol, sp.Expr] = {}  # constants and runtime defaults
         self.angle_unit = "rad"
@@ -268,8 +269,11 @@ class _Loader:
         if len(name) > K.MAX_NAME_LENGTH:
             raise self.error("name", f"too long ({len(name)} characters, at most {K.MAX_NAME_LENGTH})")
         reason = K.reserved_reason(name)
+        if name.startswith("_"):
+            reason = f"{name!r} begins with an underscore (reserved in C)"
         if reason:
             raise self.error("name", f"cannot be used as the robot name: {reason}")
+        self.robot_prefix = name
         return name
 
     # -- parameters ---------------------------------------------------------
@@ -309,6 +313,9 @@ class _Loader:
         if S.is_joint_name(name):
             raise self.error(path, f"parameter name {name!r} is reserved for joint variables (q1.., qd1.., qdd1..)")
         reason = K.reserved_reason(name)
+        prefix = self.robot_prefix
+        if prefix and name.lower().startswith(prefix + "_"):
+            reason = f"names beginning with '{prefix}_' or '{prefix.upper()}_' belong to the generated header ({prefix.upper()}_DOF, {prefix}_params, ...)"
         if reason:
             raise self.error(path, f"parameter name {name!r} is not allowed: {reason}")
 

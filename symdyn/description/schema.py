@@ -47,7 +47,10 @@ MAX_NAME_LENGTH = 64
 MAX_LINKS = 64
 
 # Words a name may not be: it becomes a C identifier (robot prefix, params
-# field) and a Python name in generated modules.
+# field) and a key in generated modules. Everything else is safe by construction: the
+# generated code's own names are symdyn.symbols.Local symbols (never equal to a parameter's),
+# parameters are read as p->NAME in C and p_NAME in numpy, and the C header sets aside any
+# macro named like a parameter (#pragma push_macro / pop_macro).
 C_KEYWORDS = frozenset(
     """auto break case char const continue default do double else enum extern float for goto if inline int long
     register restrict return short signed sizeof static struct switch typedef union unsigned void volatile while
@@ -61,7 +64,6 @@ CPP_KEYWORDS = frozenset(
     requires static_assert static_cast template this thread_local throw try typeid typename using virtual wchar_t
     xor xor_eq""".split()
 )
-RESERVED_IDENTIFIERS = frozenset({"main", "NULL", "errno", "assert", "math", "np", "numpy"})
 FUNCTION_NAMES = frozenset({"sin", "cos", "tan", "sqrt", "pi", "sign"})
 
 
@@ -73,8 +75,8 @@ def reserved_reason(name: str) -> str | None:
         return f"{name!r} is a C/C++ keyword"
     if keyword.iskeyword(name) or name in ("None", "True", "False"):
         return f"{name!r} is a Python keyword"
-    if name in RESERVED_IDENTIFIERS:
-        return f"{name!r} is reserved in generated code"
+    if "__" in name:
+        return f"{name!r} contains a double underscore (reserved in C and C++)"
     return None
 
 

@@ -38,8 +38,21 @@ def parameter_latex(name: str) -> str:
     return f"\\mathit{{{name}}}"
 
 
+#: renderings the notation claims for itself: s_{12}, c_{1} (sines and cosines), θ_{i} and d_{i}
+#: (joint variables, with their dots)
+_NOTATION = re.compile(r"^(s|c|d|\\theta|\\dot\{(d|\\theta)\}|\\ddot\{(d|\\theta)\})_\{[0-9,]+\}$")
+
+
+def _upright(name: str) -> str:
+    return "\\mathrm{" + name.replace("_", "\\_") + "}"
+
+
 def symbol_names(robot: Robot) -> dict[sp.Symbol, str]:
-    """LaTeX of the joint variables (θ or d by joint type) and of the parameters."""
+    """LaTeX of the joint variables (θ or d by joint type) and of the parameters.
+
+    A parameter whose usual rendering would read as the notation's own symbols (a parameter
+    ``s1`` as s_{1}, the sine of θ1; ``theta2`` as θ_{2}; ``d3`` as d_{3}) or as another
+    parameter (``m_1`` and ``m1``) is printed upright under its own name instead."""
     names: dict[sp.Symbol, str] = {}
     for link in robot.links:
         i = link.index
@@ -47,8 +60,13 @@ def symbol_names(robot: Robot) -> dict[sp.Symbol, str]:
         names[S.q(i)] = f"{var}_{{{i}}}"
         names[S.qd(i)] = f"\\dot{{{var}}}_{{{i}}}"
         names[S.qdd(i)] = f"\\ddot{{{var}}}_{{{i}}}"
+    taken: dict[str, int] = {}
     for p in robot.parameters:
-        names[p.symbol] = parameter_latex(p.name)
+        tex = parameter_latex(p.name)
+        taken[tex] = taken.get(tex, 0) + 1
+    for p in robot.parameters:
+        tex = parameter_latex(p.name)
+        names[p.symbol] = _upright(p.name) if _NOTATION.match(tex) or taken[tex] > 1 else tex
     return names
 
 
