@@ -325,7 +325,14 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg
         if v.shape != (n,):
             raise click.BadParameter(f"{name} needs {n} values (one per joint), got {v.size}")
     if tau_file:
-        data = np.genfromtxt(tau_file, delimiter=",", skip_header=0)
+        import io as _io
+
+        from .inputs import read_limited
+
+        try:
+            data = np.genfromtxt(_io.BytesIO(read_limited(tau_file, 50_000_000, "torque table")), delimiter=",", skip_header=0)
+        except ValueError as exc:
+            raise SymdynError(tau_file, "", f"not a table of numbers ({exc})") from None
         if data.ndim == 1:
             data = data[None, :]
         data = data[~np.isnan(data).any(axis=1)]
@@ -402,16 +409,20 @@ def import_urdf_command(urdf: str, base: str | None, tip: str | None, locks: tup
     merged, dropped and ignored.
     """
     from .codegen.files import write_atomic
-    from .importers.urdf import read_urdf
+    from .importers.urdf import read_urdf, where_in_urdf
 
     components = [c for c in task.split(",")] if task is not None else None
     result = read_urdf(urdf, base=base, tip=tip, lock=_lock_option(locks), drop=list(drops), task=components,
                        symbolic=symbolic, name=name)
     for w in result.warnings:
         click.echo(f"{urdf}: warning: {w}", err=True)
-    robot = load_robot(result.text)  # the importer's output is always a valid description
+    try:  # what the description check finds is reported against the URDF's elements
+        robot = load_robot(result.text)
+    except SymdynError as exc:
+        raise SymdynError(urdf, where_in_urdf(result, exc.path), exc.message) from None
     for w in robot.warnings:
-        click.echo(f"{urdf}: warning: {w.path}: {w.message}" if w.path else f"{urdf}: warning: {w.message}", err=True)
+        where = where_in_urdf(result, w.path)
+        click.echo(f"{urdf}: {where}: warning: {w.message}" if where else f"{urdf}: warning: {w.message}", err=True)
     to_stdout = out is None
     if to_stdout:
         click.echo(result.text, nl=False)
@@ -476,13 +487,9 @@ def grade(equations: str, robot_file: str | None, rename: str | None, as_json: b
     from .grade import grade as run_grade
     from .grade import report
 
-    path = Path(equations)
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise SymdynError(equations, "", f"cannot read the equation file ({exc.strerror or exc})") from None
-    if len(raw) > 1_000_000:
-        raise SymdynError(equations, "", "equation file too large (at most 1000000 bytes)")
+    from .inputs import read_limited
+
+    raw = read_limited(equations, 1_000_000, "equation file")
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError:

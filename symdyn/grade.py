@@ -40,7 +40,43 @@ ONE: Units = (Fraction(0), Fraction(0), Fraction(0))
 _BASE = {"kg": (1, 0, 0), "m": (0, 1, 0), "s": (0, 0, 1), "rad": (0, 0, 0), "N": (1, 1, -2), "1": (0, 0, 0)}
 TORQUE: Units = (Fraction(1), Fraction(2), Fraction(-2))
 FORCE: Units = (Fraction(1), Fraction(1), Fraction(-2))
-RULES = ExpressionRules(functions={**FUNCTIONS, "sign": sp.sign}, caret_power=True, max_length=20000, max_tokens=5000)
+RULES = ExpressionRules(functions={**FUNCTIONS, "sign": sp.sign}, caret_power=True, max_length=20000, max_tokens=5000,
+                        declare_hint="declare it on a 'units' line (a parameter) or a 'joint' line (a joint variable), or use --robot")
+
+
+#: an equation whose expansion (products of sums, trigonometric functions of sums) could have more
+#: terms than this is refused before anything is expanded
+MAX_EXPANDED_TERMS = 20000
+
+
+def expansion_bound(expr: sp.Expr) -> float:
+    """An upper bound of the terms of expand(expand_trig(expr)), computed without expanding:
+    products multiply, integer powers of sums are multinomial, sin/cos of a sum of k terms
+    give up to 2^(k-1) products of sines and cosines of the terms."""
+    from math import comb
+
+    if expr.is_Atom:
+        return 1.0
+    if expr.is_Add:
+        return sum(expansion_bound(a) for a in expr.args)
+    if expr.is_Mul:
+        total = 1.0
+        for a in expr.args:
+            total *= expansion_bound(a)
+            if total > 1e300:
+                return float("inf")
+        return total
+    if expr.is_Pow:
+        base = expansion_bound(expr.base)
+        if expr.exp.is_Integer and expr.exp > 0:
+            k = int(expr.exp)
+            return float(comb(int(min(base, 10**6)) + k - 1, k)) if base < 10**6 else float("inf")
+        return base
+    if isinstance(expr, (sp.sin, sp.cos, sp.tan)):
+        arg = expr.args[0]
+        k = len(sp.Add.make_args(arg))
+        return 2.0 ** min(k - 1, 1000) * max(1.0, expansion_bound(arg)) if k > 1 else max(1.0, expansion_bound(arg))
+    return max([1.0] + [expansion_bound(a) for a in expr.args])
 
 
 def _mul(a: Units, b: Units, k: Fraction | int = 1) -> Units:
@@ -175,6 +211,10 @@ def read_equations(text: str, path: str = "<equations>", *, declared: Mapping[st
             expr = parse_expression(body, names, rules=RULES)
         except ExpressionError as exc:
             raise _error(path, number, f"tau{index}: {exc}") from None
+        terms = expansion_bound(expr)
+        if terms > MAX_EXPANDED_TERMS:
+            raise _error(path, number, f"tau{index}: too large to grade: expanding it gives up to {terms:.3g} terms "
+                                       f"(at most {MAX_EXPANDED_TERMS}; a joint torque of an arm has a few hundred)")
         eq.equations[index] = (expr, number, body.strip())
     eq.symbols = names
     return eq

@@ -31,6 +31,7 @@ import sympy as sp
 from .decompose.joint_space import TIP_FORCE, TIP_MOMENT
 from .dynamics.regressor import drive_columns, link_parameters, parameter_symbols, regressor_columns
 from .dynamics.temporaries import Temporaries
+from .errors import SymdynError
 from .verify.evaluate import evaluate_matrix
 
 __all__ = ["Regressor", "regressor", "pivoted_rank", "latex_name"]
@@ -176,10 +177,22 @@ def regressor(dyn) -> Regressor:
         beta[k, c] = 1
     exact = True
     if dep and base:
-        coeffs = _exact_beta(Y, temporaries, base, dep, n, q, qd, qdd, W, nonzero)
+        # the free parameters the combinations depend on (l1 in Izz1 + l1**2 m2; never g, hardly
+        # ever a mass): the exact solve keeps those as symbols and fixes the others
+        def stacked(b):
+            return evaluate_matrix(Y, b, temporaries=temporaries).reshape(K * n, ncol) / scale
+
+        acting = [c for c in dep if nonzero[c]]  # columns of rounding noise are 0 exactly: no say in β
+        influential = _influential(stacked, binding, Wn, base, acting, free, rng) if acting else []
+        fixed = {s: sp.Rational(3 + k, 2) for k, s in enumerate(free) if s not in influential}
+        coeffs = _exact_beta(Y, temporaries, base, dep, n, q, qd, qdd, fixed, influential)
         if coeffs is None:
             exact = False
             coeffs = _numeric_beta(W, base, dep)
+            if influential:  # numbers in β would stand for symbols: refuse rather than be wrong
+                raise SymdynError(dyn.robot.source, "identification",
+                                  f"the base parameters depend on the parameters {', '.join(map(str, influential))} in a way too large "
+                                  "to state exactly: give them values (constant or runtime parameters)")
         for jj, c in enumerate(dep):
             for k in range(len(base)):
                 beta[k, c] = coeffs[k, jj]
@@ -221,19 +234,47 @@ def _rational_states(n: int, count: int, seed: int):
     return out
 
 
-def _exact_beta(Y, temporaries, base, dep, n, q, qd, qdd, W, nonzero):
-    """β (p × d) in exact arithmetic, or None when the regressor is not rational in sin, cos."""
+#: the exact solve keeps at most this many parameters as symbols, for at most this many base columns
+MAX_EXACT_SYMBOLS = 8
+MAX_EXACT_BASE = 120
+
+
+def _influential(stacked, binding, Wn, base, dep, free, rng) -> list:
+    """The free parameters whose value changes the combinations β of the (acting) dependent
+    columns ``dep`` (numerically: β again with one parameter moved at a time); the others can be
+    fixed to any value for the exact solve."""
+    if not free:
+        return []
+    b0 = np.linalg.lstsq(Wn[:, base], Wn[:, dep], rcond=None)[0]
+    tol = 1e-7 * max(1.0, float(np.abs(b0).max(initial=0.0)))
+    out = []
+    for s in free:
+        moved = dict(binding)
+        moved[s] = binding[s] * rng.uniform(1.3, 1.7)
+        W2 = stacked(moved)
+        b2 = np.linalg.lstsq(W2[:, base], W2[:, dep], rcond=None)[0]
+        if not np.all(np.isfinite(b2)) or np.abs(b2 - b0).max(initial=0.0) > tol:
+            out.append(s)
+    return out
+
+
+def _exact_beta(Y, temporaries, base, dep, n, q, qd, qdd, fixed, influential):
+    """β (p × d) in exact arithmetic, or None when the regressor is not rational in sin, cos or
+    the system is too large. ``fixed``: values of the parameters β does not depend on; the
+    ``influential`` ones stay symbols, and the system is solved over the field of rational
+    functions in them (sympy's DomainMatrix: no expression swell, no simplification step)."""
+    from sympy.polys.matrices import DomainMatrix
+
+    if len(influential) > MAX_EXACT_SYMBOLS or len(base) > MAX_EXACT_BASE:
+        return None
     # the program must hold trigonometric functions of single joint angles only
-    trig_ok = True
     for _, e in temporaries:
         for f in e.atoms(sp.sin, sp.cos, sp.tan, sp.Pow):
             if isinstance(f, sp.Pow):
                 if not f.exp.is_Integer:
-                    trig_ok = False
+                    return None
             elif f.args[0] not in q:
-                trig_ok = False
-        if not trig_ok:
-            return None
+                return None
     for e in Y:
         for f in e.atoms(sp.sin, sp.cos, sp.tan):
             if f.args[0] not in q:
@@ -243,7 +284,7 @@ def _exact_beta(Y, temporaries, base, dep, n, q, qd, qdd, W, nonzero):
     states = _rational_states(n, count, 7)
     rows = []
     for t, rate, acc in states:
-        binding = {}
+        binding = dict(fixed)
         for i in range(n):
             ti = t[i]
             binding[sp.sin(q[i])] = 2 * ti / (1 + ti**2)
@@ -257,9 +298,12 @@ def _exact_beta(Y, temporaries, base, dep, n, q, qd, qdd, W, nonzero):
         for r in range(n):
             rows.append(Ys.row(r))
     Wx = sp.Matrix.vstack(*rows)
+    if any(not (e.free_symbols <= set(influential)) for e in Wx):
+        return None
     Wb, Wd = Wx[:, base], Wx[:, dep]
     # p independent rows, chosen numerically on the exact matrix
-    Wbn = np.array(Wb.evalf(30).subs({s: 1.3 for s in Wb.free_symbols}), dtype=float) if Wb.free_symbols else np.array(Wb, dtype=float)
+    probe = {s: 1.3 + 0.1 * k for k, s in enumerate(influential)}
+    Wbn = np.array(Wb.xreplace(probe).evalf(30), dtype=float) if influential else np.array(Wb, dtype=float)
     chosen: list[int] = []
     for r in range(Wbn.shape[0]):
         trial = chosen + [r]
@@ -269,14 +313,20 @@ def _exact_beta(Y, temporaries, base, dep, n, q, qd, qdd, W, nonzero):
             break
     if len(chosen) < p:
         return None
-    A, B = Wb[chosen, :], Wd[chosen, :]
-    sol = A.LUsolve(B)
-    sol = sol.applyfunc(lambda e: sp.factor(sp.cancel(e)) if e.free_symbols else e)
-    # every row (not only the chosen ones) must be satisfied exactly
-    residual = (Wb * sol - Wd).applyfunc(lambda e: sp.cancel(e))
-    if any(e != 0 for e in residual):
+    gens = list(influential)
+    try:
+        dWb = DomainMatrix.from_Matrix(Wb) if not gens else DomainMatrix.from_list_sympy(*Wb.shape, Wb.tolist(), gens=gens)
+        dWd = DomainMatrix.from_Matrix(Wd) if not gens else DomainMatrix.from_list_sympy(*Wd.shape, Wd.tolist(), gens=gens)
+        dWb, dWd = dWb.unify(dWd)
+        field = dWb.domain.get_field()
+        dWb, dWd = dWb.convert_to(field), dWd.convert_to(field)
+        sol = dWb.extract(chosen, list(range(p))).lu_solve(dWd.extract(chosen, list(range(len(dep)))))
+        # every row (not only the chosen ones) must be satisfied exactly
+        if not (dWb.matmul(sol) - dWd).is_zero_matrix:
+            return None
+    except (ValueError, ZeroDivisionError, NotImplementedError, sp.polys.polyerrors.PolificationFailed, sp.polys.polyerrors.CoercionFailed):
         return None
-    return sol.applyfunc(sp.expand)
+    return sol.to_Matrix().applyfunc(lambda e: sp.expand(sp.cancel(e)) if e.free_symbols else e)
 
 
 def _substitute_trig(Y, temporaries, binding):

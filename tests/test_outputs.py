@@ -126,11 +126,11 @@ def test_failure_while_staging_the_second_file_keeps_every_old_file(previous, mo
     real_stage = F._stage
     calls = []
 
-    def failing_stage(path, text):
+    def failing_stage(path, text, *rest):
         calls.append(path.name)
         if len(calls) == 2:
             raise OSError(28, "No space left on device")
-        return real_stage(path, text)
+        return real_stage(path, text, *rest)
 
     monkeypatch.setattr(F, "_stage", failing_stage)
     with pytest.raises(SymdynError, match="No space left on device"):

@@ -86,6 +86,22 @@ static inline matlab_3r_real matlab_3r_sign(matlab_3r_real x)
     return (matlab_3r_real)((x > 0) - (x < 0));
 }
 
+/* a quiet NaN (the outputs of a failed call) */
+static inline matlab_3r_real matlab_3r_nan_(void)
+{
+    return (matlab_3r_real)NAN;
+}
+
+/* 1 when all n values are finite (neither NaN nor infinite) */
+static inline int matlab_3r_finite_(const matlab_3r_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i)
+        if (!isfinite(x[i]))
+            return 0;
+    return 1;
+}
+
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
  * (6.45)-(6.53), (6.114); 37 mul, 29 add, 0 div, calls: cos 3, sin 3.
  */
@@ -98,35 +114,35 @@ static inline void matlab_3r_inverse_dynamics(const matlab_3r_real q[3], const m
     const matlab_3r_real c3 = matlab_3r_cos(q[2]);
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
     const matlab_3r_real x0 = 9.81*c1;
-    const matlab_3r_real t0 = x0 + 2.0*qdd[0];
+    const matlab_3r_real t0 = 2.0*qdd[0] + x0;
     const matlab_3r_real t1 = qd[0] + qd[1];
     const matlab_3r_real t2 = qdd[0] + qdd[1];
     const matlab_3r_real x1 = -4.0*qd[0]*qd[0] + 9.81*s1;
-    const matlab_3r_real x2 = x0 + 4.0*qdd[0];
+    const matlab_3r_real x2 = 4.0*qdd[0] + x0;
     const matlab_3r_real t3 = c2*x1 + s2*x2;
     const matlab_3r_real t4 = c2*x2 - s2*x1;
     const matlab_3r_real x3 = -t3;
     const matlab_3r_real x4 = t1*t1;
     const matlab_3r_real t5 = -x3 - 1.5*x4;
-    const matlab_3r_real t6 = t4 + 1.5*t2;
+    const matlab_3r_real t6 = 1.5*t2 + t4;
     const matlab_3r_real t7 = qd[2] + t1;
     const matlab_3r_real t8 = qdd[2] + t2;
     const matlab_3r_real x5 = -x3 - 3.0*x4;
-    const matlab_3r_real x6 = t4 + 3.0*t2;
+    const matlab_3r_real x6 = 3.0*t2 + t4;
     const matlab_3r_real t9 = c3*x5 + s3*x6;
     const matlab_3r_real t10 = c3*x6 - s3*x5;
-    const matlab_3r_real t11 = t9 - t7*t7;
+    const matlab_3r_real t11 = -t7*t7 + t9;
     const matlab_3r_real t12 = t10 + t8;
     const matlab_3r_real x7 = 10.0*t12;
-    const matlab_3r_real t13 = x7 + 0.1*t8;
+    const matlab_3r_real t13 = 0.1*t8 + x7;
     const matlab_3r_real x8 = 10.0*t11;
     const matlab_3r_real t14 = c3*x8 - s3*x7;
     const matlab_3r_real t15 = c3*x7 + s3*x8;
-    const matlab_3r_real t16 = t13 + 3.0*t15 + 0.2*t2 + 22.5*t6;
-    const matlab_3r_real t17 = t14 + 15.0*t5;
-    const matlab_3r_real t18 = t15 + 15.0*t6;
+    const matlab_3r_real t16 = 3.0*t15 + 0.2*t2 + 22.5*t6 + t13;
+    const matlab_3r_real t17 = 15.0*t5 + t14;
+    const matlab_3r_real t18 = 15.0*t6 + t15;
     const matlab_3r_real t19 = c2*t18 + s2*t17;
-    const matlab_3r_real t20 = t16 + 0.5*qdd[0] + 4.0*t19 + 40.0*t0;
+    const matlab_3r_real t20 = 0.5*qdd[0] + 4.0*t19 + 40.0*t0 + t16;
     tau[0] = t20;
     tau[1] = t16;
     tau[2] = t13;
@@ -134,12 +150,18 @@ static inline void matlab_3r_inverse_dynamics(const matlab_3r_real q[3], const m
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
  * (6.115); 58 mul, 41 add, 3 div, calls: cos 3, sin 3.
- * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN).
+ * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real tau[3], matlab_3r_real qdd[3])
 {
     matlab_3r_real M[9];
     matlab_3r_real h[3];
+    if (!matlab_3r_finite_(q, 3) || !matlab_3r_finite_(qd, 3) || !matlab_3r_finite_(tau, 3)) {  /* a diverged state */
+        int i;
+        for (i = 0; i < 3; ++i)
+            qdd[i] = matlab_3r_nan_();
+        return 2;
+    }
     const matlab_3r_real c1 = matlab_3r_cos(q[0]);
     const matlab_3r_real s1 = matlab_3r_sin(q[0]);
     const matlab_3r_real c2 = matlab_3r_cos(q[1]);
@@ -158,26 +180,26 @@ static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const ma
     const matlab_3r_real x4 = -x2 - 3.0*x3;
     const matlab_3r_real t5 = c3*x4 + s3*t3;
     const matlab_3r_real t6 = c3*t3 - s3*x4;
-    const matlab_3r_real t7 = t5 - t1*t1;
+    const matlab_3r_real t7 = -t1*t1 + t5;
     const matlab_3r_real x5 = 10.0*t6;
     const matlab_3r_real x6 = 10.0*c3;
     const matlab_3r_real t8 = t7*x6 - s3*x5;
     const matlab_3r_real x7 = 10.0*s3;
     const matlab_3r_real t9 = c3*x5 + t7*x7;
-    const matlab_3r_real t10 = x5 + 3.0*t9 + 22.5*t3;
-    const matlab_3r_real t11 = t8 + 15.0*t4;
-    const matlab_3r_real t12 = t9 + 15.0*t3;
+    const matlab_3r_real t10 = 3.0*t9 + 22.5*t3 + x5;
+    const matlab_3r_real t11 = 15.0*t4 + t8;
+    const matlab_3r_real t12 = 15.0*t3 + t9;
     const matlab_3r_real t13 = c2*t12 + s2*t11;
-    const matlab_3r_real t14 = t10 + 4.0*t13 + 392.4*c1;
+    const matlab_3r_real t14 = 4.0*t13 + 392.4*c1 + t10;
     const matlab_3r_real t15 = 52.5 + x6;
     const matlab_3r_real t16 = 134.05 + 60.0*c3;
     const matlab_3r_real x8 = -s2*x7;
-    const matlab_3r_real t17 = x8 + c2*t15;
-    const matlab_3r_real t18 = 480.5 + t16 + 8.0*t17;
-    const matlab_3r_real t19 = t16 + 4.0*t17;
+    const matlab_3r_real t17 = c2*t15 + x8;
+    const matlab_3r_real t18 = 480.5 + 8.0*t17 + t16;
+    const matlab_3r_real t19 = 4.0*t17 + t16;
     const matlab_3r_real t20 = 10.1 + 30.0*c3;
-    const matlab_3r_real t21 = x8 + c2*x6;
-    const matlab_3r_real t22 = t20 + 4.0*t21;
+    const matlab_3r_real t21 = c2*x6 + x8;
+    const matlab_3r_real t22 = 4.0*t21 + t20;
     M[0] = t18;
     M[1] = t19;
     M[2] = t22;
@@ -198,7 +220,7 @@ static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const ma
         const matlab_3r_real e1_0 = d0*l1_0;
         const matlab_3r_real d1 = M[4] - e1_0*l1_0;
         const matlab_3r_real r1 = 1.0/d1;
-        const matlab_3r_real l2_1 = r1*(M[5] - e1_0*l2_0);
+        const matlab_3r_real l2_1 = (M[5] - e1_0*l2_0)*r1;
         const matlab_3r_real e2_0 = d0*l2_0;
         const matlab_3r_real e2_1 = d1*l2_1;
         const matlab_3r_real d2 = M[8] - e2_0*l2_0 - e2_1*l2_1;
@@ -211,12 +233,18 @@ static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const ma
         if (!(d0 > 0) || !(d1 > 0) || !(d2 > 0)) {  /* M not positive definite */
             int i;
             for (i = 0; i < 3; ++i)
-                qdd[i] = (matlab_3r_real)NAN;
+                qdd[i] = matlab_3r_nan_();
             return 1;
         }
         qdd[0] = r0*z0 - l1_0*x_1 - l2_0*x_2;
         qdd[1] = x_1;
         qdd[2] = x_2;
+        if (!matlab_3r_finite_(qdd, 3)) {  /* overflow: not a result */
+            int i;
+            for (i = 0; i < 3; ++i)
+                qdd[i] = matlab_3r_nan_();
+            return 2;
+        }
     }
     return 0;
 }
@@ -233,41 +261,41 @@ static inline void matlab_3r_inverse_dynamics_wrench(const matlab_3r_real q[3], 
     const matlab_3r_real c3 = matlab_3r_cos(q[2]);
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
     const matlab_3r_real x0 = 9.81*c1;
-    const matlab_3r_real t0 = x0 + 2.0*qdd[0];
+    const matlab_3r_real t0 = 2.0*qdd[0] + x0;
     const matlab_3r_real t1 = qd[0] + qd[1];
     const matlab_3r_real t2 = qdd[0] + qdd[1];
     const matlab_3r_real x1 = -4.0*qd[0]*qd[0] + 9.81*s1;
-    const matlab_3r_real x2 = x0 + 4.0*qdd[0];
+    const matlab_3r_real x2 = 4.0*qdd[0] + x0;
     const matlab_3r_real t3 = c2*x1 + s2*x2;
     const matlab_3r_real t4 = c2*x2 - s2*x1;
     const matlab_3r_real x3 = -t3;
     const matlab_3r_real x4 = t1*t1;
     const matlab_3r_real t5 = -x3 - 1.5*x4;
-    const matlab_3r_real t6 = t4 + 1.5*t2;
+    const matlab_3r_real t6 = 1.5*t2 + t4;
     const matlab_3r_real t7 = qd[2] + t1;
     const matlab_3r_real t8 = qdd[2] + t2;
     const matlab_3r_real x5 = -x3 - 3.0*x4;
-    const matlab_3r_real x6 = t4 + 3.0*t2;
+    const matlab_3r_real x6 = 3.0*t2 + t4;
     const matlab_3r_real t9 = c3*x5 + s3*x6;
     const matlab_3r_real t10 = c3*x6 - s3*x5;
-    const matlab_3r_real t11 = t9 - t7*t7;
+    const matlab_3r_real t11 = -t7*t7 + t9;
     const matlab_3r_real t12 = t10 + t8;
     const matlab_3r_real x7 = 10.0*t12;
-    const matlab_3r_real t13 = x7 + 0.1*t8;
+    const matlab_3r_real t13 = 0.1*t8 + x7;
     const matlab_3r_real x8 = 10.0*t11;
     const matlab_3r_real t14 = c3*x8 - s3*x7;
     const matlab_3r_real t15 = c3*x7 + s3*x8;
-    const matlab_3r_real t16 = t13 + 3.0*t15 + 0.2*t2 + 22.5*t6;
-    const matlab_3r_real t17 = t14 + 15.0*t5;
-    const matlab_3r_real t18 = t15 + 15.0*t6;
+    const matlab_3r_real t16 = 3.0*t15 + 0.2*t2 + 22.5*t6 + t13;
+    const matlab_3r_real t17 = 15.0*t5 + t14;
+    const matlab_3r_real t18 = 15.0*t6 + t15;
     const matlab_3r_real t19 = c2*t18 + s2*t17;
-    const matlab_3r_real t20 = t16 + 0.5*qdd[0] + 4.0*t19 + 40.0*t0;
+    const matlab_3r_real t20 = 0.5*qdd[0] + 4.0*t19 + 40.0*t0 + t16;
     const matlab_3r_real t21 = f_tip[5] + 2.0*f_tip[1];
     const matlab_3r_real t22 = f_tip[0]*c3 - f_tip[1]*s3;
     const matlab_3r_real t23 = f_tip[0]*s3 + f_tip[1]*c3;
-    const matlab_3r_real t24 = t21 + 3.0*t23;
+    const matlab_3r_real t24 = 3.0*t23 + t21;
     const matlab_3r_real t25 = c2*t23 + s2*t22;
-    const matlab_3r_real t26 = t24 + 4.0*t25;
+    const matlab_3r_real t26 = 4.0*t25 + t24;
     tau[0] = t20 + t26;
     tau[1] = t16 + t24;
     tau[2] = t13 + t21;
@@ -285,8 +313,8 @@ static inline void matlab_3r_mass_matrix(const matlab_3r_real q[3], matlab_3r_re
     const matlab_3r_real x1 = 40.0*c23;
     const matlab_3r_real x2 = 134.05 + x0;
     const matlab_3r_real x3 = 10.1 + 30.0*c3;
-    M[0] = 614.55 + x0 + 80.0*c23 + 420.0*c2;
-    M[1] = x1 + x2 + 210.0*c2;
+    M[0] = 614.55 + 80.0*c23 + 420.0*c2 + x0;
+    M[1] = 210.0*c2 + x1 + x2;
     M[2] = x1 + x3;
     M[3] = M[1];
     M[4] = x2;
@@ -319,26 +347,26 @@ static inline void matlab_3r_dynamics_terms(const matlab_3r_real q[3], const mat
     const matlab_3r_real x4 = -x2 - 3.0*x3;
     const matlab_3r_real t5 = c3*x4 + s3*t3;
     const matlab_3r_real t6 = c3*t3 - s3*x4;
-    const matlab_3r_real t7 = t5 - t1*t1;
+    const matlab_3r_real t7 = -t1*t1 + t5;
     const matlab_3r_real x5 = 10.0*t6;
     const matlab_3r_real x6 = 10.0*c3;
     const matlab_3r_real t8 = t7*x6 - s3*x5;
     const matlab_3r_real x7 = 10.0*s3;
     const matlab_3r_real t9 = c3*x5 + t7*x7;
-    const matlab_3r_real t10 = x5 + 3.0*t9 + 22.5*t3;
-    const matlab_3r_real t11 = t8 + 15.0*t4;
-    const matlab_3r_real t12 = t9 + 15.0*t3;
+    const matlab_3r_real t10 = 3.0*t9 + 22.5*t3 + x5;
+    const matlab_3r_real t11 = 15.0*t4 + t8;
+    const matlab_3r_real t12 = 15.0*t3 + t9;
     const matlab_3r_real t13 = c2*t12 + s2*t11;
-    const matlab_3r_real t14 = t10 + 4.0*t13 + 392.4*c1;
+    const matlab_3r_real t14 = 4.0*t13 + 392.4*c1 + t10;
     const matlab_3r_real t15 = 52.5 + x6;
     const matlab_3r_real t16 = 134.05 + 60.0*c3;
     const matlab_3r_real x8 = -s2*x7;
-    const matlab_3r_real t17 = x8 + c2*t15;
-    const matlab_3r_real t18 = 480.5 + t16 + 8.0*t17;
-    const matlab_3r_real t19 = t16 + 4.0*t17;
+    const matlab_3r_real t17 = c2*t15 + x8;
+    const matlab_3r_real t18 = 480.5 + 8.0*t17 + t16;
+    const matlab_3r_real t19 = 4.0*t17 + t16;
     const matlab_3r_real t20 = 10.1 + 30.0*c3;
-    const matlab_3r_real t21 = x8 + c2*x6;
-    const matlab_3r_real t22 = t20 + 4.0*t21;
+    const matlab_3r_real t21 = c2*x6 + x8;
+    const matlab_3r_real t22 = 4.0*t21 + t20;
     M[0] = t18;
     M[1] = t19;
     M[2] = t22;
@@ -373,16 +401,16 @@ static inline void matlab_3r_velocity_terms(const matlab_3r_real q[3], const mat
     const matlab_3r_real x3 = -x1 - 3.0*x2;
     const matlab_3r_real t5 = c3*x3 + s3*t3;
     const matlab_3r_real t6 = c3*t3 - s3*x3;
-    const matlab_3r_real t7 = t5 - t1*t1;
+    const matlab_3r_real t7 = -t1*t1 + t5;
     const matlab_3r_real x4 = 10.0*t6;
     const matlab_3r_real x5 = 10.0*t7;
     const matlab_3r_real t8 = c3*x5 - s3*x4;
     const matlab_3r_real t9 = c3*x4 + s3*x5;
-    const matlab_3r_real t10 = x4 + 3.0*t9 + 22.5*t3;
-    const matlab_3r_real t11 = t8 + 15.0*t4;
-    const matlab_3r_real t12 = t9 + 15.0*t3;
+    const matlab_3r_real t10 = 3.0*t9 + 22.5*t3 + x4;
+    const matlab_3r_real t11 = 15.0*t4 + t8;
+    const matlab_3r_real t12 = 15.0*t3 + t9;
     const matlab_3r_real t13 = c2*t12 + s2*t11;
-    const matlab_3r_real t14 = t10 + 4.0*t13;
+    const matlab_3r_real t14 = 4.0*t13 + t10;
     V[0] = t14;
     V[1] = t10;
     V[2] = x4;
@@ -397,8 +425,8 @@ static inline void matlab_3r_gravity_terms(const matlab_3r_real q[3], matlab_3r_
     const matlab_3r_real c12 = matlab_3r_cos(q[0] + q[1]);
     const matlab_3r_real c123 = matlab_3r_cos(q[0] + q[1] + q[2]);
     const matlab_3r_real x0 = 98.1*c123;
-    const matlab_3r_real x1 = x0 + 515.025*c12;
-    G[0] = x1 + 1373.4*c1;
+    const matlab_3r_real x1 = 515.025*c12 + x0;
+    G[0] = 1373.4*c1 + x1;
     G[1] = x1;
     G[2] = x0;
 }
@@ -446,7 +474,7 @@ static inline void matlab_3r_centrifugal_coefficients(const matlab_3r_real q[3],
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
     const matlab_3r_real s23 = matlab_3r_sin(q[1] + q[2]);
     const matlab_3r_real x0 = 40.0*s23;
-    const matlab_3r_real x1 = x0 + 210.0*s2;
+    const matlab_3r_real x1 = 210.0*s2 + x0;
     const matlab_3r_real x2 = 30.0*s3;
     const matlab_3r_real x3 = x0 + x2;
     C[0] = 0.0;
@@ -477,37 +505,37 @@ static inline void matlab_3r_coriolis_matrix(const matlab_3r_real q[3], const ma
     const matlab_3r_real x2 = -3.0 - x1;
     const matlab_3r_real x3 = s3*x2;
     const matlab_3r_real x9 = c3*x4;
-    const matlab_3r_real x10 = x9 - x3;
+    const matlab_3r_real x10 = -x3 + x9;
     const matlab_3r_real x11 = 10.0*x10;
-    const matlab_3r_real x12 = x8 + c3*x11;
+    const matlab_3r_real x12 = c3*x11 + x8;
     const matlab_3r_real x5 = s3*x4;
-    const matlab_3r_real x6 = x5 + c3*x2;
+    const matlab_3r_real x6 = c3*x2 + x5;
     const matlab_3r_real x7 = -1.0 + x6;
-    const matlab_3r_real x13 = x1*(x12 + 10.0*s3*x7);
+    const matlab_3r_real x13 = (10.0*s3*x7 + x12)*x1;
     const matlab_3r_real x14 = 60.0*c2;
-    const matlab_3r_real x15 = 22.5 + x14 + s3*x11;
-    const matlab_3r_real x16 = x4*(-x15 + 10.0*c3*x7);
+    const matlab_3r_real x15 = 22.5 + s3*x11 + x14;
+    const matlab_3r_real x16 = (-x15 + 10.0*c3*x7)*x4;
     const matlab_3r_real x17 = 30.0*s3;
     const matlab_3r_real x18 = x17*x7;
-    const matlab_3r_real x19 = x13 + x16 + x18 - 10.0*x3 + 30.0*c3*x10;
+    const matlab_3r_real x19 = -10.0*x3 + 30.0*c3*x10 + x13 + x16 + x18;
     const matlab_3r_real x20 = -4.0 + x6;
-    const matlab_3r_real x21 = x0 + x17 + 40.0*c2*s3;
+    const matlab_3r_real x21 = 40.0*c2*s3 + x0 + x17;
     const matlab_3r_real x22 = 0.5*qd[2];
     const matlab_3r_real x23 = -12.0 - x1;
     const matlab_3r_real x24 = s3*x23;
-    const matlab_3r_real x25 = x9 - x24;
-    const matlab_3r_real x26 = -4.0 + x5 + c3*x23;
+    const matlab_3r_real x25 = -x24 + x9;
+    const matlab_3r_real x26 = -4.0 + c3*x23 + x5;
     const matlab_3r_real x27 = 10.0*x25;
     const matlab_3r_real x28 = 3.0*c3;
     const matlab_3r_real x29 = -1.0 - x28;
     const matlab_3r_real x30 = x17*x29;
     const matlab_3r_real x31 = c3*x17;
-    const matlab_3r_real x32 = x1*(x31 + 10.0*s3*x29);
+    const matlab_3r_real x32 = (10.0*s3*x29 + x31)*x1;
     const matlab_3r_real x33 = 22.5 + 30.0*s3*s3;
-    const matlab_3r_real x34 = x4*(-x33 + 10.0*c3*x29);
-    const matlab_3r_real x35 = x17 + x30 + x32 + x34 + 90.0*c3*s3;
+    const matlab_3r_real x34 = (-x33 + 10.0*c3*x29)*x4;
+    const matlab_3r_real x35 = 90.0*c3*s3 + x17 + x30 + x32 + x34;
     const matlab_3r_real x44 = x19 + x35;
-    const matlab_3r_real x45 = c2*(x8 + c3*x27 + 10.0*s3*x26) + s2*(-90.0 - x14 - s3*x27 + 10.0*c3*x26);
+    const matlab_3r_real x45 = (c3*x27 + 10.0*s3*x26 + x8)*c2 + (-90.0 - x14 - s3*x27 + 10.0*c3*x26)*s2;
     const matlab_3r_real x46 = c3*x25 + s3*x26;
     const matlab_3r_real x36 = -5.0*x24 + 2.0*x45 + 15.0*x46 - 0.5*x44;
     const matlab_3r_real x37 = -4.0 - x28;
@@ -517,10 +545,10 @@ static inline void matlab_3r_coriolis_matrix(const matlab_3r_real q[3], const ma
     const matlab_3r_real x41 = qd[0]*x17 + qd[1]*x17;
     const matlab_3r_real x42 = x40 + x41;
     const matlab_3r_real x43 = -x40;
-    Cm[0] = qd[0]*(x0 + x19 + 90.0*s2) + qd[1]*x36 + x22*(x21 - x13 - x16 - x18 + x1*(x12 + 10.0*s3*x20) + x17*x20 + x4*(-x15 + 10.0*c3*x20));
-    Cm[1] = qd[0]*x36 + qd[1]*x35 + x22*(x21 - x30 - x32 - x34 + x1*(x31 + 10.0*s3*x37) + x17*x37 + x4*(-x33 + 10.0*c3*x37));
+    Cm[0] = qd[0]*(90.0*s2 + x0 + x19) + qd[1]*x36 + (-x13 - x16 - x18 + (-x15 + 10.0*c3*x20)*x4 + (10.0*s3*x20 + x12)*x1 + x17*x20 + x21)*x22;
+    Cm[1] = qd[0]*x36 + qd[1]*x35 + (-x30 - x32 - x34 + (-x33 + 10.0*c3*x37)*x4 + (10.0*s3*x37 + x31)*x1 + x17*x37 + x21)*x22;
     Cm[2] = -x39 - x42 - qd[1]*x38 - qd[2]*x38;
-    Cm[3] = x39 + x43 + 210.0*qd[0]*s2;
+    Cm[3] = 210.0*qd[0]*s2 + x39 + x43;
     Cm[4] = x43;
     Cm[5] = -x42;
     Cm[6] = x39 + x41;
@@ -570,12 +598,12 @@ static inline void matlab_3r_kinetic_energy(const matlab_3r_real q[3], const mat
     const matlab_3r_real t0 = 52.5 + x0;
     const matlab_3r_real t1 = 134.05 + 60.0*c3;
     const matlab_3r_real x1 = -10.0*s2*s3;
-    const matlab_3r_real t2 = x1 + c2*t0;
-    const matlab_3r_real t3 = 480.5 + t1 + 8.0*t2;
-    const matlab_3r_real t4 = t1 + 4.0*t2;
+    const matlab_3r_real t2 = c2*t0 + x1;
+    const matlab_3r_real t3 = 480.5 + 8.0*t2 + t1;
+    const matlab_3r_real t4 = 4.0*t2 + t1;
     const matlab_3r_real t5 = 10.1 + 30.0*c3;
-    const matlab_3r_real t6 = x1 + c2*x0;
-    const matlab_3r_real t7 = t5 + 4.0*t6;
+    const matlab_3r_real t6 = c2*x0 + x1;
+    const matlab_3r_real t7 = 4.0*t6 + t5;
     const matlab_3r_real x2 = qd[0]*(qd[0]*t3 + qd[1]*t4 + qd[2]*t7) + qd[1]*(qd[0]*t4 + qd[1]*t1 + qd[2]*t5) + qd[2]*(10.1*qd[2] + qd[0]*t7 + qd[1]*t5);
     k[0] = 0.5*x2;
 }
@@ -604,10 +632,10 @@ static inline void matlab_3r_regressor(const matlab_3r_real q[3], const matlab_3
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
     const matlab_3r_real t0 = qd[0] + qd[1];
     const matlab_3r_real t1 = qdd[0] + qdd[1];
-    const matlab_3r_real x0 = -9.81*s1;
-    const matlab_3r_real x1 = -x0 - 4.0*qd[0]*qd[0];
+    const matlab_3r_real x0 = 9.81*s1;
+    const matlab_3r_real x1 = -4.0*qd[0]*qd[0] + x0;
     const matlab_3r_real x2 = 9.81*c1;
-    const matlab_3r_real x3 = x2 + 4.0*qdd[0];
+    const matlab_3r_real x3 = 4.0*qdd[0] + x2;
     const matlab_3r_real t2 = c2*x1 + s2*x3;
     const matlab_3r_real t3 = c2*x3 - s2*x1;
     const matlab_3r_real t4 = qd[2] + t0;
@@ -615,33 +643,33 @@ static inline void matlab_3r_regressor(const matlab_3r_real q[3], const matlab_3
     const matlab_3r_real x4 = -t2;
     const matlab_3r_real x5 = t0*t0;
     const matlab_3r_real x6 = -x4 - 3.0*x5;
-    const matlab_3r_real x7 = t3 + 3.0*t1;
+    const matlab_3r_real x7 = 3.0*t1 + t3;
     const matlab_3r_real t6 = c3*x6 + s3*x7;
     const matlab_3r_real t7 = c3*x7 - s3*x6;
     const matlab_3r_real t8 = c2*t3 + s2*t2;
     const matlab_3r_real t9 = -x5;
     const matlab_3r_real t10 = c2*t9 - s2*t1;
     const matlab_3r_real t11 = c2*t1 + s2*t9;
-    const matlab_3r_real t12 = t3 + 4.0*t11;
-    const matlab_3r_real t13 = x4 + 4.0*t10;
+    const matlab_3r_real t12 = 4.0*t11 + t3;
+    const matlab_3r_real t13 = 4.0*t10 + x4;
     const matlab_3r_real t14 = c3*t6 - s3*t7;
     const matlab_3r_real t15 = c3*t7 + s3*t6;
     const matlab_3r_real t16 = c2*t15 + s2*t14;
     const matlab_3r_real x8 = 3.0*t15;
-    const matlab_3r_real t17 = x8 + 4.0*t16;
+    const matlab_3r_real t17 = 4.0*t16 + x8;
     const matlab_3r_real t18 = -t4*t4;
     const matlab_3r_real t19 = c3*t18 - s3*t5;
     const matlab_3r_real t20 = c3*t5 + s3*t18;
-    const matlab_3r_real t21 = t7 + 3.0*t20;
+    const matlab_3r_real t21 = 3.0*t20 + t7;
     const matlab_3r_real t22 = c2*t19 - s2*t20;
     const matlab_3r_real t23 = c2*t20 + s2*t19;
-    const matlab_3r_real t24 = t21 + 4.0*t23;
+    const matlab_3r_real t24 = 4.0*t23 + t21;
     const matlab_3r_real x9 = -t6;
-    const matlab_3r_real t25 = x9 + 3.0*t19;
-    const matlab_3r_real t26 = t25 + 4.0*t22;
+    const matlab_3r_real t25 = 3.0*t19 + x9;
+    const matlab_3r_real t26 = 4.0*t22 + t25;
     Y[0] = 0.0;
     Y[1] = x2;
-    Y[2] = x0;
+    Y[2] = -x0;
     Y[3] = 0.0;
     Y[4] = 0.0;
     Y[5] = 0.0;
@@ -762,10 +790,10 @@ static inline void matlab_3r_base_regressor(const matlab_3r_real q[3], const mat
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
     const matlab_3r_real t0 = qd[0] + qd[1];
     const matlab_3r_real t1 = qdd[0] + qdd[1];
-    const matlab_3r_real x0 = -9.81*s1;
-    const matlab_3r_real x1 = -x0 - 4.0*qd[0]*qd[0];
+    const matlab_3r_real x0 = 9.81*s1;
+    const matlab_3r_real x1 = -4.0*qd[0]*qd[0] + x0;
     const matlab_3r_real x2 = 9.81*c1;
-    const matlab_3r_real x3 = x2 + 4.0*qdd[0];
+    const matlab_3r_real x3 = 4.0*qdd[0] + x2;
     const matlab_3r_real t2 = c2*x1 + s2*x3;
     const matlab_3r_real t3 = c2*x3 - s2*x1;
     const matlab_3r_real t4 = qd[2] + t0;
@@ -773,26 +801,26 @@ static inline void matlab_3r_base_regressor(const matlab_3r_real q[3], const mat
     const matlab_3r_real x4 = -t2;
     const matlab_3r_real x5 = t0*t0;
     const matlab_3r_real x6 = -x4 - 3.0*x5;
-    const matlab_3r_real x7 = t3 + 3.0*t1;
+    const matlab_3r_real x7 = 3.0*t1 + t3;
     const matlab_3r_real t6 = c3*x6 + s3*x7;
     const matlab_3r_real t7 = c3*x7 - s3*x6;
     const matlab_3r_real t8 = -x5;
     const matlab_3r_real t9 = c2*t8 - s2*t1;
     const matlab_3r_real t10 = c2*t1 + s2*t8;
-    const matlab_3r_real t11 = t3 + 4.0*t10;
+    const matlab_3r_real t11 = 4.0*t10 + t3;
     const matlab_3r_real t12 = -t2 + 4.0*t9;
     const matlab_3r_real t13 = -t4*t4;
     const matlab_3r_real t14 = c3*t13 - s3*t5;
     const matlab_3r_real t15 = c3*t5 + s3*t13;
-    const matlab_3r_real t16 = t7 + 3.0*t15;
+    const matlab_3r_real t16 = 3.0*t15 + t7;
     const matlab_3r_real t17 = c2*t14 - s2*t15;
     const matlab_3r_real t18 = c2*t15 + s2*t14;
-    const matlab_3r_real t19 = t16 + 4.0*t18;
+    const matlab_3r_real t19 = 4.0*t18 + t16;
     const matlab_3r_real x8 = -t6;
-    const matlab_3r_real t20 = x8 + 3.0*t14;
-    const matlab_3r_real t21 = t20 + 4.0*t17;
+    const matlab_3r_real t20 = 3.0*t14 + x8;
+    const matlab_3r_real t21 = 4.0*t17 + t20;
     Yb[0] = x2;
-    Yb[1] = x0;
+    Yb[1] = -x0;
     Yb[2] = qdd[0];
     Yb[3] = t11;
     Yb[4] = t12;

@@ -131,14 +131,14 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del q3
     x0 = 9.81*c1
     del c1
-    t0 = x0 + 2.0*qdd1
+    t0 = 2.0*qdd1 + x0
     t1 = qd1 + qd2
     del qd2
     t2 = qdd1 + qdd2
     del qdd2
     x1 = -4.0*qd1*qd1 + 9.81*s1
     del qd1, s1
-    x2 = x0 + 4.0*qdd1
+    x2 = 4.0*qdd1 + x0
     del x0
     t3 = c2*x1 + s2*x2
     t4 = c2*x2 - s2*x1
@@ -147,40 +147,40 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del t3
     x4 = t1*t1
     t5 = -x3 - 1.5*x4
-    t6 = t4 + 1.5*t2
+    t6 = 1.5*t2 + t4
     t7 = qd3 + t1
     del qd3, t1
     t8 = qdd3 + t2
     del qdd3
     x5 = -x3 - 3.0*x4
     del x3, x4
-    x6 = t4 + 3.0*t2
+    x6 = 3.0*t2 + t4
     del t4
     t9 = c3*x5 + s3*x6
     t10 = c3*x6 - s3*x5
     del x5, x6
-    t11 = t9 - t7*t7
+    t11 = -t7*t7 + t9
     del t7, t9
     t12 = t10 + t8
     del t10
     x7 = 10.0*t12
     del t12
-    t13 = x7 + 0.1*t8
+    t13 = 0.1*t8 + x7
     del t8
     x8 = 10.0*t11
     del t11
     t14 = c3*x8 - s3*x7
     t15 = c3*x7 + s3*x8
     del c3, s3, x7, x8
-    t16 = t13 + 3.0*t15 + 0.2*t2 + 22.5*t6
+    t16 = 3.0*t15 + 0.2*t2 + 22.5*t6 + t13
     del t2
-    t17 = t14 + 15.0*t5
+    t17 = 15.0*t5 + t14
     del t14, t5
-    t18 = t15 + 15.0*t6
+    t18 = 15.0*t6 + t15
     del t15, t6
     t19 = c2*t18 + s2*t17
     del c2, s2, t17, t18
-    t20 = t16 + 0.5*qdd1 + 4.0*t19 + 40.0*t0
+    t20 = 0.5*qdd1 + 4.0*t19 + 40.0*t0 + t16
     del qdd1, t0, t19
     tau = np.empty(shape + (3,))
     tau[..., 0] = t20
@@ -199,6 +199,7 @@ def forward_dynamics(q, qd, tau, params=None):
     qd = _vector(qd, "qd", 3)
     tau = _vector(tau, "tau", 3)
     shape = _batch(q, qd, tau)
+    diverged = ~(np.isfinite(q).all(-1) & np.isfinite(qd).all(-1) & np.isfinite(tau).all(-1))
     q1 = q[..., 0]
     q2 = q[..., 1]
     q3 = q[..., 2]
@@ -234,7 +235,7 @@ def forward_dynamics(q, qd, tau, params=None):
     t5 = c3*x4 + s3*t3
     t6 = c3*t3 - s3*x4
     del x4
-    t7 = t5 - t1*t1
+    t7 = -t1*t1 + t5
     del t1, t5
     x5 = 10.0*t6
     del t6
@@ -244,29 +245,29 @@ def forward_dynamics(q, qd, tau, params=None):
     del s3
     t9 = c3*x5 + t7*x7
     del t7
-    t10 = x5 + 3.0*t9 + 22.5*t3
-    t11 = t8 + 15.0*t4
+    t10 = 3.0*t9 + 22.5*t3 + x5
+    t11 = 15.0*t4 + t8
     del t4, t8
-    t12 = t9 + 15.0*t3
+    t12 = 15.0*t3 + t9
     del t3, t9
     t13 = c2*t12 + s2*t11
     del t11, t12
-    t14 = t10 + 4.0*t13 + 392.4*c1
+    t14 = 4.0*t13 + 392.4*c1 + t10
     del c1, t13
     t15 = 52.5 + x6
     t16 = 134.05 + 60.0*c3
     x8 = -s2*x7
     del s2, x7
-    t17 = x8 + c2*t15
+    t17 = c2*t15 + x8
     del t15
-    t18 = 480.5 + t16 + 8.0*t17
-    t19 = t16 + 4.0*t17
+    t18 = 480.5 + 8.0*t17 + t16
+    t19 = 4.0*t17 + t16
     del t17
     t20 = 10.1 + 30.0*c3
     del c3
-    t21 = x8 + c2*x6
+    t21 = c2*x6 + x8
     del c2, x6, x8
-    t22 = t20 + 4.0*t21
+    t22 = 4.0*t21 + t20
     del t21
     qdd = np.empty(shape + (3,))
     M = np.empty(shape + (3, 3))
@@ -290,7 +291,7 @@ def forward_dynamics(q, qd, tau, params=None):
     e1_0 = d0*l1_0
     d1 = M[..., 1, 1] - e1_0*l1_0
     r1 = 1.0/d1
-    l2_1 = r1*(M[..., 1, 2] - e1_0*l2_0)
+    l2_1 = (M[..., 1, 2] - e1_0*l2_0)*r1
     e2_0 = d0*l2_0
     e2_1 = d1*l2_1
     d2 = M[..., 2, 2] - e2_0*l2_0 - e2_1*l2_1
@@ -304,8 +305,10 @@ def forward_dynamics(q, qd, tau, params=None):
     qdd[..., 0] = r0*z0 - l1_0*x_1 - l2_0*x_2
     qdd[..., 1] = x_1
     qdd[..., 2] = x_2
-    qdd[np.broadcast_to(singular, shape)] = np.nan
-    status = np.broadcast_to(singular, shape).astype(int)
+    diverged = np.broadcast_to(diverged, shape)
+    singular = np.broadcast_to(singular, shape) & ~diverged
+    status = np.where(diverged | (~singular & ~np.isfinite(qdd).all(-1)), 2, singular.astype(int))
+    qdd[status != 0] = np.nan
     return qdd, (int(status) if status.ndim == 0 else status)
 
 
@@ -342,14 +345,14 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del q3
     x0 = 9.81*c1
     del c1
-    t0 = x0 + 2.0*qdd1
+    t0 = 2.0*qdd1 + x0
     t1 = qd1 + qd2
     del qd2
     t2 = qdd1 + qdd2
     del qdd2
     x1 = -4.0*qd1*qd1 + 9.81*s1
     del qd1, s1
-    x2 = x0 + 4.0*qdd1
+    x2 = 4.0*qdd1 + x0
     del x0
     t3 = c2*x1 + s2*x2
     t4 = c2*x2 - s2*x1
@@ -358,50 +361,50 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del t3
     x4 = t1*t1
     t5 = -x3 - 1.5*x4
-    t6 = t4 + 1.5*t2
+    t6 = 1.5*t2 + t4
     t7 = qd3 + t1
     del qd3, t1
     t8 = qdd3 + t2
     del qdd3
     x5 = -x3 - 3.0*x4
     del x3, x4
-    x6 = t4 + 3.0*t2
+    x6 = 3.0*t2 + t4
     del t4
     t9 = c3*x5 + s3*x6
     t10 = c3*x6 - s3*x5
     del x5, x6
-    t11 = t9 - t7*t7
+    t11 = -t7*t7 + t9
     del t7, t9
     t12 = t10 + t8
     del t10
     x7 = 10.0*t12
     del t12
-    t13 = x7 + 0.1*t8
+    t13 = 0.1*t8 + x7
     del t8
     x8 = 10.0*t11
     del t11
     t14 = c3*x8 - s3*x7
     t15 = c3*x7 + s3*x8
     del x7, x8
-    t16 = t13 + 3.0*t15 + 0.2*t2 + 22.5*t6
+    t16 = 3.0*t15 + 0.2*t2 + 22.5*t6 + t13
     del t2
-    t17 = t14 + 15.0*t5
+    t17 = 15.0*t5 + t14
     del t14, t5
-    t18 = t15 + 15.0*t6
+    t18 = 15.0*t6 + t15
     del t15, t6
     t19 = c2*t18 + s2*t17
     del t17, t18
-    t20 = t16 + 0.5*qdd1 + 4.0*t19 + 40.0*t0
+    t20 = 0.5*qdd1 + 4.0*t19 + 40.0*t0 + t16
     del qdd1, t0, t19
     t21 = f_tip5 + 2.0*f_tip1
     del f_tip5
     t22 = f_tip0*c3 - f_tip1*s3
     t23 = f_tip0*s3 + f_tip1*c3
     del c3, f_tip0, f_tip1, s3
-    t24 = t21 + 3.0*t23
+    t24 = 3.0*t23 + t21
     t25 = c2*t23 + s2*t22
     del c2, s2, t22, t23
-    t26 = t24 + 4.0*t25
+    t26 = 4.0*t25 + t24
     del t25
     tau = np.empty(shape + (3,))
     tau[..., 0] = t20 + t26
@@ -429,8 +432,8 @@ def mass_matrix(q, params=None):
     x3 = 10.1 + 30.0*c3
     del c3
     M = np.empty(shape + (3, 3))
-    M[..., 0, 0] = 614.55 + x0 + 80.0*c23 + 420.0*c2
-    M[..., 0, 1] = x1 + x2 + 210.0*c2
+    M[..., 0, 0] = 614.55 + 80.0*c23 + 420.0*c2 + x0
+    M[..., 0, 1] = 210.0*c2 + x1 + x2
     M[..., 0, 2] = x1 + x3
     M[..., 1, 0] = M[..., 0, 1]
     M[..., 1, 1] = x2
@@ -484,7 +487,7 @@ def dynamics_terms(q, qd, params=None):
     t5 = c3*x4 + s3*t3
     t6 = c3*t3 - s3*x4
     del x4
-    t7 = t5 - t1*t1
+    t7 = -t1*t1 + t5
     del t1, t5
     x5 = 10.0*t6
     del t6
@@ -494,29 +497,29 @@ def dynamics_terms(q, qd, params=None):
     del s3
     t9 = c3*x5 + t7*x7
     del t7
-    t10 = x5 + 3.0*t9 + 22.5*t3
-    t11 = t8 + 15.0*t4
+    t10 = 3.0*t9 + 22.5*t3 + x5
+    t11 = 15.0*t4 + t8
     del t4, t8
-    t12 = t9 + 15.0*t3
+    t12 = 15.0*t3 + t9
     del t3, t9
     t13 = c2*t12 + s2*t11
     del t11, t12
-    t14 = t10 + 4.0*t13 + 392.4*c1
+    t14 = 4.0*t13 + 392.4*c1 + t10
     del c1, t13
     t15 = 52.5 + x6
     t16 = 134.05 + 60.0*c3
     x8 = -s2*x7
     del s2, x7
-    t17 = x8 + c2*t15
+    t17 = c2*t15 + x8
     del t15
-    t18 = 480.5 + t16 + 8.0*t17
-    t19 = t16 + 4.0*t17
+    t18 = 480.5 + 8.0*t17 + t16
+    t19 = 4.0*t17 + t16
     del t17
     t20 = 10.1 + 30.0*c3
     del c3
-    t21 = x8 + c2*x6
+    t21 = c2*x6 + x8
     del c2, x6, x8
-    t22 = t20 + 4.0*t21
+    t22 = 4.0*t21 + t20
     del t21
     M = np.empty(shape + (3, 3))
     h = np.empty(shape + (3,))
@@ -573,7 +576,7 @@ def velocity_terms(q, qd, params=None):
     t5 = c3*x3 + s3*t3
     t6 = c3*t3 - s3*x3
     del x3
-    t7 = t5 - t1*t1
+    t7 = -t1*t1 + t5
     del t1, t5
     x4 = 10.0*t6
     del t6
@@ -582,14 +585,14 @@ def velocity_terms(q, qd, params=None):
     t8 = c3*x5 - s3*x4
     t9 = c3*x4 + s3*x5
     del c3, s3, x5
-    t10 = x4 + 3.0*t9 + 22.5*t3
-    t11 = t8 + 15.0*t4
+    t10 = 3.0*t9 + 22.5*t3 + x4
+    t11 = 15.0*t4 + t8
     del t4, t8
-    t12 = t9 + 15.0*t3
+    t12 = 15.0*t3 + t9
     del t3, t9
     t13 = c2*t12 + s2*t11
     del c2, s2, t11, t12
-    t14 = t10 + 4.0*t13
+    t14 = 4.0*t13 + t10
     del t13
     V = np.empty(shape + (3,))
     V[..., 0] = t14
@@ -614,10 +617,10 @@ def gravity_terms(q, params=None):
     del q1, q2, q3
     x0 = 98.1*c123
     del c123
-    x1 = x0 + 515.025*c12
+    x1 = 515.025*c12 + x0
     del c12
     G = np.empty(shape + (3,))
-    G[..., 0] = x1 + 1373.4*c1
+    G[..., 0] = 1373.4*c1 + x1
     G[..., 1] = x1
     G[..., 2] = x0
     return G
@@ -684,7 +687,7 @@ def centrifugal_coefficients(q, params=None):
     del q2, q3
     x0 = 40.0*s23
     del s23
-    x1 = x0 + 210.0*s2
+    x1 = 210.0*s2 + x0
     del s2
     x2 = 30.0*s3
     del s3
@@ -729,45 +732,45 @@ def coriolis_matrix(q, qd, params=None):
     x2 = -3.0 - x1
     x3 = s3*x2
     x9 = c3*x4
-    x10 = x9 - x3
+    x10 = -x3 + x9
     x11 = 10.0*x10
-    x12 = x8 + c3*x11
+    x12 = c3*x11 + x8
     x5 = s3*x4
-    x6 = x5 + c3*x2
+    x6 = c3*x2 + x5
     del x2
     x7 = -1.0 + x6
-    x13 = x1*(x12 + 10.0*s3*x7)
+    x13 = (10.0*s3*x7 + x12)*x1
     x14 = 60.0*c2
-    x15 = 22.5 + x14 + s3*x11
+    x15 = 22.5 + s3*x11 + x14
     del x11
-    x16 = x4*(-x15 + 10.0*c3*x7)
+    x16 = (-x15 + 10.0*c3*x7)*x4
     x17 = 30.0*s3
     x18 = x17*x7
     del x7
-    x19 = x13 + x16 + x18 - 10.0*x3 + 30.0*c3*x10
+    x19 = -10.0*x3 + 30.0*c3*x10 + x13 + x16 + x18
     del x10, x3
     x20 = -4.0 + x6
     del x6
-    x21 = x0 + x17 + 40.0*c2*s3
+    x21 = 40.0*c2*s3 + x0 + x17
     x22 = 0.5*qd3
     x23 = -12.0 - x1
     x24 = s3*x23
-    x25 = x9 - x24
+    x25 = -x24 + x9
     del x9
-    x26 = -4.0 + x5 + c3*x23
+    x26 = -4.0 + c3*x23 + x5
     del x23, x5
     x27 = 10.0*x25
     x28 = 3.0*c3
     x29 = -1.0 - x28
     x30 = x17*x29
     x31 = c3*x17
-    x32 = x1*(x31 + 10.0*s3*x29)
+    x32 = (10.0*s3*x29 + x31)*x1
     x33 = 22.5 + 30.0*s3*s3
-    x34 = x4*(-x33 + 10.0*c3*x29)
+    x34 = (-x33 + 10.0*c3*x29)*x4
     del x29
-    x35 = x17 + x30 + x32 + x34 + 90.0*c3*s3
+    x35 = 90.0*c3*s3 + x17 + x30 + x32 + x34
     x44 = x19 + x35
-    x45 = c2*(x8 + c3*x27 + 10.0*s3*x26) + s2*(-90.0 - x14 - s3*x27 + 10.0*c3*x26)
+    x45 = (c3*x27 + 10.0*s3*x26 + x8)*c2 + (-90.0 - x14 - s3*x27 + 10.0*c3*x26)*s2
     del c2, x14, x27, x8
     x46 = c3*x25 + s3*x26
     del x25, x26
@@ -784,10 +787,10 @@ def coriolis_matrix(q, qd, params=None):
     x43 = -x40
     del x40
     Cm = np.empty(shape + (3, 3))
-    Cm[..., 0, 0] = qd1*(x0 + x19 + 90.0*s2) + qd2*x36 + x22*(x21 - x13 - x16 - x18 + x1*(x12 + 10.0*s3*x20) + x17*x20 + x4*(-x15 + 10.0*c3*x20))
-    Cm[..., 0, 1] = qd1*x36 + qd2*x35 + x22*(x21 - x30 - x32 - x34 + x1*(x31 + 10.0*s3*x37) + x17*x37 + x4*(-x33 + 10.0*c3*x37))
+    Cm[..., 0, 0] = qd1*(90.0*s2 + x0 + x19) + qd2*x36 + (-x13 - x16 - x18 + (-x15 + 10.0*c3*x20)*x4 + (10.0*s3*x20 + x12)*x1 + x17*x20 + x21)*x22
+    Cm[..., 0, 1] = qd1*x36 + qd2*x35 + (-x30 - x32 - x34 + (-x33 + 10.0*c3*x37)*x4 + (10.0*s3*x37 + x31)*x1 + x17*x37 + x21)*x22
     Cm[..., 0, 2] = -x39 - x42 - qd2*x38 - qd3*x38
-    Cm[..., 1, 0] = x39 + x43 + 210.0*qd1*s2
+    Cm[..., 1, 0] = 210.0*qd1*s2 + x39 + x43
     Cm[..., 1, 1] = x43
     Cm[..., 1, 2] = -x42
     Cm[..., 2, 0] = x39 + x41
@@ -857,16 +860,16 @@ def kinetic_energy(q, qd, params=None):
     t1 = 134.05 + 60.0*c3
     x1 = -10.0*s2*s3
     del s2, s3
-    t2 = x1 + c2*t0
+    t2 = c2*t0 + x1
     del t0
-    t3 = 480.5 + t1 + 8.0*t2
-    t4 = t1 + 4.0*t2
+    t3 = 480.5 + 8.0*t2 + t1
+    t4 = 4.0*t2 + t1
     del t2
     t5 = 10.1 + 30.0*c3
     del c3
-    t6 = x1 + c2*x0
+    t6 = c2*x0 + x1
     del c2, x0, x1
-    t7 = t5 + 4.0*t6
+    t7 = 4.0*t6 + t5
     del t6
     x2 = qd1*(qd1*t3 + qd2*t4 + qd3*t7) + qd2*(qd1*t4 + qd2*t1 + qd3*t5) + qd3*(10.1*qd3 + qd1*t7 + qd2*t5)
     del qd1, qd2, qd3, t1, t3, t4, t5, t7
@@ -924,12 +927,12 @@ def regressor(q, qd, qdd, params=None):
     t0 = qd1 + qd2
     t1 = qdd1 + qdd2
     del qdd2
-    x0 = -9.81*s1
+    x0 = 9.81*s1
     del s1
-    x1 = -x0 - 4.0*qd1*qd1
+    x1 = -4.0*qd1*qd1 + x0
     x2 = 9.81*c1
     del c1
-    x3 = x2 + 4.0*qdd1
+    x3 = 4.0*qdd1 + x2
     t2 = c2*x1 + s2*x3
     t3 = c2*x3 - s2*x1
     del x1, x3
@@ -940,7 +943,7 @@ def regressor(q, qd, qdd, params=None):
     x5 = t0*t0
     del t0
     x6 = -x4 - 3.0*x5
-    x7 = t3 + 3.0*t1
+    x7 = 3.0*t1 + t3
     t6 = c3*x6 + s3*x7
     t7 = c3*x7 - s3*x6
     del x6, x7
@@ -951,9 +954,9 @@ def regressor(q, qd, qdd, params=None):
     t10 = c2*t9 - s2*t1
     t11 = c2*t1 + s2*t9
     del t9
-    t12 = t3 + 4.0*t11
+    t12 = 4.0*t11 + t3
     del t11
-    t13 = x4 + 4.0*t10
+    t13 = 4.0*t10 + x4
     del t10
     t14 = c3*t6 - s3*t7
     t15 = c3*t7 + s3*t6
@@ -961,29 +964,29 @@ def regressor(q, qd, qdd, params=None):
     del t14
     x8 = 3.0*t15
     del t15
-    t17 = x8 + 4.0*t16
+    t17 = 4.0*t16 + x8
     del t16
     t18 = -t4*t4
     del t4
     t19 = c3*t18 - s3*t5
     t20 = c3*t5 + s3*t18
     del c3, s3, t18
-    t21 = t7 + 3.0*t20
+    t21 = 3.0*t20 + t7
     t22 = c2*t19 - s2*t20
     t23 = c2*t20 + s2*t19
     del c2, s2, t20
-    t24 = t21 + 4.0*t23
+    t24 = 4.0*t23 + t21
     del t23
     x9 = -t6
     del t6
-    t25 = x9 + 3.0*t19
+    t25 = 3.0*t19 + x9
     del t19
-    t26 = t25 + 4.0*t22
+    t26 = 4.0*t22 + t25
     del t22
     Y = np.empty(shape + (3, 36))
     Y[..., 0, 0] = 0.0
     Y[..., 0, 1] = x2
-    Y[..., 0, 2] = x0
+    Y[..., 0, 2] = -x0
     Y[..., 0, 3] = 0.0
     Y[..., 0, 4] = 0.0
     Y[..., 0, 5] = 0.0
@@ -1122,12 +1125,12 @@ def base_regressor(q, qd, qdd, params=None):
     t0 = qd1 + qd2
     t1 = qdd1 + qdd2
     del qdd2
-    x0 = -9.81*s1
+    x0 = 9.81*s1
     del s1
-    x1 = -x0 - 4.0*qd1*qd1
+    x1 = -4.0*qd1*qd1 + x0
     x2 = 9.81*c1
     del c1
-    x3 = x2 + 4.0*qdd1
+    x3 = 4.0*qdd1 + x2
     t2 = c2*x1 + s2*x3
     t3 = c2*x3 - s2*x1
     del x1, x3
@@ -1138,7 +1141,7 @@ def base_regressor(q, qd, qdd, params=None):
     x5 = t0*t0
     del t0
     x6 = -x4 - 3.0*x5
-    x7 = t3 + 3.0*t1
+    x7 = 3.0*t1 + t3
     t6 = c3*x6 + s3*x7
     t7 = c3*x7 - s3*x6
     del x6, x7
@@ -1147,7 +1150,7 @@ def base_regressor(q, qd, qdd, params=None):
     t9 = c2*t8 - s2*t1
     t10 = c2*t1 + s2*t8
     del t8
-    t11 = t3 + 4.0*t10
+    t11 = 4.0*t10 + t3
     del t10
     t12 = -t2 + 4.0*t9
     del t2, t9
@@ -1156,21 +1159,21 @@ def base_regressor(q, qd, qdd, params=None):
     t14 = c3*t13 - s3*t5
     t15 = c3*t5 + s3*t13
     del c3, s3, t13
-    t16 = t7 + 3.0*t15
+    t16 = 3.0*t15 + t7
     t17 = c2*t14 - s2*t15
     t18 = c2*t15 + s2*t14
     del c2, s2, t15
-    t19 = t16 + 4.0*t18
+    t19 = 4.0*t18 + t16
     del t18
     x8 = -t6
     del t6
-    t20 = x8 + 3.0*t14
+    t20 = 3.0*t14 + x8
     del t14
-    t21 = t20 + 4.0*t17
+    t21 = 4.0*t17 + t20
     del t17
     Yb = np.empty(shape + (3, 15))
     Yb[..., 0, 0] = x2
-    Yb[..., 0, 1] = x0
+    Yb[..., 0, 1] = -x0
     Yb[..., 0, 2] = qdd1
     Yb[..., 0, 3] = t11
     Yb[..., 0, 4] = t12

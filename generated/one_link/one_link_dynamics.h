@@ -86,6 +86,22 @@ static inline one_link_real one_link_sign(one_link_real x)
     return (one_link_real)((x > 0) - (x < 0));
 }
 
+/* a quiet NaN (the outputs of a failed call) */
+static inline one_link_real one_link_nan_(void)
+{
+    return (one_link_real)NAN;
+}
+
+/* 1 when all n values are finite (neither NaN nor infinite) */
+static inline int one_link_finite_(const one_link_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i)
+        if (!isfinite(x[i]))
+            return 0;
+    return 1;
+}
+
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
  * (6.45)-(6.53), (6.114); 1 mul, 0 add, 0 div.
  */
@@ -98,7 +114,7 @@ static inline void one_link_inverse_dynamics(const one_link_real q[1], const one
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
  * (6.115); 1 mul, 1 add, 1 div.
- * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN).
+ * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int one_link_forward_dynamics(const one_link_real q[1], const one_link_real qd[1], const one_link_real tau[1], one_link_real qdd[1])
 {
@@ -106,6 +122,12 @@ static inline int one_link_forward_dynamics(const one_link_real q[1], const one_
     (void)qd;
     one_link_real M[1];
     one_link_real h[1];
+    if (!one_link_finite_(q, 1) || !one_link_finite_(qd, 1) || !one_link_finite_(tau, 1)) {  /* a diverged state */
+        int i;
+        for (i = 0; i < 1; ++i)
+            qdd[i] = one_link_nan_();
+        return 2;
+    }
     M[0] = 6.0;
     h[0] = 0.0;
     {
@@ -115,10 +137,16 @@ static inline int one_link_forward_dynamics(const one_link_real q[1], const one_
         if (!(d0 > 0)) {  /* M not positive definite */
             int i;
             for (i = 0; i < 1; ++i)
-                qdd[i] = (one_link_real)NAN;
+                qdd[i] = one_link_nan_();
             return 1;
         }
         qdd[0] = r0*z0;
+        if (!one_link_finite_(qdd, 1)) {  /* overflow: not a result */
+            int i;
+            for (i = 0; i < 1; ++i)
+                qdd[i] = one_link_nan_();
+            return 2;
+        }
     }
     return 0;
 }

@@ -127,6 +127,7 @@ def forward_dynamics(q, qd, tau, params=None):
     qd = _vector(qd, "qd", 1)
     tau = _vector(tau, "tau", 1)
     shape = _batch(q, qd, tau)
+    diverged = ~(np.isfinite(q).all(-1) & np.isfinite(qd).all(-1) & np.isfinite(tau).all(-1))
     qdd = np.empty(shape + (1,))
     M = np.empty(shape + (1, 1))
     h = np.empty(shape + (1,))
@@ -137,8 +138,10 @@ def forward_dynamics(q, qd, tau, params=None):
     z0 = tau[..., 0] - h[..., 0]
     singular = ~(d0 > 0)
     qdd[..., 0] = r0*z0
-    qdd[np.broadcast_to(singular, shape)] = np.nan
-    status = np.broadcast_to(singular, shape).astype(int)
+    diverged = np.broadcast_to(diverged, shape)
+    singular = np.broadcast_to(singular, shape) & ~diverged
+    status = np.where(diverged | (~singular & ~np.isfinite(qdd).all(-1)), 2, singular.astype(int))
+    qdd[status != 0] = np.nan
     return qdd, (int(status) if status.ndim == 0 else status)
 
 

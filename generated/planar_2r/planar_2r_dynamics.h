@@ -109,6 +109,36 @@ static inline planar_2r_real planar_2r_sign(planar_2r_real x)
     return (planar_2r_real)((x > 0) - (x < 0));
 }
 
+/* a quiet NaN (the outputs of a failed call) */
+static inline planar_2r_real planar_2r_nan_(void)
+{
+    return (planar_2r_real)NAN;
+}
+
+/* 1 when all n values are finite (neither NaN nor infinite) */
+static inline int planar_2r_finite_(const planar_2r_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i)
+        if (!isfinite(x[i]))
+            return 0;
+    return 1;
+}
+
+/* Parameter names are fields of planar_2r_params; a macro of the same name (NAN, M_PI,
+ * linux, I, EOF, ... or the including program's own) is set aside in this header and
+ * restored at its end. */
+#pragma push_macro("l1")
+#undef l1
+#pragma push_macro("l2")
+#undef l2
+#pragma push_macro("m1")
+#undef m1
+#pragma push_macro("m2")
+#undef m2
+#pragma push_macro("g")
+#undef g
+
 /* Parameters that are not folded into the code (symbolic). */
 typedef struct planar_2r_params {
     planar_2r_real l1; /* symbolic */
@@ -122,11 +152,11 @@ typedef struct planar_2r_params {
 static inline planar_2r_params planar_2r_params_default(void)
 {
     planar_2r_params p;
-    p.l1 = (planar_2r_real)NAN;
-    p.l2 = (planar_2r_real)NAN;
-    p.m1 = (planar_2r_real)NAN;
-    p.m2 = (planar_2r_real)NAN;
-    p.g = (planar_2r_real)NAN;
+    p.l1 = planar_2r_nan_();
+    p.l2 = planar_2r_nan_();
+    p.m1 = planar_2r_nan_();
+    p.m2 = planar_2r_nan_();
+    p.g = planar_2r_nan_();
     return p;
 }
 
@@ -140,34 +170,40 @@ static inline void planar_2r_inverse_dynamics(const planar_2r_real q[2], const p
     const planar_2r_real c2 = planar_2r_cos(q[1]);
     const planar_2r_real s2 = planar_2r_sin(q[1]);
     const planar_2r_real t0 = p->g*s1;
-    const planar_2r_real t1 = c1*p->g;
-    const planar_2r_real x0 = t1 + p->l1*qdd[0];
+    const planar_2r_real t1 = p->g*c1;
+    const planar_2r_real x0 = p->l1*qdd[0] + t1;
     const planar_2r_real t2 = x0;
     const planar_2r_real t3 = p->m1*t2;
     const planar_2r_real t4 = qd[0] + qd[1];
     const planar_2r_real t5 = qdd[0] + qdd[1];
-    const planar_2r_real x1 = t0 - p->l1*qd[0]*qd[0];
+    const planar_2r_real x1 = -p->l1*qd[0]*qd[0] + t0;
     const planar_2r_real t6 = c2*x1 + s2*x0;
     const planar_2r_real t7 = c2*x0 - s2*x1;
-    const planar_2r_real t8 = t6 - p->l2*t4*t4;
-    const planar_2r_real t9 = t7 + p->l2*t5;
+    const planar_2r_real t8 = -p->l2*t4*t4 + t6;
+    const planar_2r_real t9 = p->l2*t5 + t7;
     const planar_2r_real t10 = p->m2*t8;
     const planar_2r_real t11 = p->m2*t9;
     const planar_2r_real t12 = p->l2*t11;
     const planar_2r_real t13 = c2*t11 + s2*t10;
-    const planar_2r_real t14 = t12 + p->l1*t13 + p->l1*t3;
+    const planar_2r_real t14 = p->l1*t13 + p->l1*t3 + t12;
     tau[0] = t14;
     tau[1] = t12;
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
  * (6.115); 31 mul, 15 add, 2 div, calls: cos 3, sin 1.
- * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN).
+ * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int planar_2r_forward_dynamics(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_real tau[2], const planar_2r_params *p, planar_2r_real qdd[2])
 {
     planar_2r_real M[4];
     planar_2r_real h[2];
+    if (!planar_2r_finite_(q, 2) || !planar_2r_finite_(qd, 2) || !planar_2r_finite_(tau, 2)) {  /* a diverged state */
+        int i;
+        for (i = 0; i < 2; ++i)
+            qdd[i] = planar_2r_nan_();
+        return 2;
+    }
     const planar_2r_real c1 = planar_2r_cos(q[0]);
     const planar_2r_real c2 = planar_2r_cos(q[1]);
     const planar_2r_real s2 = planar_2r_sin(q[1]);
@@ -177,15 +213,15 @@ static inline int planar_2r_forward_dynamics(const planar_2r_real q[2], const pl
     const planar_2r_real x2 = p->l1*p->m2;
     const planar_2r_real x3 = p->l2*x2;
     const planar_2r_real x4 = c2*x3;
-    const planar_2r_real x5 = c1*p->g;
-    const planar_2r_real x6 = c12*p->g*p->l2*p->m2;
+    const planar_2r_real x5 = p->g*c1;
+    const planar_2r_real x6 = p->g*p->l2*p->m2*c12;
     const planar_2r_real x7 = s2*x3;
-    M[0] = x1 + 2.0*x4 + p->m1*x0 + p->m2*x0;
+    M[0] = 2.0*x4 + p->m1*x0 + p->m2*x0 + x1;
     M[1] = x1 + x4;
     M[2] = M[1];
     M[3] = x1;
-    h[0] = x6 + x2*x5 - x7*qd[1]*qd[1] + p->l1*p->m1*x5 - 2.0*qd[0]*qd[1]*x7;
-    h[1] = x6 + x7*qd[0]*qd[0];
+    h[0] = x2*x5 - qd[1]*qd[1]*x7 + p->l1*p->m1*x5 - 2.0*qd[0]*qd[1]*x7 + x6;
+    h[1] = qd[0]*qd[0]*x7 + x6;
     {
         const planar_2r_real d0 = M[0];
         const planar_2r_real r0 = 1.0/d0;
@@ -199,11 +235,17 @@ static inline int planar_2r_forward_dynamics(const planar_2r_real q[2], const pl
         if (!(d0 > 0) || !(d1 > 0)) {  /* M not positive definite */
             int i;
             for (i = 0; i < 2; ++i)
-                qdd[i] = (planar_2r_real)NAN;
+                qdd[i] = planar_2r_nan_();
             return 1;
         }
         qdd[0] = r0*z0 - l1_0*x_1;
         qdd[1] = x_1;
+        if (!planar_2r_finite_(qdd, 2)) {  /* overflow: not a result */
+            int i;
+            for (i = 0; i < 2; ++i)
+                qdd[i] = planar_2r_nan_();
+            return 2;
+        }
     }
     return 0;
 }
@@ -217,12 +259,12 @@ static inline void planar_2r_inverse_dynamics_wrench(const planar_2r_real q[2], 
     const planar_2r_real s1 = planar_2r_sin(q[0]);
     const planar_2r_real c2 = planar_2r_cos(q[1]);
     const planar_2r_real s2 = planar_2r_sin(q[1]);
-    const planar_2r_real x0 = c1*p->g + p->l1*qdd[0];
+    const planar_2r_real x0 = p->g*c1 + p->l1*qdd[0];
     const planar_2r_real x1 = p->g*s1 - p->l1*qd[0]*qd[0];
-    const planar_2r_real x2 = p->m2*(c2*x0 + p->l2*(qdd[0] + qdd[1]) - s2*x1);
+    const planar_2r_real x2 = p->m2*(p->l2*(qdd[0] + qdd[1]) + c2*x0 - s2*x1);
     const planar_2r_real x3 = f_tip[5] + f_tip[1]*p->l2 + p->l2*x2;
     const planar_2r_real x4 = qd[0] + qd[1];
-    tau[0] = x3 + p->l1*(f_tip[0]*s2 + f_tip[1]*c2) + p->l1*(c2*x2 + p->m2*s2*(c2*x1 + s2*x0 - p->l2*x4*x4)) + p->l1*p->m1*x0;
+    tau[0] = p->l1*(f_tip[0]*s2 + f_tip[1]*c2) + p->l1*(c2*x2 + p->m2*(c2*x1 + s2*x0 - p->l2*x4*x4)*s2) + p->l1*p->m1*x0 + x3;
     tau[1] = x3;
 }
 
@@ -237,7 +279,7 @@ static inline void planar_2r_mass_matrix(const planar_2r_real q[2], const planar
     const planar_2r_real t2 = c2*t0;
     const planar_2r_real x0 = p->l1*p->l1;
     const planar_2r_real x1 = p->l1*t2;
-    const planar_2r_real t3 = t1 + 2.0*x1 + p->m1*x0 + p->m2*x0;
+    const planar_2r_real t3 = 2.0*x1 + p->m1*x0 + p->m2*x0 + t1;
     const planar_2r_real t4 = t1 + x1;
     M[0] = t3;
     M[1] = t4;
@@ -259,15 +301,15 @@ static inline void planar_2r_dynamics_terms(const planar_2r_real q[2], const pla
     const planar_2r_real x2 = p->l1*p->m2;
     const planar_2r_real x3 = p->l2*x2;
     const planar_2r_real x4 = c2*x3;
-    const planar_2r_real x5 = c1*p->g;
-    const planar_2r_real x6 = c12*p->g*p->l2*p->m2;
+    const planar_2r_real x5 = p->g*c1;
+    const planar_2r_real x6 = p->g*p->l2*p->m2*c12;
     const planar_2r_real x7 = s2*x3;
-    M[0] = x1 + 2.0*x4 + p->m1*x0 + p->m2*x0;
+    M[0] = 2.0*x4 + p->m1*x0 + p->m2*x0 + x1;
     M[1] = x1 + x4;
     M[2] = M[1];
     M[3] = x1;
-    h[0] = x6 + x2*x5 - x7*qd[1]*qd[1] + p->l1*p->m1*x5 - 2.0*qd[0]*qd[1]*x7;
-    h[1] = x6 + x7*qd[0]*qd[0];
+    h[0] = x2*x5 - qd[1]*qd[1]*x7 + p->l1*p->m1*x5 - 2.0*qd[0]*qd[1]*x7 + x6;
+    h[1] = qd[0]*qd[0]*x7 + x6;
 }
 
 /* centrifugal and Coriolis terms V(q, qd).
@@ -277,8 +319,8 @@ static inline void planar_2r_velocity_terms(const planar_2r_real q[2], const pla
 {
     const planar_2r_real s2 = planar_2r_sin(q[1]);
     const planar_2r_real x0 = p->l1*p->l2*p->m2*s2;
-    V[0] = -x0*qd[1]*qd[1] - 2.0*qd[0]*qd[1]*x0;
-    V[1] = x0*qd[0]*qd[0];
+    V[0] = -qd[1]*qd[1]*x0 - 2.0*qd[0]*qd[1]*x0;
+    V[1] = qd[0]*qd[0]*x0;
 }
 
 /* gravity terms G(q).
@@ -288,9 +330,9 @@ static inline void planar_2r_gravity_terms(const planar_2r_real q[2], const plan
 {
     const planar_2r_real c1 = planar_2r_cos(q[0]);
     const planar_2r_real c12 = planar_2r_cos(q[0] + q[1]);
-    const planar_2r_real x0 = c1*p->g*p->l1;
-    const planar_2r_real x1 = c12*p->g*p->l2*p->m2;
-    G[0] = x1 + p->m1*x0 + p->m2*x0;
+    const planar_2r_real x0 = p->g*p->l1*c1;
+    const planar_2r_real x1 = p->g*p->l2*p->m2*c12;
+    G[0] = p->m1*x0 + p->m2*x0 + x1;
     G[1] = x1;
 }
 
@@ -355,7 +397,7 @@ static inline void planar_2r_forward_kinematics(const planar_2r_real q[2], const
     T[0] = c12;
     T[1] = -s12;
     T[2] = 0.0;
-    T[3] = c1*p->l1 + c12*p->l2;
+    T[3] = p->l1*c1 + p->l2*c12;
     T[4] = s12;
     T[5] = c12;
     T[6] = 0.0;
@@ -381,7 +423,7 @@ static inline void planar_2r_kinetic_energy(const planar_2r_real q[2], const pla
     const planar_2r_real t2 = c2*t0;
     const planar_2r_real x0 = p->l1*p->l1;
     const planar_2r_real x1 = p->l1*t2;
-    const planar_2r_real t3 = t1 + 2.0*x1 + p->m1*x0 + p->m2*x0;
+    const planar_2r_real t3 = 2.0*x1 + p->m1*x0 + p->m2*x0 + t1;
     const planar_2r_real t4 = t1 + x1;
     const planar_2r_real x2 = qd[0]*(qd[0]*t3 + qd[1]*t4) + qd[1]*(qd[0]*t4 + qd[1]*t1);
     k[0] = 0.5*x2;
@@ -407,7 +449,7 @@ static inline void planar_2r_jacobian(const planar_2r_real q[2], const planar_2r
     const planar_2r_real s2 = planar_2r_sin(q[1]);
     J[0] = p->l1*s2;
     J[1] = 0.0;
-    J[2] = p->l2 + c2*p->l1;
+    J[2] = p->l2 + p->l1*c2;
     J[3] = p->l2;
 }
 
@@ -422,7 +464,7 @@ static inline int planar_2r_cartesian_mass_matrix(const planar_2r_real q[2], con
     if (!(planar_2r_fabs(detJ) >= PLANAR_2R_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 4; ++i)
-            Mx[i] = (planar_2r_real)NAN;
+            Mx[i] = planar_2r_nan_();
         return 1;
     }
     Mx[0] = p->m2 + p->m1/(s2*s2);
@@ -443,7 +485,7 @@ static inline int planar_2r_cartesian_velocity_terms(const planar_2r_real q[2], 
     const planar_2r_real x0 = qd[0]*qd[0];
     const planar_2r_real x1 = p->l2*p->m2;
     const planar_2r_real x2 = qd[0]*qd[1];
-    const planar_2r_real x3 = c2*p->l1;
+    const planar_2r_real x3 = p->l1*c2;
     const planar_2r_real x4 = p->m2*x2;
     const planar_2r_real x5 = p->m2*x0;
     const planar_2r_real x6 = p->l1*s2;
@@ -451,10 +493,10 @@ static inline int planar_2r_cartesian_velocity_terms(const planar_2r_real q[2], 
     if (!(planar_2r_fabs(detJ) >= PLANAR_2R_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
-            Vx[i] = (planar_2r_real)NAN;
+            Vx[i] = planar_2r_nan_();
         return 1;
     }
-    Vx[0] = -x0*x1 - x1*qd[1]*qd[1] - x3*x4 - x3*x5 - 2.0*x1*x2 - p->m1*x2*x3/(s2*s2);
+    Vx[0] = -qd[1]*qd[1]*x1 - x0*x1 - x3*x4 - x3*x5 - 2.0*x1*x2 - p->m1*x2*x3/(s2*s2);
     Vx[1] = x4*x6 + x5*x6;
     return 0;
 }
@@ -474,10 +516,10 @@ static inline int planar_2r_cartesian_gravity_terms(const planar_2r_real q[2], c
     if (!(planar_2r_fabs(detJ) >= PLANAR_2R_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
-            Gx[i] = (planar_2r_real)NAN;
+            Gx[i] = planar_2r_nan_();
         return 1;
     }
-    Gx[0] = s12*x0 + c1*p->g*p->m1/s2;
+    Gx[0] = s12*x0 + p->g*p->m1*c1/s2;
     Gx[1] = c12*x0;
     return 0;
 }
@@ -496,10 +538,10 @@ static inline int planar_2r_cartesian_coriolis_coefficients(const planar_2r_real
     if (!(planar_2r_fabs(detJ) >= PLANAR_2R_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
-            Bx[i] = (planar_2r_real)NAN;
+            Bx[i] = planar_2r_nan_();
         return 1;
     }
-    Bx[0] = -x1 - c2*p->m1*p->l1*p->l1/s2;
+    Bx[0] = -x1 - p->m1*p->l1*p->l1*c2/s2;
     Bx[1] = x1;
     return 0;
 }
@@ -517,7 +559,7 @@ static inline int planar_2r_cartesian_centrifugal_coefficients(const planar_2r_r
     if (!(planar_2r_fabs(detJ) >= PLANAR_2R_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 4; ++i)
-            Cx[i] = (planar_2r_real)NAN;
+            Cx[i] = planar_2r_nan_();
         return 1;
     }
     Cx[0] = 0.0;
@@ -537,25 +579,23 @@ static inline void planar_2r_regressor(const planar_2r_real q[2], const planar_2
     const planar_2r_real c2 = planar_2r_cos(q[1]);
     const planar_2r_real s2 = planar_2r_sin(q[1]);
     const planar_2r_real t0 = p->g*s1;
-    const planar_2r_real t1 = c1*p->g;
+    const planar_2r_real t1 = p->g*c1;
     const planar_2r_real t2 = qd[0] + qd[1];
     const planar_2r_real t3 = qdd[0] + qdd[1];
-    const planar_2r_real x0 = -t0;
-    const planar_2r_real x1 = -x0 - p->l1*qd[0]*qd[0];
-    const planar_2r_real x2 = t1 + p->l1*qdd[0];
-    const planar_2r_real t4 = c2*x1 + s2*x2;
-    const planar_2r_real t5 = c2*x2 - s2*x1;
+    const planar_2r_real x0 = p->l1*qdd[0] + t1;
+    const planar_2r_real x1 = -p->l1*qd[0]*qd[0] + t0;
+    const planar_2r_real t4 = c2*x1 + s2*x0;
+    const planar_2r_real t5 = c2*x0 - s2*x1;
     const planar_2r_real t6 = c2*t5 + s2*t4;
     const planar_2r_real t7 = p->l1*t6;
     const planar_2r_real t8 = -t2*t2;
     const planar_2r_real t9 = c2*t8 - s2*t3;
     const planar_2r_real t10 = c2*t3 + s2*t8;
-    const planar_2r_real t11 = t5 + p->l1*t10;
-    const planar_2r_real x3 = -t4;
-    const planar_2r_real t12 = x3 + p->l1*t9;
+    const planar_2r_real t11 = p->l1*t10 + t5;
+    const planar_2r_real t12 = -t4 + p->l1*t9;
     Y[0] = 0.0;
     Y[1] = t1;
-    Y[2] = x0;
+    Y[2] = -t0;
     Y[3] = 0.0;
     Y[4] = 0.0;
     Y[5] = 0.0;
@@ -589,7 +629,7 @@ static inline void planar_2r_regressor(const planar_2r_real q[2], const planar_2
     Y[33] = 0.0;
     Y[34] = 0.0;
     Y[35] = t5;
-    Y[36] = x3;
+    Y[36] = -t4;
     Y[37] = 0.0;
     Y[38] = 0.0;
     Y[39] = 0.0;
@@ -613,22 +653,20 @@ static inline void planar_2r_base_regressor(const planar_2r_real q[2], const pla
     const planar_2r_real c2 = planar_2r_cos(q[1]);
     const planar_2r_real s2 = planar_2r_sin(q[1]);
     const planar_2r_real t0 = p->g*s1;
-    const planar_2r_real t1 = c1*p->g;
+    const planar_2r_real t1 = p->g*c1;
     const planar_2r_real t2 = qd[0] + qd[1];
     const planar_2r_real t3 = qdd[0] + qdd[1];
-    const planar_2r_real x0 = -t0;
-    const planar_2r_real x1 = -x0 - p->l1*qd[0]*qd[0];
-    const planar_2r_real x2 = t1 + p->l1*qdd[0];
-    const planar_2r_real t4 = c2*x1 + s2*x2;
-    const planar_2r_real t5 = c2*x2 - s2*x1;
+    const planar_2r_real x0 = p->l1*qdd[0] + t1;
+    const planar_2r_real x1 = -p->l1*qd[0]*qd[0] + t0;
+    const planar_2r_real t4 = c2*x1 + s2*x0;
+    const planar_2r_real t5 = c2*x0 - s2*x1;
     const planar_2r_real t6 = -t2*t2;
     const planar_2r_real t7 = c2*t6 - s2*t3;
     const planar_2r_real t8 = c2*t3 + s2*t6;
-    const planar_2r_real t9 = t5 + p->l1*t8;
-    const planar_2r_real x3 = -t4;
-    const planar_2r_real t10 = x3 + p->l1*t7;
+    const planar_2r_real t9 = p->l1*t8 + t5;
+    const planar_2r_real t10 = -t4 + p->l1*t7;
     Yb[0] = t1;
-    Yb[1] = x0;
+    Yb[1] = -t0;
     Yb[2] = qdd[0];
     Yb[3] = t9;
     Yb[4] = t10;
@@ -641,7 +679,7 @@ static inline void planar_2r_base_regressor(const planar_2r_real q[2], const pla
     Yb[11] = 0.0;
     Yb[12] = 0.0;
     Yb[13] = t5;
-    Yb[14] = x3;
+    Yb[14] = -t4;
     Yb[15] = t3;
     Yb[16] = 0.0;
     Yb[17] = 0.0;
@@ -666,6 +704,12 @@ static inline void planar_2r_base_parameters(const planar_2r_params *p, planar_2
     pb[8] = 0.0;
     pb[9] = 0.0;
 }
+
+#pragma pop_macro("g")
+#pragma pop_macro("m2")
+#pragma pop_macro("m1")
+#pragma pop_macro("l2")
+#pragma pop_macro("l1")
 
 #ifdef __cplusplus
 }

@@ -148,9 +148,9 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del q2
     t0 = p_g*s1
     del s1
-    t1 = c1*p_g
+    t1 = p_g*c1
     del c1, p_g
-    x0 = t1 + p_l1*qdd1
+    x0 = p_l1*qdd1 + t1
     del t1
     t2 = x0
     t3 = p_m1*t2
@@ -159,14 +159,14 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del qd2
     t5 = qdd1 + qdd2
     del qdd1, qdd2
-    x1 = t0 - p_l1*qd1*qd1
+    x1 = -p_l1*qd1*qd1 + t0
     del qd1, t0
     t6 = c2*x1 + s2*x0
     t7 = c2*x0 - s2*x1
     del x0, x1
-    t8 = t6 - p_l2*t4*t4
+    t8 = -p_l2*t4*t4 + t6
     del t4, t6
-    t9 = t7 + p_l2*t5
+    t9 = p_l2*t5 + t7
     del t5, t7
     t10 = p_m2*t8
     del t8
@@ -176,7 +176,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del p_l2
     t13 = c2*t11 + s2*t10
     del c2, s2, t10, t11
-    t14 = t12 + p_l1*t13 + p_l1*t3
+    t14 = p_l1*t13 + p_l1*t3 + t12
     del p_l1, t13, t3
     tau = np.empty(shape + (2,))
     tau[..., 0] = t14
@@ -194,6 +194,7 @@ def forward_dynamics(q, qd, tau, params=None):
     qd = _vector(qd, "qd", 2)
     tau = _vector(tau, "tau", 2)
     shape = _batch(q, qd, tau)
+    diverged = ~(np.isfinite(q).all(-1) & np.isfinite(qd).all(-1) & np.isfinite(tau).all(-1))
     p = _params(params)
     p_g = p['g']
     p_l1 = p['l1']
@@ -215,21 +216,21 @@ def forward_dynamics(q, qd, tau, params=None):
     x3 = p_l2*x2
     x4 = c2*x3
     del c2
-    x5 = c1*p_g
+    x5 = p_g*c1
     del c1
-    x6 = c12*p_g*p_l2*p_m2
+    x6 = p_g*p_l2*p_m2*c12
     del c12, p_g, p_l2
     x7 = s2*x3
     del s2, x3
     qdd = np.empty(shape + (2,))
     M = np.empty(shape + (2, 2))
     h = np.empty(shape + (2,))
-    M[..., 0, 0] = x1 + 2.0*x4 + p_m1*x0 + p_m2*x0
+    M[..., 0, 0] = 2.0*x4 + p_m1*x0 + p_m2*x0 + x1
     M[..., 0, 1] = x1 + x4
     M[..., 1, 0] = M[..., 0, 1]
     M[..., 1, 1] = x1
-    h[..., 0] = x6 + x2*x5 - x7*qd2*qd2 + p_l1*p_m1*x5 - 2.0*qd1*qd2*x7
-    h[..., 1] = x6 + x7*qd1*qd1
+    h[..., 0] = x2*x5 - qd2*qd2*x7 + p_l1*p_m1*x5 - 2.0*qd1*qd2*x7 + x6
+    h[..., 1] = qd1*qd1*x7 + x6
     d0 = M[..., 0, 0]
     r0 = 1.0/d0
     l1_0 = M[..., 0, 1]*r0
@@ -242,8 +243,10 @@ def forward_dynamics(q, qd, tau, params=None):
     singular = ~(d0 > 0) | ~(d1 > 0)
     qdd[..., 0] = r0*z0 - l1_0*x_1
     qdd[..., 1] = x_1
-    qdd[np.broadcast_to(singular, shape)] = np.nan
-    status = np.broadcast_to(singular, shape).astype(int)
+    diverged = np.broadcast_to(diverged, shape)
+    singular = np.broadcast_to(singular, shape) & ~diverged
+    status = np.where(diverged | (~singular & ~np.isfinite(qdd).all(-1)), 2, singular.astype(int))
+    qdd[status != 0] = np.nan
     return qdd, (int(status) if status.ndim == 0 else status)
 
 
@@ -278,18 +281,18 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
-    x0 = c1*p_g + p_l1*qdd1
+    x0 = p_g*c1 + p_l1*qdd1
     del c1
     x1 = p_g*s1 - p_l1*qd1*qd1
     del p_g, s1
-    x2 = p_m2*(c2*x0 + p_l2*(qdd1 + qdd2) - s2*x1)
+    x2 = p_m2*(p_l2*(qdd1 + qdd2) + c2*x0 - s2*x1)
     del qdd1, qdd2
     x3 = f_tip5 + f_tip1*p_l2 + p_l2*x2
     del f_tip5
     x4 = qd1 + qd2
     del qd1, qd2
     tau = np.empty(shape + (2,))
-    tau[..., 0] = x3 + p_l1*(f_tip0*s2 + f_tip1*c2) + p_l1*(c2*x2 + p_m2*s2*(c2*x1 + s2*x0 - p_l2*x4*x4)) + p_l1*p_m1*x0
+    tau[..., 0] = p_l1*(f_tip0*s2 + f_tip1*c2) + p_l1*(c2*x2 + p_m2*(c2*x1 + s2*x0 - p_l2*x4*x4)*s2) + p_l1*p_m1*x0 + x3
     tau[..., 1] = x3
     return tau
 
@@ -317,7 +320,7 @@ def mass_matrix(q, params=None):
     x0 = p_l1*p_l1
     x1 = p_l1*t2
     del p_l1, t2
-    t3 = t1 + 2.0*x1 + p_m1*x0 + p_m2*x0
+    t3 = 2.0*x1 + p_m1*x0 + p_m2*x0 + t1
     del p_m1, p_m2, x0
     t4 = t1 + x1
     del x1
@@ -358,20 +361,20 @@ def dynamics_terms(q, qd, params=None):
     x3 = p_l2*x2
     x4 = c2*x3
     del c2
-    x5 = c1*p_g
+    x5 = p_g*c1
     del c1
-    x6 = c12*p_g*p_l2*p_m2
+    x6 = p_g*p_l2*p_m2*c12
     del c12, p_g, p_l2
     x7 = s2*x3
     del s2, x3
     M = np.empty(shape + (2, 2))
     h = np.empty(shape + (2,))
-    M[..., 0, 0] = x1 + 2.0*x4 + p_m1*x0 + p_m2*x0
+    M[..., 0, 0] = 2.0*x4 + p_m1*x0 + p_m2*x0 + x1
     M[..., 0, 1] = x1 + x4
     M[..., 1, 0] = M[..., 0, 1]
     M[..., 1, 1] = x1
-    h[..., 0] = x6 + x2*x5 - x7*qd2*qd2 + p_l1*p_m1*x5 - 2.0*qd1*qd2*x7
-    h[..., 1] = x6 + x7*qd1*qd1
+    h[..., 0] = x2*x5 - qd2*qd2*x7 + p_l1*p_m1*x5 - 2.0*qd1*qd2*x7 + x6
+    h[..., 1] = qd1*qd1*x7 + x6
     return M, h
 
 
@@ -395,8 +398,8 @@ def velocity_terms(q, qd, params=None):
     x0 = p_l1*p_l2*p_m2*s2
     del p_l1, p_l2, p_m2, s2
     V = np.empty(shape + (2,))
-    V[..., 0] = -x0*qd2*qd2 - 2.0*qd1*qd2*x0
-    V[..., 1] = x0*qd1*qd1
+    V[..., 0] = -qd2*qd2*x0 - 2.0*qd1*qd2*x0
+    V[..., 1] = qd1*qd1*x0
     return V
 
 
@@ -418,12 +421,12 @@ def gravity_terms(q, params=None):
     c1 = np.cos(q1)
     c12 = np.cos(q1 + q2)
     del q1, q2
-    x0 = c1*p_g*p_l1
+    x0 = p_g*p_l1*c1
     del c1, p_l1
-    x1 = c12*p_g*p_l2*p_m2
+    x1 = p_g*p_l2*p_m2*c12
     del c12, p_g, p_l2
     G = np.empty(shape + (2,))
-    G[..., 0] = x1 + p_m1*x0 + p_m2*x0
+    G[..., 0] = p_m1*x0 + p_m2*x0 + x1
     G[..., 1] = x1
     return G
 
@@ -537,7 +540,7 @@ def forward_kinematics(q, params=None):
     T[..., 0, 0] = c12
     T[..., 0, 1] = -s12
     T[..., 0, 2] = 0.0
-    T[..., 0, 3] = c1*p_l1 + c12*p_l2
+    T[..., 0, 3] = p_l1*c1 + p_l2*c12
     T[..., 1, 0] = s12
     T[..., 1, 1] = c12
     T[..., 1, 2] = 0.0
@@ -579,7 +582,7 @@ def kinetic_energy(q, qd, params=None):
     x0 = p_l1*p_l1
     x1 = p_l1*t2
     del p_l1, t2
-    t3 = t1 + 2.0*x1 + p_m1*x0 + p_m2*x0
+    t3 = 2.0*x1 + p_m1*x0 + p_m2*x0 + t1
     del p_m1, p_m2, x0
     t4 = t1 + x1
     del x1
@@ -632,7 +635,7 @@ def jacobian(q, params=None):
     J = np.empty(shape + (2, 2))
     J[..., 0, 0] = p_l1*s2
     J[..., 0, 1] = 0.0
-    J[..., 1, 0] = p_l2 + c2*p_l1
+    J[..., 1, 0] = p_l2 + p_l1*c2
     J[..., 1, 1] = p_l2
     return J
 
@@ -690,7 +693,7 @@ def cartesian_velocity_terms(q, qd, params=None):
     x1 = p_l2*p_m2
     x2 = qd1*qd2
     del qd1
-    x3 = c2*p_l1
+    x3 = p_l1*c2
     del c2
     x4 = p_m2*x2
     x5 = p_m2*x0
@@ -700,7 +703,7 @@ def cartesian_velocity_terms(q, qd, params=None):
     detJ = p_l2*x6
     del p_l2
     Vx = np.empty(shape + (2,))
-    Vx[..., 0] = -x0*x1 - x1*qd2*qd2 - x3*x4 - x3*x5 - 2.0*x1*x2 - p_m1*x2*x3/(s2*s2)
+    Vx[..., 0] = -qd2*qd2*x1 - x0*x1 - x3*x4 - x3*x5 - 2.0*x1*x2 - p_m1*x2*x3/(s2*s2)
     Vx[..., 1] = x4*x6 + x5*x6
     singular = ~(np.abs(detJ) >= SINGULAR_TOL)
     Vx[np.broadcast_to(singular, shape)] = np.nan
@@ -734,7 +737,7 @@ def cartesian_gravity_terms(q, params=None):
     detJ = p_l1*p_l2*s2
     del p_l1, p_l2
     Gx = np.empty(shape + (2,))
-    Gx[..., 0] = s12*x0 + c1*p_g*p_m1/s2
+    Gx[..., 0] = s12*x0 + p_g*p_m1*c1/s2
     Gx[..., 1] = c12*x0
     singular = ~(np.abs(detJ) >= SINGULAR_TOL)
     Gx[np.broadcast_to(singular, shape)] = np.nan
@@ -766,7 +769,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     detJ = x0
     del x0
     Bx = np.empty(shape + (2, 1))
-    Bx[..., 0, 0] = -x1 - c2*p_m1*p_l1*p_l1/s2
+    Bx[..., 0, 0] = -x1 - p_m1*p_l1*p_l1*c2/s2
     Bx[..., 1, 0] = x1
     singular = ~(np.abs(detJ) >= SINGULAR_TOL)
     Bx[np.broadcast_to(singular, shape)] = np.nan
@@ -832,18 +835,16 @@ def regressor(q, qd, qdd, params=None):
     del q2
     t0 = p_g*s1
     del s1
-    t1 = c1*p_g
+    t1 = p_g*c1
     del c1, p_g
     t2 = qd1 + qd2
     t3 = qdd1 + qdd2
     del qdd2
-    x0 = -t0
-    del t0
-    x1 = -x0 - p_l1*qd1*qd1
-    x2 = t1 + p_l1*qdd1
-    t4 = c2*x1 + s2*x2
-    t5 = c2*x2 - s2*x1
-    del x1, x2
+    x0 = p_l1*qdd1 + t1
+    x1 = -p_l1*qd1*qd1 + t0
+    t4 = c2*x1 + s2*x0
+    t5 = c2*x0 - s2*x1
+    del x0, x1
     t6 = c2*t5 + s2*t4
     t7 = p_l1*t6
     del t6
@@ -852,16 +853,14 @@ def regressor(q, qd, qdd, params=None):
     t9 = c2*t8 - s2*t3
     t10 = c2*t3 + s2*t8
     del c2, s2, t8
-    t11 = t5 + p_l1*t10
+    t11 = p_l1*t10 + t5
     del t10
-    x3 = -t4
-    del t4
-    t12 = x3 + p_l1*t9
+    t12 = -t4 + p_l1*t9
     del p_l1, t9
     Y = np.empty(shape + (2, 24))
     Y[..., 0, 0] = 0.0
     Y[..., 0, 1] = t1
-    Y[..., 0, 2] = x0
+    Y[..., 0, 2] = -t0
     Y[..., 0, 3] = 0.0
     Y[..., 0, 4] = 0.0
     Y[..., 0, 5] = 0.0
@@ -895,7 +894,7 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 1, 9] = 0.0
     Y[..., 1, 10] = 0.0
     Y[..., 1, 11] = t5
-    Y[..., 1, 12] = x3
+    Y[..., 1, 12] = -t4
     Y[..., 1, 13] = 0.0
     Y[..., 1, 14] = 0.0
     Y[..., 1, 15] = 0.0
@@ -936,32 +935,28 @@ def base_regressor(q, qd, qdd, params=None):
     del q2
     t0 = p_g*s1
     del s1
-    t1 = c1*p_g
+    t1 = p_g*c1
     del c1, p_g
     t2 = qd1 + qd2
     t3 = qdd1 + qdd2
     del qdd2
-    x0 = -t0
-    del t0
-    x1 = -x0 - p_l1*qd1*qd1
-    x2 = t1 + p_l1*qdd1
-    t4 = c2*x1 + s2*x2
-    t5 = c2*x2 - s2*x1
-    del x1, x2
+    x0 = p_l1*qdd1 + t1
+    x1 = -p_l1*qd1*qd1 + t0
+    t4 = c2*x1 + s2*x0
+    t5 = c2*x0 - s2*x1
+    del x0, x1
     t6 = -t2*t2
     del t2
     t7 = c2*t6 - s2*t3
     t8 = c2*t3 + s2*t6
     del c2, s2, t6
-    t9 = t5 + p_l1*t8
+    t9 = p_l1*t8 + t5
     del t8
-    x3 = -t4
-    del t4
-    t10 = x3 + p_l1*t7
+    t10 = -t4 + p_l1*t7
     del p_l1, t7
     Yb = np.empty(shape + (2, 10))
     Yb[..., 0, 0] = t1
-    Yb[..., 0, 1] = x0
+    Yb[..., 0, 1] = -t0
     Yb[..., 0, 2] = qdd1
     Yb[..., 0, 3] = t9
     Yb[..., 0, 4] = t10
@@ -974,7 +969,7 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 1, 1] = 0.0
     Yb[..., 1, 2] = 0.0
     Yb[..., 1, 3] = t5
-    Yb[..., 1, 4] = x3
+    Yb[..., 1, 4] = -t4
     Yb[..., 1, 5] = t3
     Yb[..., 1, 6] = 0.0
     Yb[..., 1, 7] = 0.0

@@ -109,6 +109,28 @@ static inline planar_2r_steel_real planar_2r_steel_sign(planar_2r_steel_real x)
     return (planar_2r_steel_real)((x > 0) - (x < 0));
 }
 
+/* a quiet NaN (the outputs of a failed call) */
+static inline planar_2r_steel_real planar_2r_steel_nan_(void)
+{
+    return (planar_2r_steel_real)NAN;
+}
+
+/* 1 when all n values are finite (neither NaN nor infinite) */
+static inline int planar_2r_steel_finite_(const planar_2r_steel_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i)
+        if (!isfinite(x[i]))
+            return 0;
+    return 1;
+}
+
+/* Parameter names are fields of planar_2r_steel_params; a macro of the same name (NAN, M_PI,
+ * linux, I, EOF, ... or the including program's own) is set aside in this header and
+ * restored at its end. */
+#pragma push_macro("g")
+#undef g
+
 /* Parameters that are not folded into the code (runtime). */
 typedef struct planar_2r_steel_params {
     planar_2r_steel_real g; /* runtime, default 9.81 */
@@ -132,33 +154,39 @@ static inline void planar_2r_steel_inverse_dynamics(const planar_2r_steel_real q
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
     const planar_2r_steel_real x0 = 2.439375*s2;
-    const planar_2r_steel_real x1 = c2*qdd[0];
-    const planar_2r_steel_real x2 = 0.8151578125*qdd[1] + 2.439375*c12*p->g;
-    const planar_2r_steel_real x3 = x1 - qd[0]*qd[1]*s2;
-    tau[0] = x2 + 4.87875*x3 + 17.0817234375*qdd[0] - x0*qd[1]*qd[1] + 19.515*c1*p->g + 2.439375*c2*qdd[1];
-    tau[1] = x2 + 2.439375*x1 + 0.8151578125*qdd[0] + x0*qd[0]*qd[0];
+    const planar_2r_steel_real x1 = qdd[0]*c2;
+    const planar_2r_steel_real x2 = 0.8151578125*qdd[1] + 2.439375*p->g*c12;
+    const planar_2r_steel_real x3 = -qd[0]*qd[1]*s2 + x1;
+    tau[0] = 4.87875*x3 + 17.0817234375*qdd[0] - qd[1]*qd[1]*x0 + 19.515*p->g*c1 + 2.439375*qdd[1]*c2 + x2;
+    tau[1] = 2.439375*x1 + 0.8151578125*qdd[0] + qd[0]*qd[0]*x0 + x2;
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
  * (6.115); 21 mul, 12 add, 2 div, calls: cos 3, sin 1.
- * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN).
+ * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int planar_2r_steel_forward_dynamics(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_real tau[2], const planar_2r_steel_params *p, planar_2r_steel_real qdd[2])
 {
     planar_2r_steel_real M[4];
     planar_2r_steel_real h[2];
+    if (!planar_2r_steel_finite_(q, 2) || !planar_2r_steel_finite_(qd, 2) || !planar_2r_steel_finite_(tau, 2)) {  /* a diverged state */
+        int i;
+        for (i = 0; i < 2; ++i)
+            qdd[i] = planar_2r_steel_nan_();
+        return 2;
+    }
     const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
-    const planar_2r_steel_real x0 = 2.439375*c12*p->g;
+    const planar_2r_steel_real x0 = 2.439375*p->g*c12;
     const planar_2r_steel_real x1 = 2.439375*s2;
     M[0] = 17.0817234375 + 4.87875*c2;
     M[1] = 0.8151578125 + 2.439375*c2;
     M[2] = M[1];
     M[3] = 0.8151578125;
-    h[0] = x0 - x1*qd[1]*qd[1] + 19.515*c1*p->g - 4.87875*qd[0]*qd[1]*s2;
-    h[1] = x0 + x1*qd[0]*qd[0];
+    h[0] = -qd[1]*qd[1]*x1 + 19.515*p->g*c1 - 4.87875*qd[0]*qd[1]*s2 + x0;
+    h[1] = qd[0]*qd[0]*x1 + x0;
     {
         const planar_2r_steel_real d0 = M[0];
         const planar_2r_steel_real r0 = 1.0/d0;
@@ -172,11 +200,17 @@ static inline int planar_2r_steel_forward_dynamics(const planar_2r_steel_real q[
         if (!(d0 > 0) || !(d1 > 0)) {  /* M not positive definite */
             int i;
             for (i = 0; i < 2; ++i)
-                qdd[i] = (planar_2r_steel_real)NAN;
+                qdd[i] = planar_2r_steel_nan_();
             return 1;
         }
         qdd[0] = r0*z0 - l1_0*x_1;
         qdd[1] = x_1;
+        if (!planar_2r_steel_finite_(qdd, 2)) {  /* overflow: not a result */
+            int i;
+            for (i = 0; i < 2; ++i)
+                qdd[i] = planar_2r_steel_nan_();
+            return 2;
+        }
     }
     return 0;
 }
@@ -191,11 +225,11 @@ static inline void planar_2r_steel_inverse_dynamics_wrench(const planar_2r_steel
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
     const planar_2r_steel_real x0 = 2.439375*s2;
-    const planar_2r_steel_real x1 = c2*qdd[0];
-    const planar_2r_steel_real x2 = f_tip[5] + 0.5*f_tip[1] + 0.8151578125*qdd[1] + 2.439375*c12*p->g;
-    const planar_2r_steel_real x3 = x1 - qd[0]*qd[1]*s2;
-    tau[0] = x2 + 4.87875*x3 + 17.0817234375*qdd[0] + f_tip[0]*s2 + f_tip[1]*c2 - x0*qd[1]*qd[1] + 19.515*c1*p->g + 2.439375*c2*qdd[1];
-    tau[1] = x2 + 2.439375*x1 + 0.8151578125*qdd[0] + x0*qd[0]*qd[0];
+    const planar_2r_steel_real x1 = qdd[0]*c2;
+    const planar_2r_steel_real x2 = f_tip[5] + 0.5*f_tip[1] + 0.8151578125*qdd[1] + 2.439375*p->g*c12;
+    const planar_2r_steel_real x3 = -qd[0]*qd[1]*s2 + x1;
+    tau[0] = 4.87875*x3 + 17.0817234375*qdd[0] + f_tip[0]*s2 + f_tip[1]*c2 - qd[1]*qd[1]*x0 + 19.515*p->g*c1 + 2.439375*qdd[1]*c2 + x2;
+    tau[1] = 2.439375*x1 + 0.8151578125*qdd[0] + qd[0]*qd[0]*x0 + x2;
 }
 
 /* mass matrix M(q), n x n, symmetric positive definite.
@@ -222,14 +256,14 @@ static inline void planar_2r_steel_dynamics_terms(const planar_2r_steel_real q[2
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
-    const planar_2r_steel_real x0 = 2.439375*c12*p->g;
+    const planar_2r_steel_real x0 = 2.439375*p->g*c12;
     const planar_2r_steel_real x1 = 2.439375*s2;
     M[0] = 17.0817234375 + 4.87875*c2;
     M[1] = 0.8151578125 + 2.439375*c2;
     M[2] = M[1];
     M[3] = 0.8151578125;
-    h[0] = x0 - x1*qd[1]*qd[1] + 19.515*c1*p->g - 4.87875*qd[0]*qd[1]*s2;
-    h[1] = x0 + x1*qd[0]*qd[0];
+    h[0] = -qd[1]*qd[1]*x1 + 19.515*p->g*c1 - 4.87875*qd[0]*qd[1]*s2 + x0;
+    h[1] = qd[0]*qd[0]*x1 + x0;
 }
 
 /* centrifugal and Coriolis terms V(q, qd).
@@ -240,8 +274,8 @@ static inline void planar_2r_steel_velocity_terms(const planar_2r_steel_real q[2
     (void)p;
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real x0 = 2.439375*s2;
-    V[0] = -x0*qd[1]*qd[1] - 4.87875*qd[0]*qd[1]*s2;
-    V[1] = x0*qd[0]*qd[0];
+    V[0] = -qd[1]*qd[1]*x0 - 4.87875*qd[0]*qd[1]*s2;
+    V[1] = qd[0]*qd[0]*x0;
 }
 
 /* gravity terms G(q).
@@ -251,8 +285,8 @@ static inline void planar_2r_steel_gravity_terms(const planar_2r_steel_real q[2]
 {
     const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
-    const planar_2r_steel_real x0 = 2.439375*c12*p->g;
-    G[0] = x0 + 19.515*c1*p->g;
+    const planar_2r_steel_real x0 = 2.439375*p->g*c12;
+    G[0] = 19.515*p->g*c1 + x0;
     G[1] = x0;
 }
 
@@ -321,11 +355,11 @@ static inline void planar_2r_steel_forward_kinematics(const planar_2r_steel_real
     T[0] = c12;
     T[1] = -s12;
     T[2] = 0.0;
-    T[3] = c1 + 0.5*c12;
+    T[3] = 0.5*c12 + c1;
     T[4] = s12;
     T[5] = c12;
     T[6] = 0.0;
-    T[7] = s1 + 0.5*s12;
+    T[7] = 0.5*s12 + s1;
     T[8] = 0.0;
     T[9] = 0.0;
     T[10] = 1.0;
@@ -402,7 +436,7 @@ static inline int planar_2r_steel_cartesian_mass_matrix(const planar_2r_steel_re
     if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 4; ++i)
-            Mx[i] = (planar_2r_steel_real)NAN;
+            Mx[i] = planar_2r_steel_nan_();
         return 1;
     }
     Mx[0] = -6.509065625 - x2 + 9.769696875*x0;
@@ -445,11 +479,11 @@ static inline int planar_2r_steel_cartesian_velocity_terms(const planar_2r_steel
     if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
-            Vx[i] = (planar_2r_steel_real)NAN;
+            Vx[i] = planar_2r_steel_nan_();
         return 1;
     }
-    Vx[0] = x9*(c1*x4 + c12*x1 + ca2*x8 + x3*x5 + x5*x6 - ca0*x2 - x3*x7 - x6*x7);
-    Vx[1] = x9*(s1*x4 + s12*x1 + sa3*x8 + x10*x3 + x10*x6 - sa1*x2 - x11*x3 - x11*x6);
+    Vx[0] = (c1*x4 + c12*x1 + ca2*x8 + x3*x5 + x5*x6 - ca0*x2 - x3*x7 - x6*x7)*x9;
+    Vx[1] = (s1*x4 + s12*x1 + sa3*x8 + x10*x3 + x10*x6 - sa1*x2 - x11*x3 - x11*x6)*x9;
     return 0;
 }
 
@@ -473,7 +507,7 @@ static inline int planar_2r_steel_cartesian_gravity_terms(const planar_2r_steel_
     if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
-            Gx[i] = (planar_2r_steel_real)NAN;
+            Gx[i] = planar_2r_steel_nan_();
         return 1;
     }
     Gx[0] = c2*x0 + ca0*x0;
@@ -501,10 +535,10 @@ static inline int planar_2r_steel_cartesian_coriolis_coefficients(const planar_2
     if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
-            Bx[i] = (planar_2r_steel_real)NAN;
+            Bx[i] = planar_2r_steel_nan_();
         return 1;
     }
-    Bx[0] = x1 + 11.387815625*x0;
+    Bx[0] = 11.387815625*x0 + x1;
     Bx[1] = x1;
     return 0;
 }
@@ -530,12 +564,12 @@ static inline int planar_2r_steel_cartesian_centrifugal_coefficients(const plana
     if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 4; ++i)
-            Cx[i] = (planar_2r_steel_real)NAN;
+            Cx[i] = planar_2r_steel_nan_();
         return 1;
     }
     Cx[0] = 6.5029671875*x0 + 11.7923453125*x1;
-    Cx[1] = x2 + 5.6939078125*x0;
-    Cx[2] = x2 + 0.809059375*x0;
+    Cx[1] = 5.6939078125*x0 + x2;
+    Cx[2] = 0.809059375*x0 + x2;
     Cx[3] = x2;
     return 0;
 }
@@ -550,23 +584,22 @@ static inline void planar_2r_steel_regressor(const planar_2r_steel_real q[2], co
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real t0 = p->g*s1;
-    const planar_2r_steel_real t1 = c1*p->g;
+    const planar_2r_steel_real t1 = p->g*c1;
     const planar_2r_steel_real t2 = qd[0] + qd[1];
     const planar_2r_steel_real t3 = qdd[0] + qdd[1];
-    const planar_2r_steel_real x0 = -t0;
-    const planar_2r_steel_real x1 = -x0 - qd[0]*qd[0];
-    const planar_2r_steel_real x2 = qdd[0] + t1;
-    const planar_2r_steel_real t4 = c2*x1 + s2*x2;
-    const planar_2r_steel_real t5 = c2*x2 - s2*x1;
+    const planar_2r_steel_real x0 = qdd[0] + t1;
+    const planar_2r_steel_real x1 = -qd[0]*qd[0] + t0;
+    const planar_2r_steel_real t4 = c2*x1 + s2*x0;
+    const planar_2r_steel_real t5 = c2*x0 - s2*x1;
     const planar_2r_steel_real t6 = c2*t5 + s2*t4;
     const planar_2r_steel_real t7 = -t2*t2;
     const planar_2r_steel_real t8 = c2*t7 - s2*t3;
     const planar_2r_steel_real t9 = c2*t3 + s2*t7;
     const planar_2r_steel_real t10 = t5 + t9;
-    const planar_2r_steel_real t11 = t8 - t4;
+    const planar_2r_steel_real t11 = -t4 + t8;
     Y[0] = 0.0;
     Y[1] = t1;
-    Y[2] = x0;
+    Y[2] = -t0;
     Y[3] = 0.0;
     Y[4] = 0.0;
     Y[5] = 0.0;
@@ -624,21 +657,20 @@ static inline void planar_2r_steel_base_regressor(const planar_2r_steel_real q[2
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real t0 = p->g*s1;
-    const planar_2r_steel_real t1 = c1*p->g;
+    const planar_2r_steel_real t1 = p->g*c1;
     const planar_2r_steel_real t2 = qd[0] + qd[1];
     const planar_2r_steel_real t3 = qdd[0] + qdd[1];
-    const planar_2r_steel_real x0 = -t0;
-    const planar_2r_steel_real x1 = -x0 - qd[0]*qd[0];
-    const planar_2r_steel_real x2 = qdd[0] + t1;
-    const planar_2r_steel_real t4 = c2*x1 + s2*x2;
-    const planar_2r_steel_real t5 = c2*x2 - s2*x1;
+    const planar_2r_steel_real x0 = qdd[0] + t1;
+    const planar_2r_steel_real x1 = -qd[0]*qd[0] + t0;
+    const planar_2r_steel_real t4 = c2*x1 + s2*x0;
+    const planar_2r_steel_real t5 = c2*x0 - s2*x1;
     const planar_2r_steel_real t6 = -t2*t2;
     const planar_2r_steel_real t7 = c2*t6 - s2*t3;
     const planar_2r_steel_real t8 = c2*t3 + s2*t6;
     const planar_2r_steel_real t9 = t5 + t8;
-    const planar_2r_steel_real t10 = t7 - t4;
+    const planar_2r_steel_real t10 = -t4 + t7;
     Yb[0] = t1;
-    Yb[1] = x0;
+    Yb[1] = -t0;
     Yb[2] = qdd[0];
     Yb[3] = t9;
     Yb[4] = t10;
@@ -676,6 +708,8 @@ static inline void planar_2r_steel_base_parameters(const planar_2r_steel_params 
     pb[8] = 0.0;
     pb[9] = 0.0;
 }
+
+#pragma pop_macro("g")
 
 #ifdef __cplusplus
 }

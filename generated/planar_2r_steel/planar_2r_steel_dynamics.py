@@ -138,14 +138,14 @@ def inverse_dynamics(q, qd, qdd, params=None):
     c12 = np.cos(q1 + q2)
     del q1, q2
     x0 = 2.439375*s2
-    x1 = c2*qdd1
-    x2 = 0.8151578125*qdd2 + 2.439375*c12*p_g
+    x1 = qdd1*c2
+    x2 = 0.8151578125*qdd2 + 2.439375*p_g*c12
     del c12
-    x3 = x1 - qd1*qd2*s2
+    x3 = -qd1*qd2*s2 + x1
     del s2
     tau = np.empty(shape + (2,))
-    tau[..., 0] = x2 + 4.87875*x3 + 17.0817234375*qdd1 - x0*qd2*qd2 + 19.515*c1*p_g + 2.439375*c2*qdd2
-    tau[..., 1] = x2 + 2.439375*x1 + 0.8151578125*qdd1 + x0*qd1*qd1
+    tau[..., 0] = 4.87875*x3 + 17.0817234375*qdd1 - qd2*qd2*x0 + 19.515*p_g*c1 + 2.439375*qdd2*c2 + x2
+    tau[..., 1] = 2.439375*x1 + 0.8151578125*qdd1 + qd1*qd1*x0 + x2
     return tau
 
 
@@ -159,6 +159,7 @@ def forward_dynamics(q, qd, tau, params=None):
     qd = _vector(qd, "qd", 2)
     tau = _vector(tau, "tau", 2)
     shape = _batch(q, qd, tau)
+    diverged = ~(np.isfinite(q).all(-1) & np.isfinite(qd).all(-1) & np.isfinite(tau).all(-1))
     p = _params(params)
     p_g = p['g']
     q1 = q[..., 0]
@@ -170,7 +171,7 @@ def forward_dynamics(q, qd, tau, params=None):
     s2 = np.sin(q2)
     c12 = np.cos(q1 + q2)
     del q1, q2
-    x0 = 2.439375*c12*p_g
+    x0 = 2.439375*p_g*c12
     del c12
     x1 = 2.439375*s2
     qdd = np.empty(shape + (2,))
@@ -180,8 +181,8 @@ def forward_dynamics(q, qd, tau, params=None):
     M[..., 0, 1] = 0.8151578125 + 2.439375*c2
     M[..., 1, 0] = M[..., 0, 1]
     M[..., 1, 1] = 0.8151578125
-    h[..., 0] = x0 - x1*qd2*qd2 + 19.515*c1*p_g - 4.87875*qd1*qd2*s2
-    h[..., 1] = x0 + x1*qd1*qd1
+    h[..., 0] = -qd2*qd2*x1 + 19.515*p_g*c1 - 4.87875*qd1*qd2*s2 + x0
+    h[..., 1] = qd1*qd1*x1 + x0
     d0 = M[..., 0, 0]
     r0 = 1.0/d0
     l1_0 = M[..., 0, 1]*r0
@@ -194,8 +195,10 @@ def forward_dynamics(q, qd, tau, params=None):
     singular = ~(d0 > 0) | ~(d1 > 0)
     qdd[..., 0] = r0*z0 - l1_0*x_1
     qdd[..., 1] = x_1
-    qdd[np.broadcast_to(singular, shape)] = np.nan
-    status = np.broadcast_to(singular, shape).astype(int)
+    diverged = np.broadcast_to(diverged, shape)
+    singular = np.broadcast_to(singular, shape) & ~diverged
+    status = np.where(diverged | (~singular & ~np.isfinite(qdd).all(-1)), 2, singular.astype(int))
+    qdd[status != 0] = np.nan
     return qdd, (int(status) if status.ndim == 0 else status)
 
 
@@ -226,13 +229,13 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     c12 = np.cos(q1 + q2)
     del q1, q2
     x0 = 2.439375*s2
-    x1 = c2*qdd1
-    x2 = f_tip5 + 0.5*f_tip1 + 0.8151578125*qdd2 + 2.439375*c12*p_g
+    x1 = qdd1*c2
+    x2 = f_tip5 + 0.5*f_tip1 + 0.8151578125*qdd2 + 2.439375*p_g*c12
     del c12, f_tip5
-    x3 = x1 - qd1*qd2*s2
+    x3 = -qd1*qd2*s2 + x1
     tau = np.empty(shape + (2,))
-    tau[..., 0] = x2 + 4.87875*x3 + 17.0817234375*qdd1 + f_tip0*s2 + f_tip1*c2 - x0*qd2*qd2 + 19.515*c1*p_g + 2.439375*c2*qdd2
-    tau[..., 1] = x2 + 2.439375*x1 + 0.8151578125*qdd1 + x0*qd1*qd1
+    tau[..., 0] = 4.87875*x3 + 17.0817234375*qdd1 + f_tip0*s2 + f_tip1*c2 - qd2*qd2*x0 + 19.515*p_g*c1 + 2.439375*qdd2*c2 + x2
+    tau[..., 1] = 2.439375*x1 + 0.8151578125*qdd1 + qd1*qd1*x0 + x2
     return tau
 
 
@@ -276,7 +279,7 @@ def dynamics_terms(q, qd, params=None):
     s2 = np.sin(q2)
     c12 = np.cos(q1 + q2)
     del q1, q2
-    x0 = 2.439375*c12*p_g
+    x0 = 2.439375*p_g*c12
     del c12
     x1 = 2.439375*s2
     M = np.empty(shape + (2, 2))
@@ -285,8 +288,8 @@ def dynamics_terms(q, qd, params=None):
     M[..., 0, 1] = 0.8151578125 + 2.439375*c2
     M[..., 1, 0] = M[..., 0, 1]
     M[..., 1, 1] = 0.8151578125
-    h[..., 0] = x0 - x1*qd2*qd2 + 19.515*c1*p_g - 4.87875*qd1*qd2*s2
-    h[..., 1] = x0 + x1*qd1*qd1
+    h[..., 0] = -qd2*qd2*x1 + 19.515*p_g*c1 - 4.87875*qd1*qd2*s2 + x0
+    h[..., 1] = qd1*qd1*x1 + x0
     return M, h
 
 
@@ -305,8 +308,8 @@ def velocity_terms(q, qd, params=None):
     del q2
     x0 = 2.439375*s2
     V = np.empty(shape + (2,))
-    V[..., 0] = -x0*qd2*qd2 - 4.87875*qd1*qd2*s2
-    V[..., 1] = x0*qd1*qd1
+    V[..., 0] = -qd2*qd2*x0 - 4.87875*qd1*qd2*s2
+    V[..., 1] = qd1*qd1*x0
     return V
 
 
@@ -324,10 +327,10 @@ def gravity_terms(q, params=None):
     c1 = np.cos(q1)
     c12 = np.cos(q1 + q2)
     del q1, q2
-    x0 = 2.439375*c12*p_g
+    x0 = 2.439375*p_g*c12
     del c12
     G = np.empty(shape + (2,))
-    G[..., 0] = x0 + 19.515*c1*p_g
+    G[..., 0] = 19.515*p_g*c1 + x0
     G[..., 1] = x0
     return G
 
@@ -426,11 +429,11 @@ def forward_kinematics(q, params=None):
     T[..., 0, 0] = c12
     T[..., 0, 1] = -s12
     T[..., 0, 2] = 0.0
-    T[..., 0, 3] = c1 + 0.5*c12
+    T[..., 0, 3] = 0.5*c12 + c1
     T[..., 1, 0] = s12
     T[..., 1, 1] = c12
     T[..., 1, 2] = 0.0
-    T[..., 1, 3] = s1 + 0.5*s12
+    T[..., 1, 3] = 0.5*s12 + s1
     T[..., 2, 0] = 0.0
     T[..., 2, 1] = 0.0
     T[..., 2, 2] = 1.0
@@ -595,8 +598,8 @@ def cartesian_velocity_terms(q, qd, params=None):
     detJ = 0.5*x12
     del x12
     Vx = np.empty(shape + (2,))
-    Vx[..., 0] = x9*(c1*x4 + c12*x1 + ca2*x8 + x3*x5 + x5*x6 - ca0*x2 - x3*x7 - x6*x7)
-    Vx[..., 1] = x9*(s1*x4 + s12*x1 + sa3*x8 + x10*x3 + x10*x6 - sa1*x2 - x11*x3 - x11*x6)
+    Vx[..., 0] = (c1*x4 + c12*x1 + ca2*x8 + x3*x5 + x5*x6 - ca0*x2 - x3*x7 - x6*x7)*x9
+    Vx[..., 1] = (s1*x4 + s12*x1 + sa3*x8 + x10*x3 + x10*x6 - sa1*x2 - x11*x3 - x11*x6)*x9
     singular = ~(np.abs(detJ) >= SINGULAR_TOL)
     Vx[np.broadcast_to(singular, shape)] = np.nan
     status = np.broadcast_to(singular, shape).astype(int)
@@ -665,7 +668,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     detJ = 0.5*x2
     del x2
     Bx = np.empty(shape + (2, 1))
-    Bx[..., 0, 0] = x1 + 11.387815625*x0
+    Bx[..., 0, 0] = 11.387815625*x0 + x1
     Bx[..., 1, 0] = x1
     singular = ~(np.abs(detJ) >= SINGULAR_TOL)
     Bx[np.broadcast_to(singular, shape)] = np.nan
@@ -701,8 +704,8 @@ def cartesian_centrifugal_coefficients(q, params=None):
     del x3
     Cx = np.empty(shape + (2, 2))
     Cx[..., 0, 0] = 6.5029671875*x0 + 11.7923453125*x1
-    Cx[..., 0, 1] = x2 + 5.6939078125*x0
-    Cx[..., 1, 0] = x2 + 0.809059375*x0
+    Cx[..., 0, 1] = 5.6939078125*x0 + x2
+    Cx[..., 1, 0] = 0.809059375*x0 + x2
     Cx[..., 1, 1] = x2
     singular = ~(np.abs(detJ) >= SINGULAR_TOL)
     Cx[np.broadcast_to(singular, shape)] = np.nan
@@ -735,18 +738,16 @@ def regressor(q, qd, qdd, params=None):
     del q2
     t0 = p_g*s1
     del s1
-    t1 = c1*p_g
+    t1 = p_g*c1
     del c1, p_g
     t2 = qd1 + qd2
     t3 = qdd1 + qdd2
     del qdd2
-    x0 = -t0
-    del t0
-    x1 = -x0 - qd1*qd1
-    x2 = qdd1 + t1
-    t4 = c2*x1 + s2*x2
-    t5 = c2*x2 - s2*x1
-    del x1, x2
+    x0 = qdd1 + t1
+    x1 = -qd1*qd1 + t0
+    t4 = c2*x1 + s2*x0
+    t5 = c2*x0 - s2*x1
+    del x0, x1
     t6 = c2*t5 + s2*t4
     t7 = -t2*t2
     del t2
@@ -755,12 +756,12 @@ def regressor(q, qd, qdd, params=None):
     del c2, s2, t7
     t10 = t5 + t9
     del t9
-    t11 = t8 - t4
+    t11 = -t4 + t8
     del t8
     Y = np.empty(shape + (2, 24))
     Y[..., 0, 0] = 0.0
     Y[..., 0, 1] = t1
-    Y[..., 0, 2] = x0
+    Y[..., 0, 2] = -t0
     Y[..., 0, 3] = 0.0
     Y[..., 0, 4] = 0.0
     Y[..., 0, 5] = 0.0
@@ -834,18 +835,16 @@ def base_regressor(q, qd, qdd, params=None):
     del q2
     t0 = p_g*s1
     del s1
-    t1 = c1*p_g
+    t1 = p_g*c1
     del c1, p_g
     t2 = qd1 + qd2
     t3 = qdd1 + qdd2
     del qdd2
-    x0 = -t0
-    del t0
-    x1 = -x0 - qd1*qd1
-    x2 = qdd1 + t1
-    t4 = c2*x1 + s2*x2
-    t5 = c2*x2 - s2*x1
-    del x1, x2
+    x0 = qdd1 + t1
+    x1 = -qd1*qd1 + t0
+    t4 = c2*x1 + s2*x0
+    t5 = c2*x0 - s2*x1
+    del x0, x1
     t6 = -t2*t2
     del t2
     t7 = c2*t6 - s2*t3
@@ -853,11 +852,11 @@ def base_regressor(q, qd, qdd, params=None):
     del c2, s2, t6
     t9 = t5 + t8
     del t8
-    t10 = t7 - t4
+    t10 = -t4 + t7
     del t7
     Yb = np.empty(shape + (2, 10))
     Yb[..., 0, 0] = t1
-    Yb[..., 0, 1] = x0
+    Yb[..., 0, 1] = -t0
     Yb[..., 0, 2] = qdd1
     Yb[..., 0, 3] = t9
     Yb[..., 0, 4] = t10

@@ -86,6 +86,22 @@ static inline planar_3r_real planar_3r_sign(planar_3r_real x)
     return (planar_3r_real)((x > 0) - (x < 0));
 }
 
+/* a quiet NaN (the outputs of a failed call) */
+static inline planar_3r_real planar_3r_nan_(void)
+{
+    return (planar_3r_real)NAN;
+}
+
+/* 1 when all n values are finite (neither NaN nor infinite) */
+static inline int planar_3r_finite_(const planar_3r_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i)
+        if (!isfinite(x[i]))
+            return 0;
+    return 1;
+}
+
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
  * (6.45)-(6.53), (6.114); 19 mul, 14 add, 0 div, calls: cos 3, sin 1.
  */
@@ -96,24 +112,30 @@ static inline void planar_3r_inverse_dynamics(const planar_3r_real q[3], const p
     const planar_3r_real s2 = planar_3r_sin(q[1]);
     const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
     const planar_3r_real x0 = 0.825*s2;
-    const planar_3r_real x1 = c2*qdd[0];
+    const planar_3r_real x1 = qdd[0]*c2;
     const planar_3r_real x2 = 0.1*qdd[2];
-    const planar_3r_real x3 = x2 + 0.925*qdd[1] + 16.17*c12;
-    const planar_3r_real x4 = x1 - qd[0]*qd[1]*s2;
+    const planar_3r_real x3 = 0.925*qdd[1] + 16.17*c12 + x2;
+    const planar_3r_real x4 = -qd[0]*qd[1]*s2 + x1;
     const planar_3r_real x5 = qdd[0] + qdd[1];
-    tau[0] = x3 + 2.9*qdd[0] + 1.65*x4 + 38.71*c1 - x0*qd[1]*qd[1] + 0.825*c2*qdd[1];
-    tau[1] = x3 + 0.825*x1 + 0.925*qdd[0] + x0*qd[0]*qd[0];
-    tau[2] = x2 + 0.1*x5;
+    tau[0] = 2.9*qdd[0] + 1.65*x4 + 38.71*c1 - qd[1]*qd[1]*x0 + 0.825*qdd[1]*c2 + x3;
+    tau[1] = 0.825*x1 + 0.925*qdd[0] + qd[0]*qd[0]*x0 + x3;
+    tau[2] = 0.1*x5 + x2;
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
  * (6.115); 31 mul, 20 add, 3 div, calls: cos 3, sin 1.
- * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN).
+ * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int planar_3r_forward_dynamics(const planar_3r_real q[3], const planar_3r_real qd[3], const planar_3r_real tau[3], planar_3r_real qdd[3])
 {
     planar_3r_real M[9];
     planar_3r_real h[3];
+    if (!planar_3r_finite_(q, 3) || !planar_3r_finite_(qd, 3) || !planar_3r_finite_(tau, 3)) {  /* a diverged state */
+        int i;
+        for (i = 0; i < 3; ++i)
+            qdd[i] = planar_3r_nan_();
+        return 2;
+    }
     const planar_3r_real c1 = planar_3r_cos(q[0]);
     const planar_3r_real c2 = planar_3r_cos(q[1]);
     const planar_3r_real s2 = planar_3r_sin(q[1]);
@@ -129,8 +151,8 @@ static inline int planar_3r_forward_dynamics(const planar_3r_real q[3], const pl
     M[6] = M[2];
     M[7] = M[5];
     M[8] = 0.1;
-    h[0] = x0 + 38.71*c1 - x1*qd[1]*qd[1] - 1.65*qd[0]*qd[1]*s2;
-    h[1] = x0 + x1*qd[0]*qd[0];
+    h[0] = 38.71*c1 - qd[1]*qd[1]*x1 - 1.65*qd[0]*qd[1]*s2 + x0;
+    h[1] = qd[0]*qd[0]*x1 + x0;
     h[2] = 0.0;
     {
         const planar_3r_real d0 = M[0];
@@ -140,7 +162,7 @@ static inline int planar_3r_forward_dynamics(const planar_3r_real q[3], const pl
         const planar_3r_real e1_0 = d0*l1_0;
         const planar_3r_real d1 = M[4] - e1_0*l1_0;
         const planar_3r_real r1 = 1.0/d1;
-        const planar_3r_real l2_1 = r1*(M[5] - e1_0*l2_0);
+        const planar_3r_real l2_1 = (M[5] - e1_0*l2_0)*r1;
         const planar_3r_real e2_0 = d0*l2_0;
         const planar_3r_real e2_1 = d1*l2_1;
         const planar_3r_real d2 = M[8] - e2_0*l2_0 - e2_1*l2_1;
@@ -153,12 +175,18 @@ static inline int planar_3r_forward_dynamics(const planar_3r_real q[3], const pl
         if (!(d0 > 0) || !(d1 > 0) || !(d2 > 0)) {  /* M not positive definite */
             int i;
             for (i = 0; i < 3; ++i)
-                qdd[i] = (planar_3r_real)NAN;
+                qdd[i] = planar_3r_nan_();
             return 1;
         }
         qdd[0] = r0*z0 - l1_0*x_1 - l2_0*x_2;
         qdd[1] = x_1;
         qdd[2] = x_2;
+        if (!planar_3r_finite_(qdd, 3)) {  /* overflow: not a result */
+            int i;
+            for (i = 0; i < 3; ++i)
+                qdd[i] = planar_3r_nan_();
+            return 2;
+        }
     }
     return 0;
 }
@@ -179,14 +207,14 @@ static inline void planar_3r_inverse_dynamics_wrench(const planar_3r_real q[3], 
     const planar_3r_real x0 = 0.5*f_tip[0];
     const planar_3r_real x1 = 0.5*f_tip[1];
     const planar_3r_real x2 = 0.825*s2;
-    const planar_3r_real x3 = c2*qdd[0];
+    const planar_3r_real x3 = qdd[0]*c2;
     const planar_3r_real x4 = f_tip[5] + 0.1*qdd[2];
-    const planar_3r_real x5 = x4 + 0.925*qdd[1] + 16.17*c12 + c3*x1 + s3*x0;
-    const planar_3r_real x6 = x3 - qd[0]*qd[1]*s2;
+    const planar_3r_real x5 = 0.925*qdd[1] + 16.17*c12 + c3*x1 + s3*x0 + x4;
+    const planar_3r_real x6 = -qd[0]*qd[1]*s2 + x3;
     const planar_3r_real x7 = qdd[0] + qdd[1];
-    tau[0] = x5 + 2.9*qdd[0] + 1.65*x6 + 38.71*c1 + c23*x1 + s23*x0 - x2*qd[1]*qd[1] + 0.825*c2*qdd[1];
-    tau[1] = x5 + 0.825*x3 + 0.925*qdd[0] + x2*qd[0]*qd[0];
-    tau[2] = x4 + 0.1*x7;
+    tau[0] = 2.9*qdd[0] + 1.65*x6 + 38.71*c1 + c23*x1 + s23*x0 - qd[1]*qd[1]*x2 + 0.825*qdd[1]*c2 + x5;
+    tau[1] = 0.825*x3 + 0.925*qdd[0] + qd[0]*qd[0]*x2 + x5;
+    tau[2] = 0.1*x7 + x4;
 }
 
 /* mass matrix M(q), n x n, symmetric positive definite.
@@ -228,8 +256,8 @@ static inline void planar_3r_dynamics_terms(const planar_3r_real q[3], const pla
     M[6] = M[2];
     M[7] = M[5];
     M[8] = 0.1;
-    h[0] = x0 + 38.71*c1 - x1*qd[1]*qd[1] - 1.65*qd[0]*qd[1]*s2;
-    h[1] = x0 + x1*qd[0]*qd[0];
+    h[0] = 38.71*c1 - qd[1]*qd[1]*x1 - 1.65*qd[0]*qd[1]*s2 + x0;
+    h[1] = qd[0]*qd[0]*x1 + x0;
     h[2] = 0.0;
 }
 
@@ -240,8 +268,8 @@ static inline void planar_3r_velocity_terms(const planar_3r_real q[3], const pla
 {
     const planar_3r_real s2 = planar_3r_sin(q[1]);
     const planar_3r_real x0 = 0.825*s2;
-    V[0] = -x0*qd[1]*qd[1] - 1.65*qd[0]*qd[1]*s2;
-    V[1] = x0*qd[0]*qd[0];
+    V[0] = -qd[1]*qd[1]*x0 - 1.65*qd[0]*qd[1]*s2;
+    V[1] = qd[0]*qd[0]*x0;
     V[2] = 0.0;
 }
 
@@ -253,7 +281,7 @@ static inline void planar_3r_gravity_terms(const planar_3r_real q[3], planar_3r_
     const planar_3r_real c1 = planar_3r_cos(q[0]);
     const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
     const planar_3r_real x0 = 16.17*c12;
-    G[0] = x0 + 38.71*c1;
+    G[0] = 38.71*c1 + x0;
     G[1] = x0;
     G[2] = 0.0;
 }
@@ -391,44 +419,44 @@ static inline void planar_3r_regressor(const planar_3r_real q[3], const planar_3
     const planar_3r_real s3 = planar_3r_sin(q[2]);
     const planar_3r_real t0 = qd[0] + qd[1];
     const planar_3r_real t1 = qdd[0] + qdd[1];
-    const planar_3r_real x0 = -9.8*s1;
-    const planar_3r_real x1 = -x0 - 0.5*qd[0]*qd[0];
-    const planar_3r_real x2 = 9.8*c1;
-    const planar_3r_real x3 = x2 + 0.5*qdd[0];
-    const planar_3r_real t2 = c2*x1 + s2*x3;
-    const planar_3r_real t3 = c2*x3 - s2*x1;
+    const planar_3r_real x0 = 9.8*c1;
+    const planar_3r_real x1 = 0.5*qdd[0] + x0;
+    const planar_3r_real x2 = 9.8*s1;
+    const planar_3r_real x3 = -0.5*qd[0]*qd[0] + x2;
+    const planar_3r_real t2 = c2*x3 + s2*x1;
+    const planar_3r_real t3 = c2*x1 - s2*x3;
     const planar_3r_real t4 = qd[2] + t0;
     const planar_3r_real t5 = qdd[2] + t1;
-    const planar_3r_real x4 = t0*t0;
-    const planar_3r_real x5 = -t2;
-    const planar_3r_real x6 = -x5 - 0.5*x4;
-    const planar_3r_real x7 = t3 + 0.5*t1;
-    const planar_3r_real t6 = c3*x6 + s3*x7;
-    const planar_3r_real t7 = c3*x7 - s3*x6;
+    const planar_3r_real x4 = 0.5*t1 + t3;
+    const planar_3r_real x5 = t0*t0;
+    const planar_3r_real x6 = -t2;
+    const planar_3r_real x7 = -x6 - 0.5*x5;
+    const planar_3r_real t6 = c3*x7 + s3*x4;
+    const planar_3r_real t7 = c3*x4 - s3*x7;
     const planar_3r_real t8 = c3*t6 - s3*t7;
     const planar_3r_real t9 = c3*t7 + s3*t6;
     const planar_3r_real t10 = c2*t3 + s2*t2;
-    const planar_3r_real t11 = -x4;
+    const planar_3r_real t11 = -x5;
     const planar_3r_real t12 = c2*t11 - s2*t1;
     const planar_3r_real t13 = c2*t1 + s2*t11;
-    const planar_3r_real t14 = t3 + 0.5*t13;
-    const planar_3r_real t15 = x5 + 0.5*t12;
+    const planar_3r_real t14 = 0.5*t13 + t3;
+    const planar_3r_real t15 = 0.5*t12 + x6;
     const planar_3r_real t16 = c2*t9 + s2*t8;
     const planar_3r_real x8 = 0.5*t9;
-    const planar_3r_real t17 = x8 + 0.5*t16;
+    const planar_3r_real t17 = 0.5*t16 + x8;
     const planar_3r_real t18 = -t4*t4;
     const planar_3r_real t19 = c3*t18 - s3*t5;
     const planar_3r_real t20 = c3*t5 + s3*t18;
-    const planar_3r_real t21 = t7 + 0.5*t20;
+    const planar_3r_real t21 = 0.5*t20 + t7;
     const planar_3r_real t22 = c2*t19 - s2*t20;
     const planar_3r_real t23 = c2*t20 + s2*t19;
-    const planar_3r_real t24 = t21 + 0.5*t23;
+    const planar_3r_real t24 = 0.5*t23 + t21;
     const planar_3r_real x9 = -t6;
-    const planar_3r_real t25 = x9 + 0.5*t19;
-    const planar_3r_real t26 = t25 + 0.5*t22;
+    const planar_3r_real t25 = 0.5*t19 + x9;
+    const planar_3r_real t26 = 0.5*t22 + t25;
     Y[0] = 0.0;
-    Y[1] = x2;
-    Y[2] = x0;
+    Y[1] = x0;
+    Y[2] = -x2;
     Y[3] = 0.0;
     Y[4] = 0.0;
     Y[5] = 0.0;
@@ -474,7 +502,7 @@ static inline void planar_3r_regressor(const planar_3r_real q[3], const planar_3
     Y[45] = 0.0;
     Y[46] = 0.0;
     Y[47] = t3;
-    Y[48] = x5;
+    Y[48] = x6;
     Y[49] = 0.0;
     Y[50] = 0.0;
     Y[51] = 0.0;
@@ -549,37 +577,37 @@ static inline void planar_3r_base_regressor(const planar_3r_real q[3], const pla
     const planar_3r_real s3 = planar_3r_sin(q[2]);
     const planar_3r_real t0 = qd[0] + qd[1];
     const planar_3r_real t1 = qdd[0] + qdd[1];
-    const planar_3r_real x0 = -9.8*s1;
-    const planar_3r_real x1 = -x0 - 0.5*qd[0]*qd[0];
-    const planar_3r_real x2 = 9.8*c1;
-    const planar_3r_real x3 = x2 + 0.5*qdd[0];
-    const planar_3r_real t2 = c2*x1 + s2*x3;
-    const planar_3r_real t3 = c2*x3 - s2*x1;
+    const planar_3r_real x0 = 9.8*c1;
+    const planar_3r_real x1 = 0.5*qdd[0] + x0;
+    const planar_3r_real x2 = 9.8*s1;
+    const planar_3r_real x3 = -0.5*qd[0]*qd[0] + x2;
+    const planar_3r_real t2 = c2*x3 + s2*x1;
+    const planar_3r_real t3 = c2*x1 - s2*x3;
     const planar_3r_real t4 = qd[2] + t0;
     const planar_3r_real t5 = qdd[2] + t1;
-    const planar_3r_real x4 = t0*t0;
-    const planar_3r_real x5 = -t2;
-    const planar_3r_real x6 = -x5 - 0.5*x4;
-    const planar_3r_real x7 = t3 + 0.5*t1;
-    const planar_3r_real t6 = c3*x6 + s3*x7;
-    const planar_3r_real t7 = c3*x7 - s3*x6;
-    const planar_3r_real t8 = -x4;
+    const planar_3r_real x4 = 0.5*t1 + t3;
+    const planar_3r_real x5 = t0*t0;
+    const planar_3r_real x6 = -t2;
+    const planar_3r_real x7 = -x6 - 0.5*x5;
+    const planar_3r_real t6 = c3*x7 + s3*x4;
+    const planar_3r_real t7 = c3*x4 - s3*x7;
+    const planar_3r_real t8 = -x5;
     const planar_3r_real t9 = c2*t8 - s2*t1;
     const planar_3r_real t10 = c2*t1 + s2*t8;
-    const planar_3r_real t11 = t3 + 0.5*t10;
+    const planar_3r_real t11 = 0.5*t10 + t3;
     const planar_3r_real t12 = 0.5*t9 - t2;
     const planar_3r_real t13 = -t4*t4;
     const planar_3r_real t14 = c3*t13 - s3*t5;
     const planar_3r_real t15 = c3*t5 + s3*t13;
-    const planar_3r_real t16 = t7 + 0.5*t15;
+    const planar_3r_real t16 = 0.5*t15 + t7;
     const planar_3r_real t17 = c2*t14 - s2*t15;
     const planar_3r_real t18 = c2*t15 + s2*t14;
-    const planar_3r_real t19 = t16 + 0.5*t18;
+    const planar_3r_real t19 = 0.5*t18 + t16;
     const planar_3r_real x8 = -t6;
-    const planar_3r_real t20 = x8 + 0.5*t14;
-    const planar_3r_real t21 = t20 + 0.5*t17;
-    Yb[0] = x2;
-    Yb[1] = x0;
+    const planar_3r_real t20 = 0.5*t14 + x8;
+    const planar_3r_real t21 = 0.5*t17 + t20;
+    Yb[0] = x0;
+    Yb[1] = -x2;
     Yb[2] = qdd[0];
     Yb[3] = t11;
     Yb[4] = t12;
@@ -597,7 +625,7 @@ static inline void planar_3r_base_regressor(const planar_3r_real q[3], const pla
     Yb[16] = 0.0;
     Yb[17] = 0.0;
     Yb[18] = t3;
-    Yb[19] = x5;
+    Yb[19] = x6;
     Yb[20] = t1;
     Yb[21] = t16;
     Yb[22] = t20;

@@ -124,18 +124,18 @@ def inverse_dynamics(q, qd, qdd, params=None):
     c12 = np.cos(q1 + q2)
     del q1, q2
     x0 = 0.825*s2
-    x1 = c2*qdd1
+    x1 = qdd1*c2
     x2 = 0.1*qdd3
     del qdd3
-    x3 = x2 + 0.925*qdd2 + 16.17*c12
+    x3 = 0.925*qdd2 + 16.17*c12 + x2
     del c12
-    x4 = x1 - qd1*qd2*s2
+    x4 = -qd1*qd2*s2 + x1
     del s2
     x5 = qdd1 + qdd2
     tau = np.empty(shape + (3,))
-    tau[..., 0] = x3 + 2.9*qdd1 + 1.65*x4 + 38.71*c1 - x0*qd2*qd2 + 0.825*c2*qdd2
-    tau[..., 1] = x3 + 0.825*x1 + 0.925*qdd1 + x0*qd1*qd1
-    tau[..., 2] = x2 + 0.1*x5
+    tau[..., 0] = 2.9*qdd1 + 1.65*x4 + 38.71*c1 - qd2*qd2*x0 + 0.825*qdd2*c2 + x3
+    tau[..., 1] = 0.825*x1 + 0.925*qdd1 + qd1*qd1*x0 + x3
+    tau[..., 2] = 0.1*x5 + x2
     return tau
 
 
@@ -149,6 +149,7 @@ def forward_dynamics(q, qd, tau, params=None):
     qd = _vector(qd, "qd", 3)
     tau = _vector(tau, "tau", 3)
     shape = _batch(q, qd, tau)
+    diverged = ~(np.isfinite(q).all(-1) & np.isfinite(qd).all(-1) & np.isfinite(tau).all(-1))
     q1 = q[..., 0]
     q2 = q[..., 1]
     qd1 = qd[..., 0]
@@ -173,8 +174,8 @@ def forward_dynamics(q, qd, tau, params=None):
     M[..., 2, 0] = M[..., 0, 2]
     M[..., 2, 1] = M[..., 1, 2]
     M[..., 2, 2] = 0.1
-    h[..., 0] = x0 + 38.71*c1 - x1*qd2*qd2 - 1.65*qd1*qd2*s2
-    h[..., 1] = x0 + x1*qd1*qd1
+    h[..., 0] = 38.71*c1 - qd2*qd2*x1 - 1.65*qd1*qd2*s2 + x0
+    h[..., 1] = qd1*qd1*x1 + x0
     h[..., 2] = 0.0
     d0 = M[..., 0, 0]
     r0 = 1.0/d0
@@ -183,7 +184,7 @@ def forward_dynamics(q, qd, tau, params=None):
     e1_0 = d0*l1_0
     d1 = M[..., 1, 1] - e1_0*l1_0
     r1 = 1.0/d1
-    l2_1 = r1*(M[..., 1, 2] - e1_0*l2_0)
+    l2_1 = (M[..., 1, 2] - e1_0*l2_0)*r1
     e2_0 = d0*l2_0
     e2_1 = d1*l2_1
     d2 = M[..., 2, 2] - e2_0*l2_0 - e2_1*l2_1
@@ -197,8 +198,10 @@ def forward_dynamics(q, qd, tau, params=None):
     qdd[..., 0] = r0*z0 - l1_0*x_1 - l2_0*x_2
     qdd[..., 1] = x_1
     qdd[..., 2] = x_2
-    qdd[np.broadcast_to(singular, shape)] = np.nan
-    status = np.broadcast_to(singular, shape).astype(int)
+    diverged = np.broadcast_to(diverged, shape)
+    singular = np.broadcast_to(singular, shape) & ~diverged
+    status = np.where(diverged | (~singular & ~np.isfinite(qdd).all(-1)), 2, singular.astype(int))
+    qdd[status != 0] = np.nan
     return qdd, (int(status) if status.ndim == 0 else status)
 
 
@@ -238,18 +241,18 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     x1 = 0.5*f_tip1
     del f_tip1
     x2 = 0.825*s2
-    x3 = c2*qdd1
+    x3 = qdd1*c2
     x4 = f_tip5 + 0.1*qdd3
     del f_tip5, qdd3
-    x5 = x4 + 0.925*qdd2 + 16.17*c12 + c3*x1 + s3*x0
+    x5 = 0.925*qdd2 + 16.17*c12 + c3*x1 + s3*x0 + x4
     del c12, c3, s3
-    x6 = x3 - qd1*qd2*s2
+    x6 = -qd1*qd2*s2 + x3
     del s2
     x7 = qdd1 + qdd2
     tau = np.empty(shape + (3,))
-    tau[..., 0] = x5 + 2.9*qdd1 + 1.65*x6 + 38.71*c1 + c23*x1 + s23*x0 - x2*qd2*qd2 + 0.825*c2*qdd2
-    tau[..., 1] = x5 + 0.825*x3 + 0.925*qdd1 + x2*qd1*qd1
-    tau[..., 2] = x4 + 0.1*x7
+    tau[..., 0] = 2.9*qdd1 + 1.65*x6 + 38.71*c1 + c23*x1 + s23*x0 - qd2*qd2*x2 + 0.825*qdd2*c2 + x5
+    tau[..., 1] = 0.825*x3 + 0.925*qdd1 + qd1*qd1*x2 + x5
+    tau[..., 2] = 0.1*x7 + x4
     return tau
 
 
@@ -310,8 +313,8 @@ def dynamics_terms(q, qd, params=None):
     M[..., 2, 0] = M[..., 0, 2]
     M[..., 2, 1] = M[..., 1, 2]
     M[..., 2, 2] = 0.1
-    h[..., 0] = x0 + 38.71*c1 - x1*qd2*qd2 - 1.65*qd1*qd2*s2
-    h[..., 1] = x0 + x1*qd1*qd1
+    h[..., 0] = 38.71*c1 - qd2*qd2*x1 - 1.65*qd1*qd2*s2 + x0
+    h[..., 1] = qd1*qd1*x1 + x0
     h[..., 2] = 0.0
     return M, h
 
@@ -331,8 +334,8 @@ def velocity_terms(q, qd, params=None):
     del q2
     x0 = 0.825*s2
     V = np.empty(shape + (3,))
-    V[..., 0] = -x0*qd2*qd2 - 1.65*qd1*qd2*s2
-    V[..., 1] = x0*qd1*qd1
+    V[..., 0] = -qd2*qd2*x0 - 1.65*qd1*qd2*s2
+    V[..., 1] = qd1*qd1*x0
     V[..., 2] = 0.0
     return V
 
@@ -352,7 +355,7 @@ def gravity_terms(q, params=None):
     x0 = 16.17*c12
     del c12
     G = np.empty(shape + (3,))
-    G[..., 0] = x0 + 38.71*c1
+    G[..., 0] = 38.71*c1 + x0
     G[..., 1] = x0
     G[..., 2] = 0.0
     return G
@@ -564,66 +567,66 @@ def regressor(q, qd, qdd, params=None):
     t0 = qd1 + qd2
     t1 = qdd1 + qdd2
     del qdd2
-    x0 = -9.8*s1
-    del s1
-    x1 = -x0 - 0.5*qd1*qd1
-    x2 = 9.8*c1
+    x0 = 9.8*c1
     del c1
-    x3 = x2 + 0.5*qdd1
-    t2 = c2*x1 + s2*x3
-    t3 = c2*x3 - s2*x1
+    x1 = 0.5*qdd1 + x0
+    x2 = 9.8*s1
+    del s1
+    x3 = -0.5*qd1*qd1 + x2
+    t2 = c2*x3 + s2*x1
+    t3 = c2*x1 - s2*x3
     del x1, x3
     t4 = qd3 + t0
     t5 = qdd3 + t1
     del qdd3
-    x4 = t0*t0
+    x4 = 0.5*t1 + t3
+    x5 = t0*t0
     del t0
-    x5 = -t2
-    x6 = -x5 - 0.5*x4
-    x7 = t3 + 0.5*t1
-    t6 = c3*x6 + s3*x7
-    t7 = c3*x7 - s3*x6
-    del x6, x7
+    x6 = -t2
+    x7 = -x6 - 0.5*x5
+    t6 = c3*x7 + s3*x4
+    t7 = c3*x4 - s3*x7
+    del x4, x7
     t8 = c3*t6 - s3*t7
     t9 = c3*t7 + s3*t6
     t10 = c2*t3 + s2*t2
     del t2
-    t11 = -x4
-    del x4
+    t11 = -x5
+    del x5
     t12 = c2*t11 - s2*t1
     t13 = c2*t1 + s2*t11
     del t11
-    t14 = t3 + 0.5*t13
+    t14 = 0.5*t13 + t3
     del t13
-    t15 = x5 + 0.5*t12
+    t15 = 0.5*t12 + x6
     del t12
     t16 = c2*t9 + s2*t8
     del t8
     x8 = 0.5*t9
     del t9
-    t17 = x8 + 0.5*t16
+    t17 = 0.5*t16 + x8
     del t16
     t18 = -t4*t4
     del t4
     t19 = c3*t18 - s3*t5
     t20 = c3*t5 + s3*t18
     del c3, s3, t18
-    t21 = t7 + 0.5*t20
+    t21 = 0.5*t20 + t7
     t22 = c2*t19 - s2*t20
     t23 = c2*t20 + s2*t19
     del c2, s2, t20
-    t24 = t21 + 0.5*t23
+    t24 = 0.5*t23 + t21
     del t23
     x9 = -t6
     del t6
-    t25 = x9 + 0.5*t19
+    t25 = 0.5*t19 + x9
     del t19
-    t26 = t25 + 0.5*t22
+    t26 = 0.5*t22 + t25
     del t22
     Y = np.empty(shape + (3, 36))
     Y[..., 0, 0] = 0.0
-    Y[..., 0, 1] = x2
-    Y[..., 0, 2] = x0
+    Y[..., 0, 1] = x0
+    Y[..., 0, 2] = -x2
     Y[..., 0, 3] = 0.0
     Y[..., 0, 4] = 0.0
     Y[..., 0, 5] = 0.0
@@ -669,7 +672,7 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 1, 9] = 0.0
     Y[..., 1, 10] = 0.0
     Y[..., 1, 11] = t3
-    Y[..., 1, 12] = x5
+    Y[..., 1, 12] = x6
     Y[..., 1, 13] = 0.0
     Y[..., 1, 14] = 0.0
     Y[..., 1, 15] = 0.0
@@ -762,32 +765,32 @@ def base_regressor(q, qd, qdd, params=None):
     t0 = qd1 + qd2
     t1 = qdd1 + qdd2
     del qdd2
-    x0 = -9.8*s1
-    del s1
-    x1 = -x0 - 0.5*qd1*qd1
-    x2 = 9.8*c1
+    x0 = 9.8*c1
     del c1
-    x3 = x2 + 0.5*qdd1
-    t2 = c2*x1 + s2*x3
-    t3 = c2*x3 - s2*x1
+    x1 = 0.5*qdd1 + x0
+    x2 = 9.8*s1
+    del s1
+    x3 = -0.5*qd1*qd1 + x2
+    t2 = c2*x3 + s2*x1
+    t3 = c2*x1 - s2*x3
     del x1, x3
     t4 = qd3 + t0
     t5 = qdd3 + t1
     del qdd3
-    x4 = t0*t0
+    x4 = 0.5*t1 + t3
+    x5 = t0*t0
     del t0
-    x5 = -t2
-    x6 = -x5 - 0.5*x4
-    x7 = t3 + 0.5*t1
-    t6 = c3*x6 + s3*x7
-    t7 = c3*x7 - s3*x6
-    del x6, x7
-    t8 = -x4
-    del x4
+    x6 = -t2
+    x7 = -x6 - 0.5*x5
+    t6 = c3*x7 + s3*x4
+    t7 = c3*x4 - s3*x7
+    del x4, x7
+    t8 = -x5
+    del x5
     t9 = c2*t8 - s2*t1
     t10 = c2*t1 + s2*t8
     del t8
-    t11 = t3 + 0.5*t10
+    t11 = 0.5*t10 + t3
     del t10
     t12 = 0.5*t9 - t2
     del t2, t9
@@ -796,21 +799,21 @@ def base_regressor(q, qd, qdd, params=None):
     t14 = c3*t13 - s3*t5
     t15 = c3*t5 + s3*t13
     del c3, s3, t13
-    t16 = t7 + 0.5*t15
+    t16 = 0.5*t15 + t7
     t17 = c2*t14 - s2*t15
     t18 = c2*t15 + s2*t14
     del c2, s2, t15
-    t19 = t16 + 0.5*t18
+    t19 = 0.5*t18 + t16
     del t18
     x8 = -t6
     del t6
-    t20 = x8 + 0.5*t14
+    t20 = 0.5*t14 + x8
     del t14
-    t21 = t20 + 0.5*t17
+    t21 = 0.5*t17 + t20
     del t17
     Yb = np.empty(shape + (3, 15))
-    Yb[..., 0, 0] = x2
-    Yb[..., 0, 1] = x0
+    Yb[..., 0, 0] = x0
+    Yb[..., 0, 1] = -x2
     Yb[..., 0, 2] = qdd1
     Yb[..., 0, 3] = t11
     Yb[..., 0, 4] = t12
@@ -828,7 +831,7 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 1, 1] = 0.0
     Yb[..., 1, 2] = 0.0
     Yb[..., 1, 3] = t3
-    Yb[..., 1, 4] = x5
+    Yb[..., 1, 4] = x6
     Yb[..., 1, 5] = t1
     Yb[..., 1, 6] = t16
     Yb[..., 1, 7] = t20

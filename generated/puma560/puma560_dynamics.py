@@ -19,11 +19,11 @@ dynamics_terms returns the pair (M, h).
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
-                                       233 mul, 172 add, 0 div, calls: cos 5, sin 5
+                                       234 mul, 172 add, 0 div, calls: cos 5, sin 5
   forward_dynamics                     (6.115)
                                        442 mul, 314 add, 6 div, calls: cos 5, sin 5
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
-                                       274 mul, 203 add, 0 div, calls: cos 5, sin 5
+                                       275 mul, 203 add, 0 div, calls: cos 5, sin 5
   mass_matrix                          (6.59)-(6.60)
                                        117 mul, 88 add, 0 div, calls: cos 5, sin 5
   dynamics_terms                       (6.59), (6.114)
@@ -47,9 +47,9 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   potential_energy                     (6.73)-(6.74)
                                        13 mul, 9 add, 0 div, calls: cos 4, sin 3
   regressor                            (6.45)-(6.53) linear in pi, (6.112)
-                                       751 mul, 502 add, 0 div, calls: cos 5, sign 6, sin 5
+                                       752 mul, 502 add, 0 div, calls: cos 5, sign 6, sin 5
   base_regressor                       (6.45)-(6.53) linear in the base parameters
-                                       539 mul, 369 add, 0 div, calls: cos 5, sign 6, sin 5
+                                       540 mul, 369 add, 0 div, calls: cos 5, sign 6, sin 5
   base_parameters                      tau = Yb pb
                                        0 mul, 0 add, 0 div
 """
@@ -105,7 +105,7 @@ def _quiet(function):
 def inverse_dynamics(q, qd, qdd, params=None):
     """Joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
 
-    (6.45)-(6.53), (6.114); 233 mul, 172 add, 0 div, calls: cos 5, sin 5.
+    (6.45)-(6.53), (6.114); 234 mul, 172 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -144,31 +144,31 @@ def inverse_dynamics(q, qd, qdd, params=None):
     s6 = np.sin(q6)
     del q6
     t0 = -qd1*s2
-    t1 = -c2*qd1
+    t1 = -qd1*c2
     del qd1
-    x0 = qd2*t1
-    t2 = x0 - qdd1*s2
-    x1 = qd2*t0
-    t3 = -x1 - c2*qdd1
-    x2 = 9.81*s2
-    x3 = -0.2275*t0 + 0.068*qd2
-    x4 = -0.068*t1 + 0.006*t0
-    t4 = -x2 - 0.006*qdd2 + 0.2275*t3 + t1*x4 - qd2*x3
-    x5 = 9.81*c2
-    x6 = -0.006*qd2 + 0.2275*t1
-    t5 = -x5 - 0.2275*t2 + 0.068*qdd2 + qd2*x6 - t0*x4
-    del x4
-    t6 = -0.068*t3 + 0.006*t2 + t0*x3 - t1*x6
-    del x3, x6
-    t7 = 0.015*x0 + 0.13*t2
-    t8 = -0.409*x1 + 0.524*t3
-    del x1
+    t2 = qd2*t1 - qdd1*s2
+    x0 = qd2*t0
+    t3 = -x0 - qdd1*c2
+    x1 = 9.81*s2
+    x2 = -0.2275*t0 + 0.068*qd2
+    x3 = -0.068*t1 + 0.006*t0
+    t4 = -x1 - 0.006*qdd2 + 0.2275*t3 + t1*x3 - qd2*x2
+    x4 = 9.81*c2
+    x5 = -0.006*qd2 + 0.2275*t1
+    t5 = -x4 - 0.2275*t2 + 0.068*qdd2 + qd2*x5 - t0*x3
+    del x3
+    t6 = -0.068*t3 + 0.006*t2 + t0*x2 - t1*x5
+    del x2, x5
+    x6 = qd2*t1
+    t7 = 0.015*x6 + 0.13*t2
+    t8 = -0.409*x0 + 0.524*t3
+    del x0
     x7 = t0*t1
     t9 = 0.394*x7 + 0.539*qdd2
     t10 = c3*t0 + s3*t1
     t11 = c3*t1 - s3*t0
     t12 = qd2 + qd3
-    t13 = c3*t2 + qd3*t11 + s3*t3
+    t13 = qd3*t11 + c3*t2 + s3*t3
     t14 = c3*t3 - qd3*t10 - s3*t2
     del qd3
     t15 = qdd2 + qdd3
@@ -176,14 +176,14 @@ def inverse_dynamics(q, qd, qdd, params=None):
     x8 = t1*t1
     del t1
     x9 = -0.15005*t0 + 0.4318*qd2
-    x10 = -x2 - 0.4318*x8 + 0.15005*t3 - qd2*x9
-    del qd2, x2
-    x30 = x0 - t2
-    del t2, x0
+    x10 = -x1 - 0.4318*x8 + 0.15005*t3 - qd2*x9
+    del qd2, x1
+    x30 = -t2 + x6
+    del t2, x6
     x31 = qdd2 + x7
     del qdd2, x7
-    x11 = -x5 + 0.4318*x31 + 0.15005*x30
-    del x30, x31, x5
+    x11 = -x4 + 0.4318*x31 + 0.15005*x30
+    del x30, x31, x4
     t16 = c3*x10 + s3*x11
     t17 = c3*x11 - s3*x10
     del x10, x11
@@ -192,15 +192,15 @@ def inverse_dynamics(q, qd, qdd, params=None):
     x12 = t10*t11
     x13 = t10*t12
     x32 = t14 + x13
-    x33 = x12 - t15
-    t19 = t16 + 0.07*x33 + 0.0141*x32
+    x33 = -t15 + x12
+    t19 = 0.07*x33 + 0.0141*x32 + t16
     del x32, x33
     x14 = -t17
     del t17
     x15 = t10*t10
     x16 = -0.07*t12 + 0.0141*t11
     t20 = -x14 - 0.0141*t13 - 0.07*x15 + t12*x16
-    t21 = t18 - 0.0141*x15 + 0.07*t13 - t11*x16
+    t21 = -0.0141*x15 + 0.07*t13 - t11*x16 + t18
     del x15, x16
     x17 = t11*t12
     t22 = 0.066*t13 + 0.0535*x17
@@ -209,21 +209,21 @@ def inverse_dynamics(q, qd, qdd, params=None):
     t24 = c4*t10 - s4*t12
     t25 = -c4*t12 - s4*t10
     t26 = qd4 + t11
-    t27 = c4*t13 + qd4*t25 - s4*t15
-    t28 = -c4*t15 - qd4*t24 - s4*t13
+    t27 = qd4*t25 + c4*t13 - s4*t15
+    t28 = -qd4*t24 - c4*t15 - s4*t13
     del qd4
     t29 = qdd4 + t14
     del qdd4
     x18 = t12*t12
     del t12
     x19 = -0.0203*t11 + 0.4318*t10
-    x20 = t16 - 0.4318*t15 - 0.0203*x18 + t11*x19
+    x20 = -0.4318*t15 - 0.0203*x18 + t11*x19 + t16
     del t11, t16
-    x34 = x13 - t14
+    x34 = -t14 + x13
     del x13
     x35 = t13 + x17
     del t13, x17
-    x21 = t18 + 0.0203*x34 + 0.4318*x35
+    x21 = 0.0203*x34 + 0.4318*x35 + t18
     del t18, x34, x35
     t30 = c4*x20 - s4*x21
     t31 = -c4*x21 - s4*x20
@@ -231,11 +231,11 @@ def inverse_dynamics(q, qd, qdd, params=None):
     t32 = -x14 - 0.4318*x18 + 0.0203*t15 - t10*x19
     del t10, t15, x14, x18, x19
     x22 = 0.019*t26
-    t33 = t30 + 0.019*t28 + t24*x22
-    t34 = t31 - 0.019*t27 + t25*x22
+    t33 = 0.019*t28 + t24*x22 + t30
+    t34 = -0.019*t27 + t25*x22 + t31
     del x22
     x36 = t24*t24 + t25*t25
-    t35 = t32 - 0.019*x36
+    t35 = -0.019*x36 + t32
     del x36
     x23 = 0.0005*t26
     t36 = 0.0018*t27 - t25*x23
@@ -246,7 +246,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del t24, t26
     t40 = qd5 - t25
     del t25
-    t41 = c5*t27 + qd5*t39 + s5*t29
+    t41 = qd5*t39 + c5*t27 + s5*t29
     t42 = c5*t29 - qd5*t38 - s5*t27
     del qd5, t27
     t43 = qdd5 - t28
@@ -263,20 +263,20 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del t38, t40
     t50 = qd6 + t39
     del t39
-    t51 = c6*t41 + qd6*t49 - s6*t43
-    t52 = -c6*t43 - qd6*t48 - s6*t41
+    t51 = qd6*t49 + c6*t41 - s6*t43
+    t52 = -qd6*t48 - c6*t43 - s6*t41
     del qd6, t41
     t53 = qdd6 + t42
     del qdd6, t42
     t54 = c6*t44 + s6*t31
     t55 = c6*t31 - s6*t44
     x25 = 0.032*t50
-    t56 = t54 + 0.032*t52 + t48*x25
+    t56 = 0.032*t52 + t48*x25 + t54
     del t54
-    t57 = t55 - 0.032*t51 + t49*x25
+    t57 = -0.032*t51 + t49*x25 + t55
     del t55, x25
     x37 = t48*t48 + t49*t49
-    t58 = t45 - 0.032*x37
+    t58 = -0.032*x37 + t45
     del x37
     x26 = 0.00011*t50
     del t50
@@ -284,9 +284,9 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del t49, t51
     t60 = 0.00015*t52 + t48*x26
     del t48, t52, x26
-    t61 = t59 - 0.00288*t57
+    t61 = -0.00288*t57 + t59
     del t59
-    t62 = t60 + 0.00288*t56
+    t62 = 0.00288*t56 + t60
     del t60
     x27 = 0.09*t57
     del t57
@@ -295,7 +295,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
     t63 = c6*x28 - s6*x27
     t64 = -c6*x27 - s6*x28
     del x27, x28
-    t65 = t46 + c6*t61 - s6*t62
+    t65 = c6*t61 - s6*t62 + t46
     del t46
     x29 = 4e-05*t53
     del t53
@@ -303,50 +303,50 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del t47
     t67 = 0.0004*t43 - c6*t62 - s6*t61
     del c6, s6, t43, t61, t62
-    t68 = t63 + 0.34*t44
+    t68 = 0.34*t44 + t63
     del t44, t63
     t69 = 0.09*t58 + 0.34*t45
     del t45, t58
-    t70 = t64 - 0.34*t31
+    t70 = -0.34*t31 + t64
     del t31, t64
     t71 = c5*t68 - s5*t69
     t72 = c5*t69 + s5*t68
     del t68, t69
-    t73 = t36 - 0.01558*t34 + c5*t65 - s5*t66
+    t73 = -0.01558*t34 + c5*t65 - s5*t66 + t36
     del t36
-    t74 = t37 - t67 + 0.01558*t33
+    t74 = -t67 + 0.01558*t33 + t37
     del t37
     t75 = 0.0013*t29 + c5*t66 + s5*t65
     del c5, s5, t29, t65, t66
-    t76 = t71 + 0.82*t33
+    t76 = 0.82*t33 + t71
     del t33, t71
     t77 = -t70 + 0.82*t34
     del t34, t70
-    t78 = t72 + 0.82*t35
+    t78 = 0.82*t35 + t72
     del t35, t72
     t79 = c4*t76 - s4*t77
     t80 = -c4*t77 - s4*t76
     del t76, t77
-    t81 = t22 - 0.06768*t20 + 0.336*t21 + 0.4318*t80 + c4*t73 - s4*t74
+    t81 = -0.06768*t20 + 0.336*t21 + 0.4318*t80 + c4*t73 - s4*t74 + t22
     del t22
-    t82 = t75 - 0.0203*t80 + 0.0125*t14 + 0.06768*t19
+    t82 = -0.0203*t80 + 0.0125*t14 + 0.06768*t19 + t75
     del t14
-    t83 = t23 - 0.4318*t79 - 0.336*t19 + 0.0203*t78 - c4*t74 - s4*t73
+    t83 = -0.4318*t79 - 0.336*t19 + 0.0203*t78 - c4*t74 - s4*t73 + t23
     del c4, s4, t23, t73, t74
-    t84 = t79 + 4.8*t19
+    t84 = 4.8*t19 + t79
     del t19, t79
-    t85 = t78 + 4.8*t20
+    t85 = 4.8*t20 + t78
     del t20, t78
-    t86 = t80 + 4.8*t21
+    t86 = 4.8*t21 + t80
     del t21, t80
     t87 = c3*t84 - s3*t85
     t88 = c3*t85 + s3*t84
     del t84, t85
-    t89 = t7 - 3.9585*t5 - 0.15005*t88 + 0.1044*t6 + c3*t81 - s3*t82
+    t89 = -3.9585*t5 - 0.15005*t88 + 0.1044*t6 + c3*t81 - s3*t82 + t7
     del t7
-    t90 = t8 - 0.4318*t86 - 1.1832*t6 + 0.15005*t87 + 3.9585*t4 + c3*t82 + s3*t81
+    t90 = -0.4318*t86 - 1.1832*t6 + 0.15005*t87 + 3.9585*t4 + c3*t82 + s3*t81 + t8
     del c3, s3, t6, t8, t81, t82, t86, t87
-    t91 = t83 + t9 - 0.1044*t4 + 1.1832*t5 + 0.4318*t88
+    t91 = -0.1044*t4 + 1.1832*t5 + 0.4318*t88 + t83 + t9
     del t4, t5, t88, t9
     t92 = 0.35*qdd1 - c2*t90 - s2*t89
     del c2, qdd1, s2, t89, t90
@@ -370,6 +370,7 @@ def forward_dynamics(q, qd, tau, params=None):
     qd = _vector(qd, "qd", 6)
     tau = _vector(tau, "tau", 6)
     shape = _batch(q, qd, tau)
+    diverged = ~(np.isfinite(q).all(-1) & np.isfinite(qd).all(-1) & np.isfinite(tau).all(-1))
     q2 = q[..., 1]
     q3 = q[..., 2]
     q4 = q[..., 3]
@@ -397,7 +398,7 @@ def forward_dynamics(q, qd, tau, params=None):
     s6 = np.sin(q6)
     del q6
     t0 = -qd1*s2
-    t1 = -c2*qd1
+    t1 = -qd1*c2
     del qd1
     t2 = c3*t0 + s3*t1
     t3 = c3*t1 - s3*t0
@@ -430,51 +431,52 @@ def forward_dynamics(q, qd, tau, params=None):
     t20 = -0.409*x1 + 0.524*t15
     del x1
     t21 = 0.394*t0*t1
-    t22 = c3*t14 + qd3*t3 + s3*t15
+    t22 = qd3*t3 + c3*t14 + s3*t15
     t23 = c3*t15 - qd3*t2 - s3*t14
     del qd3
-    x7 = t1*t1
-    x8 = -0.15005*t0 + 0.4318*qd2
-    x9 = -x2 - 0.4318*x7 + 0.15005*t15 - qd2*x8
-    del x2
     x49 = -t14 + qd2*t1
-    del qd2, t14
-    x10 = -x5 + 0.15005*x49 + 0.4318*t0*t1
-    del t1, x49, x5
-    t24 = c3*x9 + s3*x10
-    t25 = c3*x10 - s3*x9
-    del x10, x9
-    t26 = -0.15005*x7 - 0.4318*t15 + t0*x8
-    del t0, t15, x7, x8
+    del t14
+    x7 = -x5 + 0.15005*x49 + 0.4318*t0*t1
+    del x49, x5
+    x8 = t1*t1
+    del t1
+    x9 = -0.15005*t0 + 0.4318*qd2
+    x10 = -x2 - 0.4318*x8 + 0.15005*t15 - qd2*x9
+    del qd2, x2
+    t24 = c3*x10 + s3*x7
+    t25 = c3*x7 - s3*x10
+    del x10, x7
+    t26 = -0.15005*x8 - 0.4318*t15 + t0*x9
+    del t0, t15, x8, x9
     x11 = t2*t3
     x12 = t2*t4
     x50 = t23 + x12
-    t27 = t24 + 0.07*x11 + 0.0141*x50
+    t27 = 0.07*x11 + 0.0141*x50 + t24
     del x50
     x13 = -t25
     del t25
     x14 = t2*t2
     x15 = -0.07*t4 + 0.0141*t3
     t28 = -x13 - 0.0141*t22 - 0.07*x14 + t4*x15
-    t29 = t26 - 0.0141*x14 + 0.07*t22 - t3*x15
+    t29 = -0.0141*x14 + 0.07*t22 - t3*x15 + t26
     del x14, x15
     x16 = t3*t4
     t30 = 0.066*t22 + 0.0535*x16
     t31 = -0.0535*x11
     del x11
-    t32 = c4*t22 + qd4*t6
+    t32 = qd4*t6 + c4*t22
     t33 = -qd4*t5 - s4*t22
     del qd4
     x17 = t4*t4
     del t4
     x18 = -0.0203*t3 + 0.4318*t2
-    x19 = t24 - 0.0203*x17 + t3*x18
+    x19 = -0.0203*x17 + t3*x18 + t24
     del t24, t3
-    x51 = x12 - t23
+    x51 = -t23 + x12
     del x12
     x52 = t22 + x16
     del t22, x16
-    x20 = t26 + 0.0203*x51 + 0.4318*x52
+    x20 = 0.0203*x51 + 0.4318*x52 + t26
     del t26, x51, x52
     t34 = c4*x19 - s4*x20
     t35 = -c4*x20 - s4*x19
@@ -482,11 +484,11 @@ def forward_dynamics(q, qd, tau, params=None):
     t36 = -x13 - 0.4318*x17 - t2*x18
     del t2, x13, x17, x18
     x21 = 0.019*t7
-    t37 = t34 + 0.019*t33 + t5*x21
-    t38 = t35 - 0.019*t32 + t6*x21
+    t37 = 0.019*t33 + t5*x21 + t34
+    t38 = -0.019*t32 + t6*x21 + t35
     del x21
     x53 = t5*t5 + t6*t6
-    t39 = t36 - 0.019*x53
+    t39 = -0.019*x53 + t36
     del x53
     x22 = 0.0005*t7
     del t7
@@ -494,7 +496,7 @@ def forward_dynamics(q, qd, tau, params=None):
     del t6
     t41 = 0.0018*t33 + t5*x22
     del t5, x22
-    t42 = c5*t32 + qd5*t9 + s5*t23
+    t42 = qd5*t9 + c5*t32 + s5*t23
     t43 = c5*t23 - qd5*t8 - s5*t32
     del qd5, t32
     t44 = c5*t34 + s5*t36
@@ -506,18 +508,18 @@ def forward_dynamics(q, qd, tau, params=None):
     del t9
     t47 = 0.0003*t43 - t8*x23
     del t8, x23
-    t48 = c6*t42 + qd6*t12 + s6*t33
+    t48 = qd6*t12 + c6*t42 + s6*t33
     t49 = c6*t33 - qd6*t11 - s6*t42
     del qd6, t42
     t50 = c6*t44 + s6*t35
     t51 = c6*t35 - s6*t44
     x24 = 0.032*t13
-    t52 = t50 + 0.032*t49 + t11*x24
+    t52 = 0.032*t49 + t11*x24 + t50
     del t50
-    t53 = t51 - 0.032*t48 + t12*x24
+    t53 = -0.032*t48 + t12*x24 + t51
     del t51, x24
     x54 = t11*t11 + t12*t12
-    t54 = t45 - 0.032*x54
+    t54 = -0.032*x54 + t45
     del x54
     x25 = 0.00011*t13
     del t13
@@ -525,9 +527,9 @@ def forward_dynamics(q, qd, tau, params=None):
     del t12, t48
     t56 = 0.00015*t49 + t11*x25
     del t11, t49, x25
-    t57 = t55 - 0.00288*t53
+    t57 = -0.00288*t53 + t55
     del t55
-    t58 = t56 + 0.00288*t52
+    t58 = 0.00288*t52 + t56
     del t56
     x26 = 0.09*t53
     del t53
@@ -536,7 +538,7 @@ def forward_dynamics(q, qd, tau, params=None):
     t59 = c6*x27 - s6*x26
     t60 = -c6*x26 - s6*x27
     del x26, x27
-    t61 = t46 + c6*t57 - s6*t58
+    t61 = c6*t57 - s6*t58 + t46
     del t46
     x28 = 4e-05*t43
     del t43
@@ -544,50 +546,50 @@ def forward_dynamics(q, qd, tau, params=None):
     del t47
     t63 = -0.0004*t33 - c6*t58 - s6*t57
     del t33, t57, t58
-    t64 = t59 + 0.34*t44
+    t64 = 0.34*t44 + t59
     del t44, t59
     t65 = 0.09*t54 + 0.34*t45
     del t45, t54
-    t66 = t60 - 0.34*t35
+    t66 = -0.34*t35 + t60
     del t35, t60
     t67 = c5*t64 - s5*t65
     t68 = c5*t65 + s5*t64
     del t64, t65
-    t69 = t40 - 0.01558*t38 + c5*t61 - s5*t62
+    t69 = -0.01558*t38 + c5*t61 - s5*t62 + t40
     del t40
-    t70 = t41 - t63 + 0.01558*t37
+    t70 = -t63 + 0.01558*t37 + t41
     del t41
     t71 = 0.0013*t23 + c5*t62 + s5*t61
     del t61, t62
-    t72 = t67 + 0.82*t37
+    t72 = 0.82*t37 + t67
     del t37, t67
     t73 = -t66 + 0.82*t38
     del t38, t66
-    t74 = t68 + 0.82*t39
+    t74 = 0.82*t39 + t68
     del t39, t68
     t75 = c4*t72 - s4*t73
     t76 = -c4*t73 - s4*t72
     del t72, t73
-    t77 = t30 - 0.06768*t28 + 0.336*t29 + 0.4318*t76 + c4*t69 - s4*t70
+    t77 = -0.06768*t28 + 0.336*t29 + 0.4318*t76 + c4*t69 - s4*t70 + t30
     del t30
-    t78 = t71 - 0.0203*t76 + 0.0125*t23 + 0.06768*t27
+    t78 = -0.0203*t76 + 0.0125*t23 + 0.06768*t27 + t71
     del t23
-    t79 = t31 - 0.4318*t75 - 0.336*t27 + 0.0203*t74 - c4*t70 - s4*t69
+    t79 = -0.4318*t75 - 0.336*t27 + 0.0203*t74 - c4*t70 - s4*t69 + t31
     del t31, t69, t70
-    t80 = t75 + 4.8*t27
+    t80 = 4.8*t27 + t75
     del t27, t75
-    t81 = t74 + 4.8*t28
+    t81 = 4.8*t28 + t74
     del t28, t74
-    t82 = t76 + 4.8*t29
+    t82 = 4.8*t29 + t76
     del t29, t76
     t83 = c3*t80 - s3*t81
     t84 = c3*t81 + s3*t80
     del t80, t81
-    t85 = t19 - 3.9585*t17 - 0.15005*t84 + 0.1044*t18 + c3*t77 - s3*t78
+    t85 = -3.9585*t17 - 0.15005*t84 + 0.1044*t18 + c3*t77 - s3*t78 + t19
     del t19
-    t86 = t20 - 0.4318*t82 - 1.1832*t18 + 0.15005*t83 + 3.9585*t16 + c3*t78 + s3*t77
+    t86 = -0.4318*t82 - 1.1832*t18 + 0.15005*t83 + 3.9585*t16 + c3*t78 + s3*t77 + t20
     del t18, t20, t77, t78, t82, t83
-    t87 = t21 + t79 - 0.1044*t16 + 1.1832*t17 + 0.4318*t84
+    t87 = -0.1044*t16 + 1.1832*t17 + 0.4318*t84 + t21 + t79
     del t16, t17, t21, t84
     t88 = -c2*t86 - s2*t85
     del t85, t86
@@ -624,9 +626,9 @@ def forward_dynamics(q, qd, tau, params=None):
     t106 = 0.87575 + t93
     t107 = 0.06768 + t99
     x33 = 0.8636*t93
-    t108 = 0.323538338 + x33 + c4*t100 - s4*t102
+    t108 = 0.323538338 + c4*t100 - s4*t102 + x33
     x34 = 0.4318*t98
-    t109 = -0.010956925 + t101 - x34 - 0.0203*t93
+    t109 = -0.010956925 - x34 - 0.0203*t93 + t101
     del t101, t93
     t110 = -0.0203*t99 - c4*t102 - s4*t100
     del t100, t102
@@ -635,7 +637,7 @@ def forward_dynamics(q, qd, tau, params=None):
     x36 = 0.4318*t99 + s4*t95
     del t95
     t112 = -0.0047376 - x36
-    t113 = 0.3230991625 + x33 + x35 - c4*t104 - s4*t103
+    t113 = 0.3230991625 - c4*t104 - s4*t103 + x33 + x35
     del t103, t104, x33, x35
     t114 = c3*t105 - s3*t106
     t115 = c3*t106 + s3*t105
@@ -644,29 +646,29 @@ def forward_dynamics(q, qd, tau, params=None):
     t116 = -x37 + c3*t108
     x38 = c3*t109
     del t109
-    t117 = x38 - s3*t111
+    t117 = -s3*t111 + x38
     x39 = s3*t112
     t118 = -x39 + c3*t110
-    t119 = x38 + s3*t108
+    t119 = s3*t108 + x38
     del t108, x38
-    t120 = x37 + c3*t111
+    t120 = c3*t111 + x37
     del t111, x37
     x40 = c3*t112 + s3*t110
     del t112
     t121 = x40
     x41 = 0.3001*t107
-    t122 = 1.167400915125 + x41 + c3*t116 - s3*t117
+    t122 = 1.167400915125 + c3*t116 - s3*t117 + x41
     t123 = -0.0070992 - 0.4318*t115 + c3*t117 + s3*t116
     del t116, t117
     x42 = 0.15005*t114
-    t124 = -0.6611671195 + t118 - x42 - 0.4318*t107
+    t124 = -0.6611671195 - x42 - 0.4318*t107 + t118
     del t107, t118
     x43 = 0.8636*t114
-    t125 = 2.769262117125 + x41 + x43 + c3*t120 + s3*t119
+    t125 = 2.769262117125 + c3*t120 + s3*t119 + x41 + x43
     del t119, t120, x41
     x44 = 0.15005*t115
     del t115
-    t126 = -0.023751 + t121 - x44
+    t126 = -0.023751 - x44 + t121
     del t121
     t127 = 1.748114002 + t113 + x43
     del x43
@@ -680,15 +682,15 @@ def forward_dynamics(q, qd, tau, params=None):
     del t128, t129
     t132 = -x39 - x42 + c3*t110
     del t110, x39, x42
-    t133 = x40 - x44
+    t133 = -x44 + x40
     del x40, x44
-    t134 = t113 + 0.4318*t114
+    t134 = 0.4318*t114 + t113
     del t114
     t135 = -c2*t133 - s2*t132
     del t132, t133
-    t136 = x32 - x34
+    t136 = -x34 + x32
     del x32
-    t137 = t97 + 0.0203*t98
+    t137 = 0.0203*t98 + t97
     del t98
     t138 = -x36
     del x36
@@ -696,9 +698,9 @@ def forward_dynamics(q, qd, tau, params=None):
     t140 = s3*t99
     del t99
     t141 = -0.15005*t140 + c3*t136 - s3*t137
-    t142 = x34 + 0.15005*t139 + c3*t137 + s3*t136
+    t142 = 0.15005*t139 + c3*t137 + s3*t136 + x34
     del t136, t137, t139, x34
-    t143 = t138 + 0.4318*t140
+    t143 = 0.4318*t140 + t138
     del t140
     t144 = -c2*t142 - s2*t141
     del t141, t142
@@ -706,7 +708,7 @@ def forward_dynamics(q, qd, tau, params=None):
     t146 = s4*x30
     del x30
     x45 = 0.4318*t146
-    t147 = x45 + s4*t90
+    t147 = s4*t90 + x45
     t148 = -0.4318*t145 - 5.8464e-05*s5 + c4*t90
     t149 = c3*t145 + s3*x31
     t150 = s3*t145 - c3*x31
@@ -716,7 +718,7 @@ def forward_dynamics(q, qd, tau, params=None):
     t151 = -0.15005*t150 + c3*t147 + s3*x46
     t152 = -x45 + 0.15005*t149 + s3*t147 - c3*x46
     del t147, t149, x45, x46
-    t153 = t148 + 0.4318*t150
+    t153 = 0.4318*t150 + t148
     del t150
     t154 = -c2*t152 - s2*t151
     del t151, t152
@@ -788,31 +790,31 @@ def forward_dynamics(q, qd, tau, params=None):
     e1_0 = d0*l1_0
     d1 = M[..., 1, 1] - e1_0*l1_0
     r1 = 1.0/d1
-    l2_1 = r1*(M[..., 1, 2] - e1_0*l2_0)
-    l3_1 = r1*(M[..., 1, 3] - e1_0*l3_0)
-    l4_1 = r1*(M[..., 1, 4] - e1_0*l4_0)
-    l5_1 = r1*(M[..., 1, 5] - e1_0*l5_0)
+    l2_1 = (M[..., 1, 2] - e1_0*l2_0)*r1
+    l3_1 = (M[..., 1, 3] - e1_0*l3_0)*r1
+    l4_1 = (M[..., 1, 4] - e1_0*l4_0)*r1
+    l5_1 = (M[..., 1, 5] - e1_0*l5_0)*r1
     e2_0 = d0*l2_0
     e2_1 = d1*l2_1
     d2 = M[..., 2, 2] - e2_0*l2_0 - e2_1*l2_1
     r2 = 1.0/d2
-    l3_2 = r2*(M[..., 2, 3] - e2_0*l3_0 - e2_1*l3_1)
-    l4_2 = r2*(M[..., 2, 4] - e2_0*l4_0 - e2_1*l4_1)
-    l5_2 = r2*(M[..., 2, 5] - e2_0*l5_0 - e2_1*l5_1)
+    l3_2 = (M[..., 2, 3] - e2_0*l3_0 - e2_1*l3_1)*r2
+    l4_2 = (M[..., 2, 4] - e2_0*l4_0 - e2_1*l4_1)*r2
+    l5_2 = (M[..., 2, 5] - e2_0*l5_0 - e2_1*l5_1)*r2
     e3_0 = d0*l3_0
     e3_1 = d1*l3_1
     e3_2 = d2*l3_2
     d3 = M[..., 3, 3] - e3_0*l3_0 - e3_1*l3_1 - e3_2*l3_2
     r3 = 1.0/d3
-    l4_3 = r3*(M[..., 3, 4] - e3_0*l4_0 - e3_1*l4_1 - e3_2*l4_2)
-    l5_3 = r3*(M[..., 3, 5] - e3_0*l5_0 - e3_1*l5_1 - e3_2*l5_2)
+    l4_3 = (M[..., 3, 4] - e3_0*l4_0 - e3_1*l4_1 - e3_2*l4_2)*r3
+    l5_3 = (M[..., 3, 5] - e3_0*l5_0 - e3_1*l5_1 - e3_2*l5_2)*r3
     e4_0 = d0*l4_0
     e4_1 = d1*l4_1
     e4_2 = d2*l4_2
     e4_3 = d3*l4_3
     d4 = M[..., 4, 4] - e4_0*l4_0 - e4_1*l4_1 - e4_2*l4_2 - e4_3*l4_3
     r4 = 1.0/d4
-    l5_4 = r4*(M[..., 4, 5] - e4_0*l5_0 - e4_1*l5_1 - e4_2*l5_2 - e4_3*l5_3)
+    l5_4 = (M[..., 4, 5] - e4_0*l5_0 - e4_1*l5_1 - e4_2*l5_2 - e4_3*l5_3)*r4
     e5_0 = d0*l5_0
     e5_1 = d1*l5_1
     e5_2 = d2*l5_2
@@ -838,15 +840,17 @@ def forward_dynamics(q, qd, tau, params=None):
     qdd[..., 3] = x_3
     qdd[..., 4] = x_4
     qdd[..., 5] = x_5
-    qdd[np.broadcast_to(singular, shape)] = np.nan
-    status = np.broadcast_to(singular, shape).astype(int)
+    diverged = np.broadcast_to(diverged, shape)
+    singular = np.broadcast_to(singular, shape) & ~diverged
+    status = np.where(diverged | (~singular & ~np.isfinite(qdd).all(-1)), 2, singular.astype(int))
+    qdd[status != 0] = np.nan
     return qdd, (int(status) if status.ndim == 0 else status)
 
 
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     """Joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
 
-    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 274 mul, 203 add, 0 div, calls: cos 5, sin 5.
+    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 275 mul, 203 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -892,31 +896,31 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     s6 = np.sin(q6)
     del q6
     t0 = -qd1*s2
-    t1 = -c2*qd1
+    t1 = -qd1*c2
     del qd1
-    x0 = qd2*t1
-    t2 = x0 - qdd1*s2
-    x1 = qd2*t0
-    t3 = -x1 - c2*qdd1
-    x2 = 9.81*s2
-    x3 = -0.2275*t0 + 0.068*qd2
-    x4 = -0.068*t1 + 0.006*t0
-    t4 = -x2 - 0.006*qdd2 + 0.2275*t3 + t1*x4 - qd2*x3
-    x5 = 9.81*c2
-    x6 = -0.006*qd2 + 0.2275*t1
-    t5 = -x5 - 0.2275*t2 + 0.068*qdd2 + qd2*x6 - t0*x4
-    del x4
-    t6 = -0.068*t3 + 0.006*t2 + t0*x3 - t1*x6
-    del x3, x6
-    t7 = 0.015*x0 + 0.13*t2
-    t8 = -0.409*x1 + 0.524*t3
-    del x1
+    t2 = qd2*t1 - qdd1*s2
+    x0 = qd2*t0
+    t3 = -x0 - qdd1*c2
+    x1 = 9.81*s2
+    x2 = -0.2275*t0 + 0.068*qd2
+    x3 = -0.068*t1 + 0.006*t0
+    t4 = -x1 - 0.006*qdd2 + 0.2275*t3 + t1*x3 - qd2*x2
+    x4 = 9.81*c2
+    x5 = -0.006*qd2 + 0.2275*t1
+    t5 = -x4 - 0.2275*t2 + 0.068*qdd2 + qd2*x5 - t0*x3
+    del x3
+    t6 = -0.068*t3 + 0.006*t2 + t0*x2 - t1*x5
+    del x2, x5
+    x6 = qd2*t1
+    t7 = 0.015*x6 + 0.13*t2
+    t8 = -0.409*x0 + 0.524*t3
+    del x0
     x7 = t0*t1
     t9 = 0.394*x7 + 0.539*qdd2
     t10 = c3*t0 + s3*t1
     t11 = c3*t1 - s3*t0
     t12 = qd2 + qd3
-    t13 = c3*t2 + qd3*t11 + s3*t3
+    t13 = qd3*t11 + c3*t2 + s3*t3
     t14 = c3*t3 - qd3*t10 - s3*t2
     del qd3
     t15 = qdd2 + qdd3
@@ -924,14 +928,14 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     x8 = t1*t1
     del t1
     x9 = -0.15005*t0 + 0.4318*qd2
-    x10 = -x2 - 0.4318*x8 + 0.15005*t3 - qd2*x9
-    del qd2, x2
-    x31 = x0 - t2
-    del t2, x0
+    x10 = -x1 - 0.4318*x8 + 0.15005*t3 - qd2*x9
+    del qd2, x1
+    x31 = -t2 + x6
+    del t2, x6
     x32 = qdd2 + x7
     del qdd2, x7
-    x11 = -x5 + 0.4318*x32 + 0.15005*x31
-    del x31, x32, x5
+    x11 = -x4 + 0.4318*x32 + 0.15005*x31
+    del x31, x32, x4
     t16 = c3*x10 + s3*x11
     t17 = c3*x11 - s3*x10
     del x10, x11
@@ -940,15 +944,15 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     x12 = t10*t11
     x13 = t10*t12
     x33 = t14 + x13
-    x34 = x12 - t15
-    t19 = t16 + 0.07*x34 + 0.0141*x33
+    x34 = -t15 + x12
+    t19 = 0.07*x34 + 0.0141*x33 + t16
     del x33, x34
     x14 = -t17
     del t17
     x15 = t10*t10
     x16 = -0.07*t12 + 0.0141*t11
     t20 = -x14 - 0.0141*t13 - 0.07*x15 + t12*x16
-    t21 = t18 - 0.0141*x15 + 0.07*t13 - t11*x16
+    t21 = -0.0141*x15 + 0.07*t13 - t11*x16 + t18
     del x15, x16
     x17 = t11*t12
     t22 = 0.066*t13 + 0.0535*x17
@@ -957,21 +961,21 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t24 = c4*t10 - s4*t12
     t25 = -c4*t12 - s4*t10
     t26 = qd4 + t11
-    t27 = c4*t13 + qd4*t25 - s4*t15
-    t28 = -c4*t15 - qd4*t24 - s4*t13
+    t27 = qd4*t25 + c4*t13 - s4*t15
+    t28 = -qd4*t24 - c4*t15 - s4*t13
     del qd4
     t29 = qdd4 + t14
     del qdd4
     x18 = t12*t12
     del t12
     x19 = -0.0203*t11 + 0.4318*t10
-    x20 = t16 - 0.4318*t15 - 0.0203*x18 + t11*x19
+    x20 = -0.4318*t15 - 0.0203*x18 + t11*x19 + t16
     del t11, t16
-    x35 = x13 - t14
+    x35 = -t14 + x13
     del x13
     x36 = t13 + x17
     del t13, x17
-    x21 = t18 + 0.0203*x35 + 0.4318*x36
+    x21 = 0.0203*x35 + 0.4318*x36 + t18
     del t18, x35, x36
     t30 = c4*x20 - s4*x21
     t31 = -c4*x21 - s4*x20
@@ -979,11 +983,11 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t32 = -x14 - 0.4318*x18 + 0.0203*t15 - t10*x19
     del t10, t15, x14, x18, x19
     x22 = 0.019*t26
-    t33 = t30 + 0.019*t28 + t24*x22
-    t34 = t31 - 0.019*t27 + t25*x22
+    t33 = 0.019*t28 + t24*x22 + t30
+    t34 = -0.019*t27 + t25*x22 + t31
     del x22
     x37 = t24*t24 + t25*t25
-    t35 = t32 - 0.019*x37
+    t35 = -0.019*x37 + t32
     del x37
     x23 = 0.0005*t26
     t36 = 0.0018*t27 - t25*x23
@@ -994,7 +998,7 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del t24, t26
     t40 = qd5 - t25
     del t25
-    t41 = c5*t27 + qd5*t39 + s5*t29
+    t41 = qd5*t39 + c5*t27 + s5*t29
     t42 = c5*t29 - qd5*t38 - s5*t27
     del qd5, t27
     t43 = qdd5 - t28
@@ -1011,20 +1015,20 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del t38, t40
     t50 = qd6 + t39
     del t39
-    t51 = c6*t41 + qd6*t49 - s6*t43
-    t52 = -c6*t43 - qd6*t48 - s6*t41
+    t51 = qd6*t49 + c6*t41 - s6*t43
+    t52 = -qd6*t48 - c6*t43 - s6*t41
     del qd6, t41
     t53 = qdd6 + t42
     del qdd6, t42
     t54 = c6*t44 + s6*t31
     t55 = c6*t31 - s6*t44
     x25 = 0.032*t50
-    t56 = t54 + 0.032*t52 + t48*x25
+    t56 = 0.032*t52 + t48*x25 + t54
     del t54
-    t57 = t55 - 0.032*t51 + t49*x25
+    t57 = -0.032*t51 + t49*x25 + t55
     del t55, x25
     x38 = t48*t48 + t49*t49
-    t58 = t45 - 0.032*x38
+    t58 = -0.032*x38 + t45
     del x38
     x26 = 0.00011*t50
     del t50
@@ -1032,9 +1036,9 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del t49, t51
     t60 = 0.00015*t52 + t48*x26
     del t48, t52, x26
-    t61 = t59 - 0.00288*t57
+    t61 = -0.00288*t57 + t59
     del t59
-    t62 = t60 + 0.00288*t56
+    t62 = 0.00288*t56 + t60
     del t60
     x27 = 0.09*t57
     del t57
@@ -1043,7 +1047,7 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t63 = c6*x28 - s6*x27
     t64 = -c6*x27 - s6*x28
     del x27, x28
-    t65 = t46 + c6*t61 - s6*t62
+    t65 = c6*t61 - s6*t62 + t46
     del t46
     x29 = 4e-05*t53
     del t53
@@ -1051,50 +1055,50 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del t47
     t67 = 0.0004*t43 - c6*t62 - s6*t61
     del t43, t61, t62
-    t68 = t63 + 0.34*t44
+    t68 = 0.34*t44 + t63
     del t44, t63
     t69 = 0.09*t58 + 0.34*t45
     del t45, t58
-    t70 = t64 - 0.34*t31
+    t70 = -0.34*t31 + t64
     del t31, t64
     t71 = c5*t68 - s5*t69
     t72 = c5*t69 + s5*t68
     del t68, t69
-    t73 = t36 - 0.01558*t34 + c5*t65 - s5*t66
+    t73 = -0.01558*t34 + c5*t65 - s5*t66 + t36
     del t36
-    t74 = t37 - t67 + 0.01558*t33
+    t74 = -t67 + 0.01558*t33 + t37
     del t37
     t75 = 0.0013*t29 + c5*t66 + s5*t65
     del t29, t65, t66
-    t76 = t71 + 0.82*t33
+    t76 = 0.82*t33 + t71
     del t33, t71
     t77 = -t70 + 0.82*t34
     del t34, t70
-    t78 = t72 + 0.82*t35
+    t78 = 0.82*t35 + t72
     del t35, t72
     t79 = c4*t76 - s4*t77
     t80 = -c4*t77 - s4*t76
     del t76, t77
-    t81 = t22 - 0.06768*t20 + 0.336*t21 + 0.4318*t80 + c4*t73 - s4*t74
+    t81 = -0.06768*t20 + 0.336*t21 + 0.4318*t80 + c4*t73 - s4*t74 + t22
     del t22
-    t82 = t75 - 0.0203*t80 + 0.0125*t14 + 0.06768*t19
+    t82 = -0.0203*t80 + 0.0125*t14 + 0.06768*t19 + t75
     del t14
-    t83 = t23 - 0.4318*t79 - 0.336*t19 + 0.0203*t78 - c4*t74 - s4*t73
+    t83 = -0.4318*t79 - 0.336*t19 + 0.0203*t78 - c4*t74 - s4*t73 + t23
     del t23, t73, t74
-    t84 = t79 + 4.8*t19
+    t84 = 4.8*t19 + t79
     del t19, t79
-    t85 = t78 + 4.8*t20
+    t85 = 4.8*t20 + t78
     del t20, t78
-    t86 = t80 + 4.8*t21
+    t86 = 4.8*t21 + t80
     del t21, t80
     t87 = c3*t84 - s3*t85
     t88 = c3*t85 + s3*t84
     del t84, t85
-    t89 = t7 - 3.9585*t5 - 0.15005*t88 + 0.1044*t6 + c3*t81 - s3*t82
+    t89 = -3.9585*t5 - 0.15005*t88 + 0.1044*t6 + c3*t81 - s3*t82 + t7
     del t7
-    t90 = t8 - 0.4318*t86 - 1.1832*t6 + 0.15005*t87 + 3.9585*t4 + c3*t82 + s3*t81
+    t90 = -0.4318*t86 - 1.1832*t6 + 0.15005*t87 + 3.9585*t4 + c3*t82 + s3*t81 + t8
     del t6, t8, t81, t82, t86, t87
-    t91 = t83 + t9 - 0.1044*t4 + 1.1832*t5 + 0.4318*t88
+    t91 = -0.1044*t4 + 1.1832*t5 + 0.4318*t88 + t83 + t9
     del t4, t5, t88, t9
     t92 = 0.35*qdd1 - c2*t90 - s2*t89
     del qdd1, t89, t90
@@ -1114,8 +1118,8 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t102 = c4*t94 - s4*t97
     del t94, t97
     x30 = 0.4318*t102
-    t103 = x30 + c4*t99 + s4*t96
-    t104 = t100 - 0.0203*t102
+    t103 = c4*t99 + s4*t96 + x30
+    t104 = -0.0203*t102 + t100
     del t102
     t105 = -0.4318*t101 + 0.0203*t98 + c4*t96 - s4*t99
     del c4, s4, t99
@@ -1125,7 +1129,7 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t108 = -0.15005*t107 + c3*t103 - s3*t104
     t109 = -x30 + 0.15005*t106 + c3*t104 + s3*t103
     del c3, s3, t103, t104, t106, x30
-    t110 = t105 + 0.4318*t107
+    t110 = 0.4318*t107 + t105
     del t107
     t111 = -c2*t109 - s2*t108
     del c2, s2, t108, t109
@@ -1199,9 +1203,9 @@ def mass_matrix(q, params=None):
     t17 = 0.87575 + t4
     t18 = 0.06768 + t10
     x4 = 0.8636*t4
-    t19 = 0.323538338 + x4 + c4*t11 - s4*t13
+    t19 = 0.323538338 + c4*t11 - s4*t13 + x4
     x5 = 0.4318*t9
-    t20 = -0.010956925 + t12 - x5 - 0.0203*t4
+    t20 = -0.010956925 - x5 - 0.0203*t4 + t12
     del t12, t4
     t21 = -0.0203*t10 - c4*t13 - s4*t11
     del t11, t13
@@ -1210,7 +1214,7 @@ def mass_matrix(q, params=None):
     x7 = 0.4318*t10 + s4*t6
     del t6
     t23 = -0.0047376 - x7
-    t24 = 0.3230991625 + x4 + x6 - c4*t15 - s4*t14
+    t24 = 0.3230991625 - c4*t15 - s4*t14 + x4 + x6
     del t14, t15, x4, x6
     t25 = c3*t16 - s3*t17
     t26 = c3*t17 + s3*t16
@@ -1219,29 +1223,29 @@ def mass_matrix(q, params=None):
     t27 = -x8 + c3*t19
     x9 = c3*t20
     del t20
-    t28 = x9 - s3*t22
+    t28 = -s3*t22 + x9
     x10 = s3*t23
     t29 = -x10 + c3*t21
-    t30 = x9 + s3*t19
+    t30 = s3*t19 + x9
     del t19, x9
-    t31 = x8 + c3*t22
+    t31 = c3*t22 + x8
     del t22, x8
     x11 = c3*t23 + s3*t21
     del t23
     t32 = x11
     x12 = 0.3001*t18
-    t33 = 1.167400915125 + x12 + c3*t27 - s3*t28
+    t33 = 1.167400915125 + c3*t27 - s3*t28 + x12
     t34 = -0.0070992 - 0.4318*t26 + c3*t28 + s3*t27
     del t27, t28
     x13 = 0.15005*t25
-    t35 = -0.6611671195 + t29 - x13 - 0.4318*t18
+    t35 = -0.6611671195 - x13 - 0.4318*t18 + t29
     del t18, t29
     x14 = 0.8636*t25
-    t36 = 2.769262117125 + x12 + x14 + c3*t31 + s3*t30
+    t36 = 2.769262117125 + c3*t31 + s3*t30 + x12 + x14
     del t30, t31, x12
     x15 = 0.15005*t26
     del t26
-    t37 = -0.023751 + t32 - x15
+    t37 = -0.023751 - x15 + t32
     del t32
     t38 = 1.748114002 + t24 + x14
     del x14
@@ -1255,15 +1259,15 @@ def mass_matrix(q, params=None):
     del t39, t40
     t43 = -x10 - x13 + c3*t21
     del t21, x10, x13
-    t44 = x11 - x15
+    t44 = -x15 + x11
     del x11, x15
-    t45 = t24 + 0.4318*t25
+    t45 = 0.4318*t25 + t24
     del t25
     t46 = -c2*t44 - s2*t43
     del t43, t44
-    t47 = x3 - x5
+    t47 = -x5 + x3
     del x3
-    t48 = t8 + 0.0203*t9
+    t48 = 0.0203*t9 + t8
     del t9
     t49 = -x7
     del x7
@@ -1271,9 +1275,9 @@ def mass_matrix(q, params=None):
     t51 = s3*t10
     del t10
     t52 = -0.15005*t51 + c3*t47 - s3*t48
-    t53 = x5 + 0.15005*t50 + c3*t48 + s3*t47
+    t53 = 0.15005*t50 + c3*t48 + s3*t47 + x5
     del t47, t48, t50, x5
-    t54 = t49 + 0.4318*t51
+    t54 = 0.4318*t51 + t49
     del t51
     t55 = -c2*t53 - s2*t52
     del t52, t53
@@ -1281,7 +1285,7 @@ def mass_matrix(q, params=None):
     t57 = s4*x1
     del x1
     x16 = 0.4318*t57
-    t58 = x16 + s4*t1
+    t58 = s4*t1 + x16
     t59 = -0.4318*t56 - 5.8464e-05*s5 + c4*t1
     t60 = c3*t56 + s3*x2
     t61 = s3*t56 - c3*x2
@@ -1291,7 +1295,7 @@ def mass_matrix(q, params=None):
     t62 = -0.15005*t61 + c3*t58 + s3*x17
     t63 = -x16 + 0.15005*t60 + s3*t58 - c3*x17
     del t58, t60, x16, x17
-    t64 = t59 + 0.4318*t61
+    t64 = 0.4318*t61 + t59
     del t61
     t65 = -c2*t63 - s2*t62
     del t62, t63
@@ -1383,7 +1387,7 @@ def dynamics_terms(q, qd, params=None):
     s6 = np.sin(q6)
     del q6
     t0 = -qd1*s2
-    t1 = -c2*qd1
+    t1 = -qd1*c2
     del qd1
     t2 = c3*t0 + s3*t1
     t3 = c3*t1 - s3*t0
@@ -1416,51 +1420,52 @@ def dynamics_terms(q, qd, params=None):
     t20 = -0.409*x1 + 0.524*t15
     del x1
     t21 = 0.394*t0*t1
-    t22 = c3*t14 + qd3*t3 + s3*t15
+    t22 = qd3*t3 + c3*t14 + s3*t15
     t23 = c3*t15 - qd3*t2 - s3*t14
     del qd3
-    x7 = t1*t1
-    x8 = -0.15005*t0 + 0.4318*qd2
-    x9 = -x2 - 0.4318*x7 + 0.15005*t15 - qd2*x8
-    del x2
     x49 = -t14 + qd2*t1
-    del qd2, t14
-    x10 = -x5 + 0.15005*x49 + 0.4318*t0*t1
-    del t1, x49, x5
-    t24 = c3*x9 + s3*x10
-    t25 = c3*x10 - s3*x9
-    del x10, x9
-    t26 = -0.15005*x7 - 0.4318*t15 + t0*x8
-    del t0, t15, x7, x8
+    del t14
+    x7 = -x5 + 0.15005*x49 + 0.4318*t0*t1
+    del x49, x5
+    x8 = t1*t1
+    del t1
+    x9 = -0.15005*t0 + 0.4318*qd2
+    x10 = -x2 - 0.4318*x8 + 0.15005*t15 - qd2*x9
+    del qd2, x2
+    t24 = c3*x10 + s3*x7
+    t25 = c3*x7 - s3*x10
+    del x10, x7
+    t26 = -0.15005*x8 - 0.4318*t15 + t0*x9
+    del t0, t15, x8, x9
     x11 = t2*t3
     x12 = t2*t4
     x50 = t23 + x12
-    t27 = t24 + 0.07*x11 + 0.0141*x50
+    t27 = 0.07*x11 + 0.0141*x50 + t24
     del x50
     x13 = -t25
     del t25
     x14 = t2*t2
     x15 = -0.07*t4 + 0.0141*t3
     t28 = -x13 - 0.0141*t22 - 0.07*x14 + t4*x15
-    t29 = t26 - 0.0141*x14 + 0.07*t22 - t3*x15
+    t29 = -0.0141*x14 + 0.07*t22 - t3*x15 + t26
     del x14, x15
     x16 = t3*t4
     t30 = 0.066*t22 + 0.0535*x16
     t31 = -0.0535*x11
     del x11
-    t32 = c4*t22 + qd4*t6
+    t32 = qd4*t6 + c4*t22
     t33 = -qd4*t5 - s4*t22
     del qd4
     x17 = t4*t4
     del t4
     x18 = -0.0203*t3 + 0.4318*t2
-    x19 = t24 - 0.0203*x17 + t3*x18
+    x19 = -0.0203*x17 + t3*x18 + t24
     del t24, t3
-    x51 = x12 - t23
+    x51 = -t23 + x12
     del x12
     x52 = t22 + x16
     del t22, x16
-    x20 = t26 + 0.0203*x51 + 0.4318*x52
+    x20 = 0.0203*x51 + 0.4318*x52 + t26
     del t26, x51, x52
     t34 = c4*x19 - s4*x20
     t35 = -c4*x20 - s4*x19
@@ -1468,11 +1473,11 @@ def dynamics_terms(q, qd, params=None):
     t36 = -x13 - 0.4318*x17 - t2*x18
     del t2, x13, x17, x18
     x21 = 0.019*t7
-    t37 = t34 + 0.019*t33 + t5*x21
-    t38 = t35 - 0.019*t32 + t6*x21
+    t37 = 0.019*t33 + t5*x21 + t34
+    t38 = -0.019*t32 + t6*x21 + t35
     del x21
     x53 = t5*t5 + t6*t6
-    t39 = t36 - 0.019*x53
+    t39 = -0.019*x53 + t36
     del x53
     x22 = 0.0005*t7
     del t7
@@ -1480,7 +1485,7 @@ def dynamics_terms(q, qd, params=None):
     del t6
     t41 = 0.0018*t33 + t5*x22
     del t5, x22
-    t42 = c5*t32 + qd5*t9 + s5*t23
+    t42 = qd5*t9 + c5*t32 + s5*t23
     t43 = c5*t23 - qd5*t8 - s5*t32
     del qd5, t32
     t44 = c5*t34 + s5*t36
@@ -1492,18 +1497,18 @@ def dynamics_terms(q, qd, params=None):
     del t9
     t47 = 0.0003*t43 - t8*x23
     del t8, x23
-    t48 = c6*t42 + qd6*t12 + s6*t33
+    t48 = qd6*t12 + c6*t42 + s6*t33
     t49 = c6*t33 - qd6*t11 - s6*t42
     del qd6, t42
     t50 = c6*t44 + s6*t35
     t51 = c6*t35 - s6*t44
     x24 = 0.032*t13
-    t52 = t50 + 0.032*t49 + t11*x24
+    t52 = 0.032*t49 + t11*x24 + t50
     del t50
-    t53 = t51 - 0.032*t48 + t12*x24
+    t53 = -0.032*t48 + t12*x24 + t51
     del t51, x24
     x54 = t11*t11 + t12*t12
-    t54 = t45 - 0.032*x54
+    t54 = -0.032*x54 + t45
     del x54
     x25 = 0.00011*t13
     del t13
@@ -1511,9 +1516,9 @@ def dynamics_terms(q, qd, params=None):
     del t12, t48
     t56 = 0.00015*t49 + t11*x25
     del t11, t49, x25
-    t57 = t55 - 0.00288*t53
+    t57 = -0.00288*t53 + t55
     del t55
-    t58 = t56 + 0.00288*t52
+    t58 = 0.00288*t52 + t56
     del t56
     x26 = 0.09*t53
     del t53
@@ -1522,7 +1527,7 @@ def dynamics_terms(q, qd, params=None):
     t59 = c6*x27 - s6*x26
     t60 = -c6*x26 - s6*x27
     del x26, x27
-    t61 = t46 + c6*t57 - s6*t58
+    t61 = c6*t57 - s6*t58 + t46
     del t46
     x28 = 4e-05*t43
     del t43
@@ -1530,50 +1535,50 @@ def dynamics_terms(q, qd, params=None):
     del t47
     t63 = -0.0004*t33 - c6*t58 - s6*t57
     del t33, t57, t58
-    t64 = t59 + 0.34*t44
+    t64 = 0.34*t44 + t59
     del t44, t59
     t65 = 0.09*t54 + 0.34*t45
     del t45, t54
-    t66 = t60 - 0.34*t35
+    t66 = -0.34*t35 + t60
     del t35, t60
     t67 = c5*t64 - s5*t65
     t68 = c5*t65 + s5*t64
     del t64, t65
-    t69 = t40 - 0.01558*t38 + c5*t61 - s5*t62
+    t69 = -0.01558*t38 + c5*t61 - s5*t62 + t40
     del t40
-    t70 = t41 - t63 + 0.01558*t37
+    t70 = -t63 + 0.01558*t37 + t41
     del t41
     t71 = 0.0013*t23 + c5*t62 + s5*t61
     del t61, t62
-    t72 = t67 + 0.82*t37
+    t72 = 0.82*t37 + t67
     del t37, t67
     t73 = -t66 + 0.82*t38
     del t38, t66
-    t74 = t68 + 0.82*t39
+    t74 = 0.82*t39 + t68
     del t39, t68
     t75 = c4*t72 - s4*t73
     t76 = -c4*t73 - s4*t72
     del t72, t73
-    t77 = t30 - 0.06768*t28 + 0.336*t29 + 0.4318*t76 + c4*t69 - s4*t70
+    t77 = -0.06768*t28 + 0.336*t29 + 0.4318*t76 + c4*t69 - s4*t70 + t30
     del t30
-    t78 = t71 - 0.0203*t76 + 0.0125*t23 + 0.06768*t27
+    t78 = -0.0203*t76 + 0.0125*t23 + 0.06768*t27 + t71
     del t23
-    t79 = t31 - 0.4318*t75 - 0.336*t27 + 0.0203*t74 - c4*t70 - s4*t69
+    t79 = -0.4318*t75 - 0.336*t27 + 0.0203*t74 - c4*t70 - s4*t69 + t31
     del t31, t69, t70
-    t80 = t75 + 4.8*t27
+    t80 = 4.8*t27 + t75
     del t27, t75
-    t81 = t74 + 4.8*t28
+    t81 = 4.8*t28 + t74
     del t28, t74
-    t82 = t76 + 4.8*t29
+    t82 = 4.8*t29 + t76
     del t29, t76
     t83 = c3*t80 - s3*t81
     t84 = c3*t81 + s3*t80
     del t80, t81
-    t85 = t19 - 3.9585*t17 - 0.15005*t84 + 0.1044*t18 + c3*t77 - s3*t78
+    t85 = -3.9585*t17 - 0.15005*t84 + 0.1044*t18 + c3*t77 - s3*t78 + t19
     del t19
-    t86 = t20 - 0.4318*t82 - 1.1832*t18 + 0.15005*t83 + 3.9585*t16 + c3*t78 + s3*t77
+    t86 = -0.4318*t82 - 1.1832*t18 + 0.15005*t83 + 3.9585*t16 + c3*t78 + s3*t77 + t20
     del t18, t20, t77, t78, t82, t83
-    t87 = t21 + t79 - 0.1044*t16 + 1.1832*t17 + 0.4318*t84
+    t87 = -0.1044*t16 + 1.1832*t17 + 0.4318*t84 + t21 + t79
     del t16, t17, t21, t84
     t88 = -c2*t86 - s2*t85
     del t85, t86
@@ -1610,9 +1615,9 @@ def dynamics_terms(q, qd, params=None):
     t106 = 0.87575 + t93
     t107 = 0.06768 + t99
     x33 = 0.8636*t93
-    t108 = 0.323538338 + x33 + c4*t100 - s4*t102
+    t108 = 0.323538338 + c4*t100 - s4*t102 + x33
     x34 = 0.4318*t98
-    t109 = -0.010956925 + t101 - x34 - 0.0203*t93
+    t109 = -0.010956925 - x34 - 0.0203*t93 + t101
     del t101, t93
     t110 = -0.0203*t99 - c4*t102 - s4*t100
     del t100, t102
@@ -1621,7 +1626,7 @@ def dynamics_terms(q, qd, params=None):
     x36 = 0.4318*t99 + s4*t95
     del t95
     t112 = -0.0047376 - x36
-    t113 = 0.3230991625 + x33 + x35 - c4*t104 - s4*t103
+    t113 = 0.3230991625 - c4*t104 - s4*t103 + x33 + x35
     del t103, t104, x33, x35
     t114 = c3*t105 - s3*t106
     t115 = c3*t106 + s3*t105
@@ -1630,29 +1635,29 @@ def dynamics_terms(q, qd, params=None):
     t116 = -x37 + c3*t108
     x38 = c3*t109
     del t109
-    t117 = x38 - s3*t111
+    t117 = -s3*t111 + x38
     x39 = s3*t112
     t118 = -x39 + c3*t110
-    t119 = x38 + s3*t108
+    t119 = s3*t108 + x38
     del t108, x38
-    t120 = x37 + c3*t111
+    t120 = c3*t111 + x37
     del t111, x37
     x40 = c3*t112 + s3*t110
     del t112
     t121 = x40
     x41 = 0.3001*t107
-    t122 = 1.167400915125 + x41 + c3*t116 - s3*t117
+    t122 = 1.167400915125 + c3*t116 - s3*t117 + x41
     t123 = -0.0070992 - 0.4318*t115 + c3*t117 + s3*t116
     del t116, t117
     x42 = 0.15005*t114
-    t124 = -0.6611671195 + t118 - x42 - 0.4318*t107
+    t124 = -0.6611671195 - x42 - 0.4318*t107 + t118
     del t107, t118
     x43 = 0.8636*t114
-    t125 = 2.769262117125 + x41 + x43 + c3*t120 + s3*t119
+    t125 = 2.769262117125 + c3*t120 + s3*t119 + x41 + x43
     del t119, t120, x41
     x44 = 0.15005*t115
     del t115
-    t126 = -0.023751 + t121 - x44
+    t126 = -0.023751 - x44 + t121
     del t121
     t127 = 1.748114002 + t113 + x43
     del x43
@@ -1666,15 +1671,15 @@ def dynamics_terms(q, qd, params=None):
     del t128, t129
     t132 = -x39 - x42 + c3*t110
     del t110, x39, x42
-    t133 = x40 - x44
+    t133 = -x44 + x40
     del x40, x44
-    t134 = t113 + 0.4318*t114
+    t134 = 0.4318*t114 + t113
     del t114
     t135 = -c2*t133 - s2*t132
     del t132, t133
-    t136 = x32 - x34
+    t136 = -x34 + x32
     del x32
-    t137 = t97 + 0.0203*t98
+    t137 = 0.0203*t98 + t97
     del t98
     t138 = -x36
     del x36
@@ -1682,9 +1687,9 @@ def dynamics_terms(q, qd, params=None):
     t140 = s3*t99
     del t99
     t141 = -0.15005*t140 + c3*t136 - s3*t137
-    t142 = x34 + 0.15005*t139 + c3*t137 + s3*t136
+    t142 = 0.15005*t139 + c3*t137 + s3*t136 + x34
     del t136, t137, t139, x34
-    t143 = t138 + 0.4318*t140
+    t143 = 0.4318*t140 + t138
     del t140
     t144 = -c2*t142 - s2*t141
     del t141, t142
@@ -1692,7 +1697,7 @@ def dynamics_terms(q, qd, params=None):
     t146 = s4*x30
     del x30
     x45 = 0.4318*t146
-    t147 = x45 + s4*t90
+    t147 = s4*t90 + x45
     t148 = -0.4318*t145 - 5.8464e-05*s5 + c4*t90
     t149 = c3*t145 + s3*x31
     t150 = s3*t145 - c3*x31
@@ -1702,7 +1707,7 @@ def dynamics_terms(q, qd, params=None):
     t151 = -0.15005*t150 + c3*t147 + s3*x46
     t152 = -x45 + 0.15005*t149 + s3*t147 - c3*x46
     del t147, t149, x45, x46
-    t153 = t148 + 0.4318*t150
+    t153 = 0.4318*t150 + t148
     del t150
     t154 = -c2*t152 - s2*t151
     del t151, t152
@@ -1801,7 +1806,7 @@ def velocity_terms(q, qd, params=None):
     s6 = np.sin(q6)
     del q6
     t0 = -qd1*s2
-    t1 = -c2*qd1
+    t1 = -qd1*c2
     del qd1
     t2 = c3*t0 + s3*t1
     t3 = c3*t1 - s3*t0
@@ -1827,7 +1832,7 @@ def velocity_terms(q, qd, params=None):
     del x1
     x4 = t0*t1
     t19 = 0.394*x4
-    t20 = c3*t14 + qd3*t3 + s3*t15
+    t20 = qd3*t3 + c3*t14 + s3*t15
     t21 = c3*t15 - qd3*t2 - s3*t14
     del qd3
     x5 = t1*t1
@@ -1835,19 +1840,19 @@ def velocity_terms(q, qd, params=None):
     t22 = -0.15005*x5 - 0.4318*t15 + t0*x6
     x7 = t2*t2
     x8 = -0.07*t4 + 0.0141*t3
-    t23 = t22 - 0.0141*x7 + 0.07*t20 - t3*x8
+    t23 = -0.0141*x7 + 0.07*t20 - t3*x8 + t22
     x9 = 0.0535*t3
     t24 = 0.066*t20 + t4*x9
     t25 = -t2*x9
     del x9
-    t26 = c4*t20 + qd4*t6
+    t26 = qd4*t6 + c4*t20
     t27 = -qd4*t5 - s4*t20
     del qd4
     x10 = 0.0005*t7
     t28 = 0.0018*t26 - t6*x10
     t29 = 0.0018*t27 + t5*x10
     del x10
-    t30 = c5*t26 + qd5*t9 + s5*t21
+    t30 = qd5*t9 + c5*t26 + s5*t21
     t31 = c5*t21 - qd5*t8 - s5*t26
     del qd5
     x11 = 0.0001*t10
@@ -1856,7 +1861,7 @@ def velocity_terms(q, qd, params=None):
     del t9
     t33 = 0.0003*t31 - t8*x11
     del t8, x11
-    t34 = c6*t30 + qd6*t12 + s6*t27
+    t34 = qd6*t12 + c6*t30 + s6*t27
     t35 = c6*t27 - qd6*t11 - s6*t30
     del qd6, t30
     x12 = 0.00011*t13
@@ -1872,18 +1877,18 @@ def velocity_terms(q, qd, params=None):
     del t1, x2
     t40 = -0.2275*t14 + qd2*x3 - t0*x14
     del t0, x14, x3
-    x15 = -0.4318*x5 + 0.15005*t15 - qd2*x6
-    del qd2, t15, x5, x6
-    x27 = x0 - t14
+    x27 = -t14 + x0
     del t14, x0
-    x16 = 0.4318*x4 + 0.15005*x27
+    x15 = 0.4318*x4 + 0.15005*x27
     del x27, x4
-    t41 = c3*x15 + s3*x16
-    t42 = c3*x16 - s3*x15
+    x16 = -0.4318*x5 + 0.15005*t15 - qd2*x6
+    del qd2, t15, x5, x6
+    t41 = c3*x16 + s3*x15
+    t42 = c3*x15 - s3*x16
     del x15, x16
     x17 = t2*t4
     x28 = t21 + x17
-    t43 = t41 + 0.0141*x28 + 0.07*t2*t3
+    t43 = 0.0141*x28 + 0.07*t2*t3 + t41
     del x28
     x18 = -t42
     del t42
@@ -1891,13 +1896,13 @@ def velocity_terms(q, qd, params=None):
     del x7, x8
     x19 = t4*t4
     x20 = -0.0203*t3 + 0.4318*t2
-    x21 = t41 - 0.0203*x19 + t3*x20
+    x21 = -0.0203*x19 + t3*x20 + t41
     del t41
-    x29 = x17 - t21
+    x29 = -t21 + x17
     del x17
-    x30 = t20 + t3*t4
+    x30 = t3*t4 + t20
     del t20, t3, t4
-    x22 = t22 + 0.0203*x29 + 0.4318*x30
+    x22 = 0.0203*x29 + 0.4318*x30 + t22
     del t22, x29, x30
     t45 = c4*x21 - s4*x22
     t46 = -c4*x22 - s4*x21
@@ -1906,12 +1911,12 @@ def velocity_terms(q, qd, params=None):
     del t2, x18, x19, x20
     x23 = 0.019*t7
     del t7
-    t48 = t45 + 0.019*t27 + t5*x23
-    t49 = t46 - 0.019*t26 + t6*x23
+    t48 = 0.019*t27 + t5*x23 + t45
+    t49 = -0.019*t26 + t6*x23 + t46
     del t26, x23
     x31 = t5*t5 + t6*t6
     del t5, t6
-    t50 = t47 - 0.019*x31
+    t50 = -0.019*x31 + t47
     del x31
     t51 = c5*t45 + s5*t47
     t52 = c5*t47 - s5*t45
@@ -1920,17 +1925,17 @@ def velocity_terms(q, qd, params=None):
     t54 = c6*t46 - s6*t51
     x24 = 0.032*t13
     del t13
-    t55 = t53 + 0.032*t35 + t11*x24
+    t55 = 0.032*t35 + t11*x24 + t53
     del t35, t53
-    t56 = t54 - 0.032*t34 + t12*x24
+    t56 = -0.032*t34 + t12*x24 + t54
     del t34, t54, x24
     x32 = t11*t11 + t12*t12
     del t11, t12
-    t57 = t52 - 0.032*x32
+    t57 = -0.032*x32 + t52
     del x32
-    t58 = t36 - 0.00288*t56
+    t58 = -0.00288*t56 + t36
     del t36
-    t59 = t37 + 0.00288*t55
+    t59 = 0.00288*t55 + t37
     del t37
     x25 = 0.09*t56
     del t56
@@ -1939,54 +1944,54 @@ def velocity_terms(q, qd, params=None):
     t60 = c6*x26 - s6*x25
     t61 = -c6*x25 - s6*x26
     del x25, x26
-    t62 = t32 + c6*t58 - s6*t59
+    t62 = c6*t58 - s6*t59 + t32
     del t32
     t63 = -0.0004*t27 - c6*t59 - s6*t58
     del c6, s6, t27, t58, t59
-    t64 = t60 + 0.34*t51
+    t64 = 0.34*t51 + t60
     del t51, t60
     t65 = 0.09*t57 + 0.34*t52
     del t52, t57
-    t66 = t61 - 0.34*t46
+    t66 = -0.34*t46 + t61
     del t46, t61
     t67 = c5*t64 - s5*t65
     t68 = c5*t65 + s5*t64
     del t64, t65
-    t69 = t28 - 0.01558*t49 + c5*t62 - s5*t38
+    t69 = -0.01558*t49 + c5*t62 - s5*t38 + t28
     del t28
-    t70 = t29 - t63 + 0.01558*t48
+    t70 = -t63 + 0.01558*t48 + t29
     del t29
     t71 = 0.0013*t21 + c5*t38 + s5*t62
     del c5, s5, t38, t62
-    t72 = t67 + 0.82*t48
+    t72 = 0.82*t48 + t67
     del t48, t67
     t73 = -t66 + 0.82*t49
     del t49, t66
-    t74 = t68 + 0.82*t50
+    t74 = 0.82*t50 + t68
     del t50, t68
     t75 = c4*t72 - s4*t73
     t76 = -c4*t73 - s4*t72
     del t72, t73
-    t77 = t24 - 0.06768*t44 + 0.336*t23 + 0.4318*t76 + c4*t69 - s4*t70
+    t77 = -0.06768*t44 + 0.336*t23 + 0.4318*t76 + c4*t69 - s4*t70 + t24
     del t24
-    t78 = t71 - 0.0203*t76 + 0.0125*t21 + 0.06768*t43
+    t78 = -0.0203*t76 + 0.0125*t21 + 0.06768*t43 + t71
     del t21
-    t79 = t25 - 0.4318*t75 - 0.336*t43 + 0.0203*t74 - c4*t70 - s4*t69
+    t79 = -0.4318*t75 - 0.336*t43 + 0.0203*t74 - c4*t70 - s4*t69 + t25
     del c4, s4, t25, t69, t70
-    t80 = t75 + 4.8*t43
+    t80 = 4.8*t43 + t75
     del t43, t75
-    t81 = t74 + 4.8*t44
+    t81 = 4.8*t44 + t74
     del t44, t74
-    t82 = t76 + 4.8*t23
+    t82 = 4.8*t23 + t76
     del t23, t76
     t83 = c3*t80 - s3*t81
     t84 = c3*t81 + s3*t80
     del t80, t81
-    t85 = t17 - 3.9585*t40 - 0.15005*t84 + 0.1044*t16 + c3*t77 - s3*t78
+    t85 = -3.9585*t40 - 0.15005*t84 + 0.1044*t16 + c3*t77 - s3*t78 + t17
     del t17
-    t86 = t18 - 0.4318*t82 - 1.1832*t16 + 0.15005*t83 + 3.9585*t39 + c3*t78 + s3*t77
+    t86 = -0.4318*t82 - 1.1832*t16 + 0.15005*t83 + 3.9585*t39 + c3*t78 + s3*t77 + t18
     del c3, s3, t16, t18, t77, t78, t82, t83
-    t87 = t19 + t79 - 0.1044*t39 + 1.1832*t40 + 0.4318*t84
+    t87 = -0.1044*t39 + 1.1832*t40 + 0.4318*t84 + t19 + t79
     del t19, t39, t40, t84
     t88 = -c2*t86 - s2*t85
     del c2, s2, t85, t86
@@ -2130,7 +2135,7 @@ def coriolis_coefficients(q, params=None):
     x8 = 0.4318*s3
     x9 = 0.4318*c2*x6
     del x6
-    t7 = x9 + x3*x8
+    t7 = x3*x8 + x9
     x10 = 0.15005*x3
     t8 = -x10 - 0.15005*x4
     del x4
@@ -2145,7 +2150,7 @@ def coriolis_coefficients(q, params=None):
     t10 = -x16
     x17 = 0.0141*x14
     del x14
-    x18 = x17 - t8
+    x18 = -t8 + x17
     t11 = -x18 - 0.0141*t5*t5
     t12 = -0.0535*t4*t5
     x19 = c4*t4
@@ -2164,11 +2169,11 @@ def coriolis_coefficients(q, params=None):
     del x13
     t17 = -x25
     x26 = 0.019*t13
-    t18 = t15 + t5*x26
+    t18 = t5*x26 + t15
     x27 = 0.019*t14
-    t19 = t16 + t5*x27
+    t19 = t5*x27 + t16
     x256 = t13*t13 + t14*t14
-    t20 = t17 - 0.019*x256
+    t20 = -0.019*x256 + t17
     del x256
     x28 = 0.0005*t5
     t21 = -t14*x28
@@ -2190,13 +2195,13 @@ def coriolis_coefficients(q, params=None):
     t29 = x34 + x35
     x36 = c6*t14
     x37 = s6*t23
-    t30 = x36 - x37
+    t30 = -x37 + x36
     t31 = c6*t25 + s6*t16
     t32 = c6*t16 - s6*t25
     x38 = 0.032*t29
-    t33 = t31 + t24*x38
+    t33 = t24*x38 + t31
     x39 = 0.032*t30
-    t34 = t32 + t24*x39
+    t34 = t24*x39 + t32
     x40 = -t26
     x257 = t29*t29 + t30*t30
     t35 = -x40 - 0.032*x257
@@ -2204,9 +2209,9 @@ def coriolis_coefficients(q, params=None):
     x41 = 0.00011*t24
     t36 = -t30*x41
     t37 = t29*x41
-    t38 = t36 - 0.00288*t34
+    t38 = -0.00288*t34 + t36
     del t36
-    t39 = t37 + 0.00288*t33
+    t39 = 0.00288*t33 + t37
     del t37
     x42 = 0.09*t34
     del t34
@@ -2215,7 +2220,7 @@ def coriolis_coefficients(q, params=None):
     t40 = c6*x43 - s6*x42
     t41 = -c6*x42 - s6*x43
     del x42, x43
-    t42 = t27 + c6*t38 - s6*t39
+    t42 = c6*t38 - s6*t39 + t27
     t43 = -c6*t39 - s6*t38
     del t38, t39
     x44 = 0.34*t25
@@ -2224,28 +2229,28 @@ def coriolis_coefficients(q, params=None):
     del t40
     x45 = 0.34*t26
     del t26
-    t45 = x45 + 0.09*t35
+    t45 = 0.09*t35 + x45
     del t35
     x46 = 0.34*t16
-    t46 = t41 - x46
+    t46 = -x46 + t41
     del t41
     x47 = -s5*t45
-    t47 = x47 + c5*t44
+    t47 = c5*t44 + x47
     x48 = c5*t45
     del t45
-    t48 = x48 + s5*t44
+    t48 = s5*t44 + x48
     del t44
-    x49 = t21 - 0.01558*t19
+    x49 = -0.01558*t19 + t21
     del t21
-    x50 = x49 - s5*t28
-    t49 = x50 + c5*t42
+    x50 = -s5*t28 + x49
+    t49 = c5*t42 + x50
     x51 = -t43
-    x52 = t22 + 0.01558*t18
+    x52 = 0.01558*t18 + t22
     del t22
     t50 = x51 + x52
     x53 = c5*t28
     del t28
-    t51 = x53 + s5*t42
+    t51 = s5*t42 + x53
     del t42
     x54 = 0.82*t18
     del t18
@@ -2253,7 +2258,7 @@ def coriolis_coefficients(q, params=None):
     del t47
     x55 = 0.82*t19
     del t19
-    t53 = x55 - t46
+    t53 = -t46 + x55
     del t46
     x56 = 0.82*t20
     del t20
@@ -2263,12 +2268,12 @@ def coriolis_coefficients(q, params=None):
     t56 = -c4*t53 - s4*t52
     del t52, t53
     x57 = -0.06768*t10 + 0.336*t11
-    t57 = x57 + 0.4318*t56 + c4*t49 - s4*t50
+    t57 = 0.4318*t56 + c4*t49 - s4*t50 + x57
     x58 = 0.06768*t9
-    t58 = t51 + x58 - 0.0203*t56
+    t58 = -0.0203*t56 + t51 + x58
     x59 = -t12
     del t12
-    x60 = x59 + 0.336*t9
+    x60 = 0.336*t9 + x59
     t59 = -x60 - 0.4318*t55 + 0.0203*t54 - c4*t50 - s4*t49
     del t49, t50
     x61 = 4.8*t9
@@ -2290,11 +2295,11 @@ def coriolis_coefficients(q, params=None):
     t65 = -x64 - 0.15005*t64 + c3*t57 - s3*t58
     x65 = -1.1832*t2 + 3.9585*t0
     del t2
-    t66 = x65 - 0.4318*t62 + 0.15005*t63 + c3*t58 + s3*t57
+    t66 = -0.4318*t62 + 0.15005*t63 + c3*t58 + s3*t57 + x65
     del t57, t58, t62, t63
-    x66 = t3 - 0.1044*t0 + 1.1832*t1
+    x66 = -0.1044*t0 + 1.1832*t1 + t3
     del t0, t1
-    t67 = t59 + x66 + 0.4318*t64
+    t67 = 0.4318*t64 + t59 + x66
     del t64
     t68 = -c2*t66 - s2*t65
     del t65, t66
@@ -2309,7 +2314,7 @@ def coriolis_coefficients(q, params=None):
     x258 = x68 + x69
     x70 = 0.019*x258
     del x258
-    t73 = t72 - x70
+    t73 = -x70 + t72
     x71 = c5*s4
     t74 = -x71
     x72 = s4*s5
@@ -2344,7 +2349,7 @@ def coriolis_coefficients(q, params=None):
     x84 = -t87
     del t87
     t89 = -x84 - 0.00288*t85
-    t90 = t88 + 0.00288*t84
+    t90 = 0.00288*t84 + t88
     x85 = 0.09*t85
     del t85
     x86 = 0.09*t84
@@ -2352,7 +2357,7 @@ def coriolis_coefficients(q, params=None):
     t91 = c6*x86 - s6*x85
     t92 = -c6*x85 - s6*x86
     del x85, x86
-    t93 = t78 + c6*t89 - s6*t90
+    t93 = c6*t89 - s6*t90 + t78
     t94 = -c6*t90 - s6*t89
     del t89, t90
     x87 = 0.34*t76
@@ -2361,16 +2366,16 @@ def coriolis_coefficients(q, params=None):
     del t91
     x88 = 0.34*t77
     del t77
-    t96 = x88 + 0.09*t86
+    t96 = 0.09*t86 + x88
     del t86
     x89 = 0.34*t71
-    t97 = t92 - x89
+    t97 = -x89 + t92
     del t92
     x90 = -s5*t96
-    t98 = x90 + c5*t95
+    t98 = c5*t95 + x90
     x91 = c5*t96
     del t96
-    t99 = x91 + s5*t95
+    t99 = s5*t95 + x91
     del t95
     x92 = 0.01558*t71
     x93 = s5*t79
@@ -2381,7 +2386,7 @@ def coriolis_coefficients(q, params=None):
     t101 = x95 + x96
     x97 = c5*t79
     del t79
-    t102 = x97 + s5*t93
+    t102 = s5*t93 + x97
     del t93
     x98 = 0.82*t70
     t103 = t98 + x98
@@ -2397,15 +2402,15 @@ def coriolis_coefficients(q, params=None):
     del t103, t104
     x100 = -0.06768*t69
     x101 = 0.4318*t107
-    t108 = x100 + x101 + c4*t100 - s4*t101
+    t108 = c4*t100 - s4*t101 + x100 + x101
     x102 = 0.029224224*c3
-    t109 = t102 - x102 - 0.0203*t107
+    t109 = -x102 - 0.0203*t107 + t102
     del t107
     x103 = -0.1450848*c3
     t110 = -x103 - 0.4318*t106 + 0.0203*t105 - c4*t101 - s4*t100
     del t100, t101
     x104 = 2.07264*c3
-    t111 = t106 - x104
+    t111 = -x104 + t106
     del t106
     x105 = 4.8*t69
     del t69
@@ -2417,7 +2422,7 @@ def coriolis_coefficients(q, params=None):
     t115 = 0.023751 - 0.15005*t114 + c3*t108 - s3*t109
     t116 = -0.269178 - x101 + 0.15005*t113 + c3*t109 + s3*t108
     del t108, t109, t113, x101
-    t117 = t110 + 0.4318*t114
+    t117 = 0.4318*t114 + t110
     del t114
     t118 = -c2*t116 - s2*t115
     del t115, t116
@@ -2440,7 +2445,7 @@ def coriolis_coefficients(q, params=None):
     del x82
     t127 = -x84 - 0.00288*t125
     del x84
-    t128 = t88 + 0.00288*t124
+    t128 = 0.00288*t124 + t88
     del t88
     x111 = 0.09*t125
     del t125
@@ -2449,7 +2454,7 @@ def coriolis_coefficients(q, params=None):
     t129 = c6*x112 - s6*x111
     t130 = -c6*x111 - s6*x112
     del x111, x112
-    t131 = t78 + c6*t127 - s6*t128
+    t131 = c6*t127 - s6*t128 + t78
     t132 = -c6*t128 - s6*t127
     del t127, t128
     x113 = 0.34*t120
@@ -2458,16 +2463,16 @@ def coriolis_coefficients(q, params=None):
     del t129
     x114 = 0.34*t121
     del t121
-    t134 = x114 + 0.09*t126
+    t134 = 0.09*t126 + x114
     del t126
     x115 = 0.006902*s4
-    t135 = t130 - x115
+    t135 = -x115 + t130
     del t130
     x116 = -s5*t134
-    t136 = x116 + c5*t133
+    t136 = c5*t133 + x116
     x117 = c5*t134
     del t134
-    t137 = x117 + s5*t133
+    t137 = s5*t133 + x117
     del t133
     x118 = 0.000316274*s4
     x119 = x118 + x93
@@ -2475,13 +2480,13 @@ def coriolis_coefficients(q, params=None):
     t138 = -x119 + c5*t131
     x120 = 0.000316274*c4
     t139 = -t132 - x120
-    t140 = x97 + s5*t131
+    t140 = s5*t131 + x97
     del t131
     x121 = 0.016646*c4
-    t141 = t136 - x121
+    t141 = -x121 + t136
     del t136
     x122 = 0.016646*s4
-    t142 = x122 - t135
+    t142 = -t135 + x122
     del t135
     x123 = 0.82*t119
     del t119
@@ -2491,8 +2496,8 @@ def coriolis_coefficients(q, params=None):
     t145 = -c4*t142 - s4*t141
     del t141, t142
     x124 = 0.4318*t145
-    t146 = 0.0047376 + x124 + c4*t138 - s4*t139
-    t147 = t140 - 0.0203*t145
+    t146 = 0.0047376 + c4*t138 - s4*t139 + x124
+    t147 = -0.0203*t145 + t140
     del t145
     t148 = -0.4318*t144 + 0.0203*t143 - c4*t139 - s4*t138
     del t138, t139
@@ -2504,7 +2509,7 @@ def coriolis_coefficients(q, params=None):
     t152 = -0.15005*t151 + c3*t146 - s3*t147
     t153 = -x124 + 0.15005*t150 + c3*t147 + s3*t146
     del t146, t147, t150, x124
-    t154 = t148 + 0.4318*t151
+    t154 = 0.4318*t151 + t148
     del t151
     t155 = -c2*t153 - s2*t152
     del t152, t153
@@ -2522,9 +2527,9 @@ def coriolis_coefficients(q, params=None):
     x129 = 0.00011*c5
     t161 = -t157*x129
     t162 = t156*x129
-    t163 = t161 - 0.00288*t159
+    t163 = -0.00288*t159 + t161
     del t161
-    t164 = t162 + 0.00288*t158
+    t164 = 0.00288*t158 + t162
     del t162
     x130 = 0.09*t159
     del t159
@@ -2539,10 +2544,10 @@ def coriolis_coefficients(q, params=None):
     x132 = 0.09*t160
     del t160
     x133 = -s5*x132
-    t169 = x133 + c5*t165
+    t169 = c5*t165 + x133
     x134 = c5*x132
     del x132
-    t170 = x134 + s5*t165
+    t170 = s5*t165 + x134
     del t165
     t171 = c5*t167
     t172 = s5*t167
@@ -2551,8 +2556,8 @@ def coriolis_coefficients(q, params=None):
     t174 = c4*t166 - s4*t169
     del t166, t169
     x135 = 0.4318*t174
-    t175 = x135 + c4*t171 + s4*t168
-    t176 = t172 - 0.0203*t174
+    t175 = c4*t171 + s4*t168 + x135
+    t176 = -0.0203*t174 + t172
     del t174
     t177 = -0.4318*t173 + 0.0203*t170 + c4*t168 - s4*t171
     del t171
@@ -2562,7 +2567,7 @@ def coriolis_coefficients(q, params=None):
     t180 = -0.15005*t179 + c3*t175 - s3*t176
     t181 = -x135 + 0.15005*t178 + c3*t176 + s3*t175
     del t175, t176, t178, x135
-    t182 = t177 + 0.4318*t179
+    t182 = 0.4318*t179 + t177
     del t179
     t183 = -c2*t181 - s2*t180
     del t180, t181
@@ -2599,15 +2604,15 @@ def coriolis_coefficients(q, params=None):
     del x1
     t197 = -0.006 + x2
     del x2
-    t198 = -0.068*s2 - 0.006*c2 + c2*(-0.006 - 0.2275*c2) - s2*(0.068 + 0.2275*s2)
+    t198 = -0.068*s2 - 0.006*c2 + (-0.006 - 0.2275*c2)*c2 - (0.068 + 0.2275*s2)*s2
     x144 = -0.4318 - 0.4318*x3
     del x3
     x145 = 0.4318*s2
     t199 = c3*x144 + x145*x5
     del x5
-    t200 = x9 - s3*x144
+    t200 = -s3*x144 + x9
     del x144, x9
-    t201 = -x10 - x145 - s2*(0.4318 + 0.15005*s2)
+    t201 = -x10 - x145 - (0.4318 + 0.15005*s2)*s2
     del x10, x145
     t202 = t199 + x12
     del x12
@@ -2615,10 +2620,10 @@ def coriolis_coefficients(q, params=None):
     del t200
     t203 = -0.07 - x146 - x15
     del x15
-    x147 = t5*(-0.07 + 0.0141*t5)
-    t204 = t201 + x11 - x147 - x17
+    x147 = (-0.07 + 0.0141*t5)*t5
+    t204 = -x147 - x17 + t201 + x11
     del x11, x17
-    t205 = x19 - s4
+    t205 = -s4 + x19
     del x19
     t206 = -c4 - x20
     del x20
@@ -2643,13 +2648,13 @@ def coriolis_coefficients(q, params=None):
     x262 = t205*t205 + t206*t206
     x154 = 0.019*x262
     del x262
-    t214 = t211 - x154
+    t214 = -x154 + t211
     t215 = 0.0018*t207 - t206*x28
     t216 = 0.0018*t208 + t205*x28
     del x28
-    t217 = x30 + c5*t205
+    t217 = c5*t205 + x30
     del x30
-    t218 = x31 - s5*t205
+    t218 = -s5*t205 + x31
     del t205, x31
     t219 = c5*t207 - s5*t4
     t220 = -c5*t4 - s5*t207
@@ -2680,15 +2685,15 @@ def coriolis_coefficients(q, params=None):
     x263 = t225*t225 + t226*t226
     x159 = 0.032*x263
     del x263
-    t233 = t222 - x159
+    t233 = -x159 + t222
     x160 = 0.00011*t218
     del t218
     t234 = 0.00015*t227 - t226*x160
     del t226, t227
     t235 = 0.00015*t228 + t225*x160
     del t225, t228, x160
-    t236 = t234 - 0.00288*t232
-    t237 = t235 + 0.00288*t231
+    t236 = -0.00288*t232 + t234
+    t237 = 0.00288*t231 + t235
     x161 = 0.09*t232
     del t232
     x162 = 0.09*t231
@@ -2696,7 +2701,7 @@ def coriolis_coefficients(q, params=None):
     t238 = c6*x162 - s6*x161
     t239 = -c6*x161 - s6*x162
     del x161, x162
-    t240 = t223 + c6*t236 - s6*t237
+    t240 = c6*t236 - s6*t237 + t223
     x163 = 4e-05*t220
     del t220
     t241 = t224 + x163
@@ -2705,46 +2710,46 @@ def coriolis_coefficients(q, params=None):
     del t208
     t242 = -x164 - c6*t237 - s6*t236
     del t236, t237
-    t243 = t238 + 0.34*t221
+    t243 = 0.34*t221 + t238
     del t221, t238
     t244 = 0.09*t233 + 0.34*t222
     del t222, t233
-    t245 = t239 - 0.34*t210
+    t245 = -0.34*t210 + t239
     del t210, t239
     t246 = c5*t243 - s5*t244
     t247 = c5*t244 + s5*t243
     del t243, t244
-    x165 = t215 - s5*t241
+    x165 = -s5*t241 + t215
     del t215
-    t248 = x165 - 0.01558*t213 + c5*t240
+    t248 = -0.01558*t213 + c5*t240 + x165
     x166 = -t242
     del t242
-    t249 = t216 + x166 + 0.01558*t212
+    t249 = 0.01558*t212 + t216 + x166
     x167 = -0.0013*t4 + c5*t241
     del t241
-    t250 = x167 + s5*t240
+    t250 = s5*t240 + x167
     del t240
-    t251 = t246 + 0.82*t212
+    t251 = 0.82*t212 + t246
     del t212, t246
     t252 = -t245 + 0.82*t213
     del t213, t245
-    t253 = t247 + 0.82*t214
+    t253 = 0.82*t214 + t247
     del t214, t247
     t254 = c4*t251 - s4*t252
     t255 = -c4*t252 - s4*t251
     del t251, t252
     x168 = 0.1195*t5
-    t256 = x168 - 0.06768*t203 + 0.336*t204 + 0.4318*t255 + c4*t248 - s4*t249
+    t256 = -0.06768*t203 + 0.336*t204 + 0.4318*t255 + c4*t248 - s4*t249 + x168
     x169 = -0.0125*t4
     del t4
-    t257 = t250 + x169 - 0.0203*t255 + 0.06768*t202
+    t257 = -0.0203*t255 + 0.06768*t202 + t250 + x169
     t258 = -x59 - 0.4318*t254 - 0.336*t202 + 0.0203*t253 - c4*t249 - s4*t248
     del t248, t249, x59
-    t259 = t254 + 4.8*t202
+    t259 = 4.8*t202 + t254
     del t202, t254
-    t260 = t253 + 4.8*t203
+    t260 = 4.8*t203 + t253
     del t203, t253
-    t261 = t255 + 4.8*t204
+    t261 = 4.8*t204 + t255
     del t204, t255
     t262 = c3*t259 - s3*t260
     t263 = c3*t260 + s3*t259
@@ -2752,17 +2757,17 @@ def coriolis_coefficients(q, params=None):
     t264 = -3.9585*t197 - 0.15005*t263 - 0.145*c2 + 0.1044*t198 + c3*t256 - s3*t257
     t265 = -0.4318*t261 - 1.1832*t198 + 0.933*s2 + 0.15005*t262 + 3.9585*t196 + c3*t257 + s3*t256
     del t198, t256, t257, t261, t262
-    t266 = t258 + t3 - 0.1044*t196 + 1.1832*t197 + 0.4318*t263
+    t266 = -0.1044*t196 + 1.1832*t197 + 0.4318*t263 + t258 + t3
     del t196, t197, t263, t3
     t267 = -c2*t265 - s2*t264
     del t264, t265
-    t268 = t267 - t118 - t68
+    t268 = -t118 - t68 + t267
     del t267
-    t269 = t266 - t117 - t67
+    t269 = -t117 - t67 + t266
     del t266
-    t270 = t258 - t110 - t59
+    t270 = -t110 - t59 + t258
     del t258
-    t271 = t250 - t102 - t51
+    t271 = -t102 - t51 + t250
     del t250
     t272 = -t43 - t94 - x166
     del x166
@@ -2783,7 +2788,7 @@ def coriolis_coefficients(q, params=None):
     del x152
     t279 = t276 + x153
     del x153
-    t280 = t277 - x154
+    t280 = -x154 + t277
     del x154
     t281 = c5*t275 + s5*t277
     t282 = c5*t277 - s5*t275
@@ -2794,11 +2799,11 @@ def coriolis_coefficients(q, params=None):
     del t283, x157
     t286 = t284 + x158
     del t284, x158
-    t287 = t282 - x159
+    t287 = -x159 + t282
     del x159
-    t288 = t234 - 0.00288*t286
+    t288 = -0.00288*t286 + t234
     del t234
-    t289 = t235 + 0.00288*t285
+    t289 = 0.00288*t285 + t235
     del t235
     x172 = 0.09*t286
     del t286
@@ -2807,97 +2812,97 @@ def coriolis_coefficients(q, params=None):
     t290 = c6*x173 - s6*x172
     t291 = -c6*x172 - s6*x173
     del x172, x173
-    t292 = t223 + c6*t288 - s6*t289
+    t292 = c6*t288 - s6*t289 + t223
     del t223
     t293 = -x164 - c6*t289 - s6*t288
     del t288, t289, x164
-    t294 = t290 + 0.34*t281
+    t294 = 0.34*t281 + t290
     del t281, t290
     t295 = 0.09*t287 + 0.34*t282
     del t282, t287
-    t296 = t291 - 0.34*t276
+    t296 = -0.34*t276 + t291
     del t276, t291
     t297 = c5*t294 - s5*t295
     t298 = c5*t295 + s5*t294
     del t294, t295
-    t299 = x165 - 0.01558*t279 + c5*t292
+    t299 = -0.01558*t279 + c5*t292 + x165
     del x165
     x174 = -t293
     del t293
-    t300 = t216 + x174 + 0.01558*t278
+    t300 = 0.01558*t278 + t216 + x174
     del t216
-    t301 = x167 + s5*t292
+    t301 = s5*t292 + x167
     del t292, x167
-    t302 = t297 + 0.82*t278
+    t302 = 0.82*t278 + t297
     del t278, t297
     t303 = -t296 + 0.82*t279
     del t279, t296
-    t304 = t298 + 0.82*t280
+    t304 = 0.82*t280 + t298
     del t280, t298
     t305 = c4*t302 - s4*t303
     t306 = -c4*t303 - s4*t302
     del t302, t303
-    t307 = x168 - 0.06768*t273 + 0.336*t274 + 0.4318*t306 + c4*t299 - s4*t300
+    t307 = -0.06768*t273 + 0.336*t274 + 0.4318*t306 + c4*t299 - s4*t300 + x168
     del x168
-    t308 = t301 + x169 + x58 - 0.0203*t306
+    t308 = -0.0203*t306 + t301 + x169 + x58
     del x169
     t309 = -x60 - 0.4318*t305 + 0.0203*t304 - c4*t300 - s4*t299
     del t299, t300
     t310 = t305 + x61
     del t305
-    t311 = t304 + 4.8*t273
+    t311 = 4.8*t273 + t304
     del t273, t304
-    t312 = t306 + 4.8*t274
+    t312 = 4.8*t274 + t306
     del t274, t306
     t313 = c3*t310 - s3*t311
     t314 = c3*t311 + s3*t310
     del t310, t311
     t315 = -x64 - 0.15005*t314 + c3*t307 - s3*t308
-    t316 = x65 - 0.4318*t312 + 0.15005*t313 + c3*t308 + s3*t307
+    t316 = -0.4318*t312 + 0.15005*t313 + c3*t308 + s3*t307 + x65
     del t307, t308, t312, t313
-    t317 = t309 + x66 + 0.4318*t314
+    t317 = 0.4318*t314 + t309 + x66
     del t314
     t318 = -c2*t316 - s2*t315
     del t315, t316
-    t319 = t318 - t155 - t68
+    t319 = -t155 - t68 + t318
     del t318
-    t320 = t317 - t154 - t67
+    t320 = -t154 - t67 + t317
     del t317
-    t321 = t309 - t148 - t59
+    t321 = -t148 - t59 + t309
     del t309
-    t322 = t301 - t140 - t51
+    t322 = -t140 - t51 + t301
     del t301
     t323 = -t132 - t43 - x174
     del x174
     t324 = 1.0 + t5
     del t5
-    t325 = t15 - x26 + t324*x26
+    t325 = -x26 + t324*x26 + t15
     del t15, x26
-    t326 = t16 - x27 + t324*x27
+    t326 = -x27 + t324*x27 + t16
     del t16, x27
     x175 = 0.0005*t324
     t327 = 0.0018*t14 - t14*x175
     t328 = -0.0018*t13 + t13*x175
     del x175
-    t329 = x29 + s5*t324
+    t329 = s5*t324 + x29
     del x29
-    t330 = x32 + c5*t324
+    t330 = c5*t324 + x32
     del t324, x32
     t331 = c5*t14
     t332 = -s5*t14
     t333 = 0.0003*t331 - t330*x33
     t334 = 0.0003*t332 + t329*x33
     del x33
-    t335 = x35 + c6*t329
+    t335 = c6*t329 + x35
     del x35
-    t336 = x36 - s6*t329
+    t336 = -s6*t329 + x36
     del t329, x36
     t337 = c6*t331 - s6*t13
     t338 = -c6*t13 - s6*t331
     del t331
     x176 = 0.032*t330
-    t339 = t31 + 0.032*t338 + t335*x176
-    t340 = t32 - 0.032*t337 + t336*x176
+    t339 = 0.032*t338 + t335*x176 + t31
+    t340 = -0.032*t337 + t336*x176 + t32
     del x176
     x264 = t335*t335 + t336*t336
     t341 = -x40 - 0.032*x264
@@ -2908,9 +2913,9 @@ def coriolis_coefficients(q, params=None):
     del t336, t337
     t343 = 0.00015*t338 + t335*x177
     del t335, t338, x177
-    t344 = t342 - 0.00288*t340
+    t344 = -0.00288*t340 + t342
     del t342
-    t345 = t343 + 0.00288*t339
+    t345 = 0.00288*t339 + t343
     del t343
     x178 = 0.09*t340
     del t340
@@ -2919,7 +2924,7 @@ def coriolis_coefficients(q, params=None):
     t346 = c6*x179 - s6*x178
     t347 = -c6*x178 - s6*x179
     del x178, x179
-    t348 = t333 + c6*t344 - s6*t345
+    t348 = c6*t344 - s6*t345 + t333
     del t333
     x180 = 4e-05*t332
     del t332
@@ -2929,22 +2934,22 @@ def coriolis_coefficients(q, params=None):
     del t13, t344, t345
     t351 = t346 + x44
     del t346
-    t352 = x45 + 0.09*t341
+    t352 = 0.09*t341 + x45
     del t341
-    t353 = t347 - x46
+    t353 = -x46 + t347
     del t347
     t354 = c5*t351 - s5*t352
     t355 = c5*t352 + s5*t351
     del t351, t352
-    t356 = t327 - 0.01558*t326 + c5*t348 - s5*t349
+    t356 = -0.01558*t326 + c5*t348 - s5*t349 + t327
     del t327
     x181 = -t350
     del t350
-    t357 = t328 + x181 + 0.01558*t325
+    t357 = 0.01558*t325 + t328 + x181
     del t328
     t358 = c5*t349 + s5*t348
     del t348, t349
-    t359 = t354 + 0.82*t325
+    t359 = 0.82*t325 + t354
     del t325, t354
     t360 = -t353 + 0.82*t326
     del t326, t353
@@ -2953,8 +2958,8 @@ def coriolis_coefficients(q, params=None):
     t362 = c4*t359 - s4*t360
     t363 = -c4*t360 - s4*t359
     del t359, t360
-    t364 = x57 + 0.4318*t363 + c4*t356 - s4*t357
-    t365 = t358 + x58 - 0.0203*t363
+    t364 = 0.4318*t363 + c4*t356 - s4*t357 + x57
+    t365 = -0.0203*t363 + t358 + x58
     t366 = -x60 - 0.4318*t362 + 0.0203*t361 - c4*t357 - s4*t356
     del t356, t357
     t367 = t362 + x61
@@ -2967,19 +2972,19 @@ def coriolis_coefficients(q, params=None):
     t371 = c3*t368 + s3*t367
     del t367, t368
     t372 = -x64 - 0.15005*t371 + c3*t364 - s3*t365
-    t373 = x65 - 0.4318*t369 + 0.15005*t370 + c3*t365 + s3*t364
+    t373 = -0.4318*t369 + 0.15005*t370 + c3*t365 + s3*t364 + x65
     del t364, t365, t369, t370
-    t374 = t366 + x66 + 0.4318*t371
+    t374 = 0.4318*t371 + t366 + x66
     del t371
     t375 = -c2*t373 - s2*t372
     del t372, t373
-    t376 = t375 - t183 - t68
+    t376 = -t183 - t68 + t375
     del t375
-    t377 = t374 - t182 - t67
+    t377 = -t182 - t67 + t374
     del t374
-    t378 = t366 - t177 - t59
+    t378 = -t177 - t59 + t366
     del t366
-    t379 = t358 - t172 - t51
+    t379 = -t172 - t51 + t358
     del t358
     t380 = -t168 - t43 - x181
     del x181
@@ -2989,15 +2994,15 @@ def coriolis_coefficients(q, params=None):
     t382 = 0.0003*t24 + t24*x182
     t383 = -0.0003*t23 - t23*x182
     del x182
-    t384 = x34 - s6*t381
+    t384 = -s6*t381 + x34
     del x34
     t385 = -x37 - c6*t381
     del t381, x37
     t386 = c6*t24
     t387 = -s6*t24
     x183 = 0.032*t24
-    t388 = t31 + 0.032*t387 + t384*x183
-    t389 = t32 - 0.032*t386 + t385*x183
+    t388 = 0.032*t387 + t384*x183 + t31
+    t389 = -0.032*t386 + t385*x183 + t32
     del x183
     x265 = t384*t384 + t385*t385
     t390 = -x40 - 0.032*x265
@@ -3006,9 +3011,9 @@ def coriolis_coefficients(q, params=None):
     del t385, t386
     t392 = 0.00015*t387 + t384*x41
     del t384, t387, x41
-    t393 = t391 - 0.00288*t389
+    t393 = -0.00288*t389 + t391
     del t391
-    t394 = t392 + 0.00288*t388
+    t394 = 0.00288*t388 + t392
     del t392
     x184 = 0.09*t389
     del t389
@@ -3017,39 +3022,39 @@ def coriolis_coefficients(q, params=None):
     t395 = c6*x185 - s6*x184
     t396 = -c6*x184 - s6*x185
     del x184, x185
-    t397 = t382 + c6*t393 - s6*t394
+    t397 = c6*t393 - s6*t394 + t382
     del t382
     x186 = 4e-05*t23
     del t23
-    t398 = t383 - x186
+    t398 = -x186 + t383
     del t383
     t399 = -c6*t394 - s6*t393
     del t393, t394
     t400 = t395 + x44
     del t395
-    t401 = x45 + 0.09*t390
+    t401 = 0.09*t390 + x45
     del t390, x45
-    t402 = t396 - x46
+    t402 = -x46 + t396
     del t396
     t403 = c5*t400 - s5*t401
     t404 = c5*t401 + s5*t400
     del t400, t401
-    t405 = x49 + c5*t397 - s5*t398
+    t405 = c5*t397 - s5*t398 + x49
     del x49
-    t406 = x52 - t399
+    t406 = -t399 + x52
     t407 = c5*t398 + s5*t397
     del t397, t398
     t408 = t403 + x54
     del t403
-    t409 = x55 - t402
+    t409 = -t402 + x55
     del t402
     t410 = t404 + x56
     del t404
     t411 = c4*t408 - s4*t409
     t412 = -c4*t409 - s4*t408
     del t408, t409
-    t413 = x57 + 0.4318*t412 + c4*t405 - s4*t406
-    t414 = t407 + x58 - 0.0203*t412
+    t413 = 0.4318*t412 + c4*t405 - s4*t406 + x57
+    t414 = -0.0203*t412 + t407 + x58
     t415 = -x60 - 0.4318*t411 + 0.0203*t410 - c4*t406 - s4*t405
     del t405, t406
     t416 = t411 + x61
@@ -3062,17 +3067,17 @@ def coriolis_coefficients(q, params=None):
     t420 = c3*t417 + s3*t416
     del t416, t417
     t421 = -x64 - 0.15005*t420 + c3*t413 - s3*t414
-    t422 = x65 - 0.4318*t418 + 0.15005*t419 + c3*t414 + s3*t413
+    t422 = -0.4318*t418 + 0.15005*t419 + c3*t414 + s3*t413 + x65
     del t413, t414, t418, t419
-    t423 = t415 + x66 + 0.4318*t420
+    t423 = 0.4318*t420 + t415 + x66
     del t420
     t424 = -c2*t422 - s2*t421
     del t421, t422
-    t425 = t424 - t195 - t68
+    t425 = -t195 - t68 + t424
     del t424
-    t426 = t423 - t194 - t67
+    t426 = -t194 - t67 + t423
     del t423
-    t427 = t415 - t189 - t59
+    t427 = -t189 - t59 + t415
     del t415
     x187 = -t51
     del t51
@@ -3082,9 +3087,9 @@ def coriolis_coefficients(q, params=None):
     del t399, x51
     t430 = 1.0 + t24
     del t24
-    t431 = t31 - x38 + t430*x38
+    t431 = -x38 + t430*x38 + t31
     del t31, x38
-    t432 = t32 - x39 + t430*x39
+    t432 = -x39 + t430*x39 + t32
     del t32, x39
     x188 = 0.00011*t430
     del t430
@@ -3092,9 +3097,9 @@ def coriolis_coefficients(q, params=None):
     del t30
     t434 = -0.00015*t29 + t29*x188
     del t29, x188
-    t435 = t433 - 0.00288*t432
+    t435 = -0.00288*t432 + t433
     del t433
-    t436 = t434 + 0.00288*t431
+    t436 = 0.00288*t431 + t434
     del t434
     x189 = 0.09*t432
     del t432
@@ -3103,38 +3108,38 @@ def coriolis_coefficients(q, params=None):
     t437 = c6*x190 - s6*x189
     t438 = -c6*x189 - s6*x190
     del x189, x190
-    t439 = t27 + c6*t435 - s6*t436
+    t439 = c6*t435 - s6*t436 + t27
     del t27
     t440 = -c6*t436 - s6*t435
     del t435, t436
     t441 = t437 + x44
     del t437, x44
-    t442 = t438 - x46
+    t442 = -x46 + t438
     del t438, x46
-    t443 = x47 + c5*t441
+    t443 = c5*t441 + x47
     del x47
-    t444 = x48 + s5*t441
+    t444 = s5*t441 + x48
     del t441, x48
-    t445 = x50 + c5*t439
+    t445 = c5*t439 + x50
     del x50
     x191 = -t440
     del t440
     t446 = x191 + x52
     del x52
-    t447 = x53 + s5*t439
+    t447 = s5*t439 + x53
     del t439, x53
     t448 = t443 + x54
     del t443, x54
-    t449 = x55 - t442
+    t449 = -t442 + x55
     del t442, x55
     t450 = t444 + x56
     del t444, x56
     t451 = c4*t448 - s4*t449
     t452 = -c4*t449 - s4*t448
     del t448, t449
-    t453 = x57 + 0.4318*t452 + c4*t445 - s4*t446
+    t453 = 0.4318*t452 + c4*t445 - s4*t446 + x57
     del x57
-    t454 = t447 + x58 - 0.0203*t452
+    t454 = -0.0203*t452 + t447 + x58
     del x58
     t455 = -x60 - 0.4318*t451 + 0.0203*t450 - c4*t446 - s4*t445
     del t445, t446, x60
@@ -3149,17 +3154,17 @@ def coriolis_coefficients(q, params=None):
     del t456, t457
     t461 = -x64 - 0.15005*t460 + c3*t453 - s3*t454
     del x64
-    t462 = x65 - 0.4318*t458 + 0.15005*t459 + c3*t454 + s3*t453
+    t462 = -0.4318*t458 + 0.15005*t459 + c3*t454 + s3*t453 + x65
     del t453, t454, t458, t459, x65
-    t463 = t455 + x66 + 0.4318*t460
+    t463 = 0.4318*t460 + t455 + x66
     del t460, x66
     t464 = -c2*t462 - s2*t461
     del t461, t462
-    t465 = t464 - t68
+    t465 = -t68 + t464
     del t464, t68
-    t466 = t463 - t67
+    t466 = -t67 + t463
     del t463, t67
-    t467 = t455 - t59
+    t467 = -t59 + t455
     del t455, t59
     t468 = t447 + x187
     del t447, x187
@@ -3175,7 +3180,7 @@ def coriolis_coefficients(q, params=None):
     del x8
     x266 = x68 + x69
     del x68, x69
-    t474 = t473 - 0.076*x266
+    t474 = -0.076*x266 + t473
     del x266
     t475 = -2.0*x71
     t476 = 2.0*x72
@@ -3192,12 +3197,12 @@ def coriolis_coefficients(q, params=None):
     t483 = c6*t477 + s6*t472
     t484 = c6*t472 - s6*t477
     x194 = 0.032*t476
-    t485 = t483 + t481*x194
+    t485 = t481*x194 + t483
     del t483
-    t486 = t484 + t482*x194
+    t486 = t482*x194 + t484
     del t484, x194
     x267 = t481*t481 + t482*t482
-    t487 = t478 - 0.032*x267
+    t487 = -0.032*x267 + t478
     del x267
     x195 = 0.00011*t476
     del t476
@@ -3205,9 +3210,9 @@ def coriolis_coefficients(q, params=None):
     del t482
     t489 = t481*x195
     del t481, x195
-    t490 = t488 - 0.00288*t486
+    t490 = -0.00288*t486 + t488
     del t488
-    t491 = t489 + 0.00288*t485
+    t491 = 0.00288*t485 + t489
     del t489
     x196 = 0.09*t486
     del t486
@@ -3216,15 +3221,15 @@ def coriolis_coefficients(q, params=None):
     t492 = c6*x197 - s6*x196
     t493 = -c6*x196 - s6*x197
     del x196, x197
-    t494 = t479 + c6*t490 - s6*t491
+    t494 = c6*t490 - s6*t491 + t479
     del t479
     t495 = -c6*t491 - s6*t490
     del t490, t491
-    t496 = t492 + 0.34*t477
+    t496 = 0.34*t477 + t492
     del t477, t492
     t497 = 0.09*t487 + 0.34*t478
     del t478, t487
-    t498 = t493 - 0.34*t472
+    t498 = -0.34*t472 + t493
     del t493
     t499 = c5*t496 - s5*t497
     t500 = c5*t497 + s5*t496
@@ -3232,29 +3237,29 @@ def coriolis_coefficients(q, params=None):
     t501 = -0.01558*t472 + c5*t494 - s5*t480
     x198 = -t495
     del t495
-    t502 = x198 + 0.01558*t471
+    t502 = 0.01558*t471 + x198
     t503 = c5*t480 + s5*t494
     del t480, t494
-    t504 = t499 + 0.82*t471
+    t504 = 0.82*t471 + t499
     del t471, t499
     t505 = -t498 + 0.82*t472
     del t472, t498
-    t506 = t500 + 0.82*t474
+    t506 = 0.82*t474 + t500
     del t474, t500
     t507 = c4*t504 - s4*t505
     t508 = -c4*t505 - s4*t504
     del t504, t505
     x199 = 0.4318*t508
-    t509 = x199 - 0.06768*t470 + c4*t501 - s4*t502
+    t509 = -0.06768*t470 + c4*t501 - s4*t502 + x199
     x200 = -t503
     del t503
     t510 = -x102 - x200 - 0.0203*t508
     del t508
     t511 = -x103 - 0.4318*t507 + 0.0203*t506 - c4*t502 - s4*t501
     del t501, t502
-    t512 = t507 - x104
+    t512 = -x104 + t507
     del t507
-    t513 = t506 + 4.8*t470
+    t513 = 4.8*t470 + t506
     del t470, t506
     t514 = c3*t512 - s3*t513
     t515 = c3*t513 + s3*t512
@@ -3262,21 +3267,21 @@ def coriolis_coefficients(q, params=None):
     t516 = 0.023751 - 0.15005*t515 + c3*t509 - s3*t510
     t517 = -0.269178 - x199 + 0.15005*t514 + c3*t510 + s3*t509
     del t509, t510, t514, x199
-    t518 = t511 + 0.4318*t515
+    t518 = 0.4318*t515 + t511
     del t515
     t519 = -c2*t517 - s2*t516
     del t516, t517
-    t520 = t519 - t118 - t155
+    t520 = -t118 - t155 + t519
     del t519
-    t521 = t518 - t117 - t154
+    t521 = -t117 - t154 + t518
     del t518
-    t522 = t511 - t110 - t148
+    t522 = -t110 - t148 + t511
     del t511
     t523 = -t102 - t140 - x200
     del x200
     t524 = -t132 - t94 - x198
     del x198
-    t525 = s5 - x71
+    t525 = -x71 + s5
     del x71
     t526 = c5 + x72
     del x72
@@ -3291,9 +3296,9 @@ def coriolis_coefficients(q, params=None):
     del x74
     t532 = -x75 - s6*t525
     del t525, x75
-    t533 = x108 + c6*t527
+    t533 = c6*t527 + x108
     del x108
-    t534 = x109 - s6*t527
+    t534 = -s6*t527 + x109
     del t527, x109
     x201 = 0.032*t526
     x202 = 0.032*t534 + t531*x201
@@ -3311,8 +3316,8 @@ def coriolis_coefficients(q, params=None):
     del t532, t533
     t539 = 0.00015*t534 + t531*x205
     del t531, t534, x205
-    t540 = t538 - 0.00288*t536
-    t541 = t539 + 0.00288*t535
+    t540 = -0.00288*t536 + t538
+    t541 = 0.00288*t535 + t539
     x206 = 0.09*t536
     del t536
     x207 = 0.09*t535
@@ -3320,7 +3325,7 @@ def coriolis_coefficients(q, params=None):
     t542 = c6*x207 - s6*x206
     t543 = -c6*x206 - s6*x207
     del x206, x207
-    t544 = t529 + c6*t540 - s6*t541
+    t544 = c6*t540 - s6*t541 + t529
     x208 = 4e-05*t528
     del t528
     t545 = t530 + x208
@@ -3330,7 +3335,7 @@ def coriolis_coefficients(q, params=None):
     del t540, t541
     t547 = t542 + x87
     del t542
-    t548 = x88 + 0.09*t537
+    t548 = 0.09*t537 + x88
     del t537
     x210 = -x89
     del x89
@@ -3343,11 +3348,11 @@ def coriolis_coefficients(q, params=None):
     t552 = -x211 - x92 + c5*t544
     x212 = -t546
     del t546
-    t553 = x212 + x96 + 0.0013*s4
+    t553 = 0.0013*s4 + x212 + x96
     del x96
     x213 = c5*t545
     del t545
-    t554 = x213 + s5*t544
+    t554 = s5*t544 + x213
     del t544
     t555 = t550 + x98
     del t550
@@ -3361,14 +3366,14 @@ def coriolis_coefficients(q, params=None):
     t559 = -c4*t556 - s4*t555
     del t555, t556
     x215 = 0.4318*t559
-    t560 = x100 + x215 + c4*t552 - s4*t553
+    t560 = c4*t552 - s4*t553 + x100 + x215
     x216 = -t554
     del t554
     t561 = -x102 - x216 - 0.0203*t559
     del t559
     t562 = -x103 - 0.4318*t558 + 0.0203*t557 - c4*t553 - s4*t552
     del t552, t553
-    t563 = t558 - x104
+    t563 = -x104 + t558
     del t558
     t564 = t557 + x105
     del t557
@@ -3378,15 +3383,15 @@ def coriolis_coefficients(q, params=None):
     t567 = 0.023751 - 0.15005*t566 + c3*t560 - s3*t561
     t568 = -0.269178 - x215 + 0.15005*t565 + c3*t561 + s3*t560
     del t560, t561, t565, x215
-    t569 = t562 + 0.4318*t566
+    t569 = 0.4318*t566 + t562
     del t566
     t570 = -c2*t568 - s2*t567
     del t567, t568
-    t571 = t570 - t118 - t183
+    t571 = -t118 - t183 + t570
     del t570
-    t572 = t569 - t117 - t182
+    t572 = -t117 - t182 + t569
     del t569
-    t573 = t562 - t110 - t177
+    t573 = -t110 - t177 + t562
     del t562
     t574 = -t102 - t172 - x216
     del x216
@@ -3417,8 +3422,8 @@ def coriolis_coefficients(q, params=None):
     del t580, t581
     t587 = 0.00015*t582 + t579*x83
     del t579, t582, x83
-    t588 = t586 - 0.00288*t584
-    t589 = t587 + 0.00288*t583
+    t588 = -0.00288*t584 + t586
+    t589 = 0.00288*t583 + t587
     x222 = 0.09*t584
     del t584
     x223 = 0.09*t583
@@ -3426,7 +3431,7 @@ def coriolis_coefficients(q, params=None):
     t590 = c6*x223 - s6*x222
     t591 = -c6*x222 - s6*x223
     del x222, x223
-    t592 = t577 + c6*t588 - s6*t589
+    t592 = c6*t588 - s6*t589 + t577
     x224 = -4e-05*t74
     del t74
     t593 = t578 + x224
@@ -3435,7 +3440,7 @@ def coriolis_coefficients(q, params=None):
     del t588, t589
     t595 = t590 + x87
     del t590
-    t596 = x88 + 0.09*t585
+    t596 = 0.09*t585 + x88
     del t585, x88
     t597 = t591 + x210
     del t591
@@ -3450,7 +3455,7 @@ def coriolis_coefficients(q, params=None):
     t601 = -t594 - x226
     x227 = c5*t593
     del t593
-    t602 = x227 + s5*t592
+    t602 = s5*t592 + x227
     del t592
     t603 = t598 + x98
     del t598
@@ -3462,14 +3467,14 @@ def coriolis_coefficients(q, params=None):
     t607 = -c4*t604 - s4*t603
     del t603, t604
     x228 = 0.4318*t607
-    t608 = x100 + x228 + c4*t600 - s4*t601
+    t608 = c4*t600 - s4*t601 + x100 + x228
     x229 = -t602
     del t602
     t609 = -x102 - x229 - 0.0203*t607
     del t607
     t610 = -x103 - 0.4318*t606 + 0.0203*t605 - c4*t601 - s4*t600
     del t600, t601
-    t611 = t606 - x104
+    t611 = -x104 + t606
     del t606
     t612 = t605 + x105
     del t605
@@ -3479,15 +3484,15 @@ def coriolis_coefficients(q, params=None):
     t615 = 0.023751 - 0.15005*t614 + c3*t608 - s3*t609
     t616 = -0.269178 - x228 + 0.15005*t613 + c3*t609 + s3*t608
     del t608, t609, t613, x228
-    t617 = t610 + 0.4318*t614
+    t617 = 0.4318*t614 + t610
     del t614
     t618 = -c2*t616 - s2*t615
     del t615, t616
-    t619 = t618 - t118 - t195
+    t619 = -t118 - t195 + t618
     del t618
-    t620 = t617 - t117 - t194
+    t620 = -t117 - t194 + t617
     del t617
-    t621 = t610 - t110 - t189
+    t621 = -t110 - t189 + t610
     del t610
     t622 = -t102 - x229
     del x229
@@ -3509,8 +3514,8 @@ def coriolis_coefficients(q, params=None):
     del t81
     t628 = -0.00015*t80 + t80*x232
     del t80, x232
-    t629 = t627 - 0.00288*t626
-    t630 = t628 + 0.00288*t625
+    t629 = -0.00288*t626 + t627
+    t630 = 0.00288*t625 + t628
     x233 = 0.09*t626
     del t626
     x234 = 0.09*t625
@@ -3518,22 +3523,22 @@ def coriolis_coefficients(q, params=None):
     t631 = c6*x234 - s6*x233
     t632 = -c6*x233 - s6*x234
     del x233, x234
-    t633 = t78 + c6*t629 - s6*t630
+    t633 = c6*t629 - s6*t630 + t78
     t634 = -c6*t630 - s6*t629
     del t629, t630
     t635 = t631 + x87
     del t631, x87
     t636 = t632 + x210
     del t632, x210
-    t637 = x90 + c5*t635
+    t637 = c5*t635 + x90
     del x90
-    t638 = x91 + s5*t635
+    t638 = s5*t635 + x91
     del t635, x91
     t639 = -x94 + c5*t633
     del x94
     t640 = -t634 - x226
     del x226
-    t641 = x97 + s5*t633
+    t641 = s5*t633 + x97
     del t633
     t642 = t637 + x98
     del t637, x98
@@ -3545,7 +3550,7 @@ def coriolis_coefficients(q, params=None):
     t646 = -c4*t643 - s4*t642
     del t642, t643
     x235 = 0.4318*t646
-    t647 = x100 + x235 + c4*t639 - s4*t640
+    t647 = c4*t639 - s4*t640 + x100 + x235
     del x100
     x236 = -t641
     del t641
@@ -3553,7 +3558,7 @@ def coriolis_coefficients(q, params=None):
     del t646, x102
     t649 = -x103 - 0.4318*t645 + 0.0203*t644 - c4*t640 - s4*t639
     del t639, t640, x103
-    t650 = t645 - x104
+    t650 = -x104 + t645
     del t645, x104
     t651 = t644 + x105
     del t644, x105
@@ -3563,15 +3568,15 @@ def coriolis_coefficients(q, params=None):
     t654 = 0.023751 - 0.15005*t653 + c3*t647 - s3*t648
     t655 = -0.269178 - x235 + 0.15005*t652 + c3*t648 + s3*t647
     del t647, t648, t652, x235
-    t656 = t649 + 0.4318*t653
+    t656 = 0.4318*t653 + t649
     del t653
     t657 = -c2*t655 - s2*t654
     del t654, t655
-    t658 = t657 - t118
+    t658 = -t118 + t657
     del t118, t657
-    t659 = t656 - t117
+    t659 = -t117 + t656
     del t117, t656
-    t660 = t649 - t110
+    t660 = -t110 + t649
     del t110, t649
     t661 = -t102 - x236
     del t102, x236
@@ -3583,9 +3588,9 @@ def coriolis_coefficients(q, params=None):
     del x203
     t665 = -x110 - x204
     del x204
-    t666 = t538 - 0.00288*t664
+    t666 = -0.00288*t664 + t538
     del t538
-    t667 = t539 + 0.00288*t663
+    t667 = 0.00288*t663 + t539
     del t539
     x237 = 0.09*t664
     del t664
@@ -3594,15 +3599,15 @@ def coriolis_coefficients(q, params=None):
     t668 = c6*x238 - s6*x237
     t669 = -c6*x237 - s6*x238
     del x237, x238
-    t670 = t529 + c6*t666 - s6*t667
+    t670 = c6*t666 - s6*t667 + t529
     del t529
     t671 = -x209 - c6*t667 - s6*t666
     del t666, t667, x209
     t672 = t668 + x113
     del t668
-    t673 = x114 + 0.09*t665
+    t673 = 0.09*t665 + x114
     del t665
-    t674 = t669 - x115
+    t674 = -x115 + t669
     del t669
     t675 = c5*t672 - s5*t673
     t676 = c5*t673 + s5*t672
@@ -3610,11 +3615,11 @@ def coriolis_coefficients(q, params=None):
     t677 = -x118 - x211 + c5*t670
     del x211
     t678 = -t671 - x120 + 0.0013*s4
-    t679 = x213 + s5*t670
+    t679 = s5*t670 + x213
     del t670, x213
-    t680 = t675 - x121
+    t680 = -x121 + t675
     del t675
-    t681 = x122 - t674
+    t681 = -t674 + x122
     del t674
     t682 = t676 + x123
     del t676
@@ -3622,8 +3627,8 @@ def coriolis_coefficients(q, params=None):
     t684 = -c4*t681 - s4*t680
     del t680, t681
     x239 = 0.4318*t684
-    t685 = 0.0047376 + x239 + c4*t677 - s4*t678
-    t686 = t679 - 0.0203*t684
+    t685 = 0.0047376 + c4*t677 - s4*t678 + x239
+    t686 = -0.0203*t684 + t679
     del t684
     t687 = -0.4318*t683 + 0.0203*t682 - c4*t678 - s4*t677
     del t677, t678
@@ -3635,19 +3640,19 @@ def coriolis_coefficients(q, params=None):
     t691 = -0.15005*t690 + c3*t685 - s3*t686
     t692 = -x239 + 0.15005*t689 + c3*t686 + s3*t685
     del t685, t686, t689, x239
-    t693 = t687 + 0.4318*t690
+    t693 = 0.4318*t690 + t687
     del t690
     t694 = -c2*t692 - s2*t691
     del t691, t692
-    t695 = t694 - t155 - t183
+    t695 = -t155 - t183 + t694
     del t694
-    t696 = t693 - t154 - t182
+    t696 = -t154 - t182 + t693
     del t693
-    t697 = t687 - t148 - t177
+    t697 = -t148 - t177 + t687
     del t687
-    t698 = t679 - t140 - t172
+    t698 = -t140 - t172 + t679
     del t679
-    t699 = t671 - t132 - t168
+    t699 = -t132 - t168 + t671
     del t671
     t700 = t122 + x219
     del x219
@@ -3655,9 +3660,9 @@ def coriolis_coefficients(q, params=None):
     del x220
     t702 = -x110 - x221
     del x110, x221
-    t703 = t586 - 0.00288*t701
+    t703 = -0.00288*t701 + t586
     del t586
-    t704 = t587 + 0.00288*t700
+    t704 = 0.00288*t700 + t587
     del t587
     x240 = 0.09*t701
     del t701
@@ -3666,15 +3671,15 @@ def coriolis_coefficients(q, params=None):
     t705 = c6*x241 - s6*x240
     t706 = -c6*x240 - s6*x241
     del x240, x241
-    t707 = t577 + c6*t703 - s6*t704
+    t707 = c6*t703 - s6*t704 + t577
     del t577
     t708 = -c6*t704 - s6*t703
     del t703, t704
     t709 = t705 + x113
     del t705
-    t710 = x114 + 0.09*t702
+    t710 = 0.09*t702 + x114
     del t702, x114
-    t711 = t706 - x115
+    t711 = -x115 + t706
     del t706
     t712 = c5*t709 - s5*t710
     t713 = c5*t710 + s5*t709
@@ -3682,11 +3687,11 @@ def coriolis_coefficients(q, params=None):
     t714 = -x118 - x225 + c5*t707
     del x118, x225
     t715 = -t708 - x120
-    t716 = x227 + s5*t707
+    t716 = s5*t707 + x227
     del t707, x227
-    t717 = t712 - x121
+    t717 = -x121 + t712
     del t712
-    t718 = x122 - t711
+    t718 = -t711 + x122
     del t711
     t719 = t713 + x123
     del t713
@@ -3694,8 +3699,8 @@ def coriolis_coefficients(q, params=None):
     t721 = -c4*t718 - s4*t717
     del t717, t718
     x242 = 0.4318*t721
-    t722 = 0.0047376 + x242 + c4*t714 - s4*t715
-    t723 = t716 - 0.0203*t721
+    t722 = 0.0047376 + c4*t714 - s4*t715 + x242
+    t723 = -0.0203*t721 + t716
     del t721
     t724 = -0.4318*t720 + 0.0203*t719 - c4*t715 - s4*t714
     del t714, t715
@@ -3707,27 +3712,27 @@ def coriolis_coefficients(q, params=None):
     t728 = -0.15005*t727 + c3*t722 - s3*t723
     t729 = -x242 + 0.15005*t726 + c3*t723 + s3*t722
     del t722, t723, t726, x242
-    t730 = t724 + 0.4318*t727
+    t730 = 0.4318*t727 + t724
     del t727
     t731 = -c2*t729 - s2*t728
     del t728, t729
-    t732 = t731 - t155 - t195
+    t732 = -t155 - t195 + t731
     del t731
-    t733 = t730 - t154 - t194
+    t733 = -t154 - t194 + t730
     del t730
-    t734 = t724 - t148 - t189
+    t734 = -t148 - t189 + t724
     del t724
-    t735 = t716 - t140
+    t735 = -t140 + t716
     del t716
-    t736 = t708 - t132
+    t736 = -t132 + t708
     del t708
     t737 = t122 + x230
     del t122, x230
     t738 = t123 + x231
     del t123, x231
-    t739 = t627 - 0.00288*t738
+    t739 = -0.00288*t738 + t627
     del t627
-    t740 = t628 + 0.00288*t737
+    t740 = 0.00288*t737 + t628
     del t628
     x243 = 0.09*t738
     del t738
@@ -3736,27 +3741,27 @@ def coriolis_coefficients(q, params=None):
     t741 = c6*x244 - s6*x243
     t742 = -c6*x243 - s6*x244
     del x243, x244
-    t743 = t78 + c6*t739 - s6*t740
+    t743 = c6*t739 - s6*t740 + t78
     del t78
     t744 = -c6*t740 - s6*t739
     del t739, t740
     t745 = t741 + x113
     del t741, x113
-    t746 = t742 - x115
+    t746 = -x115 + t742
     del t742, x115
-    t747 = x116 + c5*t745
+    t747 = c5*t745 + x116
     del x116
-    t748 = x117 + s5*t745
+    t748 = s5*t745 + x117
     del t745, x117
     t749 = -x119 + c5*t743
     del x119
     t750 = -t744 - x120
     del x120
-    t751 = x97 + s5*t743
+    t751 = s5*t743 + x97
     del t743, x97
-    t752 = t747 - x121
+    t752 = -x121 + t747
     del t747, x121
-    t753 = x122 - t746
+    t753 = -t746 + x122
     del t746, x122
     t754 = t748 + x123
     del t748, x123
@@ -3764,8 +3769,8 @@ def coriolis_coefficients(q, params=None):
     t756 = -c4*t753 - s4*t752
     del t752, t753
     x245 = 0.4318*t756
-    t757 = 0.0047376 + x245 + c4*t749 - s4*t750
-    t758 = t751 - 0.0203*t756
+    t757 = 0.0047376 + c4*t749 - s4*t750 + x245
+    t758 = -0.0203*t756 + t751
     del t756
     t759 = -0.4318*t755 + 0.0203*t754 - c4*t750 - s4*t749
     del t749, t750
@@ -3777,21 +3782,21 @@ def coriolis_coefficients(q, params=None):
     t763 = -0.15005*t762 + c3*t757 - s3*t758
     t764 = -x245 + 0.15005*t761 + c3*t758 + s3*t757
     del t757, t758, t761, x245
-    t765 = t759 + 0.4318*t762
+    t765 = 0.4318*t762 + t759
     del t762
     t766 = -c2*t764 - s2*t763
     del t763, t764
-    t767 = t766 - t155
+    t767 = -t155 + t766
     del t155, t766
-    t768 = t765 - t154
+    t768 = -t154 + t765
     del t154, t765
-    t769 = t759 - t148
+    t769 = -t148 + t759
     del t148, t759
-    t770 = t751 - t140
+    t770 = -t140 + t751
     del t140, t751
-    t771 = t744 - t132
+    t771 = -t132 + t744
     del t132, t744
-    t772 = x125 - s6
+    t772 = -s6 + x125
     del x125
     t773 = -c6 - x126
     del x126
@@ -3808,9 +3813,9 @@ def coriolis_coefficients(q, params=None):
     del t773, t774
     t780 = 0.00015*t775 + t772*x129
     del t772, t775, x129
-    t781 = t779 - 0.00288*t777
+    t781 = -0.00288*t777 + t779
     del t779
-    t782 = t780 + 0.00288*t776
+    t782 = 0.00288*t776 + t780
     del t780
     x247 = 0.09*t777
     del t777
@@ -3834,8 +3839,8 @@ def coriolis_coefficients(q, params=None):
     t792 = c4*t784 - s4*t787
     del t784, t787
     x250 = 0.4318*t792
-    t793 = x250 + c4*t789 + s4*t786
-    t794 = t790 - 0.0203*t792
+    t793 = c4*t789 + s4*t786 + x250
+    t794 = -0.0203*t792 + t790
     del t792
     t795 = -0.4318*t791 + 0.0203*t788 + c4*t786 - s4*t789
     del t789
@@ -3845,19 +3850,19 @@ def coriolis_coefficients(q, params=None):
     t798 = -0.15005*t797 + c3*t793 - s3*t794
     t799 = -x250 + 0.15005*t796 + c3*t794 + s3*t793
     del t793, t794, t796, x250
-    t800 = t795 + 0.4318*t797
+    t800 = 0.4318*t797 + t795
     del t797
     t801 = -c2*t799 - s2*t798
     del t798, t799
-    t802 = t801 - t183 - t195
+    t802 = -t183 - t195 + t801
     del t801
-    t803 = t800 - t182 - t194
+    t803 = -t182 - t194 + t800
     del t800
-    t804 = t795 - t177 - t189
+    t804 = -t177 - t189 + t795
     del t795
-    t805 = t790 - t172
+    t805 = -t172 + t790
     del t790
-    t806 = t786 - t168
+    t806 = -t168 + t786
     del t786
     t807 = 1.0 + c5
     t808 = -x127 + t807*x127
@@ -3870,9 +3875,9 @@ def coriolis_coefficients(q, params=None):
     del t157
     t811 = -0.00015*t156 + t156*x251
     del t156, x251
-    t812 = t810 - 0.00288*t809
+    t812 = -0.00288*t809 + t810
     del t810
-    t813 = t811 + 0.00288*t808
+    t813 = 0.00288*t808 + t811
     del t811
     x252 = 0.09*t809
     del t809
@@ -3884,9 +3889,9 @@ def coriolis_coefficients(q, params=None):
     t816 = c6*t812 - s6*t813
     t817 = -c6*t813 - s6*t812
     del c6, s6, t812, t813
-    t818 = x133 + c5*t814
+    t818 = c5*t814 + x133
     del x133
-    t819 = x134 + s5*t814
+    t819 = s5*t814 + x134
     del t814, x134
     t820 = c5*t816
     t821 = s5*t816
@@ -3895,8 +3900,8 @@ def coriolis_coefficients(q, params=None):
     t823 = c4*t815 - s4*t818
     del t815, t818
     x254 = 0.4318*t823
-    t824 = x254 + c4*t820 + s4*t817
-    t825 = t821 - 0.0203*t823
+    t824 = c4*t820 + s4*t817 + x254
+    t825 = -0.0203*t823 + t821
     del t823
     t826 = -0.4318*t822 + 0.0203*t819 + c4*t817 - s4*t820
     del t820
@@ -3906,19 +3911,19 @@ def coriolis_coefficients(q, params=None):
     t829 = -0.15005*t828 + c3*t824 - s3*t825
     t830 = -x254 + 0.15005*t827 + c3*t825 + s3*t824
     del t824, t825, t827, x254
-    t831 = t826 + 0.4318*t828
+    t831 = 0.4318*t828 + t826
     del t828
     t832 = -c2*t830 - s2*t829
     del t829, t830
-    t833 = t832 - t183
+    t833 = -t183 + t832
     del t183, t832
-    t834 = t831 - t182
+    t834 = -t182 + t831
     del t182, t831
-    t835 = t826 - t177
+    t835 = -t177 + t826
     del t177, t826
-    t836 = t821 - t172
+    t836 = -t172 + t821
     del t172, t821
-    t837 = t817 - t168
+    t837 = -t168 + t817
     del t168, t817
     x271 = x136 + x137
     del x136, x137
@@ -3928,9 +3933,9 @@ def coriolis_coefficients(q, params=None):
     del c5
     t840 = s5*t838
     del t838
-    t841 = x142 + c4*t839
+    t841 = c4*t839 + x142
     del c4
-    t842 = t840 - x141
+    t842 = -x141 + t840
     del x141
     t843 = -x139 + 0.0203*t186 - s4*t839
     del s4, t186, t839, x139
@@ -3942,11 +3947,11 @@ def coriolis_coefficients(q, params=None):
     del x143
     t847 = -c2*t845 - s2*t844
     del c2, s2, t844, t845
-    t848 = t847 - t195
+    t848 = -t195 + t847
     del t195, t847
-    t849 = t846 - t194
+    t849 = -t194 + t846
     del t194, t846
-    t850 = t843 - t189
+    t850 = -t189 + t843
     del t189, t843
     B = np.empty(shape + (6, 15))
     B[..., 0, 0] = t268
@@ -4092,21 +4097,21 @@ def centrifugal_coefficients(q, params=None):
     t8 = -0.15005*x46
     del x46
     x6 = t4*t5
-    t9 = t6 + 0.07*x6
+    t9 = 0.07*x6 + t6
     x7 = -t7
     del t7
     x8 = t4*t4
     t10 = -x7 - 0.07*x8
-    x47 = x8 + t5*t5
+    x47 = t5*t5 + x8
     del x8
-    t11 = t8 - 0.0141*x47
+    t11 = -0.0141*x47 + t8
     del x47
     t12 = -0.0535*x6
     del x6
     t13 = c4*t4
     t14 = -s4*t4
     x9 = -0.0203*t5 + 0.4318*t4
-    x10 = t6 + t5*x9
+    x10 = t5*x9 + t6
     del t6
     t15 = c4*x10 - s4*t8
     t16 = -c4*t8 - s4*x10
@@ -4114,11 +4119,11 @@ def centrifugal_coefficients(q, params=None):
     t17 = -x7 - t4*x9
     del t4, x7, x9
     x11 = 0.019*t5
-    t18 = t15 + t13*x11
-    t19 = t16 + t14*x11
+    t18 = t13*x11 + t15
+    t19 = t14*x11 + t16
     del x11
     x48 = t13*t13 + t14*t14
-    t20 = t17 - 0.019*x48
+    t20 = -0.019*x48 + t17
     del x48
     x12 = 0.0005*t5
     t21 = -t14*x12
@@ -4140,12 +4145,12 @@ def centrifugal_coefficients(q, params=None):
     t31 = c6*t25 + s6*t16
     t32 = c6*t16 - s6*t25
     x14 = 0.032*t24
-    t33 = t31 + t29*x14
+    t33 = t29*x14 + t31
     del t31
-    t34 = t32 + t30*x14
+    t34 = t30*x14 + t32
     del t32, x14
     x49 = t29*t29 + t30*t30
-    t35 = t26 - 0.032*x49
+    t35 = -0.032*x49 + t26
     del x49
     x15 = 0.00011*t24
     del t24
@@ -4153,9 +4158,9 @@ def centrifugal_coefficients(q, params=None):
     del t30
     t37 = t29*x15
     del t29, x15
-    t38 = t36 - 0.00288*t34
+    t38 = -0.00288*t34 + t36
     del t36
-    t39 = t37 + 0.00288*t33
+    t39 = 0.00288*t33 + t37
     del t37
     x16 = 0.09*t34
     del t34
@@ -4164,43 +4169,43 @@ def centrifugal_coefficients(q, params=None):
     t40 = c6*x17 - s6*x16
     t41 = -c6*x16 - s6*x17
     del x16, x17
-    t42 = t27 + c6*t38 - s6*t39
+    t42 = c6*t38 - s6*t39 + t27
     del t27
     t43 = -c6*t39 - s6*t38
     del t38, t39
-    t44 = t40 + 0.34*t25
+    t44 = 0.34*t25 + t40
     del t25, t40
     t45 = 0.09*t35 + 0.34*t26
     del t26, t35
-    t46 = t41 - 0.34*t16
+    t46 = -0.34*t16 + t41
     del t16, t41
     t47 = c5*t44 - s5*t45
     t48 = c5*t45 + s5*t44
     del t44, t45
-    t49 = t21 - 0.01558*t19 + c5*t42 - s5*t28
+    t49 = -0.01558*t19 + c5*t42 - s5*t28 + t21
     del t21
-    t50 = t22 - t43 + 0.01558*t18
+    t50 = -t43 + 0.01558*t18 + t22
     del t22
     t51 = c5*t28 + s5*t42
     del t28, t42
-    t52 = t47 + 0.82*t18
+    t52 = 0.82*t18 + t47
     del t18, t47
     t53 = -t46 + 0.82*t19
     del t19, t46
-    t54 = t48 + 0.82*t20
+    t54 = 0.82*t20 + t48
     del t20, t48
     t55 = c4*t52 - s4*t53
     t56 = -c4*t53 - s4*t52
     del t52, t53
     t57 = -0.06768*t10 + 0.336*t11 + 0.4318*t56 + c4*t49 - s4*t50
-    t58 = t51 - 0.0203*t56 + 0.06768*t9
-    t59 = t12 - 0.4318*t55 - 0.336*t9 + 0.0203*t54 - c4*t50 - s4*t49
+    t58 = -0.0203*t56 + 0.06768*t9 + t51
+    t59 = -0.4318*t55 - 0.336*t9 + 0.0203*t54 - c4*t50 - s4*t49 + t12
     del t12, t49, t50
-    t60 = t55 + 4.8*t9
+    t60 = 4.8*t9 + t55
     del t55, t9
-    t61 = t54 + 4.8*t10
+    t61 = 4.8*t10 + t54
     del t10, t54
-    t62 = t56 + 4.8*t11
+    t62 = 4.8*t11 + t56
     del t11, t56
     t63 = c3*t60 - s3*t61
     t64 = c3*t61 + s3*t60
@@ -4208,7 +4213,7 @@ def centrifugal_coefficients(q, params=None):
     t65 = -3.9585*t1 - 0.15005*t64 + 0.1044*t2 + c3*t57 - s3*t58
     t66 = -0.4318*t62 - 1.1832*t2 + 0.15005*t63 + 3.9585*t0 + c3*t58 + s3*t57
     del t2, t57, t58, t62, t63
-    t67 = t3 + t59 - 0.1044*t0 + 1.1832*t1 + 0.4318*t64
+    t67 = -0.1044*t0 + 1.1832*t1 + 0.4318*t64 + t3 + t59
     del t0, t1, t3, t64
     t68 = -c2*t66 - s2*t65
     del t65, t66
@@ -4222,7 +4227,7 @@ def centrifugal_coefficients(q, params=None):
     x50 = c4*c4 + s4*s4
     x19 = 0.019*x50
     del x50
-    t73 = t72 - x19
+    t73 = -x19 + t72
     t74 = -c5*s4
     t75 = s4*s5
     t76 = c5*t70 + s5*t72
@@ -4248,7 +4253,7 @@ def centrifugal_coefficients(q, params=None):
     x51 = t80*t80 + t81*t81
     x24 = 0.032*x51
     del x51
-    t86 = t77 - x24
+    t86 = -x24 + t77
     x25 = 0.00011*t75
     del t75
     t87 = -t81*x25
@@ -4258,7 +4263,7 @@ def centrifugal_coefficients(q, params=None):
     x26 = -t87
     del t87
     t89 = -x26 - 0.00288*t85
-    t90 = t88 + 0.00288*t84
+    t90 = 0.00288*t84 + t88
     x27 = 0.09*t85
     del t85
     x28 = 0.09*t84
@@ -4266,14 +4271,14 @@ def centrifugal_coefficients(q, params=None):
     t91 = c6*x28 - s6*x27
     t92 = -c6*x27 - s6*x28
     del x27, x28
-    t93 = t78 + c6*t89 - s6*t90
+    t93 = c6*t89 - s6*t90 + t78
     t94 = -c6*t90 - s6*t89
     del t89, t90
-    t95 = t91 + 0.34*t76
+    t95 = 0.34*t76 + t91
     del t76, t91
     t96 = 0.09*t86 + 0.34*t77
     del t77, t86
-    t97 = t92 - 0.34*t71
+    t97 = -0.34*t71 + t92
     del t92
     t98 = c5*t95 - s5*t96
     t99 = c5*t96 + s5*t95
@@ -4283,26 +4288,26 @@ def centrifugal_coefficients(q, params=None):
     t101 = -t94 + 0.01558*t70
     x30 = c5*t79
     del t79
-    t102 = x30 + s5*t93
+    t102 = s5*t93 + x30
     del t93
-    t103 = t98 + 0.82*t70
+    t103 = 0.82*t70 + t98
     del t70, t98
     t104 = -t97 + 0.82*t71
     del t71, t97
-    t105 = t99 + 0.82*t73
+    t105 = 0.82*t73 + t99
     del t73, t99
     t106 = c4*t103 - s4*t104
     t107 = -c4*t104 - s4*t103
     del t103, t104
     x31 = 0.4318*t107
-    t108 = x31 - 0.06768*t69 + c4*t100 - s4*t101
-    t109 = t102 - 0.029224224*c3 - 0.0203*t107
+    t108 = -0.06768*t69 + c4*t100 - s4*t101 + x31
+    t109 = -0.029224224*c3 - 0.0203*t107 + t102
     del t107
     t110 = -0.4318*t106 + 0.0203*t105 + 0.1450848*c3 - c4*t101 - s4*t100
     del t100, t101
-    t111 = t106 - 2.07264*c3
+    t111 = -2.07264*c3 + t106
     del t106
-    t112 = t105 + 4.8*t69
+    t112 = 4.8*t69 + t105
     del t105, t69
     t113 = c3*t111 - s3*t112
     t114 = c3*t112 + s3*t111
@@ -4310,7 +4315,7 @@ def centrifugal_coefficients(q, params=None):
     t115 = 0.023751 - 0.15005*t114 + c3*t108 - s3*t109
     t116 = -0.269178 - x31 + 0.15005*t113 + c3*t109 + s3*t108
     del t108, t109, t113, x31
-    t117 = t110 + 0.4318*t114
+    t117 = 0.4318*t114 + t110
     del t114
     t118 = -c2*t116 - s2*t115
     del t115, t116
@@ -4328,11 +4333,11 @@ def centrifugal_coefficients(q, params=None):
     del t122, x22
     t125 = t123 + x23
     del t123, x23
-    t126 = t121 - x24
+    t126 = -x24 + t121
     del x24
     t127 = -x26 - 0.00288*t125
     del x26
-    t128 = t88 + 0.00288*t124
+    t128 = 0.00288*t124 + t88
     del t88
     x34 = 0.09*t125
     del t125
@@ -4341,15 +4346,15 @@ def centrifugal_coefficients(q, params=None):
     t129 = c6*x35 - s6*x34
     t130 = -c6*x34 - s6*x35
     del x34, x35
-    t131 = t78 + c6*t127 - s6*t128
+    t131 = c6*t127 - s6*t128 + t78
     del t78
     t132 = -c6*t128 - s6*t127
     del t127, t128
-    t133 = t129 + 0.34*t120
+    t133 = 0.34*t120 + t129
     del t120, t129
     t134 = 0.09*t126 + 0.34*t121
     del t121, t126
-    t135 = t130 - 0.006902*s4
+    t135 = -0.006902*s4 + t130
     del t130
     t136 = c5*t133 - s5*t134
     t137 = c5*t134 + s5*t133
@@ -4357,20 +4362,20 @@ def centrifugal_coefficients(q, params=None):
     t138 = -x29 - 0.000316274*s4 + c5*t131
     del x29
     t139 = -t132 - 0.000316274*c4
-    t140 = x30 + s5*t131
+    t140 = s5*t131 + x30
     del t131, x30
-    t141 = t136 - 0.016646*c4
+    t141 = -0.016646*c4 + t136
     del t136
     t142 = -t135 + 0.016646*s4
     del t135
-    t143 = t137 + 0.82*t119
+    t143 = 0.82*t119 + t137
     del t119, t137
     t144 = c4*t141 - s4*t142
     t145 = -c4*t142 - s4*t141
     del t141, t142
     x36 = 0.4318*t145
-    t146 = 0.0047376 + x36 + c4*t138 - s4*t139
-    t147 = t140 - 0.0203*t145
+    t146 = 0.0047376 + c4*t138 - s4*t139 + x36
+    t147 = -0.0203*t145 + t140
     del t145
     t148 = -0.4318*t144 + 0.0203*t143 - c4*t139 - s4*t138
     del t138, t139
@@ -4382,7 +4387,7 @@ def centrifugal_coefficients(q, params=None):
     t152 = -0.15005*t151 + c3*t146 - s3*t147
     t153 = -x36 + 0.15005*t150 + c3*t147 + s3*t146
     del t146, t147, t150, x36
-    t154 = t148 + 0.4318*t151
+    t154 = 0.4318*t151 + t148
     del t151
     t155 = -c2*t153 - s2*t152
     del t152, t153
@@ -4400,9 +4405,9 @@ def centrifugal_coefficients(q, params=None):
     del t157
     t162 = t156*x38
     del t156, x38
-    t163 = t161 - 0.00288*t159
+    t163 = -0.00288*t159 + t161
     del t161
-    t164 = t162 + 0.00288*t158
+    t164 = 0.00288*t158 + t162
     del t162
     x39 = 0.09*t159
     del t159
@@ -4426,8 +4431,8 @@ def centrifugal_coefficients(q, params=None):
     t174 = c4*t166 - s4*t169
     del t166, t169
     x42 = 0.4318*t174
-    t175 = x42 + c4*t171 + s4*t168
-    t176 = t172 - 0.0203*t174
+    t175 = c4*t171 + s4*t168 + x42
+    t176 = -0.0203*t174 + t172
     del t174
     t177 = -0.4318*t173 + 0.0203*t170 + c4*t168 - s4*t171
     del t171
@@ -4437,7 +4442,7 @@ def centrifugal_coefficients(q, params=None):
     t180 = -0.15005*t179 + c3*t175 - s3*t176
     t181 = -x42 + 0.15005*t178 + c3*t176 + s3*t175
     del t175, t176, t178, x42
-    t182 = t177 + 0.4318*t179
+    t182 = 0.4318*t179 + t177
     del t179
     t183 = -c2*t181 - s2*t180
     del t180, t181
@@ -4466,7 +4471,7 @@ def centrifugal_coefficients(q, params=None):
     del s3, t188
     t193 = 0.4318*x54 + 0.15005*t190 - c3*x44
     del c3, t190, x44, x54
-    t194 = t189 + 0.4318*t191
+    t194 = 0.4318*t191 + t189
     del t191
     t195 = -c2*t193 - s2*t192
     del c2, s2, t192, t193
@@ -4565,7 +4570,7 @@ def coriolis_matrix(q, qd, params=None):
     x8 = 0.4318*s3
     x9 = 0.4318*c2*x6
     del x6
-    t7 = x9 + x3*x8
+    t7 = x3*x8 + x9
     x10 = 0.15005*x3
     t8 = -x10 - 0.15005*x4
     del x4
@@ -4580,7 +4585,7 @@ def coriolis_matrix(q, qd, params=None):
     t10 = -x16
     x17 = 0.0141*x14
     del x14
-    x18 = x17 - t8
+    x18 = -t8 + x17
     t11 = -x18 - 0.0141*t5*t5
     t12 = -0.0535*t4*t5
     x19 = c4*t4
@@ -4599,11 +4604,11 @@ def coriolis_matrix(q, qd, params=None):
     del x13
     t17 = -x25
     x26 = 0.019*t13
-    t18 = t15 + t5*x26
+    t18 = t5*x26 + t15
     x27 = 0.019*t14
-    t19 = t16 + t5*x27
+    t19 = t5*x27 + t16
     x265 = t13*t13 + t14*t14
-    t20 = t17 - 0.019*x265
+    t20 = -0.019*x265 + t17
     del x265
     x28 = 0.0005*t5
     t21 = -t14*x28
@@ -4625,13 +4630,13 @@ def coriolis_matrix(q, qd, params=None):
     t29 = x34 + x35
     x36 = c6*t14
     x37 = s6*t23
-    t30 = x36 - x37
+    t30 = -x37 + x36
     t31 = c6*t25 + s6*t16
     t32 = c6*t16 - s6*t25
     x38 = 0.032*t29
-    t33 = t31 + t24*x38
+    t33 = t24*x38 + t31
     x39 = 0.032*t30
-    t34 = t32 + t24*x39
+    t34 = t24*x39 + t32
     x40 = -t26
     x266 = t29*t29 + t30*t30
     t35 = -x40 - 0.032*x266
@@ -4639,9 +4644,9 @@ def coriolis_matrix(q, qd, params=None):
     x41 = 0.00011*t24
     t36 = -t30*x41
     t37 = t29*x41
-    t38 = t36 - 0.00288*t34
+    t38 = -0.00288*t34 + t36
     del t36
-    t39 = t37 + 0.00288*t33
+    t39 = 0.00288*t33 + t37
     del t37
     x42 = 0.09*t34
     del t34
@@ -4650,7 +4655,7 @@ def coriolis_matrix(q, qd, params=None):
     t40 = c6*x43 - s6*x42
     t41 = -c6*x42 - s6*x43
     del x42, x43
-    t42 = t27 + c6*t38 - s6*t39
+    t42 = c6*t38 - s6*t39 + t27
     t43 = -c6*t39 - s6*t38
     del t38, t39
     x44 = 0.34*t25
@@ -4659,28 +4664,28 @@ def coriolis_matrix(q, qd, params=None):
     del t40
     x45 = 0.34*t26
     del t26
-    t45 = x45 + 0.09*t35
+    t45 = 0.09*t35 + x45
     del t35
     x46 = 0.34*t16
-    t46 = t41 - x46
+    t46 = -x46 + t41
     del t41
     x47 = -s5*t45
-    t47 = x47 + c5*t44
+    t47 = c5*t44 + x47
     x48 = c5*t45
     del t45
-    t48 = x48 + s5*t44
+    t48 = s5*t44 + x48
     del t44
-    x49 = t21 - 0.01558*t19
+    x49 = -0.01558*t19 + t21
     del t21
-    x50 = x49 - s5*t28
-    t49 = x50 + c5*t42
+    x50 = -s5*t28 + x49
+    t49 = c5*t42 + x50
     x51 = -t43
-    x52 = t22 + 0.01558*t18
+    x52 = 0.01558*t18 + t22
     del t22
     t50 = x51 + x52
     x53 = c5*t28
     del t28
-    t51 = x53 + s5*t42
+    t51 = s5*t42 + x53
     del t42
     x54 = 0.82*t18
     del t18
@@ -4688,7 +4693,7 @@ def coriolis_matrix(q, qd, params=None):
     del t47
     x55 = 0.82*t19
     del t19
-    t53 = x55 - t46
+    t53 = -t46 + x55
     del t46
     x56 = 0.82*t20
     del t20
@@ -4698,12 +4703,12 @@ def coriolis_matrix(q, qd, params=None):
     t56 = -c4*t53 - s4*t52
     del t52, t53
     x57 = -0.06768*t10 + 0.336*t11
-    t57 = x57 + 0.4318*t56 + c4*t49 - s4*t50
+    t57 = 0.4318*t56 + c4*t49 - s4*t50 + x57
     x58 = 0.06768*t9
-    t58 = t51 + x58 - 0.0203*t56
+    t58 = -0.0203*t56 + t51 + x58
     x59 = -t12
     del t12
-    x60 = x59 + 0.336*t9
+    x60 = 0.336*t9 + x59
     t59 = -x60 - 0.4318*t55 + 0.0203*t54 - c4*t50 - s4*t49
     del t49, t50
     x61 = 4.8*t9
@@ -4725,11 +4730,11 @@ def coriolis_matrix(q, qd, params=None):
     t65 = -x64 - 0.15005*t64 + c3*t57 - s3*t58
     x65 = -1.1832*t2 + 3.9585*t0
     del t2
-    t66 = x65 - 0.4318*t62 + 0.15005*t63 + c3*t58 + s3*t57
+    t66 = -0.4318*t62 + 0.15005*t63 + c3*t58 + s3*t57 + x65
     del t57, t58, t62, t63
-    x66 = t3 - 0.1044*t0 + 1.1832*t1
+    x66 = -0.1044*t0 + 1.1832*t1 + t3
     del t0, t1
-    t67 = t59 + x66 + 0.4318*t64
+    t67 = 0.4318*t64 + t59 + x66
     del t64
     t68 = -c2*t66 - s2*t65
     del t65, t66
@@ -4744,7 +4749,7 @@ def coriolis_matrix(q, qd, params=None):
     x267 = x68 + x69
     x70 = 0.019*x267
     del x267
-    t73 = t72 - x70
+    t73 = -x70 + t72
     x71 = c5*s4
     t74 = -x71
     x72 = s4*s5
@@ -4779,7 +4784,7 @@ def coriolis_matrix(q, qd, params=None):
     x84 = -t87
     del t87
     t89 = -x84 - 0.00288*t85
-    t90 = t88 + 0.00288*t84
+    t90 = 0.00288*t84 + t88
     x85 = 0.09*t85
     del t85
     x86 = 0.09*t84
@@ -4787,7 +4792,7 @@ def coriolis_matrix(q, qd, params=None):
     t91 = c6*x86 - s6*x85
     t92 = -c6*x85 - s6*x86
     del x85, x86
-    t93 = t78 + c6*t89 - s6*t90
+    t93 = c6*t89 - s6*t90 + t78
     t94 = -c6*t90 - s6*t89
     del t89, t90
     x87 = 0.34*t76
@@ -4796,16 +4801,16 @@ def coriolis_matrix(q, qd, params=None):
     del t91
     x88 = 0.34*t77
     del t77
-    t96 = x88 + 0.09*t86
+    t96 = 0.09*t86 + x88
     del t86
     x89 = 0.34*t71
-    t97 = t92 - x89
+    t97 = -x89 + t92
     del t92
     x90 = -s5*t96
-    t98 = x90 + c5*t95
+    t98 = c5*t95 + x90
     x91 = c5*t96
     del t96
-    t99 = x91 + s5*t95
+    t99 = s5*t95 + x91
     del t95
     x92 = 0.01558*t71
     x93 = s5*t79
@@ -4816,7 +4821,7 @@ def coriolis_matrix(q, qd, params=None):
     t101 = x95 + x96
     x97 = c5*t79
     del t79
-    t102 = x97 + s5*t93
+    t102 = s5*t93 + x97
     del t93
     x98 = 0.82*t70
     t103 = t98 + x98
@@ -4832,15 +4837,15 @@ def coriolis_matrix(q, qd, params=None):
     del t103, t104
     x100 = -0.06768*t69
     x101 = 0.4318*t107
-    t108 = x100 + x101 + c4*t100 - s4*t101
+    t108 = c4*t100 - s4*t101 + x100 + x101
     x102 = 0.029224224*c3
-    t109 = t102 - x102 - 0.0203*t107
+    t109 = -x102 - 0.0203*t107 + t102
     del t107
     x103 = -0.1450848*c3
     t110 = -x103 - 0.4318*t106 + 0.0203*t105 - c4*t101 - s4*t100
     del t100, t101
     x104 = 2.07264*c3
-    t111 = t106 - x104
+    t111 = -x104 + t106
     del t106
     x105 = 4.8*t69
     del t69
@@ -4852,7 +4857,7 @@ def coriolis_matrix(q, qd, params=None):
     t115 = 0.023751 - 0.15005*t114 + c3*t108 - s3*t109
     t116 = -0.269178 - x101 + 0.15005*t113 + c3*t109 + s3*t108
     del t108, t109, t113, x101
-    t117 = t110 + 0.4318*t114
+    t117 = 0.4318*t114 + t110
     del t114
     t118 = -c2*t116 - s2*t115
     del t115, t116
@@ -4875,7 +4880,7 @@ def coriolis_matrix(q, qd, params=None):
     del x82
     t127 = -x84 - 0.00288*t125
     del x84
-    t128 = t88 + 0.00288*t124
+    t128 = 0.00288*t124 + t88
     del t88
     x111 = 0.09*t125
     del t125
@@ -4884,7 +4889,7 @@ def coriolis_matrix(q, qd, params=None):
     t129 = c6*x112 - s6*x111
     t130 = -c6*x111 - s6*x112
     del x111, x112
-    t131 = t78 + c6*t127 - s6*t128
+    t131 = c6*t127 - s6*t128 + t78
     t132 = -c6*t128 - s6*t127
     del t127, t128
     x113 = 0.34*t120
@@ -4893,16 +4898,16 @@ def coriolis_matrix(q, qd, params=None):
     del t129
     x114 = 0.34*t121
     del t121
-    t134 = x114 + 0.09*t126
+    t134 = 0.09*t126 + x114
     del t126
     x115 = 0.006902*s4
-    t135 = t130 - x115
+    t135 = -x115 + t130
     del t130
     x116 = -s5*t134
-    t136 = x116 + c5*t133
+    t136 = c5*t133 + x116
     x117 = c5*t134
     del t134
-    t137 = x117 + s5*t133
+    t137 = s5*t133 + x117
     del t133
     x118 = 0.000316274*s4
     x119 = x118 + x93
@@ -4910,13 +4915,13 @@ def coriolis_matrix(q, qd, params=None):
     t138 = -x119 + c5*t131
     x120 = 0.000316274*c4
     t139 = -t132 - x120
-    t140 = x97 + s5*t131
+    t140 = s5*t131 + x97
     del t131
     x121 = 0.016646*c4
-    t141 = t136 - x121
+    t141 = -x121 + t136
     del t136
     x122 = 0.016646*s4
-    t142 = x122 - t135
+    t142 = -t135 + x122
     del t135
     x123 = 0.82*t119
     del t119
@@ -4926,8 +4931,8 @@ def coriolis_matrix(q, qd, params=None):
     t145 = -c4*t142 - s4*t141
     del t141, t142
     x124 = 0.4318*t145
-    t146 = 0.0047376 + x124 + c4*t138 - s4*t139
-    t147 = t140 - 0.0203*t145
+    t146 = 0.0047376 + c4*t138 - s4*t139 + x124
+    t147 = -0.0203*t145 + t140
     del t145
     t148 = -0.4318*t144 + 0.0203*t143 - c4*t139 - s4*t138
     del t138, t139
@@ -4939,7 +4944,7 @@ def coriolis_matrix(q, qd, params=None):
     t152 = -0.15005*t151 + c3*t146 - s3*t147
     t153 = -x124 + 0.15005*t150 + c3*t147 + s3*t146
     del t146, t147, t150, x124
-    t154 = t148 + 0.4318*t151
+    t154 = 0.4318*t151 + t148
     del t151
     t155 = -c2*t153 - s2*t152
     del t152, t153
@@ -4957,9 +4962,9 @@ def coriolis_matrix(q, qd, params=None):
     x129 = 0.00011*c5
     t161 = -t157*x129
     t162 = t156*x129
-    t163 = t161 - 0.00288*t159
+    t163 = -0.00288*t159 + t161
     del t161
-    t164 = t162 + 0.00288*t158
+    t164 = 0.00288*t158 + t162
     del t162
     x130 = 0.09*t159
     del t159
@@ -4974,10 +4979,10 @@ def coriolis_matrix(q, qd, params=None):
     x132 = 0.09*t160
     del t160
     x133 = -s5*x132
-    t169 = x133 + c5*t165
+    t169 = c5*t165 + x133
     x134 = c5*x132
     del x132
-    t170 = x134 + s5*t165
+    t170 = s5*t165 + x134
     del t165
     t171 = c5*t167
     t172 = s5*t167
@@ -4986,8 +4991,8 @@ def coriolis_matrix(q, qd, params=None):
     t174 = c4*t166 - s4*t169
     del t166, t169
     x135 = 0.4318*t174
-    t175 = x135 + c4*t171 + s4*t168
-    t176 = t172 - 0.0203*t174
+    t175 = c4*t171 + s4*t168 + x135
+    t176 = -0.0203*t174 + t172
     del t174
     t177 = -0.4318*t173 + 0.0203*t170 + c4*t168 - s4*t171
     del t171
@@ -4997,7 +5002,7 @@ def coriolis_matrix(q, qd, params=None):
     t180 = -0.15005*t179 + c3*t175 - s3*t176
     t181 = -x135 + 0.15005*t178 + c3*t176 + s3*t175
     del t175, t176, t178, x135
-    t182 = t177 + 0.4318*t179
+    t182 = 0.4318*t179 + t177
     del t179
     t183 = -c2*t181 - s2*t180
     del t180, t181
@@ -5034,15 +5039,15 @@ def coriolis_matrix(q, qd, params=None):
     del x1
     t197 = -0.006 + x2
     del x2
-    t198 = -0.068*s2 - 0.006*c2 + c2*(-0.006 - 0.2275*c2) - s2*(0.068 + 0.2275*s2)
+    t198 = -0.068*s2 - 0.006*c2 + (-0.006 - 0.2275*c2)*c2 - (0.068 + 0.2275*s2)*s2
     x144 = -0.4318 - 0.4318*x3
     del x3
     x145 = 0.4318*s2
     t199 = c3*x144 + x145*x5
     del x5
-    t200 = x9 - s3*x144
+    t200 = -s3*x144 + x9
     del x144, x9
-    t201 = -x10 - x145 - s2*(0.4318 + 0.15005*s2)
+    t201 = -x10 - x145 - (0.4318 + 0.15005*s2)*s2
     del x10, x145
     t202 = t199 + x12
     del x12
@@ -5050,10 +5055,10 @@ def coriolis_matrix(q, qd, params=None):
     del t200
     t203 = -0.07 - x146 - x15
     del x15
-    x147 = t5*(-0.07 + 0.0141*t5)
-    t204 = t201 + x11 - x147 - x17
+    x147 = (-0.07 + 0.0141*t5)*t5
+    t204 = -x147 - x17 + t201 + x11
     del x11, x17
-    t205 = x19 - s4
+    t205 = -s4 + x19
     del x19
     t206 = -c4 - x20
     del x20
@@ -5078,13 +5083,13 @@ def coriolis_matrix(q, qd, params=None):
     x271 = t205*t205 + t206*t206
     x154 = 0.019*x271
     del x271
-    t214 = t211 - x154
+    t214 = -x154 + t211
     t215 = 0.0018*t207 - t206*x28
     t216 = 0.0018*t208 + t205*x28
     del x28
-    t217 = x30 + c5*t205
+    t217 = c5*t205 + x30
     del x30
-    t218 = x31 - s5*t205
+    t218 = -s5*t205 + x31
     del t205, x31
     t219 = c5*t207 - s5*t4
     t220 = -c5*t4 - s5*t207
@@ -5115,15 +5120,15 @@ def coriolis_matrix(q, qd, params=None):
     x272 = t225*t225 + t226*t226
     x159 = 0.032*x272
     del x272
-    t233 = t222 - x159
+    t233 = -x159 + t222
     x160 = 0.00011*t218
     del t218
     t234 = 0.00015*t227 - t226*x160
     del t226, t227
     t235 = 0.00015*t228 + t225*x160
     del t225, t228, x160
-    t236 = t234 - 0.00288*t232
-    t237 = t235 + 0.00288*t231
+    t236 = -0.00288*t232 + t234
+    t237 = 0.00288*t231 + t235
     x161 = 0.09*t232
     del t232
     x162 = 0.09*t231
@@ -5131,53 +5136,53 @@ def coriolis_matrix(q, qd, params=None):
     t238 = c6*x162 - s6*x161
     t239 = -c6*x161 - s6*x162
     del x161, x162
-    t240 = t223 + c6*t236 - s6*t237
-    t241 = t224 + 4e-05*t220
+    t240 = c6*t236 - s6*t237 + t223
+    t241 = 4e-05*t220 + t224
     del t224
     x163 = 0.0004*t208
     del t208
     t242 = -x163 - c6*t237 - s6*t236
     del t236, t237
-    t243 = t238 + 0.34*t221
+    t243 = 0.34*t221 + t238
     del t221, t238
     t244 = 0.09*t233 + 0.34*t222
     del t222, t233
-    t245 = t239 - 0.34*t210
+    t245 = -0.34*t210 + t239
     del t210, t239
     t246 = c5*t243 - s5*t244
     t247 = c5*t244 + s5*t243
     del t243, t244
-    x164 = t215 - s5*t241
+    x164 = -s5*t241 + t215
     del t215
-    t248 = x164 - 0.01558*t213 + c5*t240
+    t248 = -0.01558*t213 + c5*t240 + x164
     x165 = -t242
     del t242
-    t249 = t216 + x165 + 0.01558*t212
+    t249 = 0.01558*t212 + t216 + x165
     x166 = -0.0013*t4 + c5*t241
     del t241
-    t250 = x166 + s5*t240
+    t250 = s5*t240 + x166
     del t240
-    t251 = t246 + 0.82*t212
+    t251 = 0.82*t212 + t246
     del t212, t246
     t252 = -t245 + 0.82*t213
     del t213, t245
-    t253 = t247 + 0.82*t214
+    t253 = 0.82*t214 + t247
     del t214, t247
     t254 = c4*t251 - s4*t252
     t255 = -c4*t252 - s4*t251
     del t251, t252
     x167 = 0.1195*t5
-    t256 = x167 - 0.06768*t203 + 0.336*t204 + 0.4318*t255 + c4*t248 - s4*t249
+    t256 = -0.06768*t203 + 0.336*t204 + 0.4318*t255 + c4*t248 - s4*t249 + x167
     x168 = -0.0125*t4
     del t4
-    t257 = t250 + x168 - 0.0203*t255 + 0.06768*t202
+    t257 = -0.0203*t255 + 0.06768*t202 + t250 + x168
     t258 = -x59 - 0.4318*t254 - 0.336*t202 + 0.0203*t253 - c4*t249 - s4*t248
     del t248, t249, x59
-    t259 = t254 + 4.8*t202
+    t259 = 4.8*t202 + t254
     del t202, t254
-    t260 = t253 + 4.8*t203
+    t260 = 4.8*t203 + t253
     del t203, t253
-    t261 = t255 + 4.8*t204
+    t261 = 4.8*t204 + t255
     del t204, t255
     t262 = c3*t259 - s3*t260
     t263 = c3*t260 + s3*t259
@@ -5185,17 +5190,17 @@ def coriolis_matrix(q, qd, params=None):
     t264 = -3.9585*t197 - 0.15005*t263 - 0.145*c2 + 0.1044*t198 + c3*t256 - s3*t257
     t265 = -0.4318*t261 - 1.1832*t198 + 0.933*s2 + 0.15005*t262 + 3.9585*t196 + c3*t257 + s3*t256
     del t198, t256, t257, t261, t262
-    t266 = t258 + t3 - 0.1044*t196 + 1.1832*t197 + 0.4318*t263
+    t266 = -0.1044*t196 + 1.1832*t197 + 0.4318*t263 + t258 + t3
     del t196, t197, t263, t3
     t267 = -c2*t265 - s2*t264
     del t264, t265
-    t268 = t267 - t118 - t68
+    t268 = -t118 - t68 + t267
     del t267
-    t269 = t266 - t117 - t67
+    t269 = -t117 - t67 + t266
     del t266
-    t270 = t258 - t110 - t59
+    t270 = -t110 - t59 + t258
     del t258
-    t271 = t250 - t102 - t51
+    t271 = -t102 - t51 + t250
     del t250
     t272 = -t43 - t94 - x165
     del x165
@@ -5216,7 +5221,7 @@ def coriolis_matrix(q, qd, params=None):
     del x152
     t279 = t276 + x153
     del x153
-    t280 = t277 - x154
+    t280 = -x154 + t277
     del x154
     t281 = c5*t275 + s5*t277
     t282 = c5*t277 - s5*t275
@@ -5227,11 +5232,11 @@ def coriolis_matrix(q, qd, params=None):
     del t283, x157
     t286 = t284 + x158
     del t284, x158
-    t287 = t282 - x159
+    t287 = -x159 + t282
     del x159
-    t288 = t234 - 0.00288*t286
+    t288 = -0.00288*t286 + t234
     del t234
-    t289 = t235 + 0.00288*t285
+    t289 = 0.00288*t285 + t235
     del t235
     x171 = 0.09*t286
     del t286
@@ -5240,97 +5245,97 @@ def coriolis_matrix(q, qd, params=None):
     t290 = c6*x172 - s6*x171
     t291 = -c6*x171 - s6*x172
     del x171, x172
-    t292 = t223 + c6*t288 - s6*t289
+    t292 = c6*t288 - s6*t289 + t223
     del t223
     t293 = -x163 - c6*t289 - s6*t288
     del t288, t289, x163
-    t294 = t290 + 0.34*t281
+    t294 = 0.34*t281 + t290
     del t281, t290
     t295 = 0.09*t287 + 0.34*t282
     del t282, t287
-    t296 = t291 - 0.34*t276
+    t296 = -0.34*t276 + t291
     del t276, t291
     t297 = c5*t294 - s5*t295
     t298 = c5*t295 + s5*t294
     del t294, t295
-    t299 = x164 - 0.01558*t279 + c5*t292
+    t299 = -0.01558*t279 + c5*t292 + x164
     del x164
     x173 = -t293
     del t293
-    t300 = t216 + x173 + 0.01558*t278
+    t300 = 0.01558*t278 + t216 + x173
     del t216
-    t301 = x166 + s5*t292
+    t301 = s5*t292 + x166
     del t292, x166
-    t302 = t297 + 0.82*t278
+    t302 = 0.82*t278 + t297
     del t278, t297
     t303 = -t296 + 0.82*t279
     del t279, t296
-    t304 = t298 + 0.82*t280
+    t304 = 0.82*t280 + t298
     del t280, t298
     t305 = c4*t302 - s4*t303
     t306 = -c4*t303 - s4*t302
     del t302, t303
-    t307 = x167 - 0.06768*t273 + 0.336*t274 + 0.4318*t306 + c4*t299 - s4*t300
+    t307 = -0.06768*t273 + 0.336*t274 + 0.4318*t306 + c4*t299 - s4*t300 + x167
     del x167
-    t308 = t301 + x168 + x58 - 0.0203*t306
+    t308 = -0.0203*t306 + t301 + x168 + x58
     del x168
     t309 = -x60 - 0.4318*t305 + 0.0203*t304 - c4*t300 - s4*t299
     del t299, t300
     t310 = t305 + x61
     del t305
-    t311 = t304 + 4.8*t273
+    t311 = 4.8*t273 + t304
     del t273, t304
-    t312 = t306 + 4.8*t274
+    t312 = 4.8*t274 + t306
     del t274, t306
     t313 = c3*t310 - s3*t311
     t314 = c3*t311 + s3*t310
     del t310, t311
     t315 = -x64 - 0.15005*t314 + c3*t307 - s3*t308
-    t316 = x65 - 0.4318*t312 + 0.15005*t313 + c3*t308 + s3*t307
+    t316 = -0.4318*t312 + 0.15005*t313 + c3*t308 + s3*t307 + x65
     del t307, t308, t312, t313
-    t317 = t309 + x66 + 0.4318*t314
+    t317 = 0.4318*t314 + t309 + x66
     del t314
     t318 = -c2*t316 - s2*t315
     del t315, t316
-    t319 = t318 - t155 - t68
+    t319 = -t155 - t68 + t318
     del t318
-    t320 = t317 - t154 - t67
+    t320 = -t154 - t67 + t317
     del t317
-    t321 = t309 - t148 - t59
+    t321 = -t148 - t59 + t309
     del t309
-    t322 = t301 - t140 - t51
+    t322 = -t140 - t51 + t301
     del t301
     t323 = -t132 - t43 - x173
     del x173
     t324 = 1.0 + t5
     del t5
-    t325 = t15 - x26 + t324*x26
+    t325 = -x26 + t324*x26 + t15
     del t15, x26
-    t326 = t16 - x27 + t324*x27
+    t326 = -x27 + t324*x27 + t16
     del t16, x27
     x174 = 0.0005*t324
     t327 = 0.0018*t14 - t14*x174
     t328 = -0.0018*t13 + t13*x174
     del x174
-    t329 = x29 + s5*t324
+    t329 = s5*t324 + x29
     del x29
-    t330 = x32 + c5*t324
+    t330 = c5*t324 + x32
     del t324, x32
     t331 = c5*t14
     t332 = -s5*t14
     t333 = 0.0003*t331 - t330*x33
     t334 = 0.0003*t332 + t329*x33
     del x33
-    t335 = x35 + c6*t329
+    t335 = c6*t329 + x35
     del x35
-    t336 = x36 - s6*t329
+    t336 = -s6*t329 + x36
     del t329, x36
     t337 = c6*t331 - s6*t13
     t338 = -c6*t13 - s6*t331
     del t331
     x175 = 0.032*t330
-    t339 = t31 + 0.032*t338 + t335*x175
-    t340 = t32 - 0.032*t337 + t336*x175
+    t339 = 0.032*t338 + t335*x175 + t31
+    t340 = -0.032*t337 + t336*x175 + t32
     del x175
     x273 = t335*t335 + t336*t336
     t341 = -x40 - 0.032*x273
@@ -5341,9 +5346,9 @@ def coriolis_matrix(q, qd, params=None):
     del t336, t337
     t343 = 0.00015*t338 + t335*x176
     del t335, t338, x176
-    t344 = t342 - 0.00288*t340
+    t344 = -0.00288*t340 + t342
     del t342
-    t345 = t343 + 0.00288*t339
+    t345 = 0.00288*t339 + t343
     del t343
     x177 = 0.09*t340
     del t340
@@ -5352,30 +5357,30 @@ def coriolis_matrix(q, qd, params=None):
     t346 = c6*x178 - s6*x177
     t347 = -c6*x177 - s6*x178
     del x177, x178
-    t348 = t333 + c6*t344 - s6*t345
+    t348 = c6*t344 - s6*t345 + t333
     del t333
-    t349 = t334 + 4e-05*t332
+    t349 = 4e-05*t332 + t334
     del t334
     t350 = 0.0004*t13 - c6*t345 - s6*t344
     del t13, t344, t345
     t351 = t346 + x44
     del t346
-    t352 = x45 + 0.09*t341
+    t352 = 0.09*t341 + x45
     del t341
-    t353 = t347 - x46
+    t353 = -x46 + t347
     del t347
     t354 = c5*t351 - s5*t352
     t355 = c5*t352 + s5*t351
     del t351, t352
-    t356 = t327 - 0.01558*t326 + c5*t348 - s5*t349
+    t356 = -0.01558*t326 + c5*t348 - s5*t349 + t327
     del t327
     x179 = -t350
     del t350
-    t357 = t328 + x179 + 0.01558*t325
+    t357 = 0.01558*t325 + t328 + x179
     del t328
     t358 = c5*t349 + s5*t348
     del t348, t349
-    t359 = t354 + 0.82*t325
+    t359 = 0.82*t325 + t354
     del t325, t354
     t360 = -t353 + 0.82*t326
     del t326, t353
@@ -5384,8 +5389,8 @@ def coriolis_matrix(q, qd, params=None):
     t362 = c4*t359 - s4*t360
     t363 = -c4*t360 - s4*t359
     del t359, t360
-    t364 = x57 + 0.4318*t363 + c4*t356 - s4*t357
-    t365 = t358 + x58 - 0.0203*t363
+    t364 = 0.4318*t363 + c4*t356 - s4*t357 + x57
+    t365 = -0.0203*t363 + t358 + x58
     t366 = -x60 - 0.4318*t362 + 0.0203*t361 - c4*t357 - s4*t356
     del t356, t357
     t367 = t362 + x61
@@ -5398,19 +5403,19 @@ def coriolis_matrix(q, qd, params=None):
     t371 = c3*t368 + s3*t367
     del t367, t368
     t372 = -x64 - 0.15005*t371 + c3*t364 - s3*t365
-    t373 = x65 - 0.4318*t369 + 0.15005*t370 + c3*t365 + s3*t364
+    t373 = -0.4318*t369 + 0.15005*t370 + c3*t365 + s3*t364 + x65
     del t364, t365, t369, t370
-    t374 = t366 + x66 + 0.4318*t371
+    t374 = 0.4318*t371 + t366 + x66
     del t371
     t375 = -c2*t373 - s2*t372
     del t372, t373
-    t376 = t375 - t183 - t68
+    t376 = -t183 - t68 + t375
     del t375
-    t377 = t374 - t182 - t67
+    t377 = -t182 - t67 + t374
     del t374
-    t378 = t366 - t177 - t59
+    t378 = -t177 - t59 + t366
     del t366
-    t379 = t358 - t172 - t51
+    t379 = -t172 - t51 + t358
     del t358
     t380 = -t168 - t43 - x179
     del x179
@@ -5420,15 +5425,15 @@ def coriolis_matrix(q, qd, params=None):
     t382 = 0.0003*t24 + t24*x180
     t383 = -0.0003*t23 - t23*x180
     del x180
-    t384 = x34 - s6*t381
+    t384 = -s6*t381 + x34
     del x34
     t385 = -x37 - c6*t381
     del t381, x37
     t386 = c6*t24
     t387 = -s6*t24
     x181 = 0.032*t24
-    t388 = t31 + 0.032*t387 + t384*x181
-    t389 = t32 - 0.032*t386 + t385*x181
+    t388 = 0.032*t387 + t384*x181 + t31
+    t389 = -0.032*t386 + t385*x181 + t32
     del x181
     x274 = t384*t384 + t385*t385
     t390 = -x40 - 0.032*x274
@@ -5437,9 +5442,9 @@ def coriolis_matrix(q, qd, params=None):
     del t385, t386
     t392 = 0.00015*t387 + t384*x41
     del t384, t387, x41
-    t393 = t391 - 0.00288*t389
+    t393 = -0.00288*t389 + t391
     del t391
-    t394 = t392 + 0.00288*t388
+    t394 = 0.00288*t388 + t392
     del t392
     x182 = 0.09*t389
     del t389
@@ -5448,37 +5453,37 @@ def coriolis_matrix(q, qd, params=None):
     t395 = c6*x183 - s6*x182
     t396 = -c6*x182 - s6*x183
     del x182, x183
-    t397 = t382 + c6*t393 - s6*t394
+    t397 = c6*t393 - s6*t394 + t382
     del t382
-    t398 = t383 - 4e-05*t23
+    t398 = -4e-05*t23 + t383
     del t383
     t399 = -c6*t394 - s6*t393
     del t393, t394
     t400 = t395 + x44
     del t395
-    t401 = x45 + 0.09*t390
+    t401 = 0.09*t390 + x45
     del t390, x45
-    t402 = t396 - x46
+    t402 = -x46 + t396
     del t396
     t403 = c5*t400 - s5*t401
     t404 = c5*t401 + s5*t400
     del t400, t401
-    t405 = x49 + c5*t397 - s5*t398
+    t405 = c5*t397 - s5*t398 + x49
     del x49
-    t406 = x52 - t399
+    t406 = -t399 + x52
     t407 = c5*t398 + s5*t397
     del t397, t398
     t408 = t403 + x54
     del t403
-    t409 = x55 - t402
+    t409 = -t402 + x55
     del t402
     t410 = t404 + x56
     del t404
     t411 = c4*t408 - s4*t409
     t412 = -c4*t409 - s4*t408
     del t408, t409
-    t413 = x57 + 0.4318*t412 + c4*t405 - s4*t406
-    t414 = t407 + x58 - 0.0203*t412
+    t413 = 0.4318*t412 + c4*t405 - s4*t406 + x57
+    t414 = -0.0203*t412 + t407 + x58
     t415 = -x60 - 0.4318*t411 + 0.0203*t410 - c4*t406 - s4*t405
     del t405, t406
     t416 = t411 + x61
@@ -5491,17 +5496,17 @@ def coriolis_matrix(q, qd, params=None):
     t420 = c3*t417 + s3*t416
     del t416, t417
     t421 = -x64 - 0.15005*t420 + c3*t413 - s3*t414
-    t422 = x65 - 0.4318*t418 + 0.15005*t419 + c3*t414 + s3*t413
+    t422 = -0.4318*t418 + 0.15005*t419 + c3*t414 + s3*t413 + x65
     del t413, t414, t418, t419
-    t423 = t415 + x66 + 0.4318*t420
+    t423 = 0.4318*t420 + t415 + x66
     del t420
     t424 = -c2*t422 - s2*t421
     del t421, t422
-    t425 = t424 - t195 - t68
+    t425 = -t195 - t68 + t424
     del t424
-    t426 = t423 - t194 - t67
+    t426 = -t194 - t67 + t423
     del t423
-    t427 = t415 - t189 - t59
+    t427 = -t189 - t59 + t415
     del t415
     x184 = -t51
     t428 = t407 + x184
@@ -5510,9 +5515,9 @@ def coriolis_matrix(q, qd, params=None):
     del t399, x51
     t430 = 1.0 + t24
     del t24
-    t431 = t31 - x38 + t430*x38
+    t431 = -x38 + t430*x38 + t31
     del t31, x38
-    t432 = t32 - x39 + t430*x39
+    t432 = -x39 + t430*x39 + t32
     del t32, x39
     x185 = 0.00011*t430
     del t430
@@ -5520,9 +5525,9 @@ def coriolis_matrix(q, qd, params=None):
     del t30
     t434 = -0.00015*t29 + t29*x185
     del t29, x185
-    t435 = t433 - 0.00288*t432
+    t435 = -0.00288*t432 + t433
     del t433
-    t436 = t434 + 0.00288*t431
+    t436 = 0.00288*t431 + t434
     del t434
     x186 = 0.09*t432
     del t432
@@ -5531,38 +5536,38 @@ def coriolis_matrix(q, qd, params=None):
     t437 = c6*x187 - s6*x186
     t438 = -c6*x186 - s6*x187
     del x186, x187
-    t439 = t27 + c6*t435 - s6*t436
+    t439 = c6*t435 - s6*t436 + t27
     del t27
     t440 = -c6*t436 - s6*t435
     del t435, t436
     t441 = t437 + x44
     del t437, x44
-    t442 = t438 - x46
+    t442 = -x46 + t438
     del t438, x46
-    t443 = x47 + c5*t441
+    t443 = c5*t441 + x47
     del x47
-    t444 = x48 + s5*t441
+    t444 = s5*t441 + x48
     del t441, x48
-    t445 = x50 + c5*t439
+    t445 = c5*t439 + x50
     del x50
     x188 = -t440
     del t440
     t446 = x188 + x52
     del x52
-    t447 = x53 + s5*t439
+    t447 = s5*t439 + x53
     del t439, x53
     t448 = t443 + x54
     del t443, x54
-    t449 = x55 - t442
+    t449 = -t442 + x55
     del t442, x55
     t450 = t444 + x56
     del t444, x56
     t451 = c4*t448 - s4*t449
     t452 = -c4*t449 - s4*t448
     del t448, t449
-    t453 = x57 + 0.4318*t452 + c4*t445 - s4*t446
+    t453 = 0.4318*t452 + c4*t445 - s4*t446 + x57
     del x57
-    t454 = t447 + x58 - 0.0203*t452
+    t454 = -0.0203*t452 + t447 + x58
     del x58
     t455 = -x60 - 0.4318*t451 + 0.0203*t450 - c4*t446 - s4*t445
     del t445, t446, x60
@@ -5577,17 +5582,17 @@ def coriolis_matrix(q, qd, params=None):
     del t456, t457
     t461 = -x64 - 0.15005*t460 + c3*t453 - s3*t454
     del x64
-    t462 = x65 - 0.4318*t458 + 0.15005*t459 + c3*t454 + s3*t453
+    t462 = -0.4318*t458 + 0.15005*t459 + c3*t454 + s3*t453 + x65
     del t453, t454, t458, t459, x65
-    t463 = t455 + x66 + 0.4318*t460
+    t463 = 0.4318*t460 + t455 + x66
     del t460, x66
     t464 = -c2*t462 - s2*t461
     del t461, t462
-    t465 = t464 - t68
+    t465 = -t68 + t464
     del t464
-    t466 = t463 - t67
+    t466 = -t67 + t463
     del t463
-    t467 = t455 - t59
+    t467 = -t59 + t455
     del t455
     t468 = t447 + x184
     del t447, x184
@@ -5603,7 +5608,7 @@ def coriolis_matrix(q, qd, params=None):
     del x8
     x275 = x68 + x69
     del x68, x69
-    t474 = t473 - 0.076*x275
+    t474 = -0.076*x275 + t473
     del x275
     t475 = -2.0*x71
     t476 = 2.0*x72
@@ -5620,12 +5625,12 @@ def coriolis_matrix(q, qd, params=None):
     t483 = c6*t477 + s6*t472
     t484 = c6*t472 - s6*t477
     x191 = 0.032*t476
-    t485 = t483 + t481*x191
+    t485 = t481*x191 + t483
     del t483
-    t486 = t484 + t482*x191
+    t486 = t482*x191 + t484
     del t484, x191
     x276 = t481*t481 + t482*t482
-    t487 = t478 - 0.032*x276
+    t487 = -0.032*x276 + t478
     del x276
     x192 = 0.00011*t476
     del t476
@@ -5633,9 +5638,9 @@ def coriolis_matrix(q, qd, params=None):
     del t482
     t489 = t481*x192
     del t481, x192
-    t490 = t488 - 0.00288*t486
+    t490 = -0.00288*t486 + t488
     del t488
-    t491 = t489 + 0.00288*t485
+    t491 = 0.00288*t485 + t489
     del t489
     x193 = 0.09*t486
     del t486
@@ -5644,15 +5649,15 @@ def coriolis_matrix(q, qd, params=None):
     t492 = c6*x194 - s6*x193
     t493 = -c6*x193 - s6*x194
     del x193, x194
-    t494 = t479 + c6*t490 - s6*t491
+    t494 = c6*t490 - s6*t491 + t479
     del t479
     t495 = -c6*t491 - s6*t490
     del t490, t491
-    t496 = t492 + 0.34*t477
+    t496 = 0.34*t477 + t492
     del t477, t492
     t497 = 0.09*t487 + 0.34*t478
     del t478, t487
-    t498 = t493 - 0.34*t472
+    t498 = -0.34*t472 + t493
     del t493
     t499 = c5*t496 - s5*t497
     t500 = c5*t497 + s5*t496
@@ -5660,29 +5665,29 @@ def coriolis_matrix(q, qd, params=None):
     t501 = -0.01558*t472 + c5*t494 - s5*t480
     x195 = -t495
     del t495
-    t502 = x195 + 0.01558*t471
+    t502 = 0.01558*t471 + x195
     t503 = c5*t480 + s5*t494
     del t480, t494
-    t504 = t499 + 0.82*t471
+    t504 = 0.82*t471 + t499
     del t471, t499
     t505 = -t498 + 0.82*t472
     del t472, t498
-    t506 = t500 + 0.82*t474
+    t506 = 0.82*t474 + t500
     del t474, t500
     t507 = c4*t504 - s4*t505
     t508 = -c4*t505 - s4*t504
     del t504, t505
     x196 = 0.4318*t508
-    t509 = x196 - 0.06768*t470 + c4*t501 - s4*t502
+    t509 = -0.06768*t470 + c4*t501 - s4*t502 + x196
     x197 = -t503
     del t503
     t510 = -x102 - x197 - 0.0203*t508
     del t508
     t511 = -x103 - 0.4318*t507 + 0.0203*t506 - c4*t502 - s4*t501
     del t501, t502
-    t512 = t507 - x104
+    t512 = -x104 + t507
     del t507
-    t513 = t506 + 4.8*t470
+    t513 = 4.8*t470 + t506
     del t470, t506
     t514 = c3*t512 - s3*t513
     t515 = c3*t513 + s3*t512
@@ -5690,21 +5695,21 @@ def coriolis_matrix(q, qd, params=None):
     t516 = 0.023751 - 0.15005*t515 + c3*t509 - s3*t510
     t517 = -0.269178 - x196 + 0.15005*t514 + c3*t510 + s3*t509
     del t509, t510, t514, x196
-    t518 = t511 + 0.4318*t515
+    t518 = 0.4318*t515 + t511
     del t515
     t519 = -c2*t517 - s2*t516
     del t516, t517
-    t520 = t519 - t118 - t155
+    t520 = -t118 - t155 + t519
     del t519
-    t521 = t518 - t117 - t154
+    t521 = -t117 - t154 + t518
     del t518
-    t522 = t511 - t110 - t148
+    t522 = -t110 - t148 + t511
     del t511
     t523 = -t102 - t140 - x197
     del x197
     t524 = -t132 - t94 - x195
     del x195
-    t525 = s5 - x71
+    t525 = -x71 + s5
     del x71
     t526 = c5 + x72
     del x72
@@ -5719,9 +5724,9 @@ def coriolis_matrix(q, qd, params=None):
     del x74
     t532 = -x75 - s6*t525
     del t525, x75
-    t533 = x108 + c6*t527
+    t533 = c6*t527 + x108
     del x108
-    t534 = x109 - s6*t527
+    t534 = -s6*t527 + x109
     del t527, x109
     x198 = 0.032*t526
     x199 = 0.032*t534 + t531*x198
@@ -5739,8 +5744,8 @@ def coriolis_matrix(q, qd, params=None):
     del t532, t533
     t539 = 0.00015*t534 + t531*x202
     del t531, t534, x202
-    t540 = t538 - 0.00288*t536
-    t541 = t539 + 0.00288*t535
+    t540 = -0.00288*t536 + t538
+    t541 = 0.00288*t535 + t539
     x203 = 0.09*t536
     del t536
     x204 = 0.09*t535
@@ -5748,15 +5753,15 @@ def coriolis_matrix(q, qd, params=None):
     t542 = c6*x204 - s6*x203
     t543 = -c6*x203 - s6*x204
     del x203, x204
-    t544 = t529 + c6*t540 - s6*t541
-    t545 = t530 + 4e-05*t528
+    t544 = c6*t540 - s6*t541 + t529
+    t545 = 4e-05*t528 + t530
     del t530
     x205 = 0.0004*s4
     t546 = -x205 - c6*t541 - s6*t540
     del t540, t541
     t547 = t542 + x87
     del t542
-    t548 = x88 + 0.09*t537
+    t548 = 0.09*t537 + x88
     del t537
     x206 = -x89
     del x89
@@ -5769,11 +5774,11 @@ def coriolis_matrix(q, qd, params=None):
     t552 = -x207 - x92 + c5*t544
     x208 = -t546
     del t546
-    t553 = x208 + x96 + 0.0013*s4
+    t553 = 0.0013*s4 + x208 + x96
     del x96
     x209 = c5*t545
     del t545
-    t554 = x209 + s5*t544
+    t554 = s5*t544 + x209
     del t544
     t555 = t550 + x98
     del t550
@@ -5787,14 +5792,14 @@ def coriolis_matrix(q, qd, params=None):
     t559 = -c4*t556 - s4*t555
     del t555, t556
     x211 = 0.4318*t559
-    t560 = x100 + x211 + c4*t552 - s4*t553
+    t560 = c4*t552 - s4*t553 + x100 + x211
     x212 = -t554
     del t554
     t561 = -x102 - x212 - 0.0203*t559
     del t559
     t562 = -x103 - 0.4318*t558 + 0.0203*t557 - c4*t553 - s4*t552
     del t552, t553
-    t563 = t558 - x104
+    t563 = -x104 + t558
     del t558
     t564 = t557 + x105
     del t557
@@ -5804,15 +5809,15 @@ def coriolis_matrix(q, qd, params=None):
     t567 = 0.023751 - 0.15005*t566 + c3*t560 - s3*t561
     t568 = -0.269178 - x211 + 0.15005*t565 + c3*t561 + s3*t560
     del t560, t561, t565, x211
-    t569 = t562 + 0.4318*t566
+    t569 = 0.4318*t566 + t562
     del t566
     t570 = -c2*t568 - s2*t567
     del t567, t568
-    t571 = t570 - t118 - t183
+    t571 = -t118 - t183 + t570
     del t570
-    t572 = t569 - t117 - t182
+    t572 = -t117 - t182 + t569
     del t569
-    t573 = t562 - t110 - t177
+    t573 = -t110 - t177 + t562
     del t562
     t574 = -t102 - t172 - x212
     del x212
@@ -5843,8 +5848,8 @@ def coriolis_matrix(q, qd, params=None):
     del t580, t581
     t587 = 0.00015*t582 + t579*x83
     del t579, t582, x83
-    t588 = t586 - 0.00288*t584
-    t589 = t587 + 0.00288*t583
+    t588 = -0.00288*t584 + t586
+    t589 = 0.00288*t583 + t587
     x218 = 0.09*t584
     del t584
     x219 = 0.09*t583
@@ -5852,14 +5857,14 @@ def coriolis_matrix(q, qd, params=None):
     t590 = c6*x219 - s6*x218
     t591 = -c6*x218 - s6*x219
     del x218, x219
-    t592 = t577 + c6*t588 - s6*t589
-    t593 = t578 - 4e-05*t74
+    t592 = c6*t588 - s6*t589 + t577
+    t593 = -4e-05*t74 + t578
     del t578
     t594 = -c6*t589 - s6*t588
     del t588, t589
     t595 = t590 + x87
     del t590
-    t596 = x88 + 0.09*t585
+    t596 = 0.09*t585 + x88
     del t585, x88
     t597 = t591 + x206
     del t591
@@ -5874,7 +5879,7 @@ def coriolis_matrix(q, qd, params=None):
     t601 = -t594 - x221
     x222 = c5*t593
     del t593
-    t602 = x222 + s5*t592
+    t602 = s5*t592 + x222
     del t592
     t603 = t598 + x98
     del t598
@@ -5886,14 +5891,14 @@ def coriolis_matrix(q, qd, params=None):
     t607 = -c4*t604 - s4*t603
     del t603, t604
     x223 = 0.4318*t607
-    t608 = x100 + x223 + c4*t600 - s4*t601
+    t608 = c4*t600 - s4*t601 + x100 + x223
     x224 = -t602
     del t602
     t609 = -x102 - x224 - 0.0203*t607
     del t607
     t610 = -x103 - 0.4318*t606 + 0.0203*t605 - c4*t601 - s4*t600
     del t600, t601
-    t611 = t606 - x104
+    t611 = -x104 + t606
     del t606
     t612 = t605 + x105
     del t605
@@ -5903,15 +5908,15 @@ def coriolis_matrix(q, qd, params=None):
     t615 = 0.023751 - 0.15005*t614 + c3*t608 - s3*t609
     t616 = -0.269178 - x223 + 0.15005*t613 + c3*t609 + s3*t608
     del t608, t609, t613, x223
-    t617 = t610 + 0.4318*t614
+    t617 = 0.4318*t614 + t610
     del t614
     t618 = -c2*t616 - s2*t615
     del t615, t616
-    t619 = t618 - t118 - t195
+    t619 = -t118 - t195 + t618
     del t618
-    t620 = t617 - t117 - t194
+    t620 = -t117 - t194 + t617
     del t617
-    t621 = t610 - t110 - t189
+    t621 = -t110 - t189 + t610
     del t610
     t622 = -t102 - x224
     del x224
@@ -5933,8 +5938,8 @@ def coriolis_matrix(q, qd, params=None):
     del t81
     t628 = -0.00015*t80 + t80*x227
     del t80, x227
-    t629 = t627 - 0.00288*t626
-    t630 = t628 + 0.00288*t625
+    t629 = -0.00288*t626 + t627
+    t630 = 0.00288*t625 + t628
     x228 = 0.09*t626
     del t626
     x229 = 0.09*t625
@@ -5942,22 +5947,22 @@ def coriolis_matrix(q, qd, params=None):
     t631 = c6*x229 - s6*x228
     t632 = -c6*x228 - s6*x229
     del x228, x229
-    t633 = t78 + c6*t629 - s6*t630
+    t633 = c6*t629 - s6*t630 + t78
     t634 = -c6*t630 - s6*t629
     del t629, t630
     t635 = t631 + x87
     del t631, x87
     t636 = t632 + x206
     del t632, x206
-    t637 = x90 + c5*t635
+    t637 = c5*t635 + x90
     del x90
-    t638 = x91 + s5*t635
+    t638 = s5*t635 + x91
     del t635, x91
     t639 = -x94 + c5*t633
     del x94
     t640 = -t634 - x221
     del x221
-    t641 = x97 + s5*t633
+    t641 = s5*t633 + x97
     del t633
     t642 = t637 + x98
     del t637, x98
@@ -5969,7 +5974,7 @@ def coriolis_matrix(q, qd, params=None):
     t646 = -c4*t643 - s4*t642
     del t642, t643
     x230 = 0.4318*t646
-    t647 = x100 + x230 + c4*t639 - s4*t640
+    t647 = c4*t639 - s4*t640 + x100 + x230
     del x100
     x231 = -t641
     del t641
@@ -5977,7 +5982,7 @@ def coriolis_matrix(q, qd, params=None):
     del t646, x102
     t649 = -x103 - 0.4318*t645 + 0.0203*t644 - c4*t640 - s4*t639
     del t639, t640, x103
-    t650 = t645 - x104
+    t650 = -x104 + t645
     del t645, x104
     t651 = t644 + x105
     del t644, x105
@@ -5987,15 +5992,15 @@ def coriolis_matrix(q, qd, params=None):
     t654 = 0.023751 - 0.15005*t653 + c3*t647 - s3*t648
     t655 = -0.269178 - x230 + 0.15005*t652 + c3*t648 + s3*t647
     del t647, t648, t652, x230
-    t656 = t649 + 0.4318*t653
+    t656 = 0.4318*t653 + t649
     del t653
     t657 = -c2*t655 - s2*t654
     del t654, t655
-    t658 = t657 - t118
+    t658 = -t118 + t657
     del t657
-    t659 = t656 - t117
+    t659 = -t117 + t656
     del t656
-    t660 = t649 - t110
+    t660 = -t110 + t649
     del t649
     t661 = -t102 - x231
     del x231
@@ -6007,9 +6012,9 @@ def coriolis_matrix(q, qd, params=None):
     del x200
     t665 = -x110 - x201
     del x201
-    t666 = t538 - 0.00288*t664
+    t666 = -0.00288*t664 + t538
     del t538
-    t667 = t539 + 0.00288*t663
+    t667 = 0.00288*t663 + t539
     del t539
     x232 = 0.09*t664
     del t664
@@ -6018,15 +6023,15 @@ def coriolis_matrix(q, qd, params=None):
     t668 = c6*x233 - s6*x232
     t669 = -c6*x232 - s6*x233
     del x232, x233
-    t670 = t529 + c6*t666 - s6*t667
+    t670 = c6*t666 - s6*t667 + t529
     del t529
     t671 = -x205 - c6*t667 - s6*t666
     del t666, t667, x205
     t672 = t668 + x113
     del t668
-    t673 = x114 + 0.09*t665
+    t673 = 0.09*t665 + x114
     del t665
-    t674 = t669 - x115
+    t674 = -x115 + t669
     del t669
     t675 = c5*t672 - s5*t673
     t676 = c5*t673 + s5*t672
@@ -6034,11 +6039,11 @@ def coriolis_matrix(q, qd, params=None):
     t677 = -x118 - x207 + c5*t670
     del x207
     t678 = -t671 - x120 + 0.0013*s4
-    t679 = x209 + s5*t670
+    t679 = s5*t670 + x209
     del t670, x209
-    t680 = t675 - x121
+    t680 = -x121 + t675
     del t675
-    t681 = x122 - t674
+    t681 = -t674 + x122
     del t674
     t682 = t676 + x123
     del t676
@@ -6046,8 +6051,8 @@ def coriolis_matrix(q, qd, params=None):
     t684 = -c4*t681 - s4*t680
     del t680, t681
     x234 = 0.4318*t684
-    t685 = 0.0047376 + x234 + c4*t677 - s4*t678
-    t686 = t679 - 0.0203*t684
+    t685 = 0.0047376 + c4*t677 - s4*t678 + x234
+    t686 = -0.0203*t684 + t679
     del t684
     t687 = -0.4318*t683 + 0.0203*t682 - c4*t678 - s4*t677
     del t677, t678
@@ -6059,19 +6064,19 @@ def coriolis_matrix(q, qd, params=None):
     t691 = -0.15005*t690 + c3*t685 - s3*t686
     t692 = -x234 + 0.15005*t689 + c3*t686 + s3*t685
     del t685, t686, t689, x234
-    t693 = t687 + 0.4318*t690
+    t693 = 0.4318*t690 + t687
     del t690
     t694 = -c2*t692 - s2*t691
     del t691, t692
-    t695 = t694 - t155 - t183
+    t695 = -t155 - t183 + t694
     del t694
-    t696 = t693 - t154 - t182
+    t696 = -t154 - t182 + t693
     del t693
-    t697 = t687 - t148 - t177
+    t697 = -t148 - t177 + t687
     del t687
-    t698 = t679 - t140 - t172
+    t698 = -t140 - t172 + t679
     del t679
-    t699 = t671 - t132 - t168
+    t699 = -t132 - t168 + t671
     del t671
     t700 = t122 + x215
     del x215
@@ -6079,9 +6084,9 @@ def coriolis_matrix(q, qd, params=None):
     del x216
     t702 = -x110 - x217
     del x110, x217
-    t703 = t586 - 0.00288*t701
+    t703 = -0.00288*t701 + t586
     del t586
-    t704 = t587 + 0.00288*t700
+    t704 = 0.00288*t700 + t587
     del t587
     x235 = 0.09*t701
     del t701
@@ -6090,15 +6095,15 @@ def coriolis_matrix(q, qd, params=None):
     t705 = c6*x236 - s6*x235
     t706 = -c6*x235 - s6*x236
     del x235, x236
-    t707 = t577 + c6*t703 - s6*t704
+    t707 = c6*t703 - s6*t704 + t577
     del t577
     t708 = -c6*t704 - s6*t703
     del t703, t704
     t709 = t705 + x113
     del t705
-    t710 = x114 + 0.09*t702
+    t710 = 0.09*t702 + x114
     del t702, x114
-    t711 = t706 - x115
+    t711 = -x115 + t706
     del t706
     t712 = c5*t709 - s5*t710
     t713 = c5*t710 + s5*t709
@@ -6106,11 +6111,11 @@ def coriolis_matrix(q, qd, params=None):
     t714 = -x118 - x220 + c5*t707
     del x118, x220
     t715 = -t708 - x120
-    t716 = x222 + s5*t707
+    t716 = s5*t707 + x222
     del t707, x222
-    t717 = t712 - x121
+    t717 = -x121 + t712
     del t712
-    t718 = x122 - t711
+    t718 = -t711 + x122
     del t711
     t719 = t713 + x123
     del t713
@@ -6118,8 +6123,8 @@ def coriolis_matrix(q, qd, params=None):
     t721 = -c4*t718 - s4*t717
     del t717, t718
     x237 = 0.4318*t721
-    t722 = 0.0047376 + x237 + c4*t714 - s4*t715
-    t723 = t716 - 0.0203*t721
+    t722 = 0.0047376 + c4*t714 - s4*t715 + x237
+    t723 = -0.0203*t721 + t716
     del t721
     t724 = -0.4318*t720 + 0.0203*t719 - c4*t715 - s4*t714
     del t714, t715
@@ -6131,27 +6136,27 @@ def coriolis_matrix(q, qd, params=None):
     t728 = -0.15005*t727 + c3*t722 - s3*t723
     t729 = -x237 + 0.15005*t726 + c3*t723 + s3*t722
     del t722, t723, t726, x237
-    t730 = t724 + 0.4318*t727
+    t730 = 0.4318*t727 + t724
     del t727
     t731 = -c2*t729 - s2*t728
     del t728, t729
-    t732 = t731 - t155 - t195
+    t732 = -t155 - t195 + t731
     del t731
-    t733 = t730 - t154 - t194
+    t733 = -t154 - t194 + t730
     del t730
-    t734 = t724 - t148 - t189
+    t734 = -t148 - t189 + t724
     del t724
-    t735 = t716 - t140
+    t735 = -t140 + t716
     del t716
-    t736 = t708 - t132
+    t736 = -t132 + t708
     del t708
     t737 = t122 + x225
     del t122, x225
     t738 = t123 + x226
     del t123, x226
-    t739 = t627 - 0.00288*t738
+    t739 = -0.00288*t738 + t627
     del t627
-    t740 = t628 + 0.00288*t737
+    t740 = 0.00288*t737 + t628
     del t628
     x238 = 0.09*t738
     del t738
@@ -6160,27 +6165,27 @@ def coriolis_matrix(q, qd, params=None):
     t741 = c6*x239 - s6*x238
     t742 = -c6*x238 - s6*x239
     del x238, x239
-    t743 = t78 + c6*t739 - s6*t740
+    t743 = c6*t739 - s6*t740 + t78
     del t78
     t744 = -c6*t740 - s6*t739
     del t739, t740
     t745 = t741 + x113
     del t741, x113
-    t746 = t742 - x115
+    t746 = -x115 + t742
     del t742, x115
-    t747 = x116 + c5*t745
+    t747 = c5*t745 + x116
     del x116
-    t748 = x117 + s5*t745
+    t748 = s5*t745 + x117
     del t745, x117
     t749 = -x119 + c5*t743
     del x119
     t750 = -t744 - x120
     del x120
-    t751 = x97 + s5*t743
+    t751 = s5*t743 + x97
     del t743, x97
-    t752 = t747 - x121
+    t752 = -x121 + t747
     del t747, x121
-    t753 = x122 - t746
+    t753 = -t746 + x122
     del t746, x122
     t754 = t748 + x123
     del t748, x123
@@ -6188,8 +6193,8 @@ def coriolis_matrix(q, qd, params=None):
     t756 = -c4*t753 - s4*t752
     del t752, t753
     x240 = 0.4318*t756
-    t757 = 0.0047376 + x240 + c4*t749 - s4*t750
-    t758 = t751 - 0.0203*t756
+    t757 = 0.0047376 + c4*t749 - s4*t750 + x240
+    t758 = -0.0203*t756 + t751
     del t756
     t759 = -0.4318*t755 + 0.0203*t754 - c4*t750 - s4*t749
     del t749, t750
@@ -6201,21 +6206,21 @@ def coriolis_matrix(q, qd, params=None):
     t763 = -0.15005*t762 + c3*t757 - s3*t758
     t764 = -x240 + 0.15005*t761 + c3*t758 + s3*t757
     del t757, t758, t761, x240
-    t765 = t759 + 0.4318*t762
+    t765 = 0.4318*t762 + t759
     del t762
     t766 = -c2*t764 - s2*t763
     del t763, t764
-    t767 = t766 - t155
+    t767 = -t155 + t766
     del t766
-    t768 = t765 - t154
+    t768 = -t154 + t765
     del t765
-    t769 = t759 - t148
+    t769 = -t148 + t759
     del t759
-    t770 = t751 - t140
+    t770 = -t140 + t751
     del t751
-    t771 = t744 - t132
+    t771 = -t132 + t744
     del t744
-    t772 = x125 - s6
+    t772 = -s6 + x125
     del x125
     t773 = -c6 - x126
     del x126
@@ -6232,9 +6237,9 @@ def coriolis_matrix(q, qd, params=None):
     del t773, t774
     t780 = 0.00015*t775 + t772*x129
     del t772, t775, x129
-    t781 = t779 - 0.00288*t777
+    t781 = -0.00288*t777 + t779
     del t779
-    t782 = t780 + 0.00288*t776
+    t782 = 0.00288*t776 + t780
     del t780
     x242 = 0.09*t777
     del t777
@@ -6258,8 +6263,8 @@ def coriolis_matrix(q, qd, params=None):
     t792 = c4*t784 - s4*t787
     del t784, t787
     x245 = 0.4318*t792
-    t793 = x245 + c4*t789 + s4*t786
-    t794 = t790 - 0.0203*t792
+    t793 = c4*t789 + s4*t786 + x245
+    t794 = -0.0203*t792 + t790
     del t792
     t795 = -0.4318*t791 + 0.0203*t788 + c4*t786 - s4*t789
     del t789
@@ -6269,19 +6274,19 @@ def coriolis_matrix(q, qd, params=None):
     t798 = -0.15005*t797 + c3*t793 - s3*t794
     t799 = -x245 + 0.15005*t796 + c3*t794 + s3*t793
     del t793, t794, t796, x245
-    t800 = t795 + 0.4318*t797
+    t800 = 0.4318*t797 + t795
     del t797
     t801 = -c2*t799 - s2*t798
     del t798, t799
-    t802 = t801 - t183 - t195
+    t802 = -t183 - t195 + t801
     del t801
-    t803 = t800 - t182 - t194
+    t803 = -t182 - t194 + t800
     del t800
-    t804 = t795 - t177 - t189
+    t804 = -t177 - t189 + t795
     del t795
-    t805 = t790 - t172
+    t805 = -t172 + t790
     del t790
-    t806 = t786 - t168
+    t806 = -t168 + t786
     del t786
     t807 = 1.0 + c5
     t808 = -x127 + t807*x127
@@ -6294,9 +6299,9 @@ def coriolis_matrix(q, qd, params=None):
     del t157
     t811 = -0.00015*t156 + t156*x246
     del t156, x246
-    t812 = t810 - 0.00288*t809
+    t812 = -0.00288*t809 + t810
     del t810
-    t813 = t811 + 0.00288*t808
+    t813 = 0.00288*t808 + t811
     del t811
     x247 = 0.09*t809
     del t809
@@ -6308,9 +6313,9 @@ def coriolis_matrix(q, qd, params=None):
     t816 = c6*t812 - s6*t813
     t817 = -c6*t813 - s6*t812
     del c6, s6, t812, t813
-    t818 = x133 + c5*t814
+    t818 = c5*t814 + x133
     del x133
-    t819 = x134 + s5*t814
+    t819 = s5*t814 + x134
     del t814, x134
     t820 = c5*t816
     t821 = s5*t816
@@ -6319,8 +6324,8 @@ def coriolis_matrix(q, qd, params=None):
     t823 = c4*t815 - s4*t818
     del t815, t818
     x249 = 0.4318*t823
-    t824 = x249 + c4*t820 + s4*t817
-    t825 = t821 - 0.0203*t823
+    t824 = c4*t820 + s4*t817 + x249
+    t825 = -0.0203*t823 + t821
     del t823
     t826 = -0.4318*t822 + 0.0203*t819 + c4*t817 - s4*t820
     del t820
@@ -6330,19 +6335,19 @@ def coriolis_matrix(q, qd, params=None):
     t829 = -0.15005*t828 + c3*t824 - s3*t825
     t830 = -x249 + 0.15005*t827 + c3*t825 + s3*t824
     del t824, t825, t827, x249
-    t831 = t826 + 0.4318*t828
+    t831 = 0.4318*t828 + t826
     del t828
     t832 = -c2*t830 - s2*t829
     del t829, t830
-    t833 = t832 - t183
+    t833 = -t183 + t832
     del t832
-    t834 = t831 - t182
+    t834 = -t182 + t831
     del t831
-    t835 = t826 - t177
+    t835 = -t177 + t826
     del t826
-    t836 = t821 - t172
+    t836 = -t172 + t821
     del t821
-    t837 = t817 - t168
+    t837 = -t168 + t817
     del t817
     x280 = x136 + x137
     del x136, x137
@@ -6352,9 +6357,9 @@ def coriolis_matrix(q, qd, params=None):
     del c5
     t840 = s5*t838
     del t838
-    t841 = x142 + c4*t839
+    t841 = c4*t839 + x142
     del c4
-    t842 = t840 - x141
+    t842 = -x141 + t840
     del x141
     t843 = -x139 + 0.0203*t186 - s4*t839
     del s4, t186, t839, x139
@@ -6366,11 +6371,11 @@ def coriolis_matrix(q, qd, params=None):
     del x143
     t847 = -c2*t845 - s2*t844
     del c2, s2, t844, t845
-    t848 = t847 - t195
+    t848 = -t195 + t847
     del t847
-    t849 = t846 - t194
+    t849 = -t194 + t846
     del t846
-    t850 = t843 - t189
+    t850 = -t189 + t843
     del t843
     x250 = 0.5*t268
     del t268
@@ -6478,7 +6483,7 @@ def forward_kinematics(q, params=None):
     x12 = s1*x0
     x13 = s1*x1
     del x1
-    x14 = x12 - x13
+    x14 = -x13 + x12
     x15 = c1*c4 + s4*x14
     x16 = s1*x5
     x17 = s1*x7
@@ -6497,7 +6502,7 @@ def forward_kinematics(q, params=None):
     del c3, x2
     x27 = -x6 - x8 + c1*c2
     del x6, x8
-    x28 = x12 - x13
+    x28 = -x13 + x12
     del x12, x13
     x29 = -x16 - x17 + c2*s1
     del c2, x16, x17
@@ -6592,9 +6597,9 @@ def kinetic_energy(q, qd, params=None):
     t17 = 0.87575 + t4
     t18 = 0.06768 + t10
     x4 = 0.8636*t4
-    t19 = 0.323538338 + x4 + c4*t11 - s4*t13
+    t19 = 0.323538338 + c4*t11 - s4*t13 + x4
     x5 = 0.4318*t9
-    t20 = -0.010956925 + t12 - x5 - 0.0203*t4
+    t20 = -0.010956925 - x5 - 0.0203*t4 + t12
     del t12, t4
     t21 = -0.0203*t10 - c4*t13 - s4*t11
     del t11, t13
@@ -6603,7 +6608,7 @@ def kinetic_energy(q, qd, params=None):
     x7 = 0.4318*t10 + s4*t6
     del t6
     t23 = -0.0047376 - x7
-    t24 = 0.3230991625 + x4 + x6 - c4*t15 - s4*t14
+    t24 = 0.3230991625 - c4*t15 - s4*t14 + x4 + x6
     del t14, t15, x4, x6
     t25 = c3*t16 - s3*t17
     t26 = c3*t17 + s3*t16
@@ -6612,29 +6617,29 @@ def kinetic_energy(q, qd, params=None):
     t27 = -x8 + c3*t19
     x9 = c3*t20
     del t20
-    t28 = x9 - s3*t22
+    t28 = -s3*t22 + x9
     x10 = s3*t23
     t29 = -x10 + c3*t21
-    t30 = x9 + s3*t19
+    t30 = s3*t19 + x9
     del t19, x9
-    t31 = x8 + c3*t22
+    t31 = c3*t22 + x8
     del t22, x8
     x11 = c3*t23 + s3*t21
     del t23
     t32 = x11
     x12 = 0.3001*t18
-    t33 = 1.167400915125 + x12 + c3*t27 - s3*t28
+    t33 = 1.167400915125 + c3*t27 - s3*t28 + x12
     t34 = -0.0070992 - 0.4318*t26 + c3*t28 + s3*t27
     del t27, t28
     x13 = 0.15005*t25
-    t35 = -0.6611671195 + t29 - x13 - 0.4318*t18
+    t35 = -0.6611671195 - x13 - 0.4318*t18 + t29
     del t18, t29
     x14 = 0.8636*t25
-    t36 = 2.769262117125 + x12 + x14 + c3*t31 + s3*t30
+    t36 = 2.769262117125 + c3*t31 + s3*t30 + x12 + x14
     del t30, t31, x12
     x15 = 0.15005*t26
     del t26
-    t37 = -0.023751 + t32 - x15
+    t37 = -0.023751 - x15 + t32
     del t32
     t38 = 1.748114002 + t24 + x14
     del x14
@@ -6648,15 +6653,15 @@ def kinetic_energy(q, qd, params=None):
     del t39, t40
     t43 = -x10 - x13 + c3*t21
     del t21, x10, x13
-    t44 = x11 - x15
+    t44 = -x15 + x11
     del x11, x15
-    t45 = t24 + 0.4318*t25
+    t45 = 0.4318*t25 + t24
     del t25
     t46 = -c2*t44 - s2*t43
     del t43, t44
-    t47 = x3 - x5
+    t47 = -x5 + x3
     del x3
-    t48 = t8 + 0.0203*t9
+    t48 = 0.0203*t9 + t8
     del t9
     t49 = -x7
     del x7
@@ -6664,9 +6669,9 @@ def kinetic_energy(q, qd, params=None):
     t51 = s3*t10
     del t10
     t52 = -0.15005*t51 + c3*t47 - s3*t48
-    t53 = x5 + 0.15005*t50 + c3*t48 + s3*t47
+    t53 = 0.15005*t50 + c3*t48 + s3*t47 + x5
     del t47, t48, t50, x5
-    t54 = t49 + 0.4318*t51
+    t54 = 0.4318*t51 + t49
     del t51
     t55 = -c2*t53 - s2*t52
     del t52, t53
@@ -6674,7 +6679,7 @@ def kinetic_energy(q, qd, params=None):
     t57 = s4*x1
     del x1
     x16 = 0.4318*t57
-    t58 = x16 + s4*t1
+    t58 = s4*t1 + x16
     t59 = -0.4318*t56 - 5.8464e-05*s5 + c4*t1
     t60 = c3*t56 + s3*x2
     t61 = s3*t56 - c3*x2
@@ -6684,7 +6689,7 @@ def kinetic_energy(q, qd, params=None):
     t62 = -0.15005*t61 + c3*t58 + s3*x17
     t63 = -x16 + 0.15005*t60 + s3*t58 - c3*x17
     del t58, t60, x16, x17
-    t64 = t59 + 0.4318*t61
+    t64 = 0.4318*t61 + t59
     del t61
     t65 = -c2*t63 - s2*t62
     del t62, t63
@@ -6702,7 +6707,7 @@ def kinetic_energy(q, qd, params=None):
     del c2, s2, t68, t69
     x20 = qd6*t67
     x21 = 4e-05*qd6
-    x23 = qd1*(qd1*t42 + qd2*t41 + qd3*t46 + qd4*t55 + qd5*t65 + qd6*t70) + qd2*(x20 + qd1*t41 + qd2*t38 + qd3*t45 + qd4*t54 + qd5*t64) + qd3*(x20 + qd1*t46 + qd2*t45 + qd3*t24 + qd4*t49 + qd5*t59) + qd4*(c5*x21 + qd1*t55 + qd2*t54 + qd3*t49 + qd4*t8) + qd5*(qd1*t65 + qd2*t64 + qd3*t59 + qd5*t1) + qd6*(x21 + qd1*t70 + qd2*t67 + qd3*t67 + qd4*x19)
+    x23 = qd1*(qd1*t42 + qd2*t41 + qd3*t46 + qd4*t55 + qd5*t65 + qd6*t70) + qd2*(qd1*t41 + qd2*t38 + qd3*t45 + qd4*t54 + qd5*t64 + x20) + qd3*(qd1*t46 + qd2*t45 + qd3*t24 + qd4*t49 + qd5*t59 + x20) + qd4*(qd1*t55 + qd2*t54 + qd3*t49 + qd4*t8 + c5*x21) + qd5*(qd1*t65 + qd2*t64 + qd3*t59 + qd5*t1) + qd6*(qd1*t70 + qd2*t67 + qd3*t67 + qd4*x19 + x21)
     del c5, qd1, qd2, qd3, qd4, qd5, qd6, t1, t24, t38, t41, t42, t45, t46, t49, t54, t55, t59, t64, t65, t67, t70, t8, x19, x20, x21
     k = np.empty(shape + (1,))
     k[..., 0] = 0.5*x23
@@ -6735,7 +6740,7 @@ def potential_energy(q, params=None):
     x1 = c2*s3
     x2 = c3*s2
     del c3
-    x3 = c5*(-x0 + s2*s3) - c4*s5*(-x1 - x2)
+    x3 = (-x0 + s2*s3)*c5 - (-x1 - x2)*c4*s5
     del c4, c5, s5
     x4 = x1 + x2
     del x1, x2
@@ -6749,7 +6754,7 @@ def potential_energy(q, params=None):
 def regressor(q, qd, qdd, params=None):
     """Regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.
 
-    (6.45)-(6.53) linear in pi, (6.112); 751 mul, 502 add, 0 div, calls: cos 5, sign 6, sin 5.
+    (6.45)-(6.53) linear in pi, (6.112); 752 mul, 502 add, 0 div, calls: cos 5, sign 6, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -6788,348 +6793,342 @@ def regressor(q, qd, qdd, params=None):
     s6 = np.sin(q6)
     del q6
     t0 = -qd1*s2
-    t1 = -c2*qd1
-    x0 = qd2*t1
-    t2 = x0 - qdd1*s2
-    x1 = qd2*t0
-    t3 = -x1 - c2*qdd1
+    t1 = -qd1*c2
+    t2 = qd2*t1 - qdd1*s2
+    x0 = qd2*t0
+    t3 = -x0 - qdd1*c2
     t4 = c3*t0 + s3*t1
     t5 = c3*t1 - s3*t0
     t6 = qd2 + qd3
-    t7 = c3*t2 + qd3*t5 + s3*t3
+    t7 = qd3*t5 + c3*t2 + s3*t3
     t8 = c3*t3 - qd3*t4 - s3*t2
     t9 = qdd2 + qdd3
     del qdd3
-    x2 = 9.81*s2
-    x3 = t1*t1
-    x4 = -0.15005*t0 + 0.4318*qd2
-    x5 = -x2 - 0.4318*x3 + 0.15005*t3 - qd2*x4
-    x6 = -9.81*c2
-    x7 = t0*t1
+    x1 = 9.81*s2
+    x2 = t1*t1
+    x3 = -0.15005*t0 + 0.4318*qd2
+    x4 = -x1 - 0.4318*x2 + 0.15005*t3 - qd2*x3
+    x5 = -9.81*c2
+    x6 = t0*t1
+    x7 = qd2*t1
     del t1
-    x115 = x0 - t2
-    x116 = qdd2 + x7
-    x8 = x6 + 0.4318*x116 + 0.15005*x115
-    del x115, x116
-    t10 = c3*x5 + s3*x8
-    t11 = c3*x8 - s3*x5
-    del x5, x8
-    t12 = -0.15005*x3 - 0.4318*t3 + t0*x4
-    del x4
+    x112 = -t2 + x7
+    x113 = qdd2 + x6
+    x8 = 0.4318*x113 + 0.15005*x112 + x5
+    del x112, x113
+    t10 = c3*x4 + s3*x8
+    t11 = c3*x8 - s3*x4
+    del x4, x8
+    t12 = -0.15005*x2 - 0.4318*t3 + t0*x3
+    del x3
     t13 = c4*t4 - s4*t6
     t14 = -c4*t6 - s4*t4
     t15 = qd4 + t5
-    t16 = c4*t7 + qd4*t14 - s4*t9
-    t17 = -c4*t9 - qd4*t13 - s4*t7
+    t16 = qd4*t14 + c4*t7 - s4*t9
+    t17 = -qd4*t13 - c4*t9 - s4*t7
     t18 = qdd4 + t8
     del qdd4
     x9 = t6*t6
     x10 = -0.0203*t5 + 0.4318*t4
-    x11 = t10 - 0.4318*t9 - 0.0203*x9 + t5*x10
+    x11 = -0.4318*t9 - 0.0203*x9 + t5*x10 + t10
     x12 = t4*t6
     x13 = t5*t6
     del t6
-    x117 = x12 - t8
-    x118 = t7 + x13
-    x14 = t12 + 0.0203*x117 + 0.4318*x118
-    del x117, x118
+    x114 = -t8 + x12
+    x115 = t7 + x13
+    x14 = 0.0203*x114 + 0.4318*x115 + t12
+    del x114, x115
     t19 = c4*x11 - s4*x14
     t20 = -c4*x14 - s4*x11
     del x11, x14
-    t21 = t11 - 0.4318*x9 + 0.0203*t9 - t4*x10
+    t21 = -0.4318*x9 + 0.0203*t9 - t4*x10 + t11
     del x10
     t22 = c5*t13 + s5*t15
     t23 = c5*t15 - s5*t13
     t24 = qd5 - t14
-    t25 = c5*t16 + qd5*t23 + s5*t18
+    t25 = qd5*t23 + c5*t16 + s5*t18
     t26 = c5*t18 - qd5*t22 - s5*t16
-    x15 = -t17
-    t27 = qdd5 + x15
+    t27 = qdd5 - t17
     del qdd5
     t28 = c5*t19 + s5*t21
     t29 = c5*t21 - s5*t19
     t30 = c6*t22 - s6*t24
     t31 = -c6*t24 - s6*t22
     t32 = qd6 + t23
-    t33 = c6*t25 + qd6*t31 - s6*t27
-    t34 = -c6*t27 - qd6*t30 - s6*t25
+    t33 = qd6*t31 + c6*t25 - s6*t27
+    t34 = -qd6*t30 - c6*t27 - s6*t25
     t35 = qdd6 + t26
     del qdd6
     t36 = c6*t28 + s6*t20
     t37 = c6*t20 - s6*t28
-    t38 = x0
-    t39 = -x1
-    t40 = qdd2 + x7
-    t41 = x1 - t3
-    x16 = -x7
-    del x7
-    t42 = -qdd2 - x16
-    t43 = t2 + x0
-    t44 = t3 + x1
-    del x1
-    t45 = x0 - t2
+    t38 = x7
+    t39 = -x0
+    t40 = qdd2 + x6
+    t41 = -t3 + x0
+    t42 = -qdd2 + x6
+    t43 = t2 + x7
+    t44 = t3 + x0
     del x0
-    t46 = x16
-    del x16
-    x17 = c2*t39
+    t45 = -t2 + x7
+    del x7
+    t46 = -x6
+    del x6
+    x15 = c2*t39
     del t39
-    t47 = x17 - s2*t2
+    t47 = -s2*t2 + x15
     del t2
-    x18 = t0*t0
+    x16 = t0*t0
     del t0
-    x19 = -x3
-    del x3
-    t48 = x18 + x19
+    t48 = -x2 + x16
     t49 = s2*t41 - c2*t43
     del t41, t43
-    x20 = qd2*qd2
-    t50 = x20 - x18
-    del x18
+    x17 = -qd2*qd2
+    t50 = -x16 - x17
+    del x16
     t51 = -c2*t50 - s2*t40
     del t40, t50
-    x21 = s2*t38
+    x18 = s2*t38
     del t38
-    t52 = x21 - c2*t3
+    t52 = -c2*t3 + x18
     del t3
-    t53 = -x19 - x20
-    del x19, x20
+    t53 = x17 + x2
+    del x17, x2
     t54 = c2*t42 - s2*t53
     del t42, t53
-    t55 = -x17 - x21
-    del x17, x21
-    x22 = c3*t10 - s3*t11
-    t56 = x22
-    x23 = c3*t11 + s3*t10
-    t57 = x23
+    t55 = -x15 - x18
+    del x15, x18
+    x19 = c3*t10 - s3*t11
+    t56 = x19
+    x20 = c3*t11 + s3*t10
+    t57 = x20
     t58 = -0.4318*t12 + 0.15005*t56
     del t56
     t59 = -c2*t58 + 0.15005*s2*t57
     del t58
-    x24 = t5*t5
-    t60 = -x24 - x9
-    x25 = t4*t5
+    x21 = t5*t5
+    t60 = -x21 - x9
+    x22 = t4*t5
     del t5
-    t61 = t9 + x25
-    t62 = x12 - t8
-    x26 = s3*t61
-    t63 = -x26 + c3*t60
-    x27 = c3*t61
+    t61 = t9 + x22
+    t62 = -t8 + x12
+    x23 = s3*t61
+    t63 = -x23 + c3*t60
+    x24 = c3*t61
     del t61
-    t64 = x27 + s3*t60
+    t64 = s3*t60 + x24
     del t60
-    x28 = s3*t12
-    t65 = x28 - 0.15005*t64
-    x29 = c3*t12
+    x25 = s3*t12
+    t65 = -0.15005*t64 + x25
+    x26 = c3*t12
     del t12
-    t66 = -x29 - 0.4318*t62 + 0.15005*t63
+    t66 = -x26 - 0.4318*t62 + 0.15005*t63
     del t63
-    t67 = t11 + 0.4318*t64
+    t67 = 0.4318*t64 + t11
     del t64
     t68 = -c2*t66 - s2*t65
     del t65, t66
-    t69 = x25 - t9
-    x30 = t4*t4
+    t69 = -t9 + x22
+    x27 = t4*t4
     del t4
-    t70 = -x30 - x9
+    t70 = -x27 - x9
     t71 = t7 + x13
-    x31 = c3*t69
-    t72 = x31 - s3*t70
-    x32 = s3*t69
+    x28 = c3*t69
+    t72 = -s3*t70 + x28
+    x29 = s3*t69
     del t69
-    t73 = x32 + c3*t70
+    t73 = c3*t70 + x29
     del t70
-    t74 = x29 - 0.15005*t73
-    del x29
-    t75 = x28 - 0.4318*t71 + 0.15005*t72
-    del t72, x28
+    t74 = -0.15005*t73 + x26
+    del x26
+    t75 = -0.4318*t71 + 0.15005*t72 + x25
+    del t72, x25
     t76 = -t10 + 0.4318*t73
     del t73
     t77 = -c2*t75 - s2*t74
     del t74, t75
     t78 = t8 + x12
-    t79 = x13 - t7
-    t80 = -x24 - x30
+    t79 = -t7 + x13
+    t80 = -x21 - x27
     t81 = c3*t78 - s3*t79
     t82 = c3*t79 + s3*t78
-    t83 = -x23 - 0.15005*t82
-    del x23
-    t84 = x22 - 0.4318*t80 + 0.15005*t81
-    del t80, t81, x22
+    t83 = -x20 - 0.15005*t82
+    del x20
+    t84 = -0.4318*t80 + 0.15005*t81 + x19
+    del t80, t81, x19
     t85 = -c2*t84 - s2*t83
     del t83, t84
     t86 = x12
     del x12
-    t87 = -x25
-    del x25
-    x33 = -s3*t86
-    t88 = x33 + c3*t7
-    x34 = c3*t86
+    t87 = -x22
+    del x22
+    x30 = -s3*t86
+    t88 = c3*t7 + x30
+    x31 = c3*t86
     del t86
-    t89 = x34 + s3*t7
+    t89 = s3*t7 + x31
     del t7
     t90 = -c2*t89 - s2*t88
     del t88, t89
-    t91 = x30 - x24
+    t91 = -x21 + x27
     t92 = -c3*t62 - s3*t71
     t93 = c3*t71 - s3*t62
     del t62, t71
     t94 = -c2*t93 - s2*t92
     del t92, t93
-    x35 = -x9
+    x32 = -x9
     del x9
-    t95 = -x30 - x35
-    del x30
-    t96 = x27 - s3*t95
+    t95 = -x27 - x32
     del x27
-    t97 = x26 + c3*t95
-    del t95, x26
+    t96 = -s3*t95 + x24
+    del x24
+    t97 = c3*t95 + x23
+    del t95, x23
     t98 = -c2*t97 - s2*t96
     del t96, t97
     t99 = -x13
     del x13
-    x36 = c3*t99
-    t100 = x36 - s3*t8
-    x37 = s3*t99
+    x33 = c3*t99
+    t100 = -s3*t8 + x33
+    x34 = s3*t99
     del t99
-    t101 = x37 + c3*t8
+    t101 = c3*t8 + x34
     del t8
     t102 = -c2*t101 - s2*t100
     del t100, t101
-    t103 = x24 + x35
-    del x24, x35
-    t104 = x32 + c3*t103
-    del x32
-    t105 = -x31 + s3*t103
-    del t103, x31
+    t103 = x21 + x32
+    del x21, x32
+    t104 = c3*t103 + x29
+    del x29
+    t105 = -x28 + s3*t103
+    del t103, x28
     t106 = -c2*t105 - s2*t104
     del t104, t105
-    t107 = -x33 - x36
-    del x33, x36
-    t108 = -x34 - x37
-    del x34, x37
+    t107 = -x30 - x33
+    del x30, x33
+    t108 = -x31 - x34
+    del x31, x34
     t109 = -c2*t108 - s2*t107
     del t107, t108
-    x38 = -s4*t20
-    x39 = x38 + c4*t19
-    t110 = x39
-    x40 = c4*t20
-    x41 = x40 + s4*t19
-    t111 = -x41
+    x35 = -s4*t20
+    x36 = c4*t19 + x35
+    t110 = x36
+    x37 = c4*t20
+    x38 = s4*t19 + x37
+    t111 = -x38
     t112 = -0.4318*t110 + 0.0203*t21
     t113 = c3*t110 - s3*t21
     t114 = c3*t21 + s3*t110
     del t110
-    x42 = 0.0203*t111
-    x43 = 0.4318*t111
-    t115 = -0.15005*t114 + c3*x43 + s3*x42
-    t116 = -x43 + 0.15005*t113 - c3*x42 + 0.4318*s3*t111
-    del t111, t113, x42, x43
-    t117 = t112 + 0.4318*t114
+    x39 = 0.0203*t111
+    x40 = 0.4318*t111
+    t115 = -0.15005*t114 + c3*x40 + s3*x39
+    t116 = -x40 + 0.15005*t113 - c3*x39 + 0.4318*s3*t111
+    del t111, t113, x39, x40
+    t117 = 0.4318*t114 + t112
     del t114
     t118 = -c2*t116 - s2*t115
     del t115, t116
-    x44 = t14*t14
-    x45 = t15*t15
-    t119 = -x44 - x45
-    x46 = t13*t14
-    t120 = t18 + x46
-    x47 = t13*t15
-    t121 = x15 + x47
-    del x15
-    x48 = s4*t120
-    t122 = -x48 + c4*t119
-    x49 = c4*t120
+    x41 = t14*t14
+    x42 = t15*t15
+    t119 = -x41 - x42
+    x43 = t13*t14
+    t120 = t18 + x43
+    x44 = t13*t15
+    t121 = -t17 + x44
+    x45 = s4*t120
+    t122 = -x45 + c4*t119
+    x46 = c4*t120
     del t120
-    t123 = -x49 - s4*t119
+    t123 = -x46 - s4*t119
     del t119
-    x50 = 0.4318*t123
-    x51 = s4*t21
-    t124 = x50 + x51
-    t125 = t20 - 0.0203*t123
+    x47 = 0.4318*t123
+    x48 = s4*t21
+    t124 = x47 + x48
+    t125 = -0.0203*t123 + t20
     del t123
-    x52 = c4*t21
+    x49 = c4*t21
     del t21
-    t126 = x52 - 0.4318*t122 + 0.0203*t121
+    t126 = -0.4318*t122 + 0.0203*t121 + x49
     t127 = c3*t122 - s3*t121
     t128 = c3*t121 + s3*t122
     del t122
     t129 = -0.15005*t128 + c3*t124 - s3*t125
-    t130 = -x50 + 0.15005*t127 + c3*t125 + s3*t124
-    del t124, t125, t127, x50
-    t131 = t126 + 0.4318*t128
+    t130 = -x47 + 0.15005*t127 + c3*t125 + s3*t124
+    del t124, t125, t127, x47
+    t131 = 0.4318*t128 + t126
     del t128
     t132 = -c2*t130 - s2*t129
     del t129, t130
-    t133 = x46 - t18
-    x53 = t13*t13
+    t133 = -t18 + x43
+    x50 = t13*t13
     del t13
-    t134 = -x45 - x53
-    x54 = t14*t15
+    t134 = -x42 - x50
+    x51 = t14*t15
     del t14, t15
-    t135 = t16 + x54
-    x55 = c4*t133
-    t136 = x55 - s4*t134
-    x56 = s4*t133
+    t135 = t16 + x51
+    x52 = c4*t133
+    t136 = -s4*t134 + x52
+    x53 = s4*t133
     del t133
-    t137 = -x56 - c4*t134
+    t137 = -x53 - c4*t134
     del t134
-    x57 = 0.4318*t137
-    t138 = x52 + x57
-    del x52
+    x54 = 0.4318*t137
+    t138 = x49 + x54
+    del x49
     t139 = -t19 - 0.0203*t137
     del t137
-    t140 = -x51 - 0.4318*t136 + 0.0203*t135
-    del x51
+    t140 = -x48 - 0.4318*t136 + 0.0203*t135
+    del x48
     t141 = c3*t136 - s3*t135
     t142 = c3*t135 + s3*t136
     del t136
     t143 = -0.15005*t142 + c3*t138 - s3*t139
-    t144 = -x57 + 0.15005*t141 + c3*t139 + s3*t138
-    del t138, t139, t141, x57
-    t145 = t140 + 0.4318*t142
+    t144 = -x54 + 0.15005*t141 + c3*t139 + s3*t138
+    del t138, t139, t141, x54
+    t145 = 0.4318*t142 + t140
     del t142
     t146 = -c2*t144 - s2*t143
     del t143, t144
-    t147 = t17 + x47
-    t148 = x54 - t16
-    t149 = -x44 - x53
+    t147 = t17 + x44
+    t148 = -t16 + x51
+    t149 = -x41 - x50
     t150 = c4*t147 - s4*t148
     t151 = -c4*t148 - s4*t147
-    x58 = 0.4318*t151
-    t152 = x58 - x41
-    del x41
-    t153 = -x39 - 0.4318*t150 + 0.0203*t149
-    del x39
+    x55 = 0.4318*t151
+    t152 = -x38 + x55
+    del x38
+    t153 = -x36 - 0.4318*t150 + 0.0203*t149
+    del x36
     t154 = c3*t150 - s3*t149
     t155 = c3*t149 + s3*t150
     del t149, t150
-    x59 = 0.0203*t151
+    x56 = 0.0203*t151
     del t151
-    t156 = -0.15005*t155 + c3*t152 + s3*x59
-    t157 = -x58 + 0.15005*t154 + s3*t152 - c3*x59
-    del t152, t154, x58, x59
-    t158 = t153 + 0.4318*t155
+    t156 = -0.15005*t155 + c3*t152 + s3*x56
+    t157 = -x55 + 0.15005*t154 + s3*t152 - c3*x56
+    del t152, t154, x55, x56
+    t158 = 0.4318*t155 + t153
     del t155
     t159 = -c2*t157 - s2*t156
     del t156, t157
-    t160 = x47
-    del x47
-    t161 = -x46
-    del x46
-    x60 = -s4*t160
-    t162 = x60 + c4*t16
-    x61 = c4*t160
+    t160 = x44
+    del x44
+    t161 = -x43
+    del x43
+    x57 = -s4*t160
+    t162 = c4*t16 + x57
+    x58 = c4*t160
     del t160
-    t163 = -x61 - s4*t16
+    t163 = -x58 - s4*t16
     del t16
-    x62 = s3*t161
-    t164 = -x62 + c3*t162
-    x63 = c3*t161
-    t165 = x63 + s3*t162
+    x59 = s3*t161
+    t164 = -x59 + c3*t162
+    x60 = c3*t161
+    t165 = s3*t162 + x60
     del t162
     t166 = -c2*t165 - s2*t164
     del t164, t165
-    t167 = x53 - x44
+    t167 = -x41 + x50
     t168 = -c4*t121 - s4*t135
     t169 = s4*t121 - c4*t135
     del t121, t135
@@ -7138,149 +7137,149 @@ def regressor(q, qd, qdd, params=None):
     del t168
     t172 = -c2*t171 - s2*t170
     del t170, t171
-    x64 = -x45
-    del x45
-    t173 = -x53 - x64
-    del x53
-    t174 = x49 - s4*t173
-    del x49
-    t175 = -x48 - c4*t173
-    del t173, x48
+    x61 = -x42
+    del x42
+    t173 = -x50 - x61
+    del x50
+    t174 = -s4*t173 + x46
+    del x46
+    t175 = -x45 - c4*t173
+    del t173, x45
     t176 = c3*t174 + s3*t148
     t177 = s3*t174 - c3*t148
     del t174
     t178 = -c2*t177 - s2*t176
     del t176, t177
-    t179 = -x54
-    del x54
-    x65 = c4*t179
-    t180 = x65 - s4*t17
-    x66 = s4*t179
+    t179 = -x51
+    del x51
+    x62 = c4*t179
+    t180 = -s4*t17 + x62
+    x63 = s4*t179
     del t179
-    t181 = -x66 - c4*t17
+    t181 = -x63 - c4*t17
     del t17
-    t182 = x62 + c3*t180
-    del x62
-    t183 = -x63 + s3*t180
-    del t180, x63
+    t182 = c3*t180 + x59
+    del x59
+    t183 = -x60 + s3*t180
+    del t180, x60
     t184 = -c2*t183 - s2*t182
     del t182, t183
-    t185 = x44 + x64
-    del x44, x64
-    t186 = x56 + c4*t185
-    del x56
-    t187 = x55 - s4*t185
-    del t185, x55
+    t185 = x41 + x61
+    del x41, x61
+    t186 = c4*t185 + x53
+    del x53
+    t187 = -s4*t185 + x52
+    del t185, x52
     t188 = c3*t186 - s3*t147
     t189 = c3*t147 + s3*t186
     del t186
     t190 = -c2*t189 - s2*t188
     del t188, t189
-    t191 = -x60 - x65
-    del x60, x65
-    t192 = x61 + x66
-    del x61, x66
+    t191 = -x57 - x62
+    del x57, x62
+    t192 = x58 + x63
+    del x58, x63
     t193 = c3*t191 - s3*t18
     t194 = c3*t18 + s3*t191
     del t191
     t195 = -c2*t194 - s2*t193
     del t193, t194
-    x67 = -s5*t29
-    t196 = x67 + c5*t28
-    x68 = c5*t29
-    t197 = x68 + s5*t28
-    t198 = x38 + c4*t196
-    del x38
-    t199 = -x40 - s4*t196
-    del x40
+    x64 = -s5*t29
+    t196 = c5*t28 + x64
+    x65 = c5*t29
+    t197 = s5*t28 + x65
+    t198 = c4*t196 + x35
+    del x35
+    t199 = -x37 - s4*t196
+    del x37
     t200 = -0.4318*t198 + 0.0203*t197
     t201 = c3*t198 - s3*t197
     t202 = c3*t197 + s3*t198
     del t198
-    x69 = 0.0203*t199
-    x70 = 0.4318*t199
-    t203 = -0.15005*t202 + c3*x70 + s3*x69
-    t204 = -x70 + 0.15005*t201 - c3*x69 + 0.4318*s3*t199
-    del t199, t201, x69, x70
-    t205 = t200 + 0.4318*t202
+    x66 = 0.0203*t199
+    x67 = 0.4318*t199
+    t203 = -0.15005*t202 + c3*x67 + s3*x66
+    t204 = -x67 + 0.15005*t201 - c3*x66 + 0.4318*s3*t199
+    del t199, t201, x66, x67
+    t205 = 0.4318*t202 + t200
     del t202
     t206 = -c2*t204 - s2*t203
     del t203, t204
-    x71 = t23*t23
-    x72 = t24*t24
-    t207 = -x71 - x72
-    x73 = t22*t23
-    t208 = t27 + x73
-    x74 = t22*t24
-    t209 = x74 - t26
-    x75 = s5*t208
-    t210 = -x75 + c5*t207
-    x76 = c5*t208
+    x68 = t23*t23
+    x69 = t24*t24
+    t207 = -x68 - x69
+    x70 = t22*t23
+    t208 = t27 + x70
+    x71 = t22*t24
+    t209 = -t26 + x71
+    x72 = s5*t208
+    t210 = -x72 + c5*t207
+    x73 = c5*t208
     del t208
-    t211 = x76 + s5*t207
+    t211 = s5*t207 + x73
     del t207
     t212 = -s5*t20
     t213 = c5*t20
     t214 = c4*t210 + s4*t209
     t215 = c4*t209 - s4*t210
     del t210
-    x77 = 0.4318*t215
-    t216 = x77 + c4*t212 + s4*t29
-    t217 = t213 - 0.0203*t215
+    x74 = 0.4318*t215
+    t216 = c4*t212 + s4*t29 + x74
+    t217 = -0.0203*t215 + t213
     del t215
     t218 = -0.4318*t214 + 0.0203*t211 + c4*t29 - s4*t212
     t219 = c3*t214 - s3*t211
     t220 = c3*t211 + s3*t214
     del t211, t214
     t221 = -0.15005*t220 + c3*t216 - s3*t217
-    t222 = -x77 + 0.15005*t219 + c3*t217 + s3*t216
-    del t216, t217, t219, x77
-    t223 = t218 + 0.4318*t220
+    t222 = -x74 + 0.15005*t219 + c3*t217 + s3*t216
+    del t216, t217, t219, x74
+    t223 = 0.4318*t220 + t218
     del t220
     t224 = -c2*t222 - s2*t221
     del t221, t222
-    t225 = x73 - t27
-    x78 = t22*t22
+    t225 = -t27 + x70
+    x75 = t22*t22
     del t22
-    t226 = -x72 - x78
-    x79 = t23*t24
+    t226 = -x69 - x75
+    x76 = t23*t24
     del t23, t24
-    t227 = t25 + x79
-    x80 = c5*t225
-    t228 = x80 - s5*t226
-    x81 = s5*t225
+    t227 = t25 + x76
+    x77 = c5*t225
+    t228 = -s5*t226 + x77
+    x78 = s5*t225
     del t225
-    t229 = x81 + c5*t226
+    t229 = c5*t226 + x78
     del t226
     t230 = c4*t228 + s4*t227
     t231 = c4*t227 - s4*t228
     del t228
-    x82 = -0.4318*t231
-    t232 = -x82 - c4*t213 - s4*t28
-    t233 = t212 - 0.0203*t231
+    x79 = -0.4318*t231
+    t232 = -x79 - c4*t213 - s4*t28
+    t233 = -0.0203*t231 + t212
     del t231
     t234 = -0.4318*t230 + 0.0203*t229 + s4*t213 - c4*t28
     t235 = c3*t230 - s3*t229
     t236 = c3*t229 + s3*t230
     del t229, t230
     t237 = -0.15005*t236 + c3*t232 - s3*t233
-    t238 = x82 + 0.15005*t235 + c3*t233 + s3*t232
-    del t232, t233, t235, x82
-    t239 = t234 + 0.4318*t236
+    t238 = 0.15005*t235 + c3*t233 + s3*t232 + x79
+    del t232, t233, t235, x79
+    t239 = 0.4318*t236 + t234
     del t236
     t240 = -c2*t238 - s2*t237
     del t237, t238
-    t241 = t26 + x74
-    t242 = x79 - t25
-    t243 = -x71 - x78
+    t241 = t26 + x71
+    t242 = -t25 + x76
+    t243 = -x68 - x75
     t244 = c5*t241 - s5*t242
     t245 = c5*t242 + s5*t241
     t246 = c4*t244 + s4*t243
     t247 = c4*t243 - s4*t244
     del t243, t244
-    x83 = -0.4318*t247
-    t248 = -x83 - c4*t197
-    t249 = t196 - 0.0203*t247
+    x80 = -0.4318*t247
+    t248 = -x80 - c4*t197
+    t249 = -0.0203*t247 + t196
     del t247
     t250 = -0.4318*t246 + 0.0203*t245 + s4*t197
     del t197
@@ -7288,33 +7287,33 @@ def regressor(q, qd, qdd, params=None):
     t252 = c3*t245 + s3*t246
     del t245, t246
     t253 = -0.15005*t252 + c3*t248 - s3*t249
-    t254 = x83 + 0.15005*t251 + c3*t249 + s3*t248
-    del t248, t249, t251, x83
-    t255 = t250 + 0.4318*t252
+    t254 = 0.15005*t251 + c3*t249 + s3*t248 + x80
+    del t248, t249, t251, x80
+    t255 = 0.4318*t252 + t250
     del t252
     t256 = -c2*t254 - s2*t253
     del t253, t254
-    t257 = x74
-    del x74
-    t258 = -x73
-    del x73
-    x84 = -s5*t257
-    t259 = x84 + c5*t25
-    x85 = c5*t257
+    t257 = x71
+    del x71
+    t258 = -x70
+    del x70
+    x81 = -s5*t257
+    t259 = c5*t25 + x81
+    x82 = c5*t257
     del t257
-    t260 = x85 + s5*t25
+    t260 = s5*t25 + x82
     del t25
-    x86 = s4*t258
-    t261 = x86 + c4*t259
-    x87 = c4*t258
-    t262 = x87 - s4*t259
+    x83 = s4*t258
+    t261 = c4*t259 + x83
+    x84 = c4*t258
+    t262 = -s4*t259 + x84
     del t259
     t263 = c3*t261 - s3*t260
     t264 = c3*t260 + s3*t261
     del t261
     t265 = -c2*t264 - s2*t263
     del t263, t264
-    t266 = x78 - x71
+    t266 = -x68 + x75
     t267 = -c5*t209 - s5*t227
     t268 = c5*t227 - s5*t209
     del t209, t227
@@ -7326,14 +7325,14 @@ def regressor(q, qd, qdd, params=None):
     del t269
     t273 = -c2*t272 - s2*t271
     del t271, t272
-    x88 = -x72
-    del x72
-    t274 = -x78 - x88
-    del x78
-    t275 = x76 - s5*t274
-    del x76
-    t276 = x75 + c5*t274
-    del t274, x75
+    x85 = -x69
+    del x69
+    t274 = -x75 - x85
+    del x75
+    t275 = -s5*t274 + x73
+    del x73
+    t276 = c5*t274 + x72
+    del t274, x72
     t277 = c4*t275 - s4*t242
     t278 = -c4*t242 - s4*t275
     del t275
@@ -7342,29 +7341,29 @@ def regressor(q, qd, qdd, params=None):
     del t277
     t281 = -c2*t280 - s2*t279
     del t279, t280
-    t282 = -x79
-    del x79
-    x89 = c5*t282
-    t283 = x89 - s5*t26
-    x90 = s5*t282
+    t282 = -x76
+    del x76
+    x86 = c5*t282
+    t283 = -s5*t26 + x86
+    x87 = s5*t282
     del t282
-    t284 = x90 + c5*t26
+    t284 = c5*t26 + x87
     del t26
-    t285 = -x86 + c4*t283
-    del x86
-    t286 = -x87 - s4*t283
-    del t283, x87
+    t285 = -x83 + c4*t283
+    del x83
+    t286 = -x84 - s4*t283
+    del t283, x84
     t287 = c3*t285 - s3*t284
     t288 = c3*t284 + s3*t285
     del t285
     t289 = -c2*t288 - s2*t287
     del t287, t288
-    t290 = x71 + x88
-    del x71, x88
-    t291 = x81 + c5*t290
-    del x81
-    t292 = -x80 + s5*t290
-    del t290, x80
+    t290 = x68 + x85
+    del x68, x85
+    t291 = c5*t290 + x78
+    del x78
+    t292 = -x77 + s5*t290
+    del t290, x77
     t293 = c4*t291 + s4*t241
     t294 = c4*t241 - s4*t291
     del t291
@@ -7373,10 +7372,10 @@ def regressor(q, qd, qdd, params=None):
     del t293
     t297 = -c2*t296 - s2*t295
     del t295, t296
-    t298 = -x84 - x89
-    del x84, x89
-    t299 = -x85 - x90
-    del x85, x90
+    t298 = -x81 - x86
+    del x81, x86
+    t299 = -x82 - x87
+    del x82, x87
     t300 = c4*t298 + s4*t27
     t301 = c4*t27 - s4*t298
     del t298
@@ -7387,10 +7386,10 @@ def regressor(q, qd, qdd, params=None):
     del t302, t303
     t305 = c6*t36 - s6*t37
     t306 = -c6*t37 - s6*t36
-    t307 = x67 + c5*t305
-    del x67
-    t308 = x68 + s5*t305
-    del x68
+    t307 = c5*t305 + x64
+    del x64
+    t308 = s5*t305 + x65
+    del x65
     t309 = c4*t307 + s4*t306
     t310 = c4*t306 - s4*t307
     del t307
@@ -7398,27 +7397,27 @@ def regressor(q, qd, qdd, params=None):
     t312 = c3*t309 - s3*t308
     t313 = c3*t308 + s3*t309
     del t308, t309
-    x91 = 0.0203*t310
-    x92 = 0.4318*t310
-    t314 = -0.15005*t313 + c3*x92 + s3*x91
-    t315 = -x92 + 0.15005*t312 - c3*x91 + 0.4318*s3*t310
-    del t310, t312, x91, x92
-    t316 = t311 + 0.4318*t313
+    x88 = 0.0203*t310
+    x89 = 0.4318*t310
+    t314 = -0.15005*t313 + c3*x89 + s3*x88
+    t315 = -x89 + 0.15005*t312 - c3*x88 + 0.4318*s3*t310
+    del t310, t312, x88, x89
+    t316 = 0.4318*t313 + t311
     del t313
     t317 = -c2*t315 - s2*t314
     del t314, t315
-    x93 = t31*t31
-    x94 = t32*t32
-    t318 = -x93 - x94
-    x95 = t30*t31
-    t319 = t35 + x95
-    x96 = t30*t32
-    t320 = x96 - t34
-    x97 = s6*t319
-    t321 = -x97 + c6*t318
-    x98 = c6*t319
+    x90 = t31*t31
+    x91 = t32*t32
+    t318 = -x90 - x91
+    x92 = t30*t31
+    t319 = t35 + x92
+    x93 = t30*t32
+    t320 = -t34 + x93
+    x94 = s6*t319
+    t321 = -x94 + c6*t318
+    x95 = c6*t319
     del t319
-    t322 = -x98 - s6*t318
+    t322 = -x95 - s6*t318
     del t318
     t323 = s6*t29
     t324 = c6*t29
@@ -7430,9 +7429,9 @@ def regressor(q, qd, qdd, params=None):
     t329 = c4*t325 + s4*t322
     t330 = c4*t322 - s4*t325
     del t322, t325
-    x99 = 0.4318*t330
-    t331 = x99 + c4*t327 + s4*t324
-    t332 = t328 - 0.0203*t330
+    x96 = 0.4318*t330
+    t331 = c4*t327 + s4*t324 + x96
+    t332 = -0.0203*t330 + t328
     del t330
     t333 = -0.4318*t329 + 0.0203*t326 + c4*t324 - s4*t327
     del t327
@@ -7440,24 +7439,24 @@ def regressor(q, qd, qdd, params=None):
     t335 = c3*t326 + s3*t329
     del t326, t329
     t336 = -0.15005*t335 + c3*t331 - s3*t332
-    t337 = -x99 + 0.15005*t334 + c3*t332 + s3*t331
-    del t331, t332, t334, x99
-    t338 = t333 + 0.4318*t335
+    t337 = -x96 + 0.15005*t334 + c3*t332 + s3*t331
+    del t331, t332, t334, x96
+    t338 = 0.4318*t335 + t333
     del t335
     t339 = -c2*t337 - s2*t336
     del t336, t337
-    t340 = x95 - t35
-    x100 = t30*t30
+    t340 = -t35 + x92
+    x97 = t30*t30
     del t30
-    t341 = -x100 - x94
-    x101 = t31*t32
+    t341 = -x91 - x97
+    x98 = t31*t32
     del t31, t32
-    t342 = t33 + x101
-    x102 = c6*t340
-    t343 = x102 - s6*t341
-    x103 = s6*t340
+    t342 = t33 + x98
+    x99 = c6*t340
+    t343 = -s6*t341 + x99
+    x100 = s6*t340
     del t340
-    t344 = -x103 - c6*t341
+    t344 = -x100 - c6*t341
     del t341
     t345 = c5*t343 - s5*t342
     t346 = c5*t342 + s5*t343
@@ -7467,9 +7466,9 @@ def regressor(q, qd, qdd, params=None):
     t349 = c4*t345 + s4*t344
     t350 = c4*t344 - s4*t345
     del t344, t345
-    x104 = 0.4318*t350
-    t351 = x104 + c4*t347 - s4*t323
-    t352 = t348 - 0.0203*t350
+    x101 = 0.4318*t350
+    t351 = c4*t347 - s4*t323 + x101
+    t352 = -0.0203*t350 + t348
     del t350
     t353 = -0.4318*t349 + 0.0203*t346 - c4*t323 - s4*t347
     del t347
@@ -7477,15 +7476,15 @@ def regressor(q, qd, qdd, params=None):
     t355 = c3*t346 + s3*t349
     del t346, t349
     t356 = -0.15005*t355 + c3*t351 - s3*t352
-    t357 = -x104 + 0.15005*t354 + c3*t352 + s3*t351
-    del t351, t352, t354, x104
-    t358 = t353 + 0.4318*t355
+    t357 = -x101 + 0.15005*t354 + c3*t352 + s3*t351
+    del t351, t352, t354, x101
+    t358 = 0.4318*t355 + t353
     del t355
     t359 = -c2*t357 - s2*t356
     del t356, t357
-    t360 = t34 + x96
-    t361 = x101 - t33
-    t362 = -x100 - x93
+    t360 = t34 + x93
+    t361 = -t33 + x98
+    t362 = -x90 - x97
     t363 = c6*t360 - s6*t361
     t364 = -c6*t361 - s6*t360
     t365 = c5*t363 - s5*t362
@@ -7497,9 +7496,9 @@ def regressor(q, qd, qdd, params=None):
     t369 = c4*t365 + s4*t364
     t370 = c4*t364 - s4*t365
     del t364, t365
-    x105 = 0.4318*t370
-    t371 = x105 + c4*t367 - s4*t305
-    t372 = t368 - 0.0203*t370
+    x102 = 0.4318*t370
+    t371 = c4*t367 - s4*t305 + x102
+    t372 = -0.0203*t370 + t368
     del t370
     t373 = -0.4318*t369 + 0.0203*t366 - c4*t305 - s4*t367
     del t367
@@ -7507,26 +7506,26 @@ def regressor(q, qd, qdd, params=None):
     t375 = c3*t366 + s3*t369
     del t366, t369
     t376 = -0.15005*t375 + c3*t371 - s3*t372
-    t377 = -x105 + 0.15005*t374 + c3*t372 + s3*t371
-    del t371, t372, t374, x105
-    t378 = t373 + 0.4318*t375
+    t377 = -x102 + 0.15005*t374 + c3*t372 + s3*t371
+    del t371, t372, t374, x102
+    t378 = 0.4318*t375 + t373
     del t375
     t379 = -c2*t377 - s2*t376
     del t376, t377
-    t380 = x96
-    del x96
-    t381 = -x95
-    del x95
-    x106 = -s6*t380
-    t382 = x106 + c6*t33
-    x107 = c6*t380
+    t380 = x93
+    del x93
+    t381 = -x92
+    del x92
+    x103 = -s6*t380
+    t382 = c6*t33 + x103
+    x104 = c6*t380
     del t380
-    t383 = -x107 - s6*t33
+    t383 = -x104 - s6*t33
     del t33
-    x108 = s5*t381
-    t384 = -x108 + c5*t382
-    x109 = c5*t381
-    t385 = x109 + s5*t382
+    x105 = s5*t381
+    t384 = -x105 + c5*t382
+    x106 = c5*t381
+    t385 = s5*t382 + x106
     del t382
     t386 = c4*t384 + s4*t383
     t387 = c4*t383 - s4*t384
@@ -7536,7 +7535,7 @@ def regressor(q, qd, qdd, params=None):
     del t386
     t390 = -c2*t389 - s2*t388
     del t388, t389
-    t391 = x100 - x93
+    t391 = -x90 + x97
     t392 = -c6*t320 - s6*t342
     t393 = s6*t320 - c6*t342
     del t320, t342
@@ -7551,14 +7550,14 @@ def regressor(q, qd, qdd, params=None):
     del t396
     t400 = -c2*t399 - s2*t398
     del t398, t399
-    x110 = -x94
-    del x94
-    t401 = -x100 - x110
-    del x100
-    t402 = x98 - s6*t401
-    del x98
-    t403 = -x97 - c6*t401
-    del t401, x97
+    x107 = -x91
+    del x91
+    t401 = -x107 - x97
+    del x97
+    t402 = -s6*t401 + x95
+    del x95
+    t403 = -x94 - c6*t401
+    del t401, x94
     t404 = c5*t402 + s5*t361
     t405 = s5*t402 - c5*t361
     del t402
@@ -7570,18 +7569,18 @@ def regressor(q, qd, qdd, params=None):
     del t406
     t410 = -c2*t409 - s2*t408
     del t408, t409
-    t411 = -x101
-    del x101
-    x111 = c6*t411
-    t412 = x111 - s6*t34
-    x112 = s6*t411
+    t411 = -x98
+    del x98
+    x108 = c6*t411
+    t412 = -s6*t34 + x108
+    x109 = s6*t411
     del t411
-    t413 = -x112 - c6*t34
+    t413 = -x109 - c6*t34
     del t34
-    t414 = x108 + c5*t412
-    del x108
-    t415 = -x109 + s5*t412
-    del t412, x109
+    t414 = c5*t412 + x105
+    del x105
+    t415 = -x106 + s5*t412
+    del t412, x106
     t416 = c4*t414 + s4*t413
     t417 = c4*t413 - s4*t414
     del t414
@@ -7590,12 +7589,12 @@ def regressor(q, qd, qdd, params=None):
     del t416
     t420 = -c2*t419 - s2*t418
     del t418, t419
-    t421 = x110 + x93
-    del x110, x93
-    t422 = x103 + c6*t421
-    del c6, x103
-    t423 = x102 - s6*t421
-    del s6, t421, x102
+    t421 = x107 + x90
+    del x107, x90
+    t422 = c6*t421 + x100
+    del c6, x100
+    t423 = -s6*t421 + x99
+    del s6, t421, x99
     t424 = c5*t422 - s5*t360
     t425 = c5*t360 + s5*t422
     del t422
@@ -7607,10 +7606,10 @@ def regressor(q, qd, qdd, params=None):
     del t426
     t430 = -c2*t429 - s2*t428
     del t428, t429
-    t431 = -x106 - x111
-    del x106, x111
-    t432 = x107 + x112
-    del x107, x112
+    t431 = -x103 - x108
+    del x103, x108
+    t432 = x104 + x109
+    del x104, x109
     t433 = c5*t431 - s5*t35
     t434 = c5*t35 + s5*t431
     del c5, s5, t431
@@ -7622,9 +7621,9 @@ def regressor(q, qd, qdd, params=None):
     del c3, s3, t435
     t439 = -c2*t438 - s2*t437
     del c2, s2, t437, t438
-    x113 = -t79
+    x110 = -t79
     del t79
-    x114 = -t87
+    x111 = -t87
     Y = np.empty(shape + (6, 72))
     Y[..., 0, 0] = 0.0
     Y[..., 0, 1] = 0.0
@@ -7709,8 +7708,8 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 1, 8] = 0.0
     Y[..., 1, 9] = 0.0
     Y[..., 1, 10] = 0.0
-    Y[..., 1, 11] = x6
-    Y[..., 1, 12] = x2
+    Y[..., 1, 11] = x5
+    Y[..., 1, 12] = x1
     Y[..., 1, 13] = 0.0
     Y[..., 1, 14] = t46
     Y[..., 1, 15] = t48
@@ -7724,8 +7723,8 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 1, 23] = 0.4318*t82
     Y[..., 1, 24] = t87
     Y[..., 1, 25] = t91
-    Y[..., 1, 26] = x113
-    Y[..., 1, 27] = x114
+    Y[..., 1, 26] = x110
+    Y[..., 1, 27] = x111
     Y[..., 1, 28] = t78
     Y[..., 1, 29] = t9
     Y[..., 1, 30] = t117
@@ -7796,8 +7795,8 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 2, 23] = 0.0
     Y[..., 2, 24] = t87
     Y[..., 2, 25] = t91
-    Y[..., 2, 26] = x113
-    Y[..., 2, 27] = x114
+    Y[..., 2, 26] = x110
+    Y[..., 2, 27] = x111
     Y[..., 2, 28] = t78
     Y[..., 2, 29] = t9
     Y[..., 2, 30] = t112
@@ -8064,7 +8063,7 @@ def regressor(q, qd, qdd, params=None):
 def base_regressor(q, qd, qdd, params=None):
     """Base regressor Yb(q, qd, qdd), n x 48: tau = Yb pb (the independent columns of Y).
 
-    (6.45)-(6.53) linear in the base parameters; 539 mul, 369 add, 0 div, calls: cos 5, sign 6, sin 5.
+    (6.45)-(6.53) linear in the base parameters; 540 mul, 369 add, 0 div, calls: cos 5, sign 6, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -8103,280 +8102,274 @@ def base_regressor(q, qd, qdd, params=None):
     s6 = np.sin(q6)
     del q6
     t0 = -qd1*s2
-    t1 = -c2*qd1
-    x0 = qd2*t1
-    t2 = x0 - qdd1*s2
-    x1 = qd2*t0
-    t3 = -x1 - c2*qdd1
+    t1 = -qd1*c2
+    t2 = qd2*t1 - qdd1*s2
+    x0 = qd2*t0
+    t3 = -x0 - qdd1*c2
     t4 = c3*t0 + s3*t1
     t5 = c3*t1 - s3*t0
     t6 = qd2 + qd3
-    t7 = c3*t2 + qd3*t5 + s3*t3
+    t7 = qd3*t5 + c3*t2 + s3*t3
     t8 = c3*t3 - qd3*t4 - s3*t2
     t9 = qdd2 + qdd3
     del qdd3
-    x2 = 9.81*s2
-    x3 = t1*t1
-    x4 = -0.15005*t0 + 0.4318*qd2
-    x5 = -x2 - 0.4318*x3 + 0.15005*t3 - qd2*x4
-    x6 = -9.81*c2
-    x7 = t0*t1
+    x1 = 9.81*s2
+    x2 = t1*t1
+    x3 = -0.15005*t0 + 0.4318*qd2
+    x4 = -x1 - 0.4318*x2 + 0.15005*t3 - qd2*x3
+    x5 = -9.81*c2
+    x6 = t0*t1
+    x7 = qd2*t1
     del t1
-    x81 = x0 - t2
-    x82 = qdd2 + x7
-    x8 = x6 + 0.4318*x82 + 0.15005*x81
-    del x81, x82
-    t10 = c3*x5 + s3*x8
-    t11 = c3*x8 - s3*x5
-    del x5, x8
-    t12 = -0.15005*x3 - 0.4318*t3 + t0*x4
-    del x4
+    x78 = -t2 + x7
+    x79 = qdd2 + x6
+    x8 = 0.4318*x79 + 0.15005*x78 + x5
+    del x78, x79
+    t10 = c3*x4 + s3*x8
+    t11 = c3*x8 - s3*x4
+    del x4, x8
+    t12 = -0.15005*x2 - 0.4318*t3 + t0*x3
+    del x3
     t13 = c4*t4 - s4*t6
     t14 = -c4*t6 - s4*t4
     t15 = qd4 + t5
-    t16 = c4*t7 + qd4*t14 - s4*t9
-    t17 = -c4*t9 - qd4*t13 - s4*t7
+    t16 = qd4*t14 + c4*t7 - s4*t9
+    t17 = -qd4*t13 - c4*t9 - s4*t7
     t18 = qdd4 + t8
     del qdd4
     x9 = t6*t6
     x10 = -0.0203*t5 + 0.4318*t4
-    x11 = t10 - 0.4318*t9 - 0.0203*x9 + t5*x10
+    x11 = -0.4318*t9 - 0.0203*x9 + t5*x10 + t10
     x12 = t4*t6
     x13 = t5*t6
     del t6
-    x83 = x12 - t8
-    x84 = t7 + x13
-    x14 = t12 + 0.0203*x83 + 0.4318*x84
-    del x83, x84
+    x80 = -t8 + x12
+    x81 = t7 + x13
+    x14 = 0.0203*x80 + 0.4318*x81 + t12
+    del x80, x81
     t19 = c4*x11 - s4*x14
     t20 = -c4*x14 - s4*x11
     del x11, x14
-    t21 = t11 - 0.4318*x9 + 0.0203*t9 - t4*x10
+    t21 = -0.4318*x9 + 0.0203*t9 - t4*x10 + t11
     del x10
     t22 = c5*t13 + s5*t15
     t23 = c5*t15 - s5*t13
     t24 = qd5 - t14
-    t25 = c5*t16 + qd5*t23 + s5*t18
+    t25 = qd5*t23 + c5*t16 + s5*t18
     t26 = c5*t18 - qd5*t22 - s5*t16
-    x15 = -t17
-    t27 = qdd5 + x15
+    t27 = qdd5 - t17
     del qdd5
     t28 = c5*t19 + s5*t21
     t29 = c5*t21 - s5*t19
     t30 = c6*t22 - s6*t24
     t31 = -c6*t24 - s6*t22
     t32 = qd6 + t23
-    t33 = c6*t25 + qd6*t31 - s6*t27
-    t34 = -c6*t27 - qd6*t30 - s6*t25
+    t33 = qd6*t31 + c6*t25 - s6*t27
+    t34 = -qd6*t30 - c6*t27 - s6*t25
     t35 = qdd6 + t26
     del qdd6
     t36 = c6*t28 + s6*t20
     t37 = c6*t20 - s6*t28
-    t38 = x0
-    t39 = -x1
-    t40 = qdd2 + x7
-    t41 = x1 - t3
-    x16 = -x7
+    t38 = x7
+    t39 = -x0
+    t40 = qdd2 + x6
+    t41 = -t3 + x0
+    t42 = -qdd2 + x6
+    t43 = t2 + x7
+    t44 = t3 + x0
+    del t3, x0
+    t45 = -t2 + x7
     del x7
-    t42 = -qdd2 - x16
-    t43 = t2 + x0
-    t44 = t3 + x1
-    del t3, x1
-    t45 = x0 - t2
-    del x0
-    t46 = x16
-    del x16
-    x17 = c2*t39
+    t46 = -x6
+    del x6
+    x15 = c2*t39
     del t39
-    t47 = x17 - s2*t2
+    t47 = -s2*t2 + x15
     del t2
-    x18 = t0*t0
+    x16 = t0*t0
     del t0
-    x19 = -x3
-    del x3
-    t48 = x18 + x19
+    t48 = -x2 + x16
     t49 = s2*t41 - c2*t43
     del t41, t43
-    x20 = qd2*qd2
-    t50 = x20 - x18
-    del x18
+    x17 = -qd2*qd2
+    t50 = -x16 - x17
+    del x16
     t51 = -c2*t50 - s2*t40
     del t40, t50
-    t52 = -x19 - x20
-    del x19, x20
+    t52 = x17 + x2
+    del x17, x2
     t53 = c2*t42 - s2*t52
     del t42, t52
-    t54 = -x17 - s2*t38
-    del t38, x17
-    x21 = t5*t5
-    t55 = -x21 - x9
-    x22 = t4*t5
+    t54 = -x15 - s2*t38
+    del t38, x15
+    x18 = t5*t5
+    t55 = -x18 - x9
+    x19 = t4*t5
     del t5
-    t56 = t9 + x22
-    t57 = x12 - t8
-    x23 = s3*t56
-    t58 = -x23 + c3*t55
-    x24 = c3*t56
+    t56 = t9 + x19
+    t57 = -t8 + x12
+    x20 = s3*t56
+    t58 = -x20 + c3*t55
+    x21 = c3*t56
     del t56
-    t59 = x24 + s3*t55
+    t59 = s3*t55 + x21
     del t55
-    x25 = s3*t12
-    t60 = x25 - 0.15005*t59
-    x26 = c3*t12
+    x22 = s3*t12
+    t60 = -0.15005*t59 + x22
+    x23 = c3*t12
     del t12
-    t61 = -x26 - 0.4318*t57 + 0.15005*t58
+    t61 = -x23 - 0.4318*t57 + 0.15005*t58
     del t58
-    t62 = t11 + 0.4318*t59
+    t62 = 0.4318*t59 + t11
     del t59
     t63 = -c2*t61 - s2*t60
     del t60, t61
-    t64 = x22 - t9
-    x27 = t4*t4
+    t64 = -t9 + x19
+    x24 = t4*t4
     del t4
-    t65 = -x27 - x9
+    t65 = -x24 - x9
     t66 = t7 + x13
-    x28 = c3*t64
-    t67 = x28 - s3*t65
-    x29 = s3*t64
+    x25 = c3*t64
+    t67 = -s3*t65 + x25
+    x26 = s3*t64
     del t64
-    t68 = x29 + c3*t65
+    t68 = c3*t65 + x26
     del t65
-    t69 = x26 - 0.15005*t68
-    del x26
-    t70 = x25 - 0.4318*t66 + 0.15005*t67
-    del t67, x25
+    t69 = -0.15005*t68 + x23
+    del x23
+    t70 = -0.4318*t66 + 0.15005*t67 + x22
+    del t67, x22
     t71 = -t10 + 0.4318*t68
     del t68
     t72 = -c2*t70 - s2*t69
     del t69, t70
     t73 = t8 + x12
     del t8
-    t74 = x13 - t7
+    t74 = -t7 + x13
     t75 = x12
     del x12
-    t76 = -x22
-    del x22
-    x30 = -s3*t75
-    t77 = x30 + c3*t7
-    x31 = c3*t75
+    t76 = -x19
+    del x19
+    x27 = -s3*t75
+    t77 = c3*t7 + x27
+    x28 = c3*t75
     del t75
-    t78 = x31 + s3*t7
+    t78 = s3*t7 + x28
     del t7
     t79 = -c2*t78 - s2*t77
     del t77, t78
-    t80 = x27 - x21
+    t80 = -x18 + x24
     t81 = -c3*t57 - s3*t66
     t82 = c3*t66 - s3*t57
     del t57, t66
     t83 = -c2*t82 - s2*t81
     del t81, t82
-    x32 = -x9
+    x29 = -x9
     del x9
-    t84 = -x27 - x32
-    del x27
-    t85 = x24 - s3*t84
+    t84 = -x24 - x29
     del x24
-    t86 = x23 + c3*t84
-    del t84, x23
+    t85 = -s3*t84 + x21
+    del x21
+    t86 = c3*t84 + x20
+    del t84, x20
     t87 = -c2*t86 - s2*t85
     del t85, t86
     t88 = -x13
     del x13
-    t89 = x21 + x32
-    del x21, x32
-    t90 = x29 + c3*t89
-    del x29
-    t91 = -x28 + s3*t89
-    del t89, x28
+    t89 = x18 + x29
+    del x18, x29
+    t90 = c3*t89 + x26
+    del x26
+    t91 = -x25 + s3*t89
+    del t89, x25
     t92 = -c2*t91 - s2*t90
     del t90, t91
-    t93 = -x30 - c3*t88
-    del x30
-    t94 = -x31 - s3*t88
-    del t88, x31
+    t93 = -x27 - c3*t88
+    del x27
+    t94 = -x28 - s3*t88
+    del t88, x28
     t95 = -c2*t94 - s2*t93
     del t93, t94
-    x33 = t14*t14
-    x34 = t15*t15
-    t96 = -x33 - x34
-    x35 = t13*t14
-    t97 = t18 + x35
-    x36 = t13*t15
-    t98 = x15 + x36
-    del x15
-    x37 = s4*t97
-    t99 = -x37 + c4*t96
-    x38 = c4*t97
+    x30 = t14*t14
+    x31 = t15*t15
+    t96 = -x30 - x31
+    x32 = t13*t14
+    t97 = t18 + x32
+    x33 = t13*t15
+    t98 = -t17 + x33
+    x34 = s4*t97
+    t99 = -x34 + c4*t96
+    x35 = c4*t97
     del t97
-    t100 = -x38 - s4*t96
+    t100 = -x35 - s4*t96
     del t96
-    x39 = 0.4318*t100
-    x40 = s4*t21
-    t101 = x39 + x40
-    t102 = t20 - 0.0203*t100
+    x36 = 0.4318*t100
+    x37 = s4*t21
+    t101 = x36 + x37
+    t102 = -0.0203*t100 + t20
     del t100
-    x41 = c4*t21
+    x38 = c4*t21
     del t21
-    t103 = x41 - 0.4318*t99 + 0.0203*t98
+    t103 = -0.4318*t99 + 0.0203*t98 + x38
     t104 = c3*t99 - s3*t98
     t105 = c3*t98 + s3*t99
     del t99
     t106 = -0.15005*t105 + c3*t101 - s3*t102
-    t107 = -x39 + 0.15005*t104 + c3*t102 + s3*t101
-    del t101, t102, t104, x39
-    t108 = t103 + 0.4318*t105
+    t107 = -x36 + 0.15005*t104 + c3*t102 + s3*t101
+    del t101, t102, t104, x36
+    t108 = 0.4318*t105 + t103
     del t105
     t109 = -c2*t107 - s2*t106
     del t106, t107
-    t110 = x35 - t18
-    x42 = t13*t13
+    t110 = -t18 + x32
+    x39 = t13*t13
     del t13
-    t111 = -x34 - x42
-    x43 = t14*t15
+    t111 = -x31 - x39
+    x40 = t14*t15
     del t14, t15
-    t112 = t16 + x43
-    x44 = c4*t110
-    t113 = x44 - s4*t111
-    x45 = s4*t110
+    t112 = t16 + x40
+    x41 = c4*t110
+    t113 = -s4*t111 + x41
+    x42 = s4*t110
     del t110
-    t114 = -x45 - c4*t111
+    t114 = -x42 - c4*t111
     del t111
-    x46 = 0.4318*t114
-    t115 = x41 + x46
-    del x41
+    x43 = 0.4318*t114
+    t115 = x38 + x43
+    del x38
     t116 = -t19 - 0.0203*t114
     del t114
-    t117 = -x40 - 0.4318*t113 + 0.0203*t112
-    del x40
+    t117 = -x37 - 0.4318*t113 + 0.0203*t112
+    del x37
     t118 = c3*t113 - s3*t112
     t119 = c3*t112 + s3*t113
     del t113
     t120 = -0.15005*t119 + c3*t115 - s3*t116
-    t121 = -x46 + 0.15005*t118 + c3*t116 + s3*t115
-    del t115, t116, t118, x46
-    t122 = t117 + 0.4318*t119
+    t121 = -x43 + 0.15005*t118 + c3*t116 + s3*t115
+    del t115, t116, t118, x43
+    t122 = 0.4318*t119 + t117
     del t119
     t123 = -c2*t121 - s2*t120
     del t120, t121
-    t124 = t17 + x36
+    t124 = t17 + x33
     del t17
-    t125 = x43 - t16
-    t126 = x36
-    del x36
-    t127 = -x35
-    del x35
-    x47 = -s4*t126
-    t128 = x47 + c4*t16
-    x48 = c4*t126
+    t125 = -t16 + x40
+    t126 = x33
+    del x33
+    t127 = -x32
+    del x32
+    x44 = -s4*t126
+    t128 = c4*t16 + x44
+    x45 = c4*t126
     del t126
-    t129 = -x48 - s4*t16
+    t129 = -x45 - s4*t16
     del t16
     t130 = c3*t128 - s3*t127
     t131 = c3*t127 + s3*t128
     del t128
     t132 = -c2*t131 - s2*t130
     del t130, t131
-    t133 = x42 - x33
+    t133 = -x30 + x39
     t134 = -c4*t98 - s4*t112
     t135 = s4*t98 - c4*t112
     del t112, t98
@@ -8385,117 +8378,117 @@ def base_regressor(q, qd, qdd, params=None):
     del t134
     t138 = -c2*t137 - s2*t136
     del t136, t137
-    x49 = -x34
-    del x34
-    t139 = -x42 - x49
-    del x42
-    t140 = x38 - s4*t139
-    del x38
-    t141 = -x37 - c4*t139
-    del t139, x37
+    x46 = -x31
+    del x31
+    t139 = -x39 - x46
+    del x39
+    t140 = -s4*t139 + x35
+    del x35
+    t141 = -x34 - c4*t139
+    del t139, x34
     t142 = c3*t140 + s3*t125
     t143 = s3*t140 - c3*t125
     del t140
     t144 = -c2*t143 - s2*t142
     del t142, t143
-    t145 = -x43
-    del x43
-    t146 = x33 + x49
-    del x33, x49
-    t147 = x45 + c4*t146
-    del x45
-    t148 = x44 - s4*t146
-    del t146, x44
+    t145 = -x40
+    del x40
+    t146 = x30 + x46
+    del x30, x46
+    t147 = c4*t146 + x42
+    del x42
+    t148 = -s4*t146 + x41
+    del t146, x41
     t149 = c3*t147 - s3*t124
     t150 = c3*t124 + s3*t147
     del t147
     t151 = -c2*t150 - s2*t149
     del t149, t150
-    t152 = -x47 - c4*t145
-    del x47
-    t153 = x48 + s4*t145
-    del t145, x48
+    t152 = -x44 - c4*t145
+    del x44
+    t153 = s4*t145 + x45
+    del t145, x45
     t154 = c3*t152 - s3*t18
     t155 = c3*t18 + s3*t152
     del t152
     t156 = -c2*t155 - s2*t154
     del t154, t155
-    x50 = t23*t23
-    x51 = t24*t24
-    t157 = -x50 - x51
-    x52 = t22*t23
-    t158 = t27 + x52
-    x53 = t22*t24
-    t159 = x53 - t26
-    x54 = s5*t158
-    t160 = -x54 + c5*t157
-    x55 = c5*t158
+    x47 = t23*t23
+    x48 = t24*t24
+    t157 = -x47 - x48
+    x49 = t22*t23
+    t158 = t27 + x49
+    x50 = t22*t24
+    t159 = -t26 + x50
+    x51 = s5*t158
+    t160 = -x51 + c5*t157
+    x52 = c5*t158
     del t158
-    t161 = x55 + s5*t157
+    t161 = s5*t157 + x52
     del t157
     t162 = -s5*t20
     t163 = c5*t20
     t164 = c4*t160 + s4*t159
     t165 = c4*t159 - s4*t160
     del t160
-    x56 = 0.4318*t165
-    t166 = x56 + c4*t162 + s4*t29
-    t167 = t163 - 0.0203*t165
+    x53 = 0.4318*t165
+    t166 = c4*t162 + s4*t29 + x53
+    t167 = -0.0203*t165 + t163
     del t165
     t168 = -0.4318*t164 + 0.0203*t161 + c4*t29 - s4*t162
     t169 = c3*t164 - s3*t161
     t170 = c3*t161 + s3*t164
     del t161, t164
     t171 = -0.15005*t170 + c3*t166 - s3*t167
-    t172 = -x56 + 0.15005*t169 + c3*t167 + s3*t166
-    del t166, t167, t169, x56
-    t173 = t168 + 0.4318*t170
+    t172 = -x53 + 0.15005*t169 + c3*t167 + s3*t166
+    del t166, t167, t169, x53
+    t173 = 0.4318*t170 + t168
     del t170
     t174 = -c2*t172 - s2*t171
     del t171, t172
-    t175 = x52 - t27
-    x57 = t22*t22
+    t175 = -t27 + x49
+    x54 = t22*t22
     del t22
-    t176 = -x51 - x57
-    x58 = t23*t24
+    t176 = -x48 - x54
+    x55 = t23*t24
     del t23, t24
-    t177 = t25 + x58
-    x59 = c5*t175
-    t178 = x59 - s5*t176
-    x60 = s5*t175
+    t177 = t25 + x55
+    x56 = c5*t175
+    t178 = -s5*t176 + x56
+    x57 = s5*t175
     del t175
-    t179 = x60 + c5*t176
+    t179 = c5*t176 + x57
     del t176
     t180 = c4*t178 + s4*t177
     t181 = c4*t177 - s4*t178
     del t178
-    x61 = -0.4318*t181
-    t182 = -x61 - c4*t163 - s4*t28
-    t183 = t162 - 0.0203*t181
+    x58 = -0.4318*t181
+    t182 = -x58 - c4*t163 - s4*t28
+    t183 = -0.0203*t181 + t162
     del t181
     t184 = -0.4318*t180 + 0.0203*t179 + s4*t163 - c4*t28
     t185 = c3*t180 - s3*t179
     t186 = c3*t179 + s3*t180
     del t179, t180
     t187 = -0.15005*t186 + c3*t182 - s3*t183
-    t188 = x61 + 0.15005*t185 + c3*t183 + s3*t182
-    del t182, t183, t185, x61
-    t189 = t184 + 0.4318*t186
+    t188 = 0.15005*t185 + c3*t183 + s3*t182 + x58
+    del t182, t183, t185, x58
+    t189 = 0.4318*t186 + t184
     del t186
     t190 = -c2*t188 - s2*t187
     del t187, t188
-    t191 = t26 + x53
+    t191 = t26 + x50
     del t26
-    t192 = x58 - t25
-    t193 = x53
-    del x53
-    t194 = -x52
-    del x52
-    x62 = -s5*t193
-    t195 = x62 + c5*t25
-    x63 = c5*t193
+    t192 = -t25 + x55
+    t193 = x50
+    del x50
+    t194 = -x49
+    del x49
+    x59 = -s5*t193
+    t195 = c5*t25 + x59
+    x60 = c5*t193
     del t193
-    t196 = x63 + s5*t25
+    t196 = s5*t25 + x60
     del t25
     t197 = c4*t195 + s4*t194
     t198 = c4*t194 - s4*t195
@@ -8505,7 +8498,7 @@ def base_regressor(q, qd, qdd, params=None):
     del t197
     t201 = -c2*t200 - s2*t199
     del t199, t200
-    t202 = x57 - x50
+    t202 = -x47 + x54
     t203 = -c5*t159 - s5*t177
     t204 = c5*t177 - s5*t159
     del t159, t177
@@ -8517,14 +8510,14 @@ def base_regressor(q, qd, qdd, params=None):
     del t205
     t209 = -c2*t208 - s2*t207
     del t207, t208
-    x64 = -x51
-    del x51
-    t210 = -x57 - x64
-    del x57
-    t211 = x55 - s5*t210
-    del x55
-    t212 = x54 + c5*t210
-    del t210, x54
+    x61 = -x48
+    del x48
+    t210 = -x54 - x61
+    del x54
+    t211 = -s5*t210 + x52
+    del x52
+    t212 = c5*t210 + x51
+    del t210, x51
     t213 = c4*t211 - s4*t192
     t214 = -c4*t192 - s4*t211
     del t211
@@ -8533,14 +8526,14 @@ def base_regressor(q, qd, qdd, params=None):
     del t213
     t217 = -c2*t216 - s2*t215
     del t215, t216
-    t218 = -x58
-    del x58
-    t219 = x50 + x64
-    del x50, x64
-    t220 = x60 + c5*t219
-    del x60
-    t221 = -x59 + s5*t219
-    del t219, x59
+    t218 = -x55
+    del x55
+    t219 = x47 + x61
+    del x47, x61
+    t220 = c5*t219 + x57
+    del x57
+    t221 = -x56 + s5*t219
+    del t219, x56
     t222 = c4*t220 + s4*t191
     t223 = c4*t191 - s4*t220
     del t220
@@ -8549,10 +8542,10 @@ def base_regressor(q, qd, qdd, params=None):
     del t222
     t226 = -c2*t225 - s2*t224
     del t224, t225
-    t227 = -x62 - c5*t218
-    del x62
-    t228 = -x63 - s5*t218
-    del t218, x63
+    t227 = -x59 - c5*t218
+    del x59
+    t228 = -x60 - s5*t218
+    del t218, x60
     t229 = c4*t227 + s4*t27
     t230 = c4*t27 - s4*t227
     del t227
@@ -8561,18 +8554,18 @@ def base_regressor(q, qd, qdd, params=None):
     del t229
     t233 = -c2*t232 - s2*t231
     del t231, t232
-    x65 = t31*t31
-    x66 = t32*t32
-    t234 = -x65 - x66
-    x67 = t30*t31
-    t235 = t35 + x67
-    x68 = t30*t32
-    t236 = x68 - t34
-    x69 = s6*t235
-    t237 = -x69 + c6*t234
-    x70 = c6*t235
+    x62 = t31*t31
+    x63 = t32*t32
+    t234 = -x62 - x63
+    x64 = t30*t31
+    t235 = t35 + x64
+    x65 = t30*t32
+    t236 = -t34 + x65
+    x66 = s6*t235
+    t237 = -x66 + c6*t234
+    x67 = c6*t235
     del t235
-    t238 = -x70 - s6*t234
+    t238 = -x67 - s6*t234
     del t234
     t239 = s6*t29
     t240 = c6*t29
@@ -8584,9 +8577,9 @@ def base_regressor(q, qd, qdd, params=None):
     t245 = c4*t241 + s4*t238
     t246 = c4*t238 - s4*t241
     del t238, t241
-    x71 = 0.4318*t246
-    t247 = x71 + c4*t243 + s4*t240
-    t248 = t244 - 0.0203*t246
+    x68 = 0.4318*t246
+    t247 = c4*t243 + s4*t240 + x68
+    t248 = -0.0203*t246 + t244
     del t246
     t249 = -0.4318*t245 + 0.0203*t242 + c4*t240 - s4*t243
     del t243
@@ -8594,24 +8587,24 @@ def base_regressor(q, qd, qdd, params=None):
     t251 = c3*t242 + s3*t245
     del t242, t245
     t252 = -0.15005*t251 + c3*t247 - s3*t248
-    t253 = -x71 + 0.15005*t250 + c3*t248 + s3*t247
-    del t247, t248, t250, x71
-    t254 = t249 + 0.4318*t251
+    t253 = -x68 + 0.15005*t250 + c3*t248 + s3*t247
+    del t247, t248, t250, x68
+    t254 = 0.4318*t251 + t249
     del t251
     t255 = -c2*t253 - s2*t252
     del t252, t253
-    t256 = x67 - t35
-    x72 = t30*t30
+    t256 = -t35 + x64
+    x69 = t30*t30
     del t30
-    t257 = -x66 - x72
-    x73 = t31*t32
+    t257 = -x63 - x69
+    x70 = t31*t32
     del t31, t32
-    t258 = t33 + x73
-    x74 = c6*t256
-    t259 = x74 - s6*t257
-    x75 = s6*t256
+    t258 = t33 + x70
+    x71 = c6*t256
+    t259 = -s6*t257 + x71
+    x72 = s6*t256
     del t256
-    t260 = -x75 - c6*t257
+    t260 = -x72 - c6*t257
     del t257
     t261 = c5*t259 - s5*t258
     t262 = c5*t258 + s5*t259
@@ -8621,9 +8614,9 @@ def base_regressor(q, qd, qdd, params=None):
     t265 = c4*t261 + s4*t260
     t266 = c4*t260 - s4*t261
     del t260, t261
-    x76 = 0.4318*t266
-    t267 = x76 + c4*t263 - s4*t239
-    t268 = t264 - 0.0203*t266
+    x73 = 0.4318*t266
+    t267 = c4*t263 - s4*t239 + x73
+    t268 = -0.0203*t266 + t264
     del t266
     t269 = -0.4318*t265 + 0.0203*t262 - c4*t239 - s4*t263
     del t263
@@ -8631,24 +8624,24 @@ def base_regressor(q, qd, qdd, params=None):
     t271 = c3*t262 + s3*t265
     del t262, t265
     t272 = -0.15005*t271 + c3*t267 - s3*t268
-    t273 = -x76 + 0.15005*t270 + c3*t268 + s3*t267
-    del t267, t268, t270, x76
-    t274 = t269 + 0.4318*t271
+    t273 = -x73 + 0.15005*t270 + c3*t268 + s3*t267
+    del t267, t268, t270, x73
+    t274 = 0.4318*t271 + t269
     del t271
     t275 = -c2*t273 - s2*t272
     del t272, t273
-    t276 = t34 + x68
+    t276 = t34 + x65
     del t34
-    t277 = x73 - t33
-    t278 = x68
-    del x68
-    t279 = -x67
-    del x67
-    x77 = -s6*t278
-    t280 = x77 + c6*t33
-    x78 = c6*t278
+    t277 = -t33 + x70
+    t278 = x65
+    del x65
+    t279 = -x64
+    del x64
+    x74 = -s6*t278
+    t280 = c6*t33 + x74
+    x75 = c6*t278
     del t278
-    t281 = -x78 - s6*t33
+    t281 = -x75 - s6*t33
     del t33
     t282 = c5*t280 - s5*t279
     t283 = c5*t279 + s5*t280
@@ -8661,7 +8654,7 @@ def base_regressor(q, qd, qdd, params=None):
     del t284
     t288 = -c2*t287 - s2*t286
     del t286, t287
-    t289 = x72 - x65
+    t289 = -x62 + x69
     t290 = -c6*t236 - s6*t258
     t291 = s6*t236 - c6*t258
     del t236, t258
@@ -8676,14 +8669,14 @@ def base_regressor(q, qd, qdd, params=None):
     del t294
     t298 = -c2*t297 - s2*t296
     del t296, t297
-    x79 = -x66
-    del x66
-    t299 = -x72 - x79
-    del x72
-    t300 = x70 - s6*t299
-    del x70
-    t301 = -x69 - c6*t299
-    del t299, x69
+    x76 = -x63
+    del x63
+    t299 = -x69 - x76
+    del x69
+    t300 = -s6*t299 + x67
+    del x67
+    t301 = -x66 - c6*t299
+    del t299, x66
     t302 = c5*t300 + s5*t277
     t303 = s5*t300 - c5*t277
     del t300
@@ -8695,14 +8688,14 @@ def base_regressor(q, qd, qdd, params=None):
     del t304
     t308 = -c2*t307 - s2*t306
     del t306, t307
-    t309 = -x73
-    del x73
-    t310 = x65 + x79
-    del x65, x79
-    t311 = x75 + c6*t310
-    del x75
-    t312 = x74 - s6*t310
-    del t310, x74
+    t309 = -x70
+    del x70
+    t310 = x62 + x76
+    del x62, x76
+    t311 = c6*t310 + x72
+    del x72
+    t312 = -s6*t310 + x71
+    del t310, x71
     t313 = c5*t311 - s5*t276
     t314 = c5*t276 + s5*t311
     del t311
@@ -8714,10 +8707,10 @@ def base_regressor(q, qd, qdd, params=None):
     del t315
     t319 = -c2*t318 - s2*t317
     del t317, t318
-    t320 = -x77 - c6*t309
-    del c6, x77
-    t321 = x78 + s6*t309
-    del s6, t309, x78
+    t320 = -x74 - c6*t309
+    del c6, x74
+    t321 = s6*t309 + x75
+    del s6, t309, x75
     t322 = c5*t320 - s5*t35
     t323 = c5*t35 + s5*t320
     del c5, s5, t320
@@ -8729,7 +8722,7 @@ def base_regressor(q, qd, qdd, params=None):
     del c3, s3, t324
     t328 = -c2*t327 - s2*t326
     del c2, s2, t326, t327
-    x80 = -t74
+    x77 = -t74
     del t74
     Yb = np.empty(shape + (6, 48))
     Yb[..., 0, 0] = qdd1
@@ -8781,8 +8774,8 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 0, 46] = 0.0
     Yb[..., 0, 47] = 0.0
     Yb[..., 1, 0] = 0.0
-    Yb[..., 1, 1] = x6
-    Yb[..., 1, 2] = x2
+    Yb[..., 1, 1] = x5
+    Yb[..., 1, 2] = x1
     Yb[..., 1, 3] = t46
     Yb[..., 1, 4] = t48
     Yb[..., 1, 5] = -t45
@@ -8792,7 +8785,7 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 1, 9] = t71
     Yb[..., 1, 10] = t76
     Yb[..., 1, 11] = t80
-    Yb[..., 1, 12] = x80
+    Yb[..., 1, 12] = x77
     Yb[..., 1, 13] = t73
     Yb[..., 1, 14] = t9
     Yb[..., 1, 15] = t108
@@ -8840,7 +8833,7 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 2, 9] = -t10
     Yb[..., 2, 10] = t76
     Yb[..., 2, 11] = t80
-    Yb[..., 2, 12] = x80
+    Yb[..., 2, 12] = x77
     Yb[..., 2, 13] = t73
     Yb[..., 2, 14] = t9
     Yb[..., 2, 15] = t103

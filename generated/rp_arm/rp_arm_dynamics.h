@@ -88,6 +88,46 @@ static inline rp_arm_real rp_arm_sign(rp_arm_real x)
     return (rp_arm_real)((x > 0) - (x < 0));
 }
 
+/* a quiet NaN (the outputs of a failed call) */
+static inline rp_arm_real rp_arm_nan_(void)
+{
+    return (rp_arm_real)NAN;
+}
+
+/* 1 when all n values are finite (neither NaN nor infinite) */
+static inline int rp_arm_finite_(const rp_arm_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i)
+        if (!isfinite(x[i]))
+            return 0;
+    return 1;
+}
+
+/* Parameter names are fields of rp_arm_params; a macro of the same name (NAN, M_PI,
+ * linux, I, EOF, ... or the including program's own) is set aside in this header and
+ * restored at its end. */
+#pragma push_macro("m1")
+#undef m1
+#pragma push_macro("m2")
+#undef m2
+#pragma push_macro("l1")
+#undef l1
+#pragma push_macro("Ixx1")
+#undef Ixx1
+#pragma push_macro("Iyy1")
+#undef Iyy1
+#pragma push_macro("Izz1")
+#undef Izz1
+#pragma push_macro("Ixx2")
+#undef Ixx2
+#pragma push_macro("Iyy2")
+#undef Iyy2
+#pragma push_macro("Izz2")
+#undef Izz2
+#pragma push_macro("g")
+#undef g
+
 /* Parameters that are not folded into the code (symbolic). */
 typedef struct rp_arm_params {
     rp_arm_real m1; /* symbolic */
@@ -106,16 +146,16 @@ typedef struct rp_arm_params {
 static inline rp_arm_params rp_arm_params_default(void)
 {
     rp_arm_params p;
-    p.m1 = (rp_arm_real)NAN;
-    p.m2 = (rp_arm_real)NAN;
-    p.l1 = (rp_arm_real)NAN;
-    p.Ixx1 = (rp_arm_real)NAN;
-    p.Iyy1 = (rp_arm_real)NAN;
-    p.Izz1 = (rp_arm_real)NAN;
-    p.Ixx2 = (rp_arm_real)NAN;
-    p.Iyy2 = (rp_arm_real)NAN;
-    p.Izz2 = (rp_arm_real)NAN;
-    p.g = (rp_arm_real)NAN;
+    p.m1 = rp_arm_nan_();
+    p.m2 = rp_arm_nan_();
+    p.l1 = rp_arm_nan_();
+    p.Ixx1 = rp_arm_nan_();
+    p.Iyy1 = rp_arm_nan_();
+    p.Izz1 = rp_arm_nan_();
+    p.Ixx2 = rp_arm_nan_();
+    p.Iyy2 = rp_arm_nan_();
+    p.Izz2 = rp_arm_nan_();
+    p.g = rp_arm_nan_();
     return p;
 }
 
@@ -126,37 +166,42 @@ static inline void rp_arm_inverse_dynamics(const rp_arm_real q[2], const rp_arm_
 {
     const rp_arm_real c1 = rp_arm_cos(q[0]);
     const rp_arm_real s1 = rp_arm_sin(q[0]);
-    const rp_arm_real t0 = -c1*p->g;
+    const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
-    const rp_arm_real x0 = -t0;
-    const rp_arm_real t2 = -x0 - p->l1*qdd[0];
+    const rp_arm_real t2 = -p->l1*qdd[0] + t0;
     const rp_arm_real t3 = p->m1*t2;
     const rp_arm_real t4 = p->Izz1*qdd[0];
-    const rp_arm_real t5 = -x0 - q[1]*qdd[0] - 2.0*qd[0]*qd[1];
-    const rp_arm_real t6 = qdd[1] + t1 - q[1]*qd[0]*qd[0];
+    const rp_arm_real t5 = -q[1]*qdd[0] - 2.0*qd[0]*qd[1] + t0;
+    const rp_arm_real t6 = qdd[1] - q[1]*qd[0]*qd[0] + t1;
     const rp_arm_real t7 = p->m2*t5;
     const rp_arm_real t8 = p->m2*t6;
     const rp_arm_real t9 = -p->Izz2*qdd[0];
-    const rp_arm_real t10 = t4 - t9 - p->l1*t3 - q[1]*t7;
+    const rp_arm_real t10 = -t9 - p->l1*t3 - q[1]*t7 + t4;
     tau[0] = t10;
     tau[1] = t8;
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
  * (6.115); 22 mul, 11 add, 2 div, calls: cos 1, sin 1.
- * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN).
+ * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int rp_arm_forward_dynamics(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_real tau[2], const rp_arm_params *p, rp_arm_real qdd[2])
 {
     rp_arm_real M[4];
     rp_arm_real h[2];
+    if (!rp_arm_finite_(q, 2) || !rp_arm_finite_(qd, 2) || !rp_arm_finite_(tau, 2)) {  /* a diverged state */
+        int i;
+        for (i = 0; i < 2; ++i)
+            qdd[i] = rp_arm_nan_();
+        return 2;
+    }
     const rp_arm_real c1 = rp_arm_cos(q[0]);
     const rp_arm_real s1 = rp_arm_sin(q[0]);
-    const rp_arm_real t0 = -c1*p->g;
+    const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
     const rp_arm_real t2 = p->m1*t0;
-    const rp_arm_real t3 = t0 - 2.0*qd[0]*qd[1];
-    const rp_arm_real t4 = t1 - q[1]*qd[0]*qd[0];
+    const rp_arm_real t3 = -2.0*qd[0]*qd[1] + t0;
+    const rp_arm_real t4 = -q[1]*qd[0]*qd[0] + t1;
     const rp_arm_real t5 = p->m2*t3;
     const rp_arm_real t6 = p->m2*t4;
     const rp_arm_real t7 = -p->l1*t2 - q[1]*t5;
@@ -180,11 +225,17 @@ static inline int rp_arm_forward_dynamics(const rp_arm_real q[2], const rp_arm_r
         if (!(d0 > 0) || !(d1 > 0)) {  /* M not positive definite */
             int i;
             for (i = 0; i < 2; ++i)
-                qdd[i] = (rp_arm_real)NAN;
+                qdd[i] = rp_arm_nan_();
             return 1;
         }
         qdd[0] = r0*z0 - l1_0*x_1;
         qdd[1] = x_1;
+        if (!rp_arm_finite_(qdd, 2)) {  /* overflow: not a result */
+            int i;
+            for (i = 0; i < 2; ++i)
+                qdd[i] = rp_arm_nan_();
+            return 2;
+        }
     }
     return 0;
 }
@@ -196,18 +247,17 @@ static inline void rp_arm_inverse_dynamics_wrench(const rp_arm_real q[2], const 
 {
     const rp_arm_real c1 = rp_arm_cos(q[0]);
     const rp_arm_real s1 = rp_arm_sin(q[0]);
-    const rp_arm_real t0 = -c1*p->g;
+    const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
-    const rp_arm_real x0 = -t0;
-    const rp_arm_real t2 = -x0 - p->l1*qdd[0];
+    const rp_arm_real t2 = -p->l1*qdd[0] + t0;
     const rp_arm_real t3 = p->m1*t2;
     const rp_arm_real t4 = p->Izz1*qdd[0];
-    const rp_arm_real t5 = -x0 - q[1]*qdd[0] - 2.0*qd[0]*qd[1];
-    const rp_arm_real t6 = qdd[1] + t1 - q[1]*qd[0]*qd[0];
+    const rp_arm_real t5 = -q[1]*qdd[0] - 2.0*qd[0]*qd[1] + t0;
+    const rp_arm_real t6 = qdd[1] - q[1]*qd[0]*qd[0] + t1;
     const rp_arm_real t7 = p->m2*t5;
     const rp_arm_real t8 = p->m2*t6;
     const rp_arm_real t9 = -p->Izz2*qdd[0];
-    const rp_arm_real t10 = t4 - t9 - p->l1*t3 - q[1]*t7;
+    const rp_arm_real t10 = -t9 - p->l1*t3 - q[1]*t7 + t4;
     const rp_arm_real t11 = -f_tip[4] - f_tip[0]*q[1];
     tau[0] = t10 + t11;
     tau[1] = f_tip[2] + t8;
@@ -232,11 +282,11 @@ static inline void rp_arm_dynamics_terms(const rp_arm_real q[2], const rp_arm_re
 {
     const rp_arm_real c1 = rp_arm_cos(q[0]);
     const rp_arm_real s1 = rp_arm_sin(q[0]);
-    const rp_arm_real t0 = -c1*p->g;
+    const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
     const rp_arm_real t2 = p->m1*t0;
-    const rp_arm_real t3 = t0 - 2.0*qd[0]*qd[1];
-    const rp_arm_real t4 = t1 - q[1]*qd[0]*qd[0];
+    const rp_arm_real t3 = -2.0*qd[0]*qd[1] + t0;
+    const rp_arm_real t4 = -q[1]*qd[0]*qd[0] + t1;
     const rp_arm_real t5 = p->m2*t3;
     const rp_arm_real t6 = p->m2*t4;
     const rp_arm_real t7 = -p->l1*t2 - q[1]*t5;
@@ -256,7 +306,7 @@ static inline void rp_arm_velocity_terms(const rp_arm_real q[2], const rp_arm_re
 {
     const rp_arm_real x0 = p->m2*q[1];
     V[0] = 2.0*qd[0]*qd[1]*x0;
-    V[1] = -x0*qd[0]*qd[0];
+    V[1] = -qd[0]*qd[0]*x0;
 }
 
 /* gravity terms G(q).
@@ -266,7 +316,7 @@ static inline void rp_arm_gravity_terms(const rp_arm_real q[2], const rp_arm_par
 {
     const rp_arm_real c1 = rp_arm_cos(q[0]);
     const rp_arm_real s1 = rp_arm_sin(q[0]);
-    const rp_arm_real t0 = -c1*p->g;
+    const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
     const rp_arm_real t2 = p->l1*p->m1 + p->m2*q[1];
     const rp_arm_real t3 = -t0*t2;
@@ -332,7 +382,7 @@ static inline void rp_arm_forward_kinematics(const rp_arm_real q[2], const rp_ar
     T[0] = s1;
     T[1] = 0.0;
     T[2] = c1;
-    T[3] = c1*q[1];
+    T[3] = q[1]*c1;
     T[4] = -c1;
     T[5] = 0.0;
     T[6] = s1;
@@ -353,7 +403,7 @@ static inline void rp_arm_forward_kinematics(const rp_arm_real q[2], const rp_ar
 static inline void rp_arm_kinetic_energy(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_params *p, rp_arm_real k[1])
 {
     const rp_arm_real t0 = p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1 + p->m2*q[1]*q[1];
-    const rp_arm_real x0 = p->m2*qd[1]*qd[1] + t0*qd[0]*qd[0];
+    const rp_arm_real x0 = p->m2*qd[1]*qd[1] + qd[0]*qd[0]*t0;
     k[0] = 0.5*x0;
 }
 
@@ -374,17 +424,17 @@ static inline void rp_arm_regressor(const rp_arm_real q[2], const rp_arm_real qd
 {
     const rp_arm_real c1 = rp_arm_cos(q[0]);
     const rp_arm_real s1 = rp_arm_sin(q[0]);
-    const rp_arm_real t0 = -c1*p->g;
+    const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
     const rp_arm_real x0 = -t0;
     const rp_arm_real x1 = q[1]*qdd[0];
     const rp_arm_real t2 = -x0 - x1 - 2.0*qd[0]*qd[1];
     const rp_arm_real x2 = qd[0]*qd[0];
-    const rp_arm_real t3 = qdd[1] + t1 - q[1]*x2;
+    const rp_arm_real t3 = qdd[1] - q[1]*x2 + t1;
     const rp_arm_real t4 = -x2;
     const rp_arm_real t5 = -q[1]*t2;
-    const rp_arm_real t6 = t3 - q[1]*t4;
-    const rp_arm_real t7 = x1 - t2;
+    const rp_arm_real t6 = -q[1]*t4 + t3;
+    const rp_arm_real t7 = -t2 + x1;
     Y[0] = 0.0;
     Y[1] = t1;
     Y[2] = x0;
@@ -442,17 +492,17 @@ static inline void rp_arm_base_regressor(const rp_arm_real q[2], const rp_arm_re
 {
     const rp_arm_real c1 = rp_arm_cos(q[0]);
     const rp_arm_real s1 = rp_arm_sin(q[0]);
-    const rp_arm_real t0 = -c1*p->g;
+    const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
     const rp_arm_real x0 = -t0;
     const rp_arm_real x1 = q[1]*qdd[0];
     const rp_arm_real t2 = -x0 - x1 - 2.0*qd[0]*qd[1];
     const rp_arm_real x2 = qd[0]*qd[0];
-    const rp_arm_real t3 = qdd[1] + t1 - q[1]*x2;
+    const rp_arm_real t3 = qdd[1] - q[1]*x2 + t1;
     const rp_arm_real t4 = -x2;
     const rp_arm_real t5 = -q[1]*t2;
-    const rp_arm_real t6 = t3 - q[1]*t4;
-    const rp_arm_real t7 = x1 - t2;
+    const rp_arm_real t6 = -q[1]*t4 + t3;
+    const rp_arm_real t7 = -t2 + x1;
     Yb[0] = t1;
     Yb[1] = x0;
     Yb[2] = qdd[0];
@@ -491,6 +541,17 @@ static inline void rp_arm_base_parameters(const rp_arm_params *p, rp_arm_real pb
     pb[8] = 0.0;
     pb[9] = 0.0;
 }
+
+#pragma pop_macro("g")
+#pragma pop_macro("Izz2")
+#pragma pop_macro("Iyy2")
+#pragma pop_macro("Ixx2")
+#pragma pop_macro("Izz1")
+#pragma pop_macro("Iyy1")
+#pragma pop_macro("Ixx1")
+#pragma pop_macro("l1")
+#pragma pop_macro("m2")
+#pragma pop_macro("m1")
 
 #ifdef __cplusplus
 }

@@ -137,20 +137,18 @@ def inverse_dynamics(q, qd, qdd, params=None):
     c1 = np.cos(q1)
     s1 = np.sin(q1)
     del q1
-    t0 = -c1*p_g
+    t0 = -p_g*c1
     del c1
     t1 = p_g*s1
     del p_g, s1
-    x0 = -t0
-    del t0
-    t2 = -x0 - p_l1*qdd1
+    t2 = -p_l1*qdd1 + t0
     t3 = p_m1*t2
     del p_m1, t2
     t4 = p_Izz1*qdd1
     del p_Izz1
-    t5 = -x0 - q2*qdd1 - 2.0*qd1*qd2
-    del qd2, x0
-    t6 = qdd2 + t1 - q2*qd1*qd1
+    t5 = -q2*qdd1 - 2.0*qd1*qd2 + t0
+    del qd2, t0
+    t6 = qdd2 - q2*qd1*qd1 + t1
     del qd1, qdd2, t1
     t7 = p_m2*t5
     del t5
@@ -158,7 +156,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del p_m2, t6
     t9 = -p_Izz2*qdd1
     del p_Izz2, qdd1
-    t10 = t4 - t9 - p_l1*t3 - q2*t7
+    t10 = -t9 - p_l1*t3 - q2*t7 + t4
     del p_l1, q2, t3, t4, t7, t9
     tau = np.empty(shape + (2,))
     tau[..., 0] = t10
@@ -176,6 +174,7 @@ def forward_dynamics(q, qd, tau, params=None):
     qd = _vector(qd, "qd", 2)
     tau = _vector(tau, "tau", 2)
     shape = _batch(q, qd, tau)
+    diverged = ~(np.isfinite(q).all(-1) & np.isfinite(qd).all(-1) & np.isfinite(tau).all(-1))
     p = _params(params)
     p_Izz1 = p['Izz1']
     p_Izz2 = p['Izz2']
@@ -190,14 +189,14 @@ def forward_dynamics(q, qd, tau, params=None):
     c1 = np.cos(q1)
     s1 = np.sin(q1)
     del q1
-    t0 = -c1*p_g
+    t0 = -p_g*c1
     del c1
     t1 = p_g*s1
     del p_g, s1
     t2 = p_m1*t0
-    t3 = t0 - 2.0*qd1*qd2
+    t3 = -2.0*qd1*qd2 + t0
     del qd2, t0
-    t4 = t1 - q2*qd1*qd1
+    t4 = -q2*qd1*qd1 + t1
     del qd1, t1
     t5 = p_m2*t3
     del t3
@@ -228,8 +227,10 @@ def forward_dynamics(q, qd, tau, params=None):
     singular = ~(d0 > 0) | ~(d1 > 0)
     qdd[..., 0] = r0*z0 - l1_0*x_1
     qdd[..., 1] = x_1
-    qdd[np.broadcast_to(singular, shape)] = np.nan
-    status = np.broadcast_to(singular, shape).astype(int)
+    diverged = np.broadcast_to(diverged, shape)
+    singular = np.broadcast_to(singular, shape) & ~diverged
+    status = np.where(diverged | (~singular & ~np.isfinite(qdd).all(-1)), 2, singular.astype(int))
+    qdd[status != 0] = np.nan
     return qdd, (int(status) if status.ndim == 0 else status)
 
 
@@ -262,20 +263,18 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     c1 = np.cos(q1)
     s1 = np.sin(q1)
     del q1
-    t0 = -c1*p_g
+    t0 = -p_g*c1
     del c1
     t1 = p_g*s1
     del p_g, s1
-    x0 = -t0
-    del t0
-    t2 = -x0 - p_l1*qdd1
+    t2 = -p_l1*qdd1 + t0
     t3 = p_m1*t2
     del p_m1, t2
     t4 = p_Izz1*qdd1
     del p_Izz1
-    t5 = -x0 - q2*qdd1 - 2.0*qd1*qd2
-    del qd2, x0
-    t6 = qdd2 + t1 - q2*qd1*qd1
+    t5 = -q2*qdd1 - 2.0*qd1*qd2 + t0
+    del qd2, t0
+    t6 = qdd2 - q2*qd1*qd1 + t1
     del qd1, qdd2, t1
     t7 = p_m2*t5
     del t5
@@ -283,7 +282,7 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del p_m2, t6
     t9 = -p_Izz2*qdd1
     del p_Izz2, qdd1
-    t10 = t4 - t9 - p_l1*t3 - q2*t7
+    t10 = -t9 - p_l1*t3 - q2*t7 + t4
     del p_l1, t3, t4, t7, t9
     t11 = -f_tip4 - f_tip0*q2
     del f_tip0, f_tip4, q2
@@ -339,14 +338,14 @@ def dynamics_terms(q, qd, params=None):
     c1 = np.cos(q1)
     s1 = np.sin(q1)
     del q1
-    t0 = -c1*p_g
+    t0 = -p_g*c1
     del c1
     t1 = p_g*s1
     del p_g, s1
     t2 = p_m1*t0
-    t3 = t0 - 2.0*qd1*qd2
+    t3 = -2.0*qd1*qd2 + t0
     del qd2, t0
-    t4 = t1 - q2*qd1*qd1
+    t4 = -q2*qd1*qd1 + t1
     del qd1, t1
     t5 = p_m2*t3
     del t3
@@ -384,7 +383,7 @@ def velocity_terms(q, qd, params=None):
     del p_m2, q2
     V = np.empty(shape + (2,))
     V[..., 0] = 2.0*qd1*qd2*x0
-    V[..., 1] = -x0*qd1*qd1
+    V[..., 1] = -qd1*qd1*x0
     return V
 
 
@@ -405,7 +404,7 @@ def gravity_terms(q, params=None):
     c1 = np.cos(q1)
     s1 = np.sin(q1)
     del q1
-    t0 = -c1*p_g
+    t0 = -p_g*c1
     del c1
     t1 = p_g*s1
     del p_g, s1
@@ -513,7 +512,7 @@ def forward_kinematics(q, params=None):
     T[..., 0, 0] = s1
     T[..., 0, 1] = 0.0
     T[..., 0, 2] = c1
-    T[..., 0, 3] = c1*q2
+    T[..., 0, 3] = q2*c1
     T[..., 1, 0] = -c1
     T[..., 1, 1] = 0.0
     T[..., 1, 2] = s1
@@ -548,7 +547,7 @@ def kinetic_energy(q, qd, params=None):
     qd2 = qd[..., 1]
     t0 = p_Izz1 + p_Izz2 + p_m1*p_l1*p_l1 + p_m2*q2*q2
     del p_Izz1, p_Izz2, p_l1, p_m1, q2
-    x0 = p_m2*qd2*qd2 + t0*qd1*qd1
+    x0 = p_m2*qd2*qd2 + qd1*qd1*t0
     del p_m2, qd1, qd2, t0
     k = np.empty(shape + (1,))
     k[..., 0] = 0.5*x0
@@ -598,7 +597,7 @@ def regressor(q, qd, qdd, params=None):
     c1 = np.cos(q1)
     s1 = np.sin(q1)
     del q1
-    t0 = -c1*p_g
+    t0 = -p_g*c1
     del c1
     t1 = p_g*s1
     del p_g, s1
@@ -607,14 +606,14 @@ def regressor(q, qd, qdd, params=None):
     x1 = q2*qdd1
     t2 = -x0 - x1 - 2.0*qd1*qd2
     x2 = qd1*qd1
-    t3 = qdd2 + t1 - q2*x2
+    t3 = qdd2 - q2*x2 + t1
     del qdd2
     t4 = -x2
     del x2
     t5 = -q2*t2
-    t6 = t3 - q2*t4
+    t6 = -q2*t4 + t3
     del q2
-    t7 = x1 - t2
+    t7 = -t2 + x1
     del t2, x1
     Y = np.empty(shape + (2, 24))
     Y[..., 0, 0] = 0.0
@@ -688,7 +687,7 @@ def base_regressor(q, qd, qdd, params=None):
     c1 = np.cos(q1)
     s1 = np.sin(q1)
     del q1
-    t0 = -c1*p_g
+    t0 = -p_g*c1
     del c1
     t1 = p_g*s1
     del p_g, s1
@@ -697,14 +696,14 @@ def base_regressor(q, qd, qdd, params=None):
     x1 = q2*qdd1
     t2 = -x0 - x1 - 2.0*qd1*qd2
     x2 = qd1*qd1
-    t3 = qdd2 + t1 - q2*x2
+    t3 = qdd2 - q2*x2 + t1
     del qdd2
     t4 = -x2
     del x2
     t5 = -q2*t2
-    t6 = t3 - q2*t4
+    t6 = -q2*t4 + t3
     del q2
-    t7 = x1 - t2
+    t7 = -t2 + x1
     del t2, x1
     Yb = np.empty(shape + (2, 10))
     Yb[..., 0, 0] = t1

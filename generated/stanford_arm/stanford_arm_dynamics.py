@@ -161,59 +161,59 @@ def inverse_dynamics(q, qd, qdd, params=None):
     s6 = np.sin(q6)
     del q6
     t0 = -qd1*s2
-    t1 = -c2*qd1
-    x0 = qd2*t1
-    t2 = x0 - qdd1*s2
-    x1 = c2*qdd1
-    x2 = qd2*t0
-    t3 = -x1 - x2
+    t1 = -qd1*c2
+    t2 = qd2*t1 - qdd1*s2
+    x0 = qd2*t0
+    x1 = qdd1*c2
+    t3 = -x0 - x1
     t4 = -9.81*s2 - 0.154*x1
     del x1
     t5 = -9.81*c2 + 0.154*qdd1*s2
     t6 = -0.154*qd1*qd1
     del qd1
-    x18 = t3 + x2
-    t7 = t4 - 0.0267716*x18
+    x18 = t3 + x0
+    t7 = -0.0267716*x18 + t4
     del x18
-    x19 = t2 - x0
-    t8 = t5 + 0.0267716*x19
+    x2 = qd2*t1
+    x19 = -x2 + t2
+    t8 = 0.0267716*x19 + t5
     del x19
-    t9 = -0.082*x0 + 0.108*t2
-    t10 = 0.1*t3 + 0.09*x2
-    del x2
+    t9 = -0.082*x2 + 0.108*t2
+    t10 = 0.1*t3 + 0.09*x0
+    del x0
     x3 = t0*t1
     t11 = -0.008*x3 + 0.018*qdd2
     x4 = 2.0*qd3
     del qd3
-    t12 = -t6 + q3*t2 + q3*x0 + t0*x4
+    t12 = -t6 + q3*t2 + q3*x2 + t0*x4
     del t6
-    t13 = t4 + q3*qdd2 + qd2*x4 - q3*x3
+    t13 = q3*qdd2 + qd2*x4 - q3*x3 + t4
     del t4, x4
     x5 = qd2*qd2
     x6 = t0*t0
     t14 = qdd3 - t5 - q3*x5 - q3*x6
     del qdd3, t5
-    x20 = t2 + x0
-    t15 = t12 - 0.1637538*x20
+    x20 = t2 + x2
+    t15 = -0.1637538*x20 + t12
     del x20
-    x21 = x3 - qdd2
-    del x3
-    t16 = t13 + 0.1637538*x21
+    x21 = -qdd2 + x3
+    t16 = 0.1637538*x21 + t13
     del x21
     x22 = x5 + x6
     del x5, x6
-    t17 = t14 + 0.1637538*x22
+    t17 = 0.1637538*x22 + t14
     del x22
-    t18 = -2.51*qdd2 + 2.504*t0*t1
-    t19 = 2.51*t2 + 2.504*x0
-    del x0
-    t20 = s4*t0 - c4*qd2
-    t21 = c4*t0 + qd2*s4
+    t18 = -2.51*qdd2 + 2.504*x3
+    del x3
+    t19 = 2.51*t2 + 2.504*x2
+    del x2
+    t20 = s4*t0 - qd2*c4
+    t21 = qd2*s4 + c4*t0
     del qd2, t0
     t22 = qd4 - t1
     del t1
-    t23 = qd4*t21 + s4*t2 - c4*qdd2
-    t24 = c4*t2 + qdd2*s4 - qd4*t20
+    t23 = qd4*t21 + s4*t2 - qdd2*c4
+    t24 = qdd2*s4 + c4*t2 - qd4*t20
     del qd4, qdd2, t2
     t25 = qdd4 - t3
     del qdd4
@@ -222,20 +222,20 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del t12, t13
     x7 = t20*t22
     x8 = t20*t21
-    x23 = t25 - x8
+    x23 = -x8 + t25
     x24 = t24 + x7
-    t28 = t26 - 0.092*x24 + 0.054*x23
+    t28 = -0.092*x24 + 0.054*x23 + t26
     del x23, x24
     x9 = t20*t20
     x10 = -0.092*t21 + 0.054*t22
-    t29 = t27 + 0.092*t23 + 0.054*x9 + t22*x10
-    t30 = t14 - 0.054*t23 + 0.092*x9 - t21*x10
+    t29 = 0.092*t23 + 0.054*x9 + t22*x10 + t27
+    t30 = -0.054*t23 + 0.092*x9 - t21*x10 + t14
     del x10, x9
     x25 = t24 + x7
     del x7
     t31 = 0.001*x25
     del x25
-    x26 = t25 - x8
+    x26 = -x8 + t25
     del x8
     t32 = 0.001*x26
     del x26
@@ -244,8 +244,8 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del t20, t22
     t35 = qd5 + t21
     del t21
-    t36 = c5*t23 + qd5*t34 - s5*t25
-    t37 = -c5*t25 - qd5*t33 - s5*t23
+    t36 = qd5*t34 + c5*t23 - s5*t25
+    t37 = -qd5*t33 - c5*t25 - s5*t23
     del qd5, t25
     t38 = qdd5 + t24
     del qdd5, t24
@@ -253,11 +253,11 @@ def inverse_dynamics(q, qd, qdd, params=None):
     t40 = -c5*t14 - s5*t26
     del t14, t26
     x11 = 0.0143764*t34
-    t41 = t39 + 0.0143764*t38 - t33*x11
+    t41 = 0.0143764*t38 - t33*x11 + t39
     x27 = t33*t33 + t35*t35
-    t42 = t40 + 0.0143764*x27
+    t42 = 0.0143764*x27 + t40
     del x27
-    t43 = t27 - 0.0143764*t36 - t35*x11
+    t43 = -0.0143764*t36 - t35*x11 + t27
     del x11
     x12 = 0.0026*t34
     t44 = 0.003*t36 + t35*x12
@@ -268,7 +268,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del t33, t35
     t48 = qd6 - t34
     del t34
-    t49 = c6*t36 + qd6*t47 + s6*t38
+    t49 = qd6*t47 + c6*t36 + s6*t38
     t50 = c6*t38 - qd6*t46 - s6*t36
     del qd6, t36, t38
     t51 = qdd6 - t37
@@ -277,9 +277,9 @@ def inverse_dynamics(q, qd, qdd, params=None):
     t53 = c6*t27 - s6*t39
     del t27, t39
     x13 = 0.0394716*t48
-    t54 = t52 + 0.0394716*t50 + t46*x13
+    t54 = 0.0394716*t50 + t46*x13 + t52
     del t52
-    t55 = t53 - 0.0394716*t49 + t47*x13
+    t55 = -0.0394716*t49 + t47*x13 + t53
     del t53, x13
     x28 = t46*t46 + t47*t47
     t56 = -t40 - 0.0394716*x28
@@ -290,9 +290,9 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del t47, t49
     t58 = 0.013*t50 + t46*x14
     del t46, t50, x14
-    t59 = t57 - 0.020130516*t55
+    t59 = -0.020130516*t55 + t57
     del t57
-    t60 = t58 + 0.020130516*t54
+    t60 = 0.020130516*t54 + t58
     del t58
     x15 = 0.51*t55
     del t55
@@ -301,57 +301,57 @@ def inverse_dynamics(q, qd, qdd, params=None):
     t61 = c6*x16 - s6*x15
     t62 = c6*x15 + s6*x16
     del x15, x16
-    t63 = t44 - 0.009057132*t43 + c6*t59 - s6*t60
+    t63 = -0.009057132*t43 + c6*t59 - s6*t60 + t44
     del t44
     x17 = 0.0003*t51
     del t51
     t64 = -x17 + 0.0004*t37
     del t37
-    t65 = t45 + 0.009057132*t41 + c6*t60 + s6*t59
+    t65 = 0.009057132*t41 + c6*t60 + s6*t59 + t45
     del c6, s6, t45, t59, t60
-    t66 = t61 + 0.63*t41
+    t66 = 0.63*t41 + t61
     del t41, t61
     t67 = -0.51*t56 + 0.63*t42
     del t42, t56
-    t68 = t62 + 0.63*t43
+    t68 = 0.63*t43 + t62
     del t43, t62
     t69 = c5*t66 - s5*t67
     t70 = -c5*t67 - s5*t66
     del t66, t67
     t71 = -0.05832*t30 + 0.002*t23 + 0.09936*t29 + c5*t63 - s5*t64
     del t23
-    t72 = t31 + t65 - 0.09936*t28
+    t72 = -0.09936*t28 + t31 + t65
     del t31
-    t73 = t32 + 0.05832*t28 - c5*t64 - s5*t63
+    t73 = 0.05832*t28 - c5*t64 - s5*t63 + t32
     del c5, s5, t32, t63, t64
-    t74 = t69 + 1.08*t28
+    t74 = 1.08*t28 + t69
     del t28, t69
-    t75 = t68 + 1.08*t29
+    t75 = 1.08*t29 + t68
     del t29, t68
-    t76 = t70 + 1.08*t30
+    t76 = 1.08*t30 + t70
     del t30, t70
     t77 = c4*t74 - s4*t75
     t78 = c4*t75 + s4*t74
     del t74, t75
-    t79 = t18 + 0.69595365*t16 + c4*t71 - s4*t72
+    t79 = 0.69595365*t16 + c4*t71 - s4*t72 + t18
     del t18
-    t80 = t19 - 0.69595365*t15 + c4*t72 + s4*t71
+    t80 = -0.69595365*t15 + c4*t72 + s4*t71 + t19
     del c4, s4, t19, t71, t72
-    t81 = t73 - 0.006*t3
+    t81 = -0.006*t3 + t73
     del t3
-    t82 = t77 + 4.25*t15
+    t82 = 4.25*t15 + t77
     del t15, t77
-    t83 = t78 + 4.25*t16
+    t83 = 4.25*t16 + t78
     del t16, t78
-    t84 = t76 + 4.25*t17
+    t84 = 4.25*t17 + t76
     del t17, t76
-    t85 = t80 + t9 + 0.134125716*t8 + q3*t82
+    t85 = 0.134125716*t8 + q3*t82 + t80 + t9
     del t80, t82, t9
-    t86 = t10 - t81 - 0.134125716*t7
+    t86 = -t81 - 0.134125716*t7 + t10
     del t10, t81
-    t87 = t11 - t79 + q3*t83
+    t87 = -t79 + q3*t83 + t11
     del q3, t11, t79
-    t88 = t83 + 5.01*t7
+    t88 = 5.01*t7 + t83
     del t7, t83
     t89 = -t84 + 5.01*t8
     del t8
@@ -379,6 +379,7 @@ def forward_dynamics(q, qd, tau, params=None):
     qd = _vector(qd, "qd", 6)
     tau = _vector(tau, "tau", 6)
     shape = _batch(q, qd, tau)
+    diverged = ~(np.isfinite(q).all(-1) & np.isfinite(qd).all(-1) & np.isfinite(tau).all(-1))
     q2 = q[..., 1]
     q3 = q[..., 2]
     q4 = q[..., 3]
@@ -403,11 +404,11 @@ def forward_dynamics(q, qd, tau, params=None):
     s6 = np.sin(q6)
     del q6
     t0 = -qd1*s2
-    t1 = -c2*qd1
+    t1 = -qd1*c2
     t2 = -0.154*qd1*qd1
     del qd1
-    t3 = s4*t0 - c4*qd2
-    t4 = c4*t0 + qd2*s4
+    t3 = s4*t0 - qd2*c4
+    t4 = qd2*s4 + c4*t0
     t5 = qd4 - t1
     t6 = c5*t3 - s5*t5
     t7 = -c5*t5 - s5*t3
@@ -424,7 +425,7 @@ def forward_dynamics(q, qd, tau, params=None):
     t14 = -x2 - 0.0267716*x24
     del x24
     x3 = 9.81*c2
-    x25 = t12 - x0
+    x25 = -x0 + t12
     t15 = -x3 + 0.0267716*x25
     del x25
     t16 = -0.082*x0 + 0.108*t12
@@ -441,15 +442,15 @@ def forward_dynamics(q, qd, tau, params=None):
     del qd2
     x6 = t0*t0
     del t0
-    t21 = x3 - q3*x5 - q3*x6
+    t21 = -q3*x5 - q3*x6 + x3
     del x3
     x26 = t12 + x0
-    t22 = t19 - 0.1637538*x26
+    t22 = -0.1637538*x26 + t19
     del x26
-    t23 = t20 + 0.1637538*x4
+    t23 = 0.1637538*x4 + t20
     x27 = x5 + x6
     del x5, x6
-    t24 = t21 + 0.1637538*x27
+    t24 = 0.1637538*x27 + t21
     del x27
     t25 = 2.504*x4
     del x4
@@ -465,14 +466,14 @@ def forward_dynamics(q, qd, tau, params=None):
     x8 = t3*t4
     x28 = t13 + x8
     x29 = t28 + x7
-    t31 = t29 - 0.054*x28 - 0.092*x29
+    t31 = -0.054*x28 - 0.092*x29 + t29
     del x28, x29
     x9 = t3*t3
     del t3
     x10 = -0.092*t4 + 0.054*t5
-    t32 = t30 + 0.092*t27 + 0.054*x9 + t5*x10
+    t32 = 0.092*t27 + 0.054*x9 + t5*x10 + t30
     del t5
-    t33 = t21 - 0.054*t27 + 0.092*x9 - t4*x10
+    t33 = -0.054*t27 + 0.092*x9 - t4*x10 + t21
     del t4, x10, x9
     x30 = t28 + x7
     del x7
@@ -482,18 +483,18 @@ def forward_dynamics(q, qd, tau, params=None):
     del x8
     t35 = -0.001*x31
     del x31
-    t36 = c5*t27 + qd5*t7 + s5*t13
+    t36 = qd5*t7 + c5*t27 + s5*t13
     t37 = c5*t13 - qd5*t6 - s5*t27
     del qd5
     t38 = c5*t29 - s5*t21
     t39 = -c5*t21 - s5*t29
     del t21, t29
     x11 = 0.0143764*t7
-    t40 = t38 + 0.0143764*t28 - t6*x11
+    t40 = 0.0143764*t28 - t6*x11 + t38
     x32 = t6*t6 + t8*t8
-    t41 = t39 + 0.0143764*x32
+    t41 = 0.0143764*x32 + t39
     del x32
-    t42 = t30 - 0.0143764*t36 - t8*x11
+    t42 = -0.0143764*t36 - t8*x11 + t30
     del x11
     x12 = 0.0026*t7
     del t7
@@ -501,16 +502,16 @@ def forward_dynamics(q, qd, tau, params=None):
     del t8
     t44 = 0.003*t28 - t6*x12
     del t6, x12
-    t45 = c6*t36 + qd6*t10 + s6*t28
+    t45 = qd6*t10 + c6*t36 + s6*t28
     t46 = c6*t28 - qd6*t9 - s6*t36
     del qd6, t28, t36
     t47 = c6*t38 + s6*t30
     t48 = c6*t30 - s6*t38
     del t30, t38
     x13 = 0.0394716*t11
-    t49 = t47 + 0.0394716*t46 + t9*x13
+    t49 = 0.0394716*t46 + t9*x13 + t47
     del t47
-    t50 = t48 - 0.0394716*t45 + t10*x13
+    t50 = -0.0394716*t45 + t10*x13 + t48
     del t48, x13
     x33 = t10*t10 + t9*t9
     t51 = -t39 - 0.0394716*x33
@@ -521,9 +522,9 @@ def forward_dynamics(q, qd, tau, params=None):
     del t10, t45
     t53 = 0.013*t46 + t9*x14
     del t46, t9, x14
-    t54 = t52 - 0.020130516*t50
+    t54 = -0.020130516*t50 + t52
     del t52
-    t55 = t53 + 0.020130516*t49
+    t55 = 0.020130516*t49 + t53
     del t53
     x15 = 0.51*t50
     del t50
@@ -532,15 +533,15 @@ def forward_dynamics(q, qd, tau, params=None):
     t56 = c6*x16 - s6*x15
     t57 = c6*x15 + s6*x16
     del x15, x16
-    t58 = t43 - 0.009057132*t42 + c6*t54 - s6*t55
+    t58 = -0.009057132*t42 + c6*t54 - s6*t55 + t43
     del t43
-    t59 = t44 + 0.009057132*t40 + c6*t55 + s6*t54
+    t59 = 0.009057132*t40 + c6*t55 + s6*t54 + t44
     del t44, t54, t55
-    t60 = t56 + 0.63*t40
+    t60 = 0.63*t40 + t56
     del t40, t56
     t61 = -0.51*t51 + 0.63*t41
     del t41, t51
-    t62 = t57 + 0.63*t42
+    t62 = 0.63*t42 + t57
     del t42, t57
     t63 = c5*t60 - s5*t61
     t64 = -c5*t61 - s5*t60
@@ -548,38 +549,38 @@ def forward_dynamics(q, qd, tau, params=None):
     x17 = 0.0007*t37
     t65 = -0.05832*t33 + 0.002*t27 + 0.09936*t32 + c5*t58 - s5*x17
     del t27
-    t66 = t34 + t59 - 0.09936*t31
+    t66 = -0.09936*t31 + t34 + t59
     del t34
-    t67 = t35 + 0.05832*t31 - c5*x17 - s5*t58
+    t67 = 0.05832*t31 - c5*x17 - s5*t58 + t35
     del t35, t58, x17
-    t68 = t63 + 1.08*t31
+    t68 = 1.08*t31 + t63
     del t31, t63
-    t69 = t62 + 1.08*t32
+    t69 = 1.08*t32 + t62
     del t32, t62
-    t70 = t64 + 1.08*t33
+    t70 = 1.08*t33 + t64
     del t33, t64
     t71 = c4*t68 - s4*t69
     t72 = c4*t69 + s4*t68
     del t68, t69
-    t73 = t25 + 0.69595365*t23 + c4*t65 - s4*t66
+    t73 = 0.69595365*t23 + c4*t65 - s4*t66 + t25
     del t25
-    t74 = t26 - 0.69595365*t22 + c4*t66 + s4*t65
+    t74 = -0.69595365*t22 + c4*t66 + s4*t65 + t26
     del t26, t65, t66
-    t75 = t67 - 0.006*t13
+    t75 = -0.006*t13 + t67
     del t13
-    t76 = t71 + 4.25*t22
+    t76 = 4.25*t22 + t71
     del t22, t71
-    t77 = t72 + 4.25*t23
+    t77 = 4.25*t23 + t72
     del t23, t72
-    t78 = t70 + 4.25*t24
+    t78 = 4.25*t24 + t70
     del t24, t70
-    t79 = t16 + t74 + 0.134125716*t15 + q3*t76
+    t79 = 0.134125716*t15 + q3*t76 + t16 + t74
     del t16, t74, t76
-    t80 = t17 - t75 - 0.134125716*t14
+    t80 = -t75 - 0.134125716*t14 + t17
     del t17, t75
-    t81 = t18 - t73 + q3*t77
+    t81 = -t73 + q3*t77 + t18
     del t18, t73
-    t82 = t77 + 5.01*t14
+    t82 = 5.01*t14 + t77
     del t14, t77
     t83 = -t78 + 5.01*t15
     del t15
@@ -631,7 +632,7 @@ def forward_dynamics(q, qd, tau, params=None):
     del t100
     t111 = 0.1035907600184656 + t106
     del t106
-    t112 = t97 - q3*t94
+    t112 = -q3*t94 + t97
     del t97
     t113 = 0.018 + t103 + x20
     del t103, x20
@@ -650,14 +651,14 @@ def forward_dynamics(q, qd, tau, params=None):
     t119 = -0.99638*s2 + s2*t94
     t120 = c2*t94
     del t94
-    t121 = x21 - 0.154*t120 + c2*t93
+    t121 = -0.154*t120 + c2*t93 + x21
     del t120, x21
     t122 = c4*x18
     t123 = s4*x18
     del x18
     t124 = -s4*t86
     t125 = c4*t86
-    t126 = t125 + q3*t122
+    t126 = q3*t122 + t125
     del t122, t125
     t127 = -t124 + q3*t123
     del q3, t124
@@ -730,31 +731,31 @@ def forward_dynamics(q, qd, tau, params=None):
     e1_0 = d0*l1_0
     d1 = M[..., 1, 1] - e1_0*l1_0
     r1 = 1.0/d1
-    l2_1 = r1*(M[..., 1, 2] - e1_0*l2_0)
-    l3_1 = r1*(M[..., 1, 3] - e1_0*l3_0)
-    l4_1 = r1*(M[..., 1, 4] - e1_0*l4_0)
-    l5_1 = r1*(M[..., 1, 5] - e1_0*l5_0)
+    l2_1 = (M[..., 1, 2] - e1_0*l2_0)*r1
+    l3_1 = (M[..., 1, 3] - e1_0*l3_0)*r1
+    l4_1 = (M[..., 1, 4] - e1_0*l4_0)*r1
+    l5_1 = (M[..., 1, 5] - e1_0*l5_0)*r1
     e2_0 = d0*l2_0
     e2_1 = d1*l2_1
     d2 = M[..., 2, 2] - e2_0*l2_0 - e2_1*l2_1
     r2 = 1.0/d2
-    l3_2 = r2*(M[..., 2, 3] - e2_0*l3_0 - e2_1*l3_1)
-    l4_2 = r2*(M[..., 2, 4] - e2_0*l4_0 - e2_1*l4_1)
-    l5_2 = r2*(M[..., 2, 5] - e2_0*l5_0 - e2_1*l5_1)
+    l3_2 = (M[..., 2, 3] - e2_0*l3_0 - e2_1*l3_1)*r2
+    l4_2 = (M[..., 2, 4] - e2_0*l4_0 - e2_1*l4_1)*r2
+    l5_2 = (M[..., 2, 5] - e2_0*l5_0 - e2_1*l5_1)*r2
     e3_0 = d0*l3_0
     e3_1 = d1*l3_1
     e3_2 = d2*l3_2
     d3 = M[..., 3, 3] - e3_0*l3_0 - e3_1*l3_1 - e3_2*l3_2
     r3 = 1.0/d3
-    l4_3 = r3*(M[..., 3, 4] - e3_0*l4_0 - e3_1*l4_1 - e3_2*l4_2)
-    l5_3 = r3*(M[..., 3, 5] - e3_0*l5_0 - e3_1*l5_1 - e3_2*l5_2)
+    l4_3 = (M[..., 3, 4] - e3_0*l4_0 - e3_1*l4_1 - e3_2*l4_2)*r3
+    l5_3 = (M[..., 3, 5] - e3_0*l5_0 - e3_1*l5_1 - e3_2*l5_2)*r3
     e4_0 = d0*l4_0
     e4_1 = d1*l4_1
     e4_2 = d2*l4_2
     e4_3 = d3*l4_3
     d4 = M[..., 4, 4] - e4_0*l4_0 - e4_1*l4_1 - e4_2*l4_2 - e4_3*l4_3
     r4 = 1.0/d4
-    l5_4 = r4*(M[..., 4, 5] - e4_0*l5_0 - e4_1*l5_1 - e4_2*l5_2 - e4_3*l5_3)
+    l5_4 = (M[..., 4, 5] - e4_0*l5_0 - e4_1*l5_1 - e4_2*l5_2 - e4_3*l5_3)*r4
     e5_0 = d0*l5_0
     e5_1 = d1*l5_1
     e5_2 = d2*l5_2
@@ -780,8 +781,10 @@ def forward_dynamics(q, qd, tau, params=None):
     qdd[..., 3] = x_3
     qdd[..., 4] = x_4
     qdd[..., 5] = x_5
-    qdd[np.broadcast_to(singular, shape)] = np.nan
-    status = np.broadcast_to(singular, shape).astype(int)
+    diverged = np.broadcast_to(diverged, shape)
+    singular = np.broadcast_to(singular, shape) & ~diverged
+    status = np.where(diverged | (~singular & ~np.isfinite(qdd).all(-1)), 2, singular.astype(int))
+    qdd[status != 0] = np.nan
     return qdd, (int(status) if status.ndim == 0 else status)
 
 
@@ -831,59 +834,59 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     s6 = np.sin(q6)
     del q6
     t0 = -qd1*s2
-    t1 = -c2*qd1
-    x0 = qd2*t1
-    t2 = x0 - qdd1*s2
-    x1 = c2*qdd1
-    x2 = qd2*t0
-    t3 = -x1 - x2
+    t1 = -qd1*c2
+    t2 = qd2*t1 - qdd1*s2
+    x0 = qd2*t0
+    x1 = qdd1*c2
+    t3 = -x0 - x1
     t4 = -9.81*s2 - 0.154*x1
     del x1
     t5 = -9.81*c2 + 0.154*qdd1*s2
     t6 = -0.154*qd1*qd1
     del qd1
-    x18 = t3 + x2
-    t7 = t4 - 0.0267716*x18
+    x18 = t3 + x0
+    t7 = -0.0267716*x18 + t4
     del x18
-    x19 = t2 - x0
-    t8 = t5 + 0.0267716*x19
+    x2 = qd2*t1
+    x19 = -x2 + t2
+    t8 = 0.0267716*x19 + t5
     del x19
-    t9 = -0.082*x0 + 0.108*t2
-    t10 = 0.1*t3 + 0.09*x2
-    del x2
+    t9 = -0.082*x2 + 0.108*t2
+    t10 = 0.1*t3 + 0.09*x0
+    del x0
     x3 = t0*t1
     t11 = -0.008*x3 + 0.018*qdd2
     x4 = 2.0*qd3
     del qd3
-    t12 = -t6 + q3*t2 + q3*x0 + t0*x4
+    t12 = -t6 + q3*t2 + q3*x2 + t0*x4
     del t6
-    t13 = t4 + q3*qdd2 + qd2*x4 - q3*x3
+    t13 = q3*qdd2 + qd2*x4 - q3*x3 + t4
     del t4, x4
     x5 = qd2*qd2
     x6 = t0*t0
     t14 = qdd3 - t5 - q3*x5 - q3*x6
     del qdd3, t5
-    x20 = t2 + x0
-    t15 = t12 - 0.1637538*x20
+    x20 = t2 + x2
+    t15 = -0.1637538*x20 + t12
     del x20
-    x21 = x3 - qdd2
-    del x3
-    t16 = t13 + 0.1637538*x21
+    x21 = -qdd2 + x3
+    t16 = 0.1637538*x21 + t13
     del x21
     x22 = x5 + x6
     del x5, x6
-    t17 = t14 + 0.1637538*x22
+    t17 = 0.1637538*x22 + t14
     del x22
-    t18 = -2.51*qdd2 + 2.504*t0*t1
-    t19 = 2.51*t2 + 2.504*x0
-    del x0
-    t20 = s4*t0 - c4*qd2
-    t21 = c4*t0 + qd2*s4
+    t18 = -2.51*qdd2 + 2.504*x3
+    del x3
+    t19 = 2.51*t2 + 2.504*x2
+    del x2
+    t20 = s4*t0 - qd2*c4
+    t21 = qd2*s4 + c4*t0
     del qd2, t0
     t22 = qd4 - t1
     del t1
-    t23 = qd4*t21 + s4*t2 - c4*qdd2
-    t24 = c4*t2 + qdd2*s4 - qd4*t20
+    t23 = qd4*t21 + s4*t2 - qdd2*c4
+    t24 = qdd2*s4 + c4*t2 - qd4*t20
     del qd4, qdd2, t2
     t25 = qdd4 - t3
     del qdd4
@@ -892,20 +895,20 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del t12, t13
     x7 = t20*t22
     x8 = t20*t21
-    x23 = t25 - x8
+    x23 = -x8 + t25
     x24 = t24 + x7
-    t28 = t26 - 0.092*x24 + 0.054*x23
+    t28 = -0.092*x24 + 0.054*x23 + t26
     del x23, x24
     x9 = t20*t20
     x10 = -0.092*t21 + 0.054*t22
-    t29 = t27 + 0.092*t23 + 0.054*x9 + t22*x10
-    t30 = t14 - 0.054*t23 + 0.092*x9 - t21*x10
+    t29 = 0.092*t23 + 0.054*x9 + t22*x10 + t27
+    t30 = -0.054*t23 + 0.092*x9 - t21*x10 + t14
     del x10, x9
     x25 = t24 + x7
     del x7
     t31 = 0.001*x25
     del x25
-    x26 = t25 - x8
+    x26 = -x8 + t25
     del x8
     t32 = 0.001*x26
     del x26
@@ -914,8 +917,8 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del t20, t22
     t35 = qd5 + t21
     del t21
-    t36 = c5*t23 + qd5*t34 - s5*t25
-    t37 = -c5*t25 - qd5*t33 - s5*t23
+    t36 = qd5*t34 + c5*t23 - s5*t25
+    t37 = -qd5*t33 - c5*t25 - s5*t23
     del qd5, t25
     t38 = qdd5 + t24
     del qdd5, t24
@@ -923,11 +926,11 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t40 = -c5*t14 - s5*t26
     del t14, t26
     x11 = 0.0143764*t34
-    t41 = t39 + 0.0143764*t38 - t33*x11
+    t41 = 0.0143764*t38 - t33*x11 + t39
     x27 = t33*t33 + t35*t35
-    t42 = t40 + 0.0143764*x27
+    t42 = 0.0143764*x27 + t40
     del x27
-    t43 = t27 - 0.0143764*t36 - t35*x11
+    t43 = -0.0143764*t36 - t35*x11 + t27
     del x11
     x12 = 0.0026*t34
     t44 = 0.003*t36 + t35*x12
@@ -938,7 +941,7 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del t33, t35
     t48 = qd6 - t34
     del t34
-    t49 = c6*t36 + qd6*t47 + s6*t38
+    t49 = qd6*t47 + c6*t36 + s6*t38
     t50 = c6*t38 - qd6*t46 - s6*t36
     del qd6, t36, t38
     t51 = qdd6 - t37
@@ -947,9 +950,9 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t53 = c6*t27 - s6*t39
     del t27, t39
     x13 = 0.0394716*t48
-    t54 = t52 + 0.0394716*t50 + t46*x13
+    t54 = 0.0394716*t50 + t46*x13 + t52
     del t52
-    t55 = t53 - 0.0394716*t49 + t47*x13
+    t55 = -0.0394716*t49 + t47*x13 + t53
     del t53, x13
     x28 = t46*t46 + t47*t47
     t56 = -t40 - 0.0394716*x28
@@ -960,9 +963,9 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del t47, t49
     t58 = 0.013*t50 + t46*x14
     del t46, t50, x14
-    t59 = t57 - 0.020130516*t55
+    t59 = -0.020130516*t55 + t57
     del t57
-    t60 = t58 + 0.020130516*t54
+    t60 = 0.020130516*t54 + t58
     del t58
     x15 = 0.51*t55
     del t55
@@ -971,57 +974,57 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t61 = c6*x16 - s6*x15
     t62 = c6*x15 + s6*x16
     del x15, x16
-    t63 = t44 - 0.009057132*t43 + c6*t59 - s6*t60
+    t63 = -0.009057132*t43 + c6*t59 - s6*t60 + t44
     del t44
     x17 = 0.0003*t51
     del t51
     t64 = -x17 + 0.0004*t37
     del t37
-    t65 = t45 + 0.009057132*t41 + c6*t60 + s6*t59
+    t65 = 0.009057132*t41 + c6*t60 + s6*t59 + t45
     del t45, t59, t60
-    t66 = t61 + 0.63*t41
+    t66 = 0.63*t41 + t61
     del t41, t61
     t67 = -0.51*t56 + 0.63*t42
     del t42, t56
-    t68 = t62 + 0.63*t43
+    t68 = 0.63*t43 + t62
     del t43, t62
     t69 = c5*t66 - s5*t67
     t70 = -c5*t67 - s5*t66
     del t66, t67
     t71 = -0.05832*t30 + 0.002*t23 + 0.09936*t29 + c5*t63 - s5*t64
     del t23
-    t72 = t31 + t65 - 0.09936*t28
+    t72 = -0.09936*t28 + t31 + t65
     del t31
-    t73 = t32 + 0.05832*t28 - c5*t64 - s5*t63
+    t73 = 0.05832*t28 - c5*t64 - s5*t63 + t32
     del t32, t63, t64
-    t74 = t69 + 1.08*t28
+    t74 = 1.08*t28 + t69
     del t28, t69
-    t75 = t68 + 1.08*t29
+    t75 = 1.08*t29 + t68
     del t29, t68
-    t76 = t70 + 1.08*t30
+    t76 = 1.08*t30 + t70
     del t30, t70
     t77 = c4*t74 - s4*t75
     t78 = c4*t75 + s4*t74
     del t74, t75
-    t79 = t18 + 0.69595365*t16 + c4*t71 - s4*t72
+    t79 = 0.69595365*t16 + c4*t71 - s4*t72 + t18
     del t18
-    t80 = t19 - 0.69595365*t15 + c4*t72 + s4*t71
+    t80 = -0.69595365*t15 + c4*t72 + s4*t71 + t19
     del t19, t71, t72
-    t81 = t73 - 0.006*t3
+    t81 = -0.006*t3 + t73
     del t3
-    t82 = t77 + 4.25*t15
+    t82 = 4.25*t15 + t77
     del t15, t77
-    t83 = t78 + 4.25*t16
+    t83 = 4.25*t16 + t78
     del t16, t78
-    t84 = t76 + 4.25*t17
+    t84 = 4.25*t17 + t76
     del t17, t76
-    t85 = t80 + t9 + 0.134125716*t8 + q3*t82
+    t85 = 0.134125716*t8 + q3*t82 + t80 + t9
     del t80, t82, t9
-    t86 = t10 - t81 - 0.134125716*t7
+    t86 = -t81 - 0.134125716*t7 + t10
     del t10, t81
-    t87 = t11 - t79 + q3*t83
+    t87 = -t79 + q3*t83 + t11
     del t11, t79
-    t88 = t83 + 5.01*t7
+    t88 = 5.01*t7 + t83
     del t7, t83
     t89 = -t84 + 5.01*t8
     del t8
@@ -1051,7 +1054,7 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t104 = c4*t100 - s4*t97
     t105 = c4*t97 + s4*t100
     del c4, s4, t100
-    t106 = t105 + q3*t102
+    t106 = q3*t102 + t105
     del t102, t105
     t107 = -t104 + q3*t103
     del q3, t104
@@ -1137,7 +1140,7 @@ def mass_matrix(q, params=None):
     del t14
     t25 = 0.1035907600184656 + t20
     del t20
-    t26 = t11 - q3*t8
+    t26 = -q3*t8 + t11
     del t11
     t27 = 0.018 + t17 + x2
     del t17, x2
@@ -1156,14 +1159,14 @@ def mass_matrix(q, params=None):
     t33 = -0.99638*s2 + s2*t8
     t34 = c2*t8
     del t8
-    t35 = x3 - 0.154*t34 + c2*t7
+    t35 = -0.154*t34 + c2*t7 + x3
     del t34, x3
     t36 = c4*x0
     t37 = s4*x0
     del x0
     t38 = -s4*t0
     t39 = c4*t0
-    t40 = t39 + q3*t36
+    t40 = q3*t36 + t39
     del t36, t39
     t41 = -t38 + q3*t37
     del q3, t38
@@ -1253,11 +1256,11 @@ def dynamics_terms(q, qd, params=None):
     s6 = np.sin(q6)
     del q6
     t0 = -qd1*s2
-    t1 = -c2*qd1
+    t1 = -qd1*c2
     t2 = -0.154*qd1*qd1
     del qd1
-    t3 = s4*t0 - c4*qd2
-    t4 = c4*t0 + qd2*s4
+    t3 = s4*t0 - qd2*c4
+    t4 = qd2*s4 + c4*t0
     t5 = qd4 - t1
     t6 = c5*t3 - s5*t5
     t7 = -c5*t5 - s5*t3
@@ -1274,7 +1277,7 @@ def dynamics_terms(q, qd, params=None):
     t14 = -x2 - 0.0267716*x24
     del x24
     x3 = 9.81*c2
-    x25 = t12 - x0
+    x25 = -x0 + t12
     t15 = -x3 + 0.0267716*x25
     del x25
     t16 = -0.082*x0 + 0.108*t12
@@ -1291,15 +1294,15 @@ def dynamics_terms(q, qd, params=None):
     del qd2
     x6 = t0*t0
     del t0
-    t21 = x3 - q3*x5 - q3*x6
+    t21 = -q3*x5 - q3*x6 + x3
     del x3
     x26 = t12 + x0
-    t22 = t19 - 0.1637538*x26
+    t22 = -0.1637538*x26 + t19
     del x26
-    t23 = t20 + 0.1637538*x4
+    t23 = 0.1637538*x4 + t20
     x27 = x5 + x6
     del x5, x6
-    t24 = t21 + 0.1637538*x27
+    t24 = 0.1637538*x27 + t21
     del x27
     t25 = 2.504*x4
     del x4
@@ -1315,14 +1318,14 @@ def dynamics_terms(q, qd, params=None):
     x8 = t3*t4
     x28 = t13 + x8
     x29 = t28 + x7
-    t31 = t29 - 0.054*x28 - 0.092*x29
+    t31 = -0.054*x28 - 0.092*x29 + t29
     del x28, x29
     x9 = t3*t3
     del t3
     x10 = -0.092*t4 + 0.054*t5
-    t32 = t30 + 0.092*t27 + 0.054*x9 + t5*x10
+    t32 = 0.092*t27 + 0.054*x9 + t5*x10 + t30
     del t5
-    t33 = t21 - 0.054*t27 + 0.092*x9 - t4*x10
+    t33 = -0.054*t27 + 0.092*x9 - t4*x10 + t21
     del t4, x10, x9
     x30 = t28 + x7
     del x7
@@ -1332,18 +1335,18 @@ def dynamics_terms(q, qd, params=None):
     del x8
     t35 = -0.001*x31
     del x31
-    t36 = c5*t27 + qd5*t7 + s5*t13
+    t36 = qd5*t7 + c5*t27 + s5*t13
     t37 = c5*t13 - qd5*t6 - s5*t27
     del qd5
     t38 = c5*t29 - s5*t21
     t39 = -c5*t21 - s5*t29
     del t21, t29
     x11 = 0.0143764*t7
-    t40 = t38 + 0.0143764*t28 - t6*x11
+    t40 = 0.0143764*t28 - t6*x11 + t38
     x32 = t6*t6 + t8*t8
-    t41 = t39 + 0.0143764*x32
+    t41 = 0.0143764*x32 + t39
     del x32
-    t42 = t30 - 0.0143764*t36 - t8*x11
+    t42 = -0.0143764*t36 - t8*x11 + t30
     del x11
     x12 = 0.0026*t7
     del t7
@@ -1351,16 +1354,16 @@ def dynamics_terms(q, qd, params=None):
     del t8
     t44 = 0.003*t28 - t6*x12
     del t6, x12
-    t45 = c6*t36 + qd6*t10 + s6*t28
+    t45 = qd6*t10 + c6*t36 + s6*t28
     t46 = c6*t28 - qd6*t9 - s6*t36
     del qd6, t28, t36
     t47 = c6*t38 + s6*t30
     t48 = c6*t30 - s6*t38
     del t30, t38
     x13 = 0.0394716*t11
-    t49 = t47 + 0.0394716*t46 + t9*x13
+    t49 = 0.0394716*t46 + t9*x13 + t47
     del t47
-    t50 = t48 - 0.0394716*t45 + t10*x13
+    t50 = -0.0394716*t45 + t10*x13 + t48
     del t48, x13
     x33 = t10*t10 + t9*t9
     t51 = -t39 - 0.0394716*x33
@@ -1371,9 +1374,9 @@ def dynamics_terms(q, qd, params=None):
     del t10, t45
     t53 = 0.013*t46 + t9*x14
     del t46, t9, x14
-    t54 = t52 - 0.020130516*t50
+    t54 = -0.020130516*t50 + t52
     del t52
-    t55 = t53 + 0.020130516*t49
+    t55 = 0.020130516*t49 + t53
     del t53
     x15 = 0.51*t50
     del t50
@@ -1382,15 +1385,15 @@ def dynamics_terms(q, qd, params=None):
     t56 = c6*x16 - s6*x15
     t57 = c6*x15 + s6*x16
     del x15, x16
-    t58 = t43 - 0.009057132*t42 + c6*t54 - s6*t55
+    t58 = -0.009057132*t42 + c6*t54 - s6*t55 + t43
     del t43
-    t59 = t44 + 0.009057132*t40 + c6*t55 + s6*t54
+    t59 = 0.009057132*t40 + c6*t55 + s6*t54 + t44
     del t44, t54, t55
-    t60 = t56 + 0.63*t40
+    t60 = 0.63*t40 + t56
     del t40, t56
     t61 = -0.51*t51 + 0.63*t41
     del t41, t51
-    t62 = t57 + 0.63*t42
+    t62 = 0.63*t42 + t57
     del t42, t57
     t63 = c5*t60 - s5*t61
     t64 = -c5*t61 - s5*t60
@@ -1398,38 +1401,38 @@ def dynamics_terms(q, qd, params=None):
     x17 = 0.0007*t37
     t65 = -0.05832*t33 + 0.002*t27 + 0.09936*t32 + c5*t58 - s5*x17
     del t27
-    t66 = t34 + t59 - 0.09936*t31
+    t66 = -0.09936*t31 + t34 + t59
     del t34
-    t67 = t35 + 0.05832*t31 - c5*x17 - s5*t58
+    t67 = 0.05832*t31 - c5*x17 - s5*t58 + t35
     del t35, t58, x17
-    t68 = t63 + 1.08*t31
+    t68 = 1.08*t31 + t63
     del t31, t63
-    t69 = t62 + 1.08*t32
+    t69 = 1.08*t32 + t62
     del t32, t62
-    t70 = t64 + 1.08*t33
+    t70 = 1.08*t33 + t64
     del t33, t64
     t71 = c4*t68 - s4*t69
     t72 = c4*t69 + s4*t68
     del t68, t69
-    t73 = t25 + 0.69595365*t23 + c4*t65 - s4*t66
+    t73 = 0.69595365*t23 + c4*t65 - s4*t66 + t25
     del t25
-    t74 = t26 - 0.69595365*t22 + c4*t66 + s4*t65
+    t74 = -0.69595365*t22 + c4*t66 + s4*t65 + t26
     del t26, t65, t66
-    t75 = t67 - 0.006*t13
+    t75 = -0.006*t13 + t67
     del t13
-    t76 = t71 + 4.25*t22
+    t76 = 4.25*t22 + t71
     del t22, t71
-    t77 = t72 + 4.25*t23
+    t77 = 4.25*t23 + t72
     del t23, t72
-    t78 = t70 + 4.25*t24
+    t78 = 4.25*t24 + t70
     del t24, t70
-    t79 = t16 + t74 + 0.134125716*t15 + q3*t76
+    t79 = 0.134125716*t15 + q3*t76 + t16 + t74
     del t16, t74, t76
-    t80 = t17 - t75 - 0.134125716*t14
+    t80 = -t75 - 0.134125716*t14 + t17
     del t17, t75
-    t81 = t18 - t73 + q3*t77
+    t81 = -t73 + q3*t77 + t18
     del t18, t73
-    t82 = t77 + 5.01*t14
+    t82 = 5.01*t14 + t77
     del t14, t77
     t83 = -t78 + 5.01*t15
     del t15
@@ -1481,7 +1484,7 @@ def dynamics_terms(q, qd, params=None):
     del t100
     t111 = 0.1035907600184656 + t106
     del t106
-    t112 = t97 - q3*t94
+    t112 = -q3*t94 + t97
     del t97
     t113 = 0.018 + t103 + x20
     del t103, x20
@@ -1500,14 +1503,14 @@ def dynamics_terms(q, qd, params=None):
     t119 = -0.99638*s2 + s2*t94
     t120 = c2*t94
     del t94
-    t121 = x21 - 0.154*t120 + c2*t93
+    t121 = -0.154*t120 + c2*t93 + x21
     del t120, x21
     t122 = c4*x18
     t123 = s4*x18
     del x18
     t124 = -s4*t86
     t125 = c4*t86
-    t126 = t125 + q3*t122
+    t126 = q3*t122 + t125
     del t122, t125
     t127 = -t124 + q3*t123
     del q3, t124
@@ -1604,11 +1607,11 @@ def velocity_terms(q, qd, params=None):
     s6 = np.sin(q6)
     del q6
     t0 = -qd1*s2
-    t1 = -c2*qd1
+    t1 = -qd1*c2
     t2 = -0.154*qd1*qd1
     del qd1
-    t3 = s4*t0 - c4*qd2
-    t4 = c4*t0 + qd2*s4
+    t3 = s4*t0 - qd2*c4
+    t4 = qd2*s4 + c4*t0
     t5 = qd4 - t1
     t6 = c5*t3 - s5*t5
     t7 = -c5*t5 - s5*t3
@@ -1628,7 +1631,7 @@ def velocity_terms(q, qd, params=None):
     t17 = -t2 + q3*t12 + q3*x0 + 2.0*qd3*t0
     del t2
     x15 = t12 + x0
-    t18 = t17 - 0.1637538*x15
+    t18 = -0.1637538*x15 + t17
     del x15
     t19 = 2.504*x2
     t20 = 2.51*t12 + 2.504*x0
@@ -1639,14 +1642,14 @@ def velocity_terms(q, qd, params=None):
     t23 = 0.001*t22 + t5*x3
     t24 = -0.001*t13 - t4*x3
     del x3
-    t25 = c5*t21 + qd5*t7 + s5*t13
+    t25 = qd5*t7 + c5*t21 + s5*t13
     t26 = c5*t13 - qd5*t6 - s5*t21
     del qd5
     x4 = 0.0026*t7
     t27 = 0.003*t25 + t8*x4
     t28 = 0.003*t22 - t6*x4
     del x4
-    t29 = c6*t25 + qd6*t10 + s6*t22
+    t29 = qd6*t10 + c6*t25 + s6*t22
     t30 = c6*t22 - qd6*t9 - s6*t25
     del qd6
     x5 = 0.0127*t11
@@ -1657,7 +1660,7 @@ def velocity_terms(q, qd, params=None):
     del x1
     t33 = -0.0267716*x16
     del x16
-    x17 = t12 - x0
+    x17 = -x0 + t12
     del t12, x0
     t34 = 0.0267716*x17
     del x17
@@ -1668,55 +1671,55 @@ def velocity_terms(q, qd, params=None):
     x7 = t0*t0
     del t0
     t36 = -q3*x6 - q3*x7
-    t37 = t35 + 0.1637538*x2
+    t37 = 0.1637538*x2 + t35
     del x2
     x18 = x6 + x7
     del x6, x7
-    t38 = t36 + 0.1637538*x18
+    t38 = 0.1637538*x18 + t36
     del x18
     t39 = c4*t17 + s4*t35
     t40 = c4*t35 - s4*t17
     del t17, t35
-    x19 = t13 + t3*t4
-    x20 = t22 + t3*t5
-    t41 = t39 - 0.054*x19 - 0.092*x20
+    x19 = t3*t4 + t13
+    x20 = t3*t5 + t22
+    t41 = -0.054*x19 - 0.092*x20 + t39
     del x19, x20
     x8 = t3*t3
     del t3
     x9 = -0.092*t4 + 0.054*t5
-    t42 = t40 + 0.092*t21 + 0.054*x8 + t5*x9
+    t42 = 0.092*t21 + 0.054*x8 + t5*x9 + t40
     del t5
-    t43 = t36 - 0.054*t21 + 0.092*x8 - t4*x9
+    t43 = -0.054*t21 + 0.092*x8 - t4*x9 + t36
     del t4, x8, x9
     t44 = c5*t39 - s5*t36
     t45 = -c5*t36 - s5*t39
     del t36, t39
     x10 = 0.0143764*t7
     del t7
-    t46 = t44 + 0.0143764*t22 - t6*x10
+    t46 = 0.0143764*t22 - t6*x10 + t44
     del t22
     x21 = t6*t6 + t8*t8
     del t6
-    t47 = t45 + 0.0143764*x21
+    t47 = 0.0143764*x21 + t45
     del x21
-    t48 = t40 - 0.0143764*t25 - t8*x10
+    t48 = -0.0143764*t25 - t8*x10 + t40
     del t25, t8, x10
     t49 = c6*t44 + s6*t40
     t50 = c6*t40 - s6*t44
     del t40, t44
     x11 = 0.0394716*t11
     del t11
-    t51 = t49 + 0.0394716*t30 + t9*x11
+    t51 = 0.0394716*t30 + t9*x11 + t49
     del t30, t49
-    t52 = t50 - 0.0394716*t29 + t10*x11
+    t52 = -0.0394716*t29 + t10*x11 + t50
     del t29, t50, x11
     x22 = t10*t10 + t9*t9
     del t10, t9
     t53 = -t45 - 0.0394716*x22
     del t45, x22
-    t54 = t31 - 0.020130516*t52
+    t54 = -0.020130516*t52 + t31
     del t31
-    t55 = t32 + 0.020130516*t51
+    t55 = 0.020130516*t51 + t32
     del t32
     x12 = 0.51*t52
     del t52
@@ -1725,15 +1728,15 @@ def velocity_terms(q, qd, params=None):
     t56 = c6*x13 - s6*x12
     t57 = c6*x12 + s6*x13
     del x12, x13
-    t58 = t27 - 0.009057132*t48 + c6*t54 - s6*t55
+    t58 = -0.009057132*t48 + c6*t54 - s6*t55 + t27
     del t27
-    t59 = t28 + 0.009057132*t46 + c6*t55 + s6*t54
+    t59 = 0.009057132*t46 + c6*t55 + s6*t54 + t28
     del c6, s6, t28, t54, t55
-    t60 = t56 + 0.63*t46
+    t60 = 0.63*t46 + t56
     del t46, t56
     t61 = -0.51*t53 + 0.63*t47
     del t47, t53
-    t62 = t57 + 0.63*t48
+    t62 = 0.63*t48 + t57
     del t48, t57
     t63 = c5*t60 - s5*t61
     t64 = -c5*t61 - s5*t60
@@ -1741,38 +1744,38 @@ def velocity_terms(q, qd, params=None):
     x14 = 0.0007*t26
     t65 = -0.05832*t43 + 0.002*t21 + 0.09936*t42 + c5*t58 - s5*x14
     del t21
-    t66 = t23 + t59 - 0.09936*t41
+    t66 = -0.09936*t41 + t23 + t59
     del t23
-    t67 = t24 + 0.05832*t41 - c5*x14 - s5*t58
+    t67 = 0.05832*t41 - c5*x14 - s5*t58 + t24
     del c5, s5, t24, t58, x14
-    t68 = t63 + 1.08*t41
+    t68 = 1.08*t41 + t63
     del t41, t63
-    t69 = t62 + 1.08*t42
+    t69 = 1.08*t42 + t62
     del t42, t62
-    t70 = t64 + 1.08*t43
+    t70 = 1.08*t43 + t64
     del t43, t64
     t71 = c4*t68 - s4*t69
     t72 = c4*t69 + s4*t68
     del t68, t69
-    t73 = t19 + 0.69595365*t37 + c4*t65 - s4*t66
+    t73 = 0.69595365*t37 + c4*t65 - s4*t66 + t19
     del t19
-    t74 = t20 - 0.69595365*t18 + c4*t66 + s4*t65
+    t74 = -0.69595365*t18 + c4*t66 + s4*t65 + t20
     del c4, s4, t20, t65, t66
-    t75 = t67 - 0.006*t13
+    t75 = -0.006*t13 + t67
     del t13
-    t76 = t71 + 4.25*t18
+    t76 = 4.25*t18 + t71
     del t18, t71
-    t77 = t72 + 4.25*t37
+    t77 = 4.25*t37 + t72
     del t37, t72
-    t78 = t70 + 4.25*t38
+    t78 = 4.25*t38 + t70
     del t38, t70
-    t79 = t14 + t74 + 0.134125716*t34 + q3*t76
+    t79 = 0.134125716*t34 + q3*t76 + t14 + t74
     del t14, t74, t76
-    t80 = t15 - t75 - 0.134125716*t33
+    t80 = -t75 - 0.134125716*t33 + t15
     del t15, t75
-    t81 = t16 - t73 + q3*t77
+    t81 = -t73 + q3*t77 + t16
     del q3, t16, t73
-    t82 = t77 + 5.01*t33
+    t82 = 5.01*t33 + t77
     del t33, t77
     t83 = -t78 + 5.01*t34
     del t34
@@ -1886,7 +1889,7 @@ def coriolis_coefficients(q, params=None):
     x1 = s2*s2
     x2 = q3*x1
     t2 = -x2
-    t3 = t1 + 0.1637538*x0
+    t3 = 0.1637538*x0 + t1
     x3 = 0.1637538*x1
     del x1
     t4 = t2 + x3
@@ -1897,15 +1900,15 @@ def coriolis_coefficients(q, params=None):
     x5 = c4*s2
     t7 = -x5
     x6 = s4*t1
-    t8 = x6 + 0.154*c4
+    t8 = 0.154*c4 + x6
     x7 = c4*t1
     del t1
-    t9 = x7 - 0.154*s4
+    t9 = -0.154*s4 + x7
     x8 = -t8
     x9 = 0.092*t6
     x10 = 0.054*t7
     x11 = t6*x10
-    x12 = x11 + c2*x9
+    x12 = c2*x9 + x11
     t10 = -x12 - x8
     x13 = t6*t6
     x14 = 0.054*x13
@@ -1913,11 +1916,11 @@ def coriolis_coefficients(q, params=None):
     x16 = -x15
     x17 = 0.054*c2
     x18 = x16 + x17
-    x19 = x14 + c2*x18
+    x19 = c2*x18 + x14
     t11 = t9 + x19
-    x20 = t2 + 0.092*x13
+    x20 = 0.092*x13 + t2
     del x13
-    t12 = x20 - t7*x18
+    t12 = -t7*x18 + x20
     del x18
     x21 = 0.001*t6
     t13 = c2*x21
@@ -1928,7 +1931,7 @@ def coriolis_coefficients(q, params=None):
     x24 = s5*t6
     t16 = -x23 - x24
     x25 = -s5*t2
-    t17 = x25 + c5*t8
+    t17 = c5*t8 + x25
     x26 = c5*t2
     del t2
     t18 = -x26 - s5*t8
@@ -1958,7 +1961,7 @@ def coriolis_coefficients(q, params=None):
     del t17
     x40 = 0.0394716*t24
     x41 = t16*x40
-    t28 = t26 - x41
+    t28 = -x41 + t26
     x42 = -t27
     x43 = 0.0394716*t25
     x44 = t16*x43
@@ -1973,7 +1976,7 @@ def coriolis_coefficients(q, params=None):
     x47 = -t31
     del t31
     t33 = -x47 - 0.020130516*t29
-    t34 = t32 + 0.020130516*t28
+    t34 = 0.020130516*t28 + t32
     x48 = 0.51*t29
     del t29
     x49 = 0.51*t28
@@ -1981,10 +1984,10 @@ def coriolis_coefficients(q, params=None):
     t35 = c6*x49 - s6*x48
     t36 = c6*x48 + s6*x49
     del x48, x49
-    x50 = t22 - 0.009057132*t21
-    t37 = x50 + c6*t33 - s6*t34
-    x51 = t23 + 0.009057132*t19
-    t38 = x51 + c6*t34 + s6*t33
+    x50 = -0.009057132*t21 + t22
+    t37 = c6*t33 - s6*t34 + x50
+    x51 = 0.009057132*t19 + t23
+    t38 = c6*t34 + s6*t33 + x51
     del t33, t34
     x52 = 0.63*t19
     del t19
@@ -1997,18 +2000,18 @@ def coriolis_coefficients(q, params=None):
     t41 = t36 + x53
     del t36
     x54 = -s5*t40
-    t42 = x54 + c5*t39
+    t42 = c5*t39 + x54
     x55 = c5*t40
     del t40
     t43 = -x55 - s5*t39
     del t39
     x56 = -0.05832*t12
-    x57 = x56 + 0.09936*t11
-    t44 = x57 + c5*t37
-    x58 = t13 - 0.09936*t10
+    x57 = 0.09936*t11 + x56
+    t44 = c5*t37 + x57
+    x58 = -0.09936*t10 + t13
     t45 = t38 + x58
-    x59 = t14 + 0.05832*t10
-    t46 = x59 - s5*t37
+    x59 = 0.05832*t10 + t14
+    t46 = -s5*t37 + x59
     del t37
     x60 = 1.08*t10
     del t10
@@ -2025,9 +2028,9 @@ def coriolis_coefficients(q, params=None):
     t50 = c4*t47 - s4*t48
     t51 = c4*t48 + s4*t47
     del t47, t48
-    x63 = t5 + 0.69595365*t3
+    x63 = 0.69595365*t3 + t5
     del t5
-    t52 = x63 + c4*t44 - s4*t45
+    t52 = c4*t44 - s4*t45 + x63
     t53 = -0.1071768621 + c4*t45 + s4*t44
     del t44, t45
     t54 = 0.6545 + t50
@@ -2040,9 +2043,9 @@ def coriolis_coefficients(q, params=None):
     del t4
     t56 = t49 + x65
     del t49
-    t57 = t53 + q3*t54
+    t57 = q3*t54 + t53
     del t53, t54
-    t58 = t0 - t52 + q3*t55
+    t58 = -t52 + q3*t55 + t0
     del t52
     t59 = c2*t55 + s2*t56
     del t55
@@ -2066,11 +2069,11 @@ def coriolis_coefficients(q, params=None):
     t67 = x72
     x73 = q3*s5
     t68 = x73
-    x74 = c5*q3
+    x74 = q3*c5
     t69 = x74
     x75 = 0.0143764*t67
     x76 = t66*x75
-    t70 = t68 - x76
+    t70 = -x76 + t68
     x77 = 0.0143764*x70
     del x70
     x78 = 0.0143764*t66*t66
@@ -2091,7 +2094,7 @@ def coriolis_coefficients(q, params=None):
     t78 = -s6*t68
     x86 = 0.0394716*t75
     x87 = t67*x86
-    t79 = t77 - x87
+    t79 = -x87 + t77
     x88 = -t78
     x89 = 0.0394716*t76
     x90 = t67*x89
@@ -2106,7 +2109,7 @@ def coriolis_coefficients(q, params=None):
     x93 = -t82
     del t82
     t84 = -x93 - 0.020130516*t80
-    t85 = t83 + 0.020130516*t79
+    t85 = 0.020130516*t79 + t83
     x94 = 0.51*t80
     del t80
     x95 = 0.51*t79
@@ -2114,10 +2117,10 @@ def coriolis_coefficients(q, params=None):
     t86 = c6*x95 - s6*x94
     t87 = c6*x94 + s6*x95
     del x94, x95
-    x96 = t73 - 0.009057132*t72
-    t88 = x96 + c6*t84 - s6*t85
-    x97 = t74 + 0.009057132*t70
-    t89 = x97 + c6*t85 + s6*t84
+    x96 = -0.009057132*t72 + t73
+    t88 = c6*t84 - s6*t85 + x96
+    x97 = 0.009057132*t70 + t74
+    t89 = c6*t85 + s6*t84 + x97
     del t84, t85
     x98 = 0.63*t70
     del t70
@@ -2130,19 +2133,19 @@ def coriolis_coefficients(q, params=None):
     t92 = t87 + x99
     del t87
     x100 = -s5*t91
-    t93 = x100 + c5*t90
+    t93 = c5*t90 + x100
     x101 = c5*t91
     del t91
     t94 = -x101 - s5*t90
     del t90
     x102 = -0.05832*t64
-    x103 = x102 + 0.09936*t63
-    t95 = x103 + c5*t88
+    x103 = 0.09936*t63 + x102
+    t95 = c5*t88 + x103
     x104 = -t89
     x105 = 0.09936*t62
     t96 = -x104 - x105
-    x106 = t65 + 0.05832*t62
-    t97 = x106 - s5*t88
+    x106 = 0.05832*t62 + t65
+    t97 = -s5*t88 + x106
     del t88
     x107 = 1.08*t62
     t98 = t93 + x107
@@ -2165,7 +2168,7 @@ def coriolis_coefficients(q, params=None):
     del t61
     t105 = t100 + x110
     del t100
-    t106 = t104 + q3*t101
+    t106 = q3*t101 + t104
     del t101, t104
     t107 = -t103 + q3*t102
     del t103
@@ -2193,9 +2196,9 @@ def coriolis_coefficients(q, params=None):
     x118 = 0.0127*c5
     t118 = -t114*x118
     t119 = t113*x118
-    t120 = t118 - 0.020130516*t116
+    t120 = -0.020130516*t116 + t118
     del t118
-    t121 = t119 + 0.020130516*t115
+    t121 = 0.020130516*t115 + t119
     del t119
     x119 = 0.51*t116
     del t116
@@ -2205,9 +2208,9 @@ def coriolis_coefficients(q, params=None):
     t123 = c6*x119 + s6*x120
     del x119, x120
     t124 = c6*t120 - s6*t121
-    x121 = t112 + 0.009057132*t110
+    x121 = 0.009057132*t110 + t112
     del t112
-    t125 = x121 + c6*t121 + s6*t120
+    t125 = c6*t121 + s6*t120 + x121
     del t120, t121
     x122 = 0.63*t110
     del t110
@@ -2216,7 +2219,7 @@ def coriolis_coefficients(q, params=None):
     t127 = -0.51*t117 + 0.63*t111
     del t111, t117
     x123 = -s5*t127
-    t128 = x123 + c5*t126
+    t128 = c5*t126 + x123
     x124 = c5*t127
     del t127
     t129 = -x124 - s5*t126
@@ -2232,7 +2235,7 @@ def coriolis_coefficients(q, params=None):
     t135 = c4*t130 - s4*t125
     t136 = c4*t125 + s4*t130
     del t130
-    t137 = t136 + q3*t133
+    t137 = q3*t133 + t136
     del t133, t136
     t138 = -t135 + q3*t134
     del t135
@@ -2264,32 +2267,32 @@ def coriolis_coefficients(q, params=None):
     del t149
     t150 = -x129 - s2*t147
     del t147
-    t151 = 0.154 - 2.0*c2*q3
+    t151 = 0.154 - 2.0*q3*c2
     t152 = -q3 - x2
     del x2
-    t153 = t151 + 0.3275076*c2
+    t153 = 0.3275076*c2 + t151
     t154 = 0.1637538 + t152 + x3
     del x3
     t155 = -c4 - x4
     del x4
-    t156 = s4 - x5
+    t156 = -x5 + s4
     del x5
     t157 = -c2*s4
     t158 = -c2*c4
-    t159 = x6 + c4*t151
-    t160 = x7 - s4*t151
+    t159 = c4*t151 + x6
+    t160 = -s4*t151 + x7
     del t151
     x130 = c2*t155
     x131 = t155*t156
     x195 = s2 + x131
     x196 = t158 + x130
-    t161 = t159 - 0.054*x195 - 0.092*x196
+    t161 = -0.054*x195 - 0.092*x196 + t159
     del x195, x196
     x132 = t155*t155
-    x133 = x17 - 0.092*t156
+    x133 = -0.092*t156 + x17
     del x17
-    t162 = t160 + 0.092*t157 + 0.054*x132 + c2*x133
-    t163 = t152 - 0.054*t157 + 0.092*x132 - t156*x133
+    t162 = 0.092*t157 + 0.054*x132 + c2*x133 + t160
+    t163 = -0.054*t157 + 0.092*x132 - t156*x133 + t152
     del x132, x133
     x197 = t158 + x130
     del x130
@@ -2309,11 +2312,11 @@ def coriolis_coefficients(q, params=None):
     t171 = -c5*t152 - s5*t159
     del t152, t159
     x134 = 0.0143764*t167
-    t172 = t170 + 0.0143764*t158 - t166*x134
+    t172 = 0.0143764*t158 - t166*x134 + t170
     x199 = t156*t156 + t166*t166
-    t173 = t171 + 0.0143764*x199
+    t173 = 0.0143764*x199 + t171
     del x199
-    t174 = t160 - 0.0143764*t168 - t156*x134
+    t174 = -0.0143764*t168 - t156*x134 + t160
     del x134
     x135 = 0.0026*t167
     t175 = 0.003*t168 + t156*x135
@@ -2329,9 +2332,9 @@ def coriolis_coefficients(q, params=None):
     t182 = c6*t160 - s6*t170
     del t160, t170
     x136 = 0.0394716*t167
-    t183 = t181 + 0.0394716*t180 - t177*x136
+    t183 = 0.0394716*t180 - t177*x136 + t181
     del t181
-    t184 = t182 - 0.0394716*t179 - t178*x136
+    t184 = -0.0394716*t179 - t178*x136 + t182
     del t182, x136
     x200 = t177*t177 + t178*t178
     t185 = -t171 - 0.0394716*x200
@@ -2342,9 +2345,9 @@ def coriolis_coefficients(q, params=None):
     del t178, t179
     t187 = 0.013*t180 - t177*x137
     del t177, t180, x137
-    t188 = t186 - 0.020130516*t184
+    t188 = -0.020130516*t184 + t186
     del t186
-    t189 = t187 + 0.020130516*t183
+    t189 = 0.020130516*t183 + t187
     del t187
     x138 = 0.51*t184
     del t184
@@ -2353,15 +2356,15 @@ def coriolis_coefficients(q, params=None):
     t190 = c6*x139 - s6*x138
     t191 = c6*x138 + s6*x139
     del x138, x139
-    t192 = t175 - 0.009057132*t174 + c6*t188 - s6*t189
+    t192 = -0.009057132*t174 + c6*t188 - s6*t189 + t175
     del t175
-    t193 = t176 + 0.009057132*t172 + c6*t189 + s6*t188
+    t193 = 0.009057132*t172 + c6*t189 + s6*t188 + t176
     del t176, t188, t189
-    t194 = t190 + 0.63*t172
+    t194 = 0.63*t172 + t190
     del t172, t190
     t195 = -0.51*t185 + 0.63*t173
     del t173, t185
-    t196 = t191 + 0.63*t174
+    t196 = 0.63*t174 + t191
     del t174, t191
     t197 = c5*t194 - s5*t195
     t198 = -c5*t195 - s5*t194
@@ -2369,82 +2372,82 @@ def coriolis_coefficients(q, params=None):
     x140 = 0.0007*t169
     t199 = -0.05832*t163 + 0.002*t157 + 0.09936*t162 + c5*t192 - s5*x140
     del t157
-    t200 = t164 + t193 - 0.09936*t161
+    t200 = -0.09936*t161 + t164 + t193
     del t164
-    t201 = t165 + 0.05832*t161 - c5*x140 - s5*t192
+    t201 = 0.05832*t161 - c5*x140 - s5*t192 + t165
     del t165, t192, x140
-    t202 = t197 + 1.08*t161
+    t202 = 1.08*t161 + t197
     del t161, t197
-    t203 = t196 + 1.08*t162
+    t203 = 1.08*t162 + t196
     del t162, t196
-    t204 = t198 + 1.08*t163
+    t204 = 1.08*t163 + t198
     del t163, t198
     t205 = c4*t202 - s4*t203
     t206 = c4*t203 + s4*t202
     del t202, t203
-    t207 = x63 + c4*t199 - s4*t200
+    t207 = c4*t199 - s4*t200 + x63
     t208 = -0.69595365*t153 - 5.014*c2 + c4*t200 + s4*t199
     del t199, t200
     x141 = -t201
     del t201
     t209 = -x141 - 0.006*s2
-    t210 = t205 + 4.25*t153
+    t210 = 4.25*t153 + t205
     del t153, t205
     t211 = t206 + x64
     del t206
-    t212 = t204 + 4.25*t154
+    t212 = 4.25*t154 + t204
     del t154, t204
-    t213 = t208 - 0.026*c2 + q3*t210
+    t213 = -0.026*c2 + q3*t210 + t208
     del t208, t210
     t214 = -t209 + 0.01*s2
     del t209
-    t215 = t0 - t207 + q3*t211
+    t215 = -t207 + q3*t211 + t0
     del t207
     t216 = c2*t211 + s2*t212
     del t211
     t217 = -0.154*t216 - c2*t214 - s2*t213
     del t213, t214, t216
-    t218 = t217 - t109 - t60
+    t218 = -t109 - t60 + t217
     del t217
-    t219 = t215 - t107 - t58
+    t219 = -t107 - t58 + t215
     del t215
-    t220 = t212 - t105 - t56
+    t220 = -t105 - t56 + t212
     del t212
     t221 = -t46 - t97 - x141
     del x141
-    t222 = t193 - t38 - t89
+    t222 = -t38 - t89 + t193
     del t193
     t223 = 0.154 - 2.0*s2
-    t224 = x6 + c4*t223
+    t224 = c4*t223 + x6
     del x6
-    t225 = x7 - s4*t223
+    t225 = -s4*t223 + x7
     del x7
-    t226 = t224 - x12
+    t226 = -x12 + t224
     del x12
     t227 = t225 + x19
     del x19
-    t228 = x25 + c5*t224
+    t228 = c5*t224 + x25
     del x25
     t229 = -x26 - s5*t224
     del t224, x26
-    t230 = t228 - x29
+    t230 = -x29 + t228
     del x29
     t231 = t229 + x32
     del x32
-    t232 = t225 - x34
+    t232 = -x34 + t225
     del x34
     t233 = c6*t228 + s6*t225
     t234 = c6*t225 - s6*t228
     del t225, t228
-    t235 = t233 - x41
+    t235 = -x41 + t233
     del t233, x41
-    t236 = t234 - x44
+    t236 = -x44 + t234
     del t234, x44
     t237 = -t229 - x45
     del t229, x45
     t238 = -x47 - 0.020130516*t236
     del x47
-    t239 = t32 + 0.020130516*t235
+    t239 = 0.020130516*t235 + t32
     del t32
     x142 = 0.51*t236
     del t236
@@ -2453,46 +2456,46 @@ def coriolis_coefficients(q, params=None):
     t240 = c6*x143 - s6*x142
     t241 = c6*x142 + s6*x143
     del x142, x143
-    t242 = t22 - 0.009057132*t232 + c6*t238 - s6*t239
+    t242 = -0.009057132*t232 + c6*t238 - s6*t239 + t22
     del t22
-    t243 = t23 + 0.009057132*t230 + c6*t239 + s6*t238
+    t243 = 0.009057132*t230 + c6*t239 + s6*t238 + t23
     del t23, t238, t239
-    t244 = t240 + 0.63*t230
+    t244 = 0.63*t230 + t240
     del t230, t240
     t245 = -0.51*t237 + 0.63*t231
     del t231, t237
-    t246 = t241 + 0.63*t232
+    t246 = 0.63*t232 + t241
     del t232, t241
     t247 = c5*t244 - s5*t245
     t248 = -c5*t245 - s5*t244
     del t244, t245
-    t249 = x56 + 0.09936*t227 + c5*t242
+    t249 = 0.09936*t227 + c5*t242 + x56
     del x56
-    t250 = t13 + t243 - 0.09936*t226
+    t250 = -0.09936*t226 + t13 + t243
     del t13
-    t251 = t14 + 0.05832*t226 - s5*t242
+    t251 = 0.05832*t226 - s5*t242 + t14
     del t242
-    t252 = t247 + 1.08*t226
+    t252 = 1.08*t226 + t247
     del t226, t247
-    t253 = t246 + 1.08*t227
+    t253 = 1.08*t227 + t246
     del t227, t246
     t254 = t248 + x62
     del t248
     t255 = c4*t252 - s4*t253
     t256 = c4*t253 + s4*t252
     del t252, t253
-    t257 = x63 + c4*t249 - s4*t250
+    t257 = c4*t249 - s4*t250 + x63
     t258 = -0.69595365*t223 + c4*t250 + s4*t249
     del t249, t250
-    t259 = t255 + 4.25*t223
+    t259 = 4.25*t223 + t255
     del t223, t255
     t260 = t256 + x64
     del t256
     t261 = t254 + x65
     del t254
-    t262 = t258 + q3*t259
+    t262 = q3*t259 + t258
     del t258, t259
-    t263 = t0 - t257 + q3*t260
+    t263 = -t257 + q3*t260 + t0
     del t257
     t264 = c2*t260 + s2*t261
     del t260
@@ -2516,11 +2519,11 @@ def coriolis_coefficients(q, params=None):
     t271 = 1.0 + c2
     t272 = -x11 - x8 + 0.092*t6 - t271*x9
     del x11, x8, x9
-    x149 = x16 + 0.054*t271
+    x149 = 0.054*t271 + x16
     del x16
-    t273 = t9 + x14 + x15 + t271*x149
+    t273 = t271*x149 + t9 + x14 + x15
     del t9, x14, x15
-    t274 = x20 - x10 - t7*x149
+    t274 = -x10 - t7*x149 + x20
     del x10, x149, x20
     t275 = -x21 + t271*x21
     del x21
@@ -2532,7 +2535,7 @@ def coriolis_coefficients(q, params=None):
     x150 = 0.0143764*t277
     t280 = -x27 - 0.0143764*t6 - t276*x150
     del x27
-    t281 = t18 + x31 + 0.0143764*t276*t276
+    t281 = 0.0143764*t276*t276 + t18 + x31
     del x31
     t282 = -x33 - 0.0143764*t278 - t7*x150
     del x150
@@ -2540,15 +2543,15 @@ def coriolis_coefficients(q, params=None):
     t283 = 0.003*t278 + t7*x151
     t284 = -0.003*t6 - t276*x151
     del x151
-    t285 = x37 + c6*t276
+    t285 = c6*t276 + x37
     del x37
-    t286 = x38 - s6*t276
+    t286 = -s6*t276 + x38
     del t276, x38
     t287 = c6*t278 - s6*t6
     t288 = -c6*t6 - s6*t278
     del t278, t6
     x152 = 0.0394716*t277
-    t289 = t26 + 0.0394716*t288 - t285*x152
+    t289 = 0.0394716*t288 - t285*x152 + t26
     t290 = -x42 - 0.0394716*t287 - t286*x152
     del x152
     x201 = t285*t285 + t286*t286
@@ -2560,9 +2563,9 @@ def coriolis_coefficients(q, params=None):
     del t286, t287
     t293 = 0.013*t288 - t285*x153
     del t285, t288, x153
-    t294 = t292 - 0.020130516*t290
+    t294 = -0.020130516*t290 + t292
     del t292
-    t295 = t293 + 0.020130516*t289
+    t295 = 0.020130516*t289 + t293
     del t293
     x154 = 0.51*t290
     del t290
@@ -2571,35 +2574,35 @@ def coriolis_coefficients(q, params=None):
     t296 = c6*x155 - s6*x154
     t297 = c6*x154 + s6*x155
     del x154, x155
-    t298 = t283 - 0.009057132*t282 + c6*t294 - s6*t295
+    t298 = -0.009057132*t282 + c6*t294 - s6*t295 + t283
     del t283
-    t299 = t284 + 0.009057132*t280 + c6*t295 + s6*t294
+    t299 = 0.009057132*t280 + c6*t295 + s6*t294 + t284
     del t284, t294, t295
-    t300 = t296 + 0.63*t280
+    t300 = 0.63*t280 + t296
     del t280, t296
     t301 = -0.51*t291 + 0.63*t281
     del t281, t291
-    t302 = t297 + 0.63*t282
+    t302 = 0.63*t282 + t297
     del t282, t297
     t303 = c5*t300 - s5*t301
     t304 = -c5*t301 - s5*t300
     del t300, t301
     x156 = 0.0007*t279
     t305 = -0.05832*t274 + 0.002*t7 + 0.09936*t273 + c5*t298 - s5*x156
-    t306 = t275 + t299 - 0.09936*t272
+    t306 = -0.09936*t272 + t275 + t299
     del t275
-    t307 = t14 + 0.05832*t272 - c5*x156 - s5*t298
+    t307 = 0.05832*t272 - c5*x156 - s5*t298 + t14
     del t14, t298, x156
-    t308 = t303 + 1.08*t272
+    t308 = 1.08*t272 + t303
     del t272, t303
-    t309 = t302 + 1.08*t273
+    t309 = 1.08*t273 + t302
     del t273, t302
-    t310 = t304 + 1.08*t274
+    t310 = 1.08*t274 + t304
     del t274, t304
     t311 = c4*t308 - s4*t309
     t312 = c4*t309 + s4*t308
     del t308, t309
-    t313 = x63 + c4*t305 - s4*t306
+    t313 = c4*t305 - s4*t306 + x63
     t314 = -0.1071768621 + c4*t306 + s4*t305
     del t305, t306
     t315 = 0.6545 + t311
@@ -2608,40 +2611,40 @@ def coriolis_coefficients(q, params=None):
     del t312
     t317 = t310 + x65
     del t310
-    t318 = t314 + q3*t315
+    t318 = q3*t315 + t314
     del t314, t315
-    t319 = t0 - t313 + q3*t316
+    t319 = -t313 + q3*t316 + t0
     del t313
     t320 = c2*t316 + s2*t317
     del t316
     t321 = -0.154*t320 + c2*t307 - s2*t318
     del t318, t320
-    t322 = t321 - t140 - t60
+    t322 = -t140 - t60 + t321
     del t321
-    t323 = t319 - t138 - t58
+    t323 = -t138 - t58 + t319
     del t319
-    t324 = t317 - t129 - t56
+    t324 = -t129 - t56 + t317
     del t317
-    t325 = t307 - t131 - t46
+    t325 = -t131 - t46 + t307
     del t307, t46
-    t326 = t299 - t125 - t38
+    t326 = -t125 - t38 + t299
     del t299
     t327 = 1.0 + t7
     del t7
-    t328 = t18 + x30 + 0.0143764*t327*t327
+    t328 = 0.0143764*t327*t327 + t18 + x30
     del x30
     t329 = -x28 - x33 - t327*x28
     del x28, x33
     t330 = 0.003*t16 + t327*x35
     del x35
-    t331 = x36 + s6*t327
+    t331 = s6*t327 + x36
     del x36
-    t332 = x39 + c6*t327
+    t332 = c6*t327 + x39
     del t327, x39
     t333 = c6*t16
     t334 = -s6*t16
     x157 = 0.0394716*t16
-    t335 = t26 + 0.0394716*t334 - t331*x157
+    t335 = 0.0394716*t334 - t331*x157 + t26
     t336 = -x42 - 0.0394716*t333 - t332*x157
     del x157, x42
     x202 = t331*t331 + t332*t332
@@ -2651,9 +2654,9 @@ def coriolis_coefficients(q, params=None):
     del t332, t333
     t339 = 0.013*t334 - t331*x46
     del t331, t334, x46
-    t340 = t338 - 0.020130516*t336
+    t340 = -0.020130516*t336 + t338
     del t338
-    t341 = t339 + 0.020130516*t335
+    t341 = 0.020130516*t335 + t339
     del t339
     x158 = 0.51*t336
     del t336
@@ -2662,23 +2665,23 @@ def coriolis_coefficients(q, params=None):
     t342 = c6*x159 - s6*x158
     t343 = c6*x158 + s6*x159
     del x158, x159
-    t344 = t330 - 0.009057132*t329 + c6*t340 - s6*t341
+    t344 = -0.009057132*t329 + c6*t340 - s6*t341 + t330
     del t330
-    t345 = x51 + c6*t341 + s6*t340
+    t345 = c6*t341 + s6*t340 + x51
     del t340, t341
     t346 = t342 + x52
     del t342
     t347 = -0.51*t337 + 0.63*t328
     del t328, t337
-    t348 = t343 + 0.63*t329
+    t348 = 0.63*t329 + t343
     del t329, t343
     t349 = c5*t346 - s5*t347
     t350 = -c5*t347 - s5*t346
     del t346, t347
     x160 = 0.0007*t15
-    t351 = x57 + c5*t344 + s5*x160
+    t351 = c5*t344 + s5*x160 + x57
     t352 = t345 + x58
-    t353 = x59 + c5*x160 - s5*t344
+    t353 = c5*x160 - s5*t344 + x59
     del t344, x160
     t354 = t349 + x60
     del t349
@@ -2689,7 +2692,7 @@ def coriolis_coefficients(q, params=None):
     t357 = c4*t354 - s4*t355
     t358 = c4*t355 + s4*t354
     del t354, t355
-    t359 = x63 + c4*t351 - s4*t352
+    t359 = c4*t351 - s4*t352 + x63
     t360 = -0.1071768621 + c4*t352 + s4*t351
     del t351, t352
     t361 = 0.6545 + t357
@@ -2698,19 +2701,19 @@ def coriolis_coefficients(q, params=None):
     del t358
     t363 = t356 + x65
     del t356
-    t364 = t360 + q3*t361
+    t364 = q3*t361 + t360
     del t360, t361
-    t365 = t0 - t359 + q3*t362
+    t365 = -t359 + q3*t362 + t0
     del t359
     t366 = c2*t362 + s2*t363
     del t362
     t367 = -0.154*t366 + c2*t353 - s2*t364
     del t364, t366
-    t368 = t367 - t150 - t60
+    t368 = -t150 - t60 + t367
     del t367, t60
-    t369 = t365 - t148 - t58
+    t369 = -t148 - t58 + t365
     del t365, t58
-    t370 = t363 - t144 - t56
+    t370 = -t144 - t56 + t363
     del t363, t56
     t371 = t353 + x147
     del t353
@@ -2718,9 +2721,9 @@ def coriolis_coefficients(q, params=None):
     del t345, x148
     t373 = 1.0 - t16
     del t16
-    t374 = t26 - x40 + t373*x40
+    t374 = -x40 + t373*x40 + t26
     del t26, x40
-    t375 = t27 - x43 + t373*x43
+    t375 = -x43 + t373*x43 + t27
     del t27, x43
     x161 = 0.0127*t373
     del t373
@@ -2728,9 +2731,9 @@ def coriolis_coefficients(q, params=None):
     del t25
     t377 = -0.013*t24 + t24*x161
     del t24, x161
-    t378 = t376 - 0.020130516*t375
+    t378 = -0.020130516*t375 + t376
     del t376
-    t379 = t377 + 0.020130516*t374
+    t379 = 0.020130516*t374 + t377
     del t377
     x162 = 0.51*t375
     del t375
@@ -2739,23 +2742,23 @@ def coriolis_coefficients(q, params=None):
     t380 = c6*x163 - s6*x162
     t381 = c6*x162 + s6*x163
     del x162, x163
-    t382 = x50 + c6*t378 - s6*t379
+    t382 = c6*t378 - s6*t379 + x50
     del x50
-    t383 = x51 + c6*t379 + s6*t378
+    t383 = c6*t379 + s6*t378 + x51
     del t378, t379, x51
     t384 = t380 + x52
     del t380, x52
     t385 = t381 + x53
     del t381, x53
-    t386 = x54 + c5*t384
+    t386 = c5*t384 + x54
     del x54
     t387 = -x55 - s5*t384
     del t384, x55
-    t388 = x57 + c5*t382
+    t388 = c5*t382 + x57
     del x57
     t389 = t383 + x58
     del x58
-    t390 = x59 - s5*t382
+    t390 = -s5*t382 + x59
     del t382, x59
     t391 = t386 + x60
     del t386, x60
@@ -2766,7 +2769,7 @@ def coriolis_coefficients(q, params=None):
     t394 = c4*t391 - s4*t392
     t395 = c4*t392 + s4*t391
     del t391, t392
-    t396 = x63 + c4*t388 - s4*t389
+    t396 = c4*t388 - s4*t389 + x63
     del x63
     t397 = -0.1071768621 + c4*t389 + s4*t388
     del t388, t389
@@ -2776,9 +2779,9 @@ def coriolis_coefficients(q, params=None):
     del t395, x64
     t400 = t393 + x65
     del t393, x65
-    t401 = t397 + q3*t398
+    t401 = q3*t398 + t397
     del t397, t398
-    t402 = t0 - t396 + q3*t399
+    t402 = -t396 + q3*t399 + t0
     del t0, t396
     t403 = c2*t399 + s2*t400
     del t399
@@ -2792,18 +2795,18 @@ def coriolis_coefficients(q, params=None):
     del t400, x146
     t408 = t390 + x147
     del t390, x147
-    t409 = t383 - t38
+    t409 = -t38 + t383
     del t38, t383
     x164 = 2.0*s4
     t410 = x164 + x67
     del x67
     x165 = 2.0*c4
     t411 = x165 + x69
-    t412 = x73 + c5*x164
+    t412 = c5*x164 + x73
     del x73
-    t413 = x74 - s5*x164
+    t413 = -s5*x164 + x74
     del x164, x74
-    t414 = t412 - x76
+    t414 = -x76 + t412
     del x76
     t415 = t413 + x79
     del x79
@@ -2812,15 +2815,15 @@ def coriolis_coefficients(q, params=None):
     t417 = c6*t412 + s6*x165
     t418 = c6*x165 - s6*t412
     del t412, x165
-    t419 = t417 - x87
+    t419 = -x87 + t417
     del t417, x87
-    t420 = t418 - x90
+    t420 = -x90 + t418
     del t418, x90
     t421 = -t413 - x91
     del t413, x91
     t422 = -x93 - 0.020130516*t420
     del x93
-    t423 = t83 + 0.020130516*t419
+    t423 = 0.020130516*t419 + t83
     del t83
     x166 = 0.51*t420
     del t420
@@ -2829,27 +2832,27 @@ def coriolis_coefficients(q, params=None):
     t424 = c6*x167 - s6*x166
     t425 = c6*x166 + s6*x167
     del x166, x167
-    t426 = t73 - 0.009057132*t416 + c6*t422 - s6*t423
+    t426 = -0.009057132*t416 + c6*t422 - s6*t423 + t73
     del t73
-    t427 = t74 + 0.009057132*t414 + c6*t423 + s6*t422
+    t427 = 0.009057132*t414 + c6*t423 + s6*t422 + t74
     del t422, t423, t74
-    t428 = t424 + 0.63*t414
+    t428 = 0.63*t414 + t424
     del t414, t424
     t429 = -0.51*t421 + 0.63*t415
     del t415, t421
-    t430 = t425 + 0.63*t416
+    t430 = 0.63*t416 + t425
     del t416, t425
     t431 = c5*t428 - s5*t429
     t432 = -c5*t429 - s5*t428
     del t428, t429
-    t433 = x102 + 0.09936*t411 + c5*t426
+    t433 = 0.09936*t411 + c5*t426 + x102
     del x102
-    t434 = t427 - 0.09936*t410
-    t435 = t65 + 0.05832*t410 - s5*t426
+    t434 = -0.09936*t410 + t427
+    t435 = 0.05832*t410 - s5*t426 + t65
     del t426
-    t436 = t431 + 1.08*t410
+    t436 = 1.08*t410 + t431
     del t410, t431
-    t437 = t430 + 1.08*t411
+    t437 = 1.08*t411 + t430
     del t411, t430
     t438 = t432 + x109
     del t432
@@ -2863,7 +2866,7 @@ def coriolis_coefficients(q, params=None):
     del t440
     t444 = t438 + x110
     del t438
-    t445 = t442 + q3*t439
+    t445 = q3*t439 + t442
     del t439, t442
     t446 = -t441 + q3*t443
     del t441
@@ -2871,11 +2874,11 @@ def coriolis_coefficients(q, params=None):
     del t443
     t448 = -0.154*t447 + c2*t435 - s2*t445
     del t445, t447
-    t449 = t448 - t109
+    t449 = -t109 + t448
     del t448
-    t450 = t446 - t107
+    t450 = -t107 + t446
     del t446
-    t451 = t444 - t105
+    t451 = -t105 + t444
     del t444
     x168 = -t97
     t452 = t435 + x168
@@ -2884,18 +2887,18 @@ def coriolis_coefficients(q, params=None):
     del t427
     t454 = 0.054 + x69
     del x69
-    t455 = -q3 - x66 + 0.092*x68 - s4*(0.054 - 0.092*s4)
+    t455 = -q3 - x66 + 0.092*x68 - (0.054 - 0.092*s4)*s4
     del x66, x68
     t456 = -s5 - x71
     del x71
-    t457 = x72 - c5
+    t457 = -c5 + x72
     del x72
     t458 = c5*s4
     t459 = -s4*s5
     x169 = 0.0143764*t457
-    t460 = t68 + 0.0143764*c4 - t456*x169
+    t460 = 0.0143764*c4 - t456*x169 + t68
     del t68
-    t461 = t69 + x77 + 0.0143764*t456*t456
+    t461 = 0.0143764*t456*t456 + t69 + x77
     del x77
     t462 = -0.0143764*t458 - s4*x169
     del x169
@@ -2903,15 +2906,15 @@ def coriolis_coefficients(q, params=None):
     t463 = 0.003*t458 + s4*x170
     t464 = 0.003*c4 - t456*x170
     del x170
-    t465 = x83 + c6*t456
+    t465 = c6*t456 + x83
     del x83
-    t466 = x84 - s6*t456
+    t466 = -s6*t456 + x84
     del t456, x84
     t467 = c4*s6 + c6*t458
     t468 = c4*c6 - s6*t458
     del t458
     x171 = 0.0394716*t457
-    t469 = t77 + 0.0394716*t468 - t465*x171
+    t469 = 0.0394716*t468 - t465*x171 + t77
     t470 = -x88 - 0.0394716*t467 - t466*x171
     del x171
     x203 = t465*t465 + t466*t466
@@ -2923,9 +2926,9 @@ def coriolis_coefficients(q, params=None):
     del t466, t467
     t473 = 0.013*t468 - t465*x172
     del t465, t468, x172
-    t474 = t472 - 0.020130516*t470
+    t474 = -0.020130516*t470 + t472
     del t472
-    t475 = t473 + 0.020130516*t469
+    t475 = 0.020130516*t469 + t473
     del t473
     x173 = 0.51*t470
     del t470
@@ -2934,15 +2937,15 @@ def coriolis_coefficients(q, params=None):
     t476 = c6*x174 - s6*x173
     t477 = c6*x173 + s6*x174
     del x173, x174
-    t478 = t463 - 0.009057132*t462 + c6*t474 - s6*t475
+    t478 = -0.009057132*t462 + c6*t474 - s6*t475 + t463
     del t463
-    t479 = t464 + 0.009057132*t460 + c6*t475 + s6*t474
+    t479 = 0.009057132*t460 + c6*t475 + s6*t474 + t464
     del t464, t474, t475
-    t480 = t476 + 0.63*t460
+    t480 = 0.63*t460 + t476
     del t460, t476
     t481 = -0.51*t471 + 0.63*t461
     del t461, t471
-    t482 = t477 + 0.63*t462
+    t482 = 0.63*t462 + t477
     del t462, t477
     t483 = c5*t480 - s5*t481
     t484 = -c5*t481 - s5*t480
@@ -2952,13 +2955,13 @@ def coriolis_coefficients(q, params=None):
     x176 = -x105
     del x105
     t486 = t479 + x176
-    t487 = t65 + 0.05832*t62 - c5*x175 - s5*t478
+    t487 = 0.05832*t62 - c5*x175 - s5*t478 + t65
     del t478, t62, t65, x175
     t488 = t483 + x107
     del t483
-    t489 = t482 + 1.08*t454
+    t489 = 1.08*t454 + t482
     del t454, t482
-    t490 = t484 + 1.08*t455
+    t490 = 1.08*t455 + t484
     del t455, t484
     t491 = c4*t488 - s4*t489
     t492 = c4*t489 + s4*t488
@@ -2968,7 +2971,7 @@ def coriolis_coefficients(q, params=None):
     del t485, t486
     t495 = t490 + x110
     del t490
-    t496 = t494 + q3*t491
+    t496 = q3*t491 + t494
     del t491, t494
     t497 = -t493 + q3*t492
     del t493
@@ -2976,31 +2979,31 @@ def coriolis_coefficients(q, params=None):
     del t492
     t499 = -0.154*t498 + c2*t487 - s2*t496
     del t496, t498
-    t500 = t499 - t109 - t140
+    t500 = -t109 - t140 + t499
     del t499
-    t501 = t497 - t107 - t138
+    t501 = -t107 - t138 + t497
     del t497
-    t502 = t495 - t105 - t129
+    t502 = -t105 - t129 + t495
     del t495
-    t503 = t487 - t131 - t97
+    t503 = -t131 - t97 + t487
     del t487, t97
-    t504 = t479 - t125 - t89
+    t504 = -t125 - t89 + t479
     del t479, t89
     t505 = 1.0 + s4
-    t506 = t69 + x78 + 0.0143764*t505*t505
+    t506 = 0.0143764*t505*t505 + t69 + x78
     del x78
     t507 = -x75 - t505*x75
     del x75
     t508 = 0.003*t67 + t505*x81
     del x81
-    t509 = x82 + s6*t505
+    t509 = s6*t505 + x82
     del x82
-    t510 = x85 + c6*t505
+    t510 = c6*t505 + x85
     del t505, x85
     t511 = c6*t67
     t512 = -s6*t67
     x177 = 0.0394716*t67
-    t513 = t77 + 0.0394716*t512 - t509*x177
+    t513 = 0.0394716*t512 - t509*x177 + t77
     t514 = -x88 - 0.0394716*t511 - t510*x177
     del x177, x88
     x204 = t509*t509 + t510*t510
@@ -3010,9 +3013,9 @@ def coriolis_coefficients(q, params=None):
     del t510, t511
     t517 = 0.013*t512 - t509*x92
     del t509, t512, x92
-    t518 = t516 - 0.020130516*t514
+    t518 = -0.020130516*t514 + t516
     del t516
-    t519 = t517 + 0.020130516*t513
+    t519 = 0.020130516*t513 + t517
     del t517
     x178 = 0.51*t514
     del t514
@@ -3021,23 +3024,23 @@ def coriolis_coefficients(q, params=None):
     t520 = c6*x179 - s6*x178
     t521 = c6*x178 + s6*x179
     del x178, x179
-    t522 = t508 - 0.009057132*t507 + c6*t518 - s6*t519
+    t522 = -0.009057132*t507 + c6*t518 - s6*t519 + t508
     del t508
-    t523 = x97 + c6*t519 + s6*t518
+    t523 = c6*t519 + s6*t518 + x97
     del t518, t519
     t524 = t520 + x98
     del t520
     t525 = -0.51*t515 + 0.63*t506
     del t506, t515
-    t526 = t521 + 0.63*t507
+    t526 = 0.63*t507 + t521
     del t507, t521
     t527 = c5*t524 - s5*t525
     t528 = -c5*t525 - s5*t524
     del t524, t525
     x180 = 0.0007*t66
-    t529 = x103 + c5*t522 + s5*x180
+    t529 = c5*t522 + s5*x180 + x103
     t530 = t523 + x176
-    t531 = x106 + c5*x180 - s5*t522
+    t531 = c5*x180 - s5*t522 + x106
     del t522, x180
     t532 = t527 + x107
     del t527
@@ -3053,7 +3056,7 @@ def coriolis_coefficients(q, params=None):
     del t529, t530
     t539 = t534 + x110
     del t534
-    t540 = t538 + q3*t535
+    t540 = q3*t535 + t538
     del t535, t538
     t541 = -t537 + q3*t536
     del t537
@@ -3061,11 +3064,11 @@ def coriolis_coefficients(q, params=None):
     del t536
     t543 = -0.154*t542 + c2*t531 - s2*t540
     del t540, t542
-    t544 = t543 - t109 - t150
+    t544 = -t109 - t150 + t543
     del t543
-    t545 = t541 - t107 - t148
+    t545 = -t107 - t148 + t541
     del t541
-    t546 = t539 - t105 - t144
+    t546 = -t105 - t144 + t539
     del t539
     t547 = t531 + x168
     del t531
@@ -3073,9 +3076,9 @@ def coriolis_coefficients(q, params=None):
     del t523
     t549 = 1.0 - t67
     del t67
-    t550 = t77 - x86 + t549*x86
+    t550 = -x86 + t549*x86 + t77
     del t77, x86
-    t551 = t78 - x89 + t549*x89
+    t551 = -x89 + t549*x89 + t78
     del t78, x89
     x181 = 0.0127*t549
     del t549
@@ -3083,9 +3086,9 @@ def coriolis_coefficients(q, params=None):
     del t76
     t553 = -0.013*t75 + t75*x181
     del t75, x181
-    t554 = t552 - 0.020130516*t551
+    t554 = -0.020130516*t551 + t552
     del t552
-    t555 = t553 + 0.020130516*t550
+    t555 = 0.020130516*t550 + t553
     del t553
     x182 = 0.51*t551
     del t551
@@ -3094,23 +3097,23 @@ def coriolis_coefficients(q, params=None):
     t556 = c6*x183 - s6*x182
     t557 = c6*x182 + s6*x183
     del x182, x183
-    t558 = x96 + c6*t554 - s6*t555
+    t558 = c6*t554 - s6*t555 + x96
     del x96
-    t559 = x97 + c6*t555 + s6*t554
+    t559 = c6*t555 + s6*t554 + x97
     del t554, t555, x97
     t560 = t556 + x98
     del t556, x98
     t561 = t557 + x99
     del t557, x99
-    t562 = x100 + c5*t560
+    t562 = c5*t560 + x100
     del x100
     t563 = -x101 - s5*t560
     del t560, x101
-    t564 = x103 + c5*t558
+    t564 = c5*t558 + x103
     del x103
     t565 = t559 + x176
     del x176
-    t566 = x106 - s5*t558
+    t566 = -s5*t558 + x106
     del t558, x106
     t567 = t562 + x107
     del t562, x107
@@ -3126,7 +3129,7 @@ def coriolis_coefficients(q, params=None):
     del t564, t565
     t574 = t569 + x110
     del t569, x110
-    t575 = t573 + q3*t570
+    t575 = q3*t570 + t573
     del t570, t573
     t576 = -t572 + q3*t571
     del t572
@@ -3134,11 +3137,11 @@ def coriolis_coefficients(q, params=None):
     del t571
     t578 = -0.154*t577 + c2*t566 - s2*t575
     del t575, t577
-    t579 = t578 - t109
+    t579 = -t109 + t578
     del t109, t578
-    t580 = t576 - t107
+    t580 = -t107 + t576
     del t107, t576
-    t581 = t574 - t105
+    t581 = -t105 + t574
     del t105, t574
     t582 = t566 + x168
     del t566, x168
@@ -3146,7 +3149,7 @@ def coriolis_coefficients(q, params=None):
     del t559, x104
     t584 = 0.0143764 + x113
     del x113
-    t585 = s6 - x114
+    t585 = -x114 + s6
     del x114
     t586 = c6 + x115
     del x115
@@ -3163,9 +3166,9 @@ def coriolis_coefficients(q, params=None):
     del t586, t587
     t593 = 0.013*t588 + t585*x118
     del t585, t588, x118
-    t594 = t592 - 0.020130516*t590
+    t594 = -0.020130516*t590 + t592
     del t592
-    t595 = t593 + 0.020130516*t589
+    t595 = 0.020130516*t589 + t593
     del t593
     x185 = 0.51*t590
     del t590
@@ -3175,13 +3178,13 @@ def coriolis_coefficients(q, params=None):
     t597 = c6*x185 + s6*x186
     del x185, x186
     t598 = -0.0058604179049696*c5 + c6*t594 - s6*t595
-    t599 = x121 + c6*t595 + s6*t594
+    t599 = c6*t595 + s6*t594 + x121
     del t594, t595
     t600 = t596 + x122
     del t596
     t601 = -0.51*t591 + 0.63*t584
     del t584, t591
-    t602 = t597 + 0.018114264*c5
+    t602 = 0.018114264*c5 + t597
     del t597
     t603 = c5*t600 - s5*t601
     t604 = -c5*t601 - s5*t600
@@ -3198,7 +3201,7 @@ def coriolis_coefficients(q, params=None):
     t610 = c4*t605 - s4*t599
     t611 = c4*t599 + s4*t605
     del t605
-    t612 = t611 + q3*t608
+    t612 = q3*t608 + t611
     del t608, t611
     t613 = -t610 + q3*t609
     del t610
@@ -3206,15 +3209,15 @@ def coriolis_coefficients(q, params=None):
     del t609
     t615 = -0.154*t614 + c2*t606 - s2*t612
     del t612, t614
-    t616 = t615 - t140 - t150
+    t616 = -t140 - t150 + t615
     del t615
-    t617 = t613 - t138 - t148
+    t617 = -t138 - t148 + t613
     del t613
-    t618 = t604 - t129 - t144
+    t618 = -t129 - t144 + t604
     del t144, t604
-    t619 = t606 - t131
+    t619 = -t131 + t606
     del t606
-    t620 = t599 - t125
+    t620 = -t125 + t599
     del t599
     t621 = 1.0 + c5
     t622 = -x116 + t621*x116
@@ -3227,9 +3230,9 @@ def coriolis_coefficients(q, params=None):
     del t114
     t625 = -0.013*t113 + t113*x187
     del t113, x187
-    t626 = t624 - 0.020130516*t623
+    t626 = -0.020130516*t623 + t624
     del t624
-    t627 = t625 + 0.020130516*t622
+    t627 = 0.020130516*t622 + t625
     del t625
     x188 = 0.51*t623
     del t623
@@ -3239,11 +3242,11 @@ def coriolis_coefficients(q, params=None):
     t629 = c6*x188 + s6*x189
     del x188, x189
     t630 = c6*t626 - s6*t627
-    t631 = x121 + c6*t627 + s6*t626
+    t631 = c6*t627 + s6*t626 + x121
     del c6, s6, t626, t627, x121
     t632 = t628 + x122
     del t628, x122
-    t633 = x123 + c5*t632
+    t633 = c5*t632 + x123
     del x123
     t634 = -x124 - s5*t632
     del t632, x124
@@ -3258,7 +3261,7 @@ def coriolis_coefficients(q, params=None):
     t640 = c4*t635 - s4*t631
     t641 = c4*t631 + s4*t635
     del t635
-    t642 = t641 + q3*t638
+    t642 = q3*t638 + t641
     del t638, t641
     t643 = -t640 + q3*t639
     del q3, t640
@@ -3266,15 +3269,15 @@ def coriolis_coefficients(q, params=None):
     del t639
     t645 = -0.154*t644 + c2*t636 - s2*t642
     del t642, t644
-    t646 = t645 - t140
+    t646 = -t140 + t645
     del t140, t645
-    t647 = t643 - t138
+    t647 = -t138 + t643
     del t138, t643
-    t648 = t634 - t129
+    t648 = -t129 + t634
     del t129, t634
-    t649 = t636 - t131
+    t649 = -t131 + t636
     del t131, t636
-    t650 = t631 - t125
+    t650 = -t125 + t631
     del t125, t631
     x206 = x125 + x126
     del x125, x126
@@ -3290,13 +3293,13 @@ def coriolis_coefficients(q, params=None):
     del s4, t652
     t656 = t655 + x127
     del t655, x127
-    t657 = x128 - t654
+    t657 = -t654 + x128
     del t654, x128
     t658 = -x129 + c2*t653 - s2*t656
     del c2, s2, t656, x129
-    t659 = t658 - t150
+    t659 = -t150 + t658
     del t150, t658
-    t660 = t657 - t148
+    t660 = -t148 + t657
     del t148, t657
     B = np.empty(shape + (6, 15))
     B[..., 0, 0] = t218
@@ -3421,8 +3424,8 @@ def centrifugal_coefficients(q, params=None):
     t1 = -q3*x0
     x1 = s2*s2
     t2 = -q3*x1
-    t3 = t1 + 0.1637538*x0
-    t4 = t2 + 0.1637538*x1
+    t3 = 0.1637538*x0 + t1
+    t4 = 0.1637538*x1 + t2
     del x1
     t5 = 2.504*x0
     del x0
@@ -3433,11 +3436,11 @@ def centrifugal_coefficients(q, params=None):
     del t1
     x2 = c2*t6
     x3 = t6*t7
-    t10 = t8 - 0.054*x3 - 0.092*x2
+    t10 = -0.054*x3 - 0.092*x2 + t8
     x4 = t6*t6
     x5 = -0.092*t7 + 0.054*c2
-    t11 = t9 + 0.054*x4 + c2*x5
-    t12 = t2 + 0.092*x4 - t7*x5
+    t11 = 0.054*x4 + c2*x5 + t9
+    t12 = 0.092*x4 - t7*x5 + t2
     del x4, x5
     t13 = 0.001*x2
     del x2
@@ -3450,11 +3453,11 @@ def centrifugal_coefficients(q, params=None):
     t18 = -c5*t2 - s5*t8
     del t2, t8
     x6 = 0.0143764*t16
-    t19 = t17 - t15*x6
+    t19 = -t15*x6 + t17
     x26 = t15*t15 + t7*t7
-    t20 = t18 + 0.0143764*x26
+    t20 = 0.0143764*x26 + t18
     del x26
-    t21 = t9 - t7*x6
+    t21 = -t7*x6 + t9
     del x6
     x7 = 0.0026*t16
     t22 = t7*x7
@@ -3467,9 +3470,9 @@ def centrifugal_coefficients(q, params=None):
     t27 = c6*t9 - s6*t17
     del t17, t9
     x8 = 0.0394716*t16
-    t28 = t26 - t24*x8
+    t28 = -t24*x8 + t26
     del t26
-    t29 = t27 - t25*x8
+    t29 = -t25*x8 + t27
     del t27, x8
     x27 = t24*t24 + t25*t25
     t30 = -t18 - 0.0394716*x27
@@ -3480,9 +3483,9 @@ def centrifugal_coefficients(q, params=None):
     del t25
     t32 = -t24*x9
     del t24, x9
-    t33 = t31 - 0.020130516*t29
+    t33 = -0.020130516*t29 + t31
     del t31
-    t34 = t32 + 0.020130516*t28
+    t34 = 0.020130516*t28 + t32
     del t32
     x10 = 0.51*t29
     del t29
@@ -3491,46 +3494,46 @@ def centrifugal_coefficients(q, params=None):
     t35 = c6*x11 - s6*x10
     t36 = c6*x10 + s6*x11
     del x10, x11
-    t37 = t22 - 0.009057132*t21 + c6*t33 - s6*t34
+    t37 = -0.009057132*t21 + c6*t33 - s6*t34 + t22
     del t22
-    t38 = t23 + 0.009057132*t19 + c6*t34 + s6*t33
+    t38 = 0.009057132*t19 + c6*t34 + s6*t33 + t23
     del t23, t33, t34
-    t39 = t35 + 0.63*t19
+    t39 = 0.63*t19 + t35
     del t19, t35
     t40 = -0.51*t30 + 0.63*t20
     del t20, t30
-    t41 = t36 + 0.63*t21
+    t41 = 0.63*t21 + t36
     del t21, t36
     t42 = c5*t39 - s5*t40
     t43 = -c5*t40 - s5*t39
     del t39, t40
     t44 = -0.05832*t12 + 0.09936*t11 + c5*t37
-    t45 = t13 + t38 - 0.09936*t10
+    t45 = -0.09936*t10 + t13 + t38
     del t13
-    t46 = t14 + 0.05832*t10 - s5*t37
+    t46 = 0.05832*t10 - s5*t37 + t14
     del t14, t37
-    t47 = t42 + 1.08*t10
+    t47 = 1.08*t10 + t42
     del t10, t42
-    t48 = t41 + 1.08*t11
+    t48 = 1.08*t11 + t41
     del t11, t41
-    t49 = t43 + 1.08*t12
+    t49 = 1.08*t12 + t43
     del t12, t43
     t50 = c4*t47 - s4*t48
     t51 = c4*t48 + s4*t47
     del t47, t48
-    t52 = t5 + 0.69595365*t3 + c4*t44 - s4*t45
+    t52 = 0.69595365*t3 + c4*t44 - s4*t45 + t5
     del t5
     t53 = -0.1071768621 + c4*t45 + s4*t44
     del t44, t45
     t54 = 0.6545 + t50
     del t50
-    t55 = t51 + 4.25*t3
+    t55 = 4.25*t3 + t51
     del t3, t51
-    t56 = t49 + 4.25*t4
+    t56 = 4.25*t4 + t49
     del t4, t49
-    t57 = t53 + q3*t54
+    t57 = q3*t54 + t53
     del t53, t54
-    t58 = t0 - t52 + q3*t55
+    t58 = -t52 + q3*t55 + t0
     del t0, t52
     t59 = c2*t55 + s2*t56
     del t55
@@ -3551,12 +3554,12 @@ def centrifugal_coefficients(q, params=None):
     t66 = -c4*c5
     t67 = c4*s5
     t68 = q3*s5
-    t69 = c5*q3
+    t69 = q3*c5
     x15 = 0.0143764*t67
-    t70 = t68 - t66*x15
-    x29 = x14 + t66*t66
+    t70 = -t66*x15 + t68
+    x29 = t66*t66 + x14
     del x14
-    t71 = t69 + 0.0143764*x29
+    t71 = 0.0143764*x29 + t69
     del x29
     t72 = -s4*x15
     del x15
@@ -3571,9 +3574,9 @@ def centrifugal_coefficients(q, params=None):
     t78 = -s6*t68
     del t68
     x17 = 0.0394716*t67
-    t79 = t77 - t75*x17
+    t79 = -t75*x17 + t77
     del t77
-    t80 = t78 - t76*x17
+    t80 = -t76*x17 + t78
     del t78, x17
     x30 = t75*t75 + t76*t76
     t81 = -t69 - 0.0394716*x30
@@ -3584,9 +3587,9 @@ def centrifugal_coefficients(q, params=None):
     del t76
     t83 = -t75*x18
     del t75, x18
-    t84 = t82 - 0.020130516*t80
+    t84 = -0.020130516*t80 + t82
     del t82
-    t85 = t83 + 0.020130516*t79
+    t85 = 0.020130516*t79 + t83
     del t83
     x19 = 0.51*t80
     del t80
@@ -3595,28 +3598,28 @@ def centrifugal_coefficients(q, params=None):
     t86 = c6*x20 - s6*x19
     t87 = c6*x19 + s6*x20
     del x19, x20
-    t88 = t73 - 0.009057132*t72 + c6*t84 - s6*t85
+    t88 = -0.009057132*t72 + c6*t84 - s6*t85 + t73
     del t73
-    t89 = t74 + 0.009057132*t70 + c6*t85 + s6*t84
+    t89 = 0.009057132*t70 + c6*t85 + s6*t84 + t74
     del t74, t84, t85
-    t90 = t86 + 0.63*t70
+    t90 = 0.63*t70 + t86
     del t70, t86
     t91 = -0.51*t81 + 0.63*t71
     del t71, t81
-    t92 = t87 + 0.63*t72
+    t92 = 0.63*t72 + t87
     del t72, t87
     t93 = c5*t90 - s5*t91
     t94 = -c5*t91 - s5*t90
     del t90, t91
     t95 = -0.05832*t64 + 0.09936*t63 + c5*t88
-    t96 = t89 - 0.09936*t62
-    t97 = t65 + 0.05832*t62 - s5*t88
+    t96 = -0.09936*t62 + t89
+    t97 = 0.05832*t62 - s5*t88 + t65
     del t65, t88
-    t98 = t93 + 1.08*t62
+    t98 = 1.08*t62 + t93
     del t62, t93
-    t99 = t92 + 1.08*t63
+    t99 = 1.08*t63 + t92
     del t63, t92
-    t100 = t94 + 1.08*t64
+    t100 = 1.08*t64 + t94
     del t64, t94
     t101 = c4*t98 - s4*t99
     t102 = c4*t99 + s4*t98
@@ -3624,9 +3627,9 @@ def centrifugal_coefficients(q, params=None):
     t103 = c4*t95 - s4*t96
     t104 = c4*t96 + s4*t95
     del t95, t96
-    t105 = t100 + 4.25*t61
+    t105 = 4.25*t61 + t100
     del t100, t61
-    t106 = t104 + q3*t101
+    t106 = q3*t101 + t104
     del t101, t104
     t107 = -t103 + q3*t102
     del t103
@@ -3653,9 +3656,9 @@ def centrifugal_coefficients(q, params=None):
     del t114
     t119 = t113*x23
     del t113, x23
-    t120 = t118 - 0.020130516*t116
+    t120 = -0.020130516*t116 + t118
     del t118
-    t121 = t119 + 0.020130516*t115
+    t121 = 0.020130516*t115 + t119
     del t119
     x24 = 0.51*t116
     del t116
@@ -3665,9 +3668,9 @@ def centrifugal_coefficients(q, params=None):
     t123 = c6*x24 + s6*x25
     del x24, x25
     t124 = c6*t120 - s6*t121
-    t125 = t112 + 0.009057132*t110 + c6*t121 + s6*t120
+    t125 = 0.009057132*t110 + c6*t121 + s6*t120 + t112
     del t112, t120, t121
-    t126 = t122 + 0.63*t110
+    t126 = 0.63*t110 + t122
     del t110, t122
     t127 = -0.51*t117 + 0.63*t111
     del t111, t117
@@ -3685,7 +3688,7 @@ def centrifugal_coefficients(q, params=None):
     t135 = c4*t130 - s4*t125
     t136 = c4*t125 + s4*t130
     del t130
-    t137 = t136 + q3*t133
+    t137 = q3*t133 + t136
     del t133, t136
     t138 = -t135 + q3*t134
     del t135
@@ -3792,7 +3795,7 @@ def coriolis_matrix(q, qd, params=None):
     x1 = s2*s2
     x2 = q3*x1
     t2 = -x2
-    t3 = t1 + 0.1637538*x0
+    t3 = 0.1637538*x0 + t1
     x3 = 0.1637538*x1
     del x1
     t4 = t2 + x3
@@ -3803,15 +3806,15 @@ def coriolis_matrix(q, qd, params=None):
     x5 = c4*s2
     t7 = -x5
     x6 = s4*t1
-    t8 = x6 + 0.154*c4
+    t8 = 0.154*c4 + x6
     x7 = c4*t1
     del t1
-    t9 = x7 - 0.154*s4
+    t9 = -0.154*s4 + x7
     x8 = -t8
     x9 = 0.092*t6
     x10 = 0.054*t7
     x11 = t6*x10
-    x12 = x11 + c2*x9
+    x12 = c2*x9 + x11
     t10 = -x12 - x8
     x13 = t6*t6
     x14 = 0.054*x13
@@ -3819,11 +3822,11 @@ def coriolis_matrix(q, qd, params=None):
     x16 = -x15
     x17 = 0.054*c2
     x18 = x16 + x17
-    x19 = x14 + c2*x18
+    x19 = c2*x18 + x14
     t11 = t9 + x19
-    x20 = t2 + 0.092*x13
+    x20 = 0.092*x13 + t2
     del x13
-    t12 = x20 - t7*x18
+    t12 = -t7*x18 + x20
     del x18
     x21 = 0.001*t6
     t13 = c2*x21
@@ -3834,7 +3837,7 @@ def coriolis_matrix(q, qd, params=None):
     x24 = s5*t6
     t16 = -x23 - x24
     x25 = -s5*t2
-    t17 = x25 + c5*t8
+    t17 = c5*t8 + x25
     x26 = c5*t2
     del t2
     t18 = -x26 - s5*t8
@@ -3864,7 +3867,7 @@ def coriolis_matrix(q, qd, params=None):
     del t17
     x40 = 0.0394716*t24
     x41 = t16*x40
-    t28 = t26 - x41
+    t28 = -x41 + t26
     x42 = -t27
     x43 = 0.0394716*t25
     x44 = t16*x43
@@ -3879,7 +3882,7 @@ def coriolis_matrix(q, qd, params=None):
     x47 = -t31
     del t31
     t33 = -x47 - 0.020130516*t29
-    t34 = t32 + 0.020130516*t28
+    t34 = 0.020130516*t28 + t32
     x48 = 0.51*t29
     del t29
     x49 = 0.51*t28
@@ -3887,10 +3890,10 @@ def coriolis_matrix(q, qd, params=None):
     t35 = c6*x49 - s6*x48
     t36 = c6*x48 + s6*x49
     del x48, x49
-    x50 = t22 - 0.009057132*t21
-    t37 = x50 + c6*t33 - s6*t34
-    x51 = t23 + 0.009057132*t19
-    t38 = x51 + c6*t34 + s6*t33
+    x50 = -0.009057132*t21 + t22
+    t37 = c6*t33 - s6*t34 + x50
+    x51 = 0.009057132*t19 + t23
+    t38 = c6*t34 + s6*t33 + x51
     del t33, t34
     x52 = 0.63*t19
     del t19
@@ -3903,18 +3906,18 @@ def coriolis_matrix(q, qd, params=None):
     t41 = t36 + x53
     del t36
     x54 = -s5*t40
-    t42 = x54 + c5*t39
+    t42 = c5*t39 + x54
     x55 = c5*t40
     del t40
     t43 = -x55 - s5*t39
     del t39
     x56 = -0.05832*t12
-    x57 = x56 + 0.09936*t11
-    t44 = x57 + c5*t37
-    x58 = t13 - 0.09936*t10
+    x57 = 0.09936*t11 + x56
+    t44 = c5*t37 + x57
+    x58 = -0.09936*t10 + t13
     t45 = t38 + x58
-    x59 = t14 + 0.05832*t10
-    t46 = x59 - s5*t37
+    x59 = 0.05832*t10 + t14
+    t46 = -s5*t37 + x59
     del t37
     x60 = 1.08*t10
     del t10
@@ -3931,9 +3934,9 @@ def coriolis_matrix(q, qd, params=None):
     t50 = c4*t47 - s4*t48
     t51 = c4*t48 + s4*t47
     del t47, t48
-    x63 = t5 + 0.69595365*t3
+    x63 = 0.69595365*t3 + t5
     del t5
-    t52 = x63 + c4*t44 - s4*t45
+    t52 = c4*t44 - s4*t45 + x63
     t53 = -0.1071768621 + c4*t45 + s4*t44
     del t44, t45
     t54 = 0.6545 + t50
@@ -3946,9 +3949,9 @@ def coriolis_matrix(q, qd, params=None):
     del t4
     t56 = t49 + x65
     del t49
-    t57 = t53 + q3*t54
+    t57 = q3*t54 + t53
     del t53, t54
-    t58 = t0 - t52 + q3*t55
+    t58 = -t52 + q3*t55 + t0
     del t52
     t59 = c2*t55 + s2*t56
     del t55
@@ -3972,11 +3975,11 @@ def coriolis_matrix(q, qd, params=None):
     t67 = x72
     x73 = q3*s5
     t68 = x73
-    x74 = c5*q3
+    x74 = q3*c5
     t69 = x74
     x75 = 0.0143764*t67
     x76 = t66*x75
-    t70 = t68 - x76
+    t70 = -x76 + t68
     x77 = 0.0143764*x70
     del x70
     x78 = 0.0143764*t66*t66
@@ -3997,7 +4000,7 @@ def coriolis_matrix(q, qd, params=None):
     t78 = -s6*t68
     x86 = 0.0394716*t75
     x87 = t67*x86
-    t79 = t77 - x87
+    t79 = -x87 + t77
     x88 = -t78
     x89 = 0.0394716*t76
     x90 = t67*x89
@@ -4012,7 +4015,7 @@ def coriolis_matrix(q, qd, params=None):
     x93 = -t82
     del t82
     t84 = -x93 - 0.020130516*t80
-    t85 = t83 + 0.020130516*t79
+    t85 = 0.020130516*t79 + t83
     x94 = 0.51*t80
     del t80
     x95 = 0.51*t79
@@ -4020,10 +4023,10 @@ def coriolis_matrix(q, qd, params=None):
     t86 = c6*x95 - s6*x94
     t87 = c6*x94 + s6*x95
     del x94, x95
-    x96 = t73 - 0.009057132*t72
-    t88 = x96 + c6*t84 - s6*t85
-    x97 = t74 + 0.009057132*t70
-    t89 = x97 + c6*t85 + s6*t84
+    x96 = -0.009057132*t72 + t73
+    t88 = c6*t84 - s6*t85 + x96
+    x97 = 0.009057132*t70 + t74
+    t89 = c6*t85 + s6*t84 + x97
     del t84, t85
     x98 = 0.63*t70
     del t70
@@ -4036,19 +4039,19 @@ def coriolis_matrix(q, qd, params=None):
     t92 = t87 + x99
     del t87
     x100 = -s5*t91
-    t93 = x100 + c5*t90
+    t93 = c5*t90 + x100
     x101 = c5*t91
     del t91
     t94 = -x101 - s5*t90
     del t90
     x102 = -0.05832*t64
-    x103 = x102 + 0.09936*t63
-    t95 = x103 + c5*t88
+    x103 = 0.09936*t63 + x102
+    t95 = c5*t88 + x103
     x104 = -t89
     x105 = 0.09936*t62
     t96 = -x104 - x105
-    x106 = t65 + 0.05832*t62
-    t97 = x106 - s5*t88
+    x106 = 0.05832*t62 + t65
+    t97 = -s5*t88 + x106
     del t88
     x107 = 1.08*t62
     t98 = t93 + x107
@@ -4071,7 +4074,7 @@ def coriolis_matrix(q, qd, params=None):
     del t61
     t105 = t100 + x110
     del t100
-    t106 = t104 + q3*t101
+    t106 = q3*t101 + t104
     del t101, t104
     t107 = -t103 + q3*t102
     del t103
@@ -4099,9 +4102,9 @@ def coriolis_matrix(q, qd, params=None):
     x118 = 0.0127*c5
     t118 = -t114*x118
     t119 = t113*x118
-    t120 = t118 - 0.020130516*t116
+    t120 = -0.020130516*t116 + t118
     del t118
-    t121 = t119 + 0.020130516*t115
+    t121 = 0.020130516*t115 + t119
     del t119
     x119 = 0.51*t116
     del t116
@@ -4111,9 +4114,9 @@ def coriolis_matrix(q, qd, params=None):
     t123 = c6*x119 + s6*x120
     del x119, x120
     t124 = c6*t120 - s6*t121
-    x121 = t112 + 0.009057132*t110
+    x121 = 0.009057132*t110 + t112
     del t112
-    t125 = x121 + c6*t121 + s6*t120
+    t125 = c6*t121 + s6*t120 + x121
     del t120, t121
     x122 = 0.63*t110
     del t110
@@ -4122,7 +4125,7 @@ def coriolis_matrix(q, qd, params=None):
     t127 = -0.51*t117 + 0.63*t111
     del t111, t117
     x123 = -s5*t127
-    t128 = x123 + c5*t126
+    t128 = c5*t126 + x123
     x124 = c5*t127
     del t127
     t129 = -x124 - s5*t126
@@ -4138,7 +4141,7 @@ def coriolis_matrix(q, qd, params=None):
     t135 = c4*t130 - s4*t125
     t136 = c4*t125 + s4*t130
     del t130
-    t137 = t136 + q3*t133
+    t137 = q3*t133 + t136
     del t133, t136
     t138 = -t135 + q3*t134
     del t135
@@ -4170,32 +4173,32 @@ def coriolis_matrix(q, qd, params=None):
     del t149
     t150 = -x129 - s2*t147
     del t147
-    t151 = 0.154 - 2.0*c2*q3
+    t151 = 0.154 - 2.0*q3*c2
     t152 = -q3 - x2
     del x2
-    t153 = t151 + 0.3275076*c2
+    t153 = 0.3275076*c2 + t151
     t154 = 0.1637538 + t152 + x3
     del x3
     t155 = -c4 - x4
     del x4
-    t156 = s4 - x5
+    t156 = -x5 + s4
     del x5
     t157 = -c2*s4
     t158 = -c2*c4
-    t159 = x6 + c4*t151
-    t160 = x7 - s4*t151
+    t159 = c4*t151 + x6
+    t160 = -s4*t151 + x7
     del t151
     x130 = c2*t155
     x131 = t155*t156
     x206 = s2 + x131
     x207 = t158 + x130
-    t161 = t159 - 0.054*x206 - 0.092*x207
+    t161 = -0.054*x206 - 0.092*x207 + t159
     del x206, x207
     x132 = t155*t155
-    x133 = x17 - 0.092*t156
+    x133 = -0.092*t156 + x17
     del x17
-    t162 = t160 + 0.092*t157 + 0.054*x132 + c2*x133
-    t163 = t152 - 0.054*t157 + 0.092*x132 - t156*x133
+    t162 = 0.092*t157 + 0.054*x132 + c2*x133 + t160
+    t163 = -0.054*t157 + 0.092*x132 - t156*x133 + t152
     del x132, x133
     x208 = t158 + x130
     del x130
@@ -4215,11 +4218,11 @@ def coriolis_matrix(q, qd, params=None):
     t171 = -c5*t152 - s5*t159
     del t152, t159
     x134 = 0.0143764*t167
-    t172 = t170 + 0.0143764*t158 - t166*x134
+    t172 = 0.0143764*t158 - t166*x134 + t170
     x210 = t156*t156 + t166*t166
-    t173 = t171 + 0.0143764*x210
+    t173 = 0.0143764*x210 + t171
     del x210
-    t174 = t160 - 0.0143764*t168 - t156*x134
+    t174 = -0.0143764*t168 - t156*x134 + t160
     del x134
     x135 = 0.0026*t167
     t175 = 0.003*t168 + t156*x135
@@ -4235,9 +4238,9 @@ def coriolis_matrix(q, qd, params=None):
     t182 = c6*t160 - s6*t170
     del t160, t170
     x136 = 0.0394716*t167
-    t183 = t181 + 0.0394716*t180 - t177*x136
+    t183 = 0.0394716*t180 - t177*x136 + t181
     del t181
-    t184 = t182 - 0.0394716*t179 - t178*x136
+    t184 = -0.0394716*t179 - t178*x136 + t182
     del t182, x136
     x211 = t177*t177 + t178*t178
     t185 = -t171 - 0.0394716*x211
@@ -4248,9 +4251,9 @@ def coriolis_matrix(q, qd, params=None):
     del t178, t179
     t187 = 0.013*t180 - t177*x137
     del t177, t180, x137
-    t188 = t186 - 0.020130516*t184
+    t188 = -0.020130516*t184 + t186
     del t186
-    t189 = t187 + 0.020130516*t183
+    t189 = 0.020130516*t183 + t187
     del t187
     x138 = 0.51*t184
     del t184
@@ -4259,15 +4262,15 @@ def coriolis_matrix(q, qd, params=None):
     t190 = c6*x139 - s6*x138
     t191 = c6*x138 + s6*x139
     del x138, x139
-    t192 = t175 - 0.009057132*t174 + c6*t188 - s6*t189
+    t192 = -0.009057132*t174 + c6*t188 - s6*t189 + t175
     del t175
-    t193 = t176 + 0.009057132*t172 + c6*t189 + s6*t188
+    t193 = 0.009057132*t172 + c6*t189 + s6*t188 + t176
     del t176, t188, t189
-    t194 = t190 + 0.63*t172
+    t194 = 0.63*t172 + t190
     del t172, t190
     t195 = -0.51*t185 + 0.63*t173
     del t173, t185
-    t196 = t191 + 0.63*t174
+    t196 = 0.63*t174 + t191
     del t174, t191
     t197 = c5*t194 - s5*t195
     t198 = -c5*t195 - s5*t194
@@ -4275,82 +4278,82 @@ def coriolis_matrix(q, qd, params=None):
     x140 = 0.0007*t169
     t199 = -0.05832*t163 + 0.002*t157 + 0.09936*t162 + c5*t192 - s5*x140
     del t157
-    t200 = t164 + t193 - 0.09936*t161
+    t200 = -0.09936*t161 + t164 + t193
     del t164
-    t201 = t165 + 0.05832*t161 - c5*x140 - s5*t192
+    t201 = 0.05832*t161 - c5*x140 - s5*t192 + t165
     del t165, t192, x140
-    t202 = t197 + 1.08*t161
+    t202 = 1.08*t161 + t197
     del t161, t197
-    t203 = t196 + 1.08*t162
+    t203 = 1.08*t162 + t196
     del t162, t196
-    t204 = t198 + 1.08*t163
+    t204 = 1.08*t163 + t198
     del t163, t198
     t205 = c4*t202 - s4*t203
     t206 = c4*t203 + s4*t202
     del t202, t203
-    t207 = x63 + c4*t199 - s4*t200
+    t207 = c4*t199 - s4*t200 + x63
     t208 = -0.69595365*t153 - 5.014*c2 + c4*t200 + s4*t199
     del t199, t200
     x141 = -t201
     del t201
     t209 = -x141 - 0.006*s2
-    t210 = t205 + 4.25*t153
+    t210 = 4.25*t153 + t205
     del t153, t205
     t211 = t206 + x64
     del t206
-    t212 = t204 + 4.25*t154
+    t212 = 4.25*t154 + t204
     del t154, t204
-    t213 = t208 - 0.026*c2 + q3*t210
+    t213 = -0.026*c2 + q3*t210 + t208
     del t208, t210
     t214 = -t209 + 0.01*s2
     del t209
-    t215 = t0 - t207 + q3*t211
+    t215 = -t207 + q3*t211 + t0
     del t207
     t216 = c2*t211 + s2*t212
     del t211
     t217 = -0.154*t216 - c2*t214 - s2*t213
     del t213, t214, t216
-    t218 = t217 - t109 - t60
+    t218 = -t109 - t60 + t217
     del t217
-    t219 = t215 - t107 - t58
+    t219 = -t107 - t58 + t215
     del t215
-    t220 = t212 - t105 - t56
+    t220 = -t105 - t56 + t212
     del t212
     t221 = -t46 - t97 - x141
     del x141
-    t222 = t193 - t38 - t89
+    t222 = -t38 - t89 + t193
     del t193
     t223 = 0.154 - 2.0*s2
-    t224 = x6 + c4*t223
+    t224 = c4*t223 + x6
     del x6
-    t225 = x7 - s4*t223
+    t225 = -s4*t223 + x7
     del x7
-    t226 = t224 - x12
+    t226 = -x12 + t224
     del x12
     t227 = t225 + x19
     del x19
-    t228 = x25 + c5*t224
+    t228 = c5*t224 + x25
     del x25
     t229 = -x26 - s5*t224
     del t224, x26
-    t230 = t228 - x29
+    t230 = -x29 + t228
     del x29
     t231 = t229 + x32
     del x32
-    t232 = t225 - x34
+    t232 = -x34 + t225
     del x34
     t233 = c6*t228 + s6*t225
     t234 = c6*t225 - s6*t228
     del t225, t228
-    t235 = t233 - x41
+    t235 = -x41 + t233
     del t233, x41
-    t236 = t234 - x44
+    t236 = -x44 + t234
     del t234, x44
     t237 = -t229 - x45
     del t229, x45
     t238 = -x47 - 0.020130516*t236
     del x47
-    t239 = t32 + 0.020130516*t235
+    t239 = 0.020130516*t235 + t32
     del t32
     x142 = 0.51*t236
     del t236
@@ -4359,46 +4362,46 @@ def coriolis_matrix(q, qd, params=None):
     t240 = c6*x143 - s6*x142
     t241 = c6*x142 + s6*x143
     del x142, x143
-    t242 = t22 - 0.009057132*t232 + c6*t238 - s6*t239
+    t242 = -0.009057132*t232 + c6*t238 - s6*t239 + t22
     del t22
-    t243 = t23 + 0.009057132*t230 + c6*t239 + s6*t238
+    t243 = 0.009057132*t230 + c6*t239 + s6*t238 + t23
     del t23, t238, t239
-    t244 = t240 + 0.63*t230
+    t244 = 0.63*t230 + t240
     del t230, t240
     t245 = -0.51*t237 + 0.63*t231
     del t231, t237
-    t246 = t241 + 0.63*t232
+    t246 = 0.63*t232 + t241
     del t232, t241
     t247 = c5*t244 - s5*t245
     t248 = -c5*t245 - s5*t244
     del t244, t245
-    t249 = x56 + 0.09936*t227 + c5*t242
+    t249 = 0.09936*t227 + c5*t242 + x56
     del x56
-    t250 = t13 + t243 - 0.09936*t226
+    t250 = -0.09936*t226 + t13 + t243
     del t13
-    t251 = t14 + 0.05832*t226 - s5*t242
+    t251 = 0.05832*t226 - s5*t242 + t14
     del t242
-    t252 = t247 + 1.08*t226
+    t252 = 1.08*t226 + t247
     del t226, t247
-    t253 = t246 + 1.08*t227
+    t253 = 1.08*t227 + t246
     del t227, t246
     t254 = t248 + x62
     del t248
     t255 = c4*t252 - s4*t253
     t256 = c4*t253 + s4*t252
     del t252, t253
-    t257 = x63 + c4*t249 - s4*t250
+    t257 = c4*t249 - s4*t250 + x63
     t258 = -0.69595365*t223 + c4*t250 + s4*t249
     del t249, t250
-    t259 = t255 + 4.25*t223
+    t259 = 4.25*t223 + t255
     del t223, t255
     t260 = t256 + x64
     del t256
     t261 = t254 + x65
     del t254
-    t262 = t258 + q3*t259
+    t262 = q3*t259 + t258
     del t258, t259
-    t263 = t0 - t257 + q3*t260
+    t263 = -t257 + q3*t260 + t0
     del t257
     t264 = c2*t260 + s2*t261
     del t260
@@ -4422,11 +4425,11 @@ def coriolis_matrix(q, qd, params=None):
     t271 = 1.0 + c2
     t272 = -x11 - x8 + 0.092*t6 - t271*x9
     del x11, x8, x9
-    x149 = x16 + 0.054*t271
+    x149 = 0.054*t271 + x16
     del x16
-    t273 = t9 + x14 + x15 + t271*x149
+    t273 = t271*x149 + t9 + x14 + x15
     del t9, x14, x15
-    t274 = x20 - x10 - t7*x149
+    t274 = -x10 - t7*x149 + x20
     del x10, x149, x20
     t275 = -x21 + t271*x21
     del x21
@@ -4438,7 +4441,7 @@ def coriolis_matrix(q, qd, params=None):
     x150 = 0.0143764*t277
     t280 = -x27 - 0.0143764*t6 - t276*x150
     del x27
-    t281 = t18 + x31 + 0.0143764*t276*t276
+    t281 = 0.0143764*t276*t276 + t18 + x31
     del x31
     t282 = -x33 - 0.0143764*t278 - t7*x150
     del x150
@@ -4446,15 +4449,15 @@ def coriolis_matrix(q, qd, params=None):
     t283 = 0.003*t278 + t7*x151
     t284 = -0.003*t6 - t276*x151
     del x151
-    t285 = x37 + c6*t276
+    t285 = c6*t276 + x37
     del x37
-    t286 = x38 - s6*t276
+    t286 = -s6*t276 + x38
     del t276, x38
     t287 = c6*t278 - s6*t6
     t288 = -c6*t6 - s6*t278
     del t278, t6
     x152 = 0.0394716*t277
-    t289 = t26 + 0.0394716*t288 - t285*x152
+    t289 = 0.0394716*t288 - t285*x152 + t26
     t290 = -x42 - 0.0394716*t287 - t286*x152
     del x152
     x212 = t285*t285 + t286*t286
@@ -4466,9 +4469,9 @@ def coriolis_matrix(q, qd, params=None):
     del t286, t287
     t293 = 0.013*t288 - t285*x153
     del t285, t288, x153
-    t294 = t292 - 0.020130516*t290
+    t294 = -0.020130516*t290 + t292
     del t292
-    t295 = t293 + 0.020130516*t289
+    t295 = 0.020130516*t289 + t293
     del t293
     x154 = 0.51*t290
     del t290
@@ -4477,35 +4480,35 @@ def coriolis_matrix(q, qd, params=None):
     t296 = c6*x155 - s6*x154
     t297 = c6*x154 + s6*x155
     del x154, x155
-    t298 = t283 - 0.009057132*t282 + c6*t294 - s6*t295
+    t298 = -0.009057132*t282 + c6*t294 - s6*t295 + t283
     del t283
-    t299 = t284 + 0.009057132*t280 + c6*t295 + s6*t294
+    t299 = 0.009057132*t280 + c6*t295 + s6*t294 + t284
     del t284, t294, t295
-    t300 = t296 + 0.63*t280
+    t300 = 0.63*t280 + t296
     del t280, t296
     t301 = -0.51*t291 + 0.63*t281
     del t281, t291
-    t302 = t297 + 0.63*t282
+    t302 = 0.63*t282 + t297
     del t282, t297
     t303 = c5*t300 - s5*t301
     t304 = -c5*t301 - s5*t300
     del t300, t301
     x156 = 0.0007*t279
     t305 = -0.05832*t274 + 0.002*t7 + 0.09936*t273 + c5*t298 - s5*x156
-    t306 = t275 + t299 - 0.09936*t272
+    t306 = -0.09936*t272 + t275 + t299
     del t275
-    t307 = t14 + 0.05832*t272 - c5*x156 - s5*t298
+    t307 = 0.05832*t272 - c5*x156 - s5*t298 + t14
     del t14, t298, x156
-    t308 = t303 + 1.08*t272
+    t308 = 1.08*t272 + t303
     del t272, t303
-    t309 = t302 + 1.08*t273
+    t309 = 1.08*t273 + t302
     del t273, t302
-    t310 = t304 + 1.08*t274
+    t310 = 1.08*t274 + t304
     del t274, t304
     t311 = c4*t308 - s4*t309
     t312 = c4*t309 + s4*t308
     del t308, t309
-    t313 = x63 + c4*t305 - s4*t306
+    t313 = c4*t305 - s4*t306 + x63
     t314 = -0.1071768621 + c4*t306 + s4*t305
     del t305, t306
     t315 = 0.6545 + t311
@@ -4514,40 +4517,40 @@ def coriolis_matrix(q, qd, params=None):
     del t312
     t317 = t310 + x65
     del t310
-    t318 = t314 + q3*t315
+    t318 = q3*t315 + t314
     del t314, t315
-    t319 = t0 - t313 + q3*t316
+    t319 = -t313 + q3*t316 + t0
     del t313
     t320 = c2*t316 + s2*t317
     del t316
     t321 = -0.154*t320 + c2*t307 - s2*t318
     del t318, t320
-    t322 = t321 - t140 - t60
+    t322 = -t140 - t60 + t321
     del t321
-    t323 = t319 - t138 - t58
+    t323 = -t138 - t58 + t319
     del t319
-    t324 = t317 - t129 - t56
+    t324 = -t129 - t56 + t317
     del t317
-    t325 = t307 - t131 - t46
+    t325 = -t131 - t46 + t307
     del t307
-    t326 = t299 - t125 - t38
+    t326 = -t125 - t38 + t299
     del t299
     t327 = 1.0 + t7
     del t7
-    t328 = t18 + x30 + 0.0143764*t327*t327
+    t328 = 0.0143764*t327*t327 + t18 + x30
     del x30
     t329 = -x28 - x33 - t327*x28
     del x28, x33
     t330 = 0.003*t16 + t327*x35
     del x35
-    t331 = x36 + s6*t327
+    t331 = s6*t327 + x36
     del x36
-    t332 = x39 + c6*t327
+    t332 = c6*t327 + x39
     del t327, x39
     t333 = c6*t16
     t334 = -s6*t16
     x157 = 0.0394716*t16
-    t335 = t26 + 0.0394716*t334 - t331*x157
+    t335 = 0.0394716*t334 - t331*x157 + t26
     t336 = -x42 - 0.0394716*t333 - t332*x157
     del x157, x42
     x213 = t331*t331 + t332*t332
@@ -4557,9 +4560,9 @@ def coriolis_matrix(q, qd, params=None):
     del t332, t333
     t339 = 0.013*t334 - t331*x46
     del t331, t334, x46
-    t340 = t338 - 0.020130516*t336
+    t340 = -0.020130516*t336 + t338
     del t338
-    t341 = t339 + 0.020130516*t335
+    t341 = 0.020130516*t335 + t339
     del t339
     x158 = 0.51*t336
     del t336
@@ -4568,23 +4571,23 @@ def coriolis_matrix(q, qd, params=None):
     t342 = c6*x159 - s6*x158
     t343 = c6*x158 + s6*x159
     del x158, x159
-    t344 = t330 - 0.009057132*t329 + c6*t340 - s6*t341
+    t344 = -0.009057132*t329 + c6*t340 - s6*t341 + t330
     del t330
-    t345 = x51 + c6*t341 + s6*t340
+    t345 = c6*t341 + s6*t340 + x51
     del t340, t341
     t346 = t342 + x52
     del t342
     t347 = -0.51*t337 + 0.63*t328
     del t328, t337
-    t348 = t343 + 0.63*t329
+    t348 = 0.63*t329 + t343
     del t329, t343
     t349 = c5*t346 - s5*t347
     t350 = -c5*t347 - s5*t346
     del t346, t347
     x160 = 0.0007*t15
-    t351 = x57 + c5*t344 + s5*x160
+    t351 = c5*t344 + s5*x160 + x57
     t352 = t345 + x58
-    t353 = x59 + c5*x160 - s5*t344
+    t353 = c5*x160 - s5*t344 + x59
     del t344, x160
     t354 = t349 + x60
     del t349
@@ -4595,7 +4598,7 @@ def coriolis_matrix(q, qd, params=None):
     t357 = c4*t354 - s4*t355
     t358 = c4*t355 + s4*t354
     del t354, t355
-    t359 = x63 + c4*t351 - s4*t352
+    t359 = c4*t351 - s4*t352 + x63
     t360 = -0.1071768621 + c4*t352 + s4*t351
     del t351, t352
     t361 = 0.6545 + t357
@@ -4604,19 +4607,19 @@ def coriolis_matrix(q, qd, params=None):
     del t358
     t363 = t356 + x65
     del t356
-    t364 = t360 + q3*t361
+    t364 = q3*t361 + t360
     del t360, t361
-    t365 = t0 - t359 + q3*t362
+    t365 = -t359 + q3*t362 + t0
     del t359
     t366 = c2*t362 + s2*t363
     del t362
     t367 = -0.154*t366 + c2*t353 - s2*t364
     del t364, t366
-    t368 = t367 - t150 - t60
+    t368 = -t150 - t60 + t367
     del t367
-    t369 = t365 - t148 - t58
+    t369 = -t148 - t58 + t365
     del t365
-    t370 = t363 - t144 - t56
+    t370 = -t144 - t56 + t363
     del t363
     t371 = t353 + x147
     del t353
@@ -4624,9 +4627,9 @@ def coriolis_matrix(q, qd, params=None):
     del t345, x148
     t373 = 1.0 - t16
     del t16
-    t374 = t26 - x40 + t373*x40
+    t374 = -x40 + t373*x40 + t26
     del t26, x40
-    t375 = t27 - x43 + t373*x43
+    t375 = -x43 + t373*x43 + t27
     del t27, x43
     x161 = 0.0127*t373
     del t373
@@ -4634,9 +4637,9 @@ def coriolis_matrix(q, qd, params=None):
     del t25
     t377 = -0.013*t24 + t24*x161
     del t24, x161
-    t378 = t376 - 0.020130516*t375
+    t378 = -0.020130516*t375 + t376
     del t376
-    t379 = t377 + 0.020130516*t374
+    t379 = 0.020130516*t374 + t377
     del t377
     x162 = 0.51*t375
     del t375
@@ -4645,23 +4648,23 @@ def coriolis_matrix(q, qd, params=None):
     t380 = c6*x163 - s6*x162
     t381 = c6*x162 + s6*x163
     del x162, x163
-    t382 = x50 + c6*t378 - s6*t379
+    t382 = c6*t378 - s6*t379 + x50
     del x50
-    t383 = x51 + c6*t379 + s6*t378
+    t383 = c6*t379 + s6*t378 + x51
     del t378, t379, x51
     t384 = t380 + x52
     del t380, x52
     t385 = t381 + x53
     del t381, x53
-    t386 = x54 + c5*t384
+    t386 = c5*t384 + x54
     del x54
     t387 = -x55 - s5*t384
     del t384, x55
-    t388 = x57 + c5*t382
+    t388 = c5*t382 + x57
     del x57
     t389 = t383 + x58
     del x58
-    t390 = x59 - s5*t382
+    t390 = -s5*t382 + x59
     del t382, x59
     t391 = t386 + x60
     del t386, x60
@@ -4672,7 +4675,7 @@ def coriolis_matrix(q, qd, params=None):
     t394 = c4*t391 - s4*t392
     t395 = c4*t392 + s4*t391
     del t391, t392
-    t396 = x63 + c4*t388 - s4*t389
+    t396 = c4*t388 - s4*t389 + x63
     del x63
     t397 = -0.1071768621 + c4*t389 + s4*t388
     del t388, t389
@@ -4682,9 +4685,9 @@ def coriolis_matrix(q, qd, params=None):
     del t395, x64
     t400 = t393 + x65
     del t393, x65
-    t401 = t397 + q3*t398
+    t401 = q3*t398 + t397
     del t397, t398
-    t402 = t0 - t396 + q3*t399
+    t402 = -t396 + q3*t399 + t0
     del t0, t396
     t403 = c2*t399 + s2*t400
     del t399
@@ -4698,18 +4701,18 @@ def coriolis_matrix(q, qd, params=None):
     del t400, x146
     t408 = t390 + x147
     del t390, x147
-    t409 = t383 - t38
+    t409 = -t38 + t383
     del t383
     x164 = 2.0*s4
     t410 = x164 + x67
     del x67
     x165 = 2.0*c4
     t411 = x165 + x69
-    t412 = x73 + c5*x164
+    t412 = c5*x164 + x73
     del x73
-    t413 = x74 - s5*x164
+    t413 = -s5*x164 + x74
     del x164, x74
-    t414 = t412 - x76
+    t414 = -x76 + t412
     del x76
     t415 = t413 + x79
     del x79
@@ -4718,15 +4721,15 @@ def coriolis_matrix(q, qd, params=None):
     t417 = c6*t412 + s6*x165
     t418 = c6*x165 - s6*t412
     del t412, x165
-    t419 = t417 - x87
+    t419 = -x87 + t417
     del t417, x87
-    t420 = t418 - x90
+    t420 = -x90 + t418
     del t418, x90
     t421 = -t413 - x91
     del t413, x91
     t422 = -x93 - 0.020130516*t420
     del x93
-    t423 = t83 + 0.020130516*t419
+    t423 = 0.020130516*t419 + t83
     del t83
     x166 = 0.51*t420
     del t420
@@ -4735,27 +4738,27 @@ def coriolis_matrix(q, qd, params=None):
     t424 = c6*x167 - s6*x166
     t425 = c6*x166 + s6*x167
     del x166, x167
-    t426 = t73 - 0.009057132*t416 + c6*t422 - s6*t423
+    t426 = -0.009057132*t416 + c6*t422 - s6*t423 + t73
     del t73
-    t427 = t74 + 0.009057132*t414 + c6*t423 + s6*t422
+    t427 = 0.009057132*t414 + c6*t423 + s6*t422 + t74
     del t422, t423, t74
-    t428 = t424 + 0.63*t414
+    t428 = 0.63*t414 + t424
     del t414, t424
     t429 = -0.51*t421 + 0.63*t415
     del t415, t421
-    t430 = t425 + 0.63*t416
+    t430 = 0.63*t416 + t425
     del t416, t425
     t431 = c5*t428 - s5*t429
     t432 = -c5*t429 - s5*t428
     del t428, t429
-    t433 = x102 + 0.09936*t411 + c5*t426
+    t433 = 0.09936*t411 + c5*t426 + x102
     del x102
-    t434 = t427 - 0.09936*t410
-    t435 = t65 + 0.05832*t410 - s5*t426
+    t434 = -0.09936*t410 + t427
+    t435 = 0.05832*t410 - s5*t426 + t65
     del t426
-    t436 = t431 + 1.08*t410
+    t436 = 1.08*t410 + t431
     del t410, t431
-    t437 = t430 + 1.08*t411
+    t437 = 1.08*t411 + t430
     del t411, t430
     t438 = t432 + x109
     del t432
@@ -4769,7 +4772,7 @@ def coriolis_matrix(q, qd, params=None):
     del t440
     t444 = t438 + x110
     del t438
-    t445 = t442 + q3*t439
+    t445 = q3*t439 + t442
     del t439, t442
     t446 = -t441 + q3*t443
     del t441
@@ -4777,11 +4780,11 @@ def coriolis_matrix(q, qd, params=None):
     del t443
     t448 = -0.154*t447 + c2*t435 - s2*t445
     del t445, t447
-    t449 = t448 - t109
+    t449 = -t109 + t448
     del t448
-    t450 = t446 - t107
+    t450 = -t107 + t446
     del t446
-    t451 = t444 - t105
+    t451 = -t105 + t444
     del t444
     x168 = -t97
     t452 = t435 + x168
@@ -4790,18 +4793,18 @@ def coriolis_matrix(q, qd, params=None):
     del t427
     t454 = 0.054 + x69
     del x69
-    t455 = -q3 - x66 + 0.092*x68 - s4*(0.054 - 0.092*s4)
+    t455 = -q3 - x66 + 0.092*x68 - (0.054 - 0.092*s4)*s4
     del x66, x68
     t456 = -s5 - x71
     del x71
-    t457 = x72 - c5
+    t457 = -c5 + x72
     del x72
     t458 = c5*s4
     t459 = -s4*s5
     x169 = 0.0143764*t457
-    t460 = t68 + 0.0143764*c4 - t456*x169
+    t460 = 0.0143764*c4 - t456*x169 + t68
     del t68
-    t461 = t69 + x77 + 0.0143764*t456*t456
+    t461 = 0.0143764*t456*t456 + t69 + x77
     del x77
     t462 = -0.0143764*t458 - s4*x169
     del x169
@@ -4809,15 +4812,15 @@ def coriolis_matrix(q, qd, params=None):
     t463 = 0.003*t458 + s4*x170
     t464 = 0.003*c4 - t456*x170
     del x170
-    t465 = x83 + c6*t456
+    t465 = c6*t456 + x83
     del x83
-    t466 = x84 - s6*t456
+    t466 = -s6*t456 + x84
     del t456, x84
     t467 = c4*s6 + c6*t458
     t468 = c4*c6 - s6*t458
     del t458
     x171 = 0.0394716*t457
-    t469 = t77 + 0.0394716*t468 - t465*x171
+    t469 = 0.0394716*t468 - t465*x171 + t77
     t470 = -x88 - 0.0394716*t467 - t466*x171
     del x171
     x214 = t465*t465 + t466*t466
@@ -4829,9 +4832,9 @@ def coriolis_matrix(q, qd, params=None):
     del t466, t467
     t473 = 0.013*t468 - t465*x172
     del t465, t468, x172
-    t474 = t472 - 0.020130516*t470
+    t474 = -0.020130516*t470 + t472
     del t472
-    t475 = t473 + 0.020130516*t469
+    t475 = 0.020130516*t469 + t473
     del t473
     x173 = 0.51*t470
     del t470
@@ -4840,15 +4843,15 @@ def coriolis_matrix(q, qd, params=None):
     t476 = c6*x174 - s6*x173
     t477 = c6*x173 + s6*x174
     del x173, x174
-    t478 = t463 - 0.009057132*t462 + c6*t474 - s6*t475
+    t478 = -0.009057132*t462 + c6*t474 - s6*t475 + t463
     del t463
-    t479 = t464 + 0.009057132*t460 + c6*t475 + s6*t474
+    t479 = 0.009057132*t460 + c6*t475 + s6*t474 + t464
     del t464, t474, t475
-    t480 = t476 + 0.63*t460
+    t480 = 0.63*t460 + t476
     del t460, t476
     t481 = -0.51*t471 + 0.63*t461
     del t461, t471
-    t482 = t477 + 0.63*t462
+    t482 = 0.63*t462 + t477
     del t462, t477
     t483 = c5*t480 - s5*t481
     t484 = -c5*t481 - s5*t480
@@ -4858,13 +4861,13 @@ def coriolis_matrix(q, qd, params=None):
     x176 = -x105
     del x105
     t486 = t479 + x176
-    t487 = t65 + 0.05832*t62 - c5*x175 - s5*t478
+    t487 = 0.05832*t62 - c5*x175 - s5*t478 + t65
     del t478, t62, t65, x175
     t488 = t483 + x107
     del t483
-    t489 = t482 + 1.08*t454
+    t489 = 1.08*t454 + t482
     del t454, t482
-    t490 = t484 + 1.08*t455
+    t490 = 1.08*t455 + t484
     del t455, t484
     t491 = c4*t488 - s4*t489
     t492 = c4*t489 + s4*t488
@@ -4874,7 +4877,7 @@ def coriolis_matrix(q, qd, params=None):
     del t485, t486
     t495 = t490 + x110
     del t490
-    t496 = t494 + q3*t491
+    t496 = q3*t491 + t494
     del t491, t494
     t497 = -t493 + q3*t492
     del t493
@@ -4882,31 +4885,31 @@ def coriolis_matrix(q, qd, params=None):
     del t492
     t499 = -0.154*t498 + c2*t487 - s2*t496
     del t496, t498
-    t500 = t499 - t109 - t140
+    t500 = -t109 - t140 + t499
     del t499
-    t501 = t497 - t107 - t138
+    t501 = -t107 - t138 + t497
     del t497
-    t502 = t495 - t105 - t129
+    t502 = -t105 - t129 + t495
     del t495
-    t503 = t487 - t131 - t97
+    t503 = -t131 - t97 + t487
     del t487
-    t504 = t479 - t125 - t89
+    t504 = -t125 - t89 + t479
     del t479
     t505 = 1.0 + s4
-    t506 = t69 + x78 + 0.0143764*t505*t505
+    t506 = 0.0143764*t505*t505 + t69 + x78
     del x78
     t507 = -x75 - t505*x75
     del x75
     t508 = 0.003*t67 + t505*x81
     del x81
-    t509 = x82 + s6*t505
+    t509 = s6*t505 + x82
     del x82
-    t510 = x85 + c6*t505
+    t510 = c6*t505 + x85
     del t505, x85
     t511 = c6*t67
     t512 = -s6*t67
     x177 = 0.0394716*t67
-    t513 = t77 + 0.0394716*t512 - t509*x177
+    t513 = 0.0394716*t512 - t509*x177 + t77
     t514 = -x88 - 0.0394716*t511 - t510*x177
     del x177, x88
     x215 = t509*t509 + t510*t510
@@ -4916,9 +4919,9 @@ def coriolis_matrix(q, qd, params=None):
     del t510, t511
     t517 = 0.013*t512 - t509*x92
     del t509, t512, x92
-    t518 = t516 - 0.020130516*t514
+    t518 = -0.020130516*t514 + t516
     del t516
-    t519 = t517 + 0.020130516*t513
+    t519 = 0.020130516*t513 + t517
     del t517
     x178 = 0.51*t514
     del t514
@@ -4927,23 +4930,23 @@ def coriolis_matrix(q, qd, params=None):
     t520 = c6*x179 - s6*x178
     t521 = c6*x178 + s6*x179
     del x178, x179
-    t522 = t508 - 0.009057132*t507 + c6*t518 - s6*t519
+    t522 = -0.009057132*t507 + c6*t518 - s6*t519 + t508
     del t508
-    t523 = x97 + c6*t519 + s6*t518
+    t523 = c6*t519 + s6*t518 + x97
     del t518, t519
     t524 = t520 + x98
     del t520
     t525 = -0.51*t515 + 0.63*t506
     del t506, t515
-    t526 = t521 + 0.63*t507
+    t526 = 0.63*t507 + t521
     del t507, t521
     t527 = c5*t524 - s5*t525
     t528 = -c5*t525 - s5*t524
     del t524, t525
     x180 = 0.0007*t66
-    t529 = x103 + c5*t522 + s5*x180
+    t529 = c5*t522 + s5*x180 + x103
     t530 = t523 + x176
-    t531 = x106 + c5*x180 - s5*t522
+    t531 = c5*x180 - s5*t522 + x106
     del t522, x180
     t532 = t527 + x107
     del t527
@@ -4959,7 +4962,7 @@ def coriolis_matrix(q, qd, params=None):
     del t529, t530
     t539 = t534 + x110
     del t534
-    t540 = t538 + q3*t535
+    t540 = q3*t535 + t538
     del t535, t538
     t541 = -t537 + q3*t536
     del t537
@@ -4967,11 +4970,11 @@ def coriolis_matrix(q, qd, params=None):
     del t536
     t543 = -0.154*t542 + c2*t531 - s2*t540
     del t540, t542
-    t544 = t543 - t109 - t150
+    t544 = -t109 - t150 + t543
     del t543
-    t545 = t541 - t107 - t148
+    t545 = -t107 - t148 + t541
     del t541
-    t546 = t539 - t105 - t144
+    t546 = -t105 - t144 + t539
     del t539
     t547 = t531 + x168
     del t531
@@ -4979,9 +4982,9 @@ def coriolis_matrix(q, qd, params=None):
     del t523
     t549 = 1.0 - t67
     del t67
-    t550 = t77 - x86 + t549*x86
+    t550 = -x86 + t549*x86 + t77
     del t77, x86
-    t551 = t78 - x89 + t549*x89
+    t551 = -x89 + t549*x89 + t78
     del t78, x89
     x181 = 0.0127*t549
     del t549
@@ -4989,9 +4992,9 @@ def coriolis_matrix(q, qd, params=None):
     del t76
     t553 = -0.013*t75 + t75*x181
     del t75, x181
-    t554 = t552 - 0.020130516*t551
+    t554 = -0.020130516*t551 + t552
     del t552
-    t555 = t553 + 0.020130516*t550
+    t555 = 0.020130516*t550 + t553
     del t553
     x182 = 0.51*t551
     del t551
@@ -5000,23 +5003,23 @@ def coriolis_matrix(q, qd, params=None):
     t556 = c6*x183 - s6*x182
     t557 = c6*x182 + s6*x183
     del x182, x183
-    t558 = x96 + c6*t554 - s6*t555
+    t558 = c6*t554 - s6*t555 + x96
     del x96
-    t559 = x97 + c6*t555 + s6*t554
+    t559 = c6*t555 + s6*t554 + x97
     del t554, t555, x97
     t560 = t556 + x98
     del t556, x98
     t561 = t557 + x99
     del t557, x99
-    t562 = x100 + c5*t560
+    t562 = c5*t560 + x100
     del x100
     t563 = -x101 - s5*t560
     del t560, x101
-    t564 = x103 + c5*t558
+    t564 = c5*t558 + x103
     del x103
     t565 = t559 + x176
     del x176
-    t566 = x106 - s5*t558
+    t566 = -s5*t558 + x106
     del t558, x106
     t567 = t562 + x107
     del t562, x107
@@ -5032,7 +5035,7 @@ def coriolis_matrix(q, qd, params=None):
     del t564, t565
     t574 = t569 + x110
     del t569, x110
-    t575 = t573 + q3*t570
+    t575 = q3*t570 + t573
     del t570, t573
     t576 = -t572 + q3*t571
     del t572
@@ -5040,11 +5043,11 @@ def coriolis_matrix(q, qd, params=None):
     del t571
     t578 = -0.154*t577 + c2*t566 - s2*t575
     del t575, t577
-    t579 = t578 - t109
+    t579 = -t109 + t578
     del t578
-    t580 = t576 - t107
+    t580 = -t107 + t576
     del t576
-    t581 = t574 - t105
+    t581 = -t105 + t574
     del t574
     t582 = t566 + x168
     del t566, x168
@@ -5052,7 +5055,7 @@ def coriolis_matrix(q, qd, params=None):
     del t559, x104
     t584 = 0.0143764 + x113
     del x113
-    t585 = s6 - x114
+    t585 = -x114 + s6
     del x114
     t586 = c6 + x115
     del x115
@@ -5069,9 +5072,9 @@ def coriolis_matrix(q, qd, params=None):
     del t586, t587
     t593 = 0.013*t588 + t585*x118
     del t585, t588, x118
-    t594 = t592 - 0.020130516*t590
+    t594 = -0.020130516*t590 + t592
     del t592
-    t595 = t593 + 0.020130516*t589
+    t595 = 0.020130516*t589 + t593
     del t593
     x185 = 0.51*t590
     del t590
@@ -5081,13 +5084,13 @@ def coriolis_matrix(q, qd, params=None):
     t597 = c6*x185 + s6*x186
     del x185, x186
     t598 = -0.0058604179049696*c5 + c6*t594 - s6*t595
-    t599 = x121 + c6*t595 + s6*t594
+    t599 = c6*t595 + s6*t594 + x121
     del t594, t595
     t600 = t596 + x122
     del t596
     t601 = -0.51*t591 + 0.63*t584
     del t584, t591
-    t602 = t597 + 0.018114264*c5
+    t602 = 0.018114264*c5 + t597
     del t597
     t603 = c5*t600 - s5*t601
     t604 = -c5*t601 - s5*t600
@@ -5104,7 +5107,7 @@ def coriolis_matrix(q, qd, params=None):
     t610 = c4*t605 - s4*t599
     t611 = c4*t599 + s4*t605
     del t605
-    t612 = t611 + q3*t608
+    t612 = q3*t608 + t611
     del t608, t611
     t613 = -t610 + q3*t609
     del t610
@@ -5112,15 +5115,15 @@ def coriolis_matrix(q, qd, params=None):
     del t609
     t615 = -0.154*t614 + c2*t606 - s2*t612
     del t612, t614
-    t616 = t615 - t140 - t150
+    t616 = -t140 - t150 + t615
     del t615
-    t617 = t613 - t138 - t148
+    t617 = -t138 - t148 + t613
     del t613
-    t618 = t604 - t129 - t144
+    t618 = -t129 - t144 + t604
     del t604
-    t619 = t606 - t131
+    t619 = -t131 + t606
     del t606
-    t620 = t599 - t125
+    t620 = -t125 + t599
     del t599
     t621 = 1.0 + c5
     t622 = -x116 + t621*x116
@@ -5133,9 +5136,9 @@ def coriolis_matrix(q, qd, params=None):
     del t114
     t625 = -0.013*t113 + t113*x187
     del t113, x187
-    t626 = t624 - 0.020130516*t623
+    t626 = -0.020130516*t623 + t624
     del t624
-    t627 = t625 + 0.020130516*t622
+    t627 = 0.020130516*t622 + t625
     del t625
     x188 = 0.51*t623
     del t623
@@ -5145,11 +5148,11 @@ def coriolis_matrix(q, qd, params=None):
     t629 = c6*x188 + s6*x189
     del x188, x189
     t630 = c6*t626 - s6*t627
-    t631 = x121 + c6*t627 + s6*t626
+    t631 = c6*t627 + s6*t626 + x121
     del c6, s6, t626, t627, x121
     t632 = t628 + x122
     del t628, x122
-    t633 = x123 + c5*t632
+    t633 = c5*t632 + x123
     del x123
     t634 = -x124 - s5*t632
     del t632, x124
@@ -5164,7 +5167,7 @@ def coriolis_matrix(q, qd, params=None):
     t640 = c4*t635 - s4*t631
     t641 = c4*t631 + s4*t635
     del t635
-    t642 = t641 + q3*t638
+    t642 = q3*t638 + t641
     del t638, t641
     t643 = -t640 + q3*t639
     del q3, t640
@@ -5172,15 +5175,15 @@ def coriolis_matrix(q, qd, params=None):
     del t639
     t645 = -0.154*t644 + c2*t636 - s2*t642
     del t642, t644
-    t646 = t645 - t140
+    t646 = -t140 + t645
     del t645
-    t647 = t643 - t138
+    t647 = -t138 + t643
     del t643
-    t648 = t634 - t129
+    t648 = -t129 + t634
     del t634
-    t649 = t636 - t131
+    t649 = -t131 + t636
     del t636
-    t650 = t631 - t125
+    t650 = -t125 + t631
     del t631
     x217 = x125 + x126
     del x125, x126
@@ -5196,13 +5199,13 @@ def coriolis_matrix(q, qd, params=None):
     del s4, t652
     t656 = t655 + x127
     del t655, x127
-    t657 = x128 - t654
+    t657 = -t654 + x128
     del t654, x128
     t658 = -x129 + c2*t653 - s2*t656
     del c2, s2, t656, x129
-    t659 = t658 - t150
+    t659 = -t150 + t658
     del t658
-    t660 = t657 - t148
+    t660 = -t148 + t657
     del t657
     x190 = 0.5*t218
     del t218
@@ -5292,12 +5295,12 @@ def forward_kinematics(q, params=None):
     x2 = c1*s2
     x3 = c4*s1
     x4 = c1*s4
-    x5 = x3 + c2*x4
+    x5 = c2*x4 + x3
     x6 = c5*x5 - s5*x2
     x7 = c5*x2
     x8 = s5*x5
     del x5
-    x9 = x4 + c2*x3
+    x9 = c2*x3 + x4
     del x3, x4
     x10 = s1*s2
     x11 = -x0 + c2*s1*s4
@@ -5317,7 +5320,7 @@ def forward_kinematics(q, params=None):
     del s5, x16
     x20 = x7 + x8
     x21 = x13 + x14
-    x22 = x18 - x19
+    x22 = -x19 + x18
     T = np.empty(shape + (4, 4))
     T[..., 0, 0] = c6*x6 + s6*x1
     T[..., 0, 1] = c6*x1 - s6*x6
@@ -5329,8 +5332,8 @@ def forward_kinematics(q, params=None):
     T[..., 1, 3] = 0.154*c1 + 0.263*x21 + q3*x10
     T[..., 2, 0] = c6*x17 - s6*x15
     T[..., 2, 1] = -c6*x15 - s6*x17
-    T[..., 2, 2] = x18 - x19
-    T[..., 2, 3] = 0.412 + 0.263*x22 + c2*q3
+    T[..., 2, 2] = -x19 + x18
+    T[..., 2, 3] = 0.412 + 0.263*x22 + q3*c2
     T[..., 3, 0] = 0.0
     T[..., 3, 1] = 0.0
     T[..., 3, 2] = 0.0
@@ -5413,7 +5416,7 @@ def kinetic_energy(q, qd, params=None):
     del t14
     t25 = 0.1035907600184656 + t20
     del t20
-    t26 = t11 - q3*t8
+    t26 = -q3*t8 + t11
     del t11
     t27 = 0.018 + t17 + x2
     del t17, x2
@@ -5432,14 +5435,14 @@ def kinetic_energy(q, qd, params=None):
     t33 = -0.99638*s2 + s2*t8
     t34 = c2*t8
     del t8
-    t35 = x3 - 0.154*t34 + c2*t7
+    t35 = -0.154*t34 + c2*t7 + x3
     del t34, x3
     t36 = c4*x0
     t37 = s4*x0
     del x0
     t38 = -s4*t0
     t39 = c4*t0
-    t40 = t39 + q3*t36
+    t40 = q3*t36 + t39
     del t36, t39
     t41 = -t38 + q3*t37
     del q3, t38
@@ -5457,7 +5460,7 @@ def kinetic_energy(q, qd, params=None):
     t46 = c2*x5 - s2*t45
     del c2, s2, t45
     x6 = 0.0003*qd6
-    x8 = qd1*(qd1*t31 + qd2*t32 + qd3*t33 + qd4*t35 + qd5*t43 + qd6*t46) + qd2*(qd1*t32 + qd2*t27 + qd5*t41 - qd3*t9 - qd4*t26 - qd6*t44) + qd3*(6.47*qd3 + qd1*t33 - qd2*t9 - qd5*x1) + qd4*(c5*x6 + qd1*t35 + qd4*t7 - qd2*t26) + qd5*(qd1*t43 + qd2*t41 + qd5*t0 - qd3*x1) + qd6*(x6 + qd1*t46 + qd4*x5 - qd2*t44)
+    x8 = qd1*(qd1*t31 + qd2*t32 + qd3*t33 + qd4*t35 + qd5*t43 + qd6*t46) + qd2*(qd1*t32 + qd2*t27 + qd5*t41 - qd3*t9 - qd4*t26 - qd6*t44) + qd3*(6.47*qd3 + qd1*t33 - qd2*t9 - qd5*x1) + qd4*(qd1*t35 + qd4*t7 + c5*x6 - qd2*t26) + qd5*(qd1*t43 + qd2*t41 + qd5*t0 - qd3*x1) + qd6*(qd1*t46 + qd4*x5 - qd2*t44 + x6)
     del c5, qd1, qd2, qd3, qd4, qd5, qd6, t0, t26, t27, t31, t32, t33, t35, t41, t43, t44, t46, t7, t9, x1, x5, x6
     k = np.empty(shape + (1,))
     k[..., 0] = 0.5*x8
@@ -5487,7 +5490,7 @@ def potential_energy(q, params=None):
     x0 = c2*c5 - s2*s4*s5
     del c5, s4, s5
     u = np.empty(shape + (1,))
-    u[..., 0] = 82.35166365 - 7.8020269065*c2 + 0.28633082688*x0 + 63.4707*c2*q3 + 0.5721192*c4*s2
+    u[..., 0] = 82.35166365 - 7.8020269065*c2 + 0.28633082688*x0 + 63.4707*q3*c2 + 0.5721192*c4*s2
     return u[..., 0]
 
 
@@ -5524,19 +5527,19 @@ def jacobian(q, params=None):
     x2 = 0.263*x1
     x3 = c4*s1
     x4 = c1*s4
-    x5 = x3 + c2*x4
+    x5 = c2*x4 + x3
     x6 = s5*x5
     x7 = -0.154*s1 + 0.263*x6 + c1*x0 + c1*x2
-    x8 = x4 + c2*x3
+    x8 = c2*x3 + x4
     del x3
     x9 = s2*s5
     x10 = s1*x9
     x11 = c1*c4
     x12 = s1*s4
-    x13 = x11 - c2*x12
+    x13 = -c2*x12 + x11
     x14 = -x13
     x15 = c5*x14
-    x16 = x15 - x10
+    x16 = -x10 + x15
     x17 = c6*x16 + s6*x8
     x18 = -0.154*c1 - s1*x0 - s1*x2 + 0.263*s5*x13
     del x13
@@ -5554,7 +5557,7 @@ def jacobian(q, params=None):
     x28 = -x23 - x27
     del x23
     x29 = c6*x28 - s6*x26
-    x30 = c2*q3
+    x30 = q3*c2
     del q3
     x31 = c2*c5
     x32 = 0.263*x31
@@ -5578,7 +5581,7 @@ def jacobian(q, params=None):
     del c5, x20, x5
     x44 = 0.263*x58
     del x58
-    x59 = x15 - x10
+    x59 = -x10 + x15
     del x10, x15
     x45 = 0.263*x59
     del x59
@@ -5593,9 +5596,9 @@ def jacobian(q, params=None):
     x51 = x19*x47
     x52 = s1*x1 + s5*x14
     del s5, x14
-    x53 = x6 + c1*x1
+    x53 = c1*x1 + x6
     del x1, x6
-    x54 = x31 - s4*x9
+    x54 = -s4*x9 + x31
     del s4, x31, x9
     x55 = c2*x54 + x36*x53 + x37*x52
     del c2, x36, x37
@@ -5626,19 +5629,19 @@ def jacobian(q, params=None):
     J[..., 3, 1] = c1*x17 - s1*x22
     J[..., 3, 2] = 0.0
     J[..., 3, 3] = x38
-    J[..., 3, 4] = x40 + x42 - x26*x29
+    J[..., 3, 4] = -x26*x29 + x40 + x42
     J[..., 3, 5] = x17*x52 + x22*x53 + x29*x54
     J[..., 4, 0] = x48
     J[..., 4, 1] = c1*x46 - s1*x47
     J[..., 4, 2] = 0.0
     J[..., 4, 3] = x49
-    J[..., 4, 4] = x50 + x51 - x26*x48
+    J[..., 4, 4] = -x26*x48 + x50 + x51
     J[..., 4, 5] = x46*x52 + x47*x53 + x48*x54
     J[..., 5, 0] = x54
     J[..., 5, 1] = c1*x52 - s1*x53
     J[..., 5, 2] = 0.0
     J[..., 5, 3] = x55
-    J[..., 5, 4] = x56 + x57 - x26*x54
+    J[..., 5, 4] = -x26*x54 + x56 + x57
     J[..., 5, 5] = x52*x52 + x53*x53 + x54*x54
     return J
 
@@ -5715,7 +5718,7 @@ def cartesian_mass_matrix(q, params=None):
     del t14
     t25 = 0.1035907600184656 + t20
     del t20
-    t26 = t11 - q3*t8
+    t26 = -q3*t8 + t11
     del t11
     t27 = 0.018 + t17 + x2
     del t17, x2
@@ -5734,14 +5737,14 @@ def cartesian_mass_matrix(q, params=None):
     t33 = -0.99638*s2 + s2*t8
     t34 = c2*t8
     del t8
-    t35 = x3 - 0.154*t34 + c2*t7
+    t35 = -0.154*t34 + c2*t7 + x3
     del t34, x3
     t36 = c4*x0
     t37 = s4*x0
     del x0
     t38 = -s4*t0
     t39 = c4*t0
-    t40 = t39 + q3*t36
+    t40 = q3*t36 + t39
     del t36, t39
     t41 = -t38 + q3*t37
     del t38
@@ -5758,7 +5761,7 @@ def cartesian_mass_matrix(q, params=None):
     del t45
     x6 = c4*s1
     x7 = c1*s4
-    x8 = x6 + c2*x7
+    x8 = c2*x7 + x6
     x9 = s2*s5
     x10 = c1*x9
     x11 = -x10 + c5*x8
@@ -5766,7 +5769,7 @@ def cartesian_mass_matrix(q, params=None):
     x13 = c1*c4
     x14 = -x12 + c2*x13
     x15 = c6*x11 + s6*x14
-    x16 = x13 - c2*x12
+    x16 = -c2*x12 + x13
     del x13
     x17 = q3*s2
     x18 = c5*s2
@@ -5776,13 +5779,13 @@ def cartesian_mass_matrix(q, params=None):
     del x16
     x22 = c5*x21
     x23 = s1*x9
-    x24 = x22 - x23
-    x25 = x7 + c2*x6
+    x24 = -x23 + x22
+    x25 = c2*x6 + x7
     del x6
     x26 = c6*x24 + s6*x25
     x27 = s5*x8
     x28 = -0.154*s1 + 0.263*x27 + c1*x17 + c1*x19
-    x29 = c2*q3
+    x29 = q3*c2
     del q3
     x30 = 0.263*x5
     x31 = 0.263*x9
@@ -5803,16 +5806,16 @@ def cartesian_mass_matrix(q, params=None):
     x42 = s1*s2
     del s2
     x43 = c2*x38 + x15*x41 + x26*x42
-    x44 = x25*x26
+    x44 = x14*x15
     x45 = 0.263*s5
-    x46 = x14*x15
+    x46 = x25*x26
     x47 = c4*x31
     del c4, x31
     x69 = -x10 + c5*x8
     del x10, x8
     x48 = 0.263*x69
     del x69
-    x70 = x22 - x23
+    x70 = -x23 + x22
     del x22, x23
     x49 = 0.263*x70
     del x70
@@ -5827,18 +5830,18 @@ def cartesian_mass_matrix(q, params=None):
     x54 = c2*x53 + x41*x52 + x42*x51
     x55 = x25*x51
     x56 = x14*x52
-    x57 = x27 + c1*x18
+    x57 = c1*x18 + x27
     del x27
     x58 = s1*x18 + s5*x21
     del s5, x18, x21
-    x59 = x5 - s4*x9
+    x59 = -s4*x9 + x5
     del s4, x5, x9
     x60 = c2*x59 + x41*x57 + x42*x58
     del c2, x41, x42
-    x61 = x25*x58
-    del x25
-    x62 = x14*x57
+    x61 = x14*x57
     del x14
+    x62 = x25*x58
+    del x25
     x63 = -t9
     del t9
     x64 = -t26
@@ -5874,19 +5877,19 @@ def cartesian_mass_matrix(q, params=None):
     J[..., 3, 1] = c1*x26 - s1*x15
     J[..., 3, 2] = 0.0
     J[..., 3, 3] = x43
-    J[..., 3, 4] = x44 + x46 - x37*x38
+    J[..., 3, 4] = -x37*x38 + x44 + x46
     J[..., 3, 5] = x15*x57 + x26*x58 + x38*x59
     J[..., 4, 0] = x53
     J[..., 4, 1] = c1*x51 - s1*x52
     J[..., 4, 2] = 0.0
     J[..., 4, 3] = x54
-    J[..., 4, 4] = x55 + x56 - x37*x53
+    J[..., 4, 4] = -x37*x53 + x55 + x56
     J[..., 4, 5] = x51*x58 + x52*x57 + x53*x59
     J[..., 5, 0] = x59
     J[..., 5, 1] = c1*x58 - s1*x57
     J[..., 5, 2] = 0.0
     J[..., 5, 3] = x60
-    J[..., 5, 4] = x61 + x62 - x37*x59
+    J[..., 5, 4] = -x37*x59 + x61 + x62
     J[..., 5, 5] = x57*x57 + x58*x58 + x59*x59
     M[..., 0, 0] = t31
     M[..., 0, 1] = t32
@@ -5967,10 +5970,10 @@ def cartesian_velocity_terms(q, qd, params=None):
     s6 = np.sin(q6)
     del q6
     t0 = -qd1*s2
-    t1 = -c2*qd1
+    t1 = -qd1*c2
     t2 = -0.154*qd1*qd1
-    t3 = s4*t0 - c4*qd2
-    t4 = c4*t0 + qd2*s4
+    t3 = s4*t0 - qd2*c4
+    t4 = qd2*s4 + c4*t0
     t5 = qd4 - t1
     t6 = c5*t3 - s5*t5
     t7 = -c5*t5 - s5*t3
@@ -5990,7 +5993,7 @@ def cartesian_velocity_terms(q, qd, params=None):
     t17 = -t2 + q3*t12 + q3*x0 + 2.0*qd3*t0
     del t2
     x254 = t12 + x0
-    t18 = t17 - 0.1637538*x254
+    t18 = -0.1637538*x254 + t17
     del x254
     t19 = 2.504*x2
     t20 = 2.51*t12 + 2.504*x0
@@ -6000,13 +6003,13 @@ def cartesian_velocity_terms(q, qd, params=None):
     t23 = 0.001*t22 + t5*x3
     t24 = -0.001*t13 - t4*x3
     del x3
-    t25 = c5*t21 + qd5*t7 + s5*t13
+    t25 = qd5*t7 + c5*t21 + s5*t13
     t26 = c5*t13 - qd5*t6 - s5*t21
     x4 = 0.0026*t7
     t27 = 0.003*t25 + t8*x4
     t28 = 0.003*t22 - t6*x4
     del x4
-    t29 = c6*t25 + qd6*t10 + s6*t22
+    t29 = qd6*t10 + c6*t25 + s6*t22
     t30 = c6*t22 - qd6*t9 - s6*t25
     x5 = 0.0127*t11
     t31 = 0.013*t29 - t10*x5
@@ -6016,7 +6019,7 @@ def cartesian_velocity_terms(q, qd, params=None):
     del x1
     t33 = -0.0267716*x255
     del x255
-    x256 = t12 - x0
+    x256 = -x0 + t12
     del t12, x0
     t34 = 0.0267716*x256
     del x256
@@ -6025,55 +6028,55 @@ def cartesian_velocity_terms(q, qd, params=None):
     x7 = t0*t0
     del t0
     t36 = -q3*x6 - q3*x7
-    t37 = t35 + 0.1637538*x2
+    t37 = 0.1637538*x2 + t35
     del x2
     x257 = x6 + x7
     del x6, x7
-    t38 = t36 + 0.1637538*x257
+    t38 = 0.1637538*x257 + t36
     del x257
     t39 = c4*t17 + s4*t35
     t40 = c4*t35 - s4*t17
     del t17, t35
-    x258 = t13 + t3*t4
-    x259 = t22 + t3*t5
-    t41 = t39 - 0.054*x258 - 0.092*x259
+    x258 = t3*t4 + t13
+    x259 = t3*t5 + t22
+    t41 = -0.054*x258 - 0.092*x259 + t39
     del x258, x259
     x8 = t3*t3
     del t3
     x9 = -0.092*t4 + 0.054*t5
-    t42 = t40 + 0.092*t21 + 0.054*x8 + t5*x9
+    t42 = 0.092*t21 + 0.054*x8 + t5*x9 + t40
     del t5
-    t43 = t36 - 0.054*t21 + 0.092*x8 - t4*x9
+    t43 = -0.054*t21 + 0.092*x8 - t4*x9 + t36
     del t4, x8, x9
     t44 = c5*t39 - s5*t36
     t45 = -c5*t36 - s5*t39
     del t36, t39
     x10 = 0.0143764*t7
     del t7
-    t46 = t44 + 0.0143764*t22 - t6*x10
+    t46 = 0.0143764*t22 - t6*x10 + t44
     del t22
     x260 = t6*t6 + t8*t8
     del t6
-    t47 = t45 + 0.0143764*x260
+    t47 = 0.0143764*x260 + t45
     del x260
-    t48 = t40 - 0.0143764*t25 - t8*x10
+    t48 = -0.0143764*t25 - t8*x10 + t40
     del t25, t8, x10
     t49 = c6*t44 + s6*t40
     t50 = c6*t40 - s6*t44
     del t40, t44
     x11 = 0.0394716*t11
     del t11
-    t51 = t49 + 0.0394716*t30 + t9*x11
+    t51 = 0.0394716*t30 + t9*x11 + t49
     del t30, t49
-    t52 = t50 - 0.0394716*t29 + t10*x11
+    t52 = -0.0394716*t29 + t10*x11 + t50
     del t29, t50, x11
     x261 = t10*t10 + t9*t9
     del t10, t9
     t53 = -t45 - 0.0394716*x261
     del t45, x261
-    t54 = t31 - 0.020130516*t52
+    t54 = -0.020130516*t52 + t31
     del t31
-    t55 = t32 + 0.020130516*t51
+    t55 = 0.020130516*t51 + t32
     del t32
     x12 = 0.51*t52
     del t52
@@ -6082,15 +6085,15 @@ def cartesian_velocity_terms(q, qd, params=None):
     t56 = c6*x13 - s6*x12
     t57 = c6*x12 + s6*x13
     del x12, x13
-    t58 = t27 - 0.009057132*t48 + c6*t54 - s6*t55
+    t58 = -0.009057132*t48 + c6*t54 - s6*t55 + t27
     del t27
-    t59 = t28 + 0.009057132*t46 + c6*t55 + s6*t54
+    t59 = 0.009057132*t46 + c6*t55 + s6*t54 + t28
     del t28, t54, t55
-    t60 = t56 + 0.63*t46
+    t60 = 0.63*t46 + t56
     del t46, t56
     t61 = -0.51*t53 + 0.63*t47
     del t47, t53
-    t62 = t57 + 0.63*t48
+    t62 = 0.63*t48 + t57
     del t48, t57
     t63 = c5*t60 - s5*t61
     t64 = -c5*t61 - s5*t60
@@ -6098,38 +6101,38 @@ def cartesian_velocity_terms(q, qd, params=None):
     x14 = 0.0007*t26
     t65 = -0.05832*t43 + 0.002*t21 + 0.09936*t42 + c5*t58 - s5*x14
     del t21
-    t66 = t23 + t59 - 0.09936*t41
+    t66 = -0.09936*t41 + t23 + t59
     del t23
-    t67 = t24 + 0.05832*t41 - c5*x14 - s5*t58
+    t67 = 0.05832*t41 - c5*x14 - s5*t58 + t24
     del t24, t58, x14
-    t68 = t63 + 1.08*t41
+    t68 = 1.08*t41 + t63
     del t41, t63
-    t69 = t62 + 1.08*t42
+    t69 = 1.08*t42 + t62
     del t42, t62
-    t70 = t64 + 1.08*t43
+    t70 = 1.08*t43 + t64
     del t43, t64
     t71 = c4*t68 - s4*t69
     t72 = c4*t69 + s4*t68
     del t68, t69
-    t73 = t19 + 0.69595365*t37 + c4*t65 - s4*t66
+    t73 = 0.69595365*t37 + c4*t65 - s4*t66 + t19
     del t19
-    t74 = t20 - 0.69595365*t18 + c4*t66 + s4*t65
+    t74 = -0.69595365*t18 + c4*t66 + s4*t65 + t20
     del t20, t65, t66
-    t75 = t67 - 0.006*t13
+    t75 = -0.006*t13 + t67
     del t13
-    t76 = t71 + 4.25*t18
+    t76 = 4.25*t18 + t71
     del t18, t71
-    t77 = t72 + 4.25*t37
+    t77 = 4.25*t37 + t72
     del t37, t72
-    t78 = t70 + 4.25*t38
+    t78 = 4.25*t38 + t70
     del t38, t70
-    t79 = t14 + t74 + 0.134125716*t34 + q3*t76
+    t79 = 0.134125716*t34 + q3*t76 + t14 + t74
     del t14, t74, t76
-    t80 = t15 - t75 - 0.134125716*t33
+    t80 = -t75 - 0.134125716*t33 + t15
     del t15, t75
-    t81 = t16 - t73 + q3*t77
+    t81 = -t73 + q3*t77 + t16
     del t16, t73
-    t82 = t77 + 5.01*t33
+    t82 = 5.01*t33 + t77
     del t33, t77
     t83 = -t78 + 5.01*t34
     del t34
@@ -6181,7 +6184,7 @@ def cartesian_velocity_terms(q, qd, params=None):
     del t100
     t111 = 0.1035907600184656 + t106
     del t106
-    t112 = t97 - q3*t94
+    t112 = -q3*t94 + t97
     del t97
     t113 = 0.018 + t103 + x18
     del t103, x18
@@ -6200,14 +6203,14 @@ def cartesian_velocity_terms(q, qd, params=None):
     t119 = -0.99638*s2 + s2*t94
     t120 = c2*t94
     del t94
-    t121 = x19 - 0.154*t120 + c2*t93
+    t121 = -0.154*t120 + c2*t93 + x19
     del t120, x19
     t122 = c4*x15
     t123 = s4*x15
     del x15
     t124 = -s4*t86
     t125 = c4*t86
-    t126 = t125 + q3*t122
+    t126 = q3*t122 + t125
     del t122, t125
     t127 = -t124 + q3*t123
     del t124
@@ -6224,7 +6227,7 @@ def cartesian_velocity_terms(q, qd, params=None):
     del t131
     x22 = c4*s1
     x23 = c1*s4
-    x24 = x22 + c2*x23
+    x24 = c2*x23 + x22
     x25 = s2*s5
     x26 = c1*x25
     x27 = -x26 + c5*x24
@@ -6232,28 +6235,28 @@ def cartesian_velocity_terms(q, qd, params=None):
     x29 = c1*c4
     x30 = -x28 + c2*x29
     x31 = s6*x30
-    x32 = x31 + c6*x27
-    x33 = x29 - c2*x28
+    x32 = c6*x27 + x31
+    x33 = -c2*x28 + x29
     x34 = c5*s2
     x35 = 0.263*x34
     x36 = s1*x35
     x37 = q3*s2
-    x38 = x36 + s1*x37
+    x38 = s1*x37 + x36
     x39 = -x38 - 0.154*c1 + 0.263*s5*x33
     x40 = -x33
     x41 = c5*x40
     x42 = s1*x25
-    x43 = x41 - x42
-    x44 = x23 + c2*x22
+    x43 = -x42 + x41
+    x44 = c2*x22 + x23
     x45 = s6*x44
-    x46 = x45 + c6*x43
+    x46 = c6*x43 + x45
     x47 = c1*x37
     x48 = -0.154*s1
     x49 = s5*x24
     x50 = c1*x35
-    x51 = x50 + 0.263*x49
+    x51 = 0.263*x49 + x50
     x52 = x47 + x48 + x51
-    x53 = c2*q3
+    x53 = q3*c2
     del q3
     x54 = 0.263*x21
     x55 = 0.263*x25
@@ -6271,10 +6274,10 @@ def cartesian_velocity_terms(q, qd, params=None):
     x66 = c2*x63
     x67 = c1*s2
     x68 = s1*x46
-    x69 = x66 + s2*x68 + x32*x67
-    x70 = x44*x46
+    x69 = s2*x68 + x32*x67 + x66
+    x70 = x30*x32
     x71 = 0.263*s5
-    x72 = x30*x32
+    x72 = x44*x46
     x73 = c4*x55
     x263 = -x26 + c5*x24
     x74 = 0.263*x263
@@ -6283,16 +6286,16 @@ def cartesian_velocity_terms(q, qd, params=None):
     x76 = -x75 + 0.263*x41
     x77 = -x64 - 0.263*x59
     x78 = c6*x44
-    x79 = x78 - s6*x43
+    x79 = -s6*x43 + x78
     x80 = c6*x30
-    x81 = x80 - s6*x27
+    x81 = -s6*x27 + x80
     x82 = x39*x81 + x52*x79
     x83 = c6*x61
     x84 = -x83 - s6*x60
     x85 = x56*x81 + x57*x79 + x65*x84
     x86 = c2*x84
     x87 = s1*x79
-    x88 = x86 + s2*x87 + x67*x81
+    x88 = s2*x87 + x67*x81 + x86
     x89 = x44*x79
     x90 = x30*x81
     x91 = x71*x89 + x71*x90 - x73*x84
@@ -6304,22 +6307,22 @@ def cartesian_velocity_terms(q, qd, params=None):
     x96 = s1*x34
     x97 = x95 + x96
     x98 = s4*x25
-    x99 = x21 - x98
+    x99 = -x98 + x21
     x100 = c2*x99
     x101 = s1*x97
-    x102 = x100 + s2*x101 + x67*x94
-    x103 = x44*x97
-    x104 = x30*x94
+    x102 = s2*x101 + x67*x94 + x100
+    x103 = x30*x94
+    x104 = x44*x97
     x105 = c1*x46
     x106 = s1*x32
     x107 = s2*x63
     x108 = c4*x107
     x109 = c1*x79
     x110 = s1*x81
-    x111 = x109 - x110
+    x111 = -x110 + x109
     x112 = s2*x84
     x113 = c4*x112
-    x114 = x89 + x90 - x113
+    x114 = -x113 + x89 + x90
     x115 = x79*x97 + x81*x94 + x84*x99
     x116 = c1*x97
     x117 = s1*x94
@@ -6360,7 +6363,7 @@ def cartesian_velocity_terms(q, qd, params=None):
     x145 = c6*x144
     x146 = -x97
     x147 = c6*x146
-    x148 = x75 + 0.263*x124
+    x148 = 0.263*x124 + x75
     del x124, x75
     x149 = x148*x32 + x46*x74
     x150 = -x129 - x23*x64
@@ -6371,7 +6374,7 @@ def cartesian_velocity_terms(q, qd, params=None):
     x153 = -x152 + s2*s5
     x154 = c2*c4
     x155 = c6*x153 - s6*x154
-    x156 = x54 - 0.263*s2*s4*s5
+    x156 = -0.263*s2*s4*s5 + x54
     del x54
     x157 = -x156 - x53
     del x53
@@ -6395,12 +6398,12 @@ def cartesian_velocity_terms(q, qd, params=None):
     del x264
     x171 = x168*x32 + x169*x46 + x170*x63
     x172 = s1*s2
-    x173 = qd1*(x138 + x127*x67) + qd2*(x159 + c2*x155 + x133*x67 + x135*x172) + qd4*(c2*x161 + x139*x172 + x140*x67) + qd5*(c2*x167 + x145*x67 + x147*x172) + qd6*x88
-    x174 = x32*x44
-    x175 = x127*x30
-    x176 = 0.263*s5*x33
-    x177 = x139*x44
-    x178 = x128*x32
+    x173 = qd1*(x127*x67 + x138) + qd2*(c2*x155 + x133*x67 + x135*x172 + x159) + qd4*(c2*x161 + x139*x172 + x140*x67) + qd5*(c2*x167 + x145*x67 + x147*x172) + qd6*x88
+    x174 = x127*x30
+    x175 = x32*x44
+    x176 = x128*x32
+    x177 = 0.263*s5*x33
+    x178 = x139*x44
     x179 = x140*x30
     x180 = 0.263*x98
     del x98
@@ -6442,30 +6445,30 @@ def cartesian_velocity_terms(q, qd, params=None):
     del c6, x160
     x206 = x162*x84 + x163*x81 + x164*x79
     x207 = s6*x166
-    x208 = qd1*(x193 + x188*x67) + qd2*(x204 + c2*x203 + x172*x191 + x190*x67) + qd4*(c2*x205 + x172*x194 + x195*x67) + qd5*(-c2*x207 - x172*x200 - x199*x67) + qd6*(c2*x62 + x172*x202 + x201*x67)
-    x209 = x44*x81
-    x210 = x188*x30
+    x208 = qd1*(x188*x67 + x193) + qd2*(c2*x203 + x172*x191 + x190*x67 + x204) + qd4*(c2*x205 + x172*x194 + x195*x67) + qd5*(-c2*x207 - x172*x200 - x199*x67) + qd6*(c2*x62 + x172*x202 + x201*x67)
+    x209 = x188*x30
+    x210 = x44*x81
     x211 = x194*x44
     x212 = x195*x30
     x213 = x128*x81
-    x214 = x113*x183
-    del x113
-    x215 = x146*x45
+    x214 = x146*x45
     del x146, x45
-    x216 = x144*x31
+    x215 = x144*x31
     del x31
+    x216 = x113*x183
+    del x113
     x217 = x202*x44
     x218 = x201*x30
     x219 = -x96 + s5*x33
     x220 = c1*x21
     x221 = x23*x25
     del x23
-    x222 = x220 - x221
+    x222 = -x221 + x220
     x223 = s1*x21
     del x21
     x224 = x25*x28
     del x28
-    x225 = x223 - x224
+    x225 = -x224 + x223
     x226 = x136*x94 + x56*x97
     del x136
     x227 = s2*x116
@@ -6485,19 +6488,19 @@ def cartesian_velocity_terms(q, qd, params=None):
     x238 = x162*x99 + x163*x94 + x164*x97
     del x162, x163, x164
     x239 = x168*x94 + x169*x97 + x170*x99
-    x240 = qd1*(x227 + x219*x67) + qd2*(x236 + c2*x235 + x172*x225 + x222*x67) + qd4*(x26*x30 + x42*x44 - x58*x61) + qd5*(c2*x60 + x172*x43 + x27*x67)
+    x240 = qd1*(x219*x67 + x227) + qd2*(c2*x235 + x172*x225 + x222*x67 + x236) + qd4*(x26*x30 + x42*x44 - x58*x61) + qd5*(c2*x60 + x172*x43 + x27*x67)
     del c2, x172, x67
-    x241 = x44*x94
-    x242 = x219*x30
+    x241 = x219*x30
+    x242 = x44*x94
     x243 = x44*x44
     x244 = 0.263*x16
     del x16
     x245 = x30*x30
-    x246 = x128*x94
+    x246 = c4*c4*s2*s2
+    x247 = x128*x94
     del x128
-    x247 = c4*c4*s2*s2
-    x248 = x43*x44
-    x249 = x27*x30
+    x248 = x27*x30
+    x249 = x43*x44
     x250 = x103*x183 + x104*x183 - c4*x35*x99
     del x35
     x251 = s2*x29
@@ -6515,9 +6518,9 @@ def cartesian_velocity_terms(q, qd, params=None):
     del x49, x93
     x271 = x269*x94 + x270*x97
     del x269, x270
-    x272 = x220 - x221
+    x272 = -x221 + x220
     del x220, x221
-    x273 = x223 - x224
+    x273 = -x224 + x223
     del x223, x224
     x274 = x234 + x34
     del x234, x34
@@ -6525,7 +6528,7 @@ def cartesian_velocity_terms(q, qd, params=None):
     del x272, x273, x274
     x276 = -x26 + c5*x24
     del c5, x24, x26
-    x277 = x41 - x42
+    x277 = -x42 + x41
     del x41, x42
     x278 = x58 + x59
     del x58, x59
@@ -6557,10 +6560,10 @@ def cartesian_velocity_terms(q, qd, params=None):
     J[..., 2, 4] = x74*x94 + x76*x97 + x77*x99
     J[..., 2, 5] = 0.0
     J[..., 3, 0] = x63
-    J[..., 3, 1] = x105 - x106
+    J[..., 3, 1] = -x106 + x105
     J[..., 3, 2] = 0.0
     J[..., 3, 3] = x69
-    J[..., 3, 4] = x70 + x72 - x108
+    J[..., 3, 4] = -x108 + x70 + x72
     J[..., 3, 5] = x32*x94 + x46*x97 + x63*x99
     J[..., 4, 0] = x84
     J[..., 4, 1] = x111
@@ -6569,10 +6572,10 @@ def cartesian_velocity_terms(q, qd, params=None):
     J[..., 4, 4] = x114
     J[..., 4, 5] = x115
     J[..., 5, 0] = x99
-    J[..., 5, 1] = x116 - x117
+    J[..., 5, 1] = -x117 + x116
     J[..., 5, 2] = 0.0
     J[..., 5, 3] = x102
-    J[..., 5, 4] = x103 + x104 - c4*x118
+    J[..., 5, 4] = -c4*x118 + x103 + x104
     J[..., 5, 5] = x94*x94 + x97*x97 + x99*x99
     M[..., 0, 0] = t117
     M[..., 0, 1] = t118
@@ -6616,12 +6619,12 @@ def cartesian_velocity_terms(q, qd, params=None):
     V[..., 3] = t67
     V[..., 4] = t59
     V[..., 5] = -0.0003*t26
-    Jdqd[..., 0] = qd1*(qd1*(x127*x39 + x130*x32 + x32*x52 + x39*x46) + qd2*(x137 + x133*x39 + x135*x52) + qd3*(x138 - s2*x106) + qd4*(x143 + x139*x52 + x140*x39) + qd5*(x149 + x145*x39 + x147*x52) + qd6*x82) + qd2*(qd1*(x137 + x127*x56 + x32*x57) + qd2*(x133*x56 + x135*x57 + x150*x32 + x151*x46 + x155*x65 + x157*x63) + qd3*x159 + qd4*(-x165 + x139*x57 + x140*x56 + x161*x65) + qd5*(x171 + x145*x56 + x147*x57 + x167*x65) + qd6*x85) + qd3*x173 + qd4*(qd1*(x143 + x174*x71 + x175*x71) + qd2*(-x165 + 0.263*x265 - x155*x73) + qd4*(x176*x46 + x177*x71 + x178*x71 + x179*x71 + x180*x63 - x161*x73) + qd5*(x184 + x181*x71 + x182*x71 - x167*x73) + qd6*x91) + qd5*(qd1*(x149 + x127*x74 + x32*x76) + qd2*(x171 + x133*x74 + x135*x76 + x155*x77) + qd4*(x184 + x139*x76 + x140*x74 + x161*x77) + qd5*(x145*x74 + x147*x76 + x167*x77 + x185*x32 + x186*x46 + x187*x63) + qd6*x92)
-    Jdqd[..., 1] = qd1*(qd1*(x130*x81 + x188*x39 + x39*x79 + x52*x81) + qd2*(x192 + x190*x39 + x191*x52) + qd3*(x193 - s2*x110) + qd4*(x198 + x194*x52 + x195*x39) + qd5*(x148*x81 + x74*x79 - x199*x39 - x200*x52) + qd6*(x201*x39 + x202*x52)) + qd2*(qd1*(x192 + x188*x56 + x57*x81) + qd2*(x150*x81 + x151*x79 + x157*x84 + x190*x56 + x191*x57 + x203*x65) + qd3*x204 + qd4*(-x206 + x194*x57 + x195*x56 + x205*x65) + qd5*(x168*x81 + x169*x79 + x170*x84 - x199*x56 - x200*x57 - x207*x65) + qd6*(x201*x56 + x202*x57 + x62*x65)) + qd3*x208 + qd4*(qd1*(x198 + x209*x71 + x210*x71) + qd2*(-x206 + 0.263*x266 - x203*x73) + qd4*(x176*x79 + x180*x84 + x211*x71 + x212*x71 + x213*x71 - x205*x73) + qd5*(-x214 + 0.263*x267 - x215*x71 - x216*x71) + qd6*(x217*x71 + x218*x71 - x62*x73)) + qd5*(qd1*(x148*x81 + x188*x74 + x74*x79 + x76*x81) + qd2*(x168*x81 + x169*x79 + x170*x84 + x190*x74 + x191*x76 + x203*x77) + qd4*(-x214 + x183*x89 + x183*x90 + x194*x76 + x195*x74 + x205*x77) + qd5*(x185*x81 + x186*x79 + x187*x84 - x199*x74 - x200*x76 - x207*x77) + qd6*(x201*x74 + x202*x76 + x62*x77))
-    Jdqd[..., 2] = qd1*(qd1*(x130*x94 + x219*x39 + x39*x97 + x52*x94) + qd2*(x226 + x222*x39 + x225*x52) + qd3*(x227 - s2*x117) + qd4*(x232 + x228*x52 + x229*x39) + qd5*(x233 + x27*x39 + x43*x52)) + qd2*(qd1*(x226 + x219*x56 + x57*x94) + qd2*(x150*x94 + x151*x97 + x157*x99 + x222*x56 + x225*x57 + x235*x65) + qd3*x236 + qd4*(-x238 - x237*x65 + s5*x30*x56 + s5*x44*x57) + qd5*(x239 + x27*x56 + x43*x57 + x60*x65)) + qd3*x240 + qd4*(qd1*(x232 + x241*x71 + x242*x71) + qd2*(-x238 + 0.263*x268 - x235*x73) + qd4*(x176*x97 + x180*x99 + x243*x244 + x244*x245 + x244*x247 + x246*x71) + qd5*(x250 + x248*x71 + x249*x71 - x60*x73)) + qd5*(qd1*(x233 + x219*x74 + x76*x94) + qd2*(x239 + x222*x74 + x225*x76 + x235*x77) + qd4*(x250 + x228*x76 + x229*x74 - x237*x77) + qd5*(x185*x94 + x186*x97 + x187*x99 + x27*x74 + x43*x76 + x60*x77))
-    Jdqd[..., 3] = qd1*(qd2*x155 + qd4*x161 + qd5*x167 + qd6*x84) + qd2*(qd1*(-x68 - s1*x127) + qd2*(c1*x135 - s1*x133) + qd4*(c1*x139 - s1*x140) + qd5*(c1*x147 - s1*x145) + qd6*x111) + qd4*x173 + qd5*(qd1*(x141 + x142 + x174 + x175) + qd2*(x133*x30 + x135*x44 - c4*x66 - x155*x61 - x251*x32 - x252*x46) + qd4*(x177 + x178 + x179 + s4*x107 + x33*x46 - x161*x61) + qd5*(x181 + x182 - x166*x83) + qd6*x114) + qd6*(qd1*(x127*x94 + x219*x32 + x32*x97 + x46*x94) + qd2*(x133*x94 + x135*x97 + x155*x99 + x222*x32 + x225*x46 + x235*x63) + qd4*(s5*x70 + s5*x72 + x139*x97 + x140*x94 + x161*x99 - x237*x63) + qd5*(x145*x94 + x147*x97 + x167*x99 + x27*x32 + x43*x46 + x60*x63) + qd6*x115)
-    Jdqd[..., 4] = qd1*(qd2*x203 + qd4*x205 + qd6*x62 - qd5*x207) + qd2*(qd1*(-x87 - s1*x188) + qd2*(c1*x191 - s1*x190) + qd4*(c1*x194 - s1*x195) + qd5*(-c1*x200 + s1*s6*x144) + qd6*(c1*x202 - s1*x201)) + qd4*x208 + qd5*(qd1*(x196 + x197 + x209 + x210) + qd2*(x190*x30 + x191*x44 - c4*x86 - x203*x61 - x251*x81 - x252*x79) + qd4*(x211 + x212 + x213 + s4*x112 + x33*x79 - x205*x61) + qd5*(-x215 - x216 + c4*s2*s6*x166) + qd6*(x217 + x218 - x61*x62)) + qd6*(qd1*(x188*x94 + x219*x81 + x79*x94 + x81*x97) + qd2*(x190*x94 + x191*x97 + x203*x99 + x222*x81 + x225*x79 + x235*x84) + qd4*(s5*x89 + s5*x90 + x194*x97 + x195*x94 + x205*x99 - x237*x84) + qd5*(x27*x81 + x43*x79 + x60*x84 - x199*x94 - x200*x97 - x207*x99) + qd6*(x201*x94 + x202*x97 + x62*x99))
-    Jdqd[..., 5] = qd1*(qd2*x235 + qd5*x60 - qd4*x237) + qd2*(qd1*(-x101 - s1*x219) + qd2*(c1*x225 - s1*x222) + qd4*(c1*x228 - s1*x229) + qd5*(c1*x43 - s1*x27)) + qd4*x240 + qd5*(qd1*(x230 + x231 + x241 + x242) + qd2*(x222*x30 + x225*x44 - c4*x100 - x235*x61 - x251*x94 - x252*x97) + qd4*(x246 + s4*x118 + s5*x243 + s5*x245 + s5*x247 + x33*x97) + qd5*(x248 + x249 - x60*x61)) + qd6*(2.0*x280 + qd4*(x103*x253 + x104*x253 - 2.0*x237*x99))
+    Jdqd[..., 0] = qd1*(qd1*(x127*x39 + x130*x32 + x32*x52 + x39*x46) + qd2*(x133*x39 + x135*x52 + x137) + qd3*(-s2*x106 + x138) + qd4*(x139*x52 + x140*x39 + x143) + qd5*(x145*x39 + x147*x52 + x149) + qd6*x82) + qd2*(qd1*(x127*x56 + x32*x57 + x137) + qd2*(x133*x56 + x135*x57 + x150*x32 + x151*x46 + x155*x65 + x157*x63) + qd3*x159 + qd4*(-x165 + x139*x57 + x140*x56 + x161*x65) + qd5*(x145*x56 + x147*x57 + x167*x65 + x171) + qd6*x85) + qd3*x173 + qd4*(qd1*(x174*x71 + x175*x71 + x143) + qd2*(-x165 + 0.263*x265 - x155*x73) + qd4*(x176*x71 + x177*x46 + x178*x71 + x179*x71 + x180*x63 - x161*x73) + qd5*(x181*x71 + x182*x71 - x167*x73 + x184) + qd6*x91) + qd5*(qd1*(x127*x74 + x32*x76 + x149) + qd2*(x133*x74 + x135*x76 + x155*x77 + x171) + qd4*(x139*x76 + x140*x74 + x161*x77 + x184) + qd5*(x145*x74 + x147*x76 + x167*x77 + x185*x32 + x186*x46 + x187*x63) + qd6*x92)
+    Jdqd[..., 1] = qd1*(qd1*(x130*x81 + x188*x39 + x39*x79 + x52*x81) + qd2*(x190*x39 + x191*x52 + x192) + qd3*(-s2*x110 + x193) + qd4*(x194*x52 + x195*x39 + x198) + qd5*(x148*x81 + x74*x79 - x199*x39 - x200*x52) + qd6*(x201*x39 + x202*x52)) + qd2*(qd1*(x188*x56 + x57*x81 + x192) + qd2*(x150*x81 + x151*x79 + x157*x84 + x190*x56 + x191*x57 + x203*x65) + qd3*x204 + qd4*(-x206 + x194*x57 + x195*x56 + x205*x65) + qd5*(x168*x81 + x169*x79 + x170*x84 - x199*x56 - x200*x57 - x207*x65) + qd6*(x201*x56 + x202*x57 + x62*x65)) + qd3*x208 + qd4*(qd1*(x209*x71 + x210*x71 + x198) + qd2*(-x206 + 0.263*x266 - x203*x73) + qd4*(x177*x79 + x180*x84 + x211*x71 + x212*x71 + x213*x71 - x205*x73) + qd5*(-x216 + 0.263*x267 - x214*x71 - x215*x71) + qd6*(x217*x71 + x218*x71 - x62*x73)) + qd5*(qd1*(x148*x81 + x188*x74 + x74*x79 + x76*x81) + qd2*(x168*x81 + x169*x79 + x170*x84 + x190*x74 + x191*x76 + x203*x77) + qd4*(-x216 + x183*x89 + x183*x90 + x194*x76 + x195*x74 + x205*x77) + qd5*(x185*x81 + x186*x79 + x187*x84 - x199*x74 - x200*x76 - x207*x77) + qd6*(x201*x74 + x202*x76 + x62*x77))
+    Jdqd[..., 2] = qd1*(qd1*(x130*x94 + x219*x39 + x39*x97 + x52*x94) + qd2*(x222*x39 + x225*x52 + x226) + qd3*(-s2*x117 + x227) + qd4*(x228*x52 + x229*x39 + x232) + qd5*(x27*x39 + x43*x52 + x233)) + qd2*(qd1*(x219*x56 + x57*x94 + x226) + qd2*(x150*x94 + x151*x97 + x157*x99 + x222*x56 + x225*x57 + x235*x65) + qd3*x236 + qd4*(-x238 - x237*x65 + s5*x30*x56 + s5*x44*x57) + qd5*(x27*x56 + x43*x57 + x60*x65 + x239)) + qd3*x240 + qd4*(qd1*(x241*x71 + x242*x71 + x232) + qd2*(-x238 + 0.263*x268 - x235*x73) + qd4*(x177*x97 + x180*x99 + x243*x244 + x244*x245 + x244*x246 + x247*x71) + qd5*(x248*x71 + x249*x71 - x60*x73 + x250)) + qd5*(qd1*(x219*x74 + x76*x94 + x233) + qd2*(x222*x74 + x225*x76 + x235*x77 + x239) + qd4*(x228*x76 + x229*x74 - x237*x77 + x250) + qd5*(x185*x94 + x186*x97 + x187*x99 + x27*x74 + x43*x76 + x60*x77))
+    Jdqd[..., 3] = qd1*(qd2*x155 + qd4*x161 + qd5*x167 + qd6*x84) + qd2*(qd1*(-x68 - s1*x127) + qd2*(c1*x135 - s1*x133) + qd4*(c1*x139 - s1*x140) + qd5*(c1*x147 - s1*x145) + qd6*x111) + qd4*x173 + qd5*(qd1*(x141 + x142 + x174 + x175) + qd2*(x133*x30 + x135*x44 - c4*x66 - x155*x61 - x251*x32 - x252*x46) + qd4*(s4*x107 + x33*x46 - x161*x61 + x176 + x178 + x179) + qd5*(-x166*x83 + x181 + x182) + qd6*x114) + qd6*(qd1*(x127*x94 + x219*x32 + x32*x97 + x46*x94) + qd2*(x133*x94 + x135*x97 + x155*x99 + x222*x32 + x225*x46 + x235*x63) + qd4*(s5*x70 + s5*x72 + x139*x97 + x140*x94 + x161*x99 - x237*x63) + qd5*(x145*x94 + x147*x97 + x167*x99 + x27*x32 + x43*x46 + x60*x63) + qd6*x115)
+    Jdqd[..., 4] = qd1*(qd2*x203 + qd4*x205 + qd6*x62 - qd5*x207) + qd2*(qd1*(-x87 - s1*x188) + qd2*(c1*x191 - s1*x190) + qd4*(c1*x194 - s1*x195) + qd5*(-c1*x200 + s1*s6*x144) + qd6*(c1*x202 - s1*x201)) + qd4*x208 + qd5*(qd1*(x196 + x197 + x209 + x210) + qd2*(x190*x30 + x191*x44 - c4*x86 - x203*x61 - x251*x81 - x252*x79) + qd4*(s4*x112 + x33*x79 - x205*x61 + x211 + x212 + x213) + qd5*(-x214 - x215 + c4*s2*s6*x166) + qd6*(-x61*x62 + x217 + x218)) + qd6*(qd1*(x188*x94 + x219*x81 + x79*x94 + x81*x97) + qd2*(x190*x94 + x191*x97 + x203*x99 + x222*x81 + x225*x79 + x235*x84) + qd4*(s5*x89 + s5*x90 + x194*x97 + x195*x94 + x205*x99 - x237*x84) + qd5*(x27*x81 + x43*x79 + x60*x84 - x199*x94 - x200*x97 - x207*x99) + qd6*(x201*x94 + x202*x97 + x62*x99))
+    Jdqd[..., 5] = qd1*(qd2*x235 + qd5*x60 - qd4*x237) + qd2*(qd1*(-x101 - s1*x219) + qd2*(c1*x225 - s1*x222) + qd4*(c1*x228 - s1*x229) + qd5*(c1*x43 - s1*x27)) + qd4*x240 + qd5*(qd1*(x230 + x231 + x241 + x242) + qd2*(x222*x30 + x225*x44 - c4*x100 - x235*x61 - x251*x94 - x252*x97) + qd4*(s4*x118 + s5*x243 + s5*x245 + s5*x246 + x33*x97 + x247) + qd5*(-x60*x61 + x248 + x249)) + qd6*(2.0*x280 + qd4*(x103*x253 + x104*x253 - 2.0*x237*x99))
     Jinv, singular = _solve_cartesian(J)
     out = (np.swapaxes(Jinv, -1, -2) @ (V - (M @ (Jinv @ Jdqd[..., None]))[..., 0])[..., None])[..., 0]
     out[singular] = np.nan
@@ -6678,7 +6681,7 @@ def cartesian_gravity_terms(q, params=None):
     del t5
     x2 = c4*s1
     x3 = c1*s4
-    x4 = x2 + c2*x3
+    x4 = c2*x3 + x2
     x5 = s2*s5
     x6 = c1*x5
     x7 = -x6 + c5*x4
@@ -6686,7 +6689,7 @@ def cartesian_gravity_terms(q, params=None):
     x9 = c1*c4
     x10 = -x8 + c2*x9
     x11 = c6*x7 + s6*x10
-    x12 = x9 - c2*x8
+    x12 = -c2*x8 + x9
     del x9
     x13 = q3*s2
     x14 = c5*s2
@@ -6696,13 +6699,13 @@ def cartesian_gravity_terms(q, params=None):
     del x12
     x18 = c5*x17
     x19 = s1*x5
-    x20 = x18 - x19
-    x21 = x3 + c2*x2
+    x20 = -x19 + x18
+    x21 = c2*x2 + x3
     del x2
     x22 = c6*x20 + s6*x21
     x23 = s5*x4
     x24 = -0.154*s1 + 0.263*x23 + c1*x13 + c1*x15
-    x25 = c2*q3
+    x25 = q3*c2
     del q3
     x26 = c2*c5
     x27 = 0.263*x26
@@ -6723,16 +6726,16 @@ def cartesian_gravity_terms(q, params=None):
     x38 = s1*s2
     del s2
     x39 = c2*x34 + x11*x37 + x22*x38
-    x40 = x21*x22
+    x40 = x10*x11
     x41 = 0.263*s5
-    x42 = x10*x11
+    x42 = x21*x22
     x43 = c4*x28
     del c4, x28
     x60 = -x6 + c5*x4
     del c5, x4, x6
     x44 = 0.263*x60
     del x60
-    x61 = x18 - x19
+    x61 = -x19 + x18
     del x18, x19
     x45 = 0.263*x61
     del x61
@@ -6747,18 +6750,18 @@ def cartesian_gravity_terms(q, params=None):
     x50 = c2*x49 + x37*x48 + x38*x47
     x51 = x21*x47
     x52 = x10*x48
-    x53 = x23 + c1*x14
+    x53 = c1*x14 + x23
     del x23
     x54 = s1*x14 + s5*x17
     del s5, x14, x17
-    x55 = x26 - s4*x5
+    x55 = -s4*x5 + x26
     del s4, x26, x5
     x56 = c2*x55 + x37*x53 + x38*x54
     del x37, x38
-    x57 = x21*x54
-    del x21
-    x58 = x10*x53
+    x57 = x10*x53
     del x10
+    x58 = x21*x54
+    del x21
     Gx = np.empty(shape + (6,))
     J = np.empty(shape + (6, 6))
     G = np.empty(shape + (6,))
@@ -6784,19 +6787,19 @@ def cartesian_gravity_terms(q, params=None):
     J[..., 3, 1] = c1*x22 - s1*x11
     J[..., 3, 2] = 0.0
     J[..., 3, 3] = x39
-    J[..., 3, 4] = x40 + x42 - x33*x34
+    J[..., 3, 4] = -x33*x34 + x40 + x42
     J[..., 3, 5] = x11*x53 + x22*x54 + x34*x55
     J[..., 4, 0] = x49
     J[..., 4, 1] = c1*x47 - s1*x48
     J[..., 4, 2] = 0.0
     J[..., 4, 3] = x50
-    J[..., 4, 4] = x51 + x52 - x33*x49
+    J[..., 4, 4] = -x33*x49 + x51 + x52
     J[..., 4, 5] = x47*x54 + x48*x53 + x49*x55
     J[..., 5, 0] = x55
     J[..., 5, 1] = c1*x54 - s1*x53
     J[..., 5, 2] = 0.0
     J[..., 5, 3] = x56
-    J[..., 5, 4] = x57 + x58 - x33*x55
+    J[..., 5, 4] = -x33*x55 + x57 + x58
     J[..., 5, 5] = x53*x53 + x54*x54 + x55*x55
     G[..., 0] = 0.0
     G[..., 1] = t4
@@ -6850,10 +6853,10 @@ def cartesian_coriolis_coefficients(q, params=None):
     t3 = -0.09936 + x2
     x3 = s5*s5
     x4 = 0.0007*x3
-    t4 = 0.0142904 + x4 + c5*t1
+    t4 = 0.0142904 + c5*t1 + x4
     x5 = c5*s5
     x6 = 0.0007*x5
-    t5 = x6 - s5*t1
+    t5 = -s5*t1 + x6
     del t1
     t6 = 0.01014112 + t0
     t7 = 0.00414928 + 0.0007*c5*c5 - s5*t2
@@ -6889,7 +6892,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t14
     t25 = 0.1035907600184656 + t20
     del t20
-    t26 = t11 - q3*t8
+    t26 = -q3*t8 + t11
     del t11
     t27 = 0.018 + t17 + x9
     del t17, x9
@@ -6908,14 +6911,14 @@ def cartesian_coriolis_coefficients(q, params=None):
     t33 = -0.99638*s2 + s2*t8
     t34 = c2*t8
     del t8
-    t35 = x10 - 0.154*t34 + c2*t7
+    t35 = -0.154*t34 + c2*t7 + x10
     del t34, x10
     t36 = c4*x2
     t37 = s4*x2
     del x2
     t38 = -s4*t0
     t39 = c4*t0
-    t40 = t39 + q3*t36
+    t40 = q3*t36 + t39
     del t36, t39
     t41 = -t38 + q3*t37
     del t38
@@ -6937,7 +6940,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     x16 = s2*s2
     x17 = q3*x16
     t49 = -x17
-    t50 = t48 + 0.1637538*x14
+    t50 = 0.1637538*x14 + t48
     x18 = 0.1637538*x16
     t51 = t49 + x18
     t52 = 2.504*x14
@@ -6947,15 +6950,15 @@ def cartesian_coriolis_coefficients(q, params=None):
     x20 = c4*s2
     t54 = -x20
     x21 = s4*t48
-    t55 = x21 + 0.154*c4
+    t55 = 0.154*c4 + x21
     x22 = c4*t48
     del t48
-    t56 = x22 - 0.154*s4
+    t56 = -0.154*s4 + x22
     x23 = -t55
     x24 = 0.092*t53
     x25 = 0.054*t54
     x26 = t53*x25
-    x27 = x26 + c2*x24
+    x27 = c2*x24 + x26
     t57 = -x23 - x27
     x28 = t53*t53
     x29 = 0.054*x28
@@ -6963,11 +6966,11 @@ def cartesian_coriolis_coefficients(q, params=None):
     x31 = -x30
     x32 = 0.054*c2
     x33 = x31 + x32
-    x34 = x29 + c2*x33
+    x34 = c2*x33 + x29
     t58 = t56 + x34
-    x35 = t49 + 0.092*x28
+    x35 = 0.092*x28 + t49
     del x28
-    t59 = x35 - t54*x33
+    t59 = -t54*x33 + x35
     del x33
     x36 = 0.001*t53
     t60 = c2*x36
@@ -6977,7 +6980,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     x38 = s5*t53
     t63 = -x13 - x38
     x39 = -s5*t49
-    t64 = x39 + c5*t55
+    t64 = c5*t55 + x39
     x40 = c5*t49
     del t49
     t65 = -x40 - s5*t55
@@ -7007,7 +7010,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t64
     x54 = 0.0394716*t71
     x55 = t63*x54
-    t75 = t73 - x55
+    t75 = -x55 + t73
     x56 = -t74
     x57 = 0.0394716*t72
     x58 = t63*x57
@@ -7022,7 +7025,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     x61 = -t78
     del t78
     t80 = -x61 - 0.020130516*t76
-    t81 = t79 + 0.020130516*t75
+    t81 = 0.020130516*t75 + t79
     x62 = 0.51*t76
     del t76
     x63 = 0.51*t75
@@ -7030,10 +7033,10 @@ def cartesian_coriolis_coefficients(q, params=None):
     t82 = c6*x63 - s6*x62
     t83 = c6*x62 + s6*x63
     del x62, x63
-    x64 = t69 - 0.009057132*t68
-    t84 = x64 + c6*t80 - s6*t81
-    x65 = t70 + 0.009057132*t66
-    t85 = x65 + c6*t81 + s6*t80
+    x64 = -0.009057132*t68 + t69
+    t84 = c6*t80 - s6*t81 + x64
+    x65 = 0.009057132*t66 + t70
+    t85 = c6*t81 + s6*t80 + x65
     del t80, t81
     x66 = 0.63*t66
     del t66
@@ -7046,18 +7049,18 @@ def cartesian_coriolis_coefficients(q, params=None):
     t88 = t83 + x67
     del t83
     x68 = -s5*t87
-    t89 = x68 + c5*t86
+    t89 = c5*t86 + x68
     x69 = c5*t87
     del t87
     t90 = -x69 - s5*t86
     del t86
     x70 = -0.05832*t59
-    x71 = x70 + 0.09936*t58
-    t91 = x71 + c5*t84
-    x72 = t60 - 0.09936*t57
+    x71 = 0.09936*t58 + x70
+    t91 = c5*t84 + x71
+    x72 = -0.09936*t57 + t60
     t92 = t85 + x72
-    x73 = t61 + 0.05832*t57
-    t93 = x73 - s5*t84
+    x73 = 0.05832*t57 + t61
+    t93 = -s5*t84 + x73
     del t84
     x74 = 1.08*t57
     del t57
@@ -7074,9 +7077,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     t97 = c4*t94 - s4*t95
     t98 = c4*t95 + s4*t94
     del t94, t95
-    x77 = t52 + 0.69595365*t50
+    x77 = 0.69595365*t50 + t52
     del t52
-    t99 = x77 + c4*t91 - s4*t92
+    t99 = c4*t91 - s4*t92 + x77
     t100 = -0.1071768621 + c4*t92 + s4*t91
     del t91, t92
     t101 = 0.6545 + t97
@@ -7089,9 +7092,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t51
     t103 = t96 + x79
     del t96
-    t104 = t100 + q3*t101
+    t104 = q3*t101 + t100
     del t100, t101
-    t105 = t47 - t99 + q3*t102
+    t105 = -t99 + q3*t102 + t47
     del t99
     t106 = c2*t102 + s2*t103
     del t102
@@ -7114,11 +7117,11 @@ def cartesian_coriolis_coefficients(q, params=None):
     t114 = x7
     x86 = q3*s5
     t115 = x86
-    x87 = c5*q3
+    x87 = q3*c5
     t116 = x87
     x88 = 0.0143764*t114
     x89 = t113*x88
-    t117 = t115 - x89
+    t117 = -x89 + t115
     x90 = 0.0143764*x84
     del x84
     x91 = 0.0143764*t113*t113
@@ -7139,7 +7142,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     t125 = -s6*t115
     x99 = 0.0394716*t122
     x100 = t114*x99
-    t126 = t124 - x100
+    t126 = -x100 + t124
     x101 = -t125
     x102 = 0.0394716*t123
     x103 = t114*x102
@@ -7151,8 +7154,8 @@ def cartesian_coriolis_coefficients(q, params=None):
     x105 = 0.0127*t114
     t129 = t123*x105
     t130 = -t122*x105
-    t131 = t129 - 0.020130516*t127
-    t132 = t130 + 0.020130516*t126
+    t131 = -0.020130516*t127 + t129
+    t132 = 0.020130516*t126 + t130
     x106 = 0.51*t127
     del t127
     x107 = 0.51*t126
@@ -7160,10 +7163,10 @@ def cartesian_coriolis_coefficients(q, params=None):
     t133 = c6*x107 - s6*x106
     t134 = c6*x106 + s6*x107
     del x106, x107
-    x108 = t120 - 0.009057132*t119
-    t135 = x108 + c6*t131 - s6*t132
-    x109 = t121 + 0.009057132*t117
-    t136 = x109 + c6*t132 + s6*t131
+    x108 = -0.009057132*t119 + t120
+    t135 = c6*t131 - s6*t132 + x108
+    x109 = 0.009057132*t117 + t121
+    t136 = c6*t132 + s6*t131 + x109
     del t131, t132
     x110 = 0.63*t117
     del t117
@@ -7176,18 +7179,18 @@ def cartesian_coriolis_coefficients(q, params=None):
     t139 = t134 + x111
     del t134
     x112 = -s5*t138
-    t140 = x112 + c5*t137
+    t140 = c5*t137 + x112
     x113 = c5*t138
     del t138
     t141 = -x113 - s5*t137
     del t137
     x114 = -0.05832*t111
-    x115 = x114 + 0.09936*t110
-    t142 = x115 + c5*t135
+    x115 = 0.09936*t110 + x114
+    t142 = c5*t135 + x115
     x116 = 0.09936*t109
-    t143 = t136 - x116
-    x117 = t112 + 0.05832*t109
-    t144 = x117 - s5*t135
+    t143 = -x116 + t136
+    x117 = 0.05832*t109 + t112
+    t144 = -s5*t135 + x117
     del t135
     x118 = 1.08*t109
     t145 = t140 + x118
@@ -7210,7 +7213,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t108
     t152 = t147 + x121
     del t147
-    t153 = t151 + q3*t148
+    t153 = q3*t148 + t151
     del t148, t151
     t154 = -t150 + q3*t149
     del t150
@@ -7238,9 +7241,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     x127 = 0.0127*c5
     t165 = -t161*x127
     t166 = t160*x127
-    t167 = t165 - 0.020130516*t163
+    t167 = -0.020130516*t163 + t165
     del t165
-    t168 = t166 + 0.020130516*t162
+    t168 = 0.020130516*t162 + t166
     del t166
     x128 = 0.51*t163
     del t163
@@ -7250,9 +7253,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     t170 = c6*x128 + s6*x129
     del x128, x129
     t171 = c6*t167 - s6*t168
-    x130 = t159 + 0.009057132*t157
+    x130 = 0.009057132*t157 + t159
     del t159
-    t172 = x130 + c6*t168 + s6*t167
+    t172 = c6*t168 + s6*t167 + x130
     del t167, t168
     x131 = 0.63*t157
     del t157
@@ -7261,7 +7264,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     t174 = -0.51*t164 + 0.63*t158
     del t158, t164
     x132 = -s5*t174
-    t175 = x132 + c5*t173
+    t175 = c5*t173 + x132
     x133 = c5*t174
     del t174
     t176 = -x133 - s5*t173
@@ -7277,7 +7280,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     t182 = c4*t177 - s4*t172
     t183 = c4*t172 + s4*t177
     del t177
-    t184 = t183 + q3*t180
+    t184 = q3*t180 + t183
     del t180, t183
     t185 = -t182 + q3*t181
     del t182
@@ -7311,29 +7314,29 @@ def cartesian_coriolis_coefficients(q, params=None):
     del x8
     t199 = -q3 - x17
     del x17
-    t200 = t198 + 0.3275076*c2
+    t200 = 0.3275076*c2 + t198
     t201 = 0.1637538 + t199 + x18
     del x18
     t202 = -c4 - x19
-    t203 = s4 - x20
+    t203 = -x20 + s4
     x137 = c2*s4
     t204 = -x137
     x138 = c2*c4
     t205 = -x138
-    t206 = x21 + c4*t198
-    t207 = x22 - s4*t198
+    t206 = c4*t198 + x21
+    t207 = -s4*t198 + x22
     del t198
     x139 = c2*t202
     x140 = t202*t203
     x394 = s2 + x140
     x395 = t205 + x139
-    t208 = t206 - 0.054*x394 - 0.092*x395
+    t208 = -0.054*x394 - 0.092*x395 + t206
     del x394, x395
     x141 = t202*t202
-    x142 = x32 - 0.092*t203
+    x142 = -0.092*t203 + x32
     del x32
-    t209 = t207 + 0.092*t204 + 0.054*x141 + c2*x142
-    t210 = t199 - 0.054*t204 + 0.092*x141 - t203*x142
+    t209 = 0.092*t204 + 0.054*x141 + c2*x142 + t207
+    t210 = -0.054*t204 + 0.092*x141 - t203*x142 + t199
     del x141, x142
     x396 = t205 + x139
     del x139
@@ -7346,18 +7349,18 @@ def cartesian_coriolis_coefficients(q, params=None):
     t213 = -x37 + c5*t202
     t214 = -x13 - s5*t202
     del t202
-    t215 = x11 + c5*t204
+    t215 = c5*t204 + x11
     x143 = c5*s2
-    t216 = x143 - s5*t204
+    t216 = -s5*t204 + x143
     t217 = c5*t206 - s5*t199
     t218 = -c5*t199 - s5*t206
     del t199, t206
     x144 = 0.0143764*t214
-    t219 = t217 + 0.0143764*t205 - t213*x144
+    t219 = 0.0143764*t205 - t213*x144 + t217
     x398 = t203*t203 + t213*t213
-    t220 = t218 + 0.0143764*x398
+    t220 = 0.0143764*x398 + t218
     del x398
-    t221 = t207 - 0.0143764*t215 - t203*x144
+    t221 = -0.0143764*t215 - t203*x144 + t207
     del x144
     x145 = 0.0026*t214
     t222 = 0.003*t215 + t203*x145
@@ -7373,9 +7376,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     t229 = c6*t207 - s6*t217
     del t207, t217
     x146 = 0.0394716*t214
-    t230 = t228 + 0.0394716*t227 - t224*x146
+    t230 = 0.0394716*t227 - t224*x146 + t228
     del t228
-    t231 = t229 - 0.0394716*t226 - t225*x146
+    t231 = -0.0394716*t226 - t225*x146 + t229
     del t229, x146
     x399 = t224*t224 + t225*t225
     t232 = -t218 - 0.0394716*x399
@@ -7386,9 +7389,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t225, t226
     t234 = 0.013*t227 - t224*x147
     del t224, t227, x147
-    t235 = t233 - 0.020130516*t231
+    t235 = -0.020130516*t231 + t233
     del t233
-    t236 = t234 + 0.020130516*t230
+    t236 = 0.020130516*t230 + t234
     del t234
     x148 = 0.51*t231
     del t231
@@ -7397,15 +7400,15 @@ def cartesian_coriolis_coefficients(q, params=None):
     t237 = c6*x149 - s6*x148
     t238 = c6*x148 + s6*x149
     del x148, x149
-    t239 = t222 - 0.009057132*t221 + c6*t235 - s6*t236
+    t239 = -0.009057132*t221 + c6*t235 - s6*t236 + t222
     del t222
-    t240 = t223 + 0.009057132*t219 + c6*t236 + s6*t235
+    t240 = 0.009057132*t219 + c6*t236 + s6*t235 + t223
     del t223, t235, t236
-    t241 = t237 + 0.63*t219
+    t241 = 0.63*t219 + t237
     del t219, t237
     t242 = -0.51*t232 + 0.63*t220
     del t220, t232
-    t243 = t238 + 0.63*t221
+    t243 = 0.63*t221 + t238
     del t221, t238
     t244 = c5*t241 - s5*t242
     t245 = -c5*t242 - s5*t241
@@ -7413,83 +7416,83 @@ def cartesian_coriolis_coefficients(q, params=None):
     x150 = 0.0007*t216
     t246 = -0.05832*t210 + 0.002*t204 + 0.09936*t209 + c5*t239 - s5*x150
     del t204
-    t247 = t211 + t240 - 0.09936*t208
+    t247 = -0.09936*t208 + t211 + t240
     del t211
-    t248 = t212 + 0.05832*t208 - c5*x150 - s5*t239
+    t248 = 0.05832*t208 - c5*x150 - s5*t239 + t212
     del t212, t239, x150
-    t249 = t244 + 1.08*t208
+    t249 = 1.08*t208 + t244
     del t208, t244
-    t250 = t243 + 1.08*t209
+    t250 = 1.08*t209 + t243
     del t209, t243
-    t251 = t245 + 1.08*t210
+    t251 = 1.08*t210 + t245
     del t210, t245
     t252 = c4*t249 - s4*t250
     t253 = c4*t250 + s4*t249
     del t249, t250
-    t254 = x77 + c4*t246 - s4*t247
+    t254 = c4*t246 - s4*t247 + x77
     t255 = -0.69595365*t200 - 5.014*c2 + c4*t247 + s4*t246
     del t246, t247
     x151 = -t248
     del t248
     t256 = -x151 - 0.006*s2
-    t257 = t252 + 4.25*t200
+    t257 = 4.25*t200 + t252
     del t200, t252
     t258 = t253 + x78
     del t253
-    t259 = t251 + 4.25*t201
+    t259 = 4.25*t201 + t251
     del t201, t251
-    t260 = t255 - 0.026*c2 + q3*t257
+    t260 = -0.026*c2 + q3*t257 + t255
     del t255, t257
     t261 = -t256 + 0.01*s2
     del t256
-    t262 = t47 - t254 + q3*t258
+    t262 = -t254 + q3*t258 + t47
     del t254
     t263 = c2*t258 + s2*t259
     del t258
     t264 = -0.154*t263 - c2*t261 - s2*t260
     del t260, t261, t263
-    t265 = t264 - t107 - t156
+    t265 = -t107 - t156 + t264
     del t264
-    t266 = t262 - t105 - t154
+    t266 = -t105 - t154 + t262
     del t262
-    t267 = t259 - t103 - t152
+    t267 = -t103 - t152 + t259
     del t259
     t268 = -t144 - t93 - x151
     del x151
-    t269 = t240 - t136 - t85
+    t269 = -t136 - t85 + t240
     del t240
     x152 = 2.0*s2
     t270 = 0.154 - x152
-    t271 = x21 + c4*t270
+    t271 = c4*t270 + x21
     del x21
-    t272 = x22 - s4*t270
+    t272 = -s4*t270 + x22
     del x22
-    t273 = t271 - x27
+    t273 = -x27 + t271
     del x27
     t274 = t272 + x34
     del x34
-    t275 = x39 + c5*t271
+    t275 = c5*t271 + x39
     del x39
     t276 = -x40 - s5*t271
     del t271, x40
-    t277 = t275 - x43
+    t277 = -x43 + t275
     del x43
     t278 = t276 + x46
     del x46
-    t279 = t272 - x48
+    t279 = -x48 + t272
     del x48
     t280 = c6*t275 + s6*t272
     t281 = c6*t272 - s6*t275
     del t272, t275
-    t282 = t280 - x55
+    t282 = -x55 + t280
     del t280, x55
-    t283 = t281 - x58
+    t283 = -x58 + t281
     del t281, x58
     t284 = -t276 - x59
     del t276, x59
     t285 = -x61 - 0.020130516*t283
     del x61
-    t286 = t79 + 0.020130516*t282
+    t286 = 0.020130516*t282 + t79
     del t79
     x153 = 0.51*t283
     del t283
@@ -7498,56 +7501,56 @@ def cartesian_coriolis_coefficients(q, params=None):
     t287 = c6*x154 - s6*x153
     t288 = c6*x153 + s6*x154
     del x153, x154
-    t289 = t69 - 0.009057132*t279 + c6*t285 - s6*t286
+    t289 = -0.009057132*t279 + c6*t285 - s6*t286 + t69
     del t69
-    t290 = t70 + 0.009057132*t277 + c6*t286 + s6*t285
+    t290 = 0.009057132*t277 + c6*t286 + s6*t285 + t70
     del t285, t286, t70
-    t291 = t287 + 0.63*t277
+    t291 = 0.63*t277 + t287
     del t277, t287
     t292 = -0.51*t284 + 0.63*t278
     del t278, t284
-    t293 = t288 + 0.63*t279
+    t293 = 0.63*t279 + t288
     del t279, t288
     t294 = c5*t291 - s5*t292
     t295 = -c5*t292 - s5*t291
     del t291, t292
-    t296 = x70 + 0.09936*t274 + c5*t289
+    t296 = 0.09936*t274 + c5*t289 + x70
     del x70
-    t297 = t290 + t60 - 0.09936*t273
+    t297 = -0.09936*t273 + t290 + t60
     del t60
-    t298 = t61 + 0.05832*t273 - s5*t289
+    t298 = 0.05832*t273 - s5*t289 + t61
     del t289
-    t299 = t294 + 1.08*t273
+    t299 = 1.08*t273 + t294
     del t273, t294
-    t300 = t293 + 1.08*t274
+    t300 = 1.08*t274 + t293
     del t274, t293
     t301 = t295 + x76
     del t295
     t302 = c4*t299 - s4*t300
     t303 = c4*t300 + s4*t299
     del t299, t300
-    t304 = x77 + c4*t296 - s4*t297
+    t304 = c4*t296 - s4*t297 + x77
     t305 = -0.69595365*t270 + c4*t297 + s4*t296
     del t296, t297
-    t306 = t302 + 4.25*t270
+    t306 = 4.25*t270 + t302
     del t270, t302
     t307 = t303 + x78
     del t303
     t308 = t301 + x79
     del t301
-    t309 = t305 + q3*t306
+    t309 = q3*t306 + t305
     del t305, t306
-    t310 = t47 - t304 + q3*t307
+    t310 = -t304 + q3*t307 + t47
     del t304
     t311 = c2*t307 + s2*t308
     del t307
     t312 = -0.154*t311 + c2*t298 - s2*t309
     del t309, t311
-    t313 = t312 - t107
+    t313 = -t107 + t312
     del t312
-    t314 = t310 - t105
+    t314 = -t105 + t310
     del t310
-    t315 = t308 - t103
+    t315 = -t103 + t308
     del t308
     x155 = -t93
     t316 = t298 + x155
@@ -7558,11 +7561,11 @@ def cartesian_coriolis_coefficients(q, params=None):
     t318 = 1.0 + c2
     t319 = -x23 - x26 + 0.092*t53 - t318*x24
     del x23, x24, x26
-    x157 = x31 + 0.054*t318
+    x157 = 0.054*t318 + x31
     del x31
-    t320 = t56 + x29 + x30 + t318*x157
+    t320 = t318*x157 + t56 + x29 + x30
     del t56, x29, x30
-    t321 = x35 - x25 - t54*x157
+    t321 = -x25 - t54*x157 + x35
     del x157, x25, x35
     t322 = -x36 + t318*x36
     del x36
@@ -7574,7 +7577,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     x158 = 0.0143764*t324
     t327 = -x41 - 0.0143764*t53 - t323*x158
     del x41
-    t328 = t65 + x44 + 0.0143764*t323*t323
+    t328 = 0.0143764*t323*t323 + t65 + x44
     del x44
     t329 = -x47 - 0.0143764*t325 - t54*x158
     del x158
@@ -7582,15 +7585,15 @@ def cartesian_coriolis_coefficients(q, params=None):
     t330 = 0.003*t325 + t54*x159
     t331 = -0.003*t53 - t323*x159
     del x159
-    t332 = x51 + c6*t323
+    t332 = c6*t323 + x51
     del x51
-    t333 = x52 - s6*t323
+    t333 = -s6*t323 + x52
     del t323, x52
     t334 = c6*t325 - s6*t53
     t335 = -c6*t53 - s6*t325
     del t325, t53
     x160 = 0.0394716*t324
-    t336 = t73 + 0.0394716*t335 - t332*x160
+    t336 = 0.0394716*t335 - t332*x160 + t73
     t337 = -x56 - 0.0394716*t334 - t333*x160
     del x160
     x400 = t332*t332 + t333*t333
@@ -7602,9 +7605,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t333, t334
     t340 = 0.013*t335 - t332*x161
     del t332, t335, x161
-    t341 = t339 - 0.020130516*t337
+    t341 = -0.020130516*t337 + t339
     del t339
-    t342 = t340 + 0.020130516*t336
+    t342 = 0.020130516*t336 + t340
     del t340
     x162 = 0.51*t337
     del t337
@@ -7613,35 +7616,35 @@ def cartesian_coriolis_coefficients(q, params=None):
     t343 = c6*x163 - s6*x162
     t344 = c6*x162 + s6*x163
     del x162, x163
-    t345 = t330 - 0.009057132*t329 + c6*t341 - s6*t342
+    t345 = -0.009057132*t329 + c6*t341 - s6*t342 + t330
     del t330
-    t346 = t331 + 0.009057132*t327 + c6*t342 + s6*t341
+    t346 = 0.009057132*t327 + c6*t342 + s6*t341 + t331
     del t331, t341, t342
-    t347 = t343 + 0.63*t327
+    t347 = 0.63*t327 + t343
     del t327, t343
     t348 = -0.51*t338 + 0.63*t328
     del t328, t338
-    t349 = t344 + 0.63*t329
+    t349 = 0.63*t329 + t344
     del t329, t344
     t350 = c5*t347 - s5*t348
     t351 = -c5*t348 - s5*t347
     del t347, t348
     x164 = 0.0007*t326
     t352 = -0.05832*t321 + 0.002*t54 + 0.09936*t320 + c5*t345 - s5*x164
-    t353 = t322 + t346 - 0.09936*t319
+    t353 = -0.09936*t319 + t322 + t346
     del t322
-    t354 = t61 + 0.05832*t319 - c5*x164 - s5*t345
+    t354 = 0.05832*t319 - c5*x164 - s5*t345 + t61
     del t345, t61, x164
-    t355 = t350 + 1.08*t319
+    t355 = 1.08*t319 + t350
     del t319, t350
-    t356 = t349 + 1.08*t320
+    t356 = 1.08*t320 + t349
     del t320, t349
-    t357 = t351 + 1.08*t321
+    t357 = 1.08*t321 + t351
     del t321, t351
     t358 = c4*t355 - s4*t356
     t359 = c4*t356 + s4*t355
     del t355, t356
-    t360 = x77 + c4*t352 - s4*t353
+    t360 = c4*t352 - s4*t353 + x77
     t361 = -0.1071768621 + c4*t353 + s4*t352
     del t352, t353
     t362 = 0.6545 + t358
@@ -7650,40 +7653,40 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t359
     t364 = t357 + x79
     del t357
-    t365 = t361 + q3*t362
+    t365 = q3*t362 + t361
     del t361, t362
-    t366 = t47 - t360 + q3*t363
+    t366 = -t360 + q3*t363 + t47
     del t360
     t367 = c2*t363 + s2*t364
     del t363
     t368 = -0.154*t367 + c2*t354 - s2*t365
     del t365, t367
-    t369 = t368 - t107 - t187
+    t369 = -t107 - t187 + t368
     del t368
-    t370 = t366 - t105 - t185
+    t370 = -t105 - t185 + t366
     del t366
-    t371 = t364 - t103 - t176
+    t371 = -t103 - t176 + t364
     del t364
-    t372 = t354 - t178 - t93
+    t372 = -t178 - t93 + t354
     del t354, t93
-    t373 = t346 - t172 - t85
+    t373 = -t172 - t85 + t346
     del t346, t85
     t374 = 1.0 + t54
     del t54
-    t375 = t65 + x45 + 0.0143764*t374*t374
+    t375 = 0.0143764*t374*t374 + t65 + x45
     del x45
     t376 = -x42 - x47 - t374*x42
     del x42, x47
     t377 = 0.003*t63 + t374*x49
     del x49
-    t378 = x50 + s6*t374
+    t378 = s6*t374 + x50
     del x50
-    t379 = x53 + c6*t374
+    t379 = c6*t374 + x53
     del t374, x53
     t380 = c6*t63
     t381 = -s6*t63
     x165 = 0.0394716*t63
-    t382 = t73 + 0.0394716*t381 - t378*x165
+    t382 = 0.0394716*t381 - t378*x165 + t73
     t383 = -x56 - 0.0394716*t380 - t379*x165
     del x165, x56
     x401 = t378*t378 + t379*t379
@@ -7693,9 +7696,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t379, t380
     t386 = 0.013*t381 - t378*x60
     del t378, t381, x60
-    t387 = t385 - 0.020130516*t383
+    t387 = -0.020130516*t383 + t385
     del t385
-    t388 = t386 + 0.020130516*t382
+    t388 = 0.020130516*t382 + t386
     del t386
     x166 = 0.51*t383
     del t383
@@ -7704,23 +7707,23 @@ def cartesian_coriolis_coefficients(q, params=None):
     t389 = c6*x167 - s6*x166
     t390 = c6*x166 + s6*x167
     del x166, x167
-    t391 = t377 - 0.009057132*t376 + c6*t387 - s6*t388
+    t391 = -0.009057132*t376 + c6*t387 - s6*t388 + t377
     del t377
-    t392 = x65 + c6*t388 + s6*t387
+    t392 = c6*t388 + s6*t387 + x65
     del t387, t388
     t393 = t389 + x66
     del t389
     t394 = -0.51*t384 + 0.63*t375
     del t375, t384
-    t395 = t390 + 0.63*t376
+    t395 = 0.63*t376 + t390
     del t376, t390
     t396 = c5*t393 - s5*t394
     t397 = -c5*t394 - s5*t393
     del t393, t394
     x168 = 0.0007*t62
-    t398 = x71 + c5*t391 + s5*x168
+    t398 = c5*t391 + s5*x168 + x71
     t399 = t392 + x72
-    t400 = x73 + c5*x168 - s5*t391
+    t400 = c5*x168 - s5*t391 + x73
     del t391, x168
     t401 = t396 + x74
     del t396
@@ -7731,7 +7734,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     t404 = c4*t401 - s4*t402
     t405 = c4*t402 + s4*t401
     del t401, t402
-    t406 = x77 + c4*t398 - s4*t399
+    t406 = c4*t398 - s4*t399 + x77
     t407 = -0.1071768621 + c4*t399 + s4*t398
     del t398, t399
     t408 = 0.6545 + t404
@@ -7740,19 +7743,19 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t405
     t410 = t403 + x79
     del t403
-    t411 = t407 + q3*t408
+    t411 = q3*t408 + t407
     del t407, t408
-    t412 = t47 - t406 + q3*t409
+    t412 = -t406 + q3*t409 + t47
     del t406
     t413 = c2*t409 + s2*t410
     del t409
     t414 = -0.154*t413 + c2*t400 - s2*t411
     del t411, t413
-    t415 = t414 - t107 - t197
+    t415 = -t107 - t197 + t414
     del t414
-    t416 = t412 - t105 - t195
+    t416 = -t105 - t195 + t412
     del t412
-    t417 = t410 - t103 - t191
+    t417 = -t103 - t191 + t410
     del t410
     t418 = t400 + x155
     del t400
@@ -7760,9 +7763,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t392
     t420 = 1.0 - t63
     del t63
-    t421 = t73 - x54 + t420*x54
+    t421 = -x54 + t420*x54 + t73
     del t73, x54
-    t422 = t74 - x57 + t420*x57
+    t422 = -x57 + t420*x57 + t74
     del t74, x57
     x169 = 0.0127*t420
     del t420
@@ -7770,9 +7773,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t72
     t424 = -0.013*t71 + t71*x169
     del t71, x169
-    t425 = t423 - 0.020130516*t422
+    t425 = -0.020130516*t422 + t423
     del t423
-    t426 = t424 + 0.020130516*t421
+    t426 = 0.020130516*t421 + t424
     del t424
     x170 = 0.51*t422
     del t422
@@ -7781,23 +7784,23 @@ def cartesian_coriolis_coefficients(q, params=None):
     t427 = c6*x171 - s6*x170
     t428 = c6*x170 + s6*x171
     del x170, x171
-    t429 = x64 + c6*t425 - s6*t426
+    t429 = c6*t425 - s6*t426 + x64
     del x64
-    t430 = x65 + c6*t426 + s6*t425
+    t430 = c6*t426 + s6*t425 + x65
     del t425, t426, x65
     t431 = t427 + x66
     del t427, x66
     t432 = t428 + x67
     del t428, x67
-    t433 = x68 + c5*t431
+    t433 = c5*t431 + x68
     del x68
     t434 = -x69 - s5*t431
     del t431, x69
-    t435 = x71 + c5*t429
+    t435 = c5*t429 + x71
     del x71
     t436 = t430 + x72
     del x72
-    t437 = x73 - s5*t429
+    t437 = -s5*t429 + x73
     del t429, x73
     t438 = t433 + x74
     del t433, x74
@@ -7808,7 +7811,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     t441 = c4*t438 - s4*t439
     t442 = c4*t439 + s4*t438
     del t438, t439
-    t443 = x77 + c4*t435 - s4*t436
+    t443 = c4*t435 - s4*t436 + x77
     del x77
     t444 = -0.1071768621 + c4*t436 + s4*t435
     del t435, t436
@@ -7818,19 +7821,19 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t442, x78
     t447 = t440 + x79
     del t440, x79
-    t448 = t444 + q3*t445
+    t448 = q3*t445 + t444
     del t444, t445
-    t449 = t47 - t443 + q3*t446
+    t449 = -t443 + q3*t446 + t47
     del t443, t47
     t450 = c2*t446 + s2*t447
     del t446
     t451 = -0.154*t450 + c2*t437 - s2*t448
     del t448, t450
-    t452 = t451 - t107
+    t452 = -t107 + t451
     del t107, t451
-    t453 = t449 - t105
+    t453 = -t105 + t449
     del t105, t449
-    t454 = t447 - t103
+    t454 = -t103 + t447
     del t103, t447
     t455 = t437 + x155
     del t437, x155
@@ -7841,11 +7844,11 @@ def cartesian_coriolis_coefficients(q, params=None):
     del x81
     x173 = 2.0*c4
     t458 = x173 + x83
-    t459 = x86 + c5*x172
+    t459 = c5*x172 + x86
     del x86
-    t460 = x87 - s5*x172
+    t460 = -s5*x172 + x87
     del x87
-    t461 = t459 - x89
+    t461 = -x89 + t459
     del x89
     t462 = t460 + x92
     del x92
@@ -7854,15 +7857,15 @@ def cartesian_coriolis_coefficients(q, params=None):
     t464 = c6*t459 + s6*x173
     t465 = c6*x173 - s6*t459
     del t459, x173
-    t466 = t464 - x100
+    t466 = -x100 + t464
     del t464, x100
-    t467 = t465 - x103
+    t467 = -x103 + t465
     del t465, x103
     t468 = -t460 - x104
     del t460, x104
-    t469 = t129 - 0.020130516*t467
+    t469 = -0.020130516*t467 + t129
     del t129
-    t470 = t130 + 0.020130516*t466
+    t470 = 0.020130516*t466 + t130
     del t130
     x174 = 0.51*t467
     del t467
@@ -7871,29 +7874,29 @@ def cartesian_coriolis_coefficients(q, params=None):
     t471 = c6*x175 - s6*x174
     t472 = c6*x174 + s6*x175
     del x174, x175
-    t473 = t120 - 0.009057132*t463 + c6*t469 - s6*t470
+    t473 = -0.009057132*t463 + c6*t469 - s6*t470 + t120
     del t120
-    t474 = t121 + 0.009057132*t461 + c6*t470 + s6*t469
+    t474 = 0.009057132*t461 + c6*t470 + s6*t469 + t121
     del t121, t469, t470
-    t475 = t471 + 0.63*t461
+    t475 = 0.63*t461 + t471
     del t461, t471
     t476 = -0.51*t468 + 0.63*t462
     del t462, t468
-    t477 = t472 + 0.63*t463
+    t477 = 0.63*t463 + t472
     del t463, t472
     t478 = c5*t475 - s5*t476
     t479 = -c5*t476 - s5*t475
     del t475, t476
-    t480 = x114 + 0.09936*t458 + c5*t473
+    t480 = 0.09936*t458 + c5*t473 + x114
     del x114
     x176 = -t474
     del t474
     t481 = -x176 - 0.09936*t457
-    t482 = t112 + 0.05832*t457 - s5*t473
+    t482 = 0.05832*t457 - s5*t473 + t112
     del t473
-    t483 = t478 + 1.08*t457
+    t483 = 1.08*t457 + t478
     del t457, t478
-    t484 = t477 + 1.08*t458
+    t484 = 1.08*t458 + t477
     del t458, t477
     t485 = t479 + x120
     del t479
@@ -7907,7 +7910,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t487
     t491 = t485 + x121
     del t485
-    t492 = t489 + q3*t486
+    t492 = q3*t486 + t489
     del t486, t489
     t493 = -t488 + q3*t490
     del t488
@@ -7915,31 +7918,31 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t490
     t495 = -0.154*t494 + c2*t482 - s2*t492
     del t492, t494
-    t496 = t495 - t156
+    t496 = -t156 + t495
     del t495
-    t497 = t493 - t154
+    t497 = -t154 + t493
     del t493
-    t498 = t491 - t152
+    t498 = -t152 + t491
     del t491
-    t499 = t482 - t144
+    t499 = -t144 + t482
     del t482
     t500 = -t136 - x176
     del x176
     t501 = 0.054 + x83
     del x83
-    t502 = -q3 - x80 + 0.092*x82 - s4*(0.054 - 0.092*s4)
+    t502 = -q3 - x80 + 0.092*x82 - (0.054 - 0.092*s4)*s4
     del x80
     t503 = -s5 - x85
     del x85
-    t504 = x7 - c5
+    t504 = -c5 + x7
     del x7
     t505 = c5*s4
     t506 = -x12
     del x12
     x177 = 0.0143764*t504
-    t507 = t115 + 0.0143764*c4 - t503*x177
+    t507 = 0.0143764*c4 - t503*x177 + t115
     del t115
-    t508 = t116 + x90 + 0.0143764*t503*t503
+    t508 = 0.0143764*t503*t503 + t116 + x90
     del x90
     t509 = -0.0143764*t505 - s4*x177
     del x177
@@ -7947,15 +7950,15 @@ def cartesian_coriolis_coefficients(q, params=None):
     t510 = 0.003*t505 + s4*x178
     t511 = 0.003*c4 - t503*x178
     del x178
-    t512 = x96 + c6*t503
+    t512 = c6*t503 + x96
     del x96
-    t513 = x97 - s6*t503
+    t513 = -s6*t503 + x97
     del t503, x97
     t514 = c4*s6 + c6*t505
     t515 = c4*c6 - s6*t505
     del t505
     x179 = 0.0394716*t504
-    t516 = t124 + 0.0394716*t515 - t512*x179
+    t516 = 0.0394716*t515 - t512*x179 + t124
     t517 = -x101 - 0.0394716*t514 - t513*x179
     del x179
     x402 = t512*t512 + t513*t513
@@ -7967,9 +7970,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t513, t514
     t520 = 0.013*t515 - t512*x180
     del t512, t515, x180
-    t521 = t519 - 0.020130516*t517
+    t521 = -0.020130516*t517 + t519
     del t519
-    t522 = t520 + 0.020130516*t516
+    t522 = 0.020130516*t516 + t520
     del t520
     x181 = 0.51*t517
     del t517
@@ -7978,15 +7981,15 @@ def cartesian_coriolis_coefficients(q, params=None):
     t523 = c6*x182 - s6*x181
     t524 = c6*x181 + s6*x182
     del x181, x182
-    t525 = t510 - 0.009057132*t509 + c6*t521 - s6*t522
+    t525 = -0.009057132*t509 + c6*t521 - s6*t522 + t510
     del t510
-    t526 = t511 + 0.009057132*t507 + c6*t522 + s6*t521
+    t526 = 0.009057132*t507 + c6*t522 + s6*t521 + t511
     del t511, t521, t522
-    t527 = t523 + 0.63*t507
+    t527 = 0.63*t507 + t523
     del t507, t523
     t528 = -0.51*t518 + 0.63*t508
     del t508, t518
-    t529 = t524 + 0.63*t509
+    t529 = 0.63*t509 + t524
     del t509, t524
     t530 = c5*t527 - s5*t528
     t531 = -c5*t528 - s5*t527
@@ -7996,13 +7999,13 @@ def cartesian_coriolis_coefficients(q, params=None):
     x184 = -t526
     del t526
     t533 = -x116 - x184
-    t534 = t112 + 0.05832*t109 - c5*x183 - s5*t525
+    t534 = 0.05832*t109 - c5*x183 - s5*t525 + t112
     del t109, t112, t525, x183
     t535 = t530 + x118
     del t530
-    t536 = t529 + 1.08*t501
+    t536 = 1.08*t501 + t529
     del t501, t529
-    t537 = t531 + 1.08*t502
+    t537 = 1.08*t502 + t531
     del t502, t531
     t538 = c4*t535 - s4*t536
     t539 = c4*t536 + s4*t535
@@ -8012,7 +8015,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t532, t533
     t542 = t537 + x121
     del t537
-    t543 = t541 + q3*t538
+    t543 = q3*t538 + t541
     del t538, t541
     t544 = -t540 + q3*t539
     del t540
@@ -8020,31 +8023,31 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t539
     t546 = -0.154*t545 + c2*t534 - s2*t543
     del t543, t545
-    t547 = t546 - t156 - t187
+    t547 = -t156 - t187 + t546
     del t546
-    t548 = t544 - t154 - t185
+    t548 = -t154 - t185 + t544
     del t544
-    t549 = t542 - t152 - t176
+    t549 = -t152 - t176 + t542
     del t542
-    t550 = t534 - t144 - t178
+    t550 = -t144 - t178 + t534
     del t534
     t551 = -t136 - t172 - x184
     del x184
     t552 = 1.0 + s4
-    t553 = t116 + x91 + 0.0143764*t552*t552
+    t553 = 0.0143764*t552*t552 + t116 + x91
     del x91
     t554 = -x88 - t552*x88
     del x88
     t555 = 0.003*t114 + t552*x94
     del x94
-    t556 = x95 + s6*t552
+    t556 = s6*t552 + x95
     del x95
-    t557 = x98 + c6*t552
+    t557 = c6*t552 + x98
     del t552, x98
     t558 = c6*t114
     t559 = -s6*t114
     x185 = 0.0394716*t114
-    t560 = t124 + 0.0394716*t559 - t556*x185
+    t560 = 0.0394716*t559 - t556*x185 + t124
     t561 = -x101 - 0.0394716*t558 - t557*x185
     del x101, x185
     x403 = t556*t556 + t557*t557
@@ -8054,9 +8057,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t557, t558
     t564 = 0.013*t559 - t556*x105
     del t556, t559, x105
-    t565 = t563 - 0.020130516*t561
+    t565 = -0.020130516*t561 + t563
     del t563
-    t566 = t564 + 0.020130516*t560
+    t566 = 0.020130516*t560 + t564
     del t564
     x186 = 0.51*t561
     del t561
@@ -8065,25 +8068,25 @@ def cartesian_coriolis_coefficients(q, params=None):
     t567 = c6*x187 - s6*x186
     t568 = c6*x186 + s6*x187
     del x186, x187
-    t569 = t555 - 0.009057132*t554 + c6*t565 - s6*t566
+    t569 = -0.009057132*t554 + c6*t565 - s6*t566 + t555
     del t555
-    t570 = x109 + c6*t566 + s6*t565
+    t570 = c6*t566 + s6*t565 + x109
     del t565, t566
     t571 = t567 + x110
     del t567
     t572 = -0.51*t562 + 0.63*t553
     del t553, t562
-    t573 = t568 + 0.63*t554
+    t573 = 0.63*t554 + t568
     del t554, t568
     t574 = c5*t571 - s5*t572
     t575 = -c5*t572 - s5*t571
     del t571, t572
     x188 = 0.0007*t113
-    t576 = x115 + c5*t569 + s5*x188
+    t576 = c5*t569 + s5*x188 + x115
     x189 = -t570
     del t570
     t577 = -x116 - x189
-    t578 = x117 + c5*x188 - s5*t569
+    t578 = c5*x188 - s5*t569 + x117
     del t569, x188
     t579 = t574 + x118
     del t574
@@ -8099,7 +8102,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t576, t577
     t586 = t581 + x121
     del t581
-    t587 = t585 + q3*t582
+    t587 = q3*t582 + t585
     del t582, t585
     t588 = -t584 + q3*t583
     del t584
@@ -8107,21 +8110,21 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t583
     t590 = -0.154*t589 + c2*t578 - s2*t587
     del t587, t589
-    t591 = t590 - t156 - t197
+    t591 = -t156 - t197 + t590
     del t590
-    t592 = t588 - t154 - t195
+    t592 = -t154 - t195 + t588
     del t588
-    t593 = t586 - t152 - t191
+    t593 = -t152 - t191 + t586
     del t586
-    t594 = t578 - t144
+    t594 = -t144 + t578
     del t578
     t595 = -t136 - x189
     del x189
     t596 = 1.0 - t114
     del t114
-    t597 = t124 - x99 + t596*x99
+    t597 = -x99 + t596*x99 + t124
     del t124, x99
-    t598 = t125 - x102 + t596*x102
+    t598 = -x102 + t596*x102 + t125
     del t125, x102
     x190 = 0.0127*t596
     del t596
@@ -8129,9 +8132,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t123
     t600 = -0.013*t122 + t122*x190
     del t122, x190
-    t601 = t599 - 0.020130516*t598
+    t601 = -0.020130516*t598 + t599
     del t599
-    t602 = t600 + 0.020130516*t597
+    t602 = 0.020130516*t597 + t600
     del t600
     x191 = 0.51*t598
     del t598
@@ -8140,25 +8143,25 @@ def cartesian_coriolis_coefficients(q, params=None):
     t603 = c6*x192 - s6*x191
     t604 = c6*x191 + s6*x192
     del x191, x192
-    t605 = x108 + c6*t601 - s6*t602
+    t605 = c6*t601 - s6*t602 + x108
     del x108
-    t606 = x109 + c6*t602 + s6*t601
+    t606 = c6*t602 + s6*t601 + x109
     del t601, t602, x109
     t607 = t603 + x110
     del t603, x110
     t608 = t604 + x111
     del t604, x111
-    t609 = x112 + c5*t607
+    t609 = c5*t607 + x112
     del x112
     t610 = -x113 - s5*t607
     del t607, x113
-    t611 = x115 + c5*t605
+    t611 = c5*t605 + x115
     del x115
     x193 = -t606
     del t606
     t612 = -x116 - x193
     del x116
-    t613 = x117 - s5*t605
+    t613 = -s5*t605 + x117
     del t605, x117
     t614 = t609 + x118
     del t609, x118
@@ -8174,7 +8177,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t611, t612
     t621 = t616 + x121
     del t616, x121
-    t622 = t620 + q3*t617
+    t622 = q3*t617 + t620
     del t617, t620
     t623 = -t619 + q3*t618
     del t619
@@ -8182,19 +8185,19 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t618
     t625 = -0.154*t624 + c2*t613 - s2*t622
     del t622, t624
-    t626 = t625 - t156
+    t626 = -t156 + t625
     del t156, t625
-    t627 = t623 - t154
+    t627 = -t154 + t623
     del t154, t623
-    t628 = t621 - t152
+    t628 = -t152 + t621
     del t152, t621
-    t629 = t613 - t144
+    t629 = -t144 + t613
     del t144, t613
     t630 = -t136 - x193
     del t136, x193
     t631 = 0.0143764 + x122
     del x122
-    t632 = s6 - x123
+    t632 = -x123 + s6
     t633 = c6 + x124
     x194 = c5*c6
     t634 = -x194
@@ -8211,9 +8214,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t633, t634
     t640 = 0.013*t635 + t632*x127
     del t632, t635, x127
-    t641 = t639 - 0.020130516*t637
+    t641 = -0.020130516*t637 + t639
     del t639
-    t642 = t640 + 0.020130516*t636
+    t642 = 0.020130516*t636 + t640
     del t640
     x197 = 0.51*t637
     del t637
@@ -8223,13 +8226,13 @@ def cartesian_coriolis_coefficients(q, params=None):
     t644 = c6*x197 + s6*x198
     del x197, x198
     t645 = -0.0058604179049696*c5 + c6*t641 - s6*t642
-    t646 = x130 + c6*t642 + s6*t641
+    t646 = c6*t642 + s6*t641 + x130
     del t641, t642
     t647 = t643 + x131
     del t643
     t648 = -0.51*t638 + 0.63*t631
     del t631, t638
-    t649 = t644 + 0.018114264*c5
+    t649 = 0.018114264*c5 + t644
     del t644
     t650 = c5*t647 - s5*t648
     t651 = -c5*t648 - s5*t647
@@ -8246,7 +8249,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     t657 = c4*t652 - s4*t646
     t658 = c4*t646 + s4*t652
     del t652
-    t659 = t658 + q3*t655
+    t659 = q3*t655 + t658
     del t655, t658
     t660 = -t657 + q3*t656
     del t657
@@ -8254,15 +8257,15 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t656
     t662 = -0.154*t661 + c2*t653 - s2*t659
     del t659, t661
-    t663 = t662 - t187 - t197
+    t663 = -t187 - t197 + t662
     del t662
-    t664 = t660 - t185 - t195
+    t664 = -t185 - t195 + t660
     del t660
-    t665 = t651 - t176 - t191
+    t665 = -t176 - t191 + t651
     del t191, t651
-    t666 = t653 - t178
+    t666 = -t178 + t653
     del t653
-    t667 = t646 - t172
+    t667 = -t172 + t646
     del t646
     t668 = 1.0 + c5
     t669 = -x125 + t668*x125
@@ -8275,9 +8278,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t161
     t672 = -0.013*t160 + t160*x199
     del t160, x199
-    t673 = t671 - 0.020130516*t670
+    t673 = -0.020130516*t670 + t671
     del t671
-    t674 = t672 + 0.020130516*t669
+    t674 = 0.020130516*t669 + t672
     del t672
     x200 = 0.51*t670
     del t670
@@ -8287,11 +8290,11 @@ def cartesian_coriolis_coefficients(q, params=None):
     t676 = c6*x200 + s6*x201
     del x200, x201
     t677 = c6*t673 - s6*t674
-    t678 = x130 + c6*t674 + s6*t673
+    t678 = c6*t674 + s6*t673 + x130
     del t673, t674, x130
     t679 = t675 + x131
     del t675, x131
-    t680 = x132 + c5*t679
+    t680 = c5*t679 + x132
     del x132
     t681 = -x133 - s5*t679
     del t679, x133
@@ -8306,7 +8309,7 @@ def cartesian_coriolis_coefficients(q, params=None):
     t687 = c4*t682 - s4*t678
     t688 = c4*t678 + s4*t682
     del t682
-    t689 = t688 + q3*t685
+    t689 = q3*t685 + t688
     del t685, t688
     t690 = -t687 + q3*t686
     del t687
@@ -8314,15 +8317,15 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t686
     t692 = -0.154*t691 + c2*t683 - s2*t689
     del t689, t691
-    t693 = t692 - t187
+    t693 = -t187 + t692
     del t187, t692
-    t694 = t690 - t185
+    t694 = -t185 + t690
     del t185, t690
-    t695 = t681 - t176
+    t695 = -t176 + t681
     del t176, t681
-    t696 = t683 - t178
+    t696 = -t178 + t683
     del t178, t683
-    t697 = t678 - t172
+    t697 = -t172 + t678
     del t172, t678
     x405 = x0 + x1
     del x0, x1
@@ -8336,13 +8339,13 @@ def cartesian_coriolis_coefficients(q, params=None):
     del t699
     t703 = t702 + x134
     del t702, x134
-    t704 = x135 - t701
+    t704 = -t701 + x135
     del t701, x135
     t705 = -x136 + c2*t700 - s2*t703
     del t703, x136
-    t706 = t705 - t197
+    t706 = -t197 + t705
     del t197, t705
-    t707 = t704 - t195
+    t707 = -t195 + t704
     del t195, t704
     x202 = c1*x137 + c4*s1
     x203 = c1*x11
@@ -8357,28 +8360,28 @@ def cartesian_coriolis_coefficients(q, params=None):
     x211 = c5*x210
     x212 = s1*x11
     del x11
-    x213 = x211 - x212
+    x213 = -x212 + x211
     x214 = c1*s4 + s1*x138
     x215 = c6*x213 + s6*x214
     x216 = s5*x202
     x217 = -0.154*s1 + 0.263*x216 + c1*x15 + c1*x208
-    x218 = c2*q3
+    x218 = q3*c2
     del q3
     x219 = c1*x13
     x220 = s5*x19
     x221 = c1*x220
-    x406 = x219 - x221
+    x406 = -x221 + x219
     x222 = 0.263*x406 + c1*x218
     del x406
     x223 = s1*x13
     x224 = s1*x220
-    x407 = x223 - x224
+    x407 = -x224 + x223
     x225 = 0.263*x407 + s1*x218
     del x218, x407
     x226 = c5*x19
     x227 = -x226 - x37
     x228 = s6*x20
-    x229 = x228 - c6*x227
+    x229 = -c6*x227 + x228
     x230 = -x229
     x231 = 0.263*x37
     x232 = -x15 - x208 - s4*x231
@@ -8386,9 +8389,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     x233 = c1*s2
     x234 = s1*x215
     x235 = c2*x230 + s2*x234 + x206*x233
-    x236 = x214*x215
+    x236 = x205*x206
     x237 = s5*x236
-    x238 = x205*x206
+    x238 = x214*x215
     x239 = s5*x238
     x240 = x20*x230
     x241 = 0.263*s5
@@ -8420,21 +8423,21 @@ def cartesian_coriolis_coefficients(q, params=None):
     x263 = c1*x143
     x264 = x216 + x263
     x265 = s1*x143
-    x266 = x265 + s5*x210
+    x266 = s5*x210 + x265
     del x210
-    x267 = x13 - x220
+    x267 = -x220 + x13
     del x220
     x268 = s1*x266
     x269 = c2*x267 + s2*x268 + x233*x264
-    x270 = x214*x266
-    x271 = x205*x264
+    x270 = x205*x264
+    x271 = x214*x266
     x272 = x20*x267
     x273 = c1*x215
     x274 = s1*x206
     x275 = c1*x247
     x276 = s1*x248
-    x277 = x275 - x276
-    x278 = x256 + x258 - x260
+    x277 = -x276 + x275
+    x278 = -x260 + x256 + x258
     x279 = c1*x266
     x280 = s1*x264
     x281 = -t9
@@ -8464,9 +8467,9 @@ def cartesian_coriolis_coefficients(q, params=None):
     x301 = x206*x288
     x302 = 0.526*s5
     x303 = x205*x215
-    x304 = x206*x214
-    x305 = x205*x289
-    x306 = x243 + 0.263*x286
+    x304 = x205*x289
+    x305 = x206*x214
+    x306 = 0.263*x286 + x243
     del x243, x286
     x307 = -x264
     x308 = c6*x307
@@ -8519,8 +8522,8 @@ def cartesian_coriolis_coefficients(q, params=None):
     x344 = c6*x299 - x195*x205
     x345 = x205*x247
     x346 = x248*x288
-    x347 = x214*x248
-    x348 = x205*x337
+    x347 = x205*x337
+    x348 = x214*x248
     x349 = s6*x307
     x350 = s6*x309
     x351 = -x206
@@ -8545,8 +8548,8 @@ def cartesian_coriolis_coefficients(q, params=None):
     x366 = x205*x351
     x367 = x20*x229
     x368 = -x265 + s5*x207
-    x369 = x219 - x221
-    x370 = x223 - x224
+    x369 = -x221 + x219
+    x370 = -x224 + x223
     x371 = 2.0*x264
     x372 = 2.0*x266
     x373 = x233*x368
@@ -8555,10 +8558,10 @@ def cartesian_coriolis_coefficients(q, params=None):
     x376 = x264*x288
     del x288
     x377 = x205*x266
-    x378 = x214*x264
-    x379 = x205*x368
+    x378 = x205*x368
+    x379 = x214*x264
     x380 = c2*x268
-    x381 = x143 + s4*x37
+    x381 = s4*x37 + x143
     del s4
     x382 = -x381
     x383 = c2*x382 + x233*x369 + x317*x370
@@ -8575,15 +8578,15 @@ def cartesian_coriolis_coefficients(q, params=None):
     del x216, x263
     x416 = x264*x414 + x266*x415
     del x414, x415
-    x417 = x219 - x221
+    x417 = -x221 + x219
     del x219, x221
-    x418 = x223 - x224
+    x418 = -x224 + x223
     del x223, x224
     x419 = x264*x417 + x266*x418
     del x417, x418
     x420 = -x203 + c5*x202
     del c5, x202
-    x421 = x211 - x212
+    x421 = -x212 + x211
     del x211
     x422 = x226 + x37
     x423 = x264*x420 + x266*x421 - x267*x422
@@ -8612,10 +8615,10 @@ def cartesian_coriolis_coefficients(q, params=None):
     J[..., 2, 4] = x242*x264 + x244*x266 + x246*x267
     J[..., 2, 5] = 0.0
     J[..., 3, 0] = x230
-    J[..., 3, 1] = x273 - x274
+    J[..., 3, 1] = -x274 + x273
     J[..., 3, 2] = 0.0
     J[..., 3, 3] = x235
-    J[..., 3, 4] = x236 + x238 - x240
+    J[..., 3, 4] = -x240 + x236 + x238
     J[..., 3, 5] = x206*x264 + x215*x266 + x230*x267
     J[..., 4, 0] = x252
     J[..., 4, 1] = x277
@@ -8624,10 +8627,10 @@ def cartesian_coriolis_coefficients(q, params=None):
     J[..., 4, 4] = x278
     J[..., 4, 5] = x247*x266 + x248*x264 + x252*x267
     J[..., 5, 0] = x267
-    J[..., 5, 1] = x279 - x280
+    J[..., 5, 1] = -x280 + x279
     J[..., 5, 2] = 0.0
     J[..., 5, 3] = x269
-    J[..., 5, 4] = x270 + x271 - x272
+    J[..., 5, 4] = -x272 + x270 + x271
     J[..., 5, 5] = x264*x264 + x266*x266 + x267*x267
     M[..., 0, 0] = t31
     M[..., 0, 1] = t32
@@ -8756,11 +8759,11 @@ def cartesian_coriolis_coefficients(q, params=None):
     B[..., 5, 13] = 0.0
     B[..., 5, 14] = 0.0
     H[..., 0, 0] = x206*x225 + x209*x291 + x217*x293 + x222*x289 + x222*x296 + x294*x295
-    H[..., 0, 1] = x297 + x152*x273 - s2*x274
+    H[..., 0, 1] = x152*x273 - s2*x274 + x297
     H[..., 0, 2] = x209*x300 + x217*x298 + x241*x304 + x241*x305 + x301*x302 + x302*x303
     H[..., 0, 3] = x206*x244 + x209*x308 + x217*x310 + x242*x289 + x242*x296 + x295*x306
     H[..., 0, 4] = x249
-    H[..., 0, 5] = x318 + 2.0*x312 + x295*x311 - x152*x230
+    H[..., 0, 5] = 2.0*x312 + x295*x311 - x152*x230 + x318
     H[..., 0, 6] = x222*x300 + x225*x298 + x232*x320 - x206*x325 - x230*x321 - x234*x324 - x241*x322 + x205*x241*x291 + x214*x241*x293
     H[..., 0, 7] = x222*x308 + x225*x310 + x230*x328 + x232*x330 + x242*x291 + x244*x293 + x246*x316 + x295*x326 + x296*x327
     H[..., 0, 8] = x253
@@ -8771,11 +8774,11 @@ def cartesian_coriolis_coefficients(q, params=None):
     H[..., 0, 13] = x261
     H[..., 0, 14] = x262
     H[..., 1, 0] = x209*x338 + x217*x339 + x222*x337 + x222*x340 + x225*x248 + x294*x341
-    H[..., 1, 1] = x342 + x152*x275 - s2*x276
+    H[..., 1, 1] = x152*x275 - s2*x276 + x342
     H[..., 1, 2] = x209*x344 + x217*x343 + x241*x347 + x241*x348 + x302*x345 + x302*x346
     H[..., 1, 3] = x242*x337 + x242*x340 + x244*x248 + x306*x341 - x209*x349 - x217*x350
     H[..., 1, 4] = x209*x351 + x217*x352
-    H[..., 1, 5] = x356 + 2.0*x353 + x311*x341 - x152*x252
+    H[..., 1, 5] = 2.0*x353 + x311*x341 - x152*x252 + x356
     H[..., 1, 6] = x222*x344 + x225*x343 + x232*x357 - x241*x358 - x248*x325 - x252*x321 - x254*x324 + x205*x241*x338 + x214*x241*x339
     H[..., 1, 7] = x242*x338 + x244*x339 + x246*x355 + x252*x328 + x326*x341 + x327*x340 - x222*x349 - x225*x350 - x232*x359
     H[..., 1, 8] = x222*x351 + x225*x352 + x229*x232
@@ -8786,11 +8789,11 @@ def cartesian_coriolis_coefficients(q, params=None):
     H[..., 1, 13] = x241*x365 + x241*x366 - x241*x367
     H[..., 1, 14] = x229*x246 + x242*x351 + x244*x352
     H[..., 2, 0] = x209*x369 + x217*x370 + x222*x368 + x222*x372 + x225*x264 + x294*x371
-    H[..., 2, 1] = x373 + x152*x279 - s2*x280
+    H[..., 2, 1] = x152*x279 - s2*x280 + x373
     H[..., 2, 2] = x209*x375 + x217*x374 + x241*x378 + x241*x379 + x302*x376 + x302*x377
     H[..., 2, 3] = x204*x209 + x213*x217 + x242*x368 + x242*x372 + x244*x264 + x306*x371
     H[..., 2, 4] = 0.0
-    H[..., 2, 5] = x383 + 2.0*x380 + x311*x371 - x152*x267
+    H[..., 2, 5] = 2.0*x380 + x311*x371 - x152*x267 + x383
     H[..., 2, 6] = 0.263*x412 - x232*x323 - x264*x325 - x267*x321 - x268*x324 - x382*x384 + s5*x205*x222 + s5*x214*x225
     H[..., 2, 7] = x204*x222 + x213*x225 + x227*x232 + x242*x369 + x244*x370 + x246*x382 + x267*x328 + x326*x371 + x327*x372
     H[..., 2, 8] = 0.0
@@ -8802,47 +8805,47 @@ def cartesian_coriolis_coefficients(q, params=None):
     H[..., 2, 14] = 0.0
     H[..., 3, 0] = -x234 - x315 - s1*x289
     H[..., 3, 1] = 0.0
-    H[..., 3, 2] = x297 - x319 + s2*x273 + s6*x19
+    H[..., 3, 2] = -x319 + s2*x273 + s6*x19 + x297
     H[..., 3, 3] = x301 + x303 + x304 + x305 + x330
     H[..., 3, 4] = -x250 - x251 + x206*x266 + x206*x368 + x215*x264 + x264*x289
     H[..., 3, 5] = 0.0
-    H[..., 3, 6] = x312 + x318 + c1*x298 + x206*x311 - s1*x300 - s2*x230
+    H[..., 3, 6] = c1*x298 + x206*x311 - s1*x300 - s2*x230 + x312 + x318
     H[..., 3, 7] = -x322 + x205*x291 + x214*x293 - s1*x308 - x138*x230 - x20*x234 - x206*x386 + c1*c6*x309
-    H[..., 3, 8] = x277 + x206*x369 + x215*x370 + x230*x382 + x264*x291 + x266*x293 + x267*x316
+    H[..., 3, 8] = x206*x369 + x215*x370 + x230*x382 + x264*x291 + x266*x293 + x267*x316 + x277
     H[..., 3, 9] = 0.0
     H[..., 3, 10] = 0.0
     H[..., 3, 11] = 0.0
-    H[..., 3, 12] = x331 + x19*x230 + x205*x300 + x206*x299 + x207*x215 + x214*x298 - x20*x320
-    H[..., 3, 13] = x237 + x239 + x255 + x264*x300 + x266*x298 + x267*x320 - s5*x240
-    H[..., 3, 14] = x278 + x204*x206 + x213*x215 + x227*x230 + x264*x308 + x266*x310 + x267*x330
+    H[..., 3, 12] = x19*x230 + x205*x300 + x206*x299 + x207*x215 + x214*x298 - x20*x320 + x331
+    H[..., 3, 13] = x264*x300 + x266*x298 + x267*x320 - s5*x240 + x237 + x239 + x255
+    H[..., 3, 14] = x204*x206 + x213*x215 + x227*x230 + x264*x308 + x266*x310 + x267*x330 + x278
     H[..., 4, 0] = -x254 - x354 - s1*x337
     H[..., 4, 1] = 0.0
-    H[..., 4, 2] = x342 + x357 + s2*x275
-    H[..., 4, 3] = x345 + x346 + x347 + x348 - x359
-    H[..., 4, 4] = x229 + x247*x264 + x248*x266 + x248*x368 + x264*x337
+    H[..., 4, 2] = s2*x275 + x342 + x357
+    H[..., 4, 3] = -x359 + x345 + x346 + x347 + x348
+    H[..., 4, 4] = x247*x264 + x248*x266 + x248*x368 + x264*x337 + x229
     H[..., 4, 5] = 0.0
-    H[..., 4, 6] = x353 + x356 + c1*x343 + x248*x311 - s1*x344 - s2*x252
+    H[..., 4, 6] = c1*x343 + x248*x311 - s1*x344 - s2*x252 + x353 + x356
     H[..., 4, 7] = -x358 + x205*x338 + x214*x339 - c1*x350 - x138*x252 - x20*x254 - x248*x386 + s1*s6*x307
     H[..., 4, 8] = c1*x352 + x247*x370 + x248*x369 + x252*x382 + x264*x338 + x266*x339 + x267*x355 - s1*x351
     H[..., 4, 9] = 0.0
     H[..., 4, 10] = 0.0
     H[..., 4, 11] = 0.0
     H[..., 4, 12] = -x360 - x361 - x362 + x19*x252 + x205*x344 + x207*x247 + x214*x343 + x248*x299 - x20*x357
-    H[..., 4, 13] = x257 + x259 + x363 + x264*x344 + x266*x343 + x267*x357 - s5*x260
-    H[..., 4, 14] = x365 + x366 - x367 + x204*x248 + x213*x247 + x227*x252 - x264*x349 - x266*x350 - x267*x359
+    H[..., 4, 13] = x264*x344 + x266*x343 + x267*x357 - s5*x260 + x257 + x259 + x363
+    H[..., 4, 14] = -x367 + x204*x248 + x213*x247 + x227*x252 - x264*x349 - x266*x350 - x267*x359 + x365 + x366
     H[..., 5, 0] = -x268 - x381 - s1*x368
     H[..., 5, 1] = 0.0
-    H[..., 5, 2] = x373 - x323 + s2*x279
-    H[..., 5, 3] = x376 + x377 + x378 + x379 - x226 - x37
+    H[..., 5, 2] = -x323 + s2*x279 + x373
+    H[..., 5, 3] = -x226 - x37 + x376 + x377 + x378 + x379
     H[..., 5, 4] = 2.0*x416
     H[..., 5, 5] = 0.0
-    H[..., 5, 6] = x380 + x383 + c1*x374 + x264*x311 - s1*x375 - s2*x267
+    H[..., 5, 6] = c1*x374 + x264*x311 - s1*x375 - s2*x267 + x380 + x383
     H[..., 5, 7] = c1*x213 + x205*x369 + x214*x370 - s1*x204 - x138*x267 - x20*x268 - x20*x382 - x264*x386
-    H[..., 5, 8] = 2.0*x419 + x267*(-2.0*x143 - x172*x37)
+    H[..., 5, 8] = 2.0*x419 + (-2.0*x143 - x172*x37)*x267
     H[..., 5, 9] = 0.0
     H[..., 5, 10] = 0.0
     H[..., 5, 11] = 0.0
-    H[..., 5, 12] = x385 + s5*x205*x205 + s5*x214*x214 + x19*x267 + x207*x266 + x264*x299 + s5*x16*x82
+    H[..., 5, 12] = x205*x205*s5 + x214*x214*s5 + x19*x267 + x207*x266 + x264*x299 + s5*x16*x82 + x385
     H[..., 5, 13] = x270*x387 + x271*x387 - x272*x387
     H[..., 5, 14] = 2.0*x423
     Jinv, singular = _solve_cartesian(J)
@@ -8927,7 +8930,7 @@ def cartesian_centrifugal_coefficients(q, params=None):
     del t14
     t25 = 0.1035907600184656 + t20
     del t20
-    t26 = t11 - q3*t8
+    t26 = -q3*t8 + t11
     del t11
     t27 = 0.018 + t17 + x6
     del t17, x6
@@ -8946,14 +8949,14 @@ def cartesian_centrifugal_coefficients(q, params=None):
     t33 = -0.99638*s2 + s2*t8
     t34 = c2*t8
     del t8
-    t35 = x7 - 0.154*t34 + c2*t7
+    t35 = -0.154*t34 + c2*t7 + x7
     del t34, x7
     t36 = c4*x2
     t37 = s4*x2
     del x2
     t38 = -s4*t0
     t39 = c4*t0
-    t40 = t39 + q3*t36
+    t40 = q3*t36 + t39
     del t36, t39
     t41 = -t38 + q3*t37
     del t38
@@ -8973,8 +8976,8 @@ def cartesian_centrifugal_coefficients(q, params=None):
     t48 = -c2*x11
     x12 = s2*s2
     t49 = -q3*x12
-    t50 = t48 + 0.1637538*x10
-    t51 = t49 + 0.1637538*x12
+    t50 = 0.1637538*x10 + t48
+    t51 = 0.1637538*x12 + t49
     t52 = 2.504*x10
     del x10
     x13 = s2*s4
@@ -8986,11 +8989,11 @@ def cartesian_centrifugal_coefficients(q, params=None):
     del t48
     x15 = c2*t53
     x16 = t53*t54
-    t57 = t55 - 0.054*x16 - 0.092*x15
+    t57 = -0.054*x16 - 0.092*x15 + t55
     x17 = t53*t53
     x18 = -0.092*t54 + 0.054*c2
-    t58 = t56 + 0.054*x17 + c2*x18
-    t59 = t49 + 0.092*x17 - t54*x18
+    t58 = 0.054*x17 + c2*x18 + t56
+    t59 = 0.092*x17 - t54*x18 + t49
     del x17, x18
     t60 = 0.001*x15
     del x15
@@ -9004,11 +9007,11 @@ def cartesian_centrifugal_coefficients(q, params=None):
     t65 = -c5*t49 - s5*t55
     del t49, t55
     x20 = 0.0143764*t63
-    t66 = t64 - t62*x20
+    t66 = -t62*x20 + t64
     x158 = t54*t54 + t62*t62
-    t67 = t65 + 0.0143764*x158
+    t67 = 0.0143764*x158 + t65
     del x158
-    t68 = t56 - t54*x20
+    t68 = -t54*x20 + t56
     del x20
     x21 = 0.0026*t63
     t69 = t54*x21
@@ -9021,9 +9024,9 @@ def cartesian_centrifugal_coefficients(q, params=None):
     t74 = c6*t56 - s6*t64
     del t56, t64
     x22 = 0.0394716*t63
-    t75 = t73 - t71*x22
+    t75 = -t71*x22 + t73
     del t73
-    t76 = t74 - t72*x22
+    t76 = -t72*x22 + t74
     del t74, x22
     x159 = t71*t71 + t72*t72
     t77 = -t65 - 0.0394716*x159
@@ -9034,9 +9037,9 @@ def cartesian_centrifugal_coefficients(q, params=None):
     del t72
     t79 = -t71*x23
     del t71, x23
-    t80 = t78 - 0.020130516*t76
+    t80 = -0.020130516*t76 + t78
     del t78
-    t81 = t79 + 0.020130516*t75
+    t81 = 0.020130516*t75 + t79
     del t79
     x24 = 0.51*t76
     del t76
@@ -9045,46 +9048,46 @@ def cartesian_centrifugal_coefficients(q, params=None):
     t82 = c6*x25 - s6*x24
     t83 = c6*x24 + s6*x25
     del x24, x25
-    t84 = t69 - 0.009057132*t68 + c6*t80 - s6*t81
+    t84 = -0.009057132*t68 + c6*t80 - s6*t81 + t69
     del t69
-    t85 = t70 + 0.009057132*t66 + c6*t81 + s6*t80
+    t85 = 0.009057132*t66 + c6*t81 + s6*t80 + t70
     del t70, t80, t81
-    t86 = t82 + 0.63*t66
+    t86 = 0.63*t66 + t82
     del t66, t82
     t87 = -0.51*t77 + 0.63*t67
     del t67, t77
-    t88 = t83 + 0.63*t68
+    t88 = 0.63*t68 + t83
     del t68, t83
     t89 = c5*t86 - s5*t87
     t90 = -c5*t87 - s5*t86
     del t86, t87
     t91 = -0.05832*t59 + 0.09936*t58 + c5*t84
-    t92 = t60 + t85 - 0.09936*t57
+    t92 = -0.09936*t57 + t60 + t85
     del t60
-    t93 = t61 + 0.05832*t57 - s5*t84
+    t93 = 0.05832*t57 - s5*t84 + t61
     del t61, t84
-    t94 = t89 + 1.08*t57
+    t94 = 1.08*t57 + t89
     del t57, t89
-    t95 = t88 + 1.08*t58
+    t95 = 1.08*t58 + t88
     del t58, t88
-    t96 = t90 + 1.08*t59
+    t96 = 1.08*t59 + t90
     del t59, t90
     t97 = c4*t94 - s4*t95
     t98 = c4*t95 + s4*t94
     del t94, t95
-    t99 = t52 + 0.69595365*t50 + c4*t91 - s4*t92
+    t99 = 0.69595365*t50 + c4*t91 - s4*t92 + t52
     del t52
     t100 = -0.1071768621 + c4*t92 + s4*t91
     del t91, t92
     t101 = 0.6545 + t97
     del t97
-    t102 = t98 + 4.25*t50
+    t102 = 4.25*t50 + t98
     del t50, t98
-    t103 = t96 + 4.25*t51
+    t103 = 4.25*t51 + t96
     del t51, t96
-    t104 = t100 + q3*t101
+    t104 = q3*t101 + t100
     del t100, t101
-    t105 = t47 - t99 + q3*t102
+    t105 = -t99 + q3*t102 + t47
     del t47, t99
     t106 = c2*t102 + s2*t103
     del t102
@@ -9105,12 +9108,12 @@ def cartesian_centrifugal_coefficients(q, params=None):
     t114 = x5
     del x5
     t115 = q3*s5
-    t116 = c5*q3
+    t116 = q3*c5
     x29 = 0.0143764*t114
-    t117 = t115 - t113*x29
-    x161 = x28 + t113*t113
+    t117 = -t113*x29 + t115
+    x161 = t113*t113 + x28
     del x28
-    t118 = t116 + 0.0143764*x161
+    t118 = 0.0143764*x161 + t116
     del x161
     t119 = -s4*x29
     del x29
@@ -9125,9 +9128,9 @@ def cartesian_centrifugal_coefficients(q, params=None):
     t125 = -s6*t115
     del t115
     x31 = 0.0394716*t114
-    t126 = t124 - t122*x31
+    t126 = -t122*x31 + t124
     del t124
-    t127 = t125 - t123*x31
+    t127 = -t123*x31 + t125
     del t125, x31
     x162 = t122*t122 + t123*t123
     t128 = -t116 - 0.0394716*x162
@@ -9138,9 +9141,9 @@ def cartesian_centrifugal_coefficients(q, params=None):
     del t123
     t130 = -t122*x32
     del t122, x32
-    t131 = t129 - 0.020130516*t127
+    t131 = -0.020130516*t127 + t129
     del t129
-    t132 = t130 + 0.020130516*t126
+    t132 = 0.020130516*t126 + t130
     del t130
     x33 = 0.51*t127
     del t127
@@ -9149,28 +9152,28 @@ def cartesian_centrifugal_coefficients(q, params=None):
     t133 = c6*x34 - s6*x33
     t134 = c6*x33 + s6*x34
     del x33, x34
-    t135 = t120 - 0.009057132*t119 + c6*t131 - s6*t132
+    t135 = -0.009057132*t119 + c6*t131 - s6*t132 + t120
     del t120
-    t136 = t121 + 0.009057132*t117 + c6*t132 + s6*t131
+    t136 = 0.009057132*t117 + c6*t132 + s6*t131 + t121
     del t121, t131, t132
-    t137 = t133 + 0.63*t117
+    t137 = 0.63*t117 + t133
     del t117, t133
     t138 = -0.51*t128 + 0.63*t118
     del t118, t128
-    t139 = t134 + 0.63*t119
+    t139 = 0.63*t119 + t134
     del t119, t134
     t140 = c5*t137 - s5*t138
     t141 = -c5*t138 - s5*t137
     del t137, t138
     t142 = -0.05832*t111 + 0.09936*t110 + c5*t135
-    t143 = t136 - 0.09936*t109
-    t144 = t112 + 0.05832*t109 - s5*t135
+    t143 = -0.09936*t109 + t136
+    t144 = 0.05832*t109 - s5*t135 + t112
     del t112, t135
-    t145 = t140 + 1.08*t109
+    t145 = 1.08*t109 + t140
     del t109, t140
-    t146 = t139 + 1.08*t110
+    t146 = 1.08*t110 + t139
     del t110, t139
-    t147 = t141 + 1.08*t111
+    t147 = 1.08*t111 + t141
     del t111, t141
     t148 = c4*t145 - s4*t146
     t149 = c4*t146 + s4*t145
@@ -9178,9 +9181,9 @@ def cartesian_centrifugal_coefficients(q, params=None):
     t150 = c4*t142 - s4*t143
     t151 = c4*t143 + s4*t142
     del t142, t143
-    t152 = t147 + 4.25*t108
+    t152 = 4.25*t108 + t147
     del t108, t147
-    t153 = t151 + q3*t148
+    t153 = q3*t148 + t151
     del t148, t151
     t154 = -t150 + q3*t149
     del t150
@@ -9206,9 +9209,9 @@ def cartesian_centrifugal_coefficients(q, params=None):
     del t161
     t166 = t160*x36
     del t160, x36
-    t167 = t165 - 0.020130516*t163
+    t167 = -0.020130516*t163 + t165
     del t165
-    t168 = t166 + 0.020130516*t162
+    t168 = 0.020130516*t162 + t166
     del t166
     x37 = 0.51*t163
     del t163
@@ -9218,9 +9221,9 @@ def cartesian_centrifugal_coefficients(q, params=None):
     t170 = c6*x37 + s6*x38
     del x37, x38
     t171 = c6*t167 - s6*t168
-    t172 = t159 + 0.009057132*t157 + c6*t168 + s6*t167
+    t172 = 0.009057132*t157 + c6*t168 + s6*t167 + t159
     del t159, t167, t168
-    t173 = t169 + 0.63*t157
+    t173 = 0.63*t157 + t169
     del t157, t169
     t174 = -0.51*t164 + 0.63*t158
     del t158, t164
@@ -9238,7 +9241,7 @@ def cartesian_centrifugal_coefficients(q, params=None):
     t182 = c4*t177 - s4*t172
     t183 = c4*t172 + s4*t177
     del t177
-    t184 = t183 + q3*t180
+    t184 = q3*t180 + t183
     del t180, t183
     t185 = -t182 + q3*t181
     del t182
@@ -9267,7 +9270,7 @@ def cartesian_centrifugal_coefficients(q, params=None):
     del t194, t196
     x39 = c4*s1
     x40 = c1*s4
-    x41 = x39 + c2*x40
+    x41 = c2*x40 + x39
     x42 = s2*s5
     x43 = c1*x42
     x44 = -x43 + c5*x41
@@ -9275,30 +9278,30 @@ def cartesian_centrifugal_coefficients(q, params=None):
     x46 = c1*c4
     x47 = -x45 + c2*x46
     x48 = s6*x47
-    x49 = x48 + c6*x44
-    x50 = x46 - c2*x45
+    x49 = c6*x44 + x48
+    x50 = -c2*x45 + x46
     del x46
     x51 = c5*s2
     x52 = 0.263*x51
     x53 = s1*x52
-    x54 = x53 + s1*x11
+    x54 = s1*x11 + x53
     x55 = -x54 - 0.154*c1 + 0.263*s5*x50
     x56 = -x50
     x57 = c5*x56
     x58 = s1*x42
     del x42
-    x59 = x57 - x58
-    x60 = x40 + c2*x39
+    x59 = -x58 + x57
+    x60 = c2*x39 + x40
     del x39
     x61 = s6*x60
-    x62 = x61 + c6*x59
+    x62 = c6*x59 + x61
     x63 = c1*x11
     x64 = -0.154*s1
     x65 = s5*x41
     x66 = c1*x52
-    x67 = x66 + 0.263*x65
+    x67 = 0.263*x65 + x66
     x68 = x63 + x64 + x67
-    x69 = c2*q3
+    x69 = q3*c2
     del q3
     x70 = 0.263*x9
     x71 = s5*x13
@@ -9308,7 +9311,7 @@ def cartesian_centrifugal_coefficients(q, params=None):
     x75 = c5*x13
     x76 = -x19 - x75
     x77 = s6*x14
-    x78 = x77 - c6*x76
+    x78 = -c6*x76 + x77
     x79 = -x78
     x80 = 0.263*x19
     x81 = -x11 - x52 - s4*x80
@@ -9316,38 +9319,38 @@ def cartesian_centrifugal_coefficients(q, params=None):
     x82 = c1*s2
     x83 = s1*s2
     x84 = c2*x79 + x49*x82 + x62*x83
-    x85 = x60*x62
+    x85 = x47*x49
     x86 = 0.263*s5
-    x87 = x47*x49
+    x87 = x60*x62
     x88 = x14*x79
     x165 = -x43 + c5*x41
     x89 = 0.263*x165
     del x165
-    x166 = x57 - x58
+    x166 = -x58 + x57
     del x57
     x90 = 0.263*x166
     del x166
     x91 = -x80 - 0.263*x75
     x92 = c6*x60
-    x93 = x92 - s6*x59
+    x93 = -s6*x59 + x92
     x94 = c6*x47
-    x95 = x94 - s6*x44
+    x95 = -s6*x44 + x94
     x96 = c6*x14
     x97 = -x96 - s6*x76
     x98 = c2*x97 + x82*x95 + x83*x93
     x99 = x60*x93
     x100 = x47*x95
     x101 = x14*x97
-    x102 = x65 + c1*x51
+    x102 = c1*x51 + x65
     del x65
     x103 = s5*x56
     del x56
     x104 = s1*x51
     x105 = x103 + x104
-    x106 = x9 - x71
+    x106 = -x71 + x9
     x107 = c2*x106 + x102*x82 + x105*x83
-    x108 = x105*x60
-    x109 = x102*x47
+    x108 = x102*x47
+    x109 = x105*x60
     x110 = x106*x14
     x111 = x102*x95 + x105*x93 + x106*x97
     x112 = -t9
@@ -9359,7 +9362,7 @@ def cartesian_centrifugal_coefficients(q, params=None):
     x115 = -x8
     del x8
     x116 = 0.0003*c5
-    x117 = x58 + c5*x50
+    x117 = c5*x50 + x58
     x118 = -x60
     x119 = -x41
     del x41
@@ -9373,7 +9376,7 @@ def cartesian_centrifugal_coefficients(q, params=None):
     del x45, x54, x80
     x124 = s2*s5 - s4*x9
     x125 = c2*c4
-    x126 = x70 - 0.263*s2*s4*s5
+    x126 = -0.263*s2*s4*s5 + x70
     del x70
     x127 = -x126 - x69
     del x69
@@ -9382,10 +9385,10 @@ def cartesian_centrifugal_coefficients(q, params=None):
     x130 = -s1*x19 - s1*x75
     del x75
     x131 = c6*x130 - s1*x77
-    x132 = 0.263*s5*x50
-    x133 = c5*x92 + s6*x50
-    x134 = x60*x86
-    x135 = x119*x86
+    x132 = x119*x86
+    x133 = 0.263*s5*x50
+    x134 = c5*x92 + s6*x50
+    x135 = x60*x86
     x136 = c5*x94 + s6*x119
     x137 = x47*x86
     x138 = -c5*x96 + s2*s4*s6
@@ -9396,12 +9399,12 @@ def cartesian_centrifugal_coefficients(q, params=None):
     del x103, x53
     x142 = -x126
     del x126
-    x143 = -x106
-    x144 = x143*x91
-    x145 = -x102
-    x146 = x145*x89
-    x147 = -x105
-    x148 = x147*x90
+    x143 = -x102
+    x144 = x143*x89
+    x145 = -x105
+    x146 = x145*x90
+    x147 = -x106
+    x148 = x147*x91
     x149 = -c1*x96 - s6*x128
     del x128
     x150 = -s1*x96 - s6*x130
@@ -9443,19 +9446,19 @@ def cartesian_centrifugal_coefficients(q, params=None):
     J[..., 3, 1] = c1*x62 - s1*x49
     J[..., 3, 2] = 0.0
     J[..., 3, 3] = x84
-    J[..., 3, 4] = x85 + x87 - x88
+    J[..., 3, 4] = -x88 + x85 + x87
     J[..., 3, 5] = x102*x49 + x105*x62 + x106*x79
     J[..., 4, 0] = x97
     J[..., 4, 1] = c1*x93 - s1*x95
     J[..., 4, 2] = 0.0
     J[..., 4, 3] = x98
-    J[..., 4, 4] = x100 + x99 - x101
+    J[..., 4, 4] = -x101 + x100 + x99
     J[..., 4, 5] = x111
     J[..., 5, 0] = x106
     J[..., 5, 1] = c1*x105 - s1*x102
     J[..., 5, 2] = 0.0
     J[..., 5, 3] = x107
-    J[..., 5, 4] = x108 + x109 - x110
+    J[..., 5, 4] = -x110 + x108 + x109
     J[..., 5, 5] = x102*x102 + x105*x105 + x106*x106
     M[..., 0, 0] = t31
     M[..., 0, 1] = t32
@@ -9529,35 +9532,35 @@ def cartesian_centrifugal_coefficients(q, params=None):
     C[..., 5, 3] = 0.0
     C[..., 5, 4] = 0.0
     C[..., 5, 5] = 0.0
-    H[..., 0, 0] = x121*x49 + x49*x68 + x55*x62 + x55*(c6*x117 + s6*x118)
-    H[..., 0, 1] = x122*x49 + x123*x62 + x127*x79 + x129*x73 + x131*x74 + x81*(c6*x124 - s6*x125)
+    H[..., 0, 0] = (c6*x117 + s6*x118)*x55 + x121*x49 + x49*x68 + x55*x62
+    H[..., 0, 1] = (c6*x124 - s6*x125)*x81 + x122*x49 + x123*x62 + x127*x79 + x129*x73 + x131*x74
     H[..., 0, 2] = 0.0
-    H[..., 0, 3] = x132*x62 + x133*x134 + x135*x49 + x136*x137 + x72*x79 - x138*x139
+    H[..., 0, 3] = x132*x49 + x133*x62 + x134*x135 + x136*x137 + x72*x79 - x138*x139
     H[..., 0, 4] = c6*x144 + c6*x146 + c6*x148 + x140*x49 + x141*x62 + x142*x79
     H[..., 0, 5] = 0.0
-    H[..., 1, 0] = x121*x95 + x55*x93 + x55*(c6*x118 - s6*x117) + x68*x95
-    H[..., 1, 1] = x122*x95 + x123*x93 + x127*x97 + x149*x73 + x150*x74 + x81*(-c6*x125 - s6*x124)
+    H[..., 1, 0] = (c6*x118 - s6*x117)*x55 + x121*x95 + x55*x93 + x68*x95
+    H[..., 1, 1] = (-c6*x125 - s6*x124)*x81 + x122*x95 + x123*x93 + x127*x97 + x149*x73 + x150*x74
     H[..., 1, 2] = 0.0
-    H[..., 1, 3] = x132*x93 + x134*x151 + x135*x95 + x137*x152 + x72*x97 - x139*x153
+    H[..., 1, 3] = x132*x95 + x133*x93 + x135*x151 + x137*x152 + x72*x97 - x139*x153
     H[..., 1, 4] = x140*x95 + x141*x93 + x142*x97 - s6*x144 - s6*x146 - s6*x148
     H[..., 1, 5] = 0.0
-    H[..., 2, 0] = x102*x121 + x102*x68 + x105*x55 + x55*(-x104 + s5*x50)
-    H[..., 2, 1] = x102*x122 + x105*x123 + x106*x127 + x154*x73 + x155*x74 + x81*(-x51 - s4*x19)
+    H[..., 2, 0] = (-x104 + s5*x50)*x55 + x102*x121 + x102*x68 + x105*x55
+    H[..., 2, 1] = (-x51 - s4*x19)*x81 + x102*x122 + x105*x123 + x106*x127 + x154*x73 + x155*x74
     H[..., 2, 2] = 0.0
-    H[..., 2, 3] = x102*x135 + x105*x132 + x106*x72 + x156*x47*x47 + x156*x60*x60 + x12*x156*x27
+    H[..., 2, 3] = x47*x47*x156 + x60*x60*x156 + x102*x132 + x105*x133 + x106*x72 + x12*x156*x27
     H[..., 2, 4] = x102*x140 + x105*x141 + x106*x142 + x44*x89 + x59*x90 + x76*x91
     H[..., 2, 5] = 0.0
     H[..., 3, 0] = 0.0
     H[..., 3, 1] = c1*x131 - s1*x129
     H[..., 3, 2] = 0.0
-    H[..., 3, 3] = c2*x138 + x133*x83 + x136*x82
-    H[..., 3, 4] = x145*x94 + x147*x92 - x143*x96
+    H[..., 3, 3] = c2*x138 + x134*x83 + x136*x82
+    H[..., 3, 4] = x143*x94 + x145*x92 - x147*x96
     H[..., 3, 5] = x111
     H[..., 4, 0] = 0.0
     H[..., 4, 1] = c1*x150 - s1*x149
     H[..., 4, 2] = 0.0
     H[..., 4, 3] = c2*x153 + x151*x83 + x152*x82
-    H[..., 4, 4] = -x145*x48 - x147*x61 + c4*s2*s6*x143
+    H[..., 4, 4] = -x143*x48 - x145*x61 + c4*s2*s6*x147
     H[..., 4, 5] = x106*x78 - x102*x49 - x105*x62
     H[..., 5, 0] = 0.0
     H[..., 5, 1] = c1*x155 - s1*x154
@@ -9610,41 +9613,40 @@ def regressor(q, qd, qdd, params=None):
     s6 = np.sin(q6)
     del q6
     t0 = -qd1*s2
-    t1 = -c2*qd1
+    t1 = -qd1*c2
     x0 = qd2*t1
-    t2 = x0 - qdd1*s2
-    x1 = c2*qdd1
-    x2 = qd2*t0
+    t2 = -qdd1*s2 + x0
+    x1 = qd2*t0
+    x2 = qdd1*c2
     t3 = -x1 - x2
-    t4 = -9.81*s2 - 0.154*x1
-    del x1
+    t4 = -9.81*s2 - 0.154*x2
+    del x2
     t5 = -9.81*c2 + 0.154*qdd1*s2
     t6 = -0.154*qd1*qd1
     x3 = 2.0*qd3
     t7 = -t6 + q3*t2 + q3*x0 + t0*x3
     x4 = t0*t1
-    t8 = t4 + q3*qdd2 + qd2*x3 - q3*x4
+    t8 = q3*qdd2 + qd2*x3 - q3*x4 + t4
     del x3
     x5 = qd2*qd2
     x6 = t0*t0
     t9 = qdd3 - t5 - q3*x5 - q3*x6
     del qdd3
-    t10 = s4*t0 - c4*qd2
-    t11 = c4*t0 + qd2*s4
+    t10 = s4*t0 - qd2*c4
+    t11 = qd2*s4 + c4*t0
     del t0
     t12 = qd4 - t1
-    t13 = qd4*t11 + s4*t2 - c4*qdd2
-    t14 = c4*t2 + qdd2*s4 - qd4*t10
-    x7 = -t3
-    t15 = qdd4 + x7
+    t13 = qd4*t11 + s4*t2 - qdd2*c4
+    t14 = qdd2*s4 + c4*t2 - qd4*t10
+    t15 = qdd4 - t3
     del qdd4
     t16 = c4*t7 + s4*t8
     t17 = c4*t8 - s4*t7
     t18 = c5*t10 - s5*t12
     t19 = -c5*t12 - s5*t10
     t20 = qd5 + t11
-    t21 = c5*t13 + qd5*t19 - s5*t15
-    t22 = -c5*t15 - qd5*t18 - s5*t13
+    t21 = qd5*t19 + c5*t13 - s5*t15
+    t22 = -qd5*t18 - c5*t15 - s5*t13
     t23 = qdd5 + t14
     del qdd5
     t24 = c5*t16 - s5*t9
@@ -9652,137 +9654,133 @@ def regressor(q, qd, qdd, params=None):
     t26 = c6*t18 + s6*t20
     t27 = c6*t20 - s6*t18
     t28 = qd6 - t19
-    t29 = c6*t21 + qd6*t27 + s6*t23
+    t29 = qd6*t27 + c6*t21 + s6*t23
     t30 = c6*t23 - qd6*t26 - s6*t21
-    x8 = -t22
-    t31 = qdd6 + x8
+    t31 = qdd6 - t22
     del qdd6
     t32 = c6*t24 + s6*t17
     t33 = c6*t17 - s6*t24
     t34 = x0
-    t35 = -x2
-    x9 = c2*t4 - s2*t5
-    t36 = x9
-    x10 = t1*t1
+    t35 = -x1
+    x7 = c2*t4 - s2*t5
+    t36 = x7
+    x8 = t1*t1
     del t1
-    t37 = -x10 - x5
+    t37 = -x5 - x8
     t38 = qdd2 + x4
-    t39 = x2 + x7
-    del x7
-    x11 = s2*t38
-    t40 = -x11 + c2*t37
-    x12 = 0.154*t40
+    t39 = -t3 + x1
+    x9 = s2*t38
+    t40 = -x9 + c2*t37
+    x10 = 0.154*t40
     del t40
-    t41 = -x12 + c2*t6
-    t42 = t3 + x2
-    del x2
-    t43 = x0 - t2
-    t44 = -x10 - x6
+    t41 = -x10 + c2*t6
+    t42 = t3 + x1
+    del x1
+    t43 = -t2 + x0
+    t44 = -x6 - x8
     t45 = c2*t42 - s2*t43
-    x13 = 0.154*t45
+    x11 = 0.154*t45
     del t45
-    t46 = -x13 - x9
-    del x9
-    x14 = -x4
-    del x4
-    t47 = qdd2 + x14
+    t46 = -x11 - x7
+    del x7
+    t47 = qdd2 - x4
     t48 = x5 + x6
     t49 = -t2 - x0
     del x0
-    x15 = c2*t47
-    t50 = x15 - s2*t48
-    x16 = 0.154*t50
+    x12 = c2*t47
+    t50 = -s2*t48 + x12
+    x13 = 0.154*t50
     del t50
-    t51 = -x16 + s2*t6
+    t51 = -x13 + s2*t6
     del t6
-    t52 = x14
-    del x14
-    x17 = c2*t35
+    t52 = -x4
+    del x4
+    x14 = c2*t35
     del t35
-    t53 = x17 - s2*t2
+    t53 = -s2*t2 + x14
     del t2
-    t54 = x5 - x6
-    t55 = -x11 - c2*t54
-    del t54, x11
-    x18 = -x10
-    del x10
-    t56 = -x18 - x6
+    x15 = -x5
+    del x5
+    t54 = -x15 - x6
+    t55 = -x9 - c2*t54
+    del t54, x9
+    t56 = -x6 + x8
     del x6
     t57 = -c2*t49 - s2*t39
-    x19 = s2*t34
+    x16 = s2*t34
     del t34
-    t58 = -x17 - x19
-    del x17
-    t59 = x18 + x5
-    del x18, x5
-    t60 = x15 - s2*t59
-    del t59, x15
-    t61 = x19 - c2*t3
-    del t3, x19
+    t58 = -x14 - x16
+    del x14
+    t59 = -x15 - x8
+    del x15, x8
+    t60 = -s2*t59 + x12
+    del t59, x12
+    t61 = -c2*t3 + x16
+    del t3, x16
     t62 = q3*t7
     t63 = q3*t8
-    x20 = c2*t8
-    x21 = s2*t9
-    t64 = x20 + x21
+    x17 = c2*t8
+    x18 = s2*t9
+    t64 = x17 + x18
     t65 = -0.154*t64 - s2*t62
     del t62, t64
-    x22 = -t9
-    t66 = x22 + q3*t44
+    x19 = -t9
+    t66 = q3*t44 + x19
     del t44
     t67 = -q3*t42
-    t68 = x13 + x20 - s2*t66
-    del t66, x13, x20
+    t68 = -s2*t66 + x11 + x17
+    del t66, x11, x17
     t69 = -q3*t39
     del t39
-    t70 = x22 + q3*t37
-    del t37, x22
-    t71 = -x12 - c2*t7 - s2*t69
-    del t69, x12
-    t72 = t7 - q3*t49
+    t70 = q3*t37 + x19
+    del t37, x19
+    t71 = -x10 - c2*t7 - s2*t69
+    del t69, x10
+    t72 = -q3*t49 + t7
     del t49, t7
-    t73 = t8 + q3*t47
+    t73 = q3*t47 + t8
     del t47, t8
-    t74 = -x16 - s2*t72
-    del t72, x16
-    x23 = -s4*t17
-    t75 = x23 + c4*t16
-    x24 = c4*t17
-    t76 = x24 + s4*t16
+    t74 = -x13 - s2*t72
+    del t72, x13
+    x20 = -s4*t17
+    t75 = c4*t16 + x20
+    x21 = c4*t17
+    t76 = s4*t16 + x21
     t77 = q3*t75
     t78 = q3*t76
-    t79 = x21 + c2*t76
-    del x21
+    t79 = c2*t76 + x18
+    del x18
     t80 = -0.154*t79 - s2*t77
     del t77, t79
-    x25 = t11*t11
-    x26 = t12*t12
-    t81 = -x25 - x26
-    x27 = t10*t11
-    t82 = t15 + x27
-    x28 = t10*t12
-    t83 = x28 - t14
-    x29 = -s4*t82
-    t84 = x29 + c4*t81
-    x30 = c4*t82
+    x22 = t11*t11
+    x23 = t12*t12
+    t81 = -x22 - x23
+    x24 = t10*t11
+    t82 = t15 + x24
+    x25 = t10*t12
+    t83 = -t14 + x25
+    x26 = -s4*t82
+    t84 = c4*t81 + x26
+    x27 = c4*t82
     del t82
-    t85 = x30 + s4*t81
+    t85 = s4*t81 + x27
     del t81
     t86 = s4*t9
     t87 = -c4*t9
-    t88 = t87 + q3*t84
+    t88 = q3*t84 + t87
     del t84
     t89 = -t86 + q3*t85
     t90 = c2*t85 + s2*t83
     del t85
     t91 = -0.154*t90 + c2*t17 - s2*t88
     del t88, t90
-    t92 = -t14 - x28
-    x31 = t11*t12
+    t92 = -t14 - x25
+    x28 = t11*t12
     del t11, t12
-    t93 = t13 - x31
-    x32 = t10*t10
+    t93 = -x28 + t13
+    x29 = t10*t10
     del t10
-    t94 = x25 + x32
+    t94 = x22 + x29
     t95 = c4*t92 - s4*t93
     t96 = c4*t93 + s4*t92
     t97 = -t75 + q3*t95
@@ -9793,84 +9791,84 @@ def regressor(q, qd, qdd, params=None):
     del t96
     t100 = -0.154*t99 - s2*t97
     del t97, t99
-    t101 = x27 - t15
-    t102 = -x26 - x32
-    t103 = t13 + x31
-    x33 = c4*t101
-    t104 = x33 - s4*t102
-    x34 = s4*t101
+    t101 = -t15 + x24
+    t102 = -x23 - x29
+    t103 = t13 + x28
+    x30 = c4*t101
+    t104 = -s4*t102 + x30
+    x31 = s4*t101
     del t101
-    t105 = x34 + c4*t102
+    t105 = c4*t102 + x31
     del t102
-    t106 = t86 + q3*t104
+    t106 = q3*t104 + t86
     del t104, t86
-    t107 = t87 + q3*t105
+    t107 = q3*t105 + t87
     del t87
     t108 = c2*t105 + s2*t103
     del t105
     t109 = -0.154*t108 - c2*t16 - s2*t106
     del t106, t108
-    t110 = x28
-    del x28
-    t111 = -x27
-    del x27
-    x35 = s4*t110
-    t112 = -x35 + c4*t13
-    x36 = c4*t110
+    t110 = x25
+    del x25
+    t111 = -x24
+    del x24
+    x32 = s4*t110
+    t112 = -x32 + c4*t13
+    x33 = c4*t110
     del t110
-    t113 = x36 + s4*t13
+    t113 = s4*t13 + x33
     del t13
-    x37 = c2*t111
-    t114 = x37 - s2*t113
+    x34 = c2*t111
+    t114 = -s2*t113 + x34
     del t113
-    x38 = -x26
-    del x26
-    t115 = x32 + x38
-    t116 = -x30 - s4*t115
-    del x30
-    t117 = x29 + c4*t115
-    del t115, x29
+    x35 = -x23
+    del x23
+    t115 = x29 + x35
+    t116 = -x27 - s4*t115
+    del x27
+    t117 = c4*t115 + x26
+    del t115, x26
     t118 = -c2*t93 - s2*t117
     del t117
-    t119 = x32 - x25
-    del x32
+    t119 = -x22 + x29
+    del x29
     t120 = -c4*t83 - s4*t103
     t121 = c4*t103 - s4*t83
     t122 = c2*t119 - s2*t121
     del t121
-    t123 = x31
-    del x31
-    x39 = c4*t123
-    t124 = x35 + x39
-    del x35
-    x40 = -s4*t123
+    t123 = x28
+    del x28
+    x36 = c4*t123
+    t124 = x32 + x36
+    del x32
+    x37 = -s4*t123
     del t123
-    t125 = -x36 - x40
-    del x36
+    t125 = -x33 - x37
+    del x33
     t126 = c2*t15 - s2*t125
     del t125
-    t127 = -x25 - x38
-    del x25, x38
-    t128 = -x34 + c4*t127
-    del x34
-    t129 = x33 + s4*t127
-    del t127, x33
+    t127 = -x22 - x35
+    del x22, x35
+    t128 = -x31 + c4*t127
+    del x31
+    t129 = s4*t127 + x30
+    del t127, x30
     t130 = c2*t92 - s2*t129
     del t129
-    t131 = -x39 - s4*t14
-    del x39
-    t132 = x40 + c4*t14
-    del t14, x40
-    t133 = -x37 - s2*t132
-    del t132, x37
-    x41 = -s5*t25
-    t134 = x41 + c5*t24
-    x42 = c5*t25
-    t135 = -x42 - s5*t24
-    t136 = x23 + c4*t134
-    del x23
-    t137 = x24 + s4*t134
-    del x24
+    t131 = -x36 - s4*t14
+    del x36
+    t132 = c4*t14 + x37
+    del t14, x37
+    t133 = -x34 - s2*t132
+    del t132, x34
+    x38 = -s5*t25
+    t134 = c5*t24 + x38
+    x39 = c5*t25
+    t135 = -x39 - s5*t24
+    t136 = c4*t134 + x20
+    del x20
+    t137 = s4*t134 + x21
+    del x21
     t138 = q3*t136
     del t136
     t139 = q3*t137
@@ -9878,19 +9876,18 @@ def regressor(q, qd, qdd, params=None):
     del t137
     t141 = -0.154*t140 - s2*t138
     del t138, t140
-    x43 = t19*t19
-    x44 = t20*t20
-    t142 = -x43 - x44
-    x45 = t18*t19
-    t143 = t23 + x45
-    x46 = t18*t20
-    t144 = x46 + x8
-    del x8
-    x47 = s5*t143
-    t145 = -x47 + c5*t142
-    x48 = c5*t143
+    x40 = t19*t19
+    x41 = t20*t20
+    t142 = -x40 - x41
+    x42 = t18*t19
+    t143 = t23 + x42
+    x43 = t18*t20
+    t144 = -t22 + x43
+    x44 = s5*t143
+    t145 = -x44 + c5*t142
+    x45 = c5*t143
     del t143
-    t146 = -x48 - s5*t142
+    t146 = -x45 - s5*t142
     del t142
     t147 = s5*t17
     t148 = c5*t17
@@ -9899,7 +9896,7 @@ def regressor(q, qd, qdd, params=None):
     del t145
     t151 = c4*t147 - s4*t25
     t152 = c4*t25 + s4*t147
-    t153 = t152 + q3*t149
+    t153 = q3*t149 + t152
     del t149, t152
     t154 = -t151 + q3*t150
     del t151
@@ -9907,13 +9904,13 @@ def regressor(q, qd, qdd, params=None):
     del t150
     t156 = -0.154*t155 + c2*t148 - s2*t153
     del t153, t155
-    t157 = t22 + x46
-    x49 = t19*t20
+    t157 = t22 + x43
+    x46 = t19*t20
     del t19, t20
-    t158 = x49 - t21
-    x50 = t18*t18
+    t158 = -t21 + x46
+    x47 = t18*t18
     del t18
-    t159 = -x43 - x50
+    t159 = -x40 - x47
     t160 = c5*t157 - s5*t158
     t161 = -c5*t158 - s5*t157
     t162 = c4*t160 - s4*t159
@@ -9921,7 +9918,7 @@ def regressor(q, qd, qdd, params=None):
     del t159, t160
     t164 = c4*t135
     t165 = s4*t135
-    t166 = t165 + q3*t162
+    t166 = q3*t162 + t165
     del t162, t165
     t167 = -t164 + q3*t163
     del t164
@@ -9929,21 +9926,21 @@ def regressor(q, qd, qdd, params=None):
     del t163
     t169 = -0.154*t168 - c2*t134 - s2*t166
     del t166, t168
-    t170 = t23 - x45
-    t171 = x44 + x50
-    t172 = -t21 - x49
-    x51 = c5*t170
-    t173 = x51 - s5*t171
-    x52 = s5*t170
+    t170 = -x42 + t23
+    t171 = x41 + x47
+    t172 = -t21 - x46
+    x48 = c5*t170
+    t173 = -s5*t171 + x48
+    x49 = s5*t170
     del t170
-    t174 = -x52 - c5*t171
+    t174 = -x49 - c5*t171
     del t171
     t175 = c4*t173 - s4*t172
     t176 = c4*t172 + s4*t173
     del t173
     t177 = -c4*t148 - s4*t24
     t178 = c4*t24 - s4*t148
-    t179 = t178 + q3*t175
+    t179 = q3*t175 + t178
     del t175, t178
     t180 = -t177 + q3*t176
     del t177
@@ -9951,37 +9948,37 @@ def regressor(q, qd, qdd, params=None):
     del t176
     t182 = -0.154*t181 + c2*t147 - s2*t179
     del t179, t181
-    t183 = x46
-    del x46
-    t184 = -x45
-    del x45
-    x53 = s5*t183
-    t185 = -x53 + c5*t21
-    x54 = c5*t183
+    t183 = x43
+    del x43
+    t184 = -x42
+    del x42
+    x50 = s5*t183
+    t185 = -x50 + c5*t21
+    x51 = c5*t183
     del t183
-    t186 = -x54 - s5*t21
+    t186 = -x51 - s5*t21
     del t21
-    x55 = s4*t184
-    t187 = -x55 + c4*t185
-    x56 = c4*t184
-    t188 = x56 + s4*t185
+    x52 = s4*t184
+    t187 = -x52 + c4*t185
+    x53 = c4*t184
+    t188 = s4*t185 + x53
     del t185
     t189 = c2*t186 - s2*t188
     del t188
-    x57 = -x44
-    del x44
-    t190 = -x50 - x57
-    t191 = x48 - s5*t190
-    del x48
-    t192 = -x47 - c5*t190
-    del t190, x47
+    x54 = -x41
+    del x41
+    t190 = -x47 - x54
+    t191 = -s5*t190 + x45
+    del x45
+    t192 = -x44 - c5*t190
+    del t190, x44
     t193 = c4*t191 + s4*t158
     t194 = s4*t191 - c4*t158
     del t191
     t195 = c2*t192 - s2*t194
     del t194
-    t196 = x43 - x50
-    del x50
+    t196 = -x47 + x40
+    del x47
     t197 = c5*t144 - s5*t172
     t198 = -c5*t172 - s5*t144
     del t144, t172
@@ -9990,47 +9987,47 @@ def regressor(q, qd, qdd, params=None):
     del t197
     t201 = c2*t198 - s2*t200
     del t200
-    t202 = x49
-    del x49
-    x58 = c5*t202
-    t203 = x53 + x58
-    del x53
-    x59 = -s5*t202
+    t202 = x46
+    del x46
+    x55 = c5*t202
+    t203 = x50 + x55
+    del x50
+    x56 = -s5*t202
     del t202
-    t204 = x54 + x59
-    del x54
+    t204 = x51 + x56
+    del x51
     t205 = c4*t203 - s4*t23
     t206 = c4*t23 + s4*t203
     del t203
     t207 = c2*t204 - s2*t206
     del t206
-    t208 = -x43 - x57
-    del x43, x57
-    t209 = x52 + c5*t208
-    del x52
-    t210 = x51 - s5*t208
-    del t208, x51
+    t208 = -x40 - x54
+    del x40, x54
+    t209 = c5*t208 + x49
+    del x49
+    t210 = -s5*t208 + x48
+    del t208, x48
     t211 = c4*t209 + s4*t157
     t212 = s4*t209 - c4*t157
     del t209
     t213 = c2*t210 - s2*t212
     del t212
-    t214 = -x58 - s5*t22
-    del x58
-    t215 = -x59 - c5*t22
-    del t22, x59
-    t216 = x55 + c4*t214
+    t214 = -x55 - s5*t22
     del x55
-    t217 = -x56 + s4*t214
-    del t214, x56
+    t215 = -x56 - c5*t22
+    del t22, x56
+    t216 = c4*t214 + x52
+    del x52
+    t217 = -x53 + s4*t214
+    del t214, x53
     t218 = c2*t215 - s2*t217
     del t217
     t219 = c6*t32 - s6*t33
     t220 = c6*t33 + s6*t32
-    t221 = x41 + c5*t219
-    del x41
-    t222 = -x42 - s5*t219
-    del x42
+    t221 = c5*t219 + x38
+    del x38
+    t222 = -x39 - s5*t219
+    del x39
     t223 = c4*t221 - s4*t220
     t224 = c4*t220 + s4*t221
     del t221
@@ -10041,18 +10038,18 @@ def regressor(q, qd, qdd, params=None):
     del t224
     t228 = -0.154*t227 - s2*t225
     del t225, t227
-    x60 = t27*t27
-    x61 = t28*t28
-    t229 = -x60 - x61
-    x62 = t26*t27
-    t230 = t31 + x62
-    x63 = t26*t28
-    t231 = x63 - t30
-    x64 = s6*t230
-    t232 = -x64 + c6*t229
-    x65 = c6*t230
+    x57 = t27*t27
+    x58 = t28*t28
+    t229 = -x57 - x58
+    x59 = t26*t27
+    t230 = t31 + x59
+    x60 = t26*t28
+    t231 = -t30 + x60
+    x61 = s6*t230
+    t232 = -x61 + c6*t229
+    x62 = c6*t230
     del t230
-    t233 = x65 + s6*t229
+    t233 = s6*t229 + x62
     del t229
     t234 = -s6*t25
     t235 = c6*t25
@@ -10067,7 +10064,7 @@ def regressor(q, qd, qdd, params=None):
     t242 = c4*t238 - s4*t235
     t243 = c4*t235 + s4*t238
     del t238
-    t244 = t243 + q3*t240
+    t244 = q3*t240 + t243
     del t240, t243
     t245 = -t242 + q3*t241
     del t242
@@ -10075,18 +10072,18 @@ def regressor(q, qd, qdd, params=None):
     del t241
     t247 = -0.154*t246 + c2*t239 - s2*t244
     del t244, t246
-    t248 = x62 - t31
-    x66 = t26*t26
+    t248 = -t31 + x59
+    x63 = t26*t26
     del t26
-    t249 = -x61 - x66
-    x67 = t27*t28
+    t249 = -x58 - x63
+    x64 = t27*t28
     del t27, t28
-    t250 = t29 + x67
-    x68 = c6*t248
-    t251 = x68 - s6*t249
-    x69 = s6*t248
+    t250 = t29 + x64
+    x65 = c6*t248
+    t251 = -s6*t249 + x65
+    x66 = s6*t248
     del t248
-    t252 = x69 + c6*t249
+    t252 = c6*t249 + x66
     del t249
     t253 = c5*t251 + s5*t250
     t254 = c5*t250 - s5*t251
@@ -10099,7 +10096,7 @@ def regressor(q, qd, qdd, params=None):
     t259 = c4*t255 - s4*t234
     t260 = c4*t234 + s4*t255
     del t255
-    t261 = t260 + q3*t257
+    t261 = q3*t257 + t260
     del t257, t260
     t262 = -t259 + q3*t258
     del t259
@@ -10107,9 +10104,9 @@ def regressor(q, qd, qdd, params=None):
     del t258
     t264 = -0.154*t263 + c2*t256 - s2*t261
     del t261, t263
-    t265 = t30 + x63
-    t266 = x67 - t29
-    t267 = -x60 - x66
+    t265 = t30 + x60
+    t266 = -t29 + x64
+    t267 = -x57 - x63
     t268 = c6*t265 - s6*t266
     t269 = c6*t266 + s6*t265
     t270 = c5*t268 + s5*t267
@@ -10124,7 +10121,7 @@ def regressor(q, qd, qdd, params=None):
     t276 = c4*t272 - s4*t219
     t277 = c4*t219 + s4*t272
     del t272
-    t278 = t277 + q3*t274
+    t278 = q3*t274 + t277
     del t274, t277
     t279 = -t276 + q3*t275
     del q3, t276
@@ -10132,27 +10129,27 @@ def regressor(q, qd, qdd, params=None):
     del t275
     t281 = -0.154*t280 + c2*t273 - s2*t278
     del t278, t280
-    t282 = x63
-    del x63
-    t283 = -x62
-    del x62
-    x70 = -s6*t282
-    t284 = x70 + c6*t29
-    x71 = c6*t282
+    t282 = x60
+    del x60
+    t283 = -x59
+    del x59
+    x67 = -s6*t282
+    t284 = c6*t29 + x67
+    x68 = c6*t282
     del t282
-    t285 = x71 + s6*t29
+    t285 = s6*t29 + x68
     del t29
-    x72 = s5*t283
-    t286 = x72 + c5*t284
-    x73 = c5*t283
-    t287 = x73 - s5*t284
+    x69 = s5*t283
+    t286 = c5*t284 + x69
+    x70 = c5*t283
+    t287 = -s5*t284 + x70
     del t284
     t288 = c4*t286 - s4*t285
     t289 = c4*t285 + s4*t286
     del t286
     t290 = c2*t287 - s2*t289
     del t289
-    t291 = x66 - x60
+    t291 = -x57 + x63
     t292 = -c6*t231 - s6*t250
     t293 = c6*t250 - s6*t231
     del t231, t250
@@ -10164,14 +10161,14 @@ def regressor(q, qd, qdd, params=None):
     del t294
     t298 = c2*t295 - s2*t297
     del t297
-    x74 = -x61
-    del x61
-    t299 = -x66 - x74
-    del x66
-    t300 = x65 - s6*t299
-    del x65
-    t301 = x64 + c6*t299
-    del t299, x64
+    x71 = -x58
+    del x58
+    t299 = -x63 - x71
+    del x63
+    t300 = -s6*t299 + x62
+    del x62
+    t301 = c6*t299 + x61
+    del t299, x61
     t302 = c5*t300 - s5*t266
     t303 = -c5*t266 - s5*t300
     del t300
@@ -10180,29 +10177,29 @@ def regressor(q, qd, qdd, params=None):
     del t302
     t306 = c2*t303 - s2*t305
     del t305
-    t307 = -x67
-    del x67
-    x75 = c6*t307
-    t308 = x75 - s6*t30
-    x76 = s6*t307
+    t307 = -x64
+    del x64
+    x72 = c6*t307
+    t308 = -s6*t30 + x72
+    x73 = s6*t307
     del t307
-    t309 = x76 + c6*t30
+    t309 = c6*t30 + x73
     del t30
-    t310 = -x72 + c5*t308
-    del x72
-    t311 = -x73 - s5*t308
-    del t308, x73
+    t310 = -x69 + c5*t308
+    del x69
+    t311 = -x70 - s5*t308
+    del t308, x70
     t312 = c4*t310 - s4*t309
     t313 = c4*t309 + s4*t310
     del t310
     t314 = c2*t311 - s2*t313
     del t313
-    t315 = x60 + x74
-    del x60, x74
-    t316 = x69 + c6*t315
-    del c6, x69
-    t317 = -x68 + s6*t315
-    del s6, t315, x68
+    t315 = x57 + x71
+    del x57, x71
+    t316 = c6*t315 + x66
+    del c6, x66
+    t317 = -x65 + s6*t315
+    del s6, t315, x65
     t318 = c5*t316 + s5*t265
     t319 = c5*t265 - s5*t316
     del t316
@@ -10211,10 +10208,10 @@ def regressor(q, qd, qdd, params=None):
     del t318
     t322 = c2*t319 - s2*t321
     del t321
-    t323 = -x70 - x75
-    del x70, x75
-    t324 = -x71 - x76
-    del x71, x76
+    t323 = -x67 - x72
+    del x67, x72
+    t324 = -x68 - x73
+    del x68, x73
     t325 = c5*t323 + s5*t31
     t326 = c5*t31 - s5*t323
     del c5, s5, t323
@@ -10223,7 +10220,7 @@ def regressor(q, qd, qdd, params=None):
     del c4, s4, t325
     t329 = c2*t326 - s2*t328
     del c2, s2, t328
-    x77 = -t52
+    x74 = -t52
     Y = np.empty(shape + (6, 72))
     Y[..., 0, 0] = 0.0
     Y[..., 0, 1] = 0.0
@@ -10316,7 +10313,7 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 1, 16] = t56
     Y[..., 1, 17] = qdd2
     Y[..., 1, 18] = -t42
-    Y[..., 1, 19] = x77
+    Y[..., 1, 19] = x74
     Y[..., 1, 20] = t63
     Y[..., 1, 21] = t67
     Y[..., 1, 22] = t70
@@ -10326,7 +10323,7 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 1, 26] = t42
     Y[..., 1, 27] = t52
     Y[..., 1, 28] = t56
-    Y[..., 1, 29] = x77
+    Y[..., 1, 29] = x74
     Y[..., 1, 30] = t78
     Y[..., 1, 31] = t89
     Y[..., 1, 32] = t98
@@ -10699,41 +10696,40 @@ def base_regressor(q, qd, qdd, params=None):
     s6 = np.sin(q6)
     del q6
     t0 = -qd1*s2
-    t1 = -c2*qd1
+    t1 = -qd1*c2
     x0 = qd2*t1
-    t2 = x0 - qdd1*s2
-    x1 = c2*qdd1
-    x2 = qd2*t0
+    t2 = -qdd1*s2 + x0
+    x1 = qd2*t0
+    x2 = qdd1*c2
     t3 = -x1 - x2
-    t4 = -9.81*s2 - 0.154*x1
-    del x1
+    t4 = -9.81*s2 - 0.154*x2
+    del x2
     t5 = -9.81*c2 + 0.154*qdd1*s2
     t6 = -0.154*qd1*qd1
     x3 = 2.0*qd3
     t7 = -t6 + q3*t2 + q3*x0 + t0*x3
     x4 = t0*t1
-    t8 = t4 + q3*qdd2 + qd2*x3 - q3*x4
+    t8 = q3*qdd2 + qd2*x3 - q3*x4 + t4
     del x3
     x5 = qd2*qd2
     x6 = t0*t0
     t9 = qdd3 - t5 - q3*x5 - q3*x6
     del qdd3
-    t10 = s4*t0 - c4*qd2
-    t11 = c4*t0 + qd2*s4
+    t10 = s4*t0 - qd2*c4
+    t11 = qd2*s4 + c4*t0
     del t0
     t12 = qd4 - t1
-    t13 = qd4*t11 + s4*t2 - c4*qdd2
-    t14 = c4*t2 + qdd2*s4 - qd4*t10
-    x7 = -t3
-    t15 = qdd4 + x7
+    t13 = qd4*t11 + s4*t2 - qdd2*c4
+    t14 = qdd2*s4 + c4*t2 - qd4*t10
+    t15 = qdd4 - t3
     del qdd4
     t16 = c4*t7 + s4*t8
     t17 = c4*t8 - s4*t7
     t18 = c5*t10 - s5*t12
     t19 = -c5*t12 - s5*t10
     t20 = qd5 + t11
-    t21 = c5*t13 + qd5*t19 - s5*t15
-    t22 = -c5*t15 - qd5*t18 - s5*t13
+    t21 = qd5*t19 + c5*t13 - s5*t15
+    t22 = -qd5*t18 - c5*t15 - s5*t13
     t23 = qdd5 + t14
     del qdd5
     t24 = c5*t16 - s5*t9
@@ -10741,189 +10737,184 @@ def base_regressor(q, qd, qdd, params=None):
     t26 = c6*t18 + s6*t20
     t27 = c6*t20 - s6*t18
     t28 = qd6 - t19
-    t29 = c6*t21 + qd6*t27 + s6*t23
+    t29 = qd6*t27 + c6*t21 + s6*t23
     t30 = c6*t23 - qd6*t26 - s6*t21
-    x8 = -t22
-    t31 = qdd6 + x8
+    t31 = qdd6 - t22
     del qdd6
     t32 = c6*t24 + s6*t17
     t33 = c6*t17 - s6*t24
     t34 = x0
-    t35 = -x2
-    x9 = t1*t1
+    t35 = -x1
+    x7 = t1*t1
     del t1
-    t36 = -x5 - x9
+    t36 = -x5 - x7
     t37 = qdd2 + x4
-    t38 = x2 + x7
-    del x7
-    x10 = s2*t37
-    t39 = -x10 + c2*t36
-    x11 = 0.154*t39
+    t38 = -t3 + x1
+    x8 = s2*t37
+    t39 = -x8 + c2*t36
+    x9 = 0.154*t39
     del t39
-    t40 = -x11 + c2*t6
-    t41 = t3 + x2
-    del t3, x2
-    t42 = x0 - t2
-    t43 = -x6 - x9
+    t40 = -x9 + c2*t6
+    t41 = t3 + x1
+    del t3, x1
+    t42 = -t2 + x0
+    t43 = -x6 - x7
     t44 = c2*t41 - s2*t42
-    x12 = -x4
-    del x4
-    t45 = qdd2 + x12
+    t45 = qdd2 - x4
     t46 = x5 + x6
     t47 = -t2 - x0
     del x0
-    x13 = c2*t45
-    t48 = x13 - s2*t46
-    x14 = 0.154*t48
+    x10 = c2*t45
+    t48 = -s2*t46 + x10
+    x11 = 0.154*t48
     del t48
-    t49 = -x14 + s2*t6
+    t49 = -x11 + s2*t6
     del t6
-    t50 = x12
-    del x12
-    x15 = c2*t35
+    t50 = -x4
+    del x4
+    x12 = c2*t35
     del t35
-    t51 = x15 - s2*t2
+    t51 = -s2*t2 + x12
     del t2
-    t52 = x5 - x6
-    t53 = -x10 - c2*t52
-    del t52, x10
-    x16 = -x9
-    del x9
-    t54 = -x16 - x6
+    x13 = -x5
+    del x5
+    t52 = -x13 - x6
+    t53 = -x8 - c2*t52
+    del t52, x8
+    t54 = -x6 + x7
     del x6
     t55 = -c2*t47 - s2*t38
-    t56 = -x15 - s2*t34
-    del t34, x15
-    t57 = x16 + x5
-    del x16, x5
-    t58 = x13 - s2*t57
-    del t57, x13
+    t56 = -x12 - s2*t34
+    del t34, x12
+    t57 = -x13 - x7
+    del x13, x7
+    t58 = -s2*t57 + x10
+    del t57, x10
     t59 = q3*t7
     t60 = q3*t8
-    x17 = c2*t8
-    t61 = x17 + s2*t9
+    x14 = c2*t8
+    t61 = s2*t9 + x14
     t62 = -0.154*t61 - s2*t59
     del t59, t61
-    x18 = -t9
-    t63 = x18 + q3*t43
+    x15 = -t9
+    t63 = q3*t43 + x15
     del t43
     t64 = -q3*t41
-    t65 = x17 + 0.154*t44 - s2*t63
-    del t44, t63, x17
+    t65 = 0.154*t44 - s2*t63 + x14
+    del t44, t63, x14
     t66 = -q3*t38
     del t38
-    t67 = x18 + q3*t36
-    del t36, x18
-    t68 = -x11 - c2*t7 - s2*t66
-    del t66, x11
-    t69 = t7 - q3*t47
+    t67 = q3*t36 + x15
+    del t36, x15
+    t68 = -x9 - c2*t7 - s2*t66
+    del t66, x9
+    t69 = -q3*t47 + t7
     del t47, t7
-    t70 = t8 + q3*t45
+    t70 = q3*t45 + t8
     del t45, t8
-    t71 = -x14 - s2*t69
-    del t69, x14
-    x19 = t11*t11
-    x20 = t12*t12
-    t72 = -x19 - x20
-    x21 = t10*t11
-    t73 = t15 + x21
-    x22 = t10*t12
-    t74 = x22 - t14
-    x23 = -s4*t73
-    t75 = x23 + c4*t72
-    x24 = c4*t73
+    t71 = -x11 - s2*t69
+    del t69, x11
+    x16 = t11*t11
+    x17 = t12*t12
+    t72 = -x16 - x17
+    x18 = t10*t11
+    t73 = t15 + x18
+    x19 = t10*t12
+    t74 = -t14 + x19
+    x20 = -s4*t73
+    t75 = c4*t72 + x20
+    x21 = c4*t73
     del t73
-    t76 = x24 + s4*t72
+    t76 = s4*t72 + x21
     del t72
     t77 = s4*t9
     t78 = -c4*t9
-    t79 = t78 + q3*t75
+    t79 = q3*t75 + t78
     del t75
     t80 = -t77 + q3*t76
     t81 = c2*t76 + s2*t74
     del t76
     t82 = -0.154*t81 + c2*t17 - s2*t79
     del t79, t81
-    t83 = -t14 - x22
+    t83 = -t14 - x19
     del t14
-    x25 = t11*t12
+    x22 = t11*t12
     del t11, t12
-    t84 = t13 - x25
-    t85 = x21 - t15
-    x26 = t10*t10
+    t84 = -x22 + t13
+    t85 = -t15 + x18
+    x23 = t10*t10
     del t10
-    t86 = -x20 - x26
-    t87 = t13 + x25
-    x27 = c4*t85
-    t88 = x27 - s4*t86
-    x28 = s4*t85
+    t86 = -x17 - x23
+    t87 = t13 + x22
+    x24 = c4*t85
+    t88 = -s4*t86 + x24
+    x25 = s4*t85
     del t85
-    t89 = x28 + c4*t86
+    t89 = c4*t86 + x25
     del t86
-    t90 = t77 + q3*t88
+    t90 = q3*t88 + t77
     del t77, t88
-    t91 = t78 + q3*t89
+    t91 = q3*t89 + t78
     del t78
     t92 = c2*t89 + s2*t87
     del t89
     t93 = -0.154*t92 - c2*t16 - s2*t90
     del t90, t92
-    t94 = x22
-    del x22
-    t95 = -x21
-    del x21
-    x29 = s4*t94
-    t96 = -x29 + c4*t13
-    x30 = c4*t94
+    t94 = x19
+    del x19
+    t95 = -x18
+    del x18
+    x26 = s4*t94
+    t96 = -x26 + c4*t13
+    x27 = c4*t94
     del t94
-    t97 = x30 + s4*t13
+    t97 = s4*t13 + x27
     del t13
     t98 = c2*t95 - s2*t97
     del t97
-    x31 = -x20
-    del x20
-    t99 = x26 + x31
-    t100 = -x24 - s4*t99
-    del x24
-    t101 = x23 + c4*t99
-    del t99, x23
+    x28 = -x17
+    del x17
+    t99 = x23 + x28
+    t100 = -x21 - s4*t99
+    del x21
+    t101 = c4*t99 + x20
+    del t99, x20
     t102 = -c2*t84 - s2*t101
     del t101
-    t103 = x26 - x19
-    del x26
+    t103 = -x16 + x23
+    del x23
     t104 = -c4*t74 - s4*t87
     t105 = c4*t87 - s4*t74
     t106 = c2*t103 - s2*t105
     del t105
-    t107 = x25
-    del x25
-    t108 = x29 + c4*t107
-    del x29
-    t109 = -x30 + s4*t107
-    del t107, x30
+    t107 = x22
+    del x22
+    t108 = c4*t107 + x26
+    del x26
+    t109 = -x27 + s4*t107
+    del t107, x27
     t110 = c2*t15 - s2*t109
     del t109
-    t111 = -x19 - x31
-    del x19, x31
-    t112 = -x28 + c4*t111
-    del x28
-    t113 = x27 + s4*t111
-    del t111, x27
+    t111 = -x16 - x28
+    del x16, x28
+    t112 = -x25 + c4*t111
+    del x25
+    t113 = s4*t111 + x24
+    del t111, x24
     t114 = c2*t83 - s2*t113
     del t113
-    x32 = t19*t19
-    x33 = t20*t20
-    t115 = -x32 - x33
-    x34 = t18*t19
-    t116 = t23 + x34
-    x35 = t18*t20
-    t117 = x35 + x8
-    del x8
-    x36 = s5*t116
-    t118 = -x36 + c5*t115
-    x37 = c5*t116
+    x29 = t19*t19
+    x30 = t20*t20
+    t115 = -x29 - x30
+    x31 = t18*t19
+    t116 = t23 + x31
+    x32 = t18*t20
+    t117 = -t22 + x32
+    x33 = s5*t116
+    t118 = -x33 + c5*t115
+    x34 = c5*t116
     del t116
-    t119 = -x37 - s5*t115
+    t119 = -x34 - s5*t115
     del t115
     t120 = s5*t17
     t121 = c5*t17
@@ -10932,7 +10923,7 @@ def base_regressor(q, qd, qdd, params=None):
     del t118
     t124 = c4*t120 - s4*t25
     t125 = c4*t25 + s4*t120
-    t126 = t125 + q3*t122
+    t126 = q3*t122 + t125
     del t122, t125
     t127 = -t124 + q3*t123
     del t124
@@ -10940,28 +10931,28 @@ def base_regressor(q, qd, qdd, params=None):
     del t123
     t129 = -0.154*t128 + c2*t121 - s2*t126
     del t126, t128
-    t130 = t22 + x35
+    t130 = t22 + x32
     del t22
-    x38 = t19*t20
+    x35 = t19*t20
     del t19, t20
-    t131 = x38 - t21
-    t132 = t23 - x34
-    x39 = t18*t18
+    t131 = -t21 + x35
+    t132 = -x31 + t23
+    x36 = t18*t18
     del t18
-    t133 = x33 + x39
-    t134 = -t21 - x38
-    x40 = c5*t132
-    t135 = x40 - s5*t133
-    x41 = s5*t132
+    t133 = x30 + x36
+    t134 = -t21 - x35
+    x37 = c5*t132
+    t135 = -s5*t133 + x37
+    x38 = s5*t132
     del t132
-    t136 = -x41 - c5*t133
+    t136 = -x38 - c5*t133
     del t133
     t137 = c4*t135 - s4*t134
     t138 = c4*t134 + s4*t135
     del t135
     t139 = -c4*t121 - s4*t24
     t140 = c4*t24 - s4*t121
-    t141 = t140 + q3*t137
+    t141 = q3*t137 + t140
     del t137, t140
     t142 = -t139 + q3*t138
     del t139
@@ -10969,35 +10960,35 @@ def base_regressor(q, qd, qdd, params=None):
     del t138
     t144 = -0.154*t143 + c2*t120 - s2*t141
     del t141, t143
-    t145 = x35
-    del x35
-    t146 = -x34
-    del x34
-    x42 = s5*t145
-    t147 = -x42 + c5*t21
-    x43 = c5*t145
+    t145 = x32
+    del x32
+    t146 = -x31
+    del x31
+    x39 = s5*t145
+    t147 = -x39 + c5*t21
+    x40 = c5*t145
     del t145
-    t148 = -x43 - s5*t21
+    t148 = -x40 - s5*t21
     del t21
     t149 = c4*t147 - s4*t146
     t150 = c4*t146 + s4*t147
     del t147
     t151 = c2*t148 - s2*t150
     del t150
-    x44 = -x33
-    del x33
-    t152 = -x39 - x44
-    t153 = x37 - s5*t152
-    del x37
-    t154 = -x36 - c5*t152
-    del t152, x36
+    x41 = -x30
+    del x30
+    t152 = -x36 - x41
+    t153 = -s5*t152 + x34
+    del x34
+    t154 = -x33 - c5*t152
+    del t152, x33
     t155 = c4*t153 + s4*t131
     t156 = s4*t153 - c4*t131
     del t153
     t157 = c2*t154 - s2*t156
     del t156
-    t158 = x32 - x39
-    del x39
+    t158 = -x36 + x29
+    del x36
     t159 = c5*t117 - s5*t134
     t160 = -c5*t134 - s5*t117
     del t117, t134
@@ -11006,40 +10997,40 @@ def base_regressor(q, qd, qdd, params=None):
     del t159
     t163 = c2*t160 - s2*t162
     del t162
-    t164 = x38
-    del x38
-    t165 = x42 + c5*t164
-    del x42
-    t166 = x43 - s5*t164
-    del t164, x43
+    t164 = x35
+    del x35
+    t165 = c5*t164 + x39
+    del x39
+    t166 = -s5*t164 + x40
+    del t164, x40
     t167 = c4*t165 - s4*t23
     t168 = c4*t23 + s4*t165
     del t165
     t169 = c2*t166 - s2*t168
     del t168
-    t170 = -x32 - x44
-    del x32, x44
-    t171 = x41 + c5*t170
-    del x41
-    t172 = x40 - s5*t170
-    del t170, x40
+    t170 = -x29 - x41
+    del x29, x41
+    t171 = c5*t170 + x38
+    del x38
+    t172 = -s5*t170 + x37
+    del t170, x37
     t173 = c4*t171 + s4*t130
     t174 = s4*t171 - c4*t130
     del t171
     t175 = c2*t172 - s2*t174
     del t174
-    x45 = t27*t27
-    x46 = t28*t28
-    t176 = -x45 - x46
-    x47 = t26*t27
-    t177 = t31 + x47
-    x48 = t26*t28
-    t178 = x48 - t30
-    x49 = s6*t177
-    t179 = -x49 + c6*t176
-    x50 = c6*t177
+    x42 = t27*t27
+    x43 = t28*t28
+    t176 = -x42 - x43
+    x44 = t26*t27
+    t177 = t31 + x44
+    x45 = t26*t28
+    t178 = -t30 + x45
+    x46 = s6*t177
+    t179 = -x46 + c6*t176
+    x47 = c6*t177
     del t177
-    t180 = x50 + s6*t176
+    t180 = s6*t176 + x47
     del t176
     t181 = -s6*t25
     t182 = c6*t25
@@ -11054,7 +11045,7 @@ def base_regressor(q, qd, qdd, params=None):
     t189 = c4*t185 - s4*t182
     t190 = c4*t182 + s4*t185
     del t185
-    t191 = t190 + q3*t187
+    t191 = q3*t187 + t190
     del t187, t190
     t192 = -t189 + q3*t188
     del t189
@@ -11062,18 +11053,18 @@ def base_regressor(q, qd, qdd, params=None):
     del t188
     t194 = -0.154*t193 + c2*t186 - s2*t191
     del t191, t193
-    t195 = x47 - t31
-    x51 = t26*t26
+    t195 = -t31 + x44
+    x48 = t26*t26
     del t26
-    t196 = -x46 - x51
-    x52 = t27*t28
+    t196 = -x43 - x48
+    x49 = t27*t28
     del t27, t28
-    t197 = t29 + x52
-    x53 = c6*t195
-    t198 = x53 - s6*t196
-    x54 = s6*t195
+    t197 = t29 + x49
+    x50 = c6*t195
+    t198 = -s6*t196 + x50
+    x51 = s6*t195
     del t195
-    t199 = x54 + c6*t196
+    t199 = c6*t196 + x51
     del t196
     t200 = c5*t198 + s5*t197
     t201 = c5*t197 - s5*t198
@@ -11086,7 +11077,7 @@ def base_regressor(q, qd, qdd, params=None):
     t206 = c4*t202 - s4*t181
     t207 = c4*t181 + s4*t202
     del t202
-    t208 = t207 + q3*t204
+    t208 = q3*t204 + t207
     del t204, t207
     t209 = -t206 + q3*t205
     del q3, t206
@@ -11094,18 +11085,18 @@ def base_regressor(q, qd, qdd, params=None):
     del t205
     t211 = -0.154*t210 + c2*t203 - s2*t208
     del t208, t210
-    t212 = t30 + x48
+    t212 = t30 + x45
     del t30
-    t213 = x52 - t29
-    t214 = x48
-    del x48
-    t215 = -x47
-    del x47
-    x55 = -s6*t214
-    t216 = x55 + c6*t29
-    x56 = c6*t214
+    t213 = -t29 + x49
+    t214 = x45
+    del x45
+    t215 = -x44
+    del x44
+    x52 = -s6*t214
+    t216 = c6*t29 + x52
+    x53 = c6*t214
     del t214
-    t217 = x56 + s6*t29
+    t217 = s6*t29 + x53
     del t29
     t218 = c5*t216 + s5*t215
     t219 = c5*t215 - s5*t216
@@ -11115,7 +11106,7 @@ def base_regressor(q, qd, qdd, params=None):
     del t218
     t222 = c2*t219 - s2*t221
     del t221
-    t223 = x51 - x45
+    t223 = -x42 + x48
     t224 = -c6*t178 - s6*t197
     t225 = c6*t197 - s6*t178
     del t178, t197
@@ -11127,14 +11118,14 @@ def base_regressor(q, qd, qdd, params=None):
     del t226
     t230 = c2*t227 - s2*t229
     del t229
-    x57 = -x46
-    del x46
-    t231 = -x51 - x57
-    del x51
-    t232 = x50 - s6*t231
-    del x50
-    t233 = x49 + c6*t231
-    del t231, x49
+    x54 = -x43
+    del x43
+    t231 = -x48 - x54
+    del x48
+    t232 = -s6*t231 + x47
+    del x47
+    t233 = c6*t231 + x46
+    del t231, x46
     t234 = c5*t232 - s5*t213
     t235 = -c5*t213 - s5*t232
     del t232
@@ -11143,14 +11134,14 @@ def base_regressor(q, qd, qdd, params=None):
     del t234
     t238 = c2*t235 - s2*t237
     del t237
-    t239 = -x52
-    del x52
-    t240 = x45 + x57
-    del x45, x57
-    t241 = x54 + c6*t240
-    del x54
-    t242 = -x53 + s6*t240
-    del t240, x53
+    t239 = -x49
+    del x49
+    t240 = x42 + x54
+    del x42, x54
+    t241 = c6*t240 + x51
+    del x51
+    t242 = -x50 + s6*t240
+    del t240, x50
     t243 = c5*t241 + s5*t212
     t244 = c5*t212 - s5*t241
     del t241
@@ -11159,10 +11150,10 @@ def base_regressor(q, qd, qdd, params=None):
     del t243
     t247 = c2*t244 - s2*t246
     del t246
-    t248 = -x55 - c6*t239
-    del c6, x55
-    t249 = -x56 - s6*t239
-    del s6, t239, x56
+    t248 = -x52 - c6*t239
+    del c6, x52
+    t249 = -x53 - s6*t239
+    del s6, t239, x53
     t250 = c5*t248 + s5*t31
     t251 = c5*t31 - s5*t248
     del c5, s5, t248

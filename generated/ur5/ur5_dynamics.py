@@ -143,9 +143,9 @@ def inverse_dynamics(q, qd, qdd, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    t0 = -c2*qd1
+    t0 = -qd1*c2
     t1 = qd1*s2
-    x0 = c2*qdd1
+    x0 = qdd1*c2
     t2 = -x0 + qd2*t1
     x1 = qd2*t0
     t3 = -x1 + qdd1*s2
@@ -156,15 +156,15 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del qd1
     x2 = t0*t1
     x28 = qdd2 - x2
-    t7 = t4 + 0.28*x28
+    t7 = 0.28*x28 + t4
     del x28
     x3 = t0*t0
-    x29 = x3 + qd2*qd2
-    t8 = t5 + 0.28*x29
+    x29 = qd2*qd2 + x3
+    t8 = 0.28*x29 + t5
     del x29
     x4 = qd2*t1
     x30 = t2 + x4
-    t9 = t6 - 0.28*x30
+    t9 = -0.28*x30 + t6
     del x30
     t10 = 0.21178327591*x4 + 0.22689067591*t2
     del x4
@@ -173,31 +173,31 @@ def inverse_dynamics(q, qd, qdd, params=None):
     t13 = c3*t1 - s3*t0
     del t0
     t14 = qd2 + qd3
-    t15 = c3*t2 + qd3*t13 + s3*t3
+    t15 = qd3*t13 + c3*t2 + s3*t3
     t16 = c3*t3 - qd3*t12 - s3*t2
     del qd3
     t17 = qdd2 + qdd3
     del qdd3
+    x5 = -0.1197*t1 + 0.425*qd2
+    x6 = 0.425*x3 + 0.1197*t2 + qd2*x5 + t5
+    del qd2, t5
     x31 = t3 + x1
     del x1
     x32 = qdd2 - x2
     del qdd2, x2
-    x5 = t4 - 0.1197*x31 + 0.425*x32
+    x7 = -0.1197*x31 + 0.425*x32 + t4
     del t4, x31, x32
-    x6 = -0.1197*t1 + 0.425*qd2
-    x7 = t5 + 0.425*x3 + 0.1197*t2 + qd2*x6
-    del qd2, t5
-    t18 = c3*x5 + s3*x7
-    t19 = c3*x7 - s3*x5
-    del x5, x7
-    t20 = t6 - 0.425*t2 + 0.1197*x3 - t1*x6
-    del t1, t2, t6, x3, x6
+    t18 = c3*x7 + s3*x6
+    t19 = c3*x6 - s3*x7
+    del x6, x7
+    t20 = -0.425*t2 + 0.1197*x3 - t1*x5 + t6
+    del t1, t2, t6, x3, x5
     x8 = 0.25*t13
-    t21 = t18 + 0.25*t17 - t12*x8
+    t21 = 0.25*t17 - t12*x8 + t18
     x9 = t12*t12
     x10 = t14*t14
     x33 = x10 + x9
-    t22 = t19 + 0.25*x33
+    t22 = 0.25*x33 + t19
     del x33
     x11 = -t20
     del t20
@@ -210,18 +210,18 @@ def inverse_dynamics(q, qd, qdd, params=None):
     t26 = c4*t13 - s4*t12
     t27 = -c4*t12 - s4*t13
     t28 = qd4 + t14
-    t29 = c4*t16 + qd4*t27 - s4*t15
-    t30 = -c4*t15 - qd4*t26 - s4*t16
+    t29 = qd4*t27 + c4*t16 - s4*t15
+    t30 = -qd4*t26 - c4*t15 - s4*t16
     del qd4
     t31 = qdd4 + t17
     del qdd4
     x34 = x10 + x9
     del x10, x9
-    x13 = t19 + 0.39225*x34
+    x13 = 0.39225*x34 + t19
     del t19, x34
     x14 = 0.39225*t13
     del t13
-    x15 = t18 + 0.39225*t17 - t12*x14
+    x15 = 0.39225*t17 - t12*x14 + t18
     del t12, t17, t18
     t32 = c4*x13 - s4*x15
     t33 = -c4*x15 - s4*x13
@@ -235,23 +235,23 @@ def inverse_dynamics(q, qd, qdd, params=None):
     t37 = c5*t26 + s5*t28
     t38 = c5*t28 - s5*t26
     t39 = qd5 - t27
-    t40 = c5*t29 + qd5*t38 + s5*t31
+    t40 = qd5*t38 + c5*t29 + s5*t31
     t41 = c5*t31 - qd5*t37 - s5*t29
     del qd5, t31
     t42 = qdd5 - t30
     del qdd5
-    x17 = 0.093*t28
-    del t28
-    x18 = t32 + 0.093*t30 + t26*x17
     x35 = t26*t26 + t27*t27
-    del t26
-    x19 = t34 - 0.093*x35
+    x17 = -0.093*x35 + t34
     del x35
-    t43 = c5*x18 + s5*x19
-    t44 = c5*x19 - s5*x18
-    del x18, x19
-    t45 = -t33 + 0.093*t29 - t27*x17
-    del t27, t29, x17
+    x18 = 0.093*t28
+    del t28
+    x19 = 0.093*t30 + t26*x18 + t32
+    del t26
+    t43 = c5*x19 + s5*x17
+    t44 = c5*x17 - s5*x19
+    del x17, x19
+    t45 = -t33 + 0.093*t29 - t27*x18
+    del t27, t29, x18
     x20 = 0.108247244469*t39
     t46 = 0.111172755531*t40 + t38*x20
     t47 = 0.111172755531*t41 - t37*x20
@@ -259,23 +259,23 @@ def inverse_dynamics(q, qd, qdd, params=None):
     t48 = c6*t37 - s6*t39
     t49 = -c6*t39 - s6*t37
     t50 = qd6 + t38
-    t51 = c6*t40 + qd6*t49 - s6*t42
-    t52 = -c6*t42 - qd6*t48 - s6*t40
+    t51 = qd6*t49 + c6*t40 - s6*t42
+    t52 = -qd6*t48 - c6*t42 - s6*t40
     del qd6
     t53 = qdd6 + t41
     del qdd6
     x21 = 0.09465*t39
     del t39
-    x22 = t43 + 0.09465*t41 + t37*x21
+    x22 = 0.09465*t41 + t37*x21 + t43
     del t41
     x36 = t37*t37 + t38*t38
     del t37
-    x23 = t45 - 0.09465*x36
+    x23 = -0.09465*x36 + t45
     del x36
     t54 = c6*x22 - s6*x23
     t55 = -c6*x23 - s6*x22
     del x22, x23
-    t56 = t44 - 0.09465*t40 + t38*x21
+    t56 = -0.09465*t40 + t38*x21 + t44
     del t38, t40, x21
     x24 = 0.0166855268546*t49
     del t49
@@ -292,60 +292,60 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del x25, x26
     x27 = 0.033822*t52
     del t52
-    t61 = t46 - 0.017784735*t56 + c6*t57 - s6*x27
+    t61 = -0.017784735*t56 + c6*t57 - s6*x27 + t46
     del t46
-    t62 = t47 + t58 + 0.09465*t59
+    t62 = 0.09465*t59 + t47 + t58
     del t47
     t63 = 0.21942*t42 - c6*x27 - s6*t57
     del c6, s6, t42, t57, x27
-    t64 = t59 + 1.219*t43
+    t64 = 1.219*t43 + t59
     del t43, t59
     t65 = 1.219*t44 + 0.1879*t56
     del t44, t56
-    t66 = t60 + 1.219*t45
+    t66 = 1.219*t45 + t60
     del t45, t60
     t67 = c5*t64 - s5*t65
     t68 = c5*t65 + s5*t64
     del t64, t65
-    t69 = t35 + 0.093*t66 + c5*t61 - s5*t62
+    t69 = 0.093*t66 + c5*t61 - s5*t62 + t35
     del t35
     t70 = -t63 + 0.093*t67 + 0.21942*t30
     del t30
-    t71 = t36 + c5*t62 + s5*t61
+    t71 = c5*t62 + s5*t61 + t36
     del c5, s5, t36, t61, t62
-    t72 = t67 + 1.219*t32
+    t72 = 1.219*t32 + t67
     del t32, t67
     t73 = -t66 + 1.219*t33
     del t33, t66
-    t74 = t68 + 1.219*t34
+    t74 = 1.219*t34 + t68
     del t34, t68
     t75 = -c4*t73 - s4*t72
     t76 = c4*t72 - s4*t73
     del t72, t73
-    t77 = t24 - 0.39225*t74 - 0.56875*t23 - c4*t70 - s4*t69
+    t77 = -0.39225*t74 - 0.56875*t23 - c4*t70 - s4*t69 + t24
     del t24
     t78 = 0.004095*t16 + c4*t69 - s4*t70
     del c4, s4, t16, t69, t70
-    t79 = t25 + t71 + 0.56875*t21 + 0.39225*t75
+    t79 = 0.56875*t21 + 0.39225*t75 + t25 + t71
     del t25
-    t80 = t75 + 2.275*t21
+    t80 = 2.275*t21 + t75
     del t21, t75
-    t81 = t76 + 2.275*t22
+    t81 = 2.275*t22 + t76
     del t22, t76
-    t82 = t74 + 2.275*t23
+    t82 = 2.275*t23 + t74
     del t23, t74
     t83 = c3*t80 - s3*t81
     t84 = c3*t81 + s3*t80
     del t80, t81
-    t85 = t10 - 2.35004*t9 - 0.425*t82 + 0.1197*t84 + c3*t77 - s3*t78
+    t85 = -2.35004*t9 - 0.425*t82 + 0.1197*t84 + c3*t77 - s3*t78 + t10
     del t10, t82, t9
     t86 = -0.1197*t83 + 0.0151074*t3 + c3*t78 + s3*t77
     del c3, s3, t3, t77, t78
-    t87 = t11 + t79 + 0.425*t83 + 2.35004*t7
+    t87 = 0.425*t83 + 2.35004*t7 + t11 + t79
     del t11
-    t88 = t83 + 8.393*t7
+    t88 = 8.393*t7 + t83
     del t7, t83
-    t89 = t84 + 8.393*t8
+    t89 = 8.393*t8 + t84
     del t8, t84
     t90 = -c2*t89 - s2*t88
     del t88, t89
@@ -371,6 +371,7 @@ def forward_dynamics(q, qd, tau, params=None):
     qd = _vector(qd, "qd", 6)
     tau = _vector(tau, "tau", 6)
     shape = _batch(q, qd, tau)
+    diverged = ~(np.isfinite(q).all(-1) & np.isfinite(qd).all(-1) & np.isfinite(tau).all(-1))
     q2 = q[..., 1]
     q3 = q[..., 2]
     q4 = q[..., 3]
@@ -397,7 +398,7 @@ def forward_dynamics(q, qd, tau, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    t0 = -c2*qd1
+    t0 = -qd1*c2
     t1 = qd1*s2
     t2 = -0.13585*qd1*qd1
     del qd1
@@ -423,16 +424,16 @@ def forward_dynamics(q, qd, tau, params=None):
     x4 = t0*t0
     del t0
     x5 = 9.81*s2
-    x53 = x4 + qd2*qd2
-    t18 = x5 + 0.28*x53
+    x53 = qd2*qd2 + x4
+    t18 = 0.28*x53 + x5
     del x53
     x54 = t15 + x0
-    t19 = t2 - 0.28*x54
+    t19 = -0.28*x54 + t2
     del x54
     t20 = 0.21178327591*x0 + 0.22689067591*t15
     del x0
     t21 = -0.21178327591*x3
-    t22 = c3*t15 + qd3*t4 + s3*t16
+    t22 = qd3*t4 + c3*t15 + s3*t16
     t23 = c3*t16 - qd3*t3 - s3*t15
     del qd3
     x55 = t16 + x1
@@ -440,19 +441,19 @@ def forward_dynamics(q, qd, tau, params=None):
     x6 = -x2 - 0.1197*x55 - 0.425*x3
     del x2, x3, x55
     x7 = -0.1197*t1 + 0.425*qd2
-    x8 = x5 + 0.425*x4 + 0.1197*t15 + qd2*x7
+    x8 = 0.425*x4 + 0.1197*t15 + qd2*x7 + x5
     del qd2, x5
     t24 = c3*x6 + s3*x8
     t25 = c3*x8 - s3*x6
     del x6, x8
-    t26 = t2 - 0.425*t15 + 0.1197*x4 - t1*x7
+    t26 = -0.425*t15 + 0.1197*x4 - t1*x7 + t2
     del t1, t15, t2, x4, x7
     x9 = 0.25*t4
-    t27 = t24 - t3*x9
+    t27 = -t3*x9 + t24
     x10 = t3*t3
     x11 = t5*t5
     x56 = x10 + x11
-    t28 = t25 + 0.25*x56
+    t28 = 0.25*x56 + t25
     del x56
     x12 = -t26
     del t26
@@ -462,16 +463,16 @@ def forward_dynamics(q, qd, tau, params=None):
     t30 = 0.049443313556*t22 + t5*x13
     t31 = -t3*x13
     del x13
-    t32 = c4*t23 + qd4*t7 - s4*t22
-    t33 = -c4*t22 - qd4*t6 - s4*t23
+    t32 = qd4*t7 + c4*t23 - s4*t22
+    t33 = -qd4*t6 - c4*t22 - s4*t23
     del qd4
     x57 = x10 + x11
     del x10, x11
-    x14 = t25 + 0.39225*x57
+    x14 = 0.39225*x57 + t25
     del t25, x57
     x15 = 0.39225*t4
     del t4
-    x16 = t24 - t3*x15
+    x16 = -t3*x15 + t24
     del t24, t3
     t34 = c4*x14 - s4*x16
     t35 = -c4*x16 - s4*x14
@@ -482,39 +483,39 @@ def forward_dynamics(q, qd, tau, params=None):
     t37 = 0.111172755531*t32 - t8*x17
     t38 = t6*x17
     del x17
-    t39 = c5*t32 + qd5*t10
+    t39 = qd5*t10 + c5*t32
     t40 = -qd5*t9 - s5*t32
     del qd5
-    x18 = 0.093*t8
-    del t8
-    x19 = t34 + 0.093*t33 + t6*x18
     x58 = t6*t6 + t7*t7
-    del t6
-    x20 = t36 - 0.093*x58
+    x18 = -0.093*x58 + t36
     del x58
-    t41 = c5*x19 + s5*x20
-    t42 = c5*x20 - s5*x19
-    del x19, x20
-    t43 = -t35 + 0.093*t32 - t7*x18
-    del t32, t7, x18
+    x19 = 0.093*t8
+    del t8
+    x20 = 0.093*t33 + t6*x19 + t34
+    del t6
+    t41 = c5*x20 + s5*x18
+    t42 = c5*x18 - s5*x20
+    del x18, x20
+    t43 = -t35 + 0.093*t32 - t7*x19
+    del t32, t7, x19
     x21 = 0.108247244469*t11
     t44 = 0.111172755531*t39 + t10*x21
     t45 = 0.111172755531*t40 - t9*x21
     del x21
-    t46 = c6*t39 + qd6*t13 + s6*t33
+    t46 = qd6*t13 + c6*t39 + s6*t33
     t47 = c6*t33 - qd6*t12 - s6*t39
     del qd6
     x22 = 0.09465*t11
     del t11
-    x23 = t41 + 0.09465*t40 + t9*x22
+    x23 = 0.09465*t40 + t9*x22 + t41
     x59 = t10*t10 + t9*t9
     del t9
-    x24 = t43 - 0.09465*x59
+    x24 = -0.09465*x59 + t43
     del x59
     t48 = c6*x23 - s6*x24
     t49 = -c6*x24 - s6*x23
     del x23, x24
-    t50 = t42 - 0.09465*t39 + t10*x22
+    t50 = -0.09465*t39 + t10*x22 + t42
     del t10, t39, x22
     x25 = 0.0166855268546*t13
     del t13
@@ -531,62 +532,62 @@ def forward_dynamics(q, qd, tau, params=None):
     del x26, x27
     x28 = 0.033822*t47
     del t47
-    t55 = t44 - 0.017784735*t50 + c6*t51 - s6*x28
+    t55 = -0.017784735*t50 + c6*t51 - s6*x28 + t44
     del t44
-    t56 = t45 + t52 + 0.09465*t53
+    t56 = 0.09465*t53 + t45 + t52
     del t45
     x29 = 0.21942*t33
     del t33
     t57 = -x29 - c6*x28 - s6*t51
     del t51, x28
-    t58 = t53 + 1.219*t41
+    t58 = 1.219*t41 + t53
     del t41, t53
     t59 = 1.219*t42 + 0.1879*t50
     del t42, t50
-    t60 = t54 + 1.219*t43
+    t60 = 1.219*t43 + t54
     del t43, t54
     t61 = c5*t58 - s5*t59
     t62 = c5*t59 + s5*t58
     del t58, t59
-    t63 = t37 + 0.093*t60 + c5*t55 - s5*t56
+    t63 = 0.093*t60 + c5*t55 - s5*t56 + t37
     del t37
-    t64 = x29 - t57 + 0.093*t61
+    t64 = -t57 + 0.093*t61 + x29
     del x29
-    t65 = t38 + c5*t56 + s5*t55
+    t65 = c5*t56 + s5*t55 + t38
     del t38, t55, t56
-    t66 = t61 + 1.219*t34
+    t66 = 1.219*t34 + t61
     del t34, t61
     t67 = -t60 + 1.219*t35
     del t35, t60
-    t68 = t62 + 1.219*t36
+    t68 = 1.219*t36 + t62
     del t36, t62
     t69 = -c4*t67 - s4*t66
     t70 = c4*t66 - s4*t67
     del t66, t67
-    t71 = t30 - 0.39225*t68 - 0.56875*t29 - c4*t64 - s4*t63
+    t71 = -0.39225*t68 - 0.56875*t29 - c4*t64 - s4*t63 + t30
     del t30
     t72 = 0.004095*t23 + c4*t63 - s4*t64
     del t23, t63, t64
-    t73 = t31 + t65 + 0.56875*t27 + 0.39225*t69
+    t73 = 0.56875*t27 + 0.39225*t69 + t31 + t65
     del t31
-    t74 = t69 + 2.275*t27
+    t74 = 2.275*t27 + t69
     del t27, t69
-    t75 = t70 + 2.275*t28
+    t75 = 2.275*t28 + t70
     del t28, t70
-    t76 = t68 + 2.275*t29
+    t76 = 2.275*t29 + t68
     del t29, t68
     t77 = c3*t74 - s3*t75
     t78 = c3*t75 + s3*t74
     del t74, t75
-    t79 = t20 - 2.35004*t19 - 0.425*t76 + 0.1197*t78 + c3*t71 - s3*t72
+    t79 = -2.35004*t19 - 0.425*t76 + 0.1197*t78 + c3*t71 - s3*t72 + t20
     del t19, t20, t76
     t80 = -0.1197*t77 + 0.0151074*t16 + c3*t72 + s3*t71
     del t16, t71, t72
-    t81 = t21 + t73 + 0.425*t77 + 2.35004*t17
+    t81 = 0.425*t77 + 2.35004*t17 + t21 + t73
     del t21
-    t82 = t77 + 8.393*t17
+    t82 = 8.393*t17 + t77
     del t17, t77
-    t83 = t78 + 8.393*t18
+    t83 = 8.393*t18 + t78
     del t18, t78
     t84 = -c2*t83 - s2*t82
     del t82, t83
@@ -615,13 +616,13 @@ def forward_dynamics(q, qd, tau, params=None):
     t97 = 0.111172755531 + 0.12999255384415*c5*c5 + s5*t91
     del t91
     x33 = c4*t90
-    t98 = x33 - s4*t93
+    t98 = -s4*t93 + x33
     x34 = s4*t90
     del t90
     x35 = -x34
     t99 = -x35 - c4*t95
     t100 = -c4*t96 - s4*t94
-    t101 = x34 + c4*t93
+    t101 = c4*t93 + x34
     del t93, x34
     t102 = -x33 - s4*t95
     del t95
@@ -636,35 +637,35 @@ def forward_dynamics(q, qd, tau, params=None):
     t107 = 0.004095 + c4*t101 - s4*t102
     del t101, t102
     t108 = 0.051322656825 + t103
-    t109 = 0.59565195167475 + t97 - x37
+    t109 = 0.59565195167475 - x37 + t97
     del x37
     x38 = 0.017784735*c4
     x39 = c3*x38
-    t110 = x39 - s3*t104
+    t110 = -s3*t104 + x39
     x40 = s3*x38
     del x38
-    t111 = x40 + c3*t104
+    t111 = c3*t104 + x40
     del t104
     x41 = s3*t106
     t112 = -x41 + c3*t105
     x42 = c3*t106
     del t106
-    t113 = x42 - s3*t107
+    t113 = -s3*t107 + x42
     x43 = c3*t100
-    x44 = x43 - s3*t108
+    x44 = -s3*t108 + x43
     t114 = x44
-    t115 = x42 + s3*t105
+    t115 = s3*t105 + x42
     del t105, x42
-    t116 = x41 + c3*t107
+    t116 = c3*t107 + x41
     del t107, x41
     x45 = s3*t100
     del t100
-    x46 = x45 + c3*t108
+    x46 = c3*t108 + x45
     del t108
     t117 = x46
     t118 = -4.4329225 + t111
     x47 = -0.85*t111
-    t119 = 1.809023971711 + x47 + c3*t112 - s3*t113
+    t119 = 1.809023971711 + c3*t112 - s3*t113 + x47
     t120 = 0.425*t110 + c3*t113 + s3*t112
     del t112, t113
     x48 = 0.1197*t110
@@ -693,28 +694,28 @@ def forward_dynamics(q, qd, tau, params=None):
     del x44, x48
     t131 = x46 + x49
     del x46, x49
-    t132 = t109 - 0.425*t111
+    t132 = -0.425*t111 + t109
     t133 = -x50 + s2*t111
     del t111, x50
     t134 = -0.13585*t133 + s2*t131 - c2*t130
     del t130, t131, t133
-    t135 = t97 - 0.00697606230375*s4
+    t135 = -0.00697606230375*s4 + t97
     t136 = -x40 - c3*x36
     del x40
-    t137 = x39 - s3*x36
+    t137 = -s3*x36 + x39
     del x36, x39
-    t138 = x43 + 0.1197*t137 - s3*t103
+    t138 = 0.1197*t137 - s3*t103 + x43
     del x43
-    t139 = x45 - 0.1197*t136 + c3*t103
+    t139 = -0.1197*t136 + c3*t103 + x45
     del t103, x45
-    t140 = t135 + 0.425*t136
+    t140 = 0.425*t136 + t135
     t141 = -c2*t137 - s2*t136
     del t136, t137
     t142 = -0.13585*t141 + s2*t139 - c2*t138
     del t138, t139, t141
-    t143 = x35 + c4*t88
+    t143 = c4*t88 + x35
     del x35
-    t144 = x33 + s4*t88
+    t144 = s4*t88 + x33
     del x33
     t145 = c3*t143 - s3*t144
     t146 = c3*t144 + s3*t143
@@ -789,31 +790,31 @@ def forward_dynamics(q, qd, tau, params=None):
     e1_0 = d0*l1_0
     d1 = M[..., 1, 1] - e1_0*l1_0
     r1 = 1.0/d1
-    l2_1 = r1*(M[..., 1, 2] - e1_0*l2_0)
-    l3_1 = r1*(M[..., 1, 3] - e1_0*l3_0)
-    l4_1 = r1*(M[..., 1, 4] - e1_0*l4_0)
-    l5_1 = r1*(M[..., 1, 5] - e1_0*l5_0)
+    l2_1 = (M[..., 1, 2] - e1_0*l2_0)*r1
+    l3_1 = (M[..., 1, 3] - e1_0*l3_0)*r1
+    l4_1 = (M[..., 1, 4] - e1_0*l4_0)*r1
+    l5_1 = (M[..., 1, 5] - e1_0*l5_0)*r1
     e2_0 = d0*l2_0
     e2_1 = d1*l2_1
     d2 = M[..., 2, 2] - e2_0*l2_0 - e2_1*l2_1
     r2 = 1.0/d2
-    l3_2 = r2*(M[..., 2, 3] - e2_0*l3_0 - e2_1*l3_1)
-    l4_2 = r2*(M[..., 2, 4] - e2_0*l4_0 - e2_1*l4_1)
-    l5_2 = r2*(M[..., 2, 5] - e2_0*l5_0 - e2_1*l5_1)
+    l3_2 = (M[..., 2, 3] - e2_0*l3_0 - e2_1*l3_1)*r2
+    l4_2 = (M[..., 2, 4] - e2_0*l4_0 - e2_1*l4_1)*r2
+    l5_2 = (M[..., 2, 5] - e2_0*l5_0 - e2_1*l5_1)*r2
     e3_0 = d0*l3_0
     e3_1 = d1*l3_1
     e3_2 = d2*l3_2
     d3 = M[..., 3, 3] - e3_0*l3_0 - e3_1*l3_1 - e3_2*l3_2
     r3 = 1.0/d3
-    l4_3 = r3*(M[..., 3, 4] - e3_0*l4_0 - e3_1*l4_1 - e3_2*l4_2)
-    l5_3 = r3*(M[..., 3, 5] - e3_0*l5_0 - e3_1*l5_1 - e3_2*l5_2)
+    l4_3 = (M[..., 3, 4] - e3_0*l4_0 - e3_1*l4_1 - e3_2*l4_2)*r3
+    l5_3 = (M[..., 3, 5] - e3_0*l5_0 - e3_1*l5_1 - e3_2*l5_2)*r3
     e4_0 = d0*l4_0
     e4_1 = d1*l4_1
     e4_2 = d2*l4_2
     e4_3 = d3*l4_3
     d4 = M[..., 4, 4] - e4_0*l4_0 - e4_1*l4_1 - e4_2*l4_2 - e4_3*l4_3
     r4 = 1.0/d4
-    l5_4 = r4*(M[..., 4, 5] - e4_0*l5_0 - e4_1*l5_1 - e4_2*l5_2 - e4_3*l5_3)
+    l5_4 = (M[..., 4, 5] - e4_0*l5_0 - e4_1*l5_1 - e4_2*l5_2 - e4_3*l5_3)*r4
     e5_0 = d0*l5_0
     e5_1 = d1*l5_1
     e5_2 = d2*l5_2
@@ -839,8 +840,10 @@ def forward_dynamics(q, qd, tau, params=None):
     qdd[..., 3] = x_3
     qdd[..., 4] = x_4
     qdd[..., 5] = x_5
-    qdd[np.broadcast_to(singular, shape)] = np.nan
-    status = np.broadcast_to(singular, shape).astype(int)
+    diverged = np.broadcast_to(diverged, shape)
+    singular = np.broadcast_to(singular, shape) & ~diverged
+    status = np.where(diverged | (~singular & ~np.isfinite(qdd).all(-1)), 2, singular.astype(int))
+    qdd[status != 0] = np.nan
     return qdd, (int(status) if status.ndim == 0 else status)
 
 
@@ -892,9 +895,9 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    t0 = -c2*qd1
+    t0 = -qd1*c2
     t1 = qd1*s2
-    x0 = c2*qdd1
+    x0 = qdd1*c2
     t2 = -x0 + qd2*t1
     x1 = qd2*t0
     t3 = -x1 + qdd1*s2
@@ -905,15 +908,15 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del qd1
     x2 = t0*t1
     x28 = qdd2 - x2
-    t7 = t4 + 0.28*x28
+    t7 = 0.28*x28 + t4
     del x28
     x3 = t0*t0
-    x29 = x3 + qd2*qd2
-    t8 = t5 + 0.28*x29
+    x29 = qd2*qd2 + x3
+    t8 = 0.28*x29 + t5
     del x29
     x4 = qd2*t1
     x30 = t2 + x4
-    t9 = t6 - 0.28*x30
+    t9 = -0.28*x30 + t6
     del x30
     t10 = 0.21178327591*x4 + 0.22689067591*t2
     del x4
@@ -922,31 +925,31 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t13 = c3*t1 - s3*t0
     del t0
     t14 = qd2 + qd3
-    t15 = c3*t2 + qd3*t13 + s3*t3
+    t15 = qd3*t13 + c3*t2 + s3*t3
     t16 = c3*t3 - qd3*t12 - s3*t2
     del qd3
     t17 = qdd2 + qdd3
     del qdd3
+    x5 = -0.1197*t1 + 0.425*qd2
+    x6 = 0.425*x3 + 0.1197*t2 + qd2*x5 + t5
+    del qd2, t5
     x31 = t3 + x1
     del x1
     x32 = qdd2 - x2
     del qdd2, x2
-    x5 = t4 - 0.1197*x31 + 0.425*x32
+    x7 = -0.1197*x31 + 0.425*x32 + t4
     del t4, x31, x32
-    x6 = -0.1197*t1 + 0.425*qd2
-    x7 = t5 + 0.425*x3 + 0.1197*t2 + qd2*x6
-    del qd2, t5
-    t18 = c3*x5 + s3*x7
-    t19 = c3*x7 - s3*x5
-    del x5, x7
-    t20 = t6 - 0.425*t2 + 0.1197*x3 - t1*x6
-    del t1, t2, t6, x3, x6
+    t18 = c3*x7 + s3*x6
+    t19 = c3*x6 - s3*x7
+    del x6, x7
+    t20 = -0.425*t2 + 0.1197*x3 - t1*x5 + t6
+    del t1, t2, t6, x3, x5
     x8 = 0.25*t13
-    t21 = t18 + 0.25*t17 - t12*x8
+    t21 = 0.25*t17 - t12*x8 + t18
     x9 = t12*t12
     x10 = t14*t14
     x33 = x10 + x9
-    t22 = t19 + 0.25*x33
+    t22 = 0.25*x33 + t19
     del x33
     x11 = -t20
     del t20
@@ -959,18 +962,18 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t26 = c4*t13 - s4*t12
     t27 = -c4*t12 - s4*t13
     t28 = qd4 + t14
-    t29 = c4*t16 + qd4*t27 - s4*t15
-    t30 = -c4*t15 - qd4*t26 - s4*t16
+    t29 = qd4*t27 + c4*t16 - s4*t15
+    t30 = -qd4*t26 - c4*t15 - s4*t16
     del qd4
     t31 = qdd4 + t17
     del qdd4
     x34 = x10 + x9
     del x10, x9
-    x13 = t19 + 0.39225*x34
+    x13 = 0.39225*x34 + t19
     del t19, x34
     x14 = 0.39225*t13
     del t13
-    x15 = t18 + 0.39225*t17 - t12*x14
+    x15 = 0.39225*t17 - t12*x14 + t18
     del t12, t17, t18
     t32 = c4*x13 - s4*x15
     t33 = -c4*x15 - s4*x13
@@ -984,23 +987,23 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t37 = c5*t26 + s5*t28
     t38 = c5*t28 - s5*t26
     t39 = qd5 - t27
-    t40 = c5*t29 + qd5*t38 + s5*t31
+    t40 = qd5*t38 + c5*t29 + s5*t31
     t41 = c5*t31 - qd5*t37 - s5*t29
     del qd5, t31
     t42 = qdd5 - t30
     del qdd5
-    x17 = 0.093*t28
-    del t28
-    x18 = t32 + 0.093*t30 + t26*x17
     x35 = t26*t26 + t27*t27
-    del t26
-    x19 = t34 - 0.093*x35
+    x17 = -0.093*x35 + t34
     del x35
-    t43 = c5*x18 + s5*x19
-    t44 = c5*x19 - s5*x18
-    del x18, x19
-    t45 = -t33 + 0.093*t29 - t27*x17
-    del t27, t29, x17
+    x18 = 0.093*t28
+    del t28
+    x19 = 0.093*t30 + t26*x18 + t32
+    del t26
+    t43 = c5*x19 + s5*x17
+    t44 = c5*x17 - s5*x19
+    del x17, x19
+    t45 = -t33 + 0.093*t29 - t27*x18
+    del t27, t29, x18
     x20 = 0.108247244469*t39
     t46 = 0.111172755531*t40 + t38*x20
     t47 = 0.111172755531*t41 - t37*x20
@@ -1008,23 +1011,23 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t48 = c6*t37 - s6*t39
     t49 = -c6*t39 - s6*t37
     t50 = qd6 + t38
-    t51 = c6*t40 + qd6*t49 - s6*t42
-    t52 = -c6*t42 - qd6*t48 - s6*t40
+    t51 = qd6*t49 + c6*t40 - s6*t42
+    t52 = -qd6*t48 - c6*t42 - s6*t40
     del qd6
     t53 = qdd6 + t41
     del qdd6
     x21 = 0.09465*t39
     del t39
-    x22 = t43 + 0.09465*t41 + t37*x21
+    x22 = 0.09465*t41 + t37*x21 + t43
     del t41
     x36 = t37*t37 + t38*t38
     del t37
-    x23 = t45 - 0.09465*x36
+    x23 = -0.09465*x36 + t45
     del x36
     t54 = c6*x22 - s6*x23
     t55 = -c6*x23 - s6*x22
     del x22, x23
-    t56 = t44 - 0.09465*t40 + t38*x21
+    t56 = -0.09465*t40 + t38*x21 + t44
     del t38, t40, x21
     x24 = 0.0166855268546*t49
     del t49
@@ -1041,60 +1044,60 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del x25, x26
     x27 = 0.033822*t52
     del t52
-    t61 = t46 - 0.017784735*t56 + c6*t57 - s6*x27
+    t61 = -0.017784735*t56 + c6*t57 - s6*x27 + t46
     del t46
-    t62 = t47 + t58 + 0.09465*t59
+    t62 = 0.09465*t59 + t47 + t58
     del t47
     t63 = 0.21942*t42 - c6*x27 - s6*t57
     del t42, t57, x27
-    t64 = t59 + 1.219*t43
+    t64 = 1.219*t43 + t59
     del t43, t59
     t65 = 1.219*t44 + 0.1879*t56
     del t44, t56
-    t66 = t60 + 1.219*t45
+    t66 = 1.219*t45 + t60
     del t45, t60
     t67 = c5*t64 - s5*t65
     t68 = c5*t65 + s5*t64
     del t64, t65
-    t69 = t35 + 0.093*t66 + c5*t61 - s5*t62
+    t69 = 0.093*t66 + c5*t61 - s5*t62 + t35
     del t35
     t70 = -t63 + 0.093*t67 + 0.21942*t30
     del t30
-    t71 = t36 + c5*t62 + s5*t61
+    t71 = c5*t62 + s5*t61 + t36
     del t36, t61, t62
-    t72 = t67 + 1.219*t32
+    t72 = 1.219*t32 + t67
     del t32, t67
     t73 = -t66 + 1.219*t33
     del t33, t66
-    t74 = t68 + 1.219*t34
+    t74 = 1.219*t34 + t68
     del t34, t68
     t75 = -c4*t73 - s4*t72
     t76 = c4*t72 - s4*t73
     del t72, t73
-    t77 = t24 - 0.39225*t74 - 0.56875*t23 - c4*t70 - s4*t69
+    t77 = -0.39225*t74 - 0.56875*t23 - c4*t70 - s4*t69 + t24
     del t24
     t78 = 0.004095*t16 + c4*t69 - s4*t70
     del t16, t69, t70
-    t79 = t25 + t71 + 0.56875*t21 + 0.39225*t75
+    t79 = 0.56875*t21 + 0.39225*t75 + t25 + t71
     del t25
-    t80 = t75 + 2.275*t21
+    t80 = 2.275*t21 + t75
     del t21, t75
-    t81 = t76 + 2.275*t22
+    t81 = 2.275*t22 + t76
     del t22, t76
-    t82 = t74 + 2.275*t23
+    t82 = 2.275*t23 + t74
     del t23, t74
     t83 = c3*t80 - s3*t81
     t84 = c3*t81 + s3*t80
     del t80, t81
-    t85 = t10 - 2.35004*t9 - 0.425*t82 + 0.1197*t84 + c3*t77 - s3*t78
+    t85 = -2.35004*t9 - 0.425*t82 + 0.1197*t84 + c3*t77 - s3*t78 + t10
     del t10, t82, t9
     t86 = -0.1197*t83 + 0.0151074*t3 + c3*t78 + s3*t77
     del t3, t77, t78
-    t87 = t11 + t79 + 0.425*t83 + 2.35004*t7
+    t87 = 0.425*t83 + 2.35004*t7 + t11 + t79
     del t11
-    t88 = t83 + 8.393*t7
+    t88 = 8.393*t7 + t83
     del t7, t83
-    t89 = t84 + 8.393*t8
+    t89 = 8.393*t8 + t84
     del t8, t84
     t90 = -c2*t89 - s2*t88
     del t88, t89
@@ -1120,7 +1123,7 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t104 = -0.39225*t98 - c4*t100 - s4*t99
     t105 = c4*t99 - s4*t100
     del c4, s4, t100, t99
-    t106 = t101 + 0.39225*t102
+    t106 = 0.39225*t102 + t101
     t107 = c3*t102 - s3*t103
     t108 = c3*t103 + s3*t102
     del t102, t103
@@ -1128,7 +1131,7 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del t98
     t110 = -0.1197*t107 + c3*t105 + s3*t104
     del c3, s3, t104, t105
-    t111 = t106 + 0.425*t107
+    t111 = 0.425*t107 + t106
     t112 = -c2*t108 - s2*t107
     del t107, t108
     t113 = -0.13585*t112 + s2*t110 - c2*t109
@@ -1193,13 +1196,13 @@ def mass_matrix(q, params=None):
     t11 = 0.111172755531 + 0.12999255384415*c5*c5 + s5*t5
     del t5
     x3 = c4*t4
-    t12 = x3 - s4*t7
+    t12 = -s4*t7 + x3
     x4 = s4*t4
     del t4
     x5 = -x4
     t13 = -x5 - c4*t9
     t14 = -c4*t10 - s4*t8
-    t15 = x4 + c4*t7
+    t15 = c4*t7 + x4
     del t7, x4
     t16 = -x3 - s4*t9
     del t9
@@ -1214,35 +1217,35 @@ def mass_matrix(q, params=None):
     t21 = 0.004095 + c4*t15 - s4*t16
     del t15, t16
     t22 = 0.051322656825 + t17
-    t23 = 0.59565195167475 + t11 - x7
+    t23 = 0.59565195167475 - x7 + t11
     del x7
     x8 = 0.017784735*c4
     x9 = c3*x8
-    t24 = x9 - s3*t18
+    t24 = -s3*t18 + x9
     x10 = s3*x8
     del x8
-    t25 = x10 + c3*t18
+    t25 = c3*t18 + x10
     del t18
     x11 = s3*t20
     t26 = -x11 + c3*t19
     x12 = c3*t20
     del t20
-    t27 = x12 - s3*t21
+    t27 = -s3*t21 + x12
     x13 = c3*t14
-    x14 = x13 - s3*t22
+    x14 = -s3*t22 + x13
     t28 = x14
-    t29 = x12 + s3*t19
+    t29 = s3*t19 + x12
     del t19, x12
-    t30 = x11 + c3*t21
+    t30 = c3*t21 + x11
     del t21, x11
     x15 = s3*t14
     del t14
-    x16 = x15 + c3*t22
+    x16 = c3*t22 + x15
     del t22
     t31 = x16
     t32 = -4.4329225 + t25
     x17 = -0.85*t25
-    t33 = 1.809023971711 + x17 + c3*t26 - s3*t27
+    t33 = 1.809023971711 + c3*t26 - s3*t27 + x17
     t34 = 0.425*t24 + c3*t27 + s3*t26
     del t26, t27
     x18 = 0.1197*t24
@@ -1271,28 +1274,28 @@ def mass_matrix(q, params=None):
     del x14, x18
     t45 = x16 + x19
     del x16, x19
-    t46 = t23 - 0.425*t25
+    t46 = -0.425*t25 + t23
     t47 = -x20 + s2*t25
     del t25, x20
     t48 = -0.13585*t47 + s2*t45 - c2*t44
     del t44, t45, t47
-    t49 = t11 - 0.00697606230375*s4
+    t49 = -0.00697606230375*s4 + t11
     t50 = -x10 - c3*x6
     del x10
-    t51 = x9 - s3*x6
+    t51 = -s3*x6 + x9
     del x6, x9
-    t52 = x13 + 0.1197*t51 - s3*t17
+    t52 = 0.1197*t51 - s3*t17 + x13
     del x13
-    t53 = x15 - 0.1197*t50 + c3*t17
+    t53 = -0.1197*t50 + c3*t17 + x15
     del t17, x15
-    t54 = t49 + 0.425*t50
+    t54 = 0.425*t50 + t49
     t55 = -c2*t51 - s2*t50
     del t50, t51
     t56 = -0.13585*t55 + s2*t53 - c2*t52
     del t52, t53, t55
-    t57 = x5 + c4*t2
+    t57 = c4*t2 + x5
     del x5
-    t58 = x3 + s4*t2
+    t58 = s4*t2 + x3
     del x3
     t59 = c3*t57 - s3*t58
     t60 = c3*t58 + s3*t57
@@ -1386,7 +1389,7 @@ def dynamics_terms(q, qd, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    t0 = -c2*qd1
+    t0 = -qd1*c2
     t1 = qd1*s2
     t2 = -0.13585*qd1*qd1
     del qd1
@@ -1412,16 +1415,16 @@ def dynamics_terms(q, qd, params=None):
     x4 = t0*t0
     del t0
     x5 = 9.81*s2
-    x53 = x4 + qd2*qd2
-    t18 = x5 + 0.28*x53
+    x53 = qd2*qd2 + x4
+    t18 = 0.28*x53 + x5
     del x53
     x54 = t15 + x0
-    t19 = t2 - 0.28*x54
+    t19 = -0.28*x54 + t2
     del x54
     t20 = 0.21178327591*x0 + 0.22689067591*t15
     del x0
     t21 = -0.21178327591*x3
-    t22 = c3*t15 + qd3*t4 + s3*t16
+    t22 = qd3*t4 + c3*t15 + s3*t16
     t23 = c3*t16 - qd3*t3 - s3*t15
     del qd3
     x55 = t16 + x1
@@ -1429,19 +1432,19 @@ def dynamics_terms(q, qd, params=None):
     x6 = -x2 - 0.1197*x55 - 0.425*x3
     del x2, x3, x55
     x7 = -0.1197*t1 + 0.425*qd2
-    x8 = x5 + 0.425*x4 + 0.1197*t15 + qd2*x7
+    x8 = 0.425*x4 + 0.1197*t15 + qd2*x7 + x5
     del qd2, x5
     t24 = c3*x6 + s3*x8
     t25 = c3*x8 - s3*x6
     del x6, x8
-    t26 = t2 - 0.425*t15 + 0.1197*x4 - t1*x7
+    t26 = -0.425*t15 + 0.1197*x4 - t1*x7 + t2
     del t1, t15, t2, x4, x7
     x9 = 0.25*t4
-    t27 = t24 - t3*x9
+    t27 = -t3*x9 + t24
     x10 = t3*t3
     x11 = t5*t5
     x56 = x10 + x11
-    t28 = t25 + 0.25*x56
+    t28 = 0.25*x56 + t25
     del x56
     x12 = -t26
     del t26
@@ -1451,16 +1454,16 @@ def dynamics_terms(q, qd, params=None):
     t30 = 0.049443313556*t22 + t5*x13
     t31 = -t3*x13
     del x13
-    t32 = c4*t23 + qd4*t7 - s4*t22
-    t33 = -c4*t22 - qd4*t6 - s4*t23
+    t32 = qd4*t7 + c4*t23 - s4*t22
+    t33 = -qd4*t6 - c4*t22 - s4*t23
     del qd4
     x57 = x10 + x11
     del x10, x11
-    x14 = t25 + 0.39225*x57
+    x14 = 0.39225*x57 + t25
     del t25, x57
     x15 = 0.39225*t4
     del t4
-    x16 = t24 - t3*x15
+    x16 = -t3*x15 + t24
     del t24, t3
     t34 = c4*x14 - s4*x16
     t35 = -c4*x16 - s4*x14
@@ -1471,39 +1474,39 @@ def dynamics_terms(q, qd, params=None):
     t37 = 0.111172755531*t32 - t8*x17
     t38 = t6*x17
     del x17
-    t39 = c5*t32 + qd5*t10
+    t39 = qd5*t10 + c5*t32
     t40 = -qd5*t9 - s5*t32
     del qd5
-    x18 = 0.093*t8
-    del t8
-    x19 = t34 + 0.093*t33 + t6*x18
     x58 = t6*t6 + t7*t7
-    del t6
-    x20 = t36 - 0.093*x58
+    x18 = -0.093*x58 + t36
     del x58
-    t41 = c5*x19 + s5*x20
-    t42 = c5*x20 - s5*x19
-    del x19, x20
-    t43 = -t35 + 0.093*t32 - t7*x18
-    del t32, t7, x18
+    x19 = 0.093*t8
+    del t8
+    x20 = 0.093*t33 + t6*x19 + t34
+    del t6
+    t41 = c5*x20 + s5*x18
+    t42 = c5*x18 - s5*x20
+    del x18, x20
+    t43 = -t35 + 0.093*t32 - t7*x19
+    del t32, t7, x19
     x21 = 0.108247244469*t11
     t44 = 0.111172755531*t39 + t10*x21
     t45 = 0.111172755531*t40 - t9*x21
     del x21
-    t46 = c6*t39 + qd6*t13 + s6*t33
+    t46 = qd6*t13 + c6*t39 + s6*t33
     t47 = c6*t33 - qd6*t12 - s6*t39
     del qd6
     x22 = 0.09465*t11
     del t11
-    x23 = t41 + 0.09465*t40 + t9*x22
+    x23 = 0.09465*t40 + t9*x22 + t41
     x59 = t10*t10 + t9*t9
     del t9
-    x24 = t43 - 0.09465*x59
+    x24 = -0.09465*x59 + t43
     del x59
     t48 = c6*x23 - s6*x24
     t49 = -c6*x24 - s6*x23
     del x23, x24
-    t50 = t42 - 0.09465*t39 + t10*x22
+    t50 = -0.09465*t39 + t10*x22 + t42
     del t10, t39, x22
     x25 = 0.0166855268546*t13
     del t13
@@ -1520,62 +1523,62 @@ def dynamics_terms(q, qd, params=None):
     del x26, x27
     x28 = 0.033822*t47
     del t47
-    t55 = t44 - 0.017784735*t50 + c6*t51 - s6*x28
+    t55 = -0.017784735*t50 + c6*t51 - s6*x28 + t44
     del t44
-    t56 = t45 + t52 + 0.09465*t53
+    t56 = 0.09465*t53 + t45 + t52
     del t45
     x29 = 0.21942*t33
     del t33
     t57 = -x29 - c6*x28 - s6*t51
     del t51, x28
-    t58 = t53 + 1.219*t41
+    t58 = 1.219*t41 + t53
     del t41, t53
     t59 = 1.219*t42 + 0.1879*t50
     del t42, t50
-    t60 = t54 + 1.219*t43
+    t60 = 1.219*t43 + t54
     del t43, t54
     t61 = c5*t58 - s5*t59
     t62 = c5*t59 + s5*t58
     del t58, t59
-    t63 = t37 + 0.093*t60 + c5*t55 - s5*t56
+    t63 = 0.093*t60 + c5*t55 - s5*t56 + t37
     del t37
-    t64 = x29 - t57 + 0.093*t61
+    t64 = -t57 + 0.093*t61 + x29
     del x29
-    t65 = t38 + c5*t56 + s5*t55
+    t65 = c5*t56 + s5*t55 + t38
     del t38, t55, t56
-    t66 = t61 + 1.219*t34
+    t66 = 1.219*t34 + t61
     del t34, t61
     t67 = -t60 + 1.219*t35
     del t35, t60
-    t68 = t62 + 1.219*t36
+    t68 = 1.219*t36 + t62
     del t36, t62
     t69 = -c4*t67 - s4*t66
     t70 = c4*t66 - s4*t67
     del t66, t67
-    t71 = t30 - 0.39225*t68 - 0.56875*t29 - c4*t64 - s4*t63
+    t71 = -0.39225*t68 - 0.56875*t29 - c4*t64 - s4*t63 + t30
     del t30
     t72 = 0.004095*t23 + c4*t63 - s4*t64
     del t23, t63, t64
-    t73 = t31 + t65 + 0.56875*t27 + 0.39225*t69
+    t73 = 0.56875*t27 + 0.39225*t69 + t31 + t65
     del t31
-    t74 = t69 + 2.275*t27
+    t74 = 2.275*t27 + t69
     del t27, t69
-    t75 = t70 + 2.275*t28
+    t75 = 2.275*t28 + t70
     del t28, t70
-    t76 = t68 + 2.275*t29
+    t76 = 2.275*t29 + t68
     del t29, t68
     t77 = c3*t74 - s3*t75
     t78 = c3*t75 + s3*t74
     del t74, t75
-    t79 = t20 - 2.35004*t19 - 0.425*t76 + 0.1197*t78 + c3*t71 - s3*t72
+    t79 = -2.35004*t19 - 0.425*t76 + 0.1197*t78 + c3*t71 - s3*t72 + t20
     del t19, t20, t76
     t80 = -0.1197*t77 + 0.0151074*t16 + c3*t72 + s3*t71
     del t16, t71, t72
-    t81 = t21 + t73 + 0.425*t77 + 2.35004*t17
+    t81 = 0.425*t77 + 2.35004*t17 + t21 + t73
     del t21
-    t82 = t77 + 8.393*t17
+    t82 = 8.393*t17 + t77
     del t17, t77
-    t83 = t78 + 8.393*t18
+    t83 = 8.393*t18 + t78
     del t18, t78
     t84 = -c2*t83 - s2*t82
     del t82, t83
@@ -1604,13 +1607,13 @@ def dynamics_terms(q, qd, params=None):
     t97 = 0.111172755531 + 0.12999255384415*c5*c5 + s5*t91
     del t91
     x33 = c4*t90
-    t98 = x33 - s4*t93
+    t98 = -s4*t93 + x33
     x34 = s4*t90
     del t90
     x35 = -x34
     t99 = -x35 - c4*t95
     t100 = -c4*t96 - s4*t94
-    t101 = x34 + c4*t93
+    t101 = c4*t93 + x34
     del t93, x34
     t102 = -x33 - s4*t95
     del t95
@@ -1625,35 +1628,35 @@ def dynamics_terms(q, qd, params=None):
     t107 = 0.004095 + c4*t101 - s4*t102
     del t101, t102
     t108 = 0.051322656825 + t103
-    t109 = 0.59565195167475 + t97 - x37
+    t109 = 0.59565195167475 - x37 + t97
     del x37
     x38 = 0.017784735*c4
     x39 = c3*x38
-    t110 = x39 - s3*t104
+    t110 = -s3*t104 + x39
     x40 = s3*x38
     del x38
-    t111 = x40 + c3*t104
+    t111 = c3*t104 + x40
     del t104
     x41 = s3*t106
     t112 = -x41 + c3*t105
     x42 = c3*t106
     del t106
-    t113 = x42 - s3*t107
+    t113 = -s3*t107 + x42
     x43 = c3*t100
-    x44 = x43 - s3*t108
+    x44 = -s3*t108 + x43
     t114 = x44
-    t115 = x42 + s3*t105
+    t115 = s3*t105 + x42
     del t105, x42
-    t116 = x41 + c3*t107
+    t116 = c3*t107 + x41
     del t107, x41
     x45 = s3*t100
     del t100
-    x46 = x45 + c3*t108
+    x46 = c3*t108 + x45
     del t108
     t117 = x46
     t118 = -4.4329225 + t111
     x47 = -0.85*t111
-    t119 = 1.809023971711 + x47 + c3*t112 - s3*t113
+    t119 = 1.809023971711 + c3*t112 - s3*t113 + x47
     t120 = 0.425*t110 + c3*t113 + s3*t112
     del t112, t113
     x48 = 0.1197*t110
@@ -1682,28 +1685,28 @@ def dynamics_terms(q, qd, params=None):
     del x44, x48
     t131 = x46 + x49
     del x46, x49
-    t132 = t109 - 0.425*t111
+    t132 = -0.425*t111 + t109
     t133 = -x50 + s2*t111
     del t111, x50
     t134 = -0.13585*t133 + s2*t131 - c2*t130
     del t130, t131, t133
-    t135 = t97 - 0.00697606230375*s4
+    t135 = -0.00697606230375*s4 + t97
     t136 = -x40 - c3*x36
     del x40
-    t137 = x39 - s3*x36
+    t137 = -s3*x36 + x39
     del x36, x39
-    t138 = x43 + 0.1197*t137 - s3*t103
+    t138 = 0.1197*t137 - s3*t103 + x43
     del x43
-    t139 = x45 - 0.1197*t136 + c3*t103
+    t139 = -0.1197*t136 + c3*t103 + x45
     del t103, x45
-    t140 = t135 + 0.425*t136
+    t140 = 0.425*t136 + t135
     t141 = -c2*t137 - s2*t136
     del t136, t137
     t142 = -0.13585*t141 + s2*t139 - c2*t138
     del t138, t139, t141
-    t143 = x35 + c4*t88
+    t143 = c4*t88 + x35
     del x35
-    t144 = x33 + s4*t88
+    t144 = s4*t88 + x33
     del x33
     t145 = c3*t143 - s3*t144
     t146 = c3*t144 + s3*t143
@@ -1804,7 +1807,7 @@ def velocity_terms(q, qd, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    t0 = -c2*qd1
+    t0 = -qd1*c2
     t1 = qd1*s2
     t2 = -0.13585*qd1*qd1
     del qd1
@@ -1825,19 +1828,19 @@ def velocity_terms(q, qd, params=None):
     x1 = qd2*t0
     t16 = -x1
     x28 = t15 + x0
-    t17 = t2 - 0.28*x28
+    t17 = -0.28*x28 + t2
     del x28
     t18 = 0.21178327591*x0 + 0.22689067591*t15
     del x0
     x2 = t0*t1
     t19 = -0.21178327591*x2
-    t20 = c3*t15 + qd3*t4 + s3*t16
+    t20 = qd3*t4 + c3*t15 + s3*t16
     t21 = c3*t16 - qd3*t3 - s3*t15
     del qd3
     x3 = t0*t0
     del t0
     x4 = -0.1197*t1 + 0.425*qd2
-    t22 = t2 - 0.425*t15 + 0.1197*x3 - t1*x4
+    t22 = -0.425*t15 + 0.1197*x3 - t1*x4 + t2
     del t1, t2
     x5 = -t22
     del t22
@@ -1849,8 +1852,8 @@ def velocity_terms(q, qd, params=None):
     x7 = t3*t4
     del t4
     t25 = -0.045348313556*x7
-    t26 = c4*t21 + qd4*t7 - s4*t20
-    t27 = -c4*t20 - qd4*t6 - s4*t21
+    t26 = qd4*t7 + c4*t21 - s4*t20
+    t27 = -qd4*t6 - c4*t20 - s4*t21
     del qd4
     x30 = t20 + x6
     del t20, x6
@@ -1860,14 +1863,14 @@ def velocity_terms(q, qd, params=None):
     t29 = 0.111172755531*t26 - t8*x8
     t30 = t6*x8
     del x8
-    t31 = c5*t26 + qd5*t10
+    t31 = qd5*t10 + c5*t26
     t32 = -qd5*t9 - s5*t26
     del qd5
     x9 = 0.108247244469*t11
     t33 = 0.111172755531*t31 + t10*x9
     t34 = 0.111172755531*t32 - t9*x9
     del x9
-    t35 = c6*t31 + qd6*t13 + s6*t27
+    t35 = qd6*t13 + c6*t31 + s6*t27
     t36 = c6*t27 - qd6*t12 - s6*t31
     del qd6
     x10 = 0.0166855268546*t13
@@ -1881,7 +1884,7 @@ def velocity_terms(q, qd, params=None):
     del t36
     t39 = -x11 - c6*x12 - s6*t37
     t40 = -0.28*x2
-    x31 = x3 + qd2*qd2
+    x31 = qd2*qd2 + x3
     t41 = 0.28*x31
     del x31
     x32 = t16 + x1
@@ -1901,42 +1904,41 @@ def velocity_terms(q, qd, params=None):
     x17 = t5*t5
     del t5
     x33 = x16 + x17
-    t45 = t43 + 0.25*x33
+    t45 = 0.25*x33 + t43
     del x33
     x34 = x16 + x17
     del x16, x17
-    x18 = t43 + 0.39225*x34
+    x18 = 0.39225*x34 + t43
     del t43, x34
     x19 = -x15 - 0.39225*x7
     del x15, x7
     t46 = c4*x18 - s4*x19
     t47 = -c4*x19 - s4*x18
     del x18, x19
-    x20 = 0.093*t8
-    del t8
-    x21 = t46 + 0.093*t27 + t6*x20
-    del t27
     x35 = t6*t6 + t7*t7
-    del t6
-    x22 = t28 - 0.093*x35
+    x20 = -0.093*x35 + t28
     del x35
-    t48 = c5*x21 + s5*x22
-    t49 = c5*x22 - s5*x21
-    del x21, x22
-    t50 = -t47 + 0.093*t26 - t7*x20
-    del t26, t7, x20
+    x21 = 0.093*t8
+    del t8
+    x22 = 0.093*t27 + t6*x21 + t46
+    del t27, t6
+    t48 = c5*x22 + s5*x20
+    t49 = c5*x20 - s5*x22
+    del x20, x22
+    t50 = -t47 + 0.093*t26 - t7*x21
+    del t26, t7, x21
     x23 = 0.09465*t11
     del t11
-    x24 = t48 + 0.09465*t32 + t9*x23
+    x24 = 0.09465*t32 + t9*x23 + t48
     del t32
     x36 = t10*t10 + t9*t9
     del t9
-    x25 = t50 - 0.09465*x36
+    x25 = -0.09465*x36 + t50
     del x36
     t51 = c6*x24 - s6*x25
     t52 = -c6*x25 - s6*x24
     del x24, x25
-    t53 = t49 - 0.09465*t31 + t10*x23
+    t53 = -0.09465*t31 + t10*x23 + t49
     del t10, t31, x23
     x26 = 0.1879*t52
     del t52
@@ -1945,58 +1947,58 @@ def velocity_terms(q, qd, params=None):
     t54 = c6*x27 - s6*x26
     t55 = -c6*x26 - s6*x27
     del x26, x27
-    t56 = t33 - 0.017784735*t53 + c6*t37 - s6*x12
+    t56 = -0.017784735*t53 + c6*t37 - s6*x12 + t33
     del c6, s6, t33, t37, x12
-    t57 = t34 + t38 + 0.09465*t54
+    t57 = 0.09465*t54 + t34 + t38
     del t34
-    t58 = t54 + 1.219*t48
+    t58 = 1.219*t48 + t54
     del t48, t54
     t59 = 1.219*t49 + 0.1879*t53
     del t49, t53
-    t60 = t55 + 1.219*t50
+    t60 = 1.219*t50 + t55
     del t50, t55
     t61 = c5*t58 - s5*t59
     t62 = c5*t59 + s5*t58
     del t58, t59
-    t63 = t29 + 0.093*t60 + c5*t56 - s5*t57
+    t63 = 0.093*t60 + c5*t56 - s5*t57 + t29
     del t29
-    t64 = x11 - t39 + 0.093*t61
+    t64 = -t39 + 0.093*t61 + x11
     del x11
-    t65 = t30 + c5*t57 + s5*t56
+    t65 = c5*t57 + s5*t56 + t30
     del c5, s5, t30, t56, t57
-    t66 = t61 + 1.219*t46
+    t66 = 1.219*t46 + t61
     del t46, t61
     t67 = -t60 + 1.219*t47
     del t47, t60
-    t68 = t62 + 1.219*t28
+    t68 = 1.219*t28 + t62
     del t28, t62
     t69 = -c4*t67 - s4*t66
     t70 = c4*t66 - s4*t67
     del t66, t67
-    t71 = t24 - 0.39225*t68 - 0.56875*t23 - c4*t64 - s4*t63
+    t71 = -0.39225*t68 - 0.56875*t23 - c4*t64 - s4*t63 + t24
     del t24
     t72 = 0.004095*t21 + c4*t63 - s4*t64
     del c4, s4, t21, t63, t64
-    t73 = t25 + t65 + 0.56875*t44 + 0.39225*t69
+    t73 = 0.56875*t44 + 0.39225*t69 + t25 + t65
     del t25
-    t74 = t69 + 2.275*t44
+    t74 = 2.275*t44 + t69
     del t44, t69
-    t75 = t70 + 2.275*t45
+    t75 = 2.275*t45 + t70
     del t45, t70
-    t76 = t68 + 2.275*t23
+    t76 = 2.275*t23 + t68
     del t23, t68
     t77 = c3*t74 - s3*t75
     t78 = c3*t75 + s3*t74
     del t74, t75
-    t79 = t18 - 2.35004*t17 - 0.425*t76 + 0.1197*t78 + c3*t71 - s3*t72
+    t79 = -2.35004*t17 - 0.425*t76 + 0.1197*t78 + c3*t71 - s3*t72 + t18
     del t17, t18, t76
     t80 = -0.1197*t77 + 0.0151074*t16 + c3*t72 + s3*t71
     del c3, s3, t16, t71, t72
-    t81 = t19 + t73 + 0.425*t77 + 2.35004*t40
+    t81 = 0.425*t77 + 2.35004*t40 + t19 + t73
     del t19
-    t82 = t77 + 8.393*t40
+    t82 = 8.393*t40 + t77
     del t40, t77
-    t83 = t78 + 8.393*t41
+    t83 = 8.393*t41 + t78
     del t41, t78
     t84 = -c2*t83 - s2*t82
     del t82, t83
@@ -2051,7 +2053,7 @@ def gravity_terms(q, params=None):
     del c4, t6
     t7 = -0.017784735*x3 + t0*t5
     del t0
-    t8 = x3 - s4*t5
+    t8 = -s4*t5 + x3
     del s4, t5, x3
     G = np.empty(shape + (6,))
     G[..., 0] = 0.0
@@ -2127,11 +2129,11 @@ def coriolis_coefficients(q, params=None):
     x8 = 0.425*s2
     x9 = x6*x8
     del x6
-    t8 = x9 + s3*x7
+    t8 = s3*x7 + x9
     x10 = 0.425*c3
     x11 = 0.425*c2*s2*s3
     t9 = -x11 + x10*x4
-    x206 = x4 + s2*s2
+    x206 = s2*s2 + x4
     t10 = -0.13585 + 0.1197*x206
     del x206
     x12 = -t8
@@ -2155,7 +2157,7 @@ def coriolis_coefficients(q, params=None):
     x21 = -x12 - x20
     del x12
     x22 = -s4*x21
-    t16 = x22 + c4*x19
+    t16 = c4*x19 + x22
     x23 = c4*x21
     del x21
     t17 = -x23 - s4*x19
@@ -2168,7 +2170,7 @@ def coriolis_coefficients(q, params=None):
     x207 = t14*t14 + t15*t15
     x27 = 0.093*x207
     del x207
-    x28 = t10 - x27
+    x28 = -x27 + t10
     t21 = c5*t16 + s5*x28
     t22 = c5*x28 - s5*t16
     del x28
@@ -2179,14 +2181,14 @@ def coriolis_coefficients(q, params=None):
     t25 = x29 + x30
     x31 = c6*t15
     x32 = s6*t19
-    t26 = x31 - x32
+    t26 = -x32 + x31
     x33 = 0.09465*t19
-    x34 = t21 - t15*x33
+    x34 = -t15*x33 + t21
     x208 = t19*t19 + t20*t20
     x35 = -t17 - 0.09465*x208
     del x208
     x36 = -s6*x35
-    t27 = x36 + c6*x34
+    t27 = c6*x34 + x36
     x37 = c6*x35
     del x35
     t28 = -x37 - s6*x34
@@ -2204,10 +2206,10 @@ def coriolis_coefficients(q, params=None):
     t32 = c6*x42 - s6*x41
     t33 = -c6*x41 - s6*x42
     del x41, x42
-    x43 = t23 - 0.017784735*t29
+    x43 = -0.017784735*t29 + t23
     del t23
-    t34 = x43 + c6*t30
-    t35 = t24 + t31 + 0.09465*t32
+    t34 = c6*t30 + x43
+    t35 = 0.09465*t32 + t24 + t31
     del t24
     t36 = -s6*t30
     del t30
@@ -2215,27 +2217,27 @@ def coriolis_coefficients(q, params=None):
     t37 = t32 + x44
     del t32
     x45 = 1.219*t22
-    t38 = x45 + 0.1879*t29
+    t38 = 0.1879*t29 + x45
     del t29
     x46 = 1.219*t17
-    t39 = t33 - x46
+    t39 = -x46 + t33
     del t33
     t40 = c5*t37 - s5*t38
     t41 = c5*t38 + s5*t37
     del t37, t38
     x47 = 0.093*t39 - s5*t35
-    t42 = x47 + c5*t34
+    t42 = c5*t34 + x47
     x48 = -0.093*t40
     t43 = -t36 - x48
-    x49 = t18 + c5*t35
+    x49 = c5*t35 + t18
     del t35
-    t44 = x49 + s5*t34
+    t44 = s5*t34 + x49
     del t34
     x50 = 1.219*t16
     del t16
     t45 = t40 + x50
     del t40
-    t46 = x46 - t39
+    t46 = -t39 + x46
     del t39
     x51 = 1.219*t10
     t47 = t41 + x51
@@ -2244,12 +2246,12 @@ def coriolis_coefficients(q, params=None):
     t49 = c4*t45 - s4*t46
     del t45, t46
     x52 = 0.56875*t10
-    x53 = x52 + 0.39225*t47
+    x53 = 0.39225*t47 + x52
     t50 = -x53 - c4*t43 - s4*t42
     t51 = c4*t42 - s4*t43
     del t42, t43
-    x54 = t13 + 0.56875*t11
-    x55 = x54 + 0.39225*t48
+    x54 = 0.56875*t11 + t13
+    x55 = 0.39225*t48 + x54
     t52 = t44 + x55
     x56 = 2.275*t11
     del t11
@@ -2267,13 +2269,13 @@ def coriolis_coefficients(q, params=None):
     del t53, t54
     x59 = 0.319252934 - 0.425*t55 + 0.1197*t57
     del t55
-    t58 = x59 + c3*t50 - s3*t51
+    t58 = c3*t50 - s3*t51 + x59
     x60 = -0.1197*t56
-    t59 = x60 + c3*t51 + s3*t50
+    t59 = c3*t51 + s3*t50 + x60
     del t50, t51
-    x61 = t5 + 2.35004*t3
+    x61 = 2.35004*t3 + t5
     del t5
-    x62 = x61 + 0.425*t56
+    x62 = 0.425*t56 + x61
     t60 = t52 + x62
     x63 = 8.393*t3
     del t3
@@ -2293,7 +2295,7 @@ def coriolis_coefficients(q, params=None):
     x66 = 0.39225 + x10
     x67 = 0.425*s3
     x68 = -s4*x67
-    t66 = x68 + c4*x66
+    t66 = c4*x66 + x68
     x69 = c4*x67
     del x67
     t67 = -x69 - s4*x66
@@ -2311,7 +2313,7 @@ def coriolis_coefficients(q, params=None):
     x75 = 0.09465*x209
     del x209
     x76 = -t67 - x75
-    t72 = x72 - s6*x76
+    t72 = -s6*x76 + x72
     x77 = s6*t68
     t73 = -x77 - c6*x76
     del x76
@@ -2337,30 +2339,30 @@ def coriolis_coefficients(q, params=None):
     t81 = t76 + x84
     del t76
     x85 = 1.219*t67
-    t82 = t77 - x85
+    t82 = -x85 + t77
     del t77
     x86 = 1.4069*t69
     del t69
     x87 = -s5*x86
-    t83 = x87 + c5*t81
+    t83 = c5*t81 + x87
     x88 = c5*x86
     del x86
-    t84 = x88 + s5*t81
+    t84 = s5*t81 + x88
     del t81
     x89 = 0.093*t82
-    x90 = x89 - s5*t79
-    t85 = x90 + c5*t78
+    x90 = -s5*t79 + x89
+    t85 = c5*t78 + x90
     x91 = -0.093*t83
     t86 = -t80 - x91
     x92 = c5*t79
     del t79
-    t87 = x92 + s5*t78
+    t87 = s5*t78 + x92
     del t78
     x93 = 1.219*t66
     del t66
     t88 = t83 + x93
     del t83
-    t89 = x85 - t82
+    t89 = -t82 + x85
     del t82
     t90 = -c4*t89 - s4*t88
     t91 = c4*t88 - s4*t89
@@ -2370,7 +2372,7 @@ def coriolis_coefficients(q, params=None):
     t93 = c4*t85 - s4*t86
     del t85, t86
     x95 = 0.24171875*s3
-    x96 = x95 + 0.39225*t90
+    x96 = 0.39225*t90 + x95
     t94 = t87 + x96
     x97 = 0.966875*s3
     t95 = t90 + x97
@@ -2384,9 +2386,9 @@ def coriolis_coefficients(q, params=None):
     del t95, t96
     x99 = -0.425*t84 + 0.1197*t98
     del t84
-    t99 = x99 + c3*t92 - s3*t93
+    t99 = c3*t92 - s3*t93 + x99
     x100 = -0.1197*t97
-    t100 = x100 + c3*t93 + s3*t92
+    t100 = c3*t93 + s3*t92 + x100
     del t92, t93
     x101 = 0.425*t97
     t101 = t94 + x101
@@ -2405,7 +2407,7 @@ def coriolis_coefficients(q, params=None):
     x104 = c6*t105
     x105 = -0.39225*s4
     x106 = -x105 - x75
-    t107 = x104 - s6*x106
+    t107 = -s6*x106 + x104
     x107 = s6*t105
     t108 = -x107 - c6*x106
     del x106
@@ -2430,20 +2432,20 @@ def coriolis_coefficients(q, params=None):
     x114 = 1.4069*t106
     del t106
     x115 = -s5*x114
-    t115 = x115 + c5*t113
+    t115 = c5*t113 + x115
     x116 = c5*x114
     del x114
-    t116 = x116 + s5*t113
+    t116 = s5*t113 + x116
     del t113
     x117 = 0.093*t114
-    x118 = x117 - s5*t112
-    t117 = x118 + c5*t111
+    x118 = -s5*t112 + x117
+    t117 = c5*t111 + x118
     x119 = -t80
     x120 = 0.093*t115
     t118 = x119 + x120
     x121 = c5*t112
     del t112
-    t119 = x121 + s5*t111
+    t119 = s5*t111 + x121
     del t111
     x122 = 0.47815275*c4
     t120 = t115 + x122
@@ -2466,9 +2468,9 @@ def coriolis_coefficients(q, params=None):
     del t122, t127
     x125 = -0.425*t116 + 0.1197*t129
     del t116
-    t130 = x125 + c3*t124 - s3*t125
+    t130 = c3*t124 - s3*t125 + x125
     x126 = -0.1197*t128
-    t131 = x126 + c3*t125 + s3*t124
+    t131 = c3*t125 + s3*t124 + x126
     del t124, t125
     x127 = 0.425*t128
     t132 = t126 + x127
@@ -2498,13 +2500,13 @@ def coriolis_coefficients(q, params=None):
     t142 = s5*t137
     del t137
     x133 = 0.093*t138
-    x134 = x133 - s5*t140
-    t143 = x134 + c5*t139
+    x134 = -s5*t140 + x133
+    t143 = c5*t139 + x134
     x135 = 0.093*t141
     t144 = x119 + x135
     x136 = c5*t140
     del t140
-    t145 = x136 + s5*t139
+    t145 = s5*t139 + x136
     del t139
     t146 = c4*t138 - s4*t141
     t147 = c4*t141 + s4*t138
@@ -2520,9 +2522,9 @@ def coriolis_coefficients(q, params=None):
     del t146, t147
     x139 = -0.425*t142 + 0.1197*t152
     del t142
-    t153 = x139 + c3*t148 - s3*t149
+    t153 = c3*t148 - s3*t149 + x139
     x140 = -0.1197*t151
-    t154 = x140 + c3*t149 + s3*t148
+    t154 = c3*t149 + s3*t148 + x140
     del t148, t149
     x141 = 0.425*t151
     t155 = t150 + x141
@@ -2545,13 +2547,13 @@ def coriolis_coefficients(q, params=None):
     t164 = -0.13585 - 0.56*s2
     x143 = 0.425 + x7
     del x7
-    t165 = x9 + s3*x143
+    t165 = s3*x143 + x9
     del x9
     t166 = -x11 + c3*x143
     del x11, x143
-    t167 = -0.13585 - x8 + 0.1197*x4 - s2*(0.425 - 0.1197*s2)
+    t167 = -0.13585 - x8 + 0.1197*x4 - (0.425 - 0.1197*s2)*s2
     del x4, x8
-    t168 = t165 - x14
+    t168 = -x14 + t165
     del x14
     t169 = 0.25 + t166 + x16
     del x16
@@ -2559,7 +2561,7 @@ def coriolis_coefficients(q, params=None):
     t170 = t167 + x144
     x145 = 0.39225 + t166 + x18
     del t166, x18
-    x146 = t165 - x20
+    x146 = -x20 + t165
     del t165, x20
     t171 = c4*x145 - s4*x146
     t172 = -c4*x146 - s4*x145
@@ -2573,16 +2575,16 @@ def coriolis_coefficients(q, params=None):
     del x26
     t176 = c5*t15
     t177 = -s5*t15
-    x148 = t173 - x27
+    x148 = -x27 + t173
     t178 = c5*t171 + s5*x148
     t179 = c5*x148 - s5*t171
     del x148
     t180 = 0.111172755531*t176 - t175*x24
     t181 = 0.111172755531*t177 + t174*x24
     del x24
-    t182 = x30 + c6*t174
+    t182 = c6*t174 + x30
     del x30
-    t183 = x31 - s6*t174
+    t183 = -s6*t174 + x31
     del x31
     t184 = c6*t176 - s6*t14
     t185 = -c6*t14 - s6*t176
@@ -2599,7 +2601,7 @@ def coriolis_coefficients(q, params=None):
     del x151, x153
     x154 = 0.09465*t176 + t175*x149
     del t176, x149
-    t188 = t179 - x154
+    t188 = -x154 + t179
     x155 = 0.0166855268546*t183
     del t183
     t189 = 0.0171364731454*t184 - t175*x155
@@ -2615,39 +2617,39 @@ def coriolis_coefficients(q, params=None):
     del x156, x157
     x158 = 0.033822*t185
     del t185
-    x159 = t180 + c6*t189 - s6*x158
+    x159 = c6*t189 - s6*x158 + t180
     del t180
-    t193 = x159 - 0.017784735*t188
+    t193 = -0.017784735*t188 + x159
     x160 = t181 + t190
     del t181
-    t194 = x160 + 0.09465*t191
+    t194 = 0.09465*t191 + x160
     x161 = 0.21942*t14
     del t14
-    t195 = x161 - c6*x158 - s6*t189
+    t195 = -c6*x158 - s6*t189 + x161
     del t189, x158
-    t196 = t191 + 1.219*t178
+    t196 = 1.219*t178 + t191
     del t178, t191
     t197 = 1.219*t179 + 0.1879*t188
     del t179, t188
     x162 = 1.219*t172
     del t172
-    t198 = t192 - x162
+    t198 = -x162 + t192
     del t192
     t199 = c5*t196 - s5*t197
     t200 = c5*t197 + s5*t196
     del t196, t197
     x163 = 0.002925511062*t15
-    t201 = x163 + 0.093*t198 + c5*t193 - s5*t194
+    t201 = 0.093*t198 + c5*t193 - s5*t194 + x163
     x164 = t195 + x161
     del x161
     t202 = -x164 + 0.093*t199
-    t203 = t18 + c5*t194 + s5*t193
+    t203 = c5*t194 + s5*t193 + t18
     del t193, t194
-    t204 = t199 + 1.219*t171
+    t204 = 1.219*t171 + t199
     del t171, t199
-    t205 = x162 - t198
+    t205 = -t198 + x162
     del t198, x162
-    t206 = t200 + 1.219*t173
+    t206 = 1.219*t173 + t200
     del t173, t200
     t207 = -c4*t205 - s4*t204
     t208 = c4*t204 - s4*t205
@@ -2659,13 +2661,13 @@ def coriolis_coefficients(q, params=None):
     del t6
     t210 = -x166 + c4*t201 - s4*t202
     del t201, t202
-    t211 = t13 + t203 + 0.56875*t168 + 0.39225*t207
+    t211 = 0.56875*t168 + 0.39225*t207 + t13 + t203
     del t13
-    t212 = t207 + 2.275*t168
+    t212 = 2.275*t168 + t207
     del t168, t207
-    t213 = t208 + 2.275*t169
+    t213 = 2.275*t169 + t208
     del t169, t208
-    t214 = t206 + 2.275*t170
+    t214 = 2.275*t170 + t206
     del t170, t206
     t215 = c3*t212 - s3*t213
     t216 = c3*t213 + s3*t212
@@ -2674,26 +2676,26 @@ def coriolis_coefficients(q, params=None):
     del t164, t214
     t218 = -0.1197*t215 + 0.0151074*c2 + c3*t210 + s3*t209
     del t209, t210
-    t219 = t211 + x61 + 0.425*t215
+    t219 = 0.425*t215 + t211 + x61
     t220 = t215 + x63
     del t215
-    t221 = t216 + 8.393*t163
+    t221 = 8.393*t163 + t216
     del t163, t216
     t222 = -c2*t221 - s2*t220
     del t220, t221
     t223 = -0.13585*t222 + s2*t218 - c2*t217
     del t217, t218, t222
-    t224 = t223 - t104 - t64
+    t224 = -t104 - t64 + t223
     del t223
-    t225 = t219 - t101 - t60
+    t225 = -t101 - t60 + t219
     del t219
-    t226 = t211 - t52 - t94
+    t226 = -t52 - t94 + t211
     del t211
-    t227 = t203 - t44 - t87
+    t227 = -t44 - t87 + t203
     del t203
-    t228 = t195 - t36 - t80
+    t228 = -t36 - t80 + t195
     del t195
-    t229 = t190 - t31 - t75
+    t229 = -t31 - t75 + t190
     del t190
     t230 = 0.25 + x17
     del x17
@@ -2701,13 +2703,13 @@ def coriolis_coefficients(q, params=None):
     del x144
     x167 = 0.39225 + x19
     del x19
-    t232 = x22 + c4*x167
+    t232 = c4*x167 + x22
     del x22
     t233 = -x23 - s4*x167
     del x167, x23
     t234 = t10 + x147
     del t10, x147
-    x168 = t234 - x27
+    x168 = -x27 + t234
     del x27
     t235 = c5*t232 + s5*x168
     t236 = c5*x168 - s5*t232
@@ -2717,7 +2719,7 @@ def coriolis_coefficients(q, params=None):
     t237 = c6*x169 - s6*x170
     t238 = -c6*x170 - s6*x169
     del x169, x170
-    t239 = t236 - x154
+    t239 = -x154 + t236
     x171 = 0.1879*t238
     del t238
     x172 = 0.1879*t237
@@ -2725,28 +2727,28 @@ def coriolis_coefficients(q, params=None):
     t240 = c6*x172 - s6*x171
     t241 = -c6*x171 - s6*x172
     del x171, x172
-    t242 = x159 - 0.017784735*t239
-    t243 = x160 + 0.09465*t240
-    t244 = t240 + 1.219*t235
+    t242 = -0.017784735*t239 + x159
+    t243 = 0.09465*t240 + x160
+    t244 = 1.219*t235 + t240
     del t235, t240
     t245 = 1.219*t236 + 0.1879*t239
     del t236, t239
     x173 = 1.219*t233
     del t233
-    t246 = t241 - x173
+    t246 = -x173 + t241
     del t241
     t247 = c5*t244 - s5*t245
     t248 = c5*t245 + s5*t244
     del t244, t245
-    t249 = x163 + 0.093*t246 + c5*t242 - s5*t243
+    t249 = 0.093*t246 + c5*t242 - s5*t243 + x163
     t250 = -x164 + 0.093*t247
-    t251 = t18 + c5*t243 + s5*t242
+    t251 = c5*t243 + s5*t242 + t18
     del t242, t243
-    t252 = t247 + 1.219*t232
+    t252 = 1.219*t232 + t247
     del t232, t247
-    t253 = x173 - t246
+    t253 = -t246 + x173
     del t246, x173
-    t254 = t248 + 1.219*t234
+    t254 = 1.219*t234 + t248
     del t234, t248
     t255 = -c4*t253 - s4*t252
     t256 = c4*t252 - s4*t253
@@ -2755,12 +2757,12 @@ def coriolis_coefficients(q, params=None):
     del x165
     t258 = -x166 + c4*t249 - s4*t250
     del t249, t250, x166
-    t259 = t251 + x54 + 0.39225*t255
+    t259 = 0.39225*t255 + t251 + x54
     t260 = t255 + x56
     del t255
-    t261 = t256 + 2.275*t230
+    t261 = 2.275*t230 + t256
     del t230, t256
-    t262 = t254 + 2.275*t231
+    t262 = 2.275*t231 + t254
     del t231, t254
     t263 = c3*t260 - s3*t261
     t264 = c3*t261 + s3*t260
@@ -2769,7 +2771,7 @@ def coriolis_coefficients(q, params=None):
     del t262
     t266 = -0.1197*t263 + c3*t258 + s3*t257
     del t257, t258
-    t267 = t259 + x61 + 0.425*t263
+    t267 = 0.425*t263 + t259 + x61
     t268 = t263 + x63
     del t263
     t269 = t264 + x64
@@ -2778,13 +2780,13 @@ def coriolis_coefficients(q, params=None):
     del t268, t269
     t271 = -0.13585*t270 + s2*t266 - c2*t265
     del t265, t266, t270
-    t272 = t271 - t134 - t64
+    t272 = -t134 - t64 + t271
     del t271
-    t273 = t267 - t132 - t60
+    t273 = -t132 - t60 + t267
     del t267
-    t274 = t259 - t126 - t52
+    t274 = -t126 - t52 + t259
     del t259
-    t275 = t251 - t119 - t44
+    t275 = -t119 - t44 + t251
     del t251
     x174 = t21 + x150
     del x150
@@ -2802,28 +2804,28 @@ def coriolis_coefficients(q, params=None):
     t279 = c6*x177 - s6*x176
     t280 = -c6*x176 - s6*x177
     del x176, x177
-    t281 = x159 - 0.017784735*t278
+    t281 = -0.017784735*t278 + x159
     del x159
-    t282 = x160 + 0.09465*t279
+    t282 = 0.09465*t279 + x160
     del x160
     t283 = t279 + x44
     del t279
-    t284 = x45 + 0.1879*t278
+    t284 = 0.1879*t278 + x45
     del t278
-    t285 = t280 - x46
+    t285 = -x46 + t280
     del t280
     t286 = c5*t283 - s5*t284
     t287 = c5*t284 + s5*t283
     del t283, t284
-    t288 = x163 + 0.093*t285 + c5*t281 - s5*t282
+    t288 = 0.093*t285 + c5*t281 - s5*t282 + x163
     del x163
     t289 = -x164 + 0.093*t286
     del x164
-    t290 = t18 + c5*t282 + s5*t281
+    t290 = c5*t282 + s5*t281 + t18
     del t281, t282
     t291 = t286 + x50
     del t286
-    t292 = x46 - t285
+    t292 = -t285 + x46
     del t285
     t293 = t287 + x51
     del t287
@@ -2833,7 +2835,7 @@ def coriolis_coefficients(q, params=None):
     t296 = -x52 - 0.39225*t293 - c4*t289 - s4*t288
     t297 = c4*t288 - s4*t289
     del t288, t289
-    t298 = t290 + x54 + 0.39225*t294
+    t298 = 0.39225*t294 + t290 + x54
     t299 = t294 + x56
     del t294
     t300 = t295 + x57
@@ -2847,7 +2849,7 @@ def coriolis_coefficients(q, params=None):
     del t301
     t305 = -0.1197*t302 + c3*t297 + s3*t296
     del t296, t297
-    t306 = t298 + x61 + 0.425*t302
+    t306 = 0.425*t302 + t298 + x61
     t307 = t302 + x63
     del t302
     t308 = t303 + x64
@@ -2856,13 +2858,13 @@ def coriolis_coefficients(q, params=None):
     del t307, t308
     t310 = -0.13585*t309 + s2*t305 - c2*t304
     del t304, t305, t309
-    t311 = t310 - t157 - t64
+    t311 = -t157 - t64 + t310
     del t310
-    t312 = t306 - t155 - t60
+    t312 = -t155 - t60 + t306
     del t306
-    t313 = t298 - t150 - t52
+    t313 = -t150 - t52 + t298
     del t298
-    t314 = t290 - t145 - t44
+    t314 = -t145 - t44 + t290
     del t290
     t315 = 1.0 - t15
     del t15
@@ -2870,19 +2872,19 @@ def coriolis_coefficients(q, params=None):
     t316 = 0.111172755531*t20 + t20*x178
     t317 = -0.111172755531*t19 - t19*x178
     del x178
-    t318 = x29 - s6*t315
+    t318 = -s6*t315 + x29
     del x29
     t319 = -x32 - c6*t315
     del x32
     t320 = c6*t20
     t321 = -s6*t20
-    x179 = t21 - x33 + t315*x33
+    x179 = -x33 + t315*x33 + t21
     del t21, x33
-    t322 = x36 + c6*x179
+    t322 = c6*x179 + x36
     del x36
     t323 = -x37 - s6*x179
     del x179, x37
-    t324 = t22 - x39 + t315*x39
+    t324 = -x39 + t315*x39 + t22
     del t22, t315, x39
     t325 = 0.0171364731454*t320 - 0.0166855268546*t20*t319
     del t320
@@ -2897,28 +2899,28 @@ def coriolis_coefficients(q, params=None):
     del x180, x181
     x182 = 0.033822*t321
     del t321
-    t329 = t316 - 0.017784735*t324 + c6*t325 - s6*x182
+    t329 = -0.017784735*t324 + c6*t325 - s6*x182 + t316
     del t316
-    t330 = t317 + t326 + 0.09465*t327
+    t330 = 0.09465*t327 + t317 + t326
     del t317
     t331 = -c6*x182 - s6*t325
     del t325, x182
     t332 = t327 + x44
     del t327, x44
-    t333 = x45 + 0.1879*t324
+    t333 = 0.1879*t324 + x45
     del t324, x45
-    t334 = t328 - x46
+    t334 = -x46 + t328
     del t328
     t335 = c5*t332 - s5*t333
     t336 = c5*t333 + s5*t332
     del t332, t333
     t337 = 0.093*t334 + c5*t329 - s5*t330
     t338 = -t331 + 0.093*t335
-    t339 = t18 + c5*t330 + s5*t329
+    t339 = c5*t330 + s5*t329 + t18
     del t18, t329, t330
     t340 = t335 + x50
     del t335, x50
-    t341 = x46 - t334
+    t341 = -t334 + x46
     del t334, x46
     t342 = t336 + x51
     del t336, x51
@@ -2929,7 +2931,7 @@ def coriolis_coefficients(q, params=None):
     del x52
     t346 = c4*t337 - s4*t338
     del t337, t338
-    t347 = t339 + x54 + 0.39225*t343
+    t347 = 0.39225*t343 + t339 + x54
     del x54
     t348 = t343 + x56
     del t343, x56
@@ -2944,7 +2946,7 @@ def coriolis_coefficients(q, params=None):
     del t350
     t354 = -0.1197*t351 + c3*t346 + s3*t345
     del t345, t346
-    t355 = t347 + x61 + 0.425*t351
+    t355 = 0.425*t351 + t347 + x61
     del x61
     t356 = t351 + x63
     del t351, x63
@@ -2954,17 +2956,17 @@ def coriolis_coefficients(q, params=None):
     del t356, t357
     t359 = -0.13585*t358 + s2*t354 - c2*t353
     del t353, t354, t358
-    t360 = t359 - t162 - t64
+    t360 = -t162 - t64 + t359
     del t359
-    t361 = t355 - t1 - t60
+    t361 = -t1 - t60 + t355
     del t355
-    t362 = t347 - t1 - t52
+    t362 = -t1 - t52 + t347
     del t347
-    t363 = t339 - t1 - t44
+    t363 = -t1 - t44 + t339
     del t339
-    t364 = t326 - t0 - t31
+    t364 = -t0 - t31 + t326
     del t31, t326
-    t365 = t331 - t36
+    t365 = -t36 + t331
     del t331
     t366 = 1.0 + t20
     del t20
@@ -2972,15 +2974,15 @@ def coriolis_coefficients(q, params=None):
     del t26, t366, x40
     x183 = 0.033822*t25
     del t25
-    t368 = x43 + c6*t367 + s6*x183
+    t368 = c6*t367 + s6*x183 + x43
     del x43
     t369 = c6*x183 - s6*t367
     del t367, x183
-    t370 = x47 + c5*t368
+    t370 = c5*t368 + x47
     del x47
     t371 = -t369 - x48
     del x48
-    t372 = x49 + s5*t368
+    t372 = s5*t368 + x49
     del t368, x49
     t373 = -x53 - c4*t371 - s4*t370
     del x53
@@ -2988,28 +2990,28 @@ def coriolis_coefficients(q, params=None):
     del t370, t371
     t375 = t372 + x55
     del x55
-    t376 = x59 + c3*t373 - s3*t374
+    t376 = c3*t373 - s3*t374 + x59
     del x59
-    t377 = x60 + c3*t374 + s3*t373
+    t377 = c3*t374 + s3*t373 + x60
     del t373, t374, x60
     t378 = t375 + x62
     del x62
     t379 = -x65 + s2*t377 - c2*t376
     del t376, t377, x65
-    t380 = t379 - t64
+    t380 = -t64 + t379
     del t379, t64
-    t381 = t378 - t60
+    t381 = -t60 + t378
     del t378, t60
-    t382 = t375 - t52
+    t382 = -t52 + t375
     del t375, t52
-    t383 = t372 - t44
+    t383 = -t44 + t372
     del t372, t44
-    t384 = t369 - t36
+    t384 = -t36 + t369
     del t36, t369
     t385 = 1.0 + x10
     x184 = 1.569 + x10
     del x10
-    t386 = x68 + c4*x184
+    t386 = c4*x184 + x68
     del x68
     t387 = -x69 - s4*x184
     del x184, x69
@@ -3036,15 +3038,15 @@ def coriolis_coefficients(q, params=None):
     t397 = -c6*x187 - s6*x188
     del x187, x188
     x189 = c6*t394
-    t398 = x189 - 0.017784735*t389
-    t399 = t395 + 0.09465*t396
+    t398 = -0.017784735*t389 + x189
+    t399 = 0.09465*t396 + t395
     t400 = -s6*t394
     del t394
-    t401 = t396 + 1.219*t388
+    t401 = 1.219*t388 + t396
     del t388, t396
     x190 = 1.219*t387
     del t387
-    t402 = t397 - x190
+    t402 = -x190 + t397
     del t397
     x191 = 1.4069*t389
     del t389
@@ -3055,9 +3057,9 @@ def coriolis_coefficients(q, params=None):
     t406 = -t400 + 0.093*t403
     t407 = c5*t399 + s5*t398
     del t398, t399
-    t408 = t403 + 1.219*t386
+    t408 = 1.219*t386 + t403
     del t386, t403
-    t409 = x190 - t402
+    t409 = -t402 + x190
     del t402, x190
     t410 = -c4*t409 - s4*t408
     t411 = c4*t408 - s4*t409
@@ -3065,10 +3067,10 @@ def coriolis_coefficients(q, params=None):
     t412 = -0.39225*t404 - c4*t406 - s4*t405
     t413 = c4*t405 - s4*t406
     del t405, t406
-    t414 = t407 + x95 + 0.39225*t410
+    t414 = 0.39225*t410 + t407 + x95
     t415 = t410 + x97
     del t410
-    t416 = t411 + 2.275*t385
+    t416 = 2.275*t385 + t411
     del t385, t411
     t417 = c3*t415 - s3*t416
     t418 = c3*t416 + s3*t415
@@ -3077,27 +3079,27 @@ def coriolis_coefficients(q, params=None):
     del t404
     t420 = -0.1197*t417 + c3*t413 + s3*t412
     del t412, t413
-    t421 = t414 + 0.425*t417
+    t421 = 0.425*t417 + t414
     t422 = 2.35004 + t418
     del t418
     t423 = -c2*t422 - s2*t417
     del t417, t422
     t424 = -0.13585*t423 + s2*t420 - c2*t419
     del t419, t420, t423
-    t425 = t424 - t104 - t134
+    t425 = -t104 - t134 + t424
     del t424
-    t426 = t421 - t101 - t132
+    t426 = -t101 - t132 + t421
     del t421
-    t427 = t414 - t126 - t94
+    t427 = -t126 - t94 + t414
     del t414
-    t428 = t407 - t119 - t87
+    t428 = -t119 - t87 + t407
     del t407
-    t429 = t400 - 2.0*t80
+    t429 = -2.0*t80 + t400
     del t80
-    t430 = t395 - 2.0*t75
+    t430 = -2.0*t75 + t395
     x192 = -t67 - x185
     del t67
-    t431 = x72 - s6*x192
+    t431 = -s6*x192 + x72
     del x72
     t432 = -x77 - c6*x192
     del x192, x77
@@ -3109,16 +3111,16 @@ def coriolis_coefficients(q, params=None):
     t434 = -c6*x193 - s6*x194
     del x193, x194
     t435 = x189 + x81
-    t436 = t395 + 0.09465*t433
+    t436 = 0.09465*t433 + t395
     t437 = t433 + x84
     del t433, x84
     x195 = -x85
     del x85
     t438 = t434 + x195
     del t434
-    t439 = x87 + c5*t437
+    t439 = c5*t437 + x87
     del x87
-    t440 = x88 + s5*t437
+    t440 = s5*t437 + x88
     del t437, x88
     t441 = 0.093*t438 + c5*t435 - s5*t436
     t442 = -t400 + 0.093*t439
@@ -3134,7 +3136,7 @@ def coriolis_coefficients(q, params=None):
     t448 = -0.39225*t440 - c4*t442 - s4*t441
     t449 = c4*t441 - s4*t442
     del t441, t442
-    t450 = t443 + x95 + 0.39225*t446
+    t450 = 0.39225*t446 + t443 + x95
     del x95
     t451 = t446 + x97
     del t446, x97
@@ -3147,22 +3149,22 @@ def coriolis_coefficients(q, params=None):
     del t440
     t456 = -0.1197*t453 + c3*t449 + s3*t448
     del t448, t449
-    t457 = t450 + 0.425*t453
+    t457 = 0.425*t453 + t450
     t458 = 2.35004 + t454
     del t454
     t459 = -c2*t458 - s2*t453
     del t453, t458
     t460 = -0.13585*t459 + s2*t456 - c2*t455
     del t455, t456, t459
-    t461 = t460 - t104 - t157
+    t461 = -t104 - t157 + t460
     del t460
-    t462 = t457 - t101 - t155
+    t462 = -t101 - t155 + t457
     del t457
-    t463 = t450 - t150 - t94
+    t463 = -t150 - t94 + t450
     del t450
-    t464 = t443 - t145 - t87
+    t464 = -t145 - t87 + t443
     del t443
-    t465 = x70 - s6
+    t465 = -s6 + x70
     del x70
     t466 = -c6 - x71
     del x71
@@ -3176,12 +3178,12 @@ def coriolis_coefficients(q, params=None):
     del t468
     x197 = 0.21942*c5 + c6*t469 - s6*x196
     t471 = x197 + x81
-    x198 = t470 - 0.21942*s5
+    x198 = -0.21942*s5 + t470
     t472 = x198 + x83
     del x83
     t473 = -c6*x196 - s6*t469
     del t469, x196
-    t474 = x89 + c5*t471 - s5*t472
+    t474 = c5*t471 - s5*t472 + x89
     del x89
     t475 = -t473 - x91
     t476 = c5*t472 + s5*t471
@@ -3190,21 +3192,21 @@ def coriolis_coefficients(q, params=None):
     t478 = c4*t474 - s4*t475
     del t474, t475
     t479 = t476 + x96
-    t480 = x99 + c3*t477 - s3*t478
-    t481 = x100 + c3*t478 + s3*t477
+    t480 = c3*t477 - s3*t478 + x99
+    t481 = c3*t478 + s3*t477 + x100
     del t477, t478
     t482 = t479 + x101
     t483 = -x102 + s2*t481 - c2*t480
     del t480, t481
-    t484 = t483 - t104 - t162
+    t484 = -t104 - t162 + t483
     del t483
-    t485 = t482 - t1 - t101
+    t485 = -t1 - t101 + t482
     del t482
-    t486 = t479 - t1 - t94
+    t486 = -t1 - t94 + t479
     del t479
-    t487 = t476 - t1 - t87
+    t487 = -t1 - t87 + t476
     del t476
-    t488 = t470 - t0 - t75
+    t488 = -t0 - t75 + t470
     del t0, t470, t75
     t489 = t473 + x119
     t490 = 1.0 + c5
@@ -3217,11 +3219,11 @@ def coriolis_coefficients(q, params=None):
     del x81
     t493 = c6*x199 - s6*t491
     del t491, x199
-    t494 = x90 + c5*t492
+    t494 = c5*t492 + x90
     del x90
     t495 = -t493 - x91
     del x91
-    t496 = x92 + s5*t492
+    t496 = s5*t492 + x92
     del t492, x92
     t497 = -x94 - c4*t495 - s4*t494
     del x94
@@ -3229,27 +3231,27 @@ def coriolis_coefficients(q, params=None):
     del t494, t495
     t499 = t496 + x96
     del x96
-    t500 = x99 + c3*t497 - s3*t498
+    t500 = c3*t497 - s3*t498 + x99
     del x99
-    t501 = x100 + c3*t498 + s3*t497
+    t501 = c3*t498 + s3*t497 + x100
     del t497, t498, x100
     t502 = t499 + x101
     del x101
     t503 = -x102 + s2*t501 - c2*t500
     del t500, t501, x102
-    t504 = t503 - t104
+    t504 = -t104 + t503
     del t104, t503
-    t505 = t502 - t101
+    t505 = -t101 + t502
     del t101, t502
-    t506 = t499 - t94
+    t506 = -t94 + t499
     del t499, t94
-    t507 = t496 - t87
+    t507 = -t87 + t496
     del t496, t87
     t508 = t493 + x119
     del x119
     x201 = -x105 - x185
     del x105, x185
-    t509 = x104 - s6*x201
+    t509 = -s6*x201 + x104
     del x104
     t510 = -x107 - c6*x201
     del x107, x201
@@ -3262,15 +3264,15 @@ def coriolis_coefficients(q, params=None):
     del x202, x203
     t513 = x110 + x189
     del x189
-    t514 = t395 + 0.09465*t511
+    t514 = 0.09465*t511 + t395
     del t395
     t515 = t511 + x112
     del t511, x112
     t516 = t512 + x113
     del t512
-    t517 = x115 + c5*t515
+    t517 = c5*t515 + x115
     del x115
-    t518 = x116 + s5*t515
+    t518 = s5*t515 + x116
     del t515, x116
     t519 = 0.093*t516 + c5*t513 - s5*t514
     t520 = -t400 + 0.093*t517
@@ -3287,7 +3289,7 @@ def coriolis_coefficients(q, params=None):
     t526 = -0.39225*t518 - c4*t520 - s4*t519
     t527 = c4*t519 - s4*t520
     del t519, t520
-    t528 = t521 + 0.39225*t524
+    t528 = 0.39225*t524 + t521
     t529 = 0.56875 + t525
     del t525
     t530 = c3*t524 - s3*t529
@@ -3297,23 +3299,23 @@ def coriolis_coefficients(q, params=None):
     del t518
     t533 = -0.1197*t530 + c3*t527 + s3*t526
     del t526, t527
-    t534 = t528 + 0.425*t530
+    t534 = 0.425*t530 + t528
     t535 = -c2*t531 - s2*t530
     del t530, t531
     t536 = -0.13585*t535 + s2*t533 - c2*t532
     del t532, t533, t535
-    t537 = t536 - t134 - t157
+    t537 = -t134 - t157 + t536
     del t536
-    t538 = t534 - t132 - t155
+    t538 = -t132 - t155 + t534
     del t534
-    t539 = t528 - t126 - t150
+    t539 = -t126 - t150 + t528
     del t528
-    t540 = t521 - t119 - t145
+    t540 = -t119 - t145 + t521
     del t521
     t541 = x110 + x197
     t542 = x111 + x198
     del x111
-    t543 = x117 + c5*t541 - s5*t542
+    t543 = c5*t541 - s5*t542 + x117
     del x117
     x204 = -t473
     del t473
@@ -3324,29 +3326,29 @@ def coriolis_coefficients(q, params=None):
     t547 = c4*t543 - s4*t544
     del t543, t544
     t548 = t545 + x124
-    t549 = x125 + c3*t546 - s3*t547
-    t550 = x126 + c3*t547 + s3*t546
+    t549 = c3*t546 - s3*t547 + x125
+    t550 = c3*t547 + s3*t546 + x126
     del t546, t547
     t551 = t548 + x127
     t552 = -x128 + s2*t550 - c2*t549
     del t549, t550
-    t553 = t552 - t134 - t162
+    t553 = -t134 - t162 + t552
     del t552
-    t554 = t551 - t1 - t132
+    t554 = -t1 - t132 + t551
     del t551
-    t555 = t548 - t1 - t126
+    t555 = -t1 - t126 + t548
     del t548
-    t556 = t545 - t1 - t119
+    t556 = -t1 - t119 + t545
     del t545
     t557 = x110 + x200
     del x110
-    t558 = x118 + c5*t557
+    t558 = c5*t557 + x118
     del x118
     x205 = -t493
     del t493
     t559 = x120 + x205
     del x120
-    t560 = x121 + s5*t557
+    t560 = s5*t557 + x121
     del t557, x121
     t561 = -x123 - c4*t559 - s4*t558
     del x123
@@ -3354,27 +3356,27 @@ def coriolis_coefficients(q, params=None):
     del t558, t559
     t563 = t560 + x124
     del x124
-    t564 = x125 + c3*t561 - s3*t562
+    t564 = c3*t561 - s3*t562 + x125
     del x125
-    t565 = x126 + c3*t562 + s3*t561
+    t565 = c3*t562 + s3*t561 + x126
     del t561, t562, x126
     t566 = t563 + x127
     del x127
     t567 = -x128 + s2*t565 - c2*t564
     del t564, t565, x128
-    t568 = t567 - t134
+    t568 = -t134 + t567
     del t134, t567
-    t569 = t566 - t132
+    t569 = -t132 + t566
     del t132, t566
-    t570 = t563 - t126
+    t570 = -t126 + t563
     del t126, t563
-    t571 = t560 - t119
+    t571 = -t119 + t560
     del t119, t560
     t572 = x197
     del x197
     t573 = x132 + x198
     del x132, x198
-    t574 = x133 + c5*t572 - s5*t573
+    t574 = c5*t572 - s5*t573 + x133
     del x133
     t575 = x135 + x204
     del x204
@@ -3384,27 +3386,27 @@ def coriolis_coefficients(q, params=None):
     t578 = c4*t574 - s4*t575
     del t574, t575
     t579 = t576 + x138
-    t580 = x139 + c3*t577 - s3*t578
-    t581 = x140 + c3*t578 + s3*t577
+    t580 = c3*t577 - s3*t578 + x139
+    t581 = c3*t578 + s3*t577 + x140
     del t577, t578
     t582 = t579 + x141
     t583 = -x142 + s2*t581 - c2*t580
     del t580, t581
-    t584 = t583 - t157 - t162
+    t584 = -t157 - t162 + t583
     del t583
-    t585 = t582 - t1 - t155
+    t585 = -t1 - t155 + t582
     del t582
-    t586 = t579 - t1 - t150
+    t586 = -t1 - t150 + t579
     del t579
-    t587 = t576 - t1 - t145
+    t587 = -t1 - t145 + t576
     del t576
     t588 = x200
     del x200
-    t589 = x134 + c5*t588
+    t589 = c5*t588 + x134
     del x134
     t590 = x135 + x205
     del x135, x205
-    t591 = x136 + s5*t588
+    t591 = s5*t588 + x136
     del t588, x136
     t592 = -x137 - c4*t590 - s4*t589
     del x137
@@ -3412,21 +3414,21 @@ def coriolis_coefficients(q, params=None):
     del t589, t590
     t594 = t591 + x138
     del x138
-    t595 = x139 + c3*t592 - s3*t593
+    t595 = c3*t592 - s3*t593 + x139
     del x139
-    t596 = x140 + c3*t593 + s3*t592
+    t596 = c3*t593 + s3*t592 + x140
     del t592, t593, x140
     t597 = t594 + x141
     del x141
     t598 = -x142 + s2*t596 - c2*t595
     del t595, t596, x142
-    t599 = t598 - t157
+    t599 = -t157 + t598
     del t157, t598
-    t600 = t597 - t155
+    t600 = -t155 + t597
     del t155, t597
-    t601 = t594 - t150
+    t601 = -t150 + t594
     del t150, t594
-    t602 = t591 - t145
+    t602 = -t145 + t591
     del t145, t591
     t603 = -0.0004509462908*c6*c6 - 0.033822*s6*s6
     del c6, s6
@@ -3434,7 +3436,7 @@ def coriolis_coefficients(q, params=None):
     del x0
     t605 = -x2 + c5*t603
     del c5, x2
-    t606 = x1 + s5*t603
+    t606 = s5*t603 + x1
     del s5, t603, x1
     t607 = c4*t604 - s4*t605
     t608 = c4*t605 + s4*t604
@@ -3444,9 +3446,9 @@ def coriolis_coefficients(q, params=None):
     del c3, s3, t607, t608
     t611 = s2*t610 - c2*t609
     del c2, s2, t609, t610
-    t612 = t611 - t162
+    t612 = -t162 + t611
     del t162, t611
-    t613 = t606 - t1
+    t613 = -t1 + t606
     del t1, t606
     B = np.empty(shape + (6, 15))
     B[..., 0, 0] = t224
@@ -3586,7 +3588,7 @@ def centrifugal_coefficients(q, params=None):
     del x2
     x4 = 0.425*c3
     t9 = x1*x4 - 0.425*c2*s2*s3
-    x38 = x1 + s2*s2
+    x38 = s2*s2 + x1
     del x1
     t10 = -0.13585 + 0.1197*x38
     del x38
@@ -3595,12 +3597,12 @@ def centrifugal_coefficients(q, params=None):
     x6 = t6*t7
     t11 = -x5 - 0.25*x6
     x7 = t6*t6
-    t12 = t9 + 0.25*x7
+    t12 = 0.25*x7 + t9
     t13 = -0.045348313556*x6
     t14 = c4*t7 - s4*t6
     t15 = -c4*t6 - s4*t7
     del t6, t7
-    x8 = t9 + 0.39225*x7
+    x8 = 0.39225*x7 + t9
     del t9, x7
     x9 = -x5 - 0.39225*x6
     del x5, x6
@@ -3613,7 +3615,7 @@ def centrifugal_coefficients(q, params=None):
     t20 = -s5*t14
     x39 = t14*t14 + t15*t15
     del t14
-    x11 = t10 - 0.093*x39
+    x11 = -0.093*x39 + t10
     del x39
     t21 = c5*t16 + s5*x11
     t22 = c5*x11 - s5*t16
@@ -3625,7 +3627,7 @@ def centrifugal_coefficients(q, params=None):
     t26 = c6*t15 - s6*t19
     x12 = 0.09465*t15
     del t15
-    x13 = t21 - t19*x12
+    x13 = -t19*x12 + t21
     x40 = t19*t19 + t20*t20
     del t19
     x14 = -t17 - 0.09465*x40
@@ -3633,7 +3635,7 @@ def centrifugal_coefficients(q, params=None):
     t27 = c6*x13 - s6*x14
     t28 = -c6*x14 - s6*x13
     del x13, x14
-    t29 = t22 - t20*x12
+    t29 = -t20*x12 + t22
     del x12
     x15 = 0.0166855268546*t26
     del t26
@@ -3648,32 +3650,32 @@ def centrifugal_coefficients(q, params=None):
     t32 = c6*x17 - s6*x16
     t33 = -c6*x16 - s6*x17
     del x16, x17
-    t34 = t23 - 0.017784735*t29 + c6*t30
+    t34 = -0.017784735*t29 + c6*t30 + t23
     del t23
-    t35 = t24 + t31 + 0.09465*t32
+    t35 = 0.09465*t32 + t24 + t31
     del t24
     t36 = -s6*t30
     del t30
-    t37 = t32 + 1.219*t21
+    t37 = 1.219*t21 + t32
     del t21, t32
     t38 = 1.219*t22 + 0.1879*t29
     del t22, t29
     x18 = 1.219*t17
     del t17
-    t39 = t33 - x18
+    t39 = -x18 + t33
     del t33
     t40 = c5*t37 - s5*t38
     t41 = c5*t38 + s5*t37
     del t37, t38
     t42 = 0.093*t39 + c5*t34 - s5*t35
     t43 = -t36 + 0.093*t40
-    t44 = t18 + c5*t35 + s5*t34
+    t44 = c5*t35 + s5*t34 + t18
     del t18, t34, t35
-    t45 = t40 + 1.219*t16
+    t45 = 1.219*t16 + t40
     del t16, t40
-    t46 = x18 - t39
+    t46 = -t39 + x18
     del t39, x18
-    t47 = t41 + 1.219*t10
+    t47 = 1.219*t10 + t41
     del t41
     t48 = -c4*t46 - s4*t45
     t49 = c4*t45 - s4*t46
@@ -3681,13 +3683,13 @@ def centrifugal_coefficients(q, params=None):
     t50 = -0.39225*t47 - 0.56875*t10 - c4*t43 - s4*t42
     t51 = c4*t42 - s4*t43
     del t42, t43
-    t52 = t13 + t44 + 0.56875*t11 + 0.39225*t48
+    t52 = 0.56875*t11 + 0.39225*t48 + t13 + t44
     del t13
-    t53 = t48 + 2.275*t11
+    t53 = 2.275*t11 + t48
     del t11, t48
-    t54 = t49 + 2.275*t12
+    t54 = 2.275*t12 + t49
     del t12, t49
-    t55 = t47 + 2.275*t10
+    t55 = 2.275*t10 + t47
     del t10, t47
     t56 = c3*t53 - s3*t54
     t57 = c3*t54 + s3*t53
@@ -3696,11 +3698,11 @@ def centrifugal_coefficients(q, params=None):
     del t55
     t59 = -0.1197*t56 + c3*t51 + s3*t50
     del t50, t51
-    t60 = t5 + t52 + 0.425*t56 + 2.35004*t3
+    t60 = 0.425*t56 + 2.35004*t3 + t5 + t52
     del t5
-    t61 = t56 + 8.393*t3
+    t61 = 8.393*t3 + t56
     del t3, t56
-    t62 = t57 + 8.393*t4
+    t62 = 8.393*t4 + t57
     del t4, t57
     t63 = -c2*t62 - s2*t61
     del t61, t62
@@ -3736,15 +3738,15 @@ def centrifugal_coefficients(q, params=None):
     t77 = -c6*x23 - s6*x24
     del x23, x24
     x25 = c6*t74
-    t78 = x25 - 0.017784735*t69
-    t79 = t75 + 0.09465*t76
+    t78 = -0.017784735*t69 + x25
+    t79 = 0.09465*t76 + t75
     t80 = -s6*t74
     del t74
-    t81 = t76 + 1.219*t68
+    t81 = 1.219*t68 + t76
     del t68, t76
     x26 = 1.219*t67
     del t67
-    t82 = t77 - x26
+    t82 = -x26 + t77
     del t77
     x27 = 1.4069*t69
     del t69
@@ -3755,9 +3757,9 @@ def centrifugal_coefficients(q, params=None):
     t86 = -t80 + 0.093*t83
     t87 = c5*t79 + s5*t78
     del t78, t79
-    t88 = t83 + 1.219*t66
+    t88 = 1.219*t66 + t83
     del t66, t83
-    t89 = x26 - t82
+    t89 = -t82 + x26
     del t82, x26
     t90 = -c4*t89 - s4*t88
     t91 = c4*t88 - s4*t89
@@ -3765,10 +3767,10 @@ def centrifugal_coefficients(q, params=None):
     t92 = -0.39225*t84 - c4*t86 - s4*t85
     t93 = c4*t85 - s4*t86
     del t85, t86
-    t94 = t87 + 0.24171875*s3 + 0.39225*t90
-    t95 = t90 + 0.966875*s3
+    t94 = 0.24171875*s3 + 0.39225*t90 + t87
+    t95 = 0.966875*s3 + t90
     del t90
-    t96 = t91 + 2.275*t65
+    t96 = 2.275*t65 + t91
     del t65, t91
     t97 = c3*t95 - s3*t96
     t98 = c3*t96 + s3*t95
@@ -3777,7 +3779,7 @@ def centrifugal_coefficients(q, params=None):
     del t84
     t100 = -0.1197*t97 + c3*t93 + s3*t92
     del t92, t93
-    t101 = t94 + 0.425*t97
+    t101 = 0.425*t97 + t94
     t102 = 2.35004 + t98
     del t98
     t103 = -c2*t102 - s2*t97
@@ -3799,9 +3801,9 @@ def centrifugal_coefficients(q, params=None):
     t109 = c6*x31 - s6*x30
     t110 = -c6*x30 - s6*x31
     del x30, x31
-    t111 = x25 - 0.017784735*t106
-    t112 = t75 + 0.09465*t109
-    t113 = t109 + 1.219*t105
+    t111 = -0.017784735*t106 + x25
+    t112 = 0.09465*t109 + t75
+    t113 = 1.219*t105 + t109
     del t105, t109
     x32 = 0.47815275*s4
     t114 = t110 + x32
@@ -3813,10 +3815,10 @@ def centrifugal_coefficients(q, params=None):
     del t113, x33
     t117 = 0.093*t114 + c5*t111 - s5*t112
     x34 = -t80
-    t118 = x34 + 0.093*t115
+    t118 = 0.093*t115 + x34
     t119 = c5*t112 + s5*t111
     del t111, t112
-    t120 = t115 + 0.47815275*c4
+    t120 = 0.47815275*c4 + t115
     del t115
     t121 = -t114 - x32
     del t114, x32
@@ -3826,7 +3828,7 @@ def centrifugal_coefficients(q, params=None):
     t124 = -0.39225*t116 - c4*t118 - s4*t117
     t125 = c4*t117 - s4*t118
     del t117, t118
-    t126 = t119 + 0.39225*t122
+    t126 = 0.39225*t122 + t119
     t127 = 0.56875 + t123
     del t123
     t128 = c3*t122 - s3*t127
@@ -3836,7 +3838,7 @@ def centrifugal_coefficients(q, params=None):
     del t116
     t131 = -0.1197*t128 + c3*t125 + s3*t124
     del t124, t125
-    t132 = t126 + 0.425*t128
+    t132 = 0.425*t128 + t126
     t133 = -c2*t129 - s2*t128
     del t128, t129
     t134 = -0.13585*t133 + s2*t131 - c2*t130
@@ -3855,12 +3857,12 @@ def centrifugal_coefficients(q, params=None):
     del c6, s6, x36, x37
     t139 = x25
     del x25
-    t140 = t75 + 0.09465*t137
+    t140 = 0.09465*t137 + t75
     t141 = c5*t137
     t142 = s5*t137
     del t137
     t143 = 0.093*t138 + c5*t139 - s5*t140
-    t144 = x34 + 0.093*t141
+    t144 = 0.093*t141 + x34
     del x34
     t145 = c5*t140 + s5*t139
     del c5, s5, t139, t140
@@ -3870,7 +3872,7 @@ def centrifugal_coefficients(q, params=None):
     t148 = -0.39225*t142 - c4*t144 - s4*t143
     t149 = c4*t143 - s4*t144
     del t143, t144
-    t150 = t145 + 0.39225*t146
+    t150 = 0.39225*t146 + t145
     t151 = c3*t146 - s3*t147
     t152 = c3*t147 + s3*t146
     del t146, t147
@@ -3878,7 +3880,7 @@ def centrifugal_coefficients(q, params=None):
     del t142
     t154 = -0.1197*t151 + c3*t149 + s3*t148
     del t148, t149
-    t155 = t150 + 0.425*t151
+    t155 = 0.425*t151 + t150
     t156 = -c2*t152 - s2*t151
     del t151, t152
     t157 = -0.13585*t156 + s2*t154 - c2*t153
@@ -3986,11 +3988,11 @@ def coriolis_matrix(q, qd, params=None):
     x8 = 0.425*s2
     x9 = x6*x8
     del x6
-    t8 = x9 + s3*x7
+    t8 = s3*x7 + x9
     x10 = 0.425*c3
     x11 = 0.425*c2*s2*s3
     t9 = -x11 + x10*x4
-    x226 = x4 + s2*s2
+    x226 = s2*s2 + x4
     t10 = -0.13585 + 0.1197*x226
     del x226
     x12 = -t8
@@ -4014,7 +4016,7 @@ def coriolis_matrix(q, qd, params=None):
     x21 = -x12 - x20
     del x12
     x22 = -s4*x21
-    t16 = x22 + c4*x19
+    t16 = c4*x19 + x22
     x23 = c4*x21
     del x21
     t17 = -x23 - s4*x19
@@ -4027,7 +4029,7 @@ def coriolis_matrix(q, qd, params=None):
     x227 = t14*t14 + t15*t15
     x27 = 0.093*x227
     del x227
-    x28 = t10 - x27
+    x28 = -x27 + t10
     t21 = c5*t16 + s5*x28
     t22 = c5*x28 - s5*t16
     del x28
@@ -4038,14 +4040,14 @@ def coriolis_matrix(q, qd, params=None):
     t25 = x29 + x30
     x31 = c6*t15
     x32 = s6*t19
-    t26 = x31 - x32
+    t26 = -x32 + x31
     x33 = 0.09465*t19
-    x34 = t21 - t15*x33
+    x34 = -t15*x33 + t21
     x228 = t19*t19 + t20*t20
     x35 = -t17 - 0.09465*x228
     del x228
     x36 = -s6*x35
-    t27 = x36 + c6*x34
+    t27 = c6*x34 + x36
     x37 = c6*x35
     del x35
     t28 = -x37 - s6*x34
@@ -4063,10 +4065,10 @@ def coriolis_matrix(q, qd, params=None):
     t32 = c6*x42 - s6*x41
     t33 = -c6*x41 - s6*x42
     del x41, x42
-    x43 = t23 - 0.017784735*t29
+    x43 = -0.017784735*t29 + t23
     del t23
-    t34 = x43 + c6*t30
-    t35 = t24 + t31 + 0.09465*t32
+    t34 = c6*t30 + x43
+    t35 = 0.09465*t32 + t24 + t31
     del t24
     t36 = -s6*t30
     del t30
@@ -4074,27 +4076,27 @@ def coriolis_matrix(q, qd, params=None):
     t37 = t32 + x44
     del t32
     x45 = 1.219*t22
-    t38 = x45 + 0.1879*t29
+    t38 = 0.1879*t29 + x45
     del t29
     x46 = 1.219*t17
-    t39 = t33 - x46
+    t39 = -x46 + t33
     del t33
     t40 = c5*t37 - s5*t38
     t41 = c5*t38 + s5*t37
     del t37, t38
     x47 = 0.093*t39 - s5*t35
-    t42 = x47 + c5*t34
+    t42 = c5*t34 + x47
     x48 = -0.093*t40
     t43 = -t36 - x48
-    x49 = t18 + c5*t35
+    x49 = c5*t35 + t18
     del t35
-    t44 = x49 + s5*t34
+    t44 = s5*t34 + x49
     del t34
     x50 = 1.219*t16
     del t16
     t45 = t40 + x50
     del t40
-    t46 = x46 - t39
+    t46 = -t39 + x46
     del t39
     x51 = 1.219*t10
     t47 = t41 + x51
@@ -4103,12 +4105,12 @@ def coriolis_matrix(q, qd, params=None):
     t49 = c4*t45 - s4*t46
     del t45, t46
     x52 = 0.56875*t10
-    x53 = x52 + 0.39225*t47
+    x53 = 0.39225*t47 + x52
     t50 = -x53 - c4*t43 - s4*t42
     t51 = c4*t42 - s4*t43
     del t42, t43
-    x54 = t13 + 0.56875*t11
-    x55 = x54 + 0.39225*t48
+    x54 = 0.56875*t11 + t13
+    x55 = 0.39225*t48 + x54
     t52 = t44 + x55
     x56 = 2.275*t11
     del t11
@@ -4126,13 +4128,13 @@ def coriolis_matrix(q, qd, params=None):
     del t53, t54
     x59 = 0.319252934 - 0.425*t55 + 0.1197*t57
     del t55
-    t58 = x59 + c3*t50 - s3*t51
+    t58 = c3*t50 - s3*t51 + x59
     x60 = -0.1197*t56
-    t59 = x60 + c3*t51 + s3*t50
+    t59 = c3*t51 + s3*t50 + x60
     del t50, t51
-    x61 = t5 + 2.35004*t3
+    x61 = 2.35004*t3 + t5
     del t5
-    x62 = x61 + 0.425*t56
+    x62 = 0.425*t56 + x61
     t60 = t52 + x62
     x63 = 8.393*t3
     del t3
@@ -4152,7 +4154,7 @@ def coriolis_matrix(q, qd, params=None):
     x66 = 0.39225 + x10
     x67 = 0.425*s3
     x68 = -s4*x67
-    t66 = x68 + c4*x66
+    t66 = c4*x66 + x68
     x69 = c4*x67
     del x67
     t67 = -x69 - s4*x66
@@ -4170,7 +4172,7 @@ def coriolis_matrix(q, qd, params=None):
     x75 = 0.09465*x229
     del x229
     x76 = -t67 - x75
-    t72 = x72 - s6*x76
+    t72 = -s6*x76 + x72
     x77 = s6*t68
     t73 = -x77 - c6*x76
     del x76
@@ -4196,30 +4198,30 @@ def coriolis_matrix(q, qd, params=None):
     t81 = t76 + x84
     del t76
     x85 = 1.219*t67
-    t82 = t77 - x85
+    t82 = -x85 + t77
     del t77
     x86 = 1.4069*t69
     del t69
     x87 = -s5*x86
-    t83 = x87 + c5*t81
+    t83 = c5*t81 + x87
     x88 = c5*x86
     del x86
-    t84 = x88 + s5*t81
+    t84 = s5*t81 + x88
     del t81
     x89 = 0.093*t82
-    x90 = x89 - s5*t79
-    t85 = x90 + c5*t78
+    x90 = -s5*t79 + x89
+    t85 = c5*t78 + x90
     x91 = -0.093*t83
     t86 = -t80 - x91
     x92 = c5*t79
     del t79
-    t87 = x92 + s5*t78
+    t87 = s5*t78 + x92
     del t78
     x93 = 1.219*t66
     del t66
     t88 = t83 + x93
     del t83
-    t89 = x85 - t82
+    t89 = -t82 + x85
     del t82
     t90 = -c4*t89 - s4*t88
     t91 = c4*t88 - s4*t89
@@ -4229,7 +4231,7 @@ def coriolis_matrix(q, qd, params=None):
     t93 = c4*t85 - s4*t86
     del t85, t86
     x95 = 0.24171875*s3
-    x96 = x95 + 0.39225*t90
+    x96 = 0.39225*t90 + x95
     t94 = t87 + x96
     x97 = 0.966875*s3
     t95 = t90 + x97
@@ -4243,9 +4245,9 @@ def coriolis_matrix(q, qd, params=None):
     del t95, t96
     x99 = -0.425*t84 + 0.1197*t98
     del t84
-    t99 = x99 + c3*t92 - s3*t93
+    t99 = c3*t92 - s3*t93 + x99
     x100 = -0.1197*t97
-    t100 = x100 + c3*t93 + s3*t92
+    t100 = c3*t93 + s3*t92 + x100
     del t92, t93
     x101 = 0.425*t97
     t101 = t94 + x101
@@ -4264,7 +4266,7 @@ def coriolis_matrix(q, qd, params=None):
     x104 = c6*t105
     x105 = -0.39225*s4
     x106 = -x105 - x75
-    t107 = x104 - s6*x106
+    t107 = -s6*x106 + x104
     x107 = s6*t105
     t108 = -x107 - c6*x106
     del x106
@@ -4289,20 +4291,20 @@ def coriolis_matrix(q, qd, params=None):
     x114 = 1.4069*t106
     del t106
     x115 = -s5*x114
-    t115 = x115 + c5*t113
+    t115 = c5*t113 + x115
     x116 = c5*x114
     del x114
-    t116 = x116 + s5*t113
+    t116 = s5*t113 + x116
     del t113
     x117 = 0.093*t114
-    x118 = x117 - s5*t112
-    t117 = x118 + c5*t111
+    x118 = -s5*t112 + x117
+    t117 = c5*t111 + x118
     x119 = -t80
     x120 = 0.093*t115
     t118 = x119 + x120
     x121 = c5*t112
     del t112
-    t119 = x121 + s5*t111
+    t119 = s5*t111 + x121
     del t111
     x122 = 0.47815275*c4
     t120 = t115 + x122
@@ -4325,9 +4327,9 @@ def coriolis_matrix(q, qd, params=None):
     del t122, t127
     x125 = -0.425*t116 + 0.1197*t129
     del t116
-    t130 = x125 + c3*t124 - s3*t125
+    t130 = c3*t124 - s3*t125 + x125
     x126 = -0.1197*t128
-    t131 = x126 + c3*t125 + s3*t124
+    t131 = c3*t125 + s3*t124 + x126
     del t124, t125
     x127 = 0.425*t128
     t132 = t126 + x127
@@ -4357,13 +4359,13 @@ def coriolis_matrix(q, qd, params=None):
     t142 = s5*t137
     del t137
     x133 = 0.093*t138
-    x134 = x133 - s5*t140
-    t143 = x134 + c5*t139
+    x134 = -s5*t140 + x133
+    t143 = c5*t139 + x134
     x135 = 0.093*t141
     t144 = x119 + x135
     x136 = c5*t140
     del t140
-    t145 = x136 + s5*t139
+    t145 = s5*t139 + x136
     del t139
     t146 = c4*t138 - s4*t141
     t147 = c4*t141 + s4*t138
@@ -4379,9 +4381,9 @@ def coriolis_matrix(q, qd, params=None):
     del t146, t147
     x139 = -0.425*t142 + 0.1197*t152
     del t142
-    t153 = x139 + c3*t148 - s3*t149
+    t153 = c3*t148 - s3*t149 + x139
     x140 = -0.1197*t151
-    t154 = x140 + c3*t149 + s3*t148
+    t154 = c3*t149 + s3*t148 + x140
     del t148, t149
     x141 = 0.425*t151
     t155 = t150 + x141
@@ -4404,13 +4406,13 @@ def coriolis_matrix(q, qd, params=None):
     t164 = -0.13585 - 0.56*s2
     x143 = 0.425 + x7
     del x7
-    t165 = x9 + s3*x143
+    t165 = s3*x143 + x9
     del x9
     t166 = -x11 + c3*x143
     del x11, x143
-    t167 = -0.13585 - x8 + 0.1197*x4 - s2*(0.425 - 0.1197*s2)
+    t167 = -0.13585 - x8 + 0.1197*x4 - (0.425 - 0.1197*s2)*s2
     del x4, x8
-    t168 = t165 - x14
+    t168 = -x14 + t165
     del x14
     t169 = 0.25 + t166 + x16
     del x16
@@ -4418,7 +4420,7 @@ def coriolis_matrix(q, qd, params=None):
     t170 = t167 + x144
     x145 = 0.39225 + t166 + x18
     del t166, x18
-    x146 = t165 - x20
+    x146 = -x20 + t165
     del t165, x20
     t171 = c4*x145 - s4*x146
     t172 = -c4*x146 - s4*x145
@@ -4432,16 +4434,16 @@ def coriolis_matrix(q, qd, params=None):
     del x26
     t176 = c5*t15
     t177 = -s5*t15
-    x148 = t173 - x27
+    x148 = -x27 + t173
     t178 = c5*t171 + s5*x148
     t179 = c5*x148 - s5*t171
     del x148
     t180 = 0.111172755531*t176 - t175*x24
     t181 = 0.111172755531*t177 + t174*x24
     del x24
-    t182 = x30 + c6*t174
+    t182 = c6*t174 + x30
     del x30
-    t183 = x31 - s6*t174
+    t183 = -s6*t174 + x31
     del x31
     t184 = c6*t176 - s6*t14
     t185 = -c6*t14 - s6*t176
@@ -4458,7 +4460,7 @@ def coriolis_matrix(q, qd, params=None):
     del x151, x153
     x154 = 0.09465*t176 + t175*x149
     del t176, x149
-    t188 = t179 - x154
+    t188 = -x154 + t179
     x155 = 0.0166855268546*t183
     del t183
     t189 = 0.0171364731454*t184 - t175*x155
@@ -4474,39 +4476,39 @@ def coriolis_matrix(q, qd, params=None):
     del x156, x157
     x158 = 0.033822*t185
     del t185
-    x159 = t180 + c6*t189 - s6*x158
+    x159 = c6*t189 - s6*x158 + t180
     del t180
-    t193 = x159 - 0.017784735*t188
+    t193 = -0.017784735*t188 + x159
     x160 = t181 + t190
     del t181
-    t194 = x160 + 0.09465*t191
+    t194 = 0.09465*t191 + x160
     x161 = 0.21942*t14
     del t14
-    t195 = x161 - c6*x158 - s6*t189
+    t195 = -c6*x158 - s6*t189 + x161
     del t189, x158
-    t196 = t191 + 1.219*t178
+    t196 = 1.219*t178 + t191
     del t178, t191
     t197 = 1.219*t179 + 0.1879*t188
     del t179, t188
     x162 = 1.219*t172
     del t172
-    t198 = t192 - x162
+    t198 = -x162 + t192
     del t192
     t199 = c5*t196 - s5*t197
     t200 = c5*t197 + s5*t196
     del t196, t197
     x163 = 0.002925511062*t15
-    t201 = x163 + 0.093*t198 + c5*t193 - s5*t194
+    t201 = 0.093*t198 + c5*t193 - s5*t194 + x163
     x164 = t195 + x161
     del x161
     t202 = -x164 + 0.093*t199
-    t203 = t18 + c5*t194 + s5*t193
+    t203 = c5*t194 + s5*t193 + t18
     del t193, t194
-    t204 = t199 + 1.219*t171
+    t204 = 1.219*t171 + t199
     del t171, t199
-    t205 = x162 - t198
+    t205 = -t198 + x162
     del t198, x162
-    t206 = t200 + 1.219*t173
+    t206 = 1.219*t173 + t200
     del t173, t200
     t207 = -c4*t205 - s4*t204
     t208 = c4*t204 - s4*t205
@@ -4518,13 +4520,13 @@ def coriolis_matrix(q, qd, params=None):
     del t6
     t210 = -x166 + c4*t201 - s4*t202
     del t201, t202
-    t211 = t13 + t203 + 0.56875*t168 + 0.39225*t207
+    t211 = 0.56875*t168 + 0.39225*t207 + t13 + t203
     del t13
-    t212 = t207 + 2.275*t168
+    t212 = 2.275*t168 + t207
     del t168, t207
-    t213 = t208 + 2.275*t169
+    t213 = 2.275*t169 + t208
     del t169, t208
-    t214 = t206 + 2.275*t170
+    t214 = 2.275*t170 + t206
     del t170, t206
     t215 = c3*t212 - s3*t213
     t216 = c3*t213 + s3*t212
@@ -4533,26 +4535,26 @@ def coriolis_matrix(q, qd, params=None):
     del t164, t214
     t218 = -0.1197*t215 + 0.0151074*c2 + c3*t210 + s3*t209
     del t209, t210
-    t219 = t211 + x61 + 0.425*t215
+    t219 = 0.425*t215 + t211 + x61
     t220 = t215 + x63
     del t215
-    t221 = t216 + 8.393*t163
+    t221 = 8.393*t163 + t216
     del t163, t216
     t222 = -c2*t221 - s2*t220
     del t220, t221
     t223 = -0.13585*t222 + s2*t218 - c2*t217
     del t217, t218, t222
-    t224 = t223 - t104 - t64
+    t224 = -t104 - t64 + t223
     del t223
-    t225 = t219 - t101 - t60
+    t225 = -t101 - t60 + t219
     del t219
-    t226 = t211 - t52 - t94
+    t226 = -t52 - t94 + t211
     del t211
-    t227 = t203 - t44 - t87
+    t227 = -t44 - t87 + t203
     del t203
-    t228 = t195 - t36 - t80
+    t228 = -t36 - t80 + t195
     del t195
-    t229 = t190 - t31 - t75
+    t229 = -t31 - t75 + t190
     del t190
     t230 = 0.25 + x17
     del x17
@@ -4560,13 +4562,13 @@ def coriolis_matrix(q, qd, params=None):
     del x144
     x167 = 0.39225 + x19
     del x19
-    t232 = x22 + c4*x167
+    t232 = c4*x167 + x22
     del x22
     t233 = -x23 - s4*x167
     del x167, x23
     t234 = t10 + x147
     del t10, x147
-    x168 = t234 - x27
+    x168 = -x27 + t234
     del x27
     t235 = c5*t232 + s5*x168
     t236 = c5*x168 - s5*t232
@@ -4576,7 +4578,7 @@ def coriolis_matrix(q, qd, params=None):
     t237 = c6*x169 - s6*x170
     t238 = -c6*x170 - s6*x169
     del x169, x170
-    t239 = t236 - x154
+    t239 = -x154 + t236
     x171 = 0.1879*t238
     del t238
     x172 = 0.1879*t237
@@ -4584,28 +4586,28 @@ def coriolis_matrix(q, qd, params=None):
     t240 = c6*x172 - s6*x171
     t241 = -c6*x171 - s6*x172
     del x171, x172
-    t242 = x159 - 0.017784735*t239
-    t243 = x160 + 0.09465*t240
-    t244 = t240 + 1.219*t235
+    t242 = -0.017784735*t239 + x159
+    t243 = 0.09465*t240 + x160
+    t244 = 1.219*t235 + t240
     del t235, t240
     t245 = 1.219*t236 + 0.1879*t239
     del t236, t239
     x173 = 1.219*t233
     del t233
-    t246 = t241 - x173
+    t246 = -x173 + t241
     del t241
     t247 = c5*t244 - s5*t245
     t248 = c5*t245 + s5*t244
     del t244, t245
-    t249 = x163 + 0.093*t246 + c5*t242 - s5*t243
+    t249 = 0.093*t246 + c5*t242 - s5*t243 + x163
     t250 = -x164 + 0.093*t247
-    t251 = t18 + c5*t243 + s5*t242
+    t251 = c5*t243 + s5*t242 + t18
     del t242, t243
-    t252 = t247 + 1.219*t232
+    t252 = 1.219*t232 + t247
     del t232, t247
-    t253 = x173 - t246
+    t253 = -t246 + x173
     del t246, x173
-    t254 = t248 + 1.219*t234
+    t254 = 1.219*t234 + t248
     del t234, t248
     t255 = -c4*t253 - s4*t252
     t256 = c4*t252 - s4*t253
@@ -4614,12 +4616,12 @@ def coriolis_matrix(q, qd, params=None):
     del x165
     t258 = -x166 + c4*t249 - s4*t250
     del t249, t250, x166
-    t259 = t251 + x54 + 0.39225*t255
+    t259 = 0.39225*t255 + t251 + x54
     t260 = t255 + x56
     del t255
-    t261 = t256 + 2.275*t230
+    t261 = 2.275*t230 + t256
     del t230, t256
-    t262 = t254 + 2.275*t231
+    t262 = 2.275*t231 + t254
     del t231, t254
     t263 = c3*t260 - s3*t261
     t264 = c3*t261 + s3*t260
@@ -4628,7 +4630,7 @@ def coriolis_matrix(q, qd, params=None):
     del t262
     t266 = -0.1197*t263 + c3*t258 + s3*t257
     del t257, t258
-    t267 = t259 + x61 + 0.425*t263
+    t267 = 0.425*t263 + t259 + x61
     t268 = t263 + x63
     del t263
     t269 = t264 + x64
@@ -4637,13 +4639,13 @@ def coriolis_matrix(q, qd, params=None):
     del t268, t269
     t271 = -0.13585*t270 + s2*t266 - c2*t265
     del t265, t266, t270
-    t272 = t271 - t134 - t64
+    t272 = -t134 - t64 + t271
     del t271
-    t273 = t267 - t132 - t60
+    t273 = -t132 - t60 + t267
     del t267
-    t274 = t259 - t126 - t52
+    t274 = -t126 - t52 + t259
     del t259
-    t275 = t251 - t119 - t44
+    t275 = -t119 - t44 + t251
     del t251
     x174 = t21 + x150
     del x150
@@ -4661,28 +4663,28 @@ def coriolis_matrix(q, qd, params=None):
     t279 = c6*x177 - s6*x176
     t280 = -c6*x176 - s6*x177
     del x176, x177
-    t281 = x159 - 0.017784735*t278
+    t281 = -0.017784735*t278 + x159
     del x159
-    t282 = x160 + 0.09465*t279
+    t282 = 0.09465*t279 + x160
     del x160
     t283 = t279 + x44
     del t279
-    t284 = x45 + 0.1879*t278
+    t284 = 0.1879*t278 + x45
     del t278
-    t285 = t280 - x46
+    t285 = -x46 + t280
     del t280
     t286 = c5*t283 - s5*t284
     t287 = c5*t284 + s5*t283
     del t283, t284
-    t288 = x163 + 0.093*t285 + c5*t281 - s5*t282
+    t288 = 0.093*t285 + c5*t281 - s5*t282 + x163
     del x163
     t289 = -x164 + 0.093*t286
     del x164
-    t290 = t18 + c5*t282 + s5*t281
+    t290 = c5*t282 + s5*t281 + t18
     del t281, t282
     t291 = t286 + x50
     del t286
-    t292 = x46 - t285
+    t292 = -t285 + x46
     del t285
     t293 = t287 + x51
     del t287
@@ -4692,7 +4694,7 @@ def coriolis_matrix(q, qd, params=None):
     t296 = -x52 - 0.39225*t293 - c4*t289 - s4*t288
     t297 = c4*t288 - s4*t289
     del t288, t289
-    t298 = t290 + x54 + 0.39225*t294
+    t298 = 0.39225*t294 + t290 + x54
     t299 = t294 + x56
     del t294
     t300 = t295 + x57
@@ -4706,7 +4708,7 @@ def coriolis_matrix(q, qd, params=None):
     del t301
     t305 = -0.1197*t302 + c3*t297 + s3*t296
     del t296, t297
-    t306 = t298 + x61 + 0.425*t302
+    t306 = 0.425*t302 + t298 + x61
     t307 = t302 + x63
     del t302
     t308 = t303 + x64
@@ -4715,13 +4717,13 @@ def coriolis_matrix(q, qd, params=None):
     del t307, t308
     t310 = -0.13585*t309 + s2*t305 - c2*t304
     del t304, t305, t309
-    t311 = t310 - t157 - t64
+    t311 = -t157 - t64 + t310
     del t310
-    t312 = t306 - t155 - t60
+    t312 = -t155 - t60 + t306
     del t306
-    t313 = t298 - t150 - t52
+    t313 = -t150 - t52 + t298
     del t298
-    t314 = t290 - t145 - t44
+    t314 = -t145 - t44 + t290
     del t290
     t315 = 1.0 - t15
     del t15
@@ -4729,19 +4731,19 @@ def coriolis_matrix(q, qd, params=None):
     t316 = 0.111172755531*t20 + t20*x178
     t317 = -0.111172755531*t19 - t19*x178
     del x178
-    t318 = x29 - s6*t315
+    t318 = -s6*t315 + x29
     del x29
     t319 = -x32 - c6*t315
     del x32
     t320 = c6*t20
     t321 = -s6*t20
-    x179 = t21 - x33 + t315*x33
+    x179 = -x33 + t315*x33 + t21
     del t21, x33
-    t322 = x36 + c6*x179
+    t322 = c6*x179 + x36
     del x36
     t323 = -x37 - s6*x179
     del x179, x37
-    t324 = t22 - x39 + t315*x39
+    t324 = -x39 + t315*x39 + t22
     del t22, t315, x39
     t325 = 0.0171364731454*t320 - 0.0166855268546*t20*t319
     del t320
@@ -4756,28 +4758,28 @@ def coriolis_matrix(q, qd, params=None):
     del x180, x181
     x182 = 0.033822*t321
     del t321
-    t329 = t316 - 0.017784735*t324 + c6*t325 - s6*x182
+    t329 = -0.017784735*t324 + c6*t325 - s6*x182 + t316
     del t316
-    t330 = t317 + t326 + 0.09465*t327
+    t330 = 0.09465*t327 + t317 + t326
     del t317
     t331 = -c6*x182 - s6*t325
     del t325, x182
     t332 = t327 + x44
     del t327, x44
-    t333 = x45 + 0.1879*t324
+    t333 = 0.1879*t324 + x45
     del t324, x45
-    t334 = t328 - x46
+    t334 = -x46 + t328
     del t328
     t335 = c5*t332 - s5*t333
     t336 = c5*t333 + s5*t332
     del t332, t333
     t337 = 0.093*t334 + c5*t329 - s5*t330
     t338 = -t331 + 0.093*t335
-    t339 = t18 + c5*t330 + s5*t329
+    t339 = c5*t330 + s5*t329 + t18
     del t18, t329, t330
     t340 = t335 + x50
     del t335, x50
-    t341 = x46 - t334
+    t341 = -t334 + x46
     del t334, x46
     t342 = t336 + x51
     del t336, x51
@@ -4788,7 +4790,7 @@ def coriolis_matrix(q, qd, params=None):
     del x52
     t346 = c4*t337 - s4*t338
     del t337, t338
-    t347 = t339 + x54 + 0.39225*t343
+    t347 = 0.39225*t343 + t339 + x54
     del x54
     t348 = t343 + x56
     del t343, x56
@@ -4803,7 +4805,7 @@ def coriolis_matrix(q, qd, params=None):
     del t350
     t354 = -0.1197*t351 + c3*t346 + s3*t345
     del t345, t346
-    t355 = t347 + x61 + 0.425*t351
+    t355 = 0.425*t351 + t347 + x61
     del x61
     t356 = t351 + x63
     del t351, x63
@@ -4813,17 +4815,17 @@ def coriolis_matrix(q, qd, params=None):
     del t356, t357
     t359 = -0.13585*t358 + s2*t354 - c2*t353
     del t353, t354, t358
-    t360 = t359 - t162 - t64
+    t360 = -t162 - t64 + t359
     del t359
-    t361 = t355 - t1 - t60
+    t361 = -t1 - t60 + t355
     del t355
-    t362 = t347 - t1 - t52
+    t362 = -t1 - t52 + t347
     del t347
-    t363 = t339 - t1 - t44
+    t363 = -t1 - t44 + t339
     del t339
-    t364 = t326 - t0 - t31
+    t364 = -t0 - t31 + t326
     del t326
-    t365 = t331 - t36
+    t365 = -t36 + t331
     del t331
     t366 = 1.0 + t20
     del t20
@@ -4831,15 +4833,15 @@ def coriolis_matrix(q, qd, params=None):
     del t26, t366, x40
     x183 = 0.033822*t25
     del t25
-    t368 = x43 + c6*t367 + s6*x183
+    t368 = c6*t367 + s6*x183 + x43
     del x43
     t369 = c6*x183 - s6*t367
     del t367, x183
-    t370 = x47 + c5*t368
+    t370 = c5*t368 + x47
     del x47
     t371 = -t369 - x48
     del x48
-    t372 = x49 + s5*t368
+    t372 = s5*t368 + x49
     del t368, x49
     t373 = -x53 - c4*t371 - s4*t370
     del x53
@@ -4847,28 +4849,28 @@ def coriolis_matrix(q, qd, params=None):
     del t370, t371
     t375 = t372 + x55
     del x55
-    t376 = x59 + c3*t373 - s3*t374
+    t376 = c3*t373 - s3*t374 + x59
     del x59
-    t377 = x60 + c3*t374 + s3*t373
+    t377 = c3*t374 + s3*t373 + x60
     del t373, t374, x60
     t378 = t375 + x62
     del x62
     t379 = -x65 + s2*t377 - c2*t376
     del t376, t377, x65
-    t380 = t379 - t64
+    t380 = -t64 + t379
     del t379
-    t381 = t378 - t60
+    t381 = -t60 + t378
     del t378
-    t382 = t375 - t52
+    t382 = -t52 + t375
     del t375
-    t383 = t372 - t44
+    t383 = -t44 + t372
     del t372
-    t384 = t369 - t36
+    t384 = -t36 + t369
     del t369
     t385 = 1.0 + x10
     x184 = 1.569 + x10
     del x10
-    t386 = x68 + c4*x184
+    t386 = c4*x184 + x68
     del x68
     t387 = -x69 - s4*x184
     del x184, x69
@@ -4895,15 +4897,15 @@ def coriolis_matrix(q, qd, params=None):
     t397 = -c6*x187 - s6*x188
     del x187, x188
     x189 = c6*t394
-    t398 = x189 - 0.017784735*t389
-    t399 = t395 + 0.09465*t396
+    t398 = -0.017784735*t389 + x189
+    t399 = 0.09465*t396 + t395
     t400 = -s6*t394
     del t394
-    t401 = t396 + 1.219*t388
+    t401 = 1.219*t388 + t396
     del t388, t396
     x190 = 1.219*t387
     del t387
-    t402 = t397 - x190
+    t402 = -x190 + t397
     del t397
     x191 = 1.4069*t389
     del t389
@@ -4914,9 +4916,9 @@ def coriolis_matrix(q, qd, params=None):
     t406 = -t400 + 0.093*t403
     t407 = c5*t399 + s5*t398
     del t398, t399
-    t408 = t403 + 1.219*t386
+    t408 = 1.219*t386 + t403
     del t386, t403
-    t409 = x190 - t402
+    t409 = -t402 + x190
     del t402, x190
     t410 = -c4*t409 - s4*t408
     t411 = c4*t408 - s4*t409
@@ -4924,10 +4926,10 @@ def coriolis_matrix(q, qd, params=None):
     t412 = -0.39225*t404 - c4*t406 - s4*t405
     t413 = c4*t405 - s4*t406
     del t405, t406
-    t414 = t407 + x95 + 0.39225*t410
+    t414 = 0.39225*t410 + t407 + x95
     t415 = t410 + x97
     del t410
-    t416 = t411 + 2.275*t385
+    t416 = 2.275*t385 + t411
     del t385, t411
     t417 = c3*t415 - s3*t416
     t418 = c3*t416 + s3*t415
@@ -4936,26 +4938,26 @@ def coriolis_matrix(q, qd, params=None):
     del t404
     t420 = -0.1197*t417 + c3*t413 + s3*t412
     del t412, t413
-    t421 = t414 + 0.425*t417
+    t421 = 0.425*t417 + t414
     t422 = 2.35004 + t418
     del t418
     t423 = -c2*t422 - s2*t417
     del t417, t422
     t424 = -0.13585*t423 + s2*t420 - c2*t419
     del t419, t420, t423
-    t425 = t424 - t104 - t134
+    t425 = -t104 - t134 + t424
     del t424
-    t426 = t421 - t101 - t132
+    t426 = -t101 - t132 + t421
     del t421
-    t427 = t414 - t126 - t94
+    t427 = -t126 - t94 + t414
     del t414
-    t428 = t407 - t119 - t87
+    t428 = -t119 - t87 + t407
     del t407
-    t429 = t400 - 2.0*t80
-    t430 = t395 - 2.0*t75
+    t429 = -2.0*t80 + t400
+    t430 = -2.0*t75 + t395
     x192 = -t67 - x185
     del t67
-    t431 = x72 - s6*x192
+    t431 = -s6*x192 + x72
     del x72
     t432 = -x77 - c6*x192
     del x192, x77
@@ -4967,16 +4969,16 @@ def coriolis_matrix(q, qd, params=None):
     t434 = -c6*x193 - s6*x194
     del x193, x194
     t435 = x189 + x81
-    t436 = t395 + 0.09465*t433
+    t436 = 0.09465*t433 + t395
     t437 = t433 + x84
     del t433, x84
     x195 = -x85
     del x85
     t438 = t434 + x195
     del t434
-    t439 = x87 + c5*t437
+    t439 = c5*t437 + x87
     del x87
-    t440 = x88 + s5*t437
+    t440 = s5*t437 + x88
     del t437, x88
     t441 = 0.093*t438 + c5*t435 - s5*t436
     t442 = -t400 + 0.093*t439
@@ -4992,7 +4994,7 @@ def coriolis_matrix(q, qd, params=None):
     t448 = -0.39225*t440 - c4*t442 - s4*t441
     t449 = c4*t441 - s4*t442
     del t441, t442
-    t450 = t443 + x95 + 0.39225*t446
+    t450 = 0.39225*t446 + t443 + x95
     del x95
     t451 = t446 + x97
     del t446, x97
@@ -5005,22 +5007,22 @@ def coriolis_matrix(q, qd, params=None):
     del t440
     t456 = -0.1197*t453 + c3*t449 + s3*t448
     del t448, t449
-    t457 = t450 + 0.425*t453
+    t457 = 0.425*t453 + t450
     t458 = 2.35004 + t454
     del t454
     t459 = -c2*t458 - s2*t453
     del t453, t458
     t460 = -0.13585*t459 + s2*t456 - c2*t455
     del t455, t456, t459
-    t461 = t460 - t104 - t157
+    t461 = -t104 - t157 + t460
     del t460
-    t462 = t457 - t101 - t155
+    t462 = -t101 - t155 + t457
     del t457
-    t463 = t450 - t150 - t94
+    t463 = -t150 - t94 + t450
     del t450
-    t464 = t443 - t145 - t87
+    t464 = -t145 - t87 + t443
     del t443
-    t465 = x70 - s6
+    t465 = -s6 + x70
     del x70
     t466 = -c6 - x71
     del x71
@@ -5034,12 +5036,12 @@ def coriolis_matrix(q, qd, params=None):
     del t468
     x197 = 0.21942*c5 + c6*t469 - s6*x196
     t471 = x197 + x81
-    x198 = t470 - 0.21942*s5
+    x198 = -0.21942*s5 + t470
     t472 = x198 + x83
     del x83
     t473 = -c6*x196 - s6*t469
     del t469, x196
-    t474 = x89 + c5*t471 - s5*t472
+    t474 = c5*t471 - s5*t472 + x89
     del x89
     t475 = -t473 - x91
     t476 = c5*t472 + s5*t471
@@ -5048,21 +5050,21 @@ def coriolis_matrix(q, qd, params=None):
     t478 = c4*t474 - s4*t475
     del t474, t475
     t479 = t476 + x96
-    t480 = x99 + c3*t477 - s3*t478
-    t481 = x100 + c3*t478 + s3*t477
+    t480 = c3*t477 - s3*t478 + x99
+    t481 = c3*t478 + s3*t477 + x100
     del t477, t478
     t482 = t479 + x101
     t483 = -x102 + s2*t481 - c2*t480
     del t480, t481
-    t484 = t483 - t104 - t162
+    t484 = -t104 - t162 + t483
     del t483
-    t485 = t482 - t1 - t101
+    t485 = -t1 - t101 + t482
     del t482
-    t486 = t479 - t1 - t94
+    t486 = -t1 - t94 + t479
     del t479
-    t487 = t476 - t1 - t87
+    t487 = -t1 - t87 + t476
     del t476
-    t488 = t470 - t0 - t75
+    t488 = -t0 - t75 + t470
     del t470
     t489 = t473 + x119
     t490 = 1.0 + c5
@@ -5075,11 +5077,11 @@ def coriolis_matrix(q, qd, params=None):
     del x81
     t493 = c6*x199 - s6*t491
     del t491, x199
-    t494 = x90 + c5*t492
+    t494 = c5*t492 + x90
     del x90
     t495 = -t493 - x91
     del x91
-    t496 = x92 + s5*t492
+    t496 = s5*t492 + x92
     del t492, x92
     t497 = -x94 - c4*t495 - s4*t494
     del x94
@@ -5087,27 +5089,27 @@ def coriolis_matrix(q, qd, params=None):
     del t494, t495
     t499 = t496 + x96
     del x96
-    t500 = x99 + c3*t497 - s3*t498
+    t500 = c3*t497 - s3*t498 + x99
     del x99
-    t501 = x100 + c3*t498 + s3*t497
+    t501 = c3*t498 + s3*t497 + x100
     del t497, t498, x100
     t502 = t499 + x101
     del x101
     t503 = -x102 + s2*t501 - c2*t500
     del t500, t501, x102
-    t504 = t503 - t104
+    t504 = -t104 + t503
     del t503
-    t505 = t502 - t101
+    t505 = -t101 + t502
     del t502
-    t506 = t499 - t94
+    t506 = -t94 + t499
     del t499
-    t507 = t496 - t87
+    t507 = -t87 + t496
     del t496
     t508 = t493 + x119
     del x119
     x201 = -x105 - x185
     del x105, x185
-    t509 = x104 - s6*x201
+    t509 = -s6*x201 + x104
     del x104
     t510 = -x107 - c6*x201
     del x107, x201
@@ -5120,15 +5122,15 @@ def coriolis_matrix(q, qd, params=None):
     del x202, x203
     t513 = x110 + x189
     del x189
-    t514 = t395 + 0.09465*t511
+    t514 = 0.09465*t511 + t395
     del t395
     t515 = t511 + x112
     del t511, x112
     t516 = t512 + x113
     del t512
-    t517 = x115 + c5*t515
+    t517 = c5*t515 + x115
     del x115
-    t518 = x116 + s5*t515
+    t518 = s5*t515 + x116
     del t515, x116
     t519 = 0.093*t516 + c5*t513 - s5*t514
     t520 = -t400 + 0.093*t517
@@ -5145,7 +5147,7 @@ def coriolis_matrix(q, qd, params=None):
     t526 = -0.39225*t518 - c4*t520 - s4*t519
     t527 = c4*t519 - s4*t520
     del t519, t520
-    t528 = t521 + 0.39225*t524
+    t528 = 0.39225*t524 + t521
     t529 = 0.56875 + t525
     del t525
     t530 = c3*t524 - s3*t529
@@ -5155,23 +5157,23 @@ def coriolis_matrix(q, qd, params=None):
     del t518
     t533 = -0.1197*t530 + c3*t527 + s3*t526
     del t526, t527
-    t534 = t528 + 0.425*t530
+    t534 = 0.425*t530 + t528
     t535 = -c2*t531 - s2*t530
     del t530, t531
     t536 = -0.13585*t535 + s2*t533 - c2*t532
     del t532, t533, t535
-    t537 = t536 - t134 - t157
+    t537 = -t134 - t157 + t536
     del t536
-    t538 = t534 - t132 - t155
+    t538 = -t132 - t155 + t534
     del t534
-    t539 = t528 - t126 - t150
+    t539 = -t126 - t150 + t528
     del t528
-    t540 = t521 - t119 - t145
+    t540 = -t119 - t145 + t521
     del t521
     t541 = x110 + x197
     t542 = x111 + x198
     del x111
-    t543 = x117 + c5*t541 - s5*t542
+    t543 = c5*t541 - s5*t542 + x117
     del x117
     x204 = -t473
     del t473
@@ -5182,29 +5184,29 @@ def coriolis_matrix(q, qd, params=None):
     t547 = c4*t543 - s4*t544
     del t543, t544
     t548 = t545 + x124
-    t549 = x125 + c3*t546 - s3*t547
-    t550 = x126 + c3*t547 + s3*t546
+    t549 = c3*t546 - s3*t547 + x125
+    t550 = c3*t547 + s3*t546 + x126
     del t546, t547
     t551 = t548 + x127
     t552 = -x128 + s2*t550 - c2*t549
     del t549, t550
-    t553 = t552 - t134 - t162
+    t553 = -t134 - t162 + t552
     del t552
-    t554 = t551 - t1 - t132
+    t554 = -t1 - t132 + t551
     del t551
-    t555 = t548 - t1 - t126
+    t555 = -t1 - t126 + t548
     del t548
-    t556 = t545 - t1 - t119
+    t556 = -t1 - t119 + t545
     del t545
     t557 = x110 + x200
     del x110
-    t558 = x118 + c5*t557
+    t558 = c5*t557 + x118
     del x118
     x205 = -t493
     del t493
     t559 = x120 + x205
     del x120
-    t560 = x121 + s5*t557
+    t560 = s5*t557 + x121
     del t557, x121
     t561 = -x123 - c4*t559 - s4*t558
     del x123
@@ -5212,27 +5214,27 @@ def coriolis_matrix(q, qd, params=None):
     del t558, t559
     t563 = t560 + x124
     del x124
-    t564 = x125 + c3*t561 - s3*t562
+    t564 = c3*t561 - s3*t562 + x125
     del x125
-    t565 = x126 + c3*t562 + s3*t561
+    t565 = c3*t562 + s3*t561 + x126
     del t561, t562, x126
     t566 = t563 + x127
     del x127
     t567 = -x128 + s2*t565 - c2*t564
     del t564, t565, x128
-    t568 = t567 - t134
+    t568 = -t134 + t567
     del t567
-    t569 = t566 - t132
+    t569 = -t132 + t566
     del t566
-    t570 = t563 - t126
+    t570 = -t126 + t563
     del t563
-    t571 = t560 - t119
+    t571 = -t119 + t560
     del t560
     t572 = x197
     del x197
     t573 = x132 + x198
     del x132, x198
-    t574 = x133 + c5*t572 - s5*t573
+    t574 = c5*t572 - s5*t573 + x133
     del x133
     t575 = x135 + x204
     del x204
@@ -5242,27 +5244,27 @@ def coriolis_matrix(q, qd, params=None):
     t578 = c4*t574 - s4*t575
     del t574, t575
     t579 = t576 + x138
-    t580 = x139 + c3*t577 - s3*t578
-    t581 = x140 + c3*t578 + s3*t577
+    t580 = c3*t577 - s3*t578 + x139
+    t581 = c3*t578 + s3*t577 + x140
     del t577, t578
     t582 = t579 + x141
     t583 = -x142 + s2*t581 - c2*t580
     del t580, t581
-    t584 = t583 - t157 - t162
+    t584 = -t157 - t162 + t583
     del t583
-    t585 = t582 - t1 - t155
+    t585 = -t1 - t155 + t582
     del t582
-    t586 = t579 - t1 - t150
+    t586 = -t1 - t150 + t579
     del t579
-    t587 = t576 - t1 - t145
+    t587 = -t1 - t145 + t576
     del t576
     t588 = x200
     del x200
-    t589 = x134 + c5*t588
+    t589 = c5*t588 + x134
     del x134
     t590 = x135 + x205
     del x135, x205
-    t591 = x136 + s5*t588
+    t591 = s5*t588 + x136
     del t588, x136
     t592 = -x137 - c4*t590 - s4*t589
     del x137
@@ -5270,21 +5272,21 @@ def coriolis_matrix(q, qd, params=None):
     del t589, t590
     t594 = t591 + x138
     del x138
-    t595 = x139 + c3*t592 - s3*t593
+    t595 = c3*t592 - s3*t593 + x139
     del x139
-    t596 = x140 + c3*t593 + s3*t592
+    t596 = c3*t593 + s3*t592 + x140
     del t592, t593, x140
     t597 = t594 + x141
     del x141
     t598 = -x142 + s2*t596 - c2*t595
     del t595, t596, x142
-    t599 = t598 - t157
+    t599 = -t157 + t598
     del t598
-    t600 = t597 - t155
+    t600 = -t155 + t597
     del t597
-    t601 = t594 - t150
+    t601 = -t150 + t594
     del t594
-    t602 = t591 - t145
+    t602 = -t145 + t591
     del t591
     t603 = -0.0004509462908*c6*c6 - 0.033822*s6*s6
     del c6, s6
@@ -5292,7 +5294,7 @@ def coriolis_matrix(q, qd, params=None):
     del x0
     t605 = -x2 + c5*t603
     del c5, x2
-    t606 = x1 + s5*t603
+    t606 = s5*t603 + x1
     del s5, t603, x1
     t607 = c4*t604 - s4*t605
     t608 = c4*t605 + s4*t604
@@ -5302,9 +5304,9 @@ def coriolis_matrix(q, qd, params=None):
     del c3, s3, t607, t608
     t611 = s2*t610 - c2*t609
     del c2, s2, t609, t610
-    t612 = t611 - t162
+    t612 = -t162 + t611
     del t611
-    t613 = t606 - t1
+    t613 = -t1 + t606
     del t606
     x206 = 0.5*t224
     del t224
@@ -5323,13 +5325,13 @@ def coriolis_matrix(q, qd, params=None):
     x216 = t228*x211
     x217 = t489*x209
     x218 = t508*x210
-    x219 = x216 + x217 + x218 + t429*x208
+    x219 = t429*x208 + x216 + x217 + x218
     x220 = t429*x212
     del t429
     x221 = t430*x207
     x222 = t229*x211
     x223 = t488*x209
-    x224 = x222 + x223 + t430*x208
+    x224 = t430*x208 + x222 + x223
     x225 = t430*x212
     del t430
     Cm = np.empty(shape + (6, 6))
@@ -5343,30 +5345,30 @@ def coriolis_matrix(q, qd, params=None):
     Cm[..., 1, 1] = qd2*t101 + t225*x211 + t426*x207 + t462*x208 + t485*x209 + t505*x210
     Cm[..., 1, 2] = qd3*t132 + t273*x211 + t426*x212 + t538*x208 + t554*x209 + t569*x210
     Cm[..., 1, 3] = qd4*t155 + t312*x211 + t462*x212 + t538*x207 + t585*x209 + t600*x210
-    Cm[..., 1, 4] = x213 + t361*x211 + t485*x212 + t554*x207 + t585*x208
-    Cm[..., 1, 5] = x214 + t381*x211 + t505*x212 + t569*x207 + t600*x208
+    Cm[..., 1, 4] = t361*x211 + t485*x212 + t554*x207 + t585*x208 + x213
+    Cm[..., 1, 5] = t381*x211 + t505*x212 + t569*x207 + t600*x208 + x214
     Cm[..., 2, 0] = qd1*t52 + t226*x212 + t274*x207 + t313*x208 + t362*x209 + t382*x210
     Cm[..., 2, 1] = qd2*t94 + t226*x211 + t427*x207 + t463*x208 + t486*x209 + t506*x210
     Cm[..., 2, 2] = qd3*t126 + t274*x211 + t427*x212 + t539*x208 + t555*x209 + t570*x210
     Cm[..., 2, 3] = qd4*t150 + t313*x211 + t463*x212 + t539*x207 + t586*x209 + t601*x210
-    Cm[..., 2, 4] = x213 + t362*x211 + t486*x212 + t555*x207 + t586*x208
-    Cm[..., 2, 5] = x214 + t382*x211 + t506*x212 + t570*x207 + t601*x208
+    Cm[..., 2, 4] = t362*x211 + t486*x212 + t555*x207 + t586*x208 + x213
+    Cm[..., 2, 5] = t382*x211 + t506*x212 + t570*x207 + t601*x208 + x214
     Cm[..., 3, 0] = qd1*t44 + t227*x212 + t275*x207 + t314*x208 + t363*x209 + t383*x210
     Cm[..., 3, 1] = qd2*t87 + t227*x211 + t428*x207 + t464*x208 + t487*x209 + t507*x210
     Cm[..., 3, 2] = qd3*t119 + t275*x211 + t428*x212 + t540*x208 + t556*x209 + t571*x210
     Cm[..., 3, 3] = qd4*t145 + t314*x211 + t464*x212 + t540*x207 + t587*x209 + t602*x210
-    Cm[..., 3, 4] = x213 + t363*x211 + t487*x212 + t556*x207 + t587*x208
-    Cm[..., 3, 5] = x214 + t383*x211 + t507*x212 + t571*x207 + t602*x208
+    Cm[..., 3, 4] = t363*x211 + t487*x212 + t556*x207 + t587*x208 + x213
+    Cm[..., 3, 5] = t383*x211 + t507*x212 + t571*x207 + t602*x208 + x214
     Cm[..., 4, 0] = qd1*t36 + t228*x207 + t228*x208 + t228*x212 + t365*x209 + t384*x210
-    Cm[..., 4, 1] = x215 + x219 + qd2*t80
-    Cm[..., 4, 2] = x219 + x220 + qd3*t80
-    Cm[..., 4, 3] = x215 + x216 + x217 + x218 + x220 + qd4*t80
+    Cm[..., 4, 1] = qd2*t80 + x215 + x219
+    Cm[..., 4, 2] = qd3*t80 + x219 + x220
+    Cm[..., 4, 3] = qd4*t80 + x215 + x216 + x217 + x218 + x220
     Cm[..., 4, 4] = t365*x211 + t489*x207 + t489*x208 + t489*x212 + t604*x210
     Cm[..., 4, 5] = t384*x211 + t508*x207 + t508*x208 + t508*x212 + t604*x209
     Cm[..., 5, 0] = qd1*t31 + t229*x207 + t229*x208 + t229*x212 + t364*x209
-    Cm[..., 5, 1] = x221 + x224 + qd2*t75
-    Cm[..., 5, 2] = x224 + x225 + qd3*t75
-    Cm[..., 5, 3] = x221 + x222 + x223 + x225 + qd4*t75
+    Cm[..., 5, 1] = qd2*t75 + x221 + x224
+    Cm[..., 5, 2] = qd3*t75 + x224 + x225
+    Cm[..., 5, 3] = qd4*t75 + x221 + x222 + x223 + x225
     Cm[..., 5, 4] = qd5*t0 + t364*x211 + t488*x207 + t488*x208 + t488*x212
     Cm[..., 5, 5] = 0.0
     return Cm
@@ -5436,11 +5438,11 @@ def forward_kinematics(q, params=None):
     x25 = c5*x24
     x26 = x3 + x7
     del x3, x7
-    x27 = x1 - c1*x12
+    x27 = -c1*x12 + x1
     del x1
     x28 = x15 + x17
     del x15, x17
-    x29 = x13 - s1*x12
+    x29 = -s1*x12 + x13
     del x12, x13
     x30 = c4*x22 + s4*x21
     del c4, s4, x21, x22
@@ -5523,13 +5525,13 @@ def kinetic_energy(q, qd, params=None):
     t11 = 0.111172755531 + 0.12999255384415*c5*c5 + s5*t5
     del t5
     x3 = c4*t4
-    t12 = x3 - s4*t7
+    t12 = -s4*t7 + x3
     x4 = s4*t4
     del t4
     x5 = -x4
     t13 = -x5 - c4*t9
     t14 = -c4*t10 - s4*t8
-    t15 = x4 + c4*t7
+    t15 = c4*t7 + x4
     del t7, x4
     t16 = -x3 - s4*t9
     del t9
@@ -5544,35 +5546,35 @@ def kinetic_energy(q, qd, params=None):
     t21 = 0.004095 + c4*t15 - s4*t16
     del t15, t16
     t22 = 0.051322656825 + t17
-    t23 = 0.59565195167475 + t11 - x7
+    t23 = 0.59565195167475 - x7 + t11
     del x7
     x8 = 0.017784735*c4
     x9 = c3*x8
-    t24 = x9 - s3*t18
+    t24 = -s3*t18 + x9
     x10 = s3*x8
     del x8
-    t25 = x10 + c3*t18
+    t25 = c3*t18 + x10
     del t18
     x11 = s3*t20
     t26 = -x11 + c3*t19
     x12 = c3*t20
     del t20
-    t27 = x12 - s3*t21
+    t27 = -s3*t21 + x12
     x13 = c3*t14
-    x14 = x13 - s3*t22
+    x14 = -s3*t22 + x13
     t28 = x14
-    t29 = x12 + s3*t19
+    t29 = s3*t19 + x12
     del t19, x12
-    t30 = x11 + c3*t21
+    t30 = c3*t21 + x11
     del t21, x11
     x15 = s3*t14
     del t14
-    x16 = x15 + c3*t22
+    x16 = c3*t22 + x15
     del t22
     t31 = x16
     t32 = -4.4329225 + t25
     x17 = -0.85*t25
-    t33 = 1.809023971711 + x17 + c3*t26 - s3*t27
+    t33 = 1.809023971711 + c3*t26 - s3*t27 + x17
     t34 = 0.425*t24 + c3*t27 + s3*t26
     del t26, t27
     x18 = 0.1197*t24
@@ -5601,28 +5603,28 @@ def kinetic_energy(q, qd, params=None):
     del x14, x18
     t45 = x16 + x19
     del x16, x19
-    t46 = t23 - 0.425*t25
+    t46 = -0.425*t25 + t23
     t47 = -x20 + s2*t25
     del t25, x20
     t48 = -0.13585*t47 + s2*t45 - c2*t44
     del t44, t45, t47
-    t49 = t11 - 0.00697606230375*s4
+    t49 = -0.00697606230375*s4 + t11
     t50 = -x10 - c3*x6
     del x10
-    t51 = x9 - s3*x6
+    t51 = -s3*x6 + x9
     del x6, x9
-    t52 = x13 + 0.1197*t51 - s3*t17
+    t52 = 0.1197*t51 - s3*t17 + x13
     del x13
-    t53 = x15 - 0.1197*t50 + c3*t17
+    t53 = -0.1197*t50 + c3*t17 + x15
     del t17, x15
-    t54 = t49 + 0.425*t50
+    t54 = 0.425*t50 + t49
     t55 = -c2*t51 - s2*t50
     del t50, t51
     t56 = -0.13585*t55 + s2*t53 - c2*t52
     del t52, t53, t55
-    t57 = x5 + c4*t2
+    t57 = c4*t2 + x5
     del x5
-    t58 = x3 + s4*t2
+    t58 = s4*t2 + x3
     del x3
     t59 = c3*t57 - s3*t58
     t60 = c3*t58 + s3*t57
@@ -5641,10 +5643,10 @@ def kinetic_energy(q, qd, params=None):
     t66 = s2*t65 - c2*t64
     del c2, s2, t64, t65
     x22 = 0.0171364731454*qd6
-    x23 = c5*x22 + qd5*t6
+    x23 = qd5*t6 + c5*x22
     x24 = 0.0171364731454*c5
     del c5
-    x25 = qd1*(qd1*t43 + qd2*t42 + qd3*t48 + qd4*t56 + qd5*t61 + qd6*t66) + qd2*(x23 + qd1*t42 + qd2*t38 + qd3*t46 + qd4*t54) + qd3*(x23 + qd1*t48 + qd2*t46 + qd3*t23 + qd4*t49) + qd4*(x23 + qd1*t56 + qd2*t54 + qd3*t49 + qd4*t11) + qd5*(qd1*t61 + qd2*t6 + qd3*t6 + qd4*t6 + qd5*t2) + qd6*(x22 + qd1*t66 + qd2*x24 + qd3*x24 + qd4*x24)
+    x25 = qd1*(qd1*t43 + qd2*t42 + qd3*t48 + qd4*t56 + qd5*t61 + qd6*t66) + qd2*(qd1*t42 + qd2*t38 + qd3*t46 + qd4*t54 + x23) + qd3*(qd1*t48 + qd2*t46 + qd3*t23 + qd4*t49 + x23) + qd4*(qd1*t56 + qd2*t54 + qd3*t49 + qd4*t11 + x23) + qd5*(qd1*t61 + qd2*t6 + qd3*t6 + qd4*t6 + qd5*t2) + qd6*(qd1*t66 + qd2*x24 + qd3*x24 + qd4*x24 + x22)
     del qd1, qd2, qd3, qd4, qd5, qd6, t11, t2, t23, t38, t42, t43, t46, t48, t49, t54, t56, t6, t61, t66, x22, x23, x24
     k = np.empty(shape + (1,))
     k[..., 0] = 0.5*x25
@@ -5672,7 +5674,7 @@ def potential_energy(q, params=None):
     del q4
     x0 = c2*s3
     x1 = c3*s2
-    x2 = c4*(s2*s3 - c2*c3) + s4*(x0 + x1)
+    x2 = (s2*s3 - c2*c3)*c4 + (x0 + x1)*s4
     del c2, c3, c4, s3, s4
     x3 = x0 + x1
     del x0, x1
@@ -5722,13 +5724,14 @@ def regressor(q, qd, qdd, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    t0 = -c2*qd1
+    t0 = -qd1*c2
     t1 = qd1*s2
-    x0 = c2*qdd1
+    x0 = qdd1*c2
     x1 = qd2*t1
-    t2 = x1 - x0
+    t2 = -x0 + x1
     x2 = qd2*t0
-    t3 = -x2 + qdd1*s2
+    x3 = -x2
+    t3 = qdd1*s2 + x3
     t4 = -9.81*c2 + 0.13585*qdd1*s2
     t5 = 9.81*s2 + 0.13585*x0
     del x0
@@ -5736,104 +5739,104 @@ def regressor(q, qd, qdd, params=None):
     t7 = c3*t0 + s3*t1
     t8 = c3*t1 - s3*t0
     t9 = qd2 + qd3
-    t10 = c3*t2 + qd3*t8 + s3*t3
+    t10 = qd3*t8 + c3*t2 + s3*t3
     t11 = c3*t3 - qd3*t7 - s3*t2
     t12 = qdd2 + qdd3
     del qdd3
-    x3 = t0*t1
-    x129 = t3 + x2
-    x130 = qdd2 - x3
-    x4 = t4 - 0.1197*x129 + 0.425*x130
-    del x129, x130
-    x5 = t0*t0
+    x4 = t0*t0
+    x5 = -0.1197*t1 + 0.425*qd2
+    x6 = 0.425*x4 + 0.1197*t2 + qd2*x5 + t5
+    x7 = t0*t1
     del t0
-    x6 = -0.1197*t1 + 0.425*qd2
-    x7 = t5 + 0.425*x5 + 0.1197*t2 + qd2*x6
-    t13 = c3*x4 + s3*x7
-    t14 = c3*x7 - s3*x4
-    del x4, x7
-    t15 = t6 - 0.425*t2 + 0.1197*x5 - t1*x6
-    del x6
+    x128 = t3 + x2
+    x129 = qdd2 - x7
+    x8 = -0.1197*x128 + 0.425*x129 + t4
+    del x128, x129
+    t13 = c3*x8 + s3*x6
+    t14 = c3*x6 - s3*x8
+    del x6, x8
+    t15 = -0.425*t2 + 0.1197*x4 - t1*x5 + t6
+    del x5
     t16 = c4*t8 - s4*t7
     t17 = -c4*t7 - s4*t8
     t18 = qd4 + t9
-    t19 = c4*t11 + qd4*t17 - s4*t10
-    t20 = -c4*t10 - qd4*t16 - s4*t11
+    t19 = qd4*t17 + c4*t11 - s4*t10
+    t20 = -qd4*t16 - c4*t10 - s4*t11
     t21 = qdd4 + t12
     del qdd4
-    x8 = t7*t7
-    x9 = t9*t9
-    x131 = x8 + x9
-    x10 = t14 + 0.39225*x131
+    x9 = t7*t7
+    x10 = t9*t9
+    x130 = x10 + x9
+    x11 = 0.39225*x130 + t14
+    del x130
+    x12 = t7*t8
+    x131 = -x12 + t12
+    x13 = 0.39225*x131 + t13
     del x131
-    x11 = t7*t8
-    x132 = t12 - x11
-    x12 = t13 + 0.39225*x132
+    t22 = c4*x11 - s4*x13
+    t23 = -c4*x13 - s4*x11
+    del x11, x13
+    x14 = t8*t9
+    x132 = t10 + x14
+    t24 = -0.39225*x132 + t15
     del x132
-    t22 = c4*x10 - s4*x12
-    t23 = -c4*x12 - s4*x10
-    del x10, x12
-    x13 = t8*t9
-    x133 = t10 + x13
-    t24 = t15 - 0.39225*x133
-    del x133
     t25 = c5*t16 + s5*t18
     t26 = c5*t18 - s5*t16
     t27 = qd5 - t17
-    t28 = c5*t19 + qd5*t26 + s5*t21
+    t28 = qd5*t26 + c5*t19 + s5*t21
     t29 = c5*t21 - qd5*t25 - s5*t19
-    x14 = -t20
-    t30 = qdd5 + x14
+    t30 = qdd5 - t20
     del qdd5
-    x15 = t16*t18
-    x134 = t20 + x15
-    x16 = t22 + 0.093*x134
+    x15 = t16*t16
+    x16 = t17*t17
+    x133 = x15 + x16
+    x17 = -0.093*x133 + t24
+    del x133
+    x18 = t16*t18
+    x134 = t20 + x18
+    x19 = 0.093*x134 + t22
     del x134
-    x17 = t16*t16
-    x18 = t17*t17
-    x135 = x17 + x18
-    x19 = t24 - 0.093*x135
-    del x135
-    t31 = c5*x16 + s5*x19
-    t32 = c5*x19 - s5*x16
-    del x16, x19
+    t31 = c5*x19 + s5*x17
+    t32 = c5*x17 - s5*x19
+    del x17, x19
     x20 = t17*t18
-    x136 = t19 - x20
-    t33 = -t23 + 0.093*x136
-    del x136
+    x135 = -x20 + t19
+    t33 = -t23 + 0.093*x135
+    del x135
     t34 = c6*t25 - s6*t27
     t35 = -c6*t27 - s6*t25
     t36 = qd6 + t26
-    t37 = c6*t28 + qd6*t35 - s6*t30
-    t38 = -c6*t30 - qd6*t34 - s6*t28
+    t37 = qd6*t35 + c6*t28 - s6*t30
+    t38 = -qd6*t34 - c6*t30 - s6*t28
     t39 = qdd6 + t29
     del qdd6
     x21 = t25*t27
-    x137 = t29 + x21
-    x22 = t31 + 0.09465*x137
-    del x137
+    x136 = t29 + x21
+    x22 = 0.09465*x136 + t31
+    del x136
     x23 = t25*t25
     x24 = t26*t26
-    x138 = x23 + x24
-    x25 = t33 - 0.09465*x138
-    del x138
+    x137 = x23 + x24
+    x25 = -0.09465*x137 + t33
+    del x137
     t40 = c6*x22 - s6*x25
     t41 = -c6*x25 - s6*x22
     del x22, x25
     x26 = t26*t27
-    x139 = x26 - t28
-    t42 = t32 + 0.09465*x139
-    del x139
+    x138 = -t28 + x26
+    t42 = 0.09465*x138 + t32
+    del x138
     t43 = x1
-    t44 = -x2
+    t44 = x3
+    del x3
     x27 = c2*t5 + s2*t4
     t45 = -x27
     x28 = qd2*qd2
     x29 = t1*t1
     del t1
     t46 = -x28 - x29
-    t47 = qdd2 + x3
-    t48 = x2 - t3
+    t47 = qdd2 + x7
+    t48 = -t3 + x2
     x30 = c2*t47
     del t47
     t49 = -x30 - s2*t46
@@ -5842,291 +5845,288 @@ def regressor(q, qd, qdd, params=None):
     del t49
     t51 = t3 + x2
     del x2
-    t52 = x1 - t2
+    t52 = -t2 + x1
     t53 = -c2*t52 - s2*t51
-    t54 = x27 - 0.13585*t53
+    t54 = -0.13585*t53 + x27
     del t53, x27
-    x31 = -x3
-    del x3
-    t55 = qdd2 + x31
-    t56 = x28 + x5
+    t55 = qdd2 - x7
+    t56 = x28 + x4
     t57 = -t2 - x1
     del x1
-    x32 = s2*t55
+    x31 = s2*t55
     del t55
-    t58 = -x32 - c2*t56
+    t58 = -x31 - c2*t56
     del t56
     t59 = -0.13585*t58 + c2*t6
     del t58, t6
-    t60 = x31
-    del x31
-    x33 = s2*t44
+    t60 = -x7
+    del x7
+    x32 = s2*t44
     del t44
-    t61 = -x33 - c2*t2
+    t61 = -x32 - c2*t2
     del t2
-    t62 = x28 - x5
+    x33 = -x28
+    del x28
+    t62 = -x33 - x4
     t63 = -x30 + s2*t62
     del t62, x30
-    x34 = -x29
-    del x29
-    t64 = -x34 - x5
-    del x5
+    t64 = -x4 + x29
+    del x4
     t65 = s2*t57 - c2*t48
     del t48, t57
-    x35 = c2*t43
+    x34 = c2*t43
     del t43
-    t66 = x33 - x35
-    del x33
-    t67 = x28 + x34
-    del x28, x34
-    t68 = -x32 - c2*t67
-    del t67, x32
-    t69 = x35 + s2*t3
-    del t3, x35
-    x36 = s3*t14
-    t70 = -x36 + c3*t13
-    x37 = c3*t14 + s3*t13
-    t71 = x37
+    t66 = -x34 + x32
+    del x32
+    t67 = -x29 - x33
+    del x29, x33
+    t68 = -x31 - c2*t67
+    del t67, x31
+    t69 = s2*t3 + x34
+    del t3, x34
+    x35 = s3*t14
+    t70 = -x35 + c3*t13
+    x36 = c3*t14 + s3*t13
+    t71 = x36
     t72 = -0.425*t15 + 0.1197*t71
-    x38 = s2*t70
-    t73 = -x38 - c2*t71
+    x37 = s2*t70
+    t73 = -x37 - c2*t71
     del t71
-    t74 = -0.13585*t73 - 0.1197*x38 - c2*t72
-    del t72, t73, x38
-    x39 = t8*t8
+    t74 = -0.13585*t73 - 0.1197*x37 - c2*t72
+    del t72, t73, x37
+    x38 = t8*t8
     del t8
-    t75 = -x39 - x9
-    t76 = t12 + x11
+    t75 = -x10 - x38
+    t76 = t12 + x12
     t77 = -t11 + t7*t9
-    x40 = s3*t76
-    t78 = -x40 + c3*t75
-    x41 = c3*t76
+    x39 = s3*t76
+    t78 = -x39 + c3*t75
+    x40 = c3*t76
     del t76
-    t79 = x41 + s3*t75
+    t79 = s3*t75 + x40
     del t75
-    x42 = s3*t15
-    t80 = x42 - 0.425*t77 + 0.1197*t79
-    x43 = c3*t15
+    x41 = s3*t15
+    t80 = -0.425*t77 + 0.1197*t79 + x41
+    x42 = c3*t15
     del t15
-    t81 = -x43 - 0.1197*t78
-    t82 = t14 + 0.425*t78
+    t81 = -x42 - 0.1197*t78
+    t82 = 0.425*t78 + t14
     t83 = -c2*t79 - s2*t78
     del t78, t79
     t84 = -0.13585*t83 + s2*t81 - c2*t80
     del t80, t81, t83
-    x44 = t7*t9
+    x43 = t7*t9
     del t7, t9
-    t85 = t11 + x44
-    t86 = x13 - t10
-    t87 = -x39 - x8
+    t85 = t11 + x43
+    t86 = -t10 + x14
+    t87 = -x38 - x9
     t88 = c3*t85 - s3*t86
     t89 = c3*t86 + s3*t85
-    t90 = -x37 - 0.425*t87 + 0.1197*t89
-    del t87, x37
-    t91 = -x36 - 0.1197*t88 + c3*t13
-    del x36
+    t90 = -x36 - 0.425*t87 + 0.1197*t89
+    del t87, x36
+    t91 = -x35 - 0.1197*t88 + c3*t13
+    del x35
     t92 = -c2*t89 - s2*t88
     del t89
     t93 = -0.13585*t92 + s2*t91 - c2*t90
     del t90, t91, t92
-    x45 = -x11
-    del x11
-    t94 = t12 + x45
-    t95 = x8 + x9
-    t96 = -t10 - x13
-    x46 = c3*t94
-    t97 = x46 - s3*t95
-    x47 = s3*t94
+    x44 = -x12
+    del x12
+    t94 = t12 + x44
+    t95 = x10 + x9
+    t96 = -t10 - x14
+    x45 = c3*t94
+    t97 = -s3*t95 + x45
+    x46 = s3*t94
     del t94
-    t98 = x47 + c3*t95
+    t98 = c3*t95 + x46
     del t95
-    t99 = -x43 - 0.425*t96 + 0.1197*t98
-    del x43
-    t100 = -x42 - 0.1197*t97
+    t99 = -x42 - 0.425*t96 + 0.1197*t98
     del x42
-    t101 = t13 + 0.425*t97
+    t100 = -x41 - 0.1197*t97
+    del x41
+    t101 = 0.425*t97 + t13
     t102 = -c2*t98 - s2*t97
     del t97, t98
     t103 = -0.13585*t102 + s2*t100 - c2*t99
     del t100, t102, t99
-    t104 = x44
+    t104 = x43
+    del x43
+    t105 = x44
     del x44
-    t105 = x45
-    del x45
-    x48 = s3*t104
-    t106 = -x48 + c3*t10
-    x49 = c3*t104
+    x47 = s3*t104
+    t106 = -x47 + c3*t10
+    x48 = c3*t104
     del t104
-    t107 = x49 + s3*t10
+    t107 = s3*t10 + x48
     del t10
     t108 = s2*t107 - c2*t106
     del t106, t107
-    x50 = -x9
-    del x9
-    t109 = -x50 - x8
-    t110 = x41 - s3*t109
-    del x41
-    t111 = x40 + c3*t109
-    del t109, x40
+    x49 = -x10
+    del x10
+    t109 = -x49 - x9
+    t110 = -s3*t109 + x40
+    del x40
+    t111 = c3*t109 + x39
+    del t109, x39
     t112 = s2*t111 - c2*t110
     del t110, t111
-    t113 = x39 - x8
-    del x8
+    t113 = -x9 + x38
+    del x9
     t114 = c3*t77 - s3*t96
     t115 = c3*t96 + s3*t77
     del t77, t96
     t116 = s2*t115 - c2*t114
     del t114, t115
-    t117 = x13
-    del x13
-    x51 = c3*t117
-    t118 = x48 + x51
-    del x48
-    x52 = -s3*t117
+    t117 = x14
+    del x14
+    x50 = c3*t117
+    t118 = x47 + x50
+    del x47
+    x51 = -s3*t117
     del t117
-    t119 = -x49 - x52
-    del x49
+    t119 = -x48 - x51
+    del x48
     t120 = s2*t119 - c2*t118
     del t118, t119
-    t121 = -x39 - x50
-    del x39, x50
-    t122 = x47 + c3*t121
-    del x47
-    t123 = -x46 + s3*t121
-    del t121, x46
+    t121 = -x38 - x49
+    del x38, x49
+    t122 = c3*t121 + x46
+    del x46
+    t123 = -x45 + s3*t121
+    del t121, x45
     t124 = s2*t123 - c2*t122
     del t122, t123
-    t125 = -x51 - s3*t11
-    del x51
-    t126 = x52 + c3*t11
-    del t11, x52
+    t125 = -x50 - s3*t11
+    del x50
+    t126 = c3*t11 + x51
+    del t11, x51
     t127 = s2*t126 - c2*t125
     del t125, t126
     t128 = -c4*t23 - s4*t22
-    x53 = c4*t22 - s4*t23
-    t129 = x53
-    x54 = c3*t128
-    t130 = x54 - s3*t129
-    x55 = s3*t128
-    t131 = x55 + c3*t129
+    x52 = c4*t22 - s4*t23
+    t129 = x52
+    x53 = c3*t128
+    t130 = -s3*t129 + x53
+    x54 = s3*t128
+    t131 = c3*t129 + x54
     del t129
-    x56 = 0.39225*t24
-    t132 = -0.425*t24 + 0.1197*t131 - c3*x56
-    t133 = -0.1197*t130 - s3*x56
-    del x56
-    x57 = 0.39225*t128
+    x55 = 0.39225*t24
+    t132 = -0.425*t24 + 0.1197*t131 - c3*x55
+    t133 = -0.1197*t130 - s3*x55
+    del x55
+    x56 = 0.39225*t128
     del t128
-    t134 = x57 + 0.425*t130
+    t134 = 0.425*t130 + x56
     t135 = -c2*t131 - s2*t130
     del t130, t131
     t136 = -0.13585*t135 + s2*t133 - c2*t132
     del t132, t133, t135
-    x58 = t18*t18
+    x57 = t18*t18
     del t18
-    t137 = -x18 - x58
-    x59 = t16*t17
+    t137 = -x16 - x57
+    x58 = t16*t17
     del t16, t17
-    t138 = t21 + x59
-    t139 = x14 + x15
-    del x14
-    x60 = c4*t138
-    t140 = -x60 - s4*t137
-    x61 = s4*t138
+    t138 = t21 + x58
+    t139 = -t20 + x18
+    x59 = c4*t138
+    t140 = -x59 - s4*t137
+    x60 = s4*t138
     del t138
-    t141 = -x61 + c4*t137
+    t141 = -x60 + c4*t137
     del t137
-    x62 = c4*t24
-    t142 = x62 - 0.39225*t139
-    x63 = s4*t24
+    x61 = c4*t24
+    t142 = -0.39225*t139 + x61
+    x62 = s4*t24
     del t24
-    t143 = x63
-    t144 = t23 + 0.39225*t140
+    t143 = x62
+    t144 = 0.39225*t140 + t23
     t145 = c3*t140 - s3*t141
     t146 = c3*t141 + s3*t140
     del t140, t141
     t147 = -0.425*t139 + 0.1197*t146 + c3*t142 - s3*t143
     t148 = -0.1197*t145 + c3*t143 + s3*t142
     del t142, t143
-    t149 = t144 + 0.425*t145
+    t149 = 0.425*t145 + t144
     t150 = -c2*t146 - s2*t145
     del t145, t146
     t151 = -0.13585*t150 + s2*t148 - c2*t147
     del t147, t148, t150
-    t152 = t20 + x15
-    t153 = x20 - t19
-    t154 = -x17 - x18
+    t152 = t20 + x18
+    t153 = -t19 + x20
+    t154 = -x15 - x16
     t155 = -c4*t153 - s4*t152
     t156 = c4*t152 - s4*t153
-    t157 = -x53 - 0.39225*t154
-    del x53
+    t157 = -x52 - 0.39225*t154
+    del x52
     t158 = c3*t155 - s3*t156
     t159 = c3*t156 + s3*t155
     del t156
-    t160 = -x55 - 0.425*t154 + 0.1197*t159 + c3*t157
-    del t154, x55
-    t161 = x54 - 0.1197*t158 + s3*t157
-    del t157, x54
-    x64 = 0.39225*t155
+    t160 = -x54 - 0.425*t154 + 0.1197*t159 + c3*t157
+    del t154, x54
+    t161 = -0.1197*t158 + s3*t157 + x53
+    del t157, x53
+    x63 = 0.39225*t155
     del t155
-    t162 = x64 + 0.425*t158
+    t162 = 0.425*t158 + x63
     t163 = -c2*t159 - s2*t158
     del t158, t159
     t164 = -0.13585*t163 + s2*t161 - c2*t160
     del t160, t161, t163
-    t165 = t21 - x59
-    t166 = x17 + x58
+    t165 = -x58 + t21
+    t166 = x15 + x57
     t167 = -t19 - x20
-    x65 = s4*t165
-    t168 = -x65 - c4*t166
-    x66 = c4*t165
+    x64 = s4*t165
+    t168 = -x64 - c4*t166
+    x65 = c4*t165
     del t165
-    t169 = x66 - s4*t166
+    t169 = -s4*t166 + x65
     del t166
-    t170 = x63 - 0.39225*t167
-    del x63
-    t171 = -x62
+    t170 = -0.39225*t167 + x62
     del x62
-    t172 = t22 + 0.39225*t168
+    t171 = -x61
+    del x61
+    t172 = 0.39225*t168 + t22
     t173 = c3*t168 - s3*t169
     t174 = c3*t169 + s3*t168
     del t168, t169
     t175 = -0.425*t167 + 0.1197*t174 + c3*t170 - s3*t171
     t176 = -0.1197*t173 + c3*t171 + s3*t170
     del t170, t171
-    t177 = t172 + 0.425*t173
+    t177 = 0.425*t173 + t172
     t178 = -c2*t174 - s2*t173
     del t173, t174
     t179 = -0.13585*t178 + s2*t176 - c2*t175
     del t175, t176, t178
-    t180 = x15
-    del x15
-    t181 = -x59
-    del x59
-    x67 = c4*t180
-    t182 = -x67 - s4*t19
-    x68 = s4*t180
+    t180 = x18
+    del x18
+    t181 = -x58
+    del x58
+    x66 = c4*t180
+    t182 = -x66 - s4*t19
+    x67 = s4*t180
     del t180
-    t183 = -x68 + c4*t19
+    t183 = -x67 + c4*t19
     del t19
     t184 = c3*t182 - s3*t183
     t185 = c3*t183 + s3*t182
     del t182, t183
     t186 = s2*t185 - c2*t184
     del t184, t185
-    x69 = -x58
-    del x58
-    t187 = -x17 - x69
-    t188 = -x61 - c4*t187
-    del x61
-    t189 = x60 - s4*t187
-    del t187, x60
+    x68 = -x57
+    del x57
+    t187 = -x15 - x68
+    t188 = -x60 - c4*t187
+    del x60
+    t189 = -s4*t187 + x59
+    del t187, x59
     t190 = c3*t188 - s3*t189
     t191 = c3*t189 + s3*t188
     del t188, t189
     t192 = s2*t191 - c2*t190
     del t190, t191
-    t193 = x18 - x17
-    del x17
+    t193 = -x15 + x16
+    del x15
     t194 = -c4*t167 - s4*t139
     t195 = c4*t139 - s4*t167
     del t139, t167
@@ -6137,55 +6137,55 @@ def regressor(q, qd, qdd, params=None):
     del t196, t197
     t199 = x20
     del x20
-    x70 = -s4*t199
-    t200 = x67 + x70
-    del x67
-    x71 = c4*t199
+    x69 = -s4*t199
+    t200 = x66 + x69
+    del x66
+    x70 = c4*t199
     del t199
-    t201 = x68 + x71
-    del x68
+    t201 = x67 + x70
+    del x67
     t202 = c3*t200 - s3*t201
     t203 = c3*t201 + s3*t200
     del t200, t201
     t204 = s2*t203 - c2*t202
     del t202, t203
-    t205 = -x18 - x69
-    del x18, x69
-    t206 = x66 - s4*t205
-    del x66
-    t207 = x65 + c4*t205
-    del t205, x65
+    t205 = -x16 - x68
+    del x16, x68
+    t206 = -s4*t205 + x65
+    del x65
+    t207 = c4*t205 + x64
+    del t205, x64
     t208 = c3*t206 - s3*t207
     t209 = c3*t207 + s3*t206
     del t206, t207
     t210 = s2*t209 - c2*t208
     del t208, t209
-    t211 = -x70 - c4*t20
-    del x70
-    t212 = -x71 - s4*t20
-    del t20, x71
+    t211 = -x69 - c4*t20
+    del x69
+    t212 = -x70 - s4*t20
+    del t20, x70
     t213 = c3*t211 - s3*t212
     t214 = c3*t212 + s3*t211
     del t211, t212
     t215 = s2*t214 - c2*t213
     del t213, t214
     t216 = c5*t31 - s5*t32
-    x72 = c5*t32 + s5*t31
-    t217 = x72
-    x73 = c4*t33
-    x74 = s4*t216
-    t218 = x73 - x74
-    x75 = c4*t216
-    x76 = s4*t33
-    t219 = x75 + x76
-    x140 = x75 + x76
-    del x75, x76
-    t220 = -0.39225*t217 - 0.093*x140
+    x71 = c5*t32 + s5*t31
+    t217 = x71
+    x72 = c4*t33
+    x73 = s4*t216
+    t218 = -x73 + x72
+    x74 = c4*t216
+    x75 = s4*t33
+    t219 = x74 + x75
+    x139 = x74 + x75
+    del x74, x75
+    t220 = -0.39225*t217 - 0.093*x139
+    del x139
+    x140 = -x73 + x72
+    del x72, x73
+    t221 = 0.093*x140
     del x140
-    x141 = x73 - x74
-    del x73, x74
-    t221 = 0.093*x141
-    del x141
     t222 = c3*t218 - s3*t219
     t223 = c3*t219 + s3*t218
     del t219
@@ -6193,39 +6193,39 @@ def regressor(q, qd, qdd, params=None):
     del t217
     t225 = -0.1197*t222 + c3*t221 + s3*t220
     del t220, t221
-    x77 = 0.39225*t218
+    x76 = 0.39225*t218
     del t218
-    t226 = x77 + 0.425*t222
+    t226 = 0.425*t222 + x76
     t227 = -c2*t223 - s2*t222
     del t222, t223
     t228 = -0.13585*t227 + s2*t225 - c2*t224
     del t224, t225, t227
-    x78 = t27*t27
+    x77 = t27*t27
     del t27
-    t229 = -x24 - x78
-    x79 = t25*t26
+    t229 = -x24 - x77
+    x78 = t25*t26
     del t25, t26
-    t230 = t30 + x79
-    t231 = x21 - t29
-    x80 = s5*t230
-    t232 = -x80 + c5*t229
-    x81 = c5*t230
+    t230 = t30 + x78
+    t231 = -t29 + x21
+    x79 = s5*t230
+    t232 = -x79 + c5*t229
+    x80 = c5*t230
     del t230
-    t233 = x81 + s5*t229
+    t233 = s5*t229 + x80
     del t229
-    x82 = s5*t33
-    t234 = x82 + 0.093*t231
+    x81 = s5*t33
+    t234 = 0.093*t231 + x81
     t235 = -t32 + 0.093*t232
-    x83 = c5*t33
+    x82 = c5*t33
     del t33
-    t236 = -x83
+    t236 = -x82
     t237 = c4*t231 - s4*t232
     t238 = c4*t232 + s4*t231
     del t232
     t239 = -0.39225*t233 - c4*t235 - s4*t234
     t240 = c4*t234 - s4*t235
     del t234, t235
-    t241 = t236 + 0.39225*t237
+    t241 = 0.39225*t237 + t236
     t242 = c3*t237 - s3*t238
     t243 = c3*t238 + s3*t237
     del t237, t238
@@ -6233,32 +6233,32 @@ def regressor(q, qd, qdd, params=None):
     del t233
     t245 = -0.1197*t242 + c3*t240 + s3*t239
     del t239, t240
-    t246 = t241 + 0.425*t242
+    t246 = 0.425*t242 + t241
     t247 = -c2*t243 - s2*t242
     del t242, t243
     t248 = -0.13585*t247 + s2*t245 - c2*t244
     del t244, t245, t247
-    t249 = x79 - t30
-    t250 = -x23 - x78
+    t249 = -t30 + x78
+    t250 = -x23 - x77
     t251 = t28 + x26
-    x84 = c5*t249
-    t252 = x84 - s5*t250
-    x85 = s5*t249
+    x83 = c5*t249
+    t252 = -s5*t250 + x83
+    x84 = s5*t249
     del t249
-    t253 = x85 + c5*t250
+    t253 = c5*t250 + x84
     del t250
-    t254 = x83 + 0.093*t251
-    del x83
-    t255 = t31 + 0.093*t252
-    t256 = x82
+    t254 = 0.093*t251 + x82
     del x82
+    t255 = 0.093*t252 + t31
+    t256 = x81
+    del x81
     t257 = c4*t251 - s4*t252
     t258 = c4*t252 + s4*t251
     del t252
     t259 = -0.39225*t253 - c4*t255 - s4*t254
     t260 = c4*t254 - s4*t255
     del t254, t255
-    t261 = t256 + 0.39225*t257
+    t261 = 0.39225*t257 + t256
     t262 = c3*t257 - s3*t258
     t263 = c3*t258 + s3*t257
     del t257, t258
@@ -6266,29 +6266,29 @@ def regressor(q, qd, qdd, params=None):
     del t253
     t265 = -0.1197*t262 + c3*t260 + s3*t259
     del t259, t260
-    t266 = t261 + 0.425*t262
+    t266 = 0.425*t262 + t261
     t267 = -c2*t263 - s2*t262
     del t262, t263
     t268 = -0.13585*t267 + s2*t265 - c2*t264
     del t264, t265, t267
     t269 = t29 + x21
-    t270 = x26 - t28
+    t270 = -t28 + x26
     t271 = -x23 - x24
     t272 = c5*t269 - s5*t270
     t273 = c5*t270 + s5*t269
-    t274 = -x72 + 0.093*t271
-    del x72
-    x86 = s4*t272
-    t275 = -x86 + c4*t271
-    x87 = c4*t272
+    t274 = -x71 + 0.093*t271
+    del x71
+    x85 = s4*t272
+    t275 = -x85 + c4*t271
+    x86 = c4*t272
     del t272
-    t276 = x87 + s4*t271
+    t276 = s4*t271 + x86
     del t271
-    t277 = -0.39225*t273 - 0.093*x87 - s4*t274
-    del x87
-    t278 = -0.093*x86 + c4*t274
-    del t274, x86
-    t279 = t216 + 0.39225*t275
+    t277 = -0.39225*t273 - 0.093*x86 - s4*t274
+    del x86
+    t278 = -0.093*x85 + c4*t274
+    del t274, x85
+    t279 = 0.39225*t275 + t216
     t280 = c3*t275 - s3*t276
     t281 = c3*t276 + s3*t275
     del t275, t276
@@ -6296,32 +6296,32 @@ def regressor(q, qd, qdd, params=None):
     del t273
     t283 = -0.1197*t280 + c3*t278 + s3*t277
     del t277, t278
-    t284 = t279 + 0.425*t280
+    t284 = 0.425*t280 + t279
     t285 = -c2*t281 - s2*t280
     del t280, t281
     t286 = -0.13585*t285 + s2*t283 - c2*t282
     del t282, t283, t285
     t287 = x21
     del x21
-    t288 = -x79
-    del x79
-    x88 = -s5*t287
-    t289 = x88 + c5*t28
-    x89 = c5*t287
+    t288 = -x78
+    del x78
+    x87 = -s5*t287
+    t289 = c5*t28 + x87
+    x88 = c5*t287
     del t287
-    t290 = x89 + s5*t28
+    t290 = s5*t28 + x88
     del t28
-    x90 = c4*t288
-    t291 = x90 - s4*t289
-    x91 = s4*t288
-    t292 = x91 + c4*t289
+    x89 = c4*t288
+    t291 = -s4*t289 + x89
+    x90 = s4*t288
+    t292 = c4*t289 + x90
     del t289
     t293 = c3*t291 - s3*t292
     t294 = c3*t292 + s3*t291
     del t291, t292
     t295 = s2*t294 - c2*t293
     del t293, t294
-    t296 = x23 - x24
+    t296 = -x24 + x23
     t297 = -c5*t231 - s5*t251
     t298 = c5*t251 - s5*t231
     del t231, t251
@@ -6333,14 +6333,14 @@ def regressor(q, qd, qdd, params=None):
     del t299, t300
     t303 = s2*t302 - c2*t301
     del t301, t302
-    x92 = -x78
-    del x78
-    t304 = -x23 - x92
+    x91 = -x77
+    del x77
+    t304 = -x23 - x91
     del x23
-    t305 = x81 - s5*t304
-    del x81
-    t306 = x80 + c5*t304
-    del t304, x80
+    t305 = -s5*t304 + x80
+    del x80
+    t306 = c5*t304 + x79
+    del t304, x79
     t307 = -c4*t270 - s4*t305
     t308 = c4*t305 - s4*t270
     del t305
@@ -6351,27 +6351,27 @@ def regressor(q, qd, qdd, params=None):
     del t309, t310
     t312 = -x26
     del x26
-    x93 = c5*t312
-    t313 = x93 - s5*t29
-    x94 = s5*t312
+    x92 = c5*t312
+    t313 = -s5*t29 + x92
+    x93 = s5*t312
     del t312
-    t314 = x94 + c5*t29
+    t314 = c5*t29 + x93
     del t29
-    t315 = -x90 - s4*t313
-    del x90
-    t316 = -x91 + c4*t313
-    del t313, x91
+    t315 = -x89 - s4*t313
+    del x89
+    t316 = -x90 + c4*t313
+    del t313, x90
     t317 = c3*t315 - s3*t316
     t318 = c3*t316 + s3*t315
     del t315, t316
     t319 = s2*t318 - c2*t317
     del t317, t318
-    t320 = x24 + x92
-    del x24, x92
-    t321 = x85 + c5*t320
-    del x85
-    t322 = -x84 + s5*t320
-    del t320, x84
+    t320 = x24 + x91
+    del x24, x91
+    t321 = c5*t320 + x84
+    del x84
+    t322 = -x83 + s5*t320
+    del t320, x83
     t323 = c4*t269 - s4*t321
     t324 = c4*t321 + s4*t269
     del t321
@@ -6380,10 +6380,10 @@ def regressor(q, qd, qdd, params=None):
     del t323, t324
     t327 = s2*t326 - c2*t325
     del t325, t326
-    t328 = -x88 - x93
+    t328 = -x87 - x92
+    del x87, x92
+    t329 = -x88 - x93
     del x88, x93
-    t329 = -x89 - x94
-    del x89, x94
     t330 = c4*t30 - s4*t328
     t331 = c4*t328 + s4*t30
     del t328
@@ -6393,33 +6393,33 @@ def regressor(q, qd, qdd, params=None):
     t334 = s2*t333 - c2*t332
     del t332, t333
     t335 = c6*t40 - s6*t41
-    x95 = c6*t41 + s6*t40
-    t336 = -x95
-    x96 = c5*t335
-    x97 = s5*t42
-    t337 = x96 - x97
-    x98 = c5*t42
-    x99 = s5*t335
-    t338 = x98 + x99
-    x142 = x98 + x99
-    del x98, x99
-    t339 = -0.09465*x142 + 0.093*t336
+    x94 = c6*t41 + s6*t40
+    t336 = -x94
+    x95 = c5*t335
+    x96 = s5*t42
+    t337 = -x96 + x95
+    x97 = c5*t42
+    x98 = s5*t335
+    t338 = x97 + x98
+    x141 = x97 + x98
+    del x97, x98
+    t339 = -0.09465*x141 + 0.093*t336
+    del x141
+    x142 = -x96 + x95
+    del x95, x96
+    t340 = 0.09465*x142
     del x142
-    x143 = x96 - x97
-    del x96, x97
-    t340 = 0.09465*x143
-    del x143
-    x100 = s4*t337
-    t341 = -x100 + c4*t336
-    x101 = c4*t337
+    x99 = s4*t337
+    t341 = -x99 + c4*t336
+    x100 = c4*t337
     del t337
-    t342 = x101 + s4*t336
+    t342 = s4*t336 + x100
     del t336
-    t343 = -0.39225*t338 - 0.093*x101 - s4*t339
-    del x101
-    t344 = -0.093*x100 + c4*t339
-    del t339, x100
-    t345 = t340 + 0.39225*t341
+    t343 = -0.39225*t338 - 0.093*x100 - s4*t339
+    del x100
+    t344 = -0.093*x99 + c4*t339
+    del t339, x99
+    t345 = 0.39225*t341 + t340
     t346 = c3*t341 - s3*t342
     t347 = c3*t342 + s3*t341
     del t341, t342
@@ -6427,30 +6427,30 @@ def regressor(q, qd, qdd, params=None):
     del t338
     t349 = -0.1197*t346 + c3*t344 + s3*t343
     del t343, t344
-    t350 = t345 + 0.425*t346
+    t350 = 0.425*t346 + t345
     t351 = -c2*t347 - s2*t346
     del t346, t347
     t352 = -0.13585*t351 + s2*t349 - c2*t348
     del t348, t349, t351
-    x102 = t35*t35
-    x103 = t36*t36
-    t353 = -x102 - x103
-    x104 = t34*t35
-    t354 = t39 + x104
-    x105 = t34*t36
-    t355 = x105 - t38
-    x106 = s6*t354
-    t356 = -x106 + c6*t353
-    x107 = c6*t354
+    x101 = t35*t35
+    x102 = t36*t36
+    t353 = -x101 - x102
+    x103 = t34*t35
+    t354 = t39 + x103
+    x104 = t34*t36
+    t355 = -t38 + x104
+    x105 = s6*t354
+    t356 = -x105 + c6*t353
+    x106 = c6*t354
     del t354
-    t357 = -x107 - s6*t353
+    t357 = -x106 - s6*t353
     del t353
-    x108 = s6*t42
-    t358 = x108 - 0.09465*t355
-    t359 = t41 + 0.09465*t356
-    x109 = c6*t42
+    x107 = s6*t42
+    t358 = -0.09465*t355 + x107
+    t359 = 0.09465*t356 + t41
+    x108 = c6*t42
     del t42
-    t360 = x109
+    t360 = x108
     t361 = c5*t356 - s5*t355
     t362 = c5*t355 + s5*t356
     del t356
@@ -6464,7 +6464,7 @@ def regressor(q, qd, qdd, params=None):
     t368 = -0.39225*t362 - c4*t364 - s4*t363
     t369 = c4*t363 - s4*t364
     del t363, t364
-    t370 = t365 + 0.39225*t366
+    t370 = 0.39225*t366 + t365
     t371 = c3*t366 - s3*t367
     t372 = c3*t367 + s3*t366
     del t366, t367
@@ -6472,40 +6472,40 @@ def regressor(q, qd, qdd, params=None):
     del t362
     t374 = -0.1197*t371 + c3*t369 + s3*t368
     del t368, t369
-    t375 = t370 + 0.425*t371
+    t375 = 0.425*t371 + t370
     t376 = -c2*t372 - s2*t371
     del t371, t372
     t377 = -0.13585*t376 + s2*t374 - c2*t373
     del t373, t374, t376
-    t378 = t38 + x105
-    x110 = t35*t36
+    t378 = t38 + x104
+    x109 = t35*t36
     del t35, t36
-    t379 = x110 - t37
-    x111 = t34*t34
+    t379 = -t37 + x109
+    x110 = t34*t34
     del t34
-    t380 = -x102 - x111
+    t380 = -x101 - x110
     t381 = c6*t378 - s6*t379
     t382 = -c6*t379 - s6*t378
-    t383 = -x95 - 0.09465*t380
-    del x95
-    x112 = c5*t381
-    t384 = x112 - s5*t380
-    x113 = s5*t381
+    t383 = -x94 - 0.09465*t380
+    del x94
+    x111 = c5*t381
+    t384 = -s5*t380 + x111
+    x112 = s5*t381
     del t381
-    t385 = x113 + c5*t380
+    t385 = c5*t380 + x112
     del t380
-    t386 = -0.09465*x113 + 0.093*t382 + c5*t383
-    del x113
-    t387 = t335 + 0.093*t384
-    t388 = 0.09465*x112 + s5*t383
-    del t383, x112
+    t386 = -0.09465*x112 + 0.093*t382 + c5*t383
+    del x112
+    t387 = 0.093*t384 + t335
+    t388 = 0.09465*x111 + s5*t383
+    del t383, x111
     t389 = c4*t382 - s4*t384
     t390 = c4*t384 + s4*t382
     del t382, t384
     t391 = -0.39225*t385 - c4*t387 - s4*t386
     t392 = c4*t386 - s4*t387
     del t386, t387
-    t393 = t388 + 0.39225*t389
+    t393 = 0.39225*t389 + t388
     t394 = c3*t389 - s3*t390
     t395 = c3*t390 + s3*t389
     del t389, t390
@@ -6513,25 +6513,25 @@ def regressor(q, qd, qdd, params=None):
     del t385
     t397 = -0.1197*t394 + c3*t392 + s3*t391
     del t391, t392
-    t398 = t393 + 0.425*t394
+    t398 = 0.425*t394 + t393
     t399 = -c2*t395 - s2*t394
     del t394, t395
     t400 = -0.13585*t399 + s2*t397 - c2*t396
     del t396, t397, t399
-    t401 = t39 - x104
-    t402 = x103 + x111
-    t403 = -t37 - x110
-    x114 = c6*t401
-    t404 = x114 - s6*t402
-    x115 = s6*t401
+    t401 = -x103 + t39
+    t402 = x102 + x110
+    t403 = -t37 - x109
+    x113 = c6*t401
+    t404 = -s6*t402 + x113
+    x114 = s6*t401
     del t401
-    t405 = -x115 - c6*t402
+    t405 = -x114 - c6*t402
     del t402
-    t406 = -x109 - 0.09465*t403
-    del x109
-    t407 = t40 + 0.09465*t404
-    t408 = x108
+    t406 = -x108 - 0.09465*t403
     del x108
+    t407 = 0.09465*t404 + t40
+    t408 = x107
+    del x107
     t409 = c5*t404 - s5*t403
     t410 = c5*t403 + s5*t404
     del t404
@@ -6545,7 +6545,7 @@ def regressor(q, qd, qdd, params=None):
     t416 = -0.39225*t410 - c4*t412 - s4*t411
     t417 = c4*t411 - s4*t412
     del t411, t412
-    t418 = t413 + 0.39225*t414
+    t418 = 0.39225*t414 + t413
     t419 = c3*t414 - s3*t415
     t420 = c3*t415 + s3*t414
     del t414, t415
@@ -6553,25 +6553,25 @@ def regressor(q, qd, qdd, params=None):
     del t410
     t422 = -0.1197*t419 + c3*t417 + s3*t416
     del t416, t417
-    t423 = t418 + 0.425*t419
+    t423 = 0.425*t419 + t418
     t424 = -c2*t420 - s2*t419
     del t419, t420
     t425 = -0.13585*t424 + s2*t422 - c2*t421
     del t421, t422, t424
-    t426 = x105
-    del x105
-    t427 = -x104
+    t426 = x104
     del x104
-    x116 = s6*t426
-    t428 = -x116 + c6*t37
-    x117 = c6*t426
+    t427 = -x103
+    del x103
+    x115 = s6*t426
+    t428 = -x115 + c6*t37
+    x116 = c6*t426
     del t426
-    t429 = -x117 - s6*t37
+    t429 = -x116 - s6*t37
     del t37
-    x118 = s5*t427
-    t430 = -x118 + c5*t428
-    x119 = c5*t427
-    t431 = x119 + s5*t428
+    x117 = s5*t427
+    t430 = -x117 + c5*t428
+    x118 = c5*t427
+    t431 = s5*t428 + x118
     del t428
     t432 = c4*t429 - s4*t430
     t433 = c4*t430 + s4*t429
@@ -6581,13 +6581,13 @@ def regressor(q, qd, qdd, params=None):
     del t432, t433
     t436 = s2*t435 - c2*t434
     del t434, t435
-    x120 = -x103
-    del x103
-    t437 = -x111 - x120
-    t438 = x107 - s6*t437
-    del x107
-    t439 = -x106 - c6*t437
-    del t437, x106
+    x119 = -x102
+    del x102
+    t437 = -x110 - x119
+    t438 = -s6*t437 + x106
+    del x106
+    t439 = -x105 - c6*t437
+    del t437, x105
     t440 = c5*t438 + s5*t379
     t441 = s5*t438 - c5*t379
     del t438
@@ -6599,8 +6599,8 @@ def regressor(q, qd, qdd, params=None):
     del t442, t443
     t446 = s2*t445 - c2*t444
     del t444, t445
-    t447 = x102 - x111
-    del x111
+    t447 = -x110 + x101
+    del x110
     t448 = c6*t355 - s6*t403
     t449 = -c6*t403 - s6*t355
     del t355, t403
@@ -6615,15 +6615,15 @@ def regressor(q, qd, qdd, params=None):
     del t452, t453
     t456 = s2*t455 - c2*t454
     del t454, t455
-    t457 = x110
-    del x110
-    x121 = c6*t457
-    t458 = x116 + x121
-    del x116
-    x122 = -s6*t457
+    t457 = x109
+    del x109
+    x120 = c6*t457
+    t458 = x115 + x120
+    del x115
+    x121 = -s6*t457
     del t457
-    t459 = x117 + x122
-    del x117
+    t459 = x116 + x121
+    del x116
     t460 = c5*t458 - s5*t39
     t461 = c5*t39 + s5*t458
     del t458
@@ -6635,12 +6635,12 @@ def regressor(q, qd, qdd, params=None):
     del t462, t463
     t466 = s2*t465 - c2*t464
     del t464, t465
-    t467 = -x102 - x120
-    del x102, x120
-    t468 = x115 + c6*t467
-    del x115
-    t469 = x114 - s6*t467
-    del t467, x114
+    t467 = -x101 - x119
+    del x101, x119
+    t468 = c6*t467 + x114
+    del x114
+    t469 = -s6*t467 + x113
+    del t467, x113
     t470 = c5*t468 + s5*t378
     t471 = s5*t468 - c5*t378
     del t468
@@ -6652,14 +6652,14 @@ def regressor(q, qd, qdd, params=None):
     del t472, t473
     t476 = s2*t475 - c2*t474
     del t474, t475
-    t477 = -x121 - s6*t38
-    del s6, x121
-    t478 = -x122 - c6*t38
-    del c6, t38, x122
-    t479 = x118 + c5*t477
-    del c5, x118
-    t480 = -x119 + s5*t477
-    del s5, t477, x119
+    t477 = -x120 - s6*t38
+    del s6, x120
+    t478 = -x121 - c6*t38
+    del c6, t38, x121
+    t479 = c5*t477 + x117
+    del c5, x117
+    t480 = -x118 + s5*t477
+    del s5, t477, x118
     t481 = c4*t478 - s4*t479
     t482 = c4*t479 + s4*t478
     del c4, s4, t479
@@ -6668,16 +6668,16 @@ def regressor(q, qd, qdd, params=None):
     del c3, s3, t481, t482
     t485 = s2*t484 - c2*t483
     del c2, s2, t483, t484
-    x123 = -t86
+    x122 = -t86
     del t86
-    x124 = -t85
+    x123 = -t85
     del t85
-    x125 = -t105
-    x126 = -t153
+    x124 = -t105
+    x125 = -t153
     del t153
-    x127 = -t152
+    x126 = -t152
     del t152
-    x128 = -t181
+    x127 = -t181
     Y = np.empty(shape + (6, 72))
     Y[..., 0, 0] = 0.0
     Y[..., 0, 1] = 0.0
@@ -6776,21 +6776,21 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 1, 22] = 0.425*t88
     Y[..., 1, 23] = t101
     Y[..., 1, 24] = t105
-    Y[..., 1, 25] = x123
+    Y[..., 1, 25] = x122
     Y[..., 1, 26] = t113
     Y[..., 1, 27] = t12
-    Y[..., 1, 28] = x124
-    Y[..., 1, 29] = x125
+    Y[..., 1, 28] = x123
+    Y[..., 1, 29] = x124
     Y[..., 1, 30] = t134
     Y[..., 1, 31] = t149
     Y[..., 1, 32] = t162
     Y[..., 1, 33] = t177
     Y[..., 1, 34] = t181
-    Y[..., 1, 35] = x126
+    Y[..., 1, 35] = x125
     Y[..., 1, 36] = t193
     Y[..., 1, 37] = t21
-    Y[..., 1, 38] = x127
-    Y[..., 1, 39] = x128
+    Y[..., 1, 38] = x126
+    Y[..., 1, 39] = x127
     Y[..., 1, 40] = t226
     Y[..., 1, 41] = t246
     Y[..., 1, 42] = t266
@@ -6848,22 +6848,22 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 2, 22] = 0.0
     Y[..., 2, 23] = t13
     Y[..., 2, 24] = t105
-    Y[..., 2, 25] = x123
+    Y[..., 2, 25] = x122
     Y[..., 2, 26] = t113
     Y[..., 2, 27] = t12
-    Y[..., 2, 28] = x124
-    Y[..., 2, 29] = x125
-    Y[..., 2, 30] = x57
+    Y[..., 2, 28] = x123
+    Y[..., 2, 29] = x124
+    Y[..., 2, 30] = x56
     Y[..., 2, 31] = t144
-    Y[..., 2, 32] = x64
+    Y[..., 2, 32] = x63
     Y[..., 2, 33] = t172
     Y[..., 2, 34] = t181
-    Y[..., 2, 35] = x126
+    Y[..., 2, 35] = x125
     Y[..., 2, 36] = t193
     Y[..., 2, 37] = t21
-    Y[..., 2, 38] = x127
-    Y[..., 2, 39] = x128
-    Y[..., 2, 40] = x77
+    Y[..., 2, 38] = x126
+    Y[..., 2, 39] = x127
+    Y[..., 2, 40] = x76
     Y[..., 2, 41] = t241
     Y[..., 2, 42] = t261
     Y[..., 2, 43] = t279
@@ -6930,11 +6930,11 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 3, 32] = 0.0
     Y[..., 3, 33] = t22
     Y[..., 3, 34] = t181
-    Y[..., 3, 35] = x126
+    Y[..., 3, 35] = x125
     Y[..., 3, 36] = t193
     Y[..., 3, 37] = t21
-    Y[..., 3, 38] = x127
-    Y[..., 3, 39] = x128
+    Y[..., 3, 38] = x126
+    Y[..., 3, 39] = x127
     Y[..., 3, 40] = 0.0
     Y[..., 3, 41] = t236
     Y[..., 3, 42] = t256
@@ -7155,13 +7155,14 @@ def base_regressor(q, qd, qdd, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    t0 = -c2*qd1
+    t0 = -qd1*c2
     t1 = qd1*s2
-    x0 = c2*qdd1
+    x0 = qdd1*c2
     x1 = qd2*t1
-    t2 = x1 - x0
+    t2 = -x0 + x1
     x2 = qd2*t0
-    t3 = -x2 + qdd1*s2
+    x3 = -x2
+    t3 = qdd1*s2 + x3
     t4 = -9.81*c2 + 0.13585*qdd1*s2
     t5 = 9.81*s2 + 0.13585*x0
     del x0
@@ -7169,102 +7170,102 @@ def base_regressor(q, qd, qdd, params=None):
     t7 = c3*t0 + s3*t1
     t8 = c3*t1 - s3*t0
     t9 = qd2 + qd3
-    t10 = c3*t2 + qd3*t8 + s3*t3
+    t10 = qd3*t8 + c3*t2 + s3*t3
     t11 = c3*t3 - qd3*t7 - s3*t2
     t12 = qdd2 + qdd3
     del qdd3
-    x3 = t0*t1
-    x87 = t3 + x2
-    x88 = qdd2 - x3
-    x4 = t4 - 0.1197*x87 + 0.425*x88
-    del x87, x88
-    x5 = t0*t0
+    x4 = t0*t0
+    x5 = -0.1197*t1 + 0.425*qd2
+    x6 = 0.425*x4 + 0.1197*t2 + qd2*x5 + t5
+    x7 = t0*t1
     del t0
-    x6 = -0.1197*t1 + 0.425*qd2
-    x7 = t5 + 0.425*x5 + 0.1197*t2 + qd2*x6
-    t13 = c3*x4 + s3*x7
-    t14 = c3*x7 - s3*x4
-    del x4, x7
-    t15 = t6 - 0.425*t2 + 0.1197*x5 - t1*x6
-    del x6
+    x86 = t3 + x2
+    x87 = qdd2 - x7
+    x8 = -0.1197*x86 + 0.425*x87 + t4
+    del x86, x87
+    t13 = c3*x8 + s3*x6
+    t14 = c3*x6 - s3*x8
+    del x6, x8
+    t15 = -0.425*t2 + 0.1197*x4 - t1*x5 + t6
+    del x5
     t16 = c4*t8 - s4*t7
     t17 = -c4*t7 - s4*t8
     t18 = qd4 + t9
-    t19 = c4*t11 + qd4*t17 - s4*t10
-    t20 = -c4*t10 - qd4*t16 - s4*t11
+    t19 = qd4*t17 + c4*t11 - s4*t10
+    t20 = -qd4*t16 - c4*t10 - s4*t11
     t21 = qdd4 + t12
     del qdd4
-    x8 = t7*t7
-    x9 = t9*t9
-    x89 = x8 + x9
-    x10 = t14 + 0.39225*x89
+    x9 = t7*t7
+    x10 = t9*t9
+    x88 = x10 + x9
+    x11 = 0.39225*x88 + t14
+    del x88
+    x12 = t7*t8
+    x89 = -x12 + t12
+    x13 = 0.39225*x89 + t13
     del x89
-    x11 = t7*t8
-    x90 = t12 - x11
-    x12 = t13 + 0.39225*x90
+    t22 = c4*x11 - s4*x13
+    t23 = -c4*x13 - s4*x11
+    del x11, x13
+    x14 = t8*t9
+    x90 = t10 + x14
+    t24 = -0.39225*x90 + t15
     del x90
-    t22 = c4*x10 - s4*x12
-    t23 = -c4*x12 - s4*x10
-    del x10, x12
-    x13 = t8*t9
-    x91 = t10 + x13
-    t24 = t15 - 0.39225*x91
-    del x91
     t25 = c5*t16 + s5*t18
     t26 = c5*t18 - s5*t16
     t27 = qd5 - t17
-    t28 = c5*t19 + qd5*t26 + s5*t21
+    t28 = qd5*t26 + c5*t19 + s5*t21
     t29 = c5*t21 - qd5*t25 - s5*t19
-    x14 = -t20
-    t30 = qdd5 + x14
+    t30 = qdd5 - t20
     del qdd5
-    x15 = t16*t18
-    x92 = t20 + x15
-    x16 = t22 + 0.093*x92
+    x15 = t16*t16
+    x16 = t17*t17
+    x91 = x15 + x16
+    x17 = -0.093*x91 + t24
+    del x91
+    x18 = t16*t18
+    x92 = t20 + x18
+    x19 = 0.093*x92 + t22
     del x92
-    x17 = t16*t16
-    x18 = t17*t17
-    x93 = x17 + x18
-    x19 = t24 - 0.093*x93
-    del x93
-    t31 = c5*x16 + s5*x19
-    t32 = c5*x19 - s5*x16
-    del x16, x19
+    t31 = c5*x19 + s5*x17
+    t32 = c5*x17 - s5*x19
+    del x17, x19
     x20 = t17*t18
-    x94 = t19 - x20
-    t33 = -t23 + 0.093*x94
-    del x94
+    x93 = -x20 + t19
+    t33 = -t23 + 0.093*x93
+    del x93
     t34 = c6*t25 - s6*t27
     t35 = -c6*t27 - s6*t25
     t36 = qd6 + t26
-    t37 = c6*t28 + qd6*t35 - s6*t30
-    t38 = -c6*t30 - qd6*t34 - s6*t28
+    t37 = qd6*t35 + c6*t28 - s6*t30
+    t38 = -qd6*t34 - c6*t30 - s6*t28
     t39 = qdd6 + t29
     del qdd6
     x21 = t25*t27
-    x95 = t29 + x21
-    x22 = t31 + 0.09465*x95
-    del x95
+    x94 = t29 + x21
+    x22 = 0.09465*x94 + t31
+    del x94
     x23 = t25*t25
     x24 = t26*t26
-    x96 = x23 + x24
-    x25 = t33 - 0.09465*x96
-    del x96
+    x95 = x23 + x24
+    x25 = -0.09465*x95 + t33
+    del x95
     t40 = c6*x22 - s6*x25
     t41 = -c6*x25 - s6*x22
     del x22, x25
     x26 = t26*t27
-    x97 = x26 - t28
-    t42 = t32 + 0.09465*x97
-    del x97
+    x96 = -t28 + x26
+    t42 = 0.09465*x96 + t32
+    del x96
     t43 = x1
-    t44 = -x2
+    t44 = x3
+    del x3
     x27 = qd2*qd2
     x28 = t1*t1
     del t1
     t45 = -x27 - x28
-    t46 = qdd2 + x3
-    t47 = x2 - t3
+    t46 = qdd2 + x7
+    t47 = -t3 + x2
     x29 = c2*t46
     del t46
     t48 = -x29 - s2*t45
@@ -7273,218 +7274,215 @@ def base_regressor(q, qd, qdd, params=None):
     del t48
     t50 = t3 + x2
     del t3, x2
-    t51 = x1 - t2
-    x30 = -x3
-    del x3
-    t52 = qdd2 + x30
-    t53 = x27 + x5
+    t51 = -t2 + x1
+    t52 = qdd2 - x7
+    t53 = x27 + x4
     t54 = -t2 - x1
     del x1
-    x31 = s2*t52
+    x30 = s2*t52
     del t52
-    t55 = -x31 - c2*t53
+    t55 = -x30 - c2*t53
     del t53
     t56 = -0.13585*t55 + c2*t6
     del t55, t6
-    t57 = x30
-    del x30
-    x32 = s2*t44
+    t57 = -x7
+    del x7
+    x31 = s2*t44
     del t44
-    t58 = -x32 - c2*t2
+    t58 = -x31 - c2*t2
     del t2
-    t59 = x27 - x5
+    x32 = -x27
+    del x27
+    t59 = -x32 - x4
     t60 = -x29 + s2*t59
     del t59, x29
-    x33 = -x28
-    del x28
-    t61 = -x33 - x5
-    del x5
+    t61 = -x4 + x28
+    del x4
     t62 = s2*t54 - c2*t47
     del t47, t54
-    t63 = x32 - c2*t43
-    del t43, x32
-    t64 = x27 + x33
-    del x27, x33
-    t65 = -x31 - c2*t64
-    del t64, x31
-    x34 = t8*t8
+    t63 = -c2*t43 + x31
+    del t43, x31
+    t64 = -x28 - x32
+    del x28, x32
+    t65 = -x30 - c2*t64
+    del t64, x30
+    x33 = t8*t8
     del t8
-    t66 = -x34 - x9
-    t67 = t12 + x11
+    t66 = -x10 - x33
+    t67 = t12 + x12
     t68 = -t11 + t7*t9
-    x35 = s3*t67
-    t69 = -x35 + c3*t66
-    x36 = c3*t67
+    x34 = s3*t67
+    t69 = -x34 + c3*t66
+    x35 = c3*t67
     del t67
-    t70 = x36 + s3*t66
+    t70 = s3*t66 + x35
     del t66
-    x37 = s3*t15
-    t71 = x37 - 0.425*t68 + 0.1197*t70
-    x38 = c3*t15
+    x36 = s3*t15
+    t71 = -0.425*t68 + 0.1197*t70 + x36
+    x37 = c3*t15
     del t15
-    t72 = -x38 - 0.1197*t69
-    t73 = t14 + 0.425*t69
+    t72 = -x37 - 0.1197*t69
+    t73 = 0.425*t69 + t14
     t74 = -c2*t70 - s2*t69
     del t69, t70
     t75 = -0.13585*t74 + s2*t72 - c2*t71
     del t71, t72, t74
-    x39 = t7*t9
+    x38 = t7*t9
     del t7, t9
-    t76 = t11 + x39
+    t76 = t11 + x38
     del t11
-    t77 = x13 - t10
-    x40 = -x11
-    del x11
-    t78 = t12 + x40
-    t79 = x8 + x9
-    t80 = -t10 - x13
-    x41 = c3*t78
-    t81 = x41 - s3*t79
-    x42 = s3*t78
+    t77 = -t10 + x14
+    x39 = -x12
+    del x12
+    t78 = t12 + x39
+    t79 = x10 + x9
+    t80 = -t10 - x14
+    x40 = c3*t78
+    t81 = -s3*t79 + x40
+    x41 = s3*t78
     del t78
-    t82 = x42 + c3*t79
+    t82 = c3*t79 + x41
     del t79
-    t83 = -x38 - 0.425*t80 + 0.1197*t82
-    del x38
-    t84 = -x37 - 0.1197*t81
+    t83 = -x37 - 0.425*t80 + 0.1197*t82
     del x37
-    t85 = t13 + 0.425*t81
+    t84 = -x36 - 0.1197*t81
+    del x36
+    t85 = 0.425*t81 + t13
     t86 = -c2*t82 - s2*t81
     del t81, t82
     t87 = -0.13585*t86 + s2*t84 - c2*t83
     del t83, t84, t86
-    t88 = x39
+    t88 = x38
+    del x38
+    t89 = x39
     del x39
-    t89 = x40
-    del x40
-    x43 = s3*t88
-    t90 = -x43 + c3*t10
-    x44 = c3*t88
+    x42 = s3*t88
+    t90 = -x42 + c3*t10
+    x43 = c3*t88
     del t88
-    t91 = x44 + s3*t10
+    t91 = s3*t10 + x43
     del t10
     t92 = s2*t91 - c2*t90
     del t90, t91
-    x45 = -x9
-    del x9
-    t93 = -x45 - x8
-    t94 = x36 - s3*t93
-    del x36
-    t95 = x35 + c3*t93
-    del t93, x35
+    x44 = -x10
+    del x10
+    t93 = -x44 - x9
+    t94 = -s3*t93 + x35
+    del x35
+    t95 = c3*t93 + x34
+    del t93, x34
     t96 = s2*t95 - c2*t94
     del t94, t95
-    t97 = x34 - x8
-    del x8
+    t97 = -x9 + x33
+    del x9
     t98 = c3*t68 - s3*t80
     t99 = c3*t80 + s3*t68
     del t68, t80
     t100 = s2*t99 - c2*t98
     del t98, t99
-    t101 = x13
-    del x13
-    t102 = x43 + c3*t101
-    del x43
-    t103 = -x44 + s3*t101
-    del t101, x44
+    t101 = x14
+    del x14
+    t102 = c3*t101 + x42
+    del x42
+    t103 = -x43 + s3*t101
+    del t101, x43
     t104 = s2*t103 - c2*t102
     del t102, t103
-    t105 = -x34 - x45
-    del x34, x45
-    t106 = x42 + c3*t105
-    del x42
-    t107 = -x41 + s3*t105
-    del t105, x41
+    t105 = -x33 - x44
+    del x33, x44
+    t106 = c3*t105 + x41
+    del x41
+    t107 = -x40 + s3*t105
+    del t105, x40
     t108 = s2*t107 - c2*t106
     del t106, t107
-    x46 = t18*t18
+    x45 = t18*t18
     del t18
-    t109 = -x18 - x46
-    x47 = t16*t17
+    t109 = -x16 - x45
+    x46 = t16*t17
     del t16, t17
-    t110 = t21 + x47
-    t111 = x14 + x15
-    del x14
-    x48 = c4*t110
-    t112 = -x48 - s4*t109
-    x49 = s4*t110
+    t110 = t21 + x46
+    t111 = -t20 + x18
+    x47 = c4*t110
+    t112 = -x47 - s4*t109
+    x48 = s4*t110
     del t110
-    t113 = -x49 + c4*t109
+    t113 = -x48 + c4*t109
     del t109
-    x50 = c4*t24
-    t114 = x50 - 0.39225*t111
-    x51 = s4*t24
+    x49 = c4*t24
+    t114 = -0.39225*t111 + x49
+    x50 = s4*t24
     del t24
-    t115 = x51
-    t116 = t23 + 0.39225*t112
+    t115 = x50
+    t116 = 0.39225*t112 + t23
     t117 = c3*t112 - s3*t113
     t118 = c3*t113 + s3*t112
     del t112, t113
     t119 = -0.425*t111 + 0.1197*t118 + c3*t114 - s3*t115
     t120 = -0.1197*t117 + c3*t115 + s3*t114
     del t114, t115
-    t121 = t116 + 0.425*t117
+    t121 = 0.425*t117 + t116
     t122 = -c2*t118 - s2*t117
     del t117, t118
     t123 = -0.13585*t122 + s2*t120 - c2*t119
     del t119, t120, t122
-    t124 = t20 + x15
+    t124 = t20 + x18
     del t20
-    t125 = x20 - t19
-    t126 = t21 - x47
-    t127 = x17 + x46
+    t125 = -t19 + x20
+    t126 = -x46 + t21
+    t127 = x15 + x45
     t128 = -t19 - x20
-    x52 = s4*t126
-    t129 = -x52 - c4*t127
-    x53 = c4*t126
+    x51 = s4*t126
+    t129 = -x51 - c4*t127
+    x52 = c4*t126
     del t126
-    t130 = x53 - s4*t127
+    t130 = -s4*t127 + x52
     del t127
-    t131 = x51 - 0.39225*t128
-    del x51
-    t132 = -x50
+    t131 = -0.39225*t128 + x50
     del x50
-    t133 = t22 + 0.39225*t129
+    t132 = -x49
+    del x49
+    t133 = 0.39225*t129 + t22
     t134 = c3*t129 - s3*t130
     t135 = c3*t130 + s3*t129
     del t129, t130
     t136 = -0.425*t128 + 0.1197*t135 + c3*t131 - s3*t132
     t137 = -0.1197*t134 + c3*t132 + s3*t131
     del t131, t132
-    t138 = t133 + 0.425*t134
+    t138 = 0.425*t134 + t133
     t139 = -c2*t135 - s2*t134
     del t134, t135
     t140 = -0.13585*t139 + s2*t137 - c2*t136
     del t136, t137, t139
-    t141 = x15
-    del x15
-    t142 = -x47
-    del x47
-    x54 = c4*t141
-    t143 = -x54 - s4*t19
-    x55 = s4*t141
+    t141 = x18
+    del x18
+    t142 = -x46
+    del x46
+    x53 = c4*t141
+    t143 = -x53 - s4*t19
+    x54 = s4*t141
     del t141
-    t144 = -x55 + c4*t19
+    t144 = -x54 + c4*t19
     del t19
     t145 = c3*t143 - s3*t144
     t146 = c3*t144 + s3*t143
     del t143, t144
     t147 = s2*t146 - c2*t145
     del t145, t146
-    x56 = -x46
-    del x46
-    t148 = -x17 - x56
-    t149 = -x49 - c4*t148
-    del x49
-    t150 = x48 - s4*t148
-    del t148, x48
+    x55 = -x45
+    del x45
+    t148 = -x15 - x55
+    t149 = -x48 - c4*t148
+    del x48
+    t150 = -s4*t148 + x47
+    del t148, x47
     t151 = c3*t149 - s3*t150
     t152 = c3*t150 + s3*t149
     del t149, t150
     t153 = s2*t152 - c2*t151
     del t151, t152
-    t154 = x18 - x17
-    del x17
+    t154 = -x15 + x16
+    del x15
     t155 = -c4*t128 - s4*t111
     t156 = c4*t111 - s4*t128
     del t111, t128
@@ -7495,52 +7493,52 @@ def base_regressor(q, qd, qdd, params=None):
     del t157, t158
     t160 = x20
     del x20
-    t161 = x54 - s4*t160
-    del x54
-    t162 = x55 + c4*t160
-    del t160, x55
+    t161 = -s4*t160 + x53
+    del x53
+    t162 = c4*t160 + x54
+    del t160, x54
     t163 = c3*t161 - s3*t162
     t164 = c3*t162 + s3*t161
     del t161, t162
     t165 = s2*t164 - c2*t163
     del t163, t164
-    t166 = -x18 - x56
-    del x18, x56
-    t167 = x53 - s4*t166
-    del x53
-    t168 = x52 + c4*t166
-    del t166, x52
+    t166 = -x16 - x55
+    del x16, x55
+    t167 = -s4*t166 + x52
+    del x52
+    t168 = c4*t166 + x51
+    del t166, x51
     t169 = c3*t167 - s3*t168
     t170 = c3*t168 + s3*t167
     del t167, t168
     t171 = s2*t170 - c2*t169
     del t169, t170
-    x57 = t27*t27
+    x56 = t27*t27
     del t27
-    t172 = -x24 - x57
-    x58 = t25*t26
+    t172 = -x24 - x56
+    x57 = t25*t26
     del t25, t26
-    t173 = t30 + x58
-    t174 = x21 - t29
-    x59 = s5*t173
-    t175 = -x59 + c5*t172
-    x60 = c5*t173
+    t173 = t30 + x57
+    t174 = -t29 + x21
+    x58 = s5*t173
+    t175 = -x58 + c5*t172
+    x59 = c5*t173
     del t173
-    t176 = x60 + s5*t172
+    t176 = s5*t172 + x59
     del t172
-    x61 = s5*t33
-    t177 = x61 + 0.093*t174
+    x60 = s5*t33
+    t177 = 0.093*t174 + x60
     t178 = -t32 + 0.093*t175
-    x62 = c5*t33
+    x61 = c5*t33
     del t33
-    t179 = -x62
+    t179 = -x61
     t180 = c4*t174 - s4*t175
     t181 = c4*t175 + s4*t174
     del t175
     t182 = -0.39225*t176 - c4*t178 - s4*t177
     t183 = c4*t177 - s4*t178
     del t177, t178
-    t184 = t179 + 0.39225*t180
+    t184 = 0.39225*t180 + t179
     t185 = c3*t180 - s3*t181
     t186 = c3*t181 + s3*t180
     del t180, t181
@@ -7548,32 +7546,32 @@ def base_regressor(q, qd, qdd, params=None):
     del t176
     t188 = -0.1197*t185 + c3*t183 + s3*t182
     del t182, t183
-    t189 = t184 + 0.425*t185
+    t189 = 0.425*t185 + t184
     t190 = -c2*t186 - s2*t185
     del t185, t186
     t191 = -0.13585*t190 + s2*t188 - c2*t187
     del t187, t188, t190
-    t192 = x58 - t30
-    t193 = -x23 - x57
+    t192 = -t30 + x57
+    t193 = -x23 - x56
     t194 = t28 + x26
-    x63 = c5*t192
-    t195 = x63 - s5*t193
-    x64 = s5*t192
+    x62 = c5*t192
+    t195 = -s5*t193 + x62
+    x63 = s5*t192
     del t192
-    t196 = x64 + c5*t193
+    t196 = c5*t193 + x63
     del t193
-    t197 = x62 + 0.093*t194
-    del x62
-    t198 = t31 + 0.093*t195
-    t199 = x61
+    t197 = 0.093*t194 + x61
     del x61
+    t198 = 0.093*t195 + t31
+    t199 = x60
+    del x60
     t200 = c4*t194 - s4*t195
     t201 = c4*t195 + s4*t194
     del t195
     t202 = -0.39225*t196 - c4*t198 - s4*t197
     t203 = c4*t197 - s4*t198
     del t197, t198
-    t204 = t199 + 0.39225*t200
+    t204 = 0.39225*t200 + t199
     t205 = c3*t200 - s3*t201
     t206 = c3*t201 + s3*t200
     del t200, t201
@@ -7581,23 +7579,23 @@ def base_regressor(q, qd, qdd, params=None):
     del t196
     t208 = -0.1197*t205 + c3*t203 + s3*t202
     del t202, t203
-    t209 = t204 + 0.425*t205
+    t209 = 0.425*t205 + t204
     t210 = -c2*t206 - s2*t205
     del t205, t206
     t211 = -0.13585*t210 + s2*t208 - c2*t207
     del t207, t208, t210
     t212 = t29 + x21
     del t29
-    t213 = x26 - t28
+    t213 = -t28 + x26
     t214 = x21
     del x21
-    t215 = -x58
-    del x58
-    x65 = -s5*t214
-    t216 = x65 + c5*t28
-    x66 = c5*t214
+    t215 = -x57
+    del x57
+    x64 = -s5*t214
+    t216 = c5*t28 + x64
+    x65 = c5*t214
     del t214
-    t217 = x66 + s5*t28
+    t217 = s5*t28 + x65
     del t28
     t218 = c4*t215 - s4*t216
     t219 = c4*t216 + s4*t215
@@ -7607,7 +7605,7 @@ def base_regressor(q, qd, qdd, params=None):
     del t218, t219
     t222 = s2*t221 - c2*t220
     del t220, t221
-    t223 = x23 - x24
+    t223 = -x24 + x23
     t224 = -c5*t174 - s5*t194
     t225 = c5*t194 - s5*t174
     del t174, t194
@@ -7619,14 +7617,14 @@ def base_regressor(q, qd, qdd, params=None):
     del t226, t227
     t230 = s2*t229 - c2*t228
     del t228, t229
-    x67 = -x57
-    del x57
-    t231 = -x23 - x67
+    x66 = -x56
+    del x56
+    t231 = -x23 - x66
     del x23
-    t232 = x60 - s5*t231
-    del x60
-    t233 = x59 + c5*t231
-    del t231, x59
+    t232 = -s5*t231 + x59
+    del x59
+    t233 = c5*t231 + x58
+    del t231, x58
     t234 = -c4*t213 - s4*t232
     t235 = c4*t232 - s4*t213
     del t232
@@ -7637,12 +7635,12 @@ def base_regressor(q, qd, qdd, params=None):
     del t236, t237
     t239 = -x26
     del x26
-    t240 = x24 + x67
-    del x24, x67
-    t241 = x64 + c5*t240
-    del x64
-    t242 = -x63 + s5*t240
-    del t240, x63
+    t240 = x24 + x66
+    del x24, x66
+    t241 = c5*t240 + x63
+    del x63
+    t242 = -x62 + s5*t240
+    del t240, x62
     t243 = c4*t212 - s4*t241
     t244 = c4*t241 + s4*t212
     del t241
@@ -7651,10 +7649,10 @@ def base_regressor(q, qd, qdd, params=None):
     del t243, t244
     t247 = s2*t246 - c2*t245
     del t245, t246
-    t248 = -x65 - c5*t239
-    del x65
-    t249 = -x66 - s5*t239
-    del t239, x66
+    t248 = -x64 - c5*t239
+    del x64
+    t249 = -x65 - s5*t239
+    del t239, x65
     t250 = c4*t30 - s4*t248
     t251 = c4*t248 + s4*t30
     del t248
@@ -7663,25 +7661,25 @@ def base_regressor(q, qd, qdd, params=None):
     del t250, t251
     t254 = s2*t253 - c2*t252
     del t252, t253
-    x68 = t35*t35
-    x69 = t36*t36
-    t255 = -x68 - x69
-    x70 = t34*t35
-    t256 = t39 + x70
-    x71 = t34*t36
-    t257 = x71 - t38
-    x72 = s6*t256
-    t258 = -x72 + c6*t255
-    x73 = c6*t256
+    x67 = t35*t35
+    x68 = t36*t36
+    t255 = -x67 - x68
+    x69 = t34*t35
+    t256 = t39 + x69
+    x70 = t34*t36
+    t257 = -t38 + x70
+    x71 = s6*t256
+    t258 = -x71 + c6*t255
+    x72 = c6*t256
     del t256
-    t259 = -x73 - s6*t255
+    t259 = -x72 - s6*t255
     del t255
-    x74 = s6*t42
-    t260 = x74 - 0.09465*t257
-    t261 = t41 + 0.09465*t258
-    x75 = c6*t42
+    x73 = s6*t42
+    t260 = -0.09465*t257 + x73
+    t261 = 0.09465*t258 + t41
+    x74 = c6*t42
     del t42
-    t262 = x75
+    t262 = x74
     t263 = c5*t258 - s5*t257
     t264 = c5*t257 + s5*t258
     del t258
@@ -7695,7 +7693,7 @@ def base_regressor(q, qd, qdd, params=None):
     t270 = -0.39225*t264 - c4*t266 - s4*t265
     t271 = c4*t265 - s4*t266
     del t265, t266
-    t272 = t267 + 0.39225*t268
+    t272 = 0.39225*t268 + t267
     t273 = c3*t268 - s3*t269
     t274 = c3*t269 + s3*t268
     del t268, t269
@@ -7703,32 +7701,32 @@ def base_regressor(q, qd, qdd, params=None):
     del t264
     t276 = -0.1197*t273 + c3*t271 + s3*t270
     del t270, t271
-    t277 = t272 + 0.425*t273
+    t277 = 0.425*t273 + t272
     t278 = -c2*t274 - s2*t273
     del t273, t274
     t279 = -0.13585*t278 + s2*t276 - c2*t275
     del t275, t276, t278
-    t280 = t38 + x71
+    t280 = t38 + x70
     del t38
-    x76 = t35*t36
+    x75 = t35*t36
     del t35, t36
-    t281 = x76 - t37
-    t282 = t39 - x70
-    x77 = t34*t34
+    t281 = -t37 + x75
+    t282 = -x69 + t39
+    x76 = t34*t34
     del t34
-    t283 = x69 + x77
-    t284 = -t37 - x76
-    x78 = c6*t282
-    t285 = x78 - s6*t283
-    x79 = s6*t282
+    t283 = x68 + x76
+    t284 = -t37 - x75
+    x77 = c6*t282
+    t285 = -s6*t283 + x77
+    x78 = s6*t282
     del t282
-    t286 = -x79 - c6*t283
+    t286 = -x78 - c6*t283
     del t283
-    t287 = -x75 - 0.09465*t284
-    del x75
-    t288 = t40 + 0.09465*t285
-    t289 = x74
+    t287 = -x74 - 0.09465*t284
     del x74
+    t288 = 0.09465*t285 + t40
+    t289 = x73
+    del x73
     t290 = c5*t285 - s5*t284
     t291 = c5*t284 + s5*t285
     del t285
@@ -7742,7 +7740,7 @@ def base_regressor(q, qd, qdd, params=None):
     t297 = -0.39225*t291 - c4*t293 - s4*t292
     t298 = c4*t292 - s4*t293
     del t292, t293
-    t299 = t294 + 0.39225*t295
+    t299 = 0.39225*t295 + t294
     t300 = c3*t295 - s3*t296
     t301 = c3*t296 + s3*t295
     del t295, t296
@@ -7750,20 +7748,20 @@ def base_regressor(q, qd, qdd, params=None):
     del t291
     t303 = -0.1197*t300 + c3*t298 + s3*t297
     del t297, t298
-    t304 = t299 + 0.425*t300
+    t304 = 0.425*t300 + t299
     t305 = -c2*t301 - s2*t300
     del t300, t301
     t306 = -0.13585*t305 + s2*t303 - c2*t302
     del t302, t303, t305
-    t307 = x71
-    del x71
-    t308 = -x70
+    t307 = x70
     del x70
-    x80 = s6*t307
-    t309 = -x80 + c6*t37
-    x81 = c6*t307
+    t308 = -x69
+    del x69
+    x79 = s6*t307
+    t309 = -x79 + c6*t37
+    x80 = c6*t307
     del t307
-    t310 = -x81 - s6*t37
+    t310 = -x80 - s6*t37
     del t37
     t311 = c5*t309 - s5*t308
     t312 = c5*t308 + s5*t309
@@ -7776,13 +7774,13 @@ def base_regressor(q, qd, qdd, params=None):
     del t313, t314
     t317 = s2*t316 - c2*t315
     del t315, t316
-    x82 = -x69
-    del x69
-    t318 = -x77 - x82
-    t319 = x73 - s6*t318
-    del x73
-    t320 = -x72 - c6*t318
-    del t318, x72
+    x81 = -x68
+    del x68
+    t318 = -x76 - x81
+    t319 = -s6*t318 + x72
+    del x72
+    t320 = -x71 - c6*t318
+    del t318, x71
     t321 = c5*t319 + s5*t281
     t322 = s5*t319 - c5*t281
     del t319
@@ -7794,8 +7792,8 @@ def base_regressor(q, qd, qdd, params=None):
     del t323, t324
     t327 = s2*t326 - c2*t325
     del t325, t326
-    t328 = x68 - x77
-    del x77
+    t328 = -x76 + x67
+    del x76
     t329 = c6*t257 - s6*t284
     t330 = -c6*t284 - s6*t257
     del t257, t284
@@ -7810,12 +7808,12 @@ def base_regressor(q, qd, qdd, params=None):
     del t333, t334
     t337 = s2*t336 - c2*t335
     del t335, t336
-    t338 = x76
-    del x76
-    t339 = x80 + c6*t338
-    del x80
-    t340 = x81 - s6*t338
-    del t338, x81
+    t338 = x75
+    del x75
+    t339 = c6*t338 + x79
+    del x79
+    t340 = -s6*t338 + x80
+    del t338, x80
     t341 = c5*t339 - s5*t39
     t342 = c5*t39 + s5*t339
     del t339
@@ -7827,12 +7825,12 @@ def base_regressor(q, qd, qdd, params=None):
     del t343, t344
     t347 = s2*t346 - c2*t345
     del t345, t346
-    t348 = -x68 - x82
-    del x68, x82
-    t349 = x79 + c6*t348
-    del c6, x79
-    t350 = x78 - s6*t348
-    del s6, t348, x78
+    t348 = -x67 - x81
+    del x67, x81
+    t349 = c6*t348 + x78
+    del c6, x78
+    t350 = -s6*t348 + x77
+    del s6, t348, x77
     t351 = c5*t349 + s5*t280
     t352 = s5*t349 - c5*t280
     del c5, s5, t349
@@ -7844,13 +7842,13 @@ def base_regressor(q, qd, qdd, params=None):
     del c3, s3, t353, t354
     t357 = s2*t356 - c2*t355
     del c2, s2, t355, t356
-    x83 = -t77
+    x82 = -t77
     del t77
-    x84 = -t76
+    x83 = -t76
     del t76
-    x85 = -t125
+    x84 = -t125
     del t125
-    x86 = -t124
+    x85 = -t124
     del t124
     Yb = np.empty(shape + (6, 48))
     Yb[..., 0, 0] = qdd1
@@ -7912,17 +7910,17 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 1, 8] = t73
     Yb[..., 1, 9] = t85
     Yb[..., 1, 10] = t89
-    Yb[..., 1, 11] = x83
+    Yb[..., 1, 11] = x82
     Yb[..., 1, 12] = t97
     Yb[..., 1, 13] = t12
-    Yb[..., 1, 14] = x84
+    Yb[..., 1, 14] = x83
     Yb[..., 1, 15] = t121
     Yb[..., 1, 16] = t138
     Yb[..., 1, 17] = t142
-    Yb[..., 1, 18] = x85
+    Yb[..., 1, 18] = x84
     Yb[..., 1, 19] = t154
     Yb[..., 1, 20] = t21
-    Yb[..., 1, 21] = x86
+    Yb[..., 1, 21] = x85
     Yb[..., 1, 22] = t189
     Yb[..., 1, 23] = t209
     Yb[..., 1, 24] = t217
@@ -7960,17 +7958,17 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 2, 8] = t14
     Yb[..., 2, 9] = t13
     Yb[..., 2, 10] = t89
-    Yb[..., 2, 11] = x83
+    Yb[..., 2, 11] = x82
     Yb[..., 2, 12] = t97
     Yb[..., 2, 13] = t12
-    Yb[..., 2, 14] = x84
+    Yb[..., 2, 14] = x83
     Yb[..., 2, 15] = t116
     Yb[..., 2, 16] = t133
     Yb[..., 2, 17] = t142
-    Yb[..., 2, 18] = x85
+    Yb[..., 2, 18] = x84
     Yb[..., 2, 19] = t154
     Yb[..., 2, 20] = t21
-    Yb[..., 2, 21] = x86
+    Yb[..., 2, 21] = x85
     Yb[..., 2, 22] = t184
     Yb[..., 2, 23] = t204
     Yb[..., 2, 24] = t217
@@ -8015,10 +8013,10 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 3, 15] = t23
     Yb[..., 3, 16] = t22
     Yb[..., 3, 17] = t142
-    Yb[..., 3, 18] = x85
+    Yb[..., 3, 18] = x84
     Yb[..., 3, 19] = t154
     Yb[..., 3, 20] = t21
-    Yb[..., 3, 21] = x86
+    Yb[..., 3, 21] = x85
     Yb[..., 3, 22] = t179
     Yb[..., 3, 23] = t199
     Yb[..., 3, 24] = t217

@@ -16,7 +16,7 @@ from ..kinematics.structure import DEFAULT_TOLERANCE
 from ..errors import SymdynError
 from ..model import Robot
 from ..result import Dynamics
-from .files import check_output_directory, ensure_directory, write_all_atomic
+from .files import check_output_directory, ensure_directory, write_directory_atomic
 from .printers import ConstantOutOfRange
 from .render import function_context, render_c, render_python
 from .spec import FunctionSpec, function_names, function_specs
@@ -70,8 +70,23 @@ def default_jobs(robot: Robot) -> int:
     return max(1, os.cpu_count() or 1) if robot.dof > 4 else 1
 
 
-def _worker_init() -> None:
+def _worker_init(parent: int | None = None) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
+    _die_with_parent(parent)
+
+
+def _die_with_parent(parent: int | None) -> None:
+    """A worker must not outlive a parent killed by SIGKILL (which the parent cannot pass on):
+    on Linux the kernel sends it SIGKILL when the parent dies (prctl PR_SET_PDEATHSIG)."""
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):  # not Linux: the pool's own clean-up has to do
+        return
+    if parent is not None and os.getppid() != parent:  # the parent died before the call above
+        os._exit(1)
 
 
 def _build_some(names: tuple[str, ...]) -> list[tuple[FunctionSpec, dict | None]]:
@@ -105,7 +120,7 @@ def _parallel(dyn: Dynamics, targets: Sequence[str], jobs: int):
     names = function_names(dyn)
     tasks = _tasks(names)
     _WORK = (dyn, tuple(targets))
-    pool = mp.get_context("fork").Pool(processes=min(jobs, len(tasks)), initializer=_worker_init)
+    pool = mp.get_context("fork").Pool(processes=min(jobs, len(tasks)), initializer=_worker_init, initargs=(os.getpid(),))
     try:
         results = pool.map(_build_some, tasks, chunksize=1)
         pool.close()
@@ -199,8 +214,7 @@ def generate(robot: Robot, out_dir: Path, *, create: bool = True, **kw) -> tuple
     if target.exists() and not target.is_dir():
         raise SymdynError(str(target), "", "cannot write outputs: a file is in the way of the output directory")
     gen = build(robot, **kw)
-    ensure_directory(target)
-    written = write_all_atomic({target / fname: text for fname, text in gen.texts.items()})
+    written = write_directory_atomic(target, gen.texts)
     return gen, written
 
 

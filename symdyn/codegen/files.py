@@ -3,21 +3,38 @@
 Readers (and a second ``symdyn derive`` running at the same time) see either the old or the
 new version of every file, never a part of one. A failure or Ctrl-C before the renames
 leaves every existing output as it was and no temporary file behind.
+
+* The outputs of one robot (:func:`write_directory_atomic`) are staged in a new directory next
+  to ``DIR/NAME`` and switched in with one atomic exchange (Linux ``renameat2`` with
+  ``RENAME_EXCHANGE``), so a reader never sees the new header beside the old module, even if the
+  process is killed; files of others in ``DIR/NAME`` are kept. Where the exchange is not
+  available the files are renamed one by one.
+* A symbolic link is written through (its target is replaced, the link stays); a device or a
+  FIFO (``-o /dev/stdout``) is written to directly, never replaced by a regular file; an
+  existing file keeps its permission bits.
+* Temporary names carry the writer's process id: those of a process that was killed (SIGKILL
+  cannot be caught) are removed by the next write into the same directory.
 """
 
 from __future__ import annotations
 
+import ctypes
 import os
+import re
+import shutil
+import stat
 import tempfile
 from pathlib import Path
 from typing import Mapping
 
 from ..errors import SymdynError
 
-__all__ = ["write_atomic", "write_all_atomic", "ensure_directory", "check_output_directory", "TEMP_SUFFIX"]
+__all__ = ["write_atomic", "write_all_atomic", "write_directory_atomic", "ensure_directory", "check_output_directory",
+           "TEMP_SUFFIX"]
 
-#: suffix of the temporary files (``.NAME.<random>.tmp``) renamed into place
+#: suffix of the temporary files and directories (``.NAME.<pid>.<random>.tmp``) renamed into place
 TEMP_SUFFIX = ".tmp"
+_TEMP_RE = re.compile(r"^\..+\.(\d+)\.[^.]+\.tmp$")
 
 
 def check_output_directory(path: Path) -> None:
@@ -48,17 +65,71 @@ def ensure_directory(path: Path) -> None:
         raise SymdynError(str(path), "", f"cannot create output directory ({exc.strerror or exc})") from None
 
 
-def _stage(path: Path, text: str) -> str:
-    """Write ``text`` to a new temporary file next to ``path``; returns its name."""
+def _alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # somebody else's process: alive
+        return True
+    return True
+
+
+def clean_stale(directory: Path) -> None:
+    """Remove the temporary files and directories of writers that no longer run (killed)."""
+    try:
+        entries = list(os.scandir(directory))
+    except OSError:
+        return
+    for entry in entries:
+        m = _TEMP_RE.match(entry.name)
+        if m and not _alive(int(m.group(1))):
+            try:
+                if entry.is_dir(follow_symlinks=False):
+                    shutil.rmtree(entry.path, ignore_errors=True)
+                else:
+                    os.unlink(entry.path)
+            except OSError:
+                pass
+
+
+def _temp_name(path: Path) -> str:
+    return f".{path.name}.{os.getpid()}."
+
+
+def _resolve(path: Path) -> Path:
+    """The file a path writes: through symbolic links (the link stays a link)."""
+    path = Path(path)
+    return Path(os.path.realpath(path)) if path.is_symlink() else path
+
+
+def _special(path: Path) -> bool:
+    """A device, FIFO or socket: written to directly, never replaced."""
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:
+        return False
+    return not stat.S_ISREG(mode) and not stat.S_ISDIR(mode)
+
+
+def _stage(path: Path, text: str, directory: Path | None = None) -> str:
+    """Write ``text`` to a new temporary file next to ``path`` (or in ``directory``); returns its
+    name. It gets the permission bits of the file it will replace (0644 for a new one)."""
     if path.exists() and path.is_dir():
         raise SymdynError(str(path), "", "cannot write output: a directory is in the way")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=TEMP_SUFFIX, dir=path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=_temp_name(path), suffix=TEMP_SUFFIX, dir=directory or path.parent)
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
             fh.write(text)
             fh.flush()
             os.fsync(fh.fileno())
-        os.chmod(tmp, 0o644)
+        try:
+            mode = stat.S_IMODE(os.stat(path).st_mode) if path.exists() else 0o644
+        except OSError:
+            mode = 0o644
+        os.chmod(tmp, mode)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
@@ -76,8 +147,13 @@ def write_all_atomic(files: Mapping[Path, str]) -> list[Path]:
     current: Path | None = None
     try:
         for path, text in files.items():
-            current = Path(path)
+            current = _resolve(Path(path))
             ensure_directory(current.parent)
+            if _special(current):  # a device or FIFO: write through, nothing to rename
+                with open(current, "w", encoding="utf-8", newline="\n") as fh:
+                    fh.write(text)
+                continue
+            clean_stale(current.parent)
             staged.append((_stage(current, text), current))
         for tmp, path in staged:
             current = path
@@ -95,3 +171,77 @@ def write_all_atomic(files: Mapping[Path, str]) -> list[Path]:
 def write_atomic(path: Path, text: str) -> None:
     """Replace ``path`` with ``text`` so that readers see the old or the new file, never a part."""
     write_all_atomic({Path(path): text})
+
+
+_RENAME_EXCHANGE = 2
+_AT_FDCWD = -100
+
+
+def _exchange(a: Path, b: Path) -> bool:
+    """Swap two paths atomically (Linux renameat2 RENAME_EXCHANGE); False where unavailable."""
+    if not hasattr(os, "uname") or os.uname().sysname != "Linux":
+        return False
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        fn = libc.renameat2
+    except (OSError, AttributeError):
+        return False
+    fn.argtypes = [ctypes.c_int, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_uint]
+    if fn(_AT_FDCWD, os.fsencode(a), _AT_FDCWD, os.fsencode(b), _RENAME_EXCHANGE) == 0:
+        return True
+    return False
+
+
+def write_directory_atomic(directory: Path, files: Mapping[str, str]) -> list[Path]:
+    """Write ``files`` (name → text) into ``directory`` as one set: readers see all the old
+    files or all the new ones (see the module docstring). Returns the paths written."""
+    target = _resolve(Path(directory))
+    parent = target.parent
+    ensure_directory(parent)
+    clean_stale(parent)
+    if target.exists() and not target.is_dir():
+        raise SymdynError(str(directory), "", "cannot write outputs: a file is in the way of the output directory")
+    one_by_one = {target / name: text for name, text in files.items()}
+    if target.is_dir() and any(_special(target / name) or (target / name).is_symlink() for name in files):
+        return write_all_atomic(one_by_one)  # devices and links among the outputs: file by file
+    staging = Path(tempfile.mkdtemp(prefix=_temp_name(target), suffix=TEMP_SUFFIX, dir=parent))
+    try:
+        try:
+            for name, text in files.items():
+                os.replace(_stage(target / name, text, staging), staging / name)
+            if target.is_dir():  # keep whatever else is there (hard links: no copy, the same files)
+                for entry in os.scandir(target):
+                    if entry.name in files:
+                        continue
+                    if entry.is_symlink():
+                        os.symlink(os.readlink(entry.path), staging / entry.name)
+                    elif entry.is_file(follow_symlinks=False):
+                        try:
+                            os.link(entry.path, staging / entry.name)
+                        except OSError:
+                            shutil.copy2(entry.path, staging / entry.name)
+                    else:  # a subdirectory of the user's: leave the directory where it is
+                        return write_all_atomic(one_by_one)
+                os.chmod(staging, stat.S_IMODE(os.stat(target).st_mode))
+            else:
+                os.chmod(staging, 0o777 & ~_umask())
+        except OSError as exc:
+            raise SymdynError(str(directory), "", f"cannot write output ({exc.strerror or exc})") from None
+        try:
+            if not target.exists():
+                os.rename(staging, target)
+                return list(one_by_one)
+            if _exchange(staging, target):
+                return list(one_by_one)  # the old set is now at ``staging``, removed below
+        except OSError:
+            pass  # a concurrent writer got there first, or the file system cannot: file by file
+        return write_all_atomic(one_by_one)
+    finally:
+        if staging.exists():
+            shutil.rmtree(staging, ignore_errors=True)
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask

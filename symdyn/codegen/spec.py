@@ -308,7 +308,8 @@ def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array) -> tuple
         "(6.115)", (q, qd, Array("tau", n)), (Array("qdd", n),), program,
         locals=(Array("M", n, n, True), Array("h", n)), symmetric=("M",), status=True, solve=solve,
         positive=tuple(f"d{j}" for j in range(n)),
-        status_doc="when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0; outputs NaN)",
+        status_doc="when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input "
+                   "or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN",
     ), terms
 
 

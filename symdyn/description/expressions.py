@@ -63,6 +63,7 @@ class ExpressionRules:
     max_exponent: int = 64  # |exponent| of any power
     max_literal_exponent: int = 300  # |e| in 1e300
     max_magnitude_digits: int = 400  # |log10| of any numeric power result
+    declare_hint: str = "declare it under 'parameters'"  # how an undeclared name is fixed
 
 
 DEFAULT_RULES = ExpressionRules()
@@ -70,7 +71,7 @@ DEFAULT_RULES = ExpressionRules()
 _TOKEN_RE = re.compile(
     r"""
     (?P<ws>\s+)
-  | (?P<number>(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)
+  | (?P<number>(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)
   | (?P<name>[A-Za-z_][A-Za-z0-9_]*)
   | (?P<op>\*\*|[-+*/^(),])
     """,
@@ -328,7 +329,7 @@ class _Parser:
             raise ExpressionError(f"{name!r} is a joint variable; descriptions may not use joint variables")
         hint = difflib.get_close_matches(name, list(self.names), n=1, cutoff=0.5)
         suggestion = f" (did you mean {hint[0]!r}?)" if hint else ""
-        raise ExpressionError(f"undeclared symbol {name!r}{suggestion}; declare it under 'parameters'")
+        raise ExpressionError(f"undeclared symbol {name!r}{suggestion}; {self.rules.declare_hint}")
 
     def call(self, tok: _Token, depth: int) -> sp.Expr:
         name = tok.text

@@ -24,7 +24,8 @@ from ..model import DH, Friction, Limits, Link, Origin, Parameter, Robot, Task, 
 from . import inertia as inertia_lib
 from . import schema as K
 from .expressions import ExpressionError, number_to_sympy, parse_expression
-from .yamlio import Document, decode, join_path, read_yaml
+from ..inputs import read_limited
+from .yamlio import MAX_FILE_BYTES, Document, decode, join_path, read_yaml
 
 __all__ = ["load_robot", "read_description"]
 
@@ -40,16 +41,8 @@ def read_description(source: str | os.PathLike | bytes | Mapping) -> tuple[str, 
     if isinstance(source, bytes):
         return "<string>", decode(source, "<string>"), None
     if isinstance(source, os.PathLike) or (isinstance(source, str) and _looks_like_path(source)):
-        path = Path(source)
         label = str(source)
-        try:
-            raw = path.read_bytes()
-        except FileNotFoundError:
-            raise SymdynError(label, "", "file not found") from None
-        except IsADirectoryError:
-            raise SymdynError(label, "", "is a directory, not a robot description") from None
-        except OSError as exc:
-            raise SymdynError(label, "", f"cannot read file ({exc.strerror or exc})") from None
+        raw = read_limited(source, MAX_FILE_BYTES, "robot description")
         return label, decode(raw, label), None
     if isinstance(source, str):
         return "<string>", source, None
@@ -97,10 +90,11 @@ def _singular_mass_matrix(robot: Robot) -> SymdynWarning | None:
         return None
     values = {p.symbol: float(p.value) for p in robot.parameters}
     try:
-        chain = numeric_chain(robot, values)
-        q = np.random.default_rng(20261215).uniform(-1.0, 1.0, robot.dof)
-        M = mass_matrix(chain, q)
-        eig = np.linalg.eigvalsh((M + M.T) / 2)
+        with np.errstate(all="ignore"):  # huge or tiny numbers: no numpy warnings, the answer is all that counts
+            chain = numeric_chain(robot, values)
+            q = np.random.default_rng(20261215).uniform(-1.0, 1.0, robot.dof)
+            M = mass_matrix(chain, q)
+            eig = np.linalg.eigvalsh((M + M.T) / 2) if np.all(np.isfinite(M)) else np.array([np.nan])
     except (ValueError, ArithmeticError, np.linalg.LinAlgError):  # pragma: no cover - values were checked
         return None
     if not np.all(np.isfinite(eig)):

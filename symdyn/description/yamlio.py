@@ -11,6 +11,7 @@ constructed from a tag) and converted here node by node, which lets us
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 
 import yaml
@@ -43,6 +44,12 @@ class Document:
                 return None
             cut = max(path.rfind("."), path.rfind("["))
             path = path[:cut] if cut > 0 else ""
+
+
+_INT, _FLOAT = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"
+#: the only number forms a description may use (ASCII digits, no underscores, bases or sexagesimals)
+_PLAIN_NUMBER = re.compile(r"[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN)")
+# (.inf and .nan are read, then refused as not finite with their own message)
 
 
 def join_path(base: str, key: str | int) -> str:
@@ -119,6 +126,9 @@ class _Converter:
             raise self.fail(node, path, f"YAML tags are not allowed (found {tag})")
         self.lines.setdefault(path, node.start_mark.line + 1)
         if isinstance(node, yaml.ScalarNode):
+            if node.tag in (_INT, _FLOAT) and not _PLAIN_NUMBER.fullmatch(node.value):
+                # YAML 1.1 also reads 1_0 as 10, 1:30 as 90, 0x1f, 0o17, .inf: numbers must be plain
+                raise self.fail(node, path, f"invalid number {node.value[:40]!r}: write a plain decimal number (digits, '.', 'e')")
             try:
                 return self.scalars.construct_object(node)
             except (ValueError, yaml.YAMLError) as exc:

@@ -36,8 +36,9 @@ import yaml
 
 from ..description.inertia import NEGLIGIBLE_INERTIA
 from ..errors import SymdynError
+from ..inputs import read_limited
 
-__all__ = ["import_urdf", "read_urdf", "UrdfImport", "URDF_JOINT_TYPES", "rpy_of"]
+__all__ = ["import_urdf", "read_urdf", "UrdfImport", "URDF_JOINT_TYPES", "rpy_of", "where_in_urdf"]
 
 MOVING = ("revolute", "continuous", "prismatic")
 URDF_JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
@@ -45,6 +46,8 @@ TASK_COMPONENTS = ("vx", "vy", "vz", "wx", "wy", "wz")
 #: URDF root frames have gravity along -Z
 ROOT_GRAVITY = np.array([0.0, 0.0, -1.0])
 MAX_FILE_BYTES = 50_000_000
+#: a number of a URDF attribute: ASCII digits, a point, an exponent
+_URDF_NUMBER = re.compile(r"[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?")
 
 
 @dataclass
@@ -181,13 +184,12 @@ class _Reader:
         text = el.get(attr) if el is not None else None
         if text is None:
             if default is None:
-                raise self.fail(where, f"missing attribute {attr!r}")
+                raise self.fail(where, f"missing attribute {_q(attr)}")
             return list(default)
         parts = text.split()
-        try:
-            values = [float(x) for x in parts]
-        except ValueError:
-            raise self.fail(where, f"{attr}: malformed number in {_shown(text)}") from None
+        if not all(_URDF_NUMBER.fullmatch(x) for x in parts):  # float() would take 1_0, ٣ or ｜１ too
+            raise self.fail(where, f"{attr}: malformed number in {_shown(text)}")
+        values = [float(x) for x in parts]
         if len(values) != count:
             raise self.fail(where, f"{attr}: needs {count} numbers, got {len(values)} in {_shown(text)}")
         if not all(math.isfinite(v) for v in values):
@@ -263,6 +265,12 @@ def _link_name(name: str, taken: set[str]) -> str:
     return n
 
 
+def _q(name) -> str:
+    """A name quoted for an error message, cut when long (a URDF may hold megabytes in an attribute)."""
+    text = repr(str(name))
+    return text if len(text) <= 60 else text[:50] + "...'"
+
+
 def _plain(text: str) -> str:
     """A name as it may appear in a comment line: printable, one line, bounded."""
     s = "".join(ch if ch.isprintable() else "?" for ch in str(text))
@@ -292,22 +300,13 @@ class _Urdf:
         self.path = path
         self.reader = _Reader(path)
         p = Path(path)
+        raw = read_limited(p, MAX_FILE_BYTES, "URDF file")
         try:
-            size = p.stat().st_size
-        except FileNotFoundError:
-            raise SymdynError(path, "", "file not found") from None
-        except OSError as exc:
-            raise SymdynError(path, "", f"cannot read file ({exc.strerror or exc})") from None
-        if p.is_dir():
-            raise SymdynError(path, "", "is a directory, not a URDF file")
-        if size > MAX_FILE_BYTES:
-            raise SymdynError(path, "", f"file too large ({size} bytes, at most {MAX_FILE_BYTES})")
-        try:
-            root = ET.parse(path).getroot()
+            root = ET.fromstring(raw)
         except ET.ParseError as exc:
-            raise SymdynError(path, f"line {exc.position[0]}", f"XML syntax error: {exc}") from None
-        except OSError as exc:
-            raise SymdynError(path, "", f"cannot read file ({exc.strerror or exc})") from None
+            raise SymdynError(path, f"line {exc.position[0]}", f"XML syntax error: {_plain(str(exc))}") from None
+        except (LookupError, ValueError) as exc:  # an unknown encoding declared in the XML header
+            raise SymdynError(path, "", f"cannot decode the XML ({_plain(str(exc))})") from None
         if root.tag != "robot":
             raise SymdynError(path, "", f"not a URDF: the root element is <{_plain(root.tag)}>, expected <robot>")
         self.robot_name = root.get("name") or p.stem
@@ -317,7 +316,7 @@ class _Urdf:
             if not name:
                 raise SymdynError(path, "link", "a <link> without a name")
             if name in self.links:
-                raise SymdynError(path, f"link {name!r}", "defined twice")
+                raise SymdynError(path, f"link {_q(name)}", "defined twice")
             self.links[name] = el
         self.joints: dict[str, _Joint] = {}
         self.parent_joint: dict[str, str] = {}
@@ -326,7 +325,7 @@ class _Urdf:
             jname = el.get("name")
             if not jname:
                 raise SymdynError(path, "joint", "a <joint> without a name")
-            where = f"joint {jname!r}"
+            where = f"joint {_q(jname)}"
             if jname in self.joints:
                 raise SymdynError(path, where, "defined twice (joint names must be unique)")
             kind = el.get("type")
@@ -338,9 +337,9 @@ class _Urdf:
             if parent not in self.links or child not in self.links:
                 raise SymdynError(path, where, "parent and child must name links of this file")
             if child in self.parent_joint:
-                raise SymdynError(path, where, f"link {child!r} has two parent joints (a closed loop): symdyn handles tree-shaped robots")
+                raise SymdynError(path, where, f"link {_q(child)} has two parent joints (a closed loop): symdyn handles tree-shaped robots")
             if child == parent:
-                raise SymdynError(path, where, f"link {child!r} is its own parent")
+                raise SymdynError(path, where, f"link {_q(child)} is its own parent")
             T, raw = self.reader.origin(el, where)
             axis = np.array(self.reader.numbers(el.find("axis"), "xyz", 3, f"{where} axis", (1, 0, 0)))
             if kind in MOVING:
@@ -361,17 +360,29 @@ class _Urdf:
             self.joints[jname] = _Joint(jname, kind, parent, child, T, raw, axis, el, mimic)
         for jname, j in self.joints.items():
             if j.mimic and j.mimic[0] not in self.joints:
-                raise SymdynError(path, f"joint {jname!r} mimic", f"no joint named {j.mimic[0]!r} to follow")
+                raise SymdynError(path, f"joint {_q(jname)} mimic", f"no joint named {_q(j.mimic[0])} to follow")
         self.roots = [name for name in self.links if name not in self.parent_joint]
         if not self.roots:
             raise SymdynError(path, "", "no root link: every link has a parent (a cycle)")
+        # every link must hang from a root: a cycle anywhere is a closed loop, refused
+        state: dict[str, int] = {r: 2 for r in self.roots}  # 1 on the current walk, 2 reaches a root
+        for start in self.links:
+            walk, node = [], start
+            while state.get(node) is None:
+                state[node] = 1
+                walk.append(node)
+                node = self.joints[self.parent_joint[node]].parent
+            if state[node] == 1:
+                raise SymdynError(path, f"link {_q(node)}", "the links form a cycle (a closed loop): symdyn handles tree-shaped robots")
+            for w in walk:
+                state[w] = 2
 
     def ancestors(self, link: str) -> list[str]:
         """Joints from the root down to ``link`` (root first); cycles are refused."""
         route, seen, node = [], set(), link
         while node in self.parent_joint:
             if node in seen:
-                raise SymdynError(self.path, f"link {node!r}", "the links form a cycle")
+                raise SymdynError(self.path, f"link {_q(node)}", "the links form a cycle")
             seen.add(node)
             j = self.parent_joint[node]
             route.append(j)
@@ -385,7 +396,7 @@ class _Urdf:
         while stack:
             node = stack.pop()
             if node in seen:
-                raise SymdynError(self.path, f"link {node!r}", "the links form a cycle")
+                raise SymdynError(self.path, f"link {_q(node)}", "the links form a cycle")
             seen.add(node)
             out.append(node)
             stack.extend(self.joints[j].child for j in reversed(self.children[node]))
@@ -412,7 +423,7 @@ def _default_tip(u: _Urdf, base: str) -> str:
             break
         if len(moving_below) > 1:
             names = ", ".join(u.joints[j].child for j in moving_below)
-            raise SymdynError(u.path, f"link {node!r}", f"the chain branches (to {names}): choose the end with --tip LINK")
+            raise SymdynError(u.path, f"link {_q(node)}", f"the chain branches (to {names}): choose the end with --tip LINK")
         node = u.joints[moving_below[0]].child
     while True:  # a unique fixed tail (flange, tool) to the tip
         fixed = [j for j in u.children[node] if u.joints[j].kind == "fixed"]
@@ -427,22 +438,22 @@ def _lock_values(u: _Urdf, locks: dict[str, float], route: set[str], relevant: s
     value, or for a mimic joint multiplier·leader + offset."""
     for name, value in locks.items():
         if name not in u.joints:
-            raise SymdynError(u.path, f"--lock {name}", f"no joint named {name!r}{_close(name, u.joints)}")
+            raise SymdynError(u.path, f"--lock {name}", f"no joint named {_q(name)}{_close(name, u.joints)}")
         j = u.joints[name]
         if name in route:
-            raise SymdynError(u.path, f"--lock {name}", f"joint {name!r} is on the chain from the base to the tip: it moves (choose another --base or --tip to lock it)")
+            raise SymdynError(u.path, f"--lock {name}", f"joint {_q(name)} is on the chain from the base to the tip: it moves (choose another --base or --tip to lock it)")
         if j.kind not in MOVING:
-            raise SymdynError(u.path, f"--lock {name}", f"joint {name!r} is {j.kind}: only revolute, continuous and prismatic joints take a lock value")
+            raise SymdynError(u.path, f"--lock {name}", f"joint {_q(name)} is {j.kind}: only revolute, continuous and prismatic joints take a lock value")
         if j.mimic is not None:
-            raise SymdynError(u.path, f"--lock {name}", f"joint {name!r} follows joint {j.mimic[0]!r} (mimic): lock {j.mimic[0]!r} instead")
+            raise SymdynError(u.path, f"--lock {name}", f"joint {_q(name)} follows joint {_q(j.mimic[0])} (mimic): lock {_q(j.mimic[0])} instead")
         if not math.isfinite(value):
-            raise SymdynError(u.path, f"--lock {name}", f"value must be finite, got {value!r}")
+            raise SymdynError(u.path, f"--lock {name}", f"value must be finite, got {_q(value)}")
         if name not in relevant and not any(u.joints[m].mimic and u.joints[m].mimic[0] == name for m in relevant):
             warnings.append(f"--lock {name}: the joint is neither below nor above the base (or is dropped): the value has no effect")
         limit = j.element.find("limit")
         if j.kind != "continuous" and limit is not None:
-            lo = u.reader.number(limit, "lower", f"joint {name!r} limit")
-            hi = u.reader.number(limit, "upper", f"joint {name!r} limit")
+            lo = u.reader.number(limit, "lower", f"joint {_q(name)} limit")
+            hi = u.reader.number(limit, "upper", f"joint {_q(name)} limit")
             if lo is not None and hi is not None and lo <= hi and not (lo - 1e-12 <= value <= hi + 1e-12):
                 warnings.append(f"--lock {name}={value:g} is outside the joint's limits [{lo:g}, {hi:g}]")
     values: dict[str, float] = {}
@@ -456,11 +467,11 @@ def _lock_values(u: _Urdf, locks: dict[str, float], route: set[str], relevant: s
         else:
             leader = j.mimic[0]
             if leader in route:
-                raise SymdynError(u.path, f"joint {name!r} mimic", f"follows joint {leader!r} of the chain: coupled joints are not supported (leave it out with --drop {j.child})")
+                raise SymdynError(u.path, f"joint {_q(name)} mimic", f"follows joint {_q(leader)} of the chain: coupled joints are not supported (leave it out with --drop {j.child})")
             if leader in stack or leader == name:
-                raise SymdynError(u.path, f"joint {name!r} mimic", "mimic joints follow each other in a cycle")
+                raise SymdynError(u.path, f"joint {_q(name)} mimic", "mimic joints follow each other in a cycle")
             if len(stack) >= 64:
-                raise SymdynError(u.path, f"joint {name!r} mimic", "more than 64 mimic joints follow each other")
+                raise SymdynError(u.path, f"joint {_q(name)} mimic", "more than 64 mimic joints follow each other")
             v = j.mimic[1] * value_of(leader, stack + (name,)) + j.mimic[2]
         values[name] = v
         return v
@@ -484,7 +495,7 @@ def _close(name: str, known) -> str:
     import difflib
 
     hint = difflib.get_close_matches(name, list(known), n=1, cutoff=0.6)
-    return f" (did you mean {hint[0]!r}?)" if hint else ""
+    return f" (did you mean {_q(hint[0])}?)" if hint else ""
 
 
 def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = None, lock: dict[str, float] | None = None,
@@ -511,15 +522,15 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
             raise SymdynError(path, "", f"{len(u.roots)} root links ({', '.join(u.roots[:5])}{', ...' if len(u.roots) > 5 else ''}): the file is not one tree (choose --base LINK)")
         base = u.roots[0]
     elif base not in u.links:
-        raise SymdynError(path, "--base", f"no link named {base!r}{_close(base, u.links)}")
+        raise SymdynError(path, "--base", f"no link named {_q(base)}{_close(base, u.links)}")
     below_base = set(u.subtree(base))
     tip_given = tip is not None
     if tip is None:
         tip = _default_tip(u, base)
     elif tip not in u.links:
-        raise SymdynError(path, "--tip", f"no link named {tip!r}{_close(tip, u.links)}")
+        raise SymdynError(path, "--tip", f"no link named {_q(tip)}{_close(tip, u.links)}")
     if tip not in below_base:
-        raise SymdynError(path, "--tip", f"link {tip!r} is not below link {base!r}")
+        raise SymdynError(path, "--tip", f"link {_q(tip)} is not below link {_q(base)}")
     above = u.ancestors(base)
     route_joints = u.ancestors(tip)[len(above):]
     route = set(route_joints)
@@ -527,25 +538,25 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
     for j in route_joints:
         kind = u.joints[j].kind
         if kind in ("floating", "planar"):
-            raise SymdynError(path, f"joint {j!r}", f"a {kind} joint is on the chain from {base!r} to {tip!r}: symdyn handles revolute and prismatic joints (choose a --base below it)")
+            raise SymdynError(path, f"joint {_q(j)}", f"a {kind} joint is on the chain from {_q(base)} to {_q(tip)}: symdyn handles revolute and prismatic joints (choose a --base below it)")
         if u.joints[j].mimic is not None:
-            raise SymdynError(path, f"joint {j!r}", f"follows joint {u.joints[j].mimic[0]!r} (mimic) and is on the chain: coupled joints are not supported")
+            raise SymdynError(path, f"joint {_q(j)}", f"follows joint {_q(u.joints[j].mimic[0])} (mimic) and is on the chain: coupled joints are not supported")
     dropped: list[str] = []
     for link in drop:
         if link not in u.links:
-            raise SymdynError(path, f"--drop {link}", f"no link named {link!r}{_close(link, u.links)}")
+            raise SymdynError(path, f"--drop {link}", f"no link named {_q(link)}{_close(link, u.links)}")
         if link not in below_base or link == base:
-            raise SymdynError(path, f"--drop {link}", f"link {link!r} is not below the base {base!r}")
+            raise SymdynError(path, f"--drop {link}", f"link {_q(link)} is not below the base {_q(base)}")
         if link in route_links:
-            raise SymdynError(path, f"--drop {link}", f"link {link!r} is on the chain from {base!r} to {tip!r} (choose a --tip above it)")
+            raise SymdynError(path, f"--drop {link}", f"link {_q(link)} is on the chain from {_q(base)} to {_q(tip)} (choose a --tip above it)")
         dropped.append(link)
     below = _joints_below(u, base, dropped)
     values = _lock_values(u, locks, route, below | set(above), warnings)
     moving = [j for j in route_joints if u.joints[j].kind in MOVING]
     if not moving:
         if not tip_given:
-            raise SymdynError(path, "", f"no moving (revolute, continuous or prismatic) joint below link {base!r}")
-        raise SymdynError(path, "", f"no moving joint between {base!r} and {tip!r}")
+            raise SymdynError(path, "", f"no moving (revolute, continuous or prismatic) joint below link {_q(base)}")
+        raise SymdynError(path, "", f"no moving joint between {_q(base)} and {_q(tip)}")
     index = {j: k for k, j in enumerate(moving, start=1)}
 
     # -- one walk down the subtree: each link's owner (0 = the base, k = chain link k) and its
@@ -578,7 +589,7 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
             if link not in route_links and _has_mass(u.links[link]):
                 on_base.append(link)
             continue
-        body = u.reader.inertial(u.links[link], f"link {link!r}", warnings)
+        body = u.reader.inertial(u.links[link], f"link {_q(link)}", warnings)
         bodies[k] = bodies[k] + body.moved(frame[link])
         chain_link = u.joints[moving[k - 1]].child
         if link != chain_link:
@@ -609,7 +620,7 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
             xyz, rpy = T[:3, 3], rpy_of(T[:3, :3])
         child_name = _link_name(j.child, taken)
         if child_name != j.child:
-            warnings.append(f"link {_plain(j.child)!r} is written as {child_name!r} (description link names are letters, digits, '_', '-', '.')")
+            warnings.append(f"link {_plain(j.child)!r} is written as {_q(child_name)} (description link names are letters, digits, '_', '-', '.')")
         entry: dict = {
             "name": child_name,
             "joint": "prismatic" if j.kind == "prismatic" else "revolute",
@@ -632,10 +643,10 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
             entry["inertia"] = {"ixx": _num(I[0, 0]), "iyy": _num(I[1, 1]), "izz": _num(I[2, 2]),
                                 "ixy": _num(I[0, 1]), "ixz": _num(I[0, 2]), "iyz": _num(I[1, 2])}
         dyn = j.element.find("dynamics")
-        damping = u.reader.number(dyn, "damping", f"joint {jname!r} dynamics", 0.0) or 0.0
-        friction = u.reader.number(dyn, "friction", f"joint {jname!r} dynamics", 0.0) or 0.0
+        damping = u.reader.number(dyn, "damping", f"joint {_q(jname)} dynamics", 0.0) or 0.0
+        friction = u.reader.number(dyn, "friction", f"joint {_q(jname)} dynamics", 0.0) or 0.0
         if damping < 0 or friction < 0:
-            raise SymdynError(path, f"joint {jname!r} dynamics", "damping and friction must not be negative")
+            raise SymdynError(path, f"joint {_q(jname)} dynamics", "damping and friction must not be negative")
         if damping or friction:
             entry["friction"] = {"viscous": _num(damping), "coulomb": _num(friction)}
         limit = j.element.find("limit")
@@ -643,7 +654,7 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
         if limit is not None:
             for key in ("lower", "upper", "velocity", "effort"):
                 if limit.get(key) is not None and not (j.kind == "continuous" and key in ("lower", "upper")):
-                    limits[key] = _num(u.reader.number(limit, key, f"joint {jname!r} limit"))
+                    limits[key] = _num(u.reader.number(limit, key, f"joint {_q(jname)} limit"))
             if "lower" in limits and "upper" in limits and limits["lower"] > limits["upper"]:
                 warnings.append(f"joint {_plain(jname)!r}: lower limit above the upper limit, limits left out")
                 limits = {key: v for key, v in limits.items() if key not in ("lower", "upper")}
@@ -666,7 +677,7 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
         comps = [c.strip() for c in task if c.strip()]
         for c in comps:
             if c not in TASK_COMPONENTS:
-                raise SymdynError(path, "--task", f"unknown component {c!r} (allowed: {', '.join(TASK_COMPONENTS)})")
+                raise SymdynError(path, "--task", f"unknown component {_q(c)} (allowed: {', '.join(TASK_COMPONENTS)})")
         if len(set(comps)) != len(comps):
             raise SymdynError(path, "--task", "a component is repeated")
         if len(comps) != len(moving):
@@ -755,6 +766,18 @@ def _listing(items: list[str], limit: int = 8) -> str:
     if len(items) <= limit:
         return ", ".join(items)
     return ", ".join(items[:limit]) + f", ... ({len(items)} in all)"
+
+
+def where_in_urdf(result: UrdfImport, path: str) -> str:
+    """A description field path of an imported robot (``links[2].inertia``) as the URDF element
+    it came from (``joint 'j3' (link 'l3') inertia``)."""
+    m = re.match(r"links\[(\d+)\]\.?(.*)", path or "")
+    if m and int(m.group(1)) < len(result.joints):
+        k = int(m.group(1))
+        joint = result.joints[k]
+        rest = m.group(2)
+        return f"joint {_q(joint)}" + (f" ({rest})" if rest else "")
+    return {"tool": f"link {_q(result.tip)}", "gravity": f"link {_q(result.base)} (gravity)"}.get(path, path or "")
 
 
 def import_urdf(path: str | Path, *, base: str | None = None, tip: str | None = None, symbolic: bool = False,

@@ -43,6 +43,9 @@ class Model:
 
     def accel(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray, t: float = 0.0) -> np.ndarray:
         qdd, status = self.module.forward_dynamics(q, qd, tau, params=self.params)
+        if np.any(status == 2):
+            raise SymdynError(None, "", f"the state diverged at t = {t:.6g} s (not finite: q = {np.round(q, 6).tolist()}, "
+                                        f"qd = {np.round(qd, 6).tolist()}): a smaller --dt, or torques that do not run away?")
         if np.any(status):
             raise SymdynError(None, "", f"mass matrix not positive definite at t = {t:.6g} s (q = {np.round(q, 6).tolist()})")
         return qdd
@@ -95,10 +98,10 @@ def model_of(source, params: Mapping[str, float] | None = None) -> Model:
         from ..verify.check import load_module
 
         gen = build(source, targets=("python",))
-        folder = Path(tempfile.mkdtemp(prefix="symdyn-sim-"))
-        path = folder / f"{source.name}_dynamics.py"
-        path.write_text(gen.texts[path.name])
-        module = load_module(path)
+        with tempfile.TemporaryDirectory(prefix="symdyn-sim-") as folder:  # the module is loaded, then the file goes
+            path = Path(folder) / f"{source.name}_dynamics.py"
+            path.write_text(gen.texts[path.name])
+            module = load_module(path)
         _MODULE_CACHE[key] = module
     return Model(module, params)
 
@@ -154,6 +157,11 @@ def _vector(x, n: int, name: str) -> np.ndarray:
     return v
 
 
+#: a run takes at most this many steps and keeps at most this many samples (memory: n doubles each)
+MAX_STEPS = 10**7
+MAX_SAMPLES = 10**6
+
+
 def simulate(robot_or_module, q0, qd0=None, tau=None, t_end: float = 1.0, dt: float = 1e-3, method: str = "rk4",
              every: float | None = None, *, params: Mapping[str, float] | None = None,
              progress: Callable[[float], None] | None = None) -> SimulationResult:
@@ -170,8 +178,23 @@ def simulate(robot_or_module, q0, qd0=None, tau=None, t_end: float = 1.0, dt: fl
     """
     if method not in METHODS:
         raise SymdynError(None, "method", f"unknown method {method!r} (allowed: {', '.join(METHODS)})")
-    if not (dt > 0 and np.isfinite(dt)) or not (t_end > 0 and np.isfinite(t_end)):
-        raise SymdynError(None, "dt", f"duration and step must be positive, got t_end={t_end}, dt={dt}")
+    if not (isinstance(t_end, (int, float)) and np.isfinite(t_end) and t_end > 0):
+        raise SymdynError(None, "duration", f"must be a positive number of seconds, got {t_end!r}")
+    if not (isinstance(dt, (int, float)) and np.isfinite(dt) and dt > 0):
+        raise SymdynError(None, "dt", f"must be a positive number of seconds, got {dt!r}")
+    if dt > t_end:
+        raise SymdynError(None, "dt", f"the step {dt:g} s is longer than the duration {t_end:g} s")
+    if t_end / dt > MAX_STEPS:
+        raise SymdynError(None, "dt", f"{t_end:g} s in steps of {dt:g} s would take {t_end / dt:.3g} steps (at most {MAX_STEPS:.0e}): "
+                                      "a larger step or a shorter duration")
+    if every is not None:
+        if not (isinstance(every, (int, float)) and np.isfinite(every) and every > 0):
+            raise SymdynError(None, "every", f"must be a positive number of seconds, got {every!r}")
+        if every > t_end:
+            raise SymdynError(None, "every", f"the sample period {every:g} s is longer than the duration {t_end:g} s")
+    samples = t_end / max(dt, every or dt)
+    if samples > MAX_SAMPLES:
+        raise SymdynError(None, "every", f"{samples:.3g} samples (at most {MAX_SAMPLES:.0e}): sample less often (every)")
     model = model_of(robot_or_module, params)
     n = model.dof
     q, qd = _vector(q0, n, "q0"), _vector(qd0, n, "qd0")

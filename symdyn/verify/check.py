@@ -403,7 +403,19 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
         how = f"numerically at {states} states (Lagrange twin, complex-step derivatives; largest relative difference {worst:.2g})"
     echo(f"{robot.name}: Newton-Euler = Lagrange {how}")
     gen = build(robot, tolerance=tolerance)
-    tmp = Path(tempfile.mkdtemp(prefix="symdyn-check-")) if workdir is None else workdir
+    if workdir is None:  # a folder of our own, removed at the end whatever happens
+        import shutil
+
+        tmp = Path(tempfile.mkdtemp(prefix="symdyn-check-"))
+        try:
+            return _check_outputs(robot, gen, tmp, values, inputs, how, against, echo)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+    return _check_outputs(robot, gen, Path(workdir), values, inputs, how, against, echo)
+
+
+def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str, echo) -> CheckResult:
+    """Compile and load the generated files in ``tmp`` and compare every function with its reference."""
     header = tmp / f"{robot.name}_dynamics.h"
     module_path = tmp / f"{robot.name}_dynamics.py"
     header.write_text(gen.texts[header.name])
