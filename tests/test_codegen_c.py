@@ -61,14 +61,19 @@ def test_c_functions_match_sympy_and_numeric_newton_euler(name):
     for spec in gen.specs:
         outs, status = lib.call(spec.name, inputs, params)
         out = CHK.joined(outs)
-        assert np.all(status == 0), spec.name
         ref = CHK.reference(r, values, spec.name, inputs)
+        keep = np.ones(count, bool)
+        if spec.name.startswith("cartesian_"):  # a random state may be near a singularity: status 1 where the reference is NaN
+            keep = ~np.isnan(ref.reshape(count, -1)).any(axis=1)
+            assert list(np.asarray(status) != 0) == list(~keep), spec.name
+        else:
+            assert np.all(status == 0), spec.name
         tol = 1e-9 if spec.name.startswith("cartesian_") else tolerance(name)  # J^-1: conditioning, finite-difference Jdot
-        assert CHK.relative_error(out.reshape(ref.shape), ref) < tol, spec.name
+        assert CHK.relative_error(out.reshape(ref.shape)[keep], ref[keep]) < tol, spec.name
         m = symbolic(d, spec.name)
         if m is not None:
             want = evaluate_matrix(sp.Matrix(m), sym_values(d, values, inputs, count))
-            assert CHK.relative_error(out.reshape(want.shape), want) < tol, spec.name
+            assert CHK.relative_error(out.reshape(want.shape)[keep], want[keep]) < tol, spec.name
 
 
 @pytest.mark.parametrize("name", ["planar_2r", "rp_arm", "spatial_4dof", "one_link"])

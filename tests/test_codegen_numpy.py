@@ -27,7 +27,12 @@ def test_numpy_functions_single_and_batched(name):
         batch = fn(*args, params=params)
         if spec.status:
             batch, status = batch
-            assert status.shape == (count,) and np.all(status == 0)
+            assert status.shape == (count,)
+            if spec.name.startswith("cartesian_"):  # a random state may be near a singularity: status 1 where the reference is NaN
+                ref = CHK.reference(r, values, spec.name, inputs)
+                assert list(status != 0) == list(np.isnan(ref.reshape(count, -1)).any(axis=1)), spec.name
+            else:
+                assert np.all(status == 0)
         if len(spec.outputs) > 1:  # dynamics_terms: (M, h)
             assert isinstance(batch, tuple) and [b.shape for b in batch] == [(count, *a.shape) for a in spec.outputs], spec.name
             single = fn(*[a[0] for a in args], params=params)
@@ -50,7 +55,7 @@ def test_numpy_functions_single_and_batched(name):
         single = fn(*[a[0] for a in args], params=params)
         if spec.status:
             single, st = single
-            assert st == 0 and isinstance(st, int)
+            assert st == status[0] and isinstance(st, int)
         assert single.shape == out_shape
         np.testing.assert_array_equal(single, batch[0])
 

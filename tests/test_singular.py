@@ -89,3 +89,29 @@ def test_puma560_wrist_singularity(tmp_path_factory):
     _check(lib, module, r, values, _inputs(q), [1, 1, 1, 0, 0])
     J = module.jacobian(np.array(q[0]))
     assert abs(np.linalg.det(J)) < 1e-12  # really singular there
+    # 1e-6 rad from the singularity the Cartesian mass matrix is near 1e9: singular for the
+    # scale-free test (|det J| / (|J|_F/sqrt 6)^6 about 1e-7), as it was not for |det J| < 1e-9
+    near = [0.3, -0.8, 0.4, 0.5, 1e-6, -0.2]
+    J = module.jacobian(np.array(near))
+    assert 1e-9 < abs(np.linalg.det(J)) and CHK.singular_jacobian(J)
+    _check(lib, module, r, values, _inputs([near, regular]), [1, 0])
+
+
+def test_the_singularity_test_does_not_depend_on_units(tmp_path):
+    """The same planar arm in metres and in millimetres: the same configurations are singular."""
+    from symdyn.codegen.render import render_python
+    from symdyn.codegen.spec import function_specs
+
+    statuses = []
+    for scale in (1.0, 1000.0):
+        doc = {"symdyn": 1, "name": f"arm{int(scale)}", "gravity": [0, -9.81, 0],
+               "links": [{"joint": "revolute", "mass": 2, "com": [0.5 * scale, 0, 0]},
+                         {"joint": "revolute", "a": 0.5 * scale, "mass": 1, "com": [0.4 * scale, 0, 0]}],
+               "tool": {"a": 0.4 * scale}, "task": {"frame": "base", "components": ["vx", "vy"]}}
+        dyn = symdyn.derive(symdyn.load_robot(doc))
+        path = tmp_path / f"arm{int(scale)}.py"
+        path.write_text(render_python(dyn, function_specs(dyn, ["jacobian", "cartesian_mass_matrix"])))
+        module = CHK.load_module(path)
+        q = np.array([[0.3, 1e-8], [0.3, 1e-7], [0.3, 1e-3], [0.3, 0.7]])
+        statuses.append(list(module.cartesian_mass_matrix(q)[1]))
+    assert statuses[0] == statuses[1] == [1, 1, 0, 0]

@@ -48,15 +48,15 @@
  *   planar_2r_jacobian                   (6.95), (5.66)
  *                                        2 mul, 1 add, 0 div, calls: cos 1, sin 1
  *   planar_2r_cartesian_mass_matrix      (6.99)
- *                                        3 mul, 1 add, 1 div, calls: sin 1
+ *                                        10 mul, 5 add, 2 div, calls: cos 1, sin 1
  *   planar_2r_cartesian_velocity_terms   (6.99)
- *                                        20 mul, 6 add, 1 div, calls: cos 1, sin 1
+ *                                        25 mul, 10 add, 2 div, calls: cos 1, sin 1
  *   planar_2r_cartesian_gravity_terms    (6.99)
- *                                        7 mul, 3 add, 1 div, calls: cos 2, sin 2
+ *                                        15 mul, 7 add, 2 div, calls: cos 3, sin 2
  *   planar_2r_cartesian_coriolis_coefficients (6.105)-(6.106)
- *                                        6 mul, 1 add, 1 div, calls: cos 1, sin 1
+ *                                        13 mul, 5 add, 2 div, calls: cos 1, sin 1
  *   planar_2r_cartesian_centrifugal_coefficients (6.105), (6.107)
- *                                        3 mul, 0 add, 0 div, calls: sin 1
+ *                                        11 mul, 4 add, 1 div, calls: cos 1, sin 1
  *   planar_2r_regressor                  (6.45)-(6.53) linear in pi, (6.112)
  *                                        19 mul, 11 add, 0 div, calls: cos 2, sign 2, sin 2
  *   planar_2r_base_regressor             (6.45)-(6.53) linear in the base parameters
@@ -90,12 +90,15 @@ typedef double planar_2r_real;
 #define planar_2r_pow pow
 #endif
 
-/* |det J| below this marks a singular configuration (Cartesian functions return 1, outputs NaN) */
+/* A singular configuration (Cartesian functions return 1, outputs NaN): |det J| below this times
+ * (|J|_F / sqrt(n))^n, the n-th power of J's root-mean-square singular value, so that the test
+ * does not depend on the scale of J (lengths in m or mm): the measure is 1 for an orthogonal J
+ * and falls like the distance to a singularity near one */
 #ifndef PLANAR_2R_SINGULAR_TOL
 #ifdef planar_2r_SINGULAR_TOL
 #define PLANAR_2R_SINGULAR_TOL planar_2r_SINGULAR_TOL
 #else
-#define PLANAR_2R_SINGULAR_TOL 1e-09
+#define PLANAR_2R_SINGULAR_TOL 1e-06
 #endif
 #endif
 
@@ -454,20 +457,23 @@ static inline void planar_2r_jacobian(const planar_2r_real q[2], const planar_2r
 }
 
 /* Cartesian mass matrix Mx = J^-T M J^-1.
- * (6.99); 3 mul, 1 add, 1 div, calls: sin 1.
- * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_SINGULAR_TOL; outputs NaN).
+ * (6.99); 10 mul, 5 add, 2 div, calls: cos 1, sin 1.
+ * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int planar_2r_cartesian_mass_matrix(const planar_2r_real q[2], const planar_2r_params *p, planar_2r_real Mx[4])
 {
+    const planar_2r_real c2 = planar_2r_cos(q[1]);
     const planar_2r_real s2 = planar_2r_sin(q[1]);
-    const planar_2r_real detJ = p->l1*p->l2*s2;
+    const planar_2r_real x0 = s2*s2;
+    const planar_2r_real x1 = p->l2*p->l2 + (p->l2 + p->l1*c2)*(p->l2 + p->l1*c2) + p->l1*p->l1*x0;
+    const planar_2r_real detJ = 2.0*p->l1*p->l2*s2/x1;
     if (!(planar_2r_fabs(detJ) >= PLANAR_2R_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 4; ++i)
             Mx[i] = planar_2r_nan_();
         return 1;
     }
-    Mx[0] = p->m2 + p->m1/(s2*s2);
+    Mx[0] = p->m2 + p->m1/x0;
     Mx[1] = 0.0;
     Mx[2] = 0.0;
     Mx[3] = p->m2;
@@ -475,8 +481,8 @@ static inline int planar_2r_cartesian_mass_matrix(const planar_2r_real q[2], con
 }
 
 /* Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd).
- * (6.99); 20 mul, 6 add, 1 div, calls: cos 1, sin 1.
- * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_SINGULAR_TOL; outputs NaN).
+ * (6.99); 25 mul, 10 add, 2 div, calls: cos 1, sin 1.
+ * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int planar_2r_cartesian_velocity_terms(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_params *p, planar_2r_real Vx[2])
 {
@@ -488,31 +494,35 @@ static inline int planar_2r_cartesian_velocity_terms(const planar_2r_real q[2], 
     const planar_2r_real x3 = p->l1*c2;
     const planar_2r_real x4 = p->m2*x2;
     const planar_2r_real x5 = p->m2*x0;
-    const planar_2r_real x6 = p->l1*s2;
-    const planar_2r_real detJ = p->l2*x6;
+    const planar_2r_real x6 = s2*s2;
+    const planar_2r_real x7 = p->l1*s2;
+    const planar_2r_real x8 = p->l2*p->l2 + (p->l2 + x3)*(p->l2 + x3) + p->l1*p->l1*x6;
+    const planar_2r_real detJ = 2.0*p->l2*x7/x8;
     if (!(planar_2r_fabs(detJ) >= PLANAR_2R_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
             Vx[i] = planar_2r_nan_();
         return 1;
     }
-    Vx[0] = -qd[1]*qd[1]*x1 - x0*x1 - x3*x4 - x3*x5 - 2.0*x1*x2 - p->m1*x2*x3/(s2*s2);
-    Vx[1] = x4*x6 + x5*x6;
+    Vx[0] = -qd[1]*qd[1]*x1 - x0*x1 - x3*x4 - x3*x5 - 2.0*x1*x2 - p->m1*x2*x3/x6;
+    Vx[1] = x4*x7 + x5*x7;
     return 0;
 }
 
 /* Cartesian gravity terms Gx = J^-T G.
- * (6.99); 7 mul, 3 add, 1 div, calls: cos 2, sin 2.
- * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_SINGULAR_TOL; outputs NaN).
+ * (6.99); 15 mul, 7 add, 2 div, calls: cos 3, sin 2.
+ * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int planar_2r_cartesian_gravity_terms(const planar_2r_real q[2], const planar_2r_params *p, planar_2r_real Gx[2])
 {
     const planar_2r_real c1 = planar_2r_cos(q[0]);
+    const planar_2r_real c2 = planar_2r_cos(q[1]);
     const planar_2r_real s2 = planar_2r_sin(q[1]);
     const planar_2r_real c12 = planar_2r_cos(q[0] + q[1]);
     const planar_2r_real s12 = planar_2r_sin(q[0] + q[1]);
     const planar_2r_real x0 = p->g*p->m2;
-    const planar_2r_real detJ = p->l1*p->l2*s2;
+    const planar_2r_real x1 = p->l2*p->l2 + (p->l2 + p->l1*c2)*(p->l2 + p->l1*c2) + p->l1*p->l1*s2*s2;
+    const planar_2r_real detJ = 2.0*p->l1*p->l2*s2/x1;
     if (!(planar_2r_fabs(detJ) >= PLANAR_2R_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
@@ -525,8 +535,8 @@ static inline int planar_2r_cartesian_gravity_terms(const planar_2r_real q[2], c
 }
 
 /* Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2].
- * (6.105)-(6.106); 6 mul, 1 add, 1 div, calls: cos 1, sin 1.
- * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_SINGULAR_TOL; outputs NaN).
+ * (6.105)-(6.106); 13 mul, 5 add, 2 div, calls: cos 1, sin 1.
+ * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int planar_2r_cartesian_coriolis_coefficients(const planar_2r_real q[2], const planar_2r_params *p, planar_2r_real Bx[2])
 {
@@ -534,28 +544,32 @@ static inline int planar_2r_cartesian_coriolis_coefficients(const planar_2r_real
     const planar_2r_real s2 = planar_2r_sin(q[1]);
     const planar_2r_real x0 = p->l1*p->l2*s2;
     const planar_2r_real x1 = p->m2*x0;
-    const planar_2r_real detJ = x0;
+    const planar_2r_real x2 = p->l1*p->l1;
+    const planar_2r_real x3 = p->l2*p->l2 + (p->l2 + p->l1*c2)*(p->l2 + p->l1*c2) + s2*s2*x2;
+    const planar_2r_real detJ = 2.0*x0/x3;
     if (!(planar_2r_fabs(detJ) >= PLANAR_2R_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
             Bx[i] = planar_2r_nan_();
         return 1;
     }
-    Bx[0] = -x1 - p->m1*p->l1*p->l1*c2/s2;
+    Bx[0] = -x1 - p->m1*c2*x2/s2;
     Bx[1] = x1;
     return 0;
 }
 
 /* Cartesian centrifugal coefficients Cx.
- * (6.105), (6.107); 3 mul, 0 add, 0 div, calls: sin 1.
- * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_SINGULAR_TOL; outputs NaN).
+ * (6.105), (6.107); 11 mul, 4 add, 1 div, calls: cos 1, sin 1.
+ * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int planar_2r_cartesian_centrifugal_coefficients(const planar_2r_real q[2], const planar_2r_params *p, planar_2r_real Cx[4])
 {
+    const planar_2r_real c2 = planar_2r_cos(q[1]);
     const planar_2r_real s2 = planar_2r_sin(q[1]);
     const planar_2r_real x0 = p->l1*p->l2*s2;
     const planar_2r_real x1 = p->m2*x0;
-    const planar_2r_real detJ = x0;
+    const planar_2r_real x2 = p->l2*p->l2 + (p->l2 + p->l1*c2)*(p->l2 + p->l1*c2) + p->l1*p->l1*s2*s2;
+    const planar_2r_real detJ = 2.0*x0/x2;
     if (!(planar_2r_fabs(detJ) >= PLANAR_2R_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 4; ++i)

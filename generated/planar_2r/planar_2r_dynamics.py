@@ -13,7 +13,8 @@ shape: (n,) or (N, n) for vectors, (n, n) or (N, n, n) for matrices.
 Parameters that are not folded into the code are given by `params`, a
 mapping of names to values overriding PARAMS (symbolic parameters, whose
 default is None, must be given). Cartesian functions return (value,
-status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL.
+status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL (|J|_F / sqrt(n))^n,
+a test free of the scale of J.
 dynamics_terms returns the pair (M, h).
 
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
@@ -49,15 +50,15 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   jacobian                             (6.95), (5.66)
                                        2 mul, 1 add, 0 div, calls: cos 1, sin 1
   cartesian_mass_matrix                (6.99)
-                                       3 mul, 1 add, 1 div, calls: sin 1
+                                       10 mul, 5 add, 2 div, calls: cos 1, sin 1
   cartesian_velocity_terms             (6.99)
-                                       20 mul, 6 add, 1 div, calls: cos 1, sin 1
+                                       25 mul, 10 add, 2 div, calls: cos 1, sin 1
   cartesian_gravity_terms              (6.99)
-                                       7 mul, 3 add, 1 div, calls: cos 2, sin 2
+                                       15 mul, 7 add, 2 div, calls: cos 3, sin 2
   cartesian_coriolis_coefficients      (6.105)-(6.106)
-                                       6 mul, 1 add, 1 div, calls: cos 1, sin 1
+                                       13 mul, 5 add, 2 div, calls: cos 1, sin 1
   cartesian_centrifugal_coefficients   (6.105), (6.107)
-                                       3 mul, 0 add, 0 div, calls: sin 1
+                                       11 mul, 4 add, 1 div, calls: cos 1, sin 1
   regressor                            (6.45)-(6.53) linear in pi, (6.112)
                                        19 mul, 11 add, 0 div, calls: cos 2, sign 2, sin 2
   base_regressor                       (6.45)-(6.53) linear in the base parameters
@@ -78,7 +79,7 @@ PARAMS = {
     "m2": None,
     "g": None,
 }
-SINGULAR_TOL = 1e-09
+SINGULAR_TOL = 1e-06
 
 __all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients", "regressor", "base_regressor", "base_parameters"]
 
@@ -644,7 +645,7 @@ def jacobian(q, params=None):
 def cartesian_mass_matrix(q, params=None):
     """Cartesian mass matrix Mx = J^-T M J^-1.
 
-    (6.99); 3 mul, 1 add, 1 div, calls: sin 1.
+    (6.99); 10 mul, 5 add, 2 div, calls: cos 1, sin 1.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -654,12 +655,16 @@ def cartesian_mass_matrix(q, params=None):
     p_m1 = p['m1']
     p_m2 = p['m2']
     q2 = q[..., 1]
+    c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
-    detJ = p_l1*p_l2*s2
-    del p_l1, p_l2
+    x0 = s2*s2
+    x1 = p_l2*p_l2 + (p_l2 + p_l1*c2)*(p_l2 + p_l1*c2) + p_l1*p_l1*x0
+    del c2
+    detJ = 2.0*p_l1*p_l2*s2/x1
+    del p_l1, p_l2, s2, x1
     Mx = np.empty(shape + (2, 2))
-    Mx[..., 0, 0] = p_m2 + p_m1/(s2*s2)
+    Mx[..., 0, 0] = p_m2 + p_m1/x0
     Mx[..., 0, 1] = 0.0
     Mx[..., 1, 0] = 0.0
     Mx[..., 1, 1] = p_m2
@@ -673,7 +678,7 @@ def cartesian_mass_matrix(q, params=None):
 def cartesian_velocity_terms(q, qd, params=None):
     """Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd).
 
-    (6.99); 20 mul, 6 add, 1 div, calls: cos 1, sin 1.
+    (6.99); 25 mul, 10 add, 2 div, calls: cos 1, sin 1.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -698,13 +703,16 @@ def cartesian_velocity_terms(q, qd, params=None):
     x4 = p_m2*x2
     x5 = p_m2*x0
     del p_m2
-    x6 = p_l1*s2
+    x6 = s2*s2
+    x7 = p_l1*s2
+    del s2
+    x8 = p_l2*p_l2 + (p_l2 + x3)*(p_l2 + x3) + p_l1*p_l1*x6
     del p_l1
-    detJ = p_l2*x6
-    del p_l2
+    detJ = 2.0*p_l2*x7/x8
+    del p_l2, x8
     Vx = np.empty(shape + (2,))
-    Vx[..., 0] = -qd2*qd2*x1 - x0*x1 - x3*x4 - x3*x5 - 2.0*x1*x2 - p_m1*x2*x3/(s2*s2)
-    Vx[..., 1] = x4*x6 + x5*x6
+    Vx[..., 0] = -qd2*qd2*x1 - x0*x1 - x3*x4 - x3*x5 - 2.0*x1*x2 - p_m1*x2*x3/x6
+    Vx[..., 1] = x4*x7 + x5*x7
     singular = ~(np.abs(detJ) >= SINGULAR_TOL)
     Vx[np.broadcast_to(singular, shape)] = np.nan
     status = np.broadcast_to(singular, shape).astype(int)
@@ -715,7 +723,7 @@ def cartesian_velocity_terms(q, qd, params=None):
 def cartesian_gravity_terms(q, params=None):
     """Cartesian gravity terms Gx = J^-T G.
 
-    (6.99); 7 mul, 3 add, 1 div, calls: cos 2, sin 2.
+    (6.99); 15 mul, 7 add, 2 div, calls: cos 3, sin 2.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -728,14 +736,17 @@ def cartesian_gravity_terms(q, params=None):
     q1 = q[..., 0]
     q2 = q[..., 1]
     c1 = np.cos(q1)
+    c2 = np.cos(q2)
     s2 = np.sin(q2)
     c12 = np.cos(q1 + q2)
     s12 = np.sin(q1 + q2)
     del q1, q2
     x0 = p_g*p_m2
     del p_m2
-    detJ = p_l1*p_l2*s2
-    del p_l1, p_l2
+    x1 = p_l2*p_l2 + (p_l2 + p_l1*c2)*(p_l2 + p_l1*c2) + p_l1*p_l1*s2*s2
+    del c2
+    detJ = 2.0*p_l1*p_l2*s2/x1
+    del p_l1, p_l2, x1
     Gx = np.empty(shape + (2,))
     Gx[..., 0] = s12*x0 + p_g*p_m1*c1/s2
     Gx[..., 1] = c12*x0
@@ -749,7 +760,7 @@ def cartesian_gravity_terms(q, params=None):
 def cartesian_coriolis_coefficients(q, params=None):
     """Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2].
 
-    (6.105)-(6.106); 6 mul, 1 add, 1 div, calls: cos 1, sin 1.
+    (6.105)-(6.106); 13 mul, 5 add, 2 div, calls: cos 1, sin 1.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -763,13 +774,15 @@ def cartesian_coriolis_coefficients(q, params=None):
     s2 = np.sin(q2)
     del q2
     x0 = p_l1*p_l2*s2
-    del p_l2
     x1 = p_m2*x0
     del p_m2
-    detJ = x0
-    del x0
+    x2 = p_l1*p_l1
+    x3 = p_l2*p_l2 + (p_l2 + p_l1*c2)*(p_l2 + p_l1*c2) + s2*s2*x2
+    del p_l1, p_l2
+    detJ = 2.0*x0/x3
+    del x0, x3
     Bx = np.empty(shape + (2, 1))
-    Bx[..., 0, 0] = -x1 - p_m1*p_l1*p_l1*c2/s2
+    Bx[..., 0, 0] = -x1 - p_m1*c2*x2/s2
     Bx[..., 1, 0] = x1
     singular = ~(np.abs(detJ) >= SINGULAR_TOL)
     Bx[np.broadcast_to(singular, shape)] = np.nan
@@ -781,7 +794,7 @@ def cartesian_coriolis_coefficients(q, params=None):
 def cartesian_centrifugal_coefficients(q, params=None):
     """Cartesian centrifugal coefficients Cx.
 
-    (6.105), (6.107); 3 mul, 0 add, 0 div, calls: sin 1.
+    (6.105), (6.107); 11 mul, 4 add, 1 div, calls: cos 1, sin 1.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -790,14 +803,16 @@ def cartesian_centrifugal_coefficients(q, params=None):
     p_l2 = p['l2']
     p_m2 = p['m2']
     q2 = q[..., 1]
+    c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
     x0 = p_l1*p_l2*s2
-    del p_l1, p_l2, s2
     x1 = p_m2*x0
     del p_m2
-    detJ = x0
-    del x0
+    x2 = p_l2*p_l2 + (p_l2 + p_l1*c2)*(p_l2 + p_l1*c2) + p_l1*p_l1*s2*s2
+    del c2, p_l1, p_l2, s2
+    detJ = 2.0*x0/x2
+    del x0, x2
     Cx = np.empty(shape + (2, 2))
     Cx[..., 0, 0] = 0.0
     Cx[..., 0, 1] = -x1

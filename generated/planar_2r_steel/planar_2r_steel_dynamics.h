@@ -48,15 +48,15 @@
  *   planar_2r_steel_jacobian             (6.95), (5.66)
  *                                        2 mul, 4 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_steel_cartesian_mass_matrix (6.99)
- *                                        18 mul, 10 add, 2 div, calls: cos 3, sin 5
+ *                                        25 mul, 17 add, 3 div, calls: cos 3, sin 5
  *   planar_2r_steel_cartesian_velocity_terms (6.99)
- *                                        35 mul, 21 add, 1 div, calls: cos 4, sin 5
+ *                                        42 mul, 28 add, 2 div, calls: cos 4, sin 5
  *   planar_2r_steel_cartesian_gravity_terms (6.99)
- *                                        10 mul, 7 add, 1 div, calls: cos 4, sin 4
+ *                                        17 mul, 14 add, 2 div, calls: cos 4, sin 4
  *   planar_2r_steel_cartesian_coriolis_coefficients (6.105)-(6.106)
- *                                        6 mul, 4 add, 1 div, calls: cos 3, sin 3
+ *                                        13 mul, 11 add, 2 div, calls: cos 3, sin 3
  *   planar_2r_steel_cartesian_centrifugal_coefficients (6.105), (6.107)
- *                                        9 mul, 6 add, 1 div, calls: cos 3, sin 3
+ *                                        16 mul, 13 add, 2 div, calls: cos 3, sin 3
  *   planar_2r_steel_regressor            (6.45)-(6.53) linear in pi, (6.112)
  *                                        14 mul, 11 add, 0 div, calls: cos 2, sign 2, sin 2
  *   planar_2r_steel_base_regressor       (6.45)-(6.53) linear in the base parameters
@@ -90,12 +90,15 @@ typedef double planar_2r_steel_real;
 #define planar_2r_steel_pow pow
 #endif
 
-/* |det J| below this marks a singular configuration (Cartesian functions return 1, outputs NaN) */
+/* A singular configuration (Cartesian functions return 1, outputs NaN): |det J| below this times
+ * (|J|_F / sqrt(n))^n, the n-th power of J's root-mean-square singular value, so that the test
+ * does not depend on the scale of J (lengths in m or mm): the measure is 1 for an orthogonal J
+ * and falls like the distance to a singularity near one */
 #ifndef PLANAR_2R_STEEL_SINGULAR_TOL
 #ifdef planar_2r_steel_SINGULAR_TOL
 #define PLANAR_2R_STEEL_SINGULAR_TOL planar_2r_steel_SINGULAR_TOL
 #else
-#define PLANAR_2R_STEEL_SINGULAR_TOL 1e-09
+#define PLANAR_2R_STEEL_SINGULAR_TOL 1e-06
 #endif
 #endif
 
@@ -412,8 +415,8 @@ static inline void planar_2r_steel_jacobian(const planar_2r_steel_real q[2], con
 }
 
 /* Cartesian mass matrix Mx = J^-T M J^-1.
- * (6.99); 18 mul, 10 add, 2 div, calls: cos 3, sin 5.
- * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL; outputs NaN).
+ * (6.99); 25 mul, 17 add, 3 div, calls: cos 3, sin 5.
+ * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int planar_2r_steel_cartesian_mass_matrix(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real Mx[4])
 {
@@ -428,11 +431,14 @@ static inline int planar_2r_steel_cartesian_mass_matrix(const planar_2r_steel_re
     const planar_2r_steel_real sa1 = planar_2r_steel_sin(2.0*q[0] + 2.0*q[1]);
     const planar_2r_steel_real x0 = 1.0/(s2*s2);
     const planar_2r_steel_real x1 = s1*s1;
-    const planar_2r_steel_real x4 = -x1 + c1*c2*s1/s2;
-    const planar_2r_steel_real x2 = 22.77563125*x4 + 9.769696875*x0*x1;
+    const planar_2r_steel_real x6 = -x1 + c1*c2*s1/s2;
+    const planar_2r_steel_real x2 = 22.77563125*x6 + 9.769696875*x0*x1;
     const planar_2r_steel_real x3 = -0.809059375*sa0*x0 + 5.6939078125*sa1*x0;
-    const planar_2r_steel_real x5 = c1*s12 - c12*s1;
-    const planar_2r_steel_real detJ = 0.5*x5;
+    const planar_2r_steel_real x4 = 0.5*s12;
+    const planar_2r_steel_real x5 = 0.5*c12;
+    const planar_2r_steel_real x7 = c12*c12 + s12*s12;
+    const planar_2r_steel_real x8 = (-s1 - x4)*(-s1 - x4) + (c1 + x5)*(c1 + x5);
+    const planar_2r_steel_real detJ = (c1*x4 - s1*x5)/((0.5*x8 + 0.125*x7));
     if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 4; ++i)
@@ -447,8 +453,8 @@ static inline int planar_2r_steel_cartesian_mass_matrix(const planar_2r_steel_re
 }
 
 /* Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd).
- * (6.99); 35 mul, 21 add, 1 div, calls: cos 4, sin 5.
- * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL; outputs NaN).
+ * (6.99); 42 mul, 28 add, 2 div, calls: cos 4, sin 5.
+ * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int planar_2r_steel_cartesian_velocity_terms(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_params *p, planar_2r_steel_real Vx[2])
 {
@@ -474,8 +480,11 @@ static inline int planar_2r_steel_cartesian_velocity_terms(const planar_2r_steel
     const planar_2r_steel_real x9 = 1.5625e-06/(s2*s2);
     const planar_2r_steel_real x10 = 3385202.0*s12;
     const planar_2r_steel_real x11 = 258899.0*sa1;
-    const planar_2r_steel_real x12 = c1*s12 - c12*s1;
-    const planar_2r_steel_real detJ = 0.5*x12;
+    const planar_2r_steel_real x12 = 0.5*s12;
+    const planar_2r_steel_real x13 = 0.5*c12;
+    const planar_2r_steel_real x14 = c12*c12 + s12*s12;
+    const planar_2r_steel_real x15 = (-s1 - x12)*(-s1 - x12) + (c1 + x13)*(c1 + x13);
+    const planar_2r_steel_real detJ = (c1*x12 - s1*x13)/((0.5*x15 + 0.125*x14));
     if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
@@ -488,8 +497,8 @@ static inline int planar_2r_steel_cartesian_velocity_terms(const planar_2r_steel
 }
 
 /* Cartesian gravity terms Gx = J^-T G.
- * (6.99); 10 mul, 7 add, 1 div, calls: cos 4, sin 4.
- * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL; outputs NaN).
+ * (6.99); 17 mul, 14 add, 2 div, calls: cos 4, sin 4.
+ * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int planar_2r_steel_cartesian_gravity_terms(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real Gx[2])
 {
@@ -502,8 +511,11 @@ static inline int planar_2r_steel_cartesian_gravity_terms(const planar_2r_steel_
     const planar_2r_steel_real ca0 = planar_2r_steel_cos(q[1] + 2.0*q[0]);
     const planar_2r_steel_real sa1 = planar_2r_steel_sin(q[1] + 2.0*q[0]);
     const planar_2r_steel_real x0 = 7.318125*p->g/s2;
-    const planar_2r_steel_real x1 = c1*s12 - c12*s1;
-    const planar_2r_steel_real detJ = 0.5*x1;
+    const planar_2r_steel_real x1 = 0.5*s12;
+    const planar_2r_steel_real x2 = 0.5*c12;
+    const planar_2r_steel_real x3 = c12*c12 + s12*s12;
+    const planar_2r_steel_real x4 = (-s1 - x1)*(-s1 - x1) + (c1 + x2)*(c1 + x2);
+    const planar_2r_steel_real detJ = (c1*x1 - s1*x2)/((0.5*x4 + 0.125*x3));
     if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
@@ -516,8 +528,8 @@ static inline int planar_2r_steel_cartesian_gravity_terms(const planar_2r_steel_
 }
 
 /* Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2].
- * (6.105)-(6.106); 6 mul, 4 add, 1 div, calls: cos 3, sin 3.
- * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL; outputs NaN).
+ * (6.105)-(6.106); 13 mul, 11 add, 2 div, calls: cos 3, sin 3.
+ * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int planar_2r_steel_cartesian_coriolis_coefficients(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real Bx[2])
 {
@@ -530,8 +542,11 @@ static inline int planar_2r_steel_cartesian_coriolis_coefficients(const planar_2
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
     const planar_2r_steel_real x0 = 1.0/s2;
     const planar_2r_steel_real x1 = 0.809059375*c2*x0;
-    const planar_2r_steel_real x2 = c1*s12 - c12*s1;
-    const planar_2r_steel_real detJ = 0.5*x2;
+    const planar_2r_steel_real x2 = 0.5*s12;
+    const planar_2r_steel_real x3 = 0.5*c12;
+    const planar_2r_steel_real x4 = c12*c12 + s12*s12;
+    const planar_2r_steel_real x5 = (-s1 - x2)*(-s1 - x2) + (c1 + x3)*(c1 + x3);
+    const planar_2r_steel_real detJ = (c1*x2 - s1*x3)/((0.5*x5 + 0.125*x4));
     if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
@@ -544,8 +559,8 @@ static inline int planar_2r_steel_cartesian_coriolis_coefficients(const planar_2
 }
 
 /* Cartesian centrifugal coefficients Cx.
- * (6.105), (6.107); 9 mul, 6 add, 1 div, calls: cos 3, sin 3.
- * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL; outputs NaN).
+ * (6.105), (6.107); 16 mul, 13 add, 2 div, calls: cos 3, sin 3.
+ * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int planar_2r_steel_cartesian_centrifugal_coefficients(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real Cx[4])
 {
@@ -559,8 +574,11 @@ static inline int planar_2r_steel_cartesian_centrifugal_coefficients(const plana
     const planar_2r_steel_real x0 = 1.0/s2;
     const planar_2r_steel_real x1 = c2*x0;
     const planar_2r_steel_real x2 = 0.4045296875*x1;
-    const planar_2r_steel_real x3 = c1*s12 - c12*s1;
-    const planar_2r_steel_real detJ = 0.5*x3;
+    const planar_2r_steel_real x3 = 0.5*s12;
+    const planar_2r_steel_real x4 = 0.5*c12;
+    const planar_2r_steel_real x5 = c12*c12 + s12*s12;
+    const planar_2r_steel_real x6 = (-s1 - x3)*(-s1 - x3) + (c1 + x4)*(c1 + x4);
+    const planar_2r_steel_real detJ = (c1*x3 - s1*x4)/((0.5*x6 + 0.125*x5));
     if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 4; ++i)

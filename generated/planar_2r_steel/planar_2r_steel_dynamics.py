@@ -13,7 +13,8 @@ shape: (n,) or (N, n) for vectors, (n, n) or (N, n, n) for matrices.
 Parameters that are not folded into the code are given by `params`, a
 mapping of names to values overriding PARAMS (symbolic parameters, whose
 default is None, must be given). Cartesian functions return (value,
-status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL.
+status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL (|J|_F / sqrt(n))^n,
+a test free of the scale of J.
 dynamics_terms returns the pair (M, h).
 
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
@@ -49,15 +50,15 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   jacobian                             (6.95), (5.66)
                                        2 mul, 4 add, 0 div, calls: cos 2, sin 2
   cartesian_mass_matrix                (6.99)
-                                       18 mul, 10 add, 2 div, calls: cos 3, sin 5
+                                       25 mul, 17 add, 3 div, calls: cos 3, sin 5
   cartesian_velocity_terms             (6.99)
-                                       35 mul, 21 add, 1 div, calls: cos 4, sin 5
+                                       42 mul, 28 add, 2 div, calls: cos 4, sin 5
   cartesian_gravity_terms              (6.99)
-                                       10 mul, 7 add, 1 div, calls: cos 4, sin 4
+                                       17 mul, 14 add, 2 div, calls: cos 4, sin 4
   cartesian_coriolis_coefficients      (6.105)-(6.106)
-                                       6 mul, 4 add, 1 div, calls: cos 3, sin 3
+                                       13 mul, 11 add, 2 div, calls: cos 3, sin 3
   cartesian_centrifugal_coefficients   (6.105), (6.107)
-                                       9 mul, 6 add, 1 div, calls: cos 3, sin 3
+                                       16 mul, 13 add, 2 div, calls: cos 3, sin 3
   regressor                            (6.45)-(6.53) linear in pi, (6.112)
                                        14 mul, 11 add, 0 div, calls: cos 2, sign 2, sin 2
   base_regressor                       (6.45)-(6.53) linear in the base parameters
@@ -74,7 +75,7 @@ DOF = 2
 PARAMS = {
     "g": 9.81,
 }
-SINGULAR_TOL = 1e-09
+SINGULAR_TOL = 1e-06
 
 __all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients", "regressor", "base_regressor", "base_parameters"]
 
@@ -517,7 +518,7 @@ def jacobian(q, params=None):
 def cartesian_mass_matrix(q, params=None):
     """Cartesian mass matrix Mx = J^-T M J^-1.
 
-    (6.99); 18 mul, 10 add, 2 div, calls: cos 3, sin 5.
+    (6.99); 25 mul, 17 add, 3 div, calls: cos 3, sin 5.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -534,16 +535,19 @@ def cartesian_mass_matrix(q, params=None):
     del q1, q2
     x0 = 1.0/(s2*s2)
     x1 = s1*s1
-    x4 = -x1 + c1*c2*s1/s2
+    x6 = -x1 + c1*c2*s1/s2
     del c2, s2
-    x2 = 22.77563125*x4 + 9.769696875*x0*x1
-    del x1, x4
+    x2 = 22.77563125*x6 + 9.769696875*x0*x1
+    del x1, x6
     x3 = -0.809059375*sa0*x0 + 5.6939078125*sa1*x0
     del sa0, sa1
-    x5 = c1*s12 - c12*s1
-    del c1, c12, s1, s12
-    detJ = 0.5*x5
-    del x5
+    x4 = 0.5*s12
+    x5 = 0.5*c12
+    x7 = c12*c12 + s12*s12
+    del c12, s12
+    x8 = (-s1 - x4)*(-s1 - x4) + (c1 + x5)*(c1 + x5)
+    detJ = (c1*x4 - s1*x5)/((0.5*x8 + 0.125*x7))
+    del c1, s1, x4, x5, x7, x8
     Mx = np.empty(shape + (2, 2))
     Mx[..., 0, 0] = -6.509065625 - x2 + 9.769696875*x0
     Mx[..., 0, 1] = x3
@@ -559,7 +563,7 @@ def cartesian_mass_matrix(q, params=None):
 def cartesian_velocity_terms(q, qd, params=None):
     """Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd).
 
-    (6.99); 35 mul, 21 add, 1 div, calls: cos 4, sin 5.
+    (6.99); 42 mul, 28 add, 2 div, calls: cos 4, sin 5.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -594,9 +598,12 @@ def cartesian_velocity_terms(q, qd, params=None):
     del s2
     x10 = 3385202.0*s12
     x11 = 258899.0*sa1
-    x12 = c1*s12 - c12*s1
-    detJ = 0.5*x12
-    del x12
+    x12 = 0.5*s12
+    x13 = 0.5*c12
+    x14 = c12*c12 + s12*s12
+    x15 = (-s1 - x12)*(-s1 - x12) + (c1 + x13)*(c1 + x13)
+    detJ = (c1*x12 - s1*x13)/((0.5*x15 + 0.125*x14))
+    del x12, x13, x14, x15
     Vx = np.empty(shape + (2,))
     Vx[..., 0] = (c1*x4 + c12*x1 + ca2*x8 + x3*x5 + x5*x6 - ca0*x2 - x3*x7 - x6*x7)*x9
     Vx[..., 1] = (s1*x4 + s12*x1 + sa3*x8 + x10*x3 + x10*x6 - sa1*x2 - x11*x3 - x11*x6)*x9
@@ -610,7 +617,7 @@ def cartesian_velocity_terms(q, qd, params=None):
 def cartesian_gravity_terms(q, params=None):
     """Cartesian gravity terms Gx = J^-T G.
 
-    (6.99); 10 mul, 7 add, 1 div, calls: cos 4, sin 4.
+    (6.99); 17 mul, 14 add, 2 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -629,10 +636,13 @@ def cartesian_gravity_terms(q, params=None):
     del q1, q2
     x0 = 7.318125*p_g/s2
     del s2
-    x1 = c1*s12 - c12*s1
-    del c1, c12, s1, s12
-    detJ = 0.5*x1
-    del x1
+    x1 = 0.5*s12
+    x2 = 0.5*c12
+    x3 = c12*c12 + s12*s12
+    del c12, s12
+    x4 = (-s1 - x1)*(-s1 - x1) + (c1 + x2)*(c1 + x2)
+    detJ = (c1*x1 - s1*x2)/((0.5*x4 + 0.125*x3))
+    del c1, s1, x1, x2, x3, x4
     Gx = np.empty(shape + (2,))
     Gx[..., 0] = c2*x0 + ca0*x0
     Gx[..., 1] = 12.196875*p_g + sa1*x0
@@ -646,7 +656,7 @@ def cartesian_gravity_terms(q, params=None):
 def cartesian_coriolis_coefficients(q, params=None):
     """Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2].
 
-    (6.105)-(6.106); 6 mul, 4 add, 1 div, calls: cos 3, sin 3.
+    (6.105)-(6.106); 13 mul, 11 add, 2 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -663,10 +673,13 @@ def cartesian_coriolis_coefficients(q, params=None):
     del s2
     x1 = 0.809059375*c2*x0
     del c2
-    x2 = c1*s12 - c12*s1
-    del c1, c12, s1, s12
-    detJ = 0.5*x2
-    del x2
+    x2 = 0.5*s12
+    x3 = 0.5*c12
+    x4 = c12*c12 + s12*s12
+    del c12, s12
+    x5 = (-s1 - x2)*(-s1 - x2) + (c1 + x3)*(c1 + x3)
+    detJ = (c1*x2 - s1*x3)/((0.5*x5 + 0.125*x4))
+    del c1, s1, x2, x3, x4, x5
     Bx = np.empty(shape + (2, 1))
     Bx[..., 0, 0] = 11.387815625*x0 + x1
     Bx[..., 1, 0] = x1
@@ -680,7 +693,7 @@ def cartesian_coriolis_coefficients(q, params=None):
 def cartesian_centrifugal_coefficients(q, params=None):
     """Cartesian centrifugal coefficients Cx.
 
-    (6.105), (6.107); 9 mul, 6 add, 1 div, calls: cos 3, sin 3.
+    (6.105), (6.107); 16 mul, 13 add, 2 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -698,10 +711,13 @@ def cartesian_centrifugal_coefficients(q, params=None):
     x1 = c2*x0
     del c2
     x2 = 0.4045296875*x1
-    x3 = c1*s12 - c12*s1
-    del c1, c12, s1, s12
-    detJ = 0.5*x3
-    del x3
+    x3 = 0.5*s12
+    x4 = 0.5*c12
+    x5 = c12*c12 + s12*s12
+    del c12, s12
+    x6 = (-s1 - x3)*(-s1 - x3) + (c1 + x4)*(c1 + x4)
+    detJ = (c1*x3 - s1*x4)/((0.5*x6 + 0.125*x5))
+    del c1, s1, x3, x4, x5, x6
     Cx = np.empty(shape + (2, 2))
     Cx[..., 0, 0] = 6.5029671875*x0 + 11.7923453125*x1
     Cx[..., 0, 1] = 5.6939078125*x0 + x2

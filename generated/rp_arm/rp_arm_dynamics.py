@@ -13,7 +13,8 @@ shape: (n,) or (N, n) for vectors, (n, n) or (N, n, n) for matrices.
 Parameters that are not folded into the code are given by `params`, a
 mapping of names to values overriding PARAMS (symbolic parameters, whose
 default is None, must be given). Cartesian functions return (value,
-status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL.
+status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL (|J|_F / sqrt(n))^n,
+a test free of the scale of J.
 dynamics_terms returns the pair (M, h).
 
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
@@ -71,7 +72,7 @@ PARAMS = {
     "Izz2": None,
     "g": None,
 }
-SINGULAR_TOL = 1e-09
+SINGULAR_TOL = 1e-06
 
 __all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "regressor", "base_regressor", "base_parameters"]
 

@@ -88,12 +88,15 @@ typedef double stanford_arm_real;
 #define stanford_arm_pow pow
 #endif
 
-/* |det J| below this marks a singular configuration (Cartesian functions return 1, outputs NaN) */
+/* A singular configuration (Cartesian functions return 1, outputs NaN): |det J| below this times
+ * (|J|_F / sqrt(n))^n, the n-th power of J's root-mean-square singular value, so that the test
+ * does not depend on the scale of J (lengths in m or mm): the measure is 1 for an orthogonal J
+ * and falls like the distance to a singularity near one */
 #ifndef STANFORD_ARM_SINGULAR_TOL
 #ifdef stanford_arm_SINGULAR_TOL
 #define STANFORD_ARM_SINGULAR_TOL stanford_arm_SINGULAR_TOL
 #else
-#define STANFORD_ARM_SINGULAR_TOL 1e-09
+#define STANFORD_ARM_SINGULAR_TOL 1e-06
 #endif
 #endif
 
@@ -124,16 +127,20 @@ static inline int stanford_arm_finite_(const stanford_arm_real *x, int n)
 }
 
 /* Ainv = A^-1 for the 6x6 row-major A by Gauss-Jordan elimination with partial
- * pivoting; returns 1 (and leaves Ainv undefined) when |det A| < STANFORD_ARM_SINGULAR_TOL. */
+ * pivoting; returns 1 (and leaves Ainv undefined) when |det A| < STANFORD_ARM_SINGULAR_TOL times
+ * (|A|_F / sqrt(6))^6. */
 static inline int stanford_arm_invert_(const stanford_arm_real A[36], stanford_arm_real Ainv[36])
 {
     stanford_arm_real W[36];
-    stanford_arm_real det = 1;
+    stanford_arm_real det = 1, size2 = 0, scale = 1;
     int i, j, k;
     for (i = 0; i < 36; ++i) {
         W[i] = A[i];
         Ainv[i] = (i % 7 == 0) ? 1 : 0;
+        size2 += A[i] * A[i];
     }
+    for (i = 0; i < 6; ++i)
+        scale *= stanford_arm_sqrt(size2 / 6);
     for (k = 0; k < 6; ++k) {
         int piv = k;
         for (i = k + 1; i < 6; ++i)
@@ -170,7 +177,7 @@ static inline int stanford_arm_invert_(const stanford_arm_real A[36], stanford_a
             }
         }
     }
-    return !(stanford_arm_fabs(det) >= STANFORD_ARM_SINGULAR_TOL);
+    return !(stanford_arm_fabs(det) >= STANFORD_ARM_SINGULAR_TOL * scale);
 }
 
 /* C (r x c) = op(A) B with A (r x k) or, when transposed, A^T for A (k x r); B (k x c). */
@@ -3696,7 +3703,7 @@ static inline void stanford_arm_jacobian(const stanford_arm_real q[6], stanford_
 
 /* Cartesian mass matrix Mx = J^-T M J^-1 (numeric solve).
  * (6.99); 206 mul, 119 add, 0 div, calls: cos 5, sin 5.
- * Returns 0, or 1 at a singular configuration (|det J| < STANFORD_ARM_SINGULAR_TOL; outputs NaN).
+ * Returns 0, or 1 at a singular configuration (|det J| < STANFORD_ARM_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int stanford_arm_cartesian_mass_matrix(const stanford_arm_real q[6], stanford_arm_real Mx[36])
 {
@@ -3921,7 +3928,7 @@ static inline int stanford_arm_cartesian_mass_matrix(const stanford_arm_real q[6
 
 /* Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd) (numeric solve).
  * (6.99); 1066 mul, 730 add, 0 div, calls: cos 5, sin 5.
- * Returns 0, or 1 at a singular configuration (|det J| < STANFORD_ARM_SINGULAR_TOL; outputs NaN).
+ * Returns 0, or 1 at a singular configuration (|det J| < STANFORD_ARM_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int stanford_arm_cartesian_velocity_terms(const stanford_arm_real q[6], const stanford_arm_real qd[6], stanford_arm_real Vx[6])
 {
@@ -4460,7 +4467,7 @@ static inline int stanford_arm_cartesian_velocity_terms(const stanford_arm_real 
 
 /* Cartesian gravity terms Gx = J^-T G (numeric solve).
  * (6.99); 149 mul, 80 add, 0 div, calls: cos 5, sin 5.
- * Returns 0, or 1 at a singular configuration (|det J| < STANFORD_ARM_SINGULAR_TOL; outputs NaN).
+ * Returns 0, or 1 at a singular configuration (|det J| < STANFORD_ARM_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int stanford_arm_cartesian_gravity_terms(const stanford_arm_real q[6], stanford_arm_real Gx[6])
 {
@@ -4604,7 +4611,7 @@ static inline int stanford_arm_cartesian_gravity_terms(const stanford_arm_real q
 
 /* Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2] (numeric solve).
  * (6.105)-(6.106); 1597 mul, 1244 add, 0 div, calls: cos 5, sin 5.
- * Returns 0, or 1 at a singular configuration (|det J| < STANFORD_ARM_SINGULAR_TOL; outputs NaN).
+ * Returns 0, or 1 at a singular configuration (|det J| < STANFORD_ARM_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_arm_real q[6], stanford_arm_real Bx[90])
 {
@@ -6028,7 +6035,7 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
 
 /* Cartesian centrifugal coefficients Cx (numeric solve).
  * (6.105), (6.107); 615 mul, 360 add, 0 div, calls: cos 5, sin 5.
- * Returns 0, or 1 at a singular configuration (|det J| < STANFORD_ARM_SINGULAR_TOL; outputs NaN).
+ * Returns 0, or 1 at a singular configuration (|det J| < STANFORD_ARM_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int stanford_arm_cartesian_centrifugal_coefficients(const stanford_arm_real q[6], stanford_arm_real Cx[36])
 {

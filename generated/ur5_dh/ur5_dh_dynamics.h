@@ -88,12 +88,15 @@ typedef double ur5_dh_real;
 #define ur5_dh_pow pow
 #endif
 
-/* |det J| below this marks a singular configuration (Cartesian functions return 1, outputs NaN) */
+/* A singular configuration (Cartesian functions return 1, outputs NaN): |det J| below this times
+ * (|J|_F / sqrt(n))^n, the n-th power of J's root-mean-square singular value, so that the test
+ * does not depend on the scale of J (lengths in m or mm): the measure is 1 for an orthogonal J
+ * and falls like the distance to a singularity near one */
 #ifndef UR5_DH_SINGULAR_TOL
 #ifdef ur5_dh_SINGULAR_TOL
 #define UR5_DH_SINGULAR_TOL ur5_dh_SINGULAR_TOL
 #else
-#define UR5_DH_SINGULAR_TOL 1e-09
+#define UR5_DH_SINGULAR_TOL 1e-06
 #endif
 #endif
 
@@ -124,16 +127,20 @@ static inline int ur5_dh_finite_(const ur5_dh_real *x, int n)
 }
 
 /* Ainv = A^-1 for the 6x6 row-major A by Gauss-Jordan elimination with partial
- * pivoting; returns 1 (and leaves Ainv undefined) when |det A| < UR5_DH_SINGULAR_TOL. */
+ * pivoting; returns 1 (and leaves Ainv undefined) when |det A| < UR5_DH_SINGULAR_TOL times
+ * (|A|_F / sqrt(6))^6. */
 static inline int ur5_dh_invert_(const ur5_dh_real A[36], ur5_dh_real Ainv[36])
 {
     ur5_dh_real W[36];
-    ur5_dh_real det = 1;
+    ur5_dh_real det = 1, size2 = 0, scale = 1;
     int i, j, k;
     for (i = 0; i < 36; ++i) {
         W[i] = A[i];
         Ainv[i] = (i % 7 == 0) ? 1 : 0;
+        size2 += A[i] * A[i];
     }
+    for (i = 0; i < 6; ++i)
+        scale *= ur5_dh_sqrt(size2 / 6);
     for (k = 0; k < 6; ++k) {
         int piv = k;
         for (i = k + 1; i < 6; ++i)
@@ -170,7 +177,7 @@ static inline int ur5_dh_invert_(const ur5_dh_real A[36], ur5_dh_real Ainv[36])
             }
         }
     }
-    return !(ur5_dh_fabs(det) >= UR5_DH_SINGULAR_TOL);
+    return !(ur5_dh_fabs(det) >= UR5_DH_SINGULAR_TOL * scale);
 }
 
 /* C (r x c) = op(A) B with A (r x k) or, when transposed, A^T for A (k x r); B (k x c). */
@@ -4503,7 +4510,7 @@ static inline void ur5_dh_jacobian(const ur5_dh_real q[6], ur5_dh_real J[36])
 
 /* Cartesian mass matrix Mx = J^-T M J^-1 (numeric solve).
  * (6.99); 190 mul, 126 add, 0 div, calls: cos 6, sin 6.
- * Returns 0, or 1 at a singular configuration (|det J| < UR5_DH_SINGULAR_TOL; outputs NaN).
+ * Returns 0, or 1 at a singular configuration (|det J| < UR5_DH_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int ur5_dh_cartesian_mass_matrix(const ur5_dh_real q[6], ur5_dh_real Mx[36])
 {
@@ -4751,7 +4758,7 @@ static inline int ur5_dh_cartesian_mass_matrix(const ur5_dh_real q[6], ur5_dh_re
 
 /* Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd) (numeric solve).
  * (6.99); 576 mul, 413 add, 0 div, calls: cos 6, sin 6.
- * Returns 0, or 1 at a singular configuration (|det J| < UR5_DH_SINGULAR_TOL; outputs NaN).
+ * Returns 0, or 1 at a singular configuration (|det J| < UR5_DH_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int ur5_dh_cartesian_velocity_terms(const ur5_dh_real q[6], const ur5_dh_real qd[6], ur5_dh_real Vx[6])
 {
@@ -5233,7 +5240,7 @@ static inline int ur5_dh_cartesian_velocity_terms(const ur5_dh_real q[6], const 
 
 /* Cartesian gravity terms Gx = J^-T G (numeric solve).
  * (6.99); 104 mul, 64 add, 0 div, calls: cos 5, sin 5.
- * Returns 0, or 1 at a singular configuration (|det J| < UR5_DH_SINGULAR_TOL; outputs NaN).
+ * Returns 0, or 1 at a singular configuration (|det J| < UR5_DH_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int ur5_dh_cartesian_gravity_terms(const ur5_dh_real q[6], ur5_dh_real Gx[6])
 {
@@ -5379,7 +5386,7 @@ static inline int ur5_dh_cartesian_gravity_terms(const ur5_dh_real q[6], ur5_dh_
 
 /* Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2] (numeric solve).
  * (6.105)-(6.106); 1519 mul, 1348 add, 0 div, calls: cos 6, sin 6.
- * Returns 0, or 1 at a singular configuration (|det J| < UR5_DH_SINGULAR_TOL; outputs NaN).
+ * Returns 0, or 1 at a singular configuration (|det J| < UR5_DH_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6], ur5_dh_real Bx[90])
 {
@@ -6976,7 +6983,7 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
 
 /* Cartesian centrifugal coefficients Cx (numeric solve).
  * (6.105), (6.107); 578 mul, 387 add, 0 div, calls: cos 6, sin 6.
- * Returns 0, or 1 at a singular configuration (|det J| < UR5_DH_SINGULAR_TOL; outputs NaN).
+ * Returns 0, or 1 at a singular configuration (|det J| < UR5_DH_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int ur5_dh_cartesian_centrifugal_coefficients(const ur5_dh_real q[6], ur5_dh_real Cx[36])
 {

@@ -13,7 +13,8 @@ shape: (n,) or (N, n) for vectors, (n, n) or (N, n, n) for matrices.
 Parameters that are not folded into the code are given by `params`, a
 mapping of names to values overriding PARAMS (symbolic parameters, whose
 default is None, must be given). Cartesian functions return (value,
-status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL.
+status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL (|J|_F / sqrt(n))^n,
+a test free of the scale of J.
 dynamics_terms returns the pair (M, h).
 
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
@@ -73,7 +74,7 @@ import numpy as np
 DOF = 6
 PARAMS = {
 }
-SINGULAR_TOL = 1e-09
+SINGULAR_TOL = 1e-06
 
 __all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients", "regressor", "base_regressor", "base_parameters"]
 
@@ -117,7 +118,8 @@ def _quiet(function):
 def _solve_cartesian(J):
     """(J^-1, singular mask) for a batch of square task Jacobians."""
     det = np.linalg.det(J)
-    singular = ~(np.abs(det) >= SINGULAR_TOL)
+    scale = (np.linalg.norm(J, axis=(-2, -1)) / np.sqrt(DOF)) ** DOF  # (|J|_F / sqrt n)^n: a scale-free test
+    singular = ~(np.abs(det) >= SINGULAR_TOL * scale)
     safe = np.where(singular[..., None, None], np.eye(DOF), J)
     return np.linalg.inv(safe), singular
 

@@ -24,7 +24,8 @@ from .spec import FunctionSpec, wrench_names
 
 __all__ = ["render_c", "render_python", "function_context", "template_dir", "format_count", "SINGULAR_TOL"]
 
-SINGULAR_TOL = 1e-9
+#: |det J| / (|J|_F / sqrt n)^n below this is a singular configuration (free of the scale of J)
+SINGULAR_TOL = 1e-6
 
 
 def template_dir() -> Path:

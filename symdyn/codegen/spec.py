@@ -78,7 +78,7 @@ class FunctionSpec:
     solve: Program | None = None
     positive: tuple[str, ...] = ()
     scalar: bool = False
-    status_doc: str = "at a singular configuration (|det J| < SINGULAR_TOL; outputs NaN)"
+    status_doc: str = "at a singular configuration (|det J| < SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN)"
 
     def ops(self) -> OpCount:
         total = self.program.ops()
@@ -332,8 +332,9 @@ def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[
         det_cache: list[sp.Expr] = []
 
         def closed(fname, summary, eq, inputs, attr, shape) -> FunctionSpec:
-            if not det_cache:  # det J once for the five functions
-                det_cache.append(sp.Matrix(J).det())
+            if not det_cache:  # det J once for the five functions, relative to J's size: det / (|J|_F / sqrt n)^n
+                size2 = sum(e**2 for e in sp.Matrix(J)) / n
+                det_cache.append(sp.Matrix(J).det() / (size2 ** (n // 2) * (sp.sqrt(size2) if n % 2 else 1)))
             detJ = det_cache[0]
             m = sp.Matrix(getattr(dyn.cartesian_terms, attr))
             arrays = [Array(attr, *shape, shape[1] != 1 or attr in ("Mx", "Cx", "Bx")), Array("detJ", 1)]

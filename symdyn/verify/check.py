@@ -91,6 +91,15 @@ def joined(parts, batch: bool = True) -> np.ndarray:
     return np.concatenate([np.ravel(p) for p in parts])
 
 
+def singular_jacobian(J) -> bool:
+    """The generated code's test: |det J| below SINGULAR_TOL (|J|_F / sqrt n)^n."""
+    from ..codegen.render import SINGULAR_TOL
+
+    J = np.asarray(J, float)
+    n = J.shape[0]
+    return not abs(np.linalg.det(J)) >= SINGULAR_TOL * (np.linalg.norm(J) / np.sqrt(n)) ** n
+
+
 def relative_error(got, ref) -> float:
     """max |got − ref| / max(1, max |ref|), NaN-aware (NaN where ref is NaN is agreement)."""
     got, ref = np.asarray(got, float), np.asarray(ref, float)
@@ -302,7 +311,7 @@ def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs
 
     def cart(q, qd, what):
         Jq = J(q)
-        if abs(np.linalg.det(Jq)) < 1e-9:
+        if singular_jacobian(Jq):
             size = {"Mx": (n, n), "Vx": (n,), "Gx": (n,), "Bx": (n, len(velocity_pairs(n))), "Cx": (n, n)}[what]
             return np.full(size, np.nan)
         Ji = np.linalg.inv(Jq)

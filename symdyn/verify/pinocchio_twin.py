@@ -419,7 +419,9 @@ class _Algorithms:
     def cartesian(self, q, qd, what):
         n = self.n
         Jq = self.J(q)
-        if abs(np.linalg.det(Jq)) < 1e-9:
+        from .check import singular_jacobian
+
+        if singular_jacobian(Jq):
             size = {"Mx": (n, n), "Vx": (n,), "Gx": (n,), "Bx": (n, len(_velocity_pairs(n))), "Cx": (n, n)}[what]
             return np.full(size, np.nan)
         Ji = np.linalg.inv(Jq)
@@ -482,7 +484,7 @@ def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs
     (``forward_dynamics``). The Cartesian functions are composed from Pinocchio's mass
     matrix, velocity and gravity terms, task Jacobian and its time variation as
     (6.99) and (6.105) (Bx, Cx are the coefficients of Jᵀ Vx, as symdyn emits them); at a
-    singular Jacobian (|det J| < 1e-9) they are NaN.
+    singular Jacobian (:func:`symdyn.verify.check.singular_jacobian`, the generated code's test) they are NaN.
     """
     t = twin_ or twin(robot, values)
     table = functions(t)
