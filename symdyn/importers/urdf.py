@@ -242,11 +242,11 @@ def _shown(text: str) -> str:
 
 
 def _safe_name(name: str) -> str:
-    """A robot name: [a-z_][a-z0-9_]*."""
-    n = re.sub(r"[^a-z0-9_]", "_", name.lower())
-    if not n or not re.match(r"[a-z_]", n[0]):
+    """A robot name: [a-z][a-z0-9_]*, no double underscores (reserved in C and C++)."""
+    n = re.sub(r"_+", "_", re.sub(r"[^a-z0-9_]", "_", name.lower())).strip("_")
+    if not n or not re.match(r"[a-z]", n[0]):
         n = "robot_" + n
-    return n[:64]
+    return n[:64].rstrip("_")
 
 
 _LINK_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_.\-]*")
