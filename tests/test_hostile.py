@@ -64,7 +64,7 @@ CASES = [
     ("negative_sqrt", BASE.replace("l1: 1.0", "l1: -1").replace("{A}", "'sqrt(l1)'"), "links[0].a", "not real"),
     ("c_keyword_int", BASE.replace("l1: 1.0", "int: 1.0").replace("{A}", "int"), "parameters.int", "C/C++ keyword"),
     ("c_keyword_double", BASE.replace("l1: 1.0", "double: {value: 1.0, kind: runtime}").replace("{A}", "double"), "parameters.double", "C/C++ keyword"),
-    ("name_main", "symdyn: 1\nname: main\nlinks:\n  - joint: revolute\n    mass: 1.0\n", "name", "reserved"),
+    ("name_underscore", "symdyn: 1\nname: _\nlinks:\n  - joint: revolute\n    mass: 1.0\n", "name", "begins with an underscore (reserved in C)"),
     ("name_invalid_c", "symdyn: 1\nname: 2fast\nlinks:\n  - joint: revolute\n    mass: 1.0\n", "name", ""),
     ("undeclared", BASE.replace("{A}", "l2"), "links[0].a", "undeclared symbol 'l2'"),
     ("negative_mass", "symdyn: 1\nname: h\nlinks:\n  - {joint: revolute, mass: -1}\n", "links[0].mass", "negative"),
