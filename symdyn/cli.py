@@ -7,6 +7,7 @@ traceback), 2 usage.
 from __future__ import annotations
 
 import os
+import re
 import sys
 from pathlib import Path
 
@@ -263,13 +264,16 @@ def latex(file: str, out: str | None, what: str | None, standalone: bool, method
         click.echo(f"wrote {out}")
 
 
+_NUMBER = re.compile(r"[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?|[-+]?(?:inf|nan)", re.IGNORECASE)
+
+
 def _floats(text: str | None, what: str) -> list[float] | None:
     if text is None:
         return None
-    try:
-        values = [float(x) for x in text.split(",") if x.strip()]
-    except ValueError:
-        raise click.BadParameter(f"{what} must be comma-separated numbers, got {text!r}") from None
+    items = [x.strip() for x in text.split(",") if x.strip()]
+    if not all(_NUMBER.fullmatch(x) for x in items):  # float() would also take 1_0 or non-ASCII digits
+        raise click.BadParameter(f"{what} must be comma-separated numbers, got {text[:60]!r}")
+    values = [float(x) for x in items]
     if not all(np.isfinite(values)):
         raise click.BadParameter(f"{what} must be finite numbers, got {text!r}")
     return values

@@ -225,3 +225,20 @@ def test_a_killed_derive_leaves_nothing_running_and_its_leftovers_are_cleaned(tm
     code, _, err, _ = run_limited("derive", "robots/planar_2r.yaml", "-o", str(out), "--quiet", cwd=ROOT)
     assert code == 0, err
     assert not stale.exists()
+
+
+def test_a_file_name_cannot_end_the_comments_of_the_generated_files(tmp_path):
+    evil = tmp_path / 'x*/ int y; /*"""z.yaml'
+    evil.write_text((ROOT / "robots" / "planar_3r.yaml").read_text())
+    code, out, err, _ = run_limited("derive", str(evil), "-o", str(tmp_path / "out"), "--quiet", cwd=tmp_path)
+    assert code == 0, err
+    header = (tmp_path / "out" / "planar_3r" / "planar_3r_dynamics.h").read_text()
+    module = (tmp_path / "out" / "planar_3r" / "planar_3r_dynamics.py").read_text()
+    assert "description: x___int_y____z.yaml" in header and "description: x___int_y____z.yaml" in module
+    compile(module, "m.py", "exec")  # still one docstring
+
+
+@pytest.mark.parametrize("value", ["1_0,0,0", "\u0661,0,0", "0x1,0,0"])
+def test_command_line_numbers_are_plain(tmp_path, value):
+    code, out, err, _ = run_limited("simulate", "robots/planar_3r.yaml", "--q0", value, "--tau", "0,0,0", "--duration", "0.1", cwd=ROOT)
+    assert code == 2 and "must be comma-separated numbers" in err and "Traceback" not in err, err

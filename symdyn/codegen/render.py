@@ -7,6 +7,8 @@ value an error instead of an empty string.
 
 from __future__ import annotations
 
+import re
+
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -97,6 +99,14 @@ def _param_list(dyn: Dynamics):
     return out
 
 
+def _comment_safe(text: str) -> str:
+    """A file name as it may stand in a C comment and a Python docstring: letters, digits and
+    ``._+-`` (a name holding a comment's end, triple quotes, a backslash or a newline cannot end
+    the comment)."""
+    safe = re.sub(r"[^A-Za-z0-9._+\-]", "_", text)[:120]
+    return safe or "_"
+
+
 def _structure_line(dyn: Dynamics) -> str:
     """Structure recovery and joint frames, for the header comment."""
     st = dyn.structure
@@ -113,7 +123,7 @@ def _common(dyn: Dynamics, specs) -> dict:
         "dof": r.dof,
         "joints": r.joint_letters,
         "version": __version__,
-        "source": Path(r.source).name if r.source else "<string>",
+        "source": _comment_safe(Path(r.source).name) if r.source else "<string>",
         "sha256": r.sha256,
         "convention": r.convention,
         "method": dyn.method,
