@@ -228,13 +228,13 @@ def test_a_killed_derive_leaves_nothing_running_and_its_leftovers_are_cleaned(tm
 
 
 def test_a_file_name_cannot_end_the_comments_of_the_generated_files(tmp_path):
-    evil = tmp_path / 'x*/ int y; /*"""z.yaml'
+    evil = tmp_path / 'x*\\ int"""\n*z.yaml'  # a file name cannot hold a slash, but quotes, backslashes, newlines
     evil.write_text((ROOT / "robots" / "planar_3r.yaml").read_text())
     code, out, err, _ = run_limited("derive", str(evil), "-o", str(tmp_path / "out"), "--quiet", cwd=tmp_path)
     assert code == 0, err
     header = (tmp_path / "out" / "planar_3r" / "planar_3r_dynamics.h").read_text()
     module = (tmp_path / "out" / "planar_3r" / "planar_3r_dynamics.py").read_text()
-    assert "description: x___int_y____z.yaml" in header and "description: x___int_y____z.yaml" in module
+    assert "description: x___int_____z.yaml" in header and "description: x___int_____z.yaml" in module
     compile(module, "m.py", "exec")  # still one docstring
 
 
