@@ -16,17 +16,21 @@ symdyn: 1
 name: rp_arm
 convention: modified_dh
 gravity: [0, -g, 0]
+#
+# The parameters are runtime parameters: symbols in every equation, the LaTeX
+# and the generated params struct, with these defaults (a 0.6 m, 2 kg arm and
+# a 0.8 m, 1 kg slider) for simulate and check.
 parameters:
-  m1: null
-  m2: null
-  l1: null
-  Ixx1: null
-  Iyy1: null
-  Izz1: null
-  Ixx2: null
-  Iyy2: null
-  Izz2: null
-  g: null
+  m1: {value: 2.0, runtime: true}     # kg
+  m2: {value: 1.0, runtime: true}     # kg
+  l1: {value: 0.3, runtime: true}     # m
+  Ixx1: {value: 0.004, runtime: true} # kg m^2, about the book's X1 (along the arm)
+  Iyy1: {value: 0.06, runtime: true}
+  Izz1: {value: 0.06, runtime: true}  # about the joint-1 axis
+  Ixx2: {value: 0.002, runtime: true} # about the book's X2 (along the slider)
+  Iyy2: {value: 0.053, runtime: true}
+  Izz2: {value: 0.053, runtime: true}
+  g: {value: 9.81, runtime: true}     # m/s^2
 links:
   - name: link1
     joint: revolute

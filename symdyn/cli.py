@@ -18,6 +18,7 @@ from ._version import __version__
 from .description.load import load_robot
 from .errors import SymdynError
 from .model import Robot
+from .progress import Progress, reporting
 
 
 def _format_value(value) -> str:
@@ -144,9 +145,8 @@ def derive(ctx: click.Context, files: tuple[str, ...], out_dir: str, targets: st
     a temporary file and renamed into place when all are written, so a failure or Ctrl-C
     leaves earlier outputs intact. A DIR given with -o is created if its parent exists; the
     default generated/ is always created. The output is byte-identical for every --jobs.
+    Progress goes to stderr: a status line on a terminal, plain lines otherwise.
     """
-    import time
-
     from .codegen.emit import generate
     from .codegen.files import check_output_directory
     from .codegen.render import format_count
@@ -157,14 +157,9 @@ def derive(ctx: click.Context, files: tuple[str, ...], out_dir: str, targets: st
     if not create:
         check_output_directory(Path(out_dir))
     for robot in robots:
-        start = time.perf_counter()
-
-        def progress(stage: str, seconds: float, _name=robot.name) -> None:
-            if not quiet:
-                click.echo(f"{_name}: {stage} {seconds:.2f} s (elapsed {time.perf_counter() - start:.2f} s)", err=True)
-
-        gen, written = generate(robot, Path(out_dir), create=create, method=method, targets=chosen, progress=progress, jobs=jobs,
-                                tolerance=tolerance)
+        with reporting(None if quiet else Progress(robot.name)):
+            gen, written = generate(robot, Path(out_dir), create=create, method=method, targets=chosen, jobs=jobs,
+                                    tolerance=tolerance)
         _structure_note(gen.dynamics)
         for f in written:
             click.echo(f"wrote {f}")
@@ -201,8 +196,9 @@ def count(file: str, method: str, tolerance: float) -> None:
 @click.option("--seed", default=0, show_default=True, type=int, help="Seed of the random states.")
 @click.option("--against", default="numeric", show_default=True, type=click.Choice(["numeric", "pinocchio"]),
               help="Reference: symdyn's numeric Newton-Euler, or Pinocchio (needs the verify extra).")
+@click.option("--quiet", is_flag=True, help="No progress on stderr.")
 @_tolerance_option
-def check(file: str, states: int, seed: int, against: str, tolerance: float) -> None:
+def check(file: str, states: int, seed: int, against: str, quiet: bool, tolerance: float) -> None:
     """Prove Newton-Euler = Lagrange, emit, compile and run every function of robot FILE.
 
     Every C and numpy function is compared with the independent numeric Newton-Euler at
@@ -216,7 +212,11 @@ def check(file: str, states: int, seed: int, against: str, tolerance: float) -> 
             import pinocchio  # noqa: F401
         except ImportError:
             raise SymdynError(None, "--against", "pinocchio is not installed: pip install 'symdyn[verify]'") from None
-    result = check_robot(robot, states=states, seed=seed, echo=click.echo, against=against, tolerance=tolerance)
+    with reporting(None if quiet else Progress(robot.name)) as shown:
+        def echo(text: str) -> None:
+            shown.note(text, err=False)
+
+        result = check_robot(robot, states=states, seed=seed, echo=echo, against=against, tolerance=tolerance, jobs=None)
     click.echo(f"{'function':<36} {'C':>10} {'numpy':>10}")
     for name, row in result.errors.items():
         cols = ["skipped" if row[k] is None else f"{row[k]:.2e}" for k in ("c", "python")]
@@ -281,12 +281,12 @@ def _floats(text: str | None, what: str) -> list[float] | None:
 
 @cli.command()
 @click.argument("file", type=click.Path(dir_okay=True, path_type=str))
-@click.option("--q0", required=True, help="Initial joint positions, comma-separated (rad/m, or deg with --deg).")
+@click.option("--q0", default=None, help="Initial joint positions, comma-separated (rad/m, or deg with --deg; default 0).")
 @click.option("--qd0", default=None, help="Initial joint rates (default 0).")
-@click.option("--tau", "tau_text", default=None, help="Constant joint torques/forces, comma-separated.")
+@click.option("--tau", "tau_text", default=None, help="Constant joint torques/forces, comma-separated (default 0: free motion).")
 @click.option("--tau-file", type=click.Path(exists=True, dir_okay=False, path_type=str), default=None,
               help="CSV with columns t,tau1..taun (header row allowed), interpolated linearly.")
-@click.option("--duration", required=True, type=float, help="Simulated time T in seconds.")
+@click.option("--duration", default=1.0, show_default=True, type=float, help="Simulated time T in seconds.")
 @click.option("--dt", default=1e-3, show_default=True, type=float, help="Integration step (largest step for rk45).")
 @click.option("--method", default="rk4", show_default=True, type=click.Choice(["euler", "rk4", "rk45"]))
 @click.option("--every", default=None, type=float, help="Sample period in seconds (default: every step).")
@@ -295,8 +295,13 @@ def _floats(text: str | None, what: str) -> list[float] | None:
 @click.option("--gravity", default=None, help="Gravity vector X,Y,Z in frame {0} for this run.")
 @click.option("--csv", "csv_path", default=None, type=click.Path(dir_okay=False, path_type=str), help="Write samples to OUT.csv.")
 @click.option("--plot", "plot_path", default=None, type=click.Path(dir_okay=False, path_type=str), help="Plot to OUT.png (needs matplotlib).")
-def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg, sets, gravity, csv_path, plot_path) -> None:
-    """Simulate robot FILE from rest or a given state under constant or tabulated torques (6.115-6.117)."""
+@click.option("--quiet", is_flag=True, help="No progress on stderr.")
+def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg, sets, gravity, csv_path, plot_path, quiet) -> None:
+    """Simulate robot FILE from rest or a given state under constant or tabulated torques (6.115-6.117).
+
+    By default: from q = 0 at rest, no torque (the arm falls under gravity), for 1 s. Runtime
+    parameters take their defaults; symbolic ones need --set NAME=VALUE.
+    """
     import io
     import time
 
@@ -304,8 +309,8 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg
     from .simulation import simulate as run_simulation
     from .simulation import with_overrides
 
-    if (tau_text is None) == (tau_file is None):
-        raise click.UsageError("give exactly one of --tau and --tau-file")
+    if tau_text is not None and tau_file is not None:
+        raise click.UsageError("give at most one of --tau and --tau-file")
     if plot_path:
         from .simulation.plots import require_matplotlib
 
@@ -323,7 +328,7 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg
     n = robot.dof
     revolute = np.array([link.revolute for link in robot.links])
     scale = np.where(revolute & deg, np.pi / 180, 1.0)
-    q = np.array(_floats(q0, "--q0"))
+    q = np.array(_floats(q0, "--q0")) if q0 else np.zeros(n)
     qd = np.array(_floats(qd0, "--qd0")) if qd0 else np.zeros(n)
     for name, v in (("--q0", q), ("--qd0", qd)):
         if v.shape != (n,):
@@ -345,13 +350,13 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg
         table = data[np.argsort(data[:, 0])]
         tau = lambda t, q_, qd_: np.array([np.interp(t, table[:, 0], table[:, 1 + k]) for k in range(n)])  # noqa: E731
     else:
-        tau = np.array(_floats(tau_text, "--tau"))
+        tau = np.array(_floats(tau_text, "--tau")) if tau_text else np.zeros(n)
         if tau.shape != (n,):
             raise click.BadParameter(f"--tau needs {n} values (one per joint), got {tau.size}")
     start = time.perf_counter()
 
     def progress(fraction: float) -> None:
-        if time.perf_counter() - start > 2.0:
+        if not quiet and time.perf_counter() - start > 2.0:
             click.echo(f"{robot.name}: simulated {fraction * 100:.0f}%", err=True)
 
     result = run_simulation(robot, q * scale, qd * scale, tau, duration, dt, method, every, progress=progress)

@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import time
-from contextlib import contextmanager
-
 import sympy as sp
 
+from . import progress
 from . import symbols as S
 from .decompose.cartesian import cartesian_closed, quadratic_coefficients
 from .decompose.joint_space import TIP_FORCE, TIP_MOMENT, JointSpace, friction_terms, probe
@@ -68,11 +66,9 @@ def _check_task(robot: Robot, J: sp.Matrix) -> None:
                           "configuration: these components are not independent for this arm")
 
 
-@contextmanager
 def _stage(times: dict, name: str):
-    start = time.perf_counter()
-    yield
-    times[name] = times.get(name, 0.0) + time.perf_counter() - start
+    """A stage of the derivation: timed into ``times`` and reported to the current progress."""
+    return progress.stage(name, times=times)
 
 
 def _cost(chain, js: JointSpace, pool: Temporaries) -> int:

@@ -16,7 +16,11 @@ Equation file (plain text, one statement a line, ``#`` starts a comment)::
 2. With a robot description: each τ_i is compared with the derived one after a canonical
    normalisation (trigonometric functions of sums expanded, products expanded, terms
    collected by their q̈, q̇ and g factors): missing terms, extra terms and wrong
-   coefficients (a sign error when the coefficient is exactly negated).
+   coefficients (a sign error when the coefficient is exactly negated). A term with a unit
+   error is reported once, as units: it and the q̈/q̇/g monomial it falls under are left out
+   of the comparison, which still covers every other monomial of the equation. The file's
+   ``joint`` lines name the robot's joints in order (or as ``--rename`` maps them), with
+   their ``_dot``/``_ddot``.
 """
 
 from __future__ import annotations
@@ -126,13 +130,15 @@ def _expected_name(u: Units) -> str:
 @dataclass
 class EquationFile:
     """joints: name → "revolute" | "prismatic" (in order); units: symbol name → Units;
-    equations: joint number (1-based) → (expression, line number, text); symbols: name → symbol."""
+    equations: joint number (1-based) → (expression, line number, text); symbols: name → symbol;
+    aliases: a robot's name → the file's name for it (from the renaming), used in findings."""
 
     path: str
     joints: dict[str, str] = field(default_factory=dict)
     units: dict[str, Units] = field(default_factory=dict)
     equations: dict[int, tuple[sp.Expr, int, str]] = field(default_factory=dict)
     symbols: dict[str, sp.Symbol] = field(default_factory=dict)
+    aliases: dict[str, str] = field(default_factory=dict)
 
 
 def _error(path: str, line: int, message: str) -> SymdynError:
@@ -154,6 +160,7 @@ def read_equations(text: str, path: str = "<equations>", *, declared: Mapping[st
         eq.symbols["g"] = sp.Symbol("g")
         eq.units["g"] = (Fraction(0), Fraction(1), Fraction(-2))
     pending: list[tuple[int, int, str]] = []
+    declared_here: set[str] = set()
     for number, raw in enumerate(text.splitlines(), start=1):
         line = raw.split("#", 1)[0].strip()
         if not line:
@@ -164,6 +171,9 @@ def read_equations(text: str, path: str = "<equations>", *, declared: Mapping[st
             if not m:
                 raise _error(path, number, f"malformed joint declaration {line!r} (write: joint NAME revolute|prismatic)")
             name, kind = m.groups()
+            if (joints or {}).get(name) == kind and name not in declared_here:
+                declared_here.add(name)  # the robot's own joint name, declared again: the same joint
+                continue
             if name in eq.joints or name in eq.symbols:
                 raise _error(path, number, f"{name!r} is declared twice")
             eq.joints[name] = kind
@@ -189,16 +199,35 @@ def read_equations(text: str, path: str = "<equations>", *, declared: Mapping[st
         else:
             raise _error(path, number, f"malformed line {line[:40]!r} (expected 'joint', 'units' or 'tauN = ...')")
     names = dict(eq.symbols)
-    for old, new in (rename or {}).items():
+    mapping = dict(rename or {})
+    robot_joints = list(joints or {})
+    file_joints = [j for j in eq.joints if j not in robot_joints]
+    if robot_joints and file_joints:
+        # with a robot, the file's own joint lines name the robot's joints in order (tau1 is joint 1)
+        # unless --rename maps them; their kinds must agree
+        if len(file_joints) != len(robot_joints):
+            raise SymdynError(path, "joint", f"the file declares {len(file_joints)} joint{'s' if len(file_joints) != 1 else ''} "
+                                             f"({', '.join(file_joints)}), the robot has {len(robot_joints)}")
+        for k, fj in enumerate(file_joints):
+            target = mapping.setdefault(fj, robot_joints[k])
+            if target in eq.joints and eq.joints[target] != eq.joints[fj]:
+                raise SymdynError(path, "joint", f"{fj} is declared {eq.joints[fj]}, but the robot's joint {target} is {eq.joints[target]}")
+            del eq.joints[fj]
+    for old, new in mapping.items():
         if new not in names:
             raise SymdynError(path, "--rename", f"{old}={new}: {new!r} is not a name of the robot")
         names[old] = names[new]
-        for suffix, rsuffix in (("_dot", "d"), ("_ddot", "dd")):  # theta1=q1 also maps theta1_dot → qd1
-            m = re.fullmatch(r"q(\d+)", new)
-            if m and f"q{rsuffix}{m.group(1)}" in names:
-                names.setdefault(old + suffix, names[f"q{rsuffix}{m.group(1)}"])
+        eq.aliases[names[new].name] = old
         if new in eq.units:
             eq.units[old] = eq.units[new]
+        m = re.fullmatch(r"q(\d+)", new)
+        if m:  # theta1=q1 also maps theta1_dot -> qd1 and theta1_ddot -> qdd1, over the file's own
+            for suffix, rate in (("_dot", f"qd{m.group(1)}"), ("_ddot", f"qdd{m.group(1)}")):
+                if rate in names:
+                    names[old + suffix] = names[rate]
+                    eq.aliases[names[rate].name] = old + suffix
+                    if rate in eq.units:
+                        eq.units[old + suffix] = eq.units[rate]
     n = len(eq.joints)
     for number, index, body in pending:
         if not 1 <= index <= n:
@@ -336,13 +365,41 @@ def _by_rates(e: sp.Expr, rates: list[sp.Symbol]) -> dict[sp.Expr, sp.Expr]:
     return {k: v for k, v in out.items() if sp.simplify(v) != 0}
 
 
-def _compare(eq: EquationFile, derived: list[sp.Expr], rates: list[sp.Symbol]) -> list[Finding]:
+def _inconsistent_terms(eq: EquationFile) -> dict[int, list[sp.Expr]]:
+    """The expanded terms of each equation that have the wrong units or a trigonometric function
+    of a dimensioned argument (those :func:`_dimensional` reports)."""
+    units = {eq.symbols[name]: u for name, u in eq.units.items() if name in eq.symbols}
+    kinds = list(eq.joints.values())
+    out: dict[int, list[sp.Expr]] = {}
+    for index, (expr, _, _) in eq.equations.items():
+        expected = TORQUE if kinds[index - 1] == "revolute" else FORCE
+        bad = []
+        for term in sp.Add.make_args(sp.expand(expr)):
+            dims = _Dims(units, "")
+            u = dims.of(term)
+            if (u is not None and u != expected) or any(f.kind == "angle" for f in dims.findings):
+                bad.append(term)
+        out[index] = bad
+    return out
+
+
+def _compare(eq: EquationFile, derived: list[sp.Expr], rates: list[sp.Symbol],
+             inconsistent: Mapping[int, list[sp.Expr]] | None = None) -> list[Finding]:
+    """Missing, extra, wrong and sign-flipped terms, by q̇/q̈/g monomial. The terms with unit
+    errors (``inconsistent``) are reported as units already: they and the monomials they fall
+    under are left out, every other monomial of the equation is compared."""
     out = []
     for index in sorted(eq.equations):
         name = f"tau{index}"
-        got = _by_rates(eq.equations[index][0], rates)
+        bad = (inconsistent or {}).get(index, [])
+        expr = sp.expand(eq.equations[index][0])
+        skip = set()
+        for term in bad:
+            expr -= term
+            skip.update(_by_rates(term, rates))
+        got = _by_rates(expr, rates)
         want = _by_rates(derived[index - 1], rates)
-        for key in sorted(set(got) | set(want), key=sp.default_sort_key):
+        for key in sorted((set(got) | set(want)) - skip, key=sp.default_sort_key):
             g, w = got.get(key), want.get(key)
             if g is None:
                 out.append(Finding(name, str(key), "missing", "0", str(sp.factor_terms(w * key))))
@@ -407,11 +464,20 @@ def grade(text: str, path: str, *, robot=None, rename: Mapping[str, str] | None 
     declared, joints = robot_names(robot, dyn)
     eq = read_equations(text, path, declared=declared, joints=joints, rename=rename)
     findings = _dimensional(eq)
-    # an equation whose units are wrong is not compared term by term: its unit findings say it
-    inconsistent = {f.equation for f in findings}
-    keep = EquationFile(eq.path, eq.joints, eq.units, {i: v for i, v in eq.equations.items() if f"tau{i}" not in inconsistent}, eq.symbols)
     rates = list(dyn.qd) + list(dyn.qdd) + [p.symbol for p in robot.parameters if p.name == "g"]
-    return findings + _compare(keep, list(dyn.tau), rates)
+    return [_in_file_names(f, eq.aliases) for f in findings + _compare(eq, list(dyn.tau), rates, _inconsistent_terms(eq))]
+
+
+def _in_file_names(f: Finding, aliases: Mapping[str, str]) -> Finding:
+    """The finding written with the file's names (theta1_dot rather than qd1)."""
+    if not aliases:
+        return f
+    pattern = re.compile(r"\b(" + "|".join(map(re.escape, sorted(aliases, key=len, reverse=True))) + r")\b")
+
+    def sub(text: str) -> str:
+        return pattern.sub(lambda m: aliases[m.group(1)], text)
+
+    return Finding(f.equation, sub(f.term), f.kind, sub(f.found), sub(f.expected))
 
 
 def plain_equations(dyn) -> str:

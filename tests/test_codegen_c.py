@@ -138,10 +138,11 @@ def test_runtime_parameter_changes_result_as_predicted(name):
     assert getattr(p, runtime[0].name) == pytest.approx(float(runtime[0].value))
 
 
-def test_symbolic_parameter_default_is_nan():
-    lib = c_library("planar_2r")
-    p = lib.lib.symdyn_params_default()
-    assert np.isnan(p.m1) and np.isnan(p.g)
+def test_parameter_defaults_symbolic_nan_runtime_given():
+    p = c_library("spatial_3dof_std").lib.symdyn_params_default()
+    assert np.isnan(p.m1) and np.isnan(p.m3)  # symbolic: no value
+    p = c_library("planar_2r").lib.symdyn_params_default()
+    assert (p.l1, p.l2, p.m1, p.m2, p.g) == (0.5, 0.4, 2.0, 1.0, 9.81)  # runtime: the description's defaults
 
 
 def test_singular_configuration_returns_status_and_nan():

@@ -89,9 +89,9 @@ def test_params_defaults_and_errors():
     np.testing.assert_allclose(mod.gravity_terms(q, params={"g": 2 * 9.81}), 2 * g_default, rtol=1e-15)
     with pytest.raises(ValueError, match="unknown parameters"):
         mod.gravity_terms(q, params={"gg": 1.0})
-    sym = numpy_module("planar_2r")
+    sym = numpy_module("spatial_3dof_std")
     with pytest.raises(ValueError, match="have no default"):
-        sym.mass_matrix(q)
+        sym.mass_matrix(np.zeros(3))
     with pytest.raises(ValueError, match="must have shape"):
         mod.inverse_dynamics(np.zeros(3), qd, qdd)
     with pytest.raises(ValueError, match="different batch shapes"):

@@ -115,7 +115,7 @@ def test_report_json_has_the_counts():
     gen, header, _ = generated("planar_3r")
     report = json.loads(gen.texts["report.json"])
     assert report["robot"] == "planar_3r" and report["dof"] == 3 and report["method"] == "newton_euler"
-    assert set(report) == {"robot", "dof", "symdyn_version", "method", "structure", "derivation_seconds", "functions"}
+    assert set(report) == {"robot", "dof", "symdyn_version", "method", "structure", "functions"}
     assert report["structure"] == {"tolerance": 1e-9, "exact": 0, "largest_change": 0.0, "largest_at": None, "joint_frames": "description"}
     for spec in gen.specs:
         entry = report["functions"][spec.name]

@@ -1,7 +1,6 @@
 """generated/ is exactly what `symdyn derive robots/*.yaml -o generated` writes; outputs are
 deterministic (runs, PYTHONHASHSEED) and written atomically."""
 
-import json
 import os
 import subprocess
 import sys
@@ -19,12 +18,6 @@ from conftest import ROOT, SHIPPED
 REGENERATE = ".venv/bin/symdyn derive robots/*.yaml -o generated --quiet"
 
 
-def _strip_timing(report: str) -> dict:
-    data = json.loads(report)
-    data.pop("derivation_seconds")
-    return data
-
-
 @pytest.mark.parametrize("name", SHIPPED)
 def test_committed_outputs_match_a_fresh_derivation(name):
     gen = build(symdyn.load_robot(ROOT / "robots" / f"{name}.yaml"))
@@ -32,11 +25,7 @@ def test_committed_outputs_match_a_fresh_derivation(name):
     for fname, text in gen.texts.items():
         path = folder / fname
         assert path.exists(), f"{path} missing: regenerate with `{REGENERATE}`"
-        committed = path.read_text()
-        if fname == "report.json":
-            assert _strip_timing(committed) == _strip_timing(text), f"{path} is stale: regenerate with `{REGENERATE}`"
-        else:
-            assert committed == text, f"{path} is stale: regenerate with `{REGENERATE}`"
+        assert path.read_text() == text, f"{path} is stale: regenerate with `{REGENERATE}`"
 
 
 def test_no_stray_generated_folders():
@@ -48,14 +37,14 @@ def _derive(out: Path, seed: str):
     env = dict(os.environ, PYTHONHASHSEED=seed)
     files = [str(ROOT / "robots" / "planar_2r.yaml"), str(ROOT / "tests" / "robots" / "spatial_4dof.yaml")]
     subprocess.run([sys.executable, "-m", "symdyn", "derive", *files, "-o", str(out), "--quiet"], check=True, env=env, capture_output=True, cwd=ROOT)
-    return {p.relative_to(out): p.read_bytes() for p in sorted(out.rglob("*")) if p.is_file() and p.name != "report.json"}
+    return {p.relative_to(out): p.read_bytes() for p in sorted(out.rglob("*")) if p.is_file()}
 
 
 def test_outputs_are_byte_identical_across_runs_and_hash_seeds(tmp_path):
     a = _derive(tmp_path / "a", "0")
     b = _derive(tmp_path / "b", "0")
     c = _derive(tmp_path / "c", "4242")
-    assert a == b == c and len(a) == 4
+    assert a == b == c and len(a) == 6  # report.json too: it holds no timings
 
 
 def test_failed_write_leaves_previous_output_intact(tmp_path, monkeypatch):

@@ -111,14 +111,62 @@ def test_one_error_gives_exactly_the_right_finding(name, old, new, want):
     assert [(f.equation, f.kind, f.term) for f in findings] == [want], [f.line() for f in findings]
 
 
-def test_an_extra_term_and_renamed_symbols():
-    robot, _ = _variants("planar_2r")
-    text = ("joint theta1 revolute\njoint theta2 revolute\n"
-            "tau1 = (m1 + m2)*l1^2*theta1_ddot\n")
-    findings = grade(text + "tau2 = l2^2*m2*(theta1_ddot + theta2_ddot) + l1*m2*g*cos(theta1)\n", "hw.txt", robot=robot,
-                     rename={"theta1": "q1", "theta2": "q2"})
-    kinds = {(f.equation, f.kind) for f in findings}
-    assert ("tau2", "extra") in kinds and ("tau1", "missing") in kinds
+def _in_theta_names(text: str, n: int = 2) -> str:
+    """The derived equations written with the file's own names: theta1, theta1_dot, theta1_ddot."""
+    import re
+
+    for i in range(1, n + 1):
+        text = re.sub(rf"\bqdd{i}\b", f"theta{i}_ddot", text)
+        text = re.sub(rf"\bqd{i}\b", f"theta{i}_dot", text)
+        text = re.sub(rf"\bq{i}\b", f"theta{i}", text)
+    return "".join(f"joint theta{i} revolute\n" for i in range(1, n + 1)) + text
+
+
+def test_renaming_carries_the_rates_and_findings_use_the_files_names(tmp_path):
+    robot, text = _variants("planar_2r")
+    own = _in_theta_names(text)
+    assert "theta1_dot" in own and "theta2_ddot" in own and "qd1" not in own
+    rename = {"theta1": "q1", "theta2": "q2"}
+    assert grade(own, "hw.txt", robot=robot, rename=rename) == []
+    assert grade(own, "hw.txt", robot=robot) == []  # the joint lines name the robot's joints in order
+    planted = own.replace("- l1*l2*m2*theta2_dot**2*sin(theta2)", "+ l1*l2*m2*theta2_dot**2*sin(theta2)", 1)  # one sign error
+    assert planted != own
+    findings = grade(planted, "hw.txt", robot=robot, rename=rename)
+    assert [f.line() for f in findings] == [
+        "tau1: sign error in the theta2_dot**2 term: found l1*l2*m2*sin(theta2), expected -l1*l2*m2*sin(theta2)"]
+    path = tmp_path / "hw.txt"
+    path.write_text(planted)
+    done = cli("grade", str(path), "--robot", "robots/planar_2r.yaml", "--rename", "theta1=q1,theta2=q2")
+    assert done.returncode == 3 and done.stdout.splitlines() == [findings[0].line()], done.stdout
+    with pytest.raises(SymdynError, match="declares 1 joint"):
+        grade("joint theta1 revolute\ntau1 = 0\n", "hw.txt", robot=robot)
+    with pytest.raises(SymdynError, match="theta2 is declared prismatic, but the robot's joint q2 is revolute"):
+        grade("joint theta1 revolute\njoint theta2 prismatic\ntau1 = 0\n", "hw.txt", robot=robot)
+
+
+def test_an_extra_term():
+    robot, text = _variants("planar_2r")
+    own = _in_theta_names(text).replace("tau1 = ", "tau1 = l1*l2*m2*theta1_dot^2*sin(theta2) + ", 1)
+    findings = grade(own, "hw.txt", robot=robot)
+    assert [(f.equation, f.kind, f.term, f.found) for f in findings] == [("tau1", "extra", "theta1_dot**2", "l1*l2*m2*theta1_dot**2*sin(theta2)")]
+
+
+def test_a_sign_error_beside_a_unit_error_is_reported_too():
+    """The comparison runs on every equation; the term with the unit error is reported once, as units."""
+    robot, text = _variants("planar_2r")
+    own = _in_theta_names(text)
+    mixed = own.replace("2*l1*l2*m2*theta1_ddot*cos(theta2)", "2*l1*m2*theta1_ddot*cos(theta2)", 1)   # units: l2 lost
+    mixed = mixed.replace("- l1*l2*m2*theta2_dot**2*sin(theta2)", "+ l1*l2*m2*theta2_dot**2*sin(theta2)", 1)  # sign
+    mixed = mixed.replace("tau2 = g*l2*m2*cos(theta1 + theta2)", "tau2 = g*m2*cos(theta1 + theta2)", 1)  # units
+    mixed = mixed.replace("+ l2**2*m2*theta1_ddot + l2**2*m2*theta2_ddot\n", "+ l2**2*m2*theta1_ddot\n", 1)  # tau1: missing
+    assert mixed.count("\n") == own.count("\n")
+    found = [(f.equation, f.kind, f.term) for f in grade(mixed, "hw.txt", robot=robot)]
+    assert sorted(found) == sorted([
+        ("tau1", "units", "2*l1*m2*theta1_ddot*cos(theta2)"),
+        ("tau2", "units", "g*m2*cos(theta1 + theta2)"),
+        ("tau1", "sign", "theta2_dot**2"),
+        ("tau1", "coefficient", "theta2_ddot"),
+    ]), found
 
 
 @pytest.mark.parametrize("text, words", [

@@ -38,19 +38,6 @@ def no_temporaries(directory: Path) -> bool:
     return not [p for p in directory.rglob("*") if p.name.startswith(".") or p.name.endswith(F.TEMP_SUFFIX)]
 
 
-def strip_timings(files: dict[str, bytes]) -> dict[str, bytes]:
-    import json
-
-    out = {}
-    for name, data in files.items():
-        if name.endswith("report.json"):
-            d = json.loads(data)
-            d.pop("derivation_seconds")
-            data = json.dumps(d, sort_keys=True).encode()
-        out[name] = data
-    return out
-
-
 @pytest.fixture()
 def previous(tmp_path) -> tuple[Path, dict[str, bytes]]:
     """An output directory holding the committed outputs of one_link and planar_2r."""
@@ -208,7 +195,7 @@ def test_concurrent_derives_into_one_directory_leave_complete_files(tmp_path):
     reference = tmp_path / "ref"
     reference.mkdir()
     assert cli(*args[3:7], "-o", str(reference), "--quiet").returncode == 0
-    assert strip_timings(snapshot(out)) == strip_timings(snapshot(reference))
+    assert snapshot(out) == snapshot(reference)
 
 
 # -- derive --jobs ---------------------------------------------------------------------------------
@@ -221,7 +208,7 @@ def test_jobs_give_identical_bytes(tmp_path):
         d.mkdir()
         done = cli("derive", "tests/robots/spatial_4dof.yaml", "robots/planar_2r.yaml", "-o", str(d), "--jobs", jobs, "--quiet")
         assert done.returncode == 0, done.stderr
-        outs[jobs] = strip_timings(snapshot(d))
+        outs[jobs] = snapshot(d)
     assert outs["1"] == outs["2"] == outs["3"] and len(outs["1"]) == 6
 
 

@@ -138,7 +138,7 @@ def test_overrides_and_errors():
     with pytest.raises(symdyn.SymdynError, match="unknown parameter 'mass'"):
         with_overrides(r, {"mass": 1.0})
     with pytest.raises(symdyn.SymdynError, match="have no value"):
-        symdyn.simulate(robot("planar_2r"), [0, 0], None, None, t_end=0.1, dt=1e-3)
+        symdyn.simulate(robot("spatial_3dof_std"), [0, 0, 0], None, None, t_end=0.1, dt=1e-3)
     with pytest.raises(symdyn.SymdynError, match="needs 3 values"):
         symdyn.simulate(r, [0, 0], None, None, t_end=0.1, dt=1e-3)
     with pytest.raises(symdyn.SymdynError, match="unknown method"):

@@ -5,11 +5,11 @@ from __future__ import annotations
 import json
 import os
 import signal
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Sequence
+from typing import Sequence
 
+from .. import progress
 from .._version import __version__
 from ..derive import derive
 from ..kinematics.structure import DEFAULT_TOLERANCE
@@ -38,10 +38,11 @@ class Generated:
     seconds: dict[str, float] = field(default_factory=dict)
 
 
-def report(dyn: Dynamics, specs: Sequence[FunctionSpec], seconds: dict[str, float]) -> str:
+def report(dyn: Dynamics, specs: Sequence[FunctionSpec]) -> str:
     """report.json: robot, dof, version, method, structure recovery (tolerance, how many numbers
-    were taken as exact, the largest change and where, the joint frames used), stage seconds,
-    op counts per function."""
+    were taken as exact, the largest change and where, the joint frames used), op counts per
+    function. No timings: the same input gives the same bytes (the stage seconds go to the
+    progress on stderr and to ``Generated.seconds``)."""
     functions = {}
     for s in specs:
         c = s.ops().as_dict()
@@ -53,7 +54,6 @@ def report(dyn: Dynamics, specs: Sequence[FunctionSpec], seconds: dict[str, floa
         "symdyn_version": __version__,
         "method": dyn.method,
         "structure": {**dyn.structure.as_dict(), "joint_frames": dyn.joint_frames},
-        "derivation_seconds": {k: round(v, 4) for k, v in seconds.items()},
         "functions": functions,
     }
     return json.dumps(data, indent=2, sort_keys=False) + "\n"
@@ -72,6 +72,7 @@ def default_jobs(robot: Robot) -> int:
 
 def _worker_init(parent: int | None = None) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
+    progress.silence()  # the parent reports each finished function
     _die_with_parent(parent)
 
 
@@ -121,8 +122,11 @@ def _parallel(dyn: Dynamics, targets: Sequence[str], jobs: int):
     tasks = _tasks(names)
     _WORK = (dyn, tuple(targets))
     pool = mp.get_context("fork").Pool(processes=min(jobs, len(tasks)), initializer=_worker_init, initargs=(os.getpid(),))
+    results = []
     try:
-        results = pool.map(_build_some, tasks, chunksize=1)
+        for chunk in pool.imap_unordered(_build_some, tasks, chunksize=1):  # as each finishes
+            results.append(chunk)
+            progress.step(", ".join(spec.name for spec, _ in chunk))
         pool.close()
     except BaseException:
         pool.terminate()
@@ -136,65 +140,59 @@ def _parallel(dyn: Dynamics, targets: Sequence[str], jobs: int):
 
 
 def build(robot: Robot, *, method: str = "newton_euler", targets: Sequence[str] = DEFAULT_TARGETS,
-          progress: Callable[[str, float], None] | None = None, jobs: int | None = 1,
-          tolerance: float = DEFAULT_TOLERANCE) -> Generated:
+          jobs: int | None = 1, tolerance: float = DEFAULT_TOLERANCE) -> Generated:
     """Derive and render in memory (nothing is written).
 
+    Stages and functions are reported to the current progress (:mod:`symdyn.progress`) as
+    they end, and their seconds kept in ``Generated.seconds``.
     jobs: processes building the functions in parallel (None: :func:`default_jobs`); the
     output is byte-identical for every value.
     tolerance: structure recovery (:func:`symdyn.derive`).
     """
     seconds: dict[str, float] = {}
-
-    def stage(name: str, start: float) -> None:
-        seconds[name] = time.perf_counter() - start
-        if progress:
-            progress(name, seconds[name])
-
     try:
-        return _build(robot, method, targets, progress, jobs, seconds, stage, tolerance)
+        return _build(robot, method, targets, jobs, seconds, tolerance)
     except ConstantOutOfRange as exc:
         raise SymdynError(robot.source or "<robot>", "", str(exc)) from None
 
 
-def _build(robot, method, targets, progress, jobs, seconds, stage, tolerance) -> Generated:
-    t = time.perf_counter()
-    dyn = derive(robot, method=method, tolerance=tolerance)
-    for k, v in dyn.stage_seconds.items():
-        seconds[k] = v
-        if progress:
-            progress(k, v)
+def _build(robot, method, targets, jobs, seconds, tolerance) -> Generated:
+    dyn = derive(robot, method=method, tolerance=tolerance)  # reports its own stages
+    seconds.update(dyn.stage_seconds)
     jobs = default_jobs(robot) if jobs is None else max(1, int(jobs))
     if jobs > 1 and "fork" not in _start_methods():
         jobs = 1  # the workers inherit the derivation by fork; elsewhere build in this process
     printed = "c" in targets or "python" in targets
-    t = time.perf_counter()
     contexts = None
-    if jobs > 1:
-        specs, contexts = _parallel(dyn, targets, jobs)  # the workers also print the code
-    else:
-        specs = function_specs(dyn)
-    stage("optimize", t)
+    tasks = _tasks(function_names(dyn))
+    with progress.stage("optimize", total=len(tasks), times=seconds):
+        if jobs > 1:
+            specs, contexts = _parallel(dyn, targets, jobs)  # the workers also print the code
+        else:
+            built = {}
+            for task in tasks:
+                built.update((spec.name, spec) for spec in function_specs(dyn, task))
+                progress.step(", ".join(task))
+            specs = [built[name] for name in function_names(dyn)]  # header order
     texts: dict[str, str] = {}
     name = robot.name
-    t = time.perf_counter()
-    if printed and contexts is None:  # both targets' code printed once, in the first emit stage
-        contexts = [function_context(dyn, s) for s in specs]
     if "c" in targets:
-        texts[f"{name}_dynamics.h"] = render_c(dyn, specs, contexts)
-        stage("emit_c", t)
-        t = time.perf_counter()
+        with progress.stage("emit_c", times=seconds):
+            if printed and contexts is None:  # both targets' code printed once, in the first emit stage
+                contexts = [function_context(dyn, s) for s in specs]
+            texts[f"{name}_dynamics.h"] = render_c(dyn, specs, contexts)
     if "python" in targets:
-        texts[f"{name}_dynamics.py"] = render_python(dyn, specs, contexts)
-        stage("emit_python", t)
+        with progress.stage("emit_python", times=seconds):
+            if printed and contexts is None:
+                contexts = [function_context(dyn, s) for s in specs]
+            texts[f"{name}_dynamics.py"] = render_python(dyn, specs, contexts)
     if "latex" in targets:
         from ..latex import latex
 
-        t = time.perf_counter()
-        texts[f"{name}_dynamics.tex"] = latex(dyn, standalone=True)
-        stage("emit_latex", t)
+        with progress.stage("emit_latex", times=seconds):
+            texts[f"{name}_dynamics.tex"] = latex(dyn, standalone=True)
     if "report" in targets:
-        texts["report.json"] = report(dyn, specs, seconds)
+        texts["report.json"] = report(dyn, specs)
     return Generated(robot, dyn, specs, texts, seconds)
 
 

@@ -47,6 +47,16 @@ _CODE_WORDS = {
 }
 
 
+
+def close_name(name: str, names: list[str]) -> str | None:
+    """The declared name the user most likely meant: the same name in another case first
+    (``L1`` for ``l1``), then the closest spelling."""
+    same = [n for n in names if n.lower() == name.lower()]
+    if same:
+        return same[0]
+    hint = difflib.get_close_matches(name, names, n=1, cutoff=0.5)
+    return hint[0] if hint else None
+
 class ExpressionError(ValueError):
     """An expression string that is not accepted; ``str()`` is the reason."""
 
@@ -327,8 +337,8 @@ class _Parser:
 
         if is_joint_name(name):
             raise ExpressionError(f"{name!r} is a joint variable; descriptions may not use joint variables")
-        hint = difflib.get_close_matches(name, list(self.names), n=1, cutoff=0.5)
-        suggestion = f" (did you mean {hint[0]!r}?)" if hint else ""
+        hint = close_name(name, list(self.names))
+        suggestion = f" (did you mean {hint!r}?)" if hint else ""
         raise ExpressionError(f"undeclared symbol {name!r}{suggestion}; {self.rules.declare_hint}")
 
     def call(self, tok: _Token, depth: int) -> sp.Expr:

@@ -64,6 +64,7 @@ def load_robot(source: str | os.PathLike | bytes | Mapping, *, strict: bool = Fa
     """
     label, text, data = read_description(source)
     if data is None:
+        _refuse_xml(label, text)
         doc = read_yaml(text, label)
     else:
         doc = Document(data)
@@ -75,6 +76,20 @@ def load_robot(source: str | os.PathLike | bytes | Mapping, *, strict: bool = Fa
     if strict and robot.warnings:
         raise robot.warnings[0].as_error()
     return robot
+
+
+def _refuse_xml(label: str, text: str) -> None:
+    """A URDF (or xacro) given where a description is expected: say how to import it."""
+    head = text.lstrip("\ufeff \t\r\n")[:4096]
+    if not head.startswith("<"):
+        return
+    if "xmlns:xacro" in head or label.endswith(".xacro"):
+        raise SymdynError(label, "", "is a xacro file, not a symdyn description: expand it (xacro FILE > arm.urdf), "
+                                     "then import it with `symdyn import-urdf arm.urdf -o robots/NAME.yaml`")
+    if "<robot" in head or label.endswith(".urdf"):
+        raise SymdynError(label, "", "is a URDF file, not a symdyn description: import it first with "
+                                     "`symdyn import-urdf FILE --name NAME -o robots/NAME.yaml`")
+    raise SymdynError(label, "", "is XML, not a symdyn description (YAML)")
 
 
 def _singular_mass_matrix(robot: Robot) -> SymdynWarning | None:

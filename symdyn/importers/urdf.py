@@ -414,6 +414,18 @@ class _Urdf:
         return out
 
 
+#: a chain whose joint offsets add up to more than this (m) is probably written in millimetres
+MILLIMETRE_REACH = 50.0
+_END_EFFECTOR_WORDS = ("gripper", "finger", "hand", "jaw", "claw", "grip", "tool", "suction", "ee_", "_ee", "effector")
+
+
+def _looks_like_end_effector(u: _Urdf, joint: str) -> bool:
+    """A gripper or tool joint: its name or its child link's says so."""
+    j = u.joints[joint]
+    words = f"{joint} {j.child}".lower()
+    return any(w in words for w in _END_EFFECTOR_WORDS)
+
+
 def _default_tip(u: _Urdf, base: str) -> str:
     """The end of the unique chain of moving joints below ``base``, then its unique fixed tail."""
     node = base
@@ -689,6 +701,14 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
     ignored = list(above) + [jn for jn in u.joints if jn not in above and jn not in everything_below]
     mass = float(sum(b.mass for b in bodies[1:]))
     summary = _summary(u, base, tip, moving, locked, merged, dropped, above, on_base, mass, gdir, len(ignored) - len(above))
+    if not tip_given and len(moving) > 1 and _looks_like_end_effector(u, moving[-1]):
+        last = u.joints[moving[-1]]
+        summary.append(f"  hint:     the chain ends in joint {_plain(moving[-1])} ({last.kind}), which looks like a gripper or tool "
+                       f"joint: to model the arm with it locked and its bodies merged, give --tip {_plain(last.parent)}")
+    reach = sum(float(np.linalg.norm(u.joints[j].origin[:3, 3])) for j in route_joints)
+    if reach > MILLIMETRE_REACH:
+        warnings.append(f"the joint origins from {_q(base)} to {_q(tip)} add up to {reach:.4g} m: URDF lengths are metres "
+                        "(is the file in millimetres? scale xyz by 0.001, inertias by 1e-6)")
     names = ", ".join(_plain(j) for j in moving)
     root = u.joints[above[0]].parent if above else base
     header = (

@@ -28,6 +28,7 @@ import sympy as sp
 from ..decompose.joint_space import velocity_pairs
 from ..dynamics.regressor import drive_columns
 from ..kinematics.jacobian import COMPONENT_ROWS
+from .. import progress
 from ..model import Robot
 from . import numeric_ne as NE
 from .model import numeric_chain
@@ -370,9 +371,11 @@ TOLERANCE = 1e-9
 
 
 def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s: None, workdir: Path | None = None,
-                against: str = "numeric", tolerance: float | None = None) -> CheckResult:
+                against: str = "numeric", tolerance: float | None = None, jobs: int | None = 1) -> CheckResult:
     """Both methods agree; every emitted C and numpy function matches the numeric Newton–Euler
-    (``against="numeric"``) or Pinocchio where it has the quantity (``against="pinocchio"``)."""
+    (``against="numeric"``) or Pinocchio where it has the quantity (``against="pinocchio"``).
+    Stages and comparisons are reported to the current progress (:mod:`symdyn.progress`);
+    ``jobs`` builds the functions in parallel (None: the default of ``symdyn derive``)."""
     import tempfile
 
     from ..codegen.emit import build
@@ -386,15 +389,18 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
     from ..kinematics.structure import DEFAULT_TOLERANCE
 
     tolerance = DEFAULT_TOLERANCE if tolerance is None else tolerance
-    ne = derive(robot, tolerance=tolerance)
+    with progress.stage("derive"):
+        ne = derive(robot, tolerance=tolerance)
     if ne.structure.summary():
         echo(f"{robot.name}: {ne.structure.summary()}")
     if n <= 3:
-        la = derive(robot, method="lagrange", cartesian=False, tolerance=tolerance)
-        for attr in ("tau", "M", "V", "G", "F"):
-            a, b = getattr(ne, attr), getattr(la, attr)
-            if not all(is_zero(x - y) for x, y in zip(a, b)):
-                raise AssertionError(f"Newton-Euler and Lagrange differ in {attr}")
+        with progress.stage("Newton-Euler = Lagrange", total=5):
+            la = derive(robot, method="lagrange", cartesian=False, tolerance=tolerance)
+            for attr in ("tau", "M", "V", "G", "F"):
+                a, b = getattr(ne, attr), getattr(la, attr)
+                if not all(is_zero(x - y) for x, y in zip(a, b)):
+                    raise AssertionError(f"Newton-Euler and Lagrange differ in {attr}")
+                progress.step(attr)
         how = "symbolically (tau, M, V, G, F)"
     else:  # the symbolic Lagrange derivation is slow above 3 dof: the Lagrange twin is evaluated numerically
         from . import numeric_lagrange as NL
@@ -403,15 +409,17 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
         for syms, key in ((ne.q, "q"), (ne.qd, "qd"), (ne.qdd, "qdd")):
             for i, s in enumerate(syms):
                 bind[s] = inputs[key][:, i]
-        tau_ne = evaluate_matrix(ne.tau, bind)[..., 0]
-        chain = numeric_chain(robot, values)
-        tau_la = np.array([NL.inverse_dynamics(chain, a, b, c) for a, b, c in zip(inputs["q"], inputs["qd"], inputs["qdd"])])
+        with progress.stage("Newton-Euler = Lagrange"):
+            tau_ne = evaluate_matrix(ne.tau, bind)[..., 0]
+            chain = numeric_chain(robot, values)
+            tau_la = np.array([NL.inverse_dynamics(chain, a, b, c) for a, b, c in zip(inputs["q"], inputs["qd"], inputs["qdd"])])
         worst = relative_error(tau_ne, tau_la)
         if worst > 1e-10:
             raise AssertionError(f"Newton-Euler and Lagrange differ numerically (relative {worst:.3g})")
         how = f"numerically at {states} states (Lagrange twin, complex-step derivatives; largest relative difference {worst:.2g})"
     echo(f"{robot.name}: Newton-Euler = Lagrange {how}")
-    gen = build(robot, tolerance=tolerance)
+    with progress.stage("build"):
+        gen = build(robot, tolerance=tolerance, jobs=jobs)
     if workdir is None:  # a folder of our own, removed at the end whatever happens
         import shutil
 
@@ -434,7 +442,8 @@ def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str
     if compiler is None:
         echo(f"{robot.name}: no C compiler found (install gcc or set CC): skipping the C functions")
     else:
-        lib = compile_library(header, gen.specs, robot, tmp)
+        with progress.stage("compile"):
+            lib = compile_library(header, gen.specs, robot, tmp)
     module = load_module(module_path)
     pvals = {p.name: values[p.symbol] for p in robot.parameters if p.kind != "constant"}
     errors = {}
@@ -447,23 +456,25 @@ def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str
         import pinocchio
 
         echo(f"{robot.name}: references from Pinocchio {pinocchio.__version__} where it has the quantity, else the numeric Newton-Euler")
-    for spec in gen.specs:
-        if pin_twin is not None and spec.name in pin_names:
-            ref = PT.reference(robot, values, spec.name, inputs, twin_=pin_twin)
-        else:
-            ref = reference(robot, values, spec.name, inputs)
-        row = {"c": None, "python": None}
-        if lib is not None:
-            outs, _ = lib.call(spec.name, inputs, lib.params(robot, values))
-            row["c"] = relative_error(joined(outs).reshape(ref.shape), ref)
-        args = [inputs[a.name] for a in spec.inputs]
-        got = getattr(module, spec.name)(*args, params=pvals or None)
-        if spec.status:
-            got = got[0]
-        got = joined(got)
-        if not spec.inputs:  # base_parameters(params): the same values for every state
-            got = np.broadcast_to(got, ref.shape)
-        row["python"] = relative_error(np.asarray(got).reshape(ref.shape), ref)
-        errors[spec.name] = row
+    with progress.stage("compare", total=len(gen.specs)):
+        for spec in gen.specs:
+            if pin_twin is not None and spec.name in pin_names:
+                ref = PT.reference(robot, values, spec.name, inputs, twin_=pin_twin)
+            else:
+                ref = reference(robot, values, spec.name, inputs)
+            row = {"c": None, "python": None}
+            if lib is not None:
+                outs, _ = lib.call(spec.name, inputs, lib.params(robot, values))
+                row["c"] = relative_error(joined(outs).reshape(ref.shape), ref)
+            args = [inputs[a.name] for a in spec.inputs]
+            got = getattr(module, spec.name)(*args, params=pvals or None)
+            if spec.status:
+                got = got[0]
+            got = joined(got)
+            if not spec.inputs:  # base_parameters(params): the same values for every state
+                got = np.broadcast_to(got, ref.shape)
+            row["python"] = relative_error(np.asarray(got).reshape(ref.shape), ref)
+            errors[spec.name] = row
+            progress.step(spec.name)
     ok = all((v is None or v <= TOLERANCE) for row in errors.values() for v in row.values())
     return CheckResult(equal_methods=how, errors=errors, compiler=compiler, ok=ok)

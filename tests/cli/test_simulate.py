@@ -62,7 +62,7 @@ def test_plot_without_matplotlib_says_how_to_install(tmp_path):
 
 @pytest.mark.parametrize("args, fragment", [
     (("--q0", "0,0", "--tau", "1", "--duration", "1"), "--q0 needs 1 values"),
-    (("--q0", "0", "--duration", "1"), "give exactly one of --tau and --tau-file"),
+    (("--tau", "1", "--tau-file", "robots/one_link.yaml"), "give at most one of --tau and --tau-file"),
     (("--q0", "x", "--tau", "1", "--duration", "1"), "comma-separated numbers"),
     (("--q0", "0", "--tau", "1", "--duration", "1", "--set", "mass=2"), "unknown parameter 'mass'"),
 ])

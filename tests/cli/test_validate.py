@@ -36,7 +36,8 @@ def test_validate_planar_2r_summary():
         "  dof:         2 (RR)",
         "  joints:      revolute, revolute",
         "  convention:  modified_dh",
-        "  parameters:  symbolic: l1, l2, m1, m2, g",
+        "  parameters:  runtime: l1=0.5, l2=0.4, m1=2, m2=1, g=9.81",
+        "  total mass:  3 kg",
         "  task:        vx, vy in the tool frame",
     ]
     assert err == ""
