@@ -71,6 +71,8 @@ def test_used_names_are_reported():
         ("l1)", "expected an operator before ')'"),
         ("2 l1", "expected an operator before 'l1'"),
         ("l3", "undeclared symbol 'l3' (did you mean 'l"),
+        ("L1", "undeclared symbol 'L1' (did you mean 'l1'?)"),  # the same name in another case first
+        ("M1", "undeclared symbol 'M1' (did you mean 'm1'?)"),
         ("mass", "undeclared symbol 'mass'"),
         ("q1", "'q1' is a joint variable"),
         ("qdd12", "'qdd12' is a joint variable"),

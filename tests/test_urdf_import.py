@@ -376,3 +376,63 @@ def test_a_cycle_apart_from_the_tree_is_refused_when_used(tmp_path):
     for base in ("r", "b"):  # a closed loop anywhere in the file is refused, as the README promises
         with pytest.raises(symdyn.SymdynError, match="link 'b': the links form a cycle"):
             read_urdf(path, base=base)
+
+
+GRIPPER_ARM = f"""
+<link name="base"/>
+<link name="l1">{INERTIAL.format(c="0 0 0.1", r="0 0 0", m=2, i=0.02)}</link>
+<link name="l2">{INERTIAL.format(c="0.15 0 0", r="0 0 0", m=1.5, i=0.01)}</link>
+<link name="gripper_stator">{INERTIAL.format(c="0.02 0 0", r="0 0 0", m=0.5, i=0.001)}</link>
+<link name="gripper_mover">{INERTIAL.format(c="0.05 0 0", r="0 0 0", m=0.2, i=0.0005)}</link>
+<joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><origin xyz="0 0 0.2"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" velocity="1" effort="1"/></joint>
+<joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" velocity="1" effort="1"/></joint>
+<joint name="fix" type="fixed"><parent link="l2"/><child link="gripper_stator"/><origin xyz="0.3 0 0"/></joint>
+<joint name="jointGripper" type="revolute"><parent link="gripper_stator"/><child link="gripper_mover"/><origin xyz="0.05 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="0" velocity="1" effort="1"/></joint>
+"""
+
+
+def test_a_default_chain_ending_in_a_gripper_joint_gets_a_hint(tmp_path):
+    path = urdf(tmp_path, GRIPPER_ARM, name="my_arm_description")
+    done = subprocess.run([sys.executable, "-m", "symdyn", "import-urdf", str(path), "-o", str(tmp_path / "a.yaml")],
+                          capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.splitlines()[0] == f"wrote {tmp_path / 'a.yaml'}"
+    assert "  chain:    base -> gripper_mover, 3 dof (RRR): j1, j2, jointGripper" in done.stdout
+    assert ("  hint:     the chain ends in joint jointGripper (revolute), which looks like a gripper or tool joint: "
+            "to model the arm with it locked and its bodies merged, give --tip gripper_stator") in done.stdout
+    assert symdyn.load_robot(tmp_path / "a.yaml").name == "my_arm_description"
+    # following the hint: 2 dof, the gripper locked and merged; --name names the robot
+    done = subprocess.run([sys.executable, "-m", "symdyn", "import-urdf", str(path), "--tip", "gripper_stator", "--name", "my_arm",
+                           "-o", str(tmp_path / "b.yaml")], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert done.returncode == 0 and "hint:" not in done.stdout and "locked:   jointGripper=0" in done.stdout
+    r = symdyn.load_robot(tmp_path / "b.yaml")
+    assert r.name == "my_arm" and r.dof == 2 and float(r.links[1].mass) == pytest.approx(1.5 + 0.5 + 0.2)
+    # a chain chosen with --tip gets no hint, nor does one ending in an ordinary joint
+    plain = GRIPPER_ARM.replace("jointGripper", "j3").replace("gripper_mover", "l3").replace("gripper_stator", "bracket")
+    done = subprocess.run([sys.executable, "-m", "symdyn", "import-urdf", str(urdf(tmp_path, plain, name="x"))],
+                          capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert done.returncode == 0 and "hint:" not in done.stderr
+
+
+def test_a_urdf_in_millimetres_is_warned_about(tmp_path):
+    mm = ARM
+    for xyz in ('xyz="0 0 0.1"', 'xyz="0 0 0.2"', 'xyz="0 0.05 0.2"', 'xyz="0.3 0 0"', 'xyz="0.05 0 0"'):
+        x = " ".join(f"{1000 * float(v):g}" for v in xyz[5:-1].split())
+        mm = mm.replace(f"<origin {xyz}", f'<origin xyz="{x}"')
+    assert mm != ARM
+    _, warnings = import_urdf(urdf(tmp_path, mm), tip="flange")
+    assert any("add up to" in w and "is the file in millimetres?" in w for w in warnings), warnings
+    _, warnings = import_urdf(urdf(tmp_path, ARM), tip="flange")
+    assert not any("millimetres" in w for w in warnings)
+
+
+@pytest.mark.parametrize("text, words", [
+    ('<?xml version="1.0"?>\n<robot name="a"><link name="b"/></robot>\n', "is a URDF file, not a symdyn description: import it first with `symdyn import-urdf"),
+    ('<robot name="a" xmlns:xacro="http://www.ros.org/wiki/xacro"><link name="b"/></robot>\n', "is a xacro file"),
+])
+def test_validate_of_a_urdf_points_to_the_importer(tmp_path, text, words):
+    path = tmp_path / "arm.urdf"
+    path.write_text(text)
+    done = subprocess.run([sys.executable, "-m", "symdyn", "validate", str(path)], capture_output=True, text=True, cwd=ROOT, timeout=60)
+    assert done.returncode == 1 and done.stderr.count("\n") == 1 and words in done.stderr and "Traceback" not in done.stderr
+    assert done.stderr.startswith(f"{path}: ")

@@ -69,3 +69,31 @@ def test_plot_without_matplotlib_says_how_to_install(tmp_path):
 def test_usage_and_input_errors(args, fragment):
     code, _, err = run("simulate", "robots/one_link.yaml", *args)
     assert code in (1, 2) and fragment in err and "Traceback" not in err
+
+
+TEXTBOOK = ["one_link", "planar_2r", "planar_2r_steel", "planar_3r", "rp_arm", "matlab_3r", "stanford_arm"]
+
+
+@pytest.mark.parametrize("name", TEXTBOOK)
+def test_every_textbook_robot_simulates_with_no_flags(name, tmp_path):
+    """From q = 0 at rest with no torque for 1 s: the defaults of the description and of the command."""
+    import re
+
+    import symdyn
+
+    out = tmp_path / "run.csv"
+    code, stdout, err = run("simulate", f"robots/{name}.yaml", "--csv", str(out), "--quiet")
+    assert code == 0 and err == "", err
+    m = re.search(rf"{name}: rk4, dt = 0.001 s, 1001 samples over 1 s; energy (\S+) J -> (\S+) J", stdout)
+    assert m, stdout
+    data = np.loadtxt(out, delimiter=",", skiprows=1)
+    robot = symdyn.load_robot(ROOT / "robots" / f"{name}.yaml")
+    n = robot.dof
+    assert data.shape == (1001, 1 + 4 * n) and np.all(data[0, 1:1 + 2 * n] == 0) and np.all(data[:, -n:] == 0)
+    frictionless = all(float(link.friction.viscous) == 0 and float(link.friction.coulomb) == 0 for link in robot.links)
+    e0, e1 = float(m.group(1)), float(m.group(2))
+    if frictionless:  # no torque, no friction: the energy is conserved (6.69-6.74)
+        assert abs(e1 - e0) <= 1e-6 * max(1.0, abs(e0)), (e0, e1)
+    moved = np.abs(data[-1, 1:1 + n]).max()
+    has_gravity = any(str(c) != "0" for c in robot.gravity)
+    assert (moved > 1e-3) == has_gravity, (moved, robot.gravity)  # falls under gravity, stays without it
