@@ -147,7 +147,7 @@ def test_overrides_and_errors():
 
 def test_exercise_6b_torques_agree_with_numeric_newton_euler():
     r = robot("matlab_3r")
-    mod = model_of(r).module
+    mod = numpy_module("matlab_3r")
     theta, thetad, thetadd = np.radians([10, 20, 30]), np.array([1.0, 2.0, 3.0]), np.array([0.5, 1.0, 1.5])
     chain = numeric_chain(r, parameter_values(r))
     np.testing.assert_allclose(mod.inverse_dynamics(theta, thetad, thetadd), NE.inverse_dynamics(chain, theta, thetad, thetadd), rtol=1e-13)

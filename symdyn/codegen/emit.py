@@ -108,7 +108,7 @@ def _tasks(names: list[str]) -> list[tuple[str, ...]]:
     return tasks
 
 
-def _parallel(dyn: Dynamics, targets: Sequence[str], jobs: int):
+def _parallel(dyn: Dynamics, targets: Sequence[str], jobs: int, names: list[str]):
     """Specs and rendering contexts of every function, built by ``jobs`` forked processes.
 
     A ``multiprocessing`` pool rather than ``concurrent.futures``: on Ctrl-C the pool is
@@ -118,7 +118,6 @@ def _parallel(dyn: Dynamics, targets: Sequence[str], jobs: int):
     import multiprocessing as mp
 
     global _WORK
-    names = function_names(dyn)
     tasks = _tasks(names)
     _WORK = (dyn, tuple(targets))
     pool = mp.get_context("fork").Pool(processes=min(jobs, len(tasks)), initializer=_worker_init, initargs=(os.getpid(),))
@@ -140,7 +139,7 @@ def _parallel(dyn: Dynamics, targets: Sequence[str], jobs: int):
 
 
 def build(robot: Robot, *, method: str = "newton_euler", targets: Sequence[str] = DEFAULT_TARGETS,
-          jobs: int | None = 1, tolerance: float = DEFAULT_TOLERANCE) -> Generated:
+          jobs: int | None = 1, tolerance: float = DEFAULT_TOLERANCE, functions: Sequence[str] | None = None) -> Generated:
     """Derive and render in memory (nothing is written).
 
     Stages and functions are reported to the current progress (:mod:`symdyn.progress`) as
@@ -148,15 +147,16 @@ def build(robot: Robot, *, method: str = "newton_euler", targets: Sequence[str] 
     jobs: processes building the functions in parallel (None: :func:`default_jobs`); the
     output is byte-identical for every value.
     tolerance: structure recovery (:func:`symdyn.derive`).
+    functions: build only these functions (default: every one; simulation needs four).
     """
     seconds: dict[str, float] = {}
     try:
-        return _build(robot, method, targets, jobs, seconds, tolerance)
+        return _build(robot, method, targets, jobs, seconds, tolerance, functions)
     except ConstantOutOfRange as exc:
         raise SymdynError(robot.source or "<robot>", "", str(exc)) from None
 
 
-def _build(robot, method, targets, jobs, seconds, tolerance) -> Generated:
+def _build(robot, method, targets, jobs, seconds, tolerance, functions=None) -> Generated:
     dyn = derive(robot, method=method, tolerance=tolerance)  # reports its own stages
     seconds.update(dyn.stage_seconds)
     jobs = default_jobs(robot) if jobs is None else max(1, int(jobs))
@@ -164,16 +164,17 @@ def _build(robot, method, targets, jobs, seconds, tolerance) -> Generated:
         jobs = 1  # the workers inherit the derivation by fork; elsewhere build in this process
     printed = "c" in targets or "python" in targets
     contexts = None
-    tasks = _tasks(function_names(dyn))
+    names = [n for n in function_names(dyn) if functions is None or n in functions]
+    tasks = _tasks(names)
     with progress.stage("optimize", total=len(tasks), times=seconds):
         if jobs > 1:
-            specs, contexts = _parallel(dyn, targets, jobs)  # the workers also print the code
+            specs, contexts = _parallel(dyn, targets, jobs, names)  # the workers also print the code
         else:
             built = {}
             for task in tasks:
                 built.update((spec.name, spec) for spec in function_specs(dyn, task))
                 progress.step(", ".join(task))
-            specs = [built[name] for name in function_names(dyn)]  # header order
+            specs = [built[name] for name in names]  # header order
     texts: dict[str, str] = {}
     name = robot.name
     if "c" in targets:

@@ -28,6 +28,8 @@ __all__ = ["simulate", "SimulationResult", "Stepper", "Model", "model_of", "with
 METHODS = ("euler", "rk4", "rk45")
 
 _MODULE_CACHE: dict = {}
+#: what a simulation calls of a generated module (built alone when simulating a Robot)
+SIMULATION_FUNCTIONS = ("forward_dynamics", "inverse_dynamics", "kinetic_energy", "potential_energy")
 
 
 class Model:
@@ -91,13 +93,16 @@ def model_of(source, params: Mapping[str, float] | None = None) -> Model:
         source = load_robot(source)
     if not isinstance(source, Robot):
         raise TypeError(f"simulate needs a Robot, a generated numpy module or a path, got {type(source).__name__}")
+    missing = [p.name for p in source.parameters if p.value is None and not (params and p.name in params)]
+    if missing:  # before any derivation
+        raise SymdynError(source.source, "parameters", f"parameters {', '.join(missing)} have no value: give them (CLI: --set NAME=VALUE)")
     key = (source.name, source.sha256, source.gravity, source.parameters)
     module = _MODULE_CACHE.get(key)
     if module is None:
         from ..codegen.emit import build
         from ..verify.check import load_module
 
-        gen = build(source, targets=("python",))
+        gen = build(source, targets=("python",), functions=SIMULATION_FUNCTIONS)
         with tempfile.TemporaryDirectory(prefix="symdyn-sim-") as folder:  # the module is loaded, then the file goes
             path = Path(folder) / f"{source.name}_dynamics.py"
             path.write_text(gen.texts[path.name])
