@@ -15,6 +15,7 @@ event is a plain line, and a heartbeat line is written when nothing else was for
 
 from __future__ import annotations
 
+import shutil
 import sys
 import threading
 import time
@@ -59,6 +60,7 @@ class Progress:
         self._last_write = time.perf_counter()
         self._drawn = 0
         self._stop = threading.Event()
+        self._width = max(20, shutil.get_terminal_size((100, 24)).columns) if self.tty else 160
         self._thread = threading.Thread(target=self._beat, name="symdyn-progress", daemon=True)
         self._thread.start()
 
@@ -150,7 +152,7 @@ class Progress:
     def _draw(self) -> None:
         if not self._stack:
             return
-        text = self._status()[:160]
+        text = self._status()[: self._width - 1]  # one terminal row: a wrapped line could not be redrawn
         pad = max(0, self._drawn - len(text))
         self._write("\r" + text + " " * pad)
         self._drawn = len(text)

@@ -10,17 +10,17 @@ import pytest
 
 import symdyn
 from symdyn.codegen import files as F
-from symdyn.codegen.emit import build, generate
+from symdyn.codegen.emit import generate
 from symdyn.errors import SymdynError
 
-from conftest import ROOT, SHIPPED
+from conftest import ROOT, SHIPPED, generated
 
 REGENERATE = ".venv/bin/symdyn derive robots/*.yaml -o generated --quiet"
 
 
 @pytest.mark.parametrize("name", SHIPPED)
 def test_committed_outputs_match_a_fresh_derivation(name):
-    gen = build(symdyn.load_robot(ROOT / "robots" / f"{name}.yaml"))
+    gen = generated(name)[0]  # the session's build of the robot (shared with the code tests of its worker)
     folder = ROOT / "generated" / name
     for fname, text in gen.texts.items():
         path = folder / fname
