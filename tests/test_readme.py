@@ -199,3 +199,21 @@ def test_the_import_summary_example_is_real_output(tmp_path):
     done = run(words, tmp_path)
     assert done.returncode == 0, done.stderr
     assert done.stdout.splitlines() == block[1:]
+
+
+def test_the_python_snippets_name_what_exists():
+    """Every `symdyn.X`, `dyn.X`, `R.X`, `result.X` and `stepper.X` the README's Python blocks use."""
+    import numpy as np
+
+    import symdyn
+
+    text = "\n".join(t for _, kind, t in blocks() if kind == "python")
+    robot = symdyn.load_robot(ROOT / "robots" / "planar_2r.yaml")
+    dyn = symdyn.derive(robot)
+    result = symdyn.simulate(robot, [0.5, 0.0], None, None, t_end=0.01, dt=1e-3)
+    objects = {"symdyn": symdyn, "dyn": dyn, "R": dyn.identification, "result": result,
+               "stepper": symdyn.Stepper(robot, np.zeros(2), dt=1e-3, method="euler")}
+    used = {(who, name) for who, name in re.findall(r"\b(symdyn|dyn|R|result|stepper)\.(\w+)", text)}
+    assert len(used) > 30
+    missing = sorted(f"{who}.{name}" for who, name in used if not hasattr(objects[who], name))
+    assert missing == []
