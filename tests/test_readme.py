@@ -102,7 +102,8 @@ def test_quickstart_command_as_written_in_a_fresh_venv(tmp_path):
     assert porcelain(clone) == ""
     done = subprocess.run(["bash", "-ec", block_after("Next, with the same", "sh")], cwd=clone, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr[-3000:]
-    assert "planar_2r: ok" in done.stdout and "wrote planar_2r.tex" in done.stdout
+    assert "planar_2r: ok" in done.stdout and r"\tau_{1}" in done.stdout
+    assert porcelain(clone) == "", "the next steps changed the checkout"
 
 
 def test_next_steps_run_on_the_shipped_robot(tmp_path):
@@ -116,9 +117,8 @@ def test_next_steps_run_on_the_shipped_robot(tmp_path):
         outputs.append(done.stdout)
     sim, check, latex = outputs
     assert re.search(r"planar_2r: rk4, dt = 0.001 s, 1001 samples over 1 s; energy -?[\d.e+-]+ J -> -?[\d.e+-]+ J", sim)
-    assert "planar_2r: ok" in check and latex.strip() == "wrote planar_2r.tex"
-    tex = (tmp_path / "planar_2r.tex").read_text()
-    assert r"\tau_{1}" in tex and "M" in tex
+    assert "planar_2r: ok" in check
+    assert r"\tau_{1}" in latex and r"\ddot{\theta}_{1}" in latex
 
 
 SMALL_ARM = """<?xml version="1.0"?>
