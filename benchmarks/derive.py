@@ -65,14 +65,14 @@ def row(m: dict) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--max-n", type=int, default=10, help="largest generic chain (default 10)")
-    parser.add_argument("--robots", nargs="*", default=None, help="robots/NAME.yaml (default: every shipped robot)")
+    parser.add_argument("--robots", nargs="*", default=None, help="shipped robots, NAME or robots/NAME.yaml (default: every one)")
     parser.add_argument("--no-chains", action="store_true", help="skip the generic chains")
     parser.add_argument("--one", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.one:
         print(json.dumps(measure_one(args.one)))
         return
-    names = args.robots if args.robots is not None else sorted(p.stem for p in (ROOT / "robots").glob("*.yaml"))
+    names = [Path(r).stem for r in args.robots] if args.robots is not None else sorted(p.stem for p in (ROOT / "robots").glob("*.yaml"))
     header = f"{'robot':<16} {'dof':>3} {'total s':>8} " + " ".join(f"{s[:8]:>8}" for s in STAGES) + f" {'temps':>6} {'RSS MB':>8}"
     print(header + "\n" + "-" * len(header))
     for name in names:
