@@ -10,7 +10,7 @@ import sympy as sp
 
 from symdyn.verify import check as CHK
 
-from conftest import ALL_ROBOTS, c_library, dynamics, generated, robot, tolerance
+from conftest import ALL_ROBOTS, ROOT, SHIPPED, c_library, dynamics, generated, robot, tolerance
 
 CARTESIAN = {"cartesian_mass_matrix": "Mx", "cartesian_velocity_terms": "Vx", "cartesian_gravity_terms": "Gx",
              "cartesian_coriolis_coefficients": "Bx", "cartesian_centrifugal_coefficients": "Cx"}
@@ -76,18 +76,35 @@ def test_c_functions_match_sympy_and_numeric_newton_euler(name):
             assert CHK.relative_error(out.reshape(want.shape)[keep], want[keep]) < tol, spec.name
 
 
-@pytest.mark.parametrize("name", ["planar_2r", "rp_arm", "spatial_4dof", "one_link"])
+@pytest.mark.parametrize("name", ["planar_2r", "rp_arm", "spatial_4dof", "one_link", "puma560"])
 def test_cxx_and_float_modes_compile_and_run(name):
+    """C++ gives the same numbers; a float build (compiled with -Wdouble-promotion -Wfloat-conversion
+    -Werror: float throughout) agrees with the double one to float precision."""
     r = robot(name)
     values = CHK.check_values(r, seed=1)
     inputs = CHK.random_inputs(r.dof, 5, seed=1)
     double = c_library(name)
     for lib, tol in ((c_library(name, cxx=True), 1e-15), (c_library(name, use_float=True), 2e-4)):
         assert lib.real is (ctypes.c_float if tol > 1e-6 else ctypes.c_double)
-        for fname in ("inverse_dynamics", "mass_matrix", "forward_kinematics"):
+        for fname in ("inverse_dynamics", "mass_matrix", "gravity_terms", "forward_kinematics"):
             (a,), _ = lib.call(fname, inputs, lib.params(r, values))
             (b,), _ = double.call(fname, inputs, double.params(r, values))
             assert CHK.relative_error(a, b) <= tol
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+@pytest.mark.parametrize("cxx", [False, True])
+def test_every_shipped_header_is_float_throughout_under_use_float(name, cxx, tmp_path):
+    """With NAME_USE_FLOAT no literal or constant is a double: no promotion, no narrowing."""
+    cc = CHK.find_compiler(cxx)
+    if cc is None:
+        pytest.skip("no compiler")
+    header = ROOT / "generated" / name / f"{name}_dynamics.h"
+    src = tmp_path / ("main.cpp" if cxx else "main.c")
+    src.write_text(f'#define {name.upper()}_USE_FLOAT\n#include "{header}"\nint main(void) {{ return 0; }}\n')
+    flags = (CHK.CXX_FLAGS if cxx else CHK.C_FLAGS) + CHK.FLOAT_FLAGS
+    done = subprocess.run([cc, *flags, "-fsyntax-only", str(src)], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-3000:]
 
 
 @pytest.mark.parametrize("flags", [CHK.C_FLAGS, ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2", "-DSPATIAL_4DOF_USE_FLOAT"]])

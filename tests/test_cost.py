@@ -40,7 +40,7 @@ _TOKEN = re.compile(r"\s*(?:(?P<num>\d+\.\d*(?:e[-+]?\d+)?|\d+e[-+]?\d+|\d+)|(?P
 
 def _parse_counts(text: str, prefix: str) -> dict:
     """Independent count from C text: binary + and - are additions, * multiplications, / divisions,
-    PREFIX_name( calls; a leading or post-operator '-' is a unary minus."""
+    PREFIX_name( calls (PREFIX_R( wraps a literal); a leading or post-operator '-' is a unary minus."""
     mul = add = div = 0
     calls = {}
     prev = None  # kind of the previous token
@@ -54,7 +54,7 @@ def _parse_counts(text: str, prefix: str) -> dict:
         tok = m.group(kind)
         if kind == "name":
             nxt = text[pos:].lstrip()[:1]
-            if nxt == "(" and tok.startswith(prefix + "_"):
+            if nxt == "(" and tok.startswith(prefix + "_") and tok != prefix + "_R":  # PREFIX_R(0.5): a literal
                 fn = tok[len(prefix) + 1:]
                 calls[fn] = calls.get(fn, 0) + 1
             prev = "operand"
@@ -105,8 +105,10 @@ def test_counts_equal_operators_in_emitted_c(name):
                 parsed[k] += c[k]
             for fn, v in c["calls"].items():
                 parsed["calls"][fn] = parsed["calls"].get(fn, 0) + v
-        counted = spec.ops().as_dict()
-        assert parsed == counted, spec.name
+        counted = spec.program.ops()  # the straight-line part (tests/test_executed_counts.py runs the whole)
+        if spec.solve is not None:
+            counted += spec.solve.ops()
+        assert parsed == counted.as_dict(), spec.name
 
 
 def test_report_json_has_the_counts():

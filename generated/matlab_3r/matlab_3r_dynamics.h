@@ -9,7 +9,8 @@
  *   structure:   no number changed (tolerance 1e-09); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
- * Scalar type matlab_3r_real is double, or float when MATLAB_3R_USE_FLOAT is defined.
+ * Scalar type matlab_3r_real is double, or float when MATLAB_3R_USE_FLOAT is defined;
+ * literals are written matlab_3r_R(0.5), of that type.
  * Arrays are flat; matrices are row-major. Joint variables are q1..q3
  * (theta for revolute, d for prismatic joints), SI units, radians.
  *
@@ -58,33 +59,53 @@
 #define MATLAB_3R_DOF 3
 #define matlab_3r_DOF MATLAB_3R_DOF
 
-#if defined(MATLAB_3R_USE_FLOAT) || defined(matlab_3r_USE_FLOAT)
-typedef float matlab_3r_real;
-#define matlab_3r_sin sinf
-#define matlab_3r_cos cosf
-#define matlab_3r_tan tanf
-#define matlab_3r_sqrt sqrtf
-#define matlab_3r_fabs fabsf
-#define matlab_3r_pow powf
-#else
-typedef double matlab_3r_real;
+#if defined(MATLAB_3R_REAL)
+/* C++: a scalar type of the including program (automatic differentiation, intervals, an
+ * operation counter), constructible from a double; sin, cos, tan, sqrt, fabs, pow, sign and
+ * isfinite of it are found by argument-dependent lookup (include <cmath> first) */
+typedef MATLAB_3R_REAL matlab_3r_real;
+#define matlab_3r_R(x) matlab_3r_real(x)
 #define matlab_3r_sin sin
 #define matlab_3r_cos cos
 #define matlab_3r_tan tan
 #define matlab_3r_sqrt sqrt
 #define matlab_3r_fabs fabs
 #define matlab_3r_pow pow
+#define matlab_3r_sign sign
+#define matlab_3r_isfinite isfinite
+#elif defined(MATLAB_3R_USE_FLOAT) || defined(matlab_3r_USE_FLOAT)
+typedef float matlab_3r_real;
+#define matlab_3r_R(x) x##f /* a literal of the scalar type */
+#define matlab_3r_sin sinf
+#define matlab_3r_cos cosf
+#define matlab_3r_tan tanf
+#define matlab_3r_sqrt sqrtf
+#define matlab_3r_fabs fabsf
+#define matlab_3r_pow powf
+#define matlab_3r_isfinite isfinite
+#else
+typedef double matlab_3r_real;
+#define matlab_3r_R(x) x
+#define matlab_3r_sin sin
+#define matlab_3r_cos cos
+#define matlab_3r_tan tan
+#define matlab_3r_sqrt sqrt
+#define matlab_3r_fabs fabs
+#define matlab_3r_pow pow
+#define matlab_3r_isfinite isfinite
 #endif
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
+#ifndef MATLAB_3R_REAL
 /* sgn(x) of Coulomb friction (6.111): -1, 0 or 1 */
 static inline matlab_3r_real matlab_3r_sign(matlab_3r_real x)
 {
     return (matlab_3r_real)((x > 0) - (x < 0));
 }
+#endif
 
 /* a quiet NaN (the outputs of a failed call) */
 static inline matlab_3r_real matlab_3r_nan_(void)
@@ -97,7 +118,7 @@ static inline int matlab_3r_finite_(const matlab_3r_real *x, int n)
 {
     int i;
     for (i = 0; i < n; ++i)
-        if (!isfinite(x[i]))
+        if (!matlab_3r_isfinite(x[i]))
             return 0;
     return 1;
 }
@@ -113,36 +134,36 @@ static inline void matlab_3r_inverse_dynamics(const matlab_3r_real q[3], const m
     const matlab_3r_real s2 = matlab_3r_sin(q[1]);
     const matlab_3r_real c3 = matlab_3r_cos(q[2]);
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
-    const matlab_3r_real x0 = 9.81*c1;
-    const matlab_3r_real t0 = 2.0*qdd[0] + x0;
+    const matlab_3r_real x0 = matlab_3r_R(9.81)*c1;
+    const matlab_3r_real t0 = matlab_3r_R(2.0)*qdd[0] + x0;
     const matlab_3r_real t1 = qd[0] + qd[1];
     const matlab_3r_real t2 = qdd[0] + qdd[1];
-    const matlab_3r_real x1 = -4.0*qd[0]*qd[0] + 9.81*s1;
-    const matlab_3r_real x2 = 4.0*qdd[0] + x0;
+    const matlab_3r_real x1 = -matlab_3r_R(4.0)*qd[0]*qd[0] + matlab_3r_R(9.81)*s1;
+    const matlab_3r_real x2 = matlab_3r_R(4.0)*qdd[0] + x0;
     const matlab_3r_real t3 = c2*x1 + s2*x2;
     const matlab_3r_real t4 = c2*x2 - s2*x1;
     const matlab_3r_real x3 = -t3;
     const matlab_3r_real x4 = t1*t1;
-    const matlab_3r_real t5 = -x3 - 1.5*x4;
-    const matlab_3r_real t6 = 1.5*t2 + t4;
+    const matlab_3r_real t5 = -x3 - matlab_3r_R(1.5)*x4;
+    const matlab_3r_real t6 = matlab_3r_R(1.5)*t2 + t4;
     const matlab_3r_real t7 = qd[2] + t1;
     const matlab_3r_real t8 = qdd[2] + t2;
-    const matlab_3r_real x5 = -x3 - 3.0*x4;
-    const matlab_3r_real x6 = 3.0*t2 + t4;
+    const matlab_3r_real x5 = -x3 - matlab_3r_R(3.0)*x4;
+    const matlab_3r_real x6 = matlab_3r_R(3.0)*t2 + t4;
     const matlab_3r_real t9 = c3*x5 + s3*x6;
     const matlab_3r_real t10 = c3*x6 - s3*x5;
     const matlab_3r_real t11 = -t7*t7 + t9;
     const matlab_3r_real t12 = t10 + t8;
-    const matlab_3r_real x7 = 10.0*t12;
-    const matlab_3r_real t13 = 0.1*t8 + x7;
-    const matlab_3r_real x8 = 10.0*t11;
+    const matlab_3r_real x7 = matlab_3r_R(10.0)*t12;
+    const matlab_3r_real t13 = matlab_3r_R(0.1)*t8 + x7;
+    const matlab_3r_real x8 = matlab_3r_R(10.0)*t11;
     const matlab_3r_real t14 = c3*x8 - s3*x7;
     const matlab_3r_real t15 = c3*x7 + s3*x8;
-    const matlab_3r_real t16 = 3.0*t15 + 0.2*t2 + 22.5*t6 + t13;
-    const matlab_3r_real t17 = 15.0*t5 + t14;
-    const matlab_3r_real t18 = 15.0*t6 + t15;
+    const matlab_3r_real t16 = matlab_3r_R(3.0)*t15 + matlab_3r_R(0.2)*t2 + matlab_3r_R(22.5)*t6 + t13;
+    const matlab_3r_real t17 = matlab_3r_R(15.0)*t5 + t14;
+    const matlab_3r_real t18 = matlab_3r_R(15.0)*t6 + t15;
     const matlab_3r_real t19 = c2*t18 + s2*t17;
-    const matlab_3r_real t20 = 0.5*qdd[0] + 4.0*t19 + 40.0*t0 + t16;
+    const matlab_3r_real t20 = matlab_3r_R(0.5)*qdd[0] + matlab_3r_R(4.0)*t19 + matlab_3r_R(40.0)*t0 + t16;
     tau[0] = t20;
     tau[1] = t16;
     tau[2] = t13;
@@ -170,36 +191,36 @@ static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const ma
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
     const matlab_3r_real t0 = qd[0] + qd[1];
     const matlab_3r_real t1 = qd[2] + t0;
-    const matlab_3r_real x0 = -4.0*qd[0]*qd[0] + 9.81*s1;
-    const matlab_3r_real x1 = 9.81*c1;
+    const matlab_3r_real x0 = -matlab_3r_R(4.0)*qd[0]*qd[0] + matlab_3r_R(9.81)*s1;
+    const matlab_3r_real x1 = matlab_3r_R(9.81)*c1;
     const matlab_3r_real t2 = c2*x0 + s2*x1;
     const matlab_3r_real t3 = c2*x1 - s2*x0;
     const matlab_3r_real x2 = -t2;
     const matlab_3r_real x3 = t0*t0;
-    const matlab_3r_real t4 = -x2 - 1.5*x3;
-    const matlab_3r_real x4 = -x2 - 3.0*x3;
+    const matlab_3r_real t4 = -x2 - matlab_3r_R(1.5)*x3;
+    const matlab_3r_real x4 = -x2 - matlab_3r_R(3.0)*x3;
     const matlab_3r_real t5 = c3*x4 + s3*t3;
     const matlab_3r_real t6 = c3*t3 - s3*x4;
     const matlab_3r_real t7 = -t1*t1 + t5;
-    const matlab_3r_real x5 = 10.0*t6;
-    const matlab_3r_real x6 = 10.0*c3;
+    const matlab_3r_real x5 = matlab_3r_R(10.0)*t6;
+    const matlab_3r_real x6 = matlab_3r_R(10.0)*c3;
     const matlab_3r_real t8 = t7*x6 - s3*x5;
-    const matlab_3r_real x7 = 10.0*s3;
+    const matlab_3r_real x7 = matlab_3r_R(10.0)*s3;
     const matlab_3r_real t9 = c3*x5 + t7*x7;
-    const matlab_3r_real t10 = 3.0*t9 + 22.5*t3 + x5;
-    const matlab_3r_real t11 = 15.0*t4 + t8;
-    const matlab_3r_real t12 = 15.0*t3 + t9;
+    const matlab_3r_real t10 = matlab_3r_R(3.0)*t9 + matlab_3r_R(22.5)*t3 + x5;
+    const matlab_3r_real t11 = matlab_3r_R(15.0)*t4 + t8;
+    const matlab_3r_real t12 = matlab_3r_R(15.0)*t3 + t9;
     const matlab_3r_real t13 = c2*t12 + s2*t11;
-    const matlab_3r_real t14 = 4.0*t13 + 392.4*c1 + t10;
-    const matlab_3r_real t15 = 52.5 + x6;
-    const matlab_3r_real t16 = 134.05 + 60.0*c3;
+    const matlab_3r_real t14 = matlab_3r_R(4.0)*t13 + matlab_3r_R(392.4)*c1 + t10;
+    const matlab_3r_real t15 = matlab_3r_R(52.5) + x6;
+    const matlab_3r_real t16 = matlab_3r_R(134.05) + matlab_3r_R(60.0)*c3;
     const matlab_3r_real x8 = -s2*x7;
     const matlab_3r_real t17 = c2*t15 + x8;
-    const matlab_3r_real t18 = 480.5 + 8.0*t17 + t16;
-    const matlab_3r_real t19 = 4.0*t17 + t16;
-    const matlab_3r_real t20 = 10.1 + 30.0*c3;
+    const matlab_3r_real t18 = matlab_3r_R(480.5) + matlab_3r_R(8.0)*t17 + t16;
+    const matlab_3r_real t19 = matlab_3r_R(4.0)*t17 + t16;
+    const matlab_3r_real t20 = matlab_3r_R(10.1) + matlab_3r_R(30.0)*c3;
     const matlab_3r_real t21 = c2*x6 + x8;
-    const matlab_3r_real t22 = 4.0*t21 + t20;
+    const matlab_3r_real t22 = matlab_3r_R(4.0)*t21 + t20;
     M[0] = t18;
     M[1] = t19;
     M[2] = t22;
@@ -208,23 +229,23 @@ static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const ma
     M[5] = t20;
     M[6] = M[2];
     M[7] = M[5];
-    M[8] = 10.1;
+    M[8] = matlab_3r_R(10.1);
     h[0] = t14;
     h[1] = t10;
     h[2] = x5;
     {
         const matlab_3r_real d0 = M[0];
-        const matlab_3r_real r0 = 1.0/d0;
+        const matlab_3r_real r0 = matlab_3r_R(1.0)/d0;
         const matlab_3r_real l1_0 = M[1]*r0;
         const matlab_3r_real l2_0 = M[2]*r0;
         const matlab_3r_real e1_0 = d0*l1_0;
         const matlab_3r_real d1 = M[4] - e1_0*l1_0;
-        const matlab_3r_real r1 = 1.0/d1;
+        const matlab_3r_real r1 = matlab_3r_R(1.0)/d1;
         const matlab_3r_real l2_1 = (M[5] - e1_0*l2_0)*r1;
         const matlab_3r_real e2_0 = d0*l2_0;
         const matlab_3r_real e2_1 = d1*l2_1;
         const matlab_3r_real d2 = M[8] - e2_0*l2_0 - e2_1*l2_1;
-        const matlab_3r_real r2 = 1.0/d2;
+        const matlab_3r_real r2 = matlab_3r_R(1.0)/d2;
         const matlab_3r_real z0 = tau[0] - h[0];
         const matlab_3r_real z1 = tau[1] - h[1] - l1_0*z0;
         const matlab_3r_real z2 = tau[2] - h[2] - l2_0*z0 - l2_1*z1;
@@ -260,42 +281,42 @@ static inline void matlab_3r_inverse_dynamics_wrench(const matlab_3r_real q[3], 
     const matlab_3r_real s2 = matlab_3r_sin(q[1]);
     const matlab_3r_real c3 = matlab_3r_cos(q[2]);
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
-    const matlab_3r_real x0 = 9.81*c1;
-    const matlab_3r_real t0 = 2.0*qdd[0] + x0;
+    const matlab_3r_real x0 = matlab_3r_R(9.81)*c1;
+    const matlab_3r_real t0 = matlab_3r_R(2.0)*qdd[0] + x0;
     const matlab_3r_real t1 = qd[0] + qd[1];
     const matlab_3r_real t2 = qdd[0] + qdd[1];
-    const matlab_3r_real x1 = -4.0*qd[0]*qd[0] + 9.81*s1;
-    const matlab_3r_real x2 = 4.0*qdd[0] + x0;
+    const matlab_3r_real x1 = -matlab_3r_R(4.0)*qd[0]*qd[0] + matlab_3r_R(9.81)*s1;
+    const matlab_3r_real x2 = matlab_3r_R(4.0)*qdd[0] + x0;
     const matlab_3r_real t3 = c2*x1 + s2*x2;
     const matlab_3r_real t4 = c2*x2 - s2*x1;
     const matlab_3r_real x3 = -t3;
     const matlab_3r_real x4 = t1*t1;
-    const matlab_3r_real t5 = -x3 - 1.5*x4;
-    const matlab_3r_real t6 = 1.5*t2 + t4;
+    const matlab_3r_real t5 = -x3 - matlab_3r_R(1.5)*x4;
+    const matlab_3r_real t6 = matlab_3r_R(1.5)*t2 + t4;
     const matlab_3r_real t7 = qd[2] + t1;
     const matlab_3r_real t8 = qdd[2] + t2;
-    const matlab_3r_real x5 = -x3 - 3.0*x4;
-    const matlab_3r_real x6 = 3.0*t2 + t4;
+    const matlab_3r_real x5 = -x3 - matlab_3r_R(3.0)*x4;
+    const matlab_3r_real x6 = matlab_3r_R(3.0)*t2 + t4;
     const matlab_3r_real t9 = c3*x5 + s3*x6;
     const matlab_3r_real t10 = c3*x6 - s3*x5;
     const matlab_3r_real t11 = -t7*t7 + t9;
     const matlab_3r_real t12 = t10 + t8;
-    const matlab_3r_real x7 = 10.0*t12;
-    const matlab_3r_real t13 = 0.1*t8 + x7;
-    const matlab_3r_real x8 = 10.0*t11;
+    const matlab_3r_real x7 = matlab_3r_R(10.0)*t12;
+    const matlab_3r_real t13 = matlab_3r_R(0.1)*t8 + x7;
+    const matlab_3r_real x8 = matlab_3r_R(10.0)*t11;
     const matlab_3r_real t14 = c3*x8 - s3*x7;
     const matlab_3r_real t15 = c3*x7 + s3*x8;
-    const matlab_3r_real t16 = 3.0*t15 + 0.2*t2 + 22.5*t6 + t13;
-    const matlab_3r_real t17 = 15.0*t5 + t14;
-    const matlab_3r_real t18 = 15.0*t6 + t15;
+    const matlab_3r_real t16 = matlab_3r_R(3.0)*t15 + matlab_3r_R(0.2)*t2 + matlab_3r_R(22.5)*t6 + t13;
+    const matlab_3r_real t17 = matlab_3r_R(15.0)*t5 + t14;
+    const matlab_3r_real t18 = matlab_3r_R(15.0)*t6 + t15;
     const matlab_3r_real t19 = c2*t18 + s2*t17;
-    const matlab_3r_real t20 = 0.5*qdd[0] + 4.0*t19 + 40.0*t0 + t16;
-    const matlab_3r_real t21 = f_tip[5] + 2.0*f_tip[1];
+    const matlab_3r_real t20 = matlab_3r_R(0.5)*qdd[0] + matlab_3r_R(4.0)*t19 + matlab_3r_R(40.0)*t0 + t16;
+    const matlab_3r_real t21 = f_tip[5] + matlab_3r_R(2.0)*f_tip[1];
     const matlab_3r_real t22 = f_tip[0]*c3 - f_tip[1]*s3;
     const matlab_3r_real t23 = f_tip[0]*s3 + f_tip[1]*c3;
-    const matlab_3r_real t24 = 3.0*t23 + t21;
+    const matlab_3r_real t24 = matlab_3r_R(3.0)*t23 + t21;
     const matlab_3r_real t25 = c2*t23 + s2*t22;
-    const matlab_3r_real t26 = 4.0*t25 + t24;
+    const matlab_3r_real t26 = matlab_3r_R(4.0)*t25 + t24;
     tau[0] = t20 + t26;
     tau[1] = t16 + t24;
     tau[2] = t13 + t21;
@@ -309,19 +330,19 @@ static inline void matlab_3r_mass_matrix(const matlab_3r_real q[3], matlab_3r_re
     const matlab_3r_real c2 = matlab_3r_cos(q[1]);
     const matlab_3r_real c3 = matlab_3r_cos(q[2]);
     const matlab_3r_real c23 = matlab_3r_cos(q[1] + q[2]);
-    const matlab_3r_real x0 = 60.0*c3;
-    const matlab_3r_real x1 = 40.0*c23;
-    const matlab_3r_real x2 = 134.05 + x0;
-    const matlab_3r_real x3 = 10.1 + 30.0*c3;
-    M[0] = 614.55 + 80.0*c23 + 420.0*c2 + x0;
-    M[1] = 210.0*c2 + x1 + x2;
+    const matlab_3r_real x0 = matlab_3r_R(60.0)*c3;
+    const matlab_3r_real x1 = matlab_3r_R(40.0)*c23;
+    const matlab_3r_real x2 = matlab_3r_R(134.05) + x0;
+    const matlab_3r_real x3 = matlab_3r_R(10.1) + matlab_3r_R(30.0)*c3;
+    M[0] = matlab_3r_R(614.55) + matlab_3r_R(80.0)*c23 + matlab_3r_R(420.0)*c2 + x0;
+    M[1] = matlab_3r_R(210.0)*c2 + x1 + x2;
     M[2] = x1 + x3;
     M[3] = M[1];
     M[4] = x2;
     M[5] = x3;
     M[6] = M[2];
     M[7] = M[5];
-    M[8] = 10.1;
+    M[8] = matlab_3r_R(10.1);
 }
 
 /* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
@@ -337,36 +358,36 @@ static inline void matlab_3r_dynamics_terms(const matlab_3r_real q[3], const mat
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
     const matlab_3r_real t0 = qd[0] + qd[1];
     const matlab_3r_real t1 = qd[2] + t0;
-    const matlab_3r_real x0 = -4.0*qd[0]*qd[0] + 9.81*s1;
-    const matlab_3r_real x1 = 9.81*c1;
+    const matlab_3r_real x0 = -matlab_3r_R(4.0)*qd[0]*qd[0] + matlab_3r_R(9.81)*s1;
+    const matlab_3r_real x1 = matlab_3r_R(9.81)*c1;
     const matlab_3r_real t2 = c2*x0 + s2*x1;
     const matlab_3r_real t3 = c2*x1 - s2*x0;
     const matlab_3r_real x2 = -t2;
     const matlab_3r_real x3 = t0*t0;
-    const matlab_3r_real t4 = -x2 - 1.5*x3;
-    const matlab_3r_real x4 = -x2 - 3.0*x3;
+    const matlab_3r_real t4 = -x2 - matlab_3r_R(1.5)*x3;
+    const matlab_3r_real x4 = -x2 - matlab_3r_R(3.0)*x3;
     const matlab_3r_real t5 = c3*x4 + s3*t3;
     const matlab_3r_real t6 = c3*t3 - s3*x4;
     const matlab_3r_real t7 = -t1*t1 + t5;
-    const matlab_3r_real x5 = 10.0*t6;
-    const matlab_3r_real x6 = 10.0*c3;
+    const matlab_3r_real x5 = matlab_3r_R(10.0)*t6;
+    const matlab_3r_real x6 = matlab_3r_R(10.0)*c3;
     const matlab_3r_real t8 = t7*x6 - s3*x5;
-    const matlab_3r_real x7 = 10.0*s3;
+    const matlab_3r_real x7 = matlab_3r_R(10.0)*s3;
     const matlab_3r_real t9 = c3*x5 + t7*x7;
-    const matlab_3r_real t10 = 3.0*t9 + 22.5*t3 + x5;
-    const matlab_3r_real t11 = 15.0*t4 + t8;
-    const matlab_3r_real t12 = 15.0*t3 + t9;
+    const matlab_3r_real t10 = matlab_3r_R(3.0)*t9 + matlab_3r_R(22.5)*t3 + x5;
+    const matlab_3r_real t11 = matlab_3r_R(15.0)*t4 + t8;
+    const matlab_3r_real t12 = matlab_3r_R(15.0)*t3 + t9;
     const matlab_3r_real t13 = c2*t12 + s2*t11;
-    const matlab_3r_real t14 = 4.0*t13 + 392.4*c1 + t10;
-    const matlab_3r_real t15 = 52.5 + x6;
-    const matlab_3r_real t16 = 134.05 + 60.0*c3;
+    const matlab_3r_real t14 = matlab_3r_R(4.0)*t13 + matlab_3r_R(392.4)*c1 + t10;
+    const matlab_3r_real t15 = matlab_3r_R(52.5) + x6;
+    const matlab_3r_real t16 = matlab_3r_R(134.05) + matlab_3r_R(60.0)*c3;
     const matlab_3r_real x8 = -s2*x7;
     const matlab_3r_real t17 = c2*t15 + x8;
-    const matlab_3r_real t18 = 480.5 + 8.0*t17 + t16;
-    const matlab_3r_real t19 = 4.0*t17 + t16;
-    const matlab_3r_real t20 = 10.1 + 30.0*c3;
+    const matlab_3r_real t18 = matlab_3r_R(480.5) + matlab_3r_R(8.0)*t17 + t16;
+    const matlab_3r_real t19 = matlab_3r_R(4.0)*t17 + t16;
+    const matlab_3r_real t20 = matlab_3r_R(10.1) + matlab_3r_R(30.0)*c3;
     const matlab_3r_real t21 = c2*x6 + x8;
-    const matlab_3r_real t22 = 4.0*t21 + t20;
+    const matlab_3r_real t22 = matlab_3r_R(4.0)*t21 + t20;
     M[0] = t18;
     M[1] = t19;
     M[2] = t22;
@@ -375,7 +396,7 @@ static inline void matlab_3r_dynamics_terms(const matlab_3r_real q[3], const mat
     M[5] = t20;
     M[6] = M[2];
     M[7] = M[5];
-    M[8] = 10.1;
+    M[8] = matlab_3r_R(10.1);
     h[0] = t14;
     h[1] = t10;
     h[2] = x5;
@@ -392,25 +413,25 @@ static inline void matlab_3r_velocity_terms(const matlab_3r_real q[3], const mat
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
     const matlab_3r_real t0 = qd[0] + qd[1];
     const matlab_3r_real t1 = qd[2] + t0;
-    const matlab_3r_real x0 = 4.0*qd[0]*qd[0];
+    const matlab_3r_real x0 = matlab_3r_R(4.0)*qd[0]*qd[0];
     const matlab_3r_real t2 = -c2*x0;
     const matlab_3r_real t3 = s2*x0;
     const matlab_3r_real x1 = -t2;
     const matlab_3r_real x2 = t0*t0;
-    const matlab_3r_real t4 = -x1 - 1.5*x2;
-    const matlab_3r_real x3 = -x1 - 3.0*x2;
+    const matlab_3r_real t4 = -x1 - matlab_3r_R(1.5)*x2;
+    const matlab_3r_real x3 = -x1 - matlab_3r_R(3.0)*x2;
     const matlab_3r_real t5 = c3*x3 + s3*t3;
     const matlab_3r_real t6 = c3*t3 - s3*x3;
     const matlab_3r_real t7 = -t1*t1 + t5;
-    const matlab_3r_real x4 = 10.0*t6;
-    const matlab_3r_real x5 = 10.0*t7;
+    const matlab_3r_real x4 = matlab_3r_R(10.0)*t6;
+    const matlab_3r_real x5 = matlab_3r_R(10.0)*t7;
     const matlab_3r_real t8 = c3*x5 - s3*x4;
     const matlab_3r_real t9 = c3*x4 + s3*x5;
-    const matlab_3r_real t10 = 3.0*t9 + 22.5*t3 + x4;
-    const matlab_3r_real t11 = 15.0*t4 + t8;
-    const matlab_3r_real t12 = 15.0*t3 + t9;
+    const matlab_3r_real t10 = matlab_3r_R(3.0)*t9 + matlab_3r_R(22.5)*t3 + x4;
+    const matlab_3r_real t11 = matlab_3r_R(15.0)*t4 + t8;
+    const matlab_3r_real t12 = matlab_3r_R(15.0)*t3 + t9;
     const matlab_3r_real t13 = c2*t12 + s2*t11;
-    const matlab_3r_real t14 = 4.0*t13 + t10;
+    const matlab_3r_real t14 = matlab_3r_R(4.0)*t13 + t10;
     V[0] = t14;
     V[1] = t10;
     V[2] = x4;
@@ -424,9 +445,9 @@ static inline void matlab_3r_gravity_terms(const matlab_3r_real q[3], matlab_3r_
     const matlab_3r_real c1 = matlab_3r_cos(q[0]);
     const matlab_3r_real c12 = matlab_3r_cos(q[0] + q[1]);
     const matlab_3r_real c123 = matlab_3r_cos(q[0] + q[1] + q[2]);
-    const matlab_3r_real x0 = 98.1*c123;
-    const matlab_3r_real x1 = 515.025*c12 + x0;
-    G[0] = 1373.4*c1 + x1;
+    const matlab_3r_real x0 = matlab_3r_R(98.1)*c123;
+    const matlab_3r_real x1 = matlab_3r_R(515.025)*c12 + x0;
+    G[0] = matlab_3r_R(1373.4)*c1 + x1;
     G[1] = x1;
     G[2] = x0;
 }
@@ -437,9 +458,9 @@ static inline void matlab_3r_gravity_terms(const matlab_3r_real q[3], matlab_3r_
 static inline void matlab_3r_friction_terms(const matlab_3r_real qd[3], matlab_3r_real F[3])
 {
     (void)qd;
-    F[0] = 0.0;
-    F[1] = 0.0;
-    F[2] = 0.0;
+    F[0] = matlab_3r_R(0.0);
+    F[1] = matlab_3r_R(0.0);
+    F[2] = matlab_3r_R(0.0);
 }
 
 /* Coriolis coefficients B(q), n x n(n-1)/2, columns (1,2), (1,3), (2,3).
@@ -450,19 +471,19 @@ static inline void matlab_3r_coriolis_coefficients(const matlab_3r_real q[3], ma
     const matlab_3r_real s2 = matlab_3r_sin(q[1]);
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
     const matlab_3r_real s23 = matlab_3r_sin(q[1] + q[2]);
-    const matlab_3r_real x0 = 80.0*s23;
-    const matlab_3r_real x1 = 60.0*s3;
+    const matlab_3r_real x0 = matlab_3r_R(80.0)*s23;
+    const matlab_3r_real x1 = matlab_3r_R(60.0)*s3;
     const matlab_3r_real x2 = -x0 - x1;
     const matlab_3r_real x3 = -x1;
-    B[0] = -x0 - 420.0*s2;
+    B[0] = -x0 - matlab_3r_R(420.0)*s2;
     B[1] = x2;
     B[2] = x2;
-    B[3] = 0.0;
+    B[3] = matlab_3r_R(0.0);
     B[4] = x3;
     B[5] = x3;
     B[6] = x1;
-    B[7] = 0.0;
-    B[8] = 0.0;
+    B[7] = matlab_3r_R(0.0);
+    B[8] = matlab_3r_R(0.0);
 }
 
 /* centrifugal coefficients C(q), n x n.
@@ -473,19 +494,19 @@ static inline void matlab_3r_centrifugal_coefficients(const matlab_3r_real q[3],
     const matlab_3r_real s2 = matlab_3r_sin(q[1]);
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
     const matlab_3r_real s23 = matlab_3r_sin(q[1] + q[2]);
-    const matlab_3r_real x0 = 40.0*s23;
-    const matlab_3r_real x1 = 210.0*s2 + x0;
-    const matlab_3r_real x2 = 30.0*s3;
+    const matlab_3r_real x0 = matlab_3r_R(40.0)*s23;
+    const matlab_3r_real x1 = matlab_3r_R(210.0)*s2 + x0;
+    const matlab_3r_real x2 = matlab_3r_R(30.0)*s3;
     const matlab_3r_real x3 = x0 + x2;
-    C[0] = 0.0;
+    C[0] = matlab_3r_R(0.0);
     C[1] = -x1;
     C[2] = -x3;
     C[3] = x1;
-    C[4] = 0.0;
+    C[4] = matlab_3r_R(0.0);
     C[5] = -x2;
     C[6] = x3;
     C[7] = x2;
-    C[8] = 0.0;
+    C[8] = matlab_3r_R(0.0);
 }
 
 /* Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
@@ -498,62 +519,62 @@ static inline void matlab_3r_coriolis_matrix(const matlab_3r_real q[3], const ma
     const matlab_3r_real c3 = matlab_3r_cos(q[2]);
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
     const matlab_3r_real s23 = matlab_3r_sin(q[1] + q[2]);
-    const matlab_3r_real x0 = 40.0*c3*s2;
-    const matlab_3r_real x1 = 4.0*c2;
-    const matlab_3r_real x4 = 4.0*s2;
-    const matlab_3r_real x8 = 60.0*s2;
-    const matlab_3r_real x2 = -3.0 - x1;
+    const matlab_3r_real x0 = matlab_3r_R(40.0)*c3*s2;
+    const matlab_3r_real x1 = matlab_3r_R(4.0)*c2;
+    const matlab_3r_real x4 = matlab_3r_R(4.0)*s2;
+    const matlab_3r_real x8 = matlab_3r_R(60.0)*s2;
+    const matlab_3r_real x2 = -matlab_3r_R(3.0) - x1;
     const matlab_3r_real x3 = s3*x2;
     const matlab_3r_real x9 = c3*x4;
     const matlab_3r_real x10 = -x3 + x9;
-    const matlab_3r_real x11 = 10.0*x10;
+    const matlab_3r_real x11 = matlab_3r_R(10.0)*x10;
     const matlab_3r_real x12 = c3*x11 + x8;
     const matlab_3r_real x5 = s3*x4;
     const matlab_3r_real x6 = c3*x2 + x5;
-    const matlab_3r_real x7 = -1.0 + x6;
-    const matlab_3r_real x13 = (10.0*s3*x7 + x12)*x1;
-    const matlab_3r_real x14 = 60.0*c2;
-    const matlab_3r_real x15 = 22.5 + s3*x11 + x14;
-    const matlab_3r_real x16 = (-x15 + 10.0*c3*x7)*x4;
-    const matlab_3r_real x17 = 30.0*s3;
+    const matlab_3r_real x7 = -matlab_3r_R(1.0) + x6;
+    const matlab_3r_real x13 = (matlab_3r_R(10.0)*s3*x7 + x12)*x1;
+    const matlab_3r_real x14 = matlab_3r_R(60.0)*c2;
+    const matlab_3r_real x15 = matlab_3r_R(22.5) + s3*x11 + x14;
+    const matlab_3r_real x16 = (-x15 + matlab_3r_R(10.0)*c3*x7)*x4;
+    const matlab_3r_real x17 = matlab_3r_R(30.0)*s3;
     const matlab_3r_real x18 = x17*x7;
-    const matlab_3r_real x19 = -10.0*x3 + 30.0*c3*x10 + x13 + x16 + x18;
-    const matlab_3r_real x20 = -4.0 + x6;
-    const matlab_3r_real x21 = 40.0*c2*s3 + x0 + x17;
-    const matlab_3r_real x22 = 0.5*qd[2];
-    const matlab_3r_real x23 = -12.0 - x1;
+    const matlab_3r_real x19 = -matlab_3r_R(10.0)*x3 + matlab_3r_R(30.0)*c3*x10 + x13 + x16 + x18;
+    const matlab_3r_real x20 = -matlab_3r_R(4.0) + x6;
+    const matlab_3r_real x21 = matlab_3r_R(40.0)*c2*s3 + x0 + x17;
+    const matlab_3r_real x22 = matlab_3r_R(0.5)*qd[2];
+    const matlab_3r_real x23 = -matlab_3r_R(12.0) - x1;
     const matlab_3r_real x24 = s3*x23;
     const matlab_3r_real x25 = -x24 + x9;
-    const matlab_3r_real x26 = -4.0 + c3*x23 + x5;
-    const matlab_3r_real x27 = 10.0*x25;
-    const matlab_3r_real x28 = 3.0*c3;
-    const matlab_3r_real x29 = -1.0 - x28;
+    const matlab_3r_real x26 = -matlab_3r_R(4.0) + c3*x23 + x5;
+    const matlab_3r_real x27 = matlab_3r_R(10.0)*x25;
+    const matlab_3r_real x28 = matlab_3r_R(3.0)*c3;
+    const matlab_3r_real x29 = -matlab_3r_R(1.0) - x28;
     const matlab_3r_real x30 = x17*x29;
     const matlab_3r_real x31 = c3*x17;
-    const matlab_3r_real x32 = (10.0*s3*x29 + x31)*x1;
-    const matlab_3r_real x33 = 22.5 + 30.0*s3*s3;
-    const matlab_3r_real x34 = (-x33 + 10.0*c3*x29)*x4;
-    const matlab_3r_real x35 = 90.0*c3*s3 + x17 + x30 + x32 + x34;
+    const matlab_3r_real x32 = (matlab_3r_R(10.0)*s3*x29 + x31)*x1;
+    const matlab_3r_real x33 = matlab_3r_R(22.5) + matlab_3r_R(30.0)*s3*s3;
+    const matlab_3r_real x34 = (-x33 + matlab_3r_R(10.0)*c3*x29)*x4;
+    const matlab_3r_real x35 = matlab_3r_R(90.0)*c3*s3 + x17 + x30 + x32 + x34;
     const matlab_3r_real x44 = x19 + x35;
-    const matlab_3r_real x45 = (c3*x27 + 10.0*s3*x26 + x8)*c2 + (-90.0 - x14 - s3*x27 + 10.0*c3*x26)*s2;
+    const matlab_3r_real x45 = (c3*x27 + matlab_3r_R(10.0)*s3*x26 + x8)*c2 + (-matlab_3r_R(90.0) - x14 - s3*x27 + matlab_3r_R(10.0)*c3*x26)*s2;
     const matlab_3r_real x46 = c3*x25 + s3*x26;
-    const matlab_3r_real x36 = -5.0*x24 + 2.0*x45 + 15.0*x46 - 0.5*x44;
-    const matlab_3r_real x37 = -4.0 - x28;
-    const matlab_3r_real x38 = 40.0*s23;
+    const matlab_3r_real x36 = -matlab_3r_R(5.0)*x24 + matlab_3r_R(2.0)*x45 + matlab_3r_R(15.0)*x46 - matlab_3r_R(0.5)*x44;
+    const matlab_3r_real x37 = -matlab_3r_R(4.0) - x28;
+    const matlab_3r_real x38 = matlab_3r_R(40.0)*s23;
     const matlab_3r_real x39 = qd[0]*x38;
     const matlab_3r_real x40 = qd[2]*x17;
     const matlab_3r_real x41 = qd[0]*x17 + qd[1]*x17;
     const matlab_3r_real x42 = x40 + x41;
     const matlab_3r_real x43 = -x40;
-    Cm[0] = qd[0]*(90.0*s2 + x0 + x19) + qd[1]*x36 + (-x13 - x16 - x18 + (-x15 + 10.0*c3*x20)*x4 + (10.0*s3*x20 + x12)*x1 + x17*x20 + x21)*x22;
-    Cm[1] = qd[0]*x36 + qd[1]*x35 + (-x30 - x32 - x34 + (-x33 + 10.0*c3*x37)*x4 + (10.0*s3*x37 + x31)*x1 + x17*x37 + x21)*x22;
+    Cm[0] = qd[0]*(matlab_3r_R(90.0)*s2 + x0 + x19) + qd[1]*x36 + (-x13 - x16 - x18 + (-x15 + matlab_3r_R(10.0)*c3*x20)*x4 + (matlab_3r_R(10.0)*s3*x20 + x12)*x1 + x17*x20 + x21)*x22;
+    Cm[1] = qd[0]*x36 + qd[1]*x35 + (-x30 - x32 - x34 + (-x33 + matlab_3r_R(10.0)*c3*x37)*x4 + (matlab_3r_R(10.0)*s3*x37 + x31)*x1 + x17*x37 + x21)*x22;
     Cm[2] = -x39 - x42 - qd[1]*x38 - qd[2]*x38;
-    Cm[3] = 210.0*qd[0]*s2 + x39 + x43;
+    Cm[3] = matlab_3r_R(210.0)*qd[0]*s2 + x39 + x43;
     Cm[4] = x43;
     Cm[5] = -x42;
     Cm[6] = x39 + x41;
     Cm[7] = x41;
-    Cm[8] = 0.0;
+    Cm[8] = matlab_3r_R(0.0);
 }
 
 /* tool frame in {0}, 4 x 4 homogeneous transform.
@@ -569,20 +590,20 @@ static inline void matlab_3r_forward_kinematics(const matlab_3r_real q[3], matla
     const matlab_3r_real s123 = matlab_3r_sin(q[0] + q[1] + q[2]);
     T[0] = c123;
     T[1] = -s123;
-    T[2] = 0.0;
-    T[3] = 2.0*c123 + 3.0*c12 + 4.0*c1;
+    T[2] = matlab_3r_R(0.0);
+    T[3] = matlab_3r_R(2.0)*c123 + matlab_3r_R(3.0)*c12 + matlab_3r_R(4.0)*c1;
     T[4] = s123;
     T[5] = c123;
-    T[6] = 0.0;
-    T[7] = 2.0*s123 + 3.0*s12 + 4.0*s1;
-    T[8] = 0.0;
-    T[9] = 0.0;
-    T[10] = 1.0;
-    T[11] = 0.0;
-    T[12] = 0.0;
-    T[13] = 0.0;
-    T[14] = 0.0;
-    T[15] = 1.0;
+    T[6] = matlab_3r_R(0.0);
+    T[7] = matlab_3r_R(2.0)*s123 + matlab_3r_R(3.0)*s12 + matlab_3r_R(4.0)*s1;
+    T[8] = matlab_3r_R(0.0);
+    T[9] = matlab_3r_R(0.0);
+    T[10] = matlab_3r_R(1.0);
+    T[11] = matlab_3r_R(0.0);
+    T[12] = matlab_3r_R(0.0);
+    T[13] = matlab_3r_R(0.0);
+    T[14] = matlab_3r_R(0.0);
+    T[15] = matlab_3r_R(1.0);
 }
 
 /* kinetic energy k = 1/2 qd^T M(q) qd.
@@ -594,18 +615,18 @@ static inline void matlab_3r_kinetic_energy(const matlab_3r_real q[3], const mat
     const matlab_3r_real s2 = matlab_3r_sin(q[1]);
     const matlab_3r_real c3 = matlab_3r_cos(q[2]);
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
-    const matlab_3r_real x0 = 10.0*c3;
-    const matlab_3r_real t0 = 52.5 + x0;
-    const matlab_3r_real t1 = 134.05 + 60.0*c3;
-    const matlab_3r_real x1 = -10.0*s2*s3;
+    const matlab_3r_real x0 = matlab_3r_R(10.0)*c3;
+    const matlab_3r_real t0 = matlab_3r_R(52.5) + x0;
+    const matlab_3r_real t1 = matlab_3r_R(134.05) + matlab_3r_R(60.0)*c3;
+    const matlab_3r_real x1 = -matlab_3r_R(10.0)*s2*s3;
     const matlab_3r_real t2 = c2*t0 + x1;
-    const matlab_3r_real t3 = 480.5 + 8.0*t2 + t1;
-    const matlab_3r_real t4 = 4.0*t2 + t1;
-    const matlab_3r_real t5 = 10.1 + 30.0*c3;
+    const matlab_3r_real t3 = matlab_3r_R(480.5) + matlab_3r_R(8.0)*t2 + t1;
+    const matlab_3r_real t4 = matlab_3r_R(4.0)*t2 + t1;
+    const matlab_3r_real t5 = matlab_3r_R(10.1) + matlab_3r_R(30.0)*c3;
     const matlab_3r_real t6 = c2*x0 + x1;
-    const matlab_3r_real t7 = 4.0*t6 + t5;
-    const matlab_3r_real x2 = qd[0]*(qd[0]*t3 + qd[1]*t4 + qd[2]*t7) + qd[1]*(qd[0]*t4 + qd[1]*t1 + qd[2]*t5) + qd[2]*(10.1*qd[2] + qd[0]*t7 + qd[1]*t5);
-    k[0] = 0.5*x2;
+    const matlab_3r_real t7 = matlab_3r_R(4.0)*t6 + t5;
+    const matlab_3r_real x2 = qd[0]*(qd[0]*t3 + qd[1]*t4 + qd[2]*t7) + qd[1]*(qd[0]*t4 + qd[1]*t1 + qd[2]*t5) + qd[2]*(matlab_3r_R(10.1)*qd[2] + qd[0]*t7 + qd[1]*t5);
+    k[0] = matlab_3r_R(0.5)*x2;
 }
 
 /* potential energy u = -sum m_i g^T P_Ci (reference 0).
@@ -616,7 +637,7 @@ static inline void matlab_3r_potential_energy(const matlab_3r_real q[3], matlab_
     const matlab_3r_real s1 = matlab_3r_sin(q[0]);
     const matlab_3r_real s12 = matlab_3r_sin(q[0] + q[1]);
     const matlab_3r_real s123 = matlab_3r_sin(q[0] + q[1] + q[2]);
-    u[0] = 98.1*s123 + 1373.4*s1 + 515.025*s12;
+    u[0] = matlab_3r_R(98.1)*s123 + matlab_3r_R(1373.4)*s1 + matlab_3r_R(515.025)*s12;
 }
 
 /* regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.
@@ -632,147 +653,147 @@ static inline void matlab_3r_regressor(const matlab_3r_real q[3], const matlab_3
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
     const matlab_3r_real t0 = qd[0] + qd[1];
     const matlab_3r_real t1 = qdd[0] + qdd[1];
-    const matlab_3r_real x0 = 9.81*s1;
-    const matlab_3r_real x1 = -4.0*qd[0]*qd[0] + x0;
-    const matlab_3r_real x2 = 9.81*c1;
-    const matlab_3r_real x3 = 4.0*qdd[0] + x2;
+    const matlab_3r_real x0 = matlab_3r_R(9.81)*s1;
+    const matlab_3r_real x1 = -matlab_3r_R(4.0)*qd[0]*qd[0] + x0;
+    const matlab_3r_real x2 = matlab_3r_R(9.81)*c1;
+    const matlab_3r_real x3 = matlab_3r_R(4.0)*qdd[0] + x2;
     const matlab_3r_real t2 = c2*x1 + s2*x3;
     const matlab_3r_real t3 = c2*x3 - s2*x1;
     const matlab_3r_real t4 = qd[2] + t0;
     const matlab_3r_real t5 = qdd[2] + t1;
     const matlab_3r_real x4 = -t2;
     const matlab_3r_real x5 = t0*t0;
-    const matlab_3r_real x6 = -x4 - 3.0*x5;
-    const matlab_3r_real x7 = 3.0*t1 + t3;
+    const matlab_3r_real x6 = -x4 - matlab_3r_R(3.0)*x5;
+    const matlab_3r_real x7 = matlab_3r_R(3.0)*t1 + t3;
     const matlab_3r_real t6 = c3*x6 + s3*x7;
     const matlab_3r_real t7 = c3*x7 - s3*x6;
     const matlab_3r_real t8 = c2*t3 + s2*t2;
     const matlab_3r_real t9 = -x5;
     const matlab_3r_real t10 = c2*t9 - s2*t1;
     const matlab_3r_real t11 = c2*t1 + s2*t9;
-    const matlab_3r_real t12 = 4.0*t11 + t3;
-    const matlab_3r_real t13 = 4.0*t10 + x4;
+    const matlab_3r_real t12 = matlab_3r_R(4.0)*t11 + t3;
+    const matlab_3r_real t13 = matlab_3r_R(4.0)*t10 + x4;
     const matlab_3r_real t14 = c3*t6 - s3*t7;
     const matlab_3r_real t15 = c3*t7 + s3*t6;
     const matlab_3r_real t16 = c2*t15 + s2*t14;
-    const matlab_3r_real x8 = 3.0*t15;
-    const matlab_3r_real t17 = 4.0*t16 + x8;
+    const matlab_3r_real x8 = matlab_3r_R(3.0)*t15;
+    const matlab_3r_real t17 = matlab_3r_R(4.0)*t16 + x8;
     const matlab_3r_real t18 = -t4*t4;
     const matlab_3r_real t19 = c3*t18 - s3*t5;
     const matlab_3r_real t20 = c3*t5 + s3*t18;
-    const matlab_3r_real t21 = 3.0*t20 + t7;
+    const matlab_3r_real t21 = matlab_3r_R(3.0)*t20 + t7;
     const matlab_3r_real t22 = c2*t19 - s2*t20;
     const matlab_3r_real t23 = c2*t20 + s2*t19;
-    const matlab_3r_real t24 = 4.0*t23 + t21;
+    const matlab_3r_real t24 = matlab_3r_R(4.0)*t23 + t21;
     const matlab_3r_real x9 = -t6;
-    const matlab_3r_real t25 = 3.0*t19 + x9;
-    const matlab_3r_real t26 = 4.0*t22 + t25;
-    Y[0] = 0.0;
+    const matlab_3r_real t25 = matlab_3r_R(3.0)*t19 + x9;
+    const matlab_3r_real t26 = matlab_3r_R(4.0)*t22 + t25;
+    Y[0] = matlab_3r_R(0.0);
     Y[1] = x2;
     Y[2] = -x0;
-    Y[3] = 0.0;
-    Y[4] = 0.0;
-    Y[5] = 0.0;
-    Y[6] = 0.0;
-    Y[7] = 0.0;
-    Y[8] = 0.0;
+    Y[3] = matlab_3r_R(0.0);
+    Y[4] = matlab_3r_R(0.0);
+    Y[5] = matlab_3r_R(0.0);
+    Y[6] = matlab_3r_R(0.0);
+    Y[7] = matlab_3r_R(0.0);
+    Y[8] = matlab_3r_R(0.0);
     Y[9] = qdd[0];
-    Y[10] = 4.0*t8;
+    Y[10] = matlab_3r_R(4.0)*t8;
     Y[11] = t12;
     Y[12] = t13;
-    Y[13] = 0.0;
-    Y[14] = 0.0;
-    Y[15] = 0.0;
-    Y[16] = 0.0;
-    Y[17] = 0.0;
-    Y[18] = 0.0;
+    Y[13] = matlab_3r_R(0.0);
+    Y[14] = matlab_3r_R(0.0);
+    Y[15] = matlab_3r_R(0.0);
+    Y[16] = matlab_3r_R(0.0);
+    Y[17] = matlab_3r_R(0.0);
+    Y[18] = matlab_3r_R(0.0);
     Y[19] = t1;
     Y[20] = t17;
     Y[21] = t24;
     Y[22] = t26;
-    Y[23] = 0.0;
-    Y[24] = 0.0;
-    Y[25] = 0.0;
-    Y[26] = 0.0;
-    Y[27] = 0.0;
-    Y[28] = 0.0;
+    Y[23] = matlab_3r_R(0.0);
+    Y[24] = matlab_3r_R(0.0);
+    Y[25] = matlab_3r_R(0.0);
+    Y[26] = matlab_3r_R(0.0);
+    Y[27] = matlab_3r_R(0.0);
+    Y[28] = matlab_3r_R(0.0);
     Y[29] = t5;
     Y[30] = qd[0];
     Y[31] = matlab_3r_sign(qd[0]);
-    Y[32] = 0.0;
-    Y[33] = 0.0;
-    Y[34] = 0.0;
-    Y[35] = 0.0;
-    Y[36] = 0.0;
-    Y[37] = 0.0;
-    Y[38] = 0.0;
-    Y[39] = 0.0;
-    Y[40] = 0.0;
-    Y[41] = 0.0;
-    Y[42] = 0.0;
-    Y[43] = 0.0;
-    Y[44] = 0.0;
-    Y[45] = 0.0;
-    Y[46] = 0.0;
+    Y[32] = matlab_3r_R(0.0);
+    Y[33] = matlab_3r_R(0.0);
+    Y[34] = matlab_3r_R(0.0);
+    Y[35] = matlab_3r_R(0.0);
+    Y[36] = matlab_3r_R(0.0);
+    Y[37] = matlab_3r_R(0.0);
+    Y[38] = matlab_3r_R(0.0);
+    Y[39] = matlab_3r_R(0.0);
+    Y[40] = matlab_3r_R(0.0);
+    Y[41] = matlab_3r_R(0.0);
+    Y[42] = matlab_3r_R(0.0);
+    Y[43] = matlab_3r_R(0.0);
+    Y[44] = matlab_3r_R(0.0);
+    Y[45] = matlab_3r_R(0.0);
+    Y[46] = matlab_3r_R(0.0);
     Y[47] = t3;
     Y[48] = x4;
-    Y[49] = 0.0;
-    Y[50] = 0.0;
-    Y[51] = 0.0;
-    Y[52] = 0.0;
-    Y[53] = 0.0;
-    Y[54] = 0.0;
+    Y[49] = matlab_3r_R(0.0);
+    Y[50] = matlab_3r_R(0.0);
+    Y[51] = matlab_3r_R(0.0);
+    Y[52] = matlab_3r_R(0.0);
+    Y[53] = matlab_3r_R(0.0);
+    Y[54] = matlab_3r_R(0.0);
     Y[55] = t1;
     Y[56] = x8;
     Y[57] = t21;
     Y[58] = t25;
-    Y[59] = 0.0;
-    Y[60] = 0.0;
-    Y[61] = 0.0;
-    Y[62] = 0.0;
-    Y[63] = 0.0;
-    Y[64] = 0.0;
+    Y[59] = matlab_3r_R(0.0);
+    Y[60] = matlab_3r_R(0.0);
+    Y[61] = matlab_3r_R(0.0);
+    Y[62] = matlab_3r_R(0.0);
+    Y[63] = matlab_3r_R(0.0);
+    Y[64] = matlab_3r_R(0.0);
     Y[65] = t5;
-    Y[66] = 0.0;
-    Y[67] = 0.0;
+    Y[66] = matlab_3r_R(0.0);
+    Y[67] = matlab_3r_R(0.0);
     Y[68] = qd[1];
     Y[69] = matlab_3r_sign(qd[1]);
-    Y[70] = 0.0;
-    Y[71] = 0.0;
-    Y[72] = 0.0;
-    Y[73] = 0.0;
-    Y[74] = 0.0;
-    Y[75] = 0.0;
-    Y[76] = 0.0;
-    Y[77] = 0.0;
-    Y[78] = 0.0;
-    Y[79] = 0.0;
-    Y[80] = 0.0;
-    Y[81] = 0.0;
-    Y[82] = 0.0;
-    Y[83] = 0.0;
-    Y[84] = 0.0;
-    Y[85] = 0.0;
-    Y[86] = 0.0;
-    Y[87] = 0.0;
-    Y[88] = 0.0;
-    Y[89] = 0.0;
-    Y[90] = 0.0;
-    Y[91] = 0.0;
-    Y[92] = 0.0;
+    Y[70] = matlab_3r_R(0.0);
+    Y[71] = matlab_3r_R(0.0);
+    Y[72] = matlab_3r_R(0.0);
+    Y[73] = matlab_3r_R(0.0);
+    Y[74] = matlab_3r_R(0.0);
+    Y[75] = matlab_3r_R(0.0);
+    Y[76] = matlab_3r_R(0.0);
+    Y[77] = matlab_3r_R(0.0);
+    Y[78] = matlab_3r_R(0.0);
+    Y[79] = matlab_3r_R(0.0);
+    Y[80] = matlab_3r_R(0.0);
+    Y[81] = matlab_3r_R(0.0);
+    Y[82] = matlab_3r_R(0.0);
+    Y[83] = matlab_3r_R(0.0);
+    Y[84] = matlab_3r_R(0.0);
+    Y[85] = matlab_3r_R(0.0);
+    Y[86] = matlab_3r_R(0.0);
+    Y[87] = matlab_3r_R(0.0);
+    Y[88] = matlab_3r_R(0.0);
+    Y[89] = matlab_3r_R(0.0);
+    Y[90] = matlab_3r_R(0.0);
+    Y[91] = matlab_3r_R(0.0);
+    Y[92] = matlab_3r_R(0.0);
     Y[93] = t7;
     Y[94] = x9;
-    Y[95] = 0.0;
-    Y[96] = 0.0;
-    Y[97] = 0.0;
-    Y[98] = 0.0;
-    Y[99] = 0.0;
-    Y[100] = 0.0;
+    Y[95] = matlab_3r_R(0.0);
+    Y[96] = matlab_3r_R(0.0);
+    Y[97] = matlab_3r_R(0.0);
+    Y[98] = matlab_3r_R(0.0);
+    Y[99] = matlab_3r_R(0.0);
+    Y[100] = matlab_3r_R(0.0);
     Y[101] = t5;
-    Y[102] = 0.0;
-    Y[103] = 0.0;
-    Y[104] = 0.0;
-    Y[105] = 0.0;
+    Y[102] = matlab_3r_R(0.0);
+    Y[103] = matlab_3r_R(0.0);
+    Y[104] = matlab_3r_R(0.0);
+    Y[105] = matlab_3r_R(0.0);
     Y[106] = qd[2];
     Y[107] = matlab_3r_sign(qd[2]);
 }
@@ -790,35 +811,35 @@ static inline void matlab_3r_base_regressor(const matlab_3r_real q[3], const mat
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
     const matlab_3r_real t0 = qd[0] + qd[1];
     const matlab_3r_real t1 = qdd[0] + qdd[1];
-    const matlab_3r_real x0 = 9.81*s1;
-    const matlab_3r_real x1 = -4.0*qd[0]*qd[0] + x0;
-    const matlab_3r_real x2 = 9.81*c1;
-    const matlab_3r_real x3 = 4.0*qdd[0] + x2;
+    const matlab_3r_real x0 = matlab_3r_R(9.81)*s1;
+    const matlab_3r_real x1 = -matlab_3r_R(4.0)*qd[0]*qd[0] + x0;
+    const matlab_3r_real x2 = matlab_3r_R(9.81)*c1;
+    const matlab_3r_real x3 = matlab_3r_R(4.0)*qdd[0] + x2;
     const matlab_3r_real t2 = c2*x1 + s2*x3;
     const matlab_3r_real t3 = c2*x3 - s2*x1;
     const matlab_3r_real t4 = qd[2] + t0;
     const matlab_3r_real t5 = qdd[2] + t1;
     const matlab_3r_real x4 = -t2;
     const matlab_3r_real x5 = t0*t0;
-    const matlab_3r_real x6 = -x4 - 3.0*x5;
-    const matlab_3r_real x7 = 3.0*t1 + t3;
+    const matlab_3r_real x6 = -x4 - matlab_3r_R(3.0)*x5;
+    const matlab_3r_real x7 = matlab_3r_R(3.0)*t1 + t3;
     const matlab_3r_real t6 = c3*x6 + s3*x7;
     const matlab_3r_real t7 = c3*x7 - s3*x6;
     const matlab_3r_real t8 = -x5;
     const matlab_3r_real t9 = c2*t8 - s2*t1;
     const matlab_3r_real t10 = c2*t1 + s2*t8;
-    const matlab_3r_real t11 = 4.0*t10 + t3;
-    const matlab_3r_real t12 = -t2 + 4.0*t9;
+    const matlab_3r_real t11 = matlab_3r_R(4.0)*t10 + t3;
+    const matlab_3r_real t12 = -t2 + matlab_3r_R(4.0)*t9;
     const matlab_3r_real t13 = -t4*t4;
     const matlab_3r_real t14 = c3*t13 - s3*t5;
     const matlab_3r_real t15 = c3*t5 + s3*t13;
-    const matlab_3r_real t16 = 3.0*t15 + t7;
+    const matlab_3r_real t16 = matlab_3r_R(3.0)*t15 + t7;
     const matlab_3r_real t17 = c2*t14 - s2*t15;
     const matlab_3r_real t18 = c2*t15 + s2*t14;
-    const matlab_3r_real t19 = 4.0*t18 + t16;
+    const matlab_3r_real t19 = matlab_3r_R(4.0)*t18 + t16;
     const matlab_3r_real x8 = -t6;
-    const matlab_3r_real t20 = 3.0*t14 + x8;
-    const matlab_3r_real t21 = 4.0*t17 + t20;
+    const matlab_3r_real t20 = matlab_3r_R(3.0)*t14 + x8;
+    const matlab_3r_real t21 = matlab_3r_R(4.0)*t17 + t20;
     Yb[0] = x2;
     Yb[1] = -x0;
     Yb[2] = qdd[0];
@@ -830,38 +851,38 @@ static inline void matlab_3r_base_regressor(const matlab_3r_real q[3], const mat
     Yb[8] = t5;
     Yb[9] = qd[0];
     Yb[10] = matlab_3r_sign(qd[0]);
-    Yb[11] = 0.0;
-    Yb[12] = 0.0;
-    Yb[13] = 0.0;
-    Yb[14] = 0.0;
-    Yb[15] = 0.0;
-    Yb[16] = 0.0;
-    Yb[17] = 0.0;
+    Yb[11] = matlab_3r_R(0.0);
+    Yb[12] = matlab_3r_R(0.0);
+    Yb[13] = matlab_3r_R(0.0);
+    Yb[14] = matlab_3r_R(0.0);
+    Yb[15] = matlab_3r_R(0.0);
+    Yb[16] = matlab_3r_R(0.0);
+    Yb[17] = matlab_3r_R(0.0);
     Yb[18] = t3;
     Yb[19] = x4;
     Yb[20] = t1;
     Yb[21] = t16;
     Yb[22] = t20;
     Yb[23] = t5;
-    Yb[24] = 0.0;
-    Yb[25] = 0.0;
+    Yb[24] = matlab_3r_R(0.0);
+    Yb[25] = matlab_3r_R(0.0);
     Yb[26] = qd[1];
     Yb[27] = matlab_3r_sign(qd[1]);
-    Yb[28] = 0.0;
-    Yb[29] = 0.0;
-    Yb[30] = 0.0;
-    Yb[31] = 0.0;
-    Yb[32] = 0.0;
-    Yb[33] = 0.0;
-    Yb[34] = 0.0;
-    Yb[35] = 0.0;
+    Yb[28] = matlab_3r_R(0.0);
+    Yb[29] = matlab_3r_R(0.0);
+    Yb[30] = matlab_3r_R(0.0);
+    Yb[31] = matlab_3r_R(0.0);
+    Yb[32] = matlab_3r_R(0.0);
+    Yb[33] = matlab_3r_R(0.0);
+    Yb[34] = matlab_3r_R(0.0);
+    Yb[35] = matlab_3r_R(0.0);
     Yb[36] = t7;
     Yb[37] = x8;
     Yb[38] = t5;
-    Yb[39] = 0.0;
-    Yb[40] = 0.0;
-    Yb[41] = 0.0;
-    Yb[42] = 0.0;
+    Yb[39] = matlab_3r_R(0.0);
+    Yb[40] = matlab_3r_R(0.0);
+    Yb[41] = matlab_3r_R(0.0);
+    Yb[42] = matlab_3r_R(0.0);
     Yb[43] = qd[2];
     Yb[44] = matlab_3r_sign(qd[2]);
 }
@@ -871,21 +892,21 @@ static inline void matlab_3r_base_regressor(const matlab_3r_real q[3], const mat
  */
 static inline void matlab_3r_base_parameters(matlab_3r_real pb[15])
 {
-    pb[0] = 140.0;
-    pb[1] = 0.0;
-    pb[2] = 480.5;
-    pb[3] = 52.5;
-    pb[4] = 0.0;
-    pb[5] = 123.95;
-    pb[6] = 10.0;
-    pb[7] = 0.0;
-    pb[8] = 10.1;
-    pb[9] = 0.0;
-    pb[10] = 0.0;
-    pb[11] = 0.0;
-    pb[12] = 0.0;
-    pb[13] = 0.0;
-    pb[14] = 0.0;
+    pb[0] = matlab_3r_R(140.0);
+    pb[1] = matlab_3r_R(0.0);
+    pb[2] = matlab_3r_R(480.5);
+    pb[3] = matlab_3r_R(52.5);
+    pb[4] = matlab_3r_R(0.0);
+    pb[5] = matlab_3r_R(123.95);
+    pb[6] = matlab_3r_R(10.0);
+    pb[7] = matlab_3r_R(0.0);
+    pb[8] = matlab_3r_R(10.1);
+    pb[9] = matlab_3r_R(0.0);
+    pb[10] = matlab_3r_R(0.0);
+    pb[11] = matlab_3r_R(0.0);
+    pb[12] = matlab_3r_R(0.0);
+    pb[13] = matlab_3r_R(0.0);
+    pb[14] = matlab_3r_R(0.0);
 }
 
 #ifdef __cplusplus

@@ -9,7 +9,8 @@
  *   structure:   no number changed (tolerance 1e-09); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
- * Scalar type one_link_real is double, or float when ONE_LINK_USE_FLOAT is defined.
+ * Scalar type one_link_real is double, or float when ONE_LINK_USE_FLOAT is defined;
+ * literals are written one_link_R(0.5), of that type.
  * Arrays are flat; matrices are row-major. Joint variables are q1..q1
  * (theta for revolute, d for prismatic joints), SI units, radians.
  *
@@ -58,33 +59,53 @@
 #define ONE_LINK_DOF 1
 #define one_link_DOF ONE_LINK_DOF
 
-#if defined(ONE_LINK_USE_FLOAT) || defined(one_link_USE_FLOAT)
-typedef float one_link_real;
-#define one_link_sin sinf
-#define one_link_cos cosf
-#define one_link_tan tanf
-#define one_link_sqrt sqrtf
-#define one_link_fabs fabsf
-#define one_link_pow powf
-#else
-typedef double one_link_real;
+#if defined(ONE_LINK_REAL)
+/* C++: a scalar type of the including program (automatic differentiation, intervals, an
+ * operation counter), constructible from a double; sin, cos, tan, sqrt, fabs, pow, sign and
+ * isfinite of it are found by argument-dependent lookup (include <cmath> first) */
+typedef ONE_LINK_REAL one_link_real;
+#define one_link_R(x) one_link_real(x)
 #define one_link_sin sin
 #define one_link_cos cos
 #define one_link_tan tan
 #define one_link_sqrt sqrt
 #define one_link_fabs fabs
 #define one_link_pow pow
+#define one_link_sign sign
+#define one_link_isfinite isfinite
+#elif defined(ONE_LINK_USE_FLOAT) || defined(one_link_USE_FLOAT)
+typedef float one_link_real;
+#define one_link_R(x) x##f /* a literal of the scalar type */
+#define one_link_sin sinf
+#define one_link_cos cosf
+#define one_link_tan tanf
+#define one_link_sqrt sqrtf
+#define one_link_fabs fabsf
+#define one_link_pow powf
+#define one_link_isfinite isfinite
+#else
+typedef double one_link_real;
+#define one_link_R(x) x
+#define one_link_sin sin
+#define one_link_cos cos
+#define one_link_tan tan
+#define one_link_sqrt sqrt
+#define one_link_fabs fabs
+#define one_link_pow pow
+#define one_link_isfinite isfinite
 #endif
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
+#ifndef ONE_LINK_REAL
 /* sgn(x) of Coulomb friction (6.111): -1, 0 or 1 */
 static inline one_link_real one_link_sign(one_link_real x)
 {
     return (one_link_real)((x > 0) - (x < 0));
 }
+#endif
 
 /* a quiet NaN (the outputs of a failed call) */
 static inline one_link_real one_link_nan_(void)
@@ -97,7 +118,7 @@ static inline int one_link_finite_(const one_link_real *x, int n)
 {
     int i;
     for (i = 0; i < n; ++i)
-        if (!isfinite(x[i]))
+        if (!one_link_isfinite(x[i]))
             return 0;
     return 1;
 }
@@ -109,7 +130,7 @@ static inline void one_link_inverse_dynamics(const one_link_real q[1], const one
 {
     (void)q;
     (void)qd;
-    tau[0] = 6.0*qdd[0];
+    tau[0] = one_link_R(6.0)*qdd[0];
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
@@ -128,11 +149,11 @@ static inline int one_link_forward_dynamics(const one_link_real q[1], const one_
             qdd[i] = one_link_nan_();
         return 2;
     }
-    M[0] = 6.0;
-    h[0] = 0.0;
+    M[0] = one_link_R(6.0);
+    h[0] = one_link_R(0.0);
     {
         const one_link_real d0 = M[0];
-        const one_link_real r0 = 1.0/d0;
+        const one_link_real r0 = one_link_R(1.0)/d0;
         const one_link_real z0 = tau[0] - h[0];
         if (!(d0 > 0)) {  /* M not positive definite */
             int i;
@@ -158,7 +179,7 @@ static inline void one_link_inverse_dynamics_wrench(const one_link_real q[1], co
 {
     (void)q;
     (void)qd;
-    tau[0] = f_tip[5] + 6.0*qdd[0];
+    tau[0] = f_tip[5] + one_link_R(6.0)*qdd[0];
 }
 
 /* mass matrix M(q), n x n, symmetric positive definite.
@@ -167,7 +188,7 @@ static inline void one_link_inverse_dynamics_wrench(const one_link_real q[1], co
 static inline void one_link_mass_matrix(const one_link_real q[1], one_link_real M[1])
 {
     (void)q;
-    M[0] = 6.0;
+    M[0] = one_link_R(6.0);
 }
 
 /* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
@@ -177,8 +198,8 @@ static inline void one_link_dynamics_terms(const one_link_real q[1], const one_l
 {
     (void)q;
     (void)qd;
-    M[0] = 6.0;
-    h[0] = 0.0;
+    M[0] = one_link_R(6.0);
+    h[0] = one_link_R(0.0);
 }
 
 /* centrifugal and Coriolis terms V(q, qd).
@@ -188,7 +209,7 @@ static inline void one_link_velocity_terms(const one_link_real q[1], const one_l
 {
     (void)q;
     (void)qd;
-    V[0] = 0.0;
+    V[0] = one_link_R(0.0);
 }
 
 /* gravity terms G(q).
@@ -197,7 +218,7 @@ static inline void one_link_velocity_terms(const one_link_real q[1], const one_l
 static inline void one_link_gravity_terms(const one_link_real q[1], one_link_real G[1])
 {
     (void)q;
-    G[0] = 0.0;
+    G[0] = one_link_R(0.0);
 }
 
 /* friction F(qd) = v qd + c sgn(qd).
@@ -206,7 +227,7 @@ static inline void one_link_gravity_terms(const one_link_real q[1], one_link_rea
 static inline void one_link_friction_terms(const one_link_real qd[1], one_link_real F[1])
 {
     (void)qd;
-    F[0] = 0.0;
+    F[0] = one_link_R(0.0);
 }
 
 /* Coriolis coefficients B(q), n x n(n-1)/2, columns none (one joint).
@@ -224,7 +245,7 @@ static inline void one_link_coriolis_coefficients(const one_link_real q[1], one_
 static inline void one_link_centrifugal_coefficients(const one_link_real q[1], one_link_real C[1])
 {
     (void)q;
-    C[0] = 0.0;
+    C[0] = one_link_R(0.0);
 }
 
 /* Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
@@ -234,7 +255,7 @@ static inline void one_link_coriolis_matrix(const one_link_real q[1], const one_
 {
     (void)q;
     (void)qd;
-    Cm[0] = 0.0;
+    Cm[0] = one_link_R(0.0);
 }
 
 /* tool frame in {0}, 4 x 4 homogeneous transform.
@@ -246,20 +267,20 @@ static inline void one_link_forward_kinematics(const one_link_real q[1], one_lin
     const one_link_real s1 = one_link_sin(q[0]);
     T[0] = c1;
     T[1] = -s1;
-    T[2] = 0.0;
-    T[3] = 0.0;
+    T[2] = one_link_R(0.0);
+    T[3] = one_link_R(0.0);
     T[4] = s1;
     T[5] = c1;
-    T[6] = 0.0;
-    T[7] = 0.0;
-    T[8] = 0.0;
-    T[9] = 0.0;
-    T[10] = 1.0;
-    T[11] = 0.0;
-    T[12] = 0.0;
-    T[13] = 0.0;
-    T[14] = 0.0;
-    T[15] = 1.0;
+    T[6] = one_link_R(0.0);
+    T[7] = one_link_R(0.0);
+    T[8] = one_link_R(0.0);
+    T[9] = one_link_R(0.0);
+    T[10] = one_link_R(1.0);
+    T[11] = one_link_R(0.0);
+    T[12] = one_link_R(0.0);
+    T[13] = one_link_R(0.0);
+    T[14] = one_link_R(0.0);
+    T[15] = one_link_R(1.0);
 }
 
 /* kinetic energy k = 1/2 qd^T M(q) qd.
@@ -268,7 +289,7 @@ static inline void one_link_forward_kinematics(const one_link_real q[1], one_lin
 static inline void one_link_kinetic_energy(const one_link_real q[1], const one_link_real qd[1], one_link_real k[1])
 {
     (void)q;
-    k[0] = 3.0*qd[0]*qd[0];
+    k[0] = one_link_R(3.0)*qd[0]*qd[0];
 }
 
 /* potential energy u = -sum m_i g^T P_Ci (reference 0).
@@ -277,7 +298,7 @@ static inline void one_link_kinetic_energy(const one_link_real q[1], const one_l
 static inline void one_link_potential_energy(const one_link_real q[1], one_link_real u[1])
 {
     (void)q;
-    u[0] = 0.0;
+    u[0] = one_link_R(0.0);
 }
 
 /* regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.
@@ -286,15 +307,15 @@ static inline void one_link_potential_energy(const one_link_real q[1], one_link_
 static inline void one_link_regressor(const one_link_real q[1], const one_link_real qd[1], const one_link_real qdd[1], one_link_real Y[12])
 {
     (void)q;
-    Y[0] = 0.0;
-    Y[1] = 0.0;
-    Y[2] = 0.0;
-    Y[3] = 0.0;
-    Y[4] = 0.0;
-    Y[5] = 0.0;
-    Y[6] = 0.0;
-    Y[7] = 0.0;
-    Y[8] = 0.0;
+    Y[0] = one_link_R(0.0);
+    Y[1] = one_link_R(0.0);
+    Y[2] = one_link_R(0.0);
+    Y[3] = one_link_R(0.0);
+    Y[4] = one_link_R(0.0);
+    Y[5] = one_link_R(0.0);
+    Y[6] = one_link_R(0.0);
+    Y[7] = one_link_R(0.0);
+    Y[8] = one_link_R(0.0);
     Y[9] = qdd[0];
     Y[10] = qd[0];
     Y[11] = one_link_sign(qd[0]);
@@ -316,9 +337,9 @@ static inline void one_link_base_regressor(const one_link_real q[1], const one_l
  */
 static inline void one_link_base_parameters(one_link_real pb[3])
 {
-    pb[0] = 6.0;
-    pb[1] = 0.0;
-    pb[2] = 0.0;
+    pb[0] = one_link_R(6.0);
+    pb[1] = one_link_R(0.0);
+    pb[2] = one_link_R(0.0);
 }
 
 #ifdef __cplusplus

@@ -9,7 +9,8 @@
  *   structure:   no number changed (tolerance 1e-09); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
- * Scalar type planar_2r_real is double, or float when PLANAR_2R_USE_FLOAT is defined.
+ * Scalar type planar_2r_real is double, or float when PLANAR_2R_USE_FLOAT is defined;
+ * literals are written planar_2r_R(0.5), of that type.
  * Arrays are flat; matrices are row-major. Joint variables are q1..q2
  * (theta for revolute, d for prismatic joints), SI units, radians.
  * Runtime and symbolic parameters are fields of planar_2r_params; planar_2r_params_default()
@@ -48,15 +49,15 @@
  *   planar_2r_jacobian                   (6.95), (5.66)
  *                                        2 mul, 1 add, 0 div, calls: cos 1, sin 1
  *   planar_2r_cartesian_mass_matrix      (6.99)
- *                                        10 mul, 5 add, 2 div, calls: cos 1, sin 1
+ *                                        10 mul, 5 add, 2 div, calls: cos 1, fabs 1, sin 1
  *   planar_2r_cartesian_velocity_terms   (6.99)
- *                                        25 mul, 10 add, 2 div, calls: cos 1, sin 1
+ *                                        25 mul, 10 add, 2 div, calls: cos 1, fabs 1, sin 1
  *   planar_2r_cartesian_gravity_terms    (6.99)
- *                                        15 mul, 7 add, 2 div, calls: cos 3, sin 2
+ *                                        15 mul, 7 add, 2 div, calls: cos 3, fabs 1, sin 2
  *   planar_2r_cartesian_coriolis_coefficients (6.105)-(6.106)
- *                                        13 mul, 5 add, 2 div, calls: cos 1, sin 1
+ *                                        13 mul, 5 add, 2 div, calls: cos 1, fabs 1, sin 1
  *   planar_2r_cartesian_centrifugal_coefficients (6.105), (6.107)
- *                                        11 mul, 4 add, 1 div, calls: cos 1, sin 1
+ *                                        11 mul, 4 add, 1 div, calls: cos 1, fabs 1, sin 1
  *   planar_2r_regressor                  (6.45)-(6.53) linear in pi, (6.112)
  *                                        19 mul, 11 add, 0 div, calls: cos 2, sign 2, sin 2
  *   planar_2r_base_regressor             (6.45)-(6.53) linear in the base parameters
@@ -72,22 +73,40 @@
 #define PLANAR_2R_DOF 2
 #define planar_2r_DOF PLANAR_2R_DOF
 
-#if defined(PLANAR_2R_USE_FLOAT) || defined(planar_2r_USE_FLOAT)
-typedef float planar_2r_real;
-#define planar_2r_sin sinf
-#define planar_2r_cos cosf
-#define planar_2r_tan tanf
-#define planar_2r_sqrt sqrtf
-#define planar_2r_fabs fabsf
-#define planar_2r_pow powf
-#else
-typedef double planar_2r_real;
+#if defined(PLANAR_2R_REAL)
+/* C++: a scalar type of the including program (automatic differentiation, intervals, an
+ * operation counter), constructible from a double; sin, cos, tan, sqrt, fabs, pow, sign and
+ * isfinite of it are found by argument-dependent lookup (include <cmath> first) */
+typedef PLANAR_2R_REAL planar_2r_real;
+#define planar_2r_R(x) planar_2r_real(x)
 #define planar_2r_sin sin
 #define planar_2r_cos cos
 #define planar_2r_tan tan
 #define planar_2r_sqrt sqrt
 #define planar_2r_fabs fabs
 #define planar_2r_pow pow
+#define planar_2r_sign sign
+#define planar_2r_isfinite isfinite
+#elif defined(PLANAR_2R_USE_FLOAT) || defined(planar_2r_USE_FLOAT)
+typedef float planar_2r_real;
+#define planar_2r_R(x) x##f /* a literal of the scalar type */
+#define planar_2r_sin sinf
+#define planar_2r_cos cosf
+#define planar_2r_tan tanf
+#define planar_2r_sqrt sqrtf
+#define planar_2r_fabs fabsf
+#define planar_2r_pow powf
+#define planar_2r_isfinite isfinite
+#else
+typedef double planar_2r_real;
+#define planar_2r_R(x) x
+#define planar_2r_sin sin
+#define planar_2r_cos cos
+#define planar_2r_tan tan
+#define planar_2r_sqrt sqrt
+#define planar_2r_fabs fabs
+#define planar_2r_pow pow
+#define planar_2r_isfinite isfinite
 #endif
 
 /* A singular configuration (Cartesian functions return 1, outputs NaN): |det J| below this times
@@ -106,11 +125,13 @@ typedef double planar_2r_real;
 extern "C" {
 #endif
 
+#ifndef PLANAR_2R_REAL
 /* sgn(x) of Coulomb friction (6.111): -1, 0 or 1 */
 static inline planar_2r_real planar_2r_sign(planar_2r_real x)
 {
     return (planar_2r_real)((x > 0) - (x < 0));
 }
+#endif
 
 /* a quiet NaN (the outputs of a failed call) */
 static inline planar_2r_real planar_2r_nan_(void)
@@ -123,7 +144,7 @@ static inline int planar_2r_finite_(const planar_2r_real *x, int n)
 {
     int i;
     for (i = 0; i < n; ++i)
-        if (!isfinite(x[i]))
+        if (!planar_2r_isfinite(x[i]))
             return 0;
     return 1;
 }
@@ -219,19 +240,19 @@ static inline int planar_2r_forward_dynamics(const planar_2r_real q[2], const pl
     const planar_2r_real x5 = p->g*c1;
     const planar_2r_real x6 = p->g*p->l2*p->m2*c12;
     const planar_2r_real x7 = s2*x3;
-    M[0] = 2.0*x4 + p->m1*x0 + p->m2*x0 + x1;
+    M[0] = planar_2r_R(2.0)*x4 + p->m1*x0 + p->m2*x0 + x1;
     M[1] = x1 + x4;
     M[2] = M[1];
     M[3] = x1;
-    h[0] = x2*x5 - qd[1]*qd[1]*x7 + p->l1*p->m1*x5 - 2.0*qd[0]*qd[1]*x7 + x6;
+    h[0] = x2*x5 - qd[1]*qd[1]*x7 + p->l1*p->m1*x5 - planar_2r_R(2.0)*qd[0]*qd[1]*x7 + x6;
     h[1] = qd[0]*qd[0]*x7 + x6;
     {
         const planar_2r_real d0 = M[0];
-        const planar_2r_real r0 = 1.0/d0;
+        const planar_2r_real r0 = planar_2r_R(1.0)/d0;
         const planar_2r_real l1_0 = M[1]*r0;
         const planar_2r_real e1_0 = d0*l1_0;
         const planar_2r_real d1 = M[3] - e1_0*l1_0;
-        const planar_2r_real r1 = 1.0/d1;
+        const planar_2r_real r1 = planar_2r_R(1.0)/d1;
         const planar_2r_real z0 = tau[0] - h[0];
         const planar_2r_real z1 = tau[1] - h[1] - l1_0*z0;
         const planar_2r_real x_1 = r1*z1;
@@ -282,7 +303,7 @@ static inline void planar_2r_mass_matrix(const planar_2r_real q[2], const planar
     const planar_2r_real t2 = c2*t0;
     const planar_2r_real x0 = p->l1*p->l1;
     const planar_2r_real x1 = p->l1*t2;
-    const planar_2r_real t3 = 2.0*x1 + p->m1*x0 + p->m2*x0 + t1;
+    const planar_2r_real t3 = planar_2r_R(2.0)*x1 + p->m1*x0 + p->m2*x0 + t1;
     const planar_2r_real t4 = t1 + x1;
     M[0] = t3;
     M[1] = t4;
@@ -307,11 +328,11 @@ static inline void planar_2r_dynamics_terms(const planar_2r_real q[2], const pla
     const planar_2r_real x5 = p->g*c1;
     const planar_2r_real x6 = p->g*p->l2*p->m2*c12;
     const planar_2r_real x7 = s2*x3;
-    M[0] = 2.0*x4 + p->m1*x0 + p->m2*x0 + x1;
+    M[0] = planar_2r_R(2.0)*x4 + p->m1*x0 + p->m2*x0 + x1;
     M[1] = x1 + x4;
     M[2] = M[1];
     M[3] = x1;
-    h[0] = x2*x5 - qd[1]*qd[1]*x7 + p->l1*p->m1*x5 - 2.0*qd[0]*qd[1]*x7 + x6;
+    h[0] = x2*x5 - qd[1]*qd[1]*x7 + p->l1*p->m1*x5 - planar_2r_R(2.0)*qd[0]*qd[1]*x7 + x6;
     h[1] = qd[0]*qd[0]*x7 + x6;
 }
 
@@ -322,7 +343,7 @@ static inline void planar_2r_velocity_terms(const planar_2r_real q[2], const pla
 {
     const planar_2r_real s2 = planar_2r_sin(q[1]);
     const planar_2r_real x0 = p->l1*p->l2*p->m2*s2;
-    V[0] = -qd[1]*qd[1]*x0 - 2.0*qd[0]*qd[1]*x0;
+    V[0] = -qd[1]*qd[1]*x0 - planar_2r_R(2.0)*qd[0]*qd[1]*x0;
     V[1] = qd[0]*qd[0]*x0;
 }
 
@@ -346,8 +367,8 @@ static inline void planar_2r_friction_terms(const planar_2r_real qd[2], const pl
 {
     (void)qd;
     (void)p;
-    F[0] = 0.0;
-    F[1] = 0.0;
+    F[0] = planar_2r_R(0.0);
+    F[1] = planar_2r_R(0.0);
 }
 
 /* Coriolis coefficients B(q), n x n(n-1)/2, columns (1,2).
@@ -356,8 +377,8 @@ static inline void planar_2r_friction_terms(const planar_2r_real qd[2], const pl
 static inline void planar_2r_coriolis_coefficients(const planar_2r_real q[2], const planar_2r_params *p, planar_2r_real B[2])
 {
     const planar_2r_real s2 = planar_2r_sin(q[1]);
-    B[0] = -2.0*p->l1*p->l2*p->m2*s2;
-    B[1] = 0.0;
+    B[0] = -planar_2r_R(2.0)*p->l1*p->l2*p->m2*s2;
+    B[1] = planar_2r_R(0.0);
 }
 
 /* centrifugal coefficients C(q), n x n.
@@ -367,10 +388,10 @@ static inline void planar_2r_centrifugal_coefficients(const planar_2r_real q[2],
 {
     const planar_2r_real s2 = planar_2r_sin(q[1]);
     const planar_2r_real x0 = p->l1*p->l2*p->m2*s2;
-    C[0] = 0.0;
+    C[0] = planar_2r_R(0.0);
     C[1] = -x0;
     C[2] = x0;
-    C[3] = 0.0;
+    C[3] = planar_2r_R(0.0);
 }
 
 /* Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
@@ -385,7 +406,7 @@ static inline void planar_2r_coriolis_matrix(const planar_2r_real q[2], const pl
     Cm[0] = -x1;
     Cm[1] = -x1 - x2;
     Cm[2] = x2;
-    Cm[3] = 0.0;
+    Cm[3] = planar_2r_R(0.0);
 }
 
 /* tool frame in {0}, 4 x 4 homogeneous transform.
@@ -399,20 +420,20 @@ static inline void planar_2r_forward_kinematics(const planar_2r_real q[2], const
     const planar_2r_real s12 = planar_2r_sin(q[0] + q[1]);
     T[0] = c12;
     T[1] = -s12;
-    T[2] = 0.0;
+    T[2] = planar_2r_R(0.0);
     T[3] = p->l1*c1 + p->l2*c12;
     T[4] = s12;
     T[5] = c12;
-    T[6] = 0.0;
+    T[6] = planar_2r_R(0.0);
     T[7] = p->l1*s1 + p->l2*s12;
-    T[8] = 0.0;
-    T[9] = 0.0;
-    T[10] = 1.0;
-    T[11] = 0.0;
-    T[12] = 0.0;
-    T[13] = 0.0;
-    T[14] = 0.0;
-    T[15] = 1.0;
+    T[8] = planar_2r_R(0.0);
+    T[9] = planar_2r_R(0.0);
+    T[10] = planar_2r_R(1.0);
+    T[11] = planar_2r_R(0.0);
+    T[12] = planar_2r_R(0.0);
+    T[13] = planar_2r_R(0.0);
+    T[14] = planar_2r_R(0.0);
+    T[15] = planar_2r_R(1.0);
 }
 
 /* kinetic energy k = 1/2 qd^T M(q) qd.
@@ -426,10 +447,10 @@ static inline void planar_2r_kinetic_energy(const planar_2r_real q[2], const pla
     const planar_2r_real t2 = c2*t0;
     const planar_2r_real x0 = p->l1*p->l1;
     const planar_2r_real x1 = p->l1*t2;
-    const planar_2r_real t3 = 2.0*x1 + p->m1*x0 + p->m2*x0 + t1;
+    const planar_2r_real t3 = planar_2r_R(2.0)*x1 + p->m1*x0 + p->m2*x0 + t1;
     const planar_2r_real t4 = t1 + x1;
     const planar_2r_real x2 = qd[0]*(qd[0]*t3 + qd[1]*t4) + qd[1]*(qd[0]*t4 + qd[1]*t1);
-    k[0] = 0.5*x2;
+    k[0] = planar_2r_R(0.5)*x2;
 }
 
 /* potential energy u = -sum m_i g^T P_Ci (reference 0).
@@ -451,13 +472,13 @@ static inline void planar_2r_jacobian(const planar_2r_real q[2], const planar_2r
     const planar_2r_real c2 = planar_2r_cos(q[1]);
     const planar_2r_real s2 = planar_2r_sin(q[1]);
     J[0] = p->l1*s2;
-    J[1] = 0.0;
+    J[1] = planar_2r_R(0.0);
     J[2] = p->l2 + p->l1*c2;
     J[3] = p->l2;
 }
 
 /* Cartesian mass matrix Mx = J^-T M J^-1.
- * (6.99); 10 mul, 5 add, 2 div, calls: cos 1, sin 1.
+ * (6.99); 10 mul, 5 add, 2 div, calls: cos 1, fabs 1, sin 1.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int planar_2r_cartesian_mass_matrix(const planar_2r_real q[2], const planar_2r_params *p, planar_2r_real Mx[4])
@@ -466,22 +487,22 @@ static inline int planar_2r_cartesian_mass_matrix(const planar_2r_real q[2], con
     const planar_2r_real s2 = planar_2r_sin(q[1]);
     const planar_2r_real x0 = s2*s2;
     const planar_2r_real x1 = p->l2*p->l2 + (p->l2 + p->l1*c2)*(p->l2 + p->l1*c2) + p->l1*p->l1*x0;
-    const planar_2r_real detJ = 2.0*p->l1*p->l2*s2/x1;
-    if (!(planar_2r_fabs(detJ) >= PLANAR_2R_SINGULAR_TOL)) {
+    const planar_2r_real detJ = planar_2r_R(2.0)*p->l1*p->l2*s2/x1;
+    if (!(planar_2r_fabs(detJ) >= (planar_2r_real)PLANAR_2R_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 4; ++i)
             Mx[i] = planar_2r_nan_();
         return 1;
     }
     Mx[0] = p->m2 + p->m1/x0;
-    Mx[1] = 0.0;
-    Mx[2] = 0.0;
+    Mx[1] = planar_2r_R(0.0);
+    Mx[2] = planar_2r_R(0.0);
     Mx[3] = p->m2;
     return 0;
 }
 
 /* Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd).
- * (6.99); 25 mul, 10 add, 2 div, calls: cos 1, sin 1.
+ * (6.99); 25 mul, 10 add, 2 div, calls: cos 1, fabs 1, sin 1.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int planar_2r_cartesian_velocity_terms(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_params *p, planar_2r_real Vx[2])
@@ -497,20 +518,20 @@ static inline int planar_2r_cartesian_velocity_terms(const planar_2r_real q[2], 
     const planar_2r_real x6 = s2*s2;
     const planar_2r_real x7 = p->l1*s2;
     const planar_2r_real x8 = p->l2*p->l2 + (p->l2 + x3)*(p->l2 + x3) + p->l1*p->l1*x6;
-    const planar_2r_real detJ = 2.0*p->l2*x7/x8;
-    if (!(planar_2r_fabs(detJ) >= PLANAR_2R_SINGULAR_TOL)) {
+    const planar_2r_real detJ = planar_2r_R(2.0)*p->l2*x7/x8;
+    if (!(planar_2r_fabs(detJ) >= (planar_2r_real)PLANAR_2R_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
             Vx[i] = planar_2r_nan_();
         return 1;
     }
-    Vx[0] = -qd[1]*qd[1]*x1 - x0*x1 - x3*x4 - x3*x5 - 2.0*x1*x2 - p->m1*x2*x3/x6;
+    Vx[0] = -qd[1]*qd[1]*x1 - x0*x1 - x3*x4 - x3*x5 - planar_2r_R(2.0)*x1*x2 - p->m1*x2*x3/x6;
     Vx[1] = x4*x7 + x5*x7;
     return 0;
 }
 
 /* Cartesian gravity terms Gx = J^-T G.
- * (6.99); 15 mul, 7 add, 2 div, calls: cos 3, sin 2.
+ * (6.99); 15 mul, 7 add, 2 div, calls: cos 3, fabs 1, sin 2.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int planar_2r_cartesian_gravity_terms(const planar_2r_real q[2], const planar_2r_params *p, planar_2r_real Gx[2])
@@ -522,8 +543,8 @@ static inline int planar_2r_cartesian_gravity_terms(const planar_2r_real q[2], c
     const planar_2r_real s12 = planar_2r_sin(q[0] + q[1]);
     const planar_2r_real x0 = p->g*p->m2;
     const planar_2r_real x1 = p->l2*p->l2 + (p->l2 + p->l1*c2)*(p->l2 + p->l1*c2) + p->l1*p->l1*s2*s2;
-    const planar_2r_real detJ = 2.0*p->l1*p->l2*s2/x1;
-    if (!(planar_2r_fabs(detJ) >= PLANAR_2R_SINGULAR_TOL)) {
+    const planar_2r_real detJ = planar_2r_R(2.0)*p->l1*p->l2*s2/x1;
+    if (!(planar_2r_fabs(detJ) >= (planar_2r_real)PLANAR_2R_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
             Gx[i] = planar_2r_nan_();
@@ -535,7 +556,7 @@ static inline int planar_2r_cartesian_gravity_terms(const planar_2r_real q[2], c
 }
 
 /* Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2].
- * (6.105)-(6.106); 13 mul, 5 add, 2 div, calls: cos 1, sin 1.
+ * (6.105)-(6.106); 13 mul, 5 add, 2 div, calls: cos 1, fabs 1, sin 1.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int planar_2r_cartesian_coriolis_coefficients(const planar_2r_real q[2], const planar_2r_params *p, planar_2r_real Bx[2])
@@ -546,8 +567,8 @@ static inline int planar_2r_cartesian_coriolis_coefficients(const planar_2r_real
     const planar_2r_real x1 = p->m2*x0;
     const planar_2r_real x2 = p->l1*p->l1;
     const planar_2r_real x3 = p->l2*p->l2 + (p->l2 + p->l1*c2)*(p->l2 + p->l1*c2) + s2*s2*x2;
-    const planar_2r_real detJ = 2.0*x0/x3;
-    if (!(planar_2r_fabs(detJ) >= PLANAR_2R_SINGULAR_TOL)) {
+    const planar_2r_real detJ = planar_2r_R(2.0)*x0/x3;
+    if (!(planar_2r_fabs(detJ) >= (planar_2r_real)PLANAR_2R_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
             Bx[i] = planar_2r_nan_();
@@ -559,7 +580,7 @@ static inline int planar_2r_cartesian_coriolis_coefficients(const planar_2r_real
 }
 
 /* Cartesian centrifugal coefficients Cx.
- * (6.105), (6.107); 11 mul, 4 add, 1 div, calls: cos 1, sin 1.
+ * (6.105), (6.107); 11 mul, 4 add, 1 div, calls: cos 1, fabs 1, sin 1.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int planar_2r_cartesian_centrifugal_coefficients(const planar_2r_real q[2], const planar_2r_params *p, planar_2r_real Cx[4])
@@ -569,17 +590,17 @@ static inline int planar_2r_cartesian_centrifugal_coefficients(const planar_2r_r
     const planar_2r_real x0 = p->l1*p->l2*s2;
     const planar_2r_real x1 = p->m2*x0;
     const planar_2r_real x2 = p->l2*p->l2 + (p->l2 + p->l1*c2)*(p->l2 + p->l1*c2) + p->l1*p->l1*s2*s2;
-    const planar_2r_real detJ = 2.0*x0/x2;
-    if (!(planar_2r_fabs(detJ) >= PLANAR_2R_SINGULAR_TOL)) {
+    const planar_2r_real detJ = planar_2r_R(2.0)*x0/x2;
+    if (!(planar_2r_fabs(detJ) >= (planar_2r_real)PLANAR_2R_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 4; ++i)
             Cx[i] = planar_2r_nan_();
         return 1;
     }
-    Cx[0] = 0.0;
+    Cx[0] = planar_2r_R(0.0);
     Cx[1] = -x1;
     Cx[2] = x1;
-    Cx[3] = 0.0;
+    Cx[3] = planar_2r_R(0.0);
     return 0;
 }
 
@@ -607,52 +628,52 @@ static inline void planar_2r_regressor(const planar_2r_real q[2], const planar_2
     const planar_2r_real t10 = c2*t3 + s2*t8;
     const planar_2r_real t11 = p->l1*t10 + t5;
     const planar_2r_real t12 = -t4 + p->l1*t9;
-    Y[0] = 0.0;
+    Y[0] = planar_2r_R(0.0);
     Y[1] = t1;
     Y[2] = -t0;
-    Y[3] = 0.0;
-    Y[4] = 0.0;
-    Y[5] = 0.0;
-    Y[6] = 0.0;
-    Y[7] = 0.0;
-    Y[8] = 0.0;
+    Y[3] = planar_2r_R(0.0);
+    Y[4] = planar_2r_R(0.0);
+    Y[5] = planar_2r_R(0.0);
+    Y[6] = planar_2r_R(0.0);
+    Y[7] = planar_2r_R(0.0);
+    Y[8] = planar_2r_R(0.0);
     Y[9] = qdd[0];
     Y[10] = t7;
     Y[11] = t11;
     Y[12] = t12;
-    Y[13] = 0.0;
-    Y[14] = 0.0;
-    Y[15] = 0.0;
-    Y[16] = 0.0;
-    Y[17] = 0.0;
-    Y[18] = 0.0;
+    Y[13] = planar_2r_R(0.0);
+    Y[14] = planar_2r_R(0.0);
+    Y[15] = planar_2r_R(0.0);
+    Y[16] = planar_2r_R(0.0);
+    Y[17] = planar_2r_R(0.0);
+    Y[18] = planar_2r_R(0.0);
     Y[19] = t3;
     Y[20] = qd[0];
     Y[21] = planar_2r_sign(qd[0]);
-    Y[22] = 0.0;
-    Y[23] = 0.0;
-    Y[24] = 0.0;
-    Y[25] = 0.0;
-    Y[26] = 0.0;
-    Y[27] = 0.0;
-    Y[28] = 0.0;
-    Y[29] = 0.0;
-    Y[30] = 0.0;
-    Y[31] = 0.0;
-    Y[32] = 0.0;
-    Y[33] = 0.0;
-    Y[34] = 0.0;
+    Y[22] = planar_2r_R(0.0);
+    Y[23] = planar_2r_R(0.0);
+    Y[24] = planar_2r_R(0.0);
+    Y[25] = planar_2r_R(0.0);
+    Y[26] = planar_2r_R(0.0);
+    Y[27] = planar_2r_R(0.0);
+    Y[28] = planar_2r_R(0.0);
+    Y[29] = planar_2r_R(0.0);
+    Y[30] = planar_2r_R(0.0);
+    Y[31] = planar_2r_R(0.0);
+    Y[32] = planar_2r_R(0.0);
+    Y[33] = planar_2r_R(0.0);
+    Y[34] = planar_2r_R(0.0);
     Y[35] = t5;
     Y[36] = -t4;
-    Y[37] = 0.0;
-    Y[38] = 0.0;
-    Y[39] = 0.0;
-    Y[40] = 0.0;
-    Y[41] = 0.0;
-    Y[42] = 0.0;
+    Y[37] = planar_2r_R(0.0);
+    Y[38] = planar_2r_R(0.0);
+    Y[39] = planar_2r_R(0.0);
+    Y[40] = planar_2r_R(0.0);
+    Y[41] = planar_2r_R(0.0);
+    Y[42] = planar_2r_R(0.0);
     Y[43] = t3;
-    Y[44] = 0.0;
-    Y[45] = 0.0;
+    Y[44] = planar_2r_R(0.0);
+    Y[45] = planar_2r_R(0.0);
     Y[46] = qd[1];
     Y[47] = planar_2r_sign(qd[1]);
 }
@@ -687,16 +708,16 @@ static inline void planar_2r_base_regressor(const planar_2r_real q[2], const pla
     Yb[5] = t3;
     Yb[6] = qd[0];
     Yb[7] = planar_2r_sign(qd[0]);
-    Yb[8] = 0.0;
-    Yb[9] = 0.0;
-    Yb[10] = 0.0;
-    Yb[11] = 0.0;
-    Yb[12] = 0.0;
+    Yb[8] = planar_2r_R(0.0);
+    Yb[9] = planar_2r_R(0.0);
+    Yb[10] = planar_2r_R(0.0);
+    Yb[11] = planar_2r_R(0.0);
+    Yb[12] = planar_2r_R(0.0);
     Yb[13] = t5;
     Yb[14] = -t4;
     Yb[15] = t3;
-    Yb[16] = 0.0;
-    Yb[17] = 0.0;
+    Yb[16] = planar_2r_R(0.0);
+    Yb[17] = planar_2r_R(0.0);
     Yb[18] = qd[1];
     Yb[19] = planar_2r_sign(qd[1]);
 }
@@ -708,15 +729,15 @@ static inline void planar_2r_base_parameters(const planar_2r_params *p, planar_2
 {
     const planar_2r_real x0 = p->l1*p->l1;
     pb[0] = p->l1*p->m1 + p->l1*p->m2;
-    pb[1] = 0.0;
+    pb[1] = planar_2r_R(0.0);
     pb[2] = p->m1*x0 + p->m2*x0;
     pb[3] = p->l2*p->m2;
-    pb[4] = 0.0;
+    pb[4] = planar_2r_R(0.0);
     pb[5] = p->m2*p->l2*p->l2;
-    pb[6] = 0.0;
-    pb[7] = 0.0;
-    pb[8] = 0.0;
-    pb[9] = 0.0;
+    pb[6] = planar_2r_R(0.0);
+    pb[7] = planar_2r_R(0.0);
+    pb[8] = planar_2r_R(0.0);
+    pb[9] = planar_2r_R(0.0);
 }
 
 #pragma pop_macro("g")

@@ -50,15 +50,15 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   jacobian                             (6.95), (5.66)
                                        2 mul, 1 add, 0 div, calls: cos 1, sin 1
   cartesian_mass_matrix                (6.99)
-                                       10 mul, 5 add, 2 div, calls: cos 1, sin 1
+                                       10 mul, 5 add, 2 div, calls: cos 1, fabs 1, sin 1
   cartesian_velocity_terms             (6.99)
-                                       25 mul, 10 add, 2 div, calls: cos 1, sin 1
+                                       25 mul, 10 add, 2 div, calls: cos 1, fabs 1, sin 1
   cartesian_gravity_terms              (6.99)
-                                       15 mul, 7 add, 2 div, calls: cos 3, sin 2
+                                       15 mul, 7 add, 2 div, calls: cos 3, fabs 1, sin 2
   cartesian_coriolis_coefficients      (6.105)-(6.106)
-                                       13 mul, 5 add, 2 div, calls: cos 1, sin 1
+                                       13 mul, 5 add, 2 div, calls: cos 1, fabs 1, sin 1
   cartesian_centrifugal_coefficients   (6.105), (6.107)
-                                       11 mul, 4 add, 1 div, calls: cos 1, sin 1
+                                       11 mul, 4 add, 1 div, calls: cos 1, fabs 1, sin 1
   regressor                            (6.45)-(6.53) linear in pi, (6.112)
                                        19 mul, 11 add, 0 div, calls: cos 2, sign 2, sin 2
   base_regressor                       (6.45)-(6.53) linear in the base parameters
@@ -645,7 +645,7 @@ def jacobian(q, params=None):
 def cartesian_mass_matrix(q, params=None):
     """Cartesian mass matrix Mx = J^-T M J^-1.
 
-    (6.99); 10 mul, 5 add, 2 div, calls: cos 1, sin 1.
+    (6.99); 10 mul, 5 add, 2 div, calls: cos 1, fabs 1, sin 1.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -678,7 +678,7 @@ def cartesian_mass_matrix(q, params=None):
 def cartesian_velocity_terms(q, qd, params=None):
     """Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd).
 
-    (6.99); 25 mul, 10 add, 2 div, calls: cos 1, sin 1.
+    (6.99); 25 mul, 10 add, 2 div, calls: cos 1, fabs 1, sin 1.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -723,7 +723,7 @@ def cartesian_velocity_terms(q, qd, params=None):
 def cartesian_gravity_terms(q, params=None):
     """Cartesian gravity terms Gx = J^-T G.
 
-    (6.99); 15 mul, 7 add, 2 div, calls: cos 3, sin 2.
+    (6.99); 15 mul, 7 add, 2 div, calls: cos 3, fabs 1, sin 2.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -760,7 +760,7 @@ def cartesian_gravity_terms(q, params=None):
 def cartesian_coriolis_coefficients(q, params=None):
     """Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2].
 
-    (6.105)-(6.106); 13 mul, 5 add, 2 div, calls: cos 1, sin 1.
+    (6.105)-(6.106); 13 mul, 5 add, 2 div, calls: cos 1, fabs 1, sin 1.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -794,7 +794,7 @@ def cartesian_coriolis_coefficients(q, params=None):
 def cartesian_centrifugal_coefficients(q, params=None):
     """Cartesian centrifugal coefficients Cx.
 
-    (6.105), (6.107); 11 mul, 4 add, 1 div, calls: cos 1, sin 1.
+    (6.105), (6.107); 11 mul, 4 add, 1 div, calls: cos 1, fabs 1, sin 1.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)

@@ -9,7 +9,8 @@
  *   structure:   no number changed (tolerance 1e-09); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
- * Scalar type planar_2r_steel_real is double, or float when PLANAR_2R_STEEL_USE_FLOAT is defined.
+ * Scalar type planar_2r_steel_real is double, or float when PLANAR_2R_STEEL_USE_FLOAT is defined;
+ * literals are written planar_2r_steel_R(0.5), of that type.
  * Arrays are flat; matrices are row-major. Joint variables are q1..q2
  * (theta for revolute, d for prismatic joints), SI units, radians.
  * Runtime and symbolic parameters are fields of planar_2r_steel_params; planar_2r_steel_params_default()
@@ -48,15 +49,15 @@
  *   planar_2r_steel_jacobian             (6.95), (5.66)
  *                                        2 mul, 4 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_steel_cartesian_mass_matrix (6.99)
- *                                        25 mul, 17 add, 3 div, calls: cos 3, sin 5
+ *                                        25 mul, 17 add, 3 div, calls: cos 3, fabs 1, sin 5
  *   planar_2r_steel_cartesian_velocity_terms (6.99)
- *                                        42 mul, 28 add, 2 div, calls: cos 4, sin 5
+ *                                        42 mul, 28 add, 2 div, calls: cos 4, fabs 1, sin 5
  *   planar_2r_steel_cartesian_gravity_terms (6.99)
- *                                        17 mul, 14 add, 2 div, calls: cos 4, sin 4
+ *                                        17 mul, 14 add, 2 div, calls: cos 4, fabs 1, sin 4
  *   planar_2r_steel_cartesian_coriolis_coefficients (6.105)-(6.106)
- *                                        13 mul, 11 add, 2 div, calls: cos 3, sin 3
+ *                                        13 mul, 11 add, 2 div, calls: cos 3, fabs 1, sin 3
  *   planar_2r_steel_cartesian_centrifugal_coefficients (6.105), (6.107)
- *                                        16 mul, 13 add, 2 div, calls: cos 3, sin 3
+ *                                        16 mul, 13 add, 2 div, calls: cos 3, fabs 1, sin 3
  *   planar_2r_steel_regressor            (6.45)-(6.53) linear in pi, (6.112)
  *                                        14 mul, 11 add, 0 div, calls: cos 2, sign 2, sin 2
  *   planar_2r_steel_base_regressor       (6.45)-(6.53) linear in the base parameters
@@ -72,22 +73,40 @@
 #define PLANAR_2R_STEEL_DOF 2
 #define planar_2r_steel_DOF PLANAR_2R_STEEL_DOF
 
-#if defined(PLANAR_2R_STEEL_USE_FLOAT) || defined(planar_2r_steel_USE_FLOAT)
-typedef float planar_2r_steel_real;
-#define planar_2r_steel_sin sinf
-#define planar_2r_steel_cos cosf
-#define planar_2r_steel_tan tanf
-#define planar_2r_steel_sqrt sqrtf
-#define planar_2r_steel_fabs fabsf
-#define planar_2r_steel_pow powf
-#else
-typedef double planar_2r_steel_real;
+#if defined(PLANAR_2R_STEEL_REAL)
+/* C++: a scalar type of the including program (automatic differentiation, intervals, an
+ * operation counter), constructible from a double; sin, cos, tan, sqrt, fabs, pow, sign and
+ * isfinite of it are found by argument-dependent lookup (include <cmath> first) */
+typedef PLANAR_2R_STEEL_REAL planar_2r_steel_real;
+#define planar_2r_steel_R(x) planar_2r_steel_real(x)
 #define planar_2r_steel_sin sin
 #define planar_2r_steel_cos cos
 #define planar_2r_steel_tan tan
 #define planar_2r_steel_sqrt sqrt
 #define planar_2r_steel_fabs fabs
 #define planar_2r_steel_pow pow
+#define planar_2r_steel_sign sign
+#define planar_2r_steel_isfinite isfinite
+#elif defined(PLANAR_2R_STEEL_USE_FLOAT) || defined(planar_2r_steel_USE_FLOAT)
+typedef float planar_2r_steel_real;
+#define planar_2r_steel_R(x) x##f /* a literal of the scalar type */
+#define planar_2r_steel_sin sinf
+#define planar_2r_steel_cos cosf
+#define planar_2r_steel_tan tanf
+#define planar_2r_steel_sqrt sqrtf
+#define planar_2r_steel_fabs fabsf
+#define planar_2r_steel_pow powf
+#define planar_2r_steel_isfinite isfinite
+#else
+typedef double planar_2r_steel_real;
+#define planar_2r_steel_R(x) x
+#define planar_2r_steel_sin sin
+#define planar_2r_steel_cos cos
+#define planar_2r_steel_tan tan
+#define planar_2r_steel_sqrt sqrt
+#define planar_2r_steel_fabs fabs
+#define planar_2r_steel_pow pow
+#define planar_2r_steel_isfinite isfinite
 #endif
 
 /* A singular configuration (Cartesian functions return 1, outputs NaN): |det J| below this times
@@ -106,11 +125,13 @@ typedef double planar_2r_steel_real;
 extern "C" {
 #endif
 
+#ifndef PLANAR_2R_STEEL_REAL
 /* sgn(x) of Coulomb friction (6.111): -1, 0 or 1 */
 static inline planar_2r_steel_real planar_2r_steel_sign(planar_2r_steel_real x)
 {
     return (planar_2r_steel_real)((x > 0) - (x < 0));
 }
+#endif
 
 /* a quiet NaN (the outputs of a failed call) */
 static inline planar_2r_steel_real planar_2r_steel_nan_(void)
@@ -123,7 +144,7 @@ static inline int planar_2r_steel_finite_(const planar_2r_steel_real *x, int n)
 {
     int i;
     for (i = 0; i < n; ++i)
-        if (!isfinite(x[i]))
+        if (!planar_2r_steel_isfinite(x[i]))
             return 0;
     return 1;
 }
@@ -156,12 +177,12 @@ static inline void planar_2r_steel_inverse_dynamics(const planar_2r_steel_real q
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
-    const planar_2r_steel_real x0 = 2.439375*s2;
+    const planar_2r_steel_real x0 = planar_2r_steel_R(2.439375)*s2;
     const planar_2r_steel_real x1 = qdd[0]*c2;
-    const planar_2r_steel_real x2 = 0.8151578125*qdd[1] + 2.439375*p->g*c12;
+    const planar_2r_steel_real x2 = planar_2r_steel_R(0.8151578125)*qdd[1] + planar_2r_steel_R(2.439375)*p->g*c12;
     const planar_2r_steel_real x3 = -qd[0]*qd[1]*s2 + x1;
-    tau[0] = 4.87875*x3 + 17.0817234375*qdd[0] - qd[1]*qd[1]*x0 + 19.515*p->g*c1 + 2.439375*qdd[1]*c2 + x2;
-    tau[1] = 2.439375*x1 + 0.8151578125*qdd[0] + qd[0]*qd[0]*x0 + x2;
+    tau[0] = planar_2r_steel_R(4.87875)*x3 + planar_2r_steel_R(17.0817234375)*qdd[0] - qd[1]*qd[1]*x0 + planar_2r_steel_R(19.515)*p->g*c1 + planar_2r_steel_R(2.439375)*qdd[1]*c2 + x2;
+    tau[1] = planar_2r_steel_R(2.439375)*x1 + planar_2r_steel_R(0.8151578125)*qdd[0] + qd[0]*qd[0]*x0 + x2;
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
@@ -182,21 +203,21 @@ static inline int planar_2r_steel_forward_dynamics(const planar_2r_steel_real q[
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
-    const planar_2r_steel_real x0 = 2.439375*p->g*c12;
-    const planar_2r_steel_real x1 = 2.439375*s2;
-    M[0] = 17.0817234375 + 4.87875*c2;
-    M[1] = 0.8151578125 + 2.439375*c2;
+    const planar_2r_steel_real x0 = planar_2r_steel_R(2.439375)*p->g*c12;
+    const planar_2r_steel_real x1 = planar_2r_steel_R(2.439375)*s2;
+    M[0] = planar_2r_steel_R(17.0817234375) + planar_2r_steel_R(4.87875)*c2;
+    M[1] = planar_2r_steel_R(0.8151578125) + planar_2r_steel_R(2.439375)*c2;
     M[2] = M[1];
-    M[3] = 0.8151578125;
-    h[0] = -qd[1]*qd[1]*x1 + 19.515*p->g*c1 - 4.87875*qd[0]*qd[1]*s2 + x0;
+    M[3] = planar_2r_steel_R(0.8151578125);
+    h[0] = -qd[1]*qd[1]*x1 + planar_2r_steel_R(19.515)*p->g*c1 - planar_2r_steel_R(4.87875)*qd[0]*qd[1]*s2 + x0;
     h[1] = qd[0]*qd[0]*x1 + x0;
     {
         const planar_2r_steel_real d0 = M[0];
-        const planar_2r_steel_real r0 = 1.0/d0;
+        const planar_2r_steel_real r0 = planar_2r_steel_R(1.0)/d0;
         const planar_2r_steel_real l1_0 = M[1]*r0;
         const planar_2r_steel_real e1_0 = d0*l1_0;
         const planar_2r_steel_real d1 = M[3] - e1_0*l1_0;
-        const planar_2r_steel_real r1 = 1.0/d1;
+        const planar_2r_steel_real r1 = planar_2r_steel_R(1.0)/d1;
         const planar_2r_steel_real z0 = tau[0] - h[0];
         const planar_2r_steel_real z1 = tau[1] - h[1] - l1_0*z0;
         const planar_2r_steel_real x_1 = r1*z1;
@@ -227,12 +248,12 @@ static inline void planar_2r_steel_inverse_dynamics_wrench(const planar_2r_steel
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
-    const planar_2r_steel_real x0 = 2.439375*s2;
+    const planar_2r_steel_real x0 = planar_2r_steel_R(2.439375)*s2;
     const planar_2r_steel_real x1 = qdd[0]*c2;
-    const planar_2r_steel_real x2 = f_tip[5] + 0.5*f_tip[1] + 0.8151578125*qdd[1] + 2.439375*p->g*c12;
+    const planar_2r_steel_real x2 = f_tip[5] + planar_2r_steel_R(0.5)*f_tip[1] + planar_2r_steel_R(0.8151578125)*qdd[1] + planar_2r_steel_R(2.439375)*p->g*c12;
     const planar_2r_steel_real x3 = -qd[0]*qd[1]*s2 + x1;
-    tau[0] = 4.87875*x3 + 17.0817234375*qdd[0] + f_tip[0]*s2 + f_tip[1]*c2 - qd[1]*qd[1]*x0 + 19.515*p->g*c1 + 2.439375*qdd[1]*c2 + x2;
-    tau[1] = 2.439375*x1 + 0.8151578125*qdd[0] + qd[0]*qd[0]*x0 + x2;
+    tau[0] = planar_2r_steel_R(4.87875)*x3 + planar_2r_steel_R(17.0817234375)*qdd[0] + f_tip[0]*s2 + f_tip[1]*c2 - qd[1]*qd[1]*x0 + planar_2r_steel_R(19.515)*p->g*c1 + planar_2r_steel_R(2.439375)*qdd[1]*c2 + x2;
+    tau[1] = planar_2r_steel_R(2.439375)*x1 + planar_2r_steel_R(0.8151578125)*qdd[0] + qd[0]*qd[0]*x0 + x2;
 }
 
 /* mass matrix M(q), n x n, symmetric positive definite.
@@ -242,12 +263,12 @@ static inline void planar_2r_steel_mass_matrix(const planar_2r_steel_real q[2], 
 {
     (void)p;
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
-    const planar_2r_steel_real t0 = 17.0817234375 + 4.87875*c2;
-    const planar_2r_steel_real t1 = 0.8151578125 + 2.439375*c2;
+    const planar_2r_steel_real t0 = planar_2r_steel_R(17.0817234375) + planar_2r_steel_R(4.87875)*c2;
+    const planar_2r_steel_real t1 = planar_2r_steel_R(0.8151578125) + planar_2r_steel_R(2.439375)*c2;
     M[0] = t0;
     M[1] = t1;
     M[2] = M[1];
-    M[3] = 0.8151578125;
+    M[3] = planar_2r_steel_R(0.8151578125);
 }
 
 /* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
@@ -259,13 +280,13 @@ static inline void planar_2r_steel_dynamics_terms(const planar_2r_steel_real q[2
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
-    const planar_2r_steel_real x0 = 2.439375*p->g*c12;
-    const planar_2r_steel_real x1 = 2.439375*s2;
-    M[0] = 17.0817234375 + 4.87875*c2;
-    M[1] = 0.8151578125 + 2.439375*c2;
+    const planar_2r_steel_real x0 = planar_2r_steel_R(2.439375)*p->g*c12;
+    const planar_2r_steel_real x1 = planar_2r_steel_R(2.439375)*s2;
+    M[0] = planar_2r_steel_R(17.0817234375) + planar_2r_steel_R(4.87875)*c2;
+    M[1] = planar_2r_steel_R(0.8151578125) + planar_2r_steel_R(2.439375)*c2;
     M[2] = M[1];
-    M[3] = 0.8151578125;
-    h[0] = -qd[1]*qd[1]*x1 + 19.515*p->g*c1 - 4.87875*qd[0]*qd[1]*s2 + x0;
+    M[3] = planar_2r_steel_R(0.8151578125);
+    h[0] = -qd[1]*qd[1]*x1 + planar_2r_steel_R(19.515)*p->g*c1 - planar_2r_steel_R(4.87875)*qd[0]*qd[1]*s2 + x0;
     h[1] = qd[0]*qd[0]*x1 + x0;
 }
 
@@ -276,8 +297,8 @@ static inline void planar_2r_steel_velocity_terms(const planar_2r_steel_real q[2
 {
     (void)p;
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
-    const planar_2r_steel_real x0 = 2.439375*s2;
-    V[0] = -qd[1]*qd[1]*x0 - 4.87875*qd[0]*qd[1]*s2;
+    const planar_2r_steel_real x0 = planar_2r_steel_R(2.439375)*s2;
+    V[0] = -qd[1]*qd[1]*x0 - planar_2r_steel_R(4.87875)*qd[0]*qd[1]*s2;
     V[1] = qd[0]*qd[0]*x0;
 }
 
@@ -288,8 +309,8 @@ static inline void planar_2r_steel_gravity_terms(const planar_2r_steel_real q[2]
 {
     const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
-    const planar_2r_steel_real x0 = 2.439375*p->g*c12;
-    G[0] = 19.515*p->g*c1 + x0;
+    const planar_2r_steel_real x0 = planar_2r_steel_R(2.439375)*p->g*c12;
+    G[0] = planar_2r_steel_R(19.515)*p->g*c1 + x0;
     G[1] = x0;
 }
 
@@ -300,8 +321,8 @@ static inline void planar_2r_steel_friction_terms(const planar_2r_steel_real qd[
 {
     (void)qd;
     (void)p;
-    F[0] = 0.0;
-    F[1] = 0.0;
+    F[0] = planar_2r_steel_R(0.0);
+    F[1] = planar_2r_steel_R(0.0);
 }
 
 /* Coriolis coefficients B(q), n x n(n-1)/2, columns (1,2).
@@ -311,8 +332,8 @@ static inline void planar_2r_steel_coriolis_coefficients(const planar_2r_steel_r
 {
     (void)p;
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
-    B[0] = -4.87875*s2;
-    B[1] = 0.0;
+    B[0] = -planar_2r_steel_R(4.87875)*s2;
+    B[1] = planar_2r_steel_R(0.0);
 }
 
 /* centrifugal coefficients C(q), n x n.
@@ -322,11 +343,11 @@ static inline void planar_2r_steel_centrifugal_coefficients(const planar_2r_stee
 {
     (void)p;
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
-    const planar_2r_steel_real x0 = 2.439375*s2;
-    C[0] = 0.0;
+    const planar_2r_steel_real x0 = planar_2r_steel_R(2.439375)*s2;
+    C[0] = planar_2r_steel_R(0.0);
     C[1] = -x0;
     C[2] = x0;
-    C[3] = 0.0;
+    C[3] = planar_2r_steel_R(0.0);
 }
 
 /* Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
@@ -336,13 +357,13 @@ static inline void planar_2r_steel_coriolis_matrix(const planar_2r_steel_real q[
 {
     (void)p;
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
-    const planar_2r_steel_real x0 = 2.439375*s2;
+    const planar_2r_steel_real x0 = planar_2r_steel_R(2.439375)*s2;
     const planar_2r_steel_real x1 = qd[1]*x0;
     const planar_2r_steel_real x2 = qd[0]*x0;
     Cm[0] = -x1;
     Cm[1] = -x1 - x2;
     Cm[2] = x2;
-    Cm[3] = 0.0;
+    Cm[3] = planar_2r_steel_R(0.0);
 }
 
 /* tool frame in {0}, 4 x 4 homogeneous transform.
@@ -357,20 +378,20 @@ static inline void planar_2r_steel_forward_kinematics(const planar_2r_steel_real
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
     T[0] = c12;
     T[1] = -s12;
-    T[2] = 0.0;
-    T[3] = 0.5*c12 + c1;
+    T[2] = planar_2r_steel_R(0.0);
+    T[3] = planar_2r_steel_R(0.5)*c12 + c1;
     T[4] = s12;
     T[5] = c12;
-    T[6] = 0.0;
-    T[7] = 0.5*s12 + s1;
-    T[8] = 0.0;
-    T[9] = 0.0;
-    T[10] = 1.0;
-    T[11] = 0.0;
-    T[12] = 0.0;
-    T[13] = 0.0;
-    T[14] = 0.0;
-    T[15] = 1.0;
+    T[6] = planar_2r_steel_R(0.0);
+    T[7] = planar_2r_steel_R(0.5)*s12 + s1;
+    T[8] = planar_2r_steel_R(0.0);
+    T[9] = planar_2r_steel_R(0.0);
+    T[10] = planar_2r_steel_R(1.0);
+    T[11] = planar_2r_steel_R(0.0);
+    T[12] = planar_2r_steel_R(0.0);
+    T[13] = planar_2r_steel_R(0.0);
+    T[14] = planar_2r_steel_R(0.0);
+    T[15] = planar_2r_steel_R(1.0);
 }
 
 /* kinetic energy k = 1/2 qd^T M(q) qd.
@@ -382,8 +403,8 @@ static inline void planar_2r_steel_kinetic_energy(const planar_2r_steel_real q[2
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
     const planar_2r_steel_real x0 = qd[0]*qd[1];
     const planar_2r_steel_real x1 = qd[0]*qd[0];
-    const planar_2r_steel_real x2 = 2.439375*c2;
-    k[0] = 0.8151578125*x0 + 0.40757890625*qd[1]*qd[1] + 8.54086171875*x1 + x0*x2 + x1*x2;
+    const planar_2r_steel_real x2 = planar_2r_steel_R(2.439375)*c2;
+    k[0] = planar_2r_steel_R(0.8151578125)*x0 + planar_2r_steel_R(0.40757890625)*qd[1]*qd[1] + planar_2r_steel_R(8.54086171875)*x1 + x0*x2 + x1*x2;
 }
 
 /* potential energy u = -sum m_i g^T P_Ci (reference 0).
@@ -393,7 +414,7 @@ static inline void planar_2r_steel_potential_energy(const planar_2r_steel_real q
 {
     const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
-    u[0] = 19.515*p->g*s1 + 2.439375*p->g*s12;
+    u[0] = planar_2r_steel_R(19.515)*p->g*s1 + planar_2r_steel_R(2.439375)*p->g*s12;
 }
 
 /* task Jacobian (vx, vy) in the base frame.
@@ -406,8 +427,8 @@ static inline void planar_2r_steel_jacobian(const planar_2r_steel_real q[2], con
     const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
-    const planar_2r_steel_real x0 = 0.5*s12;
-    const planar_2r_steel_real x1 = 0.5*c12;
+    const planar_2r_steel_real x0 = planar_2r_steel_R(0.5)*s12;
+    const planar_2r_steel_real x1 = planar_2r_steel_R(0.5)*c12;
     J[0] = -s1 - x0;
     J[1] = -x0;
     J[2] = c1 + x1;
@@ -415,7 +436,7 @@ static inline void planar_2r_steel_jacobian(const planar_2r_steel_real q[2], con
 }
 
 /* Cartesian mass matrix Mx = J^-T M J^-1.
- * (6.99); 25 mul, 17 add, 3 div, calls: cos 3, sin 5.
+ * (6.99); 25 mul, 17 add, 3 div, calls: cos 3, fabs 1, sin 5.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int planar_2r_steel_cartesian_mass_matrix(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real Mx[4])
@@ -423,37 +444,37 @@ static inline int planar_2r_steel_cartesian_mass_matrix(const planar_2r_steel_re
     (void)p;
     const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
     const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
-    const planar_2r_steel_real sa0 = planar_2r_steel_sin(2.0*q[0]);
+    const planar_2r_steel_real sa0 = planar_2r_steel_sin(planar_2r_steel_R(2.0)*q[0]);
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
-    const planar_2r_steel_real sa1 = planar_2r_steel_sin(2.0*q[0] + 2.0*q[1]);
-    const planar_2r_steel_real x0 = 1.0/(s2*s2);
+    const planar_2r_steel_real sa1 = planar_2r_steel_sin(planar_2r_steel_R(2.0)*q[0] + planar_2r_steel_R(2.0)*q[1]);
+    const planar_2r_steel_real x0 = planar_2r_steel_R(1.0)/(s2*s2);
     const planar_2r_steel_real x1 = s1*s1;
     const planar_2r_steel_real x6 = -x1 + c1*c2*s1/s2;
-    const planar_2r_steel_real x2 = 22.77563125*x6 + 9.769696875*x0*x1;
-    const planar_2r_steel_real x3 = -0.809059375*sa0*x0 + 5.6939078125*sa1*x0;
-    const planar_2r_steel_real x4 = 0.5*s12;
-    const planar_2r_steel_real x5 = 0.5*c12;
+    const planar_2r_steel_real x2 = planar_2r_steel_R(22.77563125)*x6 + planar_2r_steel_R(9.769696875)*x0*x1;
+    const planar_2r_steel_real x3 = -planar_2r_steel_R(0.809059375)*sa0*x0 + planar_2r_steel_R(5.6939078125)*sa1*x0;
+    const planar_2r_steel_real x4 = planar_2r_steel_R(0.5)*s12;
+    const planar_2r_steel_real x5 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real x7 = c12*c12 + s12*s12;
     const planar_2r_steel_real x8 = (-s1 - x4)*(-s1 - x4) + (c1 + x5)*(c1 + x5);
-    const planar_2r_steel_real detJ = (c1*x4 - s1*x5)/((0.5*x8 + 0.125*x7));
-    if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
+    const planar_2r_steel_real detJ = (c1*x4 - s1*x5)/((planar_2r_steel_R(0.5)*x8 + planar_2r_steel_R(0.125)*x7));
+    if (!(planar_2r_steel_fabs(detJ) >= (planar_2r_steel_real)PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 4; ++i)
             Mx[i] = planar_2r_steel_nan_();
         return 1;
     }
-    Mx[0] = -6.509065625 - x2 + 9.769696875*x0;
+    Mx[0] = -planar_2r_steel_R(6.509065625) - x2 + planar_2r_steel_R(9.769696875)*x0;
     Mx[1] = x3;
     Mx[2] = x3;
-    Mx[3] = 16.266565625 + x2;
+    Mx[3] = planar_2r_steel_R(16.266565625) + x2;
     return 0;
 }
 
 /* Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd).
- * (6.99); 42 mul, 28 add, 2 div, calls: cos 4, sin 5.
+ * (6.99); 42 mul, 28 add, 2 div, calls: cos 4, fabs 1, sin 5.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int planar_2r_steel_cartesian_velocity_terms(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_params *p, planar_2r_steel_real Vx[2])
@@ -466,26 +487,26 @@ static inline int planar_2r_steel_cartesian_velocity_terms(const planar_2r_steel
     const planar_2r_steel_real sa1 = planar_2r_steel_sin(q[0] - q[1]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
-    const planar_2r_steel_real ca2 = planar_2r_steel_cos(q[0] + 2.0*q[1]);
-    const planar_2r_steel_real sa3 = planar_2r_steel_sin(q[0] + 2.0*q[1]);
+    const planar_2r_steel_real ca2 = planar_2r_steel_cos(q[0] + planar_2r_steel_R(2.0)*q[1]);
+    const planar_2r_steel_real sa3 = planar_2r_steel_sin(q[0] + planar_2r_steel_R(2.0)*q[1]);
     const planar_2r_steel_real x0 = qd[0]*qd[1];
-    const planar_2r_steel_real x1 = 6770404.0*x0;
-    const planar_2r_steel_real x2 = 517798.0*x0;
+    const planar_2r_steel_real x1 = planar_2r_steel_R(6770404.0)*x0;
+    const planar_2r_steel_real x2 = planar_2r_steel_R(517798.0)*x0;
     const planar_2r_steel_real x3 = qd[0]*qd[0];
-    const planar_2r_steel_real x4 = 2608505.0*x3;
-    const planar_2r_steel_real x5 = 3385202.0*c12;
+    const planar_2r_steel_real x4 = planar_2r_steel_R(2608505.0)*x3;
+    const planar_2r_steel_real x5 = planar_2r_steel_R(3385202.0)*c12;
     const planar_2r_steel_real x6 = qd[1]*qd[1];
-    const planar_2r_steel_real x7 = 258899.0*ca0;
-    const planar_2r_steel_real x8 = 3644101.0*x3;
-    const planar_2r_steel_real x9 = 1.5625e-06/(s2*s2);
-    const planar_2r_steel_real x10 = 3385202.0*s12;
-    const planar_2r_steel_real x11 = 258899.0*sa1;
-    const planar_2r_steel_real x12 = 0.5*s12;
-    const planar_2r_steel_real x13 = 0.5*c12;
+    const planar_2r_steel_real x7 = planar_2r_steel_R(258899.0)*ca0;
+    const planar_2r_steel_real x8 = planar_2r_steel_R(3644101.0)*x3;
+    const planar_2r_steel_real x9 = planar_2r_steel_R(1.5625e-06)/(s2*s2);
+    const planar_2r_steel_real x10 = planar_2r_steel_R(3385202.0)*s12;
+    const planar_2r_steel_real x11 = planar_2r_steel_R(258899.0)*sa1;
+    const planar_2r_steel_real x12 = planar_2r_steel_R(0.5)*s12;
+    const planar_2r_steel_real x13 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real x14 = c12*c12 + s12*s12;
     const planar_2r_steel_real x15 = (-s1 - x12)*(-s1 - x12) + (c1 + x13)*(c1 + x13);
-    const planar_2r_steel_real detJ = (c1*x12 - s1*x13)/((0.5*x15 + 0.125*x14));
-    if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
+    const planar_2r_steel_real detJ = (c1*x12 - s1*x13)/((planar_2r_steel_R(0.5)*x15 + planar_2r_steel_R(0.125)*x14));
+    if (!(planar_2r_steel_fabs(detJ) >= (planar_2r_steel_real)PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
             Vx[i] = planar_2r_steel_nan_();
@@ -497,7 +518,7 @@ static inline int planar_2r_steel_cartesian_velocity_terms(const planar_2r_steel
 }
 
 /* Cartesian gravity terms Gx = J^-T G.
- * (6.99); 17 mul, 14 add, 2 div, calls: cos 4, sin 4.
+ * (6.99); 17 mul, 14 add, 2 div, calls: cos 4, fabs 1, sin 4.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int planar_2r_steel_cartesian_gravity_terms(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real Gx[2])
@@ -508,27 +529,27 @@ static inline int planar_2r_steel_cartesian_gravity_terms(const planar_2r_steel_
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
-    const planar_2r_steel_real ca0 = planar_2r_steel_cos(q[1] + 2.0*q[0]);
-    const planar_2r_steel_real sa1 = planar_2r_steel_sin(q[1] + 2.0*q[0]);
-    const planar_2r_steel_real x0 = 7.318125*p->g/s2;
-    const planar_2r_steel_real x1 = 0.5*s12;
-    const planar_2r_steel_real x2 = 0.5*c12;
+    const planar_2r_steel_real ca0 = planar_2r_steel_cos(q[1] + planar_2r_steel_R(2.0)*q[0]);
+    const planar_2r_steel_real sa1 = planar_2r_steel_sin(q[1] + planar_2r_steel_R(2.0)*q[0]);
+    const planar_2r_steel_real x0 = planar_2r_steel_R(7.318125)*p->g/s2;
+    const planar_2r_steel_real x1 = planar_2r_steel_R(0.5)*s12;
+    const planar_2r_steel_real x2 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real x3 = c12*c12 + s12*s12;
     const planar_2r_steel_real x4 = (-s1 - x1)*(-s1 - x1) + (c1 + x2)*(c1 + x2);
-    const planar_2r_steel_real detJ = (c1*x1 - s1*x2)/((0.5*x4 + 0.125*x3));
-    if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
+    const planar_2r_steel_real detJ = (c1*x1 - s1*x2)/((planar_2r_steel_R(0.5)*x4 + planar_2r_steel_R(0.125)*x3));
+    if (!(planar_2r_steel_fabs(detJ) >= (planar_2r_steel_real)PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
             Gx[i] = planar_2r_steel_nan_();
         return 1;
     }
     Gx[0] = c2*x0 + ca0*x0;
-    Gx[1] = 12.196875*p->g + sa1*x0;
+    Gx[1] = planar_2r_steel_R(12.196875)*p->g + sa1*x0;
     return 0;
 }
 
 /* Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2].
- * (6.105)-(6.106); 13 mul, 11 add, 2 div, calls: cos 3, sin 3.
+ * (6.105)-(6.106); 13 mul, 11 add, 2 div, calls: cos 3, fabs 1, sin 3.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int planar_2r_steel_cartesian_coriolis_coefficients(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real Bx[2])
@@ -540,26 +561,26 @@ static inline int planar_2r_steel_cartesian_coriolis_coefficients(const planar_2
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
-    const planar_2r_steel_real x0 = 1.0/s2;
-    const planar_2r_steel_real x1 = 0.809059375*c2*x0;
-    const planar_2r_steel_real x2 = 0.5*s12;
-    const planar_2r_steel_real x3 = 0.5*c12;
+    const planar_2r_steel_real x0 = planar_2r_steel_R(1.0)/s2;
+    const planar_2r_steel_real x1 = planar_2r_steel_R(0.809059375)*c2*x0;
+    const planar_2r_steel_real x2 = planar_2r_steel_R(0.5)*s12;
+    const planar_2r_steel_real x3 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real x4 = c12*c12 + s12*s12;
     const planar_2r_steel_real x5 = (-s1 - x2)*(-s1 - x2) + (c1 + x3)*(c1 + x3);
-    const planar_2r_steel_real detJ = (c1*x2 - s1*x3)/((0.5*x5 + 0.125*x4));
-    if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
+    const planar_2r_steel_real detJ = (c1*x2 - s1*x3)/((planar_2r_steel_R(0.5)*x5 + planar_2r_steel_R(0.125)*x4));
+    if (!(planar_2r_steel_fabs(detJ) >= (planar_2r_steel_real)PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 2; ++i)
             Bx[i] = planar_2r_steel_nan_();
         return 1;
     }
-    Bx[0] = 11.387815625*x0 + x1;
+    Bx[0] = planar_2r_steel_R(11.387815625)*x0 + x1;
     Bx[1] = x1;
     return 0;
 }
 
 /* Cartesian centrifugal coefficients Cx.
- * (6.105), (6.107); 16 mul, 13 add, 2 div, calls: cos 3, sin 3.
+ * (6.105), (6.107); 16 mul, 13 add, 2 div, calls: cos 3, fabs 1, sin 3.
  * Returns 0, or 1 at a singular configuration (|det J| < PLANAR_2R_STEEL_SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN).
  */
 static inline int planar_2r_steel_cartesian_centrifugal_coefficients(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real Cx[4])
@@ -571,23 +592,23 @@ static inline int planar_2r_steel_cartesian_centrifugal_coefficients(const plana
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
-    const planar_2r_steel_real x0 = 1.0/s2;
+    const planar_2r_steel_real x0 = planar_2r_steel_R(1.0)/s2;
     const planar_2r_steel_real x1 = c2*x0;
-    const planar_2r_steel_real x2 = 0.4045296875*x1;
-    const planar_2r_steel_real x3 = 0.5*s12;
-    const planar_2r_steel_real x4 = 0.5*c12;
+    const planar_2r_steel_real x2 = planar_2r_steel_R(0.4045296875)*x1;
+    const planar_2r_steel_real x3 = planar_2r_steel_R(0.5)*s12;
+    const planar_2r_steel_real x4 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real x5 = c12*c12 + s12*s12;
     const planar_2r_steel_real x6 = (-s1 - x3)*(-s1 - x3) + (c1 + x4)*(c1 + x4);
-    const planar_2r_steel_real detJ = (c1*x3 - s1*x4)/((0.5*x6 + 0.125*x5));
-    if (!(planar_2r_steel_fabs(detJ) >= PLANAR_2R_STEEL_SINGULAR_TOL)) {
+    const planar_2r_steel_real detJ = (c1*x3 - s1*x4)/((planar_2r_steel_R(0.5)*x6 + planar_2r_steel_R(0.125)*x5));
+    if (!(planar_2r_steel_fabs(detJ) >= (planar_2r_steel_real)PLANAR_2R_STEEL_SINGULAR_TOL)) {
         int i;
         for (i = 0; i < 4; ++i)
             Cx[i] = planar_2r_steel_nan_();
         return 1;
     }
-    Cx[0] = 6.5029671875*x0 + 11.7923453125*x1;
-    Cx[1] = 5.6939078125*x0 + x2;
-    Cx[2] = 0.809059375*x0 + x2;
+    Cx[0] = planar_2r_steel_R(6.5029671875)*x0 + planar_2r_steel_R(11.7923453125)*x1;
+    Cx[1] = planar_2r_steel_R(5.6939078125)*x0 + x2;
+    Cx[2] = planar_2r_steel_R(0.809059375)*x0 + x2;
     Cx[3] = x2;
     return 0;
 }
@@ -615,52 +636,52 @@ static inline void planar_2r_steel_regressor(const planar_2r_steel_real q[2], co
     const planar_2r_steel_real t9 = c2*t3 + s2*t7;
     const planar_2r_steel_real t10 = t5 + t9;
     const planar_2r_steel_real t11 = -t4 + t8;
-    Y[0] = 0.0;
+    Y[0] = planar_2r_steel_R(0.0);
     Y[1] = t1;
     Y[2] = -t0;
-    Y[3] = 0.0;
-    Y[4] = 0.0;
-    Y[5] = 0.0;
-    Y[6] = 0.0;
-    Y[7] = 0.0;
-    Y[8] = 0.0;
+    Y[3] = planar_2r_steel_R(0.0);
+    Y[4] = planar_2r_steel_R(0.0);
+    Y[5] = planar_2r_steel_R(0.0);
+    Y[6] = planar_2r_steel_R(0.0);
+    Y[7] = planar_2r_steel_R(0.0);
+    Y[8] = planar_2r_steel_R(0.0);
     Y[9] = qdd[0];
     Y[10] = t6;
     Y[11] = t10;
     Y[12] = t11;
-    Y[13] = 0.0;
-    Y[14] = 0.0;
-    Y[15] = 0.0;
-    Y[16] = 0.0;
-    Y[17] = 0.0;
-    Y[18] = 0.0;
+    Y[13] = planar_2r_steel_R(0.0);
+    Y[14] = planar_2r_steel_R(0.0);
+    Y[15] = planar_2r_steel_R(0.0);
+    Y[16] = planar_2r_steel_R(0.0);
+    Y[17] = planar_2r_steel_R(0.0);
+    Y[18] = planar_2r_steel_R(0.0);
     Y[19] = t3;
     Y[20] = qd[0];
     Y[21] = planar_2r_steel_sign(qd[0]);
-    Y[22] = 0.0;
-    Y[23] = 0.0;
-    Y[24] = 0.0;
-    Y[25] = 0.0;
-    Y[26] = 0.0;
-    Y[27] = 0.0;
-    Y[28] = 0.0;
-    Y[29] = 0.0;
-    Y[30] = 0.0;
-    Y[31] = 0.0;
-    Y[32] = 0.0;
-    Y[33] = 0.0;
-    Y[34] = 0.0;
+    Y[22] = planar_2r_steel_R(0.0);
+    Y[23] = planar_2r_steel_R(0.0);
+    Y[24] = planar_2r_steel_R(0.0);
+    Y[25] = planar_2r_steel_R(0.0);
+    Y[26] = planar_2r_steel_R(0.0);
+    Y[27] = planar_2r_steel_R(0.0);
+    Y[28] = planar_2r_steel_R(0.0);
+    Y[29] = planar_2r_steel_R(0.0);
+    Y[30] = planar_2r_steel_R(0.0);
+    Y[31] = planar_2r_steel_R(0.0);
+    Y[32] = planar_2r_steel_R(0.0);
+    Y[33] = planar_2r_steel_R(0.0);
+    Y[34] = planar_2r_steel_R(0.0);
     Y[35] = t5;
     Y[36] = -t4;
-    Y[37] = 0.0;
-    Y[38] = 0.0;
-    Y[39] = 0.0;
-    Y[40] = 0.0;
-    Y[41] = 0.0;
-    Y[42] = 0.0;
+    Y[37] = planar_2r_steel_R(0.0);
+    Y[38] = planar_2r_steel_R(0.0);
+    Y[39] = planar_2r_steel_R(0.0);
+    Y[40] = planar_2r_steel_R(0.0);
+    Y[41] = planar_2r_steel_R(0.0);
+    Y[42] = planar_2r_steel_R(0.0);
     Y[43] = t3;
-    Y[44] = 0.0;
-    Y[45] = 0.0;
+    Y[44] = planar_2r_steel_R(0.0);
+    Y[45] = planar_2r_steel_R(0.0);
     Y[46] = qd[1];
     Y[47] = planar_2r_steel_sign(qd[1]);
 }
@@ -695,16 +716,16 @@ static inline void planar_2r_steel_base_regressor(const planar_2r_steel_real q[2
     Yb[5] = t3;
     Yb[6] = qd[0];
     Yb[7] = planar_2r_steel_sign(qd[0]);
-    Yb[8] = 0.0;
-    Yb[9] = 0.0;
-    Yb[10] = 0.0;
-    Yb[11] = 0.0;
-    Yb[12] = 0.0;
+    Yb[8] = planar_2r_steel_R(0.0);
+    Yb[9] = planar_2r_steel_R(0.0);
+    Yb[10] = planar_2r_steel_R(0.0);
+    Yb[11] = planar_2r_steel_R(0.0);
+    Yb[12] = planar_2r_steel_R(0.0);
     Yb[13] = t5;
     Yb[14] = -t4;
     Yb[15] = t3;
-    Yb[16] = 0.0;
-    Yb[17] = 0.0;
+    Yb[16] = planar_2r_steel_R(0.0);
+    Yb[17] = planar_2r_steel_R(0.0);
     Yb[18] = qd[1];
     Yb[19] = planar_2r_steel_sign(qd[1]);
 }
@@ -715,16 +736,16 @@ static inline void planar_2r_steel_base_regressor(const planar_2r_steel_real q[2
 static inline void planar_2r_steel_base_parameters(const planar_2r_steel_params *p, planar_2r_steel_real pb[10])
 {
     (void)p;
-    pb[0] = 19.515;
-    pb[1] = 0.0;
-    pb[2] = 16.266565625;
-    pb[3] = 2.439375;
-    pb[4] = 0.0;
-    pb[5] = 0.8151578125;
-    pb[6] = 0.0;
-    pb[7] = 0.0;
-    pb[8] = 0.0;
-    pb[9] = 0.0;
+    pb[0] = planar_2r_steel_R(19.515);
+    pb[1] = planar_2r_steel_R(0.0);
+    pb[2] = planar_2r_steel_R(16.266565625);
+    pb[3] = planar_2r_steel_R(2.439375);
+    pb[4] = planar_2r_steel_R(0.0);
+    pb[5] = planar_2r_steel_R(0.8151578125);
+    pb[6] = planar_2r_steel_R(0.0);
+    pb[7] = planar_2r_steel_R(0.0);
+    pb[8] = planar_2r_steel_R(0.0);
+    pb[9] = planar_2r_steel_R(0.0);
 }
 
 #pragma pop_macro("g")

@@ -50,15 +50,15 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   jacobian                             (6.95), (5.66)
                                        2 mul, 4 add, 0 div, calls: cos 2, sin 2
   cartesian_mass_matrix                (6.99)
-                                       25 mul, 17 add, 3 div, calls: cos 3, sin 5
+                                       25 mul, 17 add, 3 div, calls: cos 3, fabs 1, sin 5
   cartesian_velocity_terms             (6.99)
-                                       42 mul, 28 add, 2 div, calls: cos 4, sin 5
+                                       42 mul, 28 add, 2 div, calls: cos 4, fabs 1, sin 5
   cartesian_gravity_terms              (6.99)
-                                       17 mul, 14 add, 2 div, calls: cos 4, sin 4
+                                       17 mul, 14 add, 2 div, calls: cos 4, fabs 1, sin 4
   cartesian_coriolis_coefficients      (6.105)-(6.106)
-                                       13 mul, 11 add, 2 div, calls: cos 3, sin 3
+                                       13 mul, 11 add, 2 div, calls: cos 3, fabs 1, sin 3
   cartesian_centrifugal_coefficients   (6.105), (6.107)
-                                       16 mul, 13 add, 2 div, calls: cos 3, sin 3
+                                       16 mul, 13 add, 2 div, calls: cos 3, fabs 1, sin 3
   regressor                            (6.45)-(6.53) linear in pi, (6.112)
                                        14 mul, 11 add, 0 div, calls: cos 2, sign 2, sin 2
   base_regressor                       (6.45)-(6.53) linear in the base parameters
@@ -518,7 +518,7 @@ def jacobian(q, params=None):
 def cartesian_mass_matrix(q, params=None):
     """Cartesian mass matrix Mx = J^-T M J^-1.
 
-    (6.99); 25 mul, 17 add, 3 div, calls: cos 3, sin 5.
+    (6.99); 25 mul, 17 add, 3 div, calls: cos 3, fabs 1, sin 5.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -563,7 +563,7 @@ def cartesian_mass_matrix(q, params=None):
 def cartesian_velocity_terms(q, qd, params=None):
     """Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd).
 
-    (6.99); 42 mul, 28 add, 2 div, calls: cos 4, sin 5.
+    (6.99); 42 mul, 28 add, 2 div, calls: cos 4, fabs 1, sin 5.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -617,7 +617,7 @@ def cartesian_velocity_terms(q, qd, params=None):
 def cartesian_gravity_terms(q, params=None):
     """Cartesian gravity terms Gx = J^-T G.
 
-    (6.99); 17 mul, 14 add, 2 div, calls: cos 4, sin 4.
+    (6.99); 17 mul, 14 add, 2 div, calls: cos 4, fabs 1, sin 4.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -656,7 +656,7 @@ def cartesian_gravity_terms(q, params=None):
 def cartesian_coriolis_coefficients(q, params=None):
     """Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2].
 
-    (6.105)-(6.106); 13 mul, 11 add, 2 div, calls: cos 3, sin 3.
+    (6.105)-(6.106); 13 mul, 11 add, 2 div, calls: cos 3, fabs 1, sin 3.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -693,7 +693,7 @@ def cartesian_coriolis_coefficients(q, params=None):
 def cartesian_centrifugal_coefficients(q, params=None):
     """Cartesian centrifugal coefficients Cx.
 
-    (6.105), (6.107); 16 mul, 13 add, 2 div, calls: cos 3, sin 3.
+    (6.105), (6.107); 16 mul, 13 add, 2 div, calls: cos 3, fabs 1, sin 3.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)

@@ -9,7 +9,8 @@
  *   structure:   no number changed (tolerance 1e-09); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
- * Scalar type planar_3r_real is double, or float when PLANAR_3R_USE_FLOAT is defined.
+ * Scalar type planar_3r_real is double, or float when PLANAR_3R_USE_FLOAT is defined;
+ * literals are written planar_3r_R(0.5), of that type.
  * Arrays are flat; matrices are row-major. Joint variables are q1..q3
  * (theta for revolute, d for prismatic joints), SI units, radians.
  *
@@ -58,33 +59,53 @@
 #define PLANAR_3R_DOF 3
 #define planar_3r_DOF PLANAR_3R_DOF
 
-#if defined(PLANAR_3R_USE_FLOAT) || defined(planar_3r_USE_FLOAT)
-typedef float planar_3r_real;
-#define planar_3r_sin sinf
-#define planar_3r_cos cosf
-#define planar_3r_tan tanf
-#define planar_3r_sqrt sqrtf
-#define planar_3r_fabs fabsf
-#define planar_3r_pow powf
-#else
-typedef double planar_3r_real;
+#if defined(PLANAR_3R_REAL)
+/* C++: a scalar type of the including program (automatic differentiation, intervals, an
+ * operation counter), constructible from a double; sin, cos, tan, sqrt, fabs, pow, sign and
+ * isfinite of it are found by argument-dependent lookup (include <cmath> first) */
+typedef PLANAR_3R_REAL planar_3r_real;
+#define planar_3r_R(x) planar_3r_real(x)
 #define planar_3r_sin sin
 #define planar_3r_cos cos
 #define planar_3r_tan tan
 #define planar_3r_sqrt sqrt
 #define planar_3r_fabs fabs
 #define planar_3r_pow pow
+#define planar_3r_sign sign
+#define planar_3r_isfinite isfinite
+#elif defined(PLANAR_3R_USE_FLOAT) || defined(planar_3r_USE_FLOAT)
+typedef float planar_3r_real;
+#define planar_3r_R(x) x##f /* a literal of the scalar type */
+#define planar_3r_sin sinf
+#define planar_3r_cos cosf
+#define planar_3r_tan tanf
+#define planar_3r_sqrt sqrtf
+#define planar_3r_fabs fabsf
+#define planar_3r_pow powf
+#define planar_3r_isfinite isfinite
+#else
+typedef double planar_3r_real;
+#define planar_3r_R(x) x
+#define planar_3r_sin sin
+#define planar_3r_cos cos
+#define planar_3r_tan tan
+#define planar_3r_sqrt sqrt
+#define planar_3r_fabs fabs
+#define planar_3r_pow pow
+#define planar_3r_isfinite isfinite
 #endif
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
+#ifndef PLANAR_3R_REAL
 /* sgn(x) of Coulomb friction (6.111): -1, 0 or 1 */
 static inline planar_3r_real planar_3r_sign(planar_3r_real x)
 {
     return (planar_3r_real)((x > 0) - (x < 0));
 }
+#endif
 
 /* a quiet NaN (the outputs of a failed call) */
 static inline planar_3r_real planar_3r_nan_(void)
@@ -97,7 +118,7 @@ static inline int planar_3r_finite_(const planar_3r_real *x, int n)
 {
     int i;
     for (i = 0; i < n; ++i)
-        if (!isfinite(x[i]))
+        if (!planar_3r_isfinite(x[i]))
             return 0;
     return 1;
 }
@@ -111,15 +132,15 @@ static inline void planar_3r_inverse_dynamics(const planar_3r_real q[3], const p
     const planar_3r_real c2 = planar_3r_cos(q[1]);
     const planar_3r_real s2 = planar_3r_sin(q[1]);
     const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
-    const planar_3r_real x0 = 0.825*s2;
+    const planar_3r_real x0 = planar_3r_R(0.825)*s2;
     const planar_3r_real x1 = qdd[0]*c2;
-    const planar_3r_real x2 = 0.1*qdd[2];
-    const planar_3r_real x3 = 0.925*qdd[1] + 16.17*c12 + x2;
+    const planar_3r_real x2 = planar_3r_R(0.1)*qdd[2];
+    const planar_3r_real x3 = planar_3r_R(0.925)*qdd[1] + planar_3r_R(16.17)*c12 + x2;
     const planar_3r_real x4 = -qd[0]*qd[1]*s2 + x1;
     const planar_3r_real x5 = qdd[0] + qdd[1];
-    tau[0] = 2.9*qdd[0] + 1.65*x4 + 38.71*c1 - qd[1]*qd[1]*x0 + 0.825*qdd[1]*c2 + x3;
-    tau[1] = 0.825*x1 + 0.925*qdd[0] + qd[0]*qd[0]*x0 + x3;
-    tau[2] = 0.1*x5 + x2;
+    tau[0] = planar_3r_R(2.9)*qdd[0] + planar_3r_R(1.65)*x4 + planar_3r_R(38.71)*c1 - qd[1]*qd[1]*x0 + planar_3r_R(0.825)*qdd[1]*c2 + x3;
+    tau[1] = planar_3r_R(0.825)*x1 + planar_3r_R(0.925)*qdd[0] + qd[0]*qd[0]*x0 + x3;
+    tau[2] = planar_3r_R(0.1)*x5 + x2;
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
@@ -140,33 +161,33 @@ static inline int planar_3r_forward_dynamics(const planar_3r_real q[3], const pl
     const planar_3r_real c2 = planar_3r_cos(q[1]);
     const planar_3r_real s2 = planar_3r_sin(q[1]);
     const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
-    const planar_3r_real x0 = 16.17*c12;
-    const planar_3r_real x1 = 0.825*s2;
-    M[0] = 2.9 + 1.65*c2;
-    M[1] = 0.925 + 0.825*c2;
-    M[2] = 0.1;
+    const planar_3r_real x0 = planar_3r_R(16.17)*c12;
+    const planar_3r_real x1 = planar_3r_R(0.825)*s2;
+    M[0] = planar_3r_R(2.9) + planar_3r_R(1.65)*c2;
+    M[1] = planar_3r_R(0.925) + planar_3r_R(0.825)*c2;
+    M[2] = planar_3r_R(0.1);
     M[3] = M[1];
-    M[4] = 0.925;
-    M[5] = 0.1;
+    M[4] = planar_3r_R(0.925);
+    M[5] = planar_3r_R(0.1);
     M[6] = M[2];
     M[7] = M[5];
-    M[8] = 0.1;
-    h[0] = 38.71*c1 - qd[1]*qd[1]*x1 - 1.65*qd[0]*qd[1]*s2 + x0;
+    M[8] = planar_3r_R(0.1);
+    h[0] = planar_3r_R(38.71)*c1 - qd[1]*qd[1]*x1 - planar_3r_R(1.65)*qd[0]*qd[1]*s2 + x0;
     h[1] = qd[0]*qd[0]*x1 + x0;
-    h[2] = 0.0;
+    h[2] = planar_3r_R(0.0);
     {
         const planar_3r_real d0 = M[0];
-        const planar_3r_real r0 = 1.0/d0;
+        const planar_3r_real r0 = planar_3r_R(1.0)/d0;
         const planar_3r_real l1_0 = M[1]*r0;
         const planar_3r_real l2_0 = M[2]*r0;
         const planar_3r_real e1_0 = d0*l1_0;
         const planar_3r_real d1 = M[4] - e1_0*l1_0;
-        const planar_3r_real r1 = 1.0/d1;
+        const planar_3r_real r1 = planar_3r_R(1.0)/d1;
         const planar_3r_real l2_1 = (M[5] - e1_0*l2_0)*r1;
         const planar_3r_real e2_0 = d0*l2_0;
         const planar_3r_real e2_1 = d1*l2_1;
         const planar_3r_real d2 = M[8] - e2_0*l2_0 - e2_1*l2_1;
-        const planar_3r_real r2 = 1.0/d2;
+        const planar_3r_real r2 = planar_3r_R(1.0)/d2;
         const planar_3r_real z0 = tau[0] - h[0];
         const planar_3r_real z1 = tau[1] - h[1] - l1_0*z0;
         const planar_3r_real z2 = tau[2] - h[2] - l2_0*z0 - l2_1*z1;
@@ -204,17 +225,17 @@ static inline void planar_3r_inverse_dynamics_wrench(const planar_3r_real q[3], 
     const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
     const planar_3r_real c23 = planar_3r_cos(q[1] + q[2]);
     const planar_3r_real s23 = planar_3r_sin(q[1] + q[2]);
-    const planar_3r_real x0 = 0.5*f_tip[0];
-    const planar_3r_real x1 = 0.5*f_tip[1];
-    const planar_3r_real x2 = 0.825*s2;
+    const planar_3r_real x0 = planar_3r_R(0.5)*f_tip[0];
+    const planar_3r_real x1 = planar_3r_R(0.5)*f_tip[1];
+    const planar_3r_real x2 = planar_3r_R(0.825)*s2;
     const planar_3r_real x3 = qdd[0]*c2;
-    const planar_3r_real x4 = f_tip[5] + 0.1*qdd[2];
-    const planar_3r_real x5 = 0.925*qdd[1] + 16.17*c12 + c3*x1 + s3*x0 + x4;
+    const planar_3r_real x4 = f_tip[5] + planar_3r_R(0.1)*qdd[2];
+    const planar_3r_real x5 = planar_3r_R(0.925)*qdd[1] + planar_3r_R(16.17)*c12 + c3*x1 + s3*x0 + x4;
     const planar_3r_real x6 = -qd[0]*qd[1]*s2 + x3;
     const planar_3r_real x7 = qdd[0] + qdd[1];
-    tau[0] = 2.9*qdd[0] + 1.65*x6 + 38.71*c1 + c23*x1 + s23*x0 - qd[1]*qd[1]*x2 + 0.825*qdd[1]*c2 + x5;
-    tau[1] = 0.825*x3 + 0.925*qdd[0] + qd[0]*qd[0]*x2 + x5;
-    tau[2] = 0.1*x7 + x4;
+    tau[0] = planar_3r_R(2.9)*qdd[0] + planar_3r_R(1.65)*x6 + planar_3r_R(38.71)*c1 + c23*x1 + s23*x0 - qd[1]*qd[1]*x2 + planar_3r_R(0.825)*qdd[1]*c2 + x5;
+    tau[1] = planar_3r_R(0.825)*x3 + planar_3r_R(0.925)*qdd[0] + qd[0]*qd[0]*x2 + x5;
+    tau[2] = planar_3r_R(0.1)*x7 + x4;
 }
 
 /* mass matrix M(q), n x n, symmetric positive definite.
@@ -223,17 +244,17 @@ static inline void planar_3r_inverse_dynamics_wrench(const planar_3r_real q[3], 
 static inline void planar_3r_mass_matrix(const planar_3r_real q[3], planar_3r_real M[9])
 {
     const planar_3r_real c2 = planar_3r_cos(q[1]);
-    const planar_3r_real t0 = 2.9 + 1.65*c2;
-    const planar_3r_real t1 = 0.925 + 0.825*c2;
+    const planar_3r_real t0 = planar_3r_R(2.9) + planar_3r_R(1.65)*c2;
+    const planar_3r_real t1 = planar_3r_R(0.925) + planar_3r_R(0.825)*c2;
     M[0] = t0;
     M[1] = t1;
-    M[2] = 0.1;
+    M[2] = planar_3r_R(0.1);
     M[3] = M[1];
-    M[4] = 0.925;
-    M[5] = 0.1;
+    M[4] = planar_3r_R(0.925);
+    M[5] = planar_3r_R(0.1);
     M[6] = M[2];
     M[7] = M[5];
-    M[8] = 0.1;
+    M[8] = planar_3r_R(0.1);
 }
 
 /* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
@@ -245,20 +266,20 @@ static inline void planar_3r_dynamics_terms(const planar_3r_real q[3], const pla
     const planar_3r_real c2 = planar_3r_cos(q[1]);
     const planar_3r_real s2 = planar_3r_sin(q[1]);
     const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
-    const planar_3r_real x0 = 16.17*c12;
-    const planar_3r_real x1 = 0.825*s2;
-    M[0] = 2.9 + 1.65*c2;
-    M[1] = 0.925 + 0.825*c2;
-    M[2] = 0.1;
+    const planar_3r_real x0 = planar_3r_R(16.17)*c12;
+    const planar_3r_real x1 = planar_3r_R(0.825)*s2;
+    M[0] = planar_3r_R(2.9) + planar_3r_R(1.65)*c2;
+    M[1] = planar_3r_R(0.925) + planar_3r_R(0.825)*c2;
+    M[2] = planar_3r_R(0.1);
     M[3] = M[1];
-    M[4] = 0.925;
-    M[5] = 0.1;
+    M[4] = planar_3r_R(0.925);
+    M[5] = planar_3r_R(0.1);
     M[6] = M[2];
     M[7] = M[5];
-    M[8] = 0.1;
-    h[0] = 38.71*c1 - qd[1]*qd[1]*x1 - 1.65*qd[0]*qd[1]*s2 + x0;
+    M[8] = planar_3r_R(0.1);
+    h[0] = planar_3r_R(38.71)*c1 - qd[1]*qd[1]*x1 - planar_3r_R(1.65)*qd[0]*qd[1]*s2 + x0;
     h[1] = qd[0]*qd[0]*x1 + x0;
-    h[2] = 0.0;
+    h[2] = planar_3r_R(0.0);
 }
 
 /* centrifugal and Coriolis terms V(q, qd).
@@ -267,10 +288,10 @@ static inline void planar_3r_dynamics_terms(const planar_3r_real q[3], const pla
 static inline void planar_3r_velocity_terms(const planar_3r_real q[3], const planar_3r_real qd[3], planar_3r_real V[3])
 {
     const planar_3r_real s2 = planar_3r_sin(q[1]);
-    const planar_3r_real x0 = 0.825*s2;
-    V[0] = -qd[1]*qd[1]*x0 - 1.65*qd[0]*qd[1]*s2;
+    const planar_3r_real x0 = planar_3r_R(0.825)*s2;
+    V[0] = -qd[1]*qd[1]*x0 - planar_3r_R(1.65)*qd[0]*qd[1]*s2;
     V[1] = qd[0]*qd[0]*x0;
-    V[2] = 0.0;
+    V[2] = planar_3r_R(0.0);
 }
 
 /* gravity terms G(q).
@@ -280,10 +301,10 @@ static inline void planar_3r_gravity_terms(const planar_3r_real q[3], planar_3r_
 {
     const planar_3r_real c1 = planar_3r_cos(q[0]);
     const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
-    const planar_3r_real x0 = 16.17*c12;
-    G[0] = 38.71*c1 + x0;
+    const planar_3r_real x0 = planar_3r_R(16.17)*c12;
+    G[0] = planar_3r_R(38.71)*c1 + x0;
     G[1] = x0;
-    G[2] = 0.0;
+    G[2] = planar_3r_R(0.0);
 }
 
 /* friction F(qd) = v qd + c sgn(qd).
@@ -292,9 +313,9 @@ static inline void planar_3r_gravity_terms(const planar_3r_real q[3], planar_3r_
 static inline void planar_3r_friction_terms(const planar_3r_real qd[3], planar_3r_real F[3])
 {
     (void)qd;
-    F[0] = 0.0;
-    F[1] = 0.0;
-    F[2] = 0.0;
+    F[0] = planar_3r_R(0.0);
+    F[1] = planar_3r_R(0.0);
+    F[2] = planar_3r_R(0.0);
 }
 
 /* Coriolis coefficients B(q), n x n(n-1)/2, columns (1,2), (1,3), (2,3).
@@ -303,15 +324,15 @@ static inline void planar_3r_friction_terms(const planar_3r_real qd[3], planar_3
 static inline void planar_3r_coriolis_coefficients(const planar_3r_real q[3], planar_3r_real B[9])
 {
     const planar_3r_real s2 = planar_3r_sin(q[1]);
-    B[0] = -1.65*s2;
-    B[1] = 0.0;
-    B[2] = 0.0;
-    B[3] = 0.0;
-    B[4] = 0.0;
-    B[5] = 0.0;
-    B[6] = 0.0;
-    B[7] = 0.0;
-    B[8] = 0.0;
+    B[0] = -planar_3r_R(1.65)*s2;
+    B[1] = planar_3r_R(0.0);
+    B[2] = planar_3r_R(0.0);
+    B[3] = planar_3r_R(0.0);
+    B[4] = planar_3r_R(0.0);
+    B[5] = planar_3r_R(0.0);
+    B[6] = planar_3r_R(0.0);
+    B[7] = planar_3r_R(0.0);
+    B[8] = planar_3r_R(0.0);
 }
 
 /* centrifugal coefficients C(q), n x n.
@@ -320,16 +341,16 @@ static inline void planar_3r_coriolis_coefficients(const planar_3r_real q[3], pl
 static inline void planar_3r_centrifugal_coefficients(const planar_3r_real q[3], planar_3r_real C[9])
 {
     const planar_3r_real s2 = planar_3r_sin(q[1]);
-    const planar_3r_real x0 = 0.825*s2;
-    C[0] = 0.0;
+    const planar_3r_real x0 = planar_3r_R(0.825)*s2;
+    C[0] = planar_3r_R(0.0);
     C[1] = -x0;
-    C[2] = 0.0;
+    C[2] = planar_3r_R(0.0);
     C[3] = x0;
-    C[4] = 0.0;
-    C[5] = 0.0;
-    C[6] = 0.0;
-    C[7] = 0.0;
-    C[8] = 0.0;
+    C[4] = planar_3r_R(0.0);
+    C[5] = planar_3r_R(0.0);
+    C[6] = planar_3r_R(0.0);
+    C[7] = planar_3r_R(0.0);
+    C[8] = planar_3r_R(0.0);
 }
 
 /* Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
@@ -338,18 +359,18 @@ static inline void planar_3r_centrifugal_coefficients(const planar_3r_real q[3],
 static inline void planar_3r_coriolis_matrix(const planar_3r_real q[3], const planar_3r_real qd[3], planar_3r_real Cm[9])
 {
     const planar_3r_real s2 = planar_3r_sin(q[1]);
-    const planar_3r_real x0 = 0.825*s2;
+    const planar_3r_real x0 = planar_3r_R(0.825)*s2;
     const planar_3r_real x1 = qd[1]*x0;
     const planar_3r_real x2 = qd[0]*x0;
     Cm[0] = -x1;
     Cm[1] = -x1 - x2;
-    Cm[2] = 0.0;
+    Cm[2] = planar_3r_R(0.0);
     Cm[3] = x2;
-    Cm[4] = 0.0;
-    Cm[5] = 0.0;
-    Cm[6] = 0.0;
-    Cm[7] = 0.0;
-    Cm[8] = 0.0;
+    Cm[4] = planar_3r_R(0.0);
+    Cm[5] = planar_3r_R(0.0);
+    Cm[6] = planar_3r_R(0.0);
+    Cm[7] = planar_3r_R(0.0);
+    Cm[8] = planar_3r_R(0.0);
 }
 
 /* tool frame in {0}, 4 x 4 homogeneous transform.
@@ -367,20 +388,20 @@ static inline void planar_3r_forward_kinematics(const planar_3r_real q[3], plana
     const planar_3r_real x1 = s1 + s12;
     T[0] = c123;
     T[1] = -s123;
-    T[2] = 0.0;
-    T[3] = 0.5*x0;
+    T[2] = planar_3r_R(0.0);
+    T[3] = planar_3r_R(0.5)*x0;
     T[4] = s123;
     T[5] = c123;
-    T[6] = 0.0;
-    T[7] = 0.5*x1;
-    T[8] = 0.0;
-    T[9] = 0.0;
-    T[10] = 1.0;
-    T[11] = 0.0;
-    T[12] = 0.0;
-    T[13] = 0.0;
-    T[14] = 0.0;
-    T[15] = 1.0;
+    T[6] = planar_3r_R(0.0);
+    T[7] = planar_3r_R(0.5)*x1;
+    T[8] = planar_3r_R(0.0);
+    T[9] = planar_3r_R(0.0);
+    T[10] = planar_3r_R(1.0);
+    T[11] = planar_3r_R(0.0);
+    T[12] = planar_3r_R(0.0);
+    T[13] = planar_3r_R(0.0);
+    T[14] = planar_3r_R(0.0);
+    T[15] = planar_3r_R(1.0);
 }
 
 /* kinetic energy k = 1/2 qd^T M(q) qd.
@@ -390,10 +411,10 @@ static inline void planar_3r_kinetic_energy(const planar_3r_real q[3], const pla
 {
     const planar_3r_real c2 = planar_3r_cos(q[1]);
     const planar_3r_real x0 = qd[0]*qd[1];
-    const planar_3r_real x1 = 0.1*qd[2];
+    const planar_3r_real x1 = planar_3r_R(0.1)*qd[2];
     const planar_3r_real x2 = qd[0]*qd[0];
-    const planar_3r_real x3 = 0.825*c2;
-    k[0] = 0.05*qd[2]*qd[2] + 1.45*x2 + 0.925*x0 + 0.4625*qd[1]*qd[1] + qd[0]*x1 + qd[1]*x1 + x0*x3 + x2*x3;
+    const planar_3r_real x3 = planar_3r_R(0.825)*c2;
+    k[0] = planar_3r_R(0.05)*qd[2]*qd[2] + planar_3r_R(1.45)*x2 + planar_3r_R(0.925)*x0 + planar_3r_R(0.4625)*qd[1]*qd[1] + qd[0]*x1 + qd[1]*x1 + x0*x3 + x2*x3;
 }
 
 /* potential energy u = -sum m_i g^T P_Ci (reference 0).
@@ -403,7 +424,7 @@ static inline void planar_3r_potential_energy(const planar_3r_real q[3], planar_
 {
     const planar_3r_real s1 = planar_3r_sin(q[0]);
     const planar_3r_real s12 = planar_3r_sin(q[0] + q[1]);
-    u[0] = 16.17*s12 + 38.71*s1;
+    u[0] = planar_3r_R(16.17)*s12 + planar_3r_R(38.71)*s1;
 }
 
 /* regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.
@@ -419,18 +440,18 @@ static inline void planar_3r_regressor(const planar_3r_real q[3], const planar_3
     const planar_3r_real s3 = planar_3r_sin(q[2]);
     const planar_3r_real t0 = qd[0] + qd[1];
     const planar_3r_real t1 = qdd[0] + qdd[1];
-    const planar_3r_real x0 = 9.8*c1;
-    const planar_3r_real x1 = 0.5*qdd[0] + x0;
-    const planar_3r_real x2 = 9.8*s1;
-    const planar_3r_real x3 = -0.5*qd[0]*qd[0] + x2;
+    const planar_3r_real x0 = planar_3r_R(9.8)*c1;
+    const planar_3r_real x1 = planar_3r_R(0.5)*qdd[0] + x0;
+    const planar_3r_real x2 = planar_3r_R(9.8)*s1;
+    const planar_3r_real x3 = -planar_3r_R(0.5)*qd[0]*qd[0] + x2;
     const planar_3r_real t2 = c2*x3 + s2*x1;
     const planar_3r_real t3 = c2*x1 - s2*x3;
     const planar_3r_real t4 = qd[2] + t0;
     const planar_3r_real t5 = qdd[2] + t1;
-    const planar_3r_real x4 = 0.5*t1 + t3;
+    const planar_3r_real x4 = planar_3r_R(0.5)*t1 + t3;
     const planar_3r_real x5 = t0*t0;
     const planar_3r_real x6 = -t2;
-    const planar_3r_real x7 = -x6 - 0.5*x5;
+    const planar_3r_real x7 = -x6 - planar_3r_R(0.5)*x5;
     const planar_3r_real t6 = c3*x7 + s3*x4;
     const planar_3r_real t7 = c3*x4 - s3*x7;
     const planar_3r_real t8 = c3*t6 - s3*t7;
@@ -439,127 +460,127 @@ static inline void planar_3r_regressor(const planar_3r_real q[3], const planar_3
     const planar_3r_real t11 = -x5;
     const planar_3r_real t12 = c2*t11 - s2*t1;
     const planar_3r_real t13 = c2*t1 + s2*t11;
-    const planar_3r_real t14 = 0.5*t13 + t3;
-    const planar_3r_real t15 = 0.5*t12 + x6;
+    const planar_3r_real t14 = planar_3r_R(0.5)*t13 + t3;
+    const planar_3r_real t15 = planar_3r_R(0.5)*t12 + x6;
     const planar_3r_real t16 = c2*t9 + s2*t8;
-    const planar_3r_real x8 = 0.5*t9;
-    const planar_3r_real t17 = 0.5*t16 + x8;
+    const planar_3r_real x8 = planar_3r_R(0.5)*t9;
+    const planar_3r_real t17 = planar_3r_R(0.5)*t16 + x8;
     const planar_3r_real t18 = -t4*t4;
     const planar_3r_real t19 = c3*t18 - s3*t5;
     const planar_3r_real t20 = c3*t5 + s3*t18;
-    const planar_3r_real t21 = 0.5*t20 + t7;
+    const planar_3r_real t21 = planar_3r_R(0.5)*t20 + t7;
     const planar_3r_real t22 = c2*t19 - s2*t20;
     const planar_3r_real t23 = c2*t20 + s2*t19;
-    const planar_3r_real t24 = 0.5*t23 + t21;
+    const planar_3r_real t24 = planar_3r_R(0.5)*t23 + t21;
     const planar_3r_real x9 = -t6;
-    const planar_3r_real t25 = 0.5*t19 + x9;
-    const planar_3r_real t26 = 0.5*t22 + t25;
-    Y[0] = 0.0;
+    const planar_3r_real t25 = planar_3r_R(0.5)*t19 + x9;
+    const planar_3r_real t26 = planar_3r_R(0.5)*t22 + t25;
+    Y[0] = planar_3r_R(0.0);
     Y[1] = x0;
     Y[2] = -x2;
-    Y[3] = 0.0;
-    Y[4] = 0.0;
-    Y[5] = 0.0;
-    Y[6] = 0.0;
-    Y[7] = 0.0;
-    Y[8] = 0.0;
+    Y[3] = planar_3r_R(0.0);
+    Y[4] = planar_3r_R(0.0);
+    Y[5] = planar_3r_R(0.0);
+    Y[6] = planar_3r_R(0.0);
+    Y[7] = planar_3r_R(0.0);
+    Y[8] = planar_3r_R(0.0);
     Y[9] = qdd[0];
-    Y[10] = 0.5*t10;
+    Y[10] = planar_3r_R(0.5)*t10;
     Y[11] = t14;
     Y[12] = t15;
-    Y[13] = 0.0;
-    Y[14] = 0.0;
-    Y[15] = 0.0;
-    Y[16] = 0.0;
-    Y[17] = 0.0;
-    Y[18] = 0.0;
+    Y[13] = planar_3r_R(0.0);
+    Y[14] = planar_3r_R(0.0);
+    Y[15] = planar_3r_R(0.0);
+    Y[16] = planar_3r_R(0.0);
+    Y[17] = planar_3r_R(0.0);
+    Y[18] = planar_3r_R(0.0);
     Y[19] = t1;
     Y[20] = t17;
     Y[21] = t24;
     Y[22] = t26;
-    Y[23] = 0.0;
-    Y[24] = 0.0;
-    Y[25] = 0.0;
-    Y[26] = 0.0;
-    Y[27] = 0.0;
-    Y[28] = 0.0;
+    Y[23] = planar_3r_R(0.0);
+    Y[24] = planar_3r_R(0.0);
+    Y[25] = planar_3r_R(0.0);
+    Y[26] = planar_3r_R(0.0);
+    Y[27] = planar_3r_R(0.0);
+    Y[28] = planar_3r_R(0.0);
     Y[29] = t5;
     Y[30] = qd[0];
     Y[31] = planar_3r_sign(qd[0]);
-    Y[32] = 0.0;
-    Y[33] = 0.0;
-    Y[34] = 0.0;
-    Y[35] = 0.0;
-    Y[36] = 0.0;
-    Y[37] = 0.0;
-    Y[38] = 0.0;
-    Y[39] = 0.0;
-    Y[40] = 0.0;
-    Y[41] = 0.0;
-    Y[42] = 0.0;
-    Y[43] = 0.0;
-    Y[44] = 0.0;
-    Y[45] = 0.0;
-    Y[46] = 0.0;
+    Y[32] = planar_3r_R(0.0);
+    Y[33] = planar_3r_R(0.0);
+    Y[34] = planar_3r_R(0.0);
+    Y[35] = planar_3r_R(0.0);
+    Y[36] = planar_3r_R(0.0);
+    Y[37] = planar_3r_R(0.0);
+    Y[38] = planar_3r_R(0.0);
+    Y[39] = planar_3r_R(0.0);
+    Y[40] = planar_3r_R(0.0);
+    Y[41] = planar_3r_R(0.0);
+    Y[42] = planar_3r_R(0.0);
+    Y[43] = planar_3r_R(0.0);
+    Y[44] = planar_3r_R(0.0);
+    Y[45] = planar_3r_R(0.0);
+    Y[46] = planar_3r_R(0.0);
     Y[47] = t3;
     Y[48] = x6;
-    Y[49] = 0.0;
-    Y[50] = 0.0;
-    Y[51] = 0.0;
-    Y[52] = 0.0;
-    Y[53] = 0.0;
-    Y[54] = 0.0;
+    Y[49] = planar_3r_R(0.0);
+    Y[50] = planar_3r_R(0.0);
+    Y[51] = planar_3r_R(0.0);
+    Y[52] = planar_3r_R(0.0);
+    Y[53] = planar_3r_R(0.0);
+    Y[54] = planar_3r_R(0.0);
     Y[55] = t1;
     Y[56] = x8;
     Y[57] = t21;
     Y[58] = t25;
-    Y[59] = 0.0;
-    Y[60] = 0.0;
-    Y[61] = 0.0;
-    Y[62] = 0.0;
-    Y[63] = 0.0;
-    Y[64] = 0.0;
+    Y[59] = planar_3r_R(0.0);
+    Y[60] = planar_3r_R(0.0);
+    Y[61] = planar_3r_R(0.0);
+    Y[62] = planar_3r_R(0.0);
+    Y[63] = planar_3r_R(0.0);
+    Y[64] = planar_3r_R(0.0);
     Y[65] = t5;
-    Y[66] = 0.0;
-    Y[67] = 0.0;
+    Y[66] = planar_3r_R(0.0);
+    Y[67] = planar_3r_R(0.0);
     Y[68] = qd[1];
     Y[69] = planar_3r_sign(qd[1]);
-    Y[70] = 0.0;
-    Y[71] = 0.0;
-    Y[72] = 0.0;
-    Y[73] = 0.0;
-    Y[74] = 0.0;
-    Y[75] = 0.0;
-    Y[76] = 0.0;
-    Y[77] = 0.0;
-    Y[78] = 0.0;
-    Y[79] = 0.0;
-    Y[80] = 0.0;
-    Y[81] = 0.0;
-    Y[82] = 0.0;
-    Y[83] = 0.0;
-    Y[84] = 0.0;
-    Y[85] = 0.0;
-    Y[86] = 0.0;
-    Y[87] = 0.0;
-    Y[88] = 0.0;
-    Y[89] = 0.0;
-    Y[90] = 0.0;
-    Y[91] = 0.0;
-    Y[92] = 0.0;
+    Y[70] = planar_3r_R(0.0);
+    Y[71] = planar_3r_R(0.0);
+    Y[72] = planar_3r_R(0.0);
+    Y[73] = planar_3r_R(0.0);
+    Y[74] = planar_3r_R(0.0);
+    Y[75] = planar_3r_R(0.0);
+    Y[76] = planar_3r_R(0.0);
+    Y[77] = planar_3r_R(0.0);
+    Y[78] = planar_3r_R(0.0);
+    Y[79] = planar_3r_R(0.0);
+    Y[80] = planar_3r_R(0.0);
+    Y[81] = planar_3r_R(0.0);
+    Y[82] = planar_3r_R(0.0);
+    Y[83] = planar_3r_R(0.0);
+    Y[84] = planar_3r_R(0.0);
+    Y[85] = planar_3r_R(0.0);
+    Y[86] = planar_3r_R(0.0);
+    Y[87] = planar_3r_R(0.0);
+    Y[88] = planar_3r_R(0.0);
+    Y[89] = planar_3r_R(0.0);
+    Y[90] = planar_3r_R(0.0);
+    Y[91] = planar_3r_R(0.0);
+    Y[92] = planar_3r_R(0.0);
     Y[93] = t7;
     Y[94] = x9;
-    Y[95] = 0.0;
-    Y[96] = 0.0;
-    Y[97] = 0.0;
-    Y[98] = 0.0;
-    Y[99] = 0.0;
-    Y[100] = 0.0;
+    Y[95] = planar_3r_R(0.0);
+    Y[96] = planar_3r_R(0.0);
+    Y[97] = planar_3r_R(0.0);
+    Y[98] = planar_3r_R(0.0);
+    Y[99] = planar_3r_R(0.0);
+    Y[100] = planar_3r_R(0.0);
     Y[101] = t5;
-    Y[102] = 0.0;
-    Y[103] = 0.0;
-    Y[104] = 0.0;
-    Y[105] = 0.0;
+    Y[102] = planar_3r_R(0.0);
+    Y[103] = planar_3r_R(0.0);
+    Y[104] = planar_3r_R(0.0);
+    Y[105] = planar_3r_R(0.0);
     Y[106] = qd[2];
     Y[107] = planar_3r_sign(qd[2]);
 }
@@ -577,35 +598,35 @@ static inline void planar_3r_base_regressor(const planar_3r_real q[3], const pla
     const planar_3r_real s3 = planar_3r_sin(q[2]);
     const planar_3r_real t0 = qd[0] + qd[1];
     const planar_3r_real t1 = qdd[0] + qdd[1];
-    const planar_3r_real x0 = 9.8*c1;
-    const planar_3r_real x1 = 0.5*qdd[0] + x0;
-    const planar_3r_real x2 = 9.8*s1;
-    const planar_3r_real x3 = -0.5*qd[0]*qd[0] + x2;
+    const planar_3r_real x0 = planar_3r_R(9.8)*c1;
+    const planar_3r_real x1 = planar_3r_R(0.5)*qdd[0] + x0;
+    const planar_3r_real x2 = planar_3r_R(9.8)*s1;
+    const planar_3r_real x3 = -planar_3r_R(0.5)*qd[0]*qd[0] + x2;
     const planar_3r_real t2 = c2*x3 + s2*x1;
     const planar_3r_real t3 = c2*x1 - s2*x3;
     const planar_3r_real t4 = qd[2] + t0;
     const planar_3r_real t5 = qdd[2] + t1;
-    const planar_3r_real x4 = 0.5*t1 + t3;
+    const planar_3r_real x4 = planar_3r_R(0.5)*t1 + t3;
     const planar_3r_real x5 = t0*t0;
     const planar_3r_real x6 = -t2;
-    const planar_3r_real x7 = -x6 - 0.5*x5;
+    const planar_3r_real x7 = -x6 - planar_3r_R(0.5)*x5;
     const planar_3r_real t6 = c3*x7 + s3*x4;
     const planar_3r_real t7 = c3*x4 - s3*x7;
     const planar_3r_real t8 = -x5;
     const planar_3r_real t9 = c2*t8 - s2*t1;
     const planar_3r_real t10 = c2*t1 + s2*t8;
-    const planar_3r_real t11 = 0.5*t10 + t3;
-    const planar_3r_real t12 = 0.5*t9 - t2;
+    const planar_3r_real t11 = planar_3r_R(0.5)*t10 + t3;
+    const planar_3r_real t12 = planar_3r_R(0.5)*t9 - t2;
     const planar_3r_real t13 = -t4*t4;
     const planar_3r_real t14 = c3*t13 - s3*t5;
     const planar_3r_real t15 = c3*t5 + s3*t13;
-    const planar_3r_real t16 = 0.5*t15 + t7;
+    const planar_3r_real t16 = planar_3r_R(0.5)*t15 + t7;
     const planar_3r_real t17 = c2*t14 - s2*t15;
     const planar_3r_real t18 = c2*t15 + s2*t14;
-    const planar_3r_real t19 = 0.5*t18 + t16;
+    const planar_3r_real t19 = planar_3r_R(0.5)*t18 + t16;
     const planar_3r_real x8 = -t6;
-    const planar_3r_real t20 = 0.5*t14 + x8;
-    const planar_3r_real t21 = 0.5*t17 + t20;
+    const planar_3r_real t20 = planar_3r_R(0.5)*t14 + x8;
+    const planar_3r_real t21 = planar_3r_R(0.5)*t17 + t20;
     Yb[0] = x0;
     Yb[1] = -x2;
     Yb[2] = qdd[0];
@@ -617,38 +638,38 @@ static inline void planar_3r_base_regressor(const planar_3r_real q[3], const pla
     Yb[8] = t5;
     Yb[9] = qd[0];
     Yb[10] = planar_3r_sign(qd[0]);
-    Yb[11] = 0.0;
-    Yb[12] = 0.0;
-    Yb[13] = 0.0;
-    Yb[14] = 0.0;
-    Yb[15] = 0.0;
-    Yb[16] = 0.0;
-    Yb[17] = 0.0;
+    Yb[11] = planar_3r_R(0.0);
+    Yb[12] = planar_3r_R(0.0);
+    Yb[13] = planar_3r_R(0.0);
+    Yb[14] = planar_3r_R(0.0);
+    Yb[15] = planar_3r_R(0.0);
+    Yb[16] = planar_3r_R(0.0);
+    Yb[17] = planar_3r_R(0.0);
     Yb[18] = t3;
     Yb[19] = x6;
     Yb[20] = t1;
     Yb[21] = t16;
     Yb[22] = t20;
     Yb[23] = t5;
-    Yb[24] = 0.0;
-    Yb[25] = 0.0;
+    Yb[24] = planar_3r_R(0.0);
+    Yb[25] = planar_3r_R(0.0);
     Yb[26] = qd[1];
     Yb[27] = planar_3r_sign(qd[1]);
-    Yb[28] = 0.0;
-    Yb[29] = 0.0;
-    Yb[30] = 0.0;
-    Yb[31] = 0.0;
-    Yb[32] = 0.0;
-    Yb[33] = 0.0;
-    Yb[34] = 0.0;
-    Yb[35] = 0.0;
+    Yb[28] = planar_3r_R(0.0);
+    Yb[29] = planar_3r_R(0.0);
+    Yb[30] = planar_3r_R(0.0);
+    Yb[31] = planar_3r_R(0.0);
+    Yb[32] = planar_3r_R(0.0);
+    Yb[33] = planar_3r_R(0.0);
+    Yb[34] = planar_3r_R(0.0);
+    Yb[35] = planar_3r_R(0.0);
     Yb[36] = t7;
     Yb[37] = x8;
     Yb[38] = t5;
-    Yb[39] = 0.0;
-    Yb[40] = 0.0;
-    Yb[41] = 0.0;
-    Yb[42] = 0.0;
+    Yb[39] = planar_3r_R(0.0);
+    Yb[40] = planar_3r_R(0.0);
+    Yb[41] = planar_3r_R(0.0);
+    Yb[42] = planar_3r_R(0.0);
     Yb[43] = qd[2];
     Yb[44] = planar_3r_sign(qd[2]);
 }
@@ -658,21 +679,21 @@ static inline void planar_3r_base_regressor(const planar_3r_real q[3], const pla
  */
 static inline void planar_3r_base_parameters(planar_3r_real pb[15])
 {
-    pb[0] = 3.95;
-    pb[1] = 0.0;
-    pb[2] = 1.975;
-    pb[3] = 1.65;
-    pb[4] = 0.0;
-    pb[5] = 0.825;
-    pb[6] = 0.0;
-    pb[7] = 0.0;
-    pb[8] = 0.1;
-    pb[9] = 0.0;
-    pb[10] = 0.0;
-    pb[11] = 0.0;
-    pb[12] = 0.0;
-    pb[13] = 0.0;
-    pb[14] = 0.0;
+    pb[0] = planar_3r_R(3.95);
+    pb[1] = planar_3r_R(0.0);
+    pb[2] = planar_3r_R(1.975);
+    pb[3] = planar_3r_R(1.65);
+    pb[4] = planar_3r_R(0.0);
+    pb[5] = planar_3r_R(0.825);
+    pb[6] = planar_3r_R(0.0);
+    pb[7] = planar_3r_R(0.0);
+    pb[8] = planar_3r_R(0.1);
+    pb[9] = planar_3r_R(0.0);
+    pb[10] = planar_3r_R(0.0);
+    pb[11] = planar_3r_R(0.0);
+    pb[12] = planar_3r_R(0.0);
+    pb[13] = planar_3r_R(0.0);
+    pb[14] = planar_3r_R(0.0);
 }
 
 #ifdef __cplusplus

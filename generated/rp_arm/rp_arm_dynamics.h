@@ -9,7 +9,8 @@
  *   structure:   no number changed (tolerance 1e-09); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
- * Scalar type rp_arm_real is double, or float when RP_ARM_USE_FLOAT is defined.
+ * Scalar type rp_arm_real is double, or float when RP_ARM_USE_FLOAT is defined;
+ * literals are written rp_arm_R(0.5), of that type.
  * Arrays are flat; matrices are row-major. Joint variables are q1..q2
  * (theta for revolute, d for prismatic joints), SI units, radians.
  * Runtime and symbolic parameters are fields of rp_arm_params; rp_arm_params_default()
@@ -60,33 +61,53 @@
 #define RP_ARM_DOF 2
 #define rp_arm_DOF RP_ARM_DOF
 
-#if defined(RP_ARM_USE_FLOAT) || defined(rp_arm_USE_FLOAT)
-typedef float rp_arm_real;
-#define rp_arm_sin sinf
-#define rp_arm_cos cosf
-#define rp_arm_tan tanf
-#define rp_arm_sqrt sqrtf
-#define rp_arm_fabs fabsf
-#define rp_arm_pow powf
-#else
-typedef double rp_arm_real;
+#if defined(RP_ARM_REAL)
+/* C++: a scalar type of the including program (automatic differentiation, intervals, an
+ * operation counter), constructible from a double; sin, cos, tan, sqrt, fabs, pow, sign and
+ * isfinite of it are found by argument-dependent lookup (include <cmath> first) */
+typedef RP_ARM_REAL rp_arm_real;
+#define rp_arm_R(x) rp_arm_real(x)
 #define rp_arm_sin sin
 #define rp_arm_cos cos
 #define rp_arm_tan tan
 #define rp_arm_sqrt sqrt
 #define rp_arm_fabs fabs
 #define rp_arm_pow pow
+#define rp_arm_sign sign
+#define rp_arm_isfinite isfinite
+#elif defined(RP_ARM_USE_FLOAT) || defined(rp_arm_USE_FLOAT)
+typedef float rp_arm_real;
+#define rp_arm_R(x) x##f /* a literal of the scalar type */
+#define rp_arm_sin sinf
+#define rp_arm_cos cosf
+#define rp_arm_tan tanf
+#define rp_arm_sqrt sqrtf
+#define rp_arm_fabs fabsf
+#define rp_arm_pow powf
+#define rp_arm_isfinite isfinite
+#else
+typedef double rp_arm_real;
+#define rp_arm_R(x) x
+#define rp_arm_sin sin
+#define rp_arm_cos cos
+#define rp_arm_tan tan
+#define rp_arm_sqrt sqrt
+#define rp_arm_fabs fabs
+#define rp_arm_pow pow
+#define rp_arm_isfinite isfinite
 #endif
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
+#ifndef RP_ARM_REAL
 /* sgn(x) of Coulomb friction (6.111): -1, 0 or 1 */
 static inline rp_arm_real rp_arm_sign(rp_arm_real x)
 {
     return (rp_arm_real)((x > 0) - (x < 0));
 }
+#endif
 
 /* a quiet NaN (the outputs of a failed call) */
 static inline rp_arm_real rp_arm_nan_(void)
@@ -99,7 +120,7 @@ static inline int rp_arm_finite_(const rp_arm_real *x, int n)
 {
     int i;
     for (i = 0; i < n; ++i)
-        if (!isfinite(x[i]))
+        if (!rp_arm_isfinite(x[i]))
             return 0;
     return 1;
 }
@@ -171,7 +192,7 @@ static inline void rp_arm_inverse_dynamics(const rp_arm_real q[2], const rp_arm_
     const rp_arm_real t2 = -p->l1*qdd[0] + t0;
     const rp_arm_real t3 = p->m1*t2;
     const rp_arm_real t4 = p->Izz1*qdd[0];
-    const rp_arm_real t5 = -q[1]*qdd[0] - 2.0*qd[0]*qd[1] + t0;
+    const rp_arm_real t5 = -q[1]*qdd[0] - rp_arm_R(2.0)*qd[0]*qd[1] + t0;
     const rp_arm_real t6 = qdd[1] - q[1]*qd[0]*qd[0] + t1;
     const rp_arm_real t7 = p->m2*t5;
     const rp_arm_real t8 = p->m2*t6;
@@ -200,25 +221,25 @@ static inline int rp_arm_forward_dynamics(const rp_arm_real q[2], const rp_arm_r
     const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
     const rp_arm_real t2 = p->m1*t0;
-    const rp_arm_real t3 = -2.0*qd[0]*qd[1] + t0;
+    const rp_arm_real t3 = -rp_arm_R(2.0)*qd[0]*qd[1] + t0;
     const rp_arm_real t4 = -q[1]*qd[0]*qd[0] + t1;
     const rp_arm_real t5 = p->m2*t3;
     const rp_arm_real t6 = p->m2*t4;
     const rp_arm_real t7 = -p->l1*t2 - q[1]*t5;
     const rp_arm_real t8 = p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1 + p->m2*q[1]*q[1];
     M[0] = t8;
-    M[1] = 0.0;
+    M[1] = rp_arm_R(0.0);
     M[2] = M[1];
     M[3] = p->m2;
     h[0] = t7;
     h[1] = t6;
     {
         const rp_arm_real d0 = M[0];
-        const rp_arm_real r0 = 1.0/d0;
+        const rp_arm_real r0 = rp_arm_R(1.0)/d0;
         const rp_arm_real l1_0 = M[1]*r0;
         const rp_arm_real e1_0 = d0*l1_0;
         const rp_arm_real d1 = M[3] - e1_0*l1_0;
-        const rp_arm_real r1 = 1.0/d1;
+        const rp_arm_real r1 = rp_arm_R(1.0)/d1;
         const rp_arm_real z0 = tau[0] - h[0];
         const rp_arm_real z1 = tau[1] - h[1] - l1_0*z0;
         const rp_arm_real x_1 = r1*z1;
@@ -252,7 +273,7 @@ static inline void rp_arm_inverse_dynamics_wrench(const rp_arm_real q[2], const 
     const rp_arm_real t2 = -p->l1*qdd[0] + t0;
     const rp_arm_real t3 = p->m1*t2;
     const rp_arm_real t4 = p->Izz1*qdd[0];
-    const rp_arm_real t5 = -q[1]*qdd[0] - 2.0*qd[0]*qd[1] + t0;
+    const rp_arm_real t5 = -q[1]*qdd[0] - rp_arm_R(2.0)*qd[0]*qd[1] + t0;
     const rp_arm_real t6 = qdd[1] - q[1]*qd[0]*qd[0] + t1;
     const rp_arm_real t7 = p->m2*t5;
     const rp_arm_real t8 = p->m2*t6;
@@ -270,7 +291,7 @@ static inline void rp_arm_mass_matrix(const rp_arm_real q[2], const rp_arm_param
 {
     const rp_arm_real t0 = p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1 + p->m2*q[1]*q[1];
     M[0] = t0;
-    M[1] = 0.0;
+    M[1] = rp_arm_R(0.0);
     M[2] = M[1];
     M[3] = p->m2;
 }
@@ -285,14 +306,14 @@ static inline void rp_arm_dynamics_terms(const rp_arm_real q[2], const rp_arm_re
     const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
     const rp_arm_real t2 = p->m1*t0;
-    const rp_arm_real t3 = -2.0*qd[0]*qd[1] + t0;
+    const rp_arm_real t3 = -rp_arm_R(2.0)*qd[0]*qd[1] + t0;
     const rp_arm_real t4 = -q[1]*qd[0]*qd[0] + t1;
     const rp_arm_real t5 = p->m2*t3;
     const rp_arm_real t6 = p->m2*t4;
     const rp_arm_real t7 = -p->l1*t2 - q[1]*t5;
     const rp_arm_real t8 = p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1 + p->m2*q[1]*q[1];
     M[0] = t8;
-    M[1] = 0.0;
+    M[1] = rp_arm_R(0.0);
     M[2] = M[1];
     M[3] = p->m2;
     h[0] = t7;
@@ -305,7 +326,7 @@ static inline void rp_arm_dynamics_terms(const rp_arm_real q[2], const rp_arm_re
 static inline void rp_arm_velocity_terms(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_params *p, rp_arm_real V[2])
 {
     const rp_arm_real x0 = p->m2*q[1];
-    V[0] = 2.0*qd[0]*qd[1]*x0;
+    V[0] = rp_arm_R(2.0)*qd[0]*qd[1]*x0;
     V[1] = -qd[0]*qd[0]*x0;
 }
 
@@ -332,8 +353,8 @@ static inline void rp_arm_friction_terms(const rp_arm_real qd[2], const rp_arm_p
 {
     (void)qd;
     (void)p;
-    F[0] = 0.0;
-    F[1] = 0.0;
+    F[0] = rp_arm_R(0.0);
+    F[1] = rp_arm_R(0.0);
 }
 
 /* Coriolis coefficients B(q), n x n(n-1)/2, columns (1,2).
@@ -341,9 +362,9 @@ static inline void rp_arm_friction_terms(const rp_arm_real qd[2], const rp_arm_p
  */
 static inline void rp_arm_coriolis_coefficients(const rp_arm_real q[2], const rp_arm_params *p, rp_arm_real B[2])
 {
-    const rp_arm_real t0 = 2.0*p->m2*q[1];
+    const rp_arm_real t0 = rp_arm_R(2.0)*p->m2*q[1];
     B[0] = t0;
-    B[1] = 0.0;
+    B[1] = rp_arm_R(0.0);
 }
 
 /* centrifugal coefficients C(q), n x n.
@@ -352,10 +373,10 @@ static inline void rp_arm_coriolis_coefficients(const rp_arm_real q[2], const rp
 static inline void rp_arm_centrifugal_coefficients(const rp_arm_real q[2], const rp_arm_params *p, rp_arm_real C[4])
 {
     const rp_arm_real t0 = -p->m2*q[1];
-    C[0] = 0.0;
-    C[1] = 0.0;
+    C[0] = rp_arm_R(0.0);
+    C[1] = rp_arm_R(0.0);
     C[2] = t0;
-    C[3] = 0.0;
+    C[3] = rp_arm_R(0.0);
 }
 
 /* Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
@@ -368,7 +389,7 @@ static inline void rp_arm_coriolis_matrix(const rp_arm_real q[2], const rp_arm_r
     Cm[0] = qd[1]*x0;
     Cm[1] = x1;
     Cm[2] = -x1;
-    Cm[3] = 0.0;
+    Cm[3] = rp_arm_R(0.0);
 }
 
 /* tool frame in {0}, 4 x 4 homogeneous transform.
@@ -380,21 +401,21 @@ static inline void rp_arm_forward_kinematics(const rp_arm_real q[2], const rp_ar
     const rp_arm_real c1 = rp_arm_cos(q[0]);
     const rp_arm_real s1 = rp_arm_sin(q[0]);
     T[0] = s1;
-    T[1] = 0.0;
+    T[1] = rp_arm_R(0.0);
     T[2] = c1;
     T[3] = q[1]*c1;
     T[4] = -c1;
-    T[5] = 0.0;
+    T[5] = rp_arm_R(0.0);
     T[6] = s1;
     T[7] = q[1]*s1;
-    T[8] = 0.0;
-    T[9] = -1.0;
-    T[10] = 0.0;
-    T[11] = 0.0;
-    T[12] = 0.0;
-    T[13] = 0.0;
-    T[14] = 0.0;
-    T[15] = 1.0;
+    T[8] = rp_arm_R(0.0);
+    T[9] = -rp_arm_R(1.0);
+    T[10] = rp_arm_R(0.0);
+    T[11] = rp_arm_R(0.0);
+    T[12] = rp_arm_R(0.0);
+    T[13] = rp_arm_R(0.0);
+    T[14] = rp_arm_R(0.0);
+    T[15] = rp_arm_R(1.0);
 }
 
 /* kinetic energy k = 1/2 qd^T M(q) qd.
@@ -404,7 +425,7 @@ static inline void rp_arm_kinetic_energy(const rp_arm_real q[2], const rp_arm_re
 {
     const rp_arm_real t0 = p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1 + p->m2*q[1]*q[1];
     const rp_arm_real x0 = p->m2*qd[1]*qd[1] + qd[0]*qd[0]*t0;
-    k[0] = 0.5*x0;
+    k[0] = rp_arm_R(0.5)*x0;
 }
 
 /* potential energy u = -sum m_i g^T P_Ci (reference 0).
@@ -428,59 +449,59 @@ static inline void rp_arm_regressor(const rp_arm_real q[2], const rp_arm_real qd
     const rp_arm_real t1 = p->g*s1;
     const rp_arm_real x0 = -t0;
     const rp_arm_real x1 = q[1]*qdd[0];
-    const rp_arm_real t2 = -x0 - x1 - 2.0*qd[0]*qd[1];
+    const rp_arm_real t2 = -x0 - x1 - rp_arm_R(2.0)*qd[0]*qd[1];
     const rp_arm_real x2 = qd[0]*qd[0];
     const rp_arm_real t3 = qdd[1] - q[1]*x2 + t1;
     const rp_arm_real t4 = -x2;
     const rp_arm_real t5 = -q[1]*t2;
     const rp_arm_real t6 = -q[1]*t4 + t3;
     const rp_arm_real t7 = -t2 + x1;
-    Y[0] = 0.0;
+    Y[0] = rp_arm_R(0.0);
     Y[1] = t1;
     Y[2] = x0;
-    Y[3] = 0.0;
-    Y[4] = 0.0;
-    Y[5] = 0.0;
-    Y[6] = 0.0;
-    Y[7] = 0.0;
-    Y[8] = 0.0;
+    Y[3] = rp_arm_R(0.0);
+    Y[4] = rp_arm_R(0.0);
+    Y[5] = rp_arm_R(0.0);
+    Y[6] = rp_arm_R(0.0);
+    Y[7] = rp_arm_R(0.0);
+    Y[8] = rp_arm_R(0.0);
     Y[9] = qdd[0];
     Y[10] = t5;
     Y[11] = t6;
-    Y[12] = 0.0;
+    Y[12] = rp_arm_R(0.0);
     Y[13] = t7;
-    Y[14] = 0.0;
-    Y[15] = 0.0;
-    Y[16] = 0.0;
+    Y[14] = rp_arm_R(0.0);
+    Y[15] = rp_arm_R(0.0);
+    Y[16] = rp_arm_R(0.0);
     Y[17] = qdd[0];
-    Y[18] = 0.0;
-    Y[19] = 0.0;
+    Y[18] = rp_arm_R(0.0);
+    Y[19] = rp_arm_R(0.0);
     Y[20] = qd[0];
     Y[21] = rp_arm_sign(qd[0]);
-    Y[22] = 0.0;
-    Y[23] = 0.0;
-    Y[24] = 0.0;
-    Y[25] = 0.0;
-    Y[26] = 0.0;
-    Y[27] = 0.0;
-    Y[28] = 0.0;
-    Y[29] = 0.0;
-    Y[30] = 0.0;
-    Y[31] = 0.0;
-    Y[32] = 0.0;
-    Y[33] = 0.0;
+    Y[22] = rp_arm_R(0.0);
+    Y[23] = rp_arm_R(0.0);
+    Y[24] = rp_arm_R(0.0);
+    Y[25] = rp_arm_R(0.0);
+    Y[26] = rp_arm_R(0.0);
+    Y[27] = rp_arm_R(0.0);
+    Y[28] = rp_arm_R(0.0);
+    Y[29] = rp_arm_R(0.0);
+    Y[30] = rp_arm_R(0.0);
+    Y[31] = rp_arm_R(0.0);
+    Y[32] = rp_arm_R(0.0);
+    Y[33] = rp_arm_R(0.0);
     Y[34] = t3;
     Y[35] = qdd[0];
-    Y[36] = 0.0;
+    Y[36] = rp_arm_R(0.0);
     Y[37] = t4;
-    Y[38] = 0.0;
-    Y[39] = 0.0;
-    Y[40] = 0.0;
-    Y[41] = 0.0;
-    Y[42] = 0.0;
-    Y[43] = 0.0;
-    Y[44] = 0.0;
-    Y[45] = 0.0;
+    Y[38] = rp_arm_R(0.0);
+    Y[39] = rp_arm_R(0.0);
+    Y[40] = rp_arm_R(0.0);
+    Y[41] = rp_arm_R(0.0);
+    Y[42] = rp_arm_R(0.0);
+    Y[43] = rp_arm_R(0.0);
+    Y[44] = rp_arm_R(0.0);
+    Y[45] = rp_arm_R(0.0);
     Y[46] = qd[1];
     Y[47] = rp_arm_sign(qd[1]);
 }
@@ -496,7 +517,7 @@ static inline void rp_arm_base_regressor(const rp_arm_real q[2], const rp_arm_re
     const rp_arm_real t1 = p->g*s1;
     const rp_arm_real x0 = -t0;
     const rp_arm_real x1 = q[1]*qdd[0];
-    const rp_arm_real t2 = -x0 - x1 - 2.0*qd[0]*qd[1];
+    const rp_arm_real t2 = -x0 - x1 - rp_arm_R(2.0)*qd[0]*qd[1];
     const rp_arm_real x2 = qd[0]*qd[0];
     const rp_arm_real t3 = qdd[1] - q[1]*x2 + t1;
     const rp_arm_real t4 = -x2;
@@ -511,16 +532,16 @@ static inline void rp_arm_base_regressor(const rp_arm_real q[2], const rp_arm_re
     Yb[5] = t7;
     Yb[6] = qd[0];
     Yb[7] = rp_arm_sign(qd[0]);
-    Yb[8] = 0.0;
-    Yb[9] = 0.0;
-    Yb[10] = 0.0;
-    Yb[11] = 0.0;
-    Yb[12] = 0.0;
+    Yb[8] = rp_arm_R(0.0);
+    Yb[9] = rp_arm_R(0.0);
+    Yb[10] = rp_arm_R(0.0);
+    Yb[11] = rp_arm_R(0.0);
+    Yb[12] = rp_arm_R(0.0);
     Yb[13] = t3;
     Yb[14] = qdd[0];
     Yb[15] = t4;
-    Yb[16] = 0.0;
-    Yb[17] = 0.0;
+    Yb[16] = rp_arm_R(0.0);
+    Yb[17] = rp_arm_R(0.0);
     Yb[18] = qd[1];
     Yb[19] = rp_arm_sign(qd[1]);
 }
@@ -530,16 +551,16 @@ static inline void rp_arm_base_regressor(const rp_arm_real q[2], const rp_arm_re
  */
 static inline void rp_arm_base_parameters(const rp_arm_params *p, rp_arm_real pb[10])
 {
-    pb[0] = 0.0;
+    pb[0] = rp_arm_R(0.0);
     pb[1] = p->l1*p->m1;
     pb[2] = p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1;
     pb[3] = p->m2;
-    pb[4] = 0.0;
-    pb[5] = 0.0;
-    pb[6] = 0.0;
-    pb[7] = 0.0;
-    pb[8] = 0.0;
-    pb[9] = 0.0;
+    pb[4] = rp_arm_R(0.0);
+    pb[5] = rp_arm_R(0.0);
+    pb[6] = rp_arm_R(0.0);
+    pb[7] = rp_arm_R(0.0);
+    pb[8] = rp_arm_R(0.0);
+    pb[9] = rp_arm_R(0.0);
 }
 
 #pragma pop_macro("g")

@@ -50,15 +50,15 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   jacobian                             (6.95), (5.66)
                                        131 mul, 73 add, 0 div, calls: cos 5, sin 5
   cartesian_mass_matrix                (6.99)
-                                       206 mul, 119 add, 0 div, calls: cos 5, sin 5
+                                       1119 mul, 947 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1
   cartesian_velocity_terms             (6.99)
-                                       1066 mul, 730 add, 0 div, calls: cos 5, sin 5
+                                       1655 mul, 1240 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1
   cartesian_gravity_terms              (6.99)
-                                       149 mul, 80 add, 0 div, calls: cos 5, sin 5
+                                       666 mul, 512 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1
   cartesian_coriolis_coefficients      (6.105)-(6.106)
-                                       1597 mul, 1244 add, 0 div, calls: cos 5, sin 5
+                                       3158 mul, 2810 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1
   cartesian_centrifugal_coefficients   (6.105), (6.107)
-                                       615 mul, 360 add, 0 div, calls: cos 5, sin 5
+                                       1528 mul, 1224 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1
   regressor                            (6.45)-(6.53) linear in pi, (6.112)
                                        484 mul, 317 add, 0 div, calls: cos 4, sign 6, sin 4
   base_regressor                       (6.45)-(6.53) linear in the base parameters
@@ -5652,7 +5652,7 @@ def jacobian(q, params=None):
 def cartesian_mass_matrix(q, params=None):
     """Cartesian mass matrix Mx = J^-T M J^-1 (numeric solve).
 
-    (6.99); 206 mul, 119 add, 0 div, calls: cos 5, sin 5.
+    (6.99); 1119 mul, 947 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -5939,7 +5939,7 @@ def cartesian_mass_matrix(q, params=None):
 def cartesian_velocity_terms(q, qd, params=None):
     """Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd) (numeric solve).
 
-    (6.99); 1066 mul, 730 add, 0 div, calls: cos 5, sin 5.
+    (6.99); 1655 mul, 1240 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -6637,7 +6637,7 @@ def cartesian_velocity_terms(q, qd, params=None):
 def cartesian_gravity_terms(q, params=None):
     """Cartesian gravity terms Gx = J^-T G (numeric solve).
 
-    (6.99); 149 mul, 80 add, 0 div, calls: cos 5, sin 5.
+    (6.99); 666 mul, 512 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -6819,7 +6819,7 @@ def cartesian_gravity_terms(q, params=None):
 def cartesian_coriolis_coefficients(q, params=None):
     """Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2] (numeric solve).
 
-    (6.105)-(6.106); 1597 mul, 1244 add, 0 div, calls: cos 5, sin 5.
+    (6.105)-(6.106); 3158 mul, 2810 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -8860,7 +8860,7 @@ def cartesian_coriolis_coefficients(q, params=None):
 def cartesian_centrifugal_coefficients(q, params=None):
     """Cartesian centrifugal coefficients Cx (numeric solve).
 
-    (6.105), (6.107); 615 mul, 360 add, 0 div, calls: cos 5, sin 5.
+    (6.105), (6.107); 1528 mul, 1224 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)

@@ -50,15 +50,15 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   jacobian                             (6.95), (5.66)
                                        87 mul, 55 add, 0 div, calls: cos 5, sin 5
   cartesian_mass_matrix                (6.99)
-                                       190 mul, 126 add, 0 div, calls: cos 6, sin 6
+                                       1103 mul, 954 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1
   cartesian_velocity_terms             (6.99)
-                                       576 mul, 413 add, 0 div, calls: cos 6, sin 6
+                                       1165 mul, 923 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1
   cartesian_gravity_terms              (6.99)
-                                       104 mul, 64 add, 0 div, calls: cos 5, sin 5
+                                       621 mul, 496 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1
   cartesian_coriolis_coefficients      (6.105)-(6.106)
-                                       1519 mul, 1348 add, 0 div, calls: cos 6, sin 6
+                                       3080 mul, 2914 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1
   cartesian_centrifugal_coefficients   (6.105), (6.107)
-                                       578 mul, 387 add, 0 div, calls: cos 6, sin 6
+                                       1491 mul, 1251 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1
   regressor                            (6.45)-(6.53) linear in pi, (6.112)
                                        774 mul, 526 add, 0 div, calls: cos 5, sign 6, sin 5
   base_regressor                       (6.45)-(6.53) linear in the base parameters
@@ -6882,7 +6882,7 @@ def jacobian(q, params=None):
 def cartesian_mass_matrix(q, params=None):
     """Cartesian mass matrix Mx = J^-T M J^-1 (numeric solve).
 
-    (6.99); 190 mul, 126 add, 0 div, calls: cos 6, sin 6.
+    (6.99); 1103 mul, 954 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -7200,7 +7200,7 @@ def cartesian_mass_matrix(q, params=None):
 def cartesian_velocity_terms(q, qd, params=None):
     """Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd) (numeric solve).
 
-    (6.99); 576 mul, 413 add, 0 div, calls: cos 6, sin 6.
+    (6.99); 1165 mul, 923 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -7861,7 +7861,7 @@ def cartesian_velocity_terms(q, qd, params=None):
 def cartesian_gravity_terms(q, params=None):
     """Cartesian gravity terms Gx = J^-T G (numeric solve).
 
-    (6.99); 104 mul, 64 add, 0 div, calls: cos 5, sin 5.
+    (6.99); 621 mul, 496 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -8045,7 +8045,7 @@ def cartesian_gravity_terms(q, params=None):
 def cartesian_coriolis_coefficients(q, params=None):
     """Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2] (numeric solve).
 
-    (6.105)-(6.106); 1519 mul, 1348 add, 0 div, calls: cos 6, sin 6.
+    (6.105)-(6.106); 3080 mul, 2914 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -10419,7 +10419,7 @@ def cartesian_coriolis_coefficients(q, params=None):
 def cartesian_centrifugal_coefficients(q, params=None):
     """Cartesian centrifugal coefficients Cx (numeric solve).
 
-    (6.105), (6.107); 578 mul, 387 add, 0 div, calls: cos 6, sin 6.
+    (6.105), (6.107); 1491 mul, 1251 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)

@@ -45,6 +45,10 @@ class _Arithmetic:
     def _call(self, name: str, arg: str) -> str:  # pragma: no cover - overridden
         raise NotImplementedError
 
+    def _literal(self, x) -> str:
+        """A number of the generated code (the C printer gives it the scalar type)."""
+        return literal(x)
+
     # -- atoms ------------------------------------------------------------------
     def _print_Symbol(self, expr):
         try:
@@ -53,7 +57,7 @@ class _Arithmetic:
             raise KeyError(f"no name for symbol {expr}") from None
 
     def _print_Integer(self, expr):
-        return literal(expr)
+        return self._literal(expr)
 
     _print_Rational = _print_Integer
     _print_Float = _print_Integer
@@ -63,7 +67,7 @@ class _Arithmetic:
     _print_Half = _print_Integer
 
     def _print_Pi(self, expr):
-        return literal(sp.pi)
+        return self._literal(sp.pi)
 
     # -- arithmetic ---------------------------------------------------------------
     def _print_Add(self, expr, order=None):
@@ -84,8 +88,8 @@ class _Arithmetic:
 
     def _print_Mul(self, expr):
         negative, coeff, num, den = split_mul(expr)
-        items = ([literal(coeff)] if coeff is not None else []) + [self._item(f) for f in num]
-        text = "*".join(items) if items else literal(1)
+        items = ([self._literal(coeff)] if coeff is not None else []) + [self._item(f) for f in num]
+        text = "*".join(items) if items else self._literal(1)
         if den:
             if len(den) == 1 and not (den[0].is_Add or (den[0].is_Pow and power_kind(den[0]) == "mul")):
                 text += "/" + self._print(den[0])
@@ -103,7 +107,8 @@ class _Arithmetic:
             inner = base if expr.exp == -1 else sp.Pow(base, -expr.exp, evaluate=False)
             text = self._print(inner)
             simple = inner.is_Atom or isinstance(inner, sp.Function) or (inner.is_Pow and power_kind(inner) == "sqrt")
-            return f"{literal(1)}/{text}" if simple else f"{literal(1)}/({text})"
+            one = self._literal(1)
+            return f"{one}/{text}" if simple else f"{one}/({text})"
         if kind == "sqrt":
             return self._call("sqrt", self._print(base))
         return self._call("pow", f"{self._print(base)}, {self._print(expr.exp)}")
@@ -135,6 +140,14 @@ class CPrinter(_Arithmetic, C99CodePrinter):
 
     def _call(self, name: str, arg: str) -> str:
         return f"{self.prefix}_{name}({arg})"
+
+    def _literal(self, x) -> str:
+        """``PREFIX_R(0.5)``: the literal in the scalar type (``0.5f`` under ``PREFIX_USE_FLOAT``),
+        so a float build computes in float throughout."""
+        text = literal(x)
+        if text.startswith("-"):
+            return f"-{self.prefix}_R({text[1:]})"
+        return f"{self.prefix}_R({text})"
 
 
 class NumpyPrinter(_Arithmetic, NumPyPrinter):

@@ -9,6 +9,7 @@ into local arrays and finish with a small numeric solve (``post``).
 
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
@@ -81,14 +82,55 @@ class FunctionSpec:
     status_doc: str = "at a singular configuration (|det J| < SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN)"
 
     def ops(self) -> OpCount:
+        """The arithmetic that executes: the programs, the numeric finishing step of composed
+        Cartesian forms (the header's ``NAME_invert_`` and ``NAME_matmul_``) and the ``fabs``
+        of the singularity test."""
         total = self.program.ops()
         if self.solve is not None:
             total += self.solve.ops()
+        if self.check is not None:
+            total += OpCount(calls=Counter({"fabs": 1}))
+        if self.post is not None:
+            total += post_ops(self.post, self.locals[0].rows, self.outputs[0].cols)
         return total
 
     @property
     def temporaries(self) -> int:
         return len(self.program.assignments) + (len(self.solve.assignments) if self.solve is not None else 0)
+
+
+def invert_ops(n: int) -> OpCount:
+    """The arithmetic of the header's ``NAME_invert_`` (Gauss–Jordan with partial pivoting and the
+    scale-free singularity test) for an n × n matrix, as it executes: ‖A‖_F² (n² mul and add),
+    (‖A‖_F/√n)^n (one sqrt and div, n mul), per pivot the determinant update, one division, the row
+    scaled (2n mul) and n − 1 rows eliminated (2n mul and add each), the pivot search's fabs
+    calls, and the final fabs and product with the tolerance."""
+    return OpCount(mul=n * n + n + n * (1 + 2 * n + 2 * n * (n - 1)) + 1, add=n * n + n * (n - 1) * 2 * n,
+                   div=1 + n, calls=Counter({"sqrt": 1, "fabs": n * (n - 1) + 1}))
+
+
+def matmul_ops(r: int, k: int, c: int) -> OpCount:
+    """``NAME_matmul_`` of an r × k by a k × c matrix: k multiply-adds per entry (from s = 0)."""
+    return OpCount(mul=r * k * c, add=r * k * c)
+
+
+def post_ops(post: str, n: int, cols: int) -> OpCount:
+    """The numeric finishing step of a composed Cartesian function (the template's ``post``)."""
+    total = invert_ops(n)
+    if post == "Mx":  # J^-T (M J^-1)
+        total += matmul_ops(n, n, n)
+        total += matmul_ops(n, n, n)
+    elif post == "Gx":  # J^-T G
+        total += matmul_ops(n, n, 1)
+    elif post == "Vx":  # J^-T (V - M J^-1 Jdot qd)
+        for _ in range(3):
+            total += matmul_ops(n, n, 1)
+        total += OpCount(add=n)
+    else:  # Bx, Cx: B - M J^-1 H (6.105)
+        total += matmul_ops(n, n, cols)
+        total += matmul_ops(n, n, cols)
+        total += OpCount(add=n * cols)
+    return total
 
 
 def _total(c: OpCount) -> int:

@@ -40,6 +40,8 @@ __all__ = [
 
 C_FLAGS = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2"]
 CXX_FLAGS = ["-std=c++17", "-Wall", "-Wextra", "-Werror"]
+#: a float build must compute in float: no double literal or promotion anywhere
+FLOAT_FLAGS = ["-Wdouble-promotion", "-Wfloat-conversion"]
 
 
 def find_compiler(cxx: bool = False) -> str | None:
@@ -178,7 +180,7 @@ def compile_library(header: Path, gen_specs, robot: Robot, workdir: Path, *, use
     )
     src.write_text(text)
     lib_path = workdir / f"lib_{robot.name}_{tag}.so"
-    flags = CXX_FLAGS if cxx else C_FLAGS
+    flags = (CXX_FLAGS if cxx else C_FLAGS) + (FLOAT_FLAGS if use_float else [])
     cmd = [compiler, *flags, "-shared", "-fPIC", str(src), "-o", str(lib_path), "-lm"]
     proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode != 0:
