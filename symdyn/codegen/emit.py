@@ -139,7 +139,8 @@ def _parallel(dyn: Dynamics, targets: Sequence[str], jobs: int, names: list[str]
 
 
 def build(robot: Robot, *, method: str = "newton_euler", targets: Sequence[str] = DEFAULT_TARGETS,
-          jobs: int | None = 1, tolerance: float = DEFAULT_TOLERANCE, functions: Sequence[str] | None = None) -> Generated:
+          jobs: int | None = 1, tolerance: float = DEFAULT_TOLERANCE, functions: Sequence[str] | None = None,
+          dynamics: Dynamics | None = None) -> Generated:
     """Derive and render in memory (nothing is written).
 
     Stages and functions are reported to the current progress (:mod:`symdyn.progress`) as
@@ -148,16 +149,21 @@ def build(robot: Robot, *, method: str = "newton_euler", targets: Sequence[str] 
     output is byte-identical for every value.
     tolerance: structure recovery (:func:`symdyn.derive`).
     functions: build only these functions (default: every one; simulation needs four).
+    dynamics: ``symdyn.derive(robot, method=method, tolerance=tolerance)`` when the caller has
+    it already (``check``), so it is not derived twice.
     """
     seconds: dict[str, float] = {}
     try:
-        return _build(robot, method, targets, jobs, seconds, tolerance, functions)
+        return _build(robot, method, targets, jobs, seconds, tolerance, functions, dynamics)
     except ConstantOutOfRange as exc:
         raise SymdynError(robot.source or "<robot>", "", str(exc)) from None
 
 
-def _build(robot, method, targets, jobs, seconds, tolerance, functions=None) -> Generated:
-    dyn = derive(robot, method=method, tolerance=tolerance)  # reports its own stages
+def _build(robot, method, targets, jobs, seconds, tolerance, functions=None, dyn=None) -> Generated:
+    if dyn is None:
+        dyn = derive(robot, method=method, tolerance=tolerance)  # reports its own stages
+    elif dyn.robot is not robot or dyn.method != method:
+        raise ValueError("build(dynamics=...) must be the derivation of this robot by this method")
     seconds.update(dyn.stage_seconds)
     jobs = default_jobs(robot) if jobs is None else max(1, int(jobs))
     if jobs > 1 and "fork" not in _start_methods():

@@ -421,7 +421,7 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
         how = f"numerically at {states} states (Lagrange twin, complex-step derivatives; largest relative difference {worst:.2g})"
     echo(f"{robot.name}: Newton-Euler = Lagrange {how}")
     with progress.stage("build"):
-        gen = build(robot, tolerance=tolerance, jobs=jobs)
+        gen = build(robot, tolerance=tolerance, jobs=jobs, dynamics=ne)  # the derivation above, not a second one
     if workdir is None:  # a folder of our own, removed at the end whatever happens
         import shutil
 
