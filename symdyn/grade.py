@@ -320,10 +320,14 @@ class _Dims:
         return None
 
 
-def _dimensional(eq: EquationFile) -> list[Finding]:
+def _dimensional(eq: EquationFile) -> tuple[list[Finding], dict[int, list[sp.Expr]]]:
+    """The unit findings of every equation, and per equation the expanded terms that have the
+    wrong units or a trigonometric function of a dimensioned argument (left out of the
+    comparison: they are reported already)."""
     units = {eq.symbols[name]: u for name, u in eq.units.items() if name in eq.symbols}
     kinds = list(eq.joints.values())
     out: list[Finding] = []
+    inconsistent: dict[int, list[sp.Expr]] = {}
     for index in sorted(eq.equations):
         expr, _, _ = eq.equations[index]
         name = f"tau{index}"
@@ -331,16 +335,20 @@ def _dimensional(eq: EquationFile) -> list[Finding]:
         dims = _Dims(units, name)
         for sub in sp.Add.make_args(expr):  # sums inside each unexpanded term (the terms themselves are judged below)
             dims.of(sub)
+        bad = inconsistent.setdefault(index, [])
         for term in sp.Add.make_args(sp.expand(expr)):
-            u = _Dims(units, name).of(term)
+            term_dims = _Dims(units, name)
+            u = term_dims.of(term)
             if u is not None and u != expected:
                 out.append(Finding(name, str(term), "units", format_units(u), f"{format_units(expected)} ({_expected_name(expected)})"))
+            if (u is not None and u != expected) or any(f.kind == "angle" for f in term_dims.findings):
+                bad.append(term)
         seen = set()
         for f in dims.findings:
             if (f.kind, f.term) not in seen:
                 seen.add((f.kind, f.term))
                 out.append(f)
-    return out
+    return out, inconsistent
 
 
 # -- comparison with a derivation ------------------------------------------------------------------
@@ -363,24 +371,6 @@ def _by_rates(e: sp.Expr, rates: list[sp.Symbol]) -> dict[sp.Expr, sp.Expr]:
                 coeff *= factor
         out[key] = out.get(key, sp.S.Zero) + coeff
     return {k: v for k, v in out.items() if sp.simplify(v) != 0}
-
-
-def _inconsistent_terms(eq: EquationFile) -> dict[int, list[sp.Expr]]:
-    """The expanded terms of each equation that have the wrong units or a trigonometric function
-    of a dimensioned argument (those :func:`_dimensional` reports)."""
-    units = {eq.symbols[name]: u for name, u in eq.units.items() if name in eq.symbols}
-    kinds = list(eq.joints.values())
-    out: dict[int, list[sp.Expr]] = {}
-    for index, (expr, _, _) in eq.equations.items():
-        expected = TORQUE if kinds[index - 1] == "revolute" else FORCE
-        bad = []
-        for term in sp.Add.make_args(sp.expand(expr)):
-            dims = _Dims(units, "")
-            u = dims.of(term)
-            if (u is not None and u != expected) or any(f.kind == "angle" for f in dims.findings):
-                bad.append(term)
-        out[index] = bad
-    return out
 
 
 def _compare(eq: EquationFile, derived: list[sp.Expr], rates: list[sp.Symbol],
@@ -457,15 +447,15 @@ def grade(text: str, path: str, *, robot=None, rename: Mapping[str, str] | None 
         eq = read_equations(text, path)
         if not eq.joints:
             raise SymdynError(path, "", "no joint declared (write: joint NAME revolute|prismatic)")
-        return _dimensional(eq)
+        return _dimensional(eq)[0]
     from .derive import derive
 
     dyn = derive(robot, cartesian=False, fold_constants=False)  # parameters stay names, with units
     declared, joints = robot_names(robot, dyn)
     eq = read_equations(text, path, declared=declared, joints=joints, rename=rename)
-    findings = _dimensional(eq)
+    findings, inconsistent = _dimensional(eq)
     rates = list(dyn.qd) + list(dyn.qdd) + [p.symbol for p in robot.parameters if p.name == "g"]
-    return [_in_file_names(f, eq.aliases) for f in findings + _compare(eq, list(dyn.tau), rates, _inconsistent_terms(eq))]
+    return [_in_file_names(f, eq.aliases) for f in findings + _compare(eq, list(dyn.tau), rates, inconsistent)]
 
 
 def _in_file_names(f: Finding, aliases: Mapping[str, str]) -> Finding:
