@@ -10,7 +10,12 @@ and prints the total, the number of Newton-Euler temporaries and the peak reside
 For generic spatial chains of n = 2 ... max-n links (numeric parameters, random twists of
 0 and +-90 degrees, one prismatic joint from n = 4) it fits the growth exponent of the
 total time in n. Targets (issue 8): puma560 <= 10 s (stretch 4 s), panda <= 60 s, growth
-no faster than n^3.
+no faster than n^3. Issue 18: the full build (every function, C + numpy + report, ``--jobs 1``)
+of a 6R arm (puma560, and the dense benchmarks/robots/puma_dense.yaml) <= 5 s, panda <= 12 s.
+
+``--lagrange`` times ``symdyn.derive(robot, method="lagrange")`` instead (the symbolic Lagrangian
+of 6.69-6.77 through named temporaries) on the 4-dof spatial test arm and 6R arms, and checks
+its torque against Newton-Euler's at random states. Targets: 4 dof <= 20 s, 6R <= 120 s.
 """
 
 from __future__ import annotations
@@ -29,6 +34,41 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 STAGES = ("kinematics", "newton_euler", "cartesian", "optimize", "emit_c", "emit_python")
+#: robot -> seconds (issue 18: full build, --jobs 1)
+TARGETS = {"puma560": 5.0, "puma_dense": 5.0, "panda": 12.0}
+LAGRANGE_TARGETS = {"spatial_4dof": 20.0, "puma560": 120.0, "puma_dense": 120.0, "stanford_arm": 120.0}
+EXTRA = {"puma_dense": ROOT / "benchmarks" / "robots" / "puma_dense.yaml", "spatial_4dof": ROOT / "tests" / "robots" / "spatial_4dof.yaml"}
+
+
+def _robot(spec: str):
+    import symdyn
+
+    return symdyn.load_robot(EXTRA.get(spec, ROOT / "robots" / f"{spec}.yaml"))
+
+
+def measure_lagrange(spec: str) -> dict:
+    """symdyn.derive(method="lagrange") of one robot, and its τ against Newton-Euler's."""
+    import symdyn
+    from symdyn.decompose.joint_space import TIP_FORCE, TIP_MOMENT
+    from symdyn.verify import check as CHK
+    from symdyn.verify.evaluate import evaluate_matrix
+
+    robot = _robot(spec)
+    start = time.perf_counter()
+    la = symdyn.derive(robot, method="lagrange", cartesian=False)
+    total = time.perf_counter() - start
+    ne = symdyn.derive(robot, cartesian=False)
+    values, x = CHK.check_values(robot), CHK.random_inputs(robot.dof, 20, seed=5)
+    taus = []
+    for d in (la, ne):
+        bind = dict(values) | {s: 0.0 for s in (*TIP_FORCE, *TIP_MOMENT)}
+        for syms, key in ((d.q, "q"), (d.qd, "qd"), (d.qdd, "qdd")):
+            for i, sym in enumerate(syms):
+                bind[sym] = x[key][:, i]
+        taus.append(evaluate_matrix(d.raw["rigid_tau"], bind, temporaries=d.temporaries))
+    err = float(np.max(np.abs(taus[0] - taus[1])) / np.max(np.abs(taus[1])))
+    rss_kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return {"name": robot.name, "dof": robot.dof, "total": total, "error": err, "temporaries": len(la.temporaries), "rss_mb": rss_kb / 1024.0}
 
 
 def measure_one(spec: str) -> dict:
@@ -41,25 +81,30 @@ def measure_one(spec: str) -> dict:
         n = int(spec.split(":")[1])
         robot = symdyn.load_robot(spatial_chain(n, seed=n, prismatic=(n - 2,) if n > 3 else ()))
     else:
-        robot = symdyn.load_robot(ROOT / "robots" / f"{spec}.yaml")
+        robot = _robot(spec)
     start = time.perf_counter()
-    gen = build(robot, targets=("c", "python"))
+    gen = build(robot, targets=("c", "python", "report"), jobs=1)
     total = time.perf_counter() - start
     rss_kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     return {"name": robot.name, "dof": robot.dof, "total": total, "stages": gen.seconds,
             "temporaries": len(gen.dynamics.temporaries), "rss_mb": rss_kb / 1024.0}
 
 
-def run(spec: str) -> dict:
-    done = subprocess.run([sys.executable, __file__, "--one", spec], capture_output=True, text=True)
+def run(spec: str, lagrange: bool = False) -> dict:
+    done = subprocess.run([sys.executable, __file__, "--one-lagrange" if lagrange else "--one", spec], capture_output=True, text=True)
     if done.returncode != 0:
         raise SystemExit(f"{spec}: {done.stderr.strip().splitlines()[-1] if done.stderr.strip() else 'failed'}")
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
+def _target(m: dict, targets: dict) -> str:
+    limit = targets.get(m["name"])
+    return "" if limit is None else f"   target <= {limit:g} s: {'met' if m['total'] <= limit else 'SHORT'}"
+
+
 def row(m: dict) -> str:
     stages = " ".join(f"{m['stages'].get(s, 0.0):>8.2f}" for s in STAGES)
-    return f"{m['name']:<16} {m['dof']:>3} {m['total']:>8.2f} {stages} {m['temporaries']:>6} {m['rss_mb']:>8.0f}"
+    return f"{m['name']:<16} {m['dof']:>3} {m['total']:>8.2f} {stages} {m['temporaries']:>6} {m['rss_mb']:>8.0f}" + _target(m, TARGETS)
 
 
 def main() -> None:
@@ -67,12 +112,26 @@ def main() -> None:
     parser.add_argument("--max-n", type=int, default=10, help="largest generic chain (default 10)")
     parser.add_argument("--robots", nargs="*", default=None, help="shipped robots, NAME or robots/NAME.yaml (default: every one)")
     parser.add_argument("--no-chains", action="store_true", help="skip the generic chains")
+    parser.add_argument("--lagrange", action="store_true", help="time the symbolic Lagrange derivation instead")
     parser.add_argument("--one", help=argparse.SUPPRESS)
+    parser.add_argument("--one-lagrange", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.one:
         print(json.dumps(measure_one(args.one)))
         return
-    names = [Path(r).stem for r in args.robots] if args.robots is not None else sorted(p.stem for p in (ROOT / "robots").glob("*.yaml"))
+    if args.one_lagrange:
+        print(json.dumps(measure_lagrange(args.one_lagrange)))
+        return
+    if args.lagrange:
+        names = [Path(r).stem for r in args.robots] if args.robots is not None else list(LAGRANGE_TARGETS)
+        print(f"{'robot':<16} {'dof':>3} {'lagrange s':>10} {'temps':>6} {'RSS MB':>8}   tau vs Newton-Euler")
+        for name in names:
+            m = run(name, lagrange=True)
+            limit = LAGRANGE_TARGETS.get(name)
+            goal = "" if limit is None else f"   target <= {limit:g} s: {'met' if m['total'] <= limit else 'SHORT'}"
+            print(f"{m['name']:<16} {m['dof']:>3} {m['total']:>10.2f} {m['temporaries']:>6} {m['rss_mb']:>8.0f}   {m['error']:.1e}{goal}", flush=True)
+        return
+    names = [Path(r).stem for r in args.robots] if args.robots is not None else sorted(p.stem for p in (ROOT / "robots").glob("*.yaml")) + ["puma_dense"]
     header = f"{'robot':<16} {'dof':>3} {'total s':>8} " + " ".join(f"{s[:8]:>8}" for s in STAGES) + f" {'temps':>6} {'RSS MB':>8}"
     print(header + "\n" + "-" * len(header))
     for name in names:

@@ -5,7 +5,10 @@ Run:  .venv/bin/python benchmarks/ops.py [--robots puma560 panda ...] [--all-fun
 Counts are those of report.json (and of the generated files' header comments): the
 straight-line programs after common-subexpression elimination, counted on the expression
 trees as the printers emit them (a subtraction is an addition, x**2 one multiplication).
-For the PUMA 560 the targets are: inverse dynamics <= 200 mul and <= 180 add (must: <= 250 /
+Issue 18's arm ``puma_dense`` (benchmarks/robots/puma_dense.yaml: PUMA geometry with the twists
+written as doubles, dense centres of mass, full inertia tensors, a tool) has the targets inverse
+dynamics <= 220 mul (stretch 200), mass matrix <= 125 (stretch 110), gravity <= 30, Coriolis
+matrix <= 700. For the PUMA 560 the targets are: inverse dynamics <= 200 mul and <= 180 add (must: <= 250 /
 <= 220), mass matrix <= 250 mul, gravity <= 60 mul. References for inverse dynamics at
 n = 6: SymPyBotics 402 mul / 303 add for the PUMA, the general recursive Newton-Euler
 93n - 108 = 450 mul, Craig's count (6.13) 126n - 99 = 657 mul / 106n - 92 = 544 add.
@@ -40,7 +43,18 @@ TARGETS = {
         "mass_matrix": (250, None, None, None),
         "gravity_terms": (60, None, None, None),
     },
+    # issue 18: the dense 6R arm (benchmarks/robots/puma_dense.yaml); "must" is the target, the
+    # first figure the stretch
+    "puma_dense": {
+        "inverse_dynamics": (200, None, 220, None),
+        "mass_matrix": (110, None, 125, None),
+        "gravity_terms": (30, None, None, None),
+        "coriolis_matrix": (700, None, None, None),
+    },
 }
+#: robots measured beside the shipped ones (benchmarks/robots/)
+EXTRA = {"puma_dense": ROOT / "benchmarks" / "robots" / "puma_dense.yaml"}
+MAIN_EXTRA = ("coriolis_matrix",)
 
 
 #: URDF robot -> (shipped robot it must match, factor) for inverse dynamics, mass matrix, gravity
@@ -61,13 +75,13 @@ def main() -> None:
                         help="URDF robots of example-robot-data (default: panda_arm; 'none' for none)")
     parser.add_argument("--all-functions", action="store_true", help="every emitted function, not only the main ones")
     args = parser.parse_args()
-    names = args.robots if args.robots is not None else sorted(p.stem for p in (ROOT / "robots").glob("*.yaml"))
+    names = args.robots if args.robots is not None else sorted(p.stem for p in (ROOT / "robots").glob("*.yaml")) + list(EXTRA)
     urdf = [] if args.urdf in (["none"], []) else args.urdf
     counts: dict[str, dict] = {}
     header = f"{'robot':<16} {'dof':>3} {'function':<26} {'mul':>6} {'add':>6} {'div':>4} {'calls':>6}   target"
     print(header + "\n" + "-" * (len(header) + 30))
     short = []
-    robots = [(name, lambda n=name: symdyn.load_robot(ROOT / "robots" / f"{n}.yaml")) for name in names]
+    robots = [(name, lambda n=name: symdyn.load_robot(EXTRA.get(n, ROOT / "robots" / f"{n}.yaml"))) for name in names]
     robots += [(f"{name} (URDF)", lambda n=name: _urdf_robot(n)) for name in urdf]
     for name, load in robots:
         robot = load()
@@ -77,7 +91,7 @@ def main() -> None:
         seconds = time.perf_counter() - start
         counts[name] = {s.name: s.ops() for s in specs}
         for spec in specs:
-            if not args.all_functions and spec.name not in MAIN:
+            if not args.all_functions and spec.name not in MAIN and not (spec.name in MAIN_EXTRA and name in EXTRA):
                 continue
             c = spec.ops()
             note = ""

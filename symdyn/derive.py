@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import sympy as sp
 
 from . import progress
 from . import symbols as S
-from .decompose.cartesian import cartesian_closed, quadratic_coefficients
+from .decompose.cartesian import cartesian_closed
 from .decompose.joint_space import TIP_FORCE, TIP_MOMENT, JointSpace, friction_terms, probe
 from .dynamics.lagrange import lagrange
 from .dynamics.temporaries import Temporaries
@@ -29,6 +31,9 @@ CLOSED_FORM_MAX_DOF = 3
 CLOSED_FORM_MAX_OPS = 1500
 #: joint-space outputs are put in canonical form up to this dof
 TIDY_MAX_DOF = 3
+#: up to this dof Craig's recursion about the centres of mass is derived too, and the code
+#: generators keep the cheaper program per function
+VARIANT_MAX_DOF = 3
 
 
 class _TooLarge(Exception):
@@ -168,14 +173,19 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
         expand = pool.full
     else:
         with _stage(times, "lagrange"):
-            terms = lagrange(robot, values, tidy_fn, float(tolerance))
+            pool = Temporaries(prefix="_l")
+            terms = lagrange(robot, values, tidy_fn, float(tolerance), pool=pool)
         with _stage(times, "decomposition"):
-            B, C = quadratic_coefficients(terms.V, qd, tidy_fn)
+            B, C = terms.B, terms.C  # from the Christoffel symbols of M (6.63-6.65)
             J6 = tool_jacobian(chain, "tool", tidy_fn)
             wrench = J6.T * sp.Matrix([*TIP_FORCE, *TIP_MOMENT])  # τ = Jᵀ F (6.92 / 5.105)
         js = JointSpace(rigid_tau=terms.tau, h=terms.V + terms.G, M=terms.M, V=terms.V, G=terms.G, B=B, C=C, wrench=wrench)
         k, u = terms.kinetic_energy, terms.potential_energy
-        expand = lambda e: e  # noqa: E731 - identity: Lagrange terms are explicit
+        if terms.temporaries:  # over the pool's temporaries, like Newton-Euler's
+            expand = pool.full
+        else:
+            pool = Temporaries()
+            expand = lambda e: e  # noqa: E731 - identity: small arms' Lagrange terms are explicit
 
     raw = {"rigid_tau": js.rigid_tau, "h": js.h, "M": js.M, "V": js.V, "G": js.G, "F": F, "B": js.B, "C": js.C, "wrench": js.wrench}
     jac = jdot = None
@@ -205,7 +215,7 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
             if not cartesian:
                 mode = "composed"
 
-    return Dynamics(
+    dyn = Dynamics(
         robot=robot,
         method=method,
         chain=chain,
@@ -225,3 +235,15 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
         expand=expand,
         tidy=tidy_fn,
     )
+    if method == "newton_euler" and n <= VARIANT_MAX_DOF:
+        # Craig's recursion about the centres of mass, with the links as described, as well:
+        # on small arms with symbolic parameters (m l, m l^2) it can be the cheaper program
+        with _stage(times, "newton_euler"):
+            alt_pool = Temporaries(prefix="_c")  # its own names: the two pools never mix
+            alt = probe(chain, alt_pool, recursion="craig")
+        alt_raw = dict(raw, rigid_tau=alt.rigid_tau, h=alt.h, M=alt.M, V=alt.V, G=alt.G, B=alt.B, C=alt.C, wrench=alt.wrench)
+        alt_k = (sp.Matrix(qd).T * alt.M * sp.Matrix(qd))[0] / 2
+        variant = dataclasses.replace(dyn, raw={name: sp.ImmutableMatrix(m) for name, m in alt_raw.items()},
+                                      temporaries=tuple(alt_pool.definitions), expand=alt_pool.full, energies=(alt_k, u))
+        dyn = dataclasses.replace(dyn, variants=(variant,))
+    return dyn

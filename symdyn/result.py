@@ -57,6 +57,9 @@ class Dynamics:
     folded: bool = True  # constant parameters substituted
     expand: Callable[[sp.Expr], sp.Expr] = field(default=lambda e: e, repr=False)
     tidy: Callable[[sp.Expr], sp.Expr] = field(default=lambda e: e, repr=False)
+    #: the same terms by other recursions (``raw``, ``temporaries`` and ``expand`` differ):
+    #: the code generators keep, per function, the cheapest program
+    variants: tuple["Dynamics", ...] = field(default=(), repr=False)
 
     @property
     def dof(self) -> int:

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from symdyn.decompose.joint_space import TIP_FORCE, TIP_MOMENT
 from symdyn.simplify import is_zero
 
 from conftest import ALL_ROBOTS, dynamics, ev, parameter_values, random_states, rel_err, robot, tolerance
@@ -86,3 +87,40 @@ def test_unknown_method_is_an_error():
 
     with pytest.raises(symdyn.SymdynError, match="unknown method 'hamilton'"):
         symdyn.derive(robot("one_link"), method="hamilton")
+
+
+def _exact(dyn, name, state):
+    """dyn.raw[name] evaluated exactly at a rational-circle state: cos q = (1 − t²)/(1 + t²),
+    sin q = 2t/(1 + t²), rational rates and accelerations (exact arithmetic throughout)."""
+    t, rates, accels = state
+    trig = {}
+    for qi, ti in zip(dyn.q, t):
+        trig[sp.cos(qi)] = (1 - ti**2) / (1 + ti**2)
+        trig[sp.sin(qi)] = 2 * ti / (1 + ti**2)
+    env = dict(zip(dyn.qd, rates)) | dict(zip(dyn.qdd, accels))
+    env.update({qi: ti for qi, ti, link in zip(dyn.q, t, dyn.robot.links) if not link.revolute})  # prismatic: q = t
+    env.update({s: 0 for s in (*TIP_FORCE, *TIP_MOMENT)})
+    env.update({s: sp.Rational(repr(v)) for s, v in parameter_values(dyn.robot).items()})  # runtime parameters, exactly
+    for sym, e in dyn.temporaries:
+        env[sym] = e.xreplace(trig).xreplace(env)
+    return sp.Matrix(dyn.raw[name]).applyfunc(lambda e: e.xreplace(trig).xreplace(env))
+
+
+@pytest.mark.parametrize("name", ["stanford_arm", "puma560"])
+def test_lagrange_on_real_arms_equals_newton_euler_exactly(name):
+    """Symbolic Lagrange above 3 dof (Christoffel symbols of M through named temporaries): τ, M,
+    G, B and C equal Newton-Euler's exactly at rational-circle states."""
+    import random
+
+    ne, la = dynamics(name), dynamics(name, "lagrange")
+    assert la.temporaries  # nested, not expanded
+    rnd = random.Random(3)
+    for _ in range(2):
+        n = ne.dof
+        state = ([sp.Rational(rnd.randint(-9, 9), rnd.randint(1, 9)) for _ in range(n)],
+                 [sp.Rational(rnd.randint(-9, 9), rnd.randint(1, 5)) for _ in range(n)],
+                 [sp.Rational(rnd.randint(-9, 9), rnd.randint(1, 5)) for _ in range(n)])
+        for attr in ("rigid_tau", "M", "G", "B", "C"):
+            a, b = _exact(ne, attr, state), _exact(la, attr, state)
+            assert all(x.is_Rational for x in a), attr  # exact: no floating point anywhere
+            assert a == b, attr

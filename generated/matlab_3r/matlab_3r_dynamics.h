@@ -17,17 +17,17 @@
  * Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
  * (after common-subexpression elimination: mul, add (subtraction included), div, calls):
  *   matlab_3r_inverse_dynamics           (6.45)-(6.53), (6.114)
- *                                        37 mul, 29 add, 0 div, calls: cos 3, sin 3
+ *                                        33 mul, 23 add, 0 div, calls: cos 3, sin 3
  *   matlab_3r_forward_dynamics           (6.115)
- *                                        58 mul, 41 add, 3 div, calls: cos 3, sin 3
+ *                                        52 mul, 35 add, 3 div, calls: cos 3, sin 3
  *   matlab_3r_inverse_dynamics_wrench    (6.45)-(6.53) with f_{n+1}, n_{n+1}
- *                                        46 mul, 38 add, 0 div, calls: cos 3, sin 3
+ *                                        42 mul, 32 add, 0 div, calls: cos 3, sin 3
  *   matlab_3r_mass_matrix                (6.59)-(6.60)
  *                                        6 mul, 9 add, 0 div, calls: cos 3
  *   matlab_3r_dynamics_terms             (6.59), (6.114)
- *                                        39 mul, 28 add, 0 div, calls: cos 3, sin 3
+ *                                        33 mul, 22 add, 0 div, calls: cos 3, sin 3
  *   matlab_3r_velocity_terms             (6.59), (6.61)
- *                                        25 mul, 15 add, 0 div, calls: cos 2, sin 2
+ *                                        19 mul, 9 add, 0 div, calls: cos 2, sin 2
  *   matlab_3r_gravity_terms              (6.59), (6.62)
  *                                        3 mul, 5 add, 0 div, calls: cos 3
  *   matlab_3r_friction_terms             (6.110)-(6.112)
@@ -37,7 +37,7 @@
  *   matlab_3r_centrifugal_coefficients   (6.63), (6.65)
  *                                        3 mul, 3 add, 0 div, calls: sin 3
  *   matlab_3r_coriolis_matrix            Exercise 6.17
- *                                        87 mul, 71 add, 0 div, calls: cos 2, sin 3
+ *                                        11 mul, 12 add, 0 div, calls: sin 3
  *   matlab_3r_forward_kinematics         (3.6), chapter 3
  *                                        6 mul, 10 add, 0 div, calls: cos 3, sin 3
  *   matlab_3r_kinetic_energy             (6.69)-(6.71)
@@ -124,7 +124,7 @@ static inline int matlab_3r_finite_(const matlab_3r_real *x, int n)
 }
 
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
- * (6.45)-(6.53), (6.114); 37 mul, 29 add, 0 div, calls: cos 3, sin 3.
+ * (6.45)-(6.53), (6.114); 33 mul, 23 add, 0 div, calls: cos 3, sin 3.
  */
 static inline void matlab_3r_inverse_dynamics(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real qdd[3], matlab_3r_real tau[3])
 {
@@ -134,43 +134,37 @@ static inline void matlab_3r_inverse_dynamics(const matlab_3r_real q[3], const m
     const matlab_3r_real s2 = matlab_3r_sin(q[1]);
     const matlab_3r_real c3 = matlab_3r_cos(q[2]);
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
-    const matlab_3r_real x0 = matlab_3r_R(9.81)*c1;
-    const matlab_3r_real t0 = matlab_3r_R(2.0)*qdd[0] + x0;
+    const matlab_3r_real t0 = qd[0]*qd[0];
     const matlab_3r_real t1 = qd[0] + qd[1];
     const matlab_3r_real t2 = qdd[0] + qdd[1];
-    const matlab_3r_real x1 = -matlab_3r_R(4.0)*qd[0]*qd[0] + matlab_3r_R(9.81)*s1;
-    const matlab_3r_real x2 = matlab_3r_R(4.0)*qdd[0] + x0;
-    const matlab_3r_real t3 = c2*x1 + s2*x2;
-    const matlab_3r_real t4 = c2*x2 - s2*x1;
-    const matlab_3r_real x3 = -t3;
-    const matlab_3r_real x4 = t1*t1;
-    const matlab_3r_real t5 = -x3 - matlab_3r_R(1.5)*x4;
-    const matlab_3r_real t6 = matlab_3r_R(1.5)*t2 + t4;
-    const matlab_3r_real t7 = qd[2] + t1;
-    const matlab_3r_real t8 = qdd[2] + t2;
-    const matlab_3r_real x5 = -x3 - matlab_3r_R(3.0)*x4;
-    const matlab_3r_real x6 = matlab_3r_R(3.0)*t2 + t4;
-    const matlab_3r_real t9 = c3*x5 + s3*x6;
-    const matlab_3r_real t10 = c3*x6 - s3*x5;
-    const matlab_3r_real t11 = -t7*t7 + t9;
-    const matlab_3r_real t12 = t10 + t8;
-    const matlab_3r_real x7 = matlab_3r_R(10.0)*t12;
-    const matlab_3r_real t13 = matlab_3r_R(0.1)*t8 + x7;
-    const matlab_3r_real x8 = matlab_3r_R(10.0)*t11;
-    const matlab_3r_real t14 = c3*x8 - s3*x7;
-    const matlab_3r_real t15 = c3*x7 + s3*x8;
-    const matlab_3r_real t16 = matlab_3r_R(3.0)*t15 + matlab_3r_R(0.2)*t2 + matlab_3r_R(22.5)*t6 + t13;
-    const matlab_3r_real t17 = matlab_3r_R(15.0)*t5 + t14;
-    const matlab_3r_real t18 = matlab_3r_R(15.0)*t6 + t15;
-    const matlab_3r_real t19 = c2*t18 + s2*t17;
-    const matlab_3r_real t20 = matlab_3r_R(0.5)*qdd[0] + matlab_3r_R(4.0)*t19 + matlab_3r_R(40.0)*t0 + t16;
-    tau[0] = t20;
-    tau[1] = t16;
-    tau[2] = t13;
+    const matlab_3r_real x0 = -matlab_3r_R(4.0)*t0 + matlab_3r_R(9.81)*s1;
+    const matlab_3r_real x1 = matlab_3r_R(4.0)*qdd[0] + matlab_3r_R(9.81)*c1;
+    const matlab_3r_real t3 = c2*x0 + s2*x1;
+    const matlab_3r_real t4 = c2*x1 - s2*x0;
+    const matlab_3r_real t5 = t1*t1;
+    const matlab_3r_real t6 = qd[2] + t1;
+    const matlab_3r_real t7 = qdd[2] + t2;
+    const matlab_3r_real x3 = matlab_3r_R(10.0)*t7;
+    const matlab_3r_real t8 = (matlab_3r_R(3.0)*t2 + t4)*c3 - (-matlab_3r_R(3.0)*t5 + t3)*s3;
+    const matlab_3r_real t9 = t6*t6;
+    const matlab_3r_real x2 = matlab_3r_R(10.0)*t9;
+    const matlab_3r_real t10 = matlab_3r_R(480.5)*qdd[0] + matlab_3r_R(1373.4)*c1;
+    const matlab_3r_real t11 = matlab_3r_R(52.5)*t4 + matlab_3r_R(123.95)*t2;
+    const matlab_3r_real t12 = matlab_3r_R(10.0)*t8 + matlab_3r_R(10.1)*t7;
+    const matlab_3r_real t13 = -c3*x2 - s3*x3;
+    const matlab_3r_real t14 = c3*x3 - s3*x2;
+    const matlab_3r_real t15 = matlab_3r_R(3.0)*t14 + t11 + t12;
+    const matlab_3r_real t16 = -matlab_3r_R(52.5)*t5 + t13;
+    const matlab_3r_real t17 = matlab_3r_R(52.5)*t2 + t14;
+    const matlab_3r_real t18 = c2*t17 + s2*t16;
+    const matlab_3r_real t19 = matlab_3r_R(4.0)*t18 + t10 + t15;
+    tau[0] = t19;
+    tau[1] = t15;
+    tau[2] = t12;
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
- * (6.115); 58 mul, 41 add, 3 div, calls: cos 3, sin 3.
+ * (6.115); 52 mul, 35 add, 3 div, calls: cos 3, sin 3.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real tau[3], matlab_3r_real qdd[3])
@@ -184,55 +178,51 @@ static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const ma
         return 2;
     }
     const matlab_3r_real c1 = matlab_3r_cos(q[0]);
+    const matlab_3r_real x1 = matlab_3r_R(9.81)*c1;
     const matlab_3r_real s1 = matlab_3r_sin(q[0]);
     const matlab_3r_real c2 = matlab_3r_cos(q[1]);
     const matlab_3r_real s2 = matlab_3r_sin(q[1]);
     const matlab_3r_real c3 = matlab_3r_cos(q[2]);
+    const matlab_3r_real x2 = matlab_3r_R(10.0)*c3;
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
-    const matlab_3r_real t0 = qd[0] + qd[1];
-    const matlab_3r_real t1 = qd[2] + t0;
-    const matlab_3r_real x0 = -matlab_3r_R(4.0)*qd[0]*qd[0] + matlab_3r_R(9.81)*s1;
-    const matlab_3r_real x1 = matlab_3r_R(9.81)*c1;
-    const matlab_3r_real t2 = c2*x0 + s2*x1;
-    const matlab_3r_real t3 = c2*x1 - s2*x0;
-    const matlab_3r_real x2 = -t2;
-    const matlab_3r_real x3 = t0*t0;
-    const matlab_3r_real t4 = -x2 - matlab_3r_R(1.5)*x3;
-    const matlab_3r_real x4 = -x2 - matlab_3r_R(3.0)*x3;
-    const matlab_3r_real t5 = c3*x4 + s3*t3;
-    const matlab_3r_real t6 = c3*t3 - s3*x4;
-    const matlab_3r_real t7 = -t1*t1 + t5;
-    const matlab_3r_real x5 = matlab_3r_R(10.0)*t6;
-    const matlab_3r_real x6 = matlab_3r_R(10.0)*c3;
-    const matlab_3r_real t8 = t7*x6 - s3*x5;
-    const matlab_3r_real x7 = matlab_3r_R(10.0)*s3;
-    const matlab_3r_real t9 = c3*x5 + t7*x7;
-    const matlab_3r_real t10 = matlab_3r_R(3.0)*t9 + matlab_3r_R(22.5)*t3 + x5;
-    const matlab_3r_real t11 = matlab_3r_R(15.0)*t4 + t8;
-    const matlab_3r_real t12 = matlab_3r_R(15.0)*t3 + t9;
-    const matlab_3r_real t13 = c2*t12 + s2*t11;
-    const matlab_3r_real t14 = matlab_3r_R(4.0)*t13 + matlab_3r_R(392.4)*c1 + t10;
-    const matlab_3r_real t15 = matlab_3r_R(52.5) + x6;
-    const matlab_3r_real t16 = matlab_3r_R(134.05) + matlab_3r_R(60.0)*c3;
-    const matlab_3r_real x8 = -s2*x7;
-    const matlab_3r_real t17 = c2*t15 + x8;
-    const matlab_3r_real t18 = matlab_3r_R(480.5) + matlab_3r_R(8.0)*t17 + t16;
-    const matlab_3r_real t19 = matlab_3r_R(4.0)*t17 + t16;
-    const matlab_3r_real t20 = matlab_3r_R(10.1) + matlab_3r_R(30.0)*c3;
-    const matlab_3r_real t21 = c2*x6 + x8;
-    const matlab_3r_real t22 = matlab_3r_R(4.0)*t21 + t20;
-    M[0] = t18;
-    M[1] = t19;
-    M[2] = t22;
+    const matlab_3r_real x3 = matlab_3r_R(10.0)*s3;
+    const matlab_3r_real t0 = qd[0]*qd[0];
+    const matlab_3r_real t1 = qd[0] + qd[1];
+    const matlab_3r_real t2 = t1*t1;
+    const matlab_3r_real t3 = qd[2] + t1;
+    const matlab_3r_real t4 = t3*t3;
+    const matlab_3r_real x0 = -matlab_3r_R(4.0)*t0 + matlab_3r_R(9.81)*s1;
+    const matlab_3r_real t5 = c2*x0 + s2*x1;
+    const matlab_3r_real t6 = c2*x1 - s2*x0;
+    const matlab_3r_real t7 = c3*t6 - (-matlab_3r_R(3.0)*t2 + t5)*s3;
+    const matlab_3r_real x4 = matlab_3r_R(10.0)*t7;
+    const matlab_3r_real t8 = -t4*x2;
+    const matlab_3r_real t9 = -t4*x3;
+    const matlab_3r_real t10 = matlab_3r_R(3.0)*t9 + matlab_3r_R(52.5)*t6 + x4;
+    const matlab_3r_real t11 = -matlab_3r_R(52.5)*t2 + t8;
+    const matlab_3r_real t12 = c2*t9 + s2*t11;
+    const matlab_3r_real t13 = matlab_3r_R(4.0)*t12 + matlab_3r_R(1373.4)*c1 + t10;
+    const matlab_3r_real t14 = matlab_3r_R(52.5) + x2;
+    const matlab_3r_real t15 = matlab_3r_R(134.05) + matlab_3r_R(60.0)*c3;
+    const matlab_3r_real x5 = -s2*x3;
+    const matlab_3r_real t16 = c2*t14 + x5;
+    const matlab_3r_real t17 = matlab_3r_R(480.5) + matlab_3r_R(8.0)*t16 + t15;
+    const matlab_3r_real t18 = matlab_3r_R(4.0)*t16 + t15;
+    const matlab_3r_real t19 = matlab_3r_R(10.1) + matlab_3r_R(30.0)*c3;
+    const matlab_3r_real t20 = c2*x2 + x5;
+    const matlab_3r_real t21 = matlab_3r_R(4.0)*t20 + t19;
+    M[0] = t17;
+    M[1] = t18;
+    M[2] = t21;
     M[3] = M[1];
-    M[4] = t16;
-    M[5] = t20;
+    M[4] = t15;
+    M[5] = t19;
     M[6] = M[2];
     M[7] = M[5];
     M[8] = matlab_3r_R(10.1);
-    h[0] = t14;
+    h[0] = t13;
     h[1] = t10;
-    h[2] = x5;
+    h[2] = x4;
     {
         const matlab_3r_real d0 = M[0];
         const matlab_3r_real r0 = matlab_3r_R(1.0)/d0;
@@ -271,7 +261,7 @@ static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const ma
 }
 
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
- * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 46 mul, 38 add, 0 div, calls: cos 3, sin 3.
+ * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 42 mul, 32 add, 0 div, calls: cos 3, sin 3.
  */
 static inline void matlab_3r_inverse_dynamics_wrench(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real qdd[3], const matlab_3r_real f_tip[6], matlab_3r_real tau[3])
 {
@@ -281,45 +271,39 @@ static inline void matlab_3r_inverse_dynamics_wrench(const matlab_3r_real q[3], 
     const matlab_3r_real s2 = matlab_3r_sin(q[1]);
     const matlab_3r_real c3 = matlab_3r_cos(q[2]);
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
-    const matlab_3r_real x0 = matlab_3r_R(9.81)*c1;
-    const matlab_3r_real t0 = matlab_3r_R(2.0)*qdd[0] + x0;
+    const matlab_3r_real t0 = qd[0]*qd[0];
     const matlab_3r_real t1 = qd[0] + qd[1];
     const matlab_3r_real t2 = qdd[0] + qdd[1];
-    const matlab_3r_real x1 = -matlab_3r_R(4.0)*qd[0]*qd[0] + matlab_3r_R(9.81)*s1;
-    const matlab_3r_real x2 = matlab_3r_R(4.0)*qdd[0] + x0;
-    const matlab_3r_real t3 = c2*x1 + s2*x2;
-    const matlab_3r_real t4 = c2*x2 - s2*x1;
-    const matlab_3r_real x3 = -t3;
-    const matlab_3r_real x4 = t1*t1;
-    const matlab_3r_real t5 = -x3 - matlab_3r_R(1.5)*x4;
-    const matlab_3r_real t6 = matlab_3r_R(1.5)*t2 + t4;
-    const matlab_3r_real t7 = qd[2] + t1;
-    const matlab_3r_real t8 = qdd[2] + t2;
-    const matlab_3r_real x5 = -x3 - matlab_3r_R(3.0)*x4;
-    const matlab_3r_real x6 = matlab_3r_R(3.0)*t2 + t4;
-    const matlab_3r_real t9 = c3*x5 + s3*x6;
-    const matlab_3r_real t10 = c3*x6 - s3*x5;
-    const matlab_3r_real t11 = -t7*t7 + t9;
-    const matlab_3r_real t12 = t10 + t8;
-    const matlab_3r_real x7 = matlab_3r_R(10.0)*t12;
-    const matlab_3r_real t13 = matlab_3r_R(0.1)*t8 + x7;
-    const matlab_3r_real x8 = matlab_3r_R(10.0)*t11;
-    const matlab_3r_real t14 = c3*x8 - s3*x7;
-    const matlab_3r_real t15 = c3*x7 + s3*x8;
-    const matlab_3r_real t16 = matlab_3r_R(3.0)*t15 + matlab_3r_R(0.2)*t2 + matlab_3r_R(22.5)*t6 + t13;
-    const matlab_3r_real t17 = matlab_3r_R(15.0)*t5 + t14;
-    const matlab_3r_real t18 = matlab_3r_R(15.0)*t6 + t15;
-    const matlab_3r_real t19 = c2*t18 + s2*t17;
-    const matlab_3r_real t20 = matlab_3r_R(0.5)*qdd[0] + matlab_3r_R(4.0)*t19 + matlab_3r_R(40.0)*t0 + t16;
-    const matlab_3r_real t21 = f_tip[5] + matlab_3r_R(2.0)*f_tip[1];
-    const matlab_3r_real t22 = f_tip[0]*c3 - f_tip[1]*s3;
-    const matlab_3r_real t23 = f_tip[0]*s3 + f_tip[1]*c3;
-    const matlab_3r_real t24 = matlab_3r_R(3.0)*t23 + t21;
-    const matlab_3r_real t25 = c2*t23 + s2*t22;
-    const matlab_3r_real t26 = matlab_3r_R(4.0)*t25 + t24;
-    tau[0] = t20 + t26;
-    tau[1] = t16 + t24;
-    tau[2] = t13 + t21;
+    const matlab_3r_real x0 = -matlab_3r_R(4.0)*t0 + matlab_3r_R(9.81)*s1;
+    const matlab_3r_real x1 = matlab_3r_R(4.0)*qdd[0] + matlab_3r_R(9.81)*c1;
+    const matlab_3r_real t3 = c2*x0 + s2*x1;
+    const matlab_3r_real t4 = c2*x1 - s2*x0;
+    const matlab_3r_real t5 = t1*t1;
+    const matlab_3r_real t6 = qd[2] + t1;
+    const matlab_3r_real t7 = qdd[2] + t2;
+    const matlab_3r_real x3 = matlab_3r_R(10.0)*t7;
+    const matlab_3r_real t8 = (matlab_3r_R(3.0)*t2 + t4)*c3 - (-matlab_3r_R(3.0)*t5 + t3)*s3;
+    const matlab_3r_real t9 = t6*t6;
+    const matlab_3r_real x2 = matlab_3r_R(10.0)*t9;
+    const matlab_3r_real t10 = matlab_3r_R(480.5)*qdd[0] + matlab_3r_R(1373.4)*c1;
+    const matlab_3r_real t11 = matlab_3r_R(52.5)*t4 + matlab_3r_R(123.95)*t2;
+    const matlab_3r_real t12 = matlab_3r_R(10.0)*t8 + matlab_3r_R(10.1)*t7;
+    const matlab_3r_real t13 = -c3*x2 - s3*x3;
+    const matlab_3r_real t14 = c3*x3 - s3*x2;
+    const matlab_3r_real t15 = matlab_3r_R(3.0)*t14 + t11 + t12;
+    const matlab_3r_real t16 = -matlab_3r_R(52.5)*t5 + t13;
+    const matlab_3r_real t17 = matlab_3r_R(52.5)*t2 + t14;
+    const matlab_3r_real t18 = c2*t17 + s2*t16;
+    const matlab_3r_real t19 = matlab_3r_R(4.0)*t18 + t10 + t15;
+    const matlab_3r_real t20 = f_tip[5] + matlab_3r_R(2.0)*f_tip[1];
+    const matlab_3r_real t21 = f_tip[0]*c3 - f_tip[1]*s3;
+    const matlab_3r_real t22 = f_tip[0]*s3 + f_tip[1]*c3;
+    const matlab_3r_real t23 = matlab_3r_R(3.0)*t22 + t20;
+    const matlab_3r_real t24 = c2*t22 + s2*t21;
+    const matlab_3r_real t25 = matlab_3r_R(4.0)*t24 + t23;
+    tau[0] = t19 + t25;
+    tau[1] = t15 + t23;
+    tau[2] = t12 + t20;
 }
 
 /* mass matrix M(q), n x n, symmetric positive definite.
@@ -329,8 +313,8 @@ static inline void matlab_3r_mass_matrix(const matlab_3r_real q[3], matlab_3r_re
 {
     const matlab_3r_real c2 = matlab_3r_cos(q[1]);
     const matlab_3r_real c3 = matlab_3r_cos(q[2]);
-    const matlab_3r_real c23 = matlab_3r_cos(q[1] + q[2]);
     const matlab_3r_real x0 = matlab_3r_R(60.0)*c3;
+    const matlab_3r_real c23 = matlab_3r_cos(q[1] + q[2]);
     const matlab_3r_real x1 = matlab_3r_R(40.0)*c23;
     const matlab_3r_real x2 = matlab_3r_R(134.05) + x0;
     const matlab_3r_real x3 = matlab_3r_R(10.1) + matlab_3r_R(30.0)*c3;
@@ -346,64 +330,60 @@ static inline void matlab_3r_mass_matrix(const matlab_3r_real q[3], matlab_3r_re
 }
 
 /* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
- * (6.59), (6.114); 39 mul, 28 add, 0 div, calls: cos 3, sin 3.
+ * (6.59), (6.114); 33 mul, 22 add, 0 div, calls: cos 3, sin 3.
  */
 static inline void matlab_3r_dynamics_terms(const matlab_3r_real q[3], const matlab_3r_real qd[3], matlab_3r_real M[9], matlab_3r_real h[3])
 {
     const matlab_3r_real c1 = matlab_3r_cos(q[0]);
+    const matlab_3r_real x1 = matlab_3r_R(9.81)*c1;
     const matlab_3r_real s1 = matlab_3r_sin(q[0]);
     const matlab_3r_real c2 = matlab_3r_cos(q[1]);
     const matlab_3r_real s2 = matlab_3r_sin(q[1]);
     const matlab_3r_real c3 = matlab_3r_cos(q[2]);
+    const matlab_3r_real x2 = matlab_3r_R(10.0)*c3;
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
-    const matlab_3r_real t0 = qd[0] + qd[1];
-    const matlab_3r_real t1 = qd[2] + t0;
-    const matlab_3r_real x0 = -matlab_3r_R(4.0)*qd[0]*qd[0] + matlab_3r_R(9.81)*s1;
-    const matlab_3r_real x1 = matlab_3r_R(9.81)*c1;
-    const matlab_3r_real t2 = c2*x0 + s2*x1;
-    const matlab_3r_real t3 = c2*x1 - s2*x0;
-    const matlab_3r_real x2 = -t2;
-    const matlab_3r_real x3 = t0*t0;
-    const matlab_3r_real t4 = -x2 - matlab_3r_R(1.5)*x3;
-    const matlab_3r_real x4 = -x2 - matlab_3r_R(3.0)*x3;
-    const matlab_3r_real t5 = c3*x4 + s3*t3;
-    const matlab_3r_real t6 = c3*t3 - s3*x4;
-    const matlab_3r_real t7 = -t1*t1 + t5;
-    const matlab_3r_real x5 = matlab_3r_R(10.0)*t6;
-    const matlab_3r_real x6 = matlab_3r_R(10.0)*c3;
-    const matlab_3r_real t8 = t7*x6 - s3*x5;
-    const matlab_3r_real x7 = matlab_3r_R(10.0)*s3;
-    const matlab_3r_real t9 = c3*x5 + t7*x7;
-    const matlab_3r_real t10 = matlab_3r_R(3.0)*t9 + matlab_3r_R(22.5)*t3 + x5;
-    const matlab_3r_real t11 = matlab_3r_R(15.0)*t4 + t8;
-    const matlab_3r_real t12 = matlab_3r_R(15.0)*t3 + t9;
-    const matlab_3r_real t13 = c2*t12 + s2*t11;
-    const matlab_3r_real t14 = matlab_3r_R(4.0)*t13 + matlab_3r_R(392.4)*c1 + t10;
-    const matlab_3r_real t15 = matlab_3r_R(52.5) + x6;
-    const matlab_3r_real t16 = matlab_3r_R(134.05) + matlab_3r_R(60.0)*c3;
-    const matlab_3r_real x8 = -s2*x7;
-    const matlab_3r_real t17 = c2*t15 + x8;
-    const matlab_3r_real t18 = matlab_3r_R(480.5) + matlab_3r_R(8.0)*t17 + t16;
-    const matlab_3r_real t19 = matlab_3r_R(4.0)*t17 + t16;
-    const matlab_3r_real t20 = matlab_3r_R(10.1) + matlab_3r_R(30.0)*c3;
-    const matlab_3r_real t21 = c2*x6 + x8;
-    const matlab_3r_real t22 = matlab_3r_R(4.0)*t21 + t20;
-    M[0] = t18;
-    M[1] = t19;
-    M[2] = t22;
+    const matlab_3r_real x3 = matlab_3r_R(10.0)*s3;
+    const matlab_3r_real t0 = qd[0]*qd[0];
+    const matlab_3r_real t1 = qd[0] + qd[1];
+    const matlab_3r_real t2 = t1*t1;
+    const matlab_3r_real t3 = qd[2] + t1;
+    const matlab_3r_real t4 = t3*t3;
+    const matlab_3r_real x0 = -matlab_3r_R(4.0)*t0 + matlab_3r_R(9.81)*s1;
+    const matlab_3r_real t5 = c2*x0 + s2*x1;
+    const matlab_3r_real t6 = c2*x1 - s2*x0;
+    const matlab_3r_real t7 = c3*t6 - (-matlab_3r_R(3.0)*t2 + t5)*s3;
+    const matlab_3r_real x4 = matlab_3r_R(10.0)*t7;
+    const matlab_3r_real t8 = -t4*x2;
+    const matlab_3r_real t9 = -t4*x3;
+    const matlab_3r_real t10 = matlab_3r_R(3.0)*t9 + matlab_3r_R(52.5)*t6 + x4;
+    const matlab_3r_real t11 = -matlab_3r_R(52.5)*t2 + t8;
+    const matlab_3r_real t12 = c2*t9 + s2*t11;
+    const matlab_3r_real t13 = matlab_3r_R(4.0)*t12 + matlab_3r_R(1373.4)*c1 + t10;
+    const matlab_3r_real t14 = matlab_3r_R(52.5) + x2;
+    const matlab_3r_real t15 = matlab_3r_R(134.05) + matlab_3r_R(60.0)*c3;
+    const matlab_3r_real x5 = -s2*x3;
+    const matlab_3r_real t16 = c2*t14 + x5;
+    const matlab_3r_real t17 = matlab_3r_R(480.5) + matlab_3r_R(8.0)*t16 + t15;
+    const matlab_3r_real t18 = matlab_3r_R(4.0)*t16 + t15;
+    const matlab_3r_real t19 = matlab_3r_R(10.1) + matlab_3r_R(30.0)*c3;
+    const matlab_3r_real t20 = c2*x2 + x5;
+    const matlab_3r_real t21 = matlab_3r_R(4.0)*t20 + t19;
+    M[0] = t17;
+    M[1] = t18;
+    M[2] = t21;
     M[3] = M[1];
-    M[4] = t16;
-    M[5] = t20;
+    M[4] = t15;
+    M[5] = t19;
     M[6] = M[2];
     M[7] = M[5];
     M[8] = matlab_3r_R(10.1);
-    h[0] = t14;
+    h[0] = t13;
     h[1] = t10;
-    h[2] = x5;
+    h[2] = x4;
 }
 
 /* centrifugal and Coriolis terms V(q, qd).
- * (6.59), (6.61); 25 mul, 15 add, 0 div, calls: cos 2, sin 2.
+ * (6.59), (6.61); 19 mul, 9 add, 0 div, calls: cos 2, sin 2.
  */
 static inline void matlab_3r_velocity_terms(const matlab_3r_real q[3], const matlab_3r_real qd[3], matlab_3r_real V[3])
 {
@@ -411,30 +391,26 @@ static inline void matlab_3r_velocity_terms(const matlab_3r_real q[3], const mat
     const matlab_3r_real s2 = matlab_3r_sin(q[1]);
     const matlab_3r_real c3 = matlab_3r_cos(q[2]);
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
-    const matlab_3r_real t0 = qd[0] + qd[1];
-    const matlab_3r_real t1 = qd[2] + t0;
-    const matlab_3r_real x0 = matlab_3r_R(4.0)*qd[0]*qd[0];
-    const matlab_3r_real t2 = -c2*x0;
-    const matlab_3r_real t3 = s2*x0;
-    const matlab_3r_real x1 = -t2;
-    const matlab_3r_real x2 = t0*t0;
-    const matlab_3r_real t4 = -x1 - matlab_3r_R(1.5)*x2;
-    const matlab_3r_real x3 = -x1 - matlab_3r_R(3.0)*x2;
-    const matlab_3r_real t5 = c3*x3 + s3*t3;
-    const matlab_3r_real t6 = c3*t3 - s3*x3;
-    const matlab_3r_real t7 = -t1*t1 + t5;
-    const matlab_3r_real x4 = matlab_3r_R(10.0)*t6;
-    const matlab_3r_real x5 = matlab_3r_R(10.0)*t7;
-    const matlab_3r_real t8 = c3*x5 - s3*x4;
-    const matlab_3r_real t9 = c3*x4 + s3*x5;
-    const matlab_3r_real t10 = matlab_3r_R(3.0)*t9 + matlab_3r_R(22.5)*t3 + x4;
-    const matlab_3r_real t11 = matlab_3r_R(15.0)*t4 + t8;
-    const matlab_3r_real t12 = matlab_3r_R(15.0)*t3 + t9;
-    const matlab_3r_real t13 = c2*t12 + s2*t11;
-    const matlab_3r_real t14 = matlab_3r_R(4.0)*t13 + t10;
-    V[0] = t14;
-    V[1] = t10;
-    V[2] = x4;
+    const matlab_3r_real t0 = qd[0]*qd[0];
+    const matlab_3r_real x1 = matlab_3r_R(4.0)*t0;
+    const matlab_3r_real t1 = qd[0] + qd[1];
+    const matlab_3r_real t2 = t1*t1;
+    const matlab_3r_real t3 = qd[2] + t1;
+    const matlab_3r_real t4 = t3*t3;
+    const matlab_3r_real x0 = matlab_3r_R(10.0)*t4;
+    const matlab_3r_real t5 = -c3*x0;
+    const matlab_3r_real t6 = -s3*x0;
+    const matlab_3r_real t7 = -matlab_3r_R(52.5)*t2 + t5;
+    const matlab_3r_real t8 = c2*t6 + s2*t7;
+    const matlab_3r_real t9 = -c2*x1;
+    const matlab_3r_real t10 = s2*x1;
+    const matlab_3r_real t11 = c3*t10 - (-matlab_3r_R(3.0)*t2 + t9)*s3;
+    const matlab_3r_real x2 = matlab_3r_R(10.0)*t11;
+    const matlab_3r_real t12 = matlab_3r_R(3.0)*t6 + matlab_3r_R(52.5)*t10 + x2;
+    const matlab_3r_real t13 = matlab_3r_R(4.0)*t8 + t12;
+    V[0] = t13;
+    V[1] = t12;
+    V[2] = x2;
 }
 
 /* gravity terms G(q).
@@ -470,9 +446,9 @@ static inline void matlab_3r_coriolis_coefficients(const matlab_3r_real q[3], ma
 {
     const matlab_3r_real s2 = matlab_3r_sin(q[1]);
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    const matlab_3r_real x1 = matlab_3r_R(60.0)*s3;
     const matlab_3r_real s23 = matlab_3r_sin(q[1] + q[2]);
     const matlab_3r_real x0 = matlab_3r_R(80.0)*s23;
-    const matlab_3r_real x1 = matlab_3r_R(60.0)*s3;
     const matlab_3r_real x2 = -x0 - x1;
     const matlab_3r_real x3 = -x1;
     B[0] = -x0 - matlab_3r_R(420.0)*s2;
@@ -493,10 +469,10 @@ static inline void matlab_3r_centrifugal_coefficients(const matlab_3r_real q[3],
 {
     const matlab_3r_real s2 = matlab_3r_sin(q[1]);
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    const matlab_3r_real x2 = matlab_3r_R(30.0)*s3;
     const matlab_3r_real s23 = matlab_3r_sin(q[1] + q[2]);
     const matlab_3r_real x0 = matlab_3r_R(40.0)*s23;
     const matlab_3r_real x1 = matlab_3r_R(210.0)*s2 + x0;
-    const matlab_3r_real x2 = matlab_3r_R(30.0)*s3;
     const matlab_3r_real x3 = x0 + x2;
     C[0] = matlab_3r_R(0.0);
     C[1] = -x1;
@@ -510,70 +486,32 @@ static inline void matlab_3r_centrifugal_coefficients(const matlab_3r_real q[3],
 }
 
 /* Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
- * Exercise 6.17; 87 mul, 71 add, 0 div, calls: cos 2, sin 3.
+ * Exercise 6.17; 11 mul, 12 add, 0 div, calls: sin 3.
  */
 static inline void matlab_3r_coriolis_matrix(const matlab_3r_real q[3], const matlab_3r_real qd[3], matlab_3r_real Cm[9])
 {
-    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
     const matlab_3r_real s2 = matlab_3r_sin(q[1]);
-    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
+    const matlab_3r_real x2 = matlab_3r_R(210.0)*s2;
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    const matlab_3r_real x0 = matlab_3r_R(30.0)*s3;
     const matlab_3r_real s23 = matlab_3r_sin(q[1] + q[2]);
-    const matlab_3r_real x0 = matlab_3r_R(40.0)*c3*s2;
-    const matlab_3r_real x1 = matlab_3r_R(4.0)*c2;
-    const matlab_3r_real x4 = matlab_3r_R(4.0)*s2;
-    const matlab_3r_real x8 = matlab_3r_R(60.0)*s2;
-    const matlab_3r_real x2 = -matlab_3r_R(3.0) - x1;
-    const matlab_3r_real x3 = s3*x2;
-    const matlab_3r_real x9 = c3*x4;
-    const matlab_3r_real x10 = -x3 + x9;
-    const matlab_3r_real x11 = matlab_3r_R(10.0)*x10;
-    const matlab_3r_real x12 = c3*x11 + x8;
-    const matlab_3r_real x5 = s3*x4;
-    const matlab_3r_real x6 = c3*x2 + x5;
-    const matlab_3r_real x7 = -matlab_3r_R(1.0) + x6;
-    const matlab_3r_real x13 = (matlab_3r_R(10.0)*s3*x7 + x12)*x1;
-    const matlab_3r_real x14 = matlab_3r_R(60.0)*c2;
-    const matlab_3r_real x15 = matlab_3r_R(22.5) + s3*x11 + x14;
-    const matlab_3r_real x16 = (-x15 + matlab_3r_R(10.0)*c3*x7)*x4;
-    const matlab_3r_real x17 = matlab_3r_R(30.0)*s3;
-    const matlab_3r_real x18 = x17*x7;
-    const matlab_3r_real x19 = -matlab_3r_R(10.0)*x3 + matlab_3r_R(30.0)*c3*x10 + x13 + x16 + x18;
-    const matlab_3r_real x20 = -matlab_3r_R(4.0) + x6;
-    const matlab_3r_real x21 = matlab_3r_R(40.0)*c2*s3 + x0 + x17;
-    const matlab_3r_real x22 = matlab_3r_R(0.5)*qd[2];
-    const matlab_3r_real x23 = -matlab_3r_R(12.0) - x1;
-    const matlab_3r_real x24 = s3*x23;
-    const matlab_3r_real x25 = -x24 + x9;
-    const matlab_3r_real x26 = -matlab_3r_R(4.0) + c3*x23 + x5;
-    const matlab_3r_real x27 = matlab_3r_R(10.0)*x25;
-    const matlab_3r_real x28 = matlab_3r_R(3.0)*c3;
-    const matlab_3r_real x29 = -matlab_3r_R(1.0) - x28;
-    const matlab_3r_real x30 = x17*x29;
-    const matlab_3r_real x31 = c3*x17;
-    const matlab_3r_real x32 = (matlab_3r_R(10.0)*s3*x29 + x31)*x1;
-    const matlab_3r_real x33 = matlab_3r_R(22.5) + matlab_3r_R(30.0)*s3*s3;
-    const matlab_3r_real x34 = (-x33 + matlab_3r_R(10.0)*c3*x29)*x4;
-    const matlab_3r_real x35 = matlab_3r_R(90.0)*c3*s3 + x17 + x30 + x32 + x34;
-    const matlab_3r_real x44 = x19 + x35;
-    const matlab_3r_real x45 = (c3*x27 + matlab_3r_R(10.0)*s3*x26 + x8)*c2 + (-matlab_3r_R(90.0) - x14 - s3*x27 + matlab_3r_R(10.0)*c3*x26)*s2;
-    const matlab_3r_real x46 = c3*x25 + s3*x26;
-    const matlab_3r_real x36 = -matlab_3r_R(5.0)*x24 + matlab_3r_R(2.0)*x45 + matlab_3r_R(15.0)*x46 - matlab_3r_R(0.5)*x44;
-    const matlab_3r_real x37 = -matlab_3r_R(4.0) - x28;
-    const matlab_3r_real x38 = matlab_3r_R(40.0)*s23;
-    const matlab_3r_real x39 = qd[0]*x38;
-    const matlab_3r_real x40 = qd[2]*x17;
-    const matlab_3r_real x41 = qd[0]*x17 + qd[1]*x17;
-    const matlab_3r_real x42 = x40 + x41;
-    const matlab_3r_real x43 = -x40;
-    Cm[0] = qd[0]*(matlab_3r_R(90.0)*s2 + x0 + x19) + qd[1]*x36 + (-x13 - x16 - x18 + (-x15 + matlab_3r_R(10.0)*c3*x20)*x4 + (matlab_3r_R(10.0)*s3*x20 + x12)*x1 + x17*x20 + x21)*x22;
-    Cm[1] = qd[0]*x36 + qd[1]*x35 + (-x30 - x32 - x34 + (-x33 + matlab_3r_R(10.0)*c3*x37)*x4 + (matlab_3r_R(10.0)*s3*x37 + x31)*x1 + x17*x37 + x21)*x22;
-    Cm[2] = -x39 - x42 - qd[1]*x38 - qd[2]*x38;
-    Cm[3] = matlab_3r_R(210.0)*qd[0]*s2 + x39 + x43;
-    Cm[4] = x43;
-    Cm[5] = -x42;
-    Cm[6] = x39 + x41;
-    Cm[7] = x41;
+    const matlab_3r_real x3 = matlab_3r_R(40.0)*s23;
+    const matlab_3r_real x1 = qd[2]*x0;
+    const matlab_3r_real x4 = qd[1]*x3 + qd[2]*x3;
+    const matlab_3r_real x5 = qd[1]*x2 + x1 + x4;
+    const matlab_3r_real x6 = qd[0]*x3;
+    const matlab_3r_real x7 = qd[0]*x2 + x6;
+    const matlab_3r_real x8 = qd[0]*x0 + qd[1]*x0;
+    const matlab_3r_real x9 = x1 + x8;
+    const matlab_3r_real x10 = -x1;
+    Cm[0] = -x5;
+    Cm[1] = -x5 - x7;
+    Cm[2] = -x4 - x6 - x9;
+    Cm[3] = x10 + x7;
+    Cm[4] = x10;
+    Cm[5] = -x9;
+    Cm[6] = x6 + x8;
+    Cm[7] = x8;
     Cm[8] = matlab_3r_R(0.0);
 }
 
@@ -614,8 +552,8 @@ static inline void matlab_3r_kinetic_energy(const matlab_3r_real q[3], const mat
     const matlab_3r_real c2 = matlab_3r_cos(q[1]);
     const matlab_3r_real s2 = matlab_3r_sin(q[1]);
     const matlab_3r_real c3 = matlab_3r_cos(q[2]);
-    const matlab_3r_real s3 = matlab_3r_sin(q[2]);
     const matlab_3r_real x0 = matlab_3r_R(10.0)*c3;
+    const matlab_3r_real s3 = matlab_3r_sin(q[2]);
     const matlab_3r_real t0 = matlab_3r_R(52.5) + x0;
     const matlab_3r_real t1 = matlab_3r_R(134.05) + matlab_3r_R(60.0)*c3;
     const matlab_3r_real x1 = -matlab_3r_R(10.0)*s2*s3;
@@ -646,48 +584,48 @@ static inline void matlab_3r_potential_energy(const matlab_3r_real q[3], matlab_
 static inline void matlab_3r_regressor(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real qdd[3], matlab_3r_real Y[108])
 {
     const matlab_3r_real c1 = matlab_3r_cos(q[0]);
+    const matlab_3r_real x2 = matlab_3r_R(9.81)*c1;
     const matlab_3r_real s1 = matlab_3r_sin(q[0]);
+    const matlab_3r_real x0 = matlab_3r_R(9.81)*s1;
     const matlab_3r_real c2 = matlab_3r_cos(q[1]);
     const matlab_3r_real s2 = matlab_3r_sin(q[1]);
     const matlab_3r_real c3 = matlab_3r_cos(q[2]);
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
-    const matlab_3r_real t0 = qd[0] + qd[1];
-    const matlab_3r_real t1 = qdd[0] + qdd[1];
-    const matlab_3r_real x0 = matlab_3r_R(9.81)*s1;
-    const matlab_3r_real x1 = -matlab_3r_R(4.0)*qd[0]*qd[0] + x0;
-    const matlab_3r_real x2 = matlab_3r_R(9.81)*c1;
+    const matlab_3r_real t0 = qd[0]*qd[0];
+    const matlab_3r_real t1 = qd[0] + qd[1];
+    const matlab_3r_real t2 = qdd[0] + qdd[1];
+    const matlab_3r_real x1 = -matlab_3r_R(4.0)*t0 + x0;
     const matlab_3r_real x3 = matlab_3r_R(4.0)*qdd[0] + x2;
-    const matlab_3r_real t2 = c2*x1 + s2*x3;
-    const matlab_3r_real t3 = c2*x3 - s2*x1;
-    const matlab_3r_real t4 = qd[2] + t0;
-    const matlab_3r_real t5 = qdd[2] + t1;
-    const matlab_3r_real x4 = -t2;
-    const matlab_3r_real x5 = t0*t0;
-    const matlab_3r_real x6 = -x4 - matlab_3r_R(3.0)*x5;
-    const matlab_3r_real x7 = matlab_3r_R(3.0)*t1 + t3;
-    const matlab_3r_real t6 = c3*x6 + s3*x7;
-    const matlab_3r_real t7 = c3*x7 - s3*x6;
-    const matlab_3r_real t8 = c2*t3 + s2*t2;
-    const matlab_3r_real t9 = -x5;
-    const matlab_3r_real t10 = c2*t9 - s2*t1;
-    const matlab_3r_real t11 = c2*t1 + s2*t9;
-    const matlab_3r_real t12 = matlab_3r_R(4.0)*t11 + t3;
-    const matlab_3r_real t13 = matlab_3r_R(4.0)*t10 + x4;
-    const matlab_3r_real t14 = c3*t6 - s3*t7;
-    const matlab_3r_real t15 = c3*t7 + s3*t6;
-    const matlab_3r_real t16 = c2*t15 + s2*t14;
-    const matlab_3r_real x8 = matlab_3r_R(3.0)*t15;
-    const matlab_3r_real t17 = matlab_3r_R(4.0)*t16 + x8;
-    const matlab_3r_real t18 = -t4*t4;
-    const matlab_3r_real t19 = c3*t18 - s3*t5;
-    const matlab_3r_real t20 = c3*t5 + s3*t18;
-    const matlab_3r_real t21 = matlab_3r_R(3.0)*t20 + t7;
-    const matlab_3r_real t22 = c2*t19 - s2*t20;
-    const matlab_3r_real t23 = c2*t20 + s2*t19;
-    const matlab_3r_real t24 = matlab_3r_R(4.0)*t23 + t21;
-    const matlab_3r_real x9 = -t6;
-    const matlab_3r_real t25 = matlab_3r_R(3.0)*t19 + x9;
-    const matlab_3r_real t26 = matlab_3r_R(4.0)*t22 + t25;
+    const matlab_3r_real t3 = c2*x1 + s2*x3;
+    const matlab_3r_real t4 = c2*x3 - s2*x1;
+    const matlab_3r_real t5 = t1*t1;
+    const matlab_3r_real t6 = qd[2] + t1;
+    const matlab_3r_real t7 = qdd[2] + t2;
+    const matlab_3r_real x4 = -matlab_3r_R(3.0)*t5 + t3;
+    const matlab_3r_real x5 = matlab_3r_R(3.0)*t2 + t4;
+    const matlab_3r_real t8 = c3*x4 + s3*x5;
+    const matlab_3r_real t9 = c3*x5 - s3*x4;
+    const matlab_3r_real t10 = t6*t6;
+    const matlab_3r_real t11 = c2*t4 + s2*t3;
+    const matlab_3r_real t12 = -c2*t5 - s2*t2;
+    const matlab_3r_real t13 = c2*t2 - s2*t5;
+    const matlab_3r_real t14 = matlab_3r_R(4.0)*t13 + t4;
+    const matlab_3r_real x6 = -t3;
+    const matlab_3r_real t15 = matlab_3r_R(4.0)*t12 + x6;
+    const matlab_3r_real t16 = c3*t8 - s3*t9;
+    const matlab_3r_real t17 = c3*t9 + s3*t8;
+    const matlab_3r_real x7 = matlab_3r_R(3.0)*t17;
+    const matlab_3r_real t18 = c2*t17 + s2*t16;
+    const matlab_3r_real t19 = matlab_3r_R(4.0)*t18 + x7;
+    const matlab_3r_real t20 = -c3*t10 - s3*t7;
+    const matlab_3r_real t21 = c3*t7 - s3*t10;
+    const matlab_3r_real t22 = matlab_3r_R(3.0)*t21 + t9;
+    const matlab_3r_real t23 = c2*t20 - s2*t21;
+    const matlab_3r_real t24 = c2*t21 + s2*t20;
+    const matlab_3r_real t25 = matlab_3r_R(4.0)*t24 + t22;
+    const matlab_3r_real x8 = -t8;
+    const matlab_3r_real t26 = matlab_3r_R(3.0)*t20 + x8;
+    const matlab_3r_real t27 = matlab_3r_R(4.0)*t23 + t26;
     Y[0] = matlab_3r_R(0.0);
     Y[1] = x2;
     Y[2] = -x0;
@@ -698,26 +636,26 @@ static inline void matlab_3r_regressor(const matlab_3r_real q[3], const matlab_3
     Y[7] = matlab_3r_R(0.0);
     Y[8] = matlab_3r_R(0.0);
     Y[9] = qdd[0];
-    Y[10] = matlab_3r_R(4.0)*t8;
-    Y[11] = t12;
-    Y[12] = t13;
+    Y[10] = matlab_3r_R(4.0)*t11;
+    Y[11] = t14;
+    Y[12] = t15;
     Y[13] = matlab_3r_R(0.0);
     Y[14] = matlab_3r_R(0.0);
     Y[15] = matlab_3r_R(0.0);
     Y[16] = matlab_3r_R(0.0);
     Y[17] = matlab_3r_R(0.0);
     Y[18] = matlab_3r_R(0.0);
-    Y[19] = t1;
-    Y[20] = t17;
-    Y[21] = t24;
-    Y[22] = t26;
+    Y[19] = t2;
+    Y[20] = t19;
+    Y[21] = t25;
+    Y[22] = t27;
     Y[23] = matlab_3r_R(0.0);
     Y[24] = matlab_3r_R(0.0);
     Y[25] = matlab_3r_R(0.0);
     Y[26] = matlab_3r_R(0.0);
     Y[27] = matlab_3r_R(0.0);
     Y[28] = matlab_3r_R(0.0);
-    Y[29] = t5;
+    Y[29] = t7;
     Y[30] = qd[0];
     Y[31] = matlab_3r_sign(qd[0]);
     Y[32] = matlab_3r_R(0.0);
@@ -735,25 +673,25 @@ static inline void matlab_3r_regressor(const matlab_3r_real q[3], const matlab_3
     Y[44] = matlab_3r_R(0.0);
     Y[45] = matlab_3r_R(0.0);
     Y[46] = matlab_3r_R(0.0);
-    Y[47] = t3;
-    Y[48] = x4;
+    Y[47] = t4;
+    Y[48] = x6;
     Y[49] = matlab_3r_R(0.0);
     Y[50] = matlab_3r_R(0.0);
     Y[51] = matlab_3r_R(0.0);
     Y[52] = matlab_3r_R(0.0);
     Y[53] = matlab_3r_R(0.0);
     Y[54] = matlab_3r_R(0.0);
-    Y[55] = t1;
-    Y[56] = x8;
-    Y[57] = t21;
-    Y[58] = t25;
+    Y[55] = t2;
+    Y[56] = x7;
+    Y[57] = t22;
+    Y[58] = t26;
     Y[59] = matlab_3r_R(0.0);
     Y[60] = matlab_3r_R(0.0);
     Y[61] = matlab_3r_R(0.0);
     Y[62] = matlab_3r_R(0.0);
     Y[63] = matlab_3r_R(0.0);
     Y[64] = matlab_3r_R(0.0);
-    Y[65] = t5;
+    Y[65] = t7;
     Y[66] = matlab_3r_R(0.0);
     Y[67] = matlab_3r_R(0.0);
     Y[68] = qd[1];
@@ -781,15 +719,15 @@ static inline void matlab_3r_regressor(const matlab_3r_real q[3], const matlab_3
     Y[90] = matlab_3r_R(0.0);
     Y[91] = matlab_3r_R(0.0);
     Y[92] = matlab_3r_R(0.0);
-    Y[93] = t7;
-    Y[94] = x9;
+    Y[93] = t9;
+    Y[94] = x8;
     Y[95] = matlab_3r_R(0.0);
     Y[96] = matlab_3r_R(0.0);
     Y[97] = matlab_3r_R(0.0);
     Y[98] = matlab_3r_R(0.0);
     Y[99] = matlab_3r_R(0.0);
     Y[100] = matlab_3r_R(0.0);
-    Y[101] = t5;
+    Y[101] = t7;
     Y[102] = matlab_3r_R(0.0);
     Y[103] = matlab_3r_R(0.0);
     Y[104] = matlab_3r_R(0.0);
@@ -804,51 +742,51 @@ static inline void matlab_3r_regressor(const matlab_3r_real q[3], const matlab_3
 static inline void matlab_3r_base_regressor(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real qdd[3], matlab_3r_real Yb[45])
 {
     const matlab_3r_real c1 = matlab_3r_cos(q[0]);
+    const matlab_3r_real x2 = matlab_3r_R(9.81)*c1;
     const matlab_3r_real s1 = matlab_3r_sin(q[0]);
+    const matlab_3r_real x0 = matlab_3r_R(9.81)*s1;
     const matlab_3r_real c2 = matlab_3r_cos(q[1]);
     const matlab_3r_real s2 = matlab_3r_sin(q[1]);
     const matlab_3r_real c3 = matlab_3r_cos(q[2]);
     const matlab_3r_real s3 = matlab_3r_sin(q[2]);
-    const matlab_3r_real t0 = qd[0] + qd[1];
-    const matlab_3r_real t1 = qdd[0] + qdd[1];
-    const matlab_3r_real x0 = matlab_3r_R(9.81)*s1;
-    const matlab_3r_real x1 = -matlab_3r_R(4.0)*qd[0]*qd[0] + x0;
-    const matlab_3r_real x2 = matlab_3r_R(9.81)*c1;
+    const matlab_3r_real t0 = qd[0]*qd[0];
+    const matlab_3r_real t1 = qd[0] + qd[1];
+    const matlab_3r_real t2 = qdd[0] + qdd[1];
+    const matlab_3r_real x1 = -matlab_3r_R(4.0)*t0 + x0;
     const matlab_3r_real x3 = matlab_3r_R(4.0)*qdd[0] + x2;
-    const matlab_3r_real t2 = c2*x1 + s2*x3;
-    const matlab_3r_real t3 = c2*x3 - s2*x1;
-    const matlab_3r_real t4 = qd[2] + t0;
-    const matlab_3r_real t5 = qdd[2] + t1;
-    const matlab_3r_real x4 = -t2;
-    const matlab_3r_real x5 = t0*t0;
-    const matlab_3r_real x6 = -x4 - matlab_3r_R(3.0)*x5;
-    const matlab_3r_real x7 = matlab_3r_R(3.0)*t1 + t3;
-    const matlab_3r_real t6 = c3*x6 + s3*x7;
-    const matlab_3r_real t7 = c3*x7 - s3*x6;
-    const matlab_3r_real t8 = -x5;
-    const matlab_3r_real t9 = c2*t8 - s2*t1;
-    const matlab_3r_real t10 = c2*t1 + s2*t8;
-    const matlab_3r_real t11 = matlab_3r_R(4.0)*t10 + t3;
-    const matlab_3r_real t12 = -t2 + matlab_3r_R(4.0)*t9;
-    const matlab_3r_real t13 = -t4*t4;
-    const matlab_3r_real t14 = c3*t13 - s3*t5;
-    const matlab_3r_real t15 = c3*t5 + s3*t13;
-    const matlab_3r_real t16 = matlab_3r_R(3.0)*t15 + t7;
-    const matlab_3r_real t17 = c2*t14 - s2*t15;
-    const matlab_3r_real t18 = c2*t15 + s2*t14;
-    const matlab_3r_real t19 = matlab_3r_R(4.0)*t18 + t16;
-    const matlab_3r_real x8 = -t6;
-    const matlab_3r_real t20 = matlab_3r_R(3.0)*t14 + x8;
-    const matlab_3r_real t21 = matlab_3r_R(4.0)*t17 + t20;
+    const matlab_3r_real t3 = c2*x1 + s2*x3;
+    const matlab_3r_real t4 = c2*x3 - s2*x1;
+    const matlab_3r_real t5 = t1*t1;
+    const matlab_3r_real t6 = qd[2] + t1;
+    const matlab_3r_real t7 = qdd[2] + t2;
+    const matlab_3r_real x4 = -matlab_3r_R(3.0)*t5 + t3;
+    const matlab_3r_real x5 = matlab_3r_R(3.0)*t2 + t4;
+    const matlab_3r_real t8 = c3*x4 + s3*x5;
+    const matlab_3r_real t9 = c3*x5 - s3*x4;
+    const matlab_3r_real t10 = t6*t6;
+    const matlab_3r_real t11 = -c2*t5 - s2*t2;
+    const matlab_3r_real t12 = c2*t2 - s2*t5;
+    const matlab_3r_real t13 = matlab_3r_R(4.0)*t12 + t4;
+    const matlab_3r_real x6 = -t3;
+    const matlab_3r_real t14 = matlab_3r_R(4.0)*t11 + x6;
+    const matlab_3r_real t15 = -c3*t10 - s3*t7;
+    const matlab_3r_real t16 = c3*t7 - s3*t10;
+    const matlab_3r_real t17 = matlab_3r_R(3.0)*t16 + t9;
+    const matlab_3r_real t18 = c2*t15 - s2*t16;
+    const matlab_3r_real t19 = c2*t16 + s2*t15;
+    const matlab_3r_real t20 = matlab_3r_R(4.0)*t19 + t17;
+    const matlab_3r_real x7 = -t8;
+    const matlab_3r_real t21 = matlab_3r_R(3.0)*t15 + x7;
+    const matlab_3r_real t22 = matlab_3r_R(4.0)*t18 + t21;
     Yb[0] = x2;
     Yb[1] = -x0;
     Yb[2] = qdd[0];
-    Yb[3] = t11;
-    Yb[4] = t12;
-    Yb[5] = t1;
-    Yb[6] = t19;
-    Yb[7] = t21;
-    Yb[8] = t5;
+    Yb[3] = t13;
+    Yb[4] = t14;
+    Yb[5] = t2;
+    Yb[6] = t20;
+    Yb[7] = t22;
+    Yb[8] = t7;
     Yb[9] = qd[0];
     Yb[10] = matlab_3r_sign(qd[0]);
     Yb[11] = matlab_3r_R(0.0);
@@ -858,12 +796,12 @@ static inline void matlab_3r_base_regressor(const matlab_3r_real q[3], const mat
     Yb[15] = matlab_3r_R(0.0);
     Yb[16] = matlab_3r_R(0.0);
     Yb[17] = matlab_3r_R(0.0);
-    Yb[18] = t3;
-    Yb[19] = x4;
-    Yb[20] = t1;
-    Yb[21] = t16;
-    Yb[22] = t20;
-    Yb[23] = t5;
+    Yb[18] = t4;
+    Yb[19] = x6;
+    Yb[20] = t2;
+    Yb[21] = t17;
+    Yb[22] = t21;
+    Yb[23] = t7;
     Yb[24] = matlab_3r_R(0.0);
     Yb[25] = matlab_3r_R(0.0);
     Yb[26] = qd[1];
@@ -876,9 +814,9 @@ static inline void matlab_3r_base_regressor(const matlab_3r_real q[3], const mat
     Yb[33] = matlab_3r_R(0.0);
     Yb[34] = matlab_3r_R(0.0);
     Yb[35] = matlab_3r_R(0.0);
-    Yb[36] = t7;
-    Yb[37] = x8;
-    Yb[38] = t5;
+    Yb[36] = t9;
+    Yb[37] = x7;
+    Yb[38] = t7;
     Yb[39] = matlab_3r_R(0.0);
     Yb[40] = matlab_3r_R(0.0);
     Yb[41] = matlab_3r_R(0.0);

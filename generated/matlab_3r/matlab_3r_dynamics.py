@@ -20,17 +20,17 @@ dynamics_terms returns the pair (M, h).
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
-                                       37 mul, 29 add, 0 div, calls: cos 3, sin 3
+                                       33 mul, 23 add, 0 div, calls: cos 3, sin 3
   forward_dynamics                     (6.115)
-                                       58 mul, 41 add, 3 div, calls: cos 3, sin 3
+                                       52 mul, 35 add, 3 div, calls: cos 3, sin 3
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
-                                       46 mul, 38 add, 0 div, calls: cos 3, sin 3
+                                       42 mul, 32 add, 0 div, calls: cos 3, sin 3
   mass_matrix                          (6.59)-(6.60)
                                        6 mul, 9 add, 0 div, calls: cos 3
   dynamics_terms                       (6.59), (6.114)
-                                       39 mul, 28 add, 0 div, calls: cos 3, sin 3
+                                       33 mul, 22 add, 0 div, calls: cos 3, sin 3
   velocity_terms                       (6.59), (6.61)
-                                       25 mul, 15 add, 0 div, calls: cos 2, sin 2
+                                       19 mul, 9 add, 0 div, calls: cos 2, sin 2
   gravity_terms                        (6.59), (6.62)
                                        3 mul, 5 add, 0 div, calls: cos 3
   friction_terms                       (6.110)-(6.112)
@@ -40,7 +40,7 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   centrifugal_coefficients             (6.63), (6.65)
                                        3 mul, 3 add, 0 div, calls: sin 3
   coriolis_matrix                      Exercise 6.17
-                                       87 mul, 71 add, 0 div, calls: cos 2, sin 3
+                                       11 mul, 12 add, 0 div, calls: sin 3
   forward_kinematics                   (3.6), chapter 3
                                        6 mul, 10 add, 0 div, calls: cos 3, sin 3
   kinetic_energy                       (6.69)-(6.71)
@@ -106,7 +106,7 @@ def _quiet(function):
 def inverse_dynamics(q, qd, qdd, params=None):
     """Joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
 
-    (6.45)-(6.53), (6.114); 37 mul, 29 add, 0 div, calls: cos 3, sin 3.
+    (6.45)-(6.53), (6.114); 33 mul, 23 add, 0 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -130,63 +130,52 @@ def inverse_dynamics(q, qd, qdd, params=None):
     c3 = np.cos(q3)
     s3 = np.sin(q3)
     del q3
-    x0 = 9.81*c1
-    del c1
-    t0 = 2.0*qdd1 + x0
+    t0 = qd1*qd1
     t1 = qd1 + qd2
-    del qd2
+    del qd1, qd2
     t2 = qdd1 + qdd2
     del qdd2
-    x1 = -4.0*qd1*qd1 + 9.81*s1
-    del qd1, s1
-    x2 = 4.0*qdd1 + x0
-    del x0
-    t3 = c2*x1 + s2*x2
-    t4 = c2*x2 - s2*x1
-    del x1, x2
-    x3 = -t3
-    del t3
-    x4 = t1*t1
-    t5 = -x3 - 1.5*x4
-    t6 = 1.5*t2 + t4
-    t7 = qd3 + t1
+    x0 = -4.0*t0 + 9.81*s1
+    del s1, t0
+    x1 = 4.0*qdd1 + 9.81*c1
+    t3 = c2*x0 + s2*x1
+    t4 = c2*x1 - s2*x0
+    del x0, x1
+    t5 = t1*t1
+    t6 = qd3 + t1
     del qd3, t1
-    t8 = qdd3 + t2
+    t7 = qdd3 + t2
     del qdd3
-    x5 = -x3 - 3.0*x4
-    del x3, x4
-    x6 = 3.0*t2 + t4
+    x3 = 10.0*t7
+    t8 = (3.0*t2 + t4)*c3 - (-3.0*t5 + t3)*s3
+    del t3
+    t9 = t6*t6
+    del t6
+    x2 = 10.0*t9
+    del t9
+    t10 = 480.5*qdd1 + 1373.4*c1
+    del c1, qdd1
+    t11 = 52.5*t4 + 123.95*t2
     del t4
-    t9 = c3*x5 + s3*x6
-    t10 = c3*x6 - s3*x5
-    del x5, x6
-    t11 = -t7*t7 + t9
-    del t7, t9
-    t12 = t10 + t8
-    del t10
-    x7 = 10.0*t12
-    del t12
-    t13 = 0.1*t8 + x7
-    del t8
-    x8 = 10.0*t11
+    t12 = 10.0*t8 + 10.1*t7
+    del t7, t8
+    t13 = -c3*x2 - s3*x3
+    t14 = c3*x3 - s3*x2
+    del c3, s3, x2, x3
+    t15 = 3.0*t14 + t11 + t12
     del t11
-    t14 = c3*x8 - s3*x7
-    t15 = c3*x7 + s3*x8
-    del c3, s3, x7, x8
-    t16 = 3.0*t15 + 0.2*t2 + 22.5*t6 + t13
-    del t2
-    t17 = 15.0*t5 + t14
-    del t14, t5
-    t18 = 15.0*t6 + t15
-    del t15, t6
-    t19 = c2*t18 + s2*t17
-    del c2, s2, t17, t18
-    t20 = 0.5*qdd1 + 4.0*t19 + 40.0*t0 + t16
-    del qdd1, t0, t19
+    t16 = -52.5*t5 + t13
+    del t13, t5
+    t17 = 52.5*t2 + t14
+    del t14, t2
+    t18 = c2*t17 + s2*t16
+    del c2, s2, t16, t17
+    t19 = 4.0*t18 + t10 + t15
+    del t10, t18
     tau = np.empty(shape + (3,))
-    tau[..., 0] = t20
-    tau[..., 1] = t16
-    tau[..., 2] = t13
+    tau[..., 0] = t19
+    tau[..., 1] = t15
+    tau[..., 2] = t12
     return tau
 
 
@@ -194,7 +183,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
 def forward_dynamics(q, qd, tau, params=None):
     """Joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
 
-    (6.115); 58 mul, 41 add, 3 div, calls: cos 3, sin 3.
+    (6.115); 52 mul, 35 add, 3 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -208,83 +197,75 @@ def forward_dynamics(q, qd, tau, params=None):
     qd2 = qd[..., 1]
     qd3 = qd[..., 2]
     c1 = np.cos(q1)
+    x1 = 9.81*c1
     s1 = np.sin(q1)
     del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
     c3 = np.cos(q3)
+    x2 = 10.0*c3
     s3 = np.sin(q3)
     del q3
-    t0 = qd1 + qd2
-    del qd2
-    t1 = qd3 + t0
-    del qd3
-    x0 = -4.0*qd1*qd1 + 9.81*s1
-    del qd1, s1
-    x1 = 9.81*c1
-    t2 = c2*x0 + s2*x1
-    t3 = c2*x1 - s2*x0
+    x3 = 10.0*s3
+    t0 = qd1*qd1
+    t1 = qd1 + qd2
+    del qd1, qd2
+    t2 = t1*t1
+    t3 = qd3 + t1
+    del qd3, t1
+    t4 = t3*t3
+    del t3
+    x0 = -4.0*t0 + 9.81*s1
+    del s1, t0
+    t5 = c2*x0 + s2*x1
+    t6 = c2*x1 - s2*x0
     del x0, x1
-    x2 = -t2
-    del t2
-    x3 = t0*t0
-    del t0
-    t4 = -x2 - 1.5*x3
-    x4 = -x2 - 3.0*x3
-    del x2, x3
-    t5 = c3*x4 + s3*t3
-    t6 = c3*t3 - s3*x4
-    del x4
-    t7 = -t1*t1 + t5
-    del t1, t5
-    x5 = 10.0*t6
-    del t6
-    x6 = 10.0*c3
-    t8 = t7*x6 - s3*x5
-    x7 = 10.0*s3
-    del s3
-    t9 = c3*x5 + t7*x7
+    t7 = c3*t6 - (-3.0*t2 + t5)*s3
+    del s3, t5
+    x4 = 10.0*t7
     del t7
-    t10 = 3.0*t9 + 22.5*t3 + x5
-    t11 = 15.0*t4 + t8
-    del t4, t8
-    t12 = 15.0*t3 + t9
-    del t3, t9
-    t13 = c2*t12 + s2*t11
-    del t11, t12
-    t14 = 4.0*t13 + 392.4*c1 + t10
-    del c1, t13
-    t15 = 52.5 + x6
-    t16 = 134.05 + 60.0*c3
-    x8 = -s2*x7
-    del s2, x7
-    t17 = c2*t15 + x8
-    del t15
-    t18 = 480.5 + 8.0*t17 + t16
-    t19 = 4.0*t17 + t16
-    del t17
-    t20 = 10.1 + 30.0*c3
+    t8 = -t4*x2
+    t9 = -t4*x3
+    del t4
+    t10 = 3.0*t9 + 52.5*t6 + x4
+    del t6
+    t11 = -52.5*t2 + t8
+    del t2, t8
+    t12 = c2*t9 + s2*t11
+    del t11, t9
+    t13 = 4.0*t12 + 1373.4*c1 + t10
+    del c1, t12
+    t14 = 52.5 + x2
+    t15 = 134.05 + 60.0*c3
+    x5 = -s2*x3
+    del s2, x3
+    t16 = c2*t14 + x5
+    del t14
+    t17 = 480.5 + 8.0*t16 + t15
+    t18 = 4.0*t16 + t15
+    del t16
+    t19 = 10.1 + 30.0*c3
     del c3
-    t21 = c2*x6 + x8
-    del c2, x6, x8
-    t22 = 4.0*t21 + t20
-    del t21
+    t20 = c2*x2 + x5
+    del c2, x2, x5
+    t21 = 4.0*t20 + t19
+    del t20
     qdd = np.empty(shape + (3,))
     M = np.empty(shape + (3, 3))
     h = np.empty(shape + (3,))
-    M[..., 0, 0] = t18
-    M[..., 0, 1] = t19
-    M[..., 0, 2] = t22
+    M[..., 0, 0] = t17
+    M[..., 0, 1] = t18
+    M[..., 0, 2] = t21
     M[..., 1, 0] = M[..., 0, 1]
-    M[..., 1, 1] = t16
-    M[..., 1, 2] = t20
+    M[..., 1, 1] = t15
+    M[..., 1, 2] = t19
     M[..., 2, 0] = M[..., 0, 2]
     M[..., 2, 1] = M[..., 1, 2]
     M[..., 2, 2] = 10.1
-    h[..., 0] = t14
+    h[..., 0] = t13
     h[..., 1] = t10
-    h[..., 2] = x5
+    h[..., 2] = x4
     d0 = M[..., 0, 0]
     r0 = 1.0/d0
     l1_0 = M[..., 0, 1]*r0
@@ -316,7 +297,7 @@ def forward_dynamics(q, qd, tau, params=None):
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     """Joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
 
-    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 46 mul, 38 add, 0 div, calls: cos 3, sin 3.
+    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 42 mul, 32 add, 0 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -344,73 +325,62 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     c3 = np.cos(q3)
     s3 = np.sin(q3)
     del q3
-    x0 = 9.81*c1
-    del c1
-    t0 = 2.0*qdd1 + x0
+    t0 = qd1*qd1
     t1 = qd1 + qd2
-    del qd2
+    del qd1, qd2
     t2 = qdd1 + qdd2
     del qdd2
-    x1 = -4.0*qd1*qd1 + 9.81*s1
-    del qd1, s1
-    x2 = 4.0*qdd1 + x0
-    del x0
-    t3 = c2*x1 + s2*x2
-    t4 = c2*x2 - s2*x1
-    del x1, x2
-    x3 = -t3
-    del t3
-    x4 = t1*t1
-    t5 = -x3 - 1.5*x4
-    t6 = 1.5*t2 + t4
-    t7 = qd3 + t1
+    x0 = -4.0*t0 + 9.81*s1
+    del s1, t0
+    x1 = 4.0*qdd1 + 9.81*c1
+    t3 = c2*x0 + s2*x1
+    t4 = c2*x1 - s2*x0
+    del x0, x1
+    t5 = t1*t1
+    t6 = qd3 + t1
     del qd3, t1
-    t8 = qdd3 + t2
+    t7 = qdd3 + t2
     del qdd3
-    x5 = -x3 - 3.0*x4
-    del x3, x4
-    x6 = 3.0*t2 + t4
+    x3 = 10.0*t7
+    t8 = (3.0*t2 + t4)*c3 - (-3.0*t5 + t3)*s3
+    del t3
+    t9 = t6*t6
+    del t6
+    x2 = 10.0*t9
+    del t9
+    t10 = 480.5*qdd1 + 1373.4*c1
+    del c1, qdd1
+    t11 = 52.5*t4 + 123.95*t2
     del t4
-    t9 = c3*x5 + s3*x6
-    t10 = c3*x6 - s3*x5
-    del x5, x6
-    t11 = -t7*t7 + t9
-    del t7, t9
-    t12 = t10 + t8
-    del t10
-    x7 = 10.0*t12
-    del t12
-    t13 = 0.1*t8 + x7
-    del t8
-    x8 = 10.0*t11
+    t12 = 10.0*t8 + 10.1*t7
+    del t7, t8
+    t13 = -c3*x2 - s3*x3
+    t14 = c3*x3 - s3*x2
+    del x2, x3
+    t15 = 3.0*t14 + t11 + t12
     del t11
-    t14 = c3*x8 - s3*x7
-    t15 = c3*x7 + s3*x8
-    del x7, x8
-    t16 = 3.0*t15 + 0.2*t2 + 22.5*t6 + t13
-    del t2
-    t17 = 15.0*t5 + t14
-    del t14, t5
-    t18 = 15.0*t6 + t15
-    del t15, t6
-    t19 = c2*t18 + s2*t17
-    del t17, t18
-    t20 = 0.5*qdd1 + 4.0*t19 + 40.0*t0 + t16
-    del qdd1, t0, t19
-    t21 = f_tip5 + 2.0*f_tip1
+    t16 = -52.5*t5 + t13
+    del t13, t5
+    t17 = 52.5*t2 + t14
+    del t14, t2
+    t18 = c2*t17 + s2*t16
+    del t16, t17
+    t19 = 4.0*t18 + t10 + t15
+    del t10, t18
+    t20 = f_tip5 + 2.0*f_tip1
     del f_tip5
-    t22 = f_tip0*c3 - f_tip1*s3
-    t23 = f_tip0*s3 + f_tip1*c3
+    t21 = f_tip0*c3 - f_tip1*s3
+    t22 = f_tip0*s3 + f_tip1*c3
     del c3, f_tip0, f_tip1, s3
-    t24 = 3.0*t23 + t21
-    t25 = c2*t23 + s2*t22
-    del c2, s2, t22, t23
-    t26 = 4.0*t25 + t24
-    del t25
+    t23 = 3.0*t22 + t20
+    t24 = c2*t22 + s2*t21
+    del c2, s2, t21, t22
+    t25 = 4.0*t24 + t23
+    del t24
     tau = np.empty(shape + (3,))
-    tau[..., 0] = t20 + t26
-    tau[..., 1] = t16 + t24
-    tau[..., 2] = t13 + t21
+    tau[..., 0] = t19 + t25
+    tau[..., 1] = t15 + t23
+    tau[..., 2] = t12 + t20
     return tau
 
 
@@ -425,9 +395,9 @@ def mass_matrix(q, params=None):
     q3 = q[..., 2]
     c2 = np.cos(q2)
     c3 = np.cos(q3)
+    x0 = 60.0*c3
     c23 = np.cos(q2 + q3)
     del q2, q3
-    x0 = 60.0*c3
     x1 = 40.0*c23
     x2 = 134.05 + x0
     x3 = 10.1 + 30.0*c3
@@ -448,7 +418,7 @@ def mass_matrix(q, params=None):
 def dynamics_terms(q, qd, params=None):
     """Mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
 
-    (6.59), (6.114); 39 mul, 28 add, 0 div, calls: cos 3, sin 3.
+    (6.59), (6.114); 33 mul, 22 add, 0 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -460,89 +430,81 @@ def dynamics_terms(q, qd, params=None):
     qd2 = qd[..., 1]
     qd3 = qd[..., 2]
     c1 = np.cos(q1)
+    x1 = 9.81*c1
     s1 = np.sin(q1)
     del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
     c3 = np.cos(q3)
+    x2 = 10.0*c3
     s3 = np.sin(q3)
     del q3
-    t0 = qd1 + qd2
-    del qd2
-    t1 = qd3 + t0
-    del qd3
-    x0 = -4.0*qd1*qd1 + 9.81*s1
-    del qd1, s1
-    x1 = 9.81*c1
-    t2 = c2*x0 + s2*x1
-    t3 = c2*x1 - s2*x0
+    x3 = 10.0*s3
+    t0 = qd1*qd1
+    t1 = qd1 + qd2
+    del qd1, qd2
+    t2 = t1*t1
+    t3 = qd3 + t1
+    del qd3, t1
+    t4 = t3*t3
+    del t3
+    x0 = -4.0*t0 + 9.81*s1
+    del s1, t0
+    t5 = c2*x0 + s2*x1
+    t6 = c2*x1 - s2*x0
     del x0, x1
-    x2 = -t2
-    del t2
-    x3 = t0*t0
-    del t0
-    t4 = -x2 - 1.5*x3
-    x4 = -x2 - 3.0*x3
-    del x2, x3
-    t5 = c3*x4 + s3*t3
-    t6 = c3*t3 - s3*x4
-    del x4
-    t7 = -t1*t1 + t5
-    del t1, t5
-    x5 = 10.0*t6
-    del t6
-    x6 = 10.0*c3
-    t8 = t7*x6 - s3*x5
-    x7 = 10.0*s3
-    del s3
-    t9 = c3*x5 + t7*x7
+    t7 = c3*t6 - (-3.0*t2 + t5)*s3
+    del s3, t5
+    x4 = 10.0*t7
     del t7
-    t10 = 3.0*t9 + 22.5*t3 + x5
-    t11 = 15.0*t4 + t8
-    del t4, t8
-    t12 = 15.0*t3 + t9
-    del t3, t9
-    t13 = c2*t12 + s2*t11
-    del t11, t12
-    t14 = 4.0*t13 + 392.4*c1 + t10
-    del c1, t13
-    t15 = 52.5 + x6
-    t16 = 134.05 + 60.0*c3
-    x8 = -s2*x7
-    del s2, x7
-    t17 = c2*t15 + x8
-    del t15
-    t18 = 480.5 + 8.0*t17 + t16
-    t19 = 4.0*t17 + t16
-    del t17
-    t20 = 10.1 + 30.0*c3
+    t8 = -t4*x2
+    t9 = -t4*x3
+    del t4
+    t10 = 3.0*t9 + 52.5*t6 + x4
+    del t6
+    t11 = -52.5*t2 + t8
+    del t2, t8
+    t12 = c2*t9 + s2*t11
+    del t11, t9
+    t13 = 4.0*t12 + 1373.4*c1 + t10
+    del c1, t12
+    t14 = 52.5 + x2
+    t15 = 134.05 + 60.0*c3
+    x5 = -s2*x3
+    del s2, x3
+    t16 = c2*t14 + x5
+    del t14
+    t17 = 480.5 + 8.0*t16 + t15
+    t18 = 4.0*t16 + t15
+    del t16
+    t19 = 10.1 + 30.0*c3
     del c3
-    t21 = c2*x6 + x8
-    del c2, x6, x8
-    t22 = 4.0*t21 + t20
-    del t21
+    t20 = c2*x2 + x5
+    del c2, x2, x5
+    t21 = 4.0*t20 + t19
+    del t20
     M = np.empty(shape + (3, 3))
     h = np.empty(shape + (3,))
-    M[..., 0, 0] = t18
-    M[..., 0, 1] = t19
-    M[..., 0, 2] = t22
+    M[..., 0, 0] = t17
+    M[..., 0, 1] = t18
+    M[..., 0, 2] = t21
     M[..., 1, 0] = M[..., 0, 1]
-    M[..., 1, 1] = t16
-    M[..., 1, 2] = t20
+    M[..., 1, 1] = t15
+    M[..., 1, 2] = t19
     M[..., 2, 0] = M[..., 0, 2]
     M[..., 2, 1] = M[..., 1, 2]
     M[..., 2, 2] = 10.1
-    h[..., 0] = t14
+    h[..., 0] = t13
     h[..., 1] = t10
-    h[..., 2] = x5
+    h[..., 2] = x4
     return M, h
 
 
 def velocity_terms(q, qd, params=None):
     """Centrifugal and Coriolis terms V(q, qd).
 
-    (6.59), (6.61); 25 mul, 15 add, 0 div, calls: cos 2, sin 2.
+    (6.59), (6.61); 19 mul, 9 add, 0 div, calls: cos 2, sin 2.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -558,47 +520,41 @@ def velocity_terms(q, qd, params=None):
     c3 = np.cos(q3)
     s3 = np.sin(q3)
     del q3
-    t0 = qd1 + qd2
-    del qd2
-    t1 = qd3 + t0
-    del qd3
-    x0 = 4.0*qd1*qd1
-    del qd1
-    t2 = -c2*x0
-    t3 = s2*x0
-    del x0
-    x1 = -t2
-    del t2
-    x2 = t0*t0
+    t0 = qd1*qd1
+    x1 = 4.0*t0
     del t0
-    t4 = -x1 - 1.5*x2
-    x3 = -x1 - 3.0*x2
-    del x1, x2
-    t5 = c3*x3 + s3*t3
-    t6 = c3*t3 - s3*x3
-    del x3
-    t7 = -t1*t1 + t5
-    del t1, t5
-    x4 = 10.0*t6
-    del t6
-    x5 = 10.0*t7
+    t1 = qd1 + qd2
+    del qd1, qd2
+    t2 = t1*t1
+    t3 = qd3 + t1
+    del qd3, t1
+    t4 = t3*t3
+    del t3
+    x0 = 10.0*t4
+    del t4
+    t5 = -c3*x0
+    t6 = -s3*x0
+    del x0
+    t7 = -52.5*t2 + t5
+    del t5
+    t8 = c2*t6 + s2*t7
     del t7
-    t8 = c3*x5 - s3*x4
-    t9 = c3*x4 + s3*x5
-    del c3, s3, x5
-    t10 = 3.0*t9 + 22.5*t3 + x4
-    t11 = 15.0*t4 + t8
-    del t4, t8
-    t12 = 15.0*t3 + t9
-    del t3, t9
-    t13 = c2*t12 + s2*t11
-    del c2, s2, t11, t12
-    t14 = 4.0*t13 + t10
-    del t13
+    t9 = -c2*x1
+    del c2
+    t10 = s2*x1
+    del s2, x1
+    t11 = c3*t10 - (-3.0*t2 + t9)*s3
+    del c3, s3, t2, t9
+    x2 = 10.0*t11
+    del t11
+    t12 = 3.0*t6 + 52.5*t10 + x2
+    del t10, t6
+    t13 = 4.0*t8 + t12
+    del t8
     V = np.empty(shape + (3,))
-    V[..., 0] = t14
-    V[..., 1] = t10
-    V[..., 2] = x4
+    V[..., 0] = t13
+    V[..., 1] = t12
+    V[..., 2] = x2
     return V
 
 
@@ -652,12 +608,12 @@ def coriolis_coefficients(q, params=None):
     q3 = q[..., 2]
     s2 = np.sin(q2)
     s3 = np.sin(q3)
+    x1 = 60.0*s3
+    del s3
     s23 = np.sin(q2 + q3)
     del q2, q3
     x0 = 80.0*s23
     del s23
-    x1 = 60.0*s3
-    del s3
     x2 = -x0 - x1
     x3 = -x1
     B = np.empty(shape + (3, 3))
@@ -684,14 +640,14 @@ def centrifugal_coefficients(q, params=None):
     q3 = q[..., 2]
     s2 = np.sin(q2)
     s3 = np.sin(q3)
+    x2 = 30.0*s3
+    del s3
     s23 = np.sin(q2 + q3)
     del q2, q3
     x0 = 40.0*s23
     del s23
     x1 = 210.0*s2 + x0
     del s2
-    x2 = 30.0*s3
-    del s3
     x3 = x0 + x2
     del x0
     C = np.empty(shape + (3, 3))
@@ -710,7 +666,7 @@ def centrifugal_coefficients(q, params=None):
 def coriolis_matrix(q, qd, params=None):
     """Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
 
-    Exercise 6.17; 87 mul, 71 add, 0 div, calls: cos 2, sin 3.
+    Exercise 6.17; 11 mul, 12 add, 0 div, calls: sin 3.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -720,82 +676,38 @@ def coriolis_matrix(q, qd, params=None):
     qd1 = qd[..., 0]
     qd2 = qd[..., 1]
     qd3 = qd[..., 2]
-    c2 = np.cos(q2)
     s2 = np.sin(q2)
-    c3 = np.cos(q3)
+    x2 = 210.0*s2
+    del s2
     s3 = np.sin(q3)
+    x0 = 30.0*s3
+    del s3
     s23 = np.sin(q2 + q3)
     del q2, q3
-    x0 = 40.0*c3*s2
-    x1 = 4.0*c2
-    x4 = 4.0*s2
-    x8 = 60.0*s2
-    x2 = -3.0 - x1
-    x3 = s3*x2
-    x9 = c3*x4
-    x10 = -x3 + x9
-    x11 = 10.0*x10
-    x12 = c3*x11 + x8
-    x5 = s3*x4
-    x6 = c3*x2 + x5
-    del x2
-    x7 = -1.0 + x6
-    x13 = (10.0*s3*x7 + x12)*x1
-    x14 = 60.0*c2
-    x15 = 22.5 + s3*x11 + x14
-    del x11
-    x16 = (-x15 + 10.0*c3*x7)*x4
-    x17 = 30.0*s3
-    x18 = x17*x7
-    del x7
-    x19 = -10.0*x3 + 30.0*c3*x10 + x13 + x16 + x18
-    del x10, x3
-    x20 = -4.0 + x6
-    del x6
-    x21 = 40.0*c2*s3 + x0 + x17
-    x22 = 0.5*qd3
-    x23 = -12.0 - x1
-    x24 = s3*x23
-    x25 = -x24 + x9
-    del x9
-    x26 = -4.0 + c3*x23 + x5
-    del x23, x5
-    x27 = 10.0*x25
-    x28 = 3.0*c3
-    x29 = -1.0 - x28
-    x30 = x17*x29
-    x31 = c3*x17
-    x32 = (10.0*s3*x29 + x31)*x1
-    x33 = 22.5 + 30.0*s3*s3
-    x34 = (-x33 + 10.0*c3*x29)*x4
-    del x29
-    x35 = 90.0*c3*s3 + x17 + x30 + x32 + x34
-    x44 = x19 + x35
-    x45 = (c3*x27 + 10.0*s3*x26 + x8)*c2 + (-90.0 - x14 - s3*x27 + 10.0*c3*x26)*s2
-    del c2, x14, x27, x8
-    x46 = c3*x25 + s3*x26
-    del x25, x26
-    x36 = -5.0*x24 + 2.0*x45 + 15.0*x46 - 0.5*x44
-    del x24, x44, x45, x46
-    x37 = -4.0 - x28
-    del x28
-    x38 = 40.0*s23
+    x3 = 40.0*s23
     del s23
-    x39 = qd1*x38
-    x40 = qd3*x17
-    x41 = qd1*x17 + qd2*x17
-    x42 = x40 + x41
-    x43 = -x40
-    del x40
+    x1 = qd3*x0
+    x4 = qd2*x3 + qd3*x3
+    del qd3
+    x5 = qd2*x2 + x1 + x4
+    x6 = qd1*x3
+    del x3
+    x7 = qd1*x2 + x6
+    del x2
+    x8 = qd1*x0 + qd2*x0
+    del qd1, qd2, x0
+    x9 = x1 + x8
+    x10 = -x1
+    del x1
     Cm = np.empty(shape + (3, 3))
-    Cm[..., 0, 0] = qd1*(90.0*s2 + x0 + x19) + qd2*x36 + (-x13 - x16 - x18 + (-x15 + 10.0*c3*x20)*x4 + (10.0*s3*x20 + x12)*x1 + x17*x20 + x21)*x22
-    Cm[..., 0, 1] = qd1*x36 + qd2*x35 + (-x30 - x32 - x34 + (-x33 + 10.0*c3*x37)*x4 + (10.0*s3*x37 + x31)*x1 + x17*x37 + x21)*x22
-    Cm[..., 0, 2] = -x39 - x42 - qd2*x38 - qd3*x38
-    Cm[..., 1, 0] = 210.0*qd1*s2 + x39 + x43
-    Cm[..., 1, 1] = x43
-    Cm[..., 1, 2] = -x42
-    Cm[..., 2, 0] = x39 + x41
-    Cm[..., 2, 1] = x41
+    Cm[..., 0, 0] = -x5
+    Cm[..., 0, 1] = -x5 - x7
+    Cm[..., 0, 2] = -x4 - x6 - x9
+    Cm[..., 1, 0] = x10 + x7
+    Cm[..., 1, 1] = x10
+    Cm[..., 1, 2] = -x9
+    Cm[..., 2, 0] = x6 + x8
+    Cm[..., 2, 1] = x8
     Cm[..., 2, 2] = 0.0
     return Cm
 
@@ -854,9 +766,9 @@ def kinetic_energy(q, qd, params=None):
     s2 = np.sin(q2)
     del q2
     c3 = np.cos(q3)
+    x0 = 10.0*c3
     s3 = np.sin(q3)
     del q3
-    x0 = 10.0*c3
     t0 = 52.5 + x0
     t1 = 134.05 + 60.0*c3
     x1 = -10.0*s2*s3
@@ -917,73 +829,72 @@ def regressor(q, qd, qdd, params=None):
     qdd2 = qdd[..., 1]
     qdd3 = qdd[..., 2]
     c1 = np.cos(q1)
+    x2 = 9.81*c1
+    del c1
     s1 = np.sin(q1)
     del q1
+    x0 = 9.81*s1
+    del s1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
     c3 = np.cos(q3)
     s3 = np.sin(q3)
     del q3
-    t0 = qd1 + qd2
-    t1 = qdd1 + qdd2
+    t0 = qd1*qd1
+    t1 = qd1 + qd2
+    t2 = qdd1 + qdd2
     del qdd2
-    x0 = 9.81*s1
-    del s1
-    x1 = -4.0*qd1*qd1 + x0
-    x2 = 9.81*c1
-    del c1
-    x3 = 4.0*qdd1 + x2
-    t2 = c2*x1 + s2*x3
-    t3 = c2*x3 - s2*x1
-    del x1, x3
-    t4 = qd3 + t0
-    t5 = qdd3 + t1
-    del qdd3
-    x4 = -t2
-    x5 = t0*t0
+    x1 = -4.0*t0 + x0
     del t0
-    x6 = -x4 - 3.0*x5
-    x7 = 3.0*t1 + t3
-    t6 = c3*x6 + s3*x7
-    t7 = c3*x7 - s3*x6
-    del x6, x7
-    t8 = c2*t3 + s2*t2
-    del t2
-    t9 = -x5
-    del x5
-    t10 = c2*t9 - s2*t1
-    t11 = c2*t1 + s2*t9
-    del t9
-    t12 = 4.0*t11 + t3
-    del t11
-    t13 = 4.0*t10 + x4
-    del t10
-    t14 = c3*t6 - s3*t7
-    t15 = c3*t7 + s3*t6
-    t16 = c2*t15 + s2*t14
-    del t14
-    x8 = 3.0*t15
-    del t15
-    t17 = 4.0*t16 + x8
-    del t16
-    t18 = -t4*t4
-    del t4
-    t19 = c3*t18 - s3*t5
-    t20 = c3*t5 + s3*t18
-    del c3, s3, t18
-    t21 = 3.0*t20 + t7
-    t22 = c2*t19 - s2*t20
-    t23 = c2*t20 + s2*t19
-    del c2, s2, t20
-    t24 = 4.0*t23 + t21
-    del t23
-    x9 = -t6
+    x3 = 4.0*qdd1 + x2
+    t3 = c2*x1 + s2*x3
+    t4 = c2*x3 - s2*x1
+    del x1, x3
+    t5 = t1*t1
+    t6 = qd3 + t1
+    del t1
+    t7 = qdd3 + t2
+    del qdd3
+    x4 = -3.0*t5 + t3
+    x5 = 3.0*t2 + t4
+    t8 = c3*x4 + s3*x5
+    t9 = c3*x5 - s3*x4
+    del x4, x5
+    t10 = t6*t6
     del t6
-    t25 = 3.0*t19 + x9
-    del t19
-    t26 = 4.0*t22 + t25
-    del t22
+    t11 = c2*t4 + s2*t3
+    t12 = -c2*t5 - s2*t2
+    t13 = c2*t2 - s2*t5
+    del t5
+    t14 = 4.0*t13 + t4
+    del t13
+    x6 = -t3
+    del t3
+    t15 = 4.0*t12 + x6
+    del t12
+    t16 = c3*t8 - s3*t9
+    t17 = c3*t9 + s3*t8
+    x7 = 3.0*t17
+    t18 = c2*t17 + s2*t16
+    del t16, t17
+    t19 = 4.0*t18 + x7
+    del t18
+    t20 = -c3*t10 - s3*t7
+    t21 = c3*t7 - s3*t10
+    del c3, s3, t10
+    t22 = 3.0*t21 + t9
+    t23 = c2*t20 - s2*t21
+    t24 = c2*t21 + s2*t20
+    del c2, s2, t21
+    t25 = 4.0*t24 + t22
+    del t24
+    x8 = -t8
+    del t8
+    t26 = 3.0*t20 + x8
+    del t20
+    t27 = 4.0*t23 + t26
+    del t23
     Y = np.empty(shape + (3, 36))
     Y[..., 0, 0] = 0.0
     Y[..., 0, 1] = x2
@@ -995,26 +906,26 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 0, 7] = 0.0
     Y[..., 0, 8] = 0.0
     Y[..., 0, 9] = qdd1
-    Y[..., 0, 10] = 4.0*t8
-    Y[..., 0, 11] = t12
-    Y[..., 0, 12] = t13
+    Y[..., 0, 10] = 4.0*t11
+    Y[..., 0, 11] = t14
+    Y[..., 0, 12] = t15
     Y[..., 0, 13] = 0.0
     Y[..., 0, 14] = 0.0
     Y[..., 0, 15] = 0.0
     Y[..., 0, 16] = 0.0
     Y[..., 0, 17] = 0.0
     Y[..., 0, 18] = 0.0
-    Y[..., 0, 19] = t1
-    Y[..., 0, 20] = t17
-    Y[..., 0, 21] = t24
-    Y[..., 0, 22] = t26
+    Y[..., 0, 19] = t2
+    Y[..., 0, 20] = t19
+    Y[..., 0, 21] = t25
+    Y[..., 0, 22] = t27
     Y[..., 0, 23] = 0.0
     Y[..., 0, 24] = 0.0
     Y[..., 0, 25] = 0.0
     Y[..., 0, 26] = 0.0
     Y[..., 0, 27] = 0.0
     Y[..., 0, 28] = 0.0
-    Y[..., 0, 29] = t5
+    Y[..., 0, 29] = t7
     Y[..., 0, 30] = qd1
     Y[..., 0, 31] = np.sign(qd1)
     Y[..., 0, 32] = 0.0
@@ -1032,25 +943,25 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 1, 8] = 0.0
     Y[..., 1, 9] = 0.0
     Y[..., 1, 10] = 0.0
-    Y[..., 1, 11] = t3
-    Y[..., 1, 12] = x4
+    Y[..., 1, 11] = t4
+    Y[..., 1, 12] = x6
     Y[..., 1, 13] = 0.0
     Y[..., 1, 14] = 0.0
     Y[..., 1, 15] = 0.0
     Y[..., 1, 16] = 0.0
     Y[..., 1, 17] = 0.0
     Y[..., 1, 18] = 0.0
-    Y[..., 1, 19] = t1
-    Y[..., 1, 20] = x8
-    Y[..., 1, 21] = t21
-    Y[..., 1, 22] = t25
+    Y[..., 1, 19] = t2
+    Y[..., 1, 20] = x7
+    Y[..., 1, 21] = t22
+    Y[..., 1, 22] = t26
     Y[..., 1, 23] = 0.0
     Y[..., 1, 24] = 0.0
     Y[..., 1, 25] = 0.0
     Y[..., 1, 26] = 0.0
     Y[..., 1, 27] = 0.0
     Y[..., 1, 28] = 0.0
-    Y[..., 1, 29] = t5
+    Y[..., 1, 29] = t7
     Y[..., 1, 30] = 0.0
     Y[..., 1, 31] = 0.0
     Y[..., 1, 32] = qd2
@@ -1078,15 +989,15 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 2, 18] = 0.0
     Y[..., 2, 19] = 0.0
     Y[..., 2, 20] = 0.0
-    Y[..., 2, 21] = t7
-    Y[..., 2, 22] = x9
+    Y[..., 2, 21] = t9
+    Y[..., 2, 22] = x8
     Y[..., 2, 23] = 0.0
     Y[..., 2, 24] = 0.0
     Y[..., 2, 25] = 0.0
     Y[..., 2, 26] = 0.0
     Y[..., 2, 27] = 0.0
     Y[..., 2, 28] = 0.0
-    Y[..., 2, 29] = t5
+    Y[..., 2, 29] = t7
     Y[..., 2, 30] = 0.0
     Y[..., 2, 31] = 0.0
     Y[..., 2, 32] = 0.0
@@ -1115,73 +1026,74 @@ def base_regressor(q, qd, qdd, params=None):
     qdd2 = qdd[..., 1]
     qdd3 = qdd[..., 2]
     c1 = np.cos(q1)
+    x2 = 9.81*c1
+    del c1
     s1 = np.sin(q1)
     del q1
+    x0 = 9.81*s1
+    del s1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
     c3 = np.cos(q3)
     s3 = np.sin(q3)
     del q3
-    t0 = qd1 + qd2
-    t1 = qdd1 + qdd2
+    t0 = qd1*qd1
+    t1 = qd1 + qd2
+    t2 = qdd1 + qdd2
     del qdd2
-    x0 = 9.81*s1
-    del s1
-    x1 = -4.0*qd1*qd1 + x0
-    x2 = 9.81*c1
-    del c1
-    x3 = 4.0*qdd1 + x2
-    t2 = c2*x1 + s2*x3
-    t3 = c2*x3 - s2*x1
-    del x1, x3
-    t4 = qd3 + t0
-    t5 = qdd3 + t1
-    del qdd3
-    x4 = -t2
-    x5 = t0*t0
+    x1 = -4.0*t0 + x0
     del t0
-    x6 = -x4 - 3.0*x5
-    x7 = 3.0*t1 + t3
-    t6 = c3*x6 + s3*x7
-    t7 = c3*x7 - s3*x6
-    del x6, x7
-    t8 = -x5
-    del x5
-    t9 = c2*t8 - s2*t1
-    t10 = c2*t1 + s2*t8
-    del t8
-    t11 = 4.0*t10 + t3
-    del t10
-    t12 = -t2 + 4.0*t9
-    del t2, t9
-    t13 = -t4*t4
-    del t4
-    t14 = c3*t13 - s3*t5
-    t15 = c3*t5 + s3*t13
-    del c3, s3, t13
-    t16 = 3.0*t15 + t7
-    t17 = c2*t14 - s2*t15
-    t18 = c2*t15 + s2*t14
-    del c2, s2, t15
-    t19 = 4.0*t18 + t16
-    del t18
-    x8 = -t6
+    x3 = 4.0*qdd1 + x2
+    t3 = c2*x1 + s2*x3
+    t4 = c2*x3 - s2*x1
+    del x1, x3
+    t5 = t1*t1
+    t6 = qd3 + t1
+    del t1
+    t7 = qdd3 + t2
+    del qdd3
+    x4 = -3.0*t5 + t3
+    x5 = 3.0*t2 + t4
+    t8 = c3*x4 + s3*x5
+    t9 = c3*x5 - s3*x4
+    del x4, x5
+    t10 = t6*t6
     del t6
-    t20 = 3.0*t14 + x8
-    del t14
-    t21 = 4.0*t17 + t20
-    del t17
+    t11 = -c2*t5 - s2*t2
+    t12 = c2*t2 - s2*t5
+    del t5
+    t13 = 4.0*t12 + t4
+    del t12
+    x6 = -t3
+    del t3
+    t14 = 4.0*t11 + x6
+    del t11
+    t15 = -c3*t10 - s3*t7
+    t16 = c3*t7 - s3*t10
+    del c3, s3, t10
+    t17 = 3.0*t16 + t9
+    t18 = c2*t15 - s2*t16
+    t19 = c2*t16 + s2*t15
+    del c2, s2, t16
+    t20 = 4.0*t19 + t17
+    del t19
+    x7 = -t8
+    del t8
+    t21 = 3.0*t15 + x7
+    del t15
+    t22 = 4.0*t18 + t21
+    del t18
     Yb = np.empty(shape + (3, 15))
     Yb[..., 0, 0] = x2
     Yb[..., 0, 1] = -x0
     Yb[..., 0, 2] = qdd1
-    Yb[..., 0, 3] = t11
-    Yb[..., 0, 4] = t12
-    Yb[..., 0, 5] = t1
-    Yb[..., 0, 6] = t19
-    Yb[..., 0, 7] = t21
-    Yb[..., 0, 8] = t5
+    Yb[..., 0, 3] = t13
+    Yb[..., 0, 4] = t14
+    Yb[..., 0, 5] = t2
+    Yb[..., 0, 6] = t20
+    Yb[..., 0, 7] = t22
+    Yb[..., 0, 8] = t7
     Yb[..., 0, 9] = qd1
     Yb[..., 0, 10] = np.sign(qd1)
     Yb[..., 0, 11] = 0.0
@@ -1191,12 +1103,12 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 1, 0] = 0.0
     Yb[..., 1, 1] = 0.0
     Yb[..., 1, 2] = 0.0
-    Yb[..., 1, 3] = t3
-    Yb[..., 1, 4] = x4
-    Yb[..., 1, 5] = t1
-    Yb[..., 1, 6] = t16
-    Yb[..., 1, 7] = t20
-    Yb[..., 1, 8] = t5
+    Yb[..., 1, 3] = t4
+    Yb[..., 1, 4] = x6
+    Yb[..., 1, 5] = t2
+    Yb[..., 1, 6] = t17
+    Yb[..., 1, 7] = t21
+    Yb[..., 1, 8] = t7
     Yb[..., 1, 9] = 0.0
     Yb[..., 1, 10] = 0.0
     Yb[..., 1, 11] = qd2
@@ -1209,9 +1121,9 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 2, 3] = 0.0
     Yb[..., 2, 4] = 0.0
     Yb[..., 2, 5] = 0.0
-    Yb[..., 2, 6] = t7
-    Yb[..., 2, 7] = x8
-    Yb[..., 2, 8] = t5
+    Yb[..., 2, 6] = t9
+    Yb[..., 2, 7] = x7
+    Yb[..., 2, 8] = t7
     Yb[..., 2, 9] = 0.0
     Yb[..., 2, 10] = 0.0
     Yb[..., 2, 11] = 0.0

@@ -21,15 +21,15 @@
  *   planar_2r_inverse_dynamics           (6.45)-(6.53), (6.114)
  *                                        20 mul, 11 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_forward_dynamics           (6.115)
- *                                        31 mul, 15 add, 2 div, calls: cos 3, sin 1
+ *                                        28 mul, 14 add, 2 div, calls: cos 2, sin 2
  *   planar_2r_inverse_dynamics_wrench    (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        24 mul, 15 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_mass_matrix                (6.59)-(6.60)
- *                                        9 mul, 4 add, 0 div, calls: cos 1
+ *                                        8 mul, 4 add, 0 div, calls: cos 1
  *   planar_2r_dynamics_terms             (6.59), (6.114)
- *                                        24 mul, 10 add, 0 div, calls: cos 3, sin 1
+ *                                        21 mul, 9 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_velocity_terms             (6.59), (6.61)
- *                                        10 mul, 1 add, 0 div, calls: sin 1
+ *                                        7 mul, 2 add, 0 div, calls: sin 1
  *   planar_2r_gravity_terms              (6.59), (6.62)
  *                                        7 mul, 3 add, 0 div, calls: cos 2
  *   planar_2r_friction_terms             (6.110)-(6.112)
@@ -43,7 +43,7 @@
  *   planar_2r_forward_kinematics         (3.6), chapter 3
  *                                        4 mul, 4 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_kinetic_energy             (6.69)-(6.71)
- *                                        16 mul, 7 add, 0 div, calls: cos 1
+ *                                        15 mul, 7 add, 0 div, calls: cos 1
  *   planar_2r_potential_energy           (6.73)-(6.74)
  *                                        7 mul, 3 add, 0 div, calls: sin 2
  *   planar_2r_jacobian                   (6.95), (5.66)
@@ -215,7 +215,7 @@ static inline void planar_2r_inverse_dynamics(const planar_2r_real q[2], const p
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
- * (6.115); 31 mul, 15 add, 2 div, calls: cos 3, sin 1.
+ * (6.115); 28 mul, 14 add, 2 div, calls: cos 2, sin 2.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int planar_2r_forward_dynamics(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_real tau[2], const planar_2r_params *p, planar_2r_real qdd[2])
@@ -229,23 +229,34 @@ static inline int planar_2r_forward_dynamics(const planar_2r_real q[2], const pl
         return 2;
     }
     const planar_2r_real c1 = planar_2r_cos(q[0]);
+    const planar_2r_real s1 = planar_2r_sin(q[0]);
     const planar_2r_real c2 = planar_2r_cos(q[1]);
     const planar_2r_real s2 = planar_2r_sin(q[1]);
-    const planar_2r_real c12 = planar_2r_cos(q[0] + q[1]);
-    const planar_2r_real x0 = p->l1*p->l1;
-    const planar_2r_real x1 = p->m2*p->l2*p->l2;
-    const planar_2r_real x2 = p->l1*p->m2;
-    const planar_2r_real x3 = p->l2*x2;
-    const planar_2r_real x4 = c2*x3;
-    const planar_2r_real x5 = p->g*c1;
-    const planar_2r_real x6 = p->g*p->l2*p->m2*c12;
-    const planar_2r_real x7 = s2*x3;
-    M[0] = planar_2r_R(2.0)*x4 + p->m1*x0 + p->m2*x0 + x1;
-    M[1] = x1 + x4;
+    const planar_2r_real t0 = p->g*s1;
+    const planar_2r_real t1 = p->g*c1;
+    const planar_2r_real t2 = qd[0]*qd[0];
+    const planar_2r_real t3 = qd[0] + qd[1];
+    const planar_2r_real t4 = t3*t3;
+    const planar_2r_real x0 = p->l2*p->m2;
+    const planar_2r_real t5 = -t4*x0;
+    const planar_2r_real t6 = c2*t1 - (-p->l1*t2 + t0)*s2;
+    const planar_2r_real x1 = p->m1 + p->m2;
+    const planar_2r_real t7 = p->l1*t1*x1;
+    const planar_2r_real t8 = t6*x0;
+    const planar_2r_real t9 = s2*t5;
+    const planar_2r_real t10 = p->l1*t9 + t7 + t8;
+    const planar_2r_real t11 = x0;
+    const planar_2r_real t12 = p->m2*p->l2*p->l2;
+    const planar_2r_real t13 = c2*t11;
+    const planar_2r_real x2 = p->l1*t13;
+    const planar_2r_real t14 = planar_2r_R(2.0)*x2 + p->l1*p->l1*x1 + t12;
+    const planar_2r_real t15 = t12 + x2;
+    M[0] = t14;
+    M[1] = t15;
     M[2] = M[1];
-    M[3] = x1;
-    h[0] = x2*x5 - qd[1]*qd[1]*x7 + p->l1*p->m1*x5 - planar_2r_R(2.0)*qd[0]*qd[1]*x7 + x6;
-    h[1] = qd[0]*qd[0]*x7 + x6;
+    M[3] = t12;
+    h[0] = t10;
+    h[1] = t8;
     {
         const planar_2r_real d0 = M[0];
         const planar_2r_real r0 = planar_2r_R(1.0)/d0;
@@ -293,7 +304,7 @@ static inline void planar_2r_inverse_dynamics_wrench(const planar_2r_real q[2], 
 }
 
 /* mass matrix M(q), n x n, symmetric positive definite.
- * (6.59)-(6.60); 9 mul, 4 add, 0 div, calls: cos 1.
+ * (6.59)-(6.60); 8 mul, 4 add, 0 div, calls: cos 1.
  */
 static inline void planar_2r_mass_matrix(const planar_2r_real q[2], const planar_2r_params *p, planar_2r_real M[4])
 {
@@ -301,10 +312,9 @@ static inline void planar_2r_mass_matrix(const planar_2r_real q[2], const planar
     const planar_2r_real t0 = p->l2*p->m2;
     const planar_2r_real t1 = p->m2*p->l2*p->l2;
     const planar_2r_real t2 = c2*t0;
-    const planar_2r_real x0 = p->l1*p->l1;
-    const planar_2r_real x1 = p->l1*t2;
-    const planar_2r_real t3 = planar_2r_R(2.0)*x1 + p->m1*x0 + p->m2*x0 + t1;
-    const planar_2r_real t4 = t1 + x1;
+    const planar_2r_real x0 = p->l1*t2;
+    const planar_2r_real t3 = planar_2r_R(2.0)*x0 + p->l1*p->l1*(p->m1 + p->m2) + t1;
+    const planar_2r_real t4 = t1 + x0;
     M[0] = t3;
     M[1] = t4;
     M[2] = M[1];
@@ -312,39 +322,52 @@ static inline void planar_2r_mass_matrix(const planar_2r_real q[2], const planar
 }
 
 /* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
- * (6.59), (6.114); 24 mul, 10 add, 0 div, calls: cos 3, sin 1.
+ * (6.59), (6.114); 21 mul, 9 add, 0 div, calls: cos 2, sin 2.
  */
 static inline void planar_2r_dynamics_terms(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_params *p, planar_2r_real M[4], planar_2r_real h[2])
 {
     const planar_2r_real c1 = planar_2r_cos(q[0]);
+    const planar_2r_real s1 = planar_2r_sin(q[0]);
     const planar_2r_real c2 = planar_2r_cos(q[1]);
     const planar_2r_real s2 = planar_2r_sin(q[1]);
-    const planar_2r_real c12 = planar_2r_cos(q[0] + q[1]);
-    const planar_2r_real x0 = p->l1*p->l1;
-    const planar_2r_real x1 = p->m2*p->l2*p->l2;
-    const planar_2r_real x2 = p->l1*p->m2;
-    const planar_2r_real x3 = p->l2*x2;
-    const planar_2r_real x4 = c2*x3;
-    const planar_2r_real x5 = p->g*c1;
-    const planar_2r_real x6 = p->g*p->l2*p->m2*c12;
-    const planar_2r_real x7 = s2*x3;
-    M[0] = planar_2r_R(2.0)*x4 + p->m1*x0 + p->m2*x0 + x1;
-    M[1] = x1 + x4;
+    const planar_2r_real t0 = p->g*s1;
+    const planar_2r_real t1 = p->g*c1;
+    const planar_2r_real t2 = qd[0]*qd[0];
+    const planar_2r_real t3 = qd[0] + qd[1];
+    const planar_2r_real t4 = t3*t3;
+    const planar_2r_real x0 = p->l2*p->m2;
+    const planar_2r_real t5 = -t4*x0;
+    const planar_2r_real t6 = c2*t1 - (-p->l1*t2 + t0)*s2;
+    const planar_2r_real x1 = p->m1 + p->m2;
+    const planar_2r_real t7 = p->l1*t1*x1;
+    const planar_2r_real t8 = t6*x0;
+    const planar_2r_real t9 = s2*t5;
+    const planar_2r_real t10 = p->l1*t9 + t7 + t8;
+    const planar_2r_real t11 = x0;
+    const planar_2r_real t12 = p->m2*p->l2*p->l2;
+    const planar_2r_real t13 = c2*t11;
+    const planar_2r_real x2 = p->l1*t13;
+    const planar_2r_real t14 = planar_2r_R(2.0)*x2 + p->l1*p->l1*x1 + t12;
+    const planar_2r_real t15 = t12 + x2;
+    M[0] = t14;
+    M[1] = t15;
     M[2] = M[1];
-    M[3] = x1;
-    h[0] = x2*x5 - qd[1]*qd[1]*x7 + p->l1*p->m1*x5 - planar_2r_R(2.0)*qd[0]*qd[1]*x7 + x6;
-    h[1] = qd[0]*qd[0]*x7 + x6;
+    M[3] = t12;
+    h[0] = t10;
+    h[1] = t8;
 }
 
 /* centrifugal and Coriolis terms V(q, qd).
- * (6.59), (6.61); 10 mul, 1 add, 0 div, calls: sin 1.
+ * (6.59), (6.61); 7 mul, 2 add, 0 div, calls: sin 1.
  */
 static inline void planar_2r_velocity_terms(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_params *p, planar_2r_real V[2])
 {
     const planar_2r_real s2 = planar_2r_sin(q[1]);
     const planar_2r_real x0 = p->l1*p->l2*p->m2*s2;
-    V[0] = -qd[1]*qd[1]*x0 - planar_2r_R(2.0)*qd[0]*qd[1]*x0;
-    V[1] = qd[0]*qd[0]*x0;
+    const planar_2r_real x1 = qd[0]*qd[0]*x0;
+    const planar_2r_real x2 = qd[0] + qd[1];
+    V[0] = -x2*x2*x0 + x1;
+    V[1] = x1;
 }
 
 /* gravity terms G(q).
@@ -437,7 +460,7 @@ static inline void planar_2r_forward_kinematics(const planar_2r_real q[2], const
 }
 
 /* kinetic energy k = 1/2 qd^T M(q) qd.
- * (6.69)-(6.71); 16 mul, 7 add, 0 div, calls: cos 1.
+ * (6.69)-(6.71); 15 mul, 7 add, 0 div, calls: cos 1.
  */
 static inline void planar_2r_kinetic_energy(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_params *p, planar_2r_real k[1])
 {
@@ -445,12 +468,11 @@ static inline void planar_2r_kinetic_energy(const planar_2r_real q[2], const pla
     const planar_2r_real t0 = p->l2*p->m2;
     const planar_2r_real t1 = p->m2*p->l2*p->l2;
     const planar_2r_real t2 = c2*t0;
-    const planar_2r_real x0 = p->l1*p->l1;
-    const planar_2r_real x1 = p->l1*t2;
-    const planar_2r_real t3 = planar_2r_R(2.0)*x1 + p->m1*x0 + p->m2*x0 + t1;
-    const planar_2r_real t4 = t1 + x1;
-    const planar_2r_real x2 = qd[0]*(qd[0]*t3 + qd[1]*t4) + qd[1]*(qd[0]*t4 + qd[1]*t1);
-    k[0] = planar_2r_R(0.5)*x2;
+    const planar_2r_real x0 = p->l1*t2;
+    const planar_2r_real t3 = planar_2r_R(2.0)*x0 + p->l1*p->l1*(p->m1 + p->m2) + t1;
+    const planar_2r_real t4 = t1 + x0;
+    const planar_2r_real x1 = qd[0]*(qd[0]*t3 + qd[1]*t4) + qd[1]*(qd[0]*t4 + qd[1]*t1);
+    k[0] = planar_2r_R(0.5)*x1;
 }
 
 /* potential energy u = -sum m_i g^T P_Ci (reference 0).
@@ -615,19 +637,21 @@ static inline void planar_2r_regressor(const planar_2r_real q[2], const planar_2
     const planar_2r_real s2 = planar_2r_sin(q[1]);
     const planar_2r_real t0 = p->g*s1;
     const planar_2r_real t1 = p->g*c1;
-    const planar_2r_real t2 = qd[0] + qd[1];
-    const planar_2r_real t3 = qdd[0] + qdd[1];
+    const planar_2r_real t2 = qd[0]*qd[0];
+    const planar_2r_real t3 = qd[0] + qd[1];
+    const planar_2r_real t4 = qdd[0] + qdd[1];
     const planar_2r_real x0 = p->l1*qdd[0] + t1;
-    const planar_2r_real x1 = -p->l1*qd[0]*qd[0] + t0;
-    const planar_2r_real t4 = c2*x1 + s2*x0;
-    const planar_2r_real t5 = c2*x0 - s2*x1;
-    const planar_2r_real t6 = c2*t5 + s2*t4;
-    const planar_2r_real t7 = p->l1*t6;
-    const planar_2r_real t8 = -t2*t2;
-    const planar_2r_real t9 = c2*t8 - s2*t3;
-    const planar_2r_real t10 = c2*t3 + s2*t8;
-    const planar_2r_real t11 = p->l1*t10 + t5;
-    const planar_2r_real t12 = -t4 + p->l1*t9;
+    const planar_2r_real x1 = -p->l1*t2 + t0;
+    const planar_2r_real t5 = c2*x1 + s2*x0;
+    const planar_2r_real t6 = c2*x0 - s2*x1;
+    const planar_2r_real t7 = t3*t3;
+    const planar_2r_real t8 = c2*t6 + s2*t5;
+    const planar_2r_real t9 = p->l1*t8;
+    const planar_2r_real t10 = -c2*t7 - s2*t4;
+    const planar_2r_real t11 = c2*t4 - s2*t7;
+    const planar_2r_real t12 = p->l1*t11 + t6;
+    const planar_2r_real x2 = -t5;
+    const planar_2r_real t13 = p->l1*t10 + x2;
     Y[0] = planar_2r_R(0.0);
     Y[1] = t1;
     Y[2] = -t0;
@@ -638,16 +662,16 @@ static inline void planar_2r_regressor(const planar_2r_real q[2], const planar_2
     Y[7] = planar_2r_R(0.0);
     Y[8] = planar_2r_R(0.0);
     Y[9] = qdd[0];
-    Y[10] = t7;
-    Y[11] = t11;
-    Y[12] = t12;
+    Y[10] = t9;
+    Y[11] = t12;
+    Y[12] = t13;
     Y[13] = planar_2r_R(0.0);
     Y[14] = planar_2r_R(0.0);
     Y[15] = planar_2r_R(0.0);
     Y[16] = planar_2r_R(0.0);
     Y[17] = planar_2r_R(0.0);
     Y[18] = planar_2r_R(0.0);
-    Y[19] = t3;
+    Y[19] = t4;
     Y[20] = qd[0];
     Y[21] = planar_2r_sign(qd[0]);
     Y[22] = planar_2r_R(0.0);
@@ -663,15 +687,15 @@ static inline void planar_2r_regressor(const planar_2r_real q[2], const planar_2
     Y[32] = planar_2r_R(0.0);
     Y[33] = planar_2r_R(0.0);
     Y[34] = planar_2r_R(0.0);
-    Y[35] = t5;
-    Y[36] = -t4;
+    Y[35] = t6;
+    Y[36] = x2;
     Y[37] = planar_2r_R(0.0);
     Y[38] = planar_2r_R(0.0);
     Y[39] = planar_2r_R(0.0);
     Y[40] = planar_2r_R(0.0);
     Y[41] = planar_2r_R(0.0);
     Y[42] = planar_2r_R(0.0);
-    Y[43] = t3;
+    Y[43] = t4;
     Y[44] = planar_2r_R(0.0);
     Y[45] = planar_2r_R(0.0);
     Y[46] = qd[1];
@@ -689,23 +713,24 @@ static inline void planar_2r_base_regressor(const planar_2r_real q[2], const pla
     const planar_2r_real s2 = planar_2r_sin(q[1]);
     const planar_2r_real t0 = p->g*s1;
     const planar_2r_real t1 = p->g*c1;
-    const planar_2r_real t2 = qd[0] + qd[1];
-    const planar_2r_real t3 = qdd[0] + qdd[1];
+    const planar_2r_real t2 = qd[0]*qd[0];
+    const planar_2r_real t3 = qd[0] + qd[1];
+    const planar_2r_real t4 = qdd[0] + qdd[1];
     const planar_2r_real x0 = p->l1*qdd[0] + t1;
-    const planar_2r_real x1 = -p->l1*qd[0]*qd[0] + t0;
-    const planar_2r_real t4 = c2*x1 + s2*x0;
-    const planar_2r_real t5 = c2*x0 - s2*x1;
-    const planar_2r_real t6 = -t2*t2;
-    const planar_2r_real t7 = c2*t6 - s2*t3;
-    const planar_2r_real t8 = c2*t3 + s2*t6;
-    const planar_2r_real t9 = p->l1*t8 + t5;
-    const planar_2r_real t10 = -t4 + p->l1*t7;
+    const planar_2r_real x1 = -p->l1*t2 + t0;
+    const planar_2r_real t5 = c2*x1 + s2*x0;
+    const planar_2r_real t6 = c2*x0 - s2*x1;
+    const planar_2r_real t7 = t3*t3;
+    const planar_2r_real t8 = -c2*t7 - s2*t4;
+    const planar_2r_real t9 = c2*t4 - s2*t7;
+    const planar_2r_real t10 = p->l1*t9 + t6;
+    const planar_2r_real t11 = -t5 + p->l1*t8;
     Yb[0] = t1;
     Yb[1] = -t0;
     Yb[2] = qdd[0];
-    Yb[3] = t9;
-    Yb[4] = t10;
-    Yb[5] = t3;
+    Yb[3] = t10;
+    Yb[4] = t11;
+    Yb[5] = t4;
     Yb[6] = qd[0];
     Yb[7] = planar_2r_sign(qd[0]);
     Yb[8] = planar_2r_R(0.0);
@@ -713,9 +738,9 @@ static inline void planar_2r_base_regressor(const planar_2r_real q[2], const pla
     Yb[10] = planar_2r_R(0.0);
     Yb[11] = planar_2r_R(0.0);
     Yb[12] = planar_2r_R(0.0);
-    Yb[13] = t5;
-    Yb[14] = -t4;
-    Yb[15] = t3;
+    Yb[13] = t6;
+    Yb[14] = -t5;
+    Yb[15] = t4;
     Yb[16] = planar_2r_R(0.0);
     Yb[17] = planar_2r_R(0.0);
     Yb[18] = qd[1];

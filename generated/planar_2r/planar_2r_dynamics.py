@@ -22,15 +22,15 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   inverse_dynamics                     (6.45)-(6.53), (6.114)
                                        20 mul, 11 add, 0 div, calls: cos 2, sin 2
   forward_dynamics                     (6.115)
-                                       31 mul, 15 add, 2 div, calls: cos 3, sin 1
+                                       28 mul, 14 add, 2 div, calls: cos 2, sin 2
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        24 mul, 15 add, 0 div, calls: cos 2, sin 2
   mass_matrix                          (6.59)-(6.60)
-                                       9 mul, 4 add, 0 div, calls: cos 1
+                                       8 mul, 4 add, 0 div, calls: cos 1
   dynamics_terms                       (6.59), (6.114)
-                                       24 mul, 10 add, 0 div, calls: cos 3, sin 1
+                                       21 mul, 9 add, 0 div, calls: cos 2, sin 2
   velocity_terms                       (6.59), (6.61)
-                                       10 mul, 1 add, 0 div, calls: sin 1
+                                       7 mul, 2 add, 0 div, calls: sin 1
   gravity_terms                        (6.59), (6.62)
                                        7 mul, 3 add, 0 div, calls: cos 2
   friction_terms                       (6.110)-(6.112)
@@ -44,7 +44,7 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   forward_kinematics                   (3.6), chapter 3
                                        4 mul, 4 add, 0 div, calls: cos 2, sin 2
   kinetic_energy                       (6.69)-(6.71)
-                                       16 mul, 7 add, 0 div, calls: cos 1
+                                       15 mul, 7 add, 0 div, calls: cos 1
   potential_energy                     (6.73)-(6.74)
                                        7 mul, 3 add, 0 div, calls: sin 2
   jacobian                             (6.95), (5.66)
@@ -189,7 +189,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
 def forward_dynamics(q, qd, tau, params=None):
     """Joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
 
-    (6.115); 31 mul, 15 add, 2 div, calls: cos 3, sin 1.
+    (6.115); 28 mul, 14 add, 2 div, calls: cos 2, sin 2.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -207,31 +207,56 @@ def forward_dynamics(q, qd, tau, params=None):
     qd1 = qd[..., 0]
     qd2 = qd[..., 1]
     c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
-    c12 = np.cos(q1 + q2)
-    del q1, q2
-    x0 = p_l1*p_l1
-    x1 = p_m2*p_l2*p_l2
-    x2 = p_l1*p_m2
-    x3 = p_l2*x2
-    x4 = c2*x3
-    del c2
-    x5 = p_g*c1
-    del c1
-    x6 = p_g*p_l2*p_m2*c12
-    del c12, p_g, p_l2
-    x7 = s2*x3
-    del s2, x3
+    del q2
+    t0 = p_g*s1
+    del s1
+    t1 = p_g*c1
+    del c1, p_g
+    t2 = qd1*qd1
+    t3 = qd1 + qd2
+    del qd1, qd2
+    t4 = t3*t3
+    del t3
+    x0 = p_l2*p_m2
+    t5 = -t4*x0
+    del t4
+    t6 = c2*t1 - (-p_l1*t2 + t0)*s2
+    del t0, t2
+    x1 = p_m1 + p_m2
+    del p_m1
+    t7 = p_l1*t1*x1
+    del t1
+    t8 = t6*x0
+    del t6
+    t9 = s2*t5
+    del s2, t5
+    t10 = p_l1*t9 + t7 + t8
+    del t7, t9
+    t11 = x0
+    del x0
+    t12 = p_m2*p_l2*p_l2
+    del p_l2, p_m2
+    t13 = c2*t11
+    del c2, t11
+    x2 = p_l1*t13
+    del t13
+    t14 = 2.0*x2 + p_l1*p_l1*x1 + t12
+    del p_l1, x1
+    t15 = t12 + x2
+    del x2
     qdd = np.empty(shape + (2,))
     M = np.empty(shape + (2, 2))
     h = np.empty(shape + (2,))
-    M[..., 0, 0] = 2.0*x4 + p_m1*x0 + p_m2*x0 + x1
-    M[..., 0, 1] = x1 + x4
+    M[..., 0, 0] = t14
+    M[..., 0, 1] = t15
     M[..., 1, 0] = M[..., 0, 1]
-    M[..., 1, 1] = x1
-    h[..., 0] = x2*x5 - qd2*qd2*x7 + p_l1*p_m1*x5 - 2.0*qd1*qd2*x7 + x6
-    h[..., 1] = qd1*qd1*x7 + x6
+    M[..., 1, 1] = t12
+    h[..., 0] = t10
+    h[..., 1] = t8
     d0 = M[..., 0, 0]
     r0 = 1.0/d0
     l1_0 = M[..., 0, 1]*r0
@@ -301,7 +326,7 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
 def mass_matrix(q, params=None):
     """Mass matrix M(q), n x n, symmetric positive definite.
 
-    (6.59)-(6.60); 9 mul, 4 add, 0 div, calls: cos 1.
+    (6.59)-(6.60); 8 mul, 4 add, 0 div, calls: cos 1.
     """
     q = _vector(q, "q", 2)
     shape = _batch(q)
@@ -318,13 +343,12 @@ def mass_matrix(q, params=None):
     del p_l2
     t2 = c2*t0
     del c2, t0
-    x0 = p_l1*p_l1
-    x1 = p_l1*t2
-    del p_l1, t2
-    t3 = 2.0*x1 + p_m1*x0 + p_m2*x0 + t1
-    del p_m1, p_m2, x0
-    t4 = t1 + x1
-    del x1
+    x0 = p_l1*t2
+    del t2
+    t3 = 2.0*x0 + p_l1*p_l1*(p_m1 + p_m2) + t1
+    del p_l1, p_m1, p_m2
+    t4 = t1 + x0
+    del x0
     M = np.empty(shape + (2, 2))
     M[..., 0, 0] = t3
     M[..., 0, 1] = t4
@@ -336,7 +360,7 @@ def mass_matrix(q, params=None):
 def dynamics_terms(q, qd, params=None):
     """Mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
 
-    (6.59), (6.114); 24 mul, 10 add, 0 div, calls: cos 3, sin 1.
+    (6.59), (6.114); 21 mul, 9 add, 0 div, calls: cos 2, sin 2.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -352,37 +376,62 @@ def dynamics_terms(q, qd, params=None):
     qd1 = qd[..., 0]
     qd2 = qd[..., 1]
     c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
-    c12 = np.cos(q1 + q2)
-    del q1, q2
-    x0 = p_l1*p_l1
-    x1 = p_m2*p_l2*p_l2
-    x2 = p_l1*p_m2
-    x3 = p_l2*x2
-    x4 = c2*x3
-    del c2
-    x5 = p_g*c1
-    del c1
-    x6 = p_g*p_l2*p_m2*c12
-    del c12, p_g, p_l2
-    x7 = s2*x3
-    del s2, x3
+    del q2
+    t0 = p_g*s1
+    del s1
+    t1 = p_g*c1
+    del c1, p_g
+    t2 = qd1*qd1
+    t3 = qd1 + qd2
+    del qd1, qd2
+    t4 = t3*t3
+    del t3
+    x0 = p_l2*p_m2
+    t5 = -t4*x0
+    del t4
+    t6 = c2*t1 - (-p_l1*t2 + t0)*s2
+    del t0, t2
+    x1 = p_m1 + p_m2
+    del p_m1
+    t7 = p_l1*t1*x1
+    del t1
+    t8 = t6*x0
+    del t6
+    t9 = s2*t5
+    del s2, t5
+    t10 = p_l1*t9 + t7 + t8
+    del t7, t9
+    t11 = x0
+    del x0
+    t12 = p_m2*p_l2*p_l2
+    del p_l2, p_m2
+    t13 = c2*t11
+    del c2, t11
+    x2 = p_l1*t13
+    del t13
+    t14 = 2.0*x2 + p_l1*p_l1*x1 + t12
+    del p_l1, x1
+    t15 = t12 + x2
+    del x2
     M = np.empty(shape + (2, 2))
     h = np.empty(shape + (2,))
-    M[..., 0, 0] = 2.0*x4 + p_m1*x0 + p_m2*x0 + x1
-    M[..., 0, 1] = x1 + x4
+    M[..., 0, 0] = t14
+    M[..., 0, 1] = t15
     M[..., 1, 0] = M[..., 0, 1]
-    M[..., 1, 1] = x1
-    h[..., 0] = x2*x5 - qd2*qd2*x7 + p_l1*p_m1*x5 - 2.0*qd1*qd2*x7 + x6
-    h[..., 1] = qd1*qd1*x7 + x6
+    M[..., 1, 1] = t12
+    h[..., 0] = t10
+    h[..., 1] = t8
     return M, h
 
 
 def velocity_terms(q, qd, params=None):
     """Centrifugal and Coriolis terms V(q, qd).
 
-    (6.59), (6.61); 10 mul, 1 add, 0 div, calls: sin 1.
+    (6.59), (6.61); 7 mul, 2 add, 0 div, calls: sin 1.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -398,9 +447,12 @@ def velocity_terms(q, qd, params=None):
     del q2
     x0 = p_l1*p_l2*p_m2*s2
     del p_l1, p_l2, p_m2, s2
+    x1 = qd1*qd1*x0
+    x2 = qd1 + qd2
+    del qd1, qd2
     V = np.empty(shape + (2,))
-    V[..., 0] = -qd2*qd2*x0 - 2.0*qd1*qd2*x0
-    V[..., 1] = qd1*qd1*x0
+    V[..., 0] = -x2*x2*x0 + x1
+    V[..., 1] = x1
     return V
 
 
@@ -560,7 +612,7 @@ def forward_kinematics(q, params=None):
 def kinetic_energy(q, qd, params=None):
     """Kinetic energy k = 1/2 qd^T M(q) qd.
 
-    (6.69)-(6.71); 16 mul, 7 add, 0 div, calls: cos 1.
+    (6.69)-(6.71); 15 mul, 7 add, 0 div, calls: cos 1.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -580,17 +632,16 @@ def kinetic_energy(q, qd, params=None):
     del p_l2
     t2 = c2*t0
     del c2, t0
-    x0 = p_l1*p_l1
-    x1 = p_l1*t2
-    del p_l1, t2
-    t3 = 2.0*x1 + p_m1*x0 + p_m2*x0 + t1
-    del p_m1, p_m2, x0
-    t4 = t1 + x1
-    del x1
-    x2 = qd1*(qd1*t3 + qd2*t4) + qd2*(qd1*t4 + qd2*t1)
+    x0 = p_l1*t2
+    del t2
+    t3 = 2.0*x0 + p_l1*p_l1*(p_m1 + p_m2) + t1
+    del p_l1, p_m1, p_m2
+    t4 = t1 + x0
+    del x0
+    x1 = qd1*(qd1*t3 + qd2*t4) + qd2*(qd1*t4 + qd2*t1)
     del qd1, qd2, t1, t3, t4
     k = np.empty(shape + (1,))
-    k[..., 0] = 0.5*x2
+    k[..., 0] = 0.5*x1
     return k[..., 0]
 
 
@@ -852,26 +903,30 @@ def regressor(q, qd, qdd, params=None):
     del s1
     t1 = p_g*c1
     del c1, p_g
-    t2 = qd1 + qd2
-    t3 = qdd1 + qdd2
+    t2 = qd1*qd1
+    t3 = qd1 + qd2
+    t4 = qdd1 + qdd2
     del qdd2
     x0 = p_l1*qdd1 + t1
-    x1 = -p_l1*qd1*qd1 + t0
-    t4 = c2*x1 + s2*x0
-    t5 = c2*x0 - s2*x1
-    del x0, x1
-    t6 = c2*t5 + s2*t4
-    t7 = p_l1*t6
-    del t6
-    t8 = -t2*t2
+    x1 = -p_l1*t2 + t0
     del t2
-    t9 = c2*t8 - s2*t3
-    t10 = c2*t3 + s2*t8
-    del c2, s2, t8
-    t11 = p_l1*t10 + t5
-    del t10
-    t12 = -t4 + p_l1*t9
-    del p_l1, t9
+    t5 = c2*x1 + s2*x0
+    t6 = c2*x0 - s2*x1
+    del x0, x1
+    t7 = t3*t3
+    del t3
+    t8 = c2*t6 + s2*t5
+    t9 = p_l1*t8
+    del t8
+    t10 = -c2*t7 - s2*t4
+    t11 = c2*t4 - s2*t7
+    del c2, s2, t7
+    t12 = p_l1*t11 + t6
+    del t11
+    x2 = -t5
+    del t5
+    t13 = p_l1*t10 + x2
+    del p_l1, t10
     Y = np.empty(shape + (2, 24))
     Y[..., 0, 0] = 0.0
     Y[..., 0, 1] = t1
@@ -883,16 +938,16 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 0, 7] = 0.0
     Y[..., 0, 8] = 0.0
     Y[..., 0, 9] = qdd1
-    Y[..., 0, 10] = t7
-    Y[..., 0, 11] = t11
-    Y[..., 0, 12] = t12
+    Y[..., 0, 10] = t9
+    Y[..., 0, 11] = t12
+    Y[..., 0, 12] = t13
     Y[..., 0, 13] = 0.0
     Y[..., 0, 14] = 0.0
     Y[..., 0, 15] = 0.0
     Y[..., 0, 16] = 0.0
     Y[..., 0, 17] = 0.0
     Y[..., 0, 18] = 0.0
-    Y[..., 0, 19] = t3
+    Y[..., 0, 19] = t4
     Y[..., 0, 20] = qd1
     Y[..., 0, 21] = np.sign(qd1)
     Y[..., 0, 22] = 0.0
@@ -908,15 +963,15 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 1, 8] = 0.0
     Y[..., 1, 9] = 0.0
     Y[..., 1, 10] = 0.0
-    Y[..., 1, 11] = t5
-    Y[..., 1, 12] = -t4
+    Y[..., 1, 11] = t6
+    Y[..., 1, 12] = x2
     Y[..., 1, 13] = 0.0
     Y[..., 1, 14] = 0.0
     Y[..., 1, 15] = 0.0
     Y[..., 1, 16] = 0.0
     Y[..., 1, 17] = 0.0
     Y[..., 1, 18] = 0.0
-    Y[..., 1, 19] = t3
+    Y[..., 1, 19] = t4
     Y[..., 1, 20] = 0.0
     Y[..., 1, 21] = 0.0
     Y[..., 1, 22] = qd2
@@ -952,30 +1007,32 @@ def base_regressor(q, qd, qdd, params=None):
     del s1
     t1 = p_g*c1
     del c1, p_g
-    t2 = qd1 + qd2
-    t3 = qdd1 + qdd2
+    t2 = qd1*qd1
+    t3 = qd1 + qd2
+    t4 = qdd1 + qdd2
     del qdd2
     x0 = p_l1*qdd1 + t1
-    x1 = -p_l1*qd1*qd1 + t0
-    t4 = c2*x1 + s2*x0
-    t5 = c2*x0 - s2*x1
-    del x0, x1
-    t6 = -t2*t2
+    x1 = -p_l1*t2 + t0
     del t2
-    t7 = c2*t6 - s2*t3
-    t8 = c2*t3 + s2*t6
-    del c2, s2, t6
-    t9 = p_l1*t8 + t5
-    del t8
-    t10 = -t4 + p_l1*t7
-    del p_l1, t7
+    t5 = c2*x1 + s2*x0
+    t6 = c2*x0 - s2*x1
+    del x0, x1
+    t7 = t3*t3
+    del t3
+    t8 = -c2*t7 - s2*t4
+    t9 = c2*t4 - s2*t7
+    del c2, s2, t7
+    t10 = p_l1*t9 + t6
+    del t9
+    t11 = -t5 + p_l1*t8
+    del p_l1, t8
     Yb = np.empty(shape + (2, 10))
     Yb[..., 0, 0] = t1
     Yb[..., 0, 1] = -t0
     Yb[..., 0, 2] = qdd1
-    Yb[..., 0, 3] = t9
-    Yb[..., 0, 4] = t10
-    Yb[..., 0, 5] = t3
+    Yb[..., 0, 3] = t10
+    Yb[..., 0, 4] = t11
+    Yb[..., 0, 5] = t4
     Yb[..., 0, 6] = qd1
     Yb[..., 0, 7] = np.sign(qd1)
     Yb[..., 0, 8] = 0.0
@@ -983,9 +1040,9 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 1, 0] = 0.0
     Yb[..., 1, 1] = 0.0
     Yb[..., 1, 2] = 0.0
-    Yb[..., 1, 3] = t5
-    Yb[..., 1, 4] = -t4
-    Yb[..., 1, 5] = t3
+    Yb[..., 1, 3] = t6
+    Yb[..., 1, 4] = -t5
+    Yb[..., 1, 5] = t4
     Yb[..., 1, 6] = 0.0
     Yb[..., 1, 7] = 0.0
     Yb[..., 1, 8] = qd2

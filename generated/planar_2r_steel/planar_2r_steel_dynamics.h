@@ -19,17 +19,17 @@
  * Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
  * (after common-subexpression elimination: mul, add (subtraction included), div, calls):
  *   planar_2r_steel_inverse_dynamics     (6.45)-(6.53), (6.114)
- *                                        19 mul, 11 add, 0 div, calls: cos 3, sin 1
+ *                                        13 mul, 10 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_steel_forward_dynamics     (6.115)
- *                                        21 mul, 12 add, 2 div, calls: cos 3, sin 1
+ *                                        19 mul, 12 add, 2 div, calls: cos 2, sin 2
  *   planar_2r_steel_inverse_dynamics_wrench (6.45)-(6.53) with f_{n+1}, n_{n+1}
- *                                        22 mul, 15 add, 0 div, calls: cos 3, sin 1
+ *                                        16 mul, 15 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_steel_mass_matrix          (6.59)-(6.60)
  *                                        2 mul, 2 add, 0 div, calls: cos 1
  *   planar_2r_steel_dynamics_terms       (6.59), (6.114)
- *                                        14 mul, 7 add, 0 div, calls: cos 3, sin 1
+ *                                        12 mul, 7 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_steel_velocity_terms       (6.59), (6.61)
- *                                        8 mul, 1 add, 0 div, calls: sin 1
+ *                                        5 mul, 2 add, 0 div, calls: sin 1
  *   planar_2r_steel_gravity_terms        (6.59), (6.62)
  *                                        4 mul, 2 add, 0 div, calls: cos 2
  *   planar_2r_steel_friction_terms       (6.110)-(6.112)
@@ -169,24 +169,32 @@ static inline planar_2r_steel_params planar_2r_steel_params_default(void)
 }
 
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
- * (6.45)-(6.53), (6.114); 19 mul, 11 add, 0 div, calls: cos 3, sin 1.
+ * (6.45)-(6.53), (6.114); 13 mul, 10 add, 0 div, calls: cos 2, sin 2.
  */
 static inline void planar_2r_steel_inverse_dynamics(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_real qdd[2], const planar_2r_steel_params *p, planar_2r_steel_real tau[2])
 {
     const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
+    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
-    const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
-    const planar_2r_steel_real x0 = planar_2r_steel_R(2.439375)*s2;
-    const planar_2r_steel_real x1 = qdd[0]*c2;
-    const planar_2r_steel_real x2 = planar_2r_steel_R(0.8151578125)*qdd[1] + planar_2r_steel_R(2.439375)*p->g*c12;
-    const planar_2r_steel_real x3 = -qd[0]*qd[1]*s2 + x1;
-    tau[0] = planar_2r_steel_R(4.87875)*x3 + planar_2r_steel_R(17.0817234375)*qdd[0] - qd[1]*qd[1]*x0 + planar_2r_steel_R(19.515)*p->g*c1 + planar_2r_steel_R(2.439375)*qdd[1]*c2 + x2;
-    tau[1] = planar_2r_steel_R(2.439375)*x1 + planar_2r_steel_R(0.8151578125)*qdd[0] + qd[0]*qd[0]*x0 + x2;
+    const planar_2r_steel_real t0 = p->g*s1;
+    const planar_2r_steel_real t1 = p->g*c1;
+    const planar_2r_steel_real t2 = qd[0]*qd[0];
+    const planar_2r_steel_real t3 = qd[0] + qd[1];
+    const planar_2r_steel_real t4 = qdd[0] + qdd[1];
+    const planar_2r_steel_real t5 = (qdd[0] + t1)*c2 - (-t2 + t0)*s2;
+    const planar_2r_steel_real t6 = t3*t3;
+    const planar_2r_steel_real t7 = planar_2r_steel_R(19.515)*t1 + planar_2r_steel_R(16.266565625)*qdd[0];
+    const planar_2r_steel_real t8 = planar_2r_steel_R(2.439375)*t5 + planar_2r_steel_R(0.8151578125)*t4;
+    const planar_2r_steel_real x0 = c2*t4 - s2*t6;
+    const planar_2r_steel_real t9 = planar_2r_steel_R(2.439375)*x0;
+    const planar_2r_steel_real t10 = t7 + t8 + t9;
+    tau[0] = t10;
+    tau[1] = t8;
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
- * (6.115); 21 mul, 12 add, 2 div, calls: cos 3, sin 1.
+ * (6.115); 19 mul, 12 add, 2 div, calls: cos 2, sin 2.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int planar_2r_steel_forward_dynamics(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_real tau[2], const planar_2r_steel_params *p, planar_2r_steel_real qdd[2])
@@ -200,17 +208,26 @@ static inline int planar_2r_steel_forward_dynamics(const planar_2r_steel_real q[
         return 2;
     }
     const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
+    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
-    const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
-    const planar_2r_steel_real x0 = planar_2r_steel_R(2.439375)*p->g*c12;
-    const planar_2r_steel_real x1 = planar_2r_steel_R(2.439375)*s2;
-    M[0] = planar_2r_steel_R(17.0817234375) + planar_2r_steel_R(4.87875)*c2;
-    M[1] = planar_2r_steel_R(0.8151578125) + planar_2r_steel_R(2.439375)*c2;
+    const planar_2r_steel_real t0 = p->g*s1;
+    const planar_2r_steel_real t1 = p->g*c1;
+    const planar_2r_steel_real t2 = qd[0]*qd[0];
+    const planar_2r_steel_real t3 = qd[0] + qd[1];
+    const planar_2r_steel_real t4 = t3*t3;
+    const planar_2r_steel_real t5 = c2*t1 - (-t2 + t0)*s2;
+    const planar_2r_steel_real x0 = planar_2r_steel_R(2.439375)*t5;
+    const planar_2r_steel_real t6 = -planar_2r_steel_R(2.439375)*s2*t4;
+    const planar_2r_steel_real t7 = planar_2r_steel_R(19.515)*t1 + t6 + x0;
+    const planar_2r_steel_real t8 = planar_2r_steel_R(17.0817234375) + planar_2r_steel_R(4.87875)*c2;
+    const planar_2r_steel_real t9 = planar_2r_steel_R(0.8151578125) + planar_2r_steel_R(2.439375)*c2;
+    M[0] = t8;
+    M[1] = t9;
     M[2] = M[1];
     M[3] = planar_2r_steel_R(0.8151578125);
-    h[0] = -qd[1]*qd[1]*x1 + planar_2r_steel_R(19.515)*p->g*c1 - planar_2r_steel_R(4.87875)*qd[0]*qd[1]*s2 + x0;
-    h[1] = qd[0]*qd[0]*x1 + x0;
+    h[0] = t7;
+    h[1] = x0;
     {
         const planar_2r_steel_real d0 = M[0];
         const planar_2r_steel_real r0 = planar_2r_steel_R(1.0)/d0;
@@ -240,20 +257,31 @@ static inline int planar_2r_steel_forward_dynamics(const planar_2r_steel_real q[
 }
 
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
- * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 22 mul, 15 add, 0 div, calls: cos 3, sin 1.
+ * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 16 mul, 15 add, 0 div, calls: cos 2, sin 2.
  */
 static inline void planar_2r_steel_inverse_dynamics_wrench(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_real qdd[2], const planar_2r_steel_real f_tip[6], const planar_2r_steel_params *p, planar_2r_steel_real tau[2])
 {
     const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
+    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
-    const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
-    const planar_2r_steel_real x0 = planar_2r_steel_R(2.439375)*s2;
-    const planar_2r_steel_real x1 = qdd[0]*c2;
-    const planar_2r_steel_real x2 = f_tip[5] + planar_2r_steel_R(0.5)*f_tip[1] + planar_2r_steel_R(0.8151578125)*qdd[1] + planar_2r_steel_R(2.439375)*p->g*c12;
-    const planar_2r_steel_real x3 = -qd[0]*qd[1]*s2 + x1;
-    tau[0] = planar_2r_steel_R(4.87875)*x3 + planar_2r_steel_R(17.0817234375)*qdd[0] + f_tip[0]*s2 + f_tip[1]*c2 - qd[1]*qd[1]*x0 + planar_2r_steel_R(19.515)*p->g*c1 + planar_2r_steel_R(2.439375)*qdd[1]*c2 + x2;
-    tau[1] = planar_2r_steel_R(2.439375)*x1 + planar_2r_steel_R(0.8151578125)*qdd[0] + qd[0]*qd[0]*x0 + x2;
+    const planar_2r_steel_real t0 = p->g*s1;
+    const planar_2r_steel_real t1 = p->g*c1;
+    const planar_2r_steel_real t2 = qd[0]*qd[0];
+    const planar_2r_steel_real t3 = qd[0] + qd[1];
+    const planar_2r_steel_real t4 = qdd[0] + qdd[1];
+    const planar_2r_steel_real t5 = (qdd[0] + t1)*c2 - (-t2 + t0)*s2;
+    const planar_2r_steel_real t6 = t3*t3;
+    const planar_2r_steel_real t7 = planar_2r_steel_R(19.515)*t1 + planar_2r_steel_R(16.266565625)*qdd[0];
+    const planar_2r_steel_real t8 = planar_2r_steel_R(2.439375)*t5 + planar_2r_steel_R(0.8151578125)*t4;
+    const planar_2r_steel_real x0 = c2*t4 - s2*t6;
+    const planar_2r_steel_real t9 = planar_2r_steel_R(2.439375)*x0;
+    const planar_2r_steel_real t10 = t7 + t8 + t9;
+    const planar_2r_steel_real t11 = f_tip[5] + planar_2r_steel_R(0.5)*f_tip[1];
+    const planar_2r_steel_real t12 = f_tip[0]*s2 + f_tip[1]*c2;
+    const planar_2r_steel_real t13 = t11 + t12;
+    tau[0] = t10 + t13;
+    tau[1] = t11 + t8;
 }
 
 /* mass matrix M(q), n x n, symmetric positive definite.
@@ -272,34 +300,45 @@ static inline void planar_2r_steel_mass_matrix(const planar_2r_steel_real q[2], 
 }
 
 /* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
- * (6.59), (6.114); 14 mul, 7 add, 0 div, calls: cos 3, sin 1.
+ * (6.59), (6.114); 12 mul, 7 add, 0 div, calls: cos 2, sin 2.
  */
 static inline void planar_2r_steel_dynamics_terms(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_params *p, planar_2r_steel_real M[4], planar_2r_steel_real h[2])
 {
     const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
+    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
-    const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
-    const planar_2r_steel_real x0 = planar_2r_steel_R(2.439375)*p->g*c12;
-    const planar_2r_steel_real x1 = planar_2r_steel_R(2.439375)*s2;
-    M[0] = planar_2r_steel_R(17.0817234375) + planar_2r_steel_R(4.87875)*c2;
-    M[1] = planar_2r_steel_R(0.8151578125) + planar_2r_steel_R(2.439375)*c2;
+    const planar_2r_steel_real t0 = p->g*s1;
+    const planar_2r_steel_real t1 = p->g*c1;
+    const planar_2r_steel_real t2 = qd[0]*qd[0];
+    const planar_2r_steel_real t3 = qd[0] + qd[1];
+    const planar_2r_steel_real t4 = t3*t3;
+    const planar_2r_steel_real t5 = c2*t1 - (-t2 + t0)*s2;
+    const planar_2r_steel_real x0 = planar_2r_steel_R(2.439375)*t5;
+    const planar_2r_steel_real t6 = -planar_2r_steel_R(2.439375)*s2*t4;
+    const planar_2r_steel_real t7 = planar_2r_steel_R(19.515)*t1 + t6 + x0;
+    const planar_2r_steel_real t8 = planar_2r_steel_R(17.0817234375) + planar_2r_steel_R(4.87875)*c2;
+    const planar_2r_steel_real t9 = planar_2r_steel_R(0.8151578125) + planar_2r_steel_R(2.439375)*c2;
+    M[0] = t8;
+    M[1] = t9;
     M[2] = M[1];
     M[3] = planar_2r_steel_R(0.8151578125);
-    h[0] = -qd[1]*qd[1]*x1 + planar_2r_steel_R(19.515)*p->g*c1 - planar_2r_steel_R(4.87875)*qd[0]*qd[1]*s2 + x0;
-    h[1] = qd[0]*qd[0]*x1 + x0;
+    h[0] = t7;
+    h[1] = x0;
 }
 
 /* centrifugal and Coriolis terms V(q, qd).
- * (6.59), (6.61); 8 mul, 1 add, 0 div, calls: sin 1.
+ * (6.59), (6.61); 5 mul, 2 add, 0 div, calls: sin 1.
  */
 static inline void planar_2r_steel_velocity_terms(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_params *p, planar_2r_steel_real V[2])
 {
     (void)p;
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real x0 = planar_2r_steel_R(2.439375)*s2;
-    V[0] = -qd[1]*qd[1]*x0 - planar_2r_steel_R(4.87875)*qd[0]*qd[1]*s2;
-    V[1] = qd[0]*qd[0]*x0;
+    const planar_2r_steel_real x1 = qd[0]*qd[0]*x0;
+    const planar_2r_steel_real x2 = qd[0] + qd[1];
+    V[0] = -x2*x2*x0 + x1;
+    V[1] = x1;
 }
 
 /* gravity terms G(q).
@@ -401,9 +440,9 @@ static inline void planar_2r_steel_kinetic_energy(const planar_2r_steel_real q[2
 {
     (void)p;
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
+    const planar_2r_steel_real x2 = planar_2r_steel_R(2.439375)*c2;
     const planar_2r_steel_real x0 = qd[0]*qd[1];
     const planar_2r_steel_real x1 = qd[0]*qd[0];
-    const planar_2r_steel_real x2 = planar_2r_steel_R(2.439375)*c2;
     k[0] = planar_2r_steel_R(0.8151578125)*x0 + planar_2r_steel_R(0.40757890625)*qd[1]*qd[1] + planar_2r_steel_R(8.54086171875)*x1 + x0*x2 + x1*x2;
 }
 
@@ -426,9 +465,9 @@ static inline void planar_2r_steel_jacobian(const planar_2r_steel_real q[2], con
     const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
     const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
+    const planar_2r_steel_real x1 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
     const planar_2r_steel_real x0 = planar_2r_steel_R(0.5)*s12;
-    const planar_2r_steel_real x1 = planar_2r_steel_R(0.5)*c12;
     J[0] = -s1 - x0;
     J[1] = -x0;
     J[2] = c1 + x1;
@@ -448,15 +487,15 @@ static inline int planar_2r_steel_cartesian_mass_matrix(const planar_2r_steel_re
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
+    const planar_2r_steel_real x5 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
+    const planar_2r_steel_real x4 = planar_2r_steel_R(0.5)*s12;
     const planar_2r_steel_real sa1 = planar_2r_steel_sin(planar_2r_steel_R(2.0)*q[0] + planar_2r_steel_R(2.0)*q[1]);
     const planar_2r_steel_real x0 = planar_2r_steel_R(1.0)/(s2*s2);
     const planar_2r_steel_real x1 = s1*s1;
     const planar_2r_steel_real x6 = -x1 + c1*c2*s1/s2;
     const planar_2r_steel_real x2 = planar_2r_steel_R(22.77563125)*x6 + planar_2r_steel_R(9.769696875)*x0*x1;
     const planar_2r_steel_real x3 = -planar_2r_steel_R(0.809059375)*sa0*x0 + planar_2r_steel_R(5.6939078125)*sa1*x0;
-    const planar_2r_steel_real x4 = planar_2r_steel_R(0.5)*s12;
-    const planar_2r_steel_real x5 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real x7 = c12*c12 + s12*s12;
     const planar_2r_steel_real x8 = (-s1 - x4)*(-s1 - x4) + (c1 + x5)*(c1 + x5);
     const planar_2r_steel_real detJ = (c1*x4 - s1*x5)/((planar_2r_steel_R(0.5)*x8 + planar_2r_steel_R(0.125)*x7));
@@ -484,9 +523,15 @@ static inline int planar_2r_steel_cartesian_velocity_terms(const planar_2r_steel
     const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real ca0 = planar_2r_steel_cos(q[0] - q[1]);
+    const planar_2r_steel_real x7 = planar_2r_steel_R(258899.0)*ca0;
     const planar_2r_steel_real sa1 = planar_2r_steel_sin(q[0] - q[1]);
+    const planar_2r_steel_real x11 = planar_2r_steel_R(258899.0)*sa1;
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
+    const planar_2r_steel_real x5 = planar_2r_steel_R(3385202.0)*c12;
+    const planar_2r_steel_real x13 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
+    const planar_2r_steel_real x10 = planar_2r_steel_R(3385202.0)*s12;
+    const planar_2r_steel_real x12 = planar_2r_steel_R(0.5)*s12;
     const planar_2r_steel_real ca2 = planar_2r_steel_cos(q[0] + planar_2r_steel_R(2.0)*q[1]);
     const planar_2r_steel_real sa3 = planar_2r_steel_sin(q[0] + planar_2r_steel_R(2.0)*q[1]);
     const planar_2r_steel_real x0 = qd[0]*qd[1];
@@ -494,15 +539,9 @@ static inline int planar_2r_steel_cartesian_velocity_terms(const planar_2r_steel
     const planar_2r_steel_real x2 = planar_2r_steel_R(517798.0)*x0;
     const planar_2r_steel_real x3 = qd[0]*qd[0];
     const planar_2r_steel_real x4 = planar_2r_steel_R(2608505.0)*x3;
-    const planar_2r_steel_real x5 = planar_2r_steel_R(3385202.0)*c12;
-    const planar_2r_steel_real x6 = qd[1]*qd[1];
-    const planar_2r_steel_real x7 = planar_2r_steel_R(258899.0)*ca0;
     const planar_2r_steel_real x8 = planar_2r_steel_R(3644101.0)*x3;
+    const planar_2r_steel_real x6 = qd[1]*qd[1];
     const planar_2r_steel_real x9 = planar_2r_steel_R(1.5625e-06)/(s2*s2);
-    const planar_2r_steel_real x10 = planar_2r_steel_R(3385202.0)*s12;
-    const planar_2r_steel_real x11 = planar_2r_steel_R(258899.0)*sa1;
-    const planar_2r_steel_real x12 = planar_2r_steel_R(0.5)*s12;
-    const planar_2r_steel_real x13 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real x14 = c12*c12 + s12*s12;
     const planar_2r_steel_real x15 = (-s1 - x12)*(-s1 - x12) + (c1 + x13)*(c1 + x13);
     const planar_2r_steel_real detJ = (c1*x12 - s1*x13)/((planar_2r_steel_R(0.5)*x15 + planar_2r_steel_R(0.125)*x14));
@@ -528,12 +567,12 @@ static inline int planar_2r_steel_cartesian_gravity_terms(const planar_2r_steel_
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
+    const planar_2r_steel_real x2 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
+    const planar_2r_steel_real x1 = planar_2r_steel_R(0.5)*s12;
     const planar_2r_steel_real ca0 = planar_2r_steel_cos(q[1] + planar_2r_steel_R(2.0)*q[0]);
     const planar_2r_steel_real sa1 = planar_2r_steel_sin(q[1] + planar_2r_steel_R(2.0)*q[0]);
     const planar_2r_steel_real x0 = planar_2r_steel_R(7.318125)*p->g/s2;
-    const planar_2r_steel_real x1 = planar_2r_steel_R(0.5)*s12;
-    const planar_2r_steel_real x2 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real x3 = c12*c12 + s12*s12;
     const planar_2r_steel_real x4 = (-s1 - x1)*(-s1 - x1) + (c1 + x2)*(c1 + x2);
     const planar_2r_steel_real detJ = (c1*x1 - s1*x2)/((planar_2r_steel_R(0.5)*x4 + planar_2r_steel_R(0.125)*x3));
@@ -560,11 +599,11 @@ static inline int planar_2r_steel_cartesian_coriolis_coefficients(const planar_2
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
+    const planar_2r_steel_real x3 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
+    const planar_2r_steel_real x2 = planar_2r_steel_R(0.5)*s12;
     const planar_2r_steel_real x0 = planar_2r_steel_R(1.0)/s2;
     const planar_2r_steel_real x1 = planar_2r_steel_R(0.809059375)*c2*x0;
-    const planar_2r_steel_real x2 = planar_2r_steel_R(0.5)*s12;
-    const planar_2r_steel_real x3 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real x4 = c12*c12 + s12*s12;
     const planar_2r_steel_real x5 = (-s1 - x2)*(-s1 - x2) + (c1 + x3)*(c1 + x3);
     const planar_2r_steel_real detJ = (c1*x2 - s1*x3)/((planar_2r_steel_R(0.5)*x5 + planar_2r_steel_R(0.125)*x4));
@@ -591,12 +630,12 @@ static inline int planar_2r_steel_cartesian_centrifugal_coefficients(const plana
     const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
+    const planar_2r_steel_real x4 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
+    const planar_2r_steel_real x3 = planar_2r_steel_R(0.5)*s12;
     const planar_2r_steel_real x0 = planar_2r_steel_R(1.0)/s2;
     const planar_2r_steel_real x1 = c2*x0;
     const planar_2r_steel_real x2 = planar_2r_steel_R(0.4045296875)*x1;
-    const planar_2r_steel_real x3 = planar_2r_steel_R(0.5)*s12;
-    const planar_2r_steel_real x4 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real x5 = c12*c12 + s12*s12;
     const planar_2r_steel_real x6 = (-s1 - x3)*(-s1 - x3) + (c1 + x4)*(c1 + x4);
     const planar_2r_steel_real detJ = (c1*x3 - s1*x4)/((planar_2r_steel_R(0.5)*x6 + planar_2r_steel_R(0.125)*x5));
@@ -624,18 +663,19 @@ static inline void planar_2r_steel_regressor(const planar_2r_steel_real q[2], co
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real t0 = p->g*s1;
     const planar_2r_steel_real t1 = p->g*c1;
-    const planar_2r_steel_real t2 = qd[0] + qd[1];
-    const planar_2r_steel_real t3 = qdd[0] + qdd[1];
+    const planar_2r_steel_real t2 = qd[0]*qd[0];
+    const planar_2r_steel_real t3 = qd[0] + qd[1];
+    const planar_2r_steel_real t4 = qdd[0] + qdd[1];
     const planar_2r_steel_real x0 = qdd[0] + t1;
-    const planar_2r_steel_real x1 = -qd[0]*qd[0] + t0;
-    const planar_2r_steel_real t4 = c2*x1 + s2*x0;
-    const planar_2r_steel_real t5 = c2*x0 - s2*x1;
-    const planar_2r_steel_real t6 = c2*t5 + s2*t4;
-    const planar_2r_steel_real t7 = -t2*t2;
-    const planar_2r_steel_real t8 = c2*t7 - s2*t3;
-    const planar_2r_steel_real t9 = c2*t3 + s2*t7;
-    const planar_2r_steel_real t10 = t5 + t9;
-    const planar_2r_steel_real t11 = -t4 + t8;
+    const planar_2r_steel_real x1 = -t2 + t0;
+    const planar_2r_steel_real t5 = c2*x1 + s2*x0;
+    const planar_2r_steel_real t6 = c2*x0 - s2*x1;
+    const planar_2r_steel_real t7 = t3*t3;
+    const planar_2r_steel_real t8 = c2*t6 + s2*t5;
+    const planar_2r_steel_real t9 = -c2*t7 - s2*t4;
+    const planar_2r_steel_real t10 = c2*t4 - s2*t7;
+    const planar_2r_steel_real t11 = t10 + t6;
+    const planar_2r_steel_real t12 = -t5 + t9;
     Y[0] = planar_2r_steel_R(0.0);
     Y[1] = t1;
     Y[2] = -t0;
@@ -646,16 +686,16 @@ static inline void planar_2r_steel_regressor(const planar_2r_steel_real q[2], co
     Y[7] = planar_2r_steel_R(0.0);
     Y[8] = planar_2r_steel_R(0.0);
     Y[9] = qdd[0];
-    Y[10] = t6;
-    Y[11] = t10;
-    Y[12] = t11;
+    Y[10] = t8;
+    Y[11] = t11;
+    Y[12] = t12;
     Y[13] = planar_2r_steel_R(0.0);
     Y[14] = planar_2r_steel_R(0.0);
     Y[15] = planar_2r_steel_R(0.0);
     Y[16] = planar_2r_steel_R(0.0);
     Y[17] = planar_2r_steel_R(0.0);
     Y[18] = planar_2r_steel_R(0.0);
-    Y[19] = t3;
+    Y[19] = t4;
     Y[20] = qd[0];
     Y[21] = planar_2r_steel_sign(qd[0]);
     Y[22] = planar_2r_steel_R(0.0);
@@ -671,15 +711,15 @@ static inline void planar_2r_steel_regressor(const planar_2r_steel_real q[2], co
     Y[32] = planar_2r_steel_R(0.0);
     Y[33] = planar_2r_steel_R(0.0);
     Y[34] = planar_2r_steel_R(0.0);
-    Y[35] = t5;
-    Y[36] = -t4;
+    Y[35] = t6;
+    Y[36] = -t5;
     Y[37] = planar_2r_steel_R(0.0);
     Y[38] = planar_2r_steel_R(0.0);
     Y[39] = planar_2r_steel_R(0.0);
     Y[40] = planar_2r_steel_R(0.0);
     Y[41] = planar_2r_steel_R(0.0);
     Y[42] = planar_2r_steel_R(0.0);
-    Y[43] = t3;
+    Y[43] = t4;
     Y[44] = planar_2r_steel_R(0.0);
     Y[45] = planar_2r_steel_R(0.0);
     Y[46] = qd[1];
@@ -697,23 +737,24 @@ static inline void planar_2r_steel_base_regressor(const planar_2r_steel_real q[2
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real t0 = p->g*s1;
     const planar_2r_steel_real t1 = p->g*c1;
-    const planar_2r_steel_real t2 = qd[0] + qd[1];
-    const planar_2r_steel_real t3 = qdd[0] + qdd[1];
+    const planar_2r_steel_real t2 = qd[0]*qd[0];
+    const planar_2r_steel_real t3 = qd[0] + qd[1];
+    const planar_2r_steel_real t4 = qdd[0] + qdd[1];
     const planar_2r_steel_real x0 = qdd[0] + t1;
-    const planar_2r_steel_real x1 = -qd[0]*qd[0] + t0;
-    const planar_2r_steel_real t4 = c2*x1 + s2*x0;
-    const planar_2r_steel_real t5 = c2*x0 - s2*x1;
-    const planar_2r_steel_real t6 = -t2*t2;
-    const planar_2r_steel_real t7 = c2*t6 - s2*t3;
-    const planar_2r_steel_real t8 = c2*t3 + s2*t6;
-    const planar_2r_steel_real t9 = t5 + t8;
-    const planar_2r_steel_real t10 = -t4 + t7;
+    const planar_2r_steel_real x1 = -t2 + t0;
+    const planar_2r_steel_real t5 = c2*x1 + s2*x0;
+    const planar_2r_steel_real t6 = c2*x0 - s2*x1;
+    const planar_2r_steel_real t7 = t3*t3;
+    const planar_2r_steel_real t8 = -c2*t7 - s2*t4;
+    const planar_2r_steel_real t9 = c2*t4 - s2*t7;
+    const planar_2r_steel_real t10 = t6 + t9;
+    const planar_2r_steel_real t11 = -t5 + t8;
     Yb[0] = t1;
     Yb[1] = -t0;
     Yb[2] = qdd[0];
-    Yb[3] = t9;
-    Yb[4] = t10;
-    Yb[5] = t3;
+    Yb[3] = t10;
+    Yb[4] = t11;
+    Yb[5] = t4;
     Yb[6] = qd[0];
     Yb[7] = planar_2r_steel_sign(qd[0]);
     Yb[8] = planar_2r_steel_R(0.0);
@@ -721,9 +762,9 @@ static inline void planar_2r_steel_base_regressor(const planar_2r_steel_real q[2
     Yb[10] = planar_2r_steel_R(0.0);
     Yb[11] = planar_2r_steel_R(0.0);
     Yb[12] = planar_2r_steel_R(0.0);
-    Yb[13] = t5;
-    Yb[14] = -t4;
-    Yb[15] = t3;
+    Yb[13] = t6;
+    Yb[14] = -t5;
+    Yb[15] = t4;
     Yb[16] = planar_2r_steel_R(0.0);
     Yb[17] = planar_2r_steel_R(0.0);
     Yb[18] = qd[1];

@@ -20,17 +20,17 @@ dynamics_terms returns the pair (M, h).
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
-                                       19 mul, 11 add, 0 div, calls: cos 3, sin 1
+                                       13 mul, 10 add, 0 div, calls: cos 2, sin 2
   forward_dynamics                     (6.115)
-                                       21 mul, 12 add, 2 div, calls: cos 3, sin 1
+                                       19 mul, 12 add, 2 div, calls: cos 2, sin 2
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
-                                       22 mul, 15 add, 0 div, calls: cos 3, sin 1
+                                       16 mul, 15 add, 0 div, calls: cos 2, sin 2
   mass_matrix                          (6.59)-(6.60)
                                        2 mul, 2 add, 0 div, calls: cos 1
   dynamics_terms                       (6.59), (6.114)
-                                       14 mul, 7 add, 0 div, calls: cos 3, sin 1
+                                       12 mul, 7 add, 0 div, calls: cos 2, sin 2
   velocity_terms                       (6.59), (6.61)
-                                       8 mul, 1 add, 0 div, calls: sin 1
+                                       5 mul, 2 add, 0 div, calls: sin 1
   gravity_terms                        (6.59), (6.62)
                                        4 mul, 2 add, 0 div, calls: cos 2
   friction_terms                       (6.110)-(6.112)
@@ -119,7 +119,7 @@ def _quiet(function):
 def inverse_dynamics(q, qd, qdd, params=None):
     """Joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
 
-    (6.45)-(6.53), (6.114); 19 mul, 11 add, 0 div, calls: cos 3, sin 1.
+    (6.45)-(6.53), (6.114); 13 mul, 10 add, 0 div, calls: cos 2, sin 2.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -134,19 +134,37 @@ def inverse_dynamics(q, qd, qdd, params=None):
     qdd1 = qdd[..., 0]
     qdd2 = qdd[..., 1]
     c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
-    c12 = np.cos(q1 + q2)
-    del q1, q2
-    x0 = 2.439375*s2
-    x1 = qdd1*c2
-    x2 = 0.8151578125*qdd2 + 2.439375*p_g*c12
-    del c12
-    x3 = -qd1*qd2*s2 + x1
-    del s2
+    del q2
+    t0 = p_g*s1
+    del s1
+    t1 = p_g*c1
+    del c1, p_g
+    t2 = qd1*qd1
+    t3 = qd1 + qd2
+    del qd1, qd2
+    t4 = qdd1 + qdd2
+    del qdd2
+    t5 = (qdd1 + t1)*c2 - (-t2 + t0)*s2
+    del t0, t2
+    t6 = t3*t3
+    del t3
+    t7 = 19.515*t1 + 16.266565625*qdd1
+    del qdd1, t1
+    t8 = 2.439375*t5 + 0.8151578125*t4
+    del t5
+    x0 = c2*t4 - s2*t6
+    del c2, s2, t4, t6
+    t9 = 2.439375*x0
+    del x0
+    t10 = t7 + t8 + t9
+    del t7, t9
     tau = np.empty(shape + (2,))
-    tau[..., 0] = 4.87875*x3 + 17.0817234375*qdd1 - qd2*qd2*x0 + 19.515*p_g*c1 + 2.439375*qdd2*c2 + x2
-    tau[..., 1] = 2.439375*x1 + 0.8151578125*qdd1 + qd1*qd1*x0 + x2
+    tau[..., 0] = t10
+    tau[..., 1] = t8
     return tau
 
 
@@ -154,7 +172,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
 def forward_dynamics(q, qd, tau, params=None):
     """Joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
 
-    (6.115); 21 mul, 12 add, 2 div, calls: cos 3, sin 1.
+    (6.115); 19 mul, 12 add, 2 div, calls: cos 2, sin 2.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -168,22 +186,40 @@ def forward_dynamics(q, qd, tau, params=None):
     qd1 = qd[..., 0]
     qd2 = qd[..., 1]
     c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
-    c12 = np.cos(q1 + q2)
-    del q1, q2
-    x0 = 2.439375*p_g*c12
-    del c12
-    x1 = 2.439375*s2
+    del q2
+    t0 = p_g*s1
+    del s1
+    t1 = p_g*c1
+    del c1, p_g
+    t2 = qd1*qd1
+    t3 = qd1 + qd2
+    del qd1, qd2
+    t4 = t3*t3
+    del t3
+    t5 = c2*t1 - (-t2 + t0)*s2
+    del t0, t2
+    x0 = 2.439375*t5
+    del t5
+    t6 = -2.439375*s2*t4
+    del s2, t4
+    t7 = 19.515*t1 + t6 + x0
+    del t1, t6
+    t8 = 17.0817234375 + 4.87875*c2
+    t9 = 0.8151578125 + 2.439375*c2
+    del c2
     qdd = np.empty(shape + (2,))
     M = np.empty(shape + (2, 2))
     h = np.empty(shape + (2,))
-    M[..., 0, 0] = 17.0817234375 + 4.87875*c2
-    M[..., 0, 1] = 0.8151578125 + 2.439375*c2
+    M[..., 0, 0] = t8
+    M[..., 0, 1] = t9
     M[..., 1, 0] = M[..., 0, 1]
     M[..., 1, 1] = 0.8151578125
-    h[..., 0] = -qd2*qd2*x1 + 19.515*p_g*c1 - 4.87875*qd1*qd2*s2 + x0
-    h[..., 1] = qd1*qd1*x1 + x0
+    h[..., 0] = t7
+    h[..., 1] = x0
     d0 = M[..., 0, 0]
     r0 = 1.0/d0
     l1_0 = M[..., 0, 1]*r0
@@ -206,7 +242,7 @@ def forward_dynamics(q, qd, tau, params=None):
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     """Joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
 
-    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 22 mul, 15 add, 0 div, calls: cos 3, sin 1.
+    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 16 mul, 15 add, 0 div, calls: cos 2, sin 2.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -225,18 +261,43 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     qdd1 = qdd[..., 0]
     qdd2 = qdd[..., 1]
     c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
-    c12 = np.cos(q1 + q2)
-    del q1, q2
-    x0 = 2.439375*s2
-    x1 = qdd1*c2
-    x2 = f_tip5 + 0.5*f_tip1 + 0.8151578125*qdd2 + 2.439375*p_g*c12
-    del c12, f_tip5
-    x3 = -qd1*qd2*s2 + x1
+    del q2
+    t0 = p_g*s1
+    del s1
+    t1 = p_g*c1
+    del c1, p_g
+    t2 = qd1*qd1
+    t3 = qd1 + qd2
+    del qd1, qd2
+    t4 = qdd1 + qdd2
+    del qdd2
+    t5 = (qdd1 + t1)*c2 - (-t2 + t0)*s2
+    del t0, t2
+    t6 = t3*t3
+    del t3
+    t7 = 19.515*t1 + 16.266565625*qdd1
+    del qdd1, t1
+    t8 = 2.439375*t5 + 0.8151578125*t4
+    del t5
+    x0 = c2*t4 - s2*t6
+    del t4, t6
+    t9 = 2.439375*x0
+    del x0
+    t10 = t7 + t8 + t9
+    del t7, t9
+    t11 = f_tip5 + 0.5*f_tip1
+    del f_tip5
+    t12 = f_tip0*s2 + f_tip1*c2
+    del c2, f_tip0, f_tip1, s2
+    t13 = t11 + t12
+    del t12
     tau = np.empty(shape + (2,))
-    tau[..., 0] = 4.87875*x3 + 17.0817234375*qdd1 + f_tip0*s2 + f_tip1*c2 - qd2*qd2*x0 + 19.515*p_g*c1 + 2.439375*qdd2*c2 + x2
-    tau[..., 1] = 2.439375*x1 + 0.8151578125*qdd1 + qd1*qd1*x0 + x2
+    tau[..., 0] = t10 + t13
+    tau[..., 1] = t11 + t8
     return tau
 
 
@@ -264,7 +325,7 @@ def mass_matrix(q, params=None):
 def dynamics_terms(q, qd, params=None):
     """Mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
 
-    (6.59), (6.114); 14 mul, 7 add, 0 div, calls: cos 3, sin 1.
+    (6.59), (6.114); 12 mul, 7 add, 0 div, calls: cos 2, sin 2.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -276,28 +337,46 @@ def dynamics_terms(q, qd, params=None):
     qd1 = qd[..., 0]
     qd2 = qd[..., 1]
     c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
-    c12 = np.cos(q1 + q2)
-    del q1, q2
-    x0 = 2.439375*p_g*c12
-    del c12
-    x1 = 2.439375*s2
+    del q2
+    t0 = p_g*s1
+    del s1
+    t1 = p_g*c1
+    del c1, p_g
+    t2 = qd1*qd1
+    t3 = qd1 + qd2
+    del qd1, qd2
+    t4 = t3*t3
+    del t3
+    t5 = c2*t1 - (-t2 + t0)*s2
+    del t0, t2
+    x0 = 2.439375*t5
+    del t5
+    t6 = -2.439375*s2*t4
+    del s2, t4
+    t7 = 19.515*t1 + t6 + x0
+    del t1, t6
+    t8 = 17.0817234375 + 4.87875*c2
+    t9 = 0.8151578125 + 2.439375*c2
+    del c2
     M = np.empty(shape + (2, 2))
     h = np.empty(shape + (2,))
-    M[..., 0, 0] = 17.0817234375 + 4.87875*c2
-    M[..., 0, 1] = 0.8151578125 + 2.439375*c2
+    M[..., 0, 0] = t8
+    M[..., 0, 1] = t9
     M[..., 1, 0] = M[..., 0, 1]
     M[..., 1, 1] = 0.8151578125
-    h[..., 0] = -qd2*qd2*x1 + 19.515*p_g*c1 - 4.87875*qd1*qd2*s2 + x0
-    h[..., 1] = qd1*qd1*x1 + x0
+    h[..., 0] = t7
+    h[..., 1] = x0
     return M, h
 
 
 def velocity_terms(q, qd, params=None):
     """Centrifugal and Coriolis terms V(q, qd).
 
-    (6.59), (6.61); 8 mul, 1 add, 0 div, calls: sin 1.
+    (6.59), (6.61); 5 mul, 2 add, 0 div, calls: sin 1.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -308,9 +387,13 @@ def velocity_terms(q, qd, params=None):
     s2 = np.sin(q2)
     del q2
     x0 = 2.439375*s2
+    del s2
+    x1 = qd1*qd1*x0
+    x2 = qd1 + qd2
+    del qd1, qd2
     V = np.empty(shape + (2,))
-    V[..., 0] = -qd2*qd2*x0 - 4.87875*qd1*qd2*s2
-    V[..., 1] = qd1*qd1*x0
+    V[..., 0] = -x2*x2*x0 + x1
+    V[..., 1] = x1
     return V
 
 
@@ -459,11 +542,11 @@ def kinetic_energy(q, qd, params=None):
     qd2 = qd[..., 1]
     c2 = np.cos(q2)
     del q2
+    x2 = 2.439375*c2
+    del c2
     x0 = qd1*qd2
     x1 = qd1*qd1
     del qd1
-    x2 = 2.439375*c2
-    del c2
     k = np.empty(shape + (1,))
     k[..., 0] = 0.8151578125*x0 + 0.40757890625*qd2*qd2 + 8.54086171875*x1 + x0*x2 + x1*x2
     return k[..., 0]
@@ -500,12 +583,12 @@ def jacobian(q, params=None):
     c1 = np.cos(q1)
     s1 = np.sin(q1)
     c12 = np.cos(q1 + q2)
+    x1 = 0.5*c12
+    del c12
     s12 = np.sin(q1 + q2)
     del q1, q2
     x0 = 0.5*s12
     del s12
-    x1 = 0.5*c12
-    del c12
     J = np.empty(shape + (2, 2))
     J[..., 0, 0] = -s1 - x0
     J[..., 0, 1] = -x0
@@ -530,7 +613,9 @@ def cartesian_mass_matrix(q, params=None):
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     c12 = np.cos(q1 + q2)
+    x5 = 0.5*c12
     s12 = np.sin(q1 + q2)
+    x4 = 0.5*s12
     sa1 = np.sin(2.0*q1 + 2.0*q2)
     del q1, q2
     x0 = 1.0/(s2*s2)
@@ -541,8 +626,6 @@ def cartesian_mass_matrix(q, params=None):
     del x1, x6
     x3 = -0.809059375*sa0*x0 + 5.6939078125*sa1*x0
     del sa0, sa1
-    x4 = 0.5*s12
-    x5 = 0.5*c12
     x7 = c12*c12 + s12*s12
     del c12, s12
     x8 = (-s1 - x4)*(-s1 - x4) + (c1 + x5)*(c1 + x5)
@@ -576,9 +659,15 @@ def cartesian_velocity_terms(q, qd, params=None):
     s1 = np.sin(q1)
     s2 = np.sin(q2)
     ca0 = np.cos(q1 - q2)
+    x7 = 258899.0*ca0
     sa1 = np.sin(q1 - q2)
+    x11 = 258899.0*sa1
     c12 = np.cos(q1 + q2)
+    x5 = 3385202.0*c12
+    x13 = 0.5*c12
     s12 = np.sin(q1 + q2)
+    x10 = 3385202.0*s12
+    x12 = 0.5*s12
     ca2 = np.cos(q1 + 2.0*q2)
     sa3 = np.sin(q1 + 2.0*q2)
     del q1, q2
@@ -589,17 +678,11 @@ def cartesian_velocity_terms(q, qd, params=None):
     x3 = qd1*qd1
     del qd1
     x4 = 2608505.0*x3
-    x5 = 3385202.0*c12
+    x8 = 3644101.0*x3
     x6 = qd2*qd2
     del qd2
-    x7 = 258899.0*ca0
-    x8 = 3644101.0*x3
     x9 = 1.5625e-06/(s2*s2)
     del s2
-    x10 = 3385202.0*s12
-    x11 = 258899.0*sa1
-    x12 = 0.5*s12
-    x13 = 0.5*c12
     x14 = c12*c12 + s12*s12
     x15 = (-s1 - x12)*(-s1 - x12) + (c1 + x13)*(c1 + x13)
     detJ = (c1*x12 - s1*x13)/((0.5*x15 + 0.125*x14))
@@ -630,14 +713,14 @@ def cartesian_gravity_terms(q, params=None):
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     c12 = np.cos(q1 + q2)
+    x2 = 0.5*c12
     s12 = np.sin(q1 + q2)
+    x1 = 0.5*s12
     ca0 = np.cos(q2 + 2.0*q1)
     sa1 = np.sin(q2 + 2.0*q1)
     del q1, q2
     x0 = 7.318125*p_g/s2
     del s2
-    x1 = 0.5*s12
-    x2 = 0.5*c12
     x3 = c12*c12 + s12*s12
     del c12, s12
     x4 = (-s1 - x1)*(-s1 - x1) + (c1 + x2)*(c1 + x2)
@@ -667,14 +750,14 @@ def cartesian_coriolis_coefficients(q, params=None):
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     c12 = np.cos(q1 + q2)
+    x3 = 0.5*c12
     s12 = np.sin(q1 + q2)
     del q1, q2
+    x2 = 0.5*s12
     x0 = 1.0/s2
     del s2
     x1 = 0.809059375*c2*x0
     del c2
-    x2 = 0.5*s12
-    x3 = 0.5*c12
     x4 = c12*c12 + s12*s12
     del c12, s12
     x5 = (-s1 - x2)*(-s1 - x2) + (c1 + x3)*(c1 + x3)
@@ -704,15 +787,15 @@ def cartesian_centrifugal_coefficients(q, params=None):
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     c12 = np.cos(q1 + q2)
+    x4 = 0.5*c12
     s12 = np.sin(q1 + q2)
     del q1, q2
+    x3 = 0.5*s12
     x0 = 1.0/s2
     del s2
     x1 = c2*x0
     del c2
     x2 = 0.4045296875*x1
-    x3 = 0.5*s12
-    x4 = 0.5*c12
     x5 = c12*c12 + s12*s12
     del c12, s12
     x6 = (-s1 - x3)*(-s1 - x3) + (c1 + x4)*(c1 + x4)
@@ -756,24 +839,26 @@ def regressor(q, qd, qdd, params=None):
     del s1
     t1 = p_g*c1
     del c1, p_g
-    t2 = qd1 + qd2
-    t3 = qdd1 + qdd2
+    t2 = qd1*qd1
+    t3 = qd1 + qd2
+    t4 = qdd1 + qdd2
     del qdd2
     x0 = qdd1 + t1
-    x1 = -qd1*qd1 + t0
-    t4 = c2*x1 + s2*x0
-    t5 = c2*x0 - s2*x1
-    del x0, x1
-    t6 = c2*t5 + s2*t4
-    t7 = -t2*t2
+    x1 = -t2 + t0
     del t2
-    t8 = c2*t7 - s2*t3
-    t9 = c2*t3 + s2*t7
+    t5 = c2*x1 + s2*x0
+    t6 = c2*x0 - s2*x1
+    del x0, x1
+    t7 = t3*t3
+    del t3
+    t8 = c2*t6 + s2*t5
+    t9 = -c2*t7 - s2*t4
+    t10 = c2*t4 - s2*t7
     del c2, s2, t7
-    t10 = t5 + t9
+    t11 = t10 + t6
+    del t10
+    t12 = -t5 + t9
     del t9
-    t11 = -t4 + t8
-    del t8
     Y = np.empty(shape + (2, 24))
     Y[..., 0, 0] = 0.0
     Y[..., 0, 1] = t1
@@ -785,16 +870,16 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 0, 7] = 0.0
     Y[..., 0, 8] = 0.0
     Y[..., 0, 9] = qdd1
-    Y[..., 0, 10] = t6
-    Y[..., 0, 11] = t10
-    Y[..., 0, 12] = t11
+    Y[..., 0, 10] = t8
+    Y[..., 0, 11] = t11
+    Y[..., 0, 12] = t12
     Y[..., 0, 13] = 0.0
     Y[..., 0, 14] = 0.0
     Y[..., 0, 15] = 0.0
     Y[..., 0, 16] = 0.0
     Y[..., 0, 17] = 0.0
     Y[..., 0, 18] = 0.0
-    Y[..., 0, 19] = t3
+    Y[..., 0, 19] = t4
     Y[..., 0, 20] = qd1
     Y[..., 0, 21] = np.sign(qd1)
     Y[..., 0, 22] = 0.0
@@ -810,15 +895,15 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 1, 8] = 0.0
     Y[..., 1, 9] = 0.0
     Y[..., 1, 10] = 0.0
-    Y[..., 1, 11] = t5
-    Y[..., 1, 12] = -t4
+    Y[..., 1, 11] = t6
+    Y[..., 1, 12] = -t5
     Y[..., 1, 13] = 0.0
     Y[..., 1, 14] = 0.0
     Y[..., 1, 15] = 0.0
     Y[..., 1, 16] = 0.0
     Y[..., 1, 17] = 0.0
     Y[..., 1, 18] = 0.0
-    Y[..., 1, 19] = t3
+    Y[..., 1, 19] = t4
     Y[..., 1, 20] = 0.0
     Y[..., 1, 21] = 0.0
     Y[..., 1, 22] = qd2
@@ -853,30 +938,32 @@ def base_regressor(q, qd, qdd, params=None):
     del s1
     t1 = p_g*c1
     del c1, p_g
-    t2 = qd1 + qd2
-    t3 = qdd1 + qdd2
+    t2 = qd1*qd1
+    t3 = qd1 + qd2
+    t4 = qdd1 + qdd2
     del qdd2
     x0 = qdd1 + t1
-    x1 = -qd1*qd1 + t0
-    t4 = c2*x1 + s2*x0
-    t5 = c2*x0 - s2*x1
-    del x0, x1
-    t6 = -t2*t2
+    x1 = -t2 + t0
     del t2
-    t7 = c2*t6 - s2*t3
-    t8 = c2*t3 + s2*t6
-    del c2, s2, t6
-    t9 = t5 + t8
+    t5 = c2*x1 + s2*x0
+    t6 = c2*x0 - s2*x1
+    del x0, x1
+    t7 = t3*t3
+    del t3
+    t8 = -c2*t7 - s2*t4
+    t9 = c2*t4 - s2*t7
+    del c2, s2, t7
+    t10 = t6 + t9
+    del t9
+    t11 = -t5 + t8
     del t8
-    t10 = -t4 + t7
-    del t7
     Yb = np.empty(shape + (2, 10))
     Yb[..., 0, 0] = t1
     Yb[..., 0, 1] = -t0
     Yb[..., 0, 2] = qdd1
-    Yb[..., 0, 3] = t9
-    Yb[..., 0, 4] = t10
-    Yb[..., 0, 5] = t3
+    Yb[..., 0, 3] = t10
+    Yb[..., 0, 4] = t11
+    Yb[..., 0, 5] = t4
     Yb[..., 0, 6] = qd1
     Yb[..., 0, 7] = np.sign(qd1)
     Yb[..., 0, 8] = 0.0
@@ -884,9 +971,9 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 1, 0] = 0.0
     Yb[..., 1, 1] = 0.0
     Yb[..., 1, 2] = 0.0
-    Yb[..., 1, 3] = t5
-    Yb[..., 1, 4] = -t4
-    Yb[..., 1, 5] = t3
+    Yb[..., 1, 3] = t6
+    Yb[..., 1, 4] = -t5
+    Yb[..., 1, 5] = t4
     Yb[..., 1, 6] = 0.0
     Yb[..., 1, 7] = 0.0
     Yb[..., 1, 8] = qd2

@@ -17,17 +17,17 @@
  * Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
  * (after common-subexpression elimination: mul, add (subtraction included), div, calls):
  *   planar_3r_inverse_dynamics           (6.45)-(6.53), (6.114)
- *                                        19 mul, 14 add, 0 div, calls: cos 3, sin 1
+ *                                        17 mul, 12 add, 0 div, calls: cos 2, sin 2
  *   planar_3r_forward_dynamics           (6.115)
  *                                        31 mul, 20 add, 3 div, calls: cos 3, sin 1
  *   planar_3r_inverse_dynamics_wrench    (6.45)-(6.53) with f_{n+1}, n_{n+1}
- *                                        25 mul, 21 add, 0 div, calls: cos 5, sin 3
+ *                                        25 mul, 20 add, 0 div, calls: cos 3, sin 3
  *   planar_3r_mass_matrix                (6.59)-(6.60)
  *                                        2 mul, 2 add, 0 div, calls: cos 1
  *   planar_3r_dynamics_terms             (6.59), (6.114)
  *                                        12 mul, 7 add, 0 div, calls: cos 3, sin 1
  *   planar_3r_velocity_terms             (6.59), (6.61)
- *                                        8 mul, 1 add, 0 div, calls: sin 1
+ *                                        5 mul, 2 add, 0 div, calls: sin 1
  *   planar_3r_gravity_terms              (6.59), (6.62)
  *                                        2 mul, 2 add, 0 div, calls: cos 2
  *   planar_3r_friction_terms             (6.110)-(6.112)
@@ -124,23 +124,30 @@ static inline int planar_3r_finite_(const planar_3r_real *x, int n)
 }
 
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
- * (6.45)-(6.53), (6.114); 19 mul, 14 add, 0 div, calls: cos 3, sin 1.
+ * (6.45)-(6.53), (6.114); 17 mul, 12 add, 0 div, calls: cos 2, sin 2.
  */
 static inline void planar_3r_inverse_dynamics(const planar_3r_real q[3], const planar_3r_real qd[3], const planar_3r_real qdd[3], planar_3r_real tau[3])
 {
     const planar_3r_real c1 = planar_3r_cos(q[0]);
+    const planar_3r_real s1 = planar_3r_sin(q[0]);
     const planar_3r_real c2 = planar_3r_cos(q[1]);
     const planar_3r_real s2 = planar_3r_sin(q[1]);
-    const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
-    const planar_3r_real x0 = planar_3r_R(0.825)*s2;
-    const planar_3r_real x1 = qdd[0]*c2;
-    const planar_3r_real x2 = planar_3r_R(0.1)*qdd[2];
-    const planar_3r_real x3 = planar_3r_R(0.925)*qdd[1] + planar_3r_R(16.17)*c12 + x2;
-    const planar_3r_real x4 = -qd[0]*qd[1]*s2 + x1;
-    const planar_3r_real x5 = qdd[0] + qdd[1];
-    tau[0] = planar_3r_R(2.9)*qdd[0] + planar_3r_R(1.65)*x4 + planar_3r_R(38.71)*c1 - qd[1]*qd[1]*x0 + planar_3r_R(0.825)*qdd[1]*c2 + x3;
-    tau[1] = planar_3r_R(0.825)*x1 + planar_3r_R(0.925)*qdd[0] + qd[0]*qd[0]*x0 + x3;
-    tau[2] = planar_3r_R(0.1)*x5 + x2;
+    const planar_3r_real t0 = qd[0]*qd[0];
+    const planar_3r_real t1 = qd[0] + qd[1];
+    const planar_3r_real t2 = qdd[0] + qdd[1];
+    const planar_3r_real t3 = (planar_3r_R(0.5)*qdd[0] + planar_3r_R(9.8)*c1)*c2 - (-planar_3r_R(0.5)*t0 + planar_3r_R(9.8)*s1)*s2;
+    const planar_3r_real t4 = t1*t1;
+    const planar_3r_real t5 = qdd[2] + t2;
+    const planar_3r_real x0 = planar_3r_R(0.1)*t5;
+    const planar_3r_real t6 = planar_3r_R(1.975)*qdd[0] + planar_3r_R(38.71)*c1;
+    const planar_3r_real t7 = planar_3r_R(1.65)*t3 + planar_3r_R(0.825)*t2;
+    const planar_3r_real t8 = t7 + x0;
+    const planar_3r_real x1 = c2*t2 - s2*t4;
+    const planar_3r_real t9 = planar_3r_R(1.65)*x1;
+    const planar_3r_real t10 = planar_3r_R(0.5)*t9 + t6 + t8;
+    tau[0] = t10;
+    tau[1] = t8;
+    tau[2] = x0;
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
@@ -160,9 +167,9 @@ static inline int planar_3r_forward_dynamics(const planar_3r_real q[3], const pl
     const planar_3r_real c1 = planar_3r_cos(q[0]);
     const planar_3r_real c2 = planar_3r_cos(q[1]);
     const planar_3r_real s2 = planar_3r_sin(q[1]);
+    const planar_3r_real x1 = planar_3r_R(0.825)*s2;
     const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
     const planar_3r_real x0 = planar_3r_R(16.17)*c12;
-    const planar_3r_real x1 = planar_3r_R(0.825)*s2;
     M[0] = planar_3r_R(2.9) + planar_3r_R(1.65)*c2;
     M[1] = planar_3r_R(0.925) + planar_3r_R(0.825)*c2;
     M[2] = planar_3r_R(0.1);
@@ -213,29 +220,37 @@ static inline int planar_3r_forward_dynamics(const planar_3r_real q[3], const pl
 }
 
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
- * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 25 mul, 21 add, 0 div, calls: cos 5, sin 3.
+ * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 25 mul, 20 add, 0 div, calls: cos 3, sin 3.
  */
 static inline void planar_3r_inverse_dynamics_wrench(const planar_3r_real q[3], const planar_3r_real qd[3], const planar_3r_real qdd[3], const planar_3r_real f_tip[6], planar_3r_real tau[3])
 {
     const planar_3r_real c1 = planar_3r_cos(q[0]);
+    const planar_3r_real s1 = planar_3r_sin(q[0]);
     const planar_3r_real c2 = planar_3r_cos(q[1]);
     const planar_3r_real s2 = planar_3r_sin(q[1]);
     const planar_3r_real c3 = planar_3r_cos(q[2]);
     const planar_3r_real s3 = planar_3r_sin(q[2]);
-    const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
-    const planar_3r_real c23 = planar_3r_cos(q[1] + q[2]);
-    const planar_3r_real s23 = planar_3r_sin(q[1] + q[2]);
-    const planar_3r_real x0 = planar_3r_R(0.5)*f_tip[0];
-    const planar_3r_real x1 = planar_3r_R(0.5)*f_tip[1];
-    const planar_3r_real x2 = planar_3r_R(0.825)*s2;
-    const planar_3r_real x3 = qdd[0]*c2;
-    const planar_3r_real x4 = f_tip[5] + planar_3r_R(0.1)*qdd[2];
-    const planar_3r_real x5 = planar_3r_R(0.925)*qdd[1] + planar_3r_R(16.17)*c12 + c3*x1 + s3*x0 + x4;
-    const planar_3r_real x6 = -qd[0]*qd[1]*s2 + x3;
-    const planar_3r_real x7 = qdd[0] + qdd[1];
-    tau[0] = planar_3r_R(2.9)*qdd[0] + planar_3r_R(1.65)*x6 + planar_3r_R(38.71)*c1 + c23*x1 + s23*x0 - qd[1]*qd[1]*x2 + planar_3r_R(0.825)*qdd[1]*c2 + x5;
-    tau[1] = planar_3r_R(0.825)*x3 + planar_3r_R(0.925)*qdd[0] + qd[0]*qd[0]*x2 + x5;
-    tau[2] = planar_3r_R(0.1)*x7 + x4;
+    const planar_3r_real t0 = qd[0]*qd[0];
+    const planar_3r_real t1 = qd[0] + qd[1];
+    const planar_3r_real t2 = qdd[0] + qdd[1];
+    const planar_3r_real t3 = (planar_3r_R(0.5)*qdd[0] + planar_3r_R(9.8)*c1)*c2 - (-planar_3r_R(0.5)*t0 + planar_3r_R(9.8)*s1)*s2;
+    const planar_3r_real t4 = t1*t1;
+    const planar_3r_real t5 = qdd[2] + t2;
+    const planar_3r_real x0 = planar_3r_R(0.1)*t5;
+    const planar_3r_real t6 = planar_3r_R(1.975)*qdd[0] + planar_3r_R(38.71)*c1;
+    const planar_3r_real t7 = planar_3r_R(1.65)*t3 + planar_3r_R(0.825)*t2;
+    const planar_3r_real t8 = t7 + x0;
+    const planar_3r_real x1 = c2*t2 - s2*t4;
+    const planar_3r_real t9 = planar_3r_R(1.65)*x1;
+    const planar_3r_real t10 = planar_3r_R(0.5)*t9 + t6 + t8;
+    const planar_3r_real t11 = f_tip[0]*c3 - f_tip[1]*s3;
+    const planar_3r_real t12 = f_tip[0]*s3 + f_tip[1]*c3;
+    const planar_3r_real t13 = f_tip[5] + planar_3r_R(0.5)*t12;
+    const planar_3r_real t14 = c2*t12 + s2*t11;
+    const planar_3r_real t15 = planar_3r_R(0.5)*t14 + t13;
+    tau[0] = t10 + t15;
+    tau[1] = t13 + t8;
+    tau[2] = f_tip[5] + x0;
 }
 
 /* mass matrix M(q), n x n, symmetric positive definite.
@@ -265,9 +280,9 @@ static inline void planar_3r_dynamics_terms(const planar_3r_real q[3], const pla
     const planar_3r_real c1 = planar_3r_cos(q[0]);
     const planar_3r_real c2 = planar_3r_cos(q[1]);
     const planar_3r_real s2 = planar_3r_sin(q[1]);
+    const planar_3r_real x1 = planar_3r_R(0.825)*s2;
     const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
     const planar_3r_real x0 = planar_3r_R(16.17)*c12;
-    const planar_3r_real x1 = planar_3r_R(0.825)*s2;
     M[0] = planar_3r_R(2.9) + planar_3r_R(1.65)*c2;
     M[1] = planar_3r_R(0.925) + planar_3r_R(0.825)*c2;
     M[2] = planar_3r_R(0.1);
@@ -283,14 +298,16 @@ static inline void planar_3r_dynamics_terms(const planar_3r_real q[3], const pla
 }
 
 /* centrifugal and Coriolis terms V(q, qd).
- * (6.59), (6.61); 8 mul, 1 add, 0 div, calls: sin 1.
+ * (6.59), (6.61); 5 mul, 2 add, 0 div, calls: sin 1.
  */
 static inline void planar_3r_velocity_terms(const planar_3r_real q[3], const planar_3r_real qd[3], planar_3r_real V[3])
 {
     const planar_3r_real s2 = planar_3r_sin(q[1]);
     const planar_3r_real x0 = planar_3r_R(0.825)*s2;
-    V[0] = -qd[1]*qd[1]*x0 - planar_3r_R(1.65)*qd[0]*qd[1]*s2;
-    V[1] = qd[0]*qd[0]*x0;
+    const planar_3r_real x1 = qd[0]*qd[0]*x0;
+    const planar_3r_real x2 = qd[0] + qd[1];
+    V[0] = -x2*x2*x0 + x1;
+    V[1] = x1;
     V[2] = planar_3r_R(0.0);
 }
 
@@ -409,11 +426,11 @@ static inline void planar_3r_forward_kinematics(const planar_3r_real q[3], plana
  */
 static inline void planar_3r_kinetic_energy(const planar_3r_real q[3], const planar_3r_real qd[3], planar_3r_real k[1])
 {
-    const planar_3r_real c2 = planar_3r_cos(q[1]);
-    const planar_3r_real x0 = qd[0]*qd[1];
     const planar_3r_real x1 = planar_3r_R(0.1)*qd[2];
-    const planar_3r_real x2 = qd[0]*qd[0];
+    const planar_3r_real c2 = planar_3r_cos(q[1]);
     const planar_3r_real x3 = planar_3r_R(0.825)*c2;
+    const planar_3r_real x0 = qd[0]*qd[1];
+    const planar_3r_real x2 = qd[0]*qd[0];
     k[0] = planar_3r_R(0.05)*qd[2]*qd[2] + planar_3r_R(1.45)*x2 + planar_3r_R(0.925)*x0 + planar_3r_R(0.4625)*qd[1]*qd[1] + qd[0]*x1 + qd[1]*x1 + x0*x3 + x2*x3;
 }
 
@@ -433,48 +450,48 @@ static inline void planar_3r_potential_energy(const planar_3r_real q[3], planar_
 static inline void planar_3r_regressor(const planar_3r_real q[3], const planar_3r_real qd[3], const planar_3r_real qdd[3], planar_3r_real Y[108])
 {
     const planar_3r_real c1 = planar_3r_cos(q[0]);
+    const planar_3r_real x0 = planar_3r_R(9.8)*c1;
     const planar_3r_real s1 = planar_3r_sin(q[0]);
+    const planar_3r_real x2 = planar_3r_R(9.8)*s1;
     const planar_3r_real c2 = planar_3r_cos(q[1]);
     const planar_3r_real s2 = planar_3r_sin(q[1]);
     const planar_3r_real c3 = planar_3r_cos(q[2]);
     const planar_3r_real s3 = planar_3r_sin(q[2]);
-    const planar_3r_real t0 = qd[0] + qd[1];
-    const planar_3r_real t1 = qdd[0] + qdd[1];
-    const planar_3r_real x0 = planar_3r_R(9.8)*c1;
+    const planar_3r_real t0 = qd[0]*qd[0];
+    const planar_3r_real t1 = qd[0] + qd[1];
+    const planar_3r_real t2 = qdd[0] + qdd[1];
     const planar_3r_real x1 = planar_3r_R(0.5)*qdd[0] + x0;
-    const planar_3r_real x2 = planar_3r_R(9.8)*s1;
-    const planar_3r_real x3 = -planar_3r_R(0.5)*qd[0]*qd[0] + x2;
-    const planar_3r_real t2 = c2*x3 + s2*x1;
-    const planar_3r_real t3 = c2*x1 - s2*x3;
-    const planar_3r_real t4 = qd[2] + t0;
-    const planar_3r_real t5 = qdd[2] + t1;
-    const planar_3r_real x4 = planar_3r_R(0.5)*t1 + t3;
-    const planar_3r_real x5 = t0*t0;
-    const planar_3r_real x6 = -t2;
-    const planar_3r_real x7 = -x6 - planar_3r_R(0.5)*x5;
-    const planar_3r_real t6 = c3*x7 + s3*x4;
-    const planar_3r_real t7 = c3*x4 - s3*x7;
-    const planar_3r_real t8 = c3*t6 - s3*t7;
-    const planar_3r_real t9 = c3*t7 + s3*t6;
-    const planar_3r_real t10 = c2*t3 + s2*t2;
-    const planar_3r_real t11 = -x5;
-    const planar_3r_real t12 = c2*t11 - s2*t1;
-    const planar_3r_real t13 = c2*t1 + s2*t11;
-    const planar_3r_real t14 = planar_3r_R(0.5)*t13 + t3;
+    const planar_3r_real x3 = -planar_3r_R(0.5)*t0 + x2;
+    const planar_3r_real t3 = c2*x3 + s2*x1;
+    const planar_3r_real t4 = c2*x1 - s2*x3;
+    const planar_3r_real t5 = t1*t1;
+    const planar_3r_real t6 = qd[2] + t1;
+    const planar_3r_real t7 = qdd[2] + t2;
+    const planar_3r_real x4 = planar_3r_R(0.5)*t2 + t4;
+    const planar_3r_real x5 = -planar_3r_R(0.5)*t5 + t3;
+    const planar_3r_real t8 = c3*x5 + s3*x4;
+    const planar_3r_real t9 = c3*x4 - s3*x5;
+    const planar_3r_real t10 = t6*t6;
+    const planar_3r_real t11 = c2*t4 + s2*t3;
+    const planar_3r_real t12 = -c2*t5 - s2*t2;
+    const planar_3r_real t13 = c2*t2 - s2*t5;
+    const planar_3r_real t14 = planar_3r_R(0.5)*t13 + t4;
+    const planar_3r_real x6 = -t3;
     const planar_3r_real t15 = planar_3r_R(0.5)*t12 + x6;
-    const planar_3r_real t16 = c2*t9 + s2*t8;
-    const planar_3r_real x8 = planar_3r_R(0.5)*t9;
-    const planar_3r_real t17 = planar_3r_R(0.5)*t16 + x8;
-    const planar_3r_real t18 = -t4*t4;
-    const planar_3r_real t19 = c3*t18 - s3*t5;
-    const planar_3r_real t20 = c3*t5 + s3*t18;
-    const planar_3r_real t21 = planar_3r_R(0.5)*t20 + t7;
-    const planar_3r_real t22 = c2*t19 - s2*t20;
-    const planar_3r_real t23 = c2*t20 + s2*t19;
-    const planar_3r_real t24 = planar_3r_R(0.5)*t23 + t21;
-    const planar_3r_real x9 = -t6;
-    const planar_3r_real t25 = planar_3r_R(0.5)*t19 + x9;
-    const planar_3r_real t26 = planar_3r_R(0.5)*t22 + t25;
+    const planar_3r_real t16 = c3*t8 - s3*t9;
+    const planar_3r_real t17 = c3*t9 + s3*t8;
+    const planar_3r_real x7 = planar_3r_R(0.5)*t17;
+    const planar_3r_real t18 = c2*t17 + s2*t16;
+    const planar_3r_real t19 = planar_3r_R(0.5)*t18 + x7;
+    const planar_3r_real t20 = -c3*t10 - s3*t7;
+    const planar_3r_real t21 = c3*t7 - s3*t10;
+    const planar_3r_real t22 = planar_3r_R(0.5)*t21 + t9;
+    const planar_3r_real t23 = c2*t20 - s2*t21;
+    const planar_3r_real t24 = c2*t21 + s2*t20;
+    const planar_3r_real t25 = planar_3r_R(0.5)*t24 + t22;
+    const planar_3r_real x8 = -t8;
+    const planar_3r_real t26 = planar_3r_R(0.5)*t20 + x8;
+    const planar_3r_real t27 = planar_3r_R(0.5)*t23 + t26;
     Y[0] = planar_3r_R(0.0);
     Y[1] = x0;
     Y[2] = -x2;
@@ -485,7 +502,7 @@ static inline void planar_3r_regressor(const planar_3r_real q[3], const planar_3
     Y[7] = planar_3r_R(0.0);
     Y[8] = planar_3r_R(0.0);
     Y[9] = qdd[0];
-    Y[10] = planar_3r_R(0.5)*t10;
+    Y[10] = planar_3r_R(0.5)*t11;
     Y[11] = t14;
     Y[12] = t15;
     Y[13] = planar_3r_R(0.0);
@@ -494,17 +511,17 @@ static inline void planar_3r_regressor(const planar_3r_real q[3], const planar_3
     Y[16] = planar_3r_R(0.0);
     Y[17] = planar_3r_R(0.0);
     Y[18] = planar_3r_R(0.0);
-    Y[19] = t1;
-    Y[20] = t17;
-    Y[21] = t24;
-    Y[22] = t26;
+    Y[19] = t2;
+    Y[20] = t19;
+    Y[21] = t25;
+    Y[22] = t27;
     Y[23] = planar_3r_R(0.0);
     Y[24] = planar_3r_R(0.0);
     Y[25] = planar_3r_R(0.0);
     Y[26] = planar_3r_R(0.0);
     Y[27] = planar_3r_R(0.0);
     Y[28] = planar_3r_R(0.0);
-    Y[29] = t5;
+    Y[29] = t7;
     Y[30] = qd[0];
     Y[31] = planar_3r_sign(qd[0]);
     Y[32] = planar_3r_R(0.0);
@@ -522,7 +539,7 @@ static inline void planar_3r_regressor(const planar_3r_real q[3], const planar_3
     Y[44] = planar_3r_R(0.0);
     Y[45] = planar_3r_R(0.0);
     Y[46] = planar_3r_R(0.0);
-    Y[47] = t3;
+    Y[47] = t4;
     Y[48] = x6;
     Y[49] = planar_3r_R(0.0);
     Y[50] = planar_3r_R(0.0);
@@ -530,17 +547,17 @@ static inline void planar_3r_regressor(const planar_3r_real q[3], const planar_3
     Y[52] = planar_3r_R(0.0);
     Y[53] = planar_3r_R(0.0);
     Y[54] = planar_3r_R(0.0);
-    Y[55] = t1;
-    Y[56] = x8;
-    Y[57] = t21;
-    Y[58] = t25;
+    Y[55] = t2;
+    Y[56] = x7;
+    Y[57] = t22;
+    Y[58] = t26;
     Y[59] = planar_3r_R(0.0);
     Y[60] = planar_3r_R(0.0);
     Y[61] = planar_3r_R(0.0);
     Y[62] = planar_3r_R(0.0);
     Y[63] = planar_3r_R(0.0);
     Y[64] = planar_3r_R(0.0);
-    Y[65] = t5;
+    Y[65] = t7;
     Y[66] = planar_3r_R(0.0);
     Y[67] = planar_3r_R(0.0);
     Y[68] = qd[1];
@@ -568,15 +585,15 @@ static inline void planar_3r_regressor(const planar_3r_real q[3], const planar_3
     Y[90] = planar_3r_R(0.0);
     Y[91] = planar_3r_R(0.0);
     Y[92] = planar_3r_R(0.0);
-    Y[93] = t7;
-    Y[94] = x9;
+    Y[93] = t9;
+    Y[94] = x8;
     Y[95] = planar_3r_R(0.0);
     Y[96] = planar_3r_R(0.0);
     Y[97] = planar_3r_R(0.0);
     Y[98] = planar_3r_R(0.0);
     Y[99] = planar_3r_R(0.0);
     Y[100] = planar_3r_R(0.0);
-    Y[101] = t5;
+    Y[101] = t7;
     Y[102] = planar_3r_R(0.0);
     Y[103] = planar_3r_R(0.0);
     Y[104] = planar_3r_R(0.0);
@@ -591,51 +608,51 @@ static inline void planar_3r_regressor(const planar_3r_real q[3], const planar_3
 static inline void planar_3r_base_regressor(const planar_3r_real q[3], const planar_3r_real qd[3], const planar_3r_real qdd[3], planar_3r_real Yb[45])
 {
     const planar_3r_real c1 = planar_3r_cos(q[0]);
+    const planar_3r_real x0 = planar_3r_R(9.8)*c1;
     const planar_3r_real s1 = planar_3r_sin(q[0]);
+    const planar_3r_real x2 = planar_3r_R(9.8)*s1;
     const planar_3r_real c2 = planar_3r_cos(q[1]);
     const planar_3r_real s2 = planar_3r_sin(q[1]);
     const planar_3r_real c3 = planar_3r_cos(q[2]);
     const planar_3r_real s3 = planar_3r_sin(q[2]);
-    const planar_3r_real t0 = qd[0] + qd[1];
-    const planar_3r_real t1 = qdd[0] + qdd[1];
-    const planar_3r_real x0 = planar_3r_R(9.8)*c1;
+    const planar_3r_real t0 = qd[0]*qd[0];
+    const planar_3r_real t1 = qd[0] + qd[1];
+    const planar_3r_real t2 = qdd[0] + qdd[1];
     const planar_3r_real x1 = planar_3r_R(0.5)*qdd[0] + x0;
-    const planar_3r_real x2 = planar_3r_R(9.8)*s1;
-    const planar_3r_real x3 = -planar_3r_R(0.5)*qd[0]*qd[0] + x2;
-    const planar_3r_real t2 = c2*x3 + s2*x1;
-    const planar_3r_real t3 = c2*x1 - s2*x3;
-    const planar_3r_real t4 = qd[2] + t0;
-    const planar_3r_real t5 = qdd[2] + t1;
-    const planar_3r_real x4 = planar_3r_R(0.5)*t1 + t3;
-    const planar_3r_real x5 = t0*t0;
-    const planar_3r_real x6 = -t2;
-    const planar_3r_real x7 = -x6 - planar_3r_R(0.5)*x5;
-    const planar_3r_real t6 = c3*x7 + s3*x4;
-    const planar_3r_real t7 = c3*x4 - s3*x7;
-    const planar_3r_real t8 = -x5;
-    const planar_3r_real t9 = c2*t8 - s2*t1;
-    const planar_3r_real t10 = c2*t1 + s2*t8;
-    const planar_3r_real t11 = planar_3r_R(0.5)*t10 + t3;
-    const planar_3r_real t12 = planar_3r_R(0.5)*t9 - t2;
-    const planar_3r_real t13 = -t4*t4;
-    const planar_3r_real t14 = c3*t13 - s3*t5;
-    const planar_3r_real t15 = c3*t5 + s3*t13;
-    const planar_3r_real t16 = planar_3r_R(0.5)*t15 + t7;
-    const planar_3r_real t17 = c2*t14 - s2*t15;
-    const planar_3r_real t18 = c2*t15 + s2*t14;
-    const planar_3r_real t19 = planar_3r_R(0.5)*t18 + t16;
-    const planar_3r_real x8 = -t6;
-    const planar_3r_real t20 = planar_3r_R(0.5)*t14 + x8;
-    const planar_3r_real t21 = planar_3r_R(0.5)*t17 + t20;
+    const planar_3r_real x3 = -planar_3r_R(0.5)*t0 + x2;
+    const planar_3r_real t3 = c2*x3 + s2*x1;
+    const planar_3r_real t4 = c2*x1 - s2*x3;
+    const planar_3r_real t5 = t1*t1;
+    const planar_3r_real t6 = qd[2] + t1;
+    const planar_3r_real t7 = qdd[2] + t2;
+    const planar_3r_real x4 = planar_3r_R(0.5)*t2 + t4;
+    const planar_3r_real x5 = -planar_3r_R(0.5)*t5 + t3;
+    const planar_3r_real t8 = c3*x5 + s3*x4;
+    const planar_3r_real t9 = c3*x4 - s3*x5;
+    const planar_3r_real t10 = t6*t6;
+    const planar_3r_real t11 = -c2*t5 - s2*t2;
+    const planar_3r_real t12 = c2*t2 - s2*t5;
+    const planar_3r_real t13 = planar_3r_R(0.5)*t12 + t4;
+    const planar_3r_real x6 = -t3;
+    const planar_3r_real t14 = planar_3r_R(0.5)*t11 + x6;
+    const planar_3r_real t15 = -c3*t10 - s3*t7;
+    const planar_3r_real t16 = c3*t7 - s3*t10;
+    const planar_3r_real t17 = planar_3r_R(0.5)*t16 + t9;
+    const planar_3r_real t18 = c2*t15 - s2*t16;
+    const planar_3r_real t19 = c2*t16 + s2*t15;
+    const planar_3r_real t20 = planar_3r_R(0.5)*t19 + t17;
+    const planar_3r_real x7 = -t8;
+    const planar_3r_real t21 = planar_3r_R(0.5)*t15 + x7;
+    const planar_3r_real t22 = planar_3r_R(0.5)*t18 + t21;
     Yb[0] = x0;
     Yb[1] = -x2;
     Yb[2] = qdd[0];
-    Yb[3] = t11;
-    Yb[4] = t12;
-    Yb[5] = t1;
-    Yb[6] = t19;
-    Yb[7] = t21;
-    Yb[8] = t5;
+    Yb[3] = t13;
+    Yb[4] = t14;
+    Yb[5] = t2;
+    Yb[6] = t20;
+    Yb[7] = t22;
+    Yb[8] = t7;
     Yb[9] = qd[0];
     Yb[10] = planar_3r_sign(qd[0]);
     Yb[11] = planar_3r_R(0.0);
@@ -645,12 +662,12 @@ static inline void planar_3r_base_regressor(const planar_3r_real q[3], const pla
     Yb[15] = planar_3r_R(0.0);
     Yb[16] = planar_3r_R(0.0);
     Yb[17] = planar_3r_R(0.0);
-    Yb[18] = t3;
+    Yb[18] = t4;
     Yb[19] = x6;
-    Yb[20] = t1;
-    Yb[21] = t16;
-    Yb[22] = t20;
-    Yb[23] = t5;
+    Yb[20] = t2;
+    Yb[21] = t17;
+    Yb[22] = t21;
+    Yb[23] = t7;
     Yb[24] = planar_3r_R(0.0);
     Yb[25] = planar_3r_R(0.0);
     Yb[26] = qd[1];
@@ -663,9 +680,9 @@ static inline void planar_3r_base_regressor(const planar_3r_real q[3], const pla
     Yb[33] = planar_3r_R(0.0);
     Yb[34] = planar_3r_R(0.0);
     Yb[35] = planar_3r_R(0.0);
-    Yb[36] = t7;
-    Yb[37] = x8;
-    Yb[38] = t5;
+    Yb[36] = t9;
+    Yb[37] = x7;
+    Yb[38] = t7;
     Yb[39] = planar_3r_R(0.0);
     Yb[40] = planar_3r_R(0.0);
     Yb[41] = planar_3r_R(0.0);

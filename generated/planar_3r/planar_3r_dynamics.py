@@ -20,17 +20,17 @@ dynamics_terms returns the pair (M, h).
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
-                                       19 mul, 14 add, 0 div, calls: cos 3, sin 1
+                                       17 mul, 12 add, 0 div, calls: cos 2, sin 2
   forward_dynamics                     (6.115)
                                        31 mul, 20 add, 3 div, calls: cos 3, sin 1
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
-                                       25 mul, 21 add, 0 div, calls: cos 5, sin 3
+                                       25 mul, 20 add, 0 div, calls: cos 3, sin 3
   mass_matrix                          (6.59)-(6.60)
                                        2 mul, 2 add, 0 div, calls: cos 1
   dynamics_terms                       (6.59), (6.114)
                                        12 mul, 7 add, 0 div, calls: cos 3, sin 1
   velocity_terms                       (6.59), (6.61)
-                                       8 mul, 1 add, 0 div, calls: sin 1
+                                       5 mul, 2 add, 0 div, calls: sin 1
   gravity_terms                        (6.59), (6.62)
                                        2 mul, 2 add, 0 div, calls: cos 2
   friction_terms                       (6.110)-(6.112)
@@ -106,7 +106,7 @@ def _quiet(function):
 def inverse_dynamics(q, qd, qdd, params=None):
     """Joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
 
-    (6.45)-(6.53), (6.114); 19 mul, 14 add, 0 div, calls: cos 3, sin 1.
+    (6.45)-(6.53), (6.114); 17 mul, 12 add, 0 div, calls: cos 2, sin 2.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -120,23 +120,40 @@ def inverse_dynamics(q, qd, qdd, params=None):
     qdd2 = qdd[..., 1]
     qdd3 = qdd[..., 2]
     c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
-    c12 = np.cos(q1 + q2)
-    del q1, q2
-    x0 = 0.825*s2
-    x1 = qdd1*c2
-    x2 = 0.1*qdd3
+    del q2
+    t0 = qd1*qd1
+    t1 = qd1 + qd2
+    del qd1, qd2
+    t2 = qdd1 + qdd2
+    del qdd2
+    t3 = (0.5*qdd1 + 9.8*c1)*c2 - (-0.5*t0 + 9.8*s1)*s2
+    del s1, t0
+    t4 = t1*t1
+    del t1
+    t5 = qdd3 + t2
     del qdd3
-    x3 = 0.925*qdd2 + 16.17*c12 + x2
-    del c12
-    x4 = -qd1*qd2*s2 + x1
-    del s2
-    x5 = qdd1 + qdd2
+    x0 = 0.1*t5
+    del t5
+    t6 = 1.975*qdd1 + 38.71*c1
+    del c1, qdd1
+    t7 = 1.65*t3 + 0.825*t2
+    del t3
+    t8 = t7 + x0
+    del t7
+    x1 = c2*t2 - s2*t4
+    del c2, s2, t2, t4
+    t9 = 1.65*x1
+    del x1
+    t10 = 0.5*t9 + t6 + t8
+    del t6, t9
     tau = np.empty(shape + (3,))
-    tau[..., 0] = 2.9*qdd1 + 1.65*x4 + 38.71*c1 - qd2*qd2*x0 + 0.825*qdd2*c2 + x3
-    tau[..., 1] = 0.825*x1 + 0.925*qdd1 + qd1*qd1*x0 + x3
-    tau[..., 2] = 0.1*x5 + x2
+    tau[..., 0] = t10
+    tau[..., 1] = t8
+    tau[..., 2] = x0
     return tau
 
 
@@ -158,11 +175,11 @@ def forward_dynamics(q, qd, tau, params=None):
     c1 = np.cos(q1)
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    x1 = 0.825*s2
     c12 = np.cos(q1 + q2)
     del q1, q2
     x0 = 16.17*c12
     del c12
-    x1 = 0.825*s2
     qdd = np.empty(shape + (3,))
     M = np.empty(shape + (3, 3))
     h = np.empty(shape + (3,))
@@ -209,7 +226,7 @@ def forward_dynamics(q, qd, tau, params=None):
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     """Joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
 
-    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 25 mul, 21 add, 0 div, calls: cos 5, sin 3.
+    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 25 mul, 20 add, 0 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -228,32 +245,51 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     qdd2 = qdd[..., 1]
     qdd3 = qdd[..., 2]
     c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    del q2
     c3 = np.cos(q3)
     s3 = np.sin(q3)
-    c12 = np.cos(q1 + q2)
-    del q1
-    c23 = np.cos(q2 + q3)
-    s23 = np.sin(q2 + q3)
-    del q2, q3
-    x0 = 0.5*f_tip0
-    del f_tip0
-    x1 = 0.5*f_tip1
-    del f_tip1
-    x2 = 0.825*s2
-    x3 = qdd1*c2
-    x4 = f_tip5 + 0.1*qdd3
-    del f_tip5, qdd3
-    x5 = 0.925*qdd2 + 16.17*c12 + c3*x1 + s3*x0 + x4
-    del c12, c3, s3
-    x6 = -qd1*qd2*s2 + x3
-    del s2
-    x7 = qdd1 + qdd2
+    del q3
+    t0 = qd1*qd1
+    t1 = qd1 + qd2
+    del qd1, qd2
+    t2 = qdd1 + qdd2
+    del qdd2
+    t3 = (0.5*qdd1 + 9.8*c1)*c2 - (-0.5*t0 + 9.8*s1)*s2
+    del s1, t0
+    t4 = t1*t1
+    del t1
+    t5 = qdd3 + t2
+    del qdd3
+    x0 = 0.1*t5
+    del t5
+    t6 = 1.975*qdd1 + 38.71*c1
+    del c1, qdd1
+    t7 = 1.65*t3 + 0.825*t2
+    del t3
+    t8 = t7 + x0
+    del t7
+    x1 = c2*t2 - s2*t4
+    del t2, t4
+    t9 = 1.65*x1
+    del x1
+    t10 = 0.5*t9 + t6 + t8
+    del t6, t9
+    t11 = f_tip0*c3 - f_tip1*s3
+    t12 = f_tip0*s3 + f_tip1*c3
+    del c3, f_tip0, f_tip1, s3
+    t13 = f_tip5 + 0.5*t12
+    t14 = c2*t12 + s2*t11
+    del c2, s2, t11, t12
+    t15 = 0.5*t14 + t13
+    del t14
     tau = np.empty(shape + (3,))
-    tau[..., 0] = 2.9*qdd1 + 1.65*x6 + 38.71*c1 + c23*x1 + s23*x0 - qd2*qd2*x2 + 0.825*qdd2*c2 + x5
-    tau[..., 1] = 0.825*x3 + 0.925*qdd1 + qd1*qd1*x2 + x5
-    tau[..., 2] = 0.1*x7 + x4
+    tau[..., 0] = t10 + t15
+    tau[..., 1] = t13 + t8
+    tau[..., 2] = f_tip5 + x0
     return tau
 
 
@@ -298,11 +334,11 @@ def dynamics_terms(q, qd, params=None):
     c1 = np.cos(q1)
     c2 = np.cos(q2)
     s2 = np.sin(q2)
+    x1 = 0.825*s2
     c12 = np.cos(q1 + q2)
     del q1, q2
     x0 = 16.17*c12
     del c12
-    x1 = 0.825*s2
     M = np.empty(shape + (3, 3))
     h = np.empty(shape + (3,))
     M[..., 0, 0] = 2.9 + 1.65*c2
@@ -323,7 +359,7 @@ def dynamics_terms(q, qd, params=None):
 def velocity_terms(q, qd, params=None):
     """Centrifugal and Coriolis terms V(q, qd).
 
-    (6.59), (6.61); 8 mul, 1 add, 0 div, calls: sin 1.
+    (6.59), (6.61); 5 mul, 2 add, 0 div, calls: sin 1.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -334,9 +370,13 @@ def velocity_terms(q, qd, params=None):
     s2 = np.sin(q2)
     del q2
     x0 = 0.825*s2
+    del s2
+    x1 = qd1*qd1*x0
+    x2 = qd1 + qd2
+    del qd1, qd2
     V = np.empty(shape + (3,))
-    V[..., 0] = -qd2*qd2*x0 - 1.65*qd1*qd2*s2
-    V[..., 1] = qd1*qd1*x0
+    V[..., 0] = -x2*x2*x0 + x1
+    V[..., 1] = x1
     V[..., 2] = 0.0
     return V
 
@@ -509,13 +549,13 @@ def kinetic_energy(q, qd, params=None):
     qd1 = qd[..., 0]
     qd2 = qd[..., 1]
     qd3 = qd[..., 2]
+    x1 = 0.1*qd3
     c2 = np.cos(q2)
     del q2
-    x0 = qd1*qd2
-    x1 = 0.1*qd3
-    x2 = qd1*qd1
     x3 = 0.825*c2
     del c2
+    x0 = qd1*qd2
+    x2 = qd1*qd1
     k = np.empty(shape + (1,))
     k[..., 0] = 0.05*qd3*qd3 + 1.45*x2 + 0.925*x0 + 0.4625*qd2*qd2 + qd1*x1 + qd2*x1 + x0*x3 + x2*x3
     return k[..., 0]
@@ -557,73 +597,72 @@ def regressor(q, qd, qdd, params=None):
     qdd2 = qdd[..., 1]
     qdd3 = qdd[..., 2]
     c1 = np.cos(q1)
+    x0 = 9.8*c1
+    del c1
     s1 = np.sin(q1)
     del q1
+    x2 = 9.8*s1
+    del s1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
     c3 = np.cos(q3)
     s3 = np.sin(q3)
     del q3
-    t0 = qd1 + qd2
-    t1 = qdd1 + qdd2
+    t0 = qd1*qd1
+    t1 = qd1 + qd2
+    t2 = qdd1 + qdd2
     del qdd2
-    x0 = 9.8*c1
-    del c1
     x1 = 0.5*qdd1 + x0
-    x2 = 9.8*s1
-    del s1
-    x3 = -0.5*qd1*qd1 + x2
-    t2 = c2*x3 + s2*x1
-    t3 = c2*x1 - s2*x3
-    del x1, x3
-    t4 = qd3 + t0
-    t5 = qdd3 + t1
-    del qdd3
-    x4 = 0.5*t1 + t3
-    x5 = t0*t0
+    x3 = -0.5*t0 + x2
     del t0
-    x6 = -t2
-    x7 = -x6 - 0.5*x5
-    t6 = c3*x7 + s3*x4
-    t7 = c3*x4 - s3*x7
-    del x4, x7
-    t8 = c3*t6 - s3*t7
-    t9 = c3*t7 + s3*t6
-    t10 = c2*t3 + s2*t2
-    del t2
-    t11 = -x5
-    del x5
-    t12 = c2*t11 - s2*t1
-    t13 = c2*t1 + s2*t11
-    del t11
-    t14 = 0.5*t13 + t3
+    t3 = c2*x3 + s2*x1
+    t4 = c2*x1 - s2*x3
+    del x1, x3
+    t5 = t1*t1
+    t6 = qd3 + t1
+    del t1
+    t7 = qdd3 + t2
+    del qdd3
+    x4 = 0.5*t2 + t4
+    x5 = -0.5*t5 + t3
+    t8 = c3*x5 + s3*x4
+    t9 = c3*x4 - s3*x5
+    del x4, x5
+    t10 = t6*t6
+    del t6
+    t11 = c2*t4 + s2*t3
+    t12 = -c2*t5 - s2*t2
+    t13 = c2*t2 - s2*t5
+    del t5
+    t14 = 0.5*t13 + t4
     del t13
+    x6 = -t3
+    del t3
     t15 = 0.5*t12 + x6
     del t12
-    t16 = c2*t9 + s2*t8
+    t16 = c3*t8 - s3*t9
+    t17 = c3*t9 + s3*t8
+    x7 = 0.5*t17
+    t18 = c2*t17 + s2*t16
+    del t16, t17
+    t19 = 0.5*t18 + x7
+    del t18
+    t20 = -c3*t10 - s3*t7
+    t21 = c3*t7 - s3*t10
+    del c3, s3, t10
+    t22 = 0.5*t21 + t9
+    t23 = c2*t20 - s2*t21
+    t24 = c2*t21 + s2*t20
+    del c2, s2, t21
+    t25 = 0.5*t24 + t22
+    del t24
+    x8 = -t8
     del t8
-    x8 = 0.5*t9
-    del t9
-    t17 = 0.5*t16 + x8
-    del t16
-    t18 = -t4*t4
-    del t4
-    t19 = c3*t18 - s3*t5
-    t20 = c3*t5 + s3*t18
-    del c3, s3, t18
-    t21 = 0.5*t20 + t7
-    t22 = c2*t19 - s2*t20
-    t23 = c2*t20 + s2*t19
-    del c2, s2, t20
-    t24 = 0.5*t23 + t21
+    t26 = 0.5*t20 + x8
+    del t20
+    t27 = 0.5*t23 + t26
     del t23
-    x9 = -t6
-    del t6
-    t25 = 0.5*t19 + x9
-    del t19
-    t26 = 0.5*t22 + t25
-    del t22
     Y = np.empty(shape + (3, 36))
     Y[..., 0, 0] = 0.0
     Y[..., 0, 1] = x0
@@ -635,7 +674,7 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 0, 7] = 0.0
     Y[..., 0, 8] = 0.0
     Y[..., 0, 9] = qdd1
-    Y[..., 0, 10] = 0.5*t10
+    Y[..., 0, 10] = 0.5*t11
     Y[..., 0, 11] = t14
     Y[..., 0, 12] = t15
     Y[..., 0, 13] = 0.0
@@ -644,17 +683,17 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 0, 16] = 0.0
     Y[..., 0, 17] = 0.0
     Y[..., 0, 18] = 0.0
-    Y[..., 0, 19] = t1
-    Y[..., 0, 20] = t17
-    Y[..., 0, 21] = t24
-    Y[..., 0, 22] = t26
+    Y[..., 0, 19] = t2
+    Y[..., 0, 20] = t19
+    Y[..., 0, 21] = t25
+    Y[..., 0, 22] = t27
     Y[..., 0, 23] = 0.0
     Y[..., 0, 24] = 0.0
     Y[..., 0, 25] = 0.0
     Y[..., 0, 26] = 0.0
     Y[..., 0, 27] = 0.0
     Y[..., 0, 28] = 0.0
-    Y[..., 0, 29] = t5
+    Y[..., 0, 29] = t7
     Y[..., 0, 30] = qd1
     Y[..., 0, 31] = np.sign(qd1)
     Y[..., 0, 32] = 0.0
@@ -672,7 +711,7 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 1, 8] = 0.0
     Y[..., 1, 9] = 0.0
     Y[..., 1, 10] = 0.0
-    Y[..., 1, 11] = t3
+    Y[..., 1, 11] = t4
     Y[..., 1, 12] = x6
     Y[..., 1, 13] = 0.0
     Y[..., 1, 14] = 0.0
@@ -680,17 +719,17 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 1, 16] = 0.0
     Y[..., 1, 17] = 0.0
     Y[..., 1, 18] = 0.0
-    Y[..., 1, 19] = t1
-    Y[..., 1, 20] = x8
-    Y[..., 1, 21] = t21
-    Y[..., 1, 22] = t25
+    Y[..., 1, 19] = t2
+    Y[..., 1, 20] = x7
+    Y[..., 1, 21] = t22
+    Y[..., 1, 22] = t26
     Y[..., 1, 23] = 0.0
     Y[..., 1, 24] = 0.0
     Y[..., 1, 25] = 0.0
     Y[..., 1, 26] = 0.0
     Y[..., 1, 27] = 0.0
     Y[..., 1, 28] = 0.0
-    Y[..., 1, 29] = t5
+    Y[..., 1, 29] = t7
     Y[..., 1, 30] = 0.0
     Y[..., 1, 31] = 0.0
     Y[..., 1, 32] = qd2
@@ -718,15 +757,15 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 2, 18] = 0.0
     Y[..., 2, 19] = 0.0
     Y[..., 2, 20] = 0.0
-    Y[..., 2, 21] = t7
-    Y[..., 2, 22] = x9
+    Y[..., 2, 21] = t9
+    Y[..., 2, 22] = x8
     Y[..., 2, 23] = 0.0
     Y[..., 2, 24] = 0.0
     Y[..., 2, 25] = 0.0
     Y[..., 2, 26] = 0.0
     Y[..., 2, 27] = 0.0
     Y[..., 2, 28] = 0.0
-    Y[..., 2, 29] = t5
+    Y[..., 2, 29] = t7
     Y[..., 2, 30] = 0.0
     Y[..., 2, 31] = 0.0
     Y[..., 2, 32] = 0.0
@@ -755,73 +794,74 @@ def base_regressor(q, qd, qdd, params=None):
     qdd2 = qdd[..., 1]
     qdd3 = qdd[..., 2]
     c1 = np.cos(q1)
+    x0 = 9.8*c1
+    del c1
     s1 = np.sin(q1)
     del q1
+    x2 = 9.8*s1
+    del s1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
     c3 = np.cos(q3)
     s3 = np.sin(q3)
     del q3
-    t0 = qd1 + qd2
-    t1 = qdd1 + qdd2
+    t0 = qd1*qd1
+    t1 = qd1 + qd2
+    t2 = qdd1 + qdd2
     del qdd2
-    x0 = 9.8*c1
-    del c1
     x1 = 0.5*qdd1 + x0
-    x2 = 9.8*s1
-    del s1
-    x3 = -0.5*qd1*qd1 + x2
-    t2 = c2*x3 + s2*x1
-    t3 = c2*x1 - s2*x3
-    del x1, x3
-    t4 = qd3 + t0
-    t5 = qdd3 + t1
-    del qdd3
-    x4 = 0.5*t1 + t3
-    x5 = t0*t0
+    x3 = -0.5*t0 + x2
     del t0
-    x6 = -t2
-    x7 = -x6 - 0.5*x5
-    t6 = c3*x7 + s3*x4
-    t7 = c3*x4 - s3*x7
-    del x4, x7
-    t8 = -x5
-    del x5
-    t9 = c2*t8 - s2*t1
-    t10 = c2*t1 + s2*t8
-    del t8
-    t11 = 0.5*t10 + t3
-    del t10
-    t12 = 0.5*t9 - t2
-    del t2, t9
-    t13 = -t4*t4
-    del t4
-    t14 = c3*t13 - s3*t5
-    t15 = c3*t5 + s3*t13
-    del c3, s3, t13
-    t16 = 0.5*t15 + t7
-    t17 = c2*t14 - s2*t15
-    t18 = c2*t15 + s2*t14
-    del c2, s2, t15
-    t19 = 0.5*t18 + t16
-    del t18
-    x8 = -t6
+    t3 = c2*x3 + s2*x1
+    t4 = c2*x1 - s2*x3
+    del x1, x3
+    t5 = t1*t1
+    t6 = qd3 + t1
+    del t1
+    t7 = qdd3 + t2
+    del qdd3
+    x4 = 0.5*t2 + t4
+    x5 = -0.5*t5 + t3
+    t8 = c3*x5 + s3*x4
+    t9 = c3*x4 - s3*x5
+    del x4, x5
+    t10 = t6*t6
     del t6
-    t20 = 0.5*t14 + x8
-    del t14
-    t21 = 0.5*t17 + t20
-    del t17
+    t11 = -c2*t5 - s2*t2
+    t12 = c2*t2 - s2*t5
+    del t5
+    t13 = 0.5*t12 + t4
+    del t12
+    x6 = -t3
+    del t3
+    t14 = 0.5*t11 + x6
+    del t11
+    t15 = -c3*t10 - s3*t7
+    t16 = c3*t7 - s3*t10
+    del c3, s3, t10
+    t17 = 0.5*t16 + t9
+    t18 = c2*t15 - s2*t16
+    t19 = c2*t16 + s2*t15
+    del c2, s2, t16
+    t20 = 0.5*t19 + t17
+    del t19
+    x7 = -t8
+    del t8
+    t21 = 0.5*t15 + x7
+    del t15
+    t22 = 0.5*t18 + t21
+    del t18
     Yb = np.empty(shape + (3, 15))
     Yb[..., 0, 0] = x0
     Yb[..., 0, 1] = -x2
     Yb[..., 0, 2] = qdd1
-    Yb[..., 0, 3] = t11
-    Yb[..., 0, 4] = t12
-    Yb[..., 0, 5] = t1
-    Yb[..., 0, 6] = t19
-    Yb[..., 0, 7] = t21
-    Yb[..., 0, 8] = t5
+    Yb[..., 0, 3] = t13
+    Yb[..., 0, 4] = t14
+    Yb[..., 0, 5] = t2
+    Yb[..., 0, 6] = t20
+    Yb[..., 0, 7] = t22
+    Yb[..., 0, 8] = t7
     Yb[..., 0, 9] = qd1
     Yb[..., 0, 10] = np.sign(qd1)
     Yb[..., 0, 11] = 0.0
@@ -831,12 +871,12 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 1, 0] = 0.0
     Yb[..., 1, 1] = 0.0
     Yb[..., 1, 2] = 0.0
-    Yb[..., 1, 3] = t3
+    Yb[..., 1, 3] = t4
     Yb[..., 1, 4] = x6
-    Yb[..., 1, 5] = t1
-    Yb[..., 1, 6] = t16
-    Yb[..., 1, 7] = t20
-    Yb[..., 1, 8] = t5
+    Yb[..., 1, 5] = t2
+    Yb[..., 1, 6] = t17
+    Yb[..., 1, 7] = t21
+    Yb[..., 1, 8] = t7
     Yb[..., 1, 9] = 0.0
     Yb[..., 1, 10] = 0.0
     Yb[..., 1, 11] = qd2
@@ -849,9 +889,9 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 2, 3] = 0.0
     Yb[..., 2, 4] = 0.0
     Yb[..., 2, 5] = 0.0
-    Yb[..., 2, 6] = t7
-    Yb[..., 2, 7] = x8
-    Yb[..., 2, 8] = t5
+    Yb[..., 2, 6] = t9
+    Yb[..., 2, 7] = x7
+    Yb[..., 2, 8] = t7
     Yb[..., 2, 9] = 0.0
     Yb[..., 2, 10] = 0.0
     Yb[..., 2, 11] = 0.0

@@ -47,9 +47,9 @@
  *   rp_arm_potential_energy              (6.73)-(6.74)
  *                                        5 mul, 1 add, 0 div, calls: sin 1
  *   rp_arm_regressor                     (6.45)-(6.53) linear in pi, (6.112)
- *                                        9 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1
+ *                                        8 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1
  *   rp_arm_base_regressor                (6.45)-(6.53) linear in the base parameters
- *                                        9 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1
+ *                                        8 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1
  *   rp_arm_base_parameters               tau = Yb pb
  *                                        3 mul, 2 add, 0 div
  */
@@ -189,17 +189,15 @@ static inline void rp_arm_inverse_dynamics(const rp_arm_real q[2], const rp_arm_
     const rp_arm_real s1 = rp_arm_sin(q[0]);
     const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
-    const rp_arm_real t2 = -p->l1*qdd[0] + t0;
-    const rp_arm_real t3 = p->m1*t2;
-    const rp_arm_real t4 = p->Izz1*qdd[0];
-    const rp_arm_real t5 = -q[1]*qdd[0] - rp_arm_R(2.0)*qd[0]*qd[1] + t0;
-    const rp_arm_real t6 = qdd[1] - q[1]*qd[0]*qd[0] + t1;
-    const rp_arm_real t7 = p->m2*t5;
-    const rp_arm_real t8 = p->m2*t6;
-    const rp_arm_real t9 = -p->Izz2*qdd[0];
-    const rp_arm_real t10 = -t9 - p->l1*t3 - q[1]*t7 + t4;
-    tau[0] = t10;
-    tau[1] = t8;
+    const rp_arm_real t2 = qd[0]*qd[0];
+    const rp_arm_real t3 = -q[1]*qdd[0] - rp_arm_R(2.0)*qd[0]*qd[1] + t0;
+    const rp_arm_real t4 = qdd[1] - q[1]*t2 + t1;
+    const rp_arm_real t5 = qdd[0]*(p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1) - p->l1*p->m1*t0;
+    const rp_arm_real t6 = p->m2*t3;
+    const rp_arm_real t7 = p->m2*t4;
+    const rp_arm_real t8 = -q[1]*t6 + t5;
+    tau[0] = t8;
+    tau[1] = t7;
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
@@ -220,19 +218,20 @@ static inline int rp_arm_forward_dynamics(const rp_arm_real q[2], const rp_arm_r
     const rp_arm_real s1 = rp_arm_sin(q[0]);
     const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
-    const rp_arm_real t2 = p->m1*t0;
+    const rp_arm_real t2 = qd[0]*qd[0];
     const rp_arm_real t3 = -rp_arm_R(2.0)*qd[0]*qd[1] + t0;
-    const rp_arm_real t4 = -q[1]*qd[0]*qd[0] + t1;
-    const rp_arm_real t5 = p->m2*t3;
-    const rp_arm_real t6 = p->m2*t4;
-    const rp_arm_real t7 = -p->l1*t2 - q[1]*t5;
-    const rp_arm_real t8 = p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1 + p->m2*q[1]*q[1];
-    M[0] = t8;
+    const rp_arm_real t4 = -q[1]*t2 + t1;
+    const rp_arm_real t5 = -p->l1*p->m1*t0;
+    const rp_arm_real t6 = p->m2*t3;
+    const rp_arm_real t7 = p->m2*t4;
+    const rp_arm_real t8 = -q[1]*t6 + t5;
+    const rp_arm_real t9 = p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1 + p->m2*q[1]*q[1];
+    M[0] = t9;
     M[1] = rp_arm_R(0.0);
     M[2] = M[1];
     M[3] = p->m2;
-    h[0] = t7;
-    h[1] = t6;
+    h[0] = t8;
+    h[1] = t7;
     {
         const rp_arm_real d0 = M[0];
         const rp_arm_real r0 = rp_arm_R(1.0)/d0;
@@ -270,18 +269,16 @@ static inline void rp_arm_inverse_dynamics_wrench(const rp_arm_real q[2], const 
     const rp_arm_real s1 = rp_arm_sin(q[0]);
     const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
-    const rp_arm_real t2 = -p->l1*qdd[0] + t0;
-    const rp_arm_real t3 = p->m1*t2;
-    const rp_arm_real t4 = p->Izz1*qdd[0];
-    const rp_arm_real t5 = -q[1]*qdd[0] - rp_arm_R(2.0)*qd[0]*qd[1] + t0;
-    const rp_arm_real t6 = qdd[1] - q[1]*qd[0]*qd[0] + t1;
-    const rp_arm_real t7 = p->m2*t5;
-    const rp_arm_real t8 = p->m2*t6;
-    const rp_arm_real t9 = -p->Izz2*qdd[0];
-    const rp_arm_real t10 = -t9 - p->l1*t3 - q[1]*t7 + t4;
-    const rp_arm_real t11 = -f_tip[4] - f_tip[0]*q[1];
-    tau[0] = t10 + t11;
-    tau[1] = f_tip[2] + t8;
+    const rp_arm_real t2 = qd[0]*qd[0];
+    const rp_arm_real t3 = -q[1]*qdd[0] - rp_arm_R(2.0)*qd[0]*qd[1] + t0;
+    const rp_arm_real t4 = qdd[1] - q[1]*t2 + t1;
+    const rp_arm_real t5 = qdd[0]*(p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1) - p->l1*p->m1*t0;
+    const rp_arm_real t6 = p->m2*t3;
+    const rp_arm_real t7 = p->m2*t4;
+    const rp_arm_real t8 = -q[1]*t6 + t5;
+    const rp_arm_real t9 = -f_tip[4] - f_tip[0]*q[1];
+    tau[0] = t8 + t9;
+    tau[1] = f_tip[2] + t7;
 }
 
 /* mass matrix M(q), n x n, symmetric positive definite.
@@ -305,19 +302,20 @@ static inline void rp_arm_dynamics_terms(const rp_arm_real q[2], const rp_arm_re
     const rp_arm_real s1 = rp_arm_sin(q[0]);
     const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
-    const rp_arm_real t2 = p->m1*t0;
+    const rp_arm_real t2 = qd[0]*qd[0];
     const rp_arm_real t3 = -rp_arm_R(2.0)*qd[0]*qd[1] + t0;
-    const rp_arm_real t4 = -q[1]*qd[0]*qd[0] + t1;
-    const rp_arm_real t5 = p->m2*t3;
-    const rp_arm_real t6 = p->m2*t4;
-    const rp_arm_real t7 = -p->l1*t2 - q[1]*t5;
-    const rp_arm_real t8 = p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1 + p->m2*q[1]*q[1];
-    M[0] = t8;
+    const rp_arm_real t4 = -q[1]*t2 + t1;
+    const rp_arm_real t5 = -p->l1*p->m1*t0;
+    const rp_arm_real t6 = p->m2*t3;
+    const rp_arm_real t7 = p->m2*t4;
+    const rp_arm_real t8 = -q[1]*t6 + t5;
+    const rp_arm_real t9 = p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1 + p->m2*q[1]*q[1];
+    M[0] = t9;
     M[1] = rp_arm_R(0.0);
     M[2] = M[1];
     M[3] = p->m2;
-    h[0] = t7;
-    h[1] = t6;
+    h[0] = t8;
+    h[1] = t7;
 }
 
 /* centrifugal and Coriolis terms V(q, qd).
@@ -439,7 +437,7 @@ static inline void rp_arm_potential_energy(const rp_arm_real q[2], const rp_arm_
 }
 
 /* regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.
- * (6.45)-(6.53) linear in pi, (6.112); 9 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1.
+ * (6.45)-(6.53) linear in pi, (6.112); 8 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1.
  */
 static inline void rp_arm_regressor(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_real qdd[2], const rp_arm_params *p, rp_arm_real Y[48])
 {
@@ -447,15 +445,15 @@ static inline void rp_arm_regressor(const rp_arm_real q[2], const rp_arm_real qd
     const rp_arm_real s1 = rp_arm_sin(q[0]);
     const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
+    const rp_arm_real t2 = qd[0]*qd[0];
     const rp_arm_real x0 = -t0;
     const rp_arm_real x1 = q[1]*qdd[0];
-    const rp_arm_real t2 = -x0 - x1 - rp_arm_R(2.0)*qd[0]*qd[1];
-    const rp_arm_real x2 = qd[0]*qd[0];
-    const rp_arm_real t3 = qdd[1] - q[1]*x2 + t1;
-    const rp_arm_real t4 = -x2;
-    const rp_arm_real t5 = -q[1]*t2;
-    const rp_arm_real t6 = -q[1]*t4 + t3;
-    const rp_arm_real t7 = -t2 + x1;
+    const rp_arm_real t3 = -x0 - x1 - rp_arm_R(2.0)*qd[0]*qd[1];
+    const rp_arm_real x2 = q[1]*t2;
+    const rp_arm_real t4 = qdd[1] - x2 + t1;
+    const rp_arm_real t5 = -q[1]*t3;
+    const rp_arm_real t6 = t4 + x2;
+    const rp_arm_real t7 = -t3 + x1;
     Y[0] = rp_arm_R(0.0);
     Y[1] = t1;
     Y[2] = x0;
@@ -490,10 +488,10 @@ static inline void rp_arm_regressor(const rp_arm_real q[2], const rp_arm_real qd
     Y[31] = rp_arm_R(0.0);
     Y[32] = rp_arm_R(0.0);
     Y[33] = rp_arm_R(0.0);
-    Y[34] = t3;
+    Y[34] = t4;
     Y[35] = qdd[0];
     Y[36] = rp_arm_R(0.0);
-    Y[37] = t4;
+    Y[37] = -t2;
     Y[38] = rp_arm_R(0.0);
     Y[39] = rp_arm_R(0.0);
     Y[40] = rp_arm_R(0.0);
@@ -507,7 +505,7 @@ static inline void rp_arm_regressor(const rp_arm_real q[2], const rp_arm_real qd
 }
 
 /* base regressor Yb(q, qd, qdd), n x 10: tau = Yb pb (the independent columns of Y).
- * (6.45)-(6.53) linear in the base parameters; 9 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1.
+ * (6.45)-(6.53) linear in the base parameters; 8 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1.
  */
 static inline void rp_arm_base_regressor(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_real qdd[2], const rp_arm_params *p, rp_arm_real Yb[20])
 {
@@ -515,15 +513,15 @@ static inline void rp_arm_base_regressor(const rp_arm_real q[2], const rp_arm_re
     const rp_arm_real s1 = rp_arm_sin(q[0]);
     const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
+    const rp_arm_real t2 = qd[0]*qd[0];
     const rp_arm_real x0 = -t0;
     const rp_arm_real x1 = q[1]*qdd[0];
-    const rp_arm_real t2 = -x0 - x1 - rp_arm_R(2.0)*qd[0]*qd[1];
-    const rp_arm_real x2 = qd[0]*qd[0];
-    const rp_arm_real t3 = qdd[1] - q[1]*x2 + t1;
-    const rp_arm_real t4 = -x2;
-    const rp_arm_real t5 = -q[1]*t2;
-    const rp_arm_real t6 = -q[1]*t4 + t3;
-    const rp_arm_real t7 = -t2 + x1;
+    const rp_arm_real t3 = -x0 - x1 - rp_arm_R(2.0)*qd[0]*qd[1];
+    const rp_arm_real x2 = q[1]*t2;
+    const rp_arm_real t4 = qdd[1] - x2 + t1;
+    const rp_arm_real t5 = -q[1]*t3;
+    const rp_arm_real t6 = t4 + x2;
+    const rp_arm_real t7 = -t3 + x1;
     Yb[0] = t1;
     Yb[1] = x0;
     Yb[2] = qdd[0];
@@ -537,9 +535,9 @@ static inline void rp_arm_base_regressor(const rp_arm_real q[2], const rp_arm_re
     Yb[10] = rp_arm_R(0.0);
     Yb[11] = rp_arm_R(0.0);
     Yb[12] = rp_arm_R(0.0);
-    Yb[13] = t3;
+    Yb[13] = t4;
     Yb[14] = qdd[0];
-    Yb[15] = t4;
+    Yb[15] = -t2;
     Yb[16] = rp_arm_R(0.0);
     Yb[17] = rp_arm_R(0.0);
     Yb[18] = qd[1];

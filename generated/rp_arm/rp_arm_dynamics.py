@@ -48,9 +48,9 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   potential_energy                     (6.73)-(6.74)
                                        5 mul, 1 add, 0 div, calls: sin 1
   regressor                            (6.45)-(6.53) linear in pi, (6.112)
-                                       9 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1
+                                       8 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1
   base_regressor                       (6.45)-(6.53) linear in the base parameters
-                                       9 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1
+                                       8 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1
   base_parameters                      tau = Yb pb
                                        3 mul, 2 add, 0 div
 """
@@ -142,26 +142,22 @@ def inverse_dynamics(q, qd, qdd, params=None):
     del c1
     t1 = p_g*s1
     del p_g, s1
-    t2 = -p_l1*qdd1 + t0
-    t3 = p_m1*t2
-    del p_m1, t2
-    t4 = p_Izz1*qdd1
-    del p_Izz1
-    t5 = -q2*qdd1 - 2.0*qd1*qd2 + t0
-    del qd2, t0
-    t6 = qdd2 - q2*qd1*qd1 + t1
-    del qd1, qdd2, t1
-    t7 = p_m2*t5
-    del t5
-    t8 = p_m2*t6
-    del p_m2, t6
-    t9 = -p_Izz2*qdd1
-    del p_Izz2, qdd1
-    t10 = -t9 - p_l1*t3 - q2*t7 + t4
-    del p_l1, q2, t3, t4, t7, t9
+    t2 = qd1*qd1
+    t3 = -q2*qdd1 - 2.0*qd1*qd2 + t0
+    del qd1, qd2
+    t4 = qdd2 - q2*t2 + t1
+    del qdd2, t1, t2
+    t5 = qdd1*(p_Izz1 + p_Izz2 + p_m1*p_l1*p_l1) - p_l1*p_m1*t0
+    del p_Izz1, p_Izz2, p_l1, p_m1, qdd1, t0
+    t6 = p_m2*t3
+    del t3
+    t7 = p_m2*t4
+    del p_m2, t4
+    t8 = -q2*t6 + t5
+    del q2, t5, t6
     tau = np.empty(shape + (2,))
-    tau[..., 0] = t10
-    tau[..., 1] = t8
+    tau[..., 0] = t8
+    tau[..., 1] = t7
     return tau
 
 
@@ -194,28 +190,30 @@ def forward_dynamics(q, qd, tau, params=None):
     del c1
     t1 = p_g*s1
     del p_g, s1
-    t2 = p_m1*t0
+    t2 = qd1*qd1
     t3 = -2.0*qd1*qd2 + t0
-    del qd2, t0
-    t4 = -q2*qd1*qd1 + t1
-    del qd1, t1
-    t5 = p_m2*t3
+    del qd1, qd2
+    t4 = -q2*t2 + t1
+    del t1, t2
+    t5 = -p_l1*p_m1*t0
+    del t0
+    t6 = p_m2*t3
     del t3
-    t6 = p_m2*t4
+    t7 = p_m2*t4
     del t4
-    t7 = -p_l1*t2 - q2*t5
-    del t2, t5
-    t8 = p_Izz1 + p_Izz2 + p_m1*p_l1*p_l1 + p_m2*q2*q2
+    t8 = -q2*t6 + t5
+    del t5, t6
+    t9 = p_Izz1 + p_Izz2 + p_m1*p_l1*p_l1 + p_m2*q2*q2
     del p_Izz1, p_Izz2, p_l1, p_m1, q2
     qdd = np.empty(shape + (2,))
     M = np.empty(shape + (2, 2))
     h = np.empty(shape + (2,))
-    M[..., 0, 0] = t8
+    M[..., 0, 0] = t9
     M[..., 0, 1] = 0.0
     M[..., 1, 0] = M[..., 0, 1]
     M[..., 1, 1] = p_m2
-    h[..., 0] = t7
-    h[..., 1] = t6
+    h[..., 0] = t8
+    h[..., 1] = t7
     d0 = M[..., 0, 0]
     r0 = 1.0/d0
     l1_0 = M[..., 0, 1]*r0
@@ -268,28 +266,24 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     del c1
     t1 = p_g*s1
     del p_g, s1
-    t2 = -p_l1*qdd1 + t0
-    t3 = p_m1*t2
-    del p_m1, t2
-    t4 = p_Izz1*qdd1
-    del p_Izz1
-    t5 = -q2*qdd1 - 2.0*qd1*qd2 + t0
-    del qd2, t0
-    t6 = qdd2 - q2*qd1*qd1 + t1
-    del qd1, qdd2, t1
-    t7 = p_m2*t5
-    del t5
-    t8 = p_m2*t6
-    del p_m2, t6
-    t9 = -p_Izz2*qdd1
-    del p_Izz2, qdd1
-    t10 = -t9 - p_l1*t3 - q2*t7 + t4
-    del p_l1, t3, t4, t7, t9
-    t11 = -f_tip4 - f_tip0*q2
+    t2 = qd1*qd1
+    t3 = -q2*qdd1 - 2.0*qd1*qd2 + t0
+    del qd1, qd2
+    t4 = qdd2 - q2*t2 + t1
+    del qdd2, t1, t2
+    t5 = qdd1*(p_Izz1 + p_Izz2 + p_m1*p_l1*p_l1) - p_l1*p_m1*t0
+    del p_Izz1, p_Izz2, p_l1, p_m1, qdd1, t0
+    t6 = p_m2*t3
+    del t3
+    t7 = p_m2*t4
+    del p_m2, t4
+    t8 = -q2*t6 + t5
+    del t5, t6
+    t9 = -f_tip4 - f_tip0*q2
     del f_tip0, f_tip4, q2
     tau = np.empty(shape + (2,))
-    tau[..., 0] = t10 + t11
-    tau[..., 1] = f_tip2 + t8
+    tau[..., 0] = t8 + t9
+    tau[..., 1] = f_tip2 + t7
     return tau
 
 
@@ -343,27 +337,29 @@ def dynamics_terms(q, qd, params=None):
     del c1
     t1 = p_g*s1
     del p_g, s1
-    t2 = p_m1*t0
+    t2 = qd1*qd1
     t3 = -2.0*qd1*qd2 + t0
-    del qd2, t0
-    t4 = -q2*qd1*qd1 + t1
-    del qd1, t1
-    t5 = p_m2*t3
+    del qd1, qd2
+    t4 = -q2*t2 + t1
+    del t1, t2
+    t5 = -p_l1*p_m1*t0
+    del t0
+    t6 = p_m2*t3
     del t3
-    t6 = p_m2*t4
+    t7 = p_m2*t4
     del t4
-    t7 = -p_l1*t2 - q2*t5
-    del t2, t5
-    t8 = p_Izz1 + p_Izz2 + p_m1*p_l1*p_l1 + p_m2*q2*q2
+    t8 = -q2*t6 + t5
+    del t5, t6
+    t9 = p_Izz1 + p_Izz2 + p_m1*p_l1*p_l1 + p_m2*q2*q2
     del p_Izz1, p_Izz2, p_l1, p_m1, q2
     M = np.empty(shape + (2, 2))
     h = np.empty(shape + (2,))
-    M[..., 0, 0] = t8
+    M[..., 0, 0] = t9
     M[..., 0, 1] = 0.0
     M[..., 1, 0] = M[..., 0, 1]
     M[..., 1, 1] = p_m2
-    h[..., 0] = t7
-    h[..., 1] = t6
+    h[..., 0] = t8
+    h[..., 1] = t7
     return M, h
 
 
@@ -581,7 +577,7 @@ def potential_energy(q, params=None):
 def regressor(q, qd, qdd, params=None):
     """Regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.
 
-    (6.45)-(6.53) linear in pi, (6.112); 9 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1.
+    (6.45)-(6.53) linear in pi, (6.112); 8 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -602,20 +598,20 @@ def regressor(q, qd, qdd, params=None):
     del c1
     t1 = p_g*s1
     del p_g, s1
+    t2 = qd1*qd1
     x0 = -t0
     del t0
     x1 = q2*qdd1
-    t2 = -x0 - x1 - 2.0*qd1*qd2
-    x2 = qd1*qd1
-    t3 = qdd2 - q2*x2 + t1
+    t3 = -x0 - x1 - 2.0*qd1*qd2
+    x2 = q2*t2
+    t4 = qdd2 - x2 + t1
     del qdd2
-    t4 = -x2
-    del x2
-    t5 = -q2*t2
-    t6 = -q2*t4 + t3
+    t5 = -q2*t3
     del q2
-    t7 = -t2 + x1
-    del t2, x1
+    t6 = t4 + x2
+    del x2
+    t7 = -t3 + x1
+    del t3, x1
     Y = np.empty(shape + (2, 24))
     Y[..., 0, 0] = 0.0
     Y[..., 0, 1] = t1
@@ -651,10 +647,10 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 1, 7] = 0.0
     Y[..., 1, 8] = 0.0
     Y[..., 1, 9] = 0.0
-    Y[..., 1, 10] = t3
+    Y[..., 1, 10] = t4
     Y[..., 1, 11] = qdd1
     Y[..., 1, 12] = 0.0
-    Y[..., 1, 13] = t4
+    Y[..., 1, 13] = -t2
     Y[..., 1, 14] = 0.0
     Y[..., 1, 15] = 0.0
     Y[..., 1, 16] = 0.0
@@ -671,7 +667,7 @@ def regressor(q, qd, qdd, params=None):
 def base_regressor(q, qd, qdd, params=None):
     """Base regressor Yb(q, qd, qdd), n x 10: tau = Yb pb (the independent columns of Y).
 
-    (6.45)-(6.53) linear in the base parameters; 9 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1.
+    (6.45)-(6.53) linear in the base parameters; 8 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -692,20 +688,20 @@ def base_regressor(q, qd, qdd, params=None):
     del c1
     t1 = p_g*s1
     del p_g, s1
+    t2 = qd1*qd1
     x0 = -t0
     del t0
     x1 = q2*qdd1
-    t2 = -x0 - x1 - 2.0*qd1*qd2
-    x2 = qd1*qd1
-    t3 = qdd2 - q2*x2 + t1
+    t3 = -x0 - x1 - 2.0*qd1*qd2
+    x2 = q2*t2
+    t4 = qdd2 - x2 + t1
     del qdd2
-    t4 = -x2
-    del x2
-    t5 = -q2*t2
-    t6 = -q2*t4 + t3
+    t5 = -q2*t3
     del q2
-    t7 = -t2 + x1
-    del t2, x1
+    t6 = t4 + x2
+    del x2
+    t7 = -t3 + x1
+    del t3, x1
     Yb = np.empty(shape + (2, 10))
     Yb[..., 0, 0] = t1
     Yb[..., 0, 1] = x0
@@ -720,9 +716,9 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 1, 0] = 0.0
     Yb[..., 1, 1] = 0.0
     Yb[..., 1, 2] = 0.0
-    Yb[..., 1, 3] = t3
+    Yb[..., 1, 3] = t4
     Yb[..., 1, 4] = qdd1
-    Yb[..., 1, 5] = t4
+    Yb[..., 1, 5] = -t2
     Yb[..., 1, 6] = 0.0
     Yb[..., 1, 7] = 0.0
     Yb[..., 1, 8] = qd2

@@ -20,49 +20,49 @@ dynamics_terms returns the pair (M, h).
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
-                                       186 mul, 140 add, 0 div, calls: cos 4, sin 4
+                                       131 mul, 93 add, 0 div, calls: cos 4, sin 4
   forward_dynamics                     (6.115)
-                                       351 mul, 241 add, 6 div, calls: cos 4, sin 4
+                                       287 mul, 194 add, 6 div, calls: cos 4, sin 4
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
-                                       219 mul, 165 add, 0 div, calls: cos 4, sin 4
+                                       164 mul, 118 add, 0 div, calls: cos 4, sin 4
   mass_matrix                          (6.59)-(6.60)
-                                       75 mul, 46 add, 0 div, calls: cos 4, sin 4
+                                       68 mul, 45 add, 0 div, calls: cos 3, sin 3
   dynamics_terms                       (6.59), (6.114)
-                                       250 mul, 170 add, 0 div, calls: cos 4, sin 4
+                                       186 mul, 123 add, 0 div, calls: cos 4, sin 4
   velocity_terms                       (6.59), (6.61)
-                                       176 mul, 120 add, 0 div, calls: cos 4, sin 4
+                                       119 mul, 76 add, 0 div, calls: cos 4, sin 4
   gravity_terms                        (6.59), (6.62)
-                                       19 mul, 7 add, 0 div, calls: cos 3, sin 3
+                                       18 mul, 6 add, 0 div, calls: cos 3, sin 3
   friction_terms                       (6.110)-(6.112)
                                        0 mul, 0 add, 0 div
   coriolis_coefficients                (6.63)-(6.64)
-                                       976 mul, 795 add, 0 div, calls: cos 4, sin 4
+                                       562 mul, 502 add, 0 div, calls: cos 4, sin 4
   centrifugal_coefficients             (6.63), (6.65)
-                                       258 mul, 140 add, 0 div, calls: cos 4, sin 4
+                                       181 mul, 96 add, 0 div, calls: cos 4, sin 4
   coriolis_matrix                      Exercise 6.17
-                                       1130 mul, 907 add, 0 div, calls: cos 4, sin 4
+                                       711 mul, 606 add, 0 div, calls: cos 4, sin 4
   forward_kinematics                   (3.6), chapter 3
                                        45 mul, 25 add, 0 div, calls: cos 5, sin 5
   kinetic_energy                       (6.69)-(6.71)
-                                       110 mul, 73 add, 0 div, calls: cos 4, sin 4
+                                       103 mul, 72 add, 0 div, calls: cos 3, sin 3
   potential_energy                     (6.73)-(6.74)
                                        9 mul, 5 add, 0 div, calls: cos 3, sin 3
   jacobian                             (6.95), (5.66)
-                                       131 mul, 73 add, 0 div, calls: cos 5, sin 5
+                                       130 mul, 73 add, 0 div, calls: cos 5, sin 5
   cartesian_mass_matrix                (6.99)
-                                       1119 mul, 947 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1
+                                       1111 mul, 946 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1
   cartesian_velocity_terms             (6.99)
-                                       1655 mul, 1240 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1
+                                       1587 mul, 1195 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1
   cartesian_gravity_terms              (6.99)
-                                       666 mul, 512 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1
+                                       665 mul, 511 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1
   cartesian_coriolis_coefficients      (6.105)-(6.106)
-                                       3158 mul, 2810 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1
+                                       2720 mul, 2517 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1
   cartesian_centrifugal_coefficients   (6.105), (6.107)
-                                       1528 mul, 1224 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1
+                                       1429 mul, 1179 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1
   regressor                            (6.45)-(6.53) linear in pi, (6.112)
-                                       484 mul, 317 add, 0 div, calls: cos 4, sign 6, sin 4
+                                       480 mul, 314 add, 0 div, calls: cos 4, sign 6, sin 4
   base_regressor                       (6.45)-(6.53) linear in the base parameters
-                                       372 mul, 250 add, 0 div, calls: cos 4, sign 6, sin 4
+                                       368 mul, 250 add, 0 div, calls: cos 4, sign 6, sin 4
   base_parameters                      tau = Yb pb
                                        0 mul, 0 add, 0 div
 """
@@ -127,7 +127,7 @@ def _solve_cartesian(J):
 def inverse_dynamics(q, qd, qdd, params=None):
     """Joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
 
-    (6.45)-(6.53), (6.114); 186 mul, 140 add, 0 div, calls: cos 4, sin 4.
+    (6.45)-(6.53), (6.114); 131 mul, 93 add, 0 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -150,6 +150,8 @@ def inverse_dynamics(q, qd, qdd, params=None):
     qdd4 = qdd[..., 3]
     qdd5 = qdd[..., 4]
     qdd6 = qdd[..., 5]
+    x2 = 2.0*qd3
+    del qd3
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -157,217 +159,174 @@ def inverse_dynamics(q, qd, qdd, params=None):
     s4 = np.sin(q4)
     del q4
     c5 = np.cos(q5)
+    x6 = 0.029187648*c5
     s5 = np.sin(q5)
     del q5
     c6 = np.cos(q6)
+    x3 = 0.0003*c6
     s6 = np.sin(q6)
     del q6
-    t0 = -qd1*s2
-    t1 = -qd1*c2
-    t2 = qd2*t1 - qdd1*s2
-    x0 = qd2*t0
-    x1 = qdd1*c2
-    t3 = -x0 - x1
-    t4 = -9.81*s2 - 0.154*x1
-    del x1
-    t5 = -9.81*c2 + 0.154*qdd1*s2
-    t6 = -0.154*qd1*qd1
+    x4 = 0.0003*s6
+    t0 = qd1*qd1
+    t1 = -qd1*s2
+    t2 = -qd1*c2
     del qd1
-    x18 = t3 + x0
-    t7 = -0.0267716*x18 + t4
-    del x18
-    x2 = qd2*t1
-    x19 = -x2 + t2
-    t8 = 0.0267716*x19 + t5
-    del x19
-    t9 = -0.082*x2 + 0.108*t2
-    t10 = 0.1*t3 + 0.09*x0
+    t3 = qd2*t2 - qdd1*s2
+    x0 = qd2*t1
+    x1 = qdd1*c2
+    t4 = -x0 - x1
+    t5 = -9.81*s2 - 0.154*x1
+    del x1
+    t6 = -9.81*c2 + 0.154*qdd1*s2
+    t7 = t1*t1
+    t8 = t1*t2
+    t9 = x0
     del x0
-    x3 = t0*t1
-    t11 = -0.008*x3 + 0.018*qdd2
-    x4 = 2.0*qd3
-    del qd3
-    t12 = -t6 + q3*t2 + q3*x2 + t0*x4
-    del t6
-    t13 = q3*qdd2 + qd2*x4 - q3*x3 + t4
-    del t4, x4
-    x5 = qd2*qd2
-    x6 = t0*t0
-    t14 = qdd3 - t5 - q3*x5 - q3*x6
-    del qdd3, t5
-    x20 = t2 + x2
-    t15 = -0.1637538*x20 + t12
-    del x20
-    x21 = -qdd2 + x3
-    t16 = 0.1637538*x21 + t13
-    del x21
-    x22 = x5 + x6
-    del x5, x6
-    t17 = 0.1637538*x22 + t14
-    del x22
-    t18 = -2.51*qdd2 + 2.504*x3
-    del x3
-    t19 = 2.51*t2 + 2.504*x2
-    del x2
-    t20 = s4*t0 - qd2*c4
-    t21 = qd2*s4 + c4*t0
-    del qd2, t0
-    t22 = qd4 - t1
-    del t1
-    t23 = qd4*t21 + s4*t2 - qdd2*c4
-    t24 = qdd2*s4 + c4*t2 - qd4*t20
-    del qd4, qdd2, t2
-    t25 = qdd4 - t3
-    del qdd4
-    t26 = c4*t12 + s4*t13
-    t27 = c4*t13 - s4*t12
-    del t12, t13
-    x7 = t20*t22
-    x8 = t20*t21
-    x23 = -x8 + t25
-    x24 = t24 + x7
-    t28 = -0.092*x24 + 0.054*x23 + t26
-    del x23, x24
-    x9 = t20*t20
-    x10 = -0.092*t21 + 0.054*t22
-    t29 = 0.092*t23 + 0.054*x9 + t22*x10 + t27
-    t30 = -0.054*t23 + 0.092*x9 - t21*x10 + t14
-    del x10, x9
-    x25 = t24 + x7
-    del x7
-    t31 = 0.001*x25
-    del x25
-    x26 = -x8 + t25
-    del x8
-    t32 = 0.001*x26
-    del x26
-    t33 = c5*t20 - s5*t22
-    t34 = -c5*t22 - s5*t20
-    del t20, t22
-    t35 = qd5 + t21
-    del t21
-    t36 = qd5*t34 + c5*t23 - s5*t25
-    t37 = -qd5*t33 - c5*t25 - s5*t23
-    del qd5, t25
-    t38 = qdd5 + t24
-    del qdd5, t24
-    t39 = c5*t26 - s5*t14
-    t40 = -c5*t14 - s5*t26
-    del t14, t26
-    x11 = 0.0143764*t34
-    t41 = 0.0143764*t38 - t33*x11 + t39
-    x27 = t33*t33 + t35*t35
-    t42 = 0.0143764*x27 + t40
-    del x27
-    t43 = -0.0143764*t36 - t35*x11 + t27
-    del x11
-    x12 = 0.0026*t34
-    t44 = 0.003*t36 + t35*x12
-    t45 = 0.003*t38 - t33*x12
-    del x12
-    t46 = c6*t33 + s6*t35
-    t47 = c6*t35 - s6*t33
-    del t33, t35
-    t48 = qd6 - t34
-    del t34
-    t49 = qd6*t47 + c6*t36 + s6*t38
-    t50 = c6*t38 - qd6*t46 - s6*t36
-    del qd6, t36, t38
-    t51 = qdd6 - t37
-    del qdd6
-    t52 = c6*t39 + s6*t27
-    t53 = c6*t27 - s6*t39
-    del t27, t39
-    x13 = 0.0394716*t48
-    t54 = 0.0394716*t50 + t46*x13 + t52
-    del t52
-    t55 = -0.0394716*t49 + t47*x13 + t53
-    del t53, x13
-    x28 = t46*t46 + t47*t47
-    t56 = -t40 - 0.0394716*x28
-    del t40, x28
-    x14 = 0.0127*t48
-    del t48
-    t57 = 0.013*t49 - t47*x14
-    del t47, t49
-    t58 = 0.013*t50 + t46*x14
-    del t46, t50, x14
-    t59 = -0.020130516*t55 + t57
-    del t57
-    t60 = 0.020130516*t54 + t58
-    del t58
-    x15 = 0.51*t55
-    del t55
-    x16 = 0.51*t54
-    del t54
-    t61 = c6*x16 - s6*x15
-    t62 = c6*x15 + s6*x16
-    del x15, x16
-    t63 = -0.009057132*t43 + c6*t59 - s6*t60 + t44
-    del t44
-    x17 = 0.0003*t51
-    del t51
-    t64 = -x17 + 0.0004*t37
-    del t37
-    t65 = 0.009057132*t41 + c6*t60 + s6*t59 + t45
-    del c6, s6, t45, t59, t60
-    t66 = 0.63*t41 + t61
-    del t41, t61
-    t67 = -0.51*t56 + 0.63*t42
-    del t42, t56
-    t68 = 0.63*t43 + t62
-    del t43, t62
-    t69 = c5*t66 - s5*t67
-    t70 = -c5*t67 - s5*t66
-    del t66, t67
-    t71 = -0.05832*t30 + 0.002*t23 + 0.09936*t29 + c5*t63 - s5*t64
-    del t23
-    t72 = -0.09936*t28 + t31 + t65
+    t10 = qd2*t2
+    t11 = qd2*qd2
+    t12 = -qdd2 + t8
+    t13 = -t11 - t7
+    del t11, t7
+    t14 = t10 + t3
+    t15 = 0.154*t0 + q3*t14 + t1*x2
+    del t0
+    t16 = qd2*x2 - q3*t12 + t5
+    del t5, x2
+    t17 = qdd3 - t6 + q3*t13
+    del qdd3, t6
+    t18 = s4*t1 - qd2*c4
+    t19 = qd2*s4 + c4*t1
+    del qd2, t1
+    t20 = qd4 - t2
+    del t2
+    t21 = qd4*t19 + s4*t3 - qdd2*c4
+    t22 = qdd2*s4 + c4*t3 - qd4*t18
+    del qd4
+    t23 = qdd4 - t4
+    del qdd4, t4
+    t24 = c4*t15 + s4*t16
+    t25 = c4*t16 - s4*t15
+    t26 = t18*t18
+    t27 = t18*t19
+    t28 = t18*t20
+    t29 = t19*t19
+    t30 = t19*t20
+    t31 = t20*t20
+    t32 = -t23 + t27
+    t33 = t22 + t28
+    del t28
+    t34 = -t26 - t31
     del t31
-    t73 = 0.05832*t28 - c5*t64 - s5*t63 + t32
-    del c5, s5, t32, t63, t64
-    t74 = 1.08*t28 + t69
-    del t28, t69
-    t75 = 1.08*t29 + t68
-    del t29, t68
-    t76 = 1.08*t30 + t70
-    del t30, t70
-    t77 = c4*t74 - s4*t75
-    t78 = c4*t75 + s4*t74
-    del t74, t75
-    t79 = 0.69595365*t16 + c4*t71 - s4*t72 + t18
-    del t18
-    t80 = -0.69595365*t15 + c4*t72 + s4*t71 + t19
-    del c4, s4, t19, t71, t72
-    t81 = -0.006*t3 + t73
-    del t3
-    t82 = 4.25*t15 + t77
-    del t15, t77
-    t83 = 4.25*t16 + t78
-    del t16, t78
-    t84 = 4.25*t17 + t76
-    del t17, t76
-    t85 = 0.134125716*t8 + q3*t82 + t80 + t9
-    del t80, t82, t9
-    t86 = -t81 - 0.134125716*t7 + t10
-    del t10, t81
-    t87 = -t79 + q3*t83 + t11
-    del q3, t11, t79
-    t88 = 5.01*t7 + t83
-    del t7, t83
-    t89 = -t84 + 5.01*t8
-    del t8
-    t90 = c2*t88 - s2*t89
-    del t88, t89
-    t91 = -0.154*t90 + 0.3684332225*qdd1 - c2*t86 - s2*t85
-    del c2, qdd1, s2, t85, t86, t90
+    t35 = t21 + t30
+    t36 = -t26 - t29
+    del t26, t29
+    t37 = c5*t18 - s5*t20
+    t38 = -c5*t20 - s5*t18
+    del t18, t20
+    t39 = qd5 + t19
+    del t19
+    t40 = qd5*t38 + c5*t21 - s5*t23
+    t41 = -qd5*t37 - c5*t23 - s5*t21
+    del qd5
+    t42 = qdd5 + t22
+    del qdd5, t22
+    t43 = c5*t24 - s5*t17
+    t44 = t37*t37
+    t45 = t37*t38
+    t46 = t37*t39
+    t47 = t38*t39
+    t48 = t39*t39
+    t49 = -t42 + t45
+    t50 = -t44 - t48
+    del t44, t48
+    t51 = t40 + t47
+    t52 = c6*t37 + s6*t39
+    t53 = c6*t39 - s6*t37
+    del c6, s6, t37, t39
+    t54 = qd6 - t38
+    del qd6, t38
+    t55 = qdd6 - t41
+    del qdd6, t41
+    x5 = 0.0003*t55
+    del t55
+    t56 = t52*t54
+    del t52
+    t57 = t53*t54
+    del t53, t54
+    t58 = 2.63610617481137*t3 + 2.65210617481137*t10
+    del t10, t3
+    t59 = -2.63610617481137*t8 + 2.65210617481137*qdd2
+    del qdd2, t8
+    t60 = -0.79531365*t14 + 6.47*t15
+    del t14
+    t61 = 6.47*t16 + 0.79531365*t12
+    del t12
+    t62 = -0.79531365*t13 + 6.47*t17
+    del t13
+    x7 = t21 + t30
+    del t21, t30
+    x8 = -t34 + t36
+    del t36
+    t63 = -0.05832*t17 + 0.00536544*x8 + 0.00454928*x7
+    del t17, x7, x8
+    x9 = -t27 + t23
+    del t23, t27
+    t64 = -0.00536544*t33 + 0.05832*t24 + 0.00454928*x9
+    del t24, t33, x9
+    t65 = -0.029187648*t25 + 0.0165247926278304*t40 + 0.0169247926278304*t47
+    del t25, t40, t47
+    t66 = -0.0165247926278304*t45 + 0.029187648*t43 + 0.0169247926278304*t42
+    del t42, t43, t45
+    t67 = t56*x4 + t57*x3 + t65
+    del t65
+    t68 = -x5 - 0.0004*t46
+    del t46
+    t69 = t57*x4 - t56*x3 + t66
+    del t56, t57, t66, x3, x4
+    t70 = -t49*x6 + 0.029187648*s5*t50
+    t71 = t50*x6 + 0.029187648*s5*t49
+    del t49, t50, x6
+    t72 = c5*t67 - s5*t68 + t63
+    del t63
+    t73 = 0.00536544*t32 + t69
+    t74 = -c5*t68 - s5*t67 + t64
+    del c5, s5, t64, t67, t68
+    t75 = -0.05832*t32 + t70
+    del t32, t70
+    t76 = -0.029187648*t51 - 0.05832*t34
+    del t34, t51
+    t77 = -0.05832*t35 + t71
+    del t35, t71
+    t78 = c4*t75 - s4*t76
+    t79 = c4*t76 + s4*t75
+    del t75, t76
+    t80 = 0.79531365*t16 + c4*t72 - s4*t73
+    del t16
+    t81 = -0.79531365*t15 + c4*t73 + s4*t72
+    del c4, s4, t15, t72, t73
+    t82 = t60 + t78
+    del t60, t78
+    t83 = t61 + t79
+    del t61, t79
+    t84 = t62 + t77
+    del t62, t77
+    t85 = q3*t82 + t58 + t81
+    del t58, t81, t82
+    t86 = -t74 - 0.016*t9
+    del t9
+    t87 = -t80 + q3*t83 + t59
+    del q3, t59, t80
+    t88 = c2*t83 + s2*t84
+    del t83
+    t89 = -0.154*t88 + 0.5555304219904657*qdd1 - c2*t86 - s2*t85
+    del c2, qdd1, s2, t85, t86, t88
     tau = np.empty(shape + (6,))
-    tau[..., 0] = t91
+    tau[..., 0] = t89
     tau[..., 1] = t87
     tau[..., 2] = t84
-    tau[..., 3] = t73
-    tau[..., 4] = t65
-    tau[..., 5] = x17
+    tau[..., 3] = t74
+    tau[..., 4] = t69
+    tau[..., 5] = x5
     return tau
 
 
@@ -375,7 +334,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
 def forward_dynamics(q, qd, tau, params=None):
     """Joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
 
-    (6.115); 351 mul, 241 add, 6 div, calls: cos 4, sin 4.
+    (6.115); 287 mul, 194 add, 6 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -393,6 +352,7 @@ def forward_dynamics(q, qd, tau, params=None):
     qd4 = qd[..., 3]
     qd5 = qd[..., 4]
     qd6 = qd[..., 5]
+    x0 = 2.0*q3
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -400,316 +360,276 @@ def forward_dynamics(q, qd, tau, params=None):
     s4 = np.sin(q4)
     del q4
     c5 = np.cos(q5)
+    x4 = 0.029187648*c5
+    x15 = 0.0003*c5
     s5 = np.sin(q5)
     del q5
+    x5 = 0.029187648*s5
+    x14 = 0.0003*s5
     c6 = np.cos(q6)
+    x1 = 0.0003*c6
     s6 = np.sin(q6)
     del q6
-    t0 = -qd1*s2
-    t1 = -qd1*c2
-    t2 = -0.154*qd1*qd1
+    x2 = 0.0003*s6
+    t0 = qd1*qd1
+    t1 = -qd1*s2
+    t2 = -qd1*c2
     del qd1
-    t3 = s4*t0 - qd2*c4
-    t4 = qd2*s4 + c4*t0
-    t5 = qd4 - t1
-    t6 = c5*t3 - s5*t5
-    t7 = -c5*t5 - s5*t3
-    t8 = qd5 + t4
-    t9 = c6*t6 + s6*t8
-    t10 = c6*t8 - s6*t6
-    t11 = qd6 - t7
-    x0 = qd2*t1
-    t12 = x0
-    x1 = qd2*t0
-    t13 = -x1
-    x2 = 9.81*s2
-    x24 = t13 + x1
-    t14 = -x2 - 0.0267716*x24
-    del x24
-    x3 = 9.81*c2
-    x25 = -x0 + t12
-    t15 = -x3 + 0.0267716*x25
-    del x25
-    t16 = -0.082*x0 + 0.108*t12
-    t17 = 0.1*t13 + 0.09*x1
-    del x1
-    x4 = t0*t1
-    del t1
-    t18 = -0.008*x4
-    t19 = -t2 + q3*t12 + q3*x0 + 2.0*qd3*t0
+    t3 = t1*t1
+    t4 = t1*t2
+    t5 = qd2*t1
+    t6 = qd2*t2
+    t7 = qd2*qd2
+    t8 = -t3 - t7
+    del t3, t7
+    t9 = s4*t1 - qd2*c4
+    t10 = qd2*s4 + c4*t1
+    t11 = qd4 - t2
     del t2
-    t20 = -x2 - q3*x4 + 2.0*qd2*qd3
-    del qd3, x2
-    x5 = qd2*qd2
-    del qd2
-    x6 = t0*t0
-    del t0
-    t21 = -q3*x5 - q3*x6 + x3
-    del x3
-    x26 = t12 + x0
-    t22 = -0.1637538*x26 + t19
-    del x26
-    t23 = 0.1637538*x4 + t20
-    x27 = x5 + x6
-    del x5, x6
-    t24 = 0.1637538*x27 + t21
-    del x27
-    t25 = 2.504*x4
-    del x4
-    t26 = 2.51*t12 + 2.504*x0
-    del x0
-    t27 = qd4*t4 + s4*t12
-    t28 = c4*t12 - qd4*t3
-    del qd4, t12
-    t29 = c4*t19 + s4*t20
-    t30 = c4*t20 - s4*t19
-    del t19, t20
-    x7 = t3*t5
-    x8 = t3*t4
-    x28 = t13 + x8
-    x29 = t28 + x7
-    t31 = -0.054*x28 - 0.092*x29 + t29
-    del x28, x29
-    x9 = t3*t3
-    del t3
-    x10 = -0.092*t4 + 0.054*t5
-    t32 = 0.092*t27 + 0.054*x9 + t5*x10 + t30
-    del t5
-    t33 = -0.054*t27 + 0.092*x9 - t4*x10 + t21
-    del t4, x10, x9
-    x30 = t28 + x7
-    del x7
-    t34 = 0.001*x30
-    del x30
-    x31 = t13 + x8
-    del x8
-    t35 = -0.001*x31
-    del x31
-    t36 = qd5*t7 + c5*t27 + s5*t13
-    t37 = c5*t13 - qd5*t6 - s5*t27
-    del qd5
-    t38 = c5*t29 - s5*t21
-    t39 = -c5*t21 - s5*t29
-    del t21, t29
-    x11 = 0.0143764*t7
-    t40 = 0.0143764*t28 - t6*x11 + t38
-    x32 = t6*t6 + t8*t8
-    t41 = 0.0143764*x32 + t39
-    del x32
-    t42 = -0.0143764*t36 - t8*x11 + t30
-    del x11
-    x12 = 0.0026*t7
-    del t7
-    t43 = 0.003*t36 + t8*x12
-    del t8
-    t44 = 0.003*t28 - t6*x12
-    del t6, x12
-    t45 = qd6*t10 + c6*t36 + s6*t28
-    t46 = c6*t28 - qd6*t9 - s6*t36
-    del qd6, t28, t36
-    t47 = c6*t38 + s6*t30
-    t48 = c6*t30 - s6*t38
-    del t30, t38
-    x13 = 0.0394716*t11
-    t49 = 0.0394716*t46 + t9*x13 + t47
-    del t47
-    t50 = -0.0394716*t45 + t10*x13 + t48
-    del t48, x13
-    x33 = t10*t10 + t9*t9
-    t51 = -t39 - 0.0394716*x33
-    del t39, x33
-    x14 = 0.0127*t11
+    t12 = t9*t9
+    t13 = t10*t9
+    t14 = t11*t9
+    t15 = t10*t10
+    t16 = t10*t11
+    t17 = t11*t11
+    t18 = -t12 - t17
+    del t17
+    t19 = -t12 - t15
+    del t12, t15
+    t20 = c5*t9 - s5*t11
+    t21 = -c5*t11 - s5*t9
     del t11
-    t52 = 0.013*t45 - t10*x14
-    del t10, t45
-    t53 = 0.013*t46 + t9*x14
-    del t46, t9, x14
-    t54 = -0.020130516*t50 + t52
-    del t52
-    t55 = 0.020130516*t49 + t53
-    del t53
-    x15 = 0.51*t50
-    del t50
-    x16 = 0.51*t49
-    del t49
-    t56 = c6*x16 - s6*x15
-    t57 = c6*x15 + s6*x16
-    del x15, x16
-    t58 = -0.009057132*t42 + c6*t54 - s6*t55 + t43
-    del t43
-    t59 = 0.009057132*t40 + c6*t55 + s6*t54 + t44
-    del t44, t54, t55
-    t60 = 0.63*t40 + t56
-    del t40, t56
-    t61 = -0.51*t51 + 0.63*t41
-    del t41, t51
-    t62 = 0.63*t42 + t57
-    del t42, t57
-    t63 = c5*t60 - s5*t61
-    t64 = -c5*t61 - s5*t60
-    del t60, t61
-    x17 = 0.0007*t37
-    t65 = -0.05832*t33 + 0.002*t27 + 0.09936*t32 + c5*t58 - s5*x17
-    del t27
-    t66 = -0.09936*t31 + t34 + t59
-    del t34
-    t67 = 0.05832*t31 - c5*x17 - s5*t58 + t35
-    del t35, t58, x17
-    t68 = 1.08*t31 + t63
-    del t31, t63
-    t69 = 1.08*t32 + t62
-    del t32, t62
-    t70 = 1.08*t33 + t64
-    del t33, t64
-    t71 = c4*t68 - s4*t69
-    t72 = c4*t69 + s4*t68
-    del t68, t69
-    t73 = 0.69595365*t23 + c4*t65 - s4*t66 + t25
-    del t25
-    t74 = -0.69595365*t22 + c4*t66 + s4*t65 + t26
-    del t26, t65, t66
-    t75 = -0.006*t13 + t67
+    t22 = qd5 + t10
+    t23 = t20*t20
+    t24 = t20*t21
+    t25 = t20*t22
+    t26 = t21*t22
+    t27 = t22*t22
+    t28 = -t23 - t27
+    del t23, t27
+    t29 = c6*t20 + s6*t22
+    t30 = c6*t22 - s6*t20
+    del c6, s6, t22
+    t31 = qd6 - t21
+    del qd6
+    t32 = t29*t31
+    del t29
+    t33 = t30*t31
+    del t30, t31
+    t34 = 0.154*t0 + t6*x0 + 2.0*qd3*t1
+    del t0, t1
+    t35 = -9.81*s2 - q3*t4 + 2.0*qd2*qd3
+    del qd2, qd3
+    t36 = 9.81*c2 + q3*t8
+    t37 = qd4*t10 + s4*t6
+    del t10
+    t38 = c4*t6 - qd4*t9
+    del qd4, t9
+    t39 = c4*t34 + s4*t35
+    t40 = c4*t35 - s4*t34
+    t41 = -t5 + t13
+    t42 = t14 + t38
+    del t14
+    t43 = t16 + t37
+    t44 = qd5*t21 + c5*t37 - s5*t5
+    del t21
+    t45 = -qd5*t20 - c5*t5 - s5*t37
+    del qd5, t20
+    x3 = -0.0003*t45
+    del t45
+    t46 = c5*t39 - s5*t36
+    t47 = -t38 + t24
+    t48 = t26 + t44
+    t49 = -1.5906273*t6 + 6.47*t34
+    t50 = 6.47*t35 + 0.79531365*t4
+    t51 = -0.79531365*t8 + 6.47*t36
+    del t8
+    x16 = t16 + t37
+    del t16, t37
+    x17 = -t18 + t19
+    del t19
+    t52 = -0.05832*t36 + 0.00536544*x17 + 0.00454928*x16
+    del t36, x16, x17
+    x18 = -t13 + t5
     del t13
-    t76 = 4.25*t22 + t71
-    del t22, t71
-    t77 = 4.25*t23 + t72
-    del t23, t72
-    t78 = 4.25*t24 + t70
-    del t24, t70
-    t79 = 0.134125716*t15 + q3*t76 + t16 + t74
-    del t16, t74, t76
-    t80 = -t75 - 0.134125716*t14 + t17
-    del t17, t75
-    t81 = -t73 + q3*t77 + t18
-    del t18, t73
-    t82 = 5.01*t14 + t77
-    del t14, t77
-    t83 = -t78 + 5.01*t15
-    del t15
-    t84 = c2*t82 - s2*t83
-    del t82, t83
-    t85 = -0.154*t84 - c2*t80 - s2*t79
-    del t79, t80, t84
-    x34 = c6*c6 + s6*s6
-    del c6, s6
-    t86 = 0.0031302089524848 + 0.0137945836753456*x34
-    del x34
-    t87 = c5*t86
-    t88 = -s5*t86
-    x18 = 0.029187648*c5
-    t89 = -0.09936 + x18
-    t90 = 0.0142904 + 0.0007*s5*s5 + c5*t87
-    t91 = -s5*t87 + 0.0007*c5*s5
+    t53 = -0.00536544*t42 + 0.05832*t39 + 0.00454928*x18
+    del t39, t42, x18
+    t54 = -0.029187648*t40 + 0.0165247926278304*t44 + 0.0169247926278304*t26
+    del t26, t40, t44
+    t55 = -0.0165247926278304*t24 + 0.029187648*t46 + 0.0169247926278304*t38
+    del t24, t38, t46
+    t56 = t32*x2 + t33*x1 + t54
+    del t54
+    t57 = -x3 - 0.0004*t25
+    del t25
+    t58 = t33*x2 - t32*x1 + t55
+    del t32, t33, t55, x1, x2
+    t59 = t28*x5 - t47*x4
+    t60 = t28*x4 + t47*x5
+    del t28, t47
+    t61 = c5*t56 - s5*t57 + t52
+    del t52
+    t62 = 0.00536544*t41 + t58
+    t63 = -c5*t57 - s5*t56 + t53
+    del t53, t56, t57
+    t64 = -0.05832*t41 + t59
+    del t41, t59
+    t65 = -0.029187648*t48 - 0.05832*t18
+    del t18, t48
+    t66 = -0.05832*t43 + t60
+    del t43, t60
+    t67 = c4*t64 - s4*t65
+    t68 = c4*t65 + s4*t64
+    del t64, t65
+    t69 = 0.79531365*t35 + c4*t61 - s4*t62
+    del t35
+    t70 = -0.79531365*t34 + c4*t62 + s4*t61
+    del t34, t61, t62
+    t71 = t49 + t67
+    del t49, t67
+    t72 = t50 + t68
+    del t50, t68
+    t73 = t51 + t66
+    del t51, t66
+    t74 = 5.28821234962274*t6 + q3*t71 + t70
+    del t6, t70, t71
+    t75 = -t63 - 0.016*t5
+    del t5
+    t76 = -t69 - 2.63610617481137*t4 + q3*t72
+    del t4, t69
+    t77 = c2*t72 + s2*t73
+    del t72
+    t78 = -0.154*t77 - c2*t75 - s2*t74
+    del t74, t75, t77
+    t79 = c5*c5 - s5*s5
+    x6 = 0.0081123963139152*t79
+    del t79
+    t80 = 2.0*c5*s5
+    del c5, s5
+    x8 = 0.0081123963139152*t80
+    del t80
+    t81 = 0.0084123963139152 + x6
+    t82 = 0.0084123963139152 - x6
+    del x6
+    t83 = 0.00454928 + t81
+    del t81
+    x7 = 0.5*t83
+    del t83
+    t84 = 0.00454928 + t82
+    del t82
+    x13 = 0.5*t84
+    t85 = 0.05832*s4 + c4*x5
+    t86 = -0.05832*c4 + s4*x5
+    t87 = c4*c4 - s4*s4
+    t88 = 2.0*c4*s4
+    t89 = 0.0084623963139152 + x7
+    t90 = -0.0084623963139152 + x7
+    del x7
+    t91 = t87*t90
     del t87
-    t92 = 0.01014112 + t86
-    t93 = 0.00414928 + 0.0007*c5*c5 - s5*t88
-    del t88
-    x19 = 0.029187648*s5
-    t94 = 0.05832*s4 + c4*x19
-    t95 = -0.05832*c4 + 0.029187648*s4*s5
-    t96 = c4*t90
-    t97 = 0.00536544*s4 + c4*t91
-    t98 = -s4*t92
-    t99 = s4*t90
-    del t90
-    t100 = -0.00536544*c4 + s4*t91
-    del t91
-    t101 = c4*t92
-    del t92
-    t102 = -0.69595365 + t89
-    del t89
-    t103 = 2.62396505481137 + c4*t96 - s4*t98
-    t104 = c4*t98 + s4*t96
-    del t96, t98
-    t105 = 2.62396505481137 + c4*t101 + s4*t99
-    del t101, t99
-    t106 = 0.006 + t93
-    t107 = -t102 - 6.47*q3
-    t108 = -0.134125716 - t94
-    x20 = 6.47*q3*q3 + 2.0*q3*t102
-    del t102
-    t109 = 0.1115907600184656 + t105 + x20
-    del t105
-    t110 = -t100 + q3*t95
+    t92 = t88*t90
+    del t88, t90
+    t93 = 0.00536544*s4 - c4*x8
+    t94 = -0.00536544*c4 - s4*x8
+    del x8
+    t95 = t89 + t91
+    x9 = 0.5*t95
+    del t95
+    t96 = -t91 + t89
+    del t89, t91
+    x10 = 0.5*t96
+    del t96
+    t97 = -0.79531365 + x4
+    t98 = x10 + x9
+    t99 = -x10 + x9
+    del x10, x9
+    t100 = -t99 + t98
+    t101 = t98 + t99
+    del t98, t99
+    t102 = -t97 - 6.47*q3
+    x11 = 6.47*q3*q3 + t97*x0
+    del t97, x0
+    t103 = 2.63610617481137 + t100 + x11
     del t100
-    t111 = 0.1035907600184656 + t106
-    del t106
-    t112 = -q3*t94 + t97
-    del t97
-    t113 = 0.018 + t103 + x20
-    del t103, x20
-    t114 = -c2*t107 - s2*t95
-    del t107
-    t115 = -c2*t110 - s2*t109
-    del t109
-    x21 = s2*t110
-    del t110
-    t116 = -x21 - c2*t111
-    del t111
-    t117 = 0.6406929025 + 0.308*t108 - c2*t116 - s2*t115
-    del t108, t115, t116
-    t118 = -0.154*t114 + s2*t104 - c2*t112
-    del t104, t114
-    t119 = -0.99638*s2 + s2*t94
-    t120 = c2*t94
+    x12 = 0.5*t103
+    del t103
+    t104 = -t94 + q3*t86
     del t94
-    t121 = -0.154*t120 + c2*t93 + x21
-    del t120, x21
-    t122 = c4*x18
-    t123 = s4*x18
-    del x18
-    t124 = -s4*t86
-    t125 = c4*t86
-    t126 = q3*t122 + t125
-    del t122, t125
-    t127 = -t124 + q3*t123
-    del q3, t124
-    t128 = c2*t123 - s2*x19
-    del t123
-    t129 = -0.154*t128 - s2*t126
-    del t126, t128
-    x22 = 0.0003*s5
-    del s5
-    t130 = c4*x22
+    t105 = -q3*t85 + t93
+    del t93
+    t106 = 2.65210617481137 + t101 + x11
+    del t101, x11
+    t107 = -c2*t102 - s2*t86
+    del t102
+    t108 = c2*c2 - s2*s2
+    t109 = 2.0*c2*s2
+    t110 = x12 + x13
+    t111 = -x13 + x12
+    del x12, x13
+    t112 = t108*t111
+    del t108, t111
+    t113 = t104*t109
+    del t109
+    t114 = -t112 + t110 + t113
+    del t110, t112, t113
+    t115 = 0.7089729419904656 - 0.308*t85 + t114
+    del t114
+    t116 = -0.154*t107 + s2*t92 - c2*t105
+    del t107, t92
+    t117 = -0.99638*s2 + s2*t85
+    t118 = c2*t85
+    del t85
+    t119 = -0.154*t118 + c2*t84 + s2*t104
+    del t104, t118
+    t120 = c4*x4
+    t121 = s4*x4
+    del x4
+    t122 = 0.0169247926278304*c4 + q3*t120
+    del t120
+    t123 = 0.0169247926278304*s4 + q3*t121
+    del q3
+    t124 = c2*t121 - s2*x5
+    del t121
+    t125 = -0.154*t124 - s2*t122
+    del t122, t124
+    t126 = c4*x14
     del c4
-    t131 = s4*x22
-    del s4, x22
-    x23 = 0.0003*c5
-    del c5
-    t132 = c2*x23 - s2*t131
-    del c2, s2, t131
+    t127 = s4*x14
+    del s4, x14
+    t128 = c2*x15 - s2*t127
+    del c2, s2, t127
     qdd = np.empty(shape + (6,))
     M = np.empty(shape + (6, 6))
     h = np.empty(shape + (6,))
-    M[..., 0, 0] = t117
-    M[..., 0, 1] = t118
-    M[..., 0, 2] = t119
-    M[..., 0, 3] = t121
-    M[..., 0, 4] = t129
-    M[..., 0, 5] = t132
+    M[..., 0, 0] = t115
+    M[..., 0, 1] = t116
+    M[..., 0, 2] = t117
+    M[..., 0, 3] = t119
+    M[..., 0, 4] = t125
+    M[..., 0, 5] = t128
     M[..., 1, 0] = M[..., 0, 1]
-    M[..., 1, 1] = t113
-    M[..., 1, 2] = -t95
-    M[..., 1, 3] = -t112
-    M[..., 1, 4] = t127
-    M[..., 1, 5] = -t130
+    M[..., 1, 1] = t106
+    M[..., 1, 2] = -t86
+    M[..., 1, 3] = -t105
+    M[..., 1, 4] = t123
+    M[..., 1, 5] = -t126
     M[..., 2, 0] = M[..., 0, 2]
     M[..., 2, 1] = M[..., 1, 2]
     M[..., 2, 2] = 6.47
     M[..., 2, 3] = 0.0
-    M[..., 2, 4] = -x19
+    M[..., 2, 4] = -x5
     M[..., 2, 5] = 0.0
     M[..., 3, 0] = M[..., 0, 3]
     M[..., 3, 1] = M[..., 1, 3]
     M[..., 3, 2] = M[..., 2, 3]
-    M[..., 3, 3] = t93
+    M[..., 3, 3] = t84
     M[..., 3, 4] = 0.0
-    M[..., 3, 5] = x23
+    M[..., 3, 5] = x15
     M[..., 4, 0] = M[..., 0, 4]
     M[..., 4, 1] = M[..., 1, 4]
     M[..., 4, 2] = M[..., 2, 4]
     M[..., 4, 3] = M[..., 3, 4]
-    M[..., 4, 4] = t86
+    M[..., 4, 4] = 0.0169247926278304
     M[..., 4, 5] = 0.0
     M[..., 5, 0] = M[..., 0, 5]
     M[..., 5, 1] = M[..., 1, 5]
@@ -717,12 +637,12 @@ def forward_dynamics(q, qd, tau, params=None):
     M[..., 5, 3] = M[..., 3, 5]
     M[..., 5, 4] = M[..., 4, 5]
     M[..., 5, 5] = 0.0003
-    h[..., 0] = t85
-    h[..., 1] = t81
-    h[..., 2] = t78
-    h[..., 3] = t67
-    h[..., 4] = t59
-    h[..., 5] = -0.0003*t37
+    h[..., 0] = t78
+    h[..., 1] = t76
+    h[..., 2] = t73
+    h[..., 3] = t63
+    h[..., 4] = t58
+    h[..., 5] = x3
     d0 = M[..., 0, 0]
     r0 = 1.0/d0
     l1_0 = M[..., 0, 1]*r0
@@ -793,7 +713,7 @@ def forward_dynamics(q, qd, tau, params=None):
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     """Joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
 
-    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 219 mul, 165 add, 0 div, calls: cos 4, sin 4.
+    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 164 mul, 118 add, 0 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -823,6 +743,8 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     qdd4 = qdd[..., 3]
     qdd5 = qdd[..., 4]
     qdd6 = qdd[..., 5]
+    x2 = 2.0*qd3
+    del qd3
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -830,254 +752,211 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     s4 = np.sin(q4)
     del q4
     c5 = np.cos(q5)
+    x6 = 0.029187648*c5
     s5 = np.sin(q5)
     del q5
     c6 = np.cos(q6)
+    x3 = 0.0003*c6
     s6 = np.sin(q6)
     del q6
-    t0 = -qd1*s2
-    t1 = -qd1*c2
-    t2 = qd2*t1 - qdd1*s2
-    x0 = qd2*t0
-    x1 = qdd1*c2
-    t3 = -x0 - x1
-    t4 = -9.81*s2 - 0.154*x1
-    del x1
-    t5 = -9.81*c2 + 0.154*qdd1*s2
-    t6 = -0.154*qd1*qd1
+    x4 = 0.0003*s6
+    t0 = qd1*qd1
+    t1 = -qd1*s2
+    t2 = -qd1*c2
     del qd1
-    x18 = t3 + x0
-    t7 = -0.0267716*x18 + t4
-    del x18
-    x2 = qd2*t1
-    x19 = -x2 + t2
-    t8 = 0.0267716*x19 + t5
-    del x19
-    t9 = -0.082*x2 + 0.108*t2
-    t10 = 0.1*t3 + 0.09*x0
+    t3 = qd2*t2 - qdd1*s2
+    x0 = qd2*t1
+    x1 = qdd1*c2
+    t4 = -x0 - x1
+    t5 = -9.81*s2 - 0.154*x1
+    del x1
+    t6 = -9.81*c2 + 0.154*qdd1*s2
+    t7 = t1*t1
+    t8 = t1*t2
+    t9 = x0
     del x0
-    x3 = t0*t1
-    t11 = -0.008*x3 + 0.018*qdd2
-    x4 = 2.0*qd3
-    del qd3
-    t12 = -t6 + q3*t2 + q3*x2 + t0*x4
-    del t6
-    t13 = q3*qdd2 + qd2*x4 - q3*x3 + t4
-    del t4, x4
-    x5 = qd2*qd2
-    x6 = t0*t0
-    t14 = qdd3 - t5 - q3*x5 - q3*x6
-    del qdd3, t5
-    x20 = t2 + x2
-    t15 = -0.1637538*x20 + t12
-    del x20
-    x21 = -qdd2 + x3
-    t16 = 0.1637538*x21 + t13
-    del x21
-    x22 = x5 + x6
-    del x5, x6
-    t17 = 0.1637538*x22 + t14
-    del x22
-    t18 = -2.51*qdd2 + 2.504*x3
-    del x3
-    t19 = 2.51*t2 + 2.504*x2
-    del x2
-    t20 = s4*t0 - qd2*c4
-    t21 = qd2*s4 + c4*t0
-    del qd2, t0
-    t22 = qd4 - t1
-    del t1
-    t23 = qd4*t21 + s4*t2 - qdd2*c4
-    t24 = qdd2*s4 + c4*t2 - qd4*t20
-    del qd4, qdd2, t2
-    t25 = qdd4 - t3
-    del qdd4
-    t26 = c4*t12 + s4*t13
-    t27 = c4*t13 - s4*t12
-    del t12, t13
-    x7 = t20*t22
-    x8 = t20*t21
-    x23 = -x8 + t25
-    x24 = t24 + x7
-    t28 = -0.092*x24 + 0.054*x23 + t26
-    del x23, x24
-    x9 = t20*t20
-    x10 = -0.092*t21 + 0.054*t22
-    t29 = 0.092*t23 + 0.054*x9 + t22*x10 + t27
-    t30 = -0.054*t23 + 0.092*x9 - t21*x10 + t14
-    del x10, x9
-    x25 = t24 + x7
-    del x7
-    t31 = 0.001*x25
-    del x25
-    x26 = -x8 + t25
-    del x8
-    t32 = 0.001*x26
-    del x26
-    t33 = c5*t20 - s5*t22
-    t34 = -c5*t22 - s5*t20
-    del t20, t22
-    t35 = qd5 + t21
-    del t21
-    t36 = qd5*t34 + c5*t23 - s5*t25
-    t37 = -qd5*t33 - c5*t25 - s5*t23
-    del qd5, t25
-    t38 = qdd5 + t24
-    del qdd5, t24
-    t39 = c5*t26 - s5*t14
-    t40 = -c5*t14 - s5*t26
-    del t14, t26
-    x11 = 0.0143764*t34
-    t41 = 0.0143764*t38 - t33*x11 + t39
-    x27 = t33*t33 + t35*t35
-    t42 = 0.0143764*x27 + t40
-    del x27
-    t43 = -0.0143764*t36 - t35*x11 + t27
-    del x11
-    x12 = 0.0026*t34
-    t44 = 0.003*t36 + t35*x12
-    t45 = 0.003*t38 - t33*x12
-    del x12
-    t46 = c6*t33 + s6*t35
-    t47 = c6*t35 - s6*t33
-    del t33, t35
-    t48 = qd6 - t34
-    del t34
-    t49 = qd6*t47 + c6*t36 + s6*t38
-    t50 = c6*t38 - qd6*t46 - s6*t36
-    del qd6, t36, t38
-    t51 = qdd6 - t37
-    del qdd6
-    t52 = c6*t39 + s6*t27
-    t53 = c6*t27 - s6*t39
-    del t27, t39
-    x13 = 0.0394716*t48
-    t54 = 0.0394716*t50 + t46*x13 + t52
-    del t52
-    t55 = -0.0394716*t49 + t47*x13 + t53
-    del t53, x13
-    x28 = t46*t46 + t47*t47
-    t56 = -t40 - 0.0394716*x28
-    del t40, x28
-    x14 = 0.0127*t48
-    del t48
-    t57 = 0.013*t49 - t47*x14
-    del t47, t49
-    t58 = 0.013*t50 + t46*x14
-    del t46, t50, x14
-    t59 = -0.020130516*t55 + t57
-    del t57
-    t60 = 0.020130516*t54 + t58
-    del t58
-    x15 = 0.51*t55
-    del t55
-    x16 = 0.51*t54
-    del t54
-    t61 = c6*x16 - s6*x15
-    t62 = c6*x15 + s6*x16
-    del x15, x16
-    t63 = -0.009057132*t43 + c6*t59 - s6*t60 + t44
-    del t44
-    x17 = 0.0003*t51
-    del t51
-    t64 = -x17 + 0.0004*t37
-    del t37
-    t65 = 0.009057132*t41 + c6*t60 + s6*t59 + t45
-    del t45, t59, t60
-    t66 = 0.63*t41 + t61
-    del t41, t61
-    t67 = -0.51*t56 + 0.63*t42
-    del t42, t56
-    t68 = 0.63*t43 + t62
-    del t43, t62
-    t69 = c5*t66 - s5*t67
-    t70 = -c5*t67 - s5*t66
-    del t66, t67
-    t71 = -0.05832*t30 + 0.002*t23 + 0.09936*t29 + c5*t63 - s5*t64
-    del t23
-    t72 = -0.09936*t28 + t31 + t65
+    t10 = qd2*t2
+    t11 = qd2*qd2
+    t12 = -qdd2 + t8
+    t13 = -t11 - t7
+    del t11, t7
+    t14 = t10 + t3
+    t15 = 0.154*t0 + q3*t14 + t1*x2
+    del t0
+    t16 = qd2*x2 - q3*t12 + t5
+    del t5, x2
+    t17 = qdd3 - t6 + q3*t13
+    del qdd3, t6
+    t18 = s4*t1 - qd2*c4
+    t19 = qd2*s4 + c4*t1
+    del qd2, t1
+    t20 = qd4 - t2
+    del t2
+    t21 = qd4*t19 + s4*t3 - qdd2*c4
+    t22 = qdd2*s4 + c4*t3 - qd4*t18
+    del qd4
+    t23 = qdd4 - t4
+    del qdd4, t4
+    t24 = c4*t15 + s4*t16
+    t25 = c4*t16 - s4*t15
+    t26 = t18*t18
+    t27 = t18*t19
+    t28 = t18*t20
+    t29 = t19*t19
+    t30 = t19*t20
+    t31 = t20*t20
+    t32 = -t23 + t27
+    t33 = t22 + t28
+    del t28
+    t34 = -t26 - t31
     del t31
-    t73 = 0.05832*t28 - c5*t64 - s5*t63 + t32
-    del t32, t63, t64
-    t74 = 1.08*t28 + t69
-    del t28, t69
-    t75 = 1.08*t29 + t68
-    del t29, t68
-    t76 = 1.08*t30 + t70
-    del t30, t70
-    t77 = c4*t74 - s4*t75
-    t78 = c4*t75 + s4*t74
-    del t74, t75
-    t79 = 0.69595365*t16 + c4*t71 - s4*t72 + t18
-    del t18
-    t80 = -0.69595365*t15 + c4*t72 + s4*t71 + t19
-    del t19, t71, t72
-    t81 = -0.006*t3 + t73
-    del t3
-    t82 = 4.25*t15 + t77
-    del t15, t77
-    t83 = 4.25*t16 + t78
-    del t16, t78
-    t84 = 4.25*t17 + t76
-    del t17, t76
-    t85 = 0.134125716*t8 + q3*t82 + t80 + t9
-    del t80, t82, t9
-    t86 = -t81 - 0.134125716*t7 + t10
-    del t10, t81
-    t87 = -t79 + q3*t83 + t11
-    del t11, t79
-    t88 = 5.01*t7 + t83
-    del t7, t83
-    t89 = -t84 + 5.01*t8
-    del t8
-    t90 = c2*t88 - s2*t89
-    del t88, t89
-    t91 = -0.154*t90 + 0.3684332225*qdd1 - c2*t86 - s2*t85
-    del qdd1, t85, t86, t90
-    t92 = f_tip3 - 0.263*f_tip1
+    t35 = t21 + t30
+    t36 = -t26 - t29
+    del t26, t29
+    t37 = c5*t18 - s5*t20
+    t38 = -c5*t20 - s5*t18
+    del t18, t20
+    t39 = qd5 + t19
+    del t19
+    t40 = qd5*t38 + c5*t21 - s5*t23
+    t41 = -qd5*t37 - c5*t23 - s5*t21
+    del qd5
+    t42 = qdd5 + t22
+    del qdd5, t22
+    t43 = c5*t24 - s5*t17
+    t44 = t37*t37
+    t45 = t37*t38
+    t46 = t37*t39
+    t47 = t38*t39
+    t48 = t39*t39
+    t49 = -t42 + t45
+    t50 = -t44 - t48
+    del t44, t48
+    t51 = t40 + t47
+    t52 = c6*t37 + s6*t39
+    t53 = c6*t39 - s6*t37
+    del t37, t39
+    t54 = qd6 - t38
+    del qd6, t38
+    t55 = qdd6 - t41
+    del qdd6, t41
+    x5 = 0.0003*t55
+    del t55
+    t56 = t52*t54
+    del t52
+    t57 = t53*t54
+    del t53, t54
+    t58 = 2.63610617481137*t3 + 2.65210617481137*t10
+    del t10, t3
+    t59 = -2.63610617481137*t8 + 2.65210617481137*qdd2
+    del qdd2, t8
+    t60 = -0.79531365*t14 + 6.47*t15
+    del t14
+    t61 = 6.47*t16 + 0.79531365*t12
+    del t12
+    t62 = -0.79531365*t13 + 6.47*t17
+    del t13
+    x7 = t21 + t30
+    del t21, t30
+    x8 = -t34 + t36
+    del t36
+    t63 = -0.05832*t17 + 0.00536544*x8 + 0.00454928*x7
+    del t17, x7, x8
+    x9 = -t27 + t23
+    del t23, t27
+    t64 = -0.00536544*t33 + 0.05832*t24 + 0.00454928*x9
+    del t24, t33, x9
+    t65 = -0.029187648*t25 + 0.0165247926278304*t40 + 0.0169247926278304*t47
+    del t25, t40, t47
+    t66 = -0.0165247926278304*t45 + 0.029187648*t43 + 0.0169247926278304*t42
+    del t42, t43, t45
+    t67 = t56*x4 + t57*x3 + t65
+    del t65
+    t68 = -x5 - 0.0004*t46
+    del t46
+    t69 = t57*x4 - t56*x3 + t66
+    del t56, t57, t66, x3, x4
+    t70 = -t49*x6 + 0.029187648*s5*t50
+    t71 = t50*x6 + 0.029187648*s5*t49
+    del t49, t50, x6
+    t72 = c5*t67 - s5*t68 + t63
+    del t63
+    t73 = 0.00536544*t32 + t69
+    t74 = -c5*t68 - s5*t67 + t64
+    del t64, t67, t68
+    t75 = -0.05832*t32 + t70
+    del t32, t70
+    t76 = -0.029187648*t51 - 0.05832*t34
+    del t34, t51
+    t77 = -0.05832*t35 + t71
+    del t35, t71
+    t78 = c4*t75 - s4*t76
+    t79 = c4*t76 + s4*t75
+    del t75, t76
+    t80 = 0.79531365*t16 + c4*t72 - s4*t73
+    del t16
+    t81 = -0.79531365*t15 + c4*t73 + s4*t72
+    del t15, t72, t73
+    t82 = t60 + t78
+    del t60, t78
+    t83 = t61 + t79
+    del t61, t79
+    t84 = t62 + t77
+    del t62, t77
+    t85 = q3*t82 + t58 + t81
+    del t58, t81, t82
+    t86 = -t74 - 0.016*t9
+    del t9
+    t87 = -t80 + q3*t83 + t59
+    del t59, t80
+    t88 = c2*t83 + s2*t84
+    del t83
+    t89 = -0.154*t88 + 0.5555304219904657*qdd1 - c2*t86 - s2*t85
+    del qdd1, t85, t86, t88
+    t90 = f_tip3 - 0.263*f_tip1
     del f_tip3
-    t93 = f_tip4 + 0.263*f_tip0
+    t91 = f_tip4 + 0.263*f_tip0
     del f_tip4
-    t94 = f_tip0*c6 - f_tip1*s6
-    t95 = f_tip0*s6 + f_tip1*c6
+    t92 = f_tip0*c6 - f_tip1*s6
+    t93 = f_tip0*s6 + f_tip1*c6
     del f_tip0, f_tip1
-    t96 = c6*t92 - s6*t93
-    t97 = c6*t93 + s6*t92
-    del c6, s6, t92, t93
-    t98 = f_tip2*s5 + c5*t94
-    t99 = f_tip2*c5 - s5*t94
-    del f_tip2, t94
-    t100 = f_tip5*s5 + c5*t96
-    t101 = f_tip5*c5 - s5*t96
-    del c5, s5, t96
+    t94 = c6*t90 - s6*t91
+    t95 = c6*t91 + s6*t90
+    del c6, s6, t90, t91
+    t96 = f_tip2*s5 + c5*t92
+    t97 = f_tip2*c5 - s5*t92
+    del f_tip2, t92
+    t98 = f_tip5*s5 + c5*t94
+    t99 = f_tip5*c5 - s5*t94
+    del c5, s5, t94
+    t100 = c4*t96 - s4*t93
+    t101 = c4*t93 + s4*t96
+    del t93, t96
     t102 = c4*t98 - s4*t95
     t103 = c4*t95 + s4*t98
-    del t95, t98
-    t104 = c4*t100 - s4*t97
-    t105 = c4*t97 + s4*t100
-    del c4, s4, t100
-    t106 = q3*t102 + t105
-    del t102, t105
-    t107 = -t104 + q3*t103
-    del q3, t104
-    t108 = c2*t103 + s2*t99
-    del t103
-    t109 = -0.154*t108 + c2*t101 - s2*t106
-    del c2, s2, t106, t108
+    del c4, s4, t98
+    t104 = q3*t100 + t103
+    del t100, t103
+    t105 = -t102 + q3*t101
+    del q3, t102
+    t106 = c2*t101 + s2*t97
+    del t101
+    t107 = -0.154*t106 + c2*t99 - s2*t104
+    del c2, s2, t104, t106
     tau = np.empty(shape + (6,))
-    tau[..., 0] = t109 + t91
-    tau[..., 1] = t107 + t87
-    tau[..., 2] = t84 + t99
-    tau[..., 3] = t101 + t73
-    tau[..., 4] = t65 + t97
-    tau[..., 5] = f_tip5 + x17
+    tau[..., 0] = t107 + t89
+    tau[..., 1] = t105 + t87
+    tau[..., 2] = t84 + t97
+    tau[..., 3] = t74 + t99
+    tau[..., 4] = t69 + t95
+    tau[..., 5] = f_tip5 + x5
     return tau
 
 
 def mass_matrix(q, params=None):
     """Mass matrix M(q), n x n, symmetric positive definite.
 
-    (6.59)-(6.60); 75 mul, 46 add, 0 div, calls: cos 4, sin 4.
+    (6.59)-(6.60); 68 mul, 45 add, 0 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -1085,7 +964,6 @@ def mass_matrix(q, params=None):
     q3 = q[..., 2]
     q4 = q[..., 3]
     q5 = q[..., 4]
-    q6 = q[..., 5]
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -1093,112 +971,122 @@ def mass_matrix(q, params=None):
     s4 = np.sin(q4)
     del q4
     c5 = np.cos(q5)
+    x4 = 0.029187648*c5
+    x11 = 0.0003*c5
     s5 = np.sin(q5)
     del q5
-    c6 = np.cos(q6)
-    s6 = np.sin(q6)
-    del q6
-    x6 = c6*c6 + s6*s6
-    del c6, s6
-    t0 = 0.0031302089524848 + 0.0137945836753456*x6
-    del x6
-    t1 = c5*t0
-    t2 = -s5*t0
-    x0 = 0.029187648*c5
-    t3 = -0.09936 + x0
-    t4 = 0.0142904 + 0.0007*s5*s5 + c5*t1
-    t5 = -s5*t1 + 0.0007*c5*s5
-    del t1
-    t6 = 0.01014112 + t0
-    t7 = 0.00414928 + 0.0007*c5*c5 - s5*t2
-    del t2
     x1 = 0.029187648*s5
-    t8 = 0.05832*s4 + c4*x1
-    t9 = -0.05832*c4 + 0.029187648*s4*s5
-    t10 = c4*t4
-    t11 = 0.00536544*s4 + c4*t5
-    t12 = -s4*t6
-    t13 = s4*t4
-    del t4
-    t14 = -0.00536544*c4 + s4*t5
-    del t5
-    t15 = c4*t6
-    del t6
-    t16 = -0.69595365 + t3
-    del t3
-    t17 = 2.62396505481137 + c4*t10 - s4*t12
-    t18 = c4*t12 + s4*t10
-    del t10, t12
-    t19 = 2.62396505481137 + c4*t15 + s4*t13
-    del t13, t15
-    t20 = 0.006 + t7
-    t21 = -t16 - 6.47*q3
-    t22 = -0.134125716 - t8
-    x2 = 6.47*q3*q3 + 2.0*q3*t16
-    del t16
-    t23 = 0.1115907600184656 + t19 + x2
-    del t19
-    t24 = -t14 + q3*t9
-    del t14
-    t25 = 0.1035907600184656 + t20
-    del t20
-    t26 = -q3*t8 + t11
-    del t11
-    t27 = 0.018 + t17 + x2
-    del t17, x2
-    t28 = -c2*t21 - s2*t9
-    del t21
-    t29 = -c2*t24 - s2*t23
-    del t23
-    x3 = s2*t24
-    del t24
-    t30 = -x3 - c2*t25
-    del t25
-    t31 = 0.6406929025 + 0.308*t22 - c2*t30 - s2*t29
-    del t22, t29, t30
-    t32 = -0.154*t28 + s2*t18 - c2*t26
-    del t18, t28
-    t33 = -0.99638*s2 + s2*t8
-    t34 = c2*t8
-    del t8
-    t35 = -0.154*t34 + c2*t7 + x3
-    del t34, x3
-    t36 = c4*x0
-    t37 = s4*x0
+    x10 = 0.0003*s5
+    t0 = c5*c5 - s5*s5
+    x0 = 0.0081123963139152*t0
+    del t0
+    t1 = 2.0*c5*s5
+    del c5, s5
+    x3 = 0.0081123963139152*t1
+    del t1
+    t2 = 0.0084123963139152 + x0
+    t3 = 0.0084123963139152 - x0
     del x0
-    t38 = -s4*t0
-    t39 = c4*t0
-    t40 = q3*t36 + t39
-    del t36, t39
-    t41 = -t38 + q3*t37
-    del q3, t38
-    t42 = c2*t37 - s2*x1
-    del t37
-    t43 = -0.154*t42 - s2*t40
-    del t40, t42
-    x4 = 0.0003*s5
-    del s5
-    t44 = c4*x4
+    t4 = 0.00454928 + t2
+    del t2
+    x2 = 0.5*t4
+    del t4
+    t5 = 0.00454928 + t3
+    del t3
+    x9 = 0.5*t5
+    t6 = 0.05832*s4 + c4*x1
+    t7 = -0.05832*c4 + s4*x1
+    t8 = c4*c4 - s4*s4
+    t9 = 2.0*c4*s4
+    t10 = 0.0084623963139152 + x2
+    t11 = -0.0084623963139152 + x2
+    del x2
+    t12 = t11*t8
+    del t8
+    t13 = t11*t9
+    del t11, t9
+    t14 = 0.00536544*s4 - c4*x3
+    t15 = -0.00536544*c4 - s4*x3
+    del x3
+    t16 = t10 + t12
+    x5 = 0.5*t16
+    del t16
+    t17 = -t12 + t10
+    del t10, t12
+    x6 = 0.5*t17
+    del t17
+    t18 = -0.79531365 + x4
+    t19 = x5 + x6
+    t20 = -x6 + x5
+    del x5, x6
+    t21 = -t20 + t19
+    t22 = t19 + t20
+    del t19, t20
+    t23 = -t18 - 6.47*q3
+    x7 = 6.47*q3*q3 + 2.0*q3*t18
+    del t18
+    t24 = 2.63610617481137 + t21 + x7
+    del t21
+    x8 = 0.5*t24
+    del t24
+    t25 = -t15 + q3*t7
+    del t15
+    t26 = -q3*t6 + t14
+    del t14
+    t27 = 2.65210617481137 + t22 + x7
+    del t22, x7
+    t28 = -c2*t23 - s2*t7
+    del t23
+    t29 = c2*c2 - s2*s2
+    t30 = 2.0*c2*s2
+    t31 = x8 + x9
+    t32 = -x9 + x8
+    del x8, x9
+    t33 = t29*t32
+    del t29, t32
+    t34 = t25*t30
+    del t30
+    t35 = -t33 + t31 + t34
+    del t31, t33, t34
+    t36 = 0.7089729419904656 - 0.308*t6 + t35
+    del t35
+    t37 = -0.154*t28 + s2*t13 - c2*t26
+    del t13, t28
+    t38 = -0.99638*s2 + s2*t6
+    t39 = c2*t6
+    del t6
+    t40 = -0.154*t39 + c2*t5 + s2*t25
+    del t25, t39
+    t41 = c4*x4
+    t42 = s4*x4
+    del x4
+    t43 = 0.0169247926278304*c4 + q3*t41
+    del t41
+    t44 = 0.0169247926278304*s4 + q3*t42
+    del q3
+    t45 = c2*t42 - s2*x1
+    del t42
+    t46 = -0.154*t45 - s2*t43
+    del t43, t45
+    t47 = c4*x10
     del c4
-    t45 = s4*x4
-    del s4, x4
-    x5 = 0.0003*c5
-    del c5
-    t46 = c2*x5 - s2*t45
-    del c2, s2, t45
+    t48 = s4*x10
+    del s4, x10
+    t49 = c2*x11 - s2*t48
+    del c2, s2, t48
     M = np.empty(shape + (6, 6))
-    M[..., 0, 0] = t31
-    M[..., 0, 1] = t32
-    M[..., 0, 2] = t33
-    M[..., 0, 3] = t35
-    M[..., 0, 4] = t43
-    M[..., 0, 5] = t46
+    M[..., 0, 0] = t36
+    M[..., 0, 1] = t37
+    M[..., 0, 2] = t38
+    M[..., 0, 3] = t40
+    M[..., 0, 4] = t46
+    M[..., 0, 5] = t49
     M[..., 1, 0] = M[..., 0, 1]
     M[..., 1, 1] = t27
-    M[..., 1, 2] = -t9
+    M[..., 1, 2] = -t7
     M[..., 1, 3] = -t26
-    M[..., 1, 4] = t41
-    M[..., 1, 5] = -t44
+    M[..., 1, 4] = t44
+    M[..., 1, 5] = -t47
     M[..., 2, 0] = M[..., 0, 2]
     M[..., 2, 1] = M[..., 1, 2]
     M[..., 2, 2] = 6.47
@@ -1208,14 +1096,14 @@ def mass_matrix(q, params=None):
     M[..., 3, 0] = M[..., 0, 3]
     M[..., 3, 1] = M[..., 1, 3]
     M[..., 3, 2] = M[..., 2, 3]
-    M[..., 3, 3] = t7
+    M[..., 3, 3] = t5
     M[..., 3, 4] = 0.0
-    M[..., 3, 5] = x5
+    M[..., 3, 5] = x11
     M[..., 4, 0] = M[..., 0, 4]
     M[..., 4, 1] = M[..., 1, 4]
     M[..., 4, 2] = M[..., 2, 4]
     M[..., 4, 3] = M[..., 3, 4]
-    M[..., 4, 4] = t0
+    M[..., 4, 4] = 0.0169247926278304
     M[..., 4, 5] = 0.0
     M[..., 5, 0] = M[..., 0, 5]
     M[..., 5, 1] = M[..., 1, 5]
@@ -1229,7 +1117,7 @@ def mass_matrix(q, params=None):
 def dynamics_terms(q, qd, params=None):
     """Mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
 
-    (6.59), (6.114); 250 mul, 170 add, 0 div, calls: cos 4, sin 4.
+    (6.59), (6.114); 186 mul, 123 add, 0 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -1245,6 +1133,7 @@ def dynamics_terms(q, qd, params=None):
     qd4 = qd[..., 3]
     qd5 = qd[..., 4]
     qd6 = qd[..., 5]
+    x0 = 2.0*q3
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -1252,315 +1141,275 @@ def dynamics_terms(q, qd, params=None):
     s4 = np.sin(q4)
     del q4
     c5 = np.cos(q5)
+    x4 = 0.029187648*c5
+    x15 = 0.0003*c5
     s5 = np.sin(q5)
     del q5
+    x5 = 0.029187648*s5
+    x14 = 0.0003*s5
     c6 = np.cos(q6)
+    x1 = 0.0003*c6
     s6 = np.sin(q6)
     del q6
-    t0 = -qd1*s2
-    t1 = -qd1*c2
-    t2 = -0.154*qd1*qd1
+    x2 = 0.0003*s6
+    t0 = qd1*qd1
+    t1 = -qd1*s2
+    t2 = -qd1*c2
     del qd1
-    t3 = s4*t0 - qd2*c4
-    t4 = qd2*s4 + c4*t0
-    t5 = qd4 - t1
-    t6 = c5*t3 - s5*t5
-    t7 = -c5*t5 - s5*t3
-    t8 = qd5 + t4
-    t9 = c6*t6 + s6*t8
-    t10 = c6*t8 - s6*t6
-    t11 = qd6 - t7
-    x0 = qd2*t1
-    t12 = x0
-    x1 = qd2*t0
-    t13 = -x1
-    x2 = 9.81*s2
-    x24 = t13 + x1
-    t14 = -x2 - 0.0267716*x24
-    del x24
-    x3 = 9.81*c2
-    x25 = -x0 + t12
-    t15 = -x3 + 0.0267716*x25
-    del x25
-    t16 = -0.082*x0 + 0.108*t12
-    t17 = 0.1*t13 + 0.09*x1
-    del x1
-    x4 = t0*t1
-    del t1
-    t18 = -0.008*x4
-    t19 = -t2 + q3*t12 + q3*x0 + 2.0*qd3*t0
+    t3 = t1*t1
+    t4 = t1*t2
+    t5 = qd2*t1
+    t6 = qd2*t2
+    t7 = qd2*qd2
+    t8 = -t3 - t7
+    del t3, t7
+    t9 = s4*t1 - qd2*c4
+    t10 = qd2*s4 + c4*t1
+    t11 = qd4 - t2
     del t2
-    t20 = -x2 - q3*x4 + 2.0*qd2*qd3
-    del qd3, x2
-    x5 = qd2*qd2
-    del qd2
-    x6 = t0*t0
-    del t0
-    t21 = -q3*x5 - q3*x6 + x3
-    del x3
-    x26 = t12 + x0
-    t22 = -0.1637538*x26 + t19
-    del x26
-    t23 = 0.1637538*x4 + t20
-    x27 = x5 + x6
-    del x5, x6
-    t24 = 0.1637538*x27 + t21
-    del x27
-    t25 = 2.504*x4
-    del x4
-    t26 = 2.51*t12 + 2.504*x0
-    del x0
-    t27 = qd4*t4 + s4*t12
-    t28 = c4*t12 - qd4*t3
-    del qd4, t12
-    t29 = c4*t19 + s4*t20
-    t30 = c4*t20 - s4*t19
-    del t19, t20
-    x7 = t3*t5
-    x8 = t3*t4
-    x28 = t13 + x8
-    x29 = t28 + x7
-    t31 = -0.054*x28 - 0.092*x29 + t29
-    del x28, x29
-    x9 = t3*t3
-    del t3
-    x10 = -0.092*t4 + 0.054*t5
-    t32 = 0.092*t27 + 0.054*x9 + t5*x10 + t30
-    del t5
-    t33 = -0.054*t27 + 0.092*x9 - t4*x10 + t21
-    del t4, x10, x9
-    x30 = t28 + x7
-    del x7
-    t34 = 0.001*x30
-    del x30
-    x31 = t13 + x8
-    del x8
-    t35 = -0.001*x31
-    del x31
-    t36 = qd5*t7 + c5*t27 + s5*t13
-    t37 = c5*t13 - qd5*t6 - s5*t27
-    del qd5
-    t38 = c5*t29 - s5*t21
-    t39 = -c5*t21 - s5*t29
-    del t21, t29
-    x11 = 0.0143764*t7
-    t40 = 0.0143764*t28 - t6*x11 + t38
-    x32 = t6*t6 + t8*t8
-    t41 = 0.0143764*x32 + t39
-    del x32
-    t42 = -0.0143764*t36 - t8*x11 + t30
-    del x11
-    x12 = 0.0026*t7
-    del t7
-    t43 = 0.003*t36 + t8*x12
-    del t8
-    t44 = 0.003*t28 - t6*x12
-    del t6, x12
-    t45 = qd6*t10 + c6*t36 + s6*t28
-    t46 = c6*t28 - qd6*t9 - s6*t36
-    del qd6, t28, t36
-    t47 = c6*t38 + s6*t30
-    t48 = c6*t30 - s6*t38
-    del t30, t38
-    x13 = 0.0394716*t11
-    t49 = 0.0394716*t46 + t9*x13 + t47
-    del t47
-    t50 = -0.0394716*t45 + t10*x13 + t48
-    del t48, x13
-    x33 = t10*t10 + t9*t9
-    t51 = -t39 - 0.0394716*x33
-    del t39, x33
-    x14 = 0.0127*t11
+    t12 = t9*t9
+    t13 = t10*t9
+    t14 = t11*t9
+    t15 = t10*t10
+    t16 = t10*t11
+    t17 = t11*t11
+    t18 = -t12 - t17
+    del t17
+    t19 = -t12 - t15
+    del t12, t15
+    t20 = c5*t9 - s5*t11
+    t21 = -c5*t11 - s5*t9
     del t11
-    t52 = 0.013*t45 - t10*x14
-    del t10, t45
-    t53 = 0.013*t46 + t9*x14
-    del t46, t9, x14
-    t54 = -0.020130516*t50 + t52
-    del t52
-    t55 = 0.020130516*t49 + t53
-    del t53
-    x15 = 0.51*t50
-    del t50
-    x16 = 0.51*t49
-    del t49
-    t56 = c6*x16 - s6*x15
-    t57 = c6*x15 + s6*x16
-    del x15, x16
-    t58 = -0.009057132*t42 + c6*t54 - s6*t55 + t43
-    del t43
-    t59 = 0.009057132*t40 + c6*t55 + s6*t54 + t44
-    del t44, t54, t55
-    t60 = 0.63*t40 + t56
-    del t40, t56
-    t61 = -0.51*t51 + 0.63*t41
-    del t41, t51
-    t62 = 0.63*t42 + t57
-    del t42, t57
-    t63 = c5*t60 - s5*t61
-    t64 = -c5*t61 - s5*t60
-    del t60, t61
-    x17 = 0.0007*t37
-    t65 = -0.05832*t33 + 0.002*t27 + 0.09936*t32 + c5*t58 - s5*x17
-    del t27
-    t66 = -0.09936*t31 + t34 + t59
-    del t34
-    t67 = 0.05832*t31 - c5*x17 - s5*t58 + t35
-    del t35, t58, x17
-    t68 = 1.08*t31 + t63
-    del t31, t63
-    t69 = 1.08*t32 + t62
-    del t32, t62
-    t70 = 1.08*t33 + t64
-    del t33, t64
-    t71 = c4*t68 - s4*t69
-    t72 = c4*t69 + s4*t68
-    del t68, t69
-    t73 = 0.69595365*t23 + c4*t65 - s4*t66 + t25
-    del t25
-    t74 = -0.69595365*t22 + c4*t66 + s4*t65 + t26
-    del t26, t65, t66
-    t75 = -0.006*t13 + t67
+    t22 = qd5 + t10
+    t23 = t20*t20
+    t24 = t20*t21
+    t25 = t20*t22
+    t26 = t21*t22
+    t27 = t22*t22
+    t28 = -t23 - t27
+    del t23, t27
+    t29 = c6*t20 + s6*t22
+    t30 = c6*t22 - s6*t20
+    del c6, s6, t22
+    t31 = qd6 - t21
+    del qd6
+    t32 = t29*t31
+    del t29
+    t33 = t30*t31
+    del t30, t31
+    t34 = 0.154*t0 + t6*x0 + 2.0*qd3*t1
+    del t0, t1
+    t35 = -9.81*s2 - q3*t4 + 2.0*qd2*qd3
+    del qd2, qd3
+    t36 = 9.81*c2 + q3*t8
+    t37 = qd4*t10 + s4*t6
+    del t10
+    t38 = c4*t6 - qd4*t9
+    del qd4, t9
+    t39 = c4*t34 + s4*t35
+    t40 = c4*t35 - s4*t34
+    t41 = -t5 + t13
+    t42 = t14 + t38
+    del t14
+    t43 = t16 + t37
+    t44 = qd5*t21 + c5*t37 - s5*t5
+    del t21
+    t45 = -qd5*t20 - c5*t5 - s5*t37
+    del qd5, t20
+    x3 = -0.0003*t45
+    del t45
+    t46 = c5*t39 - s5*t36
+    t47 = -t38 + t24
+    t48 = t26 + t44
+    t49 = -1.5906273*t6 + 6.47*t34
+    t50 = 6.47*t35 + 0.79531365*t4
+    t51 = -0.79531365*t8 + 6.47*t36
+    del t8
+    x16 = t16 + t37
+    del t16, t37
+    x17 = -t18 + t19
+    del t19
+    t52 = -0.05832*t36 + 0.00536544*x17 + 0.00454928*x16
+    del t36, x16, x17
+    x18 = -t13 + t5
     del t13
-    t76 = 4.25*t22 + t71
-    del t22, t71
-    t77 = 4.25*t23 + t72
-    del t23, t72
-    t78 = 4.25*t24 + t70
-    del t24, t70
-    t79 = 0.134125716*t15 + q3*t76 + t16 + t74
-    del t16, t74, t76
-    t80 = -t75 - 0.134125716*t14 + t17
-    del t17, t75
-    t81 = -t73 + q3*t77 + t18
-    del t18, t73
-    t82 = 5.01*t14 + t77
-    del t14, t77
-    t83 = -t78 + 5.01*t15
-    del t15
-    t84 = c2*t82 - s2*t83
-    del t82, t83
-    t85 = -0.154*t84 - c2*t80 - s2*t79
-    del t79, t80, t84
-    x34 = c6*c6 + s6*s6
-    del c6, s6
-    t86 = 0.0031302089524848 + 0.0137945836753456*x34
-    del x34
-    t87 = c5*t86
-    t88 = -s5*t86
-    x18 = 0.029187648*c5
-    t89 = -0.09936 + x18
-    t90 = 0.0142904 + 0.0007*s5*s5 + c5*t87
-    t91 = -s5*t87 + 0.0007*c5*s5
+    t53 = -0.00536544*t42 + 0.05832*t39 + 0.00454928*x18
+    del t39, t42, x18
+    t54 = -0.029187648*t40 + 0.0165247926278304*t44 + 0.0169247926278304*t26
+    del t26, t40, t44
+    t55 = -0.0165247926278304*t24 + 0.029187648*t46 + 0.0169247926278304*t38
+    del t24, t38, t46
+    t56 = t32*x2 + t33*x1 + t54
+    del t54
+    t57 = -x3 - 0.0004*t25
+    del t25
+    t58 = t33*x2 - t32*x1 + t55
+    del t32, t33, t55, x1, x2
+    t59 = t28*x5 - t47*x4
+    t60 = t28*x4 + t47*x5
+    del t28, t47
+    t61 = c5*t56 - s5*t57 + t52
+    del t52
+    t62 = 0.00536544*t41 + t58
+    t63 = -c5*t57 - s5*t56 + t53
+    del t53, t56, t57
+    t64 = -0.05832*t41 + t59
+    del t41, t59
+    t65 = -0.029187648*t48 - 0.05832*t18
+    del t18, t48
+    t66 = -0.05832*t43 + t60
+    del t43, t60
+    t67 = c4*t64 - s4*t65
+    t68 = c4*t65 + s4*t64
+    del t64, t65
+    t69 = 0.79531365*t35 + c4*t61 - s4*t62
+    del t35
+    t70 = -0.79531365*t34 + c4*t62 + s4*t61
+    del t34, t61, t62
+    t71 = t49 + t67
+    del t49, t67
+    t72 = t50 + t68
+    del t50, t68
+    t73 = t51 + t66
+    del t51, t66
+    t74 = 5.28821234962274*t6 + q3*t71 + t70
+    del t6, t70, t71
+    t75 = -t63 - 0.016*t5
+    del t5
+    t76 = -t69 - 2.63610617481137*t4 + q3*t72
+    del t4, t69
+    t77 = c2*t72 + s2*t73
+    del t72
+    t78 = -0.154*t77 - c2*t75 - s2*t74
+    del t74, t75, t77
+    t79 = c5*c5 - s5*s5
+    x6 = 0.0081123963139152*t79
+    del t79
+    t80 = 2.0*c5*s5
+    del c5, s5
+    x8 = 0.0081123963139152*t80
+    del t80
+    t81 = 0.0084123963139152 + x6
+    t82 = 0.0084123963139152 - x6
+    del x6
+    t83 = 0.00454928 + t81
+    del t81
+    x7 = 0.5*t83
+    del t83
+    t84 = 0.00454928 + t82
+    del t82
+    x13 = 0.5*t84
+    t85 = 0.05832*s4 + c4*x5
+    t86 = -0.05832*c4 + s4*x5
+    t87 = c4*c4 - s4*s4
+    t88 = 2.0*c4*s4
+    t89 = 0.0084623963139152 + x7
+    t90 = -0.0084623963139152 + x7
+    del x7
+    t91 = t87*t90
     del t87
-    t92 = 0.01014112 + t86
-    t93 = 0.00414928 + 0.0007*c5*c5 - s5*t88
-    del t88
-    x19 = 0.029187648*s5
-    t94 = 0.05832*s4 + c4*x19
-    t95 = -0.05832*c4 + 0.029187648*s4*s5
-    t96 = c4*t90
-    t97 = 0.00536544*s4 + c4*t91
-    t98 = -s4*t92
-    t99 = s4*t90
-    del t90
-    t100 = -0.00536544*c4 + s4*t91
-    del t91
-    t101 = c4*t92
-    del t92
-    t102 = -0.69595365 + t89
-    del t89
-    t103 = 2.62396505481137 + c4*t96 - s4*t98
-    t104 = c4*t98 + s4*t96
-    del t96, t98
-    t105 = 2.62396505481137 + c4*t101 + s4*t99
-    del t101, t99
-    t106 = 0.006 + t93
-    t107 = -t102 - 6.47*q3
-    t108 = -0.134125716 - t94
-    x20 = 6.47*q3*q3 + 2.0*q3*t102
-    del t102
-    t109 = 0.1115907600184656 + t105 + x20
-    del t105
-    t110 = -t100 + q3*t95
+    t92 = t88*t90
+    del t88, t90
+    t93 = 0.00536544*s4 - c4*x8
+    t94 = -0.00536544*c4 - s4*x8
+    del x8
+    t95 = t89 + t91
+    x9 = 0.5*t95
+    del t95
+    t96 = -t91 + t89
+    del t89, t91
+    x10 = 0.5*t96
+    del t96
+    t97 = -0.79531365 + x4
+    t98 = x10 + x9
+    t99 = -x10 + x9
+    del x10, x9
+    t100 = -t99 + t98
+    t101 = t98 + t99
+    del t98, t99
+    t102 = -t97 - 6.47*q3
+    x11 = 6.47*q3*q3 + t97*x0
+    del t97, x0
+    t103 = 2.63610617481137 + t100 + x11
     del t100
-    t111 = 0.1035907600184656 + t106
-    del t106
-    t112 = -q3*t94 + t97
-    del t97
-    t113 = 0.018 + t103 + x20
-    del t103, x20
-    t114 = -c2*t107 - s2*t95
-    del t107
-    t115 = -c2*t110 - s2*t109
-    del t109
-    x21 = s2*t110
-    del t110
-    t116 = -x21 - c2*t111
-    del t111
-    t117 = 0.6406929025 + 0.308*t108 - c2*t116 - s2*t115
-    del t108, t115, t116
-    t118 = -0.154*t114 + s2*t104 - c2*t112
-    del t104, t114
-    t119 = -0.99638*s2 + s2*t94
-    t120 = c2*t94
+    x12 = 0.5*t103
+    del t103
+    t104 = -t94 + q3*t86
     del t94
-    t121 = -0.154*t120 + c2*t93 + x21
-    del t120, x21
-    t122 = c4*x18
-    t123 = s4*x18
-    del x18
-    t124 = -s4*t86
-    t125 = c4*t86
-    t126 = q3*t122 + t125
-    del t122, t125
-    t127 = -t124 + q3*t123
-    del q3, t124
-    t128 = c2*t123 - s2*x19
-    del t123
-    t129 = -0.154*t128 - s2*t126
-    del t126, t128
-    x22 = 0.0003*s5
-    del s5
-    t130 = c4*x22
+    t105 = -q3*t85 + t93
+    del t93
+    t106 = 2.65210617481137 + t101 + x11
+    del t101, x11
+    t107 = -c2*t102 - s2*t86
+    del t102
+    t108 = c2*c2 - s2*s2
+    t109 = 2.0*c2*s2
+    t110 = x12 + x13
+    t111 = -x13 + x12
+    del x12, x13
+    t112 = t108*t111
+    del t108, t111
+    t113 = t104*t109
+    del t109
+    t114 = -t112 + t110 + t113
+    del t110, t112, t113
+    t115 = 0.7089729419904656 - 0.308*t85 + t114
+    del t114
+    t116 = -0.154*t107 + s2*t92 - c2*t105
+    del t107, t92
+    t117 = -0.99638*s2 + s2*t85
+    t118 = c2*t85
+    del t85
+    t119 = -0.154*t118 + c2*t84 + s2*t104
+    del t104, t118
+    t120 = c4*x4
+    t121 = s4*x4
+    del x4
+    t122 = 0.0169247926278304*c4 + q3*t120
+    del t120
+    t123 = 0.0169247926278304*s4 + q3*t121
+    del q3
+    t124 = c2*t121 - s2*x5
+    del t121
+    t125 = -0.154*t124 - s2*t122
+    del t122, t124
+    t126 = c4*x14
     del c4
-    t131 = s4*x22
-    del s4, x22
-    x23 = 0.0003*c5
-    del c5
-    t132 = c2*x23 - s2*t131
-    del c2, s2, t131
+    t127 = s4*x14
+    del s4, x14
+    t128 = c2*x15 - s2*t127
+    del c2, s2, t127
     M = np.empty(shape + (6, 6))
     h = np.empty(shape + (6,))
-    M[..., 0, 0] = t117
-    M[..., 0, 1] = t118
-    M[..., 0, 2] = t119
-    M[..., 0, 3] = t121
-    M[..., 0, 4] = t129
-    M[..., 0, 5] = t132
+    M[..., 0, 0] = t115
+    M[..., 0, 1] = t116
+    M[..., 0, 2] = t117
+    M[..., 0, 3] = t119
+    M[..., 0, 4] = t125
+    M[..., 0, 5] = t128
     M[..., 1, 0] = M[..., 0, 1]
-    M[..., 1, 1] = t113
-    M[..., 1, 2] = -t95
-    M[..., 1, 3] = -t112
-    M[..., 1, 4] = t127
-    M[..., 1, 5] = -t130
+    M[..., 1, 1] = t106
+    M[..., 1, 2] = -t86
+    M[..., 1, 3] = -t105
+    M[..., 1, 4] = t123
+    M[..., 1, 5] = -t126
     M[..., 2, 0] = M[..., 0, 2]
     M[..., 2, 1] = M[..., 1, 2]
     M[..., 2, 2] = 6.47
     M[..., 2, 3] = 0.0
-    M[..., 2, 4] = -x19
+    M[..., 2, 4] = -x5
     M[..., 2, 5] = 0.0
     M[..., 3, 0] = M[..., 0, 3]
     M[..., 3, 1] = M[..., 1, 3]
     M[..., 3, 2] = M[..., 2, 3]
-    M[..., 3, 3] = t93
+    M[..., 3, 3] = t84
     M[..., 3, 4] = 0.0
-    M[..., 3, 5] = x23
+    M[..., 3, 5] = x15
     M[..., 4, 0] = M[..., 0, 4]
     M[..., 4, 1] = M[..., 1, 4]
     M[..., 4, 2] = M[..., 2, 4]
     M[..., 4, 3] = M[..., 3, 4]
-    M[..., 4, 4] = t86
+    M[..., 4, 4] = 0.0169247926278304
     M[..., 4, 5] = 0.0
     M[..., 5, 0] = M[..., 0, 5]
     M[..., 5, 1] = M[..., 1, 5]
@@ -1568,19 +1417,19 @@ def dynamics_terms(q, qd, params=None):
     M[..., 5, 3] = M[..., 3, 5]
     M[..., 5, 4] = M[..., 4, 5]
     M[..., 5, 5] = 0.0003
-    h[..., 0] = t85
-    h[..., 1] = t81
-    h[..., 2] = t78
-    h[..., 3] = t67
-    h[..., 4] = t59
-    h[..., 5] = -0.0003*t37
+    h[..., 0] = t78
+    h[..., 1] = t76
+    h[..., 2] = t73
+    h[..., 3] = t63
+    h[..., 4] = t58
+    h[..., 5] = x3
     return M, h
 
 
 def velocity_terms(q, qd, params=None):
     """Centrifugal and Coriolis terms V(q, qd).
 
-    (6.59), (6.61); 176 mul, 120 add, 0 div, calls: cos 4, sin 4.
+    (6.59), (6.61); 119 mul, 76 add, 0 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -1603,202 +1452,161 @@ def velocity_terms(q, qd, params=None):
     s4 = np.sin(q4)
     del q4
     c5 = np.cos(q5)
+    x1 = 0.029187648*c5
     s5 = np.sin(q5)
     del q5
     c6 = np.cos(q6)
+    x2 = 0.0003*c6
     s6 = np.sin(q6)
     del q6
-    t0 = -qd1*s2
-    t1 = -qd1*c2
-    t2 = -0.154*qd1*qd1
+    x3 = 0.0003*s6
+    t0 = qd1*qd1
+    t1 = -qd1*s2
+    t2 = -qd1*c2
     del qd1
-    t3 = s4*t0 - qd2*c4
-    t4 = qd2*s4 + c4*t0
-    t5 = qd4 - t1
-    t6 = c5*t3 - s5*t5
-    t7 = -c5*t5 - s5*t3
-    t8 = qd5 + t4
-    t9 = c6*t6 + s6*t8
-    t10 = c6*t8 - s6*t6
-    t11 = qd6 - t7
-    x0 = qd2*t1
-    t12 = x0
-    x1 = qd2*t0
-    t13 = -x1
-    t14 = -0.082*x0 + 0.108*t12
-    t15 = 0.1*t13 + 0.09*x1
-    x2 = t0*t1
-    del t1
-    t16 = -0.008*x2
-    t17 = -t2 + q3*t12 + q3*x0 + 2.0*qd3*t0
+    t3 = t1*t1
+    t4 = t1*t2
+    t5 = qd2*t1
+    t6 = qd2*t2
+    t7 = qd2*qd2
+    t8 = -t3 - t7
+    del t3, t7
+    t9 = s4*t1 - qd2*c4
+    t10 = qd2*s4 + c4*t1
+    t11 = qd4 - t2
     del t2
-    x15 = t12 + x0
-    t18 = -0.1637538*x15 + t17
-    del x15
-    t19 = 2.504*x2
-    t20 = 2.51*t12 + 2.504*x0
-    t21 = qd4*t4 + s4*t12
-    t22 = c4*t12 - qd4*t3
-    del qd4
-    x3 = 0.001*t3
-    t23 = 0.001*t22 + t5*x3
-    t24 = -0.001*t13 - t4*x3
-    del x3
-    t25 = qd5*t7 + c5*t21 + s5*t13
-    t26 = c5*t13 - qd5*t6 - s5*t21
-    del qd5
-    x4 = 0.0026*t7
-    t27 = 0.003*t25 + t8*x4
-    t28 = 0.003*t22 - t6*x4
-    del x4
-    t29 = qd6*t10 + c6*t25 + s6*t22
-    t30 = c6*t22 - qd6*t9 - s6*t25
-    del qd6
-    x5 = 0.0127*t11
-    t31 = 0.013*t29 - t10*x5
-    t32 = 0.013*t30 + t9*x5
-    del x5
-    x16 = t13 + x1
-    del x1
-    t33 = -0.0267716*x16
-    del x16
-    x17 = -x0 + t12
-    del t12, x0
-    t34 = 0.0267716*x17
-    del x17
-    t35 = -q3*x2 + 2.0*qd2*qd3
-    del qd3
-    x6 = qd2*qd2
-    del qd2
-    x7 = t0*t0
-    del t0
-    t36 = -q3*x6 - q3*x7
-    t37 = 0.1637538*x2 + t35
-    del x2
-    x18 = x6 + x7
-    del x6, x7
-    t38 = 0.1637538*x18 + t36
-    del x18
-    t39 = c4*t17 + s4*t35
-    t40 = c4*t35 - s4*t17
-    del t17, t35
-    x19 = t3*t4 + t13
-    x20 = t3*t5 + t22
-    t41 = -0.054*x19 - 0.092*x20 + t39
-    del x19, x20
-    x8 = t3*t3
-    del t3
-    x9 = -0.092*t4 + 0.054*t5
-    t42 = 0.092*t21 + 0.054*x8 + t5*x9 + t40
-    del t5
-    t43 = -0.054*t21 + 0.092*x8 - t4*x9 + t36
-    del t4, x8, x9
-    t44 = c5*t39 - s5*t36
-    t45 = -c5*t36 - s5*t39
-    del t36, t39
-    x10 = 0.0143764*t7
-    del t7
-    t46 = 0.0143764*t22 - t6*x10 + t44
-    del t22
-    x21 = t6*t6 + t8*t8
-    del t6
-    t47 = 0.0143764*x21 + t45
-    del x21
-    t48 = -0.0143764*t25 - t8*x10 + t40
-    del t25, t8, x10
-    t49 = c6*t44 + s6*t40
-    t50 = c6*t40 - s6*t44
-    del t40, t44
-    x11 = 0.0394716*t11
+    t12 = t9*t9
+    t13 = t10*t9
+    t14 = t11*t9
+    t15 = t10*t10
+    t16 = t10*t11
+    t17 = t11*t11
+    t18 = -t12 - t17
+    del t17
+    t19 = -t12 - t15
+    del t12, t15
+    t20 = c5*t9 - s5*t11
+    t21 = -c5*t11 - s5*t9
     del t11
-    t51 = 0.0394716*t30 + t9*x11 + t49
-    del t30, t49
-    t52 = -0.0394716*t29 + t10*x11 + t50
-    del t29, t50, x11
-    x22 = t10*t10 + t9*t9
-    del t10, t9
-    t53 = -t45 - 0.0394716*x22
-    del t45, x22
-    t54 = -0.020130516*t52 + t31
-    del t31
-    t55 = 0.020130516*t51 + t32
-    del t32
-    x12 = 0.51*t52
-    del t52
-    x13 = 0.51*t51
-    del t51
-    t56 = c6*x13 - s6*x12
-    t57 = c6*x12 + s6*x13
-    del x12, x13
-    t58 = -0.009057132*t48 + c6*t54 - s6*t55 + t27
-    del t27
-    t59 = 0.009057132*t46 + c6*t55 + s6*t54 + t28
-    del c6, s6, t28, t54, t55
-    t60 = 0.63*t46 + t56
-    del t46, t56
-    t61 = -0.51*t53 + 0.63*t47
-    del t47, t53
-    t62 = 0.63*t48 + t57
-    del t48, t57
-    t63 = c5*t60 - s5*t61
-    t64 = -c5*t61 - s5*t60
-    del t60, t61
-    x14 = 0.0007*t26
-    t65 = -0.05832*t43 + 0.002*t21 + 0.09936*t42 + c5*t58 - s5*x14
+    t22 = qd5 + t10
+    t23 = t20*t20
+    t24 = t20*t21
+    t25 = t20*t22
+    t26 = t21*t22
+    t27 = t22*t22
+    t28 = -t23 - t27
+    del t23, t27
+    t29 = c6*t20 + s6*t22
+    t30 = c6*t22 - s6*t20
+    del c6, s6, t22
+    t31 = qd6 - t21
+    del qd6
+    t32 = t29*t31
+    del t29
+    t33 = t30*t31
+    del t30, t31
+    x4 = q3*t6 + qd3*t1
+    del t1
+    t34 = 2.0*x4 + 0.154*t0
+    del t0, x4
+    t35 = qd4*t10 + s4*t6
+    del t10
+    t36 = c4*t6 - qd4*t9
+    del qd4, t9
+    t37 = -t5 + t13
+    t38 = t14 + t36
+    del t14
+    t39 = t16 + t35
+    t40 = qd5*t21 + c5*t35 - s5*t5
     del t21
-    t66 = -0.09936*t41 + t23 + t59
-    del t23
-    t67 = 0.05832*t41 - c5*x14 - s5*t58 + t24
-    del c5, s5, t24, t58, x14
-    t68 = 1.08*t41 + t63
-    del t41, t63
-    t69 = 1.08*t42 + t62
-    del t42, t62
-    t70 = 1.08*t43 + t64
-    del t43, t64
-    t71 = c4*t68 - s4*t69
-    t72 = c4*t69 + s4*t68
-    del t68, t69
-    t73 = 0.69595365*t37 + c4*t65 - s4*t66 + t19
-    del t19
-    t74 = -0.69595365*t18 + c4*t66 + s4*t65 + t20
-    del c4, s4, t20, t65, t66
-    t75 = -0.006*t13 + t67
+    t41 = -qd5*t20 - c5*t5 - s5*t35
+    del qd5, t20
+    x0 = -0.0003*t41
+    del t41
+    t42 = -t36 + t24
+    t43 = t26 + t40
+    t44 = -1.5906273*t6 + 6.47*t34
+    t45 = -x0 - 0.0004*t25
+    del t25
+    t46 = -t42*x1 + 0.029187648*s5*t28
+    t47 = t28*x1 + 0.029187648*s5*t42
+    del t28, t42, x1
+    t48 = -0.05832*t37 + t46
+    del t46
+    t49 = -0.029187648*t43 - 0.05832*t18
+    del t43
+    t50 = -0.05832*t39 + t47
+    del t39, t47
+    t51 = c4*t48 - s4*t49
+    t52 = c4*t49 + s4*t48
+    del t48, t49
+    t53 = t44 + t51
+    del t44, t51
+    t54 = -q3*t4 + 2.0*qd2*qd3
+    del qd2, qd3
+    t55 = q3*t8
+    t56 = c4*t34 + s4*t54
+    t57 = c4*t54 - s4*t34
+    t58 = c5*t56 - s5*t55
+    t59 = 6.47*t54 + 0.79531365*t4
+    t60 = -0.79531365*t8 + 6.47*t55
+    del t8
+    x5 = t16 + t35
+    del t16, t35
+    x6 = -t18 + t19
+    del t18, t19
+    t61 = -0.05832*t55 + 0.00536544*x6 + 0.00454928*x5
+    del t55, x5, x6
+    x7 = -t13 + t5
     del t13
-    t76 = 4.25*t18 + t71
-    del t18, t71
-    t77 = 4.25*t37 + t72
-    del t37, t72
-    t78 = 4.25*t38 + t70
-    del t38, t70
-    t79 = 0.134125716*t34 + q3*t76 + t14 + t74
-    del t14, t74, t76
-    t80 = -t75 - 0.134125716*t33 + t15
-    del t15, t75
-    t81 = -t73 + q3*t77 + t16
-    del q3, t16, t73
-    t82 = 5.01*t33 + t77
-    del t33, t77
-    t83 = -t78 + 5.01*t34
-    del t34
-    t84 = c2*t82 - s2*t83
-    del t82, t83
-    t85 = -0.154*t84 - c2*t80 - s2*t79
-    del c2, s2, t79, t80, t84
+    t62 = -0.00536544*t38 + 0.05832*t56 + 0.00454928*x7
+    del t38, t56, x7
+    t63 = -0.029187648*t57 + 0.0165247926278304*t40 + 0.0169247926278304*t26
+    del t26, t40, t57
+    t64 = -0.0165247926278304*t24 + 0.029187648*t58 + 0.0169247926278304*t36
+    del t24, t36, t58
+    t65 = t32*x3 + t33*x2 + t63
+    del t63
+    t66 = t33*x3 - t32*x2 + t64
+    del t32, t33, t64, x2, x3
+    t67 = c5*t65 - s5*t45 + t61
+    del t61
+    t68 = 0.00536544*t37 + t66
+    del t37
+    t69 = -c5*t45 - s5*t65 + t62
+    del c5, s5, t45, t62, t65
+    t70 = 0.79531365*t54 + c4*t67 - s4*t68
+    del t54
+    t71 = -0.79531365*t34 + c4*t68 + s4*t67
+    del c4, s4, t34, t67, t68
+    t72 = t52 + t59
+    del t52, t59
+    t73 = t50 + t60
+    del t50, t60
+    t74 = 5.28821234962274*t6 + q3*t53 + t71
+    del t53, t6, t71
+    t75 = -t69 - 0.016*t5
+    del t5
+    t76 = -t70 - 2.63610617481137*t4 + q3*t72
+    del q3, t4, t70
+    t77 = c2*t72 + s2*t73
+    del t72
+    t78 = -0.154*t77 - c2*t75 - s2*t74
+    del c2, s2, t74, t75, t77
     V = np.empty(shape + (6,))
-    V[..., 0] = t85
-    V[..., 1] = t81
-    V[..., 2] = t78
-    V[..., 3] = t67
-    V[..., 4] = t59
-    V[..., 5] = -0.0003*t26
+    V[..., 0] = t78
+    V[..., 1] = t76
+    V[..., 2] = t73
+    V[..., 3] = t69
+    V[..., 4] = t66
+    V[..., 5] = x0
     return V
 
 
 def gravity_terms(q, params=None):
     """Gravity terms G(q).
 
-    (6.59), (6.62); 19 mul, 7 add, 0 div, calls: cos 3, sin 3.
+    (6.59), (6.62); 18 mul, 6 add, 0 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -1807,39 +1615,37 @@ def gravity_terms(q, params=None):
     q4 = q[..., 3]
     q5 = q[..., 4]
     c2 = np.cos(q2)
+    x0 = 9.81*c2
     s2 = np.sin(q2)
     del q2
+    x1 = 9.81*s2
+    del s2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
     del q4
     c5 = np.cos(q5)
     s5 = np.sin(q5)
     del q5
-    t0 = -0.09936 + 0.029187648*c5
-    t1 = -0.05832*c4 + 0.029187648*s4*s5
-    t2 = -0.69595365 + t0
-    del t0
-    t3 = -t2 - 6.47*q3
-    del q3, t2
-    x0 = 9.81*c2
-    t4 = -t1*x0 + 9.81*s2*t3
-    del t1, t3
-    x1 = 9.81*s2
-    del s2
-    t5 = s4*x1
+    t0 = -0.05832*c4 + 0.029187648*s4*s5
+    t1 = -0.79531365 + 0.029187648*c5
+    t2 = -t1 - 6.47*q3
+    del q3, t1
+    t3 = t2*x1 - t0*x0
+    del t0, t2
+    t4 = s4*x1
     del s4
-    t6 = c4*x1
+    t5 = c4*x1
     del c4, x1
-    t7 = -0.05832*t5 - 0.029187648*s5*t6
-    del t6
-    t8 = c5*t5 + s5*x0
-    del c5, s5, t5, x0
+    t6 = -0.05832*t4 - 0.029187648*s5*t5
+    del t5
+    t7 = c5*t4 + s5*x0
+    del c5, s5, t4, x0
     G = np.empty(shape + (6,))
     G[..., 0] = 0.0
-    G[..., 1] = t4
+    G[..., 1] = t3
     G[..., 2] = 63.4707*c2
-    G[..., 3] = t7
-    G[..., 4] = -0.029187648*t8
+    G[..., 3] = t6
+    G[..., 4] = -0.029187648*t7
     G[..., 5] = 0.0
     return G
 
@@ -1864,7 +1670,7 @@ def friction_terms(qd, params=None):
 def coriolis_coefficients(q, params=None):
     """Coriolis coefficients B(q), n x n(n-1)/2, columns (1,2), (1,3), ..., (5,6).
 
-    (6.63)-(6.64); 976 mul, 795 add, 0 div, calls: cos 4, sin 4.
+    (6.63)-(6.64); 562 mul, 502 add, 0 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -1879,1514 +1685,1025 @@ def coriolis_coefficients(q, params=None):
     c4 = np.cos(q4)
     s4 = np.sin(q4)
     del q4
+    x86 = 0.11664*s4
     c5 = np.cos(q5)
+    x22 = 0.029187648*c5
     s5 = np.sin(q5)
     del q5
+    x24 = 0.029187648*s5
     c6 = np.cos(q6)
+    x18 = 0.0003*c6
     s6 = np.sin(q6)
     del q6
-    x0 = c2*s2
-    t0 = -0.008*x0
-    t1 = -q3*x0
-    x1 = s2*s2
-    x2 = q3*x1
-    t2 = -x2
-    t3 = 0.1637538*x0 + t1
-    x3 = 0.1637538*x1
-    del x1
-    t4 = t2 + x3
-    t5 = 2.504*x0
-    del x0
-    x4 = s2*s4
-    t6 = -x4
-    x5 = c4*s2
-    t7 = -x5
-    x6 = s4*t1
-    t8 = 0.154*c4 + x6
-    x7 = c4*t1
-    del t1
-    t9 = -0.154*s4 + x7
-    x8 = -t8
-    x9 = 0.092*t6
-    x10 = 0.054*t7
-    x11 = t6*x10
-    x12 = c2*x9 + x11
-    t10 = -x12 - x8
-    x13 = t6*t6
-    x14 = 0.054*x13
-    x15 = 0.092*t7
-    x16 = -x15
-    x17 = 0.054*c2
-    x18 = x16 + x17
-    x19 = c2*x18 + x14
-    t11 = t9 + x19
-    x20 = 0.092*x13 + t2
-    del x13
-    t12 = -t7*x18 + x20
-    del x18
-    x21 = 0.001*t6
-    t13 = c2*x21
-    t14 = -t7*x21
-    x22 = c2*s5
-    t15 = -x22 + c5*t6
-    x23 = c2*c5
-    x24 = s5*t6
-    t16 = -x23 - x24
-    x25 = -s5*t2
-    t17 = c5*t8 + x25
-    x26 = c5*t2
-    del t2
-    t18 = -x26 - s5*t8
+    x19 = 0.0003*s6
+    t0 = s2*s2
+    t1 = c2*s2
+    x36 = 2.63610617481137*t1
+    t2 = c2*c2
+    t3 = -q3*t1
+    x34 = 0.79531365*t3
+    t4 = -q3*t0
+    x0 = s2*s4
+    t5 = -x0
+    x1 = c4*s2
+    t6 = -x1
+    x2 = s4*t3
+    t7 = 0.154*c4 + x2
+    x13 = -0.05832*t7
+    x3 = c4*t3
+    t8 = -0.154*s4 + x3
+    x16 = -0.029187648*t8
     del t8
-    x27 = -t17
-    x28 = 0.0143764*t16
-    x29 = t15*x28
-    t19 = -x27 - x29
-    x30 = 0.0143764*t15*t15
-    x31 = 0.0143764*t7*t7
-    x32 = x30 + x31
-    t20 = t18 + x32
-    x33 = -t9
-    x34 = t7*x28
-    t21 = -x33 - x34
-    x35 = 0.0026*t16
-    t22 = t7*x35
-    t23 = -t15*x35
-    x36 = c6*t15
-    x37 = s6*t7
-    t24 = x36 + x37
-    x38 = c6*t7
-    x39 = -s6*t15
-    t25 = x38 + x39
-    t26 = c6*t17 + s6*t9
-    t27 = c6*t9 - s6*t17
-    del t17
-    x40 = 0.0394716*t24
-    x41 = t16*x40
-    t28 = -x41 + t26
-    x42 = -t27
-    x43 = 0.0394716*t25
-    x44 = t16*x43
-    t29 = -x42 - x44
-    x190 = t24*t24 + t25*t25
-    x45 = 0.0394716*x190
-    del x190
-    t30 = -t18 - x45
-    x46 = 0.0127*t16
-    t31 = t25*x46
-    t32 = -t24*x46
-    x47 = -t31
-    del t31
-    t33 = -x47 - 0.020130516*t29
-    t34 = 0.020130516*t28 + t32
-    x48 = 0.51*t29
-    del t29
-    x49 = 0.51*t28
-    del t28
-    t35 = c6*x49 - s6*x48
-    t36 = c6*x48 + s6*x49
-    del x48, x49
-    x50 = -0.009057132*t21 + t22
-    t37 = c6*t33 - s6*t34 + x50
-    x51 = 0.009057132*t19 + t23
-    t38 = c6*t34 + s6*t33 + x51
-    del t33, t34
-    x52 = 0.63*t19
-    del t19
-    t39 = t35 + x52
-    del t35
-    t40 = -0.51*t30 + 0.63*t20
-    del t20, t30
-    x53 = 0.63*t21
-    del t21
-    t41 = t36 + x53
-    del t36
-    x54 = -s5*t40
-    t42 = c5*t39 + x54
-    x55 = c5*t40
-    del t40
-    t43 = -x55 - s5*t39
-    del t39
-    x56 = -0.05832*t12
-    x57 = 0.09936*t11 + x56
-    t44 = c5*t37 + x57
-    x58 = -0.09936*t10 + t13
-    t45 = t38 + x58
-    x59 = 0.05832*t10 + t14
-    t46 = -s5*t37 + x59
-    del t37
-    x60 = 1.08*t10
+    t9 = t5*t5
+    t10 = t5*t6
+    x14 = 0.00454928*t10
+    x28 = 0.00536544*t10
+    x31 = 0.05832*t10
     del t10
-    t47 = t42 + x60
-    del t42
-    x61 = 1.08*t11
-    del t11
-    t48 = t41 + x61
-    del t41
-    x62 = 1.08*t12
-    del t12
-    t49 = t43 + x62
-    del t43
-    t50 = c4*t47 - s4*t48
-    t51 = c4*t48 + s4*t47
-    del t47, t48
-    x63 = 0.69595365*t3 + t5
-    del t5
-    t52 = c4*t44 - s4*t45 + x63
-    t53 = -0.1071768621 + c4*t45 + s4*t44
-    del t44, t45
-    t54 = 0.6545 + t50
-    del t50
-    x64 = 4.25*t3
-    del t3
-    t55 = t51 + x64
-    del t51
-    x65 = 4.25*t4
-    del t4
-    t56 = t49 + x65
-    del t49
-    t57 = q3*t54 + t53
-    del t53, t54
-    t58 = -t52 + q3*t55 + t0
-    del t52
-    t59 = c2*t55 + s2*t56
-    del t55
-    t60 = -0.154*t59 + c2*t46 - s2*t57
-    del t57, t59
-    t61 = 0.1637538 - q3
-    x66 = 0.054*s4
-    x67 = c4*x66
-    t62 = x67
-    x68 = c4*c4
-    x69 = 0.054*x68
-    t63 = x69
-    x70 = s4*s4
-    x191 = x68 + x70
-    t64 = -q3 + 0.092*x191
-    del x191
-    t65 = 0.001*c4*s4
-    x71 = c4*c5
-    t66 = -x71
-    x72 = c4*s5
-    t67 = x72
-    x73 = q3*s5
-    t68 = x73
-    x74 = q3*c5
-    t69 = x74
-    x75 = 0.0143764*t67
-    x76 = t66*x75
-    t70 = -x76 + t68
-    x77 = 0.0143764*x70
-    del x70
-    x78 = 0.0143764*t66*t66
-    x79 = x77 + x78
-    t71 = t69 + x79
-    x80 = -s4*x75
-    t72 = x80
-    x81 = 0.0026*t67
-    t73 = s4*x81
-    t74 = -t66*x81
-    x82 = c6*t66
-    x83 = s4*s6
-    t75 = x82 + x83
-    x84 = c6*s4
-    x85 = -s6*t66
-    t76 = x84 + x85
-    t77 = c6*t68
-    t78 = -s6*t68
-    x86 = 0.0394716*t75
-    x87 = t67*x86
-    t79 = -x87 + t77
-    x88 = -t78
-    x89 = 0.0394716*t76
-    x90 = t67*x89
-    t80 = -x88 - x90
-    x192 = t75*t75 + t76*t76
-    x91 = 0.0394716*x192
-    del x192
-    t81 = -t69 - x91
-    x92 = 0.0127*t67
-    t82 = t76*x92
-    t83 = -t75*x92
-    x93 = -t82
-    del t82
-    t84 = -x93 - 0.020130516*t80
-    t85 = 0.020130516*t79 + t83
-    x94 = 0.51*t80
-    del t80
-    x95 = 0.51*t79
-    del t79
-    t86 = c6*x95 - s6*x94
-    t87 = c6*x94 + s6*x95
-    del x94, x95
-    x96 = -0.009057132*t72 + t73
-    t88 = c6*t84 - s6*t85 + x96
-    x97 = 0.009057132*t70 + t74
-    t89 = c6*t85 + s6*t84 + x97
-    del t84, t85
-    x98 = 0.63*t70
-    del t70
-    t90 = t86 + x98
-    del t86
-    t91 = -0.51*t81 + 0.63*t71
-    del t71, t81
-    x99 = 0.63*t72
-    del t72
-    t92 = t87 + x99
-    del t87
-    x100 = -s5*t91
-    t93 = c5*t90 + x100
-    x101 = c5*t91
-    del t91
-    t94 = -x101 - s5*t90
-    del t90
-    x102 = -0.05832*t64
-    x103 = 0.09936*t63 + x102
-    t95 = c5*t88 + x103
-    x104 = -t89
-    x105 = 0.09936*t62
-    t96 = -x104 - x105
-    x106 = 0.05832*t62 + t65
-    t97 = -s5*t88 + x106
-    del t88
-    x107 = 1.08*t62
-    t98 = t93 + x107
-    del t93
-    x108 = 1.08*t63
-    del t63
-    t99 = t92 + x108
-    del t92
-    x109 = 1.08*t64
-    del t64
-    t100 = t94 + x109
-    del t94
-    t101 = c4*t98 - s4*t99
-    t102 = c4*t99 + s4*t98
-    del t98, t99
-    t103 = c4*t95 - s4*t96
-    t104 = c4*t96 + s4*t95
-    del t95, t96
-    x110 = 4.25*t61
-    del t61
-    t105 = t100 + x110
-    del t100
-    t106 = q3*t101 + t104
-    del t101, t104
-    t107 = -t103 + q3*t102
-    del t103
-    t108 = c2*t102 + s2*t105
-    del t102
-    t109 = -0.154*t108 + c2*t97 - s2*t106
-    del t106, t108
-    x111 = c5*s5
-    t110 = -0.0143764*x111
-    x112 = s5*s5
-    x113 = 0.0143764*x112
-    t111 = x113
-    t112 = -0.0026*x111
-    x114 = c6*s5
-    t113 = -x114
-    x115 = s5*s6
-    t114 = x115
-    x116 = 0.0394716*t113
-    t115 = c5*x116
-    x117 = 0.0394716*t114
-    t116 = c5*x117
-    x193 = t113*t113 + t114*t114
-    t117 = -0.0394716*x193
-    del x193
-    x118 = 0.0127*c5
-    t118 = -t114*x118
-    t119 = t113*x118
-    t120 = -0.020130516*t116 + t118
-    del t118
-    t121 = 0.020130516*t115 + t119
-    del t119
-    x119 = 0.51*t116
-    del t116
-    x120 = 0.51*t115
-    del t115
-    t122 = c6*x120 - s6*x119
-    t123 = c6*x119 + s6*x120
-    del x119, x120
-    t124 = c6*t120 - s6*t121
-    x121 = 0.009057132*t110 + t112
-    del t112
-    t125 = c6*t121 + s6*t120 + x121
-    del t120, t121
-    x122 = 0.63*t110
-    del t110
-    t126 = t122 + x122
-    del t122
-    t127 = -0.51*t117 + 0.63*t111
-    del t111, t117
-    x123 = -s5*t127
-    t128 = c5*t126 + x123
-    x124 = c5*t127
-    del t127
-    t129 = -x124 - s5*t126
-    del t126
-    t130 = 0.00536544 + c5*t124
-    t131 = -s5*t124
-    del t124
-    t132 = 0.05832 + t123
-    del t123
-    t133 = c4*t128 - s4*t132
-    t134 = c4*t132 + s4*t128
-    del t128, t132
-    t135 = c4*t130 - s4*t125
-    t136 = c4*t125 + s4*t130
-    del t130
-    t137 = q3*t133 + t136
-    del t133, t136
-    t138 = -t135 + q3*t134
-    del t135
-    t139 = c2*t134 + s2*t129
-    del t134
-    t140 = -0.154*t139 + c2*t131 - s2*t137
-    del t137, t139
-    x125 = c6*c6
-    x126 = s6*s6
-    x194 = x125 + x126
-    t141 = -0.0394716*x194
-    del x194
-    t142 = 0.009057132 - 0.51*t141
-    del t141
-    t143 = -s5*t142
-    t144 = -c5*t142
-    del t142
-    t145 = c4*t143
-    t146 = s4*t143
-    del t143
-    x127 = q3*t145
-    del t145
-    t147 = x127
-    x128 = q3*t146
-    t148 = x128
-    t149 = c2*t146 + s2*t144
-    del t146
-    x129 = 0.154*t149
-    del t149
-    t150 = -x129 - s2*t147
-    del t147
-    t151 = 0.154 - 2.0*q3*c2
-    t152 = -q3 - x2
-    del x2
-    t153 = 0.3275076*c2 + t151
-    t154 = 0.1637538 + t152 + x3
-    del x3
-    t155 = -c4 - x4
-    del x4
-    t156 = -x5 + s4
-    del x5
-    t157 = -c2*s4
-    t158 = -c2*c4
-    t159 = c4*t151 + x6
-    t160 = -s4*t151 + x7
-    del t151
-    x130 = c2*t155
-    x131 = t155*t156
-    x195 = s2 + x131
-    x196 = t158 + x130
-    t161 = -0.054*x195 - 0.092*x196 + t159
-    del x195, x196
-    x132 = t155*t155
-    x133 = -0.092*t156 + x17
-    del x17
-    t162 = 0.092*t157 + 0.054*x132 + c2*x133 + t160
-    t163 = -0.054*t157 + 0.092*x132 - t156*x133 + t152
-    del x132, x133
-    x197 = t158 + x130
-    del x130
-    t164 = 0.001*x197
-    del x197
-    x198 = s2 + x131
-    del x131
-    t165 = -0.001*x198
-    del x198
-    t166 = -x22 + c5*t155
-    del x22
-    t167 = -x23 - s5*t155
-    del t155, x23
-    t168 = c5*t157 + s2*s5
-    t169 = c5*s2 - s5*t157
-    t170 = c5*t159 - s5*t152
-    t171 = -c5*t152 - s5*t159
-    del t152, t159
-    x134 = 0.0143764*t167
-    t172 = 0.0143764*t158 - t166*x134 + t170
-    x199 = t156*t156 + t166*t166
-    t173 = 0.0143764*x199 + t171
-    del x199
-    t174 = -0.0143764*t168 - t156*x134 + t160
-    del x134
-    x135 = 0.0026*t167
-    t175 = 0.003*t168 + t156*x135
-    t176 = 0.003*t158 - t166*x135
-    del x135
-    t177 = c6*t166 + s6*t156
-    t178 = c6*t156 - s6*t166
-    del t156, t166
-    t179 = c6*t168 + s6*t158
-    t180 = c6*t158 - s6*t168
-    del t158, t168
-    t181 = c6*t170 + s6*t160
-    t182 = c6*t160 - s6*t170
-    del t160, t170
-    x136 = 0.0394716*t167
-    t183 = 0.0394716*t180 - t177*x136 + t181
-    del t181
-    t184 = -0.0394716*t179 - t178*x136 + t182
-    del t182, x136
-    x200 = t177*t177 + t178*t178
-    t185 = -t171 - 0.0394716*x200
-    del t171, x200
-    x137 = 0.0127*t167
-    del t167
-    t186 = 0.013*t179 + t178*x137
-    del t178, t179
-    t187 = 0.013*t180 - t177*x137
-    del t177, t180, x137
-    t188 = -0.020130516*t184 + t186
-    del t186
-    t189 = 0.020130516*t183 + t187
-    del t187
-    x138 = 0.51*t184
-    del t184
-    x139 = 0.51*t183
-    del t183
-    t190 = c6*x139 - s6*x138
-    t191 = c6*x138 + s6*x139
-    del x138, x139
-    t192 = -0.009057132*t174 + c6*t188 - s6*t189 + t175
-    del t175
-    t193 = 0.009057132*t172 + c6*t189 + s6*t188 + t176
-    del t176, t188, t189
-    t194 = 0.63*t172 + t190
-    del t172, t190
-    t195 = -0.51*t185 + 0.63*t173
-    del t173, t185
-    t196 = 0.63*t174 + t191
-    del t174, t191
-    t197 = c5*t194 - s5*t195
-    t198 = -c5*t195 - s5*t194
-    del t194, t195
-    x140 = 0.0007*t169
-    t199 = -0.05832*t163 + 0.002*t157 + 0.09936*t162 + c5*t192 - s5*x140
-    del t157
-    t200 = -0.09936*t161 + t164 + t193
-    del t164
-    t201 = 0.05832*t161 - c5*x140 - s5*t192 + t165
-    del t165, t192, x140
-    t202 = 1.08*t161 + t197
-    del t161, t197
-    t203 = 1.08*t162 + t196
-    del t162, t196
-    t204 = 1.08*t163 + t198
-    del t163, t198
-    t205 = c4*t202 - s4*t203
-    t206 = c4*t203 + s4*t202
-    del t202, t203
-    t207 = c4*t199 - s4*t200 + x63
-    t208 = -0.69595365*t153 - 5.014*c2 + c4*t200 + s4*t199
-    del t199, t200
-    x141 = -t201
-    del t201
-    t209 = -x141 - 0.006*s2
-    t210 = 4.25*t153 + t205
-    del t153, t205
-    t211 = t206 + x64
-    del t206
-    t212 = 4.25*t154 + t204
-    del t154, t204
-    t213 = -0.026*c2 + q3*t210 + t208
-    del t208, t210
-    t214 = -t209 + 0.01*s2
-    del t209
-    t215 = -t207 + q3*t211 + t0
-    del t207
-    t216 = c2*t211 + s2*t212
-    del t211
-    t217 = -0.154*t216 - c2*t214 - s2*t213
-    del t213, t214, t216
-    t218 = -t109 - t60 + t217
-    del t217
-    t219 = -t107 - t58 + t215
-    del t215
-    t220 = -t105 - t56 + t212
-    del t212
-    t221 = -t46 - t97 - x141
-    del x141
-    t222 = -t38 - t89 + t193
-    del t193
-    t223 = 0.154 - 2.0*s2
-    t224 = c4*t223 + x6
-    del x6
-    t225 = -s4*t223 + x7
-    del x7
-    t226 = -x12 + t224
-    del x12
-    t227 = t225 + x19
-    del x19
-    t228 = c5*t224 + x25
-    del x25
-    t229 = -x26 - s5*t224
-    del t224, x26
-    t230 = -x29 + t228
-    del x29
-    t231 = t229 + x32
-    del x32
-    t232 = -x34 + t225
-    del x34
-    t233 = c6*t228 + s6*t225
-    t234 = c6*t225 - s6*t228
-    del t225, t228
-    t235 = -x41 + t233
-    del t233, x41
-    t236 = -x44 + t234
-    del t234, x44
-    t237 = -t229 - x45
-    del t229, x45
-    t238 = -x47 - 0.020130516*t236
-    del x47
-    t239 = 0.020130516*t235 + t32
-    del t32
-    x142 = 0.51*t236
-    del t236
-    x143 = 0.51*t235
-    del t235
-    t240 = c6*x143 - s6*x142
-    t241 = c6*x142 + s6*x143
-    del x142, x143
-    t242 = -0.009057132*t232 + c6*t238 - s6*t239 + t22
-    del t22
-    t243 = 0.009057132*t230 + c6*t239 + s6*t238 + t23
-    del t23, t238, t239
-    t244 = 0.63*t230 + t240
-    del t230, t240
-    t245 = -0.51*t237 + 0.63*t231
-    del t231, t237
-    t246 = 0.63*t232 + t241
-    del t232, t241
-    t247 = c5*t244 - s5*t245
-    t248 = -c5*t245 - s5*t244
-    del t244, t245
-    t249 = 0.09936*t227 + c5*t242 + x56
-    del x56
-    t250 = -0.09936*t226 + t13 + t243
-    del t13
-    t251 = 0.05832*t226 - s5*t242 + t14
-    del t242
-    t252 = 1.08*t226 + t247
-    del t226, t247
-    t253 = 1.08*t227 + t246
-    del t227, t246
-    t254 = t248 + x62
-    del t248
-    t255 = c4*t252 - s4*t253
-    t256 = c4*t253 + s4*t252
-    del t252, t253
-    t257 = c4*t249 - s4*t250 + x63
-    t258 = -0.69595365*t223 + c4*t250 + s4*t249
-    del t249, t250
-    t259 = 4.25*t223 + t255
-    del t223, t255
-    t260 = t256 + x64
-    del t256
-    t261 = t254 + x65
-    del t254
-    t262 = q3*t259 + t258
-    del t258, t259
-    t263 = -t257 + q3*t260 + t0
-    del t257
-    t264 = c2*t260 + s2*t261
-    del t260
-    t265 = -0.154*t264 + c2*t251 - s2*t262
-    del t262, t264
-    x144 = -t60
-    t266 = t265 + x144
-    del t265
-    x145 = -t58
-    t267 = t263 + x145
-    del t263
-    x146 = -t56
-    t268 = t261 + x146
-    del t261
-    x147 = -t46
-    t269 = t251 + x147
-    del t251
-    x148 = -t38
-    t270 = t243 + x148
-    del t243
-    t271 = 1.0 + c2
-    t272 = -x11 - x8 + 0.092*t6 - t271*x9
-    del x11, x8, x9
-    x149 = 0.054*t271 + x16
-    del x16
-    t273 = t271*x149 + t9 + x14 + x15
-    del t9, x14, x15
-    t274 = -x10 - t7*x149 + x20
-    del x10, x149, x20
-    t275 = -x21 + t271*x21
-    del x21
-    t276 = c5*t6 - s5*t271
-    t277 = -x24 - c5*t271
-    del t271, x24
-    t278 = c5*t7
-    t279 = -s5*t7
-    x150 = 0.0143764*t277
-    t280 = -x27 - 0.0143764*t6 - t276*x150
-    del x27
-    t281 = 0.0143764*t276*t276 + t18 + x31
-    del x31
-    t282 = -x33 - 0.0143764*t278 - t7*x150
-    del x150
-    x151 = 0.0026*t277
-    t283 = 0.003*t278 + t7*x151
-    t284 = -0.003*t6 - t276*x151
-    del x151
-    t285 = c6*t276 + x37
-    del x37
-    t286 = -s6*t276 + x38
-    del t276, x38
-    t287 = c6*t278 - s6*t6
-    t288 = -c6*t6 - s6*t278
-    del t278, t6
-    x152 = 0.0394716*t277
-    t289 = 0.0394716*t288 - t285*x152 + t26
-    t290 = -x42 - 0.0394716*t287 - t286*x152
-    del x152
-    x201 = t285*t285 + t286*t286
-    t291 = -t18 - 0.0394716*x201
-    del x201
-    x153 = 0.0127*t277
-    del t277
-    t292 = 0.013*t287 + t286*x153
-    del t286, t287
-    t293 = 0.013*t288 - t285*x153
-    del t285, t288, x153
-    t294 = -0.020130516*t290 + t292
-    del t292
-    t295 = 0.020130516*t289 + t293
-    del t293
-    x154 = 0.51*t290
-    del t290
-    x155 = 0.51*t289
-    del t289
-    t296 = c6*x155 - s6*x154
-    t297 = c6*x154 + s6*x155
-    del x154, x155
-    t298 = -0.009057132*t282 + c6*t294 - s6*t295 + t283
-    del t283
-    t299 = 0.009057132*t280 + c6*t295 + s6*t294 + t284
-    del t284, t294, t295
-    t300 = 0.63*t280 + t296
-    del t280, t296
-    t301 = -0.51*t291 + 0.63*t281
-    del t281, t291
-    t302 = 0.63*t282 + t297
-    del t282, t297
-    t303 = c5*t300 - s5*t301
-    t304 = -c5*t301 - s5*t300
-    del t300, t301
-    x156 = 0.0007*t279
-    t305 = -0.05832*t274 + 0.002*t7 + 0.09936*t273 + c5*t298 - s5*x156
-    t306 = -0.09936*t272 + t275 + t299
-    del t275
-    t307 = 0.05832*t272 - c5*x156 - s5*t298 + t14
-    del t14, t298, x156
-    t308 = 1.08*t272 + t303
-    del t272, t303
-    t309 = 1.08*t273 + t302
-    del t273, t302
-    t310 = 1.08*t274 + t304
-    del t274, t304
-    t311 = c4*t308 - s4*t309
-    t312 = c4*t309 + s4*t308
-    del t308, t309
-    t313 = c4*t305 - s4*t306 + x63
-    t314 = -0.1071768621 + c4*t306 + s4*t305
-    del t305, t306
-    t315 = 0.6545 + t311
-    del t311
-    t316 = t312 + x64
-    del t312
-    t317 = t310 + x65
-    del t310
-    t318 = q3*t315 + t314
-    del t314, t315
-    t319 = -t313 + q3*t316 + t0
-    del t313
-    t320 = c2*t316 + s2*t317
-    del t316
-    t321 = -0.154*t320 + c2*t307 - s2*t318
-    del t318, t320
-    t322 = -t140 - t60 + t321
-    del t321
-    t323 = -t138 - t58 + t319
-    del t319
-    t324 = -t129 - t56 + t317
-    del t317
-    t325 = -t131 - t46 + t307
-    del t307, t46
-    t326 = -t125 - t38 + t299
-    del t299
-    t327 = 1.0 + t7
+    t11 = c2*t5
+    t12 = t6*t6
+    t13 = c2*t6
+    x33 = 0.05832*t13
+    t14 = -t2 - t9
+    x32 = 0.05832*t14
+    t15 = -t12 - t9
+    x4 = c2*s5
+    t16 = -x4 + c5*t5
+    x84 = 0.0003*t16
+    x5 = c2*c5
+    x6 = s5*t5
+    t17 = -x5 - x6
+    x7 = -s5*t4
+    t18 = c5*t7 + x7
     del t7
-    t328 = 0.0143764*t327*t327 + t18 + x30
-    del x30
-    t329 = -x28 - x33 - t327*x28
-    del x28, x33
-    t330 = 0.003*t16 + t327*x35
-    del x35
-    t331 = s6*t327 + x36
-    del x36
-    t332 = c6*t327 + x39
-    del t327, x39
-    t333 = c6*t16
-    t334 = -s6*t16
-    x157 = 0.0394716*t16
-    t335 = 0.0394716*t334 - t331*x157 + t26
-    t336 = -x42 - 0.0394716*t333 - t332*x157
-    del x157, x42
-    x202 = t331*t331 + t332*t332
-    t337 = -t18 - 0.0394716*x202
-    del t18, x202
-    t338 = 0.013*t333 + t332*x46
-    del t332, t333
-    t339 = 0.013*t334 - t331*x46
-    del t331, t334, x46
-    t340 = -0.020130516*t336 + t338
-    del t338
-    t341 = 0.020130516*t335 + t339
-    del t339
-    x158 = 0.51*t336
-    del t336
-    x159 = 0.51*t335
-    del t335
-    t342 = c6*x159 - s6*x158
-    t343 = c6*x158 + s6*x159
-    del x158, x159
-    t344 = -0.009057132*t329 + c6*t340 - s6*t341 + t330
-    del t330
-    t345 = c6*t341 + s6*t340 + x51
-    del t340, t341
-    t346 = t342 + x52
-    del t342
-    t347 = -0.51*t337 + 0.63*t328
-    del t328, t337
-    t348 = 0.63*t329 + t343
-    del t329, t343
-    t349 = c5*t346 - s5*t347
-    t350 = -c5*t347 - s5*t346
-    del t346, t347
-    x160 = 0.0007*t15
-    t351 = c5*t344 + s5*x160 + x57
-    t352 = t345 + x58
-    t353 = c5*x160 - s5*t344 + x59
-    del t344, x160
-    t354 = t349 + x60
-    del t349
-    t355 = t348 + x61
-    del t348
-    t356 = t350 + x62
-    del t350
-    t357 = c4*t354 - s4*t355
-    t358 = c4*t355 + s4*t354
-    del t354, t355
-    t359 = c4*t351 - s4*t352 + x63
-    t360 = -0.1071768621 + c4*t352 + s4*t351
-    del t351, t352
-    t361 = 0.6545 + t357
-    del t357
-    t362 = t358 + x64
-    del t358
-    t363 = t356 + x65
-    del t356
-    t364 = q3*t361 + t360
-    del t360, t361
-    t365 = -t359 + q3*t362 + t0
-    del t359
-    t366 = c2*t362 + s2*t363
-    del t362
-    t367 = -0.154*t366 + c2*t353 - s2*t364
-    del t364, t366
-    t368 = -t150 - t60 + t367
-    del t367, t60
-    t369 = -t148 - t58 + t365
-    del t365, t58
-    t370 = -t144 - t56 + t363
-    del t363, t56
-    t371 = t353 + x147
-    del t353
-    t372 = t345 + x148
-    del t345, x148
-    t373 = 1.0 - t16
-    del t16
-    t374 = -x40 + t373*x40 + t26
-    del t26, x40
-    t375 = -x43 + t373*x43 + t27
-    del t27, x43
-    x161 = 0.0127*t373
-    del t373
-    t376 = 0.013*t25 - t25*x161
-    del t25
-    t377 = -0.013*t24 + t24*x161
-    del t24, x161
-    t378 = -0.020130516*t375 + t376
-    del t376
-    t379 = 0.020130516*t374 + t377
-    del t377
-    x162 = 0.51*t375
-    del t375
-    x163 = 0.51*t374
-    del t374
-    t380 = c6*x163 - s6*x162
-    t381 = c6*x162 + s6*x163
-    del x162, x163
-    t382 = c6*t378 - s6*t379 + x50
-    del x50
-    t383 = c6*t379 + s6*t378 + x51
-    del t378, t379, x51
-    t384 = t380 + x52
-    del t380, x52
-    t385 = t381 + x53
-    del t381, x53
-    t386 = c5*t384 + x54
-    del x54
-    t387 = -x55 - s5*t384
-    del t384, x55
-    t388 = c5*t382 + x57
-    del x57
-    t389 = t383 + x58
-    del x58
-    t390 = -s5*t382 + x59
-    del t382, x59
-    t391 = t386 + x60
-    del t386, x60
-    t392 = t385 + x61
-    del t385, x61
-    t393 = t387 + x62
-    del t387, x62
-    t394 = c4*t391 - s4*t392
-    t395 = c4*t392 + s4*t391
-    del t391, t392
-    t396 = c4*t388 - s4*t389 + x63
-    del x63
-    t397 = -0.1071768621 + c4*t389 + s4*t388
-    del t388, t389
-    t398 = 0.6545 + t394
-    del t394
-    t399 = t395 + x64
-    del t395, x64
-    t400 = t393 + x65
-    del t393, x65
-    t401 = q3*t398 + t397
-    del t397, t398
-    t402 = -t396 + q3*t399 + t0
-    del t0, t396
-    t403 = c2*t399 + s2*t400
-    del t399
-    t404 = -0.154*t403 + c2*t390 - s2*t401
-    del t401, t403
-    t405 = t404 + x144
-    del t404, x144
-    t406 = t402 + x145
-    del t402, x145
-    t407 = t400 + x146
-    del t400, x146
-    t408 = t390 + x147
-    del t390, x147
-    t409 = -t38 + t383
-    del t38, t383
-    x164 = 2.0*s4
-    t410 = x164 + x67
-    del x67
-    x165 = 2.0*c4
-    t411 = x165 + x69
-    t412 = c5*x164 + x73
-    del x73
-    t413 = -s5*x164 + x74
-    del x164, x74
-    t414 = -x76 + t412
-    del x76
-    t415 = t413 + x79
-    del x79
-    t416 = x165 + x80
-    del x80
-    t417 = c6*t412 + s6*x165
-    t418 = c6*x165 - s6*t412
-    del t412, x165
-    t419 = -x87 + t417
-    del t417, x87
-    t420 = -x90 + t418
-    del t418, x90
-    t421 = -t413 - x91
-    del t413, x91
-    t422 = -x93 - 0.020130516*t420
-    del x93
-    t423 = 0.020130516*t419 + t83
-    del t83
-    x166 = 0.51*t420
-    del t420
-    x167 = 0.51*t419
-    del t419
-    t424 = c6*x167 - s6*x166
-    t425 = c6*x166 + s6*x167
-    del x166, x167
-    t426 = -0.009057132*t416 + c6*t422 - s6*t423 + t73
-    del t73
-    t427 = 0.009057132*t414 + c6*t423 + s6*t422 + t74
-    del t422, t423, t74
-    t428 = 0.63*t414 + t424
-    del t414, t424
-    t429 = -0.51*t421 + 0.63*t415
-    del t415, t421
-    t430 = 0.63*t416 + t425
-    del t416, t425
-    t431 = c5*t428 - s5*t429
-    t432 = -c5*t429 - s5*t428
-    del t428, t429
-    t433 = 0.09936*t411 + c5*t426 + x102
-    del x102
-    t434 = -0.09936*t410 + t427
-    t435 = 0.05832*t410 - s5*t426 + t65
-    del t426
-    t436 = 1.08*t410 + t431
-    del t410, t431
-    t437 = 1.08*t411 + t430
-    del t411, t430
-    t438 = t432 + x109
-    del t432
-    t439 = c4*t436 - s4*t437
-    t440 = c4*t437 + s4*t436
-    del t436, t437
-    t441 = 1.3919073 + c4*t433 - s4*t434
-    t442 = c4*t434 + s4*t433
-    del t433, t434
-    t443 = 8.5 + t440
-    del t440
-    t444 = t438 + x110
-    del t438
-    t445 = q3*t439 + t442
-    del t439, t442
-    t446 = -t441 + q3*t443
-    del t441
-    t447 = c2*t443 + s2*t444
-    del t443
-    t448 = -0.154*t447 + c2*t435 - s2*t445
-    del t445, t447
-    t449 = -t109 + t448
-    del t448
-    t450 = -t107 + t446
-    del t446
-    t451 = -t105 + t444
-    del t444
-    x168 = -t97
-    t452 = t435 + x168
-    del t435
-    t453 = t427 + x104
-    del t427
-    t454 = 0.054 + x69
-    del x69
-    t455 = -q3 - x66 + 0.092*x68 - (0.054 - 0.092*s4)*s4
-    del x66, x68
-    t456 = -s5 - x71
-    del x71
-    t457 = -c5 + x72
-    del x72
-    t458 = c5*s4
-    t459 = -s4*s5
-    x169 = 0.0143764*t457
-    t460 = 0.0143764*c4 - t456*x169 + t68
-    del t68
-    t461 = 0.0143764*t456*t456 + t69 + x77
-    del x77
-    t462 = -0.0143764*t458 - s4*x169
-    del x169
-    x170 = 0.0026*t457
-    t463 = 0.003*t458 + s4*x170
-    t464 = 0.003*c4 - t456*x170
-    del x170
-    t465 = c6*t456 + x83
-    del x83
-    t466 = -s6*t456 + x84
-    del t456, x84
-    t467 = c4*s6 + c6*t458
-    t468 = c4*c6 - s6*t458
-    del t458
-    x171 = 0.0394716*t457
-    t469 = 0.0394716*t468 - t465*x171 + t77
-    t470 = -x88 - 0.0394716*t467 - t466*x171
-    del x171
-    x203 = t465*t465 + t466*t466
-    t471 = -t69 - 0.0394716*x203
-    del x203
-    x172 = 0.0127*t457
-    del t457
-    t472 = 0.013*t467 + t466*x172
-    del t466, t467
-    t473 = 0.013*t468 - t465*x172
-    del t465, t468, x172
-    t474 = -0.020130516*t470 + t472
-    del t472
-    t475 = 0.020130516*t469 + t473
-    del t473
-    x173 = 0.51*t470
-    del t470
-    x174 = 0.51*t469
-    del t469
-    t476 = c6*x174 - s6*x173
-    t477 = c6*x173 + s6*x174
-    del x173, x174
-    t478 = -0.009057132*t462 + c6*t474 - s6*t475 + t463
-    del t463
-    t479 = 0.009057132*t460 + c6*t475 + s6*t474 + t464
-    del t464, t474, t475
-    t480 = 0.63*t460 + t476
-    del t460, t476
-    t481 = -0.51*t471 + 0.63*t461
-    del t461, t471
-    t482 = 0.63*t462 + t477
-    del t462, t477
-    t483 = c5*t480 - s5*t481
-    t484 = -c5*t481 - s5*t480
-    del t480, t481
-    x175 = 0.0007*t459
-    t485 = -0.05832*t455 + 0.002*s4 + 0.09936*t454 + c5*t478 - s5*x175
-    x176 = -x105
-    del x105
-    t486 = t479 + x176
-    t487 = 0.05832*t62 - c5*x175 - s5*t478 + t65
-    del t478, t62, t65, x175
-    t488 = t483 + x107
-    del t483
-    t489 = 1.08*t454 + t482
-    del t454, t482
-    t490 = 1.08*t455 + t484
-    del t455, t484
-    t491 = c4*t488 - s4*t489
-    t492 = c4*t489 + s4*t488
-    del t488, t489
-    t493 = c4*t485 - s4*t486
-    t494 = c4*t486 + s4*t485
-    del t485, t486
-    t495 = t490 + x110
-    del t490
-    t496 = q3*t491 + t494
-    del t491, t494
-    t497 = -t493 + q3*t492
-    del t493
-    t498 = c2*t492 + s2*t495
-    del t492
-    t499 = -0.154*t498 + c2*t487 - s2*t496
-    del t496, t498
-    t500 = -t109 - t140 + t499
-    del t499
-    t501 = -t107 - t138 + t497
-    del t497
-    t502 = -t105 - t129 + t495
-    del t495
-    t503 = -t131 - t97 + t487
-    del t487, t97
-    t504 = -t125 - t89 + t479
-    del t479, t89
-    t505 = 1.0 + s4
-    t506 = 0.0143764*t505*t505 + t69 + x78
-    del x78
-    t507 = -x75 - t505*x75
-    del x75
-    t508 = 0.003*t67 + t505*x81
-    del x81
-    t509 = s6*t505 + x82
-    del x82
-    t510 = c6*t505 + x85
-    del t505, x85
-    t511 = c6*t67
-    t512 = -s6*t67
-    x177 = 0.0394716*t67
-    t513 = 0.0394716*t512 - t509*x177 + t77
-    t514 = -x88 - 0.0394716*t511 - t510*x177
-    del x177, x88
-    x204 = t509*t509 + t510*t510
-    t515 = -t69 - 0.0394716*x204
-    del t69, x204
-    t516 = 0.013*t511 + t510*x92
-    del t510, t511
-    t517 = 0.013*t512 - t509*x92
-    del t509, t512, x92
-    t518 = -0.020130516*t514 + t516
-    del t516
-    t519 = 0.020130516*t513 + t517
-    del t517
-    x178 = 0.51*t514
-    del t514
-    x179 = 0.51*t513
-    del t513
-    t520 = c6*x179 - s6*x178
-    t521 = c6*x178 + s6*x179
-    del x178, x179
-    t522 = -0.009057132*t507 + c6*t518 - s6*t519 + t508
-    del t508
-    t523 = c6*t519 + s6*t518 + x97
-    del t518, t519
-    t524 = t520 + x98
-    del t520
-    t525 = -0.51*t515 + 0.63*t506
-    del t506, t515
-    t526 = 0.63*t507 + t521
-    del t507, t521
-    t527 = c5*t524 - s5*t525
-    t528 = -c5*t525 - s5*t524
-    del t524, t525
-    x180 = 0.0007*t66
-    t529 = c5*t522 + s5*x180 + x103
-    t530 = t523 + x176
-    t531 = c5*x180 - s5*t522 + x106
-    del t522, x180
-    t532 = t527 + x107
-    del t527
-    t533 = t526 + x108
-    del t526
-    t534 = t528 + x109
-    del t528
-    t535 = c4*t532 - s4*t533
-    t536 = c4*t533 + s4*t532
-    del t532, t533
-    t537 = c4*t529 - s4*t530
-    t538 = c4*t530 + s4*t529
-    del t529, t530
-    t539 = t534 + x110
-    del t534
-    t540 = q3*t535 + t538
-    del t535, t538
-    t541 = -t537 + q3*t536
-    del t537
-    t542 = c2*t536 + s2*t539
-    del t536
-    t543 = -0.154*t542 + c2*t531 - s2*t540
-    del t540, t542
-    t544 = -t109 - t150 + t543
-    del t543
-    t545 = -t107 - t148 + t541
-    del t541
-    t546 = -t105 - t144 + t539
-    del t539
-    t547 = t531 + x168
-    del t531
-    t548 = t523 + x104
-    del t523
-    t549 = 1.0 - t67
-    del t67
-    t550 = -x86 + t549*x86 + t77
-    del t77, x86
-    t551 = -x89 + t549*x89 + t78
-    del t78, x89
-    x181 = 0.0127*t549
-    del t549
-    t552 = 0.013*t76 - t76*x181
+    t19 = t16*t16
+    t20 = t16*t17
+    x17 = -0.0165247926278304*t20
+    t21 = t16*t6
+    x26 = 0.0004*t21
+    del t21
+    t22 = t17*t6
+    t23 = -t12 - t19
+    x8 = c6*t16
+    x9 = s6*t6
+    t24 = x8 + x9
+    x10 = c6*t6
+    x11 = -s6*t16
+    t25 = x10 + x11
+    t26 = -t17*t24
+    t27 = -t17*t25
+    t28 = 6.47*t3 + 0.79531365*t1
+    del t1, t3
+    t29 = 6.47*t4 + 0.79531365*t0
+    x12 = -0.05832*t4 + 0.00536544*t15
+    del t15, t4
+    t30 = -0.00536544*t14 + 0.00454928*t13 + x12
+    del t13, t14
+    x15 = 0.00536544*t11 + x14
+    del t11
+    t31 = -x13 - x15
+    t32 = 0.0169247926278304*t22 + x16
+    t33 = 0.029187648*t18 + x17
+    x20 = t26*x19 + t27*x18
+    t34 = t32 + x20
+    x21 = t27*x19 - t26*x18
+    del t26, t27
+    t35 = t33 + x21
+    x23 = t20*x22
+    t36 = -x23 + t23*x24
+    x25 = t20*x24
+    del t20
+    t37 = t23*x22 + x25
+    del t23
+    x27 = s5*x26 + t30
+    t38 = c5*t34 + x27
+    t39 = t35 + x28
+    x29 = c5*x26
+    del x26
+    x30 = t31 + x29
+    t40 = -s5*t34 + x30
+    del t34
+    t41 = -x31 + t36
+    del t36
+    t42 = -x32 - 0.029187648*t22
+    t43 = -x33 + t37
+    del t37
+    t44 = c4*t41 - s4*t42
+    t45 = c4*t42 + s4*t41
+    del t41, t42
+    t46 = c4*t38 - s4*t39 + x34
+    t47 = -0.1224783021 + c4*t39 + s4*t38
+    del t38, t39
+    t48 = 0.99638 + t44
+    t49 = t28 + t45
+    del t45
+    t50 = t29 + t43
+    del t43
+    x35 = q3*t48
+    del t48
+    t51 = t47 + x35
+    del t47
+    x37 = -q3*t49 + x36
+    t52 = -t46 - x37
+    del t46
+    t53 = c2*t49 + s2*t50
+    del t49
+    x38 = 0.154*t53
+    del t53
+    t54 = -x38 + c2*t40 - s2*t51
+    del t51
+    t55 = c4*c4
+    t56 = -c4*s4
+    x56 = 0.00536544*t56
+    x57 = 0.00454928*t56
+    x59 = 0.05832*t56
+    del t56
+    t57 = s4*s4
+    t58 = -t55 - t57
+    x39 = c4*c5
+    t59 = -x39
+    x93 = 0.0003*t59
+    x40 = c4*s5
+    t112 = -0.029187648*x40
+    t60 = x40
+    x41 = q3*s5
+    t61 = x41
+    x48 = 0.029187648*t61
+    del t61
+    t62 = t59*t59
+    t63 = t59*t60
+    x47 = -0.0165247926278304*t63
+    t64 = s4*t59
+    x54 = 0.0004*t64
+    del t64
+    t65 = s4*t60
+    x49 = 0.0169247926278304*t65
+    t66 = -t57 - t62
+    x42 = c6*t59
+    x43 = s4*s6
+    t67 = x42 + x43
+    x44 = c6*s4
+    x45 = -s6*t59
+    t68 = x44 + x45
+    t69 = -t60*t67
+    t70 = -t60*t68
+    t71 = 0.79531365 - 6.47*q3
+    x46 = 0.05832*q3 + 0.00536544*t58
+    del t58
+    t72 = 0.00536544*t55 + x46
+    t73 = x47 + x48
+    x50 = t69*x19 + t70*x18
+    t74 = x49 + x50
+    x51 = t70*x19 - t69*x18
+    del t69, t70
+    t75 = t73 + x51
+    x52 = t63*x22
+    t76 = -x52 + t66*x24
+    x53 = t63*x24
+    del t63
+    t77 = t66*x22 + x53
+    del t66
+    x55 = s5*x54 + t72
+    t78 = c5*t74 + x55
+    t79 = t75 + x56
+    x58 = -c5*x54 + x57
+    t80 = -x58 - s5*t74
+    del t74
+    t81 = -x59 + t76
     del t76
-    t553 = -0.013*t75 + t75*x181
-    del t75, x181
-    t554 = -0.020130516*t551 + t552
-    del t552
-    t555 = 0.020130516*t550 + t553
-    del t553
-    x182 = 0.51*t551
-    del t551
-    x183 = 0.51*t550
-    del t550
-    t556 = c6*x183 - s6*x182
-    t557 = c6*x182 + s6*x183
-    del x182, x183
-    t558 = c6*t554 - s6*t555 + x96
-    del x96
-    t559 = c6*t555 + s6*t554 + x97
-    del t554, t555, x97
-    t560 = t556 + x98
-    del t556, x98
-    t561 = t557 + x99
-    del t557, x99
-    t562 = c5*t560 + x100
-    del x100
-    t563 = -x101 - s5*t560
-    del t560, x101
-    t564 = c5*t558 + x103
-    del x103
-    t565 = t559 + x176
-    del x176
-    t566 = -s5*t558 + x106
-    del t558, x106
-    t567 = t562 + x107
-    del t562, x107
-    t568 = t561 + x108
-    del t561, x108
-    t569 = t563 + x109
-    del t563, x109
-    t570 = c4*t567 - s4*t568
-    t571 = c4*t568 + s4*t567
-    del t567, t568
-    t572 = c4*t564 - s4*t565
-    t573 = c4*t565 + s4*t564
-    del t564, t565
-    t574 = t569 + x110
-    del t569, x110
-    t575 = q3*t570 + t573
-    del t570, t573
-    t576 = -t572 + q3*t571
-    del t572
-    t577 = c2*t571 + s2*t574
-    del t571
-    t578 = -0.154*t577 + c2*t566 - s2*t575
-    del t575, t577
-    t579 = -t109 + t578
-    del t109, t578
-    t580 = -t107 + t576
-    del t107, t576
-    t581 = -t105 + t574
-    del t105, t574
-    t582 = t566 + x168
-    del t566, x168
-    t583 = t559 + x104
-    del t559, x104
-    t584 = 0.0143764 + x113
-    del x113
-    t585 = -x114 + s6
-    del x114
-    t586 = c6 + x115
-    del x115
-    t587 = -c5*c6
-    t588 = c5*s6
-    x184 = 0.0394716*c5
-    t589 = 0.0394716*t588 + t585*x184
-    t590 = -0.0394716*t587 + t586*x184
-    del x184
-    x205 = t585*t585 + t586*t586
-    t591 = -0.0394716*x205
-    del x205
-    t592 = 0.013*t587 - t586*x118
-    del t586, t587
-    t593 = 0.013*t588 + t585*x118
-    del t585, t588, x118
-    t594 = -0.020130516*t590 + t592
-    del t592
-    t595 = 0.020130516*t589 + t593
-    del t593
-    x185 = 0.51*t590
-    del t590
-    x186 = 0.51*t589
-    del t589
-    t596 = c6*x186 - s6*x185
-    t597 = c6*x185 + s6*x186
-    del x185, x186
-    t598 = -0.0058604179049696*c5 + c6*t594 - s6*t595
-    t599 = c6*t595 + s6*t594 + x121
-    del t594, t595
-    t600 = t596 + x122
-    del t596
-    t601 = -0.51*t591 + 0.63*t584
-    del t584, t591
-    t602 = 0.018114264*c5 + t597
-    del t597
-    t603 = c5*t600 - s5*t601
-    t604 = -c5*t601 - s5*t600
-    del t600, t601
-    t605 = 0.00536544 - 0.0007*x112 + c5*t598
-    del x112
-    t606 = -0.0007*x111 - s5*t598
-    del t598, x111
-    t607 = 0.05832 + t602
-    del t602
-    t608 = c4*t603 - s4*t607
-    t609 = c4*t607 + s4*t603
-    del t603, t607
-    t610 = c4*t605 - s4*t599
-    t611 = c4*t599 + s4*t605
-    del t605
-    t612 = q3*t608 + t611
-    del t608, t611
-    t613 = -t610 + q3*t609
-    del t610
-    t614 = c2*t609 + s2*t604
-    del t609
-    t615 = -0.154*t614 + c2*t606 - s2*t612
-    del t612, t614
-    t616 = -t140 - t150 + t615
-    del t615
-    t617 = -t138 - t148 + t613
-    del t613
-    t618 = -t129 - t144 + t604
-    del t144, t604
-    t619 = -t131 + t606
-    del t606
-    t620 = -t125 + t599
-    del t599
-    t621 = 1.0 + c5
-    t622 = -x116 + t621*x116
-    del x116
-    t623 = -x117 + t621*x117
-    del x117
-    x187 = 0.0127*t621
-    del t621
-    t624 = 0.013*t114 - t114*x187
+    t82 = -0.029187648*t65 + 0.05832*t55
+    t83 = c4*t81 - s4*t82
+    t84 = c4*t82 + s4*t81
+    del t81, t82
+    t85 = c4*t78 - s4*t79
+    t86 = c4*t79 + s4*t78
+    del t78, t79
+    t87 = t71 + t77
+    del t77
+    x60 = q3*t83
+    del t83
+    t88 = t86 + x60
+    del t86
+    t89 = -t85 + q3*t84
+    del t85
+    x61 = s2*t87
+    t90 = c2*t84 + x61
+    x62 = 0.154*t90
+    del t90
+    t91 = -x62 + c2*t80 - s2*t88
+    del t88
+    x63 = s5*s5
+    t92 = x63
+    x64 = c5*s5
+    t93 = x64
+    x67 = 0.0165247926278304*t93
+    x65 = c6*s5
+    t94 = -x65
+    x66 = s5*s6
+    t95 = x66
+    t96 = c5*t94
+    t97 = c5*t95
+    t98 = t96*x19 + t97*x18
+    t99 = -x67 + t97*x19 - t96*x18
+    del t96, t97
+    x68 = t93*x22
+    t100 = -x68 - t92*x24
+    t101 = t93*x24 - t92*x22
+    t102 = 0.00536544 + c5*t98
+    t103 = -s5*t98
+    del t98
+    t104 = -0.05832*s4 + c4*t100
+    t105 = 0.05832*c4 + s4*t100
+    del t100
+    t106 = c4*t102 - s4*t99
+    t107 = c4*t99 + s4*t102
+    del t102
+    x69 = q3*t104
+    del t104
+    t108 = t107 + x69
+    del t107
+    x70 = q3*t105
+    t109 = -t106 + x70
+    del t106
+    t110 = c2*t105 + s2*t101
+    del t105
+    x71 = 0.154*t110
+    del t110
+    t111 = -x71 + c2*t103 - s2*t108
+    del t108
+    x72 = s4*s5
+    t113 = -0.029187648*x72
+    x73 = q3*t112
+    del t112
+    t114 = x73
+    x74 = q3*t113
+    t115 = x74
+    x75 = c5*s2
+    t116 = -0.029187648*x75 + c2*t113
+    del t113
+    x76 = 0.154*t116
+    del t116
+    t117 = -x76 - s2*t114
     del t114
-    t625 = -0.013*t113 + t113*x187
-    del t113, x187
-    t626 = -0.020130516*t623 + t624
-    del t624
-    t627 = 0.020130516*t622 + t625
-    del t625
-    x188 = 0.51*t623
-    del t623
-    x189 = 0.51*t622
-    del t622
-    t628 = c6*x189 - s6*x188
-    t629 = c6*x188 + s6*x189
-    del x188, x189
-    t630 = c6*t626 - s6*t627
-    t631 = c6*t627 + s6*t626 + x121
-    del c6, s6, t626, t627, x121
-    t632 = t628 + x122
-    del t628, x122
-    t633 = c5*t632 + x123
-    del x123
-    t634 = -x124 - s5*t632
-    del t632, x124
-    t635 = 0.00536544 + c5*t630
-    t636 = -s5*t630
-    del t630
-    t637 = 0.05832 + t629
-    del t629
-    t638 = c4*t633 - s4*t637
-    t639 = c4*t637 + s4*t633
-    del t633, t637
-    t640 = c4*t635 - s4*t631
-    t641 = c4*t631 + s4*t635
-    del t635
-    t642 = q3*t638 + t641
-    del t638, t641
-    t643 = -t640 + q3*t639
-    del q3, t640
-    t644 = c2*t639 + s2*t634
-    del t639
-    t645 = -0.154*t644 + c2*t636 - s2*t642
-    del t642, t644
-    t646 = -t140 + t645
-    del t140, t645
-    t647 = -t138 + t643
-    del t138, t643
-    t648 = -t129 + t634
-    del t129, t634
-    t649 = -t131 + t636
-    del t131, t636
-    t650 = -t125 + t631
-    del t125, t631
-    x206 = x125 + x126
-    del x125, x126
-    t651 = 0.0003*x206
-    del x206
-    t652 = c5*t651
+    t118 = -1.0 - t0
+    del t0
+    t119 = 0.154 - 2.0*q3*c2
+    t120 = q3*t118
+    t121 = -c4 - x0
+    del x0
+    t122 = -x1 + s4
+    del x1
+    t123 = -c2*s4
+    t124 = -c2*c4
+    t125 = c4*t119 + x2
+    t126 = -s4*t119 + x3
+    t127 = t121*t121
+    t128 = t121*t122
+    t129 = c2*t121
+    t130 = t122*t122
+    t131 = c2*t122
+    t132 = s2 + t128
+    t133 = t124 + t129
+    del t129
+    t134 = -t127 - t2
+    del t2
+    t135 = t123 + t131
+    t136 = -t127 - t130
+    del t127
+    t137 = -x4 + c5*t121
+    del x4
+    t138 = -x5 - s5*t121
+    del t121, x5
+    t139 = c5*t123 + s2*s5
+    t140 = -s5*t123 + x75
+    del x75
+    x77 = 0.0003*t140
+    del t140
+    t141 = c5*t125 - s5*t120
+    t142 = t137*t137
+    t143 = t137*t138
+    t144 = t122*t137
+    t145 = t122*t138
+    t146 = -t124 + t143
+    t147 = -t130 - t142
+    del t130, t142
+    t148 = t139 + t145
+    t149 = c6*t137 + s6*t122
+    t150 = c6*t122 - s6*t137
+    del t122, t137
+    t151 = -t138*t149
+    del t149
+    t152 = -t138*t150
+    del t138, t150
+    t153 = 6.47*t119 + 1.5906273*c2
+    t154 = -0.79531365*t118 + 6.47*t120
+    del t118
+    x95 = t123 + t131
+    del t123, t131
+    x96 = -t134 + t136
+    del t136
+    t155 = -0.05832*t120 + 0.00536544*x96 + 0.00454928*x95
+    del t120, x95, x96
+    x97 = s2 + t128
+    del t128
+    t156 = -0.00454928*x97 - 0.00536544*t133 + 0.05832*t125
+    del t125, t133, x97
+    t157 = -0.029187648*t126 + 0.0165247926278304*t139 + 0.0169247926278304*t145
+    del t126, t139, t145
+    t158 = -0.0165247926278304*t143 + 0.029187648*t141 + 0.0169247926278304*t124
+    del t124, t141, t143
+    t159 = t151*x19 + t152*x18 + t157
+    del t157
+    t160 = -0.0004*t144 + x77
+    del t144
+    t161 = t152*x19 - t151*x18 + t158
+    del t151, t152, t158
+    t162 = t147*x24 - t146*x22
+    t163 = t146*x24 + t147*x22
+    del t146, t147
+    t164 = c5*t159 - s5*t160 + t155
+    del t155
+    t165 = 0.00536544*t132 + t161
+    t166 = -c5*t160 - s5*t159 + t156
+    del t156, t159, t160
+    t167 = -0.05832*t132 + t162
+    del t132, t162
+    t168 = -0.029187648*t148 - 0.05832*t134
+    del t134, t148
+    t169 = -0.05832*t135 + t163
+    del t135, t163
+    t170 = c4*t167 - s4*t168
+    t171 = c4*t168 + s4*t167
+    del t167, t168
+    t172 = c4*t164 - s4*t165 + x34
+    t173 = -0.79531365*t119 + c4*t165 + s4*t164
+    del t119, t164, t165
+    t174 = t153 + t170
+    del t153, t170
+    t175 = t171 + t28
+    del t171
+    t176 = t154 + t169
+    del t154, t169
+    t177 = -5.28821234962274*c2 + q3*t174 + t173
+    del t173, t174
+    x78 = -t166
+    del t166
+    t178 = 0.016*s2 + x78
+    t179 = -t172 - x36 + q3*t175
+    del t172
+    t180 = c2*t175 + s2*t176
+    del t175
+    t181 = -0.154*t180 - c2*t178 - s2*t177
+    del t177, t178, t180
+    t182 = -t54 - t91 + t181
+    del t181
+    t183 = -t52 - t89 + t179
+    del t179
+    t184 = -t50 - t87 + t176
+    del t176
+    t185 = -t40 - t80 - x78
+    del x78
+    t186 = -t35 - t75 + t161
+    del t161
+    t187 = 0.154 - 2.0*s2
+    t188 = c4*t187 + x2
+    del x2
+    t189 = -s4*t187 + x3
+    del x3
+    t190 = c5*t188 + x7
+    del x7
+    t191 = -x15 + 0.05832*t188
+    del t188, x15
+    t192 = -0.029187648*t189 + 0.0169247926278304*t22
+    del t189, t22
+    t193 = 0.029187648*t190 + x17
+    del t190, x17
+    t194 = t192 + x20
+    del t192, x20
+    t195 = t193 + x21
+    del t193, x21
+    t196 = c5*t194 + x27
+    t197 = t195 + x28
+    t198 = -s5*t194 + t191 + x29
+    del t191, t194, x29
+    t199 = c4*t196 - s4*t197 + x34
+    t200 = -0.79531365*t187 + c4*t197 + s4*t196
+    del t196, t197
+    t201 = 6.47*t187 + t44
+    del t187, t44
+    t202 = q3*t201 + t200
+    del t200, t201
+    t203 = -t199 - x37
+    del t199
+    t204 = -x38 + c2*t198 - s2*t202
+    del t202
+    x79 = -t54
+    t205 = t204 + x79
+    del t204
+    x80 = -t52
+    t206 = t203 + x80
+    del t203
+    x81 = -t40
+    t207 = t198 + x81
+    del t198
+    x82 = -t35
+    t208 = t195 + x82
+    del t195
+    t209 = 1.0 + c2
+    t210 = t209*t5
+    t211 = t209*t6
+    t212 = t209*t209
+    t213 = -t5 + t210
+    del t210
+    t214 = -t212 - t9
+    del t212, t9
+    t215 = t211 + t6
+    t216 = c5*t5 - s5*t209
+    t217 = -x6 - c5*t209
+    del t209, x6
+    t218 = c5*t6
+    t219 = -s5*t6
+    x83 = 0.0003*t219
+    del t219
+    t220 = t216*t216
+    t221 = t216*t217
+    t222 = t216*t6
+    t223 = t217*t6
+    t224 = t221 + t5
+    t225 = -t12 - t220
+    del t12, t220
+    t226 = t218 + t223
+    t227 = c6*t216 + x9
+    del x9
+    t228 = -s6*t216 + x10
+    del t216, x10
+    t229 = -t217*t227
+    del t227
+    t230 = -t217*t228
+    del t217, t228
+    x98 = t211 + t6
+    del t211
+    t231 = -0.00536544*t214 + 0.00454928*x98 + x12
+    del x12, x98
+    t232 = -x13 - x14 - 0.00536544*t213
+    del t213, x13, x14
+    t233 = 0.0165247926278304*t218 + 0.0169247926278304*t223 + x16
+    del t218, t223
+    t234 = -0.0169247926278304*t5 - 0.0165247926278304*t221 + 0.029187648*t18
+    del t18, t221, t5
+    t235 = t229*x19 + t230*x18 + t233
+    del t233
+    t236 = -0.0004*t222 + x83
+    del t222
+    t237 = t230*x19 - t229*x18 + t234
+    del t229, t230, t234
+    t238 = t225*x24 - t224*x22
+    t239 = t224*x24 + t225*x22
+    del t224, t225
+    t240 = c5*t235 - s5*t236 + t231
+    del t231
+    t241 = t237 + x28
+    t242 = -c5*t236 - s5*t235 + t232
+    del t232, t235, t236
+    t243 = -x31 + t238
+    del t238
+    t244 = -0.029187648*t226 - 0.05832*t214
+    del t214, t226
+    t245 = -0.05832*t215 + t239
+    del t215, t239
+    t246 = c4*t243 - s4*t244
+    t247 = c4*t244 + s4*t243
+    del t243, t244
+    t248 = c4*t240 - s4*t241 + x34
+    t249 = -0.1224783021 + c4*t241 + s4*t240
+    del t240, t241
+    t250 = 0.99638 + t246
+    del t246
+    t251 = t247 + t28
+    del t247
+    t252 = t245 + t29
+    del t245
+    t253 = q3*t250 + t249
+    del t249, t250
+    t254 = -t248 - x36 + q3*t251
+    del t248
+    t255 = c2*t251 + s2*t252
+    del t251
+    t256 = -0.154*t255 + c2*t242 - s2*t253
+    del t253, t255
+    t257 = -t111 - t54 + t256
+    del t256
+    t258 = -t109 - t52 + t254
+    del t254
+    t259 = -t101 - t50 + t252
+    del t252
+    t260 = -t103 - t40 + t242
+    del t242, t40
+    t261 = -t35 - t99 + t237
+    del t237, t35
+    t262 = 1.0 + t6
+    del t6
+    t263 = t16*t262
+    del t16
+    t264 = t17*t262
+    t265 = t262*t262
+    t266 = -t19 - t265
+    del t19, t265
+    t267 = t17 + t264
+    t268 = s6*t262 + x8
+    del x8
+    t269 = c6*t262 + x11
+    del t262, x11
+    t270 = -t17*t268
+    del t268
+    t271 = -t17*t269
+    del t269
+    t272 = 0.0165247926278304*t17 + 0.0169247926278304*t264 + x16
+    del t264, x16
+    t273 = t270*x19 + t271*x18 + t272
+    del t272
+    t274 = -x84 - 0.0004*t263
+    del t263
+    t275 = t271*x19 - t270*x18 + t33
+    del t270, t271
+    t276 = -x23 + t266*x24
+    del x23
+    t277 = t266*x22 + x25
+    del t266, x25
+    t278 = c5*t273 - s5*t274 + t30
+    del t30
+    t279 = t275 + x28
+    t280 = -c5*t274 - s5*t273 + t31
+    del t273, t274, t31
+    t281 = -x31 + t276
+    del t276, x31
+    t282 = -x32 - 0.029187648*t267
+    del t267, x32
+    t283 = -x33 + t277
+    del t277, x33
+    t284 = c4*t281 - s4*t282
+    t285 = c4*t282 + s4*t281
+    del t281, t282
+    t286 = c4*t278 - s4*t279 + x34
+    t287 = -0.1224783021 + c4*t279 + s4*t278
+    del t278, t279
+    t288 = 0.99638 + t284
+    del t284
+    t289 = t28 + t285
+    del t28, t285
+    t290 = t283 + t29
+    del t283, t29
+    t291 = q3*t288 + t287
+    del t287, t288
+    t292 = -t286 - x36 + q3*t289
+    del t286, x36
+    t293 = c2*t289 + s2*t290
+    del t289
+    t294 = -0.154*t293 + c2*t280 - s2*t291
+    del t291, t293
+    t295 = -t117 - t54 + t294
+    del t294, t54
+    t296 = -t115 - t52 + t292
+    del t292, t52
+    t297 = -t50 + t290 + x22
+    del t290, t50
+    t298 = t280 + x81
+    del t280
+    t299 = t275 + x82
+    del t275
+    t300 = 1.0 - t17
+    del t17
+    t301 = t24*t300
+    del t24
+    t302 = t25*t300
+    del t25, t300
+    t303 = t301*x19 + t302*x18 + t32
+    del t32
+    t304 = t302*x19 - t301*x18 + t33
+    del t301, t302, t33
+    t305 = c5*t303 + x27
+    del x27
+    t306 = t304 + x28
+    del x28
+    t307 = -s5*t303 + x30
+    del t303, x30
+    t308 = c4*t305 - s4*t306 + x34
+    del x34
+    t309 = -0.1224783021 + c4*t306 + s4*t305
+    del t305, t306
+    t310 = t309 + x35
+    del t309, x35
+    t311 = -t308 - x37
+    del t308, x37
+    t312 = -x38 + c2*t307 - s2*t310
+    del t310, x38
+    t313 = t312 + x79
+    del t312, x79
+    t314 = t311 + x80
+    del t311, x80
+    t315 = t307 + x81
+    del t307, x81
+    t316 = t304 + x82
+    del t304, x82
+    x85 = c5*s4
+    t317 = 2.0*x85 + x41
+    del x41
+    t318 = -x57 + x86
+    t319 = -0.058375296*c4 + 0.0169247926278304*t65
+    del t65
+    t320 = 0.029187648*t317 + x47
+    del t317, x47
+    t321 = t319 + x50
+    del t319, x50
+    t322 = t320 + x51
+    del t320, x51
+    t323 = c5*t321 + x55
+    t324 = t322 + x56
+    t325 = c5*x54 - s5*t321 + t318
+    del t318, t321, x54
+    t326 = 1.5906273 + c4*t323 - s4*t324
+    t327 = c4*t324 + s4*t323
+    del t323, t324
+    t328 = 12.94 + t84
+    t329 = t327 + x60
+    del t327
+    t330 = -t326 + q3*t328
+    del t326
+    t331 = c2*t328 + x61
+    del t328, x61
+    t332 = -0.154*t331 + c2*t325 - s2*t329
+    del t329, t331
+    x87 = -t91
+    t333 = t332 + x87
+    del t332
+    x88 = -t89
+    t334 = t330 + x88
+    del t330
+    x89 = -t80
+    t335 = t325 + x89
+    del t325
+    x90 = -t75
+    t336 = t322 + x90
+    del t322
+    t337 = -1.0 - t55
+    t338 = -s5 - x39
+    del x39
+    t339 = -c5 + x40
+    del x40
+    t340 = x85
+    del x85
+    t341 = -x72
+    del x72
+    x91 = 0.0003*t341
+    del t341
+    t342 = t338*t338
+    t343 = t338*t339
+    t344 = s4*t338
+    t345 = s4*t339
+    t346 = -c4 + t343
+    t347 = -t342 - t57
+    del t342, t57
+    t348 = t340 + t345
+    t349 = c6*t338 + x43
+    del x43
+    t350 = -s6*t338 + x44
+    del t338, x44
+    t351 = -t339*t349
+    del t349
+    t352 = -t339*t350
+    del t339, t350
+    t353 = -0.00536544*t337 + 0.00909856*s4 + x46
+    del x46
+    t354 = 0.0165247926278304*t340 + 0.0169247926278304*t345
+    del t340, t345
+    t355 = -0.0165247926278304*t343 + 0.0169247926278304*c4 + x48
+    del t343, x48
+    t356 = t351*x19 + t352*x18 + t354
+    del t354
+    t357 = -0.0004*t344 + x91
+    del t344
+    t358 = t352*x19 - t351*x18 + t355
+    del t351, t352, t355
+    t359 = t347*x24 - t346*x22
+    t360 = t346*x24 + t347*x22
+    del t346, t347
+    t361 = c5*t356 - s5*t357 + t353
+    del t353
+    t362 = t358 + x56
+    t363 = -x57 - c5*t357 - s5*t356
+    del t356, t357
+    x92 = -x59
+    del x59
+    t364 = t359 + x92
+    del t359
+    t365 = -0.029187648*t348 - 0.05832*t337
+    del t337, t348
+    t366 = -x86 + t360
+    del t360, x86
+    t367 = c4*t364 - s4*t365
+    t368 = c4*t365 + s4*t364
+    del t364, t365
+    t369 = c4*t361 - s4*t362
+    t370 = c4*t362 + s4*t361
+    del t361, t362
+    t371 = t366 + t71
+    del t366
+    t372 = q3*t367 + t370
+    del t367, t370
+    t373 = -t369 + q3*t368
+    del t369
+    t374 = c2*t368 + s2*t371
+    del t368
+    t375 = -0.154*t374 + c2*t363 - s2*t372
+    del t372, t374
+    t376 = -t111 - t91 + t375
+    del t375
+    t377 = -t109 - t89 + t373
+    del t373
+    t378 = -t101 - t87 + t371
+    del t371
+    t379 = -t103 - t80 + t363
+    del t363, t80
+    t380 = -t75 - t99 + t358
+    del t358, t75
+    t381 = 1.0 + s4
+    t382 = t381*t59
+    del t59
+    t383 = t381*t60
+    t384 = t381*t381
+    t385 = -t384 - t62
+    del t384, t62
+    t386 = t383 + t60
+    t387 = s6*t381 + x42
+    del x42
+    t388 = c6*t381 + x45
+    del t381, x45
+    t389 = -t387*t60
+    del t387
+    t390 = -t388*t60
+    del t388
+    t391 = 0.0165247926278304*t60 + 0.0169247926278304*t383
+    del t383
+    t392 = t389*x19 + t390*x18 + t391
+    del t391
+    t393 = -x93 - 0.0004*t382
+    del t382
+    t394 = t390*x19 - t389*x18 + t73
+    del t389, t390
+    t395 = -x52 + t385*x24
+    del x52
+    t396 = t385*x22 + x53
+    del t385, x53
+    t397 = c5*t392 - s5*t393 + t72
+    del t72
+    t398 = t394 + x56
+    t399 = -x57 - c5*t393 - s5*t392
+    del t392, t393, x57
+    t400 = t395 + x92
+    del t395, x92
+    t401 = -0.029187648*t386 + 0.05832*t55
+    del t386, t55
+    t402 = c4*t400 - s4*t401
+    t403 = c4*t401 + s4*t400
+    del t400, t401
+    t404 = c4*t397 - s4*t398
+    t405 = c4*t398 + s4*t397
+    del t397, t398
+    t406 = t396 + t71
+    del t396, t71
+    t407 = q3*t402 + t405
+    del t402, t405
+    t408 = -t404 + q3*t403
+    del t404
+    t409 = c2*t403 + s2*t406
+    del t403
+    t410 = -0.154*t409 + c2*t399 - s2*t407
+    del t407, t409
+    t411 = -t117 - t91 + t410
+    del t410, t91
+    t412 = -t115 - t89 + t408
+    del t408, t89
+    t413 = -t87 + t406 + x22
+    del t406, t87
+    t414 = t399 + x89
+    del t399
+    t415 = t394 + x90
+    del t394
+    t416 = 1.0 - t60
+    del t60
+    t417 = t416*t67
+    del t67
+    t418 = t416*t68
+    del t416, t68
+    t419 = t417*x19 + t418*x18 + x49
+    del x49
+    t420 = t418*x19 - t417*x18 + t73
+    del t417, t418, t73
+    t421 = c5*t419 + x55
+    del x55
+    t422 = t420 + x56
+    del x56
+    t423 = -x58 - s5*t419
+    del t419, x58
+    t424 = c4*t421 - s4*t422
+    t425 = c4*t422 + s4*t421
+    del t421, t422
+    t426 = t425 + x60
+    del t425, x60
+    t427 = -t424 + q3*t84
+    del t424, t84
+    t428 = -x62 + c2*t423 - s2*t426
+    del t426, x62
+    t429 = t428 + x87
+    del t428, x87
+    t430 = t427 + x88
+    del t427, x88
+    t431 = t423 + x89
+    del t423, x89
+    t432 = t420 + x90
+    del t420, x90
+    t433 = -1.0 - t92
+    del t92
+    t434 = -x65 + s6
+    del x65
+    t435 = c6 + x66
+    del x66
+    t436 = c5*t434
+    del t434
+    t437 = c5*t435
+    del t435
+    t438 = -0.0334495852556608*c5 + t436*x19 + t437*x18
+    t439 = -x67 + t437*x19 - t436*x18
+    del t436, t437
+    t440 = -x68 + t433*x24
+    del x68
+    t441 = t433*x22 + t93*x24
+    del t433, t93, x24
+    t442 = 0.00536544 - 0.0007*x63 + c5*t438
+    del x63
+    t443 = -0.0007*x64 - s5*t438
+    del t438, x64
+    t444 = 0.05832 + 0.058375296*c5
+    t445 = c4*t440 - s4*t444
+    t446 = c4*t444 + s4*t440
+    del t440, t444
+    t447 = c4*t442 - s4*t439
+    t448 = c4*t439 + s4*t442
+    del t442
+    t449 = q3*t445 + t448
+    del t445, t448
+    t450 = -t447 + q3*t446
+    del q3, t447
+    t451 = c2*t446 + s2*t441
+    del t446
+    t452 = -0.154*t451 + c2*t443 - s2*t449
+    del t449, t451
+    t453 = -t111 - t117 + t452
+    del t452
+    t454 = -t109 - t115 + t450
+    del t450
+    t455 = -t101 + t441 + x22
+    del t101, t441, x22
+    t456 = -t103 + t443
+    del t443
+    x94 = -t99
+    del t99
+    t457 = t439 + x94
+    del t439
+    t458 = 1.0 + c5
+    t459 = t458*t94
+    del t94
+    t460 = t458*t95
+    del t458, t95
+    t461 = t459*x19 + t460*x18
+    t462 = -x67 + t460*x19 - t459*x18
+    del t459, t460, x18, x19, x67
+    t463 = 0.00536544 + c5*t461
+    t464 = -s5*t461
+    del t461
+    t465 = c4*t463 - s4*t462
+    t466 = c4*t462 + s4*t463
+    del t463
+    t467 = t466 + x69
+    del t466, x69
+    t468 = -t465 + x70
+    del t465, x70
+    t469 = -x71 + c2*t464 - s2*t467
+    del t467, x71
+    t470 = -t111 + t469
+    del t111, t469
+    t471 = -t109 + t468
+    del t109, t468
+    t472 = -t103 + t464
+    del t103, t464
+    t473 = t462 + x94
+    del t462, x94
+    x99 = c6*c6 + s6*s6
+    del c6, s6
+    t474 = 0.0003*x99
+    del x99
+    t475 = c5*t474
     del c5
-    t653 = -s5*t651
-    del t651
-    t654 = c4*t652
+    t476 = -s5*t474
+    del t474
+    t477 = c4*t475
     del c4
-    t655 = s4*t652
-    del s4, t652
-    t656 = t655 + x127
-    del t655, x127
-    t657 = -t654 + x128
-    del t654, x128
-    t658 = -x129 + c2*t653 - s2*t656
-    del c2, s2, t656, x129
-    t659 = -t150 + t658
-    del t150, t658
-    t660 = -t148 + t657
-    del t148, t657
+    t478 = s4*t475
+    del s4, t475
+    t479 = t478 + x73
+    del t478, x73
+    t480 = -t477 + x74
+    del t477, x74
+    t481 = -x76 + c2*t476 - s2*t479
+    del c2, s2, t479, x76
+    t482 = -t117 + t481
+    del t117, t481
+    t483 = -t115 + t480
+    del t115, t480
     B = np.empty(shape + (6, 15))
-    B[..., 0, 0] = t218
-    B[..., 0, 1] = t266
-    B[..., 0, 2] = t322
-    B[..., 0, 3] = t368
-    B[..., 0, 4] = t405
-    B[..., 0, 5] = t449
-    B[..., 0, 6] = t500
-    B[..., 0, 7] = t544
-    B[..., 0, 8] = t579
+    B[..., 0, 0] = t182
+    B[..., 0, 1] = t205
+    B[..., 0, 2] = t257
+    B[..., 0, 3] = t295
+    B[..., 0, 4] = t313
+    B[..., 0, 5] = t333
+    B[..., 0, 6] = t376
+    B[..., 0, 7] = t411
+    B[..., 0, 8] = t429
     B[..., 0, 9] = 0.0
     B[..., 0, 10] = 0.0
     B[..., 0, 11] = 0.0
-    B[..., 0, 12] = t616
-    B[..., 0, 13] = t646
-    B[..., 0, 14] = t659
-    B[..., 1, 0] = t219
-    B[..., 1, 1] = t267
-    B[..., 1, 2] = t323
-    B[..., 1, 3] = t369
-    B[..., 1, 4] = t406
-    B[..., 1, 5] = t450
-    B[..., 1, 6] = t501
-    B[..., 1, 7] = t545
-    B[..., 1, 8] = t580
+    B[..., 0, 12] = t453
+    B[..., 0, 13] = t470
+    B[..., 0, 14] = t482
+    B[..., 1, 0] = t183
+    B[..., 1, 1] = t206
+    B[..., 1, 2] = t258
+    B[..., 1, 3] = t296
+    B[..., 1, 4] = t314
+    B[..., 1, 5] = t334
+    B[..., 1, 6] = t377
+    B[..., 1, 7] = t412
+    B[..., 1, 8] = t430
     B[..., 1, 9] = 0.0
     B[..., 1, 10] = 0.0
     B[..., 1, 11] = 0.0
-    B[..., 1, 12] = t617
-    B[..., 1, 13] = t647
-    B[..., 1, 14] = t660
-    B[..., 2, 0] = t220
-    B[..., 2, 1] = t268
-    B[..., 2, 2] = t324
-    B[..., 2, 3] = t370
-    B[..., 2, 4] = t407
-    B[..., 2, 5] = t451
-    B[..., 2, 6] = t502
-    B[..., 2, 7] = t546
-    B[..., 2, 8] = t581
+    B[..., 1, 12] = t454
+    B[..., 1, 13] = t471
+    B[..., 1, 14] = t483
+    B[..., 2, 0] = t184
+    B[..., 2, 1] = 0.0
+    B[..., 2, 2] = t259
+    B[..., 2, 3] = t297
+    B[..., 2, 4] = 0.0
+    B[..., 2, 5] = 0.0
+    B[..., 2, 6] = t378
+    B[..., 2, 7] = t413
+    B[..., 2, 8] = 0.0
     B[..., 2, 9] = 0.0
     B[..., 2, 10] = 0.0
     B[..., 2, 11] = 0.0
-    B[..., 2, 12] = t618
-    B[..., 2, 13] = t648
+    B[..., 2, 12] = t455
+    B[..., 2, 13] = 0.0
     B[..., 2, 14] = 0.0
-    B[..., 3, 0] = t221
-    B[..., 3, 1] = t269
-    B[..., 3, 2] = t325
-    B[..., 3, 3] = t371
-    B[..., 3, 4] = t408
-    B[..., 3, 5] = t452
-    B[..., 3, 6] = t503
-    B[..., 3, 7] = t547
-    B[..., 3, 8] = t582
+    B[..., 3, 0] = t185
+    B[..., 3, 1] = t207
+    B[..., 3, 2] = t260
+    B[..., 3, 3] = t298
+    B[..., 3, 4] = t315
+    B[..., 3, 5] = t335
+    B[..., 3, 6] = t379
+    B[..., 3, 7] = t414
+    B[..., 3, 8] = t431
     B[..., 3, 9] = 0.0
     B[..., 3, 10] = 0.0
     B[..., 3, 11] = 0.0
-    B[..., 3, 12] = t619
-    B[..., 3, 13] = t649
-    B[..., 3, 14] = t653
-    B[..., 4, 0] = t222
-    B[..., 4, 1] = t270
-    B[..., 4, 2] = t326
-    B[..., 4, 3] = t372
-    B[..., 4, 4] = t409
-    B[..., 4, 5] = t453
-    B[..., 4, 6] = t504
-    B[..., 4, 7] = t548
-    B[..., 4, 8] = t583
+    B[..., 3, 12] = t456
+    B[..., 3, 13] = t472
+    B[..., 3, 14] = t476
+    B[..., 4, 0] = t186
+    B[..., 4, 1] = t208
+    B[..., 4, 2] = t261
+    B[..., 4, 3] = t299
+    B[..., 4, 4] = t316
+    B[..., 4, 5] = t336
+    B[..., 4, 6] = t380
+    B[..., 4, 7] = t415
+    B[..., 4, 8] = t432
     B[..., 4, 9] = 0.0
     B[..., 4, 10] = 0.0
     B[..., 4, 11] = 0.0
-    B[..., 4, 12] = t620
-    B[..., 4, 13] = t650
+    B[..., 4, 12] = t457
+    B[..., 4, 13] = t473
     B[..., 4, 14] = 0.0
-    B[..., 5, 0] = -0.0003*t169
+    B[..., 5, 0] = -x77
     B[..., 5, 1] = 0.0
-    B[..., 5, 2] = -0.0003*t279
-    B[..., 5, 3] = 0.0003*t15
+    B[..., 5, 2] = -x83
+    B[..., 5, 3] = x84
     B[..., 5, 4] = 0.0
     B[..., 5, 5] = 0.0
-    B[..., 5, 6] = -0.0003*t459
-    B[..., 5, 7] = 0.0003*t66
+    B[..., 5, 6] = -x91
+    B[..., 5, 7] = x93
     B[..., 5, 8] = 0.0
     B[..., 5, 9] = 0.0
     B[..., 5, 10] = 0.0
@@ -3400,7 +2717,7 @@ def coriolis_coefficients(q, params=None):
 def centrifugal_coefficients(q, params=None):
     """Centrifugal coefficients C(q), n x n.
 
-    (6.63), (6.65); 258 mul, 140 add, 0 div, calls: cos 4, sin 4.
+    (6.63), (6.65); 181 mul, 96 add, 0 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -3416,339 +2733,238 @@ def centrifugal_coefficients(q, params=None):
     s4 = np.sin(q4)
     del q4
     c5 = np.cos(q5)
+    x2 = 0.029187648*c5
     s5 = np.sin(q5)
     del q5
+    x3 = 0.029187648*s5
     c6 = np.cos(q6)
+    x0 = 0.0003*c6
     s6 = np.sin(q6)
     del q6
-    x0 = c2*s2
-    t0 = -0.008*x0
-    t1 = -q3*x0
-    x1 = s2*s2
-    t2 = -q3*x1
-    t3 = 0.1637538*x0 + t1
-    t4 = 0.1637538*x1 + t2
-    del x1
-    t5 = 2.504*x0
-    del x0
-    t6 = -s2*s4
-    t7 = -c4*s2
-    t8 = 0.154*c4 + s4*t1
-    t9 = -0.154*s4 + c4*t1
-    del t1
-    x2 = c2*t6
-    x3 = t6*t7
-    t10 = -0.054*x3 - 0.092*x2 + t8
-    x4 = t6*t6
-    x5 = -0.092*t7 + 0.054*c2
-    t11 = 0.054*x4 + c2*x5 + t9
-    t12 = 0.092*x4 - t7*x5 + t2
-    del x4, x5
-    t13 = 0.001*x2
-    del x2
-    t14 = -0.001*x3
-    del x3
-    t15 = c5*t6 - c2*s5
-    t16 = -c2*c5 - s5*t6
-    del t6
-    t17 = c5*t8 - s5*t2
-    t18 = -c5*t2 - s5*t8
-    del t2, t8
-    x6 = 0.0143764*t16
-    t19 = -t15*x6 + t17
-    x26 = t15*t15 + t7*t7
-    t20 = 0.0143764*x26 + t18
-    del x26
-    t21 = -t7*x6 + t9
-    del x6
-    x7 = 0.0026*t16
-    t22 = t7*x7
-    t23 = -t15*x7
-    del x7
-    t24 = c6*t15 + s6*t7
-    t25 = c6*t7 - s6*t15
-    del t15, t7
-    t26 = c6*t17 + s6*t9
-    t27 = c6*t9 - s6*t17
-    del t17, t9
-    x8 = 0.0394716*t16
-    t28 = -t24*x8 + t26
-    del t26
-    t29 = -t25*x8 + t27
-    del t27, x8
-    x27 = t24*t24 + t25*t25
-    t30 = -t18 - 0.0394716*x27
-    del t18, x27
-    x9 = 0.0127*t16
-    del t16
-    t31 = t25*x9
-    del t25
-    t32 = -t24*x9
-    del t24, x9
-    t33 = -0.020130516*t29 + t31
-    del t31
-    t34 = 0.020130516*t28 + t32
-    del t32
-    x10 = 0.51*t29
-    del t29
-    x11 = 0.51*t28
-    del t28
-    t35 = c6*x11 - s6*x10
-    t36 = c6*x10 + s6*x11
-    del x10, x11
-    t37 = -0.009057132*t21 + c6*t33 - s6*t34 + t22
-    del t22
-    t38 = 0.009057132*t19 + c6*t34 + s6*t33 + t23
-    del t23, t33, t34
-    t39 = 0.63*t19 + t35
-    del t19, t35
-    t40 = -0.51*t30 + 0.63*t20
-    del t20, t30
-    t41 = 0.63*t21 + t36
-    del t21, t36
-    t42 = c5*t39 - s5*t40
-    t43 = -c5*t40 - s5*t39
-    del t39, t40
-    t44 = -0.05832*t12 + 0.09936*t11 + c5*t37
-    t45 = -0.09936*t10 + t13 + t38
-    del t13
-    t46 = 0.05832*t10 - s5*t37 + t14
-    del t14, t37
-    t47 = 1.08*t10 + t42
-    del t10, t42
-    t48 = 1.08*t11 + t41
-    del t11, t41
-    t49 = 1.08*t12 + t43
-    del t12, t43
-    t50 = c4*t47 - s4*t48
-    t51 = c4*t48 + s4*t47
-    del t47, t48
-    t52 = 0.69595365*t3 + c4*t44 - s4*t45 + t5
+    x1 = 0.0003*s6
+    t0 = s2*s2
+    t1 = c2*s2
+    t2 = c2*c2
+    t3 = -q3*t1
+    t4 = -q3*t0
+    t5 = -s2*s4
+    t6 = -c4*s2
+    t7 = 0.154*c4 + s4*t3
+    t8 = -0.154*s4 + c4*t3
+    t9 = t5*t5
+    t10 = t5*t6
+    t11 = c2*t5
+    t12 = t6*t6
+    t13 = c2*t6
+    t14 = -t2 - t9
+    del t2
+    t15 = -t12 - t9
+    del t9
+    t16 = c5*t5 - c2*s5
+    t17 = -c2*c5 - s5*t5
     del t5
-    t53 = -0.1071768621 + c4*t45 + s4*t44
-    del t44, t45
-    t54 = 0.6545 + t50
-    del t50
-    t55 = 4.25*t3 + t51
-    del t3, t51
-    t56 = 4.25*t4 + t49
-    del t4, t49
-    t57 = q3*t54 + t53
-    del t53, t54
-    t58 = -t52 + q3*t55 + t0
-    del t0, t52
-    t59 = c2*t55 + s2*t56
-    del t55
-    t60 = -0.154*t59 + c2*t46 - s2*t57
-    del t57, t59
-    t61 = 0.1637538 - q3
-    x12 = c4*s4
-    t62 = 0.054*x12
-    x13 = c4*c4
-    t63 = 0.054*x13
-    x14 = s4*s4
-    x28 = x13 + x14
-    del x13
-    t64 = -q3 + 0.092*x28
-    del x28
-    t65 = 0.001*x12
-    del x12
-    t66 = -c4*c5
-    t67 = c4*s5
-    t68 = q3*s5
-    t69 = q3*c5
-    x15 = 0.0143764*t67
-    t70 = -t66*x15 + t68
-    x29 = t66*t66 + x14
-    del x14
-    t71 = 0.0143764*x29 + t69
-    del x29
-    t72 = -s4*x15
-    del x15
-    x16 = 0.0026*t67
-    t73 = s4*x16
-    t74 = -t66*x16
-    del x16
-    t75 = c6*t66 + s4*s6
-    t76 = c6*s4 - s6*t66
-    del t66
-    t77 = c6*t68
-    t78 = -s6*t68
-    del t68
-    x17 = 0.0394716*t67
-    t79 = -t75*x17 + t77
-    del t77
-    t80 = -t76*x17 + t78
-    del t78, x17
-    x30 = t75*t75 + t76*t76
-    t81 = -t69 - 0.0394716*x30
-    del t69, x30
-    x18 = 0.0127*t67
+    t18 = c5*t7 - s5*t4
+    t19 = t16*t16
+    t20 = t16*t17
+    t21 = t16*t6
+    x4 = 0.0004*t21
+    del t21
+    t22 = t17*t6
+    t23 = -t12 - t19
+    del t12, t19
+    t24 = c6*t16 + s6*t6
+    t25 = c6*t6 - s6*t16
+    del t16, t6
+    t26 = -t17*t24
+    del t24
+    t27 = -t17*t25
+    del t17, t25
+    t28 = 6.47*t3 + 0.79531365*t1
+    t29 = 6.47*t4 + 0.79531365*t0
+    del t0
+    x6 = -t14 + t15
+    del t15
+    t30 = -0.05832*t4 + 0.00536544*x6 + 0.00454928*t13
+    del t4, x6
+    t31 = -0.00454928*t10 - 0.00536544*t11 + 0.05832*t7
+    del t11, t7
+    t32 = -0.029187648*t8 + 0.0169247926278304*t22
+    del t8
+    t33 = -0.0165247926278304*t20 + 0.029187648*t18
+    del t18
+    t34 = t26*x1 + t27*x0 + t32
+    del t32
+    t35 = t27*x1 - t26*x0 + t33
+    del t26, t27, t33
+    t36 = t23*x3 - t20*x2
+    t37 = t20*x3 + t23*x2
+    del t20, t23
+    t38 = c5*t34 + s5*x4 + t30
+    del t30
+    t39 = 0.00536544*t10 + t35
+    t40 = c5*x4 - s5*t34 + t31
+    del t31, t34, x4
+    t41 = -0.05832*t10 + t36
+    del t10, t36
+    t42 = -0.029187648*t22 - 0.05832*t14
+    del t14, t22
+    t43 = -0.05832*t13 + t37
+    del t13, t37
+    t44 = c4*t41 - s4*t42
+    t45 = c4*t42 + s4*t41
+    del t41, t42
+    t46 = 0.79531365*t3 + c4*t38 - s4*t39
+    del t3
+    t47 = -0.1224783021 + c4*t39 + s4*t38
+    del t38, t39
+    t48 = 0.99638 + t44
+    del t44
+    t49 = t28 + t45
+    del t28, t45
+    t50 = t29 + t43
+    del t29, t43
+    t51 = q3*t48 + t47
+    del t47, t48
+    t52 = -t46 - 2.63610617481137*t1 + q3*t49
+    del t1, t46
+    t53 = c2*t49 + s2*t50
+    del t49
+    t54 = -0.154*t53 + c2*t40 - s2*t51
+    del t51, t53
+    t55 = c4*c4
+    t56 = -c4*s4
+    t57 = s4*s4
+    t58 = -t55 - t57
+    t59 = -c4*c5
+    x5 = c4*s5
+    t112 = -0.029187648*x5
+    t60 = x5
+    del x5
+    t61 = q3*s5
+    t62 = t59*t59
+    t63 = t59*t60
+    t64 = s4*t59
+    t65 = s4*t60
+    t66 = -t57 - t62
+    del t57, t62
+    t67 = c6*t59 + s4*s6
+    t68 = c6*s4 - s6*t59
+    del t59
+    t69 = -t60*t67
     del t67
-    t82 = t76*x18
-    del t76
-    t83 = -t75*x18
-    del t75, x18
-    t84 = -0.020130516*t80 + t82
-    del t82
-    t85 = 0.020130516*t79 + t83
-    del t83
-    x19 = 0.51*t80
-    del t80
-    x20 = 0.51*t79
-    del t79
-    t86 = c6*x20 - s6*x19
-    t87 = c6*x19 + s6*x20
-    del x19, x20
-    t88 = -0.009057132*t72 + c6*t84 - s6*t85 + t73
-    del t73
-    t89 = 0.009057132*t70 + c6*t85 + s6*t84 + t74
-    del t74, t84, t85
-    t90 = 0.63*t70 + t86
-    del t70, t86
-    t91 = -0.51*t81 + 0.63*t71
-    del t71, t81
-    t92 = 0.63*t72 + t87
-    del t72, t87
-    t93 = c5*t90 - s5*t91
-    t94 = -c5*t91 - s5*t90
-    del t90, t91
-    t95 = -0.05832*t64 + 0.09936*t63 + c5*t88
-    t96 = -0.09936*t62 + t89
-    t97 = 0.05832*t62 - s5*t88 + t65
-    del t65, t88
-    t98 = 1.08*t62 + t93
-    del t62, t93
-    t99 = 1.08*t63 + t92
-    del t63, t92
-    t100 = 1.08*t64 + t94
-    del t64, t94
-    t101 = c4*t98 - s4*t99
-    t102 = c4*t99 + s4*t98
-    del t98, t99
-    t103 = c4*t95 - s4*t96
-    t104 = c4*t96 + s4*t95
-    del t95, t96
-    t105 = 4.25*t61 + t100
-    del t100, t61
-    t106 = q3*t101 + t104
-    del t101, t104
-    t107 = -t103 + q3*t102
-    del t103
-    t108 = c2*t102 + s2*t105
-    del t102
-    t109 = -0.154*t108 + c2*t97 - s2*t106
-    del t106, t108
-    x21 = c5*s5
-    t110 = -0.0143764*x21
-    t111 = 0.0143764*s5*s5
-    t112 = -0.0026*x21
-    del x21
-    t113 = -c6*s5
-    t114 = s5*s6
-    x22 = 0.0394716*c5
-    t115 = t113*x22
-    t116 = t114*x22
-    del x22
-    x31 = t113*t113 + t114*t114
-    t117 = -0.0394716*x31
-    del x31
-    x23 = 0.0127*c5
-    t118 = -t114*x23
-    del t114
-    t119 = t113*x23
-    del t113, x23
-    t120 = -0.020130516*t116 + t118
-    del t118
-    t121 = 0.020130516*t115 + t119
-    del t119
-    x24 = 0.51*t116
-    del t116
-    x25 = 0.51*t115
-    del t115
-    t122 = c6*x25 - s6*x24
-    t123 = c6*x24 + s6*x25
-    del x24, x25
-    t124 = c6*t120 - s6*t121
-    t125 = 0.009057132*t110 + c6*t121 + s6*t120 + t112
-    del t112, t120, t121
-    t126 = 0.63*t110 + t122
-    del t110, t122
-    t127 = -0.51*t117 + 0.63*t111
-    del t111, t117
-    t128 = c5*t126 - s5*t127
-    t129 = -c5*t127 - s5*t126
-    del t126, t127
-    t130 = 0.00536544 + c5*t124
-    t131 = -s5*t124
-    del t124
-    t132 = 0.05832 + t123
-    del t123
-    t133 = c4*t128 - s4*t132
-    t134 = c4*t132 + s4*t128
-    del t128, t132
-    t135 = c4*t130 - s4*t125
-    t136 = c4*t125 + s4*t130
-    del t130
-    t137 = q3*t133 + t136
-    del t133, t136
-    t138 = -t135 + q3*t134
-    del t135
-    t139 = c2*t134 + s2*t129
-    del t134
-    t140 = -0.154*t139 + c2*t131 - s2*t137
-    del t137, t139
-    x32 = c6*c6 + s6*s6
-    del c6, s6
-    t141 = -0.0394716*x32
-    del x32
-    t142 = 0.009057132 - 0.51*t141
-    del t141
-    t143 = -s5*t142
-    del s5
-    t144 = -c5*t142
-    del c5, t142
-    t145 = c4*t143
-    del c4
-    t146 = s4*t143
-    del s4, t143
-    t147 = q3*t145
-    del t145
-    t148 = q3*t146
+    t70 = -t60*t68
+    del t60, t68
+    t71 = 0.79531365 - 6.47*q3
+    x7 = t55 + t58
+    del t58
+    t72 = 0.05832*q3 + 0.00536544*x7
+    del x7
+    t73 = -0.0165247926278304*t63 + 0.029187648*t61
+    del t61
+    t74 = 0.0169247926278304*t65 + t69*x1 + t70*x0
+    t75 = t70*x1 - t69*x0 + t73
+    del t69, t70, t73
+    t76 = t66*x3 - t63*x2
+    t77 = t63*x3 + t66*x2
+    del t63, t66
+    t78 = c5*t74 + 0.0004*s5*t64 + t72
+    del t72
+    t79 = 0.00536544*t56 + t75
+    t80 = -0.00454928*t56 - s5*t74 + 0.0004*c5*t64
+    del t64, t74
+    t81 = -0.05832*t56 + t76
+    del t56, t76
+    t82 = -0.029187648*t65 + 0.05832*t55
+    del t55, t65
+    t83 = c4*t81 - s4*t82
+    t84 = c4*t82 + s4*t81
+    del t81, t82
+    t85 = c4*t78 - s4*t79
+    t86 = c4*t79 + s4*t78
+    del t78, t79
+    t87 = t71 + t77
+    del t71, t77
+    t88 = q3*t83 + t86
+    del t83, t86
+    t89 = -t85 + q3*t84
+    del t85
+    t90 = c2*t84 + s2*t87
+    del t84
+    t91 = -0.154*t90 + c2*t80 - s2*t88
+    del t88, t90
+    t92 = s5*s5
+    t93 = c5*s5
+    t94 = -c6*s5
+    del c6
+    t95 = s5*s6
+    del s6
+    t96 = c5*t94
+    del t94
+    t97 = c5*t95
+    del t95
+    t98 = t96*x1 + t97*x0
+    t99 = -0.0165247926278304*t93 + t97*x1 - t96*x0
+    del t96, t97, x0, x1
+    t100 = -t92*x3 - t93*x2
+    t101 = t93*x3 - t92*x2
+    del t92, t93
+    t102 = 0.00536544 + c5*t98
+    del c5
+    t103 = -s5*t98
+    del s5, t98
+    t104 = -0.05832*s4 + c4*t100
+    t105 = 0.05832*c4 + s4*t100
+    del t100
+    t106 = c4*t102 - s4*t99
+    t107 = c4*t99 + s4*t102
+    del c4, t102
+    t108 = q3*t104 + t107
+    del t104, t107
+    t109 = -t106 + q3*t105
+    del t106
+    t110 = c2*t105 + s2*t101
+    del t105
+    t111 = -0.154*t110 + c2*t103 - s2*t108
+    del t108, t110
+    t113 = -s4*x3
+    del s4, x3
+    t114 = q3*t112
+    del t112
+    t115 = q3*t113
     del q3
-    t149 = c2*t146 + s2*t144
-    del c2, t146
-    t150 = -0.154*t149 - s2*t147
-    del s2, t147, t149
+    t116 = c2*t113 - s2*x2
+    del c2, t113
+    t117 = -0.154*t116 - s2*t114
+    del s2, t114, t116
     C = np.empty(shape + (6, 6))
-    C[..., 0, 0] = t60
-    C[..., 0, 1] = t109
+    C[..., 0, 0] = t54
+    C[..., 0, 1] = t91
     C[..., 0, 2] = 0.0
-    C[..., 0, 3] = t140
-    C[..., 0, 4] = t150
+    C[..., 0, 3] = t111
+    C[..., 0, 4] = t117
     C[..., 0, 5] = 0.0
-    C[..., 1, 0] = t58
-    C[..., 1, 1] = t107
+    C[..., 1, 0] = t52
+    C[..., 1, 1] = t89
     C[..., 1, 2] = 0.0
-    C[..., 1, 3] = t138
-    C[..., 1, 4] = t148
+    C[..., 1, 3] = t109
+    C[..., 1, 4] = t115
     C[..., 1, 5] = 0.0
-    C[..., 2, 0] = t56
-    C[..., 2, 1] = t105
+    C[..., 2, 0] = t50
+    C[..., 2, 1] = t87
     C[..., 2, 2] = 0.0
-    C[..., 2, 3] = t129
-    C[..., 2, 4] = t144
+    C[..., 2, 3] = t101
+    C[..., 2, 4] = -x2
     C[..., 2, 5] = 0.0
-    C[..., 3, 0] = t46
-    C[..., 3, 1] = t97
+    C[..., 3, 0] = t40
+    C[..., 3, 1] = t80
     C[..., 3, 2] = 0.0
-    C[..., 3, 3] = t131
+    C[..., 3, 3] = t103
     C[..., 3, 4] = 0.0
     C[..., 3, 5] = 0.0
-    C[..., 4, 0] = t38
-    C[..., 4, 1] = t89
+    C[..., 4, 0] = t35
+    C[..., 4, 1] = t75
     C[..., 4, 2] = 0.0
-    C[..., 4, 3] = t125
+    C[..., 4, 3] = t99
     C[..., 4, 4] = 0.0
     C[..., 4, 5] = 0.0
     C[..., 5, 0] = 0.0
@@ -3763,7 +2979,7 @@ def centrifugal_coefficients(q, params=None):
 def coriolis_matrix(q, qd, params=None):
     """Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
 
-    Exercise 6.17; 1130 mul, 907 add, 0 div, calls: cos 4, sin 4.
+    Exercise 6.17; 711 mul, 606 add, 0 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -3779,1487 +2995,986 @@ def coriolis_matrix(q, qd, params=None):
     qd4 = qd[..., 3]
     qd5 = qd[..., 4]
     qd6 = qd[..., 5]
+    x91 = 0.5*qd3
+    del qd3
+    x92 = 0.5*qd4
+    x93 = 0.5*qd5
+    x94 = 0.5*qd6
+    del qd6
+    x95 = 0.5*qd1
+    x96 = 0.5*qd2
+    x98 = 0.00015*qd4
+    x99 = 0.00015*qd1
+    x100 = 0.00015*qd2
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
     del q4
+    x83 = 0.11664*s4
     c5 = np.cos(q5)
+    x22 = 0.029187648*c5
     s5 = np.sin(q5)
     del q5
+    x24 = 0.029187648*s5
     c6 = np.cos(q6)
+    x18 = 0.0003*c6
     s6 = np.sin(q6)
     del q6
-    x0 = c2*s2
-    t0 = -0.008*x0
-    t1 = -q3*x0
-    x1 = s2*s2
-    x2 = q3*x1
-    t2 = -x2
-    t3 = 0.1637538*x0 + t1
-    x3 = 0.1637538*x1
-    del x1
-    t4 = t2 + x3
-    t5 = 2.504*x0
-    del x0
-    x4 = s2*s4
-    t6 = -x4
-    x5 = c4*s2
-    t7 = -x5
-    x6 = s4*t1
-    t8 = 0.154*c4 + x6
-    x7 = c4*t1
-    del t1
-    t9 = -0.154*s4 + x7
-    x8 = -t8
-    x9 = 0.092*t6
-    x10 = 0.054*t7
-    x11 = t6*x10
-    x12 = c2*x9 + x11
-    t10 = -x12 - x8
-    x13 = t6*t6
-    x14 = 0.054*x13
-    x15 = 0.092*t7
-    x16 = -x15
-    x17 = 0.054*c2
-    x18 = x16 + x17
-    x19 = c2*x18 + x14
-    t11 = t9 + x19
-    x20 = 0.092*x13 + t2
-    del x13
-    t12 = -t7*x18 + x20
-    del x18
-    x21 = 0.001*t6
-    t13 = c2*x21
-    t14 = -t7*x21
-    x22 = c2*s5
-    t15 = -x22 + c5*t6
-    x23 = c2*c5
-    x24 = s5*t6
-    t16 = -x23 - x24
-    x25 = -s5*t2
-    t17 = c5*t8 + x25
-    x26 = c5*t2
-    del t2
-    t18 = -x26 - s5*t8
+    x19 = 0.0003*s6
+    t0 = s2*s2
+    t1 = c2*s2
+    x36 = 2.63610617481137*t1
+    t2 = c2*c2
+    t3 = -q3*t1
+    x34 = 0.79531365*t3
+    t4 = -q3*t0
+    x0 = s2*s4
+    t5 = -x0
+    x1 = c4*s2
+    t6 = -x1
+    x2 = s4*t3
+    t7 = 0.154*c4 + x2
+    x13 = -0.05832*t7
+    x3 = c4*t3
+    t8 = -0.154*s4 + x3
+    x16 = -0.029187648*t8
     del t8
-    x27 = -t17
-    x28 = 0.0143764*t16
-    x29 = t15*x28
-    t19 = -x27 - x29
-    x30 = 0.0143764*t15*t15
-    x31 = 0.0143764*t7*t7
-    x32 = x30 + x31
-    t20 = t18 + x32
-    x33 = -t9
-    x34 = t7*x28
-    t21 = -x33 - x34
-    x35 = 0.0026*t16
-    t22 = t7*x35
-    t23 = -t15*x35
-    x36 = c6*t15
-    x37 = s6*t7
-    t24 = x36 + x37
-    x38 = c6*t7
-    x39 = -s6*t15
-    t25 = x38 + x39
-    t26 = c6*t17 + s6*t9
-    t27 = c6*t9 - s6*t17
-    del t17
-    x40 = 0.0394716*t24
-    x41 = t16*x40
-    t28 = -x41 + t26
-    x42 = -t27
-    x43 = 0.0394716*t25
-    x44 = t16*x43
-    t29 = -x42 - x44
-    x201 = t24*t24 + t25*t25
-    x45 = 0.0394716*x201
-    del x201
-    t30 = -t18 - x45
-    x46 = 0.0127*t16
-    t31 = t25*x46
-    t32 = -t24*x46
-    x47 = -t31
-    del t31
-    t33 = -x47 - 0.020130516*t29
-    t34 = 0.020130516*t28 + t32
-    x48 = 0.51*t29
-    del t29
-    x49 = 0.51*t28
-    del t28
-    t35 = c6*x49 - s6*x48
-    t36 = c6*x48 + s6*x49
-    del x48, x49
-    x50 = -0.009057132*t21 + t22
-    t37 = c6*t33 - s6*t34 + x50
-    x51 = 0.009057132*t19 + t23
-    t38 = c6*t34 + s6*t33 + x51
-    del t33, t34
-    x52 = 0.63*t19
-    del t19
-    t39 = t35 + x52
-    del t35
-    t40 = -0.51*t30 + 0.63*t20
-    del t20, t30
-    x53 = 0.63*t21
-    del t21
-    t41 = t36 + x53
-    del t36
-    x54 = -s5*t40
-    t42 = c5*t39 + x54
-    x55 = c5*t40
-    del t40
-    t43 = -x55 - s5*t39
-    del t39
-    x56 = -0.05832*t12
-    x57 = 0.09936*t11 + x56
-    t44 = c5*t37 + x57
-    x58 = -0.09936*t10 + t13
-    t45 = t38 + x58
-    x59 = 0.05832*t10 + t14
-    t46 = -s5*t37 + x59
-    del t37
-    x60 = 1.08*t10
+    t9 = t5*t5
+    t10 = t5*t6
+    x14 = 0.00454928*t10
+    x28 = 0.00536544*t10
+    x31 = 0.05832*t10
     del t10
-    t47 = t42 + x60
-    del t42
-    x61 = 1.08*t11
-    del t11
-    t48 = t41 + x61
-    del t41
-    x62 = 1.08*t12
-    del t12
-    t49 = t43 + x62
-    del t43
-    t50 = c4*t47 - s4*t48
-    t51 = c4*t48 + s4*t47
-    del t47, t48
-    x63 = 0.69595365*t3 + t5
-    del t5
-    t52 = c4*t44 - s4*t45 + x63
-    t53 = -0.1071768621 + c4*t45 + s4*t44
-    del t44, t45
-    t54 = 0.6545 + t50
-    del t50
-    x64 = 4.25*t3
-    del t3
-    t55 = t51 + x64
-    del t51
-    x65 = 4.25*t4
-    del t4
-    t56 = t49 + x65
-    del t49
-    t57 = q3*t54 + t53
-    del t53, t54
-    t58 = -t52 + q3*t55 + t0
-    del t52
-    t59 = c2*t55 + s2*t56
-    del t55
-    t60 = -0.154*t59 + c2*t46 - s2*t57
-    del t57, t59
-    t61 = 0.1637538 - q3
-    x66 = 0.054*s4
-    x67 = c4*x66
-    t62 = x67
-    x68 = c4*c4
-    x69 = 0.054*x68
-    t63 = x69
-    x70 = s4*s4
-    x202 = x68 + x70
-    t64 = -q3 + 0.092*x202
-    del x202
-    t65 = 0.001*c4*s4
-    x71 = c4*c5
-    t66 = -x71
-    x72 = c4*s5
-    t67 = x72
-    x73 = q3*s5
-    t68 = x73
-    x74 = q3*c5
-    t69 = x74
-    x75 = 0.0143764*t67
-    x76 = t66*x75
-    t70 = -x76 + t68
-    x77 = 0.0143764*x70
-    del x70
-    x78 = 0.0143764*t66*t66
-    x79 = x77 + x78
-    t71 = t69 + x79
-    x80 = -s4*x75
-    t72 = x80
-    x81 = 0.0026*t67
-    t73 = s4*x81
-    t74 = -t66*x81
-    x82 = c6*t66
-    x83 = s4*s6
-    t75 = x82 + x83
-    x84 = c6*s4
-    x85 = -s6*t66
-    t76 = x84 + x85
-    t77 = c6*t68
-    t78 = -s6*t68
-    x86 = 0.0394716*t75
-    x87 = t67*x86
-    t79 = -x87 + t77
-    x88 = -t78
-    x89 = 0.0394716*t76
-    x90 = t67*x89
-    t80 = -x88 - x90
-    x203 = t75*t75 + t76*t76
-    x91 = 0.0394716*x203
-    del x203
-    t81 = -t69 - x91
-    x92 = 0.0127*t67
-    t82 = t76*x92
-    t83 = -t75*x92
-    x93 = -t82
-    del t82
-    t84 = -x93 - 0.020130516*t80
-    t85 = 0.020130516*t79 + t83
-    x94 = 0.51*t80
-    del t80
-    x95 = 0.51*t79
-    del t79
-    t86 = c6*x95 - s6*x94
-    t87 = c6*x94 + s6*x95
-    del x94, x95
-    x96 = -0.009057132*t72 + t73
-    t88 = c6*t84 - s6*t85 + x96
-    x97 = 0.009057132*t70 + t74
-    t89 = c6*t85 + s6*t84 + x97
-    del t84, t85
-    x98 = 0.63*t70
-    del t70
-    t90 = t86 + x98
-    del t86
-    t91 = -0.51*t81 + 0.63*t71
-    del t71, t81
-    x99 = 0.63*t72
-    del t72
-    t92 = t87 + x99
-    del t87
-    x100 = -s5*t91
-    t93 = c5*t90 + x100
-    x101 = c5*t91
-    del t91
-    t94 = -x101 - s5*t90
-    del t90
-    x102 = -0.05832*t64
-    x103 = 0.09936*t63 + x102
-    t95 = c5*t88 + x103
-    x104 = -t89
-    x105 = 0.09936*t62
-    t96 = -x104 - x105
-    x106 = 0.05832*t62 + t65
-    t97 = -s5*t88 + x106
-    del t88
-    x107 = 1.08*t62
-    t98 = t93 + x107
-    del t93
-    x108 = 1.08*t63
-    del t63
-    t99 = t92 + x108
-    del t92
-    x109 = 1.08*t64
-    del t64
-    t100 = t94 + x109
-    del t94
-    t101 = c4*t98 - s4*t99
-    t102 = c4*t99 + s4*t98
-    del t98, t99
-    t103 = c4*t95 - s4*t96
-    t104 = c4*t96 + s4*t95
-    del t95, t96
-    x110 = 4.25*t61
-    del t61
-    t105 = t100 + x110
-    del t100
-    t106 = q3*t101 + t104
-    del t101, t104
-    t107 = -t103 + q3*t102
-    del t103
-    t108 = c2*t102 + s2*t105
-    del t102
-    t109 = -0.154*t108 + c2*t97 - s2*t106
-    del t106, t108
-    x111 = c5*s5
-    t110 = -0.0143764*x111
-    x112 = s5*s5
-    x113 = 0.0143764*x112
-    t111 = x113
-    t112 = -0.0026*x111
-    x114 = c6*s5
-    t113 = -x114
-    x115 = s5*s6
-    t114 = x115
-    x116 = 0.0394716*t113
-    t115 = c5*x116
-    x117 = 0.0394716*t114
-    t116 = c5*x117
-    x204 = t113*t113 + t114*t114
-    t117 = -0.0394716*x204
-    del x204
-    x118 = 0.0127*c5
-    t118 = -t114*x118
-    t119 = t113*x118
-    t120 = -0.020130516*t116 + t118
-    del t118
-    t121 = 0.020130516*t115 + t119
-    del t119
-    x119 = 0.51*t116
-    del t116
-    x120 = 0.51*t115
-    del t115
-    t122 = c6*x120 - s6*x119
-    t123 = c6*x119 + s6*x120
-    del x119, x120
-    t124 = c6*t120 - s6*t121
-    x121 = 0.009057132*t110 + t112
-    del t112
-    t125 = c6*t121 + s6*t120 + x121
-    del t120, t121
-    x122 = 0.63*t110
-    del t110
-    t126 = t122 + x122
-    del t122
-    t127 = -0.51*t117 + 0.63*t111
-    del t111, t117
-    x123 = -s5*t127
-    t128 = c5*t126 + x123
-    x124 = c5*t127
-    del t127
-    t129 = -x124 - s5*t126
-    del t126
-    t130 = 0.00536544 + c5*t124
-    t131 = -s5*t124
-    del t124
-    t132 = 0.05832 + t123
-    del t123
-    t133 = c4*t128 - s4*t132
-    t134 = c4*t132 + s4*t128
-    del t128, t132
-    t135 = c4*t130 - s4*t125
-    t136 = c4*t125 + s4*t130
-    del t130
-    t137 = q3*t133 + t136
-    del t133, t136
-    t138 = -t135 + q3*t134
-    del t135
-    t139 = c2*t134 + s2*t129
-    del t134
-    t140 = -0.154*t139 + c2*t131 - s2*t137
-    del t137, t139
-    x125 = c6*c6
-    x126 = s6*s6
-    x205 = x125 + x126
-    t141 = -0.0394716*x205
-    del x205
-    t142 = 0.009057132 - 0.51*t141
-    del t141
-    t143 = -s5*t142
-    t144 = -c5*t142
-    del t142
-    t145 = c4*t143
-    t146 = s4*t143
-    del t143
-    x127 = q3*t145
-    del t145
-    t147 = x127
-    x128 = q3*t146
-    t148 = x128
-    t149 = c2*t146 + s2*t144
-    del t146
-    x129 = 0.154*t149
-    del t149
-    t150 = -x129 - s2*t147
-    del t147
-    t151 = 0.154 - 2.0*q3*c2
-    t152 = -q3 - x2
-    del x2
-    t153 = 0.3275076*c2 + t151
-    t154 = 0.1637538 + t152 + x3
-    del x3
-    t155 = -c4 - x4
-    del x4
-    t156 = -x5 + s4
-    del x5
-    t157 = -c2*s4
-    t158 = -c2*c4
-    t159 = c4*t151 + x6
-    t160 = -s4*t151 + x7
-    del t151
-    x130 = c2*t155
-    x131 = t155*t156
-    x206 = s2 + x131
-    x207 = t158 + x130
-    t161 = -0.054*x206 - 0.092*x207 + t159
-    del x206, x207
-    x132 = t155*t155
-    x133 = -0.092*t156 + x17
-    del x17
-    t162 = 0.092*t157 + 0.054*x132 + c2*x133 + t160
-    t163 = -0.054*t157 + 0.092*x132 - t156*x133 + t152
-    del x132, x133
-    x208 = t158 + x130
-    del x130
-    t164 = 0.001*x208
-    del x208
-    x209 = s2 + x131
-    del x131
-    t165 = -0.001*x209
-    del x209
-    t166 = -x22 + c5*t155
-    del x22
-    t167 = -x23 - s5*t155
-    del t155, x23
-    t168 = c5*t157 + s2*s5
-    t169 = c5*s2 - s5*t157
-    t170 = c5*t159 - s5*t152
-    t171 = -c5*t152 - s5*t159
-    del t152, t159
-    x134 = 0.0143764*t167
-    t172 = 0.0143764*t158 - t166*x134 + t170
-    x210 = t156*t156 + t166*t166
-    t173 = 0.0143764*x210 + t171
-    del x210
-    t174 = -0.0143764*t168 - t156*x134 + t160
-    del x134
-    x135 = 0.0026*t167
-    t175 = 0.003*t168 + t156*x135
-    t176 = 0.003*t158 - t166*x135
-    del x135
-    t177 = c6*t166 + s6*t156
-    t178 = c6*t156 - s6*t166
-    del t156, t166
-    t179 = c6*t168 + s6*t158
-    t180 = c6*t158 - s6*t168
-    del t158, t168
-    t181 = c6*t170 + s6*t160
-    t182 = c6*t160 - s6*t170
-    del t160, t170
-    x136 = 0.0394716*t167
-    t183 = 0.0394716*t180 - t177*x136 + t181
-    del t181
-    t184 = -0.0394716*t179 - t178*x136 + t182
-    del t182, x136
-    x211 = t177*t177 + t178*t178
-    t185 = -t171 - 0.0394716*x211
-    del t171, x211
-    x137 = 0.0127*t167
-    del t167
-    t186 = 0.013*t179 + t178*x137
-    del t178, t179
-    t187 = 0.013*t180 - t177*x137
-    del t177, t180, x137
-    t188 = -0.020130516*t184 + t186
-    del t186
-    t189 = 0.020130516*t183 + t187
-    del t187
-    x138 = 0.51*t184
-    del t184
-    x139 = 0.51*t183
-    del t183
-    t190 = c6*x139 - s6*x138
-    t191 = c6*x138 + s6*x139
-    del x138, x139
-    t192 = -0.009057132*t174 + c6*t188 - s6*t189 + t175
-    del t175
-    t193 = 0.009057132*t172 + c6*t189 + s6*t188 + t176
-    del t176, t188, t189
-    t194 = 0.63*t172 + t190
-    del t172, t190
-    t195 = -0.51*t185 + 0.63*t173
-    del t173, t185
-    t196 = 0.63*t174 + t191
-    del t174, t191
-    t197 = c5*t194 - s5*t195
-    t198 = -c5*t195 - s5*t194
-    del t194, t195
-    x140 = 0.0007*t169
-    t199 = -0.05832*t163 + 0.002*t157 + 0.09936*t162 + c5*t192 - s5*x140
-    del t157
-    t200 = -0.09936*t161 + t164 + t193
-    del t164
-    t201 = 0.05832*t161 - c5*x140 - s5*t192 + t165
-    del t165, t192, x140
-    t202 = 1.08*t161 + t197
-    del t161, t197
-    t203 = 1.08*t162 + t196
-    del t162, t196
-    t204 = 1.08*t163 + t198
-    del t163, t198
-    t205 = c4*t202 - s4*t203
-    t206 = c4*t203 + s4*t202
-    del t202, t203
-    t207 = c4*t199 - s4*t200 + x63
-    t208 = -0.69595365*t153 - 5.014*c2 + c4*t200 + s4*t199
-    del t199, t200
-    x141 = -t201
-    del t201
-    t209 = -x141 - 0.006*s2
-    t210 = 4.25*t153 + t205
-    del t153, t205
-    t211 = t206 + x64
-    del t206
-    t212 = 4.25*t154 + t204
-    del t154, t204
-    t213 = -0.026*c2 + q3*t210 + t208
-    del t208, t210
-    t214 = -t209 + 0.01*s2
-    del t209
-    t215 = -t207 + q3*t211 + t0
-    del t207
-    t216 = c2*t211 + s2*t212
-    del t211
-    t217 = -0.154*t216 - c2*t214 - s2*t213
-    del t213, t214, t216
-    t218 = -t109 - t60 + t217
-    del t217
-    t219 = -t107 - t58 + t215
-    del t215
-    t220 = -t105 - t56 + t212
-    del t212
-    t221 = -t46 - t97 - x141
-    del x141
-    t222 = -t38 - t89 + t193
-    del t193
-    t223 = 0.154 - 2.0*s2
-    t224 = c4*t223 + x6
-    del x6
-    t225 = -s4*t223 + x7
-    del x7
-    t226 = -x12 + t224
-    del x12
-    t227 = t225 + x19
-    del x19
-    t228 = c5*t224 + x25
-    del x25
-    t229 = -x26 - s5*t224
-    del t224, x26
-    t230 = -x29 + t228
-    del x29
-    t231 = t229 + x32
-    del x32
-    t232 = -x34 + t225
-    del x34
-    t233 = c6*t228 + s6*t225
-    t234 = c6*t225 - s6*t228
-    del t225, t228
-    t235 = -x41 + t233
-    del t233, x41
-    t236 = -x44 + t234
-    del t234, x44
-    t237 = -t229 - x45
-    del t229, x45
-    t238 = -x47 - 0.020130516*t236
-    del x47
-    t239 = 0.020130516*t235 + t32
-    del t32
-    x142 = 0.51*t236
-    del t236
-    x143 = 0.51*t235
-    del t235
-    t240 = c6*x143 - s6*x142
-    t241 = c6*x142 + s6*x143
-    del x142, x143
-    t242 = -0.009057132*t232 + c6*t238 - s6*t239 + t22
-    del t22
-    t243 = 0.009057132*t230 + c6*t239 + s6*t238 + t23
-    del t23, t238, t239
-    t244 = 0.63*t230 + t240
-    del t230, t240
-    t245 = -0.51*t237 + 0.63*t231
-    del t231, t237
-    t246 = 0.63*t232 + t241
-    del t232, t241
-    t247 = c5*t244 - s5*t245
-    t248 = -c5*t245 - s5*t244
-    del t244, t245
-    t249 = 0.09936*t227 + c5*t242 + x56
-    del x56
-    t250 = -0.09936*t226 + t13 + t243
-    del t13
-    t251 = 0.05832*t226 - s5*t242 + t14
-    del t242
-    t252 = 1.08*t226 + t247
-    del t226, t247
-    t253 = 1.08*t227 + t246
-    del t227, t246
-    t254 = t248 + x62
-    del t248
-    t255 = c4*t252 - s4*t253
-    t256 = c4*t253 + s4*t252
-    del t252, t253
-    t257 = c4*t249 - s4*t250 + x63
-    t258 = -0.69595365*t223 + c4*t250 + s4*t249
-    del t249, t250
-    t259 = 4.25*t223 + t255
-    del t223, t255
-    t260 = t256 + x64
-    del t256
-    t261 = t254 + x65
-    del t254
-    t262 = q3*t259 + t258
-    del t258, t259
-    t263 = -t257 + q3*t260 + t0
-    del t257
-    t264 = c2*t260 + s2*t261
-    del t260
-    t265 = -0.154*t264 + c2*t251 - s2*t262
-    del t262, t264
-    x144 = -t60
-    t266 = t265 + x144
-    del t265
-    x145 = -t58
-    t267 = t263 + x145
-    del t263
-    x146 = -t56
-    t268 = t261 + x146
-    del t261
-    x147 = -t46
-    t269 = t251 + x147
-    del t251
-    x148 = -t38
-    t270 = t243 + x148
-    del t243
-    t271 = 1.0 + c2
-    t272 = -x11 - x8 + 0.092*t6 - t271*x9
-    del x11, x8, x9
-    x149 = 0.054*t271 + x16
-    del x16
-    t273 = t271*x149 + t9 + x14 + x15
-    del t9, x14, x15
-    t274 = -x10 - t7*x149 + x20
-    del x10, x149, x20
-    t275 = -x21 + t271*x21
-    del x21
-    t276 = c5*t6 - s5*t271
-    t277 = -x24 - c5*t271
-    del t271, x24
-    t278 = c5*t7
-    t279 = -s5*t7
-    x150 = 0.0143764*t277
-    t280 = -x27 - 0.0143764*t6 - t276*x150
-    del x27
-    t281 = 0.0143764*t276*t276 + t18 + x31
-    del x31
-    t282 = -x33 - 0.0143764*t278 - t7*x150
-    del x150
-    x151 = 0.0026*t277
-    t283 = 0.003*t278 + t7*x151
-    t284 = -0.003*t6 - t276*x151
-    del x151
-    t285 = c6*t276 + x37
-    del x37
-    t286 = -s6*t276 + x38
-    del t276, x38
-    t287 = c6*t278 - s6*t6
-    t288 = -c6*t6 - s6*t278
-    del t278, t6
-    x152 = 0.0394716*t277
-    t289 = 0.0394716*t288 - t285*x152 + t26
-    t290 = -x42 - 0.0394716*t287 - t286*x152
-    del x152
-    x212 = t285*t285 + t286*t286
-    t291 = -t18 - 0.0394716*x212
-    del x212
-    x153 = 0.0127*t277
-    del t277
-    t292 = 0.013*t287 + t286*x153
-    del t286, t287
-    t293 = 0.013*t288 - t285*x153
-    del t285, t288, x153
-    t294 = -0.020130516*t290 + t292
-    del t292
-    t295 = 0.020130516*t289 + t293
-    del t293
-    x154 = 0.51*t290
-    del t290
-    x155 = 0.51*t289
-    del t289
-    t296 = c6*x155 - s6*x154
-    t297 = c6*x154 + s6*x155
-    del x154, x155
-    t298 = -0.009057132*t282 + c6*t294 - s6*t295 + t283
-    del t283
-    t299 = 0.009057132*t280 + c6*t295 + s6*t294 + t284
-    del t284, t294, t295
-    t300 = 0.63*t280 + t296
-    del t280, t296
-    t301 = -0.51*t291 + 0.63*t281
-    del t281, t291
-    t302 = 0.63*t282 + t297
-    del t282, t297
-    t303 = c5*t300 - s5*t301
-    t304 = -c5*t301 - s5*t300
-    del t300, t301
-    x156 = 0.0007*t279
-    t305 = -0.05832*t274 + 0.002*t7 + 0.09936*t273 + c5*t298 - s5*x156
-    t306 = -0.09936*t272 + t275 + t299
-    del t275
-    t307 = 0.05832*t272 - c5*x156 - s5*t298 + t14
-    del t14, t298, x156
-    t308 = 1.08*t272 + t303
-    del t272, t303
-    t309 = 1.08*t273 + t302
-    del t273, t302
-    t310 = 1.08*t274 + t304
-    del t274, t304
-    t311 = c4*t308 - s4*t309
-    t312 = c4*t309 + s4*t308
-    del t308, t309
-    t313 = c4*t305 - s4*t306 + x63
-    t314 = -0.1071768621 + c4*t306 + s4*t305
-    del t305, t306
-    t315 = 0.6545 + t311
-    del t311
-    t316 = t312 + x64
-    del t312
-    t317 = t310 + x65
-    del t310
-    t318 = q3*t315 + t314
-    del t314, t315
-    t319 = -t313 + q3*t316 + t0
-    del t313
-    t320 = c2*t316 + s2*t317
-    del t316
-    t321 = -0.154*t320 + c2*t307 - s2*t318
-    del t318, t320
-    t322 = -t140 - t60 + t321
-    del t321
-    t323 = -t138 - t58 + t319
-    del t319
-    t324 = -t129 - t56 + t317
-    del t317
-    t325 = -t131 - t46 + t307
-    del t307
-    t326 = -t125 - t38 + t299
-    del t299
-    t327 = 1.0 + t7
+    t11 = c2*t5
+    t12 = t6*t6
+    t13 = c2*t6
+    x33 = 0.05832*t13
+    t14 = -t2 - t9
+    x32 = 0.05832*t14
+    t15 = -t12 - t9
+    x4 = c2*s5
+    t16 = -x4 + c5*t5
+    x5 = c2*c5
+    x6 = s5*t5
+    t17 = -x5 - x6
+    x7 = -s5*t4
+    t18 = c5*t7 + x7
     del t7
-    t328 = 0.0143764*t327*t327 + t18 + x30
-    del x30
-    t329 = -x28 - x33 - t327*x28
-    del x28, x33
-    t330 = 0.003*t16 + t327*x35
-    del x35
-    t331 = s6*t327 + x36
-    del x36
-    t332 = c6*t327 + x39
-    del t327, x39
-    t333 = c6*t16
-    t334 = -s6*t16
-    x157 = 0.0394716*t16
-    t335 = 0.0394716*t334 - t331*x157 + t26
-    t336 = -x42 - 0.0394716*t333 - t332*x157
-    del x157, x42
-    x213 = t331*t331 + t332*t332
-    t337 = -t18 - 0.0394716*x213
-    del t18, x213
-    t338 = 0.013*t333 + t332*x46
-    del t332, t333
-    t339 = 0.013*t334 - t331*x46
-    del t331, t334, x46
-    t340 = -0.020130516*t336 + t338
-    del t338
-    t341 = 0.020130516*t335 + t339
-    del t339
-    x158 = 0.51*t336
-    del t336
-    x159 = 0.51*t335
-    del t335
-    t342 = c6*x159 - s6*x158
-    t343 = c6*x158 + s6*x159
-    del x158, x159
-    t344 = -0.009057132*t329 + c6*t340 - s6*t341 + t330
-    del t330
-    t345 = c6*t341 + s6*t340 + x51
-    del t340, t341
-    t346 = t342 + x52
-    del t342
-    t347 = -0.51*t337 + 0.63*t328
-    del t328, t337
-    t348 = 0.63*t329 + t343
-    del t329, t343
-    t349 = c5*t346 - s5*t347
-    t350 = -c5*t347 - s5*t346
-    del t346, t347
-    x160 = 0.0007*t15
-    t351 = c5*t344 + s5*x160 + x57
-    t352 = t345 + x58
-    t353 = c5*x160 - s5*t344 + x59
-    del t344, x160
-    t354 = t349 + x60
-    del t349
-    t355 = t348 + x61
-    del t348
-    t356 = t350 + x62
-    del t350
-    t357 = c4*t354 - s4*t355
-    t358 = c4*t355 + s4*t354
-    del t354, t355
-    t359 = c4*t351 - s4*t352 + x63
-    t360 = -0.1071768621 + c4*t352 + s4*t351
-    del t351, t352
-    t361 = 0.6545 + t357
-    del t357
-    t362 = t358 + x64
-    del t358
-    t363 = t356 + x65
-    del t356
-    t364 = q3*t361 + t360
-    del t360, t361
-    t365 = -t359 + q3*t362 + t0
-    del t359
-    t366 = c2*t362 + s2*t363
-    del t362
-    t367 = -0.154*t366 + c2*t353 - s2*t364
-    del t364, t366
-    t368 = -t150 - t60 + t367
-    del t367
-    t369 = -t148 - t58 + t365
-    del t365
-    t370 = -t144 - t56 + t363
-    del t363
-    t371 = t353 + x147
-    del t353
-    t372 = t345 + x148
-    del t345, x148
-    t373 = 1.0 - t16
-    del t16
-    t374 = -x40 + t373*x40 + t26
-    del t26, x40
-    t375 = -x43 + t373*x43 + t27
-    del t27, x43
-    x161 = 0.0127*t373
-    del t373
-    t376 = 0.013*t25 - t25*x161
-    del t25
-    t377 = -0.013*t24 + t24*x161
-    del t24, x161
-    t378 = -0.020130516*t375 + t376
-    del t376
-    t379 = 0.020130516*t374 + t377
-    del t377
-    x162 = 0.51*t375
-    del t375
-    x163 = 0.51*t374
-    del t374
-    t380 = c6*x163 - s6*x162
-    t381 = c6*x162 + s6*x163
-    del x162, x163
-    t382 = c6*t378 - s6*t379 + x50
-    del x50
-    t383 = c6*t379 + s6*t378 + x51
-    del t378, t379, x51
-    t384 = t380 + x52
-    del t380, x52
-    t385 = t381 + x53
-    del t381, x53
-    t386 = c5*t384 + x54
-    del x54
-    t387 = -x55 - s5*t384
-    del t384, x55
-    t388 = c5*t382 + x57
-    del x57
-    t389 = t383 + x58
-    del x58
-    t390 = -s5*t382 + x59
-    del t382, x59
-    t391 = t386 + x60
-    del t386, x60
-    t392 = t385 + x61
-    del t385, x61
-    t393 = t387 + x62
-    del t387, x62
-    t394 = c4*t391 - s4*t392
-    t395 = c4*t392 + s4*t391
-    del t391, t392
-    t396 = c4*t388 - s4*t389 + x63
-    del x63
-    t397 = -0.1071768621 + c4*t389 + s4*t388
-    del t388, t389
-    t398 = 0.6545 + t394
-    del t394
-    t399 = t395 + x64
-    del t395, x64
-    t400 = t393 + x65
-    del t393, x65
-    t401 = q3*t398 + t397
-    del t397, t398
-    t402 = -t396 + q3*t399 + t0
-    del t0, t396
-    t403 = c2*t399 + s2*t400
-    del t399
-    t404 = -0.154*t403 + c2*t390 - s2*t401
-    del t401, t403
-    t405 = t404 + x144
-    del t404, x144
-    t406 = t402 + x145
-    del t402, x145
-    t407 = t400 + x146
-    del t400, x146
-    t408 = t390 + x147
-    del t390, x147
-    t409 = -t38 + t383
-    del t383
-    x164 = 2.0*s4
-    t410 = x164 + x67
-    del x67
-    x165 = 2.0*c4
-    t411 = x165 + x69
-    t412 = c5*x164 + x73
-    del x73
-    t413 = -s5*x164 + x74
-    del x164, x74
-    t414 = -x76 + t412
-    del x76
-    t415 = t413 + x79
-    del x79
-    t416 = x165 + x80
-    del x80
-    t417 = c6*t412 + s6*x165
-    t418 = c6*x165 - s6*t412
-    del t412, x165
-    t419 = -x87 + t417
-    del t417, x87
-    t420 = -x90 + t418
-    del t418, x90
-    t421 = -t413 - x91
-    del t413, x91
-    t422 = -x93 - 0.020130516*t420
-    del x93
-    t423 = 0.020130516*t419 + t83
-    del t83
-    x166 = 0.51*t420
-    del t420
-    x167 = 0.51*t419
-    del t419
-    t424 = c6*x167 - s6*x166
-    t425 = c6*x166 + s6*x167
-    del x166, x167
-    t426 = -0.009057132*t416 + c6*t422 - s6*t423 + t73
-    del t73
-    t427 = 0.009057132*t414 + c6*t423 + s6*t422 + t74
-    del t422, t423, t74
-    t428 = 0.63*t414 + t424
-    del t414, t424
-    t429 = -0.51*t421 + 0.63*t415
-    del t415, t421
-    t430 = 0.63*t416 + t425
-    del t416, t425
-    t431 = c5*t428 - s5*t429
-    t432 = -c5*t429 - s5*t428
-    del t428, t429
-    t433 = 0.09936*t411 + c5*t426 + x102
-    del x102
-    t434 = -0.09936*t410 + t427
-    t435 = 0.05832*t410 - s5*t426 + t65
-    del t426
-    t436 = 1.08*t410 + t431
-    del t410, t431
-    t437 = 1.08*t411 + t430
-    del t411, t430
-    t438 = t432 + x109
-    del t432
-    t439 = c4*t436 - s4*t437
-    t440 = c4*t437 + s4*t436
-    del t436, t437
-    t441 = 1.3919073 + c4*t433 - s4*t434
-    t442 = c4*t434 + s4*t433
-    del t433, t434
-    t443 = 8.5 + t440
-    del t440
-    t444 = t438 + x110
-    del t438
-    t445 = q3*t439 + t442
-    del t439, t442
-    t446 = -t441 + q3*t443
-    del t441
-    t447 = c2*t443 + s2*t444
-    del t443
-    t448 = -0.154*t447 + c2*t435 - s2*t445
-    del t445, t447
-    t449 = -t109 + t448
-    del t448
-    t450 = -t107 + t446
-    del t446
-    t451 = -t105 + t444
-    del t444
-    x168 = -t97
-    t452 = t435 + x168
-    del t435
-    t453 = t427 + x104
-    del t427
-    t454 = 0.054 + x69
-    del x69
-    t455 = -q3 - x66 + 0.092*x68 - (0.054 - 0.092*s4)*s4
-    del x66, x68
-    t456 = -s5 - x71
-    del x71
-    t457 = -c5 + x72
-    del x72
-    t458 = c5*s4
-    t459 = -s4*s5
-    x169 = 0.0143764*t457
-    t460 = 0.0143764*c4 - t456*x169 + t68
-    del t68
-    t461 = 0.0143764*t456*t456 + t69 + x77
-    del x77
-    t462 = -0.0143764*t458 - s4*x169
-    del x169
-    x170 = 0.0026*t457
-    t463 = 0.003*t458 + s4*x170
-    t464 = 0.003*c4 - t456*x170
-    del x170
-    t465 = c6*t456 + x83
-    del x83
-    t466 = -s6*t456 + x84
-    del t456, x84
-    t467 = c4*s6 + c6*t458
-    t468 = c4*c6 - s6*t458
-    del t458
-    x171 = 0.0394716*t457
-    t469 = 0.0394716*t468 - t465*x171 + t77
-    t470 = -x88 - 0.0394716*t467 - t466*x171
-    del x171
-    x214 = t465*t465 + t466*t466
-    t471 = -t69 - 0.0394716*x214
-    del x214
-    x172 = 0.0127*t457
-    del t457
-    t472 = 0.013*t467 + t466*x172
-    del t466, t467
-    t473 = 0.013*t468 - t465*x172
-    del t465, t468, x172
-    t474 = -0.020130516*t470 + t472
-    del t472
-    t475 = 0.020130516*t469 + t473
-    del t473
-    x173 = 0.51*t470
-    del t470
-    x174 = 0.51*t469
-    del t469
-    t476 = c6*x174 - s6*x173
-    t477 = c6*x173 + s6*x174
-    del x173, x174
-    t478 = -0.009057132*t462 + c6*t474 - s6*t475 + t463
-    del t463
-    t479 = 0.009057132*t460 + c6*t475 + s6*t474 + t464
-    del t464, t474, t475
-    t480 = 0.63*t460 + t476
-    del t460, t476
-    t481 = -0.51*t471 + 0.63*t461
-    del t461, t471
-    t482 = 0.63*t462 + t477
-    del t462, t477
-    t483 = c5*t480 - s5*t481
-    t484 = -c5*t481 - s5*t480
-    del t480, t481
-    x175 = 0.0007*t459
-    t485 = -0.05832*t455 + 0.002*s4 + 0.09936*t454 + c5*t478 - s5*x175
-    x176 = -x105
-    del x105
-    t486 = t479 + x176
-    t487 = 0.05832*t62 - c5*x175 - s5*t478 + t65
-    del t478, t62, t65, x175
-    t488 = t483 + x107
-    del t483
-    t489 = 1.08*t454 + t482
-    del t454, t482
-    t490 = 1.08*t455 + t484
-    del t455, t484
-    t491 = c4*t488 - s4*t489
-    t492 = c4*t489 + s4*t488
-    del t488, t489
-    t493 = c4*t485 - s4*t486
-    t494 = c4*t486 + s4*t485
-    del t485, t486
-    t495 = t490 + x110
-    del t490
-    t496 = q3*t491 + t494
-    del t491, t494
-    t497 = -t493 + q3*t492
-    del t493
-    t498 = c2*t492 + s2*t495
-    del t492
-    t499 = -0.154*t498 + c2*t487 - s2*t496
-    del t496, t498
-    t500 = -t109 - t140 + t499
-    del t499
-    t501 = -t107 - t138 + t497
-    del t497
-    t502 = -t105 - t129 + t495
-    del t495
-    t503 = -t131 - t97 + t487
-    del t487
-    t504 = -t125 - t89 + t479
-    del t479
-    t505 = 1.0 + s4
-    t506 = 0.0143764*t505*t505 + t69 + x78
-    del x78
-    t507 = -x75 - t505*x75
-    del x75
-    t508 = 0.003*t67 + t505*x81
-    del x81
-    t509 = s6*t505 + x82
-    del x82
-    t510 = c6*t505 + x85
-    del t505, x85
-    t511 = c6*t67
-    t512 = -s6*t67
-    x177 = 0.0394716*t67
-    t513 = 0.0394716*t512 - t509*x177 + t77
-    t514 = -x88 - 0.0394716*t511 - t510*x177
-    del x177, x88
-    x215 = t509*t509 + t510*t510
-    t515 = -t69 - 0.0394716*x215
-    del t69, x215
-    t516 = 0.013*t511 + t510*x92
-    del t510, t511
-    t517 = 0.013*t512 - t509*x92
-    del t509, t512, x92
-    t518 = -0.020130516*t514 + t516
-    del t516
-    t519 = 0.020130516*t513 + t517
-    del t517
-    x178 = 0.51*t514
-    del t514
-    x179 = 0.51*t513
-    del t513
-    t520 = c6*x179 - s6*x178
-    t521 = c6*x178 + s6*x179
-    del x178, x179
-    t522 = -0.009057132*t507 + c6*t518 - s6*t519 + t508
-    del t508
-    t523 = c6*t519 + s6*t518 + x97
-    del t518, t519
-    t524 = t520 + x98
-    del t520
-    t525 = -0.51*t515 + 0.63*t506
-    del t506, t515
-    t526 = 0.63*t507 + t521
-    del t507, t521
-    t527 = c5*t524 - s5*t525
-    t528 = -c5*t525 - s5*t524
-    del t524, t525
-    x180 = 0.0007*t66
-    t529 = c5*t522 + s5*x180 + x103
-    t530 = t523 + x176
-    t531 = c5*x180 - s5*t522 + x106
-    del t522, x180
-    t532 = t527 + x107
-    del t527
-    t533 = t526 + x108
-    del t526
-    t534 = t528 + x109
-    del t528
-    t535 = c4*t532 - s4*t533
-    t536 = c4*t533 + s4*t532
-    del t532, t533
-    t537 = c4*t529 - s4*t530
-    t538 = c4*t530 + s4*t529
-    del t529, t530
-    t539 = t534 + x110
-    del t534
-    t540 = q3*t535 + t538
-    del t535, t538
-    t541 = -t537 + q3*t536
-    del t537
-    t542 = c2*t536 + s2*t539
-    del t536
-    t543 = -0.154*t542 + c2*t531 - s2*t540
-    del t540, t542
-    t544 = -t109 - t150 + t543
-    del t543
-    t545 = -t107 - t148 + t541
-    del t541
-    t546 = -t105 - t144 + t539
-    del t539
-    t547 = t531 + x168
-    del t531
-    t548 = t523 + x104
-    del t523
-    t549 = 1.0 - t67
-    del t67
-    t550 = -x86 + t549*x86 + t77
-    del t77, x86
-    t551 = -x89 + t549*x89 + t78
-    del t78, x89
-    x181 = 0.0127*t549
-    del t549
-    t552 = 0.013*t76 - t76*x181
+    t19 = t16*t16
+    t20 = t16*t17
+    x17 = -0.0165247926278304*t20
+    t21 = t16*t6
+    x26 = 0.0004*t21
+    del t21
+    t22 = t17*t6
+    t23 = -t12 - t19
+    x8 = c6*t16
+    x9 = s6*t6
+    t24 = x8 + x9
+    x10 = c6*t6
+    x11 = -s6*t16
+    t25 = x10 + x11
+    t26 = -t17*t24
+    t27 = -t17*t25
+    t28 = 6.47*t3 + 0.79531365*t1
+    del t1, t3
+    t29 = 6.47*t4 + 0.79531365*t0
+    x12 = -0.05832*t4 + 0.00536544*t15
+    del t15, t4
+    t30 = -0.00536544*t14 + 0.00454928*t13 + x12
+    del t13, t14
+    x15 = 0.00536544*t11 + x14
+    del t11
+    t31 = -x13 - x15
+    t32 = 0.0169247926278304*t22 + x16
+    t33 = 0.029187648*t18 + x17
+    x20 = t26*x19 + t27*x18
+    t34 = t32 + x20
+    x21 = t27*x19 - t26*x18
+    del t26, t27
+    t35 = t33 + x21
+    x23 = t20*x22
+    t36 = -x23 + t23*x24
+    x25 = t20*x24
+    del t20
+    t37 = t23*x22 + x25
+    del t23
+    x27 = s5*x26 + t30
+    t38 = c5*t34 + x27
+    t39 = t35 + x28
+    x29 = c5*x26
+    del x26
+    x30 = t31 + x29
+    t40 = -s5*t34 + x30
+    del t34
+    t41 = -x31 + t36
+    del t36
+    t42 = -x32 - 0.029187648*t22
+    t43 = -x33 + t37
+    del t37
+    t44 = c4*t41 - s4*t42
+    t45 = c4*t42 + s4*t41
+    del t41, t42
+    t46 = c4*t38 - s4*t39 + x34
+    t47 = -0.1224783021 + c4*t39 + s4*t38
+    del t38, t39
+    t48 = 0.99638 + t44
+    t49 = t28 + t45
+    del t45
+    t50 = t29 + t43
+    del t43
+    x35 = q3*t48
+    del t48
+    t51 = t47 + x35
+    del t47
+    x37 = -q3*t49 + x36
+    t52 = -t46 - x37
+    del t46
+    t53 = c2*t49 + s2*t50
+    del t49
+    x38 = 0.154*t53
+    del t53
+    t54 = -x38 + c2*t40 - s2*t51
+    del t51
+    t55 = c4*c4
+    t56 = -c4*s4
+    x56 = 0.00536544*t56
+    x57 = 0.00454928*t56
+    x59 = 0.05832*t56
+    del t56
+    t57 = s4*s4
+    t58 = -t55 - t57
+    x39 = c4*c5
+    t59 = -x39
+    x40 = c4*s5
+    t112 = -0.029187648*x40
+    t60 = x40
+    x41 = q3*s5
+    t61 = x41
+    x48 = 0.029187648*t61
+    del t61
+    t62 = t59*t59
+    t63 = t59*t60
+    x47 = -0.0165247926278304*t63
+    t64 = s4*t59
+    x54 = 0.0004*t64
+    del t64
+    t65 = s4*t60
+    x49 = 0.0169247926278304*t65
+    t66 = -t57 - t62
+    x42 = c6*t59
+    x43 = s4*s6
+    t67 = x42 + x43
+    x44 = c6*s4
+    x45 = -s6*t59
+    t68 = x44 + x45
+    t69 = -t60*t67
+    t70 = -t60*t68
+    t71 = 0.79531365 - 6.47*q3
+    x46 = 0.05832*q3 + 0.00536544*t58
+    del t58
+    t72 = 0.00536544*t55 + x46
+    t73 = x47 + x48
+    x50 = t69*x19 + t70*x18
+    t74 = x49 + x50
+    x51 = t70*x19 - t69*x18
+    del t69, t70
+    t75 = t73 + x51
+    x52 = t63*x22
+    t76 = -x52 + t66*x24
+    x53 = t63*x24
+    del t63
+    t77 = t66*x22 + x53
+    del t66
+    x55 = s5*x54 + t72
+    t78 = c5*t74 + x55
+    t79 = t75 + x56
+    x58 = -c5*x54 + x57
+    t80 = -x58 - s5*t74
+    del t74
+    t81 = -x59 + t76
     del t76
-    t553 = -0.013*t75 + t75*x181
-    del t75, x181
-    t554 = -0.020130516*t551 + t552
-    del t552
-    t555 = 0.020130516*t550 + t553
-    del t553
-    x182 = 0.51*t551
-    del t551
-    x183 = 0.51*t550
-    del t550
-    t556 = c6*x183 - s6*x182
-    t557 = c6*x182 + s6*x183
-    del x182, x183
-    t558 = c6*t554 - s6*t555 + x96
-    del x96
-    t559 = c6*t555 + s6*t554 + x97
-    del t554, t555, x97
-    t560 = t556 + x98
-    del t556, x98
-    t561 = t557 + x99
-    del t557, x99
-    t562 = c5*t560 + x100
-    del x100
-    t563 = -x101 - s5*t560
-    del t560, x101
-    t564 = c5*t558 + x103
-    del x103
-    t565 = t559 + x176
-    del x176
-    t566 = -s5*t558 + x106
-    del t558, x106
-    t567 = t562 + x107
-    del t562, x107
-    t568 = t561 + x108
-    del t561, x108
-    t569 = t563 + x109
-    del t563, x109
-    t570 = c4*t567 - s4*t568
-    t571 = c4*t568 + s4*t567
-    del t567, t568
-    t572 = c4*t564 - s4*t565
-    t573 = c4*t565 + s4*t564
-    del t564, t565
-    t574 = t569 + x110
-    del t569, x110
-    t575 = q3*t570 + t573
-    del t570, t573
-    t576 = -t572 + q3*t571
-    del t572
-    t577 = c2*t571 + s2*t574
-    del t571
-    t578 = -0.154*t577 + c2*t566 - s2*t575
-    del t575, t577
-    t579 = -t109 + t578
-    del t578
-    t580 = -t107 + t576
-    del t576
-    t581 = -t105 + t574
-    del t574
-    t582 = t566 + x168
-    del t566, x168
-    t583 = t559 + x104
-    del t559, x104
-    t584 = 0.0143764 + x113
-    del x113
-    t585 = -x114 + s6
-    del x114
-    t586 = c6 + x115
-    del x115
-    t587 = -c5*c6
-    t588 = c5*s6
-    x184 = 0.0394716*c5
-    t589 = 0.0394716*t588 + t585*x184
-    t590 = -0.0394716*t587 + t586*x184
-    del x184
-    x216 = t585*t585 + t586*t586
-    t591 = -0.0394716*x216
-    del x216
-    t592 = 0.013*t587 - t586*x118
-    del t586, t587
-    t593 = 0.013*t588 + t585*x118
-    del t585, t588, x118
-    t594 = -0.020130516*t590 + t592
-    del t592
-    t595 = 0.020130516*t589 + t593
-    del t593
-    x185 = 0.51*t590
-    del t590
-    x186 = 0.51*t589
-    del t589
-    t596 = c6*x186 - s6*x185
-    t597 = c6*x185 + s6*x186
-    del x185, x186
-    t598 = -0.0058604179049696*c5 + c6*t594 - s6*t595
-    t599 = c6*t595 + s6*t594 + x121
-    del t594, t595
-    t600 = t596 + x122
-    del t596
-    t601 = -0.51*t591 + 0.63*t584
-    del t584, t591
-    t602 = 0.018114264*c5 + t597
-    del t597
-    t603 = c5*t600 - s5*t601
-    t604 = -c5*t601 - s5*t600
-    del t600, t601
-    t605 = 0.00536544 - 0.0007*x112 + c5*t598
-    del x112
-    t606 = -0.0007*x111 - s5*t598
-    del t598, x111
-    t607 = 0.05832 + t602
-    del t602
-    t608 = c4*t603 - s4*t607
-    t609 = c4*t607 + s4*t603
-    del t603, t607
-    t610 = c4*t605 - s4*t599
-    t611 = c4*t599 + s4*t605
-    del t605
-    t612 = q3*t608 + t611
-    del t608, t611
-    t613 = -t610 + q3*t609
-    del t610
-    t614 = c2*t609 + s2*t604
-    del t609
-    t615 = -0.154*t614 + c2*t606 - s2*t612
-    del t612, t614
-    t616 = -t140 - t150 + t615
-    del t615
-    t617 = -t138 - t148 + t613
-    del t613
-    t618 = -t129 - t144 + t604
-    del t604
-    t619 = -t131 + t606
-    del t606
-    t620 = -t125 + t599
-    del t599
-    t621 = 1.0 + c5
-    t622 = -x116 + t621*x116
-    del x116
-    t623 = -x117 + t621*x117
-    del x117
-    x187 = 0.0127*t621
-    del t621
-    t624 = 0.013*t114 - t114*x187
+    t82 = -0.029187648*t65 + 0.05832*t55
+    t83 = c4*t81 - s4*t82
+    t84 = c4*t82 + s4*t81
+    del t81, t82
+    t85 = c4*t78 - s4*t79
+    t86 = c4*t79 + s4*t78
+    del t78, t79
+    t87 = t71 + t77
+    del t77
+    x60 = q3*t83
+    del t83
+    t88 = t86 + x60
+    del t86
+    t89 = -t85 + q3*t84
+    del t85
+    x61 = s2*t87
+    t90 = c2*t84 + x61
+    x62 = 0.154*t90
+    del t90
+    t91 = -x62 + c2*t80 - s2*t88
+    del t88
+    x63 = s5*s5
+    t92 = x63
+    x64 = c5*s5
+    t93 = x64
+    x67 = 0.0165247926278304*t93
+    x65 = c6*s5
+    t94 = -x65
+    x66 = s5*s6
+    t95 = x66
+    t96 = c5*t94
+    t97 = c5*t95
+    t98 = t96*x19 + t97*x18
+    t99 = -x67 + t97*x19 - t96*x18
+    del t96, t97
+    x68 = t93*x22
+    t100 = -x68 - t92*x24
+    t101 = t93*x24 - t92*x22
+    t102 = 0.00536544 + c5*t98
+    t103 = -s5*t98
+    del t98
+    t104 = -0.05832*s4 + c4*t100
+    t105 = 0.05832*c4 + s4*t100
+    del t100
+    t106 = c4*t102 - s4*t99
+    t107 = c4*t99 + s4*t102
+    del t102
+    x69 = q3*t104
+    del t104
+    t108 = t107 + x69
+    del t107
+    x70 = q3*t105
+    t109 = -t106 + x70
+    del t106
+    t110 = c2*t105 + s2*t101
+    del t105
+    x71 = 0.154*t110
+    del t110
+    t111 = -x71 + c2*t103 - s2*t108
+    del t108
+    x72 = s4*s5
+    t113 = -0.029187648*x72
+    x73 = q3*t112
+    del t112
+    t114 = x73
+    x74 = q3*t113
+    t115 = x74
+    x75 = c5*s2
+    t116 = -0.029187648*x75 + c2*t113
+    del t113
+    x76 = 0.154*t116
+    del t116
+    t117 = -x76 - s2*t114
     del t114
-    t625 = -0.013*t113 + t113*x187
-    del t113, x187
-    t626 = -0.020130516*t623 + t624
-    del t624
-    t627 = 0.020130516*t622 + t625
-    del t625
-    x188 = 0.51*t623
-    del t623
-    x189 = 0.51*t622
-    del t622
-    t628 = c6*x189 - s6*x188
-    t629 = c6*x188 + s6*x189
-    del x188, x189
-    t630 = c6*t626 - s6*t627
-    t631 = c6*t627 + s6*t626 + x121
-    del c6, s6, t626, t627, x121
-    t632 = t628 + x122
-    del t628, x122
-    t633 = c5*t632 + x123
-    del x123
-    t634 = -x124 - s5*t632
-    del t632, x124
-    t635 = 0.00536544 + c5*t630
-    t636 = -s5*t630
-    del t630
-    t637 = 0.05832 + t629
-    del t629
-    t638 = c4*t633 - s4*t637
-    t639 = c4*t637 + s4*t633
-    del t633, t637
-    t640 = c4*t635 - s4*t631
-    t641 = c4*t631 + s4*t635
-    del t635
-    t642 = q3*t638 + t641
-    del t638, t641
-    t643 = -t640 + q3*t639
-    del q3, t640
-    t644 = c2*t639 + s2*t634
-    del t639
-    t645 = -0.154*t644 + c2*t636 - s2*t642
-    del t642, t644
-    t646 = -t140 + t645
-    del t645
-    t647 = -t138 + t643
-    del t643
-    t648 = -t129 + t634
-    del t634
-    t649 = -t131 + t636
-    del t636
-    t650 = -t125 + t631
-    del t631
-    x217 = x125 + x126
-    del x125, x126
-    t651 = 0.0003*x217
-    del x217
-    t652 = c5*t651
+    t118 = -1.0 - t0
+    del t0
+    t119 = 0.154 - 2.0*q3*c2
+    t120 = q3*t118
+    t121 = -c4 - x0
+    del x0
+    t122 = -x1 + s4
+    del x1
+    t123 = -c2*s4
+    t124 = -c2*c4
+    t125 = c4*t119 + x2
+    t126 = -s4*t119 + x3
+    t127 = t121*t121
+    t128 = t121*t122
+    t129 = c2*t121
+    t130 = t122*t122
+    t131 = c2*t122
+    t132 = s2 + t128
+    t133 = t124 + t129
+    del t129
+    t134 = -t127 - t2
+    del t2
+    t135 = t123 + t131
+    t136 = -t127 - t130
+    del t127
+    t137 = -x4 + c5*t121
+    del x4
+    t138 = -x5 - s5*t121
+    del t121, x5
+    t139 = c5*t123 + s2*s5
+    t140 = -s5*t123 + x75
+    del x75
+    x97 = 0.00015*t140
+    t141 = c5*t125 - s5*t120
+    t142 = t137*t137
+    t143 = t137*t138
+    t144 = t122*t137
+    t145 = t122*t138
+    t146 = -t124 + t143
+    t147 = -t130 - t142
+    del t130, t142
+    t148 = t139 + t145
+    t149 = c6*t137 + s6*t122
+    t150 = c6*t122 - s6*t137
+    del t122, t137
+    t151 = -t138*t149
+    del t149
+    t152 = -t138*t150
+    del t138, t150
+    t153 = 6.47*t119 + 1.5906273*c2
+    t154 = -0.79531365*t118 + 6.47*t120
+    del t118
+    x101 = t123 + t131
+    del t123, t131
+    x102 = -t134 + t136
+    del t136
+    t155 = -0.05832*t120 + 0.00536544*x102 + 0.00454928*x101
+    del t120, x101, x102
+    x103 = s2 + t128
+    del t128
+    t156 = -0.00454928*x103 - 0.00536544*t133 + 0.05832*t125
+    del t125, t133, x103
+    t157 = -0.029187648*t126 + 0.0165247926278304*t139 + 0.0169247926278304*t145
+    del t126, t139, t145
+    t158 = -0.0165247926278304*t143 + 0.029187648*t141 + 0.0169247926278304*t124
+    del t124, t141, t143
+    t159 = t151*x19 + t152*x18 + t157
+    del t157
+    t160 = -0.0004*t144 + 0.0003*t140
+    del t140, t144
+    t161 = t152*x19 - t151*x18 + t158
+    del t151, t152, t158
+    t162 = t147*x24 - t146*x22
+    t163 = t146*x24 + t147*x22
+    del t146, t147
+    t164 = c5*t159 - s5*t160 + t155
+    del t155
+    t165 = 0.00536544*t132 + t161
+    t166 = -c5*t160 - s5*t159 + t156
+    del t156, t159, t160
+    t167 = -0.05832*t132 + t162
+    del t132, t162
+    t168 = -0.029187648*t148 - 0.05832*t134
+    del t134, t148
+    t169 = -0.05832*t135 + t163
+    del t135, t163
+    t170 = c4*t167 - s4*t168
+    t171 = c4*t168 + s4*t167
+    del t167, t168
+    t172 = c4*t164 - s4*t165 + x34
+    t173 = -0.79531365*t119 + c4*t165 + s4*t164
+    del t119, t164, t165
+    t174 = t153 + t170
+    del t153, t170
+    t175 = t171 + t28
+    del t171
+    t176 = t154 + t169
+    del t154, t169
+    t177 = -5.28821234962274*c2 + q3*t174 + t173
+    del t173, t174
+    x77 = -t166
+    del t166
+    t178 = 0.016*s2 + x77
+    t179 = -t172 - x36 + q3*t175
+    del t172
+    t180 = c2*t175 + s2*t176
+    del t175
+    t181 = -0.154*t180 - c2*t178 - s2*t177
+    del t177, t178, t180
+    t182 = -t54 - t91 + t181
+    del t181
+    x90 = 0.5*t182
+    del t182
+    t183 = -t52 - t89 + t179
+    del t179
+    t184 = -t50 - t87 + t176
+    del t176
+    t185 = -t40 - t80 - x77
+    del x77
+    t186 = -t35 - t75 + t161
+    del t161
+    t187 = 0.154 - 2.0*s2
+    t188 = c4*t187 + x2
+    del x2
+    t189 = -s4*t187 + x3
+    del x3
+    t190 = c5*t188 + x7
+    del x7
+    t191 = -x15 + 0.05832*t188
+    del t188, x15
+    t192 = -0.029187648*t189 + 0.0169247926278304*t22
+    del t189, t22
+    t193 = 0.029187648*t190 + x17
+    del t190, x17
+    t194 = t192 + x20
+    del t192, x20
+    t195 = t193 + x21
+    del t193, x21
+    t196 = c5*t194 + x27
+    t197 = t195 + x28
+    t198 = -s5*t194 + t191 + x29
+    del t191, t194, x29
+    t199 = c4*t196 - s4*t197 + x34
+    t200 = -0.79531365*t187 + c4*t197 + s4*t196
+    del t196, t197
+    t201 = 6.47*t187 + t44
+    del t187, t44
+    t202 = q3*t201 + t200
+    del t200, t201
+    t203 = -t199 - x37
+    del t199
+    t204 = -x38 + c2*t198 - s2*t202
+    del t202
+    x78 = -t54
+    t205 = t204 + x78
+    del t204
+    x79 = -t52
+    t206 = t203 + x79
+    del t203
+    x80 = -t40
+    t207 = t198 + x80
+    del t198
+    x81 = -t35
+    t208 = t195 + x81
+    del t195
+    t209 = 1.0 + c2
+    t210 = t209*t5
+    t211 = t209*t6
+    t212 = t209*t209
+    t213 = -t5 + t210
+    del t210
+    t214 = -t212 - t9
+    del t212, t9
+    t215 = t211 + t6
+    t216 = c5*t5 - s5*t209
+    t217 = -x6 - c5*t209
+    del t209, x6
+    t218 = c5*t6
+    t219 = -s5*t6
+    t220 = t216*t216
+    t221 = t216*t217
+    t222 = t216*t6
+    t223 = t217*t6
+    t224 = t221 + t5
+    t225 = -t12 - t220
+    del t12, t220
+    t226 = t218 + t223
+    t227 = c6*t216 + x9
+    del x9
+    t228 = -s6*t216 + x10
+    del t216, x10
+    t229 = -t217*t227
+    del t227
+    t230 = -t217*t228
+    del t217, t228
+    x104 = t211 + t6
+    del t211
+    t231 = -0.00536544*t214 + 0.00454928*x104 + x12
+    del x104, x12
+    t232 = -x13 - x14 - 0.00536544*t213
+    del t213, x13, x14
+    t233 = 0.0165247926278304*t218 + 0.0169247926278304*t223 + x16
+    del t218, t223
+    t234 = -0.0169247926278304*t5 - 0.0165247926278304*t221 + 0.029187648*t18
+    del t18, t221, t5
+    t235 = t229*x19 + t230*x18 + t233
+    del t233
+    t236 = -0.0004*t222 + 0.0003*t219
+    del t222
+    t237 = t230*x19 - t229*x18 + t234
+    del t229, t230, t234
+    t238 = t225*x24 - t224*x22
+    t239 = t224*x24 + t225*x22
+    del t224, t225
+    t240 = c5*t235 - s5*t236 + t231
+    del t231
+    t241 = t237 + x28
+    t242 = -c5*t236 - s5*t235 + t232
+    del t232, t235, t236
+    t243 = -x31 + t238
+    del t238
+    t244 = -0.029187648*t226 - 0.05832*t214
+    del t214, t226
+    t245 = -0.05832*t215 + t239
+    del t215, t239
+    t246 = c4*t243 - s4*t244
+    t247 = c4*t244 + s4*t243
+    del t243, t244
+    t248 = c4*t240 - s4*t241 + x34
+    t249 = -0.1224783021 + c4*t241 + s4*t240
+    del t240, t241
+    t250 = 0.99638 + t246
+    del t246
+    t251 = t247 + t28
+    del t247
+    t252 = t245 + t29
+    del t245
+    t253 = q3*t250 + t249
+    del t249, t250
+    t254 = -t248 - x36 + q3*t251
+    del t248
+    t255 = c2*t251 + s2*t252
+    del t251
+    t256 = -0.154*t255 + c2*t242 - s2*t253
+    del t253, t255
+    t257 = -t111 - t54 + t256
+    del t256
+    t258 = -t109 - t52 + t254
+    del t254
+    t259 = -t101 - t50 + t252
+    del t252
+    t260 = -t103 - t40 + t242
+    del t242
+    t261 = -t35 - t99 + t237
+    del t237
+    t262 = 1.0 + t6
+    del t6
+    t263 = t16*t262
+    t264 = t17*t262
+    t265 = t262*t262
+    t266 = -t19 - t265
+    del t19, t265
+    t267 = t17 + t264
+    t268 = s6*t262 + x8
+    del x8
+    t269 = c6*t262 + x11
+    del t262, x11
+    t270 = -t17*t268
+    del t268
+    t271 = -t17*t269
+    del t269
+    t272 = 0.0165247926278304*t17 + 0.0169247926278304*t264 + x16
+    del t264, x16
+    t273 = t270*x19 + t271*x18 + t272
+    del t272
+    t274 = -0.0003*t16 - 0.0004*t263
+    del t263
+    t275 = t271*x19 - t270*x18 + t33
+    del t270, t271
+    t276 = -x23 + t266*x24
+    del x23
+    t277 = t266*x22 + x25
+    del t266, x25
+    t278 = c5*t273 - s5*t274 + t30
+    del t30
+    t279 = t275 + x28
+    t280 = -c5*t274 - s5*t273 + t31
+    del t273, t274, t31
+    t281 = -x31 + t276
+    del t276, x31
+    t282 = -x32 - 0.029187648*t267
+    del t267, x32
+    t283 = -x33 + t277
+    del t277, x33
+    t284 = c4*t281 - s4*t282
+    t285 = c4*t282 + s4*t281
+    del t281, t282
+    t286 = c4*t278 - s4*t279 + x34
+    t287 = -0.1224783021 + c4*t279 + s4*t278
+    del t278, t279
+    t288 = 0.99638 + t284
+    del t284
+    t289 = t28 + t285
+    del t28, t285
+    t290 = t283 + t29
+    del t283, t29
+    t291 = q3*t288 + t287
+    del t287, t288
+    t292 = -t286 - x36 + q3*t289
+    del t286, x36
+    t293 = c2*t289 + s2*t290
+    del t289
+    t294 = -0.154*t293 + c2*t280 - s2*t291
+    del t291, t293
+    t295 = -t117 - t54 + t294
+    del t294
+    t296 = -t115 - t52 + t292
+    del t292
+    t297 = -t50 + t290 + x22
+    del t290
+    t298 = t280 + x80
+    del t280
+    t299 = t275 + x81
+    del t275
+    t300 = 1.0 - t17
+    del t17
+    t301 = t24*t300
+    del t24
+    t302 = t25*t300
+    del t25, t300
+    t303 = t301*x19 + t302*x18 + t32
+    del t32
+    t304 = t302*x19 - t301*x18 + t33
+    del t301, t302, t33
+    t305 = c5*t303 + x27
+    del x27
+    t306 = t304 + x28
+    del x28
+    t307 = -s5*t303 + x30
+    del t303, x30
+    t308 = c4*t305 - s4*t306 + x34
+    del x34
+    t309 = -0.1224783021 + c4*t306 + s4*t305
+    del t305, t306
+    t310 = t309 + x35
+    del t309, x35
+    t311 = -t308 - x37
+    del t308, x37
+    t312 = -x38 + c2*t307 - s2*t310
+    del t310, x38
+    t313 = t312 + x78
+    del t312, x78
+    t314 = t311 + x79
+    del t311, x79
+    t315 = t307 + x80
+    del t307, x80
+    t316 = t304 + x81
+    del t304, x81
+    x82 = c5*s4
+    t317 = 2.0*x82 + x41
+    del x41
+    t318 = -x57 + x83
+    t319 = -0.058375296*c4 + 0.0169247926278304*t65
+    del t65
+    t320 = 0.029187648*t317 + x47
+    del t317, x47
+    t321 = t319 + x50
+    del t319, x50
+    t322 = t320 + x51
+    del t320, x51
+    t323 = c5*t321 + x55
+    t324 = t322 + x56
+    t325 = c5*x54 - s5*t321 + t318
+    del t318, t321, x54
+    t326 = 1.5906273 + c4*t323 - s4*t324
+    t327 = c4*t324 + s4*t323
+    del t323, t324
+    t328 = 12.94 + t84
+    t329 = t327 + x60
+    del t327
+    t330 = -t326 + q3*t328
+    del t326
+    t331 = c2*t328 + x61
+    del t328, x61
+    t332 = -0.154*t331 + c2*t325 - s2*t329
+    del t329, t331
+    x84 = -t91
+    t333 = t332 + x84
+    del t332
+    x85 = -t89
+    t334 = t330 + x85
+    del t330
+    x86 = -t80
+    t335 = t325 + x86
+    del t325
+    x87 = -t75
+    t336 = t322 + x87
+    del t322
+    t337 = -1.0 - t55
+    t338 = -s5 - x39
+    del x39
+    t339 = -c5 + x40
+    del x40
+    t340 = x82
+    del x82
+    t341 = -x72
+    del x72
+    t342 = t338*t338
+    t343 = t338*t339
+    t344 = s4*t338
+    t345 = s4*t339
+    t346 = -c4 + t343
+    t347 = -t342 - t57
+    del t342, t57
+    t348 = t340 + t345
+    t349 = c6*t338 + x43
+    del x43
+    t350 = -s6*t338 + x44
+    del t338, x44
+    t351 = -t339*t349
+    del t349
+    t352 = -t339*t350
+    del t339, t350
+    t353 = -0.00536544*t337 + 0.00909856*s4 + x46
+    del x46
+    t354 = 0.0165247926278304*t340 + 0.0169247926278304*t345
+    del t340, t345
+    t355 = -0.0165247926278304*t343 + 0.0169247926278304*c4 + x48
+    del t343, x48
+    t356 = t351*x19 + t352*x18 + t354
+    del t354
+    t357 = -0.0004*t344 + 0.0003*t341
+    del t344
+    t358 = t352*x19 - t351*x18 + t355
+    del t351, t352, t355
+    t359 = t347*x24 - t346*x22
+    t360 = t346*x24 + t347*x22
+    del t346, t347
+    t361 = c5*t356 - s5*t357 + t353
+    del t353
+    t362 = t358 + x56
+    t363 = -x57 - c5*t357 - s5*t356
+    del t356, t357
+    x88 = -x59
+    del x59
+    t364 = t359 + x88
+    del t359
+    t365 = -0.029187648*t348 - 0.05832*t337
+    del t337, t348
+    t366 = -x83 + t360
+    del t360, x83
+    t367 = c4*t364 - s4*t365
+    t368 = c4*t365 + s4*t364
+    del t364, t365
+    t369 = c4*t361 - s4*t362
+    t370 = c4*t362 + s4*t361
+    del t361, t362
+    t371 = t366 + t71
+    del t366
+    t372 = q3*t367 + t370
+    del t367, t370
+    t373 = -t369 + q3*t368
+    del t369
+    t374 = c2*t368 + s2*t371
+    del t368
+    t375 = -0.154*t374 + c2*t363 - s2*t372
+    del t372, t374
+    t376 = -t111 - t91 + t375
+    del t375
+    t377 = -t109 - t89 + t373
+    del t373
+    t378 = -t101 - t87 + t371
+    del t371
+    t379 = -t103 - t80 + t363
+    del t363
+    t380 = -t75 - t99 + t358
+    del t358
+    t381 = 1.0 + s4
+    t382 = t381*t59
+    t383 = t381*t60
+    t384 = t381*t381
+    t385 = -t384 - t62
+    del t384, t62
+    t386 = t383 + t60
+    t387 = s6*t381 + x42
+    del x42
+    t388 = c6*t381 + x45
+    del t381, x45
+    t389 = -t387*t60
+    del t387
+    t390 = -t388*t60
+    del t388
+    t391 = 0.0165247926278304*t60 + 0.0169247926278304*t383
+    del t383
+    t392 = t389*x19 + t390*x18 + t391
+    del t391
+    t393 = -0.0003*t59 - 0.0004*t382
+    del t382
+    t394 = t390*x19 - t389*x18 + t73
+    del t389, t390
+    t395 = -x52 + t385*x24
+    del x52
+    t396 = t385*x22 + x53
+    del t385, x53
+    t397 = c5*t392 - s5*t393 + t72
+    del t72
+    t398 = t394 + x56
+    t399 = -x57 - c5*t393 - s5*t392
+    del t392, t393, x57
+    t400 = t395 + x88
+    del t395, x88
+    t401 = -0.029187648*t386 + 0.05832*t55
+    del t386, t55
+    t402 = c4*t400 - s4*t401
+    t403 = c4*t401 + s4*t400
+    del t400, t401
+    t404 = c4*t397 - s4*t398
+    t405 = c4*t398 + s4*t397
+    del t397, t398
+    t406 = t396 + t71
+    del t396, t71
+    t407 = q3*t402 + t405
+    del t402, t405
+    t408 = -t404 + q3*t403
+    del t404
+    t409 = c2*t403 + s2*t406
+    del t403
+    t410 = -0.154*t409 + c2*t399 - s2*t407
+    del t407, t409
+    t411 = -t117 - t91 + t410
+    del t410
+    t412 = -t115 - t89 + t408
+    del t408
+    t413 = -t87 + t406 + x22
+    del t406
+    t414 = t399 + x86
+    del t399
+    t415 = t394 + x87
+    del t394
+    t416 = 1.0 - t60
+    del t60
+    t417 = t416*t67
+    del t67
+    t418 = t416*t68
+    del t416, t68
+    t419 = t417*x19 + t418*x18 + x49
+    del x49
+    t420 = t418*x19 - t417*x18 + t73
+    del t417, t418, t73
+    t421 = c5*t419 + x55
+    del x55
+    t422 = t420 + x56
+    del x56
+    t423 = -x58 - s5*t419
+    del t419, x58
+    t424 = c4*t421 - s4*t422
+    t425 = c4*t422 + s4*t421
+    del t421, t422
+    t426 = t425 + x60
+    del t425, x60
+    t427 = -t424 + q3*t84
+    del t424, t84
+    t428 = -x62 + c2*t423 - s2*t426
+    del t426, x62
+    t429 = t428 + x84
+    del t428, x84
+    t430 = t427 + x85
+    del t427, x85
+    t431 = t423 + x86
+    del t423, x86
+    t432 = t420 + x87
+    del t420, x87
+    t433 = -1.0 - t92
+    del t92
+    t434 = -x65 + s6
+    del x65
+    t435 = c6 + x66
+    del x66
+    t436 = c5*t434
+    del t434
+    t437 = c5*t435
+    del t435
+    t438 = -0.0334495852556608*c5 + t436*x19 + t437*x18
+    t439 = -x67 + t437*x19 - t436*x18
+    del t436, t437
+    t440 = -x68 + t433*x24
+    del x68
+    t441 = t433*x22 + t93*x24
+    del t433, t93, x24
+    t442 = 0.00536544 - 0.0007*x63 + c5*t438
+    del x63
+    t443 = -0.0007*x64 - s5*t438
+    del t438, x64
+    t444 = 0.05832 + 0.058375296*c5
+    t445 = c4*t440 - s4*t444
+    t446 = c4*t444 + s4*t440
+    del t440, t444
+    t447 = c4*t442 - s4*t439
+    t448 = c4*t439 + s4*t442
+    del t442
+    t449 = q3*t445 + t448
+    del t445, t448
+    t450 = -t447 + q3*t446
+    del q3, t447
+    t451 = c2*t446 + s2*t441
+    del t446
+    t452 = -0.154*t451 + c2*t443 - s2*t449
+    del t449, t451
+    t453 = -t111 - t117 + t452
+    del t452
+    t454 = -t109 - t115 + t450
+    del t450
+    t455 = -t101 + t441 + x22
+    del t441
+    t456 = -t103 + t443
+    del t443
+    x89 = -t99
+    t457 = t439 + x89
+    del t439
+    t458 = 1.0 + c5
+    t459 = t458*t94
+    del t94
+    t460 = t458*t95
+    del t458, t95
+    t461 = t459*x19 + t460*x18
+    t462 = -x67 + t460*x19 - t459*x18
+    del t459, t460, x18, x19, x67
+    t463 = 0.00536544 + c5*t461
+    t464 = -s5*t461
+    del t461
+    t465 = c4*t463 - s4*t462
+    t466 = c4*t462 + s4*t463
+    del t463
+    t467 = t466 + x69
+    del t466, x69
+    t468 = -t465 + x70
+    del t465, x70
+    t469 = -x71 + c2*t464 - s2*t467
+    del t467, x71
+    t470 = -t111 + t469
+    del t469
+    t471 = -t109 + t468
+    del t468
+    t472 = -t103 + t464
+    del t464
+    t473 = t462 + x89
+    del t462, x89
+    x105 = c6*c6 + s6*s6
+    del c6, s6
+    t474 = 0.0003*x105
+    del x105
+    t475 = c5*t474
     del c5
-    t653 = -s5*t651
-    del t651
-    t654 = c4*t652
+    t476 = -s5*t474
+    del t474
+    t477 = c4*t475
     del c4
-    t655 = s4*t652
-    del s4, t652
-    t656 = t655 + x127
-    del t655, x127
-    t657 = -t654 + x128
-    del t654, x128
-    t658 = -x129 + c2*t653 - s2*t656
-    del c2, s2, t656, x129
-    t659 = -t150 + t658
-    del t658
-    t660 = -t148 + t657
-    del t657
-    x190 = 0.5*t218
-    del t218
-    x191 = 0.5*qd3
-    del qd3
-    x192 = 0.5*qd4
-    x193 = 0.5*qd5
-    x194 = 0.5*qd6
-    del qd6
-    x195 = 0.5*qd1
-    x196 = 0.5*qd2
-    x197 = 0.00015*t169
-    del t169
-    x198 = 0.00015*qd4
-    x199 = 0.00015*qd1
-    x200 = 0.00015*qd2
+    t478 = s4*t475
+    del s4, t475
+    t479 = t478 + x73
+    del t478, x73
+    t480 = -t477 + x74
+    del t477, x74
+    t481 = -x76 + c2*t476 - s2*t479
+    del c2, s2, t479, x76
+    t482 = -t117 + t481
+    del t481
+    t483 = -t115 + t480
+    del t480
     Cm = np.empty(shape + (6, 6))
-    Cm[..., 0, 0] = qd1*t60 + qd2*x190 + t266*x191 + t322*x192 + t368*x193 + t405*x194
-    Cm[..., 0, 1] = qd1*x190 + qd2*t109 + t449*x191 + t500*x192 + t544*x193 + t579*x194
-    Cm[..., 0, 2] = t266*x195 + t449*x196
-    Cm[..., 0, 3] = qd4*t140 + t322*x195 + t500*x196 + t616*x193 + t646*x194
-    Cm[..., 0, 4] = qd5*t150 + t368*x195 + t544*x196 + t616*x192 + t659*x194
-    Cm[..., 0, 5] = t405*x195 + t579*x196 + t646*x192 + t659*x193
-    Cm[..., 1, 0] = qd1*t58 + t219*x196 + t267*x191 + t323*x192 + t369*x193 + t406*x194
-    Cm[..., 1, 1] = qd2*t107 + t219*x195 + t450*x191 + t501*x192 + t545*x193 + t580*x194
-    Cm[..., 1, 2] = t267*x195 + t450*x196
-    Cm[..., 1, 3] = qd4*t138 + t323*x195 + t501*x196 + t617*x193 + t647*x194
-    Cm[..., 1, 4] = qd5*t148 + t369*x195 + t545*x196 + t617*x192 + t660*x194
-    Cm[..., 1, 5] = t406*x195 + t580*x196 + t647*x192 + t660*x193
-    Cm[..., 2, 0] = qd1*t56 + t220*x196 + t268*x191 + t324*x192 + t370*x193 + t407*x194
-    Cm[..., 2, 1] = qd2*t105 + t220*x195 + t451*x191 + t502*x192 + t546*x193 + t581*x194
-    Cm[..., 2, 2] = t268*x195 + t451*x196
-    Cm[..., 2, 3] = qd4*t129 + t324*x195 + t502*x196 + t618*x193 + t648*x194
-    Cm[..., 2, 4] = qd5*t144 + t370*x195 + t546*x196 + t618*x192
-    Cm[..., 2, 5] = t407*x195 + t581*x196 + t648*x192
-    Cm[..., 3, 0] = qd1*t46 + t221*x196 + t269*x191 + t325*x192 + t371*x193 + t408*x194
-    Cm[..., 3, 1] = qd2*t97 + t221*x195 + t452*x191 + t503*x192 + t547*x193 + t582*x194
-    Cm[..., 3, 2] = t269*x195 + t452*x196
-    Cm[..., 3, 3] = qd4*t131 + t325*x195 + t503*x196 + t619*x193 + t649*x194
-    Cm[..., 3, 4] = t371*x195 + t547*x196 + t619*x192 + t653*x194
-    Cm[..., 3, 5] = t408*x195 + t582*x196 + t649*x192 + t653*x193
-    Cm[..., 4, 0] = qd1*t38 + t222*x196 + t270*x191 + t326*x192 + t372*x193 + t409*x194
-    Cm[..., 4, 1] = qd2*t89 + t222*x195 + t453*x191 + t504*x192 + t548*x193 + t583*x194
-    Cm[..., 4, 2] = t270*x195 + t453*x196
-    Cm[..., 4, 3] = qd4*t125 + t326*x195 + t504*x196 + t620*x193 + t650*x194
-    Cm[..., 4, 4] = t372*x195 + t548*x196 + t620*x192
-    Cm[..., 4, 5] = t409*x195 + t583*x196 + t650*x192
-    Cm[..., 5, 0] = -qd2*x197 - t279*x198 + 0.00015*qd5*t15
-    Cm[..., 5, 1] = -qd1*x197 - t459*x198 + 0.00015*qd5*t66
+    Cm[..., 0, 0] = qd1*t54 + qd2*x90 + t205*x91 + t257*x92 + t295*x93 + t313*x94
+    Cm[..., 0, 1] = qd1*x90 + qd2*t91 + t333*x91 + t376*x92 + t411*x93 + t429*x94
+    Cm[..., 0, 2] = t205*x95 + t333*x96
+    Cm[..., 0, 3] = qd4*t111 + t257*x95 + t376*x96 + t453*x93 + t470*x94
+    Cm[..., 0, 4] = qd5*t117 + t295*x95 + t411*x96 + t453*x92 + t482*x94
+    Cm[..., 0, 5] = t313*x95 + t429*x96 + t470*x92 + t482*x93
+    Cm[..., 1, 0] = qd1*t52 + t183*x96 + t206*x91 + t258*x92 + t296*x93 + t314*x94
+    Cm[..., 1, 1] = qd2*t89 + t183*x95 + t334*x91 + t377*x92 + t412*x93 + t430*x94
+    Cm[..., 1, 2] = t206*x95 + t334*x96
+    Cm[..., 1, 3] = qd4*t109 + t258*x95 + t377*x96 + t454*x93 + t471*x94
+    Cm[..., 1, 4] = qd5*t115 + t296*x95 + t412*x96 + t454*x92 + t483*x94
+    Cm[..., 1, 5] = t314*x95 + t430*x96 + t471*x92 + t483*x93
+    Cm[..., 2, 0] = qd1*t50 + t184*x96 + t259*x92 + t297*x93
+    Cm[..., 2, 1] = qd2*t87 + t184*x95 + t378*x92 + t413*x93
+    Cm[..., 2, 2] = 0.0
+    Cm[..., 2, 3] = qd4*t101 + t259*x95 + t378*x96 + t455*x93
+    Cm[..., 2, 4] = t297*x95 + t413*x96 + t455*x92 - qd5*x22
+    Cm[..., 2, 5] = 0.0
+    Cm[..., 3, 0] = qd1*t40 + t185*x96 + t207*x91 + t260*x92 + t298*x93 + t315*x94
+    Cm[..., 3, 1] = qd2*t80 + t185*x95 + t335*x91 + t379*x92 + t414*x93 + t431*x94
+    Cm[..., 3, 2] = t207*x95 + t335*x96
+    Cm[..., 3, 3] = qd4*t103 + t260*x95 + t379*x96 + t456*x93 + t472*x94
+    Cm[..., 3, 4] = t298*x95 + t414*x96 + t456*x92 + t476*x94
+    Cm[..., 3, 5] = t315*x95 + t431*x96 + t472*x92 + t476*x93
+    Cm[..., 4, 0] = qd1*t35 + t186*x96 + t208*x91 + t261*x92 + t299*x93 + t316*x94
+    Cm[..., 4, 1] = qd2*t75 + t186*x95 + t336*x91 + t380*x92 + t415*x93 + t432*x94
+    Cm[..., 4, 2] = t208*x95 + t336*x96
+    Cm[..., 4, 3] = qd4*t99 + t261*x95 + t380*x96 + t457*x93 + t473*x94
+    Cm[..., 4, 4] = t299*x95 + t415*x96 + t457*x92
+    Cm[..., 4, 5] = t316*x95 + t432*x96 + t473*x92
+    Cm[..., 5, 0] = -qd2*x97 - t219*x98 + 0.00015*qd5*t16
+    Cm[..., 5, 1] = -qd1*x97 - t341*x98 + 0.00015*qd5*t59
     Cm[..., 5, 2] = 0.0
-    Cm[..., 5, 3] = -t279*x199 - t459*x200 - 0.00015*qd5*s5
-    Cm[..., 5, 4] = t15*x199 + t66*x200 - s5*x198
+    Cm[..., 5, 3] = -t219*x99 - t341*x100 - 0.00015*qd5*s5
+    Cm[..., 5, 4] = t16*x99 + t59*x100 - s5*x98
     Cm[..., 5, 5] = 0.0
     return Cm
 
@@ -5346,7 +4061,7 @@ def forward_kinematics(q, params=None):
 def kinetic_energy(q, qd, params=None):
     """Kinetic energy k = 1/2 qd^T M(q) qd.
 
-    (6.69)-(6.71); 110 mul, 73 add, 0 div, calls: cos 4, sin 4.
+    (6.69)-(6.71); 103 mul, 72 add, 0 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -5355,13 +4070,13 @@ def kinetic_energy(q, qd, params=None):
     q3 = q[..., 2]
     q4 = q[..., 3]
     q5 = q[..., 4]
-    q6 = q[..., 5]
     qd1 = qd[..., 0]
     qd2 = qd[..., 1]
     qd3 = qd[..., 2]
     qd4 = qd[..., 3]
     qd5 = qd[..., 4]
     qd6 = qd[..., 5]
+    x12 = 0.0003*qd6
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -5369,103 +4084,113 @@ def kinetic_energy(q, qd, params=None):
     s4 = np.sin(q4)
     del q4
     c5 = np.cos(q5)
+    x4 = 0.029187648*c5
+    x11 = 0.0003*c5
     s5 = np.sin(q5)
     del q5
-    c6 = np.cos(q6)
-    s6 = np.sin(q6)
-    del q6
-    x7 = c6*c6 + s6*s6
-    del c6, s6
-    t0 = 0.0031302089524848 + 0.0137945836753456*x7
-    del x7
-    t1 = c5*t0
-    t2 = -s5*t0
-    x0 = 0.029187648*c5
-    t3 = -0.09936 + x0
-    t4 = 0.0142904 + 0.0007*s5*s5 + c5*t1
-    t5 = -s5*t1 + 0.0007*c5*s5
-    del t1
-    t6 = 0.01014112 + t0
-    t7 = 0.00414928 + 0.0007*c5*c5 - s5*t2
-    del t2
     x1 = 0.029187648*s5
-    t8 = 0.05832*s4 + c4*x1
-    t9 = -0.05832*c4 + 0.029187648*s4*s5
-    t10 = c4*t4
-    t11 = 0.00536544*s4 + c4*t5
-    t12 = -s4*t6
-    t13 = s4*t4
-    del t4
-    t14 = -0.00536544*c4 + s4*t5
-    del t5
-    t15 = c4*t6
-    del t6
-    t16 = -0.69595365 + t3
-    del t3
-    t17 = 2.62396505481137 + c4*t10 - s4*t12
-    t18 = c4*t12 + s4*t10
-    del t10, t12
-    t19 = 2.62396505481137 + c4*t15 + s4*t13
-    del t13, t15
-    t20 = 0.006 + t7
-    t21 = -t16 - 6.47*q3
-    t22 = -0.134125716 - t8
-    x2 = 6.47*q3*q3 + 2.0*q3*t16
-    del t16
-    t23 = 0.1115907600184656 + t19 + x2
-    del t19
-    t24 = -t14 + q3*t9
-    del t14
-    t25 = 0.1035907600184656 + t20
-    del t20
-    t26 = -q3*t8 + t11
-    del t11
-    t27 = 0.018 + t17 + x2
-    del t17, x2
-    t28 = -c2*t21 - s2*t9
-    del t21
-    t29 = -c2*t24 - s2*t23
-    del t23
-    x3 = s2*t24
-    del t24
-    t30 = -x3 - c2*t25
-    del t25
-    t31 = 0.6406929025 + 0.308*t22 - c2*t30 - s2*t29
-    del t22, t29, t30
-    t32 = -0.154*t28 + s2*t18 - c2*t26
-    del t18, t28
-    t33 = -0.99638*s2 + s2*t8
-    t34 = c2*t8
-    del t8
-    t35 = -0.154*t34 + c2*t7 + x3
-    del t34, x3
-    t36 = c4*x0
-    t37 = s4*x0
-    del x0
-    t38 = -s4*t0
-    t39 = c4*t0
-    t40 = q3*t36 + t39
-    del t36, t39
-    t41 = -t38 + q3*t37
-    del q3, t38
-    t42 = c2*t37 - s2*x1
-    del t37
-    t43 = -0.154*t42 - s2*t40
-    del t40, t42
-    x4 = 0.0003*s5
+    x10 = 0.0003*s5
+    t0 = c5*c5 - s5*s5
+    x0 = 0.0081123963139152*t0
+    del t0
+    t1 = 2.0*c5*s5
     del s5
-    t44 = c4*x4
+    x3 = 0.0081123963139152*t1
+    del t1
+    t2 = 0.0084123963139152 + x0
+    t3 = 0.0084123963139152 - x0
+    del x0
+    t4 = 0.00454928 + t2
+    del t2
+    x2 = 0.5*t4
+    del t4
+    t5 = 0.00454928 + t3
+    del t3
+    x9 = 0.5*t5
+    t6 = 0.05832*s4 + c4*x1
+    t7 = -0.05832*c4 + s4*x1
+    t8 = c4*c4 - s4*s4
+    t9 = 2.0*c4*s4
+    t10 = 0.0084623963139152 + x2
+    t11 = -0.0084623963139152 + x2
+    del x2
+    t12 = t11*t8
+    del t8
+    t13 = t11*t9
+    del t11, t9
+    t14 = 0.00536544*s4 - c4*x3
+    t15 = -0.00536544*c4 - s4*x3
+    del x3
+    t16 = t10 + t12
+    x5 = 0.5*t16
+    del t16
+    t17 = -t12 + t10
+    del t10, t12
+    x6 = 0.5*t17
+    del t17
+    t18 = -0.79531365 + x4
+    t19 = x5 + x6
+    t20 = -x6 + x5
+    del x5, x6
+    t21 = -t20 + t19
+    t22 = t19 + t20
+    del t19, t20
+    t23 = -t18 - 6.47*q3
+    x7 = 6.47*q3*q3 + 2.0*q3*t18
+    del t18
+    t24 = 2.63610617481137 + t21 + x7
+    del t21
+    x8 = 0.5*t24
+    del t24
+    t25 = -t15 + q3*t7
+    del t15
+    t26 = -q3*t6 + t14
+    del t14
+    t27 = 2.65210617481137 + t22 + x7
+    del t22, x7
+    t28 = -c2*t23 - s2*t7
+    del t23
+    t29 = c2*c2 - s2*s2
+    t30 = 2.0*c2*s2
+    t31 = x8 + x9
+    t32 = -x9 + x8
+    del x8, x9
+    t33 = t29*t32
+    del t29, t32
+    t34 = t25*t30
+    del t30
+    t35 = -t33 + t31 + t34
+    del t31, t33, t34
+    t36 = 0.7089729419904656 - 0.308*t6 + t35
+    del t35
+    t37 = -0.154*t28 + s2*t13 - c2*t26
+    del t13, t28
+    t38 = -0.99638*s2 + s2*t6
+    t39 = c2*t6
+    del t6
+    t40 = -0.154*t39 + c2*t5 + s2*t25
+    del t25, t39
+    t41 = c4*x4
+    t42 = s4*x4
+    del x4
+    t43 = 0.0169247926278304*c4 + q3*t41
+    del t41
+    t44 = 0.0169247926278304*s4 + q3*t42
+    del q3
+    t45 = c2*t42 - s2*x1
+    del t42
+    t46 = -0.154*t45 - s2*t43
+    del t43, t45
+    t47 = c4*x10
     del c4
-    t45 = s4*x4
-    del s4, x4
-    x5 = 0.0003*c5
-    t46 = c2*x5 - s2*t45
-    del c2, s2, t45
-    x6 = 0.0003*qd6
-    x8 = qd1*(qd1*t31 + qd2*t32 + qd3*t33 + qd4*t35 + qd5*t43 + qd6*t46) + qd2*(qd1*t32 + qd2*t27 + qd5*t41 - qd3*t9 - qd4*t26 - qd6*t44) + qd3*(6.47*qd3 + qd1*t33 - qd2*t9 - qd5*x1) + qd4*(qd1*t35 + qd4*t7 + c5*x6 - qd2*t26) + qd5*(qd1*t43 + qd2*t41 + qd5*t0 - qd3*x1) + qd6*(qd1*t46 + qd4*x5 - qd2*t44 + x6)
-    del c5, qd1, qd2, qd3, qd4, qd5, qd6, t0, t26, t27, t31, t32, t33, t35, t41, t43, t44, t46, t7, t9, x1, x5, x6
+    t48 = s4*x10
+    del s4, x10
+    t49 = c2*x11 - s2*t48
+    del c2, s2, t48
+    x13 = qd1*(qd1*t36 + qd2*t37 + qd3*t38 + qd4*t40 + qd5*t46 + qd6*t49) + qd2*(qd1*t37 + qd2*t27 + qd5*t44 - qd3*t7 - qd4*t26 - qd6*t47) + qd3*(6.47*qd3 + qd1*t38 - qd2*t7 - qd5*x1) + qd4*(qd1*t40 + qd4*t5 + c5*x12 - qd2*t26) + qd5*(0.0169247926278304*qd5 + qd1*t46 + qd2*t44 - qd3*x1) + qd6*(qd1*t49 + qd4*x11 - qd2*t47 + x12)
+    del c5, qd1, qd2, qd3, qd4, qd5, qd6, t26, t27, t36, t37, t38, t40, t44, t46, t47, t49, t5, t7, x1, x11, x12
     k = np.empty(shape + (1,))
-    k[..., 0] = 0.5*x8
+    k[..., 0] = 0.5*x13
     return k[..., 0]
 
 
@@ -5499,7 +4224,7 @@ def potential_energy(q, params=None):
 def jacobian(q, params=None):
     """Task Jacobian (vx, vy, vz, wx, wy, wz) in the tool frame.
 
-    (6.95), (5.66); 131 mul, 73 add, 0 div, calls: cos 5, sin 5.
+    (6.95), (5.66); 130 mul, 73 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -5521,6 +4246,7 @@ def jacobian(q, params=None):
     c5 = np.cos(q5)
     s5 = np.sin(q5)
     del q5
+    x41 = 0.263*s5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
@@ -5535,6 +4261,7 @@ def jacobian(q, params=None):
     x8 = c2*x3 + x4
     del x3
     x9 = s2*s5
+    x33 = 0.263*x9
     x10 = s1*x9
     x11 = c1*c4
     x12 = s1*s4
@@ -5543,7 +4270,7 @@ def jacobian(q, params=None):
     x15 = c5*x14
     x16 = -x10 + x15
     x17 = c6*x16 + s6*x8
-    x18 = -0.154*c1 - s1*x0 - s1*x2 + 0.263*s5*x13
+    x18 = -0.154*c1 + x13*x41 - s1*x0 - s1*x2
     del x13
     x19 = -x12 + c2*x11
     del x11
@@ -5563,7 +4290,6 @@ def jacobian(q, params=None):
     del q3
     x31 = c2*c5
     x32 = 0.263*x31
-    x33 = 0.263*x9
     x34 = s1*x30 + s1*x32 - x12*x33
     del x12
     x35 = c1*x30 + c1*x32 - x33*x4
@@ -5575,7 +4301,6 @@ def jacobian(q, params=None):
     x39 = c4*x33
     del c4, x33
     x40 = x17*x8
-    x41 = 0.263*s5
     x42 = x19*x22
     x43 = -x24 - 0.263*x27
     del x24, x27
@@ -5652,7 +4377,7 @@ def jacobian(q, params=None):
 def cartesian_mass_matrix(q, params=None):
     """Cartesian mass matrix Mx = J^-T M J^-1 (numeric solve).
 
-    (6.99); 1119 mul, 947 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1.
+    (6.99); 1111 mul, 946 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -5672,261 +4397,274 @@ def cartesian_mass_matrix(q, params=None):
     s4 = np.sin(q4)
     del q4
     c5 = np.cos(q5)
+    x4 = 0.029187648*c5
+    x73 = 0.0003*c5
     s5 = np.sin(q5)
     del q5
+    x1 = 0.029187648*s5
+    x10 = 0.0003*s5
+    x51 = 0.263*s5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    x68 = c6*c6 + s6*s6
-    t0 = 0.0031302089524848 + 0.0137945836753456*x68
-    del x68
-    t1 = c5*t0
-    t2 = -s5*t0
-    x0 = 0.029187648*c5
-    t3 = -0.09936 + x0
-    t4 = 0.0142904 + 0.0007*s5*s5 + c5*t1
-    t5 = -s5*t1 + 0.0007*c5*s5
+    t0 = c5*c5 - s5*s5
+    x0 = 0.0081123963139152*t0
+    del t0
+    t1 = 2.0*c5*s5
+    x3 = 0.0081123963139152*t1
     del t1
-    t6 = 0.01014112 + t0
-    t7 = 0.00414928 + 0.0007*c5*c5 - s5*t2
-    del t2
-    x1 = 0.029187648*s5
-    t8 = 0.05832*s4 + c4*x1
-    t9 = -0.05832*c4 + 0.029187648*s4*s5
-    t10 = c4*t4
-    t11 = 0.00536544*s4 + c4*t5
-    t12 = -s4*t6
-    t13 = s4*t4
-    del t4
-    t14 = -0.00536544*c4 + s4*t5
-    del t5
-    t15 = c4*t6
-    del t6
-    t16 = -0.69595365 + t3
-    del t3
-    t17 = 2.62396505481137 + c4*t10 - s4*t12
-    t18 = c4*t12 + s4*t10
-    del t10, t12
-    t19 = 2.62396505481137 + c4*t15 + s4*t13
-    del t13, t15
-    t20 = 0.006 + t7
-    t21 = -t16 - 6.47*q3
-    t22 = -0.134125716 - t8
-    x2 = 6.47*q3*q3 + 2.0*q3*t16
-    del t16
-    t23 = 0.1115907600184656 + t19 + x2
-    del t19
-    t24 = -t14 + q3*t9
-    del t14
-    t25 = 0.1035907600184656 + t20
-    del t20
-    t26 = -q3*t8 + t11
-    del t11
-    t27 = 0.018 + t17 + x2
-    del t17, x2
-    t28 = -c2*t21 - s2*t9
-    del t21
-    t29 = -c2*t24 - s2*t23
-    del t23
-    x3 = s2*t24
-    del t24
-    t30 = -x3 - c2*t25
-    del t25
-    t31 = 0.6406929025 + 0.308*t22 - c2*t30 - s2*t29
-    del t22, t29, t30
-    t32 = -0.154*t28 + s2*t18 - c2*t26
-    del t18, t28
-    t33 = -0.99638*s2 + s2*t8
-    t34 = c2*t8
-    del t8
-    t35 = -0.154*t34 + c2*t7 + x3
-    del t34, x3
-    t36 = c4*x0
-    t37 = s4*x0
+    t2 = 0.0084123963139152 + x0
+    t3 = 0.0084123963139152 - x0
     del x0
-    t38 = -s4*t0
-    t39 = c4*t0
-    t40 = q3*t36 + t39
-    del t36, t39
-    t41 = -t38 + q3*t37
-    del t38
-    t42 = c2*t37 - s2*x1
-    del t37
-    t43 = -0.154*t42 - s2*t40
-    del t40, t42
-    x4 = 0.0003*s5
-    t44 = c4*x4
-    t45 = s4*x4
+    t4 = 0.00454928 + t2
+    del t2
+    x2 = 0.5*t4
+    del t4
+    t5 = 0.00454928 + t3
+    del t3
+    x9 = 0.5*t5
+    t6 = 0.05832*s4 + c4*x1
+    t7 = -0.05832*c4 + s4*x1
+    t8 = c4*c4 - s4*s4
+    t9 = 2.0*c4*s4
+    t10 = 0.0084623963139152 + x2
+    t11 = -0.0084623963139152 + x2
+    del x2
+    t12 = t11*t8
+    del t8
+    t13 = t11*t9
+    del t11, t9
+    t14 = 0.00536544*s4 - c4*x3
+    t15 = -0.00536544*c4 - s4*x3
+    del x3
+    t16 = t10 + t12
+    x5 = 0.5*t16
+    del t16
+    t17 = -t12 + t10
+    del t10, t12
+    x6 = 0.5*t17
+    del t17
+    t18 = -0.79531365 + x4
+    t19 = x5 + x6
+    t20 = -x6 + x5
+    del x5, x6
+    t21 = -t20 + t19
+    t22 = t19 + t20
+    del t19, t20
+    t23 = -t18 - 6.47*q3
+    x7 = 6.47*q3*q3 + 2.0*q3*t18
+    del t18
+    t24 = 2.63610617481137 + t21 + x7
+    del t21
+    x8 = 0.5*t24
+    del t24
+    t25 = -t15 + q3*t7
+    del t15
+    t26 = -q3*t6 + t14
+    del t14
+    t27 = 2.65210617481137 + t22 + x7
+    del t22, x7
+    t28 = -c2*t23 - s2*t7
+    del t23
+    t29 = c2*c2 - s2*s2
+    t30 = 2.0*c2*s2
+    t31 = x8 + x9
+    t32 = -x9 + x8
+    del x8, x9
+    t33 = t29*t32
+    del t29, t32
+    t34 = t25*t30
+    del t30
+    t35 = -t33 + t31 + t34
+    del t31, t33, t34
+    t36 = 0.7089729419904656 - 0.308*t6 + t35
+    del t35
+    t37 = -0.154*t28 + s2*t13 - c2*t26
+    del t13, t28
+    t38 = -0.99638*s2 + s2*t6
+    t39 = c2*t6
+    del t6
+    t40 = -0.154*t39 + c2*t5 + s2*t25
+    del t25, t39
+    t41 = c4*x4
+    t42 = s4*x4
     del x4
-    x5 = c2*c5
-    t46 = 0.0003*x5 - s2*t45
-    del t45
-    x6 = c4*s1
-    x7 = c1*s4
-    x8 = c2*x7 + x6
-    x9 = s2*s5
-    x10 = c1*x9
-    x11 = -x10 + c5*x8
-    x12 = s1*s4
-    x13 = c1*c4
-    x14 = -x12 + c2*x13
-    x15 = c6*x11 + s6*x14
-    x16 = -c2*x12 + x13
-    del x13
-    x17 = q3*s2
-    x18 = c5*s2
-    x19 = 0.263*x18
-    x20 = -0.154*c1 - s1*x17 - s1*x19 + 0.263*s5*x16
-    x21 = -x16
-    del x16
-    x22 = c5*x21
-    x23 = s1*x9
-    x24 = -x23 + x22
-    x25 = c2*x6 + x7
-    del x6
-    x26 = c6*x24 + s6*x25
-    x27 = s5*x8
-    x28 = -0.154*s1 + 0.263*x27 + c1*x17 + c1*x19
-    x29 = q3*c2
+    t43 = 0.0169247926278304*c4 + q3*t41
+    del t41
+    t44 = 0.0169247926278304*s4 + q3*t42
+    t45 = c2*t42 - s2*x1
+    del t42
+    t46 = -0.154*t45 - s2*t43
+    del t43, t45
+    t47 = c4*x10
+    t48 = s4*x10
+    del x10
+    x11 = c2*c5
+    x36 = 0.263*x11
+    t49 = 0.0003*x11 - s2*t48
+    del t48
+    x12 = c4*s1
+    x13 = c1*s4
+    x14 = c2*x13 + x12
+    x15 = s2*s5
+    x37 = 0.263*x15
+    x16 = c1*x15
+    x17 = -x16 + c5*x14
+    x18 = s1*s4
+    x19 = c1*c4
+    x20 = -x18 + c2*x19
+    x21 = c6*x17 + s6*x20
+    x22 = -c2*x18 + x19
+    del x19
+    x23 = q3*s2
+    x24 = c5*s2
+    x25 = 0.263*x24
+    x26 = -0.154*c1 + x22*x51 - s1*x23 - s1*x25
+    x27 = -x22
+    del x22
+    x28 = c5*x27
+    x29 = s1*x15
+    x30 = -x29 + x28
+    x31 = c2*x12 + x13
+    del x12
+    x32 = c6*x30 + s6*x31
+    x33 = s5*x14
+    x34 = -0.154*s1 + 0.263*x33 + c1*x23 + c1*x25
+    x35 = q3*c2
     del q3
-    x30 = 0.263*x5
-    x31 = 0.263*x9
-    x32 = c1*x29 + c1*x30 - x31*x7
-    del x7
-    x33 = s1*x29 + s1*x30 - x12*x31
-    del x12, x29, x30
-    x34 = c2*s5
-    x35 = s4*x18
-    x36 = -x34 - x35
-    x37 = c4*s2
-    x38 = c6*x36 - s6*x37
-    x39 = 0.263*x34
-    del x34
-    x40 = -x17 - x19 - s4*x39
-    del x17, x19
-    x41 = c1*s2
-    x42 = s1*s2
+    x38 = c1*x35 + c1*x36 - x13*x37
+    del x13
+    x39 = s1*x35 + s1*x36 - x18*x37
+    del x18, x35, x36
+    x40 = c2*s5
+    x45 = 0.263*x40
+    x41 = s4*x24
+    x42 = -x40 - x41
+    del x40
+    x43 = c4*s2
+    x44 = c6*x42 - s6*x43
+    x46 = -x23 - x25 - s4*x45
+    del x23, x25
+    x47 = c1*s2
+    x48 = s1*s2
     del s2
-    x43 = c2*x38 + x15*x41 + x26*x42
-    x44 = x14*x15
-    x45 = 0.263*s5
-    x46 = x25*x26
-    x47 = c4*x31
-    del c4, x31
-    x69 = -x10 + c5*x8
-    del x10, x8
-    x48 = 0.263*x69
-    del x69
-    x70 = -x23 + x22
-    del x22, x23
-    x49 = 0.263*x70
-    del x70
-    x50 = -x39 - 0.263*x35
-    del x35, x39
-    x51 = c6*x25 - s6*x24
-    del x24
-    x52 = c6*x14 - s6*x11
-    del x11
-    x53 = -c6*x37 - s6*x36
-    del c6, s6, x36
-    x54 = c2*x53 + x41*x52 + x42*x51
-    x55 = x25*x51
-    x56 = x14*x52
-    x57 = c1*x18 + x27
-    del x27
-    x58 = s1*x18 + s5*x21
-    del s5, x18, x21
-    x59 = -s4*x9 + x5
-    del s4, x5, x9
-    x60 = c2*x59 + x41*x57 + x42*x58
-    del c2, x41, x42
-    x61 = x14*x57
-    del x14
-    x62 = x25*x58
-    del x25
-    x63 = -t9
-    del t9
-    x64 = -t26
+    x49 = c2*x44 + x21*x47 + x32*x48
+    x50 = x20*x21
+    x52 = x31*x32
+    x53 = c4*x37
+    del c4, x37
+    x74 = -x16 + c5*x14
+    del c5, x14, x16
+    x54 = 0.263*x74
+    del x74
+    x75 = -x29 + x28
+    del x28, x29
+    x55 = 0.263*x75
+    del x75
+    x56 = -x45 - 0.263*x41
+    del x41, x45
+    x57 = c6*x31 - s6*x30
+    del x30
+    x58 = c6*x20 - s6*x17
+    del x17
+    x59 = -c6*x43 - s6*x42
+    del c6, s6, x42
+    x60 = c2*x59 + x47*x58 + x48*x57
+    x61 = x31*x57
+    x62 = x20*x58
+    x63 = c1*x24 + x33
+    del x33
+    x64 = s1*x24 + s5*x27
+    del s5, x24, x27
+    x65 = -s4*x15 + x11
+    del s4, x11, x15
+    x66 = c2*x65 + x47*x63 + x48*x64
+    del c2, x47, x48
+    x67 = x20*x63
+    del x20
+    x68 = x31*x64
+    del x31
+    x69 = -t7
+    del t7
+    x70 = -t26
     del t26
-    x65 = -t44
-    del t44
-    x66 = -x1
+    x71 = -t47
+    del t47
+    x72 = -x1
     del x1
-    x67 = 0.0003*c5
-    del c5
     Mx = np.empty(shape + (6, 6))
     J = np.empty(shape + (6, 6))
     M = np.empty(shape + (6, 6))
-    J[..., 0, 0] = x15*x20 + x26*x28
-    J[..., 0, 1] = x15*x32 + x26*x33 + x38*x40
-    J[..., 0, 2] = x43
-    J[..., 0, 3] = x44*x45 + x45*x46 - x38*x47
-    J[..., 0, 4] = x15*x48 + x26*x49 + x38*x50
+    J[..., 0, 0] = x21*x26 + x32*x34
+    J[..., 0, 1] = x21*x38 + x32*x39 + x44*x46
+    J[..., 0, 2] = x49
+    J[..., 0, 3] = x50*x51 + x51*x52 - x44*x53
+    J[..., 0, 4] = x21*x54 + x32*x55 + x44*x56
     J[..., 0, 5] = 0.0
-    J[..., 1, 0] = x20*x52 + x28*x51
-    J[..., 1, 1] = x32*x52 + x33*x51 + x40*x53
-    J[..., 1, 2] = x54
-    J[..., 1, 3] = x45*x55 + x45*x56 - x47*x53
-    J[..., 1, 4] = x48*x52 + x49*x51 + x50*x53
+    J[..., 1, 0] = x26*x58 + x34*x57
+    J[..., 1, 1] = x38*x58 + x39*x57 + x46*x59
+    J[..., 1, 2] = x60
+    J[..., 1, 3] = x51*x61 + x51*x62 - x53*x59
+    J[..., 1, 4] = x54*x58 + x55*x57 + x56*x59
     J[..., 1, 5] = 0.0
-    J[..., 2, 0] = x20*x57 + x28*x58
-    J[..., 2, 1] = x32*x57 + x33*x58 + x40*x59
-    J[..., 2, 2] = x60
-    J[..., 2, 3] = x45*x61 + x45*x62 - x47*x59
-    J[..., 2, 4] = x48*x57 + x49*x58 + x50*x59
+    J[..., 2, 0] = x26*x63 + x34*x64
+    J[..., 2, 1] = x38*x63 + x39*x64 + x46*x65
+    J[..., 2, 2] = x66
+    J[..., 2, 3] = x51*x67 + x51*x68 - x53*x65
+    J[..., 2, 4] = x54*x63 + x55*x64 + x56*x65
     J[..., 2, 5] = 0.0
-    J[..., 3, 0] = x38
-    J[..., 3, 1] = c1*x26 - s1*x15
+    J[..., 3, 0] = x44
+    J[..., 3, 1] = c1*x32 - s1*x21
     J[..., 3, 2] = 0.0
-    J[..., 3, 3] = x43
-    J[..., 3, 4] = -x37*x38 + x44 + x46
-    J[..., 3, 5] = x15*x57 + x26*x58 + x38*x59
-    J[..., 4, 0] = x53
-    J[..., 4, 1] = c1*x51 - s1*x52
+    J[..., 3, 3] = x49
+    J[..., 3, 4] = -x43*x44 + x50 + x52
+    J[..., 3, 5] = x21*x63 + x32*x64 + x44*x65
+    J[..., 4, 0] = x59
+    J[..., 4, 1] = c1*x57 - s1*x58
     J[..., 4, 2] = 0.0
-    J[..., 4, 3] = x54
-    J[..., 4, 4] = -x37*x53 + x55 + x56
-    J[..., 4, 5] = x51*x58 + x52*x57 + x53*x59
-    J[..., 5, 0] = x59
-    J[..., 5, 1] = c1*x58 - s1*x57
+    J[..., 4, 3] = x60
+    J[..., 4, 4] = -x43*x59 + x61 + x62
+    J[..., 4, 5] = x57*x64 + x58*x63 + x59*x65
+    J[..., 5, 0] = x65
+    J[..., 5, 1] = c1*x64 - s1*x63
     J[..., 5, 2] = 0.0
-    J[..., 5, 3] = x60
-    J[..., 5, 4] = -x37*x59 + x61 + x62
-    J[..., 5, 5] = x57*x57 + x58*x58 + x59*x59
-    M[..., 0, 0] = t31
-    M[..., 0, 1] = t32
-    M[..., 0, 2] = t33
-    M[..., 0, 3] = t35
-    M[..., 0, 4] = t43
-    M[..., 0, 5] = t46
-    M[..., 1, 0] = t32
+    J[..., 5, 3] = x66
+    J[..., 5, 4] = -x43*x65 + x67 + x68
+    J[..., 5, 5] = x63*x63 + x64*x64 + x65*x65
+    M[..., 0, 0] = t36
+    M[..., 0, 1] = t37
+    M[..., 0, 2] = t38
+    M[..., 0, 3] = t40
+    M[..., 0, 4] = t46
+    M[..., 0, 5] = t49
+    M[..., 1, 0] = t37
     M[..., 1, 1] = t27
-    M[..., 1, 2] = x63
-    M[..., 1, 3] = x64
-    M[..., 1, 4] = t41
-    M[..., 1, 5] = x65
-    M[..., 2, 0] = t33
-    M[..., 2, 1] = x63
+    M[..., 1, 2] = x69
+    M[..., 1, 3] = x70
+    M[..., 1, 4] = t44
+    M[..., 1, 5] = x71
+    M[..., 2, 0] = t38
+    M[..., 2, 1] = x69
     M[..., 2, 2] = 6.47
     M[..., 2, 3] = 0.0
-    M[..., 2, 4] = x66
+    M[..., 2, 4] = x72
     M[..., 2, 5] = 0.0
-    M[..., 3, 0] = t35
-    M[..., 3, 1] = x64
+    M[..., 3, 0] = t40
+    M[..., 3, 1] = x70
     M[..., 3, 2] = 0.0
-    M[..., 3, 3] = t7
+    M[..., 3, 3] = t5
     M[..., 3, 4] = 0.0
-    M[..., 3, 5] = x67
-    M[..., 4, 0] = t43
-    M[..., 4, 1] = t41
-    M[..., 4, 2] = x66
+    M[..., 3, 5] = x73
+    M[..., 4, 0] = t46
+    M[..., 4, 1] = t44
+    M[..., 4, 2] = x72
     M[..., 4, 3] = 0.0
-    M[..., 4, 4] = t0
+    M[..., 4, 4] = 0.0169247926278304
     M[..., 4, 5] = 0.0
-    M[..., 5, 0] = t46
-    M[..., 5, 1] = x65
+    M[..., 5, 0] = t49
+    M[..., 5, 1] = x71
     M[..., 5, 2] = 0.0
-    M[..., 5, 3] = x67
+    M[..., 5, 3] = x73
     M[..., 5, 4] = 0.0
     M[..., 5, 5] = 0.0003
     Jinv, singular = _solve_cartesian(J)
@@ -5939,7 +4677,7 @@ def cartesian_mass_matrix(q, params=None):
 def cartesian_velocity_terms(q, qd, params=None):
     """Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd) (numeric solve).
 
-    (6.99); 1655 mul, 1240 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1.
+    (6.99); 1587 mul, 1195 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -5956,677 +4694,649 @@ def cartesian_velocity_terms(q, qd, params=None):
     qd4 = qd[..., 3]
     qd5 = qd[..., 4]
     qd6 = qd[..., 5]
+    x0 = 2.0*q3
     c1 = np.cos(q1)
     s1 = np.sin(q1)
     del q1
+    x47 = -0.154*s1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
     del q4
+    x10 = 2.0*s4
     c5 = np.cos(q5)
+    x2 = 0.029187648*c5
+    x122 = 0.0003*c5
+    x182 = 0.263*c5
     s5 = np.sin(q5)
     del q5
+    x3 = 0.029187648*s5
+    x7 = 2.0*s5
+    x19 = 0.0003*s5
+    x70 = 0.263*s5
     c6 = np.cos(q6)
+    x4 = 0.0003*c6
     s6 = np.sin(q6)
     del q6
-    t0 = -qd1*s2
-    t1 = -qd1*c2
-    t2 = -0.154*qd1*qd1
-    t3 = s4*t0 - qd2*c4
-    t4 = qd2*s4 + c4*t0
-    t5 = qd4 - t1
-    t6 = c5*t3 - s5*t5
-    t7 = -c5*t5 - s5*t3
-    t8 = qd5 + t4
-    t9 = c6*t6 + s6*t8
-    t10 = c6*t8 - s6*t6
-    t11 = qd6 - t7
-    x0 = qd2*t1
-    t12 = x0
-    x1 = qd2*t0
-    t13 = -x1
-    t14 = -0.082*x0 + 0.108*t12
-    t15 = 0.1*t13 + 0.09*x1
-    x2 = t0*t1
-    del t1
-    t16 = -0.008*x2
-    t17 = -t2 + q3*t12 + q3*x0 + 2.0*qd3*t0
+    x5 = 0.0003*s6
+    t0 = qd1*qd1
+    t1 = -qd1*s2
+    t2 = -qd1*c2
+    t3 = t1*t1
+    t4 = t1*t2
+    t5 = qd2*t1
+    t6 = qd2*t2
+    t7 = qd2*qd2
+    t8 = -t3 - t7
+    del t3, t7
+    t9 = s4*t1 - qd2*c4
+    t10 = qd2*s4 + c4*t1
+    t11 = qd4 - t2
     del t2
-    x254 = t12 + x0
-    t18 = -0.1637538*x254 + t17
-    del x254
-    t19 = 2.504*x2
-    t20 = 2.51*t12 + 2.504*x0
-    t21 = qd4*t4 + s4*t12
-    t22 = c4*t12 - qd4*t3
-    x3 = 0.001*t3
-    t23 = 0.001*t22 + t5*x3
-    t24 = -0.001*t13 - t4*x3
-    del x3
-    t25 = qd5*t7 + c5*t21 + s5*t13
-    t26 = c5*t13 - qd5*t6 - s5*t21
-    x4 = 0.0026*t7
-    t27 = 0.003*t25 + t8*x4
-    t28 = 0.003*t22 - t6*x4
-    del x4
-    t29 = qd6*t10 + c6*t25 + s6*t22
-    t30 = c6*t22 - qd6*t9 - s6*t25
-    x5 = 0.0127*t11
-    t31 = 0.013*t29 - t10*x5
-    t32 = 0.013*t30 + t9*x5
-    del x5
-    x255 = t13 + x1
-    del x1
-    t33 = -0.0267716*x255
-    del x255
-    x256 = -x0 + t12
-    del t12, x0
-    t34 = 0.0267716*x256
-    del x256
-    t35 = -q3*x2 + 2.0*qd2*qd3
-    x6 = qd2*qd2
-    x7 = t0*t0
-    del t0
-    t36 = -q3*x6 - q3*x7
-    t37 = 0.1637538*x2 + t35
-    del x2
-    x257 = x6 + x7
-    del x6, x7
-    t38 = 0.1637538*x257 + t36
-    del x257
-    t39 = c4*t17 + s4*t35
-    t40 = c4*t35 - s4*t17
-    del t17, t35
-    x258 = t3*t4 + t13
-    x259 = t3*t5 + t22
-    t41 = -0.054*x258 - 0.092*x259 + t39
-    del x258, x259
-    x8 = t3*t3
-    del t3
-    x9 = -0.092*t4 + 0.054*t5
-    t42 = 0.092*t21 + 0.054*x8 + t5*x9 + t40
-    del t5
-    t43 = -0.054*t21 + 0.092*x8 - t4*x9 + t36
-    del t4, x8, x9
-    t44 = c5*t39 - s5*t36
-    t45 = -c5*t36 - s5*t39
-    del t36, t39
-    x10 = 0.0143764*t7
-    del t7
-    t46 = 0.0143764*t22 - t6*x10 + t44
-    del t22
-    x260 = t6*t6 + t8*t8
-    del t6
-    t47 = 0.0143764*x260 + t45
-    del x260
-    t48 = -0.0143764*t25 - t8*x10 + t40
-    del t25, t8, x10
-    t49 = c6*t44 + s6*t40
-    t50 = c6*t40 - s6*t44
-    del t40, t44
-    x11 = 0.0394716*t11
+    t12 = t9*t9
+    t13 = t10*t9
+    t14 = t11*t9
+    t15 = t10*t10
+    t16 = t10*t11
+    t17 = t11*t11
+    t18 = -t12 - t17
+    del t17
+    t19 = -t12 - t15
+    del t12, t15
+    t20 = c5*t9 - s5*t11
+    t21 = -c5*t11 - s5*t9
     del t11
-    t51 = 0.0394716*t30 + t9*x11 + t49
-    del t30, t49
-    t52 = -0.0394716*t29 + t10*x11 + t50
-    del t29, t50, x11
-    x261 = t10*t10 + t9*t9
-    del t10, t9
-    t53 = -t45 - 0.0394716*x261
-    del t45, x261
-    t54 = -0.020130516*t52 + t31
-    del t31
-    t55 = 0.020130516*t51 + t32
-    del t32
-    x12 = 0.51*t52
-    del t52
-    x13 = 0.51*t51
-    del t51
-    t56 = c6*x13 - s6*x12
-    t57 = c6*x12 + s6*x13
-    del x12, x13
-    t58 = -0.009057132*t48 + c6*t54 - s6*t55 + t27
-    del t27
-    t59 = 0.009057132*t46 + c6*t55 + s6*t54 + t28
-    del t28, t54, t55
-    t60 = 0.63*t46 + t56
-    del t46, t56
-    t61 = -0.51*t53 + 0.63*t47
-    del t47, t53
-    t62 = 0.63*t48 + t57
-    del t48, t57
-    t63 = c5*t60 - s5*t61
-    t64 = -c5*t61 - s5*t60
-    del t60, t61
-    x14 = 0.0007*t26
-    t65 = -0.05832*t43 + 0.002*t21 + 0.09936*t42 + c5*t58 - s5*x14
+    t22 = qd5 + t10
+    t23 = t20*t20
+    t24 = t20*t21
+    t25 = t20*t22
+    t26 = t21*t22
+    t27 = t22*t22
+    t28 = -t23 - t27
+    del t23, t27
+    t29 = c6*t20 + s6*t22
+    t30 = c6*t22 - s6*t20
+    del t22
+    t31 = qd6 - t21
+    t32 = t29*t31
+    del t29
+    t33 = t30*t31
+    del t30, t31
+    t34 = 0.154*t0 + t6*x0 + 2.0*qd3*t1
+    del t0, t1
+    t35 = qd4*t10 + s4*t6
+    del t10
+    t36 = c4*t6 - qd4*t9
+    del t9
+    t37 = -t5 + t13
+    t38 = t14 + t36
+    del t14
+    t39 = t16 + t35
+    t40 = qd5*t21 + c5*t35 - s5*t5
     del t21
-    t66 = -0.09936*t41 + t23 + t59
-    del t23
-    t67 = 0.05832*t41 - c5*x14 - s5*t58 + t24
-    del t24, t58, x14
-    t68 = 1.08*t41 + t63
-    del t41, t63
-    t69 = 1.08*t42 + t62
-    del t42, t62
-    t70 = 1.08*t43 + t64
-    del t43, t64
-    t71 = c4*t68 - s4*t69
-    t72 = c4*t69 + s4*t68
-    del t68, t69
-    t73 = 0.69595365*t37 + c4*t65 - s4*t66 + t19
-    del t19
-    t74 = -0.69595365*t18 + c4*t66 + s4*t65 + t20
-    del t20, t65, t66
-    t75 = -0.006*t13 + t67
+    t41 = -qd5*t20 - c5*t5 - s5*t35
+    del t20
+    x1 = -0.0003*t41
+    del t41
+    t42 = -t36 + t24
+    t43 = t26 + t40
+    t44 = -1.5906273*t6 + 6.47*t34
+    t45 = -x1 - 0.0004*t25
+    del t25
+    t46 = t28*x3 - t42*x2
+    t47 = t28*x2 + t42*x3
+    del t28, t42
+    t48 = -0.05832*t37 + t46
+    del t46
+    t49 = -0.029187648*t43 - 0.05832*t18
+    del t43
+    t50 = -0.05832*t39 + t47
+    del t39, t47
+    t51 = c4*t48 - s4*t49
+    t52 = c4*t49 + s4*t48
+    del t48, t49
+    t53 = t44 + t51
+    del t44, t51
+    t54 = -q3*t4 + 2.0*qd2*qd3
+    t55 = q3*t8
+    t56 = c4*t34 + s4*t54
+    t57 = c4*t54 - s4*t34
+    t58 = c5*t56 - s5*t55
+    t59 = 6.47*t54 + 0.79531365*t4
+    t60 = -0.79531365*t8 + 6.47*t55
+    del t8
+    x251 = t16 + t35
+    del t16, t35
+    x252 = -t18 + t19
+    del t18, t19
+    t61 = -0.05832*t55 + 0.00536544*x252 + 0.00454928*x251
+    del t55, x251, x252
+    x253 = -t13 + t5
     del t13
-    t76 = 4.25*t18 + t71
-    del t18, t71
-    t77 = 4.25*t37 + t72
-    del t37, t72
-    t78 = 4.25*t38 + t70
-    del t38, t70
-    t79 = 0.134125716*t34 + q3*t76 + t14 + t74
-    del t14, t74, t76
-    t80 = -t75 - 0.134125716*t33 + t15
-    del t15, t75
-    t81 = -t73 + q3*t77 + t16
-    del t16, t73
-    t82 = 5.01*t33 + t77
-    del t33, t77
-    t83 = -t78 + 5.01*t34
-    del t34
-    t84 = c2*t82 - s2*t83
-    del t82, t83
-    t85 = -0.154*t84 - c2*t80 - s2*t79
-    del t79, t80, t84
-    x262 = c6*c6 + s6*s6
-    t86 = 0.0031302089524848 + 0.0137945836753456*x262
-    del x262
-    t87 = c5*t86
-    t88 = -s5*t86
-    x15 = 0.029187648*c5
-    t89 = -0.09936 + x15
-    x16 = s5*s5
-    t90 = 0.0142904 + 0.0007*x16 + c5*t87
-    t91 = -s5*t87 + 0.0007*c5*s5
+    t62 = -0.00536544*t38 + 0.05832*t56 + 0.00454928*x253
+    del t38, t56, x253
+    t63 = -0.029187648*t57 + 0.0165247926278304*t40 + 0.0169247926278304*t26
+    del t26, t40, t57
+    t64 = -0.0165247926278304*t24 + 0.029187648*t58 + 0.0169247926278304*t36
+    del t24, t36, t58
+    t65 = t32*x5 + t33*x4 + t63
+    del t63
+    t66 = t33*x5 - t32*x4 + t64
+    del t32, t33, t64, x4, x5
+    t67 = c5*t65 - s5*t45 + t61
+    del t61
+    t68 = 0.00536544*t37 + t66
+    del t37
+    t69 = -c5*t45 - s5*t65 + t62
+    del t45, t62, t65
+    t70 = 0.79531365*t54 + c4*t67 - s4*t68
+    del t54
+    t71 = -0.79531365*t34 + c4*t68 + s4*t67
+    del t34, t67, t68
+    t72 = t52 + t59
+    del t52, t59
+    t73 = t50 + t60
+    del t50, t60
+    t74 = 5.28821234962274*t6 + q3*t53 + t71
+    del t53, t6, t71
+    t75 = -t69 - 0.016*t5
+    del t5
+    t76 = -t70 - 2.63610617481137*t4 + q3*t72
+    del t4, t70
+    t77 = c2*t72 + s2*t73
+    del t72
+    t78 = -0.154*t77 - c2*t75 - s2*t74
+    del t74, t75, t77
+    x6 = s5*s5
+    x242 = 0.263*x6
+    t79 = c5*c5 - x6
+    del x6
+    x8 = 0.0081123963139152*t79
+    del t79
+    t80 = c5*x7
+    x12 = 0.0081123963139152*t80
+    del t80
+    t81 = 0.0084123963139152 + x8
+    t82 = 0.0084123963139152 - x8
+    del x8
+    t83 = 0.00454928 + t81
+    del t81
+    x11 = 0.5*t83
+    del t83
+    t84 = 0.00454928 + t82
+    del t82
+    x18 = 0.5*t84
+    t85 = 0.05832*s4 + c4*x3
+    t86 = -0.05832*c4 + s4*x3
+    x9 = c4*c4
+    t87 = -s4*s4 + x9
+    t88 = c4*x10
+    t89 = 0.0084623963139152 + x11
+    t90 = -0.0084623963139152 + x11
+    del x11
+    t91 = t87*t90
     del t87
-    t92 = 0.01014112 + t86
-    t93 = 0.00414928 + 0.0007*c5*c5 - s5*t88
-    del t88
-    x17 = 0.029187648*s5
-    t94 = 0.05832*s4 + c4*x17
-    t95 = -0.05832*c4 + 0.029187648*s4*s5
-    t96 = c4*t90
-    t97 = 0.00536544*s4 + c4*t91
-    t98 = -s4*t92
-    t99 = s4*t90
-    del t90
-    t100 = -0.00536544*c4 + s4*t91
-    del t91
-    t101 = c4*t92
-    del t92
-    t102 = -0.69595365 + t89
-    del t89
-    t103 = 2.62396505481137 + c4*t96 - s4*t98
-    t104 = c4*t98 + s4*t96
-    del t96, t98
-    t105 = 2.62396505481137 + c4*t101 + s4*t99
-    del t101, t99
-    t106 = 0.006 + t93
-    t107 = -t102 - 6.47*q3
-    t108 = -0.134125716 - t94
-    x18 = 6.47*q3*q3 + 2.0*q3*t102
-    del t102
-    t109 = 0.1115907600184656 + t105 + x18
-    del t105
-    t110 = -t100 + q3*t95
-    del t100
-    t111 = 0.1035907600184656 + t106
-    del t106
-    t112 = -q3*t94 + t97
-    del t97
-    t113 = 0.018 + t103 + x18
-    del t103, x18
-    t114 = -c2*t107 - s2*t95
-    del t107
-    t115 = -c2*t110 - s2*t109
-    del t109
-    x19 = s2*t110
-    del t110
-    t116 = -x19 - c2*t111
-    del t111
-    t117 = 0.6406929025 + 0.308*t108 - c2*t116 - s2*t115
-    del t108, t115, t116
-    t118 = -0.154*t114 + s2*t104 - c2*t112
-    del t104, t114
-    t119 = -0.99638*s2 + s2*t94
-    t120 = c2*t94
-    del t94
-    t121 = -0.154*t120 + c2*t93 + x19
-    del t120, x19
-    t122 = c4*x15
-    t123 = s4*x15
-    del x15
-    t124 = -s4*t86
-    t125 = c4*t86
-    t126 = q3*t122 + t125
-    del t122, t125
-    t127 = -t124 + q3*t123
-    del t124
-    t128 = c2*t123 - s2*x17
-    del t123
-    t129 = -0.154*t128 - s2*t126
-    del t126, t128
-    x20 = 0.0003*s5
-    t130 = c4*x20
-    t131 = s4*x20
-    del x20
-    x21 = c2*c5
-    t132 = 0.0003*x21 - s2*t131
-    del t131
-    x22 = c4*s1
-    x23 = c1*s4
-    x24 = c2*x23 + x22
-    x25 = s2*s5
-    x26 = c1*x25
-    x27 = -x26 + c5*x24
-    x28 = s1*s4
-    x29 = c1*c4
-    x30 = -x28 + c2*x29
-    x31 = s6*x30
-    x32 = c6*x27 + x31
-    x33 = -c2*x28 + x29
-    x34 = c5*s2
-    x35 = 0.263*x34
-    x36 = s1*x35
-    x37 = q3*s2
-    x38 = s1*x37 + x36
-    x39 = -x38 - 0.154*c1 + 0.263*s5*x33
-    x40 = -x33
-    x41 = c5*x40
-    x42 = s1*x25
-    x43 = -x42 + x41
-    x44 = c2*x22 + x23
-    x45 = s6*x44
-    x46 = c6*x43 + x45
-    x47 = c1*x37
-    x48 = -0.154*s1
-    x49 = s5*x24
-    x50 = c1*x35
-    x51 = 0.263*x49 + x50
-    x52 = x47 + x48 + x51
-    x53 = q3*c2
-    del q3
-    x54 = 0.263*x21
-    x55 = 0.263*x25
-    x56 = c1*x53 + c1*x54 - x23*x55
-    x57 = s1*x53 + s1*x54 - x28*x55
-    x58 = c2*s5
-    x59 = s4*x34
-    x60 = -x58 - x59
-    x61 = c4*s2
-    x62 = s6*x61 - c6*x60
-    x63 = -x62
-    x64 = 0.263*x58
-    x65 = -x35 - x37 - s4*x64
-    del x37
-    x66 = c2*x63
-    x67 = c1*s2
-    x68 = s1*x46
-    x69 = s2*x68 + x32*x67 + x66
-    x70 = x30*x32
-    x71 = 0.263*s5
-    x72 = x44*x46
-    x73 = c4*x55
-    x263 = -x26 + c5*x24
-    x74 = 0.263*x263
-    del x263
-    x75 = 0.263*x42
-    x76 = -x75 + 0.263*x41
-    x77 = -x64 - 0.263*x59
-    x78 = c6*x44
-    x79 = -s6*x43 + x78
-    x80 = c6*x30
-    x81 = -s6*x27 + x80
-    x82 = x39*x81 + x52*x79
-    x83 = c6*x61
-    x84 = -x83 - s6*x60
-    x85 = x56*x81 + x57*x79 + x65*x84
-    x86 = c2*x84
-    x87 = s1*x79
-    x88 = s2*x87 + x67*x81 + x86
-    x89 = x44*x79
-    x90 = x30*x81
-    x91 = x71*x89 + x71*x90 - x73*x84
-    x92 = x74*x81 + x76*x79 + x77*x84
-    x93 = c1*x34
-    x94 = x49 + x93
-    x95 = s5*x40
-    del x40
-    x96 = s1*x34
-    x97 = x95 + x96
-    x98 = s4*x25
-    x99 = -x98 + x21
-    x100 = c2*x99
-    x101 = s1*x97
-    x102 = s2*x101 + x67*x94 + x100
-    x103 = x30*x94
-    x104 = x44*x97
-    x105 = c1*x46
-    x106 = s1*x32
-    x107 = s2*x63
-    x108 = c4*x107
-    x109 = c1*x79
-    x110 = s1*x81
-    x111 = -x110 + x109
-    x112 = s2*x84
-    x113 = c4*x112
-    x114 = -x113 + x89 + x90
-    x115 = x79*x97 + x81*x94 + x84*x99
-    x116 = c1*x97
-    x117 = s1*x94
-    x118 = s2*x99
-    x119 = -t95
+    t92 = t88*t90
+    del t88, t90
+    t93 = 0.00536544*s4 - c4*x12
+    t94 = -0.00536544*c4 - s4*x12
+    del x12
+    t95 = t89 + t91
+    x13 = 0.5*t95
     del t95
-    x120 = -t112
-    del t112
-    x121 = -t130
-    del t130
-    x122 = -x17
-    del x17
-    x123 = 0.0003*c5
-    x124 = c5*x33
-    x125 = x124 + x42
-    x126 = -x44
-    x127 = c6*x125 + s6*x126
-    x128 = -x24
-    x129 = x47 + x50
-    del x47, x50
-    x130 = -x129 - x48 + 0.263*s5*x128
-    del x48
-    x131 = -c1*x58 - x23*x34
-    x132 = s2*s6
-    x133 = c6*x131 - x132*x29
-    x134 = -s1*x58 - x28*x34
-    x135 = c6*x134 - x132*x22
-    del x132
-    x136 = -x57
-    x137 = x136*x32 + x46*x56
-    x138 = s2*x105
-    x139 = c5*x78 + s6*x33
-    x140 = c5*x80 + s6*x128
-    x141 = x126*x32
-    x142 = x30*x46
-    x143 = x141*x71 + x142*x71
-    x144 = -x94
-    x145 = c6*x144
-    x146 = -x97
-    x147 = c6*x146
-    x148 = 0.263*x124 + x75
-    del x124, x75
-    x149 = x148*x32 + x46*x74
-    x150 = -x129 - x23*x64
-    del x129
-    x151 = -x38 - x28*x64
-    del x38
-    x152 = s4*x21
-    x153 = -x152 + s2*s5
-    x154 = c2*c4
-    x155 = c6*x153 - s6*x154
-    x156 = -0.263*s2*s4*s5 + x54
-    del x54
-    x157 = -x156 - x53
-    del x53
-    x158 = c1*c2
-    x159 = -x107 + c2*x68 + x158*x32
-    x160 = c4*x34
-    x161 = -c6*x160 + s2*s4*s6
-    x162 = c4*x64
-    x163 = x29*x55
-    x164 = x22*x55
-    del x55
-    x165 = x162*x63 + x163*x32 + x164*x46
-    x166 = -x99
-    x167 = c6*x166
-    x168 = -c1*x64 - x23*x35
-    x169 = -s1*x64 - x28*x35
-    del x64
-    x264 = -x152 + s2*s5
-    del x152
-    x170 = 0.263*x264
-    del x264
-    x171 = x168*x32 + x169*x46 + x170*x63
-    x172 = s1*s2
-    x173 = qd1*(x127*x67 + x138) + qd2*(c2*x155 + x133*x67 + x135*x172 + x159) + qd4*(c2*x161 + x139*x172 + x140*x67) + qd5*(c2*x167 + x145*x67 + x147*x172) + qd6*x88
-    x174 = x127*x30
-    x175 = x32*x44
-    x176 = x128*x32
-    x177 = 0.263*s5*x33
-    x178 = x139*x44
-    x179 = x140*x30
-    x180 = 0.263*x98
-    del x98
-    x181 = x146*x78
-    del x78
-    x182 = x144*x80
-    del x80
-    x183 = 0.263*c5
-    x184 = x183*x70 + x183*x72 - x108*x183
-    x185 = -x51
-    del x51
-    x186 = -x36 - 0.263*x95
-    del x36, x95
-    x187 = -x156
-    del x156
-    x188 = c6*x126 - s6*x125
-    del x125
-    x189 = c6*s2
-    x190 = -s6*x131 - x189*x29
+    t96 = -t91 + t89
+    del t89, t91
+    x14 = 0.5*t96
+    del t96
+    t97 = -0.79531365 + x2
+    t98 = x13 + x14
+    t99 = -x14 + x13
+    del x13, x14
+    t100 = -t99 + t98
+    t101 = t98 + t99
+    del t98, t99
+    t102 = -t97 - 6.47*q3
+    x15 = 6.47*q3*q3 + t97*x0
+    del t97, x0
+    t103 = 2.63610617481137 + t100 + x15
+    del t100
+    x17 = 0.5*t103
+    del t103
+    t104 = -t94 + q3*t86
+    del t94
+    t105 = -q3*t85 + t93
+    del t93
+    t106 = 2.65210617481137 + t101 + x15
+    del t101, x15
+    t107 = -c2*t102 - s2*t86
+    del t102
+    x16 = s2*s2
+    t108 = c2*c2 - x16
+    t109 = 2.0*c2*s2
+    t110 = x17 + x18
+    t111 = -x18 + x17
+    del x17, x18
+    t112 = t108*t111
+    del t108, t111
+    t113 = t104*t109
+    del t109
+    t114 = -t112 + t110 + t113
+    del t110, t112, t113
+    t115 = 0.7089729419904656 - 0.308*t85 + t114
+    del t114
+    t116 = -0.154*t107 + s2*t92 - c2*t105
+    del t107, t92
+    t117 = -0.99638*s2 + s2*t85
+    t118 = c2*t85
+    del t85
+    t119 = -0.154*t118 + c2*t84 + s2*t104
+    del t104, t118
+    t120 = c4*x2
+    t121 = s4*x2
+    del x2
+    t122 = 0.0169247926278304*c4 + q3*t120
+    del t120
+    t123 = 0.0169247926278304*s4 + q3*t121
+    t124 = c2*t121 - s2*x3
+    del t121
+    t125 = -0.154*t124 - s2*t122
+    del t122, t124
+    t126 = c4*x19
+    t127 = s4*x19
+    del x19
+    x20 = c2*c5
+    x53 = 0.263*x20
+    t128 = 0.0003*x20 - s2*t127
+    del t127
+    x21 = c4*s1
+    x22 = c1*s4
+    x23 = c2*x22 + x21
+    x24 = s2*s5
+    x54 = 0.263*x24
+    x25 = c1*x24
+    x26 = -x25 + c5*x23
+    x27 = s1*s4
+    x28 = c1*c4
+    x29 = -x27 + c2*x28
+    x30 = s6*x29
+    x31 = c6*x26 + x30
+    x32 = -c2*x27 + x28
+    x33 = c5*s2
+    x34 = 0.263*x33
+    x35 = s1*x34
+    x36 = q3*s2
+    x37 = s1*x36 + x35
+    x38 = -x37 - 0.154*c1 + x32*x70
+    x39 = -x32
+    x40 = c5*x39
+    x41 = s1*x24
+    x74 = 0.263*x41
+    x42 = -x41 + x40
+    x43 = c2*x21 + x22
+    x44 = s6*x43
+    x45 = c6*x42 + x44
+    x46 = c1*x36
+    x48 = s5*x23
+    x49 = c1*x34
+    x50 = 0.263*x48 + x49
+    x51 = x46 + x47 + x50
+    x52 = q3*c2
+    del q3
+    x55 = c1*x52 + c1*x53 - x22*x54
+    x56 = s1*x52 + s1*x53 - x27*x54
+    x57 = c2*s5
+    x63 = 0.263*x57
+    x58 = s4*x33
+    x59 = -x57 - x58
+    x60 = c4*s2
+    x61 = s6*x60 - c6*x59
+    x62 = -x61
+    x64 = -x34 - x36 - s4*x63
+    del x36
+    x65 = c2*x62
+    x66 = c1*s2
+    x67 = s1*x45
+    x68 = s2*x67 + x31*x66 + x65
+    x69 = x29*x31
+    x71 = x43*x45
+    x72 = c4*x54
+    x254 = -x25 + c5*x23
+    x73 = 0.263*x254
+    del x254
+    x75 = -x74 + 0.263*x40
+    x76 = -x63 - 0.263*x58
+    del x58
+    x77 = c6*x43
+    x78 = -s6*x42 + x77
+    x79 = c6*x29
+    x80 = -s6*x26 + x79
+    x81 = x38*x80 + x51*x78
+    x82 = c6*x60
+    x83 = -x82 - s6*x59
+    x84 = x55*x80 + x56*x78 + x64*x83
+    x85 = c2*x83
+    x86 = s1*x78
+    x87 = s2*x86 + x66*x80 + x85
+    x88 = x43*x78
+    x89 = x29*x80
+    x90 = x70*x88 + x70*x89 - x72*x83
+    x91 = x73*x80 + x75*x78 + x76*x83
+    x92 = c1*x33
+    x93 = x48 + x92
+    x94 = s5*x39
+    del x39
+    x95 = s1*x33
+    x96 = x94 + x95
+    x97 = s4*x24
+    x179 = 0.263*x97
+    x98 = -x97 + x20
+    del x97
+    x99 = c2*x98
+    x100 = s1*x96
+    x101 = s2*x100 + x66*x93 + x99
+    x102 = x29*x93
+    x103 = x43*x96
+    x104 = c1*x45
+    x105 = s1*x31
+    x106 = s2*x62
+    x107 = c4*x106
+    x108 = c1*x78
+    x109 = s1*x80
+    x110 = -x109 + x108
+    x111 = s2*x83
+    x112 = c4*x111
+    x113 = -x112 + x88 + x89
+    x114 = x78*x96 + x80*x93 + x83*x98
+    x115 = c1*x96
+    x116 = s1*x93
+    x117 = s2*x98
+    x118 = -t86
+    del t86
+    x119 = -t105
+    del t105
+    x120 = -t126
+    del t126
+    x121 = -x3
+    del x3
+    x123 = c5*x32
+    x124 = x123 + x41
+    x125 = -x43
+    x126 = c6*x124 + s6*x125
+    x127 = -x23
+    x128 = x46 + x49
+    del x46, x49
+    x129 = -x128 - x47 + x127*x70
+    del x47
+    x130 = -c1*x57 - x22*x33
+    x131 = s2*s6
+    x132 = c6*x130 - x131*x28
+    x133 = -s1*x57 - x27*x33
+    x134 = c6*x133 - x131*x21
     del x131
-    x191 = -s6*x134 - x189*x22
-    del x134, x189
-    x192 = x136*x81 + x56*x79
-    x193 = s2*x109
-    del x109
-    x194 = c6*x33 - c5*x45
-    x195 = c6*x128 - c5*x31
-    x196 = x30*x79
-    x197 = x126*x81
-    x198 = x196*x71 + x197*x71
-    x199 = s6*x144
-    x200 = s6*x146
-    x201 = -x32
-    x202 = -x46
-    x203 = -c6*x154 - s6*x153
-    del x153, x154
-    x204 = -x112 + c2*x87 + x158*x81
-    x205 = s6*x160 + c6*s2*s4
-    del c6, x160
-    x206 = x162*x84 + x163*x81 + x164*x79
-    x207 = s6*x166
-    x208 = qd1*(x188*x67 + x193) + qd2*(c2*x203 + x172*x191 + x190*x67 + x204) + qd4*(c2*x205 + x172*x194 + x195*x67) + qd5*(-c2*x207 - x172*x200 - x199*x67) + qd6*(c2*x62 + x172*x202 + x201*x67)
-    x209 = x188*x30
-    x210 = x44*x81
-    x211 = x194*x44
-    x212 = x195*x30
-    x213 = x128*x81
-    x214 = x146*x45
-    del x146, x45
-    x215 = x144*x31
-    del x31
-    x216 = x113*x183
-    del x113
-    x217 = x202*x44
-    x218 = x201*x30
-    x219 = -x96 + s5*x33
-    x220 = c1*x21
-    x221 = x23*x25
-    del x23
-    x222 = -x221 + x220
-    x223 = s1*x21
-    del x21
-    x224 = x25*x28
-    del x28
-    x225 = -x224 + x223
-    x226 = x136*x94 + x56*x97
-    del x136
-    x227 = s2*x116
-    x228 = s5*x44
-    x229 = s5*x30
-    x230 = x126*x94
-    del x126
-    x231 = x30*x97
-    x232 = x230*x71 + x231*x71
-    x233 = x148*x94 + x74*x97
-    x234 = s4*x58
-    x235 = -x234 - x34
-    x236 = -x118 + c2*x101 + x158*x94
-    del x158
-    x237 = c4*x25
-    del x25
-    x238 = x162*x99 + x163*x94 + x164*x97
-    del x162, x163, x164
-    x239 = x168*x94 + x169*x97 + x170*x99
-    x240 = qd1*(x219*x67 + x227) + qd2*(c2*x235 + x172*x225 + x222*x67 + x236) + qd4*(x26*x30 + x42*x44 - x58*x61) + qd5*(c2*x60 + x172*x43 + x27*x67)
-    del c2, x172, x67
-    x241 = x219*x30
-    x242 = x44*x94
-    x243 = x44*x44
-    x244 = 0.263*x16
-    del x16
-    x245 = x30*x30
-    x246 = c4*c4*s2*s2
-    x247 = x128*x94
+    x135 = -x56
+    x136 = x135*x31 + x45*x55
+    x137 = s2*x104
+    x138 = c5*x77 + s6*x32
+    x139 = c5*x79 + s6*x127
+    x140 = x125*x31
+    x141 = x29*x45
+    x142 = x140*x70 + x141*x70
+    x143 = -x93
+    x144 = c6*x143
+    x145 = -x96
+    x146 = c6*x145
+    x147 = 0.263*x123 + x74
+    del x123, x74
+    x148 = x147*x31 + x45*x73
+    x149 = -x128 - x22*x63
     del x128
-    x248 = x27*x30
-    x249 = x43*x44
-    x250 = x103*x183 + x104*x183 - c4*x35*x99
-    del x35
-    x251 = s2*x29
-    del x29
-    x252 = s2*x22
+    x150 = -x37 - x27*x63
+    del x37
+    x151 = s4*x20
+    x152 = -x151 + s2*s5
+    x153 = c2*c4
+    x154 = c6*x152 - s6*x153
+    x155 = -s2*s4*x70 + x53
+    del x53
+    x156 = -x155 - x52
+    del x52
+    x157 = c1*c2
+    x158 = -x106 + c2*x67 + x157*x31
+    x159 = c4*x33
+    x160 = -c6*x159 + s2*s4*s6
+    x161 = c4*x63
+    x162 = x28*x54
+    x163 = x21*x54
+    del x54
+    x164 = x161*x62 + x162*x31 + x163*x45
+    x165 = -x98
+    x166 = c6*x165
+    x167 = -c1*x63 - x22*x34
+    x168 = -s1*x63 - x27*x34
+    del x63
+    x255 = -x151 + s2*s5
+    del x151
+    x169 = 0.263*x255
+    del x255
+    x170 = x167*x31 + x168*x45 + x169*x62
+    x171 = s1*s2
+    x172 = qd1*(x126*x66 + x137) + qd2*(c2*x154 + x132*x66 + x134*x171 + x158) + qd4*(c2*x160 + x138*x171 + x139*x66) + qd5*(c2*x166 + x144*x66 + x146*x171) + qd6*x87
+    x173 = x126*x29
+    x174 = x31*x43
+    x175 = x127*x31
+    x176 = x32*x70
+    x177 = x138*x43
+    x178 = x139*x29
+    x180 = x145*x77
+    del x77
+    x181 = x143*x79
+    del x79
+    x183 = x182*x69 + x182*x71 - x107*x182
+    x184 = -x50
+    del x50
+    x185 = -x35 - 0.263*x94
+    del x35, x94
+    x186 = -x155
+    del x155
+    x187 = c6*x125 - s6*x124
+    del x124
+    x188 = c6*s2
+    x189 = -s6*x130 - x188*x28
+    del x130
+    x190 = -s6*x133 - x188*x21
+    del x133, x188
+    x191 = x135*x80 + x55*x78
+    x192 = s2*x108
+    del x108
+    x193 = c6*x32 - c5*x44
+    x194 = c6*x127 - c5*x30
+    x195 = x29*x78
+    x196 = x125*x80
+    x197 = x195*x70 + x196*x70
+    x198 = s6*x143
+    x199 = s6*x145
+    x200 = -x31
+    x201 = -x45
+    x202 = -c6*x153 - s6*x152
+    del x152, x153
+    x203 = -x111 + c2*x86 + x157*x80
+    x204 = s6*x159 + c6*s2*s4
+    del c6, x159
+    x205 = x161*x83 + x162*x80 + x163*x78
+    x206 = s6*x165
+    x207 = qd1*(x187*x66 + x192) + qd2*(c2*x202 + x171*x190 + x189*x66 + x203) + qd4*(c2*x204 + x171*x193 + x194*x66) + qd5*(-c2*x206 - x171*x199 - x198*x66) + qd6*(c2*x61 + x171*x201 + x200*x66)
+    x208 = x187*x29
+    x209 = x43*x80
+    x210 = x193*x43
+    x211 = x194*x29
+    x212 = x127*x80
+    x213 = x145*x44
+    del x145, x44
+    x214 = x143*x30
+    del x30
+    x215 = x112*x182
+    del x112
+    x216 = x201*x43
+    x217 = x200*x29
+    x218 = -x95 + s5*x32
+    x219 = c1*x20
+    x220 = x22*x24
     del x22
-    x253 = 2.0*s5
-    x265 = s5*x133*x30 + s5*x135*x44
-    x266 = s5*x190*x30 + s5*x191*x44
-    x267 = c5*x30*x81 + c5*x44*x79 + c4*s2*s5*s6*x166
-    x268 = s5*x222*x30 + s5*x225*x44
-    x269 = -x96 + s5*x33
-    del x96
-    x270 = x49 + x93
-    del x49, x93
-    x271 = x269*x94 + x270*x97
-    del x269, x270
-    x272 = -x221 + x220
-    del x220, x221
-    x273 = -x224 + x223
-    del x223, x224
-    x274 = x234 + x34
-    del x234, x34
-    x275 = x272*x94 + x273*x97 - x274*x99
-    del x272, x273, x274
-    x276 = -x26 + c5*x24
-    del c5, x24, x26
-    x277 = -x42 + x41
-    del x41, x42
-    x278 = x58 + x59
-    del x58, x59
-    x279 = x276*x94 + x277*x97 - x278*x99
-    del x276, x277, x278
-    x280 = qd1*x271 + qd2*x275 + qd5*x279
-    del x271, x275, x279
+    x221 = -x220 + x219
+    x222 = s1*x20
+    del x20
+    x223 = x24*x27
+    del x27
+    x224 = -x223 + x222
+    x225 = x135*x93 + x55*x96
+    del x135
+    x226 = s2*x115
+    x227 = s5*x43
+    x228 = s5*x29
+    x229 = x125*x93
+    del x125
+    x230 = x29*x96
+    x231 = x229*x70 + x230*x70
+    x232 = x147*x93 + x73*x96
+    x233 = -x33 - s4*x57
+    x234 = -x117 + c2*x100 + x157*x93
+    del x157
+    x235 = c4*x24
+    del x24
+    x236 = x161*x98 + x162*x93 + x163*x96
+    del x161, x162, x163
+    x237 = x167*x93 + x168*x96 + x169*x98
+    x238 = qd1*(x218*x66 + x226) + qd2*(c2*x233 + x171*x224 + x221*x66 + x234) + qd4*(x25*x29 + x41*x43 - x57*x60) + qd5*(c2*x59 + x171*x42 + x26*x66)
+    del c2, x171, x66
+    x239 = x218*x29
+    x240 = x43*x93
+    x241 = x43*x43
+    x243 = x29*x29
+    x244 = x16*x9
+    del x16, x9
+    x245 = x127*x93
+    del x127
+    x246 = x26*x29
+    x247 = x42*x43
+    x248 = x102*x182 + x103*x182 - c4*x34*x98
+    del x34
+    x249 = s2*x28
+    del x28
+    x250 = s2*x21
+    del x21
+    x256 = s5*x132*x29 + s5*x134*x43
+    x257 = s5*x189*x29 + s5*x190*x43
+    x258 = c5*x29*x80 + c5*x43*x78 + c4*s2*s5*s6*x165
+    x259 = s5*x221*x29 + s5*x224*x43
+    x260 = -x95 + s5*x32
+    del x95
+    x261 = x48 + x92
+    del x48, x92
+    x262 = x260*x93 + x261*x96
+    del x260, x261
+    x263 = -x220 + x219
+    del x219, x220
+    x264 = -x223 + x222
+    del x222, x223
+    x265 = x263*x93 + x264*x96
+    del x263, x264
+    x266 = -x25 + c5*x23
+    del c5, x23, x25
+    x267 = -x41 + x40
+    del x40, x41
+    x268 = x266*x93 + x267*x96
+    del x266, x267
     Vx = np.empty(shape + (6,))
     J = np.empty(shape + (6, 6))
     M = np.empty(shape + (6, 6))
     V = np.empty(shape + (6,))
     Jdqd = np.empty(shape + (6,))
-    J[..., 0, 0] = x32*x39 + x46*x52
-    J[..., 0, 1] = x32*x56 + x46*x57 + x63*x65
-    J[..., 0, 2] = x69
-    J[..., 0, 3] = x70*x71 + x71*x72 - x63*x73
-    J[..., 0, 4] = x32*x74 + x46*x76 + x63*x77
+    J[..., 0, 0] = x31*x38 + x45*x51
+    J[..., 0, 1] = x31*x55 + x45*x56 + x62*x64
+    J[..., 0, 2] = x68
+    J[..., 0, 3] = x69*x70 + x70*x71 - x62*x72
+    J[..., 0, 4] = x31*x73 + x45*x75 + x62*x76
     J[..., 0, 5] = 0.0
-    J[..., 1, 0] = x82
-    J[..., 1, 1] = x85
-    J[..., 1, 2] = x88
-    J[..., 1, 3] = x91
-    J[..., 1, 4] = x92
+    J[..., 1, 0] = x81
+    J[..., 1, 1] = x84
+    J[..., 1, 2] = x87
+    J[..., 1, 3] = x90
+    J[..., 1, 4] = x91
     J[..., 1, 5] = 0.0
-    J[..., 2, 0] = x39*x94 + x52*x97
-    J[..., 2, 1] = x56*x94 + x57*x97 + x65*x99
-    J[..., 2, 2] = x102
-    J[..., 2, 3] = x103*x71 + x104*x71 - x73*x99
-    J[..., 2, 4] = x74*x94 + x76*x97 + x77*x99
+    J[..., 2, 0] = x38*x93 + x51*x96
+    J[..., 2, 1] = x55*x93 + x56*x96 + x64*x98
+    J[..., 2, 2] = x101
+    J[..., 2, 3] = x102*x70 + x103*x70 - x72*x98
+    J[..., 2, 4] = x73*x93 + x75*x96 + x76*x98
     J[..., 2, 5] = 0.0
-    J[..., 3, 0] = x63
-    J[..., 3, 1] = -x106 + x105
+    J[..., 3, 0] = x62
+    J[..., 3, 1] = -x105 + x104
     J[..., 3, 2] = 0.0
-    J[..., 3, 3] = x69
-    J[..., 3, 4] = -x108 + x70 + x72
-    J[..., 3, 5] = x32*x94 + x46*x97 + x63*x99
-    J[..., 4, 0] = x84
-    J[..., 4, 1] = x111
+    J[..., 3, 3] = x68
+    J[..., 3, 4] = -x107 + x69 + x71
+    J[..., 3, 5] = x31*x93 + x45*x96 + x62*x98
+    J[..., 4, 0] = x83
+    J[..., 4, 1] = x110
     J[..., 4, 2] = 0.0
-    J[..., 4, 3] = x88
-    J[..., 4, 4] = x114
-    J[..., 4, 5] = x115
-    J[..., 5, 0] = x99
-    J[..., 5, 1] = -x117 + x116
+    J[..., 4, 3] = x87
+    J[..., 4, 4] = x113
+    J[..., 4, 5] = x114
+    J[..., 5, 0] = x98
+    J[..., 5, 1] = -x116 + x115
     J[..., 5, 2] = 0.0
-    J[..., 5, 3] = x102
-    J[..., 5, 4] = -c4*x118 + x103 + x104
-    J[..., 5, 5] = x94*x94 + x97*x97 + x99*x99
-    M[..., 0, 0] = t117
-    M[..., 0, 1] = t118
-    M[..., 0, 2] = t119
-    M[..., 0, 3] = t121
-    M[..., 0, 4] = t129
-    M[..., 0, 5] = t132
-    M[..., 1, 0] = t118
-    M[..., 1, 1] = t113
-    M[..., 1, 2] = x119
-    M[..., 1, 3] = x120
-    M[..., 1, 4] = t127
-    M[..., 1, 5] = x121
-    M[..., 2, 0] = t119
-    M[..., 2, 1] = x119
+    J[..., 5, 3] = x101
+    J[..., 5, 4] = -c4*x117 + x102 + x103
+    J[..., 5, 5] = x93*x93 + x96*x96 + x98*x98
+    M[..., 0, 0] = t115
+    M[..., 0, 1] = t116
+    M[..., 0, 2] = t117
+    M[..., 0, 3] = t119
+    M[..., 0, 4] = t125
+    M[..., 0, 5] = t128
+    M[..., 1, 0] = t116
+    M[..., 1, 1] = t106
+    M[..., 1, 2] = x118
+    M[..., 1, 3] = x119
+    M[..., 1, 4] = t123
+    M[..., 1, 5] = x120
+    M[..., 2, 0] = t117
+    M[..., 2, 1] = x118
     M[..., 2, 2] = 6.47
     M[..., 2, 3] = 0.0
-    M[..., 2, 4] = x122
+    M[..., 2, 4] = x121
     M[..., 2, 5] = 0.0
-    M[..., 3, 0] = t121
-    M[..., 3, 1] = x120
+    M[..., 3, 0] = t119
+    M[..., 3, 1] = x119
     M[..., 3, 2] = 0.0
-    M[..., 3, 3] = t93
+    M[..., 3, 3] = t84
     M[..., 3, 4] = 0.0
-    M[..., 3, 5] = x123
-    M[..., 4, 0] = t129
-    M[..., 4, 1] = t127
-    M[..., 4, 2] = x122
+    M[..., 3, 5] = x122
+    M[..., 4, 0] = t125
+    M[..., 4, 1] = t123
+    M[..., 4, 2] = x121
     M[..., 4, 3] = 0.0
-    M[..., 4, 4] = t86
+    M[..., 4, 4] = 0.0169247926278304
     M[..., 4, 5] = 0.0
-    M[..., 5, 0] = t132
-    M[..., 5, 1] = x121
+    M[..., 5, 0] = t128
+    M[..., 5, 1] = x120
     M[..., 5, 2] = 0.0
-    M[..., 5, 3] = x123
+    M[..., 5, 3] = x122
     M[..., 5, 4] = 0.0
     M[..., 5, 5] = 0.0003
-    V[..., 0] = t85
-    V[..., 1] = t81
-    V[..., 2] = t78
-    V[..., 3] = t67
-    V[..., 4] = t59
-    V[..., 5] = -0.0003*t26
-    Jdqd[..., 0] = qd1*(qd1*(x127*x39 + x130*x32 + x32*x52 + x39*x46) + qd2*(x133*x39 + x135*x52 + x137) + qd3*(-s2*x106 + x138) + qd4*(x139*x52 + x140*x39 + x143) + qd5*(x145*x39 + x147*x52 + x149) + qd6*x82) + qd2*(qd1*(x127*x56 + x32*x57 + x137) + qd2*(x133*x56 + x135*x57 + x150*x32 + x151*x46 + x155*x65 + x157*x63) + qd3*x159 + qd4*(-x165 + x139*x57 + x140*x56 + x161*x65) + qd5*(x145*x56 + x147*x57 + x167*x65 + x171) + qd6*x85) + qd3*x173 + qd4*(qd1*(x174*x71 + x175*x71 + x143) + qd2*(-x165 + 0.263*x265 - x155*x73) + qd4*(x176*x71 + x177*x46 + x178*x71 + x179*x71 + x180*x63 - x161*x73) + qd5*(x181*x71 + x182*x71 - x167*x73 + x184) + qd6*x91) + qd5*(qd1*(x127*x74 + x32*x76 + x149) + qd2*(x133*x74 + x135*x76 + x155*x77 + x171) + qd4*(x139*x76 + x140*x74 + x161*x77 + x184) + qd5*(x145*x74 + x147*x76 + x167*x77 + x185*x32 + x186*x46 + x187*x63) + qd6*x92)
-    Jdqd[..., 1] = qd1*(qd1*(x130*x81 + x188*x39 + x39*x79 + x52*x81) + qd2*(x190*x39 + x191*x52 + x192) + qd3*(-s2*x110 + x193) + qd4*(x194*x52 + x195*x39 + x198) + qd5*(x148*x81 + x74*x79 - x199*x39 - x200*x52) + qd6*(x201*x39 + x202*x52)) + qd2*(qd1*(x188*x56 + x57*x81 + x192) + qd2*(x150*x81 + x151*x79 + x157*x84 + x190*x56 + x191*x57 + x203*x65) + qd3*x204 + qd4*(-x206 + x194*x57 + x195*x56 + x205*x65) + qd5*(x168*x81 + x169*x79 + x170*x84 - x199*x56 - x200*x57 - x207*x65) + qd6*(x201*x56 + x202*x57 + x62*x65)) + qd3*x208 + qd4*(qd1*(x209*x71 + x210*x71 + x198) + qd2*(-x206 + 0.263*x266 - x203*x73) + qd4*(x177*x79 + x180*x84 + x211*x71 + x212*x71 + x213*x71 - x205*x73) + qd5*(-x216 + 0.263*x267 - x214*x71 - x215*x71) + qd6*(x217*x71 + x218*x71 - x62*x73)) + qd5*(qd1*(x148*x81 + x188*x74 + x74*x79 + x76*x81) + qd2*(x168*x81 + x169*x79 + x170*x84 + x190*x74 + x191*x76 + x203*x77) + qd4*(-x216 + x183*x89 + x183*x90 + x194*x76 + x195*x74 + x205*x77) + qd5*(x185*x81 + x186*x79 + x187*x84 - x199*x74 - x200*x76 - x207*x77) + qd6*(x201*x74 + x202*x76 + x62*x77))
-    Jdqd[..., 2] = qd1*(qd1*(x130*x94 + x219*x39 + x39*x97 + x52*x94) + qd2*(x222*x39 + x225*x52 + x226) + qd3*(-s2*x117 + x227) + qd4*(x228*x52 + x229*x39 + x232) + qd5*(x27*x39 + x43*x52 + x233)) + qd2*(qd1*(x219*x56 + x57*x94 + x226) + qd2*(x150*x94 + x151*x97 + x157*x99 + x222*x56 + x225*x57 + x235*x65) + qd3*x236 + qd4*(-x238 - x237*x65 + s5*x30*x56 + s5*x44*x57) + qd5*(x27*x56 + x43*x57 + x60*x65 + x239)) + qd3*x240 + qd4*(qd1*(x241*x71 + x242*x71 + x232) + qd2*(-x238 + 0.263*x268 - x235*x73) + qd4*(x177*x97 + x180*x99 + x243*x244 + x244*x245 + x244*x246 + x247*x71) + qd5*(x248*x71 + x249*x71 - x60*x73 + x250)) + qd5*(qd1*(x219*x74 + x76*x94 + x233) + qd2*(x222*x74 + x225*x76 + x235*x77 + x239) + qd4*(x228*x76 + x229*x74 - x237*x77 + x250) + qd5*(x185*x94 + x186*x97 + x187*x99 + x27*x74 + x43*x76 + x60*x77))
-    Jdqd[..., 3] = qd1*(qd2*x155 + qd4*x161 + qd5*x167 + qd6*x84) + qd2*(qd1*(-x68 - s1*x127) + qd2*(c1*x135 - s1*x133) + qd4*(c1*x139 - s1*x140) + qd5*(c1*x147 - s1*x145) + qd6*x111) + qd4*x173 + qd5*(qd1*(x141 + x142 + x174 + x175) + qd2*(x133*x30 + x135*x44 - c4*x66 - x155*x61 - x251*x32 - x252*x46) + qd4*(s4*x107 + x33*x46 - x161*x61 + x176 + x178 + x179) + qd5*(-x166*x83 + x181 + x182) + qd6*x114) + qd6*(qd1*(x127*x94 + x219*x32 + x32*x97 + x46*x94) + qd2*(x133*x94 + x135*x97 + x155*x99 + x222*x32 + x225*x46 + x235*x63) + qd4*(s5*x70 + s5*x72 + x139*x97 + x140*x94 + x161*x99 - x237*x63) + qd5*(x145*x94 + x147*x97 + x167*x99 + x27*x32 + x43*x46 + x60*x63) + qd6*x115)
-    Jdqd[..., 4] = qd1*(qd2*x203 + qd4*x205 + qd6*x62 - qd5*x207) + qd2*(qd1*(-x87 - s1*x188) + qd2*(c1*x191 - s1*x190) + qd4*(c1*x194 - s1*x195) + qd5*(-c1*x200 + s1*s6*x144) + qd6*(c1*x202 - s1*x201)) + qd4*x208 + qd5*(qd1*(x196 + x197 + x209 + x210) + qd2*(x190*x30 + x191*x44 - c4*x86 - x203*x61 - x251*x81 - x252*x79) + qd4*(s4*x112 + x33*x79 - x205*x61 + x211 + x212 + x213) + qd5*(-x214 - x215 + c4*s2*s6*x166) + qd6*(-x61*x62 + x217 + x218)) + qd6*(qd1*(x188*x94 + x219*x81 + x79*x94 + x81*x97) + qd2*(x190*x94 + x191*x97 + x203*x99 + x222*x81 + x225*x79 + x235*x84) + qd4*(s5*x89 + s5*x90 + x194*x97 + x195*x94 + x205*x99 - x237*x84) + qd5*(x27*x81 + x43*x79 + x60*x84 - x199*x94 - x200*x97 - x207*x99) + qd6*(x201*x94 + x202*x97 + x62*x99))
-    Jdqd[..., 5] = qd1*(qd2*x235 + qd5*x60 - qd4*x237) + qd2*(qd1*(-x101 - s1*x219) + qd2*(c1*x225 - s1*x222) + qd4*(c1*x228 - s1*x229) + qd5*(c1*x43 - s1*x27)) + qd4*x240 + qd5*(qd1*(x230 + x231 + x241 + x242) + qd2*(x222*x30 + x225*x44 - c4*x100 - x235*x61 - x251*x94 - x252*x97) + qd4*(s4*x118 + s5*x243 + s5*x245 + s5*x246 + x33*x97 + x247) + qd5*(-x60*x61 + x248 + x249)) + qd6*(2.0*x280 + qd4*(x103*x253 + x104*x253 - 2.0*x237*x99))
+    V[..., 0] = t78
+    V[..., 1] = t76
+    V[..., 2] = t73
+    V[..., 3] = t69
+    V[..., 4] = t66
+    V[..., 5] = x1
+    Jdqd[..., 0] = qd1*(qd1*(x126*x38 + x129*x31 + x31*x51 + x38*x45) + qd2*(x132*x38 + x134*x51 + x136) + qd3*(-s2*x105 + x137) + qd4*(x138*x51 + x139*x38 + x142) + qd5*(x144*x38 + x146*x51 + x148) + qd6*x81) + qd2*(qd1*(x126*x55 + x31*x56 + x136) + qd2*(x132*x55 + x134*x56 + x149*x31 + x150*x45 + x154*x64 + x156*x62) + qd3*x158 + qd4*(-x164 + x138*x56 + x139*x55 + x160*x64) + qd5*(x144*x55 + x146*x56 + x166*x64 + x170) + qd6*x84) + qd3*x172 + qd4*(qd1*(x173*x70 + x174*x70 + x142) + qd2*(-x164 + 0.263*x256 - x154*x72) + qd4*(x175*x70 + x176*x45 + x177*x70 + x178*x70 + x179*x62 - x160*x72) + qd5*(x180*x70 + x181*x70 - x166*x72 + x183) + qd6*x90) + qd5*(qd1*(x126*x73 + x31*x75 + x148) + qd2*(x132*x73 + x134*x75 + x154*x76 + x170) + qd4*(x138*x75 + x139*x73 + x160*x76 + x183) + qd5*(x144*x73 + x146*x75 + x166*x76 + x184*x31 + x185*x45 + x186*x62) + qd6*x91)
+    Jdqd[..., 1] = qd1*(qd1*(x129*x80 + x187*x38 + x38*x78 + x51*x80) + qd2*(x189*x38 + x190*x51 + x191) + qd3*(-s2*x109 + x192) + qd4*(x193*x51 + x194*x38 + x197) + qd5*(x147*x80 + x73*x78 - x198*x38 - x199*x51) + qd6*(x200*x38 + x201*x51)) + qd2*(qd1*(x187*x55 + x56*x80 + x191) + qd2*(x149*x80 + x150*x78 + x156*x83 + x189*x55 + x190*x56 + x202*x64) + qd3*x203 + qd4*(-x205 + x193*x56 + x194*x55 + x204*x64) + qd5*(x167*x80 + x168*x78 + x169*x83 - x198*x55 - x199*x56 - x206*x64) + qd6*(x200*x55 + x201*x56 + x61*x64)) + qd3*x207 + qd4*(qd1*(x208*x70 + x209*x70 + x197) + qd2*(-x205 + 0.263*x257 - x202*x72) + qd4*(x176*x78 + x179*x83 + x210*x70 + x211*x70 + x212*x70 - x204*x72) + qd5*(-x215 + 0.263*x258 - x213*x70 - x214*x70) + qd6*(x216*x70 + x217*x70 - x61*x72)) + qd5*(qd1*(x147*x80 + x187*x73 + x73*x78 + x75*x80) + qd2*(x167*x80 + x168*x78 + x169*x83 + x189*x73 + x190*x75 + x202*x76) + qd4*(-x215 + x182*x88 + x182*x89 + x193*x75 + x194*x73 + x204*x76) + qd5*(x184*x80 + x185*x78 + x186*x83 - x198*x73 - x199*x75 - x206*x76) + qd6*(x200*x73 + x201*x75 + x61*x76))
+    Jdqd[..., 2] = qd1*(qd1*(x129*x93 + x218*x38 + x38*x96 + x51*x93) + qd2*(x221*x38 + x224*x51 + x225) + qd3*(-s2*x116 + x226) + qd4*(x227*x51 + x228*x38 + x231) + qd5*(x26*x38 + x42*x51 + x232)) + qd2*(qd1*(x218*x55 + x56*x93 + x225) + qd2*(x149*x93 + x150*x96 + x156*x98 + x221*x55 + x224*x56 + x233*x64) + qd3*x234 + qd4*(-x236 - x235*x64 + s5*x29*x55 + s5*x43*x56) + qd5*(x26*x55 + x42*x56 + x59*x64 + x237)) + qd3*x238 + qd4*(qd1*(x239*x70 + x240*x70 + x231) + qd2*(-x236 + 0.263*x259 - x233*x72) + qd4*(x176*x96 + x179*x98 + x241*x242 + x242*x243 + x242*x244 + x245*x70) + qd5*(x246*x70 + x247*x70 - x59*x72 + x248)) + qd5*(qd1*(x218*x73 + x75*x93 + x232) + qd2*(x221*x73 + x224*x75 + x233*x76 + x237) + qd4*(x227*x75 + x228*x73 - x235*x76 + x248) + qd5*(x184*x93 + x185*x96 + x186*x98 + x26*x73 + x42*x75 + x59*x76))
+    Jdqd[..., 3] = qd1*(qd2*x154 + qd4*x160 + qd5*x166 + qd6*x83) + qd2*(qd1*(-x67 - s1*x126) + qd2*(c1*x134 - s1*x132) + qd4*(c1*x138 - s1*x139) + qd5*(c1*x146 - s1*x144) + qd6*x110) + qd4*x172 + qd5*(qd1*(x140 + x141 + x173 + x174) + qd2*(x132*x29 + x134*x43 - c4*x65 - x154*x60 - x249*x31 - x250*x45) + qd4*(s4*x106 + x32*x45 - x160*x60 + x175 + x177 + x178) + qd5*(-x165*x82 + x180 + x181) + qd6*x113) + qd6*(qd1*(x126*x93 + x218*x31 + x31*x96 + x45*x93) + qd2*(x132*x93 + x134*x96 + x154*x98 + x221*x31 + x224*x45 + x233*x62) + qd4*(s5*x69 + s5*x71 + x138*x96 + x139*x93 + x160*x98 - x235*x62) + qd5*(x144*x93 + x146*x96 + x166*x98 + x26*x31 + x42*x45 + x59*x62) + qd6*x114)
+    Jdqd[..., 4] = qd1*(qd2*x202 + qd4*x204 + qd6*x61 - qd5*x206) + qd2*(qd1*(-x86 - s1*x187) + qd2*(c1*x190 - s1*x189) + qd4*(c1*x193 - s1*x194) + qd5*(-c1*x199 + s1*s6*x143) + qd6*(c1*x201 - s1*x200)) + qd4*x207 + qd5*(qd1*(x195 + x196 + x208 + x209) + qd2*(x189*x29 + x190*x43 - c4*x85 - x202*x60 - x249*x80 - x250*x78) + qd4*(s4*x111 + x32*x78 - x204*x60 + x210 + x211 + x212) + qd5*(-x213 - x214 + c4*s2*s6*x165) + qd6*(-x60*x61 + x216 + x217)) + qd6*(qd1*(x187*x93 + x218*x80 + x78*x93 + x80*x96) + qd2*(x189*x93 + x190*x96 + x202*x98 + x221*x80 + x224*x78 + x233*x83) + qd4*(s5*x88 + s5*x89 + x193*x96 + x194*x93 + x204*x98 - x235*x83) + qd5*(x26*x80 + x42*x78 + x59*x83 - x198*x93 - x199*x96 - x206*x98) + qd6*(x200*x93 + x201*x96 + x61*x98))
+    Jdqd[..., 5] = qd1*(qd2*x233 + qd5*x59 - qd4*x235) + qd2*(qd1*(-x100 - s1*x218) + qd2*(c1*x224 - s1*x221) + qd4*(c1*x227 - s1*x228) + qd5*(c1*x42 - s1*x26)) + qd4*x238 + qd5*(qd1*(x229 + x230 + x239 + x240) + qd2*(x221*x29 + x224*x43 - c4*x99 - x233*x60 - x249*x93 - x250*x96) + qd4*(s4*x117 + s5*x241 + s5*x243 + s5*x244 + x32*x96 + x245) + qd5*(-x59*x60 + x246 + x247)) + qd6*(qd2*(2.0*x265 + (-2.0*x33 - x10*x57)*x98) + qd4*(x102*x7 + x103*x7 - 2.0*x235*x98) + qd5*(2.0*x268 + (-2.0*x57 - x10*x33)*x98) + 2.0*qd1*x262)
     Jinv, singular = _solve_cartesian(J)
     out = (np.swapaxes(Jinv, -1, -2) @ (V - (M @ (Jinv @ Jdqd[..., None]))[..., 0])[..., None])[..., 0]
     out[singular] = np.nan
@@ -6637,7 +5347,7 @@ def cartesian_velocity_terms(q, qd, params=None):
 def cartesian_gravity_terms(q, params=None):
     """Cartesian gravity terms Gx = J^-T G (numeric solve).
 
-    (6.99); 666 mul, 512 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1.
+    (6.99); 665 mul, 511 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -6653,38 +5363,39 @@ def cartesian_gravity_terms(q, params=None):
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
+    x0 = 9.81*s2
     c4 = np.cos(q4)
     s4 = np.sin(q4)
     del q4
     c5 = np.cos(q5)
     s5 = np.sin(q5)
     del q5
+    x41 = 0.263*s5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    t0 = -0.09936 + 0.029187648*c5
-    t1 = -0.05832*c4 + 0.029187648*s4*s5
-    t2 = -0.69595365 + t0
-    del t0
-    t3 = -t2 - 6.47*q3
-    del t2
-    x59 = s2*t3 - c2*t1
-    del t1, t3
-    t4 = 9.81*x59
+    t0 = -0.05832*c4 + 0.029187648*s4*s5
+    t1 = -0.79531365 + 0.029187648*c5
+    t2 = -t1 - 6.47*q3
+    del t1
+    x59 = s2*t2 - c2*t0
+    del t0, t2
+    t3 = 9.81*x59
     del x59
-    x0 = 9.81*s2
-    t5 = s4*x0
-    t6 = c4*x0
+    t4 = s4*x0
+    t5 = c4*x0
     del x0
-    t7 = -0.05832*t5 - 0.029187648*s5*t6
-    del t6
-    x1 = c2*s5
-    t8 = 9.81*x1 + c5*t5
+    t6 = -0.05832*t4 - 0.029187648*s5*t5
     del t5
+    x1 = c2*s5
+    x35 = 0.263*x1
+    t7 = 9.81*x1 + c5*t4
+    del t4
     x2 = c4*s1
     x3 = c1*s4
     x4 = c2*x3 + x2
     x5 = s2*s5
+    x28 = 0.263*x5
     x6 = c1*x5
     x7 = -x6 + c5*x4
     x8 = s1*s4
@@ -6696,7 +5407,7 @@ def cartesian_gravity_terms(q, params=None):
     x13 = q3*s2
     x14 = c5*s2
     x15 = 0.263*x14
-    x16 = -0.154*c1 - s1*x13 - s1*x15 + 0.263*s5*x12
+    x16 = -0.154*c1 + x12*x41 - s1*x13 - s1*x15
     x17 = -x12
     del x12
     x18 = c5*x17
@@ -6711,17 +5422,15 @@ def cartesian_gravity_terms(q, params=None):
     del q3
     x26 = c2*c5
     x27 = 0.263*x26
-    x28 = 0.263*x5
     x29 = c1*x25 + c1*x27 - x28*x3
     del x3
     x30 = s1*x25 + s1*x27 - x28*x8
     del x25, x27, x8
     x31 = s4*x14
     x32 = -x1 - x31
+    del x1
     x33 = c4*s2
     x34 = c6*x32 - s6*x33
-    x35 = 0.263*x1
-    del x1
     x36 = -x13 - x15 - s4*x35
     del x13, x15
     x37 = c1*s2
@@ -6729,7 +5438,6 @@ def cartesian_gravity_terms(q, params=None):
     del s2
     x39 = c2*x34 + x11*x37 + x22*x38
     x40 = x10*x11
-    x41 = 0.263*s5
     x42 = x21*x22
     x43 = c4*x28
     del c4, x28
@@ -6804,10 +5512,10 @@ def cartesian_gravity_terms(q, params=None):
     J[..., 5, 4] = -x33*x55 + x57 + x58
     J[..., 5, 5] = x53*x53 + x54*x54 + x55*x55
     G[..., 0] = 0.0
-    G[..., 1] = t4
+    G[..., 1] = t3
     G[..., 2] = 63.4707*c2
-    G[..., 3] = t7
-    G[..., 4] = -0.029187648*t8
+    G[..., 3] = t6
+    G[..., 4] = -0.029187648*t7
     G[..., 5] = 0.0
     Jinv, singular = _solve_cartesian(J)
     out = (np.swapaxes(Jinv, -1, -2) @ G[..., None])[..., 0]
@@ -6819,7 +5527,7 @@ def cartesian_gravity_terms(q, params=None):
 def cartesian_coriolis_coefficients(q, params=None):
     """Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2] (numeric solve).
 
-    (6.105)-(6.106); 3158 mul, 2810 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1.
+    (6.105)-(6.106); 2720 mul, 2517 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -6829,1930 +5537,1476 @@ def cartesian_coriolis_coefficients(q, params=None):
     q4 = q[..., 3]
     q5 = q[..., 4]
     q6 = q[..., 5]
+    x17 = 6.47*q3
+    x18 = 2.0*q3
     c1 = np.cos(q1)
     s1 = np.sin(q1)
     del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
+    x106 = 2.0*s2
     c4 = np.cos(q4)
+    x6 = 0.05832*c4
+    x25 = 0.0169247926278304*c4
     s4 = np.sin(q4)
     del q4
+    x3 = 0.05832*s4
+    x114 = 0.11664*s4
     c5 = np.cos(q5)
+    x14 = 0.029187648*c5
+    x205 = 0.0003*c5
+    x252 = 0.526*c5
     s5 = np.sin(q5)
     del q5
+    x51 = 0.029187648*s5
+    x159 = 0.263*s5
+    x222 = 0.526*s5
+    x308 = 2.0*s5
     c6 = np.cos(q6)
+    x46 = 0.0003*c6
     s6 = np.sin(q6)
     del q6
-    x0 = c6*c6
-    x1 = s6*s6
-    x388 = x0 + x1
-    t0 = 0.0031302089524848 + 0.0137945836753456*x388
-    del x388
-    t1 = c5*t0
-    t2 = -s5*t0
-    x2 = 0.029187648*c5
-    t3 = -0.09936 + x2
-    x3 = s5*s5
-    x4 = 0.0007*x3
-    t4 = 0.0142904 + c5*t1 + x4
-    x5 = c5*s5
-    x6 = 0.0007*x5
-    t5 = -s5*t1 + x6
+    x47 = 0.0003*s6
+    x0 = s5*s5
+    t0 = c5*c5 - x0
+    x2 = 0.0081123963139152*t0
+    del t0
+    x1 = c5*s5
+    t1 = 2.0*x1
+    x13 = 0.0081123963139152*t1
     del t1
-    t6 = 0.01014112 + t0
-    t7 = 0.00414928 + 0.0007*c5*c5 - s5*t2
-    del t2
-    x7 = c4*s5
-    t8 = 0.05832*s4 + 0.029187648*x7
-    t9 = -0.05832*c4 + 0.029187648*s4*s5
-    t10 = c4*t4
-    t11 = 0.00536544*s4 + c4*t5
-    t12 = -s4*t6
-    t13 = s4*t4
-    del t4
-    t14 = -0.00536544*c4 + s4*t5
-    del t5
-    t15 = c4*t6
-    del t6
-    t16 = -0.69595365 + t3
-    del t3
-    t17 = 2.62396505481137 + c4*t10 - s4*t12
-    t18 = c4*t12 + s4*t10
-    del t10, t12
-    t19 = 2.62396505481137 + c4*t15 + s4*t13
-    del t13, t15
-    t20 = 0.006 + t7
-    t21 = -t16 - 6.47*q3
-    t22 = -0.134125716 - t8
-    x8 = 2.0*q3
-    x9 = 6.47*q3*q3 + t16*x8
-    del t16
-    t23 = 0.1115907600184656 + t19 + x9
-    del t19
-    t24 = -t14 + q3*t9
-    del t14
-    t25 = 0.1035907600184656 + t20
-    del t20
-    t26 = -q3*t8 + t11
-    del t11
-    t27 = 0.018 + t17 + x9
-    del t17, x9
-    t28 = -c2*t21 - s2*t9
-    del t21
-    t29 = -c2*t24 - s2*t23
-    del t23
-    x10 = s2*t24
-    del t24
-    t30 = -x10 - c2*t25
-    del t25
-    t31 = 0.6406929025 + 0.308*t22 - c2*t30 - s2*t29
-    del t22, t29, t30
-    t32 = -0.154*t28 + s2*t18 - c2*t26
-    del t18, t28
-    t33 = -0.99638*s2 + s2*t8
-    t34 = c2*t8
-    del t8
-    t35 = -0.154*t34 + c2*t7 + x10
-    del t34, x10
-    t36 = c4*x2
-    t37 = s4*x2
+    t2 = 0.0084123963139152 + x2
+    t3 = 0.0084123963139152 - x2
     del x2
-    t38 = -s4*t0
-    t39 = c4*t0
-    t40 = q3*t36 + t39
-    del t36, t39
-    t41 = -t38 + q3*t37
-    del t38
-    x11 = s2*s5
-    t42 = -0.029187648*x11 + c2*t37
-    del t37
-    t43 = -0.154*t42 - s2*t40
-    del t40, t42
-    t44 = 0.0003*x7
-    x12 = s4*s5
-    t45 = 0.0003*x12
-    x13 = c2*c5
-    t46 = 0.0003*x13 - s2*t45
-    del t45
-    x14 = c2*s2
-    t47 = -0.008*x14
-    x15 = q3*s2
-    t48 = -c2*x15
-    x16 = s2*s2
-    x17 = q3*x16
-    t49 = -x17
-    t50 = 0.1637538*x14 + t48
-    x18 = 0.1637538*x16
-    t51 = t49 + x18
-    t52 = 2.504*x14
-    del x14
-    x19 = s2*s4
-    t53 = -x19
-    x20 = c4*s2
-    t54 = -x20
-    x21 = s4*t48
-    t55 = 0.154*c4 + x21
-    x22 = c4*t48
-    del t48
-    t56 = -0.154*s4 + x22
-    x23 = -t55
-    x24 = 0.092*t53
-    x25 = 0.054*t54
-    x26 = t53*x25
-    x27 = c2*x24 + x26
-    t57 = -x23 - x27
-    x28 = t53*t53
-    x29 = 0.054*x28
-    x30 = 0.092*t54
-    x31 = -x30
-    x32 = 0.054*c2
-    x33 = x31 + x32
-    x34 = c2*x33 + x29
-    t58 = t56 + x34
-    x35 = 0.092*x28 + t49
-    del x28
-    t59 = -t54*x33 + x35
-    del x33
-    x36 = 0.001*t53
-    t60 = c2*x36
-    t61 = -t54*x36
-    x37 = c2*s5
-    t62 = -x37 + c5*t53
-    x38 = s5*t53
-    t63 = -x13 - x38
-    x39 = -s5*t49
-    t64 = c5*t55 + x39
-    x40 = c5*t49
-    del t49
-    t65 = -x40 - s5*t55
-    del t55
-    x41 = -t64
-    x42 = 0.0143764*t63
-    x43 = t62*x42
-    t66 = -x41 - x43
-    x44 = 0.0143764*t54*t54
-    x45 = 0.0143764*t62*t62
-    x46 = x44 + x45
-    t67 = t65 + x46
-    x47 = -t56
-    x48 = t54*x42
-    t68 = -x47 - x48
-    x49 = 0.0026*t63
-    t69 = t54*x49
-    t70 = -t62*x49
-    x50 = c6*t62
-    x51 = s6*t54
-    t71 = x50 + x51
-    x52 = c6*t54
-    x53 = -s6*t62
-    t72 = x52 + x53
-    t73 = c6*t64 + s6*t56
-    t74 = c6*t56 - s6*t64
-    del t64
-    x54 = 0.0394716*t71
-    x55 = t63*x54
-    t75 = -x55 + t73
-    x56 = -t74
-    x57 = 0.0394716*t72
-    x58 = t63*x57
-    t76 = -x56 - x58
-    x389 = t71*t71 + t72*t72
-    x59 = 0.0394716*x389
-    del x389
-    t77 = -t65 - x59
-    x60 = 0.0127*t63
-    t78 = t72*x60
-    t79 = -t71*x60
-    x61 = -t78
-    del t78
-    t80 = -x61 - 0.020130516*t76
-    t81 = 0.020130516*t75 + t79
-    x62 = 0.51*t76
-    del t76
-    x63 = 0.51*t75
-    del t75
-    t82 = c6*x63 - s6*x62
-    t83 = c6*x62 + s6*x63
-    del x62, x63
-    x64 = -0.009057132*t68 + t69
-    t84 = c6*t80 - s6*t81 + x64
-    x65 = 0.009057132*t66 + t70
-    t85 = c6*t81 + s6*t80 + x65
-    del t80, t81
-    x66 = 0.63*t66
-    del t66
-    t86 = t82 + x66
-    del t82
-    t87 = -0.51*t77 + 0.63*t67
-    del t67, t77
-    x67 = 0.63*t68
-    del t68
-    t88 = t83 + x67
-    del t83
-    x68 = -s5*t87
-    t89 = c5*t86 + x68
-    x69 = c5*t87
-    del t87
-    t90 = -x69 - s5*t86
-    del t86
-    x70 = -0.05832*t59
-    x71 = 0.09936*t58 + x70
-    t91 = c5*t84 + x71
-    x72 = -0.09936*t57 + t60
-    t92 = t85 + x72
-    x73 = 0.05832*t57 + t61
-    t93 = -s5*t84 + x73
-    del t84
-    x74 = 1.08*t57
-    del t57
-    t94 = t89 + x74
-    del t89
-    x75 = 1.08*t58
-    del t58
-    t95 = t88 + x75
-    del t88
-    x76 = 1.08*t59
-    del t59
-    t96 = t90 + x76
-    del t90
-    t97 = c4*t94 - s4*t95
-    t98 = c4*t95 + s4*t94
-    del t94, t95
-    x77 = 0.69595365*t50 + t52
-    del t52
-    t99 = c4*t91 - s4*t92 + x77
-    t100 = -0.1071768621 + c4*t92 + s4*t91
-    del t91, t92
-    t101 = 0.6545 + t97
-    del t97
-    x78 = 4.25*t50
-    del t50
-    t102 = t98 + x78
-    del t98
-    x79 = 4.25*t51
-    del t51
-    t103 = t96 + x79
-    del t96
-    t104 = q3*t101 + t100
-    del t100, t101
-    t105 = -t99 + q3*t102 + t47
-    del t99
-    t106 = c2*t102 + s2*t103
-    del t102
-    t107 = -0.154*t106 + c2*t93 - s2*t104
-    del t104, t106
-    t108 = 0.1637538 - q3
-    x80 = 0.054*s4
-    x81 = c4*x80
-    t109 = x81
-    x82 = c4*c4
-    x83 = 0.054*x82
-    t110 = x83
-    x84 = s4*s4
-    x390 = x82 + x84
-    t111 = -q3 + 0.092*x390
-    del x390
-    t112 = 0.001*c4*s4
-    x85 = c4*c5
-    t113 = -x85
-    t114 = x7
-    x86 = q3*s5
-    t115 = x86
-    x87 = q3*c5
-    t116 = x87
-    x88 = 0.0143764*t114
-    x89 = t113*x88
-    t117 = -x89 + t115
-    x90 = 0.0143764*x84
-    del x84
-    x91 = 0.0143764*t113*t113
-    x92 = x90 + x91
-    t118 = t116 + x92
-    x93 = -s4*x88
-    t119 = x93
-    x94 = 0.0026*t114
-    t120 = s4*x94
-    t121 = -t113*x94
-    x95 = c6*t113
-    x96 = s4*s6
-    t122 = x95 + x96
-    x97 = c6*s4
-    x98 = -s6*t113
-    t123 = x97 + x98
-    t124 = c6*t115
-    t125 = -s6*t115
-    x99 = 0.0394716*t122
-    x100 = t114*x99
-    t126 = -x100 + t124
-    x101 = -t125
-    x102 = 0.0394716*t123
-    x103 = t114*x102
-    t127 = -x101 - x103
-    x391 = t122*t122 + t123*t123
-    x104 = 0.0394716*x391
-    del x391
-    t128 = -t116 - x104
-    x105 = 0.0127*t114
-    t129 = t123*x105
-    t130 = -t122*x105
-    t131 = -0.020130516*t127 + t129
-    t132 = 0.020130516*t126 + t130
-    x106 = 0.51*t127
-    del t127
-    x107 = 0.51*t126
-    del t126
-    t133 = c6*x107 - s6*x106
-    t134 = c6*x106 + s6*x107
-    del x106, x107
-    x108 = -0.009057132*t119 + t120
-    t135 = c6*t131 - s6*t132 + x108
-    x109 = 0.009057132*t117 + t121
-    t136 = c6*t132 + s6*t131 + x109
-    del t131, t132
-    x110 = 0.63*t117
-    del t117
-    t137 = t133 + x110
-    del t133
-    t138 = -0.51*t128 + 0.63*t118
-    del t118, t128
-    x111 = 0.63*t119
-    del t119
-    t139 = t134 + x111
-    del t134
-    x112 = -s5*t138
-    t140 = c5*t137 + x112
-    x113 = c5*t138
-    del t138
-    t141 = -x113 - s5*t137
-    del t137
-    x114 = -0.05832*t111
-    x115 = 0.09936*t110 + x114
-    t142 = c5*t135 + x115
-    x116 = 0.09936*t109
-    t143 = -x116 + t136
-    x117 = 0.05832*t109 + t112
-    t144 = -s5*t135 + x117
-    del t135
-    x118 = 1.08*t109
-    t145 = t140 + x118
-    del t140
-    x119 = 1.08*t110
-    del t110
-    t146 = t139 + x119
-    del t139
-    x120 = 1.08*t111
-    del t111
-    t147 = t141 + x120
-    del t141
-    t148 = c4*t145 - s4*t146
-    t149 = c4*t146 + s4*t145
-    del t145, t146
-    t150 = c4*t142 - s4*t143
-    t151 = c4*t143 + s4*t142
-    del t142, t143
-    x121 = 4.25*t108
-    del t108
-    t152 = t147 + x121
-    del t147
-    t153 = q3*t148 + t151
-    del t148, t151
-    t154 = -t150 + q3*t149
-    del t150
-    t155 = c2*t149 + s2*t152
-    del t149
-    t156 = -0.154*t155 + c2*t144 - s2*t153
-    del t153, t155
-    t157 = -0.0143764*x5
-    x122 = 0.0143764*x3
-    del x3
-    t158 = x122
-    t159 = -0.0026*x5
-    del x5
-    x123 = c6*s5
-    t160 = -x123
-    x124 = s5*s6
-    t161 = x124
-    x125 = 0.0394716*t160
-    t162 = c5*x125
-    x126 = 0.0394716*t161
-    t163 = c5*x126
-    x392 = t160*t160 + t161*t161
-    t164 = -0.0394716*x392
-    del x392
-    x127 = 0.0127*c5
-    t165 = -t161*x127
-    t166 = t160*x127
-    t167 = -0.020130516*t163 + t165
-    del t165
-    t168 = 0.020130516*t162 + t166
-    del t166
-    x128 = 0.51*t163
-    del t163
-    x129 = 0.51*t162
-    del t162
-    t169 = c6*x129 - s6*x128
-    t170 = c6*x128 + s6*x129
-    del x128, x129
-    t171 = c6*t167 - s6*t168
-    x130 = 0.009057132*t157 + t159
-    del t159
-    t172 = c6*t168 + s6*t167 + x130
-    del t167, t168
-    x131 = 0.63*t157
-    del t157
-    t173 = t169 + x131
-    del t169
-    t174 = -0.51*t164 + 0.63*t158
-    del t158, t164
-    x132 = -s5*t174
-    t175 = c5*t173 + x132
-    x133 = c5*t174
-    del t174
-    t176 = -x133 - s5*t173
-    del t173
-    t177 = 0.00536544 + c5*t171
-    t178 = -s5*t171
-    del t171
-    t179 = 0.05832 + t170
-    del t170
-    t180 = c4*t175 - s4*t179
-    t181 = c4*t179 + s4*t175
-    del t175, t179
-    t182 = c4*t177 - s4*t172
-    t183 = c4*t172 + s4*t177
-    del t177
-    t184 = q3*t180 + t183
-    del t180, t183
-    t185 = -t182 + q3*t181
-    del t182
-    t186 = c2*t181 + s2*t176
-    del t181
-    t187 = -0.154*t186 + c2*t178 - s2*t184
-    del t184, t186
-    x393 = x0 + x1
-    t188 = -0.0394716*x393
-    del x393
-    t189 = 0.009057132 - 0.51*t188
-    del t188
-    t190 = -s5*t189
-    t191 = -c5*t189
-    del t189
-    t192 = c4*t190
-    t193 = s4*t190
-    del t190
-    x134 = q3*t192
-    del t192
-    t194 = x134
-    x135 = q3*t193
-    t195 = x135
-    t196 = c2*t193 + s2*t191
-    del t193
-    x136 = 0.154*t196
-    del t196
-    t197 = -x136 - s2*t194
-    del t194
-    t198 = 0.154 - c2*x8
-    del x8
-    t199 = -q3 - x17
-    del x17
-    t200 = 0.3275076*c2 + t198
-    t201 = 0.1637538 + t199 + x18
-    del x18
-    t202 = -c4 - x19
-    t203 = -x20 + s4
-    x137 = c2*s4
-    t204 = -x137
-    x138 = c2*c4
-    t205 = -x138
-    t206 = c4*t198 + x21
-    t207 = -s4*t198 + x22
-    del t198
-    x139 = c2*t202
-    x140 = t202*t203
-    x394 = s2 + x140
-    x395 = t205 + x139
-    t208 = -0.054*x394 - 0.092*x395 + t206
-    del x394, x395
-    x141 = t202*t202
-    x142 = -0.092*t203 + x32
-    del x32
-    t209 = 0.092*t204 + 0.054*x141 + c2*x142 + t207
-    t210 = -0.054*t204 + 0.092*x141 - t203*x142 + t199
-    del x141, x142
-    x396 = t205 + x139
-    del x139
-    t211 = 0.001*x396
-    del x396
-    x397 = s2 + x140
-    del x140
-    t212 = -0.001*x397
-    del x397
-    t213 = -x37 + c5*t202
-    t214 = -x13 - s5*t202
-    del t202
-    t215 = c5*t204 + x11
-    x143 = c5*s2
-    t216 = -s5*t204 + x143
-    t217 = c5*t206 - s5*t199
-    t218 = -c5*t199 - s5*t206
-    del t199, t206
-    x144 = 0.0143764*t214
-    t219 = 0.0143764*t205 - t213*x144 + t217
-    x398 = t203*t203 + t213*t213
-    t220 = 0.0143764*x398 + t218
-    del x398
-    t221 = -0.0143764*t215 - t203*x144 + t207
-    del x144
-    x145 = 0.0026*t214
-    t222 = 0.003*t215 + t203*x145
-    t223 = 0.003*t205 - t213*x145
-    del x145
-    t224 = c6*t213 + s6*t203
-    t225 = c6*t203 - s6*t213
-    del t203, t213
-    t226 = c6*t215 + s6*t205
-    t227 = c6*t205 - s6*t215
-    del t205, t215
-    t228 = c6*t217 + s6*t207
-    t229 = c6*t207 - s6*t217
-    del t207, t217
-    x146 = 0.0394716*t214
-    t230 = 0.0394716*t227 - t224*x146 + t228
-    del t228
-    t231 = -0.0394716*t226 - t225*x146 + t229
-    del t229, x146
-    x399 = t224*t224 + t225*t225
-    t232 = -t218 - 0.0394716*x399
-    del t218, x399
-    x147 = 0.0127*t214
-    del t214
-    t233 = 0.013*t226 + t225*x147
-    del t225, t226
-    t234 = 0.013*t227 - t224*x147
-    del t224, t227, x147
-    t235 = -0.020130516*t231 + t233
-    del t233
-    t236 = 0.020130516*t230 + t234
-    del t234
-    x148 = 0.51*t231
-    del t231
-    x149 = 0.51*t230
-    del t230
-    t237 = c6*x149 - s6*x148
-    t238 = c6*x148 + s6*x149
-    del x148, x149
-    t239 = -0.009057132*t221 + c6*t235 - s6*t236 + t222
-    del t222
-    t240 = 0.009057132*t219 + c6*t236 + s6*t235 + t223
-    del t223, t235, t236
-    t241 = 0.63*t219 + t237
-    del t219, t237
-    t242 = -0.51*t232 + 0.63*t220
-    del t220, t232
-    t243 = 0.63*t221 + t238
-    del t221, t238
-    t244 = c5*t241 - s5*t242
-    t245 = -c5*t242 - s5*t241
-    del t241, t242
-    x150 = 0.0007*t216
-    t246 = -0.05832*t210 + 0.002*t204 + 0.09936*t209 + c5*t239 - s5*x150
-    del t204
-    t247 = -0.09936*t208 + t211 + t240
-    del t211
-    t248 = 0.05832*t208 - c5*x150 - s5*t239 + t212
-    del t212, t239, x150
-    t249 = 1.08*t208 + t244
-    del t208, t244
-    t250 = 1.08*t209 + t243
-    del t209, t243
-    t251 = 1.08*t210 + t245
-    del t210, t245
-    t252 = c4*t249 - s4*t250
-    t253 = c4*t250 + s4*t249
-    del t249, t250
-    t254 = c4*t246 - s4*t247 + x77
-    t255 = -0.69595365*t200 - 5.014*c2 + c4*t247 + s4*t246
-    del t246, t247
-    x151 = -t248
-    del t248
-    t256 = -x151 - 0.006*s2
-    t257 = 4.25*t200 + t252
-    del t200, t252
-    t258 = t253 + x78
-    del t253
-    t259 = 4.25*t201 + t251
-    del t201, t251
-    t260 = -0.026*c2 + q3*t257 + t255
-    del t255, t257
-    t261 = -t256 + 0.01*s2
-    del t256
-    t262 = -t254 + q3*t258 + t47
-    del t254
-    t263 = c2*t258 + s2*t259
-    del t258
-    t264 = -0.154*t263 - c2*t261 - s2*t260
-    del t260, t261, t263
-    t265 = -t107 - t156 + t264
-    del t264
-    t266 = -t105 - t154 + t262
-    del t262
-    t267 = -t103 - t152 + t259
-    del t259
-    t268 = -t144 - t93 - x151
-    del x151
-    t269 = -t136 - t85 + t240
-    del t240
-    x152 = 2.0*s2
-    t270 = 0.154 - x152
-    t271 = c4*t270 + x21
-    del x21
-    t272 = -s4*t270 + x22
-    del x22
-    t273 = -x27 + t271
-    del x27
-    t274 = t272 + x34
-    del x34
-    t275 = c5*t271 + x39
-    del x39
-    t276 = -x40 - s5*t271
-    del t271, x40
-    t277 = -x43 + t275
-    del x43
-    t278 = t276 + x46
-    del x46
-    t279 = -x48 + t272
-    del x48
-    t280 = c6*t275 + s6*t272
-    t281 = c6*t272 - s6*t275
-    del t272, t275
-    t282 = -x55 + t280
-    del t280, x55
-    t283 = -x58 + t281
-    del t281, x58
-    t284 = -t276 - x59
-    del t276, x59
-    t285 = -x61 - 0.020130516*t283
-    del x61
-    t286 = 0.020130516*t282 + t79
-    del t79
-    x153 = 0.51*t283
-    del t283
-    x154 = 0.51*t282
-    del t282
-    t287 = c6*x154 - s6*x153
-    t288 = c6*x153 + s6*x154
-    del x153, x154
-    t289 = -0.009057132*t279 + c6*t285 - s6*t286 + t69
-    del t69
-    t290 = 0.009057132*t277 + c6*t286 + s6*t285 + t70
-    del t285, t286, t70
-    t291 = 0.63*t277 + t287
-    del t277, t287
-    t292 = -0.51*t284 + 0.63*t278
-    del t278, t284
-    t293 = 0.63*t279 + t288
-    del t279, t288
-    t294 = c5*t291 - s5*t292
-    t295 = -c5*t292 - s5*t291
-    del t291, t292
-    t296 = 0.09936*t274 + c5*t289 + x70
-    del x70
-    t297 = -0.09936*t273 + t290 + t60
-    del t60
-    t298 = 0.05832*t273 - s5*t289 + t61
-    del t289
-    t299 = 1.08*t273 + t294
-    del t273, t294
-    t300 = 1.08*t274 + t293
-    del t274, t293
-    t301 = t295 + x76
-    del t295
-    t302 = c4*t299 - s4*t300
-    t303 = c4*t300 + s4*t299
-    del t299, t300
-    t304 = c4*t296 - s4*t297 + x77
-    t305 = -0.69595365*t270 + c4*t297 + s4*t296
-    del t296, t297
-    t306 = 4.25*t270 + t302
-    del t270, t302
-    t307 = t303 + x78
-    del t303
-    t308 = t301 + x79
-    del t301
-    t309 = q3*t306 + t305
-    del t305, t306
-    t310 = -t304 + q3*t307 + t47
-    del t304
-    t311 = c2*t307 + s2*t308
-    del t307
-    t312 = -0.154*t311 + c2*t298 - s2*t309
-    del t309, t311
-    t313 = -t107 + t312
-    del t312
-    t314 = -t105 + t310
-    del t310
-    t315 = -t103 + t308
-    del t308
-    x155 = -t93
-    t316 = t298 + x155
-    del t298
-    x156 = -t85
-    t317 = t290 + x156
-    del t290
-    t318 = 1.0 + c2
-    t319 = -x23 - x26 + 0.092*t53 - t318*x24
-    del x23, x24, x26
-    x157 = 0.054*t318 + x31
-    del x31
-    t320 = t318*x157 + t56 + x29 + x30
-    del t56, x29, x30
-    t321 = -x25 - t54*x157 + x35
-    del x157, x25, x35
-    t322 = -x36 + t318*x36
-    del x36
-    t323 = c5*t53 - s5*t318
-    t324 = -x38 - c5*t318
-    del t318, x38
-    t325 = c5*t54
-    t326 = -s5*t54
-    x158 = 0.0143764*t324
-    t327 = -x41 - 0.0143764*t53 - t323*x158
-    del x41
-    t328 = 0.0143764*t323*t323 + t65 + x44
-    del x44
-    t329 = -x47 - 0.0143764*t325 - t54*x158
-    del x158
-    x159 = 0.0026*t324
-    t330 = 0.003*t325 + t54*x159
-    t331 = -0.003*t53 - t323*x159
-    del x159
-    t332 = c6*t323 + x51
-    del x51
-    t333 = -s6*t323 + x52
-    del t323, x52
-    t334 = c6*t325 - s6*t53
-    t335 = -c6*t53 - s6*t325
-    del t325, t53
-    x160 = 0.0394716*t324
-    t336 = 0.0394716*t335 - t332*x160 + t73
-    t337 = -x56 - 0.0394716*t334 - t333*x160
-    del x160
-    x400 = t332*t332 + t333*t333
-    t338 = -t65 - 0.0394716*x400
-    del x400
-    x161 = 0.0127*t324
-    del t324
-    t339 = 0.013*t334 + t333*x161
-    del t333, t334
-    t340 = 0.013*t335 - t332*x161
-    del t332, t335, x161
-    t341 = -0.020130516*t337 + t339
-    del t339
-    t342 = 0.020130516*t336 + t340
-    del t340
-    x162 = 0.51*t337
-    del t337
-    x163 = 0.51*t336
-    del t336
-    t343 = c6*x163 - s6*x162
-    t344 = c6*x162 + s6*x163
-    del x162, x163
-    t345 = -0.009057132*t329 + c6*t341 - s6*t342 + t330
-    del t330
-    t346 = 0.009057132*t327 + c6*t342 + s6*t341 + t331
-    del t331, t341, t342
-    t347 = 0.63*t327 + t343
-    del t327, t343
-    t348 = -0.51*t338 + 0.63*t328
-    del t328, t338
-    t349 = 0.63*t329 + t344
-    del t329, t344
-    t350 = c5*t347 - s5*t348
-    t351 = -c5*t348 - s5*t347
-    del t347, t348
-    x164 = 0.0007*t326
-    t352 = -0.05832*t321 + 0.002*t54 + 0.09936*t320 + c5*t345 - s5*x164
-    t353 = -0.09936*t319 + t322 + t346
-    del t322
-    t354 = 0.05832*t319 - c5*x164 - s5*t345 + t61
-    del t345, t61, x164
-    t355 = 1.08*t319 + t350
-    del t319, t350
-    t356 = 1.08*t320 + t349
-    del t320, t349
-    t357 = 1.08*t321 + t351
-    del t321, t351
-    t358 = c4*t355 - s4*t356
-    t359 = c4*t356 + s4*t355
-    del t355, t356
-    t360 = c4*t352 - s4*t353 + x77
-    t361 = -0.1071768621 + c4*t353 + s4*t352
-    del t352, t353
-    t362 = 0.6545 + t358
-    del t358
-    t363 = t359 + x78
-    del t359
-    t364 = t357 + x79
-    del t357
-    t365 = q3*t362 + t361
-    del t361, t362
-    t366 = -t360 + q3*t363 + t47
-    del t360
-    t367 = c2*t363 + s2*t364
-    del t363
-    t368 = -0.154*t367 + c2*t354 - s2*t365
-    del t365, t367
-    t369 = -t107 - t187 + t368
-    del t368
-    t370 = -t105 - t185 + t366
-    del t366
-    t371 = -t103 - t176 + t364
-    del t364
-    t372 = -t178 - t93 + t354
-    del t354, t93
-    t373 = -t172 - t85 + t346
-    del t346, t85
-    t374 = 1.0 + t54
-    del t54
-    t375 = 0.0143764*t374*t374 + t65 + x45
-    del x45
-    t376 = -x42 - x47 - t374*x42
-    del x42, x47
-    t377 = 0.003*t63 + t374*x49
-    del x49
-    t378 = s6*t374 + x50
-    del x50
-    t379 = c6*t374 + x53
-    del t374, x53
-    t380 = c6*t63
-    t381 = -s6*t63
-    x165 = 0.0394716*t63
-    t382 = 0.0394716*t381 - t378*x165 + t73
-    t383 = -x56 - 0.0394716*t380 - t379*x165
-    del x165, x56
-    x401 = t378*t378 + t379*t379
-    t384 = -t65 - 0.0394716*x401
-    del t65, x401
-    t385 = 0.013*t380 + t379*x60
-    del t379, t380
-    t386 = 0.013*t381 - t378*x60
-    del t378, t381, x60
-    t387 = -0.020130516*t383 + t385
-    del t385
-    t388 = 0.020130516*t382 + t386
-    del t386
-    x166 = 0.51*t383
-    del t383
-    x167 = 0.51*t382
-    del t382
-    t389 = c6*x167 - s6*x166
-    t390 = c6*x166 + s6*x167
-    del x166, x167
-    t391 = -0.009057132*t376 + c6*t387 - s6*t388 + t377
-    del t377
-    t392 = c6*t388 + s6*t387 + x65
-    del t387, t388
-    t393 = t389 + x66
-    del t389
-    t394 = -0.51*t384 + 0.63*t375
-    del t375, t384
-    t395 = 0.63*t376 + t390
-    del t376, t390
-    t396 = c5*t393 - s5*t394
-    t397 = -c5*t394 - s5*t393
-    del t393, t394
-    x168 = 0.0007*t62
-    t398 = c5*t391 + s5*x168 + x71
-    t399 = t392 + x72
-    t400 = c5*x168 - s5*t391 + x73
-    del t391, x168
-    t401 = t396 + x74
-    del t396
-    t402 = t395 + x75
-    del t395
-    t403 = t397 + x76
-    del t397
-    t404 = c4*t401 - s4*t402
-    t405 = c4*t402 + s4*t401
-    del t401, t402
-    t406 = c4*t398 - s4*t399 + x77
-    t407 = -0.1071768621 + c4*t399 + s4*t398
-    del t398, t399
-    t408 = 0.6545 + t404
-    del t404
-    t409 = t405 + x78
-    del t405
-    t410 = t403 + x79
-    del t403
-    t411 = q3*t408 + t407
-    del t407, t408
-    t412 = -t406 + q3*t409 + t47
-    del t406
-    t413 = c2*t409 + s2*t410
-    del t409
-    t414 = -0.154*t413 + c2*t400 - s2*t411
-    del t411, t413
-    t415 = -t107 - t197 + t414
-    del t414
-    t416 = -t105 - t195 + t412
-    del t412
-    t417 = -t103 - t191 + t410
-    del t410
-    t418 = t400 + x155
-    del t400
-    t419 = t392 + x156
-    del t392
-    t420 = 1.0 - t63
-    del t63
-    t421 = -x54 + t420*x54 + t73
-    del t73, x54
-    t422 = -x57 + t420*x57 + t74
-    del t74, x57
-    x169 = 0.0127*t420
-    del t420
-    t423 = 0.013*t72 - t72*x169
-    del t72
-    t424 = -0.013*t71 + t71*x169
-    del t71, x169
-    t425 = -0.020130516*t422 + t423
-    del t423
-    t426 = 0.020130516*t421 + t424
-    del t424
-    x170 = 0.51*t422
-    del t422
-    x171 = 0.51*t421
-    del t421
-    t427 = c6*x171 - s6*x170
-    t428 = c6*x170 + s6*x171
-    del x170, x171
-    t429 = c6*t425 - s6*t426 + x64
-    del x64
-    t430 = c6*t426 + s6*t425 + x65
-    del t425, t426, x65
-    t431 = t427 + x66
-    del t427, x66
-    t432 = t428 + x67
-    del t428, x67
-    t433 = c5*t431 + x68
-    del x68
-    t434 = -x69 - s5*t431
-    del t431, x69
-    t435 = c5*t429 + x71
-    del x71
-    t436 = t430 + x72
-    del x72
-    t437 = -s5*t429 + x73
-    del t429, x73
-    t438 = t433 + x74
-    del t433, x74
-    t439 = t432 + x75
-    del t432, x75
-    t440 = t434 + x76
-    del t434, x76
-    t441 = c4*t438 - s4*t439
-    t442 = c4*t439 + s4*t438
-    del t438, t439
-    t443 = c4*t435 - s4*t436 + x77
-    del x77
-    t444 = -0.1071768621 + c4*t436 + s4*t435
-    del t435, t436
-    t445 = 0.6545 + t441
-    del t441
-    t446 = t442 + x78
-    del t442, x78
-    t447 = t440 + x79
-    del t440, x79
-    t448 = q3*t445 + t444
-    del t444, t445
-    t449 = -t443 + q3*t446 + t47
-    del t443, t47
-    t450 = c2*t446 + s2*t447
-    del t446
-    t451 = -0.154*t450 + c2*t437 - s2*t448
-    del t448, t450
-    t452 = -t107 + t451
-    del t107, t451
-    t453 = -t105 + t449
-    del t105, t449
-    t454 = -t103 + t447
-    del t103, t447
-    t455 = t437 + x155
-    del t437, x155
-    t456 = t430 + x156
-    del t430, x156
-    x172 = 2.0*s4
-    t457 = x172 + x81
-    del x81
-    x173 = 2.0*c4
-    t458 = x173 + x83
-    t459 = c5*x172 + x86
-    del x86
-    t460 = -s5*x172 + x87
-    del x87
-    t461 = -x89 + t459
-    del x89
-    t462 = t460 + x92
-    del x92
-    t463 = x173 + x93
-    del x93
-    t464 = c6*t459 + s6*x173
-    t465 = c6*x173 - s6*t459
-    del t459, x173
-    t466 = -x100 + t464
-    del t464, x100
-    t467 = -x103 + t465
-    del t465, x103
-    t468 = -t460 - x104
-    del t460, x104
-    t469 = -0.020130516*t467 + t129
-    del t129
-    t470 = 0.020130516*t466 + t130
-    del t130
-    x174 = 0.51*t467
-    del t467
-    x175 = 0.51*t466
-    del t466
-    t471 = c6*x175 - s6*x174
-    t472 = c6*x174 + s6*x175
-    del x174, x175
-    t473 = -0.009057132*t463 + c6*t469 - s6*t470 + t120
-    del t120
-    t474 = 0.009057132*t461 + c6*t470 + s6*t469 + t121
-    del t121, t469, t470
-    t475 = 0.63*t461 + t471
-    del t461, t471
-    t476 = -0.51*t468 + 0.63*t462
-    del t462, t468
-    t477 = 0.63*t463 + t472
-    del t463, t472
-    t478 = c5*t475 - s5*t476
-    t479 = -c5*t476 - s5*t475
-    del t475, t476
-    t480 = 0.09936*t458 + c5*t473 + x114
-    del x114
-    x176 = -t474
-    del t474
-    t481 = -x176 - 0.09936*t457
-    t482 = 0.05832*t457 - s5*t473 + t112
-    del t473
-    t483 = 1.08*t457 + t478
-    del t457, t478
-    t484 = 1.08*t458 + t477
-    del t458, t477
-    t485 = t479 + x120
-    del t479
-    t486 = c4*t483 - s4*t484
-    t487 = c4*t484 + s4*t483
-    del t483, t484
-    t488 = 1.3919073 + c4*t480 - s4*t481
-    t489 = c4*t481 + s4*t480
-    del t480, t481
-    t490 = 8.5 + t487
-    del t487
-    t491 = t485 + x121
-    del t485
-    t492 = q3*t486 + t489
-    del t486, t489
-    t493 = -t488 + q3*t490
-    del t488
-    t494 = c2*t490 + s2*t491
-    del t490
-    t495 = -0.154*t494 + c2*t482 - s2*t492
-    del t492, t494
-    t496 = -t156 + t495
-    del t495
-    t497 = -t154 + t493
-    del t493
-    t498 = -t152 + t491
-    del t491
-    t499 = -t144 + t482
-    del t482
-    t500 = -t136 - x176
-    del x176
-    t501 = 0.054 + x83
-    del x83
-    t502 = -q3 - x80 + 0.092*x82 - (0.054 - 0.092*s4)*s4
-    del x80
-    t503 = -s5 - x85
-    del x85
-    t504 = -c5 + x7
-    del x7
-    t505 = c5*s4
-    t506 = -x12
+    t4 = 0.00454928 + t2
+    del t2
+    x12 = 0.5*t4
+    del t4
+    t5 = 0.00454928 + t3
+    del t3
+    x24 = 0.5*t5
+    x4 = c4*s5
+    x5 = 0.029187648*x4
+    t47 = 0.0003*x4
+    t6 = x3 + x5
+    x7 = s4*s5
+    x8 = -0.029187648*x7
+    t48 = 0.0003*x7
+    t7 = -x6 - x8
+    x9 = c4*c4
+    x10 = s4*s4
+    t8 = -x10 + x9
+    x11 = c4*s4
+    t9 = 2.0*x11
+    t10 = 0.0084623963139152 + x12
+    t11 = -0.0084623963139152 + x12
     del x12
-    x177 = 0.0143764*t504
-    t507 = 0.0143764*c4 - t503*x177 + t115
-    del t115
-    t508 = 0.0143764*t503*t503 + t116 + x90
-    del x90
-    t509 = -0.0143764*t505 - s4*x177
-    del x177
-    x178 = 0.0026*t504
-    t510 = 0.003*t505 + s4*x178
-    t511 = 0.003*c4 - t503*x178
-    del x178
-    t512 = c6*t503 + x96
-    del x96
-    t513 = -s6*t503 + x97
-    del t503, x97
-    t514 = c4*s6 + c6*t505
-    t515 = c4*c6 - s6*t505
-    del t505
-    x179 = 0.0394716*t504
-    t516 = 0.0394716*t515 - t512*x179 + t124
-    t517 = -x101 - 0.0394716*t514 - t513*x179
-    del x179
-    x402 = t512*t512 + t513*t513
-    t518 = -t116 - 0.0394716*x402
-    del x402
-    x180 = 0.0127*t504
-    del t504
-    t519 = 0.013*t514 + t513*x180
-    del t513, t514
-    t520 = 0.013*t515 - t512*x180
-    del t512, t515, x180
-    t521 = -0.020130516*t517 + t519
-    del t519
-    t522 = 0.020130516*t516 + t520
-    del t520
-    x181 = 0.51*t517
-    del t517
-    x182 = 0.51*t516
-    del t516
-    t523 = c6*x182 - s6*x181
-    t524 = c6*x181 + s6*x182
-    del x181, x182
-    t525 = -0.009057132*t509 + c6*t521 - s6*t522 + t510
-    del t510
-    t526 = 0.009057132*t507 + c6*t522 + s6*t521 + t511
-    del t511, t521, t522
-    t527 = 0.63*t507 + t523
-    del t507, t523
-    t528 = -0.51*t518 + 0.63*t508
-    del t508, t518
-    t529 = 0.63*t509 + t524
-    del t509, t524
-    t530 = c5*t527 - s5*t528
-    t531 = -c5*t528 - s5*t527
-    del t527, t528
-    x183 = 0.0007*t506
-    t532 = -0.05832*t502 + 0.002*s4 + 0.09936*t501 + c5*t525 - s5*x183
-    x184 = -t526
-    del t526
-    t533 = -x116 - x184
-    t534 = 0.05832*t109 - c5*x183 - s5*t525 + t112
-    del t109, t112, t525, x183
-    t535 = t530 + x118
-    del t530
-    t536 = 1.08*t501 + t529
-    del t501, t529
-    t537 = 1.08*t502 + t531
-    del t502, t531
-    t538 = c4*t535 - s4*t536
-    t539 = c4*t536 + s4*t535
-    del t535, t536
-    t540 = c4*t532 - s4*t533
-    t541 = c4*t533 + s4*t532
-    del t532, t533
-    t542 = t537 + x121
-    del t537
-    t543 = q3*t538 + t541
-    del t538, t541
-    t544 = -t540 + q3*t539
-    del t540
-    t545 = c2*t539 + s2*t542
-    del t539
-    t546 = -0.154*t545 + c2*t534 - s2*t543
-    del t543, t545
-    t547 = -t156 - t187 + t546
-    del t546
-    t548 = -t154 - t185 + t544
-    del t544
-    t549 = -t152 - t176 + t542
-    del t542
-    t550 = -t144 - t178 + t534
-    del t534
-    t551 = -t136 - t172 - x184
-    del x184
-    t552 = 1.0 + s4
-    t553 = 0.0143764*t552*t552 + t116 + x91
-    del x91
-    t554 = -x88 - t552*x88
-    del x88
-    t555 = 0.003*t114 + t552*x94
-    del x94
-    t556 = s6*t552 + x95
-    del x95
-    t557 = c6*t552 + x98
-    del t552, x98
-    t558 = c6*t114
-    t559 = -s6*t114
-    x185 = 0.0394716*t114
-    t560 = 0.0394716*t559 - t556*x185 + t124
-    t561 = -x101 - 0.0394716*t558 - t557*x185
-    del x101, x185
-    x403 = t556*t556 + t557*t557
-    t562 = -t116 - 0.0394716*x403
-    del t116, x403
-    t563 = 0.013*t558 + t557*x105
-    del t557, t558
-    t564 = 0.013*t559 - t556*x105
-    del t556, t559, x105
-    t565 = -0.020130516*t561 + t563
-    del t563
-    t566 = 0.020130516*t560 + t564
-    del t564
-    x186 = 0.51*t561
-    del t561
-    x187 = 0.51*t560
-    del t560
-    t567 = c6*x187 - s6*x186
-    t568 = c6*x186 + s6*x187
-    del x186, x187
-    t569 = -0.009057132*t554 + c6*t565 - s6*t566 + t555
-    del t555
-    t570 = c6*t566 + s6*t565 + x109
-    del t565, t566
-    t571 = t567 + x110
-    del t567
-    t572 = -0.51*t562 + 0.63*t553
-    del t553, t562
-    t573 = 0.63*t554 + t568
-    del t554, t568
-    t574 = c5*t571 - s5*t572
-    t575 = -c5*t572 - s5*t571
-    del t571, t572
-    x188 = 0.0007*t113
-    t576 = c5*t569 + s5*x188 + x115
-    x189 = -t570
-    del t570
-    t577 = -x116 - x189
-    t578 = c5*x188 - s5*t569 + x117
-    del t569, x188
-    t579 = t574 + x118
-    del t574
-    t580 = t573 + x119
-    del t573
-    t581 = t575 + x120
-    del t575
-    t582 = c4*t579 - s4*t580
-    t583 = c4*t580 + s4*t579
-    del t579, t580
-    t584 = c4*t576 - s4*t577
-    t585 = c4*t577 + s4*t576
-    del t576, t577
-    t586 = t581 + x121
-    del t581
-    t587 = q3*t582 + t585
-    del t582, t585
-    t588 = -t584 + q3*t583
-    del t584
-    t589 = c2*t583 + s2*t586
-    del t583
-    t590 = -0.154*t589 + c2*t578 - s2*t587
-    del t587, t589
-    t591 = -t156 - t197 + t590
-    del t590
-    t592 = -t154 - t195 + t588
-    del t588
-    t593 = -t152 - t191 + t586
-    del t586
-    t594 = -t144 + t578
-    del t578
-    t595 = -t136 - x189
-    del x189
-    t596 = 1.0 - t114
-    del t114
-    t597 = -x99 + t596*x99 + t124
-    del t124, x99
-    t598 = -x102 + t596*x102 + t125
-    del t125, x102
-    x190 = 0.0127*t596
-    del t596
-    t599 = 0.013*t123 - t123*x190
-    del t123
-    t600 = -0.013*t122 + t122*x190
-    del t122, x190
-    t601 = -0.020130516*t598 + t599
-    del t599
-    t602 = 0.020130516*t597 + t600
-    del t600
-    x191 = 0.51*t598
-    del t598
-    x192 = 0.51*t597
-    del t597
-    t603 = c6*x192 - s6*x191
-    t604 = c6*x191 + s6*x192
-    del x191, x192
-    t605 = c6*t601 - s6*t602 + x108
-    del x108
-    t606 = c6*t602 + s6*t601 + x109
-    del t601, t602, x109
-    t607 = t603 + x110
-    del t603, x110
-    t608 = t604 + x111
-    del t604, x111
-    t609 = c5*t607 + x112
-    del x112
-    t610 = -x113 - s5*t607
-    del t607, x113
-    t611 = c5*t605 + x115
-    del x115
-    x193 = -t606
-    del t606
-    t612 = -x116 - x193
-    del x116
-    t613 = -s5*t605 + x117
-    del t605, x117
-    t614 = t609 + x118
-    del t609, x118
-    t615 = t608 + x119
-    del t608, x119
-    t616 = t610 + x120
-    del t610, x120
-    t617 = c4*t614 - s4*t615
-    t618 = c4*t615 + s4*t614
-    del t614, t615
-    t619 = c4*t611 - s4*t612
-    t620 = c4*t612 + s4*t611
-    del t611, t612
-    t621 = t616 + x121
-    del t616, x121
-    t622 = q3*t617 + t620
-    del t617, t620
-    t623 = -t619 + q3*t618
-    del t619
-    t624 = c2*t618 + s2*t621
-    del t618
-    t625 = -0.154*t624 + c2*t613 - s2*t622
-    del t622, t624
-    t626 = -t156 + t625
-    del t156, t625
-    t627 = -t154 + t623
-    del t154, t623
-    t628 = -t152 + t621
-    del t152, t621
-    t629 = -t144 + t613
-    del t144, t613
-    t630 = -t136 - x193
-    del t136, x193
-    t631 = 0.0143764 + x122
-    del x122
-    t632 = -x123 + s6
-    t633 = c6 + x124
-    x194 = c5*c6
-    t634 = -x194
-    x195 = c5*s6
-    t635 = x195
-    x196 = 0.0394716*c5
-    t636 = 0.0394716*t635 + t632*x196
-    t637 = -0.0394716*t634 + t633*x196
-    del x196
-    x404 = t632*t632 + t633*t633
-    t638 = -0.0394716*x404
-    del x404
-    t639 = 0.013*t634 - t633*x127
-    del t633, t634
-    t640 = 0.013*t635 + t632*x127
-    del t632, t635, x127
-    t641 = -0.020130516*t637 + t639
-    del t639
-    t642 = 0.020130516*t636 + t640
-    del t640
-    x197 = 0.51*t637
-    del t637
-    x198 = 0.51*t636
-    del t636
-    t643 = c6*x198 - s6*x197
-    t644 = c6*x197 + s6*x198
-    del x197, x198
-    t645 = -0.0058604179049696*c5 + c6*t641 - s6*t642
-    t646 = c6*t642 + s6*t641 + x130
-    del t641, t642
-    t647 = t643 + x131
-    del t643
-    t648 = -0.51*t638 + 0.63*t631
-    del t631, t638
-    t649 = 0.018114264*c5 + t644
-    del t644
-    t650 = c5*t647 - s5*t648
-    t651 = -c5*t648 - s5*t647
-    del t647, t648
-    t652 = 0.00536544 - x4 + c5*t645
-    del x4
-    t653 = -x6 - s5*t645
-    del t645, x6
-    t654 = 0.05832 + t649
-    del t649
-    t655 = c4*t650 - s4*t654
-    t656 = c4*t654 + s4*t650
-    del t650, t654
-    t657 = c4*t652 - s4*t646
-    t658 = c4*t646 + s4*t652
-    del t652
-    t659 = q3*t655 + t658
-    del t655, t658
-    t660 = -t657 + q3*t656
-    del t657
-    t661 = c2*t656 + s2*t651
-    del t656
-    t662 = -0.154*t661 + c2*t653 - s2*t659
-    del t659, t661
-    t663 = -t187 - t197 + t662
-    del t662
-    t664 = -t185 - t195 + t660
-    del t660
-    t665 = -t176 - t191 + t651
-    del t191, t651
-    t666 = -t178 + t653
-    del t653
-    t667 = -t172 + t646
-    del t646
-    t668 = 1.0 + c5
-    t669 = -x125 + t668*x125
-    del x125
-    t670 = -x126 + t668*x126
-    del x126
-    x199 = 0.0127*t668
-    del t668
-    t671 = 0.013*t161 - t161*x199
-    del t161
-    t672 = -0.013*t160 + t160*x199
-    del t160, x199
-    t673 = -0.020130516*t670 + t671
-    del t671
-    t674 = 0.020130516*t669 + t672
-    del t672
-    x200 = 0.51*t670
-    del t670
-    x201 = 0.51*t669
-    del t669
-    t675 = c6*x201 - s6*x200
-    t676 = c6*x200 + s6*x201
-    del x200, x201
-    t677 = c6*t673 - s6*t674
-    t678 = c6*t674 + s6*t673 + x130
-    del t673, t674, x130
-    t679 = t675 + x131
-    del t675, x131
-    t680 = c5*t679 + x132
-    del x132
-    t681 = -x133 - s5*t679
-    del t679, x133
-    t682 = 0.00536544 + c5*t677
-    t683 = -s5*t677
-    del t677
-    t684 = 0.05832 + t676
-    del t676
-    t685 = c4*t680 - s4*t684
-    t686 = c4*t684 + s4*t680
-    del t680, t684
-    t687 = c4*t682 - s4*t678
-    t688 = c4*t678 + s4*t682
-    del t682
-    t689 = q3*t685 + t688
-    del t685, t688
-    t690 = -t687 + q3*t686
-    del t687
-    t691 = c2*t686 + s2*t681
-    del t686
-    t692 = -0.154*t691 + c2*t683 - s2*t689
-    del t689, t691
-    t693 = -t187 + t692
-    del t187, t692
-    t694 = -t185 + t690
-    del t185, t690
-    t695 = -t176 + t681
-    del t176, t681
-    t696 = -t178 + t683
-    del t178, t683
-    t697 = -t172 + t678
-    del t172, t678
-    x405 = x0 + x1
-    del x0, x1
-    t698 = 0.0003*x405
-    del x405
-    t699 = c5*t698
-    t700 = -s5*t698
-    del t698
-    t701 = c4*t699
-    t702 = s4*t699
-    del t699
-    t703 = t702 + x134
-    del t702, x134
-    t704 = -t701 + x135
-    del t701, x135
-    t705 = -x136 + c2*t700 - s2*t703
-    del t703, x136
-    t706 = -t197 + t705
-    del t197, t705
-    t707 = -t195 + t704
-    del t195, t704
-    x202 = c1*x137 + c4*s1
-    x203 = c1*x11
-    x204 = -x203 + c5*x202
-    x205 = c1*x138 - s1*s4
-    x206 = c6*x204 + s6*x205
-    x207 = c1*c4 - s1*x137
-    del x137
-    x208 = 0.263*x143
-    x209 = -0.154*c1 - s1*x15 - s1*x208 + 0.263*s5*x207
-    x210 = -x207
-    x211 = c5*x210
-    x212 = s1*x11
-    del x11
-    x213 = -x212 + x211
-    x214 = c1*s4 + s1*x138
-    x215 = c6*x213 + s6*x214
-    x216 = s5*x202
-    x217 = -0.154*s1 + 0.263*x216 + c1*x15 + c1*x208
-    x218 = q3*c2
-    del q3
-    x219 = c1*x13
-    x220 = s5*x19
-    x221 = c1*x220
-    x406 = -x221 + x219
-    x222 = 0.263*x406 + c1*x218
-    del x406
-    x223 = s1*x13
-    x224 = s1*x220
-    x407 = -x224 + x223
-    x225 = 0.263*x407 + s1*x218
-    del x218, x407
-    x226 = c5*x19
-    x227 = -x226 - x37
-    x228 = s6*x20
-    x229 = -c6*x227 + x228
-    x230 = -x229
-    x231 = 0.263*x37
-    x232 = -x15 - x208 - s4*x231
-    del x15, x208
-    x233 = c1*s2
-    x234 = s1*x215
-    x235 = c2*x230 + s2*x234 + x206*x233
-    x236 = x205*x206
-    x237 = s5*x236
-    x238 = x214*x215
-    x239 = s5*x238
-    x240 = x20*x230
-    x241 = 0.263*s5
-    x408 = -x203 + c5*x202
-    x242 = 0.263*x408
-    del x408
-    x243 = 0.263*x212
-    x244 = -x243 + 0.263*x211
-    x245 = 0.263*x226
-    x246 = -x231 - x245
-    x247 = c6*x214 - s6*x213
-    x248 = c6*x205 - s6*x204
-    x249 = x209*x248 + x217*x247
-    x250 = s6*x227
-    x251 = c6*x20
-    x252 = -x250 - x251
-    x253 = x222*x248 + x225*x247 + x232*x252
-    x254 = s1*x247
-    x255 = c2*x252 + s2*x254 + x233*x248
-    x256 = x214*x247
-    x257 = s5*x256
-    x258 = x205*x248
-    x259 = s5*x258
-    x260 = x20*x252
-    x409 = x257 + x259
-    x261 = 0.263*x409 - x241*x260
-    del x409
-    x262 = x242*x248 + x244*x247 + x246*x252
-    x263 = c1*x143
-    x264 = x216 + x263
-    x265 = s1*x143
-    x266 = s5*x210 + x265
-    del x210
-    x267 = -x220 + x13
-    del x220
-    x268 = s1*x266
-    x269 = c2*x267 + s2*x268 + x233*x264
-    x270 = x205*x264
-    x271 = x214*x266
-    x272 = x20*x267
-    x273 = c1*x215
-    x274 = s1*x206
-    x275 = c1*x247
-    x276 = s1*x248
-    x277 = -x276 + x275
-    x278 = -x260 + x256 + x258
-    x279 = c1*x266
-    x280 = s1*x264
-    x281 = -t9
-    del t9
-    x282 = -t26
-    del t26
-    x283 = -t44
-    del t44
-    x284 = -0.029187648*s5
-    x285 = 0.0003*c5
-    x286 = c5*x207
-    x287 = x212 + x286
-    x288 = -x214
-    x289 = c6*x287 + s6*x288
-    x290 = -c1*x226 - c1*x37
-    x291 = c6*x290 - c1*x228
-    x292 = -s1*x226 - s1*x37
-    x293 = c6*x292 - s1*x228
-    del x228
-    x294 = -x225
-    x295 = 2.0*x206
-    x296 = 2.0*x215
-    x297 = x233*x289
-    x298 = s6*x207 + x194*x214
-    x299 = -x202
-    x300 = s6*x299 + x194*x205
-    x301 = x206*x288
-    x302 = 0.526*s5
-    x303 = x205*x215
-    x304 = x205*x289
-    x305 = x206*x214
-    x306 = 0.263*x286 + x243
-    del x243, x286
-    x307 = -x264
-    x308 = c6*x307
-    x309 = -x266
-    x310 = c6*x309
-    x311 = c1*c2
-    x312 = c2*x234
-    x313 = s4*x13
+    t12 = t11*t8
+    del t8
+    t13 = t11*t9
+    del t11, t9
+    t14 = 0.00536544*s4 - c4*x13
+    t15 = -0.00536544*c4 - s4*x13
     del x13
-    x314 = -x313 + s2*s5
-    x315 = s6*x138 - c6*x314
-    x316 = -x315
-    x317 = s1*s2
-    x318 = c2*x316 + x233*x291 + x293*x317
-    x319 = x194*x20
-    del x194
-    x320 = -x319 + s2*s4*s6
-    x321 = 0.526*c4*x37
+    t16 = t10 + t12
+    x15 = 0.5*t16
+    del t16
+    t17 = -t12 + t10
+    del t10, t12
+    x16 = 0.5*t17
+    del t17
+    t18 = -0.79531365 + x14
+    t19 = x15 + x16
+    t20 = -x16 + x15
+    del x15, x16
+    t21 = -t20 + t19
+    t22 = t19 + t20
+    del t19, t20
+    t23 = -t18 - x17
+    x19 = 6.47*q3*q3 + t18*x18
+    del t18
+    t24 = 2.63610617481137 + t21 + x19
+    del t21
+    x23 = 0.5*t24
+    del t24
+    t25 = -t15 + q3*t7
+    del t15
+    t26 = -q3*t6 + t14
+    del t14
+    t27 = 2.65210617481137 + t22 + x19
+    del t22, x19
+    t28 = -c2*t23 - s2*t7
+    del t23
+    x20 = c2*c2
+    x21 = s2*s2
+    t29 = -x21 + x20
+    x22 = c2*s2
+    t30 = 2.0*x22
+    t31 = x23 + x24
+    t32 = -x24 + x23
+    del x23, x24
+    t33 = t29*t32
+    del t29, t32
+    t34 = t25*t30
+    del t30
+    t35 = -t33 + t31 + t34
+    del t31, t33, t34
+    t36 = 0.7089729419904656 - 0.308*t6 + t35
+    del t35
+    t37 = -0.154*t28 + s2*t13 - c2*t26
+    del t13, t28
+    t38 = -0.99638*s2 + s2*t6
+    t39 = c2*t6
+    del t6
+    t40 = -0.154*t39 + c2*t5 + s2*t25
+    del t25, t39
+    t41 = c4*x14
+    t42 = s4*x14
+    t43 = q3*t41 + x25
+    del t41
+    t44 = 0.0169247926278304*s4 + q3*t42
+    x26 = s2*s5
+    t45 = -0.029187648*x26 + c2*t42
+    del t42
+    t46 = -0.154*t45 - s2*t43
+    del t43, t45
+    x27 = c2*c5
+    t49 = 0.0003*x27 - s2*t48
+    del t48
+    t50 = x21
+    t51 = x22
+    x63 = 2.63610617481137*t51
+    t52 = x20
+    del x20
+    t53 = -q3*t51
+    x61 = 0.79531365*t53
+    t54 = -q3*t50
+    x39 = 0.05832*t54
+    x28 = s2*s4
+    t55 = -x28
+    x29 = c4*s2
+    t56 = -x29
+    x30 = s4*t53
+    t57 = 0.154*c4 + x30
+    x40 = -0.05832*t57
+    x31 = c4*t53
+    t58 = -0.154*s4 + x31
+    x44 = 0.029187648*t58
+    del t58
+    t59 = t55*t55
+    t60 = t55*t56
+    x41 = 0.00454928*t60
+    x55 = 0.00536544*t60
+    x58 = 0.05832*t60
+    del t60
+    t61 = c2*t55
+    t62 = t56*t56
+    t63 = c2*t56
+    x60 = 0.05832*t63
+    t64 = -t52 - t59
+    x59 = 0.05832*t64
+    t65 = -t59 - t62
+    x32 = c2*s5
+    x149 = 0.263*x32
+    t66 = -x32 + c5*t55
+    x112 = 0.0003*t66
+    x33 = s5*t55
+    t67 = -x27 - x33
+    x34 = -s5*t54
+    t68 = c5*t57 + x34
+    del t57
+    t69 = t66*t66
+    t70 = t66*t67
+    x45 = -0.0165247926278304*t70
+    t71 = t56*t66
+    x53 = 0.0004*t71
+    del t71
+    t72 = t56*t67
+    x43 = -0.0169247926278304*t72
+    t73 = -t62 - t69
+    x35 = c6*t66
+    x36 = s6*t56
+    t74 = x35 + x36
+    x37 = c6*t56
+    x38 = -s6*t66
+    t75 = x37 + x38
+    t76 = -t67*t74
+    t77 = -t67*t75
+    t78 = 6.47*t53 + 0.79531365*t51
+    del t51, t53
+    t79 = 6.47*t54 + 0.79531365*t50
+    del t54
+    x309 = -t64 + t65
+    del t64
+    t80 = -x39 + 0.00536544*x309 + 0.00454928*t63
+    del t63, x309
+    x42 = 0.00536544*t61 + x41
+    del t61
+    t81 = -x40 - x42
+    t82 = -x43 - x44
+    t83 = 0.029187648*t68 + x45
+    x48 = t76*x47 + t77*x46
+    t84 = t82 + x48
+    x49 = t77*x47 - t76*x46
+    del t76, t77
+    t85 = t83 + x49
+    x50 = t70*x14
+    t86 = -x50 + t73*x51
+    x52 = t70*x51
+    del t70
+    t87 = t73*x14 + x52
+    del t73
+    x54 = s5*x53 + t80
+    t88 = c5*t84 + x54
+    t89 = t85 + x55
+    x56 = c5*x53
+    del x53
+    x57 = t81 + x56
+    t90 = -s5*t84 + x57
+    del t84
+    t91 = -x58 + t86
+    del t86
+    t92 = -x59 - 0.029187648*t72
+    del t72
+    t93 = -x60 + t87
+    del t87
+    t94 = c4*t91 - s4*t92
+    t95 = c4*t92 + s4*t91
+    del t91, t92
+    t96 = c4*t88 - s4*t89 + x61
+    t97 = -0.1224783021 + c4*t89 + s4*t88
+    del t88, t89
+    t98 = 0.99638 + t94
+    t99 = t78 + t95
+    del t95
+    t100 = t79 + t93
+    del t93
+    x62 = q3*t98
+    del t98
+    t101 = t97 + x62
+    del t97
+    x64 = -q3*t99 + x63
+    t102 = -t96 - x64
+    del t96
+    t103 = c2*t99 + s2*t100
+    del t99
+    x65 = 0.154*t103
+    del t103
+    t104 = -x65 + c2*t90 - s2*t101
+    del t101
+    t105 = x9
+    x86 = 0.05832*t105
+    t106 = -x11
+    del x11
+    x82 = 0.00536544*t106
+    x83 = 0.00454928*t106
+    x85 = 0.05832*t106
+    del t106
+    t107 = x10
+    del x10
+    t108 = -t105 - t107
+    x66 = c4*c5
+    t109 = -x66
+    x116 = 0.0003*t109
+    t110 = x4
+    x67 = q3*s5
+    t111 = x67
+    x74 = 0.029187648*t111
+    del t111
+    t112 = t109*t109
+    t113 = t109*t110
+    x73 = 0.0165247926278304*t113
+    t114 = s4*t109
+    x80 = 0.0004*t114
+    del t114
+    t115 = s4*t110
+    x75 = 0.0169247926278304*t115
+    t116 = -t107 - t112
+    x68 = c6*t109
+    x69 = s4*s6
+    t117 = x68 + x69
+    x70 = c6*s4
+    x71 = -s6*t109
+    t118 = x70 + x71
+    t119 = -t110*t117
+    t120 = -t110*t118
+    t121 = 0.79531365 - x17
+    del x17
+    x72 = 0.05832*q3 + 0.00536544*t108
+    del t108
+    t122 = 0.00536544*t105 + x72
+    t123 = -x73 + x74
+    x76 = t119*x47 + t120*x46
+    t124 = x75 + x76
+    x77 = t120*x47 - t119*x46
+    del t119, t120
+    t125 = t123 + x77
+    x78 = t113*x14
+    t126 = -x78 + t116*x51
+    x79 = t113*x51
+    del t113
+    t127 = t116*x14 + x79
+    del t116
+    x81 = s5*x80 + t122
+    t128 = c5*t124 + x81
+    t129 = t125 + x82
+    x84 = -c5*x80 + x83
+    t130 = -x84 - s5*t124
+    del t124
+    t131 = -x85 + t126
+    del t126
+    t132 = -0.029187648*t115 + x86
+    t133 = c4*t131 - s4*t132
+    t134 = c4*t132 + s4*t131
+    del t131, t132
+    t135 = c4*t128 - s4*t129
+    t136 = c4*t129 + s4*t128
+    del t128, t129
+    t137 = t121 + t127
+    del t127
+    x87 = q3*t133
+    del t133
+    t138 = t136 + x87
+    del t136
+    x88 = q3*t134
+    t139 = -t135 + x88
+    del t135
+    x89 = s2*t137
+    t140 = c2*t134 + x89
+    x90 = 0.154*t140
+    del t140
+    t141 = -x90 + c2*t130 - s2*t138
+    del t138
+    t142 = x0
+    t143 = x1
+    x93 = 0.0165247926278304*t143
+    x91 = c6*s5
+    x253 = 0.263*x91
+    t144 = -x91
+    x92 = s5*s6
+    x284 = 0.263*x92
+    t145 = x92
+    t146 = c5*t144
+    t147 = c5*t145
+    t148 = t146*x47 + t147*x46
+    t149 = -x93 + t147*x47 - t146*x46
+    del t146, t147
+    x94 = t143*x14
+    t150 = -x94 - t142*x51
+    t151 = t143*x51 - t142*x14
+    t152 = 0.00536544 + c5*t148
+    t153 = -s5*t148
+    del t148
+    t154 = -x3 + c4*t150
+    del x3
+    t155 = s4*t150 + x6
+    del t150, x6
+    t156 = c4*t152 - s4*t149
+    t157 = c4*t149 + s4*t152
+    del t152
+    x95 = q3*t154
+    del t154
+    t158 = t157 + x95
+    del t157
+    x96 = q3*t155
+    t159 = -t156 + x96
+    del t156
+    t160 = c2*t155 + s2*t151
+    del t155
+    x97 = 0.154*t160
+    del t160
+    t161 = -x97 + c2*t153 - s2*t158
+    del t158
+    t162 = -x5
+    del x5
+    t163 = x8
+    del x8
+    x98 = q3*t162
+    del t162
+    t164 = x98
+    x99 = q3*t163
+    t165 = x99
+    t166 = c2*t163 - s2*x14
+    del t163
+    x100 = 0.154*t166
+    del t166
+    t167 = -x100 - s2*t164
+    del t164
+    t168 = -1.0 - t50
+    del t50
+    t169 = 0.154 - c2*x18
+    del x18
+    t170 = q3*t168
+    t171 = -c4 - x28
+    t172 = -x29 + s4
+    x101 = c2*s4
+    t173 = -x101
+    x102 = c2*c4
+    t174 = -x102
+    t175 = c4*t169 + x30
+    t176 = -s4*t169 + x31
+    t177 = t171*t171
+    t178 = t171*t172
+    t179 = c2*t171
+    t180 = t172*t172
+    t181 = c2*t172
+    t182 = s2 + t178
+    t183 = t174 + t179
+    del t179
+    t184 = -t177 - t52
+    del t52
+    t185 = t173 + t181
+    t186 = -t177 - t180
+    del t177
+    t187 = -x32 + c5*t171
+    t188 = -x27 - s5*t171
+    del t171
+    t189 = c5*t173 + x26
+    x103 = c5*s2
+    x125 = 0.263*x103
+    t190 = -s5*t173 + x103
+    x104 = 0.0003*t190
+    del t190
+    t191 = c5*t175 - s5*t170
+    t192 = t187*t187
+    t193 = t187*t188
+    t194 = t172*t187
+    t195 = t172*t188
+    t196 = -t174 + t193
+    t197 = -t180 - t192
+    del t180, t192
+    t198 = t189 + t195
+    t199 = c6*t187 + s6*t172
+    t200 = c6*t172 - s6*t187
+    del t172, t187
+    t201 = -t188*t199
+    del t199
+    t202 = -t188*t200
+    del t188, t200
+    t203 = 6.47*t169 + 1.5906273*c2
+    t204 = -0.79531365*t168 + 6.47*t170
+    del t168
+    x310 = t173 + t181
+    del t173, t181
+    x311 = -t184 + t186
+    del t186
+    t205 = -0.05832*t170 + 0.00536544*x311 + 0.00454928*x310
+    del t170, x310, x311
+    x312 = s2 + t178
+    del t178
+    t206 = -0.00454928*x312 - 0.00536544*t183 + 0.05832*t175
+    del t175, t183, x312
+    t207 = -0.029187648*t176 + 0.0165247926278304*t189 + 0.0169247926278304*t195
+    del t176, t189, t195
+    t208 = -0.0165247926278304*t193 + 0.029187648*t191 + 0.0169247926278304*t174
+    del t174, t191, t193
+    t209 = t201*x47 + t202*x46 + t207
+    del t207
+    t210 = -0.0004*t194 + x104
+    del t194
+    t211 = t202*x47 - t201*x46 + t208
+    del t201, t202, t208
+    t212 = t197*x51 - t196*x14
+    t213 = t196*x51 + t197*x14
+    del t196, t197
+    t214 = c5*t209 - s5*t210 + t205
+    del t205
+    t215 = 0.00536544*t182 + t211
+    t216 = -c5*t210 - s5*t209 + t206
+    del t206, t209, t210
+    t217 = -0.05832*t182 + t212
+    del t182, t212
+    t218 = -0.029187648*t198 - 0.05832*t184
+    del t184, t198
+    t219 = -0.05832*t185 + t213
+    del t185, t213
+    t220 = c4*t217 - s4*t218
+    t221 = c4*t218 + s4*t217
+    del t217, t218
+    t222 = c4*t214 - s4*t215 + x61
+    t223 = -0.79531365*t169 + c4*t215 + s4*t214
+    del t169, t214, t215
+    t224 = t203 + t220
+    del t203, t220
+    t225 = t221 + t78
+    del t221
+    t226 = t204 + t219
+    del t204, t219
+    t227 = -5.28821234962274*c2 + q3*t224 + t223
+    del t223, t224
+    x105 = -t216
+    del t216
+    t228 = 0.016*s2 + x105
+    t229 = -t222 - x63 + q3*t225
+    del t222
+    t230 = c2*t225 + s2*t226
+    del t225
+    t231 = -0.154*t230 - c2*t228 - s2*t227
+    del t227, t228, t230
+    t232 = -t104 - t141 + t231
+    del t231
+    t233 = -t102 - t139 + t229
+    del t229
+    t234 = -t100 - t137 + t226
+    del t226
+    t235 = -t130 - t90 - x105
+    del x105
+    t236 = -t125 - t85 + t211
+    del t211
+    t237 = 0.154 - x106
+    t238 = c4*t237 + x30
+    del x30
+    t239 = -s4*t237 + x31
+    del x31
+    t240 = c5*t238 + x34
+    del x34
+    t241 = -x42 + 0.05832*t238
+    del t238, x42
+    t242 = -x43 - 0.029187648*t239
+    del t239, x43
+    t243 = 0.029187648*t240 + x45
+    del t240, x45
+    t244 = t242 + x48
+    del t242, x48
+    t245 = t243 + x49
+    del t243, x49
+    t246 = c5*t244 + x54
+    t247 = t245 + x55
+    t248 = -s5*t244 + t241 + x56
+    del t241, t244, x56
+    t249 = c4*t246 - s4*t247 + x61
+    t250 = -0.79531365*t237 + c4*t247 + s4*t246
+    del t246, t247
+    t251 = 6.47*t237 + t94
+    del t237, t94
+    t252 = q3*t251 + t250
+    del t250, t251
+    t253 = -t249 - x64
+    del t249
+    t254 = -x65 + c2*t248 - s2*t252
+    del t252
+    t255 = -t104 + t254
+    del t254
+    t256 = -t102 + t253
+    del t253
+    x107 = -t90
+    t257 = t248 + x107
+    del t248
+    x108 = -t85
+    t258 = t245 + x108
+    del t245
+    t259 = 1.0 + c2
+    t260 = t259*t55
+    t261 = t259*t56
+    t262 = t259*t259
+    t263 = -t55 + t260
+    del t260
+    t264 = -t262 - t59
+    del t262, t59
+    t265 = t261 + t56
+    t266 = c5*t55 - s5*t259
+    t267 = -x33 - c5*t259
+    del t259, x33
+    t268 = c5*t56
+    t269 = -s5*t56
+    x110 = 0.0003*t269
+    del t269
+    t270 = t266*t266
+    t271 = t266*t267
+    t272 = t266*t56
+    t273 = t267*t56
+    t274 = t271 + t55
+    t275 = -t270 - t62
+    del t270, t62
+    t276 = t268 + t273
+    t277 = c6*t266 + x36
+    del x36
+    t278 = -s6*t266 + x37
+    del t266, x37
+    t279 = -t267*t277
+    del t277
+    t280 = -t267*t278
+    del t267, t278
+    x313 = t261 + t56
+    del t261
+    x314 = -t264 + t65
+    del t65
+    t281 = -x39 + 0.00536544*x314 + 0.00454928*x313
+    del x313, x314, x39
+    t282 = -x40 - x41 - 0.00536544*t263
+    del t263, x40, x41
+    x109 = -x44
+    del x44
+    t283 = 0.0165247926278304*t268 + 0.0169247926278304*t273 + x109
+    del t268, t273
+    t284 = -0.0169247926278304*t55 - 0.0165247926278304*t271 + 0.029187648*t68
+    del t271, t55, t68
+    t285 = t279*x47 + t280*x46 + t283
+    del t283
+    t286 = -0.0004*t272 + x110
+    del t272
+    t287 = t280*x47 - t279*x46 + t284
+    del t279, t280, t284
+    t288 = t275*x51 - t274*x14
+    t289 = t274*x51 + t275*x14
+    del t274, t275
+    t290 = c5*t285 - s5*t286 + t281
+    del t281
+    t291 = t287 + x55
+    t292 = -c5*t286 - s5*t285 + t282
+    del t282, t285, t286
+    x111 = -x58
+    del x58
+    t293 = t288 + x111
+    del t288
+    t294 = -0.029187648*t276 - 0.05832*t264
+    del t264, t276
+    t295 = -0.05832*t265 + t289
+    del t265, t289
+    t296 = c4*t293 - s4*t294
+    t297 = c4*t294 + s4*t293
+    del t293, t294
+    t298 = c4*t290 - s4*t291 + x61
+    t299 = -0.1224783021 + c4*t291 + s4*t290
+    del t290, t291
+    t300 = 0.99638 + t296
+    del t296
+    t301 = t297 + t78
+    del t297
+    t302 = t295 + t79
+    del t295
+    t303 = q3*t300 + t299
+    del t299, t300
+    t304 = -t298 - x63 + q3*t301
+    del t298
+    t305 = c2*t301 + s2*t302
+    del t301
+    t306 = -0.154*t305 + c2*t292 - s2*t303
+    del t303, t305
+    t307 = -t104 - t161 + t306
+    del t306
+    t308 = -t102 - t159 + t304
+    del t304
+    t309 = -t100 - t151 + t302
+    del t302
+    t310 = -t153 - t90 + t292
+    del t292, t90
+    t311 = -t149 - t85 + t287
+    del t287, t85
+    t312 = 1.0 + t56
+    del t56
+    t313 = t312*t66
+    del t66
+    t314 = t312*t67
+    t315 = t312*t312
+    t316 = -t315 - t69
+    del t315, t69
+    t317 = t314 + t67
+    t318 = s6*t312 + x35
+    del x35
+    t319 = c6*t312 + x38
+    del t312, x38
+    t320 = -t318*t67
+    del t318
+    t321 = -t319*t67
+    del t319
+    t322 = 0.0165247926278304*t67 + 0.0169247926278304*t314 + x109
+    del t314, x109
+    t323 = t320*x47 + t321*x46 + t322
+    del t322
+    t324 = -x112 - 0.0004*t313
+    del t313
+    t325 = t321*x47 - t320*x46 + t83
+    del t320, t321
+    t326 = -x50 + t316*x51
+    del x50
+    t327 = t316*x14 + x52
+    del t316, x52
+    t328 = c5*t323 - s5*t324 + t80
+    del t80
+    t329 = t325 + x55
+    t330 = -c5*t324 - s5*t323 + t81
+    del t323, t324, t81
+    t331 = t326 + x111
+    del t326, x111
+    t332 = -x59 - 0.029187648*t317
+    del t317, x59
+    t333 = -x60 + t327
+    del t327, x60
+    t334 = c4*t331 - s4*t332
+    t335 = c4*t332 + s4*t331
+    del t331, t332
+    t336 = c4*t328 - s4*t329 + x61
+    t337 = -0.1224783021 + c4*t329 + s4*t328
+    del t328, t329
+    t338 = 0.99638 + t334
+    del t334
+    t339 = t335 + t78
+    del t335, t78
+    t340 = t333 + t79
+    del t333, t79
+    t341 = q3*t338 + t337
+    del t337, t338
+    t342 = -t336 - x63 + q3*t339
+    del t336, x63
+    t343 = c2*t339 + s2*t340
+    del t339
+    t344 = -0.154*t343 + c2*t330 - s2*t341
+    del t341, t343
+    t345 = -t104 - t167 + t344
+    del t344
+    t346 = -t102 - t165 + t342
+    del t342
+    t347 = -t100 + t340 + x14
+    del t100, t340
+    t348 = t330 + x107
+    del t330
+    t349 = t325 + x108
+    del t325
+    t350 = 1.0 - t67
+    del t67
+    t351 = t350*t74
+    del t74
+    t352 = t350*t75
+    del t350, t75
+    t353 = t351*x47 + t352*x46 + t82
+    del t82
+    t354 = t352*x47 - t351*x46 + t83
+    del t351, t352, t83
+    t355 = c5*t353 + x54
+    del x54
+    t356 = t354 + x55
+    del x55
+    t357 = -s5*t353 + x57
+    del t353, x57
+    t358 = c4*t355 - s4*t356 + x61
+    del x61
+    t359 = -0.1224783021 + c4*t356 + s4*t355
+    del t355, t356
+    t360 = t359 + x62
+    del t359, x62
+    t361 = -t358 - x64
+    del t358, x64
+    t362 = -x65 + c2*t357 - s2*t360
+    del t360, x65
+    t363 = -t104 + t362
+    del t104, t362
+    t364 = -t102 + t361
+    del t102, t361
+    t365 = t357 + x107
+    del t357, x107
+    t366 = t354 + x108
+    del t354, x108
+    x113 = c5*s4
+    t367 = 2.0*x113 + x67
+    del x67
+    t368 = -x83 + x114
+    t369 = -0.058375296*c4 + 0.0169247926278304*t115
+    del t115
+    t370 = -x73 + 0.029187648*t367
+    del t367, x73
+    t371 = t369 + x76
+    del t369, x76
+    t372 = t370 + x77
+    del t370, x77
+    t373 = c5*t371 + x81
+    t374 = t372 + x82
+    t375 = c5*x80 - s5*t371 + t368
+    del t368, t371, x80
+    t376 = 1.5906273 + c4*t373 - s4*t374
+    t377 = c4*t374 + s4*t373
+    del t373, t374
+    t378 = 12.94 + t134
+    del t134
+    t379 = t377 + x87
+    del t377
+    t380 = -t376 + q3*t378
+    del t376
+    t381 = c2*t378 + x89
+    del t378, x89
+    t382 = -0.154*t381 + c2*t375 - s2*t379
+    del t379, t381
+    t383 = -t141 + t382
+    del t382
+    t384 = -t139 + t380
+    del t380
+    t385 = -t130 + t375
+    del t375
+    t386 = -t125 + t372
+    del t372
+    t387 = -1.0 - t105
+    del t105
+    t388 = -s5 - x66
+    del x66
+    t389 = -c5 + x4
+    t390 = x113
+    del x113
+    t391 = -x7
+    del x7
+    x115 = 0.0003*t391
+    del t391
+    t392 = t388*t388
+    t393 = t388*t389
+    t394 = s4*t388
+    t395 = s4*t389
+    t396 = -c4 + t393
+    t397 = -t107 - t392
+    del t107, t392
+    t398 = t390 + t395
+    t399 = c6*t388 + x69
+    del x69
+    t400 = -s6*t388 + x70
+    del t388, x70
+    t401 = -t389*t399
+    del t399
+    t402 = -t389*t400
+    del t389, t400
+    t403 = -0.00536544*t387 + 0.00909856*s4 + x72
+    del x72
+    t404 = 0.0165247926278304*t390 + 0.0169247926278304*t395
+    del t390, t395
+    t405 = -0.0165247926278304*t393 + x25 + x74
+    del t393, x25, x74
+    t406 = t401*x47 + t402*x46 + t404
+    del t404
+    t407 = -0.0004*t394 + x115
+    del t394
+    t408 = t402*x47 - t401*x46 + t405
+    del t401, t402, t405
+    t409 = t397*x51 - t396*x14
+    t410 = t396*x51 + t397*x14
+    del t396, t397
+    t411 = c5*t406 - s5*t407 + t403
+    del t403
+    t412 = t408 + x82
+    t413 = -x83 - c5*t407 - s5*t406
+    del t406, t407
+    t414 = -x85 + t409
+    del t409
+    t415 = -0.029187648*t398 - 0.05832*t387
+    del t387, t398
+    t416 = -x114 + t410
+    del t410, x114
+    t417 = c4*t414 - s4*t415
+    t418 = c4*t415 + s4*t414
+    del t414, t415
+    t419 = c4*t411 - s4*t412
+    t420 = c4*t412 + s4*t411
+    del t411, t412
+    t421 = t121 + t416
+    del t416
+    t422 = q3*t417 + t420
+    del t417, t420
+    t423 = -t419 + q3*t418
+    del t419
+    t424 = c2*t418 + s2*t421
+    del t418
+    t425 = -0.154*t424 + c2*t413 - s2*t422
+    del t422, t424
+    t426 = -t141 - t161 + t425
+    del t425
+    t427 = -t139 - t159 + t423
+    del t423
+    t428 = -t137 - t151 + t421
+    del t421
+    t429 = -t130 - t153 + t413
+    del t413
+    t430 = -t125 - t149 + t408
+    del t408
+    t431 = 1.0 + s4
+    t432 = t109*t431
+    del t109
+    t433 = t110*t431
+    t434 = t431*t431
+    t435 = -t112 - t434
+    del t112, t434
+    t436 = t110 + t433
+    t437 = s6*t431 + x68
+    del x68
+    t438 = c6*t431 + x71
+    del t431, x71
+    t439 = -t110*t437
+    del t437
+    t440 = -t110*t438
+    del t438
+    t441 = 0.0165247926278304*t110 + 0.0169247926278304*t433
+    del t433
+    t442 = t439*x47 + t440*x46 + t441
+    del t441
+    t443 = -x116 - 0.0004*t432
+    del t432
+    t444 = t440*x47 - t439*x46 + t123
+    del t439, t440
+    t445 = -x78 + t435*x51
+    del x78
+    t446 = t435*x14 + x79
+    del t435, x79
+    t447 = c5*t442 - s5*t443 + t122
+    del t122
+    t448 = t444 + x82
+    t449 = -x83 - c5*t443 - s5*t442
+    del t442, t443, x83
+    t450 = -x85 + t445
+    del t445, x85
+    t451 = -0.029187648*t436 + x86
+    del t436, x86
+    t452 = c4*t450 - s4*t451
+    t453 = c4*t451 + s4*t450
+    del t450, t451
+    t454 = c4*t447 - s4*t448
+    t455 = c4*t448 + s4*t447
+    del t447, t448
+    t456 = t121 + t446
+    del t121, t446
+    t457 = q3*t452 + t455
+    del t452, t455
+    t458 = -t454 + q3*t453
+    del t454
+    t459 = c2*t453 + s2*t456
+    del t453
+    t460 = -0.154*t459 + c2*t449 - s2*t457
+    del t457, t459
+    t461 = -t141 - t167 + t460
+    del t460
+    t462 = -t139 - t165 + t458
+    del t458
+    t463 = -t137 + t456 + x14
+    del t137, t456
+    t464 = -t130 + t449
+    del t449
+    t465 = -t125 + t444
+    del t444
+    t466 = 1.0 - t110
+    del t110
+    t467 = t117*t466
+    del t117
+    t468 = t118*t466
+    del t118, t466
+    t469 = t467*x47 + t468*x46 + x75
+    del x75
+    t470 = t468*x47 - t467*x46 + t123
+    del t123, t467, t468
+    t471 = c5*t469 + x81
+    del x81
+    t472 = t470 + x82
+    del x82
+    t473 = -x84 - s5*t469
+    del t469, x84
+    t474 = c4*t471 - s4*t472
+    t475 = c4*t472 + s4*t471
+    del t471, t472
+    t476 = t475 + x87
+    del t475, x87
+    t477 = -t474 + x88
+    del t474, x88
+    t478 = -x90 + c2*t473 - s2*t476
+    del t476, x90
+    t479 = -t141 + t478
+    del t141, t478
+    t480 = -t139 + t477
+    del t139, t477
+    t481 = -t130 + t473
+    del t130, t473
+    t482 = -t125 + t470
+    del t125, t470
+    t483 = -1.0 - t142
+    del t142
+    t484 = -x91 + s6
+    del x91
+    t485 = c6 + x92
+    del x92
+    t486 = c5*t484
+    del t484
+    t487 = c5*t485
+    del t485
+    t488 = -0.0334495852556608*c5 + t486*x47 + t487*x46
+    t489 = -x93 + t487*x47 - t486*x46
+    del t486, t487
+    t490 = -x94 + t483*x51
+    del x94
+    t491 = t143*x51 + t483*x14
+    del t143, t483
+    t492 = 0.00536544 - 0.0007*x0 + c5*t488
+    del x0
+    t493 = -0.0007*x1 - s5*t488
+    del t488, x1
+    t494 = 0.05832 + 0.058375296*c5
+    t495 = c4*t490 - s4*t494
+    t496 = c4*t494 + s4*t490
+    del t490, t494
+    t497 = c4*t492 - s4*t489
+    t498 = c4*t489 + s4*t492
+    del t492
+    t499 = q3*t495 + t498
+    del t495, t498
+    t500 = -t497 + q3*t496
+    del t497
+    t501 = c2*t496 + s2*t491
+    del t496
+    t502 = -0.154*t501 + c2*t493 - s2*t499
+    del t499, t501
+    t503 = -t161 - t167 + t502
+    del t502
+    t504 = -t159 - t165 + t500
+    del t500
+    t505 = -t151 + t491 + x14
+    del t151, t491, x14
+    t506 = -t153 + t493
+    del t493
+    t507 = -t149 + t489
+    del t489
+    t508 = 1.0 + c5
+    t509 = t144*t508
+    del t144
+    t510 = t145*t508
+    del t145, t508
+    t511 = t509*x47 + t510*x46
+    t512 = -x93 + t510*x47 - t509*x46
+    del t509, t510, x46, x47, x93
+    t513 = 0.00536544 + c5*t511
+    t514 = -s5*t511
+    del t511
+    t515 = c4*t513 - s4*t512
+    t516 = c4*t512 + s4*t513
+    del t513
+    t517 = t516 + x95
+    del t516, x95
+    t518 = -t515 + x96
+    del t515, x96
+    t519 = -x97 + c2*t514 - s2*t517
+    del t517, x97
+    t520 = -t161 + t519
+    del t161, t519
+    t521 = -t159 + t518
+    del t159, t518
+    t522 = -t153 + t514
+    del t153, t514
+    t523 = -t149 + t512
+    del t149, t512
+    x315 = c6*c6 + s6*s6
+    t524 = 0.0003*x315
+    del x315
+    t525 = c5*t524
+    t526 = -s5*t524
+    del t524
+    t527 = c4*t525
+    t528 = s4*t525
+    del t525
+    t529 = t528 + x98
+    del t528, x98
+    t530 = -t527 + x99
+    del t527, x99
+    t531 = -x100 + c2*t526 - s2*t529
+    del t529, x100
+    t532 = -t167 + t531
+    del t167, t531
+    t533 = -t165 + t530
+    del t165, t530
+    x117 = c1*x101 + c4*s1
+    x118 = c1*x26
+    x119 = -x118 + c5*x117
+    x120 = c1*x102 - s1*s4
+    x121 = s6*x120
+    x122 = c6*x119 + x121
+    x215 = 2.0*x122
+    x123 = c1*c4 - s1*x101
+    del x101
+    x124 = q3*s2
+    x126 = -0.154*c1 + x123*x159 - s1*x124 - s1*x125
+    x127 = -x123
+    x128 = c5*x127
+    x129 = s1*x26
+    del x26
+    x161 = 0.263*x129
+    x130 = -x129 + x128
+    x131 = c1*s4 + s1*x102
+    x132 = s6*x131
+    x133 = c6*x130 + x132
+    x216 = 2.0*x133
+    x134 = s5*x117
+    x135 = -0.154*s1 + 0.263*x134 + c1*x124 + c1*x125
+    x136 = q3*c2
+    del q3
+    x137 = c1*x27
+    x138 = s5*x28
+    x139 = c1*x138
+    x316 = -x139 + x137
+    x140 = 0.263*x316 + c1*x136
+    del x316
+    x141 = s1*x27
+    x142 = s1*x138
+    x317 = -x142 + x141
+    x143 = 0.263*x317 + s1*x136
+    del x136, x317
+    x144 = c5*x28
+    x163 = 0.263*x144
+    x145 = -x144 - x32
+    x146 = s6*x29
+    x147 = -c6*x145 + x146
+    x148 = -x147
+    x150 = -x124 - x125 - s4*x149
+    del x124, x125
+    x151 = c1*s2
+    x152 = s1*x133
+    x153 = c2*x148 + s2*x152 + x122*x151
+    x154 = x120*x122
+    x155 = s5*x154
+    x156 = x131*x133
+    x157 = s5*x156
+    x158 = x148*x29
+    x318 = -x118 + c5*x117
+    x160 = 0.263*x318
+    del x318
+    x162 = -x161 + 0.263*x128
+    x164 = -x149 - x163
+    x165 = c6*x131
+    x166 = -s6*x130 + x165
+    x260 = 2.0*x166
+    x167 = c6*x120
+    x168 = -s6*x119 + x167
+    x261 = 2.0*x168
+    x169 = x126*x168 + x135*x166
+    x170 = s6*x145
+    x171 = c6*x29
+    x172 = -x170 - x171
+    x173 = x140*x168 + x143*x166 + x150*x172
+    x174 = s1*x166
+    x175 = c2*x172 + s2*x174 + x151*x168
+    x176 = x131*x166
+    x177 = s5*x176
+    x178 = x120*x168
+    x179 = s5*x178
+    x180 = x172*x29
+    x319 = x177 + x179
+    x181 = 0.263*x319 - x159*x180
+    del x319
+    x182 = x160*x168 + x162*x166 + x164*x172
+    x183 = c1*x103
+    x184 = x134 + x183
+    x291 = 2.0*x184
+    x185 = s1*x103
+    x186 = s5*x127 + x185
+    del x127
+    x292 = 2.0*x186
+    x187 = -x138 + x27
+    del x138
+    x188 = s1*x186
+    x189 = c2*x187 + s2*x188 + x151*x184
+    x190 = x120*x184
+    x191 = x131*x186
+    x192 = x187*x29
+    x193 = c1*x133
+    x194 = s1*x122
+    x195 = c1*x166
+    x196 = s1*x168
+    x197 = -x196 + x195
+    x198 = -x180 + x176 + x178
+    x199 = c1*x186
+    x200 = s1*x184
+    x201 = -t7
+    del t7
+    x202 = -t26
+    del t26
+    x203 = -t47
+    del t47
+    x204 = -x51
+    del x51
+    x206 = c5*x123
+    x207 = x129 + x206
+    x208 = -x131
+    x209 = c6*x207 + s6*x208
+    x210 = -c1*x144 - c1*x32
+    x211 = c6*x210 - c1*x146
+    x212 = -s1*x144 - s1*x32
+    x213 = c6*x212 - s1*x146
+    x214 = -x143
+    x217 = x151*x209
+    x218 = c5*x165 + s6*x123
+    del x165
+    x219 = -x117
+    x220 = c5*x167 + s6*x219
+    del x167
+    x221 = x122*x208
+    x223 = x120*x133
+    x224 = x120*x209
+    x225 = x122*x131
+    x226 = 0.263*x206 + x161
+    del x161, x206
+    x227 = -x184
+    x228 = c6*x227
+    x229 = -x186
+    x230 = c6*x229
+    x231 = c1*c2
+    x232 = c2*x152
+    x233 = s4*x27
+    del x27
+    x234 = -x233 + s2*s5
+    x235 = s6*x102 - c6*x234
+    x236 = -x235
+    x237 = s1*s2
+    x238 = c2*x236 + x151*x211 + x213*x237
+    x239 = c5*x171
+    x240 = -x239 + s2*s4*s6
+    x241 = 0.526*c4*x32
     del c4
-    x322 = x20*x316
-    x323 = s5*x20
-    x324 = 0.526*x323
-    x325 = c1*x324
-    x326 = -c1*x231 - c1*x245
-    x327 = -s1*x231 - s1*x245
-    del x231, x245
-    x410 = -x313 + s2*s5
-    del x313
-    x328 = 0.526*x410
-    del x410
-    x329 = -x267
-    x330 = c6*x329
-    x331 = c2*x330 + x233*x308 + x310*x317
-    x332 = 0.526*c5
-    x333 = 0.263*x123
-    del x123
-    x334 = x214*x309
-    x335 = x205*x307
-    x336 = x20*x329
-    x337 = c6*x288 - s6*x287
-    del x287
-    x338 = -c1*x251 - s6*x290
-    del x290
-    x339 = -s1*x251 - s6*x292
-    del x292
-    x340 = 2.0*x247
-    x341 = 2.0*x248
-    x342 = x233*x337
-    x343 = c6*x207 - x195*x214
-    x344 = c6*x299 - x195*x205
-    x345 = x205*x247
-    x346 = x248*x288
-    x347 = x205*x337
-    x348 = x214*x248
-    x349 = s6*x307
-    x350 = s6*x309
-    x351 = -x206
-    x352 = -x215
-    x353 = c2*x254
-    x354 = c6*x138 + s6*x314
-    del x314
-    x355 = -x354
-    x356 = c2*x355 + x233*x338 + x317*x339
-    x357 = c6*x19 + x195*x20
-    del x195
-    x358 = x20*x355
-    x359 = s6*x329
-    del x329
-    x360 = c2*x359
-    x361 = x233*x349
-    x362 = x317*x350
-    x363 = c2*x229 + x233*x351 + x317*x352
-    x364 = 0.263*x124
-    del x124
-    x365 = x214*x352
-    x366 = x205*x351
-    x367 = x20*x229
-    x368 = -x265 + s5*x207
-    x369 = -x221 + x219
-    x370 = -x224 + x223
-    x371 = 2.0*x264
-    x372 = 2.0*x266
-    x373 = x233*x368
-    x374 = s5*x214
-    x375 = s5*x205
-    x376 = x264*x288
-    del x288
-    x377 = x205*x266
-    x378 = x205*x368
-    x379 = x214*x264
-    x380 = c2*x268
-    x381 = s4*x37 + x143
+    x242 = x236*x29
+    x243 = s5*x29
+    x244 = 0.526*x243
+    x305 = 0.263*x243
+    x245 = c1*x244
+    x246 = -c1*x149 - c1*x163
+    x247 = -s1*x149 - s1*x163
+    del x149, x163
+    x320 = -x233 + s2*s5
+    del x233
+    x248 = 0.526*x320
+    del x320
+    x249 = -x187
+    x250 = c6*x249
+    x251 = c2*x250 + x151*x228 + x230*x237
+    x254 = x131*x229
+    x255 = x120*x227
+    x256 = x249*x29
+    x257 = c6*x208 - s6*x207
+    del x207
+    x258 = -c1*x171 - s6*x210
+    del x210
+    x259 = -s1*x171 - s6*x212
+    del x212
+    x262 = x151*x257
+    x263 = c6*x123 - c5*x132
+    del x132
+    x264 = c6*x219 - c5*x121
+    del x121
+    x265 = x120*x166
+    x266 = x168*x208
+    x267 = x120*x257
+    x268 = x131*x168
+    x269 = s6*x227
+    x270 = s6*x229
+    x271 = -x122
+    x272 = -x133
+    x273 = c2*x174
+    x274 = c6*x102 + s6*x234
+    del x234
+    x275 = -x274
+    x276 = c2*x275 + x151*x258 + x237*x259
+    x277 = c5*x146 + c6*x28
+    del x146
+    x278 = x275*x29
+    x279 = s6*x249
+    del x249
+    x280 = c2*x279
+    x281 = x151*x269
+    x282 = x237*x270
+    x283 = c2*x147 + x151*x271 + x237*x272
+    x285 = x131*x272
+    x286 = x120*x271
+    x287 = x147*x29
+    x288 = -x185 + s5*x123
+    x289 = -x139 + x137
+    x290 = -x142 + x141
+    x293 = x151*x288
+    x294 = s5*x131
+    x295 = s5*x120
+    x296 = x184*x208
+    del x208
+    x297 = x120*x186
+    x298 = x120*x288
+    x299 = x131*x184
+    x300 = c2*x188
+    x301 = s4*x32
     del s4
-    x382 = -x381
-    x383 = c2*x382 + x233*x369 + x317*x370
-    x384 = 0.263*x323
-    x385 = c2*x227 + x204*x233 + x213*x317
-    x386 = c1*x20
-    x387 = 2.0*s5
-    x411 = x237 + x239
-    x412 = s5*x205*x369 + s5*x214*x370
-    x413 = x204*x375 + x213*x374
-    x414 = -x265 + s5*x207
-    del x265
-    x415 = x216 + x263
-    del x216, x263
-    x416 = x264*x414 + x266*x415
-    del x414, x415
-    x417 = -x221 + x219
-    del x219, x221
-    x418 = -x224 + x223
-    del x223, x224
-    x419 = x264*x417 + x266*x418
-    del x417, x418
-    x420 = -x203 + c5*x202
-    del c5, x202
-    x421 = -x212 + x211
-    del x211
-    x422 = x226 + x37
-    x423 = x264*x420 + x266*x421 - x267*x422
-    del x420, x421, x422
+    x302 = x103 + x301
+    x303 = -x302
+    x304 = c2*x303 + x151*x289 + x237*x290
+    x306 = c2*x145 + x119*x151 + x130*x237
+    x307 = c1*x29
+    x321 = x155 + x157
+    x322 = s5*x120*x289 + s5*x131*x290
+    x323 = x119*x295 + x130*x294
+    x324 = -x185 + s5*x123
+    del x185
+    x325 = x134 + x183
+    del x134, x183
+    x326 = x184*x324 + x186*x325
+    del x324, x325
+    x327 = x103 + x301
+    del x103, x301
+    x328 = -x139 + x137
+    del x137, x139
+    x329 = -x142 + x141
+    del x141, x142
+    x330 = x184*x328 + x186*x329 - x187*x327
+    del x327, x328, x329
+    x331 = -x118 + c5*x117
+    del c5, x117
+    x332 = -x129 + x128
+    del x128
+    x333 = x144 + x32
+    x334 = x184*x331 + x186*x332 - x187*x333
+    del x331, x332, x333
     Bx = np.empty(shape + (6, 15))
     J = np.empty(shape + (6, 6))
     M = np.empty(shape + (6, 6))
     B = np.empty(shape + (6, 15))
     H = np.empty(shape + (6, 15))
-    J[..., 0, 0] = x206*x209 + x215*x217
-    J[..., 0, 1] = x206*x222 + x215*x225 + x230*x232
-    J[..., 0, 2] = x235
-    J[..., 0, 3] = 0.263*x411 - x240*x241
-    J[..., 0, 4] = x206*x242 + x215*x244 + x230*x246
+    J[..., 0, 0] = x122*x126 + x133*x135
+    J[..., 0, 1] = x122*x140 + x133*x143 + x148*x150
+    J[..., 0, 2] = x153
+    J[..., 0, 3] = 0.263*x321 - x158*x159
+    J[..., 0, 4] = x122*x160 + x133*x162 + x148*x164
     J[..., 0, 5] = 0.0
-    J[..., 1, 0] = x249
-    J[..., 1, 1] = x253
-    J[..., 1, 2] = x255
-    J[..., 1, 3] = x261
-    J[..., 1, 4] = x262
+    J[..., 1, 0] = x169
+    J[..., 1, 1] = x173
+    J[..., 1, 2] = x175
+    J[..., 1, 3] = x181
+    J[..., 1, 4] = x182
     J[..., 1, 5] = 0.0
-    J[..., 2, 0] = x209*x264 + x217*x266
-    J[..., 2, 1] = x222*x264 + x225*x266 + x232*x267
-    J[..., 2, 2] = x269
-    J[..., 2, 3] = x241*x270 + x241*x271 - x241*x272
-    J[..., 2, 4] = x242*x264 + x244*x266 + x246*x267
+    J[..., 2, 0] = x126*x184 + x135*x186
+    J[..., 2, 1] = x140*x184 + x143*x186 + x150*x187
+    J[..., 2, 2] = x189
+    J[..., 2, 3] = x159*x190 + x159*x191 - x159*x192
+    J[..., 2, 4] = x160*x184 + x162*x186 + x164*x187
     J[..., 2, 5] = 0.0
-    J[..., 3, 0] = x230
-    J[..., 3, 1] = -x274 + x273
+    J[..., 3, 0] = x148
+    J[..., 3, 1] = -x194 + x193
     J[..., 3, 2] = 0.0
-    J[..., 3, 3] = x235
-    J[..., 3, 4] = -x240 + x236 + x238
-    J[..., 3, 5] = x206*x264 + x215*x266 + x230*x267
-    J[..., 4, 0] = x252
-    J[..., 4, 1] = x277
+    J[..., 3, 3] = x153
+    J[..., 3, 4] = -x158 + x154 + x156
+    J[..., 3, 5] = x122*x184 + x133*x186 + x148*x187
+    J[..., 4, 0] = x172
+    J[..., 4, 1] = x197
     J[..., 4, 2] = 0.0
-    J[..., 4, 3] = x255
-    J[..., 4, 4] = x278
-    J[..., 4, 5] = x247*x266 + x248*x264 + x252*x267
-    J[..., 5, 0] = x267
-    J[..., 5, 1] = -x280 + x279
+    J[..., 4, 3] = x175
+    J[..., 4, 4] = x198
+    J[..., 4, 5] = x166*x186 + x168*x184 + x172*x187
+    J[..., 5, 0] = x187
+    J[..., 5, 1] = -x200 + x199
     J[..., 5, 2] = 0.0
-    J[..., 5, 3] = x269
-    J[..., 5, 4] = -x272 + x270 + x271
-    J[..., 5, 5] = x264*x264 + x266*x266 + x267*x267
-    M[..., 0, 0] = t31
-    M[..., 0, 1] = t32
-    M[..., 0, 2] = t33
-    M[..., 0, 3] = t35
-    M[..., 0, 4] = t43
-    M[..., 0, 5] = t46
-    M[..., 1, 0] = t32
+    J[..., 5, 3] = x189
+    J[..., 5, 4] = -x192 + x190 + x191
+    J[..., 5, 5] = x184*x184 + x186*x186 + x187*x187
+    M[..., 0, 0] = t36
+    M[..., 0, 1] = t37
+    M[..., 0, 2] = t38
+    M[..., 0, 3] = t40
+    M[..., 0, 4] = t46
+    M[..., 0, 5] = t49
+    M[..., 1, 0] = t37
     M[..., 1, 1] = t27
-    M[..., 1, 2] = x281
-    M[..., 1, 3] = x282
-    M[..., 1, 4] = t41
-    M[..., 1, 5] = x283
-    M[..., 2, 0] = t33
-    M[..., 2, 1] = x281
+    M[..., 1, 2] = x201
+    M[..., 1, 3] = x202
+    M[..., 1, 4] = t44
+    M[..., 1, 5] = x203
+    M[..., 2, 0] = t38
+    M[..., 2, 1] = x201
     M[..., 2, 2] = 6.47
     M[..., 2, 3] = 0.0
-    M[..., 2, 4] = x284
+    M[..., 2, 4] = x204
     M[..., 2, 5] = 0.0
-    M[..., 3, 0] = t35
-    M[..., 3, 1] = x282
+    M[..., 3, 0] = t40
+    M[..., 3, 1] = x202
     M[..., 3, 2] = 0.0
-    M[..., 3, 3] = t7
+    M[..., 3, 3] = t5
     M[..., 3, 4] = 0.0
-    M[..., 3, 5] = x285
-    M[..., 4, 0] = t43
-    M[..., 4, 1] = t41
-    M[..., 4, 2] = x284
+    M[..., 3, 5] = x205
+    M[..., 4, 0] = t46
+    M[..., 4, 1] = t44
+    M[..., 4, 2] = x204
     M[..., 4, 3] = 0.0
-    M[..., 4, 4] = t0
+    M[..., 4, 4] = 0.0169247926278304
     M[..., 4, 5] = 0.0
-    M[..., 5, 0] = t46
-    M[..., 5, 1] = x283
+    M[..., 5, 0] = t49
+    M[..., 5, 1] = x203
     M[..., 5, 2] = 0.0
-    M[..., 5, 3] = x285
+    M[..., 5, 3] = x205
     M[..., 5, 4] = 0.0
     M[..., 5, 5] = 0.0003
-    B[..., 0, 0] = t265
-    B[..., 0, 1] = t313
-    B[..., 0, 2] = t369
-    B[..., 0, 3] = t415
-    B[..., 0, 4] = t452
-    B[..., 0, 5] = t496
-    B[..., 0, 6] = t547
-    B[..., 0, 7] = t591
-    B[..., 0, 8] = t626
+    B[..., 0, 0] = t232
+    B[..., 0, 1] = t255
+    B[..., 0, 2] = t307
+    B[..., 0, 3] = t345
+    B[..., 0, 4] = t363
+    B[..., 0, 5] = t383
+    B[..., 0, 6] = t426
+    B[..., 0, 7] = t461
+    B[..., 0, 8] = t479
     B[..., 0, 9] = 0.0
     B[..., 0, 10] = 0.0
     B[..., 0, 11] = 0.0
-    B[..., 0, 12] = t663
-    B[..., 0, 13] = t693
-    B[..., 0, 14] = t706
-    B[..., 1, 0] = t266
-    B[..., 1, 1] = t314
-    B[..., 1, 2] = t370
-    B[..., 1, 3] = t416
-    B[..., 1, 4] = t453
-    B[..., 1, 5] = t497
-    B[..., 1, 6] = t548
-    B[..., 1, 7] = t592
-    B[..., 1, 8] = t627
+    B[..., 0, 12] = t503
+    B[..., 0, 13] = t520
+    B[..., 0, 14] = t532
+    B[..., 1, 0] = t233
+    B[..., 1, 1] = t256
+    B[..., 1, 2] = t308
+    B[..., 1, 3] = t346
+    B[..., 1, 4] = t364
+    B[..., 1, 5] = t384
+    B[..., 1, 6] = t427
+    B[..., 1, 7] = t462
+    B[..., 1, 8] = t480
     B[..., 1, 9] = 0.0
     B[..., 1, 10] = 0.0
     B[..., 1, 11] = 0.0
-    B[..., 1, 12] = t664
-    B[..., 1, 13] = t694
-    B[..., 1, 14] = t707
-    B[..., 2, 0] = t267
-    B[..., 2, 1] = t315
-    B[..., 2, 2] = t371
-    B[..., 2, 3] = t417
-    B[..., 2, 4] = t454
-    B[..., 2, 5] = t498
-    B[..., 2, 6] = t549
-    B[..., 2, 7] = t593
-    B[..., 2, 8] = t628
+    B[..., 1, 12] = t504
+    B[..., 1, 13] = t521
+    B[..., 1, 14] = t533
+    B[..., 2, 0] = t234
+    B[..., 2, 1] = 0.0
+    B[..., 2, 2] = t309
+    B[..., 2, 3] = t347
+    B[..., 2, 4] = 0.0
+    B[..., 2, 5] = 0.0
+    B[..., 2, 6] = t428
+    B[..., 2, 7] = t463
+    B[..., 2, 8] = 0.0
     B[..., 2, 9] = 0.0
     B[..., 2, 10] = 0.0
     B[..., 2, 11] = 0.0
-    B[..., 2, 12] = t665
-    B[..., 2, 13] = t695
+    B[..., 2, 12] = t505
+    B[..., 2, 13] = 0.0
     B[..., 2, 14] = 0.0
-    B[..., 3, 0] = t268
-    B[..., 3, 1] = t316
-    B[..., 3, 2] = t372
-    B[..., 3, 3] = t418
-    B[..., 3, 4] = t455
-    B[..., 3, 5] = t499
-    B[..., 3, 6] = t550
-    B[..., 3, 7] = t594
-    B[..., 3, 8] = t629
+    B[..., 3, 0] = t235
+    B[..., 3, 1] = t257
+    B[..., 3, 2] = t310
+    B[..., 3, 3] = t348
+    B[..., 3, 4] = t365
+    B[..., 3, 5] = t385
+    B[..., 3, 6] = t429
+    B[..., 3, 7] = t464
+    B[..., 3, 8] = t481
     B[..., 3, 9] = 0.0
     B[..., 3, 10] = 0.0
     B[..., 3, 11] = 0.0
-    B[..., 3, 12] = t666
-    B[..., 3, 13] = t696
-    B[..., 3, 14] = t700
-    B[..., 4, 0] = t269
-    B[..., 4, 1] = t317
-    B[..., 4, 2] = t373
-    B[..., 4, 3] = t419
-    B[..., 4, 4] = t456
-    B[..., 4, 5] = t500
-    B[..., 4, 6] = t551
-    B[..., 4, 7] = t595
-    B[..., 4, 8] = t630
+    B[..., 3, 12] = t506
+    B[..., 3, 13] = t522
+    B[..., 3, 14] = t526
+    B[..., 4, 0] = t236
+    B[..., 4, 1] = t258
+    B[..., 4, 2] = t311
+    B[..., 4, 3] = t349
+    B[..., 4, 4] = t366
+    B[..., 4, 5] = t386
+    B[..., 4, 6] = t430
+    B[..., 4, 7] = t465
+    B[..., 4, 8] = t482
     B[..., 4, 9] = 0.0
     B[..., 4, 10] = 0.0
     B[..., 4, 11] = 0.0
-    B[..., 4, 12] = t667
-    B[..., 4, 13] = t697
+    B[..., 4, 12] = t507
+    B[..., 4, 13] = t523
     B[..., 4, 14] = 0.0
-    B[..., 5, 0] = -0.0003*t216
+    B[..., 5, 0] = -x104
     B[..., 5, 1] = 0.0
-    B[..., 5, 2] = -0.0003*t326
-    B[..., 5, 3] = 0.0003*t62
+    B[..., 5, 2] = -x110
+    B[..., 5, 3] = x112
     B[..., 5, 4] = 0.0
     B[..., 5, 5] = 0.0
-    B[..., 5, 6] = -0.0003*t506
-    B[..., 5, 7] = 0.0003*t113
+    B[..., 5, 6] = -x115
+    B[..., 5, 7] = x116
     B[..., 5, 8] = 0.0
     B[..., 5, 9] = 0.0
     B[..., 5, 10] = 0.0
@@ -8760,96 +7014,96 @@ def cartesian_coriolis_coefficients(q, params=None):
     B[..., 5, 12] = -0.0003*s5
     B[..., 5, 13] = 0.0
     B[..., 5, 14] = 0.0
-    H[..., 0, 0] = x206*x225 + x209*x291 + x217*x293 + x222*x289 + x222*x296 + x294*x295
-    H[..., 0, 1] = x152*x273 - s2*x274 + x297
-    H[..., 0, 2] = x209*x300 + x217*x298 + x241*x304 + x241*x305 + x301*x302 + x302*x303
-    H[..., 0, 3] = x206*x244 + x209*x308 + x217*x310 + x242*x289 + x242*x296 + x295*x306
-    H[..., 0, 4] = x249
-    H[..., 0, 5] = 2.0*x312 + x295*x311 - x152*x230 + x318
-    H[..., 0, 6] = x222*x300 + x225*x298 + x232*x320 - x206*x325 - x230*x321 - x234*x324 - x241*x322 + x205*x241*x291 + x214*x241*x293
-    H[..., 0, 7] = x222*x308 + x225*x310 + x230*x328 + x232*x330 + x242*x291 + x244*x293 + x246*x316 + x295*x326 + x296*x327
-    H[..., 0, 8] = x253
-    H[..., 0, 9] = c2*x320 + x233*x300 + x298*x317
-    H[..., 0, 10] = x331
-    H[..., 0, 11] = x255
-    H[..., 0, 12] = x236*x332 + x238*x332 + x242*x300 + x244*x298 + x246*x320 + x333*x334 + x333*x335 - x240*x332 - x333*x336
-    H[..., 0, 13] = x261
-    H[..., 0, 14] = x262
-    H[..., 1, 0] = x209*x338 + x217*x339 + x222*x337 + x222*x340 + x225*x248 + x294*x341
-    H[..., 1, 1] = x152*x275 - s2*x276 + x342
-    H[..., 1, 2] = x209*x344 + x217*x343 + x241*x347 + x241*x348 + x302*x345 + x302*x346
-    H[..., 1, 3] = x242*x337 + x242*x340 + x244*x248 + x306*x341 - x209*x349 - x217*x350
-    H[..., 1, 4] = x209*x351 + x217*x352
-    H[..., 1, 5] = 2.0*x353 + x311*x341 - x152*x252 + x356
-    H[..., 1, 6] = x222*x344 + x225*x343 + x232*x357 - x241*x358 - x248*x325 - x252*x321 - x254*x324 + x205*x241*x338 + x214*x241*x339
-    H[..., 1, 7] = x242*x338 + x244*x339 + x246*x355 + x252*x328 + x326*x341 + x327*x340 - x222*x349 - x225*x350 - x232*x359
-    H[..., 1, 8] = x222*x351 + x225*x352 + x229*x232
-    H[..., 1, 9] = c2*x357 + x233*x344 + x317*x343
-    H[..., 1, 10] = -x360 - x361 - x362
-    H[..., 1, 11] = x363
-    H[..., 1, 12] = x242*x344 + x244*x343 + x246*x357 + x256*x332 + x258*x332 + x336*x364 - x260*x332 - x334*x364 - x335*x364
-    H[..., 1, 13] = x241*x365 + x241*x366 - x241*x367
-    H[..., 1, 14] = x229*x246 + x242*x351 + x244*x352
-    H[..., 2, 0] = x209*x369 + x217*x370 + x222*x368 + x222*x372 + x225*x264 + x294*x371
-    H[..., 2, 1] = x152*x279 - s2*x280 + x373
-    H[..., 2, 2] = x209*x375 + x217*x374 + x241*x378 + x241*x379 + x302*x376 + x302*x377
-    H[..., 2, 3] = x204*x209 + x213*x217 + x242*x368 + x242*x372 + x244*x264 + x306*x371
+    H[..., 0, 0] = x122*x143 + x126*x211 + x135*x213 + x140*x209 + x140*x216 + x214*x215
+    H[..., 0, 1] = x106*x193 - s2*x194 + x217
+    H[..., 0, 2] = x126*x220 + x135*x218 + x159*x224 + x159*x225 + x221*x222 + x222*x223
+    H[..., 0, 3] = x122*x162 + x126*x228 + x135*x230 + x160*x209 + x160*x216 + x215*x226
+    H[..., 0, 4] = x169
+    H[..., 0, 5] = 2.0*x232 + x215*x231 - x106*x148 + x238
+    H[..., 0, 6] = x140*x220 + x143*x218 + x150*x240 - x122*x245 - x148*x241 - x152*x244 - x159*x242 + x120*x159*x211 + x131*x159*x213
+    H[..., 0, 7] = x140*x228 + x143*x230 + x148*x248 + x150*x250 + x160*x211 + x162*x213 + x164*x236 + x215*x246 + x216*x247
+    H[..., 0, 8] = x173
+    H[..., 0, 9] = c2*x240 + x151*x220 + x218*x237
+    H[..., 0, 10] = x251
+    H[..., 0, 11] = x175
+    H[..., 0, 12] = x154*x252 + x156*x252 + x160*x220 + x162*x218 + x164*x240 + x253*x254 + x253*x255 - x158*x252 - x253*x256
+    H[..., 0, 13] = x181
+    H[..., 0, 14] = x182
+    H[..., 1, 0] = x126*x258 + x135*x259 + x140*x257 + x140*x260 + x143*x168 + x214*x261
+    H[..., 1, 1] = x106*x195 - s2*x196 + x262
+    H[..., 1, 2] = x126*x264 + x135*x263 + x159*x267 + x159*x268 + x222*x265 + x222*x266
+    H[..., 1, 3] = x160*x257 + x160*x260 + x162*x168 + x226*x261 - x126*x269 - x135*x270
+    H[..., 1, 4] = x126*x271 + x135*x272
+    H[..., 1, 5] = 2.0*x273 + x231*x261 - x106*x172 + x276
+    H[..., 1, 6] = x140*x264 + x143*x263 + x150*x277 - x159*x278 - x168*x245 - x172*x241 - x174*x244 + x120*x159*x258 + x131*x159*x259
+    H[..., 1, 7] = x160*x258 + x162*x259 + x164*x275 + x172*x248 + x246*x261 + x247*x260 - x140*x269 - x143*x270 - x150*x279
+    H[..., 1, 8] = x140*x271 + x143*x272 + x147*x150
+    H[..., 1, 9] = c2*x277 + x151*x264 + x237*x263
+    H[..., 1, 10] = -x280 - x281 - x282
+    H[..., 1, 11] = x283
+    H[..., 1, 12] = x160*x264 + x162*x263 + x164*x277 + x176*x252 + x178*x252 + x256*x284 - x180*x252 - x254*x284 - x255*x284
+    H[..., 1, 13] = x159*x285 + x159*x286 - x159*x287
+    H[..., 1, 14] = x147*x164 + x160*x271 + x162*x272
+    H[..., 2, 0] = x126*x289 + x135*x290 + x140*x288 + x140*x292 + x143*x184 + x214*x291
+    H[..., 2, 1] = x106*x199 - s2*x200 + x293
+    H[..., 2, 2] = x126*x295 + x135*x294 + x159*x298 + x159*x299 + x222*x296 + x222*x297
+    H[..., 2, 3] = x119*x126 + x130*x135 + x160*x288 + x160*x292 + x162*x184 + x226*x291
     H[..., 2, 4] = 0.0
-    H[..., 2, 5] = 2.0*x380 + x311*x371 - x152*x267 + x383
-    H[..., 2, 6] = 0.263*x412 - x232*x323 - x264*x325 - x267*x321 - x268*x324 - x382*x384 + s5*x205*x222 + s5*x214*x225
-    H[..., 2, 7] = x204*x222 + x213*x225 + x227*x232 + x242*x369 + x244*x370 + x246*x382 + x267*x328 + x326*x371 + x327*x372
+    H[..., 2, 5] = 2.0*x300 + x231*x291 - x106*x187 + x304
+    H[..., 2, 6] = 0.263*x322 - x150*x243 - x184*x245 - x187*x241 - x188*x244 - x303*x305 + s5*x120*x140 + s5*x131*x143
+    H[..., 2, 7] = x119*x140 + x130*x143 + x145*x150 + x160*x289 + x162*x290 + x164*x303 + x187*x248 + x246*x291 + x247*x292
     H[..., 2, 8] = 0.0
-    H[..., 2, 9] = x203*x205 + x212*x214 - x20*x37
-    H[..., 2, 10] = x385
+    H[..., 2, 9] = x118*x120 + x129*x131 - x22*x4
+    H[..., 2, 10] = x306
     H[..., 2, 11] = 0.0
-    H[..., 2, 12] = 0.263*x413 + x242*x375 + x244*x374 + x270*x332 + x271*x332 - x227*x384 - x246*x323 - x272*x332
+    H[..., 2, 12] = 0.263*x323 + x160*x295 + x162*x294 + x190*x252 + x191*x252 - x145*x305 - x164*x243 - x192*x252
     H[..., 2, 13] = 0.0
     H[..., 2, 14] = 0.0
-    H[..., 3, 0] = -x234 - x315 - s1*x289
+    H[..., 3, 0] = -x152 - x235 - s1*x209
     H[..., 3, 1] = 0.0
-    H[..., 3, 2] = -x319 + s2*x273 + s6*x19 + x297
-    H[..., 3, 3] = x301 + x303 + x304 + x305 + x330
-    H[..., 3, 4] = -x250 - x251 + x206*x266 + x206*x368 + x215*x264 + x264*x289
+    H[..., 3, 2] = -x239 + s2*x193 + s6*x28 + x217
+    H[..., 3, 3] = x221 + x223 + x224 + x225 + x250
+    H[..., 3, 4] = -x170 - x171 + x122*x186 + x122*x288 + x133*x184 + x184*x209
     H[..., 3, 5] = 0.0
-    H[..., 3, 6] = c1*x298 + x206*x311 - s1*x300 - s2*x230 + x312 + x318
-    H[..., 3, 7] = -x322 + x205*x291 + x214*x293 - s1*x308 - x138*x230 - x20*x234 - x206*x386 + c1*c6*x309
-    H[..., 3, 8] = x206*x369 + x215*x370 + x230*x382 + x264*x291 + x266*x293 + x267*x316 + x277
+    H[..., 3, 6] = c1*x218 + x122*x231 - s1*x220 - s2*x148 + x232 + x238
+    H[..., 3, 7] = -x242 + x120*x211 + x131*x213 - s1*x228 - x102*x148 - x122*x307 - x152*x29 + c1*c6*x229
+    H[..., 3, 8] = x122*x289 + x133*x290 + x148*x303 + x184*x211 + x186*x213 + x187*x236 + x197
     H[..., 3, 9] = 0.0
     H[..., 3, 10] = 0.0
     H[..., 3, 11] = 0.0
-    H[..., 3, 12] = x19*x230 + x205*x300 + x206*x299 + x207*x215 + x214*x298 - x20*x320 + x331
-    H[..., 3, 13] = x264*x300 + x266*x298 + x267*x320 - s5*x240 + x237 + x239 + x255
-    H[..., 3, 14] = x204*x206 + x213*x215 + x227*x230 + x264*x308 + x266*x310 + x267*x330 + x278
-    H[..., 4, 0] = -x254 - x354 - s1*x337
+    H[..., 3, 12] = x120*x220 + x122*x219 + x123*x133 + x131*x218 + x148*x28 - x240*x29 + x251
+    H[..., 3, 13] = x184*x220 + x186*x218 + x187*x240 - s5*x158 + x155 + x157 + x175
+    H[..., 3, 14] = x119*x122 + x130*x133 + x145*x148 + x184*x228 + x186*x230 + x187*x250 + x198
+    H[..., 4, 0] = -x174 - x274 - s1*x257
     H[..., 4, 1] = 0.0
-    H[..., 4, 2] = s2*x275 + x342 + x357
-    H[..., 4, 3] = -x359 + x345 + x346 + x347 + x348
-    H[..., 4, 4] = x247*x264 + x248*x266 + x248*x368 + x264*x337 + x229
+    H[..., 4, 2] = s2*x195 + x262 + x277
+    H[..., 4, 3] = -x279 + x265 + x266 + x267 + x268
+    H[..., 4, 4] = x166*x184 + x168*x186 + x168*x288 + x184*x257 + x147
     H[..., 4, 5] = 0.0
-    H[..., 4, 6] = c1*x343 + x248*x311 - s1*x344 - s2*x252 + x353 + x356
-    H[..., 4, 7] = -x358 + x205*x338 + x214*x339 - c1*x350 - x138*x252 - x20*x254 - x248*x386 + s1*s6*x307
-    H[..., 4, 8] = c1*x352 + x247*x370 + x248*x369 + x252*x382 + x264*x338 + x266*x339 + x267*x355 - s1*x351
+    H[..., 4, 6] = c1*x263 + x168*x231 - s1*x264 - s2*x172 + x273 + x276
+    H[..., 4, 7] = -x278 + x120*x258 + x131*x259 - c1*x270 - x102*x172 - x168*x307 - x174*x29 + s1*s6*x227
+    H[..., 4, 8] = c1*x272 + x166*x290 + x168*x289 + x172*x303 + x184*x258 + x186*x259 + x187*x275 - s1*x271
     H[..., 4, 9] = 0.0
     H[..., 4, 10] = 0.0
     H[..., 4, 11] = 0.0
-    H[..., 4, 12] = -x360 - x361 - x362 + x19*x252 + x205*x344 + x207*x247 + x214*x343 + x248*x299 - x20*x357
-    H[..., 4, 13] = x264*x344 + x266*x343 + x267*x357 - s5*x260 + x257 + x259 + x363
-    H[..., 4, 14] = -x367 + x204*x248 + x213*x247 + x227*x252 - x264*x349 - x266*x350 - x267*x359 + x365 + x366
-    H[..., 5, 0] = -x268 - x381 - s1*x368
+    H[..., 4, 12] = -x280 - x281 - x282 + x120*x264 + x123*x166 + x131*x263 + x168*x219 + x172*x28 - x277*x29
+    H[..., 4, 13] = x184*x264 + x186*x263 + x187*x277 - s5*x180 + x177 + x179 + x283
+    H[..., 4, 14] = -x287 + x119*x168 + x130*x166 + x145*x172 - x184*x269 - x186*x270 - x187*x279 + x285 + x286
+    H[..., 5, 0] = -x188 - x302 - s1*x288
     H[..., 5, 1] = 0.0
-    H[..., 5, 2] = -x323 + s2*x279 + x373
-    H[..., 5, 3] = -x226 - x37 + x376 + x377 + x378 + x379
-    H[..., 5, 4] = 2.0*x416
+    H[..., 5, 2] = -x243 + s2*x199 + x293
+    H[..., 5, 3] = -x144 - x32 + x296 + x297 + x298 + x299
+    H[..., 5, 4] = 2.0*x326
     H[..., 5, 5] = 0.0
-    H[..., 5, 6] = c1*x374 + x264*x311 - s1*x375 - s2*x267 + x380 + x383
-    H[..., 5, 7] = c1*x213 + x205*x369 + x214*x370 - s1*x204 - x138*x267 - x20*x268 - x20*x382 - x264*x386
-    H[..., 5, 8] = 2.0*x419 + (-2.0*x143 - x172*x37)*x267
+    H[..., 5, 6] = c1*x294 + x184*x231 - s1*x295 - s2*x187 + x300 + x304
+    H[..., 5, 7] = c1*x130 + x120*x289 + x131*x290 - s1*x119 - x102*x187 - x184*x307 - x188*x29 - x29*x303
+    H[..., 5, 8] = 2.0*x330
     H[..., 5, 9] = 0.0
     H[..., 5, 10] = 0.0
     H[..., 5, 11] = 0.0
-    H[..., 5, 12] = x205*x205*s5 + x214*x214*s5 + x19*x267 + x207*x266 + x264*x299 + s5*x16*x82 + x385
-    H[..., 5, 13] = x270*x387 + x271*x387 - x272*x387
-    H[..., 5, 14] = 2.0*x423
+    H[..., 5, 12] = x120*x120*s5 + x131*x131*s5 + x123*x186 + x184*x219 + x187*x28 + s5*x21*x9 + x306
+    H[..., 5, 13] = x190*x308 + x191*x308 - x192*x308
+    H[..., 5, 14] = 2.0*x334
     Jinv, singular = _solve_cartesian(J)
     out = B - M @ (Jinv @ H)
     out[singular] = np.nan
@@ -8860,7 +7114,7 @@ def cartesian_coriolis_coefficients(q, params=None):
 def cartesian_centrifugal_coefficients(q, params=None):
     """Cartesian centrifugal coefficients Cx (numeric solve).
 
-    (6.105), (6.107); 1528 mul, 1224 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1.
+    (6.105), (6.107); 1429 mul, 1179 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -8870,662 +7124,587 @@ def cartesian_centrifugal_coefficients(q, params=None):
     q4 = q[..., 3]
     q5 = q[..., 4]
     q6 = q[..., 5]
+    x17 = 6.47*q3
     c1 = np.cos(q1)
     s1 = np.sin(q1)
     del q1
+    x57 = -0.154*s1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
     c4 = np.cos(q4)
+    x6 = 0.05832*c4
     s4 = np.sin(q4)
     del q4
+    x3 = 0.05832*s4
     c5 = np.cos(q5)
+    x14 = 0.029187648*c5
+    x109 = 0.0003*c5
     s5 = np.sin(q5)
     del q5
+    x7 = 0.029187648*s5
+    x79 = 0.263*s5
     c6 = np.cos(q6)
+    x28 = 0.0003*c6
     s6 = np.sin(q6)
     del q6
-    x0 = c6*c6
-    x1 = s6*s6
-    x157 = x0 + x1
-    t0 = 0.0031302089524848 + 0.0137945836753456*x157
-    del x157
-    t1 = c5*t0
-    t2 = -s5*t0
-    x2 = 0.029187648*c5
-    t3 = -0.09936 + x2
-    x3 = s5*s5
-    t4 = 0.0142904 + 0.0007*x3 + c5*t1
-    x4 = c5*s5
-    t5 = 0.0007*x4 - s5*t1
+    x29 = 0.0003*s6
+    x0 = s5*s5
+    x149 = 0.263*x0
+    t0 = c5*c5 - x0
+    x2 = 0.0081123963139152*t0
+    del t0
+    x1 = c5*s5
+    t1 = 2.0*x1
+    x13 = 0.0081123963139152*t1
     del t1
-    t6 = 0.01014112 + t0
-    t7 = 0.00414928 + 0.0007*c5*c5 - s5*t2
-    del t2
-    x5 = c4*s5
-    t8 = 0.05832*s4 + 0.029187648*x5
-    t9 = -0.05832*c4 + 0.029187648*s4*s5
-    t10 = c4*t4
-    t11 = 0.00536544*s4 + c4*t5
-    t12 = -s4*t6
-    t13 = s4*t4
-    del t4
-    t14 = -0.00536544*c4 + s4*t5
-    del t5
-    t15 = c4*t6
-    del t6
-    t16 = -0.69595365 + t3
-    del t3
-    t17 = 2.62396505481137 + c4*t10 - s4*t12
-    t18 = c4*t12 + s4*t10
-    del t10, t12
-    t19 = 2.62396505481137 + c4*t15 + s4*t13
-    del t13, t15
-    t20 = 0.006 + t7
-    t21 = -t16 - 6.47*q3
-    t22 = -0.134125716 - t8
-    x6 = 6.47*q3*q3 + 2.0*q3*t16
-    del t16
-    t23 = 0.1115907600184656 + t19 + x6
-    del t19
-    t24 = -t14 + q3*t9
-    del t14
-    t25 = 0.1035907600184656 + t20
-    del t20
-    t26 = -q3*t8 + t11
-    del t11
-    t27 = 0.018 + t17 + x6
-    del t17, x6
-    t28 = -c2*t21 - s2*t9
-    del t21
-    t29 = -c2*t24 - s2*t23
-    del t23
-    x7 = s2*t24
-    del t24
-    t30 = -x7 - c2*t25
-    del t25
-    t31 = 0.6406929025 + 0.308*t22 - c2*t30 - s2*t29
-    del t22, t29, t30
-    t32 = -0.154*t28 + s2*t18 - c2*t26
-    del t18, t28
-    t33 = -0.99638*s2 + s2*t8
-    t34 = c2*t8
-    del t8
-    t35 = -0.154*t34 + c2*t7 + x7
-    del t34, x7
-    t36 = c4*x2
-    t37 = s4*x2
+    t2 = 0.0084123963139152 + x2
+    t3 = 0.0084123963139152 - x2
     del x2
-    t38 = -s4*t0
-    t39 = c4*t0
-    t40 = q3*t36 + t39
-    del t36, t39
-    t41 = -t38 + q3*t37
-    del t38
-    x8 = 0.029187648*s5
-    t42 = c2*t37 - s2*x8
-    del t37
-    t43 = -0.154*t42 - s2*t40
-    del t40, t42
-    t44 = 0.0003*x5
-    t45 = 0.0003*s4*s5
-    x9 = c2*c5
-    t46 = 0.0003*x9 - s2*t45
-    del t45
-    x10 = c2*s2
-    t47 = -0.008*x10
-    x11 = q3*s2
-    t48 = -c2*x11
-    x12 = s2*s2
-    t49 = -q3*x12
-    t50 = 0.1637538*x10 + t48
-    t51 = 0.1637538*x12 + t49
-    t52 = 2.504*x10
-    del x10
-    x13 = s2*s4
-    t53 = -x13
-    x14 = c4*s2
-    t54 = -x14
-    t55 = 0.154*c4 + s4*t48
-    t56 = -0.154*s4 + c4*t48
+    t4 = 0.00454928 + t2
+    del t2
+    x12 = 0.5*t4
+    del t4
+    t5 = 0.00454928 + t3
+    del t3
+    x23 = 0.5*t5
+    x4 = c4*s5
+    x5 = 0.029187648*x4
+    t47 = 0.0003*x4
+    t6 = x3 + x5
+    x8 = -s4*x7
+    t7 = -x6 - x8
+    x9 = c4*c4
+    x10 = s4*s4
+    t8 = -x10 + x9
+    x11 = c4*s4
+    t9 = 2.0*x11
+    t10 = 0.0084623963139152 + x12
+    t11 = -0.0084623963139152 + x12
+    del x12
+    t12 = t11*t8
+    del t8
+    t13 = t11*t9
+    del t11, t9
+    t14 = 0.00536544*s4 - c4*x13
+    t15 = -0.00536544*c4 - s4*x13
+    del x13
+    t16 = t10 + t12
+    x15 = 0.5*t16
+    del t16
+    t17 = -t12 + t10
+    del t10, t12
+    x16 = 0.5*t17
+    del t17
+    t18 = -0.79531365 + x14
+    t19 = x15 + x16
+    t20 = -x16 + x15
+    del x15, x16
+    t21 = -t20 + t19
+    t22 = t19 + t20
+    del t19, t20
+    t23 = -t18 - x17
+    x18 = 6.47*q3*q3 + 2.0*q3*t18
+    del t18
+    t24 = 2.63610617481137 + t21 + x18
+    del t21
+    x22 = 0.5*t24
+    del t24
+    t25 = -t15 + q3*t7
+    del t15
+    t26 = -q3*t6 + t14
+    del t14
+    t27 = 2.65210617481137 + t22 + x18
+    del t22, x18
+    t28 = -c2*t23 - s2*t7
+    del t23
+    x19 = c2*c2
+    x20 = s2*s2
+    t29 = -x20 + x19
+    x21 = c2*s2
+    t30 = 2.0*x21
+    t31 = x22 + x23
+    t32 = -x23 + x22
+    del x22, x23
+    t33 = t29*t32
+    del t29, t32
+    t34 = t25*t30
+    del t30
+    t35 = -t33 + t31 + t34
+    del t31, t33, t34
+    t36 = 0.7089729419904656 - 0.308*t6 + t35
+    del t35
+    t37 = -0.154*t28 + s2*t13 - c2*t26
+    del t13, t28
+    t38 = -0.99638*s2 + s2*t6
+    t39 = c2*t6
+    del t6
+    t40 = -0.154*t39 + c2*t5 + s2*t25
+    del t25, t39
+    t41 = c4*x14
+    t42 = s4*x14
+    t43 = 0.0169247926278304*c4 + q3*t41
+    del t41
+    t44 = 0.0169247926278304*s4 + q3*t42
+    t45 = c2*t42 - s2*x7
+    del t42
+    t46 = -0.154*t45 - s2*t43
+    del t43, t45
+    t48 = 0.0003*s4*s5
+    x24 = c2*c5
+    x63 = 0.263*x24
+    t49 = 0.0003*x24 - s2*t48
     del t48
-    x15 = c2*t53
-    x16 = t53*t54
-    t57 = -0.054*x16 - 0.092*x15 + t55
-    x17 = t53*t53
-    x18 = -0.092*t54 + 0.054*c2
-    t58 = 0.054*x17 + c2*x18 + t56
-    t59 = 0.092*x17 - t54*x18 + t49
-    del x17, x18
-    t60 = 0.001*x15
-    del x15
-    t61 = -0.001*x16
-    del x16
-    x19 = c2*s5
-    t62 = -x19 + c5*t53
-    t63 = -x9 - s5*t53
-    del t53
-    t64 = c5*t55 - s5*t49
-    t65 = -c5*t49 - s5*t55
-    del t49, t55
-    x20 = 0.0143764*t63
-    t66 = -t62*x20 + t64
-    x158 = t54*t54 + t62*t62
-    t67 = 0.0143764*x158 + t65
-    del x158
-    t68 = -t54*x20 + t56
-    del x20
-    x21 = 0.0026*t63
-    t69 = t54*x21
-    t70 = -t62*x21
-    del x21
-    t71 = c6*t62 + s6*t54
-    t72 = c6*t54 - s6*t62
-    del t54, t62
-    t73 = c6*t64 + s6*t56
-    t74 = c6*t56 - s6*t64
-    del t56, t64
-    x22 = 0.0394716*t63
-    t75 = -t71*x22 + t73
-    del t73
-    t76 = -t72*x22 + t74
-    del t74, x22
-    x159 = t71*t71 + t72*t72
-    t77 = -t65 - 0.0394716*x159
-    del t65, x159
-    x23 = 0.0127*t63
-    del t63
-    t78 = t72*x23
-    del t72
-    t79 = -t71*x23
-    del t71, x23
-    t80 = -0.020130516*t76 + t78
-    del t78
-    t81 = 0.020130516*t75 + t79
-    del t79
-    x24 = 0.51*t76
-    del t76
-    x25 = 0.51*t75
-    del t75
-    t82 = c6*x25 - s6*x24
-    t83 = c6*x24 + s6*x25
-    del x24, x25
-    t84 = -0.009057132*t68 + c6*t80 - s6*t81 + t69
-    del t69
-    t85 = 0.009057132*t66 + c6*t81 + s6*t80 + t70
-    del t70, t80, t81
-    t86 = 0.63*t66 + t82
-    del t66, t82
-    t87 = -0.51*t77 + 0.63*t67
-    del t67, t77
-    t88 = 0.63*t68 + t83
-    del t68, t83
-    t89 = c5*t86 - s5*t87
-    t90 = -c5*t87 - s5*t86
-    del t86, t87
-    t91 = -0.05832*t59 + 0.09936*t58 + c5*t84
-    t92 = -0.09936*t57 + t60 + t85
-    del t60
-    t93 = 0.05832*t57 - s5*t84 + t61
-    del t61, t84
-    t94 = 1.08*t57 + t89
-    del t57, t89
-    t95 = 1.08*t58 + t88
-    del t58, t88
-    t96 = 1.08*t59 + t90
-    del t59, t90
-    t97 = c4*t94 - s4*t95
-    t98 = c4*t95 + s4*t94
-    del t94, t95
-    t99 = 0.69595365*t50 + c4*t91 - s4*t92 + t52
+    t50 = x20
+    t51 = x21
+    t52 = x19
+    del x19
+    t53 = -q3*t51
+    t54 = -q3*t50
+    x25 = s2*s4
+    t55 = -x25
+    x26 = c4*s2
+    t56 = -x26
+    t57 = 0.154*c4 + s4*t53
+    t58 = -0.154*s4 + c4*t53
+    t59 = t55*t55
+    t60 = t55*t56
+    t61 = c2*t55
+    t62 = t56*t56
+    t63 = c2*t56
+    t64 = -t52 - t59
     del t52
-    t100 = -0.1071768621 + c4*t92 + s4*t91
+    t65 = -t59 - t62
+    del t59
+    x27 = c2*s5
+    x73 = 0.263*x27
+    t66 = -x27 + c5*t55
+    t67 = -x24 - s5*t55
+    del t55
+    t68 = c5*t57 - s5*t54
+    t69 = t66*t66
+    t70 = t66*t67
+    t71 = t56*t66
+    x30 = 0.0004*t71
+    del t71
+    t72 = t56*t67
+    t73 = -t62 - t69
+    del t62, t69
+    t74 = c6*t66 + s6*t56
+    t75 = c6*t56 - s6*t66
+    del t56, t66
+    t76 = -t67*t74
+    del t74
+    t77 = -t67*t75
+    del t67, t75
+    t78 = 6.47*t53 + 0.79531365*t51
+    t79 = 6.47*t54 + 0.79531365*t50
+    del t50
+    x150 = -t64 + t65
+    del t65
+    t80 = -0.05832*t54 + 0.00536544*x150 + 0.00454928*t63
+    del t54, x150
+    t81 = -0.00454928*t60 - 0.00536544*t61 + 0.05832*t57
+    del t57, t61
+    t82 = -0.029187648*t58 + 0.0169247926278304*t72
+    del t58
+    t83 = -0.0165247926278304*t70 + 0.029187648*t68
+    del t68
+    t84 = t76*x29 + t77*x28 + t82
+    del t82
+    t85 = t77*x29 - t76*x28 + t83
+    del t76, t77, t83
+    t86 = t73*x7 - t70*x14
+    t87 = t70*x7 + t73*x14
+    del t70, t73
+    t88 = c5*t84 + s5*x30 + t80
+    del t80
+    t89 = 0.00536544*t60 + t85
+    t90 = c5*x30 - s5*t84 + t81
+    del t81, t84, x30
+    t91 = -0.05832*t60 + t86
+    del t60, t86
+    t92 = -0.029187648*t72 - 0.05832*t64
+    del t64, t72
+    t93 = -0.05832*t63 + t87
+    del t63, t87
+    t94 = c4*t91 - s4*t92
+    t95 = c4*t92 + s4*t91
     del t91, t92
-    t101 = 0.6545 + t97
-    del t97
-    t102 = 4.25*t50 + t98
-    del t50, t98
-    t103 = 4.25*t51 + t96
+    t96 = 0.79531365*t53 + c4*t88 - s4*t89
+    del t53
+    t97 = -0.1224783021 + c4*t89 + s4*t88
+    del t88, t89
+    t98 = 0.99638 + t94
+    del t94
+    t99 = t78 + t95
+    del t78, t95
+    t100 = t79 + t93
+    del t79, t93
+    t101 = q3*t98 + t97
+    del t97, t98
+    t102 = -t96 - 2.63610617481137*t51 + q3*t99
     del t51, t96
-    t104 = q3*t101 + t100
-    del t100, t101
-    t105 = -t99 + q3*t102 + t47
-    del t47, t99
-    t106 = c2*t102 + s2*t103
-    del t102
-    t107 = -0.154*t106 + c2*t93 - s2*t104
-    del t104, t106
-    t108 = 0.1637538 - q3
-    x26 = c4*s4
-    t109 = 0.054*x26
-    x27 = c4*c4
-    t110 = 0.054*x27
-    x28 = s4*s4
-    x160 = x27 + x28
-    t111 = -q3 + 0.092*x160
-    del x160
-    t112 = 0.001*x26
-    del x26
-    t113 = -c4*c5
-    t114 = x5
-    del x5
-    t115 = q3*s5
-    t116 = q3*c5
-    x29 = 0.0143764*t114
-    t117 = -t113*x29 + t115
-    x161 = t113*t113 + x28
-    del x28
-    t118 = 0.0143764*x161 + t116
-    del x161
-    t119 = -s4*x29
-    del x29
-    x30 = 0.0026*t114
-    t120 = s4*x30
-    t121 = -t113*x30
-    del x30
-    t122 = c6*t113 + s4*s6
-    t123 = c6*s4 - s6*t113
-    del t113
-    t124 = c6*t115
-    t125 = -s6*t115
-    del t115
-    x31 = 0.0394716*t114
-    t126 = -t122*x31 + t124
-    del t124
-    t127 = -t123*x31 + t125
-    del t125, x31
-    x162 = t122*t122 + t123*t123
-    t128 = -t116 - 0.0394716*x162
-    del t116, x162
-    x32 = 0.0127*t114
-    del t114
-    t129 = t123*x32
-    del t123
-    t130 = -t122*x32
-    del t122, x32
-    t131 = -0.020130516*t127 + t129
-    del t129
-    t132 = 0.020130516*t126 + t130
-    del t130
-    x33 = 0.51*t127
-    del t127
-    x34 = 0.51*t126
-    del t126
-    t133 = c6*x34 - s6*x33
-    t134 = c6*x33 + s6*x34
-    del x33, x34
-    t135 = -0.009057132*t119 + c6*t131 - s6*t132 + t120
-    del t120
-    t136 = 0.009057132*t117 + c6*t132 + s6*t131 + t121
-    del t121, t131, t132
-    t137 = 0.63*t117 + t133
-    del t117, t133
-    t138 = -0.51*t128 + 0.63*t118
-    del t118, t128
-    t139 = 0.63*t119 + t134
-    del t119, t134
-    t140 = c5*t137 - s5*t138
-    t141 = -c5*t138 - s5*t137
-    del t137, t138
-    t142 = -0.05832*t111 + 0.09936*t110 + c5*t135
-    t143 = -0.09936*t109 + t136
-    t144 = 0.05832*t109 - s5*t135 + t112
-    del t112, t135
-    t145 = 1.08*t109 + t140
-    del t109, t140
-    t146 = 1.08*t110 + t139
-    del t110, t139
-    t147 = 1.08*t111 + t141
-    del t111, t141
-    t148 = c4*t145 - s4*t146
-    t149 = c4*t146 + s4*t145
-    del t145, t146
-    t150 = c4*t142 - s4*t143
-    t151 = c4*t143 + s4*t142
+    t103 = c2*t99 + s2*t100
+    del t99
+    t104 = -0.154*t103 + c2*t90 - s2*t101
+    del t101, t103
+    t105 = x9
+    t106 = -x11
+    del x11
+    t107 = x10
+    del x10
+    t108 = -t105 - t107
+    t109 = -c4*c5
+    t110 = x4
+    t111 = q3*s5
+    t112 = t109*t109
+    t113 = t109*t110
+    t114 = s4*t109
+    t115 = s4*t110
+    t116 = -t107 - t112
+    del t107, t112
+    t117 = c6*t109 + s4*s6
+    t118 = c6*s4 - s6*t109
+    del t109
+    t119 = -t110*t117
+    del t117
+    t120 = -t110*t118
+    del t110, t118
+    t121 = 0.79531365 - x17
+    del x17
+    x151 = t105 + t108
+    del t108
+    t122 = 0.05832*q3 + 0.00536544*x151
+    del x151
+    t123 = -0.0165247926278304*t113 + 0.029187648*t111
+    del t111
+    t124 = 0.0169247926278304*t115 + t119*x29 + t120*x28
+    t125 = t120*x29 - t119*x28 + t123
+    del t119, t120, t123
+    t126 = t116*x7 - t113*x14
+    t127 = t113*x7 + t116*x14
+    del t113, t116
+    t128 = c5*t124 + 0.0004*s5*t114 + t122
+    del t122
+    t129 = 0.00536544*t106 + t125
+    t130 = -0.00454928*t106 - s5*t124 + 0.0004*c5*t114
+    del t114, t124
+    t131 = -0.05832*t106 + t126
+    del t106, t126
+    t132 = -0.029187648*t115 + 0.05832*t105
+    del t105, t115
+    t133 = c4*t131 - s4*t132
+    t134 = c4*t132 + s4*t131
+    del t131, t132
+    t135 = c4*t128 - s4*t129
+    t136 = c4*t129 + s4*t128
+    del t128, t129
+    t137 = t121 + t127
+    del t121, t127
+    t138 = q3*t133 + t136
+    del t133, t136
+    t139 = -t135 + q3*t134
+    del t135
+    t140 = c2*t134 + s2*t137
+    del t134
+    t141 = -0.154*t140 + c2*t130 - s2*t138
+    del t138, t140
+    t142 = x0
+    del x0
+    t143 = x1
+    del x1
+    t144 = -c6*s5
+    t145 = s5*s6
+    t146 = c5*t144
+    del t144
+    t147 = c5*t145
+    del t145
+    t148 = t146*x29 + t147*x28
+    t149 = -0.0165247926278304*t143 + t147*x29 - t146*x28
+    del t146, t147, x28, x29
+    t150 = -t142*x7 - t143*x14
+    t151 = t143*x7 - t142*x14
     del t142, t143
-    t152 = 4.25*t108 + t147
-    del t108, t147
-    t153 = q3*t148 + t151
-    del t148, t151
-    t154 = -t150 + q3*t149
-    del t150
-    t155 = c2*t149 + s2*t152
-    del t149
-    t156 = -0.154*t155 + c2*t144 - s2*t153
-    del t153, t155
-    t157 = -0.0143764*x4
-    t158 = 0.0143764*x3
-    t159 = -0.0026*x4
-    del x4
-    t160 = -c6*s5
-    t161 = s5*s6
-    x35 = 0.0394716*c5
-    t162 = t160*x35
-    t163 = t161*x35
-    del x35
-    x163 = t160*t160 + t161*t161
-    t164 = -0.0394716*x163
-    del x163
-    x36 = 0.0127*c5
-    t165 = -t161*x36
-    del t161
-    t166 = t160*x36
-    del t160, x36
-    t167 = -0.020130516*t163 + t165
-    del t165
-    t168 = 0.020130516*t162 + t166
-    del t166
-    x37 = 0.51*t163
-    del t163
-    x38 = 0.51*t162
-    del t162
-    t169 = c6*x38 - s6*x37
-    t170 = c6*x37 + s6*x38
-    del x37, x38
-    t171 = c6*t167 - s6*t168
-    t172 = 0.009057132*t157 + c6*t168 + s6*t167 + t159
-    del t159, t167, t168
-    t173 = 0.63*t157 + t169
-    del t157, t169
-    t174 = -0.51*t164 + 0.63*t158
-    del t158, t164
-    t175 = c5*t173 - s5*t174
-    t176 = -c5*t174 - s5*t173
-    del t173, t174
-    t177 = 0.00536544 + c5*t171
-    t178 = -s5*t171
-    del t171
-    t179 = 0.05832 + t170
-    del t170
-    t180 = c4*t175 - s4*t179
-    t181 = c4*t179 + s4*t175
-    del t175, t179
-    t182 = c4*t177 - s4*t172
-    t183 = c4*t172 + s4*t177
-    del t177
-    t184 = q3*t180 + t183
-    del t180, t183
-    t185 = -t182 + q3*t181
-    del t182
-    t186 = c2*t181 + s2*t176
-    del t181
-    t187 = -0.154*t186 + c2*t178 - s2*t184
-    del t184, t186
-    x164 = x0 + x1
-    del x0, x1
-    t188 = -0.0394716*x164
-    del x164
-    t189 = 0.009057132 - 0.51*t188
-    del t188
-    t190 = -s5*t189
-    t191 = -c5*t189
-    del t189
-    t192 = c4*t190
-    t193 = s4*t190
-    del t190
-    t194 = q3*t192
-    del t192
-    t195 = q3*t193
-    t196 = c2*t193 + s2*t191
-    del t193
-    t197 = -0.154*t196 - s2*t194
-    del t194, t196
-    x39 = c4*s1
-    x40 = c1*s4
-    x41 = c2*x40 + x39
-    x42 = s2*s5
-    x43 = c1*x42
-    x44 = -x43 + c5*x41
-    x45 = s1*s4
-    x46 = c1*c4
-    x47 = -x45 + c2*x46
-    x48 = s6*x47
-    x49 = c6*x44 + x48
-    x50 = -c2*x45 + x46
-    del x46
-    x51 = c5*s2
-    x52 = 0.263*x51
-    x53 = s1*x52
-    x54 = s1*x11 + x53
-    x55 = -x54 - 0.154*c1 + 0.263*s5*x50
-    x56 = -x50
-    x57 = c5*x56
-    x58 = s1*x42
-    del x42
-    x59 = -x58 + x57
-    x60 = c2*x39 + x40
-    del x39
-    x61 = s6*x60
-    x62 = c6*x59 + x61
-    x63 = c1*x11
-    x64 = -0.154*s1
-    x65 = s5*x41
-    x66 = c1*x52
-    x67 = 0.263*x65 + x66
-    x68 = x63 + x64 + x67
-    x69 = q3*c2
-    del q3
-    x70 = 0.263*x9
-    x71 = s5*x13
-    x72 = 0.263*x71
-    x73 = c1*x69 + c1*x70 - c1*x72
-    x74 = s1*x69 + s1*x70 - s1*x72
-    x75 = c5*x13
-    x76 = -x19 - x75
-    x77 = s6*x14
-    x78 = -c6*x76 + x77
-    x79 = -x78
-    x80 = 0.263*x19
-    x81 = -x11 - x52 - s4*x80
-    del x11, x52
-    x82 = c1*s2
-    x83 = s1*s2
-    x84 = c2*x79 + x49*x82 + x62*x83
-    x85 = x47*x49
-    x86 = 0.263*s5
-    x87 = x60*x62
-    x88 = x14*x79
-    x165 = -x43 + c5*x41
-    x89 = 0.263*x165
-    del x165
-    x166 = -x58 + x57
-    del x57
-    x90 = 0.263*x166
-    del x166
-    x91 = -x80 - 0.263*x75
-    x92 = c6*x60
-    x93 = -s6*x59 + x92
-    x94 = c6*x47
-    x95 = -s6*x44 + x94
-    x96 = c6*x14
-    x97 = -x96 - s6*x76
-    x98 = c2*x97 + x82*x95 + x83*x93
-    x99 = x60*x93
-    x100 = x47*x95
-    x101 = x14*x97
-    x102 = c1*x51 + x65
-    del x65
-    x103 = s5*x56
-    del x56
-    x104 = s1*x51
-    x105 = x103 + x104
-    x106 = -x71 + x9
-    x107 = c2*x106 + x102*x82 + x105*x83
-    x108 = x102*x47
-    x109 = x105*x60
-    x110 = x106*x14
-    x111 = x102*x95 + x105*x93 + x106*x97
-    x112 = -t9
-    del t9
-    x113 = -t26
-    del t26
-    x114 = -t44
-    del t44
-    x115 = -x8
-    del x8
-    x116 = 0.0003*c5
-    x117 = c5*x50 + x58
-    x118 = -x60
-    x119 = -x41
-    del x41
-    x120 = x63 + x66
-    del x63, x66
-    x121 = -x120 - x64 + 0.263*s5*x119
-    del x64
-    x122 = -x120 - x40*x80
-    del x120, x40
-    x123 = -x54 - x45*x80
-    del x45, x54, x80
-    x124 = s2*s5 - s4*x9
-    x125 = c2*c4
-    x126 = -0.263*s2*s4*s5 + x70
-    del x70
-    x127 = -x126 - x69
-    del x69
-    x128 = -c1*x19 - c1*x75
-    x129 = c6*x128 - c1*x77
-    x130 = -s1*x19 - s1*x75
-    del x75
-    x131 = c6*x130 - s1*x77
-    x132 = x119*x86
-    x133 = 0.263*s5*x50
-    x134 = c5*x92 + s6*x50
-    x135 = x60*x86
-    x136 = c5*x94 + s6*x119
-    x137 = x47*x86
-    x138 = -c5*x96 + s2*s4*s6
-    x139 = x14*x86
-    x140 = -x67
-    del x67
-    x141 = -x53 - 0.263*x103
-    del x103, x53
-    x142 = -x126
-    del x126
-    x143 = -x102
-    x144 = x143*x89
-    x145 = -x105
-    x146 = x145*x90
-    x147 = -x106
-    x148 = x147*x91
-    x149 = -c1*x96 - s6*x128
-    del x128
-    x150 = -s1*x96 - s6*x130
-    del x130
-    x151 = c6*x50 - c5*x61
-    x152 = c6*x119 - c5*x48
-    del x119
-    x153 = c5*x77 + c6*x13
-    del c5, x13, x77
-    x154 = c1*x9 - c1*x71
-    x155 = s1*x9 - s1*x71
-    del x71, x9
-    x156 = 0.263*x3
+    t152 = 0.00536544 + c5*t148
+    t153 = -s5*t148
+    del t148
+    t154 = -x3 + c4*t150
     del x3
+    t155 = s4*t150 + x6
+    del t150, x6
+    t156 = c4*t152 - s4*t149
+    t157 = c4*t149 + s4*t152
+    del t152
+    t158 = q3*t154 + t157
+    del t154, t157
+    t159 = -t156 + q3*t155
+    del t156
+    t160 = c2*t155 + s2*t151
+    del t155
+    t161 = -0.154*t160 + c2*t153 - s2*t158
+    del t158, t160
+    t162 = -x5
+    del x5
+    t163 = x8
+    del x8
+    t164 = q3*t162
+    del t162
+    t165 = q3*t163
+    t166 = c2*t163 - s2*x14
+    del t163
+    t167 = -0.154*t166 - s2*t164
+    del t164, t166
+    x31 = c4*s1
+    x32 = c1*s4
+    x33 = c2*x32 + x31
+    x34 = s2*s5
+    x35 = c1*x34
+    x36 = -x35 + c5*x33
+    x37 = s1*s4
+    x38 = c1*c4
+    x39 = -x37 + c2*x38
+    x40 = s6*x39
+    x41 = c6*x36 + x40
+    x42 = -c2*x37 + x38
+    del x38
+    x43 = c5*s2
+    x44 = 0.263*x43
+    x45 = s1*x44
+    x46 = q3*s2
+    x47 = s1*x46 + x45
+    x48 = -x47 - 0.154*c1 + x42*x79
+    x49 = -x42
+    x50 = c5*x49
+    x51 = s1*x34
+    del x34
+    x52 = -x51 + x50
+    x53 = c2*x31 + x32
+    del x31
+    x54 = s6*x53
+    x55 = c6*x52 + x54
+    x56 = c1*x46
+    x58 = s5*x33
+    x59 = c1*x44
+    x60 = 0.263*x58 + x59
+    x61 = x56 + x57 + x60
+    x62 = q3*c2
+    del q3
+    x64 = s5*x25
+    x65 = 0.263*x64
+    x66 = c1*x62 + c1*x63 - c1*x65
+    x67 = s1*x62 + s1*x63 - s1*x65
+    x68 = c5*x25
+    x69 = -x27 - x68
+    x70 = s6*x26
+    x71 = -c6*x69 + x70
+    x72 = -x71
+    x74 = -x44 - x46 - s4*x73
+    del x44, x46
+    x75 = c1*s2
+    x76 = s1*s2
+    x77 = c2*x72 + x41*x75 + x55*x76
+    x78 = x39*x41
+    x80 = x53*x55
+    x81 = x26*x72
+    x152 = -x35 + c5*x33
+    x82 = 0.263*x152
+    del x152
+    x153 = -x51 + x50
+    del x50
+    x83 = 0.263*x153
+    del x153
+    x84 = -x73 - 0.263*x68
+    x85 = c6*x53
+    x86 = -s6*x52 + x85
+    x87 = c6*x39
+    x88 = -s6*x36 + x87
+    x89 = c6*x26
+    x90 = -x89 - s6*x69
+    x91 = c2*x90 + x75*x88 + x76*x86
+    x92 = x53*x86
+    x93 = x39*x88
+    x94 = x26*x90
+    x95 = c1*x43 + x58
+    del x58
+    x96 = s5*x49
+    del x49
+    x97 = s1*x43
+    x98 = x96 + x97
+    x99 = -x64 + x24
+    x100 = c2*x99 + x75*x95 + x76*x98
+    x101 = x39*x95
+    x102 = x53*x98
+    x103 = x26*x99
+    x104 = x86*x98 + x88*x95 + x90*x99
+    x105 = -t7
+    del t7
+    x106 = -t26
+    del t26
+    x107 = -t47
+    del t47
+    x108 = -x7
+    del x7
+    x110 = c5*x42 + x51
+    x111 = -x53
+    x112 = -x33
+    del x33
+    x113 = x56 + x59
+    del x56, x59
+    x114 = -x113 - x57 + x112*x79
+    del x57
+    x115 = -x113 - x32*x73
+    del x113, x32
+    x116 = -x47 - x37*x73
+    del x37, x47, x73
+    x117 = s2*s5 - s4*x24
+    x118 = c2*c4
+    x119 = -s2*s4*x79 + x63
+    del x63
+    x120 = -x119 - x62
+    del x62
+    x121 = -c1*x27 - c1*x68
+    x122 = c6*x121 - c1*x70
+    x123 = -s1*x27 - s1*x68
+    del x68
+    x124 = c6*x123 - s1*x70
+    x125 = x112*x79
+    x126 = x42*x79
+    x127 = c5*x85 + s6*x42
+    x128 = x53*x79
+    x129 = c5*x87 + s6*x112
+    x130 = x39*x79
+    x131 = -c5*x89 + s2*s4*s6
+    x132 = x26*x79
+    x133 = -x60
+    del x60
+    x134 = -x45 - 0.263*x96
+    del x45, x96
+    x135 = -x119
+    del x119
+    x136 = -x95
+    x137 = x136*x82
+    x138 = -x98
+    x139 = x138*x83
+    x140 = -x99
+    x141 = x140*x84
+    x142 = -c1*x89 - s6*x121
+    del x121
+    x143 = -s1*x89 - s6*x123
+    del x123
+    x144 = c6*x42 - c5*x54
+    x145 = c6*x112 - c5*x40
+    del x112
+    x146 = c5*x70 + c6*x25
+    del c5, x25, x70
+    x147 = c1*x24 - c1*x64
+    x148 = s1*x24 - s1*x64
+    del x24, x64
     Cx = np.empty(shape + (6, 6))
     J = np.empty(shape + (6, 6))
     M = np.empty(shape + (6, 6))
     C = np.empty(shape + (6, 6))
     H = np.empty(shape + (6, 6))
-    J[..., 0, 0] = x49*x55 + x62*x68
-    J[..., 0, 1] = x49*x73 + x62*x74 + x79*x81
-    J[..., 0, 2] = x84
-    J[..., 0, 3] = x85*x86 + x86*x87 - x86*x88
-    J[..., 0, 4] = x49*x89 + x62*x90 + x79*x91
+    J[..., 0, 0] = x41*x48 + x55*x61
+    J[..., 0, 1] = x41*x66 + x55*x67 + x72*x74
+    J[..., 0, 2] = x77
+    J[..., 0, 3] = x78*x79 + x79*x80 - x79*x81
+    J[..., 0, 4] = x41*x82 + x55*x83 + x72*x84
     J[..., 0, 5] = 0.0
-    J[..., 1, 0] = x55*x95 + x68*x93
-    J[..., 1, 1] = x73*x95 + x74*x93 + x81*x97
-    J[..., 1, 2] = x98
-    J[..., 1, 3] = x100*x86 + x86*x99 - x101*x86
-    J[..., 1, 4] = x89*x95 + x90*x93 + x91*x97
+    J[..., 1, 0] = x48*x88 + x61*x86
+    J[..., 1, 1] = x66*x88 + x67*x86 + x74*x90
+    J[..., 1, 2] = x91
+    J[..., 1, 3] = x79*x92 + x79*x93 - x79*x94
+    J[..., 1, 4] = x82*x88 + x83*x86 + x84*x90
     J[..., 1, 5] = 0.0
-    J[..., 2, 0] = x102*x55 + x105*x68
-    J[..., 2, 1] = x102*x73 + x105*x74 + x106*x81
-    J[..., 2, 2] = x107
-    J[..., 2, 3] = x108*x86 + x109*x86 - x110*x86
-    J[..., 2, 4] = x102*x89 + x105*x90 + x106*x91
+    J[..., 2, 0] = x48*x95 + x61*x98
+    J[..., 2, 1] = x66*x95 + x67*x98 + x74*x99
+    J[..., 2, 2] = x100
+    J[..., 2, 3] = x101*x79 + x102*x79 - x103*x79
+    J[..., 2, 4] = x82*x95 + x83*x98 + x84*x99
     J[..., 2, 5] = 0.0
-    J[..., 3, 0] = x79
-    J[..., 3, 1] = c1*x62 - s1*x49
+    J[..., 3, 0] = x72
+    J[..., 3, 1] = c1*x55 - s1*x41
     J[..., 3, 2] = 0.0
-    J[..., 3, 3] = x84
-    J[..., 3, 4] = -x88 + x85 + x87
-    J[..., 3, 5] = x102*x49 + x105*x62 + x106*x79
-    J[..., 4, 0] = x97
-    J[..., 4, 1] = c1*x93 - s1*x95
+    J[..., 3, 3] = x77
+    J[..., 3, 4] = -x81 + x78 + x80
+    J[..., 3, 5] = x41*x95 + x55*x98 + x72*x99
+    J[..., 4, 0] = x90
+    J[..., 4, 1] = c1*x86 - s1*x88
     J[..., 4, 2] = 0.0
-    J[..., 4, 3] = x98
-    J[..., 4, 4] = -x101 + x100 + x99
-    J[..., 4, 5] = x111
-    J[..., 5, 0] = x106
-    J[..., 5, 1] = c1*x105 - s1*x102
+    J[..., 4, 3] = x91
+    J[..., 4, 4] = -x94 + x92 + x93
+    J[..., 4, 5] = x104
+    J[..., 5, 0] = x99
+    J[..., 5, 1] = c1*x98 - s1*x95
     J[..., 5, 2] = 0.0
-    J[..., 5, 3] = x107
-    J[..., 5, 4] = -x110 + x108 + x109
-    J[..., 5, 5] = x102*x102 + x105*x105 + x106*x106
-    M[..., 0, 0] = t31
-    M[..., 0, 1] = t32
-    M[..., 0, 2] = t33
-    M[..., 0, 3] = t35
-    M[..., 0, 4] = t43
-    M[..., 0, 5] = t46
-    M[..., 1, 0] = t32
+    J[..., 5, 3] = x100
+    J[..., 5, 4] = -x103 + x101 + x102
+    J[..., 5, 5] = x95*x95 + x98*x98 + x99*x99
+    M[..., 0, 0] = t36
+    M[..., 0, 1] = t37
+    M[..., 0, 2] = t38
+    M[..., 0, 3] = t40
+    M[..., 0, 4] = t46
+    M[..., 0, 5] = t49
+    M[..., 1, 0] = t37
     M[..., 1, 1] = t27
-    M[..., 1, 2] = x112
-    M[..., 1, 3] = x113
-    M[..., 1, 4] = t41
-    M[..., 1, 5] = x114
-    M[..., 2, 0] = t33
-    M[..., 2, 1] = x112
+    M[..., 1, 2] = x105
+    M[..., 1, 3] = x106
+    M[..., 1, 4] = t44
+    M[..., 1, 5] = x107
+    M[..., 2, 0] = t38
+    M[..., 2, 1] = x105
     M[..., 2, 2] = 6.47
     M[..., 2, 3] = 0.0
-    M[..., 2, 4] = x115
+    M[..., 2, 4] = x108
     M[..., 2, 5] = 0.0
-    M[..., 3, 0] = t35
-    M[..., 3, 1] = x113
+    M[..., 3, 0] = t40
+    M[..., 3, 1] = x106
     M[..., 3, 2] = 0.0
-    M[..., 3, 3] = t7
+    M[..., 3, 3] = t5
     M[..., 3, 4] = 0.0
-    M[..., 3, 5] = x116
-    M[..., 4, 0] = t43
-    M[..., 4, 1] = t41
-    M[..., 4, 2] = x115
+    M[..., 3, 5] = x109
+    M[..., 4, 0] = t46
+    M[..., 4, 1] = t44
+    M[..., 4, 2] = x108
     M[..., 4, 3] = 0.0
-    M[..., 4, 4] = t0
+    M[..., 4, 4] = 0.0169247926278304
     M[..., 4, 5] = 0.0
-    M[..., 5, 0] = t46
-    M[..., 5, 1] = x114
+    M[..., 5, 0] = t49
+    M[..., 5, 1] = x107
     M[..., 5, 2] = 0.0
-    M[..., 5, 3] = x116
+    M[..., 5, 3] = x109
     M[..., 5, 4] = 0.0
     M[..., 5, 5] = 0.0003
-    C[..., 0, 0] = t107
-    C[..., 0, 1] = t156
+    C[..., 0, 0] = t104
+    C[..., 0, 1] = t141
     C[..., 0, 2] = 0.0
-    C[..., 0, 3] = t187
-    C[..., 0, 4] = t197
+    C[..., 0, 3] = t161
+    C[..., 0, 4] = t167
     C[..., 0, 5] = 0.0
-    C[..., 1, 0] = t105
-    C[..., 1, 1] = t154
+    C[..., 1, 0] = t102
+    C[..., 1, 1] = t139
     C[..., 1, 2] = 0.0
-    C[..., 1, 3] = t185
-    C[..., 1, 4] = t195
+    C[..., 1, 3] = t159
+    C[..., 1, 4] = t165
     C[..., 1, 5] = 0.0
-    C[..., 2, 0] = t103
-    C[..., 2, 1] = t152
+    C[..., 2, 0] = t100
+    C[..., 2, 1] = t137
     C[..., 2, 2] = 0.0
-    C[..., 2, 3] = t176
-    C[..., 2, 4] = t191
+    C[..., 2, 3] = t151
+    C[..., 2, 4] = -x14
     C[..., 2, 5] = 0.0
-    C[..., 3, 0] = t93
-    C[..., 3, 1] = t144
+    C[..., 3, 0] = t90
+    C[..., 3, 1] = t130
     C[..., 3, 2] = 0.0
-    C[..., 3, 3] = t178
+    C[..., 3, 3] = t153
     C[..., 3, 4] = 0.0
     C[..., 3, 5] = 0.0
     C[..., 4, 0] = t85
-    C[..., 4, 1] = t136
+    C[..., 4, 1] = t125
     C[..., 4, 2] = 0.0
-    C[..., 4, 3] = t172
+    C[..., 4, 3] = t149
     C[..., 4, 4] = 0.0
     C[..., 4, 5] = 0.0
     C[..., 5, 0] = 0.0
@@ -9534,41 +7713,41 @@ def cartesian_centrifugal_coefficients(q, params=None):
     C[..., 5, 3] = 0.0
     C[..., 5, 4] = 0.0
     C[..., 5, 5] = 0.0
-    H[..., 0, 0] = (c6*x117 + s6*x118)*x55 + x121*x49 + x49*x68 + x55*x62
-    H[..., 0, 1] = (c6*x124 - s6*x125)*x81 + x122*x49 + x123*x62 + x127*x79 + x129*x73 + x131*x74
+    H[..., 0, 0] = (c6*x110 + s6*x111)*x48 + x114*x41 + x41*x61 + x48*x55
+    H[..., 0, 1] = (c6*x117 - s6*x118)*x74 + x115*x41 + x116*x55 + x120*x72 + x122*x66 + x124*x67
     H[..., 0, 2] = 0.0
-    H[..., 0, 3] = x132*x49 + x133*x62 + x134*x135 + x136*x137 + x72*x79 - x138*x139
-    H[..., 0, 4] = c6*x144 + c6*x146 + c6*x148 + x140*x49 + x141*x62 + x142*x79
+    H[..., 0, 3] = x125*x41 + x126*x55 + x127*x128 + x129*x130 + x65*x72 - x131*x132
+    H[..., 0, 4] = c6*x137 + c6*x139 + c6*x141 + x133*x41 + x134*x55 + x135*x72
     H[..., 0, 5] = 0.0
-    H[..., 1, 0] = (c6*x118 - s6*x117)*x55 + x121*x95 + x55*x93 + x68*x95
-    H[..., 1, 1] = (-c6*x125 - s6*x124)*x81 + x122*x95 + x123*x93 + x127*x97 + x149*x73 + x150*x74
+    H[..., 1, 0] = (c6*x111 - s6*x110)*x48 + x114*x88 + x48*x86 + x61*x88
+    H[..., 1, 1] = (-c6*x118 - s6*x117)*x74 + x115*x88 + x116*x86 + x120*x90 + x142*x66 + x143*x67
     H[..., 1, 2] = 0.0
-    H[..., 1, 3] = x132*x95 + x133*x93 + x135*x151 + x137*x152 + x72*x97 - x139*x153
-    H[..., 1, 4] = x140*x95 + x141*x93 + x142*x97 - s6*x144 - s6*x146 - s6*x148
+    H[..., 1, 3] = x125*x88 + x126*x86 + x128*x144 + x130*x145 + x65*x90 - x132*x146
+    H[..., 1, 4] = x133*x88 + x134*x86 + x135*x90 - s6*x137 - s6*x139 - s6*x141
     H[..., 1, 5] = 0.0
-    H[..., 2, 0] = (-x104 + s5*x50)*x55 + x102*x121 + x102*x68 + x105*x55
-    H[..., 2, 1] = (-x51 - s4*x19)*x81 + x102*x122 + x105*x123 + x106*x127 + x154*x73 + x155*x74
+    H[..., 2, 0] = (-x97 + s5*x42)*x48 + x114*x95 + x48*x98 + x61*x95
+    H[..., 2, 1] = (-x43 - s4*x27)*x74 + x115*x95 + x116*x98 + x120*x99 + x147*x66 + x148*x67
     H[..., 2, 2] = 0.0
-    H[..., 2, 3] = x47*x47*x156 + x60*x60*x156 + x102*x132 + x105*x133 + x106*x72 + x12*x156*x27
-    H[..., 2, 4] = x102*x140 + x105*x141 + x106*x142 + x44*x89 + x59*x90 + x76*x91
+    H[..., 2, 3] = x39*x39*x149 + x53*x53*x149 + x125*x95 + x126*x98 + x65*x99 + x149*x20*x9
+    H[..., 2, 4] = x133*x95 + x134*x98 + x135*x99 + x36*x82 + x52*x83 + x69*x84
     H[..., 2, 5] = 0.0
     H[..., 3, 0] = 0.0
-    H[..., 3, 1] = c1*x131 - s1*x129
+    H[..., 3, 1] = c1*x124 - s1*x122
     H[..., 3, 2] = 0.0
-    H[..., 3, 3] = c2*x138 + x134*x83 + x136*x82
-    H[..., 3, 4] = x143*x94 + x145*x92 - x147*x96
-    H[..., 3, 5] = x111
+    H[..., 3, 3] = c2*x131 + x127*x76 + x129*x75
+    H[..., 3, 4] = x136*x87 + x138*x85 - x140*x89
+    H[..., 3, 5] = x104
     H[..., 4, 0] = 0.0
-    H[..., 4, 1] = c1*x150 - s1*x149
+    H[..., 4, 1] = c1*x143 - s1*x142
     H[..., 4, 2] = 0.0
-    H[..., 4, 3] = c2*x153 + x151*x83 + x152*x82
-    H[..., 4, 4] = -x143*x48 - x145*x61 + c4*s2*s6*x147
-    H[..., 4, 5] = x106*x78 - x102*x49 - x105*x62
+    H[..., 4, 3] = c2*x146 + x144*x76 + x145*x75
+    H[..., 4, 4] = -x136*x40 - x138*x54 + c4*s2*s6*x140
+    H[..., 4, 5] = x71*x99 - x41*x95 - x55*x98
     H[..., 5, 0] = 0.0
-    H[..., 5, 1] = c1*x155 - s1*x154
+    H[..., 5, 1] = c1*x148 - s1*x147
     H[..., 5, 2] = 0.0
-    H[..., 5, 3] = x43*x47 + x58*x60 - x14*x19
-    H[..., 5, 4] = x44*x47 + x59*x60 - x14*x76
+    H[..., 5, 3] = x35*x39 + x51*x53 - x21*x4
+    H[..., 5, 4] = x36*x39 + x52*x53 - x26*x69
     H[..., 5, 5] = 0.0
     Jinv, singular = _solve_cartesian(J)
     out = C - M @ (Jinv @ H)
@@ -9579,7 +7758,7 @@ def cartesian_centrifugal_coefficients(q, params=None):
 def regressor(q, qd, qdd, params=None):
     """Regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.
 
-    (6.45)-(6.53) linear in pi, (6.112); 484 mul, 317 add, 0 div, calls: cos 4, sign 6, sin 4.
+    (6.45)-(6.53) linear in pi, (6.112); 480 mul, 314 add, 0 div, calls: cos 4, sign 6, sin 4.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -9602,6 +7781,7 @@ def regressor(q, qd, qdd, params=None):
     qdd4 = qdd[..., 3]
     qdd5 = qdd[..., 4]
     qdd6 = qdd[..., 5]
+    x4 = 2.0*qd3
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -9614,615 +7794,602 @@ def regressor(q, qd, qdd, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    t0 = -qd1*s2
-    t1 = -qd1*c2
-    x0 = qd2*t1
-    t2 = -qdd1*s2 + x0
-    x1 = qd2*t0
-    x2 = qdd1*c2
-    t3 = -x1 - x2
-    t4 = -9.81*s2 - 0.154*x2
-    del x2
-    t5 = -9.81*c2 + 0.154*qdd1*s2
-    t6 = -0.154*qd1*qd1
-    x3 = 2.0*qd3
-    t7 = -t6 + q3*t2 + q3*x0 + t0*x3
-    x4 = t0*t1
-    t8 = q3*qdd2 + qd2*x3 - q3*x4 + t4
-    del x3
-    x5 = qd2*qd2
-    x6 = t0*t0
-    t9 = qdd3 - t5 - q3*x5 - q3*x6
-    del qdd3
-    t10 = s4*t0 - qd2*c4
-    t11 = qd2*s4 + c4*t0
+    t0 = qd1*qd1
+    x2 = 0.154*t0
     del t0
-    t12 = qd4 - t1
-    t13 = qd4*t11 + s4*t2 - qdd2*c4
-    t14 = qdd2*s4 + c4*t2 - qd4*t10
-    t15 = qdd4 - t3
-    del qdd4
-    t16 = c4*t7 + s4*t8
-    t17 = c4*t8 - s4*t7
-    t18 = c5*t10 - s5*t12
-    t19 = -c5*t12 - s5*t10
-    t20 = qd5 + t11
-    t21 = qd5*t19 + c5*t13 - s5*t15
-    t22 = -qd5*t18 - c5*t15 - s5*t13
-    t23 = qdd5 + t14
-    del qdd5
-    t24 = c5*t16 - s5*t9
-    t25 = -c5*t9 - s5*t16
-    t26 = c6*t18 + s6*t20
-    t27 = c6*t20 - s6*t18
-    t28 = qd6 - t19
-    t29 = qd6*t27 + c6*t21 + s6*t23
-    t30 = c6*t23 - qd6*t26 - s6*t21
-    t31 = qdd6 - t22
-    del qdd6
-    t32 = c6*t24 + s6*t17
-    t33 = c6*t17 - s6*t24
-    t34 = x0
-    t35 = -x1
-    x7 = c2*t4 - s2*t5
-    t36 = x7
-    x8 = t1*t1
-    del t1
-    t37 = -x5 - x8
-    t38 = qdd2 + x4
-    t39 = -t3 + x1
-    x9 = s2*t38
-    t40 = -x9 + c2*t37
-    x10 = 0.154*t40
-    del t40
-    t41 = -x10 + c2*t6
-    t42 = t3 + x1
+    t1 = -qd1*s2
+    t2 = -qd1*c2
+    t3 = qd2*t2 - qdd1*s2
+    x0 = qd2*t1
+    x1 = qdd1*c2
+    t4 = -x0 - x1
+    t5 = -9.81*s2 - 0.154*x1
     del x1
-    t43 = -t2 + x0
-    t44 = -x6 - x8
-    t45 = c2*t42 - s2*t43
-    x11 = 0.154*t45
-    del t45
-    t46 = -x11 - x7
-    del x7
-    t47 = qdd2 - x4
-    t48 = x5 + x6
-    t49 = -t2 - x0
+    t6 = -9.81*c2 + 0.154*qdd1*s2
+    t7 = t1*t1
+    t8 = t1*t2
+    t9 = x0
     del x0
-    x12 = c2*t47
-    t50 = -s2*t48 + x12
-    x13 = 0.154*t50
-    del t50
-    t51 = -x13 + s2*t6
-    del t6
-    t52 = -x4
+    t10 = t2*t2
+    t11 = qd2*t2
+    t12 = qd2*qd2
+    t13 = -t10 - t12
+    t14 = -qdd2 + t8
+    t15 = t4 + t9
+    t16 = qdd2 + t8
+    t17 = -t12 - t7
+    del t12
+    t18 = -t3 + t11
+    t19 = -t4 + t9
+    t20 = t11 + t3
+    t21 = -t10 - t7
+    del t10, t7
+    x3 = q3*t20
+    t22 = t1*x4 + x2 + x3
+    x5 = q3*t14
+    t23 = -x5 + qd2*x4 + t5
     del x4
-    x14 = c2*t35
-    del t35
-    t53 = -s2*t2 + x14
+    t24 = qdd3 - t6 + q3*t17
+    del qdd3
+    t25 = s4*t1 - qd2*c4
+    t26 = qd2*s4 + c4*t1
+    del t1
+    t27 = qd4 - t2
     del t2
-    x15 = -x5
-    del x5
-    t54 = -x15 - x6
-    t55 = -x9 - c2*t54
-    del t54, x9
-    t56 = -x6 + x8
-    del x6
-    t57 = -c2*t49 - s2*t39
-    x16 = s2*t34
-    del t34
-    t58 = -x14 - x16
-    del x14
-    t59 = -x15 - x8
-    del x15, x8
-    t60 = -s2*t59 + x12
-    del t59, x12
-    t61 = -c2*t3 + x16
-    del t3, x16
-    t62 = q3*t7
-    t63 = q3*t8
-    x17 = c2*t8
-    x18 = s2*t9
-    t64 = x17 + x18
-    t65 = -0.154*t64 - s2*t62
-    del t62, t64
-    x19 = -t9
-    t66 = q3*t44 + x19
-    del t44
-    t67 = -q3*t42
-    t68 = -s2*t66 + x11 + x17
-    del t66, x11, x17
-    t69 = -q3*t39
-    del t39
-    t70 = q3*t37 + x19
-    del t37, x19
-    t71 = -x10 - c2*t7 - s2*t69
-    del t69, x10
-    t72 = -q3*t49 + t7
-    del t49, t7
-    t73 = q3*t47 + t8
-    del t47, t8
-    t74 = -x13 - s2*t72
-    del t72, x13
-    x20 = -s4*t17
-    t75 = c4*t16 + x20
-    x21 = c4*t17
-    t76 = s4*t16 + x21
-    t77 = q3*t75
-    t78 = q3*t76
-    t79 = c2*t76 + x18
-    del x18
-    t80 = -0.154*t79 - s2*t77
-    del t77, t79
-    x22 = t11*t11
-    x23 = t12*t12
-    t81 = -x22 - x23
-    x24 = t10*t11
-    t82 = t15 + x24
-    x25 = t10*t12
-    t83 = -t14 + x25
-    x26 = -s4*t82
-    t84 = c4*t81 + x26
-    x27 = c4*t82
-    del t82
-    t85 = s4*t81 + x27
-    del t81
-    t86 = s4*t9
-    t87 = -c4*t9
-    t88 = q3*t84 + t87
-    del t84
-    t89 = -t86 + q3*t85
-    t90 = c2*t85 + s2*t83
-    del t85
-    t91 = -0.154*t90 + c2*t17 - s2*t88
-    del t88, t90
-    t92 = -t14 - x25
-    x28 = t11*t12
-    del t11, t12
-    t93 = -x28 + t13
-    x29 = t10*t10
-    del t10
-    t94 = x22 + x29
-    t95 = c4*t92 - s4*t93
-    t96 = c4*t93 + s4*t92
-    t97 = -t75 + q3*t95
-    del t75, t95
-    t98 = -t76 + q3*t96
-    del t76
-    t99 = c2*t96 + s2*t94
-    del t96
-    t100 = -0.154*t99 - s2*t97
-    del t97, t99
-    t101 = -t15 + x24
-    t102 = -x23 - x29
-    t103 = t13 + x28
-    x30 = c4*t101
-    t104 = -s4*t102 + x30
-    x31 = s4*t101
-    del t101
-    t105 = c4*t102 + x31
-    del t102
-    t106 = q3*t104 + t86
-    del t104, t86
-    t107 = q3*t105 + t87
-    del t87
-    t108 = c2*t105 + s2*t103
-    del t105
-    t109 = -0.154*t108 - c2*t16 - s2*t106
-    del t106, t108
-    t110 = x25
-    del x25
-    t111 = -x24
-    del x24
-    x32 = s4*t110
-    t112 = -x32 + c4*t13
-    x33 = c4*t110
-    del t110
-    t113 = s4*t13 + x33
-    del t13
-    x34 = c2*t111
-    t114 = -s2*t113 + x34
-    del t113
-    x35 = -x23
-    del x23
-    t115 = x29 + x35
-    t116 = -x27 - s4*t115
-    del x27
-    t117 = c4*t115 + x26
-    del t115, x26
-    t118 = -c2*t93 - s2*t117
-    del t117
-    t119 = -x22 + x29
-    del x29
-    t120 = -c4*t83 - s4*t103
-    t121 = c4*t103 - s4*t83
-    t122 = c2*t119 - s2*t121
-    del t121
-    t123 = x28
-    del x28
-    x36 = c4*t123
-    t124 = x32 + x36
-    del x32
-    x37 = -s4*t123
-    del t123
-    t125 = -x33 - x37
-    del x33
-    t126 = c2*t15 - s2*t125
-    del t125
-    t127 = -x22 - x35
-    del x22, x35
-    t128 = -x31 + c4*t127
-    del x31
-    t129 = s4*t127 + x30
-    del t127, x30
-    t130 = c2*t92 - s2*t129
-    del t129
-    t131 = -x36 - s4*t14
-    del x36
-    t132 = c4*t14 + x37
-    del t14, x37
-    t133 = -x34 - s2*t132
-    del t132, x34
-    x38 = -s5*t25
-    t134 = c5*t24 + x38
-    x39 = c5*t25
-    t135 = -x39 - s5*t24
-    t136 = c4*t134 + x20
-    del x20
-    t137 = s4*t134 + x21
-    del x21
-    t138 = q3*t136
-    del t136
-    t139 = q3*t137
-    t140 = c2*t137 + s2*t135
-    del t137
-    t141 = -0.154*t140 - s2*t138
-    del t138, t140
-    x40 = t19*t19
-    x41 = t20*t20
-    t142 = -x40 - x41
-    x42 = t18*t19
-    t143 = t23 + x42
-    x43 = t18*t20
-    t144 = -t22 + x43
-    x44 = s5*t143
-    t145 = -x44 + c5*t142
-    x45 = c5*t143
-    del t143
-    t146 = -x45 - s5*t142
-    del t142
-    t147 = s5*t17
-    t148 = c5*t17
-    t149 = c4*t145 - s4*t144
-    t150 = c4*t144 + s4*t145
-    del t145
-    t151 = c4*t147 - s4*t25
-    t152 = c4*t25 + s4*t147
-    t153 = q3*t149 + t152
-    del t149, t152
-    t154 = -t151 + q3*t150
-    del t151
-    t155 = c2*t150 + s2*t146
-    del t150
-    t156 = -0.154*t155 + c2*t148 - s2*t153
-    del t153, t155
-    t157 = t22 + x43
-    x46 = t19*t20
-    del t19, t20
-    t158 = -t21 + x46
-    x47 = t18*t18
-    del t18
-    t159 = -x40 - x47
-    t160 = c5*t157 - s5*t158
-    t161 = -c5*t158 - s5*t157
-    t162 = c4*t160 - s4*t159
-    t163 = c4*t159 + s4*t160
-    del t159, t160
-    t164 = c4*t135
-    t165 = s4*t135
-    t166 = q3*t162 + t165
-    del t162, t165
-    t167 = -t164 + q3*t163
-    del t164
-    t168 = c2*t163 + s2*t161
-    del t163
-    t169 = -0.154*t168 - c2*t134 - s2*t166
-    del t166, t168
-    t170 = -x42 + t23
-    t171 = x41 + x47
-    t172 = -t21 - x46
-    x48 = c5*t170
-    t173 = -s5*t171 + x48
-    x49 = s5*t170
-    del t170
-    t174 = -x49 - c5*t171
-    del t171
-    t175 = c4*t173 - s4*t172
-    t176 = c4*t172 + s4*t173
-    del t173
-    t177 = -c4*t148 - s4*t24
-    t178 = c4*t24 - s4*t148
-    t179 = q3*t175 + t178
-    del t175, t178
-    t180 = -t177 + q3*t176
-    del t177
-    t181 = c2*t176 + s2*t174
-    del t176
-    t182 = -0.154*t181 + c2*t147 - s2*t179
-    del t179, t181
-    t183 = x43
-    del x43
-    t184 = -x42
-    del x42
-    x50 = s5*t183
-    t185 = -x50 + c5*t21
-    x51 = c5*t183
-    del t183
-    t186 = -x51 - s5*t21
-    del t21
-    x52 = s4*t184
-    t187 = -x52 + c4*t185
-    x53 = c4*t184
-    t188 = s4*t185 + x53
-    del t185
-    t189 = c2*t186 - s2*t188
-    del t188
-    x54 = -x41
-    del x41
-    t190 = -x47 - x54
-    t191 = -s5*t190 + x45
-    del x45
-    t192 = -x44 - c5*t190
-    del t190, x44
-    t193 = c4*t191 + s4*t158
-    t194 = s4*t191 - c4*t158
-    del t191
-    t195 = c2*t192 - s2*t194
-    del t194
-    t196 = -x47 + x40
-    del x47
-    t197 = c5*t144 - s5*t172
-    t198 = -c5*t172 - s5*t144
-    del t144, t172
-    t199 = c4*t197 - s4*t196
-    t200 = c4*t196 + s4*t197
-    del t197
-    t201 = c2*t198 - s2*t200
-    del t200
-    t202 = x46
-    del x46
-    x55 = c5*t202
-    t203 = x50 + x55
-    del x50
-    x56 = -s5*t202
-    del t202
-    t204 = x51 + x56
-    del x51
-    t205 = c4*t203 - s4*t23
-    t206 = c4*t23 + s4*t203
-    del t203
-    t207 = c2*t204 - s2*t206
-    del t206
-    t208 = -x40 - x54
-    del x40, x54
-    t209 = c5*t208 + x49
-    del x49
-    t210 = -s5*t208 + x48
-    del t208, x48
-    t211 = c4*t209 + s4*t157
-    t212 = s4*t209 - c4*t157
-    del t209
-    t213 = c2*t210 - s2*t212
-    del t212
-    t214 = -x55 - s5*t22
-    del x55
-    t215 = -x56 - c5*t22
-    del t22, x56
-    t216 = c4*t214 + x52
-    del x52
-    t217 = -x53 + s4*t214
-    del t214, x53
-    t218 = c2*t215 - s2*t217
-    del t217
-    t219 = c6*t32 - s6*t33
-    t220 = c6*t33 + s6*t32
-    t221 = c5*t219 + x38
-    del x38
-    t222 = -x39 - s5*t219
-    del x39
-    t223 = c4*t221 - s4*t220
-    t224 = c4*t220 + s4*t221
-    del t221
-    t225 = q3*t223
-    del t223
-    t226 = q3*t224
-    t227 = c2*t224 + s2*t222
-    del t224
-    t228 = -0.154*t227 - s2*t225
-    del t225, t227
-    x57 = t27*t27
-    x58 = t28*t28
-    t229 = -x57 - x58
-    x59 = t26*t27
-    t230 = t31 + x59
-    x60 = t26*t28
-    t231 = -t30 + x60
-    x61 = s6*t230
-    t232 = -x61 + c6*t229
-    x62 = c6*t230
-    del t230
-    t233 = s6*t229 + x62
-    del t229
-    t234 = -s6*t25
-    t235 = c6*t25
-    t236 = c5*t232 + s5*t231
-    t237 = c5*t231 - s5*t232
-    del t232
-    t238 = c5*t234 + s5*t33
-    t239 = c5*t33 - s5*t234
-    t240 = c4*t236 - s4*t233
-    t241 = c4*t233 + s4*t236
-    del t233, t236
-    t242 = c4*t238 - s4*t235
-    t243 = c4*t235 + s4*t238
-    del t238
-    t244 = q3*t240 + t243
-    del t240, t243
-    t245 = -t242 + q3*t241
-    del t242
-    t246 = c2*t241 + s2*t237
-    del t241
-    t247 = -0.154*t246 + c2*t239 - s2*t244
-    del t244, t246
-    t248 = -t31 + x59
-    x63 = t26*t26
+    t28 = qd4*t26 + s4*t3 - qdd2*c4
+    t29 = qdd2*s4 + c4*t3 - qd4*t25
+    t30 = qdd4 - t4
+    del qdd4
+    t31 = c4*t22 + s4*t23
+    t32 = c4*t23 - s4*t22
+    t33 = t25*t25
+    t34 = t25*t26
+    t35 = t25*t27
+    t36 = t26*t26
+    t37 = t26*t27
+    t38 = t27*t27
+    t39 = -t36 - t38
+    x6 = -t34
+    t40 = -t30 - x6
+    t41 = t29 + t35
+    t42 = t30 + t34
+    t43 = -t33 - t38
+    del t38
+    t44 = -t28 + t37
+    t45 = -t29 + t35
+    t46 = t28 + t37
+    t47 = -t33 - t36
+    del t33, t36
+    t48 = c5*t25 - s5*t27
+    t49 = -c5*t27 - s5*t25
+    del t25, t27
+    t50 = qd5 + t26
     del t26
-    t249 = -x58 - x63
-    x64 = t27*t28
-    del t27, t28
-    t250 = t29 + x64
-    x65 = c6*t248
-    t251 = -s6*t249 + x65
-    x66 = s6*t248
+    t51 = qd5*t49 + c5*t28 - s5*t30
+    t52 = -qd5*t48 - c5*t30 - s5*t28
+    t53 = qdd5 + t29
+    del qdd5
+    t54 = c5*t31 - s5*t24
+    t55 = -c5*t24 - s5*t31
+    t56 = t48*t48
+    t57 = t48*t49
+    t58 = t48*t50
+    t59 = t49*t49
+    t60 = t49*t50
+    t61 = t50*t50
+    t62 = -t59 - t61
+    x7 = -t57
+    t63 = -t53 - x7
+    t64 = t52 + t58
+    t65 = t53 + t57
+    t66 = -t56 - t61
+    del t61
+    t67 = -t51 + t60
+    t68 = -t52 + t58
+    t69 = t51 + t60
+    t70 = -t56 - t59
+    del t56, t59
+    t71 = c6*t48 + s6*t50
+    t72 = c6*t50 - s6*t48
+    del t48, t50
+    t73 = qd6 - t49
+    del t49
+    t74 = qd6*t72 + c6*t51 + s6*t53
+    t75 = c6*t53 - qd6*t71 - s6*t51
+    t76 = qdd6 - t52
+    del qdd6
+    t77 = c6*t54 + s6*t32
+    t78 = c6*t32 - s6*t54
+    t79 = t71*t71
+    t80 = t71*t72
+    t81 = t71*t73
+    del t71
+    t82 = t72*t72
+    t83 = t72*t73
+    del t72
+    t84 = t73*t73
+    del t73
+    t85 = -t82 - t84
+    x8 = -t80
+    t86 = -t76 - x8
+    t87 = t75 + t81
+    t88 = t76 + t80
+    t89 = -t79 - t84
+    del t84
+    t90 = -t74 + t83
+    t91 = -t75 + t81
+    t92 = t74 + t83
+    t93 = -t79 - t82
+    del t79, t82
+    x9 = c2*t5 - s2*t6
+    t94 = x9
+    x10 = s2*t16
+    t95 = -x10 + c2*t13
+    x11 = 0.154*t95
+    del t95
+    t96 = -x11 - c2*x2
+    t97 = c2*t15 - s2*t18
+    x12 = 0.154*t97
+    del t97
+    t98 = -x12 - x9
+    del x9
+    x13 = c2*t14
+    del t14
+    t99 = -x13 + s2*t17
+    x14 = 0.154*t99
+    del t99
+    t100 = -x14 - s2*x2
+    del x2
+    x15 = c2*t9
+    del t9
+    t101 = -x15 - s2*t3
+    del t3
+    x16 = -t21
+    t102 = -t13 - x16
+    t103 = -x10 - c2*t102
+    del t102, x10
+    t104 = -t13 + t17
+    t105 = c2*t20 - s2*t19
+    del t20
+    x17 = -s2*t11
+    del t11
+    t106 = x15 + x17
+    del x15
+    t107 = -t17 - x16
+    del x16
+    t108 = -x13 - s2*t107
+    del t107, x13
+    t109 = -x17 - c2*t4
+    del t4, x17
+    t110 = q3*t22
+    t111 = q3*t23
+    x18 = c2*t23
+    x19 = s2*t24
+    t112 = x18 + x19
+    t113 = -0.154*t112 - s2*t110
+    del t110, t112
+    x20 = -t24
+    t114 = q3*t21 + x20
+    del t21
+    t115 = -q3*t15
+    t116 = -s2*t114 + x12 + x18
+    del t114, x12, x18
+    t117 = -q3*t19
+    del t19
+    t118 = q3*t13 + x20
+    del t13, x20
+    t119 = -x11 - c2*t22 - s2*t117
+    del t117, x11
+    t120 = t22 + x3
+    del t22, x3
+    t121 = -x5 + t23
+    del t23, x5
+    t122 = -x14 - s2*t120
+    del t120, x14
+    x21 = -s4*t32
+    t123 = c4*t31 + x21
+    x22 = c4*t32
+    t124 = s4*t31 + x22
+    t125 = q3*t123
+    t126 = q3*t124
+    t127 = c2*t124 + x19
+    del x19
+    t128 = -0.154*t127 - s2*t125
+    del t125, t127
+    x23 = -s4*t42
+    t129 = c4*t39 + x23
+    x24 = c4*t42
+    del t42
+    t130 = s4*t39 + x24
+    t131 = s4*t24
+    t132 = -c4*t24
+    t133 = q3*t129 + t132
+    del t129
+    t134 = -t131 + q3*t130
+    t135 = c2*t130 + s2*t45
+    del t130
+    t136 = -0.154*t135 + c2*t32 - s2*t133
+    del t133, t135
+    t137 = s4*t44 - c4*t41
+    t138 = -c4*t44 - s4*t41
+    t139 = -t123 + q3*t137
+    del t123, t137
+    t140 = -t124 + q3*t138
+    del t124
+    t141 = c2*t138 - s2*t47
+    del t138
+    t142 = -0.154*t141 - s2*t139
+    del t139, t141
+    x25 = c4*t40
+    t143 = -s4*t43 + x25
+    x26 = s4*t40
+    del t40
+    t144 = c4*t43 + x26
+    t145 = q3*t143 + t131
+    del t131, t143
+    t146 = q3*t144 + t132
+    del t132
+    t147 = c2*t144 + s2*t46
+    del t144
+    t148 = -0.154*t147 - c2*t31 - s2*t145
+    del t145, t147
+    x27 = s4*t35
+    t149 = -x27 + c4*t28
+    x28 = c4*t35
+    del t35
+    t150 = s4*t28 + x28
+    del t28
+    x29 = c2*t34
+    t151 = -x29 - s2*t150
+    del t150
+    x30 = -t47
+    del t47
+    t152 = t39 + x30
+    t153 = -x24 - s4*t152
+    del x24
+    t154 = c4*t152 + x23
+    del t152, x23
+    t155 = c2*t44 - s2*t154
+    del t154
+    t156 = -t43 + t39
+    del t39
+    t157 = -c4*t45 - s4*t46
+    t158 = c4*t46 - s4*t45
+    t159 = c2*t156 - s2*t158
+    del t158
+    x31 = c4*t37
+    t160 = x27 + x31
+    del x27
+    x32 = -s4*t37
+    del t37
+    t161 = -x28 - x32
+    del x28
+    t162 = c2*t30 - s2*t161
+    del t161
+    t163 = -t43 - x30
+    del t43
+    t164 = -x26 + c4*t163
+    del x26
+    t165 = s4*t163 + x25
+    del t163, x25
+    t166 = -c2*t41 - s2*t165
+    del t165
+    t167 = -x31 - s4*t29
+    del x31
+    t168 = c4*t29 + x32
+    del t29, x32
+    t169 = -s2*t168 + x29
+    del t168, x29
+    x33 = -s5*t55
+    t170 = c5*t54 + x33
+    x34 = c5*t55
+    t171 = -x34 - s5*t54
+    t172 = c4*t170 + x21
+    del x21
+    t173 = s4*t170 + x22
+    del x22
+    t174 = q3*t172
+    del t172
+    t175 = q3*t173
+    t176 = c2*t173 + s2*t171
+    del t173
+    t177 = -0.154*t176 - s2*t174
+    del t174, t176
+    x35 = s5*t65
+    t178 = -x35 + c5*t62
+    x36 = c5*t65
+    del t65
+    t179 = -x36 - s5*t62
+    t180 = s5*t32
+    t181 = c5*t32
+    t182 = c4*t178 - s4*t68
+    t183 = c4*t68 + s4*t178
+    del t178
+    t184 = c4*t180 - s4*t55
+    t185 = c4*t55 + s4*t180
+    t186 = q3*t182 + t185
+    del t182, t185
+    t187 = -t184 + q3*t183
+    del t184
+    t188 = c2*t183 + s2*t179
+    del t183
+    t189 = -0.154*t188 + c2*t181 - s2*t186
+    del t186, t188
+    t190 = c5*t64 - s5*t67
+    t191 = -c5*t67 - s5*t64
+    t192 = c4*t190 - s4*t70
+    t193 = c4*t70 + s4*t190
+    del t190
+    t194 = c4*t171
+    t195 = s4*t171
+    t196 = q3*t192 + t195
+    del t192, t195
+    t197 = -t194 + q3*t193
+    del t194
+    t198 = c2*t193 + s2*t191
+    del t193
+    t199 = -0.154*t198 - c2*t170 - s2*t196
+    del t196, t198
+    x37 = c5*t63
+    t200 = -x37 + s5*t66
+    x38 = s5*t63
+    del t63
+    t201 = c5*t66 + x38
+    t202 = c4*t200 + s4*t69
+    t203 = s4*t200 - c4*t69
+    del t200
+    t204 = -c4*t181 - s4*t54
+    t205 = c4*t54 - s4*t181
+    t206 = q3*t202 + t205
+    del t202, t205
+    t207 = -t204 + q3*t203
+    del t204
+    t208 = c2*t203 + s2*t201
+    del t203
+    t209 = -0.154*t208 + c2*t180 - s2*t206
+    del t206, t208
+    x39 = s5*t58
+    t210 = -x39 + c5*t51
+    x40 = c5*t58
+    del t58
+    t211 = -x40 - s5*t51
+    del t51
+    x41 = s4*t57
+    t212 = c4*t210 + x41
+    x42 = c4*t57
+    t213 = -x42 + s4*t210
+    del t210
+    t214 = c2*t211 - s2*t213
+    del t213
+    x43 = -t70
+    del t70
+    t215 = -t62 - x43
+    t216 = -s5*t215 + x36
+    del x36
+    t217 = -x35 - c5*t215
+    del t215, x35
+    t218 = c4*t216 + s4*t67
+    t219 = s4*t216 - c4*t67
+    del t216
+    t220 = c2*t217 - s2*t219
+    del t219
+    t221 = -t62 + t66
+    del t62
+    t222 = c5*t68 + s5*t69
+    t223 = c5*t69 - s5*t68
+    del t68, t69
+    t224 = c4*t222 - s4*t221
+    t225 = c4*t221 + s4*t222
+    del t222
+    t226 = c2*t223 - s2*t225
+    del t225
+    x44 = c5*t60
+    t227 = x39 + x44
+    del x39
+    x45 = -s5*t60
+    del t60
+    t228 = x40 + x45
+    del x40
+    t229 = c4*t227 - s4*t53
+    t230 = c4*t53 + s4*t227
+    del t227
+    t231 = c2*t228 - s2*t230
+    del t230
+    t232 = -t66 - x43
+    del t66, x43
+    t233 = -x38 + c5*t232
+    del x38
+    t234 = -x37 - s5*t232
+    del t232, x37
+    t235 = c4*t233 + s4*t64
+    t236 = s4*t233 - c4*t64
+    del t233
+    t237 = c2*t234 - s2*t236
+    del t236
+    t238 = -x44 - s5*t52
+    del x44
+    t239 = -x45 - c5*t52
+    del t52, x45
+    t240 = -x41 + c4*t238
+    del x41
+    t241 = s4*t238 + x42
+    del t238, x42
+    t242 = c2*t239 - s2*t241
+    del t241
+    t243 = c6*t77 - s6*t78
+    t244 = c6*t78 + s6*t77
+    t245 = c5*t243 + x33
+    del x33
+    t246 = -x34 - s5*t243
+    del x34
+    t247 = c4*t245 - s4*t244
+    t248 = c4*t244 + s4*t245
+    del t245
+    t249 = q3*t247
+    del t247
+    t250 = q3*t248
+    t251 = c2*t248 + s2*t246
     del t248
-    t252 = c6*t249 + x66
-    del t249
-    t253 = c5*t251 + s5*t250
-    t254 = c5*t250 - s5*t251
-    del t251
-    t255 = -c5*t235 - s5*t32
-    t256 = s5*t235 - c5*t32
-    t257 = c4*t253 - s4*t252
-    t258 = c4*t252 + s4*t253
-    del t252, t253
-    t259 = c4*t255 - s4*t234
-    t260 = c4*t234 + s4*t255
-    del t255
-    t261 = q3*t257 + t260
-    del t257, t260
-    t262 = -t259 + q3*t258
+    t252 = -0.154*t251 - s2*t249
+    del t249, t251
+    x46 = s6*t88
+    t253 = -x46 + c6*t85
+    x47 = c6*t88
+    del t88
+    t254 = s6*t85 + x47
+    t255 = -s6*t55
+    t256 = c6*t55
+    t257 = c5*t253 + s5*t91
+    t258 = c5*t91 - s5*t253
+    del t253
+    t259 = c5*t255 + s5*t78
+    t260 = c5*t78 - s5*t255
+    t261 = c4*t257 - s4*t254
+    t262 = c4*t254 + s4*t257
+    del t254, t257
+    t263 = c4*t259 - s4*t256
+    t264 = c4*t256 + s4*t259
     del t259
-    t263 = c2*t258 + s2*t254
-    del t258
-    t264 = -0.154*t263 + c2*t256 - s2*t261
-    del t261, t263
-    t265 = t30 + x60
-    t266 = -t29 + x64
-    t267 = -x57 - x63
-    t268 = c6*t265 - s6*t266
-    t269 = c6*t266 + s6*t265
-    t270 = c5*t268 + s5*t267
-    t271 = c5*t267 - s5*t268
-    del t267, t268
-    t272 = -c5*t220
-    t273 = s5*t220
-    del t220
-    t274 = c4*t270 - s4*t269
-    t275 = c4*t269 + s4*t270
-    del t269, t270
-    t276 = c4*t272 - s4*t219
-    t277 = c4*t219 + s4*t272
-    del t272
-    t278 = q3*t274 + t277
-    del t274, t277
-    t279 = -t276 + q3*t275
-    del q3, t276
-    t280 = c2*t275 + s2*t271
-    del t275
-    t281 = -0.154*t280 + c2*t273 - s2*t278
-    del t278, t280
-    t282 = x60
-    del x60
-    t283 = -x59
-    del x59
-    x67 = -s6*t282
-    t284 = c6*t29 + x67
-    x68 = c6*t282
-    del t282
-    t285 = s6*t29 + x68
-    del t29
-    x69 = s5*t283
-    t286 = c5*t284 + x69
-    x70 = c5*t283
-    t287 = -s5*t284 + x70
-    del t284
-    t288 = c4*t286 - s4*t285
-    t289 = c4*t285 + s4*t286
-    del t286
-    t290 = c2*t287 - s2*t289
-    del t289
-    t291 = -x57 + x63
-    t292 = -c6*t231 - s6*t250
-    t293 = c6*t250 - s6*t231
-    del t231, t250
-    t294 = c5*t292 + s5*t291
-    t295 = c5*t291 - s5*t292
-    del t292
-    t296 = c4*t294 - s4*t293
-    t297 = c4*t293 + s4*t294
-    del t294
-    t298 = c2*t295 - s2*t297
+    t265 = q3*t261 + t264
+    del t261, t264
+    t266 = -t263 + q3*t262
+    del t263
+    t267 = c2*t262 + s2*t258
+    del t262
+    t268 = -0.154*t267 + c2*t260 - s2*t265
+    del t265, t267
+    x48 = c6*t86
+    t269 = -s6*t89 + x48
+    x49 = s6*t86
+    del t86
+    t270 = c6*t89 + x49
+    t271 = c5*t269 + s5*t92
+    t272 = c5*t92 - s5*t269
+    del t269
+    t273 = -c5*t256 - s5*t77
+    t274 = s5*t256 - c5*t77
+    t275 = c4*t271 - s4*t270
+    t276 = c4*t270 + s4*t271
+    del t270, t271
+    t277 = c4*t273 - s4*t255
+    t278 = c4*t255 + s4*t273
+    del t273
+    t279 = q3*t275 + t278
+    del t275, t278
+    t280 = -t277 + q3*t276
+    del t277
+    t281 = c2*t276 + s2*t272
+    del t276
+    t282 = -0.154*t281 + c2*t274 - s2*t279
+    del t279, t281
+    t283 = c6*t87 - s6*t90
+    t284 = c6*t90 + s6*t87
+    t285 = c5*t283 + s5*t93
+    t286 = c5*t93 - s5*t283
+    del t283
+    t287 = -c5*t244
+    t288 = s5*t244
+    del t244
+    t289 = c4*t285 - s4*t284
+    t290 = c4*t284 + s4*t285
+    del t284, t285
+    t291 = c4*t287 - s4*t243
+    t292 = c4*t243 + s4*t287
+    del t287
+    t293 = q3*t289 + t292
+    del t289, t292
+    t294 = -t291 + q3*t290
+    del q3, t291
+    t295 = c2*t290 + s2*t286
+    del t290
+    t296 = -0.154*t295 + c2*t288 - s2*t293
+    del t293, t295
+    x50 = s6*t81
+    t297 = -x50 + c6*t74
+    x51 = c6*t81
+    del t81
+    t298 = s6*t74 + x51
+    del t74
+    x52 = s5*t80
+    t299 = -x52 + c5*t297
+    x53 = c5*t80
+    t300 = -x53 - s5*t297
     del t297
-    x71 = -x58
-    del x58
-    t299 = -x63 - x71
-    del x63
-    t300 = -s6*t299 + x62
-    del x62
-    t301 = c6*t299 + x61
-    del t299, x61
-    t302 = c5*t300 - s5*t266
-    t303 = -c5*t266 - s5*t300
-    del t300
-    t304 = c4*t302 - s4*t301
-    t305 = c4*t301 + s4*t302
+    t301 = c4*t299 - s4*t298
+    t302 = c4*t298 + s4*t299
+    del t299
+    t303 = c2*t300 - s2*t302
     del t302
-    t306 = c2*t303 - s2*t305
+    t304 = -t89 + t85
+    t305 = -c6*t91 - s6*t92
+    t306 = c6*t92 - s6*t91
+    del t91, t92
+    t307 = c5*t305 + s5*t304
+    t308 = c5*t304 - s5*t305
     del t305
-    t307 = -x64
-    del x64
-    x72 = c6*t307
-    t308 = -s6*t30 + x72
-    x73 = s6*t307
+    t309 = c4*t307 - s4*t306
+    t310 = c4*t306 + s4*t307
     del t307
-    t309 = c6*t30 + x73
-    del t30
-    t310 = -x69 + c5*t308
-    del x69
-    t311 = -x70 - s5*t308
-    del t308, x70
-    t312 = c4*t310 - s4*t309
-    t313 = c4*t309 + s4*t310
+    t311 = c2*t308 - s2*t310
     del t310
-    t314 = c2*t311 - s2*t313
+    x54 = -t93
+    del t93
+    t312 = -t85 - x54
+    del t85
+    t313 = -s6*t312 + x47
+    del x47
+    t314 = c6*t312 + x46
+    del t312, x46
+    t315 = c5*t313 - s5*t90
+    t316 = -c5*t90 - s5*t313
     del t313
-    t315 = x57 + x71
-    del x57, x71
-    t316 = c6*t315 + x66
-    del c6, x66
-    t317 = -x65 + s6*t315
-    del s6, t315, x65
-    t318 = c5*t316 + s5*t265
-    t319 = c5*t265 - s5*t316
-    del t316
-    t320 = c4*t318 - s4*t317
-    t321 = c4*t317 + s4*t318
+    t317 = c4*t315 - s4*t314
+    t318 = c4*t314 + s4*t315
+    del t315
+    t319 = c2*t316 - s2*t318
     del t318
-    t322 = c2*t319 - s2*t321
-    del t321
-    t323 = -x67 - x72
-    del x67, x72
-    t324 = -x68 - x73
-    del x68, x73
-    t325 = c5*t323 + s5*t31
-    t326 = c5*t31 - s5*t323
-    del c5, s5, t323
-    t327 = c4*t325 - s4*t324
-    t328 = c4*t324 + s4*t325
-    del c4, s4, t325
-    t329 = c2*t326 - s2*t328
-    del c2, s2, t328
-    x74 = -t52
+    x55 = c6*t83
+    t320 = -x55 - s6*t75
+    x56 = -s6*t83
+    del t83
+    t321 = c6*t75 + x56
+    del t75
+    t322 = c5*t320 + x52
+    del x52
+    t323 = -s5*t320 + x53
+    del t320, x53
+    t324 = c4*t322 - s4*t321
+    t325 = c4*t321 + s4*t322
+    del t322
+    t326 = c2*t323 - s2*t325
+    del t325
+    t327 = t89 + x54
+    del t89, x54
+    t328 = c6*t327 + x49
+    del c6, x49
+    t329 = -x48 + s6*t327
+    del s6, t327, x48
+    t330 = c5*t328 + s5*t87
+    t331 = c5*t87 - s5*t328
+    del t328
+    t332 = c4*t330 - s4*t329
+    t333 = c4*t329 + s4*t330
+    del t330
+    t334 = c2*t331 - s2*t333
+    del t333
+    t335 = x50 + x55
+    del x50, x55
+    t336 = -x51 - x56
+    del x51, x56
+    t337 = c5*t335 + s5*t76
+    t338 = c5*t76 - s5*t335
+    del c5, s5, t335
+    t339 = c4*t337 - s4*t336
+    t340 = c4*t336 + s4*t337
+    del c4, s4, t337
+    t341 = c2*t338 - s2*t340
+    del c2, s2, t340
+    x57 = -t8
     Y = np.empty(shape + (6, 72))
     Y[..., 0, 0] = 0.0
     Y[..., 0, 1] = 0.0
@@ -10234,56 +8401,56 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 0, 7] = qdd1
     Y[..., 0, 8] = 0.0
     Y[..., 0, 9] = 0.0
-    Y[..., 0, 10] = -0.154*t36
-    Y[..., 0, 11] = t41
-    Y[..., 0, 12] = t46
-    Y[..., 0, 13] = t51
-    Y[..., 0, 14] = t53
-    Y[..., 0, 15] = t55
-    Y[..., 0, 16] = t57
-    Y[..., 0, 17] = t58
-    Y[..., 0, 18] = t60
-    Y[..., 0, 19] = t61
-    Y[..., 0, 20] = t65
-    Y[..., 0, 21] = t68
-    Y[..., 0, 22] = t71
-    Y[..., 0, 23] = t74
-    Y[..., 0, 24] = t58
-    Y[..., 0, 25] = -t55
-    Y[..., 0, 26] = -t60
-    Y[..., 0, 27] = t53
-    Y[..., 0, 28] = t57
-    Y[..., 0, 29] = t61
-    Y[..., 0, 30] = t80
-    Y[..., 0, 31] = t91
-    Y[..., 0, 32] = t100
-    Y[..., 0, 33] = t109
-    Y[..., 0, 34] = t114
-    Y[..., 0, 35] = t118
-    Y[..., 0, 36] = t122
-    Y[..., 0, 37] = t126
-    Y[..., 0, 38] = t130
-    Y[..., 0, 39] = t133
-    Y[..., 0, 40] = t141
-    Y[..., 0, 41] = t156
-    Y[..., 0, 42] = t169
-    Y[..., 0, 43] = t182
-    Y[..., 0, 44] = t189
-    Y[..., 0, 45] = t195
-    Y[..., 0, 46] = t201
-    Y[..., 0, 47] = t207
-    Y[..., 0, 48] = t213
-    Y[..., 0, 49] = t218
-    Y[..., 0, 50] = t228
-    Y[..., 0, 51] = t247
-    Y[..., 0, 52] = t264
-    Y[..., 0, 53] = t281
-    Y[..., 0, 54] = t290
-    Y[..., 0, 55] = t298
-    Y[..., 0, 56] = t306
-    Y[..., 0, 57] = t314
-    Y[..., 0, 58] = t322
-    Y[..., 0, 59] = t329
+    Y[..., 0, 10] = -0.154*t94
+    Y[..., 0, 11] = t96
+    Y[..., 0, 12] = t98
+    Y[..., 0, 13] = t100
+    Y[..., 0, 14] = t101
+    Y[..., 0, 15] = t103
+    Y[..., 0, 16] = t105
+    Y[..., 0, 17] = t106
+    Y[..., 0, 18] = t108
+    Y[..., 0, 19] = t109
+    Y[..., 0, 20] = t113
+    Y[..., 0, 21] = t116
+    Y[..., 0, 22] = t119
+    Y[..., 0, 23] = t122
+    Y[..., 0, 24] = t106
+    Y[..., 0, 25] = -t103
+    Y[..., 0, 26] = -t108
+    Y[..., 0, 27] = t101
+    Y[..., 0, 28] = t105
+    Y[..., 0, 29] = t109
+    Y[..., 0, 30] = t128
+    Y[..., 0, 31] = t136
+    Y[..., 0, 32] = t142
+    Y[..., 0, 33] = t148
+    Y[..., 0, 34] = t151
+    Y[..., 0, 35] = t155
+    Y[..., 0, 36] = t159
+    Y[..., 0, 37] = t162
+    Y[..., 0, 38] = t166
+    Y[..., 0, 39] = t169
+    Y[..., 0, 40] = t177
+    Y[..., 0, 41] = t189
+    Y[..., 0, 42] = t199
+    Y[..., 0, 43] = t209
+    Y[..., 0, 44] = t214
+    Y[..., 0, 45] = t220
+    Y[..., 0, 46] = t226
+    Y[..., 0, 47] = t231
+    Y[..., 0, 48] = t237
+    Y[..., 0, 49] = t242
+    Y[..., 0, 50] = t252
+    Y[..., 0, 51] = t268
+    Y[..., 0, 52] = t282
+    Y[..., 0, 53] = t296
+    Y[..., 0, 54] = t303
+    Y[..., 0, 55] = t311
+    Y[..., 0, 56] = t319
+    Y[..., 0, 57] = t326
+    Y[..., 0, 58] = t334
+    Y[..., 0, 59] = t341
     Y[..., 0, 60] = qd1
     Y[..., 0, 61] = np.sign(qd1)
     Y[..., 0, 62] = 0.0
@@ -10307,55 +8474,55 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 1, 8] = 0.0
     Y[..., 1, 9] = 0.0
     Y[..., 1, 10] = 0.0
-    Y[..., 1, 11] = t5
+    Y[..., 1, 11] = t6
     Y[..., 1, 12] = 0.0
-    Y[..., 1, 13] = t4
-    Y[..., 1, 14] = t52
-    Y[..., 1, 15] = -t43
-    Y[..., 1, 16] = t56
+    Y[..., 1, 13] = t5
+    Y[..., 1, 14] = x57
+    Y[..., 1, 15] = -t18
+    Y[..., 1, 16] = t104
     Y[..., 1, 17] = qdd2
-    Y[..., 1, 18] = -t42
-    Y[..., 1, 19] = x74
-    Y[..., 1, 20] = t63
-    Y[..., 1, 21] = t67
-    Y[..., 1, 22] = t70
-    Y[..., 1, 23] = t73
+    Y[..., 1, 18] = -t15
+    Y[..., 1, 19] = t8
+    Y[..., 1, 20] = t111
+    Y[..., 1, 21] = t115
+    Y[..., 1, 22] = t118
+    Y[..., 1, 23] = t121
     Y[..., 1, 24] = qdd2
-    Y[..., 1, 25] = t43
-    Y[..., 1, 26] = t42
-    Y[..., 1, 27] = t52
-    Y[..., 1, 28] = t56
-    Y[..., 1, 29] = x74
-    Y[..., 1, 30] = t78
-    Y[..., 1, 31] = t89
-    Y[..., 1, 32] = t98
-    Y[..., 1, 33] = t107
-    Y[..., 1, 34] = -t112
-    Y[..., 1, 35] = -t116
-    Y[..., 1, 36] = -t120
-    Y[..., 1, 37] = -t124
-    Y[..., 1, 38] = -t128
-    Y[..., 1, 39] = -t131
-    Y[..., 1, 40] = t139
-    Y[..., 1, 41] = t154
-    Y[..., 1, 42] = t167
-    Y[..., 1, 43] = t180
-    Y[..., 1, 44] = -t187
-    Y[..., 1, 45] = -t193
-    Y[..., 1, 46] = -t199
-    Y[..., 1, 47] = -t205
-    Y[..., 1, 48] = -t211
-    Y[..., 1, 49] = -t216
-    Y[..., 1, 50] = t226
-    Y[..., 1, 51] = t245
-    Y[..., 1, 52] = t262
-    Y[..., 1, 53] = t279
-    Y[..., 1, 54] = -t288
-    Y[..., 1, 55] = -t296
-    Y[..., 1, 56] = -t304
-    Y[..., 1, 57] = -t312
-    Y[..., 1, 58] = -t320
-    Y[..., 1, 59] = -t327
+    Y[..., 1, 25] = t18
+    Y[..., 1, 26] = t15
+    Y[..., 1, 27] = x57
+    Y[..., 1, 28] = t104
+    Y[..., 1, 29] = t8
+    Y[..., 1, 30] = t126
+    Y[..., 1, 31] = t134
+    Y[..., 1, 32] = t140
+    Y[..., 1, 33] = t146
+    Y[..., 1, 34] = -t149
+    Y[..., 1, 35] = -t153
+    Y[..., 1, 36] = -t157
+    Y[..., 1, 37] = -t160
+    Y[..., 1, 38] = -t164
+    Y[..., 1, 39] = -t167
+    Y[..., 1, 40] = t175
+    Y[..., 1, 41] = t187
+    Y[..., 1, 42] = t197
+    Y[..., 1, 43] = t207
+    Y[..., 1, 44] = -t212
+    Y[..., 1, 45] = -t218
+    Y[..., 1, 46] = -t224
+    Y[..., 1, 47] = -t229
+    Y[..., 1, 48] = -t235
+    Y[..., 1, 49] = -t240
+    Y[..., 1, 50] = t250
+    Y[..., 1, 51] = t266
+    Y[..., 1, 52] = t280
+    Y[..., 1, 53] = t294
+    Y[..., 1, 54] = -t301
+    Y[..., 1, 55] = -t309
+    Y[..., 1, 56] = -t317
+    Y[..., 1, 57] = -t324
+    Y[..., 1, 58] = -t332
+    Y[..., 1, 59] = -t339
     Y[..., 1, 60] = 0.0
     Y[..., 1, 61] = 0.0
     Y[..., 1, 62] = qd2
@@ -10388,40 +8555,40 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 2, 17] = 0.0
     Y[..., 2, 18] = 0.0
     Y[..., 2, 19] = 0.0
-    Y[..., 2, 20] = t9
-    Y[..., 2, 21] = t43
-    Y[..., 2, 22] = -t38
-    Y[..., 2, 23] = -t48
+    Y[..., 2, 20] = t24
+    Y[..., 2, 21] = t18
+    Y[..., 2, 22] = -t16
+    Y[..., 2, 23] = t17
     Y[..., 2, 24] = 0.0
     Y[..., 2, 25] = 0.0
     Y[..., 2, 26] = 0.0
     Y[..., 2, 27] = 0.0
     Y[..., 2, 28] = 0.0
     Y[..., 2, 29] = 0.0
-    Y[..., 2, 30] = t9
-    Y[..., 2, 31] = t83
-    Y[..., 2, 32] = t94
-    Y[..., 2, 33] = t103
+    Y[..., 2, 30] = t24
+    Y[..., 2, 31] = t45
+    Y[..., 2, 32] = x30
+    Y[..., 2, 33] = t46
     Y[..., 2, 34] = 0.0
     Y[..., 2, 35] = 0.0
     Y[..., 2, 36] = 0.0
     Y[..., 2, 37] = 0.0
     Y[..., 2, 38] = 0.0
     Y[..., 2, 39] = 0.0
-    Y[..., 2, 40] = t135
-    Y[..., 2, 41] = t146
-    Y[..., 2, 42] = t161
-    Y[..., 2, 43] = t174
+    Y[..., 2, 40] = t171
+    Y[..., 2, 41] = t179
+    Y[..., 2, 42] = t191
+    Y[..., 2, 43] = t201
     Y[..., 2, 44] = 0.0
     Y[..., 2, 45] = 0.0
     Y[..., 2, 46] = 0.0
     Y[..., 2, 47] = 0.0
     Y[..., 2, 48] = 0.0
     Y[..., 2, 49] = 0.0
-    Y[..., 2, 50] = t222
-    Y[..., 2, 51] = t237
-    Y[..., 2, 52] = t254
-    Y[..., 2, 53] = t271
+    Y[..., 2, 50] = t246
+    Y[..., 2, 51] = t258
+    Y[..., 2, 52] = t272
+    Y[..., 2, 53] = t286
     Y[..., 2, 54] = 0.0
     Y[..., 2, 55] = 0.0
     Y[..., 2, 56] = 0.0
@@ -10471,35 +8638,35 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 3, 28] = 0.0
     Y[..., 3, 29] = 0.0
     Y[..., 3, 30] = 0.0
-    Y[..., 3, 31] = t17
+    Y[..., 3, 31] = t32
     Y[..., 3, 32] = 0.0
-    Y[..., 3, 33] = -t16
-    Y[..., 3, 34] = t111
-    Y[..., 3, 35] = -t93
-    Y[..., 3, 36] = t119
-    Y[..., 3, 37] = t15
-    Y[..., 3, 38] = t92
-    Y[..., 3, 39] = -t111
+    Y[..., 3, 33] = -t31
+    Y[..., 3, 34] = x6
+    Y[..., 3, 35] = t44
+    Y[..., 3, 36] = t156
+    Y[..., 3, 37] = t30
+    Y[..., 3, 38] = -t41
+    Y[..., 3, 39] = t34
     Y[..., 3, 40] = 0.0
-    Y[..., 3, 41] = t148
-    Y[..., 3, 42] = -t134
-    Y[..., 3, 43] = t147
-    Y[..., 3, 44] = t186
-    Y[..., 3, 45] = t192
-    Y[..., 3, 46] = t198
-    Y[..., 3, 47] = t204
-    Y[..., 3, 48] = t210
-    Y[..., 3, 49] = t215
+    Y[..., 3, 41] = t181
+    Y[..., 3, 42] = -t170
+    Y[..., 3, 43] = t180
+    Y[..., 3, 44] = t211
+    Y[..., 3, 45] = t217
+    Y[..., 3, 46] = t223
+    Y[..., 3, 47] = t228
+    Y[..., 3, 48] = t234
+    Y[..., 3, 49] = t239
     Y[..., 3, 50] = 0.0
-    Y[..., 3, 51] = t239
-    Y[..., 3, 52] = t256
-    Y[..., 3, 53] = t273
-    Y[..., 3, 54] = t287
-    Y[..., 3, 55] = t295
-    Y[..., 3, 56] = t303
-    Y[..., 3, 57] = t311
-    Y[..., 3, 58] = t319
-    Y[..., 3, 59] = t326
+    Y[..., 3, 51] = t260
+    Y[..., 3, 52] = t274
+    Y[..., 3, 53] = t288
+    Y[..., 3, 54] = t300
+    Y[..., 3, 55] = t308
+    Y[..., 3, 56] = t316
+    Y[..., 3, 57] = t323
+    Y[..., 3, 58] = t331
+    Y[..., 3, 59] = t338
     Y[..., 3, 60] = 0.0
     Y[..., 3, 61] = 0.0
     Y[..., 3, 62] = 0.0
@@ -10553,25 +8720,25 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 4, 38] = 0.0
     Y[..., 4, 39] = 0.0
     Y[..., 4, 40] = 0.0
-    Y[..., 4, 41] = t25
+    Y[..., 4, 41] = t55
     Y[..., 4, 42] = 0.0
-    Y[..., 4, 43] = t24
-    Y[..., 4, 44] = t184
-    Y[..., 4, 45] = -t158
-    Y[..., 4, 46] = t196
-    Y[..., 4, 47] = t23
-    Y[..., 4, 48] = -t157
-    Y[..., 4, 49] = -t184
+    Y[..., 4, 43] = t54
+    Y[..., 4, 44] = x7
+    Y[..., 4, 45] = -t67
+    Y[..., 4, 46] = t221
+    Y[..., 4, 47] = t53
+    Y[..., 4, 48] = -t64
+    Y[..., 4, 49] = t57
     Y[..., 4, 50] = 0.0
-    Y[..., 4, 51] = t235
-    Y[..., 4, 52] = t234
-    Y[..., 4, 53] = t219
-    Y[..., 4, 54] = t285
-    Y[..., 4, 55] = t293
-    Y[..., 4, 56] = t301
-    Y[..., 4, 57] = t309
-    Y[..., 4, 58] = t317
-    Y[..., 4, 59] = t324
+    Y[..., 4, 51] = t256
+    Y[..., 4, 52] = t255
+    Y[..., 4, 53] = t243
+    Y[..., 4, 54] = t298
+    Y[..., 4, 55] = t306
+    Y[..., 4, 56] = t314
+    Y[..., 4, 57] = t321
+    Y[..., 4, 58] = t329
+    Y[..., 4, 59] = t336
     Y[..., 4, 60] = 0.0
     Y[..., 4, 61] = 0.0
     Y[..., 4, 62] = 0.0
@@ -10635,15 +8802,15 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 5, 48] = 0.0
     Y[..., 5, 49] = 0.0
     Y[..., 5, 50] = 0.0
-    Y[..., 5, 51] = t33
-    Y[..., 5, 52] = -t32
+    Y[..., 5, 51] = t78
+    Y[..., 5, 52] = -t77
     Y[..., 5, 53] = 0.0
-    Y[..., 5, 54] = t283
-    Y[..., 5, 55] = t291
-    Y[..., 5, 56] = -t266
-    Y[..., 5, 57] = -t283
-    Y[..., 5, 58] = t265
-    Y[..., 5, 59] = t31
+    Y[..., 5, 54] = x8
+    Y[..., 5, 55] = t304
+    Y[..., 5, 56] = -t90
+    Y[..., 5, 57] = t80
+    Y[..., 5, 58] = t87
+    Y[..., 5, 59] = t76
     Y[..., 5, 60] = 0.0
     Y[..., 5, 61] = 0.0
     Y[..., 5, 62] = 0.0
@@ -10662,7 +8829,7 @@ def regressor(q, qd, qdd, params=None):
 def base_regressor(q, qd, qdd, params=None):
     """Base regressor Yb(q, qd, qdd), n x 45: tau = Yb pb (the independent columns of Y).
 
-    (6.45)-(6.53) linear in the base parameters; 372 mul, 250 add, 0 div, calls: cos 4, sign 6, sin 4.
+    (6.45)-(6.53) linear in the base parameters; 368 mul, 250 add, 0 div, calls: cos 4, sign 6, sin 4.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -10685,6 +8852,7 @@ def base_regressor(q, qd, qdd, params=None):
     qdd4 = qdd[..., 3]
     qdd5 = qdd[..., 4]
     qdd6 = qdd[..., 5]
+    x4 = 2.0*qd3
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -10697,507 +8865,495 @@ def base_regressor(q, qd, qdd, params=None):
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    t0 = -qd1*s2
-    t1 = -qd1*c2
-    x0 = qd2*t1
-    t2 = -qdd1*s2 + x0
-    x1 = qd2*t0
-    x2 = qdd1*c2
-    t3 = -x1 - x2
-    t4 = -9.81*s2 - 0.154*x2
-    del x2
-    t5 = -9.81*c2 + 0.154*qdd1*s2
-    t6 = -0.154*qd1*qd1
-    x3 = 2.0*qd3
-    t7 = -t6 + q3*t2 + q3*x0 + t0*x3
-    x4 = t0*t1
-    t8 = q3*qdd2 + qd2*x3 - q3*x4 + t4
-    del x3
-    x5 = qd2*qd2
-    x6 = t0*t0
-    t9 = qdd3 - t5 - q3*x5 - q3*x6
-    del qdd3
-    t10 = s4*t0 - qd2*c4
-    t11 = qd2*s4 + c4*t0
+    t0 = qd1*qd1
+    x2 = 0.154*t0
     del t0
-    t12 = qd4 - t1
-    t13 = qd4*t11 + s4*t2 - qdd2*c4
-    t14 = qdd2*s4 + c4*t2 - qd4*t10
-    t15 = qdd4 - t3
-    del qdd4
-    t16 = c4*t7 + s4*t8
-    t17 = c4*t8 - s4*t7
-    t18 = c5*t10 - s5*t12
-    t19 = -c5*t12 - s5*t10
-    t20 = qd5 + t11
-    t21 = qd5*t19 + c5*t13 - s5*t15
-    t22 = -qd5*t18 - c5*t15 - s5*t13
-    t23 = qdd5 + t14
-    del qdd5
-    t24 = c5*t16 - s5*t9
-    t25 = -c5*t9 - s5*t16
-    t26 = c6*t18 + s6*t20
-    t27 = c6*t20 - s6*t18
-    t28 = qd6 - t19
-    t29 = qd6*t27 + c6*t21 + s6*t23
-    t30 = c6*t23 - qd6*t26 - s6*t21
-    t31 = qdd6 - t22
-    del qdd6
-    t32 = c6*t24 + s6*t17
-    t33 = c6*t17 - s6*t24
-    t34 = x0
-    t35 = -x1
-    x7 = t1*t1
-    del t1
-    t36 = -x5 - x7
-    t37 = qdd2 + x4
-    t38 = -t3 + x1
-    x8 = s2*t37
-    t39 = -x8 + c2*t36
-    x9 = 0.154*t39
-    del t39
-    t40 = -x9 + c2*t6
-    t41 = t3 + x1
-    del t3, x1
-    t42 = -t2 + x0
-    t43 = -x6 - x7
-    t44 = c2*t41 - s2*t42
-    t45 = qdd2 - x4
-    t46 = x5 + x6
-    t47 = -t2 - x0
+    t1 = -qd1*s2
+    t2 = -qd1*c2
+    t3 = qd2*t2 - qdd1*s2
+    x0 = qd2*t1
+    x1 = qdd1*c2
+    t4 = -x0 - x1
+    t5 = -9.81*s2 - 0.154*x1
+    del x1
+    t6 = -9.81*c2 + 0.154*qdd1*s2
+    t7 = t1*t1
+    t8 = t1*t2
+    t9 = x0
     del x0
-    x10 = c2*t45
-    t48 = -s2*t46 + x10
-    x11 = 0.154*t48
-    del t48
-    t49 = -x11 + s2*t6
-    del t6
-    t50 = -x4
+    t10 = t2*t2
+    t11 = qd2*t2
+    t12 = qd2*qd2
+    t13 = -t10 - t12
+    t14 = -qdd2 + t8
+    t15 = t4 + t9
+    t16 = qdd2 + t8
+    t17 = -t12 - t7
+    del t12
+    t18 = -t3 + t11
+    t19 = -t4 + t9
+    t20 = t11 + t3
+    t21 = -t10 - t7
+    del t10, t7
+    x3 = q3*t20
+    t22 = t1*x4 + x2 + x3
+    x5 = q3*t14
+    t23 = -x5 + qd2*x4 + t5
     del x4
-    x12 = c2*t35
-    del t35
-    t51 = -s2*t2 + x12
+    t24 = qdd3 - t6 + q3*t17
+    del qdd3
+    t25 = s4*t1 - qd2*c4
+    t26 = qd2*s4 + c4*t1
+    del t1
+    t27 = qd4 - t2
     del t2
-    x13 = -x5
-    del x5
-    t52 = -x13 - x6
-    t53 = -x8 - c2*t52
-    del t52, x8
-    t54 = -x6 + x7
-    del x6
-    t55 = -c2*t47 - s2*t38
-    t56 = -x12 - s2*t34
-    del t34, x12
-    t57 = -x13 - x7
-    del x13, x7
-    t58 = -s2*t57 + x10
-    del t57, x10
-    t59 = q3*t7
-    t60 = q3*t8
-    x14 = c2*t8
-    t61 = s2*t9 + x14
-    t62 = -0.154*t61 - s2*t59
-    del t59, t61
-    x15 = -t9
-    t63 = q3*t43 + x15
-    del t43
-    t64 = -q3*t41
-    t65 = 0.154*t44 - s2*t63 + x14
-    del t44, t63, x14
-    t66 = -q3*t38
+    t28 = qd4*t26 + s4*t3 - qdd2*c4
+    t29 = qdd2*s4 + c4*t3 - qd4*t25
+    t30 = qdd4 - t4
+    del qdd4, t4
+    t31 = c4*t22 + s4*t23
+    t32 = c4*t23 - s4*t22
+    t33 = t25*t25
+    t34 = t25*t26
+    t35 = t25*t27
+    t36 = t26*t26
+    t37 = t26*t27
+    t38 = t27*t27
+    t39 = -t36 - t38
+    x6 = -t34
+    t40 = -t30 - x6
+    t41 = t29 + t35
+    t42 = t30 + t34
+    t43 = -t33 - t38
     del t38
-    t67 = q3*t36 + x15
-    del t36, x15
-    t68 = -x9 - c2*t7 - s2*t66
-    del t66, x9
-    t69 = -q3*t47 + t7
-    del t47, t7
-    t70 = q3*t45 + t8
-    del t45, t8
-    t71 = -x11 - s2*t69
-    del t69, x11
-    x16 = t11*t11
-    x17 = t12*t12
-    t72 = -x16 - x17
-    x18 = t10*t11
-    t73 = t15 + x18
-    x19 = t10*t12
-    t74 = -t14 + x19
-    x20 = -s4*t73
-    t75 = c4*t72 + x20
-    x21 = c4*t73
-    del t73
-    t76 = s4*t72 + x21
-    del t72
-    t77 = s4*t9
-    t78 = -c4*t9
-    t79 = q3*t75 + t78
-    del t75
-    t80 = -t77 + q3*t76
-    t81 = c2*t76 + s2*t74
-    del t76
-    t82 = -0.154*t81 + c2*t17 - s2*t79
-    del t79, t81
-    t83 = -t14 - x19
-    del t14
-    x22 = t11*t12
-    del t11, t12
-    t84 = -x22 + t13
-    t85 = -t15 + x18
-    x23 = t10*t10
-    del t10
-    t86 = -x17 - x23
-    t87 = t13 + x22
-    x24 = c4*t85
-    t88 = -s4*t86 + x24
-    x25 = s4*t85
-    del t85
-    t89 = c4*t86 + x25
-    del t86
-    t90 = q3*t88 + t77
-    del t77, t88
-    t91 = q3*t89 + t78
-    del t78
-    t92 = c2*t89 + s2*t87
-    del t89
-    t93 = -0.154*t92 - c2*t16 - s2*t90
-    del t90, t92
-    t94 = x19
-    del x19
-    t95 = -x18
-    del x18
-    x26 = s4*t94
-    t96 = -x26 + c4*t13
-    x27 = c4*t94
-    del t94
-    t97 = s4*t13 + x27
-    del t13
-    t98 = c2*t95 - s2*t97
-    del t97
-    x28 = -x17
-    del x17
-    t99 = x23 + x28
-    t100 = -x21 - s4*t99
-    del x21
-    t101 = c4*t99 + x20
-    del t99, x20
-    t102 = -c2*t84 - s2*t101
-    del t101
-    t103 = -x16 + x23
-    del x23
-    t104 = -c4*t74 - s4*t87
-    t105 = c4*t87 - s4*t74
-    t106 = c2*t103 - s2*t105
-    del t105
-    t107 = x22
-    del x22
-    t108 = c4*t107 + x26
-    del x26
-    t109 = -x27 + s4*t107
-    del t107, x27
-    t110 = c2*t15 - s2*t109
-    del t109
-    t111 = -x16 - x28
-    del x16, x28
-    t112 = -x25 + c4*t111
-    del x25
-    t113 = s4*t111 + x24
-    del t111, x24
-    t114 = c2*t83 - s2*t113
-    del t113
-    x29 = t19*t19
-    x30 = t20*t20
-    t115 = -x29 - x30
-    x31 = t18*t19
-    t116 = t23 + x31
-    x32 = t18*t20
-    t117 = -t22 + x32
-    x33 = s5*t116
-    t118 = -x33 + c5*t115
-    x34 = c5*t116
-    del t116
-    t119 = -x34 - s5*t115
-    del t115
-    t120 = s5*t17
-    t121 = c5*t17
-    t122 = c4*t118 - s4*t117
-    t123 = c4*t117 + s4*t118
-    del t118
-    t124 = c4*t120 - s4*t25
-    t125 = c4*t25 + s4*t120
-    t126 = q3*t122 + t125
-    del t122, t125
-    t127 = -t124 + q3*t123
-    del t124
-    t128 = c2*t123 + s2*t119
-    del t123
-    t129 = -0.154*t128 + c2*t121 - s2*t126
-    del t126, t128
-    t130 = t22 + x32
-    del t22
-    x35 = t19*t20
-    del t19, t20
-    t131 = -t21 + x35
-    t132 = -x31 + t23
-    x36 = t18*t18
-    del t18
-    t133 = x30 + x36
-    t134 = -t21 - x35
-    x37 = c5*t132
-    t135 = -s5*t133 + x37
-    x38 = s5*t132
-    del t132
-    t136 = -x38 - c5*t133
-    del t133
-    t137 = c4*t135 - s4*t134
-    t138 = c4*t134 + s4*t135
-    del t135
-    t139 = -c4*t121 - s4*t24
-    t140 = c4*t24 - s4*t121
-    t141 = q3*t137 + t140
-    del t137, t140
-    t142 = -t139 + q3*t138
-    del t139
-    t143 = c2*t138 + s2*t136
-    del t138
-    t144 = -0.154*t143 + c2*t120 - s2*t141
-    del t141, t143
-    t145 = x32
-    del x32
-    t146 = -x31
-    del x31
-    x39 = s5*t145
-    t147 = -x39 + c5*t21
-    x40 = c5*t145
-    del t145
-    t148 = -x40 - s5*t21
-    del t21
-    t149 = c4*t147 - s4*t146
-    t150 = c4*t146 + s4*t147
-    del t147
-    t151 = c2*t148 - s2*t150
-    del t150
-    x41 = -x30
-    del x30
-    t152 = -x36 - x41
-    t153 = -s5*t152 + x34
-    del x34
-    t154 = -x33 - c5*t152
-    del t152, x33
-    t155 = c4*t153 + s4*t131
-    t156 = s4*t153 - c4*t131
-    del t153
-    t157 = c2*t154 - s2*t156
-    del t156
-    t158 = -x36 + x29
-    del x36
-    t159 = c5*t117 - s5*t134
-    t160 = -c5*t134 - s5*t117
-    del t117, t134
-    t161 = c4*t159 - s4*t158
-    t162 = c4*t158 + s4*t159
-    del t159
-    t163 = c2*t160 - s2*t162
-    del t162
-    t164 = x35
-    del x35
-    t165 = c5*t164 + x39
-    del x39
-    t166 = -s5*t164 + x40
-    del t164, x40
-    t167 = c4*t165 - s4*t23
-    t168 = c4*t23 + s4*t165
-    del t165
-    t169 = c2*t166 - s2*t168
-    del t168
-    t170 = -x29 - x41
-    del x29, x41
-    t171 = c5*t170 + x38
-    del x38
-    t172 = -s5*t170 + x37
-    del t170, x37
-    t173 = c4*t171 + s4*t130
-    t174 = s4*t171 - c4*t130
-    del t171
-    t175 = c2*t172 - s2*t174
-    del t174
-    x42 = t27*t27
-    x43 = t28*t28
-    t176 = -x42 - x43
-    x44 = t26*t27
-    t177 = t31 + x44
-    x45 = t26*t28
-    t178 = -t30 + x45
-    x46 = s6*t177
-    t179 = -x46 + c6*t176
-    x47 = c6*t177
-    del t177
-    t180 = s6*t176 + x47
-    del t176
-    t181 = -s6*t25
-    t182 = c6*t25
-    t183 = c5*t179 + s5*t178
-    t184 = c5*t178 - s5*t179
-    del t179
-    t185 = c5*t181 + s5*t33
-    t186 = c5*t33 - s5*t181
-    t187 = c4*t183 - s4*t180
-    t188 = c4*t180 + s4*t183
-    del t180, t183
-    t189 = c4*t185 - s4*t182
-    t190 = c4*t182 + s4*t185
-    del t185
-    t191 = q3*t187 + t190
-    del t187, t190
-    t192 = -t189 + q3*t188
-    del t189
-    t193 = c2*t188 + s2*t184
-    del t188
-    t194 = -0.154*t193 + c2*t186 - s2*t191
-    del t191, t193
-    t195 = -t31 + x44
-    x48 = t26*t26
+    t44 = -t28 + t37
+    t45 = -t29 + t35
+    t46 = t28 + t37
+    t47 = -t33 - t36
+    del t33, t36
+    t48 = c5*t25 - s5*t27
+    t49 = -c5*t27 - s5*t25
+    del t25, t27
+    t50 = qd5 + t26
     del t26
-    t196 = -x43 - x48
-    x49 = t27*t28
-    del t27, t28
-    t197 = t29 + x49
-    x50 = c6*t195
-    t198 = -s6*t196 + x50
-    x51 = s6*t195
-    del t195
-    t199 = c6*t196 + x51
-    del t196
-    t200 = c5*t198 + s5*t197
-    t201 = c5*t197 - s5*t198
-    del t198
-    t202 = -c5*t182 - s5*t32
-    t203 = s5*t182 - c5*t32
-    t204 = c4*t200 - s4*t199
-    t205 = c4*t199 + s4*t200
-    del t199, t200
-    t206 = c4*t202 - s4*t181
-    t207 = c4*t181 + s4*t202
+    t51 = qd5*t49 + c5*t28 - s5*t30
+    t52 = -qd5*t48 - c5*t30 - s5*t28
+    t53 = qdd5 + t29
+    del qdd5, t29
+    t54 = c5*t31 - s5*t24
+    t55 = -c5*t24 - s5*t31
+    t56 = t48*t48
+    t57 = t48*t49
+    t58 = t48*t50
+    t59 = t49*t49
+    t60 = t49*t50
+    t61 = t50*t50
+    t62 = -t59 - t61
+    x7 = -t57
+    t63 = -t53 - x7
+    t64 = t52 + t58
+    t65 = t53 + t57
+    t66 = -t56 - t61
+    del t61
+    t67 = -t51 + t60
+    t68 = -t52 + t58
+    t69 = t51 + t60
+    t70 = -t56 - t59
+    del t56, t59
+    t71 = c6*t48 + s6*t50
+    t72 = c6*t50 - s6*t48
+    del t48, t50
+    t73 = qd6 - t49
+    del t49
+    t74 = qd6*t72 + c6*t51 + s6*t53
+    t75 = c6*t53 - qd6*t71 - s6*t51
+    t76 = qdd6 - t52
+    del qdd6, t52
+    t77 = c6*t54 + s6*t32
+    t78 = c6*t32 - s6*t54
+    t79 = t71*t71
+    t80 = t71*t72
+    t81 = t71*t73
+    del t71
+    t82 = t72*t72
+    t83 = t72*t73
+    del t72
+    t84 = t73*t73
+    del t73
+    t85 = -t82 - t84
+    x8 = -t80
+    t86 = -t76 - x8
+    t87 = t75 + t81
+    t88 = t76 + t80
+    t89 = -t79 - t84
+    del t84
+    t90 = -t74 + t83
+    t91 = -t75 + t81
+    del t75
+    t92 = t74 + t83
+    t93 = -t79 - t82
+    del t79, t82
+    x9 = s2*t16
+    t94 = -x9 + c2*t13
+    x10 = 0.154*t94
+    del t94
+    t95 = -x10 - c2*x2
+    t96 = c2*t15 - s2*t18
+    x11 = c2*t14
+    del t14
+    t97 = -x11 + s2*t17
+    x12 = 0.154*t97
+    del t97
+    t98 = -x12 - s2*x2
+    del x2
+    x13 = c2*t9
+    del t9
+    t99 = -x13 - s2*t3
+    del t3
+    x14 = -t21
+    t100 = -t13 - x14
+    t101 = -x9 - c2*t100
+    del t100, x9
+    t102 = -t13 + t17
+    t103 = c2*t20 - s2*t19
+    del t20
+    t104 = -s2*t11 + x13
+    del t11, x13
+    t105 = -t17 - x14
+    del x14
+    t106 = -x11 - s2*t105
+    del t105, x11
+    t107 = q3*t22
+    t108 = q3*t23
+    x15 = c2*t23
+    t109 = s2*t24 + x15
+    t110 = -0.154*t109 - s2*t107
+    del t107, t109
+    x16 = -t24
+    t111 = q3*t21 + x16
+    del t21
+    t112 = -q3*t15
+    t113 = 0.154*t96 - s2*t111 + x15
+    del t111, t96, x15
+    t114 = -q3*t19
+    del t19
+    t115 = q3*t13 + x16
+    del t13, x16
+    t116 = -x10 - c2*t22 - s2*t114
+    del t114, x10
+    t117 = t22 + x3
+    del t22, x3
+    t118 = -x5 + t23
+    del t23, x5
+    t119 = -x12 - s2*t117
+    del t117, x12
+    x17 = -s4*t42
+    t120 = c4*t39 + x17
+    x18 = c4*t42
+    del t42
+    t121 = s4*t39 + x18
+    t122 = s4*t24
+    t123 = -c4*t24
+    t124 = q3*t120 + t123
+    del t120
+    t125 = -t122 + q3*t121
+    t126 = c2*t121 + s2*t45
+    del t121
+    t127 = -0.154*t126 + c2*t32 - s2*t124
+    del t124, t126
+    x19 = c4*t40
+    t128 = -s4*t43 + x19
+    x20 = s4*t40
+    del t40
+    t129 = c4*t43 + x20
+    t130 = q3*t128 + t122
+    del t122, t128
+    t131 = q3*t129 + t123
+    del t123
+    t132 = c2*t129 + s2*t46
+    del t129
+    t133 = -0.154*t132 - c2*t31 - s2*t130
+    del t130, t132
+    x21 = s4*t35
+    t134 = -x21 + c4*t28
+    x22 = c4*t35
+    del t35
+    t135 = s4*t28 + x22
+    del t28
+    t136 = -c2*t34 - s2*t135
+    del t135, t34
+    x23 = -t47
+    del t47
+    t137 = t39 + x23
+    t138 = -x18 - s4*t137
+    del x18
+    t139 = c4*t137 + x17
+    del t137, x17
+    t140 = c2*t44 - s2*t139
+    del t139
+    t141 = -t43 + t39
+    del t39
+    t142 = -c4*t45 - s4*t46
+    t143 = c4*t46 - s4*t45
+    t144 = c2*t141 - s2*t143
+    del t143
+    t145 = c4*t37 + x21
+    del x21
+    t146 = -x22 + s4*t37
+    del t37, x22
+    t147 = c2*t30 - s2*t146
+    del t146
+    t148 = -t43 - x23
+    del t43, x23
+    t149 = -x20 + c4*t148
+    del x20
+    t150 = s4*t148 + x19
+    del t148, x19
+    t151 = -c2*t41 - s2*t150
+    del t150
+    x24 = s5*t65
+    t152 = -x24 + c5*t62
+    x25 = c5*t65
+    del t65
+    t153 = -x25 - s5*t62
+    t154 = s5*t32
+    t155 = c5*t32
+    t156 = c4*t152 - s4*t68
+    t157 = c4*t68 + s4*t152
+    del t152
+    t158 = c4*t154 - s4*t55
+    t159 = c4*t55 + s4*t154
+    t160 = q3*t156 + t159
+    del t156, t159
+    t161 = -t158 + q3*t157
+    del t158
+    t162 = c2*t157 + s2*t153
+    del t157
+    t163 = -0.154*t162 + c2*t155 - s2*t160
+    del t160, t162
+    x26 = c5*t63
+    t164 = -x26 + s5*t66
+    x27 = s5*t63
+    del t63
+    t165 = c5*t66 + x27
+    t166 = c4*t164 + s4*t69
+    t167 = s4*t164 - c4*t69
+    del t164
+    t168 = -c4*t155 - s4*t54
+    t169 = c4*t54 - s4*t155
+    t170 = q3*t166 + t169
+    del t166, t169
+    t171 = -t168 + q3*t167
+    del t168
+    t172 = c2*t167 + s2*t165
+    del t167
+    t173 = -0.154*t172 + c2*t154 - s2*t170
+    del t170, t172
+    x28 = s5*t58
+    t174 = -x28 + c5*t51
+    x29 = c5*t58
+    del t58
+    t175 = -x29 - s5*t51
+    del t51
+    t176 = c4*t174 + s4*t57
+    t177 = s4*t174 - c4*t57
+    del t174, t57
+    t178 = c2*t175 - s2*t177
+    del t177
+    x30 = -t70
+    del t70
+    t179 = -t62 - x30
+    t180 = -s5*t179 + x25
+    del x25
+    t181 = -x24 - c5*t179
+    del t179, x24
+    t182 = c4*t180 + s4*t67
+    t183 = s4*t180 - c4*t67
+    del t180
+    t184 = c2*t181 - s2*t183
+    del t183
+    t185 = -t62 + t66
+    del t62
+    t186 = c5*t68 + s5*t69
+    t187 = c5*t69 - s5*t68
+    del t68, t69
+    t188 = c4*t186 - s4*t185
+    t189 = c4*t185 + s4*t186
+    del t186
+    t190 = c2*t187 - s2*t189
+    del t189
+    t191 = c5*t60 + x28
+    del x28
+    t192 = -s5*t60 + x29
+    del t60, x29
+    t193 = c4*t191 - s4*t53
+    t194 = c4*t53 + s4*t191
+    del t191
+    t195 = c2*t192 - s2*t194
+    del t194
+    t196 = -t66 - x30
+    del t66, x30
+    t197 = -x27 + c5*t196
+    del x27
+    t198 = -x26 - s5*t196
+    del t196, x26
+    t199 = c4*t197 + s4*t64
+    t200 = s4*t197 - c4*t64
+    del t197
+    t201 = c2*t198 - s2*t200
+    del t200
+    x31 = s6*t88
+    t202 = -x31 + c6*t85
+    x32 = c6*t88
+    del t88
+    t203 = s6*t85 + x32
+    t204 = -s6*t55
+    t205 = c6*t55
+    t206 = c5*t202 + s5*t91
+    t207 = c5*t91 - s5*t202
     del t202
-    t208 = q3*t204 + t207
-    del t204, t207
-    t209 = -t206 + q3*t205
-    del q3, t206
-    t210 = c2*t205 + s2*t201
-    del t205
-    t211 = -0.154*t210 + c2*t203 - s2*t208
-    del t208, t210
-    t212 = t30 + x45
-    del t30
-    t213 = -t29 + x49
-    t214 = x45
-    del x45
-    t215 = -x44
-    del x44
-    x52 = -s6*t214
-    t216 = c6*t29 + x52
-    x53 = c6*t214
-    del t214
-    t217 = s6*t29 + x53
-    del t29
-    t218 = c5*t216 + s5*t215
-    t219 = c5*t215 - s5*t216
-    del t216
-    t220 = c4*t218 - s4*t217
-    t221 = c4*t217 + s4*t218
+    t208 = c5*t204 + s5*t78
+    t209 = c5*t78 - s5*t204
+    t210 = c4*t206 - s4*t203
+    t211 = c4*t203 + s4*t206
+    del t203, t206
+    t212 = c4*t208 - s4*t205
+    t213 = c4*t205 + s4*t208
+    del t208
+    t214 = q3*t210 + t213
+    del t210, t213
+    t215 = -t212 + q3*t211
+    del t212
+    t216 = c2*t211 + s2*t207
+    del t211
+    t217 = -0.154*t216 + c2*t209 - s2*t214
+    del t214, t216
+    x33 = c6*t86
+    t218 = -s6*t89 + x33
+    x34 = s6*t86
+    del t86
+    t219 = c6*t89 + x34
+    t220 = c5*t218 + s5*t92
+    t221 = c5*t92 - s5*t218
     del t218
-    t222 = c2*t219 - s2*t221
-    del t221
-    t223 = -x42 + x48
-    t224 = -c6*t178 - s6*t197
-    t225 = c6*t197 - s6*t178
-    del t178, t197
-    t226 = c5*t224 + s5*t223
-    t227 = c5*t223 - s5*t224
-    del t224
-    t228 = c4*t226 - s4*t225
-    t229 = c4*t225 + s4*t226
-    del t226
-    t230 = c2*t227 - s2*t229
-    del t229
-    x54 = -x43
-    del x43
-    t231 = -x48 - x54
-    del x48
-    t232 = -s6*t231 + x47
-    del x47
-    t233 = c6*t231 + x46
-    del t231, x46
-    t234 = c5*t232 - s5*t213
-    t235 = -c5*t213 - s5*t232
-    del t232
+    t222 = -c5*t205 - s5*t77
+    t223 = s5*t205 - c5*t77
+    t224 = c4*t220 - s4*t219
+    t225 = c4*t219 + s4*t220
+    del t219, t220
+    t226 = c4*t222 - s4*t204
+    t227 = c4*t204 + s4*t222
+    del t222
+    t228 = q3*t224 + t227
+    del t224, t227
+    t229 = -t226 + q3*t225
+    del q3, t226
+    t230 = c2*t225 + s2*t221
+    del t225
+    t231 = -0.154*t230 + c2*t223 - s2*t228
+    del t228, t230
+    x35 = s6*t81
+    t232 = -x35 + c6*t74
+    x36 = c6*t81
+    del t81
+    t233 = s6*t74 + x36
+    del t74
+    t234 = c5*t232 - s5*t80
+    t235 = -c5*t80 - s5*t232
+    del t232, t80
     t236 = c4*t234 - s4*t233
     t237 = c4*t233 + s4*t234
     del t234
     t238 = c2*t235 - s2*t237
     del t237
-    t239 = -x49
-    del x49
-    t240 = x42 + x54
-    del x42, x54
-    t241 = c6*t240 + x51
-    del x51
-    t242 = -x50 + s6*t240
-    del t240, x50
-    t243 = c5*t241 + s5*t212
-    t244 = c5*t212 - s5*t241
-    del t241
-    t245 = c4*t243 - s4*t242
-    t246 = c4*t242 + s4*t243
-    del t243
-    t247 = c2*t244 - s2*t246
-    del t246
-    t248 = -x52 - c6*t239
-    del c6, x52
-    t249 = -x53 - s6*t239
-    del s6, t239, x53
-    t250 = c5*t248 + s5*t31
-    t251 = c5*t31 - s5*t248
-    del c5, s5, t248
+    t239 = -t89 + t85
+    t240 = -c6*t91 - s6*t92
+    t241 = c6*t92 - s6*t91
+    del t91, t92
+    t242 = c5*t240 + s5*t239
+    t243 = c5*t239 - s5*t240
+    del t240
+    t244 = c4*t242 - s4*t241
+    t245 = c4*t241 + s4*t242
+    del t242
+    t246 = c2*t243 - s2*t245
+    del t245
+    x37 = -t93
+    del t93
+    t247 = -t85 - x37
+    del t85
+    t248 = -s6*t247 + x32
+    del x32
+    t249 = c6*t247 + x31
+    del t247, x31
+    t250 = c5*t248 - s5*t90
+    t251 = -c5*t90 - s5*t248
+    del t248
     t252 = c4*t250 - s4*t249
     t253 = c4*t249 + s4*t250
-    del c4, s4, t250
+    del t250
     t254 = c2*t251 - s2*t253
-    del c2, s2, t253
+    del t253
+    t255 = t89 + x37
+    del t89, x37
+    t256 = c6*t255 + x34
+    del x34
+    t257 = -x33 + s6*t255
+    del t255, x33
+    t258 = c5*t256 + s5*t87
+    t259 = c5*t87 - s5*t256
+    del t256
+    t260 = c4*t258 - s4*t257
+    t261 = c4*t257 + s4*t258
+    del t258
+    t262 = c2*t259 - s2*t261
+    del t261
+    t263 = c6*t83 + x35
+    del c6, x35
+    t264 = -x36 + s6*t83
+    del s6, t83, x36
+    t265 = c5*t263 + s5*t76
+    t266 = c5*t76 - s5*t263
+    del c5, s5, t263
+    t267 = c4*t265 - s4*t264
+    t268 = c4*t264 + s4*t265
+    del c4, s4, t265
+    t269 = c2*t266 - s2*t268
+    del c2, s2, t268
     Yb = np.empty(shape + (6, 45))
     Yb[..., 0, 0] = qdd1
-    Yb[..., 0, 1] = t40
-    Yb[..., 0, 2] = t49
-    Yb[..., 0, 3] = t51
-    Yb[..., 0, 4] = t53
-    Yb[..., 0, 5] = t55
-    Yb[..., 0, 6] = t56
-    Yb[..., 0, 7] = t58
-    Yb[..., 0, 8] = t62
-    Yb[..., 0, 9] = t65
-    Yb[..., 0, 10] = t68
-    Yb[..., 0, 11] = t71
-    Yb[..., 0, 12] = t82
-    Yb[..., 0, 13] = t93
-    Yb[..., 0, 14] = t98
-    Yb[..., 0, 15] = t102
-    Yb[..., 0, 16] = t106
-    Yb[..., 0, 17] = t110
-    Yb[..., 0, 18] = t114
-    Yb[..., 0, 19] = t129
-    Yb[..., 0, 20] = t144
-    Yb[..., 0, 21] = t151
-    Yb[..., 0, 22] = t157
-    Yb[..., 0, 23] = t163
-    Yb[..., 0, 24] = t169
-    Yb[..., 0, 25] = t175
-    Yb[..., 0, 26] = t194
-    Yb[..., 0, 27] = t211
-    Yb[..., 0, 28] = t222
-    Yb[..., 0, 29] = t230
-    Yb[..., 0, 30] = t238
-    Yb[..., 0, 31] = t247
-    Yb[..., 0, 32] = t254
+    Yb[..., 0, 1] = t95
+    Yb[..., 0, 2] = t98
+    Yb[..., 0, 3] = t99
+    Yb[..., 0, 4] = t101
+    Yb[..., 0, 5] = t103
+    Yb[..., 0, 6] = t104
+    Yb[..., 0, 7] = t106
+    Yb[..., 0, 8] = t110
+    Yb[..., 0, 9] = t113
+    Yb[..., 0, 10] = t116
+    Yb[..., 0, 11] = t119
+    Yb[..., 0, 12] = t127
+    Yb[..., 0, 13] = t133
+    Yb[..., 0, 14] = t136
+    Yb[..., 0, 15] = t140
+    Yb[..., 0, 16] = t144
+    Yb[..., 0, 17] = t147
+    Yb[..., 0, 18] = t151
+    Yb[..., 0, 19] = t163
+    Yb[..., 0, 20] = t173
+    Yb[..., 0, 21] = t178
+    Yb[..., 0, 22] = t184
+    Yb[..., 0, 23] = t190
+    Yb[..., 0, 24] = t195
+    Yb[..., 0, 25] = t201
+    Yb[..., 0, 26] = t217
+    Yb[..., 0, 27] = t231
+    Yb[..., 0, 28] = t238
+    Yb[..., 0, 29] = t246
+    Yb[..., 0, 30] = t254
+    Yb[..., 0, 31] = t262
+    Yb[..., 0, 32] = t269
     Yb[..., 0, 33] = qd1
     Yb[..., 0, 34] = np.sign(qd1)
     Yb[..., 0, 35] = 0.0
@@ -11211,38 +9367,38 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 0, 43] = 0.0
     Yb[..., 0, 44] = 0.0
     Yb[..., 1, 0] = 0.0
-    Yb[..., 1, 1] = t5
-    Yb[..., 1, 2] = t4
-    Yb[..., 1, 3] = t50
-    Yb[..., 1, 4] = -t42
-    Yb[..., 1, 5] = t54
+    Yb[..., 1, 1] = t6
+    Yb[..., 1, 2] = t5
+    Yb[..., 1, 3] = -t8
+    Yb[..., 1, 4] = -t18
+    Yb[..., 1, 5] = t102
     Yb[..., 1, 6] = qdd2
-    Yb[..., 1, 7] = -t41
-    Yb[..., 1, 8] = t60
-    Yb[..., 1, 9] = t64
-    Yb[..., 1, 10] = t67
-    Yb[..., 1, 11] = t70
-    Yb[..., 1, 12] = t80
-    Yb[..., 1, 13] = t91
-    Yb[..., 1, 14] = -t96
-    Yb[..., 1, 15] = -t100
-    Yb[..., 1, 16] = -t104
-    Yb[..., 1, 17] = -t108
-    Yb[..., 1, 18] = -t112
-    Yb[..., 1, 19] = t127
-    Yb[..., 1, 20] = t142
-    Yb[..., 1, 21] = -t149
-    Yb[..., 1, 22] = -t155
-    Yb[..., 1, 23] = -t161
-    Yb[..., 1, 24] = -t167
-    Yb[..., 1, 25] = -t173
-    Yb[..., 1, 26] = t192
-    Yb[..., 1, 27] = t209
-    Yb[..., 1, 28] = -t220
-    Yb[..., 1, 29] = -t228
-    Yb[..., 1, 30] = -t236
-    Yb[..., 1, 31] = -t245
-    Yb[..., 1, 32] = -t252
+    Yb[..., 1, 7] = -t15
+    Yb[..., 1, 8] = t108
+    Yb[..., 1, 9] = t112
+    Yb[..., 1, 10] = t115
+    Yb[..., 1, 11] = t118
+    Yb[..., 1, 12] = t125
+    Yb[..., 1, 13] = t131
+    Yb[..., 1, 14] = -t134
+    Yb[..., 1, 15] = -t138
+    Yb[..., 1, 16] = -t142
+    Yb[..., 1, 17] = -t145
+    Yb[..., 1, 18] = -t149
+    Yb[..., 1, 19] = t161
+    Yb[..., 1, 20] = t171
+    Yb[..., 1, 21] = -t176
+    Yb[..., 1, 22] = -t182
+    Yb[..., 1, 23] = -t188
+    Yb[..., 1, 24] = -t193
+    Yb[..., 1, 25] = -t199
+    Yb[..., 1, 26] = t215
+    Yb[..., 1, 27] = t229
+    Yb[..., 1, 28] = -t236
+    Yb[..., 1, 29] = -t244
+    Yb[..., 1, 30] = -t252
+    Yb[..., 1, 31] = -t260
+    Yb[..., 1, 32] = -t267
     Yb[..., 1, 33] = 0.0
     Yb[..., 1, 34] = 0.0
     Yb[..., 1, 35] = qd2
@@ -11263,26 +9419,26 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 2, 5] = 0.0
     Yb[..., 2, 6] = 0.0
     Yb[..., 2, 7] = 0.0
-    Yb[..., 2, 8] = t9
-    Yb[..., 2, 9] = t42
-    Yb[..., 2, 10] = -t37
-    Yb[..., 2, 11] = -t46
-    Yb[..., 2, 12] = t74
-    Yb[..., 2, 13] = t87
+    Yb[..., 2, 8] = t24
+    Yb[..., 2, 9] = t18
+    Yb[..., 2, 10] = -t16
+    Yb[..., 2, 11] = t17
+    Yb[..., 2, 12] = t45
+    Yb[..., 2, 13] = t46
     Yb[..., 2, 14] = 0.0
     Yb[..., 2, 15] = 0.0
     Yb[..., 2, 16] = 0.0
     Yb[..., 2, 17] = 0.0
     Yb[..., 2, 18] = 0.0
-    Yb[..., 2, 19] = t119
-    Yb[..., 2, 20] = t136
+    Yb[..., 2, 19] = t153
+    Yb[..., 2, 20] = t165
     Yb[..., 2, 21] = 0.0
     Yb[..., 2, 22] = 0.0
     Yb[..., 2, 23] = 0.0
     Yb[..., 2, 24] = 0.0
     Yb[..., 2, 25] = 0.0
-    Yb[..., 2, 26] = t184
-    Yb[..., 2, 27] = t201
+    Yb[..., 2, 26] = t207
+    Yb[..., 2, 27] = t221
     Yb[..., 2, 28] = 0.0
     Yb[..., 2, 29] = 0.0
     Yb[..., 2, 30] = 0.0
@@ -11312,27 +9468,27 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 3, 9] = 0.0
     Yb[..., 3, 10] = 0.0
     Yb[..., 3, 11] = 0.0
-    Yb[..., 3, 12] = t17
-    Yb[..., 3, 13] = -t16
-    Yb[..., 3, 14] = t95
-    Yb[..., 3, 15] = -t84
-    Yb[..., 3, 16] = t103
-    Yb[..., 3, 17] = t15
-    Yb[..., 3, 18] = t83
-    Yb[..., 3, 19] = t121
-    Yb[..., 3, 20] = t120
-    Yb[..., 3, 21] = t148
-    Yb[..., 3, 22] = t154
-    Yb[..., 3, 23] = t160
-    Yb[..., 3, 24] = t166
-    Yb[..., 3, 25] = t172
-    Yb[..., 3, 26] = t186
-    Yb[..., 3, 27] = t203
-    Yb[..., 3, 28] = t219
-    Yb[..., 3, 29] = t227
-    Yb[..., 3, 30] = t235
-    Yb[..., 3, 31] = t244
-    Yb[..., 3, 32] = t251
+    Yb[..., 3, 12] = t32
+    Yb[..., 3, 13] = -t31
+    Yb[..., 3, 14] = x6
+    Yb[..., 3, 15] = t44
+    Yb[..., 3, 16] = t141
+    Yb[..., 3, 17] = t30
+    Yb[..., 3, 18] = -t41
+    Yb[..., 3, 19] = t155
+    Yb[..., 3, 20] = t154
+    Yb[..., 3, 21] = t175
+    Yb[..., 3, 22] = t181
+    Yb[..., 3, 23] = t187
+    Yb[..., 3, 24] = t192
+    Yb[..., 3, 25] = t198
+    Yb[..., 3, 26] = t209
+    Yb[..., 3, 27] = t223
+    Yb[..., 3, 28] = t235
+    Yb[..., 3, 29] = t243
+    Yb[..., 3, 30] = t251
+    Yb[..., 3, 31] = t259
+    Yb[..., 3, 32] = t266
     Yb[..., 3, 33] = 0.0
     Yb[..., 3, 34] = 0.0
     Yb[..., 3, 35] = 0.0
@@ -11364,20 +9520,20 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 4, 16] = 0.0
     Yb[..., 4, 17] = 0.0
     Yb[..., 4, 18] = 0.0
-    Yb[..., 4, 19] = t25
-    Yb[..., 4, 20] = t24
-    Yb[..., 4, 21] = t146
-    Yb[..., 4, 22] = -t131
-    Yb[..., 4, 23] = t158
-    Yb[..., 4, 24] = t23
-    Yb[..., 4, 25] = -t130
-    Yb[..., 4, 26] = t182
-    Yb[..., 4, 27] = t181
-    Yb[..., 4, 28] = t217
-    Yb[..., 4, 29] = t225
-    Yb[..., 4, 30] = t233
-    Yb[..., 4, 31] = t242
-    Yb[..., 4, 32] = t249
+    Yb[..., 4, 19] = t55
+    Yb[..., 4, 20] = t54
+    Yb[..., 4, 21] = x7
+    Yb[..., 4, 22] = -t67
+    Yb[..., 4, 23] = t185
+    Yb[..., 4, 24] = t53
+    Yb[..., 4, 25] = -t64
+    Yb[..., 4, 26] = t205
+    Yb[..., 4, 27] = t204
+    Yb[..., 4, 28] = t233
+    Yb[..., 4, 29] = t241
+    Yb[..., 4, 30] = t249
+    Yb[..., 4, 31] = t257
+    Yb[..., 4, 32] = t264
     Yb[..., 4, 33] = 0.0
     Yb[..., 4, 34] = 0.0
     Yb[..., 4, 35] = 0.0
@@ -11416,13 +9572,13 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 5, 23] = 0.0
     Yb[..., 5, 24] = 0.0
     Yb[..., 5, 25] = 0.0
-    Yb[..., 5, 26] = t33
-    Yb[..., 5, 27] = -t32
-    Yb[..., 5, 28] = t215
-    Yb[..., 5, 29] = t223
-    Yb[..., 5, 30] = -t213
-    Yb[..., 5, 31] = t212
-    Yb[..., 5, 32] = t31
+    Yb[..., 5, 26] = t78
+    Yb[..., 5, 27] = -t77
+    Yb[..., 5, 28] = x8
+    Yb[..., 5, 29] = t239
+    Yb[..., 5, 30] = -t90
+    Yb[..., 5, 31] = t87
+    Yb[..., 5, 32] = t76
     Yb[..., 5, 33] = 0.0
     Yb[..., 5, 34] = 0.0
     Yb[..., 5, 35] = 0.0

@@ -20,49 +20,49 @@ dynamics_terms returns the pair (M, h).
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
-                                       241 mul, 181 add, 0 div, calls: cos 5, sin 5
+                                       155 mul, 114 add, 0 div, calls: cos 5, sin 5
   forward_dynamics                     (6.115)
-                                       434 mul, 306 add, 6 div, calls: cos 5, sin 5
+                                       340 mul, 241 add, 6 div, calls: cos 5, sin 5
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
-                                       283 mul, 213 add, 0 div, calls: cos 5, sin 5
+                                       197 mul, 146 add, 0 div, calls: cos 5, sin 5
   mass_matrix                          (6.59)-(6.60)
-                                       103 mul, 71 add, 0 div, calls: cos 5, sin 5
+                                       97 mul, 75 add, 0 div, calls: cos 5, sin 5
   dynamics_terms                       (6.59), (6.114)
-                                       333 mul, 235 add, 0 div, calls: cos 5, sin 5
+                                       239 mul, 170 add, 0 div, calls: cos 5, sin 5
   velocity_terms                       (6.59), (6.61)
-                                       230 mul, 160 add, 0 div, calls: cos 5, sin 5
+                                       143 mul, 92 add, 0 div, calls: cos 5, sin 5
   gravity_terms                        (6.59), (6.62)
-                                       20 mul, 9 add, 0 div, calls: cos 3, sin 3
+                                       19 mul, 9 add, 0 div, calls: cos 3, sin 3
   friction_terms                       (6.110)-(6.112)
                                        0 mul, 0 add, 0 div
   coriolis_coefficients                (6.63)-(6.64)
-                                       1289 mul, 1180 add, 0 div, calls: cos 5, sin 5
+                                       427 mul, 441 add, 0 div, calls: cos 5, sin 5
   centrifugal_coefficients             (6.63), (6.65)
-                                       384 mul, 242 add, 0 div, calls: cos 5, sin 5
+                                       144 mul, 81 add, 0 div, calls: cos 5, sin 5
   coriolis_matrix                      Exercise 6.17
-                                       1488 mul, 1342 add, 0 div, calls: cos 5, sin 5
+                                       611 mul, 598 add, 0 div, calls: cos 5, sin 5
   forward_kinematics                   (3.6), chapter 3
                                        71 mul, 42 add, 0 div, calls: cos 6, sin 6
   kinetic_energy                       (6.69)-(6.71)
-                                       140 mul, 102 add, 0 div, calls: cos 5, sin 5
+                                       134 mul, 106 add, 0 div, calls: cos 5, sin 5
   potential_energy                     (6.73)-(6.74)
                                        9 mul, 7 add, 0 div, calls: cos 3, sin 3
   jacobian                             (6.95), (5.66)
-                                       87 mul, 55 add, 0 div, calls: cos 5, sin 5
+                                       85 mul, 55 add, 0 div, calls: cos 5, sin 5
   cartesian_mass_matrix                (6.99)
-                                       1103 mul, 954 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1
+                                       1095 mul, 958 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1
   cartesian_velocity_terms             (6.99)
-                                       1165 mul, 923 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1
+                                       1067 mul, 859 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1
   cartesian_gravity_terms              (6.99)
-                                       621 mul, 496 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1
+                                       619 mul, 496 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1
   cartesian_coriolis_coefficients      (6.105)-(6.106)
-                                       3080 mul, 2914 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1
+                                       2207 mul, 2176 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1
   cartesian_centrifugal_coefficients   (6.105), (6.107)
-                                       1491 mul, 1251 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1
+                                       1241 mul, 1092 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1
   regressor                            (6.45)-(6.53) linear in pi, (6.112)
-                                       774 mul, 526 add, 0 div, calls: cos 5, sign 6, sin 5
+                                       764 mul, 507 add, 0 div, calls: cos 5, sign 6, sin 5
   base_regressor                       (6.45)-(6.53) linear in the base parameters
-                                       565 mul, 393 add, 0 div, calls: cos 5, sign 6, sin 5
+                                       555 mul, 379 add, 0 div, calls: cos 5, sign 6, sin 5
   base_parameters                      tau = Yb pb
                                        0 mul, 0 add, 0 div
 """
@@ -127,7 +127,7 @@ def _solve_cartesian(J):
 def inverse_dynamics(q, qd, qdd, params=None):
     """Joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
 
-    (6.45)-(6.53), (6.114); 241 mul, 181 add, 0 div, calls: cos 5, sin 5.
+    (6.45)-(6.53), (6.114); 155 mul, 114 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -157,6 +157,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
     s3 = np.sin(q3)
     del q3
     c4 = np.cos(q4)
+    x5 = 0.017784735*c4
     s4 = np.sin(q4)
     del q4
     c5 = np.cos(q5)
@@ -168,233 +169,177 @@ def inverse_dynamics(q, qd, qdd, params=None):
     t0 = qd1*s2
     t1 = qd1*c2
     del qd1
-    t2 = qd2*t1 + qdd1*s2
-    x0 = qd2*t0
-    t3 = -x0 + qdd1*c2
-    x1 = t1*t1
-    x2 = 9.81*s2
-    x3 = -0.13585*t0 - 0.28*qd2
-    t4 = 0.28*x1 + 0.13585*t3 - qd2*x3 + x2
-    x4 = -9.81*c2
-    x5 = t0*t1
-    x31 = -t2 + qd2*t1
-    x32 = qdd2 + x5
-    t5 = -x4 - 0.28*x32 + 0.13585*x31
-    del x31, x32
-    t6 = -0.13585*x1 + 0.28*t3 + t0*x3
-    del x3
-    t7 = -0.21178327591*x0 + 0.22689067591*t3
-    t8 = 0.21178327591*x5 + 0.22689067591*qdd2
-    t9 = c3*t0 + s3*t1
-    t10 = c3*t1 - s3*t0
+    x0 = qd2*t1
+    t2 = qdd1*s2 + x0
+    x1 = qd2*t0
+    t3 = -x1 + qdd1*c2
+    t4 = t0*t0
+    t5 = t0*t1
+    t6 = x1
+    del x1
+    t7 = t1*t1
+    t8 = x0
+    del x0
+    t9 = qd2*qd2
+    t10 = -t7 - t9
+    del t9
+    t11 = qdd2 + t5
+    t12 = -t2 + t8
+    t13 = -t3 + t6
+    t14 = -t4 - t7
+    del t4, t7
+    t15 = c3*t0 + s3*t1
+    t16 = c3*t1 - s3*t0
     del t0, t1
-    t11 = qd2 + qd3
-    t12 = qd3*t10 + c3*t2 + s3*t3
-    t13 = c3*t3 - qd3*t9 - s3*t2
-    del qd3
-    t14 = qdd2 + qdd3
+    t17 = qd2 + qd3
+    del qd2
+    t18 = qd3*t16 + c3*t2 + s3*t3
+    t19 = c3*t3 - qd3*t15 - s3*t2
+    del qd3, t3
+    t20 = qdd2 + qdd3
     del qdd3
-    x33 = qdd2 + x5
-    del qdd2, x5
-    x6 = -x4 - 0.425*x33
-    del x33, x4
-    x34 = qd2*qd2 + x1
-    del qd2, x1
-    x7 = 0.425*x34 + x2
-    del x2, x34
-    t15 = c3*x7 + s3*x6
-    t16 = c3*x6 - s3*x7
-    del x6, x7
-    x35 = -x0 + t3
-    del t3, x0
-    t17 = 0.425*x35
-    del x35
-    x8 = t10*t10
-    x9 = -0.01615*t9 - 0.25*t11
-    t18 = 0.25*x8 + 0.01615*t13 - t11*x9 + t15
-    x10 = -t16
-    del t16
-    x11 = t10*t9
-    x36 = -t12 + t10*t11
-    x37 = t14 + x11
-    t19 = -x10 - 0.25*x37 + 0.01615*x36
-    del x36, x37
-    t20 = -0.01615*x8 + 0.25*t13 + t9*x9 + t17
-    del x9
-    t21 = 0.049443313556*t13 - 0.045348313556*t11*t9
-    t22 = 0.045348313556*x11 + 0.049443313556*t14
-    t23 = c4*t9 + s4*t10
-    t24 = c4*t10 - s4*t9
-    t25 = qd4 + t11
-    t26 = qd4*t24 + c4*t12 + s4*t13
-    t27 = c4*t13 - qd4*t23 - s4*t12
-    del qd4
-    t28 = qdd4 + t14
+    x2 = -0.425*t10 + 9.81*s2
+    x3 = -0.425*t11 + 9.81*c2
+    t21 = c3*x2 + s3*x3
+    t22 = c3*x3 - s3*x2
+    del x2, x3
+    t23 = t15*t15
+    t24 = t15*t16
+    t25 = t15*t17
+    t26 = t16*t16
+    t27 = t16*t17
+    t28 = t17*t17
+    t29 = -t26 - t28
+    del t28
+    t30 = t19 + t25
+    t31 = t20 + t24
+    t32 = -t18 + t27
+    t33 = -t19 + t25
+    t34 = -t23 - t26
+    del t23, t26
+    t35 = c4*t15 + s4*t16
+    t36 = c4*t16 - s4*t15
+    del t15, t16
+    t37 = qd4 + t17
+    del t17
+    t38 = qd4*t36 + c4*t18 + s4*t19
+    t39 = c4*t19 - qd4*t35 - s4*t18
+    del qd4, t19
+    t40 = qdd4 + t20
     del qdd4
-    x12 = -0.10915*t9 - 0.39225*t11
-    x13 = 0.39225*x8 + 0.10915*t13 - t11*x12 + t15
-    del t15
-    x38 = -t12 + t10*t11
-    del t10, t11
-    x39 = t14 + x11
-    del t14, x11
-    x14 = -x10 - 0.39225*x39 + 0.10915*x38
-    del x10, x38, x39
-    t29 = c4*x13 + s4*x14
-    t30 = c4*x14 - s4*x13
-    del x13, x14
-    t31 = -0.10915*x8 + 0.39225*t13 + t9*x12 + t17
-    del t13, t17, t9, x12, x8
-    x15 = 0.093*t25
-    t32 = -0.093*t27 - t23*x15 + t29
-    t33 = 0.093*t26 - t24*x15 + t30
-    del x15
-    x16 = t23*t23
-    x40 = t24*t24 + x16
-    t34 = 0.093*x40 + t31
-    del x40
-    x17 = 0.108247244469*t24
-    t35 = 0.111172755531*t26 - t25*x17
-    t36 = 0.111172755531*t28 + t23*x17
-    del x17
-    t37 = c5*t23 + s5*t25
-    t38 = c5*t25 - s5*t23
-    t39 = qd5 - t24
-    t40 = qd5*t38 + c5*t26 + s5*t28
-    t41 = c5*t28 - qd5*t37 - s5*t26
+    t41 = (-0.39225*t29 + 0.10915*t30 + t21)*c4 + (-0.39225*t31 + 0.10915*t32 + t22)*s4
+    del t21, t30
+    t42 = -0.39225*t33 - 0.425*t13 + 0.10915*t34
+    t43 = t35*t35
+    t44 = t35*t36
+    t45 = t35*t37
+    t46 = t36*t37
+    t47 = t37*t37
+    t48 = -t40 + t44
+    t49 = -t43 - t47
+    del t43, t47
+    t50 = t38 + t46
+    t51 = c5*t35 + s5*t37
+    t52 = c5*t37 - s5*t35
+    del t35, t37
+    t53 = qd5 - t36
+    del t36
+    t54 = qd5*t52 + c5*t38 + s5*t40
+    t55 = c5*t40 - qd5*t51 - s5*t38
     del qd5
-    t42 = qdd5 - t27
-    del qdd5
-    x18 = 0.09465*t24
-    del t24
-    x19 = -0.09465*t26 - t25*x18 + t31
-    del t26, t31
-    x20 = 0.09465*t28 - t23*x18 + t29
-    del t23, t28, t29, x18
-    t43 = c5*x20 + s5*x19
-    t44 = c5*x19 - s5*x20
-    del x19, x20
-    x41 = t25*t25 + x16
-    del t25, x16
-    t45 = -t30 - 0.09465*x41
-    del t30, x41
-    x21 = 0.09465*t39
-    t46 = -0.09465*t41 - t37*x21 + t43
-    t47 = 0.09465*t40 - t38*x21 + t44
-    del x21
-    x22 = t37*t37
-    x42 = t38*t38 + x22
-    t48 = 0.09465*x42 + t45
-    del x42
-    x23 = 0.108247244469*t39
-    t49 = 0.111172755531*t40 + t38*x23
-    t50 = 0.111172755531*t41 - t37*x23
-    del x23
-    t51 = c6*t37 - s6*t39
-    t52 = -c6*t39 - s6*t37
-    t53 = qd6 + t38
-    t54 = qd6*t52 + c6*t40 - s6*t42
-    t55 = -qd6*t51 - c6*t42 - s6*t40
-    del qd6
-    t56 = qdd6 + t41
-    del qdd6, t41
-    x24 = 0.0823*t38
-    del t38
-    x25 = -0.0823*t42 + t37*x24 + t43
-    del t37, t43
-    x26 = 0.0823*t40 + t39*x24 + t45
-    del t40, t45, x24
-    t57 = c6*x25 - s6*x26
-    t58 = -c6*x26 - s6*x25
-    del x25, x26
-    x43 = t39*t39 + x22
-    del t39, x22
-    t59 = -0.0823*x43 + t44
-    del t44, x43
-    x27 = 0.0823*t53
-    t60 = -0.0823*t55 - t51*x27 + t57
-    del t57
-    t61 = 0.0823*t54 - t52*x27 + t58
-    del t58, x27
-    x44 = t51*t51 + t52*t52
-    t62 = 0.0823*x44 + t59
-    del t59, x44
-    x28 = 0.0166855268546*t52
+    t56 = qdd5 - t39
+    del qdd5, t39
+    t57 = t51*t52
+    t58 = t51*t53
+    t59 = t52*t53
+    t60 = c6*t51 - s6*t53
+    t61 = -c6*t53 - s6*t51
+    del t51, t53
+    t62 = qd6 + t52
     del t52
-    t63 = 0.0171364731454*t54 - t53*x28
-    del t53, t54
-    t64 = 0.0171364731454*t56 + t51*x28
-    del t51, t56, x28
-    t65 = 0.01546417*t61 + t63
-    del t63
-    t66 = -0.01546417*t60 + 0.033822*t55
-    del t55
-    x29 = 0.1879*t61
-    del t61
-    x30 = 0.1879*t60
+    t63 = qd6*t61 + c6*t54 - s6*t56
+    del qd6
+    t64 = qdd6 + t55
+    del qdd6, t55
+    t65 = t60*t61
+    t66 = t60*t62
     del t60
-    t67 = c6*x30 - s6*x29
-    t68 = -c6*x29 - s6*x30
-    del x29, x30
-    t69 = 0.0823*t68 + 0.11537835*t47 + c6*t65 - s6*t66 + t49
-    del t49
-    t70 = -0.11537835*t46 + t50 + t64
-    del t50
-    t71 = -0.0823*t67 + 0.21942*t42 - c6*t66 - s6*t65
-    del c6, s6, t42, t65, t66
-    t72 = 1.219*t46 + t67
-    del t46, t67
-    t73 = 1.219*t47 + 0.1879*t62
-    del t47, t62
-    t74 = 1.219*t48 + t68
-    del t48, t68
-    t75 = c5*t72 - s5*t73
-    t76 = c5*t73 + s5*t72
-    del t72, t73
-    t77 = -0.09465*t76 + 0.113367*t33 + c5*t69 - s5*t70 + t35
-    del t35
-    t78 = -t71 - 0.113367*t32 + 0.21942*t27
-    del t27
-    t79 = 0.09465*t75 + c5*t70 + s5*t69 + t36
-    del c5, s5, t36, t69, t70
-    t80 = 1.219*t32 + t75
-    del t32, t75
-    t81 = -t74 + 1.219*t33
-    del t33, t74
-    t82 = 1.219*t34 + t76
-    del t34, t76
-    t83 = c4*t80 - s4*t81
-    t84 = c4*t81 + s4*t80
-    del t80, t81
-    t85 = -0.03674125*t19 - 0.10915*t84 + 0.004095*t12 + c4*t77 - s4*t78
-    del t12
-    t86 = 0.56875*t20 + 0.39225*t82 + 0.10915*t83 + 0.03674125*t18 + c4*t78 + s4*t77 + t21
-    del c4, s4, t21, t77, t78
-    t87 = -0.39225*t84 - 0.56875*t19 + t22 + t79
-    del t22
-    t88 = 2.275*t18 + t83
-    del t18, t83
-    t89 = 2.275*t19 + t84
-    del t19, t84
-    t90 = 2.275*t20 + t82
-    del t20, t82
-    t91 = c3*t89 + s3*t88
-    del t88, t89
-    t92 = -1.14018905*t5 + 0.0151074*t2 + c3*t85 - s3*t86
-    del t2
-    t93 = 0.425*t90 + 2.35004*t6 + 1.14018905*t4 + c3*t86 + s3*t85 + t7
-    del c3, s3, t4, t6, t7, t85, t86, t90
-    t94 = -2.35004*t5 - 0.425*t91 + t8 + t87
-    del t5, t8, t91
-    t95 = 0.00666*qdd1 + c2*t93 + s2*t92
-    del c2, qdd1, s2, t92, t93
+    x4 = 0.033822*t66
+    del t66
+    t67 = t61*t62
+    del t61, t62
+    t68 = -1.75501953841*t2 + 0.408499208875*t11 + 1.77012693841*t8
+    del t11, t2, t8
+    x6 = -t10 + t14
+    del t10, t14
+    t69 = -3.52514647682*t6 + 0.408499208875*x6
+    del t6, x6
+    t70 = -0.408499208875*t12 - 43.486969725*c2 + 1.75501953841*t5 + 1.77012693841*qdd2
+    del qdd2, t12, t5
+    t71 = -0.59155695167475*t18 + 0.07714261911625*t31 + 0.59565195167475*t27
+    del t18, t27
+    x7 = -t29 + t34
+    del t34
+    t72 = -1.1872089033495*t25 - 0.679472691875*t13 + 0.07714261911625*x7
+    del t13, t25, x7
+    t73 = -0.07714261911625*t32 - 1.598759275*t22 + 0.59155695167475*t24 + 0.59565195167475*t20
+    del t20, t22, t24, t32
+    t74 = -0.017784735*t42 + 0.00460883622975*t38 + 0.22402883622975*t46
+    del t38, t42, t46
+    t75 = -0.00460883622975*t44 + 0.017784735*t41 + 0.22402883622975*t40
+    del t40, t41, t44
+    t76 = 0.033822*t54 + 0.253242*t59
+    del t54, t59
+    t77 = -0.033822*t57 + 0.253242*t56
+    del t56, t57
+    t78 = -0.0166855268546*t63 + 0.0171364731454*t67
+    del t63, t67
+    t79 = 0.0166855268546*t65 + 0.0171364731454*t64
+    del t64, t65
+    t80 = c6*t78 + s6*x4 + t76
+    del t76
+    t81 = -0.21942*t58 + t79
+    del t58
+    t82 = c6*x4 - s6*t78 + t77
+    del c6, s6, t77, t78, x4
+    t83 = c5*t80 - s5*t81 + t74
+    del t74
+    t84 = -t82 - 0.21942*t45
+    del t45
+    t85 = c5*t81 + s5*t80 + t75
+    del c5, s5, t75, t80, t81
+    t86 = -t48*x5 + 0.017784735*s4*t49
+    t87 = -t49*x5 - 0.017784735*s4*t48
+    del t48, t49, x5
+    t88 = -0.10915*t87 + c4*t83 - s4*t84 + t71
+    del t71
+    t89 = -0.00697606230375*t50 + 0.10915*t86 + c4*t84 + s4*t83 + t72
+    del c4, s4, t72, t83, t84
+    t90 = -0.39225*t87 + t73 + t85
+    del t73
+    t91 = -1.598759275*t29 + t86
+    del t29, t86
+    t92 = -1.598759275*t31 + t87
+    del t31, t87
+    t93 = -1.598759275*t33 - 0.017784735*t50
+    del t33, t50
+    t94 = c3*t92 + s3*t91
+    del t91, t92
+    t95 = c3*t88 - s3*t89 + t68
+    del t68
+    t96 = 0.425*t93 + c3*t89 + s3*t88 + t69
+    del c3, s3, t69, t88, t89, t93
+    t97 = -0.425*t94 + t70 + t90
+    del t70, t94
+    t98 = 2.7644263025275*qdd1 + c2*t96 + s2*t95
+    del c2, qdd1, s2, t95, t96
     tau = np.empty(shape + (6,))
-    tau[..., 0] = t95
-    tau[..., 1] = t94
-    tau[..., 2] = t87
-    tau[..., 3] = t79
-    tau[..., 4] = t71
-    tau[..., 5] = t64
+    tau[..., 0] = t98
+    tau[..., 1] = t97
+    tau[..., 2] = t90
+    tau[..., 3] = t85
+    tau[..., 4] = t82
+    tau[..., 5] = t79
     return tau
 
 
@@ -402,7 +347,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
 def forward_dynamics(q, qd, tau, params=None):
     """Joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
 
-    (6.115); 434 mul, 306 add, 6 div, calls: cos 5, sin 5.
+    (6.115); 340 mul, 241 add, 6 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -427,385 +372,369 @@ def forward_dynamics(q, qd, tau, params=None):
     s3 = np.sin(q3)
     del q3
     c4 = np.cos(q4)
+    x3 = 0.017784735*c4
+    x14 = 0.00194120382525*c4
     s4 = np.sin(q4)
     del q4
+    x4 = 0.017784735*s4
+    x12 = -0.00194120382525*s4
+    x13 = 0.0139521246075*s4
     c5 = np.cos(q5)
+    x23 = 0.0171364731454*c5
     s5 = np.sin(q5)
     del q5
+    x22 = 0.0171364731454*s5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
     t0 = qd1*s2
     t1 = qd1*c2
     del qd1
-    t2 = c3*t0 + s3*t1
-    t3 = c3*t1 - s3*t0
-    t4 = qd2 + qd3
-    t5 = c4*t2 + s4*t3
-    t6 = c4*t3 - s4*t2
-    t7 = qd4 + t4
-    t8 = c5*t5 + s5*t7
-    t9 = c5*t7 - s5*t5
-    t10 = qd5 - t6
-    t11 = c6*t8 - s6*t10
-    t12 = -c6*t10 - s6*t8
-    t13 = qd6 + t9
-    x0 = qd2*t1
-    t14 = x0
-    x1 = qd2*t0
-    t15 = -x1
-    x2 = t1*t1
-    x3 = 9.81*s2
-    x4 = -0.13585*t0 - 0.28*qd2
-    t16 = 0.28*x2 + 0.13585*t15 - qd2*x4 + x3
-    x5 = 9.81*c2
-    x6 = t0*t1
-    del t1
-    x52 = -t14 + x0
-    del x0
-    t17 = -0.28*x6 + 0.13585*x52 + x5
-    del x52
-    t18 = -0.13585*x2 + 0.28*t15 + t0*x4
-    del t0, x4
-    t19 = -0.21178327591*x1 + 0.22689067591*t15
-    t20 = 0.21178327591*x6
-    t21 = qd3*t3 + c3*t14 + s3*t15
-    t22 = c3*t15 - qd3*t2 - s3*t14
-    del qd3
-    x7 = -0.425*x6 + x5
-    del x5, x6
-    x53 = qd2*qd2 + x2
-    del qd2, x2
-    x8 = 0.425*x53 + x3
-    del x3, x53
-    t23 = c3*x8 + s3*x7
-    t24 = c3*x7 - s3*x8
-    del x7, x8
-    x54 = -x1 + t15
-    del t15, x1
-    t25 = 0.425*x54
-    del x54
-    x9 = t3*t3
-    x10 = -0.01615*t2 - 0.25*t4
-    t26 = 0.25*x9 + 0.01615*t22 - t4*x10 + t23
-    x11 = -t24
-    del t24
-    x12 = t2*t3
-    x55 = -t21 + t3*t4
-    t27 = -x11 - 0.25*x12 + 0.01615*x55
-    del x55
-    t28 = -0.01615*x9 + 0.25*t22 + t2*x10 + t25
-    del x10
-    t29 = 0.049443313556*t22 - 0.045348313556*t2*t4
-    t30 = 0.045348313556*x12
-    t31 = qd4*t6 + c4*t21 + s4*t22
-    t32 = c4*t22 - qd4*t5 - s4*t21
-    del qd4
-    x56 = -t21 + t3*t4
-    del t3
-    x13 = -x11 - 0.39225*x12 + 0.10915*x56
-    del x11, x12, x56
-    x14 = -0.10915*t2 - 0.39225*t4
-    x15 = 0.39225*x9 + 0.10915*t22 - t4*x14 + t23
-    del t23, t4
-    t33 = c4*x15 + s4*x13
-    t34 = c4*x13 - s4*x15
-    del x13, x15
-    t35 = -0.10915*x9 + 0.39225*t22 + t2*x14 + t25
-    del t2, t22, t25, x14, x9
-    x16 = 0.093*t7
-    t36 = -0.093*t32 - t5*x16 + t33
-    t37 = 0.093*t31 - t6*x16 + t34
-    del x16
-    x17 = t5*t5
-    x57 = t6*t6 + x17
-    t38 = 0.093*x57 + t35
-    del x57
-    x18 = 0.108247244469*t6
-    t39 = 0.111172755531*t31 - t7*x18
-    t40 = t5*x18
-    del x18
-    t41 = qd5*t9 + c5*t31
-    t42 = -qd5*t8 - s5*t31
-    del qd5
-    x19 = 0.09465*t6
-    del t6
-    x20 = -t5*x19 + t33
-    del t33, t5
-    x21 = -0.09465*t31 - t7*x19 + t35
-    del t31, t35, x19
-    t43 = c5*x20 + s5*x21
-    t44 = c5*x21 - s5*x20
-    del x20, x21
-    x58 = t7*t7 + x17
-    del t7, x17
-    t45 = -t34 - 0.09465*x58
-    del t34, x58
-    x22 = 0.09465*t10
-    t46 = -0.09465*t42 - t8*x22 + t43
-    t47 = 0.09465*t41 - t9*x22 + t44
-    del x22
-    x23 = t8*t8
-    x59 = t9*t9 + x23
-    t48 = 0.09465*x59 + t45
-    del x59
-    x24 = 0.108247244469*t10
-    t49 = 0.111172755531*t41 + t9*x24
-    t50 = 0.111172755531*t42 - t8*x24
-    del x24
-    t51 = qd6*t12 + c6*t41 + s6*t32
-    t52 = c6*t32 - qd6*t11 - s6*t41
-    del qd6
-    x25 = 0.0823*t9
-    del t9
-    x26 = 0.0823*t32 + t8*x25 + t43
-    del t43, t8
-    x27 = 0.0823*t41 + t10*x25 + t45
-    del t41, t45, x25
-    t53 = c6*x26 - s6*x27
-    t54 = -c6*x27 - s6*x26
-    del x26, x27
-    x60 = t10*t10 + x23
-    del t10, x23
-    t55 = -0.0823*x60 + t44
-    del t44, x60
-    x28 = 0.0823*t13
-    t56 = -0.0823*t52 - t11*x28 + t53
-    del t53
-    t57 = 0.0823*t51 - t12*x28 + t54
-    del t54, x28
-    x61 = t11*t11 + t12*t12
-    t58 = 0.0823*x61 + t55
-    del t55, x61
-    x29 = 0.0166855268546*t12
+    t2 = t0*t0
+    t3 = t0*t1
+    t4 = qd2*t0
+    t5 = t1*t1
+    t6 = qd2*t1
+    t7 = qd2*qd2
+    t8 = -t5 - t7
+    del t7
+    t9 = -t2 - t5
+    del t2, t5
+    t10 = c3*t0 + s3*t1
+    t11 = c3*t1 - s3*t0
+    del t0, t1
+    t12 = qd2 + qd3
+    del qd2
+    t13 = t10*t10
+    t14 = t10*t11
+    t15 = t10*t12
+    t16 = t11*t11
+    t17 = t11*t12
+    t18 = t12*t12
+    t19 = -t16 - t18
+    del t18
+    t20 = -t13 - t16
+    del t13, t16
+    t21 = c4*t10 + s4*t11
+    t22 = c4*t11 - s4*t10
+    t23 = qd4 + t12
     del t12
-    t59 = 0.0171364731454*t51 - t13*x29
-    del t13, t51
-    t60 = 0.0171364731454*t42 + t11*x29
-    del t11, t42, x29
-    t61 = 0.01546417*t57 + t59
-    del t59
-    t62 = -0.01546417*t56 + 0.033822*t52
-    del t52
-    x30 = 0.1879*t57
-    del t57
-    x31 = 0.1879*t56
-    del t56
-    t63 = c6*x31 - s6*x30
-    t64 = -c6*x30 - s6*x31
-    del x30, x31
-    t65 = 0.0823*t64 + 0.11537835*t47 + c6*t61 - s6*t62 + t49
-    del t49
-    t66 = -0.11537835*t46 + t50 + t60
-    del t50
-    x32 = 0.21942*t32
+    t24 = t21*t21
+    t25 = t21*t22
+    t26 = t21*t23
+    t27 = t22*t23
+    t28 = t23*t23
+    t29 = -t24 - t28
+    del t24, t28
+    t30 = c5*t21 + s5*t23
+    t31 = c5*t23 - s5*t21
+    del t23
+    t32 = qd5 - t22
+    t33 = t30*t31
+    t34 = t30*t32
+    t35 = t31*t32
+    t36 = c6*t30 - s6*t32
+    t37 = -c6*t32 - s6*t30
     del t32
-    t67 = -x32 - 0.0823*t63 - c6*t62 - s6*t61
-    del t61, t62
-    t68 = 1.219*t46 + t63
-    del t46, t63
-    t69 = 1.219*t47 + 0.1879*t58
-    del t47, t58
-    t70 = 1.219*t48 + t64
-    del t48, t64
-    t71 = c5*t68 - s5*t69
-    t72 = c5*t69 + s5*t68
-    del t68, t69
-    t73 = -0.09465*t72 + 0.113367*t37 + c5*t65 - s5*t66 + t39
-    del t39
-    t74 = -t67 - 0.113367*t36 + x32
-    del x32
-    t75 = 0.09465*t71 + c5*t66 + s5*t65 + t40
-    del t40, t65, t66
-    t76 = 1.219*t36 + t71
-    del t36, t71
-    t77 = -t70 + 1.219*t37
-    del t37, t70
-    t78 = 1.219*t38 + t72
-    del t38, t72
-    t79 = c4*t76 - s4*t77
-    t80 = c4*t77 + s4*t76
-    del t76, t77
-    t81 = -0.03674125*t27 - 0.10915*t80 + 0.004095*t21 + c4*t73 - s4*t74
-    del t21
-    t82 = 0.56875*t28 + 0.39225*t78 + 0.10915*t79 + 0.03674125*t26 + c4*t74 + s4*t73 + t29
-    del t29, t73, t74
-    t83 = -0.39225*t80 - 0.56875*t27 + t30 + t75
-    del t30
-    t84 = 2.275*t26 + t79
-    del t26, t79
-    t85 = 2.275*t27 + t80
-    del t27, t80
-    t86 = 2.275*t28 + t78
-    del t28, t78
-    t87 = c3*t85 + s3*t84
+    t38 = qd6 + t31
+    t39 = t36*t37
+    t40 = t36*t38
+    del t36
+    x2 = 0.033822*t40
+    del t40
+    t41 = t37*t38
+    del t38
+    x24 = -t8 + t9
+    del t9
+    t42 = -3.52514647682*t4 + 0.408499208875*x24
+    del x24
+    t43 = qd3*t11 + c3*t6 - s3*t4
+    del t11
+    t44 = -qd3*t10 - c3*t4 - s3*t6
+    del qd3, t10
+    x0 = -0.425*t3 + 9.81*c2
+    x1 = -0.425*t8 + 9.81*s2
+    del t8
+    t45 = c3*x1 + s3*x0
+    t46 = c3*x0 - s3*x1
+    del x0, x1
+    t47 = t15 + t44
+    t48 = -t43 + t17
+    t49 = -t44 + t15
+    t50 = qd4*t22 + c4*t43 + s4*t44
+    del t22
+    t51 = c4*t44 - qd4*t21 - s4*t43
+    del qd4, t21, t44
+    t52 = (-0.39225*t14 + 0.10915*t48 + t46)*s4 + (-0.39225*t19 + 0.10915*t47 + t45)*c4
+    del t45, t47
+    t53 = -0.39225*t49 - 0.85*t4 + 0.10915*t20
+    t54 = t27 + t50
+    t55 = qd5*t31 + c5*t50
+    del t31
+    t56 = -qd5*t30 - s5*t50
+    del qd5, t30
+    t57 = qd6*t37 + c6*t55 + s6*t51
+    del qd6, t37
+    t58 = 0.0151074*t6 + 0.408499208875*t3
+    del t6
+    t59 = -43.486969725*c2 + 1.75501953841*t3
+    del t3
+    t60 = -0.59155695167475*t43 + 0.07714261911625*t14 + 0.59565195167475*t17
+    del t17, t43
+    x25 = -t19 + t20
+    del t20
+    t61 = -1.1872089033495*t15 - 1.35894538375*t4 + 0.07714261911625*x25
+    del t15, t4, x25
+    t62 = -0.07714261911625*t48 - 1.598759275*t46 + 0.59155695167475*t14
+    del t46, t48
+    t63 = -0.017784735*t53 + 0.00460883622975*t50 + 0.22402883622975*t27
+    del t27, t50, t53
+    t64 = -0.00460883622975*t25 + 0.017784735*t52
+    del t52
+    t65 = 0.033822*t55 + 0.253242*t35
+    del t35, t55
+    t66 = -0.253242*t51 - 0.033822*t33
+    del t33, t51
+    t67 = -0.0166855268546*t57 + 0.0171364731454*t41
+    del t41, t57
+    t68 = 0.0166855268546*t39 + 0.0171364731454*t56
+    del t39, t56
+    t69 = c6*t67 + s6*x2 + t65
+    del t65
+    t70 = -0.21942*t34 + t68
+    del t34
+    t71 = c6*x2 - s6*t67 + t66
+    del t66, t67, x2
+    t72 = c5*t69 - s5*t70 + t63
+    del t63
+    t73 = -t71 - 0.21942*t26
+    del t26
+    t74 = c5*t70 + s5*t69 + t64
+    del t64, t69, t70
+    t75 = t29*x4 - t25*x3
+    t76 = -t25*x4 - t29*x3
+    del t25, t29
+    t77 = -0.10915*t76 + c4*t72 - s4*t73 + t60
+    del t60
+    t78 = -0.00697606230375*t54 + 0.10915*t75 + c4*t73 + s4*t72 + t61
+    del t61, t72, t73
+    t79 = -0.39225*t76 + t62 + t74
+    del t62
+    t80 = -1.598759275*t19 + t75
+    del t19, t75
+    t81 = -1.598759275*t14 + t76
+    del t14, t76
+    t82 = -1.598759275*t49 - 0.017784735*t54
+    del t49, t54
+    t83 = c3*t81 + s3*t80
+    del t80, t81
+    t84 = c3*t77 - s3*t78 + t58
+    del t58
+    t85 = 0.425*t82 + c3*t78 + s3*t77 + t42
+    del t42, t77, t78, t82
+    t86 = -0.425*t83 + t59 + t79
+    del t59, t83
+    t87 = c2*t85 + s2*t84
     del t84, t85
-    t88 = -1.14018905*t17 + 0.0151074*t14 + c3*t81 - s3*t82
-    del t14
-    t89 = 0.425*t86 + 2.35004*t18 + 1.14018905*t16 + c3*t82 + s3*t81 + t19
-    del t16, t18, t19, t81, t82, t86
-    t90 = -2.35004*t17 - 0.425*t87 + t20 + t83
-    del t17, t20, t87
-    t91 = c2*t89 + s2*t88
-    del t88, t89
-    x33 = s6*s6
-    x34 = c6*c6
-    t92 = 0.1208206151675 + 0.035094701191*x33 + 0.0184091743364*x34
-    t93 = 0.0166855268546*c6*s6
+    t88 = c6*c6 - s6*s6
+    x5 = 0.0083427634273*t88
+    del t88
+    t89 = 2.0*c6*s6
     del c6, s6
-    t94 = 0.218147298809 + 0.035094701191*x34 + 0.0184091743364*x33
-    del x33, x34
-    t95 = c5*t92
-    t96 = c5*t93
-    t97 = s5*t92
+    x7 = 0.0083427634273*t89
+    del t89
+    t90 = -0.0083427634273 - x5
+    t91 = -0.0083427634273 + x5
+    del x5
+    t92 = 0.033822 + t90
+    del t90
+    x6 = 0.5*t92
     del t92
-    t98 = s5*t93
-    del t93
-    t99 = 0.11247865087125 + 0.1392297895039*s5*s5 + c5*t95
-    t100 = s5*t95 - 0.1392297895039*c5*s5
-    del t95
-    t101 = 0.229963131 + t94
-    t102 = 0.10193551987125 + 0.1392297895039*c5*c5 + s5*t97
-    del t97
-    x35 = s4*t96
-    t103 = c4*t99 + x35
-    x36 = c4*t96
-    del t96
-    t104 = -x36 - s4*t101
-    x37 = c4*t100 + s4*t98
-    t105 = x37
-    t106 = -x36 + s4*t99
-    del t99
-    x38 = -x35
-    del x35
-    t107 = c4*t101 + x38
-    del t101
-    x39 = c4*t98
-    t108 = -x39 + s4*t100
-    x40 = 0.017784735*s4
-    t109 = -1.598759275 + x40
-    t110 = 0.01122459900025 + c4*t103 - s4*t104
-    t111 = -0.00697606230375*c4 + c4*t104 + s4*t103
-    del t103, t104
-    x41 = -0.00194120382525*s4
-    t112 = 0.07714261911625 + t105 + x41
-    del t105
-    x42 = -0.0139521246075*s4
-    t113 = 0.602781550675 + c4*t107 + s4*t106 + x42
-    del t106, t107
-    x43 = 0.00194120382525*c4
-    t114 = t108 + x43
-    del t108
-    t115 = 0.59565195167475 + t102 + x42
-    del x42
-    x44 = 0.017784735*c4
-    x45 = s3*x44
-    t116 = c3*t109 + x45
-    t117 = s3*t109 - c3*x44
-    del t109, x44
-    x46 = s3*t111
-    t118 = -x46 + c3*t110
-    x47 = c3*t111
-    del t111
-    t119 = -s3*t113 + x47
-    t120 = c3*t112 - s3*t114
-    t121 = s3*t110 + x47
-    del t110, x47
-    t122 = c3*t113 + x46
-    del t113, x46
-    t123 = c3*t114 + s3*t112
-    del t112, t114
-    t124 = 0.1700020824425 + c3*t118 - s3*t119
-    t125 = 0.425*t117 + c3*t119 + s3*t118
-    del t117, t118, t119
-    t126 = 0.408499208875 + t120
-    x48 = -0.85*t116
-    t127 = 1.9250216208525 + c3*t122 + s3*t121 + x48
-    del t121, t122
-    t128 = 1.77012693841 + t115 + x48
-    del x48
-    t129 = c2*t125 + s2*t124
-    del t124
-    t130 = c2*t127 + s2*t125
-    del t125, t127
-    x49 = c2*t123
-    del t123
-    t131 = s2*t126 + x49
-    del t126
-    t132 = 0.00666 + c2*t130 + s2*t129
-    del t129, t130
-    t133 = -0.425*t116 + t115
-    del t116
-    t134 = s2*t120 + x49
-    del t120, x49
-    t135 = x37 + x41
-    del x37, x41
-    t136 = -x39 + s4*t100 + x43
-    del t100, x39, x43
-    t137 = -0.00697606230375*s4 + t102
-    t138 = c3*x40 + x45
-    del x40, x45
-    t139 = c3*t135 - s3*t136
-    t140 = c3*t136 + s3*t135
-    del t135, t136
-    t141 = -0.425*t138 + t137
-    del t138
-    t142 = c2*t140 + s2*t139
-    del t139, t140
-    t143 = s4*t94 + x36
-    del x36
-    t144 = -x38 - c4*t94
-    del x38
-    t145 = c3*t143 - s3*t144
-    t146 = c3*t144 + s3*t143
-    del t143, t144
-    t147 = c2*t146 + s2*t145
-    del t145, t146
-    x50 = 0.0171364731454*s5
-    del s5
-    t148 = -c4*x50
-    del c4
-    t149 = -s4*x50
-    del s4, x50
-    t150 = c3*t148 - s3*t149
-    t151 = c3*t149 + s3*t148
-    del c3, s3, t148, t149
-    t152 = c2*t151 + s2*t150
-    del c2, s2, t150, t151
-    x51 = 0.0171364731454*c5
+    t93 = 0.253242 + t91
+    del t91
+    x9 = 0.5*t93
+    t94 = c5*c5 - s5*s5
+    t95 = 2.0*c5*s5
+    t96 = 0.0085682365727 + x6
+    t97 = -0.0085682365727 + x6
+    del x6
+    t98 = t94*t97
+    del t94
+    t99 = t95*t97
+    del t95, t97
+    t100 = c5*x7
     del c5
+    t101 = s5*x7
+    del s5, x7
+    t102 = t96 + t98
+    t103 = -t98 + t96
+    del t96, t98
+    t104 = 0.00460883622975 + t102
+    del t102
+    x8 = 0.5*t104
+    del t104
+    t105 = 0.22402883622975 + t103
+    del t103
+    t106 = c4*c4 - s4*s4
+    t107 = 2.0*c4*s4
+    t108 = x8 + x9
+    t109 = -x9 + x8
+    del x8, x9
+    t110 = t106*t109
+    t111 = t107*t109
+    del t109
+    t112 = -t100*t106
+    del t106
+    t113 = -t100*t107
+    del t107
+    x10 = c4*t99 + s4*t101
+    t114 = x10
+    x11 = c4*t101
+    t115 = -x11 + s4*t99
+    t116 = -t113 + t108 + t110
+    t117 = t111 + t112
+    del t111, t112
+    t118 = -t110 + t108 + t113
+    del t108, t110, t113
+    t119 = -1.598759275 + x4
+    t120 = -0.59155695167475 + t116
+    del t116
+    x16 = 0.5*t120
+    del t120
+    t121 = -0.00697606230375*c4 + t117
+    del t117
+    t122 = 0.07714261911625 + t114 + x12
+    del t114
+    t123 = -x13 + t118
+    del t118
+    x17 = 0.5*t123
+    del t123
+    t124 = t115 + x14
+    del t115
+    t125 = 0.59565195167475 - x13 + t105
+    del x13
+    x15 = s3*x3
+    t126 = c3*t119 + x15
+    x18 = 0.85*t126
+    t127 = s3*t119 - c3*x3
+    del t119, x3
+    t128 = c3*c3 - s3*s3
+    t129 = 2.0*c3*s3
+    t130 = x16 + x17
+    t131 = -x17 + x16
+    del x16, x17
+    t132 = t128*t131
+    t133 = t129*t131
+    del t131
+    t134 = t121*t128
+    del t128
+    t135 = t121*t129
+    del t121, t129
+    t136 = c3*t122 - s3*t124
+    t137 = c3*t124 + s3*t122
+    del t122, t124
+    t138 = -t135 + t130 + t132
+    t139 = t133 + t134
+    del t133, t134
+    t140 = -t132 + t130 + t135
+    del t130, t132, t135
+    t141 = -1.75501953841 + t138
+    del t138
+    x19 = 0.5*t141
+    del t141
+    t142 = 0.425*t127 + t139
+    del t127, t139
+    t143 = 0.408499208875 + t136
+    t144 = -x18 + t140
+    del t140
+    x20 = 0.5*t144
+    del t144
+    t145 = 1.77012693841 - x18 + t125
+    del x18
+    t146 = c2*c2 - s2*s2
+    t147 = 2.0*c2*s2
+    t148 = x19 + x20
+    t149 = -x20 + x19
+    del x19, x20
+    t150 = t146*t149
+    del t146, t149
+    t151 = t142*t147
+    del t142, t147
+    x21 = c2*t137
+    del t137
+    t152 = s2*t143 + x21
+    del t143
+    t153 = -t150 + t148 + t151
+    del t148, t150, t151
+    t154 = 2.7644263025275 + t153
+    del t153
+    t155 = -0.425*t126 + t125
+    del t126
+    t156 = s2*t136 + x21
+    del t136, x21
+    t157 = x10 + x12
+    del x10, x12
+    t158 = -x11 + s4*t99 + x14
+    del t99, x11, x14
+    t159 = -0.00697606230375*s4 + t105
+    t160 = c3*x4 + x15
+    del x15, x4
+    t161 = c3*t157 - s3*t158
+    t162 = c3*t158 + s3*t157
+    del t157, t158
+    t163 = -0.425*t160 + t159
+    del t160
+    t164 = c2*t162 + s2*t161
+    del t161, t162
+    t165 = c4*t100 + s4*t93
+    t166 = s4*t100 - c4*t93
+    del t100
+    t167 = c3*t165 - s3*t166
+    t168 = c3*t166 + s3*t165
+    del t165, t166
+    t169 = c2*t168 + s2*t167
+    del t167, t168
+    t170 = -c4*x22
+    del c4
+    t171 = -s4*x22
+    del s4, x22
+    t172 = c3*t170 - s3*t171
+    t173 = c3*t171 + s3*t170
+    del c3, s3, t170, t171
+    t174 = c2*t173 + s2*t172
+    del c2, s2, t172, t173
     qdd = np.empty(shape + (6,))
     M = np.empty(shape + (6, 6))
     h = np.empty(shape + (6,))
-    M[..., 0, 0] = t132
-    M[..., 0, 1] = t131
-    M[..., 0, 2] = t134
-    M[..., 0, 3] = t142
-    M[..., 0, 4] = t147
-    M[..., 0, 5] = t152
+    M[..., 0, 0] = t154
+    M[..., 0, 1] = t152
+    M[..., 0, 2] = t156
+    M[..., 0, 3] = t164
+    M[..., 0, 4] = t169
+    M[..., 0, 5] = t174
     M[..., 1, 0] = M[..., 0, 1]
-    M[..., 1, 1] = t128
-    M[..., 1, 2] = t133
-    M[..., 1, 3] = t141
-    M[..., 1, 4] = t98
-    M[..., 1, 5] = x51
+    M[..., 1, 1] = t145
+    M[..., 1, 2] = t155
+    M[..., 1, 3] = t163
+    M[..., 1, 4] = t101
+    M[..., 1, 5] = x23
     M[..., 2, 0] = M[..., 0, 2]
     M[..., 2, 1] = M[..., 1, 2]
-    M[..., 2, 2] = t115
-    M[..., 2, 3] = t137
-    M[..., 2, 4] = t98
-    M[..., 2, 5] = x51
+    M[..., 2, 2] = t125
+    M[..., 2, 3] = t159
+    M[..., 2, 4] = t101
+    M[..., 2, 5] = x23
     M[..., 3, 0] = M[..., 0, 3]
     M[..., 3, 1] = M[..., 1, 3]
     M[..., 3, 2] = M[..., 2, 3]
-    M[..., 3, 3] = t102
-    M[..., 3, 4] = t98
-    M[..., 3, 5] = x51
+    M[..., 3, 3] = t105
+    M[..., 3, 4] = t101
+    M[..., 3, 5] = x23
     M[..., 4, 0] = M[..., 0, 4]
     M[..., 4, 1] = M[..., 1, 4]
     M[..., 4, 2] = M[..., 2, 4]
     M[..., 4, 3] = M[..., 3, 4]
-    M[..., 4, 4] = t94
+    M[..., 4, 4] = t93
     M[..., 4, 5] = 0.0
     M[..., 5, 0] = M[..., 0, 5]
     M[..., 5, 1] = M[..., 1, 5]
@@ -813,12 +742,12 @@ def forward_dynamics(q, qd, tau, params=None):
     M[..., 5, 3] = M[..., 3, 5]
     M[..., 5, 4] = M[..., 4, 5]
     M[..., 5, 5] = 0.0171364731454
-    h[..., 0] = t91
-    h[..., 1] = t90
-    h[..., 2] = t83
-    h[..., 3] = t75
-    h[..., 4] = t67
-    h[..., 5] = t60
+    h[..., 0] = t87
+    h[..., 1] = t86
+    h[..., 2] = t79
+    h[..., 3] = t74
+    h[..., 4] = t71
+    h[..., 5] = t68
     d0 = M[..., 0, 0]
     r0 = 1.0/d0
     l1_0 = M[..., 0, 1]*r0
@@ -889,7 +818,7 @@ def forward_dynamics(q, qd, tau, params=None):
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     """Joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
 
-    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 283 mul, 213 add, 0 div, calls: cos 5, sin 5.
+    (6.45)-(6.53) with f_{n+1}, n_{n+1}; 197 mul, 146 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -926,6 +855,7 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     s3 = np.sin(q3)
     del q3
     c4 = np.cos(q4)
+    x5 = 0.017784735*c4
     s4 = np.sin(q4)
     del q4
     c5 = np.cos(q5)
@@ -937,268 +867,212 @@ def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
     t0 = qd1*s2
     t1 = qd1*c2
     del qd1
-    t2 = qd2*t1 + qdd1*s2
-    x0 = qd2*t0
-    t3 = -x0 + qdd1*c2
-    x1 = t1*t1
-    x2 = 9.81*s2
-    x3 = -0.13585*t0 - 0.28*qd2
-    t4 = 0.28*x1 + 0.13585*t3 - qd2*x3 + x2
-    x4 = -9.81*c2
-    x5 = t0*t1
-    x31 = -t2 + qd2*t1
-    x32 = qdd2 + x5
-    t5 = -x4 - 0.28*x32 + 0.13585*x31
-    del x31, x32
-    t6 = -0.13585*x1 + 0.28*t3 + t0*x3
-    del x3
-    t7 = -0.21178327591*x0 + 0.22689067591*t3
-    t8 = 0.21178327591*x5 + 0.22689067591*qdd2
-    t9 = c3*t0 + s3*t1
-    t10 = c3*t1 - s3*t0
+    x0 = qd2*t1
+    t2 = qdd1*s2 + x0
+    x1 = qd2*t0
+    t3 = -x1 + qdd1*c2
+    t4 = t0*t0
+    t5 = t0*t1
+    t6 = x1
+    del x1
+    t7 = t1*t1
+    t8 = x0
+    del x0
+    t9 = qd2*qd2
+    t10 = -t7 - t9
+    del t9
+    t11 = qdd2 + t5
+    t12 = -t2 + t8
+    t13 = -t3 + t6
+    t14 = -t4 - t7
+    del t4, t7
+    t15 = c3*t0 + s3*t1
+    t16 = c3*t1 - s3*t0
     del t0, t1
-    t11 = qd2 + qd3
-    t12 = qd3*t10 + c3*t2 + s3*t3
-    t13 = c3*t3 - qd3*t9 - s3*t2
-    del qd3
-    t14 = qdd2 + qdd3
+    t17 = qd2 + qd3
+    del qd2
+    t18 = qd3*t16 + c3*t2 + s3*t3
+    t19 = c3*t3 - qd3*t15 - s3*t2
+    del qd3, t3
+    t20 = qdd2 + qdd3
     del qdd3
-    x33 = qdd2 + x5
-    del qdd2, x5
-    x6 = -x4 - 0.425*x33
-    del x33, x4
-    x34 = qd2*qd2 + x1
-    del qd2, x1
-    x7 = 0.425*x34 + x2
-    del x2, x34
-    t15 = c3*x7 + s3*x6
-    t16 = c3*x6 - s3*x7
-    del x6, x7
-    x35 = -x0 + t3
-    del t3, x0
-    t17 = 0.425*x35
-    del x35
-    x8 = t10*t10
-    x9 = -0.01615*t9 - 0.25*t11
-    t18 = 0.25*x8 + 0.01615*t13 - t11*x9 + t15
-    x10 = -t16
-    del t16
-    x11 = t10*t9
-    x36 = -t12 + t10*t11
-    x37 = t14 + x11
-    t19 = -x10 - 0.25*x37 + 0.01615*x36
-    del x36, x37
-    t20 = -0.01615*x8 + 0.25*t13 + t9*x9 + t17
-    del x9
-    t21 = 0.049443313556*t13 - 0.045348313556*t11*t9
-    t22 = 0.045348313556*x11 + 0.049443313556*t14
-    t23 = c4*t9 + s4*t10
-    t24 = c4*t10 - s4*t9
-    t25 = qd4 + t11
-    t26 = qd4*t24 + c4*t12 + s4*t13
-    t27 = c4*t13 - qd4*t23 - s4*t12
-    del qd4
-    t28 = qdd4 + t14
+    x2 = -0.425*t10 + 9.81*s2
+    x3 = -0.425*t11 + 9.81*c2
+    t21 = c3*x2 + s3*x3
+    t22 = c3*x3 - s3*x2
+    del x2, x3
+    t23 = t15*t15
+    t24 = t15*t16
+    t25 = t15*t17
+    t26 = t16*t16
+    t27 = t16*t17
+    t28 = t17*t17
+    t29 = -t26 - t28
+    del t28
+    t30 = t19 + t25
+    t31 = t20 + t24
+    t32 = -t18 + t27
+    t33 = -t19 + t25
+    t34 = -t23 - t26
+    del t23, t26
+    t35 = c4*t15 + s4*t16
+    t36 = c4*t16 - s4*t15
+    del t15, t16
+    t37 = qd4 + t17
+    del t17
+    t38 = qd4*t36 + c4*t18 + s4*t19
+    t39 = c4*t19 - qd4*t35 - s4*t18
+    del qd4, t19
+    t40 = qdd4 + t20
     del qdd4
-    x12 = -0.10915*t9 - 0.39225*t11
-    x13 = 0.39225*x8 + 0.10915*t13 - t11*x12 + t15
-    del t15
-    x38 = -t12 + t10*t11
-    del t10, t11
-    x39 = t14 + x11
-    del t14, x11
-    x14 = -x10 - 0.39225*x39 + 0.10915*x38
-    del x10, x38, x39
-    t29 = c4*x13 + s4*x14
-    t30 = c4*x14 - s4*x13
-    del x13, x14
-    t31 = -0.10915*x8 + 0.39225*t13 + t9*x12 + t17
-    del t13, t17, t9, x12, x8
-    x15 = 0.093*t25
-    t32 = -0.093*t27 - t23*x15 + t29
-    t33 = 0.093*t26 - t24*x15 + t30
-    del x15
-    x16 = t23*t23
-    x40 = t24*t24 + x16
-    t34 = 0.093*x40 + t31
-    del x40
-    x17 = 0.108247244469*t24
-    t35 = 0.111172755531*t26 - t25*x17
-    t36 = 0.111172755531*t28 + t23*x17
-    del x17
-    t37 = c5*t23 + s5*t25
-    t38 = c5*t25 - s5*t23
-    t39 = qd5 - t24
-    t40 = qd5*t38 + c5*t26 + s5*t28
-    t41 = c5*t28 - qd5*t37 - s5*t26
+    t41 = (-0.39225*t29 + 0.10915*t30 + t21)*c4 + (-0.39225*t31 + 0.10915*t32 + t22)*s4
+    del t21, t30
+    t42 = -0.39225*t33 - 0.425*t13 + 0.10915*t34
+    t43 = t35*t35
+    t44 = t35*t36
+    t45 = t35*t37
+    t46 = t36*t37
+    t47 = t37*t37
+    t48 = -t40 + t44
+    t49 = -t43 - t47
+    del t43, t47
+    t50 = t38 + t46
+    t51 = c5*t35 + s5*t37
+    t52 = c5*t37 - s5*t35
+    del t35, t37
+    t53 = qd5 - t36
+    del t36
+    t54 = qd5*t52 + c5*t38 + s5*t40
+    t55 = c5*t40 - qd5*t51 - s5*t38
     del qd5
-    t42 = qdd5 - t27
-    del qdd5
-    x18 = 0.09465*t24
-    del t24
-    x19 = -0.09465*t26 - t25*x18 + t31
-    del t26, t31
-    x20 = 0.09465*t28 - t23*x18 + t29
-    del t23, t28, t29, x18
-    t43 = c5*x20 + s5*x19
-    t44 = c5*x19 - s5*x20
-    del x19, x20
-    x41 = t25*t25 + x16
-    del t25, x16
-    t45 = -t30 - 0.09465*x41
-    del t30, x41
-    x21 = 0.09465*t39
-    t46 = -0.09465*t41 - t37*x21 + t43
-    t47 = 0.09465*t40 - t38*x21 + t44
-    del x21
-    x22 = t37*t37
-    x42 = t38*t38 + x22
-    t48 = 0.09465*x42 + t45
-    del x42
-    x23 = 0.108247244469*t39
-    t49 = 0.111172755531*t40 + t38*x23
-    t50 = 0.111172755531*t41 - t37*x23
-    del x23
-    t51 = c6*t37 - s6*t39
-    t52 = -c6*t39 - s6*t37
-    t53 = qd6 + t38
-    t54 = qd6*t52 + c6*t40 - s6*t42
-    t55 = -qd6*t51 - c6*t42 - s6*t40
-    del qd6
-    t56 = qdd6 + t41
-    del qdd6, t41
-    x24 = 0.0823*t38
-    del t38
-    x25 = -0.0823*t42 + t37*x24 + t43
-    del t37, t43
-    x26 = 0.0823*t40 + t39*x24 + t45
-    del t40, t45, x24
-    t57 = c6*x25 - s6*x26
-    t58 = -c6*x26 - s6*x25
-    del x25, x26
-    x43 = t39*t39 + x22
-    del t39, x22
-    t59 = -0.0823*x43 + t44
-    del t44, x43
-    x27 = 0.0823*t53
-    t60 = -0.0823*t55 - t51*x27 + t57
-    del t57
-    t61 = 0.0823*t54 - t52*x27 + t58
-    del t58, x27
-    x44 = t51*t51 + t52*t52
-    t62 = 0.0823*x44 + t59
-    del t59, x44
-    x28 = 0.0166855268546*t52
+    t56 = qdd5 - t39
+    del qdd5, t39
+    t57 = t51*t52
+    t58 = t51*t53
+    t59 = t52*t53
+    t60 = c6*t51 - s6*t53
+    t61 = -c6*t53 - s6*t51
+    del t51, t53
+    t62 = qd6 + t52
     del t52
-    t63 = 0.0171364731454*t54 - t53*x28
-    del t53, t54
-    t64 = 0.0171364731454*t56 + t51*x28
-    del t51, t56, x28
-    t65 = 0.01546417*t61 + t63
-    del t63
-    t66 = -0.01546417*t60 + 0.033822*t55
-    del t55
-    x29 = 0.1879*t61
-    del t61
-    x30 = 0.1879*t60
+    t63 = qd6*t61 + c6*t54 - s6*t56
+    del qd6
+    t64 = qdd6 + t55
+    del qdd6, t55
+    t65 = t60*t61
+    t66 = t60*t62
     del t60
-    t67 = c6*x30 - s6*x29
-    t68 = -c6*x29 - s6*x30
-    del x29, x30
-    t69 = 0.0823*t68 + 0.11537835*t47 + c6*t65 - s6*t66 + t49
-    del t49
-    t70 = -0.11537835*t46 + t50 + t64
-    del t50
-    t71 = -0.0823*t67 + 0.21942*t42 - c6*t66 - s6*t65
-    del t42, t65, t66
-    t72 = 1.219*t46 + t67
-    del t46, t67
-    t73 = 1.219*t47 + 0.1879*t62
-    del t47, t62
-    t74 = 1.219*t48 + t68
-    del t48, t68
-    t75 = c5*t72 - s5*t73
-    t76 = c5*t73 + s5*t72
-    del t72, t73
-    t77 = -0.09465*t76 + 0.113367*t33 + c5*t69 - s5*t70 + t35
-    del t35
-    t78 = -t71 - 0.113367*t32 + 0.21942*t27
-    del t27
-    t79 = 0.09465*t75 + c5*t70 + s5*t69 + t36
-    del t36, t69, t70
-    t80 = 1.219*t32 + t75
-    del t32, t75
-    t81 = -t74 + 1.219*t33
-    del t33, t74
-    t82 = 1.219*t34 + t76
-    del t34, t76
-    t83 = c4*t80 - s4*t81
-    t84 = c4*t81 + s4*t80
-    del t80, t81
-    t85 = -0.03674125*t19 - 0.10915*t84 + 0.004095*t12 + c4*t77 - s4*t78
-    del t12
-    t86 = 0.56875*t20 + 0.39225*t82 + 0.10915*t83 + 0.03674125*t18 + c4*t78 + s4*t77 + t21
-    del t21, t77, t78
-    t87 = -0.39225*t84 - 0.56875*t19 + t22 + t79
-    del t22
-    t88 = 2.275*t18 + t83
-    del t18, t83
-    t89 = 2.275*t19 + t84
-    del t19, t84
-    t90 = 2.275*t20 + t82
-    del t20, t82
-    t91 = c3*t89 + s3*t88
-    del t88, t89
-    t92 = -1.14018905*t5 + 0.0151074*t2 + c3*t85 - s3*t86
-    del t2
-    t93 = 0.425*t90 + 2.35004*t6 + 1.14018905*t4 + c3*t86 + s3*t85 + t7
-    del t4, t6, t7, t85, t86, t90
-    t94 = -2.35004*t5 - 0.425*t91 + t8 + t87
-    del t5, t8, t91
-    t95 = 0.00666*qdd1 + c2*t93 + s2*t92
-    del qdd1, t92, t93
-    t96 = f_tip0*c6 - f_tip1*s6
-    t97 = -f_tip0*s6 - f_tip1*c6
+    x4 = 0.033822*t66
+    del t66
+    t67 = t61*t62
+    del t61, t62
+    t68 = -1.75501953841*t2 + 0.408499208875*t11 + 1.77012693841*t8
+    del t11, t2, t8
+    x6 = -t10 + t14
+    del t10, t14
+    t69 = -3.52514647682*t6 + 0.408499208875*x6
+    del t6, x6
+    t70 = -0.408499208875*t12 - 43.486969725*c2 + 1.75501953841*t5 + 1.77012693841*qdd2
+    del qdd2, t12, t5
+    t71 = -0.59155695167475*t18 + 0.07714261911625*t31 + 0.59565195167475*t27
+    del t18, t27
+    x7 = -t29 + t34
+    del t34
+    t72 = -1.1872089033495*t25 - 0.679472691875*t13 + 0.07714261911625*x7
+    del t13, t25, x7
+    t73 = -0.07714261911625*t32 - 1.598759275*t22 + 0.59155695167475*t24 + 0.59565195167475*t20
+    del t20, t22, t24, t32
+    t74 = -0.017784735*t42 + 0.00460883622975*t38 + 0.22402883622975*t46
+    del t38, t42, t46
+    t75 = -0.00460883622975*t44 + 0.017784735*t41 + 0.22402883622975*t40
+    del t40, t41, t44
+    t76 = 0.033822*t54 + 0.253242*t59
+    del t54, t59
+    t77 = -0.033822*t57 + 0.253242*t56
+    del t56, t57
+    t78 = -0.0166855268546*t63 + 0.0171364731454*t67
+    del t63, t67
+    t79 = 0.0166855268546*t65 + 0.0171364731454*t64
+    del t64, t65
+    t80 = c6*t78 + s6*x4 + t76
+    del t76
+    t81 = -0.21942*t58 + t79
+    del t58
+    t82 = c6*x4 - s6*t78 + t77
+    del t77, t78, x4
+    t83 = c5*t80 - s5*t81 + t74
+    del t74
+    t84 = -t82 - 0.21942*t45
+    del t45
+    t85 = c5*t81 + s5*t80 + t75
+    del t75, t80, t81
+    t86 = -t48*x5 + 0.017784735*s4*t49
+    t87 = -t49*x5 - 0.017784735*s4*t48
+    del t48, t49, x5
+    t88 = -0.10915*t87 + c4*t83 - s4*t84 + t71
+    del t71
+    t89 = -0.00697606230375*t50 + 0.10915*t86 + c4*t84 + s4*t83 + t72
+    del t72, t83, t84
+    t90 = -0.39225*t87 + t73 + t85
+    del t73
+    t91 = -1.598759275*t29 + t86
+    del t29, t86
+    t92 = -1.598759275*t31 + t87
+    del t31, t87
+    t93 = -1.598759275*t33 - 0.017784735*t50
+    del t33, t50
+    t94 = c3*t92 + s3*t91
+    del t91, t92
+    t95 = c3*t88 - s3*t89 + t68
+    del t68
+    t96 = 0.425*t93 + c3*t89 + s3*t88 + t69
+    del t69, t88, t89, t93
+    t97 = -0.425*t94 + t70 + t90
+    del t70, t94
+    t98 = 2.7644263025275*qdd1 + c2*t96 + s2*t95
+    del qdd1, t95, t96
+    t99 = f_tip0*c6 - f_tip1*s6
+    t100 = -f_tip0*s6 - f_tip1*c6
     del f_tip0, f_tip1
-    t98 = 0.0823*t97 + f_tip3*c6 - f_tip4*s6
-    t99 = -0.0823*t96 - f_tip3*s6 - f_tip4*c6
+    t101 = 0.0823*t100 + f_tip3*c6 - f_tip4*s6
+    t102 = -0.0823*t99 - f_tip3*s6 - f_tip4*c6
     del c6, f_tip3, f_tip4, s6
-    t100 = c5*t96 - f_tip2*s5
-    t101 = f_tip2*c5 + s5*t96
-    del f_tip2, t96
-    t102 = -0.09465*t101 + c5*t98 - f_tip5*s5
-    t103 = 0.09465*t100 + f_tip5*c5 + s5*t98
-    del c5, s5, t98
-    t104 = c4*t100 + s4*t97
-    t105 = s4*t100 - c4*t97
-    del t100, t97
-    t106 = -0.10915*t105 + c4*t102 + s4*t99
-    t107 = 0.39225*t101 + 0.10915*t104 + s4*t102 - c4*t99
-    del c4, s4, t102
-    t108 = -0.39225*t105 + t103
-    t109 = c3*t105 + s3*t104
-    del t104, t105
-    t110 = c3*t106 - s3*t107
-    t111 = 0.425*t101 + c3*t107 + s3*t106
-    del c3, s3, t101, t106, t107
-    t112 = -0.425*t109 + t108
-    del t109
-    t113 = c2*t111 + s2*t110
-    del c2, s2, t110, t111
+    t103 = c5*t99 - f_tip2*s5
+    t104 = f_tip2*c5 + s5*t99
+    del f_tip2, t99
+    t105 = -0.09465*t104 + c5*t101 - f_tip5*s5
+    t106 = 0.09465*t103 + f_tip5*c5 + s5*t101
+    del c5, s5, t101
+    t107 = c4*t103 + s4*t100
+    t108 = s4*t103 - c4*t100
+    del t100, t103
+    t109 = -0.10915*t108 + c4*t105 + s4*t102
+    t110 = 0.39225*t104 + 0.10915*t107 + s4*t105 - c4*t102
+    del c4, s4, t105
+    t111 = -0.39225*t108 + t106
+    t112 = c3*t108 + s3*t107
+    del t107, t108
+    t113 = c3*t109 - s3*t110
+    t114 = 0.425*t104 + c3*t110 + s3*t109
+    del c3, s3, t104, t109, t110
+    t115 = -0.425*t112 + t111
+    del t112
+    t116 = c2*t114 + s2*t113
+    del c2, s2, t113, t114
     tau = np.empty(shape + (6,))
-    tau[..., 0] = t113 + t95
-    tau[..., 1] = t112 + t94
-    tau[..., 2] = t108 + t87
-    tau[..., 3] = t103 + t79
-    tau[..., 4] = t71 + t99
-    tau[..., 5] = f_tip5 + t64
+    tau[..., 0] = t116 + t98
+    tau[..., 1] = t115 + t97
+    tau[..., 2] = t111 + t90
+    tau[..., 3] = t106 + t85
+    tau[..., 4] = t102 + t82
+    tau[..., 5] = f_tip5 + t79
     return tau
 
 
 def mass_matrix(q, params=None):
     """Mass matrix M(q), n x n, symmetric positive definite.
 
-    (6.59)-(6.60); 103 mul, 71 add, 0 div, calls: cos 5, sin 5.
+    (6.59)-(6.60); 97 mul, 75 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -1214,170 +1088,218 @@ def mass_matrix(q, params=None):
     s3 = np.sin(q3)
     del q3
     c4 = np.cos(q4)
+    x10 = 0.00194120382525*c4
+    x11 = 0.017784735*c4
     s4 = np.sin(q4)
     del q4
+    x7 = 0.017784735*s4
+    x8 = -0.00194120382525*s4
+    x9 = 0.0139521246075*s4
     c5 = np.cos(q5)
+    x20 = 0.0171364731454*c5
     s5 = np.sin(q5)
     del q5
+    x19 = 0.0171364731454*s5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    x0 = s6*s6
-    x1 = c6*c6
-    t0 = 0.1208206151675 + 0.035094701191*x0 + 0.0184091743364*x1
-    t1 = 0.0166855268546*c6*s6
-    del c6, s6
-    t2 = 0.218147298809 + 0.035094701191*x1 + 0.0184091743364*x0
-    del x0, x1
-    t3 = c5*t0
-    t4 = c5*t1
-    t5 = s5*t0
+    t0 = c6*c6 - s6*s6
+    x0 = 0.0083427634273*t0
     del t0
-    t6 = s5*t1
+    t1 = 2.0*c6*s6
+    del c6, s6
+    x2 = 0.0083427634273*t1
     del t1
-    t7 = 0.11247865087125 + 0.1392297895039*s5*s5 + c5*t3
-    t8 = s5*t3 - 0.1392297895039*c5*s5
-    del t3
-    t9 = 0.229963131 + t2
-    t10 = 0.10193551987125 + 0.1392297895039*c5*c5 + s5*t5
-    del t5
-    x2 = s4*t4
-    t11 = c4*t7 + x2
-    x3 = c4*t4
+    t2 = -0.0083427634273 - x0
+    t3 = -0.0083427634273 + x0
+    del x0
+    t4 = 0.033822 + t2
+    del t2
+    x1 = 0.5*t4
     del t4
-    t12 = -x3 - s4*t9
-    x4 = c4*t8 + s4*t6
-    t13 = x4
-    t14 = -x3 + s4*t7
-    del t7
-    x5 = -x2
-    del x2
-    t15 = c4*t9 + x5
-    del t9
-    x6 = c4*t6
-    t16 = -x6 + s4*t8
-    x7 = 0.017784735*s4
-    t17 = -1.598759275 + x7
-    t18 = 0.01122459900025 + c4*t11 - s4*t12
-    t19 = -0.00697606230375*c4 + c4*t12 + s4*t11
-    del t11, t12
-    x8 = -0.00194120382525*s4
-    t20 = 0.07714261911625 + t13 + x8
-    del t13
-    x9 = -0.0139521246075*s4
-    t21 = 0.602781550675 + c4*t15 + s4*t14 + x9
-    del t14, t15
-    x10 = 0.00194120382525*c4
-    t22 = t16 + x10
-    del t16
-    t23 = 0.59565195167475 + t10 + x9
-    del x9
-    x11 = 0.017784735*c4
-    x12 = s3*x11
-    t24 = c3*t17 + x12
-    t25 = s3*t17 - c3*x11
-    del t17, x11
-    x13 = s3*t19
-    t26 = -x13 + c3*t18
-    x14 = c3*t19
-    del t19
-    t27 = -s3*t21 + x14
-    t28 = c3*t20 - s3*t22
-    t29 = s3*t18 + x14
-    del t18, x14
-    t30 = c3*t21 + x13
-    del t21, x13
-    t31 = c3*t22 + s3*t20
-    del t20, t22
-    t32 = 0.1700020824425 + c3*t26 - s3*t27
-    t33 = 0.425*t25 + c3*t27 + s3*t26
-    del t25, t26, t27
-    t34 = 0.408499208875 + t28
-    x15 = -0.85*t24
-    t35 = 1.9250216208525 + c3*t30 + s3*t29 + x15
-    del t29, t30
-    t36 = 1.77012693841 + t23 + x15
-    del x15
-    t37 = c2*t33 + s2*t32
-    del t32
-    t38 = c2*t35 + s2*t33
-    del t33, t35
-    x16 = c2*t31
-    del t31
-    t39 = s2*t34 + x16
-    del t34
-    t40 = 0.00666 + c2*t38 + s2*t37
-    del t37, t38
-    t41 = -0.425*t24 + t23
-    del t24
-    t42 = s2*t28 + x16
-    del t28, x16
-    t43 = x4 + x8
-    del x4, x8
-    t44 = -x6 + s4*t8 + x10
-    del t8, x10, x6
-    t45 = -0.00697606230375*s4 + t10
-    t46 = c3*x7 + x12
-    del x12, x7
-    t47 = c3*t43 - s3*t44
-    t48 = c3*t44 + s3*t43
-    del t43, t44
-    t49 = -0.425*t46 + t45
-    del t46
-    t50 = c2*t48 + s2*t47
-    del t47, t48
-    t51 = s4*t2 + x3
-    del x3
-    t52 = -x5 - c4*t2
-    del x5
-    t53 = c3*t51 - s3*t52
-    t54 = c3*t52 + s3*t51
-    del t51, t52
-    t55 = c2*t54 + s2*t53
-    del t53, t54
-    x17 = 0.0171364731454*s5
-    del s5
-    t56 = -c4*x17
-    del c4
-    t57 = -s4*x17
-    del s4, x17
-    t58 = c3*t56 - s3*t57
-    t59 = c3*t57 + s3*t56
-    del c3, s3, t56, t57
-    t60 = c2*t59 + s2*t58
-    del c2, s2, t58, t59
-    x18 = 0.0171364731454*c5
+    t5 = 0.253242 + t3
+    del t3
+    x4 = 0.5*t5
+    t6 = c5*c5 - s5*s5
+    t7 = 2.0*c5*s5
+    t8 = 0.0085682365727 + x1
+    t9 = -0.0085682365727 + x1
+    del x1
+    t10 = t6*t9
+    del t6
+    t11 = t7*t9
+    del t7, t9
+    t12 = c5*x2
     del c5
+    t13 = s5*x2
+    del s5, x2
+    t14 = t10 + t8
+    t15 = -t10 + t8
+    del t10, t8
+    t16 = 0.00460883622975 + t14
+    del t14
+    x3 = 0.5*t16
+    del t16
+    t17 = 0.22402883622975 + t15
+    del t15
+    t18 = c4*c4 - s4*s4
+    t19 = 2.0*c4*s4
+    t20 = x3 + x4
+    t21 = -x4 + x3
+    del x3, x4
+    t22 = t18*t21
+    t23 = t19*t21
+    del t21
+    t24 = -t12*t18
+    del t18
+    t25 = -t12*t19
+    del t19
+    x5 = c4*t11 + s4*t13
+    t26 = x5
+    x6 = c4*t13
+    t27 = -x6 + s4*t11
+    t28 = -t25 + t20 + t22
+    t29 = t23 + t24
+    del t23, t24
+    t30 = -t22 + t20 + t25
+    del t20, t22, t25
+    t31 = -1.598759275 + x7
+    t32 = -0.59155695167475 + t28
+    del t28
+    x13 = 0.5*t32
+    del t32
+    t33 = -0.00697606230375*c4 + t29
+    del t29
+    t34 = 0.07714261911625 + t26 + x8
+    del t26
+    t35 = -x9 + t30
+    del t30
+    x14 = 0.5*t35
+    del t35
+    t36 = t27 + x10
+    del t27
+    t37 = 0.59565195167475 - x9 + t17
+    del x9
+    x12 = s3*x11
+    t38 = c3*t31 + x12
+    x15 = 0.85*t38
+    t39 = s3*t31 - c3*x11
+    del t31, x11
+    t40 = c3*c3 - s3*s3
+    t41 = 2.0*c3*s3
+    t42 = x13 + x14
+    t43 = -x14 + x13
+    del x13, x14
+    t44 = t40*t43
+    t45 = t41*t43
+    del t43
+    t46 = t33*t40
+    del t40
+    t47 = t33*t41
+    del t33, t41
+    t48 = c3*t34 - s3*t36
+    t49 = c3*t36 + s3*t34
+    del t34, t36
+    t50 = -t47 + t42 + t44
+    t51 = t45 + t46
+    del t45, t46
+    t52 = -t44 + t42 + t47
+    del t42, t44, t47
+    t53 = -1.75501953841 + t50
+    del t50
+    x16 = 0.5*t53
+    del t53
+    t54 = 0.425*t39 + t51
+    del t39, t51
+    t55 = 0.408499208875 + t48
+    t56 = -x15 + t52
+    del t52
+    x17 = 0.5*t56
+    del t56
+    t57 = 1.77012693841 - x15 + t37
+    del x15
+    t58 = c2*c2 - s2*s2
+    t59 = 2.0*c2*s2
+    t60 = x16 + x17
+    t61 = -x17 + x16
+    del x16, x17
+    t62 = t58*t61
+    del t58, t61
+    t63 = t54*t59
+    del t54, t59
+    x18 = c2*t49
+    del t49
+    t64 = s2*t55 + x18
+    del t55
+    t65 = -t62 + t60 + t63
+    del t60, t62, t63
+    t66 = 2.7644263025275 + t65
+    del t65
+    t67 = -0.425*t38 + t37
+    del t38
+    t68 = s2*t48 + x18
+    del t48, x18
+    t69 = x5 + x8
+    del x5, x8
+    t70 = -x6 + s4*t11 + x10
+    del t11, x10, x6
+    t71 = -0.00697606230375*s4 + t17
+    t72 = c3*x7 + x12
+    del x12, x7
+    t73 = c3*t69 - s3*t70
+    t74 = c3*t70 + s3*t69
+    del t69, t70
+    t75 = -0.425*t72 + t71
+    del t72
+    t76 = c2*t74 + s2*t73
+    del t73, t74
+    t77 = c4*t12 + s4*t5
+    t78 = s4*t12 - c4*t5
+    del t12
+    t79 = c3*t77 - s3*t78
+    t80 = c3*t78 + s3*t77
+    del t77, t78
+    t81 = c2*t80 + s2*t79
+    del t79, t80
+    t82 = -c4*x19
+    del c4
+    t83 = -s4*x19
+    del s4, x19
+    t84 = c3*t82 - s3*t83
+    t85 = c3*t83 + s3*t82
+    del c3, s3, t82, t83
+    t86 = c2*t85 + s2*t84
+    del c2, s2, t84, t85
     M = np.empty(shape + (6, 6))
-    M[..., 0, 0] = t40
-    M[..., 0, 1] = t39
-    M[..., 0, 2] = t42
-    M[..., 0, 3] = t50
-    M[..., 0, 4] = t55
-    M[..., 0, 5] = t60
+    M[..., 0, 0] = t66
+    M[..., 0, 1] = t64
+    M[..., 0, 2] = t68
+    M[..., 0, 3] = t76
+    M[..., 0, 4] = t81
+    M[..., 0, 5] = t86
     M[..., 1, 0] = M[..., 0, 1]
-    M[..., 1, 1] = t36
-    M[..., 1, 2] = t41
-    M[..., 1, 3] = t49
-    M[..., 1, 4] = t6
-    M[..., 1, 5] = x18
+    M[..., 1, 1] = t57
+    M[..., 1, 2] = t67
+    M[..., 1, 3] = t75
+    M[..., 1, 4] = t13
+    M[..., 1, 5] = x20
     M[..., 2, 0] = M[..., 0, 2]
     M[..., 2, 1] = M[..., 1, 2]
-    M[..., 2, 2] = t23
-    M[..., 2, 3] = t45
-    M[..., 2, 4] = t6
-    M[..., 2, 5] = x18
+    M[..., 2, 2] = t37
+    M[..., 2, 3] = t71
+    M[..., 2, 4] = t13
+    M[..., 2, 5] = x20
     M[..., 3, 0] = M[..., 0, 3]
     M[..., 3, 1] = M[..., 1, 3]
     M[..., 3, 2] = M[..., 2, 3]
-    M[..., 3, 3] = t10
-    M[..., 3, 4] = t6
-    M[..., 3, 5] = x18
+    M[..., 3, 3] = t17
+    M[..., 3, 4] = t13
+    M[..., 3, 5] = x20
     M[..., 4, 0] = M[..., 0, 4]
     M[..., 4, 1] = M[..., 1, 4]
     M[..., 4, 2] = M[..., 2, 4]
     M[..., 4, 3] = M[..., 3, 4]
-    M[..., 4, 4] = t2
+    M[..., 4, 4] = t5
     M[..., 4, 5] = 0.0
     M[..., 5, 0] = M[..., 0, 5]
     M[..., 5, 1] = M[..., 1, 5]
@@ -1391,7 +1313,7 @@ def mass_matrix(q, params=None):
 def dynamics_terms(q, qd, params=None):
     """Mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
 
-    (6.59), (6.114); 333 mul, 235 add, 0 div, calls: cos 5, sin 5.
+    (6.59), (6.114); 239 mul, 170 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -1414,384 +1336,368 @@ def dynamics_terms(q, qd, params=None):
     s3 = np.sin(q3)
     del q3
     c4 = np.cos(q4)
+    x3 = 0.017784735*c4
+    x14 = 0.00194120382525*c4
     s4 = np.sin(q4)
     del q4
+    x4 = 0.017784735*s4
+    x12 = -0.00194120382525*s4
+    x13 = 0.0139521246075*s4
     c5 = np.cos(q5)
+    x23 = 0.0171364731454*c5
     s5 = np.sin(q5)
     del q5
+    x22 = 0.0171364731454*s5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
     t0 = qd1*s2
     t1 = qd1*c2
     del qd1
-    t2 = c3*t0 + s3*t1
-    t3 = c3*t1 - s3*t0
-    t4 = qd2 + qd3
-    t5 = c4*t2 + s4*t3
-    t6 = c4*t3 - s4*t2
-    t7 = qd4 + t4
-    t8 = c5*t5 + s5*t7
-    t9 = c5*t7 - s5*t5
-    t10 = qd5 - t6
-    t11 = c6*t8 - s6*t10
-    t12 = -c6*t10 - s6*t8
-    t13 = qd6 + t9
-    x0 = qd2*t1
-    t14 = x0
-    x1 = qd2*t0
-    t15 = -x1
-    x2 = t1*t1
-    x3 = 9.81*s2
-    x4 = -0.13585*t0 - 0.28*qd2
-    t16 = 0.28*x2 + 0.13585*t15 - qd2*x4 + x3
-    x5 = 9.81*c2
-    x6 = t0*t1
-    del t1
-    x52 = -t14 + x0
-    del x0
-    t17 = -0.28*x6 + 0.13585*x52 + x5
-    del x52
-    t18 = -0.13585*x2 + 0.28*t15 + t0*x4
-    del t0, x4
-    t19 = -0.21178327591*x1 + 0.22689067591*t15
-    t20 = 0.21178327591*x6
-    t21 = qd3*t3 + c3*t14 + s3*t15
-    t22 = c3*t15 - qd3*t2 - s3*t14
-    del qd3
-    x7 = -0.425*x6 + x5
-    del x5, x6
-    x53 = qd2*qd2 + x2
-    del qd2, x2
-    x8 = 0.425*x53 + x3
-    del x3, x53
-    t23 = c3*x8 + s3*x7
-    t24 = c3*x7 - s3*x8
-    del x7, x8
-    x54 = -x1 + t15
-    del t15, x1
-    t25 = 0.425*x54
-    del x54
-    x9 = t3*t3
-    x10 = -0.01615*t2 - 0.25*t4
-    t26 = 0.25*x9 + 0.01615*t22 - t4*x10 + t23
-    x11 = -t24
-    del t24
-    x12 = t2*t3
-    x55 = -t21 + t3*t4
-    t27 = -x11 - 0.25*x12 + 0.01615*x55
-    del x55
-    t28 = -0.01615*x9 + 0.25*t22 + t2*x10 + t25
-    del x10
-    t29 = 0.049443313556*t22 - 0.045348313556*t2*t4
-    t30 = 0.045348313556*x12
-    t31 = qd4*t6 + c4*t21 + s4*t22
-    t32 = c4*t22 - qd4*t5 - s4*t21
-    del qd4
-    x56 = -t21 + t3*t4
-    del t3
-    x13 = -x11 - 0.39225*x12 + 0.10915*x56
-    del x11, x12, x56
-    x14 = -0.10915*t2 - 0.39225*t4
-    x15 = 0.39225*x9 + 0.10915*t22 - t4*x14 + t23
-    del t23, t4
-    t33 = c4*x15 + s4*x13
-    t34 = c4*x13 - s4*x15
-    del x13, x15
-    t35 = -0.10915*x9 + 0.39225*t22 + t2*x14 + t25
-    del t2, t22, t25, x14, x9
-    x16 = 0.093*t7
-    t36 = -0.093*t32 - t5*x16 + t33
-    t37 = 0.093*t31 - t6*x16 + t34
-    del x16
-    x17 = t5*t5
-    x57 = t6*t6 + x17
-    t38 = 0.093*x57 + t35
-    del x57
-    x18 = 0.108247244469*t6
-    t39 = 0.111172755531*t31 - t7*x18
-    t40 = t5*x18
-    del x18
-    t41 = qd5*t9 + c5*t31
-    t42 = -qd5*t8 - s5*t31
-    del qd5
-    x19 = 0.09465*t6
-    del t6
-    x20 = -t5*x19 + t33
-    del t33, t5
-    x21 = -0.09465*t31 - t7*x19 + t35
-    del t31, t35, x19
-    t43 = c5*x20 + s5*x21
-    t44 = c5*x21 - s5*x20
-    del x20, x21
-    x58 = t7*t7 + x17
-    del t7, x17
-    t45 = -t34 - 0.09465*x58
-    del t34, x58
-    x22 = 0.09465*t10
-    t46 = -0.09465*t42 - t8*x22 + t43
-    t47 = 0.09465*t41 - t9*x22 + t44
-    del x22
-    x23 = t8*t8
-    x59 = t9*t9 + x23
-    t48 = 0.09465*x59 + t45
-    del x59
-    x24 = 0.108247244469*t10
-    t49 = 0.111172755531*t41 + t9*x24
-    t50 = 0.111172755531*t42 - t8*x24
-    del x24
-    t51 = qd6*t12 + c6*t41 + s6*t32
-    t52 = c6*t32 - qd6*t11 - s6*t41
-    del qd6
-    x25 = 0.0823*t9
-    del t9
-    x26 = 0.0823*t32 + t8*x25 + t43
-    del t43, t8
-    x27 = 0.0823*t41 + t10*x25 + t45
-    del t41, t45, x25
-    t53 = c6*x26 - s6*x27
-    t54 = -c6*x27 - s6*x26
-    del x26, x27
-    x60 = t10*t10 + x23
-    del t10, x23
-    t55 = -0.0823*x60 + t44
-    del t44, x60
-    x28 = 0.0823*t13
-    t56 = -0.0823*t52 - t11*x28 + t53
-    del t53
-    t57 = 0.0823*t51 - t12*x28 + t54
-    del t54, x28
-    x61 = t11*t11 + t12*t12
-    t58 = 0.0823*x61 + t55
-    del t55, x61
-    x29 = 0.0166855268546*t12
+    t2 = t0*t0
+    t3 = t0*t1
+    t4 = qd2*t0
+    t5 = t1*t1
+    t6 = qd2*t1
+    t7 = qd2*qd2
+    t8 = -t5 - t7
+    del t7
+    t9 = -t2 - t5
+    del t2, t5
+    t10 = c3*t0 + s3*t1
+    t11 = c3*t1 - s3*t0
+    del t0, t1
+    t12 = qd2 + qd3
+    del qd2
+    t13 = t10*t10
+    t14 = t10*t11
+    t15 = t10*t12
+    t16 = t11*t11
+    t17 = t11*t12
+    t18 = t12*t12
+    t19 = -t16 - t18
+    del t18
+    t20 = -t13 - t16
+    del t13, t16
+    t21 = c4*t10 + s4*t11
+    t22 = c4*t11 - s4*t10
+    t23 = qd4 + t12
     del t12
-    t59 = 0.0171364731454*t51 - t13*x29
-    del t13, t51
-    t60 = 0.0171364731454*t42 + t11*x29
-    del t11, t42, x29
-    t61 = 0.01546417*t57 + t59
-    del t59
-    t62 = -0.01546417*t56 + 0.033822*t52
-    del t52
-    x30 = 0.1879*t57
-    del t57
-    x31 = 0.1879*t56
-    del t56
-    t63 = c6*x31 - s6*x30
-    t64 = -c6*x30 - s6*x31
-    del x30, x31
-    t65 = 0.0823*t64 + 0.11537835*t47 + c6*t61 - s6*t62 + t49
-    del t49
-    t66 = -0.11537835*t46 + t50 + t60
-    del t50
-    x32 = 0.21942*t32
+    t24 = t21*t21
+    t25 = t21*t22
+    t26 = t21*t23
+    t27 = t22*t23
+    t28 = t23*t23
+    t29 = -t24 - t28
+    del t24, t28
+    t30 = c5*t21 + s5*t23
+    t31 = c5*t23 - s5*t21
+    del t23
+    t32 = qd5 - t22
+    t33 = t30*t31
+    t34 = t30*t32
+    t35 = t31*t32
+    t36 = c6*t30 - s6*t32
+    t37 = -c6*t32 - s6*t30
     del t32
-    t67 = -x32 - 0.0823*t63 - c6*t62 - s6*t61
-    del t61, t62
-    t68 = 1.219*t46 + t63
-    del t46, t63
-    t69 = 1.219*t47 + 0.1879*t58
-    del t47, t58
-    t70 = 1.219*t48 + t64
-    del t48, t64
-    t71 = c5*t68 - s5*t69
-    t72 = c5*t69 + s5*t68
-    del t68, t69
-    t73 = -0.09465*t72 + 0.113367*t37 + c5*t65 - s5*t66 + t39
-    del t39
-    t74 = -t67 - 0.113367*t36 + x32
-    del x32
-    t75 = 0.09465*t71 + c5*t66 + s5*t65 + t40
-    del t40, t65, t66
-    t76 = 1.219*t36 + t71
-    del t36, t71
-    t77 = -t70 + 1.219*t37
-    del t37, t70
-    t78 = 1.219*t38 + t72
-    del t38, t72
-    t79 = c4*t76 - s4*t77
-    t80 = c4*t77 + s4*t76
-    del t76, t77
-    t81 = -0.03674125*t27 - 0.10915*t80 + 0.004095*t21 + c4*t73 - s4*t74
-    del t21
-    t82 = 0.56875*t28 + 0.39225*t78 + 0.10915*t79 + 0.03674125*t26 + c4*t74 + s4*t73 + t29
-    del t29, t73, t74
-    t83 = -0.39225*t80 - 0.56875*t27 + t30 + t75
-    del t30
-    t84 = 2.275*t26 + t79
-    del t26, t79
-    t85 = 2.275*t27 + t80
-    del t27, t80
-    t86 = 2.275*t28 + t78
-    del t28, t78
-    t87 = c3*t85 + s3*t84
+    t38 = qd6 + t31
+    t39 = t36*t37
+    t40 = t36*t38
+    del t36
+    x2 = 0.033822*t40
+    del t40
+    t41 = t37*t38
+    del t38
+    x24 = -t8 + t9
+    del t9
+    t42 = -3.52514647682*t4 + 0.408499208875*x24
+    del x24
+    t43 = qd3*t11 + c3*t6 - s3*t4
+    del t11
+    t44 = -qd3*t10 - c3*t4 - s3*t6
+    del qd3, t10
+    x0 = -0.425*t3 + 9.81*c2
+    x1 = -0.425*t8 + 9.81*s2
+    del t8
+    t45 = c3*x1 + s3*x0
+    t46 = c3*x0 - s3*x1
+    del x0, x1
+    t47 = t15 + t44
+    t48 = -t43 + t17
+    t49 = -t44 + t15
+    t50 = qd4*t22 + c4*t43 + s4*t44
+    del t22
+    t51 = c4*t44 - qd4*t21 - s4*t43
+    del qd4, t21, t44
+    t52 = (-0.39225*t14 + 0.10915*t48 + t46)*s4 + (-0.39225*t19 + 0.10915*t47 + t45)*c4
+    del t45, t47
+    t53 = -0.39225*t49 - 0.85*t4 + 0.10915*t20
+    t54 = t27 + t50
+    t55 = qd5*t31 + c5*t50
+    del t31
+    t56 = -qd5*t30 - s5*t50
+    del qd5, t30
+    t57 = qd6*t37 + c6*t55 + s6*t51
+    del qd6, t37
+    t58 = 0.0151074*t6 + 0.408499208875*t3
+    del t6
+    t59 = -43.486969725*c2 + 1.75501953841*t3
+    del t3
+    t60 = -0.59155695167475*t43 + 0.07714261911625*t14 + 0.59565195167475*t17
+    del t17, t43
+    x25 = -t19 + t20
+    del t20
+    t61 = -1.1872089033495*t15 - 1.35894538375*t4 + 0.07714261911625*x25
+    del t15, t4, x25
+    t62 = -0.07714261911625*t48 - 1.598759275*t46 + 0.59155695167475*t14
+    del t46, t48
+    t63 = -0.017784735*t53 + 0.00460883622975*t50 + 0.22402883622975*t27
+    del t27, t50, t53
+    t64 = -0.00460883622975*t25 + 0.017784735*t52
+    del t52
+    t65 = 0.033822*t55 + 0.253242*t35
+    del t35, t55
+    t66 = -0.253242*t51 - 0.033822*t33
+    del t33, t51
+    t67 = -0.0166855268546*t57 + 0.0171364731454*t41
+    del t41, t57
+    t68 = 0.0166855268546*t39 + 0.0171364731454*t56
+    del t39, t56
+    t69 = c6*t67 + s6*x2 + t65
+    del t65
+    t70 = -0.21942*t34 + t68
+    del t34
+    t71 = c6*x2 - s6*t67 + t66
+    del t66, t67, x2
+    t72 = c5*t69 - s5*t70 + t63
+    del t63
+    t73 = -t71 - 0.21942*t26
+    del t26
+    t74 = c5*t70 + s5*t69 + t64
+    del t64, t69, t70
+    t75 = t29*x4 - t25*x3
+    t76 = -t25*x4 - t29*x3
+    del t25, t29
+    t77 = -0.10915*t76 + c4*t72 - s4*t73 + t60
+    del t60
+    t78 = -0.00697606230375*t54 + 0.10915*t75 + c4*t73 + s4*t72 + t61
+    del t61, t72, t73
+    t79 = -0.39225*t76 + t62 + t74
+    del t62
+    t80 = -1.598759275*t19 + t75
+    del t19, t75
+    t81 = -1.598759275*t14 + t76
+    del t14, t76
+    t82 = -1.598759275*t49 - 0.017784735*t54
+    del t49, t54
+    t83 = c3*t81 + s3*t80
+    del t80, t81
+    t84 = c3*t77 - s3*t78 + t58
+    del t58
+    t85 = 0.425*t82 + c3*t78 + s3*t77 + t42
+    del t42, t77, t78, t82
+    t86 = -0.425*t83 + t59 + t79
+    del t59, t83
+    t87 = c2*t85 + s2*t84
     del t84, t85
-    t88 = -1.14018905*t17 + 0.0151074*t14 + c3*t81 - s3*t82
-    del t14
-    t89 = 0.425*t86 + 2.35004*t18 + 1.14018905*t16 + c3*t82 + s3*t81 + t19
-    del t16, t18, t19, t81, t82, t86
-    t90 = -2.35004*t17 - 0.425*t87 + t20 + t83
-    del t17, t20, t87
-    t91 = c2*t89 + s2*t88
-    del t88, t89
-    x33 = s6*s6
-    x34 = c6*c6
-    t92 = 0.1208206151675 + 0.035094701191*x33 + 0.0184091743364*x34
-    t93 = 0.0166855268546*c6*s6
+    t88 = c6*c6 - s6*s6
+    x5 = 0.0083427634273*t88
+    del t88
+    t89 = 2.0*c6*s6
     del c6, s6
-    t94 = 0.218147298809 + 0.035094701191*x34 + 0.0184091743364*x33
-    del x33, x34
-    t95 = c5*t92
-    t96 = c5*t93
-    t97 = s5*t92
+    x7 = 0.0083427634273*t89
+    del t89
+    t90 = -0.0083427634273 - x5
+    t91 = -0.0083427634273 + x5
+    del x5
+    t92 = 0.033822 + t90
+    del t90
+    x6 = 0.5*t92
     del t92
-    t98 = s5*t93
-    del t93
-    t99 = 0.11247865087125 + 0.1392297895039*s5*s5 + c5*t95
-    t100 = s5*t95 - 0.1392297895039*c5*s5
-    del t95
-    t101 = 0.229963131 + t94
-    t102 = 0.10193551987125 + 0.1392297895039*c5*c5 + s5*t97
-    del t97
-    x35 = s4*t96
-    t103 = c4*t99 + x35
-    x36 = c4*t96
-    del t96
-    t104 = -x36 - s4*t101
-    x37 = c4*t100 + s4*t98
-    t105 = x37
-    t106 = -x36 + s4*t99
-    del t99
-    x38 = -x35
-    del x35
-    t107 = c4*t101 + x38
-    del t101
-    x39 = c4*t98
-    t108 = -x39 + s4*t100
-    x40 = 0.017784735*s4
-    t109 = -1.598759275 + x40
-    t110 = 0.01122459900025 + c4*t103 - s4*t104
-    t111 = -0.00697606230375*c4 + c4*t104 + s4*t103
-    del t103, t104
-    x41 = -0.00194120382525*s4
-    t112 = 0.07714261911625 + t105 + x41
-    del t105
-    x42 = -0.0139521246075*s4
-    t113 = 0.602781550675 + c4*t107 + s4*t106 + x42
-    del t106, t107
-    x43 = 0.00194120382525*c4
-    t114 = t108 + x43
-    del t108
-    t115 = 0.59565195167475 + t102 + x42
-    del x42
-    x44 = 0.017784735*c4
-    x45 = s3*x44
-    t116 = c3*t109 + x45
-    t117 = s3*t109 - c3*x44
-    del t109, x44
-    x46 = s3*t111
-    t118 = -x46 + c3*t110
-    x47 = c3*t111
-    del t111
-    t119 = -s3*t113 + x47
-    t120 = c3*t112 - s3*t114
-    t121 = s3*t110 + x47
-    del t110, x47
-    t122 = c3*t113 + x46
-    del t113, x46
-    t123 = c3*t114 + s3*t112
-    del t112, t114
-    t124 = 0.1700020824425 + c3*t118 - s3*t119
-    t125 = 0.425*t117 + c3*t119 + s3*t118
-    del t117, t118, t119
-    t126 = 0.408499208875 + t120
-    x48 = -0.85*t116
-    t127 = 1.9250216208525 + c3*t122 + s3*t121 + x48
-    del t121, t122
-    t128 = 1.77012693841 + t115 + x48
-    del x48
-    t129 = c2*t125 + s2*t124
-    del t124
-    t130 = c2*t127 + s2*t125
-    del t125, t127
-    x49 = c2*t123
-    del t123
-    t131 = s2*t126 + x49
-    del t126
-    t132 = 0.00666 + c2*t130 + s2*t129
-    del t129, t130
-    t133 = -0.425*t116 + t115
-    del t116
-    t134 = s2*t120 + x49
-    del t120, x49
-    t135 = x37 + x41
-    del x37, x41
-    t136 = -x39 + s4*t100 + x43
-    del t100, x39, x43
-    t137 = -0.00697606230375*s4 + t102
-    t138 = c3*x40 + x45
-    del x40, x45
-    t139 = c3*t135 - s3*t136
-    t140 = c3*t136 + s3*t135
-    del t135, t136
-    t141 = -0.425*t138 + t137
-    del t138
-    t142 = c2*t140 + s2*t139
-    del t139, t140
-    t143 = s4*t94 + x36
-    del x36
-    t144 = -x38 - c4*t94
-    del x38
-    t145 = c3*t143 - s3*t144
-    t146 = c3*t144 + s3*t143
-    del t143, t144
-    t147 = c2*t146 + s2*t145
-    del t145, t146
-    x50 = 0.0171364731454*s5
-    del s5
-    t148 = -c4*x50
-    del c4
-    t149 = -s4*x50
-    del s4, x50
-    t150 = c3*t148 - s3*t149
-    t151 = c3*t149 + s3*t148
-    del c3, s3, t148, t149
-    t152 = c2*t151 + s2*t150
-    del c2, s2, t150, t151
-    x51 = 0.0171364731454*c5
+    t93 = 0.253242 + t91
+    del t91
+    x9 = 0.5*t93
+    t94 = c5*c5 - s5*s5
+    t95 = 2.0*c5*s5
+    t96 = 0.0085682365727 + x6
+    t97 = -0.0085682365727 + x6
+    del x6
+    t98 = t94*t97
+    del t94
+    t99 = t95*t97
+    del t95, t97
+    t100 = c5*x7
     del c5
+    t101 = s5*x7
+    del s5, x7
+    t102 = t96 + t98
+    t103 = -t98 + t96
+    del t96, t98
+    t104 = 0.00460883622975 + t102
+    del t102
+    x8 = 0.5*t104
+    del t104
+    t105 = 0.22402883622975 + t103
+    del t103
+    t106 = c4*c4 - s4*s4
+    t107 = 2.0*c4*s4
+    t108 = x8 + x9
+    t109 = -x9 + x8
+    del x8, x9
+    t110 = t106*t109
+    t111 = t107*t109
+    del t109
+    t112 = -t100*t106
+    del t106
+    t113 = -t100*t107
+    del t107
+    x10 = c4*t99 + s4*t101
+    t114 = x10
+    x11 = c4*t101
+    t115 = -x11 + s4*t99
+    t116 = -t113 + t108 + t110
+    t117 = t111 + t112
+    del t111, t112
+    t118 = -t110 + t108 + t113
+    del t108, t110, t113
+    t119 = -1.598759275 + x4
+    t120 = -0.59155695167475 + t116
+    del t116
+    x16 = 0.5*t120
+    del t120
+    t121 = -0.00697606230375*c4 + t117
+    del t117
+    t122 = 0.07714261911625 + t114 + x12
+    del t114
+    t123 = -x13 + t118
+    del t118
+    x17 = 0.5*t123
+    del t123
+    t124 = t115 + x14
+    del t115
+    t125 = 0.59565195167475 - x13 + t105
+    del x13
+    x15 = s3*x3
+    t126 = c3*t119 + x15
+    x18 = 0.85*t126
+    t127 = s3*t119 - c3*x3
+    del t119, x3
+    t128 = c3*c3 - s3*s3
+    t129 = 2.0*c3*s3
+    t130 = x16 + x17
+    t131 = -x17 + x16
+    del x16, x17
+    t132 = t128*t131
+    t133 = t129*t131
+    del t131
+    t134 = t121*t128
+    del t128
+    t135 = t121*t129
+    del t121, t129
+    t136 = c3*t122 - s3*t124
+    t137 = c3*t124 + s3*t122
+    del t122, t124
+    t138 = -t135 + t130 + t132
+    t139 = t133 + t134
+    del t133, t134
+    t140 = -t132 + t130 + t135
+    del t130, t132, t135
+    t141 = -1.75501953841 + t138
+    del t138
+    x19 = 0.5*t141
+    del t141
+    t142 = 0.425*t127 + t139
+    del t127, t139
+    t143 = 0.408499208875 + t136
+    t144 = -x18 + t140
+    del t140
+    x20 = 0.5*t144
+    del t144
+    t145 = 1.77012693841 - x18 + t125
+    del x18
+    t146 = c2*c2 - s2*s2
+    t147 = 2.0*c2*s2
+    t148 = x19 + x20
+    t149 = -x20 + x19
+    del x19, x20
+    t150 = t146*t149
+    del t146, t149
+    t151 = t142*t147
+    del t142, t147
+    x21 = c2*t137
+    del t137
+    t152 = s2*t143 + x21
+    del t143
+    t153 = -t150 + t148 + t151
+    del t148, t150, t151
+    t154 = 2.7644263025275 + t153
+    del t153
+    t155 = -0.425*t126 + t125
+    del t126
+    t156 = s2*t136 + x21
+    del t136, x21
+    t157 = x10 + x12
+    del x10, x12
+    t158 = -x11 + s4*t99 + x14
+    del t99, x11, x14
+    t159 = -0.00697606230375*s4 + t105
+    t160 = c3*x4 + x15
+    del x15, x4
+    t161 = c3*t157 - s3*t158
+    t162 = c3*t158 + s3*t157
+    del t157, t158
+    t163 = -0.425*t160 + t159
+    del t160
+    t164 = c2*t162 + s2*t161
+    del t161, t162
+    t165 = c4*t100 + s4*t93
+    t166 = s4*t100 - c4*t93
+    del t100
+    t167 = c3*t165 - s3*t166
+    t168 = c3*t166 + s3*t165
+    del t165, t166
+    t169 = c2*t168 + s2*t167
+    del t167, t168
+    t170 = -c4*x22
+    del c4
+    t171 = -s4*x22
+    del s4, x22
+    t172 = c3*t170 - s3*t171
+    t173 = c3*t171 + s3*t170
+    del c3, s3, t170, t171
+    t174 = c2*t173 + s2*t172
+    del c2, s2, t172, t173
     M = np.empty(shape + (6, 6))
     h = np.empty(shape + (6,))
-    M[..., 0, 0] = t132
-    M[..., 0, 1] = t131
-    M[..., 0, 2] = t134
-    M[..., 0, 3] = t142
-    M[..., 0, 4] = t147
-    M[..., 0, 5] = t152
+    M[..., 0, 0] = t154
+    M[..., 0, 1] = t152
+    M[..., 0, 2] = t156
+    M[..., 0, 3] = t164
+    M[..., 0, 4] = t169
+    M[..., 0, 5] = t174
     M[..., 1, 0] = M[..., 0, 1]
-    M[..., 1, 1] = t128
-    M[..., 1, 2] = t133
-    M[..., 1, 3] = t141
-    M[..., 1, 4] = t98
-    M[..., 1, 5] = x51
+    M[..., 1, 1] = t145
+    M[..., 1, 2] = t155
+    M[..., 1, 3] = t163
+    M[..., 1, 4] = t101
+    M[..., 1, 5] = x23
     M[..., 2, 0] = M[..., 0, 2]
     M[..., 2, 1] = M[..., 1, 2]
-    M[..., 2, 2] = t115
-    M[..., 2, 3] = t137
-    M[..., 2, 4] = t98
-    M[..., 2, 5] = x51
+    M[..., 2, 2] = t125
+    M[..., 2, 3] = t159
+    M[..., 2, 4] = t101
+    M[..., 2, 5] = x23
     M[..., 3, 0] = M[..., 0, 3]
     M[..., 3, 1] = M[..., 1, 3]
     M[..., 3, 2] = M[..., 2, 3]
-    M[..., 3, 3] = t102
-    M[..., 3, 4] = t98
-    M[..., 3, 5] = x51
+    M[..., 3, 3] = t105
+    M[..., 3, 4] = t101
+    M[..., 3, 5] = x23
     M[..., 4, 0] = M[..., 0, 4]
     M[..., 4, 1] = M[..., 1, 4]
     M[..., 4, 2] = M[..., 2, 4]
     M[..., 4, 3] = M[..., 3, 4]
-    M[..., 4, 4] = t94
+    M[..., 4, 4] = t93
     M[..., 4, 5] = 0.0
     M[..., 5, 0] = M[..., 0, 5]
     M[..., 5, 1] = M[..., 1, 5]
@@ -1799,19 +1705,19 @@ def dynamics_terms(q, qd, params=None):
     M[..., 5, 3] = M[..., 3, 5]
     M[..., 5, 4] = M[..., 4, 5]
     M[..., 5, 5] = 0.0171364731454
-    h[..., 0] = t91
-    h[..., 1] = t90
-    h[..., 2] = t83
-    h[..., 3] = t75
-    h[..., 4] = t67
-    h[..., 5] = t60
+    h[..., 0] = t87
+    h[..., 1] = t86
+    h[..., 2] = t79
+    h[..., 3] = t74
+    h[..., 4] = t71
+    h[..., 5] = t68
     return M, h
 
 
 def velocity_terms(q, qd, params=None):
     """Centrifugal and Coriolis terms V(q, qd).
 
-    (6.59), (6.61); 230 mul, 160 add, 0 div, calls: cos 5, sin 5.
+    (6.59), (6.61); 143 mul, 92 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -1831,9 +1737,11 @@ def velocity_terms(q, qd, params=None):
     s2 = np.sin(q2)
     del q2
     c3 = np.cos(q3)
+    x2 = 0.425*c3
     s3 = np.sin(q3)
     del q3
     c4 = np.cos(q4)
+    x1 = 0.017784735*c4
     s4 = np.sin(q4)
     del q4
     c5 = np.cos(q5)
@@ -1845,230 +1753,160 @@ def velocity_terms(q, qd, params=None):
     t0 = qd1*s2
     t1 = qd1*c2
     del qd1
-    x0 = c3*t0
-    x1 = s3*t1
-    t2 = x0 + x1
-    t3 = c3*t1 - s3*t0
-    t4 = qd2 + qd3
-    t5 = c4*t2 + s4*t3
-    t6 = c4*t3 - s4*t2
-    t7 = qd4 + t4
-    t8 = c5*t5 + s5*t7
-    t9 = c5*t7 - s5*t5
-    t10 = qd5 - t6
-    t11 = c6*t8 - s6*t10
-    t12 = -c6*t10 - s6*t8
-    t13 = qd6 + t9
-    t14 = qd2*t1
-    x2 = qd2*t0
-    t15 = -x2
-    x3 = t1*t1
-    x4 = -0.13585*t0 - 0.28*qd2
-    t16 = -0.13585*x3 + 0.28*t15 + t0*x4
-    t17 = -0.21178327591*x2 + 0.22689067591*t15
-    x5 = t0*t1
-    t18 = 0.21178327591*x5
-    t19 = qd3*t3 + c3*t14 + s3*t15
-    t20 = c3*t15 - qd3*t2 - s3*t14
-    del qd3
-    x32 = -x2 + t15
-    del x2
-    t21 = 0.425*x32
-    del x32
-    x6 = t3*t3
-    x7 = -0.01615*t2 - 0.25*t4
-    t22 = -0.01615*x6 + 0.25*t20 + t2*x7 + t21
-    x8 = 0.045348313556*t2
-    t23 = 0.049443313556*t20 - t4*x8
-    t24 = t3*x8
-    del x8
-    t25 = qd4*t6 + c4*t19 + s4*t20
-    t26 = c4*t20 - qd4*t5 - s4*t19
-    del qd4
-    x9 = -0.10915*t2 - 0.39225*t4
-    t27 = -0.10915*x6 + 0.39225*t20 + t2*x9 + t21
-    del t21
-    x10 = t5*t5
-    x33 = t6*t6 + x10
-    t28 = 0.093*x33 + t27
-    del x33
-    x11 = 0.108247244469*t6
-    t29 = 0.111172755531*t25 - t7*x11
-    t30 = t5*x11
-    del x11
-    t31 = qd5*t9 + c5*t25
-    t32 = -qd5*t8 - s5*t25
-    del qd5
-    x12 = 0.108247244469*t10
-    t33 = 0.111172755531*t31 + t9*x12
-    t34 = 0.111172755531*t32 - t8*x12
-    del x12
-    t35 = qd6*t12 + c6*t31 + s6*t26
-    t36 = c6*t26 - qd6*t11 - s6*t31
-    del qd6
-    x13 = 0.0166855268546*t12
-    t37 = 0.0171364731454*t35 - t13*x13
-    t38 = 0.0171364731454*t32 + t11*x13
-    del x13
-    t39 = 0.28*x3 + 0.13585*t15 - qd2*x4
-    del t15, x4
-    x34 = -t14 + qd2*t1
-    t40 = -0.28*x5 + 0.13585*x34
-    del x34, x5
-    x35 = qd2*qd2 + x3
-    del qd2, x3
-    x14 = 0.425*x35
-    del x35
-    t41 = c3*x14 - 0.425*t0*x1
-    del t0, x1
-    t42 = -s3*x14 - 0.425*t1*x0
-    del t1, x0, x14
-    t43 = 0.25*x6 + 0.01615*t20 - t4*x7 + t41
-    del x7
-    x15 = -t42
-    del t42
-    x16 = t2*t3
-    del t2
-    x36 = -t19 + t3*t4
-    t44 = -x15 - 0.25*x16 + 0.01615*x36
-    del x36
-    x37 = -t19 + t3*t4
-    del t3
-    x17 = -x15 - 0.39225*x16 + 0.10915*x37
-    del x15, x16, x37
-    x18 = 0.39225*x6 + 0.10915*t20 - t4*x9 + t41
-    del t20, t4, t41, x6, x9
-    t45 = c4*x18 + s4*x17
-    t46 = c4*x17 - s4*x18
-    del x17, x18
-    x19 = 0.093*t7
-    t47 = -0.093*t26 - t5*x19 + t45
-    t48 = 0.093*t25 - t6*x19 + t46
-    del x19
-    x20 = 0.09465*t6
-    del t6
-    x21 = -t5*x20 + t45
-    del t45, t5
-    x22 = -0.09465*t25 - t7*x20 + t27
-    del t25, t27, x20
-    t49 = c5*x21 + s5*x22
-    t50 = c5*x22 - s5*x21
-    del x21, x22
-    x38 = t7*t7 + x10
-    del t7, x10
-    t51 = -t46 - 0.09465*x38
-    del t46, x38
-    x23 = 0.09465*t10
-    t52 = -0.09465*t32 - t8*x23 + t49
+    t2 = t0*t0
+    t3 = t0*t1
+    t4 = qd2*t0
+    t5 = t1*t1
+    t6 = qd2*t1
+    t7 = qd2*qd2
+    t8 = -t5 - t7
+    del t7
+    t9 = -t2 - t5
+    del t2, t5
+    t10 = c3*t0 + s3*t1
+    t11 = c3*t1 - s3*t0
+    del t0, t1
+    t12 = qd2 + qd3
+    del qd2
+    t13 = t10*t10
+    t14 = t10*t11
+    t15 = t10*t12
+    t16 = t11*t11
+    t17 = t11*t12
+    t18 = t12*t12
+    t19 = -t16 - t18
+    del t18
+    t20 = -t13 - t16
+    del t13, t16
+    t21 = c4*t10 + s4*t11
+    t22 = c4*t11 - s4*t10
+    t23 = qd4 + t12
+    del t12
+    t24 = t21*t21
+    t25 = t21*t22
+    t26 = t21*t23
+    t27 = t22*t23
+    t28 = t23*t23
+    t29 = -t24 - t28
+    del t24, t28
+    t30 = c5*t21 + s5*t23
+    t31 = c5*t23 - s5*t21
+    del t23
+    t32 = qd5 - t22
+    t33 = t30*t31
+    t34 = t30*t32
+    t35 = t31*t32
+    t36 = c6*t30 - s6*t32
+    t37 = -c6*t32 - s6*t30
     del t32
-    t53 = 0.09465*t31 - t9*x23 + t50
-    del x23
-    x24 = t8*t8
-    x39 = t9*t9 + x24
-    t54 = 0.09465*x39 + t51
-    del x39
-    x25 = 0.0823*t9
-    del t9
-    x26 = 0.0823*t26 + t8*x25 + t49
-    del t49, t8
-    x27 = 0.0823*t31 + t10*x25 + t51
-    del t31, t51, x25
-    t55 = c6*x26 - s6*x27
-    t56 = -c6*x27 - s6*x26
-    del x26, x27
-    x40 = t10*t10 + x24
-    del t10, x24
-    t57 = -0.0823*x40 + t50
-    del t50, x40
-    x28 = 0.0823*t13
-    del t13
-    t58 = -0.0823*t36 - t11*x28 + t55
-    del t55
-    t59 = 0.0823*t35 - t12*x28 + t56
-    del t35, t56, x28
-    x41 = t11*t11 + t12*t12
-    del t11, t12
-    t60 = 0.0823*x41 + t57
-    del t57, x41
-    t61 = 0.01546417*t59 + t37
-    del t37
-    t62 = -0.01546417*t58 + 0.033822*t36
+    t38 = qd6 + t31
+    t39 = t36*t37
+    t40 = t36*t38
     del t36
-    x29 = 0.1879*t59
+    x0 = 0.033822*t40
+    del t40
+    t41 = t37*t38
+    del t38
+    x3 = -t8 + t9
+    del t9
+    t42 = -3.52514647682*t4 + 0.408499208875*x3
+    del x3
+    t43 = qd3*t11 + c3*t6 - s3*t4
+    del t11
+    t44 = -qd3*t10 - c3*t4 - s3*t6
+    del qd3, t10
+    t45 = t15 + t44
+    t46 = -t43 + t17
+    t47 = -t44 + t15
+    t48 = qd4*t22 + c4*t43 + s4*t44
+    del t22
+    t49 = c4*t44 - qd4*t21 - s4*t43
+    del qd4, t21, t44
+    t50 = -0.39225*t47 - 0.85*t4 + 0.10915*t20
+    t51 = t27 + t48
+    t52 = qd5*t31 + c5*t48
+    del t31
+    t53 = -qd5*t30 - s5*t48
+    del qd5, t30
+    t54 = qd6*t37 + c6*t52 + s6*t49
+    del qd6, t37
+    t55 = 0.0151074*t6 + 0.408499208875*t3
+    del t6
+    t56 = -0.59155695167475*t43 + 0.07714261911625*t14 + 0.59565195167475*t17
+    del t17, t43
+    x4 = -t19 + t20
+    del t20
+    t57 = -1.1872089033495*t15 - 1.35894538375*t4 + 0.07714261911625*x4
+    del t15, t4, x4
+    t58 = -0.017784735*t50 + 0.00460883622975*t48 + 0.22402883622975*t27
+    del t27, t48, t50
+    t59 = 0.033822*t52 + 0.253242*t35
+    del t35, t52
+    t60 = -0.253242*t49 - 0.033822*t33
+    del t33, t49
+    t61 = -0.0166855268546*t54 + 0.0171364731454*t41
+    del t41, t54
+    t62 = 0.0166855268546*t39 + 0.0171364731454*t53
+    del t39, t53
+    t63 = c6*t61 + s6*x0 + t59
     del t59
-    x30 = 0.1879*t58
-    del t58
-    t63 = c6*x30 - s6*x29
-    t64 = -c6*x29 - s6*x30
-    del x29, x30
-    t65 = 0.0823*t64 + 0.11537835*t53 + c6*t61 - s6*t62 + t33
-    del t33
-    t66 = -0.11537835*t52 + t34 + t38
+    t64 = -0.21942*t34 + t62
     del t34
-    x31 = 0.21942*t26
+    t65 = c6*x0 - s6*t61 + t60
+    del c6, s6, t60, t61, x0
+    t66 = c5*t63 - s5*t64 + t58
+    del t58
+    t67 = -t65 - 0.21942*t26
     del t26
-    t67 = -x31 - 0.0823*t63 - c6*t62 - s6*t61
-    del c6, s6, t61, t62
-    t68 = 1.219*t52 + t63
-    del t52, t63
-    t69 = 1.219*t53 + 0.1879*t60
-    del t53, t60
-    t70 = 1.219*t54 + t64
-    del t54, t64
-    t71 = c5*t68 - s5*t69
-    t72 = c5*t69 + s5*t68
-    del t68, t69
-    t73 = -0.09465*t72 + 0.113367*t48 + c5*t65 - s5*t66 + t29
-    del t29
-    t74 = -t67 - 0.113367*t47 + x31
-    del x31
-    t75 = 0.09465*t71 + c5*t66 + s5*t65 + t30
-    del c5, s5, t30, t65, t66
-    t76 = 1.219*t47 + t71
-    del t47, t71
-    t77 = -t70 + 1.219*t48
-    del t48, t70
-    t78 = 1.219*t28 + t72
-    del t28, t72
-    t79 = c4*t76 - s4*t77
-    t80 = c4*t77 + s4*t76
-    del t76, t77
-    t81 = -0.03674125*t44 - 0.10915*t80 + 0.004095*t19 + c4*t73 - s4*t74
-    del t19
-    t82 = 0.56875*t22 + 0.39225*t78 + 0.10915*t79 + 0.03674125*t43 + c4*t74 + s4*t73 + t23
-    del c4, s4, t23, t73, t74
-    t83 = -0.39225*t80 - 0.56875*t44 + t24 + t75
-    del t24
-    t84 = 2.275*t43 + t79
-    del t43, t79
-    t85 = 2.275*t44 + t80
-    del t44, t80
-    t86 = 2.275*t22 + t78
-    del t22, t78
-    t87 = c3*t85 + s3*t84
-    del t84, t85
-    t88 = -1.14018905*t40 + 0.0151074*t14 + c3*t81 - s3*t82
-    del t14
-    t89 = 0.425*t86 + 2.35004*t16 + 1.14018905*t39 + c3*t82 + s3*t81 + t17
-    del c3, s3, t16, t17, t39, t81, t82, t86
-    t90 = -2.35004*t40 - 0.425*t87 + t18 + t83
-    del t18, t40, t87
-    t91 = c2*t89 + s2*t88
-    del c2, s2, t88, t89
+    t68 = -t25*x1 + 0.017784735*s4*t29
+    t69 = -t29*x1 - 0.017784735*s4*t25
+    del t29, x1
+    t70 = -0.10915*t69 + c4*t66 - s4*t67 + t56
+    del t56
+    t71 = -0.00697606230375*t51 + 0.10915*t68 + c4*t67 + s4*t66 + t57
+    del t57, t66, t67
+    t72 = -1.598759275*t19 + t68
+    del t68
+    t73 = -1.598759275*t14 + t69
+    t74 = -1.598759275*t47 - 0.017784735*t51
+    del t47, t51
+    t75 = c3*t73 + s3*t72
+    del t72, t73
+    t76 = c3*t70 - s3*t71 + t55
+    del t55
+    t77 = 0.425*t74 + c3*t71 + s3*t70 + t42
+    del c3, t42, t70, t71, t74
+    t78 = c2*t77 + s2*t76
+    del c2, s2, t76, t77
+    t79 = -t8*x2 - 0.425*s3*t3
+    t80 = -t3*x2 + 0.425*s3*t8
+    del s3, t8, x2
+    t81 = (-0.39225*t14 + 0.10915*t46 + t80)*s4 + (-0.39225*t19 + 0.10915*t45 + t79)*c4
+    del c4, s4, t19, t45, t79
+    t82 = -0.07714261911625*t46 - 1.598759275*t80 + 0.59155695167475*t14
+    del t14, t46, t80
+    t83 = -0.00460883622975*t25 + 0.017784735*t81
+    del t25, t81
+    t84 = c5*t64 + s5*t63 + t83
+    del c5, s5, t63, t64, t83
+    t85 = -0.39225*t69 + t82 + t84
+    del t69, t82
+    t86 = -0.425*t75 + 1.75501953841*t3 + t85
+    del t3, t75
     V = np.empty(shape + (6,))
-    V[..., 0] = t91
-    V[..., 1] = t90
-    V[..., 2] = t83
-    V[..., 3] = t75
-    V[..., 4] = t67
-    V[..., 5] = t38
+    V[..., 0] = t78
+    V[..., 1] = t86
+    V[..., 2] = t85
+    V[..., 3] = t84
+    V[..., 4] = t65
+    V[..., 5] = t62
     return V
 
 
 def gravity_terms(q, params=None):
     """Gravity terms G(q).
 
-    (6.59), (6.62); 20 mul, 9 add, 0 div, calls: cos 3, sin 3.
+    (6.59), (6.62); 19 mul, 9 add, 0 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -2076,30 +1914,30 @@ def gravity_terms(q, params=None):
     q3 = q[..., 2]
     q4 = q[..., 3]
     c2 = np.cos(q2)
+    x2 = 9.81*c2
+    del c2
     s2 = np.sin(q2)
     del q2
+    x1 = 9.81*s2
+    del s2
     c3 = np.cos(q3)
     s3 = np.sin(q3)
     del q3
     c4 = np.cos(q4)
+    x0 = 0.017784735*c4
     s4 = np.sin(q4)
     del q4
     t0 = -1.598759275 + 0.017784735*s4
-    x0 = 0.017784735*c4
     t1 = c3*t0 + s3*x0
     t2 = s3*t0 - c3*x0
     del x0
     t3 = -4.4329225 + t1
     del t1
-    x1 = 9.81*s2
-    x2 = 9.81*c2
-    del c2
     t4 = t3*x2 - t2*x1
     del t2, t3
     t5 = -c3*x1 - s3*x2
-    del x1
-    t6 = -c3*x2 + 9.81*s2*s3
-    del c3, s2, s3, x2
+    t6 = s3*x1 - c3*x2
+    del c3, s3, x1, x2
     x3 = c4*t5
     del c4, t5
     t7 = -0.017784735*x3 - t0*t6
@@ -2136,7 +1974,7 @@ def friction_terms(qd, params=None):
 def coriolis_coefficients(q, params=None):
     """Coriolis coefficients B(q), n x n(n-1)/2, columns (1,2), (1,3), ..., (5,6).
 
-    (6.63)-(6.64); 1289 mul, 1180 add, 0 div, calls: cos 5, sin 5.
+    (6.63)-(6.64); 427 mul, 441 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -2149,1919 +1987,911 @@ def coriolis_coefficients(q, params=None):
     s2 = np.sin(q2)
     del q2
     c3 = np.cos(q3)
+    x5 = 0.425*c3
     s3 = np.sin(q3)
     del q3
+    x3 = 0.425*s3
+    x50 = 0.679472691875*s3
     c4 = np.cos(q4)
+    x1 = 0.017784735*c4
+    x46 = -0.00194120382525*c4
+    x49 = 0.00697606230375*c4
+    x88 = 0.027904249215*c4
     s4 = np.sin(q4)
     del q4
+    x0 = 0.017784735*s4
+    x47 = 0.00194120382525*s4
+    x90 = 0.07113894*s4
     c5 = np.cos(q5)
+    x83 = 2.0*c5
     s5 = np.sin(q5)
     del q5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    x0 = c6*s6
-    t0 = 0.0166855268546*x0
-    x1 = c2*c2
-    x2 = 0.28*x1
-    t1 = x2
-    x3 = 0.28*s2
-    t2 = -c2*x3
-    x4 = 0.13585*x1
-    t3 = -x4 - 0.13585*s2*s2
-    t4 = 0.21178327591*c2*s2
-    x5 = c2*s3
-    x6 = c3*s2
-    t5 = x5 + x6
-    t6 = c2*c3 - s2*s3
-    x7 = 0.425*c3
-    x8 = 0.425*s2*x5
-    del x5
-    t7 = -x8 + x1*x7
-    x9 = 0.425*x1
-    del x1
-    x10 = 0.425*c2*x6
-    del x6
-    t8 = -x10 - s3*x9
-    x11 = t6*t6
-    x12 = 0.25*x11
-    x13 = t7 + x12
-    t9 = x13
-    x14 = -t8
-    del t8
-    x15 = 0.25*t5
-    x16 = t6*x15
-    t10 = -x14 - x16
-    x17 = t5*t5
-    x18 = 0.01615*x11
-    t11 = -x18 - 0.01615*x17
-    t12 = 0.045348313556*t5*t6
-    t13 = c4*t5 + s4*t6
-    t14 = c4*t6 - s4*t5
-    x19 = 0.39225*x11
-    x20 = t7 + x19
-    del t7
-    x21 = 0.39225*t5
-    x22 = t6*x21
-    x23 = -x14 - x22
-    del x14
-    x24 = s4*x23
-    t15 = c4*x20 + x24
-    x25 = c4*x23
-    del x23
-    t16 = -s4*x20 + x25
-    x26 = 0.10915*x11
-    del x11
-    t17 = -x26 - 0.10915*x17
-    del x17
-    x27 = t13*t13
-    x28 = t14*t14
-    x276 = x27 + x28
-    x29 = 0.093*x276
-    del x276
-    t18 = t17 + x29
-    x30 = t13*t14
-    t19 = 0.108247244469*x30
-    x31 = c5*t13
-    t20 = x31
-    x32 = -s5*t13
-    t21 = x32
-    x33 = 0.09465*x30
-    del x30
-    x34 = -x33 + t15
-    x35 = c5*x34
-    t22 = s5*t17 + x35
-    x36 = -s5*x34
-    del x34
-    t23 = c5*t17 + x36
-    x37 = 0.09465*x27
-    del x27
-    x38 = t16 + x37
-    t24 = -x38
-    x39 = 0.09465*t20
-    t25 = t14*x39 + t22
-    x40 = 0.09465*t21
-    t26 = t14*x40 + t23
-    x41 = t20*t20
-    x277 = t21*t21 + x41
-    t27 = 0.09465*x277 + t24
-    del x277
-    x42 = 0.108247244469*t14
-    t28 = -t21*x42
-    t29 = t20*x42
-    x43 = c6*t20
-    x44 = s6*t14
-    t30 = x43 + x44
-    x45 = c6*t14
-    x46 = s6*t20
-    t31 = -x46 + x45
-    x47 = 0.0823*t21
-    x48 = t20*x47 + t22
-    x49 = c6*x48
-    x50 = -t14*x47 + t24
-    t32 = -s6*x50 + x49
-    x51 = s6*x48
-    del x48
-    t33 = -x51 - c6*x50
-    del x50
-    x52 = 0.0823*x28
-    del x28
-    x53 = -t23 + 0.0823*x41
-    del x41
-    t34 = -x52 - x53
-    t35 = -t30*x47 + t32
-    t36 = -t31*x47 + t33
-    x278 = t30*t30 + t31*t31
-    t37 = 0.0823*x278 + t34
-    del t34, x278
-    x54 = 0.0166855268546*t31
-    t38 = -t21*x54
-    t39 = t30*x54
-    t40 = 0.01546417*t36 + t38
-    del t38
-    x55 = 0.1879*t36
-    del t36
-    x56 = 0.1879*t35
-    t41 = c6*x56 - s6*x55
-    t42 = -c6*x55 - s6*x56
-    del x55, x56
-    x57 = 0.11537835*t26 + t28
-    del t28
-    t43 = 0.0823*t42 + c6*t40 + 0.01546417*s6*t35 + x57
-    t44 = -0.11537835*t25 + t29 + t39
-    del t29
-    t45 = -0.0823*t41 - s6*t40 + 0.01546417*c6*t35
-    del t35, t40
-    x58 = 1.219*t25
-    del t25
-    t46 = t41 + x58
-    del t41
-    t47 = 1.219*t26 + 0.1879*t37
-    del t26, t37
-    x59 = 1.219*t27
-    del t27
-    t48 = t42 + x59
-    del t42
-    x60 = -s5*t47
-    t49 = c5*t46 + x60
-    x61 = c5*t47
-    del t47
-    t50 = s5*t46 + x61
-    del t46
-    x62 = 0.113367*t16
-    x63 = -s5*t44 + x62
-    t51 = -0.09465*t50 + c5*t43 + x63
-    x64 = 0.113367*t15
-    t52 = -t45 - x64
-    x65 = c5*t44 + t19
-    del t44
-    t53 = 0.09465*t49 + s5*t43 + x65
-    del t43
-    x66 = 1.219*t15
-    del t15
-    t54 = t49 + x66
-    del t49
-    x67 = 1.219*t16
-    del t16
-    t55 = -t48 + x67
-    del t48
-    x68 = 1.219*t18
-    del t18
-    t56 = t50 + x68
-    del t50
-    t57 = c4*t54 - s4*t55
-    t58 = c4*t55 + s4*t54
-    del t54, t55
-    x69 = 0.03674125*t10
-    t59 = -x69 - 0.10915*t58 + c4*t51 - s4*t52
-    x70 = 0.56875*t11 + 0.03674125*t9
-    t60 = 0.39225*t56 + 0.10915*t57 + c4*t52 + s4*t51 + x70
-    del t51, t52
-    x71 = -t53
-    x72 = -t12 + 0.56875*t10
-    t61 = -x71 - x72 - 0.39225*t58
-    x73 = 2.275*t9
-    del t9
-    t62 = t57 + x73
-    del t57
-    x74 = 2.275*t10
-    del t10
-    t63 = t58 + x74
-    del t58
-    x75 = 2.275*t11
-    del t11
-    t64 = t56 + x75
-    del t56
-    t65 = c3*t63 + s3*t62
-    del t62, t63
-    x76 = 1.14018905*t2
-    t66 = -x76 + c3*t59 - s3*t60
-    x77 = 2.35004*t3 + 1.14018905*t1
-    del t1, t3
-    t67 = 0.425*t64 + c3*t60 + s3*t59 + x77
-    del t59, t60, t64
-    x78 = -t61
-    x79 = -t4 + 2.35004*t2
-    del t2, t4
-    t68 = -x78 - x79 - 0.425*t65
-    del t65
-    t69 = c2*t67 + s2*t66
-    del t66, t67
-    t70 = 0.25 + x7
-    x80 = 0.39225 + x7
-    x81 = 0.425*s3
-    x82 = -s4*x81
-    t71 = c4*x80 + x82
-    x83 = c4*x81
-    del x81
-    t72 = -x83 - s4*x80
-    del x80
-    t73 = c5*t71
-    t74 = -s5*t71
-    t75 = -0.09465 - t72
-    x84 = c5*c5
-    x85 = s5*s5
-    x279 = x84 + x85
-    x86 = 0.09465*x279
-    del x279
-    t76 = t75 + x86
-    x87 = c6*s5
-    t77 = x87
-    x88 = s5*s6
-    t78 = -x88
-    x89 = c5*s5
-    x90 = 0.0823*x89
-    x91 = t73 + x90
-    x92 = c6*x91
-    t79 = -s6*t75 + x92
-    x93 = s6*x91
-    del x91
-    t80 = -x93 - c6*t75
-    x94 = -t74
-    x95 = 0.0823*x85
-    x96 = x94 + x95
-    t81 = -x96
-    x97 = 0.0823*t77
-    x98 = c5*x97
-    t82 = -x98 + t79
-    x99 = 0.0823*t78
-    x100 = c5*x99
-    t83 = -x100 + t80
-    x280 = t77*t77 + t78*t78
-    x101 = 0.0823*x280
-    del x280
-    t84 = t81 + x101
-    del t81
-    x102 = 0.0166855268546*t78
-    t85 = -c5*x102
-    t86 = t77*x102
-    t87 = 0.01546417*t83 + t85
-    x103 = 0.1879*t83
-    del t83
-    x104 = 0.1879*t82
-    t88 = c6*x104 - s6*x103
-    t89 = -c6*x103 - s6*x104
-    del x103, x104
-    x105 = 0.11537835*t74
-    t90 = 0.0823*t89 + c6*t87 + 0.01546417*s6*t82 + x105
-    x106 = -t86
-    x107 = 0.11537835*t73
-    t91 = -x106 - x107
-    t92 = -0.0823*t88 - s6*t87 + 0.01546417*c6*t82
-    del t82, t87
-    x108 = 1.219*t73
-    t93 = t88 + x108
-    del t88
-    x109 = 1.219*t74
-    del t74
-    t94 = 0.1879*t84 + x109
-    del t84
-    x110 = 1.219*t76
-    del t76
-    t95 = t89 + x110
-    del t89
-    x111 = -s5*t94
-    t96 = c5*t93 + x111
-    x112 = c5*t94
-    del t94
-    t97 = s5*t93 + x112
-    del t93
-    x113 = 0.113367*t72
-    x114 = -s5*t91 + x113
-    t98 = -0.09465*t97 + c5*t90 + x114
-    x115 = 0.113367*t71
-    t99 = -t92 - x115
-    x116 = c5*t91
-    del t91
-    t100 = 0.09465*t96 + s5*t90 + x116
-    del t90
-    x117 = 1.219*t71
-    del t71
-    t101 = t96 + x117
-    del t96
-    t102 = -t95 + 1.219*t72
-    del t95
-    t103 = c4*t101 - s4*t102
-    t104 = c4*t102 + s4*t101
-    del t101, t102
-    x118 = 0.01561503125*s3
-    t105 = -0.10915*t104 + c4*t98 - s4*t99 + x118
-    x119 = 0.03674125*t70
-    t106 = 0.39225*t97 + 0.10915*t103 + c4*t99 + s4*t98 + x119
-    del t98, t99
-    x120 = 0.24171875*s3
-    t107 = -0.39225*t104 + t100 + x120
-    x121 = 2.275*t70
-    del t70
-    t108 = t103 + x121
-    del t103
-    x122 = 0.966875*s3
-    t109 = -x122 + t104
-    del t104
-    t110 = c3*t109 + s3*t108
-    del t108, t109
-    t111 = c3*t105 - s3*t106
-    t112 = 0.319252934 + 0.425*t97 + c3*t106 + s3*t105
-    del t105, t106, t97
-    t113 = -0.425*t110 + t107
-    del t110
-    t114 = c2*t112 + s2*t111
-    del t111, t112
-    x123 = 0.39225*c4
-    t115 = c5*x123
-    t116 = -s5*x123
-    del x123
-    x124 = 0.39225*s4
-    t117 = -0.09465 + x124
-    t118 = t117 + x86
-    x125 = t115 + x90
-    del x90
-    x126 = c6*x125
-    t119 = -s6*t117 + x126
-    x127 = s6*x125
-    del x125
-    t120 = -x127 - c6*t117
-    x128 = -t116
-    x129 = x128 + x95
-    t121 = -x129
-    t122 = -x98 + t119
-    t123 = -x100 + t120
-    t124 = t121 + x101
-    del t121
-    t125 = 0.01546417*t123 + t85
-    x130 = 0.1879*t123
-    del t123
-    x131 = 0.1879*t122
-    t126 = c6*x131 - s6*x130
-    t127 = -c6*x130 - s6*x131
-    del x130, x131
-    x132 = 0.11537835*t116
-    t128 = 0.0823*t127 + c6*t125 + 0.01546417*s6*t122 + x132
-    x133 = 0.11537835*t115
-    t129 = -x106 - x133
-    del x106
-    t130 = -0.0823*t126 - s6*t125 + 0.01546417*c6*t122
-    del t122, t125
-    x134 = 1.219*t115
-    t131 = t126 + x134
-    del t126
-    x135 = 1.219*t116
-    del t116
-    t132 = 0.1879*t124 + x135
-    del t124
-    x136 = 1.219*t118
-    del t118
-    t133 = t127 + x136
-    del t127
-    x137 = -s5*t132
-    t134 = c5*t131 + x137
-    x138 = c5*t132
-    del t132
-    t135 = s5*t131 + x138
-    del t131
-    x139 = 0.04446820575*s4
-    x140 = s5*t129 + x139
-    t136 = -x140 - 0.09465*t135 + c5*t128
-    x141 = 0.04446820575*c4
-    t137 = -t130 - x141
-    x142 = c5*t129
-    del t129
-    t138 = 0.09465*t134 + s5*t128 + x142
-    del t128
-    x143 = 0.47815275*c4
-    t139 = t134 + x143
-    del t134
-    x144 = 0.47815275*s4
-    t140 = -t133 - x144
-    del t133
-    t141 = c4*t139 - s4*t140
-    t142 = c4*t140 + s4*t139
-    del t139, t140
-    t143 = -0.10915*t142 + c4*t136 - s4*t137
-    t144 = 0.0091853125 + 0.39225*t135 + 0.10915*t141 + c4*t137 + s4*t136
-    del t136, t137
-    t145 = -0.39225*t142 + t138
-    t146 = 0.56875 + t141
-    del t141
-    t147 = c3*t142 + s3*t146
-    del t142, t146
-    t148 = c3*t143 - s3*t144
-    t149 = 0.425*t135 + c3*t144 + s3*t143
-    del t135, t143, t144
-    t150 = -0.425*t147 + t145
-    del t147
-    t151 = c2*t149 + s2*t148
-    del t148, t149
-    t152 = -0.09465 + x86
-    del x86
-    x145 = 0.0823*c5
-    x146 = x145*x87
-    t153 = 0.09465*s6 + x146
-    x147 = x145*x88
-    t154 = -x147 + 0.09465*c6
-    t155 = -x95
-    t156 = -x98 + t153
-    del x98
-    t157 = -x100 + t154
-    del x100
-    t158 = t155 + x101
-    del t155, x101
-    t159 = 0.01546417*t157 + t85
-    del t85
-    x148 = 0.1879*t157
-    del t157
-    x149 = 0.1879*t156
-    t160 = c6*x149 - s6*x148
-    t161 = -c6*x148 - s6*x149
-    del x148, x149
-    t162 = 0.0823*t161 + c6*t159 + 0.01546417*s6*t156
-    t163 = -0.0823*t160 - s6*t159 + 0.01546417*c6*t156
-    del t156, t159
-    x150 = 1.219*t152
-    del t152
-    t164 = t161 + x150
-    del t161
-    x151 = 0.1879*t158
-    del t158
-    x152 = -s5*x151
-    t165 = c5*t160 + x152
-    x153 = c5*x151
-    del x151
-    t166 = s5*t160 + x153
-    del t160
-    x154 = s5*t86
-    t167 = -x154 - 0.09465*t166 + c5*t162
-    x155 = c5*t86
-    t168 = 0.09465*t165 + s5*t162 + x155
-    del t162
-    t169 = c4*t165 + s4*t164
-    t170 = s4*t165 - c4*t164
-    del t164, t165
-    t171 = -0.10915*t170 + c4*t167 + s4*t163
-    t172 = 0.39225*t166 + 0.10915*t169 + s4*t167 - c4*t163
-    del t167
-    t173 = -0.39225*t170 + t168
-    t174 = c3*t170 + s3*t169
-    del t169, t170
-    t175 = c3*t171 - s3*t172
-    t176 = 0.425*t166 + c3*t172 + s3*t171
-    del t166, t171, t172
-    t177 = -0.425*t174 + t173
-    del t174
-    t178 = c2*t176 + s2*t175
-    del t175, t176
-    x156 = c6*c6
-    x157 = s6*s6
-    x281 = x156 + x157
-    t179 = -0.0823 + 0.0823*x281
-    del x281
-    x158 = 0.1879*t179
-    del t179
-    t180 = -s5*x158
-    t181 = c5*x158
-    del x158
-    x159 = 0.09465*t181 + s5*t0
-    t182 = -x159
-    x160 = 0.09465*t180 + c5*t0
-    t183 = x160
-    t184 = c4*t180
-    t185 = s4*t180
-    del t180
-    x161 = -0.10915*t185
-    t186 = c4*t182 + x161
-    x162 = 0.39225*t181 + 0.10915*t184
-    t187 = s4*t182 + x162
-    del t182
-    x163 = 0.39225*t185
-    t188 = -x163 + t183
-    t189 = c3*t185 + s3*t184
-    del t184, t185
-    t190 = c3*t186 - s3*t187
-    x164 = 0.425*t181
-    del t181
-    t191 = c3*t187 + s3*t186 + x164
-    del t186, t187
-    x165 = 0.425*t189
-    del t189
-    t192 = -x165 + t188
-    t193 = c2*t191 + s2*t190
-    del t190, t191
-    t194 = 0.28 + x2
+    t0 = -1.598759275 + x0
+    x2 = c3*x1
+    t1 = -x2 + s3*t0
+    del t0
+    x55 = 0.425*t1
+    del t1
+    t2 = -s3*x0 + x2
     del x2
-    t195 = -x3 - x4 + (-0.28 - 0.13585*s2)*s2
-    del x3, x4
-    x166 = 0.425 + x9
-    del x9
-    t196 = -x8 + c3*x166
-    del x8
-    t197 = -x10 - s3*x166
-    del x10, x166
-    t198 = 0.25 + t196 + x12
-    del x12
-    t199 = -x16 + t197
-    del x16
-    x167 = 0.85*s2
-    x168 = -(-0.25 - 0.01615*t5)*t5 + x15 + x18
-    del x15, x18
-    t200 = -x167 - x168
-    x169 = -x22 + t197
-    del t197, x22
-    x170 = 0.39225 + t196 + x19
-    del t196, x19
-    t201 = c4*x170 + s4*x169
-    t202 = c4*x169 - s4*x170
-    del x169, x170
-    x171 = -(-0.39225 - 0.10915*t5)*t5 + x21 + x26
-    del x21, x26
-    t203 = -x167 - x171
-    del x167
-    t204 = t203 + x29
-    t205 = s5 + x31
-    del x31
-    t206 = c5 + x32
-    del x32
-    t207 = c5*t14
-    t208 = -s5*t14
-    x172 = 0.1893*t14
-    x173 = -x172 + t203
-    del t203
-    x174 = -x33 + t201
-    t209 = c5*x174 + s5*x173
-    t210 = c5*x173 - s5*x174
-    del x173, x174
-    x175 = 0.09465 + x37
-    del x37
-    t211 = -t202 - x175
-    x176 = 0.09465*t14
-    x177 = -0.09465*t208 + t205*x176
-    t212 = t209 + x177
-    x178 = 0.09465*t207 + t206*x176
-    del x176
-    t213 = t210 + x178
-    x179 = t205*t205
-    x282 = t206*t206 + x179
-    x180 = 0.09465*x282
-    del x282
-    t214 = t211 + x180
-    t215 = 0.111172755531*t207 - t206*x42
-    t216 = 0.111172755531*t208 + t205*x42
-    del x42
-    t217 = c6*t205 + x44
-    del x44
-    t218 = -s6*t205 + x45
-    del x45
-    t219 = c6*t207 - s6*t13
-    t220 = -c6*t13 - s6*t207
-    x181 = 0.0823*t206
-    x182 = -0.0823*t13 + t205*x181
-    del t205
-    x183 = t209 + x182
-    del t209
-    x184 = 0.0823*t207 - t14*x181
-    del t207
-    x185 = t211 + x184
-    del t211
-    t221 = c6*x183 - s6*x185
-    t222 = -c6*x185 - s6*x183
-    del x183, x185
-    x186 = 0.0823*x179 + x52
-    del x179, x52
-    t223 = -x186 + t210
-    del t210
-    x187 = 0.0823*t220 + t217*x181
-    t224 = -x187 + t221
-    del t221
-    x188 = 0.0823*t219 - t218*x181
-    del x181
-    t225 = t222 + x188
-    del t222
-    x283 = t217*t217 + t218*t218
-    x189 = 0.0823*x283
-    del x283
-    t226 = t223 + x189
-    del t223
-    x190 = 0.0166855268546*t218
-    del t218
-    t227 = 0.0171364731454*t219 - t206*x190
-    del t206, t219
-    t228 = 0.0171364731454*t208 + t217*x190
-    del t208, t217, x190
-    t229 = 0.01546417*t225 + t227
-    x191 = 0.033822*t220
-    del t220
-    t230 = -0.01546417*t224 + x191
-    x192 = 0.1879*t225
-    del t225
-    x193 = 0.1879*t224
-    del t224
-    t231 = c6*x193 - s6*x192
-    t232 = -c6*x192 - s6*x193
-    del x192, x193
-    t233 = 0.0823*t232 + 0.11537835*t213 + c6*t229 - s6*t230 + t215
-    x194 = t216 + t228
-    del t216
-    t234 = -0.11537835*t212 + x194
-    x195 = 0.21942*t13
-    del t13
-    x196 = -x195
-    t235 = -x196 - 0.0823*t231 - c6*t230 - s6*t229
-    del t229, t230
-    t236 = 1.219*t212 + t231
-    del t212, t231
-    t237 = 1.219*t213 + 0.1879*t226
-    del t213, t226
-    t238 = 1.219*t214 + t232
-    del t214, t232
-    t239 = c5*t236 - s5*t237
-    t240 = c5*t237 + s5*t236
-    del t236, t237
-    x197 = 0.002925511062*t14
-    t241 = -0.09465*t240 + 0.113367*t202 + c5*t233 - s5*t234 + x197
-    t242 = -t235 - x195 - 0.113367*t201
-    t243 = 0.09465*t239 + c5*t234 + s5*t233 + t19
-    del t233, t234
-    t244 = 1.219*t201 + t239
-    del t201, t239
-    t245 = -t238 + 1.219*t202
-    del t202, t238
-    t246 = 1.219*t204 + t240
-    del t204, t240
-    t247 = c4*t244 - s4*t245
-    t248 = c4*t245 + s4*t244
-    del t244, t245
-    x198 = -0.004095*t6
-    del t6
-    t249 = -x198 - 0.03674125*t199 - 0.10915*t248 + c4*t241 - s4*t242
-    x199 = -0.094791627112*t5
-    del t5
-    t250 = 0.56875*t200 + 0.39225*t246 + 0.10915*t247 + 0.03674125*t198 + c4*t242 + s4*t241 + x199
-    del t241, t242
-    t251 = -0.39225*t248 - 0.56875*t199 + t12 + t243
-    del t12
-    t252 = 2.275*t198 + t247
-    del t198, t247
-    t253 = 2.275*t199 + t248
-    del t199, t248
-    t254 = 2.275*t200 + t246
-    del t200, t246
-    t255 = c3*t253 + s3*t252
-    del t252, t253
-    t256 = -x76 + 0.0151074*c2 + c3*t249 - s3*t250
-    t257 = -0.43867395182*s2 + 0.425*t254 + 2.35004*t195 + 1.14018905*t194 + c3*t250 + s3*t249
-    del t194, t195, t249, t250, t254
-    x200 = -t251
-    del t251
-    t258 = -x200 - x79 - 0.425*t255
-    del t255
-    t259 = c2*t257 + s2*t256
-    del t256, t257
-    t260 = -t114 - t69 + t259
-    del t259
-    t261 = -t113 - t68 + t258
-    del t258
-    t262 = -t107 - t61 - x200
-    del x200
-    t263 = -t100 - t53 + t243
-    del t243
-    t264 = -t45 - t92 + t235
-    del t235
-    t265 = -t39 - t86 + t228
-    del t228
-    t266 = 0.25 + x13
-    del x13
-    t267 = -x168
-    del x168
-    x201 = 0.39225 + x20
-    del x20
-    t268 = c4*x201 + x24
-    del x24
-    t269 = -s4*x201 + x25
-    del x201, x25
-    t270 = -x171
-    del x171
-    t271 = t270 + x29
-    del x29
-    x202 = -x172 + t270
-    del t270
-    x203 = -x33 + t268
-    del x33
-    t272 = c5*x203 + s5*x202
-    t273 = c5*x202 - s5*x203
-    del x202, x203
-    t274 = -t269 - x175
-    del x175
-    t275 = t272 + x177
-    t276 = t273 + x178
-    t277 = t274 + x180
-    x204 = t272 + x182
-    del t272
-    x205 = t274 + x184
-    del t274
-    t278 = c6*x204 - s6*x205
-    t279 = -c6*x205 - s6*x204
-    del x204, x205
-    t280 = -x186 + t273
-    del t273
-    t281 = -x187 + t278
-    del t278
-    t282 = t279 + x188
-    del t279
-    t283 = t280 + x189
-    del t280
-    t284 = 0.01546417*t282 + t227
-    t285 = -0.01546417*t281 + x191
-    x206 = 0.1879*t282
-    del t282
-    x207 = 0.1879*t281
-    del t281
-    t286 = c6*x207 - s6*x206
-    t287 = -c6*x206 - s6*x207
-    del x206, x207
-    t288 = 0.0823*t287 + 0.11537835*t276 + c6*t284 - s6*t285 + t215
-    t289 = -0.11537835*t275 + x194
-    t290 = -x196 - 0.0823*t286 - c6*t285 - s6*t284
-    del t284, t285
-    t291 = 1.219*t275 + t286
-    del t275, t286
-    t292 = 1.219*t276 + 0.1879*t283
-    del t276, t283
-    t293 = 1.219*t277 + t287
-    del t277, t287
-    t294 = c5*t291 - s5*t292
-    t295 = c5*t292 + s5*t291
-    del t291, t292
-    t296 = -0.09465*t295 + 0.113367*t269 + c5*t288 - s5*t289 + x197
-    t297 = -t290 - x195 - 0.113367*t268
-    t298 = 0.09465*t294 + c5*t289 + s5*t288 + t19
-    del t288, t289
-    t299 = 1.219*t268 + t294
-    del t268, t294
-    t300 = -t293 + 1.219*t269
-    del t269, t293
-    t301 = 1.219*t271 + t295
-    del t271, t295
-    t302 = c4*t299 - s4*t300
-    t303 = c4*t300 + s4*t299
-    del t299, t300
-    t304 = -x198 - x69 - 0.10915*t303 + c4*t296 - s4*t297
-    del x198
-    t305 = 0.56875*t267 + 0.39225*t301 + 0.10915*t302 + 0.03674125*t266 + c4*t297 + s4*t296 + x199
-    del t296, t297, x199
-    x208 = -t298
-    del t298
-    t306 = -x208 - x72 - 0.39225*t303
-    t307 = 2.275*t266 + t302
-    del t266, t302
-    t308 = t303 + x74
-    del t303
-    t309 = 2.275*t267 + t301
-    del t267, t301
-    t310 = c3*t308 + s3*t307
-    del t307, t308
-    t311 = -x76 + c3*t304 - s3*t305
-    t312 = 0.425*t309 + c3*t305 + s3*t304 + x77
-    del t304, t305, t309
-    x209 = -t306
-    del t306
-    t313 = -x209 - x79 - 0.425*t310
-    del t310
-    t314 = c2*t312 + s2*t311
-    del t311, t312
-    t315 = -t151 - t69 + t314
-    del t314
-    t316 = -t150 - t68 + t313
-    del t313
-    t317 = -t145 - t61 - x209
-    del x209
-    t318 = -t138 - t53 - x208
-    del x208
-    t319 = -t130 - t45 + t290
-    del t290
-    x210 = -x172 + t17
-    del t17, x172
-    t320 = s5*x210 + x35
-    del x35
-    t321 = c5*x210 + x36
-    del x210, x36
-    t322 = -0.09465 - x38
-    del x38
-    t323 = t320 + x177
-    del x177
-    t324 = t321 + x178
-    del x178
-    t325 = t322 + x180
-    del x180
-    x211 = t320 + x182
-    del t320, x182
-    x212 = t322 + x184
-    del t322, x184
-    t326 = c6*x211 - s6*x212
-    t327 = -c6*x212 - s6*x211
-    del x211, x212
-    t328 = -x186 + t321
-    del t321, x186
-    t329 = -x187 + t326
-    del t326, x187
-    t330 = t327 + x188
-    del t327, x188
-    t331 = t328 + x189
-    del t328, x189
-    t332 = 0.01546417*t330 + t227
-    del t227
-    t333 = -0.01546417*t329 + x191
-    del x191
-    x213 = 0.1879*t330
-    del t330
-    x214 = 0.1879*t329
-    del t329
-    t334 = c6*x214 - s6*x213
-    t335 = -c6*x213 - s6*x214
-    del x213, x214
-    t336 = 0.0823*t335 + 0.11537835*t324 + c6*t332 - s6*t333 + t215
-    del t215
-    t337 = -0.11537835*t323 + x194
-    del x194
-    t338 = -x196 - 0.0823*t334 - c6*t333 - s6*t332
-    del t332, t333, x196
-    t339 = 1.219*t323 + t334
-    del t323, t334
-    t340 = 1.219*t324 + 0.1879*t331
-    del t324, t331
-    t341 = 1.219*t325 + t335
-    del t325, t335
-    t342 = c5*t339 - s5*t340
-    t343 = c5*t340 + s5*t339
-    del t339, t340
-    t344 = -0.09465*t343 + c5*t336 - s5*t337 + x197 + x62
-    del x197
-    t345 = -t338 - x195 - x64
-    del x195
-    t346 = 0.09465*t342 + c5*t337 + s5*t336 + t19
-    del t336, t337
-    t347 = t342 + x66
-    del t342
-    t348 = -t341 + x67
-    del t341
-    t349 = t343 + x68
-    del t343
-    t350 = c4*t347 - s4*t348
-    t351 = c4*t348 + s4*t347
-    del t347, t348
-    t352 = -x69 - 0.10915*t351 + c4*t344 - s4*t345
-    t353 = 0.39225*t349 + 0.10915*t350 + c4*t345 + s4*t344 + x70
-    del t344, t345
-    x215 = -t346
-    del t346
-    t354 = -x215 - x72 - 0.39225*t351
-    t355 = t350 + x73
-    del t350
-    t356 = t351 + x74
-    del t351
-    t357 = t349 + x75
-    del t349
-    t358 = c3*t356 + s3*t355
-    del t355, t356
-    t359 = -x76 + c3*t352 - s3*t353
-    t360 = 0.425*t357 + c3*t353 + s3*t352 + x77
-    del t352, t353, t357
-    x216 = -t354
-    del t354
-    t361 = -x216 - x79 - 0.425*t358
-    del t358
-    t362 = c2*t360 + s2*t359
-    del t359, t360
-    t363 = -t178 - t69 + t362
-    del t362
-    t364 = -t177 - t68 + t361
-    del t361
-    t365 = -t173 - t61 - x216
-    del x216
-    t366 = -t168 - t53 - x215
-    del x215
-    t367 = -t163 - t45 + t338
-    del t338
-    t368 = 1.0 - t14
-    del t14
-    t369 = -t368*x39 + t22 + x39
-    del t22, x39
-    t370 = -t368*x40 + t23 + x40
-    del t23, x40
-    x217 = 0.108247244469*t368
-    t371 = 0.111172755531*t21 + t21*x217
-    t372 = -0.111172755531*t20 - t20*x217
-    del x217
-    t373 = -s6*t368 + x43
-    del x43
-    t374 = -x46 - c6*t368
-    del x46
-    t375 = c6*t21
-    t376 = -s6*t21
-    x218 = t368*x47 + t24 + x47
+    x60 = 0.425*t2
+    del t2
+    t3 = s2*s2
+    t4 = c2*s2
+    x32 = 0.408499208875*t4
+    x33 = 1.75501953841*t4
+    t5 = c2*c2
+    t6 = -t3 - t5
+    del t3
+    t7 = c2*s3 + c3*s2
+    x66 = 0.7845*t7
+    t8 = c2*c3 - s2*s3
+    x4 = t4*x3
+    t9 = -x4 + t5*x5
+    x6 = t4*x5
+    del t4
+    t10 = -x6 - t5*x3
+    t11 = t7*t7
+    t12 = t7*t8
+    x7 = 0.39225*t12
+    x26 = 0.07714261911625*t12
+    x31 = 1.598759275*t12
+    t13 = t8*t8
+    x30 = 1.598759275*t13
+    t14 = -t11 - t13
+    del t11
+    x21 = 0.00194120382525*t14
+    t15 = c4*t7 + s4*t8
+    t16 = c4*t8 - s4*t7
+    x79 = -0.2286376724595*t16
+    x8 = (-x7 + t10)*s4
+    t17 = (0.39225*t13 + t9)*c4 + x8
+    t18 = t15*t15
+    t19 = t15*t16
+    x15 = 0.00460883622975*t19
+    x9 = c5*t15
+    t20 = x9
+    x10 = -s5*t15
+    t21 = x10
+    t22 = t20*t21
+    x20 = 0.033822*t22
+    del t22
+    t23 = -t16*t20
+    t24 = -t16*t21
+    x17 = 0.253242*t24
     del t24
-    t377 = -s6*x218 + x49
-    del x49
-    t378 = -x51 - c6*x218
-    del x218, x51
-    t379 = -x53 - 0.0823*t368*t368
-    del t368, x53
-    t380 = -0.0823*t376 - t373*x47 + t377
-    del t377
-    t381 = 0.0823*t375 - t374*x47 + t378
-    del t378, x47
-    x284 = t373*t373 + t374*t374
-    t382 = 0.0823*x284 + t379
-    del t379, x284
-    t383 = 0.0171364731454*t375 - 0.0166855268546*t21*t374
-    del t375
-    t384 = -0.0171364731454*t20 + 0.0166855268546*t373*t374
-    del t20, t373, t374
-    t385 = 0.01546417*t381 + t383
-    del t383
-    t386 = -0.01546417*t380 + 0.033822*t376
-    del t376
-    x219 = 0.1879*t381
-    del t381
-    x220 = 0.1879*t380
-    del t380
-    t387 = c6*x220 - s6*x219
-    t388 = -c6*x219 - s6*x220
-    del x219, x220
-    t389 = 0.0823*t388 + 0.11537835*t370 + c6*t385 - s6*t386 + t371
-    del t371
-    t390 = -0.11537835*t369 + t372 + t384
-    del t372
-    t391 = -0.0823*t387 - c6*t386 - s6*t385
-    del t385, t386
-    t392 = 1.219*t369 + t387
-    del t369, t387
-    t393 = 1.219*t370 + 0.1879*t382
-    del t370, t382
-    t394 = t388 + x59
-    del t388
-    t395 = c5*t392 - s5*t393
-    t396 = c5*t393 + s5*t392
-    del t392, t393
-    t397 = -0.09465*t396 + c5*t389 - s5*t390 + x62
-    del x62
-    t398 = -t391 - x64
-    t399 = 0.09465*t395 + c5*t390 + s5*t389 + t19
-    del t19, t389, t390
-    t400 = t395 + x66
-    del t395
-    t401 = -t394 + x67
-    del t394
-    t402 = t396 + x68
-    del t396
-    t403 = c4*t400 - s4*t401
-    t404 = c4*t401 + s4*t400
-    del t400, t401
-    t405 = -x69 - 0.10915*t404 + c4*t397 - s4*t398
-    t406 = 0.39225*t402 + 0.10915*t403 + c4*t398 + s4*t397 + x70
-    del t397, t398
-    x221 = -t399
-    del t399
-    t407 = -x221 - x72 - 0.39225*t404
-    t408 = t403 + x73
-    del t403
-    t409 = t404 + x74
-    del t404
-    t410 = t402 + x75
-    del t402
-    t411 = c3*t409 + s3*t408
-    del t408, t409
-    t412 = -x76 + c3*t405 - s3*t406
-    t413 = 0.425*t410 + c3*t406 + s3*t405 + x77
-    del t405, t406, t410
-    x222 = -t407
-    del t407
-    t414 = -x222 - x79 - 0.425*t411
-    del t411
-    t415 = c2*t413 + s2*t412
-    del t412, t413
-    t416 = -t193 - t69 + t415
-    del t415
-    t417 = -t192 - t68 + t414
-    del t414
-    t418 = -t188 - t61 - x222
-    del t61, x222
-    t419 = -t183 - t53 - x221
-    del t53, x221
-    t420 = -t0 - t39 + t384
-    del t384, t39
-    x223 = -t45
-    del t45
-    t421 = t391 + x223
-    del t391
-    t422 = 1.0 + t21
-    del t21
-    x224 = 0.0823*t30
-    t423 = -t422*x224 + t32 + x224
-    del t32, x224
-    x225 = 0.0823*t31
-    t424 = -t422*x225 + t33 + x225
-    del t33, x225
-    t425 = 0.0171364731454*t31 - t422*x54
-    del t31, t422, x54
-    t426 = 0.01546417*t424 + t425
-    del t425
-    t427 = -0.01546417*t423 - 0.033822*t30
-    del t30
-    x226 = 0.1879*t424
-    del t424
-    x227 = 0.1879*t423
-    del t423
-    t428 = c6*x227 - s6*x226
-    t429 = -c6*x226 - s6*x227
-    del x226, x227
-    t430 = 0.0823*t429 + c6*t426 - s6*t427 + x57
-    del x57
-    t431 = -0.0823*t428 - c6*t427 - s6*t426
-    del t426, t427
-    t432 = t428 + x58
-    del t428, x58
-    t433 = t429 + x59
-    del t429, x59
-    t434 = c5*t432 + x60
-    del x60
-    t435 = s5*t432 + x61
-    del t432, x61
-    t436 = -0.09465*t435 + c5*t430 + x63
-    del x63
-    t437 = -t431 - x64
-    del x64
-    t438 = 0.09465*t434 + s5*t430 + x65
-    del t430, x65
-    t439 = t434 + x66
-    del t434, x66
-    t440 = -t433 + x67
-    del t433, x67
-    t441 = t435 + x68
-    del t435, x68
-    t442 = c4*t439 - s4*t440
-    t443 = c4*t440 + s4*t439
-    del t439, t440
-    t444 = -x69 - 0.10915*t443 + c4*t436 - s4*t437
-    del x69
-    t445 = 0.39225*t441 + 0.10915*t442 + c4*t437 + s4*t436 + x70
-    del t436, t437, x70
-    t446 = -x72 - 0.39225*t443 + t438
-    del x72
-    t447 = t442 + x73
-    del t442, x73
-    t448 = t443 + x74
-    del t443, x74
-    t449 = t441 + x75
-    del t441, x75
-    t450 = c3*t448 + s3*t447
-    del t447, t448
-    t451 = -x76 + c3*t444 - s3*t445
-    del x76
-    t452 = 0.425*t449 + c3*t445 + s3*t444 + x77
-    del t444, t445, t449, x77
-    t453 = -x79 - 0.425*t450 + t446
-    del t450, x79
-    t454 = c2*t452 + s2*t451
-    del t451, t452
-    t455 = -t69 + t454
-    del t454, t69
-    t456 = -t68 + t453
-    del t453, t68
-    t457 = t446 + x78
-    del t446, x78
-    t458 = t438 + x71
-    del t438, x71
-    t459 = t431 + x223
-    del t431, x223
-    t460 = 1.0 + x7
-    x228 = 1.569 + x7
-    del x7
-    t461 = c4*x228 + x82
-    del x82
-    t462 = -x83 - s4*x228
-    del x228, x83
-    t463 = c5*t461
-    t464 = -s5*t461
-    t465 = -0.3786 - t462
-    x285 = x84 + x85
-    del x84
-    x229 = 0.3786*x285
-    del x285
-    t466 = t465 + x229
-    t467 = 2.0*x87
-    t468 = -2.0*x88
-    x230 = 0.3292*x89
-    del x89
-    x231 = t463 + x230
-    t469 = c6*x231 - s6*t465
-    t470 = -c6*t465 - s6*x231
-    del t465, x231
-    x232 = 0.3292*x85
-    del x85
-    t471 = -x232 + t464
-    x233 = 0.1646*c5
-    x234 = t467*x233
-    t472 = -x234 + t469
-    del t469
-    x235 = t468*x233
-    t473 = -x235 + t470
-    del t470
-    x286 = t467*t467 + t468*t468
-    x236 = 0.0823*x286
-    del x286
-    t474 = t471 + x236
-    del t471
-    t475 = -0.0333710537092*c5*t468
-    t476 = 0.0166855268546*t467*t468
-    del t467, t468
-    t477 = 0.01546417*t473 + t475
-    x237 = 0.1879*t473
-    del t473
-    x238 = 0.1879*t472
-    t478 = c6*x238 - s6*x237
-    t479 = -c6*x237 - s6*x238
-    del x237, x238
-    t480 = 0.0823*t479 + 0.11537835*t464 + c6*t477 + 0.01546417*s6*t472
-    x239 = -t476
-    t481 = -x239 - 0.11537835*t463
-    t482 = -0.0823*t478 - s6*t477 + 0.01546417*c6*t472
-    del t472, t477
-    t483 = 1.219*t463 + t478
-    del t463, t478
-    t484 = 1.219*t464 + 0.1879*t474
-    del t464, t474
-    t485 = 1.219*t466 + t479
-    del t466, t479
-    t486 = c5*t483 - s5*t484
-    t487 = c5*t484 + s5*t483
-    del t483, t484
-    t488 = -0.09465*t487 + 0.113367*t462 + c5*t480 - s5*t481
-    t489 = -t482 - 0.113367*t461
-    t490 = 0.09465*t486 + c5*t481 + s5*t480
-    del t480, t481
-    t491 = 1.219*t461 + t486
-    del t461, t486
-    t492 = -t485 + 1.219*t462
-    del t462, t485
-    t493 = c4*t491 - s4*t492
-    t494 = c4*t492 + s4*t491
-    del t491, t492
-    t495 = -0.10915*t494 + c4*t488 - s4*t489 + x118
-    t496 = 0.39225*t487 + 0.10915*t493 + 0.03674125*t460 + c4*t489 + s4*t488
-    del t488, t489
-    t497 = -0.39225*t494 + t490 + x120
-    t498 = 2.275*t460 + t493
-    del t460, t493
-    t499 = -x122 + t494
-    del t494
-    t500 = c3*t499 + s3*t498
-    del t498, t499
-    t501 = c3*t495 - s3*t496
-    t502 = 0.319252934 + 0.425*t487 + c3*t496 + s3*t495
-    del t487, t495, t496
-    t503 = -0.425*t500 + t497
-    del t500
-    t504 = c2*t502 + s2*t501
-    del t501, t502
-    t505 = -t114 - t151 + t504
-    del t504
-    t506 = -t113 - t150 + t503
-    del t503
-    t507 = -t107 - t145 + t497
-    del t497
-    t508 = -t100 - t138 + t490
-    del t490
-    t509 = -t130 - t92 + t482
-    del t482
-    t510 = -2.0*t86 + t476
-    t511 = -0.3786 - t72
-    t512 = t511 + x229
-    x240 = t73 + x230
-    del t73
-    t513 = c6*x240 - s6*t511
-    t514 = -c6*t511 - s6*x240
-    del t511, x240
-    t515 = -x232 - x94
-    del x94
-    t516 = -x234 + t513
-    del t513
-    t517 = -x235 + t514
-    del t514
-    t518 = t515 + x236
-    del t515
-    t519 = 0.01546417*t517 + t475
-    x241 = 0.1879*t517
-    del t517
-    x242 = 0.1879*t516
-    t520 = c6*x242 - s6*x241
-    t521 = -c6*x241 - s6*x242
-    del x241, x242
-    t522 = 0.0823*t521 + c6*t519 + 0.01546417*s6*t516 + x105
-    t523 = -x107 + t476
-    del t476
-    t524 = -0.0823*t520 - s6*t519 + 0.01546417*c6*t516
-    del t516, t519
-    t525 = t520 + x108
-    del t520
-    t526 = 0.1879*t518 + x109
-    del t518
-    t527 = 1.219*t512 + t521
-    del t512, t521
-    t528 = c5*t525 - s5*t526
-    t529 = c5*t526 + s5*t525
-    del t525, t526
-    t530 = -0.09465*t529 + c5*t522 - s5*t523 + x113
-    t531 = -t524 - x115
-    t532 = 0.09465*t528 + c5*t523 + s5*t522
-    del t522, t523
-    t533 = t528 + x117
-    del t528
-    x243 = -1.219*t72
-    del t72
-    t534 = -t527 - x243
-    del t527
-    t535 = c4*t533 - s4*t534
-    t536 = c4*t534 + s4*t533
-    del t533, t534
-    t537 = -0.10915*t536 + c4*t530 - s4*t531 + x118
-    t538 = 0.39225*t529 + 0.10915*t535 + c4*t531 + s4*t530 + x119
-    del t530, t531
-    t539 = -0.39225*t536 + t532 + x120
-    t540 = t535 + x121
-    del t535
-    t541 = -x122 + t536
-    del t536
-    t542 = c3*t541 + s3*t540
-    del t540, t541
-    t543 = c3*t537 - s3*t538
-    t544 = 0.319252934 + 0.425*t529 + c3*t538 + s3*t537
-    del t529, t537, t538
-    t545 = -0.425*t542 + t539
-    del t542
-    t546 = c2*t544 + s2*t543
-    del t543, t544
-    t547 = -t114 - t178 + t546
-    del t546
-    t548 = -t113 - t177 + t545
-    del t545
-    t549 = -t107 - t173 + t539
-    del t539
-    t550 = -t100 - t168 + t532
-    del t532
-    t551 = -t163 - t92 + t524
-    del t524
-    t552 = -s6 + x87
-    del x87
-    t553 = -c6 - x88
-    del x88
-    t554 = c5*c6
-    t555 = -c5*s6
-    x244 = t75 + x233
-    del t75
-    t556 = -s6*x244 + x92
-    del x92
-    t557 = -x93 - c6*x244
-    del x244, x93
-    t558 = -0.0823 - x96
-    del x96
-    x245 = 0.0823*t555 + t552*x145
-    t559 = -x245 + t556
-    del t556
-    x246 = 0.0823*t554 - t553*x145
-    del x145
-    t560 = t557 + x246
-    del t557
-    x287 = t552*t552 + t553*t553
-    x247 = 0.0823*x287
-    del x287
-    t561 = t558 + x247
-    del t558
-    t562 = 0.0171364731454*t554 - 0.0166855268546*c5*t553
-    del t554
-    t563 = -0.0171364731454*s5 + 0.0166855268546*t552*t553
-    del t552, t553
-    t564 = 0.01546417*t560 + t562
-    x248 = 0.033822*t555
-    del t555
-    t565 = -0.01546417*t559 + x248
-    x249 = 0.1879*t560
-    del t560
-    x250 = 0.1879*t559
-    del t559
-    t566 = c6*x250 - s6*x249
-    t567 = -c6*x249 - s6*x250
-    del x249, x250
-    x251 = 0.21942*c5
-    t568 = 0.0823*t567 + c6*t564 - s6*t565 + x105 + x251
-    x252 = -t563
-    del t563
-    x253 = 0.21942*s5 + x252
-    t569 = -x107 - x253
-    del x107
-    t570 = -0.0823*t566 - c6*t565 - s6*t564
-    del t564, t565
-    t571 = t566 + x108
-    del t566
-    t572 = 0.1879*t561 + x109
-    del t561, x109
-    t573 = t567 + x110
-    del t567
-    t574 = c5*t571 - s5*t572
-    t575 = c5*t572 + s5*t571
-    del t571, t572
-    t576 = -0.09465*t575 + c5*t568 - s5*t569 + x113
-    del x113
-    t577 = -t570 - x115
-    t578 = 0.09465*t574 + c5*t569 + s5*t568
-    del t568, t569
-    t579 = t574 + x117
-    del t574
-    t580 = -t573 - x243
-    del t573
-    t581 = c4*t579 - s4*t580
-    t582 = c4*t580 + s4*t579
-    del t579, t580
-    t583 = -0.10915*t582 + c4*t576 - s4*t577 + x118
-    t584 = 0.39225*t575 + 0.10915*t581 + c4*t577 + s4*t576 + x119
-    del t576, t577
-    t585 = -0.39225*t582 + t578 + x120
-    t586 = t581 + x121
-    del t581
-    t587 = -x122 + t582
-    del t582
-    t588 = c3*t587 + s3*t586
-    del t586, t587
-    t589 = c3*t583 - s3*t584
-    t590 = 0.319252934 + 0.425*t575 + c3*t584 + s3*t583
-    del t575, t583, t584
-    t591 = -0.425*t588 + t585
-    del t588
-    t592 = c2*t590 + s2*t589
-    del t589, t590
-    t593 = -t114 - t193 + t592
-    del t592
-    t594 = -t113 - t192 + t591
-    del t591
-    t595 = -t107 - t188 + t585
-    del t585
-    t596 = -t100 - t183 + t578
-    del t578
-    t597 = -t0 - t86 - x252
-    del t0, t86, x252
-    x254 = -t92
-    del t92
-    t598 = t570 + x254
-    del t570
-    t599 = 1.0 + c5
-    x255 = -t599*x97 + x97
-    del x97
-    t600 = t79 + x255
-    del t79
-    x256 = -t599*x99 + x99
-    del x99
-    t601 = t80 + x256
-    del t80
-    t602 = 0.0171364731454*t78 - t599*x102
-    del t599, t78, x102
-    t603 = 0.01546417*t601 + t602
-    x257 = 0.033822*t77
-    del t77
-    t604 = -x257 - 0.01546417*t600
-    x258 = 0.1879*t601
-    del t601
-    x259 = 0.1879*t600
-    del t600
-    t605 = c6*x259 - s6*x258
-    t606 = -c6*x258 - s6*x259
-    del x258, x259
-    t607 = 0.0823*t606 + c6*t603 - s6*t604 + x105
-    del x105
-    t608 = -0.0823*t605 - c6*t604 - s6*t603
-    del t603, t604
-    t609 = t605 + x108
-    del t605, x108
-    t610 = t606 + x110
-    del t606, x110
-    t611 = c5*t609 + x111
-    del x111
-    t612 = s5*t609 + x112
-    del t609, x112
-    t613 = -0.09465*t612 + c5*t607 + x114
-    del x114
-    t614 = -t608 - x115
-    del x115
-    t615 = 0.09465*t611 + s5*t607 + x116
-    del t607, x116
-    t616 = t611 + x117
-    del t611, x117
-    t617 = -t610 - x243
-    del t610, x243
-    t618 = c4*t616 - s4*t617
-    t619 = c4*t617 + s4*t616
-    del t616, t617
-    t620 = -0.10915*t619 + c4*t613 - s4*t614 + x118
+    x11 = c6*t20
+    x12 = s6*t16
+    t25 = x11 + x12
+    x13 = c6*t16
+    x14 = s6*t20
+    t26 = -x14 + x13
+    t27 = t25*t26
+    x19 = 0.0166855268546*t27
+    del t27
+    t28 = t21*t25
+    t29 = t21*t26
+    x18 = 0.0171364731454*t29
+    del t29
+    x116 = t5 + t6
+    t30 = 0.408499208875*x116
+    del x116
+    x117 = t13 + t14
+    t31 = 0.07714261911625*x117
+    del x117
+    t32 = -1.598759275*t10 + 0.59155695167475*t12
+    del t10
+    x16 = -x15
+    t33 = 0.017784735*t17 + x16
+    del t17
+    t34 = c6*x18 + 0.033822*s6*t28 + x17
+    t35 = -0.21942*t23 + x19
+    del t23
+    t36 = -x20 - s6*x18 + 0.033822*c6*t28
+    del t28, x18
+    x22 = s5*t35 + x21
+    t37 = -x22 + c5*t34
+    x23 = c5*t35 + t33
+    del t35
+    t38 = s5*t34 + x23
+    del t34
+    x24 = t19*x1
+    t39 = -x24 - t18*x0
+    x25 = t19*x0
+    del t19
+    t40 = -x25 + t18*x1
+    x27 = -0.10915*t40 + x26
+    t41 = c4*t37 + s4*t36 + x27
+    x28 = 0.10915*t39 + t31
+    t42 = s4*t37 - c4*t36 + x28
+    del t37
+    x29 = -0.39225*t40 + t32
+    t43 = t38 + x29
+    t44 = t39 + x30
+    del t39
+    t45 = -x31 + t40
+    del t40
+    t46 = c3*t45 + s3*t44
+    del t44, t45
+    t47 = c3*t41 - s3*t42 + x32
+    t48 = c3*t42 + s3*t41 + t30
+    del t41, t42
+    x34 = -0.425*t46 + x33
+    del t46
+    t49 = t43 + x34
+    t50 = c2*t48 + s2*t47
+    del t47, t48
+    x35 = -s4*x3
+    t51 = (0.39225 + x5)*c4 + x35
+    x43 = 0.017784735*t51
+    del t51
+    x36 = c5*s5
+    t230 = 4.0*x36
+    t52 = x36
+    del x36
+    x40 = 0.033822*t52
+    del t52
+    x37 = c6*s5
+    t231 = 2.0*x37
+    t53 = x37
+    x38 = s5*s6
+    t232 = -2.0*x38
+    t54 = -x38
+    t55 = t53*t54
+    x41 = 0.0166855268546*t55
+    t56 = c5*t53
+    t57 = c5*t54
+    x39 = 0.0171364731454*t57
+    del t57
+    t58 = c6*x39 + 0.033822*s6*t56
+    t59 = -x40 - s6*x39 + 0.033822*c6*t56
+    del t56, x39
+    x42 = -s5*x41
+    t60 = c5*t58 + x42
+    x44 = c5*x41
+    x45 = s5*t58 + x44
+    del t58
+    t61 = x43 + x45
+    t62 = c4*t60 + s4*t59 + x46
+    x48 = c4*t59 - s4*t60 + x47
+    del t60
+    t63 = 0.07714261911625 - x48
+    x51 = -x49 + x50
+    t64 = t61 + x51
+    x52 = c3*t62
+    t65 = -s3*t63 + x52
+    x53 = s3*t62
+    del t62
+    x54 = c3*t63 + x53
+    del t63
+    t66 = 0.408499208875 + x54
+    t67 = t64 + x55
+    x56 = s2*t65
+    del t65
+    t68 = c2*t66 + x56
+    del t66
+    t69 = x45 + x49
+    x57 = -t69
+    t70 = -x49 - x57
+    t71 = x54
+    del x54
+    t72 = t70 + x55
+    t73 = c2*t71 + x56
+    del t71, x56
+    t74 = x45
+    del x45
+    t75 = -x48
+    del x48
+    x58 = -t74
+    t76 = -x49 - x58
+    t77 = -s3*t75 + x52
+    del x52
+    t78 = c3*t75 + x53
+    del t75, x53
+    x59 = -t76
+    t79 = -x59 - x60
+    t80 = c2*t78 + s2*t77
+    del t77, t78
+    x61 = c6*s6
+    t364 = -0.0333710537092*x61
+    t81 = x61
+    del x61
+    x62 = 0.0166855268546*t81
+    del t81
+    x63 = -s5*x62
+    t82 = x63
+    x64 = c5*x62
+    t83 = x64
+    t84 = c4*t82
+    t85 = s4*t82
+    del t82
+    t86 = c3*t84 - s3*t85
+    t87 = c3*t85 + s3*t84
+    del t84, t85
+    t88 = c2*t87 + s2*t86
+    del t86, t87
+    t89 = -1.0 - t5
+    del t5
+    t90 = -x4 - t89*x5
+    del x4
+    t91 = -x6 + t89*x3
+    del x3, x6
+    t92 = -1.0 - t13
+    del t13
+    x65 = -0.39225*t92
+    t93 = (-x7 + t91)*s4 + (t90 + x65)*c4
+    del t90, x7
+    t94 = -x66 - 0.85*s2 + 0.10915*t14
+    t95 = -1.0 - t18
+    del t18
+    t96 = s5 + x9
+    del x9
+    t97 = c5 + x10
+    del x10
+    t98 = c5*t16
+    t99 = -s5*t16
+    t100 = t96*t97
+    t101 = -t16*t96
+    t102 = -t16*t97
+    t103 = c6*t96 + x12
+    del x12
+    t104 = -s6*t96 + x13
+    del t96, x13
+    t105 = c6*t98 - s6*t15
+    t106 = t103*t104
+    t107 = t103*t97
+    del t103
+    x68 = 0.033822*t107
+    del t107
+    t108 = t104*t97
+    del t104, t97
+    t109 = 0.0151074*c2 + x32
+    x118 = -t89 + t6
+    del t6, t89
+    t110 = -3.52514647682*s2 + 0.408499208875*x118
     del x118
-    t621 = 0.39225*t612 + 0.10915*t618 + c4*t614 + s4*t613 + x119
-    del t613, t614, x119
-    t622 = -0.39225*t619 + t615 + x120
-    del x120
-    t623 = t618 + x121
-    del t618, x121
-    t624 = -x122 + t619
-    del t619, x122
-    t625 = c3*t624 + s3*t623
-    del t623, t624
-    t626 = c3*t620 - s3*t621
-    t627 = 0.319252934 + 0.425*t612 + c3*t621 + s3*t620
-    del t612, t620, t621
-    t628 = -0.425*t625 + t622
-    del t625
-    t629 = c2*t627 + s2*t626
-    del t626, t627
-    t630 = -t114 + t629
-    del t114, t629
-    t631 = -t113 + t628
-    del t113, t628
-    t632 = -t107 + t622
-    del t107, t622
-    t633 = -t100 + t615
-    del t100, t615
-    t634 = t608 + x254
-    del t608, x254
-    t635 = -0.3786 + x124
-    del x124
-    t636 = t635 + x229
-    del x229
-    x260 = t115 + x230
-    del t115, x230
-    t637 = c6*x260 - s6*t635
-    t638 = -c6*t635 - s6*x260
-    del t635, x260
-    t639 = -x128 - x232
-    del x128, x232
-    t640 = -x234 + t637
-    del t637, x234
-    t641 = -x235 + t638
-    del t638, x235
-    t642 = t639 + x236
-    del t639, x236
-    t643 = 0.01546417*t641 + t475
-    del t475
-    x261 = 0.1879*t641
-    del t641
-    x262 = 0.1879*t640
-    t644 = c6*x262 - s6*x261
-    t645 = -c6*x261 - s6*x262
-    del x261, x262
-    t646 = 0.0823*t645 + c6*t643 + 0.01546417*s6*t640 + x132
-    t647 = -x133 - x239
-    del x239
-    t648 = -0.0823*t644 - s6*t643 + 0.01546417*c6*t640
-    del t640, t643
-    t649 = t644 + x134
-    del t644
-    t650 = 0.1879*t642 + x135
-    del t642
-    t651 = 1.219*t636 + t645
-    del t636, t645
-    t652 = c5*t649 - s5*t650
-    t653 = c5*t650 + s5*t649
-    del t649, t650
-    t654 = -x139 - 0.09465*t653 + c5*t646 - s5*t647
-    t655 = -t648 - x141
-    t656 = 0.09465*t652 + c5*t647 + s5*t646
-    del t646, t647
-    t657 = t652 + x143
-    del t652
-    t658 = -t651 - x144
-    del t651
-    t659 = c4*t657 - s4*t658
-    t660 = c4*t658 + s4*t657
-    del t657, t658
-    t661 = -0.10915*t660 + c4*t654 - s4*t655
-    t662 = 0.0091853125 + 0.39225*t653 + 0.10915*t659 + c4*t655 + s4*t654
-    del t654, t655
-    t663 = -0.39225*t660 + t656
-    t664 = 0.56875 + t659
-    del t659
-    t665 = c3*t660 + s3*t664
-    del t660, t664
-    t666 = c3*t661 - s3*t662
-    t667 = 0.425*t653 + c3*t662 + s3*t661
-    del t653, t661, t662
-    t668 = -0.425*t665 + t663
-    del t665
-    t669 = c2*t667 + s2*t666
-    del t666, t667
-    t670 = -t151 - t178 + t669
-    del t669
-    t671 = -t150 - t177 + t668
-    del t668
-    t672 = -t145 - t173 + t663
-    del t663
-    t673 = -t138 - t168 + t656
-    del t656
-    t674 = -t130 - t163 + t648
-    del t648
-    x263 = t117 + x233
-    del t117
-    t675 = -s6*x263 + x126
-    del x126
-    t676 = -x127 - c6*x263
-    del x127, x263
-    t677 = -0.0823 - x129
-    del x129
-    t678 = -x245 + t675
-    del t675
-    t679 = t676 + x246
-    del t676
-    t680 = t677 + x247
-    del t677
-    t681 = 0.01546417*t679 + t562
-    t682 = -0.01546417*t678 + x248
-    x264 = 0.1879*t679
-    del t679
-    x265 = 0.1879*t678
-    del t678
-    t683 = c6*x265 - s6*x264
-    t684 = -c6*x264 - s6*x265
-    del x264, x265
-    t685 = 0.0823*t684 + c6*t681 - s6*t682 + x132 + x251
-    t686 = -x133 - x253
-    del x133
-    t687 = -0.0823*t683 - c6*t682 - s6*t681
-    del t681, t682
-    t688 = t683 + x134
-    del t683
-    t689 = 0.1879*t680 + x135
-    del t680, x135
-    t690 = t684 + x136
-    del t684
-    t691 = c5*t688 - s5*t689
-    t692 = c5*t689 + s5*t688
-    del t688, t689
-    t693 = -x139 - 0.09465*t692 + c5*t685 - s5*t686
-    del x139
-    t694 = -t687 - x141
-    t695 = 0.09465*t691 + c5*t686 + s5*t685
-    del t685, t686
-    t696 = t691 + x143
-    del t691
-    t697 = -t690 - x144
-    del t690
-    t698 = c4*t696 - s4*t697
-    t699 = c4*t697 + s4*t696
-    del t696, t697
-    t700 = -0.10915*t699 + c4*t693 - s4*t694
-    t701 = 0.0091853125 + 0.39225*t692 + 0.10915*t698 + c4*t694 + s4*t693
-    del t693, t694
-    t702 = -0.39225*t699 + t695
-    t703 = 0.56875 + t698
-    del t698
-    t704 = c3*t699 + s3*t703
-    del t699, t703
-    t705 = c3*t700 - s3*t701
-    t706 = 0.425*t692 + c3*t701 + s3*t700
-    del t692, t700, t701
-    t707 = -0.425*t704 + t702
-    del t704
-    t708 = c2*t706 + s2*t705
-    del t705, t706
-    t709 = -t151 - t193 + t708
-    del t708
-    t710 = -t150 - t192 + t707
-    del t707
-    t711 = -t145 - t188 + t702
-    del t702
-    t712 = -t138 - t183 + t695
-    del t695
-    t713 = -t130 + t687
-    del t687
-    t714 = t119 + x255
+    t111 = 0.004095*t8 + x26
+    del t8
+    x119 = -t14 + t92
+    x67 = 0.07714261911625*x119 + 1.1872089033495*t7
+    del x119
+    t112 = -x67 - 1.35894538375*s2
+    t113 = -1.598759275*t91 + 0.59155695167475*t12
+    del t12, t91
+    t114 = -0.017784735*t94 + 0.2286376724595*t16
+    del t94
+    t115 = -x15 + 0.017784735*t93
+    del t93, x15
+    t116 = 0.033822*t98 + 0.253242*t102
+    del t102, t98
+    t117 = -0.033822*t100 + 0.253242*t15
+    del t100
+    t118 = -0.0166855268546*t105 + 0.0171364731454*t108
+    del t105, t108
+    t119 = 0.0166855268546*t106 + 0.0171364731454*t99
+    del t106, t99
+    t120 = c6*t118 + s6*x68 + t116
+    del t116
+    x69 = -t119
     del t119
-    t715 = t120 + x256
-    del t120
-    t716 = 0.01546417*t715 + t602
-    t717 = -x257 - 0.01546417*t714
-    x266 = 0.1879*t715
-    del t715
-    x267 = 0.1879*t714
-    del t714
-    t718 = c6*x267 - s6*x266
-    t719 = -c6*x266 - s6*x267
-    del x266, x267
-    t720 = 0.0823*t719 + c6*t716 - s6*t717 + x132
-    del x132
-    t721 = -0.0823*t718 - c6*t717 - s6*t716
-    del t716, t717
-    t722 = t718 + x134
-    del t718, x134
-    t723 = t719 + x136
-    del t719, x136
-    t724 = c5*t722 + x137
-    del x137
-    t725 = s5*t722 + x138
-    del t722, x138
-    t726 = -x140 - 0.09465*t725 + c5*t720
-    del x140
-    t727 = -t721 - x141
-    del x141
-    t728 = 0.09465*t724 + s5*t720 + x142
-    del t720, x142
-    t729 = t724 + x143
-    del t724, x143
-    t730 = -t723 - x144
-    del t723, x144
-    t731 = c4*t729 - s4*t730
-    t732 = c4*t730 + s4*t729
-    del t729, t730
-    t733 = -0.10915*t732 + c4*t726 - s4*t727
-    t734 = 0.0091853125 + 0.39225*t725 + 0.10915*t731 + c4*t727 + s4*t726
-    del t726, t727
-    t735 = -0.39225*t732 + t728
-    t736 = 0.56875 + t731
-    del t731
-    t737 = c3*t732 + s3*t736
-    del t732, t736
-    t738 = c3*t733 - s3*t734
-    t739 = 0.425*t725 + c3*t734 + s3*t733
-    del t725, t733, t734
-    t740 = -0.425*t737 + t735
-    del t737
-    t741 = c2*t739 + s2*t738
-    del t738, t739
-    t742 = -t151 + t741
-    del t151, t741
-    t743 = -t150 + t740
-    del t150, t740
-    t744 = -t145 + t735
-    del t145, t735
-    t745 = -t138 + t728
-    del t138, t728
-    t746 = -t130 + t721
-    del t130, t721
-    x268 = -0.09465 + x233
-    del x233
-    t747 = -s6*x268 + x146
-    del x146
-    t748 = -x147 - c6*x268
-    del x147, x268
-    t749 = -0.0823 - x95
+    t121 = -x69 - 0.21942*t101
+    del t101
+    t122 = c6*x68 - s6*t118 + t117
+    del t117, t118, x68
+    x70 = c5*t120 - s5*t121
+    t123 = t114 + x70
+    del t114
+    t124 = -t122 - 0.21942*t15
+    del t15
+    x71 = c5*t121 + s5*t120
+    del t120, t121
+    t125 = t115 + x71
+    del t115
+    t126 = -x24 + t95*x0
+    del x0, x24
+    t127 = -x25 - t95*x1
+    del t95, x1, x25
+    x75 = -0.39225*t127
+    x72 = -0.10915*t127 - s4*t124
+    x73 = t111 + x72
+    del t111
+    t128 = c4*t123 + x73
+    x74 = -0.0139521246075*t16 + 0.10915*t126 + c4*t124
+    del t124
+    t129 = s4*t123 + t112 + x74
+    del t112, t123
+    t130 = t113 + t125 + x75
+    del t113
+    t131 = -1.598759275*t92 + t126
+    del t92
+    t132 = -x31 + t127
+    del t127, x31
+    t133 = -3.19751855*t7 - 0.03556947*t16
+    del t7
+    x77 = 0.425*t133
+    del t133
+    x76 = c3*t132
+    del t132
+    t134 = s3*t131 + x76
+    del t131
+    t135 = c3*t128 - s3*t129 + t109
+    del t109
+    t136 = c3*t129 + s3*t128 + t110 + x77
+    del t110, t128, t129
+    x78 = -0.425*t134 + x33
+    del t134
+    t137 = t130 + x78
+    t138 = c2*t136 + s2*t135
+    del t135, t136
+    t139 = -t50 - t68 + t138
+    del t138
+    t140 = -t49 - t67 + t137
+    del t137
+    t141 = -t43 - t64 + t130
+    del t130
+    t142 = -t38 - t61 + t125
+    del t125
+    t143 = -t36 - t59 + t122
+    del t122
+    t144 = -x19 - x41 - x69
+    del x69
+    t145 = (t9 + x65)*c4 + x8
+    del t9, x65, x8
+    t146 = -x66 + 0.10915*t14
+    del t14, x66
+    t147 = -x67
+    del x67
+    t148 = -x79 - 0.017784735*t146
+    del t146
+    t149 = 0.017784735*t145 + x16
+    del t145, x16
+    t150 = t148 + x70
+    del t148
+    t151 = t149 + x71
+    del t149
+    t152 = c4*t150 + x73
+    del x73
+    t153 = s4*t150 + t147 + x74
+    del t147, t150
+    x80 = t32 + x75
+    del t32, x75
+    t154 = t151 + x80
+    t155 = c3*t152 - s3*t153 + x32
+    t156 = c3*t153 + s3*t152 + t30 + x77
+    del t152, t153, x77
+    t157 = t154 + x78
+    del x78
+    t158 = c2*t156 + s2*t155
+    del t155, t156
+    t159 = -t50 - t73 + t158
+    del t158
+    t160 = -t49 - t72 + t157
+    del t157
+    t161 = -t43 - t70 + t154
+    del t154
+    t162 = -t38 - t69 + t151
+    del t151
+    t163 = -x21 - x79
+    del x79
+    t164 = t163 + x70
+    del t163, x70
+    t165 = t33 + x71
+    del x71
+    t166 = c4*t164 + x26 + x72
+    del x26, x72
+    t167 = s4*t164 + t31 + x74
+    del t164, t31, x74
+    t168 = t165 + x80
+    del x80
+    t169 = t126 + x30
+    del t126, x30
+    t170 = s3*t169 + x76
+    del t169, x76
+    t171 = c3*t166 - s3*t167 + x32
+    t172 = -0.01511702475*t16 + c3*t167 + s3*t166 + t30
+    del t166, t167
+    t173 = -0.425*t170 + t168 + x33
+    del t170, x33
+    t174 = c2*t172 + s2*t171
+    del t171, t172
+    t175 = -t50 - t80 + t174
+    del t174
+    t176 = -t49 - t79 + t173
+    del t173
+    t177 = -t43 - t76 + t168
+    del t168
+    t178 = -t38 - t74 + t165
+    del t165
+    t179 = 1.0 - t16
+    del t16
+    t180 = t179*t20
+    t181 = t179*t21
+    t182 = -s6*t179 + x11
+    del x11
+    t183 = -x14 - c6*t179
+    del t179, x14
+    t184 = c6*t21
+    t185 = t182*t183
+    t186 = t182*t21
+    del t182
+    t187 = t183*t21
+    del t183
+    t188 = 0.033822*t21 + 0.253242*t181
+    del t181
+    t189 = -0.0166855268546*t184 + 0.0171364731454*t187
+    del t184, t187
+    t190 = -0.0171364731454*t20 + 0.0166855268546*t185
+    del t185, t20
+    t191 = c6*t189 + 0.033822*s6*t186 + t188
+    del t188
+    x81 = -t190
+    del t190
+    t192 = -x81 - 0.21942*t180
+    del t180
+    t193 = -x20 - s6*t189 + 0.033822*c6*t186
+    del t186, t189
+    t194 = -x21 + c5*t191 - s5*t192
+    del x21
+    t195 = c5*t192 + s5*t191 + t33
+    del t191, t192, t33
+    t196 = c4*t194 + s4*t193 + x27
+    t197 = s4*t194 - c4*t193 + x28
+    del t194
+    t198 = t195 + x29
+    t199 = c3*t196 - s3*t197 + x32
+    t200 = c3*t197 + s3*t196 + t30
+    del t196, t197
+    t201 = t198 + x34
+    t202 = c2*t200 + s2*t199
+    del t199, t200
+    t203 = -t50 - t88 + t202
+    del t202
+    t204 = -t49 - t83 + t201
+    del t201
+    t205 = -t43 - t83 + t198
+    del t198
+    t206 = -t38 - t83 + t195
+    del t195
+    t207 = -x19 - x62 - x81
+    del x19, x81
+    x82 = -t36
+    del t36
+    t208 = t193 + x82
+    del t193
+    t209 = 1.0 + t21
+    del t21
+    t210 = t209*t25
+    del t25
+    t211 = t209*t26
+    del t209
+    t212 = -0.0166855268546*t26 + 0.0171364731454*t211
+    del t211, t26
+    t213 = c6*t212 + 0.033822*s6*t210 + x17
+    del x17
+    t214 = -x20 - s6*t212 + 0.033822*c6*t210
+    del t210, t212, x20
+    t215 = -x22 + c5*t213
+    del x22
+    t216 = s5*t213 + x23
+    del t213, x23
+    t217 = c4*t215 + s4*t214 + x27
+    del x27
+    t218 = s4*t215 - c4*t214 + x28
+    del t215, x28
+    t219 = t216 + x29
+    del x29
+    t220 = c3*t217 - s3*t218 + x32
+    del x32
+    t221 = c3*t218 + s3*t217 + t30
+    del t217, t218, t30
+    t222 = t219 + x34
+    del x34
+    t223 = c2*t221 + s2*t220
+    del t220, t221
+    t224 = -t50 + t223
+    del t223, t50
+    t225 = -t49 + t222
+    del t222, t49
+    t226 = -t43 + t219
+    del t219, t43
+    t227 = -t38 + t216
+    del t216, t38
+    t228 = t214 + x82
+    del t214, x82
+    t229 = (1.569 + x5)*c4 + x35
+    del x35, x5
+    t233 = t231*t232
+    x85 = 0.0166855268546*t233
+    del t233
+    t234 = t231*x83
+    del t231
+    t235 = t232*x83
+    del t232, x83
+    x84 = 0.0171364731454*t235
+    del t235
+    t236 = c6*x84 + 0.033822*s6*t234
+    x120 = -t230 + c6*t234
+    del t230, t234
+    t237 = 0.033822*x120 - s6*x84
+    del x120, x84
+    t238 = c5*t236 - s5*x85
+    x86 = c5*x85 + s5*t236
+    del t236
+    t239 = 0.017784735*t229 + x86
+    del t229
+    t240 = -0.007764815301*c4 + c4*t238 + s4*t237
+    x87 = 0.007764815301*s4 + c4*t237 - s4*t238
+    del t238
+    t241 = 0.308570476465 - x87
+    x89 = -x88 + x50
+    del x50
+    t242 = t239 + x89
+    t243 = 6.3950371 - x90
+    x91 = 0.07113894*c3*c4
+    t244 = s3*t243 + x91
+    del t243
+    x92 = c3*t240
+    t245 = -s3*t241 + x92
+    x93 = s3*t240
+    del t240
+    t246 = 0.408499208875 + c3*t241 + x93
+    del t241
+    t247 = -0.425*t244 + t242
+    del t244
+    t248 = c2*t246 + s2*t245
+    del t245, t246
+    t249 = -t68 - t73 + t248
+    del t248
+    t250 = -t67 - t72 + t247
+    del t247
+    t251 = -t64 - t70 + t242
+    del t242
+    t252 = -t61 - t69 + t239
+    del t239
+    t253 = -2.0*t59 + t237
+    del t237
+    t254 = -0.0333710537092*t55 + x85
+    del t55, x85
+    t255 = x43 + x86
+    t256 = 0.07714261911625 - x87
+    del x87
+    t257 = t255 + x89
+    del x89
+    t258 = 1.598759275 - x90
+    del x90
+    t259 = s3*t258 + x91
+    del t258, x91
+    x95 = 0.425*t259
+    del t259
+    t260 = -s3*t256 + x92
+    del x92
+    x94 = c3*t256 + x93
+    del t256, x93
+    t261 = 0.408499208875 + x94
+    t262 = -x95 + t257
+    x96 = s2*t260
+    del t260
+    t263 = c2*t261 + x96
+    del t261
+    t264 = -t68 - t80 + t263
+    del t263
+    t265 = -t67 - t79 + t262
+    del t262
+    t266 = -t64 - t76 + t257
+    del t257
+    t267 = -t61 - t74 + t255
+    del t255
+    t268 = -s6 + x37
+    del x37
+    t269 = -c6 - x38
+    del x38
+    t270 = c5*c6
+    t271 = t268*t269
+    t272 = c5*t268
+    del t268
+    t273 = c5*t269
+    del t269
+    t274 = -0.0166855268546*t270 + 0.0171364731454*t273
+    del t270, t273
+    t275 = -0.0171364731454*s5 + 0.0166855268546*t271
+    del t271
+    t276 = 0.287064*c5 + c6*t274 + 0.033822*s6*t272
+    x97 = -t275
+    del t275
+    t277 = -x97 - 0.21942*s5
+    t278 = -x40 - s6*t274 + 0.033822*c6*t272
+    del t272, t274
+    t279 = c5*t276 - s5*t277
+    x98 = c5*t277 + s5*t276
+    del t276, t277
+    t280 = x43 + x98
+    t281 = c4*t279 + s4*t278 + x46
+    x99 = c4*t278 - s4*t279 + x47
+    del t279
+    t282 = 0.07714261911625 - x99
+    t283 = t280 + x51
+    x100 = c3*t281
+    t284 = -s3*t282 + x100
+    x101 = s3*t281
+    del t281
+    x102 = c3*t282 + x101
+    del t282
+    t285 = 0.408499208875 + x102
+    t286 = t283 + x55
+    x103 = s2*t284
+    del t284
+    t287 = c2*t285 + x103
+    del t285
+    t288 = -t68 - t88 + t287
+    del t287
+    t289 = -t67 - t83 + t286
+    del t286
+    t290 = -t64 - t83 + t283
+    del t283
+    t291 = -t61 - t83 + t280
+    del t280
+    t292 = -x41 - x62 - x97
+    del x41, x62, x97
+    x104 = -t59
+    del t59
+    t293 = t278 + x104
+    del t278
+    t294 = 1.0 + c5
+    t295 = t294*t53
+    del t53
+    t296 = t294*t54
+    del t294
+    t297 = -0.0166855268546*t54 + 0.0171364731454*t296
+    del t296, t54
+    t298 = c6*t297 + 0.033822*s6*t295
+    t299 = -x40 - s6*t297 + 0.033822*c6*t295
+    del t295, t297, x40
+    t300 = c5*t298 + x42
+    del x42
+    x105 = s5*t298 + x44
+    del t298, x44
+    t301 = x105 + x43
+    del x43
+    t302 = c4*t300 + s4*t299 + x46
+    del x46
+    x106 = c4*t299 - s4*t300 + x47
+    del t300, x47
+    t303 = 0.07714261911625 - x106
+    t304 = t301 + x51
+    del x51
+    x107 = c3*t302
+    t305 = -s3*t303 + x107
+    x108 = s3*t302
+    del t302
+    x109 = c3*t303 + x108
+    del t303
+    t306 = 0.408499208875 + x109
+    t307 = t304 + x55
+    x110 = s2*t305
+    del t305
+    t308 = c2*t306 + x110
+    del t306
+    t309 = -t68 + t308
+    del t308, t68
+    t310 = -t67 + t307
+    del t307, t67
+    t311 = -t64 + t304
+    del t304, t64
+    t312 = -t61 + t301
+    del t301, t61
+    t313 = t299 + x104
+    del t299, x104
+    t314 = x49 + x86
+    del x86
+    x111 = -t314
+    del t314
+    t315 = -x111 - x88
+    del x88
+    t316 = x94
+    del x94
+    x112 = -t315
+    del t315
+    t317 = -x112 - x95
     del x95
-    t750 = -x245 + t747
-    del t747, x245
-    t751 = t748 + x246
-    del t748, x246
-    t752 = t749 + x247
-    del t749, x247
-    t753 = 0.01546417*t751 + t562
-    del t562
-    t754 = -0.01546417*t750 + x248
-    del x248
-    x269 = 0.1879*t751
-    del t751
-    x270 = 0.1879*t750
-    del t750
-    t755 = c6*x270 - s6*x269
-    t756 = -c6*x269 - s6*x270
-    del x269, x270
-    t757 = 0.0823*t756 + c6*t753 - s6*t754 + x251
-    del x251
-    t758 = -x253
-    del x253
-    t759 = -0.0823*t755 - c6*t754 - s6*t753
-    del t753, t754
-    t760 = t756 + x150
-    del t756
-    x271 = 0.1879*t752
-    del t752
-    t761 = c5*t755 - s5*x271
-    t762 = c5*x271 + s5*t755
-    del t755, x271
-    t763 = -0.09465*t762 + c5*t757 - s5*t758
-    t764 = 0.09465*t761 + c5*t758 + s5*t757
-    del t757, t758
-    t765 = c4*t761 + s4*t760
-    t766 = s4*t761 - c4*t760
-    del t760, t761
-    t767 = -0.10915*t766 + c4*t763 + s4*t759
-    t768 = 0.39225*t762 + 0.10915*t765 + s4*t763 - c4*t759
-    del t763
-    t769 = -0.39225*t766 + t764
-    t770 = c3*t766 + s3*t765
-    del t765, t766
-    t771 = c3*t767 - s3*t768
-    t772 = 0.425*t762 + c3*t768 + s3*t767
-    del t762, t767, t768
-    t773 = -0.425*t770 + t769
-    del t770
-    t774 = c2*t772 + s2*t771
-    del t771, t772
-    t775 = -t178 - t193 + t774
-    del t774
-    t776 = -t177 - t192 + t773
-    del t773
-    t777 = -t173 - t188 + t769
-    del t769
-    t778 = -t168 - t183 + t764
-    del t764
-    t779 = -t163 + t759
-    del t759
-    t780 = t153 + x255
-    del t153, x255
-    t781 = t154 + x256
-    del t154, x256
-    t782 = 0.01546417*t781 + t602
-    del t602
-    t783 = -x257 - 0.01546417*t780
-    del x257
-    x272 = 0.1879*t781
-    del t781
-    x273 = 0.1879*t780
-    del t780
-    t784 = c6*x273 - s6*x272
-    t785 = -c6*x272 - s6*x273
-    del x272, x273
-    t786 = 0.0823*t785 + c6*t782 - s6*t783
-    t787 = -0.0823*t784 - c6*t783 - s6*t782
-    del c6, s6, t782, t783
-    t788 = t785 + x150
-    del t785, x150
-    t789 = c5*t784 + x152
-    del x152
-    t790 = s5*t784 + x153
-    del t784, x153
-    t791 = -x154 - 0.09465*t790 + c5*t786
-    del x154
-    t792 = 0.09465*t789 + s5*t786 + x155
-    del t786, x155
-    t793 = c4*t789 + s4*t788
-    t794 = s4*t789 - c4*t788
-    del t788, t789
-    t795 = -0.10915*t794 + c4*t791 + s4*t787
-    t796 = 0.39225*t790 + 0.10915*t793 + s4*t791 - c4*t787
-    del t791
-    t797 = -0.39225*t794 + t792
-    t798 = c3*t794 + s3*t793
-    del t793, t794
-    t799 = c3*t795 - s3*t796
-    t800 = 0.425*t790 + c3*t796 + s3*t795
-    del t790, t795, t796
-    t801 = -0.425*t798 + t797
-    del t798
-    t802 = c2*t800 + s2*t799
-    del t799, t800
-    t803 = -t178 + t802
-    del t178, t802
-    t804 = -t177 + t801
-    del t177, t801
-    t805 = -t173 + t797
-    del t173, t797
-    t806 = -t168 + t792
-    del t168, t792
-    t807 = -t163 + t787
-    del t163, t787
-    t808 = -0.0004509462908*x156 - 0.033822*x157
-    del x156, x157
-    t809 = -0.0333710537092*x0
-    del x0
-    t810 = -x159 + c5*t808
-    del c5, x159
-    t811 = s5*t808 + x160
-    del s5, t808, x160
-    t812 = c4*t810 + s4*t809 + x161
-    del x161
-    t813 = s4*t810 - c4*t809 + x162
-    del c4, s4, t810, x162
-    x274 = -t811
-    del t811
-    t814 = -x163 - x274
-    del x163
-    t815 = c3*t812 - s3*t813
-    t816 = c3*t813 + s3*t812 + x164
-    del c3, s3, t812, t813, x164
-    x275 = -t814
-    del t814
-    t817 = -x165 - x275
-    del x165
-    t818 = c2*t816 + s2*t815
-    del c2, s2, t815, t816
-    t819 = -t193 + t818
-    del t193, t818
-    t820 = -t192 + t817
-    del t192, t817
-    t821 = -t188 - x275
-    del t188, x275
-    t822 = -t183 - x274
-    del t183, x274
+    t318 = c2*t316 + x96
+    del t316, x96
+    t319 = -t73 - t80 + t318
+    del t318
+    t320 = -t72 - t79 + t317
+    del t317
+    t321 = -t70 - t76 - x112
+    del x112
+    t322 = -t69 - t74 - x111
+    del x111
+    t323 = x49 + x98
+    x113 = -t323
+    del t323
+    t324 = -x113 - x49
+    t325 = x102
+    del x102
+    t326 = t324 + x55
+    t327 = c2*t325 + x103
+    del t325, x103
+    t328 = -t73 - t88 + t327
+    del t327
+    t329 = -t72 - t83 + t326
+    del t326
+    t330 = -t70 - t83 + t324
+    del t324
+    t331 = -t69 - t83 - x113
+    del t69, x113
+    t332 = x105 + x49
+    t333 = -x49 + t332
+    t334 = x109
+    del x109
+    t335 = t333 + x55
+    del x55
+    t336 = c2*t334 + x110
+    del t334, x110
+    t337 = -t73 + t336
+    del t336, t73
+    t338 = -t72 + t335
+    del t335, t72
+    t339 = -t70 + t333
+    del t333, t70
+    t340 = t332 + x57
+    del t332, x57
+    t341 = x98
+    del x98
+    t342 = -x99
+    del x99
+    x114 = -t341
+    del t341
+    t343 = -x114 - x49
+    t344 = -s3*t342 + x100
+    del x100
+    t345 = c3*t342 + x101
+    del t342, x101
+    x115 = -t343
+    del t343
+    t346 = -x115 - x60
+    t347 = c2*t345 + s2*t344
+    del t344, t345
+    t348 = -t80 - t88 + t347
+    del t347
+    t349 = -t79 - t83 + t346
+    del t346
+    t350 = -t76 - t83 - x115
+    del t76, x115
+    t351 = -t74 - t83 - x114
+    del t74, x114
+    t352 = x105
+    del x105
+    t353 = -x106
+    del x106
+    t354 = -x49 + t352
+    del x49
+    t355 = -s3*t353 + x107
+    del x107
+    t356 = c3*t353 + x108
+    del t353, x108
+    t357 = -x60 + t354
+    del x60
+    t358 = c2*t356 + s2*t355
+    del t355, t356
+    t359 = -t80 + t358
+    del t358, t80
+    t360 = -t79 + t357
+    del t357, t79
+    t361 = t354 + x59
+    del t354, x59
+    t362 = t352 + x58
+    del t352, x58
+    t363 = -0.0004509462908*c6*c6 - 0.033822*s6*s6
+    del c6, s6
+    t365 = c5*t363 + x63
+    del c5, x63
+    t366 = s5*t363 + x64
+    del s5, t363, x64
+    t367 = c4*t365 + s4*t364
+    t368 = s4*t365 - c4*t364
+    del c4, s4, t365
+    t369 = c3*t367 - s3*t368
+    t370 = c3*t368 + s3*t367
+    del c3, s3, t367, t368
+    t371 = c2*t370 + s2*t369
+    del c2, s2, t369, t370
+    t372 = -t88 + t371
+    del t371, t88
+    t373 = -t83 + t366
+    del t366, t83
     B = np.empty(shape + (6, 15))
-    B[..., 0, 0] = t260
-    B[..., 0, 1] = t315
-    B[..., 0, 2] = t363
-    B[..., 0, 3] = t416
-    B[..., 0, 4] = t455
-    B[..., 0, 5] = t505
-    B[..., 0, 6] = t547
-    B[..., 0, 7] = t593
-    B[..., 0, 8] = t630
-    B[..., 0, 9] = t670
-    B[..., 0, 10] = t709
-    B[..., 0, 11] = t742
-    B[..., 0, 12] = t775
-    B[..., 0, 13] = t803
-    B[..., 0, 14] = t819
-    B[..., 1, 0] = t261
-    B[..., 1, 1] = t316
-    B[..., 1, 2] = t364
-    B[..., 1, 3] = t417
-    B[..., 1, 4] = t456
-    B[..., 1, 5] = t506
-    B[..., 1, 6] = t548
-    B[..., 1, 7] = t594
-    B[..., 1, 8] = t631
-    B[..., 1, 9] = t671
-    B[..., 1, 10] = t710
-    B[..., 1, 11] = t743
-    B[..., 1, 12] = t776
-    B[..., 1, 13] = t804
-    B[..., 1, 14] = t820
-    B[..., 2, 0] = t262
-    B[..., 2, 1] = t317
-    B[..., 2, 2] = t365
-    B[..., 2, 3] = t418
-    B[..., 2, 4] = t457
-    B[..., 2, 5] = t507
-    B[..., 2, 6] = t549
-    B[..., 2, 7] = t595
-    B[..., 2, 8] = t632
-    B[..., 2, 9] = t672
-    B[..., 2, 10] = t711
-    B[..., 2, 11] = t744
-    B[..., 2, 12] = t777
-    B[..., 2, 13] = t805
-    B[..., 2, 14] = t821
-    B[..., 3, 0] = t263
-    B[..., 3, 1] = t318
-    B[..., 3, 2] = t366
-    B[..., 3, 3] = t419
-    B[..., 3, 4] = t458
-    B[..., 3, 5] = t508
-    B[..., 3, 6] = t550
-    B[..., 3, 7] = t596
-    B[..., 3, 8] = t633
-    B[..., 3, 9] = t673
-    B[..., 3, 10] = t712
-    B[..., 3, 11] = t745
-    B[..., 3, 12] = t778
-    B[..., 3, 13] = t806
-    B[..., 3, 14] = t822
-    B[..., 4, 0] = t264
-    B[..., 4, 1] = t319
-    B[..., 4, 2] = t367
-    B[..., 4, 3] = t421
-    B[..., 4, 4] = t459
-    B[..., 4, 5] = t509
-    B[..., 4, 6] = t551
-    B[..., 4, 7] = t598
-    B[..., 4, 8] = t634
-    B[..., 4, 9] = t674
-    B[..., 4, 10] = t713
-    B[..., 4, 11] = t746
-    B[..., 4, 12] = t779
-    B[..., 4, 13] = t807
-    B[..., 4, 14] = t809
-    B[..., 5, 0] = t265
-    B[..., 5, 1] = t265
-    B[..., 5, 2] = t265
-    B[..., 5, 3] = t420
+    B[..., 0, 0] = t139
+    B[..., 0, 1] = t159
+    B[..., 0, 2] = t175
+    B[..., 0, 3] = t203
+    B[..., 0, 4] = t224
+    B[..., 0, 5] = t249
+    B[..., 0, 6] = t264
+    B[..., 0, 7] = t288
+    B[..., 0, 8] = t309
+    B[..., 0, 9] = t319
+    B[..., 0, 10] = t328
+    B[..., 0, 11] = t337
+    B[..., 0, 12] = t348
+    B[..., 0, 13] = t359
+    B[..., 0, 14] = t372
+    B[..., 1, 0] = t140
+    B[..., 1, 1] = t160
+    B[..., 1, 2] = t176
+    B[..., 1, 3] = t204
+    B[..., 1, 4] = t225
+    B[..., 1, 5] = t250
+    B[..., 1, 6] = t265
+    B[..., 1, 7] = t289
+    B[..., 1, 8] = t310
+    B[..., 1, 9] = t320
+    B[..., 1, 10] = t329
+    B[..., 1, 11] = t338
+    B[..., 1, 12] = t349
+    B[..., 1, 13] = t360
+    B[..., 1, 14] = t373
+    B[..., 2, 0] = t141
+    B[..., 2, 1] = t161
+    B[..., 2, 2] = t177
+    B[..., 2, 3] = t205
+    B[..., 2, 4] = t226
+    B[..., 2, 5] = t251
+    B[..., 2, 6] = t266
+    B[..., 2, 7] = t290
+    B[..., 2, 8] = t311
+    B[..., 2, 9] = t321
+    B[..., 2, 10] = t330
+    B[..., 2, 11] = t339
+    B[..., 2, 12] = t350
+    B[..., 2, 13] = t361
+    B[..., 2, 14] = t373
+    B[..., 3, 0] = t142
+    B[..., 3, 1] = t162
+    B[..., 3, 2] = t178
+    B[..., 3, 3] = t206
+    B[..., 3, 4] = t227
+    B[..., 3, 5] = t252
+    B[..., 3, 6] = t267
+    B[..., 3, 7] = t291
+    B[..., 3, 8] = t312
+    B[..., 3, 9] = t322
+    B[..., 3, 10] = t331
+    B[..., 3, 11] = t340
+    B[..., 3, 12] = t351
+    B[..., 3, 13] = t362
+    B[..., 3, 14] = t373
+    B[..., 4, 0] = t143
+    B[..., 4, 1] = t143
+    B[..., 4, 2] = t143
+    B[..., 4, 3] = t208
+    B[..., 4, 4] = t228
+    B[..., 4, 5] = t253
+    B[..., 4, 6] = t253
+    B[..., 4, 7] = t293
+    B[..., 4, 8] = t313
+    B[..., 4, 9] = t253
+    B[..., 4, 10] = t293
+    B[..., 4, 11] = t313
+    B[..., 4, 12] = t293
+    B[..., 4, 13] = t313
+    B[..., 4, 14] = t364
+    B[..., 5, 0] = t144
+    B[..., 5, 1] = t144
+    B[..., 5, 2] = t144
+    B[..., 5, 3] = t207
     B[..., 5, 4] = 0.0
-    B[..., 5, 5] = t510
-    B[..., 5, 6] = t510
-    B[..., 5, 7] = t597
+    B[..., 5, 5] = t254
+    B[..., 5, 6] = t254
+    B[..., 5, 7] = t292
     B[..., 5, 8] = 0.0
-    B[..., 5, 9] = t510
-    B[..., 5, 10] = t597
+    B[..., 5, 9] = t254
+    B[..., 5, 10] = t292
     B[..., 5, 11] = 0.0
-    B[..., 5, 12] = t597
+    B[..., 5, 12] = t292
     B[..., 5, 13] = 0.0
     B[..., 5, 14] = 0.0
     return B
@@ -4070,7 +2900,7 @@ def coriolis_coefficients(q, params=None):
 def centrifugal_coefficients(q, params=None):
     """Centrifugal coefficients C(q), n x n.
 
-    (6.63), (6.65); 384 mul, 242 add, 0 div, calls: cos 5, sin 5.
+    (6.63), (6.65); 144 mul, 81 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -4083,448 +2913,227 @@ def centrifugal_coefficients(q, params=None):
     s2 = np.sin(q2)
     del q2
     c3 = np.cos(q3)
+    x4 = 0.425*c3
     s3 = np.sin(q3)
     del q3
+    x3 = 0.425*s3
     c4 = np.cos(q4)
+    x1 = 0.017784735*c4
+    x10 = 0.00697606230375*c4
     s4 = np.sin(q4)
     del q4
+    x0 = 0.017784735*s4
     c5 = np.cos(q5)
     s5 = np.sin(q5)
     del q5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    t0 = 0.0166855268546*c6*s6
-    x0 = c2*c2
-    t1 = 0.28*x0
-    x1 = c2*s2
-    t2 = -0.28*x1
-    x49 = s2*s2 + x0
-    t3 = -0.13585*x49
-    del x49
-    t4 = 0.21178327591*x1
-    del x1
-    x2 = c2*s3
-    x3 = c3*s2
-    t5 = x2 + x3
-    t6 = c2*c3 - s2*s3
-    x4 = 0.425*c3
-    t7 = x0*x4 - 0.425*s2*x2
+    t0 = -1.598759275 + x0
+    x2 = c3*x1
+    t1 = -x2 + s3*t0
+    del t0
+    x14 = 0.425*t1
+    del t1
+    t2 = -s3*x0 + x2
     del x2
-    x5 = 0.425*s3
-    t8 = -x0*x5 - 0.425*c2*x3
-    del x0, x3
-    x6 = t6*t6
-    t9 = 0.25*x6 + t7
-    x7 = -t8
-    del t8
-    x8 = t5*t6
-    t10 = -x7 - 0.25*x8
-    x9 = t5*t5
-    x50 = x6 + x9
-    t11 = -0.01615*x50
-    del x50
-    t12 = 0.045348313556*x8
-    t13 = c4*t5 + s4*t6
-    t14 = c4*t6 - s4*t5
-    del t5, t6
-    x10 = 0.39225*x6 + t7
-    del t7
-    x11 = -x7 - 0.39225*x8
-    del x7, x8
-    t15 = c4*x10 + s4*x11
-    t16 = c4*x11 - s4*x10
-    del x10, x11
-    x51 = x6 + x9
-    del x6, x9
-    t17 = -0.10915*x51
-    del x51
-    x12 = t13*t13
-    x13 = t14*t14
-    x52 = x12 + x13
-    t18 = 0.093*x52 + t17
-    del x52
-    x14 = t13*t14
-    t19 = 0.108247244469*x14
-    t20 = c5*t13
-    t21 = -s5*t13
-    del t13
-    x15 = -0.09465*x14 + t15
-    del x14
-    t22 = c5*x15 + s5*t17
-    t23 = c5*t17 - s5*x15
-    del t17, x15
-    t24 = -t16 - 0.09465*x12
-    del x12
-    x16 = 0.09465*t14
-    t25 = t20*x16 + t22
-    t26 = t21*x16 + t23
-    del x16
-    x17 = t20*t20
-    x53 = t21*t21 + x17
-    t27 = 0.09465*x53 + t24
-    del x53
-    x18 = 0.108247244469*t14
-    t28 = -t21*x18
-    t29 = t20*x18
-    del x18
-    t30 = c6*t20 + s6*t14
-    t31 = c6*t14 - s6*t20
-    x19 = 0.0823*t21
-    x20 = t20*x19 + t22
-    del t20, t22
-    x21 = -t14*x19 + t24
-    del t14, t24
-    t32 = c6*x20 - s6*x21
-    t33 = -c6*x21 - s6*x20
-    del x20, x21
-    x54 = x13 + x17
-    del x13, x17
-    t34 = -0.0823*x54 + t23
-    del t23, x54
-    t35 = -t30*x19 + t32
-    del t32
-    t36 = -t31*x19 + t33
-    del t33, x19
-    x55 = t30*t30 + t31*t31
-    t37 = 0.0823*x55 + t34
-    del t34, x55
-    x22 = 0.0166855268546*t31
-    del t31
-    t38 = -t21*x22
-    del t21
-    t39 = t30*x22
-    del t30, x22
-    t40 = 0.01546417*t36 + t38
-    del t38
-    x23 = 0.1879*t36
-    del t36
-    x24 = 0.1879*t35
-    t41 = c6*x24 - s6*x23
-    t42 = -c6*x23 - s6*x24
-    del x23, x24
-    t43 = 0.0823*t42 + 0.11537835*t26 + c6*t40 + 0.01546417*s6*t35 + t28
-    del t28
-    t44 = -0.11537835*t25 + t29 + t39
+    t3 = s2*s2
+    t4 = c2*s2
+    t5 = c2*c2
+    t6 = -t3 - t5
+    del t3
+    t7 = c2*s3 + c3*s2
+    t8 = c2*c3 - s2*s3
+    t9 = t5*x4 - t4*x3
+    t10 = -t4*x4 - t5*x3
+    t11 = t7*t7
+    t12 = t7*t8
+    t13 = t8*t8
+    t14 = -t11 - t13
+    del t11
+    t15 = c4*t7 + s4*t8
+    t16 = c4*t8 - s4*t7
+    del t7, t8
+    t17 = (-0.39225*t12 + t10)*s4 + (0.39225*t13 + t9)*c4
+    del t9
+    t18 = t15*t15
+    t19 = t15*t16
+    t20 = c5*t15
+    t21 = -s5*t15
+    del t15
+    t22 = t20*t21
+    t23 = -t16*t20
+    t24 = -t16*t21
+    t25 = c6*t20 + s6*t16
+    t26 = c6*t16 - s6*t20
+    del t16, t20
+    t27 = t25*t26
+    t28 = t21*t25
+    del t25
+    t29 = t21*t26
+    del t21, t26
+    x5 = 0.0171364731454*t29
     del t29
-    t45 = -0.0823*t41 - s6*t40 + 0.01546417*c6*t35
-    del t35, t40
-    t46 = 1.219*t25 + t41
-    del t25, t41
-    t47 = 1.219*t26 + 0.1879*t37
-    del t26, t37
-    t48 = 1.219*t27 + t42
-    del t27, t42
-    t49 = c5*t46 - s5*t47
-    t50 = c5*t47 + s5*t46
-    del t46, t47
-    t51 = -0.09465*t50 + 0.113367*t16 + c5*t43 - s5*t44
-    t52 = -t45 - 0.113367*t15
-    t53 = 0.09465*t49 + c5*t44 + s5*t43 + t19
-    del t19, t43, t44
-    t54 = 1.219*t15 + t49
-    del t15, t49
-    t55 = -t48 + 1.219*t16
-    del t16, t48
-    t56 = 1.219*t18 + t50
-    del t18, t50
-    t57 = c4*t54 - s4*t55
-    t58 = c4*t55 + s4*t54
-    del t54, t55
-    t59 = -0.03674125*t10 - 0.10915*t58 + c4*t51 - s4*t52
-    t60 = 0.56875*t11 + 0.39225*t56 + 0.10915*t57 + 0.03674125*t9 + c4*t52 + s4*t51
-    del t51, t52
-    t61 = -0.39225*t58 - 0.56875*t10 + t12 + t53
-    del t12
-    t62 = 2.275*t9 + t57
-    del t57, t9
-    t63 = 2.275*t10 + t58
-    del t10, t58
-    t64 = 2.275*t11 + t56
-    del t11, t56
-    t65 = c3*t63 + s3*t62
-    del t62, t63
-    t66 = -1.14018905*t2 + c3*t59 - s3*t60
-    t67 = 0.425*t64 + 2.35004*t3 + 1.14018905*t1 + c3*t60 + s3*t59
-    del t1, t3, t59, t60, t64
-    t68 = -2.35004*t2 - 0.425*t65 + t4 + t61
-    del t2, t4, t65
-    t69 = c2*t67 + s2*t66
-    del t66, t67
-    t70 = 0.25 + x4
-    x25 = 0.39225 + x4
-    del x4
-    t71 = c4*x25 - s4*x5
-    t72 = -c4*x5 - s4*x25
-    del x25, x5
-    t73 = c5*t71
-    t74 = -s5*t71
-    t75 = -0.09465 - t72
-    x26 = s5*s5
-    x56 = c5*c5 + x26
-    x27 = 0.09465*x56
-    del x56
-    t76 = t75 + x27
-    x28 = c6*s5
-    t77 = x28
-    x29 = s5*s6
-    t78 = -x29
-    x30 = 0.0823*c5
-    x31 = s5*x30
-    x32 = t73 + x31
-    t79 = c6*x32 - s6*t75
-    t80 = -c6*t75 - s6*x32
-    del t75, x32
-    x33 = 0.0823*x26
-    del x26
-    t81 = -x33 + t74
-    x34 = t77*x30
-    t82 = -x34 + t79
-    del t79
-    x35 = t78*x30
-    t83 = -x35 + t80
-    del t80
-    x57 = t77*t77 + t78*t78
-    x36 = 0.0823*x57
-    del x57
-    t84 = t81 + x36
-    del t81
-    x37 = 0.0166855268546*t78
-    del t78
-    t85 = -c5*x37
-    t86 = t77*x37
-    del t77, x37
-    t87 = 0.01546417*t83 + t85
-    x38 = 0.1879*t83
-    del t83
-    x39 = 0.1879*t82
-    t88 = c6*x39 - s6*x38
-    t89 = -c6*x38 - s6*x39
-    del x38, x39
-    t90 = 0.0823*t89 + 0.11537835*t74 + c6*t87 + 0.01546417*s6*t82
-    x40 = -t86
-    t91 = -x40 - 0.11537835*t73
-    t92 = -0.0823*t88 - s6*t87 + 0.01546417*c6*t82
-    del t82, t87
-    t93 = 1.219*t73 + t88
-    del t73, t88
-    t94 = 1.219*t74 + 0.1879*t84
-    del t74, t84
-    t95 = 1.219*t76 + t89
-    del t76, t89
-    t96 = c5*t93 - s5*t94
-    t97 = c5*t94 + s5*t93
-    del t93, t94
-    t98 = -0.09465*t97 + 0.113367*t72 + c5*t90 - s5*t91
-    t99 = -t92 - 0.113367*t71
-    t100 = 0.09465*t96 + c5*t91 + s5*t90
-    del t90, t91
-    t101 = 1.219*t71 + t96
-    del t71, t96
-    t102 = -t95 + 1.219*t72
-    del t72, t95
-    t103 = c4*t101 - s4*t102
-    t104 = c4*t102 + s4*t101
-    del t101, t102
-    t105 = -0.10915*t104 + 0.01561503125*s3 + c4*t98 - s4*t99
-    t106 = 0.39225*t97 + 0.10915*t103 + 0.03674125*t70 + c4*t99 + s4*t98
-    del t98, t99
-    t107 = -0.39225*t104 + 0.24171875*s3 + t100
-    t108 = 2.275*t70 + t103
-    del t103, t70
-    t109 = -0.966875*s3 + t104
-    del t104
-    t110 = c3*t109 + s3*t108
-    del t108, t109
-    t111 = c3*t105 - s3*t106
-    t112 = 0.319252934 + 0.425*t97 + c3*t106 + s3*t105
-    del t105, t106, t97
-    t113 = -0.425*t110 + t107
-    del t110
-    t114 = c2*t112 + s2*t111
-    del t111, t112
-    x41 = 0.39225*c4
-    t115 = c5*x41
-    t116 = -s5*x41
-    del x41
-    t117 = -0.09465 + 0.39225*s4
-    t118 = t117 + x27
-    x42 = t115 + x31
-    del x31
-    t119 = c6*x42 - s6*t117
-    t120 = -c6*t117 - s6*x42
-    del t117, x42
-    t121 = -x33 + t116
-    t122 = -x34 + t119
-    del t119
-    t123 = -x35 + t120
-    del t120
-    t124 = t121 + x36
-    del t121
-    t125 = 0.01546417*t123 + t85
-    x43 = 0.1879*t123
-    del t123
-    x44 = 0.1879*t122
-    t126 = c6*x44 - s6*x43
-    t127 = -c6*x43 - s6*x44
-    del x43, x44
-    t128 = 0.0823*t127 + 0.11537835*t116 + c6*t125 + 0.01546417*s6*t122
-    t129 = -x40 - 0.11537835*t115
-    del x40
-    t130 = -0.0823*t126 - s6*t125 + 0.01546417*c6*t122
-    del t122, t125
-    t131 = 1.219*t115 + t126
-    del t115, t126
-    t132 = 1.219*t116 + 0.1879*t124
-    del t116, t124
-    t133 = 1.219*t118 + t127
-    del t118, t127
-    t134 = c5*t131 - s5*t132
-    t135 = c5*t132 + s5*t131
-    del t131, t132
-    t136 = -0.04446820575*s4 - 0.09465*t135 + c5*t128 - s5*t129
-    t137 = -t130 - 0.04446820575*c4
-    t138 = 0.09465*t134 + c5*t129 + s5*t128
-    del t128, t129
-    t139 = 0.47815275*c4 + t134
-    del t134
-    t140 = -t133 - 0.47815275*s4
-    del t133
-    t141 = c4*t139 - s4*t140
-    t142 = c4*t140 + s4*t139
-    del t139, t140
-    t143 = -0.10915*t142 + c4*t136 - s4*t137
-    t144 = 0.0091853125 + 0.39225*t135 + 0.10915*t141 + c4*t137 + s4*t136
-    del t136, t137
-    t145 = -0.39225*t142 + t138
-    t146 = 0.56875 + t141
-    del t141
-    t147 = c3*t142 + s3*t146
-    del t142, t146
-    t148 = c3*t143 - s3*t144
-    t149 = 0.425*t135 + c3*t144 + s3*t143
-    del t135, t143, t144
-    t150 = -0.425*t147 + t145
-    del t147
-    t151 = c2*t149 + s2*t148
-    del t148, t149
-    t152 = -0.09465 + x27
-    del x27
-    t153 = 0.09465*s6 + x28*x30
-    del x28
-    t154 = 0.09465*c6 - x29*x30
-    del x29, x30
-    t155 = -x33
-    del x33
-    t156 = -x34 + t153
-    del t153, x34
-    t157 = -x35 + t154
-    del t154, x35
-    t158 = t155 + x36
-    del t155, x36
-    t159 = 0.01546417*t157 + t85
-    del t85
-    x45 = 0.1879*t157
-    del t157
-    x46 = 0.1879*t156
-    t160 = c6*x46 - s6*x45
-    t161 = -c6*x45 - s6*x46
-    del x45, x46
-    t162 = 0.0823*t161 + c6*t159 + 0.01546417*s6*t156
-    t163 = -0.0823*t160 - s6*t159 + 0.01546417*c6*t156
-    del t156, t159
-    t164 = 1.219*t152 + t161
-    del t152, t161
-    x47 = 0.1879*t158
-    del t158
-    t165 = c5*t160 - s5*x47
-    t166 = c5*x47 + s5*t160
-    del t160, x47
-    t167 = -0.09465*t166 + c5*t162 - s5*t86
-    t168 = 0.09465*t165 + c5*t86 + s5*t162
-    del t162
-    t169 = c4*t165 + s4*t164
-    t170 = s4*t165 - c4*t164
-    del t164, t165
-    t171 = -0.10915*t170 + c4*t167 + s4*t163
-    t172 = 0.39225*t166 + 0.10915*t169 + s4*t167 - c4*t163
-    del t167
-    t173 = -0.39225*t170 + t168
-    t174 = c3*t170 + s3*t169
-    del t169, t170
-    t175 = c3*t171 - s3*t172
-    t176 = 0.425*t166 + c3*t172 + s3*t171
-    del t166, t171, t172
-    t177 = -0.425*t174 + t173
-    del t174
-    t178 = c2*t176 + s2*t175
-    del t175, t176
-    x58 = c6*c6 + s6*s6
+    x17 = t5 + t6
+    del t5, t6
+    t30 = 0.408499208875*x17
+    del x17
+    x18 = t13 + t14
+    t31 = 0.07714261911625*x18
+    del x18
+    t32 = -1.598759275*t10 + 0.59155695167475*t12
+    del t10
+    t33 = -0.00460883622975*t19 + 0.017784735*t17
+    del t17
+    t34 = 0.253242*t24 + c6*x5 + 0.033822*s6*t28
+    del t24
+    t35 = -0.21942*t23 + 0.0166855268546*t27
+    del t23
+    x19 = -t22 + c6*t28
+    del t22, t28
+    t36 = 0.033822*x19 - s6*x5
+    del x19, x5
+    t37 = -0.00194120382525*t14 + c5*t34 - s5*t35
+    del t14
+    t38 = c5*t35 + s5*t34 + t33
+    del t33, t34, t35
+    t39 = -t18*x0 - t19*x1
+    t40 = t18*x1 - t19*x0
+    del t18, t19, x0, x1
+    t41 = -0.10915*t40 + 0.07714261911625*t12 + c4*t37 + s4*t36
+    t42 = 0.10915*t39 + s4*t37 - c4*t36 + t31
+    del t31, t37
+    t43 = -0.39225*t40 + t32 + t38
+    del t32
+    t44 = 1.598759275*t13 + t39
+    del t13, t39
+    t45 = -1.598759275*t12 + t40
+    del t12, t40
+    t46 = c3*t45 + s3*t44
+    del t44, t45
+    t47 = 0.408499208875*t4 + c3*t41 - s3*t42
+    t48 = c3*t42 + s3*t41 + t30
+    del t30, t41, t42
+    t49 = -0.425*t46 + 1.75501953841*t4 + t43
+    del t4, t46
+    t50 = c2*t48 + s2*t47
+    del t47, t48
+    t51 = (0.39225 + x4)*c4 - s4*x3
+    del x3, x4
+    t52 = c5*s5
+    t53 = c6*s5
+    t54 = -s5*s6
+    t55 = t53*t54
+    x7 = 0.0166855268546*t55
+    del t55
+    t56 = c5*t53
+    del t53
+    t57 = c5*t54
+    del t54
+    x6 = 0.0171364731454*t57
+    del t57
+    t58 = c6*x6 + 0.033822*s6*t56
+    x20 = -t52 + c6*t56
+    del t52, t56
+    t59 = 0.033822*x20 - s6*x6
+    del x20, x6
+    t60 = c5*t58 - s5*x7
+    x8 = c5*x7 + s5*t58
+    del t58
+    t61 = 0.017784735*t51 + x8
+    del t51
+    t62 = -0.00194120382525*c4 + c4*t60 + s4*t59
+    x9 = 0.00194120382525*s4 + c4*t59 - s4*t60
+    del t60
+    t63 = 0.07714261911625 - x9
+    t64 = -x10 + 0.679472691875*s3 + t61
+    x11 = c3*t62
+    t65 = -s3*t63 + x11
+    x12 = s3*t62
+    del t62
+    x13 = c3*t63 + x12
+    del t63
+    t66 = 0.408499208875 + x13
+    t67 = t64 + x14
+    x15 = s2*t65
+    del t65
+    t68 = c2*t66 + x15
+    del t66
+    t69 = x10 + x8
+    t70 = -x10 + t69
+    t71 = x13
+    del x13
+    t72 = t70 + x14
+    del x14
+    t73 = c2*t71 + x15
+    del t71, x15
+    t74 = x8
+    del x8
+    t75 = -x9
+    del x9
+    t76 = -x10 + t74
+    del x10
+    t77 = -s3*t75 + x11
+    del x11
+    t78 = c3*t75 + x12
+    del t75, x12
+    t79 = -0.425*t2 + t76
+    del t2
+    t80 = c2*t78 + s2*t77
+    del t77, t78
+    t81 = c6*s6
     del c6, s6
-    t179 = -0.0823 + 0.0823*x58
-    del x58
-    x48 = 0.1879*t179
-    del t179
-    t180 = -s5*x48
-    t181 = c5*x48
-    del x48
-    t182 = -0.09465*t181 - s5*t0
+    x16 = 0.0166855268546*t81
+    del t81
+    t82 = -s5*x16
     del s5
-    t183 = 0.09465*t180 + c5*t0
+    t83 = c5*x16
     del c5
-    t184 = c4*t180
-    t185 = s4*t180
-    del t180
-    t186 = -0.10915*t185 + c4*t182
+    t84 = c4*t82
     del c4
-    t187 = 0.39225*t181 + 0.10915*t184 + s4*t182
-    del s4, t182
-    t188 = -0.39225*t185 + t183
-    t189 = c3*t185 + s3*t184
-    del t184, t185
-    t190 = c3*t186 - s3*t187
-    t191 = 0.425*t181 + c3*t187 + s3*t186
-    del c3, s3, t181, t186, t187
-    t192 = -0.425*t189 + t188
-    del t189
-    t193 = c2*t191 + s2*t190
-    del c2, s2, t190, t191
+    t85 = s4*t82
+    del s4, t82
+    t86 = c3*t84 - s3*t85
+    t87 = c3*t85 + s3*t84
+    del c3, s3, t84, t85
+    t88 = c2*t87 + s2*t86
+    del c2, s2, t86, t87
     C = np.empty(shape + (6, 6))
-    C[..., 0, 0] = t69
-    C[..., 0, 1] = t114
-    C[..., 0, 2] = t151
-    C[..., 0, 3] = t178
-    C[..., 0, 4] = t193
+    C[..., 0, 0] = t50
+    C[..., 0, 1] = t68
+    C[..., 0, 2] = t73
+    C[..., 0, 3] = t80
+    C[..., 0, 4] = t88
     C[..., 0, 5] = 0.0
-    C[..., 1, 0] = t68
-    C[..., 1, 1] = t113
-    C[..., 1, 2] = t150
-    C[..., 1, 3] = t177
-    C[..., 1, 4] = t192
+    C[..., 1, 0] = t49
+    C[..., 1, 1] = t67
+    C[..., 1, 2] = t72
+    C[..., 1, 3] = t79
+    C[..., 1, 4] = t83
     C[..., 1, 5] = 0.0
-    C[..., 2, 0] = t61
-    C[..., 2, 1] = t107
-    C[..., 2, 2] = t145
-    C[..., 2, 3] = t173
-    C[..., 2, 4] = t188
+    C[..., 2, 0] = t43
+    C[..., 2, 1] = t64
+    C[..., 2, 2] = t70
+    C[..., 2, 3] = t76
+    C[..., 2, 4] = t83
     C[..., 2, 5] = 0.0
-    C[..., 3, 0] = t53
-    C[..., 3, 1] = t100
-    C[..., 3, 2] = t138
-    C[..., 3, 3] = t168
-    C[..., 3, 4] = t183
+    C[..., 3, 0] = t38
+    C[..., 3, 1] = t61
+    C[..., 3, 2] = t69
+    C[..., 3, 3] = t74
+    C[..., 3, 4] = t83
     C[..., 3, 5] = 0.0
-    C[..., 4, 0] = t45
-    C[..., 4, 1] = t92
-    C[..., 4, 2] = t130
-    C[..., 4, 3] = t163
+    C[..., 4, 0] = t36
+    C[..., 4, 1] = t59
+    C[..., 4, 2] = t59
+    C[..., 4, 3] = t59
     C[..., 4, 4] = 0.0
     C[..., 4, 5] = 0.0
-    C[..., 5, 0] = t39
-    C[..., 5, 1] = t86
-    C[..., 5, 2] = t86
-    C[..., 5, 3] = t86
-    C[..., 5, 4] = t0
+    C[..., 5, 0] = 0.0166855268546*t27
+    C[..., 5, 1] = x7
+    C[..., 5, 2] = x7
+    C[..., 5, 3] = x7
+    C[..., 5, 4] = x16
     C[..., 5, 5] = 0.0
     return C
 
@@ -4532,7 +3141,7 @@ def centrifugal_coefficients(q, params=None):
 def coriolis_matrix(q, qd, params=None):
     """Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
 
-    Exercise 6.17; 1488 mul, 1342 add, 0 div, calls: cos 5, sin 5.
+    Exercise 6.17; 611 mul, 598 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -4548,1883 +3157,886 @@ def coriolis_matrix(q, qd, params=None):
     qd4 = qd[..., 3]
     qd5 = qd[..., 4]
     qd6 = qd[..., 5]
+    x117 = 0.5*qd3
+    x118 = 0.5*qd4
+    x119 = 0.5*qd5
+    x120 = 0.5*qd6
+    del qd6
+    x121 = 0.5*qd1
+    x122 = 0.5*qd2
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
     c3 = np.cos(q3)
+    x5 = 0.425*c3
     s3 = np.sin(q3)
     del q3
+    x3 = 0.425*s3
+    x50 = 0.679472691875*s3
     c4 = np.cos(q4)
+    x1 = 0.017784735*c4
+    x46 = -0.00194120382525*c4
+    x49 = 0.00697606230375*c4
+    x88 = 0.027904249215*c4
     s4 = np.sin(q4)
     del q4
+    x0 = 0.017784735*s4
+    x47 = 0.00194120382525*s4
+    x90 = 0.07113894*s4
     c5 = np.cos(q5)
+    x83 = 2.0*c5
     s5 = np.sin(q5)
     del q5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    x0 = c6*s6
-    t0 = 0.0166855268546*x0
-    x1 = c2*c2
-    x2 = 0.28*x1
-    t1 = x2
-    x3 = 0.28*s2
-    t2 = -c2*x3
-    x4 = 0.13585*x1
-    t3 = -x4 - 0.13585*s2*s2
-    t4 = 0.21178327591*c2*s2
-    x5 = c2*s3
-    x6 = c3*s2
-    t5 = x5 + x6
-    t6 = c2*c3 - s2*s3
-    x7 = 0.425*c3
-    x8 = 0.425*s2*x5
-    del x5
-    t7 = -x8 + x1*x7
-    x9 = 0.425*x1
-    del x1
-    x10 = 0.425*c2*x6
-    del x6
-    t8 = -x10 - s3*x9
-    x11 = t6*t6
-    x12 = 0.25*x11
-    x13 = t7 + x12
-    t9 = x13
-    x14 = -t8
-    del t8
-    x15 = 0.25*t5
-    x16 = t6*x15
-    t10 = -x14 - x16
-    x17 = t5*t5
-    x18 = 0.01615*x11
-    t11 = -x18 - 0.01615*x17
-    t12 = 0.045348313556*t5*t6
-    t13 = c4*t5 + s4*t6
-    t14 = c4*t6 - s4*t5
-    x19 = 0.39225*x11
-    x20 = t7 + x19
-    del t7
-    x21 = 0.39225*t5
-    x22 = t6*x21
-    x23 = -x14 - x22
-    del x14
-    x24 = s4*x23
-    t15 = c4*x20 + x24
-    x25 = c4*x23
-    del x23
-    t16 = -s4*x20 + x25
-    x26 = 0.10915*x11
-    del x11
-    t17 = -x26 - 0.10915*x17
-    del x17
-    x27 = t13*t13
-    x28 = t14*t14
-    x288 = x27 + x28
-    x29 = 0.093*x288
-    del x288
-    t18 = t17 + x29
-    x30 = t13*t14
-    t19 = 0.108247244469*x30
-    x31 = c5*t13
-    t20 = x31
-    x32 = -s5*t13
-    t21 = x32
-    x33 = 0.09465*x30
-    del x30
-    x34 = -x33 + t15
-    x35 = c5*x34
-    t22 = s5*t17 + x35
-    x36 = -s5*x34
-    del x34
-    t23 = c5*t17 + x36
-    x37 = 0.09465*x27
-    del x27
-    x38 = t16 + x37
-    t24 = -x38
-    x39 = 0.09465*t20
-    t25 = t14*x39 + t22
-    x40 = 0.09465*t21
-    t26 = t14*x40 + t23
-    x41 = t20*t20
-    x289 = t21*t21 + x41
-    t27 = 0.09465*x289 + t24
-    del x289
-    x42 = 0.108247244469*t14
-    t28 = -t21*x42
-    t29 = t20*x42
-    x43 = c6*t20
-    x44 = s6*t14
-    t30 = x43 + x44
-    x45 = c6*t14
-    x46 = s6*t20
-    t31 = -x46 + x45
-    x47 = 0.0823*t21
-    x48 = t20*x47 + t22
-    x49 = c6*x48
-    x50 = -t14*x47 + t24
-    t32 = -s6*x50 + x49
-    x51 = s6*x48
-    del x48
-    t33 = -x51 - c6*x50
-    del x50
-    x52 = 0.0823*x28
-    del x28
-    x53 = -t23 + 0.0823*x41
-    del x41
-    t34 = -x52 - x53
-    t35 = -t30*x47 + t32
-    t36 = -t31*x47 + t33
-    x290 = t30*t30 + t31*t31
-    t37 = 0.0823*x290 + t34
-    del t34, x290
-    x54 = 0.0166855268546*t31
-    t38 = -t21*x54
-    t39 = t30*x54
-    t40 = 0.01546417*t36 + t38
-    del t38
-    x55 = 0.1879*t36
-    del t36
-    x56 = 0.1879*t35
-    t41 = c6*x56 - s6*x55
-    t42 = -c6*x55 - s6*x56
-    del x55, x56
-    x57 = 0.11537835*t26 + t28
-    del t28
-    t43 = 0.0823*t42 + c6*t40 + 0.01546417*s6*t35 + x57
-    t44 = -0.11537835*t25 + t29 + t39
-    del t29
-    t45 = -0.0823*t41 - s6*t40 + 0.01546417*c6*t35
-    del t35, t40
-    x58 = 1.219*t25
-    del t25
-    t46 = t41 + x58
-    del t41
-    t47 = 1.219*t26 + 0.1879*t37
-    del t26, t37
-    x59 = 1.219*t27
-    del t27
-    t48 = t42 + x59
-    del t42
-    x60 = -s5*t47
-    t49 = c5*t46 + x60
-    x61 = c5*t47
-    del t47
-    t50 = s5*t46 + x61
-    del t46
-    x62 = 0.113367*t16
-    x63 = -s5*t44 + x62
-    t51 = -0.09465*t50 + c5*t43 + x63
-    x64 = 0.113367*t15
-    t52 = -t45 - x64
-    x65 = c5*t44 + t19
-    del t44
-    t53 = 0.09465*t49 + s5*t43 + x65
-    del t43
-    x66 = 1.219*t15
-    del t15
-    t54 = t49 + x66
-    del t49
-    x67 = 1.219*t16
-    del t16
-    t55 = -t48 + x67
-    del t48
-    x68 = 1.219*t18
-    del t18
-    t56 = t50 + x68
-    del t50
-    t57 = c4*t54 - s4*t55
-    t58 = c4*t55 + s4*t54
-    del t54, t55
-    x69 = 0.03674125*t10
-    t59 = -x69 - 0.10915*t58 + c4*t51 - s4*t52
-    x70 = 0.56875*t11 + 0.03674125*t9
-    t60 = 0.39225*t56 + 0.10915*t57 + c4*t52 + s4*t51 + x70
-    del t51, t52
-    x71 = -t53
-    x72 = -t12 + 0.56875*t10
-    t61 = -x71 - x72 - 0.39225*t58
-    x73 = 2.275*t9
-    del t9
-    t62 = t57 + x73
-    del t57
-    x74 = 2.275*t10
-    del t10
-    t63 = t58 + x74
-    del t58
-    x75 = 2.275*t11
-    del t11
-    t64 = t56 + x75
-    del t56
-    t65 = c3*t63 + s3*t62
-    del t62, t63
-    x76 = 1.14018905*t2
-    t66 = -x76 + c3*t59 - s3*t60
-    x77 = 2.35004*t3 + 1.14018905*t1
-    del t1, t3
-    t67 = 0.425*t64 + c3*t60 + s3*t59 + x77
-    del t59, t60, t64
-    x78 = -t61
-    x79 = -t4 + 2.35004*t2
-    del t2, t4
-    t68 = -x78 - x79 - 0.425*t65
-    del t65
-    t69 = c2*t67 + s2*t66
-    del t66, t67
-    t70 = 0.25 + x7
-    x80 = 0.39225 + x7
-    x81 = 0.425*s3
-    x82 = -s4*x81
-    t71 = c4*x80 + x82
-    x83 = c4*x81
-    del x81
-    t72 = -x83 - s4*x80
-    del x80
-    t73 = c5*t71
-    t74 = -s5*t71
-    t75 = -0.09465 - t72
-    x84 = c5*c5
-    x85 = s5*s5
-    x291 = x84 + x85
-    x86 = 0.09465*x291
-    del x291
-    t76 = t75 + x86
-    x87 = c6*s5
-    t77 = x87
-    x88 = s5*s6
-    t78 = -x88
-    x89 = c5*s5
-    x90 = 0.0823*x89
-    x91 = t73 + x90
-    x92 = c6*x91
-    t79 = -s6*t75 + x92
-    x93 = s6*x91
-    del x91
-    t80 = -x93 - c6*t75
-    x94 = -t74
-    x95 = 0.0823*x85
-    x96 = x94 + x95
-    t81 = -x96
-    x97 = 0.0823*t77
-    x98 = c5*x97
-    t82 = -x98 + t79
-    x99 = 0.0823*t78
-    x100 = c5*x99
-    t83 = -x100 + t80
-    x292 = t77*t77 + t78*t78
-    x101 = 0.0823*x292
-    del x292
-    t84 = t81 + x101
-    del t81
-    x102 = 0.0166855268546*t78
-    t85 = -c5*x102
-    t86 = t77*x102
-    t87 = 0.01546417*t83 + t85
-    x103 = 0.1879*t83
-    del t83
-    x104 = 0.1879*t82
-    t88 = c6*x104 - s6*x103
-    t89 = -c6*x103 - s6*x104
-    del x103, x104
-    x105 = 0.11537835*t74
-    t90 = 0.0823*t89 + c6*t87 + 0.01546417*s6*t82 + x105
-    x106 = -t86
-    x107 = 0.11537835*t73
-    t91 = -x106 - x107
-    t92 = -0.0823*t88 - s6*t87 + 0.01546417*c6*t82
-    del t82, t87
-    x108 = 1.219*t73
-    t93 = t88 + x108
-    del t88
-    x109 = 1.219*t74
-    del t74
-    t94 = 0.1879*t84 + x109
-    del t84
-    x110 = 1.219*t76
-    del t76
-    t95 = t89 + x110
-    del t89
-    x111 = -s5*t94
-    t96 = c5*t93 + x111
-    x112 = c5*t94
-    del t94
-    t97 = s5*t93 + x112
-    del t93
-    x113 = 0.113367*t72
-    x114 = -s5*t91 + x113
-    t98 = -0.09465*t97 + c5*t90 + x114
-    x115 = 0.113367*t71
-    t99 = -t92 - x115
-    x116 = c5*t91
-    del t91
-    t100 = 0.09465*t96 + s5*t90 + x116
-    del t90
-    x117 = 1.219*t71
-    del t71
-    t101 = t96 + x117
-    del t96
-    t102 = -t95 + 1.219*t72
-    del t95
-    t103 = c4*t101 - s4*t102
-    t104 = c4*t102 + s4*t101
-    del t101, t102
-    x118 = 0.01561503125*s3
-    t105 = -0.10915*t104 + c4*t98 - s4*t99 + x118
-    x119 = 0.03674125*t70
-    t106 = 0.39225*t97 + 0.10915*t103 + c4*t99 + s4*t98 + x119
-    del t98, t99
-    x120 = 0.24171875*s3
-    t107 = -0.39225*t104 + t100 + x120
-    x121 = 2.275*t70
-    del t70
-    t108 = t103 + x121
-    del t103
-    x122 = 0.966875*s3
-    t109 = -x122 + t104
-    del t104
-    t110 = c3*t109 + s3*t108
-    del t108, t109
-    t111 = c3*t105 - s3*t106
-    t112 = 0.319252934 + 0.425*t97 + c3*t106 + s3*t105
-    del t105, t106, t97
-    t113 = -0.425*t110 + t107
-    del t110
-    t114 = c2*t112 + s2*t111
-    del t111, t112
-    x123 = 0.39225*c4
-    t115 = c5*x123
-    t116 = -s5*x123
-    del x123
-    x124 = 0.39225*s4
-    t117 = -0.09465 + x124
-    t118 = t117 + x86
-    x125 = t115 + x90
-    del x90
-    x126 = c6*x125
-    t119 = -s6*t117 + x126
-    x127 = s6*x125
-    del x125
-    t120 = -x127 - c6*t117
-    x128 = -t116
-    x129 = x128 + x95
-    t121 = -x129
-    t122 = -x98 + t119
-    t123 = -x100 + t120
-    t124 = t121 + x101
-    del t121
-    t125 = 0.01546417*t123 + t85
-    x130 = 0.1879*t123
-    del t123
-    x131 = 0.1879*t122
-    t126 = c6*x131 - s6*x130
-    t127 = -c6*x130 - s6*x131
-    del x130, x131
-    x132 = 0.11537835*t116
-    t128 = 0.0823*t127 + c6*t125 + 0.01546417*s6*t122 + x132
-    x133 = 0.11537835*t115
-    t129 = -x106 - x133
-    del x106
-    t130 = -0.0823*t126 - s6*t125 + 0.01546417*c6*t122
-    del t122, t125
-    x134 = 1.219*t115
-    t131 = t126 + x134
-    del t126
-    x135 = 1.219*t116
-    del t116
-    t132 = 0.1879*t124 + x135
-    del t124
-    x136 = 1.219*t118
-    del t118
-    t133 = t127 + x136
-    del t127
-    x137 = -s5*t132
-    t134 = c5*t131 + x137
-    x138 = c5*t132
-    del t132
-    t135 = s5*t131 + x138
-    del t131
-    x139 = 0.04446820575*s4
-    x140 = s5*t129 + x139
-    t136 = -x140 - 0.09465*t135 + c5*t128
-    x141 = 0.04446820575*c4
-    t137 = -t130 - x141
-    x142 = c5*t129
-    del t129
-    t138 = 0.09465*t134 + s5*t128 + x142
-    del t128
-    x143 = 0.47815275*c4
-    t139 = t134 + x143
-    del t134
-    x144 = 0.47815275*s4
-    t140 = -t133 - x144
-    del t133
-    t141 = c4*t139 - s4*t140
-    t142 = c4*t140 + s4*t139
-    del t139, t140
-    t143 = -0.10915*t142 + c4*t136 - s4*t137
-    t144 = 0.0091853125 + 0.39225*t135 + 0.10915*t141 + c4*t137 + s4*t136
-    del t136, t137
-    t145 = -0.39225*t142 + t138
-    t146 = 0.56875 + t141
-    del t141
-    t147 = c3*t142 + s3*t146
-    del t142, t146
-    t148 = c3*t143 - s3*t144
-    t149 = 0.425*t135 + c3*t144 + s3*t143
-    del t135, t143, t144
-    t150 = -0.425*t147 + t145
-    del t147
-    t151 = c2*t149 + s2*t148
-    del t148, t149
-    t152 = -0.09465 + x86
-    del x86
-    x145 = 0.0823*c5
-    x146 = x145*x87
-    t153 = 0.09465*s6 + x146
-    x147 = x145*x88
-    t154 = -x147 + 0.09465*c6
-    t155 = -x95
-    t156 = -x98 + t153
-    del x98
-    t157 = -x100 + t154
-    del x100
-    t158 = t155 + x101
-    del t155, x101
-    t159 = 0.01546417*t157 + t85
-    del t85
-    x148 = 0.1879*t157
-    del t157
-    x149 = 0.1879*t156
-    t160 = c6*x149 - s6*x148
-    t161 = -c6*x148 - s6*x149
-    del x148, x149
-    t162 = 0.0823*t161 + c6*t159 + 0.01546417*s6*t156
-    t163 = -0.0823*t160 - s6*t159 + 0.01546417*c6*t156
-    del t156, t159
-    x150 = 1.219*t152
-    del t152
-    t164 = t161 + x150
-    del t161
-    x151 = 0.1879*t158
-    del t158
-    x152 = -s5*x151
-    t165 = c5*t160 + x152
-    x153 = c5*x151
-    del x151
-    t166 = s5*t160 + x153
-    del t160
-    x154 = s5*t86
-    t167 = -x154 - 0.09465*t166 + c5*t162
-    x155 = c5*t86
-    t168 = 0.09465*t165 + s5*t162 + x155
-    del t162
-    t169 = c4*t165 + s4*t164
-    t170 = s4*t165 - c4*t164
-    del t164, t165
-    t171 = -0.10915*t170 + c4*t167 + s4*t163
-    t172 = 0.39225*t166 + 0.10915*t169 + s4*t167 - c4*t163
-    del t167
-    t173 = -0.39225*t170 + t168
-    t174 = c3*t170 + s3*t169
-    del t169, t170
-    t175 = c3*t171 - s3*t172
-    t176 = 0.425*t166 + c3*t172 + s3*t171
-    del t166, t171, t172
-    t177 = -0.425*t174 + t173
-    del t174
-    t178 = c2*t176 + s2*t175
-    del t175, t176
-    x156 = c6*c6
-    x157 = s6*s6
-    x293 = x156 + x157
-    t179 = -0.0823 + 0.0823*x293
-    del x293
-    x158 = 0.1879*t179
-    del t179
-    t180 = -s5*x158
-    t181 = c5*x158
-    del x158
-    x159 = 0.09465*t181 + s5*t0
-    t182 = -x159
-    x160 = 0.09465*t180 + c5*t0
-    t183 = x160
-    t184 = c4*t180
-    t185 = s4*t180
-    del t180
-    x161 = -0.10915*t185
-    t186 = c4*t182 + x161
-    x162 = 0.39225*t181 + 0.10915*t184
-    t187 = s4*t182 + x162
-    del t182
-    x163 = 0.39225*t185
-    t188 = -x163 + t183
-    t189 = c3*t185 + s3*t184
-    del t184, t185
-    t190 = c3*t186 - s3*t187
-    x164 = 0.425*t181
-    del t181
-    t191 = c3*t187 + s3*t186 + x164
-    del t186, t187
-    x165 = 0.425*t189
-    del t189
-    t192 = -x165 + t188
-    t193 = c2*t191 + s2*t190
-    del t190, t191
-    t194 = 0.28 + x2
+    t0 = -1.598759275 + x0
+    x2 = c3*x1
+    t1 = -x2 + s3*t0
+    del t0
+    x55 = 0.425*t1
+    del t1
+    t2 = -s3*x0 + x2
     del x2
-    t195 = -x3 - x4 + (-0.28 - 0.13585*s2)*s2
-    del x3, x4
-    x166 = 0.425 + x9
-    del x9
-    t196 = -x8 + c3*x166
-    del x8
-    t197 = -x10 - s3*x166
-    del x10, x166
-    t198 = 0.25 + t196 + x12
-    del x12
-    t199 = -x16 + t197
-    del x16
-    x167 = 0.85*s2
-    x168 = -(-0.25 - 0.01615*t5)*t5 + x15 + x18
-    del x15, x18
-    t200 = -x167 - x168
-    x169 = -x22 + t197
-    del t197, x22
-    x170 = 0.39225 + t196 + x19
-    del t196, x19
-    t201 = c4*x170 + s4*x169
-    t202 = c4*x169 - s4*x170
-    del x169, x170
-    x171 = -(-0.39225 - 0.10915*t5)*t5 + x21 + x26
-    del x21, x26
-    t203 = -x167 - x171
-    del x167
-    t204 = t203 + x29
-    t205 = s5 + x31
-    del x31
-    t206 = c5 + x32
-    del x32
-    t207 = c5*t14
-    t208 = -s5*t14
-    x172 = 0.1893*t14
-    x173 = -x172 + t203
-    del t203
-    x174 = -x33 + t201
-    t209 = c5*x174 + s5*x173
-    t210 = c5*x173 - s5*x174
-    del x173, x174
-    x175 = 0.09465 + x37
-    del x37
-    t211 = -t202 - x175
-    x176 = 0.09465*t14
-    x177 = -0.09465*t208 + t205*x176
-    t212 = t209 + x177
-    x178 = 0.09465*t207 + t206*x176
-    del x176
-    t213 = t210 + x178
-    x179 = t205*t205
-    x294 = t206*t206 + x179
-    x180 = 0.09465*x294
-    del x294
-    t214 = t211 + x180
-    t215 = 0.111172755531*t207 - t206*x42
-    t216 = 0.111172755531*t208 + t205*x42
-    del x42
-    t217 = c6*t205 + x44
-    del x44
-    t218 = -s6*t205 + x45
-    del x45
-    t219 = c6*t207 - s6*t13
-    t220 = -c6*t13 - s6*t207
-    x181 = 0.0823*t206
-    x182 = -0.0823*t13 + t205*x181
-    del t205
-    x183 = t209 + x182
-    del t209
-    x184 = 0.0823*t207 - t14*x181
-    del t207
-    x185 = t211 + x184
-    del t211
-    t221 = c6*x183 - s6*x185
-    t222 = -c6*x185 - s6*x183
-    del x183, x185
-    x186 = 0.0823*x179 + x52
-    del x179, x52
-    t223 = -x186 + t210
-    del t210
-    x187 = 0.0823*t220 + t217*x181
-    t224 = -x187 + t221
-    del t221
-    x188 = 0.0823*t219 - t218*x181
-    del x181
-    t225 = t222 + x188
-    del t222
-    x295 = t217*t217 + t218*t218
-    x189 = 0.0823*x295
-    del x295
-    t226 = t223 + x189
-    del t223
-    x190 = 0.0166855268546*t218
-    del t218
-    t227 = 0.0171364731454*t219 - t206*x190
-    del t206, t219
-    t228 = 0.0171364731454*t208 + t217*x190
-    del t208, t217, x190
-    t229 = 0.01546417*t225 + t227
-    x191 = 0.033822*t220
-    del t220
-    t230 = -0.01546417*t224 + x191
-    x192 = 0.1879*t225
-    del t225
-    x193 = 0.1879*t224
-    del t224
-    t231 = c6*x193 - s6*x192
-    t232 = -c6*x192 - s6*x193
-    del x192, x193
-    t233 = 0.0823*t232 + 0.11537835*t213 + c6*t229 - s6*t230 + t215
-    x194 = t216 + t228
-    del t216
-    t234 = -0.11537835*t212 + x194
-    x195 = 0.21942*t13
-    del t13
-    x196 = -x195
-    t235 = -x196 - 0.0823*t231 - c6*t230 - s6*t229
-    del t229, t230
-    t236 = 1.219*t212 + t231
-    del t212, t231
-    t237 = 1.219*t213 + 0.1879*t226
-    del t213, t226
-    t238 = 1.219*t214 + t232
-    del t214, t232
-    t239 = c5*t236 - s5*t237
-    t240 = c5*t237 + s5*t236
-    del t236, t237
-    x197 = 0.002925511062*t14
-    t241 = -0.09465*t240 + 0.113367*t202 + c5*t233 - s5*t234 + x197
-    t242 = -t235 - x195 - 0.113367*t201
-    t243 = 0.09465*t239 + c5*t234 + s5*t233 + t19
-    del t233, t234
-    t244 = 1.219*t201 + t239
-    del t201, t239
-    t245 = -t238 + 1.219*t202
-    del t202, t238
-    t246 = 1.219*t204 + t240
-    del t204, t240
-    t247 = c4*t244 - s4*t245
-    t248 = c4*t245 + s4*t244
-    del t244, t245
-    x198 = -0.004095*t6
-    del t6
-    t249 = -x198 - 0.03674125*t199 - 0.10915*t248 + c4*t241 - s4*t242
-    x199 = -0.094791627112*t5
-    del t5
-    t250 = 0.56875*t200 + 0.39225*t246 + 0.10915*t247 + 0.03674125*t198 + c4*t242 + s4*t241 + x199
-    del t241, t242
-    t251 = -0.39225*t248 - 0.56875*t199 + t12 + t243
-    del t12
-    t252 = 2.275*t198 + t247
-    del t198, t247
-    t253 = 2.275*t199 + t248
-    del t199, t248
-    t254 = 2.275*t200 + t246
-    del t200, t246
-    t255 = c3*t253 + s3*t252
-    del t252, t253
-    t256 = -x76 + 0.0151074*c2 + c3*t249 - s3*t250
-    t257 = -0.43867395182*s2 + 0.425*t254 + 2.35004*t195 + 1.14018905*t194 + c3*t250 + s3*t249
-    del t194, t195, t249, t250, t254
-    x200 = -t251
-    del t251
-    t258 = -x200 - x79 - 0.425*t255
-    del t255
-    t259 = c2*t257 + s2*t256
-    del t256, t257
-    t260 = -t114 - t69 + t259
-    del t259
-    t261 = -t113 - t68 + t258
-    del t258
-    t262 = -t107 - t61 - x200
-    del x200
-    t263 = -t100 - t53 + t243
-    del t243
-    t264 = -t45 - t92 + t235
-    del t235
-    t265 = -t39 - t86 + t228
-    del t228
-    t266 = 0.25 + x13
-    del x13
-    t267 = -x168
-    del x168
-    x201 = 0.39225 + x20
-    del x20
-    t268 = c4*x201 + x24
-    del x24
-    t269 = -s4*x201 + x25
-    del x201, x25
-    t270 = -x171
-    del x171
-    t271 = t270 + x29
-    del x29
-    x202 = -x172 + t270
-    del t270
-    x203 = -x33 + t268
-    del x33
-    t272 = c5*x203 + s5*x202
-    t273 = c5*x202 - s5*x203
-    del x202, x203
-    t274 = -t269 - x175
-    del x175
-    t275 = t272 + x177
-    t276 = t273 + x178
-    t277 = t274 + x180
-    x204 = t272 + x182
-    del t272
-    x205 = t274 + x184
-    del t274
-    t278 = c6*x204 - s6*x205
-    t279 = -c6*x205 - s6*x204
-    del x204, x205
-    t280 = -x186 + t273
-    del t273
-    t281 = -x187 + t278
-    del t278
-    t282 = t279 + x188
-    del t279
-    t283 = t280 + x189
-    del t280
-    t284 = 0.01546417*t282 + t227
-    t285 = -0.01546417*t281 + x191
-    x206 = 0.1879*t282
-    del t282
-    x207 = 0.1879*t281
-    del t281
-    t286 = c6*x207 - s6*x206
-    t287 = -c6*x206 - s6*x207
-    del x206, x207
-    t288 = 0.0823*t287 + 0.11537835*t276 + c6*t284 - s6*t285 + t215
-    t289 = -0.11537835*t275 + x194
-    t290 = -x196 - 0.0823*t286 - c6*t285 - s6*t284
-    del t284, t285
-    t291 = 1.219*t275 + t286
-    del t275, t286
-    t292 = 1.219*t276 + 0.1879*t283
-    del t276, t283
-    t293 = 1.219*t277 + t287
-    del t277, t287
-    t294 = c5*t291 - s5*t292
-    t295 = c5*t292 + s5*t291
-    del t291, t292
-    t296 = -0.09465*t295 + 0.113367*t269 + c5*t288 - s5*t289 + x197
-    t297 = -t290 - x195 - 0.113367*t268
-    t298 = 0.09465*t294 + c5*t289 + s5*t288 + t19
-    del t288, t289
-    t299 = 1.219*t268 + t294
-    del t268, t294
-    t300 = -t293 + 1.219*t269
-    del t269, t293
-    t301 = 1.219*t271 + t295
-    del t271, t295
-    t302 = c4*t299 - s4*t300
-    t303 = c4*t300 + s4*t299
-    del t299, t300
-    t304 = -x198 - x69 - 0.10915*t303 + c4*t296 - s4*t297
-    del x198
-    t305 = 0.56875*t267 + 0.39225*t301 + 0.10915*t302 + 0.03674125*t266 + c4*t297 + s4*t296 + x199
-    del t296, t297, x199
-    x208 = -t298
-    del t298
-    t306 = -x208 - x72 - 0.39225*t303
-    t307 = 2.275*t266 + t302
-    del t266, t302
-    t308 = t303 + x74
-    del t303
-    t309 = 2.275*t267 + t301
-    del t267, t301
-    t310 = c3*t308 + s3*t307
-    del t307, t308
-    t311 = -x76 + c3*t304 - s3*t305
-    t312 = 0.425*t309 + c3*t305 + s3*t304 + x77
-    del t304, t305, t309
-    x209 = -t306
-    del t306
-    t313 = -x209 - x79 - 0.425*t310
-    del t310
-    t314 = c2*t312 + s2*t311
-    del t311, t312
-    t315 = -t151 - t69 + t314
-    del t314
-    t316 = -t150 - t68 + t313
-    del t313
-    t317 = -t145 - t61 - x209
-    del x209
-    t318 = -t138 - t53 - x208
-    del x208
-    t319 = -t130 - t45 + t290
-    del t290
-    x210 = -x172 + t17
-    del t17, x172
-    t320 = s5*x210 + x35
-    del x35
-    t321 = c5*x210 + x36
-    del x210, x36
-    t322 = -0.09465 - x38
-    del x38
-    t323 = t320 + x177
-    del x177
-    t324 = t321 + x178
-    del x178
-    t325 = t322 + x180
-    del x180
-    x211 = t320 + x182
-    del t320, x182
-    x212 = t322 + x184
-    del t322, x184
-    t326 = c6*x211 - s6*x212
-    t327 = -c6*x212 - s6*x211
-    del x211, x212
-    t328 = -x186 + t321
-    del t321, x186
-    t329 = -x187 + t326
-    del t326, x187
-    t330 = t327 + x188
-    del t327, x188
-    t331 = t328 + x189
-    del t328, x189
-    t332 = 0.01546417*t330 + t227
-    del t227
-    t333 = -0.01546417*t329 + x191
-    del x191
-    x213 = 0.1879*t330
-    del t330
-    x214 = 0.1879*t329
-    del t329
-    t334 = c6*x214 - s6*x213
-    t335 = -c6*x213 - s6*x214
-    del x213, x214
-    t336 = 0.0823*t335 + 0.11537835*t324 + c6*t332 - s6*t333 + t215
-    del t215
-    t337 = -0.11537835*t323 + x194
-    del x194
-    t338 = -x196 - 0.0823*t334 - c6*t333 - s6*t332
-    del t332, t333, x196
-    t339 = 1.219*t323 + t334
-    del t323, t334
-    t340 = 1.219*t324 + 0.1879*t331
-    del t324, t331
-    t341 = 1.219*t325 + t335
-    del t325, t335
-    t342 = c5*t339 - s5*t340
-    t343 = c5*t340 + s5*t339
-    del t339, t340
-    t344 = -0.09465*t343 + c5*t336 - s5*t337 + x197 + x62
-    del x197
-    t345 = -t338 - x195 - x64
-    del x195
-    t346 = 0.09465*t342 + c5*t337 + s5*t336 + t19
-    del t336, t337
-    t347 = t342 + x66
-    del t342
-    t348 = -t341 + x67
-    del t341
-    t349 = t343 + x68
-    del t343
-    t350 = c4*t347 - s4*t348
-    t351 = c4*t348 + s4*t347
-    del t347, t348
-    t352 = -x69 - 0.10915*t351 + c4*t344 - s4*t345
-    t353 = 0.39225*t349 + 0.10915*t350 + c4*t345 + s4*t344 + x70
-    del t344, t345
-    x215 = -t346
-    del t346
-    t354 = -x215 - x72 - 0.39225*t351
-    t355 = t350 + x73
-    del t350
-    t356 = t351 + x74
-    del t351
-    t357 = t349 + x75
-    del t349
-    t358 = c3*t356 + s3*t355
-    del t355, t356
-    t359 = -x76 + c3*t352 - s3*t353
-    t360 = 0.425*t357 + c3*t353 + s3*t352 + x77
-    del t352, t353, t357
-    x216 = -t354
-    del t354
-    t361 = -x216 - x79 - 0.425*t358
-    del t358
-    t362 = c2*t360 + s2*t359
-    del t359, t360
-    t363 = -t178 - t69 + t362
-    del t362
-    t364 = -t177 - t68 + t361
-    del t361
-    t365 = -t173 - t61 - x216
-    del x216
-    t366 = -t168 - t53 - x215
-    del x215
-    t367 = -t163 - t45 + t338
-    del t338
-    t368 = 1.0 - t14
-    del t14
-    t369 = -t368*x39 + t22 + x39
-    del t22, x39
-    t370 = -t368*x40 + t23 + x40
-    del t23, x40
-    x217 = 0.108247244469*t368
-    t371 = 0.111172755531*t21 + t21*x217
-    t372 = -0.111172755531*t20 - t20*x217
-    del x217
-    t373 = -s6*t368 + x43
-    del x43
-    t374 = -x46 - c6*t368
-    del x46
-    t375 = c6*t21
-    t376 = -s6*t21
-    x218 = t368*x47 + t24 + x47
+    x60 = 0.425*t2
+    del t2
+    t3 = s2*s2
+    t4 = c2*s2
+    x32 = 0.408499208875*t4
+    x33 = 1.75501953841*t4
+    t5 = c2*c2
+    t6 = -t3 - t5
+    del t3
+    t7 = c2*s3 + c3*s2
+    x66 = 0.7845*t7
+    t8 = c2*c3 - s2*s3
+    x4 = t4*x3
+    t9 = -x4 + t5*x5
+    x6 = t4*x5
+    del t4
+    t10 = -x6 - t5*x3
+    t11 = t7*t7
+    t12 = t7*t8
+    x7 = 0.39225*t12
+    x26 = 0.07714261911625*t12
+    x31 = 1.598759275*t12
+    t13 = t8*t8
+    x30 = 1.598759275*t13
+    t14 = -t11 - t13
+    del t11
+    x21 = 0.00194120382525*t14
+    t15 = c4*t7 + s4*t8
+    t16 = c4*t8 - s4*t7
+    x79 = -0.2286376724595*t16
+    x8 = (-x7 + t10)*s4
+    t17 = (0.39225*t13 + t9)*c4 + x8
+    t18 = t15*t15
+    t19 = t15*t16
+    x15 = 0.00460883622975*t19
+    x9 = c5*t15
+    t20 = x9
+    x10 = -s5*t15
+    t21 = x10
+    t22 = t20*t21
+    x20 = 0.033822*t22
+    del t22
+    t23 = -t16*t20
+    t24 = -t16*t21
+    x17 = 0.253242*t24
     del t24
-    t377 = -s6*x218 + x49
-    del x49
-    t378 = -x51 - c6*x218
-    del x218, x51
-    t379 = -x53 - 0.0823*t368*t368
-    del t368, x53
-    t380 = -0.0823*t376 - t373*x47 + t377
-    del t377
-    t381 = 0.0823*t375 - t374*x47 + t378
-    del t378, x47
-    x296 = t373*t373 + t374*t374
-    t382 = 0.0823*x296 + t379
-    del t379, x296
-    t383 = 0.0171364731454*t375 - 0.0166855268546*t21*t374
-    del t375
-    t384 = -0.0171364731454*t20 + 0.0166855268546*t373*t374
-    del t20, t373, t374
-    t385 = 0.01546417*t381 + t383
-    del t383
-    t386 = -0.01546417*t380 + 0.033822*t376
-    del t376
-    x219 = 0.1879*t381
-    del t381
-    x220 = 0.1879*t380
-    del t380
-    t387 = c6*x220 - s6*x219
-    t388 = -c6*x219 - s6*x220
-    del x219, x220
-    t389 = 0.0823*t388 + 0.11537835*t370 + c6*t385 - s6*t386 + t371
-    del t371
-    t390 = -0.11537835*t369 + t372 + t384
-    del t372
-    t391 = -0.0823*t387 - c6*t386 - s6*t385
-    del t385, t386
-    t392 = 1.219*t369 + t387
-    del t369, t387
-    t393 = 1.219*t370 + 0.1879*t382
-    del t370, t382
-    t394 = t388 + x59
-    del t388
-    t395 = c5*t392 - s5*t393
-    t396 = c5*t393 + s5*t392
-    del t392, t393
-    t397 = -0.09465*t396 + c5*t389 - s5*t390 + x62
-    del x62
-    t398 = -t391 - x64
-    t399 = 0.09465*t395 + c5*t390 + s5*t389 + t19
-    del t19, t389, t390
-    t400 = t395 + x66
-    del t395
-    t401 = -t394 + x67
-    del t394
-    t402 = t396 + x68
-    del t396
-    t403 = c4*t400 - s4*t401
-    t404 = c4*t401 + s4*t400
-    del t400, t401
-    t405 = -x69 - 0.10915*t404 + c4*t397 - s4*t398
-    t406 = 0.39225*t402 + 0.10915*t403 + c4*t398 + s4*t397 + x70
-    del t397, t398
-    x221 = -t399
-    del t399
-    t407 = -x221 - x72 - 0.39225*t404
-    t408 = t403 + x73
-    del t403
-    t409 = t404 + x74
-    del t404
-    t410 = t402 + x75
-    del t402
-    t411 = c3*t409 + s3*t408
-    del t408, t409
-    t412 = -x76 + c3*t405 - s3*t406
-    t413 = 0.425*t410 + c3*t406 + s3*t405 + x77
-    del t405, t406, t410
-    x222 = -t407
-    del t407
-    t414 = -x222 - x79 - 0.425*t411
-    del t411
-    t415 = c2*t413 + s2*t412
-    del t412, t413
-    t416 = -t193 - t69 + t415
-    del t415
-    t417 = -t192 - t68 + t414
-    del t414
-    t418 = -t188 - t61 - x222
-    del x222
-    t419 = -t183 - t53 - x221
-    del x221
-    t420 = -t0 - t39 + t384
-    del t384
-    x223 = -t45
-    t421 = t391 + x223
-    del t391
-    t422 = 1.0 + t21
-    del t21
-    x224 = 0.0823*t30
-    t423 = -t422*x224 + t32 + x224
-    del t32, x224
-    x225 = 0.0823*t31
-    t424 = -t422*x225 + t33 + x225
-    del t33, x225
-    t425 = 0.0171364731454*t31 - t422*x54
-    del t31, t422, x54
-    t426 = 0.01546417*t424 + t425
-    del t425
-    t427 = -0.01546417*t423 - 0.033822*t30
-    del t30
-    x226 = 0.1879*t424
-    del t424
-    x227 = 0.1879*t423
-    del t423
-    t428 = c6*x227 - s6*x226
-    t429 = -c6*x226 - s6*x227
-    del x226, x227
-    t430 = 0.0823*t429 + c6*t426 - s6*t427 + x57
-    del x57
-    t431 = -0.0823*t428 - c6*t427 - s6*t426
-    del t426, t427
-    t432 = t428 + x58
-    del t428, x58
-    t433 = t429 + x59
-    del t429, x59
-    t434 = c5*t432 + x60
-    del x60
-    t435 = s5*t432 + x61
-    del t432, x61
-    t436 = -0.09465*t435 + c5*t430 + x63
-    del x63
-    t437 = -t431 - x64
-    del x64
-    t438 = 0.09465*t434 + s5*t430 + x65
-    del t430, x65
-    t439 = t434 + x66
-    del t434, x66
-    t440 = -t433 + x67
-    del t433, x67
-    t441 = t435 + x68
-    del t435, x68
-    t442 = c4*t439 - s4*t440
-    t443 = c4*t440 + s4*t439
-    del t439, t440
-    t444 = -x69 - 0.10915*t443 + c4*t436 - s4*t437
-    del x69
-    t445 = 0.39225*t441 + 0.10915*t442 + c4*t437 + s4*t436 + x70
-    del t436, t437, x70
-    t446 = -x72 - 0.39225*t443 + t438
-    del x72
-    t447 = t442 + x73
-    del t442, x73
-    t448 = t443 + x74
-    del t443, x74
-    t449 = t441 + x75
-    del t441, x75
-    t450 = c3*t448 + s3*t447
-    del t447, t448
-    t451 = -x76 + c3*t444 - s3*t445
-    del x76
-    t452 = 0.425*t449 + c3*t445 + s3*t444 + x77
-    del t444, t445, t449, x77
-    t453 = -x79 - 0.425*t450 + t446
-    del t450, x79
-    t454 = c2*t452 + s2*t451
-    del t451, t452
-    t455 = -t69 + t454
-    del t454
-    t456 = -t68 + t453
-    del t453
-    t457 = t446 + x78
-    del t446, x78
-    t458 = t438 + x71
-    del t438, x71
-    t459 = t431 + x223
-    del t431, x223
-    t460 = 1.0 + x7
-    x228 = 1.569 + x7
-    del x7
-    t461 = c4*x228 + x82
-    del x82
-    t462 = -x83 - s4*x228
-    del x228, x83
-    t463 = c5*t461
-    t464 = -s5*t461
-    t465 = -0.3786 - t462
-    x297 = x84 + x85
-    del x84
-    x229 = 0.3786*x297
-    del x297
-    t466 = t465 + x229
-    t467 = 2.0*x87
-    t468 = -2.0*x88
-    x230 = 0.3292*x89
-    del x89
-    x231 = t463 + x230
-    t469 = c6*x231 - s6*t465
-    t470 = -c6*t465 - s6*x231
-    del t465, x231
-    x232 = 0.3292*x85
-    del x85
-    t471 = -x232 + t464
-    x233 = 0.1646*c5
-    x234 = t467*x233
-    t472 = -x234 + t469
-    del t469
-    x235 = t468*x233
-    t473 = -x235 + t470
-    del t470
-    x298 = t467*t467 + t468*t468
-    x236 = 0.0823*x298
-    del x298
-    t474 = t471 + x236
-    del t471
-    t475 = -0.0333710537092*c5*t468
-    t476 = 0.0166855268546*t467*t468
-    del t467, t468
-    t477 = 0.01546417*t473 + t475
-    x237 = 0.1879*t473
-    del t473
-    x238 = 0.1879*t472
-    t478 = c6*x238 - s6*x237
-    t479 = -c6*x237 - s6*x238
-    del x237, x238
-    t480 = 0.0823*t479 + 0.11537835*t464 + c6*t477 + 0.01546417*s6*t472
-    x239 = -t476
-    t481 = -x239 - 0.11537835*t463
-    t482 = -0.0823*t478 - s6*t477 + 0.01546417*c6*t472
-    del t472, t477
-    t483 = 1.219*t463 + t478
-    del t463, t478
-    t484 = 1.219*t464 + 0.1879*t474
-    del t464, t474
-    t485 = 1.219*t466 + t479
-    del t466, t479
-    t486 = c5*t483 - s5*t484
-    t487 = c5*t484 + s5*t483
-    del t483, t484
-    t488 = -0.09465*t487 + 0.113367*t462 + c5*t480 - s5*t481
-    t489 = -t482 - 0.113367*t461
-    t490 = 0.09465*t486 + c5*t481 + s5*t480
-    del t480, t481
-    t491 = 1.219*t461 + t486
-    del t461, t486
-    t492 = -t485 + 1.219*t462
-    del t462, t485
-    t493 = c4*t491 - s4*t492
-    t494 = c4*t492 + s4*t491
-    del t491, t492
-    t495 = -0.10915*t494 + c4*t488 - s4*t489 + x118
-    t496 = 0.39225*t487 + 0.10915*t493 + 0.03674125*t460 + c4*t489 + s4*t488
-    del t488, t489
-    t497 = -0.39225*t494 + t490 + x120
-    t498 = 2.275*t460 + t493
-    del t460, t493
-    t499 = -x122 + t494
-    del t494
-    t500 = c3*t499 + s3*t498
-    del t498, t499
-    t501 = c3*t495 - s3*t496
-    t502 = 0.319252934 + 0.425*t487 + c3*t496 + s3*t495
-    del t487, t495, t496
-    t503 = -0.425*t500 + t497
-    del t500
-    t504 = c2*t502 + s2*t501
-    del t501, t502
-    t505 = -t114 - t151 + t504
-    del t504
-    t506 = -t113 - t150 + t503
-    del t503
-    t507 = -t107 - t145 + t497
-    del t497
-    t508 = -t100 - t138 + t490
-    del t490
-    t509 = -t130 - t92 + t482
-    del t482
-    t510 = -2.0*t86 + t476
-    t511 = -0.3786 - t72
-    t512 = t511 + x229
-    x240 = t73 + x230
-    del t73
-    t513 = c6*x240 - s6*t511
-    t514 = -c6*t511 - s6*x240
-    del t511, x240
-    t515 = -x232 - x94
-    del x94
-    t516 = -x234 + t513
-    del t513
-    t517 = -x235 + t514
-    del t514
-    t518 = t515 + x236
-    del t515
-    t519 = 0.01546417*t517 + t475
-    x241 = 0.1879*t517
-    del t517
-    x242 = 0.1879*t516
-    t520 = c6*x242 - s6*x241
-    t521 = -c6*x241 - s6*x242
-    del x241, x242
-    t522 = 0.0823*t521 + c6*t519 + 0.01546417*s6*t516 + x105
-    t523 = -x107 + t476
-    del t476
-    t524 = -0.0823*t520 - s6*t519 + 0.01546417*c6*t516
-    del t516, t519
-    t525 = t520 + x108
-    del t520
-    t526 = 0.1879*t518 + x109
-    del t518
-    t527 = 1.219*t512 + t521
-    del t512, t521
-    t528 = c5*t525 - s5*t526
-    t529 = c5*t526 + s5*t525
-    del t525, t526
-    t530 = -0.09465*t529 + c5*t522 - s5*t523 + x113
-    t531 = -t524 - x115
-    t532 = 0.09465*t528 + c5*t523 + s5*t522
-    del t522, t523
-    t533 = t528 + x117
-    del t528
-    x243 = -1.219*t72
-    del t72
-    t534 = -t527 - x243
-    del t527
-    t535 = c4*t533 - s4*t534
-    t536 = c4*t534 + s4*t533
-    del t533, t534
-    t537 = -0.10915*t536 + c4*t530 - s4*t531 + x118
-    t538 = 0.39225*t529 + 0.10915*t535 + c4*t531 + s4*t530 + x119
-    del t530, t531
-    t539 = -0.39225*t536 + t532 + x120
-    t540 = t535 + x121
-    del t535
-    t541 = -x122 + t536
-    del t536
-    t542 = c3*t541 + s3*t540
-    del t540, t541
-    t543 = c3*t537 - s3*t538
-    t544 = 0.319252934 + 0.425*t529 + c3*t538 + s3*t537
-    del t529, t537, t538
-    t545 = -0.425*t542 + t539
-    del t542
-    t546 = c2*t544 + s2*t543
-    del t543, t544
-    t547 = -t114 - t178 + t546
-    del t546
-    t548 = -t113 - t177 + t545
-    del t545
-    t549 = -t107 - t173 + t539
-    del t539
-    t550 = -t100 - t168 + t532
-    del t532
-    t551 = -t163 - t92 + t524
-    del t524
-    t552 = -s6 + x87
-    del x87
-    t553 = -c6 - x88
-    del x88
-    t554 = c5*c6
-    t555 = -c5*s6
-    x244 = t75 + x233
-    del t75
-    t556 = -s6*x244 + x92
-    del x92
-    t557 = -x93 - c6*x244
-    del x244, x93
-    t558 = -0.0823 - x96
-    del x96
-    x245 = 0.0823*t555 + t552*x145
-    t559 = -x245 + t556
-    del t556
-    x246 = 0.0823*t554 - t553*x145
-    del x145
-    t560 = t557 + x246
-    del t557
-    x299 = t552*t552 + t553*t553
-    x247 = 0.0823*x299
-    del x299
-    t561 = t558 + x247
-    del t558
-    t562 = 0.0171364731454*t554 - 0.0166855268546*c5*t553
-    del t554
-    t563 = -0.0171364731454*s5 + 0.0166855268546*t552*t553
-    del t552, t553
-    t564 = 0.01546417*t560 + t562
-    x248 = 0.033822*t555
-    del t555
-    t565 = -0.01546417*t559 + x248
-    x249 = 0.1879*t560
-    del t560
-    x250 = 0.1879*t559
-    del t559
-    t566 = c6*x250 - s6*x249
-    t567 = -c6*x249 - s6*x250
-    del x249, x250
-    x251 = 0.21942*c5
-    t568 = 0.0823*t567 + c6*t564 - s6*t565 + x105 + x251
-    x252 = -t563
-    del t563
-    x253 = 0.21942*s5 + x252
-    t569 = -x107 - x253
-    del x107
-    t570 = -0.0823*t566 - c6*t565 - s6*t564
-    del t564, t565
-    t571 = t566 + x108
-    del t566
-    t572 = 0.1879*t561 + x109
-    del t561, x109
-    t573 = t567 + x110
-    del t567
-    t574 = c5*t571 - s5*t572
-    t575 = c5*t572 + s5*t571
-    del t571, t572
-    t576 = -0.09465*t575 + c5*t568 - s5*t569 + x113
-    del x113
-    t577 = -t570 - x115
-    t578 = 0.09465*t574 + c5*t569 + s5*t568
-    del t568, t569
-    t579 = t574 + x117
-    del t574
-    t580 = -t573 - x243
-    del t573
-    t581 = c4*t579 - s4*t580
-    t582 = c4*t580 + s4*t579
-    del t579, t580
-    t583 = -0.10915*t582 + c4*t576 - s4*t577 + x118
-    t584 = 0.39225*t575 + 0.10915*t581 + c4*t577 + s4*t576 + x119
-    del t576, t577
-    t585 = -0.39225*t582 + t578 + x120
-    t586 = t581 + x121
-    del t581
-    t587 = -x122 + t582
-    del t582
-    t588 = c3*t587 + s3*t586
-    del t586, t587
-    t589 = c3*t583 - s3*t584
-    t590 = 0.319252934 + 0.425*t575 + c3*t584 + s3*t583
-    del t575, t583, t584
-    t591 = -0.425*t588 + t585
-    del t588
-    t592 = c2*t590 + s2*t589
-    del t589, t590
-    t593 = -t114 - t193 + t592
-    del t592
-    t594 = -t113 - t192 + t591
-    del t591
-    t595 = -t107 - t188 + t585
-    del t585
-    t596 = -t100 - t183 + t578
-    del t578
-    t597 = -t0 - t86 - x252
-    del x252
-    x254 = -t92
-    t598 = t570 + x254
-    del t570
-    t599 = 1.0 + c5
-    x255 = -t599*x97 + x97
-    del x97
-    t600 = t79 + x255
-    del t79
-    x256 = -t599*x99 + x99
-    del x99
-    t601 = t80 + x256
-    del t80
-    t602 = 0.0171364731454*t78 - t599*x102
-    del t599, t78, x102
-    t603 = 0.01546417*t601 + t602
-    x257 = 0.033822*t77
-    del t77
-    t604 = -x257 - 0.01546417*t600
-    x258 = 0.1879*t601
-    del t601
-    x259 = 0.1879*t600
-    del t600
-    t605 = c6*x259 - s6*x258
-    t606 = -c6*x258 - s6*x259
-    del x258, x259
-    t607 = 0.0823*t606 + c6*t603 - s6*t604 + x105
-    del x105
-    t608 = -0.0823*t605 - c6*t604 - s6*t603
-    del t603, t604
-    t609 = t605 + x108
-    del t605, x108
-    t610 = t606 + x110
-    del t606, x110
-    t611 = c5*t609 + x111
-    del x111
-    t612 = s5*t609 + x112
-    del t609, x112
-    t613 = -0.09465*t612 + c5*t607 + x114
-    del x114
-    t614 = -t608 - x115
-    del x115
-    t615 = 0.09465*t611 + s5*t607 + x116
-    del t607, x116
-    t616 = t611 + x117
-    del t611, x117
-    t617 = -t610 - x243
-    del t610, x243
-    t618 = c4*t616 - s4*t617
-    t619 = c4*t617 + s4*t616
-    del t616, t617
-    t620 = -0.10915*t619 + c4*t613 - s4*t614 + x118
-    del x118
-    t621 = 0.39225*t612 + 0.10915*t618 + c4*t614 + s4*t613 + x119
-    del t613, t614, x119
-    t622 = -0.39225*t619 + t615 + x120
-    del x120
-    t623 = t618 + x121
-    del t618, x121
-    t624 = -x122 + t619
-    del t619, x122
-    t625 = c3*t624 + s3*t623
-    del t623, t624
-    t626 = c3*t620 - s3*t621
-    t627 = 0.319252934 + 0.425*t612 + c3*t621 + s3*t620
-    del t612, t620, t621
-    t628 = -0.425*t625 + t622
-    del t625
-    t629 = c2*t627 + s2*t626
-    del t626, t627
-    t630 = -t114 + t629
-    del t629
-    t631 = -t113 + t628
-    del t628
-    t632 = -t107 + t622
-    del t622
-    t633 = -t100 + t615
-    del t615
-    t634 = t608 + x254
-    del t608, x254
-    t635 = -0.3786 + x124
-    del x124
-    t636 = t635 + x229
-    del x229
-    x260 = t115 + x230
-    del t115, x230
-    t637 = c6*x260 - s6*t635
-    t638 = -c6*t635 - s6*x260
-    del t635, x260
-    t639 = -x128 - x232
-    del x128, x232
-    t640 = -x234 + t637
-    del t637, x234
-    t641 = -x235 + t638
-    del t638, x235
-    t642 = t639 + x236
-    del t639, x236
-    t643 = 0.01546417*t641 + t475
-    del t475
-    x261 = 0.1879*t641
-    del t641
-    x262 = 0.1879*t640
-    t644 = c6*x262 - s6*x261
-    t645 = -c6*x261 - s6*x262
-    del x261, x262
-    t646 = 0.0823*t645 + c6*t643 + 0.01546417*s6*t640 + x132
-    t647 = -x133 - x239
-    del x239
-    t648 = -0.0823*t644 - s6*t643 + 0.01546417*c6*t640
-    del t640, t643
-    t649 = t644 + x134
-    del t644
-    t650 = 0.1879*t642 + x135
-    del t642
-    t651 = 1.219*t636 + t645
-    del t636, t645
-    t652 = c5*t649 - s5*t650
-    t653 = c5*t650 + s5*t649
-    del t649, t650
-    t654 = -x139 - 0.09465*t653 + c5*t646 - s5*t647
-    t655 = -t648 - x141
-    t656 = 0.09465*t652 + c5*t647 + s5*t646
-    del t646, t647
-    t657 = t652 + x143
-    del t652
-    t658 = -t651 - x144
-    del t651
-    t659 = c4*t657 - s4*t658
-    t660 = c4*t658 + s4*t657
-    del t657, t658
-    t661 = -0.10915*t660 + c4*t654 - s4*t655
-    t662 = 0.0091853125 + 0.39225*t653 + 0.10915*t659 + c4*t655 + s4*t654
-    del t654, t655
-    t663 = -0.39225*t660 + t656
-    t664 = 0.56875 + t659
-    del t659
-    t665 = c3*t660 + s3*t664
-    del t660, t664
-    t666 = c3*t661 - s3*t662
-    t667 = 0.425*t653 + c3*t662 + s3*t661
-    del t653, t661, t662
-    t668 = -0.425*t665 + t663
-    del t665
-    t669 = c2*t667 + s2*t666
-    del t666, t667
-    t670 = -t151 - t178 + t669
-    del t669
-    t671 = -t150 - t177 + t668
-    del t668
-    t672 = -t145 - t173 + t663
-    del t663
-    t673 = -t138 - t168 + t656
-    del t656
-    t674 = -t130 - t163 + t648
-    del t648
-    x263 = t117 + x233
-    del t117
-    t675 = -s6*x263 + x126
-    del x126
-    t676 = -x127 - c6*x263
-    del x127, x263
-    t677 = -0.0823 - x129
-    del x129
-    t678 = -x245 + t675
-    del t675
-    t679 = t676 + x246
-    del t676
-    t680 = t677 + x247
-    del t677
-    t681 = 0.01546417*t679 + t562
-    t682 = -0.01546417*t678 + x248
-    x264 = 0.1879*t679
-    del t679
-    x265 = 0.1879*t678
-    del t678
-    t683 = c6*x265 - s6*x264
-    t684 = -c6*x264 - s6*x265
-    del x264, x265
-    t685 = 0.0823*t684 + c6*t681 - s6*t682 + x132 + x251
-    t686 = -x133 - x253
-    del x133
-    t687 = -0.0823*t683 - c6*t682 - s6*t681
-    del t681, t682
-    t688 = t683 + x134
-    del t683
-    t689 = 0.1879*t680 + x135
-    del t680, x135
-    t690 = t684 + x136
-    del t684
-    t691 = c5*t688 - s5*t689
-    t692 = c5*t689 + s5*t688
-    del t688, t689
-    t693 = -x139 - 0.09465*t692 + c5*t685 - s5*t686
-    del x139
-    t694 = -t687 - x141
-    t695 = 0.09465*t691 + c5*t686 + s5*t685
-    del t685, t686
-    t696 = t691 + x143
-    del t691
-    t697 = -t690 - x144
-    del t690
-    t698 = c4*t696 - s4*t697
-    t699 = c4*t697 + s4*t696
-    del t696, t697
-    t700 = -0.10915*t699 + c4*t693 - s4*t694
-    t701 = 0.0091853125 + 0.39225*t692 + 0.10915*t698 + c4*t694 + s4*t693
-    del t693, t694
-    t702 = -0.39225*t699 + t695
-    t703 = 0.56875 + t698
-    del t698
-    t704 = c3*t699 + s3*t703
-    del t699, t703
-    t705 = c3*t700 - s3*t701
-    t706 = 0.425*t692 + c3*t701 + s3*t700
-    del t692, t700, t701
-    t707 = -0.425*t704 + t702
-    del t704
-    t708 = c2*t706 + s2*t705
-    del t705, t706
-    t709 = -t151 - t193 + t708
-    del t708
-    t710 = -t150 - t192 + t707
-    del t707
-    t711 = -t145 - t188 + t702
-    del t702
-    t712 = -t138 - t183 + t695
-    del t695
-    t713 = -t130 + t687
-    del t687
-    t714 = t119 + x255
-    del t119
-    t715 = t120 + x256
-    del t120
-    t716 = 0.01546417*t715 + t602
-    t717 = -x257 - 0.01546417*t714
-    x266 = 0.1879*t715
-    del t715
-    x267 = 0.1879*t714
-    del t714
-    t718 = c6*x267 - s6*x266
-    t719 = -c6*x266 - s6*x267
-    del x266, x267
-    t720 = 0.0823*t719 + c6*t716 - s6*t717 + x132
-    del x132
-    t721 = -0.0823*t718 - c6*t717 - s6*t716
-    del t716, t717
-    t722 = t718 + x134
-    del t718, x134
-    t723 = t719 + x136
-    del t719, x136
-    t724 = c5*t722 + x137
+    x11 = c6*t20
+    x12 = s6*t16
+    t25 = x11 + x12
+    x13 = c6*t16
+    x14 = s6*t20
+    t26 = -x14 + x13
+    t27 = t25*t26
+    x19 = 0.0166855268546*t27
+    del t27
+    t28 = t21*t25
+    t29 = t21*t26
+    x18 = 0.0171364731454*t29
+    del t29
+    x136 = t5 + t6
+    t30 = 0.408499208875*x136
+    del x136
+    x137 = t13 + t14
+    t31 = 0.07714261911625*x137
     del x137
-    t725 = s5*t722 + x138
-    del t722, x138
-    t726 = -x140 - 0.09465*t725 + c5*t720
-    del x140
-    t727 = -t721 - x141
-    del x141
-    t728 = 0.09465*t724 + s5*t720 + x142
-    del t720, x142
-    t729 = t724 + x143
-    del t724, x143
-    t730 = -t723 - x144
-    del t723, x144
-    t731 = c4*t729 - s4*t730
-    t732 = c4*t730 + s4*t729
-    del t729, t730
-    t733 = -0.10915*t732 + c4*t726 - s4*t727
-    t734 = 0.0091853125 + 0.39225*t725 + 0.10915*t731 + c4*t727 + s4*t726
-    del t726, t727
-    t735 = -0.39225*t732 + t728
-    t736 = 0.56875 + t731
-    del t731
-    t737 = c3*t732 + s3*t736
-    del t732, t736
-    t738 = c3*t733 - s3*t734
-    t739 = 0.425*t725 + c3*t734 + s3*t733
-    del t725, t733, t734
-    t740 = -0.425*t737 + t735
-    del t737
-    t741 = c2*t739 + s2*t738
-    del t738, t739
-    t742 = -t151 + t741
-    del t741
-    t743 = -t150 + t740
-    del t740
-    t744 = -t145 + t735
-    del t735
-    t745 = -t138 + t728
-    del t728
-    t746 = -t130 + t721
-    del t721
-    x268 = -0.09465 + x233
-    del x233
-    t747 = -s6*x268 + x146
-    del x146
-    t748 = -x147 - c6*x268
-    del x147, x268
-    t749 = -0.0823 - x95
-    del x95
-    t750 = -x245 + t747
-    del t747, x245
-    t751 = t748 + x246
-    del t748, x246
-    t752 = t749 + x247
-    del t749, x247
-    t753 = 0.01546417*t751 + t562
-    del t562
-    t754 = -0.01546417*t750 + x248
-    del x248
-    x269 = 0.1879*t751
-    del t751
-    x270 = 0.1879*t750
-    del t750
-    t755 = c6*x270 - s6*x269
-    t756 = -c6*x269 - s6*x270
-    del x269, x270
-    t757 = 0.0823*t756 + c6*t753 - s6*t754 + x251
-    del x251
-    t758 = -x253
-    del x253
-    t759 = -0.0823*t755 - c6*t754 - s6*t753
-    del t753, t754
-    t760 = t756 + x150
-    del t756
-    x271 = 0.1879*t752
-    del t752
-    t761 = c5*t755 - s5*x271
-    t762 = c5*x271 + s5*t755
-    del t755, x271
-    t763 = -0.09465*t762 + c5*t757 - s5*t758
-    t764 = 0.09465*t761 + c5*t758 + s5*t757
-    del t757, t758
-    t765 = c4*t761 + s4*t760
-    t766 = s4*t761 - c4*t760
-    del t760, t761
-    t767 = -0.10915*t766 + c4*t763 + s4*t759
-    t768 = 0.39225*t762 + 0.10915*t765 + s4*t763 - c4*t759
-    del t763
-    t769 = -0.39225*t766 + t764
-    t770 = c3*t766 + s3*t765
-    del t765, t766
-    t771 = c3*t767 - s3*t768
-    t772 = 0.425*t762 + c3*t768 + s3*t767
-    del t762, t767, t768
-    t773 = -0.425*t770 + t769
-    del t770
-    t774 = c2*t772 + s2*t771
-    del t771, t772
-    t775 = -t178 - t193 + t774
-    del t774
-    t776 = -t177 - t192 + t773
-    del t773
-    t777 = -t173 - t188 + t769
-    del t769
-    t778 = -t168 - t183 + t764
-    del t764
-    t779 = -t163 + t759
-    del t759
-    t780 = t153 + x255
-    del t153, x255
-    t781 = t154 + x256
-    del t154, x256
-    t782 = 0.01546417*t781 + t602
-    del t602
-    t783 = -x257 - 0.01546417*t780
-    del x257
-    x272 = 0.1879*t781
-    del t781
-    x273 = 0.1879*t780
-    del t780
-    t784 = c6*x273 - s6*x272
-    t785 = -c6*x272 - s6*x273
-    del x272, x273
-    t786 = 0.0823*t785 + c6*t782 - s6*t783
-    t787 = -0.0823*t784 - c6*t783 - s6*t782
-    del c6, s6, t782, t783
-    t788 = t785 + x150
-    del t785, x150
-    t789 = c5*t784 + x152
-    del x152
-    t790 = s5*t784 + x153
-    del t784, x153
-    t791 = -x154 - 0.09465*t790 + c5*t786
-    del x154
-    t792 = 0.09465*t789 + s5*t786 + x155
-    del t786, x155
-    t793 = c4*t789 + s4*t788
-    t794 = s4*t789 - c4*t788
-    del t788, t789
-    t795 = -0.10915*t794 + c4*t791 + s4*t787
-    t796 = 0.39225*t790 + 0.10915*t793 + s4*t791 - c4*t787
-    del t791
-    t797 = -0.39225*t794 + t792
-    t798 = c3*t794 + s3*t793
-    del t793, t794
-    t799 = c3*t795 - s3*t796
-    t800 = 0.425*t790 + c3*t796 + s3*t795
-    del t790, t795, t796
-    t801 = -0.425*t798 + t797
-    del t798
-    t802 = c2*t800 + s2*t799
-    del t799, t800
-    t803 = -t178 + t802
-    del t802
-    t804 = -t177 + t801
-    del t801
-    t805 = -t173 + t797
-    del t797
-    t806 = -t168 + t792
-    del t792
-    t807 = -t163 + t787
-    del t787
-    t808 = -0.0004509462908*x156 - 0.033822*x157
-    del x156, x157
-    t809 = -0.0333710537092*x0
-    del x0
-    t810 = -x159 + c5*t808
-    del c5, x159
-    t811 = s5*t808 + x160
-    del s5, t808, x160
-    t812 = c4*t810 + s4*t809 + x161
-    del x161
-    t813 = s4*t810 - c4*t809 + x162
-    del c4, s4, t810, x162
-    x274 = -t811
-    del t811
-    t814 = -x163 - x274
-    del x163
-    t815 = c3*t812 - s3*t813
-    t816 = c3*t813 + s3*t812 + x164
-    del c3, s3, t812, t813, x164
-    x275 = -t814
-    del t814
-    t817 = -x165 - x275
-    del x165
-    t818 = c2*t816 + s2*t815
-    del c2, s2, t815, t816
-    t819 = -t193 + t818
-    del t818
-    t820 = -t192 + t817
-    del t817
-    t821 = -t188 - x275
-    del x275
-    t822 = -t183 - x274
-    del x274
-    x276 = 0.5*t260
+    t32 = -1.598759275*t10 + 0.59155695167475*t12
+    del t10
+    x16 = -x15
+    t33 = 0.017784735*t17 + x16
+    del t17
+    t34 = c6*x18 + 0.033822*s6*t28 + x17
+    t35 = -0.21942*t23 + x19
+    del t23
+    t36 = -x20 - s6*x18 + 0.033822*c6*t28
+    del t28, x18
+    x22 = s5*t35 + x21
+    t37 = -x22 + c5*t34
+    x23 = c5*t35 + t33
+    del t35
+    t38 = s5*t34 + x23
+    del t34
+    x24 = t19*x1
+    t39 = -x24 - t18*x0
+    x25 = t19*x0
+    del t19
+    t40 = -x25 + t18*x1
+    x27 = -0.10915*t40 + x26
+    t41 = c4*t37 + s4*t36 + x27
+    x28 = 0.10915*t39 + t31
+    t42 = s4*t37 - c4*t36 + x28
+    del t37
+    x29 = -0.39225*t40 + t32
+    t43 = t38 + x29
+    t44 = t39 + x30
+    del t39
+    t45 = -x31 + t40
+    del t40
+    t46 = c3*t45 + s3*t44
+    del t44, t45
+    t47 = c3*t41 - s3*t42 + x32
+    t48 = c3*t42 + s3*t41 + t30
+    del t41, t42
+    x34 = -0.425*t46 + x33
+    del t46
+    t49 = t43 + x34
+    t50 = c2*t48 + s2*t47
+    del t47, t48
+    x35 = -s4*x3
+    t51 = (0.39225 + x5)*c4 + x35
+    x43 = 0.017784735*t51
+    del t51
+    x36 = c5*s5
+    t230 = 4.0*x36
+    t52 = x36
+    del x36
+    x40 = 0.033822*t52
+    del t52
+    x37 = c6*s5
+    t231 = 2.0*x37
+    t53 = x37
+    x38 = s5*s6
+    t232 = -2.0*x38
+    t54 = -x38
+    t55 = t53*t54
+    x41 = 0.0166855268546*t55
+    t56 = c5*t53
+    t57 = c5*t54
+    x39 = 0.0171364731454*t57
+    del t57
+    t58 = c6*x39 + 0.033822*s6*t56
+    t59 = -x40 - s6*x39 + 0.033822*c6*t56
+    del t56, x39
+    x42 = -s5*x41
+    t60 = c5*t58 + x42
+    x44 = c5*x41
+    x45 = s5*t58 + x44
+    del t58
+    t61 = x43 + x45
+    t62 = c4*t60 + s4*t59 + x46
+    x48 = c4*t59 - s4*t60 + x47
+    del t60
+    t63 = 0.07714261911625 - x48
+    x51 = -x49 + x50
+    t64 = t61 + x51
+    x52 = c3*t62
+    t65 = -s3*t63 + x52
+    x53 = s3*t62
+    del t62
+    x54 = c3*t63 + x53
+    del t63
+    t66 = 0.408499208875 + x54
+    t67 = t64 + x55
+    x56 = s2*t65
+    del t65
+    t68 = c2*t66 + x56
+    del t66
+    t69 = x45 + x49
+    x57 = -t69
+    t70 = -x49 - x57
+    t71 = x54
+    del x54
+    t72 = t70 + x55
+    t73 = c2*t71 + x56
+    del t71, x56
+    t74 = x45
+    del x45
+    t75 = -x48
+    del x48
+    x58 = -t74
+    t76 = -x49 - x58
+    t77 = -s3*t75 + x52
+    del x52
+    t78 = c3*t75 + x53
+    del t75, x53
+    x59 = -t76
+    t79 = -x59 - x60
+    t80 = c2*t78 + s2*t77
+    del t77, t78
+    x61 = c6*s6
+    t364 = -0.0333710537092*x61
+    t81 = x61
+    del x61
+    x62 = 0.0166855268546*t81
+    del t81
+    x63 = -s5*x62
+    t82 = x63
+    x64 = c5*x62
+    t83 = x64
+    t84 = c4*t82
+    t85 = s4*t82
+    del t82
+    t86 = c3*t84 - s3*t85
+    t87 = c3*t85 + s3*t84
+    del t84, t85
+    t88 = c2*t87 + s2*t86
+    del t86, t87
+    t89 = -1.0 - t5
+    del t5
+    t90 = -x4 - t89*x5
+    del x4
+    t91 = -x6 + t89*x3
+    del x3, x6
+    t92 = -1.0 - t13
+    del t13
+    x65 = -0.39225*t92
+    t93 = (-x7 + t91)*s4 + (t90 + x65)*c4
+    del t90, x7
+    t94 = -x66 - 0.85*s2 + 0.10915*t14
+    t95 = -1.0 - t18
+    del t18
+    t96 = s5 + x9
+    del x9
+    t97 = c5 + x10
+    del x10
+    t98 = c5*t16
+    t99 = -s5*t16
+    t100 = t96*t97
+    t101 = -t16*t96
+    t102 = -t16*t97
+    t103 = c6*t96 + x12
+    del x12
+    t104 = -s6*t96 + x13
+    del t96, x13
+    t105 = c6*t98 - s6*t15
+    t106 = t103*t104
+    t107 = t103*t97
+    del t103
+    x68 = 0.033822*t107
+    del t107
+    t108 = t104*t97
+    del t104, t97
+    t109 = 0.0151074*c2 + x32
+    x138 = -t89 + t6
+    del t6, t89
+    t110 = -3.52514647682*s2 + 0.408499208875*x138
+    del x138
+    t111 = 0.004095*t8 + x26
+    del t8
+    x139 = -t14 + t92
+    x67 = 0.07714261911625*x139 + 1.1872089033495*t7
+    del x139
+    t112 = -x67 - 1.35894538375*s2
+    t113 = -1.598759275*t91 + 0.59155695167475*t12
+    del t12, t91
+    t114 = -0.017784735*t94 + 0.2286376724595*t16
+    del t94
+    t115 = -x15 + 0.017784735*t93
+    del t93, x15
+    t116 = 0.033822*t98 + 0.253242*t102
+    del t102, t98
+    t117 = -0.033822*t100 + 0.253242*t15
+    del t100
+    t118 = -0.0166855268546*t105 + 0.0171364731454*t108
+    del t105, t108
+    t119 = 0.0166855268546*t106 + 0.0171364731454*t99
+    del t106, t99
+    t120 = c6*t118 + s6*x68 + t116
+    del t116
+    x69 = -t119
+    del t119
+    t121 = -x69 - 0.21942*t101
+    del t101
+    t122 = c6*x68 - s6*t118 + t117
+    del t117, t118, x68
+    x70 = c5*t120 - s5*t121
+    t123 = t114 + x70
+    del t114
+    t124 = -t122 - 0.21942*t15
+    del t15
+    x71 = c5*t121 + s5*t120
+    del t120, t121
+    t125 = t115 + x71
+    del t115
+    t126 = -x24 + t95*x0
+    del x0, x24
+    t127 = -x25 - t95*x1
+    del t95, x1, x25
+    x75 = -0.39225*t127
+    x72 = -0.10915*t127 - s4*t124
+    x73 = t111 + x72
+    del t111
+    t128 = c4*t123 + x73
+    x74 = -0.0139521246075*t16 + 0.10915*t126 + c4*t124
+    del t124
+    t129 = s4*t123 + t112 + x74
+    del t112, t123
+    t130 = t113 + t125 + x75
+    del t113
+    t131 = -1.598759275*t92 + t126
+    del t92
+    t132 = -x31 + t127
+    del t127, x31
+    t133 = -3.19751855*t7 - 0.03556947*t16
+    del t7
+    x77 = 0.425*t133
+    del t133
+    x76 = c3*t132
+    del t132
+    t134 = s3*t131 + x76
+    del t131
+    t135 = c3*t128 - s3*t129 + t109
+    del t109
+    t136 = c3*t129 + s3*t128 + t110 + x77
+    del t110, t128, t129
+    x78 = -0.425*t134 + x33
+    del t134
+    t137 = t130 + x78
+    t138 = c2*t136 + s2*t135
+    del t135, t136
+    t139 = -t50 - t68 + t138
+    del t138
+    x116 = 0.5*t139
+    del t139
+    t140 = -t49 - t67 + t137
+    del t137
+    t141 = -t43 - t64 + t130
+    del t130
+    t142 = -t38 - t61 + t125
+    del t125
+    t143 = -t36 - t59 + t122
+    del t122
+    t144 = -x19 - x41 - x69
+    del x69
+    t145 = (t9 + x65)*c4 + x8
+    del t9, x65, x8
+    t146 = -x66 + 0.10915*t14
+    del t14, x66
+    t147 = -x67
+    del x67
+    t148 = -x79 - 0.017784735*t146
+    del t146
+    t149 = 0.017784735*t145 + x16
+    del t145, x16
+    t150 = t148 + x70
+    del t148
+    t151 = t149 + x71
+    del t149
+    t152 = c4*t150 + x73
+    del x73
+    t153 = s4*t150 + t147 + x74
+    del t147, t150
+    x80 = t32 + x75
+    del t32, x75
+    t154 = t151 + x80
+    t155 = c3*t152 - s3*t153 + x32
+    t156 = c3*t153 + s3*t152 + t30 + x77
+    del t152, t153, x77
+    t157 = t154 + x78
+    del x78
+    t158 = c2*t156 + s2*t155
+    del t155, t156
+    t159 = -t50 - t73 + t158
+    del t158
+    t160 = -t49 - t72 + t157
+    del t157
+    t161 = -t43 - t70 + t154
+    del t154
+    t162 = -t38 - t69 + t151
+    del t151
+    t163 = -x21 - x79
+    del x79
+    t164 = t163 + x70
+    del t163, x70
+    t165 = t33 + x71
+    del x71
+    t166 = c4*t164 + x26 + x72
+    del x26, x72
+    t167 = s4*t164 + t31 + x74
+    del t164, t31, x74
+    t168 = t165 + x80
+    del x80
+    t169 = t126 + x30
+    del t126, x30
+    t170 = s3*t169 + x76
+    del t169, x76
+    t171 = c3*t166 - s3*t167 + x32
+    t172 = -0.01511702475*t16 + c3*t167 + s3*t166 + t30
+    del t166, t167
+    t173 = -0.425*t170 + t168 + x33
+    del t170, x33
+    t174 = c2*t172 + s2*t171
+    del t171, t172
+    t175 = -t50 - t80 + t174
+    del t174
+    t176 = -t49 - t79 + t173
+    del t173
+    t177 = -t43 - t76 + t168
+    del t168
+    t178 = -t38 - t74 + t165
+    del t165
+    t179 = 1.0 - t16
+    del t16
+    t180 = t179*t20
+    t181 = t179*t21
+    t182 = -s6*t179 + x11
+    del x11
+    t183 = -x14 - c6*t179
+    del t179, x14
+    t184 = c6*t21
+    t185 = t182*t183
+    t186 = t182*t21
+    del t182
+    t187 = t183*t21
+    del t183
+    t188 = 0.033822*t21 + 0.253242*t181
+    del t181
+    t189 = -0.0166855268546*t184 + 0.0171364731454*t187
+    del t184, t187
+    t190 = -0.0171364731454*t20 + 0.0166855268546*t185
+    del t185, t20
+    t191 = c6*t189 + 0.033822*s6*t186 + t188
+    del t188
+    x81 = -t190
+    del t190
+    t192 = -x81 - 0.21942*t180
+    del t180
+    t193 = -x20 - s6*t189 + 0.033822*c6*t186
+    del t186, t189
+    t194 = -x21 + c5*t191 - s5*t192
+    del x21
+    t195 = c5*t192 + s5*t191 + t33
+    del t191, t192, t33
+    t196 = c4*t194 + s4*t193 + x27
+    t197 = s4*t194 - c4*t193 + x28
+    del t194
+    t198 = t195 + x29
+    t199 = c3*t196 - s3*t197 + x32
+    t200 = c3*t197 + s3*t196 + t30
+    del t196, t197
+    t201 = t198 + x34
+    t202 = c2*t200 + s2*t199
+    del t199, t200
+    t203 = -t50 - t88 + t202
+    del t202
+    t204 = -t49 - t83 + t201
+    del t201
+    t205 = -t43 - t83 + t198
+    del t198
+    t206 = -t38 - t83 + t195
+    del t195
+    t207 = -x19 - x62 - x81
+    del x81
+    x82 = -t36
+    t208 = t193 + x82
+    del t193
+    t209 = 1.0 + t21
+    del t21
+    t210 = t209*t25
+    del t25
+    t211 = t209*t26
+    del t209
+    t212 = -0.0166855268546*t26 + 0.0171364731454*t211
+    del t211, t26
+    t213 = c6*t212 + 0.033822*s6*t210 + x17
+    del x17
+    t214 = -x20 - s6*t212 + 0.033822*c6*t210
+    del t210, t212, x20
+    t215 = -x22 + c5*t213
+    del x22
+    t216 = s5*t213 + x23
+    del t213, x23
+    t217 = c4*t215 + s4*t214 + x27
+    del x27
+    t218 = s4*t215 - c4*t214 + x28
+    del t215, x28
+    t219 = t216 + x29
+    del x29
+    t220 = c3*t217 - s3*t218 + x32
+    del x32
+    t221 = c3*t218 + s3*t217 + t30
+    del t217, t218, t30
+    t222 = t219 + x34
+    del x34
+    t223 = c2*t221 + s2*t220
+    del t220, t221
+    t224 = -t50 + t223
+    del t223
+    t225 = -t49 + t222
+    del t222
+    t226 = -t43 + t219
+    del t219
+    t227 = -t38 + t216
+    del t216
+    t228 = t214 + x82
+    del t214, x82
+    t229 = (1.569 + x5)*c4 + x35
+    del x35, x5
+    t233 = t231*t232
+    x85 = 0.0166855268546*t233
+    del t233
+    t234 = t231*x83
+    del t231
+    t235 = t232*x83
+    del t232, x83
+    x84 = 0.0171364731454*t235
+    del t235
+    t236 = c6*x84 + 0.033822*s6*t234
+    x140 = -t230 + c6*t234
+    del t230, t234
+    t237 = 0.033822*x140 - s6*x84
+    del x140, x84
+    t238 = c5*t236 - s5*x85
+    x86 = c5*x85 + s5*t236
+    del t236
+    t239 = 0.017784735*t229 + x86
+    del t229
+    t240 = -0.007764815301*c4 + c4*t238 + s4*t237
+    x87 = 0.007764815301*s4 + c4*t237 - s4*t238
+    del t238
+    t241 = 0.308570476465 - x87
+    x89 = -x88 + x50
+    del x50
+    t242 = t239 + x89
+    t243 = 6.3950371 - x90
+    x91 = 0.07113894*c3*c4
+    t244 = s3*t243 + x91
+    del t243
+    x92 = c3*t240
+    t245 = -s3*t241 + x92
+    x93 = s3*t240
+    del t240
+    t246 = 0.408499208875 + c3*t241 + x93
+    del t241
+    t247 = -0.425*t244 + t242
+    del t244
+    t248 = c2*t246 + s2*t245
+    del t245, t246
+    t249 = -t68 - t73 + t248
+    del t248
+    t250 = -t67 - t72 + t247
+    del t247
+    t251 = -t64 - t70 + t242
+    del t242
+    t252 = -t61 - t69 + t239
+    del t239
+    t253 = -2.0*t59 + t237
+    del t237
+    t254 = -0.0333710537092*t55 + x85
+    del t55, x85
+    t255 = x43 + x86
+    t256 = 0.07714261911625 - x87
+    del x87
+    t257 = t255 + x89
+    del x89
+    t258 = 1.598759275 - x90
+    del x90
+    t259 = s3*t258 + x91
+    del t258, x91
+    x95 = 0.425*t259
+    del t259
+    t260 = -s3*t256 + x92
+    del x92
+    x94 = c3*t256 + x93
+    del t256, x93
+    t261 = 0.408499208875 + x94
+    t262 = -x95 + t257
+    x96 = s2*t260
     del t260
-    x277 = 0.5*qd3
-    x278 = 0.5*qd4
-    x279 = 0.5*qd5
-    x280 = 0.5*qd6
-    del qd6
-    x281 = 0.5*qd1
-    x282 = 0.5*qd2
-    x283 = t510*x277
-    x284 = t265*x281
-    x285 = t597*x279
-    x286 = t510*x278 + x284 + x285
-    x287 = t510*x282
-    del t510
+    t263 = c2*t261 + x96
+    del t261
+    t264 = -t68 - t80 + t263
+    del t263
+    t265 = -t67 - t79 + t262
+    del t262
+    t266 = -t64 - t76 + t257
+    del t257
+    t267 = -t61 - t74 + t255
+    del t255
+    t268 = -s6 + x37
+    del x37
+    t269 = -c6 - x38
+    del x38
+    t270 = c5*c6
+    t271 = t268*t269
+    t272 = c5*t268
+    del t268
+    t273 = c5*t269
+    del t269
+    t274 = -0.0166855268546*t270 + 0.0171364731454*t273
+    del t270, t273
+    t275 = -0.0171364731454*s5 + 0.0166855268546*t271
+    del t271
+    t276 = 0.287064*c5 + c6*t274 + 0.033822*s6*t272
+    x97 = -t275
+    del t275
+    t277 = -x97 - 0.21942*s5
+    t278 = -x40 - s6*t274 + 0.033822*c6*t272
+    del t272, t274
+    t279 = c5*t276 - s5*t277
+    x98 = c5*t277 + s5*t276
+    del t276, t277
+    t280 = x43 + x98
+    t281 = c4*t279 + s4*t278 + x46
+    x99 = c4*t278 - s4*t279 + x47
+    del t279
+    t282 = 0.07714261911625 - x99
+    t283 = t280 + x51
+    x100 = c3*t281
+    t284 = -s3*t282 + x100
+    x101 = s3*t281
+    del t281
+    x102 = c3*t282 + x101
+    del t282
+    t285 = 0.408499208875 + x102
+    t286 = t283 + x55
+    x103 = s2*t284
+    del t284
+    t287 = c2*t285 + x103
+    del t285
+    t288 = -t68 - t88 + t287
+    del t287
+    t289 = -t67 - t83 + t286
+    del t286
+    t290 = -t64 - t83 + t283
+    del t283
+    t291 = -t61 - t83 + t280
+    del t280
+    t292 = -x41 - x62 - x97
+    del x97
+    x104 = -t59
+    t293 = t278 + x104
+    del t278
+    t294 = 1.0 + c5
+    t295 = t294*t53
+    del t53
+    t296 = t294*t54
+    del t294
+    t297 = -0.0166855268546*t54 + 0.0171364731454*t296
+    del t296, t54
+    t298 = c6*t297 + 0.033822*s6*t295
+    t299 = -x40 - s6*t297 + 0.033822*c6*t295
+    del t295, t297, x40
+    t300 = c5*t298 + x42
+    del x42
+    x105 = s5*t298 + x44
+    del t298, x44
+    t301 = x105 + x43
+    del x43
+    t302 = c4*t300 + s4*t299 + x46
+    del x46
+    x106 = c4*t299 - s4*t300 + x47
+    del t300, x47
+    t303 = 0.07714261911625 - x106
+    t304 = t301 + x51
+    del x51
+    x107 = c3*t302
+    t305 = -s3*t303 + x107
+    x108 = s3*t302
+    del t302
+    x109 = c3*t303 + x108
+    del t303
+    t306 = 0.408499208875 + x109
+    t307 = t304 + x55
+    x110 = s2*t305
+    del t305
+    t308 = c2*t306 + x110
+    del t306
+    t309 = -t68 + t308
+    del t308
+    t310 = -t67 + t307
+    del t307
+    t311 = -t64 + t304
+    del t304
+    t312 = -t61 + t301
+    del t301
+    t313 = t299 + x104
+    del t299, x104
+    t314 = x49 + x86
+    del x86
+    x111 = -t314
+    del t314
+    t315 = -x111 - x88
+    del x88
+    t316 = x94
+    del x94
+    x112 = -t315
+    del t315
+    t317 = -x112 - x95
+    del x95
+    t318 = c2*t316 + x96
+    del t316, x96
+    t319 = -t73 - t80 + t318
+    del t318
+    t320 = -t72 - t79 + t317
+    del t317
+    t321 = -t70 - t76 - x112
+    del x112
+    t322 = -t69 - t74 - x111
+    del x111
+    t323 = x49 + x98
+    x113 = -t323
+    del t323
+    t324 = -x113 - x49
+    t325 = x102
+    del x102
+    t326 = t324 + x55
+    t327 = c2*t325 + x103
+    del t325, x103
+    t328 = -t73 - t88 + t327
+    del t327
+    t329 = -t72 - t83 + t326
+    del t326
+    t330 = -t70 - t83 + t324
+    del t324
+    t331 = -t69 - t83 - x113
+    del x113
+    t332 = x105 + x49
+    t333 = -x49 + t332
+    t334 = x109
+    del x109
+    t335 = t333 + x55
+    del x55
+    t336 = c2*t334 + x110
+    del t334, x110
+    t337 = -t73 + t336
+    del t336
+    t338 = -t72 + t335
+    del t335
+    t339 = -t70 + t333
+    del t333
+    t340 = t332 + x57
+    del t332, x57
+    t341 = x98
+    del x98
+    t342 = -x99
+    del x99
+    x114 = -t341
+    del t341
+    t343 = -x114 - x49
+    t344 = -s3*t342 + x100
+    del x100
+    t345 = c3*t342 + x101
+    del t342, x101
+    x115 = -t343
+    del t343
+    t346 = -x115 - x60
+    t347 = c2*t345 + s2*t344
+    del t344, t345
+    t348 = -t80 - t88 + t347
+    del t347
+    t349 = -t79 - t83 + t346
+    del t346
+    t350 = -t76 - t83 - x115
+    del x115
+    t351 = -t74 - t83 - x114
+    del x114
+    t352 = x105
+    del x105
+    t353 = -x106
+    del x106
+    t354 = -x49 + t352
+    del x49
+    t355 = -s3*t353 + x107
+    del x107
+    t356 = c3*t353 + x108
+    del t353, x108
+    t357 = -x60 + t354
+    del x60
+    t358 = c2*t356 + s2*t355
+    del t355, t356
+    t359 = -t80 + t358
+    del t358
+    t360 = -t79 + t357
+    del t357
+    t361 = t354 + x59
+    del t354, x59
+    t362 = t352 + x58
+    del t352, x58
+    t363 = -0.0004509462908*c6*c6 - 0.033822*s6*s6
+    del c6, s6
+    t365 = c5*t363 + x63
+    del c5, x63
+    t366 = s5*t363 + x64
+    del s5, t363, x64
+    t367 = c4*t365 + s4*t364
+    t368 = s4*t365 - c4*t364
+    del c4, s4, t365
+    t369 = c3*t367 - s3*t368
+    t370 = c3*t368 + s3*t367
+    del c3, s3, t367, t368
+    t371 = c2*t370 + s2*t369
+    del c2, s2, t369, t370
+    t372 = -t88 + t371
+    del t371
+    t373 = -t83 + t366
+    del t366
+    x123 = qd5*t83 + t373*x120
+    del t83
+    x124 = t373*x119
+    del t373
+    x125 = t253*x117
+    x126 = t143*x121
+    x127 = t293*x119
+    x128 = t313*x120
+    x129 = t253*x118 + x126 + x127 + x128
+    x130 = t253*x122
+    del t253
+    x131 = t254*x117
+    x132 = t144*x121
+    x133 = t292*x119
+    x134 = t254*x118 + x132 + x133
+    x135 = t254*x122
+    del t254
     Cm = np.empty(shape + (6, 6))
-    Cm[..., 0, 0] = qd1*t69 + qd2*x276 + t315*x277 + t363*x278 + t416*x279 + t455*x280
-    Cm[..., 0, 1] = qd1*x276 + qd2*t114 + t505*x277 + t547*x278 + t593*x279 + t630*x280
-    Cm[..., 0, 2] = qd3*t151 + t315*x281 + t505*x282 + t670*x278 + t709*x279 + t742*x280
-    Cm[..., 0, 3] = qd4*t178 + t363*x281 + t547*x282 + t670*x277 + t775*x279 + t803*x280
-    Cm[..., 0, 4] = qd5*t193 + t416*x281 + t593*x282 + t709*x277 + t775*x278 + t819*x280
-    Cm[..., 0, 5] = t455*x281 + t630*x282 + t742*x277 + t803*x278 + t819*x279
-    Cm[..., 1, 0] = qd1*t68 + t261*x282 + t316*x277 + t364*x278 + t417*x279 + t456*x280
-    Cm[..., 1, 1] = qd2*t113 + t261*x281 + t506*x277 + t548*x278 + t594*x279 + t631*x280
-    Cm[..., 1, 2] = qd3*t150 + t316*x281 + t506*x282 + t671*x278 + t710*x279 + t743*x280
-    Cm[..., 1, 3] = qd4*t177 + t364*x281 + t548*x282 + t671*x277 + t776*x279 + t804*x280
-    Cm[..., 1, 4] = qd5*t192 + t417*x281 + t594*x282 + t710*x277 + t776*x278 + t820*x280
-    Cm[..., 1, 5] = t456*x281 + t631*x282 + t743*x277 + t804*x278 + t820*x279
-    Cm[..., 2, 0] = qd1*t61 + t262*x282 + t317*x277 + t365*x278 + t418*x279 + t457*x280
-    Cm[..., 2, 1] = qd2*t107 + t262*x281 + t507*x277 + t549*x278 + t595*x279 + t632*x280
-    Cm[..., 2, 2] = qd3*t145 + t317*x281 + t507*x282 + t672*x278 + t711*x279 + t744*x280
-    Cm[..., 2, 3] = qd4*t173 + t365*x281 + t549*x282 + t672*x277 + t777*x279 + t805*x280
-    Cm[..., 2, 4] = qd5*t188 + t418*x281 + t595*x282 + t711*x277 + t777*x278 + t821*x280
-    Cm[..., 2, 5] = t457*x281 + t632*x282 + t744*x277 + t805*x278 + t821*x279
-    Cm[..., 3, 0] = qd1*t53 + t263*x282 + t318*x277 + t366*x278 + t419*x279 + t458*x280
-    Cm[..., 3, 1] = qd2*t100 + t263*x281 + t508*x277 + t550*x278 + t596*x279 + t633*x280
-    Cm[..., 3, 2] = qd3*t138 + t318*x281 + t508*x282 + t673*x278 + t712*x279 + t745*x280
-    Cm[..., 3, 3] = qd4*t168 + t366*x281 + t550*x282 + t673*x277 + t778*x279 + t806*x280
-    Cm[..., 3, 4] = qd5*t183 + t419*x281 + t596*x282 + t712*x277 + t778*x278 + t822*x280
-    Cm[..., 3, 5] = t458*x281 + t633*x282 + t745*x277 + t806*x278 + t822*x279
-    Cm[..., 4, 0] = qd1*t45 + t264*x282 + t319*x277 + t367*x278 + t421*x279 + t459*x280
-    Cm[..., 4, 1] = qd2*t92 + t264*x281 + t509*x277 + t551*x278 + t598*x279 + t634*x280
-    Cm[..., 4, 2] = qd3*t130 + t319*x281 + t509*x282 + t674*x278 + t713*x279 + t746*x280
-    Cm[..., 4, 3] = qd4*t163 + t367*x281 + t551*x282 + t674*x277 + t779*x279 + t807*x280
-    Cm[..., 4, 4] = t421*x281 + t598*x282 + t713*x277 + t779*x278 + t809*x280
-    Cm[..., 4, 5] = t459*x281 + t634*x282 + t746*x277 + t807*x278 + t809*x279
-    Cm[..., 5, 0] = qd1*t39 + t265*x277 + t265*x278 + t265*x282 + t420*x279
-    Cm[..., 5, 1] = qd2*t86 + x283 + x286
-    Cm[..., 5, 2] = qd3*t86 + x286 + x287
-    Cm[..., 5, 3] = qd4*t86 + x283 + x284 + x285 + x287
-    Cm[..., 5, 4] = qd5*t0 + t420*x281 + t597*x277 + t597*x278 + t597*x282
+    Cm[..., 0, 0] = qd1*t50 + qd2*x116 + t159*x117 + t175*x118 + t203*x119 + t224*x120
+    Cm[..., 0, 1] = qd1*x116 + qd2*t68 + t249*x117 + t264*x118 + t288*x119 + t309*x120
+    Cm[..., 0, 2] = qd3*t73 + t159*x121 + t249*x122 + t319*x118 + t328*x119 + t337*x120
+    Cm[..., 0, 3] = qd4*t80 + t175*x121 + t264*x122 + t319*x117 + t348*x119 + t359*x120
+    Cm[..., 0, 4] = qd5*t88 + t203*x121 + t288*x122 + t328*x117 + t348*x118 + t372*x120
+    Cm[..., 0, 5] = t224*x121 + t309*x122 + t337*x117 + t359*x118 + t372*x119
+    Cm[..., 1, 0] = qd1*t49 + t140*x122 + t160*x117 + t176*x118 + t204*x119 + t225*x120
+    Cm[..., 1, 1] = qd2*t67 + t140*x121 + t250*x117 + t265*x118 + t289*x119 + t310*x120
+    Cm[..., 1, 2] = qd3*t72 + t160*x121 + t250*x122 + t320*x118 + t329*x119 + t338*x120
+    Cm[..., 1, 3] = qd4*t79 + t176*x121 + t265*x122 + t320*x117 + t349*x119 + t360*x120
+    Cm[..., 1, 4] = t204*x121 + t289*x122 + t329*x117 + t349*x118 + x123
+    Cm[..., 1, 5] = t225*x121 + t310*x122 + t338*x117 + t360*x118 + x124
+    Cm[..., 2, 0] = qd1*t43 + t141*x122 + t161*x117 + t177*x118 + t205*x119 + t226*x120
+    Cm[..., 2, 1] = qd2*t64 + t141*x121 + t251*x117 + t266*x118 + t290*x119 + t311*x120
+    Cm[..., 2, 2] = qd3*t70 + t161*x121 + t251*x122 + t321*x118 + t330*x119 + t339*x120
+    Cm[..., 2, 3] = qd4*t76 + t177*x121 + t266*x122 + t321*x117 + t350*x119 + t361*x120
+    Cm[..., 2, 4] = t205*x121 + t290*x122 + t330*x117 + t350*x118 + x123
+    Cm[..., 2, 5] = t226*x121 + t311*x122 + t339*x117 + t361*x118 + x124
+    Cm[..., 3, 0] = qd1*t38 + t142*x122 + t162*x117 + t178*x118 + t206*x119 + t227*x120
+    Cm[..., 3, 1] = qd2*t61 + t142*x121 + t252*x117 + t267*x118 + t291*x119 + t312*x120
+    Cm[..., 3, 2] = qd3*t69 + t162*x121 + t252*x122 + t322*x118 + t331*x119 + t340*x120
+    Cm[..., 3, 3] = qd4*t74 + t178*x121 + t267*x122 + t322*x117 + t351*x119 + t362*x120
+    Cm[..., 3, 4] = t206*x121 + t291*x122 + t331*x117 + t351*x118 + x123
+    Cm[..., 3, 5] = t227*x121 + t312*x122 + t340*x117 + t362*x118 + x124
+    Cm[..., 4, 0] = qd1*t36 + t143*x117 + t143*x118 + t143*x122 + t208*x119 + t228*x120
+    Cm[..., 4, 1] = qd2*t59 + x125 + x129
+    Cm[..., 4, 2] = qd3*t59 + x129 + x130
+    Cm[..., 4, 3] = qd4*t59 + x125 + x126 + x127 + x128 + x130
+    Cm[..., 4, 4] = t208*x121 + t293*x117 + t293*x118 + t293*x122 + t364*x120
+    Cm[..., 4, 5] = t228*x121 + t313*x117 + t313*x118 + t313*x122 + t364*x119
+    Cm[..., 5, 0] = qd1*x19 + t144*x117 + t144*x118 + t144*x122 + t207*x119
+    Cm[..., 5, 1] = qd2*x41 + x131 + x134
+    Cm[..., 5, 2] = qd3*x41 + x134 + x135
+    Cm[..., 5, 3] = qd4*x41 + x131 + x132 + x133 + x135
+    Cm[..., 5, 4] = qd5*x62 + t207*x121 + t292*x117 + t292*x118 + t292*x122
     Cm[..., 5, 5] = 0.0
     return Cm
 
@@ -6534,7 +4146,7 @@ def forward_kinematics(q, params=None):
 def kinetic_energy(q, qd, params=None):
     """Kinetic energy k = 1/2 qd^T M(q) qd.
 
-    (6.69)-(6.71); 140 mul, 102 add, 0 div, calls: cos 5, sin 5.
+    (6.69)-(6.71); 134 mul, 106 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -6550,6 +4162,7 @@ def kinetic_energy(q, qd, params=None):
     qd4 = qd[..., 3]
     qd5 = qd[..., 4]
     qd6 = qd[..., 5]
+    x20 = 0.0171364731454*qd6
     c2 = np.cos(q2)
     s2 = np.sin(q2)
     del q2
@@ -6557,146 +4170,193 @@ def kinetic_energy(q, qd, params=None):
     s3 = np.sin(q3)
     del q3
     c4 = np.cos(q4)
+    x10 = 0.00194120382525*c4
+    x11 = 0.017784735*c4
     s4 = np.sin(q4)
     del q4
+    x7 = 0.017784735*s4
+    x8 = -0.00194120382525*s4
+    x9 = 0.0139521246075*s4
     c5 = np.cos(q5)
+    x22 = 0.0171364731454*c5
     s5 = np.sin(q5)
     del q5
+    x19 = 0.0171364731454*s5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    x0 = s6*s6
-    x1 = c6*c6
-    t0 = 0.1208206151675 + 0.035094701191*x0 + 0.0184091743364*x1
-    t1 = 0.0166855268546*c6*s6
-    del c6, s6
-    t2 = 0.218147298809 + 0.035094701191*x1 + 0.0184091743364*x0
-    del x0, x1
-    t3 = c5*t0
-    t4 = c5*t1
-    t5 = s5*t0
+    t0 = c6*c6 - s6*s6
+    x0 = 0.0083427634273*t0
     del t0
-    t6 = s5*t1
+    t1 = 2.0*c6*s6
+    del c6, s6
+    x2 = 0.0083427634273*t1
     del t1
-    t7 = 0.11247865087125 + 0.1392297895039*s5*s5 + c5*t3
-    t8 = s5*t3 - 0.1392297895039*c5*s5
-    del t3
-    t9 = 0.229963131 + t2
-    t10 = 0.10193551987125 + 0.1392297895039*c5*c5 + s5*t5
-    del t5
-    x2 = s4*t4
-    t11 = c4*t7 + x2
-    x3 = c4*t4
+    t2 = -0.0083427634273 - x0
+    t3 = -0.0083427634273 + x0
+    del x0
+    t4 = 0.033822 + t2
+    del t2
+    x1 = 0.5*t4
     del t4
-    t12 = -x3 - s4*t9
-    x4 = c4*t8 + s4*t6
-    t13 = x4
-    t14 = -x3 + s4*t7
-    del t7
-    x5 = -x2
-    del x2
-    t15 = c4*t9 + x5
-    del t9
-    x6 = c4*t6
-    t16 = -x6 + s4*t8
-    x7 = 0.017784735*s4
-    t17 = -1.598759275 + x7
-    t18 = 0.01122459900025 + c4*t11 - s4*t12
-    t19 = -0.00697606230375*c4 + c4*t12 + s4*t11
-    del t11, t12
-    x8 = -0.00194120382525*s4
-    t20 = 0.07714261911625 + t13 + x8
-    del t13
-    x9 = -0.0139521246075*s4
-    t21 = 0.602781550675 + c4*t15 + s4*t14 + x9
-    del t14, t15
-    x10 = 0.00194120382525*c4
-    t22 = t16 + x10
+    t5 = 0.253242 + t3
+    del t3
+    x4 = 0.5*t5
+    t6 = c5*c5 - s5*s5
+    t7 = 2.0*c5*s5
+    t8 = 0.0085682365727 + x1
+    t9 = -0.0085682365727 + x1
+    del x1
+    t10 = t6*t9
+    del t6
+    t11 = t7*t9
+    del t7, t9
+    t12 = c5*x2
+    t13 = s5*x2
+    del s5, x2
+    t14 = t10 + t8
+    t15 = -t10 + t8
+    del t10, t8
+    t16 = 0.00460883622975 + t14
+    del t14
+    x3 = 0.5*t16
     del t16
-    t23 = 0.59565195167475 + t10 + x9
-    del x9
-    x11 = 0.017784735*c4
-    x12 = s3*x11
-    t24 = c3*t17 + x12
-    t25 = s3*t17 - c3*x11
-    del t17, x11
-    x13 = s3*t19
-    t26 = -x13 + c3*t18
-    x14 = c3*t19
+    t17 = 0.22402883622975 + t15
+    del t15
+    t18 = c4*c4 - s4*s4
+    t19 = 2.0*c4*s4
+    t20 = x3 + x4
+    t21 = -x4 + x3
+    del x3, x4
+    t22 = t18*t21
+    t23 = t19*t21
+    del t21
+    t24 = -t12*t18
+    del t18
+    t25 = -t12*t19
     del t19
-    t27 = -s3*t21 + x14
-    t28 = c3*t20 - s3*t22
-    t29 = s3*t18 + x14
-    del t18, x14
-    t30 = c3*t21 + x13
-    del t21, x13
-    t31 = c3*t22 + s3*t20
-    del t20, t22
-    t32 = 0.1700020824425 + c3*t26 - s3*t27
-    t33 = 0.425*t25 + c3*t27 + s3*t26
-    del t25, t26, t27
-    t34 = 0.408499208875 + t28
-    x15 = -0.85*t24
-    t35 = 1.9250216208525 + c3*t30 + s3*t29 + x15
-    del t29, t30
-    t36 = 1.77012693841 + t23 + x15
-    del x15
-    t37 = c2*t33 + s2*t32
+    x5 = c4*t11 + s4*t13
+    t26 = x5
+    x6 = c4*t13
+    t27 = -x6 + s4*t11
+    t28 = -t25 + t20 + t22
+    t29 = t23 + t24
+    del t23, t24
+    t30 = -t22 + t20 + t25
+    del t20, t22, t25
+    t31 = -1.598759275 + x7
+    t32 = -0.59155695167475 + t28
+    del t28
+    x13 = 0.5*t32
     del t32
-    t38 = c2*t35 + s2*t33
-    del t33, t35
-    x16 = c2*t31
-    del t31
-    t39 = s2*t34 + x16
-    del t34
-    t40 = 0.00666 + c2*t38 + s2*t37
-    del t37, t38
-    t41 = -0.425*t24 + t23
-    del t24
-    t42 = s2*t28 + x16
-    del t28, x16
-    t43 = x4 + x8
-    del x4, x8
-    t44 = -x6 + s4*t8 + x10
-    del t8, x10, x6
-    t45 = -0.00697606230375*s4 + t10
-    t46 = c3*x7 + x12
+    t33 = -0.00697606230375*c4 + t29
+    del t29
+    t34 = 0.07714261911625 + t26 + x8
+    del t26
+    t35 = -x9 + t30
+    del t30
+    x14 = 0.5*t35
+    del t35
+    t36 = t27 + x10
+    del t27
+    t37 = 0.59565195167475 - x9 + t17
+    del x9
+    x12 = s3*x11
+    t38 = c3*t31 + x12
+    x15 = 0.85*t38
+    t39 = s3*t31 - c3*x11
+    del t31, x11
+    t40 = c3*c3 - s3*s3
+    t41 = 2.0*c3*s3
+    t42 = x13 + x14
+    t43 = -x14 + x13
+    del x13, x14
+    t44 = t40*t43
+    t45 = t41*t43
+    del t43
+    t46 = t33*t40
+    del t40
+    t47 = t33*t41
+    del t33, t41
+    t48 = c3*t34 - s3*t36
+    t49 = c3*t36 + s3*t34
+    del t34, t36
+    t50 = -t47 + t42 + t44
+    t51 = t45 + t46
+    del t45, t46
+    t52 = -t44 + t42 + t47
+    del t42, t44, t47
+    t53 = -1.75501953841 + t50
+    del t50
+    x16 = 0.5*t53
+    del t53
+    t54 = 0.425*t39 + t51
+    del t39, t51
+    t55 = 0.408499208875 + t48
+    t56 = -x15 + t52
+    del t52
+    x17 = 0.5*t56
+    del t56
+    t57 = 1.77012693841 - x15 + t37
+    del x15
+    t58 = c2*c2 - s2*s2
+    t59 = 2.0*c2*s2
+    t60 = x16 + x17
+    t61 = -x17 + x16
+    del x16, x17
+    t62 = t58*t61
+    del t58, t61
+    t63 = t54*t59
+    del t54, t59
+    x18 = c2*t49
+    del t49
+    t64 = s2*t55 + x18
+    del t55
+    t65 = -t62 + t60 + t63
+    del t60, t62, t63
+    t66 = 2.7644263025275 + t65
+    del t65
+    t67 = -0.425*t38 + t37
+    del t38
+    t68 = s2*t48 + x18
+    del t48, x18
+    t69 = x5 + x8
+    del x5, x8
+    t70 = -x6 + s4*t11 + x10
+    del t11, x10, x6
+    t71 = -0.00697606230375*s4 + t17
+    t72 = c3*x7 + x12
     del x12, x7
-    t47 = c3*t43 - s3*t44
-    t48 = c3*t44 + s3*t43
-    del t43, t44
-    t49 = -0.425*t46 + t45
-    del t46
-    t50 = c2*t48 + s2*t47
-    del t47, t48
-    t51 = s4*t2 + x3
-    del x3
-    t52 = -x5 - c4*t2
-    del x5
-    t53 = c3*t51 - s3*t52
-    t54 = c3*t52 + s3*t51
-    del t51, t52
-    t55 = c2*t54 + s2*t53
-    del t53, t54
-    x17 = 0.0171364731454*s5
-    del s5
-    t56 = -c4*x17
+    t73 = c3*t69 - s3*t70
+    t74 = c3*t70 + s3*t69
+    del t69, t70
+    t75 = -0.425*t72 + t71
+    del t72
+    t76 = c2*t74 + s2*t73
+    del t73, t74
+    t77 = c4*t12 + s4*t5
+    t78 = s4*t12 - c4*t5
+    del t12
+    t79 = c3*t77 - s3*t78
+    t80 = c3*t78 + s3*t77
+    del t77, t78
+    t81 = c2*t80 + s2*t79
+    del t79, t80
+    t82 = -c4*x19
     del c4
-    t57 = -s4*x17
-    del s4, x17
-    t58 = c3*t56 - s3*t57
-    t59 = c3*t57 + s3*t56
-    del c3, s3, t56, t57
-    t60 = c2*t59 + s2*t58
-    del c2, s2, t58, t59
-    x18 = 0.0171364731454*qd6
-    x19 = qd5*t6 + c5*x18
-    x20 = 0.0171364731454*c5
+    t83 = -s4*x19
+    del s4, x19
+    t84 = c3*t82 - s3*t83
+    t85 = c3*t83 + s3*t82
+    del c3, s3, t82, t83
+    t86 = c2*t85 + s2*t84
+    del c2, s2, t84, t85
+    x21 = qd5*t13 + c5*x20
     del c5
-    x21 = qd1*(qd1*t40 + qd2*t39 + qd3*t42 + qd4*t50 + qd5*t55 + qd6*t60) + qd2*(qd1*t39 + qd2*t36 + qd3*t41 + qd4*t49 + x19) + qd3*(qd1*t42 + qd2*t41 + qd3*t23 + qd4*t45 + x19) + qd4*(qd1*t50 + qd2*t49 + qd3*t45 + qd4*t10 + x19) + qd5*(qd1*t55 + qd2*t6 + qd3*t6 + qd4*t6 + qd5*t2) + qd6*(qd1*t60 + qd2*x20 + qd3*x20 + qd4*x20 + x18)
-    del qd1, qd2, qd3, qd4, qd5, qd6, t10, t2, t23, t36, t39, t40, t41, t42, t45, t49, t50, t55, t6, t60, x18, x19, x20
+    x23 = qd1*(qd1*t66 + qd2*t64 + qd3*t68 + qd4*t76 + qd5*t81 + qd6*t86) + qd2*(qd1*t64 + qd2*t57 + qd3*t67 + qd4*t75 + x21) + qd3*(qd1*t68 + qd2*t67 + qd3*t37 + qd4*t71 + x21) + qd4*(qd1*t76 + qd2*t75 + qd3*t71 + qd4*t17 + x21) + qd5*(qd1*t81 + qd2*t13 + qd3*t13 + qd4*t13 + qd5*t5) + qd6*(qd1*t86 + qd2*x22 + qd3*x22 + qd4*x22 + x20)
+    del qd1, qd2, qd3, qd4, qd5, qd6, t13, t17, t37, t5, t57, t64, t66, t67, t68, t71, t75, t76, t81, t86, x20, x21, x22
     k = np.empty(shape + (1,))
-    k[..., 0] = 0.5*x21
+    k[..., 0] = 0.5*x23
     return k[..., 0]
 
 
@@ -6733,7 +4393,7 @@ def potential_energy(q, params=None):
 def jacobian(q, params=None):
     """Task Jacobian (vx, vy, vz, wx, wy, wz) in the base frame.
 
-    (6.95), (5.66); 87 mul, 55 add, 0 div, calls: cos 5, sin 5.
+    (6.95), (5.66); 85 mul, 55 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -6746,19 +4406,23 @@ def jacobian(q, params=None):
     s1 = np.sin(q1)
     del q1
     c2 = np.cos(q2)
+    x1 = 0.425*c2
     s2 = np.sin(q2)
     del q2
+    x15 = 0.425*s2
     c3 = np.cos(q3)
     s3 = np.sin(q3)
     del q3
     c4 = np.cos(q4)
+    x12 = 0.09465*c4
     s4 = np.sin(q4)
     del q4
     c5 = np.cos(q5)
+    x28 = 0.0823*c5
     s5 = np.sin(q5)
     del q5
+    x14 = 0.0823*s5
     x0 = c1*c5
-    x1 = 0.425*c2
     x2 = c2*c3
     x3 = s1*x2
     x4 = s2*s3
@@ -6769,10 +4433,7 @@ def jacobian(q, params=None):
     x9 = s1*x8
     x10 = x7 + x9
     x11 = -x10
-    x12 = 0.09465*c4
     x13 = c4*x5
-    x14 = 0.0823*s5
-    x15 = 0.425*s2
     x16 = c1*x6
     x17 = c1*x8
     x18 = x16 + x17
@@ -6790,7 +4451,6 @@ def jacobian(q, params=None):
     x25 = c4*x24
     x26 = -s4*x24 + x21
     x27 = x23 + x25
-    x28 = 0.0823*c5
     x29 = c5*s1
     del c5
     x30 = s5*x27
@@ -6833,7 +4493,7 @@ def jacobian(q, params=None):
     x55 = -x21 + s4*x24
     del x21, x24
     x56 = -x19 + c1*c2*c3
-    del c3, x19
+    del c2, c3, x19
     x57 = x33 + x35
     del x33, x35
     x58 = x43 + x44
@@ -6843,9 +4503,9 @@ def jacobian(q, params=None):
     J[..., 0, 1] = -x22 - c1*x15
     J[..., 0, 2] = -x22
     J[..., 0, 3] = 0.09465*x53 - x14*x26
-    J[..., 0, 4] = -x27*x28 + 0.0823*s1*s5
+    J[..., 0, 4] = s1*x14 - x27*x28
     J[..., 0, 5] = 0.0
-    J[..., 1, 0] = -0.10915*s1 - 0.0823*x54 + 0.39225*x56 + 0.09465*x55 + 0.425*c1*c2
+    J[..., 1, 0] = -0.10915*s1 - 0.0823*x54 + 0.39225*x56 + 0.09465*x55 + c1*x1
     J[..., 1, 1] = -x32 - s1*x15
     J[..., 1, 2] = -x32
     J[..., 1, 3] = 0.09465*x57 - x14*x36
@@ -6882,7 +4542,7 @@ def jacobian(q, params=None):
 def cartesian_mass_matrix(q, params=None):
     """Cartesian mass matrix Mx = J^-T M J^-1 (numeric solve).
 
-    (6.99); 1103 mul, 954 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1.
+    (6.99); 1095 mul, 958 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -6896,298 +4556,347 @@ def cartesian_mass_matrix(q, params=None):
     s1 = np.sin(q1)
     del q1
     c2 = np.cos(q2)
+    x24 = 0.425*c2
     s2 = np.sin(q2)
     del q2
+    x35 = 0.425*s2
     c3 = np.cos(q3)
     s3 = np.sin(q3)
     del q3
     c4 = np.cos(q4)
+    x10 = 0.00194120382525*c4
+    x11 = 0.017784735*c4
+    x34 = 0.09465*c4
     s4 = np.sin(q4)
     del q4
+    x7 = 0.017784735*s4
+    x8 = -0.00194120382525*s4
+    x9 = 0.0139521246075*s4
     c5 = np.cos(q5)
+    x48 = 0.0823*c5
+    x68 = 0.0171364731454*c5
     s5 = np.sin(q5)
     del q5
+    x19 = 0.0171364731454*s5
+    x32 = 0.0823*s5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    x0 = s6*s6
-    x1 = c6*c6
-    t0 = 0.1208206151675 + 0.035094701191*x0 + 0.0184091743364*x1
-    t1 = 0.0166855268546*c6*s6
-    del c6, s6
-    t2 = 0.218147298809 + 0.035094701191*x1 + 0.0184091743364*x0
-    del x0, x1
-    t3 = c5*t0
-    t4 = c5*t1
-    t5 = s5*t0
+    t0 = c6*c6 - s6*s6
+    x0 = 0.0083427634273*t0
     del t0
-    t6 = s5*t1
+    t1 = 2.0*c6*s6
+    del c6, s6
+    x2 = 0.0083427634273*t1
     del t1
-    t7 = 0.11247865087125 + 0.1392297895039*s5*s5 + c5*t3
-    t8 = s5*t3 - 0.1392297895039*c5*s5
-    del t3
-    t9 = 0.229963131 + t2
-    t10 = 0.10193551987125 + 0.1392297895039*c5*c5 + s5*t5
-    del t5
-    x2 = s4*t4
-    t11 = c4*t7 + x2
-    x3 = c4*t4
+    t2 = -0.0083427634273 - x0
+    t3 = -0.0083427634273 + x0
+    del x0
+    t4 = 0.033822 + t2
+    del t2
+    x1 = 0.5*t4
     del t4
-    t12 = -x3 - s4*t9
-    x4 = c4*t8 + s4*t6
-    t13 = x4
-    t14 = -x3 + s4*t7
-    del t7
-    x5 = -x2
+    t5 = 0.253242 + t3
+    del t3
+    x4 = 0.5*t5
+    t6 = c5*c5 - s5*s5
+    t7 = 2.0*c5*s5
+    t8 = 0.0085682365727 + x1
+    t9 = -0.0085682365727 + x1
+    del x1
+    t10 = t6*t9
+    del t6
+    t11 = t7*t9
+    del t7, t9
+    t12 = c5*x2
+    t13 = s5*x2
     del x2
-    t15 = c4*t9 + x5
-    del t9
-    x6 = c4*t6
-    t16 = -x6 + s4*t8
-    x7 = 0.017784735*s4
-    t17 = -1.598759275 + x7
-    t18 = 0.01122459900025 + c4*t11 - s4*t12
-    t19 = -0.00697606230375*c4 + c4*t12 + s4*t11
-    del t11, t12
-    x8 = -0.00194120382525*s4
-    t20 = 0.07714261911625 + t13 + x8
-    del t13
-    x9 = -0.0139521246075*s4
-    t21 = 0.602781550675 + c4*t15 + s4*t14 + x9
-    del t14, t15
-    x10 = 0.00194120382525*c4
-    t22 = t16 + x10
+    t14 = t10 + t8
+    t15 = -t10 + t8
+    del t10, t8
+    t16 = 0.00460883622975 + t14
+    del t14
+    x3 = 0.5*t16
     del t16
-    t23 = 0.59565195167475 + t10 + x9
-    del x9
-    x11 = 0.017784735*c4
-    x12 = s3*x11
-    t24 = c3*t17 + x12
-    t25 = s3*t17 - c3*x11
-    del t17, x11
-    x13 = s3*t19
-    t26 = -x13 + c3*t18
-    x14 = c3*t19
+    t17 = 0.22402883622975 + t15
+    del t15
+    t18 = c4*c4 - s4*s4
+    t19 = 2.0*c4*s4
+    t20 = x3 + x4
+    t21 = -x4 + x3
+    del x3, x4
+    t22 = t18*t21
+    t23 = t19*t21
+    del t21
+    t24 = -t12*t18
+    del t18
+    t25 = -t12*t19
     del t19
-    t27 = -s3*t21 + x14
-    t28 = c3*t20 - s3*t22
-    t29 = s3*t18 + x14
-    del t18, x14
-    t30 = c3*t21 + x13
-    del t21, x13
-    t31 = c3*t22 + s3*t20
-    del t20, t22
-    t32 = 0.1700020824425 + c3*t26 - s3*t27
-    t33 = 0.425*t25 + c3*t27 + s3*t26
-    del t25, t26, t27
-    t34 = 0.408499208875 + t28
-    x15 = -0.85*t24
-    t35 = 1.9250216208525 + c3*t30 + s3*t29 + x15
-    del t29, t30
-    t36 = 1.77012693841 + t23 + x15
-    del x15
-    t37 = c2*t33 + s2*t32
+    x5 = c4*t11 + s4*t13
+    t26 = x5
+    x6 = c4*t13
+    t27 = -x6 + s4*t11
+    t28 = -t25 + t20 + t22
+    t29 = t23 + t24
+    del t23, t24
+    t30 = -t22 + t20 + t25
+    del t20, t22, t25
+    t31 = -1.598759275 + x7
+    t32 = -0.59155695167475 + t28
+    del t28
+    x13 = 0.5*t32
     del t32
-    t38 = c2*t35 + s2*t33
-    del t33, t35
-    x16 = c2*t31
-    del t31
-    t39 = s2*t34 + x16
-    del t34
-    t40 = 0.00666 + c2*t38 + s2*t37
-    del t37, t38
-    t41 = -0.425*t24 + t23
-    del t24
-    t42 = s2*t28 + x16
-    del t28, x16
-    t43 = x4 + x8
-    del x4, x8
-    t44 = -x6 + s4*t8 + x10
-    del t8, x10, x6
-    t45 = -0.00697606230375*s4 + t10
-    t46 = c3*x7 + x12
+    t33 = -0.00697606230375*c4 + t29
+    del t29
+    t34 = 0.07714261911625 + t26 + x8
+    del t26
+    t35 = -x9 + t30
+    del t30
+    x14 = 0.5*t35
+    del t35
+    t36 = t27 + x10
+    del t27
+    t37 = 0.59565195167475 - x9 + t17
+    del x9
+    x12 = s3*x11
+    t38 = c3*t31 + x12
+    x15 = 0.85*t38
+    t39 = s3*t31 - c3*x11
+    del t31, x11
+    t40 = c3*c3 - s3*s3
+    t41 = 2.0*c3*s3
+    t42 = x13 + x14
+    t43 = -x14 + x13
+    del x13, x14
+    t44 = t40*t43
+    t45 = t41*t43
+    del t43
+    t46 = t33*t40
+    del t40
+    t47 = t33*t41
+    del t33, t41
+    t48 = c3*t34 - s3*t36
+    t49 = c3*t36 + s3*t34
+    del t34, t36
+    t50 = -t47 + t42 + t44
+    t51 = t45 + t46
+    del t45, t46
+    t52 = -t44 + t42 + t47
+    del t42, t44, t47
+    t53 = -1.75501953841 + t50
+    del t50
+    x16 = 0.5*t53
+    del t53
+    t54 = 0.425*t39 + t51
+    del t39, t51
+    t55 = 0.408499208875 + t48
+    t56 = -x15 + t52
+    del t52
+    x17 = 0.5*t56
+    del t56
+    t57 = 1.77012693841 - x15 + t37
+    del x15
+    t58 = c2*c2 - s2*s2
+    t59 = 2.0*c2*s2
+    t60 = x16 + x17
+    t61 = -x17 + x16
+    del x16, x17
+    t62 = t58*t61
+    del t58, t61
+    t63 = t54*t59
+    del t54, t59
+    x18 = c2*t49
+    del t49
+    t64 = s2*t55 + x18
+    del t55
+    t65 = -t62 + t60 + t63
+    del t60, t62, t63
+    t66 = 2.7644263025275 + t65
+    del t65
+    t67 = -0.425*t38 + t37
+    del t38
+    t68 = s2*t48 + x18
+    del t48, x18
+    t69 = x5 + x8
+    del x5, x8
+    t70 = -x6 + s4*t11 + x10
+    del t11, x10, x6
+    t71 = -0.00697606230375*s4 + t17
+    t72 = c3*x7 + x12
     del x12, x7
-    t47 = c3*t43 - s3*t44
-    t48 = c3*t44 + s3*t43
-    del t43, t44
-    t49 = -0.425*t46 + t45
-    del t46
-    t50 = c2*t48 + s2*t47
-    del t47, t48
-    t51 = s4*t2 + x3
-    del x3
-    t52 = -x5 - c4*t2
-    del x5
-    t53 = c3*t51 - s3*t52
-    t54 = c3*t52 + s3*t51
-    del t51, t52
-    t55 = c2*t54 + s2*t53
-    del t53, t54
-    x17 = 0.0171364731454*s5
-    t56 = -c4*x17
-    t57 = -s4*x17
-    del x17
-    t58 = c3*t56 - s3*t57
-    t59 = c3*t57 + s3*t56
-    del t56, t57
-    t60 = c2*t59 + s2*t58
-    del t58, t59
-    x18 = c2*c3
-    x19 = s1*x18
-    x20 = s2*s3
-    x21 = -s1*x20 + x19
-    x22 = 0.425*c2
-    x23 = c4*x21
-    x24 = c2*s3
-    x25 = s1*x24
-    x26 = c3*s2
+    t73 = c3*t69 - s3*t70
+    t74 = c3*t70 + s3*t69
+    del t69, t70
+    t75 = -0.425*t72 + t71
+    del t72
+    t76 = c2*t74 + s2*t73
+    del t73, t74
+    t77 = c4*t12 + s4*t5
+    t78 = s4*t12 - c4*t5
+    del t12
+    t79 = c3*t77 - s3*t78
+    t80 = c3*t78 + s3*t77
+    del t77, t78
+    t81 = c2*t80 + s2*t79
+    del t79, t80
+    t82 = -c4*x19
+    t83 = -s4*x19
+    del x19
+    t84 = c3*t82 - s3*t83
+    t85 = c3*t83 + s3*t82
+    del t82, t83
+    t86 = c2*t85 + s2*t84
+    del t84, t85
+    x20 = c2*c3
+    x21 = s1*x20
+    x22 = s2*s3
+    x23 = -s1*x22 + x21
+    x25 = c4*x23
+    x26 = c2*s3
     x27 = s1*x26
-    x28 = x25 + x27
-    x29 = -x28
-    x30 = 0.0823*s5
-    x31 = c1*c5
-    x32 = 0.09465*c4
-    x33 = 0.425*s2
-    x34 = c1*x24
-    x35 = c1*x26
-    x36 = x34 + x35
-    x37 = c1*x20
-    x38 = -x37 + c1*x18
-    x39 = c4*x36
-    x67 = x34 + x35
-    del x34, x35
-    x40 = 0.39225*x67 + (s4*x38 + x39)*x30 + x32*x38 - 0.09465*s4*x36
-    del x67
-    x41 = -x38
+    x28 = c3*s2
+    x29 = s1*x28
+    x30 = x27 + x29
+    x31 = -x30
+    x33 = c1*c5
+    x36 = c1*x26
+    x37 = c1*x28
+    x38 = x36 + x37
+    x39 = c1*x22
+    x40 = -x39 + c1*x20
+    x41 = c4*x38
+    x69 = x36 + x37
+    del x36, x37
+    x42 = 0.39225*x69 + (s4*x40 + x41)*x32 + x34*x40 - 0.09465*s4*x38
+    del x69
+    x43 = -x40
+    del x40
+    x44 = -s4*x43 + x41
+    x45 = s4*x38
     del x38
-    x42 = -s4*x41 + x39
-    x43 = s4*x36
-    del x36
-    x44 = c4*x41
-    x45 = x43 + x44
-    x46 = 0.0823*c5
-    x47 = s5*x45
-    x48 = c5*s1
-    x49 = c4*x28
-    x68 = -s4*x28 + x23
-    x69 = x25 + x27
-    del x25, x27
-    x50 = 0.39225*x69 + 0.09465*x68 + (s4*x21 + x49)*x30
-    del x68, x69
-    x51 = -x21
-    x52 = -s4*x51 + x49
-    del x49
-    x53 = s4*x28
-    del x28
-    x54 = c4*x51
-    del x51
-    x55 = x53 + x54
-    x56 = -x20 + x18
-    del x20
-    x57 = c4*x56
-    x58 = x24 + x26
-    del x24, x26
-    x59 = -x58
-    x70 = -s2*s3 + x18
-    del x18
-    x60 = 0.39225*x70 + (s4*x59 + x57)*x30 + x32*x59 - 0.09465*s4*x56
-    del x59, x70
-    x61 = -s4*x58 + x57
-    del x57
-    x62 = s4*x56
-    del x56
-    x63 = c4*x58
-    del c4, x58
-    x64 = x62 + x63
-    x65 = -s1
-    x66 = 0.0171364731454*c5
+    x46 = c4*x43
+    x47 = x45 + x46
+    x49 = s5*x47
+    x50 = c5*s1
     del c5
-    x71 = -x19 + s1*s2*s3
-    del s2, s3, x19
-    x72 = x43 + x44
-    del x43, x44
-    x73 = x47 + x48
-    x74 = -x39 + s4*x41
-    del x39, x41
-    x75 = -x37 + c1*c2*c3
-    del c3, x37
-    x76 = x53 + x54
-    del x53, x54
-    x77 = x62 + x63
-    del x62, x63
+    x51 = c4*x30
+    x70 = -s4*x30 + x25
+    x71 = x27 + x29
+    del x27, x29
+    x52 = 0.39225*x71 + 0.09465*x70 + (s4*x23 + x51)*x32
+    del x70, x71
+    x53 = -x23
+    x54 = -s4*x53 + x51
+    del x51
+    x55 = s4*x30
+    del x30
+    x56 = c4*x53
+    del x53
+    x57 = x55 + x56
+    x58 = -x22 + x20
+    del x22
+    x59 = c4*x58
+    x60 = x26 + x28
+    del x26, x28
+    x61 = -x60
+    x72 = -s2*s3 + x20
+    del x20
+    x62 = 0.39225*x72 + (s4*x61 + x59)*x32 + x34*x61 - 0.09465*s4*x58
+    del x61, x72
+    x63 = -s4*x60 + x59
+    del x59
+    x64 = s4*x58
+    del x58
+    x65 = c4*x60
+    del c4, x60
+    x66 = x64 + x65
+    x67 = -s1
+    x73 = -x21 + s1*s2*s3
+    del s2, s3, x21
+    x74 = x45 + x46
+    del x45, x46
+    x75 = x49 + x50
+    x76 = -x41 + s4*x43
+    del x41, x43
+    x77 = -x39 + c1*c2*c3
+    del c2, c3, x39
+    x78 = x55 + x56
+    del x55, x56
+    x79 = x64 + x65
+    del x64, x65
     Mx = np.empty(shape + (6, 6))
     J = np.empty(shape + (6, 6))
     M = np.empty(shape + (6, 6))
-    J[..., 0, 0] = -0.10915*c1 - 0.0823*x31 + 0.39225*x71 - (s4*x29 + x23)*x30 - s1*x22 - x29*x32 + 0.09465*s4*x21
-    J[..., 0, 1] = -x40 - c1*x33
-    J[..., 0, 2] = -x40
-    J[..., 0, 3] = 0.09465*x72 - x30*x42
-    J[..., 0, 4] = -x45*x46 + 0.0823*s1*s5
+    J[..., 0, 0] = -0.10915*c1 - 0.0823*x33 + 0.39225*x73 - (s4*x31 + x25)*x32 - s1*x24 - x31*x34 + 0.09465*s4*x23
+    J[..., 0, 1] = -x42 - c1*x35
+    J[..., 0, 2] = -x42
+    J[..., 0, 3] = 0.09465*x74 - x32*x44
+    J[..., 0, 4] = s1*x32 - x47*x48
     J[..., 0, 5] = 0.0
-    J[..., 1, 0] = -0.10915*s1 - 0.0823*x73 + 0.39225*x75 + 0.09465*x74 + 0.425*c1*c2
-    J[..., 1, 1] = -x50 - s1*x33
-    J[..., 1, 2] = -x50
-    J[..., 1, 3] = 0.09465*x76 - x30*x52
-    J[..., 1, 4] = -c1*x30 - x46*x55
+    J[..., 1, 0] = -0.10915*s1 - 0.0823*x75 + 0.39225*x77 + 0.09465*x76 + c1*x24
+    J[..., 1, 1] = -x52 - s1*x35
+    J[..., 1, 2] = -x52
+    J[..., 1, 3] = 0.09465*x78 - x32*x54
+    J[..., 1, 4] = -c1*x32 - x48*x57
     J[..., 1, 5] = 0.0
     J[..., 2, 0] = 0.0
-    J[..., 2, 1] = -x22 - x60
-    J[..., 2, 2] = -x60
-    J[..., 2, 3] = 0.09465*x77 - x30*x61
-    J[..., 2, 4] = -x46*x64
+    J[..., 2, 1] = -x24 - x62
+    J[..., 2, 2] = -x62
+    J[..., 2, 3] = 0.09465*x79 - x32*x63
+    J[..., 2, 4] = -x48*x66
     J[..., 2, 5] = 0.0
     J[..., 3, 0] = 0.0
-    J[..., 3, 1] = x65
-    J[..., 3, 2] = x65
-    J[..., 3, 3] = x65
-    J[..., 3, 4] = -x42
-    J[..., 3, 5] = -x47 - x48
+    J[..., 3, 1] = x67
+    J[..., 3, 2] = x67
+    J[..., 3, 3] = x67
+    J[..., 3, 4] = -x44
+    J[..., 3, 5] = -x49 - x50
     J[..., 4, 0] = 0.0
     J[..., 4, 1] = c1
     J[..., 4, 2] = c1
     J[..., 4, 3] = c1
-    J[..., 4, 4] = -x52
-    J[..., 4, 5] = -s5*x55 + x31
+    J[..., 4, 4] = -x54
+    J[..., 4, 5] = -s5*x57 + x33
     J[..., 5, 0] = 1.0
     J[..., 5, 1] = 0.0
     J[..., 5, 2] = 0.0
     J[..., 5, 3] = 0.0
-    J[..., 5, 4] = -x61
-    J[..., 5, 5] = -s5*x64
-    M[..., 0, 0] = t40
-    M[..., 0, 1] = t39
-    M[..., 0, 2] = t42
-    M[..., 0, 3] = t50
-    M[..., 0, 4] = t55
-    M[..., 0, 5] = t60
-    M[..., 1, 0] = t39
-    M[..., 1, 1] = t36
-    M[..., 1, 2] = t41
-    M[..., 1, 3] = t49
-    M[..., 1, 4] = t6
-    M[..., 1, 5] = x66
-    M[..., 2, 0] = t42
-    M[..., 2, 1] = t41
-    M[..., 2, 2] = t23
-    M[..., 2, 3] = t45
-    M[..., 2, 4] = t6
-    M[..., 2, 5] = x66
-    M[..., 3, 0] = t50
-    M[..., 3, 1] = t49
-    M[..., 3, 2] = t45
-    M[..., 3, 3] = t10
-    M[..., 3, 4] = t6
-    M[..., 3, 5] = x66
-    M[..., 4, 0] = t55
-    M[..., 4, 1] = t6
-    M[..., 4, 2] = t6
-    M[..., 4, 3] = t6
-    M[..., 4, 4] = t2
+    J[..., 5, 4] = -x63
+    J[..., 5, 5] = -s5*x66
+    M[..., 0, 0] = t66
+    M[..., 0, 1] = t64
+    M[..., 0, 2] = t68
+    M[..., 0, 3] = t76
+    M[..., 0, 4] = t81
+    M[..., 0, 5] = t86
+    M[..., 1, 0] = t64
+    M[..., 1, 1] = t57
+    M[..., 1, 2] = t67
+    M[..., 1, 3] = t75
+    M[..., 1, 4] = t13
+    M[..., 1, 5] = x68
+    M[..., 2, 0] = t68
+    M[..., 2, 1] = t67
+    M[..., 2, 2] = t37
+    M[..., 2, 3] = t71
+    M[..., 2, 4] = t13
+    M[..., 2, 5] = x68
+    M[..., 3, 0] = t76
+    M[..., 3, 1] = t75
+    M[..., 3, 2] = t71
+    M[..., 3, 3] = t17
+    M[..., 3, 4] = t13
+    M[..., 3, 5] = x68
+    M[..., 4, 0] = t81
+    M[..., 4, 1] = t13
+    M[..., 4, 2] = t13
+    M[..., 4, 3] = t13
+    M[..., 4, 4] = t5
     M[..., 4, 5] = 0.0
-    M[..., 5, 0] = t60
-    M[..., 5, 1] = x66
-    M[..., 5, 2] = x66
-    M[..., 5, 3] = x66
+    M[..., 5, 0] = t86
+    M[..., 5, 1] = x68
+    M[..., 5, 2] = x68
+    M[..., 5, 3] = x68
     M[..., 5, 4] = 0.0
     M[..., 5, 5] = 0.0171364731454
     Jinv, singular = _solve_cartesian(J)
@@ -7200,7 +4909,7 @@ def cartesian_mass_matrix(q, params=None):
 def cartesian_velocity_terms(q, qd, params=None):
     """Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd) (numeric solve).
 
-    (6.99); 1165 mul, 923 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1.
+    (6.99); 1067 mul, 859 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -7220,637 +4929,618 @@ def cartesian_velocity_terms(q, qd, params=None):
     c1 = np.cos(q1)
     s1 = np.sin(q1)
     del q1
+    x68 = 0.10915*s1
     c2 = np.cos(q2)
+    x24 = 0.425*c2
     s2 = np.sin(q2)
     del q2
+    x43 = 0.425*s2
     c3 = np.cos(q3)
+    x3 = 0.425*c3
     s3 = np.sin(q3)
     del q3
     c4 = np.cos(q4)
+    x1 = 0.017784735*c4
+    x13 = 0.00194120382525*c4
+    x113 = 0.09465*c4
     s4 = np.sin(q4)
     del q4
+    x2 = 0.017784735*s4
+    x11 = -0.00194120382525*s4
+    x12 = 0.0139521246075*s4
     c5 = np.cos(q5)
+    x107 = 0.0823*c5
+    x111 = 0.0171364731454*c5
     s5 = np.sin(q5)
     del q5
+    x21 = 0.0171364731454*s5
+    x53 = 0.0823*s5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
     t0 = qd1*s2
     t1 = qd1*c2
-    x0 = c3*t0
-    x1 = s3*t1
-    t2 = x0 + x1
-    t3 = c3*t1 - s3*t0
-    t4 = qd2 + qd3
-    t5 = c4*t2 + s4*t3
-    t6 = c4*t3 - s4*t2
-    t7 = qd4 + t4
-    t8 = c5*t5 + s5*t7
-    t9 = c5*t7 - s5*t5
-    t10 = qd5 - t6
-    t11 = c6*t8 - s6*t10
-    t12 = -c6*t10 - s6*t8
-    t13 = qd6 + t9
-    t14 = qd2*t1
-    x2 = qd2*t0
-    t15 = -x2
-    x3 = t1*t1
-    x4 = -0.13585*t0 - 0.28*qd2
-    t16 = -0.13585*x3 + 0.28*t15 + t0*x4
-    t17 = -0.21178327591*x2 + 0.22689067591*t15
-    x5 = t0*t1
-    t18 = 0.21178327591*x5
-    t19 = qd3*t3 + c3*t14 + s3*t15
-    t20 = c3*t15 - qd3*t2 - s3*t14
-    x178 = -x2 + t15
-    del x2
-    t21 = 0.425*x178
-    del x178
-    x6 = t3*t3
-    x7 = -0.01615*t2 - 0.25*t4
-    t22 = -0.01615*x6 + 0.25*t20 + t2*x7 + t21
-    x8 = 0.045348313556*t2
-    t23 = 0.049443313556*t20 - t4*x8
-    t24 = t3*x8
-    del x8
-    t25 = qd4*t6 + c4*t19 + s4*t20
-    t26 = c4*t20 - qd4*t5 - s4*t19
-    x9 = -0.10915*t2 - 0.39225*t4
-    t27 = -0.10915*x6 + 0.39225*t20 + t2*x9 + t21
-    del t21
-    x10 = t5*t5
-    x179 = t6*t6 + x10
-    t28 = 0.093*x179 + t27
-    del x179
-    x11 = 0.108247244469*t6
-    t29 = 0.111172755531*t25 - t7*x11
-    t30 = t5*x11
-    del x11
-    t31 = qd5*t9 + c5*t25
-    t32 = -qd5*t8 - s5*t25
-    x12 = 0.108247244469*t10
-    t33 = 0.111172755531*t31 + t9*x12
-    t34 = 0.111172755531*t32 - t8*x12
-    del x12
-    t35 = qd6*t12 + c6*t31 + s6*t26
-    t36 = c6*t26 - qd6*t11 - s6*t31
-    x13 = 0.0166855268546*t12
-    t37 = 0.0171364731454*t35 - t13*x13
-    t38 = 0.0171364731454*t32 + t11*x13
-    del x13
-    t39 = 0.28*x3 + 0.13585*t15 - qd2*x4
-    del t15, x4
-    x180 = -t14 + qd2*t1
-    t40 = -0.28*x5 + 0.13585*x180
-    del x180, x5
-    x181 = qd2*qd2 + x3
-    del x3
-    x14 = 0.425*x181
-    del x181
-    t41 = c3*x14 - 0.425*t0*x1
-    del t0, x1
-    t42 = -s3*x14 - 0.425*t1*x0
-    del t1, x0, x14
-    t43 = 0.25*x6 + 0.01615*t20 - t4*x7 + t41
-    del x7
-    x15 = -t42
-    del t42
-    x16 = t2*t3
-    del t2
-    x182 = -t19 + t3*t4
-    t44 = -x15 - 0.25*x16 + 0.01615*x182
-    del x182
-    x183 = -t19 + t3*t4
-    del t3
-    x17 = -x15 - 0.39225*x16 + 0.10915*x183
-    del x15, x16, x183
-    x18 = 0.39225*x6 + 0.10915*t20 - t4*x9 + t41
-    del t20, t4, t41, x6, x9
-    t45 = c4*x18 + s4*x17
-    t46 = c4*x17 - s4*x18
-    del x17, x18
-    x19 = 0.093*t7
-    t47 = -0.093*t26 - t5*x19 + t45
-    t48 = 0.093*t25 - t6*x19 + t46
-    del x19
-    x20 = 0.09465*t6
-    del t6
-    x21 = -t5*x20 + t45
-    del t45, t5
-    x22 = -0.09465*t25 - t7*x20 + t27
-    del t25, t27, x20
-    t49 = c5*x21 + s5*x22
-    t50 = c5*x22 - s5*x21
-    del x21, x22
-    x184 = t7*t7 + x10
-    del t7, x10
-    t51 = -t46 - 0.09465*x184
-    del t46, x184
-    x23 = 0.09465*t10
-    t52 = -0.09465*t32 - t8*x23 + t49
+    t2 = t0*t0
+    t3 = t0*t1
+    t4 = qd2*t0
+    t5 = t1*t1
+    t6 = qd2*t1
+    t7 = qd2*qd2
+    t8 = -t5 - t7
+    del t7
+    t9 = -t2 - t5
+    del t2, t5
+    t10 = c3*t0 + s3*t1
+    t11 = c3*t1 - s3*t0
+    del t0, t1
+    t12 = qd2 + qd3
+    t13 = t10*t10
+    t14 = t10*t11
+    t15 = t10*t12
+    t16 = t11*t11
+    t17 = t11*t12
+    t18 = t12*t12
+    t19 = -t16 - t18
+    del t18
+    t20 = -t13 - t16
+    del t13, t16
+    t21 = c4*t10 + s4*t11
+    t22 = c4*t11 - s4*t10
+    t23 = qd4 + t12
+    del t12
+    t24 = t21*t21
+    t25 = t21*t22
+    t26 = t21*t23
+    t27 = t22*t23
+    t28 = t23*t23
+    t29 = -t24 - t28
+    del t24, t28
+    t30 = c5*t21 + s5*t23
+    t31 = c5*t23 - s5*t21
+    del t23
+    t32 = qd5 - t22
+    t33 = t30*t31
+    t34 = t30*t32
+    t35 = t31*t32
+    t36 = c6*t30 - s6*t32
+    t37 = -c6*t32 - s6*t30
     del t32
-    t53 = 0.09465*t31 - t9*x23 + t50
-    del x23
-    x24 = t8*t8
-    x185 = t9*t9 + x24
-    t54 = 0.09465*x185 + t51
-    del x185
-    x25 = 0.0823*t9
-    del t9
-    x26 = 0.0823*t26 + t8*x25 + t49
-    del t49, t8
-    x27 = 0.0823*t31 + t10*x25 + t51
-    del t31, t51, x25
-    t55 = c6*x26 - s6*x27
-    t56 = -c6*x27 - s6*x26
-    del x26, x27
-    x186 = t10*t10 + x24
-    del t10, x24
-    t57 = -0.0823*x186 + t50
-    del t50, x186
-    x28 = 0.0823*t13
-    del t13
-    t58 = -0.0823*t36 - t11*x28 + t55
-    del t55
-    t59 = 0.0823*t35 - t12*x28 + t56
-    del t35, t56, x28
-    x187 = t11*t11 + t12*t12
-    del t11, t12
-    t60 = 0.0823*x187 + t57
-    del t57, x187
-    t61 = 0.01546417*t59 + t37
-    del t37
-    t62 = -0.01546417*t58 + 0.033822*t36
+    t38 = qd6 + t31
+    t39 = t36*t37
+    t40 = t36*t38
     del t36
-    x29 = 0.1879*t59
+    x0 = 0.033822*t40
+    del t40
+    t41 = t37*t38
+    del t38
+    x150 = -t8 + t9
+    del t9
+    t42 = -3.52514647682*t4 + 0.408499208875*x150
+    del x150
+    t43 = qd3*t11 + c3*t6 - s3*t4
+    del t11
+    t44 = -qd3*t10 - c3*t4 - s3*t6
+    del t10
+    t45 = t15 + t44
+    t46 = -t43 + t17
+    t47 = -t44 + t15
+    t48 = qd4*t22 + c4*t43 + s4*t44
+    del t22
+    t49 = c4*t44 - qd4*t21 - s4*t43
+    del t21, t44
+    t50 = -0.39225*t47 - 0.85*t4 + 0.10915*t20
+    t51 = t27 + t48
+    t52 = qd5*t31 + c5*t48
+    del t31
+    t53 = -qd5*t30 - s5*t48
+    del t30
+    t54 = qd6*t37 + c6*t52 + s6*t49
+    del t37
+    t55 = 0.0151074*t6 + 0.408499208875*t3
+    del t6
+    t56 = -0.59155695167475*t43 + 0.07714261911625*t14 + 0.59565195167475*t17
+    del t17, t43
+    x151 = -t19 + t20
+    del t20
+    t57 = -1.1872089033495*t15 - 1.35894538375*t4 + 0.07714261911625*x151
+    del t15, t4, x151
+    t58 = -0.017784735*t50 + 0.00460883622975*t48 + 0.22402883622975*t27
+    del t27, t48, t50
+    t59 = 0.033822*t52 + 0.253242*t35
+    del t35, t52
+    t60 = -0.253242*t49 - 0.033822*t33
+    del t33, t49
+    t61 = -0.0166855268546*t54 + 0.0171364731454*t41
+    del t41, t54
+    t62 = 0.0166855268546*t39 + 0.0171364731454*t53
+    del t39, t53
+    t63 = c6*t61 + s6*x0 + t59
     del t59
-    x30 = 0.1879*t58
-    del t58
-    t63 = c6*x30 - s6*x29
-    t64 = -c6*x29 - s6*x30
-    del x29, x30
-    t65 = 0.0823*t64 + 0.11537835*t53 + c6*t61 - s6*t62 + t33
-    del t33
-    t66 = -0.11537835*t52 + t34 + t38
+    t64 = -0.21942*t34 + t62
     del t34
-    x31 = 0.21942*t26
+    t65 = c6*x0 - s6*t61 + t60
+    del t60, t61, x0
+    t66 = c5*t63 - s5*t64 + t58
+    del t58
+    t67 = -t65 - 0.21942*t26
     del t26
-    t67 = -x31 - 0.0823*t63 - c6*t62 - s6*t61
-    del t61, t62
-    t68 = 1.219*t52 + t63
-    del t52, t63
-    t69 = 1.219*t53 + 0.1879*t60
-    del t53, t60
-    t70 = 1.219*t54 + t64
-    del t54, t64
-    t71 = c5*t68 - s5*t69
-    t72 = c5*t69 + s5*t68
-    del t68, t69
-    t73 = -0.09465*t72 + 0.113367*t48 + c5*t65 - s5*t66 + t29
+    t68 = t29*x2 - t25*x1
+    t69 = -t25*x2 - t29*x1
     del t29
-    t74 = -t67 - 0.113367*t47 + x31
-    del x31
-    t75 = 0.09465*t71 + c5*t66 + s5*t65 + t30
-    del t30, t65, t66
-    t76 = 1.219*t47 + t71
-    del t47, t71
-    t77 = -t70 + 1.219*t48
-    del t48, t70
-    t78 = 1.219*t28 + t72
-    del t28, t72
-    t79 = c4*t76 - s4*t77
-    t80 = c4*t77 + s4*t76
+    t70 = -0.10915*t69 + c4*t66 - s4*t67 + t56
+    del t56
+    t71 = -0.00697606230375*t51 + 0.10915*t68 + c4*t67 + s4*t66 + t57
+    del t57, t66, t67
+    t72 = -1.598759275*t19 + t68
+    del t68
+    t73 = -1.598759275*t14 + t69
+    t74 = -1.598759275*t47 - 0.017784735*t51
+    del t47, t51
+    t75 = c3*t73 + s3*t72
+    del t72, t73
+    t76 = c3*t70 - s3*t71 + t55
+    del t55
+    t77 = 0.425*t74 + c3*t71 + s3*t70 + t42
+    del t42, t70, t71, t74
+    t78 = c2*t77 + s2*t76
     del t76, t77
-    t81 = -0.03674125*t44 - 0.10915*t80 + 0.004095*t19 + c4*t73 - s4*t74
-    del t19
-    t82 = 0.56875*t22 + 0.39225*t78 + 0.10915*t79 + 0.03674125*t43 + c4*t74 + s4*t73 + t23
-    del t23, t73, t74
-    t83 = -0.39225*t80 - 0.56875*t44 + t24 + t75
-    del t24
-    t84 = 2.275*t43 + t79
-    del t43, t79
-    t85 = 2.275*t44 + t80
-    del t44, t80
-    t86 = 2.275*t22 + t78
-    del t22, t78
-    t87 = c3*t85 + s3*t84
-    del t84, t85
-    t88 = -1.14018905*t40 + 0.0151074*t14 + c3*t81 - s3*t82
-    del t14
-    t89 = 0.425*t86 + 2.35004*t16 + 1.14018905*t39 + c3*t82 + s3*t81 + t17
-    del t16, t17, t39, t81, t82, t86
-    t90 = -2.35004*t40 - 0.425*t87 + t18 + t83
-    del t18, t40, t87
-    t91 = c2*t89 + s2*t88
-    del t88, t89
-    x32 = s6*s6
-    x33 = c6*c6
-    t92 = 0.1208206151675 + 0.035094701191*x32 + 0.0184091743364*x33
-    t93 = 0.0166855268546*c6*s6
+    t79 = -t8*x3 - 0.425*s3*t3
+    t80 = -t3*x3 + 0.425*s3*t8
+    del t8, x3
+    t81 = (-0.39225*t14 + 0.10915*t46 + t80)*s4 + (-0.39225*t19 + 0.10915*t45 + t79)*c4
+    del t19, t45, t79
+    t82 = -0.07714261911625*t46 - 1.598759275*t80 + 0.59155695167475*t14
+    del t14, t46, t80
+    t83 = -0.00460883622975*t25 + 0.017784735*t81
+    del t25, t81
+    t84 = c5*t64 + s5*t63 + t83
+    del t63, t64, t83
+    t85 = -0.39225*t69 + t82 + t84
+    del t69, t82
+    t86 = -0.425*t75 + 1.75501953841*t3 + t85
+    del t3, t75
+    t87 = c6*c6 - s6*s6
+    x4 = 0.0083427634273*t87
+    del t87
+    t88 = 2.0*c6*s6
     del c6, s6
-    t94 = 0.218147298809 + 0.035094701191*x33 + 0.0184091743364*x32
-    del x32, x33
-    t95 = c5*t92
-    t96 = c5*t93
-    t97 = s5*t92
-    del t92
-    t98 = s5*t93
+    x6 = 0.0083427634273*t88
+    del t88
+    t89 = -0.0083427634273 - x4
+    t90 = -0.0083427634273 + x4
+    del x4
+    t91 = 0.033822 + t89
+    del t89
+    x5 = 0.5*t91
+    del t91
+    t92 = 0.253242 + t90
+    del t90
+    x8 = 0.5*t92
+    t93 = c5*c5 - s5*s5
+    t94 = 2.0*c5*s5
+    t95 = 0.0085682365727 + x5
+    t96 = -0.0085682365727 + x5
+    del x5
+    t97 = t93*t96
     del t93
-    t99 = 0.11247865087125 + 0.1392297895039*s5*s5 + c5*t95
-    t100 = s5*t95 - 0.1392297895039*c5*s5
-    del t95
-    t101 = 0.229963131 + t94
-    t102 = 0.10193551987125 + 0.1392297895039*c5*c5 + s5*t97
-    del t97
-    x34 = s4*t96
-    t103 = c4*t99 + x34
-    x35 = c4*t96
-    del t96
-    t104 = -x35 - s4*t101
-    x36 = c4*t100 + s4*t98
-    t105 = x36
-    t106 = -x35 + s4*t99
-    del t99
-    x37 = -x34
-    del x34
-    t107 = c4*t101 + x37
+    t98 = t94*t96
+    del t94, t96
+    t99 = c5*x6
+    t100 = s5*x6
+    del x6
+    t101 = t95 + t97
+    t102 = -t97 + t95
+    del t95, t97
+    t103 = 0.00460883622975 + t101
     del t101
-    x38 = c4*t98
-    t108 = -x38 + s4*t100
-    x39 = 0.017784735*s4
-    t109 = -1.598759275 + x39
-    t110 = 0.01122459900025 + c4*t103 - s4*t104
-    t111 = -0.00697606230375*c4 + c4*t104 + s4*t103
-    del t103, t104
-    x40 = -0.00194120382525*s4
-    t112 = 0.07714261911625 + t105 + x40
-    del t105
-    x41 = -0.0139521246075*s4
-    t113 = 0.602781550675 + c4*t107 + s4*t106 + x41
-    del t106, t107
-    x42 = 0.00194120382525*c4
-    t114 = t108 + x42
+    x7 = 0.5*t103
+    del t103
+    t104 = 0.22402883622975 + t102
+    del t102
+    t105 = c4*c4 - s4*s4
+    t106 = 2.0*c4*s4
+    t107 = x7 + x8
+    t108 = -x8 + x7
+    del x7, x8
+    t109 = t105*t108
+    t110 = t106*t108
     del t108
-    t115 = 0.59565195167475 + t102 + x41
-    del x41
-    x43 = 0.017784735*c4
-    x44 = s3*x43
-    t116 = c3*t109 + x44
-    t117 = s3*t109 - c3*x43
-    del t109, x43
-    x45 = s3*t111
-    t118 = -x45 + c3*t110
-    x46 = c3*t111
-    del t111
-    t119 = -s3*t113 + x46
-    t120 = c3*t112 - s3*t114
-    t121 = s3*t110 + x46
-    del t110, x46
-    t122 = c3*t113 + x45
-    del t113, x45
-    t123 = c3*t114 + s3*t112
-    del t112, t114
-    t124 = 0.1700020824425 + c3*t118 - s3*t119
-    t125 = 0.425*t117 + c3*t119 + s3*t118
-    del t117, t118, t119
-    t126 = 0.408499208875 + t120
-    x47 = -0.85*t116
-    t127 = 1.9250216208525 + c3*t122 + s3*t121 + x47
-    del t121, t122
-    t128 = 1.77012693841 + t115 + x47
-    del x47
-    t129 = c2*t125 + s2*t124
-    del t124
-    t130 = c2*t127 + s2*t125
-    del t125, t127
-    x48 = c2*t123
-    del t123
-    t131 = s2*t126 + x48
-    del t126
-    t132 = 0.00666 + c2*t130 + s2*t129
-    del t129, t130
-    t133 = -0.425*t116 + t115
+    t111 = -t105*t99
+    del t105
+    t112 = -t106*t99
+    del t106
+    x9 = c4*t98 + s4*t100
+    t113 = x9
+    x10 = c4*t100
+    t114 = -x10 + s4*t98
+    t115 = -t112 + t107 + t109
+    t116 = t110 + t111
+    del t110, t111
+    t117 = -t109 + t107 + t112
+    del t107, t109, t112
+    t118 = -1.598759275 + x2
+    t119 = -0.59155695167475 + t115
+    del t115
+    x15 = 0.5*t119
+    del t119
+    t120 = -0.00697606230375*c4 + t116
     del t116
-    t134 = s2*t120 + x48
-    del t120, x48
-    t135 = x36 + x40
-    del x36, x40
-    t136 = -x38 + s4*t100 + x42
-    del t100, x38, x42
-    t137 = -0.00697606230375*s4 + t102
-    t138 = c3*x39 + x44
-    del x39, x44
-    t139 = c3*t135 - s3*t136
-    t140 = c3*t136 + s3*t135
-    del t135, t136
-    t141 = -0.425*t138 + t137
-    del t138
-    t142 = c2*t140 + s2*t139
-    del t139, t140
-    t143 = s4*t94 + x35
-    del x35
-    t144 = -x37 - c4*t94
-    del x37
-    t145 = c3*t143 - s3*t144
-    t146 = c3*t144 + s3*t143
-    del t143, t144
-    t147 = c2*t146 + s2*t145
-    del t145, t146
-    x49 = 0.0171364731454*s5
-    t148 = -c4*x49
-    t149 = -s4*x49
-    del x49
-    t150 = c3*t148 - s3*t149
-    t151 = c3*t149 + s3*t148
-    del t148, t149
-    t152 = c2*t151 + s2*t150
-    del t150, t151
-    x50 = c1*c5
-    x51 = 0.0823*x50
-    x52 = 0.425*c2
-    x53 = c2*c3
-    x54 = s1*x53
-    x55 = s2*s3
-    x56 = -s1*x55 + x54
-    x57 = c4*x56
-    x58 = c2*s3
+    t121 = 0.07714261911625 + t113 + x11
+    del t113
+    t122 = -x12 + t117
+    del t117
+    x16 = 0.5*t122
+    del t122
+    t123 = t114 + x13
+    del t114
+    t124 = 0.59565195167475 - x12 + t104
+    del x12
+    x14 = s3*x1
+    t125 = c3*t118 + x14
+    x17 = 0.85*t125
+    t126 = s3*t118 - c3*x1
+    del t118, x1
+    t127 = c3*c3 - s3*s3
+    t128 = 2.0*c3*s3
+    t129 = x15 + x16
+    t130 = -x16 + x15
+    del x15, x16
+    t131 = t127*t130
+    t132 = t128*t130
+    del t130
+    t133 = t120*t127
+    del t127
+    t134 = t120*t128
+    del t120, t128
+    t135 = c3*t121 - s3*t123
+    t136 = c3*t123 + s3*t121
+    del t121, t123
+    t137 = -t134 + t129 + t131
+    t138 = t132 + t133
+    del t132, t133
+    t139 = -t131 + t129 + t134
+    del t129, t131, t134
+    t140 = -1.75501953841 + t137
+    del t137
+    x18 = 0.5*t140
+    del t140
+    t141 = 0.425*t126 + t138
+    del t126, t138
+    t142 = 0.408499208875 + t135
+    t143 = -x17 + t139
+    del t139
+    x19 = 0.5*t143
+    del t143
+    t144 = 1.77012693841 - x17 + t124
+    del x17
+    t145 = c2*c2 - s2*s2
+    t146 = 2.0*c2*s2
+    t147 = x18 + x19
+    t148 = -x19 + x18
+    del x18, x19
+    t149 = t145*t148
+    del t145, t148
+    t150 = t141*t146
+    del t141, t146
+    x20 = c2*t136
+    del t136
+    t151 = s2*t142 + x20
+    del t142
+    t152 = -t149 + t147 + t150
+    del t147, t149, t150
+    t153 = 2.7644263025275 + t152
+    del t152
+    t154 = -0.425*t125 + t124
+    del t125
+    t155 = s2*t135 + x20
+    del t135, x20
+    t156 = x11 + x9
+    del x11, x9
+    t157 = -x10 + s4*t98 + x13
+    del t98, x10, x13
+    t158 = -0.00697606230375*s4 + t104
+    t159 = c3*x2 + x14
+    del x14, x2
+    t160 = c3*t156 - s3*t157
+    t161 = c3*t157 + s3*t156
+    del t156, t157
+    t162 = -0.425*t159 + t158
+    del t159
+    t163 = c2*t161 + s2*t160
+    del t160, t161
+    t164 = c4*t99 + s4*t92
+    t165 = s4*t99 - c4*t92
+    del t99
+    t166 = c3*t164 - s3*t165
+    t167 = c3*t165 + s3*t164
+    del t164, t165
+    t168 = c2*t167 + s2*t166
+    del t166, t167
+    t169 = -c4*x21
+    t170 = -s4*x21
+    del x21
+    t171 = c3*t169 - s3*t170
+    t172 = c3*t170 + s3*t169
+    del t169, t170
+    t173 = c2*t172 + s2*t171
+    del t171, t172
+    x22 = c1*c5
+    x23 = 0.0823*x22
+    x25 = c2*c3
+    x26 = s1*x25
+    x27 = s2*s3
+    x28 = -s1*x27 + x26
+    x29 = c4*x28
+    x78 = 0.09465*x29
+    x30 = c2*s3
     del c2
-    x59 = s1*x58
-    x60 = c3*s2
+    x31 = s1*x30
+    x32 = c3*s2
     del c3
-    x61 = s1*x60
-    x62 = x59 + x61
-    x63 = -x62
-    x64 = s4*x63
-    x65 = x57 + x64
-    x66 = s5*x65
-    x67 = c4*x63
-    del x63
-    x188 = -s4*x56 + x67
-    x189 = -s1*s2*s3 + x54
-    del x54
-    x68 = 0.0823*x66 + 0.39225*x189 + 0.09465*x188
-    del x188, x189
-    x69 = s1*x52 + x68
-    x70 = -x51 - x69 - 0.10915*c1
-    x71 = 0.425*s2
-    x72 = c1*x58
-    x73 = c1*x60
-    x74 = x72 + x73
-    x75 = c1*x53
-    x76 = c1*x55
-    x77 = -x76 + x75
-    x78 = s4*x77
-    x79 = c4*x74
-    x80 = x78 + x79
-    x81 = 0.0823*s5
-    x82 = c4*x77
-    x190 = -s4*x74 + x82
-    x191 = x72 + x73
-    del x72, x73
-    x83 = 0.39225*x191 + 0.09465*x190 + x80*x81
-    del x190, x191
-    x84 = -x83 - c1*x71
-    x85 = -x83
-    del x83
-    x86 = -x77
-    x87 = s4*x86
-    x88 = -x87 + x79
-    x89 = s4*x74
-    x90 = c4*x86
-    del x86
-    x192 = x89 + x90
-    x91 = 0.09465*x192 - x81*x88
-    del x192
-    x92 = x89 + x90
-    del x90
-    x93 = c5*x92
-    x193 = -x93 + s1*s5
-    x94 = 0.0823*x193
-    del x193
-    x95 = 0.09465*x79
-    del x79
-    x96 = 0.10915*s1
-    x97 = 0.09465*x87
-    del x87
-    x98 = c1*x52
-    x99 = 0.39225*x75
-    del x75
-    x100 = 0.39225*x76
-    del x76
-    x101 = s5*x92
-    x102 = c5*s1
-    x103 = 0.0823*x102
-    x104 = 0.0823*x101 + x103
-    x105 = s1*x71
-    x106 = 0.09465*x57
-    x107 = s4*x56
-    x108 = c4*x62
-    x109 = x107 + x108
-    x194 = x59 + x61
-    del x59, x61
-    x110 = 0.39225*x194
-    del x194
-    x111 = x109*x81 - 0.09465*s4*x62 + x106 + x110
-    x112 = -x56
-    del x56
-    x113 = s4*x112
-    x114 = -x113 + x108
-    x115 = s4*x62
-    x116 = c4*x112
-    del x112
-    x117 = 0.09465*x116
-    x118 = x115 + x116
-    del x116
-    x119 = c5*x118
-    x120 = c1*s5
-    x121 = 0.0823*x120
-    x122 = -x55 + x53
+    x33 = s1*x32
+    x34 = x31 + x33
+    x35 = -x34
+    x36 = s4*x35
+    x116 = 0.09465*x36
+    x37 = x29 + x36
+    del x36
+    x38 = s5*x37
+    x39 = c4*x35
+    del x35
+    x152 = -s4*x28 + x39
+    x153 = -s1*s2*s3 + x26
+    del x26
+    x40 = 0.0823*x38 + 0.39225*x153 + 0.09465*x152
+    del x152, x153
+    x41 = s1*x24 + x40
+    x42 = -x23 - x41 - 0.10915*c1
+    x44 = c1*x30
+    x45 = c1*x32
+    x46 = x44 + x45
+    x47 = c1*x25
+    x71 = 0.39225*x47
+    x48 = c1*x27
+    x72 = 0.39225*x48
+    x49 = -x48 + x47
+    del x47, x48
+    x50 = s4*x49
+    x51 = c4*x46
+    x67 = 0.09465*x51
+    x52 = x50 + x51
+    x54 = c4*x49
+    x154 = -s4*x46 + x54
+    x155 = x44 + x45
+    del x44, x45
+    x55 = 0.39225*x155 + 0.09465*x154 + x52*x53
+    del x154, x155
+    x56 = -x55 - c1*x43
+    x57 = -x55
     del x55
-    x123 = c4*x122
-    x124 = x58 + x60
-    x125 = -x124
-    x126 = s4*x125
-    x127 = x123 + x126
-    x128 = c4*x125
-    del x125
-    x195 = -s4*x122 + x128
-    x196 = -s2*s3 + x53
-    del s2, s3, x53
-    x129 = 0.39225*x196 + 0.09465*x195 + x127*x81
-    del x195, x196
-    x130 = s4*x124
-    x131 = -x130 + x123
-    x132 = s4*x122
-    x133 = c4*x124
-    del x124
-    x134 = x132 + x133
-    x135 = 0.0823*c5
-    x136 = -s1
-    x137 = -x88
-    x138 = -x101 - x102
-    del x101, x102
-    x139 = 0.0171364731454*c5
-    x140 = -x74
-    del x74
-    x141 = 0.09465*c4
-    x142 = -x100 + (s4*x140 + x82)*x81 + x140*x141 - 0.09465*s4*x77 + x99
-    del x140, x77
-    x143 = x142 + x98
-    x144 = 0.09465*x64
-    del x64
-    x145 = -x117 - (x113 + x67)*x81 + x110 + x144
-    del x110
-    x146 = x105 + x145
-    x147 = -x107 + x67
-    del x67
-    x148 = -x147*x81 + x106 + x144
-    del x106, x144
-    x149 = -x135*x65 + x121
-    del x65
-    x150 = -x142
-    del x142
-    x151 = -x89 + x82
-    del x82, x89
-    x152 = 0.09465*x78 - x151*x81 + x95
-    del x78
-    x153 = qd5*x135
-    x154 = qd3*x150 + qd4*x152 - x153*x80
-    x155 = x135*x80
-    x156 = qd4*x135
-    x157 = -x68
-    del x68
-    x158 = -x115 + x57
-    del x57
-    x197 = x107 + x108
-    del x107, x108
-    x159 = 0.09465*x197 - x158*x81
-    del x197
-    x160 = qd3*x157 + qd4*x159 - x109*x153
-    x161 = x109*x135
-    x162 = -x122
-    x163 = 0.09465*x126
-    del x126
-    x198 = x58 + x60
-    del x58, x60
-    x164 = 0.39225*x198 - (s4*x162 + x128)*x81 - x141*x162 + x163
-    del s4, x141, x162, x198
-    x165 = -x132 + x128
-    del x128
-    x166 = 0.09465*x123 - x165*x81 + x163
-    del x123, x163
-    x167 = qd3*x164 + qd4*x166 - x127*x153
-    x168 = x127*x135
-    x169 = -x151
-    del x151
-    x170 = s5*x80
-    del x80
-    x171 = qd4*s5
-    x172 = qd1*c1
-    x173 = -x158
+    x58 = -x49
+    x59 = s4*x58
+    x69 = 0.09465*x59
+    x60 = -x59 + x51
+    del x51, x59
+    x61 = s4*x46
+    x62 = c4*x58
+    del x58
+    x156 = x61 + x62
+    x63 = 0.09465*x156 - x53*x60
+    del x156
+    x64 = x61 + x62
+    del x62
+    x65 = c5*x64
+    x157 = -x65 + s1*s5
+    x66 = 0.0823*x157
+    del x157
+    x70 = c1*x24
+    x73 = s5*x64
+    x74 = c5*s1
+    x75 = 0.0823*x74
+    x76 = 0.0823*x73 + x75
+    x77 = s1*x43
+    x79 = s4*x28
+    x80 = c4*x34
+    x81 = x79 + x80
+    x158 = x31 + x33
+    del x31, x33
+    x82 = 0.39225*x158
     del x158
-    x174 = s5*x109
-    del x109
-    x175 = qd1*s1
-    x176 = -x165
-    del x165
-    x177 = s5*x127
-    del x127
-    x199 = x132 + x133
-    del x132, x133
-    x200 = -x113 + c4*x62
-    del x113, x62
-    x201 = -x130 + c4*x122
-    del c4, x122, x130
+    x83 = x53*x81 - 0.09465*s4*x34 + x78 + x82
+    x84 = -x28
+    del x28
+    x85 = s4*x84
+    x86 = -x85 + x80
+    x87 = s4*x34
+    x88 = c4*x84
+    del x84
+    x89 = 0.09465*x88
+    x90 = x87 + x88
+    del x88
+    x91 = c5*x90
+    x92 = c1*s5
+    x93 = 0.0823*x92
+    x94 = -x27 + x25
+    del x27
+    x95 = c4*x94
+    x96 = x30 + x32
+    x97 = -x96
+    x98 = s4*x97
+    x135 = 0.09465*x98
+    x99 = x95 + x98
+    del x98
+    x100 = c4*x97
+    del x97
+    x159 = -s4*x94 + x100
+    x160 = -s2*s3 + x25
+    del s2, s3, x25
+    x101 = 0.39225*x160 + 0.09465*x159 + x53*x99
+    del x159, x160
+    x102 = s4*x96
+    x103 = -x102 + x95
+    x104 = s4*x94
+    x105 = c4*x96
+    del x96
+    x106 = x104 + x105
+    x108 = -s1
+    x109 = -x60
+    x110 = -x73 - x74
+    del x73, x74
+    x112 = -x46
+    del x46
+    x114 = -x72 + (s4*x112 + x54)*x53 + x112*x113 - 0.09465*s4*x49 + x71
+    del x112, x49
+    x115 = x114 + x70
+    x117 = -x89 - (x39 + x85)*x53 + x116 + x82
+    del x82
+    x118 = x117 + x77
+    x119 = -x79 + x39
+    del x39
+    x120 = -x119*x53 + x116 + x78
+    del x116, x78
+    x121 = -x107*x37 + x93
+    del x37
+    x122 = -x114
+    del x114
+    x123 = -x61 + x54
+    del x54, x61
+    x124 = 0.09465*x50 - x123*x53 + x67
+    del x50
+    x125 = qd5*x107
+    x126 = qd3*x122 + qd4*x124 - x125*x52
+    x127 = x107*x52
+    x128 = qd4*x107
+    x129 = -x40
+    del x40
+    x130 = -x87 + x29
+    del x29
+    x161 = x79 + x80
+    del x79, x80
+    x131 = 0.09465*x161 - x130*x53
+    del x161
+    x132 = qd3*x129 + qd4*x131 - x125*x81
+    x133 = x107*x81
+    x134 = -x94
+    x162 = x30 + x32
+    del x30, x32
+    x136 = 0.39225*x162 - (s4*x134 + x100)*x53 - x113*x134 + x135
+    del s4, x113, x134, x162
+    x137 = -x104 + x100
+    del x100
+    x138 = 0.09465*x95 - x137*x53 + x135
+    del x135, x95
+    x139 = qd3*x136 + qd4*x138 - x125*x99
+    x140 = x107*x99
+    x141 = -x123
+    del x123
+    x142 = s5*x52
+    del x52
+    x143 = qd4*s5
+    x144 = qd1*c1
+    x145 = -x130
+    del x130
+    x146 = s5*x81
+    del x81
+    x147 = qd1*s1
+    x148 = -x137
+    del x137
+    x149 = s5*x99
+    del x99
+    x163 = x104 + x105
+    del x104, x105
+    x164 = -x85 + c4*x34
+    del x34, x85
+    x165 = -x102 + c4*x94
+    del c4, x102, x94
     Vx = np.empty(shape + (6,))
     J = np.empty(shape + (6, 6))
     M = np.empty(shape + (6, 6))
     V = np.empty(shape + (6,))
     Jdqd = np.empty(shape + (6,))
-    J[..., 0, 0] = x70
-    J[..., 0, 1] = x84
-    J[..., 0, 2] = x85
-    J[..., 0, 3] = x91
-    J[..., 0, 4] = x94
+    J[..., 0, 0] = x42
+    J[..., 0, 1] = x56
+    J[..., 0, 2] = x57
+    J[..., 0, 3] = x63
+    J[..., 0, 4] = x66
     J[..., 0, 5] = 0.0
-    J[..., 1, 0] = -x100 - x104 - x95 - x96 + x97 + x98 + x99
-    J[..., 1, 1] = -x105 - x111
-    J[..., 1, 2] = -x111
-    J[..., 1, 3] = 0.09465*x115 - x114*x81 + x117
-    J[..., 1, 4] = -x121 - 0.0823*x119
+    J[..., 1, 0] = -x67 - x68 - x72 - x76 + x69 + x70 + x71
+    J[..., 1, 1] = -x77 - x83
+    J[..., 1, 2] = -x83
+    J[..., 1, 3] = 0.09465*x87 - x53*x86 + x89
+    J[..., 1, 4] = -x93 - 0.0823*x91
     J[..., 1, 5] = 0.0
     J[..., 2, 0] = 0.0
-    J[..., 2, 1] = -x129 - x52
-    J[..., 2, 2] = -x129
-    J[..., 2, 3] = 0.09465*x199 - x131*x81
-    J[..., 2, 4] = -x134*x135
+    J[..., 2, 1] = -x101 - x24
+    J[..., 2, 2] = -x101
+    J[..., 2, 3] = 0.09465*x163 - x103*x53
+    J[..., 2, 4] = -x106*x107
     J[..., 2, 5] = 0.0
     J[..., 3, 0] = 0.0
-    J[..., 3, 1] = x136
-    J[..., 3, 2] = x136
-    J[..., 3, 3] = x136
-    J[..., 3, 4] = x137
-    J[..., 3, 5] = x138
+    J[..., 3, 1] = x108
+    J[..., 3, 2] = x108
+    J[..., 3, 3] = x108
+    J[..., 3, 4] = x109
+    J[..., 3, 5] = x110
     J[..., 4, 0] = 0.0
     J[..., 4, 1] = c1
     J[..., 4, 2] = c1
     J[..., 4, 3] = c1
-    J[..., 4, 4] = -x114
-    J[..., 4, 5] = -s5*x118 + x50
+    J[..., 4, 4] = -x86
+    J[..., 4, 5] = -s5*x90 + x22
     J[..., 5, 0] = 1.0
     J[..., 5, 1] = 0.0
     J[..., 5, 2] = 0.0
     J[..., 5, 3] = 0.0
-    J[..., 5, 4] = -x131
-    J[..., 5, 5] = -s5*x134
-    M[..., 0, 0] = t132
-    M[..., 0, 1] = t131
-    M[..., 0, 2] = t134
-    M[..., 0, 3] = t142
-    M[..., 0, 4] = t147
-    M[..., 0, 5] = t152
-    M[..., 1, 0] = t131
-    M[..., 1, 1] = t128
-    M[..., 1, 2] = t133
-    M[..., 1, 3] = t141
-    M[..., 1, 4] = t98
-    M[..., 1, 5] = x139
-    M[..., 2, 0] = t134
-    M[..., 2, 1] = t133
-    M[..., 2, 2] = t115
-    M[..., 2, 3] = t137
-    M[..., 2, 4] = t98
-    M[..., 2, 5] = x139
-    M[..., 3, 0] = t142
-    M[..., 3, 1] = t141
-    M[..., 3, 2] = t137
-    M[..., 3, 3] = t102
-    M[..., 3, 4] = t98
-    M[..., 3, 5] = x139
-    M[..., 4, 0] = t147
-    M[..., 4, 1] = t98
-    M[..., 4, 2] = t98
-    M[..., 4, 3] = t98
-    M[..., 4, 4] = t94
+    J[..., 5, 4] = -x103
+    J[..., 5, 5] = -s5*x106
+    M[..., 0, 0] = t153
+    M[..., 0, 1] = t151
+    M[..., 0, 2] = t155
+    M[..., 0, 3] = t163
+    M[..., 0, 4] = t168
+    M[..., 0, 5] = t173
+    M[..., 1, 0] = t151
+    M[..., 1, 1] = t144
+    M[..., 1, 2] = t154
+    M[..., 1, 3] = t162
+    M[..., 1, 4] = t100
+    M[..., 1, 5] = x111
+    M[..., 2, 0] = t155
+    M[..., 2, 1] = t154
+    M[..., 2, 2] = t124
+    M[..., 2, 3] = t158
+    M[..., 2, 4] = t100
+    M[..., 2, 5] = x111
+    M[..., 3, 0] = t163
+    M[..., 3, 1] = t162
+    M[..., 3, 2] = t158
+    M[..., 3, 3] = t104
+    M[..., 3, 4] = t100
+    M[..., 3, 5] = x111
+    M[..., 4, 0] = t168
+    M[..., 4, 1] = t100
+    M[..., 4, 2] = t100
+    M[..., 4, 3] = t100
+    M[..., 4, 4] = t92
     M[..., 4, 5] = 0.0
-    M[..., 5, 0] = t152
-    M[..., 5, 1] = x139
-    M[..., 5, 2] = x139
-    M[..., 5, 3] = x139
+    M[..., 5, 0] = t173
+    M[..., 5, 1] = x111
+    M[..., 5, 2] = x111
+    M[..., 5, 3] = x111
     M[..., 5, 4] = 0.0
     M[..., 5, 5] = 0.0171364731454
-    V[..., 0] = t91
-    V[..., 1] = t90
-    V[..., 2] = t83
-    V[..., 3] = t75
-    V[..., 4] = t67
-    V[..., 5] = t38
-    Jdqd[..., 0] = qd1*(qd1*(-x143 + x103 + x96) + qd2*x146 + qd3*x145 + qd4*x148 + qd5*x149) + qd2*(qd1*x146 - qd2*x143 + x154) + qd3*(qd1*x145 + qd2*x150 + x154) + qd4*(qd1*x148 + qd2*x152 + qd3*x152 + qd4*(-x97 + x81*x92 + x95) - x153*x88) + qd5*(qd1*x149 + qd5*x104 - qd2*x155 - qd3*x155 - x156*x88)
-    Jdqd[..., 1] = qd1*(qd1*x70 + qd2*x84 + qd3*x85 + qd4*x91 + qd5*x94) + qd2*(qd1*x84 - qd2*x69 + x160) + qd3*(qd1*x85 + qd2*x157 + x160) + qd4*(qd1*x91 + qd2*x159 + qd3*x159 + qd4*(0.09465*x200 + x118*x81) - x114*x153) + qd5*(qd1*x94 + qd5*(-x51 + 0.0823*s5*x118) - qd2*x161 - qd3*x161 - x114*x156)
-    Jdqd[..., 2] = qd2*(qd2*(x164 + x71) + x167) + qd3*(qd2*x164 + x167) + qd4*(qd2*x166 + qd3*x166 + qd4*(0.09465*x201 + x134*x81) - x131*x153) + qd5*(-qd2*x168 - qd3*x168 - x131*x156 + 0.0823*qd5*s5*x134)
-    Jdqd[..., 3] = qd5*(qd2*x169 + qd3*x169 + qd4*x92 - qd1*x147) + qd6*(qd1*(-x50 - x66) + qd5*(-x93 + s1*s5) - qd2*x170 - qd3*x170 - x171*x88) - qd2*x172 - qd3*x172 - qd4*x172
-    Jdqd[..., 4] = qd5*(qd1*x137 + qd2*x173 + qd3*x173 + qd4*x118) + qd6*(qd1*x138 + qd5*(-x119 - x120) - qd2*x174 - qd3*x174 - x114*x171) - qd2*x175 - qd3*x175 - qd4*x175
-    Jdqd[..., 5] = qd5*(qd2*x176 + qd3*x176 + qd4*x134) + qd6*(-qd2*x177 - qd3*x177 - x131*x171 - qd5*c5*x134)
+    V[..., 0] = t78
+    V[..., 1] = t86
+    V[..., 2] = t85
+    V[..., 3] = t84
+    V[..., 4] = t65
+    V[..., 5] = t62
+    Jdqd[..., 0] = qd1*(qd1*(-x115 + x68 + x75) + qd2*x118 + qd3*x117 + qd4*x120 + qd5*x121) + qd2*(qd1*x118 - qd2*x115 + x126) + qd3*(qd1*x117 + qd2*x122 + x126) + qd4*(qd1*x120 + qd2*x124 + qd3*x124 + qd4*(-x69 + x53*x64 + x67) - x125*x60) + qd5*(qd1*x121 + qd5*x76 - qd2*x127 - qd3*x127 - x128*x60)
+    Jdqd[..., 1] = qd1*(qd1*x42 + qd2*x56 + qd3*x57 + qd4*x63 + qd5*x66) + qd2*(qd1*x56 - qd2*x41 + x132) + qd3*(qd1*x57 + qd2*x129 + x132) + qd4*(qd1*x63 + qd2*x131 + qd3*x131 + qd4*(0.09465*x164 + x53*x90) - x125*x86) + qd5*(qd1*x66 + qd5*(-x23 + x53*x90) - qd2*x133 - qd3*x133 - x128*x86)
+    Jdqd[..., 2] = qd2*(qd2*(x136 + x43) + x139) + qd3*(qd2*x136 + x139) + qd4*(qd2*x138 + qd3*x138 + qd4*(0.09465*x165 + x106*x53) - x103*x125) + qd5*(-qd2*x140 - qd3*x140 - x103*x128 + qd5*x106*x53)
+    Jdqd[..., 3] = qd5*(qd2*x141 + qd3*x141 + qd4*x64 - qd1*x119) + qd6*(qd1*(-x22 - x38) + qd5*(-x65 + s1*s5) - qd2*x142 - qd3*x142 - x143*x60) - qd2*x144 - qd3*x144 - qd4*x144
+    Jdqd[..., 4] = qd5*(qd1*x109 + qd2*x145 + qd3*x145 + qd4*x90) + qd6*(qd1*x110 + qd5*(-x91 - x92) - qd2*x146 - qd3*x146 - x143*x86) - qd2*x147 - qd3*x147 - qd4*x147
+    Jdqd[..., 5] = qd5*(qd2*x148 + qd3*x148 + qd4*x106) + qd6*(-qd2*x149 - qd3*x149 - x103*x143 - qd5*c5*x106)
     Jinv, singular = _solve_cartesian(J)
     out = (np.swapaxes(Jinv, -1, -2) @ (V - (M @ (Jinv @ Jdqd[..., None]))[..., 0])[..., None])[..., 0]
     out[singular] = np.nan
@@ -7861,7 +5551,7 @@ def cartesian_velocity_terms(q, qd, params=None):
 def cartesian_gravity_terms(q, params=None):
     """Cartesian gravity terms Gx = J^-T G (numeric solve).
 
-    (6.99); 621 mul, 496 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1.
+    (6.99); 619 mul, 496 add, 7 div, calls: cos 5, fabs 31, sin 5, sqrt 1.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -7874,19 +5564,24 @@ def cartesian_gravity_terms(q, params=None):
     s1 = np.sin(q1)
     del q1
     c2 = np.cos(q2)
+    x8 = 0.425*c2
     s2 = np.sin(q2)
     del q2
+    x17 = 0.425*s2
     c3 = np.cos(q3)
     s3 = np.sin(q3)
     del q3
     c4 = np.cos(q4)
+    x0 = 0.017784735*c4
+    x16 = 0.09465*c4
     s4 = np.sin(q4)
     del q4
     c5 = np.cos(q5)
+    x30 = 0.0823*c5
     s5 = np.sin(q5)
     del q5
+    x14 = 0.0823*s5
     t0 = -1.598759275 + 0.017784735*s4
-    x0 = 0.017784735*c4
     t1 = c3*t0 + s3*x0
     t2 = s3*t0 - c3*x0
     del x0
@@ -7914,16 +5609,12 @@ def cartesian_gravity_terms(q, params=None):
     x5 = s1*x3
     x6 = s2*s3
     x7 = -s1*x6 + x5
-    x8 = 0.425*c2
     x9 = c4*x7
     x10 = s1*x1
     x11 = s1*x2
     x12 = x10 + x11
     x13 = -x12
-    x14 = 0.0823*s5
     x15 = c1*c5
-    x16 = 0.09465*c4
-    x17 = 0.425*s2
     x18 = c1*x1
     x19 = c1*x2
     x20 = x18 + x19
@@ -7941,7 +5632,6 @@ def cartesian_gravity_terms(q, params=None):
     del x20
     x28 = c4*x25
     x29 = x27 + x28
-    x30 = 0.0823*c5
     x31 = s5*x29
     x32 = c5*s1
     del c5
@@ -7985,7 +5675,7 @@ def cartesian_gravity_terms(q, params=None):
     x60 = -x23 + s4*x25
     del x23, x25
     x61 = -x21 + c1*c2*c3
-    del c3, x21
+    del c2, c3, x21
     x62 = x37 + x38
     del x37, x38
     x63 = x46 + x47
@@ -7997,9 +5687,9 @@ def cartesian_gravity_terms(q, params=None):
     J[..., 0, 1] = -x24 - c1*x17
     J[..., 0, 2] = -x24
     J[..., 0, 3] = 0.09465*x58 - x14*x26
-    J[..., 0, 4] = -x29*x30 + 0.0823*s1*s5
+    J[..., 0, 4] = s1*x14 - x29*x30
     J[..., 0, 5] = 0.0
-    J[..., 1, 0] = -0.10915*s1 - 0.0823*x59 + 0.39225*x61 + 0.09465*x60 + 0.425*c1*c2
+    J[..., 1, 0] = -0.10915*s1 - 0.0823*x59 + 0.39225*x61 + 0.09465*x60 + c1*x8
     J[..., 1, 1] = -x34 - s1*x17
     J[..., 1, 2] = -x34
     J[..., 1, 3] = 0.09465*x62 - x14*x36
@@ -8045,7 +5735,7 @@ def cartesian_gravity_terms(q, params=None):
 def cartesian_coriolis_coefficients(q, params=None):
     """Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2] (numeric solve).
 
-    (6.105)-(6.106); 3080 mul, 2914 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1.
+    (6.105)-(6.106); 2207 mul, 2176 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -8059,2294 +5749,1359 @@ def cartesian_coriolis_coefficients(q, params=None):
     s1 = np.sin(q1)
     del q1
     c2 = np.cos(q2)
+    x144 = 0.425*c2
     s2 = np.sin(q2)
     del q2
+    x92 = 0.85*s2
+    x155 = 0.425*s2
     c3 = np.cos(q3)
+    x39 = 0.425*c3
     s3 = np.sin(q3)
     del q3
+    x37 = 0.425*s3
+    x81 = 0.679472691875*s3
     c4 = np.cos(q4)
+    x12 = 0.00697606230375*c4
+    x16 = 0.00194120382525*c4
+    x17 = 0.017784735*c4
+    x114 = 0.027904249215*c4
+    x214 = 0.1893*c4
     s4 = np.sin(q4)
     del q4
+    x11 = 0.017784735*s4
+    x13 = 0.00194120382525*s4
+    x15 = 0.0139521246075*s4
+    x116 = 0.07113894*s4
     c5 = np.cos(q5)
+    x109 = 2.0*c5
+    x207 = 0.0171364731454*c5
+    x212 = 0.1646*c5
     s5 = np.sin(q5)
     del q5
+    x30 = 0.0171364731454*s5
+    x208 = 0.1646*s5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    x0 = s6*s6
-    x1 = c6*c6
-    t0 = 0.1208206151675 + 0.035094701191*x0 + 0.0184091743364*x1
-    x2 = c6*s6
-    t1 = 0.0166855268546*x2
-    t2 = 0.218147298809 + 0.035094701191*x1 + 0.0184091743364*x0
-    t3 = c5*t0
-    x3 = c5*t1
-    t4 = x3
-    t5 = s5*t0
+    x0 = c6*c6
+    x1 = s6*s6
+    t0 = -x1 + x0
+    x3 = 0.0083427634273*t0
     del t0
-    x4 = s5*t1
-    t6 = x4
-    x5 = s5*s5
-    t7 = 0.11247865087125 + 0.1392297895039*x5 + c5*t3
-    x6 = c5*s5
-    t8 = -0.1392297895039*x6 + s5*t3
-    del t3
-    t9 = 0.229963131 + t2
-    x7 = c5*c5
-    t10 = 0.10193551987125 + 0.1392297895039*x7 + s5*t5
-    del t5
-    x8 = s4*t4
-    t11 = c4*t7 + x8
-    x9 = c4*t4
-    del t4
-    t12 = -x9 - s4*t9
-    x10 = c4*t8 + s4*t6
-    t13 = x10
-    t14 = -x9 + s4*t7
-    del t7
-    x11 = -x8
-    del x8
-    t15 = c4*t9 + x11
-    del t9
-    x12 = c4*t6
-    t16 = -x12 + s4*t8
-    x13 = 0.017784735*s4
-    t17 = -1.598759275 + x13
-    t18 = 0.01122459900025 + c4*t11 - s4*t12
-    t19 = -0.00697606230375*c4 + c4*t12 + s4*t11
-    del t11, t12
-    x14 = -0.00194120382525*s4
-    t20 = 0.07714261911625 + t13 + x14
-    del t13
-    x15 = -0.0139521246075*s4
-    t21 = 0.602781550675 + c4*t15 + s4*t14 + x15
-    del t14, t15
-    x16 = 0.00194120382525*c4
-    t22 = t16 + x16
-    del t16
-    t23 = 0.59565195167475 + t10 + x15
-    del x15
-    x17 = 0.017784735*c4
-    x18 = s3*x17
-    t24 = c3*t17 + x18
-    t25 = s3*t17 - c3*x17
-    del t17, x17
-    x19 = s3*t19
-    t26 = -x19 + c3*t18
-    x20 = c3*t19
-    del t19
-    t27 = -s3*t21 + x20
-    t28 = c3*t20 - s3*t22
-    t29 = s3*t18 + x20
-    del t18, x20
-    t30 = c3*t21 + x19
-    del t21, x19
-    t31 = c3*t22 + s3*t20
-    del t20, t22
-    t32 = 0.1700020824425 + c3*t26 - s3*t27
-    t33 = 0.425*t25 + c3*t27 + s3*t26
-    del t25, t26, t27
-    t34 = 0.408499208875 + t28
-    x21 = -0.85*t24
-    t35 = 1.9250216208525 + c3*t30 + s3*t29 + x21
-    del t29, t30
-    t36 = 1.77012693841 + t23 + x21
-    del x21
-    t37 = c2*t33 + s2*t32
-    del t32
-    t38 = c2*t35 + s2*t33
-    del t33, t35
-    x22 = c2*t31
-    del t31
-    t39 = s2*t34 + x22
-    del t34
-    t40 = 0.00666 + c2*t38 + s2*t37
-    del t37, t38
-    t41 = -0.425*t24 + t23
-    del t24
-    t42 = s2*t28 + x22
-    del t28, x22
-    t43 = x10 + x14
-    del x10, x14
-    t44 = -x12 + s4*t8 + x16
-    del t8, x12, x16
-    t45 = -0.00697606230375*s4 + t10
-    t46 = c3*x13 + x18
-    del x13, x18
-    t47 = c3*t43 - s3*t44
-    t48 = c3*t44 + s3*t43
-    del t43, t44
-    t49 = -0.425*t46 + t45
-    del t46
-    t50 = c2*t48 + s2*t47
-    del t47, t48
-    t51 = s4*t2 + x9
-    del x9
-    t52 = -x11 - c4*t2
-    del x11
-    t53 = c3*t51 - s3*t52
-    t54 = c3*t52 + s3*t51
-    del t51, t52
-    t55 = c2*t54 + s2*t53
-    del t53, t54
-    x23 = 0.0171364731454*s5
-    t56 = -c4*x23
-    t57 = -s4*x23
-    t58 = c3*t56 - s3*t57
-    t59 = c3*t57 + s3*t56
-    del t56, t57
-    t60 = c2*t59 + s2*t58
-    del t58, t59
-    x24 = c2*c2
-    x25 = 0.28*x24
-    t61 = x25
-    x26 = 0.28*s2
-    t62 = -c2*x26
-    x27 = 0.13585*x24
-    t63 = -x27 - 0.13585*s2*s2
-    t64 = 0.21178327591*c2*s2
-    x28 = c2*s3
-    x29 = c3*s2
-    x30 = x28 + x29
-    t65 = x30
-    x31 = c2*c3
-    x32 = s2*s3
-    x33 = -x32 + x31
-    t66 = x33
-    x34 = 0.425*c3
-    x35 = 0.425*s2
-    x36 = x28*x35
-    t67 = -x36 + x24*x34
-    x37 = 0.425*x24
-    del x24
-    x38 = 0.425*c2
-    x39 = x29*x38
-    t68 = -x39 - s3*x37
-    x40 = t66*t66
-    x41 = 0.25*x40
-    x42 = t67 + x41
-    t69 = x42
-    x43 = -t68
-    del t68
-    x44 = 0.25*t65
-    x45 = t66*x44
-    t70 = -x43 - x45
-    x46 = t65*t65
-    x47 = 0.01615*x40
-    t71 = -x47 - 0.01615*x46
-    t72 = 0.045348313556*t65*t66
-    t73 = c4*t65 + s4*t66
-    t74 = c4*t66 - s4*t65
-    x48 = 0.39225*x40
-    x49 = t67 + x48
-    del t67
-    x50 = 0.39225*t65
-    x51 = t66*x50
-    x52 = -x43 - x51
-    del x43
-    x53 = s4*x52
-    t75 = c4*x49 + x53
-    x54 = c4*x52
-    del x52
-    t76 = -s4*x49 + x54
-    x55 = 0.10915*x40
-    del x40
-    t77 = -x55 - 0.10915*x46
-    del x46
-    x56 = t73*t73
-    x57 = t74*t74
-    x381 = x56 + x57
-    x58 = 0.093*x381
-    del x381
-    t78 = t77 + x58
-    x59 = t73*t74
-    t79 = 0.108247244469*x59
-    x60 = c5*t73
-    t80 = x60
-    x61 = -s5*t73
-    t81 = x61
-    x62 = 0.09465*x59
-    del x59
-    x63 = -x62 + t75
-    x64 = c5*x63
-    t82 = s5*t77 + x64
-    x65 = -s5*x63
-    del x63
-    t83 = c5*t77 + x65
-    x66 = 0.09465*x56
-    del x56
-    x67 = t76 + x66
-    t84 = -x67
-    x68 = 0.09465*t80
-    t85 = t74*x68 + t82
-    x69 = 0.09465*t81
-    t86 = t74*x69 + t83
-    x70 = t80*t80
-    x382 = t81*t81 + x70
-    t87 = 0.09465*x382 + t84
-    del x382
-    x71 = 0.108247244469*t74
-    t88 = -t81*x71
-    t89 = t80*x71
-    x72 = c6*t80
-    x73 = s6*t74
-    t90 = x72 + x73
-    x74 = c6*t74
-    x75 = s6*t80
-    t91 = -x75 + x74
-    x76 = 0.0823*t81
-    x77 = t80*x76 + t82
-    x78 = c6*x77
-    x79 = -t74*x76 + t84
-    t92 = -s6*x79 + x78
-    x80 = s6*x77
-    del x77
-    t93 = -x80 - c6*x79
-    del x79
-    x81 = 0.0823*x57
-    del x57
-    x82 = -t83 + 0.0823*x70
-    del x70
-    t94 = -x81 - x82
-    t95 = -t90*x76 + t92
-    t96 = -t91*x76 + t93
-    x383 = t90*t90 + t91*t91
-    t97 = 0.0823*x383 + t94
-    del t94, x383
-    x83 = 0.0166855268546*t91
-    t98 = -t81*x83
-    t99 = t90*x83
-    t100 = 0.01546417*t96 + t98
-    del t98
-    x84 = 0.1879*t96
-    del t96
-    x85 = 0.1879*t95
-    t101 = c6*x85 - s6*x84
-    t102 = -c6*x84 - s6*x85
-    del x84, x85
-    x86 = 0.11537835*t86 + t88
-    del t88
-    t103 = 0.0823*t102 + c6*t100 + 0.01546417*s6*t95 + x86
-    t104 = -0.11537835*t85 + t89 + t99
-    del t89
-    t105 = -0.0823*t101 - s6*t100 + 0.01546417*c6*t95
-    del t100, t95
-    x87 = 1.219*t85
-    del t85
-    t106 = t101 + x87
-    del t101
-    t107 = 1.219*t86 + 0.1879*t97
-    del t86, t97
-    x88 = 1.219*t87
-    del t87
-    t108 = t102 + x88
-    del t102
-    x89 = -s5*t107
-    t109 = c5*t106 + x89
-    x90 = c5*t107
-    del t107
-    t110 = s5*t106 + x90
-    del t106
-    x91 = 0.113367*t76
-    x92 = -s5*t104 + x91
-    t111 = -0.09465*t110 + c5*t103 + x92
-    x93 = 0.113367*t75
-    t112 = -t105 - x93
-    x94 = c5*t104 + t79
-    del t104
-    t113 = 0.09465*t109 + s5*t103 + x94
-    del t103
-    x95 = 1.219*t75
-    del t75
-    t114 = t109 + x95
-    del t109
-    x96 = -1.219*t76
-    del t76
-    t115 = -t108 - x96
-    del t108
-    x97 = 1.219*t78
-    del t78
-    t116 = t110 + x97
-    del t110
-    t117 = c4*t114 - s4*t115
-    t118 = c4*t115 + s4*t114
-    del t114, t115
-    x98 = 0.03674125*t70
-    t119 = -x98 - 0.10915*t118 + c4*t111 - s4*t112
-    x99 = 0.56875*t71 + 0.03674125*t69
-    t120 = 0.39225*t116 + 0.10915*t117 + c4*t112 + s4*t111 + x99
-    del t111, t112
-    x100 = -0.56875*t70 + t72
-    t121 = -0.39225*t118 + t113 + x100
-    x101 = 2.275*t69
-    del t69
-    t122 = t117 + x101
-    del t117
-    x102 = 2.275*t70
-    del t70
-    t123 = t118 + x102
-    del t118
-    x103 = 2.275*t71
-    del t71
-    t124 = t116 + x103
-    del t116
-    t125 = c3*t123 + s3*t122
-    del t122, t123
-    x104 = 1.14018905*t62
-    t126 = -x104 + c3*t119 - s3*t120
-    x105 = 2.35004*t63 + 1.14018905*t61
-    del t61, t63
-    t127 = 0.425*t124 + c3*t120 + s3*t119 + x105
-    del t119, t120, t124
-    x106 = -2.35004*t62 + t64
-    del t62, t64
-    t128 = -0.425*t125 + t121 + x106
-    del t125
-    t129 = c2*t127 + s2*t126
-    del t126, t127
-    t130 = 0.25 + x34
-    x107 = 0.39225 + x34
-    x108 = 0.425*s3
-    x109 = -s4*x108
-    t131 = c4*x107 + x109
-    x110 = c4*x108
-    del x108
-    t132 = -x110 - s4*x107
-    del x107
-    t133 = c5*t131
-    t134 = -s5*t131
-    t135 = -0.09465 - t132
-    x384 = x5 + x7
-    x111 = 0.09465*x384
-    del x384
-    t136 = t135 + x111
-    x112 = c6*s5
-    t137 = x112
-    x113 = s5*s6
-    t138 = -x113
-    x114 = 0.0823*x6
-    x115 = t133 + x114
-    x116 = c6*x115
-    t139 = -s6*t135 + x116
-    x117 = s6*x115
-    del x115
-    t140 = -x117 - c6*t135
-    x118 = -t134
-    x119 = 0.0823*x5
-    x120 = x118 + x119
-    t141 = -x120
-    x121 = 0.0823*t137
-    x122 = c5*x121
-    t142 = -x122 + t139
-    x123 = 0.0823*t138
-    x124 = c5*x123
-    t143 = -x124 + t140
-    x385 = t137*t137 + t138*t138
-    x125 = 0.0823*x385
-    del x385
-    t144 = t141 + x125
-    del t141
-    x126 = 0.0166855268546*t138
-    t145 = -c5*x126
-    t146 = t137*x126
-    t147 = 0.01546417*t143 + t145
-    x127 = 0.1879*t143
-    del t143
-    x128 = 0.1879*t142
-    t148 = c6*x128 - s6*x127
-    t149 = -c6*x127 - s6*x128
-    del x127, x128
-    x129 = 0.11537835*t134
-    t150 = 0.0823*t149 + c6*t147 + 0.01546417*s6*t142 + x129
-    x130 = 0.11537835*t133
-    t151 = -x130 + t146
-    t152 = -0.0823*t148 - s6*t147 + 0.01546417*c6*t142
-    del t142, t147
-    x131 = 1.219*t133
-    t153 = t148 + x131
-    del t148
-    x132 = 1.219*t134
-    del t134
-    t154 = 0.1879*t144 + x132
-    del t144
-    x133 = 1.219*t136
-    del t136
-    t155 = t149 + x133
-    del t149
-    x134 = -s5*t154
-    t156 = c5*t153 + x134
-    x135 = c5*t154
-    del t154
-    t157 = s5*t153 + x135
-    del t153
-    x136 = 0.113367*t132
-    x137 = -s5*t151 + x136
-    t158 = -0.09465*t157 + c5*t150 + x137
-    x138 = 0.113367*t131
-    t159 = -t152 - x138
-    x139 = c5*t151
-    del t151
-    t160 = 0.09465*t156 + s5*t150 + x139
-    del t150
-    x140 = 1.219*t131
-    del t131
-    t161 = t156 + x140
-    del t156
-    x141 = 1.219*t132
-    t162 = -t155 + x141
-    del t155
-    t163 = c4*t161 - s4*t162
-    t164 = c4*t162 + s4*t161
-    del t161, t162
-    x142 = 0.01561503125*s3
-    t165 = -0.10915*t164 + c4*t158 - s4*t159 + x142
-    x143 = 0.03674125*t130
-    t166 = 0.39225*t157 + 0.10915*t163 + c4*t159 + s4*t158 + x143
-    del t158, t159
-    x144 = 0.24171875*s3
-    t167 = -0.39225*t164 + t160 + x144
-    x145 = 2.275*t130
-    del t130
-    t168 = t163 + x145
-    del t163
-    x146 = 0.966875*s3
-    t169 = -x146 + t164
-    del t164
-    t170 = c3*t169 + s3*t168
-    del t168, t169
-    t171 = c3*t165 - s3*t166
-    t172 = 0.319252934 + 0.425*t157 + c3*t166 + s3*t165
-    del t157, t165, t166
-    t173 = -0.425*t170 + t167
-    del t170
-    t174 = c2*t172 + s2*t171
-    del t171, t172
-    x147 = 0.39225*c4
-    t175 = c5*x147
-    t176 = -s5*x147
-    del x147
-    x148 = 0.39225*s4
-    t177 = -0.09465 + x148
-    t178 = t177 + x111
-    x149 = t175 + x114
-    del x114
-    x150 = c6*x149
-    t179 = -s6*t177 + x150
-    x151 = s6*x149
-    del x149
-    t180 = -x151 - c6*t177
-    x152 = -t176
-    x153 = x119 + x152
-    t181 = -x153
-    t182 = -x122 + t179
-    t183 = -x124 + t180
-    t184 = t181 + x125
-    del t181
-    t185 = 0.01546417*t183 + t145
-    x154 = 0.1879*t183
-    del t183
-    x155 = 0.1879*t182
-    t186 = c6*x155 - s6*x154
-    t187 = -c6*x154 - s6*x155
-    del x154, x155
-    x156 = 0.11537835*t176
-    t188 = 0.0823*t187 + c6*t185 + 0.01546417*s6*t182 + x156
-    x157 = 0.11537835*t175
-    t189 = -x157 + t146
-    t190 = -0.0823*t186 - s6*t185 + 0.01546417*c6*t182
-    del t182, t185
-    x158 = 1.219*t175
-    t191 = t186 + x158
-    del t186
-    x159 = 1.219*t176
-    del t176
-    t192 = 0.1879*t184 + x159
-    del t184
-    x160 = 1.219*t178
-    del t178
-    t193 = t187 + x160
-    del t187
-    x161 = -s5*t192
-    t194 = c5*t191 + x161
-    x162 = c5*t192
-    del t192
-    t195 = s5*t191 + x162
-    del t191
-    x163 = 0.04446820575*s4
-    x164 = s5*t189 + x163
-    t196 = -x164 - 0.09465*t195 + c5*t188
-    x165 = 0.04446820575*c4
-    t197 = -t190 - x165
-    x166 = c5*t189
-    del t189
-    t198 = 0.09465*t194 + s5*t188 + x166
-    del t188
-    x167 = 0.47815275*c4
-    t199 = t194 + x167
-    del t194
-    x168 = 0.47815275*s4
-    t200 = -t193 - x168
-    del t193
-    t201 = c4*t199 - s4*t200
-    t202 = c4*t200 + s4*t199
-    del t199, t200
-    t203 = -0.10915*t202 + c4*t196 - s4*t197
-    t204 = 0.0091853125 + 0.39225*t195 + 0.10915*t201 + c4*t197 + s4*t196
-    del t196, t197
-    t205 = -0.39225*t202 + t198
-    t206 = 0.56875 + t201
-    del t201
-    t207 = c3*t202 + s3*t206
-    del t202, t206
-    t208 = c3*t203 - s3*t204
-    t209 = 0.425*t195 + c3*t204 + s3*t203
-    del t195, t203, t204
-    t210 = -0.425*t207 + t205
-    del t207
-    t211 = c2*t209 + s2*t208
-    del t208, t209
-    t212 = -0.09465 + x111
-    del x111
-    x169 = 0.0823*c5
-    x170 = x112*x169
-    t213 = 0.09465*s6 + x170
-    x171 = x113*x169
-    t214 = -x171 + 0.09465*c6
-    t215 = -x119
-    t216 = -x122 + t213
-    del x122
-    t217 = -x124 + t214
-    del x124
-    t218 = t215 + x125
-    del t215, x125
-    t219 = 0.01546417*t217 + t145
-    del t145
-    x172 = 0.1879*t217
-    del t217
-    x173 = 0.1879*t216
-    t220 = c6*x173 - s6*x172
-    t221 = -c6*x172 - s6*x173
-    del x172, x173
-    t222 = 0.0823*t221 + c6*t219 + 0.01546417*s6*t216
-    t223 = -0.0823*t220 - s6*t219 + 0.01546417*c6*t216
-    del t216, t219
-    x174 = 1.219*t212
-    del t212
-    t224 = t221 + x174
-    del t221
-    x175 = 0.1879*t218
-    del t218
-    x176 = -s5*x175
-    t225 = c5*t220 + x176
-    x177 = c5*x175
-    del x175
-    t226 = s5*t220 + x177
-    del t220
-    x178 = s5*t146
-    t227 = -x178 - 0.09465*t226 + c5*t222
-    x179 = c5*t146
-    t228 = 0.09465*t225 + s5*t222 + x179
-    del t222
-    t229 = c4*t225 + s4*t224
-    t230 = s4*t225 - c4*t224
-    del t224, t225
-    t231 = -0.10915*t230 + c4*t227 + s4*t223
-    t232 = 0.39225*t226 + 0.10915*t229 + s4*t227 - c4*t223
-    del t227
-    t233 = -0.39225*t230 + t228
-    t234 = c3*t230 + s3*t229
-    del t229, t230
-    t235 = c3*t231 - s3*t232
-    t236 = 0.425*t226 + c3*t232 + s3*t231
-    del t226, t231, t232
-    t237 = -0.425*t234 + t233
-    del t234
-    t238 = c2*t236 + s2*t235
-    del t235, t236
-    x386 = x0 + x1
-    t239 = -0.0823 + 0.0823*x386
-    del x386
-    x180 = 0.1879*t239
-    del t239
-    t240 = -s5*x180
-    t241 = c5*x180
-    del x180
-    x181 = 0.09465*t241 + x4
-    del x4
-    t242 = -x181
-    x182 = 0.09465*t240 + x3
+    x2 = c6*s6
+    t1 = 2.0*x2
+    x6 = 0.0083427634273*t1
+    del t1
+    t449 = -0.0333710537092*x2
+    t2 = -0.0083427634273 - x3
+    t3 = -0.0083427634273 + x3
     del x3
-    t243 = x182
-    t244 = c4*t240
-    t245 = s4*t240
-    del t240
-    x183 = -0.10915*t245
-    t246 = c4*t242 + x183
-    x184 = 0.39225*t241 + 0.10915*t244
-    t247 = s4*t242 + x184
-    del t242
-    x185 = 0.39225*t245
-    t248 = -x185 + t243
-    t249 = c3*t245 + s3*t244
-    del t244, t245
-    t250 = c3*t246 - s3*t247
-    x186 = 0.425*t241
-    del t241
-    t251 = c3*t247 + s3*t246 + x186
-    del t246, t247
-    x187 = 0.425*t249
-    del t249
-    t252 = -x187 + t248
-    t253 = c2*t251 + s2*t250
-    del t250, t251
-    t254 = 0.28 + x25
-    del x25
-    t255 = -x26 - x27 + (-0.28 - 0.13585*s2)*s2
-    del x26, x27
-    x188 = 0.425 + x37
-    del x37
-    t256 = -x36 + c3*x188
-    del x36
-    t257 = -x39 - s3*x188
-    del x188, x39
-    t258 = 0.25 + t256 + x41
-    del x41
-    t259 = -x45 + t257
-    del x45
-    x189 = 0.85*s2
-    x190 = -(-0.25 - 0.01615*t65)*t65 + x44 + x47
-    del x44, x47
-    t260 = -x189 - x190
-    x191 = -x51 + t257
-    del t257, x51
-    x192 = 0.39225 + t256 + x48
-    del t256, x48
-    t261 = c4*x192 + s4*x191
-    t262 = c4*x191 - s4*x192
-    del x191, x192
-    x193 = -(-0.39225 - 0.10915*t65)*t65 + x50 + x55
-    del x50, x55
-    t263 = -x189 - x193
-    t264 = t263 + x58
-    t265 = s5 + x60
-    del x60
-    t266 = c5 + x61
-    del x61
-    t267 = c5*t74
-    t268 = -s5*t74
-    x194 = 0.1893*t74
-    x195 = -x194
-    x196 = t263 + x195
-    del t263
-    x197 = -x62
-    del x62
-    x198 = t261 + x197
-    t269 = c5*x198 + s5*x196
-    t270 = c5*x196 - s5*x198
-    del x196, x198
-    x199 = 0.09465 + x66
-    del x66
-    t271 = -t262 - x199
-    x200 = 0.09465*t74
-    x201 = -0.09465*t268 + t265*x200
-    t272 = t269 + x201
-    x202 = 0.09465*t267 + t266*x200
-    del x200
-    t273 = t270 + x202
-    x203 = t265*t265
-    x387 = t266*t266 + x203
-    x204 = 0.09465*x387
-    del x387
-    t274 = t271 + x204
-    t275 = 0.111172755531*t267 - t266*x71
-    t276 = 0.111172755531*t268 + t265*x71
-    del x71
-    t277 = c6*t265 + x73
-    del x73
-    t278 = -s6*t265 + x74
-    del x74
-    t279 = c6*t267 - s6*t73
-    t280 = -c6*t73 - s6*t267
-    x205 = 0.0823*t266
-    x206 = -0.0823*t73 + t265*x205
-    del t265
-    x207 = t269 + x206
-    del t269
-    x208 = 0.0823*t267 - t74*x205
-    del t267
-    x209 = t271 + x208
-    del t271
-    t281 = c6*x207 - s6*x209
-    t282 = -c6*x209 - s6*x207
-    del x207, x209
-    x210 = 0.0823*x203 + x81
-    del x203, x81
-    t283 = -x210 + t270
-    del t270
-    x211 = 0.0823*t280 + t277*x205
-    t284 = -x211 + t281
-    del t281
-    x212 = 0.0823*t279 - t278*x205
-    del x205
-    t285 = t282 + x212
-    del t282
-    x388 = t277*t277 + t278*t278
-    x213 = 0.0823*x388
-    del x388
-    t286 = t283 + x213
-    del t283
-    x214 = 0.0166855268546*t278
-    del t278
-    t287 = 0.0171364731454*t279 - t266*x214
-    del t266, t279
-    t288 = 0.0171364731454*t268 + t277*x214
-    del t268, t277, x214
-    t289 = 0.01546417*t285 + t287
-    x215 = 0.033822*t280
-    del t280
-    t290 = -0.01546417*t284 + x215
-    x216 = 0.1879*t285
-    del t285
-    x217 = 0.1879*t284
-    del t284
-    t291 = c6*x217 - s6*x216
-    t292 = -c6*x216 - s6*x217
-    del x216, x217
-    t293 = 0.0823*t292 + 0.11537835*t273 + c6*t289 - s6*t290 + t275
-    x218 = t276 + t288
-    del t276
-    t294 = -0.11537835*t272 + x218
-    x219 = 0.21942*t73
-    del t73
-    x220 = -x219
-    t295 = -x220 - 0.0823*t291 - c6*t290 - s6*t289
-    del t289, t290
-    t296 = 1.219*t272 + t291
-    del t272, t291
-    t297 = 1.219*t273 + 0.1879*t286
-    del t273, t286
-    t298 = 1.219*t274 + t292
-    del t274, t292
-    t299 = c5*t296 - s5*t297
-    t300 = c5*t297 + s5*t296
-    del t296, t297
-    x221 = 0.002925511062*t74
-    t301 = -0.09465*t300 + 0.113367*t262 + c5*t293 - s5*t294 + x221
-    t302 = -t295 - x219 - 0.113367*t261
-    t303 = 0.09465*t299 + c5*t294 + s5*t293 + t79
-    del t293, t294
-    t304 = 1.219*t261 + t299
-    del t261, t299
-    t305 = -t298 + 1.219*t262
-    del t262, t298
-    t306 = 1.219*t264 + t300
-    del t264, t300
-    t307 = c4*t304 - s4*t305
-    t308 = c4*t305 + s4*t304
-    del t304, t305
-    x222 = -0.004095*t66
-    del t66
-    t309 = -x222 - 0.03674125*t259 - 0.10915*t308 + c4*t301 - s4*t302
-    x223 = -0.094791627112*t65
-    del t65
-    t310 = 0.56875*t260 + 0.39225*t306 + 0.10915*t307 + 0.03674125*t258 + c4*t302 + s4*t301 + x223
-    del t301, t302
-    x224 = -t303
-    del t303
-    t311 = -x224 - 0.39225*t308 - 0.56875*t259 + t72
-    del t72
-    t312 = 2.275*t258 + t307
-    del t258, t307
-    t313 = 2.275*t259 + t308
-    del t259, t308
-    t314 = 2.275*t260 + t306
-    del t260, t306
-    t315 = c3*t313 + s3*t312
-    del t312, t313
-    t316 = -x104 + 0.0151074*c2 + c3*t309 - s3*t310
-    t317 = -0.43867395182*s2 + 0.425*t314 + 2.35004*t255 + 1.14018905*t254 + c3*t310 + s3*t309
-    del t254, t255, t309, t310, t314
-    t318 = -0.425*t315 + t311 + x106
-    del t315
-    t319 = c2*t317 + s2*t316
-    del t316, t317
-    t320 = -t129 - t174 + t319
-    del t319
-    t321 = -t128 - t173 + t318
-    del t318
-    t322 = -t121 - t167 + t311
-    del t311
-    t323 = -t113 - t160 - x224
-    del x224
-    t324 = -t105 - t152 + t295
-    del t295
-    t325 = -t146 - t99 + t288
-    del t288
-    t326 = 0.25 + x42
-    del x42
-    t327 = -x190
-    del x190
-    x225 = 0.39225 + x49
-    del x49
-    t328 = c4*x225 + x53
-    del x53
-    t329 = -s4*x225 + x54
-    del x225, x54
-    t330 = -x193
-    del x193
-    t331 = t330 + x58
-    del x58
-    x226 = t330 + x195
-    del t330, x195
-    x227 = t328 + x197
-    del x197
-    t332 = c5*x227 + s5*x226
-    t333 = c5*x226 - s5*x227
-    del x226, x227
-    t334 = -t329 - x199
-    del x199
-    t335 = t332 + x201
-    t336 = t333 + x202
-    t337 = t334 + x204
-    x228 = t332 + x206
-    del t332
-    x229 = t334 + x208
-    del t334
-    t338 = c6*x228 - s6*x229
-    t339 = -c6*x229 - s6*x228
-    del x228, x229
-    t340 = -x210 + t333
-    del t333
-    t341 = -x211 + t338
-    del t338
-    t342 = t339 + x212
-    del t339
-    t343 = t340 + x213
-    del t340
-    t344 = 0.01546417*t342 + t287
-    t345 = -0.01546417*t341 + x215
-    x230 = 0.1879*t342
-    del t342
-    x231 = 0.1879*t341
-    del t341
-    t346 = c6*x231 - s6*x230
-    t347 = -c6*x230 - s6*x231
-    del x230, x231
-    t348 = 0.0823*t347 + 0.11537835*t336 + c6*t344 - s6*t345 + t275
-    t349 = -0.11537835*t335 + x218
-    t350 = -x220 - 0.0823*t346 - c6*t345 - s6*t344
-    del t344, t345
-    t351 = 1.219*t335 + t346
-    del t335, t346
-    t352 = 1.219*t336 + 0.1879*t343
-    del t336, t343
-    t353 = 1.219*t337 + t347
-    del t337, t347
-    t354 = c5*t351 - s5*t352
-    t355 = c5*t352 + s5*t351
-    del t351, t352
-    t356 = -0.09465*t355 + 0.113367*t329 + c5*t348 - s5*t349 + x221
-    t357 = -t350 - x219 - 0.113367*t328
-    t358 = 0.09465*t354 + c5*t349 + s5*t348 + t79
-    del t348, t349
-    t359 = 1.219*t328 + t354
-    del t328, t354
-    t360 = -t353 + 1.219*t329
-    del t329, t353
-    t361 = 1.219*t331 + t355
-    del t331, t355
-    t362 = c4*t359 - s4*t360
-    t363 = c4*t360 + s4*t359
-    del t359, t360
-    t364 = -x222 - x98 - 0.10915*t363 + c4*t356 - s4*t357
-    del x222
-    t365 = 0.56875*t327 + 0.39225*t361 + 0.10915*t362 + 0.03674125*t326 + c4*t357 + s4*t356 + x223
-    del t356, t357, x223
-    t366 = -0.39225*t363 + t358 + x100
-    t367 = 2.275*t326 + t362
-    del t326, t362
-    t368 = t363 + x102
-    del t363
-    t369 = 2.275*t327 + t361
-    del t327, t361
-    t370 = c3*t368 + s3*t367
-    del t367, t368
-    t371 = -x104 + c3*t364 - s3*t365
-    t372 = 0.425*t369 + c3*t365 + s3*t364 + x105
-    del t364, t365, t369
-    t373 = -0.425*t370 + t366 + x106
-    del t370
-    t374 = c2*t372 + s2*t371
-    del t371, t372
-    t375 = -t129 - t211 + t374
-    del t374
-    t376 = -t128 - t210 + t373
-    del t373
-    t377 = -t121 - t205 + t366
-    del t366
-    t378 = -t113 - t198 + t358
-    del t358
-    t379 = -t105 - t190 + t350
-    del t350
-    x232 = -x194 + t77
-    del t77, x194
-    t380 = s5*x232 + x64
-    del x64
-    t381 = c5*x232 + x65
-    del x232, x65
-    t382 = -0.09465 - x67
-    del x67
-    t383 = t380 + x201
-    del x201
-    t384 = t381 + x202
-    del x202
-    t385 = t382 + x204
-    del x204
-    x233 = t380 + x206
-    del t380, x206
-    x234 = t382 + x208
-    del t382, x208
-    t386 = c6*x233 - s6*x234
-    t387 = -c6*x234 - s6*x233
-    del x233, x234
-    t388 = -x210 + t381
-    del t381, x210
-    t389 = -x211 + t386
-    del t386, x211
-    t390 = t387 + x212
-    del t387, x212
-    t391 = t388 + x213
-    del t388, x213
-    t392 = 0.01546417*t390 + t287
-    del t287
-    t393 = -0.01546417*t389 + x215
-    del x215
-    x235 = 0.1879*t390
-    del t390
-    x236 = 0.1879*t389
-    del t389
-    t394 = c6*x236 - s6*x235
-    t395 = -c6*x235 - s6*x236
-    del x235, x236
-    t396 = 0.0823*t395 + 0.11537835*t384 + c6*t392 - s6*t393 + t275
-    del t275
-    t397 = -0.11537835*t383 + x218
-    del x218
-    t398 = -x220 - 0.0823*t394 - c6*t393 - s6*t392
-    del t392, t393, x220
-    t399 = 1.219*t383 + t394
-    del t383, t394
-    t400 = 1.219*t384 + 0.1879*t391
-    del t384, t391
-    t401 = 1.219*t385 + t395
-    del t385, t395
-    t402 = c5*t399 - s5*t400
-    t403 = c5*t400 + s5*t399
-    del t399, t400
-    t404 = -0.09465*t403 + c5*t396 - s5*t397 + x221 + x91
-    del x221
-    t405 = -t398 - x219 - x93
-    del x219
-    t406 = 0.09465*t402 + c5*t397 + s5*t396 + t79
-    del t396, t397
-    t407 = t402 + x95
-    del t402
-    t408 = -t401 - x96
-    del t401
-    t409 = t403 + x97
-    del t403
-    t410 = c4*t407 - s4*t408
-    t411 = c4*t408 + s4*t407
-    del t407, t408
-    t412 = -x98 - 0.10915*t411 + c4*t404 - s4*t405
-    t413 = 0.39225*t409 + 0.10915*t410 + c4*t405 + s4*t404 + x99
-    del t404, t405
-    t414 = -0.39225*t411 + t406 + x100
-    t415 = t410 + x101
-    del t410
-    t416 = t411 + x102
-    del t411
-    t417 = t409 + x103
-    del t409
-    t418 = c3*t416 + s3*t415
-    del t415, t416
-    t419 = -x104 + c3*t412 - s3*t413
-    t420 = 0.425*t417 + c3*t413 + s3*t412 + x105
-    del t412, t413, t417
-    t421 = -0.425*t418 + t414 + x106
-    del t418
-    t422 = c2*t420 + s2*t419
-    del t419, t420
-    t423 = -t129 - t238 + t422
-    del t422
-    t424 = -t128 - t237 + t421
-    del t421
-    t425 = -t121 - t233 + t414
-    del t414
-    t426 = -t113 - t228 + t406
-    del t406
-    t427 = -t105 - t223 + t398
-    del t398
-    t428 = 1.0 - t74
-    del t74
-    t429 = -t428*x68 + t82 + x68
-    del t82, x68
-    t430 = -t428*x69 + t83 + x69
-    del t83, x69
-    x237 = 0.108247244469*t428
-    t431 = 0.111172755531*t81 + t81*x237
-    t432 = -0.111172755531*t80 - t80*x237
-    del x237
-    t433 = -s6*t428 + x72
-    del x72
-    t434 = -x75 - c6*t428
-    del x75
-    t435 = c6*t81
-    t436 = -s6*t81
-    x238 = t428*x76 + t84 + x76
-    del t84
-    t437 = -s6*x238 + x78
-    del x78
-    t438 = -x80 - c6*x238
-    del x238, x80
-    t439 = -x82 - 0.0823*t428*t428
-    del t428, x82
-    t440 = -0.0823*t436 - t433*x76 + t437
-    del t437
-    t441 = 0.0823*t435 - t434*x76 + t438
-    del t438, x76
-    x389 = t433*t433 + t434*t434
-    t442 = 0.0823*x389 + t439
-    del t439, x389
-    x239 = 0.0166855268546*t434
-    del t434
-    t443 = 0.0171364731454*t435 - t81*x239
-    del t435
-    t444 = -0.0171364731454*t80 + t433*x239
-    del t433, t80, x239
-    t445 = 0.01546417*t441 + t443
-    del t443
-    t446 = -0.01546417*t440 + 0.033822*t436
-    del t436
-    x240 = 0.1879*t441
-    del t441
-    x241 = 0.1879*t440
-    del t440
-    t447 = c6*x241 - s6*x240
-    t448 = -c6*x240 - s6*x241
-    del x240, x241
-    t449 = 0.0823*t448 + 0.11537835*t430 + c6*t445 - s6*t446 + t431
-    del t431
-    t450 = -0.11537835*t429 + t432 + t444
-    del t432
-    t451 = -0.0823*t447 - c6*t446 - s6*t445
-    del t445, t446
-    t452 = 1.219*t429 + t447
-    del t429, t447
-    t453 = 1.219*t430 + 0.1879*t442
-    del t430, t442
-    t454 = t448 + x88
-    del t448
-    t455 = c5*t452 - s5*t453
-    t456 = c5*t453 + s5*t452
-    del t452, t453
-    t457 = -0.09465*t456 + c5*t449 - s5*t450 + x91
-    del x91
-    t458 = -t451 - x93
-    t459 = 0.09465*t455 + c5*t450 + s5*t449 + t79
-    del t449, t450, t79
-    t460 = t455 + x95
-    del t455
-    t461 = -t454 - x96
-    del t454
-    t462 = t456 + x97
-    del t456
-    t463 = c4*t460 - s4*t461
-    t464 = c4*t461 + s4*t460
-    del t460, t461
-    t465 = -x98 - 0.10915*t464 + c4*t457 - s4*t458
-    t466 = 0.39225*t462 + 0.10915*t463 + c4*t458 + s4*t457 + x99
-    del t457, t458
-    t467 = -0.39225*t464 + t459 + x100
-    t468 = t463 + x101
-    del t463
-    t469 = t464 + x102
-    del t464
-    t470 = t462 + x103
-    del t462
-    t471 = c3*t469 + s3*t468
-    del t468, t469
-    t472 = -x104 + c3*t465 - s3*t466
-    t473 = 0.425*t470 + c3*t466 + s3*t465 + x105
-    del t465, t466, t470
-    t474 = -0.425*t471 + t467 + x106
-    del t471
-    t475 = c2*t473 + s2*t472
-    del t472, t473
-    t476 = -t129 - t253 + t475
-    del t475
-    t477 = -t128 - t252 + t474
-    del t474
-    t478 = -t121 - t248 + t467
-    del t467
-    t479 = -t113 - t243 + t459
-    del t459
-    t480 = -t1 - t99 + t444
-    del t444, t99
-    t481 = -t105 + t451
-    del t451
-    t482 = 1.0 + t81
-    del t81
-    x242 = 0.0823*t90
-    t483 = -t482*x242 + t92 + x242
-    del t92, x242
-    x243 = 0.0823*t91
-    t484 = -t482*x243 + t93 + x243
-    del t93, x243
-    t485 = 0.0171364731454*t91 - t482*x83
-    del t482, t91, x83
-    t486 = 0.01546417*t484 + t485
-    del t485
-    t487 = -0.01546417*t483 - 0.033822*t90
-    del t90
-    x244 = 0.1879*t484
-    del t484
-    x245 = 0.1879*t483
-    del t483
-    t488 = c6*x245 - s6*x244
-    t489 = -c6*x244 - s6*x245
-    del x244, x245
-    t490 = 0.0823*t489 + c6*t486 - s6*t487 + x86
-    del x86
-    t491 = -0.0823*t488 - c6*t487 - s6*t486
-    del t486, t487
-    t492 = t488 + x87
-    del t488, x87
-    t493 = t489 + x88
-    del t489, x88
-    t494 = c5*t492 + x89
-    del x89
-    t495 = s5*t492 + x90
-    del t492, x90
-    t496 = -0.09465*t495 + c5*t490 + x92
-    del x92
-    t497 = -t491 - x93
-    del x93
-    t498 = 0.09465*t494 + s5*t490 + x94
-    del t490, x94
-    t499 = t494 + x95
-    del t494, x95
-    t500 = -t493 - x96
-    del t493, x96
-    t501 = t495 + x97
-    del t495, x97
-    t502 = c4*t499 - s4*t500
-    t503 = c4*t500 + s4*t499
-    del t499, t500
-    t504 = -x98 - 0.10915*t503 + c4*t496 - s4*t497
-    del x98
-    t505 = 0.39225*t501 + 0.10915*t502 + c4*t497 + s4*t496 + x99
-    del t496, t497, x99
-    t506 = -0.39225*t503 + t498 + x100
-    del x100
-    t507 = t502 + x101
-    del t502, x101
-    t508 = t503 + x102
-    del t503, x102
-    t509 = t501 + x103
-    del t501, x103
-    t510 = c3*t508 + s3*t507
-    del t507, t508
-    t511 = -x104 + c3*t504 - s3*t505
-    del x104
-    t512 = 0.425*t509 + c3*t505 + s3*t504 + x105
-    del t504, t505, t509, x105
-    t513 = -0.425*t510 + t506 + x106
-    del t510, x106
-    t514 = c2*t512 + s2*t511
-    del t511, t512
-    t515 = -t129 + t514
-    del t129, t514
-    t516 = -t128 + t513
-    del t128, t513
-    t517 = -t121 + t506
-    del t121, t506
-    t518 = -t113 + t498
-    del t113, t498
-    t519 = -t105 + t491
-    del t105, t491
-    t520 = 1.0 + x34
-    x246 = 1.569 + x34
-    del x34
-    t521 = c4*x246 + x109
-    del x109
-    t522 = -x110 - s4*x246
-    del x110, x246
-    t523 = c5*t521
-    t524 = -s5*t521
-    t525 = -0.3786 - t522
-    x390 = x5 + x7
-    del x7
-    x247 = 0.3786*x390
-    del x390
-    t526 = t525 + x247
-    t527 = 2.0*x112
-    t528 = -2.0*x113
-    x248 = 0.3292*x6
-    del x6
-    x249 = t523 + x248
-    t529 = c6*x249 - s6*t525
-    t530 = -c6*t525 - s6*x249
-    del t525, x249
-    x250 = 0.3292*x5
+    t4 = 0.033822 + t2
+    del t2
+    x5 = 0.5*t4
+    del t4
+    t5 = 0.253242 + t3
+    del t3
+    x8 = 0.5*t5
+    t6 = c5*c5 - s5*s5
+    x4 = c5*s5
+    t7 = 2.0*x4
+    t315 = 4.0*x4
+    t8 = 0.0085682365727 + x5
+    t9 = -0.0085682365727 + x5
     del x5
-    t531 = -x250 + t524
-    x251 = 0.1646*c5
-    x252 = t527*x251
-    t532 = -x252 + t529
-    del t529
-    x253 = t528*x251
-    t533 = -x253 + t530
-    del t530
-    x391 = t527*t527 + t528*t528
-    x254 = 0.0823*x391
-    del x391
-    t534 = t531 + x254
-    del t531
-    t535 = -0.0333710537092*c5*t528
-    t536 = 0.0166855268546*t527*t528
-    del t527, t528
-    t537 = 0.01546417*t533 + t535
-    x255 = 0.1879*t533
-    del t533
-    x256 = 0.1879*t532
-    t538 = c6*x256 - s6*x255
-    t539 = -c6*x255 - s6*x256
-    del x255, x256
-    t540 = 0.0823*t539 + 0.11537835*t524 + c6*t537 + 0.01546417*s6*t532
-    x257 = -t536
-    del t536
-    t541 = -x257 - 0.11537835*t523
-    t542 = -0.0823*t538 - s6*t537 + 0.01546417*c6*t532
-    del t532, t537
-    t543 = 1.219*t523 + t538
-    del t523, t538
-    t544 = 1.219*t524 + 0.1879*t534
-    del t524, t534
-    t545 = 1.219*t526 + t539
-    del t526, t539
-    t546 = c5*t543 - s5*t544
-    t547 = c5*t544 + s5*t543
-    del t543, t544
-    t548 = -0.09465*t547 + 0.113367*t522 + c5*t540 - s5*t541
-    t549 = -t542 - 0.113367*t521
-    t550 = 0.09465*t546 + c5*t541 + s5*t540
-    del t540, t541
-    t551 = 1.219*t521 + t546
-    del t521, t546
-    t552 = -t545 + 1.219*t522
-    del t522, t545
-    t553 = c4*t551 - s4*t552
-    t554 = c4*t552 + s4*t551
-    del t551, t552
-    t555 = -0.10915*t554 + c4*t548 - s4*t549 + x142
-    t556 = 0.39225*t547 + 0.10915*t553 + 0.03674125*t520 + c4*t549 + s4*t548
-    del t548, t549
-    t557 = -0.39225*t554 + t550 + x144
-    t558 = 2.275*t520 + t553
-    del t520, t553
-    t559 = -x146 + t554
-    del t554
-    t560 = c3*t559 + s3*t558
-    del t558, t559
-    t561 = c3*t555 - s3*t556
-    t562 = 0.319252934 + 0.425*t547 + c3*t556 + s3*t555
-    del t547, t555, t556
-    t563 = -0.425*t560 + t557
-    del t560
-    t564 = c2*t562 + s2*t561
-    del t561, t562
-    t565 = -t174 - t211 + t564
-    del t564
-    t566 = -t173 - t210 + t563
-    del t563
-    t567 = -t167 - t205 + t557
-    del t557
-    t568 = -t160 - t198 + t550
-    del t550
-    t569 = -t152 - t190 + t542
-    del t542
-    t570 = -x257 - 2.0*t146
-    t571 = -0.3786 - t132
-    del t132
-    t572 = t571 + x247
-    x258 = t133 + x248
-    del t133
-    t573 = c6*x258 - s6*t571
-    t574 = -c6*t571 - s6*x258
-    del t571, x258
-    t575 = -x118 - x250
-    del x118
-    t576 = -x252 + t573
-    del t573
-    t577 = -x253 + t574
-    del t574
-    t578 = t575 + x254
-    del t575
-    t579 = 0.01546417*t577 + t535
-    x259 = 0.1879*t577
-    del t577
-    x260 = 0.1879*t576
-    t580 = c6*x260 - s6*x259
-    t581 = -c6*x259 - s6*x260
-    del x259, x260
-    t582 = 0.0823*t581 + c6*t579 + 0.01546417*s6*t576 + x129
-    t583 = -x130 - x257
-    t584 = -0.0823*t580 - s6*t579 + 0.01546417*c6*t576
-    del t576, t579
-    t585 = t580 + x131
-    del t580
-    t586 = 0.1879*t578 + x132
-    del t578
-    t587 = 1.219*t572 + t581
-    del t572, t581
-    t588 = c5*t585 - s5*t586
-    t589 = c5*t586 + s5*t585
-    del t585, t586
-    t590 = -0.09465*t589 + c5*t582 - s5*t583 + x136
-    t591 = -t584 - x138
-    t592 = 0.09465*t588 + c5*t583 + s5*t582
-    del t582, t583
-    t593 = t588 + x140
-    del t588
-    t594 = -t587 + x141
-    del t587
-    t595 = c4*t593 - s4*t594
-    t596 = c4*t594 + s4*t593
-    del t593, t594
-    t597 = -0.10915*t596 + c4*t590 - s4*t591 + x142
-    t598 = 0.39225*t589 + 0.10915*t595 + c4*t591 + s4*t590 + x143
-    del t590, t591
-    t599 = -0.39225*t596 + t592 + x144
-    t600 = t595 + x145
-    del t595
-    t601 = -x146 + t596
-    del t596
-    t602 = c3*t601 + s3*t600
-    del t600, t601
-    t603 = c3*t597 - s3*t598
-    t604 = 0.319252934 + 0.425*t589 + c3*t598 + s3*t597
-    del t589, t597, t598
-    t605 = -0.425*t602 + t599
-    del t602
-    t606 = c2*t604 + s2*t603
-    del t603, t604
-    t607 = -t174 - t238 + t606
-    del t606
-    t608 = -t173 - t237 + t605
-    del t605
-    t609 = -t167 - t233 + t599
-    del t599
-    t610 = -t160 - t228 + t592
-    del t592
-    t611 = -t152 - t223 + t584
-    del t584
-    t612 = -s6 + x112
-    del x112
-    t613 = -c6 - x113
-    del x113
-    t614 = c5*c6
-    t615 = -c5*s6
-    x261 = t135 + x251
-    del t135
-    t616 = -s6*x261 + x116
-    del x116
-    t617 = -x117 - c6*x261
-    del x117, x261
-    t618 = -0.0823 - x120
-    del x120
-    x262 = 0.0823*t615 + t612*x169
-    t619 = -x262 + t616
-    del t616
-    x263 = 0.0823*t614 - t613*x169
-    del x169
-    t620 = t617 + x263
-    del t617
-    x392 = t612*t612 + t613*t613
-    x264 = 0.0823*x392
-    del x392
-    t621 = t618 + x264
-    del t618
-    t622 = 0.0171364731454*t614 - 0.0166855268546*c5*t613
-    del t614
-    t623 = -x23 + 0.0166855268546*t612*t613
-    del t612, t613, x23
-    t624 = 0.01546417*t620 + t622
-    x265 = 0.033822*t615
-    del t615
-    t625 = -0.01546417*t619 + x265
-    x266 = 0.1879*t620
-    del t620
-    x267 = 0.1879*t619
-    del t619
-    t626 = c6*x267 - s6*x266
-    t627 = -c6*x266 - s6*x267
-    del x266, x267
-    x268 = 0.21942*c5
-    t628 = 0.0823*t627 + c6*t624 - s6*t625 + x129 + x268
-    x269 = -t623
-    del t623
-    x270 = 0.21942*s5 + x269
-    t629 = -x130 - x270
-    del x130
-    t630 = -0.0823*t626 - c6*t625 - s6*t624
-    del t624, t625
-    t631 = t626 + x131
-    del t626
-    t632 = 0.1879*t621 + x132
-    del t621, x132
-    t633 = t627 + x133
-    del t627
-    t634 = c5*t631 - s5*t632
-    t635 = c5*t632 + s5*t631
-    del t631, t632
-    t636 = -0.09465*t635 + c5*t628 - s5*t629 + x136
-    del x136
-    t637 = -t630 - x138
-    t638 = 0.09465*t634 + c5*t629 + s5*t628
-    del t628, t629
-    t639 = t634 + x140
-    del t634
-    t640 = -t633 + x141
-    del t633
-    t641 = c4*t639 - s4*t640
-    t642 = c4*t640 + s4*t639
-    del t639, t640
-    t643 = -0.10915*t642 + c4*t636 - s4*t637 + x142
-    t644 = 0.39225*t635 + 0.10915*t641 + c4*t637 + s4*t636 + x143
-    del t636, t637
-    t645 = -0.39225*t642 + t638 + x144
-    t646 = t641 + x145
-    del t641
-    t647 = -x146 + t642
-    del t642
-    t648 = c3*t647 + s3*t646
-    del t646, t647
-    t649 = c3*t643 - s3*t644
-    t650 = 0.319252934 + 0.425*t635 + c3*t644 + s3*t643
-    del t635, t643, t644
-    t651 = -0.425*t648 + t645
-    del t648
-    t652 = c2*t650 + s2*t649
-    del t649, t650
-    t653 = -t174 - t253 + t652
-    del t652
-    t654 = -t173 - t252 + t651
-    del t651
-    t655 = -t167 - t248 + t645
-    del t645
-    t656 = -t160 - t243 + t638
-    del t638
-    t657 = -t1 - t146 - x269
-    del t1, t146, x269
-    t658 = -t152 + t630
-    del t630
-    t659 = 1.0 + c5
-    x271 = -t659*x121 + x121
-    del x121
-    t660 = t139 + x271
-    del t139
-    x272 = -t659*x123 + x123
-    del x123
-    t661 = t140 + x272
-    del t140
-    t662 = 0.0171364731454*t138 - t659*x126
-    del t138, t659, x126
-    t663 = 0.01546417*t661 + t662
-    x273 = 0.033822*t137
+    t10 = t6*t9
+    del t6
+    t11 = t7*t9
+    del t7, t9
+    t12 = c5*x6
+    t13 = s5*x6
+    del x6
+    t14 = t10 + t8
+    t15 = -t10 + t8
+    del t10, t8
+    t16 = 0.00460883622975 + t14
+    del t14
+    x7 = 0.5*t16
+    del t16
+    t17 = 0.22402883622975 + t15
+    del t15
+    t18 = c4*c4 - s4*s4
+    t19 = 2.0*c4*s4
+    t20 = x7 + x8
+    t21 = -x8 + x7
+    del x7, x8
+    t22 = t18*t21
+    t23 = t19*t21
+    del t21
+    t24 = -t12*t18
+    del t18
+    t25 = -t12*t19
+    del t19
+    x9 = c4*t11 + s4*t13
+    t26 = x9
+    x10 = c4*t13
+    t27 = -x10 + s4*t11
+    t28 = -t25 + t20 + t22
+    t29 = t23 + t24
+    del t23, t24
+    t30 = -t22 + t20 + t25
+    del t20, t22, t25
+    t31 = -1.598759275 + x11
+    t32 = -0.59155695167475 + t28
+    del t28
+    x20 = 0.5*t32
+    del t32
+    t33 = -x12 + t29
+    del t29
+    x14 = -x13
+    t34 = 0.07714261911625 + t26 + x14
+    del t26
+    t35 = -x15 + t30
+    del t30
+    x21 = 0.5*t35
+    del t35
+    t36 = t27 + x16
+    del t27
+    t37 = 0.59565195167475 - x15 + t17
+    del x15
+    x18 = s3*x17
+    t38 = c3*t31 + x18
+    x23 = 0.85*t38
+    x19 = c3*x17
+    t39 = -x19 + s3*t31
+    del t31
+    x22 = 0.425*t39
+    del t39
+    t40 = c3*c3 - s3*s3
+    t41 = 2.0*c3*s3
+    t42 = x20 + x21
+    t43 = -x21 + x20
+    del x20, x21
+    t44 = t40*t43
+    t45 = t41*t43
+    del t43
+    t46 = t33*t40
+    del t40
+    t47 = t33*t41
+    del t33, t41
+    t48 = c3*t34 - s3*t36
+    t49 = c3*t36 + s3*t34
+    del t34, t36
+    t50 = -t47 + t42 + t44
+    t51 = t45 + t46
+    del t45, t46
+    t52 = -t44 + t42 + t47
+    del t42, t44, t47
+    t53 = -1.75501953841 + t50
+    del t50
+    x27 = 0.5*t53
+    del t53
+    t54 = t51 + x22
+    del t51
+    t55 = 0.408499208875 + t48
+    t56 = -x23 + t52
+    del t52
+    x28 = 0.5*t56
+    del t56
+    t57 = 1.77012693841 - x23 + t37
+    del x23
+    x24 = c2*c2
+    x25 = s2*s2
+    t58 = -x25 + x24
+    x26 = c2*s2
+    t59 = 2.0*x26
+    t60 = x27 + x28
+    t61 = -x28 + x27
+    del x27, x28
+    t62 = t58*t61
+    del t58, t61
+    t63 = t54*t59
+    del t54, t59
+    x29 = c2*t49
+    del t49
+    t64 = s2*t55 + x29
+    del t55
+    t65 = -t62 + t60 + t63
+    del t60, t62, t63
+    t66 = 2.7644263025275 + t65
+    del t65
+    t67 = -0.425*t38 + t37
+    del t38
+    t68 = s2*t48 + x29
+    del t48, x29
+    t69 = x14 + x9
+    del x14, x9
+    t70 = -x10 + s4*t11 + x16
+    del t11, x10
+    t71 = -0.00697606230375*s4 + t17
+    t72 = -s3*x11 + x19
+    del x19
+    x87 = -0.425*t72
+    del t72
+    t73 = c3*x11 + x18
+    del x18
+    t74 = c3*t69 - s3*t70
+    t75 = c3*t70 + s3*t69
+    del t69, t70
+    t76 = -0.425*t73 + t71
+    del t73
+    t77 = c2*t75 + s2*t74
+    del t74, t75
+    t78 = c4*t12 + s4*t5
+    t79 = s4*t12 - c4*t5
+    del t12
+    t80 = c3*t78 - s3*t79
+    t81 = c3*t79 + s3*t78
+    del t78, t79
+    t82 = c2*t81 + s2*t80
+    del t80, t81
+    t83 = -c4*x30
+    t84 = -s4*x30
+    t85 = c3*t83 - s3*t84
+    t86 = c3*t84 + s3*t83
+    del t83, t84
+    t87 = c2*t86 + s2*t85
+    del t85, t86
+    t88 = x25
+    del x25
+    t89 = x26
+    del x26
+    x66 = 0.408499208875*t89
+    x67 = 1.75501953841*t89
+    t90 = x24
+    del x24
+    t91 = -t88 - t90
+    del t88
+    x31 = c2*s3
+    x32 = c3*s2
+    x33 = x31 + x32
+    t92 = x33
+    x34 = c2*c3
+    x35 = s2*s3
+    x36 = -x35 + x34
+    t93 = x36
+    x38 = t89*x37
+    t94 = -x38 + t90*x39
+    x40 = t89*x39
+    del t89
+    t95 = -x40 - t90*x37
+    t96 = t92*t92
+    t97 = t92*t93
+    x41 = -0.39225*t97
+    x49 = -0.59155695167475*t97
+    x60 = 0.07714261911625*t97
+    x65 = -1.598759275*t97
+    del t97
+    t98 = t93*t93
+    x64 = 1.598759275*t98
+    t99 = -t96 - t98
+    del t96
+    x55 = 0.00194120382525*t99
+    t100 = c4*t92 + s4*t93
+    t101 = c4*t93 - s4*t92
+    x95 = 0.2286376724595*t101
+    x42 = (t95 + x41)*s4
+    t102 = (0.39225*t98 + t94)*c4 + x42
+    t103 = t100*t100
+    t104 = t100*t101
+    x50 = 0.00460883622975*t104
+    x43 = c5*t100
+    t105 = x43
+    x44 = -s5*t100
+    t106 = x44
+    t107 = t105*t106
+    x54 = 0.033822*t107
+    del t107
+    t108 = -t101*t105
+    t109 = -t101*t106
+    x51 = 0.253242*t109
+    del t109
+    x45 = c6*t105
+    x46 = s6*t101
+    t110 = x45 + x46
+    x47 = c6*t101
+    x48 = s6*t105
+    t111 = -x48 + x47
+    t112 = t110*t111
+    x53 = 0.0166855268546*t112
+    del t112
+    t113 = t106*t110
+    t114 = t106*t111
+    x52 = 0.0171364731454*t114
+    del t114
+    x234 = t90 + t91
+    t115 = 0.408499208875*x234
+    del x234
+    x235 = t98 + t99
+    t116 = 0.07714261911625*x235
+    del x235
+    t117 = -x49 - 1.598759275*t95
+    del t95
+    t118 = -x50 + 0.017784735*t102
+    del t102
+    t119 = c6*x52 + 0.033822*s6*t113 + x51
+    t120 = -0.21942*t108 + x53
+    del t108
+    t121 = -x54 - s6*x52 + 0.033822*c6*t113
+    del t113, x52
+    x56 = s5*t120 + x55
+    t122 = -x56 + c5*t119
+    x57 = c5*t120 + t118
+    del t120
+    t123 = s5*t119 + x57
+    del t119
+    x58 = t104*x17
+    t124 = -x58 - t103*x11
+    x59 = t104*x11
+    del t104
+    t125 = -x59 + t103*x17
+    x61 = -0.10915*t125 + x60
+    t126 = c4*t122 + s4*t121 + x61
+    x62 = 0.10915*t124 + t116
+    t127 = s4*t122 - c4*t121 + x62
+    del t122
+    x63 = -0.39225*t125 + t117
+    t128 = t123 + x63
+    t129 = t124 + x64
+    del t124
+    t130 = t125 + x65
+    del t125
+    t131 = c3*t130 + s3*t129
+    del t129, t130
+    t132 = c3*t126 - s3*t127 + x66
+    t133 = c3*t127 + s3*t126 + t115
+    del t126, t127
+    x68 = -0.425*t131 + x67
+    del t131
+    t134 = t128 + x68
+    t135 = c2*t133 + s2*t132
+    del t132, t133
+    x69 = -s4*x37
+    t136 = (0.39225 + x39)*c4 + x69
+    x76 = 0.017784735*t136
+    del t136
+    t137 = x4
+    del x4
+    x73 = 0.033822*t137
     del t137
-    t664 = -x273 - 0.01546417*t660
-    x274 = 0.1879*t661
-    del t661
-    x275 = 0.1879*t660
-    del t660
-    t665 = c6*x275 - s6*x274
-    t666 = -c6*x274 - s6*x275
-    del x274, x275
-    t667 = 0.0823*t666 + c6*t663 - s6*t664 + x129
-    del x129
-    t668 = -0.0823*t665 - c6*t664 - s6*t663
-    del t663, t664
-    t669 = t665 + x131
-    del t665, x131
-    t670 = t666 + x133
-    del t666, x133
-    t671 = c5*t669 + x134
-    del x134
-    t672 = s5*t669 + x135
-    del t669, x135
-    t673 = -0.09465*t672 + c5*t667 + x137
-    del x137
-    t674 = -t668 - x138
-    del x138
-    t675 = 0.09465*t671 + s5*t667 + x139
-    del t667, x139
-    t676 = t671 + x140
-    del t671, x140
-    t677 = -t670 + x141
-    del t670, x141
-    t678 = c4*t676 - s4*t677
-    t679 = c4*t677 + s4*t676
-    del t676, t677
-    t680 = -0.10915*t679 + c4*t673 - s4*t674 + x142
-    del x142
-    t681 = 0.39225*t672 + 0.10915*t678 + c4*t674 + s4*t673 + x143
-    del t673, t674, x143
-    t682 = -0.39225*t679 + t675 + x144
-    del x144
-    t683 = t678 + x145
-    del t678, x145
-    t684 = -x146 + t679
-    del t679, x146
-    t685 = c3*t684 + s3*t683
-    del t683, t684
-    t686 = c3*t680 - s3*t681
-    t687 = 0.319252934 + 0.425*t672 + c3*t681 + s3*t680
-    del t672, t680, t681
-    t688 = -0.425*t685 + t682
-    del t685
-    t689 = c2*t687 + s2*t686
-    del t686, t687
-    t690 = -t174 + t689
-    del t174, t689
-    t691 = -t173 + t688
-    del t173, t688
-    t692 = -t167 + t682
-    del t167, t682
-    t693 = -t160 + t675
-    del t160, t675
-    t694 = -t152 + t668
-    del t152, t668
-    t695 = -0.3786 + x148
-    del x148
-    t696 = t695 + x247
-    del x247
-    x276 = t175 + x248
-    del t175, x248
-    t697 = c6*x276 - s6*t695
-    t698 = -c6*t695 - s6*x276
-    del t695, x276
-    t699 = -x152 - x250
-    del x152, x250
-    t700 = -x252 + t697
-    del t697, x252
-    t701 = -x253 + t698
-    del t698, x253
-    t702 = t699 + x254
-    del t699, x254
-    t703 = 0.01546417*t701 + t535
-    del t535
-    x277 = 0.1879*t701
-    del t701
-    x278 = 0.1879*t700
-    t704 = c6*x278 - s6*x277
-    t705 = -c6*x277 - s6*x278
-    del x277, x278
-    t706 = 0.0823*t705 + c6*t703 + 0.01546417*s6*t700 + x156
-    t707 = -x157 - x257
-    del x257
-    t708 = -0.0823*t704 - s6*t703 + 0.01546417*c6*t700
-    del t700, t703
-    t709 = t704 + x158
-    del t704
-    t710 = 0.1879*t702 + x159
-    del t702
-    t711 = 1.219*t696 + t705
-    del t696, t705
-    t712 = c5*t709 - s5*t710
-    t713 = c5*t710 + s5*t709
-    del t709, t710
-    t714 = -x163 - 0.09465*t713 + c5*t706 - s5*t707
-    t715 = -t708 - x165
-    t716 = 0.09465*t712 + c5*t707 + s5*t706
-    del t706, t707
-    t717 = t712 + x167
-    del t712
-    t718 = -t711 - x168
-    del t711
-    t719 = c4*t717 - s4*t718
-    t720 = c4*t718 + s4*t717
-    del t717, t718
-    t721 = -0.10915*t720 + c4*t714 - s4*t715
-    t722 = 0.0091853125 + 0.39225*t713 + 0.10915*t719 + c4*t715 + s4*t714
-    del t714, t715
-    t723 = -0.39225*t720 + t716
-    t724 = 0.56875 + t719
-    del t719
-    t725 = c3*t720 + s3*t724
-    del t720, t724
-    t726 = c3*t721 - s3*t722
-    t727 = 0.425*t713 + c3*t722 + s3*t721
-    del t713, t721, t722
-    t728 = -0.425*t725 + t723
-    del t725
-    t729 = c2*t727 + s2*t726
-    del t726, t727
-    t730 = -t211 - t238 + t729
-    del t729
-    t731 = -t210 - t237 + t728
-    del t728
-    t732 = -t205 - t233 + t723
-    del t723
-    t733 = -t198 - t228 + t716
-    del t716
-    t734 = -t190 - t223 + t708
-    del t708
-    x279 = t177 + x251
-    del t177
-    t735 = -s6*x279 + x150
-    del x150
-    t736 = -x151 - c6*x279
-    del x151, x279
-    t737 = -0.0823 - x153
-    del x153
-    t738 = -x262 + t735
-    del t735
-    t739 = t736 + x263
-    del t736
-    t740 = t737 + x264
-    del t737
-    t741 = 0.01546417*t739 + t622
-    t742 = -0.01546417*t738 + x265
-    x280 = 0.1879*t739
-    del t739
-    x281 = 0.1879*t738
-    del t738
-    t743 = c6*x281 - s6*x280
-    t744 = -c6*x280 - s6*x281
-    del x280, x281
-    t745 = 0.0823*t744 + c6*t741 - s6*t742 + x156 + x268
-    t746 = -x157 - x270
-    del x157
-    t747 = -0.0823*t743 - c6*t742 - s6*t741
-    del t741, t742
-    t748 = t743 + x158
-    del t743
-    t749 = 0.1879*t740 + x159
-    del t740, x159
-    t750 = t744 + x160
-    del t744
-    t751 = c5*t748 - s5*t749
-    t752 = c5*t749 + s5*t748
-    del t748, t749
-    t753 = -x163 - 0.09465*t752 + c5*t745 - s5*t746
-    del x163
-    t754 = -t747 - x165
-    t755 = 0.09465*t751 + c5*t746 + s5*t745
-    del t745, t746
-    t756 = t751 + x167
-    del t751
-    t757 = -t750 - x168
-    del t750
-    t758 = c4*t756 - s4*t757
-    t759 = c4*t757 + s4*t756
-    del t756, t757
-    t760 = -0.10915*t759 + c4*t753 - s4*t754
-    t761 = 0.0091853125 + 0.39225*t752 + 0.10915*t758 + c4*t754 + s4*t753
-    del t753, t754
-    t762 = -0.39225*t759 + t755
-    t763 = 0.56875 + t758
-    del t758
-    t764 = c3*t759 + s3*t763
-    del t759, t763
-    t765 = c3*t760 - s3*t761
-    t766 = 0.425*t752 + c3*t761 + s3*t760
-    del t752, t760, t761
-    t767 = -0.425*t764 + t762
-    del t764
-    t768 = c2*t766 + s2*t765
-    del t765, t766
-    t769 = -t211 - t253 + t768
-    del t768
-    t770 = -t210 - t252 + t767
-    del t767
-    t771 = -t205 - t248 + t762
-    del t762
-    t772 = -t198 - t243 + t755
-    del t755
-    t773 = -t190 + t747
-    del t747
-    t774 = t179 + x271
-    del t179
-    t775 = t180 + x272
-    del t180
-    t776 = 0.01546417*t775 + t662
-    t777 = -x273 - 0.01546417*t774
-    x282 = 0.1879*t775
-    del t775
-    x283 = 0.1879*t774
-    del t774
-    t778 = c6*x283 - s6*x282
-    t779 = -c6*x282 - s6*x283
-    del x282, x283
-    t780 = 0.0823*t779 + c6*t776 - s6*t777 + x156
-    del x156
-    t781 = -0.0823*t778 - c6*t777 - s6*t776
-    del t776, t777
-    t782 = t778 + x158
-    del t778, x158
-    t783 = t779 + x160
-    del t779, x160
-    t784 = c5*t782 + x161
-    del x161
-    t785 = s5*t782 + x162
-    del t782, x162
-    t786 = -x164 - 0.09465*t785 + c5*t780
-    del x164
-    t787 = -t781 - x165
-    del x165
-    t788 = 0.09465*t784 + s5*t780 + x166
-    del t780, x166
-    t789 = t784 + x167
-    del t784, x167
-    t790 = -t783 - x168
-    del t783, x168
-    t791 = c4*t789 - s4*t790
-    t792 = c4*t790 + s4*t789
-    del t789, t790
-    t793 = -0.10915*t792 + c4*t786 - s4*t787
-    t794 = 0.0091853125 + 0.39225*t785 + 0.10915*t791 + c4*t787 + s4*t786
-    del t786, t787
-    t795 = -0.39225*t792 + t788
-    t796 = 0.56875 + t791
-    del t791
-    t797 = c3*t792 + s3*t796
-    del t792, t796
-    t798 = c3*t793 - s3*t794
-    t799 = 0.425*t785 + c3*t794 + s3*t793
-    del t785, t793, t794
-    t800 = -0.425*t797 + t795
-    del t797
-    t801 = c2*t799 + s2*t798
-    del t798, t799
-    t802 = -t211 + t801
-    del t211, t801
-    t803 = -t210 + t800
-    del t210, t800
-    t804 = -t205 + t795
-    del t205, t795
-    t805 = -t198 + t788
-    del t198, t788
-    t806 = -t190 + t781
-    del t190, t781
-    x284 = -0.09465 + x251
-    t807 = -s6*x284 + x170
-    del x170
-    t808 = -x171 - c6*x284
-    del x171, x284
-    t809 = -0.0823 - x119
-    del x119
-    t810 = -x262 + t807
-    del t807, x262
-    t811 = t808 + x263
-    del t808, x263
-    t812 = t809 + x264
-    del t809, x264
-    t813 = 0.01546417*t811 + t622
-    del t622
-    t814 = -0.01546417*t810 + x265
-    del x265
-    x285 = 0.1879*t811
-    del t811
-    x286 = 0.1879*t810
-    del t810
-    t815 = c6*x286 - s6*x285
-    t816 = -c6*x285 - s6*x286
-    del x285, x286
-    t817 = 0.0823*t816 + c6*t813 - s6*t814 + x268
-    del x268
-    t818 = -x270
-    del x270
-    t819 = -0.0823*t815 - c6*t814 - s6*t813
-    del t813, t814
-    t820 = t816 + x174
-    del t816
-    x287 = 0.1879*t812
-    del t812
-    t821 = c5*t815 - s5*x287
-    t822 = c5*x287 + s5*t815
-    del t815, x287
-    t823 = -0.09465*t822 + c5*t817 - s5*t818
-    t824 = 0.09465*t821 + c5*t818 + s5*t817
-    del t817, t818
-    t825 = c4*t821 + s4*t820
-    t826 = s4*t821 - c4*t820
-    del t820, t821
-    t827 = -0.10915*t826 + c4*t823 + s4*t819
-    t828 = 0.39225*t822 + 0.10915*t825 + s4*t823 - c4*t819
-    del t823
-    t829 = -0.39225*t826 + t824
-    t830 = c3*t826 + s3*t825
-    del t825, t826
-    t831 = c3*t827 - s3*t828
-    t832 = 0.425*t822 + c3*t828 + s3*t827
-    del t822, t827, t828
-    t833 = -0.425*t830 + t829
-    del t830
-    t834 = c2*t832 + s2*t831
-    del t831, t832
-    t835 = -t238 - t253 + t834
-    del t834
-    t836 = -t237 - t252 + t833
-    del t833
-    t837 = -t233 - t248 + t829
-    del t829
-    t838 = -t228 - t243 + t824
-    del t824
-    t839 = -t223 + t819
-    del t819
-    t840 = t213 + x271
-    del t213, x271
-    t841 = t214 + x272
-    del t214, x272
-    t842 = 0.01546417*t841 + t662
-    del t662
-    t843 = -x273 - 0.01546417*t840
-    del x273
-    x288 = 0.1879*t841
-    del t841
-    x289 = 0.1879*t840
-    del t840
-    t844 = c6*x289 - s6*x288
-    t845 = -c6*x288 - s6*x289
-    del x288, x289
-    t846 = 0.0823*t845 + c6*t842 - s6*t843
-    t847 = -0.0823*t844 - c6*t843 - s6*t842
-    del c6, s6, t842, t843
-    t848 = t845 + x174
-    del t845, x174
-    t849 = c5*t844 + x176
-    del x176
-    t850 = s5*t844 + x177
-    del t844, x177
-    t851 = -x178 - 0.09465*t850 + c5*t846
-    del x178
-    t852 = 0.09465*t849 + s5*t846 + x179
-    del t846, x179
-    t853 = c4*t849 + s4*t848
-    t854 = s4*t849 - c4*t848
-    del t848, t849
-    t855 = -0.10915*t854 + c4*t851 + s4*t847
-    t856 = 0.39225*t850 + 0.10915*t853 + s4*t851 - c4*t847
-    del t851
-    t857 = -0.39225*t854 + t852
-    t858 = c3*t854 + s3*t853
-    del t853, t854
-    t859 = c3*t855 - s3*t856
-    t860 = 0.425*t850 + c3*t856 + s3*t855
-    del t850, t855, t856
-    t861 = -0.425*t858 + t857
-    del t858
-    t862 = c2*t860 + s2*t859
-    del t859, t860
-    t863 = -t238 + t862
-    del t238, t862
-    t864 = -t237 + t861
-    del t237, t861
-    t865 = -t233 + t857
-    del t233, t857
-    t866 = -t228 + t852
-    del t228, t852
-    t867 = -t223 + t847
-    del t223, t847
-    t868 = -0.0004509462908*x1 - 0.033822*x0
-    del x0, x1
-    t869 = -0.0333710537092*x2
+    x70 = c6*s5
+    t316 = 2.0*x70
+    t138 = x70
+    x71 = s5*s6
+    t317 = -2.0*x71
+    t139 = -x71
+    t140 = t138*t139
+    x74 = 0.0166855268546*t140
+    t141 = c5*t138
+    t142 = c5*t139
+    x72 = 0.0171364731454*t142
+    del t142
+    t143 = c6*x72 + 0.033822*s6*t141
+    t144 = -x73 - s6*x72 + 0.033822*c6*t141
+    del t141, x72
+    x75 = -s5*x74
+    t145 = c5*t143 + x75
+    x77 = c5*x74
+    x78 = s5*t143 + x77
+    del t143
+    t146 = x76 + x78
+    x79 = -x16
+    del x16
+    t147 = c4*t145 + s4*t144 + x79
+    x80 = c4*t144 - s4*t145 + x13
+    del t145
+    t148 = 0.07714261911625 - x80
+    x82 = -x12 + x81
+    t149 = t146 + x82
+    x83 = c3*t147
+    t150 = -s3*t148 + x83
+    x84 = s3*t147
+    del t147
+    x85 = c3*t148 + x84
+    del t148
+    t151 = 0.408499208875 + x85
+    t152 = t149 + x22
+    x86 = s2*t150
+    del t150
+    t153 = c2*t151 + x86
+    del t151
+    t154 = x12 + x78
+    t155 = -x12 + t154
+    t156 = x85
+    del x85
+    t157 = t155 + x22
+    t158 = c2*t156 + x86
+    del t156, x86
+    t159 = x78
+    del x78
+    t160 = -x80
+    del x80
+    t161 = -x12 + t159
+    t162 = -s3*t160 + x83
+    del x83
+    t163 = c3*t160 + x84
+    del t160, x84
+    t164 = t161 + x87
+    t165 = c2*t163 + s2*t162
+    del t162, t163
+    t166 = x2
     del x2
-    t870 = -x181 + c5*t868
-    del x181
-    t871 = s5*t868 + x182
-    del t868, x182
-    t872 = c4*t870 + s4*t869 + x183
-    del x183
-    t873 = s4*t870 - c4*t869 + x184
-    del t870, x184
-    x290 = -t871
-    del t871
-    t874 = -x185 - x290
-    del x185
-    t875 = c3*t872 - s3*t873
-    t876 = c3*t873 + s3*t872 + x186
-    del t872, t873, x186
-    x291 = -t874
-    del t874
-    t877 = -x187 - x291
-    del x187
-    t878 = c2*t876 + s2*t875
-    del t875, t876
-    t879 = -t253 + t878
-    del t253, t878
-    t880 = -t252 + t877
-    del t252, t877
-    t881 = -t248 - x291
-    del t248, x291
-    t882 = -t243 - x290
-    del t243, x290
-    x292 = s1*x31
-    x293 = -s1*x32 + x292
-    x294 = c4*x293
-    x295 = s1*x28
-    x296 = s1*x29
-    x297 = x295 + x296
-    x298 = -x297
-    x299 = s4*x298
-    x300 = x294 + x299
-    x301 = s5*x300
-    x302 = c1*c5
-    x303 = c4*x298
-    del x298
-    x304 = c1*x28
-    x305 = c1*x29
-    x306 = x304 + x305
-    x307 = c1*x31
-    x308 = c1*x32
-    del x32
-    x309 = -x308 + x307
-    x310 = s4*x309
-    x311 = c4*x306
-    x312 = x310 + x311
-    x313 = s5*x312
-    x314 = c4*x309
-    x393 = -s4*x306 + x314
-    x394 = x304 + x305
-    x315 = 0.0823*x313 + 0.39225*x394 + 0.09465*x393
-    del x393, x394
-    x316 = -x309
-    x317 = -s4*x316 + x311
-    x318 = s5*x317
-    x319 = s4*x306
-    x320 = c4*x316
-    x321 = x319 + x320
-    x322 = c5*x321
-    x323 = s5*x321
-    x324 = c5*s1
-    x325 = s4*x293
-    x326 = c4*x297
-    x327 = x325 + x326
-    x328 = s5*x327
-    x395 = -s4*x297 + x294
-    x396 = x295 + x296
-    x329 = 0.0823*x328 + 0.39225*x396 + 0.09465*x395
-    del x395, x396
-    x330 = -x293
-    x331 = s4*x330
-    x332 = -x331 + x326
-    x333 = s5*x332
-    x334 = s4*x297
-    del x297
-    x335 = c4*x330
-    del x330
-    x336 = x334 + x335
-    x337 = c5*x336
-    x338 = c1*s5
-    x339 = c4*x33
-    x340 = -x30
-    x341 = s4*x340
-    x342 = x339 + x341
-    x343 = s5*x342
-    x344 = c4*x340
-    del x340
-    x397 = -s4*x33 + x344
-    x398 = -s2*s3 + x31
-    del x31
-    x345 = 0.0823*x343 + 0.39225*x398 + 0.09465*x397
-    del x397, x398
-    x346 = -s4*x30 + x339
-    x347 = s5*x346
-    x348 = s4*x33
-    x349 = c4*x30
-    del x30
-    x350 = x348 + x349
-    x351 = c5*x350
-    x352 = -s1
-    x353 = -x317
-    x354 = -x323 - x324
-    x355 = 0.0171364731454*c5
+    x88 = 0.0166855268546*t166
+    del t166
+    x89 = -s5*x88
+    t167 = x89
+    x90 = c5*x88
+    t168 = x90
+    t169 = c4*t167
+    t170 = s4*t167
+    del t167
+    t171 = c3*t169 - s3*t170
+    t172 = c3*t170 + s3*t169
+    del t169, t170
+    t173 = c2*t172 + s2*t171
+    del t171, t172
+    t174 = -1.0 - t90
+    del t90
+    t175 = -x38 - t174*x39
+    del x38
+    t176 = -x40 + t174*x37
+    del x37, x40
+    t177 = -1.0 - t98
+    del t98
+    x91 = 0.39225*t177
+    t178 = (-x91 + t175)*c4 + (t176 + x41)*s4
+    del t175, x41
+    x93 = -0.10915*t99 + 0.7845*t92
+    t179 = -x92 - x93
+    t180 = -1.0 - t103
+    del t103
+    t181 = s5 + x43
+    del x43
+    t182 = c5 + x44
+    del x44
+    t183 = c5*t101
+    t184 = -s5*t101
+    t185 = t181*t182
+    t186 = -t101*t181
+    t187 = -t101*t182
+    t188 = c6*t181 + x46
+    del x46
+    t189 = -s6*t181 + x47
+    del t181, x47
+    t190 = c6*t183 - s6*t100
+    t191 = t188*t189
+    t192 = t182*t188
+    del t188
+    x96 = 0.033822*t192
+    del t192
+    t193 = t182*t189
+    del t182, t189
+    t194 = 0.0151074*c2 + x66
+    x236 = -t174 + t91
+    del t174, t91
+    t195 = -3.52514647682*s2 + 0.408499208875*x236
+    del x236
+    t196 = 0.004095*t93 + x60
+    del t93
+    x237 = -t99 + t177
+    del t99
+    x94 = 0.07714261911625*x237 + 1.1872089033495*t92
+    del x237
+    t197 = -x94 - 1.35894538375*s2
+    t198 = -x49 - 1.598759275*t176
+    del t176, x49
+    t199 = -0.017784735*t179 + x95
+    del t179
+    t200 = -x50 + 0.017784735*t178
+    del t178
+    t201 = 0.033822*t183 + 0.253242*t187
+    del t183, t187
+    t202 = -0.033822*t185 + 0.253242*t100
+    del t185
+    t203 = -0.0166855268546*t190 + 0.0171364731454*t193
+    del t190, t193
+    t204 = 0.0166855268546*t191 + 0.0171364731454*t184
+    del t184, t191
+    t205 = c6*t203 + s6*x96 + t201
+    del t201
+    x97 = -t204
+    del t204
+    t206 = -x97 - 0.21942*t186
+    del t186
+    t207 = c6*x96 - s6*t203 + t202
+    del t202, t203, x96
+    x98 = c5*t205 - s5*t206
+    t208 = t199 + x98
+    del t199
+    t209 = -t207 - 0.21942*t100
+    del t100
+    x99 = c5*t206 + s5*t205
+    del t205, t206
+    t210 = t200 + x99
+    del t200
+    t211 = -x58 + t180*x11
+    del x11, x58
+    t212 = -x59 - t180*x17
+    del t180, x17, x59
+    x103 = -0.39225*t212
+    x100 = -0.10915*t212 - s4*t209
+    x101 = t196 + x100
+    del t196
+    t213 = c4*t208 + x101
+    x102 = -0.0139521246075*t101 + 0.10915*t211 + c4*t209
+    del t209
+    t214 = s4*t208 + t197 + x102
+    del t197, t208
+    t215 = t198 + t210 + x103
+    del t198
+    t216 = -1.598759275*t177 + t211
+    del t177
+    t217 = t212 + x65
+    del t212, x65
+    t218 = -3.19751855*t92 - 0.03556947*t101
+    del t92
+    x105 = 0.425*t218
+    del t218
+    x104 = c3*t217
+    del t217
+    t219 = s3*t216 + x104
+    del t216
+    t220 = c3*t213 - s3*t214 + t194
+    del t194
+    t221 = c3*t214 + s3*t213 + t195 + x105
+    del t195, t213, t214
+    x106 = -0.425*t219 + x67
+    del t219
+    t222 = t215 + x106
+    t223 = c2*t221 + s2*t220
+    del t220, t221
+    t224 = -t135 - t153 + t223
+    del t223
+    t225 = -t134 - t152 + t222
+    del t222
+    t226 = -t128 - t149 + t215
+    del t215
+    t227 = -t123 - t146 + t210
+    del t210
+    t228 = -t121 - t144 + t207
+    del t207
+    t229 = -x53 - x74 - x97
+    del x97
+    t230 = (-x91 + t94)*c4 + x42
+    del t94, x42, x91
+    t231 = -x93
+    del x93
+    t232 = -x94
+    del x94
+    t233 = -0.017784735*t231 + x95
+    del t231
+    t234 = -x50 + 0.017784735*t230
+    del t230, x50
+    t235 = t233 + x98
+    del t233
+    t236 = t234 + x99
+    del t234
+    t237 = c4*t235 + x101
+    del x101
+    t238 = s4*t235 + t232 + x102
+    del t232, t235
+    x107 = t117 + x103
+    del t117, x103
+    t239 = t236 + x107
+    t240 = c3*t237 - s3*t238 + x66
+    t241 = c3*t238 + s3*t237 + t115 + x105
+    del t237, t238, x105
+    t242 = t239 + x106
+    del x106
+    t243 = c2*t241 + s2*t240
+    del t240, t241
+    t244 = -t135 - t158 + t243
+    del t243
+    t245 = -t134 - t157 + t242
+    del t242
+    t246 = -t128 - t155 + t239
+    del t239
+    t247 = -t123 - t154 + t236
+    del t236
+    t248 = -x55 + x95
+    del x95
+    t249 = t248 + x98
+    del t248, x98
+    t250 = t118 + x99
+    del x99
+    t251 = c4*t249 + x100 + x60
+    del x100, x60
+    t252 = s4*t249 + t116 + x102
+    del t116, t249, x102
+    t253 = t250 + x107
+    del x107
+    t254 = t211 + x64
+    del t211, x64
+    t255 = s3*t254 + x104
+    del t254, x104
+    t256 = c3*t251 - s3*t252 + x66
+    t257 = -0.01511702475*t101 + c3*t252 + s3*t251 + t115
+    del t251, t252
+    t258 = -0.425*t255 + t253 + x67
+    del t255, x67
+    t259 = c2*t257 + s2*t256
+    del t256, t257
+    t260 = -t135 - t165 + t259
+    del t259
+    t261 = -t134 - t164 + t258
+    del t258
+    t262 = -t128 - t161 + t253
+    del t253
+    t263 = -t123 - t159 + t250
+    del t250
+    t264 = 1.0 - t101
+    del t101
+    t265 = t105*t264
+    t266 = t106*t264
+    t267 = -s6*t264 + x45
+    del x45
+    t268 = -x48 - c6*t264
+    del t264, x48
+    t269 = c6*t106
+    t270 = t267*t268
+    t271 = t106*t267
+    del t267
+    t272 = t106*t268
+    del t268
+    t273 = 0.033822*t106 + 0.253242*t266
+    del t266
+    t274 = -0.0166855268546*t269 + 0.0171364731454*t272
+    del t269, t272
+    t275 = -0.0171364731454*t105 + 0.0166855268546*t270
+    del t105, t270
+    t276 = c6*t274 + 0.033822*s6*t271 + t273
+    del t273
+    x108 = -t275
+    del t275
+    t277 = -x108 - 0.21942*t265
+    del t265
+    t278 = -x54 - s6*t274 + 0.033822*c6*t271
+    del t271, t274
+    t279 = -x55 + c5*t276 - s5*t277
+    del x55
+    t280 = c5*t277 + s5*t276 + t118
+    del t118, t276, t277
+    t281 = c4*t279 + s4*t278 + x61
+    t282 = s4*t279 - c4*t278 + x62
+    del t279
+    t283 = t280 + x63
+    t284 = c3*t281 - s3*t282 + x66
+    t285 = c3*t282 + s3*t281 + t115
+    del t281, t282
+    t286 = t283 + x68
+    t287 = c2*t285 + s2*t284
+    del t284, t285
+    t288 = -t135 - t173 + t287
+    del t287
+    t289 = -t134 - t168 + t286
+    del t286
+    t290 = -t128 - t168 + t283
+    del t283
+    t291 = -t123 - t168 + t280
+    del t280
+    t292 = -x108 - x53 - x88
+    del x108, x53
+    t293 = -t121 + t278
+    del t278
+    t294 = 1.0 + t106
+    del t106
+    t295 = t110*t294
+    del t110
+    t296 = t111*t294
+    del t294
+    t297 = -0.0166855268546*t111 + 0.0171364731454*t296
+    del t111, t296
+    t298 = c6*t297 + 0.033822*s6*t295 + x51
+    del x51
+    t299 = -x54 - s6*t297 + 0.033822*c6*t295
+    del t295, t297, x54
+    t300 = -x56 + c5*t298
+    del x56
+    t301 = s5*t298 + x57
+    del t298, x57
+    t302 = c4*t300 + s4*t299 + x61
+    del x61
+    t303 = s4*t300 - c4*t299 + x62
+    del t300, x62
+    t304 = t301 + x63
+    del x63
+    t305 = c3*t302 - s3*t303 + x66
+    del x66
+    t306 = c3*t303 + s3*t302 + t115
+    del t115, t302, t303
+    t307 = t304 + x68
+    del x68
+    t308 = c2*t306 + s2*t305
+    del t305, t306
+    t309 = -t135 + t308
+    del t135, t308
+    t310 = -t134 + t307
+    del t134, t307
+    t311 = -t128 + t304
+    del t128, t304
+    t312 = -t123 + t301
+    del t123, t301
+    t313 = -t121 + t299
+    del t121, t299
+    t314 = (1.569 + x39)*c4 + x69
+    del x39, x69
+    t318 = t316*t317
+    x111 = 0.0166855268546*t318
+    t319 = t316*x109
+    del t316
+    t320 = t317*x109
+    del t317, x109
+    x110 = 0.0171364731454*t320
+    del t320
+    t321 = c6*x110 + 0.033822*s6*t319
+    x238 = -t315 + c6*t319
+    del t315, t319
+    t322 = 0.033822*x238 - s6*x110
+    del x110, x238
+    t323 = c5*t321 - s5*x111
+    x112 = c5*x111 + s5*t321
+    del t321, x111
+    t324 = 0.017784735*t314 + x112
+    del t314
+    t325 = -0.007764815301*c4 + c4*t323 + s4*t322
+    x113 = 0.007764815301*s4 + c4*t322 - s4*t323
+    del t323
+    t326 = 0.308570476465 - x113
+    x115 = -x114 + x81
+    del x81
+    t327 = t324 + x115
+    t328 = 6.3950371 - x116
+    x117 = 0.07113894*c3*c4
+    t329 = s3*t328 + x117
+    del t328
+    x118 = c3*t325
+    t330 = -s3*t326 + x118
+    x119 = s3*t325
+    del t325
+    t331 = 0.408499208875 + c3*t326 + x119
+    del t326
+    t332 = -0.425*t329 + t327
+    del t329
+    t333 = c2*t331 + s2*t330
+    del t330, t331
+    t334 = -t153 - t158 + t333
+    del t333
+    t335 = -t152 - t157 + t332
+    del t332
+    t336 = -t149 - t155 + t327
+    del t327
+    t337 = -t146 - t154 + t324
+    del t324
+    t338 = -2.0*t144 + t322
+    del t322
+    t339 = -0.0333710537092*t140 + 0.0166855268546*t318
+    del t140, t318
+    t340 = x112 + x76
+    t341 = 0.07714261911625 - x113
+    del x113
+    t342 = t340 + x115
+    del x115
+    t343 = 1.598759275 - x116
+    del x116
+    t344 = s3*t343 + x117
+    del t343, x117
+    x121 = 0.425*t344
+    del t344
+    t345 = -s3*t341 + x118
+    del x118
+    x120 = c3*t341 + x119
+    del t341, x119
+    t346 = 0.408499208875 + x120
+    t347 = -x121 + t342
+    x122 = s2*t345
+    del t345
+    t348 = c2*t346 + x122
+    del t346
+    t349 = -t153 - t165 + t348
+    del t348
+    t350 = -t152 - t164 + t347
+    del t347
+    t351 = -t149 - t161 + t342
+    del t342
+    t352 = -t146 - t159 + t340
+    del t340
+    t353 = -s6 + x70
+    del x70
+    t354 = -c6 - x71
+    del x71
+    t355 = c5*c6
+    t356 = t353*t354
+    t357 = c5*t353
+    del t353
+    t358 = c5*t354
+    del t354
+    t359 = -0.0166855268546*t355 + 0.0171364731454*t358
+    del t355, t358
+    t360 = -x30 + 0.0166855268546*t356
+    del t356, x30
+    t361 = 0.287064*c5 + c6*t359 + 0.033822*s6*t357
+    x123 = -t360
+    del t360
+    t362 = -x123 - 0.21942*s5
+    t363 = -x73 - s6*t359 + 0.033822*c6*t357
+    del t357, t359
+    t364 = c5*t361 - s5*t362
+    x124 = c5*t362 + s5*t361
+    del t361, t362
+    t365 = x124 + x76
+    t366 = c4*t364 + s4*t363 + x79
+    x125 = c4*t363 - s4*t364 + x13
+    del t364
+    t367 = 0.07714261911625 - x125
+    t368 = t365 + x82
+    x126 = c3*t366
+    t369 = -s3*t367 + x126
+    x127 = s3*t366
+    del t366
+    x128 = c3*t367 + x127
+    del t367
+    t370 = 0.408499208875 + x128
+    t371 = t368 + x22
+    x129 = s2*t369
+    del t369
+    t372 = c2*t370 + x129
+    del t370
+    t373 = -t153 - t173 + t372
+    del t372
+    t374 = -t152 - t168 + t371
+    del t371
+    t375 = -t149 - t168 + t368
+    del t368
+    t376 = -t146 - t168 + t365
+    del t365
+    t377 = -x123 - x74 - x88
+    del x123, x74, x88
+    t378 = -t144 + t363
+    del t363
+    t379 = 1.0 + c5
+    t380 = t138*t379
+    del t138
+    t381 = t139*t379
+    del t379
+    t382 = -0.0166855268546*t139 + 0.0171364731454*t381
+    del t139, t381
+    t383 = c6*t382 + 0.033822*s6*t380
+    t384 = -x73 - s6*t382 + 0.033822*c6*t380
+    del c6, s6, t380, t382, x73
+    t385 = c5*t383 + x75
+    del x75
+    x130 = s5*t383 + x77
+    del t383, x77
+    t386 = x130 + x76
+    del x76
+    t387 = c4*t385 + s4*t384 + x79
+    del x79
+    x131 = c4*t384 - s4*t385 + x13
+    del t385, x13
+    t388 = 0.07714261911625 - x131
+    t389 = t386 + x82
+    del x82
+    x132 = c3*t387
+    t390 = -s3*t388 + x132
+    x133 = s3*t387
+    del t387
+    x134 = c3*t388 + x133
+    del t388
+    t391 = 0.408499208875 + x134
+    t392 = t389 + x22
+    x135 = s2*t390
+    del t390
+    t393 = c2*t391 + x135
+    del t391
+    t394 = -t153 + t393
+    del t153, t393
+    t395 = -t152 + t392
+    del t152, t392
+    t396 = -t149 + t389
+    del t149, t389
+    t397 = -t146 + t386
+    del t146, t386
+    t398 = -t144 + t384
+    del t144, t384
+    t399 = x112 + x12
+    del x112
+    x136 = -t399
+    del t399
+    t400 = -x114 - x136
+    del x114
+    t401 = x120
+    del x120
+    x137 = -t400
+    del t400
+    t402 = -x121 - x137
+    del x121
+    t403 = c2*t401 + x122
+    del t401, x122
+    t404 = -t158 - t165 + t403
+    del t403
+    t405 = -t157 - t164 + t402
+    del t402
+    t406 = -t155 - t161 - x137
+    del x137
+    t407 = -t154 - t159 - x136
+    del x136
+    t408 = x12 + x124
+    x138 = -t408
+    del t408
+    t409 = -x12 - x138
+    t410 = x128
+    del x128
+    t411 = t409 + x22
+    t412 = c2*t410 + x129
+    del t410, x129
+    t413 = -t158 - t173 + t412
+    del t412
+    t414 = -t157 - t168 + t411
+    del t411
+    t415 = -t155 - t168 + t409
+    del t409
+    t416 = -t154 - t168 - x138
+    del x138
+    t417 = x12 + x130
+    x139 = -t417
+    del t417
+    t418 = -x12 - x139
+    t419 = x134
+    del x134
+    t420 = t418 + x22
+    del x22
+    t421 = c2*t419 + x135
+    del t419, x135
+    t422 = -t158 + t421
+    del t158, t421
+    t423 = -t157 + t420
+    del t157, t420
+    t424 = -t155 + t418
+    del t155, t418
+    t425 = -t154 - x139
+    del t154, x139
+    t426 = x124
+    del x124
+    t427 = -x125
+    del x125
+    x140 = -t426
+    del t426
+    t428 = -x12 - x140
+    t429 = -s3*t427 + x126
+    del x126
+    t430 = c3*t427 + x127
+    del t427, x127
+    t431 = t428 + x87
+    t432 = c2*t430 + s2*t429
+    del t429, t430
+    t433 = -t165 - t173 + t432
+    del t432
+    t434 = -t164 - t168 + t431
+    del t431
+    t435 = -t161 - t168 + t428
+    del t428
+    t436 = -t159 - t168 - x140
+    del x140
+    t437 = x130
+    del x130
+    t438 = -x131
+    del x131
+    x141 = -t437
+    del t437
+    t439 = -x12 - x141
+    del x12
+    t440 = -s3*t438 + x132
+    del x132
+    t441 = c3*t438 + x133
+    del t438, x133
+    t442 = t439 + x87
+    del x87
+    t443 = c2*t441 + s2*t440
+    del t440, t441
+    t444 = -t165 + t443
+    del t165, t443
+    t445 = -t164 + t442
+    del t164, t442
+    t446 = -t161 + t439
+    del t161, t439
+    t447 = -t159 - x141
+    del t159, x141
+    t448 = -0.0004509462908*x0 - 0.033822*x1
+    del x0, x1
+    t450 = c5*t448 + x89
+    del x89
+    t451 = s5*t448 + x90
+    del t448, x90
+    t452 = c4*t450 + s4*t449
+    t453 = s4*t450 - c4*t449
+    del t450
+    t454 = c3*t452 - s3*t453
+    t455 = c3*t453 + s3*t452
+    del t452, t453
+    t456 = c2*t455 + s2*t454
+    del t454, t455
+    t457 = -t173 + t456
+    del t173, t456
+    t458 = -t168 + t451
+    del t168, t451
+    x142 = s1*x34
+    x143 = -s1*x35 + x142
+    x145 = c4*x143
+    x146 = s1*x31
+    x147 = s1*x32
+    x148 = x146 + x147
+    x149 = -x148
+    x150 = s4*x149
+    x209 = 0.1893*x150
+    x151 = x145 + x150
+    del x150
+    x152 = s5*x151
+    x153 = c1*c5
+    x154 = c4*x149
+    del x149
+    x156 = c1*x31
+    x157 = c1*x32
+    x158 = x156 + x157
+    x159 = c1*x34
+    x160 = c1*x35
+    del x35
+    x161 = -x160 + x159
+    x162 = s4*x161
+    x163 = c4*x158
+    x164 = x162 + x163
+    x165 = s5*x164
+    x166 = c4*x161
+    x239 = -s4*x158 + x166
+    x240 = x156 + x157
+    x167 = 0.0823*x165 + 0.39225*x240 + 0.09465*x239
+    del x239, x240
+    x168 = -x161
+    x169 = -s4*x168 + x163
+    x170 = s5*x169
+    x171 = s4*x158
+    x172 = c4*x168
+    x173 = x171 + x172
+    x174 = c5*x173
+    x175 = s5*x173
+    x176 = c5*s1
+    x177 = s4*x143
+    x178 = c4*x148
+    x179 = x177 + x178
+    x180 = s5*x179
+    x241 = -s4*x148 + x145
+    x242 = x146 + x147
+    x181 = 0.0823*x180 + 0.39225*x242 + 0.09465*x241
+    del x241, x242
+    x182 = -x143
+    x183 = s4*x182
+    x184 = -x183 + x178
+    x185 = s5*x184
+    x186 = s4*x148
+    del x148
+    x187 = c4*x182
+    del x182
+    x188 = x186 + x187
+    x189 = c5*x188
+    x190 = c1*s5
+    x191 = c4*x36
+    x192 = -x33
+    x193 = s4*x192
+    x223 = 0.1893*x193
+    x194 = x191 + x193
+    del x193
+    x195 = s5*x194
+    x196 = c4*x192
+    del x192
+    x243 = -s4*x36 + x196
+    x244 = -s2*s3 + x34
+    del x34
+    x197 = 0.0823*x195 + 0.39225*x244 + 0.09465*x243
+    del x243, x244
+    x198 = -s4*x33 + x191
+    x199 = s5*x198
+    x200 = s4*x36
+    x201 = c4*x33
+    del c4, x33
+    x202 = x200 + x201
+    x203 = c5*x202
     del c5
-    x356 = 0.1646*s5
-    x357 = 0.1893*x299
-    del x299
-    x399 = x295 + x296
-    del x295, x296
-    x358 = -0.1893*x335 + 0.7845*x399 - (x303 + x331)*x356 + x357
-    del x331, x399
-    x359 = -x325 + x303
-    x360 = -x306
-    x361 = 0.1893*c4
-    del c4
-    x362 = -x319 + x314
-    x400 = x310 + x311
-    del x310
-    x363 = 0.1893*x400 - x356*x362
-    del x400
-    x364 = -x251*x312
-    del x312
-    x401 = -s4*x306 + x314
-    del x306
-    x402 = x304 + x305
-    del x304, x305
-    x365 = 0.1646*x313 + 0.7845*x402 + 0.1893*x401
-    del x401, x402
-    x366 = -x334 + x294
-    x403 = x325 + x326
-    del x325, x326
-    x367 = 0.1893*x403 - x356*x366
-    del x403
-    x368 = -x251*x327
-    del x327
-    x369 = -x33
-    del x33
-    x370 = 0.1893*x341
-    del x341
-    x371 = -x348 + x344
-    x372 = 0.1893*x339 - x356*x371 + x370
-    del x339
-    x373 = -x251*x342
-    del x342
-    x374 = -c1
-    x375 = -x362
-    del x362
-    x376 = -x313
-    del x313
-    x377 = -x366
-    del x366
-    x378 = -x328
-    del x328
-    x379 = -x371
-    del x371
-    x380 = -x343
-    del x343
-    x404 = x301 + x302
-    x405 = -x303 + s4*x293
-    x406 = -x292 + s1*s2*s3
-    x407 = x319 + x320
-    x408 = -x322 + s1*s5
-    x409 = x323 + x324
-    del x323, x324
-    x410 = -x311 + s4*x316
-    del x311, x316
-    x411 = -x308 + c1*c2*c3
-    del c3, x308
-    x412 = x334 + x335
-    del x334, x335
-    x413 = x337 + x338
-    x414 = x348 + x349
-    del x348, x349
-    x415 = -x307 + c1*s2*s3
-    del x307
-    x416 = x319 + x320
-    del x319, x320
-    x417 = -x303 + s4*x293
-    del x293, x303
-    x418 = -x292 + s1*s2*s3
-    del s2, s3, x292
-    x419 = x28 + x29
-    del x28, x29
+    x204 = -s1
+    x205 = -x169
+    x206 = -x175 - x176
+    x245 = x146 + x147
+    del x146, x147
+    x210 = -0.1893*x187 + 0.7845*x245 - (x154 + x183)*x208 + x209
+    del x183, x245
+    x211 = -x177 + x154
+    x213 = -x158
+    x215 = -x171 + x166
+    x246 = x162 + x163
+    del x162
+    x216 = 0.1893*x246 - x208*x215
+    del x246
+    x217 = -x164*x212
+    del x164
+    x247 = -s4*x158 + x166
+    del x158
+    x248 = x156 + x157
+    del x156, x157
+    x218 = 0.1646*x165 + 0.7845*x248 + 0.1893*x247
+    del x247, x248
+    x219 = -x186 + x145
+    x249 = x177 + x178
+    del x177, x178
+    x220 = 0.1893*x249 - x208*x219
+    del x249
+    x221 = -x179*x212
+    del x179
+    x222 = -x36
+    del x36
+    x224 = -x200 + x196
+    x225 = 0.1893*x191 - x208*x224 + x223
+    del x191
+    x226 = -x194*x212
+    del x194
+    x227 = -c1
+    x228 = -x215
+    del x215
+    x229 = -x165
+    del x165
+    x230 = -x219
+    del x219
+    x231 = -x180
+    del x180
+    x232 = -x224
+    del x224
+    x233 = -x195
+    del x195
+    x250 = x152 + x153
+    x251 = -x154 + s4*x143
+    x252 = -x142 + s1*s2*s3
+    x253 = x171 + x172
+    x254 = -x174 + s1*s5
+    x255 = x175 + x176
+    del x175, x176
+    x256 = -x163 + s4*x168
+    del x163, x168
+    x257 = -x160 + c1*c2*c3
+    del c2, c3, x160
+    x258 = x186 + x187
+    del x186, x187
+    x259 = x189 + x190
+    x260 = x200 + x201
+    del x200, x201
+    x261 = -x159 + c1*s2*s3
+    del x159
+    x262 = x171 + x172
+    del x171, x172
+    x263 = -x174 + s1*s5
+    x264 = -x154 + s4*x143
+    del x143, x154
+    x265 = -x142 + s1*s2*s3
+    del s2, s3, x142
+    x266 = x31 + x32
+    del x31, x32
     Bx = np.empty(shape + (6, 15))
     J = np.empty(shape + (6, 6))
     M = np.empty(shape + (6, 6))
     B = np.empty(shape + (6, 15))
     H = np.empty(shape + (6, 15))
-    J[..., 0, 0] = -0.10915*c1 - 0.0823*x404 + 0.39225*x406 + 0.09465*x405 - s1*x38
-    J[..., 0, 1] = -x315 - c1*x35
-    J[..., 0, 2] = -x315
-    J[..., 0, 3] = -0.0823*x318 + 0.09465*x407
-    J[..., 0, 4] = 0.0823*x408
+    J[..., 0, 0] = -0.10915*c1 - 0.0823*x250 + 0.39225*x252 + 0.09465*x251 - s1*x144
+    J[..., 0, 1] = -x167 - c1*x155
+    J[..., 0, 2] = -x167
+    J[..., 0, 3] = -0.0823*x170 + 0.09465*x253
+    J[..., 0, 4] = 0.0823*x254
     J[..., 0, 5] = 0.0
-    J[..., 1, 0] = -0.10915*s1 - 0.0823*x409 + 0.39225*x411 + 0.09465*x410 + 0.425*c1*c2
-    J[..., 1, 1] = -x329 - s1*x35
-    J[..., 1, 2] = -x329
-    J[..., 1, 3] = -0.0823*x333 + 0.09465*x412
-    J[..., 1, 4] = -0.0823*x413
+    J[..., 1, 0] = -0.10915*s1 - 0.0823*x255 + 0.39225*x257 + 0.09465*x256 + c1*x144
+    J[..., 1, 1] = -x181 - s1*x155
+    J[..., 1, 2] = -x181
+    J[..., 1, 3] = -0.0823*x185 + 0.09465*x258
+    J[..., 1, 4] = -0.0823*x259
     J[..., 1, 5] = 0.0
     J[..., 2, 0] = 0.0
-    J[..., 2, 1] = -x345 - x38
-    J[..., 2, 2] = -x345
-    J[..., 2, 3] = -0.0823*x347 + 0.09465*x414
-    J[..., 2, 4] = -0.0823*x351
+    J[..., 2, 1] = -x144 - x197
+    J[..., 2, 2] = -x197
+    J[..., 2, 3] = -0.0823*x199 + 0.09465*x260
+    J[..., 2, 4] = -0.0823*x203
     J[..., 2, 5] = 0.0
     J[..., 3, 0] = 0.0
-    J[..., 3, 1] = x352
-    J[..., 3, 2] = x352
-    J[..., 3, 3] = x352
-    J[..., 3, 4] = x353
-    J[..., 3, 5] = x354
+    J[..., 3, 1] = x204
+    J[..., 3, 2] = x204
+    J[..., 3, 3] = x204
+    J[..., 3, 4] = x205
+    J[..., 3, 5] = x206
     J[..., 4, 0] = 0.0
     J[..., 4, 1] = c1
     J[..., 4, 2] = c1
     J[..., 4, 3] = c1
-    J[..., 4, 4] = -x332
-    J[..., 4, 5] = -s5*x336 + x302
+    J[..., 4, 4] = -x184
+    J[..., 4, 5] = -s5*x188 + x153
     J[..., 5, 0] = 1.0
     J[..., 5, 1] = 0.0
     J[..., 5, 2] = 0.0
     J[..., 5, 3] = 0.0
-    J[..., 5, 4] = -x346
-    J[..., 5, 5] = -s5*x350
-    M[..., 0, 0] = t40
-    M[..., 0, 1] = t39
-    M[..., 0, 2] = t42
-    M[..., 0, 3] = t50
-    M[..., 0, 4] = t55
-    M[..., 0, 5] = t60
-    M[..., 1, 0] = t39
-    M[..., 1, 1] = t36
-    M[..., 1, 2] = t41
-    M[..., 1, 3] = t49
-    M[..., 1, 4] = t6
-    M[..., 1, 5] = x355
-    M[..., 2, 0] = t42
-    M[..., 2, 1] = t41
-    M[..., 2, 2] = t23
-    M[..., 2, 3] = t45
-    M[..., 2, 4] = t6
-    M[..., 2, 5] = x355
-    M[..., 3, 0] = t50
-    M[..., 3, 1] = t49
-    M[..., 3, 2] = t45
-    M[..., 3, 3] = t10
-    M[..., 3, 4] = t6
-    M[..., 3, 5] = x355
-    M[..., 4, 0] = t55
-    M[..., 4, 1] = t6
-    M[..., 4, 2] = t6
-    M[..., 4, 3] = t6
-    M[..., 4, 4] = t2
+    J[..., 5, 4] = -x198
+    J[..., 5, 5] = -s5*x202
+    M[..., 0, 0] = t66
+    M[..., 0, 1] = t64
+    M[..., 0, 2] = t68
+    M[..., 0, 3] = t77
+    M[..., 0, 4] = t82
+    M[..., 0, 5] = t87
+    M[..., 1, 0] = t64
+    M[..., 1, 1] = t57
+    M[..., 1, 2] = t67
+    M[..., 1, 3] = t76
+    M[..., 1, 4] = t13
+    M[..., 1, 5] = x207
+    M[..., 2, 0] = t68
+    M[..., 2, 1] = t67
+    M[..., 2, 2] = t37
+    M[..., 2, 3] = t71
+    M[..., 2, 4] = t13
+    M[..., 2, 5] = x207
+    M[..., 3, 0] = t77
+    M[..., 3, 1] = t76
+    M[..., 3, 2] = t71
+    M[..., 3, 3] = t17
+    M[..., 3, 4] = t13
+    M[..., 3, 5] = x207
+    M[..., 4, 0] = t82
+    M[..., 4, 1] = t13
+    M[..., 4, 2] = t13
+    M[..., 4, 3] = t13
+    M[..., 4, 4] = t5
     M[..., 4, 5] = 0.0
-    M[..., 5, 0] = t60
-    M[..., 5, 1] = x355
-    M[..., 5, 2] = x355
-    M[..., 5, 3] = x355
+    M[..., 5, 0] = t87
+    M[..., 5, 1] = x207
+    M[..., 5, 2] = x207
+    M[..., 5, 3] = x207
     M[..., 5, 4] = 0.0
     M[..., 5, 5] = 0.0171364731454
-    B[..., 0, 0] = t320
-    B[..., 0, 1] = t375
-    B[..., 0, 2] = t423
-    B[..., 0, 3] = t476
-    B[..., 0, 4] = t515
-    B[..., 0, 5] = t565
-    B[..., 0, 6] = t607
-    B[..., 0, 7] = t653
-    B[..., 0, 8] = t690
-    B[..., 0, 9] = t730
-    B[..., 0, 10] = t769
-    B[..., 0, 11] = t802
-    B[..., 0, 12] = t835
-    B[..., 0, 13] = t863
-    B[..., 0, 14] = t879
-    B[..., 1, 0] = t321
-    B[..., 1, 1] = t376
-    B[..., 1, 2] = t424
-    B[..., 1, 3] = t477
-    B[..., 1, 4] = t516
-    B[..., 1, 5] = t566
-    B[..., 1, 6] = t608
-    B[..., 1, 7] = t654
-    B[..., 1, 8] = t691
-    B[..., 1, 9] = t731
-    B[..., 1, 10] = t770
-    B[..., 1, 11] = t803
-    B[..., 1, 12] = t836
-    B[..., 1, 13] = t864
-    B[..., 1, 14] = t880
-    B[..., 2, 0] = t322
-    B[..., 2, 1] = t377
-    B[..., 2, 2] = t425
-    B[..., 2, 3] = t478
-    B[..., 2, 4] = t517
-    B[..., 2, 5] = t567
-    B[..., 2, 6] = t609
-    B[..., 2, 7] = t655
-    B[..., 2, 8] = t692
-    B[..., 2, 9] = t732
-    B[..., 2, 10] = t771
-    B[..., 2, 11] = t804
-    B[..., 2, 12] = t837
-    B[..., 2, 13] = t865
-    B[..., 2, 14] = t881
-    B[..., 3, 0] = t323
-    B[..., 3, 1] = t378
-    B[..., 3, 2] = t426
-    B[..., 3, 3] = t479
-    B[..., 3, 4] = t518
-    B[..., 3, 5] = t568
-    B[..., 3, 6] = t610
-    B[..., 3, 7] = t656
-    B[..., 3, 8] = t693
-    B[..., 3, 9] = t733
-    B[..., 3, 10] = t772
-    B[..., 3, 11] = t805
-    B[..., 3, 12] = t838
-    B[..., 3, 13] = t866
-    B[..., 3, 14] = t882
-    B[..., 4, 0] = t324
-    B[..., 4, 1] = t379
-    B[..., 4, 2] = t427
-    B[..., 4, 3] = t481
-    B[..., 4, 4] = t519
-    B[..., 4, 5] = t569
-    B[..., 4, 6] = t611
-    B[..., 4, 7] = t658
-    B[..., 4, 8] = t694
-    B[..., 4, 9] = t734
-    B[..., 4, 10] = t773
-    B[..., 4, 11] = t806
-    B[..., 4, 12] = t839
-    B[..., 4, 13] = t867
-    B[..., 4, 14] = t869
-    B[..., 5, 0] = t325
-    B[..., 5, 1] = t325
-    B[..., 5, 2] = t325
-    B[..., 5, 3] = t480
+    B[..., 0, 0] = t224
+    B[..., 0, 1] = t244
+    B[..., 0, 2] = t260
+    B[..., 0, 3] = t288
+    B[..., 0, 4] = t309
+    B[..., 0, 5] = t334
+    B[..., 0, 6] = t349
+    B[..., 0, 7] = t373
+    B[..., 0, 8] = t394
+    B[..., 0, 9] = t404
+    B[..., 0, 10] = t413
+    B[..., 0, 11] = t422
+    B[..., 0, 12] = t433
+    B[..., 0, 13] = t444
+    B[..., 0, 14] = t457
+    B[..., 1, 0] = t225
+    B[..., 1, 1] = t245
+    B[..., 1, 2] = t261
+    B[..., 1, 3] = t289
+    B[..., 1, 4] = t310
+    B[..., 1, 5] = t335
+    B[..., 1, 6] = t350
+    B[..., 1, 7] = t374
+    B[..., 1, 8] = t395
+    B[..., 1, 9] = t405
+    B[..., 1, 10] = t414
+    B[..., 1, 11] = t423
+    B[..., 1, 12] = t434
+    B[..., 1, 13] = t445
+    B[..., 1, 14] = t458
+    B[..., 2, 0] = t226
+    B[..., 2, 1] = t246
+    B[..., 2, 2] = t262
+    B[..., 2, 3] = t290
+    B[..., 2, 4] = t311
+    B[..., 2, 5] = t336
+    B[..., 2, 6] = t351
+    B[..., 2, 7] = t375
+    B[..., 2, 8] = t396
+    B[..., 2, 9] = t406
+    B[..., 2, 10] = t415
+    B[..., 2, 11] = t424
+    B[..., 2, 12] = t435
+    B[..., 2, 13] = t446
+    B[..., 2, 14] = t458
+    B[..., 3, 0] = t227
+    B[..., 3, 1] = t247
+    B[..., 3, 2] = t263
+    B[..., 3, 3] = t291
+    B[..., 3, 4] = t312
+    B[..., 3, 5] = t337
+    B[..., 3, 6] = t352
+    B[..., 3, 7] = t376
+    B[..., 3, 8] = t397
+    B[..., 3, 9] = t407
+    B[..., 3, 10] = t416
+    B[..., 3, 11] = t425
+    B[..., 3, 12] = t436
+    B[..., 3, 13] = t447
+    B[..., 3, 14] = t458
+    B[..., 4, 0] = t228
+    B[..., 4, 1] = t228
+    B[..., 4, 2] = t228
+    B[..., 4, 3] = t293
+    B[..., 4, 4] = t313
+    B[..., 4, 5] = t338
+    B[..., 4, 6] = t338
+    B[..., 4, 7] = t378
+    B[..., 4, 8] = t398
+    B[..., 4, 9] = t338
+    B[..., 4, 10] = t378
+    B[..., 4, 11] = t398
+    B[..., 4, 12] = t378
+    B[..., 4, 13] = t398
+    B[..., 4, 14] = t449
+    B[..., 5, 0] = t229
+    B[..., 5, 1] = t229
+    B[..., 5, 2] = t229
+    B[..., 5, 3] = t292
     B[..., 5, 4] = 0.0
-    B[..., 5, 5] = t570
-    B[..., 5, 6] = t570
-    B[..., 5, 7] = t657
+    B[..., 5, 5] = t339
+    B[..., 5, 6] = t339
+    B[..., 5, 7] = t377
     B[..., 5, 8] = 0.0
-    B[..., 5, 9] = t570
-    B[..., 5, 10] = t657
+    B[..., 5, 9] = t339
+    B[..., 5, 10] = t377
     B[..., 5, 11] = 0.0
-    B[..., 5, 12] = t657
+    B[..., 5, 12] = t377
     B[..., 5, 13] = 0.0
     B[..., 5, 14] = 0.0
-    H[..., 0, 0] = s1*x189 + x358
-    H[..., 0, 1] = x358
-    H[..., 0, 2] = 0.1893*x294 - x356*x359 + x357
-    H[..., 0, 3] = 0.1646*x338 - x251*x300
+    H[..., 0, 0] = s1*x92 + x210
+    H[..., 0, 1] = x210
+    H[..., 0, 2] = 0.1893*x145 - x208*x211 + x209
+    H[..., 0, 3] = 0.1646*x190 - x151*x212
     H[..., 0, 4] = 0.0
-    H[..., 0, 5] = 0.7845*x415 - (s4*x360 + x314)*x356 - x360*x361 + 0.1893*s4*x309
-    H[..., 0, 6] = x363
-    H[..., 0, 7] = x364
+    H[..., 0, 5] = 0.7845*x261 - (s4*x213 + x166)*x208 - x213*x214 + 0.1893*s4*x161
+    H[..., 0, 6] = x216
+    H[..., 0, 7] = x217
     H[..., 0, 8] = 0.0
-    H[..., 0, 9] = x363
-    H[..., 0, 10] = x364
+    H[..., 0, 9] = x216
+    H[..., 0, 10] = x217
     H[..., 0, 11] = 0.0
-    H[..., 0, 12] = -x251*x317
+    H[..., 0, 12] = -x169*x212
     H[..., 0, 13] = 0.0
     H[..., 0, 14] = 0.0
-    H[..., 1, 0] = -x365 - c1*x189
-    H[..., 1, 1] = -x365
-    H[..., 1, 2] = -0.1646*x318 + 0.1893*x416
-    H[..., 1, 3] = -x251*x321 + 0.1646*s1*s5
+    H[..., 1, 0] = -x218 - c1*x92
+    H[..., 1, 1] = -x218
+    H[..., 1, 2] = -0.1646*x170 + 0.1893*x262
+    H[..., 1, 3] = 0.1646*x263
     H[..., 1, 4] = 0.0
-    H[..., 1, 5] = -0.1646*x301 + 0.7845*x418 + 0.1893*x417
-    H[..., 1, 6] = x367
-    H[..., 1, 7] = x368
+    H[..., 1, 5] = -0.1646*x152 + 0.7845*x265 + 0.1893*x264
+    H[..., 1, 6] = x220
+    H[..., 1, 7] = x221
     H[..., 1, 8] = 0.0
-    H[..., 1, 9] = x367
-    H[..., 1, 10] = x368
+    H[..., 1, 9] = x220
+    H[..., 1, 10] = x221
     H[..., 1, 11] = 0.0
-    H[..., 1, 12] = -x251*x332
+    H[..., 1, 12] = -x184*x212
     H[..., 1, 13] = 0.0
     H[..., 1, 14] = 0.0
     H[..., 2, 0] = 0.0
@@ -10354,46 +7109,46 @@ def cartesian_coriolis_coefficients(q, params=None):
     H[..., 2, 2] = 0.0
     H[..., 2, 3] = 0.0
     H[..., 2, 4] = 0.0
-    H[..., 2, 5] = 0.7845*x419 - (s4*x369 + x344)*x356 - x361*x369 + x370
-    H[..., 2, 6] = x372
-    H[..., 2, 7] = x373
+    H[..., 2, 5] = 0.7845*x266 - (s4*x222 + x196)*x208 - x214*x222 + x223
+    H[..., 2, 6] = x225
+    H[..., 2, 7] = x226
     H[..., 2, 8] = 0.0
-    H[..., 2, 9] = x372
-    H[..., 2, 10] = x373
+    H[..., 2, 9] = x225
+    H[..., 2, 10] = x226
     H[..., 2, 11] = 0.0
-    H[..., 2, 12] = -x251*x346
+    H[..., 2, 12] = -x198*x212
     H[..., 2, 13] = 0.0
     H[..., 2, 14] = 0.0
-    H[..., 3, 0] = x374
-    H[..., 3, 1] = x374
-    H[..., 3, 2] = x374
-    H[..., 3, 3] = -x359
-    H[..., 3, 4] = -x301 - x302
+    H[..., 3, 0] = x227
+    H[..., 3, 1] = x227
+    H[..., 3, 2] = x227
+    H[..., 3, 3] = -x211
+    H[..., 3, 4] = -x152 - x153
     H[..., 3, 5] = 0.0
     H[..., 3, 6] = 0.0
-    H[..., 3, 7] = x375
-    H[..., 3, 8] = x376
+    H[..., 3, 7] = x228
+    H[..., 3, 8] = x229
     H[..., 3, 9] = 0.0
-    H[..., 3, 10] = x375
-    H[..., 3, 11] = x376
-    H[..., 3, 12] = x321
-    H[..., 3, 13] = -x318
-    H[..., 3, 14] = -x322 + s1*s5
-    H[..., 4, 0] = x352
-    H[..., 4, 1] = x352
-    H[..., 4, 2] = x352
-    H[..., 4, 3] = x353
-    H[..., 4, 4] = x354
+    H[..., 3, 10] = x228
+    H[..., 3, 11] = x229
+    H[..., 3, 12] = x173
+    H[..., 3, 13] = -x170
+    H[..., 3, 14] = -x174 + s1*s5
+    H[..., 4, 0] = x204
+    H[..., 4, 1] = x204
+    H[..., 4, 2] = x204
+    H[..., 4, 3] = x205
+    H[..., 4, 4] = x206
     H[..., 4, 5] = 0.0
     H[..., 4, 6] = 0.0
-    H[..., 4, 7] = x377
-    H[..., 4, 8] = x378
+    H[..., 4, 7] = x230
+    H[..., 4, 8] = x231
     H[..., 4, 9] = 0.0
-    H[..., 4, 10] = x377
-    H[..., 4, 11] = x378
-    H[..., 4, 12] = x336
-    H[..., 4, 13] = -x333
-    H[..., 4, 14] = -x337 - x338
+    H[..., 4, 10] = x230
+    H[..., 4, 11] = x231
+    H[..., 4, 12] = x188
+    H[..., 4, 13] = -x185
+    H[..., 4, 14] = -x189 - x190
     H[..., 5, 0] = 0.0
     H[..., 5, 1] = 0.0
     H[..., 5, 2] = 0.0
@@ -10401,14 +7156,14 @@ def cartesian_coriolis_coefficients(q, params=None):
     H[..., 5, 4] = 0.0
     H[..., 5, 5] = 0.0
     H[..., 5, 6] = 0.0
-    H[..., 5, 7] = x379
-    H[..., 5, 8] = x380
+    H[..., 5, 7] = x232
+    H[..., 5, 8] = x233
     H[..., 5, 9] = 0.0
-    H[..., 5, 10] = x379
-    H[..., 5, 11] = x380
-    H[..., 5, 12] = x350
-    H[..., 5, 13] = -x347
-    H[..., 5, 14] = -x351
+    H[..., 5, 10] = x232
+    H[..., 5, 11] = x233
+    H[..., 5, 12] = x202
+    H[..., 5, 13] = -x199
+    H[..., 5, 14] = -x203
     Jinv, singular = _solve_cartesian(J)
     out = B - M @ (Jinv @ H)
     out[singular] = np.nan
@@ -10419,7 +7174,7 @@ def cartesian_coriolis_coefficients(q, params=None):
 def cartesian_centrifugal_coefficients(q, params=None):
     """Cartesian centrifugal coefficients Cx (numeric solve).
 
-    (6.105), (6.107); 1491 mul, 1251 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1.
+    (6.105), (6.107); 1241 mul, 1092 add, 7 div, calls: cos 6, fabs 31, sin 6, sqrt 1.
     """
     q = _vector(q, "q", 6)
     shape = _batch(q)
@@ -10432,781 +7187,614 @@ def cartesian_centrifugal_coefficients(q, params=None):
     c1 = np.cos(q1)
     s1 = np.sin(q1)
     del q1
+    x79 = 0.10915*s1
     c2 = np.cos(q2)
+    x49 = 0.425*c2
     s2 = np.sin(q2)
     del q2
+    x62 = 0.425*s2
     c3 = np.cos(q3)
+    x36 = 0.425*c3
     s3 = np.sin(q3)
     del q3
+    x35 = 0.425*s3
     c4 = np.cos(q4)
+    x10 = 0.00697606230375*c4
+    x14 = 0.00194120382525*c4
+    x15 = 0.017784735*c4
+    x58 = 0.09465*c4
     s4 = np.sin(q4)
     del q4
+    x9 = 0.017784735*s4
+    x11 = 0.00194120382525*s4
+    x13 = 0.0139521246075*s4
     c5 = np.cos(q5)
+    x78 = 0.0823*c5
+    x109 = 0.0171364731454*c5
     s5 = np.sin(q5)
     del q5
+    x28 = 0.0171364731454*s5
+    x57 = 0.0823*s5
     c6 = np.cos(q6)
     s6 = np.sin(q6)
     del q6
-    x0 = s6*s6
-    x1 = c6*c6
-    t0 = 0.1208206151675 + 0.035094701191*x0 + 0.0184091743364*x1
-    t1 = 0.0166855268546*c6*s6
-    t2 = 0.218147298809 + 0.035094701191*x1 + 0.0184091743364*x0
-    t3 = c5*t0
-    x2 = c5*t1
-    t4 = x2
-    t5 = s5*t0
+    t0 = c6*c6 - s6*s6
+    x1 = 0.0083427634273*t0
     del t0
-    x3 = s5*t1
-    t6 = x3
-    x4 = s5*s5
-    t7 = 0.11247865087125 + 0.1392297895039*x4 + c5*t3
-    x5 = c5*s5
-    t8 = -0.1392297895039*x5 + s5*t3
-    del t3
-    t9 = 0.229963131 + t2
-    x6 = c5*c5
-    t10 = 0.10193551987125 + 0.1392297895039*x6 + s5*t5
-    del t5
-    x7 = s4*t4
-    t11 = c4*t7 + x7
-    x8 = c4*t4
+    x0 = c6*s6
+    t1 = 2.0*x0
+    x4 = 0.0083427634273*t1
+    del t1
+    t2 = -0.0083427634273 - x1
+    t3 = -0.0083427634273 + x1
+    del x1
+    t4 = 0.033822 + t2
+    del t2
+    x3 = 0.5*t4
     del t4
-    t12 = -x8 - s4*t9
-    x9 = c4*t8 + s4*t6
-    t13 = x9
-    t14 = -x8 + s4*t7
-    del t7
-    x10 = -x7
-    del x7
-    t15 = c4*t9 + x10
-    del t9
-    x11 = c4*t6
-    t16 = -x11 + s4*t8
-    x12 = 0.017784735*s4
-    t17 = -1.598759275 + x12
-    t18 = 0.01122459900025 + c4*t11 - s4*t12
-    t19 = -0.00697606230375*c4 + c4*t12 + s4*t11
-    del t11, t12
-    x13 = -0.00194120382525*s4
-    t20 = 0.07714261911625 + t13 + x13
-    del t13
-    x14 = -0.0139521246075*s4
-    t21 = 0.602781550675 + c4*t15 + s4*t14 + x14
-    del t14, t15
-    x15 = 0.00194120382525*c4
-    t22 = t16 + x15
-    del t16
-    t23 = 0.59565195167475 + t10 + x14
-    del x14
-    x16 = 0.017784735*c4
-    x17 = s3*x16
-    t24 = c3*t17 + x17
-    t25 = s3*t17 - c3*x16
-    del t17, x16
-    x18 = s3*t19
-    t26 = -x18 + c3*t18
-    x19 = c3*t19
-    del t19
-    t27 = -s3*t21 + x19
-    t28 = c3*t20 - s3*t22
-    t29 = s3*t18 + x19
-    del t18, x19
-    t30 = c3*t21 + x18
-    del t21, x18
-    t31 = c3*t22 + s3*t20
-    del t20, t22
-    t32 = 0.1700020824425 + c3*t26 - s3*t27
-    t33 = 0.425*t25 + c3*t27 + s3*t26
-    del t25, t26, t27
-    t34 = 0.408499208875 + t28
-    x20 = -0.85*t24
-    t35 = 1.9250216208525 + c3*t30 + s3*t29 + x20
-    del t29, t30
-    t36 = 1.77012693841 + t23 + x20
-    del x20
-    t37 = c2*t33 + s2*t32
-    del t32
-    t38 = c2*t35 + s2*t33
-    del t33, t35
-    x21 = c2*t31
-    del t31
-    t39 = s2*t34 + x21
-    del t34
-    t40 = 0.00666 + c2*t38 + s2*t37
-    del t37, t38
-    t41 = -0.425*t24 + t23
-    del t24
-    t42 = s2*t28 + x21
-    del t28, x21
-    t43 = x13 + x9
-    del x13, x9
-    t44 = -x11 + s4*t8 + x15
-    del t8, x11, x15
-    t45 = -0.00697606230375*s4 + t10
-    t46 = c3*x12 + x17
-    del x12, x17
-    t47 = c3*t43 - s3*t44
-    t48 = c3*t44 + s3*t43
-    del t43, t44
-    t49 = -0.425*t46 + t45
-    del t46
-    t50 = c2*t48 + s2*t47
-    del t47, t48
-    t51 = s4*t2 + x8
-    del x8
-    t52 = -x10 - c4*t2
-    del x10
-    t53 = c3*t51 - s3*t52
-    t54 = c3*t52 + s3*t51
-    del t51, t52
-    t55 = c2*t54 + s2*t53
-    del t53, t54
-    x22 = 0.0171364731454*s5
-    t56 = -c4*x22
-    t57 = -s4*x22
-    del x22
-    t58 = c3*t56 - s3*t57
-    t59 = c3*t57 + s3*t56
-    del t56, t57
-    t60 = c2*t59 + s2*t58
-    del t58, t59
-    x23 = c2*c2
-    t61 = 0.28*x23
-    x24 = c2*s2
-    t62 = -0.28*x24
-    x141 = s2*s2 + x23
-    t63 = -0.13585*x141
-    del x141
-    t64 = 0.21178327591*x24
-    del x24
-    x25 = c2*s3
-    x26 = c3*s2
-    x27 = x25 + x26
-    t65 = x27
-    x28 = c2*c3
-    x29 = s2*s3
-    x30 = -x29 + x28
-    t66 = x30
-    x31 = 0.425*c3
-    x32 = 0.425*s2
-    t67 = x23*x31 - x25*x32
-    x33 = 0.425*s3
-    x34 = 0.425*c2
-    t68 = -x23*x33 - x26*x34
-    del x23
-    x35 = t66*t66
-    t69 = 0.25*x35 + t67
-    x36 = -t68
-    del t68
-    x37 = t65*t66
-    t70 = -x36 - 0.25*x37
-    x38 = t65*t65
-    x142 = x35 + x38
-    t71 = -0.01615*x142
-    del x142
-    t72 = 0.045348313556*x37
-    t73 = c4*t65 + s4*t66
-    t74 = c4*t66 - s4*t65
-    del t65, t66
-    x39 = 0.39225*x35 + t67
-    del t67
-    x40 = -x36 - 0.39225*x37
-    del x36, x37
-    t75 = c4*x39 + s4*x40
-    t76 = c4*x40 - s4*x39
-    del x39, x40
-    x143 = x35 + x38
-    del x35, x38
-    t77 = -0.10915*x143
-    del x143
-    x41 = t73*t73
-    x42 = t74*t74
-    x144 = x41 + x42
-    t78 = 0.093*x144 + t77
-    del x144
-    x43 = t73*t74
-    t79 = 0.108247244469*x43
-    t80 = c5*t73
-    t81 = -s5*t73
-    del t73
-    x44 = -0.09465*x43 + t75
-    del x43
-    t82 = c5*x44 + s5*t77
-    t83 = c5*t77 - s5*x44
-    del t77, x44
-    t84 = -t76 - 0.09465*x41
-    del x41
-    x45 = 0.09465*t74
-    t85 = t80*x45 + t82
-    t86 = t81*x45 + t83
-    del x45
-    x46 = t80*t80
-    x145 = t81*t81 + x46
-    t87 = 0.09465*x145 + t84
-    del x145
-    x47 = 0.108247244469*t74
-    t88 = -t81*x47
-    t89 = t80*x47
-    del x47
-    t90 = c6*t80 + s6*t74
-    t91 = c6*t74 - s6*t80
-    x48 = 0.0823*t81
-    x49 = t80*x48 + t82
-    del t80, t82
-    x50 = -t74*x48 + t84
-    del t74, t84
-    t92 = c6*x49 - s6*x50
-    t93 = -c6*x50 - s6*x49
-    del x49, x50
-    x146 = x42 + x46
-    del x42, x46
-    t94 = -0.0823*x146 + t83
-    del t83, x146
-    t95 = -t90*x48 + t92
-    del t92
-    t96 = -t91*x48 + t93
-    del t93, x48
-    x147 = t90*t90 + t91*t91
-    t97 = 0.0823*x147 + t94
-    del t94, x147
-    x51 = 0.0166855268546*t91
-    del t91
-    t98 = -t81*x51
-    del t81
-    t99 = t90*x51
-    del t90, x51
-    t100 = 0.01546417*t96 + t98
-    del t98
-    x52 = 0.1879*t96
-    del t96
-    x53 = 0.1879*t95
-    t101 = c6*x53 - s6*x52
-    t102 = -c6*x52 - s6*x53
-    del x52, x53
-    t103 = 0.0823*t102 + 0.11537835*t86 + c6*t100 + 0.01546417*s6*t95 + t88
-    del t88
-    t104 = -0.11537835*t85 + t89 + t99
-    del t89
-    t105 = -0.0823*t101 - s6*t100 + 0.01546417*c6*t95
-    del t100, t95
-    t106 = 1.219*t85 + t101
-    del t101, t85
-    t107 = 1.219*t86 + 0.1879*t97
-    del t86, t97
-    t108 = 1.219*t87 + t102
-    del t102, t87
-    t109 = c5*t106 - s5*t107
-    t110 = c5*t107 + s5*t106
-    del t106, t107
-    t111 = -0.09465*t110 + 0.113367*t76 + c5*t103 - s5*t104
-    t112 = -t105 - 0.113367*t75
-    t113 = 0.09465*t109 + c5*t104 + s5*t103 + t79
-    del t103, t104, t79
-    t114 = 1.219*t75 + t109
-    del t109, t75
-    t115 = -t108 + 1.219*t76
-    del t108, t76
-    t116 = 1.219*t78 + t110
-    del t110, t78
-    t117 = c4*t114 - s4*t115
-    t118 = c4*t115 + s4*t114
-    del t114, t115
-    t119 = -0.03674125*t70 - 0.10915*t118 + c4*t111 - s4*t112
-    t120 = 0.56875*t71 + 0.39225*t116 + 0.10915*t117 + 0.03674125*t69 + c4*t112 + s4*t111
-    del t111, t112
-    t121 = -0.39225*t118 - 0.56875*t70 + t113 + t72
-    del t72
-    t122 = 2.275*t69 + t117
-    del t117, t69
-    t123 = 2.275*t70 + t118
-    del t118, t70
-    t124 = 2.275*t71 + t116
-    del t116, t71
-    t125 = c3*t123 + s3*t122
-    del t122, t123
-    t126 = -1.14018905*t62 + c3*t119 - s3*t120
-    t127 = 0.425*t124 + 2.35004*t63 + 1.14018905*t61 + c3*t120 + s3*t119
-    del t119, t120, t124, t61, t63
-    t128 = -2.35004*t62 - 0.425*t125 + t121 + t64
-    del t125, t62, t64
-    t129 = c2*t127 + s2*t126
-    del t126, t127
-    t130 = 0.25 + x31
-    x54 = 0.39225 + x31
-    del x31
-    t131 = c4*x54 - s4*x33
-    t132 = -c4*x33 - s4*x54
-    del x33, x54
-    t133 = c5*t131
-    t134 = -s5*t131
-    t135 = -0.09465 - t132
-    x148 = x4 + x6
-    del x6
-    x55 = 0.09465*x148
-    del x148
-    t136 = t135 + x55
-    x56 = c6*s5
-    t137 = x56
-    x57 = s5*s6
-    t138 = -x57
-    x58 = 0.0823*x5
-    del x5
-    x59 = t133 + x58
-    t139 = c6*x59 - s6*t135
-    t140 = -c6*t135 - s6*x59
-    del t135, x59
-    x60 = 0.0823*x4
-    del x4
-    t141 = -x60 + t134
-    x61 = 0.0823*c5
-    x62 = t137*x61
-    t142 = -x62 + t139
-    del t139
-    x63 = t138*x61
-    t143 = -x63 + t140
-    del t140
-    x149 = t137*t137 + t138*t138
-    x64 = 0.0823*x149
-    del x149
-    t144 = t141 + x64
-    del t141
-    x65 = 0.0166855268546*t138
-    del t138
-    t145 = -c5*x65
-    t146 = t137*x65
-    del t137, x65
-    t147 = 0.01546417*t143 + t145
-    x66 = 0.1879*t143
-    del t143
-    x67 = 0.1879*t142
-    t148 = c6*x67 - s6*x66
-    t149 = -c6*x66 - s6*x67
-    del x66, x67
-    t150 = 0.0823*t149 + 0.11537835*t134 + c6*t147 + 0.01546417*s6*t142
-    t151 = -0.11537835*t133 + t146
-    t152 = -0.0823*t148 - s6*t147 + 0.01546417*c6*t142
-    del t142, t147
-    t153 = 1.219*t133 + t148
-    del t133, t148
-    t154 = 1.219*t134 + 0.1879*t144
-    del t134, t144
-    t155 = 1.219*t136 + t149
-    del t136, t149
-    t156 = c5*t153 - s5*t154
-    t157 = c5*t154 + s5*t153
-    del t153, t154
-    t158 = -0.09465*t157 + 0.113367*t132 + c5*t150 - s5*t151
-    t159 = -t152 - 0.113367*t131
-    t160 = 0.09465*t156 + c5*t151 + s5*t150
-    del t150, t151
-    t161 = 1.219*t131 + t156
-    del t131, t156
-    t162 = -t155 + 1.219*t132
-    del t132, t155
-    t163 = c4*t161 - s4*t162
-    t164 = c4*t162 + s4*t161
-    del t161, t162
-    t165 = -0.10915*t164 + 0.01561503125*s3 + c4*t158 - s4*t159
-    t166 = 0.39225*t157 + 0.10915*t163 + 0.03674125*t130 + c4*t159 + s4*t158
-    del t158, t159
-    t167 = -0.39225*t164 + 0.24171875*s3 + t160
-    t168 = 2.275*t130 + t163
-    del t130, t163
-    t169 = -0.966875*s3 + t164
-    del t164
-    t170 = c3*t169 + s3*t168
-    del t168, t169
-    t171 = c3*t165 - s3*t166
-    t172 = 0.319252934 + 0.425*t157 + c3*t166 + s3*t165
-    del t157, t165, t166
-    t173 = -0.425*t170 + t167
-    del t170
-    t174 = c2*t172 + s2*t171
-    del t171, t172
-    x68 = 0.39225*c4
-    t175 = c5*x68
-    t176 = -s5*x68
-    del x68
-    t177 = -0.09465 + 0.39225*s4
-    t178 = t177 + x55
-    x69 = t175 + x58
-    del x58
-    t179 = c6*x69 - s6*t177
-    t180 = -c6*t177 - s6*x69
-    del t177, x69
-    t181 = -x60 + t176
-    t182 = -x62 + t179
-    del t179
-    t183 = -x63 + t180
-    del t180
-    t184 = t181 + x64
-    del t181
-    t185 = 0.01546417*t183 + t145
-    x70 = 0.1879*t183
-    del t183
-    x71 = 0.1879*t182
-    t186 = c6*x71 - s6*x70
-    t187 = -c6*x70 - s6*x71
-    del x70, x71
-    t188 = 0.0823*t187 + 0.11537835*t176 + c6*t185 + 0.01546417*s6*t182
-    t189 = -0.11537835*t175 + t146
-    t190 = -0.0823*t186 - s6*t185 + 0.01546417*c6*t182
-    del t182, t185
-    t191 = 1.219*t175 + t186
-    del t175, t186
-    t192 = 1.219*t176 + 0.1879*t184
-    del t176, t184
-    t193 = 1.219*t178 + t187
-    del t178, t187
-    t194 = c5*t191 - s5*t192
-    t195 = c5*t192 + s5*t191
-    del t191, t192
-    t196 = -0.04446820575*s4 - 0.09465*t195 + c5*t188 - s5*t189
-    t197 = -t190 - 0.04446820575*c4
-    t198 = 0.09465*t194 + c5*t189 + s5*t188
-    del t188, t189
-    t199 = 0.47815275*c4 + t194
-    del t194
-    t200 = -t193 - 0.47815275*s4
-    del t193
-    t201 = c4*t199 - s4*t200
-    t202 = c4*t200 + s4*t199
-    del t199, t200
-    t203 = -0.10915*t202 + c4*t196 - s4*t197
-    t204 = 0.0091853125 + 0.39225*t195 + 0.10915*t201 + c4*t197 + s4*t196
-    del t196, t197
-    t205 = -0.39225*t202 + t198
-    t206 = 0.56875 + t201
-    del t201
-    t207 = c3*t202 + s3*t206
-    del t202, t206
-    t208 = c3*t203 - s3*t204
-    t209 = 0.425*t195 + c3*t204 + s3*t203
-    del t195, t203, t204
-    t210 = -0.425*t207 + t205
-    del t207
-    t211 = c2*t209 + s2*t208
-    del t208, t209
-    t212 = -0.09465 + x55
-    del x55
-    t213 = 0.09465*s6 + x56*x61
-    del x56
-    t214 = 0.09465*c6 - x57*x61
-    del x57
-    t215 = -x60
-    del x60
-    t216 = -x62 + t213
-    del t213, x62
-    t217 = -x63 + t214
-    del t214, x63
-    t218 = t215 + x64
-    del t215, x64
-    t219 = 0.01546417*t217 + t145
-    del t145
-    x72 = 0.1879*t217
-    del t217
-    x73 = 0.1879*t216
-    t220 = c6*x73 - s6*x72
-    t221 = -c6*x72 - s6*x73
-    del x72, x73
-    t222 = 0.0823*t221 + c6*t219 + 0.01546417*s6*t216
-    t223 = -0.0823*t220 - s6*t219 + 0.01546417*c6*t216
-    del c6, s6, t216, t219
-    t224 = 1.219*t212 + t221
-    del t212, t221
-    x74 = 0.1879*t218
-    del t218
-    t225 = c5*t220 - s5*x74
-    t226 = c5*x74 + s5*t220
-    del t220, x74
-    t227 = -0.09465*t226 + c5*t222 - s5*t146
-    t228 = 0.09465*t225 + c5*t146 + s5*t222
-    del t222
-    t229 = c4*t225 + s4*t224
-    t230 = s4*t225 - c4*t224
-    del t224, t225
-    t231 = -0.10915*t230 + c4*t227 + s4*t223
-    t232 = 0.39225*t226 + 0.10915*t229 + s4*t227 - c4*t223
-    del t227
-    t233 = -0.39225*t230 + t228
-    t234 = c3*t230 + s3*t229
-    del t229, t230
-    t235 = c3*t231 - s3*t232
-    t236 = 0.425*t226 + c3*t232 + s3*t231
-    del t226, t231, t232
-    t237 = -0.425*t234 + t233
-    del t234
-    t238 = c2*t236 + s2*t235
-    del t235, t236
-    x150 = x0 + x1
-    del x0, x1
-    t239 = -0.0823 + 0.0823*x150
-    del x150
-    x75 = 0.1879*t239
-    del t239
-    t240 = -s5*x75
-    t241 = c5*x75
-    del x75
-    t242 = -x3 - 0.09465*t241
+    t5 = 0.253242 + t3
+    del t3
+    x6 = 0.5*t5
+    t6 = c5*c5 - s5*s5
+    x2 = c5*s5
+    t7 = 2.0*x2
+    t8 = 0.0085682365727 + x3
+    t9 = -0.0085682365727 + x3
     del x3
-    t243 = 0.09465*t240 + x2
-    del x2
-    t244 = c4*t240
-    t245 = s4*t240
-    del t240
-    t246 = -0.10915*t245 + c4*t242
-    t247 = 0.39225*t241 + 0.10915*t244 + s4*t242
-    del t242
-    t248 = -0.39225*t245 + t243
-    t249 = c3*t245 + s3*t244
-    del t244, t245
-    t250 = c3*t246 - s3*t247
-    t251 = 0.425*t241 + c3*t247 + s3*t246
-    del c3, t241, t246, t247
-    t252 = -0.425*t249 + t248
-    del t249
-    t253 = c2*t251 + s2*t250
-    del c2, t250, t251
-    x76 = c1*c5
-    x77 = 0.0823*x76
-    x78 = s1*x28
-    x79 = -s1*x29 + x78
-    x80 = c4*x79
-    x81 = s1*x25
-    x82 = s1*x26
-    x83 = x81 + x82
-    x84 = -x83
-    x85 = 0.0823*s5
-    x86 = 0.09465*c4
-    x151 = -s1*s2*s3 + x78
-    del x78
-    x87 = 0.39225*x151 + (s4*x84 + x80)*x85 + x84*x86 - 0.09465*s4*x79
-    del x151, x84
-    x88 = s1*x34 + x87
-    x89 = -x77 - x88 - 0.10915*c1
-    x90 = c1*x25
-    x91 = c1*x26
-    x92 = x90 + x91
-    x93 = c1*x28
-    x94 = c1*x29
-    del x29
-    x95 = -x94 + x93
-    x96 = c4*x92
-    x97 = c4*x95
-    x152 = -s4*x92 + x97
-    x153 = x90 + x91
-    del x90, x91
-    x98 = 0.39225*x153 + 0.09465*x152 + (s4*x95 + x96)*x85
-    del x152, x153
-    x99 = -x95
-    x100 = s4*x99
-    x101 = -x100 + x96
-    x102 = s4*x92
-    x103 = c4*x99
-    del x99
-    x104 = x102 + x103
-    x105 = 0.10915*s1
-    x106 = 0.09465*x100
-    del x100
-    x107 = c1*x34
-    x108 = 0.09465*x96
-    del x96
-    x109 = 0.39225*x93
-    del x93
-    x110 = 0.39225*x94
-    del x94
-    x111 = s5*x104
-    x112 = c5*s1
-    x113 = 0.0823*x112
-    x114 = 0.0823*x111 + x113
-    x115 = c4*x83
-    x154 = -s4*x83 + x80
-    del x80
-    x155 = x81 + x82
-    del x81, x82
-    x116 = 0.39225*x155 + 0.09465*x154 + (s4*x79 + x115)*x85
-    del x154, x155
-    x117 = -x79
-    del x79
-    x118 = s4*x117
-    x119 = -x118 + x115
-    del x115
-    x120 = s4*x83
-    x121 = c4*x117
-    del x117
-    x122 = x120 + x121
-    x123 = c4*x30
-    x124 = -x27
-    x125 = s4*x124
-    x126 = c4*x124
-    del x124
-    x156 = -s4*x30 + x126
-    x157 = -s2*s3 + x28
-    del s2, s3, x28
-    x127 = 0.39225*x157 + 0.09465*x156 + (x123 + x125)*x85
-    del x156, x157
-    x128 = s4*x27
-    x129 = -x128 + x123
-    del x123
-    x130 = s4*x30
-    x131 = c4*x27
-    del x27
-    x132 = x130 + x131
-    x133 = -s1
-    x134 = s5*x132
-    x135 = 0.0171364731454*c5
-    del c5
-    x136 = -x92
-    del x92
-    x137 = -x110 + (s4*x136 + x97)*x85 + x136*x86 - 0.09465*s4*x95 + x109
-    del x136, x95, x97
-    x138 = x107 + x137
-    x139 = -x30
-    x158 = x25 + x26
+    t10 = t6*t9
+    del t6
+    t11 = t7*t9
+    del t7, t9
+    t12 = c5*x4
+    t13 = s5*x4
+    del x4
+    t14 = t10 + t8
+    t15 = -t10 + t8
+    del t10, t8
+    t16 = 0.00460883622975 + t14
+    del t14
+    x5 = 0.5*t16
+    del t16
+    t17 = 0.22402883622975 + t15
+    del t15
+    t18 = c4*c4 - s4*s4
+    t19 = 2.0*c4*s4
+    t20 = x5 + x6
+    t21 = -x6 + x5
+    del x5, x6
+    t22 = t18*t21
+    t23 = t19*t21
+    del t21
+    t24 = -t12*t18
+    del t18
+    t25 = -t12*t19
+    del t19
+    x7 = c4*t11 + s4*t13
+    t26 = x7
+    x8 = c4*t13
+    t27 = -x8 + s4*t11
+    t28 = -t25 + t20 + t22
+    t29 = t23 + t24
+    del t23, t24
+    t30 = -t22 + t20 + t25
+    del t20, t22, t25
+    t31 = -1.598759275 + x9
+    t32 = -0.59155695167475 + t28
+    del t28
+    x18 = 0.5*t32
+    del t32
+    t33 = -x10 + t29
+    del t29
+    x12 = -x11
+    t34 = 0.07714261911625 + t26 + x12
+    del t26
+    t35 = -x13 + t30
+    del t30
+    x19 = 0.5*t35
+    del t35
+    t36 = t27 + x14
+    del t27
+    t37 = 0.59565195167475 - x13 + t17
+    del x13
+    x16 = s3*x15
+    t38 = c3*t31 + x16
+    x21 = 0.85*t38
+    x17 = c3*x15
+    t39 = -x17 + s3*t31
+    del t31
+    x20 = 0.425*t39
+    del t39
+    t40 = c3*c3 - s3*s3
+    t41 = 2.0*c3*s3
+    t42 = x18 + x19
+    t43 = -x19 + x18
+    del x18, x19
+    t44 = t40*t43
+    t45 = t41*t43
+    del t43
+    t46 = t33*t40
+    del t40
+    t47 = t33*t41
+    del t33, t41
+    t48 = c3*t34 - s3*t36
+    t49 = c3*t36 + s3*t34
+    del t34, t36
+    t50 = -t47 + t42 + t44
+    t51 = t45 + t46
+    del t45, t46
+    t52 = -t44 + t42 + t47
+    del t42, t44, t47
+    t53 = -1.75501953841 + t50
+    del t50
+    x25 = 0.5*t53
+    del t53
+    t54 = t51 + x20
+    del t51
+    t55 = 0.408499208875 + t48
+    t56 = -x21 + t52
+    del t52
+    x26 = 0.5*t56
+    del t56
+    t57 = 1.77012693841 - x21 + t37
+    del x21
+    x22 = c2*c2
+    x23 = s2*s2
+    t58 = -x23 + x22
+    x24 = c2*s2
+    t59 = 2.0*x24
+    t60 = x25 + x26
+    t61 = -x26 + x25
     del x25, x26
-    x140 = 0.39225*x158 + 0.09465*x125 - (s4*x139 + x126)*x85 - x139*x86
-    del s4, x125, x126, x139, x158, x86
-    x159 = x102 + x103
-    del x102, x103
-    x160 = x120 + x121
+    t62 = t58*t61
+    del t58, t61
+    t63 = t54*t59
+    del t54, t59
+    x27 = c2*t49
+    del t49
+    t64 = s2*t55 + x27
+    del t55
+    t65 = -t62 + t60 + t63
+    del t60, t62, t63
+    t66 = 2.7644263025275 + t65
+    del t65
+    t67 = -0.425*t38 + t37
+    del t38
+    t68 = s2*t48 + x27
+    del t48, x27
+    t69 = x12 + x7
+    del x12, x7
+    t70 = -x8 + s4*t11 + x14
+    del t11, x8
+    t71 = -0.00697606230375*s4 + t17
+    t72 = -s3*x9 + x17
+    del x17
+    t73 = c3*x9 + x16
+    del x16
+    t74 = c3*t69 - s3*t70
+    t75 = c3*t70 + s3*t69
+    del t69, t70
+    t76 = -0.425*t73 + t71
+    del t73
+    t77 = c2*t75 + s2*t74
+    del t74, t75
+    t78 = c4*t12 + s4*t5
+    t79 = s4*t12 - c4*t5
+    del t12
+    t80 = c3*t78 - s3*t79
+    t81 = c3*t79 + s3*t78
+    del t78, t79
+    t82 = c2*t81 + s2*t80
+    del t80, t81
+    t83 = -c4*x28
+    t84 = -s4*x28
+    del x28
+    t85 = c3*t83 - s3*t84
+    t86 = c3*t84 + s3*t83
+    del t83, t84
+    t87 = c2*t86 + s2*t85
+    del t85, t86
+    t88 = x23
+    del x23
+    t89 = x24
+    del x24
+    t90 = x22
+    del x22
+    t91 = -t88 - t90
+    del t88
+    x29 = c2*s3
+    x30 = c3*s2
+    x31 = x29 + x30
+    t92 = x31
+    x32 = c2*c3
+    x33 = s2*s3
+    x34 = -x33 + x32
+    t93 = x34
+    t94 = t90*x36 - t89*x35
+    t95 = -t89*x36 - t90*x35
+    t96 = t92*t92
+    t97 = t92*t93
+    t98 = t93*t93
+    t99 = -t96 - t98
+    del t96
+    t100 = c4*t92 + s4*t93
+    t101 = c4*t93 - s4*t92
+    del t92, t93
+    t102 = (-0.39225*t97 + t95)*s4 + (0.39225*t98 + t94)*c4
+    del t94
+    t103 = t100*t100
+    t104 = t100*t101
+    t105 = c5*t100
+    t106 = -s5*t100
+    del t100
+    t107 = t105*t106
+    t108 = -t101*t105
+    t109 = -t101*t106
+    t110 = c6*t105 + s6*t101
+    t111 = c6*t101 - s6*t105
+    del t101, t105
+    t112 = t110*t111
+    t113 = t106*t110
+    del t110
+    t114 = t106*t111
+    del t106, t111
+    x37 = 0.0171364731454*t114
+    del t114
+    x115 = t90 + t91
+    del t90, t91
+    t115 = 0.408499208875*x115
+    del x115
+    x116 = t98 + t99
+    t116 = 0.07714261911625*x116
+    del x116
+    t117 = -1.598759275*t95 + 0.59155695167475*t97
+    del t95
+    t118 = -0.00460883622975*t104 + 0.017784735*t102
+    del t102
+    t119 = 0.253242*t109 + c6*x37 + 0.033822*s6*t113
+    del t109
+    t120 = -0.21942*t108 + 0.0166855268546*t112
+    del t108
+    x117 = -t107 + c6*t113
+    del t107, t113
+    t121 = 0.033822*x117 - s6*x37
+    del x117, x37
+    t122 = -0.00194120382525*t99 + c5*t119 - s5*t120
+    del t99
+    t123 = c5*t120 + s5*t119 + t118
+    del t118, t119, t120
+    t124 = -t103*x9 - t104*x15
+    t125 = t103*x15 - t104*x9
+    del t103, t104, x15, x9
+    t126 = -0.10915*t125 + 0.07714261911625*t97 + c4*t122 + s4*t121
+    t127 = 0.10915*t124 + s4*t122 - c4*t121 + t116
+    del t116, t122
+    t128 = -0.39225*t125 + t117 + t123
+    del t117
+    t129 = 1.598759275*t98 + t124
+    del t124, t98
+    t130 = -1.598759275*t97 + t125
+    del t125, t97
+    t131 = c3*t130 + s3*t129
+    del t129, t130
+    t132 = 0.408499208875*t89 + c3*t126 - s3*t127
+    t133 = c3*t127 + s3*t126 + t115
+    del t115, t126, t127
+    t134 = -0.425*t131 + 1.75501953841*t89 + t128
+    del t131, t89
+    t135 = c2*t133 + s2*t132
+    del t132, t133
+    t136 = (0.39225 + x36)*c4 - s4*x35
+    del x35, x36
+    t137 = x2
+    del x2
+    t138 = c6*s5
+    t139 = -s5*s6
+    t140 = t138*t139
+    x39 = 0.0166855268546*t140
+    del t140
+    t141 = c5*t138
+    del t138
+    t142 = c5*t139
+    del t139
+    x38 = 0.0171364731454*t142
+    del t142
+    t143 = c6*x38 + 0.033822*s6*t141
+    x118 = -t137 + c6*t141
+    del c6, t137, t141
+    t144 = 0.033822*x118 - s6*x38
+    del s6, x118, x38
+    t145 = c5*t143 - s5*x39
+    x40 = c5*x39 + s5*t143
+    del t143
+    t146 = 0.017784735*t136 + x40
+    del t136
+    t147 = -x14 + c4*t145 + s4*t144
+    del x14
+    x41 = c4*t144 - s4*t145 + x11
+    del t145, x11
+    t148 = 0.07714261911625 - x41
+    t149 = -x10 + 0.679472691875*s3 + t146
+    x42 = c3*t147
+    t150 = -s3*t148 + x42
+    x43 = s3*t147
+    del t147
+    x44 = c3*t148 + x43
+    del t148
+    t151 = 0.408499208875 + x44
+    t152 = t149 + x20
+    x45 = s2*t150
+    del t150
+    t153 = c2*t151 + x45
+    del t151
+    t154 = x10 + x40
+    t155 = -x10 + t154
+    t156 = x44
+    del x44
+    t157 = t155 + x20
+    del x20
+    t158 = c2*t156 + x45
+    del t156, x45
+    t159 = x40
+    del x40
+    t160 = -x41
+    del x41
+    t161 = -x10 + t159
+    del x10
+    t162 = -s3*t160 + x42
+    del x42
+    t163 = c3*t160 + x43
+    del t160, x43
+    t164 = -0.425*t72 + t161
+    del t72
+    t165 = c2*t163 + s2*t162
+    del t162, t163
+    t166 = x0
+    del x0
+    x46 = 0.0166855268546*t166
+    del t166
+    t167 = -s5*x46
+    t168 = c5*x46
+    t169 = c4*t167
+    t170 = s4*t167
+    del t167
+    t171 = c3*t169 - s3*t170
+    t172 = c3*t170 + s3*t169
+    del c3, t169, t170
+    t173 = c2*t172 + s2*t171
+    del c2, t171, t172
+    x47 = c1*c5
+    x48 = 0.0823*x47
+    x50 = s1*x32
+    x51 = -s1*x33 + x50
+    x52 = c4*x51
+    x53 = s1*x29
+    x54 = s1*x30
+    x55 = x53 + x54
+    x56 = -x55
+    x119 = -s1*s2*s3 + x50
+    del x50
+    x59 = 0.39225*x119 + (s4*x56 + x52)*x57 + x56*x58 - 0.09465*s4*x51
+    del x119, x56
+    x60 = s1*x49 + x59
+    x61 = -x48 - x60 - 0.10915*c1
+    x63 = c1*x29
+    x64 = c1*x30
+    x65 = x63 + x64
+    x66 = c1*x32
+    x83 = 0.39225*x66
+    x67 = c1*x33
+    del x33
+    x84 = 0.39225*x67
+    x68 = -x67 + x66
+    del x66, x67
+    x69 = c4*x65
+    x82 = 0.09465*x69
+    x70 = c4*x68
+    x120 = -s4*x65 + x70
+    x121 = x63 + x64
+    del x63, x64
+    x71 = 0.39225*x121 + 0.09465*x120 + (s4*x68 + x69)*x57
     del x120, x121
-    x161 = x130 + x131
-    del x130, x131
-    x162 = -x118 + c4*x83
-    del x118, x83
-    x163 = -x128 + c4*x30
-    del c4, x128, x30
+    x72 = -x68
+    x73 = s4*x72
+    x80 = 0.09465*x73
+    x74 = -x73 + x69
+    del x69, x73
+    x75 = s4*x65
+    x76 = c4*x72
+    del x72
+    x77 = x75 + x76
+    x81 = c1*x49
+    x85 = s5*x77
+    x86 = c5*s1
+    del c5
+    x87 = 0.0823*x86
+    x88 = 0.0823*x85 + x87
+    x89 = c4*x55
+    x122 = -s4*x55 + x52
+    del x52
+    x123 = x53 + x54
+    del x53, x54
+    x90 = 0.39225*x123 + 0.09465*x122 + (s4*x51 + x89)*x57
+    del x122, x123
+    x91 = -x51
+    del x51
+    x92 = s4*x91
+    x93 = -x92 + x89
+    del x89
+    x94 = s4*x55
+    x95 = c4*x91
+    del x91
+    x96 = x94 + x95
+    x97 = c4*x34
+    x98 = -x31
+    x99 = s4*x98
+    x100 = c4*x98
+    del x98
+    x124 = -s4*x34 + x100
+    x125 = -s2*s3 + x32
+    del s2, s3, x32
+    x101 = 0.39225*x125 + 0.09465*x124 + (x97 + x99)*x57
+    del x124, x125
+    x102 = s4*x31
+    x103 = -x102 + x97
+    del x97
+    x104 = s4*x34
+    x105 = c4*x31
+    del x31
+    x106 = x104 + x105
+    x107 = -s1
+    x108 = s5*x106
+    x110 = -x65
+    del x65
+    x111 = -x84 + (s4*x110 + x70)*x57 + x110*x58 - 0.09465*s4*x68 + x83
+    del x110, x68, x70
+    x112 = x111 + x81
+    x113 = -x34
+    x126 = x29 + x30
+    del x29, x30
+    x114 = 0.39225*x126 + 0.09465*x99 - (s4*x113 + x100)*x57 - x113*x58
+    del s4, x100, x113, x126, x58, x99
+    x127 = x75 + x76
+    del x75, x76
+    x128 = x94 + x95
+    del x94, x95
+    x129 = x104 + x105
+    del x104, x105
+    x130 = -x92 + c4*x55
+    del x55, x92
+    x131 = -x102 + c4*x34
+    del c4, x102, x34
     Cx = np.empty(shape + (6, 6))
     J = np.empty(shape + (6, 6))
     M = np.empty(shape + (6, 6))
     C = np.empty(shape + (6, 6))
     H = np.empty(shape + (6, 6))
-    J[..., 0, 0] = x89
-    J[..., 0, 1] = -x98 - c1*x32
-    J[..., 0, 2] = -x98
-    J[..., 0, 3] = 0.09465*x159 - x101*x85
-    J[..., 0, 4] = -x104*x61 + 0.0823*s1*s5
+    J[..., 0, 0] = x61
+    J[..., 0, 1] = -x71 - c1*x62
+    J[..., 0, 2] = -x71
+    J[..., 0, 3] = 0.09465*x127 - x57*x74
+    J[..., 0, 4] = s1*x57 - x77*x78
     J[..., 0, 5] = 0.0
-    J[..., 1, 0] = -x105 - x108 - x110 - x114 + x106 + x107 + x109
-    J[..., 1, 1] = -x116 - s1*x32
-    J[..., 1, 2] = -x116
-    J[..., 1, 3] = 0.09465*x160 - x119*x85
-    J[..., 1, 4] = -c1*x85 - x122*x61
+    J[..., 1, 0] = -x79 - x82 - x84 - x88 + x80 + x81 + x83
+    J[..., 1, 1] = -x90 - s1*x62
+    J[..., 1, 2] = -x90
+    J[..., 1, 3] = 0.09465*x128 - x57*x93
+    J[..., 1, 4] = -c1*x57 - x78*x96
     J[..., 1, 5] = 0.0
     J[..., 2, 0] = 0.0
-    J[..., 2, 1] = -x127 - x34
-    J[..., 2, 2] = -x127
-    J[..., 2, 3] = 0.09465*x161 - x129*x85
-    J[..., 2, 4] = -x132*x61
+    J[..., 2, 1] = -x101 - x49
+    J[..., 2, 2] = -x101
+    J[..., 2, 3] = 0.09465*x129 - x103*x57
+    J[..., 2, 4] = -x106*x78
     J[..., 2, 5] = 0.0
     J[..., 3, 0] = 0.0
-    J[..., 3, 1] = x133
-    J[..., 3, 2] = x133
-    J[..., 3, 3] = x133
-    J[..., 3, 4] = -x101
-    J[..., 3, 5] = -x111 - x112
+    J[..., 3, 1] = x107
+    J[..., 3, 2] = x107
+    J[..., 3, 3] = x107
+    J[..., 3, 4] = -x74
+    J[..., 3, 5] = -x85 - x86
     J[..., 4, 0] = 0.0
     J[..., 4, 1] = c1
     J[..., 4, 2] = c1
     J[..., 4, 3] = c1
-    J[..., 4, 4] = -x119
-    J[..., 4, 5] = -s5*x122 + x76
+    J[..., 4, 4] = -x93
+    J[..., 4, 5] = -s5*x96 + x47
     J[..., 5, 0] = 1.0
     J[..., 5, 1] = 0.0
     J[..., 5, 2] = 0.0
     J[..., 5, 3] = 0.0
-    J[..., 5, 4] = -x129
-    J[..., 5, 5] = -x134
-    M[..., 0, 0] = t40
-    M[..., 0, 1] = t39
-    M[..., 0, 2] = t42
-    M[..., 0, 3] = t50
-    M[..., 0, 4] = t55
-    M[..., 0, 5] = t60
-    M[..., 1, 0] = t39
-    M[..., 1, 1] = t36
-    M[..., 1, 2] = t41
-    M[..., 1, 3] = t49
-    M[..., 1, 4] = t6
-    M[..., 1, 5] = x135
-    M[..., 2, 0] = t42
-    M[..., 2, 1] = t41
-    M[..., 2, 2] = t23
-    M[..., 2, 3] = t45
-    M[..., 2, 4] = t6
-    M[..., 2, 5] = x135
-    M[..., 3, 0] = t50
-    M[..., 3, 1] = t49
-    M[..., 3, 2] = t45
-    M[..., 3, 3] = t10
-    M[..., 3, 4] = t6
-    M[..., 3, 5] = x135
-    M[..., 4, 0] = t55
-    M[..., 4, 1] = t6
-    M[..., 4, 2] = t6
-    M[..., 4, 3] = t6
-    M[..., 4, 4] = t2
+    J[..., 5, 4] = -x103
+    J[..., 5, 5] = -x108
+    M[..., 0, 0] = t66
+    M[..., 0, 1] = t64
+    M[..., 0, 2] = t68
+    M[..., 0, 3] = t77
+    M[..., 0, 4] = t82
+    M[..., 0, 5] = t87
+    M[..., 1, 0] = t64
+    M[..., 1, 1] = t57
+    M[..., 1, 2] = t67
+    M[..., 1, 3] = t76
+    M[..., 1, 4] = t13
+    M[..., 1, 5] = x109
+    M[..., 2, 0] = t68
+    M[..., 2, 1] = t67
+    M[..., 2, 2] = t37
+    M[..., 2, 3] = t71
+    M[..., 2, 4] = t13
+    M[..., 2, 5] = x109
+    M[..., 3, 0] = t77
+    M[..., 3, 1] = t76
+    M[..., 3, 2] = t71
+    M[..., 3, 3] = t17
+    M[..., 3, 4] = t13
+    M[..., 3, 5] = x109
+    M[..., 4, 0] = t82
+    M[..., 4, 1] = t13
+    M[..., 4, 2] = t13
+    M[..., 4, 3] = t13
+    M[..., 4, 4] = t5
     M[..., 4, 5] = 0.0
-    M[..., 5, 0] = t60
-    M[..., 5, 1] = x135
-    M[..., 5, 2] = x135
-    M[..., 5, 3] = x135
+    M[..., 5, 0] = t87
+    M[..., 5, 1] = x109
+    M[..., 5, 2] = x109
+    M[..., 5, 3] = x109
     M[..., 5, 4] = 0.0
     M[..., 5, 5] = 0.0171364731454
-    C[..., 0, 0] = t129
-    C[..., 0, 1] = t174
-    C[..., 0, 2] = t211
-    C[..., 0, 3] = t238
-    C[..., 0, 4] = t253
+    C[..., 0, 0] = t135
+    C[..., 0, 1] = t153
+    C[..., 0, 2] = t158
+    C[..., 0, 3] = t165
+    C[..., 0, 4] = t173
     C[..., 0, 5] = 0.0
-    C[..., 1, 0] = t128
-    C[..., 1, 1] = t173
-    C[..., 1, 2] = t210
-    C[..., 1, 3] = t237
-    C[..., 1, 4] = t252
+    C[..., 1, 0] = t134
+    C[..., 1, 1] = t152
+    C[..., 1, 2] = t157
+    C[..., 1, 3] = t164
+    C[..., 1, 4] = t168
     C[..., 1, 5] = 0.0
-    C[..., 2, 0] = t121
-    C[..., 2, 1] = t167
-    C[..., 2, 2] = t205
-    C[..., 2, 3] = t233
-    C[..., 2, 4] = t248
+    C[..., 2, 0] = t128
+    C[..., 2, 1] = t149
+    C[..., 2, 2] = t155
+    C[..., 2, 3] = t161
+    C[..., 2, 4] = t168
     C[..., 2, 5] = 0.0
-    C[..., 3, 0] = t113
-    C[..., 3, 1] = t160
-    C[..., 3, 2] = t198
-    C[..., 3, 3] = t228
-    C[..., 3, 4] = t243
+    C[..., 3, 0] = t123
+    C[..., 3, 1] = t146
+    C[..., 3, 2] = t154
+    C[..., 3, 3] = t159
+    C[..., 3, 4] = t168
     C[..., 3, 5] = 0.0
-    C[..., 4, 0] = t105
-    C[..., 4, 1] = t152
-    C[..., 4, 2] = t190
-    C[..., 4, 3] = t223
+    C[..., 4, 0] = t121
+    C[..., 4, 1] = t144
+    C[..., 4, 2] = t144
+    C[..., 4, 3] = t144
     C[..., 4, 4] = 0.0
     C[..., 4, 5] = 0.0
-    C[..., 5, 0] = t99
-    C[..., 5, 1] = t146
-    C[..., 5, 2] = t146
-    C[..., 5, 3] = t146
-    C[..., 5, 4] = t1
+    C[..., 5, 0] = 0.0166855268546*t112
+    C[..., 5, 1] = x39
+    C[..., 5, 2] = x39
+    C[..., 5, 3] = x39
+    C[..., 5, 4] = x46
     C[..., 5, 5] = 0.0
-    H[..., 0, 0] = -x138 + x105 + x113
-    H[..., 0, 1] = -x138
-    H[..., 0, 2] = -x137
-    H[..., 0, 3] = -x106 + x104*x85 + x108
-    H[..., 0, 4] = x114
+    H[..., 0, 0] = -x112 + x79 + x87
+    H[..., 0, 1] = -x112
+    H[..., 0, 2] = -x111
+    H[..., 0, 3] = -x80 + x57*x77 + x82
+    H[..., 0, 4] = x88
     H[..., 0, 5] = 0.0
-    H[..., 1, 0] = x89
-    H[..., 1, 1] = -x88
-    H[..., 1, 2] = -x87
-    H[..., 1, 3] = 0.09465*x162 + x122*x85
-    H[..., 1, 4] = -x77 + 0.0823*s5*x122
+    H[..., 1, 0] = x61
+    H[..., 1, 1] = -x60
+    H[..., 1, 2] = -x59
+    H[..., 1, 3] = 0.09465*x130 + x57*x96
+    H[..., 1, 4] = -x48 + x57*x96
     H[..., 1, 5] = 0.0
     H[..., 2, 0] = 0.0
-    H[..., 2, 1] = x140 + x32
-    H[..., 2, 2] = x140
-    H[..., 2, 3] = 0.09465*x163 + x132*x85
-    H[..., 2, 4] = 0.0823*x134
+    H[..., 2, 1] = x114 + x62
+    H[..., 2, 2] = x114
+    H[..., 2, 3] = 0.09465*x131 + x106*x57
+    H[..., 2, 4] = 0.0823*x108
     H[..., 2, 5] = 0.0
     H[..., 3, 0] = 0.0
     H[..., 3, 1] = 0.0
@@ -11235,7 +7823,7 @@ def cartesian_centrifugal_coefficients(q, params=None):
 def regressor(q, qd, qdd, params=None):
     """Regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.
 
-    (6.45)-(6.53) linear in pi, (6.112); 774 mul, 526 add, 0 div, calls: cos 5, sign 6, sin 5.
+    (6.45)-(6.53) linear in pi, (6.112); 764 mul, 507 add, 0 div, calls: cos 5, sign 6, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -11278,568 +7866,493 @@ def regressor(q, qd, qdd, params=None):
     x0 = qd2*t1
     t2 = qdd1*s2 + x0
     x1 = qd2*t0
-    x2 = -x1
-    t3 = qdd1*c2 + x2
-    t4 = c3*t0 + s3*t1
-    t5 = c3*t1 - s3*t0
-    t6 = qd2 + qd3
-    t7 = qd3*t5 + c3*t2 + s3*t3
-    t8 = c3*t3 - qd3*t4 - s3*t2
-    t9 = qdd2 + qdd3
-    del qdd3
-    x3 = -9.81*c2
-    x4 = t0*t1
-    x121 = qdd2 + x4
-    x5 = -x3 - 0.425*x121
-    del x121
-    x6 = qd2*qd2
-    x7 = 0.425*x6
-    x8 = t1*t1
-    del t1
-    x9 = 9.81*s2
-    x10 = 0.425*x8 + x9
-    x11 = x10 + x7
-    t10 = c3*x11 + s3*x5
-    t11 = c3*x5 - s3*x11
-    del x11
-    x122 = -x1 + t3
-    t12 = 0.425*x122
-    del x122
-    t13 = c4*t4 + s4*t5
-    t14 = c4*t5 - s4*t4
-    t15 = qd4 + t6
-    t16 = qd4*t14 + c4*t7 + s4*t8
-    t17 = c4*t8 - qd4*t13 - s4*t7
-    t18 = qdd4 + t9
-    del qdd4
-    x12 = 0.39225*t6
-    x13 = -x12 - 0.10915*t4
-    x14 = t5*t5
-    x15 = 0.39225*x14 + t10
-    x16 = 0.10915*t8 - t6*x13 + x15
-    x17 = -t11
-    x18 = t4*t5
-    x123 = t9 + x18
-    x19 = 0.39225*x123 + x17
-    del x123
-    x124 = -t7 + t5*t6
-    x20 = -x19 + 0.10915*x124
-    del x124
-    t19 = c4*x16 + s4*x20
-    t20 = c4*x20 - s4*x16
-    del x16, x20
-    x21 = 0.39225*t8 + t12
-    t21 = -0.10915*x14 + t4*x13 + x21
-    del x13
-    t22 = c5*t13 + s5*t15
-    t23 = c5*t15 - s5*t13
-    t24 = qd5 - t14
-    t25 = qd5*t23 + c5*t16 + s5*t18
-    t26 = c5*t18 - qd5*t22 - s5*t16
-    t27 = qdd5 - t17
-    del qdd5
-    x22 = t14*t15
-    x125 = t16 + x22
-    x23 = -0.09465*x125 + t21
-    del x125
-    x24 = t13*t14
-    x126 = -x24 + t18
-    x25 = 0.09465*x126 + t19
-    del x126
-    t28 = c5*x25 + s5*x23
-    t29 = c5*x23 - s5*x25
-    del x23, x25
-    x26 = t13*t13
-    x27 = t15*t15
-    x127 = x26 + x27
-    t30 = -t20 - 0.09465*x127
-    del x127
-    t31 = c6*t22 - s6*t24
-    t32 = -c6*t24 - s6*t22
-    t33 = qd6 + t23
-    t34 = qd6*t32 + c6*t25 - s6*t27
-    t35 = -qd6*t31 - c6*t27 - s6*t25
-    t36 = qdd6 + t26
-    del qdd6
-    x28 = t22*t23
-    x128 = -t27 + x28
-    x29 = 0.0823*x128 + t28
-    del x128
-    x30 = t23*t24
-    x129 = t25 + x30
-    x31 = 0.0823*x129 + t30
-    del x129
-    t37 = c6*x29 - s6*x31
-    t38 = -c6*x31 - s6*x29
-    del x29, x31
-    x32 = t22*t22
-    x33 = t24*t24
-    x130 = x32 + x33
-    t39 = -0.0823*x130 + t29
-    del x130
-    t40 = x0
-    t41 = x2
-    del x2
-    t42 = x5
-    del x5
-    x131 = -x1 + t3
-    t43 = 0.180625*x131
-    del x131
-    x132 = qdd2 + x4
-    t44 = -4.16925*c2 + 0.180625*x132
-    del x132
-    t45 = c2*t43
-    del t43
-    t46 = qdd2 + x4
-    t47 = -t3 + x1
-    x133 = -t3 + x1
-    t48 = 0.85*x133
-    del x133
-    x134 = qdd2 + x4
-    t49 = -x3 - 0.85*x134
-    del x134, x3
-    t50 = c2*t48
-    del t48
-    t51 = -qdd2 + x4
-    t52 = t2 + x0
-    x34 = 0.425*x0
-    t53 = 0.425*t2 + x34
-    x35 = t0*t0
-    del t0
-    x36 = -0.425*x35
-    t54 = -x10 - x36
-    del x10
-    t55 = c2*t53 + s2*t12
-    del t53
-    t56 = t3 + x1
+    t3 = -x1 + qdd1*c2
+    t4 = t0*t0
+    t5 = t0*t1
+    t6 = x1
     del x1
-    t57 = -t2 + x0
+    t7 = t1*t1
+    t8 = x0
     del x0
-    t58 = x36 + x7 + x9
-    del x36, x7, x9
-    t59 = -x34 + 0.425*t2
-    del x34
-    t60 = c2*t58 - s2*t42
-    del t42, t58
-    t61 = -x4
-    del x4
-    x37 = c2*t41
-    del t41
-    t62 = -x37 + s2*t2
-    del t2
-    t63 = -x8 + x35
-    t64 = c2*t52 - s2*t47
-    del t47, t52
-    x38 = -x6
-    del x6
-    t65 = -x35 - x38
-    del x35
-    t66 = c2*t65 + s2*t46
-    del t46, t65
-    x39 = s2*t40
-    del t40
-    t67 = -x39 + c2*t3
-    del t3
-    t68 = x38 + x8
-    del x38, x8
-    t69 = s2*t68 - c2*t51
-    del t51, t68
-    t70 = x37 + x39
-    del x37, x39
-    x40 = t6*t6
-    x41 = 0.39225*x40
-    t71 = x15 + x41
-    t72 = -x19
-    del x19
-    t73 = -t4*x12 + x21
-    del x21
-    x42 = t4*t6
-    x135 = -x42 + t8
-    t74 = 0.39225*t12 + 0.1538600625*x135
-    del x135
-    x136 = t9 + x18
-    t75 = -0.39225*t11 + 0.1538600625*x136
-    del t11, x136
-    x43 = c3*t72
-    t76 = s3*t71 + x43
-    del t71
-    t77 = -s3*t74
-    t78 = 0.425*t73 + c3*t74
-    del t74
-    t79 = -0.425*t76 + t75
-    del t76
-    t80 = c2*t78 + s2*t77
-    del t77, t78
-    t81 = -x14 - x40
-    t82 = t9 + x18
-    t83 = -t8 + x42
-    x137 = -t8 + t4*t6
-    t84 = -t12 + 0.7845*x137
-    del t12, x137
-    x138 = t9 + x18
-    t85 = -x17 - 0.7845*x138
-    del x138, x17
-    x44 = c3*t82
-    t86 = s3*t81 + x44
-    del t81
-    t87 = -s3*t84
-    t88 = 0.425*t83 + c3*t84
-    del t84
-    t89 = -0.425*t86 + t85
-    del t86
-    t90 = c2*t88 + s2*t87
-    del t87, t88
-    t91 = -t9 + x18
-    x45 = t4*t4
-    del t4
-    t92 = -x40 - x45
-    x46 = t5*t6
-    del t6
-    t93 = t7 + x46
-    x47 = t5*x12
-    del t5, x12
-    t94 = 0.39225*t7 + x47
-    x48 = -0.39225*x45
-    t95 = -x15 - x48
-    del x15
-    x49 = s3*t91
-    t96 = c3*t92 + x49
-    del t92
-    t97 = c3*t73 - s3*t94
-    t98 = 0.425*t93 + c3*t94 + s3*t73
-    del t73, t94
-    t99 = -0.425*t96 + t95
-    del t96
-    t100 = c2*t98 + s2*t97
-    del t97, t98
-    t101 = t8 + x42
-    t102 = -t7 + x46
-    t103 = -x14 - x45
-    t104 = t10 + x41 + x48
-    del t10, x41, x48
-    t105 = -x47 + 0.39225*t7
-    del x47
-    t106 = c3*t102 + s3*t101
-    t107 = -x43 - s3*t104
-    del x43
-    t108 = 0.425*t103 + c3*t104 - s3*t72
-    del t103, t104, t72
-    t109 = -0.425*t106 + t105
-    del t106
-    t110 = c2*t108 + s2*t107
-    del t107, t108
-    t111 = x42
-    del x42
-    t112 = -x18
-    del x18
-    x50 = -s3*t111
-    t113 = c3*t7 + x50
-    x51 = c3*t111
-    del t111
-    t114 = s3*t7 + x51
-    del t7
-    t115 = c2*t114 + s2*t113
-    del t113, t114
-    t116 = -x14 + x45
-    t117 = -c3*t83 - s3*t93
-    t118 = c3*t93 - s3*t83
-    del t83, t93
-    t119 = c2*t118 + s2*t117
-    del t117, t118
-    x52 = -x40
-    del x40
-    t120 = -x45 - x52
-    del x45
-    t121 = -s3*t120 + x44
-    del x44
-    t122 = c3*t120 + s3*t82
-    del t120, t82
-    t123 = c2*t122 + s2*t121
-    del t121, t122
-    t124 = -x46
-    del x46
-    x53 = c3*t124
-    t125 = -s3*t8 + x53
-    x54 = s3*t124
-    del t124
-    t126 = c3*t8 + x54
-    del t8
-    t127 = c2*t126 + s2*t125
-    del t125, t126
-    t128 = x14 + x52
-    del x14, x52
-    t129 = c3*t128 + x49
-    del x49
-    t130 = s3*t128 - c3*t91
-    del t128, t91
-    t131 = c2*t130 + s2*t129
-    del t129, t130
-    t132 = -x50 - x53
-    del x50, x53
-    t133 = -x51 - x54
-    del x51, x54
-    t134 = c2*t133 + s2*t132
-    del t132, t133
-    x55 = c4*t19 - s4*t20
-    t135 = x55
-    x56 = c4*t20 + s4*t19
-    t136 = x56
-    t137 = 0.39225*t21 + 0.10915*t135
-    x57 = c3*t136
-    t138 = s3*t135 + x57
-    del t135
-    t139 = -0.10915*x57 - s3*t137
-    del x57
-    t140 = 0.425*t21 + c3*t137 - 0.10915*s3*t136
-    del t137
-    x58 = 0.39225*t136
-    del t136
-    t141 = -x58 - 0.425*t138
-    del t138
-    t142 = c2*t140 + s2*t139
-    del t139, t140
-    x59 = t14*t14
-    del t14
-    t143 = -x27 - x59
-    t144 = t18 + x24
-    x60 = t13*t15
-    del t13, t15
-    t145 = -t17 + x60
-    x61 = s4*t144
-    t146 = -x61 + c4*t143
-    x62 = c4*t144
-    del t144
-    t147 = s4*t143 + x62
-    del t143
-    x63 = s4*t21
-    t148 = -0.10915*t147 + x63
-    x64 = c4*t21
+    t9 = qd2*qd2
+    t10 = -t7 - t9
+    t11 = -qdd2 + t5
+    t12 = t3 + t6
+    t13 = qdd2 + t5
+    t14 = -t4 - t9
+    del t9
+    t15 = -t2 + t8
+    t16 = -t3 + t6
+    x9 = 0.425*t16
+    t17 = t2 + t8
+    t18 = -t4 - t7
+    del t4, t7
+    t19 = c3*t0 + s3*t1
+    t20 = c3*t1 - s3*t0
+    del t0, t1
+    t21 = qd2 + qd3
+    t22 = qd3*t20 + c3*t2 + s3*t3
+    t23 = c3*t3 - qd3*t19 - s3*t2
+    t24 = qdd2 + qdd3
+    del qdd3
+    x2 = -0.425*t10 + 9.81*s2
+    x3 = -0.425*t13 + 9.81*c2
+    t25 = c3*x2 + s3*x3
+    t26 = c3*x3 - s3*x2
+    t27 = t19*t19
+    t28 = t19*t20
+    t29 = t19*t21
+    t30 = t20*t20
+    t31 = t20*t21
+    t32 = t21*t21
+    t33 = -t30 - t32
+    x4 = -t28
+    t34 = -t24 - x4
+    t35 = t23 + t29
+    t36 = t24 + t28
+    t37 = -t27 - t32
+    del t32
+    t38 = -t22 + t31
+    x26 = 0.39225*t38
+    t39 = -t23 + t29
+    t40 = t22 + t31
+    t41 = -t27 - t30
+    del t27, t30
+    t42 = c4*t19 + s4*t20
+    t43 = c4*t20 - s4*t19
+    del t19, t20
+    t44 = qd4 + t21
     del t21
-    t149 = -x64 + 0.39225*t145 + 0.10915*t146
-    t150 = -0.39225*t147 + t20
-    t151 = c3*t147 + s3*t146
-    del t146, t147
-    t152 = c3*t148 - s3*t149
-    t153 = 0.425*t145 + c3*t149 + s3*t148
-    del t148, t149
-    t154 = -0.425*t151 + t150
-    del t151
-    t155 = c2*t153 + s2*t152
-    del t152, t153
-    t156 = t17 + x60
-    t157 = -t16 + x22
-    t158 = -x26 - x59
-    t159 = c4*t156 - s4*t157
-    t160 = c4*t157 + s4*t156
-    t161 = -x56 - 0.10915*t160
-    del x56
-    t162 = 0.39225*t158 + 0.10915*t159 + x55
-    del x55
-    t163 = c3*t160 + s3*t159
-    del t159
-    t164 = c3*t161 - s3*t162
-    t165 = 0.425*t158 + c3*t162 + s3*t161
-    del t158, t161, t162
-    x65 = 0.39225*t160
-    del t160
-    t166 = -x65 - 0.425*t163
-    del t163
-    t167 = c2*t165 + s2*t164
-    del t164, t165
-    t168 = -x24 + t18
-    t169 = x26 + x27
-    t170 = -t16 - x22
-    x66 = c4*t168
-    t171 = -s4*t169 + x66
-    x67 = s4*t168
-    del t168
-    t172 = c4*t169 + x67
-    del t169
-    t173 = -x64 - 0.10915*t172
-    del x64
-    t174 = -x63 + 0.39225*t170 + 0.10915*t171
-    del x63
-    t175 = -0.39225*t172 + t19
-    t176 = c3*t172 + s3*t171
-    del t171, t172
-    t177 = c3*t173 - s3*t174
-    t178 = 0.425*t170 + c3*t174 + s3*t173
-    del t173, t174
-    t179 = -0.425*t176 + t175
-    del t176
-    t180 = c2*t178 + s2*t177
-    del t177, t178
-    t181 = x60
-    del x60
-    t182 = -x24
+    t45 = qd4*t43 + c4*t22 + s4*t23
+    t46 = c4*t23 - qd4*t42 - s4*t22
+    t47 = qdd4 + t24
+    del qdd4
+    x5 = -0.39225*t33 + t25
+    del t25
+    x6 = 0.10915*t35 + x5
+    x7 = -0.39225*t36 + t26
+    x8 = 0.10915*t38 + x7
+    t48 = c4*x6 + s4*x8
+    t49 = c4*x8 - s4*x6
+    del x6, x8
+    x10 = 0.39225*t39 + x9
+    t50 = -x10 + 0.10915*t41
+    t51 = t42*t42
+    t52 = t42*t43
+    t53 = t42*t44
+    t54 = t43*t43
+    t55 = t43*t44
+    t56 = t44*t44
+    t57 = -t54 - t56
+    x11 = -t52
+    t58 = -t47 - x11
+    t59 = t46 + t53
+    t60 = t47 + t52
+    t61 = -t51 - t56
+    del t56
+    t62 = -t45 + t55
+    t63 = -t46 + t53
+    t64 = t45 + t55
+    t65 = -t51 - t54
+    del t51, t54
+    t66 = c5*t42 + s5*t44
+    t67 = c5*t44 - s5*t42
+    del t42, t44
+    t68 = qd5 - t43
+    del t43
+    t69 = qd5*t67 + c5*t45 + s5*t47
+    t70 = c5*t47 - qd5*t66 - s5*t45
+    t71 = qdd5 - t46
+    del qdd5
+    x12 = -0.09465*t58 + t48
+    x13 = -0.09465*t64 + t50
+    t72 = c5*x12 + s5*x13
+    t73 = c5*x13 - s5*x12
+    del x12, x13
+    t74 = -t49 + 0.09465*t61
+    t75 = t66*t66
+    t76 = t66*t67
+    t77 = t66*t68
+    t78 = t67*t67
+    t79 = t67*t68
+    t80 = t68*t68
+    t81 = -t78 - t80
+    x14 = -t76
+    t82 = -t71 - x14
+    t83 = t70 + t77
+    t84 = t71 + t76
+    t85 = -t75 - t80
+    del t80
+    t86 = -t69 + t79
+    t87 = -t70 + t77
+    t88 = t69 + t79
+    t89 = -t75 - t78
+    del t75, t78
+    t90 = c6*t66 - s6*t68
+    t91 = -c6*t68 - s6*t66
+    del t66, t68
+    t92 = qd6 + t67
+    del t67
+    t93 = qd6*t91 + c6*t69 - s6*t71
+    t94 = -qd6*t90 - c6*t71 - s6*t69
+    t95 = qdd6 + t70
+    del qdd6
+    x15 = 0.0823*t82 + t72
+    x16 = 0.0823*t88 + t74
+    t96 = c6*x15 - s6*x16
+    t97 = -c6*x16 - s6*x15
+    del x15, x16
+    t98 = 0.0823*t85 + t73
+    t99 = t90*t90
+    t100 = t90*t91
+    t101 = t90*t92
+    del t90
+    t102 = t91*t91
+    t103 = t91*t92
+    del t91
+    t104 = t92*t92
+    del t92
+    t105 = -t102 - t104
+    t106 = -t95 + t100
+    t107 = t101 + t94
+    t108 = t100 + t95
+    t109 = -t104 - t99
+    del t104
+    t110 = -t93 + t103
+    t111 = -t94 + t101
+    t112 = t103 + t93
+    t113 = -t102 - t99
+    del t102, t99
+    t114 = x3
+    del x3
+    x86 = -t6 + t3
+    t115 = 0.180625*x86
+    del x86
+    x87 = qdd2 + t5
+    t116 = -4.16925*c2 + 0.180625*x87
+    del x87
+    t117 = c2*t115
+    del t115
+    x88 = -t3 + t6
+    t118 = 0.85*x88
+    del x88
+    x89 = qdd2 + t5
+    t119 = -0.85*x89 + 9.81*c2
+    del x89
+    t120 = c2*t118
+    del t118
+    t121 = -x2 - 0.425*t14
+    x17 = c2*t17
+    del t17
+    t122 = 0.425*x17 - s2*x9
+    t123 = 0.425*t18 + x2
+    del x2
+    t124 = c2*t123 - s2*t114
+    del t114, t123
+    x18 = c2*t6
+    del t6
+    t125 = s2*t2 + x18
+    del t2
+    t126 = -t14 + t10
+    t127 = -s2*t16 + x17
+    del x17
+    x19 = -t18
+    del t18
+    t128 = -t10 - x19
+    del t10
+    t129 = c2*t128 + s2*t13
+    del t128, t13
+    x20 = -s2*t8
+    del t8
+    t130 = c2*t3 + x20
+    del t3
+    t131 = t14 + x19
+    del t14, x19
+    t132 = s2*t131 - c2*t11
+    del t11, t131
+    t133 = -x18 - x20
+    del x18, x20
+    t134 = x5
+    t135 = x7
+    del x7
+    t136 = -x10
+    del x10
+    x90 = -t29 + t23
+    t137 = -0.16670625*t16 + 0.1538600625*x90
+    del t16, x90
+    x91 = t24 + t28
+    t138 = -0.39225*t26 + 0.1538600625*x91
+    del x91
+    x21 = c3*t135
+    t139 = s3*t134 + x21
+    del t134
+    t140 = -s3*t137
+    t141 = 0.425*t136 + c3*t137
+    del t137
+    t142 = -0.425*t139 + t138
+    del t139
+    t143 = c2*t141 + s2*t140
+    del t140, t141
+    x92 = -t23 + t29
+    t144 = 0.7845*x92 + x9
+    del x9, x92
+    x93 = t24 + t28
+    t145 = -0.7845*x93 + t26
+    del t26, x93
+    x22 = c3*t36
+    t146 = s3*t33 + x22
+    t147 = -s3*t144
+    t148 = 0.425*t39 + c3*t144
+    del t144
+    t149 = -0.425*t146 + t145
+    del t146
+    t150 = c2*t148 + s2*t147
+    del t147, t148
+    t151 = -x5 - 0.39225*t37
+    x23 = s3*t34
+    t152 = c3*t37 + x23
+    x24 = s3*t40
+    t153 = -0.39225*x24 + c3*t136
+    x25 = c3*t40
+    t154 = 0.425*t40 + 0.39225*x25 + s3*t136
+    del t136, t40
+    t155 = -0.425*t152 + t151
+    del t152
+    t156 = c2*t154 + s2*t153
+    del t153, t154
+    t157 = 0.39225*t41 + x5
+    del x5
+    t158 = c3*t38 + s3*t35
+    t159 = -x21 - s3*t157
+    del x21
+    t160 = 0.425*t41 + c3*t157 - s3*t135
+    del t135, t157
+    t161 = -x26 - 0.425*t158
+    del t158
+    t162 = c2*t160 + s2*t159
+    del t159, t160
+    x27 = s3*t29
+    t163 = -x27 + c3*t22
+    x28 = c3*t29
+    del t29
+    t164 = s3*t22 + x28
+    del t22
+    t165 = c2*t164 + s2*t163
+    del t163, t164
+    t166 = -t37 + t33
+    t167 = -x24 - c3*t39
     del x24
-    x68 = s4*t181
-    t183 = -x68 + c4*t16
-    x69 = c4*t181
-    del t181
-    t184 = s4*t16 + x69
-    del t16
-    t185 = c3*t183 - s3*t184
-    t186 = c3*t184 + s3*t183
-    del t183, t184
-    t187 = c2*t186 + s2*t185
-    del t185, t186
-    x70 = -x27
-    del x27
-    t188 = -x26 - x70
-    t189 = -s4*t188 + x62
-    del x62
-    t190 = c4*t188 + x61
-    del t188, x61
-    t191 = c3*t189 - s3*t190
-    t192 = c3*t190 + s3*t189
-    del t189, t190
-    t193 = c2*t192 + s2*t191
-    del t191, t192
-    t194 = -x26 + x59
-    del x26
-    t195 = c4*t145 - s4*t170
-    t196 = c4*t170 + s4*t145
-    del t145, t170
-    t197 = c3*t195 - s3*t196
-    t198 = c3*t196 + s3*t195
-    del t195, t196
-    t199 = c2*t198 + s2*t197
-    del t197, t198
-    t200 = x22
+    t168 = -s3*t39 + x25
+    del t39, x25
+    t169 = c2*t168 + s2*t167
+    del t167, t168
+    x29 = -t41
+    del t41
+    t170 = -t33 - x29
+    del t33
+    t171 = -s3*t170 + x22
     del x22
-    x71 = c4*t200
-    t201 = x68 + x71
-    del x68
-    x72 = -s4*t200
-    del t200
-    t202 = -x69 - x72
-    del x69
-    t203 = c3*t201 - s3*t202
-    t204 = c3*t202 + s3*t201
-    del t201, t202
-    t205 = c2*t204 + s2*t203
-    del t203, t204
-    t206 = -x59 - x70
-    del x59, x70
-    t207 = c4*t206 + x67
-    del x67
-    t208 = -x66 + s4*t206
-    del t206, x66
-    t209 = c3*t207 - s3*t208
-    t210 = c3*t208 + s3*t207
-    del t207, t208
-    t211 = c2*t210 + s2*t209
-    del t209, t210
-    t212 = -x71 - s4*t17
-    del x71
-    t213 = c4*t17 + x72
-    del t17, x72
-    t214 = c3*t212 - s3*t213
-    t215 = c3*t213 + s3*t212
-    del t212, t213
-    t216 = c2*t215 + s2*t214
-    del t214, t215
-    x73 = c5*t28
-    x74 = s5*t29
-    t217 = -x74 + x73
-    x75 = c5*t29 + s5*t28
-    t218 = x75
-    t219 = c4*t217 + s4*t30
-    t220 = s4*t217 - c4*t30
-    x76 = 0.09465*t218
-    t221 = -0.10915*t220 - c4*x76
-    t222 = 0.39225*t218 + 0.10915*t219 - s4*x76
-    del x76
-    x77 = 0.09465*t217
-    del t217
-    t223 = -0.39225*t220 + x77
-    t224 = c3*t220 + s3*t219
-    del t219, t220
-    t225 = c3*t221 - s3*t222
-    t226 = 0.425*t218 + c3*t222 + s3*t221
-    del t218, t221, t222
-    t227 = -0.425*t224 + t223
-    del t224
-    t228 = c2*t226 + s2*t225
-    del t225, t226
-    x78 = t23*t23
+    t172 = c3*t170 + s3*t36
+    del t170, t36
+    t173 = c2*t172 + s2*t171
+    del t171, t172
+    x30 = c3*t31
+    t174 = -x30 - s3*t23
+    x31 = -s3*t31
+    del t31
+    t175 = c3*t23 + x31
     del t23
-    t229 = -x33 - x78
-    t230 = t27 + x28
-    x79 = t22*t24
-    del t22, t24
-    t231 = -t26 + x79
-    x80 = -s5*t230
-    t232 = c5*t229 + x80
-    x81 = c5*t230
-    del t230
-    t233 = s5*t229 + x81
-    del t229
-    x82 = s5*t30
-    t234 = -0.09465*t233 + x82
-    x83 = c5*t30
-    del t30
-    t235 = -x83 + 0.09465*t232
-    t236 = c4*t232 + s4*t231
-    t237 = s4*t232 - c4*t231
-    del t232
-    t238 = -0.10915*t237 + c4*t234 + s4*t29
-    t239 = 0.39225*t233 + 0.10915*t236 + s4*t234 - c4*t29
-    del t234
-    t240 = -0.39225*t237 + t235
-    t241 = c3*t237 + s3*t236
-    del t236, t237
-    t242 = c3*t238 - s3*t239
-    t243 = 0.425*t233 + c3*t239 + s3*t238
-    del t233, t238, t239
-    t244 = -0.425*t241 + t240
-    del t241
-    t245 = c2*t243 + s2*t242
-    del t242, t243
-    t246 = -t26 - x79
-    t247 = -x30 + t25
-    t248 = x32 + x78
-    t249 = c5*t246 - s5*t247
-    t250 = c5*t247 + s5*t246
-    t251 = -0.09465*t250 + x75
-    del x75
-    t252 = -x73 + 0.09465*t249 + x74
-    del x73, x74
-    t253 = c4*t249 + s4*t248
-    t254 = s4*t249 - c4*t248
-    del t248, t249
-    t255 = -0.10915*t254 + c4*t251
-    t256 = 0.39225*t250 + 0.10915*t253 + s4*t251
-    del t251
-    t257 = -0.39225*t254 + t252
-    t258 = c3*t254 + s3*t253
-    del t253, t254
-    t259 = c3*t255 - s3*t256
-    t260 = 0.425*t250 + c3*t256 + s3*t255
-    del t250, t255, t256
-    t261 = -0.425*t258 + t257
-    del t258
-    t262 = c2*t260 + s2*t259
-    del t259, t260
-    t263 = -t27 + x28
-    t264 = -x32 - x33
-    t265 = t25 + x30
-    x84 = c5*t263
-    t266 = -s5*t264 + x84
-    x85 = s5*t263
-    del t263
-    t267 = c5*t264 + x85
-    del t264
-    t268 = -0.09465*t267 + x83
-    del x83
-    t269 = 0.09465*t266 + x82
-    del x82
-    t270 = c4*t266 + s4*t265
-    t271 = s4*t266 - c4*t265
+    t176 = c2*t175 + s2*t174
+    del t174, t175
+    t177 = t37 + x29
+    del t37, x29
+    t178 = c3*t177 + x23
+    del x23
+    t179 = s3*t177 - c3*t34
+    del t177, t34
+    t180 = c2*t179 + s2*t178
+    del t178, t179
+    t181 = x27 + x30
+    del x27, x30
+    t182 = -x28 - x31
+    del x28, x31
+    t183 = c2*t182 + s2*t181
+    del t181, t182
+    x32 = c4*t48 - s4*t49
+    t184 = x32
+    x33 = c4*t49 + s4*t48
+    t185 = x33
+    x35 = 0.39225*t185
+    t186 = 0.39225*t50 + 0.10915*t184
+    x34 = c3*t185
+    t187 = s3*t184 + x34
+    del t184
+    t188 = -0.10915*x34 - s3*t186
+    del x34
+    t189 = 0.425*t50 + c3*t186 - 0.10915*s3*t185
+    del t185, t186
+    t190 = -x35 - 0.425*t187
+    del t187
+    t191 = c2*t189 + s2*t188
+    del t188, t189
+    x36 = s4*t60
+    t192 = -x36 + c4*t57
+    x37 = c4*t60
+    del t60
+    t193 = s4*t57 + x37
+    x38 = s4*t50
+    t194 = -0.10915*t193 + x38
+    x39 = c4*t50
+    del t50
+    t195 = -x39 + 0.39225*t63 + 0.10915*t192
+    t196 = -0.39225*t193 + t49
+    t197 = c3*t193 + s3*t192
+    del t192, t193
+    t198 = c3*t194 - s3*t195
+    t199 = 0.425*t63 + c3*t195 + s3*t194
+    del t194, t195
+    t200 = -0.425*t197 + t196
+    del t197
+    t201 = c2*t199 + s2*t198
+    del t198, t199
+    t202 = c4*t59 - s4*t62
+    t203 = c4*t62 + s4*t59
+    x40 = 0.39225*t203
+    t204 = -x33 - 0.10915*t203
+    del x33
+    t205 = 0.39225*t65 + 0.10915*t202 + x32
+    del x32
+    t206 = c3*t203 + s3*t202
+    del t202, t203
+    t207 = c3*t204 - s3*t205
+    t208 = 0.425*t65 + c3*t205 + s3*t204
+    del t204, t205
+    t209 = -x40 - 0.425*t206
+    del t206
+    t210 = c2*t208 + s2*t207
+    del t207, t208
+    x41 = c4*t58
+    t211 = -x41 + s4*t61
+    x42 = s4*t58
+    del t58
+    t212 = -x42 - c4*t61
+    t213 = -x39 - 0.10915*t212
+    del x39
+    t214 = -x38 - 0.39225*t64 + 0.10915*t211
+    del x38
+    t215 = -0.39225*t212 + t48
+    t216 = c3*t212 + s3*t211
+    del t211, t212
+    t217 = c3*t213 - s3*t214
+    t218 = -0.425*t64 + c3*t214 + s3*t213
+    del t213, t214
+    t219 = -0.425*t216 + t215
+    del t216
+    t220 = c2*t218 + s2*t217
+    del t217, t218
+    x43 = s4*t53
+    t221 = -x43 + c4*t45
+    x44 = c4*t53
+    del t53
+    t222 = s4*t45 + x44
+    del t45
+    t223 = c3*t221 - s3*t222
+    t224 = c3*t222 + s3*t221
+    del t221, t222
+    t225 = c2*t224 + s2*t223
+    del t223, t224
+    x45 = -t65
+    del t65
+    t226 = -t57 - x45
+    t227 = -s4*t226 + x37
+    del x37
+    t228 = c4*t226 + x36
+    del t226, x36
+    t229 = c3*t227 - s3*t228
+    t230 = c3*t228 + s3*t227
+    del t227, t228
+    t231 = c2*t230 + s2*t229
+    del t229, t230
+    t232 = -t57 + t61
+    del t57
+    t233 = c4*t63 + s4*t64
+    t234 = s4*t63 - c4*t64
+    del t63, t64
+    t235 = c3*t233 - s3*t234
+    t236 = c3*t234 + s3*t233
+    del t233, t234
+    t237 = c2*t236 + s2*t235
+    del t235, t236
+    x46 = c4*t55
+    t238 = x43 + x46
+    del x43
+    x47 = -s4*t55
+    del t55
+    t239 = -x44 - x47
+    del x44
+    t240 = c3*t238 - s3*t239
+    t241 = c3*t239 + s3*t238
+    del t238, t239
+    t242 = c2*t241 + s2*t240
+    del t240, t241
+    t243 = -t61 - x45
+    del t61, x45
+    t244 = -x42 + c4*t243
+    del x42
+    t245 = s4*t243 + x41
+    del t243, x41
+    t246 = c3*t244 - s3*t245
+    t247 = c3*t245 + s3*t244
+    del t244, t245
+    t248 = c2*t247 + s2*t246
+    del t246, t247
+    t249 = -x46 - s4*t46
+    del x46
+    t250 = c4*t46 + x47
+    del t46, x47
+    t251 = c3*t249 - s3*t250
+    t252 = c3*t250 + s3*t249
+    del t249, t250
+    t253 = c2*t252 + s2*t251
+    del t251, t252
+    x48 = c5*t72
+    x49 = s5*t73
+    t254 = -x49 + x48
+    x52 = 0.09465*t254
+    x50 = c5*t73 + s5*t72
+    t255 = x50
+    x51 = 0.09465*t255
+    t256 = c4*t254 + s4*t74
+    t257 = s4*t254 - c4*t74
+    del t254
+    t258 = -0.10915*t257 - c4*x51
+    t259 = 0.39225*t255 + 0.10915*t256 - s4*x51
+    del x51
+    t260 = -0.39225*t257 + x52
+    t261 = c3*t257 + s3*t256
+    del t256, t257
+    t262 = c3*t258 - s3*t259
+    t263 = 0.425*t255 + c3*t259 + s3*t258
+    del t255, t258, t259
+    t264 = -0.425*t261 + t260
+    del t261
+    t265 = c2*t263 + s2*t262
+    del t262, t263
+    x53 = -s5*t84
+    t266 = c5*t81 + x53
+    x54 = c5*t84
+    del t84
+    t267 = s5*t81 + x54
+    x55 = s5*t74
+    t268 = -0.09465*t267 + x55
+    x56 = c5*t74
+    del t74
+    t269 = -x56 + 0.09465*t266
+    t270 = c4*t266 + s4*t87
+    t271 = s4*t266 - c4*t87
     del t266
-    t272 = -0.10915*t271 + c4*t268 - s4*t28
-    t273 = 0.39225*t267 + 0.10915*t270 + c4*t28 + s4*t268
+    t272 = -0.10915*t271 + c4*t268 + s4*t73
+    t273 = 0.39225*t267 + 0.10915*t270 + s4*t268 - c4*t73
     del t268
     t274 = -0.39225*t271 + t269
     t275 = c3*t271 + s3*t270
@@ -11851,353 +8364,367 @@ def regressor(q, qd, qdd, params=None):
     del t275
     t279 = c2*t277 + s2*t276
     del t276, t277
-    t280 = x79
-    del x79
-    t281 = -x28
-    del x28
-    x86 = s5*t280
-    t282 = -x86 + c5*t25
-    x87 = c5*t280
+    t280 = s5*t86 - c5*t83
+    t281 = -c5*t86 - s5*t83
+    t282 = -0.09465*t281 + x50
+    del x50
+    t283 = -x48 + 0.09465*t280 + x49
+    del x48, x49
+    t284 = c4*t280 - s4*t89
+    t285 = c4*t89 + s4*t280
     del t280
-    t283 = s5*t25 + x87
-    del t25
-    x88 = s4*t281
-    t284 = c4*t282 + x88
-    x89 = c4*t281
-    t285 = -x89 + s4*t282
+    t286 = -0.10915*t285 + c4*t282
+    t287 = 0.39225*t281 + 0.10915*t284 + s4*t282
     del t282
-    t286 = c3*t284 - s3*t285
-    t287 = c3*t285 + s3*t284
+    t288 = -0.39225*t285 + t283
+    t289 = c3*t285 + s3*t284
     del t284, t285
-    t288 = c2*t287 + s2*t286
-    del t286, t287
-    x90 = -x33
-    del x33
-    t289 = x32 + x90
-    t290 = -x81 - s5*t289
-    del x81
-    t291 = c5*t289 + x80
-    del t289, x80
-    t292 = c4*t290 - s4*t247
-    t293 = c4*t247 + s4*t290
-    del t290
-    t294 = c3*t292 - s3*t293
-    t295 = c3*t293 + s3*t292
-    del t292, t293
-    t296 = c2*t295 + s2*t294
-    del t294, t295
-    t297 = -x78 + x32
-    del x32
-    t298 = -c5*t231 - s5*t265
-    t299 = c5*t265 - s5*t231
-    del t231, t265
-    t300 = c4*t298 + s4*t297
-    t301 = s4*t298 - c4*t297
-    del t298
-    t302 = c3*t300 - s3*t301
-    t303 = c3*t301 + s3*t300
-    del t300, t301
-    t304 = c2*t303 + s2*t302
-    del t302, t303
-    t305 = x30
-    del x30
-    x91 = c5*t305
-    t306 = x86 + x91
-    del x86
-    x92 = -s5*t305
-    del t305
-    t307 = -x87 - x92
-    del x87
-    t308 = c4*t306 + s4*t27
-    t309 = s4*t306 - c4*t27
-    del t306
-    t310 = c3*t308 - s3*t309
-    t311 = c3*t309 + s3*t308
-    del t308, t309
-    t312 = c2*t311 + s2*t310
+    t290 = c3*t286 - s3*t287
+    t291 = 0.425*t281 + c3*t287 + s3*t286
+    del t281, t286, t287
+    t292 = -0.425*t289 + t288
+    del t289
+    t293 = c2*t291 + s2*t290
+    del t290, t291
+    x57 = c5*t82
+    t294 = -s5*t85 + x57
+    x58 = s5*t82
+    del t82
+    t295 = c5*t85 + x58
+    t296 = -0.09465*t295 + x56
+    del x56
+    t297 = 0.09465*t294 + x55
+    del x55
+    t298 = c4*t294 + s4*t88
+    t299 = s4*t294 - c4*t88
+    del t294
+    t300 = -0.10915*t299 + c4*t296 - s4*t72
+    t301 = 0.39225*t295 + 0.10915*t298 + c4*t72 + s4*t296
+    del t296
+    t302 = -0.39225*t299 + t297
+    t303 = c3*t299 + s3*t298
+    del t298, t299
+    t304 = c3*t300 - s3*t301
+    t305 = 0.425*t295 + c3*t301 + s3*t300
+    del t295, t300, t301
+    t306 = -0.425*t303 + t302
+    del t303
+    t307 = c2*t305 + s2*t304
+    del t304, t305
+    x59 = s5*t77
+    t308 = -x59 + c5*t69
+    x60 = c5*t77
+    del t77
+    t309 = s5*t69 + x60
+    del t69
+    x61 = s4*t76
+    t310 = -x61 + c4*t308
+    x62 = c4*t76
+    t311 = s4*t308 + x62
+    del t308
+    t312 = c3*t310 - s3*t311
+    t313 = c3*t311 + s3*t310
     del t310, t311
-    t313 = -x78 - x90
-    del x78, x90
-    t314 = -x85 + c5*t313
-    del x85
-    t315 = s5*t313 + x84
-    del t313, x84
-    t316 = c4*t314 + s4*t246
-    t317 = s4*t314 - c4*t246
-    del t314
-    t318 = c3*t316 - s3*t317
-    t319 = c3*t317 + s3*t316
-    del t316, t317
-    t320 = c2*t319 + s2*t318
+    t314 = c2*t313 + s2*t312
+    del t312, t313
+    x63 = -t89
+    del t89
+    t315 = t81 + x63
+    t316 = -x54 - s5*t315
+    del x54
+    t317 = c5*t315 + x53
+    del t315, x53
+    t318 = c4*t316 + s4*t86
+    t319 = s4*t316 - c4*t86
+    del t316
+    t320 = c3*t318 - s3*t319
+    t321 = c3*t319 + s3*t318
     del t318, t319
-    t321 = -x91 - s5*t26
-    del x91
-    t322 = c5*t26 + x92
-    del t26, x92
-    t323 = -x88 + c4*t321
-    del x88
-    t324 = s4*t321 + x89
-    del t321, x89
-    t325 = c3*t323 - s3*t324
-    t326 = c3*t324 + s3*t323
-    del t323, t324
-    t327 = c2*t326 + s2*t325
-    del t325, t326
-    x93 = c6*t37 - s6*t38
-    t328 = x93
-    x94 = c6*t38 + s6*t37
-    t329 = -x94
-    t330 = c5*t328 - s5*t39
-    t331 = c5*t39 + s5*t328
-    x95 = 0.0823*t329
-    t332 = -0.09465*t331 + c5*x95
-    t333 = 0.09465*t330 + s5*x95
-    del x95
-    t334 = c4*t330 + s4*t329
-    t335 = s4*t330 - c4*t329
-    del t329, t330
-    x96 = 0.0823*t328
-    del t328
-    t336 = -0.10915*t335 + c4*t332 - s4*x96
-    t337 = 0.39225*t331 + 0.10915*t334 + c4*x96 + s4*t332
-    del t332
-    t338 = -0.39225*t335 + t333
-    t339 = c3*t335 + s3*t334
-    del t334, t335
-    t340 = c3*t336 - s3*t337
-    t341 = 0.425*t331 + c3*t337 + s3*t336
-    del t331, t336, t337
-    t342 = -0.425*t339 + t338
+    t322 = c2*t321 + s2*t320
+    del t320, t321
+    t323 = -t85 + t81
+    del t81
+    t324 = -c5*t87 - s5*t88
+    t325 = c5*t88 - s5*t87
+    del t87, t88
+    t326 = c4*t324 + s4*t323
+    t327 = s4*t324 - c4*t323
+    del t324
+    t328 = c3*t326 - s3*t327
+    t329 = c3*t327 + s3*t326
+    del t326, t327
+    t330 = c2*t329 + s2*t328
+    del t328, t329
+    x64 = c5*t79
+    t331 = x59 + x64
+    del x59
+    x65 = -s5*t79
+    del t79
+    t332 = -x60 - x65
+    del x60
+    t333 = c4*t331 + s4*t71
+    t334 = s4*t331 - c4*t71
+    del t331
+    t335 = c3*t333 - s3*t334
+    t336 = c3*t334 + s3*t333
+    del t333, t334
+    t337 = c2*t336 + s2*t335
+    del t335, t336
+    t338 = -t85 - x63
+    del t85, x63
+    t339 = -x58 + c5*t338
+    del x58
+    t340 = s5*t338 + x57
+    del t338, x57
+    t341 = c4*t339 - s4*t83
+    t342 = c4*t83 + s4*t339
     del t339
-    t343 = c2*t341 + s2*t340
-    del t340, t341
-    x97 = t32*t32
-    x98 = t33*t33
-    t344 = -x97 - x98
-    x99 = t31*t32
-    t345 = t36 + x99
-    x100 = t31*t33
-    t346 = -t35 + x100
-    x101 = s6*t345
-    t347 = -x101 + c6*t344
-    x102 = c6*t345
-    del t345
-    t348 = -x102 - s6*t344
-    del t344
-    x103 = s6*t39
-    t349 = 0.0823*t348 + x103
-    x104 = c6*t39
-    del t39
-    t350 = -0.0823*t347 + x104
-    t351 = c5*t347 - s5*t346
-    t352 = c5*t346 + s5*t347
-    del t347
-    t353 = -0.09465*t352 + c5*t349 - s5*t38
-    t354 = 0.09465*t351 + c5*t38 + s5*t349
-    del t349
-    t355 = c4*t351 + s4*t348
-    t356 = s4*t351 - c4*t348
-    del t348, t351
-    t357 = -0.10915*t356 + c4*t353 + s4*t350
-    t358 = 0.39225*t352 + 0.10915*t355 + s4*t353 - c4*t350
+    t343 = c3*t341 - s3*t342
+    t344 = c3*t342 + s3*t341
+    del t341, t342
+    t345 = c2*t344 + s2*t343
+    del t343, t344
+    t346 = -x64 - s5*t70
+    del x64
+    t347 = c5*t70 + x65
+    del t70, x65
+    t348 = c4*t346 + x61
+    del x61
+    t349 = -x62 + s4*t346
+    del t346, x62
+    t350 = c3*t348 - s3*t349
+    t351 = c3*t349 + s3*t348
+    del t348, t349
+    t352 = c2*t351 + s2*t350
+    del t350, t351
+    x66 = c6*t96 - s6*t97
+    t353 = x66
+    x69 = 0.0823*t353
+    x67 = c6*t97 + s6*t96
+    t354 = -x67
+    x68 = 0.0823*t354
+    t355 = c5*t353 - s5*t98
+    t356 = c5*t98 + s5*t353
     del t353
-    t359 = -0.39225*t356 + t354
-    t360 = c3*t356 + s3*t355
-    del t355, t356
-    t361 = c3*t357 - s3*t358
-    t362 = 0.425*t352 + c3*t358 + s3*t357
-    del t352, t357, t358
-    t363 = -0.425*t360 + t359
-    del t360
-    t364 = c2*t362 + s2*t361
-    del t361, t362
-    t365 = -t36 + x99
-    x105 = t31*t31
-    del t31
-    t366 = -x105 - x98
-    x106 = t32*t33
-    del t32, t33
-    t367 = t34 + x106
-    x107 = c6*t365
-    t368 = -s6*t366 + x107
-    x108 = s6*t365
-    del t365
-    t369 = -x108 - c6*t366
-    del t366
-    t370 = 0.0823*t369 + x104
-    del x104
-    t371 = -x103 - 0.0823*t368
-    del x103
-    t372 = c5*t368 - s5*t367
-    t373 = c5*t367 + s5*t368
-    del t368
-    t374 = -0.09465*t373 + c5*t370 + s5*t37
-    t375 = 0.09465*t372 + s5*t370 - c5*t37
-    del t370
-    t376 = c4*t372 + s4*t369
-    t377 = s4*t372 - c4*t369
-    del t369, t372
-    t378 = -0.10915*t377 + c4*t374 + s4*t371
-    t379 = 0.39225*t373 + 0.10915*t376 + s4*t374 - c4*t371
-    del t374
-    t380 = -0.39225*t377 + t375
-    t381 = c3*t377 + s3*t376
-    del t376, t377
-    t382 = c3*t378 - s3*t379
-    t383 = 0.425*t373 + c3*t379 + s3*t378
-    del t373, t378, t379
-    t384 = -0.425*t381 + t380
-    del t381
-    t385 = c2*t383 + s2*t382
-    del t382, t383
-    t386 = t35 + x100
-    t387 = -t34 + x106
-    t388 = -x105 - x97
-    t389 = c6*t386 - s6*t387
-    t390 = -c6*t387 - s6*t386
-    t391 = -x94 + 0.0823*t390
-    del x94
-    t392 = -x93 - 0.0823*t389
-    del x93
-    t393 = c5*t389 - s5*t388
-    t394 = c5*t388 + s5*t389
-    del t388, t389
-    t395 = -0.09465*t394 + c5*t391
-    t396 = 0.09465*t393 + s5*t391
-    del t391
-    t397 = c4*t393 + s4*t390
-    t398 = s4*t393 - c4*t390
-    del t390, t393
-    t399 = -0.10915*t398 + c4*t395 + s4*t392
-    t400 = 0.39225*t394 + 0.10915*t397 + s4*t395 - c4*t392
-    del t395
-    t401 = -0.39225*t398 + t396
-    t402 = c3*t398 + s3*t397
-    del t397, t398
-    t403 = c3*t399 - s3*t400
-    t404 = 0.425*t394 + c3*t400 + s3*t399
-    del t394, t399, t400
-    t405 = -0.425*t402 + t401
-    del t402
-    t406 = c2*t404 + s2*t403
-    del t403, t404
-    t407 = x100
-    del x100
-    t408 = -x99
-    del x99
-    x109 = -s6*t407
-    t409 = c6*t34 + x109
-    x110 = c6*t407
+    t357 = -0.09465*t356 + c5*x68
+    t358 = 0.09465*t355 + s5*x68
+    del x68
+    t359 = c4*t355 + s4*t354
+    t360 = s4*t355 - c4*t354
+    del t354, t355
+    t361 = -0.10915*t360 + c4*t357 - s4*x69
+    t362 = 0.39225*t356 + 0.10915*t359 + c4*x69 + s4*t357
+    del t357
+    t363 = -0.39225*t360 + t358
+    t364 = c3*t360 + s3*t359
+    del t359, t360
+    t365 = c3*t361 - s3*t362
+    t366 = 0.425*t356 + c3*t362 + s3*t361
+    del t356, t361, t362
+    t367 = -0.425*t364 + t363
+    del t364
+    t368 = c2*t366 + s2*t365
+    del t365, t366
+    x70 = s6*t108
+    t369 = -x70 + c6*t105
+    x71 = c6*t108
+    del t108
+    t370 = -x71 - s6*t105
+    x72 = s6*t98
+    t371 = 0.0823*t370 + x72
+    x73 = c6*t98
+    del t98
+    t372 = -0.0823*t369 + x73
+    t373 = c5*t369 - s5*t111
+    t374 = c5*t111 + s5*t369
+    del t369
+    t375 = -0.09465*t374 + c5*t371 - s5*t97
+    t376 = 0.09465*t373 + c5*t97 + s5*t371
+    del t371
+    t377 = c4*t373 + s4*t370
+    t378 = s4*t373 - c4*t370
+    del t370, t373
+    t379 = -0.10915*t378 + c4*t375 + s4*t372
+    t380 = 0.39225*t374 + 0.10915*t377 + s4*t375 - c4*t372
+    del t375
+    t381 = -0.39225*t378 + t376
+    t382 = c3*t378 + s3*t377
+    del t377, t378
+    t383 = c3*t379 - s3*t380
+    t384 = 0.425*t374 + c3*t380 + s3*t379
+    del t374, t379, t380
+    t385 = -0.425*t382 + t381
+    del t382
+    t386 = c2*t384 + s2*t383
+    del t383, t384
+    x74 = c6*t106
+    t387 = -s6*t109 + x74
+    x75 = s6*t106
+    del t106
+    t388 = -x75 - c6*t109
+    t389 = 0.0823*t388 + x73
+    del x73
+    t390 = -x72 - 0.0823*t387
+    del x72
+    t391 = c5*t387 - s5*t112
+    t392 = c5*t112 + s5*t387
+    del t387
+    t393 = -0.09465*t392 + c5*t389 + s5*t96
+    t394 = 0.09465*t391 + s5*t389 - c5*t96
+    del t389
+    t395 = c4*t391 + s4*t388
+    t396 = s4*t391 - c4*t388
+    del t388, t391
+    t397 = -0.10915*t396 + c4*t393 + s4*t390
+    t398 = 0.39225*t392 + 0.10915*t395 + s4*t393 - c4*t390
+    del t393
+    t399 = -0.39225*t396 + t394
+    t400 = c3*t396 + s3*t395
+    del t395, t396
+    t401 = c3*t397 - s3*t398
+    t402 = 0.425*t392 + c3*t398 + s3*t397
+    del t392, t397, t398
+    t403 = -0.425*t400 + t399
+    del t400
+    t404 = c2*t402 + s2*t401
+    del t401, t402
+    t405 = c6*t107 - s6*t110
+    t406 = -c6*t110 - s6*t107
+    t407 = -x67 + 0.0823*t406
+    del x67
+    t408 = -x66 - 0.0823*t405
+    del x66
+    t409 = c5*t405 - s5*t113
+    t410 = c5*t113 + s5*t405
+    del t405
+    t411 = -0.09465*t410 + c5*t407
+    t412 = 0.09465*t409 + s5*t407
     del t407
-    t410 = -x110 - s6*t34
-    del t34
-    x111 = s5*t408
-    t411 = -x111 + c5*t409
-    x112 = c5*t408
-    t412 = s5*t409 + x112
-    del t409
-    t413 = c4*t411 + s4*t410
-    t414 = s4*t411 - c4*t410
+    t413 = c4*t409 + s4*t406
+    t414 = s4*t409 - c4*t406
+    del t406, t409
+    t415 = -0.10915*t414 + c4*t411 + s4*t408
+    t416 = 0.39225*t410 + 0.10915*t413 + s4*t411 - c4*t408
     del t411
-    t415 = c3*t413 - s3*t414
-    t416 = c3*t414 + s3*t413
+    t417 = -0.39225*t414 + t412
+    t418 = c3*t414 + s3*t413
     del t413, t414
-    t417 = c2*t416 + s2*t415
-    del t415, t416
-    t418 = -x97 + x105
-    t419 = -c6*t346 - s6*t367
-    t420 = s6*t346 - c6*t367
-    del t346, t367
-    t421 = c5*t419 - s5*t418
-    t422 = c5*t418 + s5*t419
-    del t419
-    t423 = c4*t421 + s4*t420
-    t424 = s4*t421 - c4*t420
-    del t421
-    t425 = c3*t423 - s3*t424
-    t426 = c3*t424 + s3*t423
-    del t423, t424
-    t427 = c2*t426 + s2*t425
-    del t425, t426
-    x113 = -x98
-    del x98
-    t428 = -x105 - x113
-    del x105
-    t429 = -s6*t428 + x102
-    del x102
-    t430 = -x101 - c6*t428
-    del t428, x101
-    t431 = c5*t429 + s5*t387
-    t432 = s5*t429 - c5*t387
-    del t429
-    t433 = c4*t431 + s4*t430
-    t434 = s4*t431 - c4*t430
-    del t431
-    t435 = c3*t433 - s3*t434
-    t436 = c3*t434 + s3*t433
-    del t433, t434
-    t437 = c2*t436 + s2*t435
-    del t435, t436
-    t438 = -x106
-    del x106
-    x114 = c6*t438
-    t439 = -s6*t35 + x114
-    x115 = s6*t438
-    del t438
-    t440 = -x115 - c6*t35
-    del t35
-    t441 = c5*t439 + x111
-    del x111
-    t442 = -x112 + s5*t439
-    del t439, x112
-    t443 = c4*t441 + s4*t440
-    t444 = s4*t441 - c4*t440
-    del t441
-    t445 = c3*t443 - s3*t444
-    t446 = c3*t444 + s3*t443
-    del t443, t444
-    t447 = c2*t446 + s2*t445
-    del t445, t446
-    t448 = x113 + x97
-    del x113, x97
-    t449 = c6*t448 + x108
-    del c6, x108
-    t450 = -s6*t448 + x107
-    del s6, t448, x107
-    t451 = c5*t449 - s5*t386
-    t452 = c5*t386 + s5*t449
-    del t449
-    t453 = c4*t451 + s4*t450
-    t454 = s4*t451 - c4*t450
-    del t451
-    t455 = c3*t453 - s3*t454
-    t456 = c3*t454 + s3*t453
-    del t453, t454
-    t457 = c2*t456 + s2*t455
-    del t455, t456
-    t458 = -x109 - x114
-    del x109, x114
-    t459 = x110 + x115
-    del x110, x115
-    t460 = c5*t458 - s5*t36
-    t461 = c5*t36 + s5*t458
-    del c5, s5, t458
-    t462 = c4*t460 + s4*t459
-    t463 = s4*t460 - c4*t459
-    del c4, s4, t460
-    t464 = c3*t462 - s3*t463
-    t465 = c3*t463 + s3*t462
-    del c3, s3, t462, t463
-    t466 = c2*t465 + s2*t464
-    del c2, s2, t464, t465
-    x116 = -t102
-    del t102
-    x117 = -t112
-    x118 = -t157
-    del t157
-    x119 = -t156
-    del t156
-    x120 = -t182
+    t419 = c3*t415 - s3*t416
+    t420 = 0.425*t410 + c3*t416 + s3*t415
+    del t410, t415, t416
+    t421 = -0.425*t418 + t417
+    del t418
+    t422 = c2*t420 + s2*t419
+    del t419, t420
+    x76 = s6*t101
+    t423 = -x76 + c6*t93
+    x77 = c6*t101
+    del t101
+    t424 = -x77 - s6*t93
+    del t93
+    x78 = s5*t100
+    t425 = c5*t423 + x78
+    x79 = c5*t100
+    t426 = -x79 + s5*t423
+    del t423
+    t427 = c4*t425 + s4*t424
+    t428 = s4*t425 - c4*t424
+    del t425
+    t429 = c3*t427 - s3*t428
+    t430 = c3*t428 + s3*t427
+    del t427, t428
+    t431 = c2*t430 + s2*t429
+    del t429, t430
+    t432 = -t109 + t105
+    t433 = -c6*t111 - s6*t112
+    t434 = s6*t111 - c6*t112
+    del t111, t112
+    t435 = c5*t433 - s5*t432
+    t436 = c5*t432 + s5*t433
+    del t433
+    t437 = c4*t435 + s4*t434
+    t438 = s4*t435 - c4*t434
+    del t435
+    t439 = c3*t437 - s3*t438
+    t440 = c3*t438 + s3*t437
+    del t437, t438
+    t441 = c2*t440 + s2*t439
+    del t439, t440
+    x80 = -t113
+    del t113
+    t442 = -t105 - x80
+    del t105
+    t443 = -s6*t442 + x71
+    del x71
+    t444 = -x70 - c6*t442
+    del t442, x70
+    t445 = c5*t443 + s5*t110
+    t446 = s5*t443 - c5*t110
+    del t443
+    t447 = c4*t445 + s4*t444
+    t448 = s4*t445 - c4*t444
+    del t445
+    t449 = c3*t447 - s3*t448
+    t450 = c3*t448 + s3*t447
+    del t447, t448
+    t451 = c2*t450 + s2*t449
+    del t449, t450
+    x81 = c6*t103
+    t452 = -x81 - s6*t94
+    x82 = -s6*t103
+    del t103
+    t453 = -x82 - c6*t94
+    del t94
+    t454 = -x78 + c5*t452
+    del x78
+    t455 = s5*t452 + x79
+    del t452, x79
+    t456 = c4*t454 + s4*t453
+    t457 = s4*t454 - c4*t453
+    del t454
+    t458 = c3*t456 - s3*t457
+    t459 = c3*t457 + s3*t456
+    del t456, t457
+    t460 = c2*t459 + s2*t458
+    del t458, t459
+    t461 = t109 + x80
+    del t109, x80
+    t462 = c6*t461 + x75
+    del c6, x75
+    t463 = -s6*t461 + x74
+    del s6, t461, x74
+    t464 = c5*t462 - s5*t107
+    t465 = c5*t107 + s5*t462
+    del t462
+    t466 = c4*t464 + s4*t463
+    t467 = s4*t464 - c4*t463
+    del t464
+    t468 = c3*t466 - s3*t467
+    t469 = c3*t467 + s3*t466
+    del t466, t467
+    t470 = c2*t469 + s2*t468
+    del t468, t469
+    t471 = x76 + x81
+    del x76, x81
+    t472 = x77 + x82
+    del x77, x82
+    t473 = c5*t471 - s5*t95
+    t474 = c5*t95 + s5*t471
+    del c5, s5, t471
+    t475 = c4*t473 + s4*t472
+    t476 = s4*t473 - c4*t472
+    del c4, s4, t473
+    t477 = c3*t475 - s3*t476
+    t478 = c3*t476 + s3*t475
+    del c3, s3, t475, t476
+    t479 = c2*t478 + s2*t477
+    del c2, s2, t477, t478
+    x83 = -t38
+    del t38
+    x84 = -t62
+    del t62
+    x85 = -t59
+    del t59
     Y = np.empty(shape + (6, 72))
     Y[..., 0, 0] = 0.0
     Y[..., 0, 1] = 0.0
@@ -12209,56 +8736,56 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 0, 7] = qdd1
     Y[..., 0, 8] = 0.0
     Y[..., 0, 9] = 0.0
-    Y[..., 0, 10] = t45
-    Y[..., 0, 11] = t50
-    Y[..., 0, 12] = t55
-    Y[..., 0, 13] = t60
-    Y[..., 0, 14] = t62
-    Y[..., 0, 15] = t64
-    Y[..., 0, 16] = t66
-    Y[..., 0, 17] = t67
-    Y[..., 0, 18] = t69
-    Y[..., 0, 19] = t70
-    Y[..., 0, 20] = t80
-    Y[..., 0, 21] = t90
-    Y[..., 0, 22] = t100
-    Y[..., 0, 23] = t110
-    Y[..., 0, 24] = t115
-    Y[..., 0, 25] = t119
-    Y[..., 0, 26] = t123
-    Y[..., 0, 27] = t127
-    Y[..., 0, 28] = t131
-    Y[..., 0, 29] = t134
-    Y[..., 0, 30] = t142
-    Y[..., 0, 31] = t155
-    Y[..., 0, 32] = t167
-    Y[..., 0, 33] = t180
-    Y[..., 0, 34] = t187
-    Y[..., 0, 35] = t193
-    Y[..., 0, 36] = t199
-    Y[..., 0, 37] = t205
-    Y[..., 0, 38] = t211
-    Y[..., 0, 39] = t216
-    Y[..., 0, 40] = t228
-    Y[..., 0, 41] = t245
-    Y[..., 0, 42] = t262
-    Y[..., 0, 43] = t279
-    Y[..., 0, 44] = t288
-    Y[..., 0, 45] = t296
-    Y[..., 0, 46] = t304
-    Y[..., 0, 47] = t312
-    Y[..., 0, 48] = t320
-    Y[..., 0, 49] = t327
-    Y[..., 0, 50] = t343
-    Y[..., 0, 51] = t364
-    Y[..., 0, 52] = t385
-    Y[..., 0, 53] = t406
-    Y[..., 0, 54] = t417
-    Y[..., 0, 55] = t427
-    Y[..., 0, 56] = t437
-    Y[..., 0, 57] = t447
-    Y[..., 0, 58] = t457
-    Y[..., 0, 59] = t466
+    Y[..., 0, 10] = t117
+    Y[..., 0, 11] = t120
+    Y[..., 0, 12] = t122
+    Y[..., 0, 13] = t124
+    Y[..., 0, 14] = t125
+    Y[..., 0, 15] = t127
+    Y[..., 0, 16] = t129
+    Y[..., 0, 17] = t130
+    Y[..., 0, 18] = t132
+    Y[..., 0, 19] = t133
+    Y[..., 0, 20] = t143
+    Y[..., 0, 21] = t150
+    Y[..., 0, 22] = t156
+    Y[..., 0, 23] = t162
+    Y[..., 0, 24] = t165
+    Y[..., 0, 25] = t169
+    Y[..., 0, 26] = t173
+    Y[..., 0, 27] = t176
+    Y[..., 0, 28] = t180
+    Y[..., 0, 29] = t183
+    Y[..., 0, 30] = t191
+    Y[..., 0, 31] = t201
+    Y[..., 0, 32] = t210
+    Y[..., 0, 33] = t220
+    Y[..., 0, 34] = t225
+    Y[..., 0, 35] = t231
+    Y[..., 0, 36] = t237
+    Y[..., 0, 37] = t242
+    Y[..., 0, 38] = t248
+    Y[..., 0, 39] = t253
+    Y[..., 0, 40] = t265
+    Y[..., 0, 41] = t279
+    Y[..., 0, 42] = t293
+    Y[..., 0, 43] = t307
+    Y[..., 0, 44] = t314
+    Y[..., 0, 45] = t322
+    Y[..., 0, 46] = t330
+    Y[..., 0, 47] = t337
+    Y[..., 0, 48] = t345
+    Y[..., 0, 49] = t352
+    Y[..., 0, 50] = t368
+    Y[..., 0, 51] = t386
+    Y[..., 0, 52] = t404
+    Y[..., 0, 53] = t422
+    Y[..., 0, 54] = t431
+    Y[..., 0, 55] = t441
+    Y[..., 0, 56] = t451
+    Y[..., 0, 57] = t460
+    Y[..., 0, 58] = t470
+    Y[..., 0, 59] = t479
     Y[..., 0, 60] = qd1
     Y[..., 0, 61] = np.sign(qd1)
     Y[..., 0, 62] = 0.0
@@ -12281,56 +8808,56 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 1, 7] = 0.0
     Y[..., 1, 8] = 0.0
     Y[..., 1, 9] = 0.0
-    Y[..., 1, 10] = t44
-    Y[..., 1, 11] = t49
-    Y[..., 1, 12] = t54
-    Y[..., 1, 13] = t59
-    Y[..., 1, 14] = t61
-    Y[..., 1, 15] = t63
-    Y[..., 1, 16] = -t57
-    Y[..., 1, 17] = -t61
-    Y[..., 1, 18] = t56
+    Y[..., 1, 10] = t116
+    Y[..., 1, 11] = t119
+    Y[..., 1, 12] = t121
+    Y[..., 1, 13] = -0.425*t15
+    Y[..., 1, 14] = -t5
+    Y[..., 1, 15] = t126
+    Y[..., 1, 16] = -t15
+    Y[..., 1, 17] = t5
+    Y[..., 1, 18] = t12
     Y[..., 1, 19] = qdd2
-    Y[..., 1, 20] = t79
-    Y[..., 1, 21] = t89
-    Y[..., 1, 22] = t99
-    Y[..., 1, 23] = t109
-    Y[..., 1, 24] = t112
-    Y[..., 1, 25] = t116
-    Y[..., 1, 26] = x116
-    Y[..., 1, 27] = x117
-    Y[..., 1, 28] = t101
-    Y[..., 1, 29] = t9
-    Y[..., 1, 30] = t141
-    Y[..., 1, 31] = t154
-    Y[..., 1, 32] = t166
-    Y[..., 1, 33] = t179
-    Y[..., 1, 34] = t182
-    Y[..., 1, 35] = x118
-    Y[..., 1, 36] = t194
-    Y[..., 1, 37] = t18
-    Y[..., 1, 38] = x119
-    Y[..., 1, 39] = x120
-    Y[..., 1, 40] = t227
-    Y[..., 1, 41] = t244
-    Y[..., 1, 42] = t261
-    Y[..., 1, 43] = t278
-    Y[..., 1, 44] = t283
-    Y[..., 1, 45] = t291
-    Y[..., 1, 46] = t299
-    Y[..., 1, 47] = t307
-    Y[..., 1, 48] = t315
-    Y[..., 1, 49] = t322
-    Y[..., 1, 50] = t342
-    Y[..., 1, 51] = t363
-    Y[..., 1, 52] = t384
-    Y[..., 1, 53] = t405
-    Y[..., 1, 54] = t412
-    Y[..., 1, 55] = t422
-    Y[..., 1, 56] = t432
-    Y[..., 1, 57] = t442
-    Y[..., 1, 58] = t452
-    Y[..., 1, 59] = t461
+    Y[..., 1, 20] = t142
+    Y[..., 1, 21] = t149
+    Y[..., 1, 22] = t155
+    Y[..., 1, 23] = t161
+    Y[..., 1, 24] = x4
+    Y[..., 1, 25] = t166
+    Y[..., 1, 26] = x83
+    Y[..., 1, 27] = t28
+    Y[..., 1, 28] = t35
+    Y[..., 1, 29] = t24
+    Y[..., 1, 30] = t190
+    Y[..., 1, 31] = t200
+    Y[..., 1, 32] = t209
+    Y[..., 1, 33] = t219
+    Y[..., 1, 34] = x11
+    Y[..., 1, 35] = x84
+    Y[..., 1, 36] = t232
+    Y[..., 1, 37] = t47
+    Y[..., 1, 38] = x85
+    Y[..., 1, 39] = t52
+    Y[..., 1, 40] = t264
+    Y[..., 1, 41] = t278
+    Y[..., 1, 42] = t292
+    Y[..., 1, 43] = t306
+    Y[..., 1, 44] = t309
+    Y[..., 1, 45] = t317
+    Y[..., 1, 46] = t325
+    Y[..., 1, 47] = t332
+    Y[..., 1, 48] = t340
+    Y[..., 1, 49] = t347
+    Y[..., 1, 50] = t367
+    Y[..., 1, 51] = t385
+    Y[..., 1, 52] = t403
+    Y[..., 1, 53] = t421
+    Y[..., 1, 54] = t426
+    Y[..., 1, 55] = t436
+    Y[..., 1, 56] = t446
+    Y[..., 1, 57] = t455
+    Y[..., 1, 58] = t465
+    Y[..., 1, 59] = t474
     Y[..., 1, 60] = 0.0
     Y[..., 1, 61] = 0.0
     Y[..., 1, 62] = qd2
@@ -12363,46 +8890,46 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 2, 17] = 0.0
     Y[..., 2, 18] = 0.0
     Y[..., 2, 19] = 0.0
-    Y[..., 2, 20] = t75
-    Y[..., 2, 21] = t85
-    Y[..., 2, 22] = t95
-    Y[..., 2, 23] = t105
-    Y[..., 2, 24] = t112
-    Y[..., 2, 25] = t116
-    Y[..., 2, 26] = x116
-    Y[..., 2, 27] = x117
-    Y[..., 2, 28] = t101
-    Y[..., 2, 29] = t9
-    Y[..., 2, 30] = -x58
-    Y[..., 2, 31] = t150
-    Y[..., 2, 32] = -x65
-    Y[..., 2, 33] = t175
-    Y[..., 2, 34] = t182
-    Y[..., 2, 35] = x118
-    Y[..., 2, 36] = t194
-    Y[..., 2, 37] = t18
-    Y[..., 2, 38] = x119
-    Y[..., 2, 39] = x120
-    Y[..., 2, 40] = t223
-    Y[..., 2, 41] = t240
-    Y[..., 2, 42] = t257
-    Y[..., 2, 43] = t274
-    Y[..., 2, 44] = t283
-    Y[..., 2, 45] = t291
-    Y[..., 2, 46] = t299
-    Y[..., 2, 47] = t307
-    Y[..., 2, 48] = t315
-    Y[..., 2, 49] = t322
-    Y[..., 2, 50] = t338
-    Y[..., 2, 51] = t359
-    Y[..., 2, 52] = t380
-    Y[..., 2, 53] = t401
-    Y[..., 2, 54] = t412
-    Y[..., 2, 55] = t422
-    Y[..., 2, 56] = t432
-    Y[..., 2, 57] = t442
-    Y[..., 2, 58] = t452
-    Y[..., 2, 59] = t461
+    Y[..., 2, 20] = t138
+    Y[..., 2, 21] = t145
+    Y[..., 2, 22] = t151
+    Y[..., 2, 23] = -x26
+    Y[..., 2, 24] = x4
+    Y[..., 2, 25] = t166
+    Y[..., 2, 26] = x83
+    Y[..., 2, 27] = t28
+    Y[..., 2, 28] = t35
+    Y[..., 2, 29] = t24
+    Y[..., 2, 30] = -x35
+    Y[..., 2, 31] = t196
+    Y[..., 2, 32] = -x40
+    Y[..., 2, 33] = t215
+    Y[..., 2, 34] = x11
+    Y[..., 2, 35] = x84
+    Y[..., 2, 36] = t232
+    Y[..., 2, 37] = t47
+    Y[..., 2, 38] = x85
+    Y[..., 2, 39] = t52
+    Y[..., 2, 40] = t260
+    Y[..., 2, 41] = t274
+    Y[..., 2, 42] = t288
+    Y[..., 2, 43] = t302
+    Y[..., 2, 44] = t309
+    Y[..., 2, 45] = t317
+    Y[..., 2, 46] = t325
+    Y[..., 2, 47] = t332
+    Y[..., 2, 48] = t340
+    Y[..., 2, 49] = t347
+    Y[..., 2, 50] = t363
+    Y[..., 2, 51] = t381
+    Y[..., 2, 52] = t399
+    Y[..., 2, 53] = t417
+    Y[..., 2, 54] = t426
+    Y[..., 2, 55] = t436
+    Y[..., 2, 56] = t446
+    Y[..., 2, 57] = t455
+    Y[..., 2, 58] = t465
+    Y[..., 2, 59] = t474
     Y[..., 2, 60] = 0.0
     Y[..., 2, 61] = 0.0
     Y[..., 2, 62] = 0.0
@@ -12446,35 +8973,35 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 3, 28] = 0.0
     Y[..., 3, 29] = 0.0
     Y[..., 3, 30] = 0.0
-    Y[..., 3, 31] = t20
+    Y[..., 3, 31] = t49
     Y[..., 3, 32] = 0.0
-    Y[..., 3, 33] = t19
-    Y[..., 3, 34] = t182
-    Y[..., 3, 35] = x118
-    Y[..., 3, 36] = t194
-    Y[..., 3, 37] = t18
-    Y[..., 3, 38] = x119
-    Y[..., 3, 39] = x120
-    Y[..., 3, 40] = x77
-    Y[..., 3, 41] = t235
-    Y[..., 3, 42] = t252
-    Y[..., 3, 43] = t269
-    Y[..., 3, 44] = t283
-    Y[..., 3, 45] = t291
-    Y[..., 3, 46] = t299
-    Y[..., 3, 47] = t307
-    Y[..., 3, 48] = t315
-    Y[..., 3, 49] = t322
-    Y[..., 3, 50] = t333
-    Y[..., 3, 51] = t354
-    Y[..., 3, 52] = t375
-    Y[..., 3, 53] = t396
-    Y[..., 3, 54] = t412
-    Y[..., 3, 55] = t422
-    Y[..., 3, 56] = t432
-    Y[..., 3, 57] = t442
-    Y[..., 3, 58] = t452
-    Y[..., 3, 59] = t461
+    Y[..., 3, 33] = t48
+    Y[..., 3, 34] = x11
+    Y[..., 3, 35] = x84
+    Y[..., 3, 36] = t232
+    Y[..., 3, 37] = t47
+    Y[..., 3, 38] = x85
+    Y[..., 3, 39] = t52
+    Y[..., 3, 40] = x52
+    Y[..., 3, 41] = t269
+    Y[..., 3, 42] = t283
+    Y[..., 3, 43] = t297
+    Y[..., 3, 44] = t309
+    Y[..., 3, 45] = t317
+    Y[..., 3, 46] = t325
+    Y[..., 3, 47] = t332
+    Y[..., 3, 48] = t340
+    Y[..., 3, 49] = t347
+    Y[..., 3, 50] = t358
+    Y[..., 3, 51] = t376
+    Y[..., 3, 52] = t394
+    Y[..., 3, 53] = t412
+    Y[..., 3, 54] = t426
+    Y[..., 3, 55] = t436
+    Y[..., 3, 56] = t446
+    Y[..., 3, 57] = t455
+    Y[..., 3, 58] = t465
+    Y[..., 3, 59] = t474
     Y[..., 3, 60] = 0.0
     Y[..., 3, 61] = 0.0
     Y[..., 3, 62] = 0.0
@@ -12528,25 +9055,25 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 4, 38] = 0.0
     Y[..., 4, 39] = 0.0
     Y[..., 4, 40] = 0.0
-    Y[..., 4, 41] = t29
+    Y[..., 4, 41] = t73
     Y[..., 4, 42] = 0.0
-    Y[..., 4, 43] = -t28
-    Y[..., 4, 44] = t281
-    Y[..., 4, 45] = -t247
-    Y[..., 4, 46] = t297
-    Y[..., 4, 47] = t27
-    Y[..., 4, 48] = t246
-    Y[..., 4, 49] = -t281
-    Y[..., 4, 50] = -x96
-    Y[..., 4, 51] = t350
-    Y[..., 4, 52] = t371
-    Y[..., 4, 53] = t392
-    Y[..., 4, 54] = t410
-    Y[..., 4, 55] = t420
-    Y[..., 4, 56] = t430
-    Y[..., 4, 57] = t440
-    Y[..., 4, 58] = t450
-    Y[..., 4, 59] = t459
+    Y[..., 4, 43] = -t72
+    Y[..., 4, 44] = x14
+    Y[..., 4, 45] = t86
+    Y[..., 4, 46] = t323
+    Y[..., 4, 47] = t71
+    Y[..., 4, 48] = -t83
+    Y[..., 4, 49] = t76
+    Y[..., 4, 50] = -x69
+    Y[..., 4, 51] = t372
+    Y[..., 4, 52] = t390
+    Y[..., 4, 53] = t408
+    Y[..., 4, 54] = t424
+    Y[..., 4, 55] = t434
+    Y[..., 4, 56] = t444
+    Y[..., 4, 57] = t453
+    Y[..., 4, 58] = t463
+    Y[..., 4, 59] = t472
     Y[..., 4, 60] = 0.0
     Y[..., 4, 61] = 0.0
     Y[..., 4, 62] = 0.0
@@ -12610,15 +9137,15 @@ def regressor(q, qd, qdd, params=None):
     Y[..., 5, 48] = 0.0
     Y[..., 5, 49] = 0.0
     Y[..., 5, 50] = 0.0
-    Y[..., 5, 51] = t38
-    Y[..., 5, 52] = -t37
+    Y[..., 5, 51] = t97
+    Y[..., 5, 52] = -t96
     Y[..., 5, 53] = 0.0
-    Y[..., 5, 54] = t408
-    Y[..., 5, 55] = t418
-    Y[..., 5, 56] = -t387
-    Y[..., 5, 57] = -t408
-    Y[..., 5, 58] = t386
-    Y[..., 5, 59] = t36
+    Y[..., 5, 54] = -t100
+    Y[..., 5, 55] = t432
+    Y[..., 5, 56] = -t110
+    Y[..., 5, 57] = t100
+    Y[..., 5, 58] = t107
+    Y[..., 5, 59] = t95
     Y[..., 5, 60] = 0.0
     Y[..., 5, 61] = 0.0
     Y[..., 5, 62] = 0.0
@@ -12637,7 +9164,7 @@ def regressor(q, qd, qdd, params=None):
 def base_regressor(q, qd, qdd, params=None):
     """Base regressor Yb(q, qd, qdd), n x 48: tau = Yb pb (the independent columns of Y).
 
-    (6.45)-(6.53) linear in the base parameters; 565 mul, 393 add, 0 div, calls: cos 5, sign 6, sin 5.
+    (6.45)-(6.53) linear in the base parameters; 555 mul, 379 add, 0 div, calls: cos 5, sign 6, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -12680,668 +9207,586 @@ def base_regressor(q, qd, qdd, params=None):
     x0 = qd2*t1
     t2 = qdd1*s2 + x0
     x1 = qd2*t0
-    x2 = -x1
-    t3 = qdd1*c2 + x2
-    t4 = c3*t0 + s3*t1
-    t5 = c3*t1 - s3*t0
-    t6 = qd2 + qd3
-    t7 = qd3*t5 + c3*t2 + s3*t3
-    t8 = c3*t3 - qd3*t4 - s3*t2
-    t9 = qdd2 + qdd3
-    del qdd3
-    x3 = -9.81*c2
-    x4 = t0*t1
-    x85 = qdd2 + x4
-    x5 = -x3 - 0.425*x85
-    del x85
-    x6 = qd2*qd2
-    x7 = 0.425*x6
-    x8 = t1*t1
-    del t1
-    x9 = 9.81*s2
-    x10 = 0.425*x8 + x9
-    x11 = x10 + x7
-    t10 = c3*x11 + s3*x5
-    t11 = c3*x5 - s3*x11
-    del x11
-    x86 = -x1 + t3
-    t12 = 0.425*x86
-    del x86
-    t13 = c4*t4 + s4*t5
-    t14 = c4*t5 - s4*t4
-    t15 = qd4 + t6
-    t16 = qd4*t14 + c4*t7 + s4*t8
-    t17 = c4*t8 - qd4*t13 - s4*t7
-    t18 = qdd4 + t9
-    del qdd4
-    x12 = 0.39225*t6
-    x13 = -x12 - 0.10915*t4
-    x14 = t5*t5
-    x15 = 0.39225*x14 + t10
-    x16 = 0.10915*t8 - t6*x13 + x15
-    x17 = -t11
-    x18 = t4*t5
-    x87 = t9 + x18
-    x19 = 0.39225*x87 + x17
-    del x87
-    x88 = -t7 + t5*t6
-    x20 = -x19 + 0.10915*x88
-    del x88
-    t19 = c4*x16 + s4*x20
-    t20 = c4*x20 - s4*x16
-    del x16, x20
-    x21 = 0.39225*t8 + t12
-    t21 = -0.10915*x14 + t4*x13 + x21
-    del x13
-    t22 = c5*t13 + s5*t15
-    t23 = c5*t15 - s5*t13
-    t24 = qd5 - t14
-    t25 = qd5*t23 + c5*t16 + s5*t18
-    t26 = c5*t18 - qd5*t22 - s5*t16
-    t27 = qdd5 - t17
-    del qdd5
-    x22 = t14*t15
-    x89 = t16 + x22
-    x23 = -0.09465*x89 + t21
-    del x89
-    x24 = t13*t14
-    x90 = -x24 + t18
-    x25 = 0.09465*x90 + t19
-    del x90
-    t28 = c5*x25 + s5*x23
-    t29 = c5*x23 - s5*x25
-    del x23, x25
-    x26 = t13*t13
-    x27 = t15*t15
-    x91 = x26 + x27
-    t30 = -t20 - 0.09465*x91
-    del x91
-    t31 = c6*t22 - s6*t24
-    t32 = -c6*t24 - s6*t22
-    t33 = qd6 + t23
-    t34 = qd6*t32 + c6*t25 - s6*t27
-    t35 = -qd6*t31 - c6*t27 - s6*t25
-    t36 = qdd6 + t26
-    del qdd6
-    x28 = t22*t23
-    x92 = -t27 + x28
-    x29 = 0.0823*x92 + t28
-    del x92
-    x30 = t23*t24
-    x93 = t25 + x30
-    x31 = 0.0823*x93 + t30
-    del x93
-    t37 = c6*x29 - s6*x31
-    t38 = -c6*x31 - s6*x29
-    del x29, x31
-    x32 = t22*t22
-    x33 = t24*t24
-    x94 = x32 + x33
-    t39 = -0.0823*x94 + t29
-    del x94
-    t40 = x2
-    del x2
-    t41 = x5
-    del x5
-    x95 = -x1 + t3
-    t42 = 0.180625*x95
-    del x95
-    x96 = qdd2 + x4
-    t43 = -4.16925*c2 + 0.180625*x96
-    del x96
-    t44 = c2*t42
-    del t42
-    t45 = -t3 + x1
-    x97 = -t3 + x1
-    t46 = 0.85*x97
-    del x97
-    x98 = qdd2 + x4
-    t47 = -x3 - 0.85*x98
-    del x3, x98
-    t48 = c2*t46
-    del t46
-    t49 = -qdd2 + x4
-    del qdd2
-    t50 = t2 + x0
-    x34 = 0.425*x0
+    t3 = -x1 + qdd1*c2
+    t4 = t0*t0
+    t5 = t0*t1
+    t6 = x1
+    del x1
+    t7 = t1*t1
+    t8 = x0
     del x0
-    t51 = 0.425*t2 + x34
-    x35 = t0*t0
-    del t0
-    x36 = -0.425*x35
-    t52 = -x10 - x36
-    del x10
-    t53 = c2*t51 + s2*t12
-    del t51
-    t54 = t3 + x1
-    del t3, x1
-    t55 = x36 + x7 + x9
-    del x36, x7, x9
-    t56 = -x34 + 0.425*t2
-    del x34
-    t57 = c2*t55 - s2*t41
-    del t41, t55
-    t58 = -x4
-    del x4
-    t59 = s2*t2 - c2*t40
-    del t2, t40
-    t60 = -x8 + x35
-    del x35
-    t61 = c2*t50 - s2*t45
-    del t45, t50
-    t62 = -x6 + x8
-    del x6, x8
-    t63 = s2*t62 - c2*t49
-    del t49, t62
-    x37 = t6*t6
-    x38 = 0.39225*x37
-    t64 = x15 + x38
-    t65 = -x19
-    del x19
-    t66 = -t4*x12 + x21
-    del x21
-    x39 = t4*t6
-    x99 = -x39 + t8
-    t67 = 0.39225*t12 + 0.1538600625*x99
-    del x99
-    x100 = t9 + x18
-    t68 = -0.39225*t11 + 0.1538600625*x100
-    del t11, x100
-    x40 = c3*t65
-    t69 = s3*t64 + x40
-    del t64
-    t70 = -s3*t67
-    t71 = 0.425*t66 + c3*t67
-    del t67
-    t72 = -0.425*t69 + t68
-    del t69
-    t73 = c2*t71 + s2*t70
-    del t70, t71
-    t74 = -x14 - x37
-    t75 = t9 + x18
-    t76 = -t8 + x39
-    x101 = -t8 + t4*t6
-    t77 = -t12 + 0.7845*x101
-    del t12, x101
-    x102 = t9 + x18
-    t78 = -x17 - 0.7845*x102
-    del x102, x17
-    t79 = c3*t75 + s3*t74
-    del t74, t75
-    t80 = -s3*t77
-    t81 = 0.425*t76 + c3*t77
-    del t77
-    t82 = -0.425*t79 + t78
-    del t79
-    t83 = c2*t81 + s2*t80
-    del t80, t81
-    t84 = -t9 + x18
+    t9 = qd2*qd2
+    t10 = -t7 - t9
+    t11 = -qdd2 + t5
+    t12 = t3 + t6
+    t13 = qdd2 + t5
+    t14 = -t4 - t9
     del t9
-    x41 = t4*t4
-    del t4
-    t85 = -x37 - x41
-    x42 = t5*t6
-    del t6
-    t86 = t7 + x42
-    x43 = t5*x12
-    del t5, x12
-    t87 = 0.39225*t7 + x43
-    x44 = -0.39225*x41
-    t88 = -x15 - x44
-    del x15
-    x45 = s3*t84
-    t89 = c3*t85 + x45
-    del t85
-    t90 = c3*t66 - s3*t87
-    t91 = 0.425*t86 + c3*t87 + s3*t66
-    del t66, t87
-    t92 = -0.425*t89 + t88
-    del t89
-    t93 = c2*t91 + s2*t90
-    del t90, t91
-    t94 = t8 + x39
+    t15 = -t2 + t8
+    t16 = -t3 + t6
+    x9 = 0.425*t16
+    t17 = t2 + t8
     del t8
-    t95 = -t7 + x42
-    del x42
-    t96 = -x14 - x41
-    t97 = t10 + x38 + x44
-    del t10, x38, x44
-    t98 = -x43 + 0.39225*t7
-    del x43
-    t99 = c3*t95 + s3*t94
-    del t95
-    t100 = -x40 - s3*t97
-    del x40
-    t101 = 0.425*t96 + c3*t97 - s3*t65
-    del t65, t96, t97
-    t102 = -0.425*t99 + t98
-    del t99
-    t103 = c2*t101 + s2*t100
-    del t100, t101
-    t104 = x39
-    del x39
-    t105 = -x18
-    del x18
-    t106 = c3*t7 - s3*t104
-    t107 = c3*t104 + s3*t7
-    del t104, t7
-    t108 = c2*t107 + s2*t106
-    del t106, t107
-    t109 = -x14 + x41
-    del x41
-    t110 = -c3*t76 - s3*t86
-    t111 = c3*t86 - s3*t76
-    del t76, t86
-    t112 = c2*t111 + s2*t110
-    del t110, t111
-    t113 = -x37 + x14
-    del x14, x37
-    t114 = c3*t113 + x45
-    del x45
-    t115 = s3*t113 - c3*t84
-    del t113, t84
-    t116 = c2*t115 + s2*t114
-    del t114, t115
-    x46 = t14*t14
-    del t14
-    t117 = -x27 - x46
-    t118 = t18 + x24
-    x47 = t13*t15
-    del t13, t15
-    t119 = -t17 + x47
-    x48 = s4*t118
-    t120 = -x48 + c4*t117
-    x49 = c4*t118
-    del t118
-    t121 = s4*t117 + x49
-    del t117
-    x50 = s4*t21
-    t122 = -0.10915*t121 + x50
-    x51 = c4*t21
+    t18 = -t4 - t7
+    del t4, t7
+    t19 = c3*t0 + s3*t1
+    t20 = c3*t1 - s3*t0
+    del t0, t1
+    t21 = qd2 + qd3
+    t22 = qd3*t20 + c3*t2 + s3*t3
+    t23 = c3*t3 - qd3*t19 - s3*t2
+    t24 = qdd2 + qdd3
+    del qdd3
+    x2 = -0.425*t10 + 9.81*s2
+    x3 = -0.425*t13 + 9.81*c2
+    del t13
+    t25 = c3*x2 + s3*x3
+    t26 = c3*x3 - s3*x2
+    t27 = t19*t19
+    t28 = t19*t20
+    t29 = t19*t21
+    t30 = t20*t20
+    t31 = t20*t21
+    t32 = t21*t21
+    t33 = -t30 - t32
+    x4 = -t28
+    t34 = -t24 - x4
+    t35 = t23 + t29
+    t36 = t24 + t28
+    t37 = -t27 - t32
+    del t32
+    t38 = -t22 + t31
+    x22 = 0.39225*t38
+    t39 = -t23 + t29
+    t40 = t22 + t31
+    del t31
+    t41 = -t27 - t30
+    del t27, t30
+    t42 = c4*t19 + s4*t20
+    t43 = c4*t20 - s4*t19
+    del t19, t20
+    t44 = qd4 + t21
     del t21
-    t123 = -x51 + 0.39225*t119 + 0.10915*t120
-    t124 = -0.39225*t121 + t20
-    t125 = c3*t121 + s3*t120
-    del t120, t121
-    t126 = c3*t122 - s3*t123
-    t127 = 0.425*t119 + c3*t123 + s3*t122
-    del t122, t123
-    t128 = -0.425*t125 + t124
-    del t125
-    t129 = c2*t127 + s2*t126
-    del t126, t127
-    t130 = t17 + x47
-    del t17
-    t131 = -t16 + x22
-    t132 = -x24 + t18
-    t133 = x26 + x27
-    t134 = -t16 - x22
-    x52 = c4*t132
-    t135 = -s4*t133 + x52
-    x53 = s4*t132
-    del t132
-    t136 = c4*t133 + x53
-    del t133
-    t137 = -x51 - 0.10915*t136
-    del x51
-    t138 = -x50 + 0.39225*t134 + 0.10915*t135
-    del x50
-    t139 = -0.39225*t136 + t19
-    t140 = c3*t136 + s3*t135
-    del t135, t136
-    t141 = c3*t137 - s3*t138
-    t142 = 0.425*t134 + c3*t138 + s3*t137
-    del t137, t138
-    t143 = -0.425*t140 + t139
-    del t140
-    t144 = c2*t142 + s2*t141
-    del t141, t142
-    t145 = x47
-    del x47
-    t146 = -x24
-    del x24
-    x54 = s4*t145
-    t147 = -x54 + c4*t16
-    x55 = c4*t145
-    del t145
-    t148 = s4*t16 + x55
-    del t16
-    t149 = c3*t147 - s3*t148
-    t150 = c3*t148 + s3*t147
-    del t147, t148
-    t151 = c2*t150 + s2*t149
-    del t149, t150
-    x56 = -x27
-    del x27
-    t152 = -x26 - x56
-    t153 = -s4*t152 + x49
-    del x49
-    t154 = c4*t152 + x48
-    del t152, x48
-    t155 = c3*t153 - s3*t154
-    t156 = c3*t154 + s3*t153
-    del t153, t154
-    t157 = c2*t156 + s2*t155
-    del t155, t156
-    t158 = -x26 + x46
-    del x26
-    t159 = c4*t119 - s4*t134
-    t160 = c4*t134 + s4*t119
-    del t119, t134
-    t161 = c3*t159 - s3*t160
-    t162 = c3*t160 + s3*t159
-    del t159, t160
-    t163 = c2*t162 + s2*t161
-    del t161, t162
-    t164 = x22
-    del x22
-    t165 = c4*t164 + x54
+    t45 = qd4*t43 + c4*t22 + s4*t23
+    t46 = c4*t23 - qd4*t42 - s4*t22
+    t47 = qdd4 + t24
+    del qdd4
+    x5 = -0.39225*t33 + t25
+    del t25
+    x6 = 0.10915*t35 + x5
+    x7 = -0.39225*t36 + t26
+    x8 = 0.10915*t38 + x7
+    t48 = c4*x6 + s4*x8
+    t49 = c4*x8 - s4*x6
+    del x6, x8
+    x10 = 0.39225*t39 + x9
+    t50 = -x10 + 0.10915*t41
+    t51 = t42*t42
+    t52 = t42*t43
+    t53 = t42*t44
+    t54 = t43*t43
+    t55 = t43*t44
+    t56 = t44*t44
+    t57 = -t54 - t56
+    x11 = -t52
+    t58 = -t47 - x11
+    t59 = t46 + t53
+    t60 = t47 + t52
+    del t52
+    t61 = -t51 - t56
+    del t56
+    t62 = -t45 + t55
+    t63 = -t46 + t53
+    t64 = t45 + t55
+    t65 = -t51 - t54
+    del t51, t54
+    t66 = c5*t42 + s5*t44
+    t67 = c5*t44 - s5*t42
+    del t42, t44
+    t68 = qd5 - t43
+    del t43
+    t69 = qd5*t67 + c5*t45 + s5*t47
+    t70 = c5*t47 - qd5*t66 - s5*t45
+    t71 = qdd5 - t46
+    del qdd5, t46
+    x12 = -0.09465*t58 + t48
+    x13 = -0.09465*t64 + t50
+    t72 = c5*x12 + s5*x13
+    t73 = c5*x13 - s5*x12
+    del x12, x13
+    t74 = -t49 + 0.09465*t61
+    t75 = t66*t66
+    t76 = t66*t67
+    t77 = t66*t68
+    t78 = t67*t67
+    t79 = t67*t68
+    t80 = t68*t68
+    t81 = -t78 - t80
+    x14 = -t76
+    t82 = -t71 - x14
+    t83 = t70 + t77
+    t84 = t71 + t76
+    t85 = -t75 - t80
+    del t80
+    t86 = -t69 + t79
+    t87 = -t70 + t77
+    t88 = t69 + t79
+    t89 = -t75 - t78
+    del t75, t78
+    t90 = c6*t66 - s6*t68
+    t91 = -c6*t68 - s6*t66
+    del t66, t68
+    t92 = qd6 + t67
+    del t67
+    t93 = qd6*t91 + c6*t69 - s6*t71
+    t94 = -qd6*t90 - c6*t71 - s6*t69
+    t95 = qdd6 + t70
+    del qdd6, t70
+    x15 = 0.0823*t82 + t72
+    x16 = 0.0823*t88 + t74
+    t96 = c6*x15 - s6*x16
+    t97 = -c6*x16 - s6*x15
+    del x15, x16
+    t98 = 0.0823*t85 + t73
+    t99 = t90*t90
+    t100 = t90*t91
+    t101 = t90*t92
+    del t90
+    t102 = t91*t91
+    t103 = t91*t92
+    del t91
+    t104 = t92*t92
+    del t92
+    t105 = -t102 - t104
+    t106 = -t95 + t100
+    t107 = t101 + t94
+    t108 = t100 + t95
+    t109 = -t104 - t99
+    del t104
+    t110 = -t93 + t103
+    t111 = -t94 + t101
+    del t94
+    t112 = t103 + t93
+    t113 = -t102 - t99
+    del t102, t99
+    t114 = x3
+    del x3
+    x52 = -t6 + t3
+    t115 = 0.180625*x52
+    del x52
+    x53 = qdd2 + t5
+    t116 = -4.16925*c2 + 0.180625*x53
+    del x53
+    t117 = c2*t115
+    del t115
+    x54 = -t3 + t6
+    del t3
+    t118 = 0.85*x54
     del x54
-    t166 = -x55 + s4*t164
-    del t164, x55
-    t167 = c3*t165 - s3*t166
-    t168 = c3*t166 + s3*t165
-    del t165, t166
+    x55 = qdd2 + t5
+    del qdd2
+    t119 = -0.85*x55 + 9.81*c2
+    del x55
+    t120 = c2*t118
+    del t118
+    t121 = -x2 - 0.425*t14
+    x17 = c2*t17
+    del t17
+    t122 = 0.425*x17 - s2*x9
+    t123 = 0.425*t18 + x2
+    del x2
+    t124 = c2*t123 - s2*t114
+    del t114, t123
+    t125 = c2*t6 + s2*t2
+    del t2, t6
+    t126 = -t14 + t10
+    del t10
+    t127 = -s2*t16 + x17
+    del x17
+    t128 = -t18 + t14
+    del t14, t18
+    t129 = s2*t128 - c2*t11
+    del t11, t128
+    t130 = x5
+    t131 = x7
+    del x7
+    t132 = -x10
+    del x10
+    x56 = -t29 + t23
+    t133 = -0.16670625*t16 + 0.1538600625*x56
+    del t16, x56
+    x57 = t24 + t28
+    t134 = -0.39225*t26 + 0.1538600625*x57
+    del x57
+    x18 = c3*t131
+    t135 = s3*t130 + x18
+    del t130
+    t136 = -s3*t133
+    t137 = 0.425*t132 + c3*t133
+    del t133
+    t138 = -0.425*t135 + t134
+    del t135
+    t139 = c2*t137 + s2*t136
+    del t136, t137
+    x58 = -t23 + t29
+    del t23
+    t140 = 0.7845*x58 + x9
+    del x58, x9
+    x59 = t24 + t28
+    del t24, t28
+    t141 = -0.7845*x59 + t26
+    del t26, x59
+    t142 = c3*t36 + s3*t33
+    del t36
+    t143 = -s3*t140
+    t144 = 0.425*t39 + c3*t140
+    del t140
+    t145 = -0.425*t142 + t141
+    del t142
+    t146 = c2*t144 + s2*t143
+    del t143, t144
+    t147 = -x5 - 0.39225*t37
+    x19 = s3*t34
+    t148 = c3*t37 + x19
+    x20 = s3*t40
+    t149 = -0.39225*x20 + c3*t132
+    x21 = c3*t40
+    t150 = 0.425*t40 + 0.39225*x21 + s3*t132
+    del t132, t40
+    t151 = -0.425*t148 + t147
+    del t148
+    t152 = c2*t150 + s2*t149
+    del t149, t150
+    t153 = 0.39225*t41 + x5
+    del x5
+    t154 = c3*t38 + s3*t35
+    del t38
+    t155 = -x18 - s3*t153
+    del x18
+    t156 = 0.425*t41 + c3*t153 - s3*t131
+    del t131, t153
+    t157 = -x22 - 0.425*t154
+    del t154
+    t158 = c2*t156 + s2*t155
+    del t155, t156
+    t159 = c3*t22 - s3*t29
+    t160 = c3*t29 + s3*t22
+    del t22, t29
+    t161 = c2*t160 + s2*t159
+    del t159, t160
+    t162 = -t37 + t33
+    del t33
+    t163 = -x20 - c3*t39
+    del x20
+    t164 = -s3*t39 + x21
+    del t39, x21
+    t165 = c2*t164 + s2*t163
+    del t163, t164
+    t166 = -t41 + t37
+    del t37, t41
+    t167 = c3*t166 + x19
+    del x19
+    t168 = s3*t166 - c3*t34
+    del t166, t34
     t169 = c2*t168 + s2*t167
     del t167, t168
-    t170 = -x46 - x56
-    del x46, x56
-    t171 = c4*t170 + x53
-    del x53
-    t172 = -x52 + s4*t170
-    del t170, x52
-    t173 = c3*t171 - s3*t172
-    t174 = c3*t172 + s3*t171
-    del t171, t172
-    t175 = c2*t174 + s2*t173
-    del t173, t174
-    x57 = t23*t23
-    del t23
-    t176 = -x33 - x57
-    t177 = t27 + x28
-    x58 = t22*t24
-    del t22, t24
-    t178 = -t26 + x58
-    x59 = -s5*t177
-    t179 = c5*t176 + x59
-    x60 = c5*t177
-    del t177
-    t180 = s5*t176 + x60
-    del t176
-    x61 = s5*t30
-    t181 = -0.09465*t180 + x61
-    x62 = c5*t30
-    del t30
-    t182 = -x62 + 0.09465*t179
-    t183 = c4*t179 + s4*t178
-    t184 = s4*t179 - c4*t178
-    del t179
-    t185 = -0.10915*t184 + c4*t181 + s4*t29
-    t186 = 0.39225*t180 + 0.10915*t183 + s4*t181 - c4*t29
-    del t181
-    t187 = -0.39225*t184 + t182
-    t188 = c3*t184 + s3*t183
-    del t183, t184
-    t189 = c3*t185 - s3*t186
-    t190 = 0.425*t180 + c3*t186 + s3*t185
-    del t180, t185, t186
-    t191 = -0.425*t188 + t187
-    del t188
-    t192 = c2*t190 + s2*t189
-    del t189, t190
-    t193 = -t26 - x58
-    del t26
-    t194 = -x30 + t25
-    t195 = -t27 + x28
-    t196 = -x32 - x33
-    t197 = t25 + x30
-    x63 = c5*t195
-    t198 = -s5*t196 + x63
-    x64 = s5*t195
-    del t195
-    t199 = c5*t196 + x64
-    del t196
-    t200 = -0.09465*t199 + x62
-    del x62
-    t201 = 0.09465*t198 + x61
-    del x61
-    t202 = c4*t198 + s4*t197
-    t203 = s4*t198 - c4*t197
-    del t198
-    t204 = -0.10915*t203 + c4*t200 - s4*t28
-    t205 = 0.39225*t199 + 0.10915*t202 + c4*t28 + s4*t200
-    del t200
-    t206 = -0.39225*t203 + t201
-    t207 = c3*t203 + s3*t202
+    x23 = s4*t60
+    t170 = -x23 + c4*t57
+    x24 = c4*t60
+    del t60
+    t171 = s4*t57 + x24
+    x25 = s4*t50
+    t172 = -0.10915*t171 + x25
+    x26 = c4*t50
+    del t50
+    t173 = -x26 + 0.39225*t63 + 0.10915*t170
+    t174 = -0.39225*t171 + t49
+    t175 = c3*t171 + s3*t170
+    del t170, t171
+    t176 = c3*t172 - s3*t173
+    t177 = 0.425*t63 + c3*t173 + s3*t172
+    del t172, t173
+    t178 = -0.425*t175 + t174
+    del t175
+    t179 = c2*t177 + s2*t176
+    del t176, t177
+    x27 = c4*t58
+    t180 = -x27 + s4*t61
+    x28 = s4*t58
+    del t58
+    t181 = -x28 - c4*t61
+    t182 = -x26 - 0.10915*t181
+    del x26
+    t183 = -x25 - 0.39225*t64 + 0.10915*t180
+    del x25
+    t184 = -0.39225*t181 + t48
+    t185 = c3*t181 + s3*t180
+    del t180, t181
+    t186 = c3*t182 - s3*t183
+    t187 = -0.425*t64 + c3*t183 + s3*t182
+    del t182, t183
+    t188 = -0.425*t185 + t184
+    del t185
+    t189 = c2*t187 + s2*t186
+    del t186, t187
+    x29 = s4*t53
+    t190 = -x29 + c4*t45
+    x30 = c4*t53
+    del t53
+    t191 = s4*t45 + x30
+    del t45
+    t192 = c3*t190 - s3*t191
+    t193 = c3*t191 + s3*t190
+    del t190, t191
+    t194 = c2*t193 + s2*t192
+    del t192, t193
+    x31 = -t65
+    del t65
+    t195 = -t57 - x31
+    t196 = -s4*t195 + x24
+    del x24
+    t197 = c4*t195 + x23
+    del t195, x23
+    t198 = c3*t196 - s3*t197
+    t199 = c3*t197 + s3*t196
+    del t196, t197
+    t200 = c2*t199 + s2*t198
+    del t198, t199
+    t201 = -t57 + t61
+    del t57
+    t202 = c4*t63 + s4*t64
+    t203 = s4*t63 - c4*t64
+    del t63, t64
+    t204 = c3*t202 - s3*t203
+    t205 = c3*t203 + s3*t202
     del t202, t203
-    t208 = c3*t204 - s3*t205
-    t209 = 0.425*t199 + c3*t205 + s3*t204
-    del t199, t204, t205
-    t210 = -0.425*t207 + t206
-    del t207
-    t211 = c2*t209 + s2*t208
-    del t208, t209
-    t212 = x58
-    del x58
-    t213 = -x28
+    t206 = c2*t205 + s2*t204
+    del t204, t205
+    t207 = c4*t55 + x29
+    del x29
+    t208 = -x30 + s4*t55
+    del t55, x30
+    t209 = c3*t207 - s3*t208
+    t210 = c3*t208 + s3*t207
+    del t207, t208
+    t211 = c2*t210 + s2*t209
+    del t209, t210
+    t212 = -t61 - x31
+    del t61, x31
+    t213 = -x28 + c4*t212
     del x28
-    x65 = s5*t212
-    t214 = -x65 + c5*t25
-    x66 = c5*t212
-    del t212
-    t215 = s5*t25 + x66
-    del t25
-    t216 = c4*t214 + s4*t213
-    t217 = s4*t214 - c4*t213
-    del t214
-    t218 = c3*t216 - s3*t217
-    t219 = c3*t217 + s3*t216
-    del t216, t217
-    t220 = c2*t219 + s2*t218
-    del t218, t219
-    x67 = -x33
-    del x33
-    t221 = x32 + x67
-    t222 = -x60 - s5*t221
-    del x60
-    t223 = c5*t221 + x59
-    del t221, x59
-    t224 = c4*t222 - s4*t194
-    t225 = c4*t194 + s4*t222
-    del t222
-    t226 = c3*t224 - s3*t225
-    t227 = c3*t225 + s3*t224
-    del t224, t225
-    t228 = c2*t227 + s2*t226
-    del t226, t227
-    t229 = -x57 + x32
-    del x32
-    t230 = -c5*t178 - s5*t197
-    t231 = c5*t197 - s5*t178
-    del t178, t197
-    t232 = c4*t230 + s4*t229
-    t233 = s4*t230 - c4*t229
-    del t230
-    t234 = c3*t232 - s3*t233
-    t235 = c3*t233 + s3*t232
-    del t232, t233
-    t236 = c2*t235 + s2*t234
-    del t234, t235
-    t237 = x30
-    del x30
-    t238 = c5*t237 + x65
-    del x65
-    t239 = -x66 + s5*t237
-    del t237, x66
-    t240 = c4*t238 + s4*t27
-    t241 = s4*t238 - c4*t27
-    del t238
-    t242 = c3*t240 - s3*t241
-    t243 = c3*t241 + s3*t240
-    del t240, t241
-    t244 = c2*t243 + s2*t242
+    t214 = s4*t212 + x27
+    del t212, x27
+    t215 = c3*t213 - s3*t214
+    t216 = c3*t214 + s3*t213
+    del t213, t214
+    t217 = c2*t216 + s2*t215
+    del t215, t216
+    x32 = -s5*t84
+    t218 = c5*t81 + x32
+    x33 = c5*t84
+    del t84
+    t219 = s5*t81 + x33
+    x34 = s5*t74
+    t220 = -0.09465*t219 + x34
+    x35 = c5*t74
+    del t74
+    t221 = -x35 + 0.09465*t218
+    t222 = c4*t218 + s4*t87
+    t223 = s4*t218 - c4*t87
+    del t218
+    t224 = -0.10915*t223 + c4*t220 + s4*t73
+    t225 = 0.39225*t219 + 0.10915*t222 + s4*t220 - c4*t73
+    del t220
+    t226 = -0.39225*t223 + t221
+    t227 = c3*t223 + s3*t222
+    del t222, t223
+    t228 = c3*t224 - s3*t225
+    t229 = 0.425*t219 + c3*t225 + s3*t224
+    del t219, t224, t225
+    t230 = -0.425*t227 + t226
+    del t227
+    t231 = c2*t229 + s2*t228
+    del t228, t229
+    x36 = c5*t82
+    t232 = -s5*t85 + x36
+    x37 = s5*t82
+    del t82
+    t233 = c5*t85 + x37
+    t234 = -0.09465*t233 + x35
+    del x35
+    t235 = 0.09465*t232 + x34
+    del x34
+    t236 = c4*t232 + s4*t88
+    t237 = s4*t232 - c4*t88
+    del t232
+    t238 = -0.10915*t237 + c4*t234 - s4*t72
+    t239 = 0.39225*t233 + 0.10915*t236 + c4*t72 + s4*t234
+    del t234
+    t240 = -0.39225*t237 + t235
+    t241 = c3*t237 + s3*t236
+    del t236, t237
+    t242 = c3*t238 - s3*t239
+    t243 = 0.425*t233 + c3*t239 + s3*t238
+    del t233, t238, t239
+    t244 = -0.425*t241 + t240
+    del t241
+    t245 = c2*t243 + s2*t242
     del t242, t243
-    t245 = -x57 - x67
-    del x57, x67
-    t246 = -x64 + c5*t245
-    del x64
-    t247 = s5*t245 + x63
-    del t245, x63
-    t248 = c4*t246 + s4*t193
-    t249 = s4*t246 - c4*t193
-    del t246
+    x38 = s5*t77
+    t246 = -x38 + c5*t69
+    x39 = c5*t77
+    del t77
+    t247 = s5*t69 + x39
+    del t69
+    t248 = c4*t246 - s4*t76
+    t249 = c4*t76 + s4*t246
+    del t246, t76
     t250 = c3*t248 - s3*t249
     t251 = c3*t249 + s3*t248
     del t248, t249
     t252 = c2*t251 + s2*t250
     del t250, t251
-    x68 = t32*t32
-    x69 = t33*t33
-    t253 = -x68 - x69
-    x70 = t31*t32
-    t254 = t36 + x70
-    x71 = t31*t33
-    t255 = -t35 + x71
-    x72 = s6*t254
-    t256 = -x72 + c6*t253
-    x73 = c6*t254
+    x40 = -t89
+    del t89
+    t253 = t81 + x40
+    t254 = -x33 - s5*t253
+    del x33
+    t255 = c5*t253 + x32
+    del t253, x32
+    t256 = c4*t254 + s4*t86
+    t257 = s4*t254 - c4*t86
     del t254
-    t257 = -x73 - s6*t253
-    del t253
-    x74 = s6*t39
-    t258 = 0.0823*t257 + x74
-    x75 = c6*t39
-    del t39
-    t259 = -0.0823*t256 + x75
-    t260 = c5*t256 - s5*t255
-    t261 = c5*t255 + s5*t256
-    del t256
-    t262 = -0.09465*t261 + c5*t258 - s5*t38
-    t263 = 0.09465*t260 + c5*t38 + s5*t258
-    del t258
-    t264 = c4*t260 + s4*t257
-    t265 = s4*t260 - c4*t257
-    del t257, t260
-    t266 = -0.10915*t265 + c4*t262 + s4*t259
-    t267 = 0.39225*t261 + 0.10915*t264 + s4*t262 - c4*t259
+    t258 = c3*t256 - s3*t257
+    t259 = c3*t257 + s3*t256
+    del t256, t257
+    t260 = c2*t259 + s2*t258
+    del t258, t259
+    t261 = -t85 + t81
+    del t81
+    t262 = -c5*t87 - s5*t88
+    t263 = c5*t88 - s5*t87
+    del t87, t88
+    t264 = c4*t262 + s4*t261
+    t265 = s4*t262 - c4*t261
     del t262
-    t268 = -0.39225*t265 + t263
-    t269 = c3*t265 + s3*t264
+    t266 = c3*t264 - s3*t265
+    t267 = c3*t265 + s3*t264
     del t264, t265
-    t270 = c3*t266 - s3*t267
-    t271 = 0.425*t261 + c3*t267 + s3*t266
-    del t261, t266, t267
-    t272 = -0.425*t269 + t268
+    t268 = c2*t267 + s2*t266
+    del t266, t267
+    t269 = c5*t79 + x38
+    del x38
+    t270 = -x39 + s5*t79
+    del t79, x39
+    t271 = c4*t269 + s4*t71
+    t272 = s4*t269 - c4*t71
     del t269
-    t273 = c2*t271 + s2*t270
-    del t270, t271
-    t274 = -t36 + x70
-    x76 = t31*t31
-    del t31
-    t275 = -x69 - x76
-    x77 = t32*t33
-    del t32, t33
-    t276 = t34 + x77
-    x78 = c6*t274
-    t277 = -s6*t275 + x78
-    x79 = s6*t274
-    del t274
-    t278 = -x79 - c6*t275
-    del t275
-    t279 = 0.0823*t278 + x75
-    del x75
-    t280 = -x74 - 0.0823*t277
-    del x74
-    t281 = c5*t277 - s5*t276
-    t282 = c5*t276 + s5*t277
+    t273 = c3*t271 - s3*t272
+    t274 = c3*t272 + s3*t271
+    del t271, t272
+    t275 = c2*t274 + s2*t273
+    del t273, t274
+    t276 = -t85 - x40
+    del t85, x40
+    t277 = -x37 + c5*t276
+    del x37
+    t278 = s5*t276 + x36
+    del t276, x36
+    t279 = c4*t277 - s4*t83
+    t280 = c4*t83 + s4*t277
     del t277
-    t283 = -0.09465*t282 + c5*t279 + s5*t37
-    t284 = 0.09465*t281 + s5*t279 - c5*t37
-    del t279
-    t285 = c4*t281 + s4*t278
-    t286 = s4*t281 - c4*t278
-    del t278, t281
-    t287 = -0.10915*t286 + c4*t283 + s4*t280
-    t288 = 0.39225*t282 + 0.10915*t285 + s4*t283 - c4*t280
-    del t283
-    t289 = -0.39225*t286 + t284
-    t290 = c3*t286 + s3*t285
-    del t285, t286
-    t291 = c3*t287 - s3*t288
-    t292 = 0.425*t282 + c3*t288 + s3*t287
-    del t282, t287, t288
-    t293 = -0.425*t290 + t289
+    t281 = c3*t279 - s3*t280
+    t282 = c3*t280 + s3*t279
+    del t279, t280
+    t283 = c2*t282 + s2*t281
+    del t281, t282
+    x41 = s6*t108
+    t284 = -x41 + c6*t105
+    x42 = c6*t108
+    del t108
+    t285 = -x42 - s6*t105
+    x43 = s6*t98
+    t286 = 0.0823*t285 + x43
+    x44 = c6*t98
+    del t98
+    t287 = -0.0823*t284 + x44
+    t288 = c5*t284 - s5*t111
+    t289 = c5*t111 + s5*t284
+    del t284
+    t290 = -0.09465*t289 + c5*t286 - s5*t97
+    t291 = 0.09465*t288 + c5*t97 + s5*t286
+    del t286
+    t292 = c4*t288 + s4*t285
+    t293 = s4*t288 - c4*t285
+    del t285, t288
+    t294 = -0.10915*t293 + c4*t290 + s4*t287
+    t295 = 0.39225*t289 + 0.10915*t292 + s4*t290 - c4*t287
     del t290
-    t294 = c2*t292 + s2*t291
-    del t291, t292
-    t295 = t35 + x71
-    del t35
-    t296 = -t34 + x77
-    t297 = x71
-    del x71
-    t298 = -x70
-    del x70
-    x80 = -s6*t297
-    t299 = c6*t34 + x80
-    x81 = c6*t297
+    t296 = -0.39225*t293 + t291
+    t297 = c3*t293 + s3*t292
+    del t292, t293
+    t298 = c3*t294 - s3*t295
+    t299 = 0.425*t289 + c3*t295 + s3*t294
+    del t289, t294, t295
+    t300 = -0.425*t297 + t296
     del t297
-    t300 = -x81 - s6*t34
-    del t34
-    t301 = c5*t299 - s5*t298
-    t302 = c5*t298 + s5*t299
-    del t299
-    t303 = c4*t301 + s4*t300
-    t304 = s4*t301 - c4*t300
-    del t301
-    t305 = c3*t303 - s3*t304
-    t306 = c3*t304 + s3*t303
-    del t303, t304
-    t307 = c2*t306 + s2*t305
-    del t305, t306
-    t308 = -x68 + x76
-    t309 = -c6*t255 - s6*t276
-    t310 = s6*t255 - c6*t276
-    del t255, t276
-    t311 = c5*t309 - s5*t308
-    t312 = c5*t308 + s5*t309
-    del t309
-    t313 = c4*t311 + s4*t310
-    t314 = s4*t311 - c4*t310
-    del t311
-    t315 = c3*t313 - s3*t314
-    t316 = c3*t314 + s3*t313
-    del t313, t314
-    t317 = c2*t316 + s2*t315
-    del t315, t316
-    x82 = -x69
-    del x69
-    t318 = -x76 - x82
-    del x76
-    t319 = -s6*t318 + x73
-    del x73
-    t320 = -x72 - c6*t318
-    del t318, x72
-    t321 = c5*t319 + s5*t296
-    t322 = s5*t319 - c5*t296
-    del t319
-    t323 = c4*t321 + s4*t320
-    t324 = s4*t321 - c4*t320
-    del t321
-    t325 = c3*t323 - s3*t324
-    t326 = c3*t324 + s3*t323
-    del t323, t324
-    t327 = c2*t326 + s2*t325
-    del t325, t326
-    t328 = -x77
-    del x77
-    t329 = x68 + x82
-    del x68, x82
-    t330 = c6*t329 + x79
-    del x79
-    t331 = -s6*t329 + x78
-    del t329, x78
-    t332 = c5*t330 - s5*t295
-    t333 = c5*t295 + s5*t330
+    t301 = c2*t299 + s2*t298
+    del t298, t299
+    x45 = c6*t106
+    t302 = -s6*t109 + x45
+    x46 = s6*t106
+    del t106
+    t303 = -x46 - c6*t109
+    t304 = 0.0823*t303 + x44
+    del x44
+    t305 = -x43 - 0.0823*t302
+    del x43
+    t306 = c5*t302 - s5*t112
+    t307 = c5*t112 + s5*t302
+    del t302
+    t308 = -0.09465*t307 + c5*t304 + s5*t96
+    t309 = 0.09465*t306 + s5*t304 - c5*t96
+    del t304
+    t310 = c4*t306 + s4*t303
+    t311 = s4*t306 - c4*t303
+    del t303, t306
+    t312 = -0.10915*t311 + c4*t308 + s4*t305
+    t313 = 0.39225*t307 + 0.10915*t310 + s4*t308 - c4*t305
+    del t308
+    t314 = -0.39225*t311 + t309
+    t315 = c3*t311 + s3*t310
+    del t310, t311
+    t316 = c3*t312 - s3*t313
+    t317 = 0.425*t307 + c3*t313 + s3*t312
+    del t307, t312, t313
+    t318 = -0.425*t315 + t314
+    del t315
+    t319 = c2*t317 + s2*t316
+    del t316, t317
+    x47 = s6*t101
+    t320 = -x47 + c6*t93
+    x48 = c6*t101
+    del t101
+    t321 = -x48 - s6*t93
+    del t93
+    t322 = c5*t320 + s5*t100
+    t323 = s5*t320 - c5*t100
+    del t320
+    t324 = c4*t322 + s4*t321
+    t325 = s4*t322 - c4*t321
+    del t322
+    t326 = c3*t324 - s3*t325
+    t327 = c3*t325 + s3*t324
+    del t324, t325
+    t328 = c2*t327 + s2*t326
+    del t326, t327
+    t329 = -t109 + t105
+    t330 = -c6*t111 - s6*t112
+    t331 = s6*t111 - c6*t112
+    del t111, t112
+    t332 = c5*t330 - s5*t329
+    t333 = c5*t329 + s5*t330
     del t330
     t334 = c4*t332 + s4*t331
     t335 = s4*t332 - c4*t331
@@ -13351,62 +9796,98 @@ def base_regressor(q, qd, qdd, params=None):
     del t334, t335
     t338 = c2*t337 + s2*t336
     del t336, t337
-    t339 = -x80 - c6*t328
-    del c6, x80
-    t340 = s6*t328 + x81
-    del s6, t328, x81
-    t341 = c5*t339 - s5*t36
-    t342 = c5*t36 + s5*t339
-    del c5, s5, t339
-    t343 = c4*t341 + s4*t340
-    t344 = s4*t341 - c4*t340
-    del c4, s4, t341
-    t345 = c3*t343 - s3*t344
-    t346 = c3*t344 + s3*t343
-    del c3, s3, t343, t344
-    t347 = c2*t346 + s2*t345
-    del c2, s2, t345, t346
-    x83 = -t131
-    del t131
-    x84 = -t130
-    del t130
+    x49 = -t113
+    del t113
+    t339 = -t105 - x49
+    del t105
+    t340 = -s6*t339 + x42
+    del x42
+    t341 = -x41 - c6*t339
+    del t339, x41
+    t342 = c5*t340 + s5*t110
+    t343 = s5*t340 - c5*t110
+    del t340
+    t344 = c4*t342 + s4*t341
+    t345 = s4*t342 - c4*t341
+    del t342
+    t346 = c3*t344 - s3*t345
+    t347 = c3*t345 + s3*t344
+    del t344, t345
+    t348 = c2*t347 + s2*t346
+    del t346, t347
+    t349 = t109 + x49
+    del t109, x49
+    t350 = c6*t349 + x46
+    del x46
+    t351 = -s6*t349 + x45
+    del t349, x45
+    t352 = c5*t350 - s5*t107
+    t353 = c5*t107 + s5*t350
+    del t350
+    t354 = c4*t352 + s4*t351
+    t355 = s4*t352 - c4*t351
+    del t352
+    t356 = c3*t354 - s3*t355
+    t357 = c3*t355 + s3*t354
+    del t354, t355
+    t358 = c2*t357 + s2*t356
+    del t356, t357
+    t359 = c6*t103 + x47
+    del c6, x47
+    t360 = -s6*t103 + x48
+    del s6, t103, x48
+    t361 = c5*t359 - s5*t95
+    t362 = c5*t95 + s5*t359
+    del c5, s5, t359
+    t363 = c4*t361 + s4*t360
+    t364 = s4*t361 - c4*t360
+    del c4, s4, t361
+    t365 = c3*t363 - s3*t364
+    t366 = c3*t364 + s3*t363
+    del c3, s3, t363, t364
+    t367 = c2*t366 + s2*t365
+    del c2, s2, t365, t366
+    x50 = -t62
+    del t62
+    x51 = -t59
+    del t59
     Yb = np.empty(shape + (6, 48))
     Yb[..., 0, 0] = qdd1
-    Yb[..., 0, 1] = t44
-    Yb[..., 0, 2] = t48
-    Yb[..., 0, 3] = t53
-    Yb[..., 0, 4] = t57
-    Yb[..., 0, 5] = t59
-    Yb[..., 0, 6] = t61
-    Yb[..., 0, 7] = t63
-    Yb[..., 0, 8] = t73
-    Yb[..., 0, 9] = t83
-    Yb[..., 0, 10] = t93
-    Yb[..., 0, 11] = t103
-    Yb[..., 0, 12] = t108
-    Yb[..., 0, 13] = t112
-    Yb[..., 0, 14] = t116
-    Yb[..., 0, 15] = t129
-    Yb[..., 0, 16] = t144
-    Yb[..., 0, 17] = t151
-    Yb[..., 0, 18] = t157
-    Yb[..., 0, 19] = t163
-    Yb[..., 0, 20] = t169
-    Yb[..., 0, 21] = t175
-    Yb[..., 0, 22] = t192
-    Yb[..., 0, 23] = t211
-    Yb[..., 0, 24] = t220
-    Yb[..., 0, 25] = t228
-    Yb[..., 0, 26] = t236
-    Yb[..., 0, 27] = t244
-    Yb[..., 0, 28] = t252
-    Yb[..., 0, 29] = t273
-    Yb[..., 0, 30] = t294
-    Yb[..., 0, 31] = t307
-    Yb[..., 0, 32] = t317
-    Yb[..., 0, 33] = t327
-    Yb[..., 0, 34] = t338
-    Yb[..., 0, 35] = t347
+    Yb[..., 0, 1] = t117
+    Yb[..., 0, 2] = t120
+    Yb[..., 0, 3] = t122
+    Yb[..., 0, 4] = t124
+    Yb[..., 0, 5] = t125
+    Yb[..., 0, 6] = t127
+    Yb[..., 0, 7] = t129
+    Yb[..., 0, 8] = t139
+    Yb[..., 0, 9] = t146
+    Yb[..., 0, 10] = t152
+    Yb[..., 0, 11] = t158
+    Yb[..., 0, 12] = t161
+    Yb[..., 0, 13] = t165
+    Yb[..., 0, 14] = t169
+    Yb[..., 0, 15] = t179
+    Yb[..., 0, 16] = t189
+    Yb[..., 0, 17] = t194
+    Yb[..., 0, 18] = t200
+    Yb[..., 0, 19] = t206
+    Yb[..., 0, 20] = t211
+    Yb[..., 0, 21] = t217
+    Yb[..., 0, 22] = t231
+    Yb[..., 0, 23] = t245
+    Yb[..., 0, 24] = t252
+    Yb[..., 0, 25] = t260
+    Yb[..., 0, 26] = t268
+    Yb[..., 0, 27] = t275
+    Yb[..., 0, 28] = t283
+    Yb[..., 0, 29] = t301
+    Yb[..., 0, 30] = t319
+    Yb[..., 0, 31] = t328
+    Yb[..., 0, 32] = t338
+    Yb[..., 0, 33] = t348
+    Yb[..., 0, 34] = t358
+    Yb[..., 0, 35] = t367
     Yb[..., 0, 36] = qd1
     Yb[..., 0, 37] = np.sign(qd1)
     Yb[..., 0, 38] = 0.0
@@ -13420,41 +9901,41 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 0, 46] = 0.0
     Yb[..., 0, 47] = 0.0
     Yb[..., 1, 0] = 0.0
-    Yb[..., 1, 1] = t43
-    Yb[..., 1, 2] = t47
-    Yb[..., 1, 3] = t52
-    Yb[..., 1, 4] = t56
-    Yb[..., 1, 5] = t58
-    Yb[..., 1, 6] = t60
-    Yb[..., 1, 7] = t54
-    Yb[..., 1, 8] = t72
-    Yb[..., 1, 9] = t82
-    Yb[..., 1, 10] = t92
-    Yb[..., 1, 11] = t102
-    Yb[..., 1, 12] = t105
-    Yb[..., 1, 13] = t109
-    Yb[..., 1, 14] = t94
-    Yb[..., 1, 15] = t128
-    Yb[..., 1, 16] = t143
-    Yb[..., 1, 17] = t146
-    Yb[..., 1, 18] = x83
-    Yb[..., 1, 19] = t158
-    Yb[..., 1, 20] = t18
-    Yb[..., 1, 21] = x84
-    Yb[..., 1, 22] = t191
-    Yb[..., 1, 23] = t210
-    Yb[..., 1, 24] = t215
-    Yb[..., 1, 25] = t223
-    Yb[..., 1, 26] = t231
-    Yb[..., 1, 27] = t239
-    Yb[..., 1, 28] = t247
-    Yb[..., 1, 29] = t272
-    Yb[..., 1, 30] = t293
-    Yb[..., 1, 31] = t302
-    Yb[..., 1, 32] = t312
-    Yb[..., 1, 33] = t322
-    Yb[..., 1, 34] = t333
-    Yb[..., 1, 35] = t342
+    Yb[..., 1, 1] = t116
+    Yb[..., 1, 2] = t119
+    Yb[..., 1, 3] = t121
+    Yb[..., 1, 4] = -0.425*t15
+    Yb[..., 1, 5] = -t5
+    Yb[..., 1, 6] = t126
+    Yb[..., 1, 7] = t12
+    Yb[..., 1, 8] = t138
+    Yb[..., 1, 9] = t145
+    Yb[..., 1, 10] = t151
+    Yb[..., 1, 11] = t157
+    Yb[..., 1, 12] = x4
+    Yb[..., 1, 13] = t162
+    Yb[..., 1, 14] = t35
+    Yb[..., 1, 15] = t178
+    Yb[..., 1, 16] = t188
+    Yb[..., 1, 17] = x11
+    Yb[..., 1, 18] = x50
+    Yb[..., 1, 19] = t201
+    Yb[..., 1, 20] = t47
+    Yb[..., 1, 21] = x51
+    Yb[..., 1, 22] = t230
+    Yb[..., 1, 23] = t244
+    Yb[..., 1, 24] = t247
+    Yb[..., 1, 25] = t255
+    Yb[..., 1, 26] = t263
+    Yb[..., 1, 27] = t270
+    Yb[..., 1, 28] = t278
+    Yb[..., 1, 29] = t300
+    Yb[..., 1, 30] = t318
+    Yb[..., 1, 31] = t323
+    Yb[..., 1, 32] = t333
+    Yb[..., 1, 33] = t343
+    Yb[..., 1, 34] = t353
+    Yb[..., 1, 35] = t362
     Yb[..., 1, 36] = 0.0
     Yb[..., 1, 37] = 0.0
     Yb[..., 1, 38] = qd2
@@ -13475,34 +9956,34 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 2, 5] = 0.0
     Yb[..., 2, 6] = 0.0
     Yb[..., 2, 7] = 0.0
-    Yb[..., 2, 8] = t68
-    Yb[..., 2, 9] = t78
-    Yb[..., 2, 10] = t88
-    Yb[..., 2, 11] = t98
-    Yb[..., 2, 12] = t105
-    Yb[..., 2, 13] = t109
-    Yb[..., 2, 14] = t94
-    Yb[..., 2, 15] = t124
-    Yb[..., 2, 16] = t139
-    Yb[..., 2, 17] = t146
-    Yb[..., 2, 18] = x83
-    Yb[..., 2, 19] = t158
-    Yb[..., 2, 20] = t18
-    Yb[..., 2, 21] = x84
-    Yb[..., 2, 22] = t187
-    Yb[..., 2, 23] = t206
-    Yb[..., 2, 24] = t215
-    Yb[..., 2, 25] = t223
-    Yb[..., 2, 26] = t231
-    Yb[..., 2, 27] = t239
-    Yb[..., 2, 28] = t247
-    Yb[..., 2, 29] = t268
-    Yb[..., 2, 30] = t289
-    Yb[..., 2, 31] = t302
-    Yb[..., 2, 32] = t312
-    Yb[..., 2, 33] = t322
-    Yb[..., 2, 34] = t333
-    Yb[..., 2, 35] = t342
+    Yb[..., 2, 8] = t134
+    Yb[..., 2, 9] = t141
+    Yb[..., 2, 10] = t147
+    Yb[..., 2, 11] = -x22
+    Yb[..., 2, 12] = x4
+    Yb[..., 2, 13] = t162
+    Yb[..., 2, 14] = t35
+    Yb[..., 2, 15] = t174
+    Yb[..., 2, 16] = t184
+    Yb[..., 2, 17] = x11
+    Yb[..., 2, 18] = x50
+    Yb[..., 2, 19] = t201
+    Yb[..., 2, 20] = t47
+    Yb[..., 2, 21] = x51
+    Yb[..., 2, 22] = t226
+    Yb[..., 2, 23] = t240
+    Yb[..., 2, 24] = t247
+    Yb[..., 2, 25] = t255
+    Yb[..., 2, 26] = t263
+    Yb[..., 2, 27] = t270
+    Yb[..., 2, 28] = t278
+    Yb[..., 2, 29] = t296
+    Yb[..., 2, 30] = t314
+    Yb[..., 2, 31] = t323
+    Yb[..., 2, 32] = t333
+    Yb[..., 2, 33] = t343
+    Yb[..., 2, 34] = t353
+    Yb[..., 2, 35] = t362
     Yb[..., 2, 36] = 0.0
     Yb[..., 2, 37] = 0.0
     Yb[..., 2, 38] = 0.0
@@ -13530,27 +10011,27 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 3, 12] = 0.0
     Yb[..., 3, 13] = 0.0
     Yb[..., 3, 14] = 0.0
-    Yb[..., 3, 15] = t20
-    Yb[..., 3, 16] = t19
-    Yb[..., 3, 17] = t146
-    Yb[..., 3, 18] = x83
-    Yb[..., 3, 19] = t158
-    Yb[..., 3, 20] = t18
-    Yb[..., 3, 21] = x84
-    Yb[..., 3, 22] = t182
-    Yb[..., 3, 23] = t201
-    Yb[..., 3, 24] = t215
-    Yb[..., 3, 25] = t223
-    Yb[..., 3, 26] = t231
-    Yb[..., 3, 27] = t239
-    Yb[..., 3, 28] = t247
-    Yb[..., 3, 29] = t263
-    Yb[..., 3, 30] = t284
-    Yb[..., 3, 31] = t302
-    Yb[..., 3, 32] = t312
-    Yb[..., 3, 33] = t322
-    Yb[..., 3, 34] = t333
-    Yb[..., 3, 35] = t342
+    Yb[..., 3, 15] = t49
+    Yb[..., 3, 16] = t48
+    Yb[..., 3, 17] = x11
+    Yb[..., 3, 18] = x50
+    Yb[..., 3, 19] = t201
+    Yb[..., 3, 20] = t47
+    Yb[..., 3, 21] = x51
+    Yb[..., 3, 22] = t221
+    Yb[..., 3, 23] = t235
+    Yb[..., 3, 24] = t247
+    Yb[..., 3, 25] = t255
+    Yb[..., 3, 26] = t263
+    Yb[..., 3, 27] = t270
+    Yb[..., 3, 28] = t278
+    Yb[..., 3, 29] = t291
+    Yb[..., 3, 30] = t309
+    Yb[..., 3, 31] = t323
+    Yb[..., 3, 32] = t333
+    Yb[..., 3, 33] = t343
+    Yb[..., 3, 34] = t353
+    Yb[..., 3, 35] = t362
     Yb[..., 3, 36] = 0.0
     Yb[..., 3, 37] = 0.0
     Yb[..., 3, 38] = 0.0
@@ -13585,20 +10066,20 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 4, 19] = 0.0
     Yb[..., 4, 20] = 0.0
     Yb[..., 4, 21] = 0.0
-    Yb[..., 4, 22] = t29
-    Yb[..., 4, 23] = -t28
-    Yb[..., 4, 24] = t213
-    Yb[..., 4, 25] = -t194
-    Yb[..., 4, 26] = t229
-    Yb[..., 4, 27] = t27
-    Yb[..., 4, 28] = t193
-    Yb[..., 4, 29] = t259
-    Yb[..., 4, 30] = t280
-    Yb[..., 4, 31] = t300
-    Yb[..., 4, 32] = t310
-    Yb[..., 4, 33] = t320
-    Yb[..., 4, 34] = t331
-    Yb[..., 4, 35] = t340
+    Yb[..., 4, 22] = t73
+    Yb[..., 4, 23] = -t72
+    Yb[..., 4, 24] = x14
+    Yb[..., 4, 25] = t86
+    Yb[..., 4, 26] = t261
+    Yb[..., 4, 27] = t71
+    Yb[..., 4, 28] = -t83
+    Yb[..., 4, 29] = t287
+    Yb[..., 4, 30] = t305
+    Yb[..., 4, 31] = t321
+    Yb[..., 4, 32] = t331
+    Yb[..., 4, 33] = t341
+    Yb[..., 4, 34] = t351
+    Yb[..., 4, 35] = t360
     Yb[..., 4, 36] = 0.0
     Yb[..., 4, 37] = 0.0
     Yb[..., 4, 38] = 0.0
@@ -13640,13 +10121,13 @@ def base_regressor(q, qd, qdd, params=None):
     Yb[..., 5, 26] = 0.0
     Yb[..., 5, 27] = 0.0
     Yb[..., 5, 28] = 0.0
-    Yb[..., 5, 29] = t38
-    Yb[..., 5, 30] = -t37
-    Yb[..., 5, 31] = t298
-    Yb[..., 5, 32] = t308
-    Yb[..., 5, 33] = -t296
-    Yb[..., 5, 34] = t295
-    Yb[..., 5, 35] = t36
+    Yb[..., 5, 29] = t97
+    Yb[..., 5, 30] = -t96
+    Yb[..., 5, 31] = -t100
+    Yb[..., 5, 32] = t329
+    Yb[..., 5, 33] = -t110
+    Yb[..., 5, 34] = t107
+    Yb[..., 5, 35] = t95
     Yb[..., 5, 36] = 0.0
     Yb[..., 5, 37] = 0.0
     Yb[..., 5, 38] = 0.0

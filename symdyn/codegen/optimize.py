@@ -171,6 +171,73 @@ def _needed(exprs: Sequence[sp.Expr], definitions: dict[sp.Symbol, sp.Expr]) -> 
     return need
 
 
+def _scaled_key(e: sp.Expr):
+    """(c, x) when e = c·x with c a number other than ±1 and x a symbol, else None."""
+    if e.is_Mul and len(e.args) == 2 and e.args[0].is_Number and e.args[1].is_Symbol and abs(e.args[0]) != 1:
+        return e.args[0], e.args[1]
+    return None
+
+
+def _reuse_scaled(assignments: list[tuple[sp.Symbol, sp.Expr]], outputs: list[sp.Expr]):
+    """A product c·x·y·… whose c·x is already a local ``k = c*x`` becomes k·y·… (one
+    multiplication fewer; CSE does not match a number and a symbol inside a longer product).
+    Each such local moves up to just after the definition of x, so that every use follows it."""
+    scaled: dict[tuple, sp.Symbol] = {}
+    for sym, e in assignments:
+        key = _scaled_key(e)
+        if key is not None and key not in scaled:
+            scaled[key] = sym
+    if not scaled:
+        return assignments, outputs
+    memo: dict[sp.Expr, sp.Expr] = {}
+
+    def rewrite(e: sp.Expr, own: sp.Symbol | None = None) -> sp.Expr:
+        if e.is_Atom:
+            return e
+        hit = memo.get(e)
+        if hit is not None and own is None:
+            return hit
+        args = [rewrite(a) for a in e.args]
+        out = e.func(*args) if args != list(e.args) else e
+        if out.is_Mul and len(out.args) > 2 and out.args[0].is_Number:
+            c, rest = out.args[0], list(out.args[1:])
+            for k, x in enumerate(rest):
+                for sign in (1, -1):
+                    local = scaled.get((sign * c, x))
+                    if local is not None and local != own:
+                        out = sign * local * sp.Mul(*(rest[:k] + rest[k + 1:]))
+                        break
+                else:
+                    continue
+                break
+        if own is None:
+            memo[e] = out
+        return out
+
+    rewritten = [(sym, rewrite(e, own=sym) if _scaled_key(e) is None else e) for sym, e in assignments]
+    outputs = [rewrite(e) for e in outputs]
+    # each scaled local right after the definition of its factor
+    locals_of = {key[1]: [] for key in scaled}
+    moved = set(scaled.values())
+    for key, sym in scaled.items():
+        locals_of[key[1]].append(sym)
+    definition = dict(rewritten)
+    ordered: list[tuple[sp.Symbol, sp.Expr]] = []
+
+    def emit(sym: sp.Symbol) -> None:
+        ordered.append((sym, definition[sym]))
+        for extra in locals_of.get(sym, ()):
+            emit(extra)
+
+    for key, sym in scaled.items():  # scaled inputs first
+        if key[1] not in definition:
+            emit(sym)
+    for sym, _ in rewritten:
+        if sym not in moved:
+            emit(sym)
+    return ordered, outputs
+
+
 def build_program(outputs: Sequence[tuple[str, Sequence[sp.Expr]]], dof: int,
                   temporaries: Sequence[tuple[sp.Symbol, sp.Expr]] = ()) -> Program:
     """A straight-line program computing the named output arrays (flat, row-major).
@@ -235,6 +302,8 @@ def build_program(outputs: Sequence[tuple[str, Sequence[sp.Expr]]], dof: int,
         e = _hoist_powers(e, new_symbol, hoisted, cache)
         assignments.extend(hoisted)
         out.append(e)
+    assignments, out = _reuse_scaled(list(trig) + assignments, out)
+    trig = []
     # regroup the flat outputs by array
     grouped, k = [], 0
     for name, entries in outputs:

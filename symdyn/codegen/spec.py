@@ -152,8 +152,28 @@ def _upper(m: sp.MatrixBase) -> list[sp.Expr]:
     return [m[i, j] if j >= i else sp.S.Zero for i in range(n) for j in range(n)]
 
 
+#: functions whose programs come from the recursion's raw terms (the ones a variant can make cheaper)
+RECURSION_FUNCTIONS = ("inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms",
+                       "velocity_terms", "gravity_terms", "coriolis_coefficients", "centrifugal_coefficients",
+                       "coriolis_matrix", "kinetic_energy")
+
+
 def function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[FunctionSpec]:
-    """The specs of every function emitted for ``dyn`` (or of those in ``names``), in header order."""
+    """The specs of every function emitted for ``dyn`` (or of those in ``names``), in header order.
+
+    When the derivation carries variants (the same terms by another recursion,
+    :attr:`Dynamics.variants`), each function's program is the cheapest of them."""
+    specs = _function_specs(dyn, names)
+    for variant in dyn.variants:
+        wanted = [s.name for s in specs if s.name in RECURSION_FUNCTIONS]
+        if not wanted:
+            break
+        other = {s.name: s for s in _function_specs(variant, wanted)}
+        specs = [other[s.name] if s.name in other and _total(other[s.name].ops()) < _total(s.ops()) else s for s in specs]
+    return specs
+
+
+def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[FunctionSpec]:
     n = dyn.dof
     npairs = n * (n - 1) // 2
     X = dyn.expand  # temporaries → expressions (identity for Lagrange)

@@ -30,16 +30,19 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from itertools import combinations
+from typing import Sequence
 
 import sympy as sp
 
 from .. import symbols as S
 from ..dynamics.composite import gravity_terms, mass_matrix
+from ..dynamics.customized import customized_newton_euler
+from ..dynamics.inertials import Inertials, base, physical
 from ..dynamics.newton_euler import newton_euler
 from ..dynamics.temporaries import Temporaries
 from ..kinematics.frames import Chain
 
-__all__ = ["JointSpace", "probe", "probed_mass_gravity", "velocity_pairs", "christoffel_matrix", "friction_terms", "coulomb_term",
+__all__ = ["JointSpace", "probe", "RECURSIONS", "probed_mass_gravity", "velocity_pairs", "christoffel_matrix", "friction_terms", "coulomb_term",
            "armature_terms", "TIP_FORCE", "TIP_MOMENT"]
 
 #: placeholders for the tip wrench (force then moment, tool frame) in tau_wrench
@@ -86,22 +89,38 @@ def probed_mass_gravity(chain: Chain, pool: Temporaries) -> tuple[sp.Matrix, sp.
     return M, G
 
 
-def probe(chain: Chain, pool: Temporaries) -> JointSpace:
-    """All joint-space terms of a chain: τ, V, B, C and the wrench term by probing the
-    recursion, M and G by the composite-body recursions."""
+#: the recursions :func:`probe` can run
+RECURSIONS = ("customized", "craig")
+
+
+def probe(chain: Chain, pool: Temporaries, params: Sequence[Inertials] | None = None, *, recursion: str = "customized") -> JointSpace:
+    """All joint-space terms of a chain: τ, V, B, C and the wrench term by probing a
+    Newton–Euler recursion, M and G by the composite-body recursions.
+
+    recursion: "customized" (:mod:`symdyn.dynamics.customized`, about the link origins, with
+        the link parameters ``params``, by default the base parameters of
+        :func:`symdyn.dynamics.inertials.base`: the same terms with fewer operations) or
+        "craig" (6.45–6.53 about the centres of mass, the links as described; ``params`` unused).
+    """
     n = chain.dof
     _, qd, qdd = S.joint_symbols(n)
     zero = [sp.S.Zero] * n
     unit = lambda *idx: _unit(n, *idx)  # noqa: E731
+    if recursion == "craig":
+        params = physical(chain)
+    else:
+        params = base(chain) if params is None else tuple(params)
 
     def ne(rates, accels, gravity=False, **kw) -> sp.Matrix:
-        return sp.Matrix(newton_euler(chain, rates, accels, pool, gravity=gravity, **kw))
+        if recursion == "craig":
+            return sp.Matrix(newton_euler(chain, rates, accels, pool, gravity=gravity, **kw))
+        return sp.Matrix(customized_newton_euler(chain, params, rates, accels, pool, gravity=gravity, **kw))
 
     rigid_tau = ne(list(qd), list(qdd), gravity=True) + armature_terms(chain, qdd)
     h = ne(list(qd), zero, gravity=True)
     V = ne(list(qd), zero)
-    M = mass_matrix(chain, pool)
-    G = gravity_terms(chain, pool)
+    M = mass_matrix(chain, pool, params)
+    G = gravity_terms(chain, pool, params)
     C = sp.zeros(n, n)
     for j in range(n):
         C[:, j] = ne(unit(j), zero)

@@ -62,42 +62,72 @@ def _symmetric(pool: Temporaries, m: sp.Matrix) -> sp.Matrix:
     return out
 
 
+def rotated_about_z(J: sp.MatrixBase, c: sp.Expr, s: sp.Expr, pool: Temporaries) -> sp.Matrix:
+    """Rz(θ) J Rz(θ)ᵀ for a symmetric J by the double angle (c = cos θ, s = sin θ):
+
+        J'_xx = S + D cos 2θ − J_xy sin 2θ,   J'_yy = S − D cos 2θ + J_xy sin 2θ,
+        J'_xy = D sin 2θ + J_xy cos 2θ,       J'_xz = c J_xz − s J_yz,   J'_yz = s J_xz + c J_yz,
+        J'_zz = J_zz,   with S = (J_xx + J_yy)/2, D = (J_xx − J_yy)/2,
+
+    8 products and the double angle (cos 2θ = c² − s², sin 2θ = 2 s c, once per joint) instead
+    of the 3×3 products."""
+    a, b, d, e, f, g = J[0, 0], J[0, 1], J[1, 1], J[0, 2], J[1, 2], J[2, 2]
+    c2, s2 = pool(c * c - s * s), pool(2 * s * c)
+    S, D = pool((a + d) / 2), pool((a - d) / 2)
+    Dc, Ds, bc, bs = pool(D * c2), pool(D * s2), pool(b * c2), pool(b * s2)
+    xz, yz = pool(c * e - s * f), pool(s * e + c * f)
+    return sp.Matrix([[S + Dc - bs, Ds + bc, xz], [Ds + bc, S - Dc + bs, yz], [xz, yz, g]])
+
+
+def _rotated(frame, J: sp.MatrixBase, pool: Temporaries) -> sp.Matrix:
+    """R J Rᵀ with R = ^{i}_{i+1}R = pre_R Rz(angle): the rotation about Z by the double angle,
+    then the constant pre_R (a signed permutation for DH twists of 0 and ±90°: no products)."""
+    from ..kinematics.transforms import rotation
+
+    pre_R = rotation(frame.pre)
+    inner = rotated_about_z(J, sp.cos(frame.angle), sp.sin(frame.angle), pool)
+    return (pre_R * inner * pre_R.T).applyfunc(pool)
+
+
 def _steps(chain: Chain) -> list[tuple[sp.Matrix, sp.Matrix]]:
     """(^{i}_{i+1}R, ^{i}P_{i+1}) for i = 0..n−2 (0-based frames)."""
     return [chain.frames[i + 1].rotation() for i in range(chain.dof - 1)]
 
 
-def composite_bodies(chain: Chain, pool: Temporaries, *, inertia: bool = True):
-    """(μ_i, h_i, J_i) of every composite body, in {i'} about its origin (J_i None without ``inertia``)."""
+def composite_bodies(chain: Chain, pool: Temporaries, params=None, *, inertia: bool = True):
+    """(μ_i, h_i, J_i) of every composite body, in {i'} about its origin (J_i None without ``inertia``).
+
+    params: each link's (m, h, J) about its joint-frame origin (:mod:`.inertials`; by
+    default the links as described, J°_i = ^C I_i + m_i (P_Cᵀ P_C 1 − P_C P_Cᵀ))."""
+    from .inertials import physical
+
     n = chain.dof
+    params = physical(chain) if params is None else params
     steps = _steps(chain)
     mu: list = [None] * n
     h: list = [None] * n
     J: list = [None] * n
     for i in reversed(range(n)):  # one loop in
-        f = chain.frames[i]
-        m, pc = f.mass, sp.Matrix(f.com)
-        mu_i, h_i = m, m * pc
-        J_i = shifted_inertia(sp.Matrix(f.inertia), m, pc, sp.zeros(3, 1)) if inertia else None  # J°_i
+        mu_i, h_i = params[i].m, sp.Matrix(params[i].h)
+        J_i = sp.Matrix(params[i].J) if inertia else None  # J°_i
         if i + 1 < n:
             R, P = steps[i]
             Rh = pool.vector(R * h[i + 1])
             mu_i = mu_i + mu[i + 1]
             h_i = h_i + Rh + mu[i + 1] * P
             if inertia:
-                RJ = (R * J[i + 1]).applyfunc(pool)
-                J_i = J_i + shifted_inertia(RJ * R.T, mu[i + 1], P, Rh)
+                J_i = J_i + shifted_inertia(_rotated(chain.frames[i + 1], J[i + 1], pool), mu[i + 1], P, Rh)
         mu[i] = sp.sympify(mu_i)
         h[i] = pool.vector(h_i)
         J[i] = _symmetric(pool, J_i) if inertia else None
     return mu, h, J
 
 
-def mass_matrix(chain: Chain, pool: Temporaries) -> sp.Matrix:
+def mass_matrix(chain: Chain, pool: Temporaries, params=None) -> sp.Matrix:
     """M(Θ) (6.59–6.60) by the composite-rigid-body recursion, the drives' armature on the
-    diagonal; symmetric by construction."""
+    diagonal; symmetric by construction. params: as for :func:`composite_bodies`."""
     n = chain.dof
-    mu, h, J = composite_bodies(chain, pool)
+    mu, h, J = composite_bodies(chain, pool, params)
     steps = _steps(chain)
     M = sp.zeros(n, n)
     for j in range(n):
@@ -114,10 +144,11 @@ def mass_matrix(chain: Chain, pool: Temporaries) -> sp.Matrix:
     return M
 
 
-def gravity_terms(chain: Chain, pool: Temporaries) -> sp.Matrix:
-    """G(Θ) (6.62) from the composite first moments and the gravity vector in each frame."""
+def gravity_terms(chain: Chain, pool: Temporaries, params=None) -> sp.Matrix:
+    """G(Θ) (6.62) from the composite first moments and the gravity vector in each frame.
+    params: as for :func:`composite_bodies`."""
     n = chain.dof
-    mu, h, _ = composite_bodies(chain, pool, inertia=False)
+    mu, h, _ = composite_bodies(chain, pool, params, inertia=False)
     g = sp.Matrix(chain.gravity)
     G = sp.zeros(n, 1)
     for i, f in enumerate(chain.frames):  # ^{i}g = Rᵀ ^{i-1}g, outward

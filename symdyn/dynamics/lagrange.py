@@ -25,6 +25,7 @@ from ..kinematics.frames import exact_origin
 from ..kinematics.structure import DEFAULT_TOLERANCE, Recovery
 from ..kinematics.transforms import axis_rotation, dh_modified, dh_standard, position, rotation, trans
 from ..model import Robot
+from .temporaries import Temporaries
 
 __all__ = ["LagrangeTerms", "lagrange", "link_frames"]
 
@@ -39,6 +40,9 @@ class LagrangeTerms:
     G: sp.Matrix
     V: sp.Matrix
     tau: sp.Matrix  # M qdd + V + G
+    B: sp.Matrix  # V = B[qd qd] + C[qd^2] (6.63-6.65), from the Christoffel symbols
+    C: sp.Matrix
+    temporaries: tuple = ()  # the straight-line program the terms are written over (empty: explicit)
 
 
 def link_frames(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], tolerance: float = DEFAULT_TOLERANCE) -> list[sp.Matrix]:
@@ -76,18 +80,51 @@ def link_axis(robot: Robot, i: int, values, rec: Recovery) -> tuple[sp.Expr, ...
     return rec.axis([sp.sympify(c).xreplace(values) for c in robot.links[i].axis], f"links[{i}].axis")
 
 
+def derivative(pool: Temporaries, expr: sp.Expr, x: sp.Symbol, cache: dict) -> sp.Expr:
+    """∂expr/∂x through the pool's temporaries (forward mode, the chain rule on the straight-line
+    program): each temporary's derivative is itself a pooled temporary, computed once."""
+    expr = sp.sympify(expr)
+    total = sp.S.Zero
+    for s in expr.free_symbols:
+        if s == x:
+            ds = sp.S.One
+        elif s in pool.index:
+            key = (s, x)
+            if key not in cache:
+                cache[key] = pool(derivative(pool, pool.index[s], x, cache))
+            ds = cache[key]
+        else:
+            continue
+        if ds != 0:
+            total += sp.diff(expr, s) * ds
+    return total
+
+
 def lagrange(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], simplify: Callable[[sp.Expr], sp.Expr],
-             tolerance: float = DEFAULT_TOLERANCE) -> LagrangeTerms:
+             tolerance: float = DEFAULT_TOLERANCE, pool: Temporaries | None = None) -> LagrangeTerms:
     """Derive the Lagrangian terms; ``simplify`` tidies intermediate entries; ``tolerance`` as in
-    :func:`~symdyn.kinematics.frames.chain_of`."""
+    :func:`~symdyn.kinematics.frames.chain_of`.
+
+    Every intermediate (frames, centres of mass, Jacobian columns, M's entries and their
+    derivatives) goes through ``pool`` as a named temporary, so that nothing is expanded and
+    the derivation stays polynomial in n; the returned terms are over those temporaries."""
     n = robot.dof
     q, qd, qdd = S.joint_symbols(n)
-    frames = link_frames(robot, values, tolerance)
-    frames = [T.applyfunc(simplify) for T in frames]
+    pool = Temporaries(prefix="_l") if pool is None else pool
+    cache: dict = {}
+
+    def D(e, x):
+        return derivative(pool, e, x, cache)
+
+    pooled = lambda m: m.applyfunc(pool)  # noqa: E731
+    if n <= 3:  # small arms: explicit, tidied frames (the symbolic comparisons with Newton-Euler use them)
+        frames = [T.applyfunc(simplify) for T in link_frames(robot, values, tolerance)]
+    else:
+        frames = _chained(robot, values, tolerance, pool)
     # joint axes in {0}: Z_i (modified DH), z_{i-1} (standard DH), R_0i axis_i (urdf)
     if robot.convention == "urdf":
         rec = Recovery(tolerance)
-        axes = [(rotation(T) * sp.Matrix(link_axis(robot, i, values, rec))).applyfunc(simplify) for i, T in enumerate(frames)]
+        axes = [pooled((rotation(T) * sp.Matrix(link_axis(robot, i, values, rec))).applyfunc(simplify)) for i, T in enumerate(frames)]
     elif robot.convention == "modified_dh":
         axes = [T[:3, 2] for T in frames]
     else:
@@ -98,27 +135,63 @@ def lagrange(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], simplify: Callab
     for i, (link, T) in enumerate(zip(robot.links, frames)):
         m = sp.sympify(link.mass).xreplace(values)
         R0 = rotation(T)
-        pc = (R0 * sp.Matrix(link.com).xreplace(values) + position(T)).applyfunc(simplify)
-        Jv = pc.jacobian(q).applyfunc(simplify)  # v_Ci = J_v Θ̇
+        pc = pooled((R0 * sp.Matrix(link.com).xreplace(values) + position(T)).applyfunc(simplify))
+        Jv = sp.Matrix(3, n, lambda r, c: pool(simplify(D(pc[r], q[c]))) if c <= i else 0)  # v_Ci = J_v Θ̇
         Jw = sp.zeros(3, n)  # ω_i = J_ω Θ̇ (revolute joints up to i)
         for j in range(i + 1):
             if robot.links[j].revolute:
                 Jw[:, j] = axes[j]
-        I0 = (R0 * sp.Matrix(link.inertia).xreplace(values) * R0.T).applyfunc(simplify)
+        I0 = pooled((R0 * sp.Matrix(link.inertia).xreplace(values) * R0.T).applyfunc(simplify))
         M += m * Jv.T * Jv + Jw.T * I0 * Jw
         u += -m * (gravity.T * pc)[0]  # (6.73)
     for i, link in enumerate(robot.links):  # the drives' reflected rotor inertia: k += ½ armature q̇²
         M[i, i] += sp.sympify(link.armature).xreplace(values)
-    M = M.applyfunc(simplify)
+    M = M.applyfunc(lambda e: pool(simplify(e)))
     qdv, qddv = sp.Matrix(qd), sp.Matrix(qdd)
-    k = simplify((qdv.T * M * qdv)[0] / 2)  # (6.71)
-    u = simplify(u)
-    G = sp.Matrix([simplify(sp.diff(u, qi)) for qi in q])  # ∂u/∂Θ
-    # d/dt ∂k/∂Θ̇ = M Θ̈ + Ṁ Θ̇ ;  Ṁ = Σ_k ∂M/∂q_k q̇_k
-    Mdot = sp.zeros(n, n)
-    for kk in range(n):
-        Mdot += M.diff(q[kk]) * qd[kk]
-    V = Mdot * qdv - sp.Matrix([sp.diff(k, qi) for qi in q])
-    V = V.applyfunc(simplify)
-    tau = (M * qddv + V + G).applyfunc(simplify)
-    return LagrangeTerms(kinetic_energy=k, potential_energy=u, M=M, G=G, V=V, tau=tau)
+    k = (qdv.T * M * qdv)[0] / 2  # (6.71)
+    u = pool(simplify(u))
+    G = sp.Matrix([pool(simplify(D(u, qi))) for qi in q])  # ∂u/∂Θ
+    # (6.77): d/dt ∂k/∂Θ̇ − ∂k/∂Θ = M Θ̈ + V with V_k = Σ_ij Γ_ijk Θ̇_i Θ̇_j, the Christoffel symbols
+    # Γ_ijk = ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k): C[k, j] = Γ_jjk, B[k, (i, j)] = 2 Γ_ijk
+    dM = [M.applyfunc(lambda e, x=x: pool(simplify(D(e, x)))) for x in q]  # ∂M/∂q_x
+    pairs = [(i, j) for i in range(n) for j in range(i + 1, n)]
+    C = sp.Matrix(n, n, lambda kk, j: pool(simplify(dM[j][kk, j] - dM[kk][j, j] / 2)))
+    B = sp.Matrix(n, len(pairs), lambda kk, c: pool(simplify(dM[pairs[c][1]][kk, pairs[c][0]] + dM[pairs[c][0]][kk, pairs[c][1]]
+                                                                  - dM[kk][pairs[c][0], pairs[c][1]])))
+    V = sp.Matrix([sum((B[kk, c] * qd[i] * qd[j] for c, (i, j) in enumerate(pairs)), sp.S.Zero)
+                   + sum((C[kk, j] * qd[j] ** 2 for j in range(n)), sp.S.Zero) for kk in range(n)])
+    tau = M * qddv + V + G
+    if n <= 3:  # small arms: explicit expressions, tidied (the symbolic comparisons use them)
+        full = pool.full
+        M, G, V, B, C, tau = (m.applyfunc(lambda e: simplify(full(e))) for m in (M, G, V, B, C, tau))
+        k, u = simplify(full(k)), simplify(full(u))
+        return LagrangeTerms(kinetic_energy=k, potential_energy=u, M=M, G=G, V=V, tau=tau, B=B, C=C, temporaries=())
+    return LagrangeTerms(kinetic_energy=k, potential_energy=u, M=M, G=G, V=V, tau=tau, B=B, C=C,
+                         temporaries=tuple(pool.definitions))
+
+
+def _chained(robot: Robot, values, tolerance: float, pool: Temporaries) -> list[sp.Matrix]:
+    """^0T_i of each link frame as :func:`link_frames`, each product's entries pooled (no growth in n)."""
+    make = dh_modified if robot.convention == "modified_dh" else dh_standard
+    rec = Recovery(tolerance)
+    out, T = [], sp.eye(4)
+    for i, link in enumerate(robot.links):
+        if robot.convention == "urdf":
+            axis = link_axis(robot, i, values, rec)
+            place = exact_origin(rec, [sp.sympify(c).xreplace(values) for c in link.origin.xyz],
+                                 [sp.sympify(c).xreplace(values) for c in link.origin.rpy], f"links[{i}].origin")
+            qi = S.q(link.index)
+            step = place * (axis_rotation(axis, qi) if link.revolute else trans(*(c * qi for c in axis)))
+        else:
+            dh = link.dh
+            alpha, a, d, theta = (sp.sympify(x).xreplace(values) for x in (dh.alpha, dh.a, dh.d, dh.theta))
+            alpha, theta = rec.angle(alpha, f"links[{i}].alpha"), rec.angle(theta, f"links[{i}].theta")
+            qi = S.q(link.index)
+            if link.revolute:
+                theta = theta + qi
+            else:
+                d = d + qi
+            step = make(alpha, a, d, theta)
+        T = (T * step).applyfunc(pool)
+        out.append(T)
+    return out

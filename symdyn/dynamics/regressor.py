@@ -39,7 +39,8 @@ import sympy as sp
 from ..kinematics.frames import Chain
 from ..kinematics.transforms import position, rotation
 from .composite import shifted_inertia
-from .newton_euler import _cross, outward
+from .customized import link_wrench, outward
+from .newton_euler import _cross
 from .temporaries import Temporaries
 
 __all__ = ["PARAMETER_NAMES", "parameter_symbols", "regressor_columns", "link_parameters", "drive_columns"]
@@ -97,16 +98,14 @@ def regressor_columns(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr
     """Y (n × (12n + drive columns)) over the pool's temporaries, with gravity (^0v̇_0 = −g),
     friction and drive-train columns."""
     n = chain.dof
-    links = outward(chain, qd, qdd, pool, gravity=True)  # ω, ω̇, v̇ of each link (independent of π)
+    links = outward(chain, qd, qdd, pool, gravity=True)  # ω, ω̇, v̇, U of each link (independent of π)
     steps = [chain.frames[i + 1].rotation() for i in range(n - 1)]
     Y = sp.zeros(n, 12 * n + len(drives))
     for j, frame in enumerate(chain.frames):
-        w, wd, vd = links[j].w, links[j].wd, links[j].vd
         for k, name in enumerate(PARAMETER_NAMES):
             m, h, J = _to_joint_frame(frame.post, *_unit(name))
             # link j's force and moment about the origin of {j'} (6.49-6.50 about the origin)
-            f = pool.vector(m * vd + _cross(wd, h) + _cross(w, _cross(w, h)))
-            nn = pool.vector(J * wd + _cross(w, J * w) + _cross(h, vd))
+            f, nn = link_wrench(links[j], m, h, J, pool)
             col = 10 * j + k
             Y[j, col] = nn[2] if frame.revolute else f[2]
             for i in reversed(range(j)):  # inward: change of frame only (6.51-6.52)

@@ -38,6 +38,7 @@ class Temporaries:
         self.prefix = prefix
         self.definitions: list[tuple[sp.Symbol, sp.Expr]] = []
         self._by_expr: dict[sp.Expr, sp.Symbol] = {}
+        self.index: dict[sp.Symbol, sp.Expr] = {}  # symbol -> definition
         self._full: dict[sp.Symbol, sp.Expr] = {}
 
     def __len__(self) -> int:
@@ -56,6 +57,7 @@ class Temporaries:
             sym = sp.Symbol(f"{self.prefix}{len(self.definitions)}", real=True)
             self.definitions.append((sym, expr))
             self._by_expr[expr] = sym
+            self.index[sym] = expr
         return sym
 
     def vector(self, v: sp.MatrixBase) -> sp.Matrix:

@@ -1,0 +1,181 @@
+"""Link inertial parameters about the joint-frame origins, and the base parameters.
+
+The customized recursion (:mod:`symdyn.dynamics.customized`) and the composite-body
+recursions (:mod:`symdyn.dynamics.composite`) take each link as ten numbers about the
+origin of its joint frame {i'}, in the axes of {i'}:
+
+    m,   h = m·P_C (first moment, 3×1),   J = ^C I + m (P_Cᵀ P_C 1 − P_C P_Cᵀ)   (6.25)
+
+:func:`physical` gives them for the links as described. :func:`base` gives an equivalent
+set with as many zeros as the joints allow: the same τ(Θ, Θ̇, Θ̈) for every state, the
+same M, V, G, B, C (the Lagrangian is the same up to a constant), but fewer non-zero
+parameters and so fewer operations in generated code. They are the *base inertial
+parameters* of identification (Khalil and Kleinfinger 1987; Gautier and Khalil 1990),
+obtained in closed form by two kinds of rule:
+
+**Grouping.** For a revolute joint j, a body with inertia diag(a, a, 0) about the origin of
+{j'}, first moment (0, 0, c) and mass μ (a body symmetric about the joint axis through that
+origin) has the same kinetic and potential energy whether it turns with link j or is fixed to
+link j−1: its energy involves neither the rotation about Z nor θ̇_j. So link j keeps
+
+    XX − YY, XY, XZ, YZ, ZZ, MX, MY      (YY, MZ and m become 0)
+
+and the body (a = YY_j, c = MZ_j, μ = m_j) joins link j−1 at the joint frame's pose (R, P)
+in {(j−1)'} by the parallel-axis theorem. For a prismatic joint j the link does not turn
+relative to link j−1, so its rotational inertia about the origin (J with no mass and no first
+moment, the same about every point) joins link j−1 and link j keeps m and h. Joints are
+visited from the tip inward, so groupings accumulate; what joint 1 would pass to the base
+is dropped (the base does not move).
+
+**No effect.** Some parameters cannot change any joint torque:
+
+* a link that has not turned relative to the base (no revolute joint up to it) only
+  translates: only m acts (h and J shift the energy by constants);
+* a link whose angular velocity always lies along its own joint axis (every revolute joint
+  up to it parallel to its axis): only ZZ, MX, MY act (XX, XY, XZ and YZ only give moments
+  about axes that no joint up to it measures), and m for a prismatic joint (MZ only shifts
+  its potential energy by a constant);
+* such a link that also turns about one fixed line (all joints up to it revolute and
+  coaxial) has an origin that does not move: MX and MY act only through gravity, so they
+  are dropped when gravity is parallel to that line.
+
+Every rule is exact and holds for numbers and symbols alike (a symbolic angle is simply
+not recognised as a right angle, so fewer zeros follow). The tests compare the τ of both sets
+at random states and the count of non-zero base parameters with the numerical rank of the
+regressor (:mod:`symdyn.identification`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from ..kinematics.frames import Chain, JointFrame
+from ..simplify import expansion_terms
+from ..kinematics.transforms import position, rotation
+from .composite import shifted_inertia
+
+__all__ = ["Inertials", "physical", "base", "nonzero_count", "joint_pose"]
+
+
+@dataclass(frozen=True)
+class Inertials:
+    """Link parameters about the origin of {i'}, in {i'}: mass m, first moment h = m·P_C (3×1),
+    inertia tensor J about the origin (3×3, symmetric)."""
+
+    m: sp.Expr
+    h: sp.ImmutableMatrix
+    J: sp.ImmutableMatrix
+
+    def values(self) -> tuple[sp.Expr, ...]:
+        """(m, MX, MY, MZ, XX, XY, XZ, YY, YZ, ZZ): the ten parameters in regressor order."""
+        J = self.J
+        return (self.m, *self.h, J[0, 0], J[0, 1], J[0, 2], J[1, 1], J[1, 2], J[2, 2])
+
+
+#: parameter expressions whose expansion would have more terms than this are left as they are
+EXPAND_TERMS = 200
+
+
+def _tidy(e) -> sp.Expr:
+    """Numbers folded; small parameter expressions expanded and their common factors taken out
+    (l1 m1 + l1 m2 → l1 (m1 + m2)), so that grouping costs no extra products at run time;
+    larger ones (a description may write (a + b)**20) are left unexpanded."""
+    e = sp.sympify(e)
+    if e.is_number:
+        return sp.expand(e)
+    if expansion_terms(e) > EXPAND_TERMS:
+        return e
+    return sp.factor_terms(sp.expand(e))
+
+
+def _make(m, h, J) -> Inertials:
+    return Inertials(_tidy(m), sp.ImmutableMatrix(h).applyfunc(_tidy), sp.ImmutableMatrix(J).applyfunc(_tidy))
+
+
+def physical(chain: Chain) -> tuple[Inertials, ...]:
+    """The links as described: m, h = m P_C, J = ^C I + m (P_Cᵀ P_C 1 − P_C P_Cᵀ) (6.25)."""
+    out = []
+    for f in chain.frames:
+        m, c = f.mass, sp.Matrix(f.com)
+        out.append(_make(m, m * c, shifted_inertia(sp.Matrix(f.inertia), m, c, sp.zeros(3, 1))))
+    return tuple(out)
+
+
+def joint_pose(frame: JointFrame) -> tuple[sp.Matrix, sp.Matrix]:
+    """(R, P) of {i'} in {(i−1)'} at q_i = 0, except that a revolute joint's rotation about Z is
+    left out (R = pre_R): what is symmetric about the joint axis does not see it."""
+    pre_R, pre_p = rotation(frame.pre), position(frame.pre)
+    if frame.revolute:
+        return pre_R, pre_R[:, 2] * frame.d + pre_p
+    c, s = sp.cos(frame.theta), sp.sin(frame.theta)
+    return pre_R * sp.Matrix([[c, -s, 0], [s, c, 0], [0, 0, 1]]), pre_R[:, 2] * frame.d + pre_p
+
+
+def _is_zero(e) -> bool:
+    e = sp.sympify(e)
+    if e.is_number or expansion_terms(e) <= EXPAND_TERMS:
+        return sp.expand(e) == 0
+    return e == 0
+
+
+def _along_z(v: sp.MatrixBase) -> bool:
+    """v is parallel to Z (its x and y components are identically zero)."""
+    return _is_zero(v[0]) and _is_zero(v[1])
+
+
+def base(chain: Chain) -> tuple[Inertials, ...]:
+    """Base inertial parameters in closed form (grouping and no-effect rules of the module
+    docstring): an equivalent parameter set with the fewest non-zero entries these rules give."""
+    n = chain.dof
+    links = [[p.m, sp.Matrix(p.h), sp.Matrix(p.J)] for p in physical(chain)]
+    # grouping, from the tip inward
+    for j in reversed(range(n)):
+        frame = chain.frames[j]
+        m, h, J = links[j]
+        if frame.revolute:
+            mu, hs, Js = m, sp.Matrix([0, 0, h[2]]), sp.diag(J[1, 1], J[1, 1], 0)
+            links[j] = [sp.S.Zero, sp.Matrix([h[0], h[1], 0]), J - Js]
+        else:
+            mu, hs, Js = sp.S.Zero, sp.zeros(3, 1), J
+            links[j] = [m, h, sp.zeros(3, 3)]
+        if j > 0:
+            R, P = joint_pose(frame)
+            Rh = R * hs
+            links[j - 1][0] += mu
+            links[j - 1][1] += Rh + mu * P
+            links[j - 1][2] += shifted_inertia(R * Js * R.T, mu, P, Rh)
+    # no effect, from the base outward
+    turned = False  # a revolute joint up to this link
+    fixed_axis = True  # every revolute joint so far parallel to this link's Z
+    coaxial = True  # every joint so far revolute and on one line
+    gravity = sp.Matrix(chain.gravity)
+    for j, frame in enumerate(chain.frames):
+        pre_R = rotation(frame.pre)
+        if j > 0:
+            if not _along_z(pre_R[:, 2]):
+                fixed_axis = False
+            if not _along_z(pre_R[:, 2] * frame.d + position(frame.pre)):
+                coaxial = False
+        gravity = pre_R.T * gravity  # gravity in {j'} up to the rotation about Z
+        if frame.revolute:
+            if not turned:  # this joint's axis starts the fixed-axis test
+                fixed_axis = True
+            turned = True
+        else:
+            coaxial = False
+        m, h, J = links[j]
+        if not turned:
+            links[j] = [m, sp.zeros(3, 1), sp.zeros(3, 3)]
+        elif fixed_axis and not frame.revolute:  # J went inward; MZ only moves the energy by a constant
+            links[j] = [m, sp.Matrix([h[0], h[1], 0]), sp.zeros(3, 3)]
+        elif fixed_axis:
+            keep_h = not (coaxial and _along_z(gravity))
+            links[j] = [m, sp.Matrix([h[0], h[1], 0]) if keep_h else sp.zeros(3, 1), sp.diag(0, 0, J[2, 2])]
+    return tuple(_make(*p) for p in links)
+
+
+def nonzero_count(params: tuple[Inertials, ...]) -> int:
+    """How many of the 10n parameters are not identically zero."""
+    return sum(1 for p in params for v in p.values() if not _is_zero(v))
