@@ -31,8 +31,8 @@ CLOSED_FORM_MAX_DOF = 3
 CLOSED_FORM_MAX_OPS = 1500
 #: joint-space outputs are put in canonical form up to this dof
 TIDY_MAX_DOF = 3
-#: up to this dof Craig's recursion about the centres of mass is derived too, and the code
-#: generators keep the cheaper program per function
+#: up to this dof Craig's recursion about the centres of mass is derived too when the links'
+#: inertial parameters are symbols, and the code generators keep the cheaper program per function
 VARIANT_MAX_DOF = 3
 
 
@@ -235,9 +235,12 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
         expand=expand,
         tidy=tidy_fn,
     )
-    if method == "newton_euler" and n <= VARIANT_MAX_DOF:
+    symbolic_links = any((sp.sympify(f.mass).free_symbols or sp.Matrix(f.com).free_symbols or sp.Matrix(f.inertia).free_symbols)
+                         for f in chain.frames)
+    if method == "newton_euler" and n <= VARIANT_MAX_DOF and symbolic_links:
         # Craig's recursion about the centres of mass, with the links as described, as well:
-        # on small arms with symbolic parameters (m l, m l^2) it can be the cheaper program
+        # on small arms with symbolic masses and lengths (m l, m l^2) it can be the cheaper
+        # program (with numbers the base parameters never lose)
         with _stage(times, "newton_euler"):
             alt_pool = Temporaries(prefix="_c")  # its own names: the two pools never mix
             alt = probe(chain, alt_pool, recursion="craig")

@@ -74,6 +74,15 @@ class Inertials:
         return (self.m, *self.h, J[0, 0], J[0, 1], J[0, 2], J[1, 1], J[1, 2], J[2, 2])
 
 
+def _number(e: sp.Expr) -> sp.Expr:
+    """A constant: exact when rational, else a 30-digit float (cos 0.3 products would otherwise
+    grow with every grouping step; the code generators fold constants to doubles anyway)."""
+    e = sp.expand(e) if not e.is_Atom else e
+    if e.is_Rational or e.is_Float:
+        return e
+    return sp.Float(sp.N(e, 30), 30)
+
+
 #: parameter expressions whose expansion would have more terms than this are left as they are
 EXPAND_TERMS = 200
 
@@ -84,7 +93,7 @@ def _tidy(e) -> sp.Expr:
     larger ones (a description may write (a + b)**20) are left unexpanded."""
     e = sp.sympify(e)
     if e.is_number:
-        return sp.expand(e)
+        return _number(e)
     if expansion_terms(e) > EXPAND_TERMS:
         return e
     return sp.factor_terms(sp.expand(e))
@@ -143,9 +152,9 @@ def base(chain: Chain) -> tuple[Inertials, ...]:
         if j > 0:
             R, P = joint_pose(frame)
             Rh = R * hs
-            links[j - 1][0] += mu
-            links[j - 1][1] += Rh + mu * P
-            links[j - 1][2] += shifted_inertia(R * Js * R.T, mu, P, Rh)
+            links[j - 1][0] = _tidy(links[j - 1][0] + mu)
+            links[j - 1][1] = (links[j - 1][1] + Rh + mu * P).applyfunc(_tidy)
+            links[j - 1][2] = (links[j - 1][2] + shifted_inertia(R * Js * R.T, mu, P, Rh)).applyfunc(_tidy)
     # no effect, from the base outward
     turned = False  # a revolute joint up to this link
     fixed_axis = True  # every revolute joint so far parallel to this link's Z
