@@ -294,7 +294,9 @@ def _exact_beta(Y, temporaries, base, dep, n, q, qd, qdd, fixed, influential):
             binding[qdd[i]] = acc[i]
         binding.update({s: 0 for s in WRENCH})
         # sign(qd) of the friction columns: exact ±1
-        Ys = _substitute_trig(Y, temporaries, binding)
+        Ys = _exact_rows(Y, temporaries, binding) if not influential else None
+        if Ys is None:
+            Ys = _substitute_trig(Y, temporaries, binding)
         for r in range(n):
             rows.append(Ys.row(r))
     Wx = sp.Matrix.vstack(*rows)
@@ -327,6 +329,68 @@ def _exact_beta(Y, temporaries, base, dep, n, q, qd, qdd, fixed, influential):
     except (ValueError, ZeroDivisionError, NotImplementedError, sp.polys.polyerrors.PolificationFailed, sp.polys.polyerrors.CoercionFailed):
         return None
     return sol.to_Matrix().applyfunc(lambda e: sp.expand(sp.cancel(e)) if e.free_symbols else e)
+
+
+class _NotRational(Exception):
+    """An expression the exact evaluator does not take (a float, a function other than sign)."""
+
+
+def _exact_rows(Y, temporaries, binding):
+    """Y at one state in rational arithmetic (Python fractions: no sympy object per operation),
+    or None when something in the program is not a rational function of the bound values."""
+    from fractions import Fraction
+
+    env: dict = {}
+    for k, v in binding.items():
+        v = sp.sympify(v)
+        if not v.is_Rational:
+            return None
+        env[k] = Fraction(int(v.p), int(v.q))
+    defs = dict(temporaries)
+    numbers: dict = {}
+
+    def value(e):
+        if e in env:
+            return env[e]
+        if e.is_Rational:
+            r = numbers.get(e)
+            if r is None:
+                r = numbers[e] = Fraction(int(e.p), int(e.q))
+            return r
+        if e.is_Symbol:
+            d = defs.get(e)
+            if d is None:
+                raise _NotRational(e)
+            r = env[e] = value(d)
+            return r
+        if e.is_Add:
+            total = Fraction(0)
+            for a in e.args:
+                total += value(a)
+            return total
+        if e.is_Mul:
+            prod = Fraction(1)
+            for a in e.args:
+                prod *= value(a)
+            return prod
+        if e.is_Pow and e.exp.is_Integer:
+            return value(e.base) ** int(e.exp)
+        if isinstance(e, sp.sign):
+            x = value(e.args[0])
+            return Fraction((x > 0) - (x < 0))
+        raise _NotRational(e)
+
+    import sys
+
+    limit = sys.getrecursionlimit()
+    try:
+        sys.setrecursionlimit(max(limit, 20000))
+        rows = [[value(e) for e in Y.row(r)] for r in range(Y.rows)]
+    except (_NotRational, ZeroDivisionError, RecursionError):
+        return None
+    finally:
+        sys.setrecursionlimit(limit)
+    return sp.Matrix([[sp.Rational(x.numerator, x.denominator) for x in row] for row in rows])
 
 
 def _substitute_trig(Y, temporaries, binding):

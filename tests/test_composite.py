@@ -62,3 +62,39 @@ def test_composite_bodies_sum_the_masses():
     masses = [float(f.mass) for f in chain.frames]
     assert [float(m) for m in mu] == pytest.approx([sum(masses[i:]) for i in range(len(masses))])
     assert all(j == j.T for j in J)
+
+
+def _gravity_cases():
+    from test_customized import _robots
+
+    return _robots()
+
+
+@pytest.mark.parametrize("name,doc", _gravity_cases(), ids=[n for n, _ in _gravity_cases()])
+def test_gravity_with_scaled_moments_and_frames_chosen_per_joint_equals_newton_euler(name, doc):
+    """G as derive builds it (base parameters, first moments scaled by the gravity's largest
+    component, each joint held in the frame its cost picks) is Craig's recursion at rest, on
+    tilted gravity, prismatic joints, SCARA/coaxial/gantry structure and both DH conventions."""
+    from test_customized import _load
+
+    from symdyn.dynamics import inertials as IN
+    from symdyn.dynamics.newton_euler import newton_euler
+    from symdyn.verify import check as CHK
+
+    r = _load(name, doc)
+    chain = chain_of(r, r.constants())
+    n = r.dof
+    zeros = [sp.S.Zero] * n
+    pool = Temporaries()
+    G = sp.Matrix(CB.gravity_terms(chain, pool, IN.base(chain)))
+    G_physical = sp.Matrix(CB.gravity_terms(chain, pool, IN.physical(chain)))
+    G0 = sp.Matrix(newton_euler(chain, zeros, zeros, pool))
+    values = CHK.check_values(r, seed=4)
+    x = CHK.random_inputs(n, 8, seed=4)
+    bind = dict(values)
+    for i, s in enumerate(S.joint_symbols(n)[0]):
+        bind[s] = x["q"][:, i]
+    want = evaluate_matrix(G0, bind, temporaries=pool.definitions)
+    scale = max(1.0, float(np.max(np.abs(want))))
+    for got in (G, G_physical):
+        assert np.max(np.abs(evaluate_matrix(got, bind, temporaries=pool.definitions) - want)) <= 1e-12 * scale

@@ -77,7 +77,7 @@ class _Arithmetic:
             if k == 0:
                 parts.append(self._print(term))
             elif neg:
-                parts.append(" - " + self._print(-term))
+                parts.append(" - " + self._print_negated(term))
             else:
                 parts.append(" + " + self._print(term))
         return "".join(parts)
@@ -86,8 +86,17 @@ class _Arithmetic:
         text = self._print(e)
         return f"({text})" if e.is_Add else text
 
+    def _print_negated(self, term) -> str:
+        """−term, printed without building it (a negation makes a new tree: slow and needless)."""
+        if term.is_Mul:
+            negative, coeff, num, den = split_mul(term)
+            return self._mul_text(not negative, coeff, num, den)
+        return self._print(-term)
+
     def _print_Mul(self, expr):
-        negative, coeff, num, den = split_mul(expr)
+        return self._mul_text(*split_mul(expr))
+
+    def _mul_text(self, negative, coeff, num, den) -> str:
         items = ([self._literal(coeff)] if coeff is not None else []) + [self._item(f) for f in num]
         text = "*".join(items) if items else self._literal(1)
         if den:

@@ -69,10 +69,11 @@ def rotated_about_z(J: sp.MatrixBase, c: sp.Expr, s: sp.Expr, pool: Temporaries)
         J'_xy = D sin 2θ + J_xy cos 2θ,       J'_xz = c J_xz − s J_yz,   J'_yz = s J_xz + c J_yz,
         J'_zz = J_zz,   with S = (J_xx + J_yy)/2, D = (J_xx − J_yy)/2,
 
-    8 products and the double angle (cos 2θ = c² − s², sin 2θ = 2 s c, once per joint) instead
-    of the 3×3 products."""
+    8 products and the double angle once per joint, in two products with u = c + s:
+    cos 2θ = (c − s) u and sin 2θ = u² − 1 (c² + s² = 1), instead of the 3×3 products."""
     a, b, d, e, f, g = J[0, 0], J[0, 1], J[1, 1], J[0, 2], J[1, 2], J[2, 2]
-    c2, s2 = pool(c * c - s * s), pool(2 * s * c)
+    u = pool(c + s)
+    c2, s2 = pool((c - s) * u), pool(u * u - 1)
     S, D = pool((a + d) / 2), pool((a - d) / 2)
     Dc, Ds, bc, bs = pool(D * c2), pool(D * s2), pool(b * c2), pool(b * s2)
     xz, yz = pool(c * e - s * f), pool(s * e + c * f)
@@ -146,13 +147,79 @@ def mass_matrix(chain: Chain, pool: Temporaries, params=None) -> sp.Matrix:
 
 def gravity_terms(chain: Chain, pool: Temporaries, params=None) -> sp.Matrix:
     """G(Θ) (6.62) from the composite first moments and the gravity vector in each frame.
-    params: as for :func:`composite_bodies`."""
+    params: as for :func:`composite_bodies`.
+
+    Two savings, both exact:
+
+    * when the gravity vector and every mass and first moment are numbers, g = k ĝ with k its
+      largest component (in magnitude) and the masses and first moments scaled by k, so that
+      ĝ has a unit component and no product by k is left in the code;
+    * a joint may be held in the frame before its own rotation: with R = ^{i-1}_{i}R,
+      (h × Rᵀ g) · Ẑ = (R h × g) · (R Ẑ), where R h is the rotated first moment the composite
+      recursion forms anyway and R Ẑ is a constant of the twist (g · Ẑ = g · R Ẑ likewise for a
+      prismatic joint). Held so, the last joint never needs the gravity vector in the last
+      frame. Each joint takes the form that, with the others', needs the fewest products
+      (:func:`_cheapest`)."""
+    from .inertials import Inertials, physical
+
     n = chain.dof
-    mu, h, _ = composite_bodies(chain, pool, params, inertia=False)
+    params = physical(chain) if params is None else params
     g = sp.Matrix(chain.gravity)
-    G = sp.zeros(n, 1)
+    k = _gravity_factor(g, params)
+    if k != 1:
+        g = g / k
+        params = [Inertials(p.m * k, sp.ImmutableMatrix(p.h * k), p.J) for p in params]
+    mu, h, _ = composite_bodies(chain, pool, params, inertia=False)
+    forms: list[tuple[sp.Expr, ...]] = []
     for i, f in enumerate(chain.frames):  # ^{i}g = Rᵀ ^{i-1}g, outward
         R, _ = f.rotation()
+        axis = R * _Z  # Ẑ_i in {i-1}
+        if not f.revolute:
+            forms.append((pool(-mu[i] * (g.T * axis)[0]),))
+            g = pool.vector(R.T * g)
+            continue
+        before = pool(-(_cross(pool.vector(R * h[i]), g).T * axis)[0]) if i > 0 else None
         g = pool.vector(R.T * g)
-        G[i] = pool(-(h[i][0] * g[1] - h[i][1] * g[0])) if f.revolute else pool(-mu[i] * g[2])
-    return G
+        own = pool(-(h[i][0] * g[1] - h[i][1] * g[0]))
+        forms.append((own,) if before is None else (before, own))
+    return sp.Matrix(_cheapest(forms, pool, n))
+
+
+def _cheapest(forms: list[tuple[sp.Expr, ...]], pool: Temporaries, dof: int) -> list[sp.Expr]:
+    """One expression per entry, chosen among its alternatives (the first preferred) so that
+    the optimised program of all the entries costs the fewest multiplications, then additions:
+    one entry at a time, each against the choice of the others, until nothing changes."""
+    from ..codegen.optimize import build_program
+
+    def cost(choice) -> tuple[int, int]:
+        c = build_program([("G", choice)], dof, pool.definitions).ops()
+        return c.mul, c.add
+
+    choice = [f[0] for f in forms]
+    if all(len(f) == 1 for f in forms):
+        return choice
+    best = cost(choice)
+    for _ in range(2):
+        changed = False
+        for i, f in enumerate(forms):
+            for e in f:
+                if e is choice[i]:
+                    continue
+                trial = choice[:i] + [e] + choice[i + 1:]
+                c = cost(trial)
+                if c < best:
+                    choice, best, changed = trial, c, True
+        if not changed:
+            break
+    return choice
+
+
+def _gravity_factor(g: sp.Matrix, params) -> sp.Expr:
+    """The largest component of g in magnitude when g, the masses and the first moments are
+    all numbers (so that scaling them costs nothing at run time); 1 otherwise."""
+    numbers = all(e.is_number for e in g) and all(
+        sp.sympify(p.m).is_number and all(e.is_number for e in p.h) for p in params)
+    if not numbers or all(e == 0 for e in g):
+        return sp.S.One
+    k = max(g, key=lambda e: abs(float(e)))
+    return abs(k) if abs(k) != 0 else sp.S.One
