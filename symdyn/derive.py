@@ -9,7 +9,7 @@ import sympy as sp
 from . import progress
 from . import symbols as S
 from .decompose.cartesian import cartesian_closed
-from .decompose.joint_space import TIP_FORCE, TIP_MOMENT, JointSpace, friction_terms, probe
+from .decompose.joint_space import TIP_FORCE, TIP_MOMENT, JointSpace, christoffel_matrix, friction_terms, probe
 from .dynamics.lagrange import lagrange
 from .dynamics.temporaries import Temporaries
 from .errors import SymdynError
@@ -179,7 +179,8 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
             B, C = terms.B, terms.C  # from the Christoffel symbols of M (6.63-6.65)
             J6 = tool_jacobian(chain, "tool", tidy_fn)
             wrench = J6.T * sp.Matrix([*TIP_FORCE, *TIP_MOMENT])  # τ = Jᵀ F (6.92 / 5.105)
-        js = JointSpace(rigid_tau=terms.tau, h=terms.V + terms.G, M=terms.M, V=terms.V, G=terms.G, B=B, C=C, wrench=wrench)
+        js = JointSpace(rigid_tau=terms.tau, h=terms.V + terms.G, M=terms.M, V=terms.V, G=terms.G, B=B, C=C, wrench=wrench,
+                        Cm=christoffel_matrix(B, C, qd))
         k, u = terms.kinetic_energy, terms.potential_energy
         if terms.temporaries:  # over the pool's temporaries, like Newton-Euler's
             expand = pool.full
@@ -187,7 +188,8 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
             pool = Temporaries()
             expand = lambda e: e  # noqa: E731 - identity: small arms' Lagrange terms are explicit
 
-    raw = {"rigid_tau": js.rigid_tau, "h": js.h, "M": js.M, "V": js.V, "G": js.G, "F": F, "B": js.B, "C": js.C, "wrench": js.wrench}
+    raw = {"rigid_tau": js.rigid_tau, "h": js.h, "M": js.M, "V": js.V, "G": js.G, "F": F, "B": js.B, "C": js.C, "wrench": js.wrench,
+           "Cm": js.Cm}
     jac = jdot = None
     mode = None
     cart_terms = None
@@ -244,7 +246,7 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
         with _stage(times, "newton_euler"):
             alt_pool = Temporaries(prefix="_c")  # its own names: the two pools never mix
             alt = probe(chain, alt_pool, recursion="craig")
-        alt_raw = dict(raw, rigid_tau=alt.rigid_tau, h=alt.h, M=alt.M, V=alt.V, G=alt.G, B=alt.B, C=alt.C, wrench=alt.wrench)
+        alt_raw = dict(raw, rigid_tau=alt.rigid_tau, h=alt.h, M=alt.M, V=alt.V, G=alt.G, B=alt.B, C=alt.C, wrench=alt.wrench, Cm=alt.Cm)
         alt_k = (sp.Matrix(qd).T * alt.M * sp.Matrix(qd))[0] / 2
         variant = dataclasses.replace(dyn, raw={name: sp.ImmutableMatrix(m) for name, m in alt_raw.items()},
                                       temporaries=tuple(alt_pool.definitions), expand=alt_pool.full, energies=(alt_k, u))

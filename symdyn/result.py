@@ -146,6 +146,8 @@ class Dynamics:
     @cached_property
     def coriolis_matrix(self) -> sp.ImmutableMatrix:
         """Christoffel-form Coriolis matrix C_m(Θ,Θ̇), n×n: V = C_m Θ̇, Ṁ − 2 C_m skew (Exercise 6.17)."""
+        if "Cm" in self.raw:  # ½ ∂V/∂Θ̇ through the recursion (symdyn.dynamics.coriolis)
+            return self.full(self.raw["Cm"])
         return self.full(christoffel_matrix(sp.Matrix(self.raw["B"]), sp.Matrix(self.raw["C"]), self.qd))
 
     def tau_wrench(self, f: Sequence[sp.Expr], n: Sequence[sp.Expr]) -> sp.ImmutableMatrix:

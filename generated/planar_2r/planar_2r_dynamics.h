@@ -400,7 +400,10 @@ static inline void planar_2r_friction_terms(const planar_2r_real qd[2], const pl
 static inline void planar_2r_coriolis_coefficients(const planar_2r_real q[2], const planar_2r_params *p, planar_2r_real B[2])
 {
     const planar_2r_real s2 = planar_2r_sin(q[1]);
-    B[0] = -planar_2r_R(2.0)*p->l1*p->l2*p->m2*s2;
+    const planar_2r_real t0 = -planar_2r_R(2.0)*p->l2*p->m2;
+    const planar_2r_real t1 = s2*t0;
+    const planar_2r_real t2 = p->l1*t1;
+    B[0] = t2;
     B[1] = planar_2r_R(0.0);
 }
 

@@ -511,8 +511,14 @@ def coriolis_coefficients(q, params=None):
     q2 = q[..., 1]
     s2 = np.sin(q2)
     del q2
+    t0 = -2.0*p_l2*p_m2
+    del p_l2, p_m2
+    t1 = s2*t0
+    del s2, t0
+    t2 = p_l1*t1
+    del p_l1, t1
     B = np.empty(shape + (2, 1))
-    B[..., 0, 0] = -2.0*p_l1*p_l2*p_m2*s2
+    B[..., 0, 0] = t2
     B[..., 1, 0] = 0.0
     return B
 

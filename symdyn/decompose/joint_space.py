@@ -36,6 +36,7 @@ import sympy as sp
 
 from .. import symbols as S
 from ..dynamics.composite import gravity_terms, mass_matrix
+from ..dynamics.coriolis import coriolis_terms
 from ..dynamics.customized import customized_newton_euler
 from ..dynamics.inertials import Inertials, base, physical
 from ..dynamics.newton_euler import newton_euler
@@ -67,6 +68,7 @@ class JointSpace:
     B: sp.Matrix
     C: sp.Matrix
     wrench: sp.Matrix  # τ contribution of the tip wrench placeholders: J_toolᵀ [f; n]
+    Cm: sp.Matrix  # Christoffel-form Coriolis matrix, V = Cm Θ̇
 
 
 def _unit(n: int, *idx: int) -> list[sp.Expr]:
@@ -94,8 +96,10 @@ RECURSIONS = ("customized", "craig")
 
 
 def probe(chain: Chain, pool: Temporaries, params: Sequence[Inertials] | None = None, *, recursion: str = "customized") -> JointSpace:
-    """All joint-space terms of a chain: τ, V, B, C and the wrench term by probing a
-    Newton–Euler recursion, M and G by the composite-body recursions.
+    """All joint-space terms of a chain: τ, V, C and the wrench term by probing a
+    Newton–Euler recursion, M and G by the composite-body recursions, the Christoffel-form Cm
+    and the Coriolis coefficients B by differentiating the recursion with respect to the rates
+    (:mod:`symdyn.dynamics.coriolis`).
 
     recursion: "customized" (:mod:`symdyn.dynamics.customized`, about the link origins, with
         the link parameters ``params``, by default the base parameters of
@@ -124,13 +128,10 @@ def probe(chain: Chain, pool: Temporaries, params: Sequence[Inertials] | None = 
     C = sp.zeros(n, n)
     for j in range(n):
         C[:, j] = ne(unit(j), zero)
-    pairs = velocity_pairs(n)
-    B = sp.zeros(n, len(pairs))
-    for c, (j, k) in enumerate(pairs):
-        both = ne(unit(j, k), zero)
-        B[:, c] = (both - C[:, j] - C[:, k]).applyfunc(pool)
     wrench = ne(zero, zero, tip_force=TIP_FORCE, tip_moment=TIP_MOMENT)
-    return JointSpace(rigid_tau=rigid_tau, h=h, M=M, V=V, G=G, B=B, C=C, wrench=wrench)
+    # Cm = ½ ∂V/∂Θ̇ and B = ∂²V/∂Θ̇_i∂Θ̇_j by differentiating the recursion (O(n²) passes)
+    cor = coriolis_terms(lambda rates: ne(rates, zero), qd, pool)
+    return JointSpace(rigid_tau=rigid_tau, h=h, M=M, V=V, G=G, B=cor.B, C=C, wrench=wrench, Cm=cor.Cm)
 
 
 def christoffel_matrix(B: sp.Matrix, C: sp.Matrix, qd) -> sp.Matrix:

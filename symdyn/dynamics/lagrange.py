@@ -25,7 +25,7 @@ from ..kinematics.frames import exact_origin
 from ..kinematics.structure import DEFAULT_TOLERANCE, Recovery
 from ..kinematics.transforms import axis_rotation, dh_modified, dh_standard, position, rotation, trans
 from ..model import Robot
-from .temporaries import Temporaries
+from .temporaries import Temporaries, derivative
 
 __all__ = ["LagrangeTerms", "lagrange", "link_frames"]
 
@@ -78,26 +78,6 @@ def link_frames(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], tolerance: fl
 def link_axis(robot: Robot, i: int, values, rec: Recovery) -> tuple[sp.Expr, ...]:
     """The unit axis of URDF joint i with the values substituted, made exact as in the chain."""
     return rec.axis([sp.sympify(c).xreplace(values) for c in robot.links[i].axis], f"links[{i}].axis")
-
-
-def derivative(pool: Temporaries, expr: sp.Expr, x: sp.Symbol, cache: dict) -> sp.Expr:
-    """∂expr/∂x through the pool's temporaries (forward mode, the chain rule on the straight-line
-    program): each temporary's derivative is itself a pooled temporary, computed once."""
-    expr = sp.sympify(expr)
-    total = sp.S.Zero
-    for s in expr.free_symbols:
-        if s == x:
-            ds = sp.S.One
-        elif s in pool.index:
-            key = (s, x)
-            if key not in cache:
-                cache[key] = pool(derivative(pool, pool.index[s], x, cache))
-            ds = cache[key]
-        else:
-            continue
-        if ds != 0:
-            total += sp.diff(expr, s) * ds
-    return total
 
 
 def lagrange(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], simplify: Callable[[sp.Expr], sp.Expr],

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-__all__ = ["Temporaries", "is_cheap"]
+__all__ = ["Temporaries", "is_cheap", "derivative"]
 
 
 def is_cheap(expr: sp.Expr) -> bool:
@@ -40,6 +40,7 @@ class Temporaries:
         self._by_expr: dict[sp.Expr, sp.Symbol] = {}
         self.index: dict[sp.Symbol, sp.Expr] = {}  # symbol -> definition
         self._full: dict[sp.Symbol, sp.Expr] = {}
+        self._position: dict[sp.Symbol, int] = {}
 
     def __len__(self) -> int:
         return len(self.definitions)
@@ -60,6 +61,22 @@ class Temporaries:
             self.index[sym] = expr
         return sym
 
+    def position(self, sym: sp.Symbol) -> int:
+        """Where ``sym`` is defined in the program (its index in :attr:`definitions`)."""
+        if len(self._position) < len(self.definitions):
+            for k in range(len(self._position), len(self.definitions)):
+                self._position[self.definitions[k][0]] = k
+        return self._position[sym]
+
+    def alias(self, sym: sp.Symbol, expr: sp.Expr) -> sp.Symbol:
+        """Record ``sym`` as a temporary standing for ``expr`` even when expr is cheap (an input
+        of a recursion, such as Θ̇/2, that is differentiated with respect to as a variable of its
+        own: :func:`derivative` treats ``sym`` as independent of everything but itself)."""
+        expr = sp.sympify(expr)
+        self.definitions.append((sym, expr))
+        self.index[sym] = expr
+        return sym
+
     def vector(self, v: sp.MatrixBase) -> sp.Matrix:
         return sp.Matrix([self(e) for e in v])
 
@@ -69,3 +86,31 @@ class Temporaries:
             for sym, definition in self.definitions[len(self._full):]:
                 self._full[sym] = definition.xreplace(self._full)
         return sp.sympify(expr).xreplace(self._full)
+
+
+def derivative(pool: Temporaries, expr: sp.Expr, x: sp.Symbol, cache: dict) -> sp.Expr:
+    """∂expr/∂x through the pool's temporaries (forward mode, the chain rule on the straight-line
+    program): each temporary's derivative is itself a pooled temporary, computed once (``cache``
+    maps (temporary, x) to it) and in the order of the program, so that the new temporaries come
+    in the same order on every run and no recursion deepens with the program."""
+    expr = sp.sympify(expr)
+    needed, stack = set(), [s for s in expr.free_symbols if s != x and s in pool.index]
+    while stack:
+        s = stack.pop()
+        if s in needed or (s, x) in cache:
+            continue
+        needed.add(s)
+        stack.extend(a for a in pool.index[s].free_symbols if a != x and a in pool.index)
+    for s in sorted(needed, key=pool.position):
+        cache[(s, x)] = pool(_chain_rule(pool, pool.index[s], x, cache))
+    return _chain_rule(pool, expr, x, cache)
+
+
+def _chain_rule(pool: Temporaries, expr: sp.Expr, x: sp.Symbol, cache: dict) -> sp.Expr:
+    """Σ_s ∂expr/∂s · ds/dx over expr's symbols, with the temporaries' ds/dx already in ``cache``."""
+    total = sp.S.Zero
+    for s in sorted(expr.free_symbols, key=str):
+        ds = sp.S.One if s == x else (cache[(s, x)] if s in pool.index else sp.S.Zero)
+        if ds != 0:
+            total += sp.diff(expr, s) * ds
+    return total
