@@ -37,7 +37,7 @@
  *   ur5_centrifugal_coefficients         (6.63), (6.65)
  *                                        162 mul, 98 add, 0 div, calls: cos 5, sin 5
  *   ur5_coriolis_matrix                  Exercise 6.17
- *                                        354 mul, 214 add, 0 div, calls: cos 5, sin 5
+ *                                        350 mul, 214 add, 0 div, calls: cos 5, sin 5
  *   ur5_forward_kinematics               (3.6), chapter 3
  *                                        60 mul, 37 add, 0 div, calls: cos 6, sin 6
  *   ur5_kinetic_energy                   (6.69)-(6.71)
@@ -1840,7 +1840,7 @@ static inline void ur5_centrifugal_coefficients(const ur5_real q[6], ur5_real C[
 }
 
 /* Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
- * Exercise 6.17; 354 mul, 214 add, 0 div, calls: cos 5, sin 5.
+ * Exercise 6.17; 350 mul, 214 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void ur5_coriolis_matrix(const ur5_real q[6], const ur5_real qd[6], ur5_real Cm[36])
 {
@@ -1878,6 +1878,7 @@ static inline void ur5_coriolis_matrix(const ur5_real q[6], const ur5_real qd[6]
     const ur5_real t18 = c3*t16 + s3*t17;
     const ur5_real t19 = c3*t17 - s3*t16;
     const ur5_real t20 = t11 + t12;
+    const ur5_real x20 = ur5_R(0.7845)*t20;
     const ur5_real t21 = -c4*t18 - s4*t19;
     const ur5_real t22 = s4*t18 - c4*t19;
     const ur5_real x3 = ur5_R(0.2286376724595)*t22;
@@ -1924,11 +1925,11 @@ static inline void ur5_coriolis_matrix(const ur5_real q[6], const ur5_real qd[6]
     const ur5_real x0 = ur5_R(0.033822)*t61;
     const ur5_real t62 = t28*t5 - t29*t7;
     const ur5_real t63 = -ur5_R(0.3369075105)*t33 + ur5_R(0.0151074)*t30;
-    const ur5_real x23 = t34 + t35;
-    const ur5_real t64 = -ur5_R(0.3369075105)*x23 + ur5_R(3.52514647682)*t31 + ur5_R(0.14318339674999997)*t10;
+    const ur5_real x24 = t34 + t35;
+    const ur5_real t64 = -ur5_R(0.3369075105)*x24 + ur5_R(3.52514647682)*t31 + ur5_R(0.14318339674999997)*t10;
     const ur5_real t65 = -ur5_R(0.59155695167475)*t36 - ur5_R(0.051322656825)*t40 + ur5_R(0.59565195167475)*t43;
-    const ur5_real x24 = t42 + t45;
-    const ur5_real t66 = -ur5_R(1.1872089033495)*t41 - ur5_R(0.051322656825)*x24 - ur5_R(1.598759275)*t38;
+    const ur5_real x25 = t42 + t45;
+    const ur5_real t66 = -ur5_R(1.1872089033495)*t41 - ur5_R(0.051322656825)*x25 - ur5_R(1.598759275)*t38;
     const ur5_real t67 = -ur5_R(0.017784735)*t48 + ur5_R(0.00460883622975)*t46 + ur5_R(0.22402883622975)*t52;
     const ur5_real t68 = ur5_R(0.033822)*t54 + ur5_R(0.253242)*t58;
     const ur5_real t69 = -ur5_R(0.253242)*t47 - ur5_R(0.033822)*t56;
@@ -1981,7 +1982,7 @@ static inline void ur5_coriolis_matrix(const ur5_real q[6], const ur5_real qd[6]
     const ur5_real t113 = -t111 - ur5_R(0.21942)*t21;
     const ur5_real t114 = s4*x6;
     const ur5_real t115 = -c4*x6;
-    const ur5_real x21 = ur5_R(0.39225)*t115;
+    const ur5_real x22 = ur5_R(0.39225)*t115;
     const ur5_real x7 = ur5_R(0.093)*t115 - s4*t113;
     const ur5_real x8 = -ur5_R(0.004095)*t19 + x7;
     const ur5_real t116 = -x8 - c4*t112;
@@ -1995,7 +1996,7 @@ static inline void ur5_coriolis_matrix(const ur5_real q[6], const ur5_real qd[6]
     const ur5_real t120 = c3*t118 + x11;
     const ur5_real x12 = c3*t115;
     const ur5_real t121 = s3*t118 + x12;
-    const ur5_real x22 = ur5_R(0.425)*t121;
+    const ur5_real x23 = ur5_R(0.425)*t121;
     const ur5_real t122 = ur5_R(0.0151074)*t17 + c3*t116 - s3*t117;
     const ur5_real t123 = c3*t117 + s3*t116 + t102 + x13;
     const ur5_real t124 = -ur5_R(8.865845)*t11 + t120;
@@ -2050,9 +2051,7 @@ static inline void ur5_coriolis_matrix(const ur5_real q[6], const ur5_real qd[6]
     const ur5_real t169 = t33*x18 + ur5_R(0.425)*s3*t34;
     const ur5_real t170 = t37 + t41;
     const ur5_real t171 = -t36 + t43;
-    const ur5_real x25 = c4*t170 + s4*t171;
-    const ur5_real x26 = c4*t42 - s4*t40;
-    const ur5_real t172 = -ur5_R(0.093)*x25 + ur5_R(0.39225)*x26 - c4*t168 - s4*t169;
+    const ur5_real t172 = -(-ur5_R(0.39225)*t42 + ur5_R(0.093)*t170 + t168)*c4 - (ur5_R(0.093)*t171 + ur5_R(0.39225)*t40 + t169)*s4;
     const ur5_real t173 = ur5_R(1.598759275)*t169 + ur5_R(0.051322656825)*t171 + ur5_R(0.59155695167475)*t40;
     const ur5_real t174 = -ur5_R(0.00460883622975)*t50 + ur5_R(0.017784735)*t172;
     const ur5_real t175 = -c5*t73 - s5*t72 + t174;
@@ -2060,17 +2059,17 @@ static inline void ur5_coriolis_matrix(const ur5_real q[6], const ur5_real qd[6]
     const ur5_real t177 = ur5_R(0.425)*t85 + ur5_R(1.75501953841)*t33 + t176;
     const ur5_real t178 = -c3*x19;
     const ur5_real t179 = s3*x19;
-    const ur5_real t180 = -c4*t178 - s4*t179 + ur5_R(0.7845)*c4*t20;
-    const ur5_real x20 = c5*t110 + s5*t109;
-    const ur5_real t181 = -x20 + ur5_R(0.017784735)*t180;
-    const ur5_real t182 = ur5_R(1.598759275)*t179 + t181 + x21;
-    const ur5_real t183 = t182 + x22;
-    const ur5_real t184 = ur5_R(0.7845)*c4*t20;
-    const ur5_real t185 = -x20 + ur5_R(0.017784735)*t184;
-    const ur5_real t186 = t185 + x21;
-    const ur5_real t187 = t186 + x22;
-    const ur5_real t188 = -x20;
-    const ur5_real t189 = t188 + x21;
+    const ur5_real t180 = -(-x20 + t178)*c4 - s4*t179;
+    const ur5_real x21 = c5*t110 + s5*t109;
+    const ur5_real t181 = -x21 + ur5_R(0.017784735)*t180;
+    const ur5_real t182 = ur5_R(1.598759275)*t179 + t181 + x22;
+    const ur5_real t183 = t182 + x23;
+    const ur5_real t184 = c4*x20;
+    const ur5_real t185 = -x21 + ur5_R(0.017784735)*t184;
+    const ur5_real t186 = t185 + x22;
+    const ur5_real t187 = t186 + x23;
+    const ur5_real t188 = -x21;
+    const ur5_real t189 = t188 + x22;
     const ur5_real t190 = ur5_R(0.425)*t140 + t189;
     const ur5_real t191 = -c5*t152 - s5*t151;
     const ur5_real t192 = -s5*t160;

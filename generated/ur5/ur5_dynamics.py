@@ -40,7 +40,7 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   centrifugal_coefficients             (6.63), (6.65)
                                        162 mul, 98 add, 0 div, calls: cos 5, sin 5
   coriolis_matrix                      Exercise 6.17
-                                       354 mul, 214 add, 0 div, calls: cos 5, sin 5
+                                       350 mul, 214 add, 0 div, calls: cos 5, sin 5
   forward_kinematics                   (3.6), chapter 3
                                        60 mul, 37 add, 0 div, calls: cos 6, sin 6
   kinetic_energy                       (6.69)-(6.71)
@@ -2701,7 +2701,7 @@ def centrifugal_coefficients(q, params=None):
 def coriolis_matrix(q, qd, params=None):
     """Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
 
-    Exercise 6.17; 354 mul, 214 add, 0 div, calls: cos 5, sin 5.
+    Exercise 6.17; 350 mul, 214 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -2762,6 +2762,7 @@ def coriolis_matrix(q, qd, params=None):
     t18 = c3*t16 + s3*t17
     t19 = c3*t17 - s3*t16
     t20 = t11 + t12
+    x20 = 0.7845*t20
     t21 = -c4*t18 - s4*t19
     t22 = s4*t18 - c4*t19
     x3 = 0.2286376724595*t22
@@ -2822,15 +2823,15 @@ def coriolis_matrix(q, qd, params=None):
     del t5, t7
     t63 = -0.3369075105*t33 + 0.0151074*t30
     del t30
-    x23 = t34 + t35
+    x24 = t34 + t35
     del t35
-    t64 = -0.3369075105*x23 + 3.52514647682*t31 + 0.14318339674999997*t10
-    del t10, t31, x23
+    t64 = -0.3369075105*x24 + 3.52514647682*t31 + 0.14318339674999997*t10
+    del t10, t31, x24
     t65 = -0.59155695167475*t36 - 0.051322656825*t40 + 0.59565195167475*t43
-    x24 = t42 + t45
+    x25 = t42 + t45
     del t45
-    t66 = -1.1872089033495*t41 - 0.051322656825*x24 - 1.598759275*t38
-    del t38, x24
+    t66 = -1.1872089033495*t41 - 0.051322656825*x25 - 1.598759275*t38
+    del t38, x25
     t67 = -0.017784735*t48 + 0.00460883622975*t46 + 0.22402883622975*t52
     del t46, t48, t52
     t68 = 0.033822*t54 + 0.253242*t58
@@ -2921,7 +2922,7 @@ def coriolis_matrix(q, qd, params=None):
     t114 = s4*x6
     t115 = -c4*x6
     del x6
-    x21 = 0.39225*t115
+    x22 = 0.39225*t115
     x7 = 0.093*t115 - s4*t113
     x8 = -0.004095*t19 + x7
     del t19
@@ -2932,6 +2933,7 @@ def coriolis_matrix(q, qd, params=None):
     t117 = -s4*t112 + t103 + x10
     del t103, t112
     t118 = -3.19751855*t20 + t114
+    del t20
     t119 = -0.03556947*t22 + 3.19751855*t18
     x13 = -0.425*t119
     del t119
@@ -2941,7 +2943,7 @@ def coriolis_matrix(q, qd, params=None):
     del t115
     t121 = s3*t118 + x12
     del t118
-    x22 = 0.425*t121
+    x23 = 0.425*t121
     t122 = 0.0151074*t17 + c3*t116 - s3*t117
     del t17
     t123 = c3*t117 + s3*t116 + t102 + x13
@@ -3037,12 +3039,8 @@ def coriolis_matrix(q, qd, params=None):
     del t37, t41
     t171 = -t36 + t43
     del t36, t43
-    x25 = c4*t170 + s4*t171
-    del t170
-    x26 = c4*t42 - s4*t40
-    del t42
-    t172 = -0.093*x25 + 0.39225*x26 - c4*t168 - s4*t169
-    del t168, x25, x26
+    t172 = -(-0.39225*t42 + 0.093*t170 + t168)*c4 - (0.093*t171 + 0.39225*t40 + t169)*s4
+    del t168, t170, t42
     t173 = 1.598759275*t169 + 0.051322656825*t171 + 0.59155695167475*t40
     del t169, t171, t40
     t174 = -0.00460883622975*t50 + 0.017784735*t172
@@ -3057,26 +3055,26 @@ def coriolis_matrix(q, qd, params=None):
     del c3
     t179 = s3*x19
     del s3, x19
-    t180 = -c4*t178 - s4*t179 + 0.7845*c4*t20
+    t180 = -(-x20 + t178)*c4 - s4*t179
     del s4, t178
-    x20 = c5*t110 + s5*t109
+    x21 = c5*t110 + s5*t109
     del t109, t110
-    t181 = -x20 + 0.017784735*t180
+    t181 = -x21 + 0.017784735*t180
     del t180
-    t182 = 1.598759275*t179 + t181 + x21
+    t182 = 1.598759275*t179 + t181 + x22
     del t179
-    t183 = t182 + x22
-    t184 = 0.7845*c4*t20
-    del c4, t20
-    t185 = -x20 + 0.017784735*t184
+    t183 = t182 + x23
+    t184 = c4*x20
+    del c4, x20
+    t185 = -x21 + 0.017784735*t184
     del t184
-    t186 = t185 + x21
-    t187 = t186 + x22
-    del x22
-    t188 = -x20
-    del x20
-    t189 = t188 + x21
+    t186 = t185 + x22
+    t187 = t186 + x23
+    del x23
+    t188 = -x21
     del x21
+    t189 = t188 + x22
+    del x22
     t190 = 0.425*t140 + t189
     del t140
     t191 = -c5*t152 - s5*t151

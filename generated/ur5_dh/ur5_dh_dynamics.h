@@ -37,7 +37,7 @@
  *   ur5_dh_centrifugal_coefficients      (6.63), (6.65)
  *                                        144 mul, 81 add, 0 div, calls: cos 5, sin 5
  *   ur5_dh_coriolis_matrix               Exercise 6.17
- *                                        326 mul, 197 add, 0 div, calls: cos 5, sin 5
+ *                                        324 mul, 197 add, 0 div, calls: cos 5, sin 5
  *   ur5_dh_forward_kinematics            (3.6), chapter 3
  *                                        71 mul, 42 add, 0 div, calls: cos 6, sin 6
  *   ur5_dh_kinetic_energy                (6.69)-(6.71)
@@ -1858,7 +1858,7 @@ static inline void ur5_dh_centrifugal_coefficients(const ur5_dh_real q[6], ur5_d
 }
 
 /* Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
- * Exercise 6.17; 326 mul, 197 add, 0 div, calls: cos 5, sin 5.
+ * Exercise 6.17; 324 mul, 197 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_real qd[6], ur5_dh_real Cm[36])
 {
@@ -1894,6 +1894,7 @@ static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real t18 = c3*t16 + s3*t17;
     const ur5_dh_real t19 = c3*t17 - s3*t16;
     const ur5_dh_real t20 = t11 + t12;
+    const ur5_dh_real x19 = ur5_dh_R(0.7845)*t20;
     const ur5_dh_real t21 = c4*t18 + s4*t19;
     const ur5_dh_real t22 = c4*t19 - s4*t18;
     const ur5_dh_real x4 = ur5_dh_R(0.2286376724595)*t22;
@@ -2049,9 +2050,7 @@ static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real t152 = -c3*x16 - s3*x17;
     const ur5_dh_real t153 = t37 + t40;
     const ur5_dh_real t154 = -t36 + t42;
-    const ur5_dh_real x26 = c4*t153 + s4*t154;
-    const ur5_dh_real x27 = c4*t41 - s4*t39;
-    const ur5_dh_real t155 = ur5_dh_R(0.39225)*x27 + ur5_dh_R(0.10915)*x26 + c4*t151 + s4*t152;
+    const ur5_dh_real t155 = (-ur5_dh_R(0.39225)*t39 + ur5_dh_R(0.10915)*t154 + t152)*s4 + (ur5_dh_R(0.39225)*t41 + ur5_dh_R(0.10915)*t153 + t151)*c4;
     const ur5_dh_real t156 = -ur5_dh_R(0.07714261911625)*t154 - ur5_dh_R(1.598759275)*t152 + ur5_dh_R(0.59155695167475)*t39;
     const ur5_dh_real t157 = -ur5_dh_R(0.00460883622975)*t49 + ur5_dh_R(0.017784735)*t155;
     const ur5_dh_real t158 = c5*t72 + s5*t71 + t157;
@@ -2062,8 +2061,7 @@ static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real t163 = -ur5_dh_R(0.425)*t162 + ur5_dh_R(1.75501953841)*t33 + t159;
     const ur5_dh_real t164 = c3*x18;
     const ur5_dh_real t165 = -s3*x18;
-    const ur5_dh_real x19 = ur5_dh_R(0.7845)*c4*t20;
-    const ur5_dh_real t166 = c4*t164 + s4*t165 + x19;
+    const ur5_dh_real t166 = (t164 + x19)*c4 + s4*t165;
     const ur5_dh_real x20 = c5*t102 + s5*t101;
     const ur5_dh_real t167 = ur5_dh_R(0.017784735)*t166 + x20;
     const ur5_dh_real t168 = -x21 - ur5_dh_R(1.598759275)*t165 + t167;
@@ -2072,7 +2070,7 @@ static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real t170 = s3*t169 + x22;
     const ur5_dh_real x23 = ur5_dh_R(0.425)*t170;
     const ur5_dh_real t171 = -x23 + t168;
-    const ur5_dh_real t172 = x19;
+    const ur5_dh_real t172 = c4*x19;
     const ur5_dh_real t173 = ur5_dh_R(0.017784735)*t172 + x20;
     const ur5_dh_real t174 = -x21 + t173;
     const ur5_dh_real t175 = -x23 + t174;

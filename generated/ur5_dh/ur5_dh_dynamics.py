@@ -40,7 +40,7 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   centrifugal_coefficients             (6.63), (6.65)
                                        144 mul, 81 add, 0 div, calls: cos 5, sin 5
   coriolis_matrix                      Exercise 6.17
-                                       326 mul, 197 add, 0 div, calls: cos 5, sin 5
+                                       324 mul, 197 add, 0 div, calls: cos 5, sin 5
   forward_kinematics                   (3.6), chapter 3
                                        71 mul, 42 add, 0 div, calls: cos 6, sin 6
   kinetic_energy                       (6.69)-(6.71)
@@ -2598,7 +2598,7 @@ def centrifugal_coefficients(q, params=None):
 def coriolis_matrix(q, qd, params=None):
     """Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew.
 
-    Exercise 6.17; 326 mul, 197 add, 0 div, calls: cos 5, sin 5.
+    Exercise 6.17; 324 mul, 197 add, 0 div, calls: cos 5, sin 5.
     """
     q = _vector(q, "q", 6)
     qd = _vector(qd, "qd", 6)
@@ -2658,6 +2658,7 @@ def coriolis_matrix(q, qd, params=None):
     t18 = c3*t16 + s3*t17
     t19 = c3*t17 - s3*t16
     t20 = t11 + t12
+    x19 = 0.7845*t20
     t21 = c4*t18 + s4*t19
     t22 = c4*t19 - s4*t18
     x4 = 0.2286376724595*t22
@@ -2905,11 +2906,8 @@ def coriolis_matrix(q, qd, params=None):
     del t37, t40
     t154 = -t36 + t42
     del t36, t42
-    x26 = c4*t153 + s4*t154
-    del t153
-    x27 = c4*t41 - s4*t39
-    t155 = 0.39225*x27 + 0.10915*x26 + c4*t151 + s4*t152
-    del t151, x26, x27
+    t155 = (-0.39225*t39 + 0.10915*t154 + t152)*s4 + (0.39225*t41 + 0.10915*t153 + t151)*c4
+    del t151, t153
     t156 = -0.07714261911625*t154 - 1.598759275*t152 + 0.59155695167475*t39
     del t152, t154
     t157 = -0.00460883622975*t49 + 0.017784735*t155
@@ -2929,9 +2927,8 @@ def coriolis_matrix(q, qd, params=None):
     t164 = c3*x18
     t165 = -s3*x18
     del x18
-    x19 = 0.7845*c4*t20
-    t166 = c4*t164 + s4*t165 + x19
-    del c4, s4, t164
+    t166 = (t164 + x19)*c4 + s4*t165
+    del s4, t164
     x20 = c5*t102 + s5*t101
     del t101, t102
     t167 = 0.017784735*t166 + x20
@@ -2947,8 +2944,8 @@ def coriolis_matrix(q, qd, params=None):
     x23 = 0.425*t170
     del t170
     t171 = -x23 + t168
-    t172 = x19
-    del x19
+    t172 = c4*x19
+    del c4, x19
     t173 = 0.017784735*t172 + x20
     del t172
     t174 = -x21 + t173

@@ -107,10 +107,33 @@ def derivative(pool: Temporaries, expr: sp.Expr, x: sp.Symbol, cache: dict) -> s
 
 
 def _chain_rule(pool: Temporaries, expr: sp.Expr, x: sp.Symbol, cache: dict) -> sp.Expr:
-    """Σ_s ∂expr/∂s · ds/dx over expr's symbols, with the temporaries' ds/dx already in ``cache``."""
-    total = sp.S.Zero
-    for s in sorted(expr.free_symbols, key=str):
-        ds = sp.S.One if s == x else (cache[(s, x)] if s in pool.index else sp.S.Zero)
-        if ds != 0:
-            total += sp.diff(expr, s) * ds
-    return total
+    """Σ_s ∂expr/∂s · ds/dx over expr's symbols, with the temporaries' ds/dx already in
+    ``cache``: the sum and product rules on the tree (a temporary's definition is a short sum of
+    products), sympy's diff only inside functions."""
+
+    def d(e):
+        if e.is_Symbol:
+            return sp.S.One if e == x else (cache[(e, x)] if e in pool.index else sp.S.Zero)
+        if e.is_Number or not e.free_symbols:
+            return sp.S.Zero
+        if e.is_Add:
+            return sp.Add(*[d(a) for a in e.args])
+        if e.is_Mul:
+            args = e.args
+            terms = []
+            for k, a in enumerate(args):
+                da = d(a)
+                if da != 0:
+                    terms.append(sp.Mul(*args[:k], da, *args[k + 1:]))
+            return sp.Add(*terms)
+        if e.is_Pow and e.exp.is_Integer:
+            db = d(e.base)
+            return sp.S.Zero if db == 0 else e.exp * e.base ** (e.exp - 1) * db
+        total = sp.S.Zero  # functions (sin, cos of joint angles, sign, ...), other powers
+        for s in sorted(e.free_symbols, key=str):
+            ds = d(s)
+            if ds != 0:
+                total += sp.diff(e, s) * ds
+        return total
+
+    return d(sp.sympify(expr))
