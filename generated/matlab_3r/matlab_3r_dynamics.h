@@ -224,21 +224,21 @@ static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const ma
     h[1] = t10;
     h[2] = x4;
     {
-        const matlab_3r_real d0 = M[0];
+        const matlab_3r_real d0 = M[8];
         const matlab_3r_real r0 = matlab_3r_R(1.0)/d0;
-        const matlab_3r_real l1_0 = M[1]*r0;
+        const matlab_3r_real l1_0 = M[5]*r0;
         const matlab_3r_real l2_0 = M[2]*r0;
         const matlab_3r_real e1_0 = d0*l1_0;
         const matlab_3r_real d1 = M[4] - e1_0*l1_0;
         const matlab_3r_real r1 = matlab_3r_R(1.0)/d1;
-        const matlab_3r_real l2_1 = (M[5] - e1_0*l2_0)*r1;
+        const matlab_3r_real l2_1 = (M[1] - e1_0*l2_0)*r1;
         const matlab_3r_real e2_0 = d0*l2_0;
         const matlab_3r_real e2_1 = d1*l2_1;
-        const matlab_3r_real d2 = M[8] - e2_0*l2_0 - e2_1*l2_1;
+        const matlab_3r_real d2 = M[0] - e2_0*l2_0 - e2_1*l2_1;
         const matlab_3r_real r2 = matlab_3r_R(1.0)/d2;
-        const matlab_3r_real z0 = tau[0] - h[0];
+        const matlab_3r_real z0 = tau[2] - h[2];
         const matlab_3r_real z1 = tau[1] - h[1] - l1_0*z0;
-        const matlab_3r_real z2 = tau[2] - h[2] - l2_0*z0 - l2_1*z1;
+        const matlab_3r_real z2 = tau[0] - h[0] - l2_0*z0 - l2_1*z1;
         const matlab_3r_real x_2 = r2*z2;
         const matlab_3r_real x_1 = r1*z1 - l2_1*x_2;
         if (!(d0 > 0) || !(d1 > 0) || !(d2 > 0)) {  /* M not positive definite */
@@ -247,9 +247,9 @@ static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const ma
                 qdd[i] = matlab_3r_nan_();
             return 1;
         }
-        qdd[0] = r0*z0 - l1_0*x_1 - l2_0*x_2;
+        qdd[0] = x_2;
         qdd[1] = x_1;
-        qdd[2] = x_2;
+        qdd[2] = r0*z0 - l1_0*x_1 - l2_0*x_2;
         if (!matlab_3r_finite_(qdd, 3)) {  /* overflow: not a result */
             int i;
             for (i = 0; i < 3; ++i)

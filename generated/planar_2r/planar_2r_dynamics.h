@@ -258,14 +258,14 @@ static inline int planar_2r_forward_dynamics(const planar_2r_real q[2], const pl
     h[0] = t10;
     h[1] = t8;
     {
-        const planar_2r_real d0 = M[0];
+        const planar_2r_real d0 = M[3];
         const planar_2r_real r0 = planar_2r_R(1.0)/d0;
         const planar_2r_real l1_0 = M[1]*r0;
         const planar_2r_real e1_0 = d0*l1_0;
-        const planar_2r_real d1 = M[3] - e1_0*l1_0;
+        const planar_2r_real d1 = M[0] - e1_0*l1_0;
         const planar_2r_real r1 = planar_2r_R(1.0)/d1;
-        const planar_2r_real z0 = tau[0] - h[0];
-        const planar_2r_real z1 = tau[1] - h[1] - l1_0*z0;
+        const planar_2r_real z0 = tau[1] - h[1];
+        const planar_2r_real z1 = tau[0] - h[0] - l1_0*z0;
         const planar_2r_real x_1 = r1*z1;
         if (!(d0 > 0) || !(d1 > 0)) {  /* M not positive definite */
             int i;
@@ -273,8 +273,8 @@ static inline int planar_2r_forward_dynamics(const planar_2r_real q[2], const pl
                 qdd[i] = planar_2r_nan_();
             return 1;
         }
-        qdd[0] = r0*z0 - l1_0*x_1;
-        qdd[1] = x_1;
+        qdd[0] = x_1;
+        qdd[1] = r0*z0 - l1_0*x_1;
         if (!planar_2r_finite_(qdd, 2)) {  /* overflow: not a result */
             int i;
             for (i = 0; i < 2; ++i)

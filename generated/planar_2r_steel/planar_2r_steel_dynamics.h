@@ -229,14 +229,14 @@ static inline int planar_2r_steel_forward_dynamics(const planar_2r_steel_real q[
     h[0] = t7;
     h[1] = x0;
     {
-        const planar_2r_steel_real d0 = M[0];
+        const planar_2r_steel_real d0 = M[3];
         const planar_2r_steel_real r0 = planar_2r_steel_R(1.0)/d0;
         const planar_2r_steel_real l1_0 = M[1]*r0;
         const planar_2r_steel_real e1_0 = d0*l1_0;
-        const planar_2r_steel_real d1 = M[3] - e1_0*l1_0;
+        const planar_2r_steel_real d1 = M[0] - e1_0*l1_0;
         const planar_2r_steel_real r1 = planar_2r_steel_R(1.0)/d1;
-        const planar_2r_steel_real z0 = tau[0] - h[0];
-        const planar_2r_steel_real z1 = tau[1] - h[1] - l1_0*z0;
+        const planar_2r_steel_real z0 = tau[1] - h[1];
+        const planar_2r_steel_real z1 = tau[0] - h[0] - l1_0*z0;
         const planar_2r_steel_real x_1 = r1*z1;
         if (!(d0 > 0) || !(d1 > 0)) {  /* M not positive definite */
             int i;
@@ -244,8 +244,8 @@ static inline int planar_2r_steel_forward_dynamics(const planar_2r_steel_real q[
                 qdd[i] = planar_2r_steel_nan_();
             return 1;
         }
-        qdd[0] = r0*z0 - l1_0*x_1;
-        qdd[1] = x_1;
+        qdd[0] = x_1;
+        qdd[1] = r0*z0 - l1_0*x_1;
         if (!planar_2r_steel_finite_(qdd, 2)) {  /* overflow: not a result */
             int i;
             for (i = 0; i < 2; ++i)

@@ -233,14 +233,14 @@ static inline int rp_arm_forward_dynamics(const rp_arm_real q[2], const rp_arm_r
     h[0] = t8;
     h[1] = t7;
     {
-        const rp_arm_real d0 = M[0];
+        const rp_arm_real d0 = M[3];
         const rp_arm_real r0 = rp_arm_R(1.0)/d0;
         const rp_arm_real l1_0 = M[1]*r0;
         const rp_arm_real e1_0 = d0*l1_0;
-        const rp_arm_real d1 = M[3] - e1_0*l1_0;
+        const rp_arm_real d1 = M[0] - e1_0*l1_0;
         const rp_arm_real r1 = rp_arm_R(1.0)/d1;
-        const rp_arm_real z0 = tau[0] - h[0];
-        const rp_arm_real z1 = tau[1] - h[1] - l1_0*z0;
+        const rp_arm_real z0 = tau[1] - h[1];
+        const rp_arm_real z1 = tau[0] - h[0] - l1_0*z0;
         const rp_arm_real x_1 = r1*z1;
         if (!(d0 > 0) || !(d1 > 0)) {  /* M not positive definite */
             int i;
@@ -248,8 +248,8 @@ static inline int rp_arm_forward_dynamics(const rp_arm_real q[2], const rp_arm_r
                 qdd[i] = rp_arm_nan_();
             return 1;
         }
-        qdd[0] = r0*z0 - l1_0*x_1;
-        qdd[1] = x_1;
+        qdd[0] = x_1;
+        qdd[1] = r0*z0 - l1_0*x_1;
         if (!rp_arm_finite_(qdd, 2)) {  /* overflow: not a result */
             int i;
             for (i = 0; i < 2; ++i)

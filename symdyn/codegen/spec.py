@@ -320,6 +320,11 @@ def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array) -> tuple
     """qdd = M^-1 (tau - V - G - F) (6.115): M and h = V + G + F by one program, then an
     unrolled LDLᵀ solve (no square roots, one division per pivot).
 
+    The pivots are taken from the last joint inward (M = Lᵀ D L in the joint order, Featherstone's
+    LTDL): the composite-body recursion and the inward Newton–Euler pass produce the distal
+    entries of M and h first, so the divisions of the factorisation overlap with the rest of M
+    instead of all waiting for M_11, the last entry computed. Same operations as joint order.
+
     Also returns ``dynamics_terms``: the same program on its own, M and h together (what a
     model-based controller needs every cycle), sharing the kinematics and temporaries."""
     n = dyn.dof
@@ -332,9 +337,10 @@ def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array) -> tuple
         canonical = list((sp.Matrix(dyn.V) + sp.Matrix(dyn.G) + sp.Matrix(dyn.F)).applyfunc(dyn.tidy))
         programs.append(build_program([("M", _upper(dyn.M)), ("h", canonical)], n))
     program = min(programs, key=lambda p: _total(p.ops()))
-    m = [[sp.Symbol(f"_M{min(i, j)}_{max(i, j)}", real=True) for j in range(n)] for i in range(n)]
-    hs = [sp.Symbol(f"_h{i}", real=True) for i in range(n)]
-    tau = [sp.Symbol(f"_tau{i}", real=True) for i in range(n)]
+    order = list(reversed(range(n)))  # pivot k is joint order[k]: from the tip inward
+    m = [[sp.Symbol(f"_M{min(i, j)}_{max(i, j)}", real=True) for j in order] for i in order]
+    hs = [sp.Symbol(f"_h{i}", real=True) for i in order]
+    tau = [sp.Symbol(f"_tau{i}", real=True) for i in order]
     assign: list[tuple[sp.Symbol, sp.Expr]] = []
     L = [[None] * n for _ in range(n)]
     E = [[None] * n for _ in range(n)]  # E[j][k] = L[j][k] D[k]
@@ -359,7 +365,7 @@ def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array) -> tuple
     for i in reversed(range(n)):  # D Lᵀ x = z
         value = z[i] * invD[i] - sp.Add(*(L[k][i] * x[k] for k in range(i + 1, n)))
         x[i] = local(f"x_{i}", value) if i > 0 else value
-    outputs = tuple(x[i] if i > 0 else x[0] for i in range(n))
+    outputs = tuple(x[order.index(j)] for j in range(n))  # back to joint order
     solve = Program(assignments=tuple(assign), outputs=(("qdd", outputs),))
     terms = FunctionSpec(
         "dynamics_terms", "mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression",
