@@ -180,3 +180,12 @@ def test_coriolis_matrix_function_takes_any_quadratic_recursion():
     V = sp.Matrix([(a * qd[0] + b * qd[1]) ** 2, qd[0] * qd[1]])
     want = V.jacobian(sp.Matrix(qd)) / 2
     assert (Cm.applyfunc(pool.full) - want).applyfunc(sp.expand) == sp.zeros(2, 2)
+
+
+def test_alias_is_defined_once():
+    x = sp.Symbol("x", real=True)
+    pool = Temporaries()
+    u = pool.alias(sp.Symbol("_tu0", real=True), x / 2)
+    assert pool.alias(sp.Symbol("_tu0", real=True), x / 2) == u and len(pool) == 1
+    with pytest.raises(ValueError, match="already defined"):
+        pool.alias(sp.Symbol("_tu0", real=True), x / 3)

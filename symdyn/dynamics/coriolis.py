@@ -47,11 +47,9 @@ def coriolis_terms(velocity_terms: Callable[[list], sp.Matrix], qd: Sequence[sp.
     with the given joint rates, Θ̈ = 0, no gravity, no friction (a quadratic form in the rates).
 
     The halved rates u_i = Θ̇_i/2 enter ``pool`` as temporaries of their own (``<prefix>u<i>``)."""
-    n = len(qd)
-    u = [pool.alias(sp.Symbol(f"{pool.prefix}u{i}", real=True), qd[i] / 2) for i in range(n)]
-    V = sp.Matrix(velocity_terms(u))
     cache: dict = {}
-    Cm = sp.Matrix(n, n, lambda k, j: pool(derivative(pool, V[k], u[j], cache)))
+    Cm, u = _halved_jacobian(velocity_terms, qd, pool, cache)
+    n = len(qd)
     pairs = [(i, j) for i in range(n) for j in range(i + 1, n)]
     B = sp.zeros(n, len(pairs))
     for c, (i, j) in enumerate(pairs):
@@ -62,8 +60,12 @@ def coriolis_terms(velocity_terms: Callable[[list], sp.Matrix], qd: Sequence[sp.
 
 def coriolis_matrix(velocity_terms: Callable[[list], sp.Matrix], qd: Sequence[sp.Symbol], pool: Temporaries) -> sp.Matrix:
     """C_m(Θ, Θ̇) (n×n) = ½ ∂V/∂Θ̇ alone (see :func:`coriolis_terms`)."""
+    return _halved_jacobian(velocity_terms, qd, pool, {})[0]
+
+
+def _halved_jacobian(velocity_terms, qd, pool: Temporaries, cache: dict) -> tuple[sp.Matrix, list[sp.Symbol]]:
+    """(∂V/∂u at u = Θ̇/2, u): the rates enter the pool halved, as temporaries of their own."""
     n = len(qd)
     u = [pool.alias(sp.Symbol(f"{pool.prefix}u{i}", real=True), qd[i] / 2) for i in range(n)]
     V = sp.Matrix(velocity_terms(u))
-    cache: dict = {}
-    return sp.Matrix(n, n, lambda k, j: pool(derivative(pool, V[k], u[j], cache)))
+    return sp.Matrix(n, n, lambda k, j: pool(derivative(pool, V[k], u[j], cache))), u

@@ -73,6 +73,10 @@ class Temporaries:
         of a recursion, such as Θ̇/2, that is differentiated with respect to as a variable of its
         own: :func:`derivative` treats ``sym`` as independent of everything but itself)."""
         expr = sp.sympify(expr)
+        if sym in self.index:  # defined once: the same again is that temporary, anything else a clash
+            if self.index[sym] != expr:
+                raise ValueError(f"temporary {sym} is already defined as {self.index[sym]}")
+            return sym
         self.definitions.append((sym, expr))
         self.index[sym] = expr
         return sym
