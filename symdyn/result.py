@@ -9,7 +9,7 @@ from typing import Callable, Mapping, Sequence
 import sympy as sp
 
 from .decompose.cartesian import CartesianTerms
-from .decompose.joint_space import TIP_FORCE, TIP_MOMENT, christoffel_matrix
+from .decompose.joint_space import TIP_FORCE, TIP_MOMENT
 from .kinematics.frames import Chain
 from .model import Robot
 
@@ -146,9 +146,7 @@ class Dynamics:
     @cached_property
     def coriolis_matrix(self) -> sp.ImmutableMatrix:
         """Christoffel-form Coriolis matrix C_m(Θ,Θ̇), n×n: V = C_m Θ̇, Ṁ − 2 C_m skew (Exercise 6.17)."""
-        if "Cm" in self.raw:  # ½ ∂V/∂Θ̇ through the recursion (symdyn.dynamics.coriolis)
-            return self.full(self.raw["Cm"])
-        return self.full(christoffel_matrix(sp.Matrix(self.raw["B"]), sp.Matrix(self.raw["C"]), self.qd))
+        return self.full(self.raw["Cm"])  # Newton-Euler: ½ ∂V/∂Θ̇ (symdyn.dynamics.coriolis); Lagrange: from B and C
 
     def tau_wrench(self, f: Sequence[sp.Expr], n: Sequence[sp.Expr]) -> sp.ImmutableMatrix:
         """τ with the end-effector applying force f and moment n (3 each, tool frame) on the environment."""

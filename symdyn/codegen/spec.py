@@ -17,7 +17,7 @@ import sympy as sp
 
 from .. import symbols as S
 from ..cost import OpCount
-from ..decompose.joint_space import TIP_FORCE, TIP_MOMENT, christoffel_matrix, velocity_pairs
+from ..decompose.joint_space import TIP_FORCE, TIP_MOMENT, velocity_pairs
 from ..result import Dynamics
 from .optimize import Program, build_program
 
@@ -188,7 +188,7 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
     raw = dyn.raw
     rigid = sp.Matrix(raw["rigid_tau"])
     F = sp.Matrix(raw["F"])
-    Cm = sp.Matrix(raw["Cm"]) if "Cm" in raw else christoffel_matrix(sp.Matrix(raw["B"]), sp.Matrix(raw["C"]), dyn.qd)
+    Cm = sp.Matrix(raw["Cm"])
     T_tool = dyn.transforms_raw[-1]
 
     def spec(name, summary, equation, inputs, outs, arrays, local_names=(), alternatives=(), **kw) -> FunctionSpec:

@@ -221,5 +221,4 @@ def _gravity_factor(g: sp.Matrix, params) -> sp.Expr:
         sp.sympify(p.m).is_number and all(e.is_number for e in p.h) for p in params)
     if not numbers or all(e == 0 for e in g):
         return sp.S.One
-    k = max(g, key=lambda e: abs(float(e)))
-    return abs(k) if abs(k) != 0 else sp.S.One
+    return abs(max(g, key=lambda e: abs(float(e))))
