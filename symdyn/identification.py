@@ -337,7 +337,8 @@ class _NotRational(Exception):
 
 def _exact_rows(Y, temporaries, binding):
     """Y at one state in rational arithmetic (Python fractions: no sympy object per operation),
-    or None when something in the program is not a rational function of the bound values."""
+    or None when something in the program is not a rational function of the bound values. The
+    temporaries it needs are evaluated in program order, each one's short tree on its own."""
     from fractions import Fraction
 
     env: dict = {}
@@ -347,22 +348,12 @@ def _exact_rows(Y, temporaries, binding):
             return None
         env[k] = Fraction(int(v.p), int(v.q))
     defs = dict(temporaries)
-    numbers: dict = {}
 
     def value(e):
         if e in env:
             return env[e]
         if e.is_Rational:
-            r = numbers.get(e)
-            if r is None:
-                r = numbers[e] = Fraction(int(e.p), int(e.q))
-            return r
-        if e.is_Symbol:
-            d = defs.get(e)
-            if d is None:
-                raise _NotRational(e)
-            r = env[e] = value(d)
-            return r
+            return Fraction(int(e.p), int(e.q))
         if e.is_Add:
             total = Fraction(0)
             for a in e.args:
@@ -378,18 +369,21 @@ def _exact_rows(Y, temporaries, binding):
         if isinstance(e, sp.sign):
             x = value(e.args[0])
             return Fraction((x > 0) - (x < 0))
-        raise _NotRational(e)
+        raise _NotRational(e)  # a float, another function, or a symbol without a value
 
-    import sys
-
-    limit = sys.getrecursionlimit()
+    needed, stack = set(), [s for e in Y for s in e.free_symbols if s in defs]
+    while stack:
+        s = stack.pop()
+        if s not in needed:
+            needed.add(s)
+            stack.extend(a for a in defs[s].free_symbols if a in defs)
     try:
-        sys.setrecursionlimit(max(limit, 20000))
+        for sym, e in temporaries:
+            if sym in needed and sym not in env:
+                env[sym] = value(e)
         rows = [[value(e) for e in Y.row(r)] for r in range(Y.rows)]
-    except (_NotRational, ZeroDivisionError, RecursionError):
+    except (_NotRational, ZeroDivisionError):
         return None
-    finally:
-        sys.setrecursionlimit(limit)
     return sp.Matrix([[sp.Rational(x.numerator, x.denominator) for x in row] for row in rows])
 
 
