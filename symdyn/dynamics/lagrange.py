@@ -45,10 +45,12 @@ class LagrangeTerms:
     temporaries: tuple = ()  # the straight-line program the terms are written over (empty: explicit)
 
 
-def link_frames(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], tolerance: float = DEFAULT_TOLERANCE) -> list[sp.Matrix]:
+def link_frames(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], tolerance: float = DEFAULT_TOLERANCE,
+                pool: Temporaries | None = None) -> list[sp.Matrix]:
     """^0T_i of each link frame {i} from the DH rows (or URDF origins and axes), joint variables
     added; numeric right angles and unit axes within ``tolerance`` taken as exact, as in
-    :func:`~symdyn.kinematics.frames.chain_of`."""
+    :func:`~symdyn.kinematics.frames.chain_of`. With ``pool``, each product's entries become
+    pooled temporaries (no growth in n)."""
     make = dh_modified if robot.convention == "modified_dh" else dh_standard
     rec = Recovery(tolerance)
     out, T = [], sp.eye(4)
@@ -60,6 +62,7 @@ def link_frames(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], tolerance: fl
             qi = S.q(link.index)
             motion = axis_rotation(axis, qi) if link.revolute else trans(*(c * qi for c in axis))
             T = T * place * motion
+            T = T.applyfunc(pool) if pool is not None else T
             out.append(T)
             continue
         dh = link.dh
@@ -71,6 +74,7 @@ def link_frames(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], tolerance: fl
         else:
             d = d + qi
         T = T * make(alpha, a, d, theta)
+        T = T.applyfunc(pool) if pool is not None else T
         out.append(T)
     return out
 
@@ -100,7 +104,7 @@ def lagrange(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], simplify: Callab
     if n <= 3:  # small arms: explicit, tidied frames (the symbolic comparisons with Newton-Euler use them)
         frames = [T.applyfunc(simplify) for T in link_frames(robot, values, tolerance)]
     else:
-        frames = _chained(robot, values, tolerance, pool)
+        frames = link_frames(robot, values, tolerance, pool)
     # joint axes in {0}: Z_i (modified DH), z_{i-1} (standard DH), R_0i axis_i (urdf)
     if robot.convention == "urdf":
         rec = Recovery(tolerance)
@@ -150,28 +154,3 @@ def lagrange(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], simplify: Callab
                          temporaries=tuple(pool.definitions))
 
 
-def _chained(robot: Robot, values, tolerance: float, pool: Temporaries) -> list[sp.Matrix]:
-    """^0T_i of each link frame as :func:`link_frames`, each product's entries pooled (no growth in n)."""
-    make = dh_modified if robot.convention == "modified_dh" else dh_standard
-    rec = Recovery(tolerance)
-    out, T = [], sp.eye(4)
-    for i, link in enumerate(robot.links):
-        if robot.convention == "urdf":
-            axis = link_axis(robot, i, values, rec)
-            place = exact_origin(rec, [sp.sympify(c).xreplace(values) for c in link.origin.xyz],
-                                 [sp.sympify(c).xreplace(values) for c in link.origin.rpy], f"links[{i}].origin")
-            qi = S.q(link.index)
-            step = place * (axis_rotation(axis, qi) if link.revolute else trans(*(c * qi for c in axis)))
-        else:
-            dh = link.dh
-            alpha, a, d, theta = (sp.sympify(x).xreplace(values) for x in (dh.alpha, dh.a, dh.d, dh.theta))
-            alpha, theta = rec.angle(alpha, f"links[{i}].alpha"), rec.angle(theta, f"links[{i}].theta")
-            qi = S.q(link.index)
-            if link.revolute:
-                theta = theta + qi
-            else:
-                d = d + qi
-            step = make(alpha, a, d, theta)
-        T = (T * step).applyfunc(pool)
-        out.append(T)
-    return out
