@@ -28,6 +28,8 @@ class Dynamics:
         tau (n×1) = M qdd + V + G + F;  M (n×n);  V, G, F (n×1);
         B (n × n(n−1)/2, columns (1,2), (1,3), …, (1,n), (2,3), …) and C (n×n) with V = B[qd qd] + C[qd²];
         coriolis_matrix (n×n, Christoffel form) with V = Cm qd and Ṁ − 2 Cm skew;
+        dtau_dq, dtau_dqd (n×n each, row k = τ_k, column j = q_j or qd_j): ∂τ/∂q and ∂τ/∂qd,
+        friction included (∂τ/∂qdd = M);
         tau_wrench(f, n): tau with a tip force f and moment n (tool frame) applied by the end-effector.
     Energy (6.69–6.74): kinetic_energy, potential_energy; transforms: ^0T of each link frame and the tool.
     Cartesian (6.94–6.107), with a task: J (rows = task components, task frame), Jdot_qd,
@@ -155,6 +157,34 @@ class Dynamics:
         subs = dict(zip(TIP_FORCE + TIP_MOMENT, [sp.sympify(x) for x in (*f, *n)]))
         extra = self.full(self.raw["wrench"]).xreplace(subs)
         return _matrix((sp.Matrix(self.tau) + sp.Matrix(extra)).applyfunc(self.tidy))
+
+    # -- derivatives --------------------------------------------------------------------------
+    @cached_property
+    def derivatives(self):
+        """∂τ/∂Θ and ∂τ/∂Θ̇ over the temporaries (:class:`symdyn.dynamics.derivatives.TorqueDerivatives`):
+        the recursion differentiated in forward mode, one tangent pass per joint variable and rate,
+        computed on first access; its ``temporaries`` extend :attr:`temporaries` with the tangents."""
+        from .dynamics.derivatives import torque_derivatives
+        from .dynamics.temporaries import Temporaries
+
+        pool = Temporaries.restored(self.temporaries, prefix="_d")
+        return torque_derivatives(self.raw["rigid_tau"], self.raw["F"], self.q, self.qd, pool)
+
+    def _full_derivative(self, m) -> sp.ImmutableMatrix:
+        pool = self.derivatives.pool
+        # the tangents over the recursion's temporaries, then those through expand (identity or the pool's own)
+        return _matrix(sp.Matrix(m).applyfunc(lambda e: self.tidy(self.expand(pool.full(e)))))
+
+    @cached_property
+    def dtau_dq(self) -> sp.ImmutableMatrix:
+        """∂τ/∂Θ, n×n: (∂τ/∂Θ)_kj = ∂τ_k/∂Θ_j at (Θ, Θ̇, Θ̈) (a function of all three, 6.59)."""
+        return self._full_derivative(self.derivatives.dtau_dq)
+
+    @cached_property
+    def dtau_dqd(self) -> sp.ImmutableMatrix:
+        """∂τ/∂Θ̇, n×n: (∂τ/∂Θ̇)_kj = ∂τ_k/∂Θ̇_j = 2 (C_m)_kj + v_k δ_kj (viscous friction; the
+        Coulomb term's derivative is 0 away from Θ̇ = 0)."""
+        return self._full_derivative(self.derivatives.dtau_dqd)
 
     # -- energy and kinematics ------------------------------------------------------------
     @cached_property

@@ -62,7 +62,9 @@ def report(dyn: Dynamics, specs: Sequence[FunctionSpec]) -> str:
 #: (dynamics, targets) of the build the forked workers serve (inherited, never pickled)
 _WORK: tuple | None = None
 #: functions built in the same task: they share one program
-_TOGETHER = (("forward_dynamics", "dynamics_terms"),)
+_TOGETHER = (("forward_dynamics", "dynamics_terms"), ("inverse_dynamics_derivatives", "forward_dynamics_derivatives"))
+#: functions that call other emitted functions (these are emitted with them)
+_NEEDS = {"forward_dynamics_derivatives": ("inverse_dynamics_derivatives",)}
 
 
 def default_jobs(robot: Robot) -> int:
@@ -170,7 +172,8 @@ def _build(robot, method, targets, jobs, seconds, tolerance, functions=None, dyn
         jobs = 1  # the workers inherit the derivation by fork; elsewhere build in this process
     printed = "c" in targets or "python" in targets
     contexts = None
-    names = [n for n in function_names(dyn) if functions is None or n in functions]
+    wanted = None if functions is None else set(functions) | {d for f in functions for d in _NEEDS.get(f, ())}
+    names = [n for n in function_names(dyn) if wanted is None or n in wanted]
     tasks = _tasks(names)
     with progress.stage("optimize", total=len(tasks), times=seconds):
         if jobs > 1:

@@ -189,10 +189,14 @@ def function_context(dyn: Dynamics, spec: FunctionSpec) -> dict:
         csolve, pysolve = CPrinter(sc, dyn.robot.name), NumpyPrinter(sp_)
         solve_c = [_Statement(sym.name, csolve.doprint(e)) for sym, e in spec.solve.assignments]
         solve_py = [_Statement(sym.name, pysolve.doprint(e)) for sym, e in spec.solve.assignments]
+        solved = {a.name: a for a in (*spec.outputs, *spec.locals)}
         for name, entries in spec.solve.outputs:
+            arr = solved[name]
             for k, e in enumerate(entries):
-                solve_stores.append(_Store(name, k, csolve.doprint(e), f"[..., {k}]"))
-                solve_py_stores.append(_Store(name, k, pysolve.doprint(e), f"[..., {k}]"))
+                i, j = divmod(k, arr.cols)
+                py_index = f"[..., {i}, {j}]" if arr.is_matrix else f"[..., {k}]"
+                solve_stores.append(_Store(name, k, csolve.doprint(e), py_index))
+                solve_py_stores.append(_Store(name, k, pysolve.doprint(e), py_index))
         for _, e in spec.solve.assignments:
             used_names |= {sc.get(x, "") for x in e.free_symbols}
     used_inputs = {a.name for a in spec.inputs if any(nm.startswith(a.name + "[") for nm in used_names)}
@@ -274,12 +278,15 @@ def function_context(dyn: Dynamics, spec: FunctionSpec) -> dict:
         "py_assignments": py_assignments,
         "py_stores": py_stores,
         "py_unpack": unpack,
-        "py_arrays": [a for a in (*spec.outputs, *spec.locals) if a.name != spec.check],
+        "py_arrays": [a for a in (*spec.outputs, *spec.locals) if a.name != spec.check  # (the arrays a called function returns are its own)
+                      and not any(a.name in {o.name for o in c.outputs} for c in spec.calls)
+                      and not (spec.calls and a.name in ("dqdd_dq", "dqdd_dqd"))],
         "solve": solve_c,
         "solve_stores": solve_stores,
         "py_solve": solve_py,
         "py_solve_stores": solve_py_stores,
         "positive": list(spec.positive),
+        "derivatives": spec.calls[0].name if spec.calls else None,
         "scalar": spec.scalar,
         "status_doc": spec.status_doc,
     }
@@ -293,5 +300,6 @@ def render_c(dyn: Dynamics, specs: list[FunctionSpec], contexts: list[dict] | No
 
 def render_python(dyn: Dynamics, specs: list[FunctionSpec], contexts: list[dict] | None = None) -> str:
     ctx = _common(dyn, specs)
+    ctx["linearize"] = any(s.name == "forward_dynamics_derivatives" for s in specs)
     ctx["functions"] = contexts if contexts is not None else [function_context(dyn, s) for s in specs]
     return _template("python/dynamics.py.j2").render(**ctx)

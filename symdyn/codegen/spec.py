@@ -10,6 +10,7 @@ into local arrays and finish with a small numeric solve (``post``).
 from __future__ import annotations
 
 from collections import Counter
+import dataclasses
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
@@ -79,6 +80,10 @@ class FunctionSpec:
     solve: Program | None = None
     positive: tuple[str, ...] = ()
     scalar: bool = False
+    #: other emitted functions this one calls (their operations are counted in :meth:`ops`)
+    calls: tuple["FunctionSpec", ...] = ()
+    #: arithmetic of the template's own loops (forward-dynamics derivatives: the −M⁻¹ products)
+    extra: OpCount | None = None
     status_doc: str = "at a singular configuration (|det J| < SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN)"
 
     def ops(self) -> OpCount:
@@ -92,6 +97,10 @@ class FunctionSpec:
             total += OpCount(calls=Counter({"fabs": 1}))
         if self.post is not None:
             total += post_ops(self.post, self.locals[0].rows, self.outputs[0].cols)
+        for callee in self.calls:
+            total += callee.ops()
+        if self.extra is not None:
+            total += self.extra
         return total
 
     @property
@@ -153,7 +162,7 @@ def _upper(m: sp.MatrixBase) -> list[sp.Expr]:
 
 
 #: functions whose programs come from the recursion's raw terms (the ones a variant can make cheaper)
-RECURSION_FUNCTIONS = ("inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms",
+RECURSION_FUNCTIONS = ("inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms",
                        "velocity_terms", "gravity_terms", "coriolis_coefficients", "centrifugal_coefficients",
                        "coriolis_matrix", "kinetic_energy")
 
@@ -170,6 +179,10 @@ def function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[Fu
             break
         other = {s.name: s for s in _function_specs(variant, wanted)}
         specs = [other[s.name] if s.name in other and _total(other[s.name].ops()) < _total(s.ops()) else s for s in specs]
+    chosen = {s.name: s for s in specs}
+    if "inverse_dynamics_derivatives" in chosen and "forward_dynamics_derivatives" in chosen:  # it calls the one emitted
+        specs = [dataclasses.replace(s, calls=(chosen["inverse_dynamics_derivatives"],)) if s.name == "forward_dynamics_derivatives" else s
+                 for s in specs]
     return specs
 
 
@@ -218,6 +231,12 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
         return ([transform(sp.Matrix(m))],)
 
     fd_pair: list = []
+    id_derivatives: list = []
+
+    def derivatives_id() -> FunctionSpec:
+        if not id_derivatives:  # built once: forward_dynamics_derivatives calls it
+            id_derivatives.append(_inverse_dynamics_derivatives_spec(dyn, q, qd, qdd))
+        return id_derivatives[0]
 
     def fd_or_terms(k: int) -> FunctionSpec:
         if not fd_pair:  # forward_dynamics and dynamics_terms share one program
@@ -235,6 +254,8 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
             "inverse_dynamics", "joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd)", "(6.45)-(6.53), (6.114)",
             [q, qd, qdd], [entries(rigid + F)], [Array("tau", n)], alternatives=alt("tau"))),
         ("forward_dynamics", lambda: fd_or_terms(0)),
+        ("inverse_dynamics_derivatives", derivatives_id),
+        ("forward_dynamics_derivatives", lambda: _forward_dynamics_derivatives_spec(dyn, entries, q, qd, derivatives_id())),
         ("inverse_dynamics_wrench", lambda: spec(
             "inverse_dynamics_wrench", "joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment",
             "(6.45)-(6.53) with f_{n+1}, n_{n+1}", [q, qd, qdd, Array("f_tip", 6)], [entries(rigid + F + sp.Matrix(raw["wrench"]))], [Array("tau", n)],
@@ -280,7 +301,7 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
 
 def function_names(dyn: Dynamics) -> list[str]:
     """Names of the functions emitted for ``dyn``, in header order (nothing is built)."""
-    names = ["inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms",
+    names = ["inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms",
              "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients",
              "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy"]
     if dyn.robot.task is not None:
@@ -316,7 +337,7 @@ def _identification_specs(dyn: Dynamics, q: Array, qd: Array, qdd: Array) -> lis
     return [("regressor", regressor), ("base_regressor", base_regressor), ("base_parameters", base_parameters)]
 
 
-def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array) -> tuple[FunctionSpec, FunctionSpec]:
+def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array, inverse: bool = False) -> tuple[FunctionSpec, FunctionSpec]:
     """qdd = M^-1 (tau - V - G - F) (6.115): M and h = V + G + F by one program, then an
     unrolled LDLᵀ solve (no square roots, one division per pivot).
 
@@ -366,7 +387,19 @@ def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array) -> tuple
         value = z[i] * invD[i] - sp.Add(*(L[k][i] * x[k] for k in range(i + 1, n)))
         x[i] = local(f"x_{i}", value) if i > 0 else value
     outputs = tuple(x[order.index(j)] for j in range(n))  # back to joint order
-    solve = Program(assignments=tuple(assign), outputs=(("qdd", outputs),))
+    solved: tuple = (("qdd", outputs),)
+    if inverse:  # M^-1 = L^-T D^-1 L^-1 in pivot order: W = L^-1 (unit lower triangular), then W^T D^-1 W
+        W = [[sp.S.One if i == j else sp.S.Zero for j in range(n)] for i in range(n)]
+        for i in range(n):
+            for j in range(i):
+                W[i][j] = local(f"w{i}_{j}", -sp.Add(*(L[i][k] * W[k][j] for k in range(j, i))))
+        R = [[None] * n for _ in range(n)]
+        for i in range(n):
+            for j in range(i, n):
+                value = sp.Add(*(W[k][i] * invD[k] * W[k][j] for k in range(j, n)))
+                R[i][j] = R[j][i] = local(f"v{i}_{j}", value)
+        solved += (("Minv", tuple(R[order.index(i)][order.index(j)] for i in range(n) for j in range(n))),)
+    solve = Program(assignments=tuple(assign), outputs=solved)
     terms = FunctionSpec(
         "dynamics_terms", "mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression",
         "(6.59), (6.114)", (q, qd), (Array("M", n, n, True), Array("h", n)), program, symmetric=("M",),
@@ -379,6 +412,44 @@ def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array) -> tuple
         status_doc="when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input "
                    "or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN",
     ), terms
+
+
+def _inverse_dynamics_derivatives_spec(dyn: Dynamics, q: Array, qd: Array, qdd: Array) -> FunctionSpec:
+    """∂τ/∂q and ∂τ/∂qd (n x n each, row-major) by the recursion differentiated in forward mode
+    (:mod:`symdyn.dynamics.derivatives`), in one program with the recursion they differentiate.
+    Small robots also try the expanded and canonical forms; the cheapest program is kept."""
+    n = dyn.dof
+    D = dyn.derivatives
+    arrays = [Array("dtau_dq", n, n, True), Array("dtau_dqd", n, n, True)]
+    forms = [lambda: build_program([("dtau_dq", list(D.dtau_dq)), ("dtau_dqd", list(D.dtau_dqd))], n, D.temporaries)]
+    if n <= 3:
+        X = lambda m: [dyn.expand(D.pool.full(e)) for e in m]  # noqa: E731
+        forms.append(lambda: build_program([("dtau_dq", X(D.dtau_dq)), ("dtau_dqd", X(D.dtau_dqd))], n))
+        forms.append(lambda: build_program([("dtau_dq", list(dyn.dtau_dq)), ("dtau_dqd", list(dyn.dtau_dqd))], n))
+    program = min((make() for make in forms), key=lambda p: _total(p.ops()))
+    return FunctionSpec(
+        "inverse_dynamics_derivatives",
+        "partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, "
+        "column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q)",
+        "(6.45)-(6.53), (6.114) differentiated", (q, qd, qdd), tuple(arrays), program)
+
+
+def _forward_dynamics_derivatives_spec(dyn: Dynamics, entries, q: Array, qd: Array, id_spec: FunctionSpec) -> FunctionSpec:
+    """∂qdd/∂q, ∂qdd/∂qd and M⁻¹ = ∂qdd/∂tau at qdd = FD(q, qd, tau): the forward-dynamics program
+    with the LDLᵀ factor also giving M⁻¹, then ``inverse_dynamics_derivatives`` at that qdd and
+    ∂qdd/∂x = −M⁻¹ ∂tau/∂x (the template's loops)."""
+    n = dyn.dof
+    fd, _ = _forward_dynamics_spec(dyn, entries, q, qd, inverse=True)
+    locals_ = (*fd.locals, Array("qdd", n), *id_spec.outputs)
+    return FunctionSpec(
+        "forward_dynamics_derivatives",
+        "partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd "
+        "(n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau",
+        "(6.115) differentiated", fd.inputs,
+        (Array("dqdd_dq", n, n, True), Array("dqdd_dqd", n, n, True), Array("Minv", n, n, True)), fd.program,
+        locals=locals_, symmetric=fd.symmetric, status=True, solve=fd.solve, positive=fd.positive, calls=(id_spec,),
+        extra=OpCount(mul=2 * n ** 3, add=2 * n ** 3), status_doc=fd.status_doc,
+    )
 
 
 def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[tuple[str, Callable[[], FunctionSpec]]]:

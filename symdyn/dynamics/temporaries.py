@@ -42,6 +42,20 @@ class Temporaries:
         self._full: dict[sp.Symbol, sp.Expr] = {}
         self._position: dict[sp.Symbol, int] = {}
 
+    @classmethod
+    def restored(cls, definitions, prefix: str = "_t") -> "Temporaries":
+        """A pool holding the straight-line program ``definitions`` (as left by another pool, e.g.
+        :attr:`symdyn.result.Dynamics.temporaries`), to extend with new temporaries named
+        ``<prefix><k>``: pick a prefix the program does not use, so that the names never clash."""
+        pool = cls(prefix)
+        for sym, expr in definitions:
+            if sym in pool.index:
+                raise ValueError(f"temporary {sym} is defined twice")
+            pool.definitions.append((sym, expr))
+            pool.index[sym] = expr
+            pool._by_expr.setdefault(expr, sym)
+        return pool
+
     def __len__(self) -> int:
         return len(self.definitions)
 

@@ -274,6 +274,22 @@ def _identification(robot: Robot):
 
 
 
+def central_jacobian(f, x: np.ndarray, h: float = 1e-3, kinks: np.ndarray | None = None) -> np.ndarray:
+    """∂f/∂x (m × n) by the fourth-order central difference
+    (f(x − 2h) − 8 f(x − h) + 8 f(x + h) − f(x + 2h)) / 12h per column: truncation O(h⁴),
+    about 1e-12 relative with h = 1e-3 on the dynamics' smooth trigonometric terms. ``kinks``:
+    where column j's function has a kink at 0 (Coulomb friction's sgn of the rates), the step
+    stays within a quarter of |kinks_j| so that the stencil never crosses it."""
+    x = np.asarray(x, float)
+    cols = []
+    for j in range(len(x)):
+        hj = h if kinks is None else min(h, abs(float(kinks[j])) / 4) or h
+        e = np.zeros_like(x)
+        e[j] = hj
+        cols.append((f(x - 2 * e) - 8 * f(x - e) + 8 * f(x + e) - f(x + 2 * e)) / (12 * hj))
+    return np.column_stack(cols)
+
+
 def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs: Mapping[str, np.ndarray]) -> np.ndarray:
     """The numeric-Newton–Euler value of emitted function ``name`` at every state."""
     chain = numeric_chain(robot, values)
@@ -330,8 +346,22 @@ def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs
             return np.column_stack([W_(eye[j]) for j in range(n)])
         return np.column_stack([W_(eye[i] + eye[j]) - W_(eye[i]) - W_(eye[j]) for i, j in velocity_pairs(n)])
 
+    def tau_derivatives(q, qd, qdd):
+        f = lambda a, b: NE.inverse_dynamics(chain, a, b, qdd)  # noqa: E731
+        return central_jacobian(lambda x: f(x, qd), q), central_jacobian(lambda x: f(q, x), qd, kinks=qd)
+
+    def id_derivatives(k):
+        return np.concatenate([d.ravel() for d in tau_derivatives(Q[k], QD[k], QDD[k])])
+
+    def fd_derivatives(k):  # implicit differentiation of tau(q, qd, FD(q, qd, tau)) = tau: d qdd = -M^-1 d tau
+        qdd = NE.forward_dynamics(chain, Q[k], QD[k], inputs["tau"][k])
+        Minv = np.linalg.inv(NE.mass_matrix(chain, Q[k]))
+        return np.concatenate([(-(Minv @ d)).ravel() for d in tau_derivatives(Q[k], QD[k], qdd)] + [Minv.ravel()])
+
     table = {
         "inverse_dynamics": lambda k: NE.inverse_dynamics(chain, Q[k], QD[k], QDD[k]),
+        "inverse_dynamics_derivatives": id_derivatives,
+        "forward_dynamics_derivatives": fd_derivatives,
         "inverse_dynamics_wrench": lambda k: NE.inverse_dynamics(chain, Q[k], QD[k], QDD[k], f_tip=W[k]),
         "forward_dynamics": lambda k: NE.forward_dynamics(chain, Q[k], QD[k], inputs["tau"][k]),
         "kinetic_energy": lambda k: NE.kinetic_energy(chain, Q[k], QD[k]),
@@ -470,8 +500,8 @@ def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str
                 row["c"] = relative_error(joined(outs).reshape(ref.shape), ref)
             args = [inputs[a.name] for a in spec.inputs]
             got = getattr(module, spec.name)(*args, params=pvals or None)
-            if spec.status:
-                got = got[0]
+            if spec.status:  # (value, ..., status)
+                got = got[:-1] if len(got) > 2 else got[0]
             got = joined(got)
             if not spec.inputs:  # base_parameters(params): the same values for every state
                 got = np.broadcast_to(got, ref.shape)

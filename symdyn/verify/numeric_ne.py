@@ -39,6 +39,11 @@ _CONVENTIONS = ("modified_dh", "standard_dh", "urdf")
 _Z = np.array([0.0, 0.0, 1.0])
 
 
+def _cross(a, b):
+    """a × b of two 3-vectors (np.cross's axis handling costs more than the product here)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
 def _axis(chain, i):
     """Joint i's axis in its (joint) frame: Z for DH chains, the given axis for urdf."""
     return np.array(chain.links[i].axis) if chain.convention == "urdf" else _Z
@@ -265,7 +270,7 @@ def jacobian(chain, q, frame="tool"):
     for i, (lk, t) in enumerate(zip(chain.links, frames)):
         z, o = t[:3, :3] @ _axis(chain, i), t[:3, 3]   # joint axis and a point on it, in {0}
         if lk.joint == "revolute":
-            jac[:3, i], jac[3:, i] = np.cross(z, p_tool - o), z
+            jac[:3, i], jac[3:, i] = _cross(z, p_tool - o), z
         else:
             jac[:3, i] = z
     if frame == "tool":
@@ -284,19 +289,19 @@ def _outward(chain, q, qd, qdd, vd0):
     out = []
     for i, (step, (m, pc, ic)) in enumerate(zip(_joint_steps(chain, q), _mass_props(chain))):
         rt, p = step[:3, :3].T, step[:3, 3]                # {i'}_R_{(i-1)'} and (i-1)'P_{i'}
-        vd_new = rt @ (np.cross(wd, p) + np.cross(w, np.cross(w, p)) + vd)   # (6.47) / (6.34)
+        vd_new = rt @ (_cross(wd, p) + _cross(w, _cross(w, p)) + vd)   # (6.47) / (6.34)
         if chain.links[i].joint == "revolute":
             z = _axis(chain, i)
             w_new = rt @ w + qd[i] * z                                           # (6.45)
-            wd_new = rt @ wd + np.cross(rt @ w, qd[i] * z) + qdd[i] * z          # (6.46)
+            wd_new = rt @ wd + _cross(rt @ w, qd[i] * z) + qdd[i] * z          # (6.46)
         else:
             w_new = rt @ w                                                       # (6.31), no joint term
             wd_new = rt @ wd                                                     # (6.33)
             z = _axis(chain, i)
-            vd_new = vd_new + 2.0 * np.cross(w_new, qd[i] * z) + qdd[i] * z     # (6.35)
+            vd_new = vd_new + 2.0 * _cross(w_new, qd[i] * z) + qdd[i] * z     # (6.35)
         w, wd, vd = w_new, wd_new, vd_new
-        vcd = np.cross(wd, pc) + np.cross(w, np.cross(w, pc)) + vd              # (6.48)
-        out.append((w, wd, vd, vcd, m * vcd, ic @ wd + np.cross(w, ic @ w)))     # (6.49), (6.50)
+        vcd = _cross(wd, pc) + _cross(w, _cross(w, pc)) + vd              # (6.48)
+        out.append((w, wd, vd, vcd, m * vcd, ic @ wd + _cross(w, ic @ w)))     # (6.49), (6.50)
     return out
 
 
@@ -326,7 +331,7 @@ def inverse_dynamics(chain, q, qd, qdd, f_tip=None, *, gravity=True, friction=Tr
         big_f, big_n = links[i][4], links[i][5]
         pc = props[i][1]
         rf = r @ f
-        nn = big_n + r @ nn + np.cross(pc, big_f) + np.cross(p, rf)            # (6.52)
+        nn = big_n + r @ nn + _cross(pc, big_f) + _cross(p, rf)            # (6.52)
         f = rf + big_f                                                           # (6.51)
         z = _axis(chain, i)
         tau[i] = nn @ z if chain.links[i].joint == "revolute" else f @ z       # (6.53) / (6.44)
@@ -346,7 +351,7 @@ def link_accelerations(chain, q, qd, qdd, gravity=False):
     for i, (w, wd, vd, vcd, _, _) in enumerate(_outward(chain, q, qd, qdd, vd0)):
         e = _post(chain, i)                                # {i} = {i'} e  (identity for modified DH)
         rt, t = e[:3, :3].T, e[:3, 3]
-        vd_i = vd + np.cross(wd, t) + np.cross(w, np.cross(w, t))             # (6.12)
+        vd_i = vd + _cross(wd, t) + _cross(w, _cross(w, t))             # (6.12)
         result.append((rt @ w, rt @ wd, rt @ vd_i, rt @ vcd))
     return result
 
@@ -397,13 +402,13 @@ def kinetic_energy(chain, q, qd):
     w, v, k = np.zeros(3), np.zeros(3), 0.0
     for i, (step, (m, pc, ic)) in enumerate(zip(_joint_steps(chain, q), _mass_props(chain))):
         rt, p = step[:3, :3].T, step[:3, 3]
-        v = rt @ (v + np.cross(w, p))                  # origin velocity (ch. 5 propagation)
+        v = rt @ (v + _cross(w, p))                  # origin velocity (ch. 5 propagation)
         w = rt @ w
         if chain.links[i].joint == "revolute":
             w = w + qd[i] * _axis(chain, i)             # cf. (6.31)
         else:
             v = v + qd[i] * _axis(chain, i)             # sliding joint adds d_dot Z
-        vc = v + np.cross(w, pc)
+        vc = v + _cross(w, pc)
         k += 0.5 * m * vc @ vc + 0.5 * w @ ic @ w                                # (6.69)
         k += 0.5 * chain.links[i].armature * qd[i] ** 2                           # the drive's rotor
     return float(k)

@@ -384,6 +384,20 @@ class _Algorithms:
     def fd(self, q, qd, tau):
         return np.array(self.pin.aba(self.m, self.d, q, qd, np.asarray(tau, float) - self.t.friction(qd)))
 
+    def tau_derivatives(self, q, qd, qdd):
+        """(∂τ/∂q, ∂τ/∂qd) by computeRNEADerivatives, symdyn's viscous friction on the diagonal
+        of ∂τ/∂qd (the Coulomb term's derivative is 0 away from qd = 0)."""
+        dq, dv, _ = self.pin.computeRNEADerivatives(self.m, self.d, q, qd, qdd)
+        return np.array(dq), np.array(dv) + np.diag(self.t.viscous)
+
+    def fd_derivatives(self, q, qd, tau):
+        """(∂qdd/∂q, ∂qdd/∂qd, M⁻¹) by computeABADerivatives at tau − F(qd) (symdyn's friction:
+        ∂qdd/∂qd gains −M⁻¹ diag(viscous))."""
+        dq, dv, minv = self.pin.computeABADerivatives(self.m, self.d, q, qd, np.asarray(tau, float) - self.t.friction(qd))
+        minv = np.array(minv)
+        minv = np.triu(minv) + np.triu(minv, 1).T  # the upper triangle is the one filled
+        return np.array(dq), np.array(dv) - minv @ np.diag(self.t.viscous), minv
+
     def fk(self, q):
         self.pin.framesForwardKinematics(self.m, self.d, q)
         return np.array(self.d.oMf[self.t.tool].homogeneous)
@@ -450,6 +464,8 @@ def functions(t: PinocchioTwin) -> dict:
         "inverse_dynamics": lambda s: A.tau(s["q"], s["qd"], s["qdd"]),
         "inverse_dynamics_wrench": lambda s: A.tau(s["q"], s["qd"], s["qdd"], s["f_tip"]),
         "forward_dynamics": lambda s: A.fd(s["q"], s["qd"], s["tau"]),
+        "inverse_dynamics_derivatives": lambda s: np.concatenate([d.ravel() for d in A.tau_derivatives(s["q"], s["qd"], s["qdd"])]),
+        "forward_dynamics_derivatives": lambda s: np.concatenate([d.ravel() for d in A.fd_derivatives(s["q"], s["qd"], s["tau"])]),
         "mass_matrix": lambda s: A.M(s["q"]),
         "dynamics_terms": lambda s: np.concatenate([A.M(s["q"]).ravel(), A.tau(s["q"], s["qd"], np.zeros_like(s["qd"]))]),
         "velocity_terms": lambda s: A.V(s["q"], s["qd"]),
