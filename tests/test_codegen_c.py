@@ -26,7 +26,8 @@ def symbolic(d, name: str):
         "friction_terms": lambda: d.F, "coriolis_coefficients": lambda: d.B,
         "centrifugal_coefficients": lambda: d.C, "coriolis_matrix": lambda: d.coriolis_matrix,
         "forward_kinematics": lambda: d.transforms[-1], "jacobian": lambda: d.J,
-        "forward_dynamics": lambda: None,
+        "forward_dynamics": lambda: None, "forward_dynamics_derivatives": lambda: None,
+        "inverse_dynamics_derivatives": lambda: sp.Matrix([*d.dtau_dq, *d.dtau_dqd]) if d.dof <= 3 else None,
         "dynamics_terms": lambda: sp.Matrix([*d.M, *(sp.Matrix(d.V) + sp.Matrix(d.G) + sp.Matrix(d.F))]),
         "regressor": lambda: d.regressor if d.dof <= 3 else None, "base_regressor": lambda: d.base_regressor if d.dof <= 3 else None,
         "base_parameters": lambda: None,
@@ -69,6 +70,8 @@ def test_c_functions_match_sympy_and_numeric_newton_euler(name):
         else:
             assert np.all(status == 0), spec.name
         tol = 1e-9 if spec.name.startswith("cartesian_") else tolerance(name)  # J^-1: conditioning, finite-difference Jdot
+        if spec.name.endswith("_derivatives"):  # the reference is a fourth-order central difference (about 1e-12)
+            tol = max(tol, 1e-10)
         assert CHK.relative_error(out.reshape(ref.shape)[keep], ref[keep]) < tol, spec.name
         m = symbolic(d, spec.name)
         if m is not None:

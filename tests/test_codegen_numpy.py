@@ -25,8 +25,9 @@ def test_numpy_functions_single_and_batched(name):
         fn = getattr(mod, spec.name)
         args = [inputs[a.name] for a in spec.inputs]
         batch = fn(*args, params=params)
-        if spec.status:
-            batch, status = batch
+        if spec.status:  # (value, ..., status)
+            *batch, status = batch
+            batch = tuple(batch) if len(batch) > 1 else batch[0]
             assert status.shape == (count,)
             if spec.name.startswith("cartesian_"):  # a random state may be near a singularity: status 1 where the reference is NaN
                 ref = CHK.reference(r, values, spec.name, inputs)
@@ -36,12 +37,16 @@ def test_numpy_functions_single_and_batched(name):
         if len(spec.outputs) > 1:  # dynamics_terms: (M, h)
             assert isinstance(batch, tuple) and [b.shape for b in batch] == [(count, *a.shape) for a in spec.outputs], spec.name
             single = fn(*[a[0] for a in args], params=params)
+            if spec.status:
+                *single, st = single
+                assert st == 0 and isinstance(st, int)
             assert [x.shape for x in single] == [a.shape for a in spec.outputs]
             for x, b in zip(single, batch):
                 np.testing.assert_array_equal(x, b[0])
             batch = CHK.joined(batch)
             ref = CHK.reference(r, values, spec.name, inputs)
-            assert CHK.relative_error(batch.reshape(ref.shape), ref) < tolerance(name), spec.name
+            tol = max(tolerance(name), 1e-10) if spec.name.endswith("_derivatives") else tolerance(name)  # central differences
+            assert CHK.relative_error(batch.reshape(ref.shape), ref) < tol, spec.name
             continue
         out_shape = () if spec.scalar else spec.outputs[0].shape
         if not spec.inputs:  # base_parameters(params): no state

@@ -54,6 +54,7 @@ TOL = 1e-12
 #: functions compared at TOL; the Cartesian ones (numerically composed inverses) separately
 JOINT_SPACE = (
     "inverse_dynamics", "inverse_dynamics_wrench", "forward_dynamics", "dynamics_terms", "mass_matrix", "velocity_terms",
+    "inverse_dynamics_derivatives", "forward_dynamics_derivatives",
     "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients",
     "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "jacobian",
 )
@@ -83,8 +84,8 @@ def _numpy_outputs(name, r, values, inputs):
     out = {}
     for spec in gen.specs:
         got = getattr(module, spec.name)(*[inputs[a.name] for a in spec.inputs], params=pvals)
-        if spec.status:
-            got, status = got
+        if spec.status:  # (value, ..., status)
+            *got, status = got
             if not spec.name.startswith("cartesian"):
                 assert np.all(np.asarray(status) == 0), spec.name
         out[spec.name] = CHK.joined(got).astype(float)
@@ -115,13 +116,15 @@ def test_generated_code_matches_pinocchio(name, target):
     got = OUTPUTS[target](name, r, values, inputs)
     checked = [f for f in JOINT_SPACE if f in got]
     assert {"inverse_dynamics", "mass_matrix", "gravity_terms", "coriolis_matrix", "velocity_terms",
-            "forward_dynamics", "forward_kinematics"} <= set(checked)
+            "forward_dynamics", "forward_kinematics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives"} <= set(checked)
     assert ("jacobian" in checked) == (r.task is not None)
     errors = {f: CHK.relative_error(got[f].reshape(refs[f].shape), refs[f]) for f in checked}
     # V also against Pinocchio's Christoffel matrix times qd
     cm_qd = np.einsum("kij,kj->ki", refs["coriolis_matrix"], inputs["qd"])
     errors["velocity_terms = Cm qd"] = CHK.relative_error(got["velocity_terms"].reshape(cm_qd.shape), cm_qd)
-    bad = {f: e for f, e in errors.items() if not e <= tolerance(name, TOL)}
+    # ∂q̈/∂x = −M⁻¹ ∂τ/∂x carries M's condition number (1e-12 would fail the Stanford arm's M⁻¹ by rounding alone):
+    # the forward-dynamics derivatives are held to the 1e-10
+    bad = {f: e for f, e in errors.items() if not e <= tolerance(name, 1e-10 if f == "forward_dynamics_derivatives" else TOL)}
     assert not bad, f"{name} ({target}) differs from Pinocchio: " + ", ".join(f"{f} {e:.3g}" for f, e in bad.items())
 
 

@@ -19,7 +19,7 @@ from ..result import Dynamics
 from .files import check_output_directory, ensure_directory, write_directory_atomic
 from .printers import ConstantOutOfRange
 from .render import function_context, render_c, render_python
-from .spec import FunctionSpec, function_names, function_specs
+from .spec import FunctionSpec, function_names, function_specs, with_needs
 
 __all__ = ["TARGETS", "Generated", "generate", "report", "build", "default_jobs"]
 
@@ -63,8 +63,7 @@ def report(dyn: Dynamics, specs: Sequence[FunctionSpec]) -> str:
 _WORK: tuple | None = None
 #: functions built in the same task: they share one program
 _TOGETHER = (("forward_dynamics", "dynamics_terms"), ("inverse_dynamics_derivatives", "forward_dynamics_derivatives"))
-#: functions that call other emitted functions (these are emitted with them)
-_NEEDS = {"forward_dynamics_derivatives": ("inverse_dynamics_derivatives",)}
+
 
 
 def default_jobs(robot: Robot) -> int:
@@ -172,7 +171,7 @@ def _build(robot, method, targets, jobs, seconds, tolerance, functions=None, dyn
         jobs = 1  # the workers inherit the derivation by fork; elsewhere build in this process
     printed = "c" in targets or "python" in targets
     contexts = None
-    wanted = None if functions is None else set(functions) | {d for f in functions for d in _NEEDS.get(f, ())}
+    wanted = None if functions is None else set(with_needs(list(functions)))  # and the functions they call
     names = [n for n in function_names(dyn) if wanted is None or n in wanted]
     tasks = _tasks(names)
     with progress.stage("optimize", total=len(tasks), times=seconds):

@@ -167,11 +167,26 @@ RECURSION_FUNCTIONS = ("inverse_dynamics", "forward_dynamics", "inverse_dynamics
                        "coriolis_matrix", "kinetic_energy")
 
 
+#: emitted functions that call others (which are then emitted with them, before them)
+NEEDS = {"forward_dynamics_derivatives": ("inverse_dynamics_derivatives",)}
+
+
+def with_needs(names: Sequence[str]) -> list[str]:
+    """``names`` and the functions they call (:data:`NEEDS`)."""
+    out = list(names)
+    for name in names:
+        out += [d for d in NEEDS.get(name, ()) if d not in out]
+    return out
+
+
 def function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[FunctionSpec]:
-    """The specs of every function emitted for ``dyn`` (or of those in ``names``), in header order.
+    """The specs of every function emitted for ``dyn`` (or of those in ``names`` and the functions
+    they call, :data:`NEEDS`), in header order.
 
     When the derivation carries variants (the same terms by another recursion,
     :attr:`Dynamics.variants`), each function's program is the cheapest of them."""
+    if names is not None:
+        names = with_needs(names)
     specs = _function_specs(dyn, names)
     for variant in dyn.variants:
         wanted = [s.name for s in specs if s.name in RECURSION_FUNCTIONS]
