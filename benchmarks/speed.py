@@ -77,13 +77,16 @@ from symdyn.verify import check as CHK  # noqa: E402
 
 #: symdyn's speed-up over Pinocchio (issue 8; inverse dynamics, M and forward dynamics raised by the CasADi issue)
 TARGETS = {"inverse_dynamics": 5.0, "mass_matrix": 3.0, "forward_dynamics": 3.0, "gravity_terms": 3.0, "dynamics_terms": None,
-           "coriolis_matrix": 3.0}  # issue 18: Cm >= 3x pinocchio::computeCoriolisMatrix
+           "coriolis_matrix": 3.0,  # issue 18: Cm >= 3x pinocchio::computeCoriolisMatrix
+           "inverse_dynamics_derivatives": 3.0, "forward_dynamics_derivatives": 3.0}  # issue 19: >= 3x computeRNEA/ABADerivatives
 #: symdyn's speed-up over CasADi's C of Pinocchio's algorithms: must, stretch (every cell of the JSON)
 CASADI_TARGET, CASADI_STRETCH = 1.5, 2.0
 NUMPY_TARGET = 10.0
 #: the functions the driver times; --json reports the first four
-BENCH_FUNCTIONS = ("inverse_dynamics", "mass_matrix", "gravity_terms", "forward_dynamics", "dynamics_terms", "coriolis_matrix")
-JSON_FUNCTIONS = BENCH_FUNCTIONS[:4] + ("coriolis_matrix",)  # Cm against Pinocchio only ("vs_casadi": null)
+BENCH_FUNCTIONS = ("inverse_dynamics", "mass_matrix", "gravity_terms", "forward_dynamics", "dynamics_terms", "coriolis_matrix",
+                   "inverse_dynamics_derivatives", "forward_dynamics_derivatives")
+#: Cm and the derivatives against Pinocchio only ("vs_casadi": null)
+JSON_FUNCTIONS = BENCH_FUNCTIONS[:4] + ("coriolis_matrix", "inverse_dynamics_derivatives", "forward_dynamics_derivatives")
 #: names in the --json output (the whole example-robot-data panda.urdf, hand locked and merged)
 JSON_NAMES = {"panda_hand": "panda_urdf"}
 DEFINES = ("BOOST_MPL_LIMIT_LIST_SIZE=30", "BOOST_MPL_LIMIT_VECTOR_SIZE=30", "BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",

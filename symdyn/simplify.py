@@ -20,6 +20,10 @@ __all__ = ["canonical", "rational_canonical", "textbook_rational", "tidy", "is_z
 TIDY_LIMIT = 400
 #: expressions whose full expansion would have more terms than this are not canonicalised
 EXPANSION_LIMIT = 20000
+#: expressions whose expansion has more terms than this are not canonicalised (the product-to-sum
+#: rewriting takes seconds to minutes on a hundred dense terms of a tilted URDF arm; the textbook's
+#: arms have at most 40)
+TIDY_TERMS = 64
 #: sums with more terms than this are not rewritten further into the textbook's form
 TEXTBOOK_TERMS = 16
 #: larger rational expressions are left as they are
@@ -78,6 +82,9 @@ def tidy(expr: sp.Expr, limit: int = TIDY_LIMIT) -> sp.Expr:
     if expr.is_Atom:
         return expr
     if size(expr) > limit or expansion_terms(expr) > EXPANSION_LIMIT:
+        return expr
+    num, _ = sp.fraction(sp.together(expr))
+    if len(sp.Add.make_args(sp.expand(num))) > TIDY_TERMS:
         return expr
     return canonical(expr)
 

@@ -111,8 +111,8 @@ CHAINS = [
     ("modified_dh", 4, 12, (1,)),
     ("standard_dh", 5, 13, (2,)),
     ("standard_dh", 3, 14, (0, 2)),
-    ("urdf", 5, 15, (3,)),
-    ("urdf", 4, 16, ()),
+    ("urdf", 3, 15, (1,)),
+    pytest.param("urdf", 5, 16, (3,), marks=pytest.mark.slow),
 ]
 
 
@@ -129,7 +129,8 @@ def _build(description: dict, tmp: Path):
     return r, dyn, specs, module, lib
 
 
-@pytest.mark.parametrize("convention,n,seed,prismatic", CHAINS, ids=[f"{c}-{n}dof-{s}" for c, n, s, _ in CHAINS])
+@pytest.mark.parametrize("convention,n,seed,prismatic", CHAINS,
+                         ids=[f"{c[0]}-{c[1]}dof-{c[2]}" for c in (getattr(p, "values", p) for p in CHAINS)])
 def test_random_chains_match_pinocchio_derivatives(convention, n, seed, prismatic, tmp_path):
     PT = pytest.importorskip("symdyn.verify.pinocchio_twin")
     pytest.importorskip("pinocchio")
@@ -241,13 +242,15 @@ def _complex_step_program(name: str, n: int, has_params: bool, states: dict) -> 
     return "\n".join(lines)
 
 
-@pytest.mark.parametrize("name", ["planar_2r", "stanford_arm", "puma560", "panda"])
+@pytest.mark.parametrize("name", ["planar_2r", "stanford_arm", "puma560", pytest.param("panda", marks=pytest.mark.slow)])
 def test_derivatives_equal_the_complex_step_of_the_generated_code(name, tmp_path):
     cxx = CHK.find_compiler(cxx=True)
     if cxx is None:
         pytest.skip("no C++ compiler")
-    gen, _, _ = generated(name)
+    from symdyn.codegen.emit import build
+
     r = robot(name)
+    gen = build(r, functions=FUNCTIONS, targets=("c",), dynamics=dynamics(name))  # the four functions only: a quick C++ build
     header = tmp_path / f"{name}_dynamics.h"
     header.write_text(gen.texts[header.name])
     x = CHK.random_inputs(r.dof, 4, seed=5)
@@ -256,7 +259,7 @@ def test_derivatives_equal_the_complex_step_of_the_generated_code(name, tmp_path
     src = tmp_path / "complex_step.cpp"
     src.write_text(_complex_step_program(name, r.dof, has_params, x))
     exe = tmp_path / "complex_step"
-    build = subprocess.run([cxx, *CHK.CXX_FLAGS, "-O1", "-I", str(tmp_path), str(src), "-o", str(exe)], capture_output=True, text=True)
+    build = subprocess.run([cxx, *CHK.CXX_FLAGS, "-O0", "-I", str(tmp_path), str(src), "-o", str(exe)], capture_output=True, text=True)
     assert build.returncode == 0, build.stderr[-3000:]
     run = subprocess.run([str(exe)], capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stdout + run.stderr

@@ -20,6 +20,10 @@
  *                                        33 mul, 23 add, 0 div, calls: cos 3, sin 3
  *   matlab_3r_forward_dynamics           (6.115)
  *                                        52 mul, 35 add, 3 div, calls: cos 3, sin 3
+ *   matlab_3r_inverse_dynamics_derivatives (6.45)-(6.53), (6.114) differentiated
+ *                                        64 mul, 38 add, 0 div, calls: cos 3, sin 3
+ *   matlab_3r_forward_dynamics_derivatives (6.115) differentiated
+ *                                        182 mul, 132 add, 3 div, calls: cos 6, sin 6
  *   matlab_3r_inverse_dynamics_wrench    (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        42 mul, 32 add, 0 div, calls: cos 3, sin 3
  *   matlab_3r_mass_matrix                (6.59)-(6.60)
@@ -254,6 +258,238 @@ static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const ma
             int i;
             for (i = 0; i < 3; ++i)
                 qdd[i] = matlab_3r_nan_();
+            return 2;
+        }
+    }
+    return 0;
+}
+
+/* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q).
+ * (6.45)-(6.53), (6.114) differentiated; 64 mul, 38 add, 0 div, calls: cos 3, sin 3.
+ */
+static inline void matlab_3r_inverse_dynamics_derivatives(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real qdd[3], matlab_3r_real dtau_dq[9], matlab_3r_real dtau_dqd[9])
+{
+    const matlab_3r_real x7 = matlab_3r_R(8.0)*qd[0];
+    const matlab_3r_real c1 = matlab_3r_cos(q[0]);
+    const matlab_3r_real x2 = matlab_3r_R(9.81)*c1;
+    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
+    const matlab_3r_real x0 = matlab_3r_R(9.81)*s1;
+    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
+    const matlab_3r_real s2 = matlab_3r_sin(q[1]);
+    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
+    const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    const matlab_3r_real t0 = qd[0]*qd[0];
+    const matlab_3r_real t1 = qd[0] + qd[1];
+    const matlab_3r_real x8 = matlab_3r_R(6.0)*t1;
+    const matlab_3r_real t2 = qdd[0] + qdd[1];
+    const matlab_3r_real x1 = -matlab_3r_R(4.0)*t0 + x0;
+    const matlab_3r_real x3 = matlab_3r_R(4.0)*qdd[0] + x2;
+    const matlab_3r_real t3 = c2*x1 + s2*x3;
+    const matlab_3r_real t4 = c2*x3 - s2*x1;
+    const matlab_3r_real t5 = t1*t1;
+    const matlab_3r_real t6 = qd[2] + t1;
+    const matlab_3r_real x9 = matlab_3r_R(20.0)*t6;
+    const matlab_3r_real t7 = qdd[2] + t2;
+    const matlab_3r_real x5 = matlab_3r_R(10.0)*t7;
+    const matlab_3r_real t8 = (-matlab_3r_R(3.0)*t5 + t3)*c3 + (matlab_3r_R(3.0)*t2 + t4)*s3;
+    const matlab_3r_real x16 = -matlab_3r_R(10.0)*t8;
+    const matlab_3r_real t9 = t6*t6;
+    const matlab_3r_real x4 = matlab_3r_R(10.0)*t9;
+    const matlab_3r_real t10 = -c3*x4 - s3*x5;
+    const matlab_3r_real t11 = c3*x5 - s3*x4;
+    const matlab_3r_real t12 = -matlab_3r_R(52.5)*t5 + t10;
+    const matlab_3r_real t13 = matlab_3r_R(52.5)*t2 + t11;
+    const matlab_3r_real t14 = c2*t12 - s2*t13;
+    const matlab_3r_real t15 = c2*x2 - s2*x0;
+    const matlab_3r_real t16 = -c2*x0 - s2*x2;
+    const matlab_3r_real t17 = c3*t16 - s3*t15;
+    const matlab_3r_real x6 = matlab_3r_R(10.0)*t17;
+    const matlab_3r_real t18 = matlab_3r_R(52.5)*t16 + x6;
+    const matlab_3r_real t19 = -matlab_3r_R(1373.4)*s1 + t18;
+    const matlab_3r_real t20 = -c2*x7;
+    const matlab_3r_real t21 = s2*x7;
+    const matlab_3r_real t22 = c3*t21 - (-x8 + t20)*s3;
+    const matlab_3r_real x11 = matlab_3r_R(10.0)*t22;
+    const matlab_3r_real t23 = -c3*x9;
+    const matlab_3r_real t24 = -s3*x9;
+    const matlab_3r_real x10 = matlab_3r_R(3.0)*t24;
+    const matlab_3r_real t25 = matlab_3r_R(52.5)*t21 + x10 + x11;
+    const matlab_3r_real t26 = -matlab_3r_R(105.0)*t1 + t23;
+    const matlab_3r_real x12 = c2*t24;
+    const matlab_3r_real t27 = s2*t26 + x12;
+    const matlab_3r_real x13 = matlab_3r_R(4.0)*t27;
+    const matlab_3r_real t28 = t25 + x13;
+    const matlab_3r_real t29 = -c3*t3 - s3*t4;
+    const matlab_3r_real x14 = matlab_3r_R(10.0)*t29;
+    const matlab_3r_real t30 = -matlab_3r_R(52.5)*t3 + x14;
+    const matlab_3r_real t31 = matlab_3r_R(4.0)*t14 + t30;
+    const matlab_3r_real t32 = s3*x8;
+    const matlab_3r_real x15 = matlab_3r_R(10.0)*t32;
+    const matlab_3r_real t33 = x10 + x15;
+    const matlab_3r_real t34 = t33 + x13;
+    const matlab_3r_real t35 = matlab_3r_R(3.0)*t10 + x16;
+    const matlab_3r_real t36 = c2*t10 - s2*t11;
+    const matlab_3r_real t37 = matlab_3r_R(4.0)*t36 + t35;
+    const matlab_3r_real t38 = s2*t23 + x12;
+    const matlab_3r_real t39 = matlab_3r_R(4.0)*t38 + x10;
+    dtau_dq[0] = t19;
+    dtau_dq[1] = t31;
+    dtau_dq[2] = t37;
+    dtau_dq[3] = t18;
+    dtau_dq[4] = t30;
+    dtau_dq[5] = t35;
+    dtau_dq[6] = x6;
+    dtau_dq[7] = x14;
+    dtau_dq[8] = x16;
+    dtau_dqd[0] = t28;
+    dtau_dqd[1] = t34;
+    dtau_dqd[2] = t39;
+    dtau_dqd[3] = t25;
+    dtau_dqd[4] = t33;
+    dtau_dqd[5] = x10;
+    dtau_dqd[6] = x11;
+    dtau_dqd[7] = x15;
+    dtau_dqd[8] = matlab_3r_R(0.0);
+}
+
+/* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
+ * (6.115) differentiated; 182 mul, 132 add, 3 div, calls: cos 6, sin 6.
+ * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
+ */
+static inline int matlab_3r_forward_dynamics_derivatives(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real tau[3], matlab_3r_real dqdd_dq[9], matlab_3r_real dqdd_dqd[9], matlab_3r_real Minv[9])
+{
+    matlab_3r_real M[9];
+    matlab_3r_real h[3];
+    matlab_3r_real qdd[3];
+    matlab_3r_real dtau_dq[9];
+    matlab_3r_real dtau_dqd[9];
+    if (!matlab_3r_finite_(q, 3) || !matlab_3r_finite_(qd, 3) || !matlab_3r_finite_(tau, 3)) {  /* a diverged state */
+        int i;
+        for (i = 0; i < 9; ++i)
+            dqdd_dq[i] = matlab_3r_nan_();
+        for (i = 0; i < 9; ++i)
+            dqdd_dqd[i] = matlab_3r_nan_();
+        for (i = 0; i < 9; ++i)
+            Minv[i] = matlab_3r_nan_();
+        return 2;
+    }
+    const matlab_3r_real c1 = matlab_3r_cos(q[0]);
+    const matlab_3r_real x1 = matlab_3r_R(9.81)*c1;
+    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
+    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
+    const matlab_3r_real s2 = matlab_3r_sin(q[1]);
+    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
+    const matlab_3r_real x2 = matlab_3r_R(10.0)*c3;
+    const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    const matlab_3r_real x3 = matlab_3r_R(10.0)*s3;
+    const matlab_3r_real t0 = qd[0]*qd[0];
+    const matlab_3r_real t1 = qd[0] + qd[1];
+    const matlab_3r_real t2 = t1*t1;
+    const matlab_3r_real t3 = qd[2] + t1;
+    const matlab_3r_real t4 = t3*t3;
+    const matlab_3r_real x0 = -matlab_3r_R(4.0)*t0 + matlab_3r_R(9.81)*s1;
+    const matlab_3r_real t5 = c2*x0 + s2*x1;
+    const matlab_3r_real t6 = c2*x1 - s2*x0;
+    const matlab_3r_real t7 = c3*t6 - (-matlab_3r_R(3.0)*t2 + t5)*s3;
+    const matlab_3r_real x4 = matlab_3r_R(10.0)*t7;
+    const matlab_3r_real t8 = -t4*x2;
+    const matlab_3r_real t9 = -t4*x3;
+    const matlab_3r_real t10 = matlab_3r_R(3.0)*t9 + matlab_3r_R(52.5)*t6 + x4;
+    const matlab_3r_real t11 = -matlab_3r_R(52.5)*t2 + t8;
+    const matlab_3r_real t12 = c2*t9 + s2*t11;
+    const matlab_3r_real t13 = matlab_3r_R(4.0)*t12 + matlab_3r_R(1373.4)*c1 + t10;
+    const matlab_3r_real t14 = matlab_3r_R(52.5) + x2;
+    const matlab_3r_real t15 = matlab_3r_R(134.05) + matlab_3r_R(60.0)*c3;
+    const matlab_3r_real x5 = -s2*x3;
+    const matlab_3r_real t16 = c2*t14 + x5;
+    const matlab_3r_real t17 = matlab_3r_R(480.5) + matlab_3r_R(8.0)*t16 + t15;
+    const matlab_3r_real t18 = matlab_3r_R(4.0)*t16 + t15;
+    const matlab_3r_real t19 = matlab_3r_R(10.1) + matlab_3r_R(30.0)*c3;
+    const matlab_3r_real t20 = c2*x2 + x5;
+    const matlab_3r_real t21 = matlab_3r_R(4.0)*t20 + t19;
+    M[0] = t17;
+    M[1] = t18;
+    M[2] = t21;
+    M[3] = M[1];
+    M[4] = t15;
+    M[5] = t19;
+    M[6] = M[2];
+    M[7] = M[5];
+    M[8] = matlab_3r_R(10.1);
+    h[0] = t13;
+    h[1] = t10;
+    h[2] = x4;
+    {
+        const matlab_3r_real d0 = M[8];
+        const matlab_3r_real r0 = matlab_3r_R(1.0)/d0;
+        const matlab_3r_real l1_0 = M[5]*r0;
+        const matlab_3r_real l2_0 = M[2]*r0;
+        const matlab_3r_real e1_0 = d0*l1_0;
+        const matlab_3r_real d1 = M[4] - e1_0*l1_0;
+        const matlab_3r_real r1 = matlab_3r_R(1.0)/d1;
+        const matlab_3r_real l2_1 = (M[1] - e1_0*l2_0)*r1;
+        const matlab_3r_real e2_0 = d0*l2_0;
+        const matlab_3r_real e2_1 = d1*l2_1;
+        const matlab_3r_real d2 = M[0] - e2_0*l2_0 - e2_1*l2_1;
+        const matlab_3r_real r2 = matlab_3r_R(1.0)/d2;
+        const matlab_3r_real z0 = tau[2] - h[2];
+        const matlab_3r_real z1 = tau[1] - h[1] - l1_0*z0;
+        const matlab_3r_real z2 = tau[0] - h[0] - l2_0*z0 - l2_1*z1;
+        const matlab_3r_real x_2 = r2*z2;
+        const matlab_3r_real x_1 = r1*z1 - l2_1*x_2;
+        const matlab_3r_real w1_0 = -l1_0;
+        const matlab_3r_real w2_0 = -l2_0 - l2_1*w1_0;
+        const matlab_3r_real w2_1 = -l2_1;
+        const matlab_3r_real v0_0 = w1_0*w1_0*r1 + w2_0*w2_0*r2 + r0;
+        const matlab_3r_real v0_1 = r1*w1_0 + r2*w2_0*w2_1;
+        const matlab_3r_real v0_2 = r2*w2_0;
+        const matlab_3r_real v1_1 = w2_1*w2_1*r2 + r1;
+        const matlab_3r_real v1_2 = r2*w2_1;
+        const matlab_3r_real v2_2 = r2;
+        if (!(d0 > 0) || !(d1 > 0) || !(d2 > 0)) {  /* M not positive definite */
+            int i;
+            for (i = 0; i < 9; ++i)
+                dqdd_dq[i] = matlab_3r_nan_();
+            for (i = 0; i < 9; ++i)
+                dqdd_dqd[i] = matlab_3r_nan_();
+            for (i = 0; i < 9; ++i)
+                Minv[i] = matlab_3r_nan_();
+            return 1;
+        }
+        qdd[0] = x_2;
+        qdd[1] = x_1;
+        qdd[2] = r0*z0 - l1_0*x_1 - l2_0*x_2;
+        Minv[0] = v2_2;
+        Minv[1] = v1_2;
+        Minv[2] = v0_2;
+        Minv[3] = v1_2;
+        Minv[4] = v1_1;
+        Minv[5] = v0_1;
+        Minv[6] = v0_2;
+        Minv[7] = v0_1;
+        Minv[8] = v0_0;
+        {  /* d tau/d x at qdd = FD(q, qd, tau), then d qdd/d x = -M^-1 d tau/d x */
+            int i, j, k;
+            matlab_3r_inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd);
+            for (i = 0; i < 3; ++i)
+                for (j = 0; j < 3; ++j) {
+                    matlab_3r_real sq = 0, sqd = 0;
+                    for (k = 0; k < 3; ++k) {
+                        sq += Minv[i * 3 + k] * dtau_dq[k * 3 + j];
+                        sqd += Minv[i * 3 + k] * dtau_dqd[k * 3 + j];
+                    }
+                    dqdd_dq[i * 3 + j] = -sq;
+                    dqdd_dqd[i * 3 + j] = -sqd;
+                }
+        }
+        if (!matlab_3r_finite_(dqdd_dq, 9) || !matlab_3r_finite_(dqdd_dqd, 9) || !matlab_3r_finite_(Minv, 9)) {  /* overflow: not a result */
+            int i;
+            for (i = 0; i < 9; ++i)
+                dqdd_dq[i] = matlab_3r_nan_();
+            for (i = 0; i < 9; ++i)
+                dqdd_dqd[i] = matlab_3r_nan_();
+            for (i = 0; i < 9; ++i)
+                Minv[i] = matlab_3r_nan_();
             return 2;
         }
     }

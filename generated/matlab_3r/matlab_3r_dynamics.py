@@ -15,14 +15,20 @@ mapping of names to values overriding PARAMS (symbolic parameters, whose
 default is None, must be given). Cartesian functions return (value,
 status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL (|J|_F / sqrt(n))^n,
 a test free of the scale of J.
-dynamics_terms returns the pair (M, h).
-
+dynamics_terms returns the pair (M, h); forward_dynamics returns (qdd, status) and
+forward_dynamics_derivatives (dqdd_dq, dqdd_dqd, Minv, status), status 1 where M is not
+positive definite and 2 where a state is not finite (the values NaN);
+linearize(q, qd, tau) returns (A, B) of xdot = f(x, u), x = (q, qd), u = tau.
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
                                        33 mul, 23 add, 0 div, calls: cos 3, sin 3
   forward_dynamics                     (6.115)
                                        52 mul, 35 add, 3 div, calls: cos 3, sin 3
+  inverse_dynamics_derivatives         (6.45)-(6.53), (6.114) differentiated
+                                       64 mul, 38 add, 0 div, calls: cos 3, sin 3
+  forward_dynamics_derivatives         (6.115) differentiated
+                                       182 mul, 132 add, 3 div, calls: cos 6, sin 6
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        42 mul, 32 add, 0 div, calls: cos 3, sin 3
   mass_matrix                          (6.59)-(6.60)
@@ -64,7 +70,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-06
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "regressor", "base_regressor", "base_parameters"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "regressor", "base_regressor", "base_parameters", "linearize"]
 
 
 def _vector(x, name, size):
@@ -289,9 +295,298 @@ def forward_dynamics(q, qd, tau, params=None):
     qdd[..., 2] = r0*z0 - l1_0*x_1 - l2_0*x_2
     diverged = np.broadcast_to(diverged, shape)
     singular = np.broadcast_to(singular, shape) & ~diverged
-    status = np.where(diverged | (~singular & ~np.isfinite(qdd).all(-1)), 2, singular.astype(int))
+    finite = np.isfinite(qdd).all(-1)
+    status = np.where(diverged | (~singular & ~finite), 2, singular.astype(int))
     qdd[status != 0] = np.nan
     return qdd, (int(status) if status.ndim == 0 else status)
+
+
+def inverse_dynamics_derivatives(q, qd, qdd, params=None):
+    """Partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q).
+
+    (6.45)-(6.53), (6.114) differentiated; 64 mul, 38 add, 0 div, calls: cos 3, sin 3.
+    """
+    q = _vector(q, "q", 3)
+    qd = _vector(qd, "qd", 3)
+    qdd = _vector(qdd, "qdd", 3)
+    shape = _batch(q, qd, qdd)
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    q3 = q[..., 2]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qd3 = qd[..., 2]
+    qdd1 = qdd[..., 0]
+    qdd2 = qdd[..., 1]
+    qdd3 = qdd[..., 2]
+    x7 = 8.0*qd1
+    c1 = np.cos(q1)
+    x2 = 9.81*c1
+    del c1
+    s1 = np.sin(q1)
+    del q1
+    x0 = 9.81*s1
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    del q2
+    c3 = np.cos(q3)
+    s3 = np.sin(q3)
+    del q3
+    t0 = qd1*qd1
+    t1 = qd1 + qd2
+    del qd1, qd2
+    x8 = 6.0*t1
+    t2 = qdd1 + qdd2
+    del qdd2
+    x1 = -4.0*t0 + x0
+    del t0
+    x3 = 4.0*qdd1 + x2
+    del qdd1
+    t3 = c2*x1 + s2*x3
+    t4 = c2*x3 - s2*x1
+    del x1, x3
+    t5 = t1*t1
+    t6 = qd3 + t1
+    del qd3
+    x9 = 20.0*t6
+    t7 = qdd3 + t2
+    del qdd3
+    x5 = 10.0*t7
+    del t7
+    t8 = (-3.0*t5 + t3)*c3 + (3.0*t2 + t4)*s3
+    x16 = -10.0*t8
+    del t8
+    t9 = t6*t6
+    del t6
+    x4 = 10.0*t9
+    del t9
+    t10 = -c3*x4 - s3*x5
+    t11 = c3*x5 - s3*x4
+    del x4, x5
+    t12 = -52.5*t5 + t10
+    del t5
+    t13 = 52.5*t2 + t11
+    del t2
+    t14 = c2*t12 - s2*t13
+    del t12, t13
+    t15 = c2*x2 - s2*x0
+    t16 = -c2*x0 - s2*x2
+    del x0, x2
+    t17 = c3*t16 - s3*t15
+    del t15
+    x6 = 10.0*t17
+    del t17
+    t18 = 52.5*t16 + x6
+    del t16
+    t19 = -1373.4*s1 + t18
+    del s1
+    t20 = -c2*x7
+    t21 = s2*x7
+    del x7
+    t22 = c3*t21 - (-x8 + t20)*s3
+    del t20
+    x11 = 10.0*t22
+    del t22
+    t23 = -c3*x9
+    t24 = -s3*x9
+    del x9
+    x10 = 3.0*t24
+    t25 = 52.5*t21 + x10 + x11
+    del t21
+    t26 = -105.0*t1 + t23
+    del t1
+    x12 = c2*t24
+    del t24
+    t27 = s2*t26 + x12
+    del t26
+    x13 = 4.0*t27
+    del t27
+    t28 = t25 + x13
+    t29 = -c3*t3 - s3*t4
+    del c3, t4
+    x14 = 10.0*t29
+    del t29
+    t30 = -52.5*t3 + x14
+    del t3
+    t31 = 4.0*t14 + t30
+    del t14
+    t32 = s3*x8
+    del s3, x8
+    x15 = 10.0*t32
+    del t32
+    t33 = x10 + x15
+    t34 = t33 + x13
+    del x13
+    t35 = 3.0*t10 + x16
+    t36 = c2*t10 - s2*t11
+    del c2, t10, t11
+    t37 = 4.0*t36 + t35
+    del t36
+    t38 = s2*t23 + x12
+    del s2, t23, x12
+    t39 = 4.0*t38 + x10
+    del t38
+    dtau_dq = np.empty(shape + (3, 3))
+    dtau_dqd = np.empty(shape + (3, 3))
+    dtau_dq[..., 0, 0] = t19
+    dtau_dq[..., 0, 1] = t31
+    dtau_dq[..., 0, 2] = t37
+    dtau_dq[..., 1, 0] = t18
+    dtau_dq[..., 1, 1] = t30
+    dtau_dq[..., 1, 2] = t35
+    dtau_dq[..., 2, 0] = x6
+    dtau_dq[..., 2, 1] = x14
+    dtau_dq[..., 2, 2] = x16
+    dtau_dqd[..., 0, 0] = t28
+    dtau_dqd[..., 0, 1] = t34
+    dtau_dqd[..., 0, 2] = t39
+    dtau_dqd[..., 1, 0] = t25
+    dtau_dqd[..., 1, 1] = t33
+    dtau_dqd[..., 1, 2] = x10
+    dtau_dqd[..., 2, 0] = x11
+    dtau_dqd[..., 2, 1] = x15
+    dtau_dqd[..., 2, 2] = 0.0
+    return dtau_dq, dtau_dqd
+
+
+@_quiet
+def forward_dynamics_derivatives(q, qd, tau, params=None):
+    """Partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
+
+    (6.115) differentiated; 182 mul, 132 add, 3 div, calls: cos 6, sin 6.
+    """
+    q = _vector(q, "q", 3)
+    qd = _vector(qd, "qd", 3)
+    tau = _vector(tau, "tau", 3)
+    shape = _batch(q, qd, tau)
+    diverged = ~(np.isfinite(q).all(-1) & np.isfinite(qd).all(-1) & np.isfinite(tau).all(-1))
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    q3 = q[..., 2]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qd3 = qd[..., 2]
+    c1 = np.cos(q1)
+    x1 = 9.81*c1
+    s1 = np.sin(q1)
+    del q1
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    del q2
+    c3 = np.cos(q3)
+    x2 = 10.0*c3
+    s3 = np.sin(q3)
+    del q3
+    x3 = 10.0*s3
+    t0 = qd1*qd1
+    t1 = qd1 + qd2
+    del qd1, qd2
+    t2 = t1*t1
+    t3 = qd3 + t1
+    del qd3, t1
+    t4 = t3*t3
+    del t3
+    x0 = -4.0*t0 + 9.81*s1
+    del s1, t0
+    t5 = c2*x0 + s2*x1
+    t6 = c2*x1 - s2*x0
+    del x0, x1
+    t7 = c3*t6 - (-3.0*t2 + t5)*s3
+    del s3, t5
+    x4 = 10.0*t7
+    del t7
+    t8 = -t4*x2
+    t9 = -t4*x3
+    del t4
+    t10 = 3.0*t9 + 52.5*t6 + x4
+    del t6
+    t11 = -52.5*t2 + t8
+    del t2, t8
+    t12 = c2*t9 + s2*t11
+    del t11, t9
+    t13 = 4.0*t12 + 1373.4*c1 + t10
+    del c1, t12
+    t14 = 52.5 + x2
+    t15 = 134.05 + 60.0*c3
+    x5 = -s2*x3
+    del s2, x3
+    t16 = c2*t14 + x5
+    del t14
+    t17 = 480.5 + 8.0*t16 + t15
+    t18 = 4.0*t16 + t15
+    del t16
+    t19 = 10.1 + 30.0*c3
+    del c3
+    t20 = c2*x2 + x5
+    del c2, x2, x5
+    t21 = 4.0*t20 + t19
+    del t20
+    Minv = np.empty(shape + (3, 3))
+    M = np.empty(shape + (3, 3))
+    h = np.empty(shape + (3,))
+    qdd = np.empty(shape + (3,))
+    M[..., 0, 0] = t17
+    M[..., 0, 1] = t18
+    M[..., 0, 2] = t21
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = t15
+    M[..., 1, 2] = t19
+    M[..., 2, 0] = M[..., 0, 2]
+    M[..., 2, 1] = M[..., 1, 2]
+    M[..., 2, 2] = 10.1
+    h[..., 0] = t13
+    h[..., 1] = t10
+    h[..., 2] = x4
+    d0 = M[..., 2, 2]
+    r0 = 1.0/d0
+    l1_0 = M[..., 1, 2]*r0
+    l2_0 = M[..., 0, 2]*r0
+    e1_0 = d0*l1_0
+    d1 = M[..., 1, 1] - e1_0*l1_0
+    r1 = 1.0/d1
+    l2_1 = (M[..., 0, 1] - e1_0*l2_0)*r1
+    e2_0 = d0*l2_0
+    e2_1 = d1*l2_1
+    d2 = M[..., 0, 0] - e2_0*l2_0 - e2_1*l2_1
+    r2 = 1.0/d2
+    z0 = tau[..., 2] - h[..., 2]
+    z1 = tau[..., 1] - h[..., 1] - l1_0*z0
+    z2 = tau[..., 0] - h[..., 0] - l2_0*z0 - l2_1*z1
+    x_2 = r2*z2
+    x_1 = r1*z1 - l2_1*x_2
+    w1_0 = -l1_0
+    w2_0 = -l2_0 - l2_1*w1_0
+    w2_1 = -l2_1
+    v0_0 = w1_0*w1_0*r1 + w2_0*w2_0*r2 + r0
+    v0_1 = r1*w1_0 + r2*w2_0*w2_1
+    v0_2 = r2*w2_0
+    v1_1 = w2_1*w2_1*r2 + r1
+    v1_2 = r2*w2_1
+    v2_2 = r2
+    singular = ~(d0 > 0) | ~(d1 > 0) | ~(d2 > 0)
+    qdd[..., 0] = x_2
+    qdd[..., 1] = x_1
+    qdd[..., 2] = r0*z0 - l1_0*x_1 - l2_0*x_2
+    Minv[..., 0, 0] = v2_2
+    Minv[..., 0, 1] = v1_2
+    Minv[..., 0, 2] = v0_2
+    Minv[..., 1, 0] = v1_2
+    Minv[..., 1, 1] = v1_1
+    Minv[..., 1, 2] = v0_1
+    Minv[..., 2, 0] = v0_2
+    Minv[..., 2, 1] = v0_1
+    Minv[..., 2, 2] = v0_0
+    diverged = np.broadcast_to(diverged, shape)
+    singular = np.broadcast_to(singular, shape) & ~diverged
+    dtau_dq, dtau_dqd = inverse_dynamics_derivatives(q, qd, qdd, params)  # at qdd = FD(q, qd, tau)
+    dqdd_dq = -(Minv @ dtau_dq)
+    dqdd_dqd = -(Minv @ dtau_dqd)
+    finite = np.isfinite(dqdd_dq).all((-2, -1)) & np.isfinite(dqdd_dqd).all((-2, -1)) & np.isfinite(Minv).all((-2, -1))
+    status = np.where(diverged | (~singular & ~finite), 2, singular.astype(int))
+    dqdd_dq[status != 0] = np.nan
+    dqdd_dqd[status != 0] = np.nan
+    Minv[status != 0] = np.nan
+    return dqdd_dq, dqdd_dqd, Minv, (int(status) if status.ndim == 0 else status)
 
 
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
@@ -1156,3 +1451,24 @@ def base_parameters(params=None):
     pb[..., 13] = 0.0
     pb[..., 14] = 0.0
     return pb
+
+
+def linearize(q, qd, tau, params=None):
+    """The forward dynamics linearised about (q, qd, tau): xdot = f(x, u) with x = (q, qd) and
+    u = tau, so that d xdot = A dx + B du with A = df/dx (2n x 2n) = [[0, I], [dqdd_dq, dqdd_dqd]]
+    and B = df/du (2n x n) = [[0], [M^-1]] (forward_dynamics_derivatives). Shapes (2n, 2n) and
+    (2n, n), or (N, 2n, 2n) and (N, 2n, n) for a batch; NaN where forward_dynamics_derivatives'
+    status is not 0 (M not positive definite, or a state that is not finite).
+    """
+    dqdd_dq, dqdd_dqd, Minv, status = forward_dynamics_derivatives(q, qd, tau, params)
+    shape = dqdd_dq.shape[:-2]
+    A = np.zeros(shape + (6, 6))
+    B = np.zeros(shape + (6, 3))
+    A[..., :3, 3:] = np.eye(3)
+    A[..., 3:, :3] = dqdd_dq
+    A[..., 3:, 3:] = dqdd_dqd
+    B[..., 3:, :] = Minv
+    bad = np.asarray(status) != 0
+    A[bad] = np.nan
+    B[bad] = np.nan
+    return A, B

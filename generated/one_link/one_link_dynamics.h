@@ -20,6 +20,10 @@
  *                                        1 mul, 0 add, 0 div
  *   one_link_forward_dynamics            (6.115)
  *                                        1 mul, 1 add, 1 div
+ *   one_link_inverse_dynamics_derivatives (6.45)-(6.53), (6.114) differentiated
+ *                                        0 mul, 0 add, 0 div
+ *   one_link_forward_dynamics_derivatives (6.115) differentiated
+ *                                        3 mul, 3 add, 1 div
  *   one_link_inverse_dynamics_wrench     (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        1 mul, 1 add, 0 div
  *   one_link_mass_matrix                 (6.59)-(6.60)
@@ -166,6 +170,88 @@ static inline int one_link_forward_dynamics(const one_link_real q[1], const one_
             int i;
             for (i = 0; i < 1; ++i)
                 qdd[i] = one_link_nan_();
+            return 2;
+        }
+    }
+    return 0;
+}
+
+/* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q).
+ * (6.45)-(6.53), (6.114) differentiated; 0 mul, 0 add, 0 div.
+ */
+static inline void one_link_inverse_dynamics_derivatives(const one_link_real q[1], const one_link_real qd[1], const one_link_real qdd[1], one_link_real dtau_dq[1], one_link_real dtau_dqd[1])
+{
+    (void)q;
+    (void)qd;
+    (void)qdd;
+    dtau_dq[0] = one_link_R(0.0);
+    dtau_dqd[0] = one_link_R(0.0);
+}
+
+/* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
+ * (6.115) differentiated; 3 mul, 3 add, 1 div.
+ * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
+ */
+static inline int one_link_forward_dynamics_derivatives(const one_link_real q[1], const one_link_real qd[1], const one_link_real tau[1], one_link_real dqdd_dq[1], one_link_real dqdd_dqd[1], one_link_real Minv[1])
+{
+    (void)q;
+    (void)qd;
+    one_link_real M[1];
+    one_link_real h[1];
+    one_link_real qdd[1];
+    one_link_real dtau_dq[1];
+    one_link_real dtau_dqd[1];
+    if (!one_link_finite_(q, 1) || !one_link_finite_(qd, 1) || !one_link_finite_(tau, 1)) {  /* a diverged state */
+        int i;
+        for (i = 0; i < 1; ++i)
+            dqdd_dq[i] = one_link_nan_();
+        for (i = 0; i < 1; ++i)
+            dqdd_dqd[i] = one_link_nan_();
+        for (i = 0; i < 1; ++i)
+            Minv[i] = one_link_nan_();
+        return 2;
+    }
+    M[0] = one_link_R(6.0);
+    h[0] = one_link_R(0.0);
+    {
+        const one_link_real d0 = M[0];
+        const one_link_real r0 = one_link_R(1.0)/d0;
+        const one_link_real z0 = tau[0] - h[0];
+        const one_link_real v0_0 = r0;
+        if (!(d0 > 0)) {  /* M not positive definite */
+            int i;
+            for (i = 0; i < 1; ++i)
+                dqdd_dq[i] = one_link_nan_();
+            for (i = 0; i < 1; ++i)
+                dqdd_dqd[i] = one_link_nan_();
+            for (i = 0; i < 1; ++i)
+                Minv[i] = one_link_nan_();
+            return 1;
+        }
+        qdd[0] = r0*z0;
+        Minv[0] = v0_0;
+        {  /* d tau/d x at qdd = FD(q, qd, tau), then d qdd/d x = -M^-1 d tau/d x */
+            int i, j, k;
+            one_link_inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd);
+            for (i = 0; i < 1; ++i)
+                for (j = 0; j < 1; ++j) {
+                    one_link_real sq = 0, sqd = 0;
+                    for (k = 0; k < 1; ++k) {
+                        sq += Minv[i * 1 + k] * dtau_dq[k * 1 + j];
+                        sqd += Minv[i * 1 + k] * dtau_dqd[k * 1 + j];
+                    }
+                    dqdd_dq[i * 1 + j] = -sq;
+                    dqdd_dqd[i * 1 + j] = -sqd;
+                }
+        }
+        if (!one_link_finite_(dqdd_dq, 1) || !one_link_finite_(dqdd_dqd, 1) || !one_link_finite_(Minv, 1)) {  /* overflow: not a result */
+            int i;
+            for (i = 0; i < 1; ++i)
+                dqdd_dq[i] = one_link_nan_();
+            for (i = 0; i < 1; ++i)
+                dqdd_dqd[i] = one_link_nan_();
+            for (i = 0; i < 1; ++i)
+                Minv[i] = one_link_nan_();
             return 2;
         }
     }

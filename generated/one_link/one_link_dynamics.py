@@ -15,14 +15,20 @@ mapping of names to values overriding PARAMS (symbolic parameters, whose
 default is None, must be given). Cartesian functions return (value,
 status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL (|J|_F / sqrt(n))^n,
 a test free of the scale of J.
-dynamics_terms returns the pair (M, h).
-
+dynamics_terms returns the pair (M, h); forward_dynamics returns (qdd, status) and
+forward_dynamics_derivatives (dqdd_dq, dqdd_dqd, Minv, status), status 1 where M is not
+positive definite and 2 where a state is not finite (the values NaN);
+linearize(q, qd, tau) returns (A, B) of xdot = f(x, u), x = (q, qd), u = tau.
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
                                        1 mul, 0 add, 0 div
   forward_dynamics                     (6.115)
                                        1 mul, 1 add, 1 div
+  inverse_dynamics_derivatives         (6.45)-(6.53), (6.114) differentiated
+                                       0 mul, 0 add, 0 div
+  forward_dynamics_derivatives         (6.115) differentiated
+                                       3 mul, 3 add, 1 div
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        1 mul, 1 add, 0 div
   mass_matrix                          (6.59)-(6.60)
@@ -64,7 +70,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-06
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "regressor", "base_regressor", "base_parameters"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "regressor", "base_regressor", "base_parameters", "linearize"]
 
 
 def _vector(x, name, size):
@@ -141,9 +147,63 @@ def forward_dynamics(q, qd, tau, params=None):
     qdd[..., 0] = r0*z0
     diverged = np.broadcast_to(diverged, shape)
     singular = np.broadcast_to(singular, shape) & ~diverged
-    status = np.where(diverged | (~singular & ~np.isfinite(qdd).all(-1)), 2, singular.astype(int))
+    finite = np.isfinite(qdd).all(-1)
+    status = np.where(diverged | (~singular & ~finite), 2, singular.astype(int))
     qdd[status != 0] = np.nan
     return qdd, (int(status) if status.ndim == 0 else status)
+
+
+def inverse_dynamics_derivatives(q, qd, qdd, params=None):
+    """Partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q).
+
+    (6.45)-(6.53), (6.114) differentiated; 0 mul, 0 add, 0 div.
+    """
+    q = _vector(q, "q", 1)
+    qd = _vector(qd, "qd", 1)
+    qdd = _vector(qdd, "qdd", 1)
+    shape = _batch(q, qd, qdd)
+    dtau_dq = np.empty(shape + (1, 1))
+    dtau_dqd = np.empty(shape + (1, 1))
+    dtau_dq[..., 0, 0] = 0.0
+    dtau_dqd[..., 0, 0] = 0.0
+    return dtau_dq, dtau_dqd
+
+
+@_quiet
+def forward_dynamics_derivatives(q, qd, tau, params=None):
+    """Partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
+
+    (6.115) differentiated; 3 mul, 3 add, 1 div.
+    """
+    q = _vector(q, "q", 1)
+    qd = _vector(qd, "qd", 1)
+    tau = _vector(tau, "tau", 1)
+    shape = _batch(q, qd, tau)
+    diverged = ~(np.isfinite(q).all(-1) & np.isfinite(qd).all(-1) & np.isfinite(tau).all(-1))
+    Minv = np.empty(shape + (1, 1))
+    M = np.empty(shape + (1, 1))
+    h = np.empty(shape + (1,))
+    qdd = np.empty(shape + (1,))
+    M[..., 0, 0] = 6.0
+    h[..., 0] = 0.0
+    d0 = M[..., 0, 0]
+    r0 = 1.0/d0
+    z0 = tau[..., 0] - h[..., 0]
+    v0_0 = r0
+    singular = ~(d0 > 0)
+    qdd[..., 0] = r0*z0
+    Minv[..., 0, 0] = v0_0
+    diverged = np.broadcast_to(diverged, shape)
+    singular = np.broadcast_to(singular, shape) & ~diverged
+    dtau_dq, dtau_dqd = inverse_dynamics_derivatives(q, qd, qdd, params)  # at qdd = FD(q, qd, tau)
+    dqdd_dq = -(Minv @ dtau_dq)
+    dqdd_dqd = -(Minv @ dtau_dqd)
+    finite = np.isfinite(dqdd_dq).all((-2, -1)) & np.isfinite(dqdd_dqd).all((-2, -1)) & np.isfinite(Minv).all((-2, -1))
+    status = np.where(diverged | (~singular & ~finite), 2, singular.astype(int))
+    dqdd_dq[status != 0] = np.nan
+    dqdd_dqd[status != 0] = np.nan
+    Minv[status != 0] = np.nan
+    return dqdd_dq, dqdd_dqd, Minv, (int(status) if status.ndim == 0 else status)
 
 
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
@@ -376,3 +436,24 @@ def base_parameters(params=None):
     pb[..., 1] = 0.0
     pb[..., 2] = 0.0
     return pb
+
+
+def linearize(q, qd, tau, params=None):
+    """The forward dynamics linearised about (q, qd, tau): xdot = f(x, u) with x = (q, qd) and
+    u = tau, so that d xdot = A dx + B du with A = df/dx (2n x 2n) = [[0, I], [dqdd_dq, dqdd_dqd]]
+    and B = df/du (2n x n) = [[0], [M^-1]] (forward_dynamics_derivatives). Shapes (2n, 2n) and
+    (2n, n), or (N, 2n, 2n) and (N, 2n, n) for a batch; NaN where forward_dynamics_derivatives'
+    status is not 0 (M not positive definite, or a state that is not finite).
+    """
+    dqdd_dq, dqdd_dqd, Minv, status = forward_dynamics_derivatives(q, qd, tau, params)
+    shape = dqdd_dq.shape[:-2]
+    A = np.zeros(shape + (2, 2))
+    B = np.zeros(shape + (2, 1))
+    A[..., :1, 1:] = np.eye(1)
+    A[..., 1:, :1] = dqdd_dq
+    A[..., 1:, 1:] = dqdd_dqd
+    B[..., 1:, :] = Minv
+    bad = np.asarray(status) != 0
+    A[bad] = np.nan
+    B[bad] = np.nan
+    return A, B

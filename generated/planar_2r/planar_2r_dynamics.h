@@ -22,6 +22,10 @@
  *                                        20 mul, 11 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_forward_dynamics           (6.115)
  *                                        28 mul, 14 add, 2 div, calls: cos 2, sin 2
+ *   planar_2r_inverse_dynamics_derivatives (6.45)-(6.53), (6.114) differentiated
+ *                                        25 mul, 10 add, 0 div, calls: cos 1, sin 3
+ *   planar_2r_forward_dynamics_derivatives (6.115) differentiated
+ *                                        72 mul, 41 add, 2 div, calls: cos 3, sin 5
  *   planar_2r_inverse_dynamics_wrench    (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        24 mul, 15 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_mass_matrix                (6.59)-(6.60)
@@ -279,6 +283,144 @@ static inline int planar_2r_forward_dynamics(const planar_2r_real q[2], const pl
             int i;
             for (i = 0; i < 2; ++i)
                 qdd[i] = planar_2r_nan_();
+            return 2;
+        }
+    }
+    return 0;
+}
+
+/* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q).
+ * (6.45)-(6.53), (6.114) differentiated; 25 mul, 10 add, 0 div, calls: cos 1, sin 3.
+ */
+static inline void planar_2r_inverse_dynamics_derivatives(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_real qdd[2], const planar_2r_params *p, planar_2r_real dtau_dq[4], planar_2r_real dtau_dqd[4])
+{
+    const planar_2r_real s1 = planar_2r_sin(q[0]);
+    const planar_2r_real c2 = planar_2r_cos(q[1]);
+    const planar_2r_real s2 = planar_2r_sin(q[1]);
+    const planar_2r_real s12 = planar_2r_sin(q[0] + q[1]);
+    const planar_2r_real x0 = p->g*p->l1*s1;
+    const planar_2r_real x1 = p->l2*p->m2;
+    const planar_2r_real x2 = p->g*s12*x1;
+    const planar_2r_real x3 = p->l1*x1;
+    const planar_2r_real x4 = s2*x3;
+    const planar_2r_real x7 = planar_2r_R(2.0)*x4;
+    const planar_2r_real x5 = qdd[0]*x4;
+    const planar_2r_real x6 = c2*x3;
+    const planar_2r_real x8 = qd[1]*x7;
+    const planar_2r_real x9 = qd[0]*x7;
+    const planar_2r_real x10 = qd[0]*qd[1]*x6 + x5;
+    dtau_dq[0] = -x2 - p->m1*x0 - p->m2*x0;
+    dtau_dq[1] = -x2 - planar_2r_R(2.0)*x10 - qdd[1]*x4 - qd[1]*qd[1]*x6;
+    dtau_dq[2] = -x2;
+    dtau_dq[3] = -x2 - x5 + p->l1*p->l2*p->m2*qd[0]*qd[0]*c2;
+    dtau_dqd[0] = -x8;
+    dtau_dqd[1] = -x8 - x9;
+    dtau_dqd[2] = x9;
+    dtau_dqd[3] = planar_2r_R(0.0);
+}
+
+/* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
+ * (6.115) differentiated; 72 mul, 41 add, 2 div, calls: cos 3, sin 5.
+ * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
+ */
+static inline int planar_2r_forward_dynamics_derivatives(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_real tau[2], const planar_2r_params *p, planar_2r_real dqdd_dq[4], planar_2r_real dqdd_dqd[4], planar_2r_real Minv[4])
+{
+    planar_2r_real M[4];
+    planar_2r_real h[2];
+    planar_2r_real qdd[2];
+    planar_2r_real dtau_dq[4];
+    planar_2r_real dtau_dqd[4];
+    if (!planar_2r_finite_(q, 2) || !planar_2r_finite_(qd, 2) || !planar_2r_finite_(tau, 2)) {  /* a diverged state */
+        int i;
+        for (i = 0; i < 4; ++i)
+            dqdd_dq[i] = planar_2r_nan_();
+        for (i = 0; i < 4; ++i)
+            dqdd_dqd[i] = planar_2r_nan_();
+        for (i = 0; i < 4; ++i)
+            Minv[i] = planar_2r_nan_();
+        return 2;
+    }
+    const planar_2r_real c1 = planar_2r_cos(q[0]);
+    const planar_2r_real s1 = planar_2r_sin(q[0]);
+    const planar_2r_real c2 = planar_2r_cos(q[1]);
+    const planar_2r_real s2 = planar_2r_sin(q[1]);
+    const planar_2r_real t0 = p->g*s1;
+    const planar_2r_real t1 = p->g*c1;
+    const planar_2r_real t2 = qd[0]*qd[0];
+    const planar_2r_real t3 = qd[0] + qd[1];
+    const planar_2r_real t4 = t3*t3;
+    const planar_2r_real x0 = p->l2*p->m2;
+    const planar_2r_real t5 = -t4*x0;
+    const planar_2r_real t6 = c2*t1 - (-p->l1*t2 + t0)*s2;
+    const planar_2r_real x1 = p->m1 + p->m2;
+    const planar_2r_real t7 = p->l1*t1*x1;
+    const planar_2r_real t8 = t6*x0;
+    const planar_2r_real t9 = s2*t5;
+    const planar_2r_real t10 = p->l1*t9 + t7 + t8;
+    const planar_2r_real t11 = x0;
+    const planar_2r_real t12 = p->m2*p->l2*p->l2;
+    const planar_2r_real t13 = c2*t11;
+    const planar_2r_real x2 = p->l1*t13;
+    const planar_2r_real t14 = planar_2r_R(2.0)*x2 + p->l1*p->l1*x1 + t12;
+    const planar_2r_real t15 = t12 + x2;
+    M[0] = t14;
+    M[1] = t15;
+    M[2] = M[1];
+    M[3] = t12;
+    h[0] = t10;
+    h[1] = t8;
+    {
+        const planar_2r_real d0 = M[3];
+        const planar_2r_real r0 = planar_2r_R(1.0)/d0;
+        const planar_2r_real l1_0 = M[1]*r0;
+        const planar_2r_real e1_0 = d0*l1_0;
+        const planar_2r_real d1 = M[0] - e1_0*l1_0;
+        const planar_2r_real r1 = planar_2r_R(1.0)/d1;
+        const planar_2r_real z0 = tau[1] - h[1];
+        const planar_2r_real z1 = tau[0] - h[0] - l1_0*z0;
+        const planar_2r_real x_1 = r1*z1;
+        const planar_2r_real w1_0 = -l1_0;
+        const planar_2r_real v0_0 = w1_0*w1_0*r1 + r0;
+        const planar_2r_real v0_1 = r1*w1_0;
+        const planar_2r_real v1_1 = r1;
+        if (!(d0 > 0) || !(d1 > 0)) {  /* M not positive definite */
+            int i;
+            for (i = 0; i < 4; ++i)
+                dqdd_dq[i] = planar_2r_nan_();
+            for (i = 0; i < 4; ++i)
+                dqdd_dqd[i] = planar_2r_nan_();
+            for (i = 0; i < 4; ++i)
+                Minv[i] = planar_2r_nan_();
+            return 1;
+        }
+        qdd[0] = x_1;
+        qdd[1] = r0*z0 - l1_0*x_1;
+        Minv[0] = v1_1;
+        Minv[1] = v0_1;
+        Minv[2] = v0_1;
+        Minv[3] = v0_0;
+        {  /* d tau/d x at qdd = FD(q, qd, tau), then d qdd/d x = -M^-1 d tau/d x */
+            int i, j, k;
+            planar_2r_inverse_dynamics_derivatives(q, qd, qdd, p, dtau_dq, dtau_dqd);
+            for (i = 0; i < 2; ++i)
+                for (j = 0; j < 2; ++j) {
+                    planar_2r_real sq = 0, sqd = 0;
+                    for (k = 0; k < 2; ++k) {
+                        sq += Minv[i * 2 + k] * dtau_dq[k * 2 + j];
+                        sqd += Minv[i * 2 + k] * dtau_dqd[k * 2 + j];
+                    }
+                    dqdd_dq[i * 2 + j] = -sq;
+                    dqdd_dqd[i * 2 + j] = -sqd;
+                }
+        }
+        if (!planar_2r_finite_(dqdd_dq, 4) || !planar_2r_finite_(dqdd_dqd, 4) || !planar_2r_finite_(Minv, 4)) {  /* overflow: not a result */
+            int i;
+            for (i = 0; i < 4; ++i)
+                dqdd_dq[i] = planar_2r_nan_();
+            for (i = 0; i < 4; ++i)
+                dqdd_dqd[i] = planar_2r_nan_();
+            for (i = 0; i < 4; ++i)
+                Minv[i] = planar_2r_nan_();
             return 2;
         }
     }

@@ -15,14 +15,20 @@ mapping of names to values overriding PARAMS (symbolic parameters, whose
 default is None, must be given). Cartesian functions return (value,
 status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL (|J|_F / sqrt(n))^n,
 a test free of the scale of J.
-dynamics_terms returns the pair (M, h).
-
+dynamics_terms returns the pair (M, h); forward_dynamics returns (qdd, status) and
+forward_dynamics_derivatives (dqdd_dq, dqdd_dqd, Minv, status), status 1 where M is not
+positive definite and 2 where a state is not finite (the values NaN);
+linearize(q, qd, tau) returns (A, B) of xdot = f(x, u), x = (q, qd), u = tau.
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
                                        13 mul, 10 add, 0 div, calls: cos 2, sin 2
   forward_dynamics                     (6.115)
                                        19 mul, 12 add, 2 div, calls: cos 2, sin 2
+  inverse_dynamics_derivatives         (6.45)-(6.53), (6.114) differentiated
+                                       16 mul, 10 add, 0 div, calls: cos 2, sin 2
+  forward_dynamics_derivatives         (6.115) differentiated
+                                       54 mul, 39 add, 2 div, calls: cos 4, sin 4
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        16 mul, 15 add, 0 div, calls: cos 2, sin 2
   mass_matrix                          (6.59)-(6.60)
@@ -77,7 +83,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-06
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients", "regressor", "base_regressor", "base_parameters"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients", "regressor", "base_regressor", "base_parameters", "linearize"]
 
 
 def _vector(x, name, size):
@@ -234,9 +240,150 @@ def forward_dynamics(q, qd, tau, params=None):
     qdd[..., 1] = r0*z0 - l1_0*x_1
     diverged = np.broadcast_to(diverged, shape)
     singular = np.broadcast_to(singular, shape) & ~diverged
-    status = np.where(diverged | (~singular & ~np.isfinite(qdd).all(-1)), 2, singular.astype(int))
+    finite = np.isfinite(qdd).all(-1)
+    status = np.where(diverged | (~singular & ~finite), 2, singular.astype(int))
     qdd[status != 0] = np.nan
     return qdd, (int(status) if status.ndim == 0 else status)
+
+
+def inverse_dynamics_derivatives(q, qd, qdd, params=None):
+    """Partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q).
+
+    (6.45)-(6.53), (6.114) differentiated; 16 mul, 10 add, 0 div, calls: cos 2, sin 2.
+    """
+    q = _vector(q, "q", 2)
+    qd = _vector(qd, "qd", 2)
+    qdd = _vector(qdd, "qdd", 2)
+    shape = _batch(q, qd, qdd)
+    p = _params(params)
+    p_g = p['g']
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qdd1 = qdd[..., 0]
+    qdd2 = qdd[..., 1]
+    c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
+    c2 = np.cos(q2)
+    x3 = 2.439375*c2
+    del c2
+    s2 = np.sin(q2)
+    del q2
+    x2 = 2.439375*s2
+    x7 = 4.87875*s2
+    del s2
+    x0 = p_g*s1
+    del s1
+    x1 = p_g*c1
+    del c1, p_g
+    x4 = x0*x3 + x1*x2
+    x5 = qd1 + qd2
+    del qd2
+    x6 = (qdd1 + x1)*x2 + (-qd1*qd1 + x0)*x3
+    del x1
+    x8 = qd1*x7
+    del qd1
+    x9 = -x5*x7
+    del x7
+    dtau_dq = np.empty(shape + (2, 2))
+    dtau_dqd = np.empty(shape + (2, 2))
+    dtau_dq[..., 0, 0] = -x4 - 19.515*x0
+    dtau_dq[..., 0, 1] = -x6 - x5*x5*x3 - (qdd1 + qdd2)*x2
+    dtau_dq[..., 1, 0] = -x4
+    dtau_dq[..., 1, 1] = -x6
+    dtau_dqd[..., 0, 0] = x8 + x9
+    dtau_dqd[..., 0, 1] = x9
+    dtau_dqd[..., 1, 0] = x8
+    dtau_dqd[..., 1, 1] = 0.0
+    return dtau_dq, dtau_dqd
+
+
+@_quiet
+def forward_dynamics_derivatives(q, qd, tau, params=None):
+    """Partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
+
+    (6.115) differentiated; 54 mul, 39 add, 2 div, calls: cos 4, sin 4.
+    """
+    q = _vector(q, "q", 2)
+    qd = _vector(qd, "qd", 2)
+    tau = _vector(tau, "tau", 2)
+    shape = _batch(q, qd, tau)
+    diverged = ~(np.isfinite(q).all(-1) & np.isfinite(qd).all(-1) & np.isfinite(tau).all(-1))
+    p = _params(params)
+    p_g = p['g']
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    del q2
+    t0 = p_g*s1
+    del s1
+    t1 = p_g*c1
+    del c1, p_g
+    t2 = qd1*qd1
+    t3 = qd1 + qd2
+    del qd1, qd2
+    t4 = t3*t3
+    del t3
+    t5 = c2*t1 - (-t2 + t0)*s2
+    del t0, t2
+    x0 = 2.439375*t5
+    del t5
+    t6 = -2.439375*s2*t4
+    del s2, t4
+    t7 = 19.515*t1 + t6 + x0
+    del t1, t6
+    t8 = 17.0817234375 + 4.87875*c2
+    t9 = 0.8151578125 + 2.439375*c2
+    del c2
+    Minv = np.empty(shape + (2, 2))
+    M = np.empty(shape + (2, 2))
+    h = np.empty(shape + (2,))
+    qdd = np.empty(shape + (2,))
+    M[..., 0, 0] = t8
+    M[..., 0, 1] = t9
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = 0.8151578125
+    h[..., 0] = t7
+    h[..., 1] = x0
+    d0 = M[..., 1, 1]
+    r0 = 1.0/d0
+    l1_0 = M[..., 0, 1]*r0
+    e1_0 = d0*l1_0
+    d1 = M[..., 0, 0] - e1_0*l1_0
+    r1 = 1.0/d1
+    z0 = tau[..., 1] - h[..., 1]
+    z1 = tau[..., 0] - h[..., 0] - l1_0*z0
+    x_1 = r1*z1
+    w1_0 = -l1_0
+    v0_0 = w1_0*w1_0*r1 + r0
+    v0_1 = r1*w1_0
+    v1_1 = r1
+    singular = ~(d0 > 0) | ~(d1 > 0)
+    qdd[..., 0] = x_1
+    qdd[..., 1] = r0*z0 - l1_0*x_1
+    Minv[..., 0, 0] = v1_1
+    Minv[..., 0, 1] = v0_1
+    Minv[..., 1, 0] = v0_1
+    Minv[..., 1, 1] = v0_0
+    diverged = np.broadcast_to(diverged, shape)
+    singular = np.broadcast_to(singular, shape) & ~diverged
+    dtau_dq, dtau_dqd = inverse_dynamics_derivatives(q, qd, qdd, params)  # at qdd = FD(q, qd, tau)
+    dqdd_dq = -(Minv @ dtau_dq)
+    dqdd_dqd = -(Minv @ dtau_dqd)
+    finite = np.isfinite(dqdd_dq).all((-2, -1)) & np.isfinite(dqdd_dqd).all((-2, -1)) & np.isfinite(Minv).all((-2, -1))
+    status = np.where(diverged | (~singular & ~finite), 2, singular.astype(int))
+    dqdd_dq[status != 0] = np.nan
+    dqdd_dqd[status != 0] = np.nan
+    Minv[status != 0] = np.nan
+    return dqdd_dq, dqdd_dqd, Minv, (int(status) if status.ndim == 0 else status)
 
 
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
@@ -999,3 +1146,24 @@ def base_parameters(params=None):
     pb[..., 8] = 0.0
     pb[..., 9] = 0.0
     return pb
+
+
+def linearize(q, qd, tau, params=None):
+    """The forward dynamics linearised about (q, qd, tau): xdot = f(x, u) with x = (q, qd) and
+    u = tau, so that d xdot = A dx + B du with A = df/dx (2n x 2n) = [[0, I], [dqdd_dq, dqdd_dqd]]
+    and B = df/du (2n x n) = [[0], [M^-1]] (forward_dynamics_derivatives). Shapes (2n, 2n) and
+    (2n, n), or (N, 2n, 2n) and (N, 2n, n) for a batch; NaN where forward_dynamics_derivatives'
+    status is not 0 (M not positive definite, or a state that is not finite).
+    """
+    dqdd_dq, dqdd_dqd, Minv, status = forward_dynamics_derivatives(q, qd, tau, params)
+    shape = dqdd_dq.shape[:-2]
+    A = np.zeros(shape + (4, 4))
+    B = np.zeros(shape + (4, 2))
+    A[..., :2, 2:] = np.eye(2)
+    A[..., 2:, :2] = dqdd_dq
+    A[..., 2:, 2:] = dqdd_dqd
+    B[..., 2:, :] = Minv
+    bad = np.asarray(status) != 0
+    A[bad] = np.nan
+    B[bad] = np.nan
+    return A, B

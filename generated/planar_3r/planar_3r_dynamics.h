@@ -20,6 +20,10 @@
  *                                        17 mul, 12 add, 0 div, calls: cos 2, sin 2
  *   planar_3r_forward_dynamics           (6.115)
  *                                        31 mul, 20 add, 3 div, calls: cos 3, sin 1
+ *   planar_3r_inverse_dynamics_derivatives (6.45)-(6.53), (6.114) differentiated
+ *                                        16 mul, 9 add, 0 div, calls: cos 1, sin 3
+ *   planar_3r_forward_dynamics_derivatives (6.115) differentiated
+ *                                        113 mul, 88 add, 3 div, calls: cos 4, sin 4
  *   planar_3r_inverse_dynamics_wrench    (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        25 mul, 20 add, 0 div, calls: cos 3, sin 3
  *   planar_3r_mass_matrix                (6.59)-(6.60)
@@ -213,6 +217,159 @@ static inline int planar_3r_forward_dynamics(const planar_3r_real q[3], const pl
             int i;
             for (i = 0; i < 3; ++i)
                 qdd[i] = planar_3r_nan_();
+            return 2;
+        }
+    }
+    return 0;
+}
+
+/* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q).
+ * (6.45)-(6.53), (6.114) differentiated; 16 mul, 9 add, 0 div, calls: cos 1, sin 3.
+ */
+static inline void planar_3r_inverse_dynamics_derivatives(const planar_3r_real q[3], const planar_3r_real qd[3], const planar_3r_real qdd[3], planar_3r_real dtau_dq[9], planar_3r_real dtau_dqd[9])
+{
+    const planar_3r_real s1 = planar_3r_sin(q[0]);
+    const planar_3r_real c2 = planar_3r_cos(q[1]);
+    const planar_3r_real s2 = planar_3r_sin(q[1]);
+    const planar_3r_real x2 = planar_3r_R(1.65)*s2;
+    const planar_3r_real s12 = planar_3r_sin(q[0] + q[1]);
+    const planar_3r_real x0 = planar_3r_R(16.17)*s12;
+    const planar_3r_real x1 = qdd[0]*s2;
+    const planar_3r_real x3 = qd[1]*x2;
+    const planar_3r_real x4 = qd[0]*x2;
+    const planar_3r_real x5 = qdd[1]*s2 + qd[1]*qd[1]*c2;
+    const planar_3r_real x6 = qd[0]*qd[1]*c2 + x1;
+    const planar_3r_real x7 = -x1 + qd[0]*qd[0]*c2;
+    dtau_dq[0] = -x0 - planar_3r_R(38.71)*s1;
+    dtau_dq[1] = -x0 - planar_3r_R(1.65)*x6 - planar_3r_R(0.825)*x5;
+    dtau_dq[2] = planar_3r_R(0.0);
+    dtau_dq[3] = -x0;
+    dtau_dq[4] = -x0 + planar_3r_R(0.825)*x7;
+    dtau_dq[5] = planar_3r_R(0.0);
+    dtau_dq[6] = planar_3r_R(0.0);
+    dtau_dq[7] = planar_3r_R(0.0);
+    dtau_dq[8] = planar_3r_R(0.0);
+    dtau_dqd[0] = -x3;
+    dtau_dqd[1] = -x3 - x4;
+    dtau_dqd[2] = planar_3r_R(0.0);
+    dtau_dqd[3] = x4;
+    dtau_dqd[4] = planar_3r_R(0.0);
+    dtau_dqd[5] = planar_3r_R(0.0);
+    dtau_dqd[6] = planar_3r_R(0.0);
+    dtau_dqd[7] = planar_3r_R(0.0);
+    dtau_dqd[8] = planar_3r_R(0.0);
+}
+
+/* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
+ * (6.115) differentiated; 113 mul, 88 add, 3 div, calls: cos 4, sin 4.
+ * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
+ */
+static inline int planar_3r_forward_dynamics_derivatives(const planar_3r_real q[3], const planar_3r_real qd[3], const planar_3r_real tau[3], planar_3r_real dqdd_dq[9], planar_3r_real dqdd_dqd[9], planar_3r_real Minv[9])
+{
+    planar_3r_real M[9];
+    planar_3r_real h[3];
+    planar_3r_real qdd[3];
+    planar_3r_real dtau_dq[9];
+    planar_3r_real dtau_dqd[9];
+    if (!planar_3r_finite_(q, 3) || !planar_3r_finite_(qd, 3) || !planar_3r_finite_(tau, 3)) {  /* a diverged state */
+        int i;
+        for (i = 0; i < 9; ++i)
+            dqdd_dq[i] = planar_3r_nan_();
+        for (i = 0; i < 9; ++i)
+            dqdd_dqd[i] = planar_3r_nan_();
+        for (i = 0; i < 9; ++i)
+            Minv[i] = planar_3r_nan_();
+        return 2;
+    }
+    const planar_3r_real c1 = planar_3r_cos(q[0]);
+    const planar_3r_real c2 = planar_3r_cos(q[1]);
+    const planar_3r_real s2 = planar_3r_sin(q[1]);
+    const planar_3r_real x1 = planar_3r_R(0.825)*s2;
+    const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
+    const planar_3r_real x0 = planar_3r_R(16.17)*c12;
+    M[0] = planar_3r_R(2.9) + planar_3r_R(1.65)*c2;
+    M[1] = planar_3r_R(0.925) + planar_3r_R(0.825)*c2;
+    M[2] = planar_3r_R(0.1);
+    M[3] = M[1];
+    M[4] = planar_3r_R(0.925);
+    M[5] = planar_3r_R(0.1);
+    M[6] = M[2];
+    M[7] = M[5];
+    M[8] = planar_3r_R(0.1);
+    h[0] = planar_3r_R(38.71)*c1 - qd[1]*qd[1]*x1 - planar_3r_R(1.65)*qd[0]*qd[1]*s2 + x0;
+    h[1] = qd[0]*qd[0]*x1 + x0;
+    h[2] = planar_3r_R(0.0);
+    {
+        const planar_3r_real d0 = M[8];
+        const planar_3r_real r0 = planar_3r_R(1.0)/d0;
+        const planar_3r_real l1_0 = M[5]*r0;
+        const planar_3r_real l2_0 = M[2]*r0;
+        const planar_3r_real e1_0 = d0*l1_0;
+        const planar_3r_real d1 = M[4] - e1_0*l1_0;
+        const planar_3r_real r1 = planar_3r_R(1.0)/d1;
+        const planar_3r_real l2_1 = (M[1] - e1_0*l2_0)*r1;
+        const planar_3r_real e2_0 = d0*l2_0;
+        const planar_3r_real e2_1 = d1*l2_1;
+        const planar_3r_real d2 = M[0] - e2_0*l2_0 - e2_1*l2_1;
+        const planar_3r_real r2 = planar_3r_R(1.0)/d2;
+        const planar_3r_real z0 = tau[2] - h[2];
+        const planar_3r_real z1 = tau[1] - h[1] - l1_0*z0;
+        const planar_3r_real z2 = tau[0] - h[0] - l2_0*z0 - l2_1*z1;
+        const planar_3r_real x_2 = r2*z2;
+        const planar_3r_real x_1 = r1*z1 - l2_1*x_2;
+        const planar_3r_real w1_0 = -l1_0;
+        const planar_3r_real w2_0 = -l2_0 - l2_1*w1_0;
+        const planar_3r_real w2_1 = -l2_1;
+        const planar_3r_real v0_0 = w1_0*w1_0*r1 + w2_0*w2_0*r2 + r0;
+        const planar_3r_real v0_1 = r1*w1_0 + r2*w2_0*w2_1;
+        const planar_3r_real v0_2 = r2*w2_0;
+        const planar_3r_real v1_1 = w2_1*w2_1*r2 + r1;
+        const planar_3r_real v1_2 = r2*w2_1;
+        const planar_3r_real v2_2 = r2;
+        if (!(d0 > 0) || !(d1 > 0) || !(d2 > 0)) {  /* M not positive definite */
+            int i;
+            for (i = 0; i < 9; ++i)
+                dqdd_dq[i] = planar_3r_nan_();
+            for (i = 0; i < 9; ++i)
+                dqdd_dqd[i] = planar_3r_nan_();
+            for (i = 0; i < 9; ++i)
+                Minv[i] = planar_3r_nan_();
+            return 1;
+        }
+        qdd[0] = x_2;
+        qdd[1] = x_1;
+        qdd[2] = r0*z0 - l1_0*x_1 - l2_0*x_2;
+        Minv[0] = v2_2;
+        Minv[1] = v1_2;
+        Minv[2] = v0_2;
+        Minv[3] = v1_2;
+        Minv[4] = v1_1;
+        Minv[5] = v0_1;
+        Minv[6] = v0_2;
+        Minv[7] = v0_1;
+        Minv[8] = v0_0;
+        {  /* d tau/d x at qdd = FD(q, qd, tau), then d qdd/d x = -M^-1 d tau/d x */
+            int i, j, k;
+            planar_3r_inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd);
+            for (i = 0; i < 3; ++i)
+                for (j = 0; j < 3; ++j) {
+                    planar_3r_real sq = 0, sqd = 0;
+                    for (k = 0; k < 3; ++k) {
+                        sq += Minv[i * 3 + k] * dtau_dq[k * 3 + j];
+                        sqd += Minv[i * 3 + k] * dtau_dqd[k * 3 + j];
+                    }
+                    dqdd_dq[i * 3 + j] = -sq;
+                    dqdd_dqd[i * 3 + j] = -sqd;
+                }
+        }
+        if (!planar_3r_finite_(dqdd_dq, 9) || !planar_3r_finite_(dqdd_dqd, 9) || !planar_3r_finite_(Minv, 9)) {  /* overflow: not a result */
+            int i;
+            for (i = 0; i < 9; ++i)
+                dqdd_dq[i] = planar_3r_nan_();
+            for (i = 0; i < 9; ++i)
+                dqdd_dqd[i] = planar_3r_nan_();
+            for (i = 0; i < 9; ++i)
+                Minv[i] = planar_3r_nan_();
             return 2;
         }
     }

@@ -15,14 +15,20 @@ mapping of names to values overriding PARAMS (symbolic parameters, whose
 default is None, must be given). Cartesian functions return (value,
 status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL (|J|_F / sqrt(n))^n,
 a test free of the scale of J.
-dynamics_terms returns the pair (M, h).
-
+dynamics_terms returns the pair (M, h); forward_dynamics returns (qdd, status) and
+forward_dynamics_derivatives (dqdd_dq, dqdd_dqd, Minv, status), status 1 where M is not
+positive definite and 2 where a state is not finite (the values NaN);
+linearize(q, qd, tau) returns (A, B) of xdot = f(x, u), x = (q, qd), u = tau.
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
                                        17 mul, 12 add, 0 div, calls: cos 2, sin 2
   forward_dynamics                     (6.115)
                                        31 mul, 20 add, 3 div, calls: cos 3, sin 1
+  inverse_dynamics_derivatives         (6.45)-(6.53), (6.114) differentiated
+                                       16 mul, 9 add, 0 div, calls: cos 1, sin 3
+  forward_dynamics_derivatives         (6.115) differentiated
+                                       113 mul, 88 add, 3 div, calls: cos 4, sin 4
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        25 mul, 20 add, 0 div, calls: cos 3, sin 3
   mass_matrix                          (6.59)-(6.60)
@@ -64,7 +70,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-06
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "regressor", "base_regressor", "base_parameters"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "regressor", "base_regressor", "base_parameters", "linearize"]
 
 
 def _vector(x, name, size):
@@ -218,9 +224,158 @@ def forward_dynamics(q, qd, tau, params=None):
     qdd[..., 2] = r0*z0 - l1_0*x_1 - l2_0*x_2
     diverged = np.broadcast_to(diverged, shape)
     singular = np.broadcast_to(singular, shape) & ~diverged
-    status = np.where(diverged | (~singular & ~np.isfinite(qdd).all(-1)), 2, singular.astype(int))
+    finite = np.isfinite(qdd).all(-1)
+    status = np.where(diverged | (~singular & ~finite), 2, singular.astype(int))
     qdd[status != 0] = np.nan
     return qdd, (int(status) if status.ndim == 0 else status)
+
+
+def inverse_dynamics_derivatives(q, qd, qdd, params=None):
+    """Partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q).
+
+    (6.45)-(6.53), (6.114) differentiated; 16 mul, 9 add, 0 div, calls: cos 1, sin 3.
+    """
+    q = _vector(q, "q", 3)
+    qd = _vector(qd, "qd", 3)
+    qdd = _vector(qdd, "qdd", 3)
+    shape = _batch(q, qd, qdd)
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qdd1 = qdd[..., 0]
+    qdd2 = qdd[..., 1]
+    s1 = np.sin(q1)
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    x2 = 1.65*s2
+    s12 = np.sin(q1 + q2)
+    del q1, q2
+    x0 = 16.17*s12
+    del s12
+    x1 = qdd1*s2
+    del qdd1
+    x3 = qd2*x2
+    x4 = qd1*x2
+    del x2
+    x5 = qdd2*s2 + qd2*qd2*c2
+    del qdd2, s2
+    x6 = qd1*qd2*c2 + x1
+    del qd2
+    x7 = -x1 + qd1*qd1*c2
+    del c2, qd1, x1
+    dtau_dq = np.empty(shape + (3, 3))
+    dtau_dqd = np.empty(shape + (3, 3))
+    dtau_dq[..., 0, 0] = -x0 - 38.71*s1
+    dtau_dq[..., 0, 1] = -x0 - 1.65*x6 - 0.825*x5
+    dtau_dq[..., 0, 2] = 0.0
+    dtau_dq[..., 1, 0] = -x0
+    dtau_dq[..., 1, 1] = -x0 + 0.825*x7
+    dtau_dq[..., 1, 2] = 0.0
+    dtau_dq[..., 2, 0] = 0.0
+    dtau_dq[..., 2, 1] = 0.0
+    dtau_dq[..., 2, 2] = 0.0
+    dtau_dqd[..., 0, 0] = -x3
+    dtau_dqd[..., 0, 1] = -x3 - x4
+    dtau_dqd[..., 0, 2] = 0.0
+    dtau_dqd[..., 1, 0] = x4
+    dtau_dqd[..., 1, 1] = 0.0
+    dtau_dqd[..., 1, 2] = 0.0
+    dtau_dqd[..., 2, 0] = 0.0
+    dtau_dqd[..., 2, 1] = 0.0
+    dtau_dqd[..., 2, 2] = 0.0
+    return dtau_dq, dtau_dqd
+
+
+@_quiet
+def forward_dynamics_derivatives(q, qd, tau, params=None):
+    """Partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
+
+    (6.115) differentiated; 113 mul, 88 add, 3 div, calls: cos 4, sin 4.
+    """
+    q = _vector(q, "q", 3)
+    qd = _vector(qd, "qd", 3)
+    tau = _vector(tau, "tau", 3)
+    shape = _batch(q, qd, tau)
+    diverged = ~(np.isfinite(q).all(-1) & np.isfinite(qd).all(-1) & np.isfinite(tau).all(-1))
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    c1 = np.cos(q1)
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    x1 = 0.825*s2
+    c12 = np.cos(q1 + q2)
+    del q1, q2
+    x0 = 16.17*c12
+    del c12
+    Minv = np.empty(shape + (3, 3))
+    M = np.empty(shape + (3, 3))
+    h = np.empty(shape + (3,))
+    qdd = np.empty(shape + (3,))
+    M[..., 0, 0] = 2.9 + 1.65*c2
+    M[..., 0, 1] = 0.925 + 0.825*c2
+    M[..., 0, 2] = 0.1
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = 0.925
+    M[..., 1, 2] = 0.1
+    M[..., 2, 0] = M[..., 0, 2]
+    M[..., 2, 1] = M[..., 1, 2]
+    M[..., 2, 2] = 0.1
+    h[..., 0] = 38.71*c1 - qd2*qd2*x1 - 1.65*qd1*qd2*s2 + x0
+    h[..., 1] = qd1*qd1*x1 + x0
+    h[..., 2] = 0.0
+    d0 = M[..., 2, 2]
+    r0 = 1.0/d0
+    l1_0 = M[..., 1, 2]*r0
+    l2_0 = M[..., 0, 2]*r0
+    e1_0 = d0*l1_0
+    d1 = M[..., 1, 1] - e1_0*l1_0
+    r1 = 1.0/d1
+    l2_1 = (M[..., 0, 1] - e1_0*l2_0)*r1
+    e2_0 = d0*l2_0
+    e2_1 = d1*l2_1
+    d2 = M[..., 0, 0] - e2_0*l2_0 - e2_1*l2_1
+    r2 = 1.0/d2
+    z0 = tau[..., 2] - h[..., 2]
+    z1 = tau[..., 1] - h[..., 1] - l1_0*z0
+    z2 = tau[..., 0] - h[..., 0] - l2_0*z0 - l2_1*z1
+    x_2 = r2*z2
+    x_1 = r1*z1 - l2_1*x_2
+    w1_0 = -l1_0
+    w2_0 = -l2_0 - l2_1*w1_0
+    w2_1 = -l2_1
+    v0_0 = w1_0*w1_0*r1 + w2_0*w2_0*r2 + r0
+    v0_1 = r1*w1_0 + r2*w2_0*w2_1
+    v0_2 = r2*w2_0
+    v1_1 = w2_1*w2_1*r2 + r1
+    v1_2 = r2*w2_1
+    v2_2 = r2
+    singular = ~(d0 > 0) | ~(d1 > 0) | ~(d2 > 0)
+    qdd[..., 0] = x_2
+    qdd[..., 1] = x_1
+    qdd[..., 2] = r0*z0 - l1_0*x_1 - l2_0*x_2
+    Minv[..., 0, 0] = v2_2
+    Minv[..., 0, 1] = v1_2
+    Minv[..., 0, 2] = v0_2
+    Minv[..., 1, 0] = v1_2
+    Minv[..., 1, 1] = v1_1
+    Minv[..., 1, 2] = v0_1
+    Minv[..., 2, 0] = v0_2
+    Minv[..., 2, 1] = v0_1
+    Minv[..., 2, 2] = v0_0
+    diverged = np.broadcast_to(diverged, shape)
+    singular = np.broadcast_to(singular, shape) & ~diverged
+    dtau_dq, dtau_dqd = inverse_dynamics_derivatives(q, qd, qdd, params)  # at qdd = FD(q, qd, tau)
+    dqdd_dq = -(Minv @ dtau_dq)
+    dqdd_dqd = -(Minv @ dtau_dqd)
+    finite = np.isfinite(dqdd_dq).all((-2, -1)) & np.isfinite(dqdd_dqd).all((-2, -1)) & np.isfinite(Minv).all((-2, -1))
+    status = np.where(diverged | (~singular & ~finite), 2, singular.astype(int))
+    dqdd_dq[status != 0] = np.nan
+    dqdd_dqd[status != 0] = np.nan
+    Minv[status != 0] = np.nan
+    return dqdd_dq, dqdd_dqd, Minv, (int(status) if status.ndim == 0 else status)
 
 
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
@@ -924,3 +1079,24 @@ def base_parameters(params=None):
     pb[..., 13] = 0.0
     pb[..., 14] = 0.0
     return pb
+
+
+def linearize(q, qd, tau, params=None):
+    """The forward dynamics linearised about (q, qd, tau): xdot = f(x, u) with x = (q, qd) and
+    u = tau, so that d xdot = A dx + B du with A = df/dx (2n x 2n) = [[0, I], [dqdd_dq, dqdd_dqd]]
+    and B = df/du (2n x n) = [[0], [M^-1]] (forward_dynamics_derivatives). Shapes (2n, 2n) and
+    (2n, n), or (N, 2n, 2n) and (N, 2n, n) for a batch; NaN where forward_dynamics_derivatives'
+    status is not 0 (M not positive definite, or a state that is not finite).
+    """
+    dqdd_dq, dqdd_dqd, Minv, status = forward_dynamics_derivatives(q, qd, tau, params)
+    shape = dqdd_dq.shape[:-2]
+    A = np.zeros(shape + (6, 6))
+    B = np.zeros(shape + (6, 3))
+    A[..., :3, 3:] = np.eye(3)
+    A[..., 3:, :3] = dqdd_dq
+    A[..., 3:, 3:] = dqdd_dqd
+    B[..., 3:, :] = Minv
+    bad = np.asarray(status) != 0
+    A[bad] = np.nan
+    B[bad] = np.nan
+    return A, B

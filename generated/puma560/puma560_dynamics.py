@@ -15,14 +15,20 @@ mapping of names to values overriding PARAMS (symbolic parameters, whose
 default is None, must be given). Cartesian functions return (value,
 status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL (|J|_F / sqrt(n))^n,
 a test free of the scale of J.
-dynamics_terms returns the pair (M, h).
-
+dynamics_terms returns the pair (M, h); forward_dynamics returns (qdd, status) and
+forward_dynamics_derivatives (dqdd_dq, dqdd_dqd, Minv, status), status 1 where M is not
+positive definite and 2 where a state is not finite (the values NaN);
+linearize(q, qd, tau) returns (A, B) of xdot = f(x, u), x = (q, qd), u = tau.
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
                                        180 mul, 144 add, 0 div, calls: cos 5, sin 5
   forward_dynamics                     (6.115)
                                        363 mul, 285 add, 6 div, calls: cos 5, sin 5
+  inverse_dynamics_derivatives         (6.45)-(6.53), (6.114) differentiated
+                                       912 mul, 644 add, 0 div, calls: cos 5, sin 5
+  forward_dynamics_derivatives         (6.115) differentiated
+                                       1812 mul, 1416 add, 6 div, calls: cos 10, sin 10
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        221 mul, 175 add, 0 div, calls: cos 5, sin 5
   mass_matrix                          (6.59)-(6.60)
@@ -64,7 +70,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-06
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "regressor", "base_regressor", "base_parameters"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "regressor", "base_regressor", "base_parameters", "linearize"]
 
 
 def _vector(x, name, size):
@@ -835,9 +841,1687 @@ def forward_dynamics(q, qd, tau, params=None):
     qdd[..., 5] = r0*z0 - l1_0*x_1 - l2_0*x_2 - l3_0*x_3 - l4_0*x_4 - l5_0*x_5
     diverged = np.broadcast_to(diverged, shape)
     singular = np.broadcast_to(singular, shape) & ~diverged
-    status = np.where(diverged | (~singular & ~np.isfinite(qdd).all(-1)), 2, singular.astype(int))
+    finite = np.isfinite(qdd).all(-1)
+    status = np.where(diverged | (~singular & ~finite), 2, singular.astype(int))
     qdd[status != 0] = np.nan
     return qdd, (int(status) if status.ndim == 0 else status)
+
+
+def inverse_dynamics_derivatives(q, qd, qdd, params=None):
+    """Partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q).
+
+    (6.45)-(6.53), (6.114) differentiated; 912 mul, 644 add, 0 div, calls: cos 5, sin 5.
+    """
+    q = _vector(q, "q", 6)
+    qd = _vector(qd, "qd", 6)
+    qdd = _vector(qdd, "qdd", 6)
+    shape = _batch(q, qd, qdd)
+    q2 = q[..., 1]
+    q3 = q[..., 2]
+    q4 = q[..., 3]
+    q5 = q[..., 4]
+    q6 = q[..., 5]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qd3 = qd[..., 2]
+    qd4 = qd[..., 3]
+    qd5 = qd[..., 4]
+    qd6 = qd[..., 5]
+    qdd1 = qdd[..., 0]
+    qdd2 = qdd[..., 1]
+    qdd3 = qdd[..., 2]
+    qdd4 = qdd[..., 3]
+    qdd5 = qdd[..., 4]
+    qdd6 = qdd[..., 5]
+    x81 = 0.8636*qd2
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    del q2
+    x6 = 9.81*s2
+    c3 = np.cos(q3)
+    x37 = 0.4318*c3
+    s3 = np.sin(q3)
+    del q3
+    c4 = np.cos(q4)
+    s4 = np.sin(q4)
+    del q4
+    c5 = np.cos(q5)
+    x124 = 0.00288*c5
+    s5 = np.sin(q5)
+    del q5
+    x125 = 0.00288*s5
+    c6 = np.cos(q6)
+    s6 = np.sin(q6)
+    del q6
+    t0 = -qd1*s2
+    t1 = -qd1*c2
+    del qd1
+    t2 = qd2*t1 - qdd1*s2
+    x0 = qd2*t0
+    t3 = -x0 - qdd1*c2
+    del qdd1
+    x1 = t0*t0
+    t4 = x1
+    x2 = t0*t1
+    t197 = 2.0*x2
+    t5 = x2
+    del x2
+    t6 = x0
+    del x0
+    x3 = t1*t1
+    t7 = x3
+    t8 = qd2*t1
+    t9 = qd2*qd2
+    t10 = -t7 - t9
+    t11 = -qdd2 + t5
+    t12 = t3 + t6
+    x7 = 0.15005*t12
+    t13 = qdd2 + t5
+    del t5
+    t14 = -t4 - t9
+    del t9
+    t15 = -t2 + t8
+    t16 = -t3 + t6
+    t17 = t2 + t8
+    x17 = 0.0070992*t17
+    t18 = -t4 - t7
+    del t4, t7
+    t19 = c3*t0 + s3*t1
+    t20 = c3*t1 - s3*t0
+    t21 = qd2 + qd3
+    x85 = 0.8636*t21
+    t22 = qd3*t20 + c3*t2 + s3*t3
+    t23 = c3*t3 - qd3*t19 - s3*t2
+    t24 = qdd2 + qdd3
+    del qdd2, qdd3
+    x4 = -9.81*c2 + 0.15005*t15
+    x5 = 0.4318*t13 + x4
+    x8 = -x6 + 0.4318*t10 + x7
+    t25 = c3*x8 + s3*x5
+    t26 = c3*x5 - s3*x8
+    del x5, x8
+    t27 = 0.4318*t16 + 0.15005*t18
+    x9 = t19*t19
+    t28 = x9
+    x10 = t19*t20
+    t201 = 2.0*x10
+    x56 = 0.4318*t201
+    t29 = x10
+    del x10
+    t30 = t19*t21
+    x11 = t20*t20
+    t31 = x11
+    t32 = t20*t21
+    x60 = 0.013530225*t32
+    t33 = t21*t21
+    t34 = -t31 - t33
+    t35 = -t24 + t29
+    t36 = t24 + t29
+    del t29
+    t37 = -t28 - t33
+    del t33
+    t38 = -t22 + t32
+    t39 = -t23 + t30
+    x18 = 0.011273199*t39
+    x54 = 0.4318*t39
+    t40 = t22 + t32
+    x19 = 0.011273199*t40
+    t41 = -t28 - t31
+    del t28, t31
+    t42 = c4*t19 - s4*t21
+    x12 = c4*t21
+    t43 = -x12 - s4*t19
+    t44 = qd4 + t20
+    t45 = qd4*t43 + c4*t22 - s4*t24
+    t46 = -qd4*t42 - c4*t24 - s4*t22
+    del t24
+    t47 = qdd4 + t23
+    del qdd4
+    x13 = 0.0203*t34 + 0.4318*t35 + t25
+    x14 = 0.0203*t39 + 0.4318*t40 + t27
+    t48 = c4*x13 - s4*x14
+    t49 = -c4*x14 - s4*x13
+    del x13, x14
+    t50 = 0.0203*t36 + 0.4318*t37 + t26
+    t51 = t42*t43
+    t52 = t42*t44
+    t53 = t43*t44
+    t54 = c5*t42 + s5*t44
+    x40 = 2.0*t54
+    t55 = c5*t44 - s5*t42
+    t56 = qd5 - t43
+    x41 = 2.0*t56
+    t57 = qd5*t55 + c5*t45 + s5*t47
+    x130 = 4e-05*t57
+    t58 = c5*t47 - qd5*t54 - s5*t45
+    t59 = qdd5 - t46
+    del qdd5
+    t60 = c5*t48 + s5*t50
+    t61 = c5*t50 - s5*t48
+    del t50
+    x15 = t54*t54
+    t62 = x15
+    x16 = t54*t55
+    t433 = 2.0*x16
+    t63 = x16
+    del x16
+    t64 = t54*t56
+    t65 = t55*t56
+    t66 = t56*t56
+    t67 = -t59 + t63
+    x24 = 0.00288*t67
+    t68 = -t62 - t66
+    del t62, t66
+    x22 = 0.00288*t68
+    del t68
+    t69 = -t58 + t64
+    x131 = 0.00288*t69
+    del t69
+    t70 = t57 + t65
+    x29 = 0.00288*t70
+    del t70
+    t71 = c6*t54 - s6*t56
+    x137 = 4e-05*t71
+    t72 = -c6*t56 - s6*t54
+    x136 = 4e-05*t72
+    t73 = qd6 + t55
+    del qd6
+    t74 = qdd6 + t58
+    del qdd6
+    t75 = t71*t73
+    x21 = 4e-05*t75
+    del t75
+    t76 = t72*t73
+    x20 = 4e-05*t76
+    del t76
+    x138 = -t14 + t18
+    del t14
+    t77 = -0.6903913435*t13 - 1.601861202*t2 + 0.0070992*t16 + 0.023751*x138 + 1.748114002*t8
+    del t13, t2, x138
+    x139 = -t18 + t10
+    del t10, t18
+    t78 = -x17 - 3.349975204*t6 + 0.023751*t11 + 0.6903913435*x139
+    del t11, x139
+    t79 = 0.025375*t34 + 0.89133*t35
+    del t34
+    t80 = 0.025375*t36 + 0.89133*t37
+    del t36
+    t81 = 0.025375*t39 + 0.89133*t40
+    x140 = -t37 + t41
+    del t37, t41
+    t82 = 0.0047376*x140 + 0.89133*t27 + 0.3251198455*t22 + 0.3386500705*t32 + x18
+    del t32, x140
+    t83 = -x19 - 0.013530225*t30 - 0.025375*t27 + 0.0047376*t35
+    del t27, t35
+    t84 = 0.0016*t53 + 0.0003*t45
+    t85 = -0.0003*t51 + 0.0016*t47
+    del t47, t51
+    t86 = -0.00288*t49 + 0.00024216*t57 + 0.00064216*t65
+    del t57
+    t87 = -0.00024216*t63 - 0.00288*t60 + 0.00064216*t59
+    del t59, t60, t63
+    t88 = c6*x20 + s6*x21 + t86
+    del t86
+    t89 = -0.0004*t64 + 4e-05*t74
+    del t74
+    t90 = c6*x21 - s6*x20 + t87
+    del t87, x20, x21
+    x23 = s5*x22
+    t91 = -x23 + c5*x24
+    x25 = c5*x22
+    del x22
+    x26 = s5*x24
+    del x24
+    t92 = x25 + x26
+    x27 = c5*t88 - s5*t89
+    t93 = t84 + x27
+    del t84
+    t94 = -t90 - 0.0013*t52
+    del t90
+    x28 = c5*t89 + s5*t88
+    del t88, t89
+    t95 = t85 + x28
+    del t85
+    x30 = c4*t91 + s4*x29
+    t96 = x30
+    x31 = c4*x29 - s4*t91
+    del t91, x29
+    t97 = x31
+    x32 = c4*t93 - s4*t94
+    t98 = 0.4318*t97 + t82 + x32
+    del t82
+    t99 = -0.0203*t97 + t83 + t95
+    del t83, t95
+    t100 = t79 + t96
+    del t79, t96
+    t101 = t80 + t92
+    del t80, t92
+    t102 = t81 + t97
+    del t81, t97
+    x33 = c3*t100 - s3*t101
+    t103 = x33
+    x34 = c3*t101 + s3*t100
+    del t100, t101
+    t104 = x34
+    x35 = c3*t98 - s3*t99
+    t105 = -0.15005*t104 + t77 + x35
+    del t104, t77
+    x36 = c3*t99 + s3*t98
+    del t98, t99
+    t106 = -0.4318*t102 + 0.15005*t103 + t78 + x36
+    del t102, t103, t78
+    t107 = c2*s3 + c3*s2
+    t108 = c2*c3 - s2*s3
+    t109 = c4*t107
+    t110 = -s4*t107
+    t111 = c5*t109 + s5*t108
+    t112 = c5*t108 - s5*t109
+    t113 = c6*t111 + s6*t110
+    t114 = c6*t110 - s6*t111
+    t115 = -c5*s4
+    t116 = s4*s5
+    t117 = c6*t115 - c4*s6
+    t118 = -c4*c6 - s6*t115
+    t119 = c6*s5
+    t120 = -s5*s6
+    t121 = -qd2*c2
+    t122 = qd2*s2
+    t123 = -2.0*s2*t0
+    t124 = -c2*t0 - s2*t1
+    t125 = -2.0*c2*t1
+    t126 = -t123 - t125
+    t127 = c3*t121 + s3*t122 - qd3*t108
+    t128 = qd3*t107 + c3*t122 - s3*t121
+    del qd3
+    t129 = -t125*x37 + 0.4318*s3*t124
+    t130 = t124*x37 + 0.4318*s3*t125
+    del x37
+    t131 = -0.8636*t122 + 0.15005*t126
+    t132 = -2.0*t107*t19
+    t133 = -t107*t20 - t108*t19
+    t134 = -t107*t21
+    del t107
+    t135 = -2.0*t108*t20
+    t136 = -t108*t21
+    t137 = -t128 + t134
+    t138 = t127 + t136
+    t139 = -t132 - t135
+    t140 = c4*t127 - qd4*t110
+    t141 = qd4*t109 - s4*t127
+    x38 = -0.0203*t135 + 0.4318*t133 + t129
+    x39 = 0.0203*t137 + 0.4318*t138 + t131
+    t142 = c4*x38 - s4*x39
+    t143 = -c4*x39 - s4*x38
+    del x38, x39
+    t144 = -0.4318*t132 + 0.0203*t133 + t130
+    t145 = -t109*t43 - t110*t42
+    t146 = -t108*t42 - t109*t44
+    del t109
+    t147 = -t108*t43 - t110*t44
+    del t108
+    t148 = c5*t140 + s5*t128 - qd5*t112
+    t149 = qd5*t111 + c5*t128 - s5*t140
+    x44 = 4e-05*t149
+    del t149
+    t150 = c5*t142 + s5*t144
+    del t142, t144
+    t151 = -t111*x40
+    t152 = -t111*t55 - t112*t54
+    t153 = t110*t54 - t111*t56
+    del t111
+    t154 = t110*t55 - t112*t56
+    t155 = t110*x41
+    del t110
+    t156 = t141 + t152
+    x46 = 0.00288*t156
+    del t156
+    t157 = -t151 - t155
+    del t151, t155
+    x45 = 0.00288*t157
+    del t157
+    t158 = t148 + t154
+    x47 = 0.00288*t158
+    del t158
+    t159 = -t112*t71 - t113*t73
+    del t113
+    x43 = 4e-05*t159
+    del t159
+    t160 = -t112*t72 - t114*t73
+    del t112, t114
+    x42 = 4e-05*t160
+    del t160
+    x141 = t123 + t126
+    t161 = -0.6903913435*t124 - 0.0141984*t122 + 0.1462528*t121 + 0.023751*x141
+    del x141
+    x142 = t125 + t126
+    del t126
+    t162 = -0.6903913435*x142 - 0.0141984*t121 + 0.023751*t124 + 3.349975204*t122
+    del t121, t122, x142
+    t163 = -0.025375*t135 + 0.89133*t133
+    t164 = -0.89133*t132 + 0.025375*t133
+    t165 = 0.025375*t137 + 0.89133*t138
+    x143 = t132 + t139
+    del t139
+    t166 = 0.0047376*x143 + 0.89133*t131 + 0.011273199*t137 + 0.3251198455*t127 + 0.3386500705*t136
+    del t127, t136, t137, x143
+    t167 = -0.011273199*t138 - 0.013530225*t134 - 0.025375*t131 + 0.0047376*t133
+    del t131, t138
+    t168 = 0.0016*t147 + 0.0003*t140
+    del t140, t147
+    t169 = -0.0003*t145 + 0.0016*t128
+    del t145
+    t170 = -0.00288*t143 + 0.00024216*t148 + 0.00064216*t154
+    del t143, t148, t154
+    t171 = -0.00064216*t141 - 0.00024216*t152 - 0.00288*t150
+    del t141, t150, t152
+    t172 = c6*x42 + s6*x43 + t170
+    del t170
+    t173 = -0.0004*t153 + x44
+    del t153
+    t174 = c6*x43 - s6*x42 + t171
+    del t171, x42, x43
+    t175 = c5*x46 - s5*x45
+    t176 = c5*x45 + s5*x46
+    del x45, x46
+    t177 = c5*t172 - s5*t173 + t168
+    del t168
+    t178 = -t174 - 0.0013*t146
+    del t146
+    t179 = c5*t173 + s5*t172 + t169
+    del t169, t172, t173
+    t180 = c4*t175 + s4*x47
+    t181 = c4*x47 - s4*t175
+    del t175, x47
+    t182 = 0.4318*t181 + c4*t177 - s4*t178 + t166
+    del t166
+    t183 = -0.0203*t181 + t167 + t179
+    del t167
+    t184 = t163 + t180
+    del t163
+    t185 = t164 + t176
+    del t164
+    t186 = t165 + t181
+    del t165, t181
+    t187 = c3*t184 - s3*t185
+    t188 = c3*t185 + s3*t184
+    del t184, t185
+    t189 = -0.15005*t188 + c3*t182 - s3*t183 + t161
+    del t161
+    t190 = -0.4318*t186 + 0.15005*t187 + c3*t183 + s3*t182 + t162
+    del t162, t182, t183, t186, t187
+    t191 = -c2*t190 - s2*t189
+    del t189, t190
+    t192 = t128 + t134
+    del t128, t134
+    x144 = -t123 + t125
+    del t123, t125
+    t193 = 0.0070992*x144 + 1.601861202*t124
+    del t124, x144
+    x145 = -t132 + t135
+    del t132, t135
+    t194 = -0.3251198455*t133 - 0.89133*t129 - 0.0047376*t192 + 0.025375*t130 + 0.011273199*x145
+    del t129, t130, t133, t192, x145
+    t195 = -0.4318*t180 + 0.0203*t176 - c4*t178 - s4*t177 + t194
+    del t176, t177, t178, t180, t194
+    t196 = 0.4318*t188 + t193 + t195
+    del t188, t193
+    t198 = -x1 + x3
+    del x1, x3
+    x48 = -x7 + 0.4318*t198 + x6
+    del x6, x7
+    x49 = 0.4318*t197 + x4
+    del x4
+    t199 = c3*x49 + s3*x48
+    t200 = c3*x48 - s3*x49
+    del x48, x49
+    t202 = -x9 + x11
+    del x11, x9
+    x50 = c4*t20
+    t203 = x50
+    x51 = s4*t20
+    t204 = -x51
+    t205 = qd4*t204 + c4*t23
+    t206 = -qd4*t203 - s4*t23
+    x52 = 0.0203*t201 + 0.4318*t202
+    x53 = t199 + x52
+    x55 = -x54 + 0.0203*t40 + 0.4318*t17
+    t207 = c4*x53 - s4*x55
+    t208 = -c4*x55 - s4*x53
+    del x53, x55
+    t209 = -x56 + 0.0203*t202 + t200
+    t210 = t203*t43 + t204*t42
+    t211 = t203*t44 - t19*t42
+    x71 = 0.0013*t211
+    del t211
+    t212 = t204*t44 - t19*t43
+    x57 = -s5*t19
+    t213 = c5*t203 + x57
+    x58 = c5*t19
+    t214 = -x58 - s5*t203
+    del t203
+    t215 = qd5*t214 + c5*t205 - s5*t22
+    t216 = -qd5*t213 - c5*t22 - s5*t205
+    x66 = 4e-05*t216
+    del t216
+    t217 = c5*t207 + s5*t209
+    del t207, t209
+    t218 = t213*x40
+    t219 = t213*t55 + t214*t54
+    t220 = t213*t56 - t204*t54
+    t221 = t214*t56 - t204*t55
+    t222 = -t204*x41
+    t223 = t206 + t219
+    x69 = 0.00288*t223
+    del t223
+    t224 = -t218 - t222
+    del t218, t222
+    x68 = 0.00288*t224
+    del t224
+    t225 = t215 + t221
+    x73 = 0.00288*t225
+    del t225
+    t226 = c6*t213 + s6*t204
+    t227 = c6*t204 - s6*t213
+    del t204, t213
+    t228 = t214*t71 + t226*t73
+    del t226
+    x64 = 4e-05*t228
+    del t228
+    t229 = t214*t72 + t227*t73
+    del t214, t227
+    x63 = 4e-05*t229
+    del t229
+    t230 = -0.6903913435*t198 - 1.748114002*t6 - 1.601861202*t3 + 0.023751*t197 + x17
+    del t3, t6, x17
+    t231 = -3.349975204*t8 + 0.0070992*t16 + 0.023751*t198 + 0.6903913435*t197
+    del t16, t8
+    t232 = 0.025375*t201 + 0.89133*t202
+    t233 = -0.89133*t201 + 0.025375*t202
+    t234 = -0.89133*t39 + 0.025375*t40
+    x59 = -0.3386500705*t30 + 0.0047376*t201 + 0.3251198455*t23 + x19
+    del t23, t30, x19
+    t235 = 0.384876294*t17 + x59
+    t236 = -x60 - 0.010956925*t17 + 0.0047376*t202 + 0.011273199*t39
+    del t17, t39
+    t237 = 0.0016*t212 + 0.0003*t205
+    del t205, t212
+    t238 = -0.0003*t210 - 0.0016*t22
+    del t210, t22
+    x61 = 0.00024216*t215 + 0.00064216*t221
+    del t215, t221
+    t239 = -0.00288*t208 + x61
+    del t208
+    x62 = 0.00024216*t219 + 0.00064216*t206
+    del t206, t219
+    t240 = -x62 - 0.00288*t217
+    del t217
+    x65 = c6*x63 + s6*x64
+    t241 = t239 + x65
+    del t239
+    t242 = -0.0004*t220 + x66
+    del t220
+    x67 = c6*x64 - s6*x63
+    del x63, x64
+    t243 = t240 + x67
+    del t240
+    t244 = c5*x69 - s5*x68
+    t245 = c5*x68 + s5*x69
+    del x68, x69
+    x70 = -s5*t242 + t237
+    del t237
+    t246 = c5*t241 + x70
+    t247 = -t243 - x71
+    x72 = c5*t242 + t238
+    del t238, t242
+    t248 = s5*t241 + x72
+    del t241
+    t249 = c4*t244 + s4*x73
+    t250 = c4*x73 - s4*t244
+    del t244, x73
+    x74 = 0.4318*t250
+    x75 = -0.0203*t250
+    t251 = c4*t246 - s4*t247 + t235 + x74
+    del t235
+    t252 = t236 + t248 + x75
+    del t236
+    t253 = t232 + t249
+    del t232
+    t254 = t233 + t245
+    del t233
+    t255 = t234 + t250
+    del t234, t250
+    x78 = -0.4318*t255
+    del t255
+    x76 = s3*t254
+    t256 = -x76 + c3*t253
+    x77 = c3*t254 + s3*t253
+    del t254
+    t257 = x77
+    t258 = -0.15005*t257 + c3*t251 - s3*t252 + t230
+    del t230
+    t259 = 0.15005*t256 + c3*t252 + s3*t251 + t231 + x78
+    del t231, t251, t252, t256
+    t260 = s2*t106 - c2*t105 - c2*t259 - s2*t258
+    del t105, t106, t258, t259
+    t261 = -0.6903913435*t12 - 0.023751*t15 - 0.0141984*t197 + 1.024164*c2 + 37.2347379*s2 + 1.601861202*t198
+    del t12, t15, t197, t198
+    x79 = 0.0047376*t38 + 0.022546398*t201 + 0.3251198455*t202
+    del t201, t38
+    t262 = -x79 - 0.89133*t199 + 0.025375*t200
+    del t199, t200
+    x80 = -0.0203*t245 + 0.4318*t249
+    del t245, t249
+    t263 = -x80 - c4*t247 - s4*t246 + t262
+    del t246, t247, t262
+    t264 = 0.4318*t257 + t261 + t263
+    del t257, t261
+    t265 = -c3*x81
+    t266 = s3*x81
+    del x81
+    t267 = -qd4*c4 + x50
+    del x50
+    t268 = -x51 + qd4*s4
+    del qd4, x51
+    x82 = -0.0406*t21 + t265
+    x83 = 0.0406*t19 + 0.8636*t20
+    x84 = 0.8636*t0 + x83
+    t269 = c4*x82 - s4*x84
+    t270 = -c4*x84 - s4*x82
+    del x82, x84
+    t271 = -x85 + t266
+    t272 = -c4*t42 - s4*t43
+    t273 = -s4*t44
+    x99 = 0.0013*t273
+    del t273
+    t274 = -c4*t44
+    del t44
+    t275 = qd5*t116 + c5*t267 + x57
+    del x57
+    t276 = -x58 - qd5*t115 - s5*t267
+    del x58
+    x94 = 4e-05*t276
+    del t276
+    t277 = c5*t269 + s5*t271
+    del t269, t271
+    t278 = t115*x40
+    t279 = t115*t55 + t116*t54
+    t280 = c4*t54 + t115*t56
+    del t115
+    x86 = c4*t55
+    t281 = t116*t56 + x86
+    t282 = c4*x41
+    t283 = t268 + t279
+    x97 = 0.00288*t283
+    del t283
+    t284 = -t278 - t282
+    del t278, t282
+    x96 = 0.00288*t284
+    del t284
+    t285 = t275 + t281
+    x101 = 0.00288*t285
+    del t285
+    t286 = t116*t71 + t117*t73
+    del t117
+    x92 = 4e-05*t286
+    del t286
+    t287 = t116*t72 + t118*t73
+    del t116, t118
+    x91 = 4e-05*t287
+    del t287
+    t288 = 0.0141984*t0 + 0.1462528*t1 + 0.047502*qd2
+    t289 = -1.380782687*qd2 - 3.349975204*t0 - 0.0141984*t1
+    del qd2, t1
+    t290 = 0.05075*t19 + 1.78266*t20
+    x87 = 0.0094752*t21 + 0.022546398*t19 + 0.663769916*t20
+    t291 = 0.769752588*t0 + x87
+    x88 = 0.013530225*t19 + 0.022546398*t20
+    del t20
+    t292 = -x88 - 0.02191385*t0
+    del t0
+    t293 = 0.0016*t274 + 0.0003*t267
+    del t267, t274
+    t294 = -0.0003*t272 - 0.0016*t19
+    del t19, t272
+    x89 = 0.00024216*t275 + 0.00064216*t281
+    del t275, t281
+    t295 = -0.00288*t270 + x89
+    del t270
+    x90 = 0.00024216*t279 + 0.00064216*t268
+    del t268, t279
+    t296 = -x90 - 0.00288*t277
+    del t277
+    x93 = c6*x91 + s6*x92
+    t297 = t295 + x93
+    del t295
+    t298 = -0.0004*t280 + x94
+    del t280
+    x95 = c6*x92 - s6*x91
+    del x91, x92
+    t299 = t296 + x95
+    del t296
+    t300 = c5*x97 - s5*x96
+    t301 = c5*x96 + s5*x97
+    del x96, x97
+    x98 = -s5*t298 + t293
+    del t293
+    t302 = c5*t297 + x98
+    t303 = -t299 - x99
+    x100 = c5*t298 + t294
+    del t294, t298
+    t304 = s5*t297 + x100
+    del t297
+    t305 = c4*t300 + s4*x101
+    t306 = c4*x101 - s4*t300
+    del t300, x101
+    x102 = 0.4318*t306
+    x103 = -0.0203*t306
+    t307 = c4*t302 - s4*t303 + t291 + x102
+    del t291
+    t308 = t292 + t304 + x103
+    del t292
+    t309 = -0.05075*t21 + t305
+    t310 = -1.78266*t21 + t301
+    t311 = t290 + t306
+    del t290, t306
+    t312 = c3*t309 - s3*t310
+    t313 = c3*t310 + s3*t309
+    del t309, t310
+    x104 = 0.15005*t313
+    x107 = 0.4318*t313
+    del t313
+    t314 = -x104 + c3*t307 - s3*t308 + t288
+    del t288
+    x105 = -0.4318*t311 + 0.15005*t312
+    del t311, t312
+    t315 = c3*t308 + s3*t307 + t289 + x105
+    del t289, t307, t308
+    t316 = -c2*t315 - s2*t314
+    del t314, t315
+    t317 = -0.89133*t265 + 0.025375*t266
+    del t265, t266
+    x106 = -0.0203*t301 + 0.4318*t305
+    del t301, t305
+    t318 = -x106 - c4*t303 - s4*t302 + t317
+    del t302, t303, t317
+    t319 = t318 + x107
+    x108 = t26 + x52
+    del x52
+    x109 = -x54 + 0.0203*t40
+    del t40, x54
+    t320 = c4*x108 - s4*x109
+    t321 = -c4*x109 - s4*x108
+    del x108, x109
+    t322 = -t25 - x56 + 0.0203*t202
+    del x56
+    t323 = c5*t320 + s5*t322
+    del t320, t322
+    t324 = x59
+    del x59
+    t325 = -x60 + 0.0047376*t202 + x18
+    del t202, x18, x60
+    t326 = -0.00288*t321 + x61
+    del t321, x61
+    t327 = -x62 - 0.00288*t323
+    del t323, x62
+    t328 = t326 + x65
+    del t326, x65
+    t329 = t327 + x67
+    del t327, x67
+    t330 = c5*t328 + x70
+    del x70
+    t331 = -t329 - x71
+    del x71
+    t332 = s5*t328 + x72
+    del t328, x72
+    t333 = c4*t330 - s4*t331 + t324 + x74
+    del t324, x74
+    t334 = t325 + t332 + x75
+    del t325, x75
+    t335 = -x34 - x76 + c3*t253
+    del t253, x34, x76
+    t336 = x33 + x77
+    del x33, x77
+    t337 = -x36 - 0.15005*t336 + c3*t333 - s3*t334
+    del x36
+    t338 = 0.15005*t335 + c3*t334 + s3*t333 + x35 + x78
+    del t333, t334, t335, x35, x78
+    t339 = -c2*t338 - s2*t337
+    del t337, t338
+    t340 = -x79 - 0.89133*t26 - 0.025375*t25
+    del t25, t26, x79
+    t341 = -x80 - c4*t331 - s4*t330 + t340
+    del t330, t331, t340, x80
+    t342 = 0.4318*t336 + t341
+    del t336
+    t343 = -0.0406*x12 - s4*x83
+    del x12
+    t344 = -c4*x83 + 0.0406*s4*t21
+    del t21, x83
+    t345 = c5*t343 - s5*x85
+    del t343, x85
+    t346 = x87
+    del x87
+    t347 = -x88
+    del x88
+    t348 = -0.00288*t344 + x89
+    del t344, x89
+    t349 = -x90 - 0.00288*t345
+    del t345, x90
+    t350 = t348 + x93
+    del t348, x93
+    t351 = t349 + x95
+    del t349, x95
+    t352 = c5*t350 + x98
+    del x98
+    t353 = -t351 - x99
+    del x99
+    t354 = s5*t350 + x100
+    del t350, x100
+    t355 = c4*t352 - s4*t353 + t346 + x102
+    del t346, x102
+    t356 = t347 + t354 + x103
+    del t347, x103
+    t357 = -x104 + c3*t355 - s3*t356
+    del x104
+    t358 = c3*t356 + s3*t355 + x105
+    del t355, t356, x105
+    t359 = -c2*t358 - s2*t357
+    del t357, t358
+    t360 = -x106 - c4*t353 - s4*t352
+    del t352, t353, x106
+    t361 = t360 + x107
+    del x107
+    t362 = t43*t43 - t42*t42
+    x110 = c5*t43
+    t363 = x110
+    x111 = s5*t43
+    t364 = -x111
+    t365 = qd5*t364 + c5*t46
+    t366 = -qd5*t363 - s5*t46
+    x114 = 4e-05*t366
+    del t366
+    t367 = c5*t49
+    del t49
+    t368 = t363*x40
+    t369 = t363*t55 + t364*t54
+    t370 = t363*t56 + t42*t54
+    t371 = t364*t56 + t42*t55
+    t372 = t42*x41
+    del x41
+    t373 = -t45 + t369
+    x116 = 0.00288*t373
+    del t373
+    t374 = -t368 - t372
+    del t368, t372
+    x115 = 0.00288*t374
+    del t374
+    t375 = t365 + t371
+    t376 = c6*t363 - s6*t42
+    t377 = -c6*t42 - s6*t363
+    del t363
+    t378 = t364*t71 + t376*t73
+    del t376
+    x113 = 4e-05*t378
+    del t378
+    t379 = t364*t72 + t377*t73
+    del t364, t377
+    x112 = 4e-05*t379
+    del t379
+    t380 = -0.0016*t52 + 0.0003*t46
+    del t46, t52
+    t381 = 0.00288*t48 + 0.00024216*t365 + 0.00064216*t371
+    del t365, t371, t48
+    t382 = -0.00024216*t369 - 0.00288*t367 + 0.00064216*t45
+    del t367, t369, t45
+    t383 = c6*x112 + s6*x113 + t381
+    del t381
+    t384 = -0.0004*t370 + x114
+    del t370
+    t385 = c6*x113 - s6*x112 + t382
+    del t382, x112, x113
+    t386 = c5*x116 - s5*x115
+    t387 = c5*x115 + s5*x116
+    del x115, x116
+    t388 = c5*t383 - s5*t384 + t380
+    del t380
+    t389 = -t385 - 0.0013*t53
+    del t53
+    t390 = -0.0003*t362 + c5*t384 + s5*t383
+    del t362, t383, t384
+    t391 = c4*t386 + 0.00288*s4*t375 + x31
+    del x31
+    t392 = -x30 - s4*t386 + 0.00288*c4*t375
+    del t375, t386, x30
+    x117 = -0.4318*t392
+    t393 = -x117 + c4*t388 - c4*t94 - s4*t389 - s4*t93
+    del t93, t94
+    t394 = -0.0203*t392 + t390
+    del t392
+    t395 = c3*t391 - s3*t387
+    t396 = c3*t387 + s3*t391
+    t397 = -0.15005*t396 + c3*t393 - s3*t394
+    t398 = 0.15005*t395 + c3*t394 + s3*t393 + x117
+    del t393, t394, t395, x117
+    t399 = -c2*t398 - s2*t397
+    del t397, t398
+    t400 = -x32 - 0.4318*t391 + 0.0203*t387 - c4*t389 - s4*t388
+    del t387, t388, t389, t391, x32
+    t401 = 0.4318*t396 + t400
+    del t396
+    t402 = qd5*c5 + x110
+    del x110
+    t403 = -x111 - qd5*s5
+    del qd5, x111
+    x123 = 4e-05*t403
+    del t403
+    t404 = s5*x40
+    del x40
+    x118 = c5*t54
+    t405 = s5*t55 + x118
+    x119 = s5*t56
+    t463 = 0.00576*x119
+    t406 = x119
+    del x119
+    x120 = c5*t56
+    del t56
+    t464 = -0.00576*x120
+    t407 = x120
+    del x120
+    t408 = -t42 + t405
+    t409 = t402 + t407
+    x126 = 0.00288*t409
+    del t409
+    t410 = c5*t71 + t119*t73
+    del t119
+    x122 = 4e-05*t410
+    del t410
+    t411 = c5*t72 + t120*t73
+    del t120
+    x121 = 4e-05*t411
+    del t411
+    t412 = 0.00024216*t402 + 0.00064216*t407
+    del t402, t407
+    t413 = -0.00024216*t405 + 0.00064216*t42
+    del t405
+    t414 = c6*x121 + s6*x122 + t412
+    del t412
+    t415 = -0.0004*t406 + x123
+    del t406
+    t416 = c6*x122 - s6*x121 + t413
+    del t413, x121, x122
+    t417 = t404*x125 + t408*x124
+    t418 = t408*x125 - t404*x124
+    del t404, t408
+    t419 = 0.0019*t43 + c5*t414 - s5*t415
+    del t43
+    t420 = -t416 - 0.0013*t42
+    del t42
+    t421 = c5*t415 + s5*t414
+    del t414, t415
+    t422 = c4*t417 + s4*x126
+    t423 = c4*x126 - s4*t417
+    del t417, x126
+    x127 = 0.4318*t423
+    t424 = c4*t419 - s4*t420 + x127
+    t425 = -0.0203*t423 + t421
+    del t423
+    t426 = c3*t422 - s3*t418
+    t427 = c3*t418 + s3*t422
+    t428 = -0.15005*t427 + c3*t424 - s3*t425
+    t429 = -x127 + 0.15005*t426 + c3*t425 + s3*t424
+    del t424, t425, t426, x127
+    t430 = -c2*t429 - s2*t428
+    del t428, t429
+    t431 = -0.4318*t422 + 0.0203*t418 - c4*t420 - s4*t419
+    del t418, t419, t420, t422
+    t432 = 0.4318*t427 + t431
+    del t427
+    t434 = t55*t55 - x15
+    del x15
+    t435 = c6*t55
+    t436 = -s6*t55
+    t437 = t435*t73 - t54*t71
+    del t435, t71
+    x129 = 4e-05*t437
+    del t437
+    t438 = t436*t73 - t54*t72
+    del t436, t72
+    x128 = 4e-05*t438
+    del t438
+    t439 = -0.00064216*t64 + 0.00024216*t58
+    del t58, t64
+    t440 = -0.00024216*t434 - 0.00288*t61
+    del t61
+    t441 = c6*x128 + s6*x129 + t439
+    del t439
+    t442 = -x130 - 0.0004*t65
+    del t65
+    t443 = c6*x129 - s6*x128 + t440
+    del t440, x128, x129
+    t444 = -x25 - x26 + t433*x125 + t434*x124
+    del x125, x25, x26
+    x146 = c5*t67 + s5*t434
+    del t434, t67
+    t445 = -x23 + 0.00288*x146 - t433*x124
+    del t433, x124, x146, x23
+    t446 = -x28 + c5*t441 - s5*t442
+    del x28
+    t447 = c5*t442 + s5*t441 + x27
+    del t441, t442, x27
+    t448 = c4*t444 - s4*x131
+    t449 = -c4*x131 - s4*t444
+    del t444, x131
+    x132 = 0.4318*t449
+    t450 = c4*t446 + s4*t443 + x132
+    t451 = -0.0203*t449 + t447
+    del t449
+    t452 = c3*t448 - s3*t445
+    t453 = c3*t445 + s3*t448
+    t454 = -0.15005*t453 + c3*t450 - s3*t451
+    t455 = -x132 + 0.15005*t452 + c3*t451 + s3*t450
+    del t450, t451, t452, x132
+    t456 = -c2*t455 - s2*t454
+    del t454, t455
+    t457 = -0.4318*t448 + 0.0203*t445 + c4*t443 - s4*t446
+    del t445, t446, t448
+    t458 = 0.4318*t453 + t457
+    del t453
+    t459 = -s6*t73
+    x134 = 4e-05*t459
+    del t459
+    t460 = -c6*t73
+    del t73
+    x133 = 4e-05*t460
+    del t460
+    t461 = 0.00088432*t55 + c6*x133 + s6*x134
+    t462 = c6*x134 - s6*x133
+    del x133, x134
+    t465 = c5*t461 + 0.00044*s5*t54
+    t466 = -0.00044*x118 + s5*t461
+    del t461, x118
+    t467 = c4*t463 + 0.00576*s4*t55
+    del t55
+    t468 = 0.00576*x86 - s4*t463
+    del t463, x86
+    x135 = 0.4318*t468
+    t469 = c4*t465 + s4*t462 + x135
+    t470 = -0.0203*t468 + t466
+    del t468
+    t471 = c3*t467 - s3*t464
+    t472 = c3*t464 + s3*t467
+    t473 = -0.15005*t472 + c3*t469 - s3*t470
+    t474 = -x135 + 0.15005*t471 + c3*t470 + s3*t469
+    del t469, t470, t471, x135
+    t475 = -c2*t474 - s2*t473
+    del t473, t474
+    t476 = -0.4318*t467 + 0.0203*t464 + c4*t462 - s4*t465
+    del t464, t465, t467
+    t477 = 0.4318*t472 + t476
+    del t472
+    t478 = c6*x136 + s6*x137
+    t479 = c6*x137 - s6*x136
+    del c6, s6, x136, x137
+    t480 = c5*t478
+    del c5
+    t481 = s5*t478
+    del s5, t478
+    t482 = c4*t480 + s4*t479
+    t483 = c3*t482 - s3*t481
+    t484 = c3*t481 + s3*t482
+    del c3, s3, t482
+    t485 = -c2*t484 - s2*t483
+    del c2, s2, t483, t484
+    t486 = c4*t479 - s4*t480
+    del c4, s4, t480
+    dtau_dq = np.empty(shape + (6, 6))
+    dtau_dqd = np.empty(shape + (6, 6))
+    dtau_dq[..., 0, 0] = 0.0
+    dtau_dq[..., 0, 1] = t260
+    dtau_dq[..., 0, 2] = t339
+    dtau_dq[..., 0, 3] = t399
+    dtau_dq[..., 0, 4] = t456
+    dtau_dq[..., 0, 5] = 0.0
+    dtau_dq[..., 1, 0] = 0.0
+    dtau_dq[..., 1, 1] = t264
+    dtau_dq[..., 1, 2] = t342
+    dtau_dq[..., 1, 3] = t401
+    dtau_dq[..., 1, 4] = t458
+    dtau_dq[..., 1, 5] = 0.0
+    dtau_dq[..., 2, 0] = 0.0
+    dtau_dq[..., 2, 1] = t263
+    dtau_dq[..., 2, 2] = t341
+    dtau_dq[..., 2, 3] = t400
+    dtau_dq[..., 2, 4] = t457
+    dtau_dq[..., 2, 5] = 0.0
+    dtau_dq[..., 3, 0] = 0.0
+    dtau_dq[..., 3, 1] = t248
+    dtau_dq[..., 3, 2] = t332
+    dtau_dq[..., 3, 3] = t390
+    dtau_dq[..., 3, 4] = t447
+    dtau_dq[..., 3, 5] = 0.0
+    dtau_dq[..., 4, 0] = 0.0
+    dtau_dq[..., 4, 1] = t243
+    dtau_dq[..., 4, 2] = t329
+    dtau_dq[..., 4, 3] = t385
+    dtau_dq[..., 4, 4] = t443
+    dtau_dq[..., 4, 5] = 0.0
+    dtau_dq[..., 5, 0] = 0.0
+    dtau_dq[..., 5, 1] = x66
+    dtau_dq[..., 5, 2] = x66
+    dtau_dq[..., 5, 3] = x114
+    dtau_dq[..., 5, 4] = -x130
+    dtau_dq[..., 5, 5] = 0.0
+    dtau_dqd[..., 0, 0] = t191
+    dtau_dqd[..., 0, 1] = t316
+    dtau_dqd[..., 0, 2] = t359
+    dtau_dqd[..., 0, 3] = t430
+    dtau_dqd[..., 0, 4] = t475
+    dtau_dqd[..., 0, 5] = t485
+    dtau_dqd[..., 1, 0] = t196
+    dtau_dqd[..., 1, 1] = t319
+    dtau_dqd[..., 1, 2] = t361
+    dtau_dqd[..., 1, 3] = t432
+    dtau_dqd[..., 1, 4] = t477
+    dtau_dqd[..., 1, 5] = t486
+    dtau_dqd[..., 2, 0] = t195
+    dtau_dqd[..., 2, 1] = t318
+    dtau_dqd[..., 2, 2] = t360
+    dtau_dqd[..., 2, 3] = t431
+    dtau_dqd[..., 2, 4] = t476
+    dtau_dqd[..., 2, 5] = t486
+    dtau_dqd[..., 3, 0] = t179
+    dtau_dqd[..., 3, 1] = t304
+    dtau_dqd[..., 3, 2] = t354
+    dtau_dqd[..., 3, 3] = t421
+    dtau_dqd[..., 3, 4] = t466
+    dtau_dqd[..., 3, 5] = t481
+    dtau_dqd[..., 4, 0] = t174
+    dtau_dqd[..., 4, 1] = t299
+    dtau_dqd[..., 4, 2] = t351
+    dtau_dqd[..., 4, 3] = t416
+    dtau_dqd[..., 4, 4] = t462
+    dtau_dqd[..., 4, 5] = t479
+    dtau_dqd[..., 5, 0] = x44
+    dtau_dqd[..., 5, 1] = x94
+    dtau_dqd[..., 5, 2] = x94
+    dtau_dqd[..., 5, 3] = x123
+    dtau_dqd[..., 5, 4] = -4e-05*t54
+    dtau_dqd[..., 5, 5] = 0.0
+    return dtau_dq, dtau_dqd
+
+
+@_quiet
+def forward_dynamics_derivatives(q, qd, tau, params=None):
+    """Partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
+
+    (6.115) differentiated; 1812 mul, 1416 add, 6 div, calls: cos 10, sin 10.
+    """
+    q = _vector(q, "q", 6)
+    qd = _vector(qd, "qd", 6)
+    tau = _vector(tau, "tau", 6)
+    shape = _batch(q, qd, tau)
+    diverged = ~(np.isfinite(q).all(-1) & np.isfinite(qd).all(-1) & np.isfinite(tau).all(-1))
+    q2 = q[..., 1]
+    q3 = q[..., 2]
+    q4 = q[..., 3]
+    q5 = q[..., 4]
+    q6 = q[..., 5]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qd3 = qd[..., 2]
+    qd4 = qd[..., 3]
+    qd5 = qd[..., 4]
+    qd6 = qd[..., 5]
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    del q2
+    c3 = np.cos(q3)
+    s3 = np.sin(q3)
+    del q3
+    c4 = np.cos(q4)
+    s4 = np.sin(q4)
+    del q4
+    c5 = np.cos(q5)
+    x7 = 0.00288*c5
+    x14 = 0.002487168*c5
+    x31 = 4e-05*c5
+    s5 = np.sin(q5)
+    del q5
+    x6 = 0.00288*s5
+    x30 = 4e-05*s5
+    c6 = np.cos(q6)
+    s6 = np.sin(q6)
+    del q6
+    t0 = -qd1*s2
+    t1 = -qd1*c2
+    del qd1
+    t2 = t0*t0
+    t3 = t0*t1
+    t4 = qd2*t0
+    t5 = t1*t1
+    t6 = qd2*t1
+    t7 = qd2*qd2
+    t8 = -t5 - t7
+    t9 = -t2 - t7
+    del t7
+    t10 = -t2 - t5
+    del t2, t5
+    t11 = c3*t0 + s3*t1
+    t12 = c3*t1 - s3*t0
+    del t0, t1
+    t13 = qd2 + qd3
+    del qd2
+    t14 = t11*t11
+    t15 = t11*t12
+    t16 = t11*t13
+    t17 = t12*t12
+    t18 = t12*t13
+    t19 = t13*t13
+    t20 = -t17 - t19
+    t21 = -t14 - t19
+    del t19
+    t22 = -t14 - t17
+    del t14, t17
+    t23 = c4*t11 - s4*t13
+    t24 = -c4*t13 - s4*t11
+    del t13
+    t25 = qd4 + t12
+    t26 = t23*t24
+    t27 = t23*t25
+    t28 = t24*t25
+    t29 = c5*t23 + s5*t25
+    t30 = c5*t25 - s5*t23
+    del t25
+    t31 = qd5 - t24
+    t32 = t29*t29
+    t33 = t29*t30
+    t34 = t29*t31
+    t35 = t30*t31
+    t36 = t31*t31
+    t37 = -t32 - t36
+    del t32, t36
+    t38 = c6*t29 - s6*t31
+    t39 = -c6*t31 - s6*t29
+    del t31
+    t40 = qd6 + t30
+    del qd6
+    t41 = t38*t40
+    del t38
+    x5 = 4e-05*t41
+    del t41
+    t42 = t39*t40
+    del t39, t40
+    x4 = 4e-05*t42
+    del t42
+    t43 = qd3*t12 + c3*t6 - s3*t4
+    del t12
+    t44 = -qd3*t11 - c3*t4 - s3*t6
+    del qd3, t11
+    x0 = -9.81*c2 + 0.4318*t3
+    x1 = -9.81*s2 + 0.4318*t8
+    t45 = c3*x1 + s3*x0
+    t46 = c3*x0 - s3*x1
+    del x0, x1
+    t47 = 0.8636*t4 + 0.15005*t10
+    t48 = t16 + t44
+    t49 = -t44 + t16
+    t50 = t18 + t43
+    t51 = qd4*t24 + c4*t43
+    del t24
+    t52 = -qd4*t23 - s4*t43
+    del qd4, t23
+    x2 = 0.0203*t20 + 0.4318*t15 + t45
+    x3 = 0.0203*t49 + 0.4318*t50 + t47
+    t53 = c4*x2 - s4*x3
+    t54 = -c4*x3 - s4*x2
+    del x2, x3
+    t55 = 0.0203*t15 + 0.4318*t21 + t46
+    t56 = qd5*t30 + c5*t51 + s5*t44
+    del t30
+    t57 = c5*t44 - qd5*t29 - s5*t51
+    del qd5, t29
+    t58 = c5*t53 + s5*t55
+    del t53, t55
+    t59 = t33 + t52
+    t60 = t35 + t56
+    x8 = 0.00288*t60
+    del t60
+    x32 = -t9 + t10
+    t61 = -0.6903913435*t3 + 0.0141984*t4 + 0.1462528*t6 + 0.023751*x32
+    del x32
+    x33 = -t10 + t8
+    del t10
+    t62 = -3.349975204*t4 - 0.0141984*t6 + 0.023751*t3 + 0.6903913435*x33
+    del t4, t6, x33
+    x34 = -t8 + t9
+    del t8, t9
+    t63 = -37.2347379*c2 + 0.0070992*x34 + 1.024164*s2 + 1.601861202*t3
+    del t3, x34
+    t64 = 0.025375*t20 + 0.89133*t15
+    t65 = 0.025375*t15 + 0.89133*t21
+    t66 = 0.025375*t49 + 0.89133*t50
+    x35 = -t21 + t22
+    del t22
+    t67 = 0.0047376*x35 + 0.89133*t47 + 0.011273199*t49 + 0.3251198455*t43 + 0.3386500705*t18
+    del t18, t43, t49, x35
+    t68 = -0.011273199*t50 - 0.013530225*t16 - 0.025375*t47 + 0.0047376*t15
+    del t16, t47, t50
+    x36 = -t20 + t21
+    del t20, t21
+    t69 = -0.3251198455*t15 - 0.89133*t45 - 0.0047376*t48 + 0.025375*t46 + 0.011273199*x36
+    del t15, t45, t46, t48, x36
+    t70 = 0.0016*t28 + 0.0003*t51
+    del t28, t51
+    t71 = -0.0003*t26 + 0.0016*t44
+    del t26, t44
+    t72 = -0.00288*t54 + 0.00024216*t56 + 0.00064216*t35
+    del t35, t54, t56
+    t73 = -0.00064216*t52 - 0.00024216*t33 - 0.00288*t58
+    del t33, t52, t58
+    t74 = c6*x4 + s6*x5 + t72
+    del t72
+    t75 = -0.0004*t34 + 4e-05*t57
+    del t34
+    t76 = c6*x5 - s6*x4 + t73
+    del c6, s6, t73, x4, x5
+    t77 = t59*x7 - t37*x6
+    t78 = t37*x7 + t59*x6
+    del t37, t59
+    t79 = c5*t74 - s5*t75 + t70
+    del t70
+    t80 = -t76 - 0.0013*t27
+    del t27
+    t81 = c5*t75 + s5*t74 + t71
+    del t71, t74, t75
+    t82 = c4*t77 + s4*x8
+    t83 = c4*x8 - s4*t77
+    del t77, x8
+    t84 = 0.4318*t83 + c4*t79 - s4*t80 + t67
+    del t67
+    t85 = -0.0203*t83 + t68 + t81
+    del t68
+    t86 = -0.4318*t82 + 0.0203*t78 - c4*t80 - s4*t79 + t69
+    del t69, t79, t80
+    t87 = t64 + t82
+    del t64, t82
+    t88 = t65 + t78
+    del t65, t78
+    t89 = t66 + t83
+    del t66, t83
+    t90 = c3*t87 - s3*t88
+    t91 = c3*t88 + s3*t87
+    del t87, t88
+    t92 = -0.15005*t91 + c3*t84 - s3*t85 + t61
+    del t61
+    t93 = -0.4318*t89 + 0.15005*t90 + c3*t85 + s3*t84 + t62
+    del t62, t84, t85, t89, t90
+    t94 = 0.4318*t91 + t63 + t86
+    del t63, t91
+    t95 = -c2*t93 - s2*t92
+    del t92, t93
+    t96 = c5 + s5
+    t97 = (-s5 + c5)*t96
+    x9 = 0.00010108*t97
+    del t97
+    t98 = -1.0 + t96*t96
+    del t96
+    x11 = 0.00010108*t98
+    del t98
+    t99 = 0.00014108 + x9
+    t100 = 0.00014108 - x9
+    del x9
+    t101 = 0.0003 + t99
+    del t99
+    x10 = 0.5*t101
+    del t101
+    t102 = 0.0016 + t100
+    del t100
+    t103 = -c4*x6
+    x15 = 0.4318*t103
+    x16 = 0.0406*t103
+    t104 = s4*x6
+    x17 = 0.4318*t104
+    x22 = 0.3001*t104
+    t105 = c4 + s4
+    t106 = (-s4 + c4)*t105
+    t107 = -1.0 + t105*t105
+    del t105
+    t108 = 0.00032108 + x10
+    t109 = -0.00032108 + x10
+    del x10
+    t110 = t106*t109
+    del t106
+    t111 = t107*t109
+    del t107, t109
+    x12 = c4*x11
+    t112 = x12
+    x13 = s4*x11
+    del x11
+    t113 = x13
+    t114 = t108 + t110
+    t115 = -t110 + t108
+    del t108, t110
+    t116 = 0.025375 + t103
+    t117 = 0.89133 + x7
+    t118 = 0.3251198455 + t114 + x14
+    del t114
+    x18 = 0.5*t118
+    del t118
+    t119 = -0.011273199 - x15 - 5.8464e-05*c5 + t112
+    del c5, t112
+    t120 = -t111 - 0.0203*t104
+    del t111
+    t121 = t102 + x16
+    x19 = 0.5*t121
+    del t121
+    t122 = -0.0047376 - t113 - x17
+    del t113
+    t123 = 0.3386500705 + t115 + x14 + x16
+    del t115, x14, x16
+    t124 = c3*t116 - s3*t117
+    x23 = 0.15005*t124
+    x24 = 0.8636*t124
+    t125 = c3*t117 + s3*t116
+    del t116, t117
+    x25 = 0.15005*t125
+    t126 = c3 + s3
+    t127 = (-s3 + c3)*t126
+    t128 = -1.0 + t126*t126
+    del t126
+    t129 = x18 + x19
+    t130 = -x19 + x18
+    del x18, x19
+    t131 = t127*t130
+    t132 = t128*t130
+    del t130
+    t133 = t119*t127
+    del t127
+    t134 = t119*t128
+    del t119, t128
+    x20 = s3*t122
+    t135 = -x20 + c3*t120
+    x21 = c3*t122 + s3*t120
+    del t122
+    t136 = x21
+    t137 = -t134 + t129 + t131
+    t138 = t132 + t133
+    del t132, t133
+    t139 = -t131 + t129 + t134
+    del t129, t131, t134
+    t140 = -1.601861202 + t137 + x22
+    del t137
+    x26 = 0.5*t140
+    del t140
+    t141 = -0.0070992 - 0.4318*t125 + t138
+    del t125, t138
+    t142 = -0.6903913435 - x17 - x23 + t135
+    del t135
+    t143 = t139 + x22 + x24
+    del t139, x22
+    x27 = 0.5*t143
+    del t143
+    t144 = -0.023751 - x25 + t136
+    del t136
+    t145 = 1.748114002 + t123 + x24
+    del x24
+    t146 = c2 + s2
+    t147 = (-s2 + c2)*t146
+    t148 = -1.0 + t146*t146
+    del t146
+    t149 = x26 + x27
+    t150 = -x27 + x26
+    del x26, x27
+    t151 = t147*t150
+    del t147, t150
+    t152 = t141*t148
+    del t141, t148
+    t153 = c2*t144 + s2*t142
+    del t142, t144
+    t154 = -t151 + t149 + t152
+    del t149, t151, t152
+    t155 = 3.153542285625 + t154
+    del t154
+    t156 = -x20 - x23 + c3*t120
+    del t120, x20, x23
+    t157 = -x25 + x21
+    del x21, x25
+    t158 = 0.4318*t124 + t123
+    del t124
+    t159 = -c2*t157 - s2*t156
+    del t156, t157
+    t160 = -x15 + x12
+    del x12
+    t161 = 0.0203*t103 + t102
+    del t103
+    t162 = -x13 - x17
+    del x13, x17
+    t163 = c3*t104
+    t164 = s3*t104
+    del t104
+    t165 = -0.15005*t164 + c3*t160 - s3*t161
+    t166 = 0.15005*t163 + c3*t161 + s3*t160 + x15
+    del t160, t161, t163, x15
+    t167 = 0.4318*t164 + t162
+    del t164
+    t168 = -c2*t166 - s2*t165
+    del t165, t166
+    t169 = -c4*x7
+    t170 = s4*x7
+    del x7
+    x28 = 0.4318*t170
+    x29 = 0.0203*t170
+    del t170
+    t171 = 0.00064216*s4 + x28
+    t172 = -0.4318*t169 - 5.8464e-05*s5 + 0.00064216*c4
+    del s5
+    t173 = c3*t169 + s3*x6
+    t174 = s3*t169 - c3*x6
+    del t169, x6
+    t175 = -0.15005*t174 + c3*t171 + s3*x29
+    t176 = -x28 + 0.15005*t173 + s3*t171 - c3*x29
+    del t171, t173, x28, x29
+    t177 = 0.4318*t174 + t172
+    del t174
+    t178 = -c2*t176 - s2*t175
+    del t175, t176
+    t179 = -c4*x30
+    del c4
+    t180 = s4*x30
+    del s4, x30
+    t181 = c3*t179 - s3*x31
+    t182 = c3*x31 + s3*t179
+    del c3, s3, t179
+    t183 = -c2*t182 - s2*t181
+    del c2, s2, t181, t182
+    Minv = np.empty(shape + (6, 6))
+    M = np.empty(shape + (6, 6))
+    h = np.empty(shape + (6,))
+    qdd = np.empty(shape + (6,))
+    M[..., 0, 0] = t155
+    M[..., 0, 1] = -t153
+    M[..., 0, 2] = t159
+    M[..., 0, 3] = t168
+    M[..., 0, 4] = t178
+    M[..., 0, 5] = t183
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = t145
+    M[..., 1, 2] = t158
+    M[..., 1, 3] = t167
+    M[..., 1, 4] = t177
+    M[..., 1, 5] = t180
+    M[..., 2, 0] = M[..., 0, 2]
+    M[..., 2, 1] = M[..., 1, 2]
+    M[..., 2, 2] = t123
+    M[..., 2, 3] = t162
+    M[..., 2, 4] = t172
+    M[..., 2, 5] = t180
+    M[..., 3, 0] = M[..., 0, 3]
+    M[..., 3, 1] = M[..., 1, 3]
+    M[..., 3, 2] = M[..., 2, 3]
+    M[..., 3, 3] = t102
+    M[..., 3, 4] = 0.0
+    M[..., 3, 5] = x31
+    M[..., 4, 0] = M[..., 0, 4]
+    M[..., 4, 1] = M[..., 1, 4]
+    M[..., 4, 2] = M[..., 2, 4]
+    M[..., 4, 3] = M[..., 3, 4]
+    M[..., 4, 4] = 0.00064216
+    M[..., 4, 5] = 0.0
+    M[..., 5, 0] = M[..., 0, 5]
+    M[..., 5, 1] = M[..., 1, 5]
+    M[..., 5, 2] = M[..., 2, 5]
+    M[..., 5, 3] = M[..., 3, 5]
+    M[..., 5, 4] = M[..., 4, 5]
+    M[..., 5, 5] = 4e-05
+    h[..., 0] = t95
+    h[..., 1] = t94
+    h[..., 2] = t86
+    h[..., 3] = t81
+    h[..., 4] = t76
+    h[..., 5] = 4e-05*t57
+    d0 = M[..., 5, 5]
+    r0 = 1.0/d0
+    l1_0 = M[..., 4, 5]*r0
+    l2_0 = M[..., 3, 5]*r0
+    l3_0 = M[..., 2, 5]*r0
+    l4_0 = M[..., 1, 5]*r0
+    l5_0 = M[..., 0, 5]*r0
+    e1_0 = d0*l1_0
+    d1 = M[..., 4, 4] - e1_0*l1_0
+    r1 = 1.0/d1
+    l2_1 = (M[..., 3, 4] - e1_0*l2_0)*r1
+    l3_1 = (M[..., 2, 4] - e1_0*l3_0)*r1
+    l4_1 = (M[..., 1, 4] - e1_0*l4_0)*r1
+    l5_1 = (M[..., 0, 4] - e1_0*l5_0)*r1
+    e2_0 = d0*l2_0
+    e2_1 = d1*l2_1
+    d2 = M[..., 3, 3] - e2_0*l2_0 - e2_1*l2_1
+    r2 = 1.0/d2
+    l3_2 = (M[..., 2, 3] - e2_0*l3_0 - e2_1*l3_1)*r2
+    l4_2 = (M[..., 1, 3] - e2_0*l4_0 - e2_1*l4_1)*r2
+    l5_2 = (M[..., 0, 3] - e2_0*l5_0 - e2_1*l5_1)*r2
+    e3_0 = d0*l3_0
+    e3_1 = d1*l3_1
+    e3_2 = d2*l3_2
+    d3 = M[..., 2, 2] - e3_0*l3_0 - e3_1*l3_1 - e3_2*l3_2
+    r3 = 1.0/d3
+    l4_3 = (M[..., 1, 2] - e3_0*l4_0 - e3_1*l4_1 - e3_2*l4_2)*r3
+    l5_3 = (M[..., 0, 2] - e3_0*l5_0 - e3_1*l5_1 - e3_2*l5_2)*r3
+    e4_0 = d0*l4_0
+    e4_1 = d1*l4_1
+    e4_2 = d2*l4_2
+    e4_3 = d3*l4_3
+    d4 = M[..., 1, 1] - e4_0*l4_0 - e4_1*l4_1 - e4_2*l4_2 - e4_3*l4_3
+    r4 = 1.0/d4
+    l5_4 = (M[..., 0, 1] - e4_0*l5_0 - e4_1*l5_1 - e4_2*l5_2 - e4_3*l5_3)*r4
+    e5_0 = d0*l5_0
+    e5_1 = d1*l5_1
+    e5_2 = d2*l5_2
+    e5_3 = d3*l5_3
+    e5_4 = d4*l5_4
+    d5 = M[..., 0, 0] - e5_0*l5_0 - e5_1*l5_1 - e5_2*l5_2 - e5_3*l5_3 - e5_4*l5_4
+    r5 = 1.0/d5
+    z0 = tau[..., 5] - h[..., 5]
+    z1 = tau[..., 4] - h[..., 4] - l1_0*z0
+    z2 = tau[..., 3] - h[..., 3] - l2_0*z0 - l2_1*z1
+    z3 = tau[..., 2] - h[..., 2] - l3_0*z0 - l3_1*z1 - l3_2*z2
+    z4 = tau[..., 1] - h[..., 1] - l4_0*z0 - l4_1*z1 - l4_2*z2 - l4_3*z3
+    z5 = tau[..., 0] - h[..., 0] - l5_0*z0 - l5_1*z1 - l5_2*z2 - l5_3*z3 - l5_4*z4
+    x_5 = r5*z5
+    x_4 = r4*z4 - l5_4*x_5
+    x_3 = r3*z3 - l4_3*x_4 - l5_3*x_5
+    x_2 = r2*z2 - l3_2*x_3 - l4_2*x_4 - l5_2*x_5
+    x_1 = r1*z1 - l2_1*x_2 - l3_1*x_3 - l4_1*x_4 - l5_1*x_5
+    w1_0 = -l1_0
+    w2_0 = -l2_0 - l2_1*w1_0
+    w2_1 = -l2_1
+    w3_0 = -l3_0 - l3_1*w1_0 - l3_2*w2_0
+    w3_1 = -l3_1 - l3_2*w2_1
+    w3_2 = -l3_2
+    w4_0 = -l4_0 - l4_1*w1_0 - l4_2*w2_0 - l4_3*w3_0
+    w4_1 = -l4_1 - l4_2*w2_1 - l4_3*w3_1
+    w4_2 = -l4_2 - l4_3*w3_2
+    w4_3 = -l4_3
+    w5_0 = -l5_0 - l5_1*w1_0 - l5_2*w2_0 - l5_3*w3_0 - l5_4*w4_0
+    w5_1 = -l5_1 - l5_2*w2_1 - l5_3*w3_1 - l5_4*w4_1
+    w5_2 = -l5_2 - l5_3*w3_2 - l5_4*w4_2
+    w5_3 = -l5_3 - l5_4*w4_3
+    w5_4 = -l5_4
+    v0_0 = w1_0*w1_0*r1 + w2_0*w2_0*r2 + w3_0*w3_0*r3 + w4_0*w4_0*r4 + w5_0*w5_0*r5 + r0
+    v0_1 = r1*w1_0 + r2*w2_0*w2_1 + r3*w3_0*w3_1 + r4*w4_0*w4_1 + r5*w5_0*w5_1
+    v0_2 = r2*w2_0 + r3*w3_0*w3_2 + r4*w4_0*w4_2 + r5*w5_0*w5_2
+    v0_3 = r3*w3_0 + r4*w4_0*w4_3 + r5*w5_0*w5_3
+    v0_4 = r4*w4_0 + r5*w5_0*w5_4
+    v0_5 = r5*w5_0
+    v1_1 = w2_1*w2_1*r2 + w3_1*w3_1*r3 + w4_1*w4_1*r4 + w5_1*w5_1*r5 + r1
+    v1_2 = r2*w2_1 + r3*w3_1*w3_2 + r4*w4_1*w4_2 + r5*w5_1*w5_2
+    v1_3 = r3*w3_1 + r4*w4_1*w4_3 + r5*w5_1*w5_3
+    v1_4 = r4*w4_1 + r5*w5_1*w5_4
+    v1_5 = r5*w5_1
+    v2_2 = w3_2*w3_2*r3 + w4_2*w4_2*r4 + w5_2*w5_2*r5 + r2
+    v2_3 = r3*w3_2 + r4*w4_2*w4_3 + r5*w5_2*w5_3
+    v2_4 = r4*w4_2 + r5*w5_2*w5_4
+    v2_5 = r5*w5_2
+    v3_3 = w4_3*w4_3*r4 + w5_3*w5_3*r5 + r3
+    v3_4 = r4*w4_3 + r5*w5_3*w5_4
+    v3_5 = r5*w5_3
+    v4_4 = w5_4*w5_4*r5 + r4
+    v4_5 = r5*w5_4
+    v5_5 = r5
+    singular = ~(d0 > 0) | ~(d1 > 0) | ~(d2 > 0) | ~(d3 > 0) | ~(d4 > 0) | ~(d5 > 0)
+    qdd[..., 0] = x_5
+    qdd[..., 1] = x_4
+    qdd[..., 2] = x_3
+    qdd[..., 3] = x_2
+    qdd[..., 4] = x_1
+    qdd[..., 5] = r0*z0 - l1_0*x_1 - l2_0*x_2 - l3_0*x_3 - l4_0*x_4 - l5_0*x_5
+    Minv[..., 0, 0] = v5_5
+    Minv[..., 0, 1] = v4_5
+    Minv[..., 0, 2] = v3_5
+    Minv[..., 0, 3] = v2_5
+    Minv[..., 0, 4] = v1_5
+    Minv[..., 0, 5] = v0_5
+    Minv[..., 1, 0] = v4_5
+    Minv[..., 1, 1] = v4_4
+    Minv[..., 1, 2] = v3_4
+    Minv[..., 1, 3] = v2_4
+    Minv[..., 1, 4] = v1_4
+    Minv[..., 1, 5] = v0_4
+    Minv[..., 2, 0] = v3_5
+    Minv[..., 2, 1] = v3_4
+    Minv[..., 2, 2] = v3_3
+    Minv[..., 2, 3] = v2_3
+    Minv[..., 2, 4] = v1_3
+    Minv[..., 2, 5] = v0_3
+    Minv[..., 3, 0] = v2_5
+    Minv[..., 3, 1] = v2_4
+    Minv[..., 3, 2] = v2_3
+    Minv[..., 3, 3] = v2_2
+    Minv[..., 3, 4] = v1_2
+    Minv[..., 3, 5] = v0_2
+    Minv[..., 4, 0] = v1_5
+    Minv[..., 4, 1] = v1_4
+    Minv[..., 4, 2] = v1_3
+    Minv[..., 4, 3] = v1_2
+    Minv[..., 4, 4] = v1_1
+    Minv[..., 4, 5] = v0_1
+    Minv[..., 5, 0] = v0_5
+    Minv[..., 5, 1] = v0_4
+    Minv[..., 5, 2] = v0_3
+    Minv[..., 5, 3] = v0_2
+    Minv[..., 5, 4] = v0_1
+    Minv[..., 5, 5] = v0_0
+    diverged = np.broadcast_to(diverged, shape)
+    singular = np.broadcast_to(singular, shape) & ~diverged
+    dtau_dq, dtau_dqd = inverse_dynamics_derivatives(q, qd, qdd, params)  # at qdd = FD(q, qd, tau)
+    dqdd_dq = -(Minv @ dtau_dq)
+    dqdd_dqd = -(Minv @ dtau_dqd)
+    finite = np.isfinite(dqdd_dq).all((-2, -1)) & np.isfinite(dqdd_dqd).all((-2, -1)) & np.isfinite(Minv).all((-2, -1))
+    status = np.where(diverged | (~singular & ~finite), 2, singular.astype(int))
+    dqdd_dq[status != 0] = np.nan
+    dqdd_dqd[status != 0] = np.nan
+    Minv[status != 0] = np.nan
+    return dqdd_dq, dqdd_dqd, Minv, (int(status) if status.ndim == 0 else status)
 
 
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
@@ -6194,3 +7878,24 @@ def base_parameters(params=None):
     pb[..., 46] = 0.0
     pb[..., 47] = 0.0
     return pb
+
+
+def linearize(q, qd, tau, params=None):
+    """The forward dynamics linearised about (q, qd, tau): xdot = f(x, u) with x = (q, qd) and
+    u = tau, so that d xdot = A dx + B du with A = df/dx (2n x 2n) = [[0, I], [dqdd_dq, dqdd_dqd]]
+    and B = df/du (2n x n) = [[0], [M^-1]] (forward_dynamics_derivatives). Shapes (2n, 2n) and
+    (2n, n), or (N, 2n, 2n) and (N, 2n, n) for a batch; NaN where forward_dynamics_derivatives'
+    status is not 0 (M not positive definite, or a state that is not finite).
+    """
+    dqdd_dq, dqdd_dqd, Minv, status = forward_dynamics_derivatives(q, qd, tau, params)
+    shape = dqdd_dq.shape[:-2]
+    A = np.zeros(shape + (12, 12))
+    B = np.zeros(shape + (12, 6))
+    A[..., :6, 6:] = np.eye(6)
+    A[..., 6:, :6] = dqdd_dq
+    A[..., 6:, 6:] = dqdd_dqd
+    B[..., 6:, :] = Minv
+    bad = np.asarray(status) != 0
+    A[bad] = np.nan
+    B[bad] = np.nan
+    return A, B

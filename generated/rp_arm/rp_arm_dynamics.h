@@ -22,6 +22,10 @@
  *                                        15 mul, 8 add, 0 div, calls: cos 1, sin 1
  *   rp_arm_forward_dynamics              (6.115)
  *                                        22 mul, 11 add, 2 div, calls: cos 1, sin 1
+ *   rp_arm_inverse_dynamics_derivatives  (6.45)-(6.53), (6.114) differentiated
+ *                                        16 mul, 3 add, 0 div, calls: cos 1, sin 1
+ *   rp_arm_forward_dynamics_derivatives  (6.115) differentiated
+ *                                        57 mul, 31 add, 2 div, calls: cos 2, sin 2
  *   rp_arm_inverse_dynamics_wrench       (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        16 mul, 11 add, 0 div, calls: cos 1, sin 1
  *   rp_arm_mass_matrix                   (6.59)-(6.60)
@@ -254,6 +258,125 @@ static inline int rp_arm_forward_dynamics(const rp_arm_real q[2], const rp_arm_r
             int i;
             for (i = 0; i < 2; ++i)
                 qdd[i] = rp_arm_nan_();
+            return 2;
+        }
+    }
+    return 0;
+}
+
+/* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q).
+ * (6.45)-(6.53), (6.114) differentiated; 16 mul, 3 add, 0 div, calls: cos 1, sin 1.
+ */
+static inline void rp_arm_inverse_dynamics_derivatives(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_real qdd[2], const rp_arm_params *p, rp_arm_real dtau_dq[4], rp_arm_real dtau_dqd[4])
+{
+    const rp_arm_real x2 = rp_arm_R(2.0)*p->m2;
+    const rp_arm_real c1 = rp_arm_cos(q[0]);
+    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    const rp_arm_real x0 = p->g*p->m2;
+    const rp_arm_real x1 = c1*x0;
+    const rp_arm_real x3 = q[1]*x2;
+    const rp_arm_real x4 = qd[0]*x3;
+    dtau_dq[0] = -q[1]*s1*x0 - p->g*p->l1*p->m1*s1;
+    dtau_dq[1] = qdd[0]*x3 + qd[0]*qd[1]*x2 + x1;
+    dtau_dq[2] = x1;
+    dtau_dq[3] = -p->m2*qd[0]*qd[0];
+    dtau_dqd[0] = qd[1]*x3;
+    dtau_dqd[1] = x4;
+    dtau_dqd[2] = -x4;
+    dtau_dqd[3] = rp_arm_R(0.0);
+}
+
+/* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
+ * (6.115) differentiated; 57 mul, 31 add, 2 div, calls: cos 2, sin 2.
+ * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
+ */
+static inline int rp_arm_forward_dynamics_derivatives(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_real tau[2], const rp_arm_params *p, rp_arm_real dqdd_dq[4], rp_arm_real dqdd_dqd[4], rp_arm_real Minv[4])
+{
+    rp_arm_real M[4];
+    rp_arm_real h[2];
+    rp_arm_real qdd[2];
+    rp_arm_real dtau_dq[4];
+    rp_arm_real dtau_dqd[4];
+    if (!rp_arm_finite_(q, 2) || !rp_arm_finite_(qd, 2) || !rp_arm_finite_(tau, 2)) {  /* a diverged state */
+        int i;
+        for (i = 0; i < 4; ++i)
+            dqdd_dq[i] = rp_arm_nan_();
+        for (i = 0; i < 4; ++i)
+            dqdd_dqd[i] = rp_arm_nan_();
+        for (i = 0; i < 4; ++i)
+            Minv[i] = rp_arm_nan_();
+        return 2;
+    }
+    const rp_arm_real c1 = rp_arm_cos(q[0]);
+    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    const rp_arm_real t0 = -p->g*c1;
+    const rp_arm_real t1 = p->g*s1;
+    const rp_arm_real t2 = qd[0]*qd[0];
+    const rp_arm_real t3 = -rp_arm_R(2.0)*qd[0]*qd[1] + t0;
+    const rp_arm_real t4 = -q[1]*t2 + t1;
+    const rp_arm_real t5 = -p->l1*p->m1*t0;
+    const rp_arm_real t6 = p->m2*t3;
+    const rp_arm_real t7 = p->m2*t4;
+    const rp_arm_real t8 = -q[1]*t6 + t5;
+    const rp_arm_real t9 = p->Izz1 + p->Izz2 + p->m1*p->l1*p->l1 + p->m2*q[1]*q[1];
+    M[0] = t9;
+    M[1] = rp_arm_R(0.0);
+    M[2] = M[1];
+    M[3] = p->m2;
+    h[0] = t8;
+    h[1] = t7;
+    {
+        const rp_arm_real d0 = M[3];
+        const rp_arm_real r0 = rp_arm_R(1.0)/d0;
+        const rp_arm_real l1_0 = M[1]*r0;
+        const rp_arm_real e1_0 = d0*l1_0;
+        const rp_arm_real d1 = M[0] - e1_0*l1_0;
+        const rp_arm_real r1 = rp_arm_R(1.0)/d1;
+        const rp_arm_real z0 = tau[1] - h[1];
+        const rp_arm_real z1 = tau[0] - h[0] - l1_0*z0;
+        const rp_arm_real x_1 = r1*z1;
+        const rp_arm_real w1_0 = -l1_0;
+        const rp_arm_real v0_0 = w1_0*w1_0*r1 + r0;
+        const rp_arm_real v0_1 = r1*w1_0;
+        const rp_arm_real v1_1 = r1;
+        if (!(d0 > 0) || !(d1 > 0)) {  /* M not positive definite */
+            int i;
+            for (i = 0; i < 4; ++i)
+                dqdd_dq[i] = rp_arm_nan_();
+            for (i = 0; i < 4; ++i)
+                dqdd_dqd[i] = rp_arm_nan_();
+            for (i = 0; i < 4; ++i)
+                Minv[i] = rp_arm_nan_();
+            return 1;
+        }
+        qdd[0] = x_1;
+        qdd[1] = r0*z0 - l1_0*x_1;
+        Minv[0] = v1_1;
+        Minv[1] = v0_1;
+        Minv[2] = v0_1;
+        Minv[3] = v0_0;
+        {  /* d tau/d x at qdd = FD(q, qd, tau), then d qdd/d x = -M^-1 d tau/d x */
+            int i, j, k;
+            rp_arm_inverse_dynamics_derivatives(q, qd, qdd, p, dtau_dq, dtau_dqd);
+            for (i = 0; i < 2; ++i)
+                for (j = 0; j < 2; ++j) {
+                    rp_arm_real sq = 0, sqd = 0;
+                    for (k = 0; k < 2; ++k) {
+                        sq += Minv[i * 2 + k] * dtau_dq[k * 2 + j];
+                        sqd += Minv[i * 2 + k] * dtau_dqd[k * 2 + j];
+                    }
+                    dqdd_dq[i * 2 + j] = -sq;
+                    dqdd_dqd[i * 2 + j] = -sqd;
+                }
+        }
+        if (!rp_arm_finite_(dqdd_dq, 4) || !rp_arm_finite_(dqdd_dqd, 4) || !rp_arm_finite_(Minv, 4)) {  /* overflow: not a result */
+            int i;
+            for (i = 0; i < 4; ++i)
+                dqdd_dq[i] = rp_arm_nan_();
+            for (i = 0; i < 4; ++i)
+                dqdd_dqd[i] = rp_arm_nan_();
+            for (i = 0; i < 4; ++i)
+                Minv[i] = rp_arm_nan_();
             return 2;
         }
     }

@@ -15,14 +15,20 @@ mapping of names to values overriding PARAMS (symbolic parameters, whose
 default is None, must be given). Cartesian functions return (value,
 status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL (|J|_F / sqrt(n))^n,
 a test free of the scale of J.
-dynamics_terms returns the pair (M, h).
-
+dynamics_terms returns the pair (M, h); forward_dynamics returns (qdd, status) and
+forward_dynamics_derivatives (dqdd_dq, dqdd_dqd, Minv, status), status 1 where M is not
+positive definite and 2 where a state is not finite (the values NaN);
+linearize(q, qd, tau) returns (A, B) of xdot = f(x, u), x = (q, qd), u = tau.
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
                                        131 mul, 93 add, 0 div, calls: cos 4, sin 4
   forward_dynamics                     (6.115)
                                        281 mul, 200 add, 6 div, calls: cos 4, sin 4
+  inverse_dynamics_derivatives         (6.45)-(6.53), (6.114) differentiated
+                                       705 mul, 475 add, 0 div, calls: cos 4, sin 4
+  forward_dynamics_derivatives         (6.115) differentiated
+                                       1523 mul, 1162 add, 6 div, calls: cos 8, sin 8
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        164 mul, 118 add, 0 div, calls: cos 4, sin 4
   mass_matrix                          (6.59)-(6.60)
@@ -76,7 +82,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-06
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients", "regressor", "base_regressor", "base_parameters"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients", "regressor", "base_regressor", "base_parameters", "linearize"]
 
 
 def _vector(x, name, size):
@@ -711,9 +717,1371 @@ def forward_dynamics(q, qd, tau, params=None):
     qdd[..., 5] = r0*z0 - l1_0*x_1 - l2_0*x_2 - l3_0*x_3 - l4_0*x_4 - l5_0*x_5
     diverged = np.broadcast_to(diverged, shape)
     singular = np.broadcast_to(singular, shape) & ~diverged
-    status = np.where(diverged | (~singular & ~np.isfinite(qdd).all(-1)), 2, singular.astype(int))
+    finite = np.isfinite(qdd).all(-1)
+    status = np.where(diverged | (~singular & ~finite), 2, singular.astype(int))
     qdd[status != 0] = np.nan
     return qdd, (int(status) if status.ndim == 0 else status)
+
+
+def inverse_dynamics_derivatives(q, qd, qdd, params=None):
+    """Partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q).
+
+    (6.45)-(6.53), (6.114) differentiated; 705 mul, 475 add, 0 div, calls: cos 4, sin 4.
+    """
+    q = _vector(q, "q", 6)
+    qd = _vector(qd, "qd", 6)
+    qdd = _vector(qdd, "qdd", 6)
+    shape = _batch(q, qd, qdd)
+    q2 = q[..., 1]
+    q3 = q[..., 2]
+    q4 = q[..., 3]
+    q5 = q[..., 4]
+    q6 = q[..., 5]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qd3 = qd[..., 2]
+    qd4 = qd[..., 3]
+    qd5 = qd[..., 4]
+    qd6 = qd[..., 5]
+    qdd1 = qdd[..., 0]
+    qdd2 = qdd[..., 1]
+    qdd3 = qdd[..., 2]
+    qdd4 = qdd[..., 3]
+    qdd5 = qdd[..., 4]
+    qdd6 = qdd[..., 5]
+    x5 = 2.0*qd3
+    x31 = 2.0*q3
+    x44 = 1.5906273*qd2
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    del q2
+    c4 = np.cos(q4)
+    s4 = np.sin(q4)
+    del q4
+    x42 = 2.0*s4
+    c5 = np.cos(q5)
+    x22 = 0.029187648*c5
+    s5 = np.sin(q5)
+    del q5
+    x20 = 0.029187648*s5
+    c6 = np.cos(q6)
+    x18 = 0.0003*c6
+    s6 = np.sin(q6)
+    del q6
+    x19 = 0.0003*s6
+    t0 = qd1*qd1
+    t1 = -qd1*s2
+    x30 = 2.0*t1
+    t2 = -qd1*c2
+    t3 = qd2*t2 - qdd1*s2
+    x0 = qd2*t1
+    x1 = qdd1*c2
+    t4 = -x0 - x1
+    t5 = -9.81*s2 - 0.154*x1
+    del x1
+    t6 = -9.81*c2 + 0.154*qdd1*s2
+    del qdd1
+    x2 = t1*t1
+    t7 = x2
+    x3 = t1*t2
+    t167 = 2.0*x3
+    t8 = x3
+    del x3
+    t9 = x0
+    del x0
+    t10 = qd2*t2
+    t11 = qd2*qd2
+    t12 = -qdd2 + t8
+    del t8
+    x17 = 0.79531365*t12
+    t13 = -t11 - t7
+    del t11, t7
+    t14 = -t4 + t9
+    t15 = t10 + t3
+    x16 = 0.79531365*t15
+    x4 = q3*t15
+    t16 = 0.154*t0 + t1*x5 + x4
+    del t0
+    x6 = q3*t12
+    t17 = -x6 + qd2*x5 + t5
+    x7 = -t6
+    del t6
+    t18 = qdd3 + q3*t13 + x7
+    del qdd3
+    x8 = qd2*c4
+    t19 = -x8 + s4*t1
+    x32 = 2.0*t19
+    x9 = qd2*s4
+    x10 = c4*t1
+    t20 = x10 + x9
+    t21 = qd4 - t2
+    t22 = qd4*t20 + s4*t3 - qdd2*c4
+    t23 = qdd2*s4 + c4*t3 - qd4*t19
+    del qdd2
+    t24 = qdd4 - t4
+    del qdd4
+    t25 = c4*t16 + s4*t17
+    t26 = c4*t17 - s4*t16
+    x11 = t19*t19
+    t27 = x11
+    x12 = t19*t20
+    t316 = 2.0*x12
+    t28 = x12
+    del x12
+    t29 = t19*t21
+    x13 = t20*t20
+    t30 = x13
+    t31 = t20*t21
+    t32 = t21*t21
+    t33 = -t24 + t28
+    t34 = t23 + t29
+    t35 = -t27 - t32
+    del t32
+    t36 = -t22 + t31
+    t37 = -t23 + t29
+    t38 = t22 + t31
+    t39 = -t27 - t30
+    del t27, t30
+    t40 = c5*t19 - s5*t21
+    x34 = 2.0*t40
+    t41 = -c5*t21 - s5*t19
+    t42 = qd5 + t20
+    t43 = qd5*t41 + c5*t22 - s5*t24
+    x55 = 0.0003*t43
+    t44 = -qd5*t40 - c5*t24 - s5*t22
+    t45 = qdd5 + t23
+    del qdd5
+    t46 = c5*t25 - s5*t18
+    t47 = -c5*t18 - s5*t25
+    x14 = t40*t40
+    t48 = x14
+    x15 = t40*t41
+    t388 = 2.0*x15
+    t49 = x15
+    del x15
+    t50 = t40*t42
+    t51 = t41*t42
+    t52 = t42*t42
+    t53 = -t45 + t49
+    t54 = -t48 - t52
+    del t48, t52
+    t55 = -t44 + t50
+    x56 = 0.029187648*t55
+    del t55
+    t56 = t43 + t51
+    t57 = c6*t40 + s6*t42
+    t58 = c6*t42 - s6*t40
+    t59 = qd6 - t41
+    del qd6
+    t60 = qdd6 - t44
+    del qdd6
+    t61 = t57*t59
+    t62 = t58*t59
+    t63 = 2.63610617481137*t3 + 2.65210617481137*t10
+    t64 = -x16 + 6.47*t16
+    t65 = 6.47*t17 + x17
+    del t17
+    t66 = -0.79531365*t13 + 6.47*t18
+    x57 = t22 + t31
+    del t31
+    x58 = -t35 + t39
+    del t39
+    t67 = -0.05832*t18 + 0.00536544*x58 + 0.00454928*x57
+    del t18, x57, x58
+    x59 = -t28 + t24
+    del t24, t28
+    t68 = -0.00536544*t34 + 0.05832*t25 + 0.00454928*x59
+    del t34, x59
+    t69 = -0.029187648*t26 + 0.0165247926278304*t43 + 0.0169247926278304*t51
+    del t43
+    t70 = -0.0165247926278304*t49 + 0.029187648*t46 + 0.0169247926278304*t45
+    del t45, t46, t49
+    t71 = t61*x19 + t62*x18 + t69
+    del t69
+    t72 = -0.0003*t60 - 0.0004*t50
+    del t60
+    t73 = t62*x19 - t61*x18 + t70
+    del t61, t62, t70
+    x21 = t54*x20
+    x23 = t53*x22
+    t74 = -x23 + x21
+    t75 = t53*x20 + t54*x22
+    x24 = c5*t71 - s5*t72
+    t76 = t67 + x24
+    del t67
+    t77 = 0.00536544*t33 + t73
+    del t73
+    x25 = c5*t72 + s5*t71
+    del t71, t72
+    t78 = -x25 + t68
+    del t68
+    t79 = -0.05832*t33 + t74
+    del t33, t74
+    t80 = -0.029187648*t56 - 0.05832*t35
+    del t35, t56
+    t81 = -0.05832*t38 + t75
+    del t38, t75
+    x26 = c4*t79 - s4*t80
+    t82 = x26
+    x27 = c4*t80 + s4*t79
+    del t79, t80
+    t83 = x27
+    x28 = c4*t77 + s4*t76
+    t84 = -0.79531365*t16 + x28
+    del t16
+    t85 = t64 + t82
+    del t64, t82
+    t86 = t65 + t83
+    del t65, t83
+    t87 = t66 + t81
+    del t66, t81
+    t88 = q3*t85 + t63 + t84
+    del t63, t84
+    t89 = -t78 - 0.016*t9
+    del t78
+    t90 = s2*s4
+    t91 = c4*s2
+    x33 = 2.0*t91
+    t92 = c2*s5 + c5*t90
+    t93 = c2*c5 - s5*t90
+    t94 = c6*t92 + s6*t91
+    t95 = c6*t91 - s6*t92
+    t96 = -c4*c5
+    t97 = c4*s5
+    t98 = c6*t96 + s4*s6
+    t99 = c6*s4 - s6*t96
+    t100 = -c6*s5
+    t101 = s5*s6
+    x29 = qd2*c2
+    t312 = 12.94*x29
+    t102 = -x29
+    del x29
+    t103 = qd2*s2
+    t104 = -s2*x30
+    t105 = -c2*t1 - s2*t2
+    t106 = 0.308*qd1 + t102*x31 - s2*x5
+    del qd1
+    t107 = -q3*t105
+    t108 = -q3*t104
+    t109 = s4*t102 - qd4*t91
+    t110 = qd4*t90 + c4*t102
+    t111 = c4*t106 + s4*t107
+    t112 = c4*t107 - s4*t106
+    t113 = -t90*x32
+    t114 = -t19*t91 - t20*t90
+    t115 = c2*t19 - t21*t90
+    del t90
+    t116 = -t20*x33
+    t117 = c2*t20 - t21*t91
+    t118 = 2.0*c2*t21
+    t119 = t103 + t114
+    t120 = t110 + t115
+    del t115
+    t121 = -t113 - t118
+    del t118
+    t122 = t109 + t117
+    t123 = -t113 - t116
+    del t113, t116
+    t124 = c5*t109 + s5*t103 - qd5*t93
+    t125 = qd5*t92 + c5*t103 - s5*t109
+    x35 = 0.0003*t125
+    del t125
+    t126 = c5*t111 - s5*t108
+    t127 = -t92*x34
+    t128 = -t40*t93 - t41*t92
+    t129 = -t40*t91 - t42*t92
+    del t92
+    t130 = -t41*t91 - t42*t93
+    del t91
+    t131 = -t42*x33
+    del x33
+    t132 = -t110 + t128
+    t133 = -t127 - t131
+    del t127, t131
+    t134 = t124 + t130
+    t135 = t57*t93 - t59*t94
+    del t94
+    t136 = t58*t93 - t59*t95
+    del t93, t95
+    t137 = -1.5906273*t102 + 6.47*t106
+    t138 = 6.47*t107 + 0.79531365*t105
+    t139 = 6.47*t108 + 0.79531365*t104
+    del t104
+    x60 = t109 + t117
+    del t109, t117
+    x61 = -t121 + t123
+    del t123
+    t140 = -0.05832*t108 + 0.00536544*x61 + 0.00454928*x60
+    del t108, x60, x61
+    x62 = t103 + t114
+    del t114
+    t141 = -0.00454928*x62 - 0.00536544*t120 + 0.05832*t111
+    del t111, t120, x62
+    t142 = -0.029187648*t112 + 0.0165247926278304*t124 + 0.0169247926278304*t130
+    del t112, t124, t130
+    t143 = -0.0165247926278304*t128 + 0.029187648*t126 + 0.0169247926278304*t110
+    del t110, t126, t128
+    t144 = t135*x19 + t136*x18 + t142
+    del t142
+    t145 = -0.0004*t129 + x35
+    del t129
+    t146 = t136*x19 - t135*x18 + t143
+    del t135, t136, t143
+    t147 = t133*x20 - t132*x22
+    t148 = t132*x20 + t133*x22
+    del t132, t133
+    t149 = c5*t144 - s5*t145 + t140
+    del t140
+    t150 = 0.00536544*t119 + t146
+    t151 = -c5*t145 - s5*t144 + t141
+    del t141, t144, t145
+    t152 = -0.05832*t119 + t147
+    del t119, t147
+    t153 = -0.029187648*t134 - 0.05832*t121
+    del t121, t134
+    t154 = -0.05832*t122 + t148
+    del t122, t148
+    t155 = c4*t152 - s4*t153
+    t156 = c4*t153 + s4*t152
+    del t152, t153
+    t157 = -0.79531365*t106 + c4*t150 + s4*t149
+    del t106
+    t158 = t137 + t155
+    del t137, t155
+    t159 = t138 + t156
+    del t138, t156
+    t160 = t139 + t154
+    del t139, t154
+    t161 = 5.28821234962274*t102 + q3*t158 + t157
+    del t102, t157, t158
+    t162 = -t151 + 0.016*t103
+    del t103
+    t163 = c2*t159 + s2*t160
+    t164 = -0.154*t163 - c2*t162 - s2*t161
+    del t161, t162, t163
+    t165 = 0.79531365*t107 + c4*t149 - s4*t150
+    del t107, t149, t150
+    t166 = -t165 - 2.63610617481137*t105 + q3*t159
+    del t105, t159, t165
+    t168 = t2*t2 - x2
+    del x2
+    t169 = t2*x5 - q3*t14
+    t170 = -x7 - q3*t168
+    del x7
+    t171 = -q3*t167 + t5
+    del t5
+    x36 = s4*t2
+    t172 = x36
+    x37 = c4*t2
+    t173 = x37
+    x38 = 2.0*t173
+    t174 = qd4*t173 + s4*t4
+    t175 = c4*t4 - qd4*t172
+    t176 = c4*t169 + s4*t170
+    t177 = c4*t170 - s4*t169
+    t178 = t172*x32
+    t179 = t172*t20 + t173*t19
+    t180 = t1*t19 + t172*t21
+    t181 = t20*x38
+    t182 = t1*t20 + t173*t21
+    t183 = t21*x30
+    del x30
+    t184 = -t3 + t179
+    t185 = t175 + t180
+    del t180
+    t186 = -t178 - t183
+    del t183
+    t187 = t174 + t182
+    t188 = -t178 - t181
+    del t178, t181
+    x39 = -s5*t1
+    t189 = c5*t172 + x39
+    x40 = c5*t1
+    t190 = -x40 - s5*t172
+    del t172
+    t191 = qd5*t190 + c5*t174 - s5*t3
+    t192 = -qd5*t189 - c5*t3 - s5*t174
+    x41 = 0.0003*t192
+    del t192
+    t193 = c5*t176 - s5*t171
+    t194 = t189*x34
+    t195 = t189*t41 + t190*t40
+    t196 = t173*t40 + t189*t42
+    t197 = t173*t41 + t190*t42
+    t198 = t42*x38
+    del x38
+    t199 = -t175 + t195
+    t200 = -t194 - t198
+    del t194, t198
+    t201 = t191 + t197
+    t202 = c6*t189 + s6*t173
+    t203 = c6*t173 - s6*t189
+    del t173, t189
+    t204 = t202*t59 - t190*t57
+    del t202
+    t205 = t203*t59 - t190*t58
+    del t190, t203
+    t206 = -2.65210617481137*t9 + 2.63610617481137*t4
+    del t4, t9
+    t207 = 6.47*t169 + 0.79531365*t14
+    del t14
+    t208 = 6.47*t170 + 0.79531365*t168
+    t209 = 6.47*t171 + 0.79531365*t167
+    del t167
+    x63 = t174 + t182
+    del t174, t182
+    x64 = -t186 + t188
+    del t188
+    t210 = -0.05832*t171 + 0.00536544*x64 + 0.00454928*x63
+    del t171, x63, x64
+    x65 = -t179 + t3
+    del t179, t3
+    t211 = -0.00536544*t185 + 0.05832*t176 + 0.00454928*x65
+    del t176, t185, x65
+    t212 = -0.029187648*t177 + 0.0165247926278304*t191 + 0.0169247926278304*t197
+    del t177, t191, t197
+    t213 = -0.0165247926278304*t195 + 0.029187648*t193 + 0.0169247926278304*t175
+    del t175, t193, t195
+    t214 = t204*x19 + t205*x18 + t212
+    del t212
+    t215 = -0.0004*t196 + x41
+    del t196
+    t216 = t205*x19 - t204*x18 + t213
+    del t204, t205, t213
+    t217 = t200*x20 - t199*x22
+    t218 = t199*x20 + t200*x22
+    del t199, t200
+    t219 = c5*t214 - s5*t215 + t210
+    del t210
+    t220 = 0.00536544*t184 + t216
+    t221 = -c5*t215 - s5*t214 + t211
+    del t211, t214, t215
+    t222 = -0.05832*t184 + t217
+    del t184, t217
+    t223 = -0.029187648*t201 - 0.05832*t186
+    del t186, t201
+    t224 = -0.05832*t187 + t218
+    del t187, t218
+    t225 = c4*t222 - s4*t223
+    t226 = c4*t223 + s4*t222
+    del t222, t223
+    t227 = -0.79531365*t169 + c4*t220 + s4*t219
+    del t169
+    t228 = t207 + t225
+    del t207, t225
+    t229 = t208 + t226
+    del t208, t226
+    t230 = t209 + t224
+    del t209, t224
+    t231 = q3*t228 + t206 + t227
+    del t206, t227, t228
+    t232 = -t221 - 0.016*t10
+    del t10
+    t233 = c2*t229 + c2*t87 + s2*t230 - s2*t86
+    del t87
+    t234 = -0.154*t233 + s2*t89 - c2*t232 - c2*t88 - s2*t231
+    del t231, t232, t233, t88, t89
+    t235 = 0.79531365*t170 + c4*t219 - s4*t220
+    del t170, t219, t220
+    t236 = -t235 - 2.63610617481137*t168 + q3*t229
+    del t168, t229, t235
+    t237 = t2*x31
+    t238 = -qd2*x31
+    del x31
+    t239 = qd4*s4 + x36
+    del x36
+    t240 = qd4*c4 + x37
+    del qd4, x37
+    t241 = c4*t237 + s4*x5
+    t242 = c4*x5 - s4*t237
+    del x5
+    t243 = -c4*x32
+    t244 = s4*t19 - c4*t20
+    t245 = -c4*t21
+    t246 = t20*x42
+    t247 = s4*t21
+    t248 = -t1 + t244
+    t249 = t240 + t245
+    del t245
+    t250 = t239 + t247
+    t251 = -t243 - t246
+    del t246
+    t252 = qd5*t97 + c5*t239 + x39
+    del x39
+    t253 = -x40 - qd5*t96 - s5*t239
+    del x40
+    x45 = 0.0003*t253
+    del t253
+    t254 = c5*t241 - s5*t238
+    t255 = t96*x34
+    t256 = t40*t97 + t41*t96
+    t257 = s4*t40 + t42*t96
+    del t96
+    x43 = s4*t41
+    t258 = t42*t97 + x43
+    t259 = t42*x42
+    del x42
+    t260 = -t240 + t256
+    t261 = -t255 - t259
+    del t255, t259
+    t262 = t252 + t258
+    t263 = t59*t98 - t57*t97
+    del t98
+    t264 = t59*t99 - t58*t97
+    del t97, t99
+    t265 = -1.5906273*t2 + 6.47*t237
+    t266 = 6.47*t238 + x44
+    x66 = t239 + t247
+    del t239, t247
+    x67 = t243 + t251
+    del t251
+    t267 = -0.05832*t238 + 0.00536544*x67 + 0.00454928*x66
+    del t238, x66, x67
+    x68 = -t244 + t1
+    del t244
+    t268 = -0.00536544*t249 + 0.05832*t241 + 0.00454928*x68
+    del t241, t249, x68
+    t269 = -0.029187648*t242 + 0.0165247926278304*t252 + 0.0169247926278304*t258
+    del t242, t252, t258
+    t270 = -0.0165247926278304*t256 + 0.029187648*t254 + 0.0169247926278304*t240
+    del t240, t254, t256
+    t271 = t263*x19 + t264*x18 + t269
+    del t269
+    t272 = -0.0004*t257 + x45
+    del t257
+    t273 = t264*x19 - t263*x18 + t270
+    del t263, t264, t270
+    t274 = t261*x20 - t260*x22
+    t275 = t260*x20 + t261*x22
+    del t260, t261
+    t276 = c5*t271 - s5*t272 + t267
+    del t267
+    t277 = 0.00536544*t248 + t273
+    t278 = -c5*t272 - s5*t271 + t268
+    del t268, t271, t272
+    t279 = -0.05832*t248 + t274
+    del t248, t274
+    t280 = -0.029187648*t262 + 0.05832*t243
+    del t243, t262
+    t281 = -0.05832*t250 + t275
+    del t250, t275
+    t282 = c4*t279 - s4*t280
+    t283 = c4*t280 + s4*t279
+    del t279, t280
+    t284 = -0.79531365*t237 + c4*t277 + s4*t276
+    del t237
+    t285 = t265 + t282
+    del t265, t282
+    t286 = 12.94*qd3 + t283
+    del t283
+    t287 = t266 + t281
+    del t266, t281
+    t288 = 5.28821234962274*t2 + q3*t285 + t284
+    del t2, t284, t285
+    t289 = -t278 - 0.016*t1
+    t290 = c2*t286 + s2*t287
+    t291 = -0.154*t290 - c2*t289 - s2*t288
+    del t288, t289, t290
+    t292 = 1.5906273*qd3 + c4*t276 - s4*t277
+    del qd3, t276, t277
+    t293 = -t292 + q3*t286
+    del t286, t292
+    t294 = c4*t15 - s4*t12
+    t295 = -c4*t12 - s4*t15
+    del t15
+    t296 = c5*t294 - s5*t13
+    x46 = 0.029187648*t296
+    del t296
+    t297 = -0.05832*t13 - t295*x22
+    t298 = 0.05832*t294 + t295*x20
+    del t294, t295
+    t299 = -x16 + c4*x46 + s4*t297
+    del x16
+    t300 = 6.47*x4 + t299 + t85
+    del t299, t85, x4
+    x69 = s2*t13 - c2*t12
+    del t12
+    t301 = 6.47*x69
+    del x69
+    t302 = -0.154*t301 + c2*t298 - s2*t300
+    del t300, t301
+    t303 = -x17 + c4*t297 - s4*x46
+    del t297, x17
+    t304 = -t303 - 6.47*x6 + t86
+    del t303, t86, x6
+    x70 = x10 + x9
+    del x10, x9
+    t305 = 2.0*x70
+    del x70
+    x71 = -s4*t1 + x8
+    del x8
+    t306 = 2.0*x71
+    del x71
+    t307 = c5*t305
+    x47 = 0.029187648*t307
+    del t307
+    t308 = -t306*x22
+    t309 = 0.05832*t305 + t306*x20
+    del t305, t306
+    t310 = -1.5906273*t1 + c4*x47 + s4*t308
+    t311 = 12.94*q3*t1 + t310
+    del t1, t310
+    t313 = -0.154*t312 + c2*t309 - s2*t311
+    del t311, t312
+    t314 = c4*t308 - s4*x47 + x44
+    del t308, x44
+    t315 = -t314 + 12.94*q3*qd2
+    del qd2, t314
+    t317 = -x11 + x13
+    del x11, x13
+    x48 = c5*t20
+    t318 = x48
+    x49 = s5*t20
+    t319 = -x49
+    t320 = qd5*t319 + c5*t23
+    t321 = -qd5*t318 - s5*t23
+    x50 = 0.0003*t321
+    del t321
+    t322 = c5*t26
+    t323 = t318*x34
+    t324 = t318*t41 + t319*t40
+    t325 = t318*t42 - t19*t40
+    t326 = t319*t42 - t19*t41
+    t327 = -t42*x32
+    del x32
+    t328 = t22 + t324
+    t329 = -t323 - t327
+    del t323, t327
+    t330 = t320 + t326
+    t331 = c6*t318 - s6*t19
+    t332 = -c6*t19 - s6*t318
+    del t318
+    t333 = t331*t59 - t319*t57
+    del t331
+    t334 = t332*t59 - t319*t58
+    del t319, t332
+    x72 = -t29 + t23
+    del t23, t29
+    t335 = 0.00536544*t316 + 0.00454928*x72
+    del x72
+    t336 = -0.00454928*t317 - 0.00536544*t36 + 0.05832*t26
+    del t26, t36
+    t337 = 0.029187648*t25 + 0.0165247926278304*t320 + 0.0169247926278304*t326
+    del t25, t320, t326
+    t338 = -0.0169247926278304*t22 - 0.0165247926278304*t324 + 0.029187648*t322
+    del t22, t322, t324
+    t339 = t333*x19 + t334*x18 + t337
+    del t337
+    t340 = -0.0004*t325 + x50
+    del t325
+    t341 = t334*x19 - t333*x18 + t338
+    del t333, t334, t338
+    t342 = t329*x20 - t328*x22
+    t343 = t328*x20 + t329*x22
+    del t328, t329
+    t344 = c5*t339 - s5*t340 + t335
+    del t335
+    t345 = 0.00536544*t317 + t341
+    t346 = -c5*t340 - s5*t339 + t336
+    del t336, t339, t340
+    t347 = -0.05832*t317 + t342
+    del t317, t342
+    t348 = -0.029187648*t330 + 0.05832*t316
+    del t316, t330
+    t349 = 0.05832*t37 + t343
+    del t343, t37
+    t350 = -x27 + c4*t347 - s4*t348
+    del x27
+    t351 = c4*t348 + s4*t347 + x26
+    del t347, t348, x26
+    t352 = c4*t345 + c4*t76 + s4*t344 - s4*t77
+    del t76, t77
+    t353 = q3*t350 + t352
+    del t350, t352
+    t354 = c2*t351 + s2*t349
+    t355 = -0.154*t354 + c2*t346 - s2*t353
+    del t353, t354
+    t356 = -x28 + c4*t344 - s4*t345
+    del t344, t345, x28
+    t357 = -t356 + q3*t351
+    del t351, t356
+    t358 = -qd5*c5 + x48
+    del x48
+    t359 = -x49 + qd5*s5
+    del qd5, x49
+    x54 = 0.0003*t359
+    del t359
+    t360 = -s5*x34
+    del x34
+    x51 = c5*t40
+    t361 = -x51 - s5*t41
+    x52 = s5*t42
+    t415 = -0.058375296*x52
+    t362 = -x52
+    del x52
+    x53 = c5*t42
+    del t42
+    t416 = -0.058375296*x53
+    t363 = -x53
+    del x53
+    t364 = t19 + t361
+    t365 = t358 + t363
+    t366 = c5*t57 + t100*t59
+    del t100
+    t367 = c5*t58 + t101*t59
+    del t101
+    t368 = 0.01073088*t21 + 0.00909856*t20
+    t369 = 0.0165247926278304*t358 + 0.0169247926278304*t363
+    del t358, t363
+    t370 = -0.0169247926278304*t19 - 0.0165247926278304*t361
+    del t19, t361
+    t371 = t366*x19 + t367*x18 + t369
+    del t369
+    t372 = -0.0004*t362 + x54
+    del t362
+    t373 = t367*x19 - t366*x18 + t370
+    del t366, t367, t370
+    t374 = -t360*x20 - t364*x22
+    t375 = t364*x20 - t360*x22
+    del t360, t364
+    t376 = c5*t371 - s5*t372 + t368
+    del t368
+    t377 = -c5*t372 - s5*t371
+    del t371, t372
+    t378 = -0.029187648*t365 + 0.11664*t21
+    del t21, t365
+    t379 = -0.11664*t20 + t375
+    del t20, t375
+    t380 = c4*t374 - s4*t378
+    t381 = c4*t378 + s4*t374
+    del t374, t378
+    t382 = c4*t373 + s4*t376
+    t383 = q3*t380 + t382
+    del t380, t382
+    t384 = c2*t381 + s2*t379
+    t385 = -0.154*t384 + c2*t377 - s2*t383
+    del t383, t384
+    t386 = c4*t376 - s4*t373
+    del t376
+    t387 = -t386 + q3*t381
+    del t381, t386
+    t389 = t41*t41 - x14
+    del x14
+    t390 = c6*t41
+    t391 = -s6*t41
+    t392 = t390*t59 + t40*t57
+    del t390
+    t393 = t391*t59 + t40*t58
+    del t391
+    t394 = -0.0169247926278304*t50 + 0.0165247926278304*t44
+    del t44, t50
+    t395 = -0.0165247926278304*t389 + 0.029187648*t47
+    del t47
+    t396 = t392*x19 + t393*x18 + t394
+    del t394
+    t397 = -x55 - 0.0004*t51
+    del t51
+    t398 = t393*x19 - t392*x18 + t395
+    del t392, t393, t395
+    x73 = c5*t54 + s5*t53
+    del t53, t54
+    t399 = 0.029187648*x73 - t388*x20 - t389*x22
+    del x73
+    t400 = -x21 + t389*x20 - t388*x22 + x23
+    del t388, t389, x20, x21, x22, x23
+    t401 = -x25 + c5*t396 - s5*t397
+    del x25
+    t402 = -x24 - c5*t397 - s5*t396
+    del t396, t397, x24
+    t403 = c4*t399 - s4*x56
+    t404 = c4*x56 + s4*t399
+    del t399, x56
+    t405 = c4*t398 + s4*t401
+    t406 = q3*t403 + t405
+    del t403, t405
+    t407 = c2*t404 + s2*t400
+    t408 = -0.154*t407 + c2*t402 - s2*t406
+    del t406, t407
+    t409 = c4*t401 - s4*t398
+    del t401
+    t410 = -t409 + q3*t404
+    del t404, t409
+    t411 = s6*t59
+    del s6
+    t412 = c6*t59
+    del c6, t59
+    t413 = 0.0334495852556608*t41 + t411*x19 + t412*x18
+    t414 = t412*x19 - t411*x18
+    del t411, t412
+    t417 = c5*t413 + 0.0007*s5*t40
+    t418 = 0.0007*x51 - s5*t413
+    del t413, x51
+    t419 = 0.058375296*x43 + c4*t415
+    del x43
+    t420 = s4*t415 - 0.058375296*c4*t41
+    del t41, t415
+    t421 = c4*t414 + s4*t417
+    t422 = q3*t419 + t421
+    del t419, t421
+    t423 = c2*t420 + s2*t416
+    t424 = -0.154*t423 + c2*t418 - s2*t422
+    del t422, t423
+    t425 = c4*t417 - s4*t414
+    del t417
+    t426 = -t425 + q3*t420
+    del q3, t420, t425
+    t427 = t57*x19 + t58*x18
+    t428 = t58*x19 - t57*x18
+    del t57, t58, x18, x19
+    t429 = c5*t427
+    del c5
+    t430 = -s5*t427
+    del s5, t427
+    t431 = c4*t428 + s4*t429
+    t432 = c2*t430 - s2*t431
+    del c2, s2, t431
+    t433 = c4*t429 - s4*t428
+    del c4, s4, t429
+    dtau_dq = np.empty(shape + (6, 6))
+    dtau_dqd = np.empty(shape + (6, 6))
+    dtau_dq[..., 0, 0] = 0.0
+    dtau_dq[..., 0, 1] = t234
+    dtau_dq[..., 0, 2] = t302
+    dtau_dq[..., 0, 3] = t355
+    dtau_dq[..., 0, 4] = t408
+    dtau_dq[..., 0, 5] = 0.0
+    dtau_dq[..., 1, 0] = 0.0
+    dtau_dq[..., 1, 1] = t236
+    dtau_dq[..., 1, 2] = t304
+    dtau_dq[..., 1, 3] = t357
+    dtau_dq[..., 1, 4] = t410
+    dtau_dq[..., 1, 5] = 0.0
+    dtau_dq[..., 2, 0] = 0.0
+    dtau_dq[..., 2, 1] = t230
+    dtau_dq[..., 2, 2] = 6.47*t13
+    dtau_dq[..., 2, 3] = t349
+    dtau_dq[..., 2, 4] = t400
+    dtau_dq[..., 2, 5] = 0.0
+    dtau_dq[..., 3, 0] = 0.0
+    dtau_dq[..., 3, 1] = t221
+    dtau_dq[..., 3, 2] = t298
+    dtau_dq[..., 3, 3] = t346
+    dtau_dq[..., 3, 4] = t402
+    dtau_dq[..., 3, 5] = 0.0
+    dtau_dq[..., 4, 0] = 0.0
+    dtau_dq[..., 4, 1] = t216
+    dtau_dq[..., 4, 2] = x46
+    dtau_dq[..., 4, 3] = t341
+    dtau_dq[..., 4, 4] = t398
+    dtau_dq[..., 4, 5] = 0.0
+    dtau_dq[..., 5, 0] = 0.0
+    dtau_dq[..., 5, 1] = -x41
+    dtau_dq[..., 5, 2] = 0.0
+    dtau_dq[..., 5, 3] = -x50
+    dtau_dq[..., 5, 4] = x55
+    dtau_dq[..., 5, 5] = 0.0
+    dtau_dqd[..., 0, 0] = t164
+    dtau_dqd[..., 0, 1] = t291
+    dtau_dqd[..., 0, 2] = t313
+    dtau_dqd[..., 0, 3] = t385
+    dtau_dqd[..., 0, 4] = t424
+    dtau_dqd[..., 0, 5] = t432
+    dtau_dqd[..., 1, 0] = t166
+    dtau_dqd[..., 1, 1] = t293
+    dtau_dqd[..., 1, 2] = t315
+    dtau_dqd[..., 1, 3] = t387
+    dtau_dqd[..., 1, 4] = t426
+    dtau_dqd[..., 1, 5] = -t433
+    dtau_dqd[..., 2, 0] = t160
+    dtau_dqd[..., 2, 1] = t287
+    dtau_dqd[..., 2, 2] = 0.0
+    dtau_dqd[..., 2, 3] = t379
+    dtau_dqd[..., 2, 4] = t416
+    dtau_dqd[..., 2, 5] = 0.0
+    dtau_dqd[..., 3, 0] = t151
+    dtau_dqd[..., 3, 1] = t278
+    dtau_dqd[..., 3, 2] = t309
+    dtau_dqd[..., 3, 3] = t377
+    dtau_dqd[..., 3, 4] = t418
+    dtau_dqd[..., 3, 5] = t430
+    dtau_dqd[..., 4, 0] = t146
+    dtau_dqd[..., 4, 1] = t273
+    dtau_dqd[..., 4, 2] = x47
+    dtau_dqd[..., 4, 3] = t373
+    dtau_dqd[..., 4, 4] = t414
+    dtau_dqd[..., 4, 5] = t428
+    dtau_dqd[..., 5, 0] = -x35
+    dtau_dqd[..., 5, 1] = -x45
+    dtau_dqd[..., 5, 2] = 0.0
+    dtau_dqd[..., 5, 3] = -x54
+    dtau_dqd[..., 5, 4] = 0.0003*t40
+    dtau_dqd[..., 5, 5] = 0.0
+    return dtau_dq, dtau_dqd
+
+
+@_quiet
+def forward_dynamics_derivatives(q, qd, tau, params=None):
+    """Partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
+
+    (6.115) differentiated; 1523 mul, 1162 add, 6 div, calls: cos 8, sin 8.
+    """
+    q = _vector(q, "q", 6)
+    qd = _vector(qd, "qd", 6)
+    tau = _vector(tau, "tau", 6)
+    shape = _batch(q, qd, tau)
+    diverged = ~(np.isfinite(q).all(-1) & np.isfinite(qd).all(-1) & np.isfinite(tau).all(-1))
+    q2 = q[..., 1]
+    q3 = q[..., 2]
+    q4 = q[..., 3]
+    q5 = q[..., 4]
+    q6 = q[..., 5]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qd3 = qd[..., 2]
+    qd4 = qd[..., 3]
+    qd5 = qd[..., 4]
+    qd6 = qd[..., 5]
+    x0 = 2.0*q3
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    del q2
+    c4 = np.cos(q4)
+    s4 = np.sin(q4)
+    del q4
+    c5 = np.cos(q5)
+    x4 = 0.029187648*c5
+    x15 = 0.0003*c5
+    s5 = np.sin(q5)
+    del q5
+    x5 = 0.029187648*s5
+    x14 = 0.0003*s5
+    c6 = np.cos(q6)
+    x1 = 0.0003*c6
+    s6 = np.sin(q6)
+    del q6
+    x2 = 0.0003*s6
+    t0 = qd1*qd1
+    t1 = -qd1*s2
+    t2 = -qd1*c2
+    del qd1
+    t3 = t1*t1
+    t4 = t1*t2
+    t5 = qd2*t1
+    t6 = qd2*t2
+    t7 = qd2*qd2
+    t8 = -t3 - t7
+    del t3, t7
+    t9 = s4*t1 - qd2*c4
+    t10 = qd2*s4 + c4*t1
+    t11 = qd4 - t2
+    del t2
+    t12 = t9*t9
+    t13 = t10*t9
+    t14 = t11*t9
+    t15 = t10*t10
+    t16 = t10*t11
+    t17 = t11*t11
+    t18 = -t12 - t17
+    del t17
+    t19 = -t12 - t15
+    del t12, t15
+    t20 = c5*t9 - s5*t11
+    t21 = -c5*t11 - s5*t9
+    del t11
+    t22 = qd5 + t10
+    t23 = t20*t20
+    t24 = t20*t21
+    t25 = t20*t22
+    t26 = t21*t22
+    t27 = t22*t22
+    t28 = -t23 - t27
+    del t23, t27
+    t29 = c6*t20 + s6*t22
+    t30 = c6*t22 - s6*t20
+    del c6, s6, t22
+    t31 = qd6 - t21
+    del qd6
+    t32 = t29*t31
+    del t29
+    t33 = t30*t31
+    del t30, t31
+    t34 = 0.154*t0 + t6*x0 + 2.0*qd3*t1
+    del t0, t1
+    t35 = -9.81*s2 - q3*t4 + 2.0*qd2*qd3
+    del qd2, qd3
+    t36 = 9.81*c2 + q3*t8
+    t37 = qd4*t10 + s4*t6
+    del t10
+    t38 = c4*t6 - qd4*t9
+    del qd4, t9
+    t39 = c4*t34 + s4*t35
+    t40 = c4*t35 - s4*t34
+    t41 = -t5 + t13
+    t42 = t14 + t38
+    del t14
+    t43 = t16 + t37
+    t44 = qd5*t21 + c5*t37 - s5*t5
+    del t21
+    t45 = -qd5*t20 - c5*t5 - s5*t37
+    del qd5, t20
+    x3 = -0.0003*t45
+    del t45
+    t46 = c5*t39 - s5*t36
+    t47 = -t38 + t24
+    t48 = t26 + t44
+    t49 = -1.5906273*t6 + 6.47*t34
+    t50 = 6.47*t35 + 0.79531365*t4
+    t51 = -0.79531365*t8 + 6.47*t36
+    del t8
+    x16 = t16 + t37
+    del t16, t37
+    x17 = -t18 + t19
+    del t19
+    t52 = -0.05832*t36 + 0.00536544*x17 + 0.00454928*x16
+    del t36, x16, x17
+    x18 = -t13 + t5
+    del t13
+    t53 = -0.00536544*t42 + 0.05832*t39 + 0.00454928*x18
+    del t39, t42, x18
+    t54 = -0.029187648*t40 + 0.0165247926278304*t44 + 0.0169247926278304*t26
+    del t26, t40, t44
+    t55 = -0.0165247926278304*t24 + 0.029187648*t46 + 0.0169247926278304*t38
+    del t24, t38, t46
+    t56 = t32*x2 + t33*x1 + t54
+    del t54
+    t57 = -x3 - 0.0004*t25
+    del t25
+    t58 = t33*x2 - t32*x1 + t55
+    del t32, t33, t55, x1, x2
+    t59 = t28*x5 - t47*x4
+    t60 = t28*x4 + t47*x5
+    del t28, t47
+    t61 = c5*t56 - s5*t57 + t52
+    del t52
+    t62 = 0.00536544*t41 + t58
+    t63 = -c5*t57 - s5*t56 + t53
+    del t53, t56, t57
+    t64 = -0.05832*t41 + t59
+    del t41, t59
+    t65 = -0.029187648*t48 - 0.05832*t18
+    del t18, t48
+    t66 = -0.05832*t43 + t60
+    del t43, t60
+    t67 = c4*t64 - s4*t65
+    t68 = c4*t65 + s4*t64
+    del t64, t65
+    t69 = 0.79531365*t35 + c4*t61 - s4*t62
+    del t35
+    t70 = -0.79531365*t34 + c4*t62 + s4*t61
+    del t34, t61, t62
+    t71 = t49 + t67
+    del t49, t67
+    t72 = t50 + t68
+    del t50, t68
+    t73 = t51 + t66
+    del t51, t66
+    t74 = 5.28821234962274*t6 + q3*t71 + t70
+    del t6, t70, t71
+    t75 = -t63 - 0.016*t5
+    del t5
+    t76 = -t69 - 2.63610617481137*t4 + q3*t72
+    del t4, t69
+    t77 = c2*t72 + s2*t73
+    del t72
+    t78 = -0.154*t77 - c2*t75 - s2*t74
+    del t74, t75, t77
+    t79 = c5 + s5
+    t80 = (-s5 + c5)*t79
+    del c5, s5
+    x6 = 0.0081123963139152*t80
+    del t80
+    t81 = -1.0 + t79*t79
+    del t79
+    x8 = 0.0081123963139152*t81
+    del t81
+    t82 = 0.0084123963139152 + x6
+    t83 = 0.0084123963139152 - x6
+    del x6
+    t84 = 0.00454928 + t82
+    del t82
+    x7 = 0.5*t84
+    del t84
+    t85 = 0.00454928 + t83
+    del t83
+    x13 = 0.5*t85
+    t86 = 0.05832*s4 + c4*x5
+    t87 = -0.05832*c4 + s4*x5
+    t88 = c4 + s4
+    t89 = (-s4 + c4)*t88
+    t90 = -1.0 + t88*t88
+    del t88
+    t91 = 0.0084623963139152 + x7
+    t92 = -0.0084623963139152 + x7
+    del x7
+    t93 = t89*t92
+    del t89
+    t94 = t90*t92
+    del t90, t92
+    t95 = 0.00536544*s4 - c4*x8
+    t96 = -0.00536544*c4 - s4*x8
+    del x8
+    t97 = t91 + t93
+    x9 = 0.5*t97
+    del t97
+    t98 = -t93 + t91
+    del t91, t93
+    x10 = 0.5*t98
+    del t98
+    t99 = -0.79531365 + x4
+    t100 = x10 + x9
+    t101 = -x10 + x9
+    del x10, x9
+    t102 = -t101 + t100
+    t103 = t100 + t101
+    del t100, t101
+    t104 = -t99 - 6.47*q3
+    x11 = 6.47*q3*q3 + t99*x0
+    del t99, x0
+    t105 = 2.63610617481137 + t102 + x11
+    del t102
+    x12 = 0.5*t105
+    del t105
+    t106 = -t96 + q3*t87
+    del t96
+    t107 = -q3*t86 + t95
+    del t95
+    t108 = 2.65210617481137 + t103 + x11
+    del t103, x11
+    t109 = -c2*t104 - s2*t87
+    del t104
+    t110 = c2 + s2
+    t111 = (-s2 + c2)*t110
+    t112 = -1.0 + t110*t110
+    del t110
+    t113 = x12 + x13
+    t114 = -x13 + x12
+    del x12, x13
+    t115 = t111*t114
+    del t111, t114
+    t116 = t106*t112
+    del t112
+    t117 = -t115 + t113 + t116
+    del t113, t115, t116
+    t118 = 0.7089729419904656 - 0.308*t86 + t117
+    del t117
+    t119 = -0.154*t109 + s2*t94 - c2*t107
+    del t109, t94
+    t120 = -0.99638*s2 + s2*t86
+    t121 = c2*t86
+    del t86
+    t122 = -0.154*t121 + c2*t85 + s2*t106
+    del t106, t121
+    t123 = c4*x4
+    t124 = s4*x4
+    del x4
+    t125 = 0.0169247926278304*c4 + q3*t123
+    del t123
+    t126 = 0.0169247926278304*s4 + q3*t124
+    del q3
+    t127 = c2*t124 - s2*x5
+    del t124
+    t128 = -0.154*t127 - s2*t125
+    del t125, t127
+    t129 = c4*x14
+    del c4
+    t130 = s4*x14
+    del s4, x14
+    t131 = c2*x15 - s2*t130
+    del c2, s2, t130
+    Minv = np.empty(shape + (6, 6))
+    M = np.empty(shape + (6, 6))
+    h = np.empty(shape + (6,))
+    qdd = np.empty(shape + (6,))
+    M[..., 0, 0] = t118
+    M[..., 0, 1] = t119
+    M[..., 0, 2] = t120
+    M[..., 0, 3] = t122
+    M[..., 0, 4] = t128
+    M[..., 0, 5] = t131
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = t108
+    M[..., 1, 2] = -t87
+    M[..., 1, 3] = -t107
+    M[..., 1, 4] = t126
+    M[..., 1, 5] = -t129
+    M[..., 2, 0] = M[..., 0, 2]
+    M[..., 2, 1] = M[..., 1, 2]
+    M[..., 2, 2] = 6.47
+    M[..., 2, 3] = 0.0
+    M[..., 2, 4] = -x5
+    M[..., 2, 5] = 0.0
+    M[..., 3, 0] = M[..., 0, 3]
+    M[..., 3, 1] = M[..., 1, 3]
+    M[..., 3, 2] = M[..., 2, 3]
+    M[..., 3, 3] = t85
+    M[..., 3, 4] = 0.0
+    M[..., 3, 5] = x15
+    M[..., 4, 0] = M[..., 0, 4]
+    M[..., 4, 1] = M[..., 1, 4]
+    M[..., 4, 2] = M[..., 2, 4]
+    M[..., 4, 3] = M[..., 3, 4]
+    M[..., 4, 4] = 0.0169247926278304
+    M[..., 4, 5] = 0.0
+    M[..., 5, 0] = M[..., 0, 5]
+    M[..., 5, 1] = M[..., 1, 5]
+    M[..., 5, 2] = M[..., 2, 5]
+    M[..., 5, 3] = M[..., 3, 5]
+    M[..., 5, 4] = M[..., 4, 5]
+    M[..., 5, 5] = 0.0003
+    h[..., 0] = t78
+    h[..., 1] = t76
+    h[..., 2] = t73
+    h[..., 3] = t63
+    h[..., 4] = t58
+    h[..., 5] = x3
+    d0 = M[..., 5, 5]
+    r0 = 1.0/d0
+    l1_0 = M[..., 4, 5]*r0
+    l2_0 = M[..., 3, 5]*r0
+    l3_0 = M[..., 2, 5]*r0
+    l4_0 = M[..., 1, 5]*r0
+    l5_0 = M[..., 0, 5]*r0
+    e1_0 = d0*l1_0
+    d1 = M[..., 4, 4] - e1_0*l1_0
+    r1 = 1.0/d1
+    l2_1 = (M[..., 3, 4] - e1_0*l2_0)*r1
+    l3_1 = (M[..., 2, 4] - e1_0*l3_0)*r1
+    l4_1 = (M[..., 1, 4] - e1_0*l4_0)*r1
+    l5_1 = (M[..., 0, 4] - e1_0*l5_0)*r1
+    e2_0 = d0*l2_0
+    e2_1 = d1*l2_1
+    d2 = M[..., 3, 3] - e2_0*l2_0 - e2_1*l2_1
+    r2 = 1.0/d2
+    l3_2 = (M[..., 2, 3] - e2_0*l3_0 - e2_1*l3_1)*r2
+    l4_2 = (M[..., 1, 3] - e2_0*l4_0 - e2_1*l4_1)*r2
+    l5_2 = (M[..., 0, 3] - e2_0*l5_0 - e2_1*l5_1)*r2
+    e3_0 = d0*l3_0
+    e3_1 = d1*l3_1
+    e3_2 = d2*l3_2
+    d3 = M[..., 2, 2] - e3_0*l3_0 - e3_1*l3_1 - e3_2*l3_2
+    r3 = 1.0/d3
+    l4_3 = (M[..., 1, 2] - e3_0*l4_0 - e3_1*l4_1 - e3_2*l4_2)*r3
+    l5_3 = (M[..., 0, 2] - e3_0*l5_0 - e3_1*l5_1 - e3_2*l5_2)*r3
+    e4_0 = d0*l4_0
+    e4_1 = d1*l4_1
+    e4_2 = d2*l4_2
+    e4_3 = d3*l4_3
+    d4 = M[..., 1, 1] - e4_0*l4_0 - e4_1*l4_1 - e4_2*l4_2 - e4_3*l4_3
+    r4 = 1.0/d4
+    l5_4 = (M[..., 0, 1] - e4_0*l5_0 - e4_1*l5_1 - e4_2*l5_2 - e4_3*l5_3)*r4
+    e5_0 = d0*l5_0
+    e5_1 = d1*l5_1
+    e5_2 = d2*l5_2
+    e5_3 = d3*l5_3
+    e5_4 = d4*l5_4
+    d5 = M[..., 0, 0] - e5_0*l5_0 - e5_1*l5_1 - e5_2*l5_2 - e5_3*l5_3 - e5_4*l5_4
+    r5 = 1.0/d5
+    z0 = tau[..., 5] - h[..., 5]
+    z1 = tau[..., 4] - h[..., 4] - l1_0*z0
+    z2 = tau[..., 3] - h[..., 3] - l2_0*z0 - l2_1*z1
+    z3 = tau[..., 2] - h[..., 2] - l3_0*z0 - l3_1*z1 - l3_2*z2
+    z4 = tau[..., 1] - h[..., 1] - l4_0*z0 - l4_1*z1 - l4_2*z2 - l4_3*z3
+    z5 = tau[..., 0] - h[..., 0] - l5_0*z0 - l5_1*z1 - l5_2*z2 - l5_3*z3 - l5_4*z4
+    x_5 = r5*z5
+    x_4 = r4*z4 - l5_4*x_5
+    x_3 = r3*z3 - l4_3*x_4 - l5_3*x_5
+    x_2 = r2*z2 - l3_2*x_3 - l4_2*x_4 - l5_2*x_5
+    x_1 = r1*z1 - l2_1*x_2 - l3_1*x_3 - l4_1*x_4 - l5_1*x_5
+    w1_0 = -l1_0
+    w2_0 = -l2_0 - l2_1*w1_0
+    w2_1 = -l2_1
+    w3_0 = -l3_0 - l3_1*w1_0 - l3_2*w2_0
+    w3_1 = -l3_1 - l3_2*w2_1
+    w3_2 = -l3_2
+    w4_0 = -l4_0 - l4_1*w1_0 - l4_2*w2_0 - l4_3*w3_0
+    w4_1 = -l4_1 - l4_2*w2_1 - l4_3*w3_1
+    w4_2 = -l4_2 - l4_3*w3_2
+    w4_3 = -l4_3
+    w5_0 = -l5_0 - l5_1*w1_0 - l5_2*w2_0 - l5_3*w3_0 - l5_4*w4_0
+    w5_1 = -l5_1 - l5_2*w2_1 - l5_3*w3_1 - l5_4*w4_1
+    w5_2 = -l5_2 - l5_3*w3_2 - l5_4*w4_2
+    w5_3 = -l5_3 - l5_4*w4_3
+    w5_4 = -l5_4
+    v0_0 = w1_0*w1_0*r1 + w2_0*w2_0*r2 + w3_0*w3_0*r3 + w4_0*w4_0*r4 + w5_0*w5_0*r5 + r0
+    v0_1 = r1*w1_0 + r2*w2_0*w2_1 + r3*w3_0*w3_1 + r4*w4_0*w4_1 + r5*w5_0*w5_1
+    v0_2 = r2*w2_0 + r3*w3_0*w3_2 + r4*w4_0*w4_2 + r5*w5_0*w5_2
+    v0_3 = r3*w3_0 + r4*w4_0*w4_3 + r5*w5_0*w5_3
+    v0_4 = r4*w4_0 + r5*w5_0*w5_4
+    v0_5 = r5*w5_0
+    v1_1 = w2_1*w2_1*r2 + w3_1*w3_1*r3 + w4_1*w4_1*r4 + w5_1*w5_1*r5 + r1
+    v1_2 = r2*w2_1 + r3*w3_1*w3_2 + r4*w4_1*w4_2 + r5*w5_1*w5_2
+    v1_3 = r3*w3_1 + r4*w4_1*w4_3 + r5*w5_1*w5_3
+    v1_4 = r4*w4_1 + r5*w5_1*w5_4
+    v1_5 = r5*w5_1
+    v2_2 = w3_2*w3_2*r3 + w4_2*w4_2*r4 + w5_2*w5_2*r5 + r2
+    v2_3 = r3*w3_2 + r4*w4_2*w4_3 + r5*w5_2*w5_3
+    v2_4 = r4*w4_2 + r5*w5_2*w5_4
+    v2_5 = r5*w5_2
+    v3_3 = w4_3*w4_3*r4 + w5_3*w5_3*r5 + r3
+    v3_4 = r4*w4_3 + r5*w5_3*w5_4
+    v3_5 = r5*w5_3
+    v4_4 = w5_4*w5_4*r5 + r4
+    v4_5 = r5*w5_4
+    v5_5 = r5
+    singular = ~(d0 > 0) | ~(d1 > 0) | ~(d2 > 0) | ~(d3 > 0) | ~(d4 > 0) | ~(d5 > 0)
+    qdd[..., 0] = x_5
+    qdd[..., 1] = x_4
+    qdd[..., 2] = x_3
+    qdd[..., 3] = x_2
+    qdd[..., 4] = x_1
+    qdd[..., 5] = r0*z0 - l1_0*x_1 - l2_0*x_2 - l3_0*x_3 - l4_0*x_4 - l5_0*x_5
+    Minv[..., 0, 0] = v5_5
+    Minv[..., 0, 1] = v4_5
+    Minv[..., 0, 2] = v3_5
+    Minv[..., 0, 3] = v2_5
+    Minv[..., 0, 4] = v1_5
+    Minv[..., 0, 5] = v0_5
+    Minv[..., 1, 0] = v4_5
+    Minv[..., 1, 1] = v4_4
+    Minv[..., 1, 2] = v3_4
+    Minv[..., 1, 3] = v2_4
+    Minv[..., 1, 4] = v1_4
+    Minv[..., 1, 5] = v0_4
+    Minv[..., 2, 0] = v3_5
+    Minv[..., 2, 1] = v3_4
+    Minv[..., 2, 2] = v3_3
+    Minv[..., 2, 3] = v2_3
+    Minv[..., 2, 4] = v1_3
+    Minv[..., 2, 5] = v0_3
+    Minv[..., 3, 0] = v2_5
+    Minv[..., 3, 1] = v2_4
+    Minv[..., 3, 2] = v2_3
+    Minv[..., 3, 3] = v2_2
+    Minv[..., 3, 4] = v1_2
+    Minv[..., 3, 5] = v0_2
+    Minv[..., 4, 0] = v1_5
+    Minv[..., 4, 1] = v1_4
+    Minv[..., 4, 2] = v1_3
+    Minv[..., 4, 3] = v1_2
+    Minv[..., 4, 4] = v1_1
+    Minv[..., 4, 5] = v0_1
+    Minv[..., 5, 0] = v0_5
+    Minv[..., 5, 1] = v0_4
+    Minv[..., 5, 2] = v0_3
+    Minv[..., 5, 3] = v0_2
+    Minv[..., 5, 4] = v0_1
+    Minv[..., 5, 5] = v0_0
+    diverged = np.broadcast_to(diverged, shape)
+    singular = np.broadcast_to(singular, shape) & ~diverged
+    dtau_dq, dtau_dqd = inverse_dynamics_derivatives(q, qd, qdd, params)  # at qdd = FD(q, qd, tau)
+    dqdd_dq = -(Minv @ dtau_dq)
+    dqdd_dqd = -(Minv @ dtau_dqd)
+    finite = np.isfinite(dqdd_dq).all((-2, -1)) & np.isfinite(dqdd_dqd).all((-2, -1)) & np.isfinite(Minv).all((-2, -1))
+    status = np.where(diverged | (~singular & ~finite), 2, singular.astype(int))
+    dqdd_dq[status != 0] = np.nan
+    dqdd_dqd[status != 0] = np.nan
+    Minv[status != 0] = np.nan
+    return dqdd_dq, dqdd_dqd, Minv, (int(status) if status.ndim == 0 else status)
 
 
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
@@ -7916,3 +9284,24 @@ def base_parameters(params=None):
     pb[..., 43] = 0.0
     pb[..., 44] = 0.0
     return pb
+
+
+def linearize(q, qd, tau, params=None):
+    """The forward dynamics linearised about (q, qd, tau): xdot = f(x, u) with x = (q, qd) and
+    u = tau, so that d xdot = A dx + B du with A = df/dx (2n x 2n) = [[0, I], [dqdd_dq, dqdd_dqd]]
+    and B = df/du (2n x n) = [[0], [M^-1]] (forward_dynamics_derivatives). Shapes (2n, 2n) and
+    (2n, n), or (N, 2n, 2n) and (N, 2n, n) for a batch; NaN where forward_dynamics_derivatives'
+    status is not 0 (M not positive definite, or a state that is not finite).
+    """
+    dqdd_dq, dqdd_dqd, Minv, status = forward_dynamics_derivatives(q, qd, tau, params)
+    shape = dqdd_dq.shape[:-2]
+    A = np.zeros(shape + (12, 12))
+    B = np.zeros(shape + (12, 6))
+    A[..., :6, 6:] = np.eye(6)
+    A[..., 6:, :6] = dqdd_dq
+    A[..., 6:, 6:] = dqdd_dqd
+    B[..., 6:, :] = Minv
+    bad = np.asarray(status) != 0
+    A[bad] = np.nan
+    B[bad] = np.nan
+    return A, B

@@ -15,14 +15,20 @@ mapping of names to values overriding PARAMS (symbolic parameters, whose
 default is None, must be given). Cartesian functions return (value,
 status): status is 1 (and the value NaN) where |det J| < SINGULAR_TOL (|J|_F / sqrt(n))^n,
 a test free of the scale of J.
-dynamics_terms returns the pair (M, h).
-
+dynamics_terms returns the pair (M, h); forward_dynamics returns (qdd, status) and
+forward_dynamics_derivatives (dqdd_dq, dqdd_dqd, Minv, status), status 1 where M is not
+positive definite and 2 where a state is not finite (the values NaN);
+linearize(q, qd, tau) returns (A, B) of xdot = f(x, u), x = (q, qd), u = tau.
 Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
 (after common-subexpression elimination: mul, add (subtraction included), div, calls):
   inverse_dynamics                     (6.45)-(6.53), (6.114)
                                        155 mul, 114 add, 0 div, calls: cos 5, sin 5
   forward_dynamics                     (6.115)
                                        330 mul, 251 add, 6 div, calls: cos 5, sin 5
+  inverse_dynamics_derivatives         (6.45)-(6.53), (6.114) differentiated
+                                       642 mul, 444 add, 0 div, calls: cos 5, sin 5
+  forward_dynamics_derivatives         (6.115) differentiated
+                                       1509 mul, 1182 add, 6 div, calls: cos 10, sin 10
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        197 mul, 146 add, 0 div, calls: cos 5, sin 5
   mass_matrix                          (6.59)-(6.60)
@@ -76,7 +82,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-06
 
-__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients", "regressor", "base_regressor", "base_parameters"]
+__all__ = ["DOF", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients", "regressor", "base_regressor", "base_parameters", "linearize"]
 
 
 def _vector(x, name, size):
@@ -820,9 +826,1409 @@ def forward_dynamics(q, qd, tau, params=None):
     qdd[..., 5] = r0*z0 - l1_0*x_1 - l2_0*x_2 - l3_0*x_3 - l4_0*x_4 - l5_0*x_5
     diverged = np.broadcast_to(diverged, shape)
     singular = np.broadcast_to(singular, shape) & ~diverged
-    status = np.where(diverged | (~singular & ~np.isfinite(qdd).all(-1)), 2, singular.astype(int))
+    finite = np.isfinite(qdd).all(-1)
+    status = np.where(diverged | (~singular & ~finite), 2, singular.astype(int))
     qdd[status != 0] = np.nan
     return qdd, (int(status) if status.ndim == 0 else status)
+
+
+def inverse_dynamics_derivatives(q, qd, qdd, params=None):
+    """Partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q).
+
+    (6.45)-(6.53), (6.114) differentiated; 642 mul, 444 add, 0 div, calls: cos 5, sin 5.
+    """
+    q = _vector(q, "q", 6)
+    qd = _vector(qd, "qd", 6)
+    qdd = _vector(qdd, "qdd", 6)
+    shape = _batch(q, qd, qdd)
+    q2 = q[..., 1]
+    q3 = q[..., 2]
+    q4 = q[..., 3]
+    q5 = q[..., 4]
+    q6 = q[..., 5]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qd3 = qd[..., 2]
+    qd4 = qd[..., 3]
+    qd5 = qd[..., 4]
+    qd6 = qd[..., 5]
+    qdd1 = qdd[..., 0]
+    qdd2 = qdd[..., 1]
+    qdd3 = qdd[..., 2]
+    qdd4 = qdd[..., 3]
+    qdd5 = qdd[..., 4]
+    qdd6 = qdd[..., 5]
+    x66 = 0.85*qd2
+    c2 = np.cos(q2)
+    x7 = 9.81*c2
+    s2 = np.sin(q2)
+    del q2
+    x5 = 9.81*s2
+    c3 = np.cos(q3)
+    s3 = np.sin(q3)
+    del q3
+    c4 = np.cos(q4)
+    x22 = 0.017784735*c4
+    s4 = np.sin(q4)
+    del q4
+    x25 = 0.017784735*s4
+    c5 = np.cos(q5)
+    s5 = np.sin(q5)
+    del q5
+    c6 = np.cos(q6)
+    s6 = np.sin(q6)
+    del q6
+    t0 = qd1*s2
+    t1 = qd1*c2
+    del qd1
+    x0 = qd2*t1
+    t2 = qdd1*s2 + x0
+    x1 = qd2*t0
+    t3 = -x1 + qdd1*c2
+    del qdd1
+    x2 = t0*t0
+    t4 = x2
+    x3 = t0*t1
+    t172 = 2.0*x3
+    t5 = x3
+    del x3
+    t6 = x1
+    del x1
+    x4 = t1*t1
+    t7 = x4
+    t8 = x0
+    del x0
+    t9 = qd2*qd2
+    t10 = -t7 - t9
+    del t9
+    t11 = t3 + t6
+    t12 = qdd2 + t5
+    del t5
+    t13 = -t3 + t6
+    t14 = t2 + t8
+    t15 = -t4 - t7
+    del t4, t7
+    t16 = c3*t0 + s3*t1
+    t17 = c3*t1 - s3*t0
+    t18 = qd2 + qd3
+    x67 = 0.7845*t18
+    t19 = qd3*t17 + c3*t2 + s3*t3
+    t20 = c3*t3 - qd3*t16 - s3*t2
+    t21 = qdd2 + qdd3
+    del qdd2, qdd3
+    x6 = -0.425*t10 + x5
+    x8 = -0.425*t12 + x7
+    t22 = c3*x6 + s3*x8
+    t23 = c3*x8 - s3*x6
+    del x6, x8
+    x9 = t16*t16
+    t24 = x9
+    x10 = t16*t17
+    t174 = 2.0*x10
+    x51 = -0.39225*t174
+    t25 = x10
+    del x10
+    t26 = t16*t18
+    x11 = t17*t17
+    t27 = x11
+    t28 = t17*t18
+    t29 = t18*t18
+    t30 = -t27 - t29
+    del t29
+    t31 = t20 + t26
+    x14 = 0.10915*t31
+    t32 = t21 + t25
+    del t25
+    t33 = -t19 + t28
+    x12 = 0.10915*t33
+    del t33
+    t34 = -t20 + t26
+    t35 = t19 + t28
+    t36 = -t24 - t27
+    del t24, t27
+    t37 = c4*t16 + s4*t17
+    t38 = c4*t17 - s4*t16
+    x73 = 0.2286376724595*t38
+    t39 = qd4 + t18
+    x60 = 0.03556947*t39
+    t40 = qd4*t38 + c4*t19 + s4*t20
+    t41 = c4*t20 - qd4*t37 - s4*t19
+    t42 = qdd4 + t21
+    del qdd4, t21
+    x13 = t23 + x12
+    del t23
+    x15 = t22 + x14
+    t43 = (-0.39225*t32 + x13)*c4 - (-0.39225*t30 + x15)*s4
+    t44 = -0.39225*t34 - 0.425*t13 + 0.10915*t36
+    x16 = t37*t37
+    t45 = x16
+    x17 = t37*t38
+    t177 = 2.0*x17
+    t46 = x17
+    del x17
+    t47 = t37*t39
+    x38 = 0.22402883622975*t47
+    t48 = t38*t39
+    t49 = t39*t39
+    t50 = -t42 + t46
+    del t46
+    t51 = -t45 - t49
+    del t45, t49
+    t52 = -t41 + t47
+    t53 = t40 + t48
+    t54 = c5*t37 + s5*t39
+    t55 = c5*t39 - s5*t37
+    t56 = qd5 - t38
+    t57 = qd5*t55 + c5*t40 + s5*t42
+    t58 = c5*t42 - qd5*t54 - s5*t40
+    del t42
+    t59 = qdd5 - t41
+    del qdd5
+    t60 = t54*t55
+    t61 = t54*t56
+    t62 = t55*t56
+    t63 = c6*t54 - s6*t56
+    t64 = -c6*t56 - s6*t54
+    t65 = qd6 + t55
+    t66 = qd6*t64 + c6*t57 - s6*t59
+    t67 = -qd6*t63 - c6*t59 - s6*t57
+    t68 = qdd6 + t58
+    del qdd6
+    t69 = t63*t64
+    t70 = t63*t65
+    x18 = 0.033822*t70
+    t71 = t64*t65
+    t72 = -1.75501953841*t2 + 0.408499208875*t12 + 1.77012693841*t8
+    del t12, t2
+    x79 = -t10 + t15
+    del t10, t15
+    t73 = -3.52514647682*t6 + 0.408499208875*x79
+    del x79
+    t74 = -0.59155695167475*t19 + 0.07714261911625*t32 + 0.59565195167475*t28
+    del t19
+    x80 = -t30 + t36
+    del t36
+    t75 = -1.1872089033495*t26 - 0.679472691875*t13 + 0.07714261911625*x80
+    del t13, x80
+    t76 = -0.017784735*t44 + 0.00460883622975*t40 + 0.22402883622975*t48
+    del t44
+    t77 = 0.033822*t57 + 0.253242*t62
+    t78 = -0.033822*t60 + 0.253242*t59
+    del t59, t60
+    t79 = -0.0166855268546*t66 + 0.0171364731454*t71
+    del t66
+    t80 = 0.0166855268546*t69 + 0.0171364731454*t68
+    del t68, t69
+    x19 = c6*t79 + s6*x18
+    t81 = t77 + x19
+    del t77
+    t82 = -0.21942*t61 + t80
+    del t80
+    x20 = c6*x18 - s6*t79
+    del t79, x18
+    t83 = t78 + x20
+    del t78
+    x21 = c5*t81 - s5*t82
+    t84 = t76 + x21
+    del t76
+    t85 = -t83 - 0.21942*t47
+    del t47, t83
+    x23 = t50*x22
+    t86 = -x23 + t51*x25
+    x24 = t51*x22
+    x26 = t50*x25
+    del t50
+    t87 = -x24 - x26
+    x27 = c4*t84 - s4*t85
+    t88 = -0.10915*t87 + t74 + x27
+    del t74
+    x28 = c4*t85 + s4*t84
+    del t84, t85
+    t89 = -0.00697606230375*t53 + 0.10915*t86 + t75 + x28
+    del t75
+    t90 = -1.598759275*t30 + t86
+    del t30, t86
+    t91 = -1.598759275*t32 + t87
+    del t32, t87
+    t92 = -1.598759275*t34 - 0.017784735*t53
+    del t34, t53
+    x29 = c3*t88 - s3*t89
+    t93 = t72 + x29
+    del t72
+    x30 = c3*t89 + s3*t88
+    del t88, t89
+    t94 = 0.425*t92 + t73 + x30
+    del t73, t92
+    t95 = -c2*s3 - c3*s2
+    t96 = s2*s3 - c2*c3
+    t97 = c4*t95 + s4*t96
+    t98 = c4*t96 - s4*t95
+    t99 = c5*t97
+    t100 = -s5*t97
+    t101 = c6*t99 + s6*t98
+    t102 = c6*t98 - s6*t99
+    t103 = c6*s5
+    t104 = -s5*s6
+    t105 = qd2*c2
+    t106 = -qd2*s2
+    t107 = 2.0*s2*t0
+    t108 = c2*t0 + s2*t1
+    x32 = 0.425*t108
+    t109 = 2.0*c2*t1
+    x33 = 0.425*t109
+    t110 = -t107 - t109
+    del t107
+    t111 = c3*t105 + s3*t106 - qd3*t96
+    t112 = qd3*t95 + c3*t106 - s3*t105
+    del qd3
+    t113 = -2.0*t16*t95
+    t114 = -t16*t96 - t17*t95
+    t115 = -t18*t95
+    del t95
+    t116 = -2.0*t17*t96
+    t117 = -t18*t96
+    del t96
+    t118 = -t112 + t115
+    t119 = -t113 - t116
+    del t113
+    t120 = c4*t111 + s4*t112 - qd4*t98
+    t121 = qd4*t97 + c4*t112 - s4*t111
+    del qd4
+    t122 = -0.39225*t118 + 0.85*t106 + 0.10915*t119
+    t123 = -2.0*t37*t97
+    t124 = -t37*t98 - t38*t97
+    t125 = -t39*t97
+    del t97
+    t126 = -t39*t98
+    del t39
+    t127 = t120 + t126
+    t128 = c5*t120 - qd5*t100
+    t129 = qd5*t99 - s5*t120
+    t130 = -t100*t54 - t55*t99
+    t131 = t54*t98 - t56*t99
+    del t99
+    t132 = t55*t98 - t100*t56
+    del t98
+    t133 = c6*t128 + s6*t121 - qd6*t102
+    t134 = -t101*t64 - t102*t63
+    t135 = -t100*t63 - t101*t65
+    del t101
+    x31 = 0.033822*t135
+    del t135
+    t136 = -t100*t64 - t102*t65
+    del t100, t102
+    t137 = 0.0151074*t105 + 0.408499208875*t108
+    del t105
+    x81 = t109 + t110
+    del t109, t110
+    t138 = 0.408499208875*x81 + 3.52514647682*t106
+    del x81
+    t139 = -0.59155695167475*t111 + 0.07714261911625*t114 + 0.59565195167475*t117
+    x82 = t116 + t119
+    del t119
+    t140 = -1.1872089033495*t115 + 1.35894538375*t106 + 0.07714261911625*x82
+    del t106, x82
+    t141 = -0.017784735*t122 + 0.00460883622975*t120 + 0.22402883622975*t126
+    del t120, t122, t126
+    t142 = 0.033822*t128 + 0.253242*t132
+    del t128, t132
+    t143 = -0.253242*t121 - 0.033822*t130
+    del t121, t130
+    t144 = -0.0166855268546*t133 + 0.0171364731454*t136
+    del t133, t136
+    t145 = 0.0166855268546*t134 + 0.0171364731454*t129
+    del t129, t134
+    t146 = c6*t144 + s6*x31 + t142
+    del t142
+    t147 = -0.21942*t131 + t145
+    del t131
+    t148 = c6*x31 - s6*t144 + t143
+    del t143, t144, x31
+    t149 = c5*t146 - s5*t147 + t141
+    del t141
+    t150 = -t148 - 0.21942*t125
+    del t125
+    t151 = -t123*x25 - t124*x22
+    t152 = t123*x22 - t124*x25
+    del t123
+    t153 = -0.10915*t152 + c4*t149 - s4*t150 + t139
+    del t139
+    t154 = -0.00697606230375*t127 + 0.10915*t151 + c4*t150 + s4*t149 + t140
+    del t140, t149, t150
+    t155 = -1.598759275*t118 - 0.017784735*t127
+    del t118, t127
+    t156 = c3*t153 - s3*t154 + t137
+    del t137
+    t157 = 0.425*t155 + c3*t154 + s3*t153 + t138
+    del t138, t153, t154, t155
+    t158 = c2*t157 + s2*t156
+    del t156, t157
+    t159 = c3*x33 - s3*x32
+    t160 = -c3*x32 - s3*x33
+    del x32, x33
+    t161 = t112 + t115
+    del t112, t115
+    t162 = -t111 + t117
+    del t111, t117
+    t163 = (-0.39225*t114 + 0.10915*t162 + t160)*s4 + (0.39225*t116 + 0.10915*t161 + t159)*c4
+    del t159, t161
+    t164 = -0.07714261911625*t162 - 1.598759275*t160 + 0.59155695167475*t114
+    del t160, t162
+    t165 = -0.00460883622975*t124 + 0.017784735*t163
+    del t124, t163
+    t166 = c5*t147 + s5*t146 + t165
+    del t146, t147, t165
+    t167 = -0.39225*t152 + t164 + t166
+    del t164
+    t168 = 1.598759275*t116 + t151
+    del t116, t151
+    t169 = -1.598759275*t114 + t152
+    del t114, t152
+    t170 = c3*t169 + s3*t168
+    del t168, t169
+    t171 = -0.425*t170 + 1.75501953841*t108 + t167
+    del t108, t170
+    t173 = -x2 + x4
+    del x2, x4
+    t175 = -x9 + x11
+    del x11, x9
+    x50 = 0.39225*t175
+    t176 = -0.39225*t35 - 0.425*t14
+    t178 = t38*t38 - x16
+    del x16
+    x53 = 0.00460883622975*t178
+    x34 = c5*t38
+    t179 = x34
+    x35 = s5*t38
+    t180 = -x35
+    t181 = qd5*t180 + c5*t41
+    t182 = -qd5*t179 - s5*t41
+    t183 = t179*t55 + t180*t54
+    t184 = t179*t56 + t37*t54
+    t185 = t180*t56 + t37*t55
+    x36 = -s6*t37
+    t186 = c6*t179 + x36
+    t187 = -c6*t37 - s6*t179
+    del t179
+    t188 = qd6*t187 + c6*t181 - s6*t40
+    t189 = t186*t64 + t187*t63
+    t190 = t180*t63 + t186*t65
+    del t186
+    x39 = 0.033822*t190
+    del t190
+    t191 = t180*t64 + t187*t65
+    del t180, t187
+    t192 = -1.77012693841*t6 - 1.75501953841*t3 + 0.408499208875*t173
+    del t3, t6
+    t193 = -3.52514647682*t8 - 0.408499208875*t172
+    del t8
+    t194 = -0.59565195167475*t26 - 0.59155695167475*t20 + 0.07714261911625*t175
+    del t20, t26
+    x37 = 0.07714261911625*t174 + 1.1872089033495*t28
+    del t28
+    t195 = -x37 - 0.679472691875*t14
+    del t14
+    t196 = -x38 - 0.017784735*t176 + 0.00460883622975*t41
+    del t176
+    t197 = 0.033822*t181 + 0.253242*t185
+    del t181, t185
+    t198 = -0.033822*t183 + 0.253242*t40
+    del t183, t40
+    t199 = -0.0166855268546*t188 + 0.0171364731454*t191
+    del t188, t191
+    t200 = 0.0166855268546*t189 + 0.0171364731454*t182
+    del t182, t189
+    t201 = c6*t199 + s6*x39 + t197
+    del t197
+    t202 = -0.21942*t184 + t200
+    del t184
+    t203 = c6*x39 - s6*t199 + t198
+    del t198, t199, x39
+    x40 = c5*t201 - s5*t202
+    t204 = t196 + x40
+    del t196
+    t205 = -t203 - 0.21942*t48
+    del t48
+    x41 = t177*x25 + t178*x22
+    t206 = -x41
+    x42 = t177*x22 - t178*x25
+    del t177, t178, x22
+    t207 = x42
+    x55 = -0.39225*t207
+    x43 = s4*t205
+    x44 = -x43 - 0.10915*t207 + t194
+    del t194
+    t208 = c4*t204 + x44
+    x45 = 0.00697606230375*t52 + c4*t205
+    del t205
+    x46 = 0.10915*t206 + x45
+    t209 = s4*t204 + t195 + x46
+    del t195, t204
+    t210 = -1.598759275*t35 + 0.017784735*t52
+    x47 = 0.425*t210
+    del t210
+    t211 = c3*t208 - s3*t209 + t192
+    del t192
+    t212 = c3*t209 + s3*t208 + t193 + x47
+    del t193, t208, t209
+    t213 = c2*t212 + c2*t93 + s2*t211 - s2*t94
+    del t211, t212, t93, t94
+    x48 = -x5 - 0.425*t173
+    del x5
+    x49 = -0.425*t172 + x7
+    del t172, x7
+    t214 = c3*x49 + s3*x48
+    t215 = c3*x48 - s3*x49
+    del x48, x49
+    t216 = (-x14 - x50 + t215)*s4 + (t214 + x12 + x51)*c4
+    del t214, x12, x14
+    t217 = 43.486969725*s2 + 0.408499208875*t11 + 1.75501953841*t173
+    del t11, t173
+    x52 = 0.07714261911625*t31 + 0.59155695167475*t175
+    del t31
+    t218 = -1.598759275*t215 + x52
+    del t215
+    t219 = -x53 + 0.017784735*t216
+    del t216
+    x54 = c5*t202 + s5*t201
+    del t201, t202
+    t220 = t219 + x54
+    del t219
+    t221 = t218 + t220 + x55
+    del t218
+    t222 = -1.598759275*t174 + t206
+    del t174, t206
+    t223 = -1.598759275*t175 + t207
+    del t175, t207
+    x56 = c3*t223 + s3*t222
+    del t222, t223
+    t224 = x56
+    t225 = -0.425*t224 + t217 + t221
+    del t217, t224
+    t226 = -0.7845*t16 - 0.85*t0
+    t227 = qd5*c5 + x34
+    del x34
+    t228 = -x35 - qd5*s5
+    del qd5, x35
+    t229 = c5*t54 + s5*t55
+    t230 = s5*t56
+    t231 = c5*t56
+    del t56
+    t232 = qd6*t104 + c6*t227 + x36
+    del x36
+    t233 = t103*t64 + t104*t63
+    t234 = c5*t63 + t103*t65
+    del t103
+    x58 = 0.033822*t234
+    del t234
+    t235 = c5*t64 + t104*t65
+    del t104
+    t236 = -3.52514647682*t0 + 0.81699841775*qd2
+    del qd2
+    x57 = -0.1542852382325*t18 + 1.1872089033495*t16
+    t237 = -x57 - 1.35894538375*t0
+    del t0
+    t238 = -0.017784735*t226 + 0.2286376724595*t38
+    del t226
+    t239 = 0.033822*t227 + 0.253242*t231
+    del t227, t231
+    t240 = -0.033822*t229 + 0.253242*t37
+    del t229
+    t241 = -0.0166855268546*t232 + 0.0171364731454*t235
+    del t232, t235
+    t242 = 0.0166855268546*t233 + 0.0171364731454*t228
+    del t228, t233
+    t243 = c6*t241 + s6*x58 + t239
+    del t239
+    t244 = -0.21942*t230 + t242
+    del t230
+    t245 = c6*x58 - s6*t241 + t240
+    del t240, t241, x58
+    x59 = c5*t243 - s5*t244
+    t246 = t238 + x59
+    del t238
+    t247 = -t245 - 0.21942*t37
+    del t37
+    t248 = -s4*x60
+    t249 = c4*x60
+    del x60
+    x61 = 0.10915*t249
+    x69 = 0.39225*t249
+    x62 = s4*t247
+    x63 = -x61 - x62 + 0.004095*t17
+    del t17
+    t250 = c4*t246 + x63
+    x64 = -0.0139521246075*t38 + 0.10915*t248 + c4*t247
+    del t247
+    t251 = s4*t246 + t237 + x64
+    del t237, t246
+    t252 = -3.19751855*t16 - 0.03556947*t38
+    x65 = 0.425*t252
+    del t252
+    t253 = 0.0151074*t1 + c3*t250 - s3*t251
+    del t1
+    t254 = c3*t251 + s3*t250 + t236 + x65
+    del t236, t250, t251
+    t255 = c2*t254 + s2*t253
+    del t253, t254
+    t256 = c3*x66
+    t257 = -s3*x66
+    del x66
+    t258 = (t256 + x67)*c4 + s4*t257
+    del t256
+    x68 = c5*t244 + s5*t243
+    del t243, t244
+    t259 = 0.017784735*t258 + x68
+    del t258
+    t260 = -x69 - 1.598759275*t257 + t259
+    del t257
+    t261 = 3.19751855*t18 + t248
+    del t18
+    x70 = c3*t249
+    del t249
+    t262 = s3*t261 + x70
+    del t261
+    x71 = 0.425*t262
+    del t262
+    t263 = -x71 + t260
+    t264 = -x37
+    del x37
+    x72 = -x38 + 0.00460883622975*t41
+    del t41, x38
+    t265 = 0.00697606230375*t35 + x72
+    del t35
+    t266 = t265 + x40
+    del t265
+    t267 = c4*t266 + x44
+    del x44
+    t268 = s4*t266 + t264 + x46
+    del t264, t266, x46
+    t269 = -x30 + c3*t267 - s3*t268
+    del x30
+    t270 = c3*t268 + s3*t267 + x29 + x47
+    del t267, t268, x29, x47
+    t271 = c2*t270 + s2*t269
+    del t269, t270
+    t272 = (-x15 - x50)*s4 + (x13 + x51)*c4
+    del x13, x15, x50, x51
+    t273 = 1.598759275*t22 + x52
+    del t22, x52
+    t274 = -x53 + 0.017784735*t272
+    del t272
+    t275 = t274 + x54
+    del t274
+    t276 = t273 + t275 + x55
+    del t273, x55
+    t277 = c3*t90 - s3*t91 + x56
+    del t90, t91, x56
+    t278 = -0.425*t277 + t276
+    del t277
+    t279 = -x57
+    del x57
+    t280 = 0.0139521246075*t16 + x73
+    del t16
+    t281 = t280 + x59
+    del t280
+    t282 = c4*t281 + x63
+    del x63
+    t283 = s4*t281 + t279 + x64
+    del t279, t281
+    t284 = c3*t282 - s3*t283
+    t285 = c3*t283 + s3*t282 + x65
+    del t282, t283, x65
+    t286 = c2*t285 + s2*t284
+    del t284, t285
+    t287 = c4*x67
+    del x67
+    t288 = 0.017784735*t287 + x68
+    del t287
+    t289 = -x69 + t288
+    t290 = -x71 + t289
+    del x71
+    t291 = x72
+    del x72
+    t292 = t291 + x40
+    del t291, x40
+    t293 = -x41 + x24 + x26
+    del x24, x26, x41
+    t294 = -x23 + t51*x25 + x42
+    del t51, x23, x25, x42
+    t295 = -x28 - x43 - 0.10915*t294 + c4*t292
+    del x28, x43
+    t296 = 0.10915*t293 + s4*t292 + x27 + x45
+    del t292, x27, x45
+    t297 = c3*t295 - s3*t296
+    t298 = 0.007558512375*t52 + c3*t296 + s3*t295
+    del t295, t296, t52
+    t299 = c2*t298 + s2*t297
+    del t297, t298
+    t300 = -x53 + 0.017784735*t43
+    del t43, x53
+    t301 = t300 + x54
+    del t300, x54
+    t302 = -0.39225*t294 + t301
+    t303 = c3*t294 + s3*t293
+    del t293, t294
+    t304 = -0.425*t303 + t302
+    del t303
+    t305 = x59 + x73
+    del x59, x73
+    t306 = -x61 - x62 + c4*t305
+    del x61, x62
+    t307 = s4*t305 + x64
+    del t305, x64
+    t308 = c3*t306 - s3*t307
+    t309 = -0.01511702475*t38 + c3*t307 + s3*t306
+    del t306, t307, t38
+    t310 = c2*t309 + s2*t308
+    del t308, t309
+    t311 = x68
+    del x68
+    t312 = -x69 + t311
+    del x69
+    t313 = s3*t248 + x70
+    del t248, x70
+    t314 = -0.425*t313 + t312
+    del t313
+    t315 = t55*t55 - t54*t54
+    x74 = c6*t55
+    t316 = x74
+    t317 = -s6*t55
+    t318 = qd6*t317 + c6*t58
+    t319 = t316*t64 + t317*t63
+    t320 = t316*t65 - t54*t63
+    del t316
+    t321 = t317*t65 - t54*t64
+    del t317
+    t322 = -0.253242*t61 + 0.033822*t58
+    del t58, t61
+    t323 = -0.0166855268546*t318 + 0.0171364731454*t321
+    del t318, t321
+    t324 = -0.0171364731454*t57 + 0.0166855268546*t319
+    del t319, t57
+    t325 = c6*t323 + 0.033822*s6*t320 + t322
+    del t322
+    t326 = -0.21942*t62 + t324
+    del t62
+    x83 = -t315 + c6*t320
+    del t315, t320
+    t327 = 0.033822*x83 - s6*t323
+    del t323, x83
+    t328 = c5*t325 - c5*t82 - s5*t326 - s5*t81
+    del t81, t82
+    t329 = c4*t328 + s4*t327
+    t330 = s4*t328 - c4*t327
+    del t328
+    t331 = c3*t329 - s3*t330
+    t332 = c3*t330 + s3*t329
+    del t329, t330
+    t333 = c2*t332 + s2*t331
+    del t331, t332
+    t334 = c5*t326 + s5*t325 + x21
+    del t325, t326, x21
+    t335 = -qd6*c6 + x74
+    del qd6, x74
+    x75 = c6*t63
+    x76 = s6*t64
+    t336 = -x75 - x76
+    t337 = -s6*t65
+    x77 = 0.033822*t337
+    del t337
+    t338 = -c6*t65
+    del t65
+    t339 = -0.0166855268546*t335 + 0.0171364731454*t338
+    del t335, t338
+    t340 = -0.0171364731454*t54 + 0.0166855268546*t336
+    del t336
+    t341 = 0.287064*t55 + c6*t339 + s6*x77
+    del t55
+    t342 = -0.21942*t54 + t340
+    del t54
+    t343 = c6*x77 - s6*t339
+    del t339, x77
+    t344 = c5*t341 - s5*t342
+    t345 = c4*t344 + s4*t343
+    t346 = s4*t344 - c4*t343
+    del t344
+    t347 = c3*t345 - s3*t346
+    t348 = c3*t346 + s3*t345
+    del t345, t346
+    t349 = c2*t348 + s2*t347
+    del t347, t348
+    t350 = c5*t342 + s5*t341
+    del t341, t342
+    t351 = t64*t64 - t63*t63
+    x78 = 0.0166855268546*t351
+    del t351
+    t352 = -0.0171364731454*t70 - 0.0166855268546*t67
+    del t67, t70
+    t353 = c6*t352 + 0.033822*s6*t71 + x20
+    del x20
+    t354 = -x19 - s6*t352 + 0.033822*c6*t71
+    del t352, t71, x19
+    t355 = c5*t353 - s5*x78
+    t356 = c4*t355 + s4*t354
+    t357 = s4*t355 - c4*t354
+    del t355
+    t358 = c3*t356 - s3*t357
+    t359 = c3*t357 + s3*t356
+    del t356, t357
+    t360 = c2*t359 + s2*t358
+    del t358, t359
+    t361 = c5*x78 + s5*t353
+    del t353
+    t362 = 0.033822*s6*t63 + 0.0004509462908*c6*t64
+    del c6, s6, t63, t64
+    t363 = -0.0004509462908*x76 + 0.033822*x75
+    del x75, x76
+    t364 = c5*t362
+    del c5
+    t365 = c4*t364 + s4*t363
+    t366 = s4*t364 - c4*t363
+    del c4, s4, t364
+    t367 = c3*t365 - s3*t366
+    t368 = c3*t366 + s3*t365
+    del c3, s3, t365, t366
+    t369 = c2*t368 + s2*t367
+    del c2, s2, t367, t368
+    t370 = s5*t362
+    del s5, t362
+    dtau_dq = np.empty(shape + (6, 6))
+    dtau_dqd = np.empty(shape + (6, 6))
+    dtau_dq[..., 0, 0] = 0.0
+    dtau_dq[..., 0, 1] = t213
+    dtau_dq[..., 0, 2] = t271
+    dtau_dq[..., 0, 3] = t299
+    dtau_dq[..., 0, 4] = t333
+    dtau_dq[..., 0, 5] = t360
+    dtau_dq[..., 1, 0] = 0.0
+    dtau_dq[..., 1, 1] = t225
+    dtau_dq[..., 1, 2] = t278
+    dtau_dq[..., 1, 3] = t304
+    dtau_dq[..., 1, 4] = t334
+    dtau_dq[..., 1, 5] = t361
+    dtau_dq[..., 2, 0] = 0.0
+    dtau_dq[..., 2, 1] = t221
+    dtau_dq[..., 2, 2] = t276
+    dtau_dq[..., 2, 3] = t302
+    dtau_dq[..., 2, 4] = t334
+    dtau_dq[..., 2, 5] = t361
+    dtau_dq[..., 3, 0] = 0.0
+    dtau_dq[..., 3, 1] = t220
+    dtau_dq[..., 3, 2] = t275
+    dtau_dq[..., 3, 3] = t301
+    dtau_dq[..., 3, 4] = t334
+    dtau_dq[..., 3, 5] = t361
+    dtau_dq[..., 4, 0] = 0.0
+    dtau_dq[..., 4, 1] = t203
+    dtau_dq[..., 4, 2] = t203
+    dtau_dq[..., 4, 3] = t203
+    dtau_dq[..., 4, 4] = t327
+    dtau_dq[..., 4, 5] = t354
+    dtau_dq[..., 5, 0] = 0.0
+    dtau_dq[..., 5, 1] = t200
+    dtau_dq[..., 5, 2] = t200
+    dtau_dq[..., 5, 3] = t200
+    dtau_dq[..., 5, 4] = t324
+    dtau_dq[..., 5, 5] = x78
+    dtau_dqd[..., 0, 0] = t158
+    dtau_dqd[..., 0, 1] = t255
+    dtau_dqd[..., 0, 2] = t286
+    dtau_dqd[..., 0, 3] = t310
+    dtau_dqd[..., 0, 4] = t349
+    dtau_dqd[..., 0, 5] = t369
+    dtau_dqd[..., 1, 0] = t171
+    dtau_dqd[..., 1, 1] = t263
+    dtau_dqd[..., 1, 2] = t290
+    dtau_dqd[..., 1, 3] = t314
+    dtau_dqd[..., 1, 4] = t350
+    dtau_dqd[..., 1, 5] = t370
+    dtau_dqd[..., 2, 0] = t167
+    dtau_dqd[..., 2, 1] = t260
+    dtau_dqd[..., 2, 2] = t289
+    dtau_dqd[..., 2, 3] = t312
+    dtau_dqd[..., 2, 4] = t350
+    dtau_dqd[..., 2, 5] = t370
+    dtau_dqd[..., 3, 0] = t166
+    dtau_dqd[..., 3, 1] = t259
+    dtau_dqd[..., 3, 2] = t288
+    dtau_dqd[..., 3, 3] = t311
+    dtau_dqd[..., 3, 4] = t350
+    dtau_dqd[..., 3, 5] = t370
+    dtau_dqd[..., 4, 0] = t148
+    dtau_dqd[..., 4, 1] = t245
+    dtau_dqd[..., 4, 2] = t245
+    dtau_dqd[..., 4, 3] = t245
+    dtau_dqd[..., 4, 4] = t343
+    dtau_dqd[..., 4, 5] = t363
+    dtau_dqd[..., 5, 0] = t145
+    dtau_dqd[..., 5, 1] = t242
+    dtau_dqd[..., 5, 2] = t242
+    dtau_dqd[..., 5, 3] = t242
+    dtau_dqd[..., 5, 4] = t340
+    dtau_dqd[..., 5, 5] = 0.0
+    return dtau_dq, dtau_dqd
+
+
+@_quiet
+def forward_dynamics_derivatives(q, qd, tau, params=None):
+    """Partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
+
+    (6.115) differentiated; 1509 mul, 1182 add, 6 div, calls: cos 10, sin 10.
+    """
+    q = _vector(q, "q", 6)
+    qd = _vector(qd, "qd", 6)
+    tau = _vector(tau, "tau", 6)
+    shape = _batch(q, qd, tau)
+    diverged = ~(np.isfinite(q).all(-1) & np.isfinite(qd).all(-1) & np.isfinite(tau).all(-1))
+    q2 = q[..., 1]
+    q3 = q[..., 2]
+    q4 = q[..., 3]
+    q5 = q[..., 4]
+    q6 = q[..., 5]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qd3 = qd[..., 2]
+    qd4 = qd[..., 3]
+    qd5 = qd[..., 4]
+    qd6 = qd[..., 5]
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    del q2
+    c3 = np.cos(q3)
+    s3 = np.sin(q3)
+    del q3
+    c4 = np.cos(q4)
+    x3 = 0.017784735*c4
+    x14 = 0.00194120382525*c4
+    s4 = np.sin(q4)
+    del q4
+    x4 = 0.017784735*s4
+    x12 = -0.00194120382525*s4
+    x13 = 0.0139521246075*s4
+    c5 = np.cos(q5)
+    x23 = 0.0171364731454*c5
+    s5 = np.sin(q5)
+    del q5
+    x22 = 0.0171364731454*s5
+    c6 = np.cos(q6)
+    s6 = np.sin(q6)
+    del q6
+    t0 = qd1*s2
+    t1 = qd1*c2
+    del qd1
+    t2 = t0*t0
+    t3 = t0*t1
+    t4 = qd2*t0
+    t5 = t1*t1
+    t6 = qd2*t1
+    t7 = qd2*qd2
+    t8 = -t5 - t7
+    del t7
+    t9 = -t2 - t5
+    del t2, t5
+    t10 = c3*t0 + s3*t1
+    t11 = c3*t1 - s3*t0
+    del t0, t1
+    t12 = qd2 + qd3
+    del qd2
+    t13 = t10*t10
+    t14 = t10*t11
+    t15 = t10*t12
+    t16 = t11*t11
+    t17 = t11*t12
+    t18 = t12*t12
+    t19 = -t16 - t18
+    del t18
+    t20 = -t13 - t16
+    del t13, t16
+    t21 = c4*t10 + s4*t11
+    t22 = c4*t11 - s4*t10
+    t23 = qd4 + t12
+    del t12
+    t24 = t21*t21
+    t25 = t21*t22
+    t26 = t21*t23
+    t27 = t22*t23
+    t28 = t23*t23
+    t29 = -t24 - t28
+    del t24, t28
+    t30 = c5*t21 + s5*t23
+    t31 = c5*t23 - s5*t21
+    del t23
+    t32 = qd5 - t22
+    t33 = t30*t31
+    t34 = t30*t32
+    t35 = t31*t32
+    t36 = c6*t30 - s6*t32
+    t37 = -c6*t32 - s6*t30
+    del t32
+    t38 = qd6 + t31
+    t39 = t36*t37
+    t40 = t36*t38
+    del t36
+    x2 = 0.033822*t40
+    del t40
+    t41 = t37*t38
+    del t38
+    x24 = -t8 + t9
+    del t9
+    t42 = -3.52514647682*t4 + 0.408499208875*x24
+    del x24
+    t43 = qd3*t11 + c3*t6 - s3*t4
+    del t11
+    t44 = -qd3*t10 - c3*t4 - s3*t6
+    del qd3, t10
+    x0 = -0.425*t3 + 9.81*c2
+    x1 = -0.425*t8 + 9.81*s2
+    del t8
+    t45 = c3*x1 + s3*x0
+    t46 = c3*x0 - s3*x1
+    del x0, x1
+    t47 = t15 + t44
+    t48 = -t43 + t17
+    t49 = -t44 + t15
+    t50 = qd4*t22 + c4*t43 + s4*t44
+    del t22
+    t51 = c4*t44 - qd4*t21 - s4*t43
+    del qd4, t21, t44
+    t52 = (-0.39225*t14 + 0.10915*t48 + t46)*s4 + (-0.39225*t19 + 0.10915*t47 + t45)*c4
+    del t45, t47
+    t53 = -0.39225*t49 - 0.85*t4 + 0.10915*t20
+    t54 = t27 + t50
+    t55 = qd5*t31 + c5*t50
+    del t31
+    t56 = -qd5*t30 - s5*t50
+    del qd5, t30
+    t57 = qd6*t37 + c6*t55 + s6*t51
+    del qd6, t37
+    t58 = 0.0151074*t6 + 0.408499208875*t3
+    del t6
+    t59 = -43.486969725*c2 + 1.75501953841*t3
+    del t3
+    t60 = -0.59155695167475*t43 + 0.07714261911625*t14 + 0.59565195167475*t17
+    del t17, t43
+    x25 = -t19 + t20
+    del t20
+    t61 = -1.1872089033495*t15 - 1.35894538375*t4 + 0.07714261911625*x25
+    del t15, t4, x25
+    t62 = -0.07714261911625*t48 - 1.598759275*t46 + 0.59155695167475*t14
+    del t46, t48
+    t63 = -0.017784735*t53 + 0.00460883622975*t50 + 0.22402883622975*t27
+    del t27, t50, t53
+    t64 = -0.00460883622975*t25 + 0.017784735*t52
+    del t52
+    t65 = 0.033822*t55 + 0.253242*t35
+    del t35, t55
+    t66 = -0.253242*t51 - 0.033822*t33
+    del t33, t51
+    t67 = -0.0166855268546*t57 + 0.0171364731454*t41
+    del t41, t57
+    t68 = 0.0166855268546*t39 + 0.0171364731454*t56
+    del t39, t56
+    t69 = c6*t67 + s6*x2 + t65
+    del t65
+    t70 = -0.21942*t34 + t68
+    del t34
+    t71 = c6*x2 - s6*t67 + t66
+    del t66, t67, x2
+    t72 = c5*t69 - s5*t70 + t63
+    del t63
+    t73 = -t71 - 0.21942*t26
+    del t26
+    t74 = c5*t70 + s5*t69 + t64
+    del t64, t69, t70
+    t75 = t29*x4 - t25*x3
+    t76 = -t25*x4 - t29*x3
+    del t25, t29
+    t77 = -0.10915*t76 + c4*t72 - s4*t73 + t60
+    del t60
+    t78 = -0.00697606230375*t54 + 0.10915*t75 + c4*t73 + s4*t72 + t61
+    del t61, t72, t73
+    t79 = -0.39225*t76 + t62 + t74
+    del t62
+    t80 = -1.598759275*t19 + t75
+    del t19, t75
+    t81 = -1.598759275*t14 + t76
+    del t14, t76
+    t82 = -1.598759275*t49 - 0.017784735*t54
+    del t49, t54
+    t83 = c3*t81 + s3*t80
+    del t80, t81
+    t84 = c3*t77 - s3*t78 + t58
+    del t58
+    t85 = 0.425*t82 + c3*t78 + s3*t77 + t42
+    del t42, t77, t78, t82
+    t86 = -0.425*t83 + t59 + t79
+    del t59, t83
+    t87 = c2*t85 + s2*t84
+    del t84, t85
+    t88 = c6 + s6
+    t89 = (-s6 + c6)*t88
+    del c6, s6
+    x5 = 0.0083427634273*t89
+    del t89
+    t90 = -1.0 + t88*t88
+    del t88
+    x7 = 0.0083427634273*t90
+    del t90
+    t91 = -0.0083427634273 - x5
+    t92 = -0.0083427634273 + x5
+    del x5
+    t93 = 0.033822 + t91
+    del t91
+    x6 = 0.5*t93
+    del t93
+    t94 = 0.253242 + t92
+    del t92
+    x9 = 0.5*t94
+    t95 = c5 + s5
+    t96 = (-s5 + c5)*t95
+    t97 = -1.0 + t95*t95
+    del t95
+    t98 = 0.0085682365727 + x6
+    t99 = -0.0085682365727 + x6
+    del x6
+    t100 = t96*t99
+    del t96
+    t101 = t97*t99
+    del t97, t99
+    t102 = c5*x7
+    del c5
+    t103 = s5*x7
+    del s5, x7
+    t104 = t100 + t98
+    t105 = -t100 + t98
+    del t100, t98
+    t106 = 0.00460883622975 + t104
+    del t104
+    x8 = 0.5*t106
+    del t106
+    t107 = 0.22402883622975 + t105
+    del t105
+    t108 = c4 + s4
+    t109 = (-s4 + c4)*t108
+    t110 = -1.0 + t108*t108
+    del t108
+    t111 = x8 + x9
+    t112 = -x9 + x8
+    del x8, x9
+    t113 = t109*t112
+    t114 = t110*t112
+    del t112
+    t115 = -t102*t109
+    del t109
+    t116 = -t102*t110
+    del t110
+    x10 = c4*t101 + s4*t103
+    t117 = x10
+    x11 = c4*t103
+    t118 = -x11 + s4*t101
+    t119 = -t116 + t111 + t113
+    t120 = t114 + t115
+    del t114, t115
+    t121 = -t113 + t111 + t116
+    del t111, t113, t116
+    t122 = -1.598759275 + x4
+    t123 = -0.59155695167475 + t119
+    del t119
+    x16 = 0.5*t123
+    del t123
+    t124 = -0.00697606230375*c4 + t120
+    del t120
+    t125 = 0.07714261911625 + t117 + x12
+    del t117
+    t126 = -x13 + t121
+    del t121
+    x17 = 0.5*t126
+    del t126
+    t127 = t118 + x14
+    del t118
+    t128 = 0.59565195167475 - x13 + t107
+    del x13
+    x15 = s3*x3
+    t129 = c3*t122 + x15
+    x18 = 0.85*t129
+    t130 = s3*t122 - c3*x3
+    del t122, x3
+    t131 = c3 + s3
+    t132 = (-s3 + c3)*t131
+    t133 = -1.0 + t131*t131
+    del t131
+    t134 = x16 + x17
+    t135 = -x17 + x16
+    del x16, x17
+    t136 = t132*t135
+    t137 = t133*t135
+    del t135
+    t138 = t124*t132
+    del t132
+    t139 = t124*t133
+    del t124, t133
+    t140 = c3*t125 - s3*t127
+    t141 = c3*t127 + s3*t125
+    del t125, t127
+    t142 = -t139 + t134 + t136
+    t143 = t137 + t138
+    del t137, t138
+    t144 = -t136 + t134 + t139
+    del t134, t136, t139
+    t145 = -1.75501953841 + t142
+    del t142
+    x19 = 0.5*t145
+    del t145
+    t146 = 0.425*t130 + t143
+    del t130, t143
+    t147 = 0.408499208875 + t140
+    t148 = -x18 + t144
+    del t144
+    x20 = 0.5*t148
+    del t148
+    t149 = 1.77012693841 - x18 + t128
+    del x18
+    t150 = c2 + s2
+    t151 = (-s2 + c2)*t150
+    t152 = -1.0 + t150*t150
+    del t150
+    t153 = x19 + x20
+    t154 = -x20 + x19
+    del x19, x20
+    t155 = t151*t154
+    del t151, t154
+    t156 = t146*t152
+    del t146, t152
+    x21 = c2*t141
+    del t141
+    t157 = s2*t147 + x21
+    del t147
+    t158 = -t155 + t153 + t156
+    del t153, t155, t156
+    t159 = 2.7644263025275 + t158
+    del t158
+    t160 = -0.425*t129 + t128
+    del t129
+    t161 = s2*t140 + x21
+    del t140, x21
+    t162 = x10 + x12
+    del x10, x12
+    t163 = -x11 + s4*t101 + x14
+    del t101, x11, x14
+    t164 = -0.00697606230375*s4 + t107
+    t165 = c3*x4 + x15
+    del x15, x4
+    t166 = c3*t162 - s3*t163
+    t167 = c3*t163 + s3*t162
+    del t162, t163
+    t168 = -0.425*t165 + t164
+    del t165
+    t169 = c2*t167 + s2*t166
+    del t166, t167
+    t170 = c4*t102 + s4*t94
+    t171 = s4*t102 - c4*t94
+    del t102
+    t172 = c3*t170 - s3*t171
+    t173 = c3*t171 + s3*t170
+    del t170, t171
+    t174 = c2*t173 + s2*t172
+    del t172, t173
+    t175 = -c4*x22
+    del c4
+    t176 = -s4*x22
+    del s4, x22
+    t177 = c3*t175 - s3*t176
+    t178 = c3*t176 + s3*t175
+    del c3, s3, t175, t176
+    t179 = c2*t178 + s2*t177
+    del c2, s2, t177, t178
+    Minv = np.empty(shape + (6, 6))
+    M = np.empty(shape + (6, 6))
+    h = np.empty(shape + (6,))
+    qdd = np.empty(shape + (6,))
+    M[..., 0, 0] = t159
+    M[..., 0, 1] = t157
+    M[..., 0, 2] = t161
+    M[..., 0, 3] = t169
+    M[..., 0, 4] = t174
+    M[..., 0, 5] = t179
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = t149
+    M[..., 1, 2] = t160
+    M[..., 1, 3] = t168
+    M[..., 1, 4] = t103
+    M[..., 1, 5] = x23
+    M[..., 2, 0] = M[..., 0, 2]
+    M[..., 2, 1] = M[..., 1, 2]
+    M[..., 2, 2] = t128
+    M[..., 2, 3] = t164
+    M[..., 2, 4] = t103
+    M[..., 2, 5] = x23
+    M[..., 3, 0] = M[..., 0, 3]
+    M[..., 3, 1] = M[..., 1, 3]
+    M[..., 3, 2] = M[..., 2, 3]
+    M[..., 3, 3] = t107
+    M[..., 3, 4] = t103
+    M[..., 3, 5] = x23
+    M[..., 4, 0] = M[..., 0, 4]
+    M[..., 4, 1] = M[..., 1, 4]
+    M[..., 4, 2] = M[..., 2, 4]
+    M[..., 4, 3] = M[..., 3, 4]
+    M[..., 4, 4] = t94
+    M[..., 4, 5] = 0.0
+    M[..., 5, 0] = M[..., 0, 5]
+    M[..., 5, 1] = M[..., 1, 5]
+    M[..., 5, 2] = M[..., 2, 5]
+    M[..., 5, 3] = M[..., 3, 5]
+    M[..., 5, 4] = M[..., 4, 5]
+    M[..., 5, 5] = 0.0171364731454
+    h[..., 0] = t87
+    h[..., 1] = t86
+    h[..., 2] = t79
+    h[..., 3] = t74
+    h[..., 4] = t71
+    h[..., 5] = t68
+    d0 = M[..., 5, 5]
+    r0 = 1.0/d0
+    l1_0 = M[..., 4, 5]*r0
+    l2_0 = M[..., 3, 5]*r0
+    l3_0 = M[..., 2, 5]*r0
+    l4_0 = M[..., 1, 5]*r0
+    l5_0 = M[..., 0, 5]*r0
+    e1_0 = d0*l1_0
+    d1 = M[..., 4, 4] - e1_0*l1_0
+    r1 = 1.0/d1
+    l2_1 = (M[..., 3, 4] - e1_0*l2_0)*r1
+    l3_1 = (M[..., 2, 4] - e1_0*l3_0)*r1
+    l4_1 = (M[..., 1, 4] - e1_0*l4_0)*r1
+    l5_1 = (M[..., 0, 4] - e1_0*l5_0)*r1
+    e2_0 = d0*l2_0
+    e2_1 = d1*l2_1
+    d2 = M[..., 3, 3] - e2_0*l2_0 - e2_1*l2_1
+    r2 = 1.0/d2
+    l3_2 = (M[..., 2, 3] - e2_0*l3_0 - e2_1*l3_1)*r2
+    l4_2 = (M[..., 1, 3] - e2_0*l4_0 - e2_1*l4_1)*r2
+    l5_2 = (M[..., 0, 3] - e2_0*l5_0 - e2_1*l5_1)*r2
+    e3_0 = d0*l3_0
+    e3_1 = d1*l3_1
+    e3_2 = d2*l3_2
+    d3 = M[..., 2, 2] - e3_0*l3_0 - e3_1*l3_1 - e3_2*l3_2
+    r3 = 1.0/d3
+    l4_3 = (M[..., 1, 2] - e3_0*l4_0 - e3_1*l4_1 - e3_2*l4_2)*r3
+    l5_3 = (M[..., 0, 2] - e3_0*l5_0 - e3_1*l5_1 - e3_2*l5_2)*r3
+    e4_0 = d0*l4_0
+    e4_1 = d1*l4_1
+    e4_2 = d2*l4_2
+    e4_3 = d3*l4_3
+    d4 = M[..., 1, 1] - e4_0*l4_0 - e4_1*l4_1 - e4_2*l4_2 - e4_3*l4_3
+    r4 = 1.0/d4
+    l5_4 = (M[..., 0, 1] - e4_0*l5_0 - e4_1*l5_1 - e4_2*l5_2 - e4_3*l5_3)*r4
+    e5_0 = d0*l5_0
+    e5_1 = d1*l5_1
+    e5_2 = d2*l5_2
+    e5_3 = d3*l5_3
+    e5_4 = d4*l5_4
+    d5 = M[..., 0, 0] - e5_0*l5_0 - e5_1*l5_1 - e5_2*l5_2 - e5_3*l5_3 - e5_4*l5_4
+    r5 = 1.0/d5
+    z0 = tau[..., 5] - h[..., 5]
+    z1 = tau[..., 4] - h[..., 4] - l1_0*z0
+    z2 = tau[..., 3] - h[..., 3] - l2_0*z0 - l2_1*z1
+    z3 = tau[..., 2] - h[..., 2] - l3_0*z0 - l3_1*z1 - l3_2*z2
+    z4 = tau[..., 1] - h[..., 1] - l4_0*z0 - l4_1*z1 - l4_2*z2 - l4_3*z3
+    z5 = tau[..., 0] - h[..., 0] - l5_0*z0 - l5_1*z1 - l5_2*z2 - l5_3*z3 - l5_4*z4
+    x_5 = r5*z5
+    x_4 = r4*z4 - l5_4*x_5
+    x_3 = r3*z3 - l4_3*x_4 - l5_3*x_5
+    x_2 = r2*z2 - l3_2*x_3 - l4_2*x_4 - l5_2*x_5
+    x_1 = r1*z1 - l2_1*x_2 - l3_1*x_3 - l4_1*x_4 - l5_1*x_5
+    w1_0 = -l1_0
+    w2_0 = -l2_0 - l2_1*w1_0
+    w2_1 = -l2_1
+    w3_0 = -l3_0 - l3_1*w1_0 - l3_2*w2_0
+    w3_1 = -l3_1 - l3_2*w2_1
+    w3_2 = -l3_2
+    w4_0 = -l4_0 - l4_1*w1_0 - l4_2*w2_0 - l4_3*w3_0
+    w4_1 = -l4_1 - l4_2*w2_1 - l4_3*w3_1
+    w4_2 = -l4_2 - l4_3*w3_2
+    w4_3 = -l4_3
+    w5_0 = -l5_0 - l5_1*w1_0 - l5_2*w2_0 - l5_3*w3_0 - l5_4*w4_0
+    w5_1 = -l5_1 - l5_2*w2_1 - l5_3*w3_1 - l5_4*w4_1
+    w5_2 = -l5_2 - l5_3*w3_2 - l5_4*w4_2
+    w5_3 = -l5_3 - l5_4*w4_3
+    w5_4 = -l5_4
+    v0_0 = w1_0*w1_0*r1 + w2_0*w2_0*r2 + w3_0*w3_0*r3 + w4_0*w4_0*r4 + w5_0*w5_0*r5 + r0
+    v0_1 = r1*w1_0 + r2*w2_0*w2_1 + r3*w3_0*w3_1 + r4*w4_0*w4_1 + r5*w5_0*w5_1
+    v0_2 = r2*w2_0 + r3*w3_0*w3_2 + r4*w4_0*w4_2 + r5*w5_0*w5_2
+    v0_3 = r3*w3_0 + r4*w4_0*w4_3 + r5*w5_0*w5_3
+    v0_4 = r4*w4_0 + r5*w5_0*w5_4
+    v0_5 = r5*w5_0
+    v1_1 = w2_1*w2_1*r2 + w3_1*w3_1*r3 + w4_1*w4_1*r4 + w5_1*w5_1*r5 + r1
+    v1_2 = r2*w2_1 + r3*w3_1*w3_2 + r4*w4_1*w4_2 + r5*w5_1*w5_2
+    v1_3 = r3*w3_1 + r4*w4_1*w4_3 + r5*w5_1*w5_3
+    v1_4 = r4*w4_1 + r5*w5_1*w5_4
+    v1_5 = r5*w5_1
+    v2_2 = w3_2*w3_2*r3 + w4_2*w4_2*r4 + w5_2*w5_2*r5 + r2
+    v2_3 = r3*w3_2 + r4*w4_2*w4_3 + r5*w5_2*w5_3
+    v2_4 = r4*w4_2 + r5*w5_2*w5_4
+    v2_5 = r5*w5_2
+    v3_3 = w4_3*w4_3*r4 + w5_3*w5_3*r5 + r3
+    v3_4 = r4*w4_3 + r5*w5_3*w5_4
+    v3_5 = r5*w5_3
+    v4_4 = w5_4*w5_4*r5 + r4
+    v4_5 = r5*w5_4
+    v5_5 = r5
+    singular = ~(d0 > 0) | ~(d1 > 0) | ~(d2 > 0) | ~(d3 > 0) | ~(d4 > 0) | ~(d5 > 0)
+    qdd[..., 0] = x_5
+    qdd[..., 1] = x_4
+    qdd[..., 2] = x_3
+    qdd[..., 3] = x_2
+    qdd[..., 4] = x_1
+    qdd[..., 5] = r0*z0 - l1_0*x_1 - l2_0*x_2 - l3_0*x_3 - l4_0*x_4 - l5_0*x_5
+    Minv[..., 0, 0] = v5_5
+    Minv[..., 0, 1] = v4_5
+    Minv[..., 0, 2] = v3_5
+    Minv[..., 0, 3] = v2_5
+    Minv[..., 0, 4] = v1_5
+    Minv[..., 0, 5] = v0_5
+    Minv[..., 1, 0] = v4_5
+    Minv[..., 1, 1] = v4_4
+    Minv[..., 1, 2] = v3_4
+    Minv[..., 1, 3] = v2_4
+    Minv[..., 1, 4] = v1_4
+    Minv[..., 1, 5] = v0_4
+    Minv[..., 2, 0] = v3_5
+    Minv[..., 2, 1] = v3_4
+    Minv[..., 2, 2] = v3_3
+    Minv[..., 2, 3] = v2_3
+    Minv[..., 2, 4] = v1_3
+    Minv[..., 2, 5] = v0_3
+    Minv[..., 3, 0] = v2_5
+    Minv[..., 3, 1] = v2_4
+    Minv[..., 3, 2] = v2_3
+    Minv[..., 3, 3] = v2_2
+    Minv[..., 3, 4] = v1_2
+    Minv[..., 3, 5] = v0_2
+    Minv[..., 4, 0] = v1_5
+    Minv[..., 4, 1] = v1_4
+    Minv[..., 4, 2] = v1_3
+    Minv[..., 4, 3] = v1_2
+    Minv[..., 4, 4] = v1_1
+    Minv[..., 4, 5] = v0_1
+    Minv[..., 5, 0] = v0_5
+    Minv[..., 5, 1] = v0_4
+    Minv[..., 5, 2] = v0_3
+    Minv[..., 5, 3] = v0_2
+    Minv[..., 5, 4] = v0_1
+    Minv[..., 5, 5] = v0_0
+    diverged = np.broadcast_to(diverged, shape)
+    singular = np.broadcast_to(singular, shape) & ~diverged
+    dtau_dq, dtau_dqd = inverse_dynamics_derivatives(q, qd, qdd, params)  # at qdd = FD(q, qd, tau)
+    dqdd_dq = -(Minv @ dtau_dq)
+    dqdd_dqd = -(Minv @ dtau_dqd)
+    finite = np.isfinite(dqdd_dq).all((-2, -1)) & np.isfinite(dqdd_dqd).all((-2, -1)) & np.isfinite(Minv).all((-2, -1))
+    status = np.where(diverged | (~singular & ~finite), 2, singular.astype(int))
+    dqdd_dq[status != 0] = np.nan
+    dqdd_dqd[status != 0] = np.nan
+    Minv[status != 0] = np.nan
+    return dqdd_dq, dqdd_dqd, Minv, (int(status) if status.ndim == 0 else status)
 
 
 def inverse_dynamics_wrench(q, qd, qdd, f_tip, params=None):
@@ -8625,3 +10031,24 @@ def base_parameters(params=None):
     pb[..., 46] = 0.0
     pb[..., 47] = 0.0
     return pb
+
+
+def linearize(q, qd, tau, params=None):
+    """The forward dynamics linearised about (q, qd, tau): xdot = f(x, u) with x = (q, qd) and
+    u = tau, so that d xdot = A dx + B du with A = df/dx (2n x 2n) = [[0, I], [dqdd_dq, dqdd_dqd]]
+    and B = df/du (2n x n) = [[0], [M^-1]] (forward_dynamics_derivatives). Shapes (2n, 2n) and
+    (2n, n), or (N, 2n, 2n) and (N, 2n, n) for a batch; NaN where forward_dynamics_derivatives'
+    status is not 0 (M not positive definite, or a state that is not finite).
+    """
+    dqdd_dq, dqdd_dqd, Minv, status = forward_dynamics_derivatives(q, qd, tau, params)
+    shape = dqdd_dq.shape[:-2]
+    A = np.zeros(shape + (12, 12))
+    B = np.zeros(shape + (12, 6))
+    A[..., :6, 6:] = np.eye(6)
+    A[..., 6:, :6] = dqdd_dq
+    A[..., 6:, 6:] = dqdd_dqd
+    B[..., 6:, :] = Minv
+    bad = np.asarray(status) != 0
+    A[bad] = np.nan
+    B[bad] = np.nan
+    return A, B

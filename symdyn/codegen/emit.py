@@ -62,7 +62,7 @@ def report(dyn: Dynamics, specs: Sequence[FunctionSpec]) -> str:
 #: (dynamics, targets) of the build the forked workers serve (inherited, never pickled)
 _WORK: tuple | None = None
 #: functions built in the same task: they share one program
-_TOGETHER = (("forward_dynamics", "dynamics_terms"), ("inverse_dynamics_derivatives", "forward_dynamics_derivatives"))
+_TOGETHER = (("forward_dynamics", "dynamics_terms", "inverse_dynamics_derivatives", "forward_dynamics_derivatives"),)
 
 
 

@@ -247,6 +247,12 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
 
     fd_pair: list = []
     id_derivatives: list = []
+    mh: list = []
+
+    def mass_and_h() -> Program:
+        if not mh:  # forward_dynamics, dynamics_terms and forward_dynamics_derivatives share it
+            mh.append(_mass_and_h_program(dyn, entries))
+        return mh[0]
 
     def derivatives_id() -> FunctionSpec:
         if not id_derivatives:  # built once: forward_dynamics_derivatives calls it
@@ -255,7 +261,7 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
 
     def fd_or_terms(k: int) -> FunctionSpec:
         if not fd_pair:  # forward_dynamics and dynamics_terms share one program
-            fd_pair.extend(_forward_dynamics_spec(dyn, entries, q, qd))
+            fd_pair.extend(_forward_dynamics_spec(dyn, entries, q, qd, program=mass_and_h()))
         return fd_pair[k]
 
     def energy_k() -> FunctionSpec:
@@ -270,7 +276,7 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
             [q, qd, qdd], [entries(rigid + F)], [Array("tau", n)], alternatives=alt("tau"))),
         ("forward_dynamics", lambda: fd_or_terms(0)),
         ("inverse_dynamics_derivatives", derivatives_id),
-        ("forward_dynamics_derivatives", lambda: _forward_dynamics_derivatives_spec(dyn, entries, q, qd, derivatives_id())),
+        ("forward_dynamics_derivatives", lambda: _forward_dynamics_derivatives_spec(dyn, entries, q, qd, derivatives_id(), mass_and_h())),
         ("inverse_dynamics_wrench", lambda: spec(
             "inverse_dynamics_wrench", "joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment",
             "(6.45)-(6.53) with f_{n+1}, n_{n+1}", [q, qd, qdd, Array("f_tip", 6)], [entries(rigid + F + sp.Matrix(raw["wrench"]))], [Array("tau", n)],
@@ -352,7 +358,22 @@ def _identification_specs(dyn: Dynamics, q: Array, qd: Array, qdd: Array) -> lis
     return [("regressor", regressor), ("base_regressor", base_regressor), ("base_parameters", base_parameters)]
 
 
-def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array, inverse: bool = False) -> tuple[FunctionSpec, FunctionSpec]:
+def _mass_and_h_program(dyn: Dynamics, entries) -> Program:
+    """M (upper triangle) and h = V + G + F in one program, the cheapest of its forms."""
+    n = dyn.dof
+    raw = dyn.raw
+    M_upper = _upper(sp.Matrix(n, n, entries(raw["M"])))
+    # h = V + G + F: one recursion with rates and gravity, or V and G apart (whichever is cheaper)
+    programs = [build_program([("M", M_upper), ("h", entries(sp.Matrix(h) + sp.Matrix(raw["F"])))], n, dyn.temporaries)
+                for h in (raw["h"], sp.Matrix(raw["V"]) + sp.Matrix(raw["G"]))]
+    if n <= 3:  # canonical forms, when cheaper
+        canonical = list((sp.Matrix(dyn.V) + sp.Matrix(dyn.G) + sp.Matrix(dyn.F)).applyfunc(dyn.tidy))
+        programs.append(build_program([("M", _upper(dyn.M)), ("h", canonical)], n))
+    return min(programs, key=lambda p: _total(p.ops()))
+
+
+def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array, inverse: bool = False,
+                           program: Program | None = None) -> tuple[FunctionSpec, FunctionSpec]:
     """qdd = M^-1 (tau - V - G - F) (6.115): M and h = V + G + F by one program, then an
     unrolled LDLᵀ solve (no square roots, one division per pivot).
 
@@ -364,15 +385,8 @@ def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array, inverse:
     Also returns ``dynamics_terms``: the same program on its own, M and h together (what a
     model-based controller needs every cycle), sharing the kinematics and temporaries."""
     n = dyn.dof
-    raw = dyn.raw
-    M_upper = _upper(sp.Matrix(n, n, entries(raw["M"])))
-    # h = V + G + F: one recursion with rates and gravity, or V and G apart (whichever is cheaper)
-    programs = [build_program([("M", M_upper), ("h", entries(sp.Matrix(h) + sp.Matrix(raw["F"])))], n, dyn.temporaries)
-                for h in (raw["h"], sp.Matrix(raw["V"]) + sp.Matrix(raw["G"]))]
-    if n <= 3:  # canonical forms, when cheaper
-        canonical = list((sp.Matrix(dyn.V) + sp.Matrix(dyn.G) + sp.Matrix(dyn.F)).applyfunc(dyn.tidy))
-        programs.append(build_program([("M", _upper(dyn.M)), ("h", canonical)], n))
-    program = min(programs, key=lambda p: _total(p.ops()))
+    if program is None:
+        program = _mass_and_h_program(dyn, entries)
     order = list(reversed(range(n)))  # pivot k is joint order[k]: from the tip inward
     m = [[sp.Symbol(f"_M{min(i, j)}_{max(i, j)}", real=True) for j in order] for i in order]
     hs = [sp.Symbol(f"_h{i}", real=True) for i in order]
@@ -429,6 +443,18 @@ def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array, inverse:
     ), terms
 
 
+def _textbook(dyn: Dynamics) -> bool:
+    """Small enough for the canonical (collected trigonometric) forms to be worth trying: every
+    expanded τ entry within the canonicaliser's bounds (:func:`symdyn.simplify.tidy`)."""
+    from ..simplify import TIDY_LIMIT, TIDY_TERMS, size
+
+    for e in sp.Matrix(dyn.raw["rigid_tau"]):
+        x = dyn.expand(e)
+        if size(x) > 2 * TIDY_LIMIT or len(sp.Add.make_args(sp.expand(x))) > TIDY_TERMS:
+            return False
+    return True
+
+
 def _inverse_dynamics_derivatives_spec(dyn: Dynamics, q: Array, qd: Array, qdd: Array) -> FunctionSpec:
     """∂τ/∂q and ∂τ/∂qd (n x n each, row-major) by the recursion differentiated in forward mode
     (:mod:`symdyn.dynamics.derivatives`), in one program with the recursion they differentiate.
@@ -440,7 +466,8 @@ def _inverse_dynamics_derivatives_spec(dyn: Dynamics, q: Array, qd: Array, qdd: 
     if n <= 3:
         X = lambda m: [dyn.expand(D.pool.full(e)) for e in m]  # noqa: E731
         forms.append(lambda: build_program([("dtau_dq", X(D.dtau_dq)), ("dtau_dqd", X(D.dtau_dqd))], n))
-        forms.append(lambda: build_program([("dtau_dq", list(dyn.dtau_dq)), ("dtau_dqd", list(dyn.dtau_dqd))], n))
+        if _textbook(dyn):
+            forms.append(lambda: build_program([("dtau_dq", list(dyn.dtau_dq)), ("dtau_dqd", list(dyn.dtau_dqd))], n))
     program = min((make() for make in forms), key=lambda p: _total(p.ops()))
     return FunctionSpec(
         "inverse_dynamics_derivatives",
@@ -449,12 +476,12 @@ def _inverse_dynamics_derivatives_spec(dyn: Dynamics, q: Array, qd: Array, qdd: 
         "(6.45)-(6.53), (6.114) differentiated", (q, qd, qdd), tuple(arrays), program)
 
 
-def _forward_dynamics_derivatives_spec(dyn: Dynamics, entries, q: Array, qd: Array, id_spec: FunctionSpec) -> FunctionSpec:
+def _forward_dynamics_derivatives_spec(dyn: Dynamics, entries, q: Array, qd: Array, id_spec: FunctionSpec, program: Program) -> FunctionSpec:
     """∂qdd/∂q, ∂qdd/∂qd and M⁻¹ = ∂qdd/∂tau at qdd = FD(q, qd, tau): the forward-dynamics program
     with the LDLᵀ factor also giving M⁻¹, then ``inverse_dynamics_derivatives`` at that qdd and
     ∂qdd/∂x = −M⁻¹ ∂tau/∂x (the template's loops)."""
     n = dyn.dof
-    fd, _ = _forward_dynamics_spec(dyn, entries, q, qd, inverse=True)
+    fd, _ = _forward_dynamics_spec(dyn, entries, q, qd, inverse=True, program=program)
     locals_ = (*fd.locals, Array("qdd", n), *id_spec.outputs)
     return FunctionSpec(
         "forward_dynamics_derivatives",
