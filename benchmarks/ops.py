@@ -35,7 +35,8 @@ import symdyn  # noqa: E402
 from symdyn.codegen.spec import function_specs  # noqa: E402
 from symdyn.cost import craig_counts  # noqa: E402
 
-MAIN = ("inverse_dynamics", "mass_matrix", "gravity_terms", "velocity_terms", "dynamics_terms", "forward_dynamics")
+MAIN = ("inverse_dynamics", "mass_matrix", "gravity_terms", "velocity_terms", "dynamics_terms", "forward_dynamics",
+        "inverse_dynamics_derivatives", "forward_dynamics_derivatives")
 #: robot -> function -> (target mul, target add or None, must mul, must add)
 TARGETS = {
     "puma560": {

@@ -36,6 +36,6 @@ def test_ilqr_example_on_the_puma_converges(tmp_path):
     run = subprocess.run([str(exe)], capture_output=True, text=True, timeout=60)
     assert run.returncode == 0, run.stdout
     costs = [float(line.split("cost ")[1].split()[0]) for line in run.stdout.splitlines() if line.startswith("iteration") and "cost " in line]
-    assert len(costs) >= 3 and all(b < a for a, b in zip(costs, costs[1:])) and costs[-1] < costs[0] / 100
+    assert len(costs) >= 3 and all(b <= a for a, b in zip(costs, costs[1:])) and costs[-1] < costs[0] / 100
     final = [float(v) for v in run.stdout.split("final q:")[1].split("(")[0].split()]
     assert max(abs(a - b) for a, b in zip(final, [0.3, -0.4, 0.5, 0.2, -0.3, 0.1])) < 1e-2

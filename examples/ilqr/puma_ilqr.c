@@ -137,7 +137,7 @@ int main(void)
         step(X[k], U[k], X[k + 1]);
     }
     first = previous = cost(X, U);
-    printf("iteration 0: cost %.6g\n", first);
+    printf("iteration 0: cost %.12g\n", first);
     for (it = 1; it <= ITERATIONS; ++it) {
         double Vx[NX], Vxx[NX][NX];
         double alpha;
@@ -234,7 +234,7 @@ int main(void)
             if (c < previous) {
                 memcpy(X, Xn, sizeof X);
                 memcpy(U, Un, sizeof U);
-                printf("iteration %d: cost %.6g (step %g)\n", it, c, alpha);
+                printf("iteration %d: cost %.12g (step %g)\n", it, c, alpha);
                 previous = c;
                 break;
             }
