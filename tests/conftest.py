@@ -17,6 +17,11 @@ ROOT = Path(__file__).resolve().parent.parent
 SHIPPED = sorted(p.stem for p in (ROOT / "robots").glob("*.yaml"))
 TEST_ROBOTS = sorted(p.stem for p in (ROOT / "tests" / "robots").glob("*.yaml"))
 ALL_ROBOTS = SHIPPED + TEST_ROBOTS
+#: robots whose per-robot tests (those parametrized by the robot's name) run in the slow profile
+#: only: each has a lighter stand-in in the default run (puma560 for the 6R arms and the drive
+#: terms, stanford_arm for a prismatic 6-dof arm, spatial_urdf for URDF frames, spatial_4dof for
+#: a dense spatial chain); CI (.ci/run) runs every robot
+SLOW_ROBOTS = frozenset({"panda", "ur5", "ur5_dh", "puma560_drive", "spatial_3dof_std"})
 
 
 def robot_path(name: str) -> Path:
@@ -156,6 +161,10 @@ def pytest_collection_modifyitems(config, items):
     if config.getoption("--slow") or os.environ.get("SYMDYN_SLOW") or os.environ.get("CI"):
         return
     skip = pytest.mark.skip(reason="slow: run with --slow (or SYMDYN_SLOW=1)")
+    skip_robot = pytest.mark.skip(reason="a robot of the slow profile (SLOW_ROBOTS): run with --slow (or SYMDYN_SLOW=1)")
     for item in items:
+        params = getattr(getattr(item, "callspec", None), "params", {})
         if "slow" in item.keywords:
             item.add_marker(skip)
+        elif any(isinstance(v, str) and v.split() and v.split()[0] in SLOW_ROBOTS for v in params.values()):
+            item.add_marker(skip_robot)

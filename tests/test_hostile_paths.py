@@ -206,8 +206,13 @@ def test_a_killed_derive_leaves_nothing_running_and_its_leftovers_are_cleaned(tm
     out = tmp_path / "out"
     proc = subprocess.Popen([sys.executable, "-m", "symdyn", "derive", "robots/panda.yaml", "-o", str(out), "--jobs", "2", "--quiet"],
                             cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    time.sleep(6.0)
-    children = subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True, text=True).stdout.split()
+    children: list[str] = []
+    deadline = time.monotonic() + 90.0  # the workers start after the derivation (seconds on a loaded machine)
+    while not children and time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.5)
+        children = subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True, text=True).stdout.split()
+    time.sleep(1.0)  # both workers running
+    children = sorted(set(children) | set(subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True, text=True).stdout.split()))
     proc.send_signal(signal.SIGKILL)
     proc.wait(timeout=20)
     time.sleep(1.0)
