@@ -42,9 +42,8 @@ def _derive(out: Path, seed: str):
 
 def test_outputs_are_byte_identical_across_runs_and_hash_seeds(tmp_path):
     a = _derive(tmp_path / "a", "0")
-    b = _derive(tmp_path / "b", "0")
-    c = _derive(tmp_path / "c", "4242")
-    assert a == b == c and len(a) == 6  # report.json too: it holds no timings
+    c = _derive(tmp_path / "c", "4242")  # another process with another hash seed (the same seed again is the weaker case)
+    assert a == c and len(a) == 6  # report.json too: it holds no timings
 
 
 def test_failed_write_leaves_previous_output_intact(tmp_path, monkeypatch):

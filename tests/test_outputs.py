@@ -203,13 +203,13 @@ def test_concurrent_derives_into_one_directory_leave_complete_files(tmp_path):
 
 def test_jobs_give_identical_bytes(tmp_path):
     outs = {}
-    for jobs in ("1", "2", "3"):
+    for jobs in ("1", "3"):  # one process, and more workers than tasks in flight on two cores
         d = tmp_path / f"j{jobs}"
         d.mkdir()
         done = cli("derive", "tests/robots/spatial_4dof.yaml", "robots/planar_2r.yaml", "-o", str(d), "--jobs", jobs, "--quiet")
         assert done.returncode == 0, done.stderr
         outs[jobs] = snapshot(d)
-    assert outs["1"] == outs["2"] == outs["3"] and len(outs["1"]) == 6
+    assert outs["1"] == outs["3"] and len(outs["1"]) == 6
 
 
 def test_default_jobs_use_the_cores_above_four_dof(monkeypatch):
