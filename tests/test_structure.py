@@ -1,7 +1,7 @@
 """Structure recovery (symdyn/kinematics/structure.py) and joint frames (symdyn/kinematics/reframe.py).
 
 Numbers that stand for right angles are taken as exact (-1.5707963267948966, URDF's
-1.57079632679), axis components within the tolerance of 0 or ±1 too, rotations within it of a
+1.57079632679), axis components within the tolerance of 0 too (a lone remaining one made ±1), rotations within it of a
 signed permutation too; each change is recorded and reported. URDF chains are also tried in
 modified-DH frames on the common normals and the cheaper frames are kept. Every variant must
 give the same dynamics as the description's own numbers, to the size of the changes.
@@ -114,6 +114,28 @@ def test_urdf_right_angles_axes_and_rotations_are_made_exact():
     d = symdyn.derive(r, cartesian=False)
     assert _tau_error(d, r) < 1e-10
     assert d.structure.as_dict()["exact"] == len(chain.structure.snaps)
+
+
+def test_an_axis_tilted_off_z_by_more_than_the_tolerance_keeps_its_tilt():
+    # [0, 1e-5, 0.99999]: z is within 1e-9 of 1 once normalised, but the 1e-5 tilt is real;
+    # snapping z alone to 1 read the axis as Z (a fuzz-found 1.7e-6 error in tau)
+    doc = {
+        "symdyn": 1, "name": "tilt", "convention": "urdf", "gravity": [0.3, 0, -9.81],
+        "links": [
+            {"joint": "revolute", "origin": {"xyz": [0, 0, 0.3], "rpy": [0.2, 0, 0]}, "axis": [0, 1e-5, 0.99999],
+             "mass": 2, "com": [0.1, 0.02, 0.1], "inertia": {"ixx": 0.02, "iyy": 0.03, "izz": 0.01, "ixy": 0.001}},
+            {"joint": "prismatic", "origin": {"xyz": [0.05, 0.1, 0], "rpy": [0.3, 0.1, 0]}, "axis": [3e-5, 0, -1],
+             "mass": 1, "com": [0.2, 0, 0.01], "inertia": {"ixx": 0.01, "iyy": 0.02, "izz": 0.02}},
+            {"joint": "revolute", "origin": {"xyz": [0.3, 0, 0], "rpy": [0, 0, 0]}, "axis": [1e-12, 1, 1e-11],
+             "mass": 0.5, "com": [0, 0.1, 0.05], "inertia": {"ixx": 0.001, "iyy": 0.001, "izz": 0.002}},
+        ],
+    }
+    r = symdyn.load_robot(doc)
+    where = {s.where: s for s in chain_of(r).structure.snaps}
+    assert "links[0].axis[2]" not in where and "links[1].axis[2]" not in where
+    assert where["links[2].axis[0]"].exact == 0 and where["links[2].axis[2]"].exact == 0
+    d = symdyn.derive(r, cartesian=False)
+    assert _tau_error(d, r) < 1e-12
 
 
 def test_an_angle_just_outside_the_tolerance_warns_and_stays():

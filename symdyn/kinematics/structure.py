@@ -4,7 +4,7 @@ Programs write π/2 as ``-1.5707963267948966`` (the double nearest −π/2) and 
 ``1.57079632679``; neither is π/2, so cos(α) is a tiny number rather than 0 and every rotation
 of the chain becomes dense. Before the dynamics are derived, every numeric angle (DH α and θ
 offsets, URDF roll–pitch–yaw, tool angles) within a tolerance of a multiple of π/2 is taken
-as that multiple, every joint-axis component within the tolerance of 0 or ±1 as exact, and a
+as that multiple, every joint-axis component within the tolerance of 0 as exact (a lone remaining one as ±1), and a
 constant rotation within the tolerance of a signed permutation as that permutation. The
 changes are recorded (:class:`Structure`) so that the report can state the largest one.
 
@@ -108,21 +108,31 @@ class Recovery:
         return exact
 
     def axis(self, components, where: str) -> tuple[sp.Expr, ...]:
-        """A unit axis with components within the tolerance of 0 or ±1 made exact."""
+        """A unit axis with components within the tolerance of 0 made exact, and a lone
+        remaining component made ±1 (a coordinate axis).
+
+        A component near ±1 is not snapped on its own: with ``[0, 1e-5, 0.99999999995]`` the
+        1e-5 is real (far above the tolerance), and making z exactly 1 while keeping it would
+        read the axis as Z and drop the tilt.
+        """
         comps = [sp.sympify(c) for c in components]
         values = [_value(c) for c in comps]
         if self.tolerance <= 0 or any(v is None for v in values):
             return tuple(comps)
         out = list(comps)
+        snaps = []
         for k, (c, v) in enumerate(zip(comps, values)):
-            for target in (0, 1, -1):
-                if abs(v - target) <= self.tolerance and c != target:
-                    self.snaps.append(Snap(f"{where}[{k}]", v, sp.Integer(target), abs(v - target)))
-                    out[k] = sp.Integer(target)
+            if abs(v) <= self.tolerance and c != 0:
+                snaps.append(Snap(f"{where}[{k}]", v, sp.Integer(0), abs(v)))
+                out[k] = sp.Integer(0)
         nonzero = [k for k, c in enumerate(out) if c != 0]
         if len(nonzero) == 1:  # a coordinate axis: exactly ±1
             k = nonzero[0]
-            out[k] = sp.Integer(1 if values[k] > 0 else -1)
+            target = sp.Integer(1 if values[k] > 0 else -1)
+            if comps[k] != target:
+                snaps.append(Snap(f"{where}[{k}]", values[k], target, abs(values[k] - int(target))))
+            out[k] = target
+        self.snaps.extend(snaps)
         return tuple(out)
 
     def rotation(self, R: sp.MatrixBase, where: str) -> sp.Matrix:

@@ -73,9 +73,9 @@ def align_z(axis) -> sp.Matrix:
     a = sp.Matrix(axis)
     z = sp.Matrix([0, 0, 1])
     c = (z.T * a)[0]
-    if c == 1:
+    if a[0] == 0 and a[1] == 0 and c == 1:  # exactly Z (not merely a z component of 1)
         return sp.eye(4)
-    if c == -1:
+    if a[0] == 0 and a[1] == 0 and c == -1:
         return rot_x(sp.pi)
     v = z.cross(a)
     K = _skew(v)
