@@ -128,7 +128,7 @@ def _structure_note(dyn) -> None:
 @cli.command()
 @click.argument("files", nargs=-1, required=True, type=click.Path(dir_okay=True, path_type=str))
 @click.option("-o", "--output", "out_dir", default="generated", show_default=True, type=click.Path(path_type=str), help="Output directory; files go to DIR/NAME/.")
-@click.option("--targets", default="c,python,report", show_default=True, help="Comma-separated: c, python, report, latex.")
+@click.option("--targets", default="c,python,report", show_default=True, help="Comma-separated: c, python, cpp, latex, report.")
 @click.option("--method", default="newton_euler", show_default=True, type=METHOD, help="Derivation for the emitted code.")
 @click.option("--strict", is_flag=True, help="Treat description warnings as errors.")
 @click.option("--quiet", is_flag=True, help="No progress on stderr.")
@@ -197,11 +197,12 @@ def count(file: str, method: str, tolerance: float) -> None:
 @click.option("--against", default="numeric", show_default=True, type=click.Choice(["numeric", "pinocchio"]),
               help="Reference: symdyn's numeric Newton-Euler, or Pinocchio (needs the verify extra).")
 @click.option("--quiet", is_flag=True, help="No progress on stderr.")
+@click.option("--cpp", is_flag=True, help="Also compile and compare the C++ (Eigen) header (needs g++ and Eigen).")
 @_tolerance_option
-def check(file: str, states: int, seed: int, against: str, quiet: bool, tolerance: float) -> None:
+def check(file: str, states: int, seed: int, against: str, quiet: bool, tolerance: float, cpp: bool) -> None:
     """Prove Newton-Euler = Lagrange, emit, compile and run every function of robot FILE.
 
-    Every C and numpy function is compared with the independent numeric Newton-Euler at
+    Every C and numpy function (and C++ with --cpp) is compared with the independent numeric Newton-Euler at
     seeded random states; exit 1 when any relative error is above 1e-9.
     """
     from .verify.check import TOLERANCE, check_robot
@@ -216,11 +217,14 @@ def check(file: str, states: int, seed: int, against: str, quiet: bool, toleranc
         def echo(text: str) -> None:
             shown.note(text, err=False)
 
-        result = check_robot(robot, states=states, seed=seed, echo=echo, against=against, tolerance=tolerance, jobs=None)
-    click.echo(f"{'function':<36} {'C':>10} {'numpy':>10}")
+        result = check_robot(robot, states=states, seed=seed, echo=echo, against=against, tolerance=tolerance, jobs=None,
+                             targets=("c", "python", *(("cpp",) if cpp else ())))
+    keys = ("c", "python", "cpp") if cpp else ("c", "python")
+    titles = {"c": "C", "python": "numpy", "cpp": "C++"}
+    click.echo(f"{'function':<36}" + "".join(f" {titles[k]:>10}" for k in keys))
     for name, row in result.errors.items():
-        cols = ["skipped" if row[k] is None else f"{row[k]:.2e}" for k in ("c", "python")]
-        click.echo(f"{name:<36} {cols[0]:>10} {cols[1]:>10}")
+        cols = ["skipped" if row[k] is None else f"{row[k]:.2e}" for k in keys]
+        click.echo(f"{name:<36}" + "".join(f" {c:>10}" for c in cols))
     worst = max((v for row in result.errors.values() for v in row.values() if v is not None), default=0.0)
     if result.ok:
         click.echo(f"{robot.name}: ok, largest relative error {worst:.2e} (tolerance {TOLERANCE:g}) at {states} states")

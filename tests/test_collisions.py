@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import symdyn
+from symdyn.codegen.backends.cpp import render_cpp
 from symdyn.codegen.render import render_c, render_python
 from symdyn.codegen.spec import function_specs
 from symdyn.verify import check as CHK
@@ -60,6 +61,7 @@ def _emit(robot, tmp_path):
     header.write_text(render_c(dyn, specs))
     module = tmp_path / f"{robot.name}_dynamics.py"
     module.write_text(render_python(dyn, specs))
+    (tmp_path / f"{robot.name}_dynamics.hpp").write_text(render_cpp(dyn, specs))
     return header, CHK.load_module(module)
 
 
@@ -138,6 +140,46 @@ def test_c_compiles_strictly_and_gives_the_same_numbers(pair, mode):
     assert CHK.relative_error(got, want) < 1e-13
     ref = ma.inverse_dynamics(*STATE)
     assert CHK.relative_error(got[:4], ref) < 1e-14
+
+
+CPP_DRIVER = """\
+#include <cmath>
+#include <cstdio>
+#include <vector>
+#include <Eigen/Core>
+{macros}
+#include "{header}"
+{undefs}
+int main()
+{{
+    const Eigen::Vector4d q(0.3, -0.7, 0.12, 0.9), qd(0.5, 1.1, -0.4, 0.2), qdd(1.5, -2.0, 0.7, -0.3);
+    const {name}::Params<double> p;
+    const Eigen::Vector4d tau = {name}::inverse_dynamics(q, qd, qdd, p);
+    const Eigen::Matrix4d M = {name}::mass_matrix(q, p);
+    std::printf("%.17g %.17g %.17g %.17g %.17g %.17g\\n", tau(0), tau(1), tau(2), tau(3), M(0, 0), M(1, 1));
+    return 0;
+}}
+"""
+
+
+def test_cpp_header_compiles_strictly_and_gives_the_same_numbers(pair):
+    """The C++ target with the same hostile names and the including program's macros."""
+    tmp, a, b, (ha, ma), (hb, _) = pair
+    eigen = CHK.find_eigen()
+    if CHK.find_compiler(True) is None or eigen is None:
+        pytest.skip("no C++ compiler or no Eigen")
+    got = {}
+    for name, macros in (("clash", USER_MACROS), ("plain", ())):
+        src = tmp / f"drive_{name}_hpp.cpp"
+        src.write_text(CPP_DRIVER.format(header=f"{name}_dynamics.hpp", name=name, macros="\n".join(f"#define {m}" for m in macros),
+                                         undefs="\n".join(f"#undef {m.split()[0]}" for m in macros)))
+        exe = tmp / f"drive_{name}_hpp"
+        done = subprocess.run([CHK.find_compiler(True), "-std=c++17", "-Wall", "-Wextra", "-Werror", "-isystem", str(eigen), f"-I{tmp}",
+                               str(src), "-o", str(exe)], capture_output=True, text=True)
+        assert done.returncode == 0, done.stderr[-3000:]
+        got[name] = np.array([float(x) for x in subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout.split()])
+    assert CHK.relative_error(got["clash"], got["plain"]) < 1e-13
+    assert CHK.relative_error(got["clash"][:4], ma.inverse_dynamics(*STATE)) < 1e-14
 
 
 @pytest.mark.parametrize("robot_name", ["linux", "unix", "main", "errno", "math", "np", "p", "i"])

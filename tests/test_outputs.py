@@ -132,7 +132,11 @@ def test_failure_while_rendering_writes_nothing(previous, monkeypatch):
     def broken(*args, **kwargs):
         raise RuntimeError("injected failure in the numpy emitter")
 
-    monkeypatch.setattr(E, "render_python", broken)
+    import dataclasses
+
+    from symdyn.codegen.backends import numpy as numpy_backend
+
+    monkeypatch.setattr(numpy_backend, "BACKEND", dataclasses.replace(numpy_backend.BACKEND, render=broken))
     robot = symdyn.load_robot(ROOT / "robots" / "planar_2r.yaml")
     with pytest.raises(RuntimeError, match="injected"):
         E.generate(robot, out)

@@ -18,12 +18,12 @@ from ..model import Robot
 from ..result import Dynamics
 from .files import check_output_directory, ensure_directory, write_directory_atomic
 from .printers import ConstantOutOfRange
-from .render import function_context, render_c, render_python
+from .backends import TARGETS, backend
+from .render import function_context
 from .spec import FunctionSpec, function_names, function_specs, with_needs
 
 __all__ = ["TARGETS", "Generated", "generate", "report", "build", "default_jobs"]
 
-TARGETS = ("c", "python", "report", "latex")
 DEFAULT_TARGETS = ("c", "python", "report")
 
 
@@ -66,6 +66,11 @@ _TOGETHER = (("forward_dynamics", "dynamics_terms", "inverse_dynamics_derivative
 
 
 
+def _printed(targets: Sequence[str]) -> bool:
+    """Some chosen target renders the printed function contexts."""
+    return any(backend(t).printed for t in targets)
+
+
 def default_jobs(robot: Robot) -> int:
     """The machine's cores for robots above 4 dof, else 1."""
     return max(1, os.cpu_count() or 1) if robot.dof > 4 else 1
@@ -93,7 +98,7 @@ def _die_with_parent(parent: int | None) -> None:
 
 def _build_some(names: tuple[str, ...]) -> list[tuple[FunctionSpec, dict | None]]:
     dyn, targets = _WORK
-    printed = "c" in targets or "python" in targets
+    printed = _printed(targets)
     return [(spec, function_context(dyn, spec) if printed else None) for spec in function_specs(dyn, names)]
 
 
@@ -169,7 +174,6 @@ def _build(robot, method, targets, jobs, seconds, tolerance, functions=None, dyn
     jobs = default_jobs(robot) if jobs is None else max(1, int(jobs))
     if jobs > 1 and "fork" not in _start_methods():
         jobs = 1  # the workers inherit the derivation by fork; elsewhere build in this process
-    printed = "c" in targets or "python" in targets
     contexts = None
     wanted = None if functions is None else set(with_needs(list(functions)))  # and the functions they call
     names = [n for n in function_names(dyn) if wanted is None or n in wanted]
@@ -184,24 +188,14 @@ def _build(robot, method, targets, jobs, seconds, tolerance, functions=None, dyn
                 progress.step(", ".join(task))
             specs = [built[name] for name in names]  # header order
     texts: dict[str, str] = {}
-    name = robot.name
-    if "c" in targets:
-        with progress.stage("emit_c", times=seconds):
-            if printed and contexts is None:  # both targets' code printed once, in the first emit stage
+    for target in TARGETS:  # the registry's order
+        if target not in targets:
+            continue
+        out = backend(target)
+        with progress.stage(out.stage, times=seconds):
+            if out.printed and contexts is None:  # the code targets' contexts are printed once, in the first of their stages
                 contexts = [function_context(dyn, s) for s in specs]
-            texts[f"{name}_dynamics.h"] = render_c(dyn, specs, contexts)
-    if "python" in targets:
-        with progress.stage("emit_python", times=seconds):
-            if printed and contexts is None:
-                contexts = [function_context(dyn, s) for s in specs]
-            texts[f"{name}_dynamics.py"] = render_python(dyn, specs, contexts)
-    if "latex" in targets:
-        from ..latex import latex
-
-        with progress.stage("emit_latex", times=seconds):
-            texts[f"{name}_dynamics.tex"] = latex(dyn, standalone=True)
-    if "report" in targets:
-        texts["report.json"] = report(dyn, specs)
+            texts[out.file_name(robot.name)] = out.render(dyn, specs, contexts if out.printed else None)
     return Generated(robot, dyn, specs, texts, seconds)
 
 

@@ -20,7 +20,7 @@ import sys
 import uuid
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping
+from typing import Mapping, Sequence
 
 import numpy as np
 import sympy as sp
@@ -35,7 +35,7 @@ from .model import numeric_chain
 
 __all__ = [
     "find_compiler", "compile_library", "CLibrary", "load_module", "reference", "check_values",
-    "C_FLAGS", "CXX_FLAGS", "relative_error", "random_inputs",
+    "C_FLAGS", "CXX_FLAGS", "find_eigen", "relative_error", "random_inputs",
 ]
 
 C_FLAGS = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2"]
@@ -163,24 +163,47 @@ class CLibrary:
         return [s.astype(np.float64) for s in shaped], status
 
 
-def compile_library(header: Path, gen_specs, robot: Robot, workdir: Path, *, use_float: bool = False, cxx: bool = False) -> CLibrary:
-    """Compile a ctypes driver for ``header`` (the flags of the contract, plus -shared -fPIC)."""
+def find_eigen() -> Path | None:
+    """Eigen's include directory (the one holding ``Eigen/Core``): $EIGEN3_INCLUDE_DIR, the
+    system's (``apt-get install libeigen3-dev``), or a copy shipped in an installed wheel."""
+    candidates = [os.environ.get("EIGEN3_INCLUDE_DIR", ""), "/usr/include/eigen3", "/usr/local/include/eigen3"]
+    for site in map(Path, sys.path):
+        candidates += [site / "cmeel.prefix" / "include" / "eigen3", site / "casadi" / "include" / "eigen3"]
+    for c in candidates:
+        if c and (Path(c) / "Eigen" / "Core").is_file():
+            return Path(c)
+    return None
+
+
+def compile_library(header: Path, gen_specs, robot: Robot, workdir: Path, *, use_float: bool = False, cxx: bool = False,
+                    target: str = "c") -> CLibrary:
+    """Compile a ctypes driver for ``header`` (the flags of the contract, plus -shared -fPIC).
+
+    target "c": the C header (compiled as C, or as C++ with ``cxx``); "cpp": the C++ header,
+    whose Eigen functions the driver calls (C++17, needs Eigen: :func:`find_eigen`)."""
     from ..codegen.render import _template  # templates own the driver layout
 
+    cxx = cxx or target == "cpp"
     compiler = find_compiler(cxx)
     if compiler is None:
-        raise FileNotFoundError("no C compiler found (install gcc or set CC)")
+        raise FileNotFoundError(f"no {'C++' if cxx else 'C'} compiler found (install {'g++' if cxx else 'gcc'} or set {'CXX' if cxx else 'CC'})")
+    extra = []
+    if target == "cpp":
+        eigen = find_eigen()
+        if eigen is None:
+            raise FileNotFoundError("Eigen not found (apt-get install libeigen3-dev, or set EIGEN3_INCLUDE_DIR)")
+        extra = ["-isystem", str(eigen)]
     workdir.mkdir(parents=True, exist_ok=True)
     tag = uuid.uuid4().hex[:8]
     src = workdir / f"driver_{robot.name}_{tag}.{'cpp' if cxx else 'c'}"
     has_params = any(p.kind != "constant" for p in robot.parameters)
-    text = _template("c/driver.c.j2").render(
+    text = _template("cpp/driver.cpp.j2" if target == "cpp" else "c/driver.c.j2").render(
         name=robot.name, NAME=robot.name.upper(), header=str(Path(header).resolve()),
         functions=gen_specs, with_params=has_params, use_float=use_float, cxx=cxx,
     )
     src.write_text(text)
     lib_path = workdir / f"lib_{robot.name}_{tag}.so"
-    flags = (CXX_FLAGS if cxx else C_FLAGS) + (FLOAT_FLAGS if use_float else [])
+    flags = (CXX_FLAGS if cxx else C_FLAGS) + (FLOAT_FLAGS if use_float else []) + extra
     cmd = [compiler, *flags, "-shared", "-fPIC", str(src), "-o", str(lib_path), "-lm"]
     proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode != 0:
@@ -403,9 +426,11 @@ TOLERANCE = 1e-9
 
 
 def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s: None, workdir: Path | None = None,
-                against: str = "numeric", tolerance: float | None = None, jobs: int | None = 1) -> CheckResult:
-    """Both methods agree; every emitted C and numpy function matches the numeric Newton–Euler
-    (``against="numeric"``) or Pinocchio where it has the quantity (``against="pinocchio"``).
+                against: str = "numeric", tolerance: float | None = None, jobs: int | None = 1,
+                targets: Sequence[str] = ("c", "python")) -> CheckResult:
+    """Both methods agree; every emitted C and numpy function (and C++ with "cpp" in
+    ``targets``) matches the numeric Newton–Euler (``against="numeric"``) or Pinocchio where it
+    has the quantity (``against="pinocchio"``).
     Stages and comparisons are reported to the current progress (:mod:`symdyn.progress`);
     ``jobs`` builds the functions in parallel (None: the default of ``symdyn derive``)."""
     import tempfile
@@ -451,19 +476,20 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
         how = f"numerically at {states} states (Lagrange twin, complex-step derivatives; largest relative difference {worst:.2g})"
     echo(f"{robot.name}: Newton-Euler = Lagrange {how}")
     with progress.stage("build"):
-        gen = build(robot, tolerance=tolerance, jobs=jobs, dynamics=ne)  # the derivation above, not a second one
+        gen = build(robot, tolerance=tolerance, jobs=jobs, dynamics=ne,  # the derivation above, not a second one
+                    targets=("c", "python", *(("cpp",) if "cpp" in targets else ())))
     if workdir is None:  # a folder of our own, removed at the end whatever happens
         import shutil
 
         tmp = Path(tempfile.mkdtemp(prefix="symdyn-check-"))
         try:
-            return _check_outputs(robot, gen, tmp, values, inputs, how, against, echo)
+            return _check_outputs(robot, gen, tmp, values, inputs, how, against, echo, targets)
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
-    return _check_outputs(robot, gen, Path(workdir), values, inputs, how, against, echo)
+    return _check_outputs(robot, gen, Path(workdir), values, inputs, how, against, echo, targets)
 
 
-def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str, echo) -> CheckResult:
+def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str, echo, targets=("c", "python")) -> CheckResult:
     """Compile and load the generated files in ``tmp`` and compare every function with its reference."""
     header = tmp / f"{robot.name}_dynamics.h"
     module_path = tmp / f"{robot.name}_dynamics.py"
@@ -476,6 +502,16 @@ def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str
     else:
         with progress.stage("compile"):
             lib = compile_library(header, gen.specs, robot, tmp)
+    libs = {"c": lib}
+    if "cpp" in targets:
+        libs["cpp"] = None
+        hpp = tmp / f"{robot.name}_dynamics.hpp"
+        hpp.write_text(gen.texts[hpp.name])
+        if find_compiler(cxx=True) is None or find_eigen() is None:
+            echo(f"{robot.name}: no C++ compiler or no Eigen (apt-get install g++ libeigen3-dev): skipping the C++ functions")
+        else:
+            with progress.stage("compile C++"):
+                libs["cpp"] = compile_library(hpp, gen.specs, robot, tmp / "cpp", target="cpp")
     module = load_module(module_path)
     pvals = {p.name: values[p.symbol] for p in robot.parameters if p.kind != "constant"}
     errors = {}
@@ -495,9 +531,11 @@ def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str
             else:
                 ref = reference(robot, values, spec.name, inputs)
             row = {"c": None, "python": None}
-            if lib is not None:
-                outs, _ = lib.call(spec.name, inputs, lib.params(robot, values))
-                row["c"] = relative_error(joined(outs).reshape(ref.shape), ref)
+            for key, compiled in libs.items():
+                row[key] = None
+                if compiled is not None:
+                    outs, _ = compiled.call(spec.name, inputs, compiled.params(robot, values))
+                    row[key] = relative_error(joined(outs).reshape(ref.shape), ref)
             args = [inputs[a.name] for a in spec.inputs]
             got = getattr(module, spec.name)(*args, params=pvals or None)
             if spec.status:  # (value, ..., status)

@@ -1,0 +1,39 @@
+"""C++17 / Eigen backend: ``NAME_dynamics.hpp`` from ``templates/cpp/dynamics.hpp.j2``.
+
+Header-only, ``namespace NAME``: every function is a template on the scalar (double, float or
+an automatic-differentiation scalar) that takes Eigen arguments and returns fixed-size Eigen
+types (``Eigen::Matrix<Scalar, N, 1>``, ``Eigen::Matrix<Scalar, N, N>``, a ``std::tuple`` of
+them for several outputs). The kernels under ``NAME::detail`` are the C header's functions
+with the scalar a template parameter: their bodies are the same template macro
+(``templates/c/function.j2``) over the same printed statements, whose ``NAME_R(0.5)`` literals
+and ``NAME_sin(x)`` calls the header defines as ``Scalar(0.5)`` and ``sin(x)`` (``std::`` for
+built-in scalars, argument-dependent lookup for others). So the printer is the C printer and
+the context is the one the C and numpy targets share.
+"""
+
+from __future__ import annotations
+
+from ....errors import SymdynError
+from ...render import _common, _template, function_context
+from .. import Backend
+
+#: names the header uses itself: a parameter (a field of Params<Scalar>) or robot (the namespace) may not take them
+RESERVED_PARAMETERS = frozenset({"Scalar", "Params", "std", "Eigen"})
+RESERVED_ROBOTS = frozenset({"std", "Eigen", "detail"})
+
+
+def render_cpp(dyn, specs, contexts=None) -> str:
+    robot = dyn.robot
+    source = robot.source or "<robot>"
+    if robot.name in RESERVED_ROBOTS:
+        raise SymdynError(source, "name", f"{robot.name!r} cannot name the C++ namespace of the cpp target")
+    for p in robot.parameters:
+        if p.kind != "constant" and p.name in RESERVED_PARAMETERS:
+            raise SymdynError(source, f"parameters.{p.name}", "the name is taken by the C++ header of the cpp target "
+                              f"(reserved there: {', '.join(sorted(RESERVED_PARAMETERS))})")
+    ctx = _common(dyn, specs)
+    ctx["functions"] = contexts if contexts is not None else [function_context(dyn, s) for s in specs]
+    return _template("cpp/dynamics.hpp.j2").render(**ctx)
+
+
+BACKEND = Backend("cpp", lambda name: f"{name}_dynamics.hpp", render_cpp, summary="C++17 header (Eigen, templated scalar)")
