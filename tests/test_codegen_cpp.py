@@ -73,7 +73,7 @@ def test_cpp_functions_match_the_references_and_the_c_header(name):
             assert np.all(np.isnan(out[~ok])), spec.name  # a failed call gives NaN, as the C header does
 
 
-@pytest.mark.parametrize("name", ["planar_2r", "puma560", pytest.param("spatial_urdf", marks=SLOW)])
+@pytest.mark.parametrize("name", ["planar_2r", *(pytest.param(n, marks=SLOW) for n in ("puma560", "spatial_urdf"))])
 def test_cpp_float_computes_in_float_and_agrees_with_double(name):
     """-Wdouble-promotion -Wfloat-conversion -Werror: no literal or constant of the float build is a double."""
     lib, double = cpp_library(name, use_float=True), cpp_library(name)
@@ -152,7 +152,7 @@ int main()
 """
 
 
-@pytest.mark.parametrize("name", ["planar_2r", "rp_arm", "puma560", pytest.param("spatial_urdf", marks=SLOW)])
+@pytest.mark.parametrize("name", ["planar_2r", "rp_arm", *(pytest.param(n, marks=SLOW) for n in ("puma560", "spatial_urdf"))])
 def test_autodiff_through_the_cpp_header_equals_the_emitted_derivatives(name, tmp_path):
     """Eigen::AutoDiffScalar through the templated inverse and forward dynamics (friction and
     runtime parameters included) against the closed-form derivative functions of the same header."""

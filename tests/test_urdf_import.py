@@ -151,6 +151,7 @@ def test_urdf_convention_errors():
     assert [float(a) for a in r.links[0].axis] == [0, 0.6, 0.8]
 
 
+@pytest.mark.slow  # two 6-dof derivations of the slow profile's robots (SLOW_ROBOTS)
 def test_ur5_from_urdf_agrees_with_ur5_dh():
     from conftest import numpy_module, robot as load
 
