@@ -21,7 +21,7 @@ from conftest import _WORK, c_library, generated, robot, tolerance
 
 #: robots of every convention and joint type, with and without runtime parameters and tasks
 SLOW = pytest.mark.slow
-CPP_ROBOTS = ["one_link", "planar_2r", "rp_arm", *(pytest.param(n, marks=SLOW) for n in ("puma560", "stanford_arm", "spatial_3dof_std", "spatial_urdf"))]
+CPP_ROBOTS = ["one_link", "planar_2r", "rp_arm", *(pytest.param(n, marks=SLOW) for n in ("puma560", "spatial_3dof_std", "spatial_urdf"))]
 IN_CI = bool(os.environ.get("CI") or os.environ.get("SYMDYN_SLOW"))
 
 

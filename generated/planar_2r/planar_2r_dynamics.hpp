@@ -927,6 +927,7 @@ template <typename Scalar> inline void planar_2r_base_parameters(const Params<Sc
 template <typename D1, typename D2, typename D3, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 1> inverse_dynamics(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &qdd, const Params<Scalar> &p = Params<Scalar>())
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::inverse_dynamics: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::inverse_dynamics: the arguments' scalar types differ");
@@ -947,6 +948,7 @@ detail::planar_2r_inverse_dynamics(q_.data(), qd_.data(), qdd_.data(), &p, tau_)
 template <typename D1, typename D2, typename D3, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 1> forward_dynamics(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &tau, const Params<Scalar> &p = Params<Scalar>(), int *status = nullptr)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::forward_dynamics: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::forward_dynamics: the arguments' scalar types differ");
@@ -968,6 +970,7 @@ const int s = detail::planar_2r_forward_dynamics(q_.data(), qd_.data(), tau_.dat
 template <typename D1, typename D2, typename D3, typename Scalar = typename D1::Scalar>
 inline std::tuple<Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 2>> inverse_dynamics_derivatives(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &qdd, const Params<Scalar> &p = Params<Scalar>())
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::inverse_dynamics_derivatives: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::inverse_dynamics_derivatives: the arguments' scalar types differ");
@@ -989,6 +992,7 @@ detail::planar_2r_inverse_dynamics_derivatives(q_.data(), qd_.data(), qdd_.data(
 template <typename D1, typename D2, typename D3, typename Scalar = typename D1::Scalar>
 inline std::tuple<Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 2>> forward_dynamics_derivatives(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &tau, const Params<Scalar> &p = Params<Scalar>(), int *status = nullptr)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::forward_dynamics_derivatives: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::forward_dynamics_derivatives: the arguments' scalar types differ");
@@ -1012,6 +1016,7 @@ const int s = detail::planar_2r_forward_dynamics_derivatives(q_.data(), qd_.data
 template <typename D1, typename D2, typename D3, typename D4, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 1> inverse_dynamics_wrench(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &qdd, const Eigen::MatrixBase<D4> &f_tip, const Params<Scalar> &p = Params<Scalar>())
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::inverse_dynamics_wrench: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::inverse_dynamics_wrench: the arguments' scalar types differ");
@@ -1034,6 +1039,7 @@ detail::planar_2r_inverse_dynamics_wrench(q_.data(), qd_.data(), qdd_.data(), f_
 template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 2> mass_matrix(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>())
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::mass_matrix: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Scalar M_[4];
@@ -1047,6 +1053,7 @@ detail::planar_2r_mass_matrix(q_.data(), &p, M_);
 template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
 inline std::tuple<Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 1>> dynamics_terms(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Params<Scalar> &p = Params<Scalar>())
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::dynamics_terms: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::dynamics_terms: the arguments' scalar types differ");
@@ -1064,6 +1071,7 @@ detail::planar_2r_dynamics_terms(q_.data(), qd_.data(), &p, M_, h_);
 template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 1> velocity_terms(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Params<Scalar> &p = Params<Scalar>())
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::velocity_terms: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::velocity_terms: the arguments' scalar types differ");
@@ -1080,6 +1088,7 @@ detail::planar_2r_velocity_terms(q_.data(), qd_.data(), &p, V_);
 template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 1> gravity_terms(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>())
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::gravity_terms: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Scalar G_[2];
@@ -1093,6 +1102,7 @@ detail::planar_2r_gravity_terms(q_.data(), &p, G_);
 template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 1> friction_terms(const Eigen::MatrixBase<D1> &qd, const Params<Scalar> &p = Params<Scalar>())
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::friction_terms: the arguments' scalar types differ");
     eigen_assert(qd.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
     Scalar F_[2];
@@ -1106,6 +1116,7 @@ detail::planar_2r_friction_terms(qd_.data(), &p, F_);
 template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 1> coriolis_coefficients(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>())
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::coriolis_coefficients: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Scalar B_[2];
@@ -1119,6 +1130,7 @@ detail::planar_2r_coriolis_coefficients(q_.data(), &p, B_);
 template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 2> centrifugal_coefficients(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>())
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::centrifugal_coefficients: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Scalar C_[4];
@@ -1132,6 +1144,7 @@ detail::planar_2r_centrifugal_coefficients(q_.data(), &p, C_);
 template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 2> coriolis_matrix(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Params<Scalar> &p = Params<Scalar>())
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::coriolis_matrix: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::coriolis_matrix: the arguments' scalar types differ");
@@ -1148,6 +1161,7 @@ detail::planar_2r_coriolis_matrix(q_.data(), qd_.data(), &p, Cm_);
 template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 4, 4> forward_kinematics(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>())
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::forward_kinematics: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Scalar T_[16];
@@ -1161,6 +1175,7 @@ detail::planar_2r_forward_kinematics(q_.data(), &p, T_);
 template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
 inline Scalar kinetic_energy(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Params<Scalar> &p = Params<Scalar>())
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::kinetic_energy: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::kinetic_energy: the arguments' scalar types differ");
@@ -1177,6 +1192,7 @@ detail::planar_2r_kinetic_energy(q_.data(), qd_.data(), &p, k_);
 template <typename D1, typename Scalar = typename D1::Scalar>
 inline Scalar potential_energy(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>())
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::potential_energy: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Scalar u_[1];
@@ -1190,6 +1206,7 @@ detail::planar_2r_potential_energy(q_.data(), &p, u_);
 template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 2> jacobian(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>())
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::jacobian: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Scalar J_[4];
@@ -1204,6 +1221,7 @@ detail::planar_2r_jacobian(q_.data(), &p, J_);
 template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 2> cartesian_mass_matrix(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>(), int *status = nullptr)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::cartesian_mass_matrix: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Scalar Mx_[4];
@@ -1220,6 +1238,7 @@ const int s = detail::planar_2r_cartesian_mass_matrix(q_.data(), &p, Mx_);
 template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 1> cartesian_velocity_terms(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Params<Scalar> &p = Params<Scalar>(), int *status = nullptr)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::cartesian_velocity_terms: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::cartesian_velocity_terms: the arguments' scalar types differ");
@@ -1239,6 +1258,7 @@ const int s = detail::planar_2r_cartesian_velocity_terms(q_.data(), qd_.data(), 
 template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 1> cartesian_gravity_terms(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>(), int *status = nullptr)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::cartesian_gravity_terms: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Scalar Gx_[2];
@@ -1255,6 +1275,7 @@ const int s = detail::planar_2r_cartesian_gravity_terms(q_.data(), &p, Gx_);
 template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 1> cartesian_coriolis_coefficients(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>(), int *status = nullptr)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::cartesian_coriolis_coefficients: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Scalar Bx_[2];
@@ -1271,6 +1292,7 @@ const int s = detail::planar_2r_cartesian_coriolis_coefficients(q_.data(), &p, B
 template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 2> cartesian_centrifugal_coefficients(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>(), int *status = nullptr)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::cartesian_centrifugal_coefficients: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Scalar Cx_[4];
@@ -1286,6 +1308,7 @@ const int s = detail::planar_2r_cartesian_centrifugal_coefficients(q_.data(), &p
 template <typename D1, typename D2, typename D3, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 24> regressor(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &qdd, const Params<Scalar> &p = Params<Scalar>())
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::regressor: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::regressor: the arguments' scalar types differ");
@@ -1305,6 +1328,7 @@ detail::planar_2r_regressor(q_.data(), qd_.data(), qdd_.data(), &p, Y_);
 template <typename D1, typename D2, typename D3, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 10> base_regressor(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &qdd, const Params<Scalar> &p = Params<Scalar>())
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::base_regressor: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
     const Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::base_regressor: the arguments' scalar types differ");

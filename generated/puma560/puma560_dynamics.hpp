@@ -5647,6 +5647,7 @@ template <typename Scalar> inline void puma560_base_parameters(Scalar pb[48])
 template <typename D1, typename D2, typename D3, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 6, 1> inverse_dynamics(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &qdd)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::inverse_dynamics: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
     const Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::inverse_dynamics: the arguments' scalar types differ");
@@ -5667,6 +5668,7 @@ detail::puma560_inverse_dynamics(q_.data(), qd_.data(), qdd_.data(), tau_);
 template <typename D1, typename D2, typename D3, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 6, 1> forward_dynamics(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &tau, int *status = nullptr)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::forward_dynamics: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
     const Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::forward_dynamics: the arguments' scalar types differ");
@@ -5688,6 +5690,7 @@ const int s = detail::puma560_forward_dynamics(q_.data(), qd_.data(), tau_.data(
 template <typename D1, typename D2, typename D3, typename Scalar = typename D1::Scalar>
 inline std::tuple<Eigen::Matrix<Scalar, 6, 6>, Eigen::Matrix<Scalar, 6, 6>> inverse_dynamics_derivatives(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &qdd)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::inverse_dynamics_derivatives: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
     const Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::inverse_dynamics_derivatives: the arguments' scalar types differ");
@@ -5709,6 +5712,7 @@ detail::puma560_inverse_dynamics_derivatives(q_.data(), qd_.data(), qdd_.data(),
 template <typename D1, typename D2, typename D3, typename Scalar = typename D1::Scalar>
 inline std::tuple<Eigen::Matrix<Scalar, 6, 6>, Eigen::Matrix<Scalar, 6, 6>, Eigen::Matrix<Scalar, 6, 6>> forward_dynamics_derivatives(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &tau, int *status = nullptr)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::forward_dynamics_derivatives: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
     const Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::forward_dynamics_derivatives: the arguments' scalar types differ");
@@ -5732,6 +5736,7 @@ const int s = detail::puma560_forward_dynamics_derivatives(q_.data(), qd_.data()
 template <typename D1, typename D2, typename D3, typename D4, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 6, 1> inverse_dynamics_wrench(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &qdd, const Eigen::MatrixBase<D4> &f_tip)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::inverse_dynamics_wrench: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
     const Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::inverse_dynamics_wrench: the arguments' scalar types differ");
@@ -5754,6 +5759,7 @@ detail::puma560_inverse_dynamics_wrench(q_.data(), qd_.data(), qdd_.data(), f_ti
 template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 6, 6> mass_matrix(const Eigen::MatrixBase<D1> &q)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::mass_matrix: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
     const Eigen::Matrix<Scalar, 6, 1> q_ = q;
     Scalar M_[36];
@@ -5767,6 +5773,7 @@ detail::puma560_mass_matrix(q_.data(), M_);
 template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
 inline std::tuple<Eigen::Matrix<Scalar, 6, 6>, Eigen::Matrix<Scalar, 6, 1>> dynamics_terms(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::dynamics_terms: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
     const Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::dynamics_terms: the arguments' scalar types differ");
@@ -5784,6 +5791,7 @@ detail::puma560_dynamics_terms(q_.data(), qd_.data(), M_, h_);
 template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 6, 1> velocity_terms(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::velocity_terms: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
     const Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::velocity_terms: the arguments' scalar types differ");
@@ -5800,6 +5808,7 @@ detail::puma560_velocity_terms(q_.data(), qd_.data(), V_);
 template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 6, 1> gravity_terms(const Eigen::MatrixBase<D1> &q)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::gravity_terms: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
     const Eigen::Matrix<Scalar, 6, 1> q_ = q;
     Scalar G_[6];
@@ -5813,6 +5822,7 @@ detail::puma560_gravity_terms(q_.data(), G_);
 template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 6, 1> friction_terms(const Eigen::MatrixBase<D1> &qd)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::friction_terms: the arguments' scalar types differ");
     eigen_assert(qd.size() == 6);
     const Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
     Scalar F_[6];
@@ -5826,6 +5836,7 @@ detail::puma560_friction_terms(qd_.data(), F_);
 template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 6, 15> coriolis_coefficients(const Eigen::MatrixBase<D1> &q)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::coriolis_coefficients: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
     const Eigen::Matrix<Scalar, 6, 1> q_ = q;
     Scalar B_[90];
@@ -5839,6 +5850,7 @@ detail::puma560_coriolis_coefficients(q_.data(), B_);
 template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 6, 6> centrifugal_coefficients(const Eigen::MatrixBase<D1> &q)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::centrifugal_coefficients: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
     const Eigen::Matrix<Scalar, 6, 1> q_ = q;
     Scalar C_[36];
@@ -5852,6 +5864,7 @@ detail::puma560_centrifugal_coefficients(q_.data(), C_);
 template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 6, 6> coriolis_matrix(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::coriolis_matrix: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
     const Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::coriolis_matrix: the arguments' scalar types differ");
@@ -5868,6 +5881,7 @@ detail::puma560_coriolis_matrix(q_.data(), qd_.data(), Cm_);
 template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 4, 4> forward_kinematics(const Eigen::MatrixBase<D1> &q)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::forward_kinematics: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
     const Eigen::Matrix<Scalar, 6, 1> q_ = q;
     Scalar T_[16];
@@ -5881,6 +5895,7 @@ detail::puma560_forward_kinematics(q_.data(), T_);
 template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
 inline Scalar kinetic_energy(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::kinetic_energy: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
     const Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::kinetic_energy: the arguments' scalar types differ");
@@ -5897,6 +5912,7 @@ detail::puma560_kinetic_energy(q_.data(), qd_.data(), k_);
 template <typename D1, typename Scalar = typename D1::Scalar>
 inline Scalar potential_energy(const Eigen::MatrixBase<D1> &q)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::potential_energy: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
     const Eigen::Matrix<Scalar, 6, 1> q_ = q;
     Scalar u_[1];
@@ -5910,6 +5926,7 @@ detail::puma560_potential_energy(q_.data(), u_);
 template <typename D1, typename D2, typename D3, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 6, 72> regressor(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &qdd)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::regressor: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
     const Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::regressor: the arguments' scalar types differ");
@@ -5929,6 +5946,7 @@ detail::puma560_regressor(q_.data(), qd_.data(), qdd_.data(), Y_);
 template <typename D1, typename D2, typename D3, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 6, 48> base_regressor(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &qdd)
 {
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::base_regressor: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
     const Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::base_regressor: the arguments' scalar types differ");
