@@ -133,6 +133,24 @@ def c_library(name: str, use_float: bool = False, cxx: bool = False):
     return CHK.compile_library(header, gen.specs, robot(name), _WORK / name / ("float" if use_float else "cxx" if cxx else "c"), use_float=use_float, cxx=cxx)
 
 
+#: a one-link arm with a symbolic parameter (no default) beside a constant one: what the
+#: params-default tests need, built in a second instead of a slow-profile robot
+SYMBOLIC_ONE_LINK = {"symdyn": 1, "name": "sym_link", "gravity": [0, 0, "-g"], "parameters": {"g": 9.81, "m1": None},
+                     "links": [{"joint": "revolute", "alpha": "pi/2", "mass": "m1", "com": [0.1, 0, 0.02],
+                                "inertia": {"ixx": 0.01, "iyy": 0.02, "izz": 0.02}}]}
+
+
+@lru_cache(maxsize=None)
+def symbolic_one_link(functions: tuple[str, ...] = ("mass_matrix", "gravity_terms")):
+    """(Generated, header path, module path) of SYMBOLIC_ONE_LINK with only ``functions``."""
+    gen = build(symdyn.load_robot(SYMBOLIC_ONE_LINK), functions=list(functions))
+    out = _WORK / "sym_link"
+    out.mkdir(parents=True, exist_ok=True)
+    for fname, text in gen.texts.items():
+        (out / fname).write_text(text)
+    return gen, out / "sym_link_dynamics.h", out / "sym_link_dynamics.py"
+
+
 @lru_cache(maxsize=None)
 def numpy_module(name: str):
     _, _, path = generated(name)

@@ -10,7 +10,7 @@ import sympy as sp
 
 from symdyn.verify import check as CHK
 
-from conftest import ALL_ROBOTS, ROOT, SHIPPED, c_library, dynamics, generated, robot, tolerance
+from conftest import ALL_ROBOTS, ROOT, SHIPPED, c_library, dynamics, generated, robot, symbolic_one_link, tolerance
 
 CARTESIAN = {"cartesian_mass_matrix": "Mx", "cartesian_velocity_terms": "Vx", "cartesian_gravity_terms": "Gx",
              "cartesian_coriolis_coefficients": "Bx", "cartesian_centrifugal_coefficients": "Cx"}
@@ -159,8 +159,13 @@ def test_runtime_parameter_changes_result_as_predicted(name):
 
 
 def test_parameter_defaults_symbolic_nan_runtime_given():
-    p = c_library("spatial_3dof_std").lib.symdyn_params_default()
-    assert np.isnan(p.m1) and np.isnan(p.m3)  # symbolic: no value
+    if CHK.find_compiler() is None:
+        pytest.skip("no C compiler on this machine")
+    gen, header, _ = symbolic_one_link()
+    sym = CHK.compile_library(header, gen.specs, gen.robot, header.parent / "c")
+    p = sym.lib.symdyn_params_default()
+    assert np.isnan(p.m1)  # symbolic: no value
+    assert not hasattr(p, "g")  # a constant is folded, not a field
     p = c_library("planar_2r").lib.symdyn_params_default()
     assert (p.l1, p.l2, p.m1, p.m2, p.g) == (0.5, 0.4, 2.0, 1.0, 9.81)  # runtime: the description's defaults
 

@@ -7,7 +7,7 @@ import pytest
 
 from symdyn.verify import check as CHK
 
-from conftest import ALL_ROBOTS, generated, numpy_module, robot, tolerance
+from conftest import ALL_ROBOTS, generated, numpy_module, robot, symbolic_one_link, tolerance
 
 
 @pytest.mark.parametrize("name", ALL_ROBOTS)
@@ -94,9 +94,10 @@ def test_params_defaults_and_errors():
     np.testing.assert_allclose(mod.gravity_terms(q, params={"g": 2 * 9.81}), 2 * g_default, rtol=1e-15)
     with pytest.raises(ValueError, match="unknown parameters"):
         mod.gravity_terms(q, params={"gg": 1.0})
-    sym = numpy_module("spatial_3dof_std")
+    sym = CHK.load_module(symbolic_one_link()[2])
     with pytest.raises(ValueError, match="have no default"):
-        sym.mass_matrix(np.zeros(3))
+        sym.mass_matrix(np.zeros(1))
+    assert sym.mass_matrix(np.zeros(1), params={"m1": 2.0}).shape == (1, 1)
     with pytest.raises(ValueError, match="must have shape"):
         mod.inverse_dynamics(np.zeros(3), qd, qdd)
     with pytest.raises(ValueError, match="different batch shapes"):

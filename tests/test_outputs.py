@@ -186,6 +186,7 @@ def test_ctrl_c_during_derive_leaves_no_partial_or_temporary_files(previous, job
         assert leftover.stdout.strip() == "", "worker processes left running"
 
 
+@pytest.mark.slow  # several derivations in subprocesses: CI runs it
 def test_concurrent_derives_into_one_directory_leave_complete_files(tmp_path):
     out = tmp_path / "out"
     out.mkdir()
@@ -205,6 +206,7 @@ def test_concurrent_derives_into_one_directory_leave_complete_files(tmp_path):
 # -- derive --jobs ---------------------------------------------------------------------------------
 
 
+@pytest.mark.slow  # several derivations in subprocesses: CI runs it
 def test_jobs_give_identical_bytes(tmp_path):
     outs = {}
     for jobs in ("1", "3"):  # one process, and more workers than tasks in flight on two cores
