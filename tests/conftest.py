@@ -21,7 +21,7 @@ ALL_ROBOTS = SHIPPED + TEST_ROBOTS
 #: only: each has a lighter stand-in in the default run (puma560 for the 6R arms and the drive
 #: terms, stanford_arm for a prismatic 6-dof arm, spatial_urdf for URDF frames, spatial_4dof for
 #: a dense spatial chain); CI (.ci/run) runs every robot
-SLOW_ROBOTS = frozenset({"panda", "ur5", "ur5_dh", "puma560_drive", "spatial_3dof_std"})
+SLOW_ROBOTS = frozenset({"panda", "ur5", "ur5_dh", "puma560_drive", "spatial_3dof_std", "stanford_arm"})
 
 
 def robot_path(name: str) -> Path:

@@ -21,7 +21,7 @@ from conftest import _WORK, c_library, generated, robot, tolerance
 
 #: robots of every convention and joint type, with and without runtime parameters and tasks
 SLOW = pytest.mark.slow
-CPP_ROBOTS = ["one_link", "planar_2r", "rp_arm", *(pytest.param(n, marks=SLOW) for n in ("puma560", "spatial_3dof_std", "spatial_urdf"))]
+CPP_ROBOTS = ["planar_2r", *(pytest.param(n, marks=SLOW) for n in ("one_link", "rp_arm", "puma560", "spatial_3dof_std", "spatial_urdf"))]
 IN_CI = bool(os.environ.get("CI") or os.environ.get("SYMDYN_SLOW"))
 
 
@@ -152,7 +152,7 @@ int main()
 """
 
 
-@pytest.mark.parametrize("name", ["planar_2r", "rp_arm", *(pytest.param(n, marks=SLOW) for n in ("puma560", "spatial_urdf"))])
+@pytest.mark.parametrize("name", ["planar_2r", *(pytest.param(n, marks=SLOW) for n in ("rp_arm", "puma560", "spatial_urdf"))])
 def test_autodiff_through_the_cpp_header_equals_the_emitted_derivatives(name, tmp_path):
     """Eigen::AutoDiffScalar through the templated inverse and forward dynamics (friction and
     runtime parameters included) against the closed-form derivative functions of the same header."""
@@ -193,6 +193,7 @@ int main()
 """
 
 
+@SLOW
 def test_cpp_header_sits_beside_the_c_header_and_restores_the_including_programs_macros(tmp_path):
     cxx, eigen = _toolchain()
     _, h, _ = generated("planar_2r")
