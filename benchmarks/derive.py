@@ -32,6 +32,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))  # the tests' support helpers (random chains)
 
 STAGES = ("kinematics", "newton_euler", "cartesian", "optimize", "emit_c", "emit_python")
 #: robot -> seconds (issue 18: full build, --jobs 1)
@@ -49,9 +50,9 @@ def _robot(spec: str):
 def measure_lagrange(spec: str) -> dict:
     """symdyn.derive(method="lagrange") of one robot, and its τ against Newton-Euler's."""
     import symdyn
-    from symdyn.decompose.joint_space import TIP_FORCE, TIP_MOMENT
+    from symdyn.symbols import TIP_FORCE, TIP_MOMENT
     from symdyn.verify import check as CHK
-    from symdyn.verify.evaluate import evaluate_matrix
+    from symdyn.evaluate import evaluate_matrix
 
     robot = _robot(spec)
     start = time.perf_counter()
@@ -65,7 +66,7 @@ def measure_lagrange(spec: str) -> dict:
         for syms, key in ((d.q, "q"), (d.qd, "qd"), (d.qdd, "qdd")):
             for i, sym in enumerate(syms):
                 bind[sym] = x[key][:, i]
-        taus.append(evaluate_matrix(d.raw["rigid_tau"], bind, temporaries=d.temporaries))
+        taus.append(evaluate_matrix(d._internal.raw.rigid_tau, bind, temporaries=d.temporaries))
     err = float(np.max(np.abs(taus[0] - taus[1])) / np.max(np.abs(taus[1])))
     rss_kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     return {"name": robot.name, "dof": robot.dof, "total": total, "error": err, "temporaries": len(la.temporaries), "rss_mb": rss_kb / 1024.0}
@@ -75,7 +76,7 @@ def measure_one(spec: str) -> dict:
     """Build (derive + optimise + emit C and numpy) one robot in this process."""
     import symdyn
     from symdyn.codegen.emit import build
-    from symdyn.verify.chains import spatial_chain
+    from support.chains import spatial_chain
 
     if spec.startswith("chain:"):
         n = int(spec.split(":")[1])
@@ -83,7 +84,7 @@ def measure_one(spec: str) -> dict:
     else:
         robot = _robot(spec)
     start = time.perf_counter()
-    gen = build(robot, targets=("c", "python", "report"), jobs=1)
+    gen = build(symdyn.derive(robot), targets=("c", "python", "report"), jobs=1)
     total = time.perf_counter() - start
     rss_kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     return {"name": robot.name, "dof": robot.dof, "total": total, "stages": gen.seconds,

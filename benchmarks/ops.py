@@ -14,7 +14,7 @@ n = 6: SymPyBotics 402 mul / 303 add for the PUMA, the general recursive Newton-
 93n - 108 = 450 mul, Craig's count (6.13) 126n - 99 = 657 mul / 106n - 92 = 544 add.
 
 URDF robots (``--urdf NAME ...``, default ``panda_arm``): whole robots of example-robot-data as
-``symdyn import-urdf`` takes them (symdyn/verify/pinocchio_twin.py, EXAMPLE_ROBOTS), with the
+``symdyn import-urdf`` takes them (tests/support/urdf_models.py, EXAMPLE_ROBOTS), with the
 structure recovered and the joint frames chosen by the derivation. ``panda_arm`` is issue 15's
 figure: ``panda.urdf --tip panda_link8 --drop panda_hand`` must cost at most 1.05x the
 operations of robots/panda.yaml (the same link frames and inertias, Franka's modified-DH table)
@@ -30,6 +30,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))  # the tests' support helpers (example-robot-data models)
 
 import symdyn  # noqa: E402
 from symdyn.codegen.spec import function_specs  # noqa: E402
@@ -64,9 +65,9 @@ CORE = ("inverse_dynamics", "mass_matrix", "gravity_terms")
 
 
 def _urdf_robot(name: str):
-    from symdyn.verify import pinocchio_twin as PT
+    from support import urdf_models as UM
 
-    return PT.example_robot(name)[0]  # panda_arm: the arm without its hand, as robots/panda.yaml models it
+    return UM.example_robot(name)[0]  # panda_arm: the arm without its hand, as robots/panda.yaml models it
 
 
 def main() -> None:

@@ -34,7 +34,7 @@ friction is left out of the compared models (Pinocchio's algorithms have none); 
 armature is in all (``model.armature``).
 
 ``--urdf NAME`` adds whole robots of example-robot-data as ``symdyn import-urdf`` takes them
-(:data:`symdyn.verify.pinocchio_twin.EXAMPLE_ROBOTS`: grippers locked and merged, structure
+(`EXAMPLE_ROBOTS` of `tests/support/urdf_models.py`: grippers locked and merged, structure
 recovered, the joint frames chosen by the derivation).
 
 ``--json FILE`` writes ``{robot: {function: {"vs_pinocchio": r, "vs_casadi": r, "spread": [lo,
@@ -67,6 +67,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))  # the tests' support helpers (example-robot-data models)
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 import jinja2  # noqa: E402
@@ -74,6 +75,7 @@ import jinja2  # noqa: E402
 import symdyn  # noqa: E402
 from symdyn.codegen.emit import build  # noqa: E402
 from symdyn.verify import check as CHK  # noqa: E402
+from symdyn.codegen.modules import load_module  # noqa: E402
 
 #: symdyn's speed-up over Pinocchio (issue 8; inverse dynamics, M and forward dynamics raised by the CasADi issue)
 TARGETS = {"inverse_dynamics": 5.0, "mass_matrix": 3.0, "forward_dynamics": 3.0, "gravity_terms": 3.0, "dynamics_terms": None,
@@ -203,7 +205,7 @@ def run_c(robots, workdir: Path, states: int, runs: int, min_seconds: float, cas
     modules = {}
     for robot in robots:
         start = time.perf_counter()
-        gen = build(robot, targets=("c", "python") if python else ("c",), functions=BENCH_FUNCTIONS)
+        gen = build(symdyn.derive(robot), targets=("c", "python") if python else ("c",), functions=BENCH_FUNCTIONS)
         (workdir / f"{robot.name}_dynamics.h").write_text(gen.texts[f"{robot.name}_dynamics.h"])
         if python:
             modules[robot.name] = gen.texts[f"{robot.name}_dynamics.py"]
@@ -307,11 +309,11 @@ def run_numpy(robot, count: int, runs: int, text: str | None = None) -> dict:
     from symdyn.verify import pinocchio_twin as PT
 
     if text is None:
-        text = build(robot, targets=("python",), functions=BENCH_FUNCTIONS).texts[f"{robot.name}_dynamics.py"]
+        text = build(symdyn.derive(robot), targets=("python",), functions=BENCH_FUNCTIONS).texts[f"{robot.name}_dynamics.py"]
     with tempfile.TemporaryDirectory(prefix="symdyn-speed-") as tmp:
         path = Path(tmp) / f"{robot.name}_dynamics.py"
         path.write_text(text)
-        module = CHK.load_module(path)
+        module = load_module(path)
     t = PT.twin(robot)
     x = CHK.random_inputs(robot.dof, count, seed=7)
     Q, QD, QDD = x["q"], x["qd"], x["qdd"]
@@ -402,7 +404,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--robots", nargs="*", default=["puma560", "panda"], help="robots/NAME.yaml (default puma560 panda)")
     parser.add_argument("--urdf", nargs="*", default=[], metavar="NAME",
-                        help="whole robots from example-robot-data (EXAMPLE_ROBOTS of symdyn/verify/pinocchio_twin.py), e.g. panda_hand icub_left_arm")
+                        help="whole robots from example-robot-data (EXAMPLE_ROBOTS of tests/support/urdf_models.py), e.g. panda_hand icub_left_arm")
     parser.add_argument("--states", type=int, default=1000, help="random states per function (default 1000)")
     parser.add_argument("--runs", type=int, default=15, help="interleaved runs per timing; the medians count (default 15)")
     parser.add_argument("--min-seconds", type=float, default=0.05, help="minimum length of one run (default 0.05 s)")
@@ -420,11 +422,11 @@ def main() -> None:
                              "(median per-run ratios; spread: smallest and largest per-run ratio against CasADi; panda_hand is named panda_urdf)")
     parser.add_argument("--keep", type=Path, default=None, help="keep the driver and headers in this directory")
     args = parser.parse_args()
-    from symdyn.verify import pinocchio_twin as PT
+    from support import urdf_models as UM
 
     wall = time.perf_counter()
     robots = [symdyn.load_robot(ROOT / "robots" / f"{name}.yaml") for name in args.robots]
-    robots += [PT.example_robot(name)[0] for name in args.urdf]
+    robots += [UM.example_robot(name)[0] for name in args.urdf]
     robots = [without_friction(r) for r in robots]
     import pinocchio
 

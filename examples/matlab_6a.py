@@ -12,7 +12,6 @@ from pathlib import Path
 
 import numpy as np
 
-import symdyn
 from symdyn.simulation import model_of
 from symdyn.simulation.plots import plot_series
 
@@ -43,7 +42,7 @@ def run(model, g: float):
 
 def main() -> None:
     DOCS.mkdir(exist_ok=True)
-    model = model_of(symdyn.load_robot(ROOT / "robots" / "planar_2r_steel.yaml"))
+    model = model_of(ROOT / "generated" / "planar_2r_steel" / "planar_2r_steel_dynamics.py")  # the committed module: every function
     for case, g in (("nogravity", 0.0), ("gravity", 9.81)):
         data = run(model, g)
         t = data[:, 0]

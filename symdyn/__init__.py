@@ -4,6 +4,8 @@ Public API:
     load_robot(path_or_text) -> Robot      read and validate a description
     derive(robot, method=..., cartesian=True) -> Dynamics   closed-form dynamics
     latex(dynamics, what=...) -> str       equations in the textbook's notation
+    generate(robot, out_dir, targets=...) -> (Generated, files)   derive, emit and write every target
+    check(robot, targets=...) -> CheckResult   every emitted function against the numeric references
     simulate(robot_or_module, q0, qd0, tau, t_end, dt, method=...) -> SimulationResult
     SymdynError                            one-line error with file and field path
     Robot, Link, Tool, Task, Parameter     the frozen robot model
@@ -13,6 +15,7 @@ from .derive import derive
 from .description.load import load_robot
 from .errors import SymdynError, SymdynWarning
 from .latex import latex
+from .pipeline import check, generate
 from .simulation import SimulationResult, Stepper, simulate
 from .model import DH, Friction, Link, Parameter, Robot, Task, Tool
 from .result import Dynamics
@@ -23,6 +26,8 @@ __all__ = [
     "load_robot",
     "derive",
     "latex",
+    "generate",
+    "check",
     "simulate",
     "SimulationResult",
     "Stepper",

@@ -128,7 +128,7 @@ def _structure_note(dyn) -> None:
 @cli.command()
 @click.argument("files", nargs=-1, required=True, type=click.Path(dir_okay=True, path_type=str))
 @click.option("-o", "--output", "out_dir", default="generated", show_default=True, type=click.Path(path_type=str), help="Output directory; files go to DIR/NAME/.")
-@click.option("--targets", default="c,python,report", show_default=True, help="Comma-separated: c, python, cpp, latex, report.")
+@click.option("--targets", default="c,python,report", show_default=True, help="Comma-separated: c, python, cpp, casadi, matlab, latex, report.")
 @click.option("--method", default="newton_euler", show_default=True, type=METHOD, help="Derivation for the emitted code.")
 @click.option("--strict", is_flag=True, help="Treat description warnings as errors.")
 @click.option("--quiet", is_flag=True, help="No progress on stderr.")
@@ -147,7 +147,7 @@ def derive(ctx: click.Context, files: tuple[str, ...], out_dir: str, targets: st
     default generated/ is always created. The output is byte-identical for every --jobs.
     Progress goes to stderr: a status line on a terminal, plain lines otherwise.
     """
-    from .codegen.emit import generate
+    from .pipeline import generate
     from .codegen.files import check_output_directory
     from .codegen.render import format_count
 
@@ -161,8 +161,14 @@ def derive(ctx: click.Context, files: tuple[str, ...], out_dir: str, targets: st
             gen, written = generate(robot, Path(out_dir), create=create, method=method, targets=chosen, jobs=jobs,
                                     tolerance=tolerance)
         _structure_note(gen.dynamics)
-        for f in written:
-            click.echo(f"wrote {f}")
+        folders: dict[Path, int] = {}
+        for f in written:  # the files of a target's folder (matlab/) on one line
+            if Path(f).parent != Path(out_dir) / robot.name:
+                folders[Path(f).parent] = folders.get(Path(f).parent, 0) + 1
+            else:
+                click.echo(f"wrote {f}")
+        for folder, count in folders.items():
+            click.echo(f"wrote {folder}/ ({count} files)")
         for spec in gen.specs:
             click.echo(f"  {robot.name}_{spec.name}: {format_count(spec.ops())}")
 
@@ -175,9 +181,10 @@ def count(file: str, method: str, tolerance: float) -> None:
     """Operation counts of every emitted function of robot FILE, beside Craig's (6.13) general figures."""
     from .codegen.emit import build
     from .cost import craig_counts
+    from .derive import derive
 
     robot = _load(file, False)
-    gen = build(robot, method=method, targets=(), tolerance=tolerance)
+    gen = build(derive(robot, method=method, tolerance=tolerance), targets=())
     _structure_note(gen.dynamics)
     calls_width = 34
     click.echo(f"{robot.name} ({robot.dof} dof, {robot.joint_letters}), method {method}")
@@ -197,16 +204,26 @@ def count(file: str, method: str, tolerance: float) -> None:
 @click.option("--against", default="numeric", show_default=True, type=click.Choice(["numeric", "pinocchio"]),
               help="Reference: symdyn's numeric Newton-Euler, or Pinocchio (needs the verify extra).")
 @click.option("--quiet", is_flag=True, help="No progress on stderr.")
-@click.option("--cpp", is_flag=True, help="Also compile and compare the C++ (Eigen) header (needs g++ and Eigen).")
+@click.option("--targets", "extra", default="", help="Also compare these targets, comma-separated: cpp (needs g++ and Eigen), "
+              "casadi (needs casadi), matlab (runs GNU Octave), or all.")
+@click.option("--cpp", is_flag=True, help="Also compare the C++ (Eigen) header: --targets cpp.")
 @_tolerance_option
-def check(file: str, states: int, seed: int, against: str, quiet: bool, tolerance: float, cpp: bool) -> None:
+def check(file: str, states: int, seed: int, against: str, quiet: bool, tolerance: float, cpp: bool, extra: str) -> None:
     """Prove Newton-Euler = Lagrange, emit, compile and run every function of robot FILE.
 
-    Every C and numpy function (and C++ with --cpp) is compared with the independent numeric Newton-Euler at
-    seeded random states; exit 1 when any relative error is above 1e-9.
+    Every C and numpy function (and the C++, CasADi and MATLAB/Octave ones with --targets) is compared with the
+    independent numeric Newton-Euler at seeded random states; exit 1 when any relative error is above 1e-9.
     """
-    from .verify.check import TOLERANCE, check_robot
+    from .verify.check import EXTRA_TARGETS, TOLERANCE, check_robot
 
+    wanted = {t.strip() for t in extra.split(",") if t.strip()} | ({"cpp"} if cpp else set())
+    if "all" in wanted:
+        wanted = (wanted - {"all"}) | set(EXTRA_TARGETS)
+    bad = sorted(wanted - set(EXTRA_TARGETS))
+    if bad:
+        raise click.BadParameter(f"unknown target(s) {', '.join(bad)}; choose from {', '.join(EXTRA_TARGETS)} or all",
+                                 param_hint="'--targets'")
+    chosen = tuple(t for t in EXTRA_TARGETS if t in wanted)
     robot = _load(file, False)
     if against == "pinocchio":
         try:
@@ -218,9 +235,9 @@ def check(file: str, states: int, seed: int, against: str, quiet: bool, toleranc
             shown.note(text, err=False)
 
         result = check_robot(robot, states=states, seed=seed, echo=echo, against=against, tolerance=tolerance, jobs=None,
-                             targets=("c", "python", *(("cpp",) if cpp else ())))
-    keys = ("c", "python", "cpp") if cpp else ("c", "python")
-    titles = {"c": "C", "python": "numpy", "cpp": "C++"}
+                             targets=("c", "python", *chosen))
+    keys = ("c", "python", *chosen)
+    titles = {"c": "C", "python": "numpy", "cpp": "C++", "casadi": "CasADi", "matlab": "Octave"}
     click.echo(f"{'function':<36}" + "".join(f" {titles[k]:>10}" for k in keys))
     for name, row in result.errors.items():
         cols = ["skipped" if row[k] is None else f"{row[k]:.2e}" for k in keys]

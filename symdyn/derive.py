@@ -9,7 +9,9 @@ import sympy as sp
 from . import progress
 from . import symbols as S
 from .decompose.cartesian import cartesian_closed
-from .decompose.joint_space import TIP_FORCE, TIP_MOMENT, JointSpace, christoffel_matrix, friction_terms, probe
+from .symbols import TIP_FORCE, TIP_MOMENT
+from .dynamics.probe import JointSpace, probe
+from .decompose.joint_space import christoffel_matrix, friction_terms
 from .dynamics.lagrange import lagrange
 from .dynamics.temporaries import Temporaries
 from .errors import SymdynError
@@ -18,7 +20,7 @@ from .kinematics.structure import DEFAULT_TOLERANCE
 from .kinematics.jacobian import task_jacobian, tool_jacobian
 from .kinematics.transforms import position, rotation
 from .model import Robot
-from .result import Dynamics
+from .result import Dynamics, Internals, RawTerms
 from .simplify import rational_canonical, size, textbook_rational, tidy
 
 __all__ = ["derive", "METHODS", "FRAMES", "CLOSED_FORM_MAX_DOF", "CLOSED_FORM_MAX_OPS"]
@@ -56,7 +58,7 @@ def _check_task(robot: Robot, J: sp.Matrix) -> None:
     """Refuse a task whose Jacobian is singular at every configuration (NaN everywhere otherwise)."""
     import numpy as np
 
-    from .verify.evaluate import evaluate_matrix
+    from .evaluate import evaluate_matrix
 
     rng = np.random.default_rng(0)
     values = {p.symbol: (float(p.value) if p.value is not None else float(rng.uniform(0.5, 2.0))) for p in robot.parameters}
@@ -179,7 +181,7 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
             B, C = terms.B, terms.C  # from the Christoffel symbols of M (6.63-6.65)
             J6 = tool_jacobian(chain, "tool", tidy_fn)
             wrench = J6.T * sp.Matrix([*TIP_FORCE, *TIP_MOMENT])  # τ = Jᵀ F (6.92 / 5.105)
-        js = JointSpace(rigid_tau=terms.tau, h=terms.V + terms.G, M=terms.M, V=terms.V, G=terms.G, B=B, C=C, wrench=wrench,
+        js = JointSpace(rigid_tau=terms.tau, vg=terms.V + terms.G, M=terms.M, V=terms.V, G=terms.G, B=B, C=C, wrench=wrench,
                         Cm=christoffel_matrix(B, C, qd))
         k, u = terms.kinetic_energy, terms.potential_energy
         if terms.temporaries:  # over the pool's temporaries, like Newton-Euler's
@@ -188,7 +190,7 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
             pool = Temporaries()
             expand = lambda e: e  # noqa: E731 - identity: small arms' Lagrange terms are explicit
 
-    raw = {"rigid_tau": js.rigid_tau, "h": js.h, "M": js.M, "V": js.V, "G": js.G, "F": F, "B": js.B, "C": js.C, "wrench": js.wrench,
+    raw = {"rigid_tau": js.rigid_tau, "vg": js.vg, "M": js.M, "V": js.V, "G": js.G, "F": F, "B": js.B, "C": js.C, "wrench": js.wrench,
            "Cm": js.Cm}
     jac = jdot = None
     mode = None
@@ -217,26 +219,19 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
             if not cartesian:
                 mode = "composed"
 
-    dyn = Dynamics(
-        robot=robot,
-        method=method,
-        chain=chain,
-        q=q,
-        qd=qd,
-        qdd=qdd,
-        temporaries=tuple(pool.definitions),
-        raw={name: sp.ImmutableMatrix(m) for name, m in raw.items()},
+    internal = Internals(
+        raw=RawTerms.of(**raw),
         energies=(k, u),
-        jacobian_raw=jac,
-        jdot_qd_raw=jdot,
-        transforms_raw=transforms,
-        cartesian=mode,
+        jacobian=jac,
+        jdot_qd=jdot,
+        transforms=transforms,
         cartesian_terms=cart_terms,
-        stage_seconds=times,
         folded=fold_constants,
         expand=expand,
         tidy=tidy_fn,
     )
+    dyn = Dynamics(robot=robot, method=method, chain=chain, q=q, qd=qd, qdd=qdd, temporaries=tuple(pool.definitions),
+                   cartesian=mode, _internal=internal, stage_seconds=times)
     symbolic_links = any((sp.sympify(f.mass).free_symbols or sp.Matrix(f.com).free_symbols or sp.Matrix(f.inertia).free_symbols)
                          for f in chain.frames)
     if method == "newton_euler" and n <= VARIANT_MAX_DOF and symbolic_links:
@@ -246,9 +241,9 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
         with _stage(times, "newton_euler"):
             alt_pool = Temporaries(prefix="_c")  # its own names: the two pools never mix
             alt = probe(chain, alt_pool, recursion="craig")
-        alt_raw = dict(raw, rigid_tau=alt.rigid_tau, h=alt.h, M=alt.M, V=alt.V, G=alt.G, B=alt.B, C=alt.C, wrench=alt.wrench, Cm=alt.Cm)
+        alt_raw = dict(raw, rigid_tau=alt.rigid_tau, vg=alt.vg, M=alt.M, V=alt.V, G=alt.G, B=alt.B, C=alt.C, wrench=alt.wrench, Cm=alt.Cm)
         alt_k = (sp.Matrix(qd).T * alt.M * sp.Matrix(qd))[0] / 2
-        variant = dataclasses.replace(dyn, raw={name: sp.ImmutableMatrix(m) for name, m in alt_raw.items()},
-                                      temporaries=tuple(alt_pool.definitions), expand=alt_pool.full, energies=(alt_k, u))
-        dyn = dataclasses.replace(dyn, variants=(variant,))
+        variant = dataclasses.replace(dyn, temporaries=tuple(alt_pool.definitions), _internal=dataclasses.replace(
+            internal, raw=RawTerms.of(**alt_raw), expand=alt_pool.full, energies=(alt_k, u)))
+        dyn = dataclasses.replace(dyn, _internal=dataclasses.replace(internal, variants=(variant,)))
     return dyn

@@ -28,11 +28,11 @@ from functools import cached_property
 import numpy as np
 import sympy as sp
 
-from .decompose.joint_space import TIP_FORCE, TIP_MOMENT
+from .symbols import TIP_FORCE, TIP_MOMENT
 from .dynamics.regressor import drive_columns, link_parameters, parameter_symbols, regressor_columns
 from .dynamics.temporaries import Temporaries
 from .errors import SymdynError
-from .verify.evaluate import evaluate_matrix
+from .evaluate import evaluate_matrix
 
 __all__ = ["Regressor", "regressor", "pivoted_rank", "latex_name"]
 
@@ -137,7 +137,7 @@ def regressor(dyn) -> Regressor:
     drives = drive_columns(dyn.robot)
     Y = regressor_columns(dyn.chain, qd, qdd, pool, drives)
     temporaries = tuple(pool.definitions)
-    values = dyn.robot.constants() if dyn.folded else {}
+    values = dyn.robot.constants() if dyn._internal.folded else {}
     pi_values = link_parameters(dyn.robot, values)
     symbols = parameter_symbols(n, drives)
     ncol = Y.shape[1]

@@ -9,17 +9,22 @@ form (for LaTeX), and :meth:`Robot.constants` gives the values to fold in.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Mapping
+from typing import Literal, Mapping, get_args
 
 import sympy as sp
 
 from . import symbols as S
 from .errors import SymdynWarning
 
-__all__ = ["Parameter", "DH", "Origin", "Limits", "Friction", "Link", "Tool", "Task", "Robot", "JOINT_TYPES", "CONVENTIONS", "TASK_COMPONENTS"]
+__all__ = ["Parameter", "DH", "Origin", "Limits", "Friction", "Link", "Tool", "Task", "Robot", "JOINT_TYPES", "CONVENTIONS", "TASK_COMPONENTS",
+           "JointType", "Convention"]
 
-JOINT_TYPES = ("revolute", "prismatic")
-CONVENTIONS = ("modified_dh", "standard_dh", "urdf")
+#: a joint's type
+JointType = Literal["revolute", "prismatic"]
+#: how a description places the link frames: Craig's modified DH, standard DH, or URDF origins and axes
+Convention = Literal["modified_dh", "standard_dh", "urdf"]
+JOINT_TYPES: tuple[JointType, ...] = get_args(JointType)
+CONVENTIONS: tuple[Convention, ...] = get_args(Convention)
 TASK_COMPONENTS = ("vx", "vy", "vz", "wx", "wy", "wz")
 PARAMETER_KINDS = ("constant", "runtime", "symbolic")
 
@@ -123,7 +128,7 @@ class Link:
 
     index: int
     name: str
-    joint: str
+    joint: JointType
     dh: DH | None
     mass: sp.Expr
     com: sp.ImmutableMatrix
@@ -165,7 +170,7 @@ class Robot:
     """A serial manipulator as described by a file (see README, schema version 1)."""
 
     name: str
-    convention: str
+    convention: Convention
     links: tuple[Link, ...]
     gravity: sp.ImmutableMatrix  # 3×1 gravity vector in {0}
     parameters: tuple[Parameter, ...] = ()

@@ -4,20 +4,72 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Callable, Mapping, Sequence
+from typing import Callable, Literal, Mapping, Sequence
 
 import sympy as sp
 
 from .decompose.cartesian import CartesianTerms
-from .decompose.joint_space import TIP_FORCE, TIP_MOMENT
+from .symbols import TIP_FORCE, TIP_MOMENT
 from .kinematics.frames import Chain
 from .model import Robot
 
-__all__ = ["Dynamics"]
+__all__ = ["Dynamics", "Method", "CartesianForm", "RawTerms", "Internals"]
+
+#: the derivation methods of :func:`symdyn.derive`
+Method = Literal["newton_euler", "lagrange"]
+#: how the Cartesian terms are given: closed forms, or left to a numeric solve in the generated code
+CartesianForm = Literal["closed", "composed"]
 
 
 def _matrix(m) -> sp.ImmutableMatrix:
     return sp.ImmutableMatrix(m)
+
+
+@dataclass(frozen=True)
+class RawTerms:
+    """The joint-space terms over the derivation's temporaries, not expanded (what the code
+    generators print): τ without friction (rigid_tau), vg = V + G (one recursion with rates and
+    gravity; h = V + G + F is the name of the emitted functions' sum), M, V, G, F, B, C, the tip
+    wrench's τ (wrench, over the TIP_FORCE/TIP_MOMENT placeholders) and the Christoffel Cm."""
+
+    rigid_tau: sp.ImmutableMatrix
+    vg: sp.ImmutableMatrix
+    M: sp.ImmutableMatrix
+    V: sp.ImmutableMatrix
+    G: sp.ImmutableMatrix
+    F: sp.ImmutableMatrix
+    B: sp.ImmutableMatrix
+    C: sp.ImmutableMatrix
+    wrench: sp.ImmutableMatrix
+    Cm: sp.ImmutableMatrix
+
+    @classmethod
+    def of(cls, **terms) -> "RawTerms":
+        return cls(**{k: sp.ImmutableMatrix(v) for k, v in terms.items()})
+
+
+@dataclass(frozen=True, eq=False)
+class Internals:
+    """What the code generators need of a derivation beyond its public terms (not an API).
+
+    raw: the terms over the temporaries; energies: (k, u) over them; jacobian, jdot_qd: the task
+    Jacobian and J̇q̇ (None without a task); transforms: ^0T of the link frames and the tool;
+    cartesian_terms: the closed Cartesian forms (None when composed); folded: constant parameters
+    substituted; expand: temporaries → expressions; tidy: the canonicaliser of small robots;
+    variants: the same terms by other recursions (the code generators keep, per function, the
+    cheapest program).
+    """
+
+    raw: RawTerms
+    energies: tuple[sp.Expr, sp.Expr]
+    jacobian: sp.ImmutableMatrix | None
+    jdot_qd: sp.ImmutableMatrix | None
+    transforms: tuple[sp.ImmutableMatrix, ...]
+    cartesian_terms: CartesianTerms | None
+    folded: bool = True
+    expand: Callable[[sp.Expr], sp.Expr] = field(default=lambda e: e, repr=False)
+    tidy: Callable[[sp.Expr], sp.Expr] = field(default=lambda e: e, repr=False)
+    variants: tuple["Dynamics", ...] = field(default=(), repr=False)
 
 
 @dataclass(frozen=True, eq=False)
@@ -42,26 +94,15 @@ class Dynamics:
     """
 
     robot: Robot
-    method: str
+    method: Method
     chain: Chain
     q: tuple[sp.Symbol, ...]
     qd: tuple[sp.Symbol, ...]
     qdd: tuple[sp.Symbol, ...]
     temporaries: tuple[tuple[sp.Symbol, sp.Expr], ...]
-    raw: Mapping[str, sp.ImmutableMatrix]
-    energies: tuple[sp.Expr, sp.Expr]
-    jacobian_raw: sp.ImmutableMatrix | None
-    jdot_qd_raw: sp.ImmutableMatrix | None
-    transforms_raw: tuple[sp.ImmutableMatrix, ...]
-    cartesian: str | None
-    cartesian_terms: CartesianTerms | None
+    cartesian: CartesianForm | None
+    _internal: Internals = field(repr=False)
     stage_seconds: Mapping[str, float] = field(default_factory=dict)
-    folded: bool = True  # constant parameters substituted
-    expand: Callable[[sp.Expr], sp.Expr] = field(default=lambda e: e, repr=False)
-    tidy: Callable[[sp.Expr], sp.Expr] = field(default=lambda e: e, repr=False)
-    #: the same terms by other recursions (``raw``, ``temporaries`` and ``expand`` differ):
-    #: the code generators keep, per function, the cheapest program
-    variants: tuple["Dynamics", ...] = field(default=(), repr=False)
 
     @property
     def dof(self) -> int:
@@ -107,56 +148,56 @@ class Dynamics:
 
     def full(self, m) -> sp.ImmutableMatrix:
         """A raw matrix with the temporaries substituted and tidied."""
-        return _matrix(sp.Matrix(m).applyfunc(lambda e: self.tidy(self.expand(e))))
+        return _matrix(sp.Matrix(m).applyfunc(lambda e: self._internal.tidy(self._internal.expand(e))))
 
     # -- joint space ----------------------------------------------------------------
     @cached_property
     def M(self) -> sp.ImmutableMatrix:
         """Mass matrix M(Θ), n×n, symmetric positive definite (6.59–6.60)."""
-        return self.full(self.raw["M"])
+        return self.full(self._internal.raw.M)
 
     @cached_property
     def V(self) -> sp.ImmutableMatrix:
         """Centrifugal and Coriolis terms V(Θ,Θ̇), n×1 (6.61)."""
-        return self.full(self.raw["V"])
+        return self.full(self._internal.raw.V)
 
     @cached_property
     def G(self) -> sp.ImmutableMatrix:
         """Gravity terms G(Θ), n×1 (6.62)."""
-        return self.full(self.raw["G"])
+        return self.full(self._internal.raw.G)
 
     @cached_property
     def F(self) -> sp.ImmutableMatrix:
         """Friction F(Θ̇) = v Θ̇ + c sgn(Θ̇), n×1 (6.110–6.114)."""
-        return _matrix(self.raw["F"])
+        return _matrix(self._internal.raw.F)
 
     @cached_property
     def B(self) -> sp.ImmutableMatrix:
         """Coriolis coefficients B(Θ), n × n(n−1)/2 (6.63–6.64)."""
-        return self.full(self.raw["B"])
+        return self.full(self._internal.raw.B)
 
     @cached_property
     def C(self) -> sp.ImmutableMatrix:
         """Centrifugal coefficients C(Θ), n×n (6.63, 6.65)."""
-        return self.full(self.raw["C"])
+        return self.full(self._internal.raw.C)
 
     @cached_property
     def tau(self) -> sp.ImmutableMatrix:
         """Joint torques (forces for prismatic joints) τ = M Θ̈ + V + G + F, n×1 (6.58, 6.114)."""
-        return self.full(sp.Matrix(self.raw["rigid_tau"]) + sp.Matrix(self.raw["F"]))
+        return self.full(sp.Matrix(self._internal.raw.rigid_tau) + sp.Matrix(self._internal.raw.F))
 
     @cached_property
     def coriolis_matrix(self) -> sp.ImmutableMatrix:
         """Christoffel-form Coriolis matrix C_m(Θ,Θ̇), n×n: V = C_m Θ̇, Ṁ − 2 C_m skew (Exercise 6.17)."""
-        return self.full(self.raw["Cm"])  # Newton-Euler: ½ ∂V/∂Θ̇ (symdyn.dynamics.coriolis); Lagrange: from B and C
+        return self.full(self._internal.raw.Cm)  # Newton-Euler: ½ ∂V/∂Θ̇ (symdyn.dynamics.coriolis); Lagrange: from B and C
 
     def tau_wrench(self, f: Sequence[sp.Expr], n: Sequence[sp.Expr]) -> sp.ImmutableMatrix:
         """τ with the end-effector applying force f and moment n (3 each, tool frame) on the environment."""
         if len(f) != 3 or len(n) != 3:
             raise ValueError("tau_wrench needs a 3-vector force and a 3-vector moment")
         subs = dict(zip(TIP_FORCE + TIP_MOMENT, [sp.sympify(x) for x in (*f, *n)]))
-        extra = self.full(self.raw["wrench"]).xreplace(subs)
-        return _matrix((sp.Matrix(self.tau) + sp.Matrix(extra)).applyfunc(self.tidy))
+        extra = self.full(self._internal.raw.wrench).xreplace(subs)
+        return _matrix((sp.Matrix(self.tau) + sp.Matrix(extra)).applyfunc(self._internal.tidy))
 
     # -- derivatives --------------------------------------------------------------------------
     @cached_property
@@ -168,12 +209,12 @@ class Dynamics:
         from .dynamics.temporaries import Temporaries
 
         pool = Temporaries.restored(self.temporaries, prefix="_d")
-        return torque_derivatives(self.raw["rigid_tau"], self.raw["F"], self.q, self.qd, pool)
+        return torque_derivatives(self._internal.raw.rigid_tau, self._internal.raw.F, self.q, self.qd, pool)
 
     def _full_derivative(self, m) -> sp.ImmutableMatrix:
         pool = self.derivatives.pool
         # the tangents over the recursion's temporaries, then those through expand (identity or the pool's own)
-        return _matrix(sp.Matrix(m).applyfunc(lambda e: self.tidy(self.expand(pool.full(e)))))
+        return _matrix(sp.Matrix(m).applyfunc(lambda e: self._internal.tidy(self._internal.expand(pool.full(e)))))
 
     @cached_property
     def dtau_dq(self) -> sp.ImmutableMatrix:
@@ -190,33 +231,33 @@ class Dynamics:
     @cached_property
     def kinetic_energy(self) -> sp.Expr:
         """k(Θ,Θ̇) = ½ Θ̇ᵀ M Θ̇ (6.69–6.71)."""
-        return self.tidy(self.expand(self.energies[0]))
+        return self._internal.tidy(self._internal.expand(self._internal.energies[0]))
 
     @cached_property
     def potential_energy(self) -> sp.Expr:
         """u(Θ) = −Σ m_i ⁰gᵀ ⁰P_Ci (6.73–6.74, reference 0)."""
-        return self.tidy(self.expand(self.energies[1]))
+        return self._internal.tidy(self._internal.expand(self._internal.energies[1]))
 
     @cached_property
     def transforms(self) -> tuple[sp.ImmutableMatrix, ...]:
         """^0T_i of each link frame {1}..{n}, then the tool frame (4×4 each)."""
-        return tuple(self.full(T) for T in self.transforms_raw)
+        return tuple(self.full(T) for T in self._internal.transforms)
 
     # -- Cartesian ---------------------------------------------------------------------------
     @cached_property
     def J(self) -> sp.ImmutableMatrix | None:
         """Task Jacobian in the task frame, rows in the order of task.components (6.95)."""
-        return None if self.jacobian_raw is None else self.full(self.jacobian_raw)
+        return None if self._internal.jacobian is None else self.full(self._internal.jacobian)
 
     @cached_property
     def Jdot_qd(self) -> sp.ImmutableMatrix | None:
         """J̇ Θ̇ (6.96), n×1."""
-        return None if self.jdot_qd_raw is None else self.full(self.jdot_qd_raw)
+        return None if self._internal.jdot_qd is None else self.full(self._internal.jdot_qd)
 
     def _cart(self, name: str) -> sp.ImmutableMatrix | None:
-        if self.cartesian_terms is None:
+        if self._internal.cartesian_terms is None:
             return None
-        return _matrix(getattr(self.cartesian_terms, name))
+        return _matrix(getattr(self._internal.cartesian_terms, name))
 
     @property
     def Mx(self) -> sp.ImmutableMatrix | None:

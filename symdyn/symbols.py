@@ -11,10 +11,12 @@ from __future__ import annotations
 
 import re
 from functools import lru_cache
+from itertools import combinations
 
 import sympy as sp
 
-__all__ = ["q", "qd", "qdd", "joint_symbols", "parameter", "JOINT_NAME_RE", "is_joint_name", "Local", "local"]
+__all__ = ["q", "qd", "qdd", "joint_symbols", "parameter", "JOINT_NAME_RE", "is_joint_name", "Local", "local", "TIP_FORCE", "TIP_MOMENT",
+           "velocity_pairs"]
 
 #: names that look like joint variables (reserved for every n, not just the robot's dof)
 JOINT_NAME_RE = re.compile(r"^(q|qd|qdd)[0-9]+$")
@@ -66,3 +68,13 @@ def joint_symbols(n: int) -> tuple[tuple[sp.Symbol, ...], tuple[sp.Symbol, ...],
         tuple(qd(i) for i in range(1, n + 1)),
         tuple(qdd(i) for i in range(1, n + 1)),
     )
+
+
+#: placeholders for the tip wrench (force then moment, tool frame) in tau_wrench
+TIP_FORCE = tuple(sp.Symbol(f"_f{k}", real=True) for k in (1, 2, 3))
+TIP_MOMENT = tuple(sp.Symbol(f"_n{k}", real=True) for k in (1, 2, 3))
+
+
+def velocity_pairs(n: int) -> list[tuple[int, int]]:
+    """Index pairs of [Θ̇Θ̇] (6.64): (0,1), (0,2), ..., (0,n−1), (1,2), ... (0-based)."""
+    return list(combinations(range(n), 2))

@@ -14,7 +14,7 @@ import pytest
 from symdyn import progress
 from symdyn.progress import Progress, reporting
 
-from conftest import ROOT
+from support.shared import ROOT
 
 
 def test_library_calls_are_silent_and_stages_are_still_timed(capsys):

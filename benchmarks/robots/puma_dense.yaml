@@ -1,7 +1,7 @@
 # Issue 18's measuring arm: the PUMA 560's geometry as programs write it (every twist the double
 # nearest +-pi/2, so the structure recovery must find the right angles), with all three
 # centre-of-mass components non-zero, full inertia tensors (every product of inertia non-zero) and
-# a tool. The same arm as tests/test_structure.py's PUMA, written by benchmarks/ops.py's targets.
+# a tool. The same arm as tests/kinematics/test_structure.py's PUMA, written by benchmarks/ops.py's targets.
 symdyn: 1
 name: puma_dense
 gravity:

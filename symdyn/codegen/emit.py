@@ -1,4 +1,8 @@
-"""From a robot to files: derive, build the function specs, render every target, write atomically."""
+"""From a derivation to files: build the function specs, render every target, write atomically.
+
+:func:`build` takes a finished :class:`~symdyn.result.Dynamics` (the code generator never
+derives); :func:`symdyn.generate` is the whole pipeline, description to files.
+"""
 
 from __future__ import annotations
 
@@ -11,18 +15,15 @@ from typing import Sequence
 
 from .. import progress
 from .._version import __version__
-from ..derive import derive
-from ..kinematics.structure import DEFAULT_TOLERANCE
 from ..errors import SymdynError
 from ..model import Robot
 from ..result import Dynamics
 from .files import check_output_directory, ensure_directory, write_directory_atomic
 from .printers import ConstantOutOfRange
 from .backends import TARGETS, backend
-from .render import function_context
 from .spec import FunctionSpec, function_names, function_specs, with_needs
 
-__all__ = ["TARGETS", "Generated", "generate", "report", "build", "default_jobs"]
+__all__ = ["TARGETS", "Generated", "report", "build", "write", "prepare_output", "default_jobs"]
 
 DEFAULT_TARGETS = ("c", "python", "report")
 
@@ -66,9 +67,14 @@ _TOGETHER = (("forward_dynamics", "dynamics_terms", "inverse_dynamics_derivative
 
 
 
-def _printed(targets: Sequence[str]) -> bool:
-    """Some chosen target renders the printed function contexts."""
-    return any(backend(t).printed for t in targets)
+def _context_keys(targets: Sequence[str]) -> list[str]:
+    """The targets whose function contexts the chosen targets render (cpp renders c's), in registry order."""
+    keys = [backend(t).context_key for t in TARGETS if t in targets]
+    return [k for k in dict.fromkeys(keys) if k is not None]
+
+
+def _contexts(dyn: Dynamics, spec: FunctionSpec, keys: Sequence[str]) -> dict[str, dict]:
+    return {k: backend(k).context(dyn, spec) for k in keys}
 
 
 def default_jobs(robot: Robot) -> int:
@@ -98,8 +104,8 @@ def _die_with_parent(parent: int | None) -> None:
 
 def _build_some(names: tuple[str, ...]) -> list[tuple[FunctionSpec, dict | None]]:
     dyn, targets = _WORK
-    printed = _printed(targets)
-    return [(spec, function_context(dyn, spec) if printed else None) for spec in function_specs(dyn, names)]
+    keys = _context_keys(targets)
+    return [(spec, _contexts(dyn, spec, keys)) for spec in function_specs(dyn, names)]
 
 
 def _tasks(names: list[str]) -> list[tuple[str, ...]]:
@@ -144,32 +150,30 @@ def _parallel(dyn: Dynamics, targets: Sequence[str], jobs: int, names: list[str]
     return [spec for spec, _ in ordered], [ctx for _, ctx in ordered]
 
 
-def build(robot: Robot, *, method: str = "newton_euler", targets: Sequence[str] = DEFAULT_TARGETS,
-          jobs: int | None = 1, tolerance: float = DEFAULT_TOLERANCE, functions: Sequence[str] | None = None,
-          dynamics: Dynamics | None = None) -> Generated:
-    """Derive and render in memory (nothing is written).
+def build(dyn: Dynamics, *, targets: Sequence[str] = DEFAULT_TARGETS, jobs: int | None = 1,
+          functions: Sequence[str] | None = None) -> Generated:
+    """Render a finished derivation (:func:`symdyn.derive`) in memory: nothing is written.
 
     Stages and functions are reported to the current progress (:mod:`symdyn.progress`) as
-    they end, and their seconds kept in ``Generated.seconds``.
+    they end, and their seconds (the derivation's too) kept in ``Generated.seconds``.
     jobs: processes building the functions in parallel (None: :func:`default_jobs`); the
     output is byte-identical for every value.
-    tolerance: structure recovery (:func:`symdyn.derive`).
     functions: build only these functions (default: every one; simulation needs four).
-    dynamics: ``symdyn.derive(robot, method=method, tolerance=tolerance)`` when the caller has
-    it already (``check``), so it is not derived twice.
     """
+    if not isinstance(dyn, Dynamics):
+        raise TypeError(f"build takes a Dynamics (symdyn.derive(robot)), got {type(dyn).__name__}")
+    unknown = [t for t in targets if t not in TARGETS]
+    if unknown:
+        raise ValueError(f"unknown target(s) {', '.join(map(repr, unknown))}; choose from {', '.join(TARGETS)}")
     seconds: dict[str, float] = {}
     try:
-        return _build(robot, method, targets, jobs, seconds, tolerance, functions, dynamics)
+        return _build(dyn, targets, jobs, seconds, functions)
     except ConstantOutOfRange as exc:
-        raise SymdynError(robot.source or "<robot>", "", str(exc)) from None
+        raise SymdynError(dyn.robot.source or "<robot>", "", str(exc)) from None
 
 
-def _build(robot, method, targets, jobs, seconds, tolerance, functions=None, dyn=None) -> Generated:
-    if dyn is None:
-        dyn = derive(robot, method=method, tolerance=tolerance)  # reports its own stages
-    elif dyn.robot is not robot or dyn.method != method:
-        raise ValueError("build(dynamics=...) must be the derivation of this robot by this method")
+def _build(dyn: Dynamics, targets, jobs, seconds, functions=None) -> Generated:
+    robot = dyn.robot
     seconds.update(dyn.stage_seconds)
     jobs = default_jobs(robot) if jobs is None else max(1, int(jobs))
     if jobs > 1 and "fork" not in _start_methods():
@@ -177,6 +181,10 @@ def _build(robot, method, targets, jobs, seconds, tolerance, functions=None, dyn
     contexts = None
     wanted = None if functions is None else set(with_needs(list(functions)))  # and the functions they call
     names = [n for n in function_names(dyn) if wanted is None or n in wanted]
+    for target in targets:  # a name a target cannot take is refused before any work
+        check = backend(target).check
+        if check is not None:
+            check(dyn, names)
     tasks = _tasks(names)
     with progress.stage("optimize", total=len(tasks), times=seconds):
         if jobs > 1:
@@ -188,35 +196,43 @@ def _build(robot, method, targets, jobs, seconds, tolerance, functions=None, dyn
                 progress.step(", ".join(task))
             specs = [built[name] for name in names]  # header order
     texts: dict[str, str] = {}
+    if contexts is None:
+        contexts = [{} for _ in specs]
     for target in TARGETS:  # the registry's order
         if target not in targets:
             continue
         out = backend(target)
+        key = out.context_key
         with progress.stage(out.stage, times=seconds):
-            if out.printed and contexts is None:  # the code targets' contexts are printed once, in the first of their stages
-                contexts = [function_context(dyn, s) for s in specs]
-            texts[out.file_name(robot.name)] = out.render(dyn, specs, contexts if out.printed else None)
+            if key is not None and any(key not in c for c in contexts):  # printed once, in the first stage that needs them
+                for spec, c in zip(specs, contexts):
+                    c[key] = backend(key).context(dyn, spec)
+            texts.update(out.texts(dyn, specs, None if key is None else [c[key] for c in contexts]))
     return Generated(robot, dyn, specs, texts, seconds)
 
 
-def generate(robot: Robot, out_dir: Path, *, create: bool = True, **kw) -> tuple[Generated, list[Path]]:
-    """Build and write ``out_dir/NAME/…`` atomically; returns the files written.
+def write(gen: Generated, out_dir: Path, *, create: bool = True) -> list[Path]:
+    """Write ``out_dir/NAME/…`` atomically; returns the files written.
 
     create: make ``out_dir`` (and parents) when missing; False applies the checks of
-    :func:`~symdyn.codegen.files.check_output_directory` first (the CLI's ``-o DIR``). Every file is staged as a temporary file and
-    renamed into place only when all are written, so a failure or Ctrl-C leaves the
-    previous outputs intact and no temporary file behind.
+    :func:`~symdyn.codegen.files.check_output_directory` (the CLI's ``-o DIR``). Every file is
+    staged as a temporary file and renamed into place only when all are written, so a failure
+    or Ctrl-C leaves the previous outputs intact and no temporary file behind.
     """
+    out_dir = Path(out_dir)
+    prepare_output(out_dir, gen.robot.name, create=create)
+    return write_directory_atomic(out_dir / gen.robot.name, gen.texts)
+
+
+def prepare_output(out_dir: Path, name: str, *, create: bool = True) -> None:
+    """Check (and create) the output directory before any work: one-line errors."""
     out_dir = Path(out_dir)
     if not create:
         check_output_directory(out_dir)
     ensure_directory(out_dir)
-    target = out_dir / robot.name
+    target = out_dir / name
     if target.exists() and not target.is_dir():
         raise SymdynError(str(target), "", "cannot write outputs: a file is in the way of the output directory")
-    gen = build(robot, **kw)
-    written = write_directory_atomic(target, gen.texts)
-    return gen, written
 
 
 def _start_methods() -> list[str]:

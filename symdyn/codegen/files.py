@@ -208,20 +208,11 @@ def write_directory_atomic(directory: Path, files: Mapping[str, str]) -> list[Pa
     try:
         try:
             for name, text in files.items():
-                os.replace(_stage(target / name, text, staging), staging / name)
+                (staging / name).parent.mkdir(parents=True, exist_ok=True)  # a name may hold a folder (matlab/...)
+                os.replace(_stage(target / name, text, (staging / name).parent), staging / name)
             if target.is_dir():  # keep whatever else is there (hard links: no copy, the same files)
-                for entry in os.scandir(target):
-                    if entry.name in files:
-                        continue
-                    if entry.is_symlink():
-                        os.symlink(os.readlink(entry.path), staging / entry.name)
-                    elif entry.is_file(follow_symlinks=False):
-                        try:
-                            os.link(entry.path, staging / entry.name)
-                        except OSError:
-                            shutil.copy2(entry.path, staging / entry.name)
-                    else:  # a subdirectory of the user's: leave the directory where it is
-                        return write_all_atomic(one_by_one)
+                if not _keep_others(target, staging, set(files), ""):
+                    return write_all_atomic(one_by_one)  # a subdirectory of the user's: leave the directory where it is
                 os.chmod(staging, stat.S_IMODE(os.stat(target).st_mode))
             else:
                 os.chmod(staging, 0o777 & ~_umask())
@@ -239,6 +230,32 @@ def write_directory_atomic(directory: Path, files: Mapping[str, str]) -> list[Pa
     finally:
         if staging.exists():
             shutil.rmtree(staging, ignore_errors=True)
+
+
+def _keep_others(source: Path, staging: Path, names: set[str], prefix: str) -> bool:
+    """Link into ``staging`` every entry of ``source`` that is not an output (``names``: paths
+    relative to the robot's directory). Folders of the outputs (``matlab/``) are kept
+    recursively; False when ``source`` holds a folder of the user's (which is then left where it is)."""
+    folders = {n.split("/")[0] for n in (x[len(prefix):] for x in names if x.startswith(prefix)) if "/" in n}
+    for entry in os.scandir(source):
+        rel = prefix + entry.name
+        if rel in names:
+            continue
+        if entry.is_symlink():
+            os.symlink(os.readlink(entry.path), staging / entry.name)
+        elif entry.is_file(follow_symlinks=False):
+            try:
+                os.link(entry.path, staging / entry.name)
+            except OSError:
+                shutil.copy2(entry.path, staging / entry.name)
+        elif entry.is_dir(follow_symlinks=False) and entry.name in folders:
+            (staging / entry.name).mkdir(exist_ok=True)
+            if not _keep_others(Path(entry.path), staging / entry.name, names, rel + "/"):
+                return False
+            os.chmod(staging / entry.name, stat.S_IMODE(os.stat(entry.path).st_mode))
+        else:
+            return False
+    return True
 
 
 def _umask() -> int:

@@ -1,6 +1,8 @@
-"""Expression printers for C99 and numpy (expressions only; templates own the layout).
+"""The arithmetic every expression printer shares (expressions only; templates own the layout).
 
-Both print arithmetic by the same rules as :mod:`symdyn.cost` counts it:
+Each backend's printer (``backends/<target>/printer.py`` or its package) subclasses
+:class:`_Arithmetic` and a sympy printer; all print arithmetic by the same rules as
+:mod:`symdyn.cost` counts it:
 sums as ``a + b - c``, products as ``c*a*b/(d*e)``, integer powers as
 repeated products (no ``pow`` for integer exponents), numbers as
 round-trip float literals. Symbols print through a name map (joint
@@ -12,12 +14,9 @@ from __future__ import annotations
 from typing import Mapping
 
 import sympy as sp
-from sympy.printing.c import C99CodePrinter
-from sympy.printing.numpy import NumPyPrinter
-
 from ..cost import power_kind, split_mul
 
-__all__ = ["CPrinter", "NumpyPrinter", "literal", "ConstantOutOfRange"]
+__all__ = ["literal", "ConstantOutOfRange", "Arithmetic"]
 
 
 class ConstantOutOfRange(ValueError):
@@ -38,7 +37,7 @@ def literal(x: sp.Expr) -> str:
 
 
 class _Arithmetic:
-    """Printing rules shared by the C and numpy printers."""
+    """Printing rules shared by the printers of every backend (a mixin before the sympy printer)."""
 
     names: Mapping[sp.Symbol, str]
 
@@ -139,34 +138,4 @@ class _Arithmetic:
         return self._call("fabs", self._print(expr.args[0]))
 
 
-class CPrinter(_Arithmetic, C99CodePrinter):
-    """C99 expressions; math calls go through the header's ``PREFIX_sin`` ... macros."""
-
-    def __init__(self, names: Mapping[sp.Symbol, str], prefix: str):
-        super().__init__({"strict": False})
-        self.names = names
-        self.prefix = prefix
-
-    def _call(self, name: str, arg: str) -> str:
-        return f"{self.prefix}_{name}({arg})"
-
-    def _literal(self, x) -> str:
-        """``PREFIX_R(0.5)``: the literal in the scalar type (``0.5f`` under ``PREFIX_USE_FLOAT``),
-        so a float build computes in float throughout."""
-        text = literal(x)
-        if text.startswith("-"):
-            return f"-{self.prefix}_R({text[1:]})"
-        return f"{self.prefix}_R({text})"
-
-
-class NumpyPrinter(_Arithmetic, NumPyPrinter):
-    """numpy expressions (``np.sin`` ...), vectorised over leading batch axes."""
-
-    _NAMES = {"sin": "np.sin", "cos": "np.cos", "tan": "np.tan", "sqrt": "np.sqrt", "sign": "np.sign", "fabs": "np.abs", "pow": "np.power"}
-
-    def __init__(self, names: Mapping[sp.Symbol, str]):
-        super().__init__({"fully_qualified_modules": False})
-        self.names = names
-
-    def _call(self, name: str, arg: str) -> str:
-        return f"{self._NAMES[name]}({arg})"
+Arithmetic = _Arithmetic

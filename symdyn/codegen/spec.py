@@ -18,15 +18,15 @@ import sympy as sp
 
 from .. import symbols as S
 from ..cost import OpCount
-from ..decompose.joint_space import TIP_FORCE, TIP_MOMENT, velocity_pairs
+from ..symbols import TIP_FORCE, TIP_MOMENT, velocity_pairs
 from ..result import Dynamics
+from .functions import CARTESIAN, FUNCTIONS, IDENTIFICATION, NEEDS, names
 from .optimize import Program, build_program
 
 __all__ = ["Array", "FunctionSpec", "function_specs", "function_names", "wrench_names", "CARTESIAN_FUNCTIONS", "IDENTIFICATION_FUNCTIONS"]
 
-IDENTIFICATION_FUNCTIONS = ("regressor", "base_regressor", "base_parameters")
-CARTESIAN_FUNCTIONS = ("cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms",
-                       "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients")
+IDENTIFICATION_FUNCTIONS = IDENTIFICATION
+CARTESIAN_FUNCTIONS = CARTESIAN
 
 
 @dataclass(frozen=True)
@@ -167,10 +167,6 @@ RECURSION_FUNCTIONS = ("inverse_dynamics", "forward_dynamics", "inverse_dynamics
                        "coriolis_matrix", "kinetic_energy")
 
 
-#: emitted functions that call others (which are then emitted with them, before them)
-NEEDS = {"forward_dynamics_derivatives": ("inverse_dynamics_derivatives",)}
-
-
 def with_needs(names: Sequence[str]) -> list[str]:
     """``names`` and the functions they call (:data:`NEEDS`)."""
     out = list(names)
@@ -184,16 +180,18 @@ def function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[Fu
     they call, :data:`NEEDS`), in header order.
 
     When the derivation carries variants (the same terms by another recursion,
-    :attr:`Dynamics.variants`), each function's program is the cheapest of them."""
+    :attr:`Internals.variants`), each function's program is the cheapest of them."""
     if names is not None:
         names = with_needs(names)
     specs = _function_specs(dyn, names)
-    for variant in dyn.variants:
+    for variant in dyn._internal.variants:
         wanted = [s.name for s in specs if s.name in RECURSION_FUNCTIONS]
         if not wanted:
             break
         other = {s.name: s for s in _function_specs(variant, wanted)}
         specs = [other[s.name] if s.name in other and _total(other[s.name].ops()) < _total(s.ops()) else s for s in specs]
+    for s in specs:
+        _registered(s)
     chosen = {s.name: s for s in specs}
     if "inverse_dynamics_derivatives" in chosen and "forward_dynamics_derivatives" in chosen:  # it calls the one emitted
         specs = [dataclasses.replace(s, calls=(chosen["inverse_dynamics_derivatives"],)) if s.name == "forward_dynamics_derivatives" else s
@@ -201,10 +199,18 @@ def function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[Fu
     return specs
 
 
+def _registered(s: FunctionSpec) -> None:
+    """A spec is what the registry says of its function: inputs, outputs and status."""
+    f = FUNCTIONS[s.name]
+    got = (tuple(a.name for a in s.inputs), tuple(a.name for a in s.outputs), s.status)
+    if got != (f.inputs, f.outputs, f.status):
+        raise AssertionError(f"the spec of {s.name} ({got}) differs from its registry entry ({f.inputs}, {f.outputs}, {f.status})")
+
+
 def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[FunctionSpec]:
     n = dyn.dof
     npairs = n * (n - 1) // 2
-    X = dyn.expand  # temporaries → expressions (identity for Lagrange)
+    X = dyn._internal.expand  # temporaries → expressions (identity for Lagrange)
     temporaries = dyn.temporaries
     small = n <= 3  # small enough to also try fully expanded and canonical forms
 
@@ -213,14 +219,17 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
         return list(sp.Matrix(m))
 
     q, qd, qdd = Array("q", n), Array("qd", n), Array("qdd", n)
-    raw = dyn.raw
-    rigid = sp.Matrix(raw["rigid_tau"])
-    F = sp.Matrix(raw["F"])
-    Cm = sp.Matrix(raw["Cm"])
-    T_tool = dyn.transforms_raw[-1]
+    raw = dyn._internal.raw
+    rigid = sp.Matrix(raw.rigid_tau)
+    F = sp.Matrix(raw.F)
+    Cm = sp.Matrix(raw.Cm)
+    T_tool = dyn._internal.transforms[-1]
 
-    def spec(name, summary, equation, inputs, outs, arrays, local_names=(), alternatives=(), **kw) -> FunctionSpec:
-        """A spec whose program is the cheapest of the given output forms."""
+    def spec(name, inputs, outs, arrays, local_names=(), alternatives=(), fields=None, suffix="", **kw) -> FunctionSpec:
+        """A spec whose program is the cheapest of the given output forms; its summary and
+        equation are the registry's (:mod:`symdyn.codegen.functions`)."""
+        f = FUNCTIONS[name]
+        summary, equation = f.summary_for(**(fields or {})) + suffix, f.equation
         best = None
         programs = [lambda: build_program([(a.name, e) for a, e in zip(arrays, outs)], n, temporaries)]
         if small and temporaries:
@@ -266,46 +275,36 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
 
     def energy_k() -> FunctionSpec:
         qdv = sp.Matrix(dyn.qd)
-        k_raw = (qdv.T * sp.Matrix(raw["M"]) * qdv)[0] / 2
-        return spec("kinetic_energy", "kinetic energy k = 1/2 qd^T M(q) qd", "(6.69)-(6.71)", [q, qd], [[k_raw]], [Array("k", 1)],
+        k_raw = (qdv.T * sp.Matrix(raw.M) * qdv)[0] / 2
+        return spec("kinetic_energy", [q, qd], [[k_raw]], [Array("k", 1)],
                     scalar=True, alternatives=alt(sp.Matrix([dyn.kinetic_energy]) if tidy else None))
 
     makers: list[tuple[str, Callable[[], FunctionSpec]]] = [
-        ("inverse_dynamics", lambda: spec(
-            "inverse_dynamics", "joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd)", "(6.45)-(6.53), (6.114)",
-            [q, qd, qdd], [entries(rigid + F)], [Array("tau", n)], alternatives=alt("tau"))),
+        ("inverse_dynamics", lambda: spec("inverse_dynamics", [q, qd, qdd], [entries(rigid + F)], [Array("tau", n)], alternatives=alt("tau"))),
         ("forward_dynamics", lambda: fd_or_terms(0)),
         ("inverse_dynamics_derivatives", derivatives_id),
         ("forward_dynamics_derivatives", lambda: _forward_dynamics_derivatives_spec(dyn, entries, q, qd, derivatives_id(), mass_and_h())),
         ("inverse_dynamics_wrench", lambda: spec(
-            "inverse_dynamics_wrench", "joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment",
-            "(6.45)-(6.53) with f_{n+1}, n_{n+1}", [q, qd, qdd, Array("f_tip", 6)], [entries(rigid + F + sp.Matrix(raw["wrench"]))], [Array("tau", n)],
+            "inverse_dynamics_wrench", [q, qd, qdd, Array("f_tip", 6)], [entries(rigid + F + sp.Matrix(raw.wrench))], [Array("tau", n)],
             alternatives=alt(dyn.tau_wrench(TIP_FORCE, TIP_MOMENT) if tidy else None))),
         ("mass_matrix", lambda: spec(
-            "mass_matrix", "mass matrix M(q), n x n, symmetric positive definite", "(6.59)-(6.60)",
-            [q], [_upper(sp.Matrix(n, n, entries(raw["M"])))], [Array("M", n, n, True)], symmetric=("M",), alternatives=alt("M", _upper))),
+            "mass_matrix", [q], [_upper(sp.Matrix(n, n, entries(raw.M)))], [Array("M", n, n, True)], symmetric=("M",), alternatives=alt("M", _upper))),
         ("dynamics_terms", lambda: fd_or_terms(1)),
-        ("velocity_terms", lambda: spec(
-            "velocity_terms", "centrifugal and Coriolis terms V(q, qd)", "(6.59), (6.61)", [q, qd], [entries(raw["V"])], [Array("V", n)], alternatives=alt("V"))),
-        ("gravity_terms", lambda: spec(
-            "gravity_terms", "gravity terms G(q)", "(6.59), (6.62)", [q], [entries(raw["G"])], [Array("G", n)], alternatives=alt("G"))),
-        ("friction_terms", lambda: spec(
-            "friction_terms", "friction F(qd) = v qd + c sgn(qd)", "(6.110)-(6.112)", [qd], [entries(F)], [Array("F", n)])),
+        ("velocity_terms", lambda: spec("velocity_terms", [q, qd], [entries(raw.V)], [Array("V", n)], alternatives=alt("V"))),
+        ("gravity_terms", lambda: spec("gravity_terms", [q], [entries(raw.G)], [Array("G", n)], alternatives=alt("G"))),
+        ("friction_terms", lambda: spec("friction_terms", [qd], [entries(F)], [Array("F", n)])),
         ("coriolis_coefficients", lambda: spec(
-            "coriolis_coefficients", f"Coriolis coefficients B(q), n x n(n-1)/2, columns {_pair_names(n)}",
-            "(6.63)-(6.64)", [q], [entries(raw["B"])], [Array("B", n, npairs, True)], alternatives=alt("B"))),
+            "coriolis_coefficients", [q], [entries(raw.B)], [Array("B", n, npairs, True)], alternatives=alt("B"),
+            fields={"pairs": _pair_names(n)})),
         ("centrifugal_coefficients", lambda: spec(
-            "centrifugal_coefficients", "centrifugal coefficients C(q), n x n", "(6.63), (6.65)", [q], [entries(raw["C"])], [Array("C", n, n, True)],
-            alternatives=alt("C"))),
+            "centrifugal_coefficients", [q], [entries(raw.C)], [Array("C", n, n, True)], alternatives=alt("C"))),
         ("coriolis_matrix", lambda: spec(
-            "coriolis_matrix", "Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew", "Exercise 6.17",
-            [q, qd], [entries(Cm)], [Array("Cm", n, n, True)], alternatives=alt("coriolis_matrix"))),
+            "coriolis_matrix", [q, qd], [entries(Cm)], [Array("Cm", n, n, True)], alternatives=alt("coriolis_matrix"))),
         ("forward_kinematics", lambda: spec(
-            "forward_kinematics", "tool frame in {0}, 4 x 4 homogeneous transform", "(3.6), chapter 3",
-            [q], [list(T_tool)], [Array("T", 4, 4, True)], alternatives=alt(dyn.transforms[-1] if tidy else None))),
+            "forward_kinematics", [q], [list(T_tool)], [Array("T", 4, 4, True)], alternatives=alt(dyn.transforms[-1] if tidy else None))),
         ("kinetic_energy", energy_k),
         ("potential_energy", lambda: spec(
-            "potential_energy", "potential energy u = -sum m_i g^T P_Ci (reference 0)", "(6.73)-(6.74)", [q], [[dyn.energies[1]]], [Array("u", 1)],
+            "potential_energy", [q], [[dyn._internal.energies[1]]], [Array("u", 1)],
             scalar=True, alternatives=alt(sp.Matrix([dyn.potential_energy]) if tidy else None))),
     ]
     if dyn.robot.task is not None:
@@ -322,12 +321,7 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
 
 def function_names(dyn: Dynamics) -> list[str]:
     """Names of the functions emitted for ``dyn``, in header order (nothing is built)."""
-    names = ["inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms",
-             "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients",
-             "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy"]
-    if dyn.robot.task is not None:
-        names += ["jacobian", *CARTESIAN_FUNCTIONS]
-    return names + list(IDENTIFICATION_FUNCTIONS)
+    return names(dyn.robot.task is not None)
 
 
 def _identification_specs(dyn: Dynamics, q: Array, qd: Array, qdd: Array) -> list[tuple[str, Callable[[], FunctionSpec]]]:
@@ -339,20 +333,20 @@ def _identification_specs(dyn: Dynamics, q: Array, qd: Array, qdd: Array) -> lis
         cols = R.raw.shape[1]
         extra = cols - 12 * n
         drives = f", then {', '.join(str(s) for s in R.parameters[12 * n:])} (drive train)" if extra else ""
-        return FunctionSpec("regressor", f"regressor Y(q, qd, qdd), n x {'12n' if not extra else f'(12n + {extra})'}: tau = Y pi, "
-                            "pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint"
-                            + drives, "(6.45)-(6.53) linear in pi, (6.112)",
+        f = FUNCTIONS["regressor"]
+        return FunctionSpec("regressor", f.summary_for(cols="12n" if not extra else f"(12n + {extra})", drives=drives), f.equation,
                             (q, qd, qdd), (Array("Y", n, cols, True),), build_program([("Y", list(R.raw))], n, R.temporaries))
 
     def base_regressor() -> FunctionSpec:
         R = dyn.identification
-        return FunctionSpec("base_regressor", f"base regressor Yb(q, qd, qdd), n x {R.p}: tau = Yb pb (the independent columns of Y)",
-                            "(6.45)-(6.53) linear in the base parameters", (q, qd, qdd), (Array("Yb", n, R.p, True),),
+        f = FUNCTIONS["base_regressor"]
+        return FunctionSpec("base_regressor", f.summary_for(p=str(R.p)), f.equation, (q, qd, qdd), (Array("Yb", n, R.p, True),),
                             build_program([("Yb", list(R.base_raw))], n, R.temporaries))
 
     def base_parameters() -> FunctionSpec:
         R = dyn.identification
-        return FunctionSpec("base_parameters", f"base parameters pb ({R.p}) of the description: pb = beta pi", "tau = Yb pb",
+        f = FUNCTIONS["base_parameters"]
+        return FunctionSpec("base_parameters", f.summary_for(p=str(R.p)), f.equation,
                             (), (Array("pb", R.p),), build_program([("pb", list(R.base_values))], n))
 
     return [("regressor", regressor), ("base_regressor", base_regressor), ("base_parameters", base_parameters)]
@@ -361,13 +355,13 @@ def _identification_specs(dyn: Dynamics, q: Array, qd: Array, qdd: Array) -> lis
 def _mass_and_h_program(dyn: Dynamics, entries) -> Program:
     """M (upper triangle) and h = V + G + F in one program, the cheapest of its forms."""
     n = dyn.dof
-    raw = dyn.raw
-    M_upper = _upper(sp.Matrix(n, n, entries(raw["M"])))
+    raw = dyn._internal.raw
+    M_upper = _upper(sp.Matrix(n, n, entries(raw.M)))
     # h = V + G + F: one recursion with rates and gravity, or V and G apart (whichever is cheaper)
-    programs = [build_program([("M", M_upper), ("h", entries(sp.Matrix(h) + sp.Matrix(raw["F"])))], n, dyn.temporaries)
-                for h in (raw["h"], sp.Matrix(raw["V"]) + sp.Matrix(raw["G"]))]
+    programs = [build_program([("M", M_upper), ("h", entries(sp.Matrix(h) + sp.Matrix(raw.F)))], n, dyn.temporaries)
+                for h in (raw.vg, sp.Matrix(raw.V) + sp.Matrix(raw.G))]
     if n <= 3:  # canonical forms, when cheaper
-        canonical = list((sp.Matrix(dyn.V) + sp.Matrix(dyn.G) + sp.Matrix(dyn.F)).applyfunc(dyn.tidy))
+        canonical = list((sp.Matrix(dyn.V) + sp.Matrix(dyn.G) + sp.Matrix(dyn.F)).applyfunc(dyn._internal.tidy))
         programs.append(build_program([("M", _upper(dyn.M)), ("h", canonical)], n))
     return min(programs, key=lambda p: _total(p.ops()))
 
@@ -430,12 +424,10 @@ def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array, inverse:
         solved += (("Minv", tuple(R[order.index(i)][order.index(j)] for i in range(n) for j in range(n))),)
     solve = Program(assignments=tuple(assign), outputs=solved)
     terms = FunctionSpec(
-        "dynamics_terms", "mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression",
-        "(6.59), (6.114)", (q, qd), (Array("M", n, n, True), Array("h", n)), program, symmetric=("M",),
+        "dynamics_terms", FUNCTIONS["dynamics_terms"].summary, FUNCTIONS["dynamics_terms"].equation, (q, qd), (Array("M", n, n, True), Array("h", n)), program, symmetric=("M",),
     )
     return FunctionSpec(
-        "forward_dynamics", "joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve",
-        "(6.115)", (q, qd, Array("tau", n)), (Array("qdd", n),), program,
+        "forward_dynamics", FUNCTIONS["forward_dynamics"].summary, FUNCTIONS["forward_dynamics"].equation, (q, qd, Array("tau", n)), (Array("qdd", n),), program,
         locals=(Array("M", n, n, True), Array("h", n)), symmetric=("M",), status=True, solve=solve,
         positive=tuple(f"d{j}" for j in range(n)),
         status_doc="when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input "
@@ -448,8 +440,8 @@ def _textbook(dyn: Dynamics) -> bool:
     expanded τ entry within the canonicaliser's bounds (:func:`symdyn.simplify.tidy`)."""
     from ..simplify import TIDY_LIMIT, TIDY_TERMS, size
 
-    for e in sp.Matrix(dyn.raw["rigid_tau"]):
-        x = dyn.expand(e)
+    for e in sp.Matrix(dyn._internal.raw.rigid_tau):
+        x = dyn._internal.expand(e)
         if size(x) > 2 * TIDY_LIMIT or len(sp.Add.make_args(sp.expand(x))) > TIDY_TERMS:
             return False
     return True
@@ -464,16 +456,13 @@ def _inverse_dynamics_derivatives_spec(dyn: Dynamics, q: Array, qd: Array, qdd: 
     arrays = [Array("dtau_dq", n, n, True), Array("dtau_dqd", n, n, True)]
     forms = [lambda: build_program([("dtau_dq", list(D.dtau_dq)), ("dtau_dqd", list(D.dtau_dqd))], n, D.temporaries)]
     if n <= 3:
-        X = lambda m: [dyn.expand(D.pool.full(e)) for e in m]  # noqa: E731
+        X = lambda m: [dyn._internal.expand(D.pool.full(e)) for e in m]  # noqa: E731
         forms.append(lambda: build_program([("dtau_dq", X(D.dtau_dq)), ("dtau_dqd", X(D.dtau_dqd))], n))
         if _textbook(dyn):
             forms.append(lambda: build_program([("dtau_dq", list(dyn.dtau_dq)), ("dtau_dqd", list(dyn.dtau_dqd))], n))
     program = min((make() for make in forms), key=lambda p: _total(p.ops()))
-    return FunctionSpec(
-        "inverse_dynamics_derivatives",
-        "partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, "
-        "column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q)",
-        "(6.45)-(6.53), (6.114) differentiated", (q, qd, qdd), tuple(arrays), program)
+    f = FUNCTIONS["inverse_dynamics_derivatives"]
+    return FunctionSpec(f.name, f.summary, f.equation, (q, qd, qdd), tuple(arrays), program)
 
 
 def _forward_dynamics_derivatives_spec(dyn: Dynamics, entries, q: Array, qd: Array, id_spec: FunctionSpec, program: Program) -> FunctionSpec:
@@ -483,11 +472,9 @@ def _forward_dynamics_derivatives_spec(dyn: Dynamics, entries, q: Array, qd: Arr
     n = dyn.dof
     fd, _ = _forward_dynamics_spec(dyn, entries, q, qd, inverse=True, program=program)
     locals_ = (*fd.locals, Array("qdd", n), *id_spec.outputs)
+    f = FUNCTIONS["forward_dynamics_derivatives"]
     return FunctionSpec(
-        "forward_dynamics_derivatives",
-        "partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd "
-        "(n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau",
-        "(6.115) differentiated", fd.inputs,
+        f.name, f.summary, f.equation, fd.inputs,
         (Array("dqdd_dq", n, n, True), Array("dqdd_dqd", n, n, True), Array("Minv", n, n, True)), fd.program,
         locals=locals_, symmetric=fd.symmetric, status=True, solve=fd.solve, positive=fd.positive, calls=(id_spec,),
         extra=OpCount(mul=2 * n ** 3, add=2 * n ** 3), status_doc=fd.status_doc,
@@ -498,58 +485,56 @@ def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[
     """(name, builder) of the task Jacobian and the five Cartesian functions."""
     n = dyn.dof
     npairs = n * (n - 1) // 2
-    J = sp.Matrix(dyn.jacobian_raw)
-    out = [("jacobian", lambda: spec("jacobian", f"task Jacobian ({', '.join(dyn.robot.task.components)}) in the {dyn.robot.task.frame} frame",
-                                     "(6.95), (5.66)", [q], [list(J)], [Array("J", n, n, True)]))]
-    names = [
-        ("cartesian_mass_matrix", "Cartesian mass matrix Mx = J^-T M J^-1", "(6.99)", [q], "Mx", (n, n)),
-        ("cartesian_velocity_terms", "Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd)", "(6.99)", [q, qd], "Vx", (n, 1)),
-        ("cartesian_gravity_terms", "Cartesian gravity terms Gx = J^-T G", "(6.99)", [q], "Gx", (n, 1)),
-        ("cartesian_coriolis_coefficients", "Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2]", "(6.105)-(6.106)", [q], "Bx", (n, npairs)),
-        ("cartesian_centrifugal_coefficients", "Cartesian centrifugal coefficients Cx", "(6.105), (6.107)", [q], "Cx", (n, n)),
-    ]
-    assert tuple(nm for nm, *_ in names) == CARTESIAN_FUNCTIONS
+    J = sp.Matrix(dyn._internal.jacobian)
+    task = dyn.robot.task
+    out = [("jacobian", lambda: spec("jacobian", [q], [list(J)], [Array("J", n, n, True)],
+                                     fields={"components": ", ".join(task.components), "frame": task.frame}))]
+    #: (name, inputs, the Dynamics attribute of the closed form, the output's shape)
+    names = [(name, [q, qd] if "qd" in FUNCTIONS[name].inputs else [q], FUNCTIONS[name].attribute,
+              (n, n) if name in ("cartesian_mass_matrix", "cartesian_centrifugal_coefficients") else (n, npairs) if name == "cartesian_coriolis_coefficients" else (n, 1))
+             for name in CARTESIAN_FUNCTIONS]
     if dyn.cartesian == "closed":
         det_cache: list[sp.Expr] = []
 
-        def closed(fname, summary, eq, inputs, attr, shape) -> FunctionSpec:
+        def closed(fname, inputs, attr, shape) -> FunctionSpec:
             if not det_cache:  # det J once for the five functions, relative to J's size: det / (|J|_F / sqrt n)^n
                 size2 = sum(e**2 for e in sp.Matrix(J)) / n
                 det_cache.append(sp.Matrix(J).det() / (size2 ** (n // 2) * (sp.sqrt(size2) if n % 2 else 1)))
             detJ = det_cache[0]
-            m = sp.Matrix(getattr(dyn.cartesian_terms, attr))
+            m = sp.Matrix(getattr(dyn._internal.cartesian_terms, attr))
             arrays = [Array(attr, *shape, shape[1] != 1 or attr in ("Mx", "Cx", "Bx")), Array("detJ", 1)]
             combined = [list(m.applyfunc(lambda e: sp.cancel(sp.together(e)))), [detJ]]
-            return spec(fname, summary, eq, inputs, [list(m), [detJ]], arrays, status=True, check="detJ",
+            return spec(fname, inputs, [list(m), [detJ]], arrays, status=True, check="detJ",
                         local_names=("detJ",), alternatives=(combined,))
 
         return out + [(row[0], lambda row=row: closed(*row)) for row in names]
 
     # composed: straight-line J, M, ... into locals, then a numeric solve (post)
-    def composed(fname, summary, eq, inputs, attr, shape) -> FunctionSpec:
-        raw = dyn.raw
+    def composed(fname, inputs, attr, shape) -> FunctionSpec:
+        raw = dyn._internal.raw
         need: list[tuple[str, sp.MatrixBase]] = [("J", J)]
         if attr != "Gx":
-            need.append(("M", raw["M"]))
+            need.append(("M", raw.M))
         if attr in ("Vx", "Bx", "Cx"):
             dJ = [J.diff(qk) for qk in dyn.q]
             if attr == "Vx":
-                need += [("V", raw["V"]), ("Jdqd", dyn.jdot_qd_raw)]
+                need += [("V", raw.V), ("Jdqd", dyn._internal.jdot_qd)]
             elif attr == "Bx":
                 HB = sp.zeros(n, npairs)
                 for c, (i, j) in enumerate(velocity_pairs(n)):
                     HB[:, c] = dJ[i][:, j] + dJ[j][:, i]
-                need += [("B", raw["B"]), ("H", HB)]
+                need += [("B", raw.B), ("H", HB)]
             else:
                 HC = sp.zeros(n, n)
                 for j in range(n):
                     HC[:, j] = dJ[j][:, j]
-                need += [("C", raw["C"]), ("H", HC)]
+                need += [("C", raw.C), ("H", HC)]
         elif attr == "Gx":
-            need.append(("G", raw["G"]))
+            need.append(("G", raw.G))
         locs = [Array(lname, *sp.Matrix(m).shape, lname in ("J", "M", "B", "C", "H")) for lname, m in need]
         program = build_program([(lname, entries(m)) for lname, m in need], n, dyn.temporaries)
-        return FunctionSpec(fname, summary + " (numeric solve)", eq, tuple(inputs), (Array(attr, *shape, shape[1] != 1 or attr in ("Mx", "Cx", "Bx")),), program,
+        f = FUNCTIONS[fname]
+        return FunctionSpec(fname, f.summary + " (numeric solve)", f.equation, tuple(inputs), (Array(attr, *shape, shape[1] != 1 or attr in ("Mx", "Cx", "Bx")),), program,
                             locals=tuple(locs), status=True, post=attr)
 
     return out + [(row[0], lambda row=row: composed(*row)) for row in names]

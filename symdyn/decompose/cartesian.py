@@ -14,7 +14,7 @@ from typing import Callable
 
 import sympy as sp
 
-from .joint_space import velocity_pairs
+from ..symbols import velocity_pairs
 
 __all__ = ["CartesianTerms", "cartesian_closed", "quadratic_coefficients"]
 

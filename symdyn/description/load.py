@@ -8,11 +8,9 @@ entries of ``Robot.warnings`` (errors under ``strict=True``).
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import hashlib
 import math
 import os
-from pathlib import Path
 from typing import Any, Mapping
 
 import sympy as sp
@@ -23,7 +21,8 @@ from ..kinematics.structure import DEFAULT_TOLERANCE, NEAR_MISS, near_right_angl
 from ..model import DH, Friction, Limits, Link, Origin, Parameter, Robot, Task, Tool
 from . import inertia as inertia_lib
 from . import schema as K
-from .expressions import ExpressionError, number_to_sympy, parse_expression
+from .expressions import ExpressionError, parse_expression
+from .fields import FieldReader, kind as _kind
 from ..inputs import read_limited
 from .yamlio import MAX_FILE_BYTES, Document, decode, join_path, read_yaml
 
@@ -31,7 +30,6 @@ __all__ = ["load_robot", "read_description"]
 
 TWO_PI = 2 * math.pi
 LONG_LENGTH = 10.0  # metres; longer numeric lengths get a warning
-MAX_MAGNITUDE = 1e300  # any number (given or computed from the parameters) above this is refused
 
 
 def read_description(source: str | os.PathLike | bytes | Mapping) -> tuple[str, str | None, Any]:
@@ -123,108 +121,14 @@ def _singular_mass_matrix(robot: Robot) -> SymdynWarning | None:
                          "or a point mass on its own joint axis?")
 
 
-def _kind(value: Any) -> str:
-    if value is None:
-        return "null"
-    if isinstance(value, bool):
-        return repr(value).lower()
-    if isinstance(value, (list, tuple)):
-        return repr(list(value)) if len(repr(value)) <= 40 else f"a list of {len(value)} items"
-    if isinstance(value, Mapping):
-        return "a mapping"
-    text = repr(value)
-    return text if len(text) <= 40 else text[:37] + "..."
-
-
-class _Loader:
+class _Loader(FieldReader):
     def __init__(self, file: str, doc: Document, sha256: str):
-        self.file = file
-        self.doc = doc
+        super().__init__(file, doc)
         self.sha256 = sha256
-        self.warnings: list[SymdynWarning] = []
-        self.names: dict[str, sp.Expr] = {}
         self.robot_prefix: str | None = None
         self.params: list[Parameter] = []
-        self.values: dict[sp.Symbol, sp.Expr] = {}  # constants and runtime defaults
         self.angle_unit = "rad"
         self.convention = "modified_dh"
-        self.used: set[str] = set()  # declared names that occur in some expression
-
-    # -- reporting ----------------------------------------------------------
-    def error(self, path: str, message: str) -> SymdynError:
-        return SymdynError(self.file, path, message, line=self.doc.line(path))
-
-    def warn(self, path: str, message: str) -> None:
-        self.warnings.append(SymdynWarning(self.file, path, message, line=self.doc.line(path)))
-
-    # -- generic shapes -----------------------------------------------------
-    def mapping(self, value: Any, path: str, keys: tuple[str, ...], required: tuple[str, ...] = (), what: str = "a mapping") -> Mapping:
-        if not isinstance(value, Mapping):
-            raise self.error(path, f"must be {what}, got {_kind(value)}")
-        for key in value:
-            if not isinstance(key, str):
-                raise self.error(path, f"keys must be names, got {key!r}")
-            if key not in keys:
-                hint = difflib.get_close_matches(key, keys, n=1, cutoff=0.6)
-                suggestion = f" (did you mean {hint[0]!r}?)" if hint else f" (allowed: {', '.join(keys)})"
-                raise self.error(join_path(path, key), f"unknown key {key!r}{suggestion}")
-        for key in required:
-            if key not in value:
-                raise self.error(join_path(path, key), "missing required field")
-        return value
-
-    def expr(self, value: Any, path: str) -> sp.Expr:
-        """A number or an expression string over declared parameters (finite and real with the known values)."""
-        e = self._expr(value, path)
-        self.check_value(e, path)
-        return e
-
-    def check_value(self, e: sp.Expr, path: str) -> None:
-        """Refuse an expression that is infinite or not real once the known values are put in."""
-        v = e.xreplace(self.values) if self.values else e
-        if v.has(sp.zoo, sp.oo, -sp.oo, sp.nan):
-            raise self.error(path, "not finite with the declared parameter values (division by zero?)")
-        for number in (v.atoms(sp.Number) | ({v} if v.is_number else set())):
-            try:
-                x = abs(complex(number))
-            except (OverflowError, TypeError, ValueError):
-                x = math.inf
-            if not x <= MAX_MAGNITUDE:
-                raise self.error(path, f"out of range: magnitude above {MAX_MAGNITUDE:g} (generated code computes in double precision)")
-        if v.is_number and (v.has(sp.I) or v.is_real is False or not v.is_extended_real):
-            raise self.error(path, "not real with the declared parameter values (square root or power of a negative number?)")
-
-    def _expr(self, value: Any, path: str) -> sp.Expr:
-        try:
-            if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-                raise ExpressionError(f"must be a number or expression, got {_kind(value)}")
-            if isinstance(value, str):
-                if not value.strip():
-                    raise ExpressionError("must be a number or expression, got an empty string")
-                return parse_expression(value, self.names, used=self.used)
-            return number_to_sympy(value)
-        except ExpressionError as exc:
-            message = str(exc)
-            if isinstance(value, str) and not message.startswith("must be"):
-                shown = value if len(value) <= 40 else value[:37] + "..."
-                message = f"invalid expression {shown!r}: {message}"
-            raise self.error(path, message) from None
-
-    def vector3(self, value: Any, path: str) -> sp.ImmutableMatrix:
-        if not isinstance(value, (list, tuple)):
-            raise self.error(path, f"must be a list of 3 numbers or expressions, got {_kind(value)}")
-        if len(value) != 3:
-            raise self.error(path, f"must have length 3, got {len(value)} items")
-        return sp.ImmutableMatrix([self.expr(v, join_path(path, i)) for i, v in enumerate(value)])
-
-    def numeric(self, expr: sp.Expr) -> float | None:
-        v = expr.xreplace(self.values) if self.values else expr
-        if not v.is_number:
-            return None
-        try:
-            return float(v)
-        except (TypeError, ValueError):  # pragma: no cover - check_value refuses complex and infinite values first
-            return None
 
     # -- document -----------------------------------------------------------
     def robot(self) -> Robot:

@@ -109,8 +109,8 @@ def composite_bodies(chain: Chain, pool: Temporaries, params=None, *, inertia: b
     h: list = [None] * n
     J: list = [None] * n
     for i in reversed(range(n)):  # one loop in
-        mu_i, h_i = params[i].m, sp.Matrix(params[i].h)
-        J_i = sp.Matrix(params[i].J) if inertia else None  # J°_i
+        mu_i, h_i = params[i].m, sp.Matrix(params[i].first_moment)
+        J_i = sp.Matrix(params[i].origin_inertia) if inertia else None  # J°_i
         if i + 1 < n:
             R, P = steps[i]
             Rh = pool.vector(R * h[i + 1])
@@ -168,7 +168,7 @@ def gravity_terms(chain: Chain, pool: Temporaries, params=None) -> sp.Matrix:
     k = _gravity_factor(g, params)
     if k != 1:
         g = g / k
-        params = [Inertials(p.m * k, sp.ImmutableMatrix(p.h * k), p.J) for p in params]
+        params = [Inertials(p.m * k, sp.ImmutableMatrix(p.first_moment * k), p.origin_inertia) for p in params]
     mu, h, _ = composite_bodies(chain, pool, params, inertia=False)
     forms: list[tuple[sp.Expr, ...]] = []
     for i, f in enumerate(chain.frames):  # ^{i}g = Rᵀ ^{i-1}g, outward
@@ -218,7 +218,7 @@ def _gravity_factor(g: sp.Matrix, params) -> sp.Expr:
     """The largest component of g in magnitude when g, the masses and the first moments are
     all numbers (so that scaling them costs nothing at run time); 1 otherwise."""
     numbers = all(e.is_number for e in g) and all(
-        sp.sympify(p.m).is_number and all(e.is_number for e in p.h) for p in params)
+        sp.sympify(p.m).is_number and all(e.is_number for e in p.first_moment) for p in params)
     if not numbers or all(e == 0 for e in g):
         return sp.S.One
     return abs(max(g, key=lambda e: abs(float(e))))

@@ -136,7 +136,7 @@ def customized_newton_euler(
     n = chain.dof
     zero = sp.zeros(3, 1)
     motions = outward(chain, qd, qdd, pool, gravity=gravity)
-    forces = [link_wrench(mo, p.m, p.h, p.J, pool) for mo, p in zip(motions, params)]
+    forces = [link_wrench(mo, p.m, p.first_moment, p.origin_inertia, pool) for mo, p in zip(motions, params)]
     # ---- inward iterations: i : n → 1 ---------------------------------------------------
     f = sp.Matrix(tip_force) if tip_force is not None else zero
     nn = sp.Matrix(tip_moment) if tip_moment is not None else zero

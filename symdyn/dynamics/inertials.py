@@ -61,17 +61,17 @@ __all__ = ["Inertials", "physical", "base", "nonzero_count", "joint_pose"]
 
 @dataclass(frozen=True)
 class Inertials:
-    """Link parameters about the origin of {i'}, in {i'}: mass m, first moment h = m·P_C (3×1),
-    inertia tensor J about the origin (3×3, symmetric)."""
+    """Link parameters about the origin of {i'}, in {i'}: mass m, first moment m·P_C (3×1),
+    inertia tensor about the origin (origin_inertia, 3×3, symmetric; J° in the recursions)."""
 
     m: sp.Expr
-    h: sp.ImmutableMatrix
-    J: sp.ImmutableMatrix
+    first_moment: sp.ImmutableMatrix
+    origin_inertia: sp.ImmutableMatrix
 
     def values(self) -> tuple[sp.Expr, ...]:
         """(m, MX, MY, MZ, XX, XY, XZ, YY, YZ, ZZ): the ten parameters in regressor order."""
-        J = self.J
-        return (self.m, *self.h, J[0, 0], J[0, 1], J[0, 2], J[1, 1], J[1, 2], J[2, 2])
+        J = self.origin_inertia
+        return (self.m, *self.first_moment, J[0, 0], J[0, 1], J[0, 2], J[1, 1], J[1, 2], J[2, 2])
 
 
 def _number(e: sp.Expr) -> sp.Expr:
@@ -138,7 +138,7 @@ def base(chain: Chain) -> tuple[Inertials, ...]:
     """Base inertial parameters in closed form (grouping and no-effect rules of the module
     docstring): an equivalent parameter set with the fewest non-zero entries these rules give."""
     n = chain.dof
-    links = [[p.m, sp.Matrix(p.h), sp.Matrix(p.J)] for p in physical(chain)]
+    links = [[p.m, sp.Matrix(p.first_moment), sp.Matrix(p.origin_inertia)] for p in physical(chain)]
     # grouping, from the tip inward
     for j in reversed(range(n)):
         frame = chain.frames[j]

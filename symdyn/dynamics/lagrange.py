@@ -23,7 +23,7 @@ import sympy as sp
 from .. import symbols as S
 from ..kinematics.frames import exact_origin
 from ..kinematics.structure import DEFAULT_TOLERANCE, Recovery
-from ..kinematics.transforms import axis_rotation, dh_modified, dh_standard, position, rotation, trans
+from ..kinematics.transforms import axis_rotation, dh_transform, position, rotation, trans
 from ..model import Robot
 from .temporaries import Temporaries, derivative
 
@@ -51,7 +51,7 @@ def link_frames(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], tolerance: fl
     added; numeric right angles and unit axes within ``tolerance`` taken as exact, as in
     :func:`~symdyn.kinematics.frames.chain_of`. With ``pool``, each product's entries become
     pooled temporaries (no growth in n)."""
-    make = dh_modified if robot.convention == "modified_dh" else dh_standard
+    make = None if robot.convention == "urdf" else dh_transform(robot.convention)
     rec = Recovery(tolerance)
     out, T = [], sp.eye(4)
     for i, link in enumerate(robot.links):

@@ -27,7 +27,7 @@ import sympy as sp
 from .. import symbols as S
 from ..model import Robot
 from .structure import DEFAULT_TOLERANCE, Recovery, Structure
-from .transforms import align_z, dh_modified, dh_standard, homogeneous, origin, position, rot_x, rot_z, rotation, trans
+from .transforms import align_z, dh_transform, homogeneous, origin, position, rot_x, rot_z, rotation, trans
 
 __all__ = ["JointFrame", "Chain", "chain_of"]
 
@@ -198,8 +198,7 @@ def chain_of(robot: Robot, values: Mapping[sp.Symbol, sp.Expr] | None = None, *,
         tool_dh = exact_origin(rec, [v(c) for c in o.xyz], [v(c) for c in o.rpy], "tool")
     elif robot.tool is not None:
         t = robot.tool.dh
-        make = dh_modified if robot.convention == "modified_dh" else dh_standard
-        tool_dh = make(rec.angle(v(t.alpha), "tool.alpha"), v(t.a), v(t.d), rec.angle(v(t.theta), "tool.theta"))
+        tool_dh = dh_transform(robot.convention)(rec.angle(v(t.alpha), "tool.alpha"), v(t.a), v(t.d), rec.angle(v(t.theta), "tool.theta"))
     else:
         tool_dh = sp.eye(4)
     tool = frames[-1].post * tool_dh if n else tool_dh

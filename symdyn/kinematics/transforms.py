@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-__all__ = ["rot_x", "rot_y", "rot_z", "trans", "dh_modified", "dh_standard", "rotation", "position",
+__all__ = ["rot_x", "rot_y", "rot_z", "trans", "dh_modified", "dh_standard", "dh_transform", "rotation", "position",
            "rpy", "origin", "align_z", "axis_rotation", "homogeneous"]
 
 
@@ -35,6 +35,15 @@ def dh_modified(alpha, a, d, theta) -> sp.Matrix:
 def dh_standard(alpha, a, d, theta) -> sp.Matrix:
     """Standard DH: T = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)."""
     return rot_z(theta) * trans(0, 0, d) * trans(a, 0, 0) * rot_x(alpha)
+
+
+def dh_transform(convention: str):
+    """The link transform of a DH convention: :func:`dh_modified` for "modified_dh", :func:`dh_standard`
+    for "standard_dh" (the one place the two are told apart; URDF rows are origins and axes)."""
+    try:
+        return {"modified_dh": dh_modified, "standard_dh": dh_standard}[convention]
+    except KeyError:
+        raise ValueError(f"{convention!r} has no DH transform") from None
 
 
 def rotation(T: sp.MatrixBase) -> sp.Matrix:

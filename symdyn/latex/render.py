@@ -15,7 +15,7 @@ import sympy as sp
 
 from .._version import __version__
 from .. import symbols as S
-from ..decompose.joint_space import velocity_pairs
+from ..symbols import velocity_pairs
 from ..errors import SymdynError
 from ..result import Dynamics
 from .notation import TextbookPrinter, symbol_names
@@ -180,7 +180,7 @@ def latex(dynamics: Dynamics, what=None, *, standalone: bool = False) -> str:
 
     robot = dynamics.robot
     items = _what(dynamics, what)
-    if dynamics.folded and any(p.kind == "constant" for p in robot.parameters):
+    if dynamics._internal.folded and any(p.kind == "constant" for p in robot.parameters):
         dynamics = derive(robot, method=dynamics.method, cartesian=any(w in CARTESIAN for w in items), fold_constants=False,
                           tolerance=dynamics.structure.tolerance)
     names = symbol_names(robot)

@@ -84,7 +84,7 @@ def model_of(source, params: Mapping[str, float] | None = None) -> Model:
     if isinstance(source, ModuleType):
         return Model(source, params)
     if isinstance(source, (str, os.PathLike)) and str(source).endswith(".py"):
-        from ..verify.check import load_module
+        from ..codegen.modules import load_module
 
         return Model(load_module(Path(source)), params)
     if isinstance(source, (str, os.PathLike)):
@@ -100,9 +100,10 @@ def model_of(source, params: Mapping[str, float] | None = None) -> Model:
     module = _MODULE_CACHE.get(key)
     if module is None:
         from ..codegen.emit import build
-        from ..verify.check import load_module
+        from ..derive import derive
+        from ..codegen.modules import load_module
 
-        gen = build(source, targets=("python",), functions=SIMULATION_FUNCTIONS)
+        gen = build(derive(source), targets=("python",), functions=SIMULATION_FUNCTIONS)
         with tempfile.TemporaryDirectory(prefix="symdyn-sim-") as folder:  # the module is loaded, then the file goes
             path = Path(folder) / f"{source.name}_dynamics.py"
             path.write_text(gen.texts[path.name])

@@ -12,7 +12,6 @@ from __future__ import annotations
 from functools import lru_cache
 
 import ctypes
-import importlib.util
 import os
 import shutil
 import subprocess
@@ -25,16 +24,18 @@ from typing import Mapping, Sequence
 import numpy as np
 import sympy as sp
 
-from ..decompose.joint_space import velocity_pairs
+from ..symbols import velocity_pairs
 from ..dynamics.regressor import drive_columns
 from ..kinematics.jacobian import COMPONENT_ROWS
 from .. import progress
 from ..model import Robot
 from . import numeric_ne as NE
 from .model import numeric_chain
+from ..codegen.modules import load_module
+from .runners import CasadiRunner, OctaveRunner, find_octave
 
 __all__ = [
-    "find_compiler", "compile_library", "CLibrary", "load_module", "reference", "check_values",
+    "find_compiler", "compile_library", "CLibrary", "reference", "check_values",
     "C_FLAGS", "CXX_FLAGS", "find_eigen", "relative_error", "random_inputs",
 ]
 
@@ -218,19 +219,6 @@ def compile_library(header: Path, gen_specs, robot: Robot, workdir: Path, *, use
     for s in gen_specs:
         getattr(lib, f"symdyn_{s.name}").restype = ctypes.c_int
     return CLibrary(lib=lib, specs={s.name: s for s in gen_specs}, real=real, params_type=params_type, path=lib_path)
-
-
-def load_module(path: Path):
-    """Import a generated numpy module from its file (a fresh module object each call)."""
-    name = f"symdyn_generated_{Path(path).stem}_{uuid.uuid4().hex[:8]}"
-    spec = importlib.util.spec_from_file_location(name, path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module
-    try:
-        spec.loader.exec_module(module)
-    finally:
-        sys.modules.pop(name, None)
-    return module
 
 
 # -- references ------------------------------------------------------------------------------------
@@ -423,13 +411,15 @@ class CheckResult:
 
 
 TOLERANCE = 1e-9
+#: targets ``symdyn check`` compares besides C and numpy when asked (``--targets``)
+EXTRA_TARGETS = ("cpp", "casadi", "matlab")
 
 
 def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s: None, workdir: Path | None = None,
                 against: str = "numeric", tolerance: float | None = None, jobs: int | None = 1,
                 targets: Sequence[str] = ("c", "python")) -> CheckResult:
-    """Both methods agree; every emitted C and numpy function (and C++ with "cpp" in
-    ``targets``) matches the numeric Newton–Euler (``against="numeric"``) or Pinocchio where it
+    """Both methods agree; every emitted C and numpy function (and C++, CasADi and MATLAB/Octave
+    with "cpp", "casadi", "matlab" in ``targets``) matches the numeric Newton–Euler (``against="numeric"``) or Pinocchio where it
     has the quantity (``against="pinocchio"``).
     Stages and comparisons are reported to the current progress (:mod:`symdyn.progress`);
     ``jobs`` builds the functions in parallel (None: the default of ``symdyn derive``)."""
@@ -438,7 +428,7 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
     from ..codegen.emit import build
     from ..derive import derive
     from ..simplify import is_zero
-    from .evaluate import evaluate_matrix
+    from ..evaluate import evaluate_matrix
 
     values = check_values(robot, seed)
     n = robot.dof
@@ -476,8 +466,8 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
         how = f"numerically at {states} states (Lagrange twin, complex-step derivatives; largest relative difference {worst:.2g})"
     echo(f"{robot.name}: Newton-Euler = Lagrange {how}")
     with progress.stage("build"):
-        gen = build(robot, tolerance=tolerance, jobs=jobs, dynamics=ne,  # the derivation above, not a second one
-                    targets=("c", "python", *(("cpp",) if "cpp" in targets else ())))
+        gen = build(ne, jobs=jobs,  # the derivation above, not a second one
+                    targets=("c", "python", *(t for t in EXTRA_TARGETS if t in targets)))
     if workdir is None:  # a folder of our own, removed at the end whatever happens
         import shutil
 
@@ -512,8 +502,33 @@ def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str
         else:
             with progress.stage("compile C++"):
                 libs["cpp"] = compile_library(hpp, gen.specs, robot, tmp / "cpp", target="cpp")
+    runners = {}
+    if "casadi" in targets:
+        runners["casadi"] = None
+        try:
+            import casadi  # noqa: F401
+        except ImportError:
+            echo(f"{robot.name}: casadi is not installed (pip install 'symdyn[casadi]'): skipping the CasADi functions")
+        else:
+            cpath = tmp / f"{robot.name}_casadi.py"
+            cpath.write_text(gen.texts[cpath.name])
+            runners["casadi"] = CasadiRunner(load_module(cpath), {s.name: s for s in gen.specs})
+    octave_results = None
+    if "matlab" in targets:
+        runners["matlab"] = None
+        octave = find_octave()
+        if octave is None:
+            echo(f"{robot.name}: GNU Octave not found (apt-get install octave): skipping the MATLAB functions")
+        else:
+            for name, text in gen.texts.items():
+                if name.startswith("matlab/"):
+                    (tmp / name).parent.mkdir(parents=True, exist_ok=True)
+                    (tmp / name).write_text(text)
+            with progress.stage("run Octave"):
+                octave_results = OctaveRunner(tmp / "matlab", robot, gen.specs, octave).run(inputs, values, tmp / "octave")
     module = load_module(module_path)
     pvals = {p.name: values[p.symbol] for p in robot.parameters if p.kind != "constant"}
+    pvector = [values[p.symbol] for p in robot.parameters if p.kind != "constant"] or None
     errors = {}
     pin_twin = pin_names = None
     if against == "pinocchio":
@@ -536,6 +551,18 @@ def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str
                 if compiled is not None:
                     outs, _ = compiled.call(spec.name, inputs, compiled.params(robot, values))
                     row[key] = relative_error(joined(outs).reshape(ref.shape), ref)
+            for key, runner in runners.items():
+                row[key] = None
+                if key == "casadi" and runner is not None:
+                    outs, _ = runner.call(spec.name, inputs, pvector)
+                elif key == "matlab" and octave_results is not None:
+                    outs, _ = octave_results[spec.name]
+                else:
+                    continue
+                got = joined(outs)
+                if not spec.inputs:
+                    got = np.broadcast_to(got, ref.shape)
+                row[key] = relative_error(np.asarray(got).reshape(ref.shape), ref)
             args = [inputs[a.name] for a in spec.inputs]
             got = getattr(module, spec.name)(*args, params=pvals or None)
             if spec.status:  # (value, ..., status)

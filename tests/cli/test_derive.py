@@ -1,6 +1,7 @@
 """End-to-end `symdyn derive`, `symdyn count` and `symdyn check`."""
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -72,3 +73,21 @@ def test_check_passes_and_prints_errors():
     rows = [line.split() for line in out.splitlines() if line.startswith(("inverse_dynamics ", "cartesian_mass_matrix "))]
     assert len(rows) == 2 and all(float(r[1]) < 1e-9 and float(r[2]) < 1e-9 for r in rows)
     assert out.splitlines()[-1].startswith("planar_2r: ok, largest relative error")
+
+
+def test_check_compares_the_chosen_targets_in_columns_of_their_own():
+    """--targets all: C++ (compiled with Eigen), CasADi and Octave beside C and numpy; a column is
+    "skipped" only where its tool is missing (and CI installs all three)."""
+    code, out, err = run("check", "robots/one_link.yaml", "--states", "3", "--targets", "all", "--quiet")
+    assert code == 0, out + err
+    header = out.splitlines()[1].split()
+    assert header == ["function", "C", "numpy", "C++", "CasADi", "Octave"]
+    rows = [line.split() for line in out.splitlines() if line.startswith(("inverse_dynamics ", "forward_dynamics "))]
+    assert len(rows) == 2
+    for row in rows:
+        cells = row[1:]
+        assert len(cells) == 5 and all(c == "skipped" or float(c) < 1e-9 for c in cells)
+        if os.environ.get("CI") or os.environ.get("SYMDYN_SLOW"):
+            assert "skipped" not in cells
+    code, out, err = run("check", "robots/one_link.yaml", "--targets", "fortran")
+    assert code == 2 and "unknown target(s) fortran; choose from cpp, casadi, matlab or all" in err

@@ -1,20 +1,22 @@
 """Output backends: one entry per ``--targets`` name.
 
-A backend is its config (the template under the top-level ``templates/`` that owns the file's
-layout, the file name, whether it needs the printed function contexts of
-:func:`symdyn.codegen.render.function_context`) and a render function. The code generator
+A backend is its config (the template under the top-level ``templates/<target>/`` that owns the
+file's layout, the file name), its printer, the context of one function (:attr:`Backend.context`:
+the target-neutral body of :func:`symdyn.codegen.body.body` printed and named for the target) and
+a render function. The code generator
 (:func:`symdyn.codegen.emit.build`) renders the chosen targets in the registry's order; adding
-a target is its module here, its templates folder and one line in :data:`BACKENDS`.
+a target is its module here, its templates folder and one line in :data:`_MODULES`.
 """
 
 from __future__ import annotations
 
+import importlib
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
 from ...result import Dynamics
 
-__all__ = ["Backend", "BACKENDS", "TARGETS", "backend"]
+__all__ = ["Backend", "TARGETS", "backend"]
 
 
 @dataclass(frozen=True)
@@ -23,56 +25,49 @@ class Backend:
 
     target: the ``--targets`` name; stage: its progress stage (``emit_<target>``);
     file_name(robot name) -> the file written under ``DIR/NAME/``;
-    printed: it renders the function contexts (printed code) shared by the code targets;
-    render(dynamics, specs, contexts) -> the file's text (contexts is None when not printed).
+    render(dynamics, specs, contexts) -> the file's text (contexts: one per spec, or None to build them).
     """
 
     target: str
     file_name: Callable[[str], str]
     render: Callable[[Dynamics, Sequence, list | None], str]
-    printed: bool = True
     summary: str = ""
+    #: the function's template values: context(dynamics, spec) -> dict (plain data, built in the
+    #: parallel workers); None: the backend renders from the specs alone
+    context: Callable[[Dynamics, object], dict] | None = None
+    #: render with the contexts of another target (cpp: those of c)
+    context_of: str | None = None
+    #: refuses, before any work, a robot the target cannot take (names it reserves): check(dynamics, function names)
+    check: Callable[[Dynamics, Sequence[str]], None] | None = None
+    #: several files (matlab: one per function): files(dynamics, specs) -> {path under DIR/NAME/: text};
+    #: then ``render`` is not used
+    files: Callable[[Dynamics, Sequence, list | None], dict[str, str]] | None = None
+
+    def texts(self, dyn: Dynamics, specs: Sequence, contexts: list | None) -> dict[str, str]:
+        """The files of this target: {path under ``DIR/NAME/``: text}."""
+        if self.files is not None:
+            return self.files(dyn, specs, contexts)
+        return {self.file_name(dyn.robot.name): self.render(dyn, specs, contexts)}
+
+    @property
+    def context_key(self) -> str | None:
+        """The target whose contexts this backend renders (None: it needs none)."""
+        if self.context_of is not None:
+            return self.context_of
+        return self.target if self.context is not None else None
 
     @property
     def stage(self) -> str:
         return f"emit_{self.target}"
 
 
-def _c():
-    from . import c
-
-    return c.BACKEND
-
-
-def _python():
-    from . import numpy
-
-    return numpy.BACKEND
-
-
-def _cpp():
-    from . import cpp
-
-    return cpp.BACKEND
-
-
-def _latex():
-    from . import latex
-
-    return latex.BACKEND
-
-
-def _report():
-    from . import report
-
-    return report.BACKEND
-
-
-#: the registry, in emission order (lazy: a backend module is imported when first used)
-BACKENDS: dict[str, Callable[[], Backend]] = {"c": _c, "python": _python, "cpp": _cpp, "latex": _latex, "report": _report}
-TARGETS: tuple[str, ...] = tuple(BACKENDS)
+#: the registry, in emission order: ``--targets`` name -> its module under this package (imported
+#: when first used, so that a target's dependencies load only when it is chosen)
+_MODULES: dict[str, str] = {"c": "c", "python": "numpy", "cpp": "cpp", "casadi": "casadi", "matlab": "matlab",
+                            "latex": "latex", "report": "report"}
+TARGETS: tuple[str, ...] = tuple(_MODULES)
 
 
 def backend(target: str) -> Backend:
     """The backend of a ``--targets`` name (KeyError for an unknown one)."""
-    return BACKENDS[target]()
+    return importlib.import_module(f"{__name__}.{_MODULES[target]}").BACKEND

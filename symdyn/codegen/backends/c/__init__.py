@@ -1,11 +1,49 @@
 """C99 backend: ``NAME_dynamics.h`` from ``templates/c/dynamics.h.j2``.
 
-Printer: :class:`symdyn.codegen.printers.CPrinter` (math calls and literals through the
-header's ``NAME_sin`` / ``NAME_R`` macros, so the scalar type is the header's choice);
-arrays are flat and row-major (``q[0]``, ``M[i*n + j]``).
+Printer: :class:`~symdyn.codegen.backends.c.printer.CPrinter` (math calls and literals through
+the header's ``NAME_sin`` / ``NAME_R`` macros, so the scalar type is the header's choice);
+arrays are flat and row-major (``q[0]``, ``M[i*n + j]``). The C++ backend renders the same
+context (:func:`c_context`) through the same function macro.
 """
 
-from ...render import render_c
-from .. import Backend
+from __future__ import annotations
 
-BACKEND = Backend("c", lambda name: f"{name}_dynamics.h", render_c, summary="C99 header")
+from ...body import Namer, body
+from ...render import _common, _template, shared_context, unused_arguments
+from .. import Backend
+from .printer import CPrinter
+
+__all__ = ["CPrinter", "c_context", "render_c", "BACKEND"]
+
+
+def _namer(dyn) -> Namer:
+    n = dyn.dof
+
+    def element(array: str, row: int, col: int, matrix: bool) -> str:
+        return f"{array}[{row * n + col}]" if matrix else f"{array}[{row}]"  # (only M is a matrix input: n x n)
+
+    return Namer(element, lambda name: f"p->{name}")
+
+
+def c_context(dyn, spec) -> dict:
+    """The template values of one function for the C header (and the C++ header's kernels)."""
+    b = body(dyn, spec, lambda names: CPrinter(names, dyn.robot.name), _namer(dyn))
+    ctx = shared_context(dyn, spec)
+    ctx.update({
+        "assignments": [*b.assignments, *([b.check] if b.check else [])],
+        "stores": list(b.stores),
+        "solve": list(b.solve),
+        "solve_stores": list(b.solve_stores),
+        "unused": unused_arguments(dyn, spec, b.reads),
+        "uses_params": "p" in b.reads,
+    })
+    return ctx
+
+
+def render_c(dyn, specs, contexts=None) -> str:
+    ctx = _common(dyn, specs)
+    ctx["functions"] = contexts if contexts is not None else [c_context(dyn, s) for s in specs]
+    return _template("c/dynamics.h.j2").render(**ctx)
+
+
+BACKEND = Backend("c", lambda name: f"{name}_dynamics.h", render_c, context=c_context, summary="C99 header")

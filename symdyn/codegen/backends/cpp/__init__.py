@@ -14,15 +14,17 @@ the context is the one the C and numpy targets share.
 from __future__ import annotations
 
 from ....errors import SymdynError
-from ...render import _common, _template, function_context
+from ...render import _common, _template
 from .. import Backend
+from ..c import c_context
 
 #: names the header uses itself: a parameter (a field of Params<Scalar>) or robot (the namespace) may not take them
 RESERVED_PARAMETERS = frozenset({"Scalar", "Params", "std", "Eigen"})
 RESERVED_ROBOTS = frozenset({"std", "Eigen", "detail"})
 
 
-def render_cpp(dyn, specs, contexts=None) -> str:
+def check_names(dyn, names=()) -> None:
+    """A one-line SymdynError for a robot or parameter named like what the header uses itself."""
     robot = dyn.robot
     source = robot.source or "<robot>"
     if robot.name in RESERVED_ROBOTS:
@@ -31,9 +33,13 @@ def render_cpp(dyn, specs, contexts=None) -> str:
         if p.kind != "constant" and p.name in RESERVED_PARAMETERS:
             raise SymdynError(source, f"parameters.{p.name}", "the name is taken by the C++ header of the cpp target "
                               f"(reserved there: {', '.join(sorted(RESERVED_PARAMETERS))})")
+
+
+def render_cpp(dyn, specs, contexts=None) -> str:
+    check_names(dyn)
     ctx = _common(dyn, specs)
-    ctx["functions"] = contexts if contexts is not None else [function_context(dyn, s) for s in specs]
+    ctx["functions"] = contexts if contexts is not None else [c_context(dyn, s) for s in specs]
     return _template("cpp/dynamics.hpp.j2").render(**ctx)
 
 
-BACKEND = Backend("cpp", lambda name: f"{name}_dynamics.hpp", render_cpp, summary="C++17 header (Eigen, templated scalar)")
+BACKEND = Backend("cpp", lambda name: f"{name}_dynamics.hpp", render_cpp, context_of="c", check=check_names, summary="C++17 header (Eigen, templated scalar)")

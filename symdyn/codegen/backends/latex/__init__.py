@@ -9,4 +9,4 @@ def _render(dyn, specs, contexts):
     return latex(dyn, standalone=True)
 
 
-BACKEND = Backend("latex", lambda name: f"{name}_dynamics.tex", _render, printed=False, summary="LaTeX document")
+BACKEND = Backend("latex", lambda name: f"{name}_dynamics.tex", _render, summary="LaTeX document")

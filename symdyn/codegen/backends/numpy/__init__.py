@@ -1,10 +1,101 @@
 """numpy backend: ``NAME_dynamics.py`` from ``templates/python/dynamics.py.j2``.
 
-Printer: :class:`symdyn.codegen.printers.NumpyPrinter`; inputs are unpacked into named columns
-(``q1 = q[..., 0]``), so every function is vectorised over leading batch axes.
+Printer: :class:`~symdyn.codegen.backends.numpy.printer.NumpyPrinter`; inputs are unpacked into
+named columns (``q1 = q[..., 0]``), so every function is vectorised over leading batch axes, and
+every local array is deleted right after its last use.
 """
 
-from ...render import render_python
-from .. import Backend
+from __future__ import annotations
 
-BACKEND = Backend("python", lambda name: f"{name}_dynamics.py", render_python, summary="numpy module")
+from dataclasses import dataclass, replace
+
+from ...body import Line, Namer, body
+from ...render import _common, _template, shared_context
+from .. import Backend
+from .printer import NumpyPrinter
+
+__all__ = ["NumpyPrinter", "numpy_context", "render_python", "BACKEND"]
+
+
+@dataclass(frozen=True)
+class Statement:
+    """``name = expr``, then ``del`` of the locals whose last use it is (``dead``)."""
+
+    name: str
+    expr: str
+    dead: tuple[str, ...] = ()
+
+
+def _element(array: str, row: int, col: int, matrix: bool) -> str:
+    if array in ("q", "qd", "qdd"):
+        return f"{array}{row + 1}"  # unpacked columns
+    if array == "f_tip":
+        return f"f_tip{row}"
+    return f"{array}[..., {row}, {col}]" if matrix else f"{array}[..., {row}]"
+
+
+NAMER = Namer(_element, lambda name: f"p_{name}")
+
+
+def _unpack(name: str) -> str:
+    if name.startswith("p_"):
+        return f"p[{name[2:]!r}]"
+    if name.startswith("f_tip"):
+        return f"f_tip[..., {int(name[5:])}]"
+    base = name.rstrip("0123456789")
+    return f"{base}[..., {int(name[len(base):]) - 1}]"
+
+
+def _with_deletions(statements: list[Statement], reads: list[frozenset], keep: set[str]) -> list[Statement]:
+    """Free every local array right after its last use (``del``), so that a batched call holds
+    only the live arrays instead of all of them (less memory, fewer page faults).
+    ``reads``: the names each statement reads; ``keep``: names read after the statements."""
+    last: dict[str, int] = {}
+    for k, read in enumerate(reads):
+        for nm in read:
+            last[nm] = k
+    defined = {st.name for st in statements}
+    dies: dict[int, list[str]] = {}
+    for nm, k in last.items():
+        if nm in defined and nm not in keep:
+            dies.setdefault(k, []).append(nm)
+    return [replace(st, dead=tuple(sorted(dies.get(k, ())))) for k, st in enumerate(statements)]
+
+
+def numpy_context(dyn, spec) -> dict:
+    """The template values of one function for the numpy module."""
+    b = body(dyn, spec, NumpyPrinter, NAMER)
+    locals_ = {s.name for s in spec.program.locals}
+    program_lines = [*b.assignments, *([b.check] if b.check else [])]
+    read = frozenset().union(*(x.reads for x in (*program_lines, *b.stores)))
+    inputs = sorted(nm for nm in read if nm not in locals_)
+    unpack = [Statement(nm, _unpack(nm)) for nm in inputs]
+    later = set().union(*(s.reads for s in b.stores))  # read by the stores, after the statements
+    if b.check:
+        later.add(b.check.name)
+    if spec.solve is not None or spec.post:
+        later |= {a.name for a in (*spec.outputs, *spec.locals)}
+    statements = _with_deletions(unpack + [Statement(x.name, x.expr) for x in program_lines],
+                                 [frozenset()] * len(unpack) + [x.reads for x in program_lines], later)
+    ctx = shared_context(dyn, spec)
+    ctx.update({
+        "unpack": statements[: len(unpack)],
+        "assignments": statements[len(unpack):],
+        "stores": list(b.stores),
+        "solve": [Line(x.name, x.expr) for x in b.solve],
+        "solve_stores": list(b.solve_stores),
+        "uses_params": "p" in b.reads,
+        # the arrays the function fills (a called function's are its own)
+        "py_arrays": [a for a in ctx["arrays"] if a.name not in ctx["called"] and not (spec.calls and a.name in ("dqdd_dq", "dqdd_dqd"))],
+    })
+    return ctx
+
+
+def render_python(dyn, specs, contexts=None) -> str:
+    ctx = _common(dyn, specs)
+    ctx["linearize"] = any(s.name == "forward_dynamics_derivatives" for s in specs)
+    ctx["functions"] = contexts if contexts is not None else [numpy_context(dyn, s) for s in specs]
+    return _template("python/dynamics.py.j2").render(**ctx)
+
+
+BACKEND = Backend("python", lambda name: f"{name}_dynamics.py", render_python, context=numpy_context, summary="numpy module")

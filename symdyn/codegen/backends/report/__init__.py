@@ -9,4 +9,4 @@ def _render(dyn, specs, contexts):
     return report(dyn, specs)
 
 
-BACKEND = Backend("report", lambda name: "report.json", _render, printed=False, summary="operation counts (JSON)")
+BACKEND = Backend("report", lambda name: "report.json", _render, summary="operation counts (JSON)")

@@ -1,0 +1,158 @@
+"""The registry of emitted functions: one entry per function, the same in every target.
+
+Each :class:`Function` names the function, its summary and equation numbers (Craig, ch. 6), its
+input and output arrays, the :class:`~symdyn.result.Dynamics` attribute whose closed form it
+emits, the numeric reference it is checked against, what it needs of the robot (a task) and the
+functions it calls. The specs (:mod:`symdyn.codegen.spec`), every backend's templates (through the
+specs), ``symdyn check`` and the Pinocchio twin (:mod:`symdyn.verify`) and the tests read it;
+adding a function is its entry here and its program in ``spec.py``.
+
+Summaries may hold ``$fields`` the spec fills per robot (``$pairs``: the column order of B;
+``$components`` and ``$frame``: the task; ``$cols``, ``$p``, ``$drives``: the regressor's sizes).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from string import Template
+from typing import Literal
+
+import sympy as sp
+
+__all__ = ["Function", "FUNCTIONS", "function", "names", "closed_form", "CARTESIAN", "IDENTIFICATION", "NEEDS"]
+
+Kind = Literal["joint", "task", "identification"]
+#: input arrays and their sizes (n: the robot's dof)
+INPUT_SIZES = {"q": "n", "qd": "n", "qdd": "n", "tau": "n", "f_tip": 6}
+
+
+@dataclass(frozen=True)
+class Function:
+    """One emitted function.
+
+    name: the function's name (``NAME_<name>`` in C and MATLAB, ``NAME::<name>`` in C++, ...);
+    summary, equation: its documentation in every target (``$fields`` filled per robot);
+    inputs, outputs: its array arguments in order (a status follows the outputs where ``status``);
+    attribute: the Dynamics attribute of its closed form (:func:`closed_form`), or None;
+    reference: what :func:`symdyn.verify.check.reference` computes for it, independently of the
+    symbolic engine; kind: "task" functions exist for robots with a task, "identification" ones
+    are the regressor family; calls: emitted functions it calls (emitted with it).
+    """
+
+    name: str
+    summary: str
+    equation: str
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    attribute: str | None
+    reference: str
+    kind: Kind = "joint"
+    status: bool = False
+    calls: tuple[str, ...] = ()
+
+    def summary_for(self, **fields: str) -> str:
+        return Template(self.summary).substitute(fields)
+
+
+def _f(*args, **kw) -> Function:
+    return Function(*args, **kw)
+
+
+_ALL = (
+    _f("inverse_dynamics", "joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd)", "(6.45)-(6.53), (6.114)",
+       ("q", "qd", "qdd"), ("tau",), "tau", "the numeric Newton-Euler recursion, friction added"),
+    _f("forward_dynamics", "joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve",
+       "(6.115)", ("q", "qd", "tau"), ("qdd",), None, "numeric M and h, then a dense solve", status=True),
+    _f("inverse_dynamics_derivatives",
+       "partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, "
+       "column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q)",
+       "(6.45)-(6.53), (6.114) differentiated", ("q", "qd", "qdd"), ("dtau_dq", "dtau_dqd"), "dtau",
+       "fourth-order central differences of the numeric Newton-Euler"),
+    _f("forward_dynamics_derivatives",
+       "partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd "
+       "(n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau",
+       "(6.115) differentiated", ("q", "qd", "tau"), ("dqdd_dq", "dqdd_dqd", "Minv"), None,
+       "implicit differentiation of the numeric Newton-Euler at the numeric forward dynamics", status=True,
+       calls=("inverse_dynamics_derivatives",)),
+    _f("inverse_dynamics_wrench", "joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment",
+       "(6.45)-(6.53) with f_{n+1}, n_{n+1}", ("q", "qd", "qdd", "f_tip"), ("tau",), "tau_wrench",
+       "the numeric Newton-Euler with the tip wrench"),
+    _f("mass_matrix", "mass matrix M(q), n x n, symmetric positive definite", "(6.59)-(6.60)", ("q",), ("M",), "M",
+       "the numeric Newton-Euler probed with unit accelerations"),
+    _f("dynamics_terms", "mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression",
+       "(6.59), (6.114)", ("q", "qd"), ("M", "h"), "M,h", "numeric M and the numeric Newton-Euler at qdd = 0"),
+    _f("velocity_terms", "centrifugal and Coriolis terms V(q, qd)", "(6.59), (6.61)", ("q", "qd"), ("V",), "V",
+       "the numeric Newton-Euler without gravity and friction at qdd = 0"),
+    _f("gravity_terms", "gravity terms G(q)", "(6.59), (6.62)", ("q",), ("G",), "G", "the numeric Newton-Euler at rest"),
+    _f("friction_terms", "friction F(qd) = v qd + c sgn(qd)", "(6.110)-(6.112)", ("qd",), ("F",), "F", "the friction model"),
+    _f("coriolis_coefficients", "Coriolis coefficients B(q), n x n(n-1)/2, columns $pairs", "(6.63)-(6.64)", ("q",), ("B",), "B",
+       "V probed with pairs of unit rates"),
+    _f("centrifugal_coefficients", "centrifugal coefficients C(q), n x n", "(6.63), (6.65)", ("q",), ("C",), "C",
+       "V probed with unit rates"),
+    _f("coriolis_matrix", "Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew", "Exercise 6.17",
+       ("q", "qd"), ("Cm",), "coriolis_matrix", "the Christoffel sums of the probed B and C"),
+    _f("forward_kinematics", "tool frame in {0}, 4 x 4 homogeneous transform", "(3.6), chapter 3", ("q",), ("T",), "transforms[-1]",
+       "the numeric chain's transforms"),
+    _f("kinetic_energy", "kinetic energy k = 1/2 qd^T M(q) qd", "(6.69)-(6.71)", ("q", "qd"), ("k",), "kinetic_energy",
+       "the numeric links' velocities"),
+    _f("potential_energy", "potential energy u = -sum m_i g^T P_Ci (reference 0)", "(6.73)-(6.74)", ("q",), ("u",), "potential_energy",
+       "the numeric centres of mass"),
+    _f("jacobian", "task Jacobian ($components) in the $frame frame", "(6.95), (5.66)", ("q",), ("J",), "J",
+       "the numeric geometric Jacobian's task rows", kind="task"),
+    _f("cartesian_mass_matrix", "Cartesian mass matrix Mx = J^-T M J^-1", "(6.99)", ("q",), ("Mx",), "Mx",
+       "J^-T M J^-1 of the numeric J and M", kind="task", status=True),
+    _f("cartesian_velocity_terms", "Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd)", "(6.99)", ("q", "qd"), ("Vx",), "Vx",
+       "J^-T (V - M J^-1 Jdot qd), Jdot qd by the complex step", kind="task", status=True),
+    _f("cartesian_gravity_terms", "Cartesian gravity terms Gx = J^-T G", "(6.99)", ("q",), ("Gx",), "Gx",
+       "J^-T G of the numeric J and G", kind="task", status=True),
+    _f("cartesian_coriolis_coefficients", "Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2]", "(6.105)-(6.106)",
+       ("q",), ("Bx",), "Bx", "J^T Vx probed with pairs of unit rates", kind="task", status=True),
+    _f("cartesian_centrifugal_coefficients", "Cartesian centrifugal coefficients Cx", "(6.105), (6.107)", ("q",), ("Cx",), "Cx",
+       "J^T Vx probed with unit rates", kind="task", status=True),
+    _f("regressor", "regressor Y(q, qd, qdd), n x $cols: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about "
+       "its frame origin, then (fv, fc) per joint$drives", "(6.45)-(6.53) linear in pi, (6.112)", ("q", "qd", "qdd"), ("Y",), "regressor",
+       "the numeric Newton-Euler probed with unit inertial parameters", kind="identification"),
+    _f("base_regressor", "base regressor Yb(q, qd, qdd), n x $p: tau = Yb pb (the independent columns of Y)",
+       "(6.45)-(6.53) linear in the base parameters", ("q", "qd", "qdd"), ("Yb",), "base_regressor",
+       "the numeric regressor's base columns", kind="identification"),
+    _f("base_parameters", "base parameters pb ($p) of the description: pb = beta pi", "tau = Yb pb", (), ("pb",), None,
+       "beta times the numeric chain's inertial parameters", kind="identification"),
+)
+
+#: name -> Function, in header order
+FUNCTIONS: dict[str, Function] = {f.name: f for f in _ALL}
+CARTESIAN: tuple[str, ...] = tuple(f.name for f in _ALL if f.kind == "task" and f.name != "jacobian")
+IDENTIFICATION: tuple[str, ...] = tuple(f.name for f in _ALL if f.kind == "identification")
+#: emitted functions that call others (which are then emitted with them, before them)
+NEEDS: dict[str, tuple[str, ...]] = {f.name: f.calls for f in _ALL if f.calls}
+
+
+def function(name: str) -> Function:
+    return FUNCTIONS[name]
+
+
+def names(has_task: bool) -> list[str]:
+    """The functions emitted for a robot, in header order."""
+    return [f.name for f in _ALL if f.kind != "task" or has_task]
+
+
+def closed_form(dyn, name: str) -> sp.MatrixBase | None:
+    """The symbolic closed form function ``name`` emits, from its Dynamics attribute (entries in
+    the order of its flat outputs); None where it has none (a numeric solve, or a quantity that
+    is only symbolic for small robots)."""
+    attr = FUNCTIONS[name].attribute
+    if attr is None:
+        return None
+    if attr == "tau_wrench":
+        from ..symbols import TIP_FORCE, TIP_MOMENT
+
+        return dyn.tau_wrench(TIP_FORCE, TIP_MOMENT)
+    if attr == "transforms[-1]":
+        return dyn.transforms[-1]
+    if attr in ("kinetic_energy", "potential_energy"):
+        return sp.Matrix([getattr(dyn, attr)])
+    if attr == "M,h":
+        return sp.Matrix([*dyn.M, *(sp.Matrix(dyn.V) + sp.Matrix(dyn.G) + sp.Matrix(dyn.F))])
+    if attr == "dtau":
+        return sp.Matrix([*dyn.dtau_dq, *dyn.dtau_dqd])
+    return getattr(dyn, attr)

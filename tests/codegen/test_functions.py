@@ -1,0 +1,69 @@
+"""The registry of emitted functions (symdyn/codegen/functions.py) is what every part reads: the
+specs of every robot are its entries (inputs, outputs, status, summary, equation), in its order;
+every entry has a numeric reference and, where it names one, a closed form on Dynamics; the
+Pinocchio twin, the targets and the README's function table name no other function."""
+
+import re
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from symdyn.codegen.functions import CARTESIAN, FUNCTIONS, IDENTIFICATION, NEEDS, closed_form, names
+from symdyn.codegen.spec import function_names
+from symdyn.verify import check as CHK
+
+from support.shared import ROOT, dynamics, generated, robot
+
+
+@pytest.mark.parametrize("name", ["planar_2r", "one_link"])
+def test_every_spec_is_its_registry_entry_in_registry_order(name):
+    gen, _, _ = generated(name)
+    has_task = robot(name).task is not None
+    assert [s.name for s in gen.specs] == names(has_task) == function_names(gen.dynamics)
+    for s in gen.specs:
+        f = FUNCTIONS[s.name]
+        assert (tuple(a.name for a in s.inputs), tuple(a.name for a in s.outputs), s.status) == (f.inputs, f.outputs, f.status)
+        assert s.equation == f.equation
+        assert s.summary.startswith(f.summary.split("$")[0]) and "$" not in s.summary
+        assert [c.name for c in s.calls] == list(f.calls)
+    assert set(names(False)) == set(names(True)) - set(CARTESIAN) - {"jacobian"}
+    assert set(IDENTIFICATION) <= set(names(False)) and set(NEEDS) <= set(FUNCTIONS)
+
+
+def test_every_function_has_a_reference_and_its_closed_form_is_the_emitted_value():
+    """check.reference answers for every registered function; closed_form(dyn, name), where the
+    registry names an attribute, evaluates to the same numbers."""
+    from symdyn.evaluate import evaluate_matrix
+
+    r, d = robot("planar_2r"), dynamics("planar_2r")
+    values = CHK.check_values(r)
+    inputs = CHK.random_inputs(r.dof, 3, seed=2)
+    from symdyn.symbols import TIP_FORCE, TIP_MOMENT
+    from support.shared import bind
+
+    at = bind(d, values, inputs["q"], inputs["qd"], inputs["qdd"])
+    at.update({s: inputs["f_tip"][:, k] for k, s in enumerate(TIP_FORCE + TIP_MOMENT)})
+    for name, f in FUNCTIONS.items():
+        ref = CHK.reference(r, values, name, inputs)
+        assert ref.shape[0] == 3 and np.isfinite(ref).any(), name
+        form = closed_form(d, name)
+        assert (form is None) == (f.attribute is None), name
+        if form is not None:
+            got = evaluate_matrix(sp.Matrix(form), at)
+            assert CHK.relative_error(got.reshape(ref.shape), ref) < 1e-9, name
+
+
+def test_the_pinocchio_twin_and_the_readme_name_registered_functions_only():
+    import inspect
+
+    from symdyn.verify import pinocchio_twin as PT
+
+    source = inspect.getsource(PT.functions)
+    keys = set(re.findall(r'^\s+"([a-z_]+)": lambda', source, re.M))
+    assert keys and keys <= set(FUNCTIONS)
+    readme = (ROOT / "README.md").read_text()
+    listed = set(re.findall(r"`NAME_([a-z_]+)\(", readme))
+    helpers = {"params", "params_default"}  # the MATLAB and C parameter helpers
+    assert set(FUNCTIONS) <= listed, set(FUNCTIONS) - listed
+    assert listed - set(FUNCTIONS) <= helpers, listed - set(FUNCTIONS)

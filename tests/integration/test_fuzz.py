@@ -1,0 +1,216 @@
+"""Fuzzing with hypothesis (derandomized, so every run tries the same examples).
+
+1. Random YAML documents, mutated robot files and random expression strings:
+   ``load_robot`` returns a Robot or raises SymdynError whose message is one line naming the
+   source; never another exception.
+2. Random valid serial robots (1-6 joints, modified DH, standard DH or URDF-style origins,
+   revolute and prismatic joints, random physically valid inertias, random gravity):
+   Newton-Euler (generated numpy and C) = the numeric Newton-Euler = the numeric Lagrange
+   twin; M symmetric positive definite; Mdot - 2 Cm skew-symmetric; forward dynamics inverts
+   inverse dynamics; dynamics_terms gives M and V + G + F.
+
+The example counts come from the profile: "default" for the normal suite, "ci" (at least
+200 robots) when HYPOTHESIS_PROFILE=ci or CI is set (.ci/run sets it).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from pathlib import Path
+
+import pytest
+import numpy as np
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import symdyn
+from symdyn.codegen.backends.c import render_c
+from symdyn.codegen.backends.numpy import render_python
+from symdyn.codegen.spec import function_specs
+from symdyn.errors import SymdynError
+from symdyn.codegen.modules import load_module
+from symdyn.verify import check as CHK
+from symdyn.verify import numeric_lagrange as NL
+from symdyn.verify import numeric_ne as NE
+from symdyn.verify.model import numeric_chain
+
+ROOT = Path(__file__).resolve().parents[2]
+PROFILE = os.environ.get("HYPOTHESIS_PROFILE") or ("ci" if os.environ.get("CI") else "default")
+EXAMPLES = {
+    "default": {"documents": 150, "mutations": 150, "expressions": 300, "robots": 4},
+    "ci": {"documents": 1500, "mutations": 1500, "expressions": 3000, "robots": 200},
+}[PROFILE if PROFILE in ("default", "ci") else "default"]
+COMMON = dict(derandomize=True, deadline=None, database=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+
+
+def _loads_or_refuses(source) -> None:
+    try:
+        symdyn.load_robot(source)
+    except SymdynError as exc:
+        text = str(exc)
+        assert "\n" not in text.strip() and text.startswith(exc.file + ":"), text
+    except RecursionError as exc:  # pragma: no cover - a failure, reported clearly
+        raise AssertionError("RecursionError instead of a SymdynError") from exc
+
+
+# -- 1. documents and expressions ------------------------------------------------------------------
+
+KEYS = ["symdyn", "name", "links", "joint", "mass", "com", "inertia", "a", "d", "alpha", "theta", "parameters",
+        "gravity", "tool", "task", "convention", "origin", "axis", "xyz", "rpy", "friction", "units", "ixx", "value", "kind"]
+scalars = st.one_of(st.none(), st.booleans(), st.integers(-10**6, 10**6), st.floats(allow_nan=True, allow_infinity=True),
+                    st.text(max_size=12), st.sampled_from(["revolute", "prismatic", "pi/2", "l1", "1e309", "-", "!!", "&a", "*a"]))
+documents = st.recursive(
+    scalars,
+    lambda children: st.one_of(st.lists(children, max_size=5), st.dictionaries(st.one_of(st.sampled_from(KEYS), st.text(max_size=6)), children, max_size=6)),
+    max_leaves=40,
+)
+
+
+@settings(max_examples=EXAMPLES["documents"], **COMMON)
+@given(documents)
+def test_random_documents_load_or_raise_symdyn_error(doc):
+    _loads_or_refuses(yaml.safe_dump({"symdyn": 1, "name": "fuzz", **doc} if isinstance(doc, dict) else doc).encode())
+    if isinstance(doc, dict):
+        _loads_or_refuses({"symdyn": 1, "name": "fuzz", **doc})
+
+
+SEED_FILES = [p.read_bytes() for p in sorted((ROOT / "robots").glob("*.yaml"))[:6]]
+
+
+@settings(max_examples=EXAMPLES["mutations"], **COMMON)
+@given(st.sampled_from(range(len(SEED_FILES))), st.lists(st.tuples(st.integers(0, 10**6), st.integers(0, 8), st.binary(max_size=6)), min_size=1, max_size=4))
+def test_mutated_robot_files_load_or_raise_symdyn_error(which, edits):
+    data = bytearray(SEED_FILES[which])
+    for pos, delete, insert in edits:
+        pos %= len(data) + 1
+        data[pos: pos + delete] = insert
+    _loads_or_refuses(bytes(data))
+
+
+EXPR_ALPHABET = "0123456789.eE+-*/^()[]{},:;!~`'\"_ lmgpisnoctaqrx=<>@#$%&|\\\n\t"
+expression_text = st.one_of(
+    st.text(alphabet=EXPR_ALPHABET, max_size=60),
+    st.lists(st.sampled_from(["l1", "m1", "pi", "sin(", "cos(", "tan(", "sqrt(", "(", ")", "+", "-", "*", "/", "**", "2", "0.5", "1e3",
+                              "__import__", ".", "lambda", "[", "]", ",", "x", "=", "if", "for", "9" * 30, "1e-400", "0"]),
+             max_size=25).map("".join),
+)
+
+
+@settings(max_examples=EXAMPLES["expressions"], **COMMON)
+@given(expression_text)
+def test_random_expressions_load_or_raise_symdyn_error(text):
+    doc = {"symdyn": 1, "name": "fuzz", "parameters": {"l1": 0.7, "m1": 2.0},
+           "links": [{"joint": "revolute", "a": text, "mass": "m1"}, {"joint": "revolute", "a": "l1", "mass": 1.0}]}
+    _loads_or_refuses(doc)
+
+
+# -- 2. random valid robots ------------------------------------------------------------------------
+
+# (subnormal numbers are refused by the loader: literals stay within 1e-300..1e300)
+finite = lambda lo, hi: st.floats(lo, hi, allow_nan=False, allow_infinity=False, allow_subnormal=False)  # noqa: E731
+
+
+@st.composite
+def inertias(draw):
+    """A random physical inertia tensor about the centre of mass: principal moments that
+    satisfy the triangle inequality (with a margin), turned by a random rotation."""
+    a, b = draw(finite(0.01, 1.0)), draw(finite(0.01, 1.0))
+    lo, hi = abs(a - b), a + b
+    c = lo + (hi - lo) * draw(finite(0.1, 0.9))
+    quat = np.array([draw(finite(-1, 1)) for _ in range(4)]) + np.array([1e-3, 0, 0, 0])
+    w, x, y, z = quat / np.linalg.norm(quat)
+    R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                  [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                  [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+    Ic = R @ np.diag([a, b, c]) @ R.T
+    names = {"ixx": (0, 0), "iyy": (1, 1), "izz": (2, 2), "ixy": (0, 1), "ixz": (0, 2), "iyz": (1, 2)}
+    # tensor elements: the off-diagonal entries of the tensor are -ixy... (the schema's sign convention)
+    return {k: float(Ic[r, c_] if r == c_ else -Ic[r, c_]) for k, (r, c_) in names.items()}
+
+
+@st.composite
+def robots(draw):
+    n = draw(st.integers(1, 6))
+    convention = draw(st.sampled_from(["modified_dh", "standard_dh", "urdf"]))
+    angle = st.one_of(st.sampled_from([0.0, math.pi / 2, -math.pi / 2, math.pi]), finite(-math.pi, math.pi))
+    length = st.one_of(st.just(0.0), finite(-0.5, 0.5))
+    links = []
+    for i in range(n):
+        link = {"name": f"link{i + 1}", "joint": draw(st.sampled_from(["revolute", "revolute", "prismatic"])),
+                "mass": draw(finite(0.1, 5.0)), "com": [draw(finite(-0.2, 0.2)) for _ in range(3)], "inertia": draw(inertias())}
+        if convention == "urdf":
+            link["origin"] = {"xyz": [draw(length) for _ in range(3)], "rpy": [draw(angle) for _ in range(3)]}
+            axis = draw(st.one_of(st.sampled_from([[0, 0, 1], [0, 1, 0], [1, 0, 0], [0, 0, -1]]),
+                                  st.lists(finite(-1, 1), min_size=3, max_size=3).filter(lambda v: sum(x * x for x in v) > 0.1)))
+            link["axis"] = [float(x) for x in axis]
+        else:
+            link.update({"alpha": draw(angle), "a": draw(length), "d": draw(length), "theta": draw(angle)})
+        if draw(st.booleans()):
+            link["friction"] = {"viscous": draw(finite(0, 1)), "coulomb": draw(finite(0, 0.5))}
+        links.append(link)
+    g = [draw(finite(-1, 1)) for _ in range(3)]
+    gravity = [0.0, 0.0, -9.81] if draw(st.booleans()) else [9.81 * x for x in g]
+    return {"symdyn": 1, "name": "fuzz", "convention": convention, "gravity": gravity, "links": links}
+
+
+FUNCTIONS = ["inverse_dynamics", "forward_dynamics", "mass_matrix", "dynamics_terms", "gravity_terms", "coriolis_matrix"]
+
+
+@pytest.mark.compiler
+@settings(max_examples=EXAMPLES["robots"], **COMMON)
+@given(robots(), st.integers(0, 2**16))
+def test_random_robots_all_paths_agree(description, seed):
+    r = symdyn.load_robot(description)
+    n = r.dof
+    dyn = symdyn.derive(r, cartesian=False)
+    specs = function_specs(dyn, FUNCTIONS)
+    values = CHK.check_values(r)
+    chain = numeric_chain(r, values)
+    x = CHK.random_inputs(n, 4, seed)
+    Q, QD, QDD = x["q"], x["qd"], x["qdd"]
+    with tempfile.TemporaryDirectory(prefix="symdyn-fuzz-") as tmp:
+        tmp = Path(tmp)
+        (tmp / "fuzz_dynamics.py").write_text(render_python(dyn, specs))
+        module = load_module(tmp / "fuzz_dynamics.py")
+        lib = None
+        if CHK.find_compiler() is not None:
+            (tmp / "fuzz_dynamics.h").write_text(render_c(dyn, specs))
+            lib = CHK.compile_library(tmp / "fuzz_dynamics.h", specs, r, tmp)
+        # inverse dynamics: generated numpy = C = numeric Newton-Euler = numeric Lagrange
+        tau_np = module.inverse_dynamics(Q, QD, QDD)
+        tau_ne = np.array([NE.inverse_dynamics(chain, *s) for s in zip(Q, QD, QDD)])
+        tau_la = np.array([NL.inverse_dynamics(chain, *s) for s in zip(Q, QD, QDD)])
+        # the references take the description's numbers as given; the derivation takes angles
+        # within 1e-9 rad of right angles as exact (a theta of 1e-9 becomes 0): the change counts
+        tol = max(1e-10, 100 * dyn.structure.largest)
+        assert CHK.relative_error(tau_np, tau_ne) < tol
+        assert CHK.relative_error(tau_la, tau_ne) < 1e-9
+        M = module.mass_matrix(Q)
+        assert CHK.relative_error(M, np.array([NE.mass_matrix(chain, q) for q in Q])) < tol
+        assert CHK.relative_error(module.gravity_terms(Q), np.array([NE.gravity_terms(chain, q) for q in Q])) < tol
+        if lib is not None:
+            for name, want in (("inverse_dynamics", tau_np), ("mass_matrix", M)):
+                (got,), _ = lib.call(name, x)
+                assert CHK.relative_error(got.reshape(want.shape), want) < 1e-12, name
+            Ms, hs = (o.reshape(s) for o, s in zip(lib.call("dynamics_terms", x)[0], ((4, n, n), (4, n))))
+            assert CHK.relative_error(Ms, M) < 1e-12 and CHK.relative_error(hs, module.inverse_dynamics(Q, QD, 0 * QDD)) < 1e-12
+    # identities
+    assert np.allclose(M, np.swapaxes(M, 1, 2), rtol=0, atol=1e-12)
+    assert np.all(np.linalg.eigvalsh(M) > 0)
+    M2, h2 = module.dynamics_terms(Q, QD)
+    assert CHK.relative_error(M2, M) < 1e-12
+    qdd, status = module.forward_dynamics(Q, QD, tau_np)
+    assert np.all(status == 0)
+    cond = np.linalg.cond(M)
+    assert np.all(np.abs(qdd - QDD).max(axis=1) <= 1e-9 * np.maximum(1.0, cond))
+    Cm = module.coriolis_matrix(Q, QD)
+    h = 1e-6
+    Mdot = (module.mass_matrix(Q + h * QD) - module.mass_matrix(Q - h * QD)) / (2 * h)
+    S = Mdot - 2 * Cm
+    scale = max(1.0, float(np.abs(Mdot).max()))
+    assert np.abs(S + np.swapaxes(S, 1, 2)).max() <= 1e-6 * scale
+    assert CHK.relative_error(np.einsum("kij,kj->ki", Cm, QD), module.inverse_dynamics(Q, QD, 0 * QDD) - module.gravity_terms(Q)
+                              - np.array([NE.friction_terms(chain, qd) for qd in QD])) < 1e-10
