@@ -29,8 +29,8 @@ from typing import Mapping
 
 from ..errors import SymdynError
 
-__all__ = ["write_atomic", "write_all_atomic", "write_directory_atomic", "ensure_directory", "check_output_directory",
-           "TEMP_SUFFIX"]
+__all__ = ["write_atomic", "write_all_atomic", "write_directory_atomic", "write_texts", "ensure_directory",
+           "check_output_directory", "TEMP_SUFFIX"]
 
 #: suffix of the temporary files and directories (``.NAME.<pid>.<random>.tmp``) renamed into place
 TEMP_SUFFIX = ".tmp"
@@ -230,6 +230,22 @@ def write_directory_atomic(directory: Path, files: Mapping[str, str]) -> list[Pa
     finally:
         if staging.exists():
             shutil.rmtree(staging, ignore_errors=True)
+
+
+def write_texts(directory: Path, texts: Mapping[str, str]) -> dict[str, Path]:
+    """Write generated texts (name → text; a name may hold a folder, ``matlab/NAME_fn.m``) into a
+    scratch ``directory`` such as ``symdyn check``'s, plainly: no staging, no kept files.
+    Returns {name: path}. Outputs a user keeps go through :func:`write_directory_atomic`."""
+    directory = Path(directory)
+    paths = {}
+    for name, text in texts.items():
+        if Path(name).is_absolute() or ".." in Path(name).parts:
+            raise ValueError(f"generated file name {name!r} leaves {directory}")
+        path = directory / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text)
+        paths[name] = path
+    return paths
 
 
 def _keep_others(source: Path, staging: Path, names: set[str], prefix: str) -> bool:

@@ -104,6 +104,16 @@ def _common(dyn: Dynamics, specs) -> dict:
     }
 
 
+def _filled(spec: FunctionSpec) -> list:
+    """The arrays a function allocates and fills itself: its outputs and locals, except the
+    arrays a called function fills (its outputs, and the derivative blocks of q̈ that
+    ``forward_dynamics_derivatives`` takes from its call)."""
+    called = {o.name for c in spec.calls for o in c.outputs}
+    return [a for a in (*spec.outputs, *spec.locals)
+            if a.name != spec.check and a.name not in called
+            and not (spec.calls and a.name in ("dqdd_dq", "dqdd_dqd"))]
+
+
 def shared_context(dyn: Dynamics, spec: FunctionSpec) -> dict:
     """The template values of one function that no target prints: its documentation, arrays,
     status and composition (every backend's context starts from these)."""
@@ -117,13 +127,12 @@ def shared_context(dyn: Dynamics, spec: FunctionSpec) -> dict:
         "inputs": spec.inputs,
         "outputs": spec.outputs,
         "locals": [a for a in spec.locals if a.name != spec.check],
-        "arrays": [a for a in (*spec.outputs, *spec.locals) if a.name != spec.check],
+        "filled": _filled(spec),
         "check": spec.check,
         "post": spec.post,
         "post_base": spec.post[0] if spec.post else None,
         "positive": list(spec.positive),
         "derivatives": spec.calls[0].name if spec.calls else None,
-        "called": sorted({o.name for c in spec.calls for o in c.outputs}),
         "scalar": spec.scalar,
         "with_params": bool(_param_list(dyn)),
     }

@@ -31,6 +31,7 @@ from .. import progress
 from ..model import Robot
 from . import numeric_ne as NE
 from .model import numeric_chain
+from ..codegen.files import write_texts
 from ..codegen.modules import load_module
 from .runners import CasadiRunner, OctaveRunner, find_octave
 
@@ -481,10 +482,9 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
 
 def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str, echo, targets=("c", "python")) -> CheckResult:
     """Compile and load the generated files in ``tmp`` and compare every function with its reference."""
-    header = tmp / f"{robot.name}_dynamics.h"
-    module_path = tmp / f"{robot.name}_dynamics.py"
-    header.write_text(gen.texts[header.name])
-    module_path.write_text(gen.texts[module_path.name])
+    paths = write_texts(tmp, gen.texts)
+    header = paths[f"{robot.name}_dynamics.h"]
+    module_path = paths[f"{robot.name}_dynamics.py"]
     compiler = find_compiler()
     lib = None
     if compiler is None:
@@ -495,8 +495,7 @@ def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str
     libs = {"c": lib}
     if "cpp" in targets:
         libs["cpp"] = None
-        hpp = tmp / f"{robot.name}_dynamics.hpp"
-        hpp.write_text(gen.texts[hpp.name])
+        hpp = paths[f"{robot.name}_dynamics.hpp"]
         if find_compiler(cxx=True) is None or find_eigen() is None:
             echo(f"{robot.name}: no C++ compiler or no Eigen (apt-get install g++ libeigen3-dev): skipping the C++ functions")
         else:
@@ -510,9 +509,7 @@ def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str
         except ImportError:
             echo(f"{robot.name}: casadi is not installed (pip install 'symdyn[casadi]'): skipping the CasADi functions")
         else:
-            cpath = tmp / f"{robot.name}_casadi.py"
-            cpath.write_text(gen.texts[cpath.name])
-            runners["casadi"] = CasadiRunner(load_module(cpath), {s.name: s for s in gen.specs})
+            runners["casadi"] = CasadiRunner(load_module(paths[f"{robot.name}_casadi.py"]), {s.name: s for s in gen.specs})
     octave_results = None
     if "matlab" in targets:
         runners["matlab"] = None
@@ -520,10 +517,6 @@ def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str
         if octave is None:
             echo(f"{robot.name}: GNU Octave not found (apt-get install octave): skipping the MATLAB functions")
         else:
-            for name, text in gen.texts.items():
-                if name.startswith("matlab/"):
-                    (tmp / name).parent.mkdir(parents=True, exist_ok=True)
-                    (tmp / name).write_text(text)
             with progress.stage("run Octave"):
                 octave_results = OctaveRunner(tmp / "matlab", robot, gen.specs, octave).run(inputs, values, tmp / "octave")
     module = load_module(module_path)

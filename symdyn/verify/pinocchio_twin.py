@@ -39,11 +39,8 @@ of Pinocchio's dynamics (``rnea`` ignores ``model.damping``/``model.friction``):
 Pinocchio's algorithms (``rnea``, ``crba``, ``aba``, ``computeGeneralizedGravity``,
 ``computeCoriolisMatrix``, ``getFrameJacobian``, ...), with the signature of
 :func:`symdyn.verify.check.reference`, so that generated code can be checked against
-Pinocchio in the same way as against the numeric Newton–Euler.
-
-:func:`urdf_model` loads a URDF with ``pinocchio.buildModelFromUrdf`` (optionally
-dropping links, e.g. the Panda's hand), and :func:`example_robot_data_urdf` finds the
-URDF files of the ``example-robot-data`` package (UR5, Panda).
+Pinocchio in the same way as against the numeric Newton–Euler. Its table of functions
+(:func:`functions`) is checked against the registry :data:`symdyn.codegen.functions.FUNCTIONS`.
 """
 
 from __future__ import annotations
@@ -56,6 +53,7 @@ import numpy as np
 import sympy as sp
 
 from ..model import Robot
+from ..symbols import velocity_pairs
 
 __all__ = ["PinocchioTwin", "twin", "twin_model", "friction_torque", "reference", "functions", "TOOL_FRAME"]
 
@@ -323,11 +321,6 @@ def friction_torque(robot: Robot, values: Mapping[sp.Symbol, float], qd) -> np.n
 # -- references ------------------------------------------------------------------------------------
 
 
-def _velocity_pairs(n):
-    """(i, j), i < j, in the column order of B (6.63): (1,2), (1,3), ..., (n-1,n)."""
-    return [(i, j) for i in range(n) for j in range(i + 1, n)]
-
-
 class _Algorithms:
     """Pinocchio evaluations for one twin (each at one state)."""
 
@@ -369,7 +362,7 @@ class _Algorithms:
 
     def B(self, q):
         eye, n = np.eye(self.n), self.n
-        cols = [self.V(q, eye[i] + eye[j]) - self.V(q, eye[i]) - self.V(q, eye[j]) for i, j in _velocity_pairs(n)]
+        cols = [self.V(q, eye[i] + eye[j]) - self.V(q, eye[i]) - self.V(q, eye[j]) for i, j in velocity_pairs(n)]
         return np.column_stack(cols) if cols else np.zeros((n, 0))
 
     def fd(self, q, qd, tau):
@@ -427,7 +420,7 @@ class _Algorithms:
         from .check import singular_jacobian
 
         if singular_jacobian(Jq):
-            size = {"Mx": (n, n), "Vx": (n,), "Gx": (n,), "Bx": (n, len(_velocity_pairs(n))), "Cx": (n, n)}[what]
+            size = {"Mx": (n, n), "Vx": (n,), "Gx": (n,), "Bx": (n, len(velocity_pairs(n))), "Cx": (n, n)}[what]
             return np.full(size, np.nan)
         Ji = np.linalg.inv(Jq)
         M = self.M(q)
@@ -445,7 +438,7 @@ class _Algorithms:
         eye = np.eye(n)
         if what == "Cx":
             return np.column_stack([W(eye[j]) for j in range(n)])
-        return np.column_stack([W(eye[i] + eye[j]) - W(eye[i]) - W(eye[j]) for i, j in _velocity_pairs(n)])
+        return np.column_stack([W(eye[i] + eye[j]) - W(eye[i]) - W(eye[j]) for i, j in velocity_pairs(n)])
 
 
 def functions(t: PinocchioTwin) -> dict:

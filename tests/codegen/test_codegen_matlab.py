@@ -17,6 +17,7 @@ import symdyn
 from symdyn.codegen.backends import backend
 from symdyn.codegen.emit import build
 from symdyn.errors import SymdynError
+from symdyn.codegen.files import write_texts
 from symdyn.codegen.modules import load_module
 from symdyn.verify import check as CHK
 from symdyn.verify import numeric_ne as NE
@@ -49,9 +50,7 @@ def run_octave(code: str, cwd: Path) -> subprocess.CompletedProcess:
 @lru_cache(maxsize=None)
 def folder(name: str) -> Path:
     gen, _, _ = generated(name)
-    for rel, text in backend("matlab").texts(gen.dynamics, gen.specs, None).items():
-        (_WORK / name / rel).parent.mkdir(parents=True, exist_ok=True)
-        (_WORK / name / rel).write_text(text)
+    write_texts(_WORK / name, backend("matlab").texts(gen.dynamics, gen.specs, None))
     return _WORK / name / "matlab"
 
 
@@ -106,9 +105,7 @@ def test_matlab_inputs_parameters_and_statuses(tmp_path):
 
 def test_a_symbolic_parameter_must_be_given(tmp_path):
     gen, _, _ = symbolic_one_link()
-    for rel, text in backend("matlab").texts(gen.dynamics, gen.specs, None).items():
-        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
-        (tmp_path / rel).write_text(text)
+    write_texts(tmp_path, backend("matlab").texts(gen.dynamics, gen.specs, None))
     values = {"m1": 1.5}
     npm = load_module(symbolic_one_link()[2])
     done = run_octave(f"addpath('{tmp_path / 'matlab'}');"

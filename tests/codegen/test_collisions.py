@@ -17,6 +17,7 @@ from symdyn.codegen.backends.cpp import render_cpp
 from symdyn.codegen.backends.c import render_c
 from symdyn.codegen.backends.numpy import render_python
 from symdyn.codegen.spec import function_specs
+from symdyn.codegen.files import write_texts
 from symdyn.codegen.modules import load_module
 from symdyn.verify import check as CHK
 
@@ -67,9 +68,7 @@ def _emit(robot, tmp_path):
     module.write_text(render_python(dyn, specs))
     (tmp_path / f"{robot.name}_dynamics.hpp").write_text(render_cpp(dyn, specs))
     for target in ("casadi", "matlab"):
-        for rel, text in backend(target).texts(dyn, specs, None).items():
-            (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
-            (tmp_path / rel).write_text(text)
+        write_texts(tmp_path, backend(target).texts(dyn, specs, None))
     _SPECS[robot.name] = specs
     return header, load_module(module)
 

@@ -14,7 +14,7 @@ from symdyn.codegen.backends import backend
 from symdyn.pipeline import generate
 from symdyn.errors import SymdynError
 
-from support.shared import ROOT, SHIPPED, generated
+from support.shared import ROOT, SHIPPED, generated, robot_path
 
 REGENERATE = (".venv/bin/symdyn derive robots/*.yaml -o generated --quiet && .venv/bin/symdyn derive robots/planar_2r.yaml "
               "robots/puma560.yaml -o generated --targets c,python,cpp,casadi,matlab,report --quiet && .venv/bin/symdyn derive "
@@ -43,19 +43,35 @@ def test_no_stray_generated_folders():
     assert folders == set(SHIPPED)
 
 
+DETERMINISM_ROBOTS = ("planar_2r", "spatial_4dof")
+ALL_TARGETS = "c,python,cpp,casadi,matlab,report"
+
+
 def _derive(out: Path, seed: str):
     env = dict(os.environ, PYTHONHASHSEED=seed)
-    files = [str(ROOT / "robots" / "planar_2r.yaml"), str(ROOT / "tests" / "robots" / "spatial_4dof.yaml")]
-    subprocess.run([sys.executable, "-m", "symdyn", "derive", *files, "-o", str(out), "--targets", "c,python,cpp,casadi,matlab,report", "--quiet"],
+    files = [str(robot_path(name)) for name in DETERMINISM_ROBOTS]
+    subprocess.run([sys.executable, "-m", "symdyn", "derive", *files, "-o", str(out), "--targets", ALL_TARGETS, "--quiet"],
                    check=True, env=env, capture_output=True, cwd=ROOT)
-    return {p.relative_to(out): p.read_bytes() for p in sorted(out.rglob("*")) if p.is_file()}
+    return {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(out.rglob("*")) if p.is_file()}
 
 
+@pytest.mark.xdist_group("spatial_4dof")  # beside the robot's other tests, which derive it once
 def test_outputs_are_byte_identical_across_runs_and_hash_seeds(tmp_path):
-    a = _derive(tmp_path / "a", "0")
-    c = _derive(tmp_path / "c", "4242")  # another process with another hash seed (the same seed again is the weaker case)
-    assert a == c and len([p for p in a if p.parts[1] != "matlab"]) == 10  # report.json too: it holds no timings
-    assert len([p for p in a if p.parts[1] == "matlab"]) == 2 * 26  # one file per function and the params
+    """A process with PYTHONHASHSEED=4242 writes what this one (another seed: random, or the
+    environment's) builds, for every target."""
+    assert os.environ.get("PYTHONHASHSEED") != "4242"
+    other = _derive(tmp_path / "a", "4242")
+    here = {}
+    for name in DETERMINISM_ROBOTS:
+        gen = generated(name)[0]
+        texts = dict(gen.texts)  # c, python, report
+        for target in ("cpp", "casadi", "matlab"):
+            texts.update(backend(target).texts(gen.dynamics, gen.specs, None))
+        here.update({f"{name}/{fname}": text for fname, text in texts.items()})
+    assert sorted(other) == sorted(here) and len([p for p in here if "/matlab/" not in p]) == 10  # report.json: no timings
+    assert len([p for p in here if "/matlab/" in p]) == 2 * 26  # one file per function and the params
+    for path, text in here.items():
+        assert other[path] == text.encode(), path
 
 
 def test_failed_write_leaves_previous_output_intact(tmp_path, monkeypatch):

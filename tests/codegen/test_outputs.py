@@ -232,3 +232,12 @@ def test_function_names_list_the_specs_in_order():
         assert [s.name for s in function_specs(dyn, ["gravity_terms", "inverse_dynamics"])] == ["inverse_dynamics", "gravity_terms"]
         with pytest.raises(KeyError, match="no emitted function 'nope'"):
             function_specs(dyn, ["nope"])
+
+
+def test_write_texts_makes_the_folders_of_nested_names_and_refuses_names_that_leave(tmp_path):
+    paths = F.write_texts(tmp_path / "w", {"a.h": "x\n", "matlab/r_mass_matrix.m": "y\n"})
+    assert paths["matlab/r_mass_matrix.m"].read_text() == "y\n" and (tmp_path / "w" / "a.h").read_text() == "x\n"
+    for bad in ("../escape.m", "/tmp/abs.m", "matlab/../../up.m"):
+        with pytest.raises(ValueError, match="leaves"):
+            F.write_texts(tmp_path / "w", {bad: "z"})
+    assert not (tmp_path / "escape.m").exists() and not (tmp_path / "up.m").exists()

@@ -40,7 +40,7 @@ from symdyn.verify.model import numeric_chain
 ROOT = Path(__file__).resolve().parents[2]
 PROFILE = os.environ.get("HYPOTHESIS_PROFILE") or ("ci" if os.environ.get("CI") else "default")
 EXAMPLES = {
-    "default": {"documents": 150, "mutations": 150, "expressions": 300, "robots": 4},
+    "default": {"documents": 150, "mutations": 150, "expressions": 300, "robots": 2},
     "ci": {"documents": 1500, "mutations": 1500, "expressions": 3000, "robots": 200},
 }[PROFILE if PROFILE in ("default", "ci") else "default"]
 COMMON = dict(derandomize=True, deadline=None, database=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from symdyn.kinematics.frames import chain_of
 from symdyn.verify import numeric_ne as NE
 
 from support.shared import ALL_ROBOTS, dynamics, ev, parameter_values, random_states, rel_err, robot, tolerance, twin
@@ -25,7 +26,7 @@ def test_transforms_match_numeric_twin(name):
 
 def test_standard_dh_joint_frames_put_the_axis_on_z():
     # joint i of a standard-DH robot moves about z_{i-1}: the joint-frame step must rotate about its Z
-    d = dynamics("spatial_3dof_std")
-    frames = d.chain.frames
+    # (the description's frames, as kinematics builds them: no derivation needed)
+    frames = chain_of(robot("spatial_3dof_std")).frames
     assert frames[0].pre == frames[0].pre.eye(4)
     assert frames[1].pre != frames[1].pre.eye(4)  # Tx(a_1) Rx(alpha_1) of the previous link

@@ -179,6 +179,7 @@ def test_modified_dh_frames_need_numeric_geometry():
     assert symdyn.derive(r, cartesian=False).joint_frames == "description"
 
 
+@pytest.mark.slow  # two 7-dof derivations (panda is a robot of the slow profile)
 def test_panda_from_its_urdf_costs_what_the_dh_panda_costs():
     """Issue 15's target: panda.urdf --tip panda_link8 --drop panda_hand within 1.05x of robots/panda.yaml."""
     pytest.importorskip("pinocchio")

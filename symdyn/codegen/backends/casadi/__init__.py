@@ -19,7 +19,7 @@ from sympy.printing.pycode import PythonCodePrinter
 
 from ...body import Namer, body
 from ...printers import Arithmetic
-from ...render import _common, _template, shared_context
+from ...render import _common, _param_list, _template, shared_context
 from .. import Backend
 
 __all__ = ["CasadiPrinter", "render_casadi", "BACKEND"]
@@ -40,7 +40,7 @@ class CasadiPrinter(Arithmetic, PythonCodePrinter):
 
 
 def _namer(dyn) -> Namer:
-    index = {p["name"]: k for k, p in enumerate(_common(dyn, [])["params"])}
+    index = {p["name"]: k for k, p in enumerate(_param_list(dyn))}
 
     def element(array: str, row: int, col: int, matrix: bool) -> str:
         return f"{array}[{row}, {col}]" if matrix else f"{array}[{row}]"

@@ -85,8 +85,6 @@ def numpy_context(dyn, spec) -> dict:
         "solve": [Line(x.name, x.expr) for x in b.solve],
         "solve_stores": list(b.solve_stores),
         "uses_params": "p" in b.reads,
-        # the arrays the function fills (a called function's are its own)
-        "py_arrays": [a for a in ctx["arrays"] if a.name not in ctx["called"] and not (spec.calls and a.name in ("dqdd_dq", "dqdd_dqd"))],
     })
     return ctx
 
