@@ -214,7 +214,8 @@ def check(file: str, states: int, seed: int, against: str, quiet: bool, toleranc
     Every C and numpy function (and the C++, CasADi and MATLAB/Octave ones with --targets) is compared with the
     independent numeric Newton-Euler at seeded random states; exit 1 when any relative error is above 1e-9.
     """
-    from .verify.check import EXTRA_TARGETS, TOLERANCE, check_robot
+    from .verify.check import TOLERANCE, check_robot
+    from .verify.runners import EXTRA_TARGETS, RUNNERS
 
     wanted = {t.strip() for t in extra.split(",") if t.strip()} | ({"cpp"} if cpp else set())
     if "all" in wanted:
@@ -237,8 +238,7 @@ def check(file: str, states: int, seed: int, against: str, quiet: bool, toleranc
         result = check_robot(robot, states=states, seed=seed, echo=echo, against=against, tolerance=tolerance, jobs=None,
                              targets=("c", "python", *chosen))
     keys = ("c", "python", *chosen)
-    titles = {"c": "C", "python": "numpy", "cpp": "C++", "casadi": "CasADi", "matlab": "Octave"}
-    click.echo(f"{'function':<36}" + "".join(f" {titles[k]:>10}" for k in keys))
+    click.echo(f"{'function':<36}" + "".join(f" {RUNNERS[k].title:>10}" for k in keys))
     for name, row in result.errors.items():
         cols = ["skipped" if row[k] is None else f"{row[k]:.2e}" for k in keys]
         click.echo(f"{name:<36}" + "".join(f" {c:>10}" for c in cols))

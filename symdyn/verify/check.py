@@ -32,8 +32,7 @@ from ..model import Robot
 from . import numeric_ne as NE
 from .model import numeric_chain
 from ..codegen.files import write_texts
-from ..codegen.modules import load_module
-from .runners import CasadiRunner, OctaveRunner, find_octave
+from .runners import EXTRA_TARGETS, RUNNERS, Setup
 
 __all__ = [
     "find_compiler", "compile_library", "CLibrary", "reference", "check_values",
@@ -412,8 +411,6 @@ class CheckResult:
 
 
 TOLERANCE = 1e-9
-#: targets ``symdyn check`` compares besides C and numpy when asked (``--targets``)
-EXTRA_TARGETS = ("cpp", "casadi", "matlab")
 
 
 def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s: None, workdir: Path | None = None,
@@ -481,47 +478,23 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
 
 
 def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str, echo, targets=("c", "python")) -> CheckResult:
-    """Compile and load the generated files in ``tmp`` and compare every function with its reference."""
-    paths = write_texts(tmp, gen.texts)
-    header = paths[f"{robot.name}_dynamics.h"]
-    module_path = paths[f"{robot.name}_dynamics.py"]
-    compiler = find_compiler()
-    lib = None
-    if compiler is None:
-        echo(f"{robot.name}: no C compiler found (install gcc or set CC): skipping the C functions")
-    else:
-        with progress.stage("compile"):
-            lib = compile_library(header, gen.specs, robot, tmp)
-    libs = {"c": lib}
-    if "cpp" in targets:
-        libs["cpp"] = None
-        hpp = paths[f"{robot.name}_dynamics.hpp"]
-        if find_compiler(cxx=True) is None or find_eigen() is None:
-            echo(f"{robot.name}: no C++ compiler or no Eigen (apt-get install g++ libeigen3-dev): skipping the C++ functions")
+    """Start every chosen target's runner (:data:`~symdyn.verify.runners.RUNNERS`: compile, import
+    or run the generated files written in ``tmp``) and compare every function with its reference.
+    A target whose tools are missing is reported and left out (its column: None)."""
+    setup = Setup(robot, gen.specs, write_texts(tmp, gen.texts), tmp, values, inputs)
+    evaluators: dict[str, object] = {}
+    for target in ("c", "python", *(t for t in EXTRA_TARGETS if t in targets)):
+        runner = RUNNERS[target]
+        why = runner.missing()
+        if why is not None:
+            echo(f"{robot.name}: {why}: skipping the {runner.title} functions")
+            evaluators[target] = None
+            continue
+        if runner.stage is None:
+            evaluators[target] = runner.start(setup)
         else:
-            with progress.stage("compile C++"):
-                libs["cpp"] = compile_library(hpp, gen.specs, robot, tmp / "cpp", target="cpp")
-    runners = {}
-    if "casadi" in targets:
-        runners["casadi"] = None
-        try:
-            import casadi  # noqa: F401
-        except ImportError:
-            echo(f"{robot.name}: casadi is not installed (pip install 'symdyn[casadi]'): skipping the CasADi functions")
-        else:
-            runners["casadi"] = CasadiRunner(load_module(paths[f"{robot.name}_casadi.py"]), {s.name: s for s in gen.specs})
-    octave_results = None
-    if "matlab" in targets:
-        runners["matlab"] = None
-        octave = find_octave()
-        if octave is None:
-            echo(f"{robot.name}: GNU Octave not found (apt-get install octave): skipping the MATLAB functions")
-        else:
-            with progress.stage("run Octave"):
-                octave_results = OctaveRunner(tmp / "matlab", robot, gen.specs, octave).run(inputs, values, tmp / "octave")
-    module = load_module(module_path)
-    pvals = {p.name: values[p.symbol] for p in robot.parameters if p.kind != "constant"}
-    pvector = [values[p.symbol] for p in robot.parameters if p.kind != "constant"] or None
+            with progress.stage(runner.stage):
+                evaluators[target] = runner.start(setup)
     errors = {}
     pin_twin = pin_names = None
     if against == "pinocchio":
@@ -538,33 +511,16 @@ def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str
                 ref = PT.reference(robot, values, spec.name, inputs, twin_=pin_twin)
             else:
                 ref = reference(robot, values, spec.name, inputs)
-            row = {"c": None, "python": None}
-            for key, compiled in libs.items():
-                row[key] = None
-                if compiled is not None:
-                    outs, _ = compiled.call(spec.name, inputs, compiled.params(robot, values))
-                    row[key] = relative_error(joined(outs).reshape(ref.shape), ref)
-            for key, runner in runners.items():
-                row[key] = None
-                if key == "casadi" and runner is not None:
-                    outs, _ = runner.call(spec.name, inputs, pvector)
-                elif key == "matlab" and octave_results is not None:
-                    outs, _ = octave_results[spec.name]
-                else:
+            row = {}
+            for target, evaluate in evaluators.items():
+                row[target] = None
+                if evaluate is None:
                     continue
-                got = joined(outs)
-                if not spec.inputs:
+                got = joined(evaluate(spec)[0])
+                if not spec.inputs and got.size != ref.size:  # base_parameters(params): one value for every state
                     got = np.broadcast_to(got, ref.shape)
-                row[key] = relative_error(np.asarray(got).reshape(ref.shape), ref)
-            args = [inputs[a.name] for a in spec.inputs]
-            got = getattr(module, spec.name)(*args, params=pvals or None)
-            if spec.status:  # (value, ..., status)
-                got = got[:-1] if len(got) > 2 else got[0]
-            got = joined(got)
-            if not spec.inputs:  # base_parameters(params): the same values for every state
-                got = np.broadcast_to(got, ref.shape)
-            row["python"] = relative_error(np.asarray(got).reshape(ref.shape), ref)
+                row[target] = relative_error(np.asarray(got).reshape(ref.shape), ref)
             errors[spec.name] = row
             progress.step(spec.name)
     ok = all((v is None or v <= TOLERANCE) for row in errors.values() for v in row.values())
-    return CheckResult(equal_methods=how, errors=errors, compiler=compiler, ok=ok)
+    return CheckResult(equal_methods=how, errors=errors, compiler=find_compiler() if evaluators["c"] else None, ok=ok)

@@ -1,7 +1,12 @@
-"""Run the CasADi and MATLAB/Octave targets at many states, for ``symdyn check`` and the tests.
+"""Run every target's generated code at many states, for ``symdyn check`` and the tests.
 
-Both give what :meth:`symdyn.verify.check.CLibrary.call` gives: for a function and inputs of
-shape (N, size), its outputs (each of shape (N, *array shape)) and statuses (N,).
+Each runner gives what :meth:`symdyn.verify.check.CLibrary.call` gives: for a function and
+inputs of shape (N, size), its outputs (each of shape (N, *array shape)) and statuses (N,).
+
+:data:`RUNNERS` is the registry ``symdyn check`` reads, one :class:`Runner` per target it can
+compare (``c``, ``python``, ``cpp``, ``casadi``, ``matlab``): the column title, what the target
+needs on the machine, and how to start it on the generated files. A new target that
+``symdyn check`` should compare is its runner here and one line in :data:`RUNNERS`.
 """
 
 from __future__ import annotations
@@ -10,14 +15,14 @@ import shutil
 import subprocess
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping, Sequence
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 import sympy as sp
 
 from ..model import Robot
 
-__all__ = ["CasadiRunner", "OctaveRunner", "find_octave"]
+__all__ = ["CasadiRunner", "OctaveRunner", "find_octave", "Runner", "Setup", "RUNNERS", "EXTRA_TARGETS"]
 
 
 def find_octave() -> str | None:
@@ -100,3 +105,114 @@ class OctaveRunner:
                 o[k] = numbers[at:at + a.size].reshape(a.shape) if a.size else 0.0
                 at += a.size
         return results
+
+
+# -- the registry of symdyn check ------------------------------------------------------------------
+
+#: evaluate(spec) -> (outputs, statuses) of one function at every state
+Evaluate = Callable[[object], tuple[Sequence[np.ndarray], np.ndarray]]
+
+
+@dataclass(frozen=True)
+class Setup:
+    """What a runner starts from: the generated files written in ``workdir`` (``paths``: file
+    name -> path), the parameter values and the states (``inputs``: array name -> (N, size))."""
+
+    robot: Robot
+    specs: Sequence
+    paths: Mapping[str, Path]
+    workdir: Path
+    values: Mapping[sp.Symbol, float]
+    inputs: Mapping[str, np.ndarray]
+
+    def file(self, suffix: str) -> Path:
+        return self.paths[f"{self.robot.name}{suffix}"]
+
+    @property
+    def param_dict(self) -> dict[str, float]:
+        return {p.name: self.values[p.symbol] for p in self.robot.parameters if p.kind != "constant"}
+
+
+@dataclass(frozen=True)
+class Runner:
+    """How ``symdyn check`` runs one target.
+
+    title: its column in the table; missing() -> why it cannot run on this machine (the
+    install hint), or None; start(setup) -> evaluate (compiles, imports or runs the generated
+    code once); stage: its progress stage while starting, if any.
+    """
+
+    target: str
+    title: str
+    missing: Callable[[], str | None]
+    start: Callable[[Setup], Evaluate]
+    stage: str | None = None
+
+
+def _c_missing(cxx: bool = False) -> str | None:
+    from .check import find_compiler, find_eigen
+
+    if not cxx:
+        return None if find_compiler() else "no C compiler found (install gcc or set CC)"
+    if find_compiler(cxx=True) is None or find_eigen() is None:
+        return "no C++ compiler or no Eigen (apt-get install g++ libeigen3-dev)"
+    return None
+
+
+def _c_start(setup: Setup, target: str = "c") -> Evaluate:
+    from .check import compile_library
+
+    header = setup.file("_dynamics.hpp" if target == "cpp" else "_dynamics.h")
+    lib = compile_library(header, setup.specs, setup.robot, setup.workdir / target, target=target)
+    params = lib.params(setup.robot, setup.values)
+    return lambda spec: lib.call(spec.name, setup.inputs, params)
+
+
+def _numpy_start(setup: Setup) -> Evaluate:
+    from ..codegen.modules import load_module
+
+    module = load_module(setup.file("_dynamics.py"))
+    params = setup.param_dict or None
+
+    def evaluate(spec):
+        got = getattr(module, spec.name)(*(setup.inputs[a.name] for a in spec.inputs), params=params)
+        got = list(got) if isinstance(got, tuple) else [got]
+        status = np.asarray(got.pop()) if spec.status else np.zeros(len(next(iter(setup.inputs.values()))), dtype=int)
+        return got, status
+
+    return evaluate
+
+
+def _casadi_missing() -> str | None:
+    try:
+        import casadi  # noqa: F401
+    except ImportError:
+        return "casadi is not installed (pip install 'symdyn[casadi]')"
+    return None
+
+
+def _casadi_start(setup: Setup) -> Evaluate:
+    from ..codegen.modules import load_module
+
+    runner = CasadiRunner(load_module(setup.file("_casadi.py")), {s.name: s for s in setup.specs})
+    pvector = list(setup.param_dict.values()) or None
+    return lambda spec: runner.call(spec.name, setup.inputs, pvector)
+
+
+def _octave_start(setup: Setup) -> Evaluate:
+    runner = OctaveRunner(setup.workdir / "matlab", setup.robot, setup.specs, find_octave())
+    results = runner.run(setup.inputs, setup.values, setup.workdir / "octave")
+    return lambda spec: results[spec.name]
+
+
+#: ``symdyn check``'s targets, in the order of its columns; c and python always run
+RUNNERS: dict[str, Runner] = {
+    "c": Runner("c", "C", _c_missing, _c_start, stage="compile"),
+    "python": Runner("python", "numpy", lambda: None, _numpy_start),
+    "cpp": Runner("cpp", "C++", lambda: _c_missing(cxx=True), lambda s: _c_start(s, "cpp"), stage="compile C++"),
+    "casadi": Runner("casadi", "CasADi", _casadi_missing, _casadi_start),
+    "matlab": Runner("matlab", "Octave", lambda: None if find_octave() else "GNU Octave not found (apt-get install octave)",
+                     _octave_start, stage="run Octave"),
+}
+#: the targets ``symdyn check --targets`` adds to c and python
+EXTRA_TARGETS: tuple[str, ...] = tuple(t for t in RUNNERS if t not in ("c", "python"))

@@ -91,3 +91,20 @@ def test_check_compares_the_chosen_targets_in_columns_of_their_own():
             assert "skipped" not in cells
     code, out, err = run("check", "robots/one_link.yaml", "--targets", "fortran")
     assert code == 2 and "unknown target(s) fortran; choose from cpp, casadi, matlab or all" in err
+
+
+def test_check_leaves_out_a_target_whose_tool_is_missing_and_says_how_to_install_it(monkeypatch):
+    import symdyn
+    from symdyn.verify import runners
+    from symdyn.verify.check import check_robot
+
+    monkeypatch.setattr(runners, "find_octave", lambda: None)
+    monkeypatch.setitem(sys.modules, "casadi", None)  # import casadi raises ImportError
+    said = []
+    result = check_robot(symdyn.load_robot(ROOT / "robots" / "one_link.yaml"), states=2, echo=said.append,
+                         targets=("c", "python", "casadi", "matlab"))
+    assert "one_link: GNU Octave not found (apt-get install octave): skipping the Octave functions" in said
+    assert "one_link: casadi is not installed (pip install 'symdyn[casadi]'): skipping the CasADi functions" in said
+    assert result.ok and all(row["casadi"] is None and row["matlab"] is None for row in result.errors.values())
+    assert all(row["python"] < 1e-9 for row in result.errors.values())
+    assert list(runners.RUNNERS) == ["c", "python", *runners.EXTRA_TARGETS]

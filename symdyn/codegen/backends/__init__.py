@@ -5,7 +5,8 @@ file's layout, the file name), its printer, the context of one function (:attr:`
 the target-neutral body of :func:`symdyn.codegen.body.body` printed and named for the target) and
 a render function. The code generator
 (:func:`symdyn.codegen.emit.build`) renders the chosen targets in the registry's order; adding
-a target is its module here, its templates folder and one line in :data:`_MODULES`.
+a target is its module here, its templates folder and one line in :data:`_MODULES` (and, for
+``symdyn check`` to compare it, its runner in :data:`symdyn.verify.runners.RUNNERS`).
 """
 
 from __future__ import annotations
