@@ -220,6 +220,7 @@ def check(file: str, states: int, seed: int, against: str, quiet: bool, toleranc
     wanted = {t.strip() for t in extra.split(",") if t.strip()} | ({"cpp"} if cpp else set())
     if "all" in wanted:
         wanted = (wanted - {"all"}) | set(EXTRA_TARGETS)
+    wanted -= {"c", "python"}  # always compared
     bad = sorted(wanted - set(EXTRA_TARGETS))
     if bad:
         raise click.BadParameter(f"unknown target(s) {', '.join(bad)}; choose from {', '.join(EXTRA_TARGETS)} or all",

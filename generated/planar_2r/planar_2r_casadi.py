@@ -119,6 +119,11 @@ def _function(name, inputs, outputs, kind):
     raise ValueError(f"kind must be 'SX' or 'MX', got {kind!r}")
 
 
+def _finite(*values):
+    """1 where every element of the values is finite (neither NaN nor infinite)."""
+    return ca.logic_all(ca.vertcat(*[ca.vec(ca.fabs(v) < ca.inf) for v in values]))
+
+
 def _guard(ok, *values):
     """The values where ok, else NaN; and the status (0 where ok, else 1)."""
     return [ca.if_else(ok, v, ca.DM.nan(v.size1(), v.size2())) for v in values] + [ca.if_else(ok, 0, 1)]
@@ -217,6 +222,7 @@ def forward_dynamics(kind="SX"):
     qdd[1] = r0*z0 - l1_0*x_1
     ok = d0 > 0  # M positive definite (its LDL^T pivots)
     ok = ca.logic_and(ok, d1 > 0)
+    ok = ca.logic_and(ok, _finite(q, qd, tau, qdd))  # a diverged state
     qdd, status = _guard(ok, qdd)
     return _function("forward_dynamics", [("q", q), ("qd", qd), ("tau", tau), ("p", p)],
                      [("qdd", qdd), ("status", status)], kind)
@@ -328,6 +334,7 @@ def forward_dynamics_derivatives(kind="SX"):
     dtau_dq, dtau_dqd = inverse_dynamics_derivatives()(q, qd, qdd, p)  # at qdd = FD(q, qd, tau)
     dqdd_dq = -ca.mtimes(Minv, dtau_dq)
     dqdd_dqd = -ca.mtimes(Minv, dtau_dqd)
+    ok = ca.logic_and(ok, _finite(q, qd, tau, dqdd_dq, dqdd_dqd, Minv))  # a diverged state
     dqdd_dq, dqdd_dqd, Minv, status = _guard(ok, dqdd_dq, dqdd_dqd, Minv)
     return _function("forward_dynamics_derivatives", [("q", q), ("qd", qd), ("tau", tau), ("p", p)],
                      [("dqdd_dq", dqdd_dq), ("dqdd_dqd", dqdd_dqd), ("Minv", Minv), ("status", status)], kind)

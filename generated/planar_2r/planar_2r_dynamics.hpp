@@ -12,18 +12,22 @@
  * template on the scalar type, deduced from its Eigen arguments (fixed-size, dynamic-size or
  * expressions, of equal scalars): double, float, or a scalar of automatic differentiation
  * (Eigen::AutoDiffScalar, ceres::Jet, CppAD::AD) whose sin, cos, tan, sqrt, abs and pow are
- * found by argument-dependent lookup. Literals are converted to the scalar (Scalar(0.5)), so a
- * float call computes in float throughout.
+ * found by argument-dependent lookup. Literals are of the scalar's type (Scalar(0.5): a float
+ * call computes in float throughout), or of its value type for Eigen::AutoDiffScalar (double:
+ * Eigen's sums and products with a double need no derivative vector). With dynamic-size derivatives (Eigen::AutoDiffScalar<Eigen::VectorXd>),
+ * an argument or parameter given without derivatives is a constant: it gets zero derivatives of
+ * the size of the others, as Eigen needs one size in every operation.
  *   auto tau = planar_2r::inverse_dynamics(q, qd, qdd);   // Eigen::Matrix<Scalar, 2, 1>
  *   auto M = planar_2r::mass_matrix(q);                   // Eigen::Matrix<Scalar, 2, 2>
- *   int status; auto qdd = planar_2r::forward_dynamics(q, qd, tau, planar_2r::Params<double>(), &status);
+ *   int status; auto qdd = planar_2r::forward_dynamics(q, qd, tau, &status);
  * Functions with several outputs return a std::tuple (auto [M, h] = planar_2r::dynamics_terms(q, qd);).
  * Functions with a status take an optional last argument int *status (0 on success; the outputs
  * are NaN otherwise, as in the C header). Joint variables are q1..q2 (theta for revolute,
  * d for prismatic joints), SI units, radians.
  * Runtime and symbolic parameters are fields of planar_2r::Params<Scalar>, initialised to the
  * given defaults (symbolic parameters without a default are NaN); every function takes one after
- * its Eigen arguments (default: Params<Scalar>()).
+ * its Eigen arguments (default: Params<Scalar>()), before the status of a function that has one:
+ *   planar_2r::Params<double> p; auto qdd = planar_2r::forward_dynamics(q, qd, tau, p, &status);
  * The raw kernels (flat row-major arrays, as the C header's functions) are planar_2r::detail::planar_2r_NAME.
  *
  * Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation counts
@@ -82,15 +86,24 @@
 #ifndef PLANAR_2R_DYNAMICS_HPP
 #define PLANAR_2R_DYNAMICS_HPP
 
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <tuple>
 #include <type_traits>
+#include <utility>
 
 #include <Eigen/Core>
 
+namespace Eigen {
+template <typename DerivativeType>
+class AutoDiffScalar;  // (unsupported/Eigen/AutoDiff) declared only, for detail::is_autodiff_ and detail::literal_
+}
+
 /* The printed expressions write literals as planar_2r_R(0.5) and calls as planar_2r_sin(x) (as in
- * the C header): in this header they are Scalar(0.5) and sin(x) of the kernel's scalar. Macros of
+ * the C header): in this header they are detail::real_<Scalar>(0.5) and sin(x) of the kernel's
+ * scalar. Macros of
  * the including program with these names (or those of the C header) are set aside and restored
  * at the end, as are macros named like a parameter. */
 #pragma push_macro("planar_2r_R")
@@ -123,7 +136,7 @@
 #undef m2
 #pragma push_macro("g")
 #undef g
-#define planar_2r_R(x) Scalar(x)
+#define planar_2r_R(x) real_<Scalar>(x)
 #define planar_2r_sin sin
 #define planar_2r_cos cos
 #define planar_2r_tan tan
@@ -170,11 +183,51 @@ using std::sin;
 using std::sqrt;
 using std::tan;
 
+/* Eigen::AutoDiffScalar, whose derivative vector may have a dynamic size */
+template <typename Scalar>
+struct is_autodiff_ : std::false_type {
+};
+template <typename D>
+struct is_autodiff_<Eigen::AutoDiffScalar<D>> : std::true_type {
+};
+
+/* the type of literals: the scalar itself, or an AutoDiffScalar's value type (a double needs no
+ * derivative vector in Eigen's sums and products) */
+template <typename Scalar>
+struct literal_ {
+    using type = Scalar;
+};
+template <typename D>
+struct literal_<Eigen::AutoDiffScalar<D>> {
+    using type = typename Eigen::AutoDiffScalar<D>::Real;
+};
+template <typename Scalar>
+using real_ = typename literal_<Scalar>::type;
+
 /* sgn(x) of Coulomb friction (6.111): -1, 0 or 1 */
 template <typename Scalar>
-inline Scalar sign_(const Scalar &x)
+inline real_<Scalar> sign_(const Scalar &x)
 {
-    return Scalar(int(x > Scalar(0)) - int(x < Scalar(0)));
+    return real_<Scalar>(int(x > Scalar(0)) - int(x < Scalar(0)));
+}
+
+/* the arguments' values (arrays of n scalars) with derivative vectors of one size: a value
+ * without derivatives (a constant, a parameter's default) gets zeros; nothing for other scalars */
+template <typename Scalar>
+inline void coherent_(std::initializer_list<std::pair<Scalar *, int>> values)
+{
+    if constexpr (is_autodiff_<Scalar>::value) {
+        Eigen::Index size = 0;
+        for (const auto &v : values)
+            for (int i = 0; i < v.second; ++i)
+                size = std::max(size, v.first[i].derivatives().size());
+        for (const auto &v : values)
+            for (int i = 0; i < v.second; ++i)
+                if (v.first[i].derivatives().size() == 0)
+                    v.first[i].derivatives().setZero(size);
+    } else {
+        (void)values;
+    }
 }
 
 /* x is neither NaN nor infinite (for any scalar: x - x is 0 only then) */
@@ -929,15 +982,17 @@ inline Eigen::Matrix<Scalar, 2, 1> inverse_dynamics(const Eigen::MatrixBase<D1> 
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::inverse_dynamics: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::inverse_dynamics: the arguments' scalar types differ");
     eigen_assert(qd.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "planar_2r::inverse_dynamics: the arguments' scalar types differ");
     eigen_assert(qdd.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> qdd_ = qdd;
+    Eigen::Matrix<Scalar, 2, 1> qdd_ = qdd;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { qdd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar tau_[2];
-detail::planar_2r_inverse_dynamics(q_.data(), qd_.data(), qdd_.data(), &p, tau_);
+    detail::planar_2r_inverse_dynamics(q_.data(), qd_.data(), qdd_.data(), &p_, tau_);
     return Eigen::Matrix<Scalar, 2, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 1>>(tau_));
 }
 
@@ -950,18 +1005,27 @@ inline Eigen::Matrix<Scalar, 2, 1> forward_dynamics(const Eigen::MatrixBase<D1> 
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::forward_dynamics: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::forward_dynamics: the arguments' scalar types differ");
     eigen_assert(qd.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "planar_2r::forward_dynamics: the arguments' scalar types differ");
     eigen_assert(tau.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> tau_ = tau;
+    Eigen::Matrix<Scalar, 2, 1> tau_ = tau;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { tau_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar qdd_[2];
-const int s = detail::planar_2r_forward_dynamics(q_.data(), qd_.data(), tau_.data(), &p, qdd_);
+    const int s = detail::planar_2r_forward_dynamics(q_.data(), qd_.data(), tau_.data(), &p_, qdd_);
     if (status)
         *status = s;
     return Eigen::Matrix<Scalar, 2, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 1>>(qdd_));
+}
+
+/* forward_dynamics with the default parameters and a status: forward_dynamics(q, qd, tau, &status). */
+template <typename D1, typename D2, typename D3, typename Scalar = typename D1::Scalar>
+inline Eigen::Matrix<Scalar, 2, 1> forward_dynamics(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &tau, int *status)
+{
+    return forward_dynamics(q, qd, tau, Params<Scalar>(), status);
 }
 
 /* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q).
@@ -972,16 +1036,18 @@ inline std::tuple<Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 2>> inve
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::inverse_dynamics_derivatives: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::inverse_dynamics_derivatives: the arguments' scalar types differ");
     eigen_assert(qd.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "planar_2r::inverse_dynamics_derivatives: the arguments' scalar types differ");
     eigen_assert(qdd.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> qdd_ = qdd;
+    Eigen::Matrix<Scalar, 2, 1> qdd_ = qdd;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { qdd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar dtau_dq_[4];
     Scalar dtau_dqd_[4];
-detail::planar_2r_inverse_dynamics_derivatives(q_.data(), qd_.data(), qdd_.data(), &p, dtau_dq_, dtau_dqd_);
+    detail::planar_2r_inverse_dynamics_derivatives(q_.data(), qd_.data(), qdd_.data(), &p_, dtau_dq_, dtau_dqd_);
     return std::tuple<Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 2>>(Eigen::Matrix<Scalar, 2, 2>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 2, Eigen::RowMajor>>(dtau_dq_)), Eigen::Matrix<Scalar, 2, 2>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 2, Eigen::RowMajor>>(dtau_dqd_)));
 }
 
@@ -994,20 +1060,29 @@ inline std::tuple<Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 2>, Eige
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::forward_dynamics_derivatives: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::forward_dynamics_derivatives: the arguments' scalar types differ");
     eigen_assert(qd.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "planar_2r::forward_dynamics_derivatives: the arguments' scalar types differ");
     eigen_assert(tau.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> tau_ = tau;
+    Eigen::Matrix<Scalar, 2, 1> tau_ = tau;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { tau_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar dqdd_dq_[4];
     Scalar dqdd_dqd_[4];
     Scalar Minv_[4];
-const int s = detail::planar_2r_forward_dynamics_derivatives(q_.data(), qd_.data(), tau_.data(), &p, dqdd_dq_, dqdd_dqd_, Minv_);
+    const int s = detail::planar_2r_forward_dynamics_derivatives(q_.data(), qd_.data(), tau_.data(), &p_, dqdd_dq_, dqdd_dqd_, Minv_);
     if (status)
         *status = s;
     return std::tuple<Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 2>>(Eigen::Matrix<Scalar, 2, 2>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 2, Eigen::RowMajor>>(dqdd_dq_)), Eigen::Matrix<Scalar, 2, 2>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 2, Eigen::RowMajor>>(dqdd_dqd_)), Eigen::Matrix<Scalar, 2, 2>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 2, Eigen::RowMajor>>(Minv_)));
+}
+
+/* forward_dynamics_derivatives with the default parameters and a status: forward_dynamics_derivatives(q, qd, tau, &status). */
+template <typename D1, typename D2, typename D3, typename Scalar = typename D1::Scalar>
+inline std::tuple<Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 2>> forward_dynamics_derivatives(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &tau, int *status)
+{
+    return forward_dynamics_derivatives(q, qd, tau, Params<Scalar>(), status);
 }
 
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
@@ -1018,18 +1093,20 @@ inline Eigen::Matrix<Scalar, 2, 1> inverse_dynamics_wrench(const Eigen::MatrixBa
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::inverse_dynamics_wrench: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::inverse_dynamics_wrench: the arguments' scalar types differ");
     eigen_assert(qd.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "planar_2r::inverse_dynamics_wrench: the arguments' scalar types differ");
     eigen_assert(qdd.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> qdd_ = qdd;
+    Eigen::Matrix<Scalar, 2, 1> qdd_ = qdd;
     static_assert(std::is_same<typename D4::Scalar, Scalar>::value, "planar_2r::inverse_dynamics_wrench: the arguments' scalar types differ");
     eigen_assert(f_tip.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> f_tip_ = f_tip;
+    Eigen::Matrix<Scalar, 6, 1> f_tip_ = f_tip;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { qdd_.data(), 2 }, { f_tip_.data(), 6 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar tau_[2];
-detail::planar_2r_inverse_dynamics_wrench(q_.data(), qd_.data(), qdd_.data(), f_tip_.data(), &p, tau_);
+    detail::planar_2r_inverse_dynamics_wrench(q_.data(), qd_.data(), qdd_.data(), f_tip_.data(), &p_, tau_);
     return Eigen::Matrix<Scalar, 2, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 1>>(tau_));
 }
 
@@ -1041,9 +1118,11 @@ inline Eigen::Matrix<Scalar, 2, 2> mass_matrix(const Eigen::MatrixBase<D1> &q, c
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::mass_matrix: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar M_[4];
-detail::planar_2r_mass_matrix(q_.data(), &p, M_);
+    detail::planar_2r_mass_matrix(q_.data(), &p_, M_);
     return Eigen::Matrix<Scalar, 2, 2>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 2, Eigen::RowMajor>>(M_));
 }
 
@@ -1055,13 +1134,15 @@ inline std::tuple<Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 1>> dyna
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::dynamics_terms: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::dynamics_terms: the arguments' scalar types differ");
     eigen_assert(qd.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar M_[4];
     Scalar h_[2];
-detail::planar_2r_dynamics_terms(q_.data(), qd_.data(), &p, M_, h_);
+    detail::planar_2r_dynamics_terms(q_.data(), qd_.data(), &p_, M_, h_);
     return std::tuple<Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 1>>(Eigen::Matrix<Scalar, 2, 2>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 2, Eigen::RowMajor>>(M_)), Eigen::Matrix<Scalar, 2, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 1>>(h_)));
 }
 
@@ -1073,12 +1154,14 @@ inline Eigen::Matrix<Scalar, 2, 1> velocity_terms(const Eigen::MatrixBase<D1> &q
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::velocity_terms: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::velocity_terms: the arguments' scalar types differ");
     eigen_assert(qd.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar V_[2];
-detail::planar_2r_velocity_terms(q_.data(), qd_.data(), &p, V_);
+    detail::planar_2r_velocity_terms(q_.data(), qd_.data(), &p_, V_);
     return Eigen::Matrix<Scalar, 2, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 1>>(V_));
 }
 
@@ -1090,9 +1173,11 @@ inline Eigen::Matrix<Scalar, 2, 1> gravity_terms(const Eigen::MatrixBase<D1> &q,
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::gravity_terms: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar G_[2];
-detail::planar_2r_gravity_terms(q_.data(), &p, G_);
+    detail::planar_2r_gravity_terms(q_.data(), &p_, G_);
     return Eigen::Matrix<Scalar, 2, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 1>>(G_));
 }
 
@@ -1104,9 +1189,11 @@ inline Eigen::Matrix<Scalar, 2, 1> friction_terms(const Eigen::MatrixBase<D1> &q
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::friction_terms: the arguments' scalar types differ");
     eigen_assert(qd.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { qd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar F_[2];
-detail::planar_2r_friction_terms(qd_.data(), &p, F_);
+    detail::planar_2r_friction_terms(qd_.data(), &p_, F_);
     return Eigen::Matrix<Scalar, 2, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 1>>(F_));
 }
 
@@ -1118,9 +1205,11 @@ inline Eigen::Matrix<Scalar, 2, 1> coriolis_coefficients(const Eigen::MatrixBase
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::coriolis_coefficients: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar B_[2];
-detail::planar_2r_coriolis_coefficients(q_.data(), &p, B_);
+    detail::planar_2r_coriolis_coefficients(q_.data(), &p_, B_);
     return Eigen::Matrix<Scalar, 2, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 1>>(B_));
 }
 
@@ -1132,9 +1221,11 @@ inline Eigen::Matrix<Scalar, 2, 2> centrifugal_coefficients(const Eigen::MatrixB
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::centrifugal_coefficients: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar C_[4];
-detail::planar_2r_centrifugal_coefficients(q_.data(), &p, C_);
+    detail::planar_2r_centrifugal_coefficients(q_.data(), &p_, C_);
     return Eigen::Matrix<Scalar, 2, 2>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 2, Eigen::RowMajor>>(C_));
 }
 
@@ -1146,12 +1237,14 @@ inline Eigen::Matrix<Scalar, 2, 2> coriolis_matrix(const Eigen::MatrixBase<D1> &
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::coriolis_matrix: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::coriolis_matrix: the arguments' scalar types differ");
     eigen_assert(qd.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar Cm_[4];
-detail::planar_2r_coriolis_matrix(q_.data(), qd_.data(), &p, Cm_);
+    detail::planar_2r_coriolis_matrix(q_.data(), qd_.data(), &p_, Cm_);
     return Eigen::Matrix<Scalar, 2, 2>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 2, Eigen::RowMajor>>(Cm_));
 }
 
@@ -1163,9 +1256,11 @@ inline Eigen::Matrix<Scalar, 4, 4> forward_kinematics(const Eigen::MatrixBase<D1
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::forward_kinematics: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar T_[16];
-detail::planar_2r_forward_kinematics(q_.data(), &p, T_);
+    detail::planar_2r_forward_kinematics(q_.data(), &p_, T_);
     return Eigen::Matrix<Scalar, 4, 4>(Eigen::Map<const Eigen::Matrix<Scalar, 4, 4, Eigen::RowMajor>>(T_));
 }
 
@@ -1177,12 +1272,14 @@ inline Scalar kinetic_energy(const Eigen::MatrixBase<D1> &q, const Eigen::Matrix
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::kinetic_energy: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::kinetic_energy: the arguments' scalar types differ");
     eigen_assert(qd.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar k_[1];
-detail::planar_2r_kinetic_energy(q_.data(), qd_.data(), &p, k_);
+    detail::planar_2r_kinetic_energy(q_.data(), qd_.data(), &p_, k_);
     return k_[0];
 }
 
@@ -1194,9 +1291,11 @@ inline Scalar potential_energy(const Eigen::MatrixBase<D1> &q, const Params<Scal
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::potential_energy: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar u_[1];
-detail::planar_2r_potential_energy(q_.data(), &p, u_);
+    detail::planar_2r_potential_energy(q_.data(), &p_, u_);
     return u_[0];
 }
 
@@ -1208,9 +1307,11 @@ inline Eigen::Matrix<Scalar, 2, 2> jacobian(const Eigen::MatrixBase<D1> &q, cons
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::jacobian: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar J_[4];
-detail::planar_2r_jacobian(q_.data(), &p, J_);
+    detail::planar_2r_jacobian(q_.data(), &p_, J_);
     return Eigen::Matrix<Scalar, 2, 2>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 2, Eigen::RowMajor>>(J_));
 }
 
@@ -1223,12 +1324,21 @@ inline Eigen::Matrix<Scalar, 2, 2> cartesian_mass_matrix(const Eigen::MatrixBase
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::cartesian_mass_matrix: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar Mx_[4];
-const int s = detail::planar_2r_cartesian_mass_matrix(q_.data(), &p, Mx_);
+    const int s = detail::planar_2r_cartesian_mass_matrix(q_.data(), &p_, Mx_);
     if (status)
         *status = s;
     return Eigen::Matrix<Scalar, 2, 2>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 2, Eigen::RowMajor>>(Mx_));
+}
+
+/* cartesian_mass_matrix with the default parameters and a status: cartesian_mass_matrix(q, &status). */
+template <typename D1, typename Scalar = typename D1::Scalar>
+inline Eigen::Matrix<Scalar, 2, 2> cartesian_mass_matrix(const Eigen::MatrixBase<D1> &q, int *status)
+{
+    return cartesian_mass_matrix(q, Params<Scalar>(), status);
 }
 
 /* Cartesian velocity terms Vx = J^-T (V - M J^-1 Jdot qd).
@@ -1240,15 +1350,24 @@ inline Eigen::Matrix<Scalar, 2, 1> cartesian_velocity_terms(const Eigen::MatrixB
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::cartesian_velocity_terms: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::cartesian_velocity_terms: the arguments' scalar types differ");
     eigen_assert(qd.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar Vx_[2];
-const int s = detail::planar_2r_cartesian_velocity_terms(q_.data(), qd_.data(), &p, Vx_);
+    const int s = detail::planar_2r_cartesian_velocity_terms(q_.data(), qd_.data(), &p_, Vx_);
     if (status)
         *status = s;
     return Eigen::Matrix<Scalar, 2, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 1>>(Vx_));
+}
+
+/* cartesian_velocity_terms with the default parameters and a status: cartesian_velocity_terms(q, qd, &status). */
+template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
+inline Eigen::Matrix<Scalar, 2, 1> cartesian_velocity_terms(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, int *status)
+{
+    return cartesian_velocity_terms(q, qd, Params<Scalar>(), status);
 }
 
 /* Cartesian gravity terms Gx = J^-T G.
@@ -1260,12 +1379,21 @@ inline Eigen::Matrix<Scalar, 2, 1> cartesian_gravity_terms(const Eigen::MatrixBa
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::cartesian_gravity_terms: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar Gx_[2];
-const int s = detail::planar_2r_cartesian_gravity_terms(q_.data(), &p, Gx_);
+    const int s = detail::planar_2r_cartesian_gravity_terms(q_.data(), &p_, Gx_);
     if (status)
         *status = s;
     return Eigen::Matrix<Scalar, 2, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 1>>(Gx_));
+}
+
+/* cartesian_gravity_terms with the default parameters and a status: cartesian_gravity_terms(q, &status). */
+template <typename D1, typename Scalar = typename D1::Scalar>
+inline Eigen::Matrix<Scalar, 2, 1> cartesian_gravity_terms(const Eigen::MatrixBase<D1> &q, int *status)
+{
+    return cartesian_gravity_terms(q, Params<Scalar>(), status);
 }
 
 /* Cartesian Coriolis coefficients Bx: J^T Vx = Bx [qd qd] + Cx [qd^2].
@@ -1277,12 +1405,21 @@ inline Eigen::Matrix<Scalar, 2, 1> cartesian_coriolis_coefficients(const Eigen::
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::cartesian_coriolis_coefficients: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar Bx_[2];
-const int s = detail::planar_2r_cartesian_coriolis_coefficients(q_.data(), &p, Bx_);
+    const int s = detail::planar_2r_cartesian_coriolis_coefficients(q_.data(), &p_, Bx_);
     if (status)
         *status = s;
     return Eigen::Matrix<Scalar, 2, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 1>>(Bx_));
+}
+
+/* cartesian_coriolis_coefficients with the default parameters and a status: cartesian_coriolis_coefficients(q, &status). */
+template <typename D1, typename Scalar = typename D1::Scalar>
+inline Eigen::Matrix<Scalar, 2, 1> cartesian_coriolis_coefficients(const Eigen::MatrixBase<D1> &q, int *status)
+{
+    return cartesian_coriolis_coefficients(q, Params<Scalar>(), status);
 }
 
 /* Cartesian centrifugal coefficients Cx.
@@ -1294,12 +1431,21 @@ inline Eigen::Matrix<Scalar, 2, 2> cartesian_centrifugal_coefficients(const Eige
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::cartesian_centrifugal_coefficients: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar Cx_[4];
-const int s = detail::planar_2r_cartesian_centrifugal_coefficients(q_.data(), &p, Cx_);
+    const int s = detail::planar_2r_cartesian_centrifugal_coefficients(q_.data(), &p_, Cx_);
     if (status)
         *status = s;
     return Eigen::Matrix<Scalar, 2, 2>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 2, Eigen::RowMajor>>(Cx_));
+}
+
+/* cartesian_centrifugal_coefficients with the default parameters and a status: cartesian_centrifugal_coefficients(q, &status). */
+template <typename D1, typename Scalar = typename D1::Scalar>
+inline Eigen::Matrix<Scalar, 2, 2> cartesian_centrifugal_coefficients(const Eigen::MatrixBase<D1> &q, int *status)
+{
+    return cartesian_centrifugal_coefficients(q, Params<Scalar>(), status);
 }
 
 /* regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.
@@ -1310,15 +1456,17 @@ inline Eigen::Matrix<Scalar, 2, 24> regressor(const Eigen::MatrixBase<D1> &q, co
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::regressor: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::regressor: the arguments' scalar types differ");
     eigen_assert(qd.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "planar_2r::regressor: the arguments' scalar types differ");
     eigen_assert(qdd.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> qdd_ = qdd;
+    Eigen::Matrix<Scalar, 2, 1> qdd_ = qdd;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { qdd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar Y_[48];
-detail::planar_2r_regressor(q_.data(), qd_.data(), qdd_.data(), &p, Y_);
+    detail::planar_2r_regressor(q_.data(), qd_.data(), qdd_.data(), &p_, Y_);
     return Eigen::Matrix<Scalar, 2, 24>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 24, Eigen::RowMajor>>(Y_));
 }
 
@@ -1330,15 +1478,17 @@ inline Eigen::Matrix<Scalar, 2, 10> base_regressor(const Eigen::MatrixBase<D1> &
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::base_regressor: the arguments' scalar types differ");
     eigen_assert(q.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::base_regressor: the arguments' scalar types differ");
     eigen_assert(qd.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "planar_2r::base_regressor: the arguments' scalar types differ");
     eigen_assert(qdd.size() == 2);
-    const Eigen::Matrix<Scalar, 2, 1> qdd_ = qdd;
+    Eigen::Matrix<Scalar, 2, 1> qdd_ = qdd;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { qdd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar Yb_[20];
-detail::planar_2r_base_regressor(q_.data(), qd_.data(), qdd_.data(), &p, Yb_);
+    detail::planar_2r_base_regressor(q_.data(), qd_.data(), qdd_.data(), &p_, Yb_);
     return Eigen::Matrix<Scalar, 2, 10>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 10, Eigen::RowMajor>>(Yb_));
 }
 
@@ -1348,8 +1498,10 @@ detail::planar_2r_base_regressor(q_.data(), qd_.data(), qdd_.data(), &p, Yb_);
 template <typename Scalar = double>
 inline Eigen::Matrix<Scalar, 10, 1> base_parameters(const Params<Scalar> &p = Params<Scalar>())
 {
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
     Scalar pb_[10];
-detail::planar_2r_base_parameters(&p, pb_);
+    detail::planar_2r_base_parameters(&p_, pb_);
     return Eigen::Matrix<Scalar, 10, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 10, 1>>(pb_));
 }
 

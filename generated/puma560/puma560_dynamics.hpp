@@ -12,8 +12,11 @@
  * template on the scalar type, deduced from its Eigen arguments (fixed-size, dynamic-size or
  * expressions, of equal scalars): double, float, or a scalar of automatic differentiation
  * (Eigen::AutoDiffScalar, ceres::Jet, CppAD::AD) whose sin, cos, tan, sqrt, abs and pow are
- * found by argument-dependent lookup. Literals are converted to the scalar (Scalar(0.5)), so a
- * float call computes in float throughout.
+ * found by argument-dependent lookup. Literals are of the scalar's type (Scalar(0.5): a float
+ * call computes in float throughout), or of its value type for Eigen::AutoDiffScalar (double:
+ * Eigen's sums and products with a double need no derivative vector). With dynamic-size derivatives (Eigen::AutoDiffScalar<Eigen::VectorXd>),
+ * an argument or parameter given without derivatives is a constant: it gets zero derivatives of
+ * the size of the others, as Eigen needs one size in every operation.
  *   auto tau = puma560::inverse_dynamics(q, qd, qdd);   // Eigen::Matrix<Scalar, 6, 1>
  *   auto M = puma560::mass_matrix(q);                   // Eigen::Matrix<Scalar, 6, 6>
  *   int status; auto qdd = puma560::forward_dynamics(q, qd, tau, &status);
@@ -67,15 +70,24 @@
 #ifndef PUMA560_DYNAMICS_HPP
 #define PUMA560_DYNAMICS_HPP
 
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <tuple>
 #include <type_traits>
+#include <utility>
 
 #include <Eigen/Core>
 
+namespace Eigen {
+template <typename DerivativeType>
+class AutoDiffScalar;  // (unsupported/Eigen/AutoDiff) declared only, for detail::is_autodiff_ and detail::literal_
+}
+
 /* The printed expressions write literals as puma560_R(0.5) and calls as puma560_sin(x) (as in
- * the C header): in this header they are Scalar(0.5) and sin(x) of the kernel's scalar. Macros of
+ * the C header): in this header they are detail::real_<Scalar>(0.5) and sin(x) of the kernel's
+ * scalar. Macros of
  * the including program with these names (or those of the C header) are set aside and restored
  * at the end, as are macros named like a parameter. */
 #pragma push_macro("puma560_R")
@@ -98,7 +110,7 @@
 #undef puma560_isfinite
 #pragma push_macro("puma560_nan_")
 #undef puma560_nan_
-#define puma560_R(x) Scalar(x)
+#define puma560_R(x) real_<Scalar>(x)
 #define puma560_sin sin
 #define puma560_cos cos
 #define puma560_tan tan
@@ -128,11 +140,51 @@ using std::sin;
 using std::sqrt;
 using std::tan;
 
+/* Eigen::AutoDiffScalar, whose derivative vector may have a dynamic size */
+template <typename Scalar>
+struct is_autodiff_ : std::false_type {
+};
+template <typename D>
+struct is_autodiff_<Eigen::AutoDiffScalar<D>> : std::true_type {
+};
+
+/* the type of literals: the scalar itself, or an AutoDiffScalar's value type (a double needs no
+ * derivative vector in Eigen's sums and products) */
+template <typename Scalar>
+struct literal_ {
+    using type = Scalar;
+};
+template <typename D>
+struct literal_<Eigen::AutoDiffScalar<D>> {
+    using type = typename Eigen::AutoDiffScalar<D>::Real;
+};
+template <typename Scalar>
+using real_ = typename literal_<Scalar>::type;
+
 /* sgn(x) of Coulomb friction (6.111): -1, 0 or 1 */
 template <typename Scalar>
-inline Scalar sign_(const Scalar &x)
+inline real_<Scalar> sign_(const Scalar &x)
 {
-    return Scalar(int(x > Scalar(0)) - int(x < Scalar(0)));
+    return real_<Scalar>(int(x > Scalar(0)) - int(x < Scalar(0)));
+}
+
+/* the arguments' values (arrays of n scalars) with derivative vectors of one size: a value
+ * without derivatives (a constant, a parameter's default) gets zeros; nothing for other scalars */
+template <typename Scalar>
+inline void coherent_(std::initializer_list<std::pair<Scalar *, int>> values)
+{
+    if constexpr (is_autodiff_<Scalar>::value) {
+        Eigen::Index size = 0;
+        for (const auto &v : values)
+            for (int i = 0; i < v.second; ++i)
+                size = std::max(size, v.first[i].derivatives().size());
+        for (const auto &v : values)
+            for (int i = 0; i < v.second; ++i)
+                if (v.first[i].derivatives().size() == 0)
+                    v.first[i].derivatives().setZero(size);
+    } else {
+        (void)values;
+    }
 }
 
 /* x is neither NaN nor infinite (for any scalar: x - x is 0 only then) */
@@ -5649,15 +5701,16 @@ inline Eigen::Matrix<Scalar, 6, 1> inverse_dynamics(const Eigen::MatrixBase<D1> 
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::inverse_dynamics: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::inverse_dynamics: the arguments' scalar types differ");
     eigen_assert(qd.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "puma560::inverse_dynamics: the arguments' scalar types differ");
     eigen_assert(qdd.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> qdd_ = qdd;
+    Eigen::Matrix<Scalar, 6, 1> qdd_ = qdd;
+    detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 }, { qdd_.data(), 6 } });
     Scalar tau_[6];
-detail::puma560_inverse_dynamics(q_.data(), qd_.data(), qdd_.data(), tau_);
+    detail::puma560_inverse_dynamics(q_.data(), qd_.data(), qdd_.data(), tau_);
     return Eigen::Matrix<Scalar, 6, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 1>>(tau_));
 }
 
@@ -5670,15 +5723,16 @@ inline Eigen::Matrix<Scalar, 6, 1> forward_dynamics(const Eigen::MatrixBase<D1> 
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::forward_dynamics: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::forward_dynamics: the arguments' scalar types differ");
     eigen_assert(qd.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "puma560::forward_dynamics: the arguments' scalar types differ");
     eigen_assert(tau.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> tau_ = tau;
+    Eigen::Matrix<Scalar, 6, 1> tau_ = tau;
+    detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 }, { tau_.data(), 6 } });
     Scalar qdd_[6];
-const int s = detail::puma560_forward_dynamics(q_.data(), qd_.data(), tau_.data(), qdd_);
+    const int s = detail::puma560_forward_dynamics(q_.data(), qd_.data(), tau_.data(), qdd_);
     if (status)
         *status = s;
     return Eigen::Matrix<Scalar, 6, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 1>>(qdd_));
@@ -5692,16 +5746,17 @@ inline std::tuple<Eigen::Matrix<Scalar, 6, 6>, Eigen::Matrix<Scalar, 6, 6>> inve
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::inverse_dynamics_derivatives: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::inverse_dynamics_derivatives: the arguments' scalar types differ");
     eigen_assert(qd.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "puma560::inverse_dynamics_derivatives: the arguments' scalar types differ");
     eigen_assert(qdd.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> qdd_ = qdd;
+    Eigen::Matrix<Scalar, 6, 1> qdd_ = qdd;
+    detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 }, { qdd_.data(), 6 } });
     Scalar dtau_dq_[36];
     Scalar dtau_dqd_[36];
-detail::puma560_inverse_dynamics_derivatives(q_.data(), qd_.data(), qdd_.data(), dtau_dq_, dtau_dqd_);
+    detail::puma560_inverse_dynamics_derivatives(q_.data(), qd_.data(), qdd_.data(), dtau_dq_, dtau_dqd_);
     return std::tuple<Eigen::Matrix<Scalar, 6, 6>, Eigen::Matrix<Scalar, 6, 6>>(Eigen::Matrix<Scalar, 6, 6>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 6, Eigen::RowMajor>>(dtau_dq_)), Eigen::Matrix<Scalar, 6, 6>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 6, Eigen::RowMajor>>(dtau_dqd_)));
 }
 
@@ -5714,17 +5769,18 @@ inline std::tuple<Eigen::Matrix<Scalar, 6, 6>, Eigen::Matrix<Scalar, 6, 6>, Eige
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::forward_dynamics_derivatives: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::forward_dynamics_derivatives: the arguments' scalar types differ");
     eigen_assert(qd.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "puma560::forward_dynamics_derivatives: the arguments' scalar types differ");
     eigen_assert(tau.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> tau_ = tau;
+    Eigen::Matrix<Scalar, 6, 1> tau_ = tau;
+    detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 }, { tau_.data(), 6 } });
     Scalar dqdd_dq_[36];
     Scalar dqdd_dqd_[36];
     Scalar Minv_[36];
-const int s = detail::puma560_forward_dynamics_derivatives(q_.data(), qd_.data(), tau_.data(), dqdd_dq_, dqdd_dqd_, Minv_);
+    const int s = detail::puma560_forward_dynamics_derivatives(q_.data(), qd_.data(), tau_.data(), dqdd_dq_, dqdd_dqd_, Minv_);
     if (status)
         *status = s;
     return std::tuple<Eigen::Matrix<Scalar, 6, 6>, Eigen::Matrix<Scalar, 6, 6>, Eigen::Matrix<Scalar, 6, 6>>(Eigen::Matrix<Scalar, 6, 6>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 6, Eigen::RowMajor>>(dqdd_dq_)), Eigen::Matrix<Scalar, 6, 6>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 6, Eigen::RowMajor>>(dqdd_dqd_)), Eigen::Matrix<Scalar, 6, 6>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 6, Eigen::RowMajor>>(Minv_)));
@@ -5738,18 +5794,19 @@ inline Eigen::Matrix<Scalar, 6, 1> inverse_dynamics_wrench(const Eigen::MatrixBa
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::inverse_dynamics_wrench: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::inverse_dynamics_wrench: the arguments' scalar types differ");
     eigen_assert(qd.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "puma560::inverse_dynamics_wrench: the arguments' scalar types differ");
     eigen_assert(qdd.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> qdd_ = qdd;
+    Eigen::Matrix<Scalar, 6, 1> qdd_ = qdd;
     static_assert(std::is_same<typename D4::Scalar, Scalar>::value, "puma560::inverse_dynamics_wrench: the arguments' scalar types differ");
     eigen_assert(f_tip.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> f_tip_ = f_tip;
+    Eigen::Matrix<Scalar, 6, 1> f_tip_ = f_tip;
+    detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 }, { qdd_.data(), 6 }, { f_tip_.data(), 6 } });
     Scalar tau_[6];
-detail::puma560_inverse_dynamics_wrench(q_.data(), qd_.data(), qdd_.data(), f_tip_.data(), tau_);
+    detail::puma560_inverse_dynamics_wrench(q_.data(), qd_.data(), qdd_.data(), f_tip_.data(), tau_);
     return Eigen::Matrix<Scalar, 6, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 1>>(tau_));
 }
 
@@ -5761,9 +5818,10 @@ inline Eigen::Matrix<Scalar, 6, 6> mass_matrix(const Eigen::MatrixBase<D1> &q)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::mass_matrix: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    detail::coherent_<Scalar>({ { q_.data(), 6 } });
     Scalar M_[36];
-detail::puma560_mass_matrix(q_.data(), M_);
+    detail::puma560_mass_matrix(q_.data(), M_);
     return Eigen::Matrix<Scalar, 6, 6>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 6, Eigen::RowMajor>>(M_));
 }
 
@@ -5775,13 +5833,14 @@ inline std::tuple<Eigen::Matrix<Scalar, 6, 6>, Eigen::Matrix<Scalar, 6, 1>> dyna
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::dynamics_terms: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::dynamics_terms: the arguments' scalar types differ");
     eigen_assert(qd.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
+    detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 } });
     Scalar M_[36];
     Scalar h_[6];
-detail::puma560_dynamics_terms(q_.data(), qd_.data(), M_, h_);
+    detail::puma560_dynamics_terms(q_.data(), qd_.data(), M_, h_);
     return std::tuple<Eigen::Matrix<Scalar, 6, 6>, Eigen::Matrix<Scalar, 6, 1>>(Eigen::Matrix<Scalar, 6, 6>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 6, Eigen::RowMajor>>(M_)), Eigen::Matrix<Scalar, 6, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 1>>(h_)));
 }
 
@@ -5793,12 +5852,13 @@ inline Eigen::Matrix<Scalar, 6, 1> velocity_terms(const Eigen::MatrixBase<D1> &q
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::velocity_terms: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::velocity_terms: the arguments' scalar types differ");
     eigen_assert(qd.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
+    detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 } });
     Scalar V_[6];
-detail::puma560_velocity_terms(q_.data(), qd_.data(), V_);
+    detail::puma560_velocity_terms(q_.data(), qd_.data(), V_);
     return Eigen::Matrix<Scalar, 6, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 1>>(V_));
 }
 
@@ -5810,9 +5870,10 @@ inline Eigen::Matrix<Scalar, 6, 1> gravity_terms(const Eigen::MatrixBase<D1> &q)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::gravity_terms: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    detail::coherent_<Scalar>({ { q_.data(), 6 } });
     Scalar G_[6];
-detail::puma560_gravity_terms(q_.data(), G_);
+    detail::puma560_gravity_terms(q_.data(), G_);
     return Eigen::Matrix<Scalar, 6, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 1>>(G_));
 }
 
@@ -5824,9 +5885,10 @@ inline Eigen::Matrix<Scalar, 6, 1> friction_terms(const Eigen::MatrixBase<D1> &q
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::friction_terms: the arguments' scalar types differ");
     eigen_assert(qd.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
+    detail::coherent_<Scalar>({ { qd_.data(), 6 } });
     Scalar F_[6];
-detail::puma560_friction_terms(qd_.data(), F_);
+    detail::puma560_friction_terms(qd_.data(), F_);
     return Eigen::Matrix<Scalar, 6, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 1>>(F_));
 }
 
@@ -5838,9 +5900,10 @@ inline Eigen::Matrix<Scalar, 6, 15> coriolis_coefficients(const Eigen::MatrixBas
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::coriolis_coefficients: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    detail::coherent_<Scalar>({ { q_.data(), 6 } });
     Scalar B_[90];
-detail::puma560_coriolis_coefficients(q_.data(), B_);
+    detail::puma560_coriolis_coefficients(q_.data(), B_);
     return Eigen::Matrix<Scalar, 6, 15>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 15, Eigen::RowMajor>>(B_));
 }
 
@@ -5852,9 +5915,10 @@ inline Eigen::Matrix<Scalar, 6, 6> centrifugal_coefficients(const Eigen::MatrixB
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::centrifugal_coefficients: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    detail::coherent_<Scalar>({ { q_.data(), 6 } });
     Scalar C_[36];
-detail::puma560_centrifugal_coefficients(q_.data(), C_);
+    detail::puma560_centrifugal_coefficients(q_.data(), C_);
     return Eigen::Matrix<Scalar, 6, 6>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 6, Eigen::RowMajor>>(C_));
 }
 
@@ -5866,12 +5930,13 @@ inline Eigen::Matrix<Scalar, 6, 6> coriolis_matrix(const Eigen::MatrixBase<D1> &
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::coriolis_matrix: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::coriolis_matrix: the arguments' scalar types differ");
     eigen_assert(qd.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
+    detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 } });
     Scalar Cm_[36];
-detail::puma560_coriolis_matrix(q_.data(), qd_.data(), Cm_);
+    detail::puma560_coriolis_matrix(q_.data(), qd_.data(), Cm_);
     return Eigen::Matrix<Scalar, 6, 6>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 6, Eigen::RowMajor>>(Cm_));
 }
 
@@ -5883,9 +5948,10 @@ inline Eigen::Matrix<Scalar, 4, 4> forward_kinematics(const Eigen::MatrixBase<D1
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::forward_kinematics: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    detail::coherent_<Scalar>({ { q_.data(), 6 } });
     Scalar T_[16];
-detail::puma560_forward_kinematics(q_.data(), T_);
+    detail::puma560_forward_kinematics(q_.data(), T_);
     return Eigen::Matrix<Scalar, 4, 4>(Eigen::Map<const Eigen::Matrix<Scalar, 4, 4, Eigen::RowMajor>>(T_));
 }
 
@@ -5897,12 +5963,13 @@ inline Scalar kinetic_energy(const Eigen::MatrixBase<D1> &q, const Eigen::Matrix
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::kinetic_energy: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::kinetic_energy: the arguments' scalar types differ");
     eigen_assert(qd.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
+    detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 } });
     Scalar k_[1];
-detail::puma560_kinetic_energy(q_.data(), qd_.data(), k_);
+    detail::puma560_kinetic_energy(q_.data(), qd_.data(), k_);
     return k_[0];
 }
 
@@ -5914,9 +5981,10 @@ inline Scalar potential_energy(const Eigen::MatrixBase<D1> &q)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::potential_energy: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    detail::coherent_<Scalar>({ { q_.data(), 6 } });
     Scalar u_[1];
-detail::puma560_potential_energy(q_.data(), u_);
+    detail::puma560_potential_energy(q_.data(), u_);
     return u_[0];
 }
 
@@ -5928,15 +5996,16 @@ inline Eigen::Matrix<Scalar, 6, 72> regressor(const Eigen::MatrixBase<D1> &q, co
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::regressor: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::regressor: the arguments' scalar types differ");
     eigen_assert(qd.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "puma560::regressor: the arguments' scalar types differ");
     eigen_assert(qdd.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> qdd_ = qdd;
+    Eigen::Matrix<Scalar, 6, 1> qdd_ = qdd;
+    detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 }, { qdd_.data(), 6 } });
     Scalar Y_[432];
-detail::puma560_regressor(q_.data(), qd_.data(), qdd_.data(), Y_);
+    detail::puma560_regressor(q_.data(), qd_.data(), qdd_.data(), Y_);
     return Eigen::Matrix<Scalar, 6, 72>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 72, Eigen::RowMajor>>(Y_));
 }
 
@@ -5948,15 +6017,16 @@ inline Eigen::Matrix<Scalar, 6, 48> base_regressor(const Eigen::MatrixBase<D1> &
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::base_regressor: the arguments' scalar types differ");
     eigen_assert(q.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::base_regressor: the arguments' scalar types differ");
     eigen_assert(qd.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
+    Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "puma560::base_regressor: the arguments' scalar types differ");
     eigen_assert(qdd.size() == 6);
-    const Eigen::Matrix<Scalar, 6, 1> qdd_ = qdd;
+    Eigen::Matrix<Scalar, 6, 1> qdd_ = qdd;
+    detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 }, { qdd_.data(), 6 } });
     Scalar Yb_[288];
-detail::puma560_base_regressor(q_.data(), qd_.data(), qdd_.data(), Yb_);
+    detail::puma560_base_regressor(q_.data(), qd_.data(), qdd_.data(), Yb_);
     return Eigen::Matrix<Scalar, 6, 48>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 48, Eigen::RowMajor>>(Yb_));
 }
 
@@ -5967,7 +6037,7 @@ template <typename Scalar = double>
 inline Eigen::Matrix<Scalar, 48, 1> base_parameters()
 {
     Scalar pb_[48];
-detail::puma560_base_parameters(pb_);
+    detail::puma560_base_parameters(pb_);
     return Eigen::Matrix<Scalar, 48, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 48, 1>>(pb_));
 }
 

@@ -89,6 +89,8 @@ def test_check_compares_the_chosen_targets_in_columns_of_their_own():
         assert len(cells) == 5 and all(c == "skipped" or float(c) < 1e-9 for c in cells)
         if os.environ.get("CI") or os.environ.get("SYMDYN_SLOW"):
             assert "skipped" not in cells
+    code, out, err = run("check", "robots/one_link.yaml", "--states", "2", "--targets", "c,python", "--quiet")
+    assert code == 0 and out.splitlines()[1].split() == ["function", "C", "numpy"], out + err  # always compared
     code, out, err = run("check", "robots/one_link.yaml", "--targets", "fortran")
     assert code == 2 and "unknown target(s) fortran; choose from cpp, casadi, matlab or all" in err
 

@@ -86,6 +86,14 @@ def test_casadi_status_matches_the_numpy_module_at_singular_and_indefinite_state
     assert int(status) == ref[1] == 1 and np.isnan(np.array(qdd)).all()
     qdd, status = mod.forward_dynamics()(q, [0.1, 0.2], [1.0, 2.0], p)
     assert int(status) == 0 and np.allclose(np.array(qdd).ravel(), npm.forward_dynamics(q, [0.1, 0.2], [1.0, 2.0])[0], rtol=1e-13)
+    inf, nan = float("inf"), float("nan")
+    for x, v, u in ((q, [0.1, 0.2], [inf, 2.0]), (q, [-inf, 0.2], [1.0, 2.0]), ([nan, 0.0], [0.1, 0.2], [1.0, 2.0])):
+        for kind in ("SX", "MX"):  # a diverged state: status 1 (C and numpy: 2), NaN, as the other targets
+            qdd, status = mod.forward_dynamics(kind)(x, v, u, p)
+            assert int(status) == 1 and np.isnan(np.array(qdd)).all(), (x, v, u, kind)
+            *outs, status = mod.forward_dynamics_derivatives(kind)(x, v, u, p)
+            assert int(status) == 1 and all(np.isnan(np.array(o)).all() for o in outs), (x, v, u, kind)
+        assert npm.forward_dynamics(x, v, u)[1] == 2
     with pytest.raises(ValueError, match="unknown parameters"):
         mod.param_vector({"mass": 1.0})
     with pytest.raises(ValueError, match="kind must be"):

@@ -96,18 +96,32 @@ AUTODIFF = r"""
 #include "HEADER"
 
 constexpr int N = NAME::dof;
-using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 3 * N, 1>>;
+using Derivatives = DERIVATIVES;
+using AD = Eigen::AutoDiffScalar<Derivatives>;
 
-/* x, seeded with unit derivatives from column `first` of 3N (q, qd, then tau or qdd) */
+/* x, seeded with unit derivatives from column `first` of 3N (q, qd, then tau or qdd); unseeded:
+ * zero derivatives, or none at all for a dynamic size (a constant, as AD(x) gives it) */
 static Eigen::Matrix<AD, N, 1> seeded(const Eigen::Matrix<double, N, 1> &x, int first, bool seed)
 {
     Eigen::Matrix<AD, N, 1> out;
     for (int i = 0; i < N; ++i) {
         out(i) = AD(x(i));
-        out(i).derivatives()(first + i) = 1;
-        if (!seed)
+        if (seed) {
+            out(i).derivatives() = Derivatives::Zero(3 * N);
+            out(i).derivatives()(first + i) = 1;
+        } else if (Derivatives::SizeAtCompileTime != Eigen::Dynamic) {
             out(i).derivatives().setZero();
+        }
     }
+    return out;
+}
+
+static Eigen::MatrixXd values(const Eigen::Matrix<AD, N, N> &m)
+{
+    Eigen::MatrixXd out(N, N);
+    for (int i = 0; i < N; ++i)
+        for (int j = 0; j < N; ++j)
+            out(i, j) = m(i, j).value();
     return out;
 }
 
@@ -147,6 +161,20 @@ int main()
         if (status != 0)
             return 3;
         worst = std::max({worst, relative(J.leftCols(N), aq), relative(J.middleCols(N, N), aqd), relative(J.rightCols(N), Minv)});
+        /* derivatives by q only: qd and the last input are constants (and the parameters too) */
+        const auto tq = NAME::inverse_dynamics(qa, seeded(qd, N, false), seeded(x, 2 * N, false) ARGS_AD);
+        const auto aq_only = NAME::forward_dynamics(qa, seeded(qd, N, false), seeded(x, 2 * N, false) ARGS_AD, &status);
+        if (status != 0)
+            return 4;
+        Eigen::MatrixXd K(N, 3 * N);
+        for (int i = 0; i < N; ++i) {
+            J.row(i) = tq(i).derivatives().transpose();
+            K.row(i) = aq_only(i).derivatives().transpose();
+        }
+        worst = std::max({worst, relative(J.leftCols(N), dq), relative(J.rightCols(2 * N), Eigen::MatrixXd::Zero(N, 2 * N)),
+                          relative(K.leftCols(N), aq), relative(values(NAME::mass_matrix(qa ARGS_AD)), NAME::mass_matrix(q ARGS))});
+        if (NAME::forward_dynamics(qa, qda, seeded(x, 2 * N, true), &status).size() != N || status != 0)
+            return 5;  /* the default parameters with a status */
     }
     std::printf("%.3e\n", worst);
     return 0;
@@ -154,16 +182,20 @@ int main()
 """
 
 
+@pytest.mark.parametrize("derivatives", ["fixed", "dynamic"])
 @pytest.mark.parametrize("name", ["planar_2r", *(pytest.param(n, marks=SLOW) for n in ("rp_arm", "puma560", "spatial_urdf"))])
-def test_autodiff_through_the_cpp_header_equals_the_emitted_derivatives(name, tmp_path):
+def test_autodiff_through_the_cpp_header_equals_the_emitted_derivatives(name, derivatives, tmp_path):
     """Eigen::AutoDiffScalar through the templated inverse and forward dynamics (friction and
-    runtime parameters included) against the closed-form derivative functions of the same header."""
+    runtime parameters included) against the closed-form derivative functions of the same header;
+    with fixed-size derivatives and with Eigen::VectorXd ones, where inputs and parameters given
+    without derivatives are constants."""
     cxx, eigen = _toolchain()
     r = robot(name)
     params = [p for p in r.parameters if p.kind != "constant"]
     assign = (f"{name}::Params<double> p; {name}::Params<AD> pa; " + " ".join(f"pa.{p.name} = AD(p.{p.name});" for p in params)
               if params else "")
-    src = (AUTODIFF.replace("HEADER", str(header(name))).replace("NAME", name).replace("PARAMS_AD", assign)
+    der = "Eigen::Matrix<double, 3 * N, 1>" if derivatives == "fixed" else "Eigen::VectorXd"
+    src = (AUTODIFF.replace("HEADER", str(header(name))).replace("NAME", name).replace("PARAMS_AD", assign).replace("DERIVATIVES", der)
            .replace("ARGS_AD", ", pa" if params else "").replace("ARGS", ", p" if params else ""))
     (tmp_path / "ad.cpp").write_text(src)
     cmd = [cxx, *CHK.CXX_FLAGS, "-O1", "-isystem", str(eigen), str(tmp_path / "ad.cpp"), "-o", str(tmp_path / "ad")]

@@ -89,7 +89,12 @@ def test_matlab_inputs_parameters_and_statuses(tmp_path):
         "p = planar_2r_params('g', 0); printf('g %.17g\\n', p.g);"
         "try, planar_2r_mass_matrix([1 2 3]); catch err, printf('size %s\\n', err.message); end;"
         "try, planar_2r_params('mass', 1); catch err, printf('param %s\\n', err.message); end;"
-        "try, planar_2r_inverse_dynamics([1 2], [1 2]); catch err, printf('nargin %s\\n', err.message); end;",
+        "try, planar_2r_inverse_dynamics([1 2], [1 2]); catch err, printf('nargin %s\\n', err.message); end;"
+        "try, planar_2r_inverse_dynamics([1 2], [1 2], {1, 2}); catch err, printf('cell %s\\n', err.message); end;"
+        "try, planar_2r_inverse_dynamics([1 2], [1 2], [1 2], 5); catch err, printf('notp %s\\n', err.message); end;"
+        "try, planar_2r_inverse_dynamics([1 2], [1 2], [1 2], struct('g', 1)); catch err, printf('lacks %s\\n', err.message); end;"
+        "p = planar_2r_params(); p.G = 1;"
+        "try, planar_2r_inverse_dynamics([1 2], [1 2], [1 2], p); catch err, printf('typo %s\\n', err.message); end;",
         tmp_path)
     assert done.returncode == 0, done.stderr
     lines = {ln.split()[0]: ln.split(maxsplit=1)[1] for ln in done.stdout.splitlines() if ln.strip()}
@@ -99,7 +104,11 @@ def test_matlab_inputs_parameters_and_statuses(tmp_path):
     assert np.allclose(got[:2], qdd, rtol=1e-14, atol=0) and got[2] == status == 0
     assert lines["mx"] == "1 1" and lines["pd"] == "1 1" and lines["nan"] == "1 2" and lines["g"] == "0"
     assert lines["size"] == "planar_2r_mass_matrix: q must have 2 elements, it has 3"
-    assert lines["param"].startswith("planar_2r_params: unknown parameter (known: l1, l2, m1, m2, g)")
+    assert lines["param"] == "planar_2r_params: unknown parameter mass (known: l1, l2, m1, m2, g)"
+    assert lines["cell"] == "planar_2r_inverse_dynamics: qdd must be a real numeric vector of 2 elements, it is a cell"
+    assert lines["notp"] == "planar_2r_inverse_dynamics: p must be a parameter struct, as planar_2r_params() returns"
+    assert lines["lacks"] == "planar_2r_inverse_dynamics: p lacks the parameter l1 (make p with planar_2r_params)"
+    assert lines["typo"] == "planar_2r_inverse_dynamics: p has the unknown field G (known: l1, l2, m1, m2, g)"
     assert "takes 3 arguments" in lines["nargin"]
 
 

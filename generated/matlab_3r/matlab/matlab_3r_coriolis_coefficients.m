@@ -13,7 +13,10 @@ function [B] = matlab_3r_coriolis_coefficients(q)
   if nargin < 1
     error('matlab_3r:arguments', 'matlab_3r_coriolis_coefficients takes 1 argument');
   end
-  if ~isnumeric(q) || numel(q) ~= 3
+  if ~isnumeric(q) || ~isreal(q)
+    error('matlab_3r:type', 'matlab_3r_coriolis_coefficients: q must be a real numeric vector of 3 elements, it is a %s', class(q));
+  end
+  if numel(q) ~= 3
     error('matlab_3r:size', 'matlab_3r_coriolis_coefficients: q must have 3 elements, it has %d', numel(q));
   end
   q = double(q(:));

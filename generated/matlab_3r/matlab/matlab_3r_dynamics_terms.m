@@ -15,11 +15,17 @@ function [M, h] = matlab_3r_dynamics_terms(q, qd)
   if nargin < 2
     error('matlab_3r:arguments', 'matlab_3r_dynamics_terms takes 2 arguments');
   end
-  if ~isnumeric(q) || numel(q) ~= 3
+  if ~isnumeric(q) || ~isreal(q)
+    error('matlab_3r:type', 'matlab_3r_dynamics_terms: q must be a real numeric vector of 3 elements, it is a %s', class(q));
+  end
+  if numel(q) ~= 3
     error('matlab_3r:size', 'matlab_3r_dynamics_terms: q must have 3 elements, it has %d', numel(q));
   end
   q = double(q(:));
-  if ~isnumeric(qd) || numel(qd) ~= 3
+  if ~isnumeric(qd) || ~isreal(qd)
+    error('matlab_3r:type', 'matlab_3r_dynamics_terms: qd must be a real numeric vector of 3 elements, it is a %s', class(qd));
+  end
+  if numel(qd) ~= 3
     error('matlab_3r:size', 'matlab_3r_dynamics_terms: qd must have 3 elements, it has %d', numel(qd));
   end
   qd = double(qd(:));

@@ -18,15 +18,24 @@ function [dqdd_dq, dqdd_dqd, Minv, status] = matlab_3r_forward_dynamics_derivati
   if nargin < 3
     error('matlab_3r:arguments', 'matlab_3r_forward_dynamics_derivatives takes 3 arguments');
   end
-  if ~isnumeric(q) || numel(q) ~= 3
+  if ~isnumeric(q) || ~isreal(q)
+    error('matlab_3r:type', 'matlab_3r_forward_dynamics_derivatives: q must be a real numeric vector of 3 elements, it is a %s', class(q));
+  end
+  if numel(q) ~= 3
     error('matlab_3r:size', 'matlab_3r_forward_dynamics_derivatives: q must have 3 elements, it has %d', numel(q));
   end
   q = double(q(:));
-  if ~isnumeric(qd) || numel(qd) ~= 3
+  if ~isnumeric(qd) || ~isreal(qd)
+    error('matlab_3r:type', 'matlab_3r_forward_dynamics_derivatives: qd must be a real numeric vector of 3 elements, it is a %s', class(qd));
+  end
+  if numel(qd) ~= 3
     error('matlab_3r:size', 'matlab_3r_forward_dynamics_derivatives: qd must have 3 elements, it has %d', numel(qd));
   end
   qd = double(qd(:));
-  if ~isnumeric(tau) || numel(tau) ~= 3
+  if ~isnumeric(tau) || ~isreal(tau)
+    error('matlab_3r:type', 'matlab_3r_forward_dynamics_derivatives: tau must be a real numeric vector of 3 elements, it is a %s', class(tau));
+  end
+  if numel(tau) ~= 3
     error('matlab_3r:size', 'matlab_3r_forward_dynamics_derivatives: tau must have 3 elements, it has %d', numel(tau));
   end
   tau = double(tau(:));

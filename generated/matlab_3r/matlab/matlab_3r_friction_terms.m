@@ -13,7 +13,10 @@ function [F] = matlab_3r_friction_terms(qd)
   if nargin < 1
     error('matlab_3r:arguments', 'matlab_3r_friction_terms takes 1 argument');
   end
-  if ~isnumeric(qd) || numel(qd) ~= 3
+  if ~isnumeric(qd) || ~isreal(qd)
+    error('matlab_3r:type', 'matlab_3r_friction_terms: qd must be a real numeric vector of 3 elements, it is a %s', class(qd));
+  end
+  if numel(qd) ~= 3
     error('matlab_3r:size', 'matlab_3r_friction_terms: qd must have 3 elements, it has %d', numel(qd));
   end
   qd = double(qd(:));

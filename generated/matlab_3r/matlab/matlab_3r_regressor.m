@@ -15,15 +15,24 @@ function [Y] = matlab_3r_regressor(q, qd, qdd)
   if nargin < 3
     error('matlab_3r:arguments', 'matlab_3r_regressor takes 3 arguments');
   end
-  if ~isnumeric(q) || numel(q) ~= 3
+  if ~isnumeric(q) || ~isreal(q)
+    error('matlab_3r:type', 'matlab_3r_regressor: q must be a real numeric vector of 3 elements, it is a %s', class(q));
+  end
+  if numel(q) ~= 3
     error('matlab_3r:size', 'matlab_3r_regressor: q must have 3 elements, it has %d', numel(q));
   end
   q = double(q(:));
-  if ~isnumeric(qd) || numel(qd) ~= 3
+  if ~isnumeric(qd) || ~isreal(qd)
+    error('matlab_3r:type', 'matlab_3r_regressor: qd must be a real numeric vector of 3 elements, it is a %s', class(qd));
+  end
+  if numel(qd) ~= 3
     error('matlab_3r:size', 'matlab_3r_regressor: qd must have 3 elements, it has %d', numel(qd));
   end
   qd = double(qd(:));
-  if ~isnumeric(qdd) || numel(qdd) ~= 3
+  if ~isnumeric(qdd) || ~isreal(qdd)
+    error('matlab_3r:type', 'matlab_3r_regressor: qdd must be a real numeric vector of 3 elements, it is a %s', class(qdd));
+  end
+  if numel(qdd) ~= 3
     error('matlab_3r:size', 'matlab_3r_regressor: qdd must have 3 elements, it has %d', numel(qdd));
   end
   qdd = double(qdd(:));

@@ -11,11 +11,23 @@ function [pb] = planar_2r_base_parameters(p)
 %   description: planar_2r.yaml (sha256 4c90d8e1bf9c90023cb421e898a74920fe515da7fc099ad8e10d18de59a1ac63)
 %   convention: modified_dh; method: newton_euler
 %   structure: no number changed (tolerance 1e-09); joint frames: description
-  if nargin < 1
-    p = planar_2r_params();
-  end
   if nargin < 0
     error('planar_2r:arguments', 'planar_2r_base_parameters takes 0 arguments and the optional parameters p');
+  end
+  if nargin < 1
+    p = planar_2r_params();
+  elseif ~isstruct(p) || ~isscalar(p)
+    error('planar_2r:params', 'planar_2r_base_parameters: p must be a parameter struct, as planar_2r_params() returns');
+  else
+    known = {'l1', 'l2', 'm1', 'm2', 'g'};
+    missing = setdiff(known, fieldnames(p));
+    unknown = setdiff(fieldnames(p), known);
+    if ~isempty(missing)
+      error('planar_2r:params', 'planar_2r_base_parameters: p lacks the parameter %s (make p with planar_2r_params)', missing{1});
+    end
+    if ~isempty(unknown)
+      error('planar_2r:params', 'planar_2r_base_parameters: p has the unknown field %s (known: l1, l2, m1, m2, g)', unknown{1});
+    end
   end
   x0 = p.l1*p.l1;
   pb = zeros(10, 1);

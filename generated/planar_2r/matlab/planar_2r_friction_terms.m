@@ -12,13 +12,28 @@ function [F] = planar_2r_friction_terms(qd, p)
 %   description: planar_2r.yaml (sha256 4c90d8e1bf9c90023cb421e898a74920fe515da7fc099ad8e10d18de59a1ac63)
 %   convention: modified_dh; method: newton_euler
 %   structure: no number changed (tolerance 1e-09); joint frames: description
-  if nargin < 2
-    p = planar_2r_params();
-  end
   if nargin < 1
     error('planar_2r:arguments', 'planar_2r_friction_terms takes 1 argument and the optional parameters p');
   end
-  if ~isnumeric(qd) || numel(qd) ~= 2
+  if nargin < 2
+    p = planar_2r_params();
+  elseif ~isstruct(p) || ~isscalar(p)
+    error('planar_2r:params', 'planar_2r_friction_terms: p must be a parameter struct, as planar_2r_params() returns');
+  else
+    known = {'l1', 'l2', 'm1', 'm2', 'g'};
+    missing = setdiff(known, fieldnames(p));
+    unknown = setdiff(fieldnames(p), known);
+    if ~isempty(missing)
+      error('planar_2r:params', 'planar_2r_friction_terms: p lacks the parameter %s (make p with planar_2r_params)', missing{1});
+    end
+    if ~isempty(unknown)
+      error('planar_2r:params', 'planar_2r_friction_terms: p has the unknown field %s (known: l1, l2, m1, m2, g)', unknown{1});
+    end
+  end
+  if ~isnumeric(qd) || ~isreal(qd)
+    error('planar_2r:type', 'planar_2r_friction_terms: qd must be a real numeric vector of 2 elements, it is a %s', class(qd));
+  end
+  if numel(qd) ~= 2
     error('planar_2r:size', 'planar_2r_friction_terms: qd must have 2 elements, it has %d', numel(qd));
   end
   qd = double(qd(:));

@@ -20,8 +20,11 @@ function p = planar_2r_params(varargin)
   end
   for k = 1:2:numel(varargin)
     field = varargin{k};
-    if ~ischar(field) || ~isfield(p, field)
-      error('planar_2r:params', 'planar_2r_params: unknown parameter (known: l1, l2, m1, m2, g)');
+    if ~ischar(field)
+      error('planar_2r:params', 'planar_2r_params: argument %d must be a parameter name (a string)', k);
+    end
+    if ~isfield(p, field)
+      error('planar_2r:params', 'planar_2r_params: unknown parameter %s (known: l1, l2, m1, m2, g)', field);
     end
     value = varargin{k + 1};
     if ~isnumeric(value) || ~isscalar(value) || ~isreal(value)

@@ -14,21 +14,42 @@ function [Y] = planar_2r_regressor(q, qd, qdd, p)
 %   description: planar_2r.yaml (sha256 4c90d8e1bf9c90023cb421e898a74920fe515da7fc099ad8e10d18de59a1ac63)
 %   convention: modified_dh; method: newton_euler
 %   structure: no number changed (tolerance 1e-09); joint frames: description
-  if nargin < 4
-    p = planar_2r_params();
-  end
   if nargin < 3
     error('planar_2r:arguments', 'planar_2r_regressor takes 3 arguments and the optional parameters p');
   end
-  if ~isnumeric(q) || numel(q) ~= 2
+  if nargin < 4
+    p = planar_2r_params();
+  elseif ~isstruct(p) || ~isscalar(p)
+    error('planar_2r:params', 'planar_2r_regressor: p must be a parameter struct, as planar_2r_params() returns');
+  else
+    known = {'l1', 'l2', 'm1', 'm2', 'g'};
+    missing = setdiff(known, fieldnames(p));
+    unknown = setdiff(fieldnames(p), known);
+    if ~isempty(missing)
+      error('planar_2r:params', 'planar_2r_regressor: p lacks the parameter %s (make p with planar_2r_params)', missing{1});
+    end
+    if ~isempty(unknown)
+      error('planar_2r:params', 'planar_2r_regressor: p has the unknown field %s (known: l1, l2, m1, m2, g)', unknown{1});
+    end
+  end
+  if ~isnumeric(q) || ~isreal(q)
+    error('planar_2r:type', 'planar_2r_regressor: q must be a real numeric vector of 2 elements, it is a %s', class(q));
+  end
+  if numel(q) ~= 2
     error('planar_2r:size', 'planar_2r_regressor: q must have 2 elements, it has %d', numel(q));
   end
   q = double(q(:));
-  if ~isnumeric(qd) || numel(qd) ~= 2
+  if ~isnumeric(qd) || ~isreal(qd)
+    error('planar_2r:type', 'planar_2r_regressor: qd must be a real numeric vector of 2 elements, it is a %s', class(qd));
+  end
+  if numel(qd) ~= 2
     error('planar_2r:size', 'planar_2r_regressor: qd must have 2 elements, it has %d', numel(qd));
   end
   qd = double(qd(:));
-  if ~isnumeric(qdd) || numel(qdd) ~= 2
+  if ~isnumeric(qdd) || ~isreal(qdd)
+    error('planar_2r:type', 'planar_2r_regressor: qdd must be a real numeric vector of 2 elements, it is a %s', class(qdd));
+  end
+  if numel(qdd) ~= 2
     error('planar_2r:size', 'planar_2r_regressor: qdd must have 2 elements, it has %d', numel(qdd));
   end
   qdd = double(qdd(:));

@@ -11,11 +11,23 @@ function [pb] = planar_2r_steel_base_parameters(p)
 %   description: planar_2r_steel.yaml (sha256 17153db8efb3810c2b8e188f85ea75b8b193c0f94b7a6b6abd1fbba976814162)
 %   convention: modified_dh; method: newton_euler
 %   structure: no number changed (tolerance 1e-09); joint frames: description
-  if nargin < 1
-    p = planar_2r_steel_params();
-  end
   if nargin < 0
     error('planar_2r_steel:arguments', 'planar_2r_steel_base_parameters takes 0 arguments and the optional parameters p');
+  end
+  if nargin < 1
+    p = planar_2r_steel_params();
+  elseif ~isstruct(p) || ~isscalar(p)
+    error('planar_2r_steel:params', 'planar_2r_steel_base_parameters: p must be a parameter struct, as planar_2r_steel_params() returns');
+  else
+    known = {'g'};
+    missing = setdiff(known, fieldnames(p));
+    unknown = setdiff(fieldnames(p), known);
+    if ~isempty(missing)
+      error('planar_2r_steel:params', 'planar_2r_steel_base_parameters: p lacks the parameter %s (make p with planar_2r_steel_params)', missing{1});
+    end
+    if ~isempty(unknown)
+      error('planar_2r_steel:params', 'planar_2r_steel_base_parameters: p has the unknown field %s (known: g)', unknown{1});
+    end
   end
   pb = zeros(10, 1);
   pb(1) = 19.515;

@@ -14,17 +14,35 @@ function [Vx, status] = planar_2r_steel_cartesian_velocity_terms(q, qd, p)
 %   description: planar_2r_steel.yaml (sha256 17153db8efb3810c2b8e188f85ea75b8b193c0f94b7a6b6abd1fbba976814162)
 %   convention: modified_dh; method: newton_euler
 %   structure: no number changed (tolerance 1e-09); joint frames: description
-  if nargin < 3
-    p = planar_2r_steel_params();
-  end
   if nargin < 2
     error('planar_2r_steel:arguments', 'planar_2r_steel_cartesian_velocity_terms takes 2 arguments and the optional parameters p');
   end
-  if ~isnumeric(q) || numel(q) ~= 2
+  if nargin < 3
+    p = planar_2r_steel_params();
+  elseif ~isstruct(p) || ~isscalar(p)
+    error('planar_2r_steel:params', 'planar_2r_steel_cartesian_velocity_terms: p must be a parameter struct, as planar_2r_steel_params() returns');
+  else
+    known = {'g'};
+    missing = setdiff(known, fieldnames(p));
+    unknown = setdiff(fieldnames(p), known);
+    if ~isempty(missing)
+      error('planar_2r_steel:params', 'planar_2r_steel_cartesian_velocity_terms: p lacks the parameter %s (make p with planar_2r_steel_params)', missing{1});
+    end
+    if ~isempty(unknown)
+      error('planar_2r_steel:params', 'planar_2r_steel_cartesian_velocity_terms: p has the unknown field %s (known: g)', unknown{1});
+    end
+  end
+  if ~isnumeric(q) || ~isreal(q)
+    error('planar_2r_steel:type', 'planar_2r_steel_cartesian_velocity_terms: q must be a real numeric vector of 2 elements, it is a %s', class(q));
+  end
+  if numel(q) ~= 2
     error('planar_2r_steel:size', 'planar_2r_steel_cartesian_velocity_terms: q must have 2 elements, it has %d', numel(q));
   end
   q = double(q(:));
-  if ~isnumeric(qd) || numel(qd) ~= 2
+  if ~isnumeric(qd) || ~isreal(qd)
+    error('planar_2r_steel:type', 'planar_2r_steel_cartesian_velocity_terms: qd must be a real numeric vector of 2 elements, it is a %s', class(qd));
+  end
+  if numel(qd) ~= 2
     error('planar_2r_steel:size', 'planar_2r_steel_cartesian_velocity_terms: qd must have 2 elements, it has %d', numel(qd));
   end
   qd = double(qd(:));

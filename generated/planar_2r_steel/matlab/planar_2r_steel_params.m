@@ -12,8 +12,11 @@ function p = planar_2r_steel_params(varargin)
   end
   for k = 1:2:numel(varargin)
     field = varargin{k};
-    if ~ischar(field) || ~isfield(p, field)
-      error('planar_2r_steel:params', 'planar_2r_steel_params: unknown parameter (known: g)');
+    if ~ischar(field)
+      error('planar_2r_steel:params', 'planar_2r_steel_params: argument %d must be a parameter name (a string)', k);
+    end
+    if ~isfield(p, field)
+      error('planar_2r_steel:params', 'planar_2r_steel_params: unknown parameter %s (known: g)', field);
     end
     value = varargin{k + 1};
     if ~isnumeric(value) || ~isscalar(value) || ~isreal(value)

@@ -18,15 +18,24 @@ function [dqdd_dq, dqdd_dqd, Minv, status] = puma560_forward_dynamics_derivative
   if nargin < 3
     error('puma560:arguments', 'puma560_forward_dynamics_derivatives takes 3 arguments');
   end
-  if ~isnumeric(q) || numel(q) ~= 6
+  if ~isnumeric(q) || ~isreal(q)
+    error('puma560:type', 'puma560_forward_dynamics_derivatives: q must be a real numeric vector of 6 elements, it is a %s', class(q));
+  end
+  if numel(q) ~= 6
     error('puma560:size', 'puma560_forward_dynamics_derivatives: q must have 6 elements, it has %d', numel(q));
   end
   q = double(q(:));
-  if ~isnumeric(qd) || numel(qd) ~= 6
+  if ~isnumeric(qd) || ~isreal(qd)
+    error('puma560:type', 'puma560_forward_dynamics_derivatives: qd must be a real numeric vector of 6 elements, it is a %s', class(qd));
+  end
+  if numel(qd) ~= 6
     error('puma560:size', 'puma560_forward_dynamics_derivatives: qd must have 6 elements, it has %d', numel(qd));
   end
   qd = double(qd(:));
-  if ~isnumeric(tau) || numel(tau) ~= 6
+  if ~isnumeric(tau) || ~isreal(tau)
+    error('puma560:type', 'puma560_forward_dynamics_derivatives: tau must be a real numeric vector of 6 elements, it is a %s', class(tau));
+  end
+  if numel(tau) ~= 6
     error('puma560:size', 'puma560_forward_dynamics_derivatives: tau must have 6 elements, it has %d', numel(tau));
   end
   tau = double(tau(:));

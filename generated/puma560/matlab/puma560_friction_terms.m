@@ -13,7 +13,10 @@ function [F] = puma560_friction_terms(qd)
   if nargin < 1
     error('puma560:arguments', 'puma560_friction_terms takes 1 argument');
   end
-  if ~isnumeric(qd) || numel(qd) ~= 6
+  if ~isnumeric(qd) || ~isreal(qd)
+    error('puma560:type', 'puma560_friction_terms: qd must be a real numeric vector of 6 elements, it is a %s', class(qd));
+  end
+  if numel(qd) ~= 6
     error('puma560:size', 'puma560_friction_terms: qd must have 6 elements, it has %d', numel(qd));
   end
   qd = double(qd(:));

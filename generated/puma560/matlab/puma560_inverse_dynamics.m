@@ -15,15 +15,24 @@ function [tau] = puma560_inverse_dynamics(q, qd, qdd)
   if nargin < 3
     error('puma560:arguments', 'puma560_inverse_dynamics takes 3 arguments');
   end
-  if ~isnumeric(q) || numel(q) ~= 6
+  if ~isnumeric(q) || ~isreal(q)
+    error('puma560:type', 'puma560_inverse_dynamics: q must be a real numeric vector of 6 elements, it is a %s', class(q));
+  end
+  if numel(q) ~= 6
     error('puma560:size', 'puma560_inverse_dynamics: q must have 6 elements, it has %d', numel(q));
   end
   q = double(q(:));
-  if ~isnumeric(qd) || numel(qd) ~= 6
+  if ~isnumeric(qd) || ~isreal(qd)
+    error('puma560:type', 'puma560_inverse_dynamics: qd must be a real numeric vector of 6 elements, it is a %s', class(qd));
+  end
+  if numel(qd) ~= 6
     error('puma560:size', 'puma560_inverse_dynamics: qd must have 6 elements, it has %d', numel(qd));
   end
   qd = double(qd(:));
-  if ~isnumeric(qdd) || numel(qdd) ~= 6
+  if ~isnumeric(qdd) || ~isreal(qdd)
+    error('puma560:type', 'puma560_inverse_dynamics: qdd must be a real numeric vector of 6 elements, it is a %s', class(qdd));
+  end
+  if numel(qdd) ~= 6
     error('puma560:size', 'puma560_inverse_dynamics: qdd must have 6 elements, it has %d', numel(qdd));
   end
   qdd = double(qdd(:));

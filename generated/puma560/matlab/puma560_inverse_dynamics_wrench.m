@@ -16,19 +16,31 @@ function [tau] = puma560_inverse_dynamics_wrench(q, qd, qdd, f_tip)
   if nargin < 4
     error('puma560:arguments', 'puma560_inverse_dynamics_wrench takes 4 arguments');
   end
-  if ~isnumeric(q) || numel(q) ~= 6
+  if ~isnumeric(q) || ~isreal(q)
+    error('puma560:type', 'puma560_inverse_dynamics_wrench: q must be a real numeric vector of 6 elements, it is a %s', class(q));
+  end
+  if numel(q) ~= 6
     error('puma560:size', 'puma560_inverse_dynamics_wrench: q must have 6 elements, it has %d', numel(q));
   end
   q = double(q(:));
-  if ~isnumeric(qd) || numel(qd) ~= 6
+  if ~isnumeric(qd) || ~isreal(qd)
+    error('puma560:type', 'puma560_inverse_dynamics_wrench: qd must be a real numeric vector of 6 elements, it is a %s', class(qd));
+  end
+  if numel(qd) ~= 6
     error('puma560:size', 'puma560_inverse_dynamics_wrench: qd must have 6 elements, it has %d', numel(qd));
   end
   qd = double(qd(:));
-  if ~isnumeric(qdd) || numel(qdd) ~= 6
+  if ~isnumeric(qdd) || ~isreal(qdd)
+    error('puma560:type', 'puma560_inverse_dynamics_wrench: qdd must be a real numeric vector of 6 elements, it is a %s', class(qdd));
+  end
+  if numel(qdd) ~= 6
     error('puma560:size', 'puma560_inverse_dynamics_wrench: qdd must have 6 elements, it has %d', numel(qdd));
   end
   qdd = double(qdd(:));
-  if ~isnumeric(f_tip) || numel(f_tip) ~= 6
+  if ~isnumeric(f_tip) || ~isreal(f_tip)
+    error('puma560:type', 'puma560_inverse_dynamics_wrench: f_tip must be a real numeric vector of 6 elements, it is a %s', class(f_tip));
+  end
+  if numel(f_tip) ~= 6
     error('puma560:size', 'puma560_inverse_dynamics_wrench: f_tip must have 6 elements, it has %d', numel(f_tip));
   end
   f_tip = double(f_tip(:));

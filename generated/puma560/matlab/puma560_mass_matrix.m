@@ -13,7 +13,10 @@ function [M] = puma560_mass_matrix(q)
   if nargin < 1
     error('puma560:arguments', 'puma560_mass_matrix takes 1 argument');
   end
-  if ~isnumeric(q) || numel(q) ~= 6
+  if ~isnumeric(q) || ~isreal(q)
+    error('puma560:type', 'puma560_mass_matrix: q must be a real numeric vector of 6 elements, it is a %s', class(q));
+  end
+  if numel(q) ~= 6
     error('puma560:size', 'puma560_mass_matrix: q must have 6 elements, it has %d', numel(q));
   end
   q = double(q(:));

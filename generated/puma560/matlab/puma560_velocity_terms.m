@@ -14,11 +14,17 @@ function [V] = puma560_velocity_terms(q, qd)
   if nargin < 2
     error('puma560:arguments', 'puma560_velocity_terms takes 2 arguments');
   end
-  if ~isnumeric(q) || numel(q) ~= 6
+  if ~isnumeric(q) || ~isreal(q)
+    error('puma560:type', 'puma560_velocity_terms: q must be a real numeric vector of 6 elements, it is a %s', class(q));
+  end
+  if numel(q) ~= 6
     error('puma560:size', 'puma560_velocity_terms: q must have 6 elements, it has %d', numel(q));
   end
   q = double(q(:));
-  if ~isnumeric(qd) || numel(qd) ~= 6
+  if ~isnumeric(qd) || ~isreal(qd)
+    error('puma560:type', 'puma560_velocity_terms: qd must be a real numeric vector of 6 elements, it is a %s', class(qd));
+  end
+  if numel(qd) ~= 6
     error('puma560:size', 'puma560_velocity_terms: qd must have 6 elements, it has %d', numel(qd));
   end
   qd = double(qd(:));
