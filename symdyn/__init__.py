@@ -12,10 +12,9 @@ Public API:
 """
 
 from .derive import derive
-from .description.load import load_robot
 from .errors import SymdynError, SymdynWarning
 from .latex import latex
-from .pipeline import check, generate
+from .pipeline import check, generate, load_robot
 from .simulation import SimulationResult, Stepper, simulate
 from .model import DH, Friction, Link, Parameter, Robot, Task, Tool
 from .result import Dynamics

@@ -15,7 +15,7 @@ import click
 import numpy as np
 
 from ._version import __version__
-from .description.load import load_robot
+from .pipeline import load_robot
 from .errors import SymdynError
 from .model import Robot
 from .progress import Progress, reporting

@@ -80,7 +80,7 @@ def _stage(times: dict, name: str):
 
 def _cost(chain, js: JointSpace, pool: Temporaries) -> int:
     """Operations of the inverse dynamics, mass matrix and gravity programs of a probed chain."""
-    from .codegen.optimize import build_program
+    from .optimize import build_program
 
     total = 0
     for name, m in (("tau", js.rigid_tau), ("M", js.M), ("G", js.G)):

@@ -1,5 +1,7 @@
 """The whole pipeline in one call: description → derivation → code → files (and the check).
 
+    load_robot(source)         read the description (symdyn.description), then the checks that
+                               need the robot's numbers (a singular M: symdyn.verify.model)
     generate(robot, out_dir)   derive (symdyn.derive), build every target (codegen.emit.build)
                                and write DIR/NAME/... atomically
     check(robot)               Newton–Euler = Lagrange, then every emitted function against the
@@ -8,15 +10,39 @@
 
 from __future__ import annotations
 
+import dataclasses
+import os
 from pathlib import Path
-from typing import Sequence
+from typing import Mapping, Sequence
 
 from .codegen.emit import DEFAULT_TARGETS, Generated, build, prepare_output, write
 from .derive import derive
+from .description.load import read_robot
 from .kinematics.structure import DEFAULT_TOLERANCE
 from .model import Robot
 
-__all__ = ["generate", "check"]
+__all__ = ["load_robot", "generate", "check"]
+
+
+def load_robot(source: str | os.PathLike | bytes | Mapping, *, strict: bool = False) -> Robot:
+    """Load a robot description from a path, YAML text, bytes or a mapping.
+
+    The description's own checks (:func:`symdyn.description.load.read_robot`), then those that
+    need its numbers: a mass matrix that is singular at a random configuration is a warning
+    (:func:`symdyn.verify.model.singular_mass_matrix`), as are the description's suspicious values.
+
+    Raises:
+        SymdynError: on any invalid input (and on the first warning when ``strict``).
+    """
+    from .verify.model import singular_mass_matrix
+
+    robot = read_robot(source)
+    singular = singular_mass_matrix(robot)
+    if singular is not None:
+        robot = dataclasses.replace(robot, warnings=robot.warnings + (singular,))
+    if strict and robot.warnings:
+        raise robot.warnings[0].as_error()
+    return robot
 
 
 def generate(robot: Robot, out_dir: Path | str, *, method: str = "newton_euler", targets: Sequence[str] = DEFAULT_TARGETS,

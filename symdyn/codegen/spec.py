@@ -2,7 +2,7 @@
 
 A :class:`FunctionSpec` names the function, its inputs and outputs (flat,
 row-major), the equation it implements, and the straight-line
-:class:`~symdyn.codegen.optimize.Program` computing it. Cartesian functions
+:class:`~symdyn.optimize.Program` computing it. Cartesian functions
 of robots whose closed forms are not derived ("composed") compute J, M, ...
 into local arrays and finish with a small numeric solve (``post``).
 """
@@ -21,7 +21,7 @@ from ..cost import OpCount
 from ..symbols import TIP_FORCE, TIP_MOMENT, velocity_pairs
 from ..result import Dynamics
 from .functions import CARTESIAN, FUNCTIONS, IDENTIFICATION, NEEDS, names
-from .optimize import Program, build_program
+from ..optimize import Program, build_program
 
 __all__ = ["Array", "FunctionSpec", "function_specs", "function_names", "wrench_names", "CARTESIAN_FUNCTIONS", "IDENTIFICATION_FUNCTIONS"]
 

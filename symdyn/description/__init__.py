@@ -1,5 +1,5 @@
 """Robot descriptions: YAML schema, safe expression parser, inertia helpers, loader."""
 
-from .load import load_robot
+from .load import read_robot
 
-__all__ = ["load_robot"]
+__all__ = ["read_robot"]

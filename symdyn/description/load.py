@@ -7,7 +7,6 @@ entries of ``Robot.warnings`` (errors under ``strict=True``).
 
 from __future__ import annotations
 
-import dataclasses
 import hashlib
 import math
 import os
@@ -16,7 +15,7 @@ from typing import Any, Mapping
 import sympy as sp
 
 from .. import symbols as S
-from ..errors import SymdynError, SymdynWarning
+from ..errors import SymdynError
 from ..kinematics.structure import DEFAULT_TOLERANCE, NEAR_MISS, near_right_angle
 from ..model import DH, Friction, Limits, Link, Origin, Parameter, Robot, Task, Tool
 from . import inertia as inertia_lib
@@ -26,7 +25,7 @@ from .fields import FieldReader, kind as _kind
 from ..inputs import read_limited
 from .yamlio import MAX_FILE_BYTES, Document, decode, join_path, read_yaml
 
-__all__ = ["load_robot", "read_description"]
+__all__ = ["read_robot", "read_description"]
 
 TWO_PI = 2 * math.pi
 LONG_LENGTH = 10.0  # metres; longer numeric lengths get a warning
@@ -54,8 +53,10 @@ def _looks_like_path(text: str) -> bool:
     return text.endswith((".yaml", ".yml")) or os.path.isfile(text)
 
 
-def load_robot(source: str | os.PathLike | bytes | Mapping, *, strict: bool = False) -> Robot:
-    """Load a robot description from a path, YAML text, bytes or a mapping.
+def read_robot(source: str | os.PathLike | bytes | Mapping, *, strict: bool = False) -> Robot:
+    """Read a robot description from a path, YAML text, bytes or a mapping, with the checks of
+    the description itself (schema, expressions, inertias). :func:`symdyn.load_robot` adds the
+    checks that need the robot's numbers (a singular mass matrix).
 
     Raises:
         SymdynError: on any invalid input (and on warnings when ``strict``).
@@ -68,9 +69,6 @@ def load_robot(source: str | os.PathLike | bytes | Mapping, *, strict: bool = Fa
         doc = Document(data)
     sha = hashlib.sha256((text if text is not None else repr(data)).encode("utf-8")).hexdigest()
     robot = _Loader(label, doc, sha).robot()
-    singular = _singular_mass_matrix(robot)
-    if singular is not None:
-        robot = dataclasses.replace(robot, warnings=robot.warnings + (singular,))
     if strict and robot.warnings:
         raise robot.warnings[0].as_error()
     return robot
@@ -88,37 +86,6 @@ def _refuse_xml(label: str, text: str) -> None:
         raise SymdynError(label, "", "is a URDF file, not a symdyn description: import it first with "
                                      "`symdyn import-urdf FILE --name NAME -o robots/NAME.yaml`")
     raise SymdynError(label, "", "is XML, not a symdyn description (YAML)")
-
-
-def _singular_mass_matrix(robot: Robot) -> SymdynWarning | None:
-    """A warning when M(q) is singular at a random configuration (massless links at the end of
-    the chain, a point mass on its own joint axis, ...): forward dynamics then fails. Only for
-    robots whose parameters all have values."""
-    import numpy as np
-
-    from ..verify.model import numeric_chain
-    from ..verify.numeric_ne import mass_matrix
-
-    if any(p.value is None for p in robot.parameters):
-        return None
-    values = {p.symbol: float(p.value) for p in robot.parameters}
-    try:
-        with np.errstate(all="ignore"):  # huge or tiny numbers: no numpy warnings, the answer is all that counts
-            chain = numeric_chain(robot, values)
-            q = np.random.default_rng(20261215).uniform(-1.0, 1.0, robot.dof)
-            M = mass_matrix(chain, q)
-            eig = np.linalg.eigvalsh((M + M.T) / 2) if np.all(np.isfinite(M)) else np.array([np.nan])
-    except (ValueError, ArithmeticError, np.linalg.LinAlgError):  # pragma: no cover - values were checked
-        return None
-    if not np.all(np.isfinite(eig)):
-        return None
-    scale = max(float(np.abs(eig).max()), 1e-300)
-    if eig.min() > 1e-10 * scale:
-        return None
-    k = int(np.argmin(eig))
-    return SymdynWarning(robot.source, "links", f"the mass matrix is singular at a random configuration (eigenvalue {eig[k]:.3g} of "
-                         f"{scale:.3g}): forward dynamics and simulation will fail; massless links at the end of the chain, "
-                         "or a point mass on its own joint axis?")
 
 
 class _Loader(FieldReader):

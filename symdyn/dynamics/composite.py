@@ -189,7 +189,7 @@ def _cheapest(forms: list[tuple[sp.Expr, ...]], pool: Temporaries, dof: int) -> 
     """One expression per entry, chosen among its alternatives (the first preferred) so that
     the optimised program of all the entries costs the fewest multiplications, then additions:
     one entry at a time, each against the choice of the others, until nothing changes."""
-    from ..codegen.optimize import build_program
+    from ..optimize import build_program
 
     def cost(choice) -> tuple[int, int]:
         c = build_program([("G", choice)], dof, pool.definitions).ops()

@@ -88,7 +88,7 @@ def model_of(source, params: Mapping[str, float] | None = None) -> Model:
 
         return Model(load_module(Path(source)), params)
     if isinstance(source, (str, os.PathLike)):
-        from ..description.load import load_robot
+        from ..pipeline import load_robot
 
         source = load_robot(source)
     if not isinstance(source, Robot):

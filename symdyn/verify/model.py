@@ -7,10 +7,11 @@ from typing import Mapping
 import numpy as np
 import sympy as sp
 
+from ..errors import SymdynWarning
 from ..model import Robot
 from .numeric_ne import NumericChain, NumericLink
 
-__all__ = ["numeric_chain", "parameter_values"]
+__all__ = ["numeric_chain", "parameter_values", "singular_mass_matrix"]
 
 
 def parameter_values(robot: Robot, overrides: Mapping[str, float] | None = None) -> dict[sp.Symbol, float]:
@@ -73,3 +74,31 @@ def numeric_chain(robot: Robot, values: Mapping[sp.Symbol, float]) -> NumericCha
         gravity=np.array([_f(g, values) for g in robot.gravity]),
         tool=tool,
     )
+
+
+def singular_mass_matrix(robot: Robot) -> SymdynWarning | None:
+    """A warning when M(q) is singular at a random configuration (massless links at the end of
+    the chain, a point mass on its own joint axis, ...): forward dynamics then fails. Only for
+    robots whose parameters all have values."""
+    from .numeric_ne import mass_matrix
+
+    if any(p.value is None for p in robot.parameters):
+        return None
+    values = {p.symbol: float(p.value) for p in robot.parameters}
+    try:
+        with np.errstate(all="ignore"):  # huge or tiny numbers: no numpy warnings, the answer is all that counts
+            chain = numeric_chain(robot, values)
+            q = np.random.default_rng(20261215).uniform(-1.0, 1.0, robot.dof)
+            M = mass_matrix(chain, q)
+            eig = np.linalg.eigvalsh((M + M.T) / 2) if np.all(np.isfinite(M)) else np.array([np.nan])
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError):  # pragma: no cover - values were checked
+        return None
+    if not np.all(np.isfinite(eig)):
+        return None
+    scale = max(float(np.abs(eig).max()), 1e-300)
+    if eig.min() > 1e-10 * scale:
+        return None
+    k = int(np.argmin(eig))
+    return SymdynWarning(robot.source, "links", f"the mass matrix is singular at a random configuration (eigenvalue {eig[k]:.3g} of "
+                         f"{scale:.3g}): forward dynamics and simulation will fail; massless links at the end of the chain, "
+                         "or a point mass on its own joint axis?")

@@ -16,7 +16,7 @@ import sympy as sp
 import symdyn
 from support.shared import robot
 from symdyn import symbols as S
-from symdyn.codegen.optimize import build_program
+from symdyn.optimize import build_program
 from symdyn.symbols import TIP_FORCE, TIP_MOMENT
 from symdyn.dynamics.probe import probe
 from symdyn.decompose.joint_space import christoffel_matrix

@@ -118,8 +118,8 @@ def test_u_matrix_and_moment_identities():
 def test_the_base_parameter_recursion_is_cheaper_and_small_arms_keep_the_cheaper_variant():
     """Dense 6R arm: the customized recursion with base parameters against Craig's recursion with
     the links as described; a 2R arm with symbolic masses keeps Craig's where that is cheaper."""
-    from symdyn.codegen.optimize import build_program
-    from test_structure import PUMA, _doubled
+    from symdyn.optimize import build_program
+    from support.arms import PUMA, _doubled
 
     robot = symdyn.load_robot(_doubled(PUMA))
     chain = chain_of(robot, robot.constants())

@@ -90,7 +90,7 @@ EXAMPLE_ROBOTS = {
 def example_robot(name: str, **kw):
     """(robot, import result, URDF path) of an :data:`EXAMPLE_ROBOTS` entry, imported whole
     (``kw`` goes to :func:`symdyn.importers.urdf.read_urdf`, e.g. ``drop``)."""
-    from symdyn.description.load import load_robot
+    from symdyn import load_robot
     from symdyn.importers.urdf import read_urdf
 
     rel, base, tip, lock, *drop = EXAMPLE_ROBOTS[name]

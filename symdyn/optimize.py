@@ -6,6 +6,9 @@ named local computed once (``s1 = sin(q1)``, ``c12 = cos(q1 + q2)``), common
 subexpressions are eliminated across all outputs (sympy ``cse``), the non-trivial base of
 every integer power gets its own local so that powers print as plain products, and locals
 that nothing reads are dropped.
+
+Below the code generator in the pipeline: the dynamics use it to price the forms they choose
+between (composite-body G, the cheapest of M's forms), the code generator to emit them.
 """
 
 from __future__ import annotations
@@ -15,8 +18,8 @@ from typing import Iterator, Sequence
 
 import sympy as sp
 
-from .. import symbols as S
-from ..cost import OpCount, count_program, power_kind
+from . import symbols as S
+from .cost import OpCount, count_program, power_kind
 
 __all__ = ["Program", "build_program"]
 
