@@ -17,7 +17,7 @@ import numpy as np
 from ._version import __version__
 from .pipeline import load_robot
 from .errors import SymdynError
-from .model import Robot
+from .model import PARAMETER_KINDS, Robot
 from .progress import Progress, reporting
 
 
@@ -28,7 +28,7 @@ def _format_value(value) -> str:
 def describe(robot: Robot) -> list[str]:
     """Summary lines printed by ``symdyn validate``."""
     kinds = []
-    for kind in ("constant", "runtime", "symbolic"):
+    for kind in PARAMETER_KINDS:
         params = robot.parameters_of_kind(kind)
         if not params:
             continue

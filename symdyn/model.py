@@ -26,7 +26,9 @@ Convention = Literal["modified_dh", "standard_dh", "urdf"]
 JOINT_TYPES: tuple[JointType, ...] = get_args(JointType)
 CONVENTIONS: tuple[Convention, ...] = get_args(Convention)
 TASK_COMPONENTS = ("vx", "vy", "vz", "wx", "wy", "wz")
-PARAMETER_KINDS = ("constant", "runtime", "symbolic")
+#: a parameter folded into the code as a number, a field of the parameter struct, or a symbol without a value
+ParameterKind = Literal["constant", "runtime", "symbolic"]
+PARAMETER_KINDS: tuple[ParameterKind, ...] = get_args(ParameterKind)
 
 
 @dataclass(frozen=True)
@@ -41,7 +43,7 @@ class Parameter:
     """
 
     name: str
-    kind: str
+    kind: ParameterKind
     value: sp.Expr | None = None
 
     @property
@@ -218,7 +220,7 @@ class Robot:
         """The symbol of a declared parameter."""
         return self.parameter(name).symbol
 
-    def parameters_of_kind(self, kind: str) -> tuple[Parameter, ...]:
+    def parameters_of_kind(self, kind: ParameterKind) -> tuple[Parameter, ...]:
         return tuple(p for p in self.parameters if p.kind == kind)
 
     def constants(self) -> dict[sp.Symbol, sp.Expr]:

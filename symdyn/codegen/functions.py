@@ -22,8 +22,6 @@ import sympy as sp
 __all__ = ["Function", "FUNCTIONS", "function", "names", "closed_form", "CARTESIAN", "IDENTIFICATION", "NEEDS"]
 
 Kind = Literal["joint", "task", "identification"]
-#: input arrays and their sizes (n: the robot's dof)
-INPUT_SIZES = {"q": "n", "qd": "n", "qdd": "n", "tau": "n", "f_tip": 6}
 
 
 @dataclass(frozen=True)

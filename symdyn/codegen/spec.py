@@ -20,13 +20,10 @@ from .. import symbols as S
 from ..cost import OpCount
 from ..symbols import TIP_FORCE, TIP_MOMENT, velocity_pairs
 from ..result import Dynamics
-from .functions import CARTESIAN, FUNCTIONS, IDENTIFICATION, NEEDS, names
+from .functions import CARTESIAN, FUNCTIONS, NEEDS, names
 from ..optimize import Program, build_program
 
-__all__ = ["Array", "FunctionSpec", "function_specs", "function_names", "wrench_names", "CARTESIAN_FUNCTIONS", "IDENTIFICATION_FUNCTIONS"]
-
-IDENTIFICATION_FUNCTIONS = IDENTIFICATION
-CARTESIAN_FUNCTIONS = CARTESIAN
+__all__ = ["Array", "FunctionSpec", "function_specs", "function_names", "wrench_names"]
 
 
 @dataclass(frozen=True)
@@ -492,7 +489,7 @@ def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[
     #: (name, inputs, the Dynamics attribute of the closed form, the output's shape)
     names = [(name, [q, qd] if "qd" in FUNCTIONS[name].inputs else [q], FUNCTIONS[name].attribute,
               (n, n) if name in ("cartesian_mass_matrix", "cartesian_centrifugal_coefficients") else (n, npairs) if name == "cartesian_coriolis_coefficients" else (n, 1))
-             for name in CARTESIAN_FUNCTIONS]
+             for name in CARTESIAN]
     if dyn.cartesian == "closed":
         det_cache: list[sp.Expr] = []
 

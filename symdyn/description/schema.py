@@ -25,7 +25,6 @@ ORIGIN_KEYS = ("xyz", "rpy")
 LIMIT_KEYS = ("lower", "upper", "velocity", "effort")
 LINK_REQUIRED = ("joint", "mass")
 TOOL_KEYS = DH_KEYS
-URDF_TOOL_KEYS = ORIGIN_KEYS
 TASK_KEYS = ("frame", "components")
 TASK_FRAMES = ("tool", "base")
 FRICTION_KEYS = ("viscous", "coulomb", "coulomb_negative")

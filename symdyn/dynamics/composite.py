@@ -4,9 +4,9 @@ Both run one loop inward over *composite bodies* (link i and everything outboard
 kept about the origin of the joint frame {i'} and expressed in it:
 
     μ_i = m_i + μ_{i+1}                                              (mass)
-    h_i = m_i P_Ci + R h_{i+1} + μ_{i+1} P                           (first moment, μ_i × centre)
+    ms_i = m_i P_Ci + R ms_{i+1} + μ_{i+1} P                           (first moment, μ_i × centre)
     J_i = J°_i + R J_{i+1} Rᵀ + μ_{i+1} (PᵀP 1 − P Pᵀ)
-              + 2 (P · R h_{i+1}) 1 − (P (R h_{i+1})ᵀ + (R h_{i+1}) Pᵀ)  (inertia about the origin)
+              + 2 (P · R ms_{i+1}) 1 − (P (R ms_{i+1})ᵀ + (R ms_{i+1}) Pᵀ)  (inertia about the origin)
 
 with R = ^{i}_{i+1}R, P = ^{i}P_{i+1} (the kinematics of 6.45–6.47) and
 J°_i = ^{C}I_i + m_i (P_Cᵀ P_C 1 − P_C P_Cᵀ) (the parallel-axis theorem, 6.25).
@@ -25,7 +25,7 @@ terms): f ← R f, n ← R n + P × (R f). M_ij = n · Ẑ (revolute i) or f · 
 Gravity terms (6.62): with ^{i}g = Rᵀ ^{i−1}g the gravity vector in {i'}, the joints hold
 the composite bodies against gravity:
 
-    G_i = −(h_i × ^{i}g) · Ẑ   (revolute),      G_i = −μ_i ^{i}g · Ẑ   (prismatic).
+    G_i = −(ms_i × ^{i}g) · Ẑ   (revolute),      G_i = −μ_i ^{i}g · Ẑ   (prismatic).
 
 Both give exactly the probed Newton–Euler terms (NE with Θ̇ = 0, Θ̈ = e_j, no gravity, and
 NE with Θ̇ = Θ̈ = 0), which the tests check; they are cheaper because nothing is
@@ -44,13 +44,13 @@ from .temporaries import Temporaries
 __all__ = ["composite_bodies", "mass_matrix", "gravity_terms", "shifted_inertia"]
 
 
-def shifted_inertia(J_rotated: sp.Matrix, m, P: sp.Matrix, h: sp.Matrix) -> sp.Matrix:
+def shifted_inertia(J_rotated: sp.Matrix, m, P: sp.Matrix, ms: sp.Matrix) -> sp.Matrix:
     """Inertia about a point B from the inertia about A (already in B's axes, ``J_rotated``),
-    the mass m and first moment h about A, with P the position of A relative to B
+    the mass m and first moment ms about A, with P the position of A relative to B
     (parallel-axis theorem, 6.25, for a first moment that is not zero):
-    J_B = J_A + m (PᵀP 1 − P Pᵀ) + 2 (P · h) 1 − (P hᵀ + h Pᵀ)."""
+    J_B = J_A + m (PᵀP 1 − P Pᵀ) + 2 (P · ms) 1 − (P msᵀ + ms Pᵀ)."""
     eye = sp.eye(3)
-    return J_rotated + m * ((P.T * P)[0] * eye - P * P.T) + 2 * (P.T * h)[0] * eye - (P * h.T + h * P.T)
+    return J_rotated + m * ((P.T * P)[0] * eye - P * P.T) + 2 * (P.T * ms)[0] * eye - (P * ms.T + ms * P.T)
 
 
 def _symmetric(pool: Temporaries, m: sp.Matrix) -> sp.Matrix:
@@ -96,9 +96,9 @@ def _steps(chain: Chain) -> list[tuple[sp.Matrix, sp.Matrix]]:
 
 
 def composite_bodies(chain: Chain, pool: Temporaries, params=None, *, inertia: bool = True):
-    """(μ_i, h_i, J_i) of every composite body, in {i'} about its origin (J_i None without ``inertia``).
+    """(μ_i, ms_i, J_i) of every composite body, in {i'} about its origin (J_i None without ``inertia``).
 
-    params: each link's (m, h, J) about its joint-frame origin (:mod:`.inertials`; by
+    params: each link's (m, ms, J) about its joint-frame origin (:mod:`.inertials`; by
     default the links as described, J°_i = ^C I_i + m_i (P_Cᵀ P_C 1 − P_C P_Cᵀ))."""
     from .inertials import physical
 
@@ -106,36 +106,36 @@ def composite_bodies(chain: Chain, pool: Temporaries, params=None, *, inertia: b
     params = physical(chain) if params is None else params
     steps = _steps(chain)
     mu: list = [None] * n
-    h: list = [None] * n
+    ms: list = [None] * n
     J: list = [None] * n
     for i in reversed(range(n)):  # one loop in
-        mu_i, h_i = params[i].m, sp.Matrix(params[i].first_moment)
+        mu_i, ms_i = params[i].m, sp.Matrix(params[i].first_moment)
         J_i = sp.Matrix(params[i].origin_inertia) if inertia else None  # J°_i
         if i + 1 < n:
             R, P = steps[i]
-            Rh = pool.vector(R * h[i + 1])
+            Rms = pool.vector(R * ms[i + 1])
             mu_i = mu_i + mu[i + 1]
-            h_i = h_i + Rh + mu[i + 1] * P
+            ms_i = ms_i + Rms + mu[i + 1] * P
             if inertia:
-                J_i = J_i + shifted_inertia(_rotated(chain.frames[i + 1], J[i + 1], pool), mu[i + 1], P, Rh)
+                J_i = J_i + shifted_inertia(_rotated(chain.frames[i + 1], J[i + 1], pool), mu[i + 1], P, Rms)
         mu[i] = sp.sympify(mu_i)
-        h[i] = pool.vector(h_i)
+        ms[i] = pool.vector(ms_i)
         J[i] = _symmetric(pool, J_i) if inertia else None
-    return mu, h, J
+    return mu, ms, J
 
 
 def mass_matrix(chain: Chain, pool: Temporaries, params=None) -> sp.Matrix:
     """M(Θ) (6.59–6.60) by the composite-rigid-body recursion, the drives' armature on the
     diagonal; symmetric by construction. params: as for :func:`composite_bodies`."""
     n = chain.dof
-    mu, h, J = composite_bodies(chain, pool, params)
+    mu, ms, J = composite_bodies(chain, pool, params)
     steps = _steps(chain)
     M = sp.zeros(n, n)
     for j in range(n):
         if chain.frames[j].revolute:
-            nn, f = J[j] * _Z, _cross(_Z, h[j])
+            nn, f = J[j] * _Z, _cross(_Z, ms[j])
         else:
-            nn, f = _cross(h[j], _Z), mu[j] * _Z
+            nn, f = _cross(ms[j], _Z), mu[j] * _Z
         M[j, j] = (nn[2] if chain.frames[j].revolute else f[2]) + chain.frames[j].armature  # + reflected rotor inertia
         for i in reversed(range(j)):  # inward: change of frame only (6.51-6.52)
             R, P = steps[i]
@@ -155,7 +155,7 @@ def gravity_terms(chain: Chain, pool: Temporaries, params=None) -> sp.Matrix:
       largest component (in magnitude) and the masses and first moments scaled by k, so that
       ĝ has a unit component and no product by k is left in the code;
     * a joint may be held in the frame before its own rotation: with R = ^{i-1}_{i}R,
-      (h × Rᵀ g) · Ẑ = (R h × g) · (R Ẑ), where R h is the rotated first moment the composite
+      (ms × Rᵀ g) · Ẑ = (R ms × g) · (R Ẑ), where R ms is the rotated first moment the composite
       recursion forms anyway and R Ẑ is a constant of the twist (g · Ẑ = g · R Ẑ likewise for a
       prismatic joint). Held so, the last joint never needs the gravity vector in the last
       frame. Each joint takes the form that, with the others', needs the fewest products
@@ -169,7 +169,7 @@ def gravity_terms(chain: Chain, pool: Temporaries, params=None) -> sp.Matrix:
     if k != 1:
         g = g / k
         params = [Inertials(p.m * k, sp.ImmutableMatrix(p.first_moment * k), p.origin_inertia) for p in params]
-    mu, h, _ = composite_bodies(chain, pool, params, inertia=False)
+    mu, ms, _ = composite_bodies(chain, pool, params, inertia=False)
     forms: list[tuple[sp.Expr, ...]] = []
     for i, f in enumerate(chain.frames):  # ^{i}g = Rᵀ ^{i-1}g, outward
         R, _ = f.rotation()
@@ -178,9 +178,9 @@ def gravity_terms(chain: Chain, pool: Temporaries, params=None) -> sp.Matrix:
             forms.append((pool(-mu[i] * (g.T * axis)[0]),))
             g = pool.vector(R.T * g)
             continue
-        before = pool(-(_cross(pool.vector(R * h[i]), g).T * axis)[0]) if i > 0 else None
+        before = pool(-(_cross(pool.vector(R * ms[i]), g).T * axis)[0]) if i > 0 else None
         g = pool.vector(R.T * g)
-        own = pool(-(h[i][0] * g[1] - h[i][1] * g[0]))
+        own = pool(-(ms[i][0] * g[1] - ms[i][1] * g[0]))
         forms.append((own,) if before is None else (before, own))
     return sp.Matrix(_cheapest(forms, pool, n))
 

@@ -2,15 +2,15 @@
 
 The same iterations as Craig's (6.45–6.53), but each link's force and moment are taken
 about the origin of its joint frame {i'}, with the parameters of
-:mod:`symdyn.dynamics.inertials` (mass m, first moment h = m P_C, inertia J about the
+:mod:`symdyn.dynamics.inertials` (mass m, first moment ms = m P_C, inertia J about the
 origin), so that the base parameters, many of them zero, can be used and the centre of
 mass never appears. With U_i = [ω̇_i]× + [ω_i]×[ω_i]× (so that ω̇ × P + ω × (ω × P) = U P):
 
     outward, i : 0 → n−1 (with ^0v̇_0 = −g)
         ω_{i+1} = Rᵀ ω_i + θ̇ Ẑ,   ω̇_{i+1} = Rᵀ ω̇_i + Rᵀ ω_i × θ̇ Ẑ + θ̈ Ẑ        (6.45, 6.46)
         v̇_{i+1} = Rᵀ (v̇_i + U_i P)          [+ 2 ω_{i+1} × ḋ Ẑ + d̈ Ẑ prismatic]    (6.47, 6.35)
-        F_{i+1} = m v̇_{i+1} + U_{i+1} h                                          (6.49 about the origin)
-        N_{i+1} = J ω̇ + ω × (J ω) + h × v̇                                        (6.50 about the origin)
+        F_{i+1} = m v̇_{i+1} + U_{i+1} ms                                          (6.49 about the origin)
+        N_{i+1} = J ω̇ + ω × (J ω) + ms × v̇                                        (6.50 about the origin)
     inward, i : n → 1
         f_i = R f_{i+1} + F_i,   n_i = N_i + R n_{i+1} + P × R f_{i+1}            (6.51, 6.52)
         τ_i = n_i · Ẑ (revolute), f_i · Ẑ (prismatic)                             (6.53)
@@ -104,11 +104,11 @@ def outward(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr], pool: T
     return out
 
 
-def link_wrench(motion: Motion, m, h: sp.MatrixBase, J: sp.MatrixBase, pool: Temporaries) -> tuple[sp.Matrix, sp.Matrix]:
-    """(F, N) of one link about its origin: F = m v̇ + U h (6.49), N = J ω̇ + ω × (J ω) + h × v̇ (6.50)."""
-    h = sp.Matrix(h)
-    F = pool.vector(m * motion.vd + motion.U * h)
-    N = pool.vector(moment(J, motion.wd, motion.U, motion.p) + _cross(h, motion.vd))
+def link_wrench(motion: Motion, m, ms: sp.MatrixBase, J: sp.MatrixBase, pool: Temporaries) -> tuple[sp.Matrix, sp.Matrix]:
+    """(F, N) of one link about its origin: F = m v̇ + U ms (6.49), N = J ω̇ + ω × (J ω) + ms × v̇ (6.50)."""
+    ms = sp.Matrix(ms)
+    F = pool.vector(m * motion.vd + motion.U * ms)
+    N = pool.vector(moment(J, motion.wd, motion.U, motion.p) + _cross(ms, motion.vd))
     return F, N
 
 
@@ -127,7 +127,7 @@ def customized_newton_euler(
 
     Args:
         chain: the robot in joint-frame form.
-        params: per link (m, h, J) about its joint-frame origin (:mod:`.inertials`).
+        params: per link (m, ms, J) about its joint-frame origin (:mod:`.inertials`).
         qd, qdd: joint rates and accelerations (symbols, or numbers for probing).
         pool: temporaries shared by every call of one derivation.
         gravity: include ^0v̇_0 = −g.

@@ -4,7 +4,7 @@ The customized recursion (:mod:`symdyn.dynamics.customized`) and the composite-b
 recursions (:mod:`symdyn.dynamics.composite`) take each link as ten numbers about the
 origin of its joint frame {i'}, in the axes of {i'}:
 
-    m,   h = m·P_C (first moment, 3×1),   J = ^C I + m (P_Cᵀ P_C 1 − P_C P_Cᵀ)   (6.25)
+    m,   ms = m·P_C (first moment, 3×1),   J = ^C I + m (P_Cᵀ P_C 1 − P_C P_Cᵀ)   (6.25)
 
 :func:`physical` gives them for the links as described. :func:`base` gives an equivalent
 set with as many zeros as the joints allow: the same τ(Θ, Θ̇, Θ̈) for every state, the
@@ -23,14 +23,14 @@ link j−1: its energy involves neither the rotation about Z nor θ̇_j. So link
 and the body (a = YY_j, c = MZ_j, μ = m_j) joins link j−1 at the joint frame's pose (R, P)
 in {(j−1)'} by the parallel-axis theorem. For a prismatic joint j the link does not turn
 relative to link j−1, so its rotational inertia about the origin (J with no mass and no first
-moment, the same about every point) joins link j−1 and link j keeps m and h. Joints are
+moment, the same about every point) joins link j−1 and link j keeps m and ms. Joints are
 visited from the tip inward, so groupings accumulate; what joint 1 would pass to the base
 is dropped (the base does not move).
 
 **No effect.** Some parameters cannot change any joint torque:
 
 * a link that has not turned relative to the base (no revolute joint up to it) only
-  translates: only m acts (h and J shift the energy by constants);
+  translates: only m acts (ms and J shift the energy by constants);
 * a link whose angular velocity always lies along its own joint axis (every revolute joint
   up to it parallel to its axis): only ZZ, MX, MY act (XX, XY, XZ and YZ only give moments
   about axes that no joint up to it measures), and m for a prismatic joint (MZ only shifts
@@ -99,12 +99,12 @@ def _tidy(e) -> sp.Expr:
     return sp.factor_terms(sp.expand(e))
 
 
-def _make(m, h, J) -> Inertials:
-    return Inertials(_tidy(m), sp.ImmutableMatrix(h).applyfunc(_tidy), sp.ImmutableMatrix(J).applyfunc(_tidy))
+def _make(m, ms, J) -> Inertials:
+    return Inertials(_tidy(m), sp.ImmutableMatrix(ms).applyfunc(_tidy), sp.ImmutableMatrix(J).applyfunc(_tidy))
 
 
 def physical(chain: Chain) -> tuple[Inertials, ...]:
-    """The links as described: m, h = m P_C, J = ^C I + m (P_Cᵀ P_C 1 − P_C P_Cᵀ) (6.25)."""
+    """The links as described: m, ms = m P_C, J = ^C I + m (P_Cᵀ P_C 1 − P_C P_Cᵀ) (6.25)."""
     out = []
     for f in chain.frames:
         m, c = f.mass, sp.Matrix(f.com)
@@ -142,19 +142,19 @@ def base(chain: Chain) -> tuple[Inertials, ...]:
     # grouping, from the tip inward
     for j in reversed(range(n)):
         frame = chain.frames[j]
-        m, h, J = links[j]
+        m, ms, J = links[j]
         if frame.revolute:
-            mu, hs, Js = m, sp.Matrix([0, 0, h[2]]), sp.diag(J[1, 1], J[1, 1], 0)
-            links[j] = [sp.S.Zero, sp.Matrix([h[0], h[1], 0]), J - Js]
+            mu, ms_s, Js = m, sp.Matrix([0, 0, ms[2]]), sp.diag(J[1, 1], J[1, 1], 0)
+            links[j] = [sp.S.Zero, sp.Matrix([ms[0], ms[1], 0]), J - Js]
         else:
-            mu, hs, Js = sp.S.Zero, sp.zeros(3, 1), J
-            links[j] = [m, h, sp.zeros(3, 3)]
+            mu, ms_s, Js = sp.S.Zero, sp.zeros(3, 1), J
+            links[j] = [m, ms, sp.zeros(3, 3)]
         if j > 0:
             R, P = joint_pose(frame)
-            Rh = R * hs
+            Rms = R * ms_s
             links[j - 1][0] = _tidy(links[j - 1][0] + mu)
-            links[j - 1][1] = (links[j - 1][1] + Rh + mu * P).applyfunc(_tidy)
-            links[j - 1][2] = (links[j - 1][2] + shifted_inertia(R * Js * R.T, mu, P, Rh)).applyfunc(_tidy)
+            links[j - 1][1] = (links[j - 1][1] + Rms + mu * P).applyfunc(_tidy)
+            links[j - 1][2] = (links[j - 1][2] + shifted_inertia(R * Js * R.T, mu, P, Rms)).applyfunc(_tidy)
     # no effect, from the base outward
     turned = False  # a revolute joint up to this link
     fixed_axis = True  # every revolute joint so far parallel to this link's Z
@@ -174,14 +174,14 @@ def base(chain: Chain) -> tuple[Inertials, ...]:
             turned = True
         else:
             coaxial = False
-        m, h, J = links[j]
+        m, ms, J = links[j]
         if not turned:
             links[j] = [m, sp.zeros(3, 1), sp.zeros(3, 3)]
         elif fixed_axis and not frame.revolute:  # J went inward; MZ only moves the energy by a constant
-            links[j] = [m, sp.Matrix([h[0], h[1], 0]), sp.zeros(3, 3)]
+            links[j] = [m, sp.Matrix([ms[0], ms[1], 0]), sp.zeros(3, 3)]
         elif fixed_axis:
-            keep_h = not (coaxial and _along_z(gravity))
-            links[j] = [m, sp.Matrix([h[0], h[1], 0]) if keep_h else sp.zeros(3, 1), sp.diag(0, 0, J[2, 2])]
+            keep_ms = not (coaxial and _along_z(gravity))
+            links[j] = [m, sp.Matrix([ms[0], ms[1], 0]) if keep_ms else sp.zeros(3, 1), sp.diag(0, 0, J[2, 2])]
     return tuple(_make(*p) for p in links)
 
 

@@ -8,7 +8,7 @@ isolate each term (SymPyBotics/SYMORO style):
 
     G        = NE(Θ̇ = 0,         Θ̈ = 0,   g)
     M[:, j]  = NE(Θ̇ = 0,         Θ̈ = e_j, no g)
-    h        = NE(Θ̇,             Θ̈ = 0,   g)      (V + G, for forward dynamics)
+    V + G    = NE(Θ̇,             Θ̈ = 0,   g)      (h = V + G + F with friction, for forward dynamics)
     V        = NE(Θ̇,             Θ̈ = 0,   no g)
     C[:, j]  = NE(Θ̇ = e_j,       Θ̈ = 0,   no g)
     B[:, jk] = NE(Θ̇ = e_j + e_k, Θ̈ = 0,   no g) − C[:, j] − C[:, k]
@@ -24,7 +24,7 @@ of :mod:`symdyn.dynamics.composite` (no outward pass per column); the probed for
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Literal, Sequence
 
 import sympy as sp
 
@@ -38,7 +38,7 @@ from .inertials import Inertials, base, physical
 from .newton_euler import newton_euler
 from .temporaries import Temporaries
 
-__all__ = ["JointSpace", "probe", "RECURSIONS", "probed_mass_gravity", "armature_terms"]
+__all__ = ["JointSpace", "probe", "probed_mass_gravity", "armature_terms"]
 
 
 @dataclass(frozen=True)
@@ -76,11 +76,7 @@ def probed_mass_gravity(chain: Chain, pool: Temporaries) -> tuple[sp.Matrix, sp.
     return M, G
 
 
-#: the recursions :func:`probe` can run
-RECURSIONS = ("customized", "craig")
-
-
-def probe(chain: Chain, pool: Temporaries, params: Sequence[Inertials] | None = None, *, recursion: str = "customized") -> JointSpace:
+def probe(chain: Chain, pool: Temporaries, params: Sequence[Inertials] | None = None, *, recursion: Literal["customized", "craig"] = "customized") -> JointSpace:
     """All joint-space terms of a chain: τ, V, C and the wrench term by probing a
     Newton–Euler recursion, M and G by the composite-body recursions, the Christoffel-form Cm
     and the Coriolis coefficients B by differentiating the recursion with respect to the rates

@@ -8,8 +8,8 @@ linear in each link's ten inertial parameters
 (the first moments m·P_C and the inertia tensor about the origin of the link frame {i},
 tensor elements, in {i}):
 
-    F_i = m v̇_i + ω̇_i × h_i + ω_i × (ω_i × h_i)                      (6.49 about the origin)
-    N_i = J_i ω̇_i + ω_i × (J_i ω_i) + h_i × v̇_i                      (6.50 about the origin)
+    F_i = m v̇_i + ω̇_i × ms_i + ω_i × (ω_i × ms_i)                      (6.49 about the origin)
+    N_i = J_i ω̇_i + ω_i × (J_i ω_i) + ms_i × v̇_i                      (6.50 about the origin)
 
 so column k of Y is the torque with π = e_k (the probing of the joint-space split, now on
 the parameters). The outward iteration (6.45–6.47, with gravity as ^0v̇_0 = −g) does not
@@ -25,8 +25,8 @@ fc_i [Θ̇_i > 0] − fcn_i [Θ̇_i < 0]: its fc_i column becomes [Θ̇_i > 0] =
 fcn_i column is −[Θ̇_i < 0] = ½(sgn − sgn²).
 
 The recursion runs in the joint frames {i'}: with (R_p, P_p) = ^{i'}T_i (the constant
-"post" offset), a parameter set given in {i} becomes m' = m, h' = R_p h + m P_p and
-J' = R_p J R_pᵀ + m (P_pᵀP_p 1 − P_p P_pᵀ) + 2 (P_p · R_p h) 1 − (P_p (R_p h)ᵀ + (R_p h) P_pᵀ)
+"post" offset), a parameter set given in {i} becomes m' = m, ms' = R_p ms + m P_p and
+J' = R_p J R_pᵀ + m (P_pᵀP_p 1 − P_p P_pᵀ) + 2 (P_p · R_p ms) 1 − (P_p (R_p ms)ᵀ + (R_p ms) P_pᵀ)
 (the parallel-axis theorem, 6.25, for a first moment that is not zero), linear in π.
 """
 
@@ -74,23 +74,23 @@ def parameter_symbols(n: int, drives: Sequence[tuple[str, int]] = ()) -> tuple[s
 
 
 def _unit(name: str) -> tuple[sp.Expr, sp.Matrix, sp.Matrix]:
-    """(m, h, J) in {i} for π = e_name."""
-    m, h, J = sp.S.Zero, sp.zeros(3, 1), sp.zeros(3, 3)
+    """(m, ms, J) in {i} for π = e_name."""
+    m, ms, J = sp.S.Zero, sp.zeros(3, 1), sp.zeros(3, 3)
     if name == "m":
         m = sp.S.One
     elif name in ("mx", "my", "mz"):
-        h[("mx", "my", "mz").index(name)] = 1
+        ms[("mx", "my", "mz").index(name)] = 1
     else:
         r, c = _TENSOR[name]
         J[r, c] = J[c, r] = 1
-    return m, h, J
+    return m, ms, J
 
 
-def _to_joint_frame(post: sp.MatrixBase, m, h: sp.Matrix, J: sp.Matrix) -> tuple[sp.Expr, sp.Matrix, sp.Matrix]:
-    """(m, h, J) about the origin of {i} in {i} → about the origin of {i'} in {i'}."""
+def _to_joint_frame(post: sp.MatrixBase, m, ms: sp.Matrix, J: sp.Matrix) -> tuple[sp.Expr, sp.Matrix, sp.Matrix]:
+    """(m, ms, J) about the origin of {i} in {i} → about the origin of {i'} in {i'}."""
     R, P = rotation(post), position(post)
-    Rh = R * h
-    return m, Rh + m * P, shifted_inertia(R * J * R.T, m, P, Rh)
+    Rms = R * ms
+    return m, Rms + m * P, shifted_inertia(R * J * R.T, m, P, Rms)
 
 
 def regressor_columns(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr], pool: Temporaries,
@@ -103,9 +103,9 @@ def regressor_columns(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr
     Y = sp.zeros(n, 12 * n + len(drives))
     for j, frame in enumerate(chain.frames):
         for k, name in enumerate(PARAMETER_NAMES):
-            m, h, J = _to_joint_frame(frame.post, *_unit(name))
+            m, ms, J = _to_joint_frame(frame.post, *_unit(name))
             # link j's force and moment about the origin of {j'} (6.49-6.50 about the origin)
-            f, nn = link_wrench(links[j], m, h, J, pool)
+            f, nn = link_wrench(links[j], m, ms, J, pool)
             col = 10 * j + k
             Y[j, col] = nn[2] if frame.revolute else f[2]
             for i in reversed(range(j)):  # inward: change of frame only (6.51-6.52)

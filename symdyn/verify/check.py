@@ -242,7 +242,7 @@ def chain_parameters(chain, drives=()) -> np.ndarray:
 
 
 def chain_with_parameters(chain, pi: np.ndarray, drives=()):
-    """The chain with link parameters π (each mass must be nonzero: com = h/m); joints without
+    """The chain with link parameters π (each mass must be nonzero: com = ms/m); joints without
     an fcn entry in ``drives`` get a symmetric Coulomb friction, without an Ia entry no armature."""
     import dataclasses
 
@@ -250,10 +250,10 @@ def chain_with_parameters(chain, pi: np.ndarray, drives=()):
     extra = {(kind, i): pi[12 * n + k] for k, (kind, i) in enumerate(drives)}
     links = []
     for i, lk in enumerate(chain.links):
-        m, h = pi[10 * i], np.asarray(pi[10 * i + 1: 10 * i + 4])
+        m, ms = pi[10 * i], np.asarray(pi[10 * i + 1: 10 * i + 4])
         Ixx, Ixy, Ixz, Iyy, Iyz, Izz = pi[10 * i + 4: 10 * i + 10]
         J = np.array([[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]])
-        c = h / m
+        c = ms / m
         Ic = J - m * (c @ c * np.eye(3) - np.outer(c, c))
         coulomb = pi[10 * n + 2 * i + 1]
         links.append(dataclasses.replace(lk, mass=m, com=c, inertia=Ic, viscous=pi[10 * n + 2 * i], coulomb=coulomb,

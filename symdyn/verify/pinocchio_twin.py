@@ -175,7 +175,7 @@ class PinocchioTwin:
 
     @classmethod
     def from_model(cls, model, tool: str | int, robot: Robot | None = None, values: Mapping[sp.Symbol, float] | None = None) -> "PinocchioTwin":
-        """Wrap any Pinocchio model (e.g. from :func:`urdf_model`) with the tool frame ``tool``
+        """Wrap any Pinocchio model (e.g. ``pinocchio.buildModelFromUrdf``) with the tool frame ``tool``
         (name or id) so that :func:`reference` can use it; the task and the friction are
         taken from ``robot`` (with parameter ``values``) when given, else none, and so is the
         armature (set into ``model.armature``)."""

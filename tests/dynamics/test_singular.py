@@ -18,7 +18,7 @@ import pytest
 import symdyn
 from support.shared import c_library, numpy_module, robot
 from symdyn.codegen.emit import build
-from symdyn.codegen.spec import CARTESIAN_FUNCTIONS
+from symdyn.codegen.functions import CARTESIAN
 from symdyn.codegen.modules import load_module
 from symdyn.verify import check as CHK
 
@@ -36,7 +36,7 @@ def _check(lib, module, r, values, inputs, singular):
     params = lib.params(r, values) if lib is not None else None
     pvals = {p.name: values[p.symbol] for p in r.parameters if p.kind != "constant"} or None
     singular = np.asarray(singular, bool)
-    for fname in CARTESIAN_FUNCTIONS:
+    for fname in CARTESIAN:
         args = [inputs[a] for a in (("q", "qd") if fname == "cartesian_velocity_terms" else ("q",))]
         got_py, status_py = getattr(module, fname)(*args, params=pvals)
         outs, status_c = lib.call(fname, inputs, params)
@@ -71,7 +71,7 @@ def _puma_with_task(tmp: str):
     header.write_text(gen.texts[header.name])
     module = d / "puma560_twist_dynamics.py"
     module.write_text(gen.texts[module.name])
-    specs = [s for s in gen.specs if s.name in CARTESIAN_FUNCTIONS or s.name == "jacobian"]
+    specs = [s for s in gen.specs if s.name in CARTESIAN or s.name == "jacobian"]
     return r, CHK.compile_library(header, specs, r, d / "c"), load_module(module)
 
 
