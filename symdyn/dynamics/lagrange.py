@@ -1,9 +1,10 @@
 """Lagrangian dynamics (Craig 6.69–6.77), independent of the Newton–Euler recursion.
 
-Link frames come straight from the DH rows of the description (not from the
-joint frames the recursion uses), centre-of-mass velocities from
-differentiating their positions, angular velocities from the joint axes in
-{0}. Then
+The frames are the description's joint frames (:func:`~symdyn.kinematics.frames.chain_of`,
+whose Z is the joint axis in every convention; the recursion may run in re-framed ones), and
+only the kinematics is shared with the Newton–Euler recursion (it is checked against the
+numeric twin on its own): centre-of-mass velocities come from differentiating their
+positions, angular velocities from the joint axes in {0}, the torque from the energies. Then
 
     k = Σ ½ m_i v_Ciᵀ v_Ci + ½ ω_iᵀ I_i ω_i = ½ Θ̇ᵀ M Θ̇           (6.69–6.71)
     u = −Σ m_i ⁰gᵀ ⁰P_Ci                                          (6.73–6.74)
@@ -21,13 +22,13 @@ from typing import Callable, Mapping
 import sympy as sp
 
 from .. import symbols as S
-from ..kinematics.frames import exact_origin
-from ..kinematics.structure import DEFAULT_TOLERANCE, Recovery
-from ..kinematics.transforms import axis_rotation, dh_transform, position, rotation, trans
+from ..kinematics.frames import Chain, chain_of
+from ..kinematics.structure import DEFAULT_TOLERANCE
+from ..kinematics.transforms import position, rotation
 from ..model import Robot
 from .temporaries import Temporaries, derivative
 
-__all__ = ["LagrangeTerms", "lagrange", "link_frames"]
+__all__ = ["LagrangeTerms", "lagrange", "joint_frames"]
 
 
 @dataclass(frozen=True)
@@ -45,43 +46,20 @@ class LagrangeTerms:
     temporaries: tuple = ()  # the straight-line program the terms are written over (empty: explicit)
 
 
-def link_frames(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], tolerance: float = DEFAULT_TOLERANCE,
-                pool: Temporaries | None = None) -> list[sp.Matrix]:
-    """^0T_i of each link frame {i} from the DH rows (or URDF origins and axes), joint variables
-    added; numeric right angles and unit axes within ``tolerance`` taken as exact, as in
-    :func:`~symdyn.kinematics.frames.chain_of`. With ``pool``, each product's entries become
+def joint_frames(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], tolerance: float = DEFAULT_TOLERANCE,
+                 pool: Temporaries | None = None) -> tuple[Chain, list[sp.Matrix]]:
+    """The robot's joint frames in the description's convention (:func:`~symdyn.kinematics.frames.chain_of`,
+    the one place the conventions are told apart; numeric right angles and unit axes within
+    ``tolerance`` taken as exact) and ^0T_{i'} of each: its Z is joint i's axis, and link i's
+    centre of mass and inertia are given in it. With ``pool``, each product's entries become
     pooled temporaries (no growth in n)."""
-    make = None if robot.convention == "urdf" else dh_transform(robot.convention)
-    rec = Recovery(tolerance)
+    chain = chain_of(robot, values, tolerance=tolerance)
     out, T = [], sp.eye(4)
-    for i, link in enumerate(robot.links):
-        if robot.convention == "urdf":  # {i} = {i-1} · origin · Rot(axis, q) or Trans(axis q)
-            axis = link_axis(robot, i, values, rec)
-            place = exact_origin(rec, [sp.sympify(c).xreplace(values) for c in link.origin.xyz],
-                                 [sp.sympify(c).xreplace(values) for c in link.origin.rpy], f"links[{i}].origin")
-            qi = S.q(link.index)
-            motion = axis_rotation(axis, qi) if link.revolute else trans(*(c * qi for c in axis))
-            T = T * place * motion
-            T = T.applyfunc(pool) if pool is not None else T
-            out.append(T)
-            continue
-        dh = link.dh
-        alpha, a, d, theta = (sp.sympify(x).xreplace(values) for x in (dh.alpha, dh.a, dh.d, dh.theta))
-        alpha, theta = rec.angle(alpha, f"links[{i}].alpha"), rec.angle(theta, f"links[{i}].theta")
-        qi = S.q(link.index)
-        if link.revolute:
-            theta = theta + qi
-        else:
-            d = d + qi
-        T = T * make(alpha, a, d, theta)
+    for f in chain.frames:
+        T = T * f.step()
         T = T.applyfunc(pool) if pool is not None else T
         out.append(T)
-    return out
-
-
-def link_axis(robot: Robot, i: int, values, rec: Recovery) -> tuple[sp.Expr, ...]:
-    """The unit axis of URDF joint i with the values substituted, made exact as in the chain."""
-    return rec.axis([sp.sympify(c).xreplace(values) for c in robot.links[i].axis], f"links[{i}].axis")
+    return chain, out
 
 
 def lagrange(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], simplify: Callable[[sp.Expr], sp.Expr],
@@ -102,34 +80,28 @@ def lagrange(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], simplify: Callab
 
     pooled = lambda m: m.applyfunc(pool)  # noqa: E731
     if n <= 3:  # small arms: explicit, tidied frames (the symbolic comparisons with Newton-Euler use them)
-        frames = [T.applyfunc(simplify) for T in link_frames(robot, values, tolerance)]
+        chain, frames = joint_frames(robot, values, tolerance)
+        frames = [T.applyfunc(simplify) for T in frames]
     else:
-        frames = link_frames(robot, values, tolerance, pool)
-    # joint axes in {0}: Z_i (modified DH), z_{i-1} (standard DH), R_0i axis_i (urdf)
-    if robot.convention == "urdf":
-        rec = Recovery(tolerance)
-        axes = [pooled((rotation(T) * sp.Matrix(link_axis(robot, i, values, rec))).applyfunc(simplify)) for i, T in enumerate(frames)]
-    elif robot.convention == "modified_dh":
-        axes = [T[:3, 2] for T in frames]
-    else:
-        axes = [sp.Matrix([0, 0, 1])] + [T[:3, 2] for T in frames[:-1]]
+        chain, frames = joint_frames(robot, values, tolerance, pool)
+    axes = [T[:3, 2] for T in frames]  # joint i's axis in {0}: Z of its joint frame
     gravity = sp.Matrix(robot.gravity).xreplace(values)
     M = sp.zeros(n, n)
     u = sp.S.Zero
-    for i, (link, T) in enumerate(zip(robot.links, frames)):
-        m = sp.sympify(link.mass).xreplace(values)
+    for i, (f, T) in enumerate(zip(chain.frames, frames)):
+        m = f.mass
         R0 = rotation(T)
-        pc = pooled((R0 * sp.Matrix(link.com).xreplace(values) + position(T)).applyfunc(simplify))
+        pc = pooled((R0 * sp.Matrix(f.com) + position(T)).applyfunc(simplify))
         Jv = sp.Matrix(3, n, lambda r, c: pool(simplify(D(pc[r], q[c]))) if c <= i else 0)  # v_Ci = J_v Θ̇
         Jw = sp.zeros(3, n)  # ω_i = J_ω Θ̇ (revolute joints up to i)
         for j in range(i + 1):
-            if robot.links[j].revolute:
+            if chain.frames[j].revolute:
                 Jw[:, j] = axes[j]
-        I0 = pooled((R0 * sp.Matrix(link.inertia).xreplace(values) * R0.T).applyfunc(simplify))
+        I0 = pooled((R0 * sp.Matrix(f.inertia) * R0.T).applyfunc(simplify))
         M += m * Jv.T * Jv + Jw.T * I0 * Jw
         u += -m * (gravity.T * pc)[0]  # (6.73)
-    for i, link in enumerate(robot.links):  # the drives' reflected rotor inertia: k += ½ armature q̇²
-        M[i, i] += sp.sympify(link.armature).xreplace(values)
+    for i, f in enumerate(chain.frames):  # the drives' reflected rotor inertia: k += ½ armature q̇²
+        M[i, i] += f.armature
     M = M.applyfunc(lambda e: pool(simplify(e)))
     qdv, qddv = sp.Matrix(qd), sp.Matrix(qdd)
     k = (qdv.T * M * qdv)[0] / 2  # (6.71)
