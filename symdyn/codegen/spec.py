@@ -189,11 +189,9 @@ def function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[Fu
         specs = [other[s.name] if s.name in other and _total(other[s.name].ops()) < _total(s.ops()) else s for s in specs]
     for s in specs:
         _registered(s)
-    chosen = {s.name: s for s in specs}
-    if "inverse_dynamics_derivatives" in chosen and "forward_dynamics_derivatives" in chosen:  # it calls the one emitted
-        specs = [dataclasses.replace(s, calls=(chosen["inverse_dynamics_derivatives"],)) if s.name == "forward_dynamics_derivatives" else s
-                 for s in specs]
-    return specs
+    chosen = {s.name: s for s in specs}  # a function calls the variant of its callee that is emitted (NEEDS)
+    return [dataclasses.replace(s, calls=tuple(chosen[c] for c in NEEDS[s.name])) if s.calls and all(c in chosen for c in NEEDS[s.name])
+            else s for s in specs]
 
 
 def _registered(s: FunctionSpec) -> None:
@@ -276,7 +274,7 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
         return spec("kinetic_energy", [q, qd], [[k_raw]], [Array("k", 1)],
                     scalar=True, alternatives=alt(sp.Matrix([dyn.kinetic_energy]) if tidy else None))
 
-    makers: list[tuple[str, Callable[[], FunctionSpec]]] = [
+    makers: dict[str, Callable[[], FunctionSpec]] = dict([
         ("inverse_dynamics", lambda: spec("inverse_dynamics", [q, qd, qdd], [entries(rigid + F)], [Array("tau", n)], alternatives=alt("tau"))),
         ("forward_dynamics", lambda: fd_or_terms(0)),
         ("inverse_dynamics_derivatives", derivatives_id),
@@ -303,17 +301,18 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
         ("potential_energy", lambda: spec(
             "potential_energy", [q], [[dyn._internal.energies[1]]], [Array("u", 1)],
             scalar=True, alternatives=alt(sp.Matrix([dyn.potential_energy]) if tidy else None))),
-    ]
+    ])
     if dyn.robot.task is not None:
-        makers += _cartesian_specs(dyn, spec, entries, q, qd)
-    makers += _identification_specs(dyn, q, qd, qdd)
+        makers.update(_cartesian_specs(dyn, spec, entries, q, qd))
+    makers.update(_identification_specs(dyn, q, qd, qdd))
+    known = function_names(dyn)  # the registry's order
+    assert set(makers) == set(known), set(makers) ^ set(known)
     if names is None:
-        return [make() for _, make in makers]
-    known = [name for name, _ in makers]
+        return [makers[name]() for name in known]
     unknown = sorted(set(names) - set(known))
     if unknown:
         raise KeyError(f"no emitted function {unknown[0]!r} for {dyn.robot.name} (known: {', '.join(known)})")
-    return [make() for name, make in makers if name in set(names)]
+    return [makers[name]() for name in known if name in set(names)]
 
 
 def function_names(dyn: Dynamics) -> list[str]:

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from symdyn.codegen.functions import closed_form
+from symdyn.codegen.functions import CARTESIAN, closed_form
 from symdyn.verify import check as CHK
 
 from support.shared import ALL_ROBOTS, ROOT, SHIPPED, c_library, dynamics, generated, robot, symbolic_one_link, tolerance
@@ -166,8 +166,7 @@ def test_singular_configuration_returns_status_and_nan():
     r = robot("planar_2r")
     values = CHK.check_values(r, seed=0)
     inputs = {"q": np.array([[0.3, 0.0], [0.3, 1e-13], [0.3, 0.7]]), "qd": np.ones((3, 2)), "qdd": np.zeros((3, 2)), "f_tip": np.zeros((3, 6))}
-    for fname in ("cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms",
-                  "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients"):
+    for fname in CARTESIAN:
         (out,), status = lib.call(fname, inputs, lib.params(r, values))
         assert list(status) == [1, 1, 0], fname
         assert np.all(np.isnan(out[:2])) and np.all(np.isfinite(out[2]))

@@ -16,6 +16,7 @@ from symdyn.codegen.backends import backend
 from symdyn.codegen.backends.cpp import render_cpp
 from symdyn.codegen.backends.c import render_c
 from symdyn.codegen.backends.numpy import render_python
+from symdyn.codegen.functions import FUNCTIONS as REGISTRY
 from symdyn.codegen.spec import function_specs
 from symdyn.codegen.files import write_texts
 from symdyn.codegen.modules import load_module
@@ -129,8 +130,7 @@ def test_numpy_gives_the_numbers_of_the_neutral_twin(pair):
     _, a, b, (_, ma), (_, mb) = pair
     x = CHK.random_inputs(4, 6, seed=1)
     for fn in FUNCTIONS:
-        spec_inputs = {"inverse_dynamics": ("q", "qd", "qdd"), "forward_dynamics": ("q", "qd", "tau"), "mass_matrix": ("q",),
-                       "gravity_terms": ("q",), "coriolis_matrix": ("q", "qd"), "kinetic_energy": ("q", "qd")}[fn]
+        spec_inputs = REGISTRY[fn].inputs
         got, want = (getattr(m, fn)(*[x[k] for k in spec_inputs]) for m in (ma, mb))
         got, want = (CHK.joined(v) for v in (got, want))
         assert CHK.relative_error(got, want) < 1e-13, fn  # the same terms, summed in the names' order

@@ -28,6 +28,7 @@ import numpy as np
 import pytest
 
 import symdyn
+from symdyn.codegen.functions import CARTESIAN, IDENTIFICATION, names
 from symdyn.verify import check as CHK
 from symdyn.verify import pinocchio_twin as PT
 from support import urdf_models as UM
@@ -54,17 +55,9 @@ def _pinocchio_required_in_ci():
 STATES = 20
 SEED = 7
 TOL = 1e-12
-#: functions compared at TOL; the Cartesian ones (numerically composed inverses) separately
-JOINT_SPACE = (
-    "inverse_dynamics", "inverse_dynamics_wrench", "forward_dynamics", "dynamics_terms", "mass_matrix", "velocity_terms",
-    "inverse_dynamics_derivatives", "forward_dynamics_derivatives",
-    "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients",
-    "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "jacobian",
-)
-CARTESIAN = (
-    "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms",
-    "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients",
-)
+#: functions compared at TOL (the registry's, but the identification ones, which Pinocchio has not);
+#: the Cartesian ones (numerically composed inverses) separately
+JOINT_SPACE = tuple(f for f in names(True) if f not in CARTESIAN and f not in IDENTIFICATION)
 
 
 @lru_cache(maxsize=None)
