@@ -94,9 +94,11 @@ def _targets(value: str) -> tuple[str, ...]:
     from .codegen.emit import TARGETS
 
     items = tuple(t.strip() for t in value.split(",") if t.strip())
+    if "all" in items:  # every target, in the registry's order
+        items = tuple(dict.fromkeys([*TARGETS, *(t for t in items if t != "all")]))
     bad = [t for t in items if t not in TARGETS]
     if bad or not items:
-        raise click.BadParameter(f"unknown target(s) {', '.join(bad) or '(none)'}; choose from {', '.join(TARGETS)}")
+        raise click.BadParameter(f"unknown target(s) {', '.join(bad) or '(none)'}; choose from {', '.join(TARGETS)} or all")
     return items
 
 
@@ -128,7 +130,7 @@ def _structure_note(dyn) -> None:
 @cli.command()
 @click.argument("files", nargs=-1, required=True, type=click.Path(dir_okay=True, path_type=str))
 @click.option("-o", "--output", "out_dir", default="generated", show_default=True, type=click.Path(path_type=str), help="Output directory; files go to DIR/NAME/.")
-@click.option("--targets", default="c,python,report", show_default=True, help="Comma-separated: c, python, cpp, casadi, matlab, latex, report.")
+@click.option("--targets", default="c,python,report", show_default=True, help="Comma-separated: c, python, cpp, casadi, matlab, latex, report, or all.")
 @click.option("--method", default="newton_euler", show_default=True, type=METHOD, help="Derivation for the emitted code.")
 @click.option("--strict", is_flag=True, help="Treat description warnings as errors.")
 @click.option("--quiet", is_flag=True, help="No progress on stderr.")

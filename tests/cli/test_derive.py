@@ -110,3 +110,14 @@ def test_check_leaves_out_a_target_whose_tool_is_missing_and_says_how_to_install
     assert result.ok and all(row["casadi"] is None and row["matlab"] is None for row in result.errors.values())
     assert all(row["python"] < 1e-9 for row in result.errors.values())
     assert list(runners.RUNNERS) == ["c", "python", *runners.EXTRA_TARGETS]
+
+
+def test_targets_all_writes_every_target(tmp_path):
+    code, out, err = run("derive", "robots/one_link.yaml", "-o", str(tmp_path), "--targets", "all", "--quiet")
+    assert code == 0 and err == "", err
+    folder = tmp_path / "one_link"
+    assert sorted(p.name for p in folder.iterdir()) == ["matlab", "one_link_casadi.py", "one_link_dynamics.h", "one_link_dynamics.hpp",
+                                                        "one_link_dynamics.py", "one_link_dynamics.tex", "report.json"]
+    assert f"wrote {folder / 'matlab'}/ (" in out and (folder / "matlab" / "one_link_mass_matrix.m").is_file()
+    code, out, err = run("derive", "robots/one_link.yaml", "-o", str(tmp_path), "--targets", "c,fortran")
+    assert code == 2 and "unknown target(s) fortran; choose from c, python, cpp, casadi, matlab, latex, report or all" in err
