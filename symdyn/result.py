@@ -13,7 +13,7 @@ from .symbols import TIP_FORCE, TIP_MOMENT
 from .kinematics.frames import Chain
 from .model import Robot
 
-__all__ = ["Dynamics", "Method", "CartesianForm", "RawTerms", "Internals"]
+__all__ = ["Dynamics", "Method", "CartesianForm"]  # RawTerms and Internals: the private part (Dynamics._internal)
 
 #: the derivation methods of :func:`symdyn.derive`
 Method = Literal["newton_euler", "lagrange"]
