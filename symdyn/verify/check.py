@@ -278,7 +278,9 @@ def numeric_regressor(chain, q, qd, qdd, drives=()) -> np.ndarray:
 
 
 @lru_cache(maxsize=16)
+@lru_cache(maxsize=16)
 def _identification(robot: Robot):
+    """The regressor of ``robot`` (its base columns and β), derived once per robot (Robot is frozen)."""
     from ..derive import derive
 
     return derive(robot, cartesian=False).identification

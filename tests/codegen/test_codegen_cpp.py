@@ -182,7 +182,7 @@ int main()
 """
 
 
-@pytest.mark.parametrize("derivatives", ["fixed", "dynamic"])
+@pytest.mark.parametrize("derivatives", [pytest.param("fixed", marks=SLOW), "dynamic"])  # default: dynamic, the harder case
 @pytest.mark.parametrize("name", ["planar_2r", *(pytest.param(n, marks=SLOW) for n in ("rp_arm", "puma560", "spatial_urdf"))])
 def test_autodiff_through_the_cpp_header_equals_the_emitted_derivatives(name, derivatives, tmp_path):
     """Eigen::AutoDiffScalar through the templated inverse and forward dynamics (friction and
