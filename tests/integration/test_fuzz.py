@@ -10,7 +10,9 @@
    inverse dynamics; dynamics_terms gives M and V + G + F.
 
 The example counts come from the profile: "default" for the normal suite, "ci" (at least
-200 robots) when HYPOTHESIS_PROFILE=ci or CI is set (.ci/run sets it).
+200 robots) when HYPOTHESIS_PROFILE=ci or CI is set (.ci/run sets it). The robots of the CI
+profile are four tests of 50 (each with its own fixed seed), so that pytest-xdist runs them on
+every worker instead of one.
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ from pathlib import Path
 import pytest
 import numpy as np
 import yaml
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, given, seed as fixed_seed, settings
 from hypothesis import strategies as st
 
 import symdyn
@@ -43,6 +45,8 @@ EXAMPLES = {
     "default": {"documents": 150, "mutations": 150, "expressions": 300, "robots": 2},
     "ci": {"documents": 1500, "mutations": 1500, "expressions": 3000, "robots": 200},
 }[PROFILE if PROFILE in ("default", "ci") else "default"]
+#: the random robots in this many tests, each a share of EXAMPLES["robots"]
+ROBOT_SHARDS = 4 if EXAMPLES["robots"] >= 40 else 1
 COMMON = dict(derandomize=True, deadline=None, database=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
 
@@ -159,10 +163,29 @@ def robots(draw):
 FUNCTIONS = ["inverse_dynamics", "forward_dynamics", "mass_matrix", "dynamics_terms", "gravity_terms", "coriolis_matrix"]
 
 
-@pytest.mark.compiler
-@settings(max_examples=EXAMPLES["robots"], **COMMON)
-@given(robots(), st.integers(0, 2**16))
-def test_random_robots_all_paths_agree(description, seed):
+def _shard(k: int):
+    """The k-th test of random robots: EXAMPLES["robots"] / ROBOT_SHARDS examples from seed k (one
+    shard: derandomized, as the other fuzz tests)."""
+    def test(description, seed):
+        _all_paths_agree(description, seed)
+
+    test.__name__ = test.__qualname__ = "test_random_robots_all_paths_agree" + (f"_{k + 1}" if ROBOT_SHARDS > 1 else "")
+    test = given(robots(), st.integers(0, 2**16))(test)
+    if ROBOT_SHARDS > 1:
+        test = settings(max_examples=EXAMPLES["robots"] // ROBOT_SHARDS, **{**COMMON, "derandomize": False})(test)
+        test = fixed_seed(20261219 + k)(test)
+    else:
+        test = settings(max_examples=EXAMPLES["robots"], **COMMON)(test)
+    return pytest.mark.compiler(test)
+
+
+for _k in range(ROBOT_SHARDS):
+    _test = _shard(_k)
+    globals()[_test.__name__] = _test
+del _k, _test
+
+
+def _all_paths_agree(description, seed):
     r = symdyn.load_robot(description)
     n = r.dof
     dyn = symdyn.derive(r, cartesian=False)
