@@ -55,6 +55,7 @@ def _derive(out: Path, seed: str):
     return {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(out.rglob("*")) if p.is_file()}
 
 
+@pytest.mark.slow  # (the default run compares the committed files, written by another process, in-process)
 @pytest.mark.xdist_group("spatial_4dof")  # beside the robot's other tests, which derive it once
 def test_outputs_are_byte_identical_across_runs_and_hash_seeds(tmp_path):
     """A process with PYTHONHASHSEED=4242 writes what this one (another seed: random, or the

@@ -63,12 +63,13 @@ def _rank(robot) -> int:
     return pivoted_rank(np.vstack(rows))
 
 
-REVOLUTE_DENSE = [("dense", "structure"), ("coaxial", COAXIAL), ("spatial6", spatial_chain(6, seed=21)),
-                  ("spatial5_std", spatial_chain(5, seed=8, convention="standard_dh"))]
+REVOLUTE_DENSE = [("dense", "structure"), ("coaxial", COAXIAL),
+                  pytest.param("spatial6", spatial_chain(6, seed=21), marks=pytest.mark.slow),
+                  pytest.param("spatial5_std", spatial_chain(5, seed=8, convention="standard_dh"), marks=pytest.mark.slow)]
 WITH_PRISMATIC = [("scara", SCARA), ("scara_tilted", TILTED), ("gantry", PRISMATIC_FIRST), ("spatial5_p", spatial_chain(5, seed=11, prismatic=(2,)))]
 
 
-@pytest.mark.parametrize("name,doc", REVOLUTE_DENSE, ids=[n for n, _ in REVOLUTE_DENSE])
+@pytest.mark.parametrize("name,doc", REVOLUTE_DENSE, ids=[getattr(p, "values", p)[0] for p in REVOLUTE_DENSE])
 def test_base_parameters_of_revolute_arms_are_exactly_the_regressor_rank(name, doc):
     """Dense centres of mass and full tensors: the closed-form rules leave exactly as many
     non-zero parameters as the regressor has independent columns (nothing more to remove)."""

@@ -113,7 +113,7 @@ CHAINS = [
     ("modified_dh", 4, 12, (1,)),
     ("standard_dh", 5, 13, (2,)),
     ("standard_dh", 3, 14, (0, 2)),
-    ("urdf", 3, 15, (1,)),
+    pytest.param("urdf", 3, 15, (1,), marks=pytest.mark.slow),  # URDF chains: the slow profile (and the fuzzer)
     pytest.param("urdf", 5, 16, (3,), marks=pytest.mark.slow),
 ]
 

@@ -20,10 +20,11 @@ SHIPPED = sorted(p.stem for p in (ROOT / "robots").glob("*.yaml"))
 TEST_ROBOTS = sorted(p.stem for p in (ROOT / "tests" / "robots").glob("*.yaml"))
 ALL_ROBOTS = SHIPPED + TEST_ROBOTS
 #: robots whose per-robot tests (those parametrized by the robot's name) run in the slow profile
-#: only: each has a lighter stand-in in the default run (puma560 for the 6R arms and the drive
-#: terms, stanford_arm for a prismatic 6-dof arm, spatial_urdf for URDF frames, spatial_4dof for
-#: a dense spatial chain); CI (.ci/run) runs every robot
-SLOW_ROBOTS = frozenset({"panda", "ur5", "ur5_dh", "puma560_drive", "spatial_3dof_std", "stanford_arm"})
+#: only: the default run has lighter stand-ins (puma560 for the 6R arms and the drive terms,
+#: rp_arm for prismatic joints, spatial_4dof for a dense spatial chain; URDF frames in the real
+#: arms of tests/integration/test_urdf_robots.py and the fuzzer's URDF robots); CI (.ci/run)
+#: runs every robot
+SLOW_ROBOTS = frozenset({"panda", "ur5", "ur5_dh", "puma560_drive", "spatial_3dof_std", "stanford_arm", "spatial_urdf"})
 
 
 def robot_path(name: str) -> Path:
