@@ -7,7 +7,6 @@ traceback), 2 usage.
 from __future__ import annotations
 
 import os
-import re
 import sys
 from pathlib import Path
 
@@ -17,6 +16,7 @@ import numpy as np
 from ._version import __version__
 from .pipeline import load_robot
 from .errors import SymdynError
+from .inputs import NUMBER
 from .model import PARAMETER_KINDS, Robot
 from .progress import Progress, reporting
 
@@ -49,10 +49,29 @@ def describe(robot: Robot) -> list[str]:
         lines.append(f"  total mass:  {mass:.6g} kg")
     if robot.task is not None:
         lines.append(f"  task:        {', '.join(robot.task.components)} in the {robot.task.frame} frame")
+    if robot.tolerance is not None:
+        lines.append(f"  tolerance:   {robot.tolerance:g} rad (structure recovery: numbers within it of exact ones are taken as exact)")
     return lines
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+class _ClosedPipe(Exception):
+    """The reader of the output went away (``symdyn validate ... | head -1``)."""
+
+
+class _Group(click.Group):
+    """Commands whose closed output pipe reaches :func:`main` as :class:`_ClosedPipe` (click
+    would turn the BrokenPipeError into an exit 1 of its own)."""
+
+    def invoke(self, ctx: click.Context):
+        try:
+            result = super().invoke(ctx)
+            sys.stdout.flush()  # here, where a closed pipe is caught, not at exit
+            return result
+        except BrokenPipeError:
+            raise _ClosedPipe() from None
+
+
+@click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, "--version", prog_name="symdyn", message="%(prog)s %(version)s")
 def cli() -> None:
     """symdyn: closed-form manipulator dynamics from a YAML description.
@@ -90,10 +109,20 @@ def validate(files: tuple[str, ...], strict: bool) -> None:
         sys.exit(1)
 
 
+def _comma_list(text: str, option: str) -> list[str]:
+    """The items of a comma-separated option value; an empty item (``a,,b``, a comma at either
+    end, or nothing at all) is a usage error rather than ignored."""
+    items = [x.strip() for x in text.split(",")]
+    if not all(items):
+        raise click.BadParameter(f"{text!r} has an empty item: separate the items by single commas, with none at either end",
+                                 param_hint=f"'{option}'")
+    return items
+
+
 def _targets(value: str) -> tuple[str, ...]:
     from .codegen.emit import TARGETS
 
-    items = tuple(t.strip() for t in value.split(",") if t.strip())
+    items = tuple(_comma_list(value, "--targets"))
     if "all" in items:  # every target, in the registry's order
         items = tuple(dict.fromkeys([*TARGETS, *(t for t in items if t != "all")]))
     bad = [t for t in items if t not in TARGETS]
@@ -116,9 +145,10 @@ METHOD = click.Choice(["newton_euler", "lagrange"])
 
 def _tolerance_option(f):
     return click.option(
-        "--tolerance", default=1e-9, show_default=True, type=click.FloatRange(0, 0.1, max_open=True), metavar="RAD",
+        "--tolerance", default=None, type=click.FloatRange(0, 0.1, max_open=True), metavar="RAD",
         help="Structure recovery: numeric angles within RAD of a multiple of pi/2, axis components within it of 0 or +-1 "
-             "and rotations within it of axis-aligned ones are taken as exact (0: every number as given).")(f)
+             "and rotations within it of axis-aligned ones are taken as exact (0: every number as given; default: the "
+             "description's 'tolerance', else 1e-9).")(f)
 
 
 def _structure_note(dyn) -> None:
@@ -158,6 +188,14 @@ def derive(ctx: click.Context, files: tuple[str, ...], out_dir: str, targets: st
     create = ctx.get_parameter_source("out_dir") == click.core.ParameterSource.DEFAULT
     if not create:
         check_output_directory(Path(out_dir))
+    for robot in robots:  # an output may not be an input
+        folder = Path(out_dir) / robot.name
+        for path in files:
+            source = Path(path).resolve()
+            if source.parent in (folder.resolve(), (folder / "matlab").resolve()) and (
+                    source.name.startswith(f"{robot.name}_") or source.name == "report.json"):
+                raise SymdynError(path, "-o", f"is in {folder}, where derive writes {robot.name}'s outputs: refusing to "
+                                              "overwrite an input; write the outputs elsewhere")
     for robot in robots:
         with reporting(None if quiet else Progress(robot.name)):
             gen, written = generate(robot, Path(out_dir), create=create, method=method, targets=chosen, jobs=jobs,
@@ -202,15 +240,19 @@ def count(file: str, method: str, tolerance: float) -> None:
 @cli.command()
 @click.argument("file", type=click.Path(dir_okay=True, path_type=str))
 @click.option("--states", default=20, show_default=True, type=click.IntRange(1, 100000), help="Random states to test.")
-@click.option("--seed", default=0, show_default=True, type=int, help="Seed of the random states.")
+@click.option("--seed", default=0, show_default=True, type=click.IntRange(min=0), help="Seed of the random states (a non-negative integer).")
 @click.option("--against", default="numeric", show_default=True, type=click.Choice(["numeric", "pinocchio"]),
               help="Reference: symdyn's numeric Newton-Euler, or Pinocchio (needs the verify extra).")
 @click.option("--quiet", is_flag=True, help="No progress on stderr.")
 @click.option("--targets", "extra", default="", help="Also compare these targets, comma-separated: cpp (needs g++ and Eigen), "
               "casadi (needs casadi), matlab (runs GNU Octave), or all.")
 @click.option("--cpp", is_flag=True, help="Also compare the C++ (Eigen) header: --targets cpp.")
+@click.option("--budget", default=30.0, show_default=True, type=click.FloatRange(min=0), metavar="SECONDS",
+              help="Time for the symbolic proof of Newton-Euler = Lagrange (up to 3 dof); past it, and with 0, the two are "
+                   "compared numerically.")
 @_tolerance_option
-def check(file: str, states: int, seed: int, against: str, quiet: bool, tolerance: float, cpp: bool, extra: str) -> None:
+def check(file: str, states: int, seed: int, against: str, quiet: bool, tolerance: float, cpp: bool, extra: str,
+          budget: float) -> None:
     """Prove Newton-Euler = Lagrange, emit, compile and run every function of robot FILE.
 
     Every C and numpy function (and the C++, CasADi and MATLAB/Octave ones with --targets) is compared with the
@@ -219,7 +261,7 @@ def check(file: str, states: int, seed: int, against: str, quiet: bool, toleranc
     from .verify.check import TOLERANCE, check_robot
     from .verify.runners import EXTRA_TARGETS, RUNNERS
 
-    wanted = {t.strip() for t in extra.split(",") if t.strip()} | ({"cpp"} if cpp else set())
+    wanted = (set(_comma_list(extra, "--targets")) if extra else set()) | ({"cpp"} if cpp else set())
     if "all" in wanted:
         wanted = (wanted - {"all"}) | set(EXTRA_TARGETS)
     wanted -= {"c", "python"}  # always compared
@@ -239,10 +281,13 @@ def check(file: str, states: int, seed: int, against: str, quiet: bool, toleranc
             shown.note(text, err=False)
 
         result = check_robot(robot, states=states, seed=seed, echo=echo, against=against, tolerance=tolerance, jobs=None,
-                             targets=("c", "python", *chosen))
+                             targets=("c", "python", *chosen), budget=budget)
     keys = ("c", "python", *chosen)
     click.echo(f"{'function':<36}" + "".join(f" {RUNNERS[k].title:>10}" for k in keys))
     for name, row in result.errors.items():
+        if name in result.skipped:  # not compared in any target
+            click.echo(f"{name:<36} skipped: {result.skipped[name]}")
+            continue
         cols = ["skipped" if row[k] is None else f"{row[k]:.2e}" for k in keys]
         click.echo(f"{name:<36}" + "".join(f" {c:>10}" for c in cols))
     worst = max((v for row in result.errors.values() for v in row.values() if v is not None), default=0.0)
@@ -259,7 +304,8 @@ def check(file: str, states: int, seed: int, against: str, quiet: bool, toleranc
 @click.option("--what", default=None, help="Comma-separated terms: tau,M,V,G,F,B,C,Cm,Mx,Vx,Gx,Bx,Cx (default: all available).")
 @click.option("--standalone", is_flag=True, help="A complete article (amsmath only) instead of a snippet.")
 @click.option("--method", default="newton_euler", show_default=True, type=METHOD)
-@click.option("--text", "as_text", is_flag=True, help="The plain-text twin: tau1 = ... lines, an equation file for symdyn grade --robot.")
+@click.option("--text", "as_text", is_flag=True, help="The plain-text twin: tau1 = ... lines (with --what: M, V, G too), an equation "
+              "file for symdyn grade --robot.")
 @_tolerance_option
 def latex(file: str, out: str | None, what: str | None, standalone: bool, method: str, as_text: bool, tolerance: float) -> None:
     """Equations of robot FILE in the textbook's notation (s_1, c_12, dotted joint variables)."""
@@ -267,11 +313,23 @@ def latex(file: str, out: str | None, what: str | None, standalone: bool, method
     from .derive import derive as derive_dynamics
     from .latex import latex as to_latex
 
+    from .grade import KINDS, plain_equations
+    from .latex.render import WHAT
+
+    from .codegen.files import check_output_file
+
+    allowed = KINDS if as_text else WHAT  # usage errors before any work
+    terms = _comma_list(what, "--what") if what is not None else None
+    unknown = [w for w in terms or () if w not in allowed]
+    if unknown:
+        raise click.BadParameter(f"unknown term {unknown[0]!r} (choose from {', '.join(allowed)}"
+                                 f"{'; --text writes these' if as_text else ''})", param_hint="'--what'")
+    if out is not None:
+        check_output_file(out, [file])
     robot = _load(file, False)
     if as_text:
-        from .grade import plain_equations
-
-        text = plain_equations(derive_dynamics(robot, method=method, cartesian=False, fold_constants=False, tolerance=tolerance))
+        text = plain_equations(derive_dynamics(robot, method=method, cartesian=False, fold_constants=False, tolerance=tolerance),
+                               tuple(k for k in KINDS if k in (terms or ("tau",))))
         if out is None:
             click.echo(text, nl=False)
         else:
@@ -288,18 +346,15 @@ def latex(file: str, out: str | None, what: str | None, standalone: bool, method
         click.echo(f"wrote {out}")
 
 
-_NUMBER = re.compile(r"[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?|[-+]?(?:inf|nan)", re.IGNORECASE)
-
-
 def _floats(text: str | None, what: str) -> list[float] | None:
     if text is None:
         return None
-    items = [x.strip() for x in text.split(",") if x.strip()]
-    if not all(_NUMBER.fullmatch(x) for x in items):  # float() would also take 1_0 or non-ASCII digits
-        raise click.BadParameter(f"{what} must be comma-separated numbers, got {text[:60]!r}")
+    items = _comma_list(text, what)
+    if not all(NUMBER.fullmatch(x) for x in items):  # float() would also take 1_0 or non-ASCII digits
+        raise click.BadParameter(f"must be comma-separated numbers, got {text[:60]!r}", param_hint=f"'{what}'")
     values = [float(x) for x in items]
     if not all(np.isfinite(values)):
-        raise click.BadParameter(f"{what} must be finite numbers, got {text!r}")
+        raise click.BadParameter(f"must be finite numbers, got {text[:60]!r}", param_hint=f"'{what}'")
     return values
 
 
@@ -309,7 +364,8 @@ def _floats(text: str | None, what: str) -> list[float] | None:
 @click.option("--qd0", default=None, help="Initial joint rates (default 0).")
 @click.option("--tau", "tau_text", default=None, help="Constant joint torques/forces, comma-separated (default 0: free motion).")
 @click.option("--tau-file", type=click.Path(exists=True, dir_okay=False, path_type=str), default=None,
-              help="CSV with columns t,tau1..taun (header row allowed), interpolated linearly.")
+              help="CSV with columns t,tau1..taun (a header row allowed), times increasing, interpolated linearly (held before "
+                   "the first row and after the last).")
 @click.option("--duration", default=1.0, show_default=True, type=float, help="Simulated time T in seconds.")
 @click.option("--dt", default=1e-3, show_default=True, type=float, help="Integration step (largest step for rk45).")
 @click.option("--method", default="rk4", show_default=True, type=click.Choice(["euler", "rk4", "rk45"]))
@@ -333,8 +389,21 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg
     from .simulation import simulate as run_simulation
     from .simulation import with_overrides
 
+    from .simulation import check_times
+
     if tau_text is not None and tau_file is not None:
         raise click.UsageError("give at most one of --tau and --tau-file")
+    try:  # bad option values are usage errors, before any work
+        check_times(duration, dt, every)
+    except SymdynError as exc:
+        raise click.BadParameter(exc.message, param_hint=f"'--{exc.path}'") from None
+    from .codegen.files import check_output_file, same_file
+
+    if csv_path and plot_path and (Path(csv_path).absolute() == Path(plot_path).absolute() or same_file(csv_path, plot_path)):
+        raise click.UsageError(f"--csv and --plot name the same file ({csv_path})")
+    for path, option in ((csv_path, "--csv"), (plot_path, "--plot")):
+        if path:
+            check_output_file(path, [file, tau_file], option)
     if plot_path:
         from .simulation.plots import require_matplotlib
 
@@ -343,11 +412,12 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg
     overrides = {}
     for item in sets:
         name, sep, value = item.partition("=")
-        if not sep:
-            raise click.BadParameter(f"--set needs NAME=VALUE, got {item!r}")
-        overrides[name.strip()] = _floats(value, f"--set {name}")[0] if value.strip() else None
-        if overrides[name.strip()] is None:
-            raise click.BadParameter(f"--set {name} needs a value")
+        if not sep or not name.strip() or not value.strip():
+            raise click.BadParameter(f"needs NAME=VALUE, got {item!r}", param_hint="'--set'")
+        numbers = _floats(value, "--set")
+        if len(numbers) != 1:
+            raise click.BadParameter(f"{name.strip()} needs one number, got {value!r}", param_hint="'--set'")
+        overrides[name.strip()] = numbers[0]
     robot = with_overrides(robot, overrides, _floats(gravity, "--gravity"))
     n = robot.dof
     revolute = np.array([link.revolute for link in robot.links])
@@ -356,34 +426,34 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg
     qd = np.array(_floats(qd0, "--qd0")) if qd0 else np.zeros(n)
     for name, v in (("--q0", q), ("--qd0", qd)):
         if v.shape != (n,):
-            raise click.BadParameter(f"{name} needs {n} values (one per joint), got {v.size}")
+            raise click.BadParameter(f"needs {n} values (one per joint), got {v.size}", param_hint=f"'{name}'")
     if tau_file:
-        import io as _io
+        from .simulation.table import read_torque_table
 
-        from .inputs import read_limited
-
-        try:
-            data = np.genfromtxt(_io.BytesIO(read_limited(tau_file, 50_000_000, "torque table")), delimiter=",", skip_header=0)
-        except ValueError as exc:
-            raise SymdynError(tau_file, "", f"not a table of numbers ({exc})") from None
-        if data.ndim == 1:
-            data = data[None, :]
-        data = data[~np.isnan(data).any(axis=1)]
-        if data.shape[1] != n + 1 or len(data) == 0:
-            raise SymdynError(tau_file, "", f"needs rows t,tau1..tau{n} ({n + 1} columns), got {data.shape[1] if data.size else 0}")
-        table = data[np.argsort(data[:, 0])]
+        table = read_torque_table(tau_file, n)
+        if table[-1, 0] < duration:
+            click.echo(f"{tau_file}: warning: the table ends at t = {table[-1, 0]:g} s, before the end of the run "
+                       f"({duration:g} s): its last row is held", err=True)
         tau = lambda t, q_, qd_: np.array([np.interp(t, table[:, 0], table[:, 1 + k]) for k in range(n)])  # noqa: E731
     else:
         tau = np.array(_floats(tau_text, "--tau")) if tau_text else np.zeros(n)
         if tau.shape != (n,):
-            raise click.BadParameter(f"--tau needs {n} values (one per joint), got {tau.size}")
+            raise click.BadParameter(f"needs {n} values (one per joint), got {tau.size}", param_hint="'--tau'")
     start = time.perf_counter()
+    shown = {"any": False, "last": ""}
 
-    def progress(fraction: float) -> None:
-        if not quiet and time.perf_counter() - start > 2.0:
-            click.echo(f"{robot.name}: simulated {fraction * 100:.0f}%", err=True)
+    def progress(fraction: float) -> None:  # after 2 s, every tenth of the run and its end (once a run has shown any)
+        text = f"{fraction * 100:.0f}%"
+        if not quiet and text != shown["last"] and (time.perf_counter() - start > 2.0 or (shown["any"] and fraction >= 1.0)):
+            click.echo(f"{robot.name}: simulated {text}", err=True)
+            shown.update(any=True, last=text)
 
-    result = run_simulation(robot, q * scale, qd * scale, tau, duration, dt, method, every, progress=progress)
+    try:
+        result = run_simulation(robot, q * scale, qd * scale, tau, duration, dt, method, every, progress=progress)
+    except SymdynError as exc:  # a run's own errors (it diverged, stiffened) name the description
+        if exc.file is not None:
+            raise
+        raise SymdynError(file, exc.path, exc.message) from None
     click.echo(f"{robot.name}: {method}, dt = {dt:g} s, {len(result.t)} samples over {duration:g} s; "
                f"energy {result.energy[0]:.6g} J -> {result.energy[-1]:.6g} J")
     last = result.q[-1] / np.where(revolute & deg, np.pi / 180, 1.0)
@@ -432,8 +502,11 @@ def _lock_option(items: tuple[str, ...]) -> dict[str, float]:
 @click.option("-o", "--output", "out", default=None, type=click.Path(dir_okay=False, path_type=str), help="Write robots/NAME.yaml (default: stdout).")
 @click.option("--symbolic", is_flag=True, help="Masses, centres of mass and inertias as declared symbolic parameters.")
 @click.option("--name", default=None, help="Robot name (default: the URDF's, made a C identifier).")
+@click.option("--tolerance", default=None, type=click.FloatRange(0, 0.1, max_open=True), metavar="RAD",
+              help="Written as the description's 'tolerance': the URDF's angles within RAD of a multiple of pi/2 (1.5708 for "
+                   "pi/2), axis components and rotations within it of exact ones are taken as exact.")
 def import_urdf_command(urdf: str, base: str | None, tip: str | None, locks: tuple[str, ...], drops: tuple[str, ...], task: str | None,
-                        out: str | None, symbolic: bool, name: str | None) -> None:
+                        out: str | None, symbolic: bool, name: str | None, tolerance: float | None) -> None:
     """Import a URDF robot as a symdyn description (convention: urdf).
 
     The chain from --base to --tip moves; every other joint below the base is locked (at 0,
@@ -444,9 +517,13 @@ def import_urdf_command(urdf: str, base: str | None, tip: str | None, locks: tup
     from .codegen.files import write_atomic
     from .importers.urdf import read_urdf, where_in_urdf
 
-    components = [c for c in task.split(",")] if task is not None else None
+    from .codegen.files import check_output_file
+
+    components = _comma_list(task, "--task") if task is not None else None
+    if out is not None:
+        check_output_file(out, [urdf])
     result = read_urdf(urdf, base=base, tip=tip, lock=_lock_option(locks), drop=list(drops), task=components,
-                       symbolic=symbolic, name=name)
+                       symbolic=symbolic, name=name, tolerance=tolerance)
     for w in result.warnings:
         click.echo(f"{urdf}: warning: {w}", err=True)
     try:  # what the description check finds is reported against the URDF's elements
@@ -509,16 +586,18 @@ def regressor(file: str, as_latex: bool) -> None:
               help="Also compare each tau_i with the one derived for this description.")
 @click.option("--rename", default=None, help="NAME=ROBOTNAME,... (e.g. theta1=q1,d2=q2: rates and accelerations follow).")
 @click.option("--json", "as_json", is_flag=True, help="Findings as a JSON list of {equation, term, kind, found, expected}.")
-def grade(equations: str, robot_file: str | None, rename: str | None, as_json: bool) -> None:
+@click.option("--what", default="tau", show_default=True,
+              help="The equations the file must give, comma-separated: tau, M (entries MIJ, i <= j), V, G.")
+def grade(equations: str, robot_file: str | None, rename: str | None, as_json: bool, what: str) -> None:
     """Find the wrong terms of hand-derived equations in EQUATIONS (Exercise 6.14 and homework).
 
     Every additive term must have the units of its joint's generalised force (kg m^2/s^2 or
     kg m/s^2), angles must be dimensionless and sums must add like units; with --robot, each
-    tau_i is also compared term by term with symdyn's derivation. Exit 0: nothing wrong;
+    tau_i is also compared term by term with symdyn's derivation. Every equation --what asks
+    for must be in the file. Exit 0: nothing wrong (one line says what was checked);
     3: findings; 1: bad input; 2: usage.
     """
-    from .grade import grade as run_grade
-    from .grade import report
+    from .grade import grading, report
 
     from .inputs import read_limited
 
@@ -529,20 +608,41 @@ def grade(equations: str, robot_file: str | None, rename: str | None, as_json: b
         raise SymdynError(equations, "", "not valid UTF-8 text") from None
     mapping = {}
     if rename:
-        for item in filter(None, (x.strip() for x in rename.split(","))):
+        for item in _comma_list(rename, "--rename"):
             old, sep, new = item.partition("=")
             if not sep or not old.strip() or not new.strip():
                 raise click.UsageError(f"--rename: expected NAME=ROBOTNAME, got {item!r}")
             mapping[old.strip()] = new.strip()
+    from .grade import KINDS
+
+    kinds = tuple(dict.fromkeys(_comma_list(what, "--what")))
+    unknown = [k for k in kinds if k not in KINDS]
+    if unknown:
+        raise click.BadParameter(f"unknown kind {unknown[0]!r} (choose from {', '.join(KINDS)})", param_hint="'--what'")
     robot = _load(robot_file, False) if robot_file else None
-    findings = run_grade(text, equations, robot=robot, rename=mapping)
-    click.echo(report(findings, as_json), nl=False)
-    if findings:
+    result = grading(text, equations, robot=robot, rename=mapping, what=kinds)
+    if result.findings or as_json:
+        click.echo(report(result.findings, as_json), nl=False)
+    else:
+        click.echo(result.verdict())
+    if result.findings:
         sys.exit(3)
 
 
+def _quiet_stdout() -> None:
+    """Point stdout at /dev/null, so that nothing more is written to the closed pipe (Python's own
+    flush at exit would report it)."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError):
+        pass
+
+
 def main() -> None:
-    """Console entry point: map errors to one line and exit codes."""
+    """Console entry point: map errors to one line and exit codes (0 ok, 1 bad input or a failure,
+    2 usage, 3 grade's findings, 130 interrupted, 141 the reader of the output went away)."""
     try:
         cli.main(standalone_mode=False, prog_name="symdyn")
     except click.exceptions.Exit as exc:
@@ -562,8 +662,9 @@ def main() -> None:
     except KeyboardInterrupt:
         click.echo("symdyn: interrupted", err=True)
         sys.exit(130)
-    except BrokenPipeError:
-        sys.exit(1)
+    except (_ClosedPipe, BrokenPipeError):  # the reader went away (| head): end quietly, as a program killed by SIGPIPE does
+        _quiet_stdout()
+        sys.exit(141)
     except Exception as exc:  # never a traceback for users; SYMDYN_DEBUG=1 shows it
         if os.environ.get("SYMDYN_DEBUG"):
             raise

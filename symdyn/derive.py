@@ -73,9 +73,10 @@ def _check_task(robot: Robot, J: sp.Matrix) -> None:
                           "configuration: these components are not independent for this arm")
 
 
-def _stage(times: dict, name: str):
-    """A stage of the derivation: timed into ``times`` and reported to the current progress."""
-    return progress.stage(name, times=times)
+def _stage(times: dict, name: str, part: str | None = None):
+    """A stage of the derivation: timed into ``times[name]`` and reported to the current progress
+    as ``name: part`` (a stage that runs more than once says which part it is)."""
+    return progress.stage(f"{name}: {part}" if part else name, times=times, key=name)
 
 
 def _cost(chain, js: JointSpace, pool: Temporaries) -> int:
@@ -96,17 +97,18 @@ def _frames(robot: Robot, chain, frames: str, tolerance: float, times: dict):
 
     candidates = [chain]
     if frames == "modified_dh" or (frames == "auto" and robot.convention == "urdf" and robot.dof > 1):
-        with _stage(times, "frames"):
+        with _stage(times, "frames", "modified-DH frames of the URDF chain"):
             alt = modified_dh_frames(chain, tolerance)
         if alt is not None:
             candidates = [alt] if frames == "modified_dh" else [chain, alt]
     best = None
     for c in candidates:
         pool = Temporaries()
-        with _stage(times, "newton_euler"):
+        which = "in the description's frames" if c is chain else "in modified-DH frames"
+        with _stage(times, "newton_euler", which if len(candidates) > 1 else None):
             js = probe(c, pool)
         if len(candidates) > 1:
-            with _stage(times, "frames"):
+            with _stage(times, "frames", f"operations {which}"):
                 cost = _cost(c, js, pool)
             if best is not None and cost >= best[0]:
                 continue
@@ -117,7 +119,7 @@ def _frames(robot: Robot, chain, frames: str, tolerance: float, times: dict):
 
 
 def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True, fold_constants: bool = True,
-           tolerance: float = DEFAULT_TOLERANCE, frames: str = "auto") -> Dynamics:
+           tolerance: float | None = None, frames: str = "auto") -> Dynamics:
     """Derive the closed-form dynamics of ``robot``.
 
     Args:
@@ -129,7 +131,8 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
         tolerance: numeric angles within this many radians of a multiple of π/2, axis
             components within it of 0 or ±1 and rotations within it of a signed permutation
             are taken as exact (structure recovery, :mod:`symdyn.kinematics.structure`;
-            ``dyn.structure`` records each change); 0 takes every number as given.
+            ``dyn.structure`` records each change); 0 takes every number as given; None (the
+            default): the description's ``tolerance``, else 1e-9.
         frames: the joint frames the recursion runs in: "description" (the description's own
             frames, Z on each joint axis), "modified_dh" (Khalil–Kleinfinger frames on the
             common normals, :mod:`symdyn.kinematics.reframe`) or "auto" (for URDF chains both
@@ -143,13 +146,15 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
         raise SymdynError(robot.source, "method", f"unknown method {method!r} (allowed: {', '.join(METHODS)})")
     if frames not in FRAMES:
         raise SymdynError(robot.source, "frames", f"unknown frames {frames!r} (allowed: {', '.join(FRAMES)})")
+    if tolerance is None:
+        tolerance = robot.tolerance if robot.tolerance is not None else DEFAULT_TOLERANCE
     times: dict[str, float] = {}
     n = robot.dof
     q, qd, qdd = S.joint_symbols(n)
     small = n <= TIDY_MAX_DOF
     tidy_fn = tidy if small else (lambda e: e)
 
-    with _stage(times, "kinematics"):
+    with _stage(times, "kinematics", "joint frames"):
         values = robot.constants() if fold_constants else {}
         if not (isinstance(tolerance, (int, float)) and 0 <= tolerance < 0.1):
             raise SymdynError(robot.source, "tolerance", f"must be a number in [0, 0.1) rad, got {tolerance!r}")
@@ -158,7 +163,7 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
     pool = Temporaries()
     if method == "newton_euler":
         chain, js, pool = _frames(robot, chain, frames, float(tolerance), times)
-    with _stage(times, "kinematics"):
+    with _stage(times, "kinematics", "link transforms and potential energy"):
         joints = chain.joint_transforms()
         link_T = [T * sp.Matrix(f.post) for T, f in zip(joints, chain.frames)]
         tool_T = joints[-1] * sp.Matrix(chain.tool)
@@ -238,7 +243,7 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
         # Craig's recursion about the centres of mass, with the links as described, as well:
         # on small arms with symbolic masses and lengths (m l, m l^2) it can be the cheaper
         # program (with numbers the base parameters never lose)
-        with _stage(times, "newton_euler"):
+        with _stage(times, "newton_euler", "Craig's recursion about the centres of mass"):
             alt_pool = Temporaries(prefix="_c")  # its own names: the two pools never mix
             alt = probe(chain, alt_pool, recursion="craig")
         alt_raw = dict(raw, rigid_tau=alt.rigid_tau, vg=alt.vg, M=alt.M, V=alt.V, G=alt.G, B=alt.B, C=alt.C, wrench=alt.wrench, Cm=alt.Cm)

@@ -7,6 +7,7 @@ Equation file (plain text, one statement a line, ``#`` starts a comment)::
     units m1=kg, m2=kg, d1=m       # kg m s rad N, integer powers: kg*m^2, m/s^2; g is m/s^2
     tau1 = m1*(d1^2 + d2)*theta1_ddot + ...
     tau2 = ...
+    M11 = ...                      # entries of M (M1_12 above 9 joints), V and G: V1 = ..., G2 = ...
 
 1. Dimensional check (always): every additive term of every equation, after products of
    sums are expanded, must have the units of the joint's generalised force (kg m^2/s^2 for a
@@ -20,7 +21,10 @@ Equation file (plain text, one statement a line, ``#`` starts a comment)::
    error is reported once, as units: it and the q̈/q̇/g monomial it falls under are left out
    of the comparison, which still covers every other monomial of the equation. The file's
    ``joint`` lines name the robot's joints in order (or as ``--rename`` maps them), with
-   their ``_dot``/``_ddot``.
+   their ``_dot``/``_ddot``. An entry M_ij has the units of τ_i per unit of q̈_j and is
+   compared whole; M_ji stands for M_ij (M is symmetric).
+3. Completeness: every equation the grading asks for (``what``: τ by default; M, V, G) must be
+   in the file: each one absent is a finding.
 """
 
 from __future__ import annotations
@@ -36,7 +40,8 @@ import sympy as sp
 from .description.expressions import FUNCTIONS, ExpressionError, ExpressionRules, parse_expression
 from .errors import SymdynError
 
-__all__ = ["Units", "parse_units", "format_units", "EquationFile", "read_equations", "Finding", "grade", "plain_equations"]
+__all__ = ["Units", "parse_units", "format_units", "EquationFile", "Entry", "read_equations", "Finding", "grade", "plain_equations",
+           "grading", "Grading", "KINDS"]
 
 #: (kg, m, s) exponents
 Units = tuple[Fraction, Fraction, Fraction]
@@ -127,16 +132,57 @@ def _expected_name(u: Units) -> str:
     return {TORQUE: "torque", FORCE: "force"}.get(u, "")
 
 
+#: the kinds of equation a file may give: joint torques, mass-matrix entries, velocity and gravity terms
+KINDS = ("tau", "M", "V", "G")
+
+
+@dataclass(frozen=True)
+class Entry:
+    """One equation of a file: kind "tau", "V" or "G" of joint i, or "M" entry (i, j), 1-based
+    (an M entry is kept with i <= j: M is symmetric)."""
+
+    kind: str
+    i: int
+    j: int = 0
+
+    def key(self) -> tuple[int, int, int]:
+        """Sort key: tau, M, V, G, each by joint."""
+        return (KINDS.index(self.kind), self.i, self.j)
+
+    @property
+    def name(self) -> str:
+        if self.kind != "M":
+            return f"{self.kind}{self.i}"
+        return f"M{self.i}{self.j}" if self.i < 10 and self.j < 10 else f"M{self.i}_{self.j}"
+
+    def derived(self, dyn) -> sp.Expr:
+        """The same entry of a derivation."""
+        if self.kind == "M":
+            return dyn.M[self.i - 1, self.j - 1]
+        return {"tau": dyn.tau, "V": dyn.V, "G": dyn.G}[self.kind][self.i - 1]
+
+
+def entries_of(what: tuple[str, ...], n: int) -> list[Entry]:
+    """Every equation of the kinds ``what`` for n joints, in order."""
+    out = []
+    for kind in KINDS:
+        if kind in what:
+            out += [Entry("M", i, j) for i in range(1, n + 1) for j in range(i, n + 1)] if kind == "M" else \
+                [Entry(kind, i) for i in range(1, n + 1)]
+    return out
+
+
 @dataclass
 class EquationFile:
     """joints: name → "revolute" | "prismatic" (in order); units: symbol name → Units;
-    equations: joint number (1-based) → (expression, line number, text); symbols: name → symbol;
-    aliases: a robot's name → the file's name for it (from the renaming), used in findings."""
+    equations: :class:`Entry` → (expression, line number, text), in the order of the file;
+    symbols: name → symbol; aliases: a robot's name → the file's name for it (from the
+    renaming), used in findings."""
 
     path: str
     joints: dict[str, str] = field(default_factory=dict)
     units: dict[str, Units] = field(default_factory=dict)
-    equations: dict[int, tuple[sp.Expr, int, str]] = field(default_factory=dict)
+    equations: dict[Entry, tuple[sp.Expr, int, str]] = field(default_factory=dict)
     symbols: dict[str, sp.Symbol] = field(default_factory=dict)
     aliases: dict[str, str] = field(default_factory=dict)
 
@@ -193,11 +239,12 @@ def read_equations(text: str, path: str = "<equations>", *, declared: Mapping[st
                 except ValueError as exc:
                     raise _error(path, number, f"{name}: {exc}") from None
                 eq.symbols.setdefault(name, sp.Symbol(name))
-        elif re.match(r"tau\d+\s*=", line):
-            m = re.match(r"tau(\d+)\s*=(.*)$", line)
-            pending.append((number, int(m.group(1)), m.group(2)))
+        elif re.match(r"(tau|M|V|G)[0-9_]+\s*=", line):
+            m = re.match(r"(tau|M|V|G)([0-9_]+)\s*=(.*)$", line)
+            pending.append((number, m.group(1), m.group(2), m.group(3)))
         else:
-            raise _error(path, number, f"malformed line {line[:40]!r} (expected 'joint', 'units' or 'tauN = ...')")
+            raise _error(path, number, f"malformed line {line[:40]!r} (expected 'joint', 'units', 'tauN = ...', 'MIJ = ...', "
+                                       "'VN = ...' or 'GN = ...')")
     names = dict(eq.symbols)
     mapping = dict(rename or {})
     robot_joints = list(joints or {})
@@ -229,35 +276,63 @@ def read_equations(text: str, path: str = "<equations>", *, declared: Mapping[st
                     if rate in eq.units:
                         eq.units[old + suffix] = eq.units[rate]
     n = len(eq.joints)
-    for number, index, body in pending:
-        if not 1 <= index <= n:
-            raise _error(path, number, f"tau{index}: there is no joint {index} ({n} joint{'s' if n != 1 else ''} declared)")
-        if index in eq.equations:
-            raise _error(path, number, f"tau{index} is given twice")
+    for number, kind, digits, body in pending:
+        entry = _entry(path, number, kind, digits, n)
+        label = f"{kind}{digits}"
+        if entry in eq.equations:
+            first = eq.equations[entry][1]
+            raise _error(path, number, f"{label} is given twice (line {first} gives {entry.name})" if label != entry.name or
+                         kind == "M" else f"{label} is given twice")
         if not body.strip():
-            raise _error(path, number, f"tau{index}: empty expression")
+            raise _error(path, number, f"{label}: empty expression")
         try:
             expr = parse_expression(body, names, rules=RULES)
         except ExpressionError as exc:
-            raise _error(path, number, f"tau{index}: {exc}") from None
+            raise _error(path, number, f"{label}: {exc}") from None
         terms = expansion_bound(expr)
         if terms > MAX_EXPANDED_TERMS:
-            raise _error(path, number, f"tau{index}: too large to grade: expanding it gives up to {terms:.3g} terms "
+            raise _error(path, number, f"{label}: too large to grade: expanding it gives up to {terms:.3g} terms "
                                        f"(at most {MAX_EXPANDED_TERMS}; a joint torque of an arm has a few hundred)")
-        eq.equations[index] = (expr, number, body.strip())
+        eq.equations[entry] = (expr, number, body.strip())
     eq.symbols = names
     return eq
+
+
+def _entry(path: str, number: int, kind: str, digits: str, n: int) -> Entry:
+    """The entry a line names: tau3, V3, G3; M12 (up to 9 joints), M1_12; M21 is M12."""
+    joints = f"{n} joint{'s' if n != 1 else ''} declared"
+    if kind != "M":
+        if not digits.isdigit():
+            raise _error(path, number, f"malformed name {kind}{digits} (write {kind}N with the joint number N)")
+        i = int(digits)
+        if not 1 <= i <= n:
+            raise _error(path, number, f"{kind}{digits}: there is no joint {i} ({joints})")
+        return Entry(kind, i)
+    m = re.fullmatch(r"([0-9]+)_([0-9]+)", digits) or (re.fullmatch(r"([0-9])([0-9])", digits) if n <= 9 else None)
+    if not m:
+        raise _error(path, number, f"malformed name M{digits} (write MIJ for the entry in row I, column J, or MI_J"
+                                   f"{' above 9 joints' if n > 9 else ''})")
+    i, j = int(m.group(1)), int(m.group(2))
+    for k in (i, j):
+        if not 1 <= k <= n:
+            raise _error(path, number, f"M{digits}: there is no joint {k} ({joints})")
+    return Entry("M", min(i, j), max(i, j))
 
 
 @dataclass(frozen=True)
 class Finding:
     equation: str
     term: str
-    kind: str  # "units" | "unlike-sum" | "angle" | "missing" | "extra" | "coefficient" | "sign"
+    kind: str  # "units" | "unlike-sum" | "angle" | "missing" | "extra" | "coefficient" | "sign" | "absent"
     found: str
     expected: str
 
     def line(self) -> str:
+        if self.kind == "absent":
+            return f"{self.equation}: no equation: the file gives none for {self.equation}"
+        if self.term == "1" and self.kind in ("coefficient", "sign"):  # a term free of rates and g (an M entry)
+            what = "sign error" if self.kind == "sign" else "wrong value"
+            return f"{self.equation}: {what}: found {self.found}, expected {self.expected}"
         if self.kind == "units":
             return f"{self.equation}: term {self.term} has units {self.found}, expected {self.expected}"
         if self.kind == "unlike-sum":
@@ -285,6 +360,8 @@ class _Dims:
         self.findings: list[Finding] = []
 
     def of(self, e: sp.Expr) -> Units | None:
+        if e.is_zero:  # 0 has every unit
+            return None
         if e.is_Number or e in (sp.pi, sp.E):
             return ONE
         if e.is_Symbol:
@@ -320,27 +397,38 @@ class _Dims:
         return None
 
 
-def _dimensional(eq: EquationFile) -> tuple[list[Finding], dict[int, list[sp.Expr]]]:
+def _expected_units(eq: EquationFile, entry: Entry) -> Units:
+    """The units of an entry: joint i's generalised force (kg m^2/s^2 or kg m/s^2); for M_ij
+    that force per unit of q̈_j (kg m^2, kg m or kg)."""
+    kinds = list(eq.joints.values())
+    force = TORQUE if kinds[entry.i - 1] == "revolute" else FORCE
+    if entry.kind != "M":
+        return force
+    accel = (Fraction(0), Fraction(0) if kinds[entry.j - 1] == "revolute" else Fraction(1), Fraction(-2))
+    return _mul(force, accel, -1)
+
+
+def _dimensional(eq: EquationFile) -> tuple[list[Finding], dict[Entry, list[sp.Expr]]]:
     """The unit findings of every equation, and per equation the expanded terms that have the
     wrong units or a trigonometric function of a dimensioned argument (left out of the
     comparison: they are reported already)."""
     units = {eq.symbols[name]: u for name, u in eq.units.items() if name in eq.symbols}
-    kinds = list(eq.joints.values())
     out: list[Finding] = []
-    inconsistent: dict[int, list[sp.Expr]] = {}
-    for index in sorted(eq.equations):
-        expr, _, _ = eq.equations[index]
-        name = f"tau{index}"
-        expected = TORQUE if kinds[index - 1] == "revolute" else FORCE
+    inconsistent: dict[Entry, list[sp.Expr]] = {}
+    for entry in sorted(eq.equations, key=Entry.key):
+        expr, _, _ = eq.equations[entry]
+        name = entry.name
+        expected = _expected_units(eq, entry)
         dims = _Dims(units, name)
         for sub in sp.Add.make_args(expr):  # sums inside each unexpanded term (the terms themselves are judged below)
             dims.of(sub)
-        bad = inconsistent.setdefault(index, [])
+        bad = inconsistent.setdefault(entry, [])
         for term in sp.Add.make_args(sp.expand(expr)):
             term_dims = _Dims(units, name)
             u = term_dims.of(term)
             if u is not None and u != expected:
-                out.append(Finding(name, str(term), "units", format_units(u), f"{format_units(expected)} ({_expected_name(expected)})"))
+                kind = _expected_name(expected)
+                out.append(Finding(name, str(term), "units", format_units(u), f"{format_units(expected)}{f' ({kind})' if kind else ''}"))
             if (u is not None and u != expected) or any(f.kind == "angle" for f in term_dims.findings):
                 bad.append(term)
         seen = set()
@@ -349,6 +437,12 @@ def _dimensional(eq: EquationFile) -> tuple[list[Finding], dict[int, list[sp.Exp
                 seen.add((f.kind, f.term))
                 out.append(f)
     return out, inconsistent
+
+
+def _absent(eq: EquationFile, what: tuple[str, ...]) -> list[Finding]:
+    """A finding for every equation of the kinds ``what`` that the file does not give."""
+    return [Finding(e.name, "", "absent", "", f"an equation {e.name} = ...") for e in entries_of(what, len(eq.joints))
+            if e not in eq.equations]
 
 
 # -- comparison with a derivation ------------------------------------------------------------------
@@ -373,22 +467,22 @@ def _by_rates(e: sp.Expr, rates: list[sp.Symbol]) -> dict[sp.Expr, sp.Expr]:
     return {k: v for k, v in out.items() if sp.simplify(v) != 0}
 
 
-def _compare(eq: EquationFile, derived: list[sp.Expr], rates: list[sp.Symbol],
-             inconsistent: Mapping[int, list[sp.Expr]] | None = None) -> list[Finding]:
+def _compare(eq: EquationFile, dyn, rates: list[sp.Symbol],
+             inconsistent: Mapping[Entry, list[sp.Expr]] | None = None) -> list[Finding]:
     """Missing, extra, wrong and sign-flipped terms, by q̇/q̈/g monomial. The terms with unit
     errors (``inconsistent``) are reported as units already: they and the monomials they fall
     under are left out, every other monomial of the equation is compared."""
     out = []
-    for index in sorted(eq.equations):
-        name = f"tau{index}"
-        bad = (inconsistent or {}).get(index, [])
-        expr = sp.expand(eq.equations[index][0])
+    for entry in sorted(eq.equations, key=Entry.key):
+        name = entry.name
+        bad = (inconsistent or {}).get(entry, [])
+        expr = sp.expand(eq.equations[entry][0])
         skip = set()
         for term in bad:
             expr -= term
             skip.update(_by_rates(term, rates))
         got = _by_rates(expr, rates)
-        want = _by_rates(derived[index - 1], rates)
+        want = _by_rates(entry.derived(dyn), rates)
         for key in sorted((set(got) | set(want)) - skip, key=sp.default_sort_key):
             g, w = got.get(key), want.get(key)
             if g is None:
@@ -441,21 +535,54 @@ def robot_names(robot, dyn) -> tuple[dict[str, tuple[sp.Symbol, Units | None]], 
     return declared, joints
 
 
-def grade(text: str, path: str, *, robot=None, rename: Mapping[str, str] | None = None) -> list[Finding]:
-    """Every finding for the equation file ``text`` (dimensional, and against ``robot``)."""
+@dataclass(frozen=True)
+class Grading:
+    """What grading a file found (``findings``) and which of its equations it checked
+    (``checked``: names in order), against which robot (``robot``: its name, or None)."""
+
+    path: str
+    findings: list[Finding]
+    checked: tuple[str, ...]
+    robot: str | None = None
+
+    def verdict(self) -> str:
+        """The one line for a file with no findings: which equations were checked, and how."""
+        names = list(self.checked)
+        shown = ", ".join(names) if len(names) <= 8 else f"{', '.join(names[:6])}, ... ({len(names)} equations)"
+        if self.robot is None:
+            return f"{self.path}: every equation checked and found right: the units of {shown} (--robot also compares every term)"
+        return f"{self.path}: every equation checked and found right: {shown}, term by term against {self.robot}'s derivation"
+
+
+def grading(text: str, path: str, *, robot=None, rename: Mapping[str, str] | None = None,
+            what: tuple[str, ...] = ("tau",)) -> Grading:
+    """Grade the equation file ``text``: dimensional findings, and with ``robot`` the comparison
+    with its derivation; each equation of the kinds ``what`` (:data:`KINDS`) that the file
+    leaves out is a finding too."""
+    unknown = [w for w in what if w not in KINDS]
+    if unknown or not what:
+        raise SymdynError(None, "--what", f"unknown kind {unknown[0] if unknown else '(none)'!r} (choose from {', '.join(KINDS)})")
     if robot is None:
         eq = read_equations(text, path)
         if not eq.joints:
             raise SymdynError(path, "", "no joint declared (write: joint NAME revolute|prismatic)")
-        return _dimensional(eq)[0]
-    from .derive import derive
+        findings = _dimensional(eq)[0] + _absent(eq, what)
+    else:
+        from .derive import derive
 
-    dyn = derive(robot, cartesian=False, fold_constants=False)  # parameters stay names, with units
-    declared, joints = robot_names(robot, dyn)
-    eq = read_equations(text, path, declared=declared, joints=joints, rename=rename)
-    findings, inconsistent = _dimensional(eq)
-    rates = list(dyn.qd) + list(dyn.qdd) + [p.symbol for p in robot.parameters if p.name == "g"]
-    return [_in_file_names(f, eq.aliases) for f in findings + _compare(eq, list(dyn.tau), rates, inconsistent)]
+        dyn = derive(robot, cartesian=False, fold_constants=False)  # parameters stay names, with units
+        declared, joints = robot_names(robot, dyn)
+        eq = read_equations(text, path, declared=declared, joints=joints, rename=rename)
+        found, inconsistent = _dimensional(eq)
+        rates = list(dyn.qd) + list(dyn.qdd) + [p.symbol for p in robot.parameters if p.name == "g"]
+        findings = [_in_file_names(f, eq.aliases) for f in found + _compare(eq, dyn, rates, inconsistent) + _absent(eq, what)]
+    return Grading(path, findings, tuple(e.name for e in sorted(eq.equations, key=Entry.key)), None if robot is None else robot.name)
+
+
+def grade(text: str, path: str, *, robot=None, rename: Mapping[str, str] | None = None,
+          what: tuple[str, ...] = ("tau",)) -> list[Finding]:
+    """Every finding for the equation file ``text`` (:func:`grading`)."""
+    return grading(text, path, robot=robot, rename=rename, what=what).findings
 
 
 def _in_file_names(f: Finding, aliases: Mapping[str, str]) -> Finding:
@@ -470,12 +597,13 @@ def _in_file_names(f: Finding, aliases: Mapping[str, str]) -> Finding:
     return Finding(f.equation, sub(f.term), f.kind, sub(f.found), sub(f.expected))
 
 
-def plain_equations(dyn) -> str:
-    """The derived equations as an equation file (the plain-text twin of ``symdyn latex``)."""
+def plain_equations(dyn, what: tuple[str, ...] = ("tau",)) -> str:
+    """The derived equations as an equation file (the plain-text twin of ``symdyn latex``):
+    the kinds ``what`` of :data:`KINDS` (M as its upper triangle)."""
     lines = [f"# {dyn.robot.name}: tau = M(q) qdd + V(q, qd) + G(q) + F(qd), derived by symdyn",
              f"# joints q1..q{dyn.dof} (rates qd1.., accelerations qdd1..) and parameters come from the description"]
-    for i, e in enumerate(dyn.tau, start=1):
-        lines.append(f"tau{i} = {sp.sstr(e)}")
+    for entry in entries_of(tuple(what), dyn.dof):
+        lines.append(f"{entry.name} = {sp.sstr(entry.derived(dyn))}")
     return "\n".join(lines) + "\n"
 
 

@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
 
 from .errors import SymdynError
 
-__all__ = ["read_limited"]
+__all__ = ["read_limited", "NUMBER"]
+
+#: a decimal number as a user writes one (float() would also take 1_0 or non-ASCII digits)
+NUMBER = re.compile(r"[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?|[-+]?(?:inf|nan)", re.IGNORECASE)
 
 
 def read_limited(path: str | os.PathLike, limit: int, what: str = "file") -> bytes:

@@ -179,6 +179,9 @@ class Robot:
     tool: Tool | None = None
     task: Task | None = None
     angle_unit: str = "rad"
+    #: structure recovery's tolerance given by the description (rad; None: the default 1e-9):
+    #: the default of derive's and the commands' --tolerance
+    tolerance: float | None = None
     source: str | None = None  # file name (or <string>)
     sha256: str = ""  # of the description text
     warnings: tuple[SymdynWarning, ...] = ()

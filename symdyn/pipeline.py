@@ -18,7 +18,6 @@ from typing import Mapping, Sequence
 from .codegen.emit import DEFAULT_TARGETS, Generated, build, prepare_output, write
 from .derive import derive
 from .description.load import read_robot
-from .kinematics.structure import DEFAULT_TOLERANCE
 from .model import Robot
 
 __all__ = ["load_robot", "generate", "check"]
@@ -46,7 +45,7 @@ def load_robot(source: str | os.PathLike | bytes | Mapping, *, strict: bool = Fa
 
 
 def generate(robot: Robot, out_dir: Path | str, *, method: str = "newton_euler", targets: Sequence[str] = DEFAULT_TARGETS,
-             jobs: int | None = 1, tolerance: float = DEFAULT_TOLERANCE, functions: Sequence[str] | None = None,
+             jobs: int | None = 1, tolerance: float | None = None, functions: Sequence[str] | None = None,
              create: bool = True) -> tuple[Generated, list[Path]]:
     """Derive ``robot`` and write its targets to ``out_dir/NAME/``; returns (what was built, the files written).
 

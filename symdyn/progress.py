@@ -197,9 +197,10 @@ def silence() -> None:
 
 
 @contextmanager
-def stage(name: str, total: int | None = None, times: dict | None = None) -> Iterator[None]:
+def stage(name: str, total: int | None = None, times: dict | None = None, key: str | None = None) -> Iterator[None]:
     """Report stage ``name`` (with ``total`` steps, if known) as it begins and ends; its seconds
-    are added to ``times[name]`` when given."""
+    are added to ``times[key or name]`` when given (stages of one kind, told apart in their
+    names, share a key)."""
     reporter = _current
     start = time.perf_counter()
     reporter.begin(name, total)
@@ -210,7 +211,8 @@ def stage(name: str, total: int | None = None, times: dict | None = None) -> Ite
         raise
     seconds = time.perf_counter() - start
     if times is not None:
-        times[name] = times.get(name, 0.0) + seconds
+        key = key or name
+        times[key] = times.get(key, 0.0) + seconds
     reporter.end(name, seconds)
 
 

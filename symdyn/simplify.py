@@ -11,10 +11,13 @@ expressions are left as nested temporaries (never ``simplify()`` on them).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import sympy as sp
+from mpmath.libmp import prec_to_dps
 from sympy.simplify.fu import TR8
 
-__all__ = ["canonical", "rational_canonical", "textbook_rational", "tidy", "is_zero", "size", "TIDY_LIMIT"]
+__all__ = ["canonical", "rational_canonical", "textbook_rational", "tidy", "is_zero", "equal", "Equality", "size", "TIDY_LIMIT"]
 
 #: expressions with more operations than this are not canonicalised
 TIDY_LIMIT = 400
@@ -93,6 +96,68 @@ def is_zero(expr: sp.Expr) -> bool:
     """Exact zero test for trigonometric rational expressions."""
     num, _ = sp.fraction(sp.together(sp.sympify(expr)))
     return _poly_canonical(num) == 0
+
+
+@dataclass(frozen=True)
+class Equality:
+    """The outcome of :func:`equal`. ``equal``: the two expressions are the same function;
+    ``exact``: shown by the exact canonical form (else at rounding level: the largest
+    coefficient of the difference relative to the largest of either side, ``residual``, is
+    below ``bound``, the rounding level of the numbers they are written with)."""
+
+    equal: bool
+    exact: bool
+    residual: float = 0.0
+    bound: float = 0.0
+
+    def __bool__(self) -> bool:
+        return self.equal
+
+
+#: digits of the closed numbers (cos(3/5), sqrt(2)) when they are evaluated for :func:`equal`
+EVAL_DIGITS = 60
+
+
+def equal(a: sp.Expr, b: sp.Expr) -> Equality:
+    """Whether trigonometric rational expressions ``a`` and ``b`` are the same function.
+
+    First exactly (:func:`is_zero` of the difference). A numeric identity such as
+    392 cos(3/5) = 323.5315610445938925184533795904 (a 30-digit constant folded by the
+    derivation against an exact cosine of the other side) is beyond that test: then both sides
+    are brought to one normal form with every closed number evaluated to EVAL_DIGITS digits
+    (sines and cosines of x + c split into those of x and of c, products of sines and cosines
+    rewritten as sums), and their coefficients, monomial by monomial, must agree to the
+    rounding level of the least precise number written in either side (10^(4 - digits),
+    relative to the largest coefficient)."""
+    a, b = sp.sympify(a), sp.sympify(b)
+    if is_zero(a - b):
+        return Equality(True, True)
+    na, da = sp.fraction(sp.together(a))
+    nb, db = sp.fraction(sp.together(b))
+    left, right = _numeric_form(na * db), _numeric_form(nb * da)
+    digits = min([EVAL_DIGITS] + [prec_to_dps(f._prec) for e in (a, b) for f in e.atoms(sp.Float)])
+    bound = 10.0 ** (4 - digits)
+    scale = max([abs(float(c)) for c in (*left.values(), *right.values())], default=0.0)
+    residual = max([abs(float(left.get(k, 0) - right.get(k, 0))) for k in set(left) | set(right)], default=0.0)
+    relative = residual / scale if scale > 0 else (0.0 if residual == 0 else float("inf"))
+    return Equality(relative <= bound, False, relative, bound)
+
+
+def _numeric_form(p: sp.Expr) -> dict[sp.Expr, sp.Float]:
+    """{monomial: coefficient} of polynomial ``p`` of sines, cosines and symbols, with every
+    closed number a Float of EVAL_DIGITS digits (the monomials hold no number)."""
+    p = sp.expand(p)
+    shifted = {f: sp.expand_trig(f) for f in p.atoms(sp.sin, sp.cos) if f.free_symbols and any(
+        t.is_number for t in sp.Add.make_args(f.args[0]))}  # sin(x + c) = sin x cos c + cos x sin c
+    p = sp.expand(p.xreplace(shifted)) if shifted else p
+    closed = {f: sp.Float(f.evalf(EVAL_DIGITS), EVAL_DIGITS) for f in p.atoms(sp.Function, sp.Pow, sp.NumberSymbol)
+              if f.is_number and not f.is_Rational}
+    p = _poly_canonical(p.xreplace(closed)) if closed else _poly_canonical(p)
+    out: dict[sp.Expr, sp.Float] = {}
+    for term in sp.Add.make_args(p):
+        coeff, rest = term.as_coeff_Mul()
+        out[rest] = out.get(rest, 0) + sp.Float(coeff, EVAL_DIGITS)
+    return out
 
 
 def _trig_atoms(expr: sp.Expr) -> list[sp.Expr]:

@@ -68,7 +68,8 @@ def test_cli_exit_codes_and_json(tmp_path):
     good = tmp_path / "good.txt"
     good.write_text("joint theta1 revolute\nunits m1=kg, l1=m\ntau1 = m1*l1^2*theta1_ddot + m1*l1*g*cos(theta1)\n")
     done = cli("grade", str(good))
-    assert done.returncode == 0 and done.stdout == ""
+    assert done.returncode == 0 and done.stdout == f"{good}: every equation checked and found right: the units of tau1 (--robot also compares every term)\n"
+    assert cli("grade", str(good), "--json").stdout == "[]\n"
     assert cli("grade").returncode == 2
     assert cli("grade", str(good), "--rename", "nonsense").returncode == 2
 
@@ -186,3 +187,64 @@ def test_bad_input_is_one_line_with_the_line_number(tmp_path, text, words):
     path.write_text(text)
     done = cli("grade", str(path))
     assert done.returncode == 1 and done.stderr.count("\n") == 1 and words in done.stderr and "Traceback" not in done.stderr
+
+
+# -- completeness: an equation left out is a finding ------------------------------------------------
+
+
+def test_a_file_with_missing_equations_does_not_pass(tmp_path):
+    """An empty file, or one with tau1 only, graded against a robot: each absent tau_i is a finding
+    (it used to exit 0 with no output)."""
+    robot, text = _variants("planar_2r")
+    assert [(f.equation, f.kind) for f in grade("", "hw.txt", robot=robot)] == [("tau1", "absent"), ("tau2", "absent")]
+    only_tau1 = "\n".join(line for line in text.splitlines() if not line.startswith("tau2"))
+    findings = grade(only_tau1, "hw.txt", robot=robot)
+    assert [f.line() for f in findings] == ["tau2: no equation: the file gives none for tau2"]
+    for body in ("", only_tau1):
+        path = tmp_path / "hw.txt"
+        path.write_text(body)
+        done = cli("grade", str(path), "--robot", "robots/planar_2r.yaml")
+        assert done.returncode == 3 and "tau2: no equation" in done.stdout, done.stdout
+    # without a robot, the declared joints say which equations there must be
+    assert [f.equation for f in grade("joint theta1 revolute\njoint d2 prismatic\ntau1 = 0\n", "hw.txt")] == ["tau2"]
+
+
+def test_a_correct_file_says_in_one_line_that_every_equation_was_checked(tmp_path):
+    path = tmp_path / "eq.txt"
+    path.write_text(_variants("rp_arm")[1])
+    done = cli("grade", str(path), "--robot", "robots/rp_arm.yaml")
+    assert done.returncode == 0 and done.stdout.splitlines() == [
+        f"{path}: every equation checked and found right: tau1, tau2, term by term against rp_arm's derivation"]
+
+
+def test_what_asks_for_mass_matrix_gravity_and_velocity_entries(tmp_path):
+    """--what M,G (and V): each entry must be there (M_ji stands for M_ij) and is compared with the
+    derivation, with its own units (M_ij: tau_i per unit of qdd_j)."""
+    robot = symdyn.load_robot(ROOT / "robots" / "rp_arm.yaml")
+    dyn = symdyn.derive(robot, cartesian=False, fold_constants=False)
+    full = plain_equations(dyn, ("tau", "M", "V", "G"))
+    assert "M12 = " in full and "M21" not in full and "G2 = " in full and "V1 = " in full
+    what = ("tau", "M", "V", "G")
+    assert grade(full, "hw.txt", robot=robot, what=what) == []
+    # the lower-triangle name of the same entry is accepted; giving both is an error
+    swapped = full.replace("M12 = ", "M21 = ")
+    assert grade(swapped, "hw.txt", robot=robot, what=what) == []
+    with pytest.raises(SymdynError, match=r"line 12: M21 is given twice \(line 6 gives M12\)"):
+        grade(full + "M21 = 0\n", "hw.txt", robot=robot, what=what)
+    missing = "\n".join(line for line in full.splitlines() if not line.startswith(("M22", "G1")))
+    assert sorted((f.equation, f.kind) for f in grade(missing, "hw.txt", robot=robot, what=what)) == [("G1", "absent"), ("M22", "absent")]
+    assert grade(missing, "hw.txt", robot=robot) == []  # tau alone asked for
+    wrong = full.replace("M22 = m2", "M22 = 2*m2")
+    assert [f.line() for f in grade(wrong, "hw.txt", robot=robot, what=what)] == ["M22: wrong value: found 2*m2, expected m2"]
+    units = full.replace("M22 = m2", "M22 = m2*q2")  # kg m, not kg (joint 2 is prismatic)
+    assert [(f.equation, f.kind, f.found, f.expected) for f in grade(units, "hw.txt", robot=robot, what=what)] == [
+        ("M22", "units", "kg*m", "kg")]
+    path = tmp_path / "hw.txt"
+    path.write_text(missing)
+    done = cli("grade", str(path), "--robot", "robots/rp_arm.yaml", "--what", "tau,M,G")
+    assert done.returncode == 3 and sorted(done.stdout.splitlines()) == [
+        "G1: no equation: the file gives none for G1", "M22: no equation: the file gives none for M22"]
+    assert cli("grade", str(path), "--what", "tau,Q").returncode == 2
+    assert cli("grade", str(path), "--what", "tau,").returncode == 2
+    done = cli("latex", "robots/rp_arm.yaml", "--text", "--what", "tau,M,V,G")
+    assert done.returncode == 0 and done.stdout == full

@@ -110,7 +110,7 @@ def test_a_6_dof_derive_never_goes_quiet_for_10_s(tmp_path):
     total = int(re.match(r"puma560: optimize \d+/(\d+)", steps[0]).group(1))
     assert len(steps) == total >= 15 and any("inverse_dynamics" in s for s in steps)
     for stage in ("kinematics", "newton_euler", "optimize", "emit_c", "emit_python"):
-        assert any(re.match(rf"puma560: {stage} \d+\.\d\d s", line) for line in text), stage
+        assert any(re.match(rf"puma560: {stage}(: [^0-9]+)? \d+\.\d\d s", line) for line in text), stage
 
 
 def test_quiet_derive_and_check_print_no_progress(tmp_path):
@@ -129,3 +129,23 @@ def test_check_reports_its_stages():
     for stage in ("derive", "Newton-Euler = Lagrange", "build", "compile", "compare"):
         assert any(re.match(rf"planar_2r: {stage} \d+\.\d\d s", line) for line in text), (stage, text)
     assert any(re.match(r"planar_2r: compare \d+/\d+ mass_matrix", line) for line in text)
+
+
+def test_no_stage_is_listed_twice_without_saying_why():
+    """A URDF chain is probed in its own frames and in modified-DH frames, a small symbolic arm
+    also by Craig's recursion: each stage line says which part it is, and every line is one of a
+    kind; the times still add up under the stage's name."""
+    import symdyn
+
+    urdf_arm = {"symdyn": 1, "name": "u", "convention": "urdf", "gravity": [0, 0, -9.81], "links": [
+        {"joint": "revolute", "origin": {"xyz": [0, 0, 0.1], "rpy": [0, 0, 0]}, "axis": [0, 0, 1], "mass": 1, "com": [0.1, 0, 0]},
+        {"joint": "revolute", "origin": {"xyz": [0.3, 0, 0], "rpy": [1.5707963267948966, 0, 0]}, "axis": [0, 0, 1], "mass": 1,
+         "com": [0.1, 0, 0]}]}
+    for robot in (symdyn.load_robot(urdf_arm), symdyn.load_robot(ROOT / "robots" / "planar_2r.yaml")):
+        out = io.StringIO()
+        with reporting(Progress(robot.name, out, tty=False)):
+            dyn = symdyn.derive(robot)
+        names = [re.sub(r" \d+\.\d\d s \(elapsed .*\)$", "", line) for line in out.getvalue().splitlines()]
+        assert len(names) == len(set(names)), names
+        assert sum(1 for n in names if n.startswith(f"{robot.name}: newton_euler")) == 2, names
+        assert {"kinematics", "newton_euler"} <= set(dyn.stage_seconds)

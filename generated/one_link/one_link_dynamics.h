@@ -104,10 +104,11 @@ extern "C" {
 #endif
 
 #ifndef ONE_LINK_REAL
-/* sgn(x) of Coulomb friction (6.111): -1, 0 or 1 */
+/* sgn(x) of Coulomb friction (6.111): -1, 0 or 1, and NaN for NaN (as numpy, CasADi and Octave:
+ * a rate that is not a number gives a friction that is not one) */
 static inline one_link_real one_link_sign(one_link_real x)
 {
-    return (one_link_real)((x > 0) - (x < 0));
+    return x > 0 ? (one_link_real)1 : x < 0 ? (one_link_real)-1 : x == 0 ? (one_link_real)0 : x;
 }
 #endif
 

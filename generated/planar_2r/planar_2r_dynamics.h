@@ -130,10 +130,11 @@ extern "C" {
 #endif
 
 #ifndef PLANAR_2R_REAL
-/* sgn(x) of Coulomb friction (6.111): -1, 0 or 1 */
+/* sgn(x) of Coulomb friction (6.111): -1, 0 or 1, and NaN for NaN (as numpy, CasADi and Octave:
+ * a rate that is not a number gives a friction that is not one) */
 static inline planar_2r_real planar_2r_sign(planar_2r_real x)
 {
-    return (planar_2r_real)((x > 0) - (x < 0));
+    return x > 0 ? (planar_2r_real)1 : x < 0 ? (planar_2r_real)-1 : x == 0 ? (planar_2r_real)0 : x;
 }
 #endif
 

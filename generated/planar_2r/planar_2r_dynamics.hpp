@@ -126,6 +126,16 @@ class AutoDiffScalar;  // (unsupported/Eigen/AutoDiff) declared only, for detail
 #undef planar_2r_isfinite
 #pragma push_macro("planar_2r_nan_")
 #undef planar_2r_nan_
+#pragma push_macro("planar_2r_size_ok_")
+#undef planar_2r_size_ok_
+
+/* an argument's size is right (Eigen's eigen_assert, taken here, before the macros named like a
+ * parameter are set aside: a parameter may be named eigen_assert) */
+inline void planar_2r_size_ok_(bool ok)
+{
+    eigen_assert(ok && "wrong argument size");
+    (void)ok;
+}
 #pragma push_macro("l1")
 #undef l1
 #pragma push_macro("l2")
@@ -204,11 +214,17 @@ struct literal_<Eigen::AutoDiffScalar<D>> {
 template <typename Scalar>
 using real_ = typename literal_<Scalar>::type;
 
-/* sgn(x) of Coulomb friction (6.111): -1, 0 or 1 */
+/* sgn(x) of Coulomb friction (6.111): -1, 0 or 1, and NaN for NaN (as numpy, CasADi and Octave) */
 template <typename Scalar>
 inline real_<Scalar> sign_(const Scalar &x)
 {
-    return real_<Scalar>(int(x > Scalar(0)) - int(x < Scalar(0)));
+    if (x > Scalar(0))
+        return real_<Scalar>(1);
+    if (x < Scalar(0))
+        return real_<Scalar>(-1);
+    if (x == Scalar(0))
+        return real_<Scalar>(0);
+    return std::numeric_limits<real_<Scalar>>::quiet_NaN();
 }
 
 /* the arguments' values (arrays of n scalars) with derivative vectors of one size: a value
@@ -981,13 +997,13 @@ template <typename D1, typename D2, typename D3, typename Scalar = typename D1::
 inline Eigen::Matrix<Scalar, 2, 1> inverse_dynamics(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &qdd, const Params<Scalar> &p = Params<Scalar>())
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::inverse_dynamics: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::inverse_dynamics: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 2);
+    planar_2r_size_ok_(qd.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "planar_2r::inverse_dynamics: the arguments' scalar types differ");
-    eigen_assert(qdd.size() == 2);
+    planar_2r_size_ok_(qdd.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> qdd_ = qdd;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { qdd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1004,13 +1020,13 @@ template <typename D1, typename D2, typename D3, typename Scalar = typename D1::
 inline Eigen::Matrix<Scalar, 2, 1> forward_dynamics(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &tau, const Params<Scalar> &p = Params<Scalar>(), int *status = nullptr)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::forward_dynamics: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::forward_dynamics: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 2);
+    planar_2r_size_ok_(qd.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "planar_2r::forward_dynamics: the arguments' scalar types differ");
-    eigen_assert(tau.size() == 2);
+    planar_2r_size_ok_(tau.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> tau_ = tau;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { tau_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1035,13 +1051,13 @@ template <typename D1, typename D2, typename D3, typename Scalar = typename D1::
 inline std::tuple<Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 2>> inverse_dynamics_derivatives(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &qdd, const Params<Scalar> &p = Params<Scalar>())
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::inverse_dynamics_derivatives: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::inverse_dynamics_derivatives: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 2);
+    planar_2r_size_ok_(qd.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "planar_2r::inverse_dynamics_derivatives: the arguments' scalar types differ");
-    eigen_assert(qdd.size() == 2);
+    planar_2r_size_ok_(qdd.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> qdd_ = qdd;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { qdd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1059,13 +1075,13 @@ template <typename D1, typename D2, typename D3, typename Scalar = typename D1::
 inline std::tuple<Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 2>> forward_dynamics_derivatives(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &tau, const Params<Scalar> &p = Params<Scalar>(), int *status = nullptr)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::forward_dynamics_derivatives: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::forward_dynamics_derivatives: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 2);
+    planar_2r_size_ok_(qd.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "planar_2r::forward_dynamics_derivatives: the arguments' scalar types differ");
-    eigen_assert(tau.size() == 2);
+    planar_2r_size_ok_(tau.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> tau_ = tau;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { tau_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1092,16 +1108,16 @@ template <typename D1, typename D2, typename D3, typename D4, typename Scalar = 
 inline Eigen::Matrix<Scalar, 2, 1> inverse_dynamics_wrench(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &qdd, const Eigen::MatrixBase<D4> &f_tip, const Params<Scalar> &p = Params<Scalar>())
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::inverse_dynamics_wrench: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::inverse_dynamics_wrench: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 2);
+    planar_2r_size_ok_(qd.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "planar_2r::inverse_dynamics_wrench: the arguments' scalar types differ");
-    eigen_assert(qdd.size() == 2);
+    planar_2r_size_ok_(qdd.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> qdd_ = qdd;
     static_assert(std::is_same<typename D4::Scalar, Scalar>::value, "planar_2r::inverse_dynamics_wrench: the arguments' scalar types differ");
-    eigen_assert(f_tip.size() == 6);
+    planar_2r_size_ok_(f_tip.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> f_tip_ = f_tip;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { qdd_.data(), 2 }, { f_tip_.data(), 6 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1117,7 +1133,7 @@ template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 2> mass_matrix(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>())
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::mass_matrix: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1133,10 +1149,10 @@ template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
 inline std::tuple<Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 1>> dynamics_terms(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Params<Scalar> &p = Params<Scalar>())
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::dynamics_terms: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::dynamics_terms: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 2);
+    planar_2r_size_ok_(qd.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1153,10 +1169,10 @@ template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 1> velocity_terms(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Params<Scalar> &p = Params<Scalar>())
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::velocity_terms: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::velocity_terms: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 2);
+    planar_2r_size_ok_(qd.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1172,7 +1188,7 @@ template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 1> gravity_terms(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>())
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::gravity_terms: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1188,7 +1204,7 @@ template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 1> friction_terms(const Eigen::MatrixBase<D1> &qd, const Params<Scalar> &p = Params<Scalar>())
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::friction_terms: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 2);
+    planar_2r_size_ok_(qd.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { qd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1204,7 +1220,7 @@ template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 1> coriolis_coefficients(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>())
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::coriolis_coefficients: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1220,7 +1236,7 @@ template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 2> centrifugal_coefficients(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>())
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::centrifugal_coefficients: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1236,10 +1252,10 @@ template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 2> coriolis_matrix(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Params<Scalar> &p = Params<Scalar>())
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::coriolis_matrix: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::coriolis_matrix: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 2);
+    planar_2r_size_ok_(qd.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1255,7 +1271,7 @@ template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 4, 4> forward_kinematics(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>())
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::forward_kinematics: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1271,10 +1287,10 @@ template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
 inline Scalar kinetic_energy(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Params<Scalar> &p = Params<Scalar>())
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::kinetic_energy: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::kinetic_energy: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 2);
+    planar_2r_size_ok_(qd.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1290,7 +1306,7 @@ template <typename D1, typename Scalar = typename D1::Scalar>
 inline Scalar potential_energy(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>())
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::potential_energy: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1306,7 +1322,7 @@ template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 2> jacobian(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>())
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::jacobian: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1323,7 +1339,7 @@ template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 2> cartesian_mass_matrix(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>(), int *status = nullptr)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::cartesian_mass_matrix: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1349,10 +1365,10 @@ template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 1> cartesian_velocity_terms(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Params<Scalar> &p = Params<Scalar>(), int *status = nullptr)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::cartesian_velocity_terms: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::cartesian_velocity_terms: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 2);
+    planar_2r_size_ok_(qd.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1378,7 +1394,7 @@ template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 1> cartesian_gravity_terms(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>(), int *status = nullptr)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::cartesian_gravity_terms: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1404,7 +1420,7 @@ template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 1> cartesian_coriolis_coefficients(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>(), int *status = nullptr)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::cartesian_coriolis_coefficients: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1430,7 +1446,7 @@ template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 2, 2> cartesian_centrifugal_coefficients(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>(), int *status = nullptr)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::cartesian_centrifugal_coefficients: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1455,13 +1471,13 @@ template <typename D1, typename D2, typename D3, typename Scalar = typename D1::
 inline Eigen::Matrix<Scalar, 2, 24> regressor(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &qdd, const Params<Scalar> &p = Params<Scalar>())
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::regressor: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::regressor: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 2);
+    planar_2r_size_ok_(qd.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "planar_2r::regressor: the arguments' scalar types differ");
-    eigen_assert(qdd.size() == 2);
+    planar_2r_size_ok_(qdd.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> qdd_ = qdd;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { qdd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1477,13 +1493,13 @@ template <typename D1, typename D2, typename D3, typename Scalar = typename D1::
 inline Eigen::Matrix<Scalar, 2, 10> base_regressor(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &qdd, const Params<Scalar> &p = Params<Scalar>())
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::base_regressor: the arguments' scalar types differ");
-    eigen_assert(q.size() == 2);
+    planar_2r_size_ok_(q.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::base_regressor: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 2);
+    planar_2r_size_ok_(qd.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "planar_2r::base_regressor: the arguments' scalar types differ");
-    eigen_assert(qdd.size() == 2);
+    planar_2r_size_ok_(qdd.size() == 2);
     Eigen::Matrix<Scalar, 2, 1> qdd_ = qdd;
     Params<Scalar> p_ = p;
     detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { qdd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
@@ -1507,6 +1523,7 @@ inline Eigen::Matrix<Scalar, 10, 1> base_parameters(const Params<Scalar> &p = Pa
 
 }  // namespace planar_2r
 
+#undef planar_2r_size_ok_
 #undef planar_2r_nan_
 #undef planar_2r_isfinite
 #undef planar_2r_sign
@@ -1522,6 +1539,7 @@ inline Eigen::Matrix<Scalar, 10, 1> base_parameters(const Params<Scalar> &p = Pa
 #pragma pop_macro("m1")
 #pragma pop_macro("l2")
 #pragma pop_macro("l1")
+#pragma pop_macro("planar_2r_size_ok_")
 #pragma pop_macro("planar_2r_nan_")
 #pragma pop_macro("planar_2r_isfinite")
 #pragma pop_macro("planar_2r_sign")

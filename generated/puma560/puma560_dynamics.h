@@ -104,10 +104,11 @@ extern "C" {
 #endif
 
 #ifndef PUMA560_REAL
-/* sgn(x) of Coulomb friction (6.111): -1, 0 or 1 */
+/* sgn(x) of Coulomb friction (6.111): -1, 0 or 1, and NaN for NaN (as numpy, CasADi and Octave:
+ * a rate that is not a number gives a friction that is not one) */
 static inline puma560_real puma560_sign(puma560_real x)
 {
-    return (puma560_real)((x > 0) - (x < 0));
+    return x > 0 ? (puma560_real)1 : x < 0 ? (puma560_real)-1 : x == 0 ? (puma560_real)0 : x;
 }
 #endif
 

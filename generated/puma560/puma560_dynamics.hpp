@@ -110,6 +110,16 @@ class AutoDiffScalar;  // (unsupported/Eigen/AutoDiff) declared only, for detail
 #undef puma560_isfinite
 #pragma push_macro("puma560_nan_")
 #undef puma560_nan_
+#pragma push_macro("puma560_size_ok_")
+#undef puma560_size_ok_
+
+/* an argument's size is right (Eigen's eigen_assert, taken here, before the macros named like a
+ * parameter are set aside: a parameter may be named eigen_assert) */
+inline void puma560_size_ok_(bool ok)
+{
+    eigen_assert(ok && "wrong argument size");
+    (void)ok;
+}
 #define puma560_R(x) real_<Scalar>(x)
 #define puma560_sin sin
 #define puma560_cos cos
@@ -161,11 +171,17 @@ struct literal_<Eigen::AutoDiffScalar<D>> {
 template <typename Scalar>
 using real_ = typename literal_<Scalar>::type;
 
-/* sgn(x) of Coulomb friction (6.111): -1, 0 or 1 */
+/* sgn(x) of Coulomb friction (6.111): -1, 0 or 1, and NaN for NaN (as numpy, CasADi and Octave) */
 template <typename Scalar>
 inline real_<Scalar> sign_(const Scalar &x)
 {
-    return real_<Scalar>(int(x > Scalar(0)) - int(x < Scalar(0)));
+    if (x > Scalar(0))
+        return real_<Scalar>(1);
+    if (x < Scalar(0))
+        return real_<Scalar>(-1);
+    if (x == Scalar(0))
+        return real_<Scalar>(0);
+    return std::numeric_limits<real_<Scalar>>::quiet_NaN();
 }
 
 /* the arguments' values (arrays of n scalars) with derivative vectors of one size: a value
@@ -5700,13 +5716,13 @@ template <typename D1, typename D2, typename D3, typename Scalar = typename D1::
 inline Eigen::Matrix<Scalar, 6, 1> inverse_dynamics(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &qdd)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::inverse_dynamics: the arguments' scalar types differ");
-    eigen_assert(q.size() == 6);
+    puma560_size_ok_(q.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::inverse_dynamics: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 6);
+    puma560_size_ok_(qd.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "puma560::inverse_dynamics: the arguments' scalar types differ");
-    eigen_assert(qdd.size() == 6);
+    puma560_size_ok_(qdd.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> qdd_ = qdd;
     detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 }, { qdd_.data(), 6 } });
     Scalar tau_[6];
@@ -5722,13 +5738,13 @@ template <typename D1, typename D2, typename D3, typename Scalar = typename D1::
 inline Eigen::Matrix<Scalar, 6, 1> forward_dynamics(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &tau, int *status = nullptr)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::forward_dynamics: the arguments' scalar types differ");
-    eigen_assert(q.size() == 6);
+    puma560_size_ok_(q.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::forward_dynamics: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 6);
+    puma560_size_ok_(qd.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "puma560::forward_dynamics: the arguments' scalar types differ");
-    eigen_assert(tau.size() == 6);
+    puma560_size_ok_(tau.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> tau_ = tau;
     detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 }, { tau_.data(), 6 } });
     Scalar qdd_[6];
@@ -5745,13 +5761,13 @@ template <typename D1, typename D2, typename D3, typename Scalar = typename D1::
 inline std::tuple<Eigen::Matrix<Scalar, 6, 6>, Eigen::Matrix<Scalar, 6, 6>> inverse_dynamics_derivatives(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &qdd)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::inverse_dynamics_derivatives: the arguments' scalar types differ");
-    eigen_assert(q.size() == 6);
+    puma560_size_ok_(q.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::inverse_dynamics_derivatives: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 6);
+    puma560_size_ok_(qd.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "puma560::inverse_dynamics_derivatives: the arguments' scalar types differ");
-    eigen_assert(qdd.size() == 6);
+    puma560_size_ok_(qdd.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> qdd_ = qdd;
     detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 }, { qdd_.data(), 6 } });
     Scalar dtau_dq_[36];
@@ -5768,13 +5784,13 @@ template <typename D1, typename D2, typename D3, typename Scalar = typename D1::
 inline std::tuple<Eigen::Matrix<Scalar, 6, 6>, Eigen::Matrix<Scalar, 6, 6>, Eigen::Matrix<Scalar, 6, 6>> forward_dynamics_derivatives(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &tau, int *status = nullptr)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::forward_dynamics_derivatives: the arguments' scalar types differ");
-    eigen_assert(q.size() == 6);
+    puma560_size_ok_(q.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::forward_dynamics_derivatives: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 6);
+    puma560_size_ok_(qd.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "puma560::forward_dynamics_derivatives: the arguments' scalar types differ");
-    eigen_assert(tau.size() == 6);
+    puma560_size_ok_(tau.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> tau_ = tau;
     detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 }, { tau_.data(), 6 } });
     Scalar dqdd_dq_[36];
@@ -5793,16 +5809,16 @@ template <typename D1, typename D2, typename D3, typename D4, typename Scalar = 
 inline Eigen::Matrix<Scalar, 6, 1> inverse_dynamics_wrench(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &qdd, const Eigen::MatrixBase<D4> &f_tip)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::inverse_dynamics_wrench: the arguments' scalar types differ");
-    eigen_assert(q.size() == 6);
+    puma560_size_ok_(q.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::inverse_dynamics_wrench: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 6);
+    puma560_size_ok_(qd.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "puma560::inverse_dynamics_wrench: the arguments' scalar types differ");
-    eigen_assert(qdd.size() == 6);
+    puma560_size_ok_(qdd.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> qdd_ = qdd;
     static_assert(std::is_same<typename D4::Scalar, Scalar>::value, "puma560::inverse_dynamics_wrench: the arguments' scalar types differ");
-    eigen_assert(f_tip.size() == 6);
+    puma560_size_ok_(f_tip.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> f_tip_ = f_tip;
     detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 }, { qdd_.data(), 6 }, { f_tip_.data(), 6 } });
     Scalar tau_[6];
@@ -5817,7 +5833,7 @@ template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 6, 6> mass_matrix(const Eigen::MatrixBase<D1> &q)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::mass_matrix: the arguments' scalar types differ");
-    eigen_assert(q.size() == 6);
+    puma560_size_ok_(q.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> q_ = q;
     detail::coherent_<Scalar>({ { q_.data(), 6 } });
     Scalar M_[36];
@@ -5832,10 +5848,10 @@ template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
 inline std::tuple<Eigen::Matrix<Scalar, 6, 6>, Eigen::Matrix<Scalar, 6, 1>> dynamics_terms(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::dynamics_terms: the arguments' scalar types differ");
-    eigen_assert(q.size() == 6);
+    puma560_size_ok_(q.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::dynamics_terms: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 6);
+    puma560_size_ok_(qd.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
     detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 } });
     Scalar M_[36];
@@ -5851,10 +5867,10 @@ template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 6, 1> velocity_terms(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::velocity_terms: the arguments' scalar types differ");
-    eigen_assert(q.size() == 6);
+    puma560_size_ok_(q.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::velocity_terms: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 6);
+    puma560_size_ok_(qd.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
     detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 } });
     Scalar V_[6];
@@ -5869,7 +5885,7 @@ template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 6, 1> gravity_terms(const Eigen::MatrixBase<D1> &q)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::gravity_terms: the arguments' scalar types differ");
-    eigen_assert(q.size() == 6);
+    puma560_size_ok_(q.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> q_ = q;
     detail::coherent_<Scalar>({ { q_.data(), 6 } });
     Scalar G_[6];
@@ -5884,7 +5900,7 @@ template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 6, 1> friction_terms(const Eigen::MatrixBase<D1> &qd)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::friction_terms: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 6);
+    puma560_size_ok_(qd.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
     detail::coherent_<Scalar>({ { qd_.data(), 6 } });
     Scalar F_[6];
@@ -5899,7 +5915,7 @@ template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 6, 15> coriolis_coefficients(const Eigen::MatrixBase<D1> &q)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::coriolis_coefficients: the arguments' scalar types differ");
-    eigen_assert(q.size() == 6);
+    puma560_size_ok_(q.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> q_ = q;
     detail::coherent_<Scalar>({ { q_.data(), 6 } });
     Scalar B_[90];
@@ -5914,7 +5930,7 @@ template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 6, 6> centrifugal_coefficients(const Eigen::MatrixBase<D1> &q)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::centrifugal_coefficients: the arguments' scalar types differ");
-    eigen_assert(q.size() == 6);
+    puma560_size_ok_(q.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> q_ = q;
     detail::coherent_<Scalar>({ { q_.data(), 6 } });
     Scalar C_[36];
@@ -5929,10 +5945,10 @@ template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 6, 6> coriolis_matrix(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::coriolis_matrix: the arguments' scalar types differ");
-    eigen_assert(q.size() == 6);
+    puma560_size_ok_(q.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::coriolis_matrix: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 6);
+    puma560_size_ok_(qd.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
     detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 } });
     Scalar Cm_[36];
@@ -5947,7 +5963,7 @@ template <typename D1, typename Scalar = typename D1::Scalar>
 inline Eigen::Matrix<Scalar, 4, 4> forward_kinematics(const Eigen::MatrixBase<D1> &q)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::forward_kinematics: the arguments' scalar types differ");
-    eigen_assert(q.size() == 6);
+    puma560_size_ok_(q.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> q_ = q;
     detail::coherent_<Scalar>({ { q_.data(), 6 } });
     Scalar T_[16];
@@ -5962,10 +5978,10 @@ template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
 inline Scalar kinetic_energy(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::kinetic_energy: the arguments' scalar types differ");
-    eigen_assert(q.size() == 6);
+    puma560_size_ok_(q.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::kinetic_energy: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 6);
+    puma560_size_ok_(qd.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
     detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 } });
     Scalar k_[1];
@@ -5980,7 +5996,7 @@ template <typename D1, typename Scalar = typename D1::Scalar>
 inline Scalar potential_energy(const Eigen::MatrixBase<D1> &q)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::potential_energy: the arguments' scalar types differ");
-    eigen_assert(q.size() == 6);
+    puma560_size_ok_(q.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> q_ = q;
     detail::coherent_<Scalar>({ { q_.data(), 6 } });
     Scalar u_[1];
@@ -5995,13 +6011,13 @@ template <typename D1, typename D2, typename D3, typename Scalar = typename D1::
 inline Eigen::Matrix<Scalar, 6, 72> regressor(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &qdd)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::regressor: the arguments' scalar types differ");
-    eigen_assert(q.size() == 6);
+    puma560_size_ok_(q.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::regressor: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 6);
+    puma560_size_ok_(qd.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "puma560::regressor: the arguments' scalar types differ");
-    eigen_assert(qdd.size() == 6);
+    puma560_size_ok_(qdd.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> qdd_ = qdd;
     detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 }, { qdd_.data(), 6 } });
     Scalar Y_[432];
@@ -6016,13 +6032,13 @@ template <typename D1, typename D2, typename D3, typename Scalar = typename D1::
 inline Eigen::Matrix<Scalar, 6, 48> base_regressor(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Eigen::MatrixBase<D3> &qdd)
 {
     static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::base_regressor: the arguments' scalar types differ");
-    eigen_assert(q.size() == 6);
+    puma560_size_ok_(q.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> q_ = q;
     static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::base_regressor: the arguments' scalar types differ");
-    eigen_assert(qd.size() == 6);
+    puma560_size_ok_(qd.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
     static_assert(std::is_same<typename D3::Scalar, Scalar>::value, "puma560::base_regressor: the arguments' scalar types differ");
-    eigen_assert(qdd.size() == 6);
+    puma560_size_ok_(qdd.size() == 6);
     Eigen::Matrix<Scalar, 6, 1> qdd_ = qdd;
     detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 }, { qdd_.data(), 6 } });
     Scalar Yb_[288];
@@ -6043,6 +6059,7 @@ inline Eigen::Matrix<Scalar, 48, 1> base_parameters()
 
 }  // namespace puma560
 
+#undef puma560_size_ok_
 #undef puma560_nan_
 #undef puma560_isfinite
 #undef puma560_sign
@@ -6053,6 +6070,7 @@ inline Eigen::Matrix<Scalar, 48, 1> base_parameters()
 #undef puma560_cos
 #undef puma560_sin
 #undef puma560_R
+#pragma pop_macro("puma560_size_ok_")
 #pragma pop_macro("puma560_nan_")
 #pragma pop_macro("puma560_isfinite")
 #pragma pop_macro("puma560_sign")

@@ -106,10 +106,11 @@ extern "C" {
 #endif
 
 #ifndef RP_ARM_REAL
-/* sgn(x) of Coulomb friction (6.111): -1, 0 or 1 */
+/* sgn(x) of Coulomb friction (6.111): -1, 0 or 1, and NaN for NaN (as numpy, CasADi and Octave:
+ * a rate that is not a number gives a friction that is not one) */
 static inline rp_arm_real rp_arm_sign(rp_arm_real x)
 {
-    return (rp_arm_real)((x > 0) - (x < 0));
+    return x > 0 ? (rp_arm_real)1 : x < 0 ? (rp_arm_real)-1 : x == 0 ? (rp_arm_real)0 : x;
 }
 #endif
 

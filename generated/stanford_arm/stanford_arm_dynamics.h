@@ -128,10 +128,11 @@ extern "C" {
 #endif
 
 #ifndef STANFORD_ARM_REAL
-/* sgn(x) of Coulomb friction (6.111): -1, 0 or 1 */
+/* sgn(x) of Coulomb friction (6.111): -1, 0 or 1, and NaN for NaN (as numpy, CasADi and Octave:
+ * a rate that is not a number gives a friction that is not one) */
 static inline stanford_arm_real stanford_arm_sign(stanford_arm_real x)
 {
-    return (stanford_arm_real)((x > 0) - (x < 0));
+    return x > 0 ? (stanford_arm_real)1 : x < 0 ? (stanford_arm_real)-1 : x == 0 ? (stanford_arm_real)0 : x;
 }
 #endif
 

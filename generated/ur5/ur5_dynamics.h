@@ -104,10 +104,11 @@ extern "C" {
 #endif
 
 #ifndef UR5_REAL
-/* sgn(x) of Coulomb friction (6.111): -1, 0 or 1 */
+/* sgn(x) of Coulomb friction (6.111): -1, 0 or 1, and NaN for NaN (as numpy, CasADi and Octave:
+ * a rate that is not a number gives a friction that is not one) */
 static inline ur5_real ur5_sign(ur5_real x)
 {
-    return (ur5_real)((x > 0) - (x < 0));
+    return x > 0 ? (ur5_real)1 : x < 0 ? (ur5_real)-1 : x == 0 ? (ur5_real)0 : x;
 }
 #endif
 

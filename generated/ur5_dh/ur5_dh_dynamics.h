@@ -128,10 +128,11 @@ extern "C" {
 #endif
 
 #ifndef UR5_DH_REAL
-/* sgn(x) of Coulomb friction (6.111): -1, 0 or 1 */
+/* sgn(x) of Coulomb friction (6.111): -1, 0 or 1, and NaN for NaN (as numpy, CasADi and Octave:
+ * a rate that is not a number gives a friction that is not one) */
 static inline ur5_dh_real ur5_dh_sign(ur5_dh_real x)
 {
-    return (ur5_dh_real)((x > 0) - (x < 0));
+    return x > 0 ? (ur5_dh_real)1 : x < 0 ? (ur5_dh_real)-1 : x == 0 ? (ur5_dh_real)0 : x;
 }
 #endif
 

@@ -30,7 +30,7 @@ from typing import Mapping
 from ..errors import SymdynError
 
 __all__ = ["write_atomic", "write_all_atomic", "write_directory_atomic", "write_texts", "ensure_directory",
-           "check_output_directory", "TEMP_SUFFIX"]
+           "check_output_directory", "check_output_file", "same_file", "TEMP_SUFFIX"]
 
 #: suffix of the temporary files and directories (``.NAME.<pid>.<random>.tmp``) renamed into place
 TEMP_SUFFIX = ".tmp"
@@ -53,6 +53,38 @@ def check_output_directory(path: Path) -> None:
         raise SymdynError(str(path), "", f"output directory does not exist, nor does its parent {parent} (create it first)")
     if not os.access(parent, os.W_OK | os.X_OK):
         raise SymdynError(str(path), "", f"output directory does not exist and cannot be created: {parent} is not writable")
+
+
+def same_file(a: str | os.PathLike, b: str | os.PathLike) -> bool:
+    """``a`` and ``b`` are one existing file (the same inode: the same path, a link to it, a hard link)."""
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        return False
+
+
+def check_output_file(path: str | os.PathLike, inputs=(), option: str = "-o") -> None:
+    """The rule of every command's output file, checked before any work: it may not be one of the
+    command's ``inputs`` (the same file, through links too), nor a directory; its folder must
+    exist or be missing with an existing parent (it is then created, one level, like ``derive
+    -o DIR``: a typo does not create a tree)."""
+    path = Path(path)
+    for source in inputs:
+        if source is not None and same_file(path, source):
+            raise SymdynError(str(path), option, f"is an input of this command ({source}): refusing to overwrite it; "
+                                                 "write the output elsewhere")
+    if path.is_dir():
+        raise SymdynError(str(path), option, "is a directory, not a file to write")
+    parent = path.absolute().parent
+    if not parent.exists():
+        if not parent.parent.is_dir():
+            raise SymdynError(str(path), option, f"its folder {parent} does not exist, nor does that folder's parent (create it first)")
+        if not os.access(parent.parent, os.W_OK | os.X_OK):
+            raise SymdynError(str(path), option, f"its folder {parent} does not exist and cannot be created: {parent.parent} is not writable")
+    elif not parent.is_dir():
+        raise SymdynError(str(path), option, f"a file is in the way of its folder {parent}")
+    elif not os.access(parent, os.W_OK | os.X_OK) and not _special(path):
+        raise SymdynError(str(path), option, f"its folder {parent} is not writable")
 
 
 def ensure_directory(path: Path) -> None:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import hashlib
 import math
 import os
+import re
 from typing import Any, Mapping
 
 import sympy as sp
@@ -96,6 +97,8 @@ class _Loader(FieldReader):
         self.params: list[Parameter] = []
         self.angle_unit = "rad"
         self.convention = "modified_dh"
+        self.tolerance: float | None = None
+        self.near_angles: list[tuple[str, float, float, str]] = []  # (path, angle, distance, the multiple of pi/2)
 
     # -- document -----------------------------------------------------------
     def robot(self) -> Robot:
@@ -114,6 +117,7 @@ class _Loader(FieldReader):
             self.angle_unit = units.get("angle", "rad")
             if self.angle_unit not in K.ANGLE_UNITS:
                 raise self.error("units.angle", f"unknown angle unit {_kind(self.angle_unit)} (allowed: {', '.join(K.ANGLE_UNITS)})")
+        self.tolerance = self.tolerance_field(top["tolerance"]) if "tolerance" in top else None
         self.parameters(top.get("parameters"))
         gravity = self.vector3(top["gravity"], "gravity") if "gravity" in top else sp.ImmutableMatrix([0, 0, 0])
         links = self.links(top["links"])
@@ -122,6 +126,7 @@ class _Loader(FieldReader):
         for p in self.params:
             if p.name not in self.used:
                 self.warn(join_path("parameters", p.name), f"parameter {p.name!r} is declared but never used")
+        self.near_right_angle_warning(links)
         return Robot(
             name=name,
             convention=convention,
@@ -131,6 +136,7 @@ class _Loader(FieldReader):
             tool=tool,
             task=task,
             angle_unit=self.angle_unit,
+            tolerance=self.tolerance,
             source=self.file,
             sha256=self.sha256,
             warnings=tuple(self.warnings),
@@ -353,11 +359,46 @@ class _Loader(FieldReader):
             self.warn(path, f"angle {x:g} rad is larger than 2*pi: degrees? (set 'units: {{angle: deg}}')")
         elif x is not None:
             k, off = near_right_angle(x)
-            if k != 0 and DEFAULT_TOLERANCE < off <= NEAR_MISS:
+            if k != 0 and (self.tolerance if self.tolerance is not None else DEFAULT_TOLERANCE) < off <= NEAR_MISS:
                 exact = {1: "pi/2", -1: "-pi/2", 2: "pi", -2: "-pi"}.get(k, f"{k}*pi/2")
-                self.warn(path, f"angle {x!r} is {off:.2g} rad from {exact}: write {exact} if that is meant "
-                                f"(angles within {DEFAULT_TOLERANCE:g} rad of a multiple of pi/2 are taken as exact)")
+                self.near_angles.append((path, x, off, exact))  # one warning for them all (near_right_angle_warning)
         return v
+
+    def tolerance_field(self, value: Any) -> float:
+        """The description's structure-recovery tolerance (rad): a number in [0, 0.1)."""
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 <= value < K.MAX_TOLERANCE:
+            raise self.error("tolerance", f"must be a number of radians in [0, {K.MAX_TOLERANCE:g}) (numbers within it of exact "
+                                          f"right angles, zeros and ones are taken as exact), got {_kind(value)}")
+        return float(value)
+
+    def near_right_angle_warning(self, links) -> None:
+        """One warning for every angle that is near a multiple of pi/2 but outside the tolerance
+        (an imported URDF can have many: 1.5708 for pi/2), naming the links and the fix."""
+        if not self.near_angles:
+            return
+        found = self.near_angles
+        largest = max(off for _, _, off, _ in found)
+        suggest = f"{10.0 ** math.ceil(math.log10(largest)):.0e}".replace("e-0", "e-")
+        tolerance = self.tolerance if self.tolerance is not None else DEFAULT_TOLERANCE
+        fix = (f"take them as exact with 'tolerance: {suggest}' in the description (import-urdf --tolerance {suggest} writes it) "
+               f"or --tolerance {suggest} on derive, check, count and latex")
+        if len(found) == 1:
+            path, x, off, exact = found[0]
+            self.warn(path, f"angle {x!r} is {off:.2g} rad from {exact} (angles within {tolerance:g} rad of a multiple of pi/2 "
+                            f"are taken as exact): write {exact} if that is meant, or {fix}")
+            return
+        names = []
+        for path, *_ in found:
+            m = re.match(r"links\[(\d+)\]", path)
+            label = str(links[int(m.group(1))].name) if m and int(m.group(1)) < len(links) else path
+            if label not in names:
+                names.append(label)
+        shown = ", ".join(names[:6]) + (f", ... ({len(names)} in all)" if len(names) > 6 else "")
+        low = min(off for _, _, off, _ in found)
+        spread = f"{low:.2g}" if f"{low:.2g}" == f"{largest:.2g}" else f"{low:.2g} to {largest:.2g}"
+        self.warn(found[0][0], f"{len(found)} angles of {shown} are {spread} rad from multiples of pi/2 (such as 1.5708 for pi/2; "
+                               f"within {tolerance:g} rad they are taken as exact): they are used as written; write pi/2 where it "
+                               f"is meant, or {fix}")
 
     def check_length(self, v: sp.Expr, path: str) -> None:
         x = self.numeric(v)

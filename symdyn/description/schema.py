@@ -13,7 +13,9 @@ from ..model import CONVENTIONS, JOINT_TYPES, TASK_COMPONENTS
 
 SCHEMA_VERSION = 1
 
-TOP_KEYS = ("symdyn", "name", "convention", "units", "gravity", "parameters", "links", "tool", "task")
+TOP_KEYS = ("symdyn", "name", "convention", "units", "tolerance", "gravity", "parameters", "links", "tool", "task")
+#: the largest structure-recovery tolerance a description (or --tolerance) may give, rad
+MAX_TOLERANCE = 0.1
 TOP_REQUIRED = ("symdyn", "name", "links")
 UNITS_KEYS = ("angle",)
 ANGLE_UNITS = ("rad", "deg")

@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from ..description.fields import MAX_MAGNITUDE
 from ..description.inertia import NEGLIGIBLE_INERTIA
 from ..errors import SymdynError
 from ..inputs import read_limited
@@ -194,6 +195,9 @@ class _Reader:
             raise self.fail(where, f"{attr}: needs {count} numbers, got {len(values)} in {_shown(text)}")
         if not all(math.isfinite(v) for v in values):
             raise self.fail(where, f"{attr}: numbers must be finite, got {_shown(text)}")
+        if not all(abs(v) <= MAX_MAGNITUDE for v in values):  # the description's own bound, said here before any arithmetic
+            raise self.fail(where, f"{attr}: out of range: magnitude above {MAX_MAGNITUDE:g} in {_shown(text)} "
+                                   "(generated code computes in double precision)")
         return values
 
     def number(self, el, attr: str, where: str, default=None) -> float | None:
@@ -293,6 +297,12 @@ def _snap_rotation(R: np.ndarray) -> np.ndarray:
     return out
 
 
+def _symdyn_description(raw: bytes) -> bool:
+    """The bytes look like a symdyn description: a top-level ``symdyn:`` key (before any XML)."""
+    text = raw[:65536].decode("utf-8", "replace")
+    return re.search(r"^symdyn\s*:", text, re.M) is not None and "<robot" not in text
+
+
 class _Urdf:
     """The parsed file: links, joints, and the tree between them."""
 
@@ -304,6 +314,9 @@ class _Urdf:
         try:
             root = ET.fromstring(raw)
         except ET.ParseError as exc:
+            if _symdyn_description(raw):
+                raise SymdynError(path, "", "this is a symdyn description (YAML), not a URDF: check it with "
+                                            f"'symdyn validate {path}', derive it with 'symdyn derive {path}'") from None
             raise SymdynError(path, f"line {exc.position[0]}", f"XML syntax error: {_plain(str(exc))}") from None
         except (LookupError, ValueError) as exc:  # an unknown encoding declared in the XML header
             raise SymdynError(path, "", f"cannot decode the XML ({_plain(str(exc))})") from None
@@ -512,7 +525,7 @@ def _close(name: str, known) -> str:
 
 def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = None, lock: dict[str, float] | None = None,
               drop: list[str] | tuple[str, ...] = (), task: list[str] | tuple[str, ...] | None = None,
-              symbolic: bool = False, name: str | None = None) -> UrdfImport:
+              symbolic: bool = False, name: str | None = None, tolerance: float | None = None) -> UrdfImport:
     """The whole robot below ``base`` as a symdyn description: the base→tip chain moving,
     every other joint locked and its bodies merged (see the module docstring).
 
@@ -524,6 +537,8 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
         task: Cartesian task components (vx vy vz wx wy wz) in the tool frame.
         symbolic: masses, centres of mass and inertias as declared symbolic parameters.
         name: the robot name (default: the URDF's robot name, made a C identifier).
+        tolerance: written as the description's ``tolerance`` (structure recovery, rad): the
+            URDF's near right angles (1.5708 for pi/2) within it are taken as exact.
     """
     path = str(path)
     u = _Urdf(path)
@@ -678,6 +693,7 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
         "symdyn": 1,
         "name": robot_name,
         "convention": "urdf",
+        **({"tolerance": float(tolerance)} if tolerance is not None else {}),
         "gravity": [_gravity_component(c) for c in gdir],
         "parameters": params,
         "links": links,
@@ -686,7 +702,9 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
     if not np.array_equal(tool, np.eye(4)):
         doc["tool"] = {"xyz": [_num(v) for v in tool[:3, 3]], "rpy": [_num(v) for v in rpy_of(tool[:3, :3])]}
     if task is not None:
-        comps = [c.strip() for c in task if c.strip()]
+        comps = [c.strip() for c in task]
+        if not all(comps):
+            raise SymdynError(path, "--task", f"an empty component in {','.join(task)!r} (write e.g. vx,vy,vz)")
         for c in comps:
             if c not in TASK_COMPONENTS:
                 raise SymdynError(path, "--task", f"unknown component {_q(c)} (allowed: {', '.join(TASK_COMPONENTS)})")
@@ -705,7 +723,12 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
         last = u.joints[moving[-1]]
         summary.append(f"  hint:     the chain ends in joint {_plain(moving[-1])} ({last.kind}), which looks like a gripper or tool "
                        f"joint: to model the arm with it locked and its bodies merged, give --tip {_plain(last.parent)}")
-    reach = sum(float(np.linalg.norm(u.joints[j].origin[:3, 3])) for j in route_joints)
+    given = name if name else u.robot_name
+    if robot_name != given:  # robot names are lower case: say so rather than change it silently
+        where = f"--name {given!r}" if name else f"the URDF's robot name {_q(given)}"
+        summary.append(f"  name:     {robot_name} (from {where}: a robot name is lower case letters, digits and underscores, "
+                       "the prefix of its generated C names and files)")
+    reach = sum(math.hypot(*u.joints[j].origin[:3, 3]) for j in route_joints)  # hypot: no overflow in the squares
     if reach > MILLIMETRE_REACH:
         warnings.append(f"the joint origins from {_q(base)} to {_q(tip)} add up to {reach:.4g} m: URDF lengths are metres "
                         "(is the file in millimetres? scale xyz by 0.001, inertias by 1e-6)")

@@ -166,6 +166,32 @@ def _vector(x, n: int, name: str) -> np.ndarray:
 #: a run takes at most this many steps and keeps at most this many samples (memory: n doubles each)
 MAX_STEPS = 10**7
 MAX_SAMPLES = 10**6
+#: rk45 takes at most this many steps, accepted and rejected, per fixed step of dt (and at least
+#: RK45_MIN_STEPS): past it the motion has stiffened and the run stops with an error
+RK45_STEPS_PER_DT = 5
+RK45_MIN_STEPS = 2000
+
+
+def check_times(t_end: float, dt: float, every: float | None = None) -> None:
+    """The duration, step and sample period of a run: positive, finite and consistent
+    (SymdynError naming ``duration``, ``dt`` or ``every``, which the CLI reports as its options)."""
+    if not (isinstance(t_end, (int, float)) and np.isfinite(t_end) and t_end > 0):
+        raise SymdynError(None, "duration", f"must be a positive number of seconds, got {t_end!r}")
+    if not (isinstance(dt, (int, float)) and np.isfinite(dt) and dt > 0):
+        raise SymdynError(None, "dt", f"must be a positive number of seconds, got {dt!r}")
+    if dt > t_end:
+        raise SymdynError(None, "dt", f"the step {dt:g} s is longer than the duration {t_end:g} s")
+    if t_end / dt > MAX_STEPS:
+        raise SymdynError(None, "dt", f"{t_end:g} s in steps of {dt:g} s would take {t_end / dt:.3g} steps (at most {MAX_STEPS:.0e}): "
+                                      "a larger step or a shorter duration")
+    if every is not None:
+        if not (isinstance(every, (int, float)) and np.isfinite(every) and every > 0):
+            raise SymdynError(None, "every", f"must be a positive number of seconds, got {every!r}")
+        if every > t_end:
+            raise SymdynError(None, "every", f"the sample period {every:g} s is longer than the duration {t_end:g} s")
+    samples = t_end / max(dt, every or dt)
+    if samples > MAX_SAMPLES:
+        raise SymdynError(None, "every", f"{samples:.3g} samples (at most {MAX_SAMPLES:.0e}): sample less often (every)")
 
 
 def simulate(robot_or_module, q0, qd0=None, tau=None, t_end: float = 1.0, dt: float = 1e-3, method: str = "rk4",
@@ -184,23 +210,7 @@ def simulate(robot_or_module, q0, qd0=None, tau=None, t_end: float = 1.0, dt: fl
     """
     if method not in METHODS:
         raise SymdynError(None, "method", f"unknown method {method!r} (allowed: {', '.join(METHODS)})")
-    if not (isinstance(t_end, (int, float)) and np.isfinite(t_end) and t_end > 0):
-        raise SymdynError(None, "duration", f"must be a positive number of seconds, got {t_end!r}")
-    if not (isinstance(dt, (int, float)) and np.isfinite(dt) and dt > 0):
-        raise SymdynError(None, "dt", f"must be a positive number of seconds, got {dt!r}")
-    if dt > t_end:
-        raise SymdynError(None, "dt", f"the step {dt:g} s is longer than the duration {t_end:g} s")
-    if t_end / dt > MAX_STEPS:
-        raise SymdynError(None, "dt", f"{t_end:g} s in steps of {dt:g} s would take {t_end / dt:.3g} steps (at most {MAX_STEPS:.0e}): "
-                                      "a larger step or a shorter duration")
-    if every is not None:
-        if not (isinstance(every, (int, float)) and np.isfinite(every) and every > 0):
-            raise SymdynError(None, "every", f"must be a positive number of seconds, got {every!r}")
-        if every > t_end:
-            raise SymdynError(None, "every", f"the sample period {every:g} s is longer than the duration {t_end:g} s")
-    samples = t_end / max(dt, every or dt)
-    if samples > MAX_SAMPLES:
-        raise SymdynError(None, "every", f"{samples:.3g} samples (at most {MAX_SAMPLES:.0e}): sample less often (every)")
+    check_times(t_end, dt, every)
     model = model_of(robot_or_module, params)
     n = model.dof
     q, qd = _vector(q0, n, "q0"), _vector(qd0, n, "qd0")
@@ -218,7 +228,7 @@ def simulate(robot_or_module, q0, qd0=None, tau=None, t_end: float = 1.0, dt: fl
         return model.accel(qq, vv, torque(t, qq, vv), t)
 
     if method == "rk45":
-        Q, QD = _adaptive(accel, q, qd, times, dt)
+        Q, QD = _adaptive(accel, q, qd, times, dt, progress)
     else:
         step = euler_step if method == "euler" else rk4_step
         Q = np.empty((len(times), n))
@@ -234,30 +244,62 @@ def simulate(robot_or_module, q0, qd0=None, tau=None, t_end: float = 1.0, dt: fl
             h = min(dt, t_end - s * dt) if s == steps - 1 else dt
             q, qd = step(accel, t, q, qd, h)
             t = (s + 1) * dt
-            if progress and s % max(1, steps // 10) == 0:
+            if progress and (s + 1) % max(1, steps // 10) == 0 and s + 1 < steps:
                 progress(t / t_end)
+    if progress:
+        progress(1.0)
     taus = np.array([torque(t, a, b) for t, a, b in zip(times, Q, QD)])
     qdd = np.array([model.accel(a, b, c, t) for t, a, b, c in zip(times, Q, QD, taus)])
     kin, pot = model.energy(Q, QD)
     return SimulationResult(t=times, q=Q, qd=QD, qdd=qdd, tau=taus, kinetic=np.asarray(kin), potential=np.asarray(pot), method=method, dt=dt)
 
 
-def _adaptive(accel, q, qd, times, max_step):
+class _Stiff(Exception):
+    """rk45 ran past its bound of steps."""
+
+
+def _adaptive(accel, q, qd, times, max_step, progress=None):
+    """(Q, QD) at ``times`` by adaptive Dormand–Prince steps no longer than ``max_step``, at most
+    max(RK45_MIN_STEPS, RK45_STEPS_PER_DT · T/max_step) steps accepted and rejected (each costs
+    6 evaluations of the dynamics: the bound counts those)."""
     n = len(q)
+    t_end = float(times[-1])
+    bound = max(RK45_MIN_STEPS, int(RK45_STEPS_PER_DT * t_end / max_step))
+    state = {"evals": 0, "t": 0.0, "reported": 0.0, "qdd": 0.0, "joint": 0, "qd": 0.0}
 
     def f(t, y):
-        return np.concatenate([y[n:], accel(t, y[:n], y[n:])])
+        state["evals"] += 1
+        if state["evals"] > 6 * bound:
+            raise _Stiff
+        qdd = accel(t, y[:n], y[n:])
+        k = int(np.argmax(np.abs(qdd))) if n else 0
+        if n and abs(qdd[k]) > state["qdd"]:
+            state["qdd"], state["joint"] = float(abs(qdd[k])), k
+        state["t"] = max(state["t"], float(t))
+        state["qd"] = max(state["qd"], float(np.max(np.abs(y[n:]), initial=0.0)))
+        if progress and state["t"] - state["reported"] >= 0.1 * t_end:
+            state["reported"] = state["t"]
+            progress(state["t"] / t_end)
+        return np.concatenate([y[n:], qdd])
 
     y0 = np.concatenate([q, qd])
     try:
-        from scipy.integrate import solve_ivp
-    except ImportError:  # own Dormand–Prince
-        ys = dormand_prince(f, 0.0, y0, times, max_step=max_step)
-    else:
-        sol = solve_ivp(f, (0.0, float(times[-1])), y0, method="RK45", t_eval=times, rtol=1e-9, atol=1e-12, max_step=max_step)
-        if not sol.success:
-            raise SymdynError(None, "", f"rk45 failed: {sol.message}")
-        ys = sol.y.T
+        try:
+            from scipy.integrate import solve_ivp
+        except ImportError:  # own Dormand–Prince
+            ys = dormand_prince(f, 0.0, y0, times, max_step=max_step)
+        else:
+            sol = solve_ivp(f, (0.0, t_end), y0, method="RK45", t_eval=times, rtol=1e-9, atol=1e-12, max_step=max_step)
+            if not sol.success:
+                raise SymdynError(None, "", f"rk45 failed: {sol.message}")
+            ys = sol.y.T
+    except _Stiff:
+        raise SymdynError(None, "", f"rk45 took more than {bound} steps (accepted and rejected) and reached only "
+                          f"t = {state['t']:.3g} s of {t_end:g} s: the motion stiffened (joint {state['joint'] + 1} accelerates "
+                          f"at up to {state['qdd']:.3g}, rates reach {state['qd']:.3g}); use a fixed-step method "
+                          "(--method rk4 with a small --dt) or smaller torques") from None
+    if progress:
+        progress(1.0)
     return ys[:, :n], ys[:, n:]
 
 

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import SymdynError
 
-__all__ = ["require_matplotlib", "plot_simulation", "plot_series"]
+__all__ = ["require_matplotlib", "plot_simulation", "simulation_figure", "plot_series"]
 
 PLOT_HINT = "plotting needs matplotlib: pip install 'symdyn[plot]' (or pip install matplotlib)"
 
@@ -36,20 +36,28 @@ def plot_series(path: Path, t: np.ndarray, series: np.ndarray, *, title: str, yl
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="best")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)  # beside the axes, not over the lines
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
 
 
 def plot_simulation(path: Path, result, *, deg: bool = False, revolute: Sequence[bool] | None = None, title: str = "") -> None:
-    """Joint positions, rates and total energy of a simulation, one panel each."""
+    """Joint positions, rates and total energy of a simulation, one panel each, saved to ``path``."""
+    plt = require_matplotlib()
+    fig = simulation_figure(result, deg=deg, revolute=revolute, title=title)
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def simulation_figure(result, *, deg: bool = False, revolute: Sequence[bool] | None = None, title: str = ""):
+    """The figure of :func:`plot_simulation` (matplotlib Figure), legends beside the panels."""
     plt = require_matplotlib()
     n = result.q.shape[1]
     revolute = list(revolute) if revolute is not None else [True] * n
     scale = np.array([180 / np.pi if (deg and r) else 1.0 for r in revolute])
     unit = "deg" if deg else "rad"
-    fig, axes = plt.subplots(3, 1, figsize=(7, 8), dpi=110, sharex=True)
+    fig, axes = plt.subplots(3, 1, figsize=(8.5, 8), dpi=110, sharex=True)
     for k in range(n):
         u = unit if revolute[k] else "m"
         axes[0].plot(result.t, result.q[:, k] * scale[k], label=f"q{k + 1} ({u})")
@@ -60,11 +68,10 @@ def plot_simulation(path: Path, result, *, deg: bool = False, revolute: Sequence
     axes[1].set_ylabel(f"joint rate ({unit}/s / m/s)")
     axes[2].set_ylabel("energy (J)")
     axes[2].set_xlabel("time t (s)")
-    for ax in axes:
+    for ax in axes:  # legends beside the panels, never over the curves (six joints of an arm start bunched)
         ax.grid(True, alpha=0.3)
-        ax.legend(loc="best", fontsize=8)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=8)
     if title:
         axes[0].set_title(title)
     fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    return fig

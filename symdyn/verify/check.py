@@ -17,7 +17,7 @@ import shutil
 import subprocess
 import sys
 import uuid
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Mapping, Sequence
 
@@ -28,6 +28,7 @@ from ..symbols import velocity_pairs
 from ..dynamics.regressor import drive_columns
 from ..kinematics.jacobian import COMPONENT_ROWS
 from .. import progress
+from ..errors import SymdynError
 from ..model import Robot
 from . import numeric_ne as NE
 from .model import numeric_chain
@@ -104,14 +105,18 @@ def singular_jacobian(J) -> bool:
     return not abs(np.linalg.det(J)) >= SINGULAR_TOL * (np.linalg.norm(J) / np.sqrt(n)) ** n
 
 
-def relative_error(got, ref) -> float:
-    """max |got − ref| / max(1, max |ref|), NaN-aware (NaN where ref is NaN is agreement)."""
+def relative_error(got, ref, terms: float = 0.0) -> float:
+    """max |got − ref| / max(1, max |ref|, terms), NaN-aware (NaN where ref is NaN is agreement).
+
+    ``terms``: the size of the terms that make up the output (:func:`term_scale`), so that an
+    output that cancels to about 0 (G of a horizontal joint, cos(pi/2) times 1e9 kg) is judged
+    against the rounding of its terms, not against its own size."""
     got, ref = np.asarray(got, float), np.asarray(ref, float)
     both_nan = np.isnan(got) & np.isnan(ref)
     diff = np.where(both_nan, 0.0, np.abs(got - ref))
     if np.any(np.isnan(diff)):
         return float("inf")
-    scale = max(1.0, float(np.max(np.abs(np.where(np.isnan(ref), 0.0, ref)), initial=0.0)))
+    scale = max(1.0, float(np.max(np.abs(np.where(np.isnan(ref), 0.0, ref)), initial=0.0)), float(terms))
     return float(np.max(diff, initial=0.0) / scale)
 
 
@@ -262,22 +267,12 @@ def chain_with_parameters(chain, pi: np.ndarray, drives=()):
 
 
 def numeric_regressor(chain, q, qd, qdd, drives=()) -> np.ndarray:
-    """Y (n × len(π)) from the numeric Newton–Euler alone: τ is affine in π, so column k is
-    τ(π₀ + e_k) − τ(π₀) around a point π₀ (the chain's own parameters with every mass raised
-    by 1, so that no mass is zero)."""
-    n = len(chain.links)
-    pi0 = chain_parameters(chain, drives)
-    pi0[[10 * i for i in range(n)]] += 1.0
-    tau0 = NE.inverse_dynamics(chain_with_parameters(chain, pi0, drives), q, qd, qdd)
-    cols = []
-    for k in range(len(pi0)):
-        pi = pi0.copy()
-        pi[k] += 1.0
-        cols.append(NE.inverse_dynamics(chain_with_parameters(chain, pi, drives), q, qd, qdd) - tau0)
-    return np.column_stack(cols)
+    """Y (n × len(π)) from the numeric Newton–Euler alone, exactly: one unit parameter at a time
+    with the others zero (:func:`symdyn.verify.numeric_ne.regressor`), so that no difference of
+    two torques loses digits, whatever the size of the robot's own parameters."""
+    return NE.regressor(chain, q, qd, qdd, drives)
 
 
-@lru_cache(maxsize=16)
 @lru_cache(maxsize=16)
 def _identification(robot: Robot):
     """The regressor of ``robot`` (its base columns and β), derived once per robot (Robot is frozen)."""
@@ -366,7 +361,16 @@ def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs
     def id_derivatives(k):
         return np.concatenate([d.ravel() for d in tau_derivatives(Q[k], QD[k], QDD[k])])
 
+    singular = singular_states(chain, Q)
+
+    def fd(k):  # NaN where M is singular (the generated code's status 1): no solve with it
+        if singular[k]:
+            return np.full(n, np.nan)
+        return NE.forward_dynamics(chain, Q[k], QD[k], inputs["tau"][k])
+
     def fd_derivatives(k):  # implicit differentiation of tau(q, qd, FD(q, qd, tau)) = tau: d qdd = -M^-1 d tau
+        if singular[k]:
+            return np.full(3 * n * n, np.nan)
         qdd = NE.forward_dynamics(chain, Q[k], QD[k], inputs["tau"][k])
         Minv = np.linalg.inv(NE.mass_matrix(chain, Q[k]))
         return np.concatenate([(-(Minv @ d)).ravel() for d in tau_derivatives(Q[k], QD[k], qdd)] + [Minv.ravel()])
@@ -376,7 +380,7 @@ def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs
         "inverse_dynamics_derivatives": id_derivatives,
         "forward_dynamics_derivatives": fd_derivatives,
         "inverse_dynamics_wrench": lambda k: NE.inverse_dynamics(chain, Q[k], QD[k], QDD[k], f_tip=W[k]),
-        "forward_dynamics": lambda k: NE.forward_dynamics(chain, Q[k], QD[k], inputs["tau"][k]),
+        "forward_dynamics": fd,
         "kinetic_energy": lambda k: NE.kinetic_energy(chain, Q[k], QD[k]),
         "potential_energy": lambda k: NE.potential_energy(chain, Q[k]),
         "regressor": lambda k: numeric_regressor(chain, Q[k], QD[k], QDD[k], drives),
@@ -401,6 +405,97 @@ def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs
     return np.array([table[name](k) for k in range(len(Q))])
 
 
+#: the functions whose reference solves with M (NaN where M is singular: :func:`singular_states`)
+SOLVES_WITH_M = ("forward_dynamics", "forward_dynamics_derivatives")
+
+
+def singular_states(chain, Q: np.ndarray) -> np.ndarray:
+    """(N,) bool: M(q) singular at state k (smallest eigenvalue at most 1e-10 of the largest in
+    size: a massless tip link, a point mass on its own axis), where forward dynamics has no answer."""
+    out = np.zeros(len(Q), dtype=bool)
+    for k, q in enumerate(Q):
+        with np.errstate(all="ignore"):
+            M = NE.mass_matrix(chain, q)
+        if not np.all(np.isfinite(M)):
+            continue
+        eig = np.linalg.eigvalsh((M + M.T) / 2)
+        out[k] = not eig.min() > 1e-10 * max(float(np.abs(eig).max()), 1e-300)
+    return out
+
+
+class TermScales:
+    """The size of the terms that make up each function's outputs at the check's states
+    (:meth:`of`; 0 where it is not estimated): for the outputs linear in the inertial parameters
+    π (τ, M, V, G, B, C, the energies) the largest sum over the parameters of |π_l| times the
+    length of the moment (force) that τ_k projects on its axis for a unit π_l
+    (:func:`~symdyn.verify.numeric_ne.regressor` with ``magnitudes``); for forward dynamics |M⁻¹| (|τ| + the terms of h + the
+    terms of M |q̈|). An output that cancels to about 0 (G of a horizontal joint) keeps the
+    rounding of its terms: agreement is judged against those."""
+
+    def __init__(self, robot: Robot, values: Mapping[sp.Symbol, float], inputs: Mapping[str, np.ndarray]):
+        self.chain = numeric_chain(robot, values)
+        self.drives = drive_columns(robot)
+        self.pi = np.abs(chain_parameters(self.chain, self.drives))
+        self.n = robot.dof
+        self.inputs = inputs
+        self._M: dict[int, np.ndarray] = {}
+        self._V: dict[int, float] = {}
+
+    def _terms(self, q, qd, qdd, gravity=True, friction=True) -> np.ndarray:
+        return NE.regressor(self.chain, q, qd, qdd, self.drives, gravity=gravity, friction=friction, magnitudes=True) @ self.pi
+
+    def _M_terms(self, k: int) -> np.ndarray:
+        if k not in self._M:
+            eye, zero = np.eye(self.n), np.zeros(self.n)
+            self._M[k] = np.column_stack([self._terms(self.inputs["q"][k], zero, eye[j], False, False) for j in range(self.n)])
+        return self._M[k]
+
+    def _V_terms(self, k: int) -> float:  # V at unit rates and pairs of them: the terms of B, C and Cm
+        if k not in self._V:
+            eye, zero, q = np.eye(self.n), np.zeros(self.n), self.inputs["q"][k]
+            self._V[k] = max(float(self._terms(q, eye[i] + eye[j], zero, False, False).max())
+                             for i in range(self.n) for j in range(i, self.n))
+        return self._V[k]
+
+    def _potential(self, k: int) -> float:  # u = -sum g . (m p + R m c): |g| (|m p| + |m c|) over the links
+        g = float(np.linalg.norm(self.chain.gravity))
+        total = 0.0
+        for T, (m, pc, _) in zip(NE._joint_frames0(self.chain, self.inputs["q"][k]), NE._mass_props(self.chain)):
+            total += g * (np.linalg.norm(m * T[:3, 3]) + np.linalg.norm(m * pc))
+        return float(total)
+
+    def _forward(self, k: int) -> float:
+        Q, QD, T = self.inputs["q"], self.inputs["qd"], self.inputs["tau"]
+        try:
+            Minv = np.abs(np.linalg.inv(NE.mass_matrix(self.chain, Q[k])))
+        except np.linalg.LinAlgError:
+            return 0.0
+        qdd = Minv @ np.abs(T[k])
+        return float((Minv @ (np.abs(T[k]) + self._terms(Q[k], QD[k], np.zeros(self.n)) + self._M_terms(k) @ qdd)).max())
+
+    def of(self, name: str) -> float:
+        Q, QD, QDD = self.inputs["q"], self.inputs["qd"], self.inputs["qdd"]
+        zero = np.zeros(self.n)
+        per_state = {
+            "inverse_dynamics": lambda k: self._terms(Q[k], QD[k], QDD[k]).max(),
+            "inverse_dynamics_wrench": lambda k: self._terms(Q[k], QD[k], QDD[k]).max(),
+            "mass_matrix": lambda k: self._M_terms(k).max(),
+            "dynamics_terms": lambda k: max(self._M_terms(k).max(), self._terms(Q[k], QD[k], zero).max()),
+            "velocity_terms": lambda k: self._terms(Q[k], QD[k], zero, False, False).max(),
+            "gravity_terms": lambda k: self._terms(Q[k], zero, zero, True, False).max(),
+            "coriolis_coefficients": self._V_terms,
+            "centrifugal_coefficients": self._V_terms,
+            "coriolis_matrix": lambda k: self._V_terms(k) * max(1.0, float(np.abs(QD[k]).max())),
+            "kinetic_energy": lambda k: 0.5 * np.abs(QD[k]) @ self._M_terms(k) @ np.abs(QD[k]),
+            "potential_energy": self._potential,
+            "forward_dynamics": self._forward,
+        }
+        if name not in per_state:
+            return 0.0
+        with np.errstate(all="ignore"):
+            return float(max((per_state[name](k) for k in range(len(Q))), default=0.0))
+
+
 # -- the whole check -------------------------------------------------------------------------------
 
 
@@ -410,60 +505,114 @@ class CheckResult:
     errors: dict  # function -> {"c": err or None, "python": err}
     compiler: str | None
     ok: bool
+    skipped: dict = field(default_factory=dict)  # function -> why it was not compared ("singular M")
 
 
 TOLERANCE = 1e-9
+#: the symbolic proof of Newton–Euler = Lagrange is tried up to this dof (numeric above)
+SYMBOLIC_PROOF_MAX_DOF = 3
+#: seconds the symbolic proof may take (the Lagrange derivation and the five comparisons)
+#: before check compares the two numerically instead
+SYMBOLIC_BUDGET = 30.0
+#: a Lagrange output larger than this many operations is not compared symbolically
+SYMBOLIC_MAX_OPS = 20000
+
+
+class MethodsDiffer(SymdynError):
+    """Newton–Euler and Lagrange give different dynamics (a defect of symdyn: please report it)."""
+
+
+def _symbolic_proof(robot: Robot, ne, tolerance: float, budget: float | None, echo) -> str | None:
+    """NE ≡ Lagrange shown symbolically for τ, M, V, G and F, exactly or at rounding level
+    (:func:`symdyn.simplify.equal`): how, or None when it ran past ``budget`` seconds or an
+    output is too large to compare (the caller compares numerically instead)."""
+    from ..derive import derive
+    from ..simplify import equal, size
+    from .budget import OverBudget, time_limit
+
+    kinds = {"exact": 0, "rounding": 0}
+    worst = 0.0
+    try:
+        with time_limit(budget):
+            with progress.stage("Lagrange"):
+                la = derive(robot, method="lagrange", cartesian=False, tolerance=tolerance)
+            large = max((size(e) for attr in ("tau", "M", "V", "G", "F") for e in getattr(la, attr)), default=0)
+            if large > SYMBOLIC_MAX_OPS:
+                echo(f"{robot.name}: the Lagrange terms have up to {large} operations (more than {SYMBOLIC_MAX_OPS}): "
+                     "Newton-Euler = Lagrange is shown numerically instead")
+                return None
+            with progress.stage("Newton-Euler = Lagrange", total=5):
+                for attr in ("tau", "M", "V", "G", "F"):
+                    for k, (a, b) in enumerate(zip(getattr(ne, attr), getattr(la, attr))):
+                        same = equal(a, b)
+                        if not same:
+                            raise MethodsDiffer(robot.source, "", f"Newton-Euler and Lagrange differ in {attr}[{k}] "
+                                                f"(relative {same.residual:.3g}): a defect of symdyn, please report it")
+                        kinds["exact" if same.exact else "rounding"] += 1
+                        worst = max(worst, same.residual)
+                    progress.step(attr)
+    except OverBudget:
+        echo(f"{robot.name}: the symbolic proof ran past its budget of {budget:g} s (--budget): "
+             "Newton-Euler = Lagrange is shown numerically instead")
+        return None
+    if not kinds["rounding"]:
+        return "symbolically (tau, M, V, G, F)"
+    return (f"symbolically (tau, M, V, G, F; {kinds['rounding']} of {sum(kinds.values())} entries equal to rounding level "
+            f"of their numbers, largest relative difference {worst:.2g})")
+
+
+def _numeric_proof(robot: Robot, ne, values, inputs) -> str:
+    """NE ≡ Lagrange at the check's states: the symbolic τ evaluated against the numeric
+    Lagrange twin (complex-step derivatives of the energies, :mod:`.numeric_lagrange`)."""
+    from ..evaluate import evaluate_matrix
+    from . import numeric_lagrange as NL
+
+    bind = dict(values)
+    for syms, key in ((ne.q, "q"), (ne.qd, "qd"), (ne.qdd, "qdd")):
+        for i, s in enumerate(syms):
+            bind[s] = inputs[key][:, i]
+    with progress.stage("Newton-Euler = Lagrange (numeric)"):
+        tau_ne = evaluate_matrix(ne.tau, bind)[..., 0]
+        chain = numeric_chain(robot, values)
+        tau_la = np.array([NL.inverse_dynamics(chain, a, b, c) for a, b, c in zip(inputs["q"], inputs["qd"], inputs["qdd"])])
+    worst = relative_error(tau_ne, tau_la)
+    if worst > 1e-10:
+        raise MethodsDiffer(robot.source, "", f"Newton-Euler and Lagrange differ numerically (relative {worst:.3g}): "
+                                              "a defect of symdyn, please report it")
+    return f"numerically at {len(inputs['q'])} states (Lagrange twin, complex-step derivatives; largest relative difference {worst:.2g})"
 
 
 def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s: None, workdir: Path | None = None,
                 against: str = "numeric", tolerance: float | None = None, jobs: int | None = 1,
-                targets: Sequence[str] = ("c", "python")) -> CheckResult:
+                targets: Sequence[str] = ("c", "python"), budget: float | None = SYMBOLIC_BUDGET) -> CheckResult:
     """Both methods agree; every emitted C and numpy function (and C++, CasADi and MATLAB/Octave
     with "cpp", "casadi", "matlab" in ``targets``) matches the numeric Newton–Euler (``against="numeric"``) or Pinocchio where it
     has the quantity (``against="pinocchio"``).
     Stages and comparisons are reported to the current progress (:mod:`symdyn.progress`);
-    ``jobs`` builds the functions in parallel (None: the default of ``symdyn derive``)."""
+    ``jobs`` builds the functions in parallel (None: the default of ``symdyn derive``).
+    ``budget``: seconds for the symbolic proof of NE ≡ Lagrange (up to 3 dof) before it gives way
+    to the numeric one (None: no limit; 0: numeric only)."""
     import tempfile
 
     from ..codegen.emit import build
     from ..derive import derive
-    from ..simplify import is_zero
-    from ..evaluate import evaluate_matrix
 
     values = check_values(robot, seed)
     n = robot.dof
     inputs = random_inputs(n, states, seed)
     from ..kinematics.structure import DEFAULT_TOLERANCE
 
-    tolerance = DEFAULT_TOLERANCE if tolerance is None else tolerance
+    if tolerance is None:  # the description's, else the default
+        tolerance = robot.tolerance if robot.tolerance is not None else DEFAULT_TOLERANCE
     with progress.stage("derive"):
         ne = derive(robot, tolerance=tolerance)
     if ne.structure.summary():
         echo(f"{robot.name}: {ne.structure.summary()}")
-    if n <= 3:
-        with progress.stage("Newton-Euler = Lagrange", total=5):
-            la = derive(robot, method="lagrange", cartesian=False, tolerance=tolerance)
-            for attr in ("tau", "M", "V", "G", "F"):
-                a, b = getattr(ne, attr), getattr(la, attr)
-                if not all(is_zero(x - y) for x, y in zip(a, b)):
-                    raise AssertionError(f"Newton-Euler and Lagrange differ in {attr}")
-                progress.step(attr)
-        how = "symbolically (tau, M, V, G, F)"
-    else:  # the symbolic Lagrange derivation is slow above 3 dof: the Lagrange twin is evaluated numerically
-        from . import numeric_lagrange as NL
-
-        bind = dict(values)
-        for syms, key in ((ne.q, "q"), (ne.qd, "qd"), (ne.qdd, "qdd")):
-            for i, s in enumerate(syms):
-                bind[s] = inputs[key][:, i]
-        with progress.stage("Newton-Euler = Lagrange"):
-            tau_ne = evaluate_matrix(ne.tau, bind)[..., 0]
-            chain = numeric_chain(robot, values)
-            tau_la = np.array([NL.inverse_dynamics(chain, a, b, c) for a, b, c in zip(inputs["q"], inputs["qd"], inputs["qdd"])])
-        worst = relative_error(tau_ne, tau_la)
-        if worst > 1e-10:
-            raise AssertionError(f"Newton-Euler and Lagrange differ numerically (relative {worst:.3g})")
-        how = f"numerically at {states} states (Lagrange twin, complex-step derivatives; largest relative difference {worst:.2g})"
+    how = None
+    if n <= SYMBOLIC_PROOF_MAX_DOF and budget != 0:
+        how = _symbolic_proof(robot, ne, tolerance, budget, echo)
+    if how is None:  # above 3 dof, or over its budget: the Lagrange twin, evaluated numerically
+        how = _numeric_proof(robot, ne, values, inputs)
     echo(f"{robot.name}: Newton-Euler = Lagrange {how}")
     with progress.stage("build"):
         gen = build(ne, jobs=jobs,  # the derivation above, not a second one
@@ -507,12 +656,24 @@ def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str
         import pinocchio
 
         echo(f"{robot.name}: references from Pinocchio {pinocchio.__version__} where it has the quantity, else the numeric Newton-Euler")
+    singular = singular_states(numeric_chain(robot, values), inputs["q"])
+    scales = TermScales(robot, values, inputs)
+    skipped: dict[str, str] = {}
     with progress.stage("compare", total=len(gen.specs)):
         for spec in gen.specs:
+            keep = np.ones(len(inputs["q"]), dtype=bool)
+            if spec.name in SOLVES_WITH_M and singular.any():
+                keep = ~singular
+                if not keep.any():  # no state to compare at: M is singular everywhere
+                    skipped[spec.name] = "singular M"
+                    errors[spec.name] = {target: None for target in evaluators}
+                    progress.step(spec.name)
+                    continue
             if pin_twin is not None and spec.name in pin_names:
                 ref = PT.reference(robot, values, spec.name, inputs, twin_=pin_twin)
             else:
                 ref = reference(robot, values, spec.name, inputs)
+            terms = scales.of(spec.name)
             row = {}
             for target, evaluate in evaluators.items():
                 row[target] = None
@@ -521,8 +682,15 @@ def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str
                 got = joined(evaluate(spec)[0])
                 if not spec.inputs and got.size != ref.size:  # base_parameters(params): one value for every state
                     got = np.broadcast_to(got, ref.shape)
-                row[target] = relative_error(np.asarray(got).reshape(ref.shape), ref)
+                got = np.asarray(got).reshape(ref.shape)
+                row[target] = relative_error(got[keep], ref[keep], terms) if ref.ndim and len(ref) == len(keep) else \
+                    relative_error(got, ref, terms)
             errors[spec.name] = row
             progress.step(spec.name)
     ok = all((v is None or v <= TOLERANCE) for row in errors.values() for v in row.values())
-    return CheckResult(equal_methods=how, errors=errors, compiler=find_compiler() if evaluators["c"] else None, ok=ok)
+    if skipped:
+        echo(f"{robot.name}: {', '.join(skipped)} skipped: singular M at every state (massless links at the end of the chain?)")
+    elif singular.any():
+        echo(f"{robot.name}: M is singular at {int(singular.sum())} of {len(singular)} states: forward dynamics compared at the others")
+    return CheckResult(equal_methods=how, errors=errors, compiler=find_compiler() if evaluators["c"] else None, ok=ok,
+                       skipped=skipped)

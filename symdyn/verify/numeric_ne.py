@@ -31,7 +31,7 @@ import numpy as np
 __all__ = [
     "NumericLink", "NumericChain", "link_transforms", "tool_transform", "inverse_dynamics",
     "link_accelerations", "mass_matrix", "gravity_terms", "velocity_terms", "friction_terms",
-    "kinetic_energy", "potential_energy", "jacobian", "forward_dynamics",
+    "kinetic_energy", "potential_energy", "jacobian", "forward_dynamics", "regressor",
 ]
 
 _JOINTS = ("revolute", "prismatic")
@@ -421,3 +421,80 @@ def potential_energy(chain, q):
     for t, (m, pc, _) in zip(_joint_frames0(chain, q), _mass_props(chain)):
         u -= m * chain.gravity @ (t[:3, :3] @ pc + t[:3, 3])
     return float(u)
+
+
+# ----------------------------------------------------------------------------- linear in the parameters
+#: the ten inertial parameters of a link, in regressor order: m, m·P_C, the tensor about the
+#: link-frame origin (elements, 6.25)
+_UNIT_TENSOR = {4: (0, 0), 5: (0, 1), 6: (0, 2), 7: (1, 1), 8: (1, 2), 9: (2, 2)}
+
+
+def _unit_parameters(k):
+    """(m, ms (3,), J° (3,3)) of the unit parameter k (0..9) of a link, in its link frame {i}."""
+    m, ms, J = 0.0, np.zeros(3), np.zeros((3, 3))
+    if k == 0:
+        m = 1.0
+    elif k <= 3:
+        ms[k - 1] = 1.0
+    else:
+        a, b = _UNIT_TENSOR[k]
+        J[a, b] = J[b, a] = 1.0
+    return m, ms, J
+
+
+def _in_joint_frame(chain, i, m, ms, J):
+    """(m, ms, J°) of link i moved from its link frame {i} to its joint frame {i'} (standard DH:
+    {i} = {i'} post_i): first moment and origin tensor are linear in (m, ms, J°)."""
+    e = _post(chain, i)
+    r, t = e[:3, :3], e[:3, 3]
+    rms = r @ ms
+    J2 = r @ J @ r.T + 2.0 * (t @ rms) * np.eye(3) - np.outer(rms, t) - np.outer(t, rms) + m * ((t @ t) * np.eye(3) - np.outer(t, t))
+    return m, rms + m * t, J2
+
+
+def regressor(chain, q, qd, qdd, drives=(), *, gravity=True, friction=True, magnitudes=False):
+    """Y (n × (12n + len(drives))) with τ = Y π exactly (π of :func:`symdyn.verify.check.chain_parameters`:
+    per link m, m·P_C, the tensor about the link-frame origin; fv, fc per joint; then the drives'
+    ("Ia", i) armature and ("fcn", i) negative Coulomb levels).
+
+    Column by column, each with one unit parameter and every other zero (so no mass is needed
+    to divide a first moment by), through Newton–Euler in its first-moment form: about each
+    joint frame's origin, F = m v̇ + ω̇ × ms + ω × (ω × ms) and N = J° ω̇ + ω × J° ω + ms × v̇
+    (6.49–6.50 moved from the centre of mass to the origin), then (6.51)–(6.53) inward. The
+    accelerations (6.45–6.47) do not depend on π and are propagated once.
+
+    ``magnitudes``: each entry is instead the length of the moment (or force) vector that the
+    torque (force) projects onto the joint axis, and friction and armature entries are absolute
+    values: the size of the terms of τ, against which its rounding is judged (a torque that
+    vanishes because the moment is normal to the axis still has the moment's size)."""
+    q, qd, qdd = _state(chain, q, qd, qdd)
+    n = len(chain.links)
+    vd0 = -chain.gravity if gravity else np.zeros(3)
+    kin = [(w, wd, vd) for (w, wd, vd, _, _, _) in _outward(chain, q, qd, qdd, vd0)]
+    nexts = _joint_steps(chain, q)[1:] + [_tool_step(chain)]
+    asym = {i for kind, i in drives if kind == "fcn"}
+    Y = np.zeros((n, 12 * n + len(drives)))
+    for j in range(n):  # link j's parameters move only joints 0..j
+        w, wd, vd = kin[j]
+        for k in range(10):
+            m, ms, J = _in_joint_frame(chain, j, *_unit_parameters(k))
+            f = m * vd + _cross(wd, ms) + _cross(w, _cross(w, ms))
+            nn = J @ wd + _cross(w, J @ w) + _cross(ms, vd)
+            for i in range(j, -1, -1):
+                if i < j:  # (6.51), (6.52) with link i's own parameters zero
+                    r, p = nexts[i][:3, :3], nexts[i][:3, 3]
+                    rf = r @ f
+                    nn, f = r @ nn + _cross(p, rf), rf
+                z = _axis(chain, i)
+                v = nn if chain.links[i].joint == "revolute" else f
+                Y[i, 10 * j + k] = np.linalg.norm(v) if magnitudes else v @ z   # (6.53) / (6.44)
+    if friction:
+        for i in range(n):
+            Y[i, 10 * n + 2 * i] = qd[i]
+            Y[i, 10 * n + 2 * i + 1] = (1.0 if qd[i] > 0 else 0.0) if i in asym else float(np.sign(qd[i]))
+    for c, (kind, i) in enumerate(drives):
+        if kind == "Ia":
+            Y[i, 12 * n + c] = qdd[i]
+        elif friction:
+            Y[i, 12 * n + c] = -1.0 if qd[i] < 0 else 0.0
+    return np.abs(Y) if magnitudes else Y

@@ -38,7 +38,9 @@ def test_quiet_targets_and_method(tmp_path):
     assert "method:      lagrange" in (tmp_path / "rp_arm" / "rp_arm_dynamics.h").read_text()
 
 
-@pytest.mark.parametrize("args", [("derive", "robots/rp_arm.yaml", "--targets", "java"), ("derive", "robots/rp_arm.yaml", "--method", "hamilton"), ("derive",)])
+@pytest.mark.parametrize("args", [("derive", "robots/rp_arm.yaml", "--targets", "java"), ("derive", "robots/rp_arm.yaml", "--method", "hamilton"), ("derive",),
+                                  ("derive", "robots/rp_arm.yaml", "--targets", "c,"), ("derive", "robots/rp_arm.yaml", "--targets", ",c"),
+                                  ("latex", "robots/rp_arm.yaml", "--what", "tau,Q"), ("latex", "robots/rp_arm.yaml", "--what", "tau,")])
 def test_usage_errors_exit_2(args):
     code, _, err = run(*args)
     assert code == 2 and "Usage:" in err
@@ -121,3 +123,41 @@ def test_targets_all_writes_every_target(tmp_path):
     assert f"wrote {folder / 'matlab'}/ (" in out and (folder / "matlab" / "one_link_mass_matrix.m").is_file()
     code, out, err = run("derive", "robots/one_link.yaml", "-o", str(tmp_path), "--targets", "c,fortran")
     assert code == 2 and "unknown target(s) fortran; choose from c, python, cpp, casadi, matlab, latex, report or all" in err
+
+
+def test_no_output_overwrites_an_input(tmp_path):
+    """latex -o r.yaml used to replace the description with LaTeX; a link to it is the same file."""
+    robot = tmp_path / "r.yaml"
+    robot.write_text((ROOT / "robots" / "one_link.yaml").read_text())
+    before = robot.read_bytes()
+    (tmp_path / "link.yaml").symlink_to(robot)
+    for out in (robot, tmp_path / "link.yaml"):
+        for args in (("latex", str(robot), "-o", str(out)), ("latex", str(robot), "--text", "-o", str(out))):
+            code, _, err = run(*args)
+            assert code == 1 and err.count("\n") == 1 and f"{out}: -o: is an input of this command ({robot})" in err, err
+    folder = tmp_path / "out" / "one_link"
+    folder.mkdir(parents=True)
+    inside = folder / "one_link_dynamics.h"
+    inside.write_text(robot.read_text())
+    code, _, err = run("derive", str(inside), "-o", str(tmp_path / "out"), "--quiet")
+    assert code == 1 and "where derive writes one_link's outputs: refusing to overwrite an input" in err, err
+    assert robot.read_bytes() == before and inside.read_text() == robot.read_text()
+
+
+def test_every_command_creates_one_missing_folder_and_refuses_a_missing_tree(tmp_path):
+    """One rule for every output: its folder is created when its parent exists; a deeper missing
+    path is a one-line error naming it (a typo does not create a tree)."""
+    cases = [
+        (("latex", "robots/one_link.yaml", "-o"), "x.tex"),
+        (("simulate", "robots/one_link.yaml", "--duration", "0.01", "--csv"), "x.csv"),
+    ]
+    for k, (args, name) in enumerate(cases):
+        code, _, err = run(*args, str(tmp_path / f"new{k}" / name))
+        assert code == 0 and (tmp_path / f"new{k}" / name).is_file(), err
+        code, _, err = run(*args, str(tmp_path / f"a{k}" / "b" / name))
+        assert code == 1 and err.count("\n") == 1 and "does not exist, nor does that folder's parent (create it first)" in err, err
+        assert not (tmp_path / f"a{k}").exists()
+    code, _, err = run("derive", "robots/one_link.yaml", "-o", str(tmp_path / "d" / "e"), "--quiet")
+    assert code == 1 and "nor does its parent" in err and not (tmp_path / "d").exists()
+    code, _, err = run("derive", "robots/one_link.yaml", "-o", str(tmp_path / "d"), "--quiet", "--targets", "python")
+    assert code == 0 and (tmp_path / "d" / "one_link" / "one_link_dynamics.py").is_file(), err

@@ -61,7 +61,7 @@ def test_plot_without_matplotlib_says_how_to_install(tmp_path):
 
 
 @pytest.mark.parametrize("args, fragment", [
-    (("--q0", "0,0", "--tau", "1", "--duration", "1"), "--q0 needs 1 values"),
+    (("--q0", "0,0", "--tau", "1", "--duration", "1"), "Invalid value for '--q0': needs 1 values"),
     (("--tau", "1", "--tau-file", "robots/one_link.yaml"), "give at most one of --tau and --tau-file"),
     (("--q0", "x", "--tau", "1", "--duration", "1"), "comma-separated numbers"),
     (("--q0", "0", "--tau", "1", "--duration", "1", "--set", "mass=2"), "unknown parameter 'mass'"),
@@ -97,3 +97,61 @@ def test_every_textbook_robot_simulates_with_no_flags(name, tmp_path):
     moved = np.abs(data[-1, 1:1 + n]).max()
     has_gravity = any(str(c) != "0" for c in robot.gravity)
     assert (moved > 1e-3) == has_gravity, (moved, robot.gravity)  # falls under gravity, stays without it
+
+
+@pytest.mark.parametrize("table, words", [
+    ("t,tau1\n0,1\n0.5,5O\n1,0\n", "line 3, column 2 (tau1): '5O' is not a number"),  # a letter O
+    ("0,1\n0.5,\n1,0\n", "line 2, column 2 (tau1): empty cell"),
+    ("0,1\n0.5\n1,0\n", "line 2: 1 cells, expected 2 (t, tau1..tau1)"),
+    ("0,1\n0.5,nan\n1,0\n", "line 2, column 2 (tau1): 'nan' is not a finite number"),
+    ("0,1\n0.5,inf\n", "line 2, column 2 (tau1): 'inf' is not a finite number"),
+    ("0,1\n0.5,2\n0.5,3\n", "line 3, column 1 (t): time 0.5 s does not increase (line 2 has 0.5 s)"),
+    ("0,1\n0.2,2\n0.1,3\n", "line 3, column 1 (t): time 0.1 s does not increase"),
+    ("0,1,2\n", "line 1: 3 cells, expected 2"),
+    ("t,tau1,tau2\n0,1\n", "line 1: the header has 3 columns, the table needs 2"),
+    ("# nothing\n\n", "no rows"),
+])
+def test_a_torque_table_with_a_bad_cell_is_a_one_line_error_and_writes_nothing(tmp_path, table, words):
+    """A cell that does not parse, a missing cell, a time that does not increase or a value that
+    is not finite: one line naming the line and the column (such rows used to be dropped and
+    interpolated over, exit 0)."""
+    path = tmp_path / "tau.csv"
+    path.write_text(table)
+    out = tmp_path / "run.csv"
+    code, stdout, err = run("simulate", "robots/one_link.yaml", "--tau-file", str(path), "--duration", "1", "--csv", str(out))
+    assert code == 1 and err.count("\n") == 1 and f"{path}: {words}" in err and "Traceback" not in err, err
+    assert not out.exists() and stdout == ""
+
+
+def test_a_torque_table_that_ends_early_is_held_with_a_warning(tmp_path):
+    path = tmp_path / "tau.csv"
+    path.write_text("t,tau1\n# a comment\n0,1\n\n0.05,2\n")
+    out = tmp_path / "run.csv"
+    code, _, err = run("simulate", "robots/one_link.yaml", "--tau-file", str(path), "--duration", "0.1", "--csv", str(out))
+    assert code == 0 and "the table ends at t = 0.05 s, before the end of the run (0.1 s): its last row is held" in err, err
+    data = np.loadtxt(out, delimiter=",", skiprows=1)
+    assert data[-1, -1] == 2.0 and data[0, -1] == 1.0
+
+
+def test_rk45_that_stiffens_stops_with_one_line_naming_a_fixed_step_method():
+    code, out, err = run("simulate", "robots/planar_2r.yaml", "--tau", "1e6,0", "--method", "rk45", "--duration", "0.1", "--quiet")
+    assert code == 1 and err.count("\n") == 1 and "Traceback" not in err, err
+    assert "robots/planar_2r.yaml: rk45 took more than 2000 steps (accepted and rejected)" in err
+    assert "the motion stiffened" in err and "--method rk4" in err
+
+
+@pytest.mark.parametrize("args", [["--duration", "-1"], ["--dt", "0"], ["--every", "-0.1"], ["--q0", "0,"], ["--tau", ",1"],
+                                  ["--set", "l1=1,2"], ["--gravity", "0,0,"]])
+def test_bad_option_values_are_usage_errors(args):
+    code, out, err = run("simulate", "robots/planar_2r.yaml", *args)
+    assert code == 2 and err.startswith("Usage: symdyn simulate") and "Error: Invalid value for" in err and out == "", err
+
+
+def test_outputs_are_never_an_input_nor_each_other(tmp_path):
+    robot = tmp_path / "r.yaml"
+    robot.write_text((ROOT / "robots" / "one_link.yaml").read_text())
+    before = robot.read_bytes()
+    code, _, err = run("simulate", str(robot), "--csv", str(robot))
+    assert code == 1 and f"{robot}: --csv: is an input of this command" in err and robot.read_bytes() == before
+    code, _, err = run("simulate", str(robot), "--csv", str(tmp_path / "x.out"), "--plot", str(tmp_path / "x.out"))
+    assert code == 2 and "--csv and --plot name the same file" in err

@@ -93,3 +93,16 @@ def test_warning_exit_0_but_strict_exit_1(tmp_path):
 def test_usage_errors_exit_2(args):
     code, _, err = run(*args)
     assert code == 2 and "Usage:" in err
+
+
+def test_a_closed_pipe_ends_quietly():
+    """validate robots/*.yaml | head -1: the reader goes away after one line; symdyn stops without a
+    message, with the status of a program ended by SIGPIPE (128 + 13), not as a failure (1)."""
+    proc = subprocess.Popen([sys.executable, "-m", "symdyn", "validate", *map(str, ROBOTS * 4)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, cwd=ROOT)
+    first = proc.stdout.readline()
+    proc.stdout.close()
+    err = proc.stderr.read()
+    code = proc.wait(timeout=120)
+    assert first.endswith(b": ok\n") and err == b"", err
+    assert code in (0, 141), code  # 0 only when everything fitted in the pipe before it closed

@@ -18,6 +18,7 @@ from symdyn.codegen.backends.c import render_c
 from symdyn.codegen.backends.numpy import render_python
 from symdyn.codegen.functions import FUNCTIONS as REGISTRY
 from symdyn.codegen.spec import function_specs
+from symdyn.codegen.stdlib_names import CXX_GLOBALS
 from symdyn.codegen.files import write_texts
 from symdyn.codegen.modules import load_module
 from symdyn.verify import check as CHK
@@ -67,7 +68,8 @@ def _emit(robot, tmp_path):
     header.write_text(render_c(dyn, specs))
     module = tmp_path / f"{robot.name}_dynamics.py"
     module.write_text(render_python(dyn, specs))
-    (tmp_path / f"{robot.name}_dynamics.hpp").write_text(render_cpp(dyn, specs))
+    if robot.name not in CXX_GLOBALS:  # the cpp target refuses those (tests/codegen/test_robot_names.py)
+        (tmp_path / f"{robot.name}_dynamics.hpp").write_text(render_cpp(dyn, specs))
     for target in ("casadi", "matlab"):
         write_texts(tmp_path, backend(target).texts(dyn, specs, None))
     _SPECS[robot.name] = specs

@@ -50,17 +50,19 @@ def test_endless_inputs_are_refused(tmp_path, args, words):
     (["--dt", "5e-324"], ["would take"]),
     (["--dt", "1e-9"], ["would take"]),
     (["--dt", "1e308"], ["is longer than the duration"]),
-    (["--every", "nan"], ["every: must be a positive number"]),
-    (["--every", "inf"], ["every: must be a positive number"]),
+    (["--every", "nan"], ["'--every': must be a positive number"]),
+    (["--every", "inf"], ["'--every': must be a positive number"]),
     (["--every", "1e308"], ["is longer than the duration"]),
-    (["--duration", "-1"], ["duration: must be a positive number"]),
+    (["--duration", "-1"], ["'--duration': must be a positive number"]),
 ])
 def test_simulation_bounds(tmp_path, extra, words):
+    """Bad times are usage errors (exit 2, the usage line, the option named), before any work."""
     args = ["simulate", "robots/planar_3r.yaml", "--q0", "0.5,0,0", "--tau", "0,0,0", "--duration", "1"]
     for k in range(0, len(extra), 2):  # the last value of an option counts
         args += extra[k: k + 2]
     code, out, err, seconds = run_limited(*args, cwd=ROOT)
-    _one_line(code, out, err, *words)
+    assert code == 2 and out == "" and err.startswith("Usage: symdyn simulate") and "Traceback" not in err, (code, err)
+    assert "Error: Invalid value for '--" in err and all(w in err for w in words), err
     assert seconds < SECONDS
 
 

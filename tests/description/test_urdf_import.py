@@ -437,3 +437,91 @@ def test_validate_of_a_urdf_points_to_the_importer(tmp_path, text, words):
     done = subprocess.run([sys.executable, "-m", "symdyn", "validate", str(path)], capture_output=True, text=True, cwd=ROOT, timeout=60)
     assert done.returncode == 1 and done.stderr.count("\n") == 1 and words in done.stderr and "Traceback" not in done.stderr
     assert done.stderr.startswith(f"{path}: ")
+
+
+def _cli(*args, **kw):
+    return subprocess.run([sys.executable, "-m", "symdyn", *args], capture_output=True, text=True, cwd=ROOT, timeout=120, **kw)
+
+
+def test_import_urdf_of_a_symdyn_description_points_to_validate():
+    done = _cli("import-urdf", "robots/planar_2r.yaml")
+    assert done.returncode == 1 and done.stderr.count("\n") == 1 and "XML syntax error" not in done.stderr
+    assert "robots/planar_2r.yaml: this is a symdyn description (YAML), not a URDF: check it with 'symdyn validate" in done.stderr
+
+
+def test_an_origin_of_1e308_gives_the_one_line_error_alone(tmp_path):
+    """Only the error: no numpy RuntimeWarning, no 'add up to inf m' warning before it."""
+    body = GRIPPER.replace('<origin xyz="0.3 0 0" rpy="0 0 0.3"/>', '<origin xyz="1e308 1e308 0" rpy="0 0 0.3"/>')
+    assert body != GRIPPER
+    done = _cli("import-urdf", str(urdf(tmp_path, body, "body")), "--base", "chest", "--tip", "sensor", "-o", str(tmp_path / "b.yaml"))
+    assert done.returncode == 1 and done.stderr.count("\n") == 1, done.stderr
+    assert "joint 'elbow' origin: xyz: out of range: magnitude above 1e+300" in done.stderr and not (tmp_path / "b.yaml").exists()
+
+
+def test_a_name_that_changes_case_is_said_in_the_summary(tmp_path):
+    path = urdf(tmp_path, GRIPPER, "body")
+    done = _cli("import-urdf", str(path), "--base", "chest", "--tip", "sensor", "--name", "Panda", "-o", str(tmp_path / "p.yaml"))
+    assert done.returncode == 0 and symdyn.load_robot(tmp_path / "p.yaml").name == "panda"
+    assert "  name:     panda (from --name 'Panda': a robot name is lower case letters, digits and underscores" in done.stdout
+    done = _cli("import-urdf", str(path), "--base", "chest", "--tip", "sensor", "--name", "panda", "-o", str(tmp_path / "p.yaml"))
+    assert done.returncode == 0 and "name:" not in done.stdout
+
+
+@pytest.mark.parametrize("task", ["vx,vy,vz,", ",vx,vy,vz", "vx,,vz"])
+def test_a_task_with_an_empty_component_is_a_usage_error(tmp_path, task):
+    done = _cli("import-urdf", str(urdf(tmp_path, GRIPPER, "body")), "--base", "chest", "--tip", "sensor", "--task", task)
+    assert done.returncode == 2 and "Invalid value for '--task'" in done.stderr and "empty item" in done.stderr, done.stderr
+    from symdyn.importers.urdf import read_urdf
+
+    with pytest.raises(symdyn.SymdynError, match="--task: an empty component"):
+        read_urdf(urdf(tmp_path, GRIPPER, "body"), base="chest", tip="sensor", task=task.split(","))
+
+
+def test_an_output_that_is_the_input_is_refused(tmp_path):
+    path = urdf(tmp_path, GRIPPER, "body")
+    before = path.read_bytes()
+    link = tmp_path / "same.urdf"
+    link.hardlink_to(path)
+    for out in (path, link):
+        done = _cli("import-urdf", str(path), "--base", "chest", "--tip", "sensor", "-o", str(out))
+        assert done.returncode == 1 and f"{out}: -o: is an input of this command" in done.stderr, done.stderr
+    assert path.read_bytes() == before
+
+
+NEAR = f"""
+<link name="world"/>
+<link name="base">{INERTIAL.format(c="0 0 0.05", r="0 0 0", m=5, i=0.1)}</link>
+<link name="l1">{INERTIAL.format(c="0.1 0 0", r="0 0 0", m=2, i=0.02)}</link>
+<link name="l2">{INERTIAL.format(c="0.1 0 0", r="0 0 0", m=1, i=0.01)}</link>
+<link name="l3">{INERTIAL.format(c="0.05 0 0", r="0 0 0", m=0.5, i=0.005)}</link>
+<joint name="fix" type="fixed"><parent link="world"/><child link="base"/></joint>
+<joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><origin xyz="0 0 0.1" rpy="1.5708 0 -1.5708"/><axis xyz="0 0 1"/></joint>
+<joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0.3 0 0" rpy="-1.5708 0 0"/><axis xyz="0 0 1"/></joint>
+<joint name="j3" type="revolute"><parent link="l2"/><child link="l3"/><origin xyz="0.2 0 0" rpy="0 1.5708 0"/><axis xyz="0 0 1"/></joint>
+"""
+
+
+def test_near_right_angles_are_one_warning_that_names_the_option(tmp_path):
+    """A URDF written with 1.5708 for pi/2 (iCub has seven): one warning for them all, naming the
+    links and the tolerance that takes them as exact; with it, no warning and the angles are exact."""
+    path = urdf(tmp_path, NEAR, "near")
+    out = tmp_path / "near.yaml"
+    done = _cli("import-urdf", str(path), "-o", str(out))
+    assert done.returncode == 0
+    warned = [line for line in done.stderr.splitlines() if "warning" in line]
+    assert len(warned) == 1, done.stderr
+    assert "4 angles of l1, l2, l3 are 3.7e-06 rad from multiples of pi/2" in warned[0]
+    assert "'tolerance: 1e-5' in the description (import-urdf --tolerance 1e-5 writes it) or --tolerance 1e-5" in warned[0]
+    done = _cli("validate", str(out))
+    assert done.returncode == 0 and done.stderr.count("warning") == 1
+    done = _cli("import-urdf", str(path), "-o", str(out), "--tolerance", "1e-5")
+    assert done.returncode == 0 and "warning" not in done.stderr, done.stderr
+    r = symdyn.load_robot(out)
+    assert r.tolerance == 1e-5 and not r.warnings
+    done = _cli("validate", str(out))
+    assert done.returncode == 0 and done.stderr == "" and "  tolerance:   1e-05 rad" in done.stdout
+    snaps = symdyn.derive(r, cartesian=False).structure.snaps  # the description's tolerance is derive's default
+    assert sorted(s.where for s in snaps if "rpy" in s.where) == [
+        "links[0].origin.rpy[0]", "links[0].origin.rpy[2]", "links[1].origin.rpy[0]", "links[2].origin.rpy[1]"]
+    with pytest.raises(symdyn.SymdynError, match=r"tolerance: must be a number of radians in \[0, 0.1\)"):
+        symdyn.load_robot({"symdyn": 1, "name": "a", "tolerance": 0.5, "links": [{"joint": "revolute", "mass": 1}]})

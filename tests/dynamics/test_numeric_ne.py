@@ -442,3 +442,60 @@ def test_shape_validation():
     link = NumericLink("prismatic", 0, 0, 0, 0, 1, [0, 0, 1], [[1, 0, 0], [0, 1, 0], [0, 0, 1]])
     assert link.com.dtype == np.float64 and link.inertia.shape == (3, 3)
     assert inverse_dynamics(chain, [0, 0, 0], (0, 0, 0), [1, 2, 3]).dtype == np.float64
+
+
+# -- the regressor, one unit parameter at a time ----------------------------------------------------
+
+
+def _urdf_chain(rng, n, drives=()):
+    """A random URDF chain; the drives' joints get armature ("Ia") and asymmetric Coulomb friction ("fcn")."""
+    links = []
+    for i in range(n):
+        axis = rng.normal(size=3)
+        links.append(NumericLink(str(rng.choice(["revolute", "prismatic"])), 0, 0, 0, 0, rng.uniform(0.5, 3), rng.uniform(-0.3, 0.3, 3),
+                                 random_inertia(rng), viscous=rng.uniform(0, 1), coulomb=rng.uniform(0, 1),
+                                 coulomb_negative=rng.uniform(0, 1) if ("fcn", i) in drives else None,
+                                 armature=rng.uniform(0, 0.1) if ("Ia", i) in drives else 0.0,
+                                 xyz=tuple(rng.uniform(-0.4, 0.4, 3)), rpy=tuple(rng.uniform(-np.pi, np.pi, 3)), axis=tuple(axis)))
+    return NumericChain("urdf", tuple(links), np.array([0.3, -0.2, -9.8]), tuple(rng.uniform(-0.5, 0.5, 6)))
+
+
+@pytest.mark.parametrize("seed, convention", [(1, "modified_dh"), (2, "standard_dh"), (3, "urdf"), (4, "urdf")])
+def test_the_exact_regressor_gives_the_newton_euler_torques(seed, convention):
+    """Y(q, qd, qdd) pi = tau for random chains of every convention, asymmetric Coulomb friction and
+    armature included (check's reference regressor: no difference of two torques, so nothing is
+    lost to the size of the parameters)."""
+    from symdyn.verify.check import chain_parameters
+    from symdyn.verify.numeric_ne import regressor
+
+    rng = np.random.default_rng(seed)
+    n = 5
+    drives = (("Ia", 0), ("fcn", 0), ("fcn", 2), ("Ia", 3)) if convention == "urdf" else ()
+    chain = _urdf_chain(rng, n, drives) if convention == "urdf" else random_chain(rng, n, convention)
+    pi = chain_parameters(chain, drives)
+    for _ in range(4):
+        q, qd, qdd = random_state(rng, n)
+        Y = regressor(chain, q, qd, qdd, drives)
+        assert Y.shape == (n, 12 * n + len(drives))
+        assert_close(Y @ pi, inverse_dynamics(chain, q, qd, qdd))
+        assert_close(regressor(chain, q, qd, qdd, drives, gravity=False, friction=False) @ pi,
+                     inverse_dynamics(chain, q, qd, qdd, gravity=False, friction=False))
+        # magnitudes: the length of each moment (force) bounds its projection on the axis
+        big = regressor(chain, q, qd, qdd, drives, magnitudes=True)
+        assert np.all(big >= np.abs(Y) - 1e-12)
+
+
+def test_the_regressor_of_a_ton_and_a_gram_is_exact_to_the_last_digits():
+    """Parameters of 1e9 kg and 1e-3 kg in one chain: Y does not depend on them, and Y pi matches the
+    torque to rounding (the old reference perturbed pi by 1 around such values and lost 7 digits)."""
+    from symdyn.verify.check import chain_parameters
+    from symdyn.verify.numeric_ne import regressor
+
+    rng = np.random.default_rng(7)
+    light = random_chain(rng, 3, "modified_dh")
+    heavy = NumericChain("modified_dh", tuple(
+        NumericLink(lk_.joint, lk_.alpha, lk_.a, lk_.d, lk_.theta, lk_.mass * f, lk_.com, lk_.inertia * f)
+        for lk_, f in zip(light.links, (1e9, 1e-3, 1e9))), light.gravity, light.tool)
+    q, qd, qdd = random_state(rng, 3)
+    np.testing.assert_array_equal(regressor(heavy, q, qd, qdd), regressor(light, q, qd, qdd))
+    assert_close(regressor(heavy, q, qd, qdd) @ chain_parameters(heavy), inverse_dynamics(heavy, q, qd, qdd), rel=1e-14)

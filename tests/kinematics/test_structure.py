@@ -119,8 +119,10 @@ def test_an_angle_just_outside_the_tolerance_warns_and_stays():
     doc = copy.deepcopy(PUMA)
     doc["links"][1]["alpha"] = -1.5708
     r = symdyn.load_robot(doc)
-    assert [str(w) for w in r.warnings] == ["<dict>: links[1].alpha: warning: angle -1.5708 is 3.7e-06 rad from -pi/2: write -pi/2 "
-                                            "if that is meant (angles within 1e-09 rad of a multiple of pi/2 are taken as exact)"]
+    assert [str(w) for w in r.warnings] == [
+        "<dict>: links[1].alpha: warning: angle -1.5708 is 3.7e-06 rad from -pi/2 (angles within 1e-09 rad of a multiple of pi/2 "
+        "are taken as exact): write -pi/2 if that is meant, or take them as exact with 'tolerance: 1e-5' in the description "
+        "(import-urdf --tolerance 1e-5 writes it) or --tolerance 1e-5 on derive, check, count and latex"]
     assert not chain_of(r).structure.snaps
     looser = chain_of(r, tolerance=1e-5).structure
     assert [s.where for s in looser.snaps] == ["links[1].alpha"] and looser.largest == pytest.approx(3.67e-6, rel=1e-2)

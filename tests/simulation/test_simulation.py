@@ -5,7 +5,7 @@ import pytest
 import yaml
 
 import symdyn
-from symdyn.simulation import Stepper, model_of, with_overrides
+from symdyn.simulation import Model, Stepper, model_of, with_overrides
 from symdyn.verify import check as CHK
 from symdyn.verify import numeric_ne as NE
 from symdyn.verify.model import numeric_chain, parameter_values
@@ -158,3 +158,48 @@ def test_exercise_6b_torques_agree_with_numeric_newton_euler():
     x = [L[0] / 2 * np.cos(a[0]), L[0] * np.cos(a[0]) + L[1] / 2 * np.cos(a[1]), L[0] * np.cos(a[0]) + L[1] * np.cos(a[1]) + L[2] / 2 * np.cos(a[2])]
     G1 = g * sum(mi * xi for mi, xi in zip(m, x))
     assert mod.gravity_terms(theta)[0] == pytest.approx(G1, rel=1e-13)
+
+
+def test_rk45_is_bounded_in_steps_and_says_what_stiffened():
+    """Huge torques make the adaptive steps tiny: past max(2000, 5 T/dt) steps the run stops with a
+    one-line error instead of running for minutes; the dynamics were evaluated at most 6 times a step."""
+    from symdyn.simulation import RK45_MIN_STEPS
+
+    module = model_of(robot("planar_2r")).module
+    calls = []
+
+    class Counting:  # the generated module, counting its forward-dynamics calls
+        DOF, PARAMS = module.DOF, module.PARAMS
+
+        def __getattr__(self, name):
+            return getattr(module, name)
+
+        def forward_dynamics(self, *a, **k):
+            calls.append(1)
+            return module.forward_dynamics(*a, **k)
+
+    with pytest.raises(symdyn.SymdynError, match=r"rk45 took more than 2000 steps .* the motion stiffened \(joint \d accelerates"):
+        symdyn.simulate(Model(Counting()), [0, 0], None, [1e6, 0], t_end=0.1, dt=1e-3, method="rk45")
+    assert len(calls) == 6 * RK45_MIN_STEPS
+
+
+@pytest.mark.parametrize("method", ["euler", "rk4", "rk45"])
+def test_progress_reaches_100_percent(method):
+    seen = []
+    symdyn.simulate(robot("one_link"), [0.3], None, [0.1], t_end=0.2, dt=1e-3, method=method, progress=seen.append)
+    assert seen[-1] == 1.0 and seen == sorted(seen) and len(seen) >= 2, seen
+
+
+def test_the_plot_legends_sit_beside_the_panels_not_over_the_curves():
+    pytest.importorskip("matplotlib")
+    from symdyn.simulation.plots import simulation_figure
+
+    res = symdyn.simulate(robot("planar_3r"), [0.3, 0.2, 0.1], None, None, t_end=0.1, dt=1e-3)
+    fig = simulation_figure(res, revolute=[True] * 3, title="planar_3r")
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    for ax in fig.axes:
+        legend = ax.get_legend().get_window_extent(renderer)
+        panel = ax.get_window_extent(renderer)
+        assert legend.x0 >= panel.x1 and not legend.overlaps(panel), (legend, panel)
+        assert legend.x1 <= fig.bbox.x1 + 1  # inside the figure

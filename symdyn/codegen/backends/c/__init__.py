@@ -8,6 +8,7 @@ context (:func:`c_context`) through the same function macro.
 
 from __future__ import annotations
 
+from ....errors import SymdynError
 from ...body import Namer, body
 from ...render import _common, _template, shared_context, unused_arguments
 from .. import Backend
@@ -40,10 +41,23 @@ def c_context(dyn, spec) -> dict:
     return ctx
 
 
+def check_names(dyn, names=()) -> None:
+    """A one-line SymdynError for a robot whose name makes one of the header's names (NAME_REAL,
+    NAME_sign, NAME_params, ...) an identifier of the C or POSIX headers (``itimer``:
+    ITIMER_REAL of <sys/time.h>)."""
+    from ...stdlib_names import C_PREFIXES
+
+    robot = dyn.robot
+    if robot.name in C_PREFIXES:
+        raise SymdynError(robot.source or "<robot>", "name", f"{robot.name!r} would make one of the C header's names "
+                          f"({robot.name}_real, {robot.name.upper()}_REAL, {robot.name}_sign, ...) a name of the C or POSIX "
+                          f"headers; rename the robot (e.g. {robot.name}_arm)")
+
+
 def render_c(dyn, specs, contexts=None) -> str:
     ctx = _common(dyn, specs)
     ctx["functions"] = contexts if contexts is not None else [c_context(dyn, s) for s in specs]
     return _template("c/dynamics.h.j2").render(**ctx)
 
 
-BACKEND = Backend("c", lambda name: f"{name}_dynamics.h", render_c, context=c_context, summary="C99 header")
+BACKEND = Backend("c", lambda name: f"{name}_dynamics.h", render_c, context=c_context, check=check_names, summary="C99 header")

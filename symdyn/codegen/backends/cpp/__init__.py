@@ -25,10 +25,16 @@ RESERVED_ROBOTS = frozenset({"std", "Eigen", "detail"})
 
 def check_names(dyn, names=()) -> None:
     """A one-line SymdynError for a robot or parameter named like what the header uses itself."""
+    from ...stdlib_names import CXX_GLOBALS
+
     robot = dyn.robot
     source = robot.source or "<robot>"
     if robot.name in RESERVED_ROBOTS:
         raise SymdynError(source, "name", f"{robot.name!r} cannot name the C++ namespace of the cpp target")
+    if robot.name in CXX_GLOBALS:
+        raise SymdynError(source, "name", f"{robot.name!r} is a global name of the C, C++ or POSIX standard headers (a function, "
+                          f"type, object or macro): the cpp target's 'namespace {robot.name}' would not compile; rename the robot "
+                          f"(e.g. {robot.name}_arm)")
     for p in robot.parameters:
         if p.kind != "constant" and p.name in RESERVED_PARAMETERS:
             raise SymdynError(source, f"parameters.{p.name}", "the name is taken by the C++ header of the cpp target "
