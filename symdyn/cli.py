@@ -6,6 +6,7 @@ traceback), 2 usage.
 
 from __future__ import annotations
 
+import math
 import os
 import sys
 from pathlib import Path
@@ -52,6 +53,16 @@ def describe(robot: Robot) -> list[str]:
     if robot.tolerance is not None:
         lines.append(f"  tolerance:   {robot.tolerance:g} rad (structure recovery: numbers within it of exact ones are taken as exact)")
     return lines
+
+
+class _Finite(click.FloatRange):
+    """A float option in a range that is also finite (click's FloatRange lets nan through)."""
+
+    def convert(self, value, param, ctx):
+        rv = super().convert(value, param, ctx)
+        if not math.isfinite(rv):
+            self.fail(f"{value!r} is not a finite number", param, ctx)
+        return rv
 
 
 class _ClosedPipe(Exception):
@@ -131,13 +142,35 @@ def _targets(value: str) -> tuple[str, ...]:
     return items
 
 
-def _load(path: str, strict: bool) -> Robot:
+def _load(path: str, strict: bool, tolerance: float | None = None) -> Robot:
+    """The description at ``path``, its warnings printed (errors with ``strict``); those that the
+    command's ``--tolerance`` settles (angles it takes as exact) are left out."""
     robot = load_robot(Path(path))
-    for warning in robot.warnings:
+    warnings = [w for w in robot.warnings
+                if not (tolerance is not None and w.kind == "near_right_angle" and w.value is not None and w.value <= tolerance)]
+    for warning in warnings:
         click.echo(str(warning) if not strict else str(warning.as_error()), err=True)
-    if strict and robot.warnings:
-        raise robot.warnings[0].as_error()
+    if strict and warnings:
+        raise warnings[0].as_error()
     return robot
+
+
+def _refuse_outputs_over_inputs(robots, files, out_dir: Path, targets) -> None:
+    """No file derive is about to write (DIR/NAME/..., through links too) may be one of its inputs."""
+    from .codegen.backends import backend
+    from .codegen.files import same_file
+
+    for robot in robots:
+        folder = out_dir / robot.name
+        outputs: list[Path] = []
+        for target in targets:
+            pattern = backend(target).file_name(robot.name)
+            outputs += sorted(folder.glob(pattern)) if "*" in pattern else [folder / pattern]
+        for out in outputs:
+            for path in files:
+                if same_file(out, path):
+                    raise SymdynError(path, "-o", f"derive would write {robot.name}'s {out.name} here ({out} is this input "
+                                                  "or a link to it): refusing to overwrite an input; write the outputs elsewhere")
 
 
 METHOD = click.Choice(["newton_euler", "lagrange"])
@@ -145,7 +178,7 @@ METHOD = click.Choice(["newton_euler", "lagrange"])
 
 def _tolerance_option(f):
     return click.option(
-        "--tolerance", default=None, type=click.FloatRange(0, 0.1, max_open=True), metavar="RAD",
+        "--tolerance", default=None, type=_Finite(0, 0.1, max_open=True), metavar="RAD",
         help="Structure recovery: numeric angles within RAD of a multiple of pi/2, axis components within it of 0 or +-1 "
              "and rotations within it of axis-aligned ones are taken as exact (0: every number as given; default: the "
              "description's 'tolerance', else 1e-9).")(f)
@@ -184,18 +217,11 @@ def derive(ctx: click.Context, files: tuple[str, ...], out_dir: str, targets: st
     from .codegen.render import format_count
 
     chosen = _targets(targets)
-    robots = [_load(path, strict) for path in files]  # every description is checked before any work
+    robots = [_load(path, strict, tolerance) for path in files]  # every description is checked before any work
     create = ctx.get_parameter_source("out_dir") == click.core.ParameterSource.DEFAULT
     if not create:
         check_output_directory(Path(out_dir))
-    for robot in robots:  # an output may not be an input
-        folder = Path(out_dir) / robot.name
-        for path in files:
-            source = Path(path).resolve()
-            if source.parent in (folder.resolve(), (folder / "matlab").resolve()) and (
-                    source.name.startswith(f"{robot.name}_") or source.name == "report.json"):
-                raise SymdynError(path, "-o", f"is in {folder}, where derive writes {robot.name}'s outputs: refusing to "
-                                              "overwrite an input; write the outputs elsewhere")
+    _refuse_outputs_over_inputs(robots, files, Path(out_dir), chosen)
     for robot in robots:
         with reporting(None if quiet else Progress(robot.name)):
             gen, written = generate(robot, Path(out_dir), create=create, method=method, targets=chosen, jobs=jobs,
@@ -223,7 +249,7 @@ def count(file: str, method: str, tolerance: float) -> None:
     from .cost import craig_counts
     from .derive import derive
 
-    robot = _load(file, False)
+    robot = _load(file, False, tolerance)
     gen = build(derive(robot, method=method, tolerance=tolerance), targets=())
     _structure_note(gen.dynamics)
     calls_width = 34
@@ -247,7 +273,7 @@ def count(file: str, method: str, tolerance: float) -> None:
 @click.option("--targets", "extra", default="", help="Also compare these targets, comma-separated: cpp (needs g++ and Eigen), "
               "casadi (needs casadi), matlab (runs GNU Octave), or all.")
 @click.option("--cpp", is_flag=True, help="Also compare the C++ (Eigen) header: --targets cpp.")
-@click.option("--budget", default=30.0, show_default=True, type=click.FloatRange(min=0), metavar="SECONDS",
+@click.option("--budget", default=30.0, show_default=True, type=_Finite(0, 1e6), metavar="SECONDS",
               help="Time for the symbolic proof of Newton-Euler = Lagrange (up to 3 dof); past it, and with 0, the two are "
                    "compared numerically.")
 @_tolerance_option
@@ -270,7 +296,7 @@ def check(file: str, states: int, seed: int, against: str, quiet: bool, toleranc
         raise click.BadParameter(f"unknown target(s) {', '.join(bad)}; choose from {', '.join(EXTRA_TARGETS)} or all",
                                  param_hint="'--targets'")
     chosen = tuple(t for t in EXTRA_TARGETS if t in wanted)
-    robot = _load(file, False)
+    robot = _load(file, False, tolerance)
     if against == "pinocchio":
         try:
             import pinocchio  # noqa: F401
@@ -326,7 +352,7 @@ def latex(file: str, out: str | None, what: str | None, standalone: bool, method
                                  f"{'; --text writes these' if as_text else ''})", param_hint="'--what'")
     if out is not None:
         check_output_file(out, [file])
-    robot = _load(file, False)
+    robot = _load(file, False, tolerance)
     if as_text:
         text = plain_equations(derive_dynamics(robot, method=method, cartesian=False, fold_constants=False, tolerance=tolerance),
                                tuple(k for k in KINDS if k in (terms or ("tau",))))
@@ -385,7 +411,7 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg
     import io
     import time
 
-    from .codegen.files import write_atomic
+    from .codegen.files import write_all_atomic
     from .simulation import simulate as run_simulation
     from .simulation import with_overrides
 
@@ -418,7 +444,10 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg
         if len(numbers) != 1:
             raise click.BadParameter(f"{name.strip()} needs one number, got {value!r}", param_hint="'--set'")
         overrides[name.strip()] = numbers[0]
-    robot = with_overrides(robot, overrides, _floats(gravity, "--gravity"))
+    g = _floats(gravity, "--gravity")
+    if g is not None and len(g) != 3:
+        raise click.BadParameter(f"needs 3 components X,Y,Z, got {len(g)}", param_hint="'--gravity'")
+    robot = with_overrides(robot, overrides, g)
     n = robot.dof
     revolute = np.array([link.revolute for link in robot.links])
     scale = np.where(revolute & deg, np.pi / 180, 1.0)
@@ -428,13 +457,16 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg
         if v.shape != (n,):
             raise click.BadParameter(f"needs {n} values (one per joint), got {v.size}", param_hint=f"'{name}'")
     if tau_file:
-        from .simulation.table import read_torque_table
+        from .simulation.table import interpolator, read_torque_table
 
         table = read_torque_table(tau_file, n)
+        if table[0, 0] > 0:
+            click.echo(f"{tau_file}: warning: the table starts at t = {table[0, 0]:g} s, after the start of the run: its "
+                       "first row is held before", err=True)
         if table[-1, 0] < duration:
             click.echo(f"{tau_file}: warning: the table ends at t = {table[-1, 0]:g} s, before the end of the run "
                        f"({duration:g} s): its last row is held", err=True)
-        tau = lambda t, q_, qd_: np.array([np.interp(t, table[:, 0], table[:, 1 + k]) for k in range(n)])  # noqa: E731
+        tau = interpolator(table)
     else:
         tau = np.array(_floats(tau_text, "--tau")) if tau_text else np.zeros(n)
         if tau.shape != (n,):
@@ -458,16 +490,18 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg
                f"energy {result.energy[0]:.6g} J -> {result.energy[-1]:.6g} J")
     last = result.q[-1] / np.where(revolute & deg, np.pi / 180, 1.0)
     click.echo(f"final q = [{', '.join(f'{v:.6g}' for v in last)}]{' (deg)' if deg else ''}")
+    outputs: dict[Path, str | bytes] = {}  # both made, then written together
     if csv_path:
         buf = io.StringIO()
         np.savetxt(buf, result.table(), delimiter=",", header=",".join(result.columns()), comments="", fmt="%.17g")
-        write_atomic(Path(csv_path), buf.getvalue())
-        click.echo(f"wrote {csv_path}")
+        outputs[Path(csv_path)] = buf.getvalue()
     if plot_path:
-        from .simulation.plots import plot_simulation
+        from .simulation.plots import simulation_png
 
-        plot_simulation(Path(plot_path), result, deg=deg, revolute=list(revolute), title=f"{robot.name}: {method}, dt = {dt:g} s")
-        click.echo(f"wrote {plot_path}")
+        outputs[Path(plot_path)] = simulation_png(result, deg=deg, revolute=list(revolute), title=f"{robot.name}: {method}, dt = {dt:g} s")
+    write_all_atomic(outputs)
+    for path in outputs:
+        click.echo(f"wrote {path}")
 
 
 def _lock_option(items: tuple[str, ...]) -> dict[str, float]:
@@ -502,7 +536,7 @@ def _lock_option(items: tuple[str, ...]) -> dict[str, float]:
 @click.option("-o", "--output", "out", default=None, type=click.Path(dir_okay=False, path_type=str), help="Write robots/NAME.yaml (default: stdout).")
 @click.option("--symbolic", is_flag=True, help="Masses, centres of mass and inertias as declared symbolic parameters.")
 @click.option("--name", default=None, help="Robot name (default: the URDF's, made a C identifier).")
-@click.option("--tolerance", default=None, type=click.FloatRange(0, 0.1, max_open=True), metavar="RAD",
+@click.option("--tolerance", default=None, type=_Finite(0, 0.1, max_open=True), metavar="RAD",
               help="Written as the description's 'tolerance': the URDF's angles within RAD of a multiple of pi/2 (1.5708 for "
                    "pi/2), axis components and rotations within it of exact ones are taken as exact.")
 def import_urdf_command(urdf: str, base: str | None, tip: str | None, locks: tuple[str, ...], drops: tuple[str, ...], task: str | None,
@@ -520,6 +554,14 @@ def import_urdf_command(urdf: str, base: str | None, tip: str | None, locks: tup
     from .codegen.files import check_output_file
 
     components = _comma_list(task, "--task") if task is not None else None
+    if components is not None:
+        from .description.schema import TASK_COMPONENTS
+
+        unknown = [c for c in components if c not in TASK_COMPONENTS]
+        if unknown:
+            raise click.BadParameter(f"unknown component {unknown[0]!r} (allowed: {', '.join(TASK_COMPONENTS)})", param_hint="'--task'")
+    if name is not None and not name.strip():
+        raise click.BadParameter("an empty name (leave --name out for the URDF's robot name)", param_hint="'--name'")
     if out is not None:
         check_output_file(out, [urdf])
     result = read_urdf(urdf, base=base, tip=tip, lock=_lock_option(locks), drop=list(drops), task=components,

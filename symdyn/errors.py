@@ -46,15 +46,20 @@ def _rebuild_error(cls, file, path, message, line):
 
 
 class SymdynWarning:
-    """A suspicious but accepted construct (an error under ``--strict``)."""
+    """A suspicious but accepted construct (an error under ``--strict``). ``kind`` names warnings
+    a command may settle (``"near_right_angle"``: numbers within ``value`` rad of multiples of pi/2,
+    which a --tolerance of at least ``value`` takes as exact)."""
 
-    __slots__ = ("file", "path", "message", "line")
+    __slots__ = ("file", "path", "message", "line", "kind", "value")
 
-    def __init__(self, file: str | None, path: str | None, message: str, *, line: int | None = None):
+    def __init__(self, file: str | None, path: str | None, message: str, *, line: int | None = None, kind: str = "",
+                 value: float | None = None):
         self.file = file
         self.path = path or ""
         self.message = message
         self.line = line
+        self.kind = kind
+        self.value = value
 
     def __str__(self) -> str:
         return f"{format_location(self.file, self.path)}warning: {self.message}"

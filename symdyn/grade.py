@@ -185,6 +185,11 @@ class EquationFile:
     equations: dict[Entry, tuple[sp.Expr, int, str]] = field(default_factory=dict)
     symbols: dict[str, sp.Symbol] = field(default_factory=dict)
     aliases: dict[str, str] = field(default_factory=dict)
+    #: the name each equation has in the file (M21 for the entry M12), used in findings
+    labels: dict[Entry, str] = field(default_factory=dict)
+
+    def label(self, entry: Entry) -> str:
+        return self.labels.get(entry, entry.name)
 
 
 def _error(path: str, line: int, message: str) -> SymdynError:
@@ -294,6 +299,7 @@ def read_equations(text: str, path: str = "<equations>", *, declared: Mapping[st
             raise _error(path, number, f"{label}: too large to grade: expanding it gives up to {terms:.3g} terms "
                                        f"(at most {MAX_EXPANDED_TERMS}; a joint torque of an arm has a few hundred)")
         eq.equations[entry] = (expr, number, body.strip())
+        eq.labels[entry] = label if kind != "tau" else entry.name
     eq.symbols = names
     return eq
 
@@ -417,7 +423,7 @@ def _dimensional(eq: EquationFile) -> tuple[list[Finding], dict[Entry, list[sp.E
     inconsistent: dict[Entry, list[sp.Expr]] = {}
     for entry in sorted(eq.equations, key=Entry.key):
         expr, _, _ = eq.equations[entry]
-        name = entry.name
+        name = eq.label(entry)
         expected = _expected_units(eq, entry)
         dims = _Dims(units, name)
         for sub in sp.Add.make_args(expr):  # sums inside each unexpanded term (the terms themselves are judged below)
@@ -474,7 +480,7 @@ def _compare(eq: EquationFile, dyn, rates: list[sp.Symbol],
     under are left out, every other monomial of the equation is compared."""
     out = []
     for entry in sorted(eq.equations, key=Entry.key):
-        name = entry.name
+        name = eq.label(entry)
         bad = (inconsistent or {}).get(entry, [])
         expr = sp.expand(eq.equations[entry][0])
         skip = set()
@@ -576,7 +582,7 @@ def grading(text: str, path: str, *, robot=None, rename: Mapping[str, str] | Non
         found, inconsistent = _dimensional(eq)
         rates = list(dyn.qd) + list(dyn.qdd) + [p.symbol for p in robot.parameters if p.name == "g"]
         findings = [_in_file_names(f, eq.aliases) for f in found + _compare(eq, dyn, rates, inconsistent) + _absent(eq, what)]
-    return Grading(path, findings, tuple(e.name for e in sorted(eq.equations, key=Entry.key)), None if robot is None else robot.name)
+    return Grading(path, findings, tuple(eq.label(e) for e in sorted(eq.equations, key=Entry.key)), None if robot is None else robot.name)
 
 
 def grade(text: str, path: str, *, robot=None, rename: Mapping[str, str] | None = None,

@@ -127,20 +127,31 @@ def equal(a: sp.Expr, b: sp.Expr) -> Equality:
     are brought to one normal form with every closed number evaluated to EVAL_DIGITS digits
     (sines and cosines of x + c split into those of x and of c, products of sines and cosines
     rewritten as sums), and their coefficients, monomial by monomial, must agree to the
-    rounding level of the least precise number written in either side (10^(4 - digits),
-    relative to the largest coefficient)."""
+    rounding level of the least precise number written in either side: 10^(4 - digits) of the
+    coefficients' own size, plus 10^(2 - digits) of the largest coefficient for what rounding
+    leaves of terms that cancel. ``residual``: the largest difference relative to the largest
+    coefficient."""
     a, b = sp.sympify(a), sp.sympify(b)
     if is_zero(a - b):
         return Equality(True, True)
     na, da = sp.fraction(sp.together(a))
     nb, db = sp.fraction(sp.together(b))
     left, right = _numeric_form(na * db), _numeric_form(nb * da)
-    digits = min([EVAL_DIGITS] + [prec_to_dps(f._prec) for e in (a, b) for f in e.atoms(sp.Float)])
+    # the least precise number written: a double's 15 digits at the least (a Float of 3 digits still holds a double)
+    digits = max(15, min([EVAL_DIGITS] + [prec_to_dps(f._prec) for e in (a, b) for f in e.atoms(sp.Float)]))
     bound = 10.0 ** (4 - digits)
+    noise = 100 * 10.0 ** -digits  # what rounding can leave of a coefficient that cancels, per unit of the largest
     scale = max([abs(float(c)) for c in (*left.values(), *right.values())], default=0.0)
-    residual = max([abs(float(left.get(k, 0) - right.get(k, 0))) for k in set(left) | set(right)], default=0.0)
-    relative = residual / scale if scale > 0 else (0.0 if residual == 0 else float("inf"))
-    return Equality(relative <= bound, False, relative, bound)
+    if scale == 0:
+        return Equality(True, False, 0.0, bound)
+    same, worst = True, 0.0
+    for k in set(left) | set(right):
+        x, y = float(left.get(k, 0)), float(right.get(k, 0))
+        diff = abs(float(left.get(k, 0) - right.get(k, 0)))  # the difference in the high precision, then a double
+        worst = max(worst, diff / scale)
+        if diff > bound * (abs(x) + abs(y)) + noise * scale:  # each coefficient to its own rounding level
+            same = False
+    return Equality(same, False, worst, bound)
 
 
 def _numeric_form(p: sp.Expr) -> dict[sp.Expr, sp.Float]:

@@ -229,6 +229,8 @@ def test_what_asks_for_mass_matrix_gravity_and_velocity_entries(tmp_path):
     # the lower-triangle name of the same entry is accepted; giving both is an error
     swapped = full.replace("M12 = ", "M21 = ")
     assert grade(swapped, "hw.txt", robot=robot, what=what) == []
+    wrong21 = swapped.replace("M21 = ", "M21 = m2*q2 + ", 1)  # a finding names the file's M21, not M12
+    assert [(f.equation, f.kind) for f in grade(wrong21, "hw.txt", robot=robot, what=what)] == [("M21", "extra")]
     with pytest.raises(SymdynError, match=r"line 12: M21 is given twice \(line 6 gives M12\)"):
         grade(full + "M21 = 0\n", "hw.txt", robot=robot, what=what)
     missing = "\n".join(line for line in full.splitlines() if not line.startswith(("M22", "G1")))

@@ -40,3 +40,12 @@ def test_a_real_difference_is_found_even_far_below_the_size_of_the_terms():
     result = equal(a, b)
     assert not result and 1e-21 < result.residual < 1e-19
     assert not equal(a, a + sp.sin(q1) / 10**6)
+
+
+def test_a_small_genuine_term_beside_a_large_one_is_found():
+    """Each coefficient is held to its own rounding level: a term 1e-12 the size of the largest,
+    present on one side only, is a difference even with 15-digit numbers (the largest coefficient
+    alone used to set the scale, which hid it)."""
+    x, y = sp.symbols("x y")
+    assert not equal(sp.Float(1e9, 15) * x + sp.Float(1e-3, 15) * y, sp.Float(1e9, 15) * x)
+    assert not equal(sp.Float("0.5", 3) * x, x)  # a 3-digit number does not make 0.5 equal to 1

@@ -146,14 +146,21 @@ def _special(path: Path) -> bool:
     return not stat.S_ISREG(mode) and not stat.S_ISDIR(mode)
 
 
-def _stage(path: Path, text: str, directory: Path | None = None) -> str:
-    """Write ``text`` to a new temporary file next to ``path`` (or in ``directory``); returns its
-    name. It gets the permission bits of the file it will replace (0644 for a new one)."""
+def _open_for(fd_or_path, content: str | bytes):
+    """A file object for ``content``: binary for bytes (a PNG), UTF-8 text with \\n line ends else."""
+    if isinstance(content, bytes):
+        return open(fd_or_path, "wb")
+    return open(fd_or_path, "w", encoding="utf-8", newline="\n")
+
+
+def _stage(path: Path, text: str | bytes, directory: Path | None = None) -> str:
+    """Write ``text`` (or bytes) to a new temporary file next to ``path`` (or in ``directory``);
+    returns its name. It gets the permission bits of the file it will replace (0644 for a new one)."""
     if path.exists() and path.is_dir():
         raise SymdynError(str(path), "", "cannot write output: a directory is in the way")
     fd, tmp = tempfile.mkstemp(prefix=_temp_name(path), suffix=TEMP_SUFFIX, dir=directory or path.parent)
     try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
+        with _open_for(fd, text) as fh:
             fh.write(text)
             fh.flush()
             os.fsync(fh.fileno())
@@ -169,8 +176,9 @@ def _stage(path: Path, text: str, directory: Path | None = None) -> str:
     return tmp
 
 
-def write_all_atomic(files: Mapping[Path, str]) -> list[Path]:
-    """Write several files: every one is first staged as a temporary file, then all are renamed.
+def write_all_atomic(files: Mapping[Path, str | bytes]) -> list[Path]:
+    """Write several files (text, or bytes such as a PNG): every one is first staged as a
+    temporary file, then all are renamed.
 
     A failure (disk full, permissions, Ctrl-C) while staging leaves every existing file as
     it was; the renames come last, each atomic. Returns the paths written, in order.
@@ -179,12 +187,13 @@ def write_all_atomic(files: Mapping[Path, str]) -> list[Path]:
     current: Path | None = None
     try:
         for path, text in files.items():
-            current = _resolve(Path(path))
-            ensure_directory(current.parent)
-            if _special(current):  # a device or FIFO: write through, nothing to rename
-                with open(current, "w", encoding="utf-8", newline="\n") as fh:
+            current = Path(path)
+            if _special(current):  # a device or FIFO (/dev/stdout into a pipe): write through the path as given
+                with _open_for(current, text) as fh:
                     fh.write(text)
                 continue
+            current = _resolve(current)
+            ensure_directory(current.parent)
             clean_stale(current.parent)
             staged.append((_stage(current, text), current))
         for tmp, path in staged:
@@ -200,8 +209,8 @@ def write_all_atomic(files: Mapping[Path, str]) -> list[Path]:
     return [Path(p) for p in files]
 
 
-def write_atomic(path: Path, text: str) -> None:
-    """Replace ``path`` with ``text`` so that readers see the old or the new file, never a part."""
+def write_atomic(path: Path, text: str | bytes) -> None:
+    """Replace ``path`` with ``text`` (or bytes) so that readers see the old or the new file, never a part."""
     write_all_atomic({Path(path): text})
 
 

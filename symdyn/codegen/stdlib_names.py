@@ -109,7 +109,7 @@ CXX_GLOBALS: frozenset[str] = frozenset("""
     log1pf32x log1pf64 log1pf64x log1pl log2 log2f log2f128 log2f32 log2f32x log2f64 log2f64x log2l logb logbf
     logbf128 logbf32 logbf32x logbf64 logbf64x logbl logf logf128 logf32 logf32x logf64 logf64x logl longjmp
     lrand48 lrand48_r lrint lrintf lrintf128 lrintf32 lrintf32x lrintf64 lrintf64x lrintl lround lroundf
-    lroundf128 lroundf32 lroundf32x lroundf64 lroundf64x lroundl lseek lseek64 lutimes madvise malloc
+    lroundf128 lroundf32 lroundf32x lroundf64 lroundf64x lroundl lseek lseek64 lutimes madvise main malloc
     math_errhandling max_align_t mblen mbrlen mbrtowc mbsinit mbsnrtowcs mbsrtowcs mbstate_t mbstowcs mbtowc
     mcontext_t memccpy memchr memcmp memcpy memfd_create memfrob memmem memmove mempcpy memrchr memset mincore
     mkdtemp mkostemp mkostemp64 mkostemps mkostemps64 mkstemp mkstemp64 mkstemps mkstemps64 mktemp mktime mlock

@@ -54,8 +54,9 @@ class FieldReader:
     def error(self, path: str, message: str) -> SymdynError:
         return SymdynError(self.file, path, message, line=self.doc.line(path))
 
-    def warn(self, path: str, message: str) -> None:
-        self.warnings.append(SymdynWarning(self.file, path, message, line=self.doc.line(path)))
+    def warn(self, path: str, message: str, **kind) -> None:
+        """A warning at ``path`` (``kind``/``value``: see :class:`~symdyn.errors.SymdynWarning`)."""
+        self.warnings.append(SymdynWarning(self.file, path, message, line=self.doc.line(path), **kind))
 
     # -- generic shapes -----------------------------------------------------
     def mapping(self, value: Any, path: str, keys: tuple[str, ...], required: tuple[str, ...] = (), what: str = "a mapping") -> Mapping:

@@ -365,7 +365,11 @@ class _Loader(FieldReader):
         return v
 
     def tolerance_field(self, value: Any) -> float:
-        """The description's structure-recovery tolerance (rad): a number in [0, 0.1)."""
+        """The description's structure-recovery tolerance (rad): a number in [0, 0.1), written as a
+        number or as a numeric string (YAML reads ``1e-4``, without a point, as one)."""
+        if isinstance(value, str) and value.strip():
+            e = self._expr(value, "tolerance")
+            value = float(e) if e.is_number and e.is_real else value
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 <= value < K.MAX_TOLERANCE:
             raise self.error("tolerance", f"must be a number of radians in [0, {K.MAX_TOLERANCE:g}) (numbers within it of exact "
                                           f"right angles, zeros and ones are taken as exact), got {_kind(value)}")
@@ -385,7 +389,7 @@ class _Loader(FieldReader):
         if len(found) == 1:
             path, x, off, exact = found[0]
             self.warn(path, f"angle {x!r} is {off:.2g} rad from {exact} (angles within {tolerance:g} rad of a multiple of pi/2 "
-                            f"are taken as exact): write {exact} if that is meant, or {fix}")
+                            f"are taken as exact): write {exact} if that is meant, or {fix}", kind="near_right_angle", value=largest)
             return
         names = []
         for path, *_ in found:
@@ -398,7 +402,7 @@ class _Loader(FieldReader):
         spread = f"{low:.2g}" if f"{low:.2g}" == f"{largest:.2g}" else f"{low:.2g} to {largest:.2g}"
         self.warn(found[0][0], f"{len(found)} angles of {shown} are {spread} rad from multiples of pi/2 (such as 1.5708 for pi/2; "
                                f"within {tolerance:g} rad they are taken as exact): they are used as written; write pi/2 where it "
-                               f"is meant, or {fix}")
+                               f"is meant, or {fix}", kind="near_right_angle", value=largest)
 
     def check_length(self, v: sp.Expr, path: str) -> None:
         x = self.numeric(v)

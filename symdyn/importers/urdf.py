@@ -298,9 +298,13 @@ def _snap_rotation(R: np.ndarray) -> np.ndarray:
 
 
 def _symdyn_description(raw: bytes) -> bool:
-    """The bytes look like a symdyn description: a top-level ``symdyn:`` key (before any XML)."""
-    text = raw[:65536].decode("utf-8", "replace")
-    return re.search(r"^symdyn\s*:", text, re.M) is not None and "<robot" not in text
+    """The bytes look like a symdyn description, in YAML or JSON (a BOM and comments allowed):
+    not XML, with a ``symdyn`` or ``links`` key."""
+    text = raw[:65536].decode("utf-8", "replace").lstrip("\ufeff")
+    body = "\n".join(line for line in text.splitlines() if not line.lstrip().startswith("#")).lstrip()
+    if not body or body.startswith("<"):
+        return False
+    return re.search(r'(?:^|[{,])\s*"?(?:symdyn|links)"?\s*:', body, re.M) is not None
 
 
 class _Urdf:
@@ -726,8 +730,8 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
     given = name if name else u.robot_name
     if robot_name != given:  # robot names are lower case: say so rather than change it silently
         where = f"--name {given!r}" if name else f"the URDF's robot name {_q(given)}"
-        summary.append(f"  name:     {robot_name} (from {where}: a robot name is lower case letters, digits and underscores, "
-                       "the prefix of its generated C names and files)")
+        summary.append(f"  name:     {robot_name} (from {where}: a robot name starts with a letter and has lower case letters, "
+                       "digits and single underscores, the prefix of its generated C names and files)")
     reach = sum(math.hypot(*u.joints[j].origin[:3, 3]) for j in route_joints)  # hypot: no overflow in the squares
     if reach > MILLIMETRE_REACH:
         warnings.append(f"the joint origins from {_q(base)} to {_q(tip)} add up to {reach:.4g} m: URDF lengths are metres "

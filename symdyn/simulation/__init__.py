@@ -166,10 +166,13 @@ def _vector(x, n: int, name: str) -> np.ndarray:
 #: a run takes at most this many steps and keeps at most this many samples (memory: n doubles each)
 MAX_STEPS = 10**7
 MAX_SAMPLES = 10**6
-#: rk45 takes at most this many steps, accepted and rejected, per fixed step of dt (and at least
-#: RK45_MIN_STEPS): past it the motion has stiffened and the run stops with an error
+#: rk45 takes at most max(RK45_MIN_STEPS, RK45_STEPS_PER_SECOND T, RK45_STEPS_PER_DT T/dt) steps,
+#: accepted and rejected (about 6 ms of work each): free motion needs about 1,200 a simulated
+#: second at dt = 1 ms, an arm spun to 1,000 rad/s 13,000; past the bound the motion is too fast
+#: or stiff for rk45's tolerances and the run stops with an error
+RK45_MIN_STEPS = 20000
+RK45_STEPS_PER_SECOND = 20000
 RK45_STEPS_PER_DT = 5
-RK45_MIN_STEPS = 2000
 
 
 def check_times(t_end: float, dt: float, every: float | None = None) -> None:
@@ -260,11 +263,11 @@ class _Stiff(Exception):
 
 def _adaptive(accel, q, qd, times, max_step, progress=None):
     """(Q, QD) at ``times`` by adaptive Dormand–Prince steps no longer than ``max_step``, at most
-    max(RK45_MIN_STEPS, RK45_STEPS_PER_DT · T/max_step) steps accepted and rejected (each costs
-    6 evaluations of the dynamics: the bound counts those)."""
+    max(RK45_MIN_STEPS, RK45_STEPS_PER_SECOND T, RK45_STEPS_PER_DT T/max_step) steps accepted and
+    rejected (each costs 6 evaluations of the dynamics: the bound counts those)."""
     n = len(q)
     t_end = float(times[-1])
-    bound = max(RK45_MIN_STEPS, int(RK45_STEPS_PER_DT * t_end / max_step))
+    bound = max(RK45_MIN_STEPS, int(RK45_STEPS_PER_SECOND * t_end), int(RK45_STEPS_PER_DT * t_end / max_step))
     state = {"evals": 0, "t": 0.0, "reported": 0.0, "qdd": 0.0, "joint": 0, "qd": 0.0}
 
     def f(t, y):
@@ -294,10 +297,10 @@ def _adaptive(accel, q, qd, times, max_step, progress=None):
                 raise SymdynError(None, "", f"rk45 failed: {sol.message}")
             ys = sol.y.T
     except _Stiff:
-        raise SymdynError(None, "", f"rk45 took more than {bound} steps (accepted and rejected) and reached only "
-                          f"t = {state['t']:.3g} s of {t_end:g} s: the motion stiffened (joint {state['joint'] + 1} accelerates "
-                          f"at up to {state['qdd']:.3g}, rates reach {state['qd']:.3g}); use a fixed-step method "
-                          "(--method rk4 with a small --dt) or smaller torques") from None
+        raise SymdynError(None, "", f"rk45 took more than {bound} steps (accepted and rejected) and reached only about "
+                          f"t = {state['t']:.3g} s of {t_end:g} s: the motion is too fast or stiff for its tolerances (joint "
+                          f"{state['joint'] + 1} accelerates at up to {state['qdd']:.3g}, rates reach {state['qd']:.3g}); use a "
+                          "fixed-step method (--method rk4 with a small --dt), smaller torques or a shorter --duration") from None
     if progress:
         progress(1.0)
     return ys[:, :n], ys[:, n:]

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import SymdynError
 
-__all__ = ["require_matplotlib", "plot_simulation", "simulation_figure", "plot_series"]
+__all__ = ["require_matplotlib", "plot_simulation", "simulation_png", "simulation_figure", "plot_series"]
 
 PLOT_HINT = "plotting needs matplotlib: pip install 'symdyn[plot]' (or pip install matplotlib)"
 
@@ -43,11 +43,23 @@ def plot_series(path: Path, t: np.ndarray, series: np.ndarray, *, title: str, yl
 
 
 def plot_simulation(path: Path, result, *, deg: bool = False, revolute: Sequence[bool] | None = None, title: str = "") -> None:
-    """Joint positions, rates and total energy of a simulation, one panel each, saved to ``path``."""
+    """Joint positions, rates and total energy of a simulation, one panel each, written to ``path``
+    (PNG, atomically: :func:`symdyn.codegen.files.write_atomic`)."""
+    from ..codegen.files import write_atomic
+
+    write_atomic(Path(path), simulation_png(result, deg=deg, revolute=revolute, title=title))
+
+
+def simulation_png(result, *, deg: bool = False, revolute: Sequence[bool] | None = None, title: str = "") -> bytes:
+    """The PNG bytes of :func:`plot_simulation`."""
+    import io
+
     plt = require_matplotlib()
     fig = simulation_figure(result, deg=deg, revolute=revolute, title=title)
-    fig.savefig(path)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png")
     plt.close(fig)
+    return buf.getvalue()
 
 
 def simulation_figure(result, *, deg: bool = False, revolute: Sequence[bool] | None = None, title: str = ""):

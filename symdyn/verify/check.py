@@ -105,19 +105,26 @@ def singular_jacobian(J) -> bool:
     return not abs(np.linalg.det(J)) >= SINGULAR_TOL * (np.linalg.norm(J) / np.sqrt(n)) ** n
 
 
-def relative_error(got, ref, terms: float = 0.0) -> float:
-    """max |got − ref| / max(1, max |ref|, terms), NaN-aware (NaN where ref is NaN is agreement).
+def relative_error(got, ref, terms=0.0) -> float:
+    """max over entries of |got − ref| / max(1, max |ref|, the entry's terms), NaN-aware (NaN where
+    ref is NaN is agreement).
 
-    ``terms``: the size of the terms that make up the output (:func:`term_scale`), so that an
-    output that cancels to about 0 (G of a horizontal joint, cos(pi/2) times 1e9 kg) is judged
-    against the rounding of its terms, not against its own size."""
+    ``terms``: the size of the terms that make up each entry (:class:`TermScales`: an array of one
+    state's output shape, broadcast over the states, or a number), so that an entry that cancels
+    to about 0 (G of a vertical joint, cos(pi/2) times 1e9 kg) is judged against the rounding of
+    its terms, not against its own size."""
     got, ref = np.asarray(got, float), np.asarray(ref, float)
     both_nan = np.isnan(got) & np.isnan(ref)
     diff = np.where(both_nan, 0.0, np.abs(got - ref))
     if np.any(np.isnan(diff)):
         return float("inf")
-    scale = max(1.0, float(np.max(np.abs(np.where(np.isnan(ref), 0.0, ref)), initial=0.0)), float(terms))
-    return float(np.max(diff, initial=0.0) / scale)
+    scale = max(1.0, float(np.max(np.abs(np.where(np.isnan(ref), 0.0, ref)), initial=0.0)))
+    terms = np.asarray(terms, float)
+    if terms.ndim and ref.ndim and terms.shape != ref.shape[1:]:
+        terms = np.asarray(float(terms.max(initial=0.0)))  # shapes differ: the largest, for every entry
+    if not diff.size:
+        return 0.0
+    return float(np.max(diff / np.maximum(scale, terms)))
 
 
 # -- C ---------------------------------------------------------------------------------------------
@@ -424,76 +431,158 @@ def singular_states(chain, Q: np.ndarray) -> np.ndarray:
 
 
 class TermScales:
-    """The size of the terms that make up each function's outputs at the check's states
-    (:meth:`of`; 0 where it is not estimated): for the outputs linear in the inertial parameters
-    π (τ, M, V, G, B, C, the energies) the largest sum over the parameters of |π_l| times the
-    length of the moment (force) that τ_k projects on its axis for a unit π_l
-    (:func:`~symdyn.verify.numeric_ne.regressor` with ``magnitudes``); for forward dynamics |M⁻¹| (|τ| + the terms of h + the
-    terms of M |q̈|). An output that cancels to about 0 (G of a horizontal joint) keeps the
-    rounding of its terms: agreement is judged against those."""
+    """The size of the terms that make up each entry of a function's outputs, the largest over
+    the check's states (:meth:`of`: an array of one state's output shape, or 0 where it is not
+    estimated). An output that cancels to about 0 (G of a vertical joint, cos(pi/2) times 1e9
+    kg), or one computed by differences of large torques (the finite-difference derivatives
+    of a 1e9 kg link), keeps the rounding of its terms: its agreement is judged against them.
+
+    The terms of τ_i are Σ_l |π_l| times the length of the moment (force) that τ_i projects on
+    its axis for a unit π_l (:func:`~symdyn.verify.numeric_ne.regressor` with ``magnitudes``);
+    M, V, G, h, B, C, Cm and the energies follow from them; ∂τ/∂x row i has τ_i's; forward
+    dynamics |M⁻¹| (|τ| + terms of h + terms of M |q̈|); the Cartesian terms the same products
+    with |J⁻¹| (Mx = J⁻ᵀ M J⁻¹ and the rest, 6.99–6.107). Each entry's error is
+    |got − ref| / max(1, max |ref|, its terms) (:func:`relative_error`)."""
 
     def __init__(self, robot: Robot, values: Mapping[sp.Symbol, float], inputs: Mapping[str, np.ndarray]):
+        self.robot = robot
         self.chain = numeric_chain(robot, values)
         self.drives = drive_columns(robot)
         self.pi = np.abs(chain_parameters(self.chain, self.drives))
         self.n = robot.dof
         self.inputs = inputs
-        self._M: dict[int, np.ndarray] = {}
-        self._V: dict[int, float] = {}
+        self._cache: dict = {}
+
+    # -- per state -------------------------------------------------------------------------------
+    def _memo(self, key, make):
+        if key not in self._cache:
+            self._cache[key] = make()
+        return self._cache[key]
 
     def _terms(self, q, qd, qdd, gravity=True, friction=True) -> np.ndarray:
+        """(n,) the terms of τ at one state."""
         return NE.regressor(self.chain, q, qd, qdd, self.drives, gravity=gravity, friction=friction, magnitudes=True) @ self.pi
 
-    def _M_terms(self, k: int) -> np.ndarray:
-        if k not in self._M:
-            eye, zero = np.eye(self.n), np.zeros(self.n)
-            self._M[k] = np.column_stack([self._terms(self.inputs["q"][k], zero, eye[j], False, False) for j in range(self.n)])
-        return self._M[k]
+    def _tau(self, k):
+        return self._memo(("tau", k), lambda: self._terms(self.inputs["q"][k], self.inputs["qd"][k], self.inputs["qdd"][k]))
 
-    def _V_terms(self, k: int) -> float:  # V at unit rates and pairs of them: the terms of B, C and Cm
-        if k not in self._V:
-            eye, zero, q = np.eye(self.n), np.zeros(self.n), self.inputs["q"][k]
-            self._V[k] = max(float(self._terms(q, eye[i] + eye[j], zero, False, False).max())
-                             for i in range(self.n) for j in range(i, self.n))
-        return self._V[k]
+    def _h(self, k):
+        return self._memo(("h", k), lambda: self._terms(self.inputs["q"][k], self.inputs["qd"][k], np.zeros(self.n)))
 
-    def _potential(self, k: int) -> float:  # u = -sum g . (m p + R m c): |g| (|m p| + |m c|) over the links
-        g = float(np.linalg.norm(self.chain.gravity))
-        total = 0.0
-        for T, (m, pc, _) in zip(NE._joint_frames0(self.chain, self.inputs["q"][k]), NE._mass_props(self.chain)):
-            total += g * (np.linalg.norm(m * T[:3, 3]) + np.linalg.norm(m * pc))
-        return float(total)
+    def _V(self, k, qd):
+        return self._terms(self.inputs["q"][k], qd, np.zeros(self.n), False, False)
 
-    def _forward(self, k: int) -> float:
-        Q, QD, T = self.inputs["q"], self.inputs["qd"], self.inputs["tau"]
-        try:
-            Minv = np.abs(np.linalg.inv(NE.mass_matrix(self.chain, Q[k])))
-        except np.linalg.LinAlgError:
-            return 0.0
-        qdd = Minv @ np.abs(T[k])
-        return float((Minv @ (np.abs(T[k]) + self._terms(Q[k], QD[k], np.zeros(self.n)) + self._M_terms(k) @ qdd)).max())
-
-    def of(self, name: str) -> float:
-        Q, QD, QDD = self.inputs["q"], self.inputs["qd"], self.inputs["qdd"]
+    def _G(self, k):
         zero = np.zeros(self.n)
-        per_state = {
-            "inverse_dynamics": lambda k: self._terms(Q[k], QD[k], QDD[k]).max(),
-            "inverse_dynamics_wrench": lambda k: self._terms(Q[k], QD[k], QDD[k]).max(),
-            "mass_matrix": lambda k: self._M_terms(k).max(),
-            "dynamics_terms": lambda k: max(self._M_terms(k).max(), self._terms(Q[k], QD[k], zero).max()),
-            "velocity_terms": lambda k: self._terms(Q[k], QD[k], zero, False, False).max(),
-            "gravity_terms": lambda k: self._terms(Q[k], zero, zero, True, False).max(),
-            "coriolis_coefficients": self._V_terms,
-            "centrifugal_coefficients": self._V_terms,
-            "coriolis_matrix": lambda k: self._V_terms(k) * max(1.0, float(np.abs(QD[k]).max())),
-            "kinetic_energy": lambda k: 0.5 * np.abs(QD[k]) @ self._M_terms(k) @ np.abs(QD[k]),
-            "potential_energy": self._potential,
-            "forward_dynamics": self._forward,
-        }
-        if name not in per_state:
-            return 0.0
+        return self._memo(("G", k), lambda: self._terms(self.inputs["q"][k], zero, zero, True, False))
+
+    def _M(self, k) -> np.ndarray:
+        eye, zero, q = np.eye(self.n), np.zeros(self.n), self.inputs["q"][k]
+        return self._memo(("M", k), lambda: np.column_stack([self._terms(q, zero, eye[j], False, False) for j in range(self.n)]))
+
+    def _rates(self):
+        """Unit rates and pairs of them: the probes of B, C and Cm (and Bx, Cx)."""
+        eye = np.eye(self.n)
+        return [eye[i] + eye[j] if i != j else eye[i] for i in range(self.n) for j in range(i, self.n)]
+
+    def _V_rows(self, k) -> np.ndarray:
+        """(n,) the largest terms of V_i at unit rates and pairs of them."""
+        return self._memo(("Vrows", k), lambda: np.max([self._V(k, v) for v in self._rates()], axis=0))
+
+    def _Minv(self, k):
+        def make():
+            M = NE.mass_matrix(self.chain, self.inputs["q"][k])
+            if singular_states(self.chain, self.inputs["q"][k:k + 1])[0]:
+                return None
+            return np.abs(np.linalg.inv(M))
+        return self._memo(("Minv", k), make)
+
+    def _Jinv(self, k):
+        """|J⁻¹| of the task Jacobian at state k (None without a task or at a singular J)."""
+        def make():
+            task = self.robot.task
+            if task is None:
+                return None
+            rows = [COMPONENT_ROWS[c] for c in task.components]
+            J = NE.jacobian(self.chain, self.inputs["q"][k], frame=task.frame)[rows]
+            if singular_jacobian(J):
+                return None
+            return np.abs(np.linalg.inv(J))
+        return self._memo(("Jinv", k), make)
+
+    def _jdot(self, k, qd):
+        from .numeric_lagrange import jacobian_dot_qd
+
+        rows = [COMPONENT_ROWS[c] for c in self.robot.task.components]
+        return np.abs(jacobian_dot_qd(self.chain, self.inputs["q"][k], qd, self.robot.task.frame)[rows])
+
+    # -- per function ----------------------------------------------------------------------------
+    def _state(self, name: str, k: int):
+        """The term sizes of one state's outputs of ``name`` (flattened as the reference is), or None."""
+        n = self.n
+        qd = np.abs(self.inputs["qd"][k])
+        if name in ("inverse_dynamics", "inverse_dynamics_wrench"):
+            return self._tau(k)
+        if name == "mass_matrix":
+            return self._M(k)
+        if name == "dynamics_terms":
+            return np.concatenate([self._M(k).ravel(), self._h(k)])
+        if name == "velocity_terms":
+            return self._V(k, self.inputs["qd"][k])
+        if name == "gravity_terms":
+            return self._G(k)
+        if name in ("coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix"):
+            cols = len(velocity_pairs(n)) if name == "coriolis_coefficients" else n
+            factor = max(1.0, float(qd.max(initial=0.0))) if name == "coriolis_matrix" else 1.0
+            return np.repeat(self._V_rows(k)[:, None] * factor, cols, axis=1)
+        if name == "kinetic_energy":
+            return np.array(0.5 * qd @ self._M(k) @ qd)
+        if name == "potential_energy":
+            g = float(np.linalg.norm(self.chain.gravity))
+            frames = zip(NE._joint_frames0(self.chain, self.inputs["q"][k]), NE._mass_props(self.chain))
+            return np.array(sum(g * (np.linalg.norm(m * T[:3, 3]) + np.linalg.norm(m * pc)) for T, (m, pc, _) in frames))
+        if name == "inverse_dynamics_derivatives":  # row i of d tau / dq and d tau / dqd: the terms of tau_i
+            rows = np.repeat(self._tau(k), n)
+            return np.concatenate([rows, rows])
+        Minv = self._Minv(k)
+        if name == "forward_dynamics":
+            if Minv is None:
+                return None
+            tau = np.abs(self.inputs["tau"][k])
+            return Minv @ (tau + self._h(k) + self._M(k) @ (Minv @ tau))
+        if name == "forward_dynamics_derivatives":  # -M^-1 d tau/dx at qdd = FD: |M^-1| times the terms of tau
+            if Minv is None:
+                return None
+            rows = np.repeat(Minv @ self._tau(k), n)
+            return np.concatenate([rows, rows, np.zeros(n * n)])
+        Jinv = self._Jinv(k) if name.startswith("cartesian_") else None
+        if Jinv is None:
+            return None
+        M = self._M(k)
+        if name == "cartesian_mass_matrix":
+            return Jinv.T @ M @ Jinv
+        if name == "cartesian_gravity_terms":
+            return Jinv.T @ self._G(k)
+        if name == "cartesian_velocity_terms":
+            return Jinv.T @ (self._V(k, self.inputs["qd"][k]) + M @ Jinv @ self._jdot(k, self.inputs["qd"][k]))
+        if name in ("cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients"):  # J^T Vx probed with unit rates
+            rows = np.max([self._V(k, v) + M @ Jinv @ self._jdot(k, v) for v in self._rates()], axis=0)
+            cols = len(velocity_pairs(n)) if name == "cartesian_coriolis_coefficients" else n
+            return np.repeat(rows[:, None], cols, axis=1)
+        return None
+
+    def of(self, name: str):
+        """The largest term sizes of ``name``'s outputs over the states (an array of one state's
+        output shape, flattened as the reference), or 0.0 where they are not estimated."""
+        best = None
         with np.errstate(all="ignore"):
-            return float(max((per_state[name](k) for k in range(len(Q))), default=0.0))
+            for k in range(len(self.inputs["q"])):
+                got = self._state(name, k)
+                if got is None:
+                    continue
+                got = np.nan_to_num(np.asarray(got, float), nan=0.0, posinf=0.0)
+                best = got if best is None else np.maximum(best, got)
+        return 0.0 if best is None else best
 
 
 # -- the whole check -------------------------------------------------------------------------------

@@ -140,8 +140,19 @@ def test_no_output_overwrites_an_input(tmp_path):
     inside = folder / "one_link_dynamics.h"
     inside.write_text(robot.read_text())
     code, _, err = run("derive", str(inside), "-o", str(tmp_path / "out"), "--quiet")
-    assert code == 1 and "where derive writes one_link's outputs: refusing to overwrite an input" in err, err
-    assert robot.read_bytes() == before and inside.read_text() == robot.read_text()
+    assert code == 1 and "derive would write one_link's one_link_dynamics.h here" in err, err
+    assert inside.read_text() == robot.read_text()
+    # an output that is a link to the input (it would be written through)
+    inside.unlink()
+    (folder / "one_link_dynamics.py").symlink_to(robot)
+    code, _, err = run("derive", str(robot), "-o", str(tmp_path / "out"), "--quiet")
+    assert code == 1 and "refusing to overwrite an input" in err and robot.read_bytes() == before, err
+    # a file of another name in the folder is no output: derived, kept
+    (folder / "one_link_dynamics.py").unlink()
+    other = folder / "one_link_v2.yaml"
+    other.write_text(robot.read_text())
+    code, _, err = run("derive", str(other), "-o", str(tmp_path / "out"), "--quiet", "--targets", "python")
+    assert code == 0 and other.read_text() == robot.read_text(), err
 
 
 def test_every_command_creates_one_missing_folder_and_refuses_a_missing_tree(tmp_path):

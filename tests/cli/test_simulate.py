@@ -102,7 +102,10 @@ def test_every_textbook_robot_simulates_with_no_flags(name, tmp_path):
 @pytest.mark.parametrize("table, words", [
     ("t,tau1\n0,1\n0.5,5O\n1,0\n", "line 3, column 2 (tau1): '5O' is not a number"),  # a letter O
     ("0,1\n0.5,\n1,0\n", "line 2, column 2 (tau1): empty cell"),
-    ("0,1\n0.5\n1,0\n", "line 2: 1 cells, expected 2 (t, tau1..tau1)"),
+    ("0,1\n0.5\n1,0\n", "line 2: 1 cell, expected 2 (t, tau1..tau1)"),
+    ("O,1O\n0,1\n", "line 1, column 1 (t): 'O' is not a number"),  # letter-O typos are no header
+    ("t;tau1\n0;1\n", "line 1: the cells are separated by semicolons: separate them by commas"),
+    ("0\t1\n", "line 1: the cells are separated by tabs"),
     ("0,1\n0.5,nan\n1,0\n", "line 2, column 2 (tau1): 'nan' is not a finite number"),
     ("0,1\n0.5,inf\n", "line 2, column 2 (tau1): 'inf' is not a finite number"),
     ("0,1\n0.5,2\n0.5,3\n", "line 3, column 1 (t): time 0.5 s does not increase (line 2 has 0.5 s)"),
@@ -123,21 +126,25 @@ def test_a_torque_table_with_a_bad_cell_is_a_one_line_error_and_writes_nothing(t
     assert not out.exists() and stdout == ""
 
 
-def test_a_torque_table_that_ends_early_is_held_with_a_warning(tmp_path):
+def test_a_torque_table_that_ends_early_or_starts_late_is_held_with_a_warning(tmp_path):
     path = tmp_path / "tau.csv"
-    path.write_text("t,tau1\n# a comment\n0,1\n\n0.05,2\n")
+    path.write_text("\ufefft,tau1\r\n# a comment\r\n0.02,1\r\n\r\n0.05,2\r\n")  # a BOM and CRLF line ends too
     out = tmp_path / "run.csv"
-    code, _, err = run("simulate", "robots/one_link.yaml", "--tau-file", str(path), "--duration", "0.1", "--csv", str(out))
+    code, _, err = run("simulate", "robots/one_link.yaml", "--tau-file", str(path), "--duration", "0.1", "--every", "0.01",
+                       "--csv", str(out))
     assert code == 0 and "the table ends at t = 0.05 s, before the end of the run (0.1 s): its last row is held" in err, err
+    assert "the table starts at t = 0.02 s, after the start of the run: its first row is held before" in err
     data = np.loadtxt(out, delimiter=",", skiprows=1)
-    assert data[-1, -1] == 2.0 and data[0, -1] == 1.0
+    np.testing.assert_allclose(data[:, -1], [1, 1, 1, 4 / 3, 5 / 3, 2, 2, 2, 2, 2, 2])  # held, linear, held
 
 
-def test_rk45_that_stiffens_stops_with_one_line_naming_a_fixed_step_method():
-    code, out, err = run("simulate", "robots/planar_2r.yaml", "--tau", "1e6,0", "--method", "rk45", "--duration", "0.1", "--quiet")
+def test_rk45_past_its_step_bound_stops_with_one_line_naming_a_fixed_step_method():
+    lowered = "import symdyn.simulation as S; S.RK45_MIN_STEPS = S.RK45_STEPS_PER_SECOND = 500; "  # a short test
+    code, out, err = run("simulate", "robots/planar_2r.yaml", "--tau", "1e6,0", "--method", "rk45", "--duration", "0.1", "--quiet",
+                         pre=lowered)
     assert code == 1 and err.count("\n") == 1 and "Traceback" not in err, err
-    assert "robots/planar_2r.yaml: rk45 took more than 2000 steps (accepted and rejected)" in err
-    assert "the motion stiffened" in err and "--method rk4" in err
+    assert "robots/planar_2r.yaml: rk45 took more than 500 steps (accepted and rejected)" in err
+    assert "too fast or stiff for its tolerances" in err and "--method rk4" in err
 
 
 @pytest.mark.parametrize("args", [["--duration", "-1"], ["--dt", "0"], ["--every", "-0.1"], ["--q0", "0,"], ["--tau", ",1"],

@@ -462,7 +462,7 @@ def test_a_name_that_changes_case_is_said_in_the_summary(tmp_path):
     path = urdf(tmp_path, GRIPPER, "body")
     done = _cli("import-urdf", str(path), "--base", "chest", "--tip", "sensor", "--name", "Panda", "-o", str(tmp_path / "p.yaml"))
     assert done.returncode == 0 and symdyn.load_robot(tmp_path / "p.yaml").name == "panda"
-    assert "  name:     panda (from --name 'Panda': a robot name is lower case letters, digits and underscores" in done.stdout
+    assert "  name:     panda (from --name 'Panda': a robot name starts with a letter and has lower case letters" in done.stdout
     done = _cli("import-urdf", str(path), "--base", "chest", "--tip", "sensor", "--name", "panda", "-o", str(tmp_path / "p.yaml"))
     assert done.returncode == 0 and "name:" not in done.stdout
 
@@ -514,6 +514,8 @@ def test_near_right_angles_are_one_warning_that_names_the_option(tmp_path):
     assert "'tolerance: 1e-5' in the description (import-urdf --tolerance 1e-5 writes it) or --tolerance 1e-5" in warned[0]
     done = _cli("validate", str(out))
     assert done.returncode == 0 and done.stderr.count("warning") == 1
+    done = _cli("count", str(out), "--tolerance", "1e-5")  # the command's tolerance settles the warning
+    assert done.returncode == 0 and "warning" not in done.stderr and "4 numbers taken as exact" in done.stderr, done.stderr
     done = _cli("import-urdf", str(path), "-o", str(out), "--tolerance", "1e-5")
     assert done.returncode == 0 and "warning" not in done.stderr, done.stderr
     r = symdyn.load_robot(out)
@@ -523,5 +525,8 @@ def test_near_right_angles_are_one_warning_that_names_the_option(tmp_path):
     snaps = symdyn.derive(r, cartesian=False).structure.snaps  # the description's tolerance is derive's default
     assert sorted(s.where for s in snaps if "rpy" in s.where) == [
         "links[0].origin.rpy[0]", "links[0].origin.rpy[2]", "links[1].origin.rpy[0]", "links[2].origin.rpy[1]"]
-    with pytest.raises(symdyn.SymdynError, match=r"tolerance: must be a number of radians in \[0, 0.1\)"):
-        symdyn.load_robot({"symdyn": 1, "name": "a", "tolerance": 0.5, "links": [{"joint": "revolute", "mass": 1}]})
+    for bad in (0.5, -1e-3, True, "pi", float("nan")):
+        with pytest.raises(symdyn.SymdynError, match=r"tolerance: must be a number of radians in \[0, 0.1\)"):
+            symdyn.load_robot({"symdyn": 1, "name": "a", "tolerance": bad, "links": [{"joint": "revolute", "mass": 1}]})
+    # YAML reads 1e-5 (no point), as the warning writes it, as a string: a number all the same
+    assert symdyn.load_robot("symdyn: 1\nname: a\ntolerance: 1e-5\nlinks:\n  - {joint: revolute, mass: 1}\n").tolerance == 1e-5

@@ -160,12 +160,23 @@ def test_exercise_6b_torques_agree_with_numeric_newton_euler():
     assert mod.gravity_terms(theta)[0] == pytest.approx(G1, rel=1e-13)
 
 
-def test_rk45_is_bounded_in_steps_and_says_what_stiffened():
-    """Huge torques make the adaptive steps tiny: past max(2000, 5 T/dt) steps the run stops with a
-    one-line error instead of running for minutes; the dynamics were evaluated at most 6 times a step."""
-    from symdyn.simulation import RK45_MIN_STEPS
+def test_rk45_is_bounded_in_steps_and_says_what_stiffened(monkeypatch):
+    """Huge torques make the adaptive steps tiny: past max(20000, 20000 T, 5 T/dt) steps (here
+    lowered to 500 to keep the test short) the run stops with a one-line error instead of running
+    for minutes; the dynamics were evaluated 6 times a step."""
+    import symdyn.simulation as SIM
 
-    module = model_of(robot("planar_2r")).module
+    monkeypatch.setattr(SIM, "RK45_MIN_STEPS", 500)
+    monkeypatch.setattr(SIM, "RK45_STEPS_PER_SECOND", 500)
+    model, calls = _counting(robot("planar_2r"))
+    with pytest.raises(symdyn.SymdynError, match=r"rk45 took more than 500 steps .* too fast or stiff for its tolerances \(joint \d accelerates"):
+        symdyn.simulate(model, [0, 0], None, [1e6, 0], t_end=0.1, dt=1e-3, method="rk45")
+    assert len(calls) == 6 * 500
+
+
+def _counting(r):
+    """A Model of robot ``r`` whose forward-dynamics calls are counted (the list it returns)."""
+    module = model_of(r).module
     calls = []
 
     class Counting:  # the generated module, counting its forward-dynamics calls
@@ -178,9 +189,16 @@ def test_rk45_is_bounded_in_steps_and_says_what_stiffened():
             calls.append(1)
             return module.forward_dynamics(*a, **k)
 
-    with pytest.raises(symdyn.SymdynError, match=r"rk45 took more than 2000 steps .* the motion stiffened \(joint \d accelerates"):
-        symdyn.simulate(Model(Counting()), [0, 0], None, [1e6, 0], t_end=0.1, dt=1e-3, method="rk45")
-    assert len(calls) == 6 * RK45_MIN_STEPS
+    return Model(Counting()), calls
+
+
+def test_rk45_bound_leaves_room_for_fast_ordinary_motion():
+    """An arm spun up by a constant torque for 1 s takes thousands of steps: within the bound, which
+    does not shrink with a longer largest step (dt 0.01 allowed 2,000 steps before: a false error)."""
+    model, calls = _counting(robot("planar_2r"))
+    res = symdyn.simulate(model, [0, 0], None, [100, 0], t_end=2.0, dt=1e-2, method="rk45", every=0.25)
+    assert res.t[-1] == 2.0 and np.abs(res.qd).max() > 50
+    assert len(calls) > 6 * 2000  # more than the old bound allowed
 
 
 @pytest.mark.parametrize("method", ["euler", "rk4", "rk45"])

@@ -5,7 +5,8 @@ machine's compilers: ``symdyn/codegen/stdlib_names.py`` is written from it.
   standard headers (C++17, C, POSIX and Eigen, under -std=c++17 and -std=gnu++17) declare or
   define as a macro is tried as ``namespace NAME { }`` after them, in one translation unit;
   those g++ refuses (functions, types, objects: ``namespace exp`` redeclared) and every
-  macro (``linux``, ``errno``) are the collisions.
+  macro (``linux``, ``errno``) are the collisions, and ``main``, which the including program
+  defines.
 * C: the header's names are NAME_ followed by its own suffixes (``NAME_real``, ``NAME_REAL``,
   ``NAME_sign``, ``NAME_params``, one per function): a robot whose name makes one of them an
   identifier of the C headers (``itimer``: ``ITIMER_REAL`` of <sys/time.h>) is a collision.
@@ -39,6 +40,8 @@ POSIX_HEADERS = "fcntl.h pthread.h sched.h strings.h sys/mman.h sys/time.h unist
 EIGEN_HEADERS = ["Eigen/Core", "Eigen/Dense"]
 CXX_STANDARDS = ("c++17", "gnu++17")
 C_STANDARDS = ("c99", "gnu99", "gnu11")
+#: what every program that includes the header declares at global scope itself
+PROGRAM_NAMES = frozenset({"main"})
 #: a robot name (symdyn.description.schema.ROBOT_NAME_RE, no leading underscore)
 ROBOT = re.compile(r"[a-z][a-z0-9_]*")
 
@@ -78,17 +81,23 @@ def cxx_collisions(cxx: str = "g++", eigen: str = "/usr/include/eigen3") -> set[
             proc = _run([cxx, *flags, "-fsyntax-only", "-fmax-errors=0", str(src)])
             lines = {int(k) for k in re.findall(r"probe\.cpp:(\d+):\d+: error", proc.stderr)}
             out |= (macros - keywords) | {names[k - head - 1] for k in lines if head < k <= head + len(names)}
-    return out
+    return out | PROGRAM_NAMES
 
 
 def c_suffixes() -> list[str]:
-    """The suffixes of the global names of the C and C++ headers: NAME_<suffix> (and NAME_UPPER_<SUFFIX>)."""
+    """The suffixes of the global names of the C and C++ headers, read off their templates:
+    ``{{ name }}_real``, ``{{ NAME }}_REAL``, the macros of a ``{% set macros = [...] %}`` list
+    (``{{ name }}_{{ m }}``), and one per emitted function (``{{ name }}_{{ f.name }}``)."""
     sys.path.insert(0, str(ROOT))
     from symdyn.codegen.functions import FUNCTIONS
 
-    own = ["real", "params", "params_default", "R", "sin", "cos", "tan", "sqrt", "fabs", "pow", "sign", "isfinite", "finite_",
-           "nan_", "size_ok_", "DOF", "USE_FLOAT", "SINGULAR_TOL"]
-    return own + ["REAL", "DOF", "USE_FLOAT", "SINGULAR_TOL", "DYNAMICS_H", "DYNAMICS_HPP"] + list(FUNCTIONS)
+    out: set[str] = set(FUNCTIONS)
+    for template in sorted((ROOT / "templates").glob("c*/*.j2")):
+        text = re.sub(r"/\*.*?\*/", "", template.read_text(), flags=re.S)  # names in comments are no names
+        out |= set(re.findall(r"\{\{ ?(?:name|NAME) ?\}\}_(\w+)", text))
+        for listed in re.findall(r"\{% set macros = \[([^\]]*)\] %\}", text):
+            out |= set(re.findall(r'"(\w+)"', listed))
+    return sorted(out)
 
 
 def c_collisions(cc: str = "gcc") -> set[str]:

@@ -33,7 +33,7 @@ def _worst(result) -> float:
     return max(v for row in result.errors.values() for v in row.values() if v is not None)
 
 
-@pytest.mark.parametrize("alpha", [0.3, 1, 7])
+@pytest.mark.parametrize("alpha", [0.3, pytest.param(1, marks=pytest.mark.slow), pytest.param(7, marks=pytest.mark.slow)])
 def test_a_generic_constant_angle_is_proved_at_rounding_level(alpha):
     """alpha 0.3 (also 1, 7): Newton-Euler writes cos(0.3) products as 30-digit constants, Lagrange
     keeps cos(3/5): they differ by 1e-32, which the exact test cannot prove (it used to be an
@@ -101,3 +101,36 @@ def test_bad_check_options_are_usage_errors(args):
     done = subprocess.run([sys.executable, "-m", "symdyn", "check", "robots/one_link.yaml", *args], capture_output=True, text=True,
                           cwd=ROOT)
     assert done.returncode == 2 and done.stderr.startswith("Usage: symdyn check") and "Traceback" not in done.stderr, done.stderr
+
+
+@pytest.mark.parametrize("masses", [pytest.param((1e9, 1.0, 1e-6), id="1e9-1-1e-6"),
+                                    pytest.param((1e6, 1.0, 1e-3), id="1e6-1-1e-3", marks=pytest.mark.slow)])
+def test_links_of_very_different_masses_pass(masses):
+    """One heavy link beside light ones: the finite-difference derivatives of its 1e8 N m torque, and
+    the Cartesian terms through a mass matrix of 1e9 kg m^2 entries, lose digits the exact code
+    keeps; each entry is judged against the size of its own terms (it used to be FAILED)."""
+    m1, m2, m3 = masses
+    doc = {"symdyn": 1, "name": "mixed", "gravity": [0, 0, -9.81], "links": [
+        {"joint": "revolute", "mass": m1, "com": [0.3, 0, 0]},
+        {"joint": "revolute", "a": 0.3, "alpha": "pi/2", "mass": m2, "com": [0.35, 0, 0]},
+        {"joint": "revolute", "a": 0.3, "mass": m3, "com": [0.2, 0.1, 0]}],
+        "tool": {"a": 0.2}, "task": {"frame": "tool", "components": ["vx", "vy", "vz"]}}
+    result, _ = _check(doc, states=6)
+    assert result.ok, {k: v for k, v in result.errors.items() if max(x or 0 for x in v.values()) > 1e-9}
+
+
+def test_term_scales_bound_each_output_and_stay_near_its_size():
+    """The term sizes are at least each entry's size, and within a small factor of the largest
+    terms of tau: a scale that is too large would hide real errors."""
+    import numpy as np
+
+    from symdyn.verify.check import TermScales, check_values, random_inputs, reference
+
+    robot = symdyn.load_robot(ROOT / "robots" / "puma560.yaml")
+    values, inputs = check_values(robot), random_inputs(6, 4, seed=2)
+    scales = TermScales(robot, values, inputs)
+    for name in ("inverse_dynamics", "mass_matrix", "gravity_terms", "velocity_terms", "coriolis_matrix", "kinetic_energy"):
+        ref = np.abs(reference(robot, values, name, inputs)).max(axis=0)
+        terms = scales.of(name)
+        assert np.all(terms >= ref * (1 - 1e-12)), name
+        assert np.max(terms) <= 50 * max(1.0, float(np.max(np.abs(reference(robot, values, "inverse_dynamics", inputs))))), name
