@@ -267,17 +267,27 @@ def _exact_beta(Y, temporaries, base, dep, n, q, qd, qdd, fixed, influential):
 
     if len(influential) > MAX_EXACT_SYMBOLS or len(base) > MAX_EXACT_BASE:
         return None
-    # the program must hold trigonometric functions of single joint angles only
+    # the program must hold trigonometric functions of single joint angles only, each joint's
+    # with one constant offset at most (theta_i + q_i of a DH table: sampled as one angle)
+    angle: dict[int, sp.Expr] = {}
+
+    def single(arg) -> bool:
+        for i, qi in enumerate(q):
+            offset = arg - qi
+            if offset.is_number and arg.has(qi):
+                return angle.setdefault(i, arg) == arg
+        return False
+
     for _, e in temporaries:
         for f in e.atoms(sp.sin, sp.cos, sp.tan, sp.Pow):
             if isinstance(f, sp.Pow):
                 if not f.exp.is_Integer:
                     return None
-            elif f.args[0] not in q:
+            elif not single(f.args[0]):
                 return None
     for e in Y:
         for f in e.atoms(sp.sin, sp.cos, sp.tan):
-            if f.args[0] not in q:
+            if not single(f.args[0]):
                 return None
     p = len(base)
     count = max(4, -(-p // max(n, 1)) + 3)
@@ -287,8 +297,9 @@ def _exact_beta(Y, temporaries, base, dep, n, q, qd, qdd, fixed, influential):
         binding = dict(fixed)
         for i in range(n):
             ti = t[i]
-            binding[sp.sin(q[i])] = 2 * ti / (1 + ti**2)
-            binding[sp.cos(q[i])] = (1 - ti**2) / (1 + ti**2)
+            a = angle.get(i, q[i])  # the joint's angle as the program writes it (q_i, or q_i + theta_i)
+            binding[sp.sin(a)] = 2 * ti / (1 + ti**2)
+            binding[sp.cos(a)] = (1 - ti**2) / (1 + ti**2)
             binding[q[i]] = ti  # a prismatic joint's variable (after the sines and cosines are replaced)
             binding[qd[i]] = rate[i]
             binding[qdd[i]] = acc[i]

@@ -144,3 +144,30 @@ def test_dynamics_attributes_of_the_contract():
     assert [str(s) for s in pi[:10]] == ["m1", "mx1", "my1", "mz1", "Ixx1", "Ixy1", "Ixz1", "Iyy1", "Iyz1", "Izz1"]
     assert [str(s) for s in pi[20:]] == ["fv1", "fc1", "fv2", "fc2"]
     assert all(sp.simplify(e) == 0 for e in (d.base_regressor * d.base_parameters - d.regressor * pi))
+
+
+def test_a_constant_joint_angle_keeps_the_base_parameters_exact():
+    """planar_2r with theta2 = 0.7 (q2 + 7/10 in every sine): the exact solve samples that angle as
+    one (it used to refuse the robot: 'base parameters depend on l1 in a way too large to state')."""
+    import copy
+
+    import yaml
+
+    import symdyn
+    from support.shared import ROOT
+
+    doc = yaml.safe_load((ROOT / "robots" / "planar_2r.yaml").read_text())
+    doc = copy.deepcopy(doc)
+    doc["links"][1]["theta"] = 0.7
+    r = symdyn.load_robot(doc)
+    R = symdyn.derive(r, cartesian=False).identification
+    assert R.exact and R.p == 10
+    # pi_b = beta pi reproduces the torque through the base columns (numeric twin, random values of l1, m1, ...)
+    values = CHK.check_values(r, seed=3)
+    chain = numeric_chain(r, values)
+    rng = np.random.default_rng(5)
+    q, qd, qdd = rng.uniform(-2, 2, (3, 2))
+    Y = CHK.numeric_regressor(chain, q, qd, qdd)
+    beta = np.array(sp.Matrix(R.beta).xreplace(values).evalf(), dtype=float)
+    pb = beta @ CHK.chain_parameters(chain)
+    np.testing.assert_allclose(Y[:, list(R.base)] @ pb, NE.inverse_dynamics(chain, q, qd, qdd), rtol=1e-12, atol=1e-12)
