@@ -504,24 +504,31 @@ NEAR = f"""
 def test_near_right_angles_are_one_warning_that_names_the_option(tmp_path):
     """A URDF written with 1.5708 for pi/2 (iCub has seven): one warning for them all, naming the
     links and the tolerance that takes them as exact; with it, no warning and the angles are exact."""
+    from click.testing import CliRunner
+
+    from symdyn.cli import cli
+
+    def run(*args):  # in this process: five commands in a second
+        return CliRunner().invoke(cli, list(args))
+
     path = urdf(tmp_path, NEAR, "near")
     out = tmp_path / "near.yaml"
-    done = _cli("import-urdf", str(path), "-o", str(out))
-    assert done.returncode == 0
+    done = run("import-urdf", str(path), "-o", str(out))
+    assert done.exit_code == 0
     warned = [line for line in done.stderr.splitlines() if "warning" in line]
     assert len(warned) == 1, done.stderr
     assert "4 angles of l1, l2, l3 are 3.7e-06 rad from multiples of pi/2" in warned[0]
     assert "'tolerance: 1e-5' in the description (import-urdf --tolerance 1e-5 writes it) or --tolerance 1e-5" in warned[0]
-    done = _cli("validate", str(out))
-    assert done.returncode == 0 and done.stderr.count("warning") == 1
-    done = _cli("count", str(out), "--tolerance", "1e-5")  # the command's tolerance settles the warning
-    assert done.returncode == 0 and "warning" not in done.stderr and "4 numbers taken as exact" in done.stderr, done.stderr
-    done = _cli("import-urdf", str(path), "-o", str(out), "--tolerance", "1e-5")
-    assert done.returncode == 0 and "warning" not in done.stderr, done.stderr
+    done = run("validate", str(out))
+    assert done.exit_code == 0 and done.stderr.count("warning") == 1
+    done = run("count", str(out), "--tolerance", "1e-5")  # the command's tolerance settles the warning
+    assert done.exit_code == 0 and "warning" not in done.stderr and "4 numbers taken as exact" in done.stderr, done.stderr
+    done = run("import-urdf", str(path), "-o", str(out), "--tolerance", "1e-5")
+    assert done.exit_code == 0 and "warning" not in done.stderr, done.stderr
     r = symdyn.load_robot(out)
     assert r.tolerance == 1e-5 and not r.warnings
-    done = _cli("validate", str(out))
-    assert done.returncode == 0 and done.stderr == "" and "  tolerance:   1e-05 rad" in done.stdout
+    done = run("validate", str(out))
+    assert done.exit_code == 0 and done.stderr == "" and "  tolerance:   1e-05 rad" in done.stdout
     snaps = symdyn.derive(r, cartesian=False).structure.snaps  # the description's tolerance is derive's default
     assert sorted(s.where for s in snaps if "rpy" in s.where) == [
         "links[0].origin.rpy[0]", "links[0].origin.rpy[2]", "links[1].origin.rpy[0]", "links[2].origin.rpy[1]"]

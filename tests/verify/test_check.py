@@ -103,18 +103,30 @@ def test_bad_check_options_are_usage_errors(args):
     assert done.returncode == 2 and done.stderr.startswith("Usage: symdyn check") and "Traceback" not in done.stderr, done.stderr
 
 
-@pytest.mark.parametrize("masses", [pytest.param((1e9, 1.0, 1e-6), id="1e9-1-1e-6"),
-                                    pytest.param((1e6, 1.0, 1e-3), id="1e6-1-1e-3", marks=pytest.mark.slow)])
-def test_links_of_very_different_masses_pass(masses):
-    """One heavy link beside light ones: the finite-difference derivatives of its 1e8 N m torque, and
-    the Cartesian terms through a mass matrix of 1e9 kg m^2 entries, lose digits the exact code
-    keeps; each entry is judged against the size of its own terms (it used to be FAILED)."""
-    m1, m2, m3 = masses
-    doc = {"symdyn": 1, "name": "mixed", "gravity": [0, 0, -9.81], "links": [
+_MIXED_2 = {"symdyn": 1, "name": "mixed2", "gravity": [0, -9.81, 0], "links": [
+    {"joint": "revolute", "mass": 1e9, "com": [0.5, 0, 0]},
+    {"joint": "revolute", "a": 0.5, "mass": 1.0, "com": [0.4, 0, 0]}],
+    "tool": {"a": 0.4}, "task": {"frame": "tool", "components": ["vx", "vy"]}}
+
+
+def _mixed_3(m1, m2, m3) -> dict:
+    return {"symdyn": 1, "name": "mixed", "gravity": [0, 0, -9.81], "links": [
         {"joint": "revolute", "mass": m1, "com": [0.3, 0, 0]},
         {"joint": "revolute", "a": 0.3, "alpha": "pi/2", "mass": m2, "com": [0.35, 0, 0]},
         {"joint": "revolute", "a": 0.3, "mass": m3, "com": [0.2, 0.1, 0]}],
         "tool": {"a": 0.2}, "task": {"frame": "tool", "components": ["vx", "vy", "vz"]}}
+
+
+@pytest.mark.parametrize("doc", [
+    pytest.param(_MIXED_2, id="planar 1e9 and 1 kg"),
+    pytest.param(_mixed_3(1e9, 1.0, 1e-6), id="1e9-1-1e-6", marks=pytest.mark.slow),
+    pytest.param(_mixed_3(1e6, 1.0, 1e-3), id="1e6-1-1e-3", marks=pytest.mark.slow),
+])
+def test_links_of_very_different_masses_pass(doc):
+    """One heavy link beside light ones: the finite-difference derivatives of its large torque, and
+    the Cartesian terms through a mass matrix of 1e9 kg m^2 entries, lose digits the exact code
+    keeps (Cx of the planar arm does not depend on m1 at all); each entry is judged against the
+    size of its own terms (it used to be FAILED)."""
     result, _ = _check(doc, states=6)
     assert result.ok, {k: v for k, v in result.errors.items() if max(x or 0 for x in v.values()) > 1e-9}
 
