@@ -335,14 +335,11 @@ def check(file: str, states: int, seed: int, against: str, quiet: bool, toleranc
 @_tolerance_option
 def latex(file: str, out: str | None, what: str | None, standalone: bool, method: str, as_text: bool, tolerance: float) -> None:
     """Equations of robot FILE in the textbook's notation (s_1, c_12, dotted joint variables)."""
-    from .codegen.files import write_atomic
+    from .codegen.files import check_output_file, write_atomic
     from .derive import derive as derive_dynamics
-    from .latex import latex as to_latex
-
     from .grade import KINDS, plain_equations
+    from .latex import latex as to_latex
     from .latex.render import WHAT
-
-    from .codegen.files import check_output_file
 
     allowed = KINDS if as_text else WHAT  # usage errors before any work
     terms = _comma_list(what, "--what") if what is not None else None
@@ -411,11 +408,9 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg
     import io
     import time
 
-    from .codegen.files import write_all_atomic
+    from .codegen.files import check_output_file, same_file, write_all_atomic
+    from .simulation import check_times, with_overrides
     from .simulation import simulate as run_simulation
-    from .simulation import with_overrides
-
-    from .simulation import check_times
 
     if tau_text is not None and tau_file is not None:
         raise click.UsageError("give at most one of --tau and --tau-file")
@@ -423,8 +418,6 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg
         check_times(duration, dt, every)
     except SymdynError as exc:
         raise click.BadParameter(exc.message, param_hint=f"'--{exc.path}'") from None
-    from .codegen.files import check_output_file, same_file
-
     if csv_path and plot_path and (Path(csv_path).absolute() == Path(plot_path).absolute() or same_file(csv_path, plot_path)):
         raise click.UsageError(f"--csv and --plot name the same file ({csv_path})")
     for path, option in ((csv_path, "--csv"), (plot_path, "--plot")):

@@ -16,7 +16,7 @@ from .dynamics.lagrange import lagrange
 from .dynamics.temporaries import Temporaries
 from .errors import SymdynError
 from .kinematics.frames import chain_of
-from .kinematics.structure import DEFAULT_TOLERANCE
+from .kinematics.structure import resolve_tolerance
 from .kinematics.jacobian import task_jacobian, tool_jacobian
 from .kinematics.transforms import position, rotation
 from .model import Robot
@@ -146,8 +146,7 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
         raise SymdynError(robot.source, "method", f"unknown method {method!r} (allowed: {', '.join(METHODS)})")
     if frames not in FRAMES:
         raise SymdynError(robot.source, "frames", f"unknown frames {frames!r} (allowed: {', '.join(FRAMES)})")
-    if tolerance is None:
-        tolerance = robot.tolerance if robot.tolerance is not None else DEFAULT_TOLERANCE
+    tolerance = resolve_tolerance(tolerance, robot.tolerance)
     times: dict[str, float] = {}
     n = robot.dof
     q, qd, qdd = S.joint_symbols(n)

@@ -17,7 +17,7 @@ import sympy as sp
 
 from .. import symbols as S
 from ..errors import SymdynError
-from ..kinematics.structure import DEFAULT_TOLERANCE, NEAR_MISS, near_right_angle
+from ..kinematics.structure import NEAR_MISS, near_right_angle, resolve_tolerance
 from ..model import DH, Friction, Limits, Link, Origin, Parameter, Robot, Task, Tool
 from . import inertia as inertia_lib
 from . import schema as K
@@ -359,7 +359,7 @@ class _Loader(FieldReader):
             self.warn(path, f"angle {x:g} rad is larger than 2*pi: degrees? (set 'units: {{angle: deg}}')")
         elif x is not None:
             k, off = near_right_angle(x)
-            if k != 0 and (self.tolerance if self.tolerance is not None else DEFAULT_TOLERANCE) < off <= NEAR_MISS:
+            if k != 0 and resolve_tolerance(None, self.tolerance) < off <= NEAR_MISS:
                 exact = {1: "pi/2", -1: "-pi/2", 2: "pi", -2: "-pi"}.get(k, f"{k}*pi/2")
                 self.near_angles.append((path, x, off, exact))  # one warning for them all (near_right_angle_warning)
         return v
@@ -383,7 +383,7 @@ class _Loader(FieldReader):
         found = self.near_angles
         largest = max(off for _, _, off, _ in found)
         suggest = f"{10.0 ** math.ceil(math.log10(largest)):.0e}".replace("e-0", "e-")
-        tolerance = self.tolerance if self.tolerance is not None else DEFAULT_TOLERANCE
+        tolerance = resolve_tolerance(None, self.tolerance)
         fix = (f"take them as exact with 'tolerance: {suggest}' in the description (import-urdf --tolerance {suggest} writes it) "
                f"or --tolerance {suggest} on derive, check, count and latex")
         if len(found) == 1:

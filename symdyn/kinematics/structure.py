@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-__all__ = ["DEFAULT_TOLERANCE", "NEAR_MISS", "Snap", "Structure", "Recovery", "near_right_angle"]
+__all__ = ["DEFAULT_TOLERANCE", "NEAR_MISS", "Snap", "Structure", "Recovery", "near_right_angle", "resolve_tolerance"]
 
 #: angles within this many radians of a multiple of π/2 are taken as exact
 DEFAULT_TOLERANCE = 1e-9
@@ -28,6 +28,14 @@ DEFAULT_TOLERANCE = 1e-9
 NEAR_MISS = 1e-3
 
 _HALF_PI = math.pi / 2
+
+
+def resolve_tolerance(given: float | None, description: float | None) -> float:
+    """The tolerance a run uses: the one given (``--tolerance``), else the description's, else
+    DEFAULT_TOLERANCE."""
+    if given is not None:
+        return given
+    return description if description is not None else DEFAULT_TOLERANCE
 
 
 @dataclass(frozen=True)

@@ -167,7 +167,7 @@ def _vector(x, n: int, name: str) -> np.ndarray:
 MAX_STEPS = 10**7
 MAX_SAMPLES = 10**6
 #: rk45 takes at most max(RK45_MIN_STEPS, RK45_STEPS_PER_SECOND T, RK45_STEPS_PER_DT T/dt) steps,
-#: accepted and rejected (about 6 ms of work each): free motion needs about 1,200 a simulated
+#: accepted and rejected (about 0.6 ms of work each): free motion needs about 1,200 a simulated
 #: second at dt = 1 ms, an arm spun to 1,000 rad/s 13,000; past the bound the motion is too fast
 #: or stiff for rk45's tolerances and the run stops with an error
 RK45_MIN_STEPS = 20000
@@ -257,7 +257,7 @@ def simulate(robot_or_module, q0, qd0=None, tau=None, t_end: float = 1.0, dt: fl
     return SimulationResult(t=times, q=Q, qd=QD, qdd=qdd, tau=taus, kinetic=np.asarray(kin), potential=np.asarray(pot), method=method, dt=dt)
 
 
-class _Stiff(Exception):
+class _TooManySteps(Exception):
     """rk45 ran past its bound of steps."""
 
 
@@ -273,7 +273,7 @@ def _adaptive(accel, q, qd, times, max_step, progress=None):
     def f(t, y):
         state["evals"] += 1
         if state["evals"] > 6 * bound:
-            raise _Stiff
+            raise _TooManySteps
         qdd = accel(t, y[:n], y[n:])
         k = int(np.argmax(np.abs(qdd))) if n else 0
         if n and abs(qdd[k]) > state["qdd"]:
@@ -296,13 +296,11 @@ def _adaptive(accel, q, qd, times, max_step, progress=None):
             if not sol.success:
                 raise SymdynError(None, "", f"rk45 failed: {sol.message}")
             ys = sol.y.T
-    except _Stiff:
+    except _TooManySteps:
         raise SymdynError(None, "", f"rk45 took more than {bound} steps (accepted and rejected) and reached only about "
                           f"t = {state['t']:.3g} s of {t_end:g} s: the motion is too fast or stiff for its tolerances (joint "
                           f"{state['joint'] + 1} accelerates at up to {state['qdd']:.3g}, rates reach {state['qd']:.3g}); use a "
                           "fixed-step method (--method rk4 with a small --dt), smaller torques or a shorter --duration") from None
-    if progress:
-        progress(1.0)
     return ys[:, :n], ys[:, n:]
 
 

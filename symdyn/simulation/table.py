@@ -65,9 +65,7 @@ def read_torque_table(path: str, n: int) -> np.ndarray:
 def _header(line: str, width: int) -> bool:
     """A first row of names: every cell a name, none a number; the wrong count is an error."""
     cells = [c.strip() for c in line.split(",")]
-    if not all(_NAME.fullmatch(c) and not NUMBER.fullmatch(c) for c in cells):
-        return False
-    return True if len(cells) == width else False
+    return len(cells) == width and all(_NAME.fullmatch(c) and not NUMBER.fullmatch(c) for c in cells)
 
 
 def _cells(path: str, line_no: int, line: str, width: int, n: int) -> list[float]:

@@ -368,7 +368,7 @@ def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs
     def id_derivatives(k):
         return np.concatenate([d.ravel() for d in tau_derivatives(Q[k], QD[k], QDD[k])])
 
-    singular = singular_states(chain, Q)
+    singular = singular_states(chain, Q) if name in SOLVES_WITH_M else None
 
     def fd(k):  # NaN where M is singular (the generated code's status 1): no solve with it
         if singular[k]:
@@ -416,18 +416,20 @@ def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs
 SOLVES_WITH_M = ("forward_dynamics", "forward_dynamics_derivatives")
 
 
+def singular_matrix(M: np.ndarray) -> bool:
+    """M is singular: its smallest eigenvalue is at most 1e-10 of the largest in size (a massless
+    tip link, a point mass on its own axis), where forward dynamics has no answer. A matrix that
+    is not finite is left to the comparison (False)."""
+    if not np.all(np.isfinite(M)):
+        return False
+    eig = np.linalg.eigvalsh((M + M.T) / 2)
+    return not eig.min() > 1e-10 * max(float(np.abs(eig).max()), 1e-300)
+
+
 def singular_states(chain, Q: np.ndarray) -> np.ndarray:
-    """(N,) bool: M(q) singular at state k (smallest eigenvalue at most 1e-10 of the largest in
-    size: a massless tip link, a point mass on its own axis), where forward dynamics has no answer."""
-    out = np.zeros(len(Q), dtype=bool)
-    for k, q in enumerate(Q):
-        with np.errstate(all="ignore"):
-            M = NE.mass_matrix(chain, q)
-        if not np.all(np.isfinite(M)):
-            continue
-        eig = np.linalg.eigvalsh((M + M.T) / 2)
-        out[k] = not eig.min() > 1e-10 * max(float(np.abs(eig).max()), 1e-300)
-    return out
+    """(N,) bool: M(q) singular at state k (:func:`singular_matrix`)."""
+    with np.errstate(all="ignore"):
+        return np.array([singular_matrix(NE.mass_matrix(chain, q)) for q in Q], dtype=bool)
 
 
 class TermScales:
@@ -492,9 +494,7 @@ class TermScales:
     def _Minv(self, k):
         def make():
             M = NE.mass_matrix(self.chain, self.inputs["q"][k])
-            if singular_states(self.chain, self.inputs["q"][k:k + 1])[0]:
-                return None
-            return np.abs(np.linalg.inv(M))
+            return None if singular_matrix(M) else np.abs(np.linalg.inv(M))
         return self._memo(("Minv", k), make)
 
     def _Jinv(self, k):
@@ -689,10 +689,9 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
     values = check_values(robot, seed)
     n = robot.dof
     inputs = random_inputs(n, states, seed)
-    from ..kinematics.structure import DEFAULT_TOLERANCE
+    from ..kinematics.structure import resolve_tolerance
 
-    if tolerance is None:  # the description's, else the default
-        tolerance = robot.tolerance if robot.tolerance is not None else DEFAULT_TOLERANCE
+    tolerance = resolve_tolerance(tolerance, robot.tolerance)
     with progress.stage("derive"):
         ne = derive(robot, tolerance=tolerance)
     if ne.structure.summary():
