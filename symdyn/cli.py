@@ -181,7 +181,7 @@ def _tolerance_option(f):
         "--tolerance", default=None, type=_Finite(0, 0.1, max_open=True), metavar="RAD",
         help="Structure recovery: numeric angles within RAD of a multiple of pi/2, axis components within it of 0 or +-1 "
              "and rotations within it of axis-aligned ones are taken as exact (0: every number as given; default: the "
-             "description's 'tolerance', else 1e-9).")(f)
+             "description's 'tolerance', else 1e-10).")(f)
 
 
 def _structure_note(dyn) -> None:
@@ -532,15 +532,28 @@ def _lock_option(items: tuple[str, ...]) -> dict[str, float]:
 @click.option("--tolerance", default=None, type=_Finite(0, 0.1, max_open=True), metavar="RAD",
               help="Written as the description's 'tolerance': the URDF's angles within RAD of a multiple of pi/2 (1.5708 for "
                    "pi/2), axis components and rotations within it of exact ones are taken as exact.")
+@click.option("--tree", is_flag=True, help="Import the whole tree: every moving joint below --base is a coordinate, except --lock'ed ones "
+                                            "(hands, dual arms).")
+@click.option("--frames", "frame_links", default=None, metavar="LINK,...",
+              help="With --tree: the links made operational frames (default: the tree's leaves: fingertips, feet, tool links).")
+@click.option("--list", "listing", is_flag=True, help="Print the tree (links, masses, joints, axes, limits, mimic relations, leaves) and write nothing.")
 def import_urdf_command(urdf: str, base: str | None, tip: str | None, locks: tuple[str, ...], drops: tuple[str, ...], task: str | None,
-                        out: str | None, symbolic: bool, name: str | None, tolerance: float | None) -> None:
+                        out: str | None, symbolic: bool, name: str | None, tolerance: float | None, tree: bool,
+                        frame_links: str | None, listing: bool) -> None:
     """Import a URDF robot as a symdyn description (convention: urdf).
 
     The chain from --base to --tip moves; every other joint below the base is locked (at 0,
     its --lock value, or its mimic leader's) and the bodies it carries are merged into the
-    chain link they hang from, unless --drop leaves them out. Prints what it took, locked,
-    merged, dropped and ignored.
+    chain link they hang from, unless --drop leaves them out. With --tree every moving joint
+    below the base moves (in Pinocchio's order), and the tree's leaves (or --frames) become
+    operational frames. Prints what it took, locked, merged, dropped and ignored; --list prints
+    the tree instead.
     """
+    if listing:
+        from .importers.urdf import list_urdf
+
+        click.echo(list_urdf(urdf, base=base), nl=False)
+        return
     from .codegen.files import write_atomic
     from .importers.urdf import read_urdf, where_in_urdf
 
@@ -557,8 +570,9 @@ def import_urdf_command(urdf: str, base: str | None, tip: str | None, locks: tup
         raise click.BadParameter("an empty name (leave --name out for the URDF's robot name)", param_hint="'--name'")
     if out is not None:
         check_output_file(out, [urdf])
+    frames = _comma_list(frame_links, "--frames") if frame_links is not None else None
     result = read_urdf(urdf, base=base, tip=tip, lock=_lock_option(locks), drop=list(drops), task=components,
-                       symbolic=symbolic, name=name, tolerance=tolerance)
+                       symbolic=symbolic, name=name, tolerance=tolerance, tree=tree, frames=frames)
     for w in result.warnings:
         click.echo(f"{urdf}: warning: {w}", err=True)
     try:  # what the description check finds is reported against the URDF's elements

@@ -132,7 +132,7 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
             components within it of 0 or ±1 and rotations within it of a signed permutation
             are taken as exact (structure recovery, :mod:`symdyn.kinematics.structure`;
             ``dyn.structure`` records each change); 0 takes every number as given; None (the
-            default): the description's ``tolerance``, else 1e-9.
+            default): the description's ``tolerance``, else 1e-10.
         frames: the joint frames the recursion runs in: "description" (the description's own
             frames, Z on each joint axis), "modified_dh" (Khalil–Kleinfinger frames on the
             common normals, :mod:`symdyn.kinematics.reframe`) or "auto" (for URDF chains both

@@ -16,7 +16,7 @@ import sympy as sp
 from . import symbols as S
 from .errors import SymdynWarning
 
-__all__ = ["Parameter", "DH", "Origin", "Limits", "Friction", "Link", "Tool", "Task", "Robot", "JOINT_TYPES", "CONVENTIONS", "TASK_COMPONENTS",
+__all__ = ["Parameter", "DH", "Origin", "Limits", "Friction", "Link", "Frame", "Tool", "Task", "Robot", "JOINT_TYPES", "CONVENTIONS", "TASK_COMPONENTS",
            "JointType", "Convention"]
 
 #: a joint's type
@@ -63,6 +63,7 @@ class DH:
     modified_dh (Craig 3.4): alpha_{i-1}, a_{i-1}, d_i, theta_i,
         T = Rx(alpha) Tx(a) Rz(theta) Tz(d);
     standard_dh: alpha_i, a_i, d_i, theta_i, T = Rz(theta) Tz(d) Tx(a) Rx(alpha).
+    In a tree "previous" is the parent link's frame.
     For a joint row theta (revolute) or d (prismatic) is the constant offset
     to which the joint variable is added.
     """
@@ -71,6 +72,10 @@ class DH:
     a: sp.Expr = sp.S.Zero
     d: sp.Expr = sp.S.Zero
     theta: sp.Expr = sp.S.Zero
+    #: Khalil–Kleinfinger's extra pair of a tree (modified DH only): the joint frame is placed from
+    #: its parent's frame by Rz(gamma) Tz(b) Rx(alpha) Tx(a) Rz(theta) Tz(d) (0, 0 for a chain)
+    gamma: sp.Expr = sp.S.Zero
+    b: sp.Expr = sp.S.Zero
 
 
 @dataclass(frozen=True)
@@ -140,6 +145,11 @@ class Link:
     axis: tuple[sp.Expr, sp.Expr, sp.Expr] | None = None
     limits: Limits | None = None
     armature: sp.Expr = sp.S.Zero
+    #: the link it hangs from (0-based index into Robot.links, -1 for the base); None: the link
+    #: listed before it (a serial chain)
+    parent: int | None = None
+    #: the name of the joint that moves the link (a URDF's joint name; None: ``joint{index}``)
+    joint_name: str | None = None
 
     @property
     def revolute(self) -> bool:
@@ -148,6 +158,21 @@ class Link:
     @property
     def prismatic(self) -> bool:
         return self.joint == "prismatic"
+
+    @property
+    def parent_index(self) -> int:
+        """The 0-based index of the parent link (−1: the base)."""
+        return self.index - 2 if self.parent is None else self.parent
+
+
+@dataclass(frozen=True)
+class Frame:
+    """An operational frame fixed to a link (a foot, fingertip, tool or sensor): its origin in
+    the link frame {link} (URDF style), link a 0-based index into Robot.links."""
+
+    name: str
+    link: int
+    origin: Origin = field(default_factory=Origin)
 
 
 @dataclass(frozen=True)
@@ -169,7 +194,7 @@ class Task:
 
 @dataclass(frozen=True)
 class Robot:
-    """A serial manipulator as described by a file (see README, schema version 1)."""
+    """A fixed-base manipulator, a chain or a tree, as described by a file (see README, schema version 1)."""
 
     name: str
     convention: Convention
@@ -178,8 +203,10 @@ class Robot:
     parameters: tuple[Parameter, ...] = ()
     tool: Tool | None = None
     task: Task | None = None
+    #: operational frames (``frames:``); none declared: the tool frame of a chain is the one frame
+    frames: tuple[Frame, ...] = ()
     angle_unit: str = "rad"
-    #: structure recovery's tolerance given by the description (rad; None: the default 1e-9):
+    #: structure recovery's tolerance given by the description (rad; None: the default 1e-10):
     #: the default of derive's and the commands' --tolerance
     tolerance: float | None = None
     source: str | None = None  # file name (or <string>)
@@ -190,6 +217,30 @@ class Robot:
     @property
     def dof(self) -> int:
         return len(self.links)
+
+    @property
+    def parents(self) -> tuple[int, ...]:
+        """Each link's parent (0-based, −1 for the base): the topology (:mod:`symdyn.kinematics.topology`)."""
+        return tuple(link.parent_index for link in self.links)
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """The coordinates' names in order (``JOINTS`` of generated code): each link's
+        ``joint_name``, else ``joint{i}``."""
+        return tuple(link.joint_name or f"joint{link.index}" for link in self.links)
+
+    @property
+    def frame_names(self) -> tuple[str, ...]:
+        """The operational frames' names (``FRAMES``): the description's ``frames``, else the
+        tool of a chain."""
+        if self.frames:
+            return tuple(f.name for f in self.frames)
+        return ("tool",) if (self.tool is not None or not self.is_tree) else ()
+
+    @property
+    def is_tree(self) -> bool:
+        """Some link hangs from another than the one listed before it."""
+        return any(p != i - 1 for i, p in enumerate(self.parents))
 
     @property
     def joint_types(self) -> tuple[str, ...]:

@@ -120,6 +120,42 @@ class Dynamics:
         (:func:`symdyn.derive`'s ``frames``)."""
         return self.chain.placement
 
+    # -- operational frames (placements, Jacobians, drifts; LOCAL_WORLD_ALIGNED) ----------------
+    @cached_property
+    def operational(self):
+        """(frame terms, temporaries) of the operational frames (:mod:`symdyn.kinematics.operational`),
+        computed on first access: each frame's placement, Jacobian and drift over the temporaries."""
+        from .dynamics.temporaries import Temporaries
+        from .kinematics.operational import frame_terms
+
+        pool = Temporaries(prefix="_f")
+        terms = frame_terms(self.chain, pool)
+        return terms, tuple(pool.definitions), pool
+
+    @property
+    def frames(self) -> tuple[str, ...]:
+        """The operational frames' names (``FRAMES`` of generated code): the description's
+        ``frames``, else the tool of a chain."""
+        return tuple(o.name for o in self.chain.operational)
+
+    def _frame(self, name: str):
+        for t in self.operational[0]:
+            if t.name == name:
+                return t
+        raise KeyError(f"no frame {name!r} (frames: {', '.join(self.frames) or 'none'})")
+
+    def frame_placement(self, name: str) -> sp.ImmutableMatrix:
+        """^0T_f (4×4) of frame ``name`` in the base frame."""
+        return _matrix(sp.Matrix(self._frame(name).placement).applyfunc(self.operational[2].full))
+
+    def frame_jacobian(self, name: str) -> sp.ImmutableMatrix:
+        """J_f (6×n), rows [v; ω] of frame ``name``'s origin in the base's axes (LOCAL_WORLD_ALIGNED)."""
+        return _matrix(sp.Matrix(self._frame(name).jacobian).applyfunc(self.operational[2].full))
+
+    def frame_drift(self, name: str) -> sp.ImmutableMatrix:
+        """J̇_f q̇ (6×1): frame ``name``'s classical acceleration and angular acceleration at q̈ = 0, base axes."""
+        return _matrix(sp.Matrix(self._frame(name).drift).applyfunc(self.operational[2].full))
+
     @cached_property
     def identification(self):
         """τ = Y π = Y_b π_b (:class:`symdyn.identification.Regressor`), computed on first access:

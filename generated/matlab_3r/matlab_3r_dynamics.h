@@ -6,7 +6,7 @@
  *   sha256:      35bf0e762ebbc60161cccb7eea66f5e48fd3dee4ada75b5e3b0a452cdcd15bf6
  *   convention:  modified_dh
  *   method:      newton_euler
- *   structure:   no number changed (tolerance 1e-09); joint frames: description
+ *   structure:   no number changed (tolerance 1e-10); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type matlab_3r_real is double, or float when MATLAB_3R_USE_FLOAT is defined;
@@ -48,6 +48,12 @@
  *                                        23 mul, 17 add, 0 div, calls: cos 2, sin 2
  *   matlab_3r_potential_energy           (6.73)-(6.74)
  *                                        3 mul, 5 add, 0 div, calls: sin 3
+ *   matlab_3r_frame_placement_tool       (3.6), chapter 3
+ *                                        6 mul, 10 add, 0 div, calls: cos 3, sin 3
+ *   matlab_3r_frame_jacobian_tool        (5.64)-(5.66)
+ *                                        6 mul, 10 add, 0 div, calls: cos 3, sin 3
+ *   matlab_3r_frame_drift_tool           (6.47)-(6.48) at qdd = 0
+ *                                        24 mul, 12 add, 0 div, calls: cos 3, sin 3
  *   matlab_3r_regressor                  (6.45)-(6.53) linear in pi, (6.112)
  *                                        46 mul, 29 add, 0 div, calls: cos 3, sign 3, sin 3
  *   matlab_3r_base_regressor             (6.45)-(6.53) linear in the base parameters
@@ -62,6 +68,14 @@
 
 #define MATLAB_3R_DOF 3
 #define matlab_3r_DOF MATLAB_3R_DOF
+/* coordinates: q has NQ entries, qd and qdd NV (one per joint; a continuous joint is one angle) */
+#define MATLAB_3R_NQ 3
+#define MATLAB_3R_NV 3
+/* initialisers of the joints' names in coordinate order and of the operational frames' names:
+ * const char *joints[MATLAB_3R_NV] = MATLAB_3R_JOINTS; */
+#define MATLAB_3R_JOINTS { "joint1", "joint2", "joint3" }
+#define MATLAB_3R_FRAME_COUNT 1
+#define MATLAB_3R_FRAMES { "tool" }
 
 #if defined(MATLAB_3R_REAL)
 /* C++: a scalar type of the including program (automatic differentiation, intervals, an
@@ -813,6 +827,104 @@ static inline void matlab_3r_potential_energy(const matlab_3r_real q[3], matlab_
     const matlab_3r_real s12 = matlab_3r_sin(q[0] + q[1]);
     const matlab_3r_real s123 = matlab_3r_sin(q[0] + q[1] + q[2]);
     u[0] = matlab_3r_R(98.1)*s123 + matlab_3r_R(1373.4)*s1 + matlab_3r_R(515.025)*s12;
+}
+
+/* placement of frame tool (fixed to link link3) in the base frame {0}, 4 x 4 homogeneous transform.
+ * (3.6), chapter 3; 6 mul, 10 add, 0 div, calls: cos 3, sin 3.
+ */
+static inline void matlab_3r_frame_placement_tool(const matlab_3r_real q[3], matlab_3r_real T[16])
+{
+    const matlab_3r_real c1 = matlab_3r_cos(q[0]);
+    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
+    const matlab_3r_real c12 = matlab_3r_cos(q[0] + q[1]);
+    const matlab_3r_real s12 = matlab_3r_sin(q[0] + q[1]);
+    const matlab_3r_real c123 = matlab_3r_cos(q[0] + q[1] + q[2]);
+    const matlab_3r_real s123 = matlab_3r_sin(q[0] + q[1] + q[2]);
+    T[0] = c123;
+    T[1] = -s123;
+    T[2] = matlab_3r_R(0.0);
+    T[3] = matlab_3r_R(2.0)*c123 + matlab_3r_R(3.0)*c12 + matlab_3r_R(4.0)*c1;
+    T[4] = s123;
+    T[5] = c123;
+    T[6] = matlab_3r_R(0.0);
+    T[7] = matlab_3r_R(2.0)*s123 + matlab_3r_R(3.0)*s12 + matlab_3r_R(4.0)*s1;
+    T[8] = matlab_3r_R(0.0);
+    T[9] = matlab_3r_R(0.0);
+    T[10] = matlab_3r_R(1.0);
+    T[11] = matlab_3r_R(0.0);
+    T[12] = matlab_3r_R(0.0);
+    T[13] = matlab_3r_R(0.0);
+    T[14] = matlab_3r_R(0.0);
+    T[15] = matlab_3r_R(1.0);
+}
+
+/* Jacobian of frame tool (fixed to link link3), 6 x n: rows [v; w] of its origin in the base frame's axes (Pinocchio's LOCAL_WORLD_ALIGNED).
+ * (5.64)-(5.66); 6 mul, 10 add, 0 div, calls: cos 3, sin 3.
+ */
+static inline void matlab_3r_frame_jacobian_tool(const matlab_3r_real q[3], matlab_3r_real J[18])
+{
+    const matlab_3r_real c1 = matlab_3r_cos(q[0]);
+    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
+    const matlab_3r_real c12 = matlab_3r_cos(q[0] + q[1]);
+    const matlab_3r_real s12 = matlab_3r_sin(q[0] + q[1]);
+    const matlab_3r_real c123 = matlab_3r_cos(q[0] + q[1] + q[2]);
+    const matlab_3r_real x2 = matlab_3r_R(2.0)*c123;
+    const matlab_3r_real s123 = matlab_3r_sin(q[0] + q[1] + q[2]);
+    const matlab_3r_real x0 = matlab_3r_R(2.0)*s123;
+    const matlab_3r_real x1 = matlab_3r_R(3.0)*s12 + x0;
+    const matlab_3r_real x3 = matlab_3r_R(3.0)*c12 + x2;
+    J[0] = -x1 - matlab_3r_R(4.0)*s1;
+    J[1] = -x1;
+    J[2] = -x0;
+    J[3] = matlab_3r_R(4.0)*c1 + x3;
+    J[4] = x3;
+    J[5] = x2;
+    J[6] = matlab_3r_R(0.0);
+    J[7] = matlab_3r_R(0.0);
+    J[8] = matlab_3r_R(0.0);
+    J[9] = matlab_3r_R(0.0);
+    J[10] = matlab_3r_R(0.0);
+    J[11] = matlab_3r_R(0.0);
+    J[12] = matlab_3r_R(0.0);
+    J[13] = matlab_3r_R(0.0);
+    J[14] = matlab_3r_R(0.0);
+    J[15] = matlab_3r_R(1.0);
+    J[16] = matlab_3r_R(1.0);
+    J[17] = matlab_3r_R(1.0);
+}
+
+/* drift Jdot qd of frame tool (fixed to link link3): classical acceleration of its origin and angular acceleration at qdd = 0, base frame's axes (6).
+ * (6.47)-(6.48) at qdd = 0; 24 mul, 12 add, 0 div, calls: cos 3, sin 3.
+ */
+static inline void matlab_3r_frame_drift_tool(const matlab_3r_real q[3], const matlab_3r_real qd[3], matlab_3r_real a[6])
+{
+    const matlab_3r_real c1 = matlab_3r_cos(q[0]);
+    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
+    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
+    const matlab_3r_real s2 = matlab_3r_sin(q[1]);
+    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
+    const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    const matlab_3r_real t0 = c1*c2 - s1*s2;
+    const matlab_3r_real t1 = -c1*s2 - c2*s1;
+    const matlab_3r_real t2 = c3*t0 + s3*t1;
+    const matlab_3r_real t3 = c3*t1 - s3*t0;
+    const matlab_3r_real t4 = qd[0] + qd[1];
+    const matlab_3r_real x0 = matlab_3r_R(4.0)*qd[0]*qd[0];
+    const matlab_3r_real t5 = -c2*x0;
+    const matlab_3r_real t6 = s2*x0;
+    const matlab_3r_real t7 = qd[2] + t4;
+    const matlab_3r_real x1 = -matlab_3r_R(3.0)*t4*t4 + t5;
+    const matlab_3r_real t8 = c3*x1 + s3*t6;
+    const matlab_3r_real t9 = c3*t6 - s3*x1;
+    const matlab_3r_real t10 = -matlab_3r_R(2.0)*t7*t7 + t8;
+    const matlab_3r_real t11 = t10*t2 + t3*t9;
+    const matlab_3r_real t12 = t2*t9 - t10*t3;
+    a[0] = t11;
+    a[1] = t12;
+    a[2] = matlab_3r_R(0.0);
+    a[3] = matlab_3r_R(0.0);
+    a[4] = matlab_3r_R(0.0);
+    a[5] = matlab_3r_R(0.0);
 }
 
 /* regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.

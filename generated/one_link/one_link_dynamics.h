@@ -6,7 +6,7 @@
  *   sha256:      66a2e3a988b4e3375c76ce4fa3c47faf75cb713d79414f13b5dd7a361da3aba6
  *   convention:  modified_dh
  *   method:      newton_euler
- *   structure:   no number changed (tolerance 1e-09); joint frames: description
+ *   structure:   no number changed (tolerance 1e-10); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type one_link_real is double, or float when ONE_LINK_USE_FLOAT is defined;
@@ -48,6 +48,12 @@
  *                                        2 mul, 0 add, 0 div
  *   one_link_potential_energy            (6.73)-(6.74)
  *                                        0 mul, 0 add, 0 div
+ *   one_link_frame_placement_tool        (3.6), chapter 3
+ *                                        0 mul, 0 add, 0 div, calls: cos 1, sin 1
+ *   one_link_frame_jacobian_tool         (5.64)-(5.66)
+ *                                        0 mul, 0 add, 0 div
+ *   one_link_frame_drift_tool            (6.47)-(6.48) at qdd = 0
+ *                                        0 mul, 0 add, 0 div
  *   one_link_regressor                   (6.45)-(6.53) linear in pi, (6.112)
  *                                        0 mul, 0 add, 0 div, calls: sign 1
  *   one_link_base_regressor              (6.45)-(6.53) linear in the base parameters
@@ -62,6 +68,14 @@
 
 #define ONE_LINK_DOF 1
 #define one_link_DOF ONE_LINK_DOF
+/* coordinates: q has NQ entries, qd and qdd NV (one per joint; a continuous joint is one angle) */
+#define ONE_LINK_NQ 1
+#define ONE_LINK_NV 1
+/* initialisers of the joints' names in coordinate order and of the operational frames' names:
+ * const char *joints[ONE_LINK_NV] = ONE_LINK_JOINTS; */
+#define ONE_LINK_JOINTS { "joint1" }
+#define ONE_LINK_FRAME_COUNT 1
+#define ONE_LINK_FRAMES { "tool" }
 
 #if defined(ONE_LINK_REAL)
 /* C++: a scalar type of the including program (automatic differentiation, intervals, an
@@ -386,6 +400,60 @@ static inline void one_link_potential_energy(const one_link_real q[1], one_link_
 {
     (void)q;
     u[0] = one_link_R(0.0);
+}
+
+/* placement of frame tool (fixed to link link1) in the base frame {0}, 4 x 4 homogeneous transform.
+ * (3.6), chapter 3; 0 mul, 0 add, 0 div, calls: cos 1, sin 1.
+ */
+static inline void one_link_frame_placement_tool(const one_link_real q[1], one_link_real T[16])
+{
+    const one_link_real c1 = one_link_cos(q[0]);
+    const one_link_real s1 = one_link_sin(q[0]);
+    T[0] = c1;
+    T[1] = -s1;
+    T[2] = one_link_R(0.0);
+    T[3] = one_link_R(0.0);
+    T[4] = s1;
+    T[5] = c1;
+    T[6] = one_link_R(0.0);
+    T[7] = one_link_R(0.0);
+    T[8] = one_link_R(0.0);
+    T[9] = one_link_R(0.0);
+    T[10] = one_link_R(1.0);
+    T[11] = one_link_R(0.0);
+    T[12] = one_link_R(0.0);
+    T[13] = one_link_R(0.0);
+    T[14] = one_link_R(0.0);
+    T[15] = one_link_R(1.0);
+}
+
+/* Jacobian of frame tool (fixed to link link1), 6 x n: rows [v; w] of its origin in the base frame's axes (Pinocchio's LOCAL_WORLD_ALIGNED).
+ * (5.64)-(5.66); 0 mul, 0 add, 0 div.
+ */
+static inline void one_link_frame_jacobian_tool(const one_link_real q[1], one_link_real J[6])
+{
+    (void)q;
+    J[0] = one_link_R(0.0);
+    J[1] = one_link_R(0.0);
+    J[2] = one_link_R(0.0);
+    J[3] = one_link_R(0.0);
+    J[4] = one_link_R(0.0);
+    J[5] = one_link_R(1.0);
+}
+
+/* drift Jdot qd of frame tool (fixed to link link1): classical acceleration of its origin and angular acceleration at qdd = 0, base frame's axes (6).
+ * (6.47)-(6.48) at qdd = 0; 0 mul, 0 add, 0 div.
+ */
+static inline void one_link_frame_drift_tool(const one_link_real q[1], const one_link_real qd[1], one_link_real a[6])
+{
+    (void)q;
+    (void)qd;
+    a[0] = one_link_R(0.0);
+    a[1] = one_link_R(0.0);
+    a[2] = one_link_R(0.0);
+    a[3] = one_link_R(0.0);
+    a[4] = one_link_R(0.0);
+    a[5] = one_link_R(0.0);
 }
 
 /* regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.

@@ -6,7 +6,7 @@
  *   sha256:      aa45857395d3e878b52f7662179ba08c89c6aef6f3fdfbf01775e9132c7624da
  *   convention:  modified_dh
  *   method:      newton_euler
- *   structure:   no number changed (tolerance 1e-09); joint frames: description
+ *   structure:   no number changed (tolerance 1e-10); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type panda_real is double, or float when PANDA_USE_FLOAT is defined;
@@ -48,6 +48,12 @@
  *                                        264 mul, 243 add, 0 div, calls: cos 6, sin 6
  *   panda_potential_energy               (6.73)-(6.74)
  *                                        31 mul, 25 add, 0 div, calls: cos 6, sin 6
+ *   panda_frame_placement_tool           (3.6), chapter 3
+ *                                        80 mul, 44 add, 0 div, calls: cos 7, sin 7
+ *   panda_frame_jacobian_tool            (5.64)-(5.66)
+ *                                        102 mul, 67 add, 0 div, calls: cos 6, sin 6
+ *   panda_frame_drift_tool               (6.47)-(6.48) at qdd = 0
+ *                                        192 mul, 114 add, 0 div, calls: cos 7, sin 7
  *   panda_regressor                      (6.45)-(6.53) linear in pi, (6.112)
  *                                        1063 mul, 679 add, 0 div, calls: cos 6, sign 7, sin 6
  *   panda_base_regressor                 (6.45)-(6.53) linear in the base parameters
@@ -62,6 +68,14 @@
 
 #define PANDA_DOF 7
 #define panda_DOF PANDA_DOF
+/* coordinates: q has NQ entries, qd and qdd NV (one per joint; a continuous joint is one angle) */
+#define PANDA_NQ 7
+#define PANDA_NV 7
+/* initialisers of the joints' names in coordinate order and of the operational frames' names:
+ * const char *joints[PANDA_NV] = PANDA_JOINTS; */
+#define PANDA_JOINTS { "joint1", "joint2", "joint3", "joint4", "joint5", "joint6", "joint7" }
+#define PANDA_FRAME_COUNT 1
+#define PANDA_FRAMES { "tool" }
 
 #if defined(PANDA_REAL)
 /* C++: a scalar type of the including program (automatic differentiation, intervals, an
@@ -8963,6 +8977,366 @@ static inline void panda_potential_energy(const panda_real q[7], panda_real u[1]
     const panda_real x22 = -x1 + x4;
     const panda_real x23 = x0 + x5;
     u[0] = panda_R(50.1485825022552) - panda_R(6.71158958634432)*x2 - panda_R(0.14375311619778)*x18 + panda_R(0.03068018192664)*x16 + panda_R(0.01993386669246)*s2 + panda_R(0.66581089427925)*x19 + panda_R(0.07588510661394)*x17 + panda_R(4.8076874943165)*x22 + panda_R(0.27690780075318)*x3 + panda_R(1.61833169193795)*x21 + panda_R(0.67524884163189)*x20 + panda_R(30.45357582685272)*c2 + panda_R(16.87990566084543)*x23;
+}
+
+/* placement of frame tool (fixed to link link7) in the base frame {0}, 4 x 4 homogeneous transform.
+ * (3.6), chapter 3; 80 mul, 44 add, 0 div, calls: cos 7, sin 7.
+ */
+static inline void panda_frame_placement_tool(const panda_real q[7], panda_real T[16])
+{
+    const panda_real c1 = panda_cos(q[0]);
+    const panda_real s1 = panda_sin(q[0]);
+    const panda_real c2 = panda_cos(q[1]);
+    const panda_real s2 = panda_sin(q[1]);
+    const panda_real c3 = panda_cos(q[2]);
+    const panda_real s3 = panda_sin(q[2]);
+    const panda_real c4 = panda_cos(q[3]);
+    const panda_real s4 = panda_sin(q[3]);
+    const panda_real c5 = panda_cos(q[4]);
+    const panda_real s5 = panda_sin(q[4]);
+    const panda_real c6 = panda_cos(q[5]);
+    const panda_real s6 = panda_sin(q[5]);
+    const panda_real c7 = panda_cos(q[6]);
+    const panda_real s7 = panda_sin(q[6]);
+    const panda_real t0 = c1*c2;
+    const panda_real t1 = -c1*s2;
+    const panda_real t2 = c2*s1;
+    const panda_real t3 = -s1*s2;
+    const panda_real t4 = c3*t0 - s1*s3;
+    const panda_real t5 = -c3*s1 - s3*t0;
+    const panda_real t6 = c1*s3 + c3*t2;
+    const panda_real t7 = c1*c3 - s3*t2;
+    const panda_real t8 = -c3*s2;
+    const panda_real t9 = s2*s3;
+    const panda_real t10 = panda_R(0.333) + panda_R(0.316)*c2;
+    const panda_real t11 = c4*t4 - s4*t1;
+    const panda_real t12 = -c4*t1 - s4*t4;
+    const panda_real t13 = -panda_R(0.316)*t1 + panda_R(0.0825)*t4;
+    const panda_real t14 = c4*t6 - s4*t3;
+    const panda_real t15 = -c4*t3 - s4*t6;
+    const panda_real t16 = -panda_R(0.316)*t3 + panda_R(0.0825)*t6;
+    const panda_real t17 = c2*s4 + c4*t8;
+    const panda_real t18 = c2*c4 - s4*t8;
+    const panda_real t19 = panda_R(0.0825)*t8 + t10;
+    const panda_real t20 = c5*t11 + s5*t5;
+    const panda_real t21 = c5*t5 - s5*t11;
+    const panda_real t22 = -panda_R(0.0825)*t11 + panda_R(0.384)*t12 + t13;
+    const panda_real t23 = c5*t14 + s5*t7;
+    const panda_real t24 = c5*t7 - s5*t14;
+    const panda_real t25 = -panda_R(0.0825)*t14 + panda_R(0.384)*t15 + t16;
+    const panda_real t26 = c5*t17 + s5*t9;
+    const panda_real t27 = c5*t9 - s5*t17;
+    const panda_real t28 = -panda_R(0.0825)*t17 + panda_R(0.384)*t18 + t19;
+    const panda_real t29 = c6*t20 + s6*t12;
+    const panda_real t30 = c6*t12 - s6*t20;
+    const panda_real t31 = c6*t23 + s6*t15;
+    const panda_real t32 = c6*t15 - s6*t23;
+    const panda_real t33 = c6*t26 + s6*t18;
+    const panda_real t34 = c6*t18 - s6*t26;
+    const panda_real t35 = c7*t29 - s7*t21;
+    const panda_real t36 = -c7*t21 - s7*t29;
+    const panda_real t37 = panda_R(0.088)*t29 + t22;
+    const panda_real t38 = c7*t31 - s7*t24;
+    const panda_real t39 = -c7*t24 - s7*t31;
+    const panda_real t40 = panda_R(0.088)*t31 + t25;
+    const panda_real t41 = c7*t33 - s7*t27;
+    const panda_real t42 = -c7*t27 - s7*t33;
+    const panda_real t43 = panda_R(0.088)*t33 + t28;
+    const panda_real t44 = -panda_R(0.107)*t30 + t37;
+    const panda_real t45 = -panda_R(0.107)*t32 + t40;
+    const panda_real t46 = -panda_R(0.107)*t34 + t43;
+    T[0] = t35;
+    T[1] = t36;
+    T[2] = -t30;
+    T[3] = t44;
+    T[4] = t38;
+    T[5] = t39;
+    T[6] = -t32;
+    T[7] = t45;
+    T[8] = t41;
+    T[9] = t42;
+    T[10] = -t34;
+    T[11] = t46;
+    T[12] = panda_R(0.0);
+    T[13] = panda_R(0.0);
+    T[14] = panda_R(0.0);
+    T[15] = panda_R(1.0);
+}
+
+/* Jacobian of frame tool (fixed to link link7), 6 x n: rows [v; w] of its origin in the base frame's axes (Pinocchio's LOCAL_WORLD_ALIGNED).
+ * (5.64)-(5.66); 102 mul, 67 add, 0 div, calls: cos 6, sin 6.
+ */
+static inline void panda_frame_jacobian_tool(const panda_real q[7], panda_real J[42])
+{
+    const panda_real c1 = panda_cos(q[0]);
+    const panda_real s1 = panda_sin(q[0]);
+    const panda_real c2 = panda_cos(q[1]);
+    const panda_real s2 = panda_sin(q[1]);
+    const panda_real c3 = panda_cos(q[2]);
+    const panda_real s3 = panda_sin(q[2]);
+    const panda_real c4 = panda_cos(q[3]);
+    const panda_real s4 = panda_sin(q[3]);
+    const panda_real c5 = panda_cos(q[4]);
+    const panda_real s5 = panda_sin(q[4]);
+    const panda_real c6 = panda_cos(q[5]);
+    const panda_real s6 = panda_sin(q[5]);
+    const panda_real t0 = c1*c2;
+    const panda_real t1 = -c1*s2;
+    const panda_real x0 = panda_R(0.316)*t1;
+    const panda_real t2 = c2*s1;
+    const panda_real t3 = -s1*s2;
+    const panda_real x1 = panda_R(0.316)*t3;
+    const panda_real t4 = c3*t0 - s1*s3;
+    const panda_real t5 = -c3*s1 - s3*t0;
+    const panda_real t6 = c1*s3 + c3*t2;
+    const panda_real t7 = c1*c3 - s3*t2;
+    const panda_real t8 = -c3*s2;
+    const panda_real t9 = s2*s3;
+    const panda_real t10 = panda_R(0.333) + panda_R(0.316)*c2;
+    const panda_real t11 = c4*t4 - s4*t1;
+    const panda_real t12 = -c4*t1 - s4*t4;
+    const panda_real t13 = -x0 + panda_R(0.0825)*t4;
+    const panda_real t14 = c4*t6 - s4*t3;
+    const panda_real t15 = -c4*t3 - s4*t6;
+    const panda_real t16 = -x1 + panda_R(0.0825)*t6;
+    const panda_real t17 = c2*s4 + c4*t8;
+    const panda_real t18 = c2*c4 - s4*t8;
+    const panda_real t19 = panda_R(0.0825)*t8 + t10;
+    const panda_real t20 = c5*t11 + s5*t5;
+    const panda_real t21 = c5*t5 - s5*t11;
+    const panda_real t22 = -panda_R(0.0825)*t11 + panda_R(0.384)*t12 + t13;
+    const panda_real t23 = c5*t14 + s5*t7;
+    const panda_real t24 = c5*t7 - s5*t14;
+    const panda_real t25 = -panda_R(0.0825)*t14 + panda_R(0.384)*t15 + t16;
+    const panda_real t26 = c5*t17 + s5*t9;
+    const panda_real t27 = c5*t9 - s5*t17;
+    const panda_real t28 = -panda_R(0.0825)*t17 + panda_R(0.384)*t18 + t19;
+    const panda_real t29 = c6*t20 + s6*t12;
+    const panda_real t30 = c6*t12 - s6*t20;
+    const panda_real t31 = c6*t23 + s6*t15;
+    const panda_real t32 = c6*t15 - s6*t23;
+    const panda_real t33 = c6*t26 + s6*t18;
+    const panda_real t34 = c6*t18 - s6*t26;
+    const panda_real t35 = panda_R(0.088)*t29 + t22;
+    const panda_real t36 = panda_R(0.088)*t31 + t25;
+    const panda_real t37 = panda_R(0.088)*t33 + t28;
+    const panda_real t38 = -panda_R(0.107)*t30 + t35;
+    const panda_real t39 = -panda_R(0.107)*t32 + t36;
+    const panda_real t40 = -panda_R(0.107)*t34 + t37;
+    const panda_real x2 = -panda_R(0.333) + t40;
+    const panda_real t41 = c1*x2;
+    const panda_real t42 = s1*x2;
+    const panda_real t43 = -c1*t38 - s1*t39;
+    const panda_real x3 = -t40;
+    const panda_real x4 = -t10 - x3;
+    const panda_real x5 = t39 + x1;
+    const panda_real t44 = -c2*x5 - t3*x4;
+    const panda_real x6 = t38 + x0;
+    const panda_real t45 = c2*x6 + t1*x4;
+    const panda_real t46 = t3*x6 - t1*x5;
+    const panda_real x7 = -t19 - x3;
+    const panda_real x8 = -t39;
+    const panda_real x9 = -t16 - x8;
+    const panda_real t47 = t9*x9 - t7*x7;
+    const panda_real x10 = -t38;
+    const panda_real x11 = -t13 - x10;
+    const panda_real t48 = t5*x7 - t9*x11;
+    const panda_real t49 = t7*x11 - t5*x9;
+    const panda_real x12 = -t28 - x3;
+    const panda_real x13 = -t25 - x8;
+    const panda_real t50 = t15*x12 - t18*x13;
+    const panda_real x14 = -t22 - x10;
+    const panda_real t51 = t18*x14 - t12*x12;
+    const panda_real t52 = t12*x13 - t15*x14;
+    const panda_real t53 = t27*x13 - t24*x12;
+    const panda_real t54 = t21*x12 - t27*x14;
+    const panda_real t55 = t24*x14 - t21*x13;
+    const panda_real x15 = -t37 - x3;
+    const panda_real x16 = -t36 - x8;
+    const panda_real t56 = t34*x16 - t32*x15;
+    const panda_real x17 = -t35 - x10;
+    const panda_real t57 = t30*x15 - t34*x17;
+    const panda_real t58 = t32*x17 - t30*x16;
+    J[0] = x8;
+    J[1] = t41;
+    J[2] = t44;
+    J[3] = t47;
+    J[4] = t50;
+    J[5] = t53;
+    J[6] = t56;
+    J[7] = t38;
+    J[8] = t42;
+    J[9] = t45;
+    J[10] = t48;
+    J[11] = t51;
+    J[12] = t54;
+    J[13] = t57;
+    J[14] = panda_R(0.0);
+    J[15] = t43;
+    J[16] = t46;
+    J[17] = t49;
+    J[18] = t52;
+    J[19] = t55;
+    J[20] = t58;
+    J[21] = panda_R(0.0);
+    J[22] = -s1;
+    J[23] = -t1;
+    J[24] = -t5;
+    J[25] = t12;
+    J[26] = -t21;
+    J[27] = -t30;
+    J[28] = panda_R(0.0);
+    J[29] = c1;
+    J[30] = -t3;
+    J[31] = -t7;
+    J[32] = t15;
+    J[33] = -t24;
+    J[34] = -t32;
+    J[35] = panda_R(1.0);
+    J[36] = panda_R(0.0);
+    J[37] = c2;
+    J[38] = -t9;
+    J[39] = t18;
+    J[40] = -t27;
+    J[41] = -t34;
+}
+
+/* drift Jdot qd of frame tool (fixed to link link7): classical acceleration of its origin and angular acceleration at qdd = 0, base frame's axes (6).
+ * (6.47)-(6.48) at qdd = 0; 192 mul, 114 add, 0 div, calls: cos 7, sin 7.
+ */
+static inline void panda_frame_drift_tool(const panda_real q[7], const panda_real qd[7], panda_real a[6])
+{
+    const panda_real c1 = panda_cos(q[0]);
+    const panda_real s1 = panda_sin(q[0]);
+    const panda_real c2 = panda_cos(q[1]);
+    const panda_real s2 = panda_sin(q[1]);
+    const panda_real c3 = panda_cos(q[2]);
+    const panda_real s3 = panda_sin(q[2]);
+    const panda_real c4 = panda_cos(q[3]);
+    const panda_real s4 = panda_sin(q[3]);
+    const panda_real c5 = panda_cos(q[4]);
+    const panda_real s5 = panda_sin(q[4]);
+    const panda_real c6 = panda_cos(q[5]);
+    const panda_real s6 = panda_sin(q[5]);
+    const panda_real c7 = panda_cos(q[6]);
+    const panda_real s7 = panda_sin(q[6]);
+    const panda_real t0 = c1*c2;
+    const panda_real t1 = -c1*s2;
+    const panda_real t2 = c2*s1;
+    const panda_real t3 = -s1*s2;
+    const panda_real t4 = c3*t0 - s1*s3;
+    const panda_real t5 = -c3*s1 - s3*t0;
+    const panda_real t6 = c1*s3 + c3*t2;
+    const panda_real t7 = c1*c3 - s3*t2;
+    const panda_real t8 = -c3*s2;
+    const panda_real t9 = s2*s3;
+    const panda_real t10 = c4*t4 - s4*t1;
+    const panda_real t11 = -c4*t1 - s4*t4;
+    const panda_real t12 = c4*t6 - s4*t3;
+    const panda_real t13 = -c4*t3 - s4*t6;
+    const panda_real t14 = c2*s4 + c4*t8;
+    const panda_real t15 = c2*c4 - s4*t8;
+    const panda_real t16 = c5*t10 + s5*t5;
+    const panda_real t17 = c5*t5 - s5*t10;
+    const panda_real t18 = c5*t12 + s5*t7;
+    const panda_real t19 = c5*t7 - s5*t12;
+    const panda_real t20 = c5*t14 + s5*t9;
+    const panda_real t21 = c5*t9 - s5*t14;
+    const panda_real t22 = c6*t16 + s6*t11;
+    const panda_real t23 = c6*t11 - s6*t16;
+    const panda_real t24 = c6*t18 + s6*t13;
+    const panda_real t25 = c6*t13 - s6*t18;
+    const panda_real t26 = c6*t20 + s6*t15;
+    const panda_real t27 = c6*t15 - s6*t20;
+    const panda_real t28 = c7*t22 - s7*t17;
+    const panda_real t29 = -c7*t17 - s7*t22;
+    const panda_real t30 = c7*t24 - s7*t19;
+    const panda_real t31 = -c7*t19 - s7*t24;
+    const panda_real t32 = c7*t26 - s7*t21;
+    const panda_real t33 = -c7*t21 - s7*t26;
+    const panda_real t34 = -qd[0]*s2;
+    const panda_real t35 = -qd[0]*c2;
+    const panda_real x4 = panda_R(0.316)*t35;
+    const panda_real x0 = qd[1]*t35;
+    const panda_real t36 = x0;
+    const panda_real t37 = -qd[1]*t34;
+    const panda_real x1 = c3*t34;
+    const panda_real t38 = qd[1]*s3 + x1;
+    const panda_real x7 = panda_R(0.0825)*t38;
+    const panda_real x2 = s3*t34;
+    const panda_real t39 = -x2 + qd[1]*c3;
+    const panda_real t40 = qd[2] - t35;
+    const panda_real t41 = qd[2]*t39 + c3*t36;
+    const panda_real t42 = -qd[2]*t38 - s3*t36;
+    const panda_real x6 = panda_R(0.0825)*t42;
+    const panda_real x16 = t36 + x0;
+    const panda_real x3 = -panda_R(0.316)*x16;
+    const panda_real t43 = s3*x3 - x1*x4;
+    const panda_real t44 = c3*x3 + x2*x4;
+    const panda_real x17 = qd[1]*qd[1] + t34*t34;
+    const panda_real t45 = -panda_R(0.316)*x17;
+    const panda_real t46 = c4*t38 + s4*t40;
+    const panda_real t47 = c4*t40 - s4*t38;
+    const panda_real t48 = qd[3] - t39;
+    const panda_real t49 = qd[3]*t47 + c4*t41 - s4*t37;
+    const panda_real t50 = -qd[3]*t46 - c4*t37 - s4*t41;
+    const panda_real x18 = t39*t39 + t40*t40;
+    const panda_real x5 = -panda_R(0.0825)*x18 + t43;
+    const panda_real x8 = -x6 + t40*x7 + t45;
+    const panda_real t51 = c4*x5 + s4*x8;
+    const panda_real t52 = c4*x8 - s4*x5;
+    const panda_real t53 = -t44 + panda_R(0.0825)*t37 - t39*x7;
+    const panda_real t54 = c5*t46 - s5*t48;
+    const panda_real t55 = -c5*t48 - s5*t46;
+    const panda_real t56 = qd[4] + t47;
+    const panda_real t57 = qd[4]*t55 + c5*t49 + s5*t42;
+    const panda_real t58 = c5*t42 - qd[4]*t54 - s5*t49;
+    const panda_real x9 = t48*t48;
+    const panda_real x10 = panda_R(0.0825)*t47 + panda_R(0.384)*t46;
+    const panda_real x11 = panda_R(0.0825)*x9 + panda_R(0.384)*t42 + t47*x10 + t51;
+    const panda_real x19 = -t46*t48 + t50;
+    const panda_real x20 = t47*t48 + t49;
+    const panda_real x12 = panda_R(0.0825)*x19 + panda_R(0.384)*x20 + t53;
+    const panda_real t59 = c5*x11 - s5*x12;
+    const panda_real t60 = -c5*x12 - s5*x11;
+    const panda_real t61 = -panda_R(0.384)*x9 - t46*x10 + t52 + x6;
+    const panda_real t62 = c6*t54 + s6*t56;
+    const panda_real t63 = c6*t56 - s6*t54;
+    const panda_real t64 = qd[5] - t55;
+    const panda_real t65 = qd[5]*t63 + c6*t57 + s6*t50;
+    const panda_real t66 = c6*t50 - qd[5]*t62 - s6*t57;
+    const panda_real t67 = c6*t59 + s6*t61;
+    const panda_real t68 = c6*t61 - s6*t59;
+    const panda_real t69 = c7*t62 + s7*t64;
+    const panda_real t70 = c7*t64 - s7*t62;
+    const panda_real t71 = qd[6] - t63;
+    const panda_real x15 = panda_R(0.107)*t71;
+    const panda_real t72 = qd[6]*t70 + c7*t65 - s7*t58;
+    const panda_real t73 = -qd[6]*t69 - c7*t58 - s7*t65;
+    const panda_real x21 = -t66 + t62*t64;
+    const panda_real x13 = -t60 + panda_R(0.088)*x21;
+    const panda_real x22 = t63*t63 + t64*t64;
+    const panda_real x14 = -panda_R(0.088)*x22 + t67;
+    const panda_real t74 = c7*x14 + s7*x13;
+    const panda_real t75 = c7*x13 - s7*x14;
+    const panda_real x23 = -t62*t63 + t58;
+    const panda_real t76 = -t68 + panda_R(0.088)*x23;
+    const panda_real t77 = panda_R(0.107)*t73 + t69*x15 + t74;
+    const panda_real t78 = -panda_R(0.107)*t72 + t70*x15 + t75;
+    const panda_real x24 = t69*t69 + t70*t70;
+    const panda_real t79 = -panda_R(0.107)*x24 + t76;
+    const panda_real t80 = t28*t77 + t29*t78 - t23*t79;
+    const panda_real t81 = t30*t77 + t31*t78 - t25*t79;
+    const panda_real t82 = t32*t77 + t33*t78 - t27*t79;
+    const panda_real t83 = t23*t66 + t28*t72 + t29*t73;
+    const panda_real t84 = t25*t66 + t30*t72 + t31*t73;
+    const panda_real t85 = t27*t66 + t32*t72 + t33*t73;
+    a[0] = t80;
+    a[1] = t81;
+    a[2] = t82;
+    a[3] = t83;
+    a[4] = t84;
+    a[5] = t85;
 }
 
 /* regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.

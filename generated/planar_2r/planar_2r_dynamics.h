@@ -6,7 +6,7 @@
  *   sha256:      4c90d8e1bf9c90023cb421e898a74920fe515da7fc099ad8e10d18de59a1ac63
  *   convention:  modified_dh
  *   method:      newton_euler
- *   structure:   no number changed (tolerance 1e-09); joint frames: description
+ *   structure:   no number changed (tolerance 1e-10); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type planar_2r_real is double, or float when PLANAR_2R_USE_FLOAT is defined;
@@ -50,6 +50,12 @@
  *                                        15 mul, 7 add, 0 div, calls: cos 1
  *   planar_2r_potential_energy           (6.73)-(6.74)
  *                                        7 mul, 3 add, 0 div, calls: sin 2
+ *   planar_2r_frame_placement_tool       (3.6), chapter 3
+ *                                        4 mul, 4 add, 0 div, calls: cos 2, sin 2
+ *   planar_2r_frame_jacobian_tool        (5.64)-(5.66)
+ *                                        4 mul, 4 add, 0 div, calls: cos 2, sin 2
+ *   planar_2r_frame_drift_tool           (6.47)-(6.48) at qdd = 0
+ *                                        14 mul, 6 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_jacobian                   (6.95), (5.66)
  *                                        2 mul, 1 add, 0 div, calls: cos 1, sin 1
  *   planar_2r_cartesian_mass_matrix      (6.99)
@@ -76,6 +82,14 @@
 
 #define PLANAR_2R_DOF 2
 #define planar_2r_DOF PLANAR_2R_DOF
+/* coordinates: q has NQ entries, qd and qdd NV (one per joint; a continuous joint is one angle) */
+#define PLANAR_2R_NQ 2
+#define PLANAR_2R_NV 2
+/* initialisers of the joints' names in coordinate order and of the operational frames' names:
+ * const char *joints[PLANAR_2R_NV] = PLANAR_2R_JOINTS; */
+#define PLANAR_2R_JOINTS { "joint1", "joint2" }
+#define PLANAR_2R_FRAME_COUNT 1
+#define PLANAR_2R_FRAMES { "tool" }
 
 #if defined(PLANAR_2R_REAL)
 /* C++: a scalar type of the including program (automatic differentiation, intervals, an
@@ -630,6 +644,85 @@ static inline void planar_2r_potential_energy(const planar_2r_real q[2], const p
     const planar_2r_real s12 = planar_2r_sin(q[0] + q[1]);
     const planar_2r_real x0 = p->g*p->l1*s1;
     u[0] = p->m1*x0 + p->m2*x0 + p->g*p->l2*p->m2*s12;
+}
+
+/* placement of frame tool (fixed to link link2) in the base frame {0}, 4 x 4 homogeneous transform.
+ * (3.6), chapter 3; 4 mul, 4 add, 0 div, calls: cos 2, sin 2.
+ */
+static inline void planar_2r_frame_placement_tool(const planar_2r_real q[2], const planar_2r_params *p, planar_2r_real T[16])
+{
+    const planar_2r_real c1 = planar_2r_cos(q[0]);
+    const planar_2r_real s1 = planar_2r_sin(q[0]);
+    const planar_2r_real c12 = planar_2r_cos(q[0] + q[1]);
+    const planar_2r_real s12 = planar_2r_sin(q[0] + q[1]);
+    T[0] = c12;
+    T[1] = -s12;
+    T[2] = planar_2r_R(0.0);
+    T[3] = p->l1*c1 + p->l2*c12;
+    T[4] = s12;
+    T[5] = c12;
+    T[6] = planar_2r_R(0.0);
+    T[7] = p->l1*s1 + p->l2*s12;
+    T[8] = planar_2r_R(0.0);
+    T[9] = planar_2r_R(0.0);
+    T[10] = planar_2r_R(1.0);
+    T[11] = planar_2r_R(0.0);
+    T[12] = planar_2r_R(0.0);
+    T[13] = planar_2r_R(0.0);
+    T[14] = planar_2r_R(0.0);
+    T[15] = planar_2r_R(1.0);
+}
+
+/* Jacobian of frame tool (fixed to link link2), 6 x n: rows [v; w] of its origin in the base frame's axes (Pinocchio's LOCAL_WORLD_ALIGNED).
+ * (5.64)-(5.66); 4 mul, 4 add, 0 div, calls: cos 2, sin 2.
+ */
+static inline void planar_2r_frame_jacobian_tool(const planar_2r_real q[2], const planar_2r_params *p, planar_2r_real J[12])
+{
+    const planar_2r_real c1 = planar_2r_cos(q[0]);
+    const planar_2r_real s1 = planar_2r_sin(q[0]);
+    const planar_2r_real c12 = planar_2r_cos(q[0] + q[1]);
+    const planar_2r_real s12 = planar_2r_sin(q[0] + q[1]);
+    const planar_2r_real x0 = p->l2*s12;
+    const planar_2r_real x1 = p->l2*c12;
+    J[0] = -x0 - p->l1*s1;
+    J[1] = -x0;
+    J[2] = p->l1*c1 + x1;
+    J[3] = x1;
+    J[4] = planar_2r_R(0.0);
+    J[5] = planar_2r_R(0.0);
+    J[6] = planar_2r_R(0.0);
+    J[7] = planar_2r_R(0.0);
+    J[8] = planar_2r_R(0.0);
+    J[9] = planar_2r_R(0.0);
+    J[10] = planar_2r_R(1.0);
+    J[11] = planar_2r_R(1.0);
+}
+
+/* drift Jdot qd of frame tool (fixed to link link2): classical acceleration of its origin and angular acceleration at qdd = 0, base frame's axes (6).
+ * (6.47)-(6.48) at qdd = 0; 14 mul, 6 add, 0 div, calls: cos 2, sin 2.
+ */
+static inline void planar_2r_frame_drift_tool(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_params *p, planar_2r_real a[6])
+{
+    const planar_2r_real c1 = planar_2r_cos(q[0]);
+    const planar_2r_real s1 = planar_2r_sin(q[0]);
+    const planar_2r_real c2 = planar_2r_cos(q[1]);
+    const planar_2r_real s2 = planar_2r_sin(q[1]);
+    const planar_2r_real t0 = c1*c2 - s1*s2;
+    const planar_2r_real t1 = -c1*s2 - c2*s1;
+    const planar_2r_real t2 = qd[0] + qd[1];
+    const planar_2r_real x0 = p->l1*qd[0]*qd[0];
+    const planar_2r_real t3 = -c2*x0;
+    const planar_2r_real t4 = s2*x0;
+    const planar_2r_real t5 = p->l2*t2;
+    const planar_2r_real t6 = -t2*t5 + t3;
+    const planar_2r_real t7 = t0*t6 + t1*t4;
+    const planar_2r_real t8 = t0*t4 - t1*t6;
+    a[0] = t7;
+    a[1] = t8;
+    a[2] = planar_2r_R(0.0);
+    a[3] = planar_2r_R(0.0);
+    a[4] = planar_2r_R(0.0);
+    a[5] = planar_2r_R(0.0);
 }
 
 /* task Jacobian (vx, vy) in the tool frame.

@@ -6,7 +6,7 @@
  *   sha256:      4c90d8e1bf9c90023cb421e898a74920fe515da7fc099ad8e10d18de59a1ac63
  *   convention:  modified_dh
  *   method:      newton_euler
- *   structure:   no number changed (tolerance 1e-09); joint frames: description
+ *   structure:   no number changed (tolerance 1e-10); joint frames: description
  *
  * Header-only; needs Eigen 3.3 or later (Eigen/Core). Every function of namespace planar_2r is a
  * template on the scalar type, deduced from its Eigen arguments (fixed-size, dynamic-size or
@@ -64,6 +64,12 @@
  *                                        15 mul, 7 add, 0 div, calls: cos 1
  *   planar_2r::potential_energy          (6.73)-(6.74)
  *                                        7 mul, 3 add, 0 div, calls: sin 2
+ *   planar_2r::frame_placement_tool      (3.6), chapter 3
+ *                                        4 mul, 4 add, 0 div, calls: cos 2, sin 2
+ *   planar_2r::frame_jacobian_tool       (5.64)-(5.66)
+ *                                        4 mul, 4 add, 0 div, calls: cos 2, sin 2
+ *   planar_2r::frame_drift_tool          (6.47)-(6.48) at qdd = 0
+ *                                        14 mul, 6 add, 0 div, calls: cos 2, sin 2
  *   planar_2r::jacobian                  (6.95), (5.66)
  *                                        2 mul, 1 add, 0 div, calls: cos 1, sin 1
  *   planar_2r::cartesian_mass_matrix     (6.99)
@@ -168,6 +174,12 @@ namespace planar_2r {
 
 /* joint count */
 inline constexpr int dof = 2;
+/* coordinates: q has nq entries, qd and qdd nv (one per joint; a continuous joint is one angle) */
+inline constexpr int nq = 2;
+inline constexpr int nv = 2;
+/* the joints' names in coordinate order, and the operational frames' names */
+inline constexpr const char *joints[2] = { "joint1", "joint2" };
+inline constexpr const char *frames[1] = { "tool" };
 
 template <typename Scalar>
 using Vector = Eigen::Matrix<Scalar, 2, 1>;
@@ -707,6 +719,85 @@ template <typename Scalar> inline void planar_2r_potential_energy(const Scalar q
     const Scalar s12 = planar_2r_sin(q[0] + q[1]);
     const Scalar x0 = p->g*p->l1*s1;
     u[0] = p->m1*x0 + p->m2*x0 + p->g*p->l2*p->m2*s12;
+}
+
+/* placement of frame tool (fixed to link link2) in the base frame {0}, 4 x 4 homogeneous transform.
+ * (3.6), chapter 3; 4 mul, 4 add, 0 div, calls: cos 2, sin 2.
+ */
+template <typename Scalar> inline void planar_2r_frame_placement_tool(const Scalar q[2], const Params<Scalar> *p, Scalar T[16])
+{
+    const Scalar c1 = planar_2r_cos(q[0]);
+    const Scalar s1 = planar_2r_sin(q[0]);
+    const Scalar c12 = planar_2r_cos(q[0] + q[1]);
+    const Scalar s12 = planar_2r_sin(q[0] + q[1]);
+    T[0] = c12;
+    T[1] = -s12;
+    T[2] = planar_2r_R(0.0);
+    T[3] = p->l1*c1 + p->l2*c12;
+    T[4] = s12;
+    T[5] = c12;
+    T[6] = planar_2r_R(0.0);
+    T[7] = p->l1*s1 + p->l2*s12;
+    T[8] = planar_2r_R(0.0);
+    T[9] = planar_2r_R(0.0);
+    T[10] = planar_2r_R(1.0);
+    T[11] = planar_2r_R(0.0);
+    T[12] = planar_2r_R(0.0);
+    T[13] = planar_2r_R(0.0);
+    T[14] = planar_2r_R(0.0);
+    T[15] = planar_2r_R(1.0);
+}
+
+/* Jacobian of frame tool (fixed to link link2), 6 x n: rows [v; w] of its origin in the base frame's axes (Pinocchio's LOCAL_WORLD_ALIGNED).
+ * (5.64)-(5.66); 4 mul, 4 add, 0 div, calls: cos 2, sin 2.
+ */
+template <typename Scalar> inline void planar_2r_frame_jacobian_tool(const Scalar q[2], const Params<Scalar> *p, Scalar J[12])
+{
+    const Scalar c1 = planar_2r_cos(q[0]);
+    const Scalar s1 = planar_2r_sin(q[0]);
+    const Scalar c12 = planar_2r_cos(q[0] + q[1]);
+    const Scalar s12 = planar_2r_sin(q[0] + q[1]);
+    const Scalar x0 = p->l2*s12;
+    const Scalar x1 = p->l2*c12;
+    J[0] = -x0 - p->l1*s1;
+    J[1] = -x0;
+    J[2] = p->l1*c1 + x1;
+    J[3] = x1;
+    J[4] = planar_2r_R(0.0);
+    J[5] = planar_2r_R(0.0);
+    J[6] = planar_2r_R(0.0);
+    J[7] = planar_2r_R(0.0);
+    J[8] = planar_2r_R(0.0);
+    J[9] = planar_2r_R(0.0);
+    J[10] = planar_2r_R(1.0);
+    J[11] = planar_2r_R(1.0);
+}
+
+/* drift Jdot qd of frame tool (fixed to link link2): classical acceleration of its origin and angular acceleration at qdd = 0, base frame's axes (6).
+ * (6.47)-(6.48) at qdd = 0; 14 mul, 6 add, 0 div, calls: cos 2, sin 2.
+ */
+template <typename Scalar> inline void planar_2r_frame_drift_tool(const Scalar q[2], const Scalar qd[2], const Params<Scalar> *p, Scalar a[6])
+{
+    const Scalar c1 = planar_2r_cos(q[0]);
+    const Scalar s1 = planar_2r_sin(q[0]);
+    const Scalar c2 = planar_2r_cos(q[1]);
+    const Scalar s2 = planar_2r_sin(q[1]);
+    const Scalar t0 = c1*c2 - s1*s2;
+    const Scalar t1 = -c1*s2 - c2*s1;
+    const Scalar t2 = qd[0] + qd[1];
+    const Scalar x0 = p->l1*qd[0]*qd[0];
+    const Scalar t3 = -c2*x0;
+    const Scalar t4 = s2*x0;
+    const Scalar t5 = p->l2*t2;
+    const Scalar t6 = -t2*t5 + t3;
+    const Scalar t7 = t0*t6 + t1*t4;
+    const Scalar t8 = t0*t4 - t1*t6;
+    a[0] = t7;
+    a[1] = t8;
+    a[2] = planar_2r_R(0.0);
+    a[3] = planar_2r_R(0.0);
+    a[4] = planar_2r_R(0.0);
+    a[5] = planar_2r_R(0.0);
 }
 
 /* task Jacobian (vx, vy) in the tool frame.
@@ -1313,6 +1404,57 @@ inline Scalar potential_energy(const Eigen::MatrixBase<D1> &q, const Params<Scal
     Scalar u_[1];
     detail::planar_2r_potential_energy(q_.data(), &p_, u_);
     return u_[0];
+}
+
+/* placement of frame tool (fixed to link link2) in the base frame {0}, 4 x 4 homogeneous transform.
+ * (3.6), chapter 3; 4 mul, 4 add, 0 div, calls: cos 2, sin 2.
+ */
+template <typename D1, typename Scalar = typename D1::Scalar>
+inline Eigen::Matrix<Scalar, 4, 4> frame_placement_tool(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>())
+{
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::frame_placement_tool: the arguments' scalar types differ");
+    planar_2r_size_ok_(q.size() == 2);
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
+    Scalar T_[16];
+    detail::planar_2r_frame_placement_tool(q_.data(), &p_, T_);
+    return Eigen::Matrix<Scalar, 4, 4>(Eigen::Map<const Eigen::Matrix<Scalar, 4, 4, Eigen::RowMajor>>(T_));
+}
+
+/* Jacobian of frame tool (fixed to link link2), 6 x n: rows [v; w] of its origin in the base frame's axes (Pinocchio's LOCAL_WORLD_ALIGNED).
+ * (5.64)-(5.66); 4 mul, 4 add, 0 div, calls: cos 2, sin 2.
+ */
+template <typename D1, typename Scalar = typename D1::Scalar>
+inline Eigen::Matrix<Scalar, 6, 2> frame_jacobian_tool(const Eigen::MatrixBase<D1> &q, const Params<Scalar> &p = Params<Scalar>())
+{
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::frame_jacobian_tool: the arguments' scalar types differ");
+    planar_2r_size_ok_(q.size() == 2);
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
+    Scalar J_[12];
+    detail::planar_2r_frame_jacobian_tool(q_.data(), &p_, J_);
+    return Eigen::Matrix<Scalar, 6, 2>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 2, Eigen::RowMajor>>(J_));
+}
+
+/* drift Jdot qd of frame tool (fixed to link link2): classical acceleration of its origin and angular acceleration at qdd = 0, base frame's axes (6).
+ * (6.47)-(6.48) at qdd = 0; 14 mul, 6 add, 0 div, calls: cos 2, sin 2.
+ */
+template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
+inline Eigen::Matrix<Scalar, 6, 1> frame_drift_tool(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Params<Scalar> &p = Params<Scalar>())
+{
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::frame_drift_tool: the arguments' scalar types differ");
+    planar_2r_size_ok_(q.size() == 2);
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::frame_drift_tool: the arguments' scalar types differ");
+    planar_2r_size_ok_(qd.size() == 2);
+    Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
+    Scalar a_[6];
+    detail::planar_2r_frame_drift_tool(q_.data(), qd_.data(), &p_, a_);
+    return Eigen::Matrix<Scalar, 6, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 1>>(a_));
 }
 
 /* task Jacobian (vx, vy) in the tool frame.

@@ -6,7 +6,7 @@
  *   sha256:      c8affe9a5f6e620e42e8c80b946cd239b11e31f9ae7a45bb15cb19683516d745
  *   convention:  modified_dh
  *   method:      newton_euler
- *   structure:   no number changed (tolerance 1e-09); joint frames: description
+ *   structure:   no number changed (tolerance 1e-10); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type planar_3r_real is double, or float when PLANAR_3R_USE_FLOAT is defined;
@@ -48,6 +48,12 @@
  *                                        14 mul, 7 add, 0 div, calls: cos 1
  *   planar_3r_potential_energy           (6.73)-(6.74)
  *                                        2 mul, 2 add, 0 div, calls: sin 2
+ *   planar_3r_frame_placement_tool       (3.6), chapter 3
+ *                                        2 mul, 8 add, 0 div, calls: cos 3, sin 3
+ *   planar_3r_frame_jacobian_tool        (5.64)-(5.66)
+ *                                        4 mul, 4 add, 0 div, calls: cos 2, sin 2
+ *   planar_3r_frame_drift_tool           (6.47)-(6.48) at qdd = 0
+ *                                        13 mul, 8 add, 0 div, calls: cos 2, sin 2
  *   planar_3r_regressor                  (6.45)-(6.53) linear in pi, (6.112)
  *                                        46 mul, 29 add, 0 div, calls: cos 3, sign 3, sin 3
  *   planar_3r_base_regressor             (6.45)-(6.53) linear in the base parameters
@@ -62,6 +68,14 @@
 
 #define PLANAR_3R_DOF 3
 #define planar_3r_DOF PLANAR_3R_DOF
+/* coordinates: q has NQ entries, qd and qdd NV (one per joint; a continuous joint is one angle) */
+#define PLANAR_3R_NQ 3
+#define PLANAR_3R_NV 3
+/* initialisers of the joints' names in coordinate order and of the operational frames' names:
+ * const char *joints[PLANAR_3R_NV] = PLANAR_3R_JOINTS; */
+#define PLANAR_3R_JOINTS { "joint1", "joint2", "joint3" }
+#define PLANAR_3R_FRAME_COUNT 1
+#define PLANAR_3R_FRAMES { "tool" }
 
 #if defined(PLANAR_3R_REAL)
 /* C++: a scalar type of the including program (automatic differentiation, intervals, an
@@ -600,6 +614,88 @@ static inline void planar_3r_potential_energy(const planar_3r_real q[3], planar_
     const planar_3r_real s1 = planar_3r_sin(q[0]);
     const planar_3r_real s12 = planar_3r_sin(q[0] + q[1]);
     u[0] = planar_3r_R(16.17)*s12 + planar_3r_R(38.71)*s1;
+}
+
+/* placement of frame tool (fixed to link link3) in the base frame {0}, 4 x 4 homogeneous transform.
+ * (3.6), chapter 3; 2 mul, 8 add, 0 div, calls: cos 3, sin 3.
+ */
+static inline void planar_3r_frame_placement_tool(const planar_3r_real q[3], planar_3r_real T[16])
+{
+    const planar_3r_real c1 = planar_3r_cos(q[0]);
+    const planar_3r_real s1 = planar_3r_sin(q[0]);
+    const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
+    const planar_3r_real s12 = planar_3r_sin(q[0] + q[1]);
+    const planar_3r_real c123 = planar_3r_cos(q[0] + q[1] + q[2]);
+    const planar_3r_real s123 = planar_3r_sin(q[0] + q[1] + q[2]);
+    const planar_3r_real x0 = c1 + c12;
+    const planar_3r_real x1 = s1 + s12;
+    T[0] = c123;
+    T[1] = -s123;
+    T[2] = planar_3r_R(0.0);
+    T[3] = planar_3r_R(0.5)*x0;
+    T[4] = s123;
+    T[5] = c123;
+    T[6] = planar_3r_R(0.0);
+    T[7] = planar_3r_R(0.5)*x1;
+    T[8] = planar_3r_R(0.0);
+    T[9] = planar_3r_R(0.0);
+    T[10] = planar_3r_R(1.0);
+    T[11] = planar_3r_R(0.0);
+    T[12] = planar_3r_R(0.0);
+    T[13] = planar_3r_R(0.0);
+    T[14] = planar_3r_R(0.0);
+    T[15] = planar_3r_R(1.0);
+}
+
+/* Jacobian of frame tool (fixed to link link3), 6 x n: rows [v; w] of its origin in the base frame's axes (Pinocchio's LOCAL_WORLD_ALIGNED).
+ * (5.64)-(5.66); 4 mul, 4 add, 0 div, calls: cos 2, sin 2.
+ */
+static inline void planar_3r_frame_jacobian_tool(const planar_3r_real q[3], planar_3r_real J[18])
+{
+    const planar_3r_real c1 = planar_3r_cos(q[0]);
+    const planar_3r_real s1 = planar_3r_sin(q[0]);
+    const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
+    const planar_3r_real x1 = planar_3r_R(0.5)*c12;
+    const planar_3r_real s12 = planar_3r_sin(q[0] + q[1]);
+    const planar_3r_real x0 = planar_3r_R(0.5)*s12;
+    J[0] = -x0 - planar_3r_R(0.5)*s1;
+    J[1] = -x0;
+    J[2] = planar_3r_R(0.0);
+    J[3] = planar_3r_R(0.5)*c1 + x1;
+    J[4] = x1;
+    J[5] = planar_3r_R(0.0);
+    J[6] = planar_3r_R(0.0);
+    J[7] = planar_3r_R(0.0);
+    J[8] = planar_3r_R(0.0);
+    J[9] = planar_3r_R(0.0);
+    J[10] = planar_3r_R(0.0);
+    J[11] = planar_3r_R(0.0);
+    J[12] = planar_3r_R(0.0);
+    J[13] = planar_3r_R(0.0);
+    J[14] = planar_3r_R(0.0);
+    J[15] = planar_3r_R(1.0);
+    J[16] = planar_3r_R(1.0);
+    J[17] = planar_3r_R(1.0);
+}
+
+/* drift Jdot qd of frame tool (fixed to link link3): classical acceleration of its origin and angular acceleration at qdd = 0, base frame's axes (6).
+ * (6.47)-(6.48) at qdd = 0; 13 mul, 8 add, 0 div, calls: cos 2, sin 2.
+ */
+static inline void planar_3r_frame_drift_tool(const planar_3r_real q[3], const planar_3r_real qd[3], planar_3r_real a[6])
+{
+    const planar_3r_real c1 = planar_3r_cos(q[0]);
+    const planar_3r_real s1 = planar_3r_sin(q[0]);
+    const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
+    const planar_3r_real s12 = planar_3r_sin(q[0] + q[1]);
+    const planar_3r_real x0 = qd[0]*qd[1];
+    const planar_3r_real x1 = planar_3r_R(0.5)*qd[0]*qd[0];
+    const planar_3r_real x2 = planar_3r_R(0.5)*qd[1]*qd[1];
+    a[0] = -c1*x1 - c12*x0 - c12*x1 - c12*x2;
+    a[1] = -s1*x1 - s12*x0 - s12*x1 - s12*x2;
+    a[2] = planar_3r_R(0.0);
+    a[3] = planar_3r_R(0.0);
+    a[4] = planar_3r_R(0.0);
+    a[5] = planar_3r_R(0.0);
 }
 
 /* regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.

@@ -6,7 +6,7 @@
  *   sha256:      9f6598411f2f55399006b4e83631c1a74111157140af8b64e51504b1a4dca96e
  *   convention:  modified_dh
  *   method:      newton_euler
- *   structure:   no number changed (tolerance 1e-09); joint frames: description
+ *   structure:   no number changed (tolerance 1e-10); joint frames: description
  *
  * Header-only; needs Eigen 3.3 or later (Eigen/Core). Every function of namespace puma560 is a
  * template on the scalar type, deduced from its Eigen arguments (fixed-size, dynamic-size or
@@ -60,6 +60,12 @@
  *                                        135 mul, 125 add, 0 div, calls: cos 4, sin 4
  *   puma560::potential_energy            (6.73)-(6.74)
  *                                        13 mul, 9 add, 0 div, calls: cos 4, sin 3
+ *   puma560::frame_placement_tool        (3.6), chapter 3
+ *                                        60 mul, 30 add, 0 div, calls: cos 6, sin 6
+ *   puma560::frame_jacobian_tool         (5.64)-(5.66)
+ *                                        51 mul, 26 add, 0 div, calls: cos 5, sin 5
+ *   puma560::frame_drift_tool            (6.47)-(6.48) at qdd = 0
+ *                                        149 mul, 83 add, 0 div, calls: cos 6, sin 6
  *   puma560::regressor                   (6.45)-(6.53) linear in pi, (6.112)
  *                                        740 mul, 495 add, 0 div, calls: cos 5, sign 6, sin 5
  *   puma560::base_regressor              (6.45)-(6.53) linear in the base parameters
@@ -135,6 +141,12 @@ namespace puma560 {
 
 /* joint count */
 inline constexpr int dof = 6;
+/* coordinates: q has nq entries, qd and qdd nv (one per joint; a continuous joint is one angle) */
+inline constexpr int nq = 6;
+inline constexpr int nv = 6;
+/* the joints' names in coordinate order, and the operational frames' names */
+inline constexpr const char *joints[6] = { "joint1", "joint2", "joint3", "joint4", "joint5", "joint6" };
+inline constexpr const char *frames[1] = { "tool" };
 
 template <typename Scalar>
 using Vector = Eigen::Matrix<Scalar, 6, 1>;
@@ -3948,6 +3960,265 @@ template <typename Scalar> inline void puma560_potential_energy(const Scalar q[6
     u[0] = -puma560_R(37.2347379)*s2 - puma560_R(1.024164)*c2 - puma560_R(0.24892875)*x4 + puma560_R(0.0282528)*x3 + puma560_R(8.7439473)*x5;
 }
 
+/* placement of frame tool (fixed to link flange) in the base frame {0}, 4 x 4 homogeneous transform.
+ * (3.6), chapter 3; 60 mul, 30 add, 0 div, calls: cos 6, sin 6.
+ */
+template <typename Scalar> inline void puma560_frame_placement_tool(const Scalar q[6], Scalar T[16])
+{
+    const Scalar c1 = puma560_cos(q[0]);
+    const Scalar s1 = puma560_sin(q[0]);
+    const Scalar c2 = puma560_cos(q[1]);
+    const Scalar s2 = puma560_sin(q[1]);
+    const Scalar c3 = puma560_cos(q[2]);
+    const Scalar s3 = puma560_sin(q[2]);
+    const Scalar c4 = puma560_cos(q[3]);
+    const Scalar s4 = puma560_sin(q[3]);
+    const Scalar c5 = puma560_cos(q[4]);
+    const Scalar s5 = puma560_sin(q[4]);
+    const Scalar c6 = puma560_cos(q[5]);
+    const Scalar s6 = puma560_sin(q[5]);
+    const Scalar t0 = c1*c2;
+    const Scalar t1 = -c1*s2;
+    const Scalar t2 = c2*s1;
+    const Scalar t3 = -s1*s2;
+    const Scalar t4 = c3*t0 + s3*t1;
+    const Scalar t5 = c3*t1 - s3*t0;
+    const Scalar t6 = -puma560_R(0.15005)*s1 + puma560_R(0.4318)*t0;
+    const Scalar t7 = c3*t2 + s3*t3;
+    const Scalar t8 = c3*t3 - s3*t2;
+    const Scalar t9 = puma560_R(0.4318)*t2 + puma560_R(0.15005)*c1;
+    const Scalar t10 = -c2*s3 - c3*s2;
+    const Scalar t11 = s2*s3 - c2*c3;
+    const Scalar t12 = c4*t4 + s1*s4;
+    const Scalar t13 = c4*s1 - s4*t4;
+    const Scalar t14 = puma560_R(0.0203)*t4 + puma560_R(0.4318)*t5 + t6;
+    const Scalar t15 = c4*t7 - c1*s4;
+    const Scalar t16 = -c1*c4 - s4*t7;
+    const Scalar t17 = puma560_R(0.0203)*t7 + puma560_R(0.4318)*t8 + t9;
+    const Scalar t18 = c4*t10;
+    const Scalar t19 = -s4*t10;
+    const Scalar x0 = -s2 + t11;
+    const Scalar t20 = puma560_R(0.0203)*t10 + puma560_R(0.4318)*x0;
+    const Scalar t21 = c5*t12 + s5*t5;
+    const Scalar t22 = c5*t5 - s5*t12;
+    const Scalar t23 = c5*t15 + s5*t8;
+    const Scalar t24 = c5*t8 - s5*t15;
+    const Scalar t25 = c5*t18 + s5*t11;
+    const Scalar t26 = c5*t11 - s5*t18;
+    const Scalar t27 = c6*t21 + s6*t13;
+    const Scalar t28 = c6*t13 - s6*t21;
+    const Scalar t29 = c6*t23 + s6*t16;
+    const Scalar t30 = c6*t16 - s6*t23;
+    const Scalar t31 = c6*t25 + s6*t19;
+    const Scalar t32 = c6*t19 - s6*t25;
+    T[0] = t27;
+    T[1] = t28;
+    T[2] = t22;
+    T[3] = t14;
+    T[4] = t29;
+    T[5] = t30;
+    T[6] = t24;
+    T[7] = t17;
+    T[8] = t31;
+    T[9] = t32;
+    T[10] = t26;
+    T[11] = t20;
+    T[12] = puma560_R(0.0);
+    T[13] = puma560_R(0.0);
+    T[14] = puma560_R(0.0);
+    T[15] = puma560_R(1.0);
+}
+
+/* Jacobian of frame tool (fixed to link flange), 6 x n: rows [v; w] of its origin in the base frame's axes (Pinocchio's LOCAL_WORLD_ALIGNED).
+ * (5.64)-(5.66); 51 mul, 26 add, 0 div, calls: cos 5, sin 5.
+ */
+template <typename Scalar> inline void puma560_frame_jacobian_tool(const Scalar q[6], Scalar J[36])
+{
+    const Scalar c1 = puma560_cos(q[0]);
+    const Scalar s1 = puma560_sin(q[0]);
+    const Scalar c2 = puma560_cos(q[1]);
+    const Scalar s2 = puma560_sin(q[1]);
+    const Scalar x0 = puma560_R(0.4318)*s2;
+    const Scalar c3 = puma560_cos(q[2]);
+    const Scalar s3 = puma560_sin(q[2]);
+    const Scalar c4 = puma560_cos(q[3]);
+    const Scalar s4 = puma560_sin(q[3]);
+    const Scalar c5 = puma560_cos(q[4]);
+    const Scalar s5 = puma560_sin(q[4]);
+    const Scalar t0 = c1*c2;
+    const Scalar t1 = -c1*s2;
+    const Scalar t2 = c2*s1;
+    const Scalar t3 = -s1*s2;
+    const Scalar t4 = c3*t0 + s3*t1;
+    const Scalar t5 = c3*t1 - s3*t0;
+    const Scalar t6 = -puma560_R(0.15005)*s1 + puma560_R(0.4318)*t0;
+    const Scalar t7 = c3*t2 + s3*t3;
+    const Scalar t8 = c3*t3 - s3*t2;
+    const Scalar t9 = puma560_R(0.4318)*t2 + puma560_R(0.15005)*c1;
+    const Scalar t10 = -c2*s3 - c3*s2;
+    const Scalar t11 = s2*s3 - c2*c3;
+    const Scalar t12 = c4*t4 + s1*s4;
+    const Scalar t13 = c4*s1 - s4*t4;
+    const Scalar t14 = puma560_R(0.0203)*t4 + puma560_R(0.4318)*t5 + t6;
+    const Scalar t15 = c4*t7 - c1*s4;
+    const Scalar t16 = -c1*c4 - s4*t7;
+    const Scalar t17 = puma560_R(0.0203)*t7 + puma560_R(0.4318)*t8 + t9;
+    const Scalar t18 = c4*t10;
+    const Scalar t19 = -s4*t10;
+    const Scalar t20 = -x0 + puma560_R(0.0203)*t10 + puma560_R(0.4318)*t11;
+    const Scalar t21 = c5*t5 - s5*t12;
+    const Scalar t22 = c5*t8 - s5*t15;
+    const Scalar t23 = c5*t11 - s5*t18;
+    const Scalar t24 = c1*t20;
+    const Scalar t25 = s1*t20;
+    const Scalar t26 = -c1*t14 - s1*t17;
+    const Scalar x1 = t20 + x0;
+    const Scalar t27 = c1*x1;
+    const Scalar t28 = s1*x1;
+    const Scalar t29 = -(-t6 + t14)*c1 - (-t9 + t17)*s1;
+    const Scalar x2 = -s1;
+    J[0] = -t17;
+    J[1] = t24;
+    J[2] = t27;
+    J[3] = puma560_R(0.0);
+    J[4] = puma560_R(0.0);
+    J[5] = puma560_R(0.0);
+    J[6] = t14;
+    J[7] = t25;
+    J[8] = t28;
+    J[9] = puma560_R(0.0);
+    J[10] = puma560_R(0.0);
+    J[11] = puma560_R(0.0);
+    J[12] = puma560_R(0.0);
+    J[13] = t26;
+    J[14] = t29;
+    J[15] = puma560_R(0.0);
+    J[16] = puma560_R(0.0);
+    J[17] = puma560_R(0.0);
+    J[18] = puma560_R(0.0);
+    J[19] = x2;
+    J[20] = x2;
+    J[21] = t5;
+    J[22] = -t13;
+    J[23] = t21;
+    J[24] = puma560_R(0.0);
+    J[25] = c1;
+    J[26] = c1;
+    J[27] = t8;
+    J[28] = -t16;
+    J[29] = t22;
+    J[30] = puma560_R(1.0);
+    J[31] = puma560_R(0.0);
+    J[32] = puma560_R(0.0);
+    J[33] = t11;
+    J[34] = -t19;
+    J[35] = t23;
+}
+
+/* drift Jdot qd of frame tool (fixed to link flange): classical acceleration of its origin and angular acceleration at qdd = 0, base frame's axes (6).
+ * (6.47)-(6.48) at qdd = 0; 149 mul, 83 add, 0 div, calls: cos 6, sin 6.
+ */
+template <typename Scalar> inline void puma560_frame_drift_tool(const Scalar q[6], const Scalar qd[6], Scalar a[6])
+{
+    const Scalar c1 = puma560_cos(q[0]);
+    const Scalar s1 = puma560_sin(q[0]);
+    const Scalar c2 = puma560_cos(q[1]);
+    const Scalar s2 = puma560_sin(q[1]);
+    const Scalar c3 = puma560_cos(q[2]);
+    const Scalar s3 = puma560_sin(q[2]);
+    const Scalar c4 = puma560_cos(q[3]);
+    const Scalar s4 = puma560_sin(q[3]);
+    const Scalar c5 = puma560_cos(q[4]);
+    const Scalar s5 = puma560_sin(q[4]);
+    const Scalar c6 = puma560_cos(q[5]);
+    const Scalar s6 = puma560_sin(q[5]);
+    const Scalar t0 = c1*c2;
+    const Scalar t1 = -c1*s2;
+    const Scalar t2 = c2*s1;
+    const Scalar t3 = -s1*s2;
+    const Scalar t4 = c3*t0 + s3*t1;
+    const Scalar t5 = c3*t1 - s3*t0;
+    const Scalar t6 = c3*t2 + s3*t3;
+    const Scalar t7 = c3*t3 - s3*t2;
+    const Scalar t8 = -c2*s3 - c3*s2;
+    const Scalar t9 = s2*s3 - c2*c3;
+    const Scalar t10 = c4*t4 + s1*s4;
+    const Scalar t11 = c4*s1 - s4*t4;
+    const Scalar t12 = c4*t6 - c1*s4;
+    const Scalar t13 = -c1*c4 - s4*t6;
+    const Scalar t14 = c4*t8;
+    const Scalar t15 = -s4*t8;
+    const Scalar t16 = c5*t10 + s5*t5;
+    const Scalar t17 = c5*t5 - s5*t10;
+    const Scalar t18 = c5*t12 + s5*t7;
+    const Scalar t19 = c5*t7 - s5*t12;
+    const Scalar t20 = c5*t14 + s5*t9;
+    const Scalar t21 = c5*t9 - s5*t14;
+    const Scalar t22 = c6*t16 + s6*t11;
+    const Scalar t23 = c6*t11 - s6*t16;
+    const Scalar t24 = c6*t18 + s6*t13;
+    const Scalar t25 = c6*t13 - s6*t18;
+    const Scalar t26 = c6*t20 + s6*t15;
+    const Scalar t27 = c6*t15 - s6*t20;
+    const Scalar t28 = -qd[0]*s2;
+    const Scalar t29 = -qd[0]*c2;
+    const Scalar x0 = qd[1]*t29;
+    const Scalar t30 = x0;
+    const Scalar t31 = -qd[1]*t28;
+    const Scalar t32 = c3*t28 + s3*t29;
+    const Scalar t33 = c3*t29 - s3*t28;
+    const Scalar t34 = qd[1] + qd[2];
+    const Scalar t35 = qd[2]*t33 + c3*t30 + s3*t31;
+    const Scalar t36 = c3*t31 - qd[2]*t32 - s3*t30;
+    const Scalar x9 = -t30 + x0;
+    const Scalar x1 = puma560_R(0.15005)*x9 + puma560_R(0.4318)*t28*t29;
+    const Scalar x2 = t29*t29;
+    const Scalar x3 = -puma560_R(0.15005)*t28 + puma560_R(0.4318)*qd[1];
+    const Scalar x4 = -puma560_R(0.4318)*x2 + puma560_R(0.15005)*t31 - qd[1]*x3;
+    const Scalar t37 = c3*x4 + s3*x1;
+    const Scalar t38 = c3*x1 - s3*x4;
+    const Scalar t39 = -puma560_R(0.15005)*x2 - puma560_R(0.4318)*t31 + t28*x3;
+    const Scalar t40 = c4*t32 - s4*t34;
+    const Scalar t41 = -c4*t34 - s4*t32;
+    const Scalar t42 = qd[3] + t33;
+    const Scalar t43 = qd[3]*t41 + c4*t35;
+    const Scalar t44 = -qd[3]*t40 - s4*t35;
+    const Scalar x5 = t34*t34;
+    const Scalar x6 = -puma560_R(0.0203)*t33 + puma560_R(0.4318)*t32;
+    const Scalar x7 = -puma560_R(0.0203)*x5 + t33*x6 + t37;
+    const Scalar x10 = -t36 + t32*t34;
+    const Scalar x11 = t33*t34 + t35;
+    const Scalar x8 = puma560_R(0.0203)*x10 + puma560_R(0.4318)*x11 + t39;
+    const Scalar t45 = c4*x7 - s4*x8;
+    const Scalar t46 = -c4*x8 - s4*x7;
+    const Scalar t47 = -puma560_R(0.4318)*x5 - t32*x6 + t38;
+    const Scalar t48 = c5*t40 + s5*t42;
+    const Scalar t49 = c5*t42 - s5*t40;
+    const Scalar t50 = qd[4] - t41;
+    const Scalar t51 = qd[4]*t49 + c5*t43 + s5*t36;
+    const Scalar t52 = c5*t36 - qd[4]*t48 - s5*t43;
+    const Scalar t53 = c5*t45 + s5*t47;
+    const Scalar t54 = c5*t47 - s5*t45;
+    const Scalar t55 = c6*t48 - s6*t50;
+    const Scalar t56 = -c6*t50 - s6*t48;
+    const Scalar t57 = qd[5]*t56 + c6*t51 + s6*t44;
+    const Scalar t58 = c6*t44 - qd[5]*t55 - s6*t51;
+    const Scalar t59 = c6*t53 + s6*t46;
+    const Scalar t60 = c6*t46 - s6*t53;
+    const Scalar t61 = t17*t54 + t22*t59 + t23*t60;
+    const Scalar t62 = t19*t54 + t24*t59 + t25*t60;
+    const Scalar t63 = t21*t54 + t26*t59 + t27*t60;
+    const Scalar t64 = t17*t52 + t22*t57 + t23*t58;
+    const Scalar t65 = t19*t52 + t24*t57 + t25*t58;
+    const Scalar t66 = t21*t52 + t26*t57 + t27*t58;
+    a[0] = t61;
+    a[1] = t62;
+    a[2] = t63;
+    a[3] = t64;
+    a[4] = t65;
+    a[5] = t66;
+}
+
 /* regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.
  * (6.45)-(6.53) linear in pi, (6.112); 740 mul, 495 add, 0 div, calls: cos 5, sign 6, sin 5.
  */
@@ -6002,6 +6273,54 @@ inline Scalar potential_energy(const Eigen::MatrixBase<D1> &q)
     Scalar u_[1];
     detail::puma560_potential_energy(q_.data(), u_);
     return u_[0];
+}
+
+/* placement of frame tool (fixed to link flange) in the base frame {0}, 4 x 4 homogeneous transform.
+ * (3.6), chapter 3; 60 mul, 30 add, 0 div, calls: cos 6, sin 6.
+ */
+template <typename D1, typename Scalar = typename D1::Scalar>
+inline Eigen::Matrix<Scalar, 4, 4> frame_placement_tool(const Eigen::MatrixBase<D1> &q)
+{
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::frame_placement_tool: the arguments' scalar types differ");
+    puma560_size_ok_(q.size() == 6);
+    Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    detail::coherent_<Scalar>({ { q_.data(), 6 } });
+    Scalar T_[16];
+    detail::puma560_frame_placement_tool(q_.data(), T_);
+    return Eigen::Matrix<Scalar, 4, 4>(Eigen::Map<const Eigen::Matrix<Scalar, 4, 4, Eigen::RowMajor>>(T_));
+}
+
+/* Jacobian of frame tool (fixed to link flange), 6 x n: rows [v; w] of its origin in the base frame's axes (Pinocchio's LOCAL_WORLD_ALIGNED).
+ * (5.64)-(5.66); 51 mul, 26 add, 0 div, calls: cos 5, sin 5.
+ */
+template <typename D1, typename Scalar = typename D1::Scalar>
+inline Eigen::Matrix<Scalar, 6, 6> frame_jacobian_tool(const Eigen::MatrixBase<D1> &q)
+{
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::frame_jacobian_tool: the arguments' scalar types differ");
+    puma560_size_ok_(q.size() == 6);
+    Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    detail::coherent_<Scalar>({ { q_.data(), 6 } });
+    Scalar J_[36];
+    detail::puma560_frame_jacobian_tool(q_.data(), J_);
+    return Eigen::Matrix<Scalar, 6, 6>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 6, Eigen::RowMajor>>(J_));
+}
+
+/* drift Jdot qd of frame tool (fixed to link flange): classical acceleration of its origin and angular acceleration at qdd = 0, base frame's axes (6).
+ * (6.47)-(6.48) at qdd = 0; 149 mul, 83 add, 0 div, calls: cos 6, sin 6.
+ */
+template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
+inline Eigen::Matrix<Scalar, 6, 1> frame_drift_tool(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd)
+{
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::frame_drift_tool: the arguments' scalar types differ");
+    puma560_size_ok_(q.size() == 6);
+    Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::frame_drift_tool: the arguments' scalar types differ");
+    puma560_size_ok_(qd.size() == 6);
+    Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
+    detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 } });
+    Scalar a_[6];
+    detail::puma560_frame_drift_tool(q_.data(), qd_.data(), a_);
+    return Eigen::Matrix<Scalar, 6, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 1>>(a_));
 }
 
 /* regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.

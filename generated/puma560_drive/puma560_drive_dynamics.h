@@ -6,7 +6,7 @@
  *   sha256:      9d63cf9e1354d827f1333877c15d3ad73f9ef10e0d631bd76dfdddd228c765d2
  *   convention:  modified_dh
  *   method:      newton_euler
- *   structure:   no number changed (tolerance 1e-09); joint frames: description
+ *   structure:   no number changed (tolerance 1e-10); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type puma560_drive_real is double, or float when PUMA560_DRIVE_USE_FLOAT is defined;
@@ -48,6 +48,12 @@
  *                                        135 mul, 129 add, 0 div, calls: cos 4, sin 4
  *   puma560_drive_potential_energy       (6.73)-(6.74)
  *                                        13 mul, 9 add, 0 div, calls: cos 4, sin 3
+ *   puma560_drive_frame_placement_tool   (3.6), chapter 3
+ *                                        60 mul, 30 add, 0 div, calls: cos 6, sin 6
+ *   puma560_drive_frame_jacobian_tool    (5.64)-(5.66)
+ *                                        51 mul, 26 add, 0 div, calls: cos 5, sin 5
+ *   puma560_drive_frame_drift_tool       (6.47)-(6.48) at qdd = 0
+ *                                        149 mul, 83 add, 0 div, calls: cos 6, sin 6
  *   puma560_drive_regressor              (6.45)-(6.53) linear in pi, (6.112)
  *                                        764 mul, 507 add, 0 div, calls: cos 5, sign 6, sin 5
  *   puma560_drive_base_regressor         (6.45)-(6.53) linear in the base parameters
@@ -62,6 +68,14 @@
 
 #define PUMA560_DRIVE_DOF 6
 #define puma560_drive_DOF PUMA560_DRIVE_DOF
+/* coordinates: q has NQ entries, qd and qdd NV (one per joint; a continuous joint is one angle) */
+#define PUMA560_DRIVE_NQ 6
+#define PUMA560_DRIVE_NV 6
+/* initialisers of the joints' names in coordinate order and of the operational frames' names:
+ * const char *joints[PUMA560_DRIVE_NV] = PUMA560_DRIVE_JOINTS; */
+#define PUMA560_DRIVE_JOINTS { "joint1", "joint2", "joint3", "joint4", "joint5", "joint6" }
+#define PUMA560_DRIVE_FRAME_COUNT 1
+#define PUMA560_DRIVE_FRAMES { "tool" }
 
 #if defined(PUMA560_DRIVE_REAL)
 /* C++: a scalar type of the including program (automatic differentiation, intervals, an
@@ -3885,6 +3899,265 @@ static inline void puma560_drive_potential_energy(const puma560_drive_real q[6],
     const puma560_drive_real x4 = x1 + x2;
     const puma560_drive_real x5 = -x0 + s2*s3;
     u[0] = -puma560_drive_R(37.2347379)*s2 - puma560_drive_R(1.024164)*c2 - puma560_drive_R(0.24892875)*x4 + puma560_drive_R(0.0282528)*x3 + puma560_drive_R(8.7439473)*x5;
+}
+
+/* placement of frame tool (fixed to link flange) in the base frame {0}, 4 x 4 homogeneous transform.
+ * (3.6), chapter 3; 60 mul, 30 add, 0 div, calls: cos 6, sin 6.
+ */
+static inline void puma560_drive_frame_placement_tool(const puma560_drive_real q[6], puma560_drive_real T[16])
+{
+    const puma560_drive_real c1 = puma560_drive_cos(q[0]);
+    const puma560_drive_real s1 = puma560_drive_sin(q[0]);
+    const puma560_drive_real c2 = puma560_drive_cos(q[1]);
+    const puma560_drive_real s2 = puma560_drive_sin(q[1]);
+    const puma560_drive_real c3 = puma560_drive_cos(q[2]);
+    const puma560_drive_real s3 = puma560_drive_sin(q[2]);
+    const puma560_drive_real c4 = puma560_drive_cos(q[3]);
+    const puma560_drive_real s4 = puma560_drive_sin(q[3]);
+    const puma560_drive_real c5 = puma560_drive_cos(q[4]);
+    const puma560_drive_real s5 = puma560_drive_sin(q[4]);
+    const puma560_drive_real c6 = puma560_drive_cos(q[5]);
+    const puma560_drive_real s6 = puma560_drive_sin(q[5]);
+    const puma560_drive_real t0 = c1*c2;
+    const puma560_drive_real t1 = -c1*s2;
+    const puma560_drive_real t2 = c2*s1;
+    const puma560_drive_real t3 = -s1*s2;
+    const puma560_drive_real t4 = c3*t0 + s3*t1;
+    const puma560_drive_real t5 = c3*t1 - s3*t0;
+    const puma560_drive_real t6 = -puma560_drive_R(0.15005)*s1 + puma560_drive_R(0.4318)*t0;
+    const puma560_drive_real t7 = c3*t2 + s3*t3;
+    const puma560_drive_real t8 = c3*t3 - s3*t2;
+    const puma560_drive_real t9 = puma560_drive_R(0.4318)*t2 + puma560_drive_R(0.15005)*c1;
+    const puma560_drive_real t10 = -c2*s3 - c3*s2;
+    const puma560_drive_real t11 = s2*s3 - c2*c3;
+    const puma560_drive_real t12 = c4*t4 + s1*s4;
+    const puma560_drive_real t13 = c4*s1 - s4*t4;
+    const puma560_drive_real t14 = puma560_drive_R(0.0203)*t4 + puma560_drive_R(0.4318)*t5 + t6;
+    const puma560_drive_real t15 = c4*t7 - c1*s4;
+    const puma560_drive_real t16 = -c1*c4 - s4*t7;
+    const puma560_drive_real t17 = puma560_drive_R(0.0203)*t7 + puma560_drive_R(0.4318)*t8 + t9;
+    const puma560_drive_real t18 = c4*t10;
+    const puma560_drive_real t19 = -s4*t10;
+    const puma560_drive_real x0 = -s2 + t11;
+    const puma560_drive_real t20 = puma560_drive_R(0.0203)*t10 + puma560_drive_R(0.4318)*x0;
+    const puma560_drive_real t21 = c5*t12 + s5*t5;
+    const puma560_drive_real t22 = c5*t5 - s5*t12;
+    const puma560_drive_real t23 = c5*t15 + s5*t8;
+    const puma560_drive_real t24 = c5*t8 - s5*t15;
+    const puma560_drive_real t25 = c5*t18 + s5*t11;
+    const puma560_drive_real t26 = c5*t11 - s5*t18;
+    const puma560_drive_real t27 = c6*t21 + s6*t13;
+    const puma560_drive_real t28 = c6*t13 - s6*t21;
+    const puma560_drive_real t29 = c6*t23 + s6*t16;
+    const puma560_drive_real t30 = c6*t16 - s6*t23;
+    const puma560_drive_real t31 = c6*t25 + s6*t19;
+    const puma560_drive_real t32 = c6*t19 - s6*t25;
+    T[0] = t27;
+    T[1] = t28;
+    T[2] = t22;
+    T[3] = t14;
+    T[4] = t29;
+    T[5] = t30;
+    T[6] = t24;
+    T[7] = t17;
+    T[8] = t31;
+    T[9] = t32;
+    T[10] = t26;
+    T[11] = t20;
+    T[12] = puma560_drive_R(0.0);
+    T[13] = puma560_drive_R(0.0);
+    T[14] = puma560_drive_R(0.0);
+    T[15] = puma560_drive_R(1.0);
+}
+
+/* Jacobian of frame tool (fixed to link flange), 6 x n: rows [v; w] of its origin in the base frame's axes (Pinocchio's LOCAL_WORLD_ALIGNED).
+ * (5.64)-(5.66); 51 mul, 26 add, 0 div, calls: cos 5, sin 5.
+ */
+static inline void puma560_drive_frame_jacobian_tool(const puma560_drive_real q[6], puma560_drive_real J[36])
+{
+    const puma560_drive_real c1 = puma560_drive_cos(q[0]);
+    const puma560_drive_real s1 = puma560_drive_sin(q[0]);
+    const puma560_drive_real c2 = puma560_drive_cos(q[1]);
+    const puma560_drive_real s2 = puma560_drive_sin(q[1]);
+    const puma560_drive_real x0 = puma560_drive_R(0.4318)*s2;
+    const puma560_drive_real c3 = puma560_drive_cos(q[2]);
+    const puma560_drive_real s3 = puma560_drive_sin(q[2]);
+    const puma560_drive_real c4 = puma560_drive_cos(q[3]);
+    const puma560_drive_real s4 = puma560_drive_sin(q[3]);
+    const puma560_drive_real c5 = puma560_drive_cos(q[4]);
+    const puma560_drive_real s5 = puma560_drive_sin(q[4]);
+    const puma560_drive_real t0 = c1*c2;
+    const puma560_drive_real t1 = -c1*s2;
+    const puma560_drive_real t2 = c2*s1;
+    const puma560_drive_real t3 = -s1*s2;
+    const puma560_drive_real t4 = c3*t0 + s3*t1;
+    const puma560_drive_real t5 = c3*t1 - s3*t0;
+    const puma560_drive_real t6 = -puma560_drive_R(0.15005)*s1 + puma560_drive_R(0.4318)*t0;
+    const puma560_drive_real t7 = c3*t2 + s3*t3;
+    const puma560_drive_real t8 = c3*t3 - s3*t2;
+    const puma560_drive_real t9 = puma560_drive_R(0.4318)*t2 + puma560_drive_R(0.15005)*c1;
+    const puma560_drive_real t10 = -c2*s3 - c3*s2;
+    const puma560_drive_real t11 = s2*s3 - c2*c3;
+    const puma560_drive_real t12 = c4*t4 + s1*s4;
+    const puma560_drive_real t13 = c4*s1 - s4*t4;
+    const puma560_drive_real t14 = puma560_drive_R(0.0203)*t4 + puma560_drive_R(0.4318)*t5 + t6;
+    const puma560_drive_real t15 = c4*t7 - c1*s4;
+    const puma560_drive_real t16 = -c1*c4 - s4*t7;
+    const puma560_drive_real t17 = puma560_drive_R(0.0203)*t7 + puma560_drive_R(0.4318)*t8 + t9;
+    const puma560_drive_real t18 = c4*t10;
+    const puma560_drive_real t19 = -s4*t10;
+    const puma560_drive_real t20 = -x0 + puma560_drive_R(0.0203)*t10 + puma560_drive_R(0.4318)*t11;
+    const puma560_drive_real t21 = c5*t5 - s5*t12;
+    const puma560_drive_real t22 = c5*t8 - s5*t15;
+    const puma560_drive_real t23 = c5*t11 - s5*t18;
+    const puma560_drive_real t24 = c1*t20;
+    const puma560_drive_real t25 = s1*t20;
+    const puma560_drive_real t26 = -c1*t14 - s1*t17;
+    const puma560_drive_real x1 = t20 + x0;
+    const puma560_drive_real t27 = c1*x1;
+    const puma560_drive_real t28 = s1*x1;
+    const puma560_drive_real t29 = -(-t6 + t14)*c1 - (-t9 + t17)*s1;
+    const puma560_drive_real x2 = -s1;
+    J[0] = -t17;
+    J[1] = t24;
+    J[2] = t27;
+    J[3] = puma560_drive_R(0.0);
+    J[4] = puma560_drive_R(0.0);
+    J[5] = puma560_drive_R(0.0);
+    J[6] = t14;
+    J[7] = t25;
+    J[8] = t28;
+    J[9] = puma560_drive_R(0.0);
+    J[10] = puma560_drive_R(0.0);
+    J[11] = puma560_drive_R(0.0);
+    J[12] = puma560_drive_R(0.0);
+    J[13] = t26;
+    J[14] = t29;
+    J[15] = puma560_drive_R(0.0);
+    J[16] = puma560_drive_R(0.0);
+    J[17] = puma560_drive_R(0.0);
+    J[18] = puma560_drive_R(0.0);
+    J[19] = x2;
+    J[20] = x2;
+    J[21] = t5;
+    J[22] = -t13;
+    J[23] = t21;
+    J[24] = puma560_drive_R(0.0);
+    J[25] = c1;
+    J[26] = c1;
+    J[27] = t8;
+    J[28] = -t16;
+    J[29] = t22;
+    J[30] = puma560_drive_R(1.0);
+    J[31] = puma560_drive_R(0.0);
+    J[32] = puma560_drive_R(0.0);
+    J[33] = t11;
+    J[34] = -t19;
+    J[35] = t23;
+}
+
+/* drift Jdot qd of frame tool (fixed to link flange): classical acceleration of its origin and angular acceleration at qdd = 0, base frame's axes (6).
+ * (6.47)-(6.48) at qdd = 0; 149 mul, 83 add, 0 div, calls: cos 6, sin 6.
+ */
+static inline void puma560_drive_frame_drift_tool(const puma560_drive_real q[6], const puma560_drive_real qd[6], puma560_drive_real a[6])
+{
+    const puma560_drive_real c1 = puma560_drive_cos(q[0]);
+    const puma560_drive_real s1 = puma560_drive_sin(q[0]);
+    const puma560_drive_real c2 = puma560_drive_cos(q[1]);
+    const puma560_drive_real s2 = puma560_drive_sin(q[1]);
+    const puma560_drive_real c3 = puma560_drive_cos(q[2]);
+    const puma560_drive_real s3 = puma560_drive_sin(q[2]);
+    const puma560_drive_real c4 = puma560_drive_cos(q[3]);
+    const puma560_drive_real s4 = puma560_drive_sin(q[3]);
+    const puma560_drive_real c5 = puma560_drive_cos(q[4]);
+    const puma560_drive_real s5 = puma560_drive_sin(q[4]);
+    const puma560_drive_real c6 = puma560_drive_cos(q[5]);
+    const puma560_drive_real s6 = puma560_drive_sin(q[5]);
+    const puma560_drive_real t0 = c1*c2;
+    const puma560_drive_real t1 = -c1*s2;
+    const puma560_drive_real t2 = c2*s1;
+    const puma560_drive_real t3 = -s1*s2;
+    const puma560_drive_real t4 = c3*t0 + s3*t1;
+    const puma560_drive_real t5 = c3*t1 - s3*t0;
+    const puma560_drive_real t6 = c3*t2 + s3*t3;
+    const puma560_drive_real t7 = c3*t3 - s3*t2;
+    const puma560_drive_real t8 = -c2*s3 - c3*s2;
+    const puma560_drive_real t9 = s2*s3 - c2*c3;
+    const puma560_drive_real t10 = c4*t4 + s1*s4;
+    const puma560_drive_real t11 = c4*s1 - s4*t4;
+    const puma560_drive_real t12 = c4*t6 - c1*s4;
+    const puma560_drive_real t13 = -c1*c4 - s4*t6;
+    const puma560_drive_real t14 = c4*t8;
+    const puma560_drive_real t15 = -s4*t8;
+    const puma560_drive_real t16 = c5*t10 + s5*t5;
+    const puma560_drive_real t17 = c5*t5 - s5*t10;
+    const puma560_drive_real t18 = c5*t12 + s5*t7;
+    const puma560_drive_real t19 = c5*t7 - s5*t12;
+    const puma560_drive_real t20 = c5*t14 + s5*t9;
+    const puma560_drive_real t21 = c5*t9 - s5*t14;
+    const puma560_drive_real t22 = c6*t16 + s6*t11;
+    const puma560_drive_real t23 = c6*t11 - s6*t16;
+    const puma560_drive_real t24 = c6*t18 + s6*t13;
+    const puma560_drive_real t25 = c6*t13 - s6*t18;
+    const puma560_drive_real t26 = c6*t20 + s6*t15;
+    const puma560_drive_real t27 = c6*t15 - s6*t20;
+    const puma560_drive_real t28 = -qd[0]*s2;
+    const puma560_drive_real t29 = -qd[0]*c2;
+    const puma560_drive_real x0 = qd[1]*t29;
+    const puma560_drive_real t30 = x0;
+    const puma560_drive_real t31 = -qd[1]*t28;
+    const puma560_drive_real t32 = c3*t28 + s3*t29;
+    const puma560_drive_real t33 = c3*t29 - s3*t28;
+    const puma560_drive_real t34 = qd[1] + qd[2];
+    const puma560_drive_real t35 = qd[2]*t33 + c3*t30 + s3*t31;
+    const puma560_drive_real t36 = c3*t31 - qd[2]*t32 - s3*t30;
+    const puma560_drive_real x9 = -t30 + x0;
+    const puma560_drive_real x1 = puma560_drive_R(0.15005)*x9 + puma560_drive_R(0.4318)*t28*t29;
+    const puma560_drive_real x2 = t29*t29;
+    const puma560_drive_real x3 = -puma560_drive_R(0.15005)*t28 + puma560_drive_R(0.4318)*qd[1];
+    const puma560_drive_real x4 = -puma560_drive_R(0.4318)*x2 + puma560_drive_R(0.15005)*t31 - qd[1]*x3;
+    const puma560_drive_real t37 = c3*x4 + s3*x1;
+    const puma560_drive_real t38 = c3*x1 - s3*x4;
+    const puma560_drive_real t39 = -puma560_drive_R(0.15005)*x2 - puma560_drive_R(0.4318)*t31 + t28*x3;
+    const puma560_drive_real t40 = c4*t32 - s4*t34;
+    const puma560_drive_real t41 = -c4*t34 - s4*t32;
+    const puma560_drive_real t42 = qd[3] + t33;
+    const puma560_drive_real t43 = qd[3]*t41 + c4*t35;
+    const puma560_drive_real t44 = -qd[3]*t40 - s4*t35;
+    const puma560_drive_real x5 = t34*t34;
+    const puma560_drive_real x6 = -puma560_drive_R(0.0203)*t33 + puma560_drive_R(0.4318)*t32;
+    const puma560_drive_real x7 = -puma560_drive_R(0.0203)*x5 + t33*x6 + t37;
+    const puma560_drive_real x10 = -t36 + t32*t34;
+    const puma560_drive_real x11 = t33*t34 + t35;
+    const puma560_drive_real x8 = puma560_drive_R(0.0203)*x10 + puma560_drive_R(0.4318)*x11 + t39;
+    const puma560_drive_real t45 = c4*x7 - s4*x8;
+    const puma560_drive_real t46 = -c4*x8 - s4*x7;
+    const puma560_drive_real t47 = -puma560_drive_R(0.4318)*x5 - t32*x6 + t38;
+    const puma560_drive_real t48 = c5*t40 + s5*t42;
+    const puma560_drive_real t49 = c5*t42 - s5*t40;
+    const puma560_drive_real t50 = qd[4] - t41;
+    const puma560_drive_real t51 = qd[4]*t49 + c5*t43 + s5*t36;
+    const puma560_drive_real t52 = c5*t36 - qd[4]*t48 - s5*t43;
+    const puma560_drive_real t53 = c5*t45 + s5*t47;
+    const puma560_drive_real t54 = c5*t47 - s5*t45;
+    const puma560_drive_real t55 = c6*t48 - s6*t50;
+    const puma560_drive_real t56 = -c6*t50 - s6*t48;
+    const puma560_drive_real t57 = qd[5]*t56 + c6*t51 + s6*t44;
+    const puma560_drive_real t58 = c6*t44 - qd[5]*t55 - s6*t51;
+    const puma560_drive_real t59 = c6*t53 + s6*t46;
+    const puma560_drive_real t60 = c6*t46 - s6*t53;
+    const puma560_drive_real t61 = t17*t54 + t22*t59 + t23*t60;
+    const puma560_drive_real t62 = t19*t54 + t24*t59 + t25*t60;
+    const puma560_drive_real t63 = t21*t54 + t26*t59 + t27*t60;
+    const puma560_drive_real t64 = t17*t52 + t22*t57 + t23*t58;
+    const puma560_drive_real t65 = t19*t52 + t24*t57 + t25*t58;
+    const puma560_drive_real t66 = t21*t52 + t26*t57 + t27*t58;
+    a[0] = t61;
+    a[1] = t62;
+    a[2] = t63;
+    a[3] = t64;
+    a[4] = t65;
+    a[5] = t66;
 }
 
 /* regressor Y(q, qd, qdd), n x (12n + 12): tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint, then Ia1, fcn1, Ia2, fcn2, Ia3, fcn3, Ia4, fcn4, Ia5, fcn5, Ia6, fcn6 (drive train).

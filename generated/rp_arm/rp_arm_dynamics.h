@@ -6,7 +6,7 @@
  *   sha256:      ba969ee286bf905ca2c879ec07923590c1c0f83a5d67d6c83e66bcff043ff972
  *   convention:  modified_dh
  *   method:      newton_euler
- *   structure:   no number changed (tolerance 1e-09); joint frames: description
+ *   structure:   no number changed (tolerance 1e-10); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type rp_arm_real is double, or float when RP_ARM_USE_FLOAT is defined;
@@ -50,6 +50,12 @@
  *                                        9 mul, 4 add, 0 div
  *   rp_arm_potential_energy              (6.73)-(6.74)
  *                                        5 mul, 1 add, 0 div, calls: sin 1
+ *   rp_arm_frame_placement_tool          (3.6), chapter 3
+ *                                        2 mul, 0 add, 0 div, calls: cos 1, sin 1
+ *   rp_arm_frame_jacobian_tool           (5.64)-(5.66)
+ *                                        2 mul, 0 add, 0 div, calls: cos 1, sin 1
+ *   rp_arm_frame_drift_tool              (6.47)-(6.48) at qdd = 0
+ *                                        8 mul, 2 add, 0 div, calls: cos 1, sin 1
  *   rp_arm_regressor                     (6.45)-(6.53) linear in pi, (6.112)
  *                                        8 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1
  *   rp_arm_base_regressor                (6.45)-(6.53) linear in the base parameters
@@ -64,6 +70,14 @@
 
 #define RP_ARM_DOF 2
 #define rp_arm_DOF RP_ARM_DOF
+/* coordinates: q has NQ entries, qd and qdd NV (one per joint; a continuous joint is one angle) */
+#define RP_ARM_NQ 2
+#define RP_ARM_NV 2
+/* initialisers of the joints' names in coordinate order and of the operational frames' names:
+ * const char *joints[RP_ARM_NV] = RP_ARM_JOINTS; */
+#define RP_ARM_JOINTS { "joint1", "joint2" }
+#define RP_ARM_FRAME_COUNT 1
+#define RP_ARM_FRAMES { "tool" }
 
 #if defined(RP_ARM_REAL)
 /* C++: a scalar type of the including program (automatic differentiation, intervals, an
@@ -558,6 +572,78 @@ static inline void rp_arm_potential_energy(const rp_arm_real q[2], const rp_arm_
     const rp_arm_real s1 = rp_arm_sin(q[0]);
     const rp_arm_real x0 = p->g*s1;
     u[0] = p->l1*p->m1*x0 + p->m2*q[1]*x0;
+}
+
+/* placement of frame tool (fixed to link link2) in the base frame {0}, 4 x 4 homogeneous transform.
+ * (3.6), chapter 3; 2 mul, 0 add, 0 div, calls: cos 1, sin 1.
+ */
+static inline void rp_arm_frame_placement_tool(const rp_arm_real q[2], const rp_arm_params *p, rp_arm_real T[16])
+{
+    (void)p;
+    const rp_arm_real c1 = rp_arm_cos(q[0]);
+    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    const rp_arm_real t0 = q[1]*c1;
+    const rp_arm_real t1 = q[1]*s1;
+    T[0] = s1;
+    T[1] = rp_arm_R(0.0);
+    T[2] = c1;
+    T[3] = t0;
+    T[4] = -c1;
+    T[5] = rp_arm_R(0.0);
+    T[6] = s1;
+    T[7] = t1;
+    T[8] = rp_arm_R(0.0);
+    T[9] = -rp_arm_R(1.0);
+    T[10] = rp_arm_R(0.0);
+    T[11] = rp_arm_R(0.0);
+    T[12] = rp_arm_R(0.0);
+    T[13] = rp_arm_R(0.0);
+    T[14] = rp_arm_R(0.0);
+    T[15] = rp_arm_R(1.0);
+}
+
+/* Jacobian of frame tool (fixed to link link2), 6 x n: rows [v; w] of its origin in the base frame's axes (Pinocchio's LOCAL_WORLD_ALIGNED).
+ * (5.64)-(5.66); 2 mul, 0 add, 0 div, calls: cos 1, sin 1.
+ */
+static inline void rp_arm_frame_jacobian_tool(const rp_arm_real q[2], const rp_arm_params *p, rp_arm_real J[12])
+{
+    (void)p;
+    const rp_arm_real c1 = rp_arm_cos(q[0]);
+    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    const rp_arm_real t0 = q[1]*c1;
+    const rp_arm_real t1 = q[1]*s1;
+    J[0] = -t1;
+    J[1] = c1;
+    J[2] = t0;
+    J[3] = s1;
+    J[4] = rp_arm_R(0.0);
+    J[5] = rp_arm_R(0.0);
+    J[6] = rp_arm_R(0.0);
+    J[7] = rp_arm_R(0.0);
+    J[8] = rp_arm_R(0.0);
+    J[9] = rp_arm_R(0.0);
+    J[10] = rp_arm_R(1.0);
+    J[11] = rp_arm_R(0.0);
+}
+
+/* drift Jdot qd of frame tool (fixed to link link2): classical acceleration of its origin and angular acceleration at qdd = 0, base frame's axes (6).
+ * (6.47)-(6.48) at qdd = 0; 8 mul, 2 add, 0 div, calls: cos 1, sin 1.
+ */
+static inline void rp_arm_frame_drift_tool(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_params *p, rp_arm_real a[6])
+{
+    (void)p;
+    const rp_arm_real c1 = rp_arm_cos(q[0]);
+    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    const rp_arm_real t0 = -rp_arm_R(2.0)*qd[0]*qd[1];
+    const rp_arm_real t1 = -q[1]*qd[0]*qd[0];
+    const rp_arm_real t2 = c1*t1 + s1*t0;
+    const rp_arm_real t3 = s1*t1 - c1*t0;
+    a[0] = t2;
+    a[1] = t3;
+    a[2] = rp_arm_R(0.0);
+    a[3] = rp_arm_R(0.0);
+    a[4] = rp_arm_R(0.0);
+    a[5] = rp_arm_R(0.0);
 }
 
 /* regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.

@@ -6,7 +6,7 @@
  *   sha256:      f36a353c9db93dda3a3d73b9020199d94a055f09d422b5561ba27d2b79ac5cca
  *   convention:  standard_dh
  *   method:      newton_euler
- *   structure:   no number changed (tolerance 1e-09); joint frames: description
+ *   structure:   no number changed (tolerance 1e-10); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type stanford_arm_real is double, or float when STANFORD_ARM_USE_FLOAT is defined;
@@ -48,6 +48,12 @@
  *                                        97 mul, 78 add, 0 div, calls: cos 3, sin 3
  *   stanford_arm_potential_energy        (6.73)-(6.74)
  *                                        9 mul, 5 add, 0 div, calls: cos 3, sin 3
+ *   stanford_arm_frame_placement_tool    (3.6), chapter 3
+ *                                        46 mul, 22 add, 0 div, calls: cos 5, sin 5
+ *   stanford_arm_frame_jacobian_tool     (5.64)-(5.66)
+ *                                        50 mul, 29 add, 0 div, calls: cos 4, sin 4
+ *   stanford_arm_frame_drift_tool        (6.47)-(6.48) at qdd = 0
+ *                                        122 mul, 64 add, 0 div, calls: cos 5, sin 5
  *   stanford_arm_jacobian                (6.95), (5.66)
  *                                        130 mul, 73 add, 0 div, calls: cos 5, sin 5
  *   stanford_arm_cartesian_mass_matrix   (6.99)
@@ -74,6 +80,14 @@
 
 #define STANFORD_ARM_DOF 6
 #define stanford_arm_DOF STANFORD_ARM_DOF
+/* coordinates: q has NQ entries, qd and qdd NV (one per joint; a continuous joint is one angle) */
+#define STANFORD_ARM_NQ 6
+#define STANFORD_ARM_NV 6
+/* initialisers of the joints' names in coordinate order and of the operational frames' names:
+ * const char *joints[STANFORD_ARM_NV] = STANFORD_ARM_JOINTS; */
+#define STANFORD_ARM_JOINTS { "joint1", "joint2", "joint3", "joint4", "joint5", "joint6" }
+#define STANFORD_ARM_FRAME_COUNT 1
+#define STANFORD_ARM_FRAMES { "tool" }
 
 #if defined(STANFORD_ARM_REAL)
 /* C++: a scalar type of the including program (automatic differentiation, intervals, an
@@ -3186,6 +3200,247 @@ static inline void stanford_arm_potential_energy(const stanford_arm_real q[6], s
     const stanford_arm_real s5 = stanford_arm_sin(q[4]);
     const stanford_arm_real x0 = c2*c5 - s2*s4*s5;
     u[0] = stanford_arm_R(82.35166365) - stanford_arm_R(7.8020269065)*c2 + stanford_arm_R(0.28633082688)*x0 + stanford_arm_R(63.4707)*q[2]*c2 + stanford_arm_R(0.5721192)*c4*s2;
+}
+
+/* placement of frame tool (fixed to link hand) in the base frame {0}, 4 x 4 homogeneous transform.
+ * (3.6), chapter 3; 46 mul, 22 add, 0 div, calls: cos 5, sin 5.
+ */
+static inline void stanford_arm_frame_placement_tool(const stanford_arm_real q[6], stanford_arm_real T[16])
+{
+    const stanford_arm_real c1 = stanford_arm_cos(q[0]);
+    const stanford_arm_real s1 = stanford_arm_sin(q[0]);
+    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
+    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
+    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
+    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
+    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
+    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
+    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
+    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    const stanford_arm_real t0 = c1*c2;
+    const stanford_arm_real t1 = -c1*s2;
+    const stanford_arm_real t2 = c2*s1;
+    const stanford_arm_real t3 = -s1*s2;
+    const stanford_arm_real t4 = -stanford_arm_R(0.154)*s1 - q[2]*t1;
+    const stanford_arm_real t5 = stanford_arm_R(0.154)*c1 - q[2]*t3;
+    const stanford_arm_real t6 = stanford_arm_R(0.412) + q[2]*c2;
+    const stanford_arm_real t7 = c4*s1 + s4*t0;
+    const stanford_arm_real t8 = c4*t0 - s1*s4;
+    const stanford_arm_real t9 = s4*t2 - c1*c4;
+    const stanford_arm_real t10 = c1*s4 + c4*t2;
+    const stanford_arm_real t11 = -s2*s4;
+    const stanford_arm_real t12 = -c4*s2;
+    const stanford_arm_real t13 = c5*t7 + s5*t1;
+    const stanford_arm_real t14 = c5*t1 - s5*t7;
+    const stanford_arm_real t15 = c5*t9 + s5*t3;
+    const stanford_arm_real t16 = c5*t3 - s5*t9;
+    const stanford_arm_real t17 = c5*t11 - c2*s5;
+    const stanford_arm_real t18 = -c2*c5 - s5*t11;
+    const stanford_arm_real t19 = c6*t13 + s6*t8;
+    const stanford_arm_real t20 = c6*t8 - s6*t13;
+    const stanford_arm_real t21 = c6*t15 + s6*t10;
+    const stanford_arm_real t22 = c6*t10 - s6*t15;
+    const stanford_arm_real t23 = c6*t17 + s6*t12;
+    const stanford_arm_real t24 = c6*t12 - s6*t17;
+    const stanford_arm_real t25 = -stanford_arm_R(0.263)*t14 + t4;
+    const stanford_arm_real t26 = -stanford_arm_R(0.263)*t16 + t5;
+    const stanford_arm_real t27 = -stanford_arm_R(0.263)*t18 + t6;
+    T[0] = t19;
+    T[1] = t20;
+    T[2] = -t14;
+    T[3] = t25;
+    T[4] = t21;
+    T[5] = t22;
+    T[6] = -t16;
+    T[7] = t26;
+    T[8] = t23;
+    T[9] = t24;
+    T[10] = -t18;
+    T[11] = t27;
+    T[12] = stanford_arm_R(0.0);
+    T[13] = stanford_arm_R(0.0);
+    T[14] = stanford_arm_R(0.0);
+    T[15] = stanford_arm_R(1.0);
+}
+
+/* Jacobian of frame tool (fixed to link hand), 6 x n: rows [v; w] of its origin in the base frame's axes (Pinocchio's LOCAL_WORLD_ALIGNED).
+ * (5.64)-(5.66); 50 mul, 29 add, 0 div, calls: cos 4, sin 4.
+ */
+static inline void stanford_arm_frame_jacobian_tool(const stanford_arm_real q[6], stanford_arm_real J[36])
+{
+    const stanford_arm_real c1 = stanford_arm_cos(q[0]);
+    const stanford_arm_real x1 = stanford_arm_R(0.154)*c1;
+    const stanford_arm_real s1 = stanford_arm_sin(q[0]);
+    const stanford_arm_real x0 = stanford_arm_R(0.154)*s1;
+    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
+    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
+    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
+    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
+    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
+    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
+    const stanford_arm_real t0 = c1*c2;
+    const stanford_arm_real t1 = -c1*s2;
+    const stanford_arm_real t2 = c2*s1;
+    const stanford_arm_real t3 = -s1*s2;
+    const stanford_arm_real t4 = -x0 - q[2]*t1;
+    const stanford_arm_real t5 = -q[2]*t3 + x1;
+    const stanford_arm_real t6 = stanford_arm_R(0.412) + q[2]*c2;
+    const stanford_arm_real t7 = c4*s1 + s4*t0;
+    const stanford_arm_real t8 = c4*t0 - s1*s4;
+    const stanford_arm_real t9 = s4*t2 - c1*c4;
+    const stanford_arm_real t10 = c1*s4 + c4*t2;
+    const stanford_arm_real t11 = -s2*s4;
+    const stanford_arm_real t12 = -c4*s2;
+    const stanford_arm_real t13 = c5*t1 - s5*t7;
+    const stanford_arm_real t14 = c5*t3 - s5*t9;
+    const stanford_arm_real t15 = -c2*c5 - s5*t11;
+    const stanford_arm_real x2 = -t4;
+    const stanford_arm_real t16 = -x2 - stanford_arm_R(0.263)*t13;
+    const stanford_arm_real x3 = -t5;
+    const stanford_arm_real t17 = -x3 - stanford_arm_R(0.263)*t14;
+    const stanford_arm_real x4 = -t6;
+    const stanford_arm_real t18 = -x4 - stanford_arm_R(0.263)*t15;
+    const stanford_arm_real x5 = -stanford_arm_R(0.412) + t18;
+    const stanford_arm_real t19 = c1*x5;
+    const stanford_arm_real t20 = s1*x5;
+    const stanford_arm_real x6 = -t17;
+    const stanford_arm_real t21 = -(-x1 - x6)*s1 - (t16 + x0)*c1;
+    const stanford_arm_real x7 = t17 + x3;
+    const stanford_arm_real x8 = t18 + x4;
+    const stanford_arm_real t22 = -c2*x7 - t3*x8;
+    const stanford_arm_real x9 = t16 + x2;
+    const stanford_arm_real t23 = c2*x9 + t1*x8;
+    const stanford_arm_real t24 = t3*x9 - t1*x7;
+    const stanford_arm_real t25 = t10*x8 - t12*x7;
+    const stanford_arm_real t26 = t12*x9 - t8*x8;
+    const stanford_arm_real t27 = t8*x7 - t10*x9;
+    const stanford_arm_real t28 = t15*x7 - t14*x8;
+    const stanford_arm_real t29 = t13*x8 - t15*x9;
+    const stanford_arm_real t30 = t14*x9 - t13*x7;
+    const stanford_arm_real x10 = -t1;
+    const stanford_arm_real x11 = -t3;
+    J[0] = x6;
+    J[1] = t19;
+    J[2] = x10;
+    J[3] = t22;
+    J[4] = t25;
+    J[5] = t28;
+    J[6] = t16;
+    J[7] = t20;
+    J[8] = x11;
+    J[9] = t23;
+    J[10] = t26;
+    J[11] = t29;
+    J[12] = stanford_arm_R(0.0);
+    J[13] = t21;
+    J[14] = c2;
+    J[15] = t24;
+    J[16] = t27;
+    J[17] = t30;
+    J[18] = stanford_arm_R(0.0);
+    J[19] = -s1;
+    J[20] = stanford_arm_R(0.0);
+    J[21] = x10;
+    J[22] = t8;
+    J[23] = -t13;
+    J[24] = stanford_arm_R(0.0);
+    J[25] = c1;
+    J[26] = stanford_arm_R(0.0);
+    J[27] = x11;
+    J[28] = t10;
+    J[29] = -t14;
+    J[30] = stanford_arm_R(1.0);
+    J[31] = stanford_arm_R(0.0);
+    J[32] = stanford_arm_R(0.0);
+    J[33] = c2;
+    J[34] = t12;
+    J[35] = -t15;
+}
+
+/* drift Jdot qd of frame tool (fixed to link hand): classical acceleration of its origin and angular acceleration at qdd = 0, base frame's axes (6).
+ * (6.47)-(6.48) at qdd = 0; 122 mul, 64 add, 0 div, calls: cos 5, sin 5.
+ */
+static inline void stanford_arm_frame_drift_tool(const stanford_arm_real q[6], const stanford_arm_real qd[6], stanford_arm_real a[6])
+{
+    const stanford_arm_real c1 = stanford_arm_cos(q[0]);
+    const stanford_arm_real s1 = stanford_arm_sin(q[0]);
+    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
+    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
+    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
+    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
+    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
+    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
+    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
+    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    const stanford_arm_real t0 = c1*c2;
+    const stanford_arm_real t1 = -c1*s2;
+    const stanford_arm_real t2 = c2*s1;
+    const stanford_arm_real t3 = -s1*s2;
+    const stanford_arm_real t4 = c4*s1 + s4*t0;
+    const stanford_arm_real t5 = c4*t0 - s1*s4;
+    const stanford_arm_real t6 = s4*t2 - c1*c4;
+    const stanford_arm_real t7 = c1*s4 + c4*t2;
+    const stanford_arm_real t8 = -s2*s4;
+    const stanford_arm_real t9 = -c4*s2;
+    const stanford_arm_real t10 = c5*t4 + s5*t1;
+    const stanford_arm_real t11 = c5*t1 - s5*t4;
+    const stanford_arm_real t12 = c5*t6 + s5*t3;
+    const stanford_arm_real t13 = c5*t3 - s5*t6;
+    const stanford_arm_real t14 = c5*t8 - c2*s5;
+    const stanford_arm_real t15 = -c2*c5 - s5*t8;
+    const stanford_arm_real t16 = c6*t10 + s6*t5;
+    const stanford_arm_real t17 = c6*t5 - s6*t10;
+    const stanford_arm_real t18 = c6*t12 + s6*t7;
+    const stanford_arm_real t19 = c6*t7 - s6*t12;
+    const stanford_arm_real t20 = c6*t14 + s6*t9;
+    const stanford_arm_real t21 = c6*t9 - s6*t14;
+    const stanford_arm_real t22 = -qd[0]*s2;
+    const stanford_arm_real t23 = -qd[0]*c2;
+    const stanford_arm_real x0 = qd[1]*t23;
+    const stanford_arm_real t24 = x0;
+    const stanford_arm_real t25 = -qd[1]*t22;
+    const stanford_arm_real t26 = -stanford_arm_R(0.154)*qd[0]*qd[0];
+    const stanford_arm_real t27 = -t26 + q[2]*t24 + q[2]*x0 + stanford_arm_R(2.0)*qd[2]*t22;
+    const stanford_arm_real t28 = stanford_arm_R(2.0)*qd[1]*qd[2] - q[2]*t22*t23;
+    const stanford_arm_real t29 = -q[2]*qd[1]*qd[1] - q[2]*t22*t22;
+    const stanford_arm_real t30 = s4*t22 - qd[1]*c4;
+    const stanford_arm_real t31 = qd[1]*s4 + c4*t22;
+    const stanford_arm_real t32 = qd[3] - t23;
+    const stanford_arm_real t33 = qd[3]*t31 + s4*t24;
+    const stanford_arm_real t34 = c4*t24 - qd[3]*t30;
+    const stanford_arm_real t35 = c4*t27 + s4*t28;
+    const stanford_arm_real t36 = c4*t28 - s4*t27;
+    const stanford_arm_real t37 = c5*t30 - s5*t32;
+    const stanford_arm_real t38 = -c5*t32 - s5*t30;
+    const stanford_arm_real t39 = qd[4] + t31;
+    const stanford_arm_real t40 = qd[4]*t38 + c5*t33 + s5*t25;
+    const stanford_arm_real t41 = c5*t25 - qd[4]*t37 - s5*t33;
+    const stanford_arm_real t42 = c5*t35 - s5*t29;
+    const stanford_arm_real t43 = -c5*t29 - s5*t35;
+    const stanford_arm_real t44 = c6*t37 + s6*t39;
+    const stanford_arm_real t45 = c6*t39 - s6*t37;
+    const stanford_arm_real t46 = qd[5] - t38;
+    const stanford_arm_real x1 = stanford_arm_R(0.263)*t46;
+    const stanford_arm_real t47 = qd[5]*t45 + c6*t40 + s6*t34;
+    const stanford_arm_real t48 = c6*t34 - qd[5]*t44 - s6*t40;
+    const stanford_arm_real t49 = c6*t42 + s6*t36;
+    const stanford_arm_real t50 = c6*t36 - s6*t42;
+    const stanford_arm_real t51 = stanford_arm_R(0.263)*t48 + t44*x1 + t49;
+    const stanford_arm_real t52 = -stanford_arm_R(0.263)*t47 + t45*x1 + t50;
+    const stanford_arm_real x2 = t44*t44 + t45*t45;
+    const stanford_arm_real t53 = -t43 - stanford_arm_R(0.263)*x2;
+    const stanford_arm_real t54 = t16*t51 + t17*t52 - t11*t53;
+    const stanford_arm_real t55 = t18*t51 + t19*t52 - t13*t53;
+    const stanford_arm_real t56 = t20*t51 + t21*t52 - t15*t53;
+    const stanford_arm_real t57 = t11*t41 + t16*t47 + t17*t48;
+    const stanford_arm_real t58 = t13*t41 + t18*t47 + t19*t48;
+    const stanford_arm_real t59 = t15*t41 + t20*t47 + t21*t48;
+    a[0] = t54;
+    a[1] = t55;
+    a[2] = t56;
+    a[3] = t57;
+    a[4] = t58;
+    a[5] = t59;
 }
 
 /* task Jacobian (vx, vy, vz, wx, wy, wz) in the tool frame.

@@ -6,7 +6,7 @@
  *   sha256:      8af08fd0cf9e3aa7f24e16f6ef8e13b99456f6fa1f78935786fcc060141aa7aa
  *   convention:  urdf
  *   method:      newton_euler
- *   structure:   13 numbers taken as exact (largest change 4.9e-12; tolerance 1e-09); joint frames: modified_dh
+ *   structure:   13 numbers taken as exact (largest change 4.9e-12; tolerance 1e-10); joint frames: modified_dh
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type ur5_real is double, or float when UR5_USE_FLOAT is defined;
@@ -48,6 +48,12 @@
  *                                        134 mul, 124 add, 0 div, calls: cos 5, sin 5
  *   ur5_potential_energy                 (6.73)-(6.74)
  *                                        9 mul, 7 add, 0 div, calls: cos 3, sin 3
+ *   ur5_frame_placement_tool             (3.6), chapter 3
+ *                                        63 mul, 33 add, 0 div, calls: cos 6, sin 6
+ *   ur5_frame_jacobian_tool              (5.64)-(5.66)
+ *                                        58 mul, 37 add, 0 div, calls: cos 5, sin 5
+ *   ur5_frame_drift_tool                 (6.47)-(6.48) at qdd = 0
+ *                                        154 mul, 85 add, 0 div, calls: cos 6, sin 6
  *   ur5_regressor                        (6.45)-(6.53) linear in pi, (6.112)
  *                                        876 mul, 588 add, 0 div, calls: cos 5, sign 6, sin 5
  *   ur5_base_regressor                   (6.45)-(6.53) linear in the base parameters
@@ -62,6 +68,14 @@
 
 #define UR5_DOF 6
 #define ur5_DOF UR5_DOF
+/* coordinates: q has NQ entries, qd and qdd NV (one per joint; a continuous joint is one angle) */
+#define UR5_NQ 6
+#define UR5_NV 6
+/* initialisers of the joints' names in coordinate order and of the operational frames' names:
+ * const char *joints[UR5_NV] = UR5_JOINTS; */
+#define UR5_JOINTS { "joint1", "joint2", "joint3", "joint4", "joint5", "joint6" }
+#define UR5_FRAME_COUNT 1
+#define UR5_FRAMES { "tool" }
 
 #if defined(UR5_REAL)
 /* C++: a scalar type of the including program (automatic differentiation, intervals, an
@@ -3376,6 +3390,285 @@ static inline void ur5_potential_energy(const ur5_real q[6], ur5_real u[1])
     const ur5_real x2 = (s2*s3 - c2*c3)*c4 - (-x0 - x1)*s4;
     const ur5_real x3 = x0 + x1;
     u[0] = ur5_R(14.863711066281) - ur5_R(15.68382848775)*x3 - ur5_R(43.486969725)*s2 + ur5_R(0.17446825035)*x2;
+}
+
+/* placement of frame tool (fixed to link wrist_3_link) in the base frame {0}, 4 x 4 homogeneous transform.
+ * (3.6), chapter 3; 63 mul, 33 add, 0 div, calls: cos 6, sin 6.
+ */
+static inline void ur5_frame_placement_tool(const ur5_real q[6], ur5_real T[16])
+{
+    const ur5_real c1 = ur5_cos(q[0]);
+    const ur5_real s1 = ur5_sin(q[0]);
+    const ur5_real c2 = ur5_cos(q[1]);
+    const ur5_real s2 = ur5_sin(q[1]);
+    const ur5_real c3 = ur5_cos(q[2]);
+    const ur5_real s3 = ur5_sin(q[2]);
+    const ur5_real c4 = ur5_cos(q[3]);
+    const ur5_real s4 = ur5_sin(q[3]);
+    const ur5_real c5 = ur5_cos(q[4]);
+    const ur5_real s5 = ur5_sin(q[4]);
+    const ur5_real c6 = ur5_cos(q[5]);
+    const ur5_real s6 = ur5_sin(q[5]);
+    const ur5_real t0 = c1*c2;
+    const ur5_real t1 = -c1*s2;
+    const ur5_real t2 = c2*s1;
+    const ur5_real t3 = -s1*s2;
+    const ur5_real t4 = c3*t0 + s3*t1;
+    const ur5_real t5 = c3*t1 - s3*t0;
+    const ur5_real t6 = -ur5_R(0.016149999999999998)*s1 + ur5_R(0.425)*t0;
+    const ur5_real t7 = c3*t2 + s3*t3;
+    const ur5_real t8 = c3*t3 - s3*t2;
+    const ur5_real t9 = ur5_R(0.425)*t2 + ur5_R(0.016149999999999998)*c1;
+    const ur5_real t10 = -c2*s3 - c3*s2;
+    const ur5_real t11 = s2*s3 - c2*c3;
+    const ur5_real t12 = ur5_R(0.089159) - ur5_R(0.425)*s2;
+    const ur5_real t13 = -c4*t4 - s4*t5;
+    const ur5_real t14 = s4*t4 - c4*t5;
+    const ur5_real t15 = -ur5_R(0.093)*s1 + ur5_R(0.39225)*t4 + t6;
+    const ur5_real t16 = -c4*t7 - s4*t8;
+    const ur5_real t17 = s4*t7 - c4*t8;
+    const ur5_real t18 = ur5_R(0.093)*c1 + ur5_R(0.39225)*t7 + t9;
+    const ur5_real t19 = -c4*t10 - s4*t11;
+    const ur5_real t20 = s4*t10 - c4*t11;
+    const ur5_real t21 = ur5_R(0.39225)*t10 + t12;
+    const ur5_real t22 = s1*s5 - c5*t13;
+    const ur5_real t23 = c5*s1 + s5*t13;
+    const ur5_real t24 = -ur5_R(0.09465)*t14 + t15;
+    const ur5_real t25 = -c1*s5 - c5*t16;
+    const ur5_real t26 = s5*t16 - c1*c5;
+    const ur5_real t27 = -ur5_R(0.09465)*t17 + t18;
+    const ur5_real t28 = -c5*t19;
+    const ur5_real t29 = s5*t19;
+    const ur5_real t30 = -ur5_R(0.09465)*t20 + t21;
+    const ur5_real t31 = s6*t14 - c6*t22;
+    const ur5_real t32 = c6*t14 + s6*t22;
+    const ur5_real t33 = s6*t17 - c6*t25;
+    const ur5_real t34 = c6*t17 + s6*t25;
+    const ur5_real t35 = s6*t20 - c6*t28;
+    const ur5_real t36 = c6*t20 + s6*t28;
+    T[0] = t31;
+    T[1] = -t23;
+    T[2] = -t32;
+    T[3] = t24;
+    T[4] = t33;
+    T[5] = -t26;
+    T[6] = -t34;
+    T[7] = t27;
+    T[8] = t35;
+    T[9] = -t29;
+    T[10] = -t36;
+    T[11] = t30;
+    T[12] = ur5_R(0.0);
+    T[13] = ur5_R(0.0);
+    T[14] = ur5_R(0.0);
+    T[15] = ur5_R(1.0);
+}
+
+/* Jacobian of frame tool (fixed to link wrist_3_link), 6 x n: rows [v; w] of its origin in the base frame's axes (Pinocchio's LOCAL_WORLD_ALIGNED).
+ * (5.64)-(5.66); 58 mul, 37 add, 0 div, calls: cos 5, sin 5.
+ */
+static inline void ur5_frame_jacobian_tool(const ur5_real q[6], ur5_real J[36])
+{
+    const ur5_real c1 = ur5_cos(q[0]);
+    const ur5_real x1 = ur5_R(0.016149999999999998)*c1;
+    const ur5_real s1 = ur5_sin(q[0]);
+    const ur5_real x0 = ur5_R(0.016149999999999998)*s1;
+    const ur5_real c2 = ur5_cos(q[1]);
+    const ur5_real s2 = ur5_sin(q[1]);
+    const ur5_real c3 = ur5_cos(q[2]);
+    const ur5_real s3 = ur5_sin(q[2]);
+    const ur5_real c4 = ur5_cos(q[3]);
+    const ur5_real s4 = ur5_sin(q[3]);
+    const ur5_real c5 = ur5_cos(q[4]);
+    const ur5_real s5 = ur5_sin(q[4]);
+    const ur5_real t0 = c1*c2;
+    const ur5_real t1 = -c1*s2;
+    const ur5_real t2 = c2*s1;
+    const ur5_real t3 = -s1*s2;
+    const ur5_real t4 = c3*t0 + s3*t1;
+    const ur5_real t5 = c3*t1 - s3*t0;
+    const ur5_real t6 = -x0 + ur5_R(0.425)*t0;
+    const ur5_real t7 = c3*t2 + s3*t3;
+    const ur5_real t8 = c3*t3 - s3*t2;
+    const ur5_real t9 = ur5_R(0.425)*t2 + x1;
+    const ur5_real t10 = -c2*s3 - c3*s2;
+    const ur5_real t11 = s2*s3 - c2*c3;
+    const ur5_real t12 = ur5_R(0.089159) - ur5_R(0.425)*s2;
+    const ur5_real t13 = -c4*t4 - s4*t5;
+    const ur5_real t14 = s4*t4 - c4*t5;
+    const ur5_real t15 = -ur5_R(0.093)*s1 + ur5_R(0.39225)*t4 + t6;
+    const ur5_real t16 = -c4*t7 - s4*t8;
+    const ur5_real t17 = s4*t7 - c4*t8;
+    const ur5_real t18 = ur5_R(0.093)*c1 + ur5_R(0.39225)*t7 + t9;
+    const ur5_real t19 = -c4*t10 - s4*t11;
+    const ur5_real t20 = s4*t10 - c4*t11;
+    const ur5_real t21 = ur5_R(0.39225)*t10 + t12;
+    const ur5_real t22 = c5*s1 + s5*t13;
+    const ur5_real t23 = -ur5_R(0.09465)*t14 + t15;
+    const ur5_real t24 = s5*t16 - c1*c5;
+    const ur5_real t25 = -ur5_R(0.09465)*t17 + t18;
+    const ur5_real t26 = s5*t19;
+    const ur5_real t27 = -ur5_R(0.09465)*t20 + t21;
+    const ur5_real x2 = -ur5_R(0.089159) + t27;
+    const ur5_real t28 = c1*x2;
+    const ur5_real t29 = s1*x2;
+    const ur5_real x3 = -t25;
+    const ur5_real t30 = -(-x1 - x3)*s1 - (t23 + x0)*c1;
+    const ur5_real x4 = -t27;
+    const ur5_real x5 = -t12 - x4;
+    const ur5_real t31 = c1*x5;
+    const ur5_real t32 = s1*x5;
+    const ur5_real t33 = -(-t6 + t23)*c1 - (-t9 + t25)*s1;
+    const ur5_real x6 = -t21 - x4;
+    const ur5_real t34 = c1*x6;
+    const ur5_real t35 = s1*x6;
+    const ur5_real t36 = -(-t15 + t23)*c1 - (-t18 - x3)*s1;
+    const ur5_real x7 = -s1;
+    J[0] = x3;
+    J[1] = t28;
+    J[2] = t31;
+    J[3] = t34;
+    J[4] = ur5_R(0.0);
+    J[5] = ur5_R(0.0);
+    J[6] = t23;
+    J[7] = t29;
+    J[8] = t32;
+    J[9] = t35;
+    J[10] = ur5_R(0.0);
+    J[11] = ur5_R(0.0);
+    J[12] = ur5_R(0.0);
+    J[13] = t30;
+    J[14] = t33;
+    J[15] = t36;
+    J[16] = ur5_R(0.0);
+    J[17] = ur5_R(0.0);
+    J[18] = ur5_R(0.0);
+    J[19] = x7;
+    J[20] = x7;
+    J[21] = x7;
+    J[22] = -t14;
+    J[23] = -t22;
+    J[24] = ur5_R(0.0);
+    J[25] = c1;
+    J[26] = c1;
+    J[27] = c1;
+    J[28] = -t17;
+    J[29] = -t24;
+    J[30] = ur5_R(1.0);
+    J[31] = ur5_R(0.0);
+    J[32] = ur5_R(0.0);
+    J[33] = ur5_R(0.0);
+    J[34] = -t20;
+    J[35] = -t26;
+}
+
+/* drift Jdot qd of frame tool (fixed to link wrist_3_link): classical acceleration of its origin and angular acceleration at qdd = 0, base frame's axes (6).
+ * (6.47)-(6.48) at qdd = 0; 154 mul, 85 add, 0 div, calls: cos 6, sin 6.
+ */
+static inline void ur5_frame_drift_tool(const ur5_real q[6], const ur5_real qd[6], ur5_real a[6])
+{
+    const ur5_real c1 = ur5_cos(q[0]);
+    const ur5_real s1 = ur5_sin(q[0]);
+    const ur5_real c2 = ur5_cos(q[1]);
+    const ur5_real s2 = ur5_sin(q[1]);
+    const ur5_real c3 = ur5_cos(q[2]);
+    const ur5_real s3 = ur5_sin(q[2]);
+    const ur5_real c4 = ur5_cos(q[3]);
+    const ur5_real s4 = ur5_sin(q[3]);
+    const ur5_real c5 = ur5_cos(q[4]);
+    const ur5_real s5 = ur5_sin(q[4]);
+    const ur5_real c6 = ur5_cos(q[5]);
+    const ur5_real s6 = ur5_sin(q[5]);
+    const ur5_real t0 = c1*c2;
+    const ur5_real t1 = -c1*s2;
+    const ur5_real t2 = c2*s1;
+    const ur5_real t3 = -s1*s2;
+    const ur5_real t4 = c3*t0 + s3*t1;
+    const ur5_real t5 = c3*t1 - s3*t0;
+    const ur5_real t6 = c3*t2 + s3*t3;
+    const ur5_real t7 = c3*t3 - s3*t2;
+    const ur5_real t8 = -c2*s3 - c3*s2;
+    const ur5_real t9 = s2*s3 - c2*c3;
+    const ur5_real t10 = -c4*t4 - s4*t5;
+    const ur5_real t11 = s4*t4 - c4*t5;
+    const ur5_real t12 = -c4*t6 - s4*t7;
+    const ur5_real t13 = s4*t6 - c4*t7;
+    const ur5_real t14 = -c4*t8 - s4*t9;
+    const ur5_real t15 = s4*t8 - c4*t9;
+    const ur5_real t16 = s1*s5 - c5*t10;
+    const ur5_real t17 = c5*s1 + s5*t10;
+    const ur5_real t18 = -c1*s5 - c5*t12;
+    const ur5_real t19 = s5*t12 - c1*c5;
+    const ur5_real t20 = -c5*t14;
+    const ur5_real t21 = s5*t14;
+    const ur5_real t22 = s6*t11 - c6*t16;
+    const ur5_real t23 = c6*t11 + s6*t16;
+    const ur5_real t24 = s6*t13 - c6*t18;
+    const ur5_real t25 = c6*t13 + s6*t18;
+    const ur5_real t26 = s6*t15 - c6*t20;
+    const ur5_real t27 = c6*t15 + s6*t20;
+    const ur5_real t28 = -qd[0]*s2;
+    const ur5_real t29 = -qd[0]*c2;
+    const ur5_real t30 = qd[1]*t29;
+    const ur5_real x0 = qd[1]*t28;
+    const ur5_real t31 = -x0;
+    const ur5_real t32 = -ur5_R(0.016149999999999998)*qd[0]*qd[0];
+    const ur5_real x1 = c3*t28;
+    const ur5_real x2 = s3*t29;
+    const ur5_real t33 = x1 + x2;
+    const ur5_real t34 = c3*t29 - s3*t28;
+    const ur5_real t35 = qd[1] + qd[2];
+    const ur5_real t36 = qd[2]*t34 + c3*t30 + s3*t31;
+    const ur5_real t37 = c3*t31 - qd[2]*t33 - s3*t30;
+    const ur5_real x11 = qd[1]*qd[1] + t29*t29;
+    const ur5_real x3 = -ur5_R(0.425)*x11;
+    const ur5_real t38 = c3*x3 + ur5_R(0.425)*t28*x2;
+    const ur5_real t39 = -s3*x3 + ur5_R(0.425)*t29*x1;
+    const ur5_real x12 = -t31 + x0;
+    const ur5_real t40 = ur5_R(0.425)*x12 + t32;
+    const ur5_real t41 = -c4*t33 - s4*t34;
+    const ur5_real t42 = s4*t33 - c4*t34;
+    const ur5_real x8 = ur5_R(0.09465)*t42;
+    const ur5_real t43 = qd[3] + t35;
+    const ur5_real t44 = qd[3]*t42 - c4*t36 - s4*t37;
+    const ur5_real t45 = s4*t36 - qd[3]*t41 - c4*t37;
+    const ur5_real x4 = t34*t34;
+    const ur5_real x5 = -ur5_R(0.093)*t33 + ur5_R(0.39225)*t35;
+    const ur5_real x6 = -ur5_R(0.39225)*x4 + ur5_R(0.093)*t37 - t35*x5 + t38;
+    const ur5_real x13 = -t36 + t34*t35;
+    const ur5_real x7 = ur5_R(0.093)*x13 + ur5_R(0.39225)*t33*t34 + t39;
+    const ur5_real t46 = -c4*x6 - s4*x7;
+    const ur5_real t47 = s4*x6 - c4*x7;
+    const ur5_real t48 = -ur5_R(0.39225)*t37 - ur5_R(0.093)*x4 + t33*x5 + t40;
+    const ur5_real t49 = -c5*t41 - s5*t43;
+    const ur5_real t50 = s5*t41 - c5*t43;
+    const ur5_real t51 = qd[4] - t42;
+    const ur5_real t52 = qd[4]*t50 - c5*t44;
+    const ur5_real t53 = s5*t44 - qd[4]*t49;
+    const ur5_real x9 = -t41*x8 + t46;
+    const ur5_real x10 = -ur5_R(0.09465)*t44 - t43*x8 + t48;
+    const ur5_real t54 = -c5*x9 - s5*x10;
+    const ur5_real t55 = s5*x9 - c5*x10;
+    const ur5_real x14 = t41*t41 + t43*t43;
+    const ur5_real t56 = -t47 - ur5_R(0.09465)*x14;
+    const ur5_real t57 = -c6*t49 - s6*t51;
+    const ur5_real t58 = s6*t49 - c6*t51;
+    const ur5_real t59 = qd[5]*t58 + s6*t45 - c6*t52;
+    const ur5_real t60 = c6*t45 + s6*t52 - qd[5]*t57;
+    const ur5_real t61 = -c6*t54 - s6*t56;
+    const ur5_real t62 = s6*t54 - c6*t56;
+    const ur5_real t63 = t17*t55 + t22*t61 + t23*t62;
+    const ur5_real t64 = t19*t55 + t24*t61 + t25*t62;
+    const ur5_real t65 = t21*t55 + t26*t61 + t27*t62;
+    const ur5_real t66 = t17*t53 + t22*t59 + t23*t60;
+    const ur5_real t67 = t19*t53 + t24*t59 + t25*t60;
+    const ur5_real t68 = t21*t53 + t26*t59 + t27*t60;
+    a[0] = t63;
+    a[1] = t64;
+    a[2] = t65;
+    a[3] = t66;
+    a[4] = t67;
+    a[5] = t68;
 }
 
 /* regressor Y(q, qd, qdd), n x 12n: tau = Y pi, pi = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) per link about its frame origin, then (fv, fc) per joint.

@@ -6,7 +6,7 @@
  *   sha256:      0f242aa4b585bf540c033e8e4de8f34432ed3978368db2317c268ab55774a4a4
  *   convention:  standard_dh
  *   method:      newton_euler
- *   structure:   no number changed (tolerance 1e-09); joint frames: description
+ *   structure:   no number changed (tolerance 1e-10); joint frames: description
  *
  * C99, self-contained (math.h only), static inline, no allocation, no state.
  * Scalar type ur5_dh_real is double, or float when UR5_DH_USE_FLOAT is defined;
@@ -48,6 +48,12 @@
  *                                        124 mul, 116 add, 0 div, calls: cos 5, sin 5
  *   ur5_dh_potential_energy              (6.73)-(6.74)
  *                                        9 mul, 7 add, 0 div, calls: cos 3, sin 3
+ *   ur5_dh_frame_placement_tool          (3.6), chapter 3
+ *                                        64 mul, 34 add, 0 div, calls: cos 6, sin 6
+ *   ur5_dh_frame_jacobian_tool           (5.64)-(5.66)
+ *                                        65 mul, 42 add, 0 div, calls: cos 5, sin 5
+ *   ur5_dh_frame_drift_tool              (6.47)-(6.48) at qdd = 0
+ *                                        160 mul, 90 add, 0 div, calls: cos 6, sin 6
  *   ur5_dh_jacobian                      (6.95), (5.66)
  *                                        85 mul, 55 add, 0 div, calls: cos 5, sin 5
  *   ur5_dh_cartesian_mass_matrix         (6.99)
@@ -74,6 +80,14 @@
 
 #define UR5_DH_DOF 6
 #define ur5_dh_DOF UR5_DH_DOF
+/* coordinates: q has NQ entries, qd and qdd NV (one per joint; a continuous joint is one angle) */
+#define UR5_DH_NQ 6
+#define UR5_DH_NV 6
+/* initialisers of the joints' names in coordinate order and of the operational frames' names:
+ * const char *joints[UR5_DH_NV] = UR5_DH_JOINTS; */
+#define UR5_DH_JOINTS { "joint1", "joint2", "joint3", "joint4", "joint5", "joint6" }
+#define UR5_DH_FRAME_COUNT 1
+#define UR5_DH_FRAMES { "tool" }
 
 #if defined(UR5_DH_REAL)
 /* C++: a scalar type of the including program (automatic differentiation, intervals, an
@@ -3337,6 +3351,298 @@ static inline void ur5_dh_potential_energy(const ur5_dh_real q[6], ur5_dh_real u
     const ur5_dh_real x2 = (x0 + x1)*s4 - (c2*c3 - s2*s3)*c4;
     const ur5_dh_real x3 = x0 + x1;
     u[0] = ur5_dh_R(14.863711066281) - ur5_dh_R(15.68382848775)*x3 - ur5_dh_R(43.486969725)*s2 + ur5_dh_R(0.17446825035)*x2;
+}
+
+/* placement of frame tool (fixed to link wrist_3) in the base frame {0}, 4 x 4 homogeneous transform.
+ * (3.6), chapter 3; 64 mul, 34 add, 0 div, calls: cos 6, sin 6.
+ */
+static inline void ur5_dh_frame_placement_tool(const ur5_dh_real q[6], ur5_dh_real T[16])
+{
+    const ur5_dh_real c1 = ur5_dh_cos(q[0]);
+    const ur5_dh_real s1 = ur5_dh_sin(q[0]);
+    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
+    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
+    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
+    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
+    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
+    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
+    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
+    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
+    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
+    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    const ur5_dh_real t0 = -c1*c2;
+    const ur5_dh_real t1 = c1*s2;
+    const ur5_dh_real t2 = -c2*s1;
+    const ur5_dh_real t3 = s1*s2;
+    const ur5_dh_real t4 = c3*t0 + s3*t1;
+    const ur5_dh_real t5 = c3*t1 - s3*t0;
+    const ur5_dh_real t6 = c3*t2 + s3*t3;
+    const ur5_dh_real t7 = c3*t3 - s3*t2;
+    const ur5_dh_real t8 = c2*s3 + c3*s2;
+    const ur5_dh_real t9 = c2*c3 - s2*s3;
+    const ur5_dh_real t10 = ur5_dh_R(0.089159) - ur5_dh_R(0.425)*s2;
+    const ur5_dh_real t11 = c4*t4 + s4*t5;
+    const ur5_dh_real t12 = c4*t5 - s4*t4;
+    const ur5_dh_real t13 = -ur5_dh_R(0.10915)*s1 - ur5_dh_R(0.39225)*t4 - ur5_dh_R(0.425)*t0;
+    const ur5_dh_real t14 = c4*t6 + s4*t7;
+    const ur5_dh_real t15 = c4*t7 - s4*t6;
+    const ur5_dh_real t16 = -ur5_dh_R(0.39225)*t6 - ur5_dh_R(0.425)*t2 + ur5_dh_R(0.10915)*c1;
+    const ur5_dh_real t17 = c4*t8 + s4*t9;
+    const ur5_dh_real t18 = c4*t9 - s4*t8;
+    const ur5_dh_real t19 = -ur5_dh_R(0.39225)*t8 + t10;
+    const ur5_dh_real t20 = c5*t11 - s1*s5;
+    const ur5_dh_real t21 = -c5*s1 - s5*t11;
+    const ur5_dh_real t22 = -ur5_dh_R(0.09465)*t12 + t13;
+    const ur5_dh_real t23 = c1*s5 + c5*t14;
+    const ur5_dh_real t24 = c1*c5 - s5*t14;
+    const ur5_dh_real t25 = -ur5_dh_R(0.09465)*t15 + t16;
+    const ur5_dh_real t26 = c5*t17;
+    const ur5_dh_real t27 = -s5*t17;
+    const ur5_dh_real t28 = -ur5_dh_R(0.09465)*t18 + t19;
+    const ur5_dh_real t29 = c6*t20 + s6*t12;
+    const ur5_dh_real t30 = c6*t12 - s6*t20;
+    const ur5_dh_real t31 = ur5_dh_R(0.0823)*t21 + t22;
+    const ur5_dh_real t32 = c6*t23 + s6*t15;
+    const ur5_dh_real t33 = c6*t15 - s6*t23;
+    const ur5_dh_real t34 = ur5_dh_R(0.0823)*t24 + t25;
+    const ur5_dh_real t35 = c6*t26 + s6*t18;
+    const ur5_dh_real t36 = c6*t18 - s6*t26;
+    const ur5_dh_real t37 = ur5_dh_R(0.0823)*t27 + t28;
+    T[0] = t29;
+    T[1] = t30;
+    T[2] = t21;
+    T[3] = t31;
+    T[4] = t32;
+    T[5] = t33;
+    T[6] = t24;
+    T[7] = t34;
+    T[8] = t35;
+    T[9] = t36;
+    T[10] = t27;
+    T[11] = t37;
+    T[12] = ur5_dh_R(0.0);
+    T[13] = ur5_dh_R(0.0);
+    T[14] = ur5_dh_R(0.0);
+    T[15] = ur5_dh_R(1.0);
+}
+
+/* Jacobian of frame tool (fixed to link wrist_3), 6 x n: rows [v; w] of its origin in the base frame's axes (Pinocchio's LOCAL_WORLD_ALIGNED).
+ * (5.64)-(5.66); 65 mul, 42 add, 0 div, calls: cos 5, sin 5.
+ */
+static inline void ur5_dh_frame_jacobian_tool(const ur5_dh_real q[6], ur5_dh_real J[36])
+{
+    const ur5_dh_real c1 = ur5_dh_cos(q[0]);
+    const ur5_dh_real s1 = ur5_dh_sin(q[0]);
+    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
+    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
+    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
+    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
+    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
+    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
+    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
+    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
+    const ur5_dh_real t0 = -c1*c2;
+    const ur5_dh_real x0 = ur5_dh_R(0.425)*t0;
+    const ur5_dh_real t1 = c1*s2;
+    const ur5_dh_real t2 = -c2*s1;
+    const ur5_dh_real x1 = ur5_dh_R(0.425)*t2;
+    const ur5_dh_real t3 = s1*s2;
+    const ur5_dh_real t4 = c3*t0 + s3*t1;
+    const ur5_dh_real t5 = c3*t1 - s3*t0;
+    const ur5_dh_real t6 = c3*t2 + s3*t3;
+    const ur5_dh_real t7 = c3*t3 - s3*t2;
+    const ur5_dh_real t8 = c2*s3 + c3*s2;
+    const ur5_dh_real t9 = c2*c3 - s2*s3;
+    const ur5_dh_real t10 = ur5_dh_R(0.089159) - ur5_dh_R(0.425)*s2;
+    const ur5_dh_real t11 = c4*t4 + s4*t5;
+    const ur5_dh_real t12 = c4*t5 - s4*t4;
+    const ur5_dh_real t13 = -x0 - ur5_dh_R(0.10915)*s1 - ur5_dh_R(0.39225)*t4;
+    const ur5_dh_real t14 = c4*t6 + s4*t7;
+    const ur5_dh_real t15 = c4*t7 - s4*t6;
+    const ur5_dh_real t16 = -x1 - ur5_dh_R(0.39225)*t6 + ur5_dh_R(0.10915)*c1;
+    const ur5_dh_real t17 = c4*t8 + s4*t9;
+    const ur5_dh_real t18 = c4*t9 - s4*t8;
+    const ur5_dh_real t19 = -ur5_dh_R(0.39225)*t8 + t10;
+    const ur5_dh_real t20 = -c5*s1 - s5*t11;
+    const ur5_dh_real t21 = -ur5_dh_R(0.09465)*t12 + t13;
+    const ur5_dh_real t22 = c1*c5 - s5*t14;
+    const ur5_dh_real t23 = -ur5_dh_R(0.09465)*t15 + t16;
+    const ur5_dh_real t24 = -s5*t17;
+    const ur5_dh_real t25 = -ur5_dh_R(0.09465)*t18 + t19;
+    const ur5_dh_real t26 = ur5_dh_R(0.0823)*t20 + t21;
+    const ur5_dh_real t27 = ur5_dh_R(0.0823)*t22 + t23;
+    const ur5_dh_real t28 = ur5_dh_R(0.0823)*t24 + t25;
+    const ur5_dh_real x2 = -ur5_dh_R(0.089159) + t28;
+    const ur5_dh_real t29 = c1*x2;
+    const ur5_dh_real t30 = s1*x2;
+    const ur5_dh_real t31 = -c1*t26 - s1*t27;
+    const ur5_dh_real x3 = -t28;
+    const ur5_dh_real x4 = -t10 - x3;
+    const ur5_dh_real t32 = c1*x4;
+    const ur5_dh_real t33 = s1*x4;
+    const ur5_dh_real t34 = -(t26 + x0)*c1 - (t27 + x1)*s1;
+    const ur5_dh_real x5 = -t19 - x3;
+    const ur5_dh_real t35 = c1*x5;
+    const ur5_dh_real t36 = s1*x5;
+    const ur5_dh_real x6 = -t26;
+    const ur5_dh_real x7 = -t27;
+    const ur5_dh_real t37 = -(-t13 - x6)*c1 - (-t16 - x7)*s1;
+    const ur5_dh_real x8 = -t25 - x3;
+    const ur5_dh_real x9 = -t23 - x7;
+    const ur5_dh_real t38 = t18*x9 - t15*x8;
+    const ur5_dh_real x10 = -t21 - x6;
+    const ur5_dh_real t39 = t12*x8 - t18*x10;
+    const ur5_dh_real t40 = t15*x10 - t12*x9;
+    const ur5_dh_real x11 = -s1;
+    J[0] = x7;
+    J[1] = t29;
+    J[2] = t32;
+    J[3] = t35;
+    J[4] = t38;
+    J[5] = ur5_dh_R(0.0);
+    J[6] = t26;
+    J[7] = t30;
+    J[8] = t33;
+    J[9] = t36;
+    J[10] = t39;
+    J[11] = ur5_dh_R(0.0);
+    J[12] = ur5_dh_R(0.0);
+    J[13] = t31;
+    J[14] = t34;
+    J[15] = t37;
+    J[16] = t40;
+    J[17] = ur5_dh_R(0.0);
+    J[18] = ur5_dh_R(0.0);
+    J[19] = x11;
+    J[20] = x11;
+    J[21] = x11;
+    J[22] = -t12;
+    J[23] = t20;
+    J[24] = ur5_dh_R(0.0);
+    J[25] = c1;
+    J[26] = c1;
+    J[27] = c1;
+    J[28] = -t15;
+    J[29] = t22;
+    J[30] = ur5_dh_R(1.0);
+    J[31] = ur5_dh_R(0.0);
+    J[32] = ur5_dh_R(0.0);
+    J[33] = ur5_dh_R(0.0);
+    J[34] = -t18;
+    J[35] = t24;
+}
+
+/* drift Jdot qd of frame tool (fixed to link wrist_3): classical acceleration of its origin and angular acceleration at qdd = 0, base frame's axes (6).
+ * (6.47)-(6.48) at qdd = 0; 160 mul, 90 add, 0 div, calls: cos 6, sin 6.
+ */
+static inline void ur5_dh_frame_drift_tool(const ur5_dh_real q[6], const ur5_dh_real qd[6], ur5_dh_real a[6])
+{
+    const ur5_dh_real c1 = ur5_dh_cos(q[0]);
+    const ur5_dh_real s1 = ur5_dh_sin(q[0]);
+    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
+    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
+    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
+    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
+    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
+    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
+    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
+    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
+    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
+    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    const ur5_dh_real t0 = -c1*c2;
+    const ur5_dh_real t1 = c1*s2;
+    const ur5_dh_real t2 = -c2*s1;
+    const ur5_dh_real t3 = s1*s2;
+    const ur5_dh_real t4 = c3*t0 + s3*t1;
+    const ur5_dh_real t5 = c3*t1 - s3*t0;
+    const ur5_dh_real t6 = c3*t2 + s3*t3;
+    const ur5_dh_real t7 = c3*t3 - s3*t2;
+    const ur5_dh_real t8 = c2*s3 + c3*s2;
+    const ur5_dh_real t9 = c2*c3 - s2*s3;
+    const ur5_dh_real t10 = c4*t4 + s4*t5;
+    const ur5_dh_real t11 = c4*t5 - s4*t4;
+    const ur5_dh_real t12 = c4*t6 + s4*t7;
+    const ur5_dh_real t13 = c4*t7 - s4*t6;
+    const ur5_dh_real t14 = c4*t8 + s4*t9;
+    const ur5_dh_real t15 = c4*t9 - s4*t8;
+    const ur5_dh_real t16 = c5*t10 - s1*s5;
+    const ur5_dh_real t17 = -c5*s1 - s5*t10;
+    const ur5_dh_real t18 = c1*s5 + c5*t12;
+    const ur5_dh_real t19 = c1*c5 - s5*t12;
+    const ur5_dh_real t20 = c5*t14;
+    const ur5_dh_real t21 = -s5*t14;
+    const ur5_dh_real t22 = c6*t16 + s6*t11;
+    const ur5_dh_real t23 = c6*t11 - s6*t16;
+    const ur5_dh_real t24 = c6*t18 + s6*t13;
+    const ur5_dh_real t25 = c6*t13 - s6*t18;
+    const ur5_dh_real t26 = c6*t20 + s6*t15;
+    const ur5_dh_real t27 = c6*t15 - s6*t20;
+    const ur5_dh_real t28 = qd[0]*s2;
+    const ur5_dh_real t29 = qd[0]*c2;
+    const ur5_dh_real t30 = qd[1]*t29;
+    const ur5_dh_real x0 = qd[1]*t28;
+    const ur5_dh_real t31 = -x0;
+    const ur5_dh_real x1 = c3*t28;
+    const ur5_dh_real x2 = s3*t29;
+    const ur5_dh_real t32 = x1 + x2;
+    const ur5_dh_real t33 = c3*t29 - s3*t28;
+    const ur5_dh_real t34 = qd[1] + qd[2];
+    const ur5_dh_real t35 = qd[2]*t33 + c3*t30 + s3*t31;
+    const ur5_dh_real t36 = c3*t31 - qd[2]*t32 - s3*t30;
+    const ur5_dh_real x14 = qd[1]*qd[1] + t29*t29;
+    const ur5_dh_real x3 = ur5_dh_R(0.425)*x14;
+    const ur5_dh_real t37 = c3*x3 - ur5_dh_R(0.425)*t28*x2;
+    const ur5_dh_real t38 = -s3*x3 - ur5_dh_R(0.425)*t29*x1;
+    const ur5_dh_real x15 = -x0 + t31;
+    const ur5_dh_real t39 = ur5_dh_R(0.425)*x15;
+    const ur5_dh_real t40 = c4*t32 + s4*t33;
+    const ur5_dh_real t41 = c4*t33 - s4*t32;
+    const ur5_dh_real x8 = ur5_dh_R(0.09465)*t41;
+    const ur5_dh_real t42 = qd[3] + t34;
+    const ur5_dh_real t43 = qd[3]*t41 + c4*t35 + s4*t36;
+    const ur5_dh_real t44 = c4*t36 - qd[3]*t40 - s4*t35;
+    const ur5_dh_real x16 = -t35 + t33*t34;
+    const ur5_dh_real x4 = ur5_dh_R(0.10915)*x16 - ur5_dh_R(0.39225)*t32*t33 + t38;
+    const ur5_dh_real x5 = t33*t33;
+    const ur5_dh_real x6 = -ur5_dh_R(0.10915)*t32 - ur5_dh_R(0.39225)*t34;
+    const ur5_dh_real x7 = ur5_dh_R(0.39225)*x5 + ur5_dh_R(0.10915)*t36 - t34*x6 + t37;
+    const ur5_dh_real t45 = c4*x7 + s4*x4;
+    const ur5_dh_real t46 = c4*x4 - s4*x7;
+    const ur5_dh_real t47 = -ur5_dh_R(0.10915)*x5 + ur5_dh_R(0.39225)*t36 + t32*x6 + t39;
+    const ur5_dh_real t48 = c5*t40 + s5*t42;
+    const ur5_dh_real t49 = c5*t42 - s5*t40;
+    const ur5_dh_real x11 = ur5_dh_R(0.0823)*t49;
+    const ur5_dh_real t50 = qd[4] - t41;
+    const ur5_dh_real t51 = qd[4]*t49 + c5*t43;
+    const ur5_dh_real t52 = -qd[4]*t48 - s5*t43;
+    const ur5_dh_real x9 = -t40*x8 + t45;
+    const ur5_dh_real x10 = -ur5_dh_R(0.09465)*t43 - t42*x8 + t47;
+    const ur5_dh_real t53 = c5*x9 + s5*x10;
+    const ur5_dh_real t54 = c5*x10 - s5*x9;
+    const ur5_dh_real x17 = t40*t40 + t42*t42;
+    const ur5_dh_real t55 = -t46 - ur5_dh_R(0.09465)*x17;
+    const ur5_dh_real t56 = c6*t48 - s6*t50;
+    const ur5_dh_real t57 = -c6*t50 - s6*t48;
+    const ur5_dh_real t58 = qd[5]*t57 + c6*t51 + s6*t44;
+    const ur5_dh_real t59 = c6*t44 - qd[5]*t56 - s6*t51;
+    const ur5_dh_real x12 = ur5_dh_R(0.0823)*t44 + t48*x11 + t53;
+    const ur5_dh_real x13 = ur5_dh_R(0.0823)*t51 + t50*x11 + t55;
+    const ur5_dh_real t60 = c6*x12 - s6*x13;
+    const ur5_dh_real t61 = -c6*x13 - s6*x12;
+    const ur5_dh_real x18 = t48*t48 + t50*t50;
+    const ur5_dh_real t62 = -ur5_dh_R(0.0823)*x18 + t54;
+    const ur5_dh_real t63 = t17*t62 + t22*t60 + t23*t61;
+    const ur5_dh_real t64 = t19*t62 + t24*t60 + t25*t61;
+    const ur5_dh_real t65 = t21*t62 + t26*t60 + t27*t61;
+    const ur5_dh_real t66 = t17*t52 + t22*t58 + t23*t59;
+    const ur5_dh_real t67 = t19*t52 + t24*t58 + t25*t59;
+    const ur5_dh_real t68 = t21*t52 + t26*t58 + t27*t59;
+    a[0] = t63;
+    a[1] = t64;
+    a[2] = t65;
+    a[3] = t66;
+    a[4] = t67;
+    a[5] = t68;
 }
 
 /* task Jacobian (vx, vy, vz, wx, wy, wz) in the base frame.

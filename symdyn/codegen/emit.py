@@ -52,6 +52,10 @@ def report(dyn: Dynamics, specs: Sequence[FunctionSpec]) -> str:
     data = {
         "robot": dyn.robot.name,
         "dof": dyn.dof,
+        "nq": dyn.dof,
+        "nv": dyn.dof,
+        "joints": list(dyn.robot.joint_names),
+        "frames": list(dyn.frames),
         "symdyn_version": __version__,
         "method": dyn.method,
         "structure": {**dyn.structure.as_dict(), "joint_frames": dyn.joint_frames},

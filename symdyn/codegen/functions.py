@@ -19,9 +19,12 @@ from typing import Literal
 
 import sympy as sp
 
-__all__ = ["Function", "FUNCTIONS", "function", "names", "closed_form", "CARTESIAN", "IDENTIFICATION", "NEEDS"]
+from ..kinematics.operational import frame_identifiers
 
-Kind = Literal["joint", "task", "identification"]
+__all__ = ["Function", "FUNCTIONS", "function", "names", "closed_form", "CARTESIAN", "IDENTIFICATION", "NEEDS", "FRAME_FUNCTIONS",
+           "frame_function", "family"]
+
+Kind = Literal["joint", "tool", "task", "frame", "identification"]
 
 
 @dataclass(frozen=True)
@@ -33,8 +36,10 @@ class Function:
     inputs, outputs: its array arguments in order (a status follows the outputs where ``status``);
     attribute: the Dynamics attribute of its closed form (:func:`closed_form`), or None;
     reference: what :func:`symdyn.verify.check.reference` computes for it, independently of the
-    symbolic engine; kind: "task" functions exist for robots with a task, "identification" ones
-    are the regressor family; calls: emitted functions it calls (emitted with it).
+    symbolic engine; kind: "tool" functions exist for robots with a tool frame (every chain; a
+    tree that sets ``tool``), "task" ones for robots with a task, "frame" ones once per operational
+    frame (``NAME_frame_placement_FRAME``: :func:`frame_function`), "identification" ones are the
+    regressor family; calls: emitted functions it calls (emitted with it).
     """
 
     name: str
@@ -74,7 +79,7 @@ _ALL = (
        calls=("inverse_dynamics_derivatives",)),
     _f("inverse_dynamics_wrench", "joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment",
        "(6.45)-(6.53) with f_{n+1}, n_{n+1}", ("q", "qd", "qdd", "f_tip"), ("tau",), "tau_wrench",
-       "the numeric Newton-Euler with the tip wrench"),
+       "the numeric Newton-Euler with the tip wrench", kind="tool"),
     _f("mass_matrix", "mass matrix M(q), n x n, symmetric positive definite", "(6.59)-(6.60)", ("q",), ("M",), "M",
        "the numeric Newton-Euler probed with unit accelerations"),
     _f("dynamics_terms", "mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression",
@@ -90,11 +95,19 @@ _ALL = (
     _f("coriolis_matrix", "Christoffel-form Coriolis matrix Cm(q, qd): V = Cm qd, dM/dt - 2 Cm skew", "Exercise 6.17",
        ("q", "qd"), ("Cm",), "coriolis_matrix", "the Christoffel sums of the probed B and C"),
     _f("forward_kinematics", "tool frame in {0}, 4 x 4 homogeneous transform", "(3.6), chapter 3", ("q",), ("T",), "transforms[-1]",
-       "the numeric chain's transforms"),
+       "the numeric chain's transforms", kind="tool"),
     _f("kinetic_energy", "kinetic energy k = 1/2 qd^T M(q) qd", "(6.69)-(6.71)", ("q", "qd"), ("k",), "kinetic_energy",
        "the numeric links' velocities"),
     _f("potential_energy", "potential energy u = -sum m_i g^T P_Ci (reference 0)", "(6.73)-(6.74)", ("q",), ("u",), "potential_energy",
        "the numeric centres of mass"),
+    _f("frame_placement", "placement of frame $frame (fixed to link $link) in the base frame {0}, 4 x 4 homogeneous transform",
+       "(3.6), chapter 3", ("q",), ("T",), None, "the numeric links' transforms times the frame's placement", kind="frame"),
+    _f("frame_jacobian", "Jacobian of frame $frame (fixed to link $link), 6 x n: rows [v; w] of its origin in the base frame's axes "
+       "(Pinocchio's LOCAL_WORLD_ALIGNED)", "(5.64)-(5.66)", ("q",), ("J",), None,
+       "columns from the numeric joint axes and origins in {0}", kind="frame"),
+    _f("frame_drift", "drift Jdot qd of frame $frame (fixed to link $link): classical acceleration of its origin and angular "
+       "acceleration at qdd = 0, base frame's axes (6)", "(6.47)-(6.48) at qdd = 0", ("q", "qd"), ("a",), None,
+       "the complex-step derivative of the numeric frame Jacobian", kind="frame"),
     _f("jacobian", "task Jacobian ($components) in the $frame frame", "(6.95), (5.66)", ("q",), ("J",), "J",
        "the numeric geometric Jacobian's task rows", kind="task"),
     _f("cartesian_mass_matrix", "Cartesian mass matrix Mx = J^-T M J^-1", "(6.99)", ("q",), ("Mx",), "Mx",
@@ -121,23 +134,56 @@ _ALL = (
 FUNCTIONS: dict[str, Function] = {f.name: f for f in _ALL}
 CARTESIAN: tuple[str, ...] = tuple(f.name for f in _ALL if f.kind == "task" and f.name != "jacobian")
 IDENTIFICATION: tuple[str, ...] = tuple(f.name for f in _ALL if f.kind == "identification")
+#: the per-frame functions, emitted as ``<family>_<frame identifier>``
+FRAME_FUNCTIONS: tuple[str, ...] = tuple(f.name for f in _ALL if f.kind == "frame")
 #: emitted functions that call others (which are then emitted with them, before them)
 NEEDS: dict[str, tuple[str, ...]] = {f.name: f.calls for f in _ALL if f.calls}
 
 
 def function(name: str) -> Function:
-    return FUNCTIONS[name]
+    """The registry entry of an emitted function (a frame function's is its family's)."""
+    return FUNCTIONS[family(name)[0]]
 
 
-def names(has_task: bool) -> list[str]:
-    """The functions emitted for a robot, in header order."""
-    return [f.name for f in _ALL if f.kind != "task" or has_task]
+def frame_function(family_name: str, ident: str) -> str:
+    """The emitted name of a frame function: ``frame_placement`` of frame ``lhand`` is
+    ``frame_placement_lhand``."""
+    return f"{family_name}_{ident}"
+
+
+def family(name: str) -> tuple[str, str | None]:
+    """(registry name, frame identifier or None) of an emitted function's name."""
+    if name in FUNCTIONS:
+        return name, None
+    for fam in FRAME_FUNCTIONS:
+        if name.startswith(fam + "_"):
+            return fam, name[len(fam) + 1:]
+    raise KeyError(name)
+
+
+def names(has_task: bool, has_tool: bool = True, frames: tuple[str, ...] = ()) -> list[str]:
+    """The functions emitted for a robot, in header order: the frame functions of each
+    operational frame (their identifiers ``frames``) after the joint-space ones."""
+    out = []
+    for f in _ALL:
+        if f.kind == "frame":
+            if f.name == FRAME_FUNCTIONS[0]:
+                out += [frame_function(fam, ident) for ident in frames for fam in FRAME_FUNCTIONS]
+            continue
+        if (f.kind == "task" and not has_task) or (f.kind == "tool" and not has_tool):
+            continue
+        out.append(f.name)
+    return out
 
 
 def closed_form(dyn, name: str) -> sp.MatrixBase | None:
     """The symbolic closed form function ``name`` emits, from its Dynamics attribute (entries in
     the order of its flat outputs); None where it has none (a numeric solve, or a quantity that
     is only symbolic for small robots)."""
+    fam, ident = family(name)
+    if ident is not None:
+        frame = dict(zip(frame_identifiers(dyn.frames), dyn.frames))[ident]
+        return {"frame_placement": dyn.frame_placement, "frame_jacobian": dyn.frame_jacobian, "frame_drift": dyn.frame_drift}[fam](frame)
     attr = FUNCTIONS[name].attribute
     if attr is None:
         return None

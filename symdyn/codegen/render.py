@@ -101,6 +101,31 @@ def _common(dyn: Dynamics, specs) -> dict:
         "has_task": r.task is not None,
         "composed": any(s.post for s in specs),
         "singular_tol": literal(SINGULAR_TOL),
+        **_model_constants(dyn),
+    }
+
+
+def c_string(text: str) -> str:
+    """A C/C++ string literal of a joint or frame name (the loader admits no quote, backslash or
+    control character; ``?`` is escaped so that no trigraph forms)."""
+    return '"' + text.replace("?", "\\?") + '"'
+
+
+def _model_constants(dyn: Dynamics) -> dict:
+    """NQ, NV, JOINTS and FRAMES of every target: the coordinate count (q and q̇ alike: every
+    joint is one coordinate; a continuous joint one angle), the joints' names in coordinate
+    order and the operational frames with their function identifiers."""
+    from ..kinematics.operational import frame_identifiers
+
+    frames = dyn.frames
+    return {
+        "nq": dyn.dof,
+        "nv": dyn.dof,
+        "joint_names": list(dyn.robot.joint_names),
+        "frames": [{"name": f, "ident": i, "link": dyn.robot.links[t.link].name}
+                   for f, i, t in zip(frames, frame_identifiers(frames), dyn.chain.operational)],
+        "c_joint_names": ", ".join(c_string(j) for j in dyn.robot.joint_names),
+        "c_frame_names": ", ".join(c_string(f) for f in frames),
     }
 
 

@@ -20,7 +20,7 @@ from .. import symbols as S
 from ..cost import OpCount
 from ..symbols import TIP_FORCE, TIP_MOMENT, velocity_pairs
 from ..result import Dynamics
-from .functions import CARTESIAN, FUNCTIONS, NEEDS, names
+from .functions import CARTESIAN, FRAME_FUNCTIONS, FUNCTIONS, NEEDS, family, frame_function, names
 from ..optimize import Program, build_program
 
 __all__ = ["Array", "FunctionSpec", "function_specs", "function_names", "wrench_names"]
@@ -196,7 +196,7 @@ def function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[Fu
 
 def _registered(s: FunctionSpec) -> None:
     """A spec is what the registry says of its function: inputs, outputs and status."""
-    f = FUNCTIONS[s.name]
+    f = FUNCTIONS[family(s.name)[0]]
     got = (tuple(a.name for a in s.inputs), tuple(a.name for a in s.outputs), s.status)
     if got != (f.inputs, f.outputs, f.status):
         raise AssertionError(f"the spec of {s.name} ({got}) differs from its registry entry ({f.inputs}, {f.outputs}, {f.status})")
@@ -305,6 +305,10 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
     if dyn.robot.task is not None:
         makers.update(_cartesian_specs(dyn, spec, entries, q, qd))
     makers.update(_identification_specs(dyn, q, qd, qdd))
+    makers.update(_frame_specs(dyn, q, qd))
+    if not dyn.chain.has_tool:  # a tree without a tool frame: no wrench, no forward kinematics of the tool
+        for name in ("inverse_dynamics_wrench", "forward_kinematics"):
+            del makers[name]
     known = function_names(dyn)  # the registry's order
     assert set(makers) == set(known), set(makers) ^ set(known)
     if names is None:
@@ -317,7 +321,41 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
 
 def function_names(dyn: Dynamics) -> list[str]:
     """Names of the functions emitted for ``dyn``, in header order (nothing is built)."""
-    return names(dyn.robot.task is not None)
+    from ..kinematics.operational import frame_identifiers
+
+    return names(dyn.robot.task is not None, dyn.chain.has_tool, frame_identifiers(dyn.frames))
+
+
+def _frame_specs(dyn: Dynamics, q: Array, qd: Array) -> list[tuple[str, Callable[[], FunctionSpec]]]:
+    """Per operational frame: its placement (4 x 4), Jacobian (6 x n, LOCAL_WORLD_ALIGNED) and
+    drift (6), each one straight-line program over the frame kinematics' temporaries
+    (:mod:`symdyn.kinematics.operational`), printed by every target."""
+    n = dyn.dof
+    out: list[tuple[str, Callable[[], FunctionSpec]]] = []
+
+    def make(fam: str, t) -> FunctionSpec:
+        terms, definitions, _ = dyn.operational
+        f = FUNCTIONS[fam]
+        fields = {"frame": t.name, "link": dyn.robot.links[t.link].name}
+        if fam == "frame_placement":
+            arrays, entries, inputs = [Array("T", 4, 4, True)], list(t.placement), (q,)
+        elif fam == "frame_jacobian":
+            arrays, entries, inputs = [Array("J", 6, n, True)], list(t.jacobian), (q,)
+        else:
+            arrays, entries, inputs = [Array("a", 6)], list(t.drift), (q, qd)
+        programs = [build_program([(arrays[0].name, entries)], n, definitions)]
+        if n <= 3:  # small robots: the explicit entries in canonical form too (c12, s12), when cheaper
+            full = dyn.operational[2].full
+            programs.append(build_program([(arrays[0].name, [dyn._internal.tidy(full(e)) for e in entries])], n))
+        program = min(programs, key=lambda p: _total(p.ops()))
+        return FunctionSpec(frame_function(fam, t.ident), f.summary_for(**fields), f.equation, inputs, tuple(arrays), program)
+
+    if not dyn.frames:
+        return out
+    for t in dyn.operational[0]:
+        for fam in FRAME_FUNCTIONS:
+            out.append((frame_function(fam, t.ident), lambda fam=fam, t=t: make(fam, t)))
+    return out
 
 
 def _identification_specs(dyn: Dynamics, q: Array, qd: Array, qdd: Array) -> list[tuple[str, Callable[[], FunctionSpec]]]:
@@ -378,7 +416,11 @@ def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array, inverse:
     if program is None:
         program = _mass_and_h_program(dyn, entries)
     order = list(reversed(range(n)))  # pivot k is joint order[k]: from the tip inward
-    m = [[sp.Symbol(f"_M{min(i, j)}_{max(i, j)}", real=True) for j in order] for i in order]
+    related = dyn.chain.topology.related
+    # M_ij of joints on different branches is an exact 0; eliminating from the tips inward (the
+    # reverse of parents-first order) makes no fill-in, so the factor keeps the tree's sparsity
+    # (Featherstone's LTDL): a hand pays a small factorisation per finger, not one dense one
+    m = [[sp.Symbol(f"_M{min(i, j)}_{max(i, j)}", real=True) if related(i, j) else sp.S.Zero for j in order] for i in order]
     hs = [sp.Symbol(f"_h{i}", real=True) for i in order]
     tau = [sp.Symbol(f"_tau{i}", real=True) for i in order]
     assign: list[tuple[sp.Symbol, sp.Expr]] = []
@@ -387,6 +429,8 @@ def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array, inverse:
     D, invD = [None] * n, [None] * n
 
     def local(name, value):
+        if value == 0:  # a structural zero of the tree: nothing to compute
+            return sp.S.Zero
         sym = S.local(name)
         assign.append((sym, value))
         return sym

@@ -7,6 +7,7 @@ entries of ``Robot.warnings`` (errors under ``strict=True``).
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import math
 import os
@@ -18,7 +19,7 @@ import sympy as sp
 from .. import symbols as S
 from ..errors import SymdynError
 from ..kinematics.structure import NEAR_MISS, near_right_angle, resolve_tolerance
-from ..model import DH, Friction, Limits, Link, Origin, Parameter, Robot, Task, Tool
+from ..model import DH, Frame, Friction, Limits, Link, Origin, Parameter, Robot, Task, Tool
 from . import inertia as inertia_lib
 from . import schema as K
 from .expressions import ExpressionError, parse_expression
@@ -122,6 +123,7 @@ class _Loader(FieldReader):
         gravity = self.vector3(top["gravity"], "gravity") if "gravity" in top else sp.ImmutableMatrix([0, 0, 0])
         links = self.links(top["links"])
         tool = self.tool(top["tool"]) if top.get("tool") is not None else None
+        frames = self.frames(top["frames"], links) if top.get("frames") is not None else ()
         task = self.task(top["task"], len(links)) if top.get("task") is not None else None
         for p in self.params:
             if p.name not in self.used:
@@ -135,6 +137,7 @@ class _Loader(FieldReader):
             parameters=tuple(self.params),
             tool=tool,
             task=task,
+            frames=frames,
             angle_unit=self.angle_unit,
             tolerance=self.tolerance,
             source=self.file,
@@ -235,8 +238,82 @@ class _Loader(FieldReader):
             if link.name in seen:
                 raise self.error(f"links[{i}].name", f"duplicate link name {link.name!r} (also links[{seen[link.name]}])")
             seen[link.name] = i
+            if link.joint_name is not None:
+                same = [k for k, other in enumerate(links) if other.joint_name == link.joint_name]
+                if same:
+                    raise self.error(f"links[{i}].joint_name", f"duplicate joint name {link.joint_name!r} (also links[{same[0]}])")
+            parent = self.parent(item, i, seen, block)
+            if parent is not None:
+                link = dataclasses.replace(link, parent=parent)
             links.append(link)
+        self.tree_conventions(links)
         return tuple(links)
+
+    def parent(self, item: Mapping, i: int, seen: Mapping[str, int], block: list) -> int | None:
+        """``links[i].parent``: the 0-based index of a link listed before, −1 for ``base``, None
+        when absent (the link listed before it)."""
+        if "parent" not in item or item["parent"] is None:
+            return None
+        raw, path = item["parent"], f"links[{i}].parent"
+        if not isinstance(raw, str):
+            raise self.error(path, f"must be a link name or {K.BASE_NAME!r}, got {_kind(raw)}")
+        if raw == K.BASE_NAME:
+            return -1
+        name = item.get("name", f"link{i + 1}")
+        if raw == name:
+            raise self.error(path, f"link {raw!r} cannot hang from itself (a cycle)")
+        if raw in seen and seen[raw] < i:
+            return seen[raw]
+        later = [k for k, other in enumerate(block) if isinstance(other, Mapping) and other.get("name", f"link{k + 1}") == raw]
+        if later:
+            raise self.error(path, f"link {raw!r} is listed after this link (links[{later[0]}]): list links parents first")
+        import difflib
+
+        hint = difflib.get_close_matches(raw, list(seen), n=1, cutoff=0.6)
+        raise self.error(path, f"unknown link {raw!r}" + (f" (did you mean {hint[0]!r}?)" if hint else "") + f" (a link listed before, or {K.BASE_NAME!r})")
+
+    def tree_conventions(self, links: list[Link]) -> None:
+        """A tree in standard DH: a child frame is placed from its parent's link frame, which
+        standard DH ties to the parent's *one* child; siblings need another convention."""
+        if self.convention != "standard_dh":
+            return
+        children: dict[int, list[int]] = {}
+        for k, link in enumerate(links):
+            children.setdefault(link.parent_index, []).append(k)
+        for p, kids in children.items():
+            if len(kids) > 1:
+                raise self.error(f"links[{kids[1]}].parent", f"links[{kids[0]}] and links[{kids[1]}] hang from the same "
+                                 f"{'base' if p < 0 else 'link ' + repr(links[p].name)}: standard DH cannot place siblings "
+                                 "(use convention modified_dh with gamma and b, or urdf)")
+
+    # -- operational frames --------------------------------------------------
+    def frames(self, block: Any, links: tuple[Link, ...]) -> tuple[Frame, ...]:
+        """``frames: [{name, link, origin: {xyz, rpy}}]``: frames fixed to links."""
+        if not isinstance(block, list):
+            raise self.error("frames", f"must be a list of frames ({{name, link, origin}}), got {_kind(block)}")
+        if len(block) > K.MAX_FRAMES:
+            raise self.error("frames", f"too many frames ({len(block)}, at most {K.MAX_FRAMES})")
+        index = {link.name: k for k, link in enumerate(links)}
+        out: list[Frame] = []
+        seen: dict[str, int] = {}
+        for j, item in enumerate(block):
+            path = f"frames[{j}]"
+            item = self.mapping(item, path, K.FRAME_KEYS, K.FRAME_REQUIRED, what="a mapping of name, link and origin")
+            name = item["name"]
+            if not isinstance(name, str) or not K.LINK_NAME_RE.fullmatch(name) or len(name) > K.MAX_NAME_LENGTH:
+                raise self.error(f"{path}.name", f"invalid frame name {_kind(name)} (letters, digits, '_', '-', '.')")
+            if name in seen:
+                raise self.error(f"{path}.name", f"duplicate frame name {name!r} (also frames[{seen[name]}])")
+            seen[name] = j
+            link = item["link"]
+            if not isinstance(link, str) or link not in index:
+                import difflib
+
+                hint = difflib.get_close_matches(str(link), list(index), n=1, cutoff=0.6) if isinstance(link, str) else []
+                raise self.error(f"{path}.link", f"unknown link {_kind(link)}" + (f" (did you mean {hint[0]!r}?)" if hint else ""))
+            origin = self.origin(item.get("origin"), f"{path}.origin")  # in the link frame {link}, every convention
+            out.append(Frame(name=name, link=index[link], origin=origin))
+        return tuple(out)
 
     def link(self, item: Any, i: int) -> Link:
         path = f"links[{i}]"
@@ -287,7 +364,10 @@ class _Loader(FieldReader):
             v = self.numeric(armature)
             if v is not None and v < 0:
                 raise self.error(f"{path}.armature", f"armature (reflected rotor inertia) must be non-negative, got {v:g}")
-        return Link(index=i + 1, name=name, joint=joint, dh=dh, mass=mass, com=com, inertia=inertia, friction=friction,
+        joint_name = item.get("joint_name")
+        if joint_name is not None and not (isinstance(joint_name, str) and K.JOINT_NAME_RE.fullmatch(joint_name)):
+            raise self.error(f"{path}.joint_name", f"invalid joint name {_kind(joint_name)} (1 to 128 printable characters, no quotes or backslashes)")
+        return Link(index=i + 1, name=name, joint=joint, dh=dh, joint_name=joint_name, mass=mass, com=com, inertia=inertia, friction=friction,
                     origin=origin, axis=axis, limits=limits, armature=armature)
 
     def origin(self, block: Any, path: str) -> Origin:
@@ -334,13 +414,21 @@ class _Loader(FieldReader):
 
     def dh(self, item: Mapping, path: str) -> DH:
         values = {}
-        for key in K.DH_KEYS:
+        keys = K.DH_KEYS
+        if path.startswith("links"):
+            keys = K.DH_KEYS + K.TREE_DH_KEYS
+            if self.convention != "modified_dh":
+                for key in K.TREE_DH_KEYS:
+                    if key in item:
+                        raise self.error(f"{path}.{key}", f"{key} places a child from its parent's frame in convention modified_dh only "
+                                         f"(this file uses {self.convention}; in urdf each origin is given from the parent's frame)")
+        for key in keys:
             if key not in item:
                 values[key] = sp.S.Zero
                 continue
             sub = f"{path}.{key}" if path else key
             v = self.expr(item[key], sub)
-            if key in ("alpha", "theta"):
+            if key in ("alpha", "theta", "gamma"):
                 v = self.angle(v, item[key], sub)
             else:
                 self.check_length(v, sub)

@@ -13,7 +13,7 @@ from ..model import CONVENTIONS, JOINT_TYPES, TASK_COMPONENTS
 
 SCHEMA_VERSION = 1
 
-TOP_KEYS = ("symdyn", "name", "convention", "units", "tolerance", "gravity", "parameters", "links", "tool", "task")
+TOP_KEYS = ("symdyn", "name", "convention", "units", "tolerance", "gravity", "parameters", "links", "tool", "task", "frames")
 #: the largest structure-recovery tolerance a description (or --tolerance) may give, rad
 MAX_TOLERANCE = 0.1
 TOP_REQUIRED = ("symdyn", "name", "links")
@@ -21,8 +21,17 @@ UNITS_KEYS = ("angle",)
 ANGLE_UNITS = ("rad", "deg")
 PARAMETER_KEYS = ("value", "runtime")
 DH_KEYS = ("alpha", "a", "d", "theta")
-LINK_KEYS = ("name", "joint", *DH_KEYS, "mass", "com", "inertia", "friction", "armature", "limits")
-URDF_LINK_KEYS = ("name", "joint", "origin", "axis", "mass", "com", "inertia", "friction", "armature", "limits")
+#: Khalil–Kleinfinger's extra pair placing a child from its parent's frame in a tree (modified DH)
+TREE_DH_KEYS = ("gamma", "b")
+LINK_KEYS = ("name", "parent", "joint", "joint_name", *DH_KEYS, *TREE_DH_KEYS, "mass", "com", "inertia", "friction", "armature", "limits")
+URDF_LINK_KEYS = ("name", "parent", "joint", "joint_name", "joint_name", "origin", "axis", "mass", "com", "inertia", "friction", "armature", "limits")
+#: ``links[i].parent`` naming the base
+BASE_NAME = "base"
+#: a joint's name (``links[i].joint_name``, the URDF's as written): printable, without quotes or backslashes
+JOINT_NAME_RE = re.compile(r"^[^\x00-\x1f\x7f\"'\\]{1,128}$")
+FRAME_KEYS = ("name", "link", "origin")
+FRAME_REQUIRED = ("name", "link")
+MAX_FRAMES = 256
 ORIGIN_KEYS = ("xyz", "rpy")
 LIMIT_KEYS = ("lower", "upper", "velocity", "effort")
 LINK_REQUIRED = ("joint", "mass")

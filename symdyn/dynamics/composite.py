@@ -1,14 +1,15 @@
 """Composite-body recursions: the mass matrix and the gravity terms without the full recursion.
 
-Both run one loop inward over *composite bodies* (link i and everything outboard of it),
-kept about the origin of the joint frame {i'} and expressed in it:
+Both run one loop inward over *composite bodies* (link i and its subtree, everything outboard
+of it), kept about the origin of the joint frame {i'} and expressed in it, summing over the
+children c of link i (one child, c = i + 1, in a chain):
 
-    μ_i = m_i + μ_{i+1}                                              (mass)
-    ms_i = m_i P_Ci + R ms_{i+1} + μ_{i+1} P                           (first moment, μ_i × centre)
-    J_i = J°_i + R J_{i+1} Rᵀ + μ_{i+1} (PᵀP 1 − P Pᵀ)
-              + 2 (P · R ms_{i+1}) 1 − (P (R ms_{i+1})ᵀ + (R ms_{i+1}) Pᵀ)  (inertia about the origin)
+    μ_i = m_i + Σ_c μ_c                                              (mass)
+    ms_i = m_i P_Ci + Σ_c (R ms_c + μ_c P)                             (first moment, μ_i × centre)
+    J_i = J°_i + Σ_c [R J_c Rᵀ + μ_c (PᵀP 1 − P Pᵀ)
+              + 2 (P · R ms_c) 1 − (P (R ms_c)ᵀ + (R ms_c) Pᵀ)]       (inertia about the origin)
 
-with R = ^{i}_{i+1}R, P = ^{i}P_{i+1} (the kinematics of 6.45–6.47) and
+with R = ^{i}_{c}R, P = ^{i}P_{c} (the kinematics of 6.45–6.47) and
 J°_i = ^{C}I_i + m_i (P_Cᵀ P_C 1 − P_C P_Cᵀ) (the parallel-axis theorem, 6.25).
 
 Mass matrix (the composite-rigid-body algorithm; Walker and Orin 1982, Featherstone's
@@ -20,9 +21,11 @@ needs at the origin of {j'} are
     prismatic:  n = h_j × Ẑ,    f = μ_j Ẑ
 
 and they pass inward unchanged except for the change of frame (6.51–6.52 without inertial
-terms): f ← R f, n ← R n + P × (R f). M_ij = n · Ẑ (revolute i) or f · Ẑ (prismatic i), i ≤ j.
+terms) to each ancestor i of j: f ← R f, n ← R n + P × (R f). M_ij = n · Ẑ (revolute i) or
+f · Ẑ (prismatic i) for i an ancestor of j; M_ij is an exact zero, never computed, when
+neither of i, j supports the other (the fingers of a hand on a fixed palm: M block diagonal).
 
-Gravity terms (6.62): with ^{i}g = Rᵀ ^{i−1}g the gravity vector in {i'}, the joints hold
+Gravity terms (6.62): with ^{i}g = Rᵀ ^{p(i)}g the gravity vector in {i'}, the joints hold
 the composite bodies against gravity:
 
     G_i = −(ms_i × ^{i}g) · Ẑ   (revolute),      G_i = −μ_i ^{i}g · Ẑ   (prismatic).
@@ -91,8 +94,8 @@ def _rotated(frame, J: sp.MatrixBase, pool: Temporaries) -> sp.Matrix:
 
 
 def _steps(chain: Chain) -> list[tuple[sp.Matrix, sp.Matrix]]:
-    """(^{i}_{i+1}R, ^{i}P_{i+1}) for i = 0..n−2 (0-based frames)."""
-    return [chain.frames[i + 1].rotation() for i in range(chain.dof - 1)]
+    """(^{p(i)}_{i}R, ^{p(i)}P_{i}) of each link i in its parent's joint frame (0-based frames)."""
+    return [f.rotation() for f in chain.frames]
 
 
 def composite_bodies(chain: Chain, pool: Temporaries, params=None, *, inertia: bool = True):
@@ -108,16 +111,16 @@ def composite_bodies(chain: Chain, pool: Temporaries, params=None, *, inertia: b
     mu: list = [None] * n
     ms: list = [None] * n
     J: list = [None] * n
-    for i in reversed(range(n)):  # one loop in
+    for i in reversed(range(n)):  # one loop in, over the children
         mu_i, ms_i = params[i].m, sp.Matrix(params[i].first_moment)
         J_i = sp.Matrix(params[i].origin_inertia) if inertia else None  # J°_i
-        if i + 1 < n:
-            R, P = steps[i]
-            Rms = pool.vector(R * ms[i + 1])
-            mu_i = mu_i + mu[i + 1]
-            ms_i = ms_i + Rms + mu[i + 1] * P
+        for c in chain.children(i):
+            R, P = steps[c]
+            Rms = pool.vector(R * ms[c])
+            mu_i = mu_i + mu[c]
+            ms_i = ms_i + Rms + mu[c] * P
             if inertia:
-                J_i = J_i + shifted_inertia(_rotated(chain.frames[i + 1], J[i + 1], pool), mu[i + 1], P, Rms)
+                J_i = J_i + shifted_inertia(_rotated(chain.frames[c], J[c], pool), mu[c], P, Rms)
         mu[i] = sp.sympify(mu_i)
         ms[i] = pool.vector(ms_i)
         J[i] = _symmetric(pool, J_i) if inertia else None
@@ -137,11 +140,13 @@ def mass_matrix(chain: Chain, pool: Temporaries, params=None) -> sp.Matrix:
         else:
             nn, f = _cross(ms[j], _Z), mu[j] * _Z
         M[j, j] = (nn[2] if chain.frames[j].revolute else f[2]) + chain.frames[j].armature  # + reflected rotor inertia
-        for i in reversed(range(j)):  # inward: change of frame only (6.51-6.52)
-            R, P = steps[i]
+        k = j
+        for i in reversed(chain.topology.ancestors(j)):  # inward to each ancestor: change of frame only (6.51-6.52)
+            R, P = steps[k]
             f = pool.vector(R * f)
             nn = pool.vector(R * nn + _cross(P, f))
             M[i, j] = M[j, i] = nn[2] if chain.frames[i].revolute else f[2]
+            k = i
     return M
 
 
@@ -171,15 +176,20 @@ def gravity_terms(chain: Chain, pool: Temporaries, params=None) -> sp.Matrix:
         params = [Inertials(p.m * k, sp.ImmutableMatrix(p.first_moment * k), p.origin_inertia) for p in params]
     mu, ms, _ = composite_bodies(chain, pool, params, inertia=False)
     forms: list[tuple[sp.Expr, ...]] = []
-    for i, f in enumerate(chain.frames):  # ^{i}g = Rᵀ ^{i-1}g, outward
+    g0 = g
+    gs: list[sp.Matrix] = []  # ^{i}g of each link
+    for i, f in enumerate(chain.frames):  # ^{i}g = Rᵀ ^{p(i)}g, outward over the parents
+        p_i = chain.parent(i)
+        g = g0 if p_i < 0 else gs[p_i]
         R, _ = f.rotation()
-        axis = R * _Z  # Ẑ_i in {i-1}
+        axis = R * _Z  # Ẑ_i in {p(i)}
         if not f.revolute:
             forms.append((pool(-mu[i] * (g.T * axis)[0]),))
-            g = pool.vector(R.T * g)
+            gs.append(pool.vector(R.T * g))
             continue
-        before = pool(-(_cross(pool.vector(R * ms[i]), g).T * axis)[0]) if i > 0 else None
+        before = pool(-(_cross(pool.vector(R * ms[i]), g).T * axis)[0]) if p_i >= 0 else None
         g = pool.vector(R.T * g)
+        gs.append(g)
         own = pool(-(ms[i][0] * g[1] - ms[i][1] * g[0]))
         forms.append((own,) if before is None else (before, own))
     return sp.Matrix(_cheapest(forms, pool, n))

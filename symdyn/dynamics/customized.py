@@ -35,9 +35,8 @@ from typing import Sequence
 import sympy as sp
 
 from ..kinematics.frames import Chain
-from ..kinematics.transforms import position, rotation
 from .inertials import Inertials
-from .newton_euler import Z, _cross
+from .newton_euler import Z, _cross, inward
 from .temporaries import Temporaries
 
 __all__ = ["customized_newton_euler", "outward", "link_wrench", "Motion", "u_matrix", "moment"]
@@ -80,13 +79,14 @@ class Motion:
 
 
 def outward(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr], pool: Temporaries, *, gravity: bool = True) -> list[Motion]:
-    """Outward iterations i : 0 → n−1 (6.45–6.47 with U, 6.33/6.35 for prismatic joints)."""
+    """Outward iterations i : 0 → n−1, each link from its parent (6.45–6.47 with U, 6.33/6.35 for
+    prismatic joints)."""
     zero = sp.zeros(3, 1)
-    w, wd = zero, zero  # ^0ω_0 = ^0ω̇_0 = 0
-    vd = -sp.Matrix(chain.gravity) if gravity else zero  # ^0v̇_0 = −g
-    U = sp.zeros(3, 3)
-    out = []
+    base = (zero, zero, -sp.Matrix(chain.gravity) if gravity else zero, sp.zeros(3, 3))  # ^0ω_0 = ^0ω̇_0 = 0, ^0v̇_0 = −g
+    out: list[Motion] = []
     for i, frame in enumerate(chain.frames):
+        p_i = chain.parent(i)
+        w, wd, vd, U = base if p_i < 0 else (out[p_i].w, out[p_i].wd, out[p_i].vd, out[p_i].U)
         R, P = frame.rotation()
         Rt = R.T
         vd_next = Rt * (vd + U * P)  # (6.47) with U_i P = ω̇ × P + ω × (ω × P)
@@ -133,20 +133,6 @@ def customized_newton_euler(
         gravity: include ^0v̇_0 = −g.
         tip_force, tip_moment: f_{n+1}, n_{n+1} in the tool frame.
     """
-    n = chain.dof
-    zero = sp.zeros(3, 1)
     motions = outward(chain, qd, qdd, pool, gravity=gravity)
     forces = [link_wrench(mo, p.m, p.first_moment, p.origin_inertia, pool) for mo, p in zip(motions, params)]
-    # ---- inward iterations: i : n → 1 ---------------------------------------------------
-    f = sp.Matrix(tip_force) if tip_force is not None else zero
-    nn = sp.Matrix(tip_moment) if tip_moment is not None else zero
-    nexts = [chain.frames[i + 1].rotation() for i in range(n - 1)] + [(rotation(chain.tool), position(chain.tool))]
-    tau: list[sp.Expr] = [sp.S.Zero] * n
-    for i in reversed(range(n)):
-        R, P = nexts[i]  # ^{i}_{i+1}R, ^{i}P_{i+1}
-        F, N = forces[i]
-        Rf = pool.vector(R * f)
-        nn = pool.vector(N + R * nn + _cross(P, Rf))  # (6.52) about the origin
-        f = pool.vector(Rf + F)  # (6.51)
-        tau[i] = nn[2] if chain.frames[i].revolute else f[2]  # (6.53)
-    return tau
+    return inward(chain, forces, pool, tip_force, tip_moment)  # (6.51)-(6.53) about the origins, over the children

@@ -16,16 +16,17 @@ obtained in closed form by two kinds of rule:
 **Grouping.** For a revolute joint j, a body with inertia diag(a, a, 0) about the origin of
 {j'}, first moment (0, 0, c) and mass μ (a body symmetric about the joint axis through that
 origin) has the same kinetic and potential energy whether it turns with link j or is fixed to
-link j−1: its energy involves neither the rotation about Z nor θ̇_j. So link j keeps
+its parent link p(j) (link j−1 in a chain): its energy involves neither the rotation about Z
+nor θ̇_j. So link j keeps
 
     XX − YY, XY, XZ, YZ, ZZ, MX, MY      (YY, MZ and m become 0)
 
-and the body (a = YY_j, c = MZ_j, μ = m_j) joins link j−1 at the joint frame's pose (R, P)
-in {(j−1)'} by the parallel-axis theorem. For a prismatic joint j the link does not turn
-relative to link j−1, so its rotational inertia about the origin (J with no mass and no first
-moment, the same about every point) joins link j−1 and link j keeps m and ms. Joints are
-visited from the tip inward, so groupings accumulate; what joint 1 would pass to the base
-is dropped (the base does not move).
+and the body (a = YY_j, c = MZ_j, μ = m_j) joins link p(j) at the joint frame's pose (R, P)
+in {p(j)'} by the parallel-axis theorem. For a prismatic joint j the link does not turn
+relative to link p(j), so its rotational inertia about the origin (J with no mass and no first
+moment, the same about every point) joins link p(j) and link j keeps m and ms. Joints are
+visited from the tips inward, so groupings accumulate; what a joint on the base would pass to
+the base is dropped (the base does not move).
 
 **No effect.** Some parameters cannot change any joint torque:
 
@@ -113,7 +114,7 @@ def physical(chain: Chain) -> tuple[Inertials, ...]:
 
 
 def joint_pose(frame: JointFrame) -> tuple[sp.Matrix, sp.Matrix]:
-    """(R, P) of {i'} in {(i−1)'} at q_i = 0, except that a revolute joint's rotation about Z is
+    """(R, P) of {i'} in its parent's {p(i)'} at q_i = 0, except that a revolute joint's rotation about Z is
     left out (R = pre_R): what is symmetric about the joint axis does not see it."""
     pre_R, pre_p = rotation(frame.pre), position(frame.pre)
     if frame.revolute:
@@ -139,7 +140,7 @@ def base(chain: Chain) -> tuple[Inertials, ...]:
     docstring): an equivalent parameter set with the fewest non-zero entries these rules give."""
     n = chain.dof
     links = [[p.m, sp.Matrix(p.first_moment), sp.Matrix(p.origin_inertia)] for p in physical(chain)]
-    # grouping, from the tip inward
+    # grouping, from the tips inward, each link into its parent
     for j in reversed(range(n)):
         frame = chain.frames[j]
         m, ms, J = links[j]
@@ -149,20 +150,23 @@ def base(chain: Chain) -> tuple[Inertials, ...]:
         else:
             mu, ms_s, Js = sp.S.Zero, sp.zeros(3, 1), J
             links[j] = [m, ms, sp.zeros(3, 3)]
-        if j > 0:
+        p_j = chain.parent(j)
+        if p_j >= 0:
             R, P = joint_pose(frame)
             Rms = R * ms_s
-            links[j - 1][0] = _tidy(links[j - 1][0] + mu)
-            links[j - 1][1] = (links[j - 1][1] + Rms + mu * P).applyfunc(_tidy)
-            links[j - 1][2] = (links[j - 1][2] + shifted_inertia(R * Js * R.T, mu, P, Rms)).applyfunc(_tidy)
-    # no effect, from the base outward
-    turned = False  # a revolute joint up to this link
-    fixed_axis = True  # every revolute joint so far parallel to this link's Z
-    coaxial = True  # every joint so far revolute and on one line
-    gravity = sp.Matrix(chain.gravity)
+            links[p_j][0] = _tidy(links[p_j][0] + mu)
+            links[p_j][1] = (links[p_j][1] + Rms + mu * P).applyfunc(_tidy)
+            links[p_j][2] = (links[p_j][2] + shifted_inertia(R * Js * R.T, mu, P, Rms)).applyfunc(_tidy)
+    # no effect, from the base outward: each link's state from its parent's (the joints up to it)
+    #   turned: a revolute joint up to this link; fixed_axis: every revolute joint so far parallel
+    #   to this link's Z; coaxial: every joint so far revolute and on one line; gravity in {j'}
+    #   up to the rotation about Z
+    states: list[tuple[bool, bool, bool, sp.Matrix]] = []
     for j, frame in enumerate(chain.frames):
+        p_j = chain.parent(j)
+        turned, fixed_axis, coaxial, gravity = (False, True, True, sp.Matrix(chain.gravity)) if p_j < 0 else states[p_j]
         pre_R = rotation(frame.pre)
-        if j > 0:
+        if p_j >= 0:
             if not _along_z(pre_R[:, 2]):
                 fixed_axis = False
             if not _along_z(pre_R[:, 2] * frame.d + position(frame.pre)):
@@ -182,6 +186,7 @@ def base(chain: Chain) -> tuple[Inertials, ...]:
         elif fixed_axis:
             keep_ms = not (coaxial and _along_z(gravity))
             links[j] = [m, sp.Matrix([ms[0], ms[1], 0]) if keep_ms else sp.zeros(3, 1), sp.diag(0, 0, J[2, 2])]
+        states.append((turned, fixed_axis, coaxial, gravity))
     return tuple(_make(*p) for p in links)
 
 

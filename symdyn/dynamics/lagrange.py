@@ -54,12 +54,7 @@ def joint_frames(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], tolerance: f
     centre of mass and inertia are given in it. With ``pool``, each product's entries become
     pooled temporaries (no growth in n)."""
     chain = chain_of(robot, values, tolerance=tolerance)
-    out, T = [], sp.eye(4)
-    for f in chain.frames:
-        T = T * f.step()
-        T = T.applyfunc(pool) if pool is not None else T
-        out.append(T)
-    return chain, out
+    return chain, chain.joint_transforms(pool)  # out over the parents
 
 
 def lagrange(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], simplify: Callable[[sp.Expr], sp.Expr],
@@ -92,9 +87,10 @@ def lagrange(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], simplify: Callab
         m = f.mass
         R0 = rotation(T)
         pc = pooled((R0 * sp.Matrix(f.com) + position(T)).applyfunc(simplify))
-        Jv = sp.Matrix(3, n, lambda r, c: pool(simplify(D(pc[r], q[c]))) if c <= i else 0)  # v_Ci = J_v Θ̇
+        support = chain.topology.support(i)  # the joints that move link i
+        Jv = sp.Matrix(3, n, lambda r, c: pool(simplify(D(pc[r], q[c]))) if c in support else 0)  # v_Ci = J_v Θ̇
         Jw = sp.zeros(3, n)  # ω_i = J_ω Θ̇ (revolute joints up to i)
-        for j in range(i + 1):
+        for j in support:
             if chain.frames[j].revolute:
                 Jw[:, j] = axes[j]
         I0 = pooled((R0 * sp.Matrix(f.inertia) * R0.T).applyfunc(simplify))

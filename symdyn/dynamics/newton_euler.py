@@ -1,8 +1,8 @@
 """Symbolic iterative Newton–Euler dynamics (Craig 6.45–6.53, prismatic 6.33/6.35).
 
-One loop out (velocities and accelerations, then the inertial force and
-moment of each link), one loop in (forces and moments of interaction, joint
-torques). Every intermediate component goes through a :class:`Temporaries`
+One loop out over the parents (velocities and accelerations, then the inertial
+force and moment of each link), one loop in over the children (forces and moments of
+interaction, joint torques); a chain is the tree whose parent of link i is link i − 1. Every intermediate component goes through a :class:`Temporaries`
 pool, so the result is a straight-line program rather than one huge
 expression. Gravity enters as the base acceleration ^0v̇_0 = −g.
 
@@ -22,7 +22,7 @@ from ..kinematics.frames import Chain
 from ..kinematics.transforms import position, rotation
 from .temporaries import Temporaries
 
-__all__ = ["newton_euler", "outward", "LinkMotion", "Z"]
+__all__ = ["newton_euler", "outward", "inward", "LinkMotion", "Z"]
 
 Z = sp.Matrix([0, 0, 1])
 
@@ -44,13 +44,15 @@ class LinkMotion:
 
 
 def outward(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr], pool: Temporaries, *, gravity: bool = True) -> list[LinkMotion]:
-    """Outward iterations i : 0 → n−1 (6.45–6.50 with 6.33/6.35 for prismatic joints)."""
+    """Outward iterations i : 0 → n−1, each link from its parent p(i) (6.45–6.50 with 6.33/6.35
+    for prismatic joints)."""
     zero = sp.zeros(3, 1)
-    w, wd = zero, zero  # ^0ω_0 = ^0ω̇_0 = 0
-    vd = -sp.Matrix(chain.gravity) if gravity else zero  # ^0v̇_0 = −g
-    out = []
+    base = (zero, zero, -sp.Matrix(chain.gravity) if gravity else zero)  # ^0ω_0 = ^0ω̇_0 = 0, ^0v̇_0 = −g
+    out: list[LinkMotion] = []
     for i, frame in enumerate(chain.frames):
-        R, p = frame.rotation()  # ^{i}_{i+1}R and ^{i}P_{i+1}
+        p_i = chain.parent(i)
+        w, wd, vd = base if p_i < 0 else (out[p_i].w, out[p_i].wd, out[p_i].vd)
+        R, p = frame.rotation()  # ^{p}_{i}R and ^{p}P_{i}
         Rt = R.T
         # (6.47): ^{i+1}v̇_{i+1} = R^T (ω̇_i × P + ω_i × (ω_i × P) + v̇_i)
         vd_next = Rt * (_cross(wd, p) + _cross(w, _cross(w, p)) + vd)
@@ -95,28 +97,40 @@ def newton_euler(
         pool: temporaries shared by every call of one derivation.
         gravity: include ^0v̇_0 = −g.
         tip_force, tip_moment: f_{n+1}, n_{n+1}, the force and moment the
-            end-effector exerts on the environment, in the tool frame.
+            end-effector exerts on the environment, in the tool frame (on the last link).
 
     Returns:
         n expressions over q, the given rates and the pool's temporaries.
     """
+    links = outward(chain, qd, qdd, pool, gravity=gravity)
+    own = [(lk.F, lk.N + _cross(sp.Matrix(f.com), lk.F)) for lk, f in zip(links, chain.frames)]  # about the origin of {i'}
+    return inward(chain, own, pool, tip_force, tip_moment)
+
+
+def inward(chain: Chain, own, pool: Temporaries, tip_force=None, tip_moment=None) -> list[sp.Expr]:
+    """The inward iterations i : n → 1 over the children (6.51–6.53): ``own[i]`` is link i's
+    (F_i, N_i + P_Ci × F_i) about the origin of {i'}; each child's f, n join its parent's by the
+    change of frame, the tip wrench (in the tool frame) the last link's."""
     n = chain.dof
     zero = sp.zeros(3, 1)
-    links = outward(chain, qd, qdd, pool, gravity=gravity)
-    # ---- inward iterations: i : n → 1 --------------------------------------------------
-    f = sp.Matrix(tip_force) if tip_force is not None else zero
-    nn = sp.Matrix(tip_moment) if tip_moment is not None else zero
-    nexts = [chain.frames[i + 1].rotation() for i in range(n - 1)] + [(rotation(chain.tool), position(chain.tool))]
+    f: list = [None] * n
+    nn: list = [None] * n
     tau: list[sp.Expr] = [sp.S.Zero] * n
     for i in reversed(range(n)):
-        R, p = nexts[i]  # ^{i}_{i+1}R, ^{i}P_{i+1}
-        pc = sp.Matrix(chain.frames[i].com)
-        F, N = links[i].F, links[i].N
-        Rf = pool.vector(R * f)
-        # (6.52): n_i = N_i + R n_{i+1} + P_C × F_i + P_{i+1} × R f_{i+1}
-        nn = pool.vector(N + R * nn + _cross(pc, F) + _cross(p, Rf))
-        # (6.51): f_i = R f_{i+1} + F_i
-        f = pool.vector(Rf + F)
+        fi, ni = own[i]
+        terms_f, terms_n = [fi], [ni]
+        outboard = [(f[c], nn[c], chain.frames[c].rotation()) for c in chain.children(i)]
+        if i == n - 1 and (tip_force is not None or tip_moment is not None):
+            tip = (sp.Matrix(tip_force) if tip_force is not None else zero, sp.Matrix(tip_moment) if tip_moment is not None else zero)
+            outboard.append((*tip, (rotation(chain.tool), position(chain.tool))))
+        for fc, nc, (R, p) in outboard:  # ^{i}_{c}R, ^{i}P_{c}
+            Rf = pool.vector(R * fc)
+            # (6.52): n_i = N_i + P_C × F_i + Σ_c (R n_c + P_c × R f_c)
+            terms_n.append(R * nc + _cross(p, Rf))
+            # (6.51): f_i = F_i + Σ_c R f_c
+            terms_f.append(Rf)
+        nn[i] = pool.vector(sum(terms_n[1:], terms_n[0]))
+        f[i] = pool.vector(sum(terms_f[1:], terms_f[0]))
         # (6.53) τ_i = n_i · Z (revolute), (6.44) f_i · Z (prismatic)
-        tau[i] = nn[2] if chain.frames[i].revolute else f[2]
+        tau[i] = nn[i][2] if chain.frames[i].revolute else f[i][2]
     return tau

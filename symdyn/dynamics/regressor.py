@@ -99,7 +99,7 @@ def regressor_columns(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr
     friction and drive-train columns."""
     n = chain.dof
     links = outward(chain, qd, qdd, pool, gravity=True)  # ω, ω̇, v̇, U of each link (independent of π)
-    steps = [chain.frames[i + 1].rotation() for i in range(n - 1)]
+    steps = [f.rotation() for f in chain.frames]  # each link in its parent's frame
     Y = sp.zeros(n, 12 * n + len(drives))
     for j, frame in enumerate(chain.frames):
         for k, name in enumerate(PARAMETER_NAMES):
@@ -108,11 +108,13 @@ def regressor_columns(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr
             f, nn = link_wrench(links[j], m, ms, J, pool)
             col = 10 * j + k
             Y[j, col] = nn[2] if frame.revolute else f[2]
-            for i in reversed(range(j)):  # inward: change of frame only (6.51-6.52)
-                R, P = steps[i]
+            k = j
+            for i in reversed(chain.topology.ancestors(j)):  # inward to each ancestor: change of frame only (6.51-6.52)
+                R, P = steps[k]
                 f = pool.vector(R * f)
                 nn = pool.vector(R * nn + _cross(P, f))
                 Y[i, col] = nn[2] if chain.frames[i].revolute else f[2]
+                k = i
     split = {i for kind, i in drives if kind == "fcn"}
     for i in range(n):  # friction (6.112): fv_i qd_i + fc_i sgn(qd_i)
         s = sp.sign(qd[i])

@@ -39,7 +39,7 @@ from ..description.inertia import NEGLIGIBLE_INERTIA
 from ..errors import SymdynError
 from ..inputs import read_limited
 
-__all__ = ["import_urdf", "read_urdf", "UrdfImport", "URDF_JOINT_TYPES", "rpy_of", "where_in_urdf"]
+__all__ = ["import_urdf", "read_urdf", "list_urdf", "UrdfImport", "URDF_JOINT_TYPES", "rpy_of", "where_in_urdf"]
 
 MOVING = ("revolute", "continuous", "prismatic")
 URDF_JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
@@ -172,6 +172,9 @@ class UrdfImport:
     ignored: list[str]
     mass: float
     gravity: tuple[float, float, float]
+    #: tree mode: the operational frames (name -> URDF link) written into ``frames``
+    frames: dict[str, str] = field(default_factory=dict)
+    tree: bool = False
 
 
 class _Reader:
@@ -419,6 +422,17 @@ class _Urdf:
             stack.extend(self.joints[j].child for j in reversed(self.children[node]))
         return out
 
+    def pinocchio_order(self, link: str) -> list[str]:
+        """Links below ``link`` (itself first), depth first with each link's children in the
+        order of their joints' names: the order in which Pinocchio's URDF parser (urdfdom keeps
+        child joints sorted by name) numbers the joints, and so the coordinate order of a tree."""
+        out, stack = [], [link]
+        while stack:
+            node = stack.pop()
+            out.append(node)
+            stack.extend(self.joints[j].child for j in sorted(self.children[node], reverse=True))
+        return out
+
     def has_moving(self, joint: str) -> bool:
         return any(self.joints[j].kind in MOVING for j in self._joints_from(joint))
 
@@ -451,8 +465,9 @@ def _default_tip(u: _Urdf, base: str) -> str:
         if not moving_below:
             break
         if len(moving_below) > 1:
-            names = ", ".join(u.joints[j].child for j in moving_below)
-            raise SymdynError(u.path, f"link {_q(node)}", f"the chain branches (to {names}): choose the end with --tip LINK")
+            ends = [leaf for j in moving_below for leaf in _branch_ends(u, u.joints[j].child)]
+            raise SymdynError(u.path, f"link {_q(node)}", f"the chain branches (ends: {_listing([_plain(e) for e in ends], 6)}): "
+                              "choose one end with --tip LINK, or import the whole tree with --tree (--list shows it)")
         node = u.joints[moving_below[0]].child
     while True:  # a unique fixed tail (flange, tool) to the tip
         fixed = [j for j in u.children[node] if u.joints[j].kind == "fixed"]
@@ -460,6 +475,15 @@ def _default_tip(u: _Urdf, base: str) -> str:
             break
         node = u.joints[fixed[0]].child
     return node
+
+
+def _branch_ends(u: _Urdf, link: str) -> list[str]:
+    """The deepest links below ``link`` reached through moving joints (the ends of its branches)."""
+    out = []
+    for node in u.subtree(link):
+        if not any(u.has_moving(j) for j in u.children[node]) and (node == link or u.joints[u.parent_joint[node]].kind in MOVING):
+            out.append(node)
+    return out
 
 
 def _lock_values(u: _Urdf, locks: dict[str, float], route: set[str], relevant: set[str], warnings: list[str]) -> dict[str, float]:
@@ -529,9 +553,11 @@ def _close(name: str, known) -> str:
 
 def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = None, lock: dict[str, float] | None = None,
               drop: list[str] | tuple[str, ...] = (), task: list[str] | tuple[str, ...] | None = None,
-              symbolic: bool = False, name: str | None = None, tolerance: float | None = None) -> UrdfImport:
+              symbolic: bool = False, name: str | None = None, tolerance: float | None = None, tree: bool = False,
+              frames: list[str] | tuple[str, ...] | None = None) -> UrdfImport:
     """The whole robot below ``base`` as a symdyn description: the base→tip chain moving,
-    every other joint locked and its bodies merged (see the module docstring).
+    every other joint locked and its bodies merged (see the module docstring); with ``tree``,
+    every moving joint below the base that is not locked moves (a kinematic tree).
 
     Args:
         path: the URDF file.
@@ -543,6 +569,11 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
         name: the robot name (default: the URDF's robot name, made a C identifier).
         tolerance: written as the description's ``tolerance`` (structure recovery, rad): the
             URDF's near right angles (1.5708 for pi/2) within it are taken as exact.
+        tree: every revolute, continuous and prismatic joint below the base is a coordinate,
+            except the ``lock``ed ones, in Pinocchio's order (depth first, siblings by joint
+            name); the links carry ``parent``; there is no tool (``tip`` and ``task`` are refused).
+        frames: tree mode: links made operational frames (default: the tree's leaves, the
+            fingertips, feet and tool links).
     """
     path = str(path)
     u = _Urdf(path)
@@ -555,15 +586,36 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
     elif base not in u.links:
         raise SymdynError(path, "--base", f"no link named {_q(base)}{_close(base, u.links)}")
     below_base = set(u.subtree(base))
+    if frames is not None and not tree:
+        raise SymdynError(path, "--frames", "operational frames are for trees: give --tree (a chain's frame is its --tip)")
+    if tree and tip is not None:
+        raise SymdynError(path, "--tip", "with --tree every joint below the base moves and there is no tool: name the frames with --frames")
+    if tree and task is not None:
+        raise SymdynError(path, "--task", "a tree has no tool frame for a Cartesian task (use the frame Jacobians)")
     tip_given = tip is not None
-    if tip is None:
-        tip = _default_tip(u, base)
-    elif tip not in u.links:
-        raise SymdynError(path, "--tip", f"no link named {_q(tip)}{_close(tip, u.links)}")
-    if tip not in below_base:
-        raise SymdynError(path, "--tip", f"link {_q(tip)} is not below link {_q(base)}")
     above = u.ancestors(base)
-    route_joints = u.ancestors(tip)[len(above):]
+    if tree:
+        tip = base
+        for link in drop:  # checked again below; a dropped subtree has no coordinates
+            if link in u.links and link in below_base and link != base:
+                below_base -= set(u.subtree(link))
+        route_joints = [u.parent_joint[link] for link in u.pinocchio_order(base)[1:] if link in below_base
+                        and u.joints[u.parent_joint[link]].kind in MOVING and u.parent_joint[link] not in (lock or {})
+                        and u.joints[u.parent_joint[link]].mimic is None]
+        for link in u.pinocchio_order(base)[1:]:
+            j = u.joints[u.parent_joint[link]]
+            if link in below_base and j.mimic is not None and j.mimic[0] in route_joints:
+                raise SymdynError(path, f"joint {_q(j.name)} mimic", f"follows joint {_q(j.mimic[0])}, a coordinate of the tree: mimic "
+                                  f"joints are not supported yet (--lock {_plain(j.mimic[0])}=VALUE locks both, --drop {_plain(j.child)} leaves it out)")
+        below_base = set(u.subtree(base))
+    else:
+        if tip is None:
+            tip = _default_tip(u, base)
+        elif tip not in u.links:
+            raise SymdynError(path, "--tip", f"no link named {_q(tip)}{_close(tip, u.links)}")
+        if tip not in below_base:
+            raise SymdynError(path, "--tip", f"link {_q(tip)} is not below link {_q(base)}")
+        route_joints = u.ancestors(tip)[len(above):]
     route = set(route_joints)
     route_links = {base} | {u.joints[j].child for j in route_joints}
     for j in route_joints:
@@ -572,19 +624,23 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
             raise SymdynError(path, f"joint {_q(j)}", f"a {kind} joint is on the chain from {_q(base)} to {_q(tip)}: symdyn handles revolute and prismatic joints (choose a --base below it)")
         if u.joints[j].mimic is not None:
             raise SymdynError(path, f"joint {_q(j)}", f"follows joint {_q(u.joints[j].mimic[0])} (mimic) and is on the chain: coupled joints are not supported")
+        if tree and kind not in MOVING:  # pragma: no cover - the tree's coordinates are moving joints
+            raise AssertionError(j)
     dropped: list[str] = []
     for link in drop:
         if link not in u.links:
             raise SymdynError(path, f"--drop {link}", f"no link named {_q(link)}{_close(link, u.links)}")
         if link not in below_base or link == base:
             raise SymdynError(path, f"--drop {link}", f"link {_q(link)} is not below the base {_q(base)}")
-        if link in route_links:
+        if link in route_links and not tree:
             raise SymdynError(path, f"--drop {link}", f"link {_q(link)} is on the chain from {_q(base)} to {_q(tip)} (choose a --tip above it)")
         dropped.append(link)
     below = _joints_below(u, base, dropped)
     values = _lock_values(u, locks, route, below | set(above), warnings)
     moving = [j for j in route_joints if u.joints[j].kind in MOVING]
     if not moving:
+        if tree:
+            raise SymdynError(path, "", f"no moving (revolute, continuous or prismatic) joint below link {_q(base)} that is not locked")
         if not tip_given:
             raise SymdynError(path, "", f"no moving (revolute, continuous or prismatic) joint below link {_q(base)}")
         raise SymdynError(path, "", f"no moving joint between {_q(base)} and {_q(tip)}")
@@ -639,10 +695,11 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
     taken: set[str] = set()
     params: dict = {"g": 9.81}
     links = []
+    written: dict[int, str] = {}  # chain link k -> its name in the description
     for k, jname in enumerate(moving, start=1):
         j = u.joints[jname]
         parent_frame = frame[j.parent]
-        if owner[j.parent] != k - 1:  # pragma: no cover - the route is a path
+        if owner[j.parent] != k - 1 and not tree:  # pragma: no cover - the route is a path
             raise AssertionError(jname)
         if np.array_equal(parent_frame, np.eye(4)):
             xyz, rpy = j.raw_origin  # the file's own numbers
@@ -652,8 +709,13 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
         child_name = _link_name(j.child, taken)
         if child_name != j.child:
             warnings.append(f"link {_plain(j.child)!r} is written as {_q(child_name)} (description link names are letters, digits, '_', '-', '.')")
-        entry: dict = {
-            "name": child_name,
+        entry: dict = {"name": child_name}
+        if tree and owner[j.parent] != k - 1:  # the link it hangs from, when not the one before
+            entry["parent"] = "base" if owner[j.parent] == 0 else written[owner[j.parent]]
+        if tree:  # the coordinate's name (JOINTS of the generated code), as the URDF writes it
+            entry["joint_name"] = jname
+        written[k] = child_name
+        entry |= {
             "joint": "prismatic" if j.kind == "prismatic" else "revolute",
             "origin": {"xyz": [_num(v) for v in xyz], "rpy": [_num(v) for v in rpy]},
             "axis": [_num(v) for v in j.axis],
@@ -703,7 +765,19 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
         "links": links,
     }
     tool = frame[tip]
-    if not np.array_equal(tool, np.eye(4)):
+    frame_links: dict[str, str] = {}
+    if tree:
+        frame_links = _tree_frames(u, base, frames, owner, dropped, path)
+        doc["frames"] = []
+        for fname, link in frame_links.items():
+            T = frame[link]
+            item: dict = {"name": fname, "link": written[owner[link]]}
+            if not np.array_equal(T, np.eye(4)):
+                item["origin"] = {"xyz": [_num(v) for v in T[:3, 3]], "rpy": [_num(v) for v in rpy_of(T[:3, :3])]}
+            doc["frames"].append(item)
+        if not doc["frames"]:
+            del doc["frames"]
+    elif not np.array_equal(tool, np.eye(4)):
         doc["tool"] = {"xyz": [_num(v) for v in tool[:3, 3]], "rpy": [_num(v) for v in rpy_of(tool[:3, :3])]}
     if task is not None:
         comps = [c.strip() for c in task]
@@ -722,8 +796,9 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
     everything_below = _joints_below(u, base, [])
     ignored = list(above) + [jn for jn in u.joints if jn not in above and jn not in everything_below]
     mass = float(sum(b.mass for b in bodies[1:]))
-    summary = _summary(u, base, tip, moving, locked, merged, dropped, above, on_base, mass, gdir, len(ignored) - len(above))
-    if not tip_given and len(moving) > 1 and _looks_like_end_effector(u, moving[-1]):
+    summary = _summary(u, base, tip, moving, locked, merged, dropped, above, on_base, mass, gdir, len(ignored) - len(above),
+                       frame_links if tree else None)
+    if not tree and not tip_given and len(moving) > 1 and _looks_like_end_effector(u, moving[-1]):
         last = u.joints[moving[-1]]
         summary.append(f"  hint:     the chain ends in joint {_plain(moving[-1])} ({last.kind}), which looks like a gripper or tool "
                        f"joint: to model the arm with it locked and its bodies merged, give --tip {_plain(last.parent)}")
@@ -738,16 +813,45 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
                         "(is the file in millimetres? scale xyz by 0.001, inertias by 1e-6)")
     names = ", ".join(_plain(j) for j in moving)
     root = u.joints[above[0]].parent if above else base
+    what = (f"# the tree below {_plain(base)}: {len(moving)} moving joints ({names}).\n" if tree else
+            f"# the chain {_plain(base)} -> {_plain(tip)} of {len(moving)} moving joints ({names}).\n")
     header = (
-        f"# Imported by `symdyn import-urdf` from {_plain(Path(path).name)} (robot {_plain(u.robot_name)}):\n"
-        f"# the chain {_plain(base)} -> {_plain(tip)} of {len(moving)} moving joints ({names}).\n"
+        f"# Imported by `symdyn import-urdf{' --tree' if tree else ''}` from {_plain(Path(path).name)} (robot {_plain(u.robot_name)}):\n"
+        + what +
         f"# {len(locked)} joints locked, {len(merged)} links merged into the chain links, dropped: "
         f"{', '.join(_plain(d) for d in dropped) or 'none'}; gravity: -Z of the root link {_plain(root)}.\n"
         "# Joint origins, axes, centres of mass and inertias are in the URDF's link frames.\n"
     )
     text = header + yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=100, allow_unicode=False)
     return UrdfImport(text=text, warnings=warnings, summary=summary, name=robot_name, base=base, tip=tip, joints=moving,
-                      locked=locked, merged=merged, dropped=dropped, ignored=ignored, mass=mass, gravity=tuple(float(c) for c in gdir))
+                      locked=locked, merged=merged, dropped=dropped, ignored=ignored, mass=mass, gravity=tuple(float(c) for c in gdir),
+                      frames=frame_links, tree=tree)
+
+
+def _tree_frames(u: _Urdf, base: str, names, owner: dict[str, int], dropped, path: str) -> dict[str, str]:
+    """Frame name -> URDF link of a tree's operational frames: the links named by ``names``
+    (``--frames``), by default the leaves below the base (links without children) that move."""
+    if names is None:
+        leaves = [link for link in u.pinocchio_order(base) if link in owner and link != base
+                  and not any(u.joints[j].child in owner for j in u.children[link])]
+        chosen = [link for link in leaves if owner[link] != 0]
+    else:
+        chosen = []
+        for link in names:
+            if link not in u.links:
+                raise SymdynError(path, f"--frames {link}", f"no link named {_q(link)}{_close(link, u.links)}")
+            if link not in owner:
+                raise SymdynError(path, f"--frames {link}", f"link {_q(link)} is not below the base {_q(base)} or is dropped")
+            if owner[link] == 0:
+                raise SymdynError(path, f"--frames {link}", f"link {_q(link)} is fixed to the base: it does not move")
+            if link in chosen:
+                raise SymdynError(path, f"--frames {link}", "named twice")
+            chosen.append(link)
+    out: dict[str, str] = {}
+    taken: set[str] = set()
+    for link in chosen:
+        out[_link_name(link, taken)] = link
+    return out
 
 
 def _joints_below(u: _Urdf, base: str, dropped) -> set[str]:
@@ -775,10 +879,14 @@ def _gravity_component(c: float):
     return f"{float(c)!r}*g"
 
 
-def _summary(u: _Urdf, base, tip, moving, locked, merged, dropped, above, on_base, mass, gdir, outside) -> list[str]:
+def _summary(u: _Urdf, base, tip, moving, locked, merged, dropped, above, on_base, mass, gdir, outside, frames=None) -> list[str]:
     kinds = "".join("P" if u.joints[j].kind == "prismatic" else "R" for j in moving)
-    lines = [f"  chain:    {_plain(base)} -> {_plain(tip)}, {len(moving)} dof ({kinds}): {', '.join(_plain(j) for j in moving)}",
-             f"  mass:     {mass:.6g} kg moving"]
+    if frames is not None:
+        lines = [f"  tree:     below {_plain(base)}, {len(moving)} dof ({kinds}): {_listing([_plain(j) for j in moving], 12)}",
+                 f"  frames:   {_listing([_plain(f) for f in frames], 12) if frames else 'none'}"]
+    else:
+        lines = [f"  chain:    {_plain(base)} -> {_plain(tip)}, {len(moving)} dof ({kinds}): {', '.join(_plain(j) for j in moving)}"]
+    lines.append(f"  mass:     {mass:.6g} kg moving")
     if locked:
         items = []
         for jn, v in locked.items():
@@ -832,3 +940,58 @@ def import_urdf(path: str | Path, *, base: str | None = None, tip: str | None = 
     """A symdyn description (YAML text) of the URDF robot, and the importer's warnings (see :func:`read_urdf`)."""
     result = read_urdf(path, base=base, tip=tip, lock=lock, drop=drop, task=task, symbolic=symbolic, name=name)
     return result.text, result.warnings
+
+
+def _mass_text(link: ET.Element) -> str:
+    mass = link.find("inertial/mass")
+    if mass is None:
+        return "massless"
+    try:
+        return f"{float(mass.get('value', '0')):.6g} kg"
+    except ValueError:
+        return "mass ?"
+
+
+def _vector_text(v) -> str:
+    return "(" + ", ".join(f"{float(x):.6g}" for x in v) + ")"
+
+
+def list_urdf(path: str | Path, *, base: str | None = None) -> str:
+    """The tree of a URDF as text, one line per link and joint (``import-urdf --list``): links
+    with their masses, joints with type, axis, limits and mimic relation, leaves marked; the
+    coordinates of ``--tree`` are numbered in their order (Pinocchio's)."""
+    path = str(path)
+    u = _Urdf(path)
+    roots = u.roots if base is None else [base]
+    if base is not None and base not in u.links:
+        raise SymdynError(path, "--base", f"no link named {_q(base)}{_close(base, u.links)}")
+    moving = [j for j in u.joints.values() if j.kind in MOVING]
+    kinds = {k: sum(1 for j in moving if j.kind == k) for k in MOVING}
+    lines = [f"robot {_plain(u.robot_name)}: {len(u.links)} links, {len(u.joints)} joints ({len(moving)} moving: "
+             + ", ".join(f"{v} {k}" for k, v in kinds.items()) + f"); root{'s' if len(u.roots) > 1 else ''} "
+             + ", ".join(_plain(r) for r in u.roots)]
+    for root in roots:
+        number = {u.parent_joint[link]: k for k, link in enumerate(
+            [x for x in u.pinocchio_order(root)[1:] if u.joints[u.parent_joint[x]].kind in MOVING
+             and u.joints[u.parent_joint[x]].mimic is None], start=1)}
+        lines.append(f"{_plain(root)} ({_mass_text(u.links[root])})")
+        depth = {root: 0}
+        for link in u.pinocchio_order(root)[1:]:
+            j = u.joints[u.parent_joint[link]]
+            depth[link] = depth[j.parent] + 1
+            parts = [f"{'  ' * depth[link]}{_plain(j.name)}: {j.kind}"]
+            if j.kind in MOVING:
+                parts.append(f"q{number[j.name]}" if j.name in number else "")
+                parts.append(f"axis {_vector_text(j.axis)}")
+                limit = j.element.find("limit")
+                if limit is not None and j.kind != "continuous":
+                    lo, hi = limit.get("lower"), limit.get("upper")
+                    if lo is not None or hi is not None:
+                        parts.append(f"limits [{_plain(lo or '-')}, {_plain(hi or '-')}]")
+                if j.mimic is not None:
+                    parts.append(f"mimics {_plain(j.mimic[0])} (x {j.mimic[1]:g} + {j.mimic[2]:g})")
+            leaf = " [leaf]" if not u.children[link] else ""
+            parts.append(f"-> {_plain(link)} ({_mass_text(u.links[link])}){leaf}")
+            lines.append(" ".join(p for p in parts if p))
+    lines.append("import the whole tree with: symdyn import-urdf FILE --tree [--lock JOINT=VALUE] [--frames LINK,...] -o FILE.yaml")
+    return "\n".join(lines) + "\n"

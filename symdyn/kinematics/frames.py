@@ -9,10 +9,12 @@ unchanged whatever the description's convention:
 * standard DH: {i'} = {i-1} Rz(theta_i) Tz(d_i) (joint i moves about z_{i-1})
   and the link frame is {i} = {i'} Tx(a_i) Rx(alpha_i) ("post" offset), so
   T_{(i-1)',i'} = Tx(a_{i-1}) Rx(alpha_{i-1}) · Rz(theta_i) Tz(d_i).
-* urdf: the joint frame is the link's <origin> in the previous link frame,
+* urdf: the joint frame is the link's <origin> in the parent link frame,
   turned by a constant rotation A that takes Z onto the joint axis; the link
   frame is {i} = {i'} Aᵀ, so that {i} = {i-1} · origin · Rot(axis, q).
 
+In a tree "previous" is the parent: pre is given from the parent's joint frame (modified DH
+adds Khalil–Kleinfinger's Rz(gamma) Tz(b) in front, so that siblings can be placed apart).
 Each link's centre of mass and inertia tensor are re-expressed in {i'}.
 The joint variable is added to theta (revolute) or d (prismatic).
 """
@@ -27,16 +29,21 @@ import sympy as sp
 from .. import symbols as S
 from ..model import Robot
 from .structure import DEFAULT_TOLERANCE, Recovery, Structure
+from .topology import BASE, Topology
 from .transforms import align_z, dh_transform, homogeneous, origin, position, rot_x, rot_z, rotation, trans
 
-__all__ = ["JointFrame", "Chain", "chain_of"]
+__all__ = ["JointFrame", "OperationalFrame", "Chain", "chain_of", "TOOL_FRAME"]
+
+#: the name of a chain's one operational frame when the description declares none
+TOOL_FRAME = "tool"
 
 
 @dataclass(frozen=True)
 class JointFrame:
     """Joint i (1-based) in its joint frame {i'}.
 
-    pre: constant 4×4 transform from {(i-1)'} to the frame before the joint motion.
+    pre: constant 4×4 transform from the parent's joint frame {p(i)'} (the base {0} for a link on
+        the base) to the frame before the joint motion.
     theta, d: constant offsets; the motion is Rz(theta [+ q]) Tz(d [+ q]).
     post: constant 4×4 transform from {i'} to the link frame {i}.
     mass, com (3×1 in {i'}), inertia (3×3 tensor about the com, axes of {i'}).
@@ -77,7 +84,7 @@ class JointFrame:
         return self.d if self.revolute else self.d + self.q
 
     def step(self) -> sp.Matrix:
-        """T_{(i-1)', i'}(q_i): the joint frame in the previous one (4×4)."""
+        """T_{p(i)', i'}(q_i): the joint frame in its parent's (4×4)."""
         return sp.Matrix(self.pre) * rot_z(self.angle) * trans(0, 0, self.offset)
 
     def rotation(self) -> tuple[sp.Matrix, sp.Matrix]:
@@ -91,10 +98,23 @@ class JointFrame:
 
 
 @dataclass(frozen=True)
-class Chain:
-    """A robot in joint-frame form, ready for the dynamics algorithms.
+class OperationalFrame:
+    """A frame fixed to link ``link`` (0-based): ``placement`` is its constant 4×4 pose in the
+    joint frame {link'}."""
 
-    frames: the n joint frames; tool: 4×4 tool frame in {n'}; gravity: 3×1 in {0};
+    name: str
+    link: int
+    placement: sp.ImmutableMatrix
+
+
+@dataclass(frozen=True)
+class Chain:
+    """A robot (a chain or a tree) in joint-frame form, ready for the dynamics algorithms.
+
+    frames: the n joint frames; topology: each link's parent (:mod:`.topology`); tool: 4×4 tool
+    frame in {n'} (the last link's joint frame); has_tool: the robot has a tool frame (every
+    chain; a tree when its description sets ``tool``); operational: the frames of the frame
+    functions (the description's ``frames``, else the tool of a chain); gravity: 3×1 in {0};
     structure: the numbers taken as exact right angles and unit axes (:mod:`.structure`);
     placement: where the joint frames sit: "description" (the description's own frames) or
     "modified_dh" (moved onto the common normals, :mod:`.reframe`).
@@ -107,17 +127,33 @@ class Chain:
     gravity: sp.ImmutableMatrix
     structure: Structure = Structure()
     placement: str = "description"
+    topology: Topology | None = None
+    has_tool: bool = True
+    operational: tuple[OperationalFrame, ...] = ()
+
+    def __post_init__(self):
+        if self.topology is None:
+            object.__setattr__(self, "topology", Topology.serial(len(self.frames)))
 
     @property
     def dof(self) -> int:
         return len(self.frames)
 
-    def joint_transforms(self) -> list[sp.Matrix]:
-        """^0T_{i'} of every joint frame."""
-        out, T = [], sp.eye(4)
-        for f in self.frames:
-            T = T * f.step()
-            out.append(T)
+    def parent(self, i: int) -> int:
+        """Link i's parent (0-based, −1 for the base)."""
+        return self.topology.parents[i]
+
+    def children(self, i: int) -> tuple[int, ...]:
+        return self.topology.children(i)
+
+    def joint_transforms(self, pool=None) -> list[sp.Matrix]:
+        """^0T_{i'} of every joint frame, out over the parents (with ``pool``, each product's
+        entries become pooled temporaries)."""
+        out: list[sp.Matrix] = []
+        for i, f in enumerate(self.frames):
+            p = self.parent(i)
+            T = f.step() if p == BASE else out[p] * f.step()
+            out.append(T.applyfunc(pool) if pool is not None else T)
         return out
 
 
@@ -152,9 +188,12 @@ def chain_of(robot: Robot, values: Mapping[sp.Symbol, sp.Expr] | None = None, *,
 
     frames = []
     n = robot.dof
-    prev_post = sp.eye(4)
+    topology = Topology(robot.parents)
+    posts: list[sp.Matrix] = []
     for i, link in enumerate(robot.links):
         where = f"links[{i}]"
+        parent = topology.parent(i)
+        prev_post = posts[parent] if parent != BASE else sp.eye(4)
         if robot.convention == "urdf":
             A = align_z(rec.axis([v(c) for c in link.axis], f"{where}.axis"))
             pre = prev_post * exact_origin(rec, [v(c) for c in link.origin.xyz], [v(c) for c in link.origin.rpy], f"{where}.origin") * A
@@ -164,6 +203,8 @@ def chain_of(robot: Robot, values: Mapping[sp.Symbol, sp.Expr] | None = None, *,
             dh = link.dh
             alpha, a, d, theta = rec.angle(v(dh.alpha), f"{where}.alpha"), v(dh.a), v(dh.d), rec.angle(v(dh.theta), f"{where}.theta")
             pre = rot_x(alpha) * trans(a, 0, 0)
+            if dh.gamma != 0 or dh.b != 0:  # Khalil-Kleinfinger: Rz(gamma) Tz(b) first
+                pre = rot_z(rec.angle(v(dh.gamma), f"{where}.gamma")) * trans(0, 0, v(dh.b)) * pre
             post = sp.eye(4)
         elif robot.convention == "standard_dh":
             dh = link.dh
@@ -192,7 +233,7 @@ def chain_of(robot: Robot, values: Mapping[sp.Symbol, sp.Expr] | None = None, *,
                 armature=v(link.armature),
             )
         )
-        prev_post = post
+        posts.append(post)
     if robot.tool is not None and robot.tool.origin is not None:
         o = robot.tool.origin
         tool_dh = exact_origin(rec, [v(c) for c in o.xyz], [v(c) for c in o.rpy], "tool")
@@ -202,6 +243,13 @@ def chain_of(robot: Robot, values: Mapping[sp.Symbol, sp.Expr] | None = None, *,
     else:
         tool_dh = sp.eye(4)
     tool = frames[-1].post * tool_dh if n else tool_dh
+    has_tool = robot.tool is not None or topology.is_serial
+    operational = []
+    for j, fr in enumerate(robot.frames):
+        placement = sp.Matrix(frames[fr.link].post) * exact_origin(rec, [v(c) for c in fr.origin.xyz], [v(c) for c in fr.origin.rpy], f"frames[{j}].origin")
+        operational.append(OperationalFrame(fr.name, fr.link, _immutable(placement)))
+    if not operational and has_tool:
+        operational.append(OperationalFrame(TOOL_FRAME, n - 1, _immutable(tool)))
     return Chain(
         name=robot.name,
         convention=robot.convention,
@@ -209,4 +257,7 @@ def chain_of(robot: Robot, values: Mapping[sp.Symbol, sp.Expr] | None = None, *,
         tool=_immutable(tool),
         gravity=_immutable(vm(robot.gravity)),
         structure=rec.result(),
+        topology=topology,
+        has_tool=has_tool,
+        operational=tuple(operational),
     )

@@ -26,9 +26,9 @@ def tool_jacobian(chain: Chain, frame: str = "tool", simplify=lambda e: e) -> sp
     p = position(T_tool).applyfunc(simplify)
     Jv = p.jacobian(q)
     Jw = sp.zeros(3, chain.dof)
-    for i, (f, T) in enumerate(zip(chain.frames, joints)):
-        if f.revolute:
-            Jw[:, i] = T[:3, 2]
+    for i in chain.topology.support(chain.dof - 1):  # the joints that move the last link
+        if chain.frames[i].revolute:
+            Jw[:, i] = joints[i][:3, 2]
     J = Jv.col_join(Jw)
     if frame == "tool":
         Rt = rotation(T_tool).T

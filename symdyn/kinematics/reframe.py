@@ -5,14 +5,17 @@ about that axis and slid along it, E_i = Rz(φ_i) Tz(δ_i), without changing the
 commutes with the joint's motion Rz(θ_i + q_i) Tz(d_i), so the chain in the frames
 {i''} = {i'} E_i has
 
-    pre''_i = E_{i-1}⁻¹ pre_i,   θ''_i = θ_i + φ_i,   d''_i = d_i + δ_i,
-    post''_i = E_i⁻¹ post_i,     P''_Ci = E_i⁻¹ P_Ci,  I''_Ci = Rz(−φ_i) I_Ci Rz(φ_i),
+    pre''_i = E_{p(i)}⁻¹ pre_i,   θ''_i = θ_i + φ_i,   d''_i = d_i + δ_i,
+    post''_i = E_i⁻¹ post_i,      P''_Ci = E_i⁻¹ P_Ci,  I''_Ci = Rz(−φ_i) I_Ci Rz(φ_i),
 
-with {0} (and so gravity and the base-frame outputs) and the tool frame unchanged (E_n = 1).
-Choosing X_i along the common normal from joint axis i to joint axis i+1, and the origin of
-{i''} at its foot on axis i, makes every step Craig's modified-DH step (3.6)
+with p(i) the parent of link i (i − 1 in a chain), {0} (and so gravity and the base-frame
+outputs) and the tool frame unchanged (E_n = 1; operational frames on link i gain E_i⁻¹).
+Choosing X_i along the common normal from joint axis i to the axis of its one child c, and the
+origin of {i''} at its foot on axis i, makes that step Craig's modified-DH step (3.6)
 
-    pre''_{i+1} = Rx(α_i) Tx(a_i),
+    pre''_c = Rx(α_i) Tx(a_i),
+
+(a link with no child, or with several, as a hand's palm, keeps its frame: E_i = 1),
 
 two numbers and a rotation about X instead of a general placement: URDF files place their
 link frames wherever the CAD model had them (offsets along parallel axes, frames turned
@@ -24,6 +27,8 @@ ill-conditioned and the frame keeps its placement. The angles found are then mad
 """
 
 from __future__ import annotations
+
+import dataclasses
 
 import math
 
@@ -71,11 +76,14 @@ def modified_dh_frames(chain: Chain, tolerance: float) -> Chain | None:
     eps = LENGTH_EPS if tolerance > 0 else 0.0
     phi = [0.0] * n
     delta = [0.0] * n
-    normal_form = [False] * n  # frame i is placed on the common normal to axis i + 1
-    for i in range(n - 1):  # frame i from the axes i and i + 1 (0-based)
-        nxt = frames[i + 1]
-        R, p = steps[i + 1][:3, :3], steps[i + 1][:3, 3]
-        u = R[:, 2]  # axis i + 1 in frame i'
+    normal_form = [False] * n  # frame i is placed on the common normal to its one child's axis
+    for i in range(n):  # frame i from its axis and its one child's (0-based)
+        kids = chain.children(i)
+        if len(kids) != 1:
+            continue
+        nxt = frames[kids[0]]
+        R, p = steps[kids[0]][:3, :3], steps[kids[0]][:3, 3]
+        u = R[:, 2]  # the child's axis in frame i'
         P = p + u * float(nxt.d)  # origin of frame (i+1)' at q = 0
         normal = np.cross([0.0, 0.0, 1.0], u)
         sine = float(np.linalg.norm(normal))
@@ -90,14 +98,15 @@ def modified_dh_frames(chain: Chain, tolerance: float) -> Chain | None:
             c, s = math.cos(phi[i]), math.sin(phi[i])
             up = np.array([c * u[0] + s * u[1], -s * u[0] + c * u[1], u[2]])  # Rz(-phi) u, up[0] = 0
             Pp = np.array([c * P[0] + s * P[1], -s * P[0] + c * P[1], P[2]])
-            along = Pp[1] / up[1]  # slide along axis i + 1 to the foot of the normal
+            along = Pp[1] / up[1]  # slide along the child's axis to the foot of the normal
             delta[i] = Pp[2] - along * up[2]
     phis = [_angle(rec, phi[i], f"frame {i + 1} x axis") for i in range(n)]
     inverses = [trans(0, 0, -_number(delta[i])) * rot_z(-phis[i]) for i in range(n)]  # E_i⁻¹
     out = []
     for i, f in enumerate(frames):
-        E_prev_inv = inverses[i - 1] if i > 0 else sp.eye(4)  # the base is not moved
-        if i == 0 or not normal_form[i - 1]:
+        par = chain.parent(i)
+        E_prev_inv = inverses[par] if par >= 0 else sp.eye(4)  # the base is not moved
+        if par < 0 or not normal_form[par]:
             pre = E_prev_inv * sp.Matrix(f.pre)
             theta, d = f.theta + phis[i], f.d + _number(delta[i])
         else:
@@ -132,8 +141,11 @@ def modified_dh_frames(chain: Chain, tolerance: float) -> Chain | None:
             viscous=f.viscous, coulomb=f.coulomb, coulomb_negative=f.coulomb_negative, armature=f.armature))
     found = rec.result()
     structure = Structure(chain.structure.tolerance, chain.structure.snaps + found.snaps)
+    operational = tuple(dataclasses.replace(o, placement=sp.ImmutableMatrix(inverses[o.link] * sp.Matrix(o.placement)))
+                        for o in chain.operational)  # fixed to link i: E_i⁻¹ as its post
     return Chain(name=chain.name, convention=chain.convention, frames=tuple(out), tool=chain.tool, gravity=chain.gravity,
-                 structure=structure, placement="modified_dh")
+                 structure=structure, placement="modified_dh", topology=chain.topology, has_tool=chain.has_tool,
+                 operational=operational)
 
 
 def _angle(rec: Recovery, x: float, where: str) -> sp.Expr:

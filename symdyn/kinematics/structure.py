@@ -8,9 +8,13 @@ as that multiple, every joint-axis component within the tolerance of 0 as exact 
 constant rotation within the tolerance of a signed permutation as that permutation. The
 changes are recorded (:class:`Structure`) so that the report can state the largest one.
 
-The default tolerance, 1e-9 rad, is far above the rounding of any double near π/2 (about
-2e-16) and of the 11-digit π/2 of URDF files (4.9e-12), and far below any angle an engineer
-means (1e-9 rad is 1 µm over 1 km).
+The default tolerance, 1e-10 rad, is far above the rounding of any double near π/2 (about
+2e-16) and of the 11- and 10-decimal π/2 of URDF files (1.57079632679 is 4.9e-12 from it,
+1.5707963268 5.1e-11), and far below any angle an engineer means (1e-10 rad is 0.1 µm over
+1 km). It is also the agreement symdyn keeps with Pinocchio and the Robotics Toolbox, which take
+every number as written: a number farther from a right angle than that (the allegro hand's
+-1.5707963259, 8.9e-10 from -π/2) is used as written, with a warning, unless the description's
+``tolerance`` (or ``--tolerance``) says otherwise.
 """
 
 from __future__ import annotations
@@ -23,7 +27,7 @@ import sympy as sp
 __all__ = ["DEFAULT_TOLERANCE", "NEAR_MISS", "Snap", "Structure", "Recovery", "near_right_angle", "resolve_tolerance"]
 
 #: angles within this many radians of a multiple of π/2 are taken as exact
-DEFAULT_TOLERANCE = 1e-9
+DEFAULT_TOLERANCE = 1e-10
 #: an angle this close to a non-zero multiple of π/2 but outside the tolerance is probably a rounded π/2
 NEAR_MISS = 1e-3
 

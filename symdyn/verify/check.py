@@ -305,8 +305,58 @@ def central_jacobian(f, x: np.ndarray, h: float = 1e-3, kinks: np.ndarray | None
     return np.column_stack(cols)
 
 
+def frame_placements(robot: Robot, values: Mapping[sp.Symbol, float]) -> dict[str, tuple[int, np.ndarray]]:
+    """Frame identifier -> (link, 4×4 placement in the link frame {link}) of every operational
+    frame, numerically: the description's ``frames``, else the tool of a chain."""
+    from ..kinematics.operational import frame_identifiers
+    from .numeric_ne import _dh, _urdf_origin
+
+    def f(e):
+        return float(sp.sympify(e).xreplace(dict(values)))
+
+    out = {}
+    if robot.frames:
+        for ident, fr in zip(frame_identifiers(fr.name for fr in robot.frames), robot.frames):
+            out[ident] = (fr.link, _urdf_origin([f(c) for c in fr.origin.xyz], [f(c) for c in fr.origin.rpy]))
+    elif robot.frame_names:
+        tool = robot.tool
+        if tool is None:
+            T = np.eye(4)
+        elif tool.origin is not None:
+            T = _urdf_origin([f(c) for c in tool.origin.xyz], [f(c) for c in tool.origin.rpy])
+        else:
+            T = _dh(robot.convention, *(f(getattr(tool.dh, k)) for k in ("alpha", "a", "d", "theta")))
+        out[frame_identifiers(robot.frame_names)[0]] = (robot.dof - 1, T)
+    return out
+
+
+def _frame_reference(robot: Robot, values, name: str, inputs) -> np.ndarray | None:
+    """The reference of a frame function (numeric link transforms, the geometric Jacobian built
+    from the joint axes in {0}, its complex-step derivative), or None for another function."""
+    from ..codegen.functions import family
+    from . import numeric_lagrange as NL
+
+    try:
+        fam, ident = family(name)
+    except KeyError:
+        return None
+    if ident is None:
+        return None
+    chain = numeric_chain(robot, values)
+    link, T = frame_placements(robot, values)[ident]
+    Q, QD = inputs["q"], inputs["qd"]
+    if fam == "frame_placement":
+        return np.array([NL.frame_placement(chain, q, link, T).real for q in Q])
+    if fam == "frame_jacobian":
+        return np.array([NL.frame_jacobian(chain, q, link, T).real for q in Q])
+    return np.array([NL.frame_drift(chain, q, qd, link, T) for q, qd in zip(Q, QD)])
+
+
 def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs: Mapping[str, np.ndarray]) -> np.ndarray:
     """The numeric-Newton–Euler value of emitted function ``name`` at every state."""
+    framed = _frame_reference(robot, values, name, inputs)
+    if framed is not None:
+        return framed
     chain = numeric_chain(robot, values)
     drives = drive_columns(robot)
     n = robot.dof

@@ -58,6 +58,7 @@ def numeric_chain(robot: Robot, values: Mapping[sp.Symbol, float]) -> NumericCha
                 coulomb=_f(link.friction.coulomb, values),
                 coulomb_negative=_f(link.friction.negative, values),
                 armature=_f(link.armature, values),
+                **({} if urdf else {"gamma": _f(dh.gamma, values), "b": _f(dh.b, values)}),
                 **extra,
             )
         )
@@ -73,6 +74,7 @@ def numeric_chain(robot: Robot, values: Mapping[sp.Symbol, float]) -> NumericCha
         links=tuple(links),
         gravity=np.array([_f(g, values) for g in robot.gravity]),
         tool=tool,
+        parents=robot.parents if robot.is_tree else None,
     )
 
 

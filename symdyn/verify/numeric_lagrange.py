@@ -53,10 +53,12 @@ def _origin(xyz, rpy):
 
 
 def _frames(chain: NumericChain, q):
-    """(link frames ⁰T_i, joint axes in {0}, a point on each axis) for complex q."""
-    T = np.eye(4, dtype=complex)
+    """(link frames ⁰T_i, joint axes in {0}, a point on each axis) for complex q, each link
+    placed from its parent's link frame."""
     frames, axes, points = [], [], []
     for i, lk in enumerate(chain.links):
+        par = chain.parent(i)
+        T = np.eye(4, dtype=complex) if par < 0 else frames[par]
         rev = lk.joint == "revolute"
         if chain.convention == "urdf":
             T = T @ _origin(lk.xyz, lk.rpy)
@@ -65,7 +67,7 @@ def _frames(chain: NumericChain, q):
             points.append(T[:3, 3].copy())
             T = T @ (_rot(a, q[i]) if rev else _tr(*(a * q[i])))
         elif chain.convention == "modified_dh":
-            T = T @ _rx(lk.alpha) @ _tr(lk.a, 0, 0) @ _rz(lk.theta + (q[i] if rev else 0)) @ _tr(0, 0, lk.d + (0 if rev else q[i]))
+            T = T @ _rz(lk.gamma) @ _tr(0, 0, lk.b) @ _rx(lk.alpha) @ _tr(lk.a, 0, 0) @ _rz(lk.theta + (q[i] if rev else 0)) @ _tr(0, 0, lk.d + (0 if rev else q[i]))
             axes.append(T[:3, 2].copy())
             points.append(T[:3, 3].copy())
         else:  # standard DH: joint i moves about z_{i-1}
@@ -87,7 +89,7 @@ def mass_matrix(chain: NumericChain, q) -> np.ndarray:
         pc = R @ lk.com + T[:3, 3]
         Jv = np.zeros((3, n), dtype=complex)
         Jw = np.zeros((3, n), dtype=complex)
-        for j in range(i + 1):
+        for j in chain.topology.support(i):
             if chain.links[j].joint == "revolute":
                 Jv[:, j] = np.cross(axes[j], pc - points[j])
                 Jw[:, j] = axes[j]
@@ -174,7 +176,8 @@ def jacobian(chain: NumericChain, q, frame: str = "tool") -> np.ndarray:
     p = T[:3, 3]
     n = len(chain.links)
     J = np.zeros((6, n), dtype=complex)
-    for j, lk in enumerate(chain.links):
+    for j in chain.topology.support(n - 1):
+        lk = chain.links[j]
         if lk.joint == "revolute":
             J[:3, j] = np.cross(axes[j], p - points[j])
             J[3:, j] = axes[j]
@@ -191,4 +194,36 @@ def jacobian_dot_qd(chain: NumericChain, q, qd, frame: str = "tool") -> np.ndarr
     q = np.asarray(q, dtype=float)
     qd = np.asarray(qd, dtype=float)
     dJ = jacobian(chain, q + 1j * _H * qd, frame).imag / _H
+    return dJ @ qd
+
+
+def frame_placement(chain: NumericChain, q, link: int, placement) -> np.ndarray:
+    """⁰T of a frame fixed to ``link`` (0-based) at ``placement`` (4×4) in its link frame {link}."""
+    frames, _, _ = _frames(chain, np.asarray(q, dtype=complex))
+    return frames[link] @ np.asarray(placement, dtype=complex)
+
+
+def frame_jacobian(chain: NumericChain, q, link: int, placement) -> np.ndarray:
+    """6×n Jacobian of a frame's origin, rows [v; ω] in the base's axes (Pinocchio's
+    LOCAL_WORLD_ALIGNED): the joints that support ``link``, each from its axis in {0};
+    complex q allowed."""
+    q = np.asarray(q, dtype=complex)
+    frames, axes, points = _frames(chain, q)
+    p = (frames[link] @ np.asarray(placement, dtype=complex))[:3, 3]
+    J = np.zeros((6, len(chain.links)), dtype=complex)
+    for j in chain.topology.support(link):
+        if chain.links[j].joint == "revolute":
+            J[:3, j] = np.cross(axes[j], p - points[j])
+            J[3:, j] = axes[j]
+        else:
+            J[:3, j] = axes[j]
+    return J
+
+
+def frame_drift(chain: NumericChain, q, qd, link: int, placement) -> np.ndarray:
+    """J̇ q̇ of :func:`frame_jacobian` by the complex step: the classical acceleration of the
+    frame's origin and its angular acceleration at q̈ = 0, in the base's axes (6,)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    dJ = frame_jacobian(chain, q + 1j * _H * qd, link, placement).imag / _H
     return dJ @ qd

@@ -91,6 +91,8 @@ class NumericLink:
     axis: tuple | None = None  # urdf: joint axis in the joint frame (normalised here)
     coulomb_negative: float | None = None
     armature: float = 0.0
+    gamma: float = 0.0  # modified DH trees: Khalil-Kleinfinger's Rz(gamma) Tz(b) before Rx(alpha) Tx(a)
+    b: float = 0.0
 
     def __post_init__(self):
         if self.xyz is not None or self.rpy is not None or self.axis is not None:
@@ -106,7 +108,7 @@ class NumericLink:
             raise ValueError(f"joint must be one of {_JOINTS}, got {self.joint!r}")
         if self.coulomb_negative is None:
             object.__setattr__(self, "coulomb_negative", self.coulomb)
-        for name in ("alpha", "a", "d", "theta", "mass", "viscous", "coulomb", "coulomb_negative", "armature"):
+        for name in ("alpha", "a", "d", "theta", "gamma", "b", "mass", "viscous", "coulomb", "coulomb_negative", "armature"):
             object.__setattr__(self, name, float(_finite_array(getattr(self, name), (), name)))
         if self.mass < 0.0:
             raise ValueError(f"mass must be >= 0, got {self.mass}")
@@ -130,6 +132,17 @@ class NumericChain:
     links: tuple[NumericLink, ...]
     gravity: np.ndarray
     tool: tuple[float, float, float, float] | None = None
+    #: each link's parent (0-based, -1 the base; None: a serial chain); the tool is on the last link
+    parents: tuple[int, ...] | None = None
+
+    @property
+    def topology(self):
+        from ..kinematics.topology import Topology
+
+        return Topology.serial(len(self.links)) if self.parents is None else Topology(tuple(self.parents))
+
+    def parent(self, i: int) -> int:
+        return i - 1 if self.parents is None else self.parents[i]
 
     def __post_init__(self):
         if self.convention not in _CONVENTIONS:
@@ -138,6 +151,11 @@ class NumericChain:
         if not links or not all(isinstance(lk, NumericLink) for lk in links):
             raise ValueError("links must be a non-empty sequence of NumericLink")
         object.__setattr__(self, "links", links)
+        if self.parents is not None:
+            parents = tuple(int(p) for p in self.parents)
+            if len(parents) != len(links) or any(not (-1 <= p < i) for i, p in enumerate(parents)):
+                raise ValueError(f"parents must give each link -1 or an earlier link, got {parents}")
+            object.__setattr__(self, "parents", parents)
         object.__setattr__(self, "gravity", _finite_array(self.gravity, (3,), "gravity"))
         if self.tool is not None:
             size = 6 if self.convention == "urdf" else 4
@@ -197,7 +215,7 @@ def _vec(x, n, what):
 
 
 def _joint_steps(chain, q):
-    """List of n (4,4) transforms T_{(i-1)', i'}(q) between consecutive joint frames ({0'} = {0})."""
+    """List of n (4,4) transforms T_{p(i)', i'}(q), each joint frame in its parent's ({0'} = {0})."""
     steps = []
     for i, lk in enumerate(chain.links):
         if chain.convention == "urdf":  # {i} = {i-1} origin Rot(axis, q) (or Trans(axis q))
@@ -207,9 +225,9 @@ def _joint_steps(chain, q):
             continue
         qr, qp = (q[i], 0.0) if lk.joint == "revolute" else (0.0, q[i])
         if chain.convention == "modified_dh":
-            pre = _rx(lk.alpha) @ _trans(lk.a, 0, 0)
-        else:  # pre_i = post_{i-1} = Tx(a_{i-1}) Rx(alpha_{i-1}); identity for the first link
-            pre = _post(chain, i - 1) if i > 0 else np.eye(4)
+            pre = _rz(lk.gamma) @ _trans(0, 0, lk.b) @ _rx(lk.alpha) @ _trans(lk.a, 0, 0)  # Khalil-Kleinfinger's gamma, b
+        else:  # pre_i = post_{p(i)} = Tx(a_{p(i)}) Rx(alpha_{p(i)}); identity on the base
+            pre = _post(chain, chain.parent(i)) if chain.parent(i) >= 0 else np.eye(4)
         steps.append(pre @ _rz(lk.theta + qr) @ _trans(0, 0, lk.d + qp))
     return steps
 
@@ -236,11 +254,11 @@ def _mass_props(chain):
 
 
 def _joint_frames0(chain, q):
-    """(4,4) poses of the joint frames {i'} in {0}, i = 1..n."""
-    t, out = np.eye(4), []
-    for step in _joint_steps(chain, q):
-        t = t @ step
-        out.append(t)
+    """(4,4) poses of the joint frames {i'} in {0}, i = 1..n, out over the parents."""
+    out = []
+    for i, step in enumerate(_joint_steps(chain, q)):
+        p = chain.parent(i)
+        out.append(step if p < 0 else out[p] @ step)
     return out
 
 
@@ -267,7 +285,10 @@ def jacobian(chain, q, frame="tool"):
     tt = frames[-1] @ _tool_step(chain)
     p_tool = tt[:3, 3]
     jac = np.zeros((6, len(chain.links)))
+    support = chain.topology.support(len(chain.links) - 1)
     for i, (lk, t) in enumerate(zip(chain.links, frames)):
+        if i not in support:
+            continue
         z, o = t[:3, :3] @ _axis(chain, i), t[:3, 3]   # joint axis and a point on it, in {0}
         if lk.joint == "revolute":
             jac[:3, i], jac[3:, i] = _cross(z, p_tool - o), z
@@ -285,10 +306,11 @@ def _outward(chain, q, qd, qdd, vd0):
 
     Returns per link (w, wd, vd, vcd, F, N), each (3,): angular velocity, angular
     acceleration, origin acceleration, com acceleration, inertial force and moment."""
-    w, wd, vd = np.zeros(3), np.zeros(3), vd0            # 0w0 = 0w0dot = 0, 0v0dot = vd0
     out = []
     for i, (step, (m, pc, ic)) in enumerate(zip(_joint_steps(chain, q), _mass_props(chain))):
-        rt, p = step[:3, :3].T, step[:3, 3]                # {i'}_R_{(i-1)'} and (i-1)'P_{i'}
+        par = chain.parent(i)                               # from the parent's motion
+        w, wd, vd = (np.zeros(3), np.zeros(3), vd0) if par < 0 else out[par][:3]  # 0w0 = 0w0dot = 0, 0v0dot = vd0
+        rt, p = step[:3, :3].T, step[:3, 3]                # {i'}_R_{p(i)'} and p(i)'P_{i'}
         vd_new = rt @ (_cross(wd, p) + _cross(w, _cross(w, p)) + vd)   # (6.47) / (6.34)
         if chain.links[i].joint == "revolute":
             z = _axis(chain, i)
@@ -322,17 +344,25 @@ def inverse_dynamics(chain, q, qd, qdd, f_tip=None, *, gravity=True, friction=Tr
     vd0 = -chain.gravity if gravity else np.zeros(3)
     links = _outward(chain, q, qd, qdd, vd0)
     props = _mass_props(chain)
-    # "next" transforms: T_{i', (i+1)'} for i < n, and the tool for i = n
-    nexts = _joint_steps(chain, q)[1:] + [_tool_step(chain)]
-    f, nn = wrench[:3].copy(), wrench[3:].copy()          # (n+1)f_{n+1}, (n+1)n_{n+1}
-    tau = np.zeros(len(chain.links))
-    for i in reversed(range(len(chain.links))):           # inward iterations
-        r, p = nexts[i][:3, :3], nexts[i][:3, 3]           # i'_R_{i+1} and i'P_{i+1}
-        big_f, big_n = links[i][4], links[i][5]
-        pc = props[i][1]
-        rf = r @ f
-        nn = big_n + r @ nn + _cross(pc, big_f) + _cross(p, rf)            # (6.52)
-        f = rf + big_f                                                           # (6.51)
+    n = len(chain.links)
+    steps = _joint_steps(chain, q)
+    # f, n of each link about its origin: its own inertial terms, then each child's (and the
+    # tool's wrench on the last link) moved in by T_{i', c'}
+    fs = [links[i][4].copy() for i in range(n)]
+    ns = [links[i][5] + _cross(props[i][1], links[i][4]) for i in range(n)]
+    tool = _tool_step(chain)
+    tr, tp = tool[:3, :3], tool[:3, 3]
+    fs[-1] = fs[-1] + tr @ wrench[:3]
+    ns[-1] = ns[-1] + tr @ wrench[3:] + _cross(tp, tr @ wrench[:3])
+    tau = np.zeros(n)
+    for i in reversed(range(n)):                          # inward iterations, children before parents
+        f, nn = fs[i], ns[i]
+        par = chain.parent(i)
+        if par >= 0:
+            r, p = steps[i][:3, :3], steps[i][:3, 3]       # p'_R_{i'} and p'P_{i'}
+            rf = r @ f
+            ns[par] = ns[par] + r @ nn + _cross(p, rf)     # (6.52)
+            fs[par] = fs[par] + rf                         # (6.51)
         z = _axis(chain, i)
         tau[i] = nn @ z if chain.links[i].joint == "revolute" else f @ z       # (6.53) / (6.44)
     tau = tau + np.array([lk.armature for lk in chain.links]) * qdd                # drives' rotor inertia
@@ -399,8 +429,10 @@ def kinetic_energy(chain, q, qd):
     propagated outward (Craig ch. 5), not from M."""
     n = len(chain.links)
     q, qd = _vec(q, n, "q"), _vec(qd, n, "qd")
-    w, v, k = np.zeros(3), np.zeros(3), 0.0
+    k, vel = 0.0, []
     for i, (step, (m, pc, ic)) in enumerate(zip(_joint_steps(chain, q), _mass_props(chain))):
+        par = chain.parent(i)
+        w, v = (np.zeros(3), np.zeros(3)) if par < 0 else vel[par]
         rt, p = step[:3, :3].T, step[:3, 3]
         v = rt @ (v + _cross(w, p))                  # origin velocity (ch. 5 propagation)
         w = rt @ w
@@ -408,6 +440,7 @@ def kinetic_energy(chain, q, qd):
             w = w + qd[i] * _axis(chain, i)             # cf. (6.31)
         else:
             v = v + qd[i] * _axis(chain, i)             # sliding joint adds d_dot Z
+        vel.append((w, v))
         vc = v + _cross(w, pc)
         k += 0.5 * m * vc @ vc + 0.5 * w @ ic @ w                                # (6.69)
         k += 0.5 * chain.links[i].armature * qd[i] ** 2                           # the drive's rotor
@@ -471,20 +504,23 @@ def regressor(chain, q, qd, qdd, drives=(), *, gravity=True, friction=True, magn
     n = len(chain.links)
     vd0 = -chain.gravity if gravity else np.zeros(3)
     kin = [(w, wd, vd) for (w, wd, vd, _, _, _) in _outward(chain, q, qd, qdd, vd0)]
-    nexts = _joint_steps(chain, q)[1:] + [_tool_step(chain)]
+    steps = _joint_steps(chain, q)
+    topology = chain.topology
     asym = {i for kind, i in drives if kind == "fcn"}
     Y = np.zeros((n, 12 * n + len(drives)))
-    for j in range(n):  # link j's parameters move only joints 0..j
+    for j in range(n):  # link j's parameters move only the joints that support it
         w, wd, vd = kin[j]
         for k in range(10):
             m, ms, J = _in_joint_frame(chain, j, *_unit_parameters(k))
             f = m * vd + _cross(wd, ms) + _cross(w, _cross(w, ms))
             nn = J @ wd + _cross(w, J @ w) + _cross(ms, vd)
-            for i in range(j, -1, -1):
+            below = j
+            for i in reversed(topology.support(j)):
                 if i < j:  # (6.51), (6.52) with link i's own parameters zero
-                    r, p = nexts[i][:3, :3], nexts[i][:3, 3]
+                    r, p = steps[below][:3, :3], steps[below][:3, 3]
                     rf = r @ f
                     nn, f = r @ nn + _cross(p, rf), rf
+                    below = i
                 z = _axis(chain, i)
                 v = nn if chain.links[i].joint == "revolute" else f
                 Y[i, 10 * j + k] = np.linalg.norm(v) if magnitudes else v @ z   # (6.53) / (6.44)

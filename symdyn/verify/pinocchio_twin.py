@@ -46,7 +46,7 @@ Pinocchio in the same way as against the numeric Newton–Euler. Its table of fu
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Mapping
 
 import numpy as np
@@ -168,6 +168,8 @@ class PinocchioTwin:
     viscous: np.ndarray
     coulomb: np.ndarray
     coulomb_negative: np.ndarray | None = None
+    #: operational frame identifier (as in ``frame_placement_IDENT``) -> Pinocchio frame id
+    frames: dict = field(default_factory=dict)
 
     @property
     def dof(self) -> int:
@@ -226,24 +228,26 @@ def twin_model(robot: Robot, values: Mapping[sp.Symbol, float] | None = None, *,
 
 
 def _link_placements(robot: Robot, values) -> tuple[list[np.ndarray], list[np.ndarray], np.ndarray]:
-    """Placements of each joint frame in the previous joint frame, of each link frame {i} in
+    """Placements of each joint frame in its parent's joint frame, of each link frame {i} in
     its joint frame, and of the tool frame in the last joint frame (4x4 arrays)."""
     conv = robot.convention
     joint_in_parent, link_in_joint = [], []
     if conv == "modified_dh":
         for link in robot.links:
             alpha, a, d, theta = _dh(link.dh, values)
-            joint_in_parent.append(_Rx(alpha) @ _Tx(a) @ _Rz(theta) @ _Tz(d))
+            kk = _Rz(_f(link.dh.gamma, values)) @ _Tz(_f(link.dh.b, values))  # Khalil-Kleinfinger's gamma, b (trees)
+            joint_in_parent.append(kk @ _Rx(alpha) @ _Tx(a) @ _Rz(theta) @ _Tz(d))
             link_in_joint.append(np.eye(4))
         tool = np.eye(4)
         if robot.tool is not None:
             alpha, a, d, theta = _dh(robot.tool.dh, values)
             tool = _Rx(alpha) @ _Tx(a) @ _Rz(theta) @ _Tz(d)
     elif conv == "standard_dh":
-        post = np.eye(4)  # {i-1} in {(i-1)'}: Tx(a_{i-1}) Rx(alpha_{i-1}); identity for {0}
-        for link in robot.links:
+        post = np.eye(4)
+        for link in robot.links:  # {p(i)} in {p(i)'}: Tx(a_p) Rx(alpha_p); identity for {0}
             alpha, a, d, theta = _dh(link.dh, values)
-            joint_in_parent.append(post @ _Rz(theta) @ _Tz(d))
+            pre = link_in_joint[link.parent_index] if link.parent_index >= 0 else np.eye(4)
+            joint_in_parent.append(pre @ _Rz(theta) @ _Tz(d))
             post = _Tx(a) @ _Rx(alpha)
             link_in_joint.append(post)
         tool = post.copy()
@@ -281,18 +285,27 @@ def twin(robot: Robot, values: Mapping[sp.Symbol, float] | None = None, *, overr
     joint_in_parent, link_in_joint, tool = _link_placements(robot, values)
     model = pin.Model()
     model.name = robot.name
-    parent = 0
     link_frames = []
+    jids: list[int] = []
     for i, (link, placement, post) in enumerate(zip(robot.links, joint_in_parent, link_in_joint), start=1):
+        parent = 0 if link.parent_index < 0 else jids[link.parent_index]  # the universe, or the parent's joint
         jid = model.addJoint(parent, _joint_model(robot, link, values), _se3(placement), f"joint{i}")
+        jids.append(jid)
         m = _f(link.mass, values)
         com = np.array([_f(c, values) for c in link.com], float)
         inertia = np.array([[_f(link.inertia[r, c], values) for c in range(3)] for r in range(3)], float)
         R, p = post[:3, :3], post[:3, 3]
         model.appendBodyToJoint(jid, pin.Inertia(m, R @ com + p, R @ inertia @ R.T), pin.SE3.Identity())
         link_frames.append(model.addFrame(pin.Frame(f"link{i}", jid, _se3(post), pin.FrameType.OP_FRAME), False))
-        parent = jid
-    tool_id = model.addFrame(pin.Frame(TOOL_FRAME, parent, _se3(tool), pin.FrameType.OP_FRAME), False)
+    tool_id = model.addFrame(pin.Frame(TOOL_FRAME, jids[-1], _se3(tool), pin.FrameType.OP_FRAME), False)
+    from ..kinematics.operational import frame_identifiers
+
+    frames = {}
+    for ident, fr in zip(frame_identifiers(fr.name for fr in robot.frames), robot.frames):  # fixed to their link frames
+        frames[ident] = model.addFrame(pin.Frame(f"frame:{fr.name}", jids[fr.link], _se3(link_in_joint[fr.link] @ _origin(fr.origin, values)),
+                                                 pin.FrameType.OP_FRAME), False)
+    if not robot.frames and robot.frame_names:  # a chain's one frame: its tool
+        frames[frame_identifiers(robot.frame_names)[0]] = tool_id
     model.gravity.linear = np.array([_f(g, values) for g in robot.gravity], float)
     model.armature = np.array([_f(link.armature, values) for link in robot.links], float)
     task = robot.task
@@ -307,6 +320,7 @@ def twin(robot: Robot, values: Mapping[sp.Symbol, float] | None = None, *, overr
         viscous=viscous,
         coulomb=coulomb,
         coulomb_negative=negative,
+        frames=frames,
     )
 
 
@@ -408,6 +422,25 @@ class _Algorithms:
         dJ = np.array(pin.getFrameJacobianTimeVariation(self.m, self.d, self.t.tool, self._ref_frame()))
         return (dJ @ qd)[list(self.t.task_rows)]
 
+    def frame_placement(self, frame: int, q):
+        self.pin.framesForwardKinematics(self.m, self.d, q)
+        return np.array(self.d.oMf[frame].homogeneous)
+
+    def frame_jacobian(self, frame: int, q):
+        """getFrameJacobian in LOCAL_WORLD_ALIGNED: rows [v; w] of the frame's origin, base axes."""
+        pin = self.pin
+        pin.computeJointJacobians(self.m, self.d, q)
+        pin.updateFramePlacements(self.m, self.d)
+        return np.array(pin.getFrameJacobian(self.m, self.d, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED))
+
+    def frame_drift(self, frame: int, q, qd):
+        """getFrameClassicalAcceleration at qdd = 0 in LOCAL_WORLD_ALIGNED: J̇ q̇ of the frame's origin."""
+        pin = self.pin
+        pin.forwardKinematics(self.m, self.d, q, qd, np.zeros(self.n))
+        pin.updateFramePlacements(self.m, self.d)
+        a = pin.getFrameClassicalAcceleration(self.m, self.d, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        return np.concatenate([np.array(a.linear), np.array(a.angular)])
+
     def kinetic(self, q, qd):
         return float(self.pin.computeKineticEnergy(self.m, self.d, q, qd))
 
@@ -462,6 +495,10 @@ def functions(t: PinocchioTwin) -> dict:
         "kinetic_energy": lambda s: A.kinetic(s["q"], s["qd"]),
         "potential_energy": lambda s: A.potential(s["q"]),
     }
+    for ident, fid in t.frames.items():
+        table[f"frame_placement_{ident}"] = lambda s, fid=fid: A.frame_placement(fid, s["q"])
+        table[f"frame_jacobian_{ident}"] = lambda s, fid=fid: A.frame_jacobian(fid, s["q"])
+        table[f"frame_drift_{ident}"] = lambda s, fid=fid: A.frame_drift(fid, s["q"], s["qd"])
     if t.task_frame is not None:
         table.update({
             "jacobian": lambda s: A.J(s["q"]),

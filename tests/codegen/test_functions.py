@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from symdyn.codegen.functions import CARTESIAN, FUNCTIONS, IDENTIFICATION, NEEDS, closed_form, names
+from symdyn.codegen.functions import CARTESIAN, FRAME_FUNCTIONS, FUNCTIONS, IDENTIFICATION, NEEDS, closed_form, function, names
 from symdyn.codegen.spec import function_names
 from symdyn.verify import check as CHK
 
@@ -20,9 +20,10 @@ from support.shared import ROOT, dynamics, generated, robot
 def test_every_spec_is_its_registry_entry_in_registry_order(name):
     gen, _, _ = generated(name)
     has_task = robot(name).task is not None
-    assert [s.name for s in gen.specs] == names(has_task) == function_names(gen.dynamics)
+    assert [s.name for s in gen.specs] == names(has_task, True, ("tool",)) == function_names(gen.dynamics)
+    assert {f"{fam}_tool" for fam in FRAME_FUNCTIONS} <= {s.name for s in gen.specs}  # a chain's one frame: its tool
     for s in gen.specs:
-        f = FUNCTIONS[s.name]
+        f = function(s.name)
         assert (tuple(a.name for a in s.inputs), tuple(a.name for a in s.outputs), s.status) == (f.inputs, f.outputs, f.status)
         assert s.equation == f.equation
         assert s.summary.startswith(f.summary.split("$")[0]) and "$" not in s.summary
@@ -45,10 +46,12 @@ def test_every_function_has_a_reference_and_its_closed_form_is_the_emitted_value
     at = bind(d, values, inputs["q"], inputs["qd"], inputs["qdd"])
     at.update({s: inputs["f_tip"][:, k] for k, s in enumerate(TIP_FORCE + TIP_MOMENT)})
     for name, f in FUNCTIONS.items():
+        if name in FRAME_FUNCTIONS:  # emitted once per frame: planar_2r's one frame is its tool
+            name = f"{name}_tool"
         ref = CHK.reference(r, values, name, inputs)
         assert ref.shape[0] == 3 and np.isfinite(ref).any(), name
         form = closed_form(d, name)
-        assert (form is None) == (f.attribute is None), name
+        assert (form is None) == (f.attribute is None and f.kind != "frame"), name
         if form is not None:
             got = evaluate_matrix(sp.Matrix(form), at)
             assert CHK.relative_error(got.reshape(ref.shape), ref) < 1e-9, name
@@ -62,8 +65,9 @@ def test_the_pinocchio_twin_and_the_readme_name_registered_functions_only():
     source = inspect.getsource(PT.functions)
     keys = set(re.findall(r'^\s+"([a-z_]+)": lambda', source, re.M))
     assert keys and keys <= set(FUNCTIONS)
+    assert {fam for fam in FRAME_FUNCTIONS if f'table[f"{fam}_{{ident}}"]' in source} == set(FRAME_FUNCTIONS)
     readme = (ROOT / "README.md").read_text()
-    listed = set(re.findall(r"`NAME_([a-z_]+)\(", readme))
+    listed = set(re.findall(r"`NAME_([a-z_]+)\(", readme)) | set(re.findall(r"`NAME_(frame_[a-z]+)_FRAME\(", readme))
     helpers = {"params", "params_default"}  # the MATLAB and C parameter helpers
     assert set(FUNCTIONS) <= listed, set(FUNCTIONS) - listed
     assert listed - set(FUNCTIONS) <= helpers, listed - set(FUNCTIONS)

@@ -106,7 +106,7 @@ def test_a_targets_folder_is_written_as_part_of_the_set_and_keeps_the_users_file
     robot = symdyn.load_robot(ROOT / "robots" / "one_link.yaml")
     _, written = generate(robot, tmp_path, targets=("c", "matlab"), functions=["mass_matrix"])
     folder = tmp_path / "one_link"
-    assert {p.relative_to(folder).as_posix() for p in written} == {"one_link_dynamics.h", "matlab/one_link_mass_matrix.m"}
+    assert {p.relative_to(folder).as_posix() for p in written} == {"one_link_dynamics.h", "matlab/one_link_mass_matrix.m", "matlab/one_link_model.m"}
     (folder / "mine.txt").write_text("mine")
     (folder / "matlab" / "mine.m").write_text("% mine")
     old_inode = (folder / "matlab" / "one_link_mass_matrix.m").stat().st_ino

@@ -102,7 +102,7 @@ def _sym(M):
     (f'<link name="a">{INERTIAL.format(c="0 0 0", r="0 0 0", m=1, i=0.1)}</link><link name="b">{INERTIAL.format(c="0 0 0", r="0 0 0", m=1, i=0.1)}</link>'
      '<link name="c">' + INERTIAL.format(c="0 0 0", r="0 0 0", m=1, i=0.1) + '</link>'
      '<joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint>'
-     '<joint name="j2" type="revolute"><parent link="a"/><child link="c"/><axis xyz="0 0 1"/></joint>', "the chain branches (to b, c): choose the end with --tip LINK"),
+     '<joint name="j2" type="revolute"><parent link="a"/><child link="c"/><axis xyz="0 0 1"/></joint>', "the chain branches (ends: b, c): choose one end with --tip LINK, or import the whole tree with --tree (--list shows it)"),
     ('<link name="a"/><link name="b"/><joint name="j" type="floating"><parent link="a"/><child link="b"/></joint>', "no moving (revolute, continuous or prismatic) joint below link 'a'"),
     ('<link name="a"/><link name="b"/><joint name="j" type="ball"><parent link="a"/><child link="b"/></joint>', "joint 'j': unknown joint type 'ball' (URDF joint types: revolute, continuous, prismatic, fixed, floating, planar)"),
     ('<link name="a"/><link name="b"/><link name="c"/><joint name="j" type="revolute"><parent link="a"/><child link="b"/></joint>'

@@ -3,6 +3,11 @@
 1. Random YAML documents, mutated robot files and random expression strings:
    ``load_robot`` returns a Robot or raises SymdynError whose message is one line naming the
    source; never another exception.
+3. Random kinematic trees (2-8 links hanging from random earlier links or the base, URDF
+   origins or modified DH with Khalil-Kleinfinger's gamma and b, prismatic joints, dense
+   inertias, operational frames): generated numpy = numeric Newton-Euler = numeric Lagrange =
+   Pinocchio (when installed) for tau, M, G and every frame's placement, Jacobian and drift;
+   M_ij exactly 0 for joints on different branches.
 2. Random valid serial robots (1-6 joints, modified DH, standard DH or URDF-style origins,
    revolute and prismatic joints, random physically valid inertias, random gravity):
    Newton-Euler (generated numpy and C) = the numeric Newton-Euler = the numeric Lagrange
@@ -42,8 +47,8 @@ from symdyn.verify.model import numeric_chain
 ROOT = Path(__file__).resolve().parents[2]
 PROFILE = os.environ.get("HYPOTHESIS_PROFILE") or ("ci" if os.environ.get("CI") else "default")
 EXAMPLES = {
-    "default": {"documents": 150, "mutations": 150, "expressions": 300, "robots": 2},
-    "ci": {"documents": 1500, "mutations": 1500, "expressions": 3000, "robots": 200},
+    "default": {"documents": 150, "mutations": 150, "expressions": 300, "robots": 2, "trees": 3},
+    "ci": {"documents": 1500, "mutations": 1500, "expressions": 3000, "robots": 200, "trees": 40},
 }[PROFILE if PROFILE in ("default", "ci") else "default"]
 #: the random robots in this many tests, each a share of EXAMPLES["robots"]
 ROBOT_SHARDS = 4 if EXAMPLES["robots"] >= 40 else 1
@@ -207,7 +212,7 @@ def _all_paths_agree(description, seed):
         tau_ne = np.array([NE.inverse_dynamics(chain, *s) for s in zip(Q, QD, QDD)])
         tau_la = np.array([NL.inverse_dynamics(chain, *s) for s in zip(Q, QD, QDD)])
         # the references take the description's numbers as given; the derivation takes angles
-        # within 1e-9 rad of right angles as exact (a theta of 1e-9 becomes 0): the change counts
+        # within the tolerance of right angles as exact (a theta of 1e-11 becomes 0): the change counts
         tol = max(1e-10, 100 * dyn.structure.largest)
         assert CHK.relative_error(tau_np, tau_ne) < tol
         assert CHK.relative_error(tau_la, tau_ne) < 1e-9
@@ -237,3 +242,121 @@ def _all_paths_agree(description, seed):
     assert np.abs(S + np.swapaxes(S, 1, 2)).max() <= 1e-6 * scale
     assert CHK.relative_error(np.einsum("kij,kj->ki", Cm, QD), module.inverse_dynamics(Q, QD, 0 * QDD) - module.gravity_terms(Q)
                               - np.array([NE.friction_terms(chain, qd) for qd in QD])) < 1e-10
+
+
+# -- 3. kinematic trees --------------------------------------------------------------------------------
+
+
+@st.composite
+def trees(draw):
+    """A random fixed-base tree: each link hangs from a random earlier link or the base."""
+    n = draw(st.integers(2, 8))
+    convention = draw(st.sampled_from(["urdf", "urdf", "modified_dh"]))
+    angle = st.one_of(st.sampled_from([0.0, math.pi / 2, -math.pi / 2, math.pi]), finite(-math.pi, math.pi))
+    length = st.one_of(st.just(0.0), finite(-0.5, 0.5))
+    links = []
+    for i in range(n):
+        parent = draw(st.integers(-1, i - 1))
+        link = {"name": f"b{i + 1}", "joint": draw(st.sampled_from(["revolute", "revolute", "prismatic"])),
+                "mass": draw(finite(0.1, 5.0)), "com": [draw(finite(-0.2, 0.2)) for _ in range(3)], "inertia": draw(inertias())}
+        if parent != i - 1:
+            link["parent"] = "base" if parent < 0 else f"b{parent + 1}"
+        if convention == "urdf":
+            link["origin"] = {"xyz": [draw(length) for _ in range(3)], "rpy": [draw(angle) for _ in range(3)]}
+            axis = draw(st.one_of(st.sampled_from([[0, 0, 1], [0, 1, 0], [1, 0, 0], [0, 0, -1]]),
+                                  st.lists(finite(-1, 1), min_size=3, max_size=3).filter(lambda v: sum(x * x for x in v) > 0.1)))
+            link["axis"] = [float(x) for x in axis]
+        else:
+            link.update({"alpha": draw(angle), "a": draw(length), "d": draw(length), "theta": draw(angle),
+                         "gamma": draw(angle), "b": draw(length)})
+        if draw(st.booleans()):
+            link["friction"] = {"viscous": draw(finite(0, 1)), "coulomb": draw(finite(0, 0.5))}
+        links.append(link)
+    frames = [{"name": f"f{k + 1}", "link": f"b{draw(st.integers(1, n))}",
+               "origin": {"xyz": [draw(length) for _ in range(3)], "rpy": [draw(angle) for _ in range(3)]}}
+              for k in range(draw(st.integers(1, 3)))]
+    g = [draw(finite(-1, 1)) for _ in range(3)]
+    gravity = [0.0, 0.0, -9.81] if draw(st.booleans()) else [9.81 * x for x in g]
+    return {"symdyn": 1, "name": "fuzz_tree", "convention": convention, "gravity": gravity, "links": links, "frames": frames}
+
+
+TREE_SHARDS = 2 if EXAMPLES["trees"] >= 20 else 1
+
+
+def _tree_shard(k: int):
+    def test(description, seed):
+        _tree_paths_agree(description, seed)
+
+    test.__name__ = test.__qualname__ = "test_random_trees_all_paths_agree" + (f"_{k + 1}" if TREE_SHARDS > 1 else "")
+    test = given(trees(), st.integers(0, 2**16))(test)
+    if TREE_SHARDS > 1:
+        test = settings(max_examples=EXAMPLES["trees"] // TREE_SHARDS, **{**COMMON, "derandomize": False})(test)
+        return fixed_seed(20261220 + k)(test)
+    return settings(max_examples=EXAMPLES["trees"], **COMMON)(test)
+
+
+for _k in range(TREE_SHARDS):
+    _test = _tree_shard(_k)
+    globals()[_test.__name__] = _test
+del _k, _test
+
+
+def _tree_paths_agree(description, seed):
+    from symdyn.kinematics.topology import Topology
+    from symdyn.kinematics.operational import frame_identifiers
+
+    r = symdyn.load_robot(description)
+    n = r.dof
+    dyn = symdyn.derive(r, cartesian=False)
+    idents = frame_identifiers(r.frame_names)
+    names = FUNCTIONS + [f"{fam}_{i}" for i in idents for fam in ("frame_placement", "frame_jacobian", "frame_drift")]
+    specs = function_specs(dyn, names)
+    values = CHK.check_values(r)
+    chain = numeric_chain(r, values)
+    x = CHK.random_inputs(n, 4, seed)
+    Q, QD, QDD = x["q"], x["qd"], x["qdd"]
+    tol = max(1e-10, 100 * dyn.structure.largest)
+    with tempfile.TemporaryDirectory(prefix="symdyn-fuzz-") as tmp:
+        path = Path(tmp) / "fuzz_tree_dynamics.py"
+        path.write_text(render_python(dyn, specs))
+        module = load_module(path)
+    tau = module.inverse_dynamics(Q, QD, QDD)
+    assert CHK.relative_error(tau, np.array([NE.inverse_dynamics(chain, *s) for s in zip(Q, QD, QDD)])) < tol
+    assert CHK.relative_error(tau, np.array([NL.inverse_dynamics(chain, *s) for s in zip(Q, QD, QDD)])) < tol
+    M = module.mass_matrix(Q)
+    assert CHK.relative_error(M, np.array([NE.mass_matrix(chain, q) for q in Q])) < tol
+    topo = Topology(r.parents)
+    for i in range(n):  # joints on different branches: an exact zero
+        for j in range(n):
+            if not topo.related(i, j):
+                assert sp_zero(dyn.M[i, j]) and np.all(M[:, i, j] == 0.0), (i, j)
+    assert np.all(np.linalg.eigvalsh(M) > 0)
+    qdd, status = module.forward_dynamics(Q, QD, tau)
+    assert np.all(status == 0)
+    assert np.all(np.abs(qdd - QDD).max(axis=1) <= 1e-9 * np.maximum(1.0, np.linalg.cond(M)))
+    placements = CHK.frame_placements(r, values)
+    for ident, name in zip(idents, r.frame_names):
+        link, T = placements[ident]
+        for k, (q, qd) in enumerate(zip(Q, QD)):
+            assert CHK.relative_error(module.frame_placement(q, name), NL.frame_placement(chain, q, link, T).real) < tol
+            assert CHK.relative_error(module.frame_jacobian(q, name), NL.frame_jacobian(chain, q, link, T).real) < tol
+            assert CHK.relative_error(module.frame_drift(q, qd, name), NL.frame_drift(chain, q, qd, link, T)) < tol
+    try:
+        from symdyn.verify import pinocchio_twin as PT
+
+        twin = PT.twin(r, values)
+    except ImportError:
+        return
+    A = PT._Algorithms(twin)
+    for k, (q, qd, qdd_) in enumerate(zip(Q, QD, QDD)):
+        assert CHK.relative_error(tau[k], A.tau(q, qd, qdd_)) < tol
+        for ident, name in zip(idents, r.frame_names):
+            fid = twin.frames[ident]
+            assert CHK.relative_error(module.frame_jacobian(q, name), A.frame_jacobian(fid, q)) < tol
+            assert CHK.relative_error(module.frame_drift(q, qd, name), A.frame_drift(fid, q, qd)) < tol
+
+
+def sp_zero(e) -> bool:
+    import sympy as sp
+
+    return sp.sympify(e) == 0

@@ -119,7 +119,7 @@ def test_derivation_matches_pinocchio(name):
     got = _derived(dyn, inputs)
     for fn in NAMES:
         assert CHK.relative_error(got[fn], want[fn]) < TOL, (fn, CHK.relative_error(got[fn], want[fn]), dyn.structure.summary())
-    assert dyn.structure.largest <= 1e-9
+    assert dyn.structure.largest <= 1e-10
     if name in ("icub_left_arm_bent", "tiago_arm"):
         assert dyn.joint_frames == "modified_dh"
 

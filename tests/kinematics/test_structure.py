@@ -120,7 +120,7 @@ def test_an_angle_just_outside_the_tolerance_warns_and_stays():
     doc["links"][1]["alpha"] = -1.5708
     r = symdyn.load_robot(doc)
     assert [str(w) for w in r.warnings] == [
-        "<dict>: links[1].alpha: warning: angle -1.5708 is 3.7e-06 rad from -pi/2 (angles within 1e-09 rad of a multiple of pi/2 "
+        "<dict>: links[1].alpha: warning: angle -1.5708 is 3.7e-06 rad from -pi/2 (angles within 1e-10 rad of a multiple of pi/2 "
         "are taken as exact): write -pi/2 if that is meant, or take them as exact with 'tolerance: 1e-5' in the description "
         "(import-urdf --tolerance 1e-5 writes it) or --tolerance 1e-5 on derive, check, count and latex"]
     assert not chain_of(r).structure.snaps

@@ -11,7 +11,7 @@ function [M, h] = matlab_3r_dynamics_terms(q, qd)
 %   Regenerate with `symdyn derive --targets matlab`.
 %   description: matlab_3r.yaml (sha256 35bf0e762ebbc60161cccb7eea66f5e48fd3dee4ada75b5e3b0a452cdcd15bf6)
 %   convention: modified_dh; method: newton_euler
-%   structure: no number changed (tolerance 1e-09); joint frames: description
+%   structure: no number changed (tolerance 1e-10); joint frames: description
   if nargin < 2
     error('matlab_3r:arguments', 'matlab_3r_dynamics_terms takes 2 arguments');
   end

@@ -9,7 +9,7 @@ function [u] = matlab_3r_potential_energy(q)
 %   Regenerate with `symdyn derive --targets matlab`.
 %   description: matlab_3r.yaml (sha256 35bf0e762ebbc60161cccb7eea66f5e48fd3dee4ada75b5e3b0a452cdcd15bf6)
 %   convention: modified_dh; method: newton_euler
-%   structure: no number changed (tolerance 1e-09); joint frames: description
+%   structure: no number changed (tolerance 1e-10); joint frames: description
   if nargin < 1
     error('matlab_3r:arguments', 'matlab_3r_potential_energy takes 1 argument');
   end

@@ -16,7 +16,7 @@ function [dqdd_dq, dqdd_dqd, Minv, status] = planar_2r_forward_dynamics_derivati
 %   Regenerate with `symdyn derive --targets matlab`.
 %   description: planar_2r.yaml (sha256 4c90d8e1bf9c90023cb421e898a74920fe515da7fc099ad8e10d18de59a1ac63)
 %   convention: modified_dh; method: newton_euler
-%   structure: no number changed (tolerance 1e-09); joint frames: description
+%   structure: no number changed (tolerance 1e-10); joint frames: description
   if nargin < 3
     error('planar_2r:arguments', 'planar_2r_forward_dynamics_derivatives takes 3 arguments and the optional parameters p');
   end

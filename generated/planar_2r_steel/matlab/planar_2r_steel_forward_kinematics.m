@@ -11,7 +11,7 @@ function [T] = planar_2r_steel_forward_kinematics(q, p)
 %   Regenerate with `symdyn derive --targets matlab`.
 %   description: planar_2r_steel.yaml (sha256 17153db8efb3810c2b8e188f85ea75b8b193c0f94b7a6b6abd1fbba976814162)
 %   convention: modified_dh; method: newton_euler
-%   structure: no number changed (tolerance 1e-09); joint frames: description
+%   structure: no number changed (tolerance 1e-10); joint frames: description
   if nargin < 1
     error('planar_2r_steel:arguments', 'planar_2r_steel_forward_kinematics takes 1 argument and the optional parameters p');
   end

@@ -14,7 +14,7 @@ function [tau] = planar_2r_steel_inverse_dynamics_wrench(q, qd, qdd, f_tip, p)
 %   Regenerate with `symdyn derive --targets matlab`.
 %   description: planar_2r_steel.yaml (sha256 17153db8efb3810c2b8e188f85ea75b8b193c0f94b7a6b6abd1fbba976814162)
 %   convention: modified_dh; method: newton_euler
-%   structure: no number changed (tolerance 1e-09); joint frames: description
+%   structure: no number changed (tolerance 1e-10); joint frames: description
   if nargin < 4
     error('planar_2r_steel:arguments', 'planar_2r_steel_inverse_dynamics_wrench takes 4 arguments and the optional parameters p');
   end

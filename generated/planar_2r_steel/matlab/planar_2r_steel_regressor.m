@@ -13,7 +13,7 @@ function [Y] = planar_2r_steel_regressor(q, qd, qdd, p)
 %   Regenerate with `symdyn derive --targets matlab`.
 %   description: planar_2r_steel.yaml (sha256 17153db8efb3810c2b8e188f85ea75b8b193c0f94b7a6b6abd1fbba976814162)
 %   convention: modified_dh; method: newton_euler
-%   structure: no number changed (tolerance 1e-09); joint frames: description
+%   structure: no number changed (tolerance 1e-10); joint frames: description
   if nargin < 3
     error('planar_2r_steel:arguments', 'planar_2r_steel_regressor takes 3 arguments and the optional parameters p');
   end

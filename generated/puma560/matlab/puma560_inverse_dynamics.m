@@ -11,7 +11,7 @@ function [tau] = puma560_inverse_dynamics(q, qd, qdd)
 %   Regenerate with `symdyn derive --targets matlab`.
 %   description: puma560.yaml (sha256 9f6598411f2f55399006b4e83631c1a74111157140af8b64e51504b1a4dca96e)
 %   convention: modified_dh; method: newton_euler
-%   structure: no number changed (tolerance 1e-09); joint frames: description
+%   structure: no number changed (tolerance 1e-10); joint frames: description
   if nargin < 3
     error('puma560:arguments', 'puma560_inverse_dynamics takes 3 arguments');
   end

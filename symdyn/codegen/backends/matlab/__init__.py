@@ -99,6 +99,7 @@ def matlab_files(dyn, specs, contexts=None) -> dict[str, str]:
         files[f"matlab/{name}_{spec.name}.m"] = _template("matlab/function.m.j2").render(f=f, **ctx)
     if ctx["has_params"]:
         files[f"matlab/{name}_params.m"] = _template("matlab/params.m.j2").render(**ctx)
+    files[f"matlab/{name}_model.m"] = _template("matlab/model.m.j2").render(**ctx)
     return files
 
 

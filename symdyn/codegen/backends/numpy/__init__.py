@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from ...body import Line, Namer, body
+from ...functions import FRAME_FUNCTIONS, frame_function
 from ...render import _common, _template, shared_context
 from .. import Backend
 from .printer import NumpyPrinter
@@ -93,6 +94,8 @@ def render_python(dyn, specs, contexts=None) -> str:
     ctx = _common(dyn, specs)
     ctx["linearize"] = any(s.name == "forward_dynamics_derivatives" for s in specs)
     ctx["functions"] = contexts if contexts is not None else [numpy_context(dyn, s) for s in specs]
+    built = {s.name for s in specs}  # frame_placement(q, frame) & co. dispatch to the frames whose functions are here
+    ctx["dispatch"] = [f for f in ctx["frames"] if all(frame_function(fam, f["ident"]) in built for fam in FRAME_FUNCTIONS)]
     return _template("python/dynamics.py.j2").render(**ctx)
 
 
