@@ -39,6 +39,11 @@ FUNCTIONS = ("rnea", "crba_local", "crba_world", "aba_local", "aba_world", "grav
 C_FLAGS = ("-O3", "-march=native")
 
 
+def functions_of(context: dict) -> tuple[str, ...]:
+    """The CasADi functions generated for a robot: FUNCTIONS, and its frame's Jacobian (trees)."""
+    return FUNCTIONS + (("frame_jacobian",) if context.get("frame") else ())
+
+
 def casadi_dirs() -> tuple[Path, Path] | None:
     """(include dir, dir of libcasadi.so) of the casadi wheel, or None when it is not installed."""
     spec = importlib.util.find_spec("casadi")
@@ -129,7 +134,7 @@ class CasadiBaseline:
 
     def declared(self, context: dict) -> dict:
         """What the timing driver needs before the code exists: the functions' names."""
-        return {"functions": [f"{context['prefix']}_ca_{f}" for f in FUNCTIONS]}
+        return {"functions": [f"{context['prefix']}_ca_{f}" for f in functions_of(context)]}
 
     def start(self, contexts: list[dict]) -> None:
         # copies, with their folders fixed now: the caller may add to its own contexts later
@@ -182,7 +187,7 @@ class CasadiBaseline:
         result = {}
         for c, folder in self._contexts:
             p = c["prefix"]
-            names = [f"{p}_ca_{f}" for f in FUNCTIONS]
+            names = [f"{p}_ca_{f}" for f in functions_of(c)]
             result[p] = {
                 "header": str(folder / f"{p}_casadi.h"),
                 "source": folder / f"{p}_casadi.c",

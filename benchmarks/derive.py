@@ -13,6 +13,11 @@ total time in n. Targets (issue 8): puma560 <= 10 s (stretch 4 s), panda <= 60 s
 no faster than n^3. Issue 18: the full build (every function, C + numpy + report, ``--jobs 1``)
 of a 6R arm (puma560, and the dense benchmarks/robots/puma_dense.yaml) <= 5 s, panda <= 12 s.
 
+``--trees NAME ...`` (default none; e.g. ``allegro baxter``) times whole kinematic trees of
+example-robot-data as ``symdyn import-urdf --tree`` takes them (EXAMPLE_TREES of
+tests/support/urdf_models.py), the same full build with ``--jobs 1``. Target (issue 29): the
+allegro hand (16 joints, four fingers) <= 30 s.
+
 ``--lagrange`` times ``symdyn.derive(robot, method="lagrange")`` instead (the symbolic Lagrangian
 of 6.69-6.77 through named temporaries) on the 4-dof spatial test arm and 6R arms, and checks
 its torque against Newton-Euler's at random states. Targets: 4 dof <= 20 s, 6R <= 120 s.
@@ -36,7 +41,7 @@ sys.path.insert(0, str(ROOT / "tests"))  # the tests' support helpers (random ch
 
 STAGES = ("kinematics", "newton_euler", "cartesian", "optimize", "emit_c", "emit_python")
 #: robot -> seconds (issue 18: full build, --jobs 1)
-TARGETS = {"puma560": 5.0, "puma_dense": 5.0, "panda": 12.0}
+TARGETS = {"puma560": 5.0, "puma_dense": 5.0, "panda": 12.0, "allegro": 30.0}
 LAGRANGE_TARGETS = {"spatial_4dof": 20.0, "puma560": 120.0, "puma_dense": 120.0, "stanford_arm": 120.0}
 EXTRA = {"puma_dense": ROOT / "benchmarks" / "robots" / "puma_dense.yaml", "spatial_4dof": ROOT / "tests" / "robots" / "spatial_4dof.yaml"}
 
@@ -81,6 +86,10 @@ def measure_one(spec: str) -> dict:
     if spec.startswith("chain:"):
         n = int(spec.split(":")[1])
         robot = symdyn.load_robot(spatial_chain(n, seed=n, prismatic=(n - 2,) if n > 3 else ()))
+    elif spec.startswith("tree:"):
+        from support import urdf_models as UM
+
+        robot = UM.example_tree(spec.split(":", 1)[1])[0]
     else:
         robot = _robot(spec)
     start = time.perf_counter()
@@ -113,6 +122,7 @@ def main() -> None:
     parser.add_argument("--max-n", type=int, default=10, help="largest generic chain (default 10)")
     parser.add_argument("--robots", nargs="*", default=None, help="shipped robots, NAME or robots/NAME.yaml (default: every one)")
     parser.add_argument("--no-chains", action="store_true", help="skip the generic chains")
+    parser.add_argument("--trees", nargs="*", default=[], metavar="NAME", help="kinematic trees of example-robot-data (EXAMPLE_TREES: allegro, baxter, ...)")
     parser.add_argument("--lagrange", action="store_true", help="time the symbolic Lagrange derivation instead")
     parser.add_argument("--one", help=argparse.SUPPRESS)
     parser.add_argument("--one-lagrange", help=argparse.SUPPRESS)
@@ -137,6 +147,8 @@ def main() -> None:
     print(header + "\n" + "-" * len(header))
     for name in names:
         print(row(run(name)), flush=True)
+    for name in args.trees:
+        print(row(run(f"tree:{name}")), flush=True)
     if args.no_chains:
         return
     ns, times = [], []

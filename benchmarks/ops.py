@@ -19,6 +19,11 @@ structure recovered and the joint frames chosen by the derivation. ``panda_arm``
 figure: ``panda.urdf --tip panda_link8 --drop panda_hand`` must cost at most 1.05x the
 operations of robots/panda.yaml (the same link frames and inertias, Franka's modified-DH table)
 for inverse dynamics, mass matrix and gravity. Needs example-robot-data (the verify extra).
+
+Trees (``--trees NAME ...``, default ``allegro baxter``; issue 29): whole kinematic trees of
+example-robot-data as ``symdyn import-urdf --tree`` takes them (EXAMPLE_TREES), with every
+function's count, the frame functions of the benchmark's frame included, and how many entries of
+M are exact zeros (joints on different branches: never computed).
 """
 
 from __future__ import annotations
@@ -75,6 +80,8 @@ def main() -> None:
     parser.add_argument("--robots", nargs="*", default=None, help="robots/NAME.yaml (default: every shipped robot)")
     parser.add_argument("--urdf", nargs="*", default=["panda_arm"], metavar="NAME",
                         help="URDF robots of example-robot-data (default: panda_arm; 'none' for none)")
+    parser.add_argument("--trees", nargs="*", default=["allegro", "baxter"], metavar="NAME",
+                        help="kinematic trees of example-robot-data (EXAMPLE_TREES; default: allegro baxter; 'none' for none)")
     parser.add_argument("--all-functions", action="store_true", help="every emitted function, not only the main ones")
     args = parser.parse_args()
     names = args.robots if args.robots is not None else sorted(p.stem for p in (ROOT / "robots").glob("*.yaml")) + list(EXTRA)
@@ -85,6 +92,16 @@ def main() -> None:
     short = []
     robots = [(name, lambda n=name: symdyn.load_robot(EXTRA.get(n, ROOT / "robots" / f"{n}.yaml"))) for name in names]
     robots += [(f"{name} (URDF)", lambda n=name: _urdf_robot(n)) for name in urdf]
+    trees = [] if args.trees in (["none"], []) else args.trees
+    frames = {}
+    for name in trees:
+        def load(n=name):
+            from support import urdf_models as UM
+
+            robot, _, frame = UM.example_tree(n)
+            frames[f"{n} (tree)"] = frame
+            return robot
+        robots.append((f"{name} (tree)", load))
     for name, load in robots:
         robot = load()
         start = time.perf_counter()
@@ -92,8 +109,16 @@ def main() -> None:
         specs = function_specs(dyn)
         seconds = time.perf_counter() - start
         counts[name] = {s.name: s.ops() for s in specs}
+        bench_frame = None
+        if name in frames:
+            from symdyn.kinematics.operational import frame_identifiers
+
+            bench_frame = "frame_jacobian_" + dict(zip(robot.frame_names, frame_identifiers(robot.frame_names)))[frames[name]]
+            zeros = sum(1 for e in dyn._internal.raw.M if e == 0)
+            print(f"{name:<16} {robot.dof:>3} {'M: exact zeros':<26} {zeros:>6} of {robot.dof ** 2} entries (joints on different branches)")
         for spec in specs:
-            if not args.all_functions and spec.name not in MAIN and not (spec.name in MAIN_EXTRA and name in EXTRA):
+            if (not args.all_functions and spec.name not in MAIN and not (spec.name in MAIN_EXTRA and name in EXTRA)
+                    and spec.name != bench_frame):
                 continue
             c = spec.ops()
             note = ""

@@ -1,6 +1,7 @@
 """Speed: symdyn's generated C (and numpy) against Pinocchio and against CasADi's C of Pinocchio, side by side in one run.
 
 Run:  .venv/bin/python benchmarks/speed.py [--robots puma560 panda] [--urdf panda_hand icub_left_arm ...] [--states 1000]
+      .venv/bin/python benchmarks/speed.py --robots --trees allegro baxter   (kinematic trees: ID, M, FD, one frame Jacobian)
       .venv/bin/python benchmarks/speed.py --robots puma560 panda ur5 --urdf panda_hand --json out.json
 
 Needs the ``bench`` extra (``pip install '.[bench]'``: Pinocchio's ``pin`` wheel with its
@@ -45,6 +46,12 @@ against CasADi; ``panda_hand`` (the whole panda.urdf) is named ``panda_urdf``.
 numpy: the generated module's ``inverse_dynamics`` on 10,000 states in one batched call
 against a Python loop over ``pinocchio.rnea`` on the same states, interleaved the same way.
 
+``--trees NAME`` adds whole kinematic trees (EXAMPLE_TREES: allegro, baxter) as ``symdyn
+import-urdf --tree`` takes them, and times one operational frame's Jacobian too
+(``NAME_frame_jacobian_FRAME`` against ``computeFrameJacobian`` in LOCAL_WORLD_ALIGNED and its
+CasADi C); issue 29's targets for them: ID, M, FD and the frame Jacobian >= 3x Pinocchio and
+>= 1.5x CasADi.
+
 Targets: against Pinocchio, inverse dynamics >= 5x rnea, mass matrix >= 3x crba, forward
 dynamics >= 3x aba (issue 8 asked 3x / 2x / 2x), gravity >= 3x computeGeneralizedGravity;
 against CasADi >= 1.5x (stretch 2x) on every robot and function; batched numpy >= 10x the
@@ -79,6 +86,7 @@ from symdyn.codegen.modules import load_module  # noqa: E402
 
 #: symdyn's speed-up over Pinocchio (issue 8; inverse dynamics, M and forward dynamics raised by the CasADi issue)
 TARGETS = {"inverse_dynamics": 5.0, "mass_matrix": 3.0, "forward_dynamics": 3.0, "gravity_terms": 3.0, "dynamics_terms": None,
+           "frame_jacobian": 3.0,  # issue 29: one frame Jacobian >= 3x getFrameJacobian (computeFrameJacobian)
            "coriolis_matrix": 3.0,  # issue 18: Cm >= 3x pinocchio::computeCoriolisMatrix
            "inverse_dynamics_derivatives": 3.0, "forward_dynamics_derivatives": 3.0}  # issue 19: >= 3x computeRNEA/ABADerivatives
 #: symdyn's speed-up over CasADi's C of Pinocchio's algorithms: must, stretch (every cell of the JSON)
@@ -87,8 +95,11 @@ NUMPY_TARGET = 10.0
 #: the functions the driver times; --json reports the first four
 BENCH_FUNCTIONS = ("inverse_dynamics", "mass_matrix", "gravity_terms", "forward_dynamics", "dynamics_terms", "coriolis_matrix",
                    "inverse_dynamics_derivatives", "forward_dynamics_derivatives")
-#: Cm and the derivatives against Pinocchio only ("vs_casadi": null)
-JSON_FUNCTIONS = BENCH_FUNCTIONS[:4] + ("coriolis_matrix", "inverse_dynamics_derivatives", "forward_dynamics_derivatives")
+#: Cm and the derivatives against Pinocchio only ("vs_casadi": null); frame_jacobian: trees (--trees)
+JSON_FUNCTIONS = BENCH_FUNCTIONS[:4] + ("coriolis_matrix", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "frame_jacobian")
+#: issue 29's targets for trees: ID, M, FD and the frame Jacobian >= 3x Pinocchio (and >= 1.5x CasADi, as every robot)
+TREE_TARGET = 3.0
+#: --trees NAME: whole trees of example-robot-data (tests/support/urdf_models.py EXAMPLE_TREES), one frame's Jacobian timed
 #: names in the --json output (the whole example-robot-data panda.urdf, hand locked and merged)
 JSON_NAMES = {"panda_hand": "panda_urdf"}
 DEFINES = ("BOOST_MPL_LIMIT_LIST_SIZE=30", "BOOST_MPL_LIMIT_VECTOR_SIZE=30", "BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
@@ -119,8 +130,10 @@ def include_dirs() -> list[Path]:
     return dirs
 
 
-def model_context(robot, prefix: str) -> dict:
-    """The twin's joints as numbers for the driver template."""
+def model_context(robot, prefix: str, frame: str | None = None) -> dict:
+    """The twin's joints as numbers for the driver template (and the operational frame ``frame``
+    whose Jacobian is timed)."""
+    from symdyn.kinematics.operational import frame_identifiers
     from symdyn.verify import pinocchio_twin as PT
 
     t = PT.twin(robot)
@@ -138,11 +151,10 @@ def model_context(robot, prefix: str) -> dict:
             model = f"pinocchio::JointModel{short}({', '.join(_num(a) for a in axis)})"
         else:
             raise SystemExit(f"{robot.name}: joint {j} is {short}, not supported by the benchmark driver")
-        if m.parents[j] != j - 1:
-            raise SystemExit(f"{robot.name}: not a serial chain")
         P = m.jointPlacements[j]
         inertia = m.inertias[j]
         joints.append({
+            "parent": int(m.parents[j]),  # the twin numbers joints as the description: parents first
             "model": model,
             "rotation": [_num(x) for x in np.asarray(P.rotation).ravel()],
             "translation": [_num(x) for x in np.asarray(P.translation)],
@@ -150,9 +162,16 @@ def model_context(robot, prefix: str) -> dict:
             "lever": [_num(x) for x in np.asarray(inertia.lever)],
             "inertia": [_num(x) for x in np.asarray(inertia.inertia).ravel()],
         })
+    bench_frame = None
+    if frame is not None:
+        ident = dict(zip(robot.frame_names, frame_identifiers(robot.frame_names)))[frame]
+        f = m.frames[t.frames[ident]]
+        bench_frame = {"name": frame, "ident": ident, "joint": int(f.parentJoint),
+                       "rotation": [_num(x) for x in np.asarray(f.placement.rotation).ravel()],
+                       "translation": [_num(x) for x in np.asarray(f.placement.translation)]}
     return {"name": robot.name, "prefix": prefix, "dof": robot.dof, "joints": joints,
             "gravity": [_num(x) for x in np.asarray(m.gravity.linear)], "header": f"{robot.name}_dynamics.h",
-            "armature": [_num(x) for x in np.asarray(m.armature)]}
+            "armature": [_num(x) for x in np.asarray(m.armature)], "frame": bench_frame}
 
 
 def without_friction(robot):
@@ -189,14 +208,15 @@ def casadi_baseline(env, cache: Path | None):
 
 
 def run_c(robots, workdir: Path, states: int, runs: int, min_seconds: float, casadi=None, python: bool = False,
-          casadi_snap: float | None = None, cache: Path | None = None):
+          casadi_snap: float | None = None, cache: Path | None = None, frames: dict | None = None):
     """Derive, compile and run the timing driver. Returns (timing rows, CasADi contexts by
     prefix or None, the numpy modules' texts by robot name when ``python``). ``cache``: where
     the driver's object is kept, keyed by its source, the generated headers and the compiler."""
     import casadi_baseline as CB
 
     env = template_env()
-    contexts = [model_context(robot, robot.name) for robot in robots]
+    frames = frames or {}
+    contexts = [model_context(robot, robot.name, frames.get(robot.name)) for robot in robots]
     if any(any(p.kind != "constant" for p in robot.parameters) for robot in robots):
         raise SystemExit("the benchmark needs numeric parameters only")
     if casadi is not None:
@@ -205,7 +225,8 @@ def run_c(robots, workdir: Path, states: int, runs: int, min_seconds: float, cas
     modules = {}
     for robot in robots:
         start = time.perf_counter()
-        gen = build(symdyn.derive(robot), targets=("c", "python") if python else ("c",), functions=BENCH_FUNCTIONS)
+        extra = tuple(f"frame_jacobian_{c['frame']['ident']}" for c in contexts if c["name"] == robot.name and c["frame"])
+        gen = build(symdyn.derive(robot), targets=("c", "python") if python else ("c",), functions=BENCH_FUNCTIONS + extra)
         (workdir / f"{robot.name}_dynamics.h").write_text(gen.texts[f"{robot.name}_dynamics.h"])
         if python:
             modules[robot.name] = gen.texts[f"{robot.name}_dynamics.py"]
@@ -339,7 +360,7 @@ def _mark(ratio: float, target: float | None, stretch: float | None = None) -> s
     return f">= {target:g}x ok" + (f" (>= {stretch:g}x ok)" if stretch and ratio >= stretch else "")
 
 
-def print_table(rows, runs: int, robots, failures: list[str]) -> None:
+def print_table(rows, runs: int, robots, failures: list[str], trees=()) -> None:
     width = max(9, *(len(r.name) for r in robots))
     has_casadi = any(r["casadi"] for r in rows)
     print(f"\n{runs} interleaved runs; ns per call (medians), and the per-run ratio baseline/symdyn: median [smallest - largest]")
@@ -351,6 +372,8 @@ def print_table(rows, runs: int, robots, failures: list[str]) -> None:
     for r in rows:
         pin, ca, f = r["pinocchio"], r["casadi"], r["function"]
         target = TARGETS.get(f)
+        if r["robot"] in trees and f in ("inverse_dynamics", "mass_matrix", "forward_dynamics", "frame_jacobian"):
+            target = TREE_TARGET
         if target is not None and pin["ratio"] < target:
             failures.append(f"{r['robot']} {f}: {pin['ratio']:.2f}x Pinocchio < {target:g}x")
         line = (f"{r['robot']:<{width}} {f:<17} {r['symdyn_ns']:>9.1f} | {pin['baseline']:<25} {pin['ns']:>8.1f} {pin['ratio']:>6.2f}x "
@@ -405,6 +428,9 @@ def main() -> None:
     parser.add_argument("--robots", nargs="*", default=["puma560", "panda"], help="robots/NAME.yaml (default puma560 panda)")
     parser.add_argument("--urdf", nargs="*", default=[], metavar="NAME",
                         help="whole robots from example-robot-data (EXAMPLE_ROBOTS of tests/support/urdf_models.py), e.g. panda_hand icub_left_arm")
+    parser.add_argument("--trees", nargs="*", default=[], metavar="NAME",
+                        help="whole trees from example-robot-data (EXAMPLE_TREES of tests/support/urdf_models.py: allegro, baxter, "
+                             "...), imported with import-urdf --tree; one frame's Jacobian is timed too")
     parser.add_argument("--states", type=int, default=1000, help="random states per function (default 1000)")
     parser.add_argument("--runs", type=int, default=15, help="interleaved runs per timing; the medians count (default 15)")
     parser.add_argument("--min-seconds", type=float, default=0.05, help="minimum length of one run (default 0.05 s)")
@@ -427,6 +453,11 @@ def main() -> None:
     wall = time.perf_counter()
     robots = [symdyn.load_robot(ROOT / "robots" / f"{name}.yaml") for name in args.robots]
     robots += [UM.example_robot(name)[0] for name in args.urdf]
+    bench_frames = {}
+    for name in args.trees:
+        tree, res, frame = UM.example_tree(name)
+        robots.append(tree)
+        bench_frames[tree.name] = frame
     robots = [without_friction(r) for r in robots]
     import pinocchio
 
@@ -441,12 +472,12 @@ def main() -> None:
         if args.keep:
             args.keep.mkdir(parents=True, exist_ok=True)
             rows, ca, modules = run_c(robots, args.keep, args.states, args.runs, args.min_seconds, casadi, not args.skip_numpy,
-                                      args.casadi_snap, cache)
+                                      args.casadi_snap, cache, bench_frames)
         else:
             with tempfile.TemporaryDirectory(prefix="symdyn-speed-") as tmp:
                 rows, ca, modules = run_c(robots, Path(tmp), args.states, args.runs, args.min_seconds, casadi,
-                                          not args.skip_numpy, args.casadi_snap, cache)
-        print_table(rows, args.runs, robots, failures)
+                                          not args.skip_numpy, args.casadi_snap, cache, bench_frames)
+        print_table(rows, args.runs, robots, failures, tuple(bench_frames))
         if ca:
             print_casadi_ops(ca)
         if args.json:

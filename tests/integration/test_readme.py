@@ -137,16 +137,16 @@ SMALL_ARM = """<?xml version="1.0"?>
 
 
 def test_your_own_robot_goes_from_a_urdf_to_a_header_named_as_the_readme_says(tmp_path):
-    (tmp_path / "robots").mkdir()
     (tmp_path / "my_arm.urdf").write_text(SMALL_ARM)
     steps = commands(block_after("## Your own robot", "sh"))
+    assert all("robots/" not in w or "my_robots/" in w for step in steps for w in step)  # not into the shipped robots/
     assert [w[3] for w in steps] == ["import-urdf", "check", "derive"]
     outputs = []
     for words in steps:
         done = run(words, tmp_path)
         assert done.returncode == 0, (words, done.stderr)
         outputs.append(done)
-    assert outputs[0].stdout.splitlines()[0] == "wrote robots/my_arm.yaml"
+    assert outputs[0].stdout.splitlines()[0] == "wrote my_robots/my_arm.yaml"
     assert "  chain:    base -> flange, 2 dof (RR): shoulder, elbow" in outputs[0].stdout
     assert "my_arm: ok" in outputs[1].stdout
     for name in ("my_arm_dynamics.h", "my_arm_dynamics.py", "report.json"):
@@ -222,3 +222,24 @@ def test_the_python_snippets_name_what_exists():
     assert len(used) > 30
     missing = sorted(f"{who}.{name}" for who, name in used if not hasattr(objects[who], name))
     assert missing == []
+
+
+@pytest.mark.slow
+def test_the_tree_commands_of_the_readme_run(tmp_path):
+    """"A hand, a dual-arm robot": the --list, --tree imports, check and derive as written."""
+    pytest.importorskip("pinocchio")
+    from support import urdf_models as UM
+
+    block = block_after("**A hand, a dual-arm robot", "sh").replace("\\\n", " ")
+    first, rest = block.split("\n", 1)
+    assert first.startswith("R=") and first.split()[0].endswith("cmeel.prefix/share/example-robot-data/robots")
+    steps = commands(rest.replace("$R", str(UM.example_robot_data_dir())))
+    assert [w[3] for w in steps] == ["import-urdf", "import-urdf", "import-urdf", "check", "derive"]
+    done = [run(words, tmp_path, timeout=900) for words in steps]
+    for words, d in zip(steps, done):
+        assert d.returncode == 0, (words, d.stderr[-2000:])
+    assert "joint_15.0: revolute q8" in done[0].stdout and "[leaf]" in done[0].stdout
+    assert (tmp_path / "my_robots" / "allegro.yaml").is_file() and (tmp_path / "my_robots" / "baxter.yaml").is_file()
+    assert "allegro: ok" in done[3].stdout
+    header = (tmp_path / "generated" / "allegro" / "allegro_dynamics.h").read_text()
+    assert "allegro_frame_jacobian_link_3_0_tip(" in header and '#define ALLEGRO_JOINTS { "joint_0.0", "joint_1.0"' in header

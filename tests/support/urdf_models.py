@@ -100,6 +100,30 @@ def example_robot(name: str, **kw):
     return load_robot(res.text), res, path
 
 
+_LEGS = {f"leg_{side}_{k}_joint": 0.0 for side in ("left", "right") for k in range(1, 7)}
+#: kinematic trees of example-robot-data (issue 29), imported whole with ``import-urdf --tree``:
+#: name -> (URDF under robots/, read_urdf arguments, the frame the speed benchmark times,
+#: two joints on different branches or None)
+EXAMPLE_TREES = {
+    "allegro": ("allegro_hand_description/urdf/allegro_right_hand.urdf", {}, "link_3.0_tip", ("joint_0.0", "joint_4.0")),
+    "panda_tree": ("panda_description/urdf/panda.urdf", {"lock": {"panda_finger_joint1": 0.0}}, "panda_hand_tcp", None),
+    "baxter": ("baxter_description/urdf/baxter.urdf", {"lock": {"l_gripper_l_finger_joint": 0.0, "r_gripper_l_finger_joint": 0.0}},
+               "left_gripper", ("left_s0", "right_s0")),
+    "talos_upper": ("talos_data/robots/talos_reduced.urdf", {"base": "base_link", "lock": _LEGS}, "gripper_left_fingertip_1_link",
+                    ("arm_left_1_joint", "head_1_joint")),
+}
+
+
+def example_tree(name: str):
+    """(robot, import result, the benchmark's frame) of an :data:`EXAMPLE_TREES` entry."""
+    from symdyn import load_robot
+    from symdyn.importers.urdf import read_urdf
+
+    rel, kw, frame, _ = EXAMPLE_TREES[name]
+    res = read_urdf(example_robot_data_dir() / rel, tree=True, name=name, **kw)
+    return load_robot(res.text), res, frame
+
+
 def example_robot_data_urdf(name: str) -> Path:
     """Path of an example-robot-data URDF: ``"ur5"`` or ``"panda"``, or a path inside ``robots/``."""
     rel = _URDFS.get(name, name)
