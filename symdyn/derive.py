@@ -147,6 +147,11 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
     if frames not in FRAMES:
         raise SymdynError(robot.source, "frames", f"unknown frames {frames!r} (allowed: {', '.join(FRAMES)})")
     tolerance = resolve_tolerance(tolerance, robot.tolerance)
+    if robot.is_coupled:  # mimic joints: the links' dynamics, then the coupling (symdyn.coupling)
+        from .coupling import coupled
+
+        return coupled(derive(robot.body_robot(), method=method, cartesian=False, fold_constants=fold_constants,
+                              tolerance=tolerance, frames=frames), robot)
     times: dict[str, float] = {}
     n = robot.dof
     q, qd, qdd = S.joint_symbols(n)

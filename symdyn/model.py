@@ -16,7 +16,7 @@ import sympy as sp
 from . import symbols as S
 from .errors import SymdynWarning
 
-__all__ = ["Parameter", "DH", "Origin", "Limits", "Friction", "Link", "Frame", "Tool", "Task", "Robot", "JOINT_TYPES", "CONVENTIONS", "TASK_COMPONENTS",
+__all__ = ["Parameter", "DH", "Origin", "Limits", "Friction", "Link", "Mimic", "Frame", "Tool", "Task", "Robot", "JOINT_TYPES", "CONVENTIONS", "TASK_COMPONENTS",
            "JointType", "Convention"]
 
 #: a joint's type
@@ -117,6 +117,17 @@ class Friction:
 
 
 @dataclass(frozen=True)
+class Mimic:
+    """A joint that follows another (URDF ``<mimic>``): q_i = multiplier·q_leader + offset. It is
+    not a coordinate; the leader's generalised force includes the follower's through the
+    multiplier (τ_leader += multiplier·τ_i)."""
+
+    leader: int  # 0-based index into Robot.links of a link that is not itself a mimic
+    multiplier: sp.Expr = sp.S.One
+    offset: sp.Expr = sp.S.Zero
+
+
+@dataclass(frozen=True)
 class Link:
     """Link i (1-based) and the joint that moves it.
 
@@ -150,6 +161,8 @@ class Link:
     parent: int | None = None
     #: the name of the joint that moves the link (a URDF's joint name; None: ``joint{index}``)
     joint_name: str | None = None
+    #: the joint follows another link's (not a coordinate); None: the joint is a coordinate
+    mimic: Mimic | None = None
 
     @property
     def revolute(self) -> bool:
@@ -216,7 +229,33 @@ class Robot:
     # -- joints -------------------------------------------------------------
     @property
     def dof(self) -> int:
-        return len(self.links)
+        """The number of coordinates (NQ = NV): one per joint that does not mimic another."""
+        return sum(1 for link in self.links if link.mimic is None)
+
+    @property
+    def is_coupled(self) -> bool:
+        """Some joint mimics another (the coordinates are fewer than the links)."""
+        return any(link.mimic is not None for link in self.links)
+
+    @property
+    def coordinate_links(self) -> tuple[int, ...]:
+        """The links whose joints are the coordinates, in coordinate order (0-based)."""
+        return tuple(i for i, link in enumerate(self.links) if link.mimic is None)
+
+    def coupling(self) -> tuple[tuple[int, sp.Expr, sp.Expr], ...]:
+        """Per link (coordinate index, multiplier, offset): q_link = multiplier·q[coordinate] + offset
+        (1 and 0 for a coordinate's own link)."""
+        index = {link: c for c, link in enumerate(self.coordinate_links)}
+        return tuple((index[i], sp.S.One, sp.S.Zero) if link.mimic is None else
+                     (index[link.mimic.leader], sp.sympify(link.mimic.multiplier), sp.sympify(link.mimic.offset))
+                     for i, link in enumerate(self.links))
+
+    def body_robot(self) -> "Robot":
+        """The same robot with every joint a coordinate (no mimic, no task): what a coupled robot's
+        dynamics are derived from before the coupling is applied (:mod:`symdyn.coupling`)."""
+        import dataclasses
+
+        return dataclasses.replace(self, links=tuple(dataclasses.replace(link, mimic=None) for link in self.links), task=None)
 
     @property
     def parents(self) -> tuple[int, ...]:
@@ -227,7 +266,7 @@ class Robot:
     def joint_names(self) -> tuple[str, ...]:
         """The coordinates' names in order (``JOINTS`` of generated code): each link's
         ``joint_name``, else ``joint{i}``."""
-        return tuple(link.joint_name or f"joint{link.index}" for link in self.links)
+        return tuple(self.links[i].joint_name or f"joint{self.links[i].index}" for i in self.coordinate_links)
 
     @property
     def frame_names(self) -> tuple[str, ...]:
@@ -244,12 +283,13 @@ class Robot:
 
     @property
     def joint_types(self) -> tuple[str, ...]:
-        return tuple(link.joint for link in self.links)
+        """The coordinates' joint types."""
+        return tuple(self.links[i].joint for i in self.coordinate_links)
 
     @property
     def joint_letters(self) -> str:
-        """e.g. ``RRP``."""
-        return "".join("R" if link.revolute else "P" for link in self.links)
+        """e.g. ``RRP`` (the coordinates' joints)."""
+        return "".join("R" if t == "revolute" else "P" for t in self.joint_types)
 
     @property
     def q(self) -> tuple[sp.Symbol, ...]:

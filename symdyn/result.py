@@ -70,6 +70,8 @@ class Internals:
     expand: Callable[[sp.Expr], sp.Expr] = field(default=lambda e: e, repr=False)
     tidy: Callable[[sp.Expr], sp.Expr] = field(default=lambda e: e, repr=False)
     variants: tuple["Dynamics", ...] = field(default=(), repr=False)
+    #: mimic joints: the links' joint values in the coordinates (:class:`symdyn.coupling.Coupling`), or None
+    coupling: object = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -128,9 +130,22 @@ class Dynamics:
         from .dynamics.temporaries import Temporaries
         from .kinematics.operational import frame_terms
 
-        pool = Temporaries(prefix="_f")
+        pool = Temporaries(prefix="_o")  # not _f, _n: the tip wrench placeholders
         terms = frame_terms(self.chain, pool)
+        if self._internal.coupling is not None:  # the links' frames, in the coordinates
+            from .coupling import coupled_frames
+
+            return coupled_frames(terms, pool, self._internal.coupling)
         return terms, tuple(pool.definitions), pool
+
+    def related(self, i: int, j: int) -> bool:
+        """Coordinates i and j can couple in M (M_ij may differ from 0): a joint of one supports a
+        joint of the other (their links, with mimic joints)."""
+        topology = self.chain.topology
+        c = self._internal.coupling
+        if c is None:
+            return topology.related(i, j)
+        return any(topology.related(a, b) for a in c.links_of(i) for b in c.links_of(j))
 
     @property
     def frames(self) -> tuple[str, ...]:
@@ -162,6 +177,11 @@ class Dynamics:
         π symbols (``parameters``), base columns, β, the description's values, raw forms."""
         from .identification import regressor
 
+        if self._internal.coupling is not None:
+            from .errors import SymdynError
+
+            raise SymdynError(self.robot.source, "links", "the regressor and base parameters of a robot with mimic joints are not "
+                                                          "supported yet (derive the robot with the follower's joint locked)")
         return regressor(self)
 
     @property

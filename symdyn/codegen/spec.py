@@ -304,7 +304,8 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
     ])
     if dyn.robot.task is not None:
         makers.update(_cartesian_specs(dyn, spec, entries, q, qd))
-    makers.update(_identification_specs(dyn, q, qd, qdd))
+    if dyn._internal.coupling is None:
+        makers.update(_identification_specs(dyn, q, qd, qdd))
     makers.update(_frame_specs(dyn, q, qd))
     if not dyn.chain.has_tool:  # a tree without a tool frame: no wrench, no forward kinematics of the tool
         for name in ("inverse_dynamics_wrench", "forward_kinematics"):
@@ -323,7 +324,12 @@ def function_names(dyn: Dynamics) -> list[str]:
     """Names of the functions emitted for ``dyn``, in header order (nothing is built)."""
     from ..kinematics.operational import frame_identifiers
 
-    return names(dyn.robot.task is not None, dyn.chain.has_tool, frame_identifiers(dyn.frames))
+    out = names(dyn.robot.task is not None, dyn.chain.has_tool, frame_identifiers(dyn.frames))
+    if dyn._internal.coupling is not None:  # mimic joints: no regressor yet
+        from .functions import IDENTIFICATION
+
+        out = [n for n in out if n not in IDENTIFICATION]
+    return out
 
 
 def _frame_specs(dyn: Dynamics, q: Array, qd: Array) -> list[tuple[str, Callable[[], FunctionSpec]]]:
@@ -416,7 +422,7 @@ def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array, inverse:
     if program is None:
         program = _mass_and_h_program(dyn, entries)
     order = list(reversed(range(n)))  # pivot k is joint order[k]: from the tip inward
-    related = dyn.chain.topology.related
+    related = dyn.related
     # M_ij of joints on different branches is an exact 0; eliminating from the tips inward (the
     # reverse of parents-first order) makes no fill-in, so the factor keeps the tree's sparsity
     # (Featherstone's LTDL): a hand pays a small factorisation per finger, not one dense one

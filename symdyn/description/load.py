@@ -19,7 +19,7 @@ import sympy as sp
 from .. import symbols as S
 from ..errors import SymdynError
 from ..kinematics.structure import NEAR_MISS, near_right_angle, resolve_tolerance
-from ..model import DH, Frame, Friction, Limits, Link, Origin, Parameter, Robot, Task, Tool
+from ..model import DH, Frame, Friction, Limits, Link, Mimic, Origin, Parameter, Robot, Task, Tool
 from . import inertia as inertia_lib
 from . import schema as K
 from .expressions import ExpressionError, parse_expression
@@ -124,7 +124,7 @@ class _Loader(FieldReader):
         links = self.links(top["links"])
         tool = self.tool(top["tool"]) if top.get("tool") is not None else None
         frames = self.frames(top["frames"], links) if top.get("frames") is not None else ()
-        task = self.task(top["task"], len(links)) if top.get("task") is not None else None
+        task = self.task(top["task"], sum(1 for link in links if link.mimic is None)) if top.get("task") is not None else None
         for p in self.params:
             if p.name not in self.used:
                 self.warn(join_path("parameters", p.name), f"parameter {p.name!r} is declared but never used")
@@ -247,7 +247,35 @@ class _Loader(FieldReader):
                 link = dataclasses.replace(link, parent=parent)
             links.append(link)
         self.tree_conventions(links)
+        self.mimics(block, links)
         return tuple(links)
+
+    def mimics(self, block: list, links: list[Link]) -> None:
+        """``links[i].mimic: {link, multiplier, offset}``: joint i follows link LINK's joint, which
+        must be a coordinate (not a mimic itself), another link of this file."""
+        index = {link.name: k for k, link in enumerate(links)}
+        for i, item in enumerate(block):
+            if not isinstance(item, Mapping) or item.get("mimic") is None:
+                continue
+            path = f"links[{i}].mimic"
+            spec = self.mapping(item["mimic"], path, K.MIMIC_KEYS, ("link",), what="a mapping of link, multiplier and offset")
+            leader = spec["link"]
+            if not isinstance(leader, str) or leader not in index:
+                raise self.error(f"{path}.link", f"unknown link {_kind(leader)} (the link whose joint this one follows)")
+            k = index[leader]
+            if k == i:
+                raise self.error(f"{path}.link", "a joint cannot follow itself")
+            other = block[k]
+            if isinstance(other, Mapping) and other.get("mimic") is not None:
+                raise self.error(f"{path}.link", f"link {leader!r} follows another joint itself: follow its leader")
+            multiplier = self.expr(spec.get("multiplier", 1), f"{path}.multiplier")
+            offset = self.expr(spec.get("offset", 0), f"{path}.offset")
+            m = self.numeric(multiplier)
+            if m is not None and m == 0:
+                raise self.error(f"{path}.multiplier", "must not be 0 (a joint that does not move is a fixed one: merge it, or lock it in import-urdf)")
+            if self.numeric(offset) is not None and links[i].revolute:
+                offset = self.angle(offset, spec.get("offset", 0), f"{path}.offset")
+            links[i] = dataclasses.replace(links[i], mimic=Mimic(leader=k, multiplier=multiplier, offset=offset))
 
     def parent(self, item: Mapping, i: int, seen: Mapping[str, int], block: list) -> int | None:
         """``links[i].parent``: the 0-based index of a link listed before, −1 for ``base``, None

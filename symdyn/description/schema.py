@@ -23,12 +23,14 @@ PARAMETER_KEYS = ("value", "runtime")
 DH_KEYS = ("alpha", "a", "d", "theta")
 #: Khalil–Kleinfinger's extra pair placing a child from its parent's frame in a tree (modified DH)
 TREE_DH_KEYS = ("gamma", "b")
-LINK_KEYS = ("name", "parent", "joint", "joint_name", *DH_KEYS, *TREE_DH_KEYS, "mass", "com", "inertia", "friction", "armature", "limits")
-URDF_LINK_KEYS = ("name", "parent", "joint", "joint_name", "joint_name", "origin", "axis", "mass", "com", "inertia", "friction", "armature", "limits")
+LINK_KEYS = ("name", "parent", "joint", "joint_name", "mimic", *DH_KEYS, *TREE_DH_KEYS, "mass", "com", "inertia", "friction", "armature", "limits")
+URDF_LINK_KEYS = ("name", "parent", "joint", "joint_name", "mimic", "mimic", "joint_name", "origin", "axis", "mass", "com", "inertia", "friction", "armature", "limits")
 #: ``links[i].parent`` naming the base
 BASE_NAME = "base"
 #: a joint's name (``links[i].joint_name``, the URDF's as written): printable, without quotes or backslashes
 JOINT_NAME_RE = re.compile(r"^[^\x00-\x1f\x7f\"'\\]{1,128}$")
+#: links[i].mimic: the joint follows link LINK's: q = multiplier·q_LINK + offset
+MIMIC_KEYS = ("link", "multiplier", "offset")
 FRAME_KEYS = ("name", "link", "origin")
 FRAME_REQUIRED = ("name", "link")
 MAX_FRAMES = 256

@@ -175,6 +175,8 @@ class UrdfImport:
     #: tree mode: the operational frames (name -> URDF link) written into ``frames``
     frames: dict[str, str] = field(default_factory=dict)
     tree: bool = False
+    #: the joint of each description link, in order (``joints`` and the mimic joints that follow them)
+    link_joints: list[str] = field(default_factory=list)
 
 
 class _Reader:
@@ -477,6 +479,27 @@ def _default_tip(u: _Urdf, base: str) -> str:
     return node
 
 
+def _followers(u: _Urdf, joints, coordinates: set[str]) -> dict[str, tuple[str, float, float]]:
+    """Mimic joints among ``joints`` whose (ultimate) leader is a coordinate: name -> (leader,
+    multiplier, offset), the multipliers and offsets of a mimic of a mimic composed."""
+    out = {}
+    for name in joints:
+        j = u.joints[name]
+        if j.kind not in MOVING or j.mimic is None:
+            continue
+        k, o, node, seen = 1.0, 0.0, name, set()
+        while u.joints[node].mimic is not None:
+            if node in seen or len(seen) >= 64:
+                raise SymdynError(u.path, f"joint {_q(name)} mimic", "mimic joints follow each other in a cycle")
+            seen.add(node)
+            leader, mult, off = u.joints[node].mimic
+            k, o = k * mult, k * off + o  # q_node = mult q_leader + off, composed
+            node = leader
+        if node in coordinates:
+            out[name] = (node, k, o)
+    return out
+
+
 def _branch_ends(u: _Urdf, link: str) -> list[str]:
     """The deepest links below ``link`` reached through moving joints (the ends of its branches)."""
     out = []
@@ -594,19 +617,18 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
         raise SymdynError(path, "--task", "a tree has no tool frame for a Cartesian task (use the frame Jacobians)")
     tip_given = tip is not None
     above = u.ancestors(base)
+    followers: dict[str, tuple[str, float, float]] = {}
     if tree:
         tip = base
         for link in drop:  # checked again below; a dropped subtree has no coordinates
             if link in u.links and link in below_base and link != base:
                 below_base -= set(u.subtree(link))
+        coordinates = [u.parent_joint[link] for link in u.pinocchio_order(base)[1:] if link in below_base
+                       and u.joints[u.parent_joint[link]].kind in MOVING and u.parent_joint[link] not in (lock or {})
+                       and u.joints[u.parent_joint[link]].mimic is None]
+        followers = _followers(u, [u.parent_joint[link] for link in u.pinocchio_order(base)[1:] if link in below_base], set(coordinates))
         route_joints = [u.parent_joint[link] for link in u.pinocchio_order(base)[1:] if link in below_base
-                        and u.joints[u.parent_joint[link]].kind in MOVING and u.parent_joint[link] not in (lock or {})
-                        and u.joints[u.parent_joint[link]].mimic is None]
-        for link in u.pinocchio_order(base)[1:]:
-            j = u.joints[u.parent_joint[link]]
-            if link in below_base and j.mimic is not None and j.mimic[0] in route_joints:
-                raise SymdynError(path, f"joint {_q(j.name)} mimic", f"follows joint {_q(j.mimic[0])}, a coordinate of the tree: mimic "
-                                  f"joints are not supported yet (--lock {_plain(j.mimic[0])}=VALUE locks both, --drop {_plain(j.child)} leaves it out)")
+                        and (u.parent_joint[link] in coordinates or u.parent_joint[link] in followers)]
         below_base = set(u.subtree(base))
     else:
         if tip is None:
@@ -622,8 +644,9 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
         kind = u.joints[j].kind
         if kind in ("floating", "planar"):
             raise SymdynError(path, f"joint {_q(j)}", f"a {kind} joint is on the chain from {_q(base)} to {_q(tip)}: symdyn handles revolute and prismatic joints (choose a --base below it)")
-        if u.joints[j].mimic is not None:
-            raise SymdynError(path, f"joint {_q(j)}", f"follows joint {_q(u.joints[j].mimic[0])} (mimic) and is on the chain: coupled joints are not supported")
+        if u.joints[j].mimic is not None and not tree:
+            raise SymdynError(path, f"joint {_q(j)}", f"follows joint {_q(u.joints[j].mimic[0])} (mimic) and is on the chain: coupled "
+                                                     "joints are not supported on a chain (import the robot with --tree)")
         if tree and kind not in MOVING:  # pragma: no cover - the tree's coordinates are moving joints
             raise AssertionError(j)
     dropped: list[str] = []
@@ -696,6 +719,11 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
     params: dict = {"g": 9.81}
     links = []
     written: dict[int, str] = {}  # chain link k -> its name in the description
+    for k, jname in enumerate(moving, start=1):  # every name first: a mimic joint may come before its leader
+        child = u.joints[jname].child
+        written[k] = _link_name(child, taken)
+        if written[k] != child:
+            warnings.append(f"link {_plain(child)!r} is written as {_q(written[k])} (description link names are letters, digits, '_', '-', '.')")
     for k, jname in enumerate(moving, start=1):
         j = u.joints[jname]
         parent_frame = frame[j.parent]
@@ -706,15 +734,15 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
         else:
             T = parent_frame @ j.origin
             xyz, rpy = T[:3, 3], rpy_of(T[:3, :3])
-        child_name = _link_name(j.child, taken)
-        if child_name != j.child:
-            warnings.append(f"link {_plain(j.child)!r} is written as {_q(child_name)} (description link names are letters, digits, '_', '-', '.')")
+        child_name = written[k]
         entry: dict = {"name": child_name}
         if tree and owner[j.parent] != k - 1:  # the link it hangs from, when not the one before
             entry["parent"] = "base" if owner[j.parent] == 0 else written[owner[j.parent]]
         if tree:  # the coordinate's name (JOINTS of the generated code), as the URDF writes it
             entry["joint_name"] = jname
-        written[k] = child_name
+        if tree and jname in followers:  # q = multiplier·q_leader + offset: not a coordinate
+            leader, mult, off = followers[jname]
+            entry["mimic"] = {"link": written[index[leader]], "multiplier": _num(mult), "offset": _num(off)}
         entry |= {
             "joint": "prismatic" if j.kind == "prismatic" else "revolute",
             "origin": {"xyz": [_num(v) for v in xyz], "rpy": [_num(v) for v in rpy]},
@@ -796,8 +824,11 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
     everything_below = _joints_below(u, base, [])
     ignored = list(above) + [jn for jn in u.joints if jn not in above and jn not in everything_below]
     mass = float(sum(b.mass for b in bodies[1:]))
-    summary = _summary(u, base, tip, moving, locked, merged, dropped, above, on_base, mass, gdir, len(ignored) - len(above),
+    coordinates = [j for j in moving if j not in followers]
+    summary = _summary(u, base, tip, coordinates, locked, merged, dropped, above, on_base, mass, gdir, len(ignored) - len(above),
                        frame_links if tree else None)
+    if tree and followers:
+        summary.insert(2, "  mimic:    " + _listing([f"{_plain(m)} = {k:g} {_plain(ld)} + {o:g}" for m, (ld, k, o) in followers.items()]))
     if not tree and not tip_given and len(moving) > 1 and _looks_like_end_effector(u, moving[-1]):
         last = u.joints[moving[-1]]
         summary.append(f"  hint:     the chain ends in joint {_plain(moving[-1])} ({last.kind}), which looks like a gripper or tool "
@@ -811,9 +842,10 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
     if reach > MILLIMETRE_REACH:
         warnings.append(f"the joint origins from {_q(base)} to {_q(tip)} add up to {reach:.4g} m: URDF lengths are metres "
                         "(is the file in millimetres? scale xyz by 0.001, inertias by 1e-6)")
-    names = ", ".join(_plain(j) for j in moving)
+    names = ", ".join(_plain(j) for j in coordinates)
     root = u.joints[above[0]].parent if above else base
-    what = (f"# the tree below {_plain(base)}: {len(moving)} moving joints ({names}).\n" if tree else
+    what = (f"# the tree below {_plain(base)}: {len(coordinates)} coordinates ({names})"
+            + (f" and {len(followers)} mimic joints.\n" if followers else ".\n") if tree else
             f"# the chain {_plain(base)} -> {_plain(tip)} of {len(moving)} moving joints ({names}).\n")
     header = (
         f"# Imported by `symdyn import-urdf{' --tree' if tree else ''}` from {_plain(Path(path).name)} (robot {_plain(u.robot_name)}):\n"
@@ -823,9 +855,9 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
         "# Joint origins, axes, centres of mass and inertias are in the URDF's link frames.\n"
     )
     text = header + yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=100, allow_unicode=False)
-    return UrdfImport(text=text, warnings=warnings, summary=summary, name=robot_name, base=base, tip=tip, joints=moving,
+    return UrdfImport(text=text, warnings=warnings, summary=summary, name=robot_name, base=base, tip=tip, joints=coordinates,
                       locked=locked, merged=merged, dropped=dropped, ignored=ignored, mass=mass, gravity=tuple(float(c) for c in gdir),
-                      frames=frame_links, tree=tree)
+                      frames=frame_links, tree=tree, link_joints=list(moving))
 
 
 def _tree_frames(u: _Urdf, base: str, names, owner: dict[str, int], dropped, path: str) -> dict[str, str]:
@@ -927,9 +959,10 @@ def where_in_urdf(result: UrdfImport, path: str) -> str:
     """A description field path of an imported robot (``links[2].inertia``) as the URDF element
     it came from (``joint 'j3' (link 'l3') inertia``)."""
     m = re.match(r"links\[(\d+)\]\.?(.*)", path or "")
-    if m and int(m.group(1)) < len(result.joints):
+    joints = result.link_joints or result.joints
+    if m and int(m.group(1)) < len(joints):
         k = int(m.group(1))
-        joint = result.joints[k]
+        joint = joints[k]
         rest = m.group(2)
         return f"joint {_q(joint)}" + (f" ({rest})" if rest else "")
     return {"tool": f"link {_q(result.tip)}", "gravity": f"link {_q(result.base)} (gravity)"}.get(path, path or "")

@@ -589,7 +589,7 @@ class TermScales:
             return np.array(0.5 * qd @ self._M(k) @ qd)
         if name == "potential_energy":
             g = float(np.linalg.norm(self.chain.gravity))
-            frames = zip(NE._joint_frames0(self.chain, self.inputs["q"][k]), NE._mass_props(self.chain))
+            frames = zip(NE._joint_frames0(self.chain, self.chain.expand(self.inputs["q"][k])), NE._mass_props(self.chain))
             return np.array(sum(g * (np.linalg.norm(m * T[:3, 3]) + np.linalg.norm(m * pc)) for T, (m, pc, _) in frames))
         if name == "inverse_dynamics_derivatives":  # row i of d tau / dq and d tau / dqd: the terms of tau_i
             rows = np.repeat(self._tau(k), n)
@@ -747,7 +747,9 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
     if ne.structure.summary():
         echo(f"{robot.name}: {ne.structure.summary()}")
     how = None
-    if n <= SYMBOLIC_PROOF_MAX_DOF and budget != 0:
+    if robot.is_coupled:  # sin(q/2 + 1/5) & co. of mimic joints: the numeric comparison (exact for the links' own)
+        echo(f"{robot.name}: mimic joints: Newton-Euler = Lagrange is shown numerically")
+    elif n <= SYMBOLIC_PROOF_MAX_DOF and budget != 0:
         how = _symbolic_proof(robot, ne, tolerance, budget, echo)
     if how is None:  # above 3 dof, or over its budget: the Lagrange twin, evaluated numerically
         how = _numeric_proof(robot, ne, values, inputs)

@@ -75,6 +75,7 @@ def numeric_chain(robot: Robot, values: Mapping[sp.Symbol, float]) -> NumericCha
         gravity=np.array([_f(g, values) for g in robot.gravity]),
         tool=tool,
         parents=robot.parents if robot.is_tree else None,
+        coupling=tuple((c, _f(k, values), _f(o, values)) for c, k, o in robot.coupling()) if robot.is_coupled else None,
     )
 
 

@@ -13,6 +13,8 @@ Used where the symbolic Lagrange derivation is too slow (above 3 dof).
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from .numeric_ne import NumericChain
@@ -79,8 +81,9 @@ def _frames(chain: NumericChain, q):
 
 
 def mass_matrix(chain: NumericChain, q) -> np.ndarray:
-    """M(Θ) (n×n) as the quadratic form of the kinetic energy (6.69–6.71); complex q allowed."""
-    q = np.asarray(q, dtype=complex)
+    """M(Θ) (n×n) as the quadratic form of the kinetic energy (6.69–6.71); complex q allowed.
+    Mimic joints: the links' M_b at q_b = G q + o, then Gᵀ M_b G."""
+    q = chain.expand(np.asarray(q, dtype=complex))
     n = len(chain.links)
     frames, axes, points = _frames(chain, q)
     M = np.zeros((n, n), dtype=complex)
@@ -96,12 +99,13 @@ def mass_matrix(chain: NumericChain, q) -> np.ndarray:
             else:
                 Jv[:, j] = axes[j]
         M += lk.mass * Jv.T @ Jv + Jw.T @ (R @ lk.inertia @ R.T) @ Jw
-    return M + np.diag([lk.armature for lk in chain.links])  # k += ½ armature q̇² per drive
+    M = M + np.diag([lk.armature for lk in chain.links])  # k += ½ armature q̇² per drive
+    return M if chain.coupling is None else chain.G.T @ M @ chain.G
 
 
 def potential_energy(chain: NumericChain, q) -> complex:
     """u(Θ) = −Σ m_i ⁰gᵀ ⁰P_Ci (6.73); complex q allowed."""
-    q = np.asarray(q, dtype=complex)
+    q = chain.expand(np.asarray(q, dtype=complex))
     frames, _, _ = _frames(chain, q)
     return -sum(lk.mass * chain.gravity @ (T[:3, :3] @ lk.com + T[:3, 3]) for lk, T in zip(chain.links, frames))
 
@@ -150,10 +154,9 @@ def inverse_dynamics(chain: NumericChain, q, qd, qdd, *, friction: bool = True) 
     q, qd, qdd = (np.asarray(x, dtype=float) for x in (q, qd, qdd))
     tau = mass_matrix(chain, q).real @ qdd + velocity_terms(chain, q, qd) + gravity_terms(chain, q)
     if friction:
-        v = np.array([lk.viscous for lk in chain.links])
-        cp = np.array([lk.coulomb for lk in chain.links])
-        cn = np.array([lk.coulomb_negative for lk in chain.links])
-        tau = tau + v * qd + np.where(qd > 0, cp, 0.0) - np.where(qd < 0, cn, 0.0)
+        from .numeric_ne import friction_terms
+
+        tau = tau + friction_terms(chain, qd)  # (6.110)-(6.112); a mimic joint's through Gᵀ
     return tau
 
 
@@ -171,6 +174,8 @@ def _tool(chain: NumericChain):
 def jacobian(chain: NumericChain, q, frame: str = "tool") -> np.ndarray:
     """6×n geometric Jacobian of the tool origin (rows v then ω) in {0} or the tool frame; complex q allowed."""
     q = np.asarray(q, dtype=complex)
+    if chain.coupling is not None:  # mimic joints: J_links G
+        return jacobian(dataclasses.replace(chain, coupling=None), chain.expand(q), frame) @ chain.G
     frames, axes, points = _frames(chain, q)
     T = frames[-1] @ _tool(chain)
     p = T[:3, 3]
@@ -199,7 +204,7 @@ def jacobian_dot_qd(chain: NumericChain, q, qd, frame: str = "tool") -> np.ndarr
 
 def frame_placement(chain: NumericChain, q, link: int, placement) -> np.ndarray:
     """⁰T of a frame fixed to ``link`` (0-based) at ``placement`` (4×4) in its link frame {link}."""
-    frames, _, _ = _frames(chain, np.asarray(q, dtype=complex))
+    frames, _, _ = _frames(chain, chain.expand(np.asarray(q, dtype=complex)))
     return frames[link] @ np.asarray(placement, dtype=complex)
 
 
@@ -208,6 +213,8 @@ def frame_jacobian(chain: NumericChain, q, link: int, placement) -> np.ndarray:
     LOCAL_WORLD_ALIGNED): the joints that support ``link``, each from its axis in {0};
     complex q allowed."""
     q = np.asarray(q, dtype=complex)
+    if chain.coupling is not None:  # mimic joints: J_links G
+        return frame_jacobian(dataclasses.replace(chain, coupling=None), chain.expand(q), link, placement) @ chain.G
     frames, axes, points = _frames(chain, q)
     p = (frames[link] @ np.asarray(placement, dtype=complex))[:3, 3]
     J = np.zeros((6, len(chain.links)), dtype=complex)

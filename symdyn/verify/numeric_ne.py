@@ -134,7 +134,31 @@ class NumericChain:
     tool: tuple[float, float, float, float] | None = None
     #: each link's parent (0-based, -1 the base; None: a serial chain); the tool is on the last link
     parents: tuple[int, ...] | None = None
+    #: mimic joints: per link (coordinate, multiplier, offset), q_link = multiplier*q[coordinate] + offset
+    #: (None: every joint is a coordinate); the public functions take and return coordinates
+    coupling: tuple[tuple[int, float, float], ...] | None = None
 
+    @property
+    def nv(self) -> int:
+        """The number of coordinates (the links, less the mimic joints)."""
+        return len(self.links) if self.coupling is None else 1 + max(c for c, _, _ in self.coupling)
+
+    @property
+    def G(self) -> np.ndarray:
+        """(links, nv): q_links = G q + offsets."""
+        if self.coupling is None:
+            return np.eye(len(self.links))
+        out = np.zeros((len(self.links), self.nv))
+        for i, (c, k, _) in enumerate(self.coupling):
+            out[i, c] = k
+        return out
+
+    def expand(self, q, rate: bool = False):
+        """The links' joint values of coordinates q (rates and accelerations: ``rate``, no offset)."""
+        if self.coupling is None:
+            return q
+        out = self.G @ np.asarray(q)
+        return out if rate else out + np.array([o for _, _, o in self.coupling])
     @property
     def topology(self):
         from ..kinematics.topology import Topology
@@ -151,6 +175,11 @@ class NumericChain:
         if not links or not all(isinstance(lk, NumericLink) for lk in links):
             raise ValueError("links must be a non-empty sequence of NumericLink")
         object.__setattr__(self, "links", links)
+        if self.coupling is not None:
+            coupling = tuple((int(c), float(k), float(o)) for c, k, o in self.coupling)
+            if len(coupling) != len(links) or sorted({c for c, _, _ in coupling}) != list(range(1 + max(c for c, _, _ in coupling))):
+                raise ValueError(f"coupling must give each link a coordinate (0, 1, ... each used), got {coupling}")
+            object.__setattr__(self, "coupling", coupling)
         if self.parents is not None:
             parents = tuple(int(p) for p in self.parents)
             if len(parents) != len(links) or any(not (-1 <= p < i) for i, p in enumerate(parents)):
@@ -262,19 +291,19 @@ def _joint_frames0(chain, q):
     return out
 
 
-def link_transforms(chain, q):
+def _link_transforms(chain, q):
     """List of n (4,4) transforms 0_T_i of link frames {i} (chain's convention) in {0}."""
     q = _vec(q, len(chain.links), "q")
     return [t @ _post(chain, i) for i, t in enumerate(_joint_frames0(chain, q))]
 
 
-def tool_transform(chain, q):
+def _tool_transform(chain, q):
     """(4,4) transform of the tool frame {n+1} in {0}."""
     q = _vec(q, len(chain.links), "q")
     return _joint_frames0(chain, q)[-1] @ _tool_step(chain)
 
 
-def jacobian(chain, q, frame="tool"):
+def _jacobian(chain, q, frame="tool"):
     """(6,n) geometric Jacobian of the tool-frame origin, rows (vx, vy, vz, wx, wy, wz),
     expressed in the tool frame (frame="tool") or in {0} (frame="base").  Built column by
     column from joint axes and origins in {0}, independently of the recursion."""
@@ -332,7 +361,7 @@ def _state(chain, q, qd, qdd):
     return _vec(q, n, "q"), _vec(qd, n, "qd"), _vec(qdd, n, "qdd")
 
 
-def inverse_dynamics(chain, q, qd, qdd, f_tip=None, *, gravity=True, friction=True):
+def _inverse_dynamics(chain, q, qd, qdd, f_tip=None, *, gravity=True, friction=True):
     """Joint torques/forces tau (n,) for joint positions q, velocities qd, accelerations qdd (n,).
 
     f_tip (6,): force (first 3, N) and moment (last 3, N m) exerted BY the end effector ON the
@@ -367,11 +396,11 @@ def inverse_dynamics(chain, q, qd, qdd, f_tip=None, *, gravity=True, friction=Tr
         tau[i] = nn @ z if chain.links[i].joint == "revolute" else f @ z       # (6.53) / (6.44)
     tau = tau + np.array([lk.armature for lk in chain.links]) * qdd                # drives' rotor inertia
     if friction:
-        tau = tau + friction_terms(chain, qd)                                    # (6.114)
+        tau = tau + _friction_terms(chain, qd)                                   # (6.114)
     return tau
 
 
-def link_accelerations(chain, q, qd, qdd, gravity=False):
+def _link_accelerations(chain, q, qd, qdd, gravity=False):
     """Per link i = 1..n a tuple (omega, omegadot, vdot, vcdot), each (3,) in link frame {i}:
     angular velocity, angular acceleration, acceleration of the origin of {i}, acceleration
     of the centre of mass.  gravity=True includes the fictitious base acceleration -g."""
@@ -386,7 +415,7 @@ def link_accelerations(chain, q, qd, qdd, gravity=False):
     return result
 
 
-def friction_terms(chain, qd):
+def _friction_terms(chain, qd):
     """F (n,) = viscous*qd + coulomb (qd > 0), - coulomb_negative (qd < 0), 0 at rest (6.112)."""
     qd = _vec(qd, len(chain.links), "qd")
     v = np.array([lk.viscous for lk in chain.links])
@@ -397,7 +426,7 @@ def friction_terms(chain, qd):
 
 def mass_matrix(chain, q):
     """M (n,n): column j = inverse_dynamics(q, 0, e_j) without gravity and friction (6.59), armature included."""
-    n = len(chain.links)
+    n = chain.nv
     zero = np.zeros(n)
     return np.column_stack([
         inverse_dynamics(chain, q, zero, np.eye(n)[j], gravity=False, friction=False)
@@ -406,25 +435,25 @@ def mass_matrix(chain, q):
 
 def gravity_terms(chain, q):
     """G (n,): inverse_dynamics(q, 0, 0) with gravity, without friction (6.59)."""
-    zero = np.zeros(len(chain.links))
+    zero = np.zeros(chain.nv)
     return inverse_dynamics(chain, q, zero, zero, gravity=True, friction=False)
 
 
 def velocity_terms(chain, q, qd):
     """V (n,): centrifugal + Coriolis terms, inverse_dynamics(q, qd, 0) without gravity/friction."""
-    zero = np.zeros(len(chain.links))
+    zero = np.zeros(chain.nv)
     return inverse_dynamics(chain, q, qd, zero, gravity=False, friction=False)
 
 
 def forward_dynamics(chain, q, qd, tau):
     """qdd (n,) = M^{-1} (tau - V - G - F) (6.114), solved with numpy.linalg.solve."""
-    n = len(chain.links)
+    n = chain.nv
     tau = _vec(tau, n, "tau")
     rhs = tau - velocity_terms(chain, q, qd) - gravity_terms(chain, q) - friction_terms(chain, qd)
     return np.linalg.solve(mass_matrix(chain, q), rhs)
 
 
-def kinetic_energy(chain, q, qd):
+def _kinetic_energy(chain, q, qd):
     """Kinetic energy (J) = sum 1/2 m v_c.v_c + 1/2 w.I w (6.69), from link velocities
     propagated outward (Craig ch. 5), not from M."""
     n = len(chain.links)
@@ -447,7 +476,7 @@ def kinetic_energy(chain, q, qd):
     return float(k)
 
 
-def potential_energy(chain, q):
+def _potential_energy(chain, q):
     """Potential energy (J) = -sum m_i g . 0P_Ci (6.73), reference constant 0."""
     q = _vec(q, len(chain.links), "q")
     u = 0.0
@@ -485,7 +514,7 @@ def _in_joint_frame(chain, i, m, ms, J):
     return m, rms + m * t, J2
 
 
-def regressor(chain, q, qd, qdd, drives=(), *, gravity=True, friction=True, magnitudes=False):
+def _regressor(chain, q, qd, qdd, drives=(), *, gravity=True, friction=True, magnitudes=False):
     """Y (n × (12n + len(drives))) with τ = Y π exactly (π of :func:`symdyn.verify.check.chain_parameters`:
     per link m, m·P_C, the tensor about the link-frame origin; fv, fc per joint; then the drives'
     ("Ia", i) armature and ("fcn", i) negative Coulomb levels).
@@ -534,3 +563,95 @@ def regressor(chain, q, qd, qdd, drives=(), *, gravity=True, friction=True, magn
         elif friction:
             Y[i, 12 * n + c] = -1.0 if qd[i] < 0 else 0.0
     return np.abs(Y) if magnitudes else Y
+
+
+# ----------------------------------------------------------------------------- coordinates (mimic joints)
+# The functions above the coordinates of a chain with mimic joints: the links' joint values are
+# q_links = G q + offsets (rates G q̇, accelerations G q̈), and by virtual work the coordinates'
+# forces are Gᵀ times the links' (the leader's gains multiplier·τ_mimic).
+
+
+def _coordinates(chain, *arrays):
+    return [_vec(x, chain.nv, name) for x, name in zip(arrays, ("q", "qd", "qdd"))]
+
+
+def inverse_dynamics(chain, q, qd, qdd, f_tip=None, *, gravity=True, friction=True):
+    """Joint torques/forces tau (nv,) for joint positions q, velocities qd, accelerations qdd (nv,).
+
+    f_tip (6,): force (first 3, N) and moment (last 3, N m) exerted BY the end effector ON the
+    environment at the tool origin, in the tool frame (Craig's f_{n+1}, n_{n+1}); None = 0.
+    gravity=True uses 0v0dot = -g (6.5 "Inclusion of gravity forces"); friction adds (6.112).
+    Mimic joints: the links' torques projected, tau = Gᵀ tau_links(G q + o, G qd, G qdd)."""
+    if chain.coupling is None:
+        return _inverse_dynamics(chain, q, qd, qdd, f_tip, gravity=gravity, friction=friction)
+    q, qd, qdd = _coordinates(chain, q, qd, qdd)
+    return chain.G.T @ _inverse_dynamics(chain, chain.expand(q), chain.expand(qd, True), chain.expand(qdd, True), f_tip,
+                                         gravity=gravity, friction=friction)
+
+
+def friction_terms(chain, qd):
+    """F (nv,) = viscous*qd + coulomb (qd > 0), - coulomb_negative (qd < 0), 0 at rest (6.112);
+    mimic joints' friction through Gᵀ."""
+    if chain.coupling is None:
+        return _friction_terms(chain, qd)
+    (qd,) = _coordinates(chain, qd)
+    return chain.G.T @ _friction_terms(chain, chain.expand(qd, True))
+
+
+def link_accelerations(chain, q, qd, qdd, gravity=False):
+    """Per link (omega, omegadot, vdot, vcdot) in its link frame (see _link_accelerations)."""
+    if chain.coupling is None:
+        return _link_accelerations(chain, q, qd, qdd, gravity)
+    q, qd, qdd = _coordinates(chain, q, qd, qdd)
+    return _link_accelerations(chain, chain.expand(q), chain.expand(qd, True), chain.expand(qdd, True), gravity)
+
+
+def kinetic_energy(chain, q, qd):
+    """Kinetic energy (J) = sum 1/2 m v_c.v_c + 1/2 w.I w (6.69) of the links, from their velocities."""
+    if chain.coupling is None:
+        return _kinetic_energy(chain, q, qd)
+    q, qd = _coordinates(chain, q, qd)
+    return _kinetic_energy(chain, chain.expand(q), chain.expand(qd, True))
+
+
+def potential_energy(chain, q):
+    """Potential energy (J) = -sum m_i g . 0P_Ci (6.73), reference constant 0."""
+    if chain.coupling is None:
+        return _potential_energy(chain, q)
+    (q,) = _coordinates(chain, q)
+    return _potential_energy(chain, chain.expand(q))
+
+
+def link_transforms(chain, q):
+    """List of (4,4) transforms 0_T_i of the link frames {i} (chain's convention) in {0}."""
+    if chain.coupling is None:
+        return _link_transforms(chain, q)
+    (q,) = _coordinates(chain, q)
+    return _link_transforms(chain, chain.expand(q))
+
+
+def tool_transform(chain, q):
+    """(4,4) transform of the tool frame {n+1} in {0}."""
+    if chain.coupling is None:
+        return _tool_transform(chain, q)
+    (q,) = _coordinates(chain, q)
+    return _tool_transform(chain, chain.expand(q))
+
+
+def jacobian(chain, q, frame="tool"):
+    """(6, nv) geometric Jacobian of the tool-frame origin, rows (vx, vy, vz, wx, wy, wz), in the
+    tool frame or in {0} (see _jacobian); mimic joints: J_links G."""
+    if chain.coupling is None:
+        return _jacobian(chain, q, frame)
+    (q,) = _coordinates(chain, q)
+    return _jacobian(chain, chain.expand(q), frame) @ chain.G
+
+
+def regressor(chain, q, qd, qdd, drives=(), *, gravity=True, friction=True, magnitudes=False):
+    """Y (nv × (12 links + len(drives))) with τ = Y π (see _regressor); mimic joints: Gᵀ Y_links."""
+    if chain.coupling is None:
+        return _regressor(chain, q, qd, qdd, drives, gravity=gravity, friction=friction, magnitudes=magnitudes)
+    q, qd, qdd = _coordinates(chain, q, qd, qdd)
+    Y = _regressor(chain, chain.expand(q), chain.expand(qd, True), chain.expand(qdd, True), drives, gravity=gravity,
+                   friction=friction, magnitudes=magnitudes)
+    return (np.abs(chain.G.T) if magnitudes else chain.G.T) @ Y

@@ -45,6 +45,7 @@ Pinocchio in the same way as against the numeric Newton–Euler. Its table of fu
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Mapping
@@ -170,10 +171,13 @@ class PinocchioTwin:
     coulomb_negative: np.ndarray | None = None
     #: operational frame identifier (as in ``frame_placement_IDENT``) -> Pinocchio frame id
     frames: dict = field(default_factory=dict)
+    #: mimic joints, applied by hand: (G, offsets) with the model's q = G q_coordinates + offsets
+    #: (the model has one joint per link); None: the model's joints are the coordinates
+    coupling: tuple | None = None
 
     @property
     def dof(self) -> int:
-        return self.model.nv
+        return self.model.nv if self.coupling is None else self.coupling[0].shape[1]
 
     @classmethod
     def from_model(cls, model, tool: str | int, robot: Robot | None = None, values: Mapping[sp.Symbol, float] | None = None) -> "PinocchioTwin":
@@ -202,8 +206,11 @@ class PinocchioTwin:
 
     def friction(self, qd) -> np.ndarray:
         """symdyn's friction torque (6.110-6.112): viscous*qd, plus coulomb for qd > 0 and
-        -coulomb_negative for qd < 0."""
+        -coulomb_negative for qd < 0 (of the coordinates: Gᵀ F(G qd) with mimic joints)."""
         qd = np.asarray(qd, float)
+        if self.coupling is not None:
+            G = self.coupling[0]
+            return G.T @ dataclasses.replace(self, coupling=None).friction(G @ qd)
         negative = self.coulomb if self.coulomb_negative is None else self.coulomb_negative
         return self.viscous * qd + np.where(qd > 0, self.coulomb, 0.0) - np.where(qd < 0, negative, 0.0)
 
@@ -321,7 +328,19 @@ def twin(robot: Robot, values: Mapping[sp.Symbol, float] | None = None, *, overr
         coulomb=coulomb,
         coulomb_negative=negative,
         frames=frames,
+        coupling=_coupling(robot, values),
     )
+
+
+def _coupling(robot: Robot, values):
+    """(G, offsets) of a robot with mimic joints (one model joint per link), or None."""
+    if not robot.is_coupled:
+        return None
+    coupling = robot.coupling()
+    G = np.zeros((len(robot.links), robot.dof))
+    for i, (c, k, _) in enumerate(coupling):
+        G[i, c] = _f(k, values)
+    return G, np.array([_f(o, values) for _, _, o in coupling], float)
 
 
 def friction_torque(robot: Robot, values: Mapping[sp.Symbol, float], qd) -> np.ndarray:
@@ -341,10 +360,30 @@ class _Algorithms:
     def __init__(self, t: PinocchioTwin):
         self.t, self.pin = t, _pin()
         self.m, self.d = t.model, t.data
-        self.n = t.model.nv
+        self.n = t.dof
+        # mimic joints applied by hand: the model's (one joint per link) q = G q + offsets,
+        # v = G qd, a = G qdd, and the coordinates' forces are Gᵀ times the model's
+        self.G, self.o = t.coupling if t.coupling is not None else (None, None)
+
+    def _q(self, q):
+        return q if self.G is None else self.G @ np.asarray(q, float) + self.o
+
+    def _v(self, v):
+        return v if self.G is None else self.G @ np.asarray(v, float)
+
+    def _f(self, f):
+        return f if self.G is None else self.G.T @ np.asarray(f)
+
+    def _M(self, M):
+        return M if self.G is None else self.G.T @ np.asarray(M) @ self.G
+
+    def _J(self, J):
+        return J if self.G is None else np.asarray(J) @ self.G
 
     def tau(self, q, qd, qdd, f_tip=None):
         pin = self.pin
+        friction = self.t.friction(qd)  # of the coordinates
+        q, qd, qdd = self._q(q), self._v(qd), self._v(qdd)
         if f_tip is None:
             tau = pin.rnea(self.m, self.d, q, qd, qdd)
         else:
@@ -355,20 +394,20 @@ class _Algorithms:
             fext = [pin.Force.Zero() for _ in range(self.m.njoints)]
             fext[frame.parentJoint] = wrench
             tau = pin.rnea(self.m, self.d, q, qd, qdd, fext)
-        return np.array(tau) + self.t.friction(qd)
+        return self._f(np.array(tau)) + friction
 
     def M(self, q):
-        M = np.array(self.pin.crba(self.m, self.d, q))
-        return np.triu(M) + np.triu(M, 1).T  # crba fills the upper triangle
+        M = np.array(self.pin.crba(self.m, self.d, self._q(q)))
+        return self._M(np.triu(M) + np.triu(M, 1).T)  # crba fills the upper triangle
 
-    def G(self, q):
-        return np.array(self.pin.computeGeneralizedGravity(self.m, self.d, q))
+    def g(self, q):
+        return self._f(np.array(self.pin.computeGeneralizedGravity(self.m, self.d, self._q(q))))
 
     def V(self, q, qd):
-        return np.array(self.pin.rnea(self.m, self.d, q, qd, np.zeros(self.n))) - self.G(q)
+        return self._f(np.array(self.pin.rnea(self.m, self.d, self._q(q), self._v(qd), np.zeros(self.m.nv)))) - self.g(q)
 
     def Cm(self, q, qd):
-        return np.array(self.pin.computeCoriolisMatrix(self.m, self.d, q, qd))
+        return self._M(np.array(self.pin.computeCoriolisMatrix(self.m, self.d, self._q(q), self._v(qd))))
 
     def C(self, q):
         eye = np.eye(self.n)
@@ -380,24 +419,35 @@ class _Algorithms:
         return np.column_stack(cols) if cols else np.zeros((n, 0))
 
     def fd(self, q, qd, tau):
+        if self.G is not None:  # coupled: M q̈ = τ − h in the coordinates (Pinocchio's M and h, projected)
+            h = self._f(np.array(self.pin.nonLinearEffects(self.m, self.d, self._q(q), self._v(qd))))
+            return np.linalg.solve(self.M(q), np.asarray(tau, float) - self.t.friction(qd) - h)
         return np.array(self.pin.aba(self.m, self.d, q, qd, np.asarray(tau, float) - self.t.friction(qd)))
+
+    def _viscous(self):
+        return np.diag(self.t.viscous) if self.G is None else self.G.T @ np.diag(self.t.viscous) @ self.G
 
     def tau_derivatives(self, q, qd, qdd):
         """(∂τ/∂q, ∂τ/∂qd) by computeRNEADerivatives, symdyn's viscous friction on the diagonal
-        of ∂τ/∂qd (the Coulomb term's derivative is 0 away from qd = 0)."""
-        dq, dv, _ = self.pin.computeRNEADerivatives(self.m, self.d, q, qd, qdd)
-        return np.array(dq), np.array(dv) + np.diag(self.t.viscous)
+        of ∂τ/∂qd (the Coulomb term's derivative is 0 away from qd = 0); coupled: Gᵀ (·) G."""
+        dq, dv, _ = self.pin.computeRNEADerivatives(self.m, self.d, self._q(q), self._v(qd), self._v(qdd))
+        return self._M(np.array(dq)), self._M(np.array(dv)) + self._viscous()
 
     def fd_derivatives(self, q, qd, tau):
         """(∂qdd/∂q, ∂qdd/∂qd, M⁻¹) by computeABADerivatives at tau − F(qd) (symdyn's friction:
-        ∂qdd/∂qd gains −M⁻¹ diag(viscous))."""
+        ∂qdd/∂qd gains −M⁻¹ diag(viscous)); coupled: −M⁻¹ ∂τ/∂x at q̈ = FD, all projected."""
+        if self.G is not None:
+            qdd = self.fd(q, qd, tau)
+            minv = np.linalg.inv(self.M(q))
+            dq, dv = self.tau_derivatives(q, qd, qdd)
+            return -minv @ dq, -minv @ dv, minv
         dq, dv, minv = self.pin.computeABADerivatives(self.m, self.d, q, qd, np.asarray(tau, float) - self.t.friction(qd))
         minv = np.array(minv)
         minv = np.triu(minv) + np.triu(minv, 1).T  # the upper triangle is the one filled
         return np.array(dq), np.array(dv) - minv @ np.diag(self.t.viscous), minv
 
     def fk(self, q):
-        self.pin.framesForwardKinematics(self.m, self.d, q)
+        self.pin.framesForwardKinematics(self.m, self.d, self._q(q))
         return np.array(self.d.oMf[self.t.tool].homogeneous)
 
     def _ref_frame(self):
@@ -407,9 +457,9 @@ class _Algorithms:
     def J6(self, q):
         """6 x n frame Jacobian of the tool, rows linear then angular, in the task frame."""
         pin = self.pin
-        pin.computeJointJacobians(self.m, self.d, q)
+        pin.computeJointJacobians(self.m, self.d, self._q(q))
         pin.updateFramePlacements(self.m, self.d)
-        return np.array(pin.getFrameJacobian(self.m, self.d, self.t.tool, self._ref_frame()))
+        return self._J(np.array(pin.getFrameJacobian(self.m, self.d, self.t.tool, self._ref_frame())))
 
     def J(self, q):
         return self.J6(q)[list(self.t.task_rows)]
@@ -417,35 +467,35 @@ class _Algorithms:
     def Jdot_qd(self, q, qd):
         """d/dt (J(q(t))) qd of the task Jacobian (rows of the task, in the task frame)."""
         pin = self.pin
-        pin.computeJointJacobiansTimeVariation(self.m, self.d, q, qd)
+        pin.computeJointJacobiansTimeVariation(self.m, self.d, self._q(q), self._v(qd))
         pin.updateFramePlacements(self.m, self.d)
         dJ = np.array(pin.getFrameJacobianTimeVariation(self.m, self.d, self.t.tool, self._ref_frame()))
-        return (dJ @ qd)[list(self.t.task_rows)]
+        return (dJ @ self._v(qd))[list(self.t.task_rows)]
 
     def frame_placement(self, frame: int, q):
-        self.pin.framesForwardKinematics(self.m, self.d, q)
+        self.pin.framesForwardKinematics(self.m, self.d, self._q(q))
         return np.array(self.d.oMf[frame].homogeneous)
 
     def frame_jacobian(self, frame: int, q):
         """getFrameJacobian in LOCAL_WORLD_ALIGNED: rows [v; w] of the frame's origin, base axes."""
         pin = self.pin
-        pin.computeJointJacobians(self.m, self.d, q)
+        pin.computeJointJacobians(self.m, self.d, self._q(q))
         pin.updateFramePlacements(self.m, self.d)
-        return np.array(pin.getFrameJacobian(self.m, self.d, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED))
+        return self._J(np.array(pin.getFrameJacobian(self.m, self.d, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)))
 
     def frame_drift(self, frame: int, q, qd):
         """getFrameClassicalAcceleration at qdd = 0 in LOCAL_WORLD_ALIGNED: J̇ q̇ of the frame's origin."""
         pin = self.pin
-        pin.forwardKinematics(self.m, self.d, q, qd, np.zeros(self.n))
+        pin.forwardKinematics(self.m, self.d, self._q(q), self._v(qd), np.zeros(self.m.nv))
         pin.updateFramePlacements(self.m, self.d)
         a = pin.getFrameClassicalAcceleration(self.m, self.d, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
         return np.concatenate([np.array(a.linear), np.array(a.angular)])
 
     def kinetic(self, q, qd):
-        return float(self.pin.computeKineticEnergy(self.m, self.d, q, qd))
+        return float(self.pin.computeKineticEnergy(self.m, self.d, self._q(q), self._v(qd)))
 
     def potential(self, q):
-        return float(self.pin.computePotentialEnergy(self.m, self.d, q))
+        return float(self.pin.computePotentialEnergy(self.m, self.d, self._q(q)))
 
     def cartesian(self, q, qd, what):
         n = self.n
@@ -460,7 +510,7 @@ class _Algorithms:
         if what == "Mx":
             return Ji.T @ M @ Ji
         if what == "Gx":
-            return Ji.T @ self.G(q)
+            return Ji.T @ self.g(q)
 
         def W(v):  # Jᵀ Vx at rates v, quadratic in v (6.99)
             return self.V(q, v) - M @ Ji @ self.Jdot_qd(q, v)
@@ -486,7 +536,7 @@ def functions(t: PinocchioTwin) -> dict:
         "mass_matrix": lambda s: A.M(s["q"]),
         "dynamics_terms": lambda s: np.concatenate([A.M(s["q"]).ravel(), A.tau(s["q"], s["qd"], np.zeros_like(s["qd"]))]),
         "velocity_terms": lambda s: A.V(s["q"], s["qd"]),
-        "gravity_terms": lambda s: A.G(s["q"]),
+        "gravity_terms": lambda s: A.g(s["q"]),
         "friction_terms": lambda s: t.friction(s["qd"]),
         "coriolis_coefficients": lambda s: A.B(s["q"]),
         "centrifugal_coefficients": lambda s: A.C(s["q"]),

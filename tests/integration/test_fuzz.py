@@ -7,7 +7,7 @@
    origins or modified DH with Khalil-Kleinfinger's gamma and b, prismatic joints, dense
    inertias, operational frames): generated numpy = numeric Newton-Euler = numeric Lagrange =
    Pinocchio (when installed) for tau, M, G and every frame's placement, Jacobian and drift;
-   M_ij exactly 0 for joints on different branches.
+   M_ij exactly 0 for joints on different branches; sometimes a mimic joint (q = k q_leader + o).
 2. Random valid serial robots (1-6 joints, modified DH, standard DH or URDF-style origins,
    revolute and prismatic joints, random physically valid inertias, random gravity):
    Newton-Euler (generated numpy and C) = the numeric Newton-Euler = the numeric Lagrange
@@ -272,6 +272,12 @@ def trees(draw):
         if draw(st.booleans()):
             link["friction"] = {"viscous": draw(finite(0, 1)), "coulomb": draw(finite(0, 0.5))}
         links.append(link)
+    if n >= 3 and draw(st.booleans()):  # a mimic joint: q = k q_leader + o (not a coordinate)
+        follower = draw(st.integers(1, n - 1))
+        leaders = [k for k in range(n) if k != follower and "mimic" not in links[k]]
+        leader = draw(st.sampled_from(leaders))
+        links[follower]["mimic"] = {"link": f"b{leader + 1}", "multiplier": draw(st.sampled_from([1.0, -1.0, 0.5, 2.0])),
+                                    "offset": draw(st.one_of(st.just(0.0), finite(-0.5, 0.5)))}
     frames = [{"name": f"f{k + 1}", "link": f"b{draw(st.integers(1, n))}",
                "origin": {"xyz": [draw(length) for _ in range(3)], "rpy": [draw(angle) for _ in range(3)]}}
               for k in range(draw(st.integers(1, 3)))]
@@ -302,7 +308,6 @@ del _k, _test
 
 
 def _tree_paths_agree(description, seed):
-    from symdyn.kinematics.topology import Topology
     from symdyn.kinematics.operational import frame_identifiers
 
     r = symdyn.load_robot(description)
@@ -325,10 +330,9 @@ def _tree_paths_agree(description, seed):
     assert CHK.relative_error(tau, np.array([NL.inverse_dynamics(chain, *s) for s in zip(Q, QD, QDD)])) < tol
     M = module.mass_matrix(Q)
     assert CHK.relative_error(M, np.array([NE.mass_matrix(chain, q) for q in Q])) < tol
-    topo = Topology(r.parents)
     for i in range(n):  # joints on different branches: an exact zero
         for j in range(n):
-            if not topo.related(i, j):
+            if not dyn.related(i, j):
                 assert sp_zero(dyn.M[i, j]) and np.all(M[:, i, j] == 0.0), (i, j)
     assert np.all(np.linalg.eigvalsh(M) > 0)
     qdd, status = module.forward_dynamics(Q, QD, tau)

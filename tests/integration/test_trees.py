@@ -31,6 +31,7 @@ import symdyn
 from symdyn.codegen.backends.numpy import render_python
 from symdyn.codegen.modules import load_module
 from symdyn.codegen.spec import function_specs
+from symdyn.importers.urdf import read_urdf
 from symdyn.kinematics.operational import frame_identifiers
 from symdyn.kinematics.topology import Topology
 from symdyn.verify import check as CHK
@@ -130,3 +131,57 @@ def test_allegro_is_four_chains_on_a_palm():
     assert set(res.frames.values()) == {"link_3.0_tip", "link_7.0_tip", "link_11.0_tip", "link_15.0_tip"}
     twin = PT.twin(robot, CHK.check_values(robot))
     assert list(twin.model.parents)[1:] == [0, 1, 2, 3, 0, 5, 6, 7, 0, 9, 10, 11, 0, 13, 14, 15]
+
+
+def test_panda_fingers_as_a_mimic_pair_match_pinocchio_with_the_coupling_by_hand():
+    """panda.urdf with its fingers moving: panda_finger_joint2 mimics panda_finger_joint1, so the
+    coordinates are 8 (the arm's 7 and the left finger) and q_links = G q + o. Pinocchio's own model
+    of the file has 9 independent joints; applied by hand, tau = Gᵀ rnea(G q + o, G qd, G qdd),
+    M = Gᵀ crba G, G = Gᵀ g, h = Gᵀ nonLinearEffects, Cm = Gᵀ C G, the frames' Jacobians J G."""
+    path = UM.example_robot_data_dir() / "panda_description/urdf/panda.urdf"
+    res = read_urdf(path, tree=True)
+    robot = symdyn.load_robot(res.text)
+    assert robot.dof == 8 and len(robot.links) == 9 and robot.is_coupled
+    assert res.joints == [f"panda_joint{k}" for k in range(1, 8)] + ["panda_finger_joint1"]
+    dyn = symdyn.derive(robot, cartesian=False)
+    names = FUNCTIONS + [f"{fam}_{i}" for i in frame_identifiers(robot.frame_names) for fam in ("frame_placement", "frame_jacobian", "frame_drift")]
+    with tempfile.TemporaryDirectory(prefix="symdyn-tree-") as tmp:
+        file = Path(tmp) / "panda_dynamics.py"
+        file.write_text(render_python(dyn, function_specs(dyn, names)))
+        m = load_module(file)
+    assert list(m.JOINTS) == res.joints and m.NV == 8
+    model = pin.buildModelFromUrdf(str(path))
+    data = model.createData()
+    assert [model.names[i] for i in range(1, model.njoints)] == res.link_joints
+    G = np.zeros((9, 8))
+    G[:8, :8] = np.eye(8)
+    G[8, 7] = 1.0  # panda_finger_joint2 = 1 * panda_finger_joint1 + 0
+    viscous = np.array([float(link.friction.viscous) for link in robot.links])
+    x = CHK.random_inputs(8, STATES, seed=30)
+    for q, qd, qdd, tau in zip(x["q"], x["qd"], x["qdd"], x["tau"]):
+        qb, vb, ab = G @ q, G @ qd, G @ qdd
+        F = m.friction_terms(qd)
+        assert CHK.relative_error(F, G.T @ (viscous * vb)) < TOL
+        M = pin.crba(model, data, qb)
+        M = G.T @ (np.triu(M) + np.triu(M, 1).T) @ G
+        h = G.T @ pin.nonLinearEffects(model, data, qb, vb)
+        checks = {
+            "inverse_dynamics": (m.inverse_dynamics(q, qd, qdd) - F, G.T @ pin.rnea(model, data, qb, vb, ab)),
+            "mass_matrix": (m.mass_matrix(q), M),
+            "gravity_terms": (m.gravity_terms(q), G.T @ pin.computeGeneralizedGravity(model, data, qb)),
+            "h": (m.dynamics_terms(q, qd)[1] - F, h),
+            "forward_dynamics": (m.forward_dynamics(q, qd, tau)[0], np.linalg.solve(M, tau - F - h)),
+            "coriolis_matrix": (m.coriolis_matrix(q, qd), G.T @ pin.computeCoriolisMatrix(model, data, qb, vb) @ G),
+        }
+        pin.forwardKinematics(model, data, qb, vb, np.zeros(9))
+        pin.computeJointJacobians(model, data, qb)
+        pin.updateFramePlacements(model, data)
+        LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        for frame, link in res.frames.items():
+            fid = model.getFrameId(link)
+            acc = pin.getFrameClassicalAcceleration(model, data, fid, LWA)
+            checks[f"placement {frame}"] = (m.frame_placement(q, frame), data.oMf[fid].homogeneous)
+            checks[f"jacobian {frame}"] = (m.frame_jacobian(q, frame), pin.getFrameJacobian(model, data, fid, LWA) @ G)
+            checks[f"drift {frame}"] = (m.frame_drift(q, qd, frame), np.concatenate([acc.linear, acc.angular]))
+        for what, (got, want) in checks.items():
+            assert CHK.relative_error(got, np.asarray(want)) < TOL, (what, CHK.relative_error(got, np.asarray(want)))
