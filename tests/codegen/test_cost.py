@@ -119,7 +119,7 @@ def test_report_json_has_the_counts():
     assert report["robot"] == "planar_3r" and report["dof"] == 3 and report["method"] == "newton_euler"
     assert set(report) == {"robot", "dof", "nq", "nv", "joints", "frames", "symdyn_version", "method", "structure", "functions"}
     assert (report["nq"], report["nv"], report["joints"], report["frames"]) == (3, 3, ["joint1", "joint2", "joint3"], ["tool"])
-    assert report["structure"] == {"tolerance": 1e-9, "exact": 0, "largest_change": 0.0, "largest_at": None, "joint_frames": "description"}
+    assert report["structure"] == {"tolerance": 1e-10, "exact": 0, "largest_change": 0.0, "largest_at": None, "joint_frames": "description"}
     for spec in gen.specs:
         entry = report["functions"][spec.name]
         c = spec.ops()

@@ -68,6 +68,6 @@ def test_the_pinocchio_twin_and_the_readme_name_registered_functions_only():
     assert {fam for fam in FRAME_FUNCTIONS if f'table[f"{fam}_{{ident}}"]' in source} == set(FRAME_FUNCTIONS)
     readme = (ROOT / "README.md").read_text()
     listed = set(re.findall(r"`NAME_([a-z_]+)\(", readme)) | set(re.findall(r"`NAME_(frame_[a-z]+)_FRAME\(", readme))
-    helpers = {"params", "params_default"}  # the MATLAB and C parameter helpers
+    helpers = {"params", "params_default", "model"}  # the MATLAB and C parameter helpers, MATLAB's NAME_model()
     assert set(FUNCTIONS) <= listed, set(FUNCTIONS) - listed
     assert listed - set(FUNCTIONS) <= helpers, listed - set(FUNCTIONS)

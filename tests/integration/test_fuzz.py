@@ -47,7 +47,7 @@ from symdyn.verify.model import numeric_chain
 ROOT = Path(__file__).resolve().parents[2]
 PROFILE = os.environ.get("HYPOTHESIS_PROFILE") or ("ci" if os.environ.get("CI") else "default")
 EXAMPLES = {
-    "default": {"documents": 150, "mutations": 150, "expressions": 300, "robots": 2, "trees": 3},
+    "default": {"documents": 150, "mutations": 150, "expressions": 300, "robots": 2, "trees": 1},
     "ci": {"documents": 1500, "mutations": 1500, "expressions": 3000, "robots": 200, "trees": 40},
 }[PROFILE if PROFILE in ("default", "ci") else "default"]
 #: the random robots in this many tests, each a share of EXAMPLES["robots"]

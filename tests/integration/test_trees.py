@@ -47,7 +47,7 @@ from support import urdf_models as UM  # noqa: E402
 pytestmark = pytest.mark.pinocchio
 
 TREES = UM.EXAMPLE_TREES
-QUICK = ("allegro", "panda_tree")
+QUICK = ("allegro",)
 STATES = 6
 TOL = 1e-10
 FUNCTIONS = ["inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "mass_matrix", "dynamics_terms",
