@@ -77,6 +77,8 @@ def _params(robot) -> dict:
 def test_tree_matches_pinocchio_on_its_urdf(name):
     robot, res, reduced, dyn, m = _case(name)
     assert list(m.JOINTS) == list(res.joints) == [reduced.names[i] for i in range(1, reduced.njoints)]
+    topo = Topology(robot.parents)  # joints on different branches: M_ij never computed, an exact 0
+    assert all(dyn._internal.raw.M[i, j] == 0 for i in range(robot.dof) for j in range(robot.dof) if not topo.related(i, j))
     assert m.NQ == m.NV == reduced.nv == robot.dof
     data = reduced.createData()
     x = CHK.random_inputs(robot.dof, STATES, seed=29)
@@ -110,7 +112,8 @@ def test_tree_matches_pinocchio_on_its_urdf(name):
             assert CHK.relative_error(got, np.asarray(want)) < TOL, (name, what, CHK.relative_error(got, np.asarray(want)))
 
 
-@pytest.mark.parametrize("name", [pytest.param(n, marks=() if n in QUICK else pytest.mark.slow) for n in TREES if TREES[n][3]])
+@pytest.mark.slow
+@pytest.mark.parametrize("name", [n for n in TREES if TREES[n][3]])
 def test_branches_give_exact_zeros_in_M(name):
     """M_ij of joints on different branches is never computed: an exact symbolic 0 (the fingers of a
     hand on a fixed palm make M block diagonal)."""
