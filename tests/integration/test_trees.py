@@ -12,8 +12,9 @@ inverse dynamics (rnea, symdyn's URDF damping and friction added by hand), M (cr
 at qdd = 0). The coordinates are Pinocchio's, in its order (JOINTS), and M_ij is an exact zero
 for joints on different branches.
 
-The allegro hand and the Panda run by default; Baxter and the TALOS upper body with the slow
-profile (CI).
+Every robot runs in the slow profile (CI, ``--slow``); the default run fuzzes trees against the
+Pinocchio twin (tests/integration/test_fuzz.py) and imports small trees
+(tests/description/test_tree_descriptions.py).
 """
 
 from __future__ import annotations
@@ -47,7 +48,7 @@ from support import urdf_models as UM  # noqa: E402
 pytestmark = pytest.mark.pinocchio
 
 TREES = UM.EXAMPLE_TREES
-QUICK = ("allegro",)
+QUICK: tuple[str, ...] = ()  # every tree in the slow profile (CI): the default run fuzzes one tree against the twin
 STATES = 6
 TOL = 1e-10
 FUNCTIONS = ["inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "mass_matrix", "dynamics_terms",
@@ -127,6 +128,7 @@ def test_branches_give_exact_zeros_in_M(name):
     assert all(np.all(M[:, i, j] == 0.0) for i, j in zeros)
 
 
+@pytest.mark.slow
 def test_allegro_is_four_chains_on_a_palm():
     robot, res, _, dyn, _ = _case("allegro")
     assert robot.dof == 16 and robot.is_tree
@@ -136,6 +138,7 @@ def test_allegro_is_four_chains_on_a_palm():
     assert list(twin.model.parents)[1:] == [0, 1, 2, 3, 0, 5, 6, 7, 0, 9, 10, 11, 0, 13, 14, 15]
 
 
+@pytest.mark.slow
 def test_panda_fingers_as_a_mimic_pair_match_pinocchio_with_the_coupling_by_hand():
     """panda.urdf with its fingers moving: panda_finger_joint2 mimics panda_finger_joint1, so the
     coordinates are 8 (the arm's 7 and the left finger) and q_links = G q + o. Pinocchio's own model

@@ -42,8 +42,8 @@ pytestmark = pytest.mark.pinocchio
 
 CASES = UM.EXAMPLE_ROBOTS
 #: derived symbolically in the default run (the others with --slow / in CI): modified-DH frames
-#: (iCub, TIAGo), a tilted base, a gripper locked and merged, massless virtual links
-QUICK = ("panda_arm", "icub_left_arm_bent", "tiago_arm", "human_left_arm", "b1_z1")
+#: (iCub), a tilted base, a gripper locked and merged (TIAGo and the human arm in the slow profile)
+QUICK = ("panda_arm", "icub_left_arm_bent", "b1_z1")
 STATES = 8
 TOL = 1e-10
 NAMES = ("inverse_dynamics", "mass_matrix", "gravity_terms", "coriolis_matrix", "forward_dynamics")

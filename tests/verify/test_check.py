@@ -43,6 +43,7 @@ def test_a_generic_constant_angle_is_proved_at_rounding_level(alpha):
     assert "symbolically" in result.equal_methods and "rounding level" in result.equal_methods, result.equal_methods
 
 
+@pytest.mark.slow
 def test_the_symbolic_proof_gives_way_to_the_numeric_one_past_its_budget(tmp_path):
     """The suite's GRIPPER URDF fixture (base chest, tip sensor, rpy 1.2 and 0.3): its Lagrange terms
     take more than a minute; past the budget check compares the two numerically and goes on."""
