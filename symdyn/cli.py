@@ -50,6 +50,15 @@ def describe(robot: Robot) -> list[str]:
         lines.append(f"  total mass:  {mass:.6g} kg")
     if robot.task is not None:
         lines.append(f"  task:        {', '.join(robot.task.components)} in the {robot.task.frame} frame")
+    if robot.is_tree:
+        on_base = [link.name for link in robot.links if link.parent_index < 0]
+        lines.append(f"  tree:        {len(robot.links)} links, {len(on_base)} on the base ({', '.join(on_base)})")
+    mimics = [f"{link.name} = {link.mimic.multiplier} {robot.links[link.mimic.leader].name} + {link.mimic.offset}"
+              for link in robot.links if link.mimic is not None]
+    if mimics:
+        lines.append(f"  mimic:       {'; '.join(mimics)} (not coordinates)")
+    if robot.frames:
+        lines.append(f"  frames:      {', '.join(robot.frame_names)}")
     if robot.tolerance is not None:
         lines.append(f"  tolerance:   {robot.tolerance:g} rad (structure recovery: numbers within it of exact ones are taken as exact)")
     return lines

@@ -4,7 +4,9 @@
 has run for 30 s. The exception is sent by a timer thread (``PyThreadState_SetAsyncExc``), so it
 arrives at the next Python instruction of the block, also in threads other than the main one
 (where ``signal.alarm`` cannot be used). It derives from BaseException, as KeyboardInterrupt
-does, so that code which catches ``Exception`` (sympy has such places) lets it through.
+does, so that code which catches ``Exception`` (sympy has such places) lets it through. An
+exception that lands where Python only reports it (a garbage-collector callback or a ``__del__``:
+"Exception ignored in ...") is lost, so it is sent again every RESEND seconds until the block ends.
 """
 
 from __future__ import annotations
@@ -15,6 +17,9 @@ from contextlib import contextmanager
 from typing import Iterator
 
 __all__ = ["OverBudget", "time_limit"]
+
+#: seconds between sends of the exception once the budget is spent (until the block has ended)
+RESEND = 0.25
 
 
 class OverBudget(BaseException):
@@ -34,22 +39,29 @@ def time_limit(seconds: float | None) -> Iterator[None]:
         return
     thread = threading.get_ident()
     lock = threading.Lock()
-    state = {"done": False, "fired": False}
+    state: dict = {"done": False, "fired": False, "timer": None}
+
+    def arm(delay: float) -> None:
+        timer = threading.Timer(delay, fire)
+        timer.daemon = True
+        state["timer"] = timer
+        timer.start()
 
     def fire() -> None:
         with lock:
-            if not state["done"]:
-                state["fired"] = True
-                _send(thread, OverBudget)
+            if state["done"]:
+                return
+            state["fired"] = True
+            _send(thread, OverBudget)
+            arm(RESEND)  # again, in case this one lands where it is only reported
 
-    timer = threading.Timer(max(0.0, float(seconds)), fire)
-    timer.daemon = True
-    timer.start()
+    with lock:
+        arm(max(0.0, float(seconds)))
     try:
         yield
     finally:
         with lock:
             state["done"] = True
-        timer.cancel()
+            state["timer"].cancel()
         if state["fired"]:  # sent but perhaps not yet raised: withdraw it
             _send(thread, None)

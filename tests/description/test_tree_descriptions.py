@@ -211,3 +211,16 @@ def test_list_prints_the_tree_and_writes_nothing(hand, tmp_path):
     before = sorted(p.name for p in tmp_path.iterdir())
     done = subprocess.run([sys.executable, "-m", "symdyn", "import-urdf", str(hand), "--list"], capture_output=True, text=True, cwd=tmp_path)
     assert done.returncode == 0 and done.stdout == text and sorted(p.name for p in tmp_path.iterdir()) == before
+
+
+def test_validate_states_the_tree_the_mimic_joints_and_the_frames(tmp_path):
+    import yaml
+
+    path = tmp_path / "t.yaml"
+    path.write_text(yaml.safe_dump(_tree([_link("a"), _link("b", parent="base"), _link("c", parent="a", mimic={"link": "a", "multiplier": -1})],
+                                         frames=[{"name": "tip", "link": "c"}])))
+    done = subprocess.run([sys.executable, "-m", "symdyn", "validate", str(path)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert "  dof:         2 (RR)" in lines and "  tree:        3 links, 2 on the base (a, b)" in lines
+    assert "  mimic:       c = -1 a + 0 (not coordinates)" in lines and "  frames:      tip" in lines

@@ -58,3 +58,30 @@ def test_it_works_in_another_thread():
     t.start()
     t.join(20)
     assert seen == ["over"] and not t.is_alive()
+
+
+def test_an_exception_lost_where_python_only_reports_it_is_sent_again():
+    """A block whose first exception lands in a garbage-collector callback ("Exception ignored
+    in ...", as hypothesis's gc timing callback did in CI): the next send interrupts the block."""
+    import gc
+    import warnings
+
+    landed = []
+
+    def callback(phase, info):  # spends time, so the first send lands here and is only reported
+        if phase == "start" and not landed:
+            landed.append(True)
+            _spin(0.6)
+
+    start = time.perf_counter()
+    gc.callbacks.append(callback)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            with pytest.raises(OverBudget):
+                with time_limit(0.3):
+                    gc.collect()  # the callback runs past the budget: the exception is raised in it and lost
+                    _spin(30)
+    finally:
+        gc.callbacks.remove(callback)
+    assert landed and time.perf_counter() - start < 10
