@@ -89,6 +89,3 @@ class Topology:
     def leaves(self) -> tuple[int, ...]:
         """The links without children (fingertips, feet, the end of a chain)."""
         return tuple(i for i in range(self.n) if not self._children[i])
-
-    def depth(self, i: int) -> int:
-        return len(self._supports[i])
