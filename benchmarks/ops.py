@@ -135,9 +135,9 @@ def main() -> None:
             print(f"{name:<16} {robot.dof:>3} {spec.name:<26} {c.mul:>6} {c.add:>6} {c.div:>4} {sum(c.calls.values()):>6}   {note}")
         if robot.dof:
             mul, add = craig_counts(robot.dof)
-            frames = f"; {dyn.joint_frames} frames" + (f", {len(dyn.structure.snaps)} numbers made exact" if dyn.structure.snaps else "")
+            joint_frames = f"; {dyn.joint_frames} frames" + (f", {len(dyn.structure.snaps)} numbers made exact" if dyn.structure.snaps else "")
             print(f"{'':<16} {'':>3} {'(Craig 6.13 for n = %d)' % robot.dof:<26} {mul:>6} {add:>6}   "
-                  f"93n-108 = {93 * robot.dof - 108} mul; derived and optimised in {seconds:.1f} s{frames}")
+                  f"93n-108 = {93 * robot.dof - 108} mul; derived and optimised in {seconds:.1f} s{joint_frames}")
     for name in urdf:
         if name not in URDF_TARGETS:
             continue

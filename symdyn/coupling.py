@@ -143,6 +143,7 @@ def coupled(body: Dynamics, robot: Robot) -> Dynamics:
         expand=pool.full if definitions else (lambda e: e),
         tidy=body._internal.tidy,
         coupling=coupling,
+        links=body,
     )
     return Dynamics(robot=robot, method=body.method, chain=body.chain, q=q, qd=qd, qdd=qdd, temporaries=definitions,
                     cartesian=mode, _internal=internal, stage_seconds=body.stage_seconds)

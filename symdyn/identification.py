@@ -126,20 +126,35 @@ def pivoted_rank(W: np.ndarray, tol: float = RANK_TOL) -> int:
     return min(m, k)
 
 
-def regressor(dyn) -> Regressor:
-    """The regressor and base parameters of a derivation (Newton–Euler temporaries reused)."""
-    n = dyn.dof
+def _columns(dyn):
+    """(Y, its temporaries, temporaries → expressions) of a derivation: the regressor's columns
+    over the Newton–Euler temporaries (the outward kinematics reused). With mimic joints, the
+    links' regressor in the coordinates: Y = Gᵀ Y_links(G q + o, G q̇, G q̈) (virtual work, as for τ;
+    :mod:`symdyn.coupling`)."""
+    coupling = dyn._internal.coupling
+    if coupling is not None:
+        Yb, definitions, _ = _columns(dyn._internal.links)
+        subs = coupling.subs
+        definitions = tuple((sym, e.xreplace(subs)) for sym, e in definitions)
+        Y = coupling.matrix().T * sp.Matrix(Yb).xreplace(subs)
+        return Y, definitions, Temporaries.restored(definitions, prefix="_m").full
     pool = Temporaries()
     for sym, e in dyn.temporaries:  # the outward kinematics are already there
         pool.definitions.append((sym, e))
         pool._by_expr[e] = sym
+    Y = regressor_columns(dyn.chain, dyn.qd, dyn.qdd, pool, drive_columns(dyn.robot))
+    return Y, tuple(pool.definitions), pool.full
+
+
+def regressor(dyn) -> Regressor:
+    """The regressor and base parameters of a derivation (Newton–Euler temporaries reused)."""
+    n = dyn.dof
     q, qd, qdd = dyn.q, dyn.qd, dyn.qdd
     drives = drive_columns(dyn.robot)
-    Y = regressor_columns(dyn.chain, qd, qdd, pool, drives)
-    temporaries = tuple(pool.definitions)
+    Y, temporaries, expand = _columns(dyn)
     values = dyn.robot.constants() if dyn._internal.folded else {}
     pi_values = link_parameters(dyn.robot, values)
-    symbols = parameter_symbols(n, drives)
+    symbols = parameter_symbols(len(dyn.robot.links), drives)
     ncol = Y.shape[1]
     # -- structure: numeric, at random states and random values of free parameters --------------
     rng = np.random.default_rng(12345)
@@ -197,7 +212,7 @@ def regressor(dyn) -> Regressor:
             for k in range(len(base)):
                 beta[k, c] = coeffs[k, jj]
     return Regressor(dof=n, parameters=symbols, values=pi_values, raw=sp.ImmutableMatrix(Y), temporaries=temporaries,
-                     base=tuple(base), beta=sp.ImmutableMatrix(beta), exact=exact, _expand=pool.full)
+                     base=tuple(base), beta=sp.ImmutableMatrix(beta), exact=exact, _expand=expand)
 
 
 def _numeric_beta(W: np.ndarray, base: list[int], dep: list[int]) -> sp.Matrix:

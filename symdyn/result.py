@@ -72,6 +72,8 @@ class Internals:
     variants: tuple["Dynamics", ...] = field(default=(), repr=False)
     #: mimic joints: the links' joint values in the coordinates (:class:`symdyn.coupling.Coupling`), or None
     coupling: object = None
+    #: mimic joints: the dynamics of the links (every joint a coordinate) the coupling was applied to
+    links: "Dynamics | None" = field(default=None, repr=False)
 
 
 @dataclass(frozen=True, eq=False)
@@ -174,14 +176,10 @@ class Dynamics:
     @cached_property
     def identification(self):
         """τ = Y π = Y_b π_b (:class:`symdyn.identification.Regressor`), computed on first access:
-        π symbols (``parameters``), base columns, β, the description's values, raw forms."""
+        π symbols (``parameters``), base columns, β, the description's values, raw forms. With
+        mimic joints, π is every link's (12 per link) and Y = Gᵀ Y_links(G q + o, G q̇, G q̈)."""
         from .identification import regressor
 
-        if self._internal.coupling is not None:
-            from .errors import SymdynError
-
-            raise SymdynError(self.robot.source, "links", "the regressor and base parameters of a robot with mimic joints are not "
-                                                          "supported yet (derive the robot with the follower's joint locked)")
         return regressor(self)
 
     @property

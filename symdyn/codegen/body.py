@@ -16,7 +16,7 @@ import sympy as sp
 
 from .. import symbols as S
 from ..result import Dynamics
-from .spec import FunctionSpec, wrench_names
+from .spec import FunctionSpec, solve_entries, wrench_names
 
 __all__ = ["Line", "Store", "Body", "body", "Namer", "names"]
 
@@ -49,8 +49,8 @@ class Store:
 
 @dataclass(frozen=True)
 class Body:
-    """assignments, then stores (outputs and locals), then the solve's assignments and stores;
-    check: the temporary holding det J of a closed Cartesian form, printed last of assignments."""
+    """assignments, then stores (outputs and locals), then the solve's assignments, its check and
+    stores; check: the temporary holding det J of a closed Cartesian form, printed last of assignments."""
 
     assignments: tuple[Line, ...]
     stores: tuple[Store, ...]
@@ -59,6 +59,8 @@ class Body:
     check: Line | None = None
     #: the inputs the body reads: array names (``q``, ``tau`` ...) and ``p`` for a parameter
     reads: frozenset[str] = frozenset()
+    #: the solve's singularity test (composed Cartesian forms): ``detJ``, printed after the solve's lines
+    solve_check: Line | None = None
 
 
 #: names a backend gives to inputs: element(array, row, col, is_matrix) and param(name)
@@ -88,13 +90,9 @@ def names(dyn: Dynamics, spec: FunctionSpec, namer: Namer) -> dict[sp.Symbol, st
 
 
 def _solve_names(dyn: Dynamics, spec: FunctionSpec, namer: Namer) -> dict[sp.Symbol, str]:
-    n = dyn.dof
-    names: dict[sp.Symbol, str] = {}
-    for i in range(n):
-        for j in range(i, n):
-            names[sp.Symbol(f"_M{i}_{j}", real=True)] = namer.element("M", i, j, True)
-        names[sp.Symbol(f"_h{i}", real=True)] = namer.element("h", i, 0, False)
-        names[sp.Symbol(f"_tau{i}", real=True)] = namer.element("tau", i, 0, False)
+    """The backend's names of what ``spec.solve`` reads: entries of the arrays the first program
+    filled (and of the inputs), and its own temporaries."""
+    names = {sym: namer.element(array, i, j, matrix) for sym, (array, i, j, matrix) in solve_entries(spec).items()}
     for sym in spec.solve.locals:
         names[sym] = namer.local(sym.name)
     return names
@@ -149,10 +147,15 @@ def body(dyn: Dynamics, spec: FunctionSpec, printer: Callable[[Mapping[sp.Symbol
     solve_names = _solve_names(dyn, spec, namer)
     sp_ = printer(solve_names)
     solve = tuple(Line(namer.local(s.name), sp_.doprint(e), _read(e, solve_names)) for s, e in spec.solve.assignments)
-    solve_stores = tuple(_stores(spec.solve.outputs, arrays, (), sp_, solve_names))
+    solved = dict(spec.solve.outputs)
+    solve_check = None
+    if spec.solve_check:
+        (det,) = solved.pop(spec.solve_check)
+        solve_check = Line(namer.local(spec.solve_check), sp_.doprint(det), _read(det, solve_names))
+    solve_stores = tuple(_stores(list(solved.items()), arrays, (), sp_, solve_names))
     free = set().union(*(e.free_symbols for _, e in spec.solve.assignments), *(e.free_symbols for _, es in spec.solve.outputs for e in es))
-    if any(s.name.startswith("_tau") for s in free):
-        reads |= {"tau"}
-    return Body(assignments, stores, solve, solve_stores, check, reads)
+    entries = solve_entries(spec)
+    reads |= {entries[x][0] for x in free if x in entries and entries[x][0] in {a.name for a in spec.inputs}}
+    return Body(assignments, stores, solve, solve_stores, check, reads, solve_check)
 
 

@@ -99,7 +99,6 @@ def _common(dyn: Dynamics, specs) -> dict:
         "has_params": bool(_param_list(dyn)),
         "param_kinds": ", ".join(sorted({p["kind"] for p in _param_list(dyn)})),
         "has_task": r.task is not None,
-        "composed": any(s.post for s in specs),
         "singular_tol": literal(SINGULAR_TOL),
         **_model_constants(dyn),
     }
@@ -154,9 +153,8 @@ def shared_context(dyn: Dynamics, spec: FunctionSpec) -> dict:
         "locals": [a for a in spec.locals if a.name != spec.check],
         "filled": _filled(spec),
         "check": spec.check,
-        "post": spec.post,
-        "post_base": spec.post[0] if spec.post else None,
         "positive": list(spec.positive),
+        "solve_check": spec.solve_check,
         "derivatives": spec.calls[0].name if spec.calls else None,
         "scalar": spec.scalar,
         "with_params": bool(_param_list(dyn)),

@@ -4,7 +4,8 @@ A :class:`FunctionSpec` names the function, its inputs and outputs (flat,
 row-major), the equation it implements, and the straight-line
 :class:`~symdyn.optimize.Program` computing it. Cartesian functions
 of robots whose closed forms are not derived ("composed") compute J, M, ...
-into local arrays and finish with a small numeric solve (``post``).
+into local arrays and finish with a second straight-line program (``solve``),
+as forward dynamics does: every target prints the same two programs.
 """
 
 from __future__ import annotations
@@ -53,13 +54,14 @@ class FunctionSpec:
     """An emitted function.
 
     inputs / outputs: argument arrays in order; locals: arrays the program fills
-    for ``post``; program: the straight-line computation whose outputs are named
+    for ``solve``; program: the straight-line computation whose outputs are named
     like the output (or local) arrays; symmetric: names of square outputs whose
     lower triangle mirrors the upper one; status: returns 0, or 1 at a singular
     configuration; check: local holding det J for the singularity test (closed
-    Cartesian forms); post: the numeric finishing step of composed Cartesian forms;
-    solve: a second straight-line program over the locals (the unrolled LDLᵀ solve of
-    forward dynamics), whose locals named in ``positive`` must be > 0 (else status 1);
+    Cartesian forms); solve: a second straight-line program over the locals (the unrolled
+    LDLᵀ solve of forward dynamics, the normal equations of composed Cartesian forms), whose
+    locals named in ``positive`` must be > 0 (else status 1) and whose output ``solve_check``
+    is the scale-free |det J| of a composed Cartesian form (below SINGULAR_TOL: status 1);
     scalar: the single output is a number (numpy returns it without the last axis).
     """
 
@@ -73,8 +75,8 @@ class FunctionSpec:
     symmetric: tuple[str, ...] = ()
     status: bool = False
     check: str | None = None
-    post: str | None = None
     solve: Program | None = None
+    solve_check: str | None = None
     positive: tuple[str, ...] = ()
     scalar: bool = False
     #: other emitted functions this one calls (their operations are counted in :meth:`ops`)
@@ -84,16 +86,12 @@ class FunctionSpec:
     status_doc: str = "at a singular configuration (|det J| < SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN)"
 
     def ops(self) -> OpCount:
-        """The arithmetic that executes: the programs, the numeric finishing step of composed
-        Cartesian forms (the header's ``NAME_invert_`` and ``NAME_matmul_``) and the ``fabs``
-        of the singularity test."""
+        """The arithmetic that executes: the programs and the ``fabs`` of the singularity test."""
         total = self.program.ops()
         if self.solve is not None:
             total += self.solve.ops()
-        if self.check is not None:
+        if self.check is not None or self.solve_check is not None:
             total += OpCount(calls=Counter({"fabs": 1}))
-        if self.post is not None:
-            total += post_ops(self.post, self.locals[0].rows, self.outputs[0].cols)
         for callee in self.calls:
             total += callee.ops()
         if self.extra is not None:
@@ -103,40 +101,6 @@ class FunctionSpec:
     @property
     def temporaries(self) -> int:
         return len(self.program.assignments) + (len(self.solve.assignments) if self.solve is not None else 0)
-
-
-def invert_ops(n: int) -> OpCount:
-    """The arithmetic of the header's ``NAME_invert_`` (Gauss–Jordan with partial pivoting and the
-    scale-free singularity test) for an n × n matrix, as it executes: ‖A‖_F² (n² mul and add),
-    (‖A‖_F/√n)^n (one sqrt and div, n mul), per pivot the determinant update, one division, the row
-    scaled (2n mul) and n − 1 rows eliminated (2n mul and add each), the pivot search's fabs
-    calls, and the final fabs and product with the tolerance."""
-    return OpCount(mul=n * n + n + n * (1 + 2 * n + 2 * n * (n - 1)) + 1, add=n * n + n * (n - 1) * 2 * n,
-                   div=1 + n, calls=Counter({"sqrt": 1, "fabs": n * (n - 1) + 1}))
-
-
-def matmul_ops(r: int, k: int, c: int) -> OpCount:
-    """``NAME_matmul_`` of an r × k by a k × c matrix: k multiply-adds per entry (from s = 0)."""
-    return OpCount(mul=r * k * c, add=r * k * c)
-
-
-def post_ops(post: str, n: int, cols: int) -> OpCount:
-    """The numeric finishing step of a composed Cartesian function (the template's ``post``)."""
-    total = invert_ops(n)
-    if post == "Mx":  # J^-T (M J^-1)
-        total += matmul_ops(n, n, n)
-        total += matmul_ops(n, n, n)
-    elif post == "Gx":  # J^-T G
-        total += matmul_ops(n, n, 1)
-    elif post == "Vx":  # J^-T (V - M J^-1 Jdot qd)
-        for _ in range(3):
-            total += matmul_ops(n, n, 1)
-        total += OpCount(add=n)
-    else:  # Bx, Cx: B - M J^-1 H (6.105)
-        total += matmul_ops(n, n, cols)
-        total += matmul_ops(n, n, cols)
-        total += OpCount(add=n * cols)
-    return total
 
 
 def _total(c: OpCount) -> int:
@@ -304,8 +268,7 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
     ])
     if dyn.robot.task is not None:
         makers.update(_cartesian_specs(dyn, spec, entries, q, qd))
-    if dyn._internal.coupling is None:
-        makers.update(_identification_specs(dyn, q, qd, qdd))
+    makers.update(_identification_specs(dyn, q, qd, qdd))
     makers.update(_frame_specs(dyn, q, qd))
     if not dyn.chain.has_tool:  # a tree without a tool frame: no wrench, no forward kinematics of the tool
         for name in ("inverse_dynamics_wrench", "forward_kinematics"):
@@ -324,12 +287,7 @@ def function_names(dyn: Dynamics) -> list[str]:
     """Names of the functions emitted for ``dyn``, in header order (nothing is built)."""
     from ..kinematics.operational import frame_identifiers
 
-    out = names(dyn.robot.task is not None, dyn.chain.has_tool, frame_identifiers(dyn.frames))
-    if dyn._internal.coupling is not None:  # mimic joints: no regressor yet
-        from .functions import IDENTIFICATION
-
-        out = [n for n in out if n not in IDENTIFICATION]
-    return out
+    return names(dyn.robot.task is not None, dyn.chain.has_tool, frame_identifiers(dyn.frames))
 
 
 def _frame_specs(dyn: Dynamics, q: Array, qd: Array) -> list[tuple[str, Callable[[], FunctionSpec]]]:
@@ -371,10 +329,12 @@ def _identification_specs(dyn: Dynamics, q: Array, qd: Array, qdd: Array) -> lis
     def regressor() -> FunctionSpec:
         R = dyn.identification
         cols = R.raw.shape[1]
-        extra = cols - 12 * n
-        drives = f", then {', '.join(str(s) for s in R.parameters[12 * n:])} (drive train)" if extra else ""
+        links = len(dyn.robot.links)  # mimic joints: every link's parameters (12 per link), fewer coordinates
+        extra = cols - 12 * links
+        drives = f", then {', '.join(str(s) for s in R.parameters[12 * links:])} (drive train)" if extra else ""
+        twelve = "12n" if links == n else f"12 x {links} links"
         f = FUNCTIONS["regressor"]
-        return FunctionSpec("regressor", f.summary_for(cols="12n" if not extra else f"(12n + {extra})", drives=drives), f.equation,
+        return FunctionSpec("regressor", f.summary_for(cols=twelve if not extra else f"({twelve} + {extra})", drives=drives), f.equation,
                             (q, qd, qdd), (Array("Y", n, cols, True),), build_program([("Y", list(R.raw))], n, R.temporaries))
 
     def base_regressor() -> FunctionSpec:
@@ -406,6 +366,103 @@ def _mass_and_h_program(dyn: Dynamics, entries) -> Program:
     return min(programs, key=lambda p: _total(p.ops()))
 
 
+def _entry(array: str, i: int, j: int | None = None) -> sp.Symbol:
+    """The symbol a second program (``FunctionSpec.solve``) reads for entry (i, j) of a local or
+    input array (entry i of a vector); :func:`solve_entries` names them for the printers."""
+    return sp.Symbol(f"_{array}{i}" if j is None else f"_{array}{i}_{j}", real=True)
+
+
+def _indices(m: sp.MatrixBase) -> list[tuple[int, ...]]:
+    """The (i, j) of a matrix's entries, (i,) of a column vector's (as :func:`_entry` names them)."""
+    return [(i,) for i in range(m.rows)] if m.cols == 1 else [(i, j) for i in range(m.rows) for j in range(m.cols)]
+
+
+def solve_entries(spec: "FunctionSpec") -> dict[sp.Symbol, tuple[str, int, int, bool]]:
+    """What each array-entry symbol of ``spec.solve`` stands for: (array, row, col, is_matrix)."""
+    out = {}
+    for a in (*spec.inputs, *spec.locals, *spec.outputs):
+        for i in range(a.rows):
+            if a.is_matrix:
+                for j in range(a.cols):
+                    out[_entry(a.name, i, j)] = (a.name, i, j, True)
+            else:
+                out[_entry(a.name, i)] = (a.name, i, 0, False)
+    return out
+
+
+class _Unrolled:
+    """Straight-line assignments of an unrolled factorisation and its solves (local names
+    prefixed by ``tag``); an exact zero (a structural zero of a tree's M, a zero entry of J) is
+    never computed and costs nothing."""
+
+    def __init__(self, tag: str = "", alias: bool = False) -> None:
+        self.tag = tag
+        self.alias = alias  # a value that is one symbol is used as it is (no copy)
+        self.assign: list[tuple[sp.Symbol, sp.Expr]] = []
+
+    def local(self, name: str, value: sp.Expr) -> sp.Expr:
+        if value == 0:
+            return sp.S.Zero
+        if self.alias and value.is_Symbol:
+            return value
+        sym = S.local(self.tag + name)
+        self.assign.append((sym, value))
+        return sym
+
+    def program(self, outputs: tuple) -> Program:
+        """The assignments the outputs need (a temporary no output reads, such as a row of R that
+        multiplies a structural zero, is dropped), in order, and the outputs."""
+        needed = set().union(*(e.free_symbols for _, es in outputs for e in es))
+        kept = []
+        for sym, value in reversed(self.assign):
+            if sym in needed:
+                kept.append((sym, value))
+                needed |= value.free_symbols
+        return Program(assignments=tuple(reversed(kept)), outputs=outputs)
+
+    def ldlt(self, m) -> tuple[list, list, list]:
+        """m = L D Lᵀ (L unit lower triangular), pivots in the order of m's rows, no square roots:
+        one division per pivot (its reciprocal r_j), E_jk = L_jk D_k shared by the updates."""
+        n = len(m)
+        L = [[None] * n for _ in range(n)]
+        E = [[None] * n for _ in range(n)]
+        D, invD = [None] * n, [None] * n
+        for j in range(n):
+            for k in range(j):
+                E[j][k] = self.local(f"e{j}_{k}", L[j][k] * D[k])
+            D[j] = self.local(f"d{j}", m[j][j] - sp.Add(*(L[j][k] * E[j][k] for k in range(j))))
+            invD[j] = self.local(f"r{j}", 1 / D[j])
+            for i in range(j + 1, n):
+                L[i][j] = self.local(f"l{i}_{j}", (m[i][j] - sp.Add(*(L[i][k] * E[j][k] for k in range(j)))) * invD[j])
+        return L, D, invD
+
+    def solve(self, L, invD, b, forward: str, backward: str, last: bool = True) -> list:
+        """x with L D Lᵀ x = b: L z = b, then D Lᵀ x = z; temporaries ``forward{i}``, ``backward{i}``
+        (the first entry of x stays an expression unless ``last``)."""
+        n = len(b)
+        z = [None] * n
+        for i in range(n):
+            z[i] = self.local(f"{forward}{i}", b[i] - sp.Add(*(L[i][k] * z[k] for k in range(i))))
+        x = [None] * n
+        for i in reversed(range(n)):
+            value = z[i] * invD[i] - sp.Add(*(L[k][i] * x[k] for k in range(i + 1, n)))
+            x[i] = self.local(f"{backward}{i}", value) if (i > 0 or last) else value
+        return x
+
+    def inverse(self, L, invD) -> list[list]:
+        """(L D Lᵀ)^-1 = Wᵀ D^-1 W with W = L^-1 (unit lower triangular), symmetric."""
+        n = len(invD)
+        W = [[sp.S.One if i == j else sp.S.Zero for j in range(n)] for i in range(n)]
+        for i in range(n):
+            for j in range(i):
+                W[i][j] = self.local(f"w{i}_{j}", -sp.Add(*(L[i][k] * W[k][j] for k in range(j, i))))
+        R = [[None] * n for _ in range(n)]
+        for i in range(n):
+            for j in range(i, n):
+                R[i][j] = R[j][i] = self.local(f"v{i}_{j}", sp.Add(*(W[k][i] * invD[k] * W[k][j] for k in range(j, n))))
+        return R
+
+
 def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array, inverse: bool = False,
                            program: Program | None = None) -> tuple[FunctionSpec, FunctionSpec]:
     """qdd = M^-1 (tau - V - G - F) (6.115): M and h = V + G + F by one program, then an
@@ -426,48 +483,18 @@ def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array, inverse:
     # M_ij of joints on different branches is an exact 0; eliminating from the tips inward (the
     # reverse of parents-first order) makes no fill-in, so the factor keeps the tree's sparsity
     # (Featherstone's LTDL): a hand pays a small factorisation per finger, not one dense one
-    m = [[sp.Symbol(f"_M{min(i, j)}_{max(i, j)}", real=True) if related(i, j) else sp.S.Zero for j in order] for i in order]
-    hs = [sp.Symbol(f"_h{i}", real=True) for i in order]
-    tau = [sp.Symbol(f"_tau{i}", real=True) for i in order]
-    assign: list[tuple[sp.Symbol, sp.Expr]] = []
-    L = [[None] * n for _ in range(n)]
-    E = [[None] * n for _ in range(n)]  # E[j][k] = L[j][k] D[k]
-    D, invD = [None] * n, [None] * n
-
-    def local(name, value):
-        if value == 0:  # a structural zero of the tree: nothing to compute
-            return sp.S.Zero
-        sym = S.local(name)
-        assign.append((sym, value))
-        return sym
-
-    for j in range(n):
-        for k in range(j):
-            E[j][k] = local(f"e{j}_{k}", L[j][k] * D[k])
-        D[j] = local(f"d{j}", m[j][j] - sp.Add(*(L[j][k] * E[j][k] for k in range(j))))
-        invD[j] = local(f"r{j}", 1 / D[j])
-        for i in range(j + 1, n):
-            L[i][j] = local(f"l{i}_{j}", (m[i][j] - sp.Add(*(L[i][k] * E[j][k] for k in range(j)))) * invD[j])
-    z = [None] * n
-    for i in range(n):  # L z = tau - h
-        z[i] = local(f"z{i}", tau[i] - hs[i] - sp.Add(*(L[i][k] * z[k] for k in range(i))))
-    x = [None] * n
-    for i in reversed(range(n)):  # D Lᵀ x = z
-        value = z[i] * invD[i] - sp.Add(*(L[k][i] * x[k] for k in range(i + 1, n)))
-        x[i] = local(f"x_{i}", value) if i > 0 else value
+    m = [[_entry("M", min(i, j), max(i, j)) if related(i, j) else sp.S.Zero for j in order] for i in order]
+    hs = [_entry("h", i) for i in order]
+    tau = [_entry("tau", i) for i in order]
+    u = _Unrolled()
+    L, D, invD = u.ldlt(m)
+    x = u.solve(L, invD, [tau[i] - hs[i] for i in range(n)], "z", "x_", last=False)
     outputs = tuple(x[order.index(j)] for j in range(n))  # back to joint order
     solved: tuple = (("qdd", outputs),)
-    if inverse:  # M^-1 = L^-T D^-1 L^-1 in pivot order: W = L^-1 (unit lower triangular), then W^T D^-1 W
-        W = [[sp.S.One if i == j else sp.S.Zero for j in range(n)] for i in range(n)]
-        for i in range(n):
-            for j in range(i):
-                W[i][j] = local(f"w{i}_{j}", -sp.Add(*(L[i][k] * W[k][j] for k in range(j, i))))
-        R = [[None] * n for _ in range(n)]
-        for i in range(n):
-            for j in range(i, n):
-                value = sp.Add(*(W[k][i] * invD[k] * W[k][j] for k in range(j, n)))
-                R[i][j] = R[j][i] = local(f"v{i}_{j}", value)
+    if inverse:  # M^-1 = L^-T D^-1 L^-1 in pivot order
+        R = u.inverse(L, invD)
         solved += (("Minv", tuple(R[order.index(i)][order.index(j)] for i in range(n) for j in range(n))),)
+    assign = u.assign
     solve = Program(assignments=tuple(assign), outputs=solved)
     terms = FunctionSpec(
         "dynamics_terms", FUNCTIONS["dynamics_terms"].summary, FUNCTIONS["dynamics_terms"].equation, (q, qd), (Array("M", n, n, True), Array("h", n)), program, symmetric=("M",),
@@ -555,7 +582,7 @@ def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[
 
         return out + [(row[0], lambda row=row: closed(*row)) for row in names]
 
-    # composed: straight-line J, M, ... into locals, then a numeric solve (post)
+    # composed: straight-line J, M, ... into locals, then a second straight-line program (solve)
     def composed(fname, inputs, attr, shape) -> FunctionSpec:
         raw = dyn._internal.raw
         need: list[tuple[str, sp.MatrixBase]] = [("J", J)]
@@ -577,13 +604,152 @@ def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[
                 need += [("C", raw.C), ("H", HC)]
         elif attr == "Gx":
             need.append(("G", raw.G))
+        out = Array(attr, *shape, shape[1] != 1 or attr in ("Mx", "Cx", "Bx"))
+        solve = _cartesian_solve(dyn, attr, {lname: sp.Matrix(m) for lname, m in need}, out)
+        free = set().union(*(e.free_symbols for _, e in solve.assignments), *(e.free_symbols for _, es in solve.outputs for e in es))
+        read = {lname for lname, m in need if any(_entry(lname, *ij) in free for ij in _indices(sp.Matrix(m)))}
+        need = [(lname, m) for lname, m in need if lname in read]  # an H of exact zeros is never filled
         locs = [Array(lname, *sp.Matrix(m).shape, lname in ("J", "M", "B", "C", "H")) for lname, m in need]
-        program = build_program([(lname, entries(m)) for lname, m in need], n, dyn.temporaries)
+        given = [(lname, _upper(sp.Matrix(m)) if lname == "M" else entries(m)) for lname, m in need]
+        program = build_program(given, n, dyn.temporaries)
         f = FUNCTIONS[fname]
-        return FunctionSpec(fname, f.summary + " (numeric solve)", f.equation, tuple(inputs), (Array(attr, *shape, shape[1] != 1 or attr in ("Mx", "Cx", "Bx")),), program,
-                            locals=tuple(locs), status=True, post=attr)
+        return FunctionSpec(fname, f.summary + " (Householder QR of J)", f.equation, tuple(inputs), (out,), program,
+                            locals=tuple(locs), symmetric=("M",) if attr != "Gx" else (), status=True, solve=solve,
+                            solve_check="detJ")
 
     return out + [(row[0], lambda row=row: composed(*row)) for row in names]
+
+
+class _Householder:
+    """J = Q R by Householder reflections, unrolled (``_Unrolled`` temporaries): backward stable
+    without pivoting, so a straight-line program solves with J as accurately as a pivoted
+    elimination (errors of order cond(J) ε; the normal equations would square cond(J)).
+
+    Reflection k maps column k's entries x = (x_k .. x_n) onto −s‖x‖ e_k with v = x + s‖x‖ e_k,
+    s = sign(x_k) (1 at 0: ``sign(sign(x_k) + 1/2)``, no branch), so v_k does not cancel, and
+    β = 2 / vᵀv = 1 / (‖x‖ (‖x‖ + |x_k|)). A column already zero below the diagonal needs none."""
+
+    def __init__(self, u: _Unrolled, J: list[list]) -> None:
+        n = len(J)
+        self.u, self.n = u, n
+        A = [row[:] for row in J]
+        self.reflections: list[tuple[int, list, sp.Expr]] = []  # (k, v over rows k.., β)
+        self.diagonal: list[sp.Expr] = []    # R_kk
+        self.magnitude: list[sp.Expr] = []   # |R_kk|
+        for k in range(n):
+            x = [A[i][k] for i in range(k, n)]
+            below = sp.Add(*(e * e for e in x[1:]))
+            if below == 0:  # nothing to annihilate (the last column, or a structural zero)
+                self.diagonal.append(x[0])
+                self.magnitude.append(sp.Abs(x[0]))
+                continue
+            norm = u.local(f"a{k}", sp.sqrt(u.local(f"a{k}_2", x[0] * x[0] + below)))
+            sgn = u.local(f"g{k}", sp.sign(sp.sign(x[0]) + sp.S.Half))
+            v = [u.local(f"v{k}", x[0] + sgn * norm), *x[1:]]
+            beta = u.local(f"b{k}", 1 / (norm * (norm + sp.Abs(x[0]))))
+            self.reflections.append((k, v, beta))
+            self.diagonal.append(u.local(f"p{k}", -sgn * norm))
+            self.magnitude.append(norm)
+            for j in range(k + 1, n):
+                col = self._reflect(k, v, beta, [A[i][j] for i in range(k, n)], f"{k}_{j}")
+                for i in range(k, n):
+                    A[i][j] = col[i - k]
+        self.R = [[A[i][j] if j > i else (self.diagonal[i] if i == j else sp.S.Zero) for j in range(n)] for i in range(n)]
+        self.inverse_diagonal = [u.local(f"o{k}", 1 / self.diagonal[k]) for k in range(n)]
+
+    def _reflect(self, k: int, v: list, beta: sp.Expr, x: list, tag: str) -> list:
+        """(I − β v vᵀ) x over rows k.."""
+        u = self.u
+        w = u.local(f"c{tag}", beta * sp.Add(*(vi * xi for vi, xi in zip(v, x))))
+        return [u.local(f"f{tag}_{i + k}", xi - w * vi) for i, (vi, xi) in enumerate(zip(v, x))]
+
+    def qt(self, b: list, tag: str) -> list:
+        """Qᵀ b (the reflections in order)."""
+        b = list(b)
+        for k, v, beta in self.reflections:
+            b[k:] = self._reflect(k, v, beta, b[k:], f"{tag}q{k}")
+        return b
+
+    def q(self, b: list, tag: str) -> list:
+        """Q b (the reflections in reverse order)."""
+        b = list(b)
+        for k, v, beta in reversed(self.reflections):
+            b[k:] = self._reflect(k, v, beta, b[k:], f"{tag}Q{k}")
+        return b
+
+    def inverse(self, b: list, tag: str) -> list:
+        """J⁻¹ b = R⁻¹ Qᵀ b."""
+        c = self.qt(b, tag)
+        n, R, o = self.n, self.R, self.inverse_diagonal
+        x = [None] * n
+        for i in reversed(range(n)):
+            x[i] = self.u.local(f"{tag}x{i}", (c[i] - sp.Add(*(R[i][j] * x[j] for j in range(i + 1, n)))) * o[i])
+        return x
+
+    def inverse_transpose(self, b: list, tag: str) -> list:
+        """J⁻ᵀ b = Q R⁻ᵀ b."""
+        n, R, o = self.n, self.R, self.inverse_diagonal
+        y = [None] * n
+        for i in range(n):
+            y[i] = self.u.local(f"{tag}y{i}", (b[i] - sp.Add(*(R[j][i] * y[j] for j in range(i)))) * o[i])
+        return self.q(y, tag)
+
+
+def _cartesian_solve(dyn: Dynamics, attr: str, given: dict[str, sp.MatrixBase], out: Array) -> Program:
+    """The composed Cartesian forms (6.99, 6.105) from J, M, ... in local arrays, by Householder
+    reflections of J (:class:`_Householder`, J = Q R; no pivoting, no explicit inverse):
+
+        Gx = J⁻ᵀ G                 Vx = J⁻ᵀ (V − M J⁻¹ J̇q̇)
+        Mx = Kᵀ M K, K = J⁻¹       Bx, Cx = B, C − M (J⁻¹ H)
+
+    The singularity test is the closed forms' one, |det J| / (|J|_F / √n)^n, with
+    |det J| = Π |R_kk|: ``detJ`` = Π (|R_kk| / rms J), a product of numbers near 1 that cannot
+    overflow. Entries that are exact zeros in the first program (a zero of J, M across a tree's
+    branches) cost nothing."""
+    n = dyn.dof
+    u = _Unrolled("k", alias=True)
+
+    def matrix(name: str) -> list[list]:
+        m = given[name]
+        if name == "M":
+            return [[_entry("M", min(i, j), max(i, j)) if m[i, j] != 0 else sp.S.Zero for j in range(n)] for i in range(n)]
+        return [[_entry(name, i, j) if m[i, j] != 0 else sp.S.Zero for j in range(m.shape[1])] for i in range(m.shape[0])]
+
+    def vector(name: str) -> list:
+        return [_entry(name, i) if given[name][i] != 0 else sp.S.Zero for i in range(n)]
+
+    Jm = matrix("J")
+    qr = _Householder(u, Jm)
+    scale = u.local("s", 1 / sp.sqrt(u.local("s2", sp.Add(*(e * e for row in Jm for e in row)) / n)))  # 1 / rms J
+    detJ = sp.Mul(*(u.local(f"t{k}", mag * scale) for k, mag in enumerate(qr.magnitude)))
+
+    def times(A: list[list], x: list, tag: str) -> list:
+        return [u.local(f"{tag}{i}", sp.Add(*(A[i][k] * x[k] for k in range(len(x))))) for i in range(len(A))]
+
+    if attr == "Gx":
+        result = qr.inverse_transpose(vector("G"), "g")
+    elif attr == "Vx":
+        a = qr.inverse(vector("Jdqd"), "a")                                   # J⁻¹ J̇q̇
+        Mm = matrix("M")
+        w = [u.local(f"w{i}", _entry("V", i) - sp.Add(*(Mm[i][k] * a[k] for k in range(n)))) for i in range(n)]
+        result = qr.inverse_transpose(w, "b")
+    elif attr == "Mx":
+        K = [qr.inverse([sp.S.One if i == j else sp.S.Zero for i in range(n)], f"e{j}_") for j in range(n)]  # K[j]: column j of J⁻¹
+        Mm = matrix("M")
+        MK = [[u.local(f"m{i}_{j}", sp.Add(*(Mm[i][k] * K[j][k] for k in range(n)))) for j in range(n)] for i in range(n)]
+        Mx = [[None] * n for _ in range(n)]
+        for i in range(n):  # symmetric: the lower entries store the upper ones' temporaries
+            for j in range(i, n):
+                Mx[i][j] = Mx[j][i] = u.local(f"x{i}_{j}", sp.Add(*(K[i][k] * MK[k][j] for k in range(n))))
+        result = [Mx[i][j] for i in range(n) for j in range(n)]
+    else:  # Bx, Cx (6.105): B − M J⁻¹ H
+        H = matrix("H")
+        base = matrix("B" if attr == "Bx" else "C")
+        cols = out.cols
+        Z = [qr.inverse([H[i][c] for i in range(n)], f"h{c}_") for c in range(cols)]
+        Mm = matrix("M")
+        result = [base[i][c] - sp.Add(*(Mm[i][k] * Z[c][k] for k in range(n))) for i in range(n) for c in range(cols)]
+    return u.program(((out.name, tuple(result)), ("detJ", (detJ,))))
 
 
 def wrench_names() -> dict[sp.Symbol, tuple[str, int]]:

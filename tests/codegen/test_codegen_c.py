@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from symdyn.codegen.functions import CARTESIAN, closed_form
+from symdyn.codegen.functions import CARTESIAN, FUNCTIONS, closed_form
 from symdyn.verify import check as CHK
 
-from support.shared import ALL_ROBOTS, ROOT, SHIPPED, c_library, dynamics, generated, robot, symbolic_one_link, tolerance
+from support.shared import ALL_ROBOTS, ROOT, SHIPPED, c_library, dynamics, generated, numpy_module, robot, symbolic_one_link, tolerance
 
 pytestmark = pytest.mark.compiler
 
@@ -170,3 +170,21 @@ def test_singular_configuration_returns_status_and_nan():
         (out,), status = lib.call(fname, inputs, lib.params(r, values))
         assert list(status) == [1, 1, 0], fname
         assert np.all(np.isnan(out[:2])) and np.all(np.isfinite(out[2]))
+
+
+@pytest.mark.parametrize("name", ["ur5_dh"])
+def test_composed_cartesian_forms_are_singular_where_j_is_and_agree_with_numpy(name):
+    """The composed forms (Householder QR of J, unrolled): status 1 and NaN at the wrist
+    singularity (q5 = 0) and 1e-13 from it, status 0 and the numpy module's values elsewhere."""
+    lib, mod, r = c_library(name), numpy_module(name), robot(name)
+    values = CHK.check_values(r, seed=0)
+    q = np.array([[0.3, -0.5, 0.8, 0.2, 0.0, 0.4], [0.3, -0.5, 0.8, 0.2, 1e-13, 0.4], [0.3, -0.5, 0.8, 0.2, 0.9, 0.4]])
+    inputs = {"q": q, "qd": np.ones((3, 6)), "qdd": np.zeros((3, 6)), "f_tip": np.zeros((3, 6))}
+    params = {str(k): v for k, v in values.items() if str(k) in mod.PARAMS}
+    for fname in CARTESIAN:
+        (out,), status = lib.call(fname, inputs, lib.params(r, values))
+        assert list(status) == [1, 1, 0], fname
+        assert np.all(np.isnan(out[:2])) and np.all(np.isfinite(out[2]))
+        args = (q,) if "qd" not in FUNCTIONS[fname].inputs else (q, inputs["qd"])
+        got, st = getattr(mod, fname)(*args, params=params or None)
+        assert list(st) == [1, 1, 0] and np.allclose(got[2].ravel(), out[2].ravel(), rtol=1e-12, atol=1e-12), fname

@@ -89,8 +89,6 @@ def test_counts_equal_operators_in_emitted_c(name):
     gen, header, _ = generated(name)
     bodies = _function_bodies(header.read_text(), name)
     for spec in gen.specs:
-        if spec.post:  # composed Cartesian functions finish with loops; only their straight-line part counts
-            continue
         body = bodies[spec.name]
         rhs = []
         for line in body.splitlines():

@@ -141,6 +141,34 @@ def test_a_mimic_joint_is_not_a_coordinate_and_its_force_reaches_the_leader():
     assert np.allclose(ev(dyn, dyn.M, values, q)[0], G.T @ Mb @ G, rtol=0, atol=1e-12)
 
 
+def test_the_regressor_of_mimic_joints_is_the_links_projected_and_its_base_parameters_give_tau():
+    """Y = Gᵀ Y_links(G q + o, G qd, G qdd) against the numeric regressor (the coupling applied by
+    hand), and Y_b π_b = τ: a revolute follower (x2, +0.3) and a prismatic one (x -0.5), with
+    friction, so that the leader's columns gain the followers' (fv1 + 4 fv3, fc2 + fc4/2)."""
+    r = symdyn.load_robot(_tree([
+        _link("a", axis=[0, 1, 0], friction={"viscous": 0.2, "coulomb": 0.1}), _link("b", origin={"xyz": [0.3, 0, 0]}),
+        _link("c", parent="a", origin={"xyz": [0, 0.2, 0]}, axis=[1, 0, 0], mimic={"link": "a", "multiplier": 2, "offset": 0.3}),
+        _link("d", parent="b", joint="prismatic", axis=[0, 0, 1], friction={"viscous": 0.3, "coulomb": 0.2},
+              mimic={"link": "b", "multiplier": -0.5})]))
+    dyn = symdyn.derive(r, cartesian=False)
+    R = dyn.identification
+    assert dyn.regressor.shape == (2, 48) and R.p == len(dyn.base_parameters)
+    pi = {str(s): s for s in R.parameters}
+    assert pi["fv1"] + 4 * pi["fv3"] in dyn.base_parameters and pi["fc2"] + pi["fc4"] / 2 in dyn.base_parameters
+    values = CHK.check_values(r)
+    chain = numeric_chain(r, values)
+    from support.shared import ev
+
+    pb = np.array([float(sp.sympify(e).xreplace(values)) for e in R.base_values])
+    rng = np.random.default_rng(4)
+    for _ in range(3):
+        q, qd, qdd = rng.uniform(-1, 1, (3, 2))
+        Y = ev(dyn, dyn.regressor, values, q[None], qd[None], qdd[None])[0]
+        assert np.allclose(Y, NE.regressor(chain, q, qd, qdd), rtol=0, atol=1e-12)
+        Yb = ev(dyn, dyn.base_regressor, values, q[None], qd[None], qdd[None])[0]
+        assert np.allclose(Yb @ pb, NE.inverse_dynamics(chain, q, qd, qdd), rtol=0, atol=1e-12)
+
+
 # -- the importer --------------------------------------------------------------------------------
 
 HAND = """<?xml version="1.0"?>

@@ -17,24 +17,25 @@ from .printer import CPrinter
 __all__ = ["CPrinter", "c_context", "render_c", "BACKEND"]
 
 
-def _namer(dyn) -> Namer:
-    n = dyn.dof
+def _namer(spec) -> Namer:
+    cols = {a.name: a.cols for a in (*spec.inputs, *spec.locals, *spec.outputs)}
 
     def element(array: str, row: int, col: int, matrix: bool) -> str:
-        return f"{array}[{row * n + col}]" if matrix else f"{array}[{row}]"  # (only M is a matrix input: n x n)
+        return f"{array}[{row * cols[array] + col}]" if matrix else f"{array}[{row}]"  # flat, row-major
 
     return Namer(element, lambda name: f"p->{name}")
 
 
 def c_context(dyn, spec) -> dict:
     """The template values of one function for the C header (and the C++ header's kernels)."""
-    b = body(dyn, spec, lambda names: CPrinter(names, dyn.robot.name), _namer(dyn))
+    b = body(dyn, spec, lambda names: CPrinter(names, dyn.robot.name), _namer(spec))
     ctx = shared_context(dyn, spec)
     ctx.update({
         "assignments": [*b.assignments, *([b.check] if b.check else [])],
         "stores": list(b.stores),
         "solve": list(b.solve),
         "solve_stores": list(b.solve_stores),
+        "solve_check_line": b.solve_check,
         "unused": unused_arguments(dyn, spec, b.reads),
         "uses_params": "p" in b.reads,
     })

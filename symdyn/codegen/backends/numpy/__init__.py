@@ -74,7 +74,7 @@ def numpy_context(dyn, spec) -> dict:
     later = set().union(*(s.reads for s in b.stores))  # read by the stores, after the statements
     if b.check:
         later.add(b.check.name)
-    if spec.solve is not None or spec.post:
+    if spec.solve is not None:
         later |= {a.name for a in (*spec.outputs, *spec.locals)}
     statements = _with_deletions(unpack + [Statement(x.name, x.expr) for x in program_lines],
                                  [frozenset()] * len(unpack) + [x.reads for x in program_lines], later)
@@ -85,6 +85,7 @@ def numpy_context(dyn, spec) -> dict:
         "stores": list(b.stores),
         "solve": [Line(x.name, x.expr) for x in b.solve],
         "solve_stores": list(b.solve_stores),
+        "solve_check_line": b.solve_check,
         "uses_params": "p" in b.reads,
     })
     return ctx
