@@ -217,6 +217,7 @@ def test_a_correct_file_says_in_one_line_that_every_equation_was_checked(tmp_pat
         f"{path}: every equation checked and found right: tau1, tau2, term by term against rp_arm's derivation"]
 
 
+@pytest.mark.slow  # the default run's 8 minutes (CI runs it)
 def test_what_asks_for_mass_matrix_gravity_and_velocity_entries(tmp_path):
     """--what M,G (and V): each entry must be there (M_ji stands for M_ij) and is compared with the
     derivation, with its own units (M_ij: tau_i per unit of qdd_j)."""

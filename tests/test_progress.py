@@ -99,6 +99,7 @@ def _timed_lines(args: list[str]) -> tuple[list[tuple[float, str]], int]:
     return lines, proc.returncode
 
 
+@pytest.mark.slow  # the default run's 8 minutes (CI runs it)
 def test_a_6_dof_derive_never_goes_quiet_for_10_s(tmp_path):
     """The PUMA 560 (cheap: about 6 s) with one process: every stage and every function is reported."""
     lines, rc = _timed_lines(["derive", "robots/puma560.yaml", "-o", str(tmp_path), "--jobs", "1"])

@@ -201,6 +201,7 @@ def test_outputs_keep_devices_links_and_modes(tmp_path):
     assert code == 0 and text.startswith("# Imported") and fifo.is_fifo()
 
 
+@pytest.mark.slow  # the default run's 8 minutes (CI runs it)
 def test_a_killed_derive_leaves_nothing_running_and_its_leftovers_are_cleaned(tmp_path):
     import signal
     import time

@@ -501,6 +501,7 @@ NEAR = f"""
 """
 
 
+@pytest.mark.slow  # the default run's 8 minutes (CI runs it)
 def test_near_right_angles_are_one_warning_that_names_the_option(tmp_path):
     """A URDF written with 1.5708 for pi/2 (iCub has seven): one warning for them all, naming the
     links and the tolerance that takes them as exact; with it, no warning and the angles are exact."""

@@ -75,6 +75,7 @@ def _puma_with_task(tmp: str):
     return r, CHK.compile_library(header, specs, r, d / "c"), load_module(module)
 
 
+@pytest.mark.slow  # the default run's 8 minutes (CI runs it)
 @pytest.mark.compiler
 def test_puma560_wrist_singularity(tmp_path_factory):
     if CHK.find_compiler() is None:

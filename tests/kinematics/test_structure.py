@@ -50,6 +50,7 @@ def _tau_error(dyn, robot, count=8, seed=4) -> float:
     return rel_err(got, want)
 
 
+@pytest.mark.slow  # the default run's 8 minutes (CI runs it)
 def test_doubles_near_pi_over_2_cost_what_exact_angles_cost():
     exact, doubled = symdyn.load_robot(PUMA), symdyn.load_robot(_doubled(PUMA))
     assert doubled.links[1].dh.alpha == sp.Rational("-1.5707963267948966")
