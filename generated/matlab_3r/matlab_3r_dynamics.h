@@ -142,17 +142,78 @@ static inline int matlab_3r_finite_(const matlab_3r_real *x, int n)
     return 1;
 }
 
+#if !defined(MATLAB_3R_REAL) && !defined(MATLAB_3R_USE_FLOAT) && !defined(matlab_3r_USE_FLOAT) && !defined(MATLAB_3R_LIBM_TRIG) && !defined(matlab_3r_LIBM_TRIG)
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
+ * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
+ * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
+static inline void matlab_3r_sincos_(const double *x, double *s, double *c, int n)
+{
+    int i;
+    int small = 1;
+    for (i = 0; i < n; ++i)
+        small &= fabs(x[i]) < 1e5;
+    if (small) {
+        for (i = 0; i < n; ++i) {
+            const double xi = x[i];
+            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
+            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
+            const double kd = k;
+            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
+            const double r1 = t - w;
+            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
+            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+            s[i] = fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
+            c[i] = ((k + 1) & 2) ? -ca : ca;
+        }
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
+    }
+}
+
+#else
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * libm's (or the scalar type's) sin and cos. */
+static inline void matlab_3r_sincos_(const matlab_3r_real *x, matlab_3r_real *s, matlab_3r_real *c, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        s[i] = matlab_3r_sin(x[i]);
+        c[i] = matlab_3r_cos(x[i]);
+    }
+}
+
+#endif
+
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
  * (6.45)-(6.53), (6.114); 33 mul, 23 add, 0 div, calls: cos 3, sin 3.
  */
 static inline void matlab_3r_inverse_dynamics(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real qdd[3], matlab_3r_real tau[3])
 {
-    const matlab_3r_real c1 = matlab_3r_cos(q[0]);
-    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
-    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
-    const matlab_3r_real s2 = matlab_3r_sin(q[1]);
-    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
-    const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    matlab_3r_real sn_[3], cs_[3];
+    {
+        const matlab_3r_real a_[3] = { q[0], q[1], q[2] };
+        matlab_3r_sincos_(a_, sn_, cs_, 3);
+    }
+    const matlab_3r_real c1 = cs_[0];
+    const matlab_3r_real s1 = sn_[0];
+    const matlab_3r_real c2 = cs_[1];
+    const matlab_3r_real s2 = sn_[1];
+    const matlab_3r_real c3 = cs_[2];
+    const matlab_3r_real s3 = sn_[2];
     const matlab_3r_real t0 = qd[0]*qd[0];
     const matlab_3r_real t1 = qd[0] + qd[1];
     const matlab_3r_real t2 = qdd[0] + qdd[1];
@@ -190,20 +251,25 @@ static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const ma
 {
     matlab_3r_real M[9];
     matlab_3r_real h[3];
+    matlab_3r_real sn_[3], cs_[3];
     if (!matlab_3r_finite_(q, 3) || !matlab_3r_finite_(qd, 3) || !matlab_3r_finite_(tau, 3)) {  /* a diverged state */
         int i;
         for (i = 0; i < 3; ++i)
             qdd[i] = matlab_3r_nan_();
         return 2;
     }
-    const matlab_3r_real c1 = matlab_3r_cos(q[0]);
+    {
+        const matlab_3r_real a_[3] = { q[0], q[1], q[2] };
+        matlab_3r_sincos_(a_, sn_, cs_, 3);
+    }
+    const matlab_3r_real c1 = cs_[0];
     const matlab_3r_real x1 = matlab_3r_R(9.81)*c1;
-    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
-    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
-    const matlab_3r_real s2 = matlab_3r_sin(q[1]);
-    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
+    const matlab_3r_real s1 = sn_[0];
+    const matlab_3r_real c2 = cs_[1];
+    const matlab_3r_real s2 = sn_[1];
+    const matlab_3r_real c3 = cs_[2];
     const matlab_3r_real x2 = matlab_3r_R(10.0)*c3;
-    const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    const matlab_3r_real s3 = sn_[2];
     const matlab_3r_real x3 = matlab_3r_R(10.0)*s3;
     const matlab_3r_real t0 = qd[0]*qd[0];
     const matlab_3r_real t1 = qd[0] + qd[1];
@@ -284,15 +350,20 @@ static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const ma
  */
 static inline void matlab_3r_inverse_dynamics_derivatives(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real qdd[3], matlab_3r_real dtau_dq[9], matlab_3r_real dtau_dqd[9])
 {
+    matlab_3r_real sn_[3], cs_[3];
+    {
+        const matlab_3r_real a_[3] = { q[0], q[1], q[2] };
+        matlab_3r_sincos_(a_, sn_, cs_, 3);
+    }
     const matlab_3r_real x7 = matlab_3r_R(8.0)*qd[0];
-    const matlab_3r_real c1 = matlab_3r_cos(q[0]);
+    const matlab_3r_real c1 = cs_[0];
     const matlab_3r_real x2 = matlab_3r_R(9.81)*c1;
-    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
+    const matlab_3r_real s1 = sn_[0];
     const matlab_3r_real x0 = matlab_3r_R(9.81)*s1;
-    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
-    const matlab_3r_real s2 = matlab_3r_sin(q[1]);
-    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
-    const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    const matlab_3r_real c2 = cs_[1];
+    const matlab_3r_real s2 = sn_[1];
+    const matlab_3r_real c3 = cs_[2];
+    const matlab_3r_real s3 = sn_[2];
     const matlab_3r_real t0 = qd[0]*qd[0];
     const matlab_3r_real t1 = qd[0] + qd[1];
     const matlab_3r_real x8 = matlab_3r_R(6.0)*t1;
@@ -378,6 +449,7 @@ static inline int matlab_3r_forward_dynamics_derivatives(const matlab_3r_real q[
     matlab_3r_real qdd[3];
     matlab_3r_real dtau_dq[9];
     matlab_3r_real dtau_dqd[9];
+    matlab_3r_real sn_[3], cs_[3];
     if (!matlab_3r_finite_(q, 3) || !matlab_3r_finite_(qd, 3) || !matlab_3r_finite_(tau, 3)) {  /* a diverged state */
         int i;
         for (i = 0; i < 9; ++i)
@@ -388,14 +460,18 @@ static inline int matlab_3r_forward_dynamics_derivatives(const matlab_3r_real q[
             Minv[i] = matlab_3r_nan_();
         return 2;
     }
-    const matlab_3r_real c1 = matlab_3r_cos(q[0]);
+    {
+        const matlab_3r_real a_[3] = { q[0], q[1], q[2] };
+        matlab_3r_sincos_(a_, sn_, cs_, 3);
+    }
+    const matlab_3r_real c1 = cs_[0];
     const matlab_3r_real x1 = matlab_3r_R(9.81)*c1;
-    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
-    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
-    const matlab_3r_real s2 = matlab_3r_sin(q[1]);
-    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
+    const matlab_3r_real s1 = sn_[0];
+    const matlab_3r_real c2 = cs_[1];
+    const matlab_3r_real s2 = sn_[1];
+    const matlab_3r_real c3 = cs_[2];
     const matlab_3r_real x2 = matlab_3r_R(10.0)*c3;
-    const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    const matlab_3r_real s3 = sn_[2];
     const matlab_3r_real x3 = matlab_3r_R(10.0)*s3;
     const matlab_3r_real t0 = qd[0]*qd[0];
     const matlab_3r_real t1 = qd[0] + qd[1];
@@ -516,12 +592,17 @@ static inline int matlab_3r_forward_dynamics_derivatives(const matlab_3r_real q[
  */
 static inline void matlab_3r_inverse_dynamics_wrench(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real qdd[3], const matlab_3r_real f_tip[6], matlab_3r_real tau[3])
 {
-    const matlab_3r_real c1 = matlab_3r_cos(q[0]);
-    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
-    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
-    const matlab_3r_real s2 = matlab_3r_sin(q[1]);
-    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
-    const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    matlab_3r_real sn_[3], cs_[3];
+    {
+        const matlab_3r_real a_[3] = { q[0], q[1], q[2] };
+        matlab_3r_sincos_(a_, sn_, cs_, 3);
+    }
+    const matlab_3r_real c1 = cs_[0];
+    const matlab_3r_real s1 = sn_[0];
+    const matlab_3r_real c2 = cs_[1];
+    const matlab_3r_real s2 = sn_[1];
+    const matlab_3r_real c3 = cs_[2];
+    const matlab_3r_real s3 = sn_[2];
     const matlab_3r_real t0 = qd[0]*qd[0];
     const matlab_3r_real t1 = qd[0] + qd[1];
     const matlab_3r_real t2 = qdd[0] + qdd[1];
@@ -585,14 +666,19 @@ static inline void matlab_3r_mass_matrix(const matlab_3r_real q[3], matlab_3r_re
  */
 static inline void matlab_3r_dynamics_terms(const matlab_3r_real q[3], const matlab_3r_real qd[3], matlab_3r_real M[9], matlab_3r_real h[3])
 {
-    const matlab_3r_real c1 = matlab_3r_cos(q[0]);
+    matlab_3r_real sn_[3], cs_[3];
+    {
+        const matlab_3r_real a_[3] = { q[0], q[1], q[2] };
+        matlab_3r_sincos_(a_, sn_, cs_, 3);
+    }
+    const matlab_3r_real c1 = cs_[0];
     const matlab_3r_real x1 = matlab_3r_R(9.81)*c1;
-    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
-    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
-    const matlab_3r_real s2 = matlab_3r_sin(q[1]);
-    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
+    const matlab_3r_real s1 = sn_[0];
+    const matlab_3r_real c2 = cs_[1];
+    const matlab_3r_real s2 = sn_[1];
+    const matlab_3r_real c3 = cs_[2];
     const matlab_3r_real x2 = matlab_3r_R(10.0)*c3;
-    const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    const matlab_3r_real s3 = sn_[2];
     const matlab_3r_real x3 = matlab_3r_R(10.0)*s3;
     const matlab_3r_real t0 = qd[0]*qd[0];
     const matlab_3r_real t1 = qd[0] + qd[1];
@@ -638,10 +724,15 @@ static inline void matlab_3r_dynamics_terms(const matlab_3r_real q[3], const mat
  */
 static inline void matlab_3r_velocity_terms(const matlab_3r_real q[3], const matlab_3r_real qd[3], matlab_3r_real V[3])
 {
-    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
-    const matlab_3r_real s2 = matlab_3r_sin(q[1]);
-    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
-    const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    matlab_3r_real sn_[2], cs_[2];
+    {
+        const matlab_3r_real a_[2] = { q[1], q[2] };
+        matlab_3r_sincos_(a_, sn_, cs_, 2);
+    }
+    const matlab_3r_real c2 = cs_[0];
+    const matlab_3r_real s2 = sn_[0];
+    const matlab_3r_real c3 = cs_[1];
+    const matlab_3r_real s3 = sn_[1];
     const matlab_3r_real t0 = qd[0]*qd[0];
     const matlab_3r_real x1 = matlab_3r_R(4.0)*t0;
     const matlab_3r_real t1 = qd[0] + qd[1];
@@ -771,8 +862,13 @@ static inline void matlab_3r_coriolis_matrix(const matlab_3r_real q[3], const ma
  */
 static inline void matlab_3r_forward_kinematics(const matlab_3r_real q[3], matlab_3r_real T[16])
 {
-    const matlab_3r_real c1 = matlab_3r_cos(q[0]);
-    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
+    matlab_3r_real sn_[1], cs_[1];
+    {
+        const matlab_3r_real a_[1] = { q[0] };
+        matlab_3r_sincos_(a_, sn_, cs_, 1);
+    }
+    const matlab_3r_real c1 = cs_[0];
+    const matlab_3r_real s1 = sn_[0];
     const matlab_3r_real c12 = matlab_3r_cos(q[0] + q[1]);
     const matlab_3r_real s12 = matlab_3r_sin(q[0] + q[1]);
     const matlab_3r_real c123 = matlab_3r_cos(q[0] + q[1] + q[2]);
@@ -800,11 +896,16 @@ static inline void matlab_3r_forward_kinematics(const matlab_3r_real q[3], matla
  */
 static inline void matlab_3r_kinetic_energy(const matlab_3r_real q[3], const matlab_3r_real qd[3], matlab_3r_real k[1])
 {
-    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
-    const matlab_3r_real s2 = matlab_3r_sin(q[1]);
-    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
+    matlab_3r_real sn_[2], cs_[2];
+    {
+        const matlab_3r_real a_[2] = { q[1], q[2] };
+        matlab_3r_sincos_(a_, sn_, cs_, 2);
+    }
+    const matlab_3r_real c2 = cs_[0];
+    const matlab_3r_real s2 = sn_[0];
+    const matlab_3r_real c3 = cs_[1];
     const matlab_3r_real x0 = matlab_3r_R(10.0)*c3;
-    const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    const matlab_3r_real s3 = sn_[1];
     const matlab_3r_real t0 = matlab_3r_R(52.5) + x0;
     const matlab_3r_real t1 = matlab_3r_R(134.05) + matlab_3r_R(60.0)*c3;
     const matlab_3r_real x1 = -matlab_3r_R(10.0)*s2*s3;
@@ -834,8 +935,13 @@ static inline void matlab_3r_potential_energy(const matlab_3r_real q[3], matlab_
  */
 static inline void matlab_3r_frame_placement_tool(const matlab_3r_real q[3], matlab_3r_real T[16])
 {
-    const matlab_3r_real c1 = matlab_3r_cos(q[0]);
-    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
+    matlab_3r_real sn_[1], cs_[1];
+    {
+        const matlab_3r_real a_[1] = { q[0] };
+        matlab_3r_sincos_(a_, sn_, cs_, 1);
+    }
+    const matlab_3r_real c1 = cs_[0];
+    const matlab_3r_real s1 = sn_[0];
     const matlab_3r_real c12 = matlab_3r_cos(q[0] + q[1]);
     const matlab_3r_real s12 = matlab_3r_sin(q[0] + q[1]);
     const matlab_3r_real c123 = matlab_3r_cos(q[0] + q[1] + q[2]);
@@ -863,8 +969,13 @@ static inline void matlab_3r_frame_placement_tool(const matlab_3r_real q[3], mat
  */
 static inline void matlab_3r_frame_jacobian_tool(const matlab_3r_real q[3], matlab_3r_real J[18])
 {
-    const matlab_3r_real c1 = matlab_3r_cos(q[0]);
-    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
+    matlab_3r_real sn_[1], cs_[1];
+    {
+        const matlab_3r_real a_[1] = { q[0] };
+        matlab_3r_sincos_(a_, sn_, cs_, 1);
+    }
+    const matlab_3r_real c1 = cs_[0];
+    const matlab_3r_real s1 = sn_[0];
     const matlab_3r_real c12 = matlab_3r_cos(q[0] + q[1]);
     const matlab_3r_real s12 = matlab_3r_sin(q[0] + q[1]);
     const matlab_3r_real c123 = matlab_3r_cos(q[0] + q[1] + q[2]);
@@ -898,12 +1009,17 @@ static inline void matlab_3r_frame_jacobian_tool(const matlab_3r_real q[3], matl
  */
 static inline void matlab_3r_frame_drift_tool(const matlab_3r_real q[3], const matlab_3r_real qd[3], matlab_3r_real a[6])
 {
-    const matlab_3r_real c1 = matlab_3r_cos(q[0]);
-    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
-    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
-    const matlab_3r_real s2 = matlab_3r_sin(q[1]);
-    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
-    const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    matlab_3r_real sn_[3], cs_[3];
+    {
+        const matlab_3r_real a_[3] = { q[0], q[1], q[2] };
+        matlab_3r_sincos_(a_, sn_, cs_, 3);
+    }
+    const matlab_3r_real c1 = cs_[0];
+    const matlab_3r_real s1 = sn_[0];
+    const matlab_3r_real c2 = cs_[1];
+    const matlab_3r_real s2 = sn_[1];
+    const matlab_3r_real c3 = cs_[2];
+    const matlab_3r_real s3 = sn_[2];
     const matlab_3r_real t0 = c1*c2 - s1*s2;
     const matlab_3r_real t1 = -c1*s2 - c2*s1;
     const matlab_3r_real t2 = c3*t0 + s3*t1;
@@ -932,14 +1048,19 @@ static inline void matlab_3r_frame_drift_tool(const matlab_3r_real q[3], const m
  */
 static inline void matlab_3r_regressor(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real qdd[3], matlab_3r_real Y[108])
 {
-    const matlab_3r_real c1 = matlab_3r_cos(q[0]);
+    matlab_3r_real sn_[3], cs_[3];
+    {
+        const matlab_3r_real a_[3] = { q[0], q[1], q[2] };
+        matlab_3r_sincos_(a_, sn_, cs_, 3);
+    }
+    const matlab_3r_real c1 = cs_[0];
     const matlab_3r_real x2 = matlab_3r_R(9.81)*c1;
-    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
+    const matlab_3r_real s1 = sn_[0];
     const matlab_3r_real x0 = matlab_3r_R(9.81)*s1;
-    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
-    const matlab_3r_real s2 = matlab_3r_sin(q[1]);
-    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
-    const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    const matlab_3r_real c2 = cs_[1];
+    const matlab_3r_real s2 = sn_[1];
+    const matlab_3r_real c3 = cs_[2];
+    const matlab_3r_real s3 = sn_[2];
     const matlab_3r_real t0 = qd[0]*qd[0];
     const matlab_3r_real t1 = qd[0] + qd[1];
     const matlab_3r_real t2 = qdd[0] + qdd[1];
@@ -1090,14 +1211,19 @@ static inline void matlab_3r_regressor(const matlab_3r_real q[3], const matlab_3
  */
 static inline void matlab_3r_base_regressor(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real qdd[3], matlab_3r_real Yb[45])
 {
-    const matlab_3r_real c1 = matlab_3r_cos(q[0]);
+    matlab_3r_real sn_[3], cs_[3];
+    {
+        const matlab_3r_real a_[3] = { q[0], q[1], q[2] };
+        matlab_3r_sincos_(a_, sn_, cs_, 3);
+    }
+    const matlab_3r_real c1 = cs_[0];
     const matlab_3r_real x2 = matlab_3r_R(9.81)*c1;
-    const matlab_3r_real s1 = matlab_3r_sin(q[0]);
+    const matlab_3r_real s1 = sn_[0];
     const matlab_3r_real x0 = matlab_3r_R(9.81)*s1;
-    const matlab_3r_real c2 = matlab_3r_cos(q[1]);
-    const matlab_3r_real s2 = matlab_3r_sin(q[1]);
-    const matlab_3r_real c3 = matlab_3r_cos(q[2]);
-    const matlab_3r_real s3 = matlab_3r_sin(q[2]);
+    const matlab_3r_real c2 = cs_[1];
+    const matlab_3r_real s2 = sn_[1];
+    const matlab_3r_real c3 = cs_[2];
+    const matlab_3r_real s3 = sn_[2];
     const matlab_3r_real t0 = qd[0]*qd[0];
     const matlab_3r_real t1 = qd[0] + qd[1];
     const matlab_3r_real t2 = qdd[0] + qdd[1];

@@ -142,6 +142,62 @@ static inline int one_link_finite_(const one_link_real *x, int n)
     return 1;
 }
 
+#if !defined(ONE_LINK_REAL) && !defined(ONE_LINK_USE_FLOAT) && !defined(one_link_USE_FLOAT) && !defined(ONE_LINK_LIBM_TRIG) && !defined(one_link_LIBM_TRIG)
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
+ * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
+ * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
+static inline void one_link_sincos_(const double *x, double *s, double *c, int n)
+{
+    int i;
+    int small = 1;
+    for (i = 0; i < n; ++i)
+        small &= fabs(x[i]) < 1e5;
+    if (small) {
+        for (i = 0; i < n; ++i) {
+            const double xi = x[i];
+            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
+            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
+            const double kd = k;
+            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
+            const double r1 = t - w;
+            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
+            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+            s[i] = fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
+            c[i] = ((k + 1) & 2) ? -ca : ca;
+        }
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
+    }
+}
+
+#else
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * libm's (or the scalar type's) sin and cos. */
+static inline void one_link_sincos_(const one_link_real *x, one_link_real *s, one_link_real *c, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        s[i] = one_link_sin(x[i]);
+        c[i] = one_link_cos(x[i]);
+    }
+}
+
+#endif
+
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
  * (6.45)-(6.53), (6.114); 1 mul, 0 add, 0 div.
  */
@@ -364,8 +420,13 @@ static inline void one_link_coriolis_matrix(const one_link_real q[1], const one_
  */
 static inline void one_link_forward_kinematics(const one_link_real q[1], one_link_real T[16])
 {
-    const one_link_real c1 = one_link_cos(q[0]);
-    const one_link_real s1 = one_link_sin(q[0]);
+    one_link_real sn_[1], cs_[1];
+    {
+        const one_link_real a_[1] = { q[0] };
+        one_link_sincos_(a_, sn_, cs_, 1);
+    }
+    const one_link_real c1 = cs_[0];
+    const one_link_real s1 = sn_[0];
     T[0] = c1;
     T[1] = -s1;
     T[2] = one_link_R(0.0);
@@ -407,8 +468,13 @@ static inline void one_link_potential_energy(const one_link_real q[1], one_link_
  */
 static inline void one_link_frame_placement_tool(const one_link_real q[1], one_link_real T[16])
 {
-    const one_link_real c1 = one_link_cos(q[0]);
-    const one_link_real s1 = one_link_sin(q[0]);
+    one_link_real sn_[1], cs_[1];
+    {
+        const one_link_real a_[1] = { q[0] };
+        one_link_sincos_(a_, sn_, cs_, 1);
+    }
+    const one_link_real c1 = cs_[0];
+    const one_link_real s1 = sn_[0];
     T[0] = c1;
     T[1] = -s1;
     T[2] = one_link_R(0.0);

@@ -142,23 +142,84 @@ static inline int panda_finite_(const panda_real *x, int n)
     return 1;
 }
 
+#if !defined(PANDA_REAL) && !defined(PANDA_USE_FLOAT) && !defined(panda_USE_FLOAT) && !defined(PANDA_LIBM_TRIG) && !defined(panda_LIBM_TRIG)
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
+ * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
+ * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
+static inline void panda_sincos_(const double *x, double *s, double *c, int n)
+{
+    int i;
+    int small = 1;
+    for (i = 0; i < n; ++i)
+        small &= fabs(x[i]) < 1e5;
+    if (small) {
+        for (i = 0; i < n; ++i) {
+            const double xi = x[i];
+            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
+            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
+            const double kd = k;
+            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
+            const double r1 = t - w;
+            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
+            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+            s[i] = fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
+            c[i] = ((k + 1) & 2) ? -ca : ca;
+        }
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
+    }
+}
+
+#else
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * libm's (or the scalar type's) sin and cos. */
+static inline void panda_sincos_(const panda_real *x, panda_real *s, panda_real *c, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        s[i] = panda_sin(x[i]);
+        c[i] = panda_cos(x[i]);
+    }
+}
+
+#endif
+
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
  * (6.45)-(6.53), (6.114); 315 mul, 298 add, 0 div, calls: cos 6, sin 6.
  */
 static inline void panda_inverse_dynamics(const panda_real q[7], const panda_real qd[7], const panda_real qdd[7], panda_real tau[7])
 {
-    const panda_real c2 = panda_cos(q[1]);
-    const panda_real s2 = panda_sin(q[1]);
-    const panda_real c3 = panda_cos(q[2]);
-    const panda_real s3 = panda_sin(q[2]);
-    const panda_real c4 = panda_cos(q[3]);
-    const panda_real s4 = panda_sin(q[3]);
-    const panda_real c5 = panda_cos(q[4]);
-    const panda_real s5 = panda_sin(q[4]);
-    const panda_real c6 = panda_cos(q[5]);
-    const panda_real s6 = panda_sin(q[5]);
-    const panda_real c7 = panda_cos(q[6]);
-    const panda_real s7 = panda_sin(q[6]);
+    panda_real sn_[6], cs_[6];
+    {
+        const panda_real a_[6] = { q[1], q[2], q[3], q[4], q[5], q[6] };
+        panda_sincos_(a_, sn_, cs_, 6);
+    }
+    const panda_real c2 = cs_[0];
+    const panda_real s2 = sn_[0];
+    const panda_real c3 = cs_[1];
+    const panda_real s3 = sn_[1];
+    const panda_real c4 = cs_[2];
+    const panda_real s4 = sn_[2];
+    const panda_real c5 = cs_[3];
+    const panda_real s5 = sn_[3];
+    const panda_real c6 = cs_[4];
+    const panda_real s6 = sn_[4];
+    const panda_real c7 = cs_[5];
+    const panda_real s7 = sn_[5];
     const panda_real t0 = -qd[0]*s2;
     const panda_real t1 = -qd[0]*c2;
     const panda_real t2 = qd[1]*t1 - qdd[0]*s2;
@@ -410,24 +471,29 @@ static inline int panda_forward_dynamics(const panda_real q[7], const panda_real
 {
     panda_real M[49];
     panda_real h[7];
+    panda_real sn_[6], cs_[6];
     if (!panda_finite_(q, 7) || !panda_finite_(qd, 7) || !panda_finite_(tau, 7)) {  /* a diverged state */
         int i;
         for (i = 0; i < 7; ++i)
             qdd[i] = panda_nan_();
         return 2;
     }
-    const panda_real c2 = panda_cos(q[1]);
-    const panda_real s2 = panda_sin(q[1]);
-    const panda_real c3 = panda_cos(q[2]);
-    const panda_real s3 = panda_sin(q[2]);
-    const panda_real c4 = panda_cos(q[3]);
-    const panda_real s4 = panda_sin(q[3]);
-    const panda_real c5 = panda_cos(q[4]);
-    const panda_real s5 = panda_sin(q[4]);
-    const panda_real c6 = panda_cos(q[5]);
-    const panda_real s6 = panda_sin(q[5]);
-    const panda_real c7 = panda_cos(q[6]);
-    const panda_real s7 = panda_sin(q[6]);
+    {
+        const panda_real a_[6] = { q[1], q[2], q[3], q[4], q[5], q[6] };
+        panda_sincos_(a_, sn_, cs_, 6);
+    }
+    const panda_real c2 = cs_[0];
+    const panda_real s2 = sn_[0];
+    const panda_real c3 = cs_[1];
+    const panda_real s3 = sn_[1];
+    const panda_real c4 = cs_[2];
+    const panda_real s4 = sn_[2];
+    const panda_real c5 = cs_[3];
+    const panda_real s5 = sn_[3];
+    const panda_real c6 = cs_[4];
+    const panda_real s6 = sn_[4];
+    const panda_real c7 = cs_[5];
+    const panda_real s7 = sn_[5];
     const panda_real t0 = -qd[0]*s2;
     const panda_real t1 = -qd[0]*c2;
     const panda_real t2 = t0*t0;
@@ -1007,26 +1073,31 @@ static inline int panda_forward_dynamics(const panda_real q[7], const panda_real
  */
 static inline void panda_inverse_dynamics_derivatives(const panda_real q[7], const panda_real qd[7], const panda_real qdd[7], panda_real dtau_dq[49], panda_real dtau_dqd[49])
 {
-    const panda_real c2 = panda_cos(q[1]);
+    panda_real sn_[6], cs_[6];
+    {
+        const panda_real a_[6] = { q[1], q[2], q[3], q[4], q[5], q[6] };
+        panda_sincos_(a_, sn_, cs_, 6);
+    }
+    const panda_real c2 = cs_[0];
     const panda_real x7 = panda_R(9.81)*c2;
     const panda_real x68 = panda_R(2.0)*c2;
-    const panda_real s2 = panda_sin(q[1]);
+    const panda_real s2 = sn_[0];
     const panda_real x4 = panda_R(9.81)*s2;
-    const panda_real c3 = panda_cos(q[2]);
+    const panda_real c3 = cs_[1];
     const panda_real x102 = panda_R(2.0)*c3;
-    const panda_real s3 = panda_sin(q[2]);
-    const panda_real c4 = panda_cos(q[3]);
+    const panda_real s3 = sn_[1];
+    const panda_real c4 = cs_[2];
     const panda_real x125 = panda_R(2.0)*c4;
-    const panda_real s4 = panda_sin(q[3]);
-    const panda_real c5 = panda_cos(q[4]);
+    const panda_real s4 = sn_[2];
+    const panda_real c5 = cs_[3];
     const panda_real x143 = panda_R(2.0)*c5;
-    const panda_real s5 = panda_sin(q[4]);
-    const panda_real c6 = panda_cos(q[5]);
+    const panda_real s5 = sn_[3];
+    const panda_real c6 = cs_[4];
     const panda_real x155 = panda_R(2.0)*c6;
-    const panda_real s6 = panda_sin(q[5]);
-    const panda_real c7 = panda_cos(q[6]);
+    const panda_real s6 = sn_[4];
+    const panda_real c7 = cs_[5];
     const panda_real x156 = panda_R(0.088)*c7;
-    const panda_real s7 = panda_sin(q[6]);
+    const panda_real s7 = sn_[5];
     const panda_real x157 = panda_R(0.088)*s7;
     const panda_real t0 = -qd[0]*s2;
     const panda_real x67 = panda_R(2.0)*t0;
@@ -3049,6 +3120,7 @@ static inline int panda_forward_dynamics_derivatives(const panda_real q[7], cons
     panda_real qdd[7];
     panda_real dtau_dq[49];
     panda_real dtau_dqd[49];
+    panda_real sn_[6], cs_[6];
     if (!panda_finite_(q, 7) || !panda_finite_(qd, 7) || !panda_finite_(tau, 7)) {  /* a diverged state */
         int i;
         for (i = 0; i < 49; ++i)
@@ -3059,18 +3131,22 @@ static inline int panda_forward_dynamics_derivatives(const panda_real q[7], cons
             Minv[i] = panda_nan_();
         return 2;
     }
-    const panda_real c2 = panda_cos(q[1]);
-    const panda_real s2 = panda_sin(q[1]);
-    const panda_real c3 = panda_cos(q[2]);
-    const panda_real s3 = panda_sin(q[2]);
-    const panda_real c4 = panda_cos(q[3]);
-    const panda_real s4 = panda_sin(q[3]);
-    const panda_real c5 = panda_cos(q[4]);
-    const panda_real s5 = panda_sin(q[4]);
-    const panda_real c6 = panda_cos(q[5]);
-    const panda_real s6 = panda_sin(q[5]);
-    const panda_real c7 = panda_cos(q[6]);
-    const panda_real s7 = panda_sin(q[6]);
+    {
+        const panda_real a_[6] = { q[1], q[2], q[3], q[4], q[5], q[6] };
+        panda_sincos_(a_, sn_, cs_, 6);
+    }
+    const panda_real c2 = cs_[0];
+    const panda_real s2 = sn_[0];
+    const panda_real c3 = cs_[1];
+    const panda_real s3 = sn_[1];
+    const panda_real c4 = cs_[2];
+    const panda_real s4 = sn_[2];
+    const panda_real c5 = cs_[3];
+    const panda_real s5 = sn_[3];
+    const panda_real c6 = cs_[4];
+    const panda_real s6 = sn_[4];
+    const panda_real c7 = cs_[5];
+    const panda_real s7 = sn_[5];
     const panda_real t0 = -qd[0]*s2;
     const panda_real t1 = -qd[0]*c2;
     const panda_real t2 = t0*t0;
@@ -3770,18 +3846,23 @@ static inline int panda_forward_dynamics_derivatives(const panda_real q[7], cons
  */
 static inline void panda_inverse_dynamics_wrench(const panda_real q[7], const panda_real qd[7], const panda_real qdd[7], const panda_real f_tip[6], panda_real tau[7])
 {
-    const panda_real c2 = panda_cos(q[1]);
-    const panda_real s2 = panda_sin(q[1]);
-    const panda_real c3 = panda_cos(q[2]);
-    const panda_real s3 = panda_sin(q[2]);
-    const panda_real c4 = panda_cos(q[3]);
-    const panda_real s4 = panda_sin(q[3]);
-    const panda_real c5 = panda_cos(q[4]);
-    const panda_real s5 = panda_sin(q[4]);
-    const panda_real c6 = panda_cos(q[5]);
-    const panda_real s6 = panda_sin(q[5]);
-    const panda_real c7 = panda_cos(q[6]);
-    const panda_real s7 = panda_sin(q[6]);
+    panda_real sn_[6], cs_[6];
+    {
+        const panda_real a_[6] = { q[1], q[2], q[3], q[4], q[5], q[6] };
+        panda_sincos_(a_, sn_, cs_, 6);
+    }
+    const panda_real c2 = cs_[0];
+    const panda_real s2 = sn_[0];
+    const panda_real c3 = cs_[1];
+    const panda_real s3 = sn_[1];
+    const panda_real c4 = cs_[2];
+    const panda_real s4 = sn_[2];
+    const panda_real c5 = cs_[3];
+    const panda_real s5 = sn_[3];
+    const panda_real c6 = cs_[4];
+    const panda_real s6 = sn_[4];
+    const panda_real c7 = cs_[5];
+    const panda_real s7 = sn_[5];
     const panda_real t0 = -qd[0]*s2;
     const panda_real t1 = -qd[0]*c2;
     const panda_real t2 = qd[1]*t1 - qdd[0]*s2;
@@ -4057,18 +4138,23 @@ static inline void panda_inverse_dynamics_wrench(const panda_real q[7], const pa
  */
 static inline void panda_mass_matrix(const panda_real q[7], panda_real M[49])
 {
-    const panda_real c2 = panda_cos(q[1]);
-    const panda_real s2 = panda_sin(q[1]);
-    const panda_real c3 = panda_cos(q[2]);
-    const panda_real s3 = panda_sin(q[2]);
-    const panda_real c4 = panda_cos(q[3]);
-    const panda_real s4 = panda_sin(q[3]);
-    const panda_real c5 = panda_cos(q[4]);
-    const panda_real s5 = panda_sin(q[4]);
-    const panda_real c6 = panda_cos(q[5]);
-    const panda_real s6 = panda_sin(q[5]);
-    const panda_real c7 = panda_cos(q[6]);
-    const panda_real s7 = panda_sin(q[6]);
+    panda_real sn_[6], cs_[6];
+    {
+        const panda_real a_[6] = { q[1], q[2], q[3], q[4], q[5], q[6] };
+        panda_sincos_(a_, sn_, cs_, 6);
+    }
+    const panda_real c2 = cs_[0];
+    const panda_real s2 = sn_[0];
+    const panda_real c3 = cs_[1];
+    const panda_real s3 = sn_[1];
+    const panda_real c4 = cs_[2];
+    const panda_real s4 = sn_[2];
+    const panda_real c5 = cs_[3];
+    const panda_real s5 = sn_[3];
+    const panda_real c6 = cs_[4];
+    const panda_real s6 = sn_[4];
+    const panda_real c7 = cs_[5];
+    const panda_real s7 = sn_[5];
     const panda_real t0 = panda_R(0.003127439544)*s7 + panda_R(0.007735484874)*c7;
     const panda_real x1 = panda_R(0.176)*t0;
     const panda_real t1 = -panda_R(0.003127439544)*c7 + panda_R(0.007735484874)*s7;
@@ -4327,18 +4413,23 @@ static inline void panda_mass_matrix(const panda_real q[7], panda_real M[49])
  */
 static inline void panda_dynamics_terms(const panda_real q[7], const panda_real qd[7], panda_real M[49], panda_real h[7])
 {
-    const panda_real c2 = panda_cos(q[1]);
-    const panda_real s2 = panda_sin(q[1]);
-    const panda_real c3 = panda_cos(q[2]);
-    const panda_real s3 = panda_sin(q[2]);
-    const panda_real c4 = panda_cos(q[3]);
-    const panda_real s4 = panda_sin(q[3]);
-    const panda_real c5 = panda_cos(q[4]);
-    const panda_real s5 = panda_sin(q[4]);
-    const panda_real c6 = panda_cos(q[5]);
-    const panda_real s6 = panda_sin(q[5]);
-    const panda_real c7 = panda_cos(q[6]);
-    const panda_real s7 = panda_sin(q[6]);
+    panda_real sn_[6], cs_[6];
+    {
+        const panda_real a_[6] = { q[1], q[2], q[3], q[4], q[5], q[6] };
+        panda_sincos_(a_, sn_, cs_, 6);
+    }
+    const panda_real c2 = cs_[0];
+    const panda_real s2 = sn_[0];
+    const panda_real c3 = cs_[1];
+    const panda_real s3 = sn_[1];
+    const panda_real c4 = cs_[2];
+    const panda_real s4 = sn_[2];
+    const panda_real c5 = cs_[3];
+    const panda_real s5 = sn_[3];
+    const panda_real c6 = cs_[4];
+    const panda_real s6 = sn_[4];
+    const panda_real c7 = cs_[5];
+    const panda_real s7 = sn_[5];
     const panda_real t0 = -qd[0]*s2;
     const panda_real t1 = -qd[0]*c2;
     const panda_real t2 = t0*t0;
@@ -4827,18 +4918,23 @@ static inline void panda_dynamics_terms(const panda_real q[7], const panda_real 
  */
 static inline void panda_velocity_terms(const panda_real q[7], const panda_real qd[7], panda_real V[7])
 {
-    const panda_real c2 = panda_cos(q[1]);
-    const panda_real s2 = panda_sin(q[1]);
-    const panda_real c3 = panda_cos(q[2]);
-    const panda_real s3 = panda_sin(q[2]);
-    const panda_real c4 = panda_cos(q[3]);
-    const panda_real s4 = panda_sin(q[3]);
-    const panda_real c5 = panda_cos(q[4]);
-    const panda_real s5 = panda_sin(q[4]);
-    const panda_real c6 = panda_cos(q[5]);
-    const panda_real s6 = panda_sin(q[5]);
-    const panda_real c7 = panda_cos(q[6]);
-    const panda_real s7 = panda_sin(q[6]);
+    panda_real sn_[6], cs_[6];
+    {
+        const panda_real a_[6] = { q[1], q[2], q[3], q[4], q[5], q[6] };
+        panda_sincos_(a_, sn_, cs_, 6);
+    }
+    const panda_real c2 = cs_[0];
+    const panda_real s2 = sn_[0];
+    const panda_real c3 = cs_[1];
+    const panda_real s3 = sn_[1];
+    const panda_real c4 = cs_[2];
+    const panda_real s4 = sn_[2];
+    const panda_real c5 = cs_[3];
+    const panda_real s5 = sn_[3];
+    const panda_real c6 = cs_[4];
+    const panda_real s6 = sn_[4];
+    const panda_real c7 = cs_[5];
+    const panda_real s7 = sn_[5];
     const panda_real t0 = -qd[0]*s2;
     const panda_real t1 = -qd[0]*c2;
     const panda_real t2 = t0*t0;
@@ -5076,18 +5172,23 @@ static inline void panda_velocity_terms(const panda_real q[7], const panda_real 
  */
 static inline void panda_gravity_terms(const panda_real q[7], panda_real G[7])
 {
-    const panda_real c2 = panda_cos(q[1]);
-    const panda_real s2 = panda_sin(q[1]);
-    const panda_real c3 = panda_cos(q[2]);
-    const panda_real s3 = panda_sin(q[2]);
-    const panda_real c4 = panda_cos(q[3]);
-    const panda_real s4 = panda_sin(q[3]);
-    const panda_real c5 = panda_cos(q[4]);
-    const panda_real s5 = panda_sin(q[4]);
-    const panda_real c6 = panda_cos(q[5]);
-    const panda_real s6 = panda_sin(q[5]);
-    const panda_real c7 = panda_cos(q[6]);
-    const panda_real s7 = panda_sin(q[6]);
+    panda_real sn_[6], cs_[6];
+    {
+        const panda_real a_[6] = { q[1], q[2], q[3], q[4], q[5], q[6] };
+        panda_sincos_(a_, sn_, cs_, 6);
+    }
+    const panda_real c2 = cs_[0];
+    const panda_real s2 = sn_[0];
+    const panda_real c3 = cs_[1];
+    const panda_real s3 = sn_[1];
+    const panda_real c4 = cs_[2];
+    const panda_real s4 = sn_[2];
+    const panda_real c5 = cs_[3];
+    const panda_real s5 = sn_[3];
+    const panda_real c6 = cs_[4];
+    const panda_real s6 = sn_[4];
+    const panda_real c7 = cs_[5];
+    const panda_real s7 = sn_[5];
     const panda_real t0 = panda_R(0.03068018192664)*s7 + panda_R(0.07588510661394)*c7;
     const panda_real t1 = -panda_R(0.03068018192664)*c7 + panda_R(0.07588510661394)*s7;
     const panda_real t2 = panda_R(1.61833169193795) + t0;
@@ -5148,19 +5249,24 @@ static inline void panda_friction_terms(const panda_real qd[7], panda_real F[7])
  */
 static inline void panda_coriolis_coefficients(const panda_real q[7], panda_real B[147])
 {
-    const panda_real c2 = panda_cos(q[1]);
-    const panda_real s2 = panda_sin(q[1]);
-    const panda_real c3 = panda_cos(q[2]);
+    panda_real sn_[6], cs_[6];
+    {
+        const panda_real a_[6] = { q[1], q[2], q[3], q[4], q[5], q[6] };
+        panda_sincos_(a_, sn_, cs_, 6);
+    }
+    const panda_real c2 = cs_[0];
+    const panda_real s2 = sn_[0];
+    const panda_real c3 = cs_[1];
     const panda_real x68 = panda_R(0.768)*c3;
-    const panda_real s3 = panda_sin(q[2]);
-    const panda_real c4 = panda_cos(q[3]);
-    const panda_real s4 = panda_sin(q[3]);
-    const panda_real c5 = panda_cos(q[4]);
-    const panda_real s5 = panda_sin(q[4]);
-    const panda_real c6 = panda_cos(q[5]);
-    const panda_real s6 = panda_sin(q[5]);
-    const panda_real c7 = panda_cos(q[6]);
-    const panda_real s7 = panda_sin(q[6]);
+    const panda_real s3 = sn_[1];
+    const panda_real c4 = cs_[2];
+    const panda_real s4 = sn_[2];
+    const panda_real c5 = cs_[3];
+    const panda_real s5 = sn_[3];
+    const panda_real c6 = cs_[4];
+    const panda_real s6 = sn_[4];
+    const panda_real c7 = cs_[5];
+    const panda_real s7 = sn_[5];
     const panda_real t0 = c3*s2;
     const panda_real t1 = -s2*s3;
     const panda_real x45 = panda_R(0.768)*t1;
@@ -6924,20 +7030,25 @@ static inline void panda_coriolis_coefficients(const panda_real q[7], panda_real
  */
 static inline void panda_centrifugal_coefficients(const panda_real q[7], panda_real C[49])
 {
-    const panda_real c2 = panda_cos(q[1]);
-    const panda_real s2 = panda_sin(q[1]);
-    const panda_real c3 = panda_cos(q[2]);
-    const panda_real s3 = panda_sin(q[2]);
-    const panda_real c4 = panda_cos(q[3]);
+    panda_real sn_[6], cs_[6];
+    {
+        const panda_real a_[6] = { q[1], q[2], q[3], q[4], q[5], q[6] };
+        panda_sincos_(a_, sn_, cs_, 6);
+    }
+    const panda_real c2 = cs_[0];
+    const panda_real s2 = sn_[0];
+    const panda_real c3 = cs_[1];
+    const panda_real s3 = sn_[1];
+    const panda_real c4 = cs_[2];
     const panda_real x7 = panda_R(0.0825)*c4;
-    const panda_real s4 = panda_sin(q[3]);
-    const panda_real c5 = panda_cos(q[4]);
+    const panda_real s4 = sn_[2];
+    const panda_real c5 = cs_[3];
     const panda_real x16 = panda_R(0.0825)*c5;
-    const panda_real s5 = panda_sin(q[4]);
-    const panda_real c6 = panda_cos(q[5]);
-    const panda_real s6 = panda_sin(q[5]);
-    const panda_real c7 = panda_cos(q[6]);
-    const panda_real s7 = panda_sin(q[6]);
+    const panda_real s5 = sn_[3];
+    const panda_real c6 = cs_[4];
+    const panda_real s6 = sn_[4];
+    const panda_real c7 = cs_[5];
+    const panda_real s7 = sn_[5];
     const panda_real t0 = panda_R(0.003127439544)*s7 + panda_R(0.007735484874)*c7;
     const panda_real t1 = -panda_R(0.003127439544)*c7 + panda_R(0.007735484874)*s7;
     const panda_real x23 = panda_R(0.088)*t1;
@@ -7629,6 +7740,11 @@ static inline void panda_centrifugal_coefficients(const panda_real q[7], panda_r
  */
 static inline void panda_coriolis_matrix(const panda_real q[7], const panda_real qd[7], panda_real Cm[49])
 {
+    panda_real sn_[6], cs_[6];
+    {
+        const panda_real a_[6] = { q[1], q[2], q[3], q[4], q[5], q[6] };
+        panda_sincos_(a_, sn_, cs_, 6);
+    }
     const panda_real t30 = panda_R(0.5)*qd[0];
     const panda_real t31 = panda_R(0.5)*qd[1];
     const panda_real t32 = panda_R(0.5)*qd[2];
@@ -7636,24 +7752,24 @@ static inline void panda_coriolis_matrix(const panda_real q[7], const panda_real
     const panda_real t34 = panda_R(0.5)*qd[4];
     const panda_real t35 = panda_R(0.5)*qd[5];
     const panda_real t36 = panda_R(0.5)*qd[6];
-    const panda_real c2 = panda_cos(q[1]);
+    const panda_real c2 = cs_[0];
     const panda_real x8 = panda_R(2.0)*c2;
-    const panda_real s2 = panda_sin(q[1]);
-    const panda_real c3 = panda_cos(q[2]);
+    const panda_real s2 = sn_[0];
+    const panda_real c3 = cs_[1];
     const panda_real x29 = panda_R(2.0)*c3;
-    const panda_real s3 = panda_sin(q[2]);
-    const panda_real c4 = panda_cos(q[3]);
+    const panda_real s3 = sn_[1];
+    const panda_real c4 = cs_[2];
     const panda_real x39 = panda_R(2.0)*c4;
-    const panda_real s4 = panda_sin(q[3]);
-    const panda_real c5 = panda_cos(q[4]);
+    const panda_real s4 = sn_[2];
+    const panda_real c5 = cs_[3];
     const panda_real x47 = panda_R(2.0)*c5;
-    const panda_real s5 = panda_sin(q[4]);
-    const panda_real c6 = panda_cos(q[5]);
+    const panda_real s5 = sn_[3];
+    const panda_real c6 = cs_[4];
     const panda_real x52 = panda_R(2.0)*c6;
-    const panda_real s6 = panda_sin(q[5]);
-    const panda_real c7 = panda_cos(q[6]);
+    const panda_real s6 = sn_[4];
+    const panda_real c7 = cs_[5];
     const panda_real x53 = panda_R(0.088)*c7;
-    const panda_real s7 = panda_sin(q[6]);
+    const panda_real s7 = sn_[5];
     const panda_real t0 = c3*s2;
     const panda_real t1 = -s2*s3;
     const panda_real x12 = panda_R(2.0)*t1;
@@ -8618,20 +8734,25 @@ static inline void panda_coriolis_matrix(const panda_real q[7], const panda_real
  */
 static inline void panda_forward_kinematics(const panda_real q[7], panda_real T[16])
 {
-    const panda_real c1 = panda_cos(q[0]);
-    const panda_real s1 = panda_sin(q[0]);
-    const panda_real c2 = panda_cos(q[1]);
-    const panda_real s2 = panda_sin(q[1]);
-    const panda_real c3 = panda_cos(q[2]);
-    const panda_real s3 = panda_sin(q[2]);
-    const panda_real c4 = panda_cos(q[3]);
-    const panda_real s4 = panda_sin(q[3]);
-    const panda_real c5 = panda_cos(q[4]);
-    const panda_real s5 = panda_sin(q[4]);
-    const panda_real c6 = panda_cos(q[5]);
-    const panda_real s6 = panda_sin(q[5]);
-    const panda_real c7 = panda_cos(q[6]);
-    const panda_real s7 = panda_sin(q[6]);
+    panda_real sn_[7], cs_[7];
+    {
+        const panda_real a_[7] = { q[0], q[1], q[2], q[3], q[4], q[5], q[6] };
+        panda_sincos_(a_, sn_, cs_, 7);
+    }
+    const panda_real c1 = cs_[0];
+    const panda_real s1 = sn_[0];
+    const panda_real c2 = cs_[1];
+    const panda_real s2 = sn_[1];
+    const panda_real c3 = cs_[2];
+    const panda_real s3 = sn_[2];
+    const panda_real c4 = cs_[3];
+    const panda_real s4 = sn_[3];
+    const panda_real c5 = cs_[4];
+    const panda_real s5 = sn_[4];
+    const panda_real c6 = cs_[5];
+    const panda_real s6 = sn_[5];
+    const panda_real c7 = cs_[6];
+    const panda_real s7 = sn_[6];
     const panda_real x0 = c3*s1;
     const panda_real x1 = c1*s3;
     const panda_real x2 = c2*x1 + x0;
@@ -8717,18 +8838,23 @@ static inline void panda_forward_kinematics(const panda_real q[7], panda_real T[
  */
 static inline void panda_kinetic_energy(const panda_real q[7], const panda_real qd[7], panda_real k[1])
 {
-    const panda_real c2 = panda_cos(q[1]);
-    const panda_real s2 = panda_sin(q[1]);
-    const panda_real c3 = panda_cos(q[2]);
-    const panda_real s3 = panda_sin(q[2]);
-    const panda_real c4 = panda_cos(q[3]);
-    const panda_real s4 = panda_sin(q[3]);
-    const panda_real c5 = panda_cos(q[4]);
-    const panda_real s5 = panda_sin(q[4]);
-    const panda_real c6 = panda_cos(q[5]);
-    const panda_real s6 = panda_sin(q[5]);
-    const panda_real c7 = panda_cos(q[6]);
-    const panda_real s7 = panda_sin(q[6]);
+    panda_real sn_[6], cs_[6];
+    {
+        const panda_real a_[6] = { q[1], q[2], q[3], q[4], q[5], q[6] };
+        panda_sincos_(a_, sn_, cs_, 6);
+    }
+    const panda_real c2 = cs_[0];
+    const panda_real s2 = sn_[0];
+    const panda_real c3 = cs_[1];
+    const panda_real s3 = sn_[1];
+    const panda_real c4 = cs_[2];
+    const panda_real s4 = sn_[2];
+    const panda_real c5 = cs_[3];
+    const panda_real s5 = sn_[3];
+    const panda_real c6 = cs_[4];
+    const panda_real s6 = sn_[4];
+    const panda_real c7 = cs_[5];
+    const panda_real s7 = sn_[5];
     const panda_real t0 = panda_R(0.003127439544)*s7 + panda_R(0.007735484874)*c7;
     const panda_real x1 = panda_R(0.176)*t0;
     const panda_real t1 = -panda_R(0.003127439544)*c7 + panda_R(0.007735484874)*s7;
@@ -8940,18 +9066,23 @@ static inline void panda_kinetic_energy(const panda_real q[7], const panda_real 
  */
 static inline void panda_potential_energy(const panda_real q[7], panda_real u[1])
 {
-    const panda_real c2 = panda_cos(q[1]);
-    const panda_real s2 = panda_sin(q[1]);
-    const panda_real c3 = panda_cos(q[2]);
-    const panda_real s3 = panda_sin(q[2]);
-    const panda_real c4 = panda_cos(q[3]);
-    const panda_real s4 = panda_sin(q[3]);
-    const panda_real c5 = panda_cos(q[4]);
-    const panda_real s5 = panda_sin(q[4]);
-    const panda_real c6 = panda_cos(q[5]);
-    const panda_real s6 = panda_sin(q[5]);
-    const panda_real c7 = panda_cos(q[6]);
-    const panda_real s7 = panda_sin(q[6]);
+    panda_real sn_[6], cs_[6];
+    {
+        const panda_real a_[6] = { q[1], q[2], q[3], q[4], q[5], q[6] };
+        panda_sincos_(a_, sn_, cs_, 6);
+    }
+    const panda_real c2 = cs_[0];
+    const panda_real s2 = sn_[0];
+    const panda_real c3 = cs_[1];
+    const panda_real s3 = sn_[1];
+    const panda_real c4 = cs_[2];
+    const panda_real s4 = sn_[2];
+    const panda_real c5 = cs_[3];
+    const panda_real s5 = sn_[3];
+    const panda_real c6 = cs_[4];
+    const panda_real s6 = sn_[4];
+    const panda_real c7 = cs_[5];
+    const panda_real s7 = sn_[5];
     const panda_real x0 = c2*c4;
     const panda_real x1 = c2*s4;
     const panda_real x2 = c3*s2;
@@ -8984,20 +9115,25 @@ static inline void panda_potential_energy(const panda_real q[7], panda_real u[1]
  */
 static inline void panda_frame_placement_tool(const panda_real q[7], panda_real T[16])
 {
-    const panda_real c1 = panda_cos(q[0]);
-    const panda_real s1 = panda_sin(q[0]);
-    const panda_real c2 = panda_cos(q[1]);
-    const panda_real s2 = panda_sin(q[1]);
-    const panda_real c3 = panda_cos(q[2]);
-    const panda_real s3 = panda_sin(q[2]);
-    const panda_real c4 = panda_cos(q[3]);
-    const panda_real s4 = panda_sin(q[3]);
-    const panda_real c5 = panda_cos(q[4]);
-    const panda_real s5 = panda_sin(q[4]);
-    const panda_real c6 = panda_cos(q[5]);
-    const panda_real s6 = panda_sin(q[5]);
-    const panda_real c7 = panda_cos(q[6]);
-    const panda_real s7 = panda_sin(q[6]);
+    panda_real sn_[7], cs_[7];
+    {
+        const panda_real a_[7] = { q[0], q[1], q[2], q[3], q[4], q[5], q[6] };
+        panda_sincos_(a_, sn_, cs_, 7);
+    }
+    const panda_real c1 = cs_[0];
+    const panda_real s1 = sn_[0];
+    const panda_real c2 = cs_[1];
+    const panda_real s2 = sn_[1];
+    const panda_real c3 = cs_[2];
+    const panda_real s3 = sn_[2];
+    const panda_real c4 = cs_[3];
+    const panda_real s4 = sn_[3];
+    const panda_real c5 = cs_[4];
+    const panda_real s5 = sn_[4];
+    const panda_real c6 = cs_[5];
+    const panda_real s6 = sn_[5];
+    const panda_real c7 = cs_[6];
+    const panda_real s7 = sn_[6];
     const panda_real t0 = c1*c2;
     const panda_real t1 = -c1*s2;
     const panda_real t2 = c2*s1;
@@ -9068,18 +9204,23 @@ static inline void panda_frame_placement_tool(const panda_real q[7], panda_real 
  */
 static inline void panda_frame_jacobian_tool(const panda_real q[7], panda_real J[42])
 {
-    const panda_real c1 = panda_cos(q[0]);
-    const panda_real s1 = panda_sin(q[0]);
-    const panda_real c2 = panda_cos(q[1]);
-    const panda_real s2 = panda_sin(q[1]);
-    const panda_real c3 = panda_cos(q[2]);
-    const panda_real s3 = panda_sin(q[2]);
-    const panda_real c4 = panda_cos(q[3]);
-    const panda_real s4 = panda_sin(q[3]);
-    const panda_real c5 = panda_cos(q[4]);
-    const panda_real s5 = panda_sin(q[4]);
-    const panda_real c6 = panda_cos(q[5]);
-    const panda_real s6 = panda_sin(q[5]);
+    panda_real sn_[6], cs_[6];
+    {
+        const panda_real a_[6] = { q[0], q[1], q[2], q[3], q[4], q[5] };
+        panda_sincos_(a_, sn_, cs_, 6);
+    }
+    const panda_real c1 = cs_[0];
+    const panda_real s1 = sn_[0];
+    const panda_real c2 = cs_[1];
+    const panda_real s2 = sn_[1];
+    const panda_real c3 = cs_[2];
+    const panda_real s3 = sn_[2];
+    const panda_real c4 = cs_[3];
+    const panda_real s4 = sn_[3];
+    const panda_real c5 = cs_[4];
+    const panda_real s5 = sn_[4];
+    const panda_real c6 = cs_[5];
+    const panda_real s6 = sn_[5];
     const panda_real t0 = c1*c2;
     const panda_real t1 = -c1*s2;
     const panda_real x0 = panda_R(0.316)*t1;
@@ -9206,20 +9347,25 @@ static inline void panda_frame_jacobian_tool(const panda_real q[7], panda_real J
  */
 static inline void panda_frame_drift_tool(const panda_real q[7], const panda_real qd[7], panda_real a[6])
 {
-    const panda_real c1 = panda_cos(q[0]);
-    const panda_real s1 = panda_sin(q[0]);
-    const panda_real c2 = panda_cos(q[1]);
-    const panda_real s2 = panda_sin(q[1]);
-    const panda_real c3 = panda_cos(q[2]);
-    const panda_real s3 = panda_sin(q[2]);
-    const panda_real c4 = panda_cos(q[3]);
-    const panda_real s4 = panda_sin(q[3]);
-    const panda_real c5 = panda_cos(q[4]);
-    const panda_real s5 = panda_sin(q[4]);
-    const panda_real c6 = panda_cos(q[5]);
-    const panda_real s6 = panda_sin(q[5]);
-    const panda_real c7 = panda_cos(q[6]);
-    const panda_real s7 = panda_sin(q[6]);
+    panda_real sn_[7], cs_[7];
+    {
+        const panda_real a_[7] = { q[0], q[1], q[2], q[3], q[4], q[5], q[6] };
+        panda_sincos_(a_, sn_, cs_, 7);
+    }
+    const panda_real c1 = cs_[0];
+    const panda_real s1 = sn_[0];
+    const panda_real c2 = cs_[1];
+    const panda_real s2 = sn_[1];
+    const panda_real c3 = cs_[2];
+    const panda_real s3 = sn_[2];
+    const panda_real c4 = cs_[3];
+    const panda_real s4 = sn_[3];
+    const panda_real c5 = cs_[4];
+    const panda_real s5 = sn_[4];
+    const panda_real c6 = cs_[5];
+    const panda_real s6 = sn_[5];
+    const panda_real c7 = cs_[6];
+    const panda_real s7 = sn_[6];
     const panda_real t0 = c1*c2;
     const panda_real t1 = -c1*s2;
     const panda_real t2 = c2*s1;
@@ -9344,20 +9490,25 @@ static inline void panda_frame_drift_tool(const panda_real q[7], const panda_rea
  */
 static inline void panda_regressor(const panda_real q[7], const panda_real qd[7], const panda_real qdd[7], panda_real Y[588])
 {
-    const panda_real c2 = panda_cos(q[1]);
+    panda_real sn_[6], cs_[6];
+    {
+        const panda_real a_[6] = { q[1], q[2], q[3], q[4], q[5], q[6] };
+        panda_sincos_(a_, sn_, cs_, 6);
+    }
+    const panda_real c2 = cs_[0];
     const panda_real x4 = panda_R(9.81)*c2;
-    const panda_real s2 = panda_sin(q[1]);
+    const panda_real s2 = sn_[0];
     const panda_real x1 = panda_R(9.81)*s2;
-    const panda_real c3 = panda_cos(q[2]);
-    const panda_real s3 = panda_sin(q[2]);
-    const panda_real c4 = panda_cos(q[3]);
-    const panda_real s4 = panda_sin(q[3]);
-    const panda_real c5 = panda_cos(q[4]);
-    const panda_real s5 = panda_sin(q[4]);
-    const panda_real c6 = panda_cos(q[5]);
-    const panda_real s6 = panda_sin(q[5]);
-    const panda_real c7 = panda_cos(q[6]);
-    const panda_real s7 = panda_sin(q[6]);
+    const panda_real c3 = cs_[1];
+    const panda_real s3 = sn_[1];
+    const panda_real c4 = cs_[2];
+    const panda_real s4 = sn_[2];
+    const panda_real c5 = cs_[3];
+    const panda_real s5 = sn_[3];
+    const panda_real c6 = cs_[4];
+    const panda_real s6 = sn_[4];
+    const panda_real c7 = cs_[5];
+    const panda_real s7 = sn_[5];
     const panda_real t0 = -qd[0]*s2;
     const panda_real t1 = -qd[0]*c2;
     const panda_real t2 = qd[1]*t1 - qdd[0]*s2;
@@ -10702,20 +10853,25 @@ static inline void panda_regressor(const panda_real q[7], const panda_real qd[7]
  */
 static inline void panda_base_regressor(const panda_real q[7], const panda_real qd[7], const panda_real qdd[7], panda_real Yb[399])
 {
-    const panda_real c2 = panda_cos(q[1]);
+    panda_real sn_[6], cs_[6];
+    {
+        const panda_real a_[6] = { q[1], q[2], q[3], q[4], q[5], q[6] };
+        panda_sincos_(a_, sn_, cs_, 6);
+    }
+    const panda_real c2 = cs_[0];
     const panda_real x4 = panda_R(9.81)*c2;
-    const panda_real s2 = panda_sin(q[1]);
+    const panda_real s2 = sn_[0];
     const panda_real x1 = panda_R(9.81)*s2;
-    const panda_real c3 = panda_cos(q[2]);
-    const panda_real s3 = panda_sin(q[2]);
-    const panda_real c4 = panda_cos(q[3]);
-    const panda_real s4 = panda_sin(q[3]);
-    const panda_real c5 = panda_cos(q[4]);
-    const panda_real s5 = panda_sin(q[4]);
-    const panda_real c6 = panda_cos(q[5]);
-    const panda_real s6 = panda_sin(q[5]);
-    const panda_real c7 = panda_cos(q[6]);
-    const panda_real s7 = panda_sin(q[6]);
+    const panda_real c3 = cs_[1];
+    const panda_real s3 = sn_[1];
+    const panda_real c4 = cs_[2];
+    const panda_real s4 = sn_[2];
+    const panda_real c5 = cs_[3];
+    const panda_real s5 = sn_[3];
+    const panda_real c6 = cs_[4];
+    const panda_real s6 = sn_[4];
+    const panda_real c7 = cs_[5];
+    const panda_real s7 = sn_[5];
     const panda_real t0 = -qd[0]*s2;
     const panda_real t1 = -qd[0]*c2;
     const panda_real t2 = qd[1]*t1 - qdd[0]*s2;

@@ -278,15 +278,75 @@ inline int planar_2r_finite_(const Scalar *x, int n)
     return 1;
 }
 
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * libm's (or the scalar type's) sin and cos. */
+template <typename Scalar> inline void planar_2r_sincos_(const Scalar *x, Scalar *s, Scalar *c, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
+    }
+}
+
+#ifndef PLANAR_2R_LIBM_TRIG
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
+ * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
+ * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
+inline void planar_2r_sincos_(const double *x, double *s, double *c, int n)
+{
+    int i;
+    int small = 1;
+    for (i = 0; i < n; ++i)
+        small &= std::fabs(x[i]) < 1e5;
+    if (small) {
+        for (i = 0; i < n; ++i) {
+            const double xi = x[i];
+            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
+            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
+            const double kd = k;
+            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
+            const double r1 = t - w;
+            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
+            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+            s[i] = std::fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
+            c[i] = ((k + 1) & 2) ? -ca : ca;
+        }
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = std::sin(x[i]);
+        c[i] = std::cos(x[i]);
+    }
+}
+
+#endif
+
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
  * (6.45)-(6.53), (6.114); 20 mul, 11 add, 0 div, calls: cos 2, sin 2.
  */
 template <typename Scalar> inline void planar_2r_inverse_dynamics(const Scalar q[2], const Scalar qd[2], const Scalar qdd[2], const Params<Scalar> *p, Scalar tau[2])
 {
-    const Scalar c1 = planar_2r_cos(q[0]);
-    const Scalar s1 = planar_2r_sin(q[0]);
-    const Scalar c2 = planar_2r_cos(q[1]);
-    const Scalar s2 = planar_2r_sin(q[1]);
+    Scalar sn_[2], cs_[2];
+    {
+        const Scalar a_[2] = { q[0], q[1] };
+        planar_2r_sincos_(a_, sn_, cs_, 2);
+    }
+    const Scalar c1 = cs_[0];
+    const Scalar s1 = sn_[0];
+    const Scalar c2 = cs_[1];
+    const Scalar s2 = sn_[1];
     const Scalar t0 = p->g*s1;
     const Scalar t1 = p->g*c1;
     const Scalar x0 = p->l1*qdd[0] + t1;
@@ -316,16 +376,21 @@ template <typename Scalar> inline int planar_2r_forward_dynamics(const Scalar q[
 {
     Scalar M[4];
     Scalar h[2];
+    Scalar sn_[2], cs_[2];
     if (!planar_2r_finite_(q, 2) || !planar_2r_finite_(qd, 2) || !planar_2r_finite_(tau, 2)) {  /* a diverged state */
         int i;
         for (i = 0; i < 2; ++i)
             qdd[i] = planar_2r_nan_();
         return 2;
     }
-    const Scalar c1 = planar_2r_cos(q[0]);
-    const Scalar s1 = planar_2r_sin(q[0]);
-    const Scalar c2 = planar_2r_cos(q[1]);
-    const Scalar s2 = planar_2r_sin(q[1]);
+    {
+        const Scalar a_[2] = { q[0], q[1] };
+        planar_2r_sincos_(a_, sn_, cs_, 2);
+    }
+    const Scalar c1 = cs_[0];
+    const Scalar s1 = sn_[0];
+    const Scalar c2 = cs_[1];
+    const Scalar s2 = sn_[1];
     const Scalar t0 = p->g*s1;
     const Scalar t1 = p->g*c1;
     const Scalar t2 = qd[0]*qd[0];
@@ -384,9 +449,14 @@ template <typename Scalar> inline int planar_2r_forward_dynamics(const Scalar q[
  */
 template <typename Scalar> inline void planar_2r_inverse_dynamics_derivatives(const Scalar q[2], const Scalar qd[2], const Scalar qdd[2], const Params<Scalar> *p, Scalar dtau_dq[4], Scalar dtau_dqd[4])
 {
+    Scalar sn_[1], cs_[1];
+    {
+        const Scalar a_[1] = { q[1] };
+        planar_2r_sincos_(a_, sn_, cs_, 1);
+    }
     const Scalar s1 = planar_2r_sin(q[0]);
-    const Scalar c2 = planar_2r_cos(q[1]);
-    const Scalar s2 = planar_2r_sin(q[1]);
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
     const Scalar s12 = planar_2r_sin(q[0] + q[1]);
     const Scalar x0 = p->g*p->l1*s1;
     const Scalar x1 = p->l2*p->m2;
@@ -420,6 +490,7 @@ template <typename Scalar> inline int planar_2r_forward_dynamics_derivatives(con
     Scalar qdd[2];
     Scalar dtau_dq[4];
     Scalar dtau_dqd[4];
+    Scalar sn_[2], cs_[2];
     if (!planar_2r_finite_(q, 2) || !planar_2r_finite_(qd, 2) || !planar_2r_finite_(tau, 2)) {  /* a diverged state */
         int i;
         for (i = 0; i < 4; ++i)
@@ -430,10 +501,14 @@ template <typename Scalar> inline int planar_2r_forward_dynamics_derivatives(con
             Minv[i] = planar_2r_nan_();
         return 2;
     }
-    const Scalar c1 = planar_2r_cos(q[0]);
-    const Scalar s1 = planar_2r_sin(q[0]);
-    const Scalar c2 = planar_2r_cos(q[1]);
-    const Scalar s2 = planar_2r_sin(q[1]);
+    {
+        const Scalar a_[2] = { q[0], q[1] };
+        planar_2r_sincos_(a_, sn_, cs_, 2);
+    }
+    const Scalar c1 = cs_[0];
+    const Scalar s1 = sn_[0];
+    const Scalar c2 = cs_[1];
+    const Scalar s2 = sn_[1];
     const Scalar t0 = p->g*s1;
     const Scalar t1 = p->g*c1;
     const Scalar t2 = qd[0]*qd[0];
@@ -522,10 +597,15 @@ template <typename Scalar> inline int planar_2r_forward_dynamics_derivatives(con
  */
 template <typename Scalar> inline void planar_2r_inverse_dynamics_wrench(const Scalar q[2], const Scalar qd[2], const Scalar qdd[2], const Scalar f_tip[6], const Params<Scalar> *p, Scalar tau[2])
 {
-    const Scalar c1 = planar_2r_cos(q[0]);
-    const Scalar s1 = planar_2r_sin(q[0]);
-    const Scalar c2 = planar_2r_cos(q[1]);
-    const Scalar s2 = planar_2r_sin(q[1]);
+    Scalar sn_[2], cs_[2];
+    {
+        const Scalar a_[2] = { q[0], q[1] };
+        planar_2r_sincos_(a_, sn_, cs_, 2);
+    }
+    const Scalar c1 = cs_[0];
+    const Scalar s1 = sn_[0];
+    const Scalar c2 = cs_[1];
+    const Scalar s2 = sn_[1];
     const Scalar x0 = p->g*c1 + p->l1*qdd[0];
     const Scalar x1 = p->g*s1 - p->l1*qd[0]*qd[0];
     const Scalar x2 = p->m2*(p->l2*(qdd[0] + qdd[1]) + c2*x0 - s2*x1);
@@ -558,10 +638,15 @@ template <typename Scalar> inline void planar_2r_mass_matrix(const Scalar q[2], 
  */
 template <typename Scalar> inline void planar_2r_dynamics_terms(const Scalar q[2], const Scalar qd[2], const Params<Scalar> *p, Scalar M[4], Scalar h[2])
 {
-    const Scalar c1 = planar_2r_cos(q[0]);
-    const Scalar s1 = planar_2r_sin(q[0]);
-    const Scalar c2 = planar_2r_cos(q[1]);
-    const Scalar s2 = planar_2r_sin(q[1]);
+    Scalar sn_[2], cs_[2];
+    {
+        const Scalar a_[2] = { q[0], q[1] };
+        planar_2r_sincos_(a_, sn_, cs_, 2);
+    }
+    const Scalar c1 = cs_[0];
+    const Scalar s1 = sn_[0];
+    const Scalar c2 = cs_[1];
+    const Scalar s2 = sn_[1];
     const Scalar t0 = p->g*s1;
     const Scalar t1 = p->g*c1;
     const Scalar t2 = qd[0]*qd[0];
@@ -672,8 +757,13 @@ template <typename Scalar> inline void planar_2r_coriolis_matrix(const Scalar q[
  */
 template <typename Scalar> inline void planar_2r_forward_kinematics(const Scalar q[2], const Params<Scalar> *p, Scalar T[16])
 {
-    const Scalar c1 = planar_2r_cos(q[0]);
-    const Scalar s1 = planar_2r_sin(q[0]);
+    Scalar sn_[1], cs_[1];
+    {
+        const Scalar a_[1] = { q[0] };
+        planar_2r_sincos_(a_, sn_, cs_, 1);
+    }
+    const Scalar c1 = cs_[0];
+    const Scalar s1 = sn_[0];
     const Scalar c12 = planar_2r_cos(q[0] + q[1]);
     const Scalar s12 = planar_2r_sin(q[0] + q[1]);
     T[0] = c12;
@@ -726,8 +816,13 @@ template <typename Scalar> inline void planar_2r_potential_energy(const Scalar q
  */
 template <typename Scalar> inline void planar_2r_frame_placement_tool(const Scalar q[2], const Params<Scalar> *p, Scalar T[16])
 {
-    const Scalar c1 = planar_2r_cos(q[0]);
-    const Scalar s1 = planar_2r_sin(q[0]);
+    Scalar sn_[1], cs_[1];
+    {
+        const Scalar a_[1] = { q[0] };
+        planar_2r_sincos_(a_, sn_, cs_, 1);
+    }
+    const Scalar c1 = cs_[0];
+    const Scalar s1 = sn_[0];
     const Scalar c12 = planar_2r_cos(q[0] + q[1]);
     const Scalar s12 = planar_2r_sin(q[0] + q[1]);
     T[0] = c12;
@@ -753,8 +848,13 @@ template <typename Scalar> inline void planar_2r_frame_placement_tool(const Scal
  */
 template <typename Scalar> inline void planar_2r_frame_jacobian_tool(const Scalar q[2], const Params<Scalar> *p, Scalar J[12])
 {
-    const Scalar c1 = planar_2r_cos(q[0]);
-    const Scalar s1 = planar_2r_sin(q[0]);
+    Scalar sn_[1], cs_[1];
+    {
+        const Scalar a_[1] = { q[0] };
+        planar_2r_sincos_(a_, sn_, cs_, 1);
+    }
+    const Scalar c1 = cs_[0];
+    const Scalar s1 = sn_[0];
     const Scalar c12 = planar_2r_cos(q[0] + q[1]);
     const Scalar s12 = planar_2r_sin(q[0] + q[1]);
     const Scalar x0 = p->l2*s12;
@@ -778,10 +878,15 @@ template <typename Scalar> inline void planar_2r_frame_jacobian_tool(const Scala
  */
 template <typename Scalar> inline void planar_2r_frame_drift_tool(const Scalar q[2], const Scalar qd[2], const Params<Scalar> *p, Scalar a[6])
 {
-    const Scalar c1 = planar_2r_cos(q[0]);
-    const Scalar s1 = planar_2r_sin(q[0]);
-    const Scalar c2 = planar_2r_cos(q[1]);
-    const Scalar s2 = planar_2r_sin(q[1]);
+    Scalar sn_[2], cs_[2];
+    {
+        const Scalar a_[2] = { q[0], q[1] };
+        planar_2r_sincos_(a_, sn_, cs_, 2);
+    }
+    const Scalar c1 = cs_[0];
+    const Scalar s1 = sn_[0];
+    const Scalar c2 = cs_[1];
+    const Scalar s2 = sn_[1];
     const Scalar t0 = c1*c2 - s1*s2;
     const Scalar t1 = -c1*s2 - c2*s1;
     const Scalar t2 = qd[0] + qd[1];
@@ -805,8 +910,13 @@ template <typename Scalar> inline void planar_2r_frame_drift_tool(const Scalar q
  */
 template <typename Scalar> inline void planar_2r_jacobian(const Scalar q[2], const Params<Scalar> *p, Scalar J[4])
 {
-    const Scalar c2 = planar_2r_cos(q[1]);
-    const Scalar s2 = planar_2r_sin(q[1]);
+    Scalar sn_[1], cs_[1];
+    {
+        const Scalar a_[1] = { q[1] };
+        planar_2r_sincos_(a_, sn_, cs_, 1);
+    }
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
     J[0] = p->l1*s2;
     J[1] = planar_2r_R(0.0);
     J[2] = p->l2 + p->l1*c2;
@@ -819,8 +929,13 @@ template <typename Scalar> inline void planar_2r_jacobian(const Scalar q[2], con
  */
 template <typename Scalar> inline int planar_2r_cartesian_mass_matrix(const Scalar q[2], const Params<Scalar> *p, Scalar Mx[4])
 {
-    const Scalar c2 = planar_2r_cos(q[1]);
-    const Scalar s2 = planar_2r_sin(q[1]);
+    Scalar sn_[1], cs_[1];
+    {
+        const Scalar a_[1] = { q[1] };
+        planar_2r_sincos_(a_, sn_, cs_, 1);
+    }
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
     const Scalar x0 = s2*s2;
     const Scalar x1 = p->l2*p->l2 + (p->l2 + p->l1*c2)*(p->l2 + p->l1*c2) + p->l1*p->l1*x0;
     const Scalar detJ = planar_2r_R(2.0)*p->l1*p->l2*s2/x1;
@@ -843,8 +958,13 @@ template <typename Scalar> inline int planar_2r_cartesian_mass_matrix(const Scal
  */
 template <typename Scalar> inline int planar_2r_cartesian_velocity_terms(const Scalar q[2], const Scalar qd[2], const Params<Scalar> *p, Scalar Vx[2])
 {
-    const Scalar c2 = planar_2r_cos(q[1]);
-    const Scalar s2 = planar_2r_sin(q[1]);
+    Scalar sn_[1], cs_[1];
+    {
+        const Scalar a_[1] = { q[1] };
+        planar_2r_sincos_(a_, sn_, cs_, 1);
+    }
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
     const Scalar x0 = qd[0]*qd[0];
     const Scalar x1 = p->l2*p->m2;
     const Scalar x2 = qd[0]*qd[1];
@@ -872,9 +992,14 @@ template <typename Scalar> inline int planar_2r_cartesian_velocity_terms(const S
  */
 template <typename Scalar> inline int planar_2r_cartesian_gravity_terms(const Scalar q[2], const Params<Scalar> *p, Scalar Gx[2])
 {
+    Scalar sn_[1], cs_[1];
+    {
+        const Scalar a_[1] = { q[1] };
+        planar_2r_sincos_(a_, sn_, cs_, 1);
+    }
     const Scalar c1 = planar_2r_cos(q[0]);
-    const Scalar c2 = planar_2r_cos(q[1]);
-    const Scalar s2 = planar_2r_sin(q[1]);
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
     const Scalar c12 = planar_2r_cos(q[0] + q[1]);
     const Scalar s12 = planar_2r_sin(q[0] + q[1]);
     const Scalar x0 = p->g*p->m2;
@@ -897,8 +1022,13 @@ template <typename Scalar> inline int planar_2r_cartesian_gravity_terms(const Sc
  */
 template <typename Scalar> inline int planar_2r_cartesian_coriolis_coefficients(const Scalar q[2], const Params<Scalar> *p, Scalar Bx[2])
 {
-    const Scalar c2 = planar_2r_cos(q[1]);
-    const Scalar s2 = planar_2r_sin(q[1]);
+    Scalar sn_[1], cs_[1];
+    {
+        const Scalar a_[1] = { q[1] };
+        planar_2r_sincos_(a_, sn_, cs_, 1);
+    }
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
     const Scalar x0 = p->l1*p->l2*s2;
     const Scalar x1 = p->m2*x0;
     const Scalar x2 = p->l1*p->l1;
@@ -921,8 +1051,13 @@ template <typename Scalar> inline int planar_2r_cartesian_coriolis_coefficients(
  */
 template <typename Scalar> inline int planar_2r_cartesian_centrifugal_coefficients(const Scalar q[2], const Params<Scalar> *p, Scalar Cx[4])
 {
-    const Scalar c2 = planar_2r_cos(q[1]);
-    const Scalar s2 = planar_2r_sin(q[1]);
+    Scalar sn_[1], cs_[1];
+    {
+        const Scalar a_[1] = { q[1] };
+        planar_2r_sincos_(a_, sn_, cs_, 1);
+    }
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
     const Scalar x0 = p->l1*p->l2*s2;
     const Scalar x1 = p->m2*x0;
     const Scalar x2 = p->l2*p->l2 + (p->l2 + p->l1*c2)*(p->l2 + p->l1*c2) + p->l1*p->l1*s2*s2;
@@ -945,10 +1080,15 @@ template <typename Scalar> inline int planar_2r_cartesian_centrifugal_coefficien
  */
 template <typename Scalar> inline void planar_2r_regressor(const Scalar q[2], const Scalar qd[2], const Scalar qdd[2], const Params<Scalar> *p, Scalar Y[48])
 {
-    const Scalar c1 = planar_2r_cos(q[0]);
-    const Scalar s1 = planar_2r_sin(q[0]);
-    const Scalar c2 = planar_2r_cos(q[1]);
-    const Scalar s2 = planar_2r_sin(q[1]);
+    Scalar sn_[2], cs_[2];
+    {
+        const Scalar a_[2] = { q[0], q[1] };
+        planar_2r_sincos_(a_, sn_, cs_, 2);
+    }
+    const Scalar c1 = cs_[0];
+    const Scalar s1 = sn_[0];
+    const Scalar c2 = cs_[1];
+    const Scalar s2 = sn_[1];
     const Scalar t0 = p->g*s1;
     const Scalar t1 = p->g*c1;
     const Scalar t2 = qd[0]*qd[0];
@@ -1021,10 +1161,15 @@ template <typename Scalar> inline void planar_2r_regressor(const Scalar q[2], co
  */
 template <typename Scalar> inline void planar_2r_base_regressor(const Scalar q[2], const Scalar qd[2], const Scalar qdd[2], const Params<Scalar> *p, Scalar Yb[20])
 {
-    const Scalar c1 = planar_2r_cos(q[0]);
-    const Scalar s1 = planar_2r_sin(q[0]);
-    const Scalar c2 = planar_2r_cos(q[1]);
-    const Scalar s2 = planar_2r_sin(q[1]);
+    Scalar sn_[2], cs_[2];
+    {
+        const Scalar a_[2] = { q[0], q[1] };
+        planar_2r_sincos_(a_, sn_, cs_, 2);
+    }
+    const Scalar c1 = cs_[0];
+    const Scalar s1 = sn_[0];
+    const Scalar c2 = cs_[1];
+    const Scalar s2 = sn_[1];
     const Scalar t0 = p->g*s1;
     const Scalar t1 = p->g*c1;
     const Scalar t2 = qd[0]*qd[0];

@@ -187,15 +187,76 @@ static inline planar_2r_steel_params planar_2r_steel_params_default(void)
     return p;
 }
 
+#if !defined(PLANAR_2R_STEEL_REAL) && !defined(PLANAR_2R_STEEL_USE_FLOAT) && !defined(planar_2r_steel_USE_FLOAT) && !defined(PLANAR_2R_STEEL_LIBM_TRIG) && !defined(planar_2r_steel_LIBM_TRIG)
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
+ * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
+ * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
+static inline void planar_2r_steel_sincos_(const double *x, double *s, double *c, int n)
+{
+    int i;
+    int small = 1;
+    for (i = 0; i < n; ++i)
+        small &= fabs(x[i]) < 1e5;
+    if (small) {
+        for (i = 0; i < n; ++i) {
+            const double xi = x[i];
+            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
+            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
+            const double kd = k;
+            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
+            const double r1 = t - w;
+            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
+            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+            s[i] = fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
+            c[i] = ((k + 1) & 2) ? -ca : ca;
+        }
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
+    }
+}
+
+#else
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * libm's (or the scalar type's) sin and cos. */
+static inline void planar_2r_steel_sincos_(const planar_2r_steel_real *x, planar_2r_steel_real *s, planar_2r_steel_real *c, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        s[i] = planar_2r_steel_sin(x[i]);
+        c[i] = planar_2r_steel_cos(x[i]);
+    }
+}
+
+#endif
+
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
  * (6.45)-(6.53), (6.114); 13 mul, 10 add, 0 div, calls: cos 2, sin 2.
  */
 static inline void planar_2r_steel_inverse_dynamics(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_real qdd[2], const planar_2r_steel_params *p, planar_2r_steel_real tau[2])
 {
-    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
-    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
-    const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
-    const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
+    planar_2r_steel_real sn_[2], cs_[2];
+    {
+        const planar_2r_steel_real a_[2] = { q[0], q[1] };
+        planar_2r_steel_sincos_(a_, sn_, cs_, 2);
+    }
+    const planar_2r_steel_real c1 = cs_[0];
+    const planar_2r_steel_real s1 = sn_[0];
+    const planar_2r_steel_real c2 = cs_[1];
+    const planar_2r_steel_real s2 = sn_[1];
     const planar_2r_steel_real t0 = p->g*s1;
     const planar_2r_steel_real t1 = p->g*c1;
     const planar_2r_steel_real t2 = qd[0]*qd[0];
@@ -220,16 +281,21 @@ static inline int planar_2r_steel_forward_dynamics(const planar_2r_steel_real q[
 {
     planar_2r_steel_real M[4];
     planar_2r_steel_real h[2];
+    planar_2r_steel_real sn_[2], cs_[2];
     if (!planar_2r_steel_finite_(q, 2) || !planar_2r_steel_finite_(qd, 2) || !planar_2r_steel_finite_(tau, 2)) {  /* a diverged state */
         int i;
         for (i = 0; i < 2; ++i)
             qdd[i] = planar_2r_steel_nan_();
         return 2;
     }
-    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
-    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
-    const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
-    const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
+    {
+        const planar_2r_steel_real a_[2] = { q[0], q[1] };
+        planar_2r_steel_sincos_(a_, sn_, cs_, 2);
+    }
+    const planar_2r_steel_real c1 = cs_[0];
+    const planar_2r_steel_real s1 = sn_[0];
+    const planar_2r_steel_real c2 = cs_[1];
+    const planar_2r_steel_real s2 = sn_[1];
     const planar_2r_steel_real t0 = p->g*s1;
     const planar_2r_steel_real t1 = p->g*c1;
     const planar_2r_steel_real t2 = qd[0]*qd[0];
@@ -280,11 +346,16 @@ static inline int planar_2r_steel_forward_dynamics(const planar_2r_steel_real q[
  */
 static inline void planar_2r_steel_inverse_dynamics_derivatives(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_real qdd[2], const planar_2r_steel_params *p, planar_2r_steel_real dtau_dq[4], planar_2r_steel_real dtau_dqd[4])
 {
-    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
-    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
-    const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
+    planar_2r_steel_real sn_[2], cs_[2];
+    {
+        const planar_2r_steel_real a_[2] = { q[0], q[1] };
+        planar_2r_steel_sincos_(a_, sn_, cs_, 2);
+    }
+    const planar_2r_steel_real c1 = cs_[0];
+    const planar_2r_steel_real s1 = sn_[0];
+    const planar_2r_steel_real c2 = cs_[1];
     const planar_2r_steel_real x3 = planar_2r_steel_R(2.439375)*c2;
-    const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
+    const planar_2r_steel_real s2 = sn_[1];
     const planar_2r_steel_real x2 = planar_2r_steel_R(2.439375)*s2;
     const planar_2r_steel_real x7 = planar_2r_steel_R(4.87875)*s2;
     const planar_2r_steel_real x0 = p->g*s1;
@@ -315,6 +386,7 @@ static inline int planar_2r_steel_forward_dynamics_derivatives(const planar_2r_s
     planar_2r_steel_real qdd[2];
     planar_2r_steel_real dtau_dq[4];
     planar_2r_steel_real dtau_dqd[4];
+    planar_2r_steel_real sn_[2], cs_[2];
     if (!planar_2r_steel_finite_(q, 2) || !planar_2r_steel_finite_(qd, 2) || !planar_2r_steel_finite_(tau, 2)) {  /* a diverged state */
         int i;
         for (i = 0; i < 4; ++i)
@@ -325,10 +397,14 @@ static inline int planar_2r_steel_forward_dynamics_derivatives(const planar_2r_s
             Minv[i] = planar_2r_steel_nan_();
         return 2;
     }
-    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
-    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
-    const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
-    const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
+    {
+        const planar_2r_steel_real a_[2] = { q[0], q[1] };
+        planar_2r_steel_sincos_(a_, sn_, cs_, 2);
+    }
+    const planar_2r_steel_real c1 = cs_[0];
+    const planar_2r_steel_real s1 = sn_[0];
+    const planar_2r_steel_real c2 = cs_[1];
+    const planar_2r_steel_real s2 = sn_[1];
     const planar_2r_steel_real t0 = p->g*s1;
     const planar_2r_steel_real t1 = p->g*c1;
     const planar_2r_steel_real t2 = qd[0]*qd[0];
@@ -409,10 +485,15 @@ static inline int planar_2r_steel_forward_dynamics_derivatives(const planar_2r_s
  */
 static inline void planar_2r_steel_inverse_dynamics_wrench(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_real qdd[2], const planar_2r_steel_real f_tip[6], const planar_2r_steel_params *p, planar_2r_steel_real tau[2])
 {
-    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
-    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
-    const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
-    const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
+    planar_2r_steel_real sn_[2], cs_[2];
+    {
+        const planar_2r_steel_real a_[2] = { q[0], q[1] };
+        planar_2r_steel_sincos_(a_, sn_, cs_, 2);
+    }
+    const planar_2r_steel_real c1 = cs_[0];
+    const planar_2r_steel_real s1 = sn_[0];
+    const planar_2r_steel_real c2 = cs_[1];
+    const planar_2r_steel_real s2 = sn_[1];
     const planar_2r_steel_real t0 = p->g*s1;
     const planar_2r_steel_real t1 = p->g*c1;
     const planar_2r_steel_real t2 = qd[0]*qd[0];
@@ -452,10 +533,15 @@ static inline void planar_2r_steel_mass_matrix(const planar_2r_steel_real q[2], 
  */
 static inline void planar_2r_steel_dynamics_terms(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_params *p, planar_2r_steel_real M[4], planar_2r_steel_real h[2])
 {
-    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
-    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
-    const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
-    const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
+    planar_2r_steel_real sn_[2], cs_[2];
+    {
+        const planar_2r_steel_real a_[2] = { q[0], q[1] };
+        planar_2r_steel_sincos_(a_, sn_, cs_, 2);
+    }
+    const planar_2r_steel_real c1 = cs_[0];
+    const planar_2r_steel_real s1 = sn_[0];
+    const planar_2r_steel_real c2 = cs_[1];
+    const planar_2r_steel_real s2 = sn_[1];
     const planar_2r_steel_real t0 = p->g*s1;
     const planar_2r_steel_real t1 = p->g*c1;
     const planar_2r_steel_real t2 = qd[0]*qd[0];
@@ -559,8 +645,13 @@ static inline void planar_2r_steel_coriolis_matrix(const planar_2r_steel_real q[
 static inline void planar_2r_steel_forward_kinematics(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real T[16])
 {
     (void)p;
-    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
-    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
+    planar_2r_steel_real sn_[1], cs_[1];
+    {
+        const planar_2r_steel_real a_[1] = { q[0] };
+        planar_2r_steel_sincos_(a_, sn_, cs_, 1);
+    }
+    const planar_2r_steel_real c1 = cs_[0];
+    const planar_2r_steel_real s1 = sn_[0];
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
     T[0] = c12;
@@ -610,8 +701,13 @@ static inline void planar_2r_steel_potential_energy(const planar_2r_steel_real q
 static inline void planar_2r_steel_frame_placement_tool(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real T[16])
 {
     (void)p;
-    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
-    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
+    planar_2r_steel_real sn_[1], cs_[1];
+    {
+        const planar_2r_steel_real a_[1] = { q[0] };
+        planar_2r_steel_sincos_(a_, sn_, cs_, 1);
+    }
+    const planar_2r_steel_real c1 = cs_[0];
+    const planar_2r_steel_real s1 = sn_[0];
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
     T[0] = c12;
@@ -638,8 +734,13 @@ static inline void planar_2r_steel_frame_placement_tool(const planar_2r_steel_re
 static inline void planar_2r_steel_frame_jacobian_tool(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real J[12])
 {
     (void)p;
-    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
-    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
+    planar_2r_steel_real sn_[1], cs_[1];
+    {
+        const planar_2r_steel_real a_[1] = { q[0] };
+        planar_2r_steel_sincos_(a_, sn_, cs_, 1);
+    }
+    const planar_2r_steel_real c1 = cs_[0];
+    const planar_2r_steel_real s1 = sn_[0];
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
     const planar_2r_steel_real x1 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
@@ -664,10 +765,15 @@ static inline void planar_2r_steel_frame_jacobian_tool(const planar_2r_steel_rea
 static inline void planar_2r_steel_frame_drift_tool(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_params *p, planar_2r_steel_real a[6])
 {
     (void)p;
-    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
-    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
-    const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
-    const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
+    planar_2r_steel_real sn_[2], cs_[2];
+    {
+        const planar_2r_steel_real a_[2] = { q[0], q[1] };
+        planar_2r_steel_sincos_(a_, sn_, cs_, 2);
+    }
+    const planar_2r_steel_real c1 = cs_[0];
+    const planar_2r_steel_real s1 = sn_[0];
+    const planar_2r_steel_real c2 = cs_[1];
+    const planar_2r_steel_real s2 = sn_[1];
     const planar_2r_steel_real t0 = c1*c2 - s1*s2;
     const planar_2r_steel_real t1 = -c1*s2 - c2*s1;
     const planar_2r_steel_real t2 = qd[0] + qd[1];
@@ -691,8 +797,13 @@ static inline void planar_2r_steel_frame_drift_tool(const planar_2r_steel_real q
 static inline void planar_2r_steel_jacobian(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real J[4])
 {
     (void)p;
-    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
-    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
+    planar_2r_steel_real sn_[1], cs_[1];
+    {
+        const planar_2r_steel_real a_[1] = { q[0] };
+        planar_2r_steel_sincos_(a_, sn_, cs_, 1);
+    }
+    const planar_2r_steel_real c1 = cs_[0];
+    const planar_2r_steel_real s1 = sn_[0];
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
     const planar_2r_steel_real x1 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
@@ -710,11 +821,16 @@ static inline void planar_2r_steel_jacobian(const planar_2r_steel_real q[2], con
 static inline int planar_2r_steel_cartesian_mass_matrix(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real Mx[4])
 {
     (void)p;
-    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
-    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
+    planar_2r_steel_real sn_[2], cs_[2];
+    {
+        const planar_2r_steel_real a_[2] = { q[0], q[1] };
+        planar_2r_steel_sincos_(a_, sn_, cs_, 2);
+    }
+    const planar_2r_steel_real c1 = cs_[0];
+    const planar_2r_steel_real s1 = sn_[0];
     const planar_2r_steel_real sa0 = planar_2r_steel_sin(planar_2r_steel_R(2.0)*q[0]);
-    const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
-    const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
+    const planar_2r_steel_real c2 = cs_[1];
+    const planar_2r_steel_real s2 = sn_[1];
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
     const planar_2r_steel_real x5 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
@@ -748,8 +864,13 @@ static inline int planar_2r_steel_cartesian_mass_matrix(const planar_2r_steel_re
 static inline int planar_2r_steel_cartesian_velocity_terms(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_params *p, planar_2r_steel_real Vx[2])
 {
     (void)p;
-    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
-    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
+    planar_2r_steel_real sn_[1], cs_[1];
+    {
+        const planar_2r_steel_real a_[1] = { q[0] };
+        planar_2r_steel_sincos_(a_, sn_, cs_, 1);
+    }
+    const planar_2r_steel_real c1 = cs_[0];
+    const planar_2r_steel_real s1 = sn_[0];
     const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
     const planar_2r_steel_real ca0 = planar_2r_steel_cos(q[0] - q[1]);
     const planar_2r_steel_real x7 = planar_2r_steel_R(258899.0)*ca0;
@@ -791,10 +912,15 @@ static inline int planar_2r_steel_cartesian_velocity_terms(const planar_2r_steel
  */
 static inline int planar_2r_steel_cartesian_gravity_terms(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real Gx[2])
 {
-    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
-    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
-    const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
-    const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
+    planar_2r_steel_real sn_[2], cs_[2];
+    {
+        const planar_2r_steel_real a_[2] = { q[0], q[1] };
+        planar_2r_steel_sincos_(a_, sn_, cs_, 2);
+    }
+    const planar_2r_steel_real c1 = cs_[0];
+    const planar_2r_steel_real s1 = sn_[0];
+    const planar_2r_steel_real c2 = cs_[1];
+    const planar_2r_steel_real s2 = sn_[1];
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
     const planar_2r_steel_real x2 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
@@ -823,10 +949,15 @@ static inline int planar_2r_steel_cartesian_gravity_terms(const planar_2r_steel_
 static inline int planar_2r_steel_cartesian_coriolis_coefficients(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real Bx[2])
 {
     (void)p;
-    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
-    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
-    const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
-    const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
+    planar_2r_steel_real sn_[2], cs_[2];
+    {
+        const planar_2r_steel_real a_[2] = { q[0], q[1] };
+        planar_2r_steel_sincos_(a_, sn_, cs_, 2);
+    }
+    const planar_2r_steel_real c1 = cs_[0];
+    const planar_2r_steel_real s1 = sn_[0];
+    const planar_2r_steel_real c2 = cs_[1];
+    const planar_2r_steel_real s2 = sn_[1];
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
     const planar_2r_steel_real x3 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
@@ -854,10 +985,15 @@ static inline int planar_2r_steel_cartesian_coriolis_coefficients(const planar_2
 static inline int planar_2r_steel_cartesian_centrifugal_coefficients(const planar_2r_steel_real q[2], const planar_2r_steel_params *p, planar_2r_steel_real Cx[4])
 {
     (void)p;
-    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
-    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
-    const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
-    const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
+    planar_2r_steel_real sn_[2], cs_[2];
+    {
+        const planar_2r_steel_real a_[2] = { q[0], q[1] };
+        planar_2r_steel_sincos_(a_, sn_, cs_, 2);
+    }
+    const planar_2r_steel_real c1 = cs_[0];
+    const planar_2r_steel_real s1 = sn_[0];
+    const planar_2r_steel_real c2 = cs_[1];
+    const planar_2r_steel_real s2 = sn_[1];
     const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
     const planar_2r_steel_real x4 = planar_2r_steel_R(0.5)*c12;
     const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
@@ -886,10 +1022,15 @@ static inline int planar_2r_steel_cartesian_centrifugal_coefficients(const plana
  */
 static inline void planar_2r_steel_regressor(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_real qdd[2], const planar_2r_steel_params *p, planar_2r_steel_real Y[48])
 {
-    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
-    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
-    const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
-    const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
+    planar_2r_steel_real sn_[2], cs_[2];
+    {
+        const planar_2r_steel_real a_[2] = { q[0], q[1] };
+        planar_2r_steel_sincos_(a_, sn_, cs_, 2);
+    }
+    const planar_2r_steel_real c1 = cs_[0];
+    const planar_2r_steel_real s1 = sn_[0];
+    const planar_2r_steel_real c2 = cs_[1];
+    const planar_2r_steel_real s2 = sn_[1];
     const planar_2r_steel_real t0 = p->g*s1;
     const planar_2r_steel_real t1 = p->g*c1;
     const planar_2r_steel_real t2 = qd[0]*qd[0];
@@ -960,10 +1101,15 @@ static inline void planar_2r_steel_regressor(const planar_2r_steel_real q[2], co
  */
 static inline void planar_2r_steel_base_regressor(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_real qdd[2], const planar_2r_steel_params *p, planar_2r_steel_real Yb[20])
 {
-    const planar_2r_steel_real c1 = planar_2r_steel_cos(q[0]);
-    const planar_2r_steel_real s1 = planar_2r_steel_sin(q[0]);
-    const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
-    const planar_2r_steel_real s2 = planar_2r_steel_sin(q[1]);
+    planar_2r_steel_real sn_[2], cs_[2];
+    {
+        const planar_2r_steel_real a_[2] = { q[0], q[1] };
+        planar_2r_steel_sincos_(a_, sn_, cs_, 2);
+    }
+    const planar_2r_steel_real c1 = cs_[0];
+    const planar_2r_steel_real s1 = sn_[0];
+    const planar_2r_steel_real c2 = cs_[1];
+    const planar_2r_steel_real s2 = sn_[1];
     const planar_2r_steel_real t0 = p->g*s1;
     const planar_2r_steel_real t1 = p->g*c1;
     const planar_2r_steel_real t2 = qd[0]*qd[0];

@@ -142,15 +142,76 @@ static inline int planar_3r_finite_(const planar_3r_real *x, int n)
     return 1;
 }
 
+#if !defined(PLANAR_3R_REAL) && !defined(PLANAR_3R_USE_FLOAT) && !defined(planar_3r_USE_FLOAT) && !defined(PLANAR_3R_LIBM_TRIG) && !defined(planar_3r_LIBM_TRIG)
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
+ * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
+ * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
+static inline void planar_3r_sincos_(const double *x, double *s, double *c, int n)
+{
+    int i;
+    int small = 1;
+    for (i = 0; i < n; ++i)
+        small &= fabs(x[i]) < 1e5;
+    if (small) {
+        for (i = 0; i < n; ++i) {
+            const double xi = x[i];
+            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
+            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
+            const double kd = k;
+            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
+            const double r1 = t - w;
+            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
+            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+            s[i] = fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
+            c[i] = ((k + 1) & 2) ? -ca : ca;
+        }
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
+    }
+}
+
+#else
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * libm's (or the scalar type's) sin and cos. */
+static inline void planar_3r_sincos_(const planar_3r_real *x, planar_3r_real *s, planar_3r_real *c, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        s[i] = planar_3r_sin(x[i]);
+        c[i] = planar_3r_cos(x[i]);
+    }
+}
+
+#endif
+
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
  * (6.45)-(6.53), (6.114); 17 mul, 12 add, 0 div, calls: cos 2, sin 2.
  */
 static inline void planar_3r_inverse_dynamics(const planar_3r_real q[3], const planar_3r_real qd[3], const planar_3r_real qdd[3], planar_3r_real tau[3])
 {
-    const planar_3r_real c1 = planar_3r_cos(q[0]);
-    const planar_3r_real s1 = planar_3r_sin(q[0]);
-    const planar_3r_real c2 = planar_3r_cos(q[1]);
-    const planar_3r_real s2 = planar_3r_sin(q[1]);
+    planar_3r_real sn_[2], cs_[2];
+    {
+        const planar_3r_real a_[2] = { q[0], q[1] };
+        planar_3r_sincos_(a_, sn_, cs_, 2);
+    }
+    const planar_3r_real c1 = cs_[0];
+    const planar_3r_real s1 = sn_[0];
+    const planar_3r_real c2 = cs_[1];
+    const planar_3r_real s2 = sn_[1];
     const planar_3r_real t0 = qd[0]*qd[0];
     const planar_3r_real t1 = qd[0] + qd[1];
     const planar_3r_real t2 = qdd[0] + qdd[1];
@@ -177,15 +238,20 @@ static inline int planar_3r_forward_dynamics(const planar_3r_real q[3], const pl
 {
     planar_3r_real M[9];
     planar_3r_real h[3];
+    planar_3r_real sn_[1], cs_[1];
     if (!planar_3r_finite_(q, 3) || !planar_3r_finite_(qd, 3) || !planar_3r_finite_(tau, 3)) {  /* a diverged state */
         int i;
         for (i = 0; i < 3; ++i)
             qdd[i] = planar_3r_nan_();
         return 2;
     }
+    {
+        const planar_3r_real a_[1] = { q[1] };
+        planar_3r_sincos_(a_, sn_, cs_, 1);
+    }
     const planar_3r_real c1 = planar_3r_cos(q[0]);
-    const planar_3r_real c2 = planar_3r_cos(q[1]);
-    const planar_3r_real s2 = planar_3r_sin(q[1]);
+    const planar_3r_real c2 = cs_[0];
+    const planar_3r_real s2 = sn_[0];
     const planar_3r_real x1 = planar_3r_R(0.825)*s2;
     const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
     const planar_3r_real x0 = planar_3r_R(16.17)*c12;
@@ -243,9 +309,14 @@ static inline int planar_3r_forward_dynamics(const planar_3r_real q[3], const pl
  */
 static inline void planar_3r_inverse_dynamics_derivatives(const planar_3r_real q[3], const planar_3r_real qd[3], const planar_3r_real qdd[3], planar_3r_real dtau_dq[9], planar_3r_real dtau_dqd[9])
 {
+    planar_3r_real sn_[1], cs_[1];
+    {
+        const planar_3r_real a_[1] = { q[1] };
+        planar_3r_sincos_(a_, sn_, cs_, 1);
+    }
     const planar_3r_real s1 = planar_3r_sin(q[0]);
-    const planar_3r_real c2 = planar_3r_cos(q[1]);
-    const planar_3r_real s2 = planar_3r_sin(q[1]);
+    const planar_3r_real c2 = cs_[0];
+    const planar_3r_real s2 = sn_[0];
     const planar_3r_real x2 = planar_3r_R(1.65)*s2;
     const planar_3r_real s12 = planar_3r_sin(q[0] + q[1]);
     const planar_3r_real x0 = planar_3r_R(16.17)*s12;
@@ -286,6 +357,7 @@ static inline int planar_3r_forward_dynamics_derivatives(const planar_3r_real q[
     planar_3r_real qdd[3];
     planar_3r_real dtau_dq[9];
     planar_3r_real dtau_dqd[9];
+    planar_3r_real sn_[1], cs_[1];
     if (!planar_3r_finite_(q, 3) || !planar_3r_finite_(qd, 3) || !planar_3r_finite_(tau, 3)) {  /* a diverged state */
         int i;
         for (i = 0; i < 9; ++i)
@@ -296,9 +368,13 @@ static inline int planar_3r_forward_dynamics_derivatives(const planar_3r_real q[
             Minv[i] = planar_3r_nan_();
         return 2;
     }
+    {
+        const planar_3r_real a_[1] = { q[1] };
+        planar_3r_sincos_(a_, sn_, cs_, 1);
+    }
     const planar_3r_real c1 = planar_3r_cos(q[0]);
-    const planar_3r_real c2 = planar_3r_cos(q[1]);
-    const planar_3r_real s2 = planar_3r_sin(q[1]);
+    const planar_3r_real c2 = cs_[0];
+    const planar_3r_real s2 = sn_[0];
     const planar_3r_real x1 = planar_3r_R(0.825)*s2;
     const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
     const planar_3r_real x0 = planar_3r_R(16.17)*c12;
@@ -396,12 +472,17 @@ static inline int planar_3r_forward_dynamics_derivatives(const planar_3r_real q[
  */
 static inline void planar_3r_inverse_dynamics_wrench(const planar_3r_real q[3], const planar_3r_real qd[3], const planar_3r_real qdd[3], const planar_3r_real f_tip[6], planar_3r_real tau[3])
 {
-    const planar_3r_real c1 = planar_3r_cos(q[0]);
-    const planar_3r_real s1 = planar_3r_sin(q[0]);
-    const planar_3r_real c2 = planar_3r_cos(q[1]);
-    const planar_3r_real s2 = planar_3r_sin(q[1]);
-    const planar_3r_real c3 = planar_3r_cos(q[2]);
-    const planar_3r_real s3 = planar_3r_sin(q[2]);
+    planar_3r_real sn_[3], cs_[3];
+    {
+        const planar_3r_real a_[3] = { q[0], q[1], q[2] };
+        planar_3r_sincos_(a_, sn_, cs_, 3);
+    }
+    const planar_3r_real c1 = cs_[0];
+    const planar_3r_real s1 = sn_[0];
+    const planar_3r_real c2 = cs_[1];
+    const planar_3r_real s2 = sn_[1];
+    const planar_3r_real c3 = cs_[2];
+    const planar_3r_real s3 = sn_[2];
     const planar_3r_real t0 = qd[0]*qd[0];
     const planar_3r_real t1 = qd[0] + qd[1];
     const planar_3r_real t2 = qdd[0] + qdd[1];
@@ -449,9 +530,14 @@ static inline void planar_3r_mass_matrix(const planar_3r_real q[3], planar_3r_re
  */
 static inline void planar_3r_dynamics_terms(const planar_3r_real q[3], const planar_3r_real qd[3], planar_3r_real M[9], planar_3r_real h[3])
 {
+    planar_3r_real sn_[1], cs_[1];
+    {
+        const planar_3r_real a_[1] = { q[1] };
+        planar_3r_sincos_(a_, sn_, cs_, 1);
+    }
     const planar_3r_real c1 = planar_3r_cos(q[0]);
-    const planar_3r_real c2 = planar_3r_cos(q[1]);
-    const planar_3r_real s2 = planar_3r_sin(q[1]);
+    const planar_3r_real c2 = cs_[0];
+    const planar_3r_real s2 = sn_[0];
     const planar_3r_real x1 = planar_3r_R(0.825)*s2;
     const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
     const planar_3r_real x0 = planar_3r_R(16.17)*c12;
@@ -567,8 +653,13 @@ static inline void planar_3r_coriolis_matrix(const planar_3r_real q[3], const pl
  */
 static inline void planar_3r_forward_kinematics(const planar_3r_real q[3], planar_3r_real T[16])
 {
-    const planar_3r_real c1 = planar_3r_cos(q[0]);
-    const planar_3r_real s1 = planar_3r_sin(q[0]);
+    planar_3r_real sn_[1], cs_[1];
+    {
+        const planar_3r_real a_[1] = { q[0] };
+        planar_3r_sincos_(a_, sn_, cs_, 1);
+    }
+    const planar_3r_real c1 = cs_[0];
+    const planar_3r_real s1 = sn_[0];
     const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
     const planar_3r_real s12 = planar_3r_sin(q[0] + q[1]);
     const planar_3r_real c123 = planar_3r_cos(q[0] + q[1] + q[2]);
@@ -621,8 +712,13 @@ static inline void planar_3r_potential_energy(const planar_3r_real q[3], planar_
  */
 static inline void planar_3r_frame_placement_tool(const planar_3r_real q[3], planar_3r_real T[16])
 {
-    const planar_3r_real c1 = planar_3r_cos(q[0]);
-    const planar_3r_real s1 = planar_3r_sin(q[0]);
+    planar_3r_real sn_[1], cs_[1];
+    {
+        const planar_3r_real a_[1] = { q[0] };
+        planar_3r_sincos_(a_, sn_, cs_, 1);
+    }
+    const planar_3r_real c1 = cs_[0];
+    const planar_3r_real s1 = sn_[0];
     const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
     const planar_3r_real s12 = planar_3r_sin(q[0] + q[1]);
     const planar_3r_real c123 = planar_3r_cos(q[0] + q[1] + q[2]);
@@ -652,8 +748,13 @@ static inline void planar_3r_frame_placement_tool(const planar_3r_real q[3], pla
  */
 static inline void planar_3r_frame_jacobian_tool(const planar_3r_real q[3], planar_3r_real J[18])
 {
-    const planar_3r_real c1 = planar_3r_cos(q[0]);
-    const planar_3r_real s1 = planar_3r_sin(q[0]);
+    planar_3r_real sn_[1], cs_[1];
+    {
+        const planar_3r_real a_[1] = { q[0] };
+        planar_3r_sincos_(a_, sn_, cs_, 1);
+    }
+    const planar_3r_real c1 = cs_[0];
+    const planar_3r_real s1 = sn_[0];
     const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
     const planar_3r_real x1 = planar_3r_R(0.5)*c12;
     const planar_3r_real s12 = planar_3r_sin(q[0] + q[1]);
@@ -683,8 +784,13 @@ static inline void planar_3r_frame_jacobian_tool(const planar_3r_real q[3], plan
  */
 static inline void planar_3r_frame_drift_tool(const planar_3r_real q[3], const planar_3r_real qd[3], planar_3r_real a[6])
 {
-    const planar_3r_real c1 = planar_3r_cos(q[0]);
-    const planar_3r_real s1 = planar_3r_sin(q[0]);
+    planar_3r_real sn_[1], cs_[1];
+    {
+        const planar_3r_real a_[1] = { q[0] };
+        planar_3r_sincos_(a_, sn_, cs_, 1);
+    }
+    const planar_3r_real c1 = cs_[0];
+    const planar_3r_real s1 = sn_[0];
     const planar_3r_real c12 = planar_3r_cos(q[0] + q[1]);
     const planar_3r_real s12 = planar_3r_sin(q[0] + q[1]);
     const planar_3r_real x0 = qd[0]*qd[1];
@@ -703,14 +809,19 @@ static inline void planar_3r_frame_drift_tool(const planar_3r_real q[3], const p
  */
 static inline void planar_3r_regressor(const planar_3r_real q[3], const planar_3r_real qd[3], const planar_3r_real qdd[3], planar_3r_real Y[108])
 {
-    const planar_3r_real c1 = planar_3r_cos(q[0]);
+    planar_3r_real sn_[3], cs_[3];
+    {
+        const planar_3r_real a_[3] = { q[0], q[1], q[2] };
+        planar_3r_sincos_(a_, sn_, cs_, 3);
+    }
+    const planar_3r_real c1 = cs_[0];
     const planar_3r_real x0 = planar_3r_R(9.8)*c1;
-    const planar_3r_real s1 = planar_3r_sin(q[0]);
+    const planar_3r_real s1 = sn_[0];
     const planar_3r_real x2 = planar_3r_R(9.8)*s1;
-    const planar_3r_real c2 = planar_3r_cos(q[1]);
-    const planar_3r_real s2 = planar_3r_sin(q[1]);
-    const planar_3r_real c3 = planar_3r_cos(q[2]);
-    const planar_3r_real s3 = planar_3r_sin(q[2]);
+    const planar_3r_real c2 = cs_[1];
+    const planar_3r_real s2 = sn_[1];
+    const planar_3r_real c3 = cs_[2];
+    const planar_3r_real s3 = sn_[2];
     const planar_3r_real t0 = qd[0]*qd[0];
     const planar_3r_real t1 = qd[0] + qd[1];
     const planar_3r_real t2 = qdd[0] + qdd[1];
@@ -861,14 +972,19 @@ static inline void planar_3r_regressor(const planar_3r_real q[3], const planar_3
  */
 static inline void planar_3r_base_regressor(const planar_3r_real q[3], const planar_3r_real qd[3], const planar_3r_real qdd[3], planar_3r_real Yb[45])
 {
-    const planar_3r_real c1 = planar_3r_cos(q[0]);
+    planar_3r_real sn_[3], cs_[3];
+    {
+        const planar_3r_real a_[3] = { q[0], q[1], q[2] };
+        planar_3r_sincos_(a_, sn_, cs_, 3);
+    }
+    const planar_3r_real c1 = cs_[0];
     const planar_3r_real x0 = planar_3r_R(9.8)*c1;
-    const planar_3r_real s1 = planar_3r_sin(q[0]);
+    const planar_3r_real s1 = sn_[0];
     const planar_3r_real x2 = planar_3r_R(9.8)*s1;
-    const planar_3r_real c2 = planar_3r_cos(q[1]);
-    const planar_3r_real s2 = planar_3r_sin(q[1]);
-    const planar_3r_real c3 = planar_3r_cos(q[2]);
-    const planar_3r_real s3 = planar_3r_sin(q[2]);
+    const planar_3r_real c2 = cs_[1];
+    const planar_3r_real s2 = sn_[1];
+    const planar_3r_real c3 = cs_[2];
+    const planar_3r_real s3 = sn_[2];
     const planar_3r_real t0 = qd[0]*qd[0];
     const planar_3r_real t1 = qd[0] + qd[1];
     const planar_3r_real t2 = qdd[0] + qdd[1];

@@ -142,21 +142,82 @@ static inline int puma560_finite_(const puma560_real *x, int n)
     return 1;
 }
 
+#if !defined(PUMA560_REAL) && !defined(PUMA560_USE_FLOAT) && !defined(puma560_USE_FLOAT) && !defined(PUMA560_LIBM_TRIG) && !defined(puma560_LIBM_TRIG)
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
+ * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
+ * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
+static inline void puma560_sincos_(const double *x, double *s, double *c, int n)
+{
+    int i;
+    int small = 1;
+    for (i = 0; i < n; ++i)
+        small &= fabs(x[i]) < 1e5;
+    if (small) {
+        for (i = 0; i < n; ++i) {
+            const double xi = x[i];
+            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
+            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
+            const double kd = k;
+            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
+            const double r1 = t - w;
+            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
+            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+            s[i] = fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
+            c[i] = ((k + 1) & 2) ? -ca : ca;
+        }
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
+    }
+}
+
+#else
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * libm's (or the scalar type's) sin and cos. */
+static inline void puma560_sincos_(const puma560_real *x, puma560_real *s, puma560_real *c, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        s[i] = puma560_sin(x[i]);
+        c[i] = puma560_cos(x[i]);
+    }
+}
+
+#endif
+
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
  * (6.45)-(6.53), (6.114); 180 mul, 144 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void puma560_inverse_dynamics(const puma560_real q[6], const puma560_real qd[6], const puma560_real qdd[6], puma560_real tau[6])
 {
-    const puma560_real c2 = puma560_cos(q[1]);
-    const puma560_real s2 = puma560_sin(q[1]);
-    const puma560_real c3 = puma560_cos(q[2]);
-    const puma560_real s3 = puma560_sin(q[2]);
-    const puma560_real c4 = puma560_cos(q[3]);
-    const puma560_real s4 = puma560_sin(q[3]);
-    const puma560_real c5 = puma560_cos(q[4]);
-    const puma560_real s5 = puma560_sin(q[4]);
-    const puma560_real c6 = puma560_cos(q[5]);
-    const puma560_real s6 = puma560_sin(q[5]);
+    puma560_real sn_[5], cs_[5];
+    {
+        const puma560_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const puma560_real c2 = cs_[0];
+    const puma560_real s2 = sn_[0];
+    const puma560_real c3 = cs_[1];
+    const puma560_real s3 = sn_[1];
+    const puma560_real c4 = cs_[2];
+    const puma560_real s4 = sn_[2];
+    const puma560_real c5 = cs_[3];
+    const puma560_real s5 = sn_[3];
+    const puma560_real c6 = cs_[4];
+    const puma560_real s6 = sn_[4];
     const puma560_real t0 = -qd[0]*s2;
     const puma560_real t1 = -qd[0]*c2;
     const puma560_real t2 = qd[1]*t1 - qdd[0]*s2;
@@ -298,27 +359,32 @@ static inline int puma560_forward_dynamics(const puma560_real q[6], const puma56
 {
     puma560_real M[36];
     puma560_real h[6];
+    puma560_real sn_[5], cs_[5];
     if (!puma560_finite_(q, 6) || !puma560_finite_(qd, 6) || !puma560_finite_(tau, 6)) {  /* a diverged state */
         int i;
         for (i = 0; i < 6; ++i)
             qdd[i] = puma560_nan_();
         return 2;
     }
-    const puma560_real c2 = puma560_cos(q[1]);
-    const puma560_real s2 = puma560_sin(q[1]);
-    const puma560_real c3 = puma560_cos(q[2]);
-    const puma560_real s3 = puma560_sin(q[2]);
-    const puma560_real c4 = puma560_cos(q[3]);
-    const puma560_real s4 = puma560_sin(q[3]);
-    const puma560_real c5 = puma560_cos(q[4]);
+    {
+        const puma560_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const puma560_real c2 = cs_[0];
+    const puma560_real s2 = sn_[0];
+    const puma560_real c3 = cs_[1];
+    const puma560_real s3 = sn_[1];
+    const puma560_real c4 = cs_[2];
+    const puma560_real s4 = sn_[2];
+    const puma560_real c5 = cs_[3];
     const puma560_real x7 = puma560_R(0.00288)*c5;
     const puma560_real x14 = puma560_R(0.002487168)*c5;
     const puma560_real x31 = puma560_R(4e-05)*c5;
-    const puma560_real s5 = puma560_sin(q[4]);
+    const puma560_real s5 = sn_[3];
     const puma560_real x6 = puma560_R(0.00288)*s5;
     const puma560_real x30 = puma560_R(4e-05)*s5;
-    const puma560_real c6 = puma560_cos(q[5]);
-    const puma560_real s6 = puma560_sin(q[5]);
+    const puma560_real c6 = cs_[4];
+    const puma560_real s6 = sn_[4];
     const puma560_real t0 = -qd[0]*s2;
     const puma560_real t1 = -qd[0]*c2;
     const puma560_real t2 = t0*t0;
@@ -658,21 +724,26 @@ static inline int puma560_forward_dynamics(const puma560_real q[6], const puma56
  */
 static inline void puma560_inverse_dynamics_derivatives(const puma560_real q[6], const puma560_real qd[6], const puma560_real qdd[6], puma560_real dtau_dq[36], puma560_real dtau_dqd[36])
 {
+    puma560_real sn_[5], cs_[5];
+    {
+        const puma560_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
     const puma560_real x81 = puma560_R(0.8636)*qd[1];
-    const puma560_real c2 = puma560_cos(q[1]);
-    const puma560_real s2 = puma560_sin(q[1]);
+    const puma560_real c2 = cs_[0];
+    const puma560_real s2 = sn_[0];
     const puma560_real x6 = puma560_R(9.81)*s2;
-    const puma560_real c3 = puma560_cos(q[2]);
+    const puma560_real c3 = cs_[1];
     const puma560_real x37 = puma560_R(0.4318)*c3;
-    const puma560_real s3 = puma560_sin(q[2]);
-    const puma560_real c4 = puma560_cos(q[3]);
-    const puma560_real s4 = puma560_sin(q[3]);
-    const puma560_real c5 = puma560_cos(q[4]);
+    const puma560_real s3 = sn_[1];
+    const puma560_real c4 = cs_[2];
+    const puma560_real s4 = sn_[2];
+    const puma560_real c5 = cs_[3];
     const puma560_real x124 = puma560_R(0.00288)*c5;
-    const puma560_real s5 = puma560_sin(q[4]);
+    const puma560_real s5 = sn_[3];
     const puma560_real x125 = puma560_R(0.00288)*s5;
-    const puma560_real c6 = puma560_cos(q[5]);
-    const puma560_real s6 = puma560_sin(q[5]);
+    const puma560_real c6 = cs_[4];
+    const puma560_real s6 = sn_[4];
     const puma560_real t0 = -qd[0]*s2;
     const puma560_real t1 = -qd[0]*c2;
     const puma560_real t2 = qd[1]*t1 - qdd[0]*s2;
@@ -1387,6 +1458,7 @@ static inline int puma560_forward_dynamics_derivatives(const puma560_real q[6], 
     puma560_real qdd[6];
     puma560_real dtau_dq[36];
     puma560_real dtau_dqd[36];
+    puma560_real sn_[5], cs_[5];
     if (!puma560_finite_(q, 6) || !puma560_finite_(qd, 6) || !puma560_finite_(tau, 6)) {  /* a diverged state */
         int i;
         for (i = 0; i < 36; ++i)
@@ -1397,21 +1469,25 @@ static inline int puma560_forward_dynamics_derivatives(const puma560_real q[6], 
             Minv[i] = puma560_nan_();
         return 2;
     }
-    const puma560_real c2 = puma560_cos(q[1]);
-    const puma560_real s2 = puma560_sin(q[1]);
-    const puma560_real c3 = puma560_cos(q[2]);
-    const puma560_real s3 = puma560_sin(q[2]);
-    const puma560_real c4 = puma560_cos(q[3]);
-    const puma560_real s4 = puma560_sin(q[3]);
-    const puma560_real c5 = puma560_cos(q[4]);
+    {
+        const puma560_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const puma560_real c2 = cs_[0];
+    const puma560_real s2 = sn_[0];
+    const puma560_real c3 = cs_[1];
+    const puma560_real s3 = sn_[1];
+    const puma560_real c4 = cs_[2];
+    const puma560_real s4 = sn_[2];
+    const puma560_real c5 = cs_[3];
     const puma560_real x7 = puma560_R(0.00288)*c5;
     const puma560_real x14 = puma560_R(0.002487168)*c5;
     const puma560_real x31 = puma560_R(4e-05)*c5;
-    const puma560_real s5 = puma560_sin(q[4]);
+    const puma560_real s5 = sn_[3];
     const puma560_real x6 = puma560_R(0.00288)*s5;
     const puma560_real x30 = puma560_R(4e-05)*s5;
-    const puma560_real c6 = puma560_cos(q[5]);
-    const puma560_real s6 = puma560_sin(q[5]);
+    const puma560_real c6 = cs_[4];
+    const puma560_real s6 = sn_[4];
     const puma560_real t0 = -qd[0]*s2;
     const puma560_real t1 = -qd[0]*c2;
     const puma560_real t2 = t0*t0;
@@ -1845,16 +1921,21 @@ static inline int puma560_forward_dynamics_derivatives(const puma560_real q[6], 
  */
 static inline void puma560_inverse_dynamics_wrench(const puma560_real q[6], const puma560_real qd[6], const puma560_real qdd[6], const puma560_real f_tip[6], puma560_real tau[6])
 {
-    const puma560_real c2 = puma560_cos(q[1]);
-    const puma560_real s2 = puma560_sin(q[1]);
-    const puma560_real c3 = puma560_cos(q[2]);
-    const puma560_real s3 = puma560_sin(q[2]);
-    const puma560_real c4 = puma560_cos(q[3]);
-    const puma560_real s4 = puma560_sin(q[3]);
-    const puma560_real c5 = puma560_cos(q[4]);
-    const puma560_real s5 = puma560_sin(q[4]);
-    const puma560_real c6 = puma560_cos(q[5]);
-    const puma560_real s6 = puma560_sin(q[5]);
+    puma560_real sn_[5], cs_[5];
+    {
+        const puma560_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const puma560_real c2 = cs_[0];
+    const puma560_real s2 = sn_[0];
+    const puma560_real c3 = cs_[1];
+    const puma560_real s3 = sn_[1];
+    const puma560_real c4 = cs_[2];
+    const puma560_real s4 = sn_[2];
+    const puma560_real c5 = cs_[3];
+    const puma560_real s5 = sn_[3];
+    const puma560_real c6 = cs_[4];
+    const puma560_real s6 = sn_[4];
     const puma560_real t0 = -qd[0]*s2;
     const puma560_real t1 = -qd[0]*c2;
     const puma560_real t2 = qd[1]*t1 - qdd[0]*s2;
@@ -2013,17 +2094,22 @@ static inline void puma560_inverse_dynamics_wrench(const puma560_real q[6], cons
  */
 static inline void puma560_mass_matrix(const puma560_real q[6], puma560_real M[36])
 {
-    const puma560_real c2 = puma560_cos(q[1]);
-    const puma560_real s2 = puma560_sin(q[1]);
-    const puma560_real c3 = puma560_cos(q[2]);
-    const puma560_real s3 = puma560_sin(q[2]);
-    const puma560_real c4 = puma560_cos(q[3]);
-    const puma560_real s4 = puma560_sin(q[3]);
-    const puma560_real c5 = puma560_cos(q[4]);
+    puma560_real sn_[4], cs_[4];
+    {
+        const puma560_real a_[4] = { q[1], q[2], q[3], q[4] };
+        puma560_sincos_(a_, sn_, cs_, 4);
+    }
+    const puma560_real c2 = cs_[0];
+    const puma560_real s2 = sn_[0];
+    const puma560_real c3 = cs_[1];
+    const puma560_real s3 = sn_[1];
+    const puma560_real c4 = cs_[2];
+    const puma560_real s4 = sn_[2];
+    const puma560_real c5 = cs_[3];
     const puma560_real x6 = puma560_R(0.00288)*c5;
     const puma560_real x7 = puma560_R(0.002487168)*c5;
     const puma560_real x24 = puma560_R(4e-05)*c5;
-    const puma560_real s5 = puma560_sin(q[4]);
+    const puma560_real s5 = sn_[3];
     const puma560_real x1 = puma560_R(0.00288)*s5;
     const puma560_real x23 = puma560_R(4e-05)*s5;
     const puma560_real t0 = c5 + s5;
@@ -2177,21 +2263,26 @@ static inline void puma560_mass_matrix(const puma560_real q[6], puma560_real M[3
  */
 static inline void puma560_dynamics_terms(const puma560_real q[6], const puma560_real qd[6], puma560_real M[36], puma560_real h[6])
 {
-    const puma560_real c2 = puma560_cos(q[1]);
-    const puma560_real s2 = puma560_sin(q[1]);
-    const puma560_real c3 = puma560_cos(q[2]);
-    const puma560_real s3 = puma560_sin(q[2]);
-    const puma560_real c4 = puma560_cos(q[3]);
-    const puma560_real s4 = puma560_sin(q[3]);
-    const puma560_real c5 = puma560_cos(q[4]);
+    puma560_real sn_[5], cs_[5];
+    {
+        const puma560_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const puma560_real c2 = cs_[0];
+    const puma560_real s2 = sn_[0];
+    const puma560_real c3 = cs_[1];
+    const puma560_real s3 = sn_[1];
+    const puma560_real c4 = cs_[2];
+    const puma560_real s4 = sn_[2];
+    const puma560_real c5 = cs_[3];
     const puma560_real x7 = puma560_R(0.00288)*c5;
     const puma560_real x14 = puma560_R(0.002487168)*c5;
     const puma560_real x31 = puma560_R(4e-05)*c5;
-    const puma560_real s5 = puma560_sin(q[4]);
+    const puma560_real s5 = sn_[3];
     const puma560_real x6 = puma560_R(0.00288)*s5;
     const puma560_real x30 = puma560_R(4e-05)*s5;
-    const puma560_real c6 = puma560_cos(q[5]);
-    const puma560_real s6 = puma560_sin(q[5]);
+    const puma560_real c6 = cs_[4];
+    const puma560_real s6 = sn_[4];
     const puma560_real t0 = -qd[0]*s2;
     const puma560_real t1 = -qd[0]*c2;
     const puma560_real t2 = t0*t0;
@@ -2457,16 +2548,21 @@ static inline void puma560_dynamics_terms(const puma560_real q[6], const puma560
  */
 static inline void puma560_velocity_terms(const puma560_real q[6], const puma560_real qd[6], puma560_real V[6])
 {
-    const puma560_real c2 = puma560_cos(q[1]);
-    const puma560_real s2 = puma560_sin(q[1]);
-    const puma560_real c3 = puma560_cos(q[2]);
-    const puma560_real s3 = puma560_sin(q[2]);
-    const puma560_real c4 = puma560_cos(q[3]);
-    const puma560_real s4 = puma560_sin(q[3]);
-    const puma560_real c5 = puma560_cos(q[4]);
-    const puma560_real s5 = puma560_sin(q[4]);
-    const puma560_real c6 = puma560_cos(q[5]);
-    const puma560_real s6 = puma560_sin(q[5]);
+    puma560_real sn_[5], cs_[5];
+    {
+        const puma560_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const puma560_real c2 = cs_[0];
+    const puma560_real s2 = sn_[0];
+    const puma560_real c3 = cs_[1];
+    const puma560_real s3 = sn_[1];
+    const puma560_real c4 = cs_[2];
+    const puma560_real s4 = sn_[2];
+    const puma560_real c5 = cs_[3];
+    const puma560_real s5 = sn_[3];
+    const puma560_real c6 = cs_[4];
+    const puma560_real s6 = sn_[4];
     const puma560_real t0 = -qd[0]*s2;
     const puma560_real t1 = -qd[0]*c2;
     const puma560_real t2 = t0*t0;
@@ -2590,15 +2686,20 @@ static inline void puma560_velocity_terms(const puma560_real q[6], const puma560
  */
 static inline void puma560_gravity_terms(const puma560_real q[6], puma560_real G[6])
 {
-    const puma560_real c2 = puma560_cos(q[1]);
-    const puma560_real s2 = puma560_sin(q[1]);
-    const puma560_real c3 = puma560_cos(q[2]);
-    const puma560_real s3 = puma560_sin(q[2]);
-    const puma560_real c4 = puma560_cos(q[3]);
-    const puma560_real s4 = puma560_sin(q[3]);
-    const puma560_real c5 = puma560_cos(q[4]);
+    puma560_real sn_[4], cs_[4];
+    {
+        const puma560_real a_[4] = { q[1], q[2], q[3], q[4] };
+        puma560_sincos_(a_, sn_, cs_, 4);
+    }
+    const puma560_real c2 = cs_[0];
+    const puma560_real s2 = sn_[0];
+    const puma560_real c3 = cs_[1];
+    const puma560_real s3 = sn_[1];
+    const puma560_real c4 = cs_[2];
+    const puma560_real s4 = sn_[2];
+    const puma560_real c5 = cs_[3];
     const puma560_real x1 = puma560_R(0.0282528)*c5;
-    const puma560_real s5 = puma560_sin(q[4]);
+    const puma560_real s5 = sn_[3];
     const puma560_real x0 = puma560_R(0.0282528)*s5;
     const puma560_real t0 = -c4*x0;
     const puma560_real t1 = s4*x0;
@@ -2642,22 +2743,27 @@ static inline void puma560_friction_terms(const puma560_real qd[6], puma560_real
  */
 static inline void puma560_coriolis_coefficients(const puma560_real q[6], puma560_real B[90])
 {
-    const puma560_real c2 = puma560_cos(q[1]);
-    const puma560_real s2 = puma560_sin(q[1]);
-    const puma560_real c3 = puma560_cos(q[2]);
-    const puma560_real s3 = puma560_sin(q[2]);
-    const puma560_real c4 = puma560_cos(q[3]);
+    puma560_real sn_[5], cs_[5];
+    {
+        const puma560_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const puma560_real c2 = cs_[0];
+    const puma560_real s2 = sn_[0];
+    const puma560_real c3 = cs_[1];
+    const puma560_real s3 = sn_[1];
+    const puma560_real c4 = cs_[2];
     const puma560_real x5 = puma560_R(2.0)*c4;
-    const puma560_real s4 = puma560_sin(q[3]);
+    const puma560_real s4 = sn_[2];
     const puma560_real x40 = puma560_R(0.00576)*s4;
-    const puma560_real c5 = puma560_cos(q[4]);
+    const puma560_real c5 = cs_[3];
     const puma560_real x33 = puma560_R(0.00288)*c5;
-    const puma560_real s5 = puma560_sin(q[4]);
+    const puma560_real s5 = sn_[3];
     const puma560_real x34 = puma560_R(0.00288)*s5;
     const puma560_real x39 = puma560_R(0.00044)*s5;
-    const puma560_real c6 = puma560_cos(q[5]);
+    const puma560_real c6 = cs_[4];
     const puma560_real x42 = puma560_R(4e-05)*c6;
-    const puma560_real s6 = puma560_sin(q[5]);
+    const puma560_real s6 = sn_[4];
     const puma560_real x43 = puma560_R(4e-05)*s6;
     const puma560_real t0 = c2*s3 + c3*s2;
     const puma560_real t1 = c2*c3 - s2*s3;
@@ -3059,20 +3165,25 @@ static inline void puma560_coriolis_coefficients(const puma560_real q[6], puma56
  */
 static inline void puma560_centrifugal_coefficients(const puma560_real q[6], puma560_real C[36])
 {
-    const puma560_real c2 = puma560_cos(q[1]);
-    const puma560_real s2 = puma560_sin(q[1]);
-    const puma560_real c3 = puma560_cos(q[2]);
+    puma560_real sn_[5], cs_[5];
+    {
+        const puma560_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const puma560_real c2 = cs_[0];
+    const puma560_real s2 = sn_[0];
+    const puma560_real c3 = cs_[1];
     const puma560_real x2 = puma560_R(0.4318)*c3;
-    const puma560_real s3 = puma560_sin(q[2]);
+    const puma560_real s3 = sn_[1];
     const puma560_real x3 = puma560_R(0.4318)*s3;
-    const puma560_real c4 = puma560_cos(q[3]);
-    const puma560_real s4 = puma560_sin(q[3]);
-    const puma560_real c5 = puma560_cos(q[4]);
+    const puma560_real c4 = cs_[2];
+    const puma560_real s4 = sn_[2];
+    const puma560_real c5 = cs_[3];
     const puma560_real x8 = puma560_R(0.00288)*c5;
-    const puma560_real s5 = puma560_sin(q[4]);
+    const puma560_real s5 = sn_[3];
     const puma560_real x0 = puma560_R(0.00288)*s5;
-    const puma560_real c6 = puma560_cos(q[5]);
-    const puma560_real s6 = puma560_sin(q[5]);
+    const puma560_real c6 = cs_[4];
+    const puma560_real s6 = sn_[4];
     const puma560_real t0 = -c4*x0;
     const puma560_real x1 = s4*s5;
     const puma560_real t1 = puma560_R(0.00288)*x1;
@@ -3298,6 +3409,11 @@ static inline void puma560_centrifugal_coefficients(const puma560_real q[6], pum
  */
 static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma560_real qd[6], puma560_real Cm[36])
 {
+    puma560_real sn_[5], cs_[5];
+    {
+        const puma560_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
     const puma560_real t14 = puma560_R(0.5)*qd[0];
     const puma560_real t15 = puma560_R(0.5)*qd[1];
     const puma560_real x12 = puma560_R(0.8636)*t15;
@@ -3305,18 +3421,18 @@ static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma56
     const puma560_real t17 = puma560_R(0.5)*qd[3];
     const puma560_real t18 = puma560_R(0.5)*qd[4];
     const puma560_real t19 = puma560_R(0.5)*qd[5];
-    const puma560_real c2 = puma560_cos(q[1]);
-    const puma560_real s2 = puma560_sin(q[1]);
-    const puma560_real c3 = puma560_cos(q[2]);
+    const puma560_real c2 = cs_[0];
+    const puma560_real s2 = sn_[0];
+    const puma560_real c3 = cs_[1];
     const puma560_real x1 = puma560_R(0.4318)*c3;
-    const puma560_real s3 = puma560_sin(q[2]);
-    const puma560_real c4 = puma560_cos(q[3]);
-    const puma560_real s4 = puma560_sin(q[3]);
-    const puma560_real c5 = puma560_cos(q[4]);
+    const puma560_real s3 = sn_[1];
+    const puma560_real c4 = cs_[2];
+    const puma560_real s4 = sn_[2];
+    const puma560_real c5 = cs_[3];
     const puma560_real x43 = puma560_R(0.00288)*c5;
-    const puma560_real s5 = puma560_sin(q[4]);
-    const puma560_real c6 = puma560_cos(q[5]);
-    const puma560_real s6 = puma560_sin(q[5]);
+    const puma560_real s5 = sn_[3];
+    const puma560_real c6 = cs_[4];
+    const puma560_real s6 = sn_[4];
     const puma560_real t0 = c2*s3 + c3*s2;
     const puma560_real t1 = c2*c3 - s2*s3;
     const puma560_real t2 = c4*t0;
@@ -3652,18 +3768,23 @@ static inline void puma560_coriolis_matrix(const puma560_real q[6], const puma56
  */
 static inline void puma560_forward_kinematics(const puma560_real q[6], puma560_real T[16])
 {
-    const puma560_real c1 = puma560_cos(q[0]);
-    const puma560_real s1 = puma560_sin(q[0]);
-    const puma560_real c2 = puma560_cos(q[1]);
-    const puma560_real s2 = puma560_sin(q[1]);
-    const puma560_real c3 = puma560_cos(q[2]);
-    const puma560_real s3 = puma560_sin(q[2]);
-    const puma560_real c4 = puma560_cos(q[3]);
-    const puma560_real s4 = puma560_sin(q[3]);
-    const puma560_real c5 = puma560_cos(q[4]);
-    const puma560_real s5 = puma560_sin(q[4]);
-    const puma560_real c6 = puma560_cos(q[5]);
-    const puma560_real s6 = puma560_sin(q[5]);
+    puma560_real sn_[6], cs_[6];
+    {
+        const puma560_real a_[6] = { q[0], q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 6);
+    }
+    const puma560_real c1 = cs_[0];
+    const puma560_real s1 = sn_[0];
+    const puma560_real c2 = cs_[1];
+    const puma560_real s2 = sn_[1];
+    const puma560_real c3 = cs_[2];
+    const puma560_real s3 = sn_[2];
+    const puma560_real c4 = cs_[3];
+    const puma560_real s4 = sn_[3];
+    const puma560_real c5 = cs_[4];
+    const puma560_real s5 = sn_[4];
+    const puma560_real c6 = cs_[5];
+    const puma560_real s6 = sn_[5];
     const puma560_real x0 = c2*c3;
     const puma560_real x1 = s2*s3;
     const puma560_real x2 = c1*x1;
@@ -3719,18 +3840,23 @@ static inline void puma560_forward_kinematics(const puma560_real q[6], puma560_r
  */
 static inline void puma560_kinetic_energy(const puma560_real q[6], const puma560_real qd[6], puma560_real k[1])
 {
+    puma560_real sn_[4], cs_[4];
+    {
+        const puma560_real a_[4] = { q[1], q[2], q[3], q[4] };
+        puma560_sincos_(a_, sn_, cs_, 4);
+    }
     const puma560_real x26 = puma560_R(4e-05)*qd[5];
-    const puma560_real c2 = puma560_cos(q[1]);
-    const puma560_real s2 = puma560_sin(q[1]);
-    const puma560_real c3 = puma560_cos(q[2]);
-    const puma560_real s3 = puma560_sin(q[2]);
-    const puma560_real c4 = puma560_cos(q[3]);
-    const puma560_real s4 = puma560_sin(q[3]);
-    const puma560_real c5 = puma560_cos(q[4]);
+    const puma560_real c2 = cs_[0];
+    const puma560_real s2 = sn_[0];
+    const puma560_real c3 = cs_[1];
+    const puma560_real s3 = sn_[1];
+    const puma560_real c4 = cs_[2];
+    const puma560_real s4 = sn_[2];
+    const puma560_real c5 = cs_[3];
     const puma560_real x6 = puma560_R(0.00288)*c5;
     const puma560_real x7 = puma560_R(0.002487168)*c5;
     const puma560_real x24 = puma560_R(4e-05)*c5;
-    const puma560_real s5 = puma560_sin(q[4]);
+    const puma560_real s5 = sn_[3];
     const puma560_real x1 = puma560_R(0.00288)*s5;
     const puma560_real x23 = puma560_R(4e-05)*s5;
     const puma560_real t0 = c5 + s5;
@@ -3851,13 +3977,18 @@ static inline void puma560_kinetic_energy(const puma560_real q[6], const puma560
  */
 static inline void puma560_potential_energy(const puma560_real q[6], puma560_real u[1])
 {
-    const puma560_real c2 = puma560_cos(q[1]);
-    const puma560_real s2 = puma560_sin(q[1]);
-    const puma560_real c3 = puma560_cos(q[2]);
-    const puma560_real s3 = puma560_sin(q[2]);
+    puma560_real sn_[3], cs_[3];
+    {
+        const puma560_real a_[3] = { q[1], q[2], q[4] };
+        puma560_sincos_(a_, sn_, cs_, 3);
+    }
+    const puma560_real c2 = cs_[0];
+    const puma560_real s2 = sn_[0];
+    const puma560_real c3 = cs_[1];
+    const puma560_real s3 = sn_[1];
     const puma560_real c4 = puma560_cos(q[3]);
-    const puma560_real c5 = puma560_cos(q[4]);
-    const puma560_real s5 = puma560_sin(q[4]);
+    const puma560_real c5 = cs_[2];
+    const puma560_real s5 = sn_[2];
     const puma560_real x0 = c2*c3;
     const puma560_real x1 = c2*s3;
     const puma560_real x2 = c3*s2;
@@ -3872,18 +4003,23 @@ static inline void puma560_potential_energy(const puma560_real q[6], puma560_rea
  */
 static inline void puma560_frame_placement_tool(const puma560_real q[6], puma560_real T[16])
 {
-    const puma560_real c1 = puma560_cos(q[0]);
-    const puma560_real s1 = puma560_sin(q[0]);
-    const puma560_real c2 = puma560_cos(q[1]);
-    const puma560_real s2 = puma560_sin(q[1]);
-    const puma560_real c3 = puma560_cos(q[2]);
-    const puma560_real s3 = puma560_sin(q[2]);
-    const puma560_real c4 = puma560_cos(q[3]);
-    const puma560_real s4 = puma560_sin(q[3]);
-    const puma560_real c5 = puma560_cos(q[4]);
-    const puma560_real s5 = puma560_sin(q[4]);
-    const puma560_real c6 = puma560_cos(q[5]);
-    const puma560_real s6 = puma560_sin(q[5]);
+    puma560_real sn_[6], cs_[6];
+    {
+        const puma560_real a_[6] = { q[0], q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 6);
+    }
+    const puma560_real c1 = cs_[0];
+    const puma560_real s1 = sn_[0];
+    const puma560_real c2 = cs_[1];
+    const puma560_real s2 = sn_[1];
+    const puma560_real c3 = cs_[2];
+    const puma560_real s3 = sn_[2];
+    const puma560_real c4 = cs_[3];
+    const puma560_real s4 = sn_[3];
+    const puma560_real c5 = cs_[4];
+    const puma560_real s5 = sn_[4];
+    const puma560_real c6 = cs_[5];
+    const puma560_real s6 = sn_[5];
     const puma560_real t0 = c1*c2;
     const puma560_real t1 = -c1*s2;
     const puma560_real t2 = c2*s1;
@@ -3941,17 +4077,22 @@ static inline void puma560_frame_placement_tool(const puma560_real q[6], puma560
  */
 static inline void puma560_frame_jacobian_tool(const puma560_real q[6], puma560_real J[36])
 {
-    const puma560_real c1 = puma560_cos(q[0]);
-    const puma560_real s1 = puma560_sin(q[0]);
-    const puma560_real c2 = puma560_cos(q[1]);
-    const puma560_real s2 = puma560_sin(q[1]);
+    puma560_real sn_[5], cs_[5];
+    {
+        const puma560_real a_[5] = { q[0], q[1], q[2], q[3], q[4] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const puma560_real c1 = cs_[0];
+    const puma560_real s1 = sn_[0];
+    const puma560_real c2 = cs_[1];
+    const puma560_real s2 = sn_[1];
     const puma560_real x0 = puma560_R(0.4318)*s2;
-    const puma560_real c3 = puma560_cos(q[2]);
-    const puma560_real s3 = puma560_sin(q[2]);
-    const puma560_real c4 = puma560_cos(q[3]);
-    const puma560_real s4 = puma560_sin(q[3]);
-    const puma560_real c5 = puma560_cos(q[4]);
-    const puma560_real s5 = puma560_sin(q[4]);
+    const puma560_real c3 = cs_[2];
+    const puma560_real s3 = sn_[2];
+    const puma560_real c4 = cs_[3];
+    const puma560_real s4 = sn_[3];
+    const puma560_real c5 = cs_[4];
+    const puma560_real s5 = sn_[4];
     const puma560_real t0 = c1*c2;
     const puma560_real t1 = -c1*s2;
     const puma560_real t2 = c2*s1;
@@ -4027,18 +4168,23 @@ static inline void puma560_frame_jacobian_tool(const puma560_real q[6], puma560_
  */
 static inline void puma560_frame_drift_tool(const puma560_real q[6], const puma560_real qd[6], puma560_real a[6])
 {
-    const puma560_real c1 = puma560_cos(q[0]);
-    const puma560_real s1 = puma560_sin(q[0]);
-    const puma560_real c2 = puma560_cos(q[1]);
-    const puma560_real s2 = puma560_sin(q[1]);
-    const puma560_real c3 = puma560_cos(q[2]);
-    const puma560_real s3 = puma560_sin(q[2]);
-    const puma560_real c4 = puma560_cos(q[3]);
-    const puma560_real s4 = puma560_sin(q[3]);
-    const puma560_real c5 = puma560_cos(q[4]);
-    const puma560_real s5 = puma560_sin(q[4]);
-    const puma560_real c6 = puma560_cos(q[5]);
-    const puma560_real s6 = puma560_sin(q[5]);
+    puma560_real sn_[6], cs_[6];
+    {
+        const puma560_real a_[6] = { q[0], q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 6);
+    }
+    const puma560_real c1 = cs_[0];
+    const puma560_real s1 = sn_[0];
+    const puma560_real c2 = cs_[1];
+    const puma560_real s2 = sn_[1];
+    const puma560_real c3 = cs_[2];
+    const puma560_real s3 = sn_[2];
+    const puma560_real c4 = cs_[3];
+    const puma560_real s4 = sn_[3];
+    const puma560_real c5 = cs_[4];
+    const puma560_real s5 = sn_[4];
+    const puma560_real c6 = cs_[5];
+    const puma560_real s6 = sn_[5];
     const puma560_real t0 = c1*c2;
     const puma560_real t1 = -c1*s2;
     const puma560_real t2 = c2*s1;
@@ -4131,18 +4277,23 @@ static inline void puma560_frame_drift_tool(const puma560_real q[6], const puma5
  */
 static inline void puma560_regressor(const puma560_real q[6], const puma560_real qd[6], const puma560_real qdd[6], puma560_real Y[432])
 {
-    const puma560_real c2 = puma560_cos(q[1]);
+    puma560_real sn_[5], cs_[5];
+    {
+        const puma560_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const puma560_real c2 = cs_[0];
     const puma560_real x1 = -puma560_R(9.81)*c2;
-    const puma560_real s2 = puma560_sin(q[1]);
+    const puma560_real s2 = sn_[0];
     const puma560_real x3 = puma560_R(9.81)*s2;
-    const puma560_real c3 = puma560_cos(q[2]);
-    const puma560_real s3 = puma560_sin(q[2]);
-    const puma560_real c4 = puma560_cos(q[3]);
-    const puma560_real s4 = puma560_sin(q[3]);
-    const puma560_real c5 = puma560_cos(q[4]);
-    const puma560_real s5 = puma560_sin(q[4]);
-    const puma560_real c6 = puma560_cos(q[5]);
-    const puma560_real s6 = puma560_sin(q[5]);
+    const puma560_real c3 = cs_[1];
+    const puma560_real s3 = sn_[1];
+    const puma560_real c4 = cs_[2];
+    const puma560_real s4 = sn_[2];
+    const puma560_real c5 = cs_[3];
+    const puma560_real s5 = sn_[3];
+    const puma560_real c6 = cs_[4];
+    const puma560_real s6 = sn_[4];
     const puma560_real t0 = -qd[0]*s2;
     const puma560_real t1 = -qd[0]*c2;
     const puma560_real t2 = qd[1]*t1 - qdd[0]*s2;
@@ -5125,18 +5276,23 @@ static inline void puma560_regressor(const puma560_real q[6], const puma560_real
  */
 static inline void puma560_base_regressor(const puma560_real q[6], const puma560_real qd[6], const puma560_real qdd[6], puma560_real Yb[288])
 {
-    const puma560_real c2 = puma560_cos(q[1]);
+    puma560_real sn_[5], cs_[5];
+    {
+        const puma560_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const puma560_real c2 = cs_[0];
     const puma560_real x1 = -puma560_R(9.81)*c2;
-    const puma560_real s2 = puma560_sin(q[1]);
+    const puma560_real s2 = sn_[0];
     const puma560_real x3 = puma560_R(9.81)*s2;
-    const puma560_real c3 = puma560_cos(q[2]);
-    const puma560_real s3 = puma560_sin(q[2]);
-    const puma560_real c4 = puma560_cos(q[3]);
-    const puma560_real s4 = puma560_sin(q[3]);
-    const puma560_real c5 = puma560_cos(q[4]);
-    const puma560_real s5 = puma560_sin(q[4]);
-    const puma560_real c6 = puma560_cos(q[5]);
-    const puma560_real s6 = puma560_sin(q[5]);
+    const puma560_real c3 = cs_[1];
+    const puma560_real s3 = sn_[1];
+    const puma560_real c4 = cs_[2];
+    const puma560_real s4 = sn_[2];
+    const puma560_real c5 = cs_[3];
+    const puma560_real s5 = sn_[3];
+    const puma560_real c6 = cs_[4];
+    const puma560_real s6 = sn_[4];
     const puma560_real t0 = -qd[0]*s2;
     const puma560_real t1 = -qd[0]*c2;
     const puma560_real t2 = qd[1]*t1 - qdd[0]*s2;

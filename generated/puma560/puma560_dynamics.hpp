@@ -235,21 +235,81 @@ inline int puma560_finite_(const Scalar *x, int n)
     return 1;
 }
 
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * libm's (or the scalar type's) sin and cos. */
+template <typename Scalar> inline void puma560_sincos_(const Scalar *x, Scalar *s, Scalar *c, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
+    }
+}
+
+#ifndef PUMA560_LIBM_TRIG
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
+ * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
+ * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
+inline void puma560_sincos_(const double *x, double *s, double *c, int n)
+{
+    int i;
+    int small = 1;
+    for (i = 0; i < n; ++i)
+        small &= std::fabs(x[i]) < 1e5;
+    if (small) {
+        for (i = 0; i < n; ++i) {
+            const double xi = x[i];
+            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
+            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
+            const double kd = k;
+            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
+            const double r1 = t - w;
+            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
+            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+            s[i] = std::fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
+            c[i] = ((k + 1) & 2) ? -ca : ca;
+        }
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = std::sin(x[i]);
+        c[i] = std::cos(x[i]);
+    }
+}
+
+#endif
+
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
  * (6.45)-(6.53), (6.114); 180 mul, 144 add, 0 div, calls: cos 5, sin 5.
  */
 template <typename Scalar> inline void puma560_inverse_dynamics(const Scalar q[6], const Scalar qd[6], const Scalar qdd[6], Scalar tau[6])
 {
-    const Scalar c2 = puma560_cos(q[1]);
-    const Scalar s2 = puma560_sin(q[1]);
-    const Scalar c3 = puma560_cos(q[2]);
-    const Scalar s3 = puma560_sin(q[2]);
-    const Scalar c4 = puma560_cos(q[3]);
-    const Scalar s4 = puma560_sin(q[3]);
-    const Scalar c5 = puma560_cos(q[4]);
-    const Scalar s5 = puma560_sin(q[4]);
-    const Scalar c6 = puma560_cos(q[5]);
-    const Scalar s6 = puma560_sin(q[5]);
+    Scalar sn_[5], cs_[5];
+    {
+        const Scalar a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
+    const Scalar c3 = cs_[1];
+    const Scalar s3 = sn_[1];
+    const Scalar c4 = cs_[2];
+    const Scalar s4 = sn_[2];
+    const Scalar c5 = cs_[3];
+    const Scalar s5 = sn_[3];
+    const Scalar c6 = cs_[4];
+    const Scalar s6 = sn_[4];
     const Scalar t0 = -qd[0]*s2;
     const Scalar t1 = -qd[0]*c2;
     const Scalar t2 = qd[1]*t1 - qdd[0]*s2;
@@ -391,27 +451,32 @@ template <typename Scalar> inline int puma560_forward_dynamics(const Scalar q[6]
 {
     Scalar M[36];
     Scalar h[6];
+    Scalar sn_[5], cs_[5];
     if (!puma560_finite_(q, 6) || !puma560_finite_(qd, 6) || !puma560_finite_(tau, 6)) {  /* a diverged state */
         int i;
         for (i = 0; i < 6; ++i)
             qdd[i] = puma560_nan_();
         return 2;
     }
-    const Scalar c2 = puma560_cos(q[1]);
-    const Scalar s2 = puma560_sin(q[1]);
-    const Scalar c3 = puma560_cos(q[2]);
-    const Scalar s3 = puma560_sin(q[2]);
-    const Scalar c4 = puma560_cos(q[3]);
-    const Scalar s4 = puma560_sin(q[3]);
-    const Scalar c5 = puma560_cos(q[4]);
+    {
+        const Scalar a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
+    const Scalar c3 = cs_[1];
+    const Scalar s3 = sn_[1];
+    const Scalar c4 = cs_[2];
+    const Scalar s4 = sn_[2];
+    const Scalar c5 = cs_[3];
     const Scalar x7 = puma560_R(0.00288)*c5;
     const Scalar x14 = puma560_R(0.002487168)*c5;
     const Scalar x31 = puma560_R(4e-05)*c5;
-    const Scalar s5 = puma560_sin(q[4]);
+    const Scalar s5 = sn_[3];
     const Scalar x6 = puma560_R(0.00288)*s5;
     const Scalar x30 = puma560_R(4e-05)*s5;
-    const Scalar c6 = puma560_cos(q[5]);
-    const Scalar s6 = puma560_sin(q[5]);
+    const Scalar c6 = cs_[4];
+    const Scalar s6 = sn_[4];
     const Scalar t0 = -qd[0]*s2;
     const Scalar t1 = -qd[0]*c2;
     const Scalar t2 = t0*t0;
@@ -751,21 +816,26 @@ template <typename Scalar> inline int puma560_forward_dynamics(const Scalar q[6]
  */
 template <typename Scalar> inline void puma560_inverse_dynamics_derivatives(const Scalar q[6], const Scalar qd[6], const Scalar qdd[6], Scalar dtau_dq[36], Scalar dtau_dqd[36])
 {
+    Scalar sn_[5], cs_[5];
+    {
+        const Scalar a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
     const Scalar x81 = puma560_R(0.8636)*qd[1];
-    const Scalar c2 = puma560_cos(q[1]);
-    const Scalar s2 = puma560_sin(q[1]);
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
     const Scalar x6 = puma560_R(9.81)*s2;
-    const Scalar c3 = puma560_cos(q[2]);
+    const Scalar c3 = cs_[1];
     const Scalar x37 = puma560_R(0.4318)*c3;
-    const Scalar s3 = puma560_sin(q[2]);
-    const Scalar c4 = puma560_cos(q[3]);
-    const Scalar s4 = puma560_sin(q[3]);
-    const Scalar c5 = puma560_cos(q[4]);
+    const Scalar s3 = sn_[1];
+    const Scalar c4 = cs_[2];
+    const Scalar s4 = sn_[2];
+    const Scalar c5 = cs_[3];
     const Scalar x124 = puma560_R(0.00288)*c5;
-    const Scalar s5 = puma560_sin(q[4]);
+    const Scalar s5 = sn_[3];
     const Scalar x125 = puma560_R(0.00288)*s5;
-    const Scalar c6 = puma560_cos(q[5]);
-    const Scalar s6 = puma560_sin(q[5]);
+    const Scalar c6 = cs_[4];
+    const Scalar s6 = sn_[4];
     const Scalar t0 = -qd[0]*s2;
     const Scalar t1 = -qd[0]*c2;
     const Scalar t2 = qd[1]*t1 - qdd[0]*s2;
@@ -1480,6 +1550,7 @@ template <typename Scalar> inline int puma560_forward_dynamics_derivatives(const
     Scalar qdd[6];
     Scalar dtau_dq[36];
     Scalar dtau_dqd[36];
+    Scalar sn_[5], cs_[5];
     if (!puma560_finite_(q, 6) || !puma560_finite_(qd, 6) || !puma560_finite_(tau, 6)) {  /* a diverged state */
         int i;
         for (i = 0; i < 36; ++i)
@@ -1490,21 +1561,25 @@ template <typename Scalar> inline int puma560_forward_dynamics_derivatives(const
             Minv[i] = puma560_nan_();
         return 2;
     }
-    const Scalar c2 = puma560_cos(q[1]);
-    const Scalar s2 = puma560_sin(q[1]);
-    const Scalar c3 = puma560_cos(q[2]);
-    const Scalar s3 = puma560_sin(q[2]);
-    const Scalar c4 = puma560_cos(q[3]);
-    const Scalar s4 = puma560_sin(q[3]);
-    const Scalar c5 = puma560_cos(q[4]);
+    {
+        const Scalar a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
+    const Scalar c3 = cs_[1];
+    const Scalar s3 = sn_[1];
+    const Scalar c4 = cs_[2];
+    const Scalar s4 = sn_[2];
+    const Scalar c5 = cs_[3];
     const Scalar x7 = puma560_R(0.00288)*c5;
     const Scalar x14 = puma560_R(0.002487168)*c5;
     const Scalar x31 = puma560_R(4e-05)*c5;
-    const Scalar s5 = puma560_sin(q[4]);
+    const Scalar s5 = sn_[3];
     const Scalar x6 = puma560_R(0.00288)*s5;
     const Scalar x30 = puma560_R(4e-05)*s5;
-    const Scalar c6 = puma560_cos(q[5]);
-    const Scalar s6 = puma560_sin(q[5]);
+    const Scalar c6 = cs_[4];
+    const Scalar s6 = sn_[4];
     const Scalar t0 = -qd[0]*s2;
     const Scalar t1 = -qd[0]*c2;
     const Scalar t2 = t0*t0;
@@ -1938,16 +2013,21 @@ template <typename Scalar> inline int puma560_forward_dynamics_derivatives(const
  */
 template <typename Scalar> inline void puma560_inverse_dynamics_wrench(const Scalar q[6], const Scalar qd[6], const Scalar qdd[6], const Scalar f_tip[6], Scalar tau[6])
 {
-    const Scalar c2 = puma560_cos(q[1]);
-    const Scalar s2 = puma560_sin(q[1]);
-    const Scalar c3 = puma560_cos(q[2]);
-    const Scalar s3 = puma560_sin(q[2]);
-    const Scalar c4 = puma560_cos(q[3]);
-    const Scalar s4 = puma560_sin(q[3]);
-    const Scalar c5 = puma560_cos(q[4]);
-    const Scalar s5 = puma560_sin(q[4]);
-    const Scalar c6 = puma560_cos(q[5]);
-    const Scalar s6 = puma560_sin(q[5]);
+    Scalar sn_[5], cs_[5];
+    {
+        const Scalar a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
+    const Scalar c3 = cs_[1];
+    const Scalar s3 = sn_[1];
+    const Scalar c4 = cs_[2];
+    const Scalar s4 = sn_[2];
+    const Scalar c5 = cs_[3];
+    const Scalar s5 = sn_[3];
+    const Scalar c6 = cs_[4];
+    const Scalar s6 = sn_[4];
     const Scalar t0 = -qd[0]*s2;
     const Scalar t1 = -qd[0]*c2;
     const Scalar t2 = qd[1]*t1 - qdd[0]*s2;
@@ -2106,17 +2186,22 @@ template <typename Scalar> inline void puma560_inverse_dynamics_wrench(const Sca
  */
 template <typename Scalar> inline void puma560_mass_matrix(const Scalar q[6], Scalar M[36])
 {
-    const Scalar c2 = puma560_cos(q[1]);
-    const Scalar s2 = puma560_sin(q[1]);
-    const Scalar c3 = puma560_cos(q[2]);
-    const Scalar s3 = puma560_sin(q[2]);
-    const Scalar c4 = puma560_cos(q[3]);
-    const Scalar s4 = puma560_sin(q[3]);
-    const Scalar c5 = puma560_cos(q[4]);
+    Scalar sn_[4], cs_[4];
+    {
+        const Scalar a_[4] = { q[1], q[2], q[3], q[4] };
+        puma560_sincos_(a_, sn_, cs_, 4);
+    }
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
+    const Scalar c3 = cs_[1];
+    const Scalar s3 = sn_[1];
+    const Scalar c4 = cs_[2];
+    const Scalar s4 = sn_[2];
+    const Scalar c5 = cs_[3];
     const Scalar x6 = puma560_R(0.00288)*c5;
     const Scalar x7 = puma560_R(0.002487168)*c5;
     const Scalar x24 = puma560_R(4e-05)*c5;
-    const Scalar s5 = puma560_sin(q[4]);
+    const Scalar s5 = sn_[3];
     const Scalar x1 = puma560_R(0.00288)*s5;
     const Scalar x23 = puma560_R(4e-05)*s5;
     const Scalar t0 = c5 + s5;
@@ -2270,21 +2355,26 @@ template <typename Scalar> inline void puma560_mass_matrix(const Scalar q[6], Sc
  */
 template <typename Scalar> inline void puma560_dynamics_terms(const Scalar q[6], const Scalar qd[6], Scalar M[36], Scalar h[6])
 {
-    const Scalar c2 = puma560_cos(q[1]);
-    const Scalar s2 = puma560_sin(q[1]);
-    const Scalar c3 = puma560_cos(q[2]);
-    const Scalar s3 = puma560_sin(q[2]);
-    const Scalar c4 = puma560_cos(q[3]);
-    const Scalar s4 = puma560_sin(q[3]);
-    const Scalar c5 = puma560_cos(q[4]);
+    Scalar sn_[5], cs_[5];
+    {
+        const Scalar a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
+    const Scalar c3 = cs_[1];
+    const Scalar s3 = sn_[1];
+    const Scalar c4 = cs_[2];
+    const Scalar s4 = sn_[2];
+    const Scalar c5 = cs_[3];
     const Scalar x7 = puma560_R(0.00288)*c5;
     const Scalar x14 = puma560_R(0.002487168)*c5;
     const Scalar x31 = puma560_R(4e-05)*c5;
-    const Scalar s5 = puma560_sin(q[4]);
+    const Scalar s5 = sn_[3];
     const Scalar x6 = puma560_R(0.00288)*s5;
     const Scalar x30 = puma560_R(4e-05)*s5;
-    const Scalar c6 = puma560_cos(q[5]);
-    const Scalar s6 = puma560_sin(q[5]);
+    const Scalar c6 = cs_[4];
+    const Scalar s6 = sn_[4];
     const Scalar t0 = -qd[0]*s2;
     const Scalar t1 = -qd[0]*c2;
     const Scalar t2 = t0*t0;
@@ -2550,16 +2640,21 @@ template <typename Scalar> inline void puma560_dynamics_terms(const Scalar q[6],
  */
 template <typename Scalar> inline void puma560_velocity_terms(const Scalar q[6], const Scalar qd[6], Scalar V[6])
 {
-    const Scalar c2 = puma560_cos(q[1]);
-    const Scalar s2 = puma560_sin(q[1]);
-    const Scalar c3 = puma560_cos(q[2]);
-    const Scalar s3 = puma560_sin(q[2]);
-    const Scalar c4 = puma560_cos(q[3]);
-    const Scalar s4 = puma560_sin(q[3]);
-    const Scalar c5 = puma560_cos(q[4]);
-    const Scalar s5 = puma560_sin(q[4]);
-    const Scalar c6 = puma560_cos(q[5]);
-    const Scalar s6 = puma560_sin(q[5]);
+    Scalar sn_[5], cs_[5];
+    {
+        const Scalar a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
+    const Scalar c3 = cs_[1];
+    const Scalar s3 = sn_[1];
+    const Scalar c4 = cs_[2];
+    const Scalar s4 = sn_[2];
+    const Scalar c5 = cs_[3];
+    const Scalar s5 = sn_[3];
+    const Scalar c6 = cs_[4];
+    const Scalar s6 = sn_[4];
     const Scalar t0 = -qd[0]*s2;
     const Scalar t1 = -qd[0]*c2;
     const Scalar t2 = t0*t0;
@@ -2683,15 +2778,20 @@ template <typename Scalar> inline void puma560_velocity_terms(const Scalar q[6],
  */
 template <typename Scalar> inline void puma560_gravity_terms(const Scalar q[6], Scalar G[6])
 {
-    const Scalar c2 = puma560_cos(q[1]);
-    const Scalar s2 = puma560_sin(q[1]);
-    const Scalar c3 = puma560_cos(q[2]);
-    const Scalar s3 = puma560_sin(q[2]);
-    const Scalar c4 = puma560_cos(q[3]);
-    const Scalar s4 = puma560_sin(q[3]);
-    const Scalar c5 = puma560_cos(q[4]);
+    Scalar sn_[4], cs_[4];
+    {
+        const Scalar a_[4] = { q[1], q[2], q[3], q[4] };
+        puma560_sincos_(a_, sn_, cs_, 4);
+    }
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
+    const Scalar c3 = cs_[1];
+    const Scalar s3 = sn_[1];
+    const Scalar c4 = cs_[2];
+    const Scalar s4 = sn_[2];
+    const Scalar c5 = cs_[3];
     const Scalar x1 = puma560_R(0.0282528)*c5;
-    const Scalar s5 = puma560_sin(q[4]);
+    const Scalar s5 = sn_[3];
     const Scalar x0 = puma560_R(0.0282528)*s5;
     const Scalar t0 = -c4*x0;
     const Scalar t1 = s4*x0;
@@ -2735,22 +2835,27 @@ template <typename Scalar> inline void puma560_friction_terms(const Scalar qd[6]
  */
 template <typename Scalar> inline void puma560_coriolis_coefficients(const Scalar q[6], Scalar B[90])
 {
-    const Scalar c2 = puma560_cos(q[1]);
-    const Scalar s2 = puma560_sin(q[1]);
-    const Scalar c3 = puma560_cos(q[2]);
-    const Scalar s3 = puma560_sin(q[2]);
-    const Scalar c4 = puma560_cos(q[3]);
+    Scalar sn_[5], cs_[5];
+    {
+        const Scalar a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
+    const Scalar c3 = cs_[1];
+    const Scalar s3 = sn_[1];
+    const Scalar c4 = cs_[2];
     const Scalar x5 = puma560_R(2.0)*c4;
-    const Scalar s4 = puma560_sin(q[3]);
+    const Scalar s4 = sn_[2];
     const Scalar x40 = puma560_R(0.00576)*s4;
-    const Scalar c5 = puma560_cos(q[4]);
+    const Scalar c5 = cs_[3];
     const Scalar x33 = puma560_R(0.00288)*c5;
-    const Scalar s5 = puma560_sin(q[4]);
+    const Scalar s5 = sn_[3];
     const Scalar x34 = puma560_R(0.00288)*s5;
     const Scalar x39 = puma560_R(0.00044)*s5;
-    const Scalar c6 = puma560_cos(q[5]);
+    const Scalar c6 = cs_[4];
     const Scalar x42 = puma560_R(4e-05)*c6;
-    const Scalar s6 = puma560_sin(q[5]);
+    const Scalar s6 = sn_[4];
     const Scalar x43 = puma560_R(4e-05)*s6;
     const Scalar t0 = c2*s3 + c3*s2;
     const Scalar t1 = c2*c3 - s2*s3;
@@ -3152,20 +3257,25 @@ template <typename Scalar> inline void puma560_coriolis_coefficients(const Scala
  */
 template <typename Scalar> inline void puma560_centrifugal_coefficients(const Scalar q[6], Scalar C[36])
 {
-    const Scalar c2 = puma560_cos(q[1]);
-    const Scalar s2 = puma560_sin(q[1]);
-    const Scalar c3 = puma560_cos(q[2]);
+    Scalar sn_[5], cs_[5];
+    {
+        const Scalar a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
+    const Scalar c3 = cs_[1];
     const Scalar x2 = puma560_R(0.4318)*c3;
-    const Scalar s3 = puma560_sin(q[2]);
+    const Scalar s3 = sn_[1];
     const Scalar x3 = puma560_R(0.4318)*s3;
-    const Scalar c4 = puma560_cos(q[3]);
-    const Scalar s4 = puma560_sin(q[3]);
-    const Scalar c5 = puma560_cos(q[4]);
+    const Scalar c4 = cs_[2];
+    const Scalar s4 = sn_[2];
+    const Scalar c5 = cs_[3];
     const Scalar x8 = puma560_R(0.00288)*c5;
-    const Scalar s5 = puma560_sin(q[4]);
+    const Scalar s5 = sn_[3];
     const Scalar x0 = puma560_R(0.00288)*s5;
-    const Scalar c6 = puma560_cos(q[5]);
-    const Scalar s6 = puma560_sin(q[5]);
+    const Scalar c6 = cs_[4];
+    const Scalar s6 = sn_[4];
     const Scalar t0 = -c4*x0;
     const Scalar x1 = s4*s5;
     const Scalar t1 = puma560_R(0.00288)*x1;
@@ -3391,6 +3501,11 @@ template <typename Scalar> inline void puma560_centrifugal_coefficients(const Sc
  */
 template <typename Scalar> inline void puma560_coriolis_matrix(const Scalar q[6], const Scalar qd[6], Scalar Cm[36])
 {
+    Scalar sn_[5], cs_[5];
+    {
+        const Scalar a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
     const Scalar t14 = puma560_R(0.5)*qd[0];
     const Scalar t15 = puma560_R(0.5)*qd[1];
     const Scalar x12 = puma560_R(0.8636)*t15;
@@ -3398,18 +3513,18 @@ template <typename Scalar> inline void puma560_coriolis_matrix(const Scalar q[6]
     const Scalar t17 = puma560_R(0.5)*qd[3];
     const Scalar t18 = puma560_R(0.5)*qd[4];
     const Scalar t19 = puma560_R(0.5)*qd[5];
-    const Scalar c2 = puma560_cos(q[1]);
-    const Scalar s2 = puma560_sin(q[1]);
-    const Scalar c3 = puma560_cos(q[2]);
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
+    const Scalar c3 = cs_[1];
     const Scalar x1 = puma560_R(0.4318)*c3;
-    const Scalar s3 = puma560_sin(q[2]);
-    const Scalar c4 = puma560_cos(q[3]);
-    const Scalar s4 = puma560_sin(q[3]);
-    const Scalar c5 = puma560_cos(q[4]);
+    const Scalar s3 = sn_[1];
+    const Scalar c4 = cs_[2];
+    const Scalar s4 = sn_[2];
+    const Scalar c5 = cs_[3];
     const Scalar x43 = puma560_R(0.00288)*c5;
-    const Scalar s5 = puma560_sin(q[4]);
-    const Scalar c6 = puma560_cos(q[5]);
-    const Scalar s6 = puma560_sin(q[5]);
+    const Scalar s5 = sn_[3];
+    const Scalar c6 = cs_[4];
+    const Scalar s6 = sn_[4];
     const Scalar t0 = c2*s3 + c3*s2;
     const Scalar t1 = c2*c3 - s2*s3;
     const Scalar t2 = c4*t0;
@@ -3745,18 +3860,23 @@ template <typename Scalar> inline void puma560_coriolis_matrix(const Scalar q[6]
  */
 template <typename Scalar> inline void puma560_forward_kinematics(const Scalar q[6], Scalar T[16])
 {
-    const Scalar c1 = puma560_cos(q[0]);
-    const Scalar s1 = puma560_sin(q[0]);
-    const Scalar c2 = puma560_cos(q[1]);
-    const Scalar s2 = puma560_sin(q[1]);
-    const Scalar c3 = puma560_cos(q[2]);
-    const Scalar s3 = puma560_sin(q[2]);
-    const Scalar c4 = puma560_cos(q[3]);
-    const Scalar s4 = puma560_sin(q[3]);
-    const Scalar c5 = puma560_cos(q[4]);
-    const Scalar s5 = puma560_sin(q[4]);
-    const Scalar c6 = puma560_cos(q[5]);
-    const Scalar s6 = puma560_sin(q[5]);
+    Scalar sn_[6], cs_[6];
+    {
+        const Scalar a_[6] = { q[0], q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 6);
+    }
+    const Scalar c1 = cs_[0];
+    const Scalar s1 = sn_[0];
+    const Scalar c2 = cs_[1];
+    const Scalar s2 = sn_[1];
+    const Scalar c3 = cs_[2];
+    const Scalar s3 = sn_[2];
+    const Scalar c4 = cs_[3];
+    const Scalar s4 = sn_[3];
+    const Scalar c5 = cs_[4];
+    const Scalar s5 = sn_[4];
+    const Scalar c6 = cs_[5];
+    const Scalar s6 = sn_[5];
     const Scalar x0 = c2*c3;
     const Scalar x1 = s2*s3;
     const Scalar x2 = c1*x1;
@@ -3812,18 +3932,23 @@ template <typename Scalar> inline void puma560_forward_kinematics(const Scalar q
  */
 template <typename Scalar> inline void puma560_kinetic_energy(const Scalar q[6], const Scalar qd[6], Scalar k[1])
 {
+    Scalar sn_[4], cs_[4];
+    {
+        const Scalar a_[4] = { q[1], q[2], q[3], q[4] };
+        puma560_sincos_(a_, sn_, cs_, 4);
+    }
     const Scalar x26 = puma560_R(4e-05)*qd[5];
-    const Scalar c2 = puma560_cos(q[1]);
-    const Scalar s2 = puma560_sin(q[1]);
-    const Scalar c3 = puma560_cos(q[2]);
-    const Scalar s3 = puma560_sin(q[2]);
-    const Scalar c4 = puma560_cos(q[3]);
-    const Scalar s4 = puma560_sin(q[3]);
-    const Scalar c5 = puma560_cos(q[4]);
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
+    const Scalar c3 = cs_[1];
+    const Scalar s3 = sn_[1];
+    const Scalar c4 = cs_[2];
+    const Scalar s4 = sn_[2];
+    const Scalar c5 = cs_[3];
     const Scalar x6 = puma560_R(0.00288)*c5;
     const Scalar x7 = puma560_R(0.002487168)*c5;
     const Scalar x24 = puma560_R(4e-05)*c5;
-    const Scalar s5 = puma560_sin(q[4]);
+    const Scalar s5 = sn_[3];
     const Scalar x1 = puma560_R(0.00288)*s5;
     const Scalar x23 = puma560_R(4e-05)*s5;
     const Scalar t0 = c5 + s5;
@@ -3944,13 +4069,18 @@ template <typename Scalar> inline void puma560_kinetic_energy(const Scalar q[6],
  */
 template <typename Scalar> inline void puma560_potential_energy(const Scalar q[6], Scalar u[1])
 {
-    const Scalar c2 = puma560_cos(q[1]);
-    const Scalar s2 = puma560_sin(q[1]);
-    const Scalar c3 = puma560_cos(q[2]);
-    const Scalar s3 = puma560_sin(q[2]);
+    Scalar sn_[3], cs_[3];
+    {
+        const Scalar a_[3] = { q[1], q[2], q[4] };
+        puma560_sincos_(a_, sn_, cs_, 3);
+    }
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
+    const Scalar c3 = cs_[1];
+    const Scalar s3 = sn_[1];
     const Scalar c4 = puma560_cos(q[3]);
-    const Scalar c5 = puma560_cos(q[4]);
-    const Scalar s5 = puma560_sin(q[4]);
+    const Scalar c5 = cs_[2];
+    const Scalar s5 = sn_[2];
     const Scalar x0 = c2*c3;
     const Scalar x1 = c2*s3;
     const Scalar x2 = c3*s2;
@@ -3965,18 +4095,23 @@ template <typename Scalar> inline void puma560_potential_energy(const Scalar q[6
  */
 template <typename Scalar> inline void puma560_frame_placement_tool(const Scalar q[6], Scalar T[16])
 {
-    const Scalar c1 = puma560_cos(q[0]);
-    const Scalar s1 = puma560_sin(q[0]);
-    const Scalar c2 = puma560_cos(q[1]);
-    const Scalar s2 = puma560_sin(q[1]);
-    const Scalar c3 = puma560_cos(q[2]);
-    const Scalar s3 = puma560_sin(q[2]);
-    const Scalar c4 = puma560_cos(q[3]);
-    const Scalar s4 = puma560_sin(q[3]);
-    const Scalar c5 = puma560_cos(q[4]);
-    const Scalar s5 = puma560_sin(q[4]);
-    const Scalar c6 = puma560_cos(q[5]);
-    const Scalar s6 = puma560_sin(q[5]);
+    Scalar sn_[6], cs_[6];
+    {
+        const Scalar a_[6] = { q[0], q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 6);
+    }
+    const Scalar c1 = cs_[0];
+    const Scalar s1 = sn_[0];
+    const Scalar c2 = cs_[1];
+    const Scalar s2 = sn_[1];
+    const Scalar c3 = cs_[2];
+    const Scalar s3 = sn_[2];
+    const Scalar c4 = cs_[3];
+    const Scalar s4 = sn_[3];
+    const Scalar c5 = cs_[4];
+    const Scalar s5 = sn_[4];
+    const Scalar c6 = cs_[5];
+    const Scalar s6 = sn_[5];
     const Scalar t0 = c1*c2;
     const Scalar t1 = -c1*s2;
     const Scalar t2 = c2*s1;
@@ -4034,17 +4169,22 @@ template <typename Scalar> inline void puma560_frame_placement_tool(const Scalar
  */
 template <typename Scalar> inline void puma560_frame_jacobian_tool(const Scalar q[6], Scalar J[36])
 {
-    const Scalar c1 = puma560_cos(q[0]);
-    const Scalar s1 = puma560_sin(q[0]);
-    const Scalar c2 = puma560_cos(q[1]);
-    const Scalar s2 = puma560_sin(q[1]);
+    Scalar sn_[5], cs_[5];
+    {
+        const Scalar a_[5] = { q[0], q[1], q[2], q[3], q[4] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const Scalar c1 = cs_[0];
+    const Scalar s1 = sn_[0];
+    const Scalar c2 = cs_[1];
+    const Scalar s2 = sn_[1];
     const Scalar x0 = puma560_R(0.4318)*s2;
-    const Scalar c3 = puma560_cos(q[2]);
-    const Scalar s3 = puma560_sin(q[2]);
-    const Scalar c4 = puma560_cos(q[3]);
-    const Scalar s4 = puma560_sin(q[3]);
-    const Scalar c5 = puma560_cos(q[4]);
-    const Scalar s5 = puma560_sin(q[4]);
+    const Scalar c3 = cs_[2];
+    const Scalar s3 = sn_[2];
+    const Scalar c4 = cs_[3];
+    const Scalar s4 = sn_[3];
+    const Scalar c5 = cs_[4];
+    const Scalar s5 = sn_[4];
     const Scalar t0 = c1*c2;
     const Scalar t1 = -c1*s2;
     const Scalar t2 = c2*s1;
@@ -4120,18 +4260,23 @@ template <typename Scalar> inline void puma560_frame_jacobian_tool(const Scalar 
  */
 template <typename Scalar> inline void puma560_frame_drift_tool(const Scalar q[6], const Scalar qd[6], Scalar a[6])
 {
-    const Scalar c1 = puma560_cos(q[0]);
-    const Scalar s1 = puma560_sin(q[0]);
-    const Scalar c2 = puma560_cos(q[1]);
-    const Scalar s2 = puma560_sin(q[1]);
-    const Scalar c3 = puma560_cos(q[2]);
-    const Scalar s3 = puma560_sin(q[2]);
-    const Scalar c4 = puma560_cos(q[3]);
-    const Scalar s4 = puma560_sin(q[3]);
-    const Scalar c5 = puma560_cos(q[4]);
-    const Scalar s5 = puma560_sin(q[4]);
-    const Scalar c6 = puma560_cos(q[5]);
-    const Scalar s6 = puma560_sin(q[5]);
+    Scalar sn_[6], cs_[6];
+    {
+        const Scalar a_[6] = { q[0], q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 6);
+    }
+    const Scalar c1 = cs_[0];
+    const Scalar s1 = sn_[0];
+    const Scalar c2 = cs_[1];
+    const Scalar s2 = sn_[1];
+    const Scalar c3 = cs_[2];
+    const Scalar s3 = sn_[2];
+    const Scalar c4 = cs_[3];
+    const Scalar s4 = sn_[3];
+    const Scalar c5 = cs_[4];
+    const Scalar s5 = sn_[4];
+    const Scalar c6 = cs_[5];
+    const Scalar s6 = sn_[5];
     const Scalar t0 = c1*c2;
     const Scalar t1 = -c1*s2;
     const Scalar t2 = c2*s1;
@@ -4224,18 +4369,23 @@ template <typename Scalar> inline void puma560_frame_drift_tool(const Scalar q[6
  */
 template <typename Scalar> inline void puma560_regressor(const Scalar q[6], const Scalar qd[6], const Scalar qdd[6], Scalar Y[432])
 {
-    const Scalar c2 = puma560_cos(q[1]);
+    Scalar sn_[5], cs_[5];
+    {
+        const Scalar a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const Scalar c2 = cs_[0];
     const Scalar x1 = -puma560_R(9.81)*c2;
-    const Scalar s2 = puma560_sin(q[1]);
+    const Scalar s2 = sn_[0];
     const Scalar x3 = puma560_R(9.81)*s2;
-    const Scalar c3 = puma560_cos(q[2]);
-    const Scalar s3 = puma560_sin(q[2]);
-    const Scalar c4 = puma560_cos(q[3]);
-    const Scalar s4 = puma560_sin(q[3]);
-    const Scalar c5 = puma560_cos(q[4]);
-    const Scalar s5 = puma560_sin(q[4]);
-    const Scalar c6 = puma560_cos(q[5]);
-    const Scalar s6 = puma560_sin(q[5]);
+    const Scalar c3 = cs_[1];
+    const Scalar s3 = sn_[1];
+    const Scalar c4 = cs_[2];
+    const Scalar s4 = sn_[2];
+    const Scalar c5 = cs_[3];
+    const Scalar s5 = sn_[3];
+    const Scalar c6 = cs_[4];
+    const Scalar s6 = sn_[4];
     const Scalar t0 = -qd[0]*s2;
     const Scalar t1 = -qd[0]*c2;
     const Scalar t2 = qd[1]*t1 - qdd[0]*s2;
@@ -5218,18 +5368,23 @@ template <typename Scalar> inline void puma560_regressor(const Scalar q[6], cons
  */
 template <typename Scalar> inline void puma560_base_regressor(const Scalar q[6], const Scalar qd[6], const Scalar qdd[6], Scalar Yb[288])
 {
-    const Scalar c2 = puma560_cos(q[1]);
+    Scalar sn_[5], cs_[5];
+    {
+        const Scalar a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        puma560_sincos_(a_, sn_, cs_, 5);
+    }
+    const Scalar c2 = cs_[0];
     const Scalar x1 = -puma560_R(9.81)*c2;
-    const Scalar s2 = puma560_sin(q[1]);
+    const Scalar s2 = sn_[0];
     const Scalar x3 = puma560_R(9.81)*s2;
-    const Scalar c3 = puma560_cos(q[2]);
-    const Scalar s3 = puma560_sin(q[2]);
-    const Scalar c4 = puma560_cos(q[3]);
-    const Scalar s4 = puma560_sin(q[3]);
-    const Scalar c5 = puma560_cos(q[4]);
-    const Scalar s5 = puma560_sin(q[4]);
-    const Scalar c6 = puma560_cos(q[5]);
-    const Scalar s6 = puma560_sin(q[5]);
+    const Scalar c3 = cs_[1];
+    const Scalar s3 = sn_[1];
+    const Scalar c4 = cs_[2];
+    const Scalar s4 = sn_[2];
+    const Scalar c5 = cs_[3];
+    const Scalar s5 = sn_[3];
+    const Scalar c6 = cs_[4];
+    const Scalar s6 = sn_[4];
     const Scalar t0 = -qd[0]*s2;
     const Scalar t1 = -qd[0]*c2;
     const Scalar t2 = qd[1]*t1 - qdd[0]*s2;

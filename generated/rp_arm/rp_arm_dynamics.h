@@ -199,13 +199,74 @@ static inline rp_arm_params rp_arm_params_default(void)
     return p;
 }
 
+#if !defined(RP_ARM_REAL) && !defined(RP_ARM_USE_FLOAT) && !defined(rp_arm_USE_FLOAT) && !defined(RP_ARM_LIBM_TRIG) && !defined(rp_arm_LIBM_TRIG)
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
+ * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
+ * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
+static inline void rp_arm_sincos_(const double *x, double *s, double *c, int n)
+{
+    int i;
+    int small = 1;
+    for (i = 0; i < n; ++i)
+        small &= fabs(x[i]) < 1e5;
+    if (small) {
+        for (i = 0; i < n; ++i) {
+            const double xi = x[i];
+            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
+            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
+            const double kd = k;
+            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
+            const double r1 = t - w;
+            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
+            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+            s[i] = fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
+            c[i] = ((k + 1) & 2) ? -ca : ca;
+        }
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
+    }
+}
+
+#else
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * libm's (or the scalar type's) sin and cos. */
+static inline void rp_arm_sincos_(const rp_arm_real *x, rp_arm_real *s, rp_arm_real *c, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        s[i] = rp_arm_sin(x[i]);
+        c[i] = rp_arm_cos(x[i]);
+    }
+}
+
+#endif
+
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
  * (6.45)-(6.53), (6.114); 15 mul, 8 add, 0 div, calls: cos 1, sin 1.
  */
 static inline void rp_arm_inverse_dynamics(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_real qdd[2], const rp_arm_params *p, rp_arm_real tau[2])
 {
-    const rp_arm_real c1 = rp_arm_cos(q[0]);
-    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    rp_arm_real sn_[1], cs_[1];
+    {
+        const rp_arm_real a_[1] = { q[0] };
+        rp_arm_sincos_(a_, sn_, cs_, 1);
+    }
+    const rp_arm_real c1 = cs_[0];
+    const rp_arm_real s1 = sn_[0];
     const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
     const rp_arm_real t2 = qd[0]*qd[0];
@@ -227,14 +288,19 @@ static inline int rp_arm_forward_dynamics(const rp_arm_real q[2], const rp_arm_r
 {
     rp_arm_real M[4];
     rp_arm_real h[2];
+    rp_arm_real sn_[1], cs_[1];
     if (!rp_arm_finite_(q, 2) || !rp_arm_finite_(qd, 2) || !rp_arm_finite_(tau, 2)) {  /* a diverged state */
         int i;
         for (i = 0; i < 2; ++i)
             qdd[i] = rp_arm_nan_();
         return 2;
     }
-    const rp_arm_real c1 = rp_arm_cos(q[0]);
-    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    {
+        const rp_arm_real a_[1] = { q[0] };
+        rp_arm_sincos_(a_, sn_, cs_, 1);
+    }
+    const rp_arm_real c1 = cs_[0];
+    const rp_arm_real s1 = sn_[0];
     const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
     const rp_arm_real t2 = qd[0]*qd[0];
@@ -284,9 +350,14 @@ static inline int rp_arm_forward_dynamics(const rp_arm_real q[2], const rp_arm_r
  */
 static inline void rp_arm_inverse_dynamics_derivatives(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_real qdd[2], const rp_arm_params *p, rp_arm_real dtau_dq[4], rp_arm_real dtau_dqd[4])
 {
+    rp_arm_real sn_[1], cs_[1];
+    {
+        const rp_arm_real a_[1] = { q[0] };
+        rp_arm_sincos_(a_, sn_, cs_, 1);
+    }
     const rp_arm_real x2 = rp_arm_R(2.0)*p->m2;
-    const rp_arm_real c1 = rp_arm_cos(q[0]);
-    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    const rp_arm_real c1 = cs_[0];
+    const rp_arm_real s1 = sn_[0];
     const rp_arm_real x0 = p->g*p->m2;
     const rp_arm_real x1 = c1*x0;
     const rp_arm_real x3 = q[1]*x2;
@@ -312,6 +383,7 @@ static inline int rp_arm_forward_dynamics_derivatives(const rp_arm_real q[2], co
     rp_arm_real qdd[2];
     rp_arm_real dtau_dq[4];
     rp_arm_real dtau_dqd[4];
+    rp_arm_real sn_[1], cs_[1];
     if (!rp_arm_finite_(q, 2) || !rp_arm_finite_(qd, 2) || !rp_arm_finite_(tau, 2)) {  /* a diverged state */
         int i;
         for (i = 0; i < 4; ++i)
@@ -322,8 +394,12 @@ static inline int rp_arm_forward_dynamics_derivatives(const rp_arm_real q[2], co
             Minv[i] = rp_arm_nan_();
         return 2;
     }
-    const rp_arm_real c1 = rp_arm_cos(q[0]);
-    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    {
+        const rp_arm_real a_[1] = { q[0] };
+        rp_arm_sincos_(a_, sn_, cs_, 1);
+    }
+    const rp_arm_real c1 = cs_[0];
+    const rp_arm_real s1 = sn_[0];
     const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
     const rp_arm_real t2 = qd[0]*qd[0];
@@ -403,8 +479,13 @@ static inline int rp_arm_forward_dynamics_derivatives(const rp_arm_real q[2], co
  */
 static inline void rp_arm_inverse_dynamics_wrench(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_real qdd[2], const rp_arm_real f_tip[6], const rp_arm_params *p, rp_arm_real tau[2])
 {
-    const rp_arm_real c1 = rp_arm_cos(q[0]);
-    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    rp_arm_real sn_[1], cs_[1];
+    {
+        const rp_arm_real a_[1] = { q[0] };
+        rp_arm_sincos_(a_, sn_, cs_, 1);
+    }
+    const rp_arm_real c1 = cs_[0];
+    const rp_arm_real s1 = sn_[0];
     const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
     const rp_arm_real t2 = qd[0]*qd[0];
@@ -436,8 +517,13 @@ static inline void rp_arm_mass_matrix(const rp_arm_real q[2], const rp_arm_param
  */
 static inline void rp_arm_dynamics_terms(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_params *p, rp_arm_real M[4], rp_arm_real h[2])
 {
-    const rp_arm_real c1 = rp_arm_cos(q[0]);
-    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    rp_arm_real sn_[1], cs_[1];
+    {
+        const rp_arm_real a_[1] = { q[0] };
+        rp_arm_sincos_(a_, sn_, cs_, 1);
+    }
+    const rp_arm_real c1 = cs_[0];
+    const rp_arm_real s1 = sn_[0];
     const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
     const rp_arm_real t2 = qd[0]*qd[0];
@@ -471,8 +557,13 @@ static inline void rp_arm_velocity_terms(const rp_arm_real q[2], const rp_arm_re
  */
 static inline void rp_arm_gravity_terms(const rp_arm_real q[2], const rp_arm_params *p, rp_arm_real G[2])
 {
-    const rp_arm_real c1 = rp_arm_cos(q[0]);
-    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    rp_arm_real sn_[1], cs_[1];
+    {
+        const rp_arm_real a_[1] = { q[0] };
+        rp_arm_sincos_(a_, sn_, cs_, 1);
+    }
+    const rp_arm_real c1 = cs_[0];
+    const rp_arm_real s1 = sn_[0];
     const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
     const rp_arm_real t2 = p->l1*p->m1 + p->m2*q[1];
@@ -534,8 +625,13 @@ static inline void rp_arm_coriolis_matrix(const rp_arm_real q[2], const rp_arm_r
 static inline void rp_arm_forward_kinematics(const rp_arm_real q[2], const rp_arm_params *p, rp_arm_real T[16])
 {
     (void)p;
-    const rp_arm_real c1 = rp_arm_cos(q[0]);
-    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    rp_arm_real sn_[1], cs_[1];
+    {
+        const rp_arm_real a_[1] = { q[0] };
+        rp_arm_sincos_(a_, sn_, cs_, 1);
+    }
+    const rp_arm_real c1 = cs_[0];
+    const rp_arm_real s1 = sn_[0];
     T[0] = s1;
     T[1] = rp_arm_R(0.0);
     T[2] = c1;
@@ -580,8 +676,13 @@ static inline void rp_arm_potential_energy(const rp_arm_real q[2], const rp_arm_
 static inline void rp_arm_frame_placement_tool(const rp_arm_real q[2], const rp_arm_params *p, rp_arm_real T[16])
 {
     (void)p;
-    const rp_arm_real c1 = rp_arm_cos(q[0]);
-    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    rp_arm_real sn_[1], cs_[1];
+    {
+        const rp_arm_real a_[1] = { q[0] };
+        rp_arm_sincos_(a_, sn_, cs_, 1);
+    }
+    const rp_arm_real c1 = cs_[0];
+    const rp_arm_real s1 = sn_[0];
     const rp_arm_real t0 = q[1]*c1;
     const rp_arm_real t1 = q[1]*s1;
     T[0] = s1;
@@ -608,8 +709,13 @@ static inline void rp_arm_frame_placement_tool(const rp_arm_real q[2], const rp_
 static inline void rp_arm_frame_jacobian_tool(const rp_arm_real q[2], const rp_arm_params *p, rp_arm_real J[12])
 {
     (void)p;
-    const rp_arm_real c1 = rp_arm_cos(q[0]);
-    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    rp_arm_real sn_[1], cs_[1];
+    {
+        const rp_arm_real a_[1] = { q[0] };
+        rp_arm_sincos_(a_, sn_, cs_, 1);
+    }
+    const rp_arm_real c1 = cs_[0];
+    const rp_arm_real s1 = sn_[0];
     const rp_arm_real t0 = q[1]*c1;
     const rp_arm_real t1 = q[1]*s1;
     J[0] = -t1;
@@ -632,8 +738,13 @@ static inline void rp_arm_frame_jacobian_tool(const rp_arm_real q[2], const rp_a
 static inline void rp_arm_frame_drift_tool(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_params *p, rp_arm_real a[6])
 {
     (void)p;
-    const rp_arm_real c1 = rp_arm_cos(q[0]);
-    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    rp_arm_real sn_[1], cs_[1];
+    {
+        const rp_arm_real a_[1] = { q[0] };
+        rp_arm_sincos_(a_, sn_, cs_, 1);
+    }
+    const rp_arm_real c1 = cs_[0];
+    const rp_arm_real s1 = sn_[0];
     const rp_arm_real t0 = -rp_arm_R(2.0)*qd[0]*qd[1];
     const rp_arm_real t1 = -q[1]*qd[0]*qd[0];
     const rp_arm_real t2 = c1*t1 + s1*t0;
@@ -651,8 +762,13 @@ static inline void rp_arm_frame_drift_tool(const rp_arm_real q[2], const rp_arm_
  */
 static inline void rp_arm_regressor(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_real qdd[2], const rp_arm_params *p, rp_arm_real Y[48])
 {
-    const rp_arm_real c1 = rp_arm_cos(q[0]);
-    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    rp_arm_real sn_[1], cs_[1];
+    {
+        const rp_arm_real a_[1] = { q[0] };
+        rp_arm_sincos_(a_, sn_, cs_, 1);
+    }
+    const rp_arm_real c1 = cs_[0];
+    const rp_arm_real s1 = sn_[0];
     const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
     const rp_arm_real t2 = qd[0]*qd[0];
@@ -719,8 +835,13 @@ static inline void rp_arm_regressor(const rp_arm_real q[2], const rp_arm_real qd
  */
 static inline void rp_arm_base_regressor(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_real qdd[2], const rp_arm_params *p, rp_arm_real Yb[20])
 {
-    const rp_arm_real c1 = rp_arm_cos(q[0]);
-    const rp_arm_real s1 = rp_arm_sin(q[0]);
+    rp_arm_real sn_[1], cs_[1];
+    {
+        const rp_arm_real a_[1] = { q[0] };
+        rp_arm_sincos_(a_, sn_, cs_, 1);
+    }
+    const rp_arm_real c1 = cs_[0];
+    const rp_arm_real s1 = sn_[0];
     const rp_arm_real t0 = -p->g*c1;
     const rp_arm_real t1 = p->g*s1;
     const rp_arm_real t2 = qd[0]*qd[0];

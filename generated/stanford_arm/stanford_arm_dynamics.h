@@ -166,22 +166,83 @@ static inline int stanford_arm_finite_(const stanford_arm_real *x, int n)
     return 1;
 }
 
+#if !defined(STANFORD_ARM_REAL) && !defined(STANFORD_ARM_USE_FLOAT) && !defined(stanford_arm_USE_FLOAT) && !defined(STANFORD_ARM_LIBM_TRIG) && !defined(stanford_arm_LIBM_TRIG)
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
+ * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
+ * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
+static inline void stanford_arm_sincos_(const double *x, double *s, double *c, int n)
+{
+    int i;
+    int small = 1;
+    for (i = 0; i < n; ++i)
+        small &= fabs(x[i]) < 1e5;
+    if (small) {
+        for (i = 0; i < n; ++i) {
+            const double xi = x[i];
+            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
+            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
+            const double kd = k;
+            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
+            const double r1 = t - w;
+            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
+            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+            s[i] = fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
+            c[i] = ((k + 1) & 2) ? -ca : ca;
+        }
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
+    }
+}
+
+#else
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * libm's (or the scalar type's) sin and cos. */
+static inline void stanford_arm_sincos_(const stanford_arm_real *x, stanford_arm_real *s, stanford_arm_real *c, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        s[i] = stanford_arm_sin(x[i]);
+        c[i] = stanford_arm_cos(x[i]);
+    }
+}
+
+#endif
+
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
  * (6.45)-(6.53), (6.114); 131 mul, 93 add, 0 div, calls: cos 4, sin 4.
  */
 static inline void stanford_arm_inverse_dynamics(const stanford_arm_real q[6], const stanford_arm_real qd[6], const stanford_arm_real qdd[6], stanford_arm_real tau[6])
 {
+    stanford_arm_real sn_[4], cs_[4];
+    {
+        const stanford_arm_real a_[4] = { q[1], q[3], q[4], q[5] };
+        stanford_arm_sincos_(a_, sn_, cs_, 4);
+    }
     const stanford_arm_real x2 = stanford_arm_R(2.0)*qd[2];
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
+    const stanford_arm_real c2 = cs_[0];
+    const stanford_arm_real s2 = sn_[0];
+    const stanford_arm_real c4 = cs_[1];
+    const stanford_arm_real s4 = sn_[1];
+    const stanford_arm_real c5 = cs_[2];
     const stanford_arm_real x6 = stanford_arm_R(0.029187648)*c5;
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
-    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
+    const stanford_arm_real s5 = sn_[2];
+    const stanford_arm_real c6 = cs_[3];
     const stanford_arm_real x3 = stanford_arm_R(0.0003)*c6;
-    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    const stanford_arm_real s6 = sn_[3];
     const stanford_arm_real x4 = stanford_arm_R(0.0003)*s6;
     const stanford_arm_real t0 = qd[0]*qd[0];
     const stanford_arm_real t1 = -qd[0]*s2;
@@ -295,26 +356,31 @@ static inline int stanford_arm_forward_dynamics(const stanford_arm_real q[6], co
 {
     stanford_arm_real M[36];
     stanford_arm_real h[6];
+    stanford_arm_real sn_[4], cs_[4];
     if (!stanford_arm_finite_(q, 6) || !stanford_arm_finite_(qd, 6) || !stanford_arm_finite_(tau, 6)) {  /* a diverged state */
         int i;
         for (i = 0; i < 6; ++i)
             qdd[i] = stanford_arm_nan_();
         return 2;
     }
+    {
+        const stanford_arm_real a_[4] = { q[1], q[3], q[4], q[5] };
+        stanford_arm_sincos_(a_, sn_, cs_, 4);
+    }
     const stanford_arm_real x0 = stanford_arm_R(2.0)*q[2];
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
+    const stanford_arm_real c2 = cs_[0];
+    const stanford_arm_real s2 = sn_[0];
+    const stanford_arm_real c4 = cs_[1];
+    const stanford_arm_real s4 = sn_[1];
+    const stanford_arm_real c5 = cs_[2];
     const stanford_arm_real x4 = stanford_arm_R(0.029187648)*c5;
     const stanford_arm_real x15 = stanford_arm_R(0.0003)*c5;
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
+    const stanford_arm_real s5 = sn_[2];
     const stanford_arm_real x5 = stanford_arm_R(0.029187648)*s5;
     const stanford_arm_real x14 = stanford_arm_R(0.0003)*s5;
-    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
+    const stanford_arm_real c6 = cs_[3];
     const stanford_arm_real x1 = stanford_arm_R(0.0003)*c6;
-    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    const stanford_arm_real s6 = sn_[3];
     const stanford_arm_real x2 = stanford_arm_R(0.0003)*s6;
     const stanford_arm_real t0 = qd[0]*qd[0];
     const stanford_arm_real t1 = -qd[0]*s2;
@@ -583,21 +649,26 @@ static inline int stanford_arm_forward_dynamics(const stanford_arm_real q[6], co
  */
 static inline void stanford_arm_inverse_dynamics_derivatives(const stanford_arm_real q[6], const stanford_arm_real qd[6], const stanford_arm_real qdd[6], stanford_arm_real dtau_dq[36], stanford_arm_real dtau_dqd[36])
 {
+    stanford_arm_real sn_[4], cs_[4];
+    {
+        const stanford_arm_real a_[4] = { q[1], q[3], q[4], q[5] };
+        stanford_arm_sincos_(a_, sn_, cs_, 4);
+    }
     const stanford_arm_real x5 = stanford_arm_R(2.0)*qd[2];
     const stanford_arm_real x31 = stanford_arm_R(2.0)*q[2];
     const stanford_arm_real x44 = stanford_arm_R(1.5906273)*qd[1];
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
+    const stanford_arm_real c2 = cs_[0];
+    const stanford_arm_real s2 = sn_[0];
+    const stanford_arm_real c4 = cs_[1];
+    const stanford_arm_real s4 = sn_[1];
     const stanford_arm_real x42 = stanford_arm_R(2.0)*s4;
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
+    const stanford_arm_real c5 = cs_[2];
     const stanford_arm_real x22 = stanford_arm_R(0.029187648)*c5;
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
+    const stanford_arm_real s5 = sn_[2];
     const stanford_arm_real x20 = stanford_arm_R(0.029187648)*s5;
-    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
+    const stanford_arm_real c6 = cs_[3];
     const stanford_arm_real x18 = stanford_arm_R(0.0003)*c6;
-    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    const stanford_arm_real s6 = sn_[3];
     const stanford_arm_real x19 = stanford_arm_R(0.0003)*s6;
     const stanford_arm_real t0 = qd[0]*qd[0];
     const stanford_arm_real t1 = -qd[0]*s2;
@@ -1184,6 +1255,7 @@ static inline int stanford_arm_forward_dynamics_derivatives(const stanford_arm_r
     stanford_arm_real qdd[6];
     stanford_arm_real dtau_dq[36];
     stanford_arm_real dtau_dqd[36];
+    stanford_arm_real sn_[4], cs_[4];
     if (!stanford_arm_finite_(q, 6) || !stanford_arm_finite_(qd, 6) || !stanford_arm_finite_(tau, 6)) {  /* a diverged state */
         int i;
         for (i = 0; i < 36; ++i)
@@ -1194,20 +1266,24 @@ static inline int stanford_arm_forward_dynamics_derivatives(const stanford_arm_r
             Minv[i] = stanford_arm_nan_();
         return 2;
     }
+    {
+        const stanford_arm_real a_[4] = { q[1], q[3], q[4], q[5] };
+        stanford_arm_sincos_(a_, sn_, cs_, 4);
+    }
     const stanford_arm_real x0 = stanford_arm_R(2.0)*q[2];
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
+    const stanford_arm_real c2 = cs_[0];
+    const stanford_arm_real s2 = sn_[0];
+    const stanford_arm_real c4 = cs_[1];
+    const stanford_arm_real s4 = sn_[1];
+    const stanford_arm_real c5 = cs_[2];
     const stanford_arm_real x4 = stanford_arm_R(0.029187648)*c5;
     const stanford_arm_real x15 = stanford_arm_R(0.0003)*c5;
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
+    const stanford_arm_real s5 = sn_[2];
     const stanford_arm_real x5 = stanford_arm_R(0.029187648)*s5;
     const stanford_arm_real x14 = stanford_arm_R(0.0003)*s5;
-    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
+    const stanford_arm_real c6 = cs_[3];
     const stanford_arm_real x1 = stanford_arm_R(0.0003)*c6;
-    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    const stanford_arm_real s6 = sn_[3];
     const stanford_arm_real x2 = stanford_arm_R(0.0003)*s6;
     const stanford_arm_real t0 = qd[0]*qd[0];
     const stanford_arm_real t1 = -qd[0]*s2;
@@ -1570,17 +1646,22 @@ static inline int stanford_arm_forward_dynamics_derivatives(const stanford_arm_r
  */
 static inline void stanford_arm_inverse_dynamics_wrench(const stanford_arm_real q[6], const stanford_arm_real qd[6], const stanford_arm_real qdd[6], const stanford_arm_real f_tip[6], stanford_arm_real tau[6])
 {
+    stanford_arm_real sn_[4], cs_[4];
+    {
+        const stanford_arm_real a_[4] = { q[1], q[3], q[4], q[5] };
+        stanford_arm_sincos_(a_, sn_, cs_, 4);
+    }
     const stanford_arm_real x2 = stanford_arm_R(2.0)*qd[2];
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
+    const stanford_arm_real c2 = cs_[0];
+    const stanford_arm_real s2 = sn_[0];
+    const stanford_arm_real c4 = cs_[1];
+    const stanford_arm_real s4 = sn_[1];
+    const stanford_arm_real c5 = cs_[2];
     const stanford_arm_real x6 = stanford_arm_R(0.029187648)*c5;
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
-    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
+    const stanford_arm_real s5 = sn_[2];
+    const stanford_arm_real c6 = cs_[3];
     const stanford_arm_real x3 = stanford_arm_R(0.0003)*c6;
-    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    const stanford_arm_real s6 = sn_[3];
     const stanford_arm_real x4 = stanford_arm_R(0.0003)*s6;
     const stanford_arm_real t0 = qd[0]*qd[0];
     const stanford_arm_real t1 = -qd[0]*s2;
@@ -1709,14 +1790,19 @@ static inline void stanford_arm_inverse_dynamics_wrench(const stanford_arm_real 
  */
 static inline void stanford_arm_mass_matrix(const stanford_arm_real q[6], stanford_arm_real M[36])
 {
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
+    stanford_arm_real sn_[3], cs_[3];
+    {
+        const stanford_arm_real a_[3] = { q[1], q[3], q[4] };
+        stanford_arm_sincos_(a_, sn_, cs_, 3);
+    }
+    const stanford_arm_real c2 = cs_[0];
+    const stanford_arm_real s2 = sn_[0];
+    const stanford_arm_real c4 = cs_[1];
+    const stanford_arm_real s4 = sn_[1];
+    const stanford_arm_real c5 = cs_[2];
     const stanford_arm_real x4 = stanford_arm_R(0.029187648)*c5;
     const stanford_arm_real x11 = stanford_arm_R(0.0003)*c5;
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
+    const stanford_arm_real s5 = sn_[2];
     const stanford_arm_real x1 = stanford_arm_R(0.029187648)*s5;
     const stanford_arm_real x10 = stanford_arm_R(0.0003)*s5;
     const stanford_arm_real t0 = c5 + s5;
@@ -1823,20 +1909,25 @@ static inline void stanford_arm_mass_matrix(const stanford_arm_real q[6], stanfo
  */
 static inline void stanford_arm_dynamics_terms(const stanford_arm_real q[6], const stanford_arm_real qd[6], stanford_arm_real M[36], stanford_arm_real h[6])
 {
+    stanford_arm_real sn_[4], cs_[4];
+    {
+        const stanford_arm_real a_[4] = { q[1], q[3], q[4], q[5] };
+        stanford_arm_sincos_(a_, sn_, cs_, 4);
+    }
     const stanford_arm_real x0 = stanford_arm_R(2.0)*q[2];
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
+    const stanford_arm_real c2 = cs_[0];
+    const stanford_arm_real s2 = sn_[0];
+    const stanford_arm_real c4 = cs_[1];
+    const stanford_arm_real s4 = sn_[1];
+    const stanford_arm_real c5 = cs_[2];
     const stanford_arm_real x4 = stanford_arm_R(0.029187648)*c5;
     const stanford_arm_real x15 = stanford_arm_R(0.0003)*c5;
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
+    const stanford_arm_real s5 = sn_[2];
     const stanford_arm_real x5 = stanford_arm_R(0.029187648)*s5;
     const stanford_arm_real x14 = stanford_arm_R(0.0003)*s5;
-    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
+    const stanford_arm_real c6 = cs_[3];
     const stanford_arm_real x1 = stanford_arm_R(0.0003)*c6;
-    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    const stanford_arm_real s6 = sn_[3];
     const stanford_arm_real x2 = stanford_arm_R(0.0003)*s6;
     const stanford_arm_real t0 = qd[0]*qd[0];
     const stanford_arm_real t1 = -qd[0]*s2;
@@ -2031,16 +2122,21 @@ static inline void stanford_arm_dynamics_terms(const stanford_arm_real q[6], con
  */
 static inline void stanford_arm_velocity_terms(const stanford_arm_real q[6], const stanford_arm_real qd[6], stanford_arm_real V[6])
 {
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
+    stanford_arm_real sn_[4], cs_[4];
+    {
+        const stanford_arm_real a_[4] = { q[1], q[3], q[4], q[5] };
+        stanford_arm_sincos_(a_, sn_, cs_, 4);
+    }
+    const stanford_arm_real c2 = cs_[0];
+    const stanford_arm_real s2 = sn_[0];
+    const stanford_arm_real c4 = cs_[1];
+    const stanford_arm_real s4 = sn_[1];
+    const stanford_arm_real c5 = cs_[2];
     const stanford_arm_real x1 = stanford_arm_R(0.029187648)*c5;
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
-    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
+    const stanford_arm_real s5 = sn_[2];
+    const stanford_arm_real c6 = cs_[3];
     const stanford_arm_real x2 = stanford_arm_R(0.0003)*c6;
-    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    const stanford_arm_real s6 = sn_[3];
     const stanford_arm_real x3 = stanford_arm_R(0.0003)*s6;
     const stanford_arm_real t0 = qd[0]*qd[0];
     const stanford_arm_real t1 = -qd[0]*s2;
@@ -2139,13 +2235,18 @@ static inline void stanford_arm_velocity_terms(const stanford_arm_real q[6], con
  */
 static inline void stanford_arm_gravity_terms(const stanford_arm_real q[6], stanford_arm_real G[6])
 {
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
+    stanford_arm_real sn_[3], cs_[3];
+    {
+        const stanford_arm_real a_[3] = { q[1], q[3], q[4] };
+        stanford_arm_sincos_(a_, sn_, cs_, 3);
+    }
+    const stanford_arm_real c2 = cs_[0];
+    const stanford_arm_real s2 = sn_[0];
+    const stanford_arm_real c4 = cs_[1];
+    const stanford_arm_real s4 = sn_[1];
+    const stanford_arm_real c5 = cs_[2];
     const stanford_arm_real x1 = stanford_arm_R(0.28633082688)*c5;
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
+    const stanford_arm_real s5 = sn_[2];
     const stanford_arm_real x0 = stanford_arm_R(0.28633082688)*s5;
     const stanford_arm_real t0 = stanford_arm_R(0.5721192)*s4 + c4*x0;
     const stanford_arm_real t1 = -stanford_arm_R(0.5721192)*c4 + s4*x0;
@@ -2182,20 +2283,25 @@ static inline void stanford_arm_friction_terms(const stanford_arm_real qd[6], st
  */
 static inline void stanford_arm_coriolis_coefficients(const stanford_arm_real q[6], stanford_arm_real B[90])
 {
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
+    stanford_arm_real sn_[4], cs_[4];
+    {
+        const stanford_arm_real a_[4] = { q[1], q[3], q[4], q[5] };
+        stanford_arm_sincos_(a_, sn_, cs_, 4);
+    }
+    const stanford_arm_real c2 = cs_[0];
+    const stanford_arm_real s2 = sn_[0];
+    const stanford_arm_real c4 = cs_[1];
     const stanford_arm_real x19 = stanford_arm_R(0.058375296)*c4;
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
+    const stanford_arm_real s4 = sn_[1];
     const stanford_arm_real x21 = stanford_arm_R(0.11664)*s4;
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
+    const stanford_arm_real c5 = cs_[2];
     const stanford_arm_real x11 = stanford_arm_R(0.029187648)*c5;
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
+    const stanford_arm_real s5 = sn_[2];
     const stanford_arm_real x12 = stanford_arm_R(0.029187648)*s5;
     const stanford_arm_real x18 = stanford_arm_R(0.0007)*s5;
-    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
+    const stanford_arm_real c6 = cs_[3];
     const stanford_arm_real x8 = stanford_arm_R(0.0003)*c6;
-    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    const stanford_arm_real s6 = sn_[3];
     const stanford_arm_real x9 = stanford_arm_R(0.0003)*s6;
     const stanford_arm_real x0 = s2*s4;
     const stanford_arm_real t60 = stanford_arm_R(2.0)*x0;
@@ -2509,17 +2615,22 @@ static inline void stanford_arm_coriolis_coefficients(const stanford_arm_real q[
  */
 static inline void stanford_arm_centrifugal_coefficients(const stanford_arm_real q[6], stanford_arm_real C[36])
 {
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
+    stanford_arm_real sn_[4], cs_[4];
+    {
+        const stanford_arm_real a_[4] = { q[1], q[3], q[4], q[5] };
+        stanford_arm_sincos_(a_, sn_, cs_, 4);
+    }
+    const stanford_arm_real c2 = cs_[0];
+    const stanford_arm_real s2 = sn_[0];
+    const stanford_arm_real c4 = cs_[1];
+    const stanford_arm_real s4 = sn_[1];
+    const stanford_arm_real c5 = cs_[2];
     const stanford_arm_real x2 = stanford_arm_R(0.029187648)*c5;
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
+    const stanford_arm_real s5 = sn_[2];
     const stanford_arm_real x3 = stanford_arm_R(0.029187648)*s5;
-    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
+    const stanford_arm_real c6 = cs_[3];
     const stanford_arm_real x0 = stanford_arm_R(0.0003)*c6;
-    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    const stanford_arm_real s6 = sn_[3];
     const stanford_arm_real x1 = stanford_arm_R(0.0003)*s6;
     const stanford_arm_real t0 = s2*s4;
     const stanford_arm_real t1 = c4*s2;
@@ -2686,6 +2797,11 @@ static inline void stanford_arm_centrifugal_coefficients(const stanford_arm_real
  */
 static inline void stanford_arm_coriolis_matrix(const stanford_arm_real q[6], const stanford_arm_real qd[6], stanford_arm_real Cm[36])
 {
+    stanford_arm_real sn_[4], cs_[4];
+    {
+        const stanford_arm_real a_[4] = { q[1], q[3], q[4], q[5] };
+        stanford_arm_sincos_(a_, sn_, cs_, 4);
+    }
     const stanford_arm_real t12 = stanford_arm_R(0.5)*qd[0];
     const stanford_arm_real t13 = stanford_arm_R(0.5)*qd[1];
     const stanford_arm_real x17 = stanford_arm_R(1.5906273)*t13;
@@ -2696,19 +2812,19 @@ static inline void stanford_arm_coriolis_matrix(const stanford_arm_real q[6], co
     const stanford_arm_real t17 = stanford_arm_R(0.5)*qd[5];
     const stanford_arm_real x5 = stanford_arm_R(2.0)*q[2];
     const stanford_arm_real x20 = stanford_arm_R(12.94)*q[2];
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
+    const stanford_arm_real c2 = cs_[0];
+    const stanford_arm_real s2 = sn_[0];
     const stanford_arm_real x4 = stanford_arm_R(2.0)*s2;
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
+    const stanford_arm_real c4 = cs_[1];
+    const stanford_arm_real s4 = sn_[1];
     const stanford_arm_real x15 = stanford_arm_R(2.0)*s4;
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
+    const stanford_arm_real c5 = cs_[2];
     const stanford_arm_real x12 = stanford_arm_R(0.029187648)*c5;
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
+    const stanford_arm_real s5 = sn_[2];
     const stanford_arm_real x13 = stanford_arm_R(0.029187648)*s5;
-    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
+    const stanford_arm_real c6 = cs_[3];
     const stanford_arm_real x9 = stanford_arm_R(0.0003)*c6;
-    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    const stanford_arm_real s6 = sn_[3];
     const stanford_arm_real x10 = stanford_arm_R(0.0003)*s6;
     const stanford_arm_real t0 = s2*s4;
     const stanford_arm_real t1 = c4*s2;
@@ -2985,16 +3101,21 @@ static inline void stanford_arm_coriolis_matrix(const stanford_arm_real q[6], co
  */
 static inline void stanford_arm_forward_kinematics(const stanford_arm_real q[6], stanford_arm_real T[16])
 {
-    const stanford_arm_real c1 = stanford_arm_cos(q[0]);
-    const stanford_arm_real s1 = stanford_arm_sin(q[0]);
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
-    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
-    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    stanford_arm_real sn_[5], cs_[5];
+    {
+        const stanford_arm_real a_[5] = { q[0], q[1], q[3], q[4], q[5] };
+        stanford_arm_sincos_(a_, sn_, cs_, 5);
+    }
+    const stanford_arm_real c1 = cs_[0];
+    const stanford_arm_real s1 = sn_[0];
+    const stanford_arm_real c2 = cs_[1];
+    const stanford_arm_real s2 = sn_[1];
+    const stanford_arm_real c4 = cs_[2];
+    const stanford_arm_real s4 = sn_[2];
+    const stanford_arm_real c5 = cs_[3];
+    const stanford_arm_real s5 = sn_[3];
+    const stanford_arm_real c6 = cs_[4];
+    const stanford_arm_real s6 = sn_[4];
     const stanford_arm_real x0 = c1*c4;
     const stanford_arm_real x1 = c2*x0 - s1*s4;
     const stanford_arm_real x2 = c1*s2;
@@ -3041,15 +3162,20 @@ static inline void stanford_arm_forward_kinematics(const stanford_arm_real q[6],
  */
 static inline void stanford_arm_kinetic_energy(const stanford_arm_real q[6], const stanford_arm_real qd[6], stanford_arm_real k[1])
 {
+    stanford_arm_real sn_[3], cs_[3];
+    {
+        const stanford_arm_real a_[3] = { q[1], q[3], q[4] };
+        stanford_arm_sincos_(a_, sn_, cs_, 3);
+    }
     const stanford_arm_real x12 = stanford_arm_R(0.0003)*qd[5];
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
+    const stanford_arm_real c2 = cs_[0];
+    const stanford_arm_real s2 = sn_[0];
+    const stanford_arm_real c4 = cs_[1];
+    const stanford_arm_real s4 = sn_[1];
+    const stanford_arm_real c5 = cs_[2];
     const stanford_arm_real x4 = stanford_arm_R(0.029187648)*c5;
     const stanford_arm_real x11 = stanford_arm_R(0.0003)*c5;
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
+    const stanford_arm_real s5 = sn_[2];
     const stanford_arm_real x1 = stanford_arm_R(0.029187648)*s5;
     const stanford_arm_real x10 = stanford_arm_R(0.0003)*s5;
     const stanford_arm_real t0 = c5 + s5;
@@ -3122,12 +3248,17 @@ static inline void stanford_arm_kinetic_energy(const stanford_arm_real q[6], con
  */
 static inline void stanford_arm_potential_energy(const stanford_arm_real q[6], stanford_arm_real u[1])
 {
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
+    stanford_arm_real sn_[3], cs_[3];
+    {
+        const stanford_arm_real a_[3] = { q[1], q[3], q[4] };
+        stanford_arm_sincos_(a_, sn_, cs_, 3);
+    }
+    const stanford_arm_real c2 = cs_[0];
+    const stanford_arm_real s2 = sn_[0];
+    const stanford_arm_real c4 = cs_[1];
+    const stanford_arm_real s4 = sn_[1];
+    const stanford_arm_real c5 = cs_[2];
+    const stanford_arm_real s5 = sn_[2];
     const stanford_arm_real x0 = c2*c5 - s2*s4*s5;
     u[0] = stanford_arm_R(82.35166365) - stanford_arm_R(7.8020269065)*c2 + stanford_arm_R(0.28633082688)*x0 + stanford_arm_R(63.4707)*q[2]*c2 + stanford_arm_R(0.5721192)*c4*s2;
 }
@@ -3137,16 +3268,21 @@ static inline void stanford_arm_potential_energy(const stanford_arm_real q[6], s
  */
 static inline void stanford_arm_frame_placement_tool(const stanford_arm_real q[6], stanford_arm_real T[16])
 {
-    const stanford_arm_real c1 = stanford_arm_cos(q[0]);
-    const stanford_arm_real s1 = stanford_arm_sin(q[0]);
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
-    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
-    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    stanford_arm_real sn_[5], cs_[5];
+    {
+        const stanford_arm_real a_[5] = { q[0], q[1], q[3], q[4], q[5] };
+        stanford_arm_sincos_(a_, sn_, cs_, 5);
+    }
+    const stanford_arm_real c1 = cs_[0];
+    const stanford_arm_real s1 = sn_[0];
+    const stanford_arm_real c2 = cs_[1];
+    const stanford_arm_real s2 = sn_[1];
+    const stanford_arm_real c4 = cs_[2];
+    const stanford_arm_real s4 = sn_[2];
+    const stanford_arm_real c5 = cs_[3];
+    const stanford_arm_real s5 = sn_[3];
+    const stanford_arm_real c6 = cs_[4];
+    const stanford_arm_real s6 = sn_[4];
     const stanford_arm_real t0 = c1*c2;
     const stanford_arm_real t1 = -c1*s2;
     const stanford_arm_real t2 = c2*s1;
@@ -3198,16 +3334,21 @@ static inline void stanford_arm_frame_placement_tool(const stanford_arm_real q[6
  */
 static inline void stanford_arm_frame_jacobian_tool(const stanford_arm_real q[6], stanford_arm_real J[36])
 {
-    const stanford_arm_real c1 = stanford_arm_cos(q[0]);
+    stanford_arm_real sn_[4], cs_[4];
+    {
+        const stanford_arm_real a_[4] = { q[0], q[1], q[3], q[4] };
+        stanford_arm_sincos_(a_, sn_, cs_, 4);
+    }
+    const stanford_arm_real c1 = cs_[0];
     const stanford_arm_real x1 = stanford_arm_R(0.154)*c1;
-    const stanford_arm_real s1 = stanford_arm_sin(q[0]);
+    const stanford_arm_real s1 = sn_[0];
     const stanford_arm_real x0 = stanford_arm_R(0.154)*s1;
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
+    const stanford_arm_real c2 = cs_[1];
+    const stanford_arm_real s2 = sn_[1];
+    const stanford_arm_real c4 = cs_[2];
+    const stanford_arm_real s4 = sn_[2];
+    const stanford_arm_real c5 = cs_[3];
+    const stanford_arm_real s5 = sn_[3];
     const stanford_arm_real t0 = c1*c2;
     const stanford_arm_real t1 = -c1*s2;
     const stanford_arm_real t2 = c2*s1;
@@ -3292,16 +3433,21 @@ static inline void stanford_arm_frame_jacobian_tool(const stanford_arm_real q[6]
  */
 static inline void stanford_arm_frame_drift_tool(const stanford_arm_real q[6], const stanford_arm_real qd[6], stanford_arm_real a[6])
 {
-    const stanford_arm_real c1 = stanford_arm_cos(q[0]);
-    const stanford_arm_real s1 = stanford_arm_sin(q[0]);
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
-    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
-    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    stanford_arm_real sn_[5], cs_[5];
+    {
+        const stanford_arm_real a_[5] = { q[0], q[1], q[3], q[4], q[5] };
+        stanford_arm_sincos_(a_, sn_, cs_, 5);
+    }
+    const stanford_arm_real c1 = cs_[0];
+    const stanford_arm_real s1 = sn_[0];
+    const stanford_arm_real c2 = cs_[1];
+    const stanford_arm_real s2 = sn_[1];
+    const stanford_arm_real c4 = cs_[2];
+    const stanford_arm_real s4 = sn_[2];
+    const stanford_arm_real c5 = cs_[3];
+    const stanford_arm_real s5 = sn_[3];
+    const stanford_arm_real c6 = cs_[4];
+    const stanford_arm_real s6 = sn_[4];
     const stanford_arm_real t0 = c1*c2;
     const stanford_arm_real t1 = -c1*s2;
     const stanford_arm_real t2 = c2*s1;
@@ -3378,17 +3524,22 @@ static inline void stanford_arm_frame_drift_tool(const stanford_arm_real q[6], c
  */
 static inline void stanford_arm_jacobian(const stanford_arm_real q[6], stanford_arm_real J[36])
 {
-    const stanford_arm_real c1 = stanford_arm_cos(q[0]);
-    const stanford_arm_real s1 = stanford_arm_sin(q[0]);
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
+    stanford_arm_real sn_[5], cs_[5];
+    {
+        const stanford_arm_real a_[5] = { q[0], q[1], q[3], q[4], q[5] };
+        stanford_arm_sincos_(a_, sn_, cs_, 5);
+    }
+    const stanford_arm_real c1 = cs_[0];
+    const stanford_arm_real s1 = sn_[0];
+    const stanford_arm_real c2 = cs_[1];
+    const stanford_arm_real s2 = sn_[1];
+    const stanford_arm_real c4 = cs_[2];
+    const stanford_arm_real s4 = sn_[2];
+    const stanford_arm_real c5 = cs_[3];
+    const stanford_arm_real s5 = sn_[3];
     const stanford_arm_real x41 = stanford_arm_R(0.263)*s5;
-    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
-    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    const stanford_arm_real c6 = cs_[4];
+    const stanford_arm_real s6 = sn_[4];
     const stanford_arm_real x0 = q[2]*s2;
     const stanford_arm_real x1 = c5*s2;
     const stanford_arm_real x2 = stanford_arm_R(0.263)*x1;
@@ -3494,20 +3645,25 @@ static inline int stanford_arm_cartesian_mass_matrix(const stanford_arm_real q[6
 {
     stanford_arm_real J[36];
     stanford_arm_real M[36];
-    const stanford_arm_real c1 = stanford_arm_cos(q[0]);
-    const stanford_arm_real s1 = stanford_arm_sin(q[0]);
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
+    stanford_arm_real sn_[5], cs_[5];
+    {
+        const stanford_arm_real a_[5] = { q[0], q[1], q[3], q[4], q[5] };
+        stanford_arm_sincos_(a_, sn_, cs_, 5);
+    }
+    const stanford_arm_real c1 = cs_[0];
+    const stanford_arm_real s1 = sn_[0];
+    const stanford_arm_real c2 = cs_[1];
+    const stanford_arm_real s2 = sn_[1];
+    const stanford_arm_real c4 = cs_[2];
+    const stanford_arm_real s4 = sn_[2];
+    const stanford_arm_real c5 = cs_[3];
     const stanford_arm_real x4 = stanford_arm_R(0.029187648)*c5;
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
+    const stanford_arm_real s5 = sn_[3];
     const stanford_arm_real x1 = stanford_arm_R(0.029187648)*s5;
     const stanford_arm_real x10 = stanford_arm_R(0.0003)*s5;
     const stanford_arm_real x51 = stanford_arm_R(0.263)*s5;
-    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
-    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    const stanford_arm_real c6 = cs_[4];
+    const stanford_arm_real s6 = sn_[4];
     const stanford_arm_real t0 = c5 + s5;
     const stanford_arm_real t1 = (-s5 + c5)*t0;
     const stanford_arm_real x0 = stanford_arm_R(0.0081123963139152)*t1;
@@ -4130,25 +4286,30 @@ static inline int stanford_arm_cartesian_velocity_terms(const stanford_arm_real 
     stanford_arm_real M[36];
     stanford_arm_real V[6];
     stanford_arm_real Jdqd[6];
+    stanford_arm_real sn_[5], cs_[5];
+    {
+        const stanford_arm_real a_[5] = { q[0], q[1], q[3], q[4], q[5] };
+        stanford_arm_sincos_(a_, sn_, cs_, 5);
+    }
     const stanford_arm_real x0 = stanford_arm_R(2.0)*q[2];
-    const stanford_arm_real c1 = stanford_arm_cos(q[0]);
-    const stanford_arm_real s1 = stanford_arm_sin(q[0]);
+    const stanford_arm_real c1 = cs_[0];
+    const stanford_arm_real s1 = sn_[0];
     const stanford_arm_real x42 = -stanford_arm_R(0.154)*s1;
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
+    const stanford_arm_real c2 = cs_[1];
+    const stanford_arm_real s2 = sn_[1];
+    const stanford_arm_real c4 = cs_[2];
+    const stanford_arm_real s4 = sn_[2];
+    const stanford_arm_real c5 = cs_[3];
     const stanford_arm_real x2 = stanford_arm_R(0.029187648)*c5;
     const stanford_arm_real x172 = stanford_arm_R(0.263)*c5;
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
+    const stanford_arm_real s5 = sn_[3];
     const stanford_arm_real x3 = stanford_arm_R(0.029187648)*s5;
     const stanford_arm_real x14 = stanford_arm_R(0.0003)*s5;
     const stanford_arm_real x65 = stanford_arm_R(0.263)*s5;
     const stanford_arm_real x242 = stanford_arm_R(2.0)*s5;
-    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
+    const stanford_arm_real c6 = cs_[4];
     const stanford_arm_real x4 = stanford_arm_R(0.0003)*c6;
-    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    const stanford_arm_real s6 = sn_[4];
     const stanford_arm_real x5 = stanford_arm_R(0.0003)*s6;
     const stanford_arm_real t0 = qd[0]*qd[0];
     const stanford_arm_real t1 = -qd[0]*s2;
@@ -4843,18 +5004,23 @@ static inline int stanford_arm_cartesian_gravity_terms(const stanford_arm_real q
 {
     stanford_arm_real J[36];
     stanford_arm_real G[6];
-    const stanford_arm_real c1 = stanford_arm_cos(q[0]);
-    const stanford_arm_real s1 = stanford_arm_sin(q[0]);
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
+    stanford_arm_real sn_[5], cs_[5];
+    {
+        const stanford_arm_real a_[5] = { q[0], q[1], q[3], q[4], q[5] };
+        stanford_arm_sincos_(a_, sn_, cs_, 5);
+    }
+    const stanford_arm_real c1 = cs_[0];
+    const stanford_arm_real s1 = sn_[0];
+    const stanford_arm_real c2 = cs_[1];
+    const stanford_arm_real s2 = sn_[1];
+    const stanford_arm_real c4 = cs_[2];
+    const stanford_arm_real s4 = sn_[2];
+    const stanford_arm_real c5 = cs_[3];
     const stanford_arm_real x0 = stanford_arm_R(0.28633082688)*c5;
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
+    const stanford_arm_real s5 = sn_[3];
     const stanford_arm_real x29 = stanford_arm_R(0.263)*s5;
-    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
-    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    const stanford_arm_real c6 = cs_[4];
+    const stanford_arm_real s6 = sn_[4];
     const stanford_arm_real t0 = stanford_arm_R(0.5721192)*s4 + stanford_arm_R(0.28633082688)*c4*s5;
     const stanford_arm_real t1 = -stanford_arm_R(0.5721192)*c4 + stanford_arm_R(0.28633082688)*s4*s5;
     const stanford_arm_real t2 = -stanford_arm_R(7.8020269065) + x0;
@@ -5145,29 +5311,34 @@ static inline int stanford_arm_cartesian_coriolis_coefficients(const stanford_ar
     stanford_arm_real M[36];
     stanford_arm_real B[90];
     stanford_arm_real H[90];
+    stanford_arm_real sn_[5], cs_[5];
+    {
+        const stanford_arm_real a_[5] = { q[0], q[1], q[3], q[4], q[5] };
+        stanford_arm_sincos_(a_, sn_, cs_, 5);
+    }
     const stanford_arm_real x7 = stanford_arm_R(2.0)*q[2];
-    const stanford_arm_real c1 = stanford_arm_cos(q[0]);
-    const stanford_arm_real s1 = stanford_arm_sin(q[0]);
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
+    const stanford_arm_real c1 = cs_[0];
+    const stanford_arm_real s1 = sn_[0];
+    const stanford_arm_real c2 = cs_[1];
+    const stanford_arm_real s2 = sn_[1];
+    const stanford_arm_real c4 = cs_[2];
     const stanford_arm_real x11 = stanford_arm_R(0.0169247926278304)*c4;
     const stanford_arm_real x39 = stanford_arm_R(0.058375296)*c4;
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
+    const stanford_arm_real s4 = sn_[2];
     const stanford_arm_real x23 = stanford_arm_R(2.0)*s4;
     const stanford_arm_real x41 = stanford_arm_R(0.11664)*s4;
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
+    const stanford_arm_real c5 = cs_[3];
     const stanford_arm_real x4 = stanford_arm_R(0.029187648)*c5;
     const stanford_arm_real x176 = stanford_arm_R(0.526)*c5;
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
+    const stanford_arm_real s5 = sn_[3];
     const stanford_arm_real x30 = stanford_arm_R(0.029187648)*s5;
     const stanford_arm_real x38 = stanford_arm_R(0.0007)*s5;
     const stanford_arm_real x43 = stanford_arm_R(2.0)*s5;
     const stanford_arm_real x88 = stanford_arm_R(0.263)*s5;
     const stanford_arm_real x145 = stanford_arm_R(0.526)*s5;
-    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
+    const stanford_arm_real c6 = cs_[4];
     const stanford_arm_real x27 = stanford_arm_R(0.0003)*c6;
-    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    const stanford_arm_real s6 = sn_[4];
     const stanford_arm_real x28 = stanford_arm_R(0.0003)*s6;
     const stanford_arm_real t0 = c5 + s5;
     const stanford_arm_real t1 = (-s5 + c5)*t0;
@@ -6615,24 +6786,29 @@ static inline int stanford_arm_cartesian_centrifugal_coefficients(const stanford
     stanford_arm_real M[36];
     stanford_arm_real C[36];
     stanford_arm_real H[36];
+    stanford_arm_real sn_[5], cs_[5];
+    {
+        const stanford_arm_real a_[5] = { q[0], q[1], q[3], q[4], q[5] };
+        stanford_arm_sincos_(a_, sn_, cs_, 5);
+    }
     const stanford_arm_real x12 = stanford_arm_R(6.47)*q[2];
-    const stanford_arm_real c1 = stanford_arm_cos(q[0]);
-    const stanford_arm_real s1 = stanford_arm_sin(q[0]);
+    const stanford_arm_real c1 = cs_[0];
+    const stanford_arm_real s1 = sn_[0];
     const stanford_arm_real x52 = -stanford_arm_R(0.154)*s1;
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
+    const stanford_arm_real c2 = cs_[1];
+    const stanford_arm_real s2 = sn_[1];
+    const stanford_arm_real c4 = cs_[2];
     const stanford_arm_real x4 = stanford_arm_R(0.05832)*c4;
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
+    const stanford_arm_real s4 = sn_[2];
     const stanford_arm_real x1 = stanford_arm_R(0.05832)*s4;
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
+    const stanford_arm_real c5 = cs_[3];
     const stanford_arm_real x9 = stanford_arm_R(0.029187648)*c5;
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
+    const stanford_arm_real s5 = sn_[3];
     const stanford_arm_real x5 = stanford_arm_R(0.029187648)*s5;
     const stanford_arm_real x74 = stanford_arm_R(0.263)*s5;
-    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
+    const stanford_arm_real c6 = cs_[4];
     const stanford_arm_real x21 = stanford_arm_R(0.0003)*c6;
-    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    const stanford_arm_real s6 = sn_[4];
     const stanford_arm_real x22 = stanford_arm_R(0.0003)*s6;
     const stanford_arm_real t0 = c5 + s5;
     const stanford_arm_real t1 = (-s5 + c5)*t0;
@@ -7421,15 +7597,20 @@ static inline int stanford_arm_cartesian_centrifugal_coefficients(const stanford
  */
 static inline void stanford_arm_regressor(const stanford_arm_real q[6], const stanford_arm_real qd[6], const stanford_arm_real qdd[6], stanford_arm_real Y[432])
 {
+    stanford_arm_real sn_[4], cs_[4];
+    {
+        const stanford_arm_real a_[4] = { q[1], q[3], q[4], q[5] };
+        stanford_arm_sincos_(a_, sn_, cs_, 4);
+    }
     const stanford_arm_real x4 = stanford_arm_R(2.0)*qd[2];
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
-    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
-    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    const stanford_arm_real c2 = cs_[0];
+    const stanford_arm_real s2 = sn_[0];
+    const stanford_arm_real c4 = cs_[1];
+    const stanford_arm_real s4 = sn_[1];
+    const stanford_arm_real c5 = cs_[2];
+    const stanford_arm_real s5 = sn_[2];
+    const stanford_arm_real c6 = cs_[3];
+    const stanford_arm_real s6 = sn_[3];
     const stanford_arm_real t0 = qd[0]*qd[0];
     const stanford_arm_real x2 = stanford_arm_R(0.154)*t0;
     const stanford_arm_real t1 = -qd[0]*s2;
@@ -8268,15 +8449,20 @@ static inline void stanford_arm_regressor(const stanford_arm_real q[6], const st
  */
 static inline void stanford_arm_base_regressor(const stanford_arm_real q[6], const stanford_arm_real qd[6], const stanford_arm_real qdd[6], stanford_arm_real Yb[270])
 {
+    stanford_arm_real sn_[4], cs_[4];
+    {
+        const stanford_arm_real a_[4] = { q[1], q[3], q[4], q[5] };
+        stanford_arm_sincos_(a_, sn_, cs_, 4);
+    }
     const stanford_arm_real x4 = stanford_arm_R(2.0)*qd[2];
-    const stanford_arm_real c2 = stanford_arm_cos(q[1]);
-    const stanford_arm_real s2 = stanford_arm_sin(q[1]);
-    const stanford_arm_real c4 = stanford_arm_cos(q[3]);
-    const stanford_arm_real s4 = stanford_arm_sin(q[3]);
-    const stanford_arm_real c5 = stanford_arm_cos(q[4]);
-    const stanford_arm_real s5 = stanford_arm_sin(q[4]);
-    const stanford_arm_real c6 = stanford_arm_cos(q[5]);
-    const stanford_arm_real s6 = stanford_arm_sin(q[5]);
+    const stanford_arm_real c2 = cs_[0];
+    const stanford_arm_real s2 = sn_[0];
+    const stanford_arm_real c4 = cs_[1];
+    const stanford_arm_real s4 = sn_[1];
+    const stanford_arm_real c5 = cs_[2];
+    const stanford_arm_real s5 = sn_[2];
+    const stanford_arm_real c6 = cs_[3];
+    const stanford_arm_real s6 = sn_[3];
     const stanford_arm_real t0 = qd[0]*qd[0];
     const stanford_arm_real x2 = stanford_arm_R(0.154)*t0;
     const stanford_arm_real t1 = -qd[0]*s2;

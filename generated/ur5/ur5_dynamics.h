@@ -142,21 +142,82 @@ static inline int ur5_finite_(const ur5_real *x, int n)
     return 1;
 }
 
+#if !defined(UR5_REAL) && !defined(UR5_USE_FLOAT) && !defined(ur5_USE_FLOAT) && !defined(UR5_LIBM_TRIG) && !defined(ur5_LIBM_TRIG)
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
+ * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
+ * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
+static inline void ur5_sincos_(const double *x, double *s, double *c, int n)
+{
+    int i;
+    int small = 1;
+    for (i = 0; i < n; ++i)
+        small &= fabs(x[i]) < 1e5;
+    if (small) {
+        for (i = 0; i < n; ++i) {
+            const double xi = x[i];
+            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
+            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
+            const double kd = k;
+            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
+            const double r1 = t - w;
+            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
+            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+            s[i] = fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
+            c[i] = ((k + 1) & 2) ? -ca : ca;
+        }
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
+    }
+}
+
+#else
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * libm's (or the scalar type's) sin and cos. */
+static inline void ur5_sincos_(const ur5_real *x, ur5_real *s, ur5_real *c, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        s[i] = ur5_sin(x[i]);
+        c[i] = ur5_cos(x[i]);
+    }
+}
+
+#endif
+
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
  * (6.45)-(6.53), (6.114); 168 mul, 123 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void ur5_inverse_dynamics(const ur5_real q[6], const ur5_real qd[6], const ur5_real qdd[6], ur5_real tau[6])
 {
-    const ur5_real c2 = ur5_cos(q[1]);
-    const ur5_real s2 = ur5_sin(q[1]);
-    const ur5_real c3 = ur5_cos(q[2]);
-    const ur5_real s3 = ur5_sin(q[2]);
-    const ur5_real c4 = ur5_cos(q[3]);
-    const ur5_real s4 = ur5_sin(q[3]);
-    const ur5_real c5 = ur5_cos(q[4]);
-    const ur5_real s5 = ur5_sin(q[4]);
-    const ur5_real c6 = ur5_cos(q[5]);
-    const ur5_real s6 = ur5_sin(q[5]);
+    ur5_real sn_[5], cs_[5];
+    {
+        const ur5_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_real c2 = cs_[0];
+    const ur5_real s2 = sn_[0];
+    const ur5_real c3 = cs_[1];
+    const ur5_real s3 = sn_[1];
+    const ur5_real c4 = cs_[2];
+    const ur5_real s4 = sn_[2];
+    const ur5_real c5 = cs_[3];
+    const ur5_real s5 = sn_[3];
+    const ur5_real c6 = cs_[4];
+    const ur5_real s6 = sn_[4];
     const ur5_real t0 = qd[0]*qd[0];
     const ur5_real t1 = -qd[0]*s2;
     const ur5_real t2 = -qd[0]*c2;
@@ -289,28 +350,33 @@ static inline int ur5_forward_dynamics(const ur5_real q[6], const ur5_real qd[6]
 {
     ur5_real M[36];
     ur5_real h[6];
+    ur5_real sn_[5], cs_[5];
     if (!ur5_finite_(q, 6) || !ur5_finite_(qd, 6) || !ur5_finite_(tau, 6)) {  /* a diverged state */
         int i;
         for (i = 0; i < 6; ++i)
             qdd[i] = ur5_nan_();
         return 2;
     }
-    const ur5_real c2 = ur5_cos(q[1]);
-    const ur5_real s2 = ur5_sin(q[1]);
-    const ur5_real c3 = ur5_cos(q[2]);
-    const ur5_real s3 = ur5_sin(q[2]);
-    const ur5_real c4 = ur5_cos(q[3]);
+    {
+        const ur5_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_real c2 = cs_[0];
+    const ur5_real s2 = sn_[0];
+    const ur5_real c3 = cs_[1];
+    const ur5_real s3 = sn_[1];
+    const ur5_real c4 = cs_[2];
     const ur5_real x4 = ur5_R(0.017784735)*c4;
     const ur5_real x12 = ur5_R(0.001653980355)*c4;
-    const ur5_real s4 = ur5_sin(q[3]);
+    const ur5_real s4 = sn_[2];
     const ur5_real x3 = ur5_R(0.017784735)*s4;
     const ur5_real x11 = ur5_R(0.0139521246075)*s4;
-    const ur5_real c5 = ur5_cos(q[4]);
+    const ur5_real c5 = cs_[3];
     const ur5_real x23 = ur5_R(0.0171364731454)*c5;
-    const ur5_real s5 = ur5_sin(q[4]);
+    const ur5_real s5 = sn_[3];
     const ur5_real x22 = ur5_R(0.0171364731454)*s5;
-    const ur5_real c6 = ur5_cos(q[5]);
-    const ur5_real s6 = ur5_sin(q[5]);
+    const ur5_real c6 = cs_[4];
+    const ur5_real s6 = sn_[4];
     const ur5_real t0 = qd[0]*qd[0];
     const ur5_real t1 = -qd[0]*s2;
     const ur5_real t2 = -qd[0]*c2;
@@ -645,20 +711,25 @@ static inline int ur5_forward_dynamics(const ur5_real q[6], const ur5_real qd[6]
  */
 static inline void ur5_inverse_dynamics_derivatives(const ur5_real q[6], const ur5_real qd[6], const ur5_real qdd[6], ur5_real dtau_dq[36], ur5_real dtau_dqd[36])
 {
+    ur5_real sn_[5], cs_[5];
+    {
+        const ur5_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_sincos_(a_, sn_, cs_, 5);
+    }
     const ur5_real x72 = ur5_R(0.85)*qd[1];
-    const ur5_real c2 = ur5_cos(q[1]);
-    const ur5_real s2 = ur5_sin(q[1]);
-    const ur5_real c3 = ur5_cos(q[2]);
+    const ur5_real c2 = cs_[0];
+    const ur5_real s2 = sn_[0];
+    const ur5_real c3 = cs_[1];
     const ur5_real x35 = ur5_R(0.425)*c3;
-    const ur5_real s3 = ur5_sin(q[2]);
-    const ur5_real c4 = ur5_cos(q[3]);
+    const ur5_real s3 = sn_[1];
+    const ur5_real c4 = cs_[2];
     const ur5_real x33 = ur5_R(0.017784735)*c4;
-    const ur5_real s4 = ur5_sin(q[3]);
+    const ur5_real s4 = sn_[2];
     const ur5_real x34 = ur5_R(0.017784735)*s4;
-    const ur5_real c5 = ur5_cos(q[4]);
-    const ur5_real s5 = ur5_sin(q[4]);
-    const ur5_real c6 = ur5_cos(q[5]);
-    const ur5_real s6 = ur5_sin(q[5]);
+    const ur5_real c5 = cs_[3];
+    const ur5_real s5 = sn_[3];
+    const ur5_real c6 = cs_[4];
+    const ur5_real s6 = sn_[4];
     const ur5_real t0 = qd[0]*qd[0];
     const ur5_real t1 = -qd[0]*s2;
     const ur5_real t2 = -qd[0]*c2;
@@ -1225,6 +1296,7 @@ static inline int ur5_forward_dynamics_derivatives(const ur5_real q[6], const ur
     ur5_real qdd[6];
     ur5_real dtau_dq[36];
     ur5_real dtau_dqd[36];
+    ur5_real sn_[5], cs_[5];
     if (!ur5_finite_(q, 6) || !ur5_finite_(qd, 6) || !ur5_finite_(tau, 6)) {  /* a diverged state */
         int i;
         for (i = 0; i < 36; ++i)
@@ -1235,22 +1307,26 @@ static inline int ur5_forward_dynamics_derivatives(const ur5_real q[6], const ur
             Minv[i] = ur5_nan_();
         return 2;
     }
-    const ur5_real c2 = ur5_cos(q[1]);
-    const ur5_real s2 = ur5_sin(q[1]);
-    const ur5_real c3 = ur5_cos(q[2]);
-    const ur5_real s3 = ur5_sin(q[2]);
-    const ur5_real c4 = ur5_cos(q[3]);
+    {
+        const ur5_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_real c2 = cs_[0];
+    const ur5_real s2 = sn_[0];
+    const ur5_real c3 = cs_[1];
+    const ur5_real s3 = sn_[1];
+    const ur5_real c4 = cs_[2];
     const ur5_real x4 = ur5_R(0.017784735)*c4;
     const ur5_real x12 = ur5_R(0.001653980355)*c4;
-    const ur5_real s4 = ur5_sin(q[3]);
+    const ur5_real s4 = sn_[2];
     const ur5_real x3 = ur5_R(0.017784735)*s4;
     const ur5_real x11 = ur5_R(0.0139521246075)*s4;
-    const ur5_real c5 = ur5_cos(q[4]);
+    const ur5_real c5 = cs_[3];
     const ur5_real x23 = ur5_R(0.0171364731454)*c5;
-    const ur5_real s5 = ur5_sin(q[4]);
+    const ur5_real s5 = sn_[3];
     const ur5_real x22 = ur5_R(0.0171364731454)*s5;
-    const ur5_real c6 = ur5_cos(q[5]);
-    const ur5_real s6 = ur5_sin(q[5]);
+    const ur5_real c6 = cs_[4];
+    const ur5_real s6 = sn_[4];
     const ur5_real t0 = qd[0]*qd[0];
     const ur5_real t1 = -qd[0]*s2;
     const ur5_real t2 = -qd[0]*c2;
@@ -1679,16 +1755,21 @@ static inline int ur5_forward_dynamics_derivatives(const ur5_real q[6], const ur
  */
 static inline void ur5_inverse_dynamics_wrench(const ur5_real q[6], const ur5_real qd[6], const ur5_real qdd[6], const ur5_real f_tip[6], ur5_real tau[6])
 {
-    const ur5_real c2 = ur5_cos(q[1]);
-    const ur5_real s2 = ur5_sin(q[1]);
-    const ur5_real c3 = ur5_cos(q[2]);
-    const ur5_real s3 = ur5_sin(q[2]);
-    const ur5_real c4 = ur5_cos(q[3]);
-    const ur5_real s4 = ur5_sin(q[3]);
-    const ur5_real c5 = ur5_cos(q[4]);
-    const ur5_real s5 = ur5_sin(q[4]);
-    const ur5_real c6 = ur5_cos(q[5]);
-    const ur5_real s6 = ur5_sin(q[5]);
+    ur5_real sn_[5], cs_[5];
+    {
+        const ur5_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_real c2 = cs_[0];
+    const ur5_real s2 = sn_[0];
+    const ur5_real c3 = cs_[1];
+    const ur5_real s3 = sn_[1];
+    const ur5_real c4 = cs_[2];
+    const ur5_real s4 = sn_[2];
+    const ur5_real c5 = cs_[3];
+    const ur5_real s5 = sn_[3];
+    const ur5_real c6 = cs_[4];
+    const ur5_real s6 = sn_[4];
     const ur5_real t0 = qd[0]*qd[0];
     const ur5_real t1 = -qd[0]*s2;
     const ur5_real t2 = -qd[0]*c2;
@@ -1838,22 +1919,27 @@ static inline void ur5_inverse_dynamics_wrench(const ur5_real q[6], const ur5_re
  */
 static inline void ur5_mass_matrix(const ur5_real q[6], ur5_real M[36])
 {
-    const ur5_real c2 = ur5_cos(q[1]);
-    const ur5_real s2 = ur5_sin(q[1]);
-    const ur5_real c3 = ur5_cos(q[2]);
-    const ur5_real s3 = ur5_sin(q[2]);
-    const ur5_real c4 = ur5_cos(q[3]);
+    ur5_real sn_[5], cs_[5];
+    {
+        const ur5_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_real c2 = cs_[0];
+    const ur5_real s2 = sn_[0];
+    const ur5_real c3 = cs_[1];
+    const ur5_real s3 = sn_[1];
+    const ur5_real c4 = cs_[2];
     const ur5_real x9 = ur5_R(0.001653980355)*c4;
     const ur5_real x10 = ur5_R(0.017784735)*c4;
-    const ur5_real s4 = ur5_sin(q[3]);
+    const ur5_real s4 = sn_[2];
     const ur5_real x7 = ur5_R(0.017784735)*s4;
     const ur5_real x8 = ur5_R(0.0139521246075)*s4;
-    const ur5_real c5 = ur5_cos(q[4]);
+    const ur5_real c5 = cs_[3];
     const ur5_real x21 = ur5_R(0.0171364731454)*c5;
-    const ur5_real s5 = ur5_sin(q[4]);
+    const ur5_real s5 = sn_[3];
     const ur5_real x20 = ur5_R(0.0171364731454)*s5;
-    const ur5_real c6 = ur5_cos(q[5]);
-    const ur5_real s6 = ur5_sin(q[5]);
+    const ur5_real c6 = cs_[4];
+    const ur5_real s6 = sn_[4];
     const ur5_real t0 = -c6 - s6;
     const ur5_real t1 = (-c6 + s6)*t0;
     const ur5_real x0 = ur5_R(0.0083427634273)*t1;
@@ -2010,22 +2096,27 @@ static inline void ur5_mass_matrix(const ur5_real q[6], ur5_real M[36])
  */
 static inline void ur5_dynamics_terms(const ur5_real q[6], const ur5_real qd[6], ur5_real M[36], ur5_real h[6])
 {
-    const ur5_real c2 = ur5_cos(q[1]);
-    const ur5_real s2 = ur5_sin(q[1]);
-    const ur5_real c3 = ur5_cos(q[2]);
-    const ur5_real s3 = ur5_sin(q[2]);
-    const ur5_real c4 = ur5_cos(q[3]);
+    ur5_real sn_[5], cs_[5];
+    {
+        const ur5_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_real c2 = cs_[0];
+    const ur5_real s2 = sn_[0];
+    const ur5_real c3 = cs_[1];
+    const ur5_real s3 = sn_[1];
+    const ur5_real c4 = cs_[2];
     const ur5_real x4 = ur5_R(0.017784735)*c4;
     const ur5_real x12 = ur5_R(0.001653980355)*c4;
-    const ur5_real s4 = ur5_sin(q[3]);
+    const ur5_real s4 = sn_[2];
     const ur5_real x3 = ur5_R(0.017784735)*s4;
     const ur5_real x11 = ur5_R(0.0139521246075)*s4;
-    const ur5_real c5 = ur5_cos(q[4]);
+    const ur5_real c5 = cs_[3];
     const ur5_real x23 = ur5_R(0.0171364731454)*c5;
-    const ur5_real s5 = ur5_sin(q[4]);
+    const ur5_real s5 = sn_[3];
     const ur5_real x22 = ur5_R(0.0171364731454)*s5;
-    const ur5_real c6 = ur5_cos(q[5]);
-    const ur5_real s6 = ur5_sin(q[5]);
+    const ur5_real c6 = cs_[4];
+    const ur5_real s6 = sn_[4];
     const ur5_real t0 = qd[0]*qd[0];
     const ur5_real t1 = -qd[0]*s2;
     const ur5_real t2 = -qd[0]*c2;
@@ -2286,16 +2377,21 @@ static inline void ur5_dynamics_terms(const ur5_real q[6], const ur5_real qd[6],
  */
 static inline void ur5_velocity_terms(const ur5_real q[6], const ur5_real qd[6], ur5_real V[6])
 {
-    const ur5_real c2 = ur5_cos(q[1]);
-    const ur5_real s2 = ur5_sin(q[1]);
-    const ur5_real c3 = ur5_cos(q[2]);
-    const ur5_real s3 = ur5_sin(q[2]);
-    const ur5_real c4 = ur5_cos(q[3]);
-    const ur5_real s4 = ur5_sin(q[3]);
-    const ur5_real c5 = ur5_cos(q[4]);
-    const ur5_real s5 = ur5_sin(q[4]);
-    const ur5_real c6 = ur5_cos(q[5]);
-    const ur5_real s6 = ur5_sin(q[5]);
+    ur5_real sn_[5], cs_[5];
+    {
+        const ur5_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_real c2 = cs_[0];
+    const ur5_real s2 = sn_[0];
+    const ur5_real c3 = cs_[1];
+    const ur5_real s3 = sn_[1];
+    const ur5_real c4 = cs_[2];
+    const ur5_real s4 = sn_[2];
+    const ur5_real c5 = cs_[3];
+    const ur5_real s5 = sn_[3];
+    const ur5_real c6 = cs_[4];
+    const ur5_real s6 = sn_[4];
     const ur5_real t0 = qd[0]*qd[0];
     const ur5_real t1 = -qd[0]*s2;
     const ur5_real t2 = -qd[0]*c2;
@@ -2409,13 +2505,18 @@ static inline void ur5_velocity_terms(const ur5_real q[6], const ur5_real qd[6],
  */
 static inline void ur5_gravity_terms(const ur5_real q[6], ur5_real G[6])
 {
-    const ur5_real c2 = ur5_cos(q[1]);
-    const ur5_real s2 = ur5_sin(q[1]);
-    const ur5_real c3 = ur5_cos(q[2]);
-    const ur5_real s3 = ur5_sin(q[2]);
-    const ur5_real c4 = ur5_cos(q[3]);
+    ur5_real sn_[3], cs_[3];
+    {
+        const ur5_real a_[3] = { q[1], q[2], q[3] };
+        ur5_sincos_(a_, sn_, cs_, 3);
+    }
+    const ur5_real c2 = cs_[0];
+    const ur5_real s2 = sn_[0];
+    const ur5_real c3 = cs_[1];
+    const ur5_real s3 = sn_[1];
+    const ur5_real c4 = cs_[2];
     const ur5_real x1 = ur5_R(0.17446825035)*c4;
-    const ur5_real s4 = ur5_sin(q[3]);
+    const ur5_real s4 = sn_[2];
     const ur5_real x0 = ur5_R(0.17446825035)*s4;
     const ur5_real t0 = ur5_R(15.68382848775) - x0;
     const ur5_real t1 = c3*t0 - s3*x1;
@@ -2454,21 +2555,26 @@ static inline void ur5_friction_terms(const ur5_real qd[6], ur5_real F[6])
  */
 static inline void ur5_coriolis_coefficients(const ur5_real q[6], ur5_real B[90])
 {
-    const ur5_real c2 = ur5_cos(q[1]);
-    const ur5_real s2 = ur5_sin(q[1]);
-    const ur5_real c3 = ur5_cos(q[2]);
-    const ur5_real s3 = ur5_sin(q[2]);
-    const ur5_real c4 = ur5_cos(q[3]);
+    ur5_real sn_[5], cs_[5];
+    {
+        const ur5_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_real c2 = cs_[0];
+    const ur5_real s2 = sn_[0];
+    const ur5_real c3 = cs_[1];
+    const ur5_real s3 = sn_[1];
+    const ur5_real c4 = cs_[2];
     const ur5_real x15 = ur5_R(0.03556947)*c4;
     const ur5_real x22 = ur5_R(0.0139521246075)*c4;
-    const ur5_real s4 = ur5_sin(q[3]);
+    const ur5_real s4 = sn_[2];
     const ur5_real x14 = ur5_R(0.03556947)*s4;
-    const ur5_real c5 = ur5_cos(q[4]);
+    const ur5_real c5 = cs_[3];
     const ur5_real x12 = ur5_R(2.0)*c5;
-    const ur5_real s5 = ur5_sin(q[4]);
-    const ur5_real c6 = ur5_cos(q[5]);
+    const ur5_real s5 = sn_[3];
+    const ur5_real c6 = cs_[4];
     const ur5_real x11 = ur5_R(0.0004509462908)*c6;
-    const ur5_real s6 = ur5_sin(q[5]);
+    const ur5_real s6 = sn_[4];
     const ur5_real x10 = ur5_R(0.033822)*s6;
     const ur5_real t0 = c2*s3 + c3*s2;
     const ur5_real t1 = c2*c3 - s2*s3;
@@ -2720,21 +2826,26 @@ static inline void ur5_coriolis_coefficients(const ur5_real q[6], ur5_real B[90]
  */
 static inline void ur5_centrifugal_coefficients(const ur5_real q[6], ur5_real C[36])
 {
-    const ur5_real c2 = ur5_cos(q[1]);
-    const ur5_real s2 = ur5_sin(q[1]);
-    const ur5_real c3 = ur5_cos(q[2]);
+    ur5_real sn_[5], cs_[5];
+    {
+        const ur5_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_real c2 = cs_[0];
+    const ur5_real s2 = sn_[0];
+    const ur5_real c3 = cs_[1];
     const ur5_real x5 = ur5_R(0.425)*c3;
-    const ur5_real s3 = ur5_sin(q[2]);
+    const ur5_real s3 = sn_[1];
     const ur5_real x6 = ur5_R(0.425)*s3;
-    const ur5_real c4 = ur5_cos(q[3]);
+    const ur5_real c4 = cs_[2];
     const ur5_real x1 = ur5_R(0.017784735)*c4;
     const ur5_real x13 = ur5_R(0.00697606230375)*c4;
-    const ur5_real s4 = ur5_sin(q[3]);
+    const ur5_real s4 = sn_[2];
     const ur5_real x0 = ur5_R(0.017784735)*s4;
-    const ur5_real c5 = ur5_cos(q[4]);
-    const ur5_real s5 = ur5_sin(q[4]);
-    const ur5_real c6 = ur5_cos(q[5]);
-    const ur5_real s6 = ur5_sin(q[5]);
+    const ur5_real c5 = cs_[3];
+    const ur5_real s5 = sn_[3];
+    const ur5_real c6 = cs_[4];
+    const ur5_real s6 = sn_[4];
     const ur5_real t0 = ur5_R(1.598759275) - x0;
     const ur5_real x2 = s3*x1;
     const ur5_real t1 = -x2 + c3*t0;
@@ -2897,6 +3008,11 @@ static inline void ur5_centrifugal_coefficients(const ur5_real q[6], ur5_real C[
  */
 static inline void ur5_coriolis_matrix(const ur5_real q[6], const ur5_real qd[6], ur5_real Cm[36])
 {
+    ur5_real sn_[5], cs_[5];
+    {
+        const ur5_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_sincos_(a_, sn_, cs_, 5);
+    }
     const ur5_real t10 = ur5_R(0.5)*qd[0];
     const ur5_real t11 = ur5_R(0.5)*qd[1];
     const ur5_real x19 = ur5_R(0.85)*t11;
@@ -2904,18 +3020,18 @@ static inline void ur5_coriolis_matrix(const ur5_real q[6], const ur5_real qd[6]
     const ur5_real t13 = ur5_R(0.5)*qd[3];
     const ur5_real t14 = ur5_R(0.5)*qd[4];
     const ur5_real t15 = ur5_R(0.5)*qd[5];
-    const ur5_real c2 = ur5_cos(q[1]);
-    const ur5_real s2 = ur5_sin(q[1]);
-    const ur5_real c3 = ur5_cos(q[2]);
+    const ur5_real c2 = cs_[0];
+    const ur5_real s2 = sn_[0];
+    const ur5_real c3 = cs_[1];
     const ur5_real x18 = ur5_R(0.425)*c3;
-    const ur5_real s3 = ur5_sin(q[2]);
-    const ur5_real c4 = ur5_cos(q[3]);
+    const ur5_real s3 = sn_[1];
+    const ur5_real c4 = cs_[2];
     const ur5_real x1 = ur5_R(0.017784735)*c4;
-    const ur5_real s4 = ur5_sin(q[3]);
-    const ur5_real c5 = ur5_cos(q[4]);
-    const ur5_real s5 = ur5_sin(q[4]);
-    const ur5_real c6 = ur5_cos(q[5]);
-    const ur5_real s6 = ur5_sin(q[5]);
+    const ur5_real s4 = sn_[2];
+    const ur5_real c5 = cs_[3];
+    const ur5_real s5 = sn_[3];
+    const ur5_real c6 = cs_[4];
+    const ur5_real s6 = sn_[4];
     const ur5_real t0 = c2*s3 + c3*s2;
     const ur5_real t1 = c2*c3 - s2*s3;
     const ur5_real t2 = -c4*t0 - s4*t1;
@@ -3169,19 +3285,24 @@ static inline void ur5_coriolis_matrix(const ur5_real q[6], const ur5_real qd[6]
  */
 static inline void ur5_forward_kinematics(const ur5_real q[6], ur5_real T[16])
 {
-    const ur5_real c1 = ur5_cos(q[0]);
-    const ur5_real s1 = ur5_sin(q[0]);
-    const ur5_real c2 = ur5_cos(q[1]);
+    ur5_real sn_[6], cs_[6];
+    {
+        const ur5_real a_[6] = { q[0], q[1], q[2], q[3], q[4], q[5] };
+        ur5_sincos_(a_, sn_, cs_, 6);
+    }
+    const ur5_real c1 = cs_[0];
+    const ur5_real s1 = sn_[0];
+    const ur5_real c2 = cs_[1];
     const ur5_real x13 = ur5_R(0.425)*c2;
-    const ur5_real s2 = ur5_sin(q[1]);
-    const ur5_real c3 = ur5_cos(q[2]);
-    const ur5_real s3 = ur5_sin(q[2]);
-    const ur5_real c4 = ur5_cos(q[3]);
-    const ur5_real s4 = ur5_sin(q[3]);
-    const ur5_real c5 = ur5_cos(q[4]);
-    const ur5_real s5 = ur5_sin(q[4]);
-    const ur5_real c6 = ur5_cos(q[5]);
-    const ur5_real s6 = ur5_sin(q[5]);
+    const ur5_real s2 = sn_[1];
+    const ur5_real c3 = cs_[2];
+    const ur5_real s3 = sn_[2];
+    const ur5_real c4 = cs_[3];
+    const ur5_real s4 = sn_[3];
+    const ur5_real c5 = cs_[4];
+    const ur5_real s5 = sn_[4];
+    const ur5_real c6 = cs_[5];
+    const ur5_real s6 = sn_[5];
     const ur5_real x0 = c2*s3;
     const ur5_real x1 = c3*s2;
     const ur5_real x2 = -c1*x0 - c1*x1;
@@ -3239,23 +3360,28 @@ static inline void ur5_forward_kinematics(const ur5_real q[6], ur5_real T[16])
  */
 static inline void ur5_kinetic_energy(const ur5_real q[6], const ur5_real qd[6], ur5_real k[1])
 {
+    ur5_real sn_[5], cs_[5];
+    {
+        const ur5_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_sincos_(a_, sn_, cs_, 5);
+    }
     const ur5_real x21 = ur5_R(0.0171364731454)*qd[5];
-    const ur5_real c2 = ur5_cos(q[1]);
-    const ur5_real s2 = ur5_sin(q[1]);
-    const ur5_real c3 = ur5_cos(q[2]);
-    const ur5_real s3 = ur5_sin(q[2]);
-    const ur5_real c4 = ur5_cos(q[3]);
+    const ur5_real c2 = cs_[0];
+    const ur5_real s2 = sn_[0];
+    const ur5_real c3 = cs_[1];
+    const ur5_real s3 = sn_[1];
+    const ur5_real c4 = cs_[2];
     const ur5_real x9 = ur5_R(0.001653980355)*c4;
     const ur5_real x10 = ur5_R(0.017784735)*c4;
-    const ur5_real s4 = ur5_sin(q[3]);
+    const ur5_real s4 = sn_[2];
     const ur5_real x7 = ur5_R(0.017784735)*s4;
     const ur5_real x8 = ur5_R(0.0139521246075)*s4;
-    const ur5_real c5 = ur5_cos(q[4]);
+    const ur5_real c5 = cs_[3];
     const ur5_real x23 = ur5_R(0.0171364731454)*c5;
-    const ur5_real s5 = ur5_sin(q[4]);
+    const ur5_real s5 = sn_[3];
     const ur5_real x20 = ur5_R(0.0171364731454)*s5;
-    const ur5_real c6 = ur5_cos(q[5]);
-    const ur5_real s6 = ur5_sin(q[5]);
+    const ur5_real c6 = cs_[4];
+    const ur5_real s6 = sn_[4];
     const ur5_real t0 = -c6 - s6;
     const ur5_real t1 = (-c6 + s6)*t0;
     const ur5_real x0 = ur5_R(0.0083427634273)*t1;
@@ -3379,12 +3505,17 @@ static inline void ur5_kinetic_energy(const ur5_real q[6], const ur5_real qd[6],
  */
 static inline void ur5_potential_energy(const ur5_real q[6], ur5_real u[1])
 {
-    const ur5_real c2 = ur5_cos(q[1]);
-    const ur5_real s2 = ur5_sin(q[1]);
-    const ur5_real c3 = ur5_cos(q[2]);
-    const ur5_real s3 = ur5_sin(q[2]);
-    const ur5_real c4 = ur5_cos(q[3]);
-    const ur5_real s4 = ur5_sin(q[3]);
+    ur5_real sn_[3], cs_[3];
+    {
+        const ur5_real a_[3] = { q[1], q[2], q[3] };
+        ur5_sincos_(a_, sn_, cs_, 3);
+    }
+    const ur5_real c2 = cs_[0];
+    const ur5_real s2 = sn_[0];
+    const ur5_real c3 = cs_[1];
+    const ur5_real s3 = sn_[1];
+    const ur5_real c4 = cs_[2];
+    const ur5_real s4 = sn_[2];
     const ur5_real x0 = c2*s3;
     const ur5_real x1 = c3*s2;
     const ur5_real x2 = (s2*s3 - c2*c3)*c4 - (-x0 - x1)*s4;
@@ -3397,18 +3528,23 @@ static inline void ur5_potential_energy(const ur5_real q[6], ur5_real u[1])
  */
 static inline void ur5_frame_placement_tool(const ur5_real q[6], ur5_real T[16])
 {
-    const ur5_real c1 = ur5_cos(q[0]);
-    const ur5_real s1 = ur5_sin(q[0]);
-    const ur5_real c2 = ur5_cos(q[1]);
-    const ur5_real s2 = ur5_sin(q[1]);
-    const ur5_real c3 = ur5_cos(q[2]);
-    const ur5_real s3 = ur5_sin(q[2]);
-    const ur5_real c4 = ur5_cos(q[3]);
-    const ur5_real s4 = ur5_sin(q[3]);
-    const ur5_real c5 = ur5_cos(q[4]);
-    const ur5_real s5 = ur5_sin(q[4]);
-    const ur5_real c6 = ur5_cos(q[5]);
-    const ur5_real s6 = ur5_sin(q[5]);
+    ur5_real sn_[6], cs_[6];
+    {
+        const ur5_real a_[6] = { q[0], q[1], q[2], q[3], q[4], q[5] };
+        ur5_sincos_(a_, sn_, cs_, 6);
+    }
+    const ur5_real c1 = cs_[0];
+    const ur5_real s1 = sn_[0];
+    const ur5_real c2 = cs_[1];
+    const ur5_real s2 = sn_[1];
+    const ur5_real c3 = cs_[2];
+    const ur5_real s3 = sn_[2];
+    const ur5_real c4 = cs_[3];
+    const ur5_real s4 = sn_[3];
+    const ur5_real c5 = cs_[4];
+    const ur5_real s5 = sn_[4];
+    const ur5_real c6 = cs_[5];
+    const ur5_real s6 = sn_[5];
     const ur5_real t0 = c1*c2;
     const ur5_real t1 = -c1*s2;
     const ur5_real t2 = c2*s1;
@@ -3469,18 +3605,23 @@ static inline void ur5_frame_placement_tool(const ur5_real q[6], ur5_real T[16])
  */
 static inline void ur5_frame_jacobian_tool(const ur5_real q[6], ur5_real J[36])
 {
-    const ur5_real c1 = ur5_cos(q[0]);
+    ur5_real sn_[5], cs_[5];
+    {
+        const ur5_real a_[5] = { q[0], q[1], q[2], q[3], q[4] };
+        ur5_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_real c1 = cs_[0];
     const ur5_real x1 = ur5_R(0.016149999999999998)*c1;
-    const ur5_real s1 = ur5_sin(q[0]);
+    const ur5_real s1 = sn_[0];
     const ur5_real x0 = ur5_R(0.016149999999999998)*s1;
-    const ur5_real c2 = ur5_cos(q[1]);
-    const ur5_real s2 = ur5_sin(q[1]);
-    const ur5_real c3 = ur5_cos(q[2]);
-    const ur5_real s3 = ur5_sin(q[2]);
-    const ur5_real c4 = ur5_cos(q[3]);
-    const ur5_real s4 = ur5_sin(q[3]);
-    const ur5_real c5 = ur5_cos(q[4]);
-    const ur5_real s5 = ur5_sin(q[4]);
+    const ur5_real c2 = cs_[1];
+    const ur5_real s2 = sn_[1];
+    const ur5_real c3 = cs_[2];
+    const ur5_real s3 = sn_[2];
+    const ur5_real c4 = cs_[3];
+    const ur5_real s4 = sn_[3];
+    const ur5_real c5 = cs_[4];
+    const ur5_real s5 = sn_[4];
     const ur5_real t0 = c1*c2;
     const ur5_real t1 = -c1*s2;
     const ur5_real t2 = c2*s1;
@@ -3567,18 +3708,23 @@ static inline void ur5_frame_jacobian_tool(const ur5_real q[6], ur5_real J[36])
  */
 static inline void ur5_frame_drift_tool(const ur5_real q[6], const ur5_real qd[6], ur5_real a[6])
 {
-    const ur5_real c1 = ur5_cos(q[0]);
-    const ur5_real s1 = ur5_sin(q[0]);
-    const ur5_real c2 = ur5_cos(q[1]);
-    const ur5_real s2 = ur5_sin(q[1]);
-    const ur5_real c3 = ur5_cos(q[2]);
-    const ur5_real s3 = ur5_sin(q[2]);
-    const ur5_real c4 = ur5_cos(q[3]);
-    const ur5_real s4 = ur5_sin(q[3]);
-    const ur5_real c5 = ur5_cos(q[4]);
-    const ur5_real s5 = ur5_sin(q[4]);
-    const ur5_real c6 = ur5_cos(q[5]);
-    const ur5_real s6 = ur5_sin(q[5]);
+    ur5_real sn_[6], cs_[6];
+    {
+        const ur5_real a_[6] = { q[0], q[1], q[2], q[3], q[4], q[5] };
+        ur5_sincos_(a_, sn_, cs_, 6);
+    }
+    const ur5_real c1 = cs_[0];
+    const ur5_real s1 = sn_[0];
+    const ur5_real c2 = cs_[1];
+    const ur5_real s2 = sn_[1];
+    const ur5_real c3 = cs_[2];
+    const ur5_real s3 = sn_[2];
+    const ur5_real c4 = cs_[3];
+    const ur5_real s4 = sn_[3];
+    const ur5_real c5 = cs_[4];
+    const ur5_real s5 = sn_[4];
+    const ur5_real c6 = cs_[5];
+    const ur5_real s6 = sn_[5];
     const ur5_real t0 = c1*c2;
     const ur5_real t1 = -c1*s2;
     const ur5_real t2 = c2*s1;
@@ -3676,16 +3822,21 @@ static inline void ur5_frame_drift_tool(const ur5_real q[6], const ur5_real qd[6
  */
 static inline void ur5_regressor(const ur5_real q[6], const ur5_real qd[6], const ur5_real qdd[6], ur5_real Y[432])
 {
-    const ur5_real c2 = ur5_cos(q[1]);
-    const ur5_real s2 = ur5_sin(q[1]);
-    const ur5_real c3 = ur5_cos(q[2]);
-    const ur5_real s3 = ur5_sin(q[2]);
-    const ur5_real c4 = ur5_cos(q[3]);
-    const ur5_real s4 = ur5_sin(q[3]);
-    const ur5_real c5 = ur5_cos(q[4]);
-    const ur5_real s5 = ur5_sin(q[4]);
-    const ur5_real c6 = ur5_cos(q[5]);
-    const ur5_real s6 = ur5_sin(q[5]);
+    ur5_real sn_[5], cs_[5];
+    {
+        const ur5_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_real c2 = cs_[0];
+    const ur5_real s2 = sn_[0];
+    const ur5_real c3 = cs_[1];
+    const ur5_real s3 = sn_[1];
+    const ur5_real c4 = cs_[2];
+    const ur5_real s4 = sn_[2];
+    const ur5_real c5 = cs_[3];
+    const ur5_real s5 = sn_[3];
+    const ur5_real c6 = cs_[4];
+    const ur5_real s6 = sn_[4];
     const ur5_real t0 = qd[0]*qd[0];
     const ur5_real x4 = ur5_R(0.016149999999999998)*t0;
     const ur5_real t1 = -qd[0]*s2;
@@ -4735,16 +4886,21 @@ static inline void ur5_regressor(const ur5_real q[6], const ur5_real qd[6], cons
  */
 static inline void ur5_base_regressor(const ur5_real q[6], const ur5_real qd[6], const ur5_real qdd[6], ur5_real Yb[288])
 {
-    const ur5_real c2 = ur5_cos(q[1]);
-    const ur5_real s2 = ur5_sin(q[1]);
-    const ur5_real c3 = ur5_cos(q[2]);
-    const ur5_real s3 = ur5_sin(q[2]);
-    const ur5_real c4 = ur5_cos(q[3]);
-    const ur5_real s4 = ur5_sin(q[3]);
-    const ur5_real c5 = ur5_cos(q[4]);
-    const ur5_real s5 = ur5_sin(q[4]);
-    const ur5_real c6 = ur5_cos(q[5]);
-    const ur5_real s6 = ur5_sin(q[5]);
+    ur5_real sn_[5], cs_[5];
+    {
+        const ur5_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_real c2 = cs_[0];
+    const ur5_real s2 = sn_[0];
+    const ur5_real c3 = cs_[1];
+    const ur5_real s3 = sn_[1];
+    const ur5_real c4 = cs_[2];
+    const ur5_real s4 = sn_[2];
+    const ur5_real c5 = cs_[3];
+    const ur5_real s5 = sn_[3];
+    const ur5_real c6 = cs_[4];
+    const ur5_real s6 = sn_[4];
     const ur5_real t0 = qd[0]*qd[0];
     const ur5_real x4 = ur5_R(0.016149999999999998)*t0;
     const ur5_real t1 = -qd[0]*s2;

@@ -166,22 +166,83 @@ static inline int ur5_dh_finite_(const ur5_dh_real *x, int n)
     return 1;
 }
 
+#if !defined(UR5_DH_REAL) && !defined(UR5_DH_USE_FLOAT) && !defined(ur5_dh_USE_FLOAT) && !defined(UR5_DH_LIBM_TRIG) && !defined(ur5_dh_LIBM_TRIG)
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
+ * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
+ * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
+static inline void ur5_dh_sincos_(const double *x, double *s, double *c, int n)
+{
+    int i;
+    int small = 1;
+    for (i = 0; i < n; ++i)
+        small &= fabs(x[i]) < 1e5;
+    if (small) {
+        for (i = 0; i < n; ++i) {
+            const double xi = x[i];
+            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
+            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
+            const double kd = k;
+            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
+            const double r1 = t - w;
+            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
+            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+            s[i] = fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
+            c[i] = ((k + 1) & 2) ? -ca : ca;
+        }
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
+    }
+}
+
+#else
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
+ * libm's (or the scalar type's) sin and cos. */
+static inline void ur5_dh_sincos_(const ur5_dh_real *x, ur5_dh_real *s, ur5_dh_real *c, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        s[i] = ur5_dh_sin(x[i]);
+        c[i] = ur5_dh_cos(x[i]);
+    }
+}
+
+#endif
+
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
  * (6.45)-(6.53), (6.114); 155 mul, 114 add, 0 div, calls: cos 5, sin 5.
  */
 static inline void ur5_dh_inverse_dynamics(const ur5_dh_real q[6], const ur5_dh_real qd[6], const ur5_dh_real qdd[6], ur5_dh_real tau[6])
 {
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
+    ur5_dh_real sn_[5], cs_[5];
+    {
+        const ur5_dh_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_dh_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_dh_real c2 = cs_[0];
+    const ur5_dh_real s2 = sn_[0];
+    const ur5_dh_real c3 = cs_[1];
+    const ur5_dh_real s3 = sn_[1];
+    const ur5_dh_real c4 = cs_[2];
     const ur5_dh_real x5 = ur5_dh_R(0.017784735)*c4;
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
-    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
-    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    const ur5_dh_real s4 = sn_[2];
+    const ur5_dh_real c5 = cs_[3];
+    const ur5_dh_real s5 = sn_[3];
+    const ur5_dh_real c6 = cs_[4];
+    const ur5_dh_real s6 = sn_[4];
     const ur5_dh_real t0 = qd[0]*s2;
     const ur5_dh_real t1 = qd[0]*c2;
     const ur5_dh_real x0 = qd[1]*t1;
@@ -304,29 +365,34 @@ static inline int ur5_dh_forward_dynamics(const ur5_dh_real q[6], const ur5_dh_r
 {
     ur5_dh_real M[36];
     ur5_dh_real h[6];
+    ur5_dh_real sn_[5], cs_[5];
     if (!ur5_dh_finite_(q, 6) || !ur5_dh_finite_(qd, 6) || !ur5_dh_finite_(tau, 6)) {  /* a diverged state */
         int i;
         for (i = 0; i < 6; ++i)
             qdd[i] = ur5_dh_nan_();
         return 2;
     }
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
+    {
+        const ur5_dh_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_dh_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_dh_real c2 = cs_[0];
+    const ur5_dh_real s2 = sn_[0];
+    const ur5_dh_real c3 = cs_[1];
+    const ur5_dh_real s3 = sn_[1];
+    const ur5_dh_real c4 = cs_[2];
     const ur5_dh_real x3 = ur5_dh_R(0.017784735)*c4;
     const ur5_dh_real x14 = ur5_dh_R(0.00194120382525)*c4;
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
+    const ur5_dh_real s4 = sn_[2];
     const ur5_dh_real x4 = ur5_dh_R(0.017784735)*s4;
     const ur5_dh_real x12 = -ur5_dh_R(0.00194120382525)*s4;
     const ur5_dh_real x13 = ur5_dh_R(0.0139521246075)*s4;
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
+    const ur5_dh_real c5 = cs_[3];
     const ur5_dh_real x23 = ur5_dh_R(0.0171364731454)*c5;
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
+    const ur5_dh_real s5 = sn_[3];
     const ur5_dh_real x22 = ur5_dh_R(0.0171364731454)*s5;
-    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
-    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    const ur5_dh_real c6 = cs_[4];
+    const ur5_dh_real s6 = sn_[4];
     const ur5_dh_real t0 = qd[0]*s2;
     const ur5_dh_real t1 = qd[0]*c2;
     const ur5_dh_real t2 = t0*t0;
@@ -649,21 +715,26 @@ static inline int ur5_dh_forward_dynamics(const ur5_dh_real q[6], const ur5_dh_r
  */
 static inline void ur5_dh_inverse_dynamics_derivatives(const ur5_dh_real q[6], const ur5_dh_real qd[6], const ur5_dh_real qdd[6], ur5_dh_real dtau_dq[36], ur5_dh_real dtau_dqd[36])
 {
+    ur5_dh_real sn_[5], cs_[5];
+    {
+        const ur5_dh_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_dh_sincos_(a_, sn_, cs_, 5);
+    }
     const ur5_dh_real x66 = ur5_dh_R(0.85)*qd[1];
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
+    const ur5_dh_real c2 = cs_[0];
     const ur5_dh_real x7 = ur5_dh_R(9.81)*c2;
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
+    const ur5_dh_real s2 = sn_[0];
     const ur5_dh_real x5 = ur5_dh_R(9.81)*s2;
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
+    const ur5_dh_real c3 = cs_[1];
+    const ur5_dh_real s3 = sn_[1];
+    const ur5_dh_real c4 = cs_[2];
     const ur5_dh_real x22 = ur5_dh_R(0.017784735)*c4;
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
+    const ur5_dh_real s4 = sn_[2];
     const ur5_dh_real x25 = ur5_dh_R(0.017784735)*s4;
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
-    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
-    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    const ur5_dh_real c5 = cs_[3];
+    const ur5_dh_real s5 = sn_[3];
+    const ur5_dh_real c6 = cs_[4];
+    const ur5_dh_real s6 = sn_[4];
     const ur5_dh_real t0 = qd[0]*s2;
     const ur5_dh_real t1 = qd[0]*c2;
     const ur5_dh_real x0 = qd[1]*t1;
@@ -1199,6 +1270,7 @@ static inline int ur5_dh_forward_dynamics_derivatives(const ur5_dh_real q[6], co
     ur5_dh_real qdd[6];
     ur5_dh_real dtau_dq[36];
     ur5_dh_real dtau_dqd[36];
+    ur5_dh_real sn_[5], cs_[5];
     if (!ur5_dh_finite_(q, 6) || !ur5_dh_finite_(qd, 6) || !ur5_dh_finite_(tau, 6)) {  /* a diverged state */
         int i;
         for (i = 0; i < 36; ++i)
@@ -1209,23 +1281,27 @@ static inline int ur5_dh_forward_dynamics_derivatives(const ur5_dh_real q[6], co
             Minv[i] = ur5_dh_nan_();
         return 2;
     }
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
+    {
+        const ur5_dh_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_dh_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_dh_real c2 = cs_[0];
+    const ur5_dh_real s2 = sn_[0];
+    const ur5_dh_real c3 = cs_[1];
+    const ur5_dh_real s3 = sn_[1];
+    const ur5_dh_real c4 = cs_[2];
     const ur5_dh_real x3 = ur5_dh_R(0.017784735)*c4;
     const ur5_dh_real x14 = ur5_dh_R(0.00194120382525)*c4;
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
+    const ur5_dh_real s4 = sn_[2];
     const ur5_dh_real x4 = ur5_dh_R(0.017784735)*s4;
     const ur5_dh_real x12 = -ur5_dh_R(0.00194120382525)*s4;
     const ur5_dh_real x13 = ur5_dh_R(0.0139521246075)*s4;
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
+    const ur5_dh_real c5 = cs_[3];
     const ur5_dh_real x23 = ur5_dh_R(0.0171364731454)*c5;
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
+    const ur5_dh_real s5 = sn_[3];
     const ur5_dh_real x22 = ur5_dh_R(0.0171364731454)*s5;
-    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
-    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    const ur5_dh_real c6 = cs_[4];
+    const ur5_dh_real s6 = sn_[4];
     const ur5_dh_real t0 = qd[0]*s2;
     const ur5_dh_real t1 = qd[0]*c2;
     const ur5_dh_real t2 = t0*t0;
@@ -1642,17 +1718,22 @@ static inline int ur5_dh_forward_dynamics_derivatives(const ur5_dh_real q[6], co
  */
 static inline void ur5_dh_inverse_dynamics_wrench(const ur5_dh_real q[6], const ur5_dh_real qd[6], const ur5_dh_real qdd[6], const ur5_dh_real f_tip[6], ur5_dh_real tau[6])
 {
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
+    ur5_dh_real sn_[5], cs_[5];
+    {
+        const ur5_dh_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_dh_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_dh_real c2 = cs_[0];
+    const ur5_dh_real s2 = sn_[0];
+    const ur5_dh_real c3 = cs_[1];
+    const ur5_dh_real s3 = sn_[1];
+    const ur5_dh_real c4 = cs_[2];
     const ur5_dh_real x5 = ur5_dh_R(0.017784735)*c4;
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
-    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
-    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    const ur5_dh_real s4 = sn_[2];
+    const ur5_dh_real c5 = cs_[3];
+    const ur5_dh_real s5 = sn_[3];
+    const ur5_dh_real c6 = cs_[4];
+    const ur5_dh_real s6 = sn_[4];
     const ur5_dh_real t0 = qd[0]*s2;
     const ur5_dh_real t1 = qd[0]*c2;
     const ur5_dh_real x0 = qd[1]*t1;
@@ -1790,23 +1871,28 @@ static inline void ur5_dh_inverse_dynamics_wrench(const ur5_dh_real q[6], const 
  */
 static inline void ur5_dh_mass_matrix(const ur5_dh_real q[6], ur5_dh_real M[36])
 {
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
+    ur5_dh_real sn_[5], cs_[5];
+    {
+        const ur5_dh_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_dh_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_dh_real c2 = cs_[0];
+    const ur5_dh_real s2 = sn_[0];
+    const ur5_dh_real c3 = cs_[1];
+    const ur5_dh_real s3 = sn_[1];
+    const ur5_dh_real c4 = cs_[2];
     const ur5_dh_real x10 = ur5_dh_R(0.00194120382525)*c4;
     const ur5_dh_real x11 = ur5_dh_R(0.017784735)*c4;
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
+    const ur5_dh_real s4 = sn_[2];
     const ur5_dh_real x7 = ur5_dh_R(0.017784735)*s4;
     const ur5_dh_real x8 = -ur5_dh_R(0.00194120382525)*s4;
     const ur5_dh_real x9 = ur5_dh_R(0.0139521246075)*s4;
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
+    const ur5_dh_real c5 = cs_[3];
     const ur5_dh_real x20 = ur5_dh_R(0.0171364731454)*c5;
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
+    const ur5_dh_real s5 = sn_[3];
     const ur5_dh_real x19 = ur5_dh_R(0.0171364731454)*s5;
-    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
-    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    const ur5_dh_real c6 = cs_[4];
+    const ur5_dh_real s6 = sn_[4];
     const ur5_dh_real t0 = c6 + s6;
     const ur5_dh_real t1 = (-s6 + c6)*t0;
     const ur5_dh_real x0 = ur5_dh_R(0.0083427634273)*t1;
@@ -1956,23 +2042,28 @@ static inline void ur5_dh_mass_matrix(const ur5_dh_real q[6], ur5_dh_real M[36])
  */
 static inline void ur5_dh_dynamics_terms(const ur5_dh_real q[6], const ur5_dh_real qd[6], ur5_dh_real M[36], ur5_dh_real h[6])
 {
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
+    ur5_dh_real sn_[5], cs_[5];
+    {
+        const ur5_dh_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_dh_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_dh_real c2 = cs_[0];
+    const ur5_dh_real s2 = sn_[0];
+    const ur5_dh_real c3 = cs_[1];
+    const ur5_dh_real s3 = sn_[1];
+    const ur5_dh_real c4 = cs_[2];
     const ur5_dh_real x3 = ur5_dh_R(0.017784735)*c4;
     const ur5_dh_real x14 = ur5_dh_R(0.00194120382525)*c4;
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
+    const ur5_dh_real s4 = sn_[2];
     const ur5_dh_real x4 = ur5_dh_R(0.017784735)*s4;
     const ur5_dh_real x12 = -ur5_dh_R(0.00194120382525)*s4;
     const ur5_dh_real x13 = ur5_dh_R(0.0139521246075)*s4;
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
+    const ur5_dh_real c5 = cs_[3];
     const ur5_dh_real x23 = ur5_dh_R(0.0171364731454)*c5;
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
+    const ur5_dh_real s5 = sn_[3];
     const ur5_dh_real x22 = ur5_dh_R(0.0171364731454)*s5;
-    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
-    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    const ur5_dh_real c6 = cs_[4];
+    const ur5_dh_real s6 = sn_[4];
     const ur5_dh_real t0 = qd[0]*s2;
     const ur5_dh_real t1 = qd[0]*c2;
     const ur5_dh_real t2 = t0*t0;
@@ -2221,18 +2312,23 @@ static inline void ur5_dh_dynamics_terms(const ur5_dh_real q[6], const ur5_dh_re
  */
 static inline void ur5_dh_velocity_terms(const ur5_dh_real q[6], const ur5_dh_real qd[6], ur5_dh_real V[6])
 {
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
+    ur5_dh_real sn_[5], cs_[5];
+    {
+        const ur5_dh_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_dh_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_dh_real c2 = cs_[0];
+    const ur5_dh_real s2 = sn_[0];
+    const ur5_dh_real c3 = cs_[1];
     const ur5_dh_real x2 = ur5_dh_R(0.425)*c3;
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
+    const ur5_dh_real s3 = sn_[1];
+    const ur5_dh_real c4 = cs_[2];
     const ur5_dh_real x1 = ur5_dh_R(0.017784735)*c4;
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
-    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
-    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    const ur5_dh_real s4 = sn_[2];
+    const ur5_dh_real c5 = cs_[3];
+    const ur5_dh_real s5 = sn_[3];
+    const ur5_dh_real c6 = cs_[4];
+    const ur5_dh_real s6 = sn_[4];
     const ur5_dh_real t0 = qd[0]*s2;
     const ur5_dh_real t1 = qd[0]*c2;
     const ur5_dh_real t2 = t0*t0;
@@ -2336,13 +2432,18 @@ static inline void ur5_dh_velocity_terms(const ur5_dh_real q[6], const ur5_dh_re
  */
 static inline void ur5_dh_gravity_terms(const ur5_dh_real q[6], ur5_dh_real G[6])
 {
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
+    ur5_dh_real sn_[3], cs_[3];
+    {
+        const ur5_dh_real a_[3] = { q[1], q[2], q[3] };
+        ur5_dh_sincos_(a_, sn_, cs_, 3);
+    }
+    const ur5_dh_real c2 = cs_[0];
+    const ur5_dh_real s2 = sn_[0];
+    const ur5_dh_real c3 = cs_[1];
+    const ur5_dh_real s3 = sn_[1];
+    const ur5_dh_real c4 = cs_[2];
     const ur5_dh_real x1 = ur5_dh_R(0.17446825035)*c4;
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
+    const ur5_dh_real s4 = sn_[2];
     const ur5_dh_real x0 = ur5_dh_R(0.17446825035)*s4;
     const ur5_dh_real t0 = -ur5_dh_R(15.68382848775) + x0;
     const ur5_dh_real t1 = c3*t0 + s3*x1;
@@ -2381,21 +2482,26 @@ static inline void ur5_dh_friction_terms(const ur5_dh_real qd[6], ur5_dh_real F[
  */
 static inline void ur5_dh_coriolis_coefficients(const ur5_dh_real q[6], ur5_dh_real B[90])
 {
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
+    ur5_dh_real sn_[5], cs_[5];
+    {
+        const ur5_dh_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_dh_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_dh_real c2 = cs_[0];
+    const ur5_dh_real s2 = sn_[0];
+    const ur5_dh_real c3 = cs_[1];
+    const ur5_dh_real s3 = sn_[1];
+    const ur5_dh_real c4 = cs_[2];
     const ur5_dh_real x20 = ur5_dh_R(0.0139521246075)*c4;
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
+    const ur5_dh_real s4 = sn_[2];
     const ur5_dh_real x18 = ur5_dh_R(0.03556947)*s4;
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
+    const ur5_dh_real c5 = cs_[3];
     const ur5_dh_real x12 = ur5_dh_R(2.0)*c5;
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
-    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
+    const ur5_dh_real s5 = sn_[3];
+    const ur5_dh_real c6 = cs_[4];
     const ur5_dh_real x9 = ur5_dh_R(0.033822)*c6;
     const ur5_dh_real x11 = ur5_dh_R(0.0004509462908)*c6;
-    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    const ur5_dh_real s6 = sn_[4];
     const ur5_dh_real x10 = ur5_dh_R(0.033822)*s6;
     const ur5_dh_real t0 = -c2*s3 - c3*s2;
     const ur5_dh_real t1 = s2*s3 - c2*c3;
@@ -2641,21 +2747,26 @@ static inline void ur5_dh_coriolis_coefficients(const ur5_dh_real q[6], ur5_dh_r
  */
 static inline void ur5_dh_centrifugal_coefficients(const ur5_dh_real q[6], ur5_dh_real C[36])
 {
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
+    ur5_dh_real sn_[5], cs_[5];
+    {
+        const ur5_dh_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_dh_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_dh_real c2 = cs_[0];
+    const ur5_dh_real s2 = sn_[0];
+    const ur5_dh_real c3 = cs_[1];
     const ur5_dh_real x4 = ur5_dh_R(0.425)*c3;
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
+    const ur5_dh_real s3 = sn_[1];
     const ur5_dh_real x3 = ur5_dh_R(0.425)*s3;
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
+    const ur5_dh_real c4 = cs_[2];
     const ur5_dh_real x1 = ur5_dh_R(0.017784735)*c4;
     const ur5_dh_real x10 = ur5_dh_R(0.00697606230375)*c4;
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
+    const ur5_dh_real s4 = sn_[2];
     const ur5_dh_real x0 = ur5_dh_R(0.017784735)*s4;
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
-    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
-    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    const ur5_dh_real c5 = cs_[3];
+    const ur5_dh_real s5 = sn_[3];
+    const ur5_dh_real c6 = cs_[4];
+    const ur5_dh_real s6 = sn_[4];
     const ur5_dh_real t0 = -ur5_dh_R(1.598759275) + x0;
     const ur5_dh_real x2 = c3*x1;
     const ur5_dh_real t1 = -x2 + s3*t0;
@@ -2804,6 +2915,11 @@ static inline void ur5_dh_centrifugal_coefficients(const ur5_dh_real q[6], ur5_d
  */
 static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_real qd[6], ur5_dh_real Cm[36])
 {
+    ur5_dh_real sn_[5], cs_[5];
+    {
+        const ur5_dh_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_dh_sincos_(a_, sn_, cs_, 5);
+    }
     const ur5_dh_real t10 = ur5_dh_R(0.5)*qd[0];
     const ur5_dh_real t11 = ur5_dh_R(0.5)*qd[1];
     const ur5_dh_real x18 = ur5_dh_R(0.85)*t11;
@@ -2811,16 +2927,16 @@ static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_r
     const ur5_dh_real t13 = ur5_dh_R(0.5)*qd[3];
     const ur5_dh_real t14 = ur5_dh_R(0.5)*qd[4];
     const ur5_dh_real t15 = ur5_dh_R(0.5)*qd[5];
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
-    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
-    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    const ur5_dh_real c2 = cs_[0];
+    const ur5_dh_real s2 = sn_[0];
+    const ur5_dh_real c3 = cs_[1];
+    const ur5_dh_real s3 = sn_[1];
+    const ur5_dh_real c4 = cs_[2];
+    const ur5_dh_real s4 = sn_[2];
+    const ur5_dh_real c5 = cs_[3];
+    const ur5_dh_real s5 = sn_[3];
+    const ur5_dh_real c6 = cs_[4];
+    const ur5_dh_real s6 = sn_[4];
     const ur5_dh_real t0 = -c2*s3 - c3*s2;
     const ur5_dh_real t1 = s2*s3 - c2*c3;
     const ur5_dh_real t2 = c4*t0 + s4*t1;
@@ -3065,18 +3181,23 @@ static inline void ur5_dh_coriolis_matrix(const ur5_dh_real q[6], const ur5_dh_r
  */
 static inline void ur5_dh_forward_kinematics(const ur5_dh_real q[6], ur5_dh_real T[16])
 {
-    const ur5_dh_real c1 = ur5_dh_cos(q[0]);
-    const ur5_dh_real s1 = ur5_dh_sin(q[0]);
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
-    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
-    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    ur5_dh_real sn_[6], cs_[6];
+    {
+        const ur5_dh_real a_[6] = { q[0], q[1], q[2], q[3], q[4], q[5] };
+        ur5_dh_sincos_(a_, sn_, cs_, 6);
+    }
+    const ur5_dh_real c1 = cs_[0];
+    const ur5_dh_real s1 = sn_[0];
+    const ur5_dh_real c2 = cs_[1];
+    const ur5_dh_real s2 = sn_[1];
+    const ur5_dh_real c3 = cs_[2];
+    const ur5_dh_real s3 = sn_[2];
+    const ur5_dh_real c4 = cs_[3];
+    const ur5_dh_real s4 = sn_[3];
+    const ur5_dh_real c5 = cs_[4];
+    const ur5_dh_real s5 = sn_[4];
+    const ur5_dh_real c6 = cs_[5];
+    const ur5_dh_real s6 = sn_[5];
     const ur5_dh_real x0 = c2*s3;
     const ur5_dh_real x1 = c3*s2;
     const ur5_dh_real x2 = c1*x0 + c1*x1;
@@ -3136,24 +3257,29 @@ static inline void ur5_dh_forward_kinematics(const ur5_dh_real q[6], ur5_dh_real
  */
 static inline void ur5_dh_kinetic_energy(const ur5_dh_real q[6], const ur5_dh_real qd[6], ur5_dh_real k[1])
 {
+    ur5_dh_real sn_[5], cs_[5];
+    {
+        const ur5_dh_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_dh_sincos_(a_, sn_, cs_, 5);
+    }
     const ur5_dh_real x20 = ur5_dh_R(0.0171364731454)*qd[5];
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
+    const ur5_dh_real c2 = cs_[0];
+    const ur5_dh_real s2 = sn_[0];
+    const ur5_dh_real c3 = cs_[1];
+    const ur5_dh_real s3 = sn_[1];
+    const ur5_dh_real c4 = cs_[2];
     const ur5_dh_real x10 = ur5_dh_R(0.00194120382525)*c4;
     const ur5_dh_real x11 = ur5_dh_R(0.017784735)*c4;
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
+    const ur5_dh_real s4 = sn_[2];
     const ur5_dh_real x7 = ur5_dh_R(0.017784735)*s4;
     const ur5_dh_real x8 = -ur5_dh_R(0.00194120382525)*s4;
     const ur5_dh_real x9 = ur5_dh_R(0.0139521246075)*s4;
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
+    const ur5_dh_real c5 = cs_[3];
     const ur5_dh_real x22 = ur5_dh_R(0.0171364731454)*c5;
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
+    const ur5_dh_real s5 = sn_[3];
     const ur5_dh_real x19 = ur5_dh_R(0.0171364731454)*s5;
-    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
-    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    const ur5_dh_real c6 = cs_[4];
+    const ur5_dh_real s6 = sn_[4];
     const ur5_dh_real t0 = c6 + s6;
     const ur5_dh_real t1 = (-s6 + c6)*t0;
     const ur5_dh_real x0 = ur5_dh_R(0.0083427634273)*t1;
@@ -3270,12 +3396,17 @@ static inline void ur5_dh_kinetic_energy(const ur5_dh_real q[6], const ur5_dh_re
  */
 static inline void ur5_dh_potential_energy(const ur5_dh_real q[6], ur5_dh_real u[1])
 {
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
+    ur5_dh_real sn_[3], cs_[3];
+    {
+        const ur5_dh_real a_[3] = { q[1], q[2], q[3] };
+        ur5_dh_sincos_(a_, sn_, cs_, 3);
+    }
+    const ur5_dh_real c2 = cs_[0];
+    const ur5_dh_real s2 = sn_[0];
+    const ur5_dh_real c3 = cs_[1];
+    const ur5_dh_real s3 = sn_[1];
+    const ur5_dh_real c4 = cs_[2];
+    const ur5_dh_real s4 = sn_[2];
     const ur5_dh_real x0 = c2*s3;
     const ur5_dh_real x1 = c3*s2;
     const ur5_dh_real x2 = (x0 + x1)*s4 - (c2*c3 - s2*s3)*c4;
@@ -3288,18 +3419,23 @@ static inline void ur5_dh_potential_energy(const ur5_dh_real q[6], ur5_dh_real u
  */
 static inline void ur5_dh_frame_placement_tool(const ur5_dh_real q[6], ur5_dh_real T[16])
 {
-    const ur5_dh_real c1 = ur5_dh_cos(q[0]);
-    const ur5_dh_real s1 = ur5_dh_sin(q[0]);
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
-    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
-    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    ur5_dh_real sn_[6], cs_[6];
+    {
+        const ur5_dh_real a_[6] = { q[0], q[1], q[2], q[3], q[4], q[5] };
+        ur5_dh_sincos_(a_, sn_, cs_, 6);
+    }
+    const ur5_dh_real c1 = cs_[0];
+    const ur5_dh_real s1 = sn_[0];
+    const ur5_dh_real c2 = cs_[1];
+    const ur5_dh_real s2 = sn_[1];
+    const ur5_dh_real c3 = cs_[2];
+    const ur5_dh_real s3 = sn_[2];
+    const ur5_dh_real c4 = cs_[3];
+    const ur5_dh_real s4 = sn_[3];
+    const ur5_dh_real c5 = cs_[4];
+    const ur5_dh_real s5 = sn_[4];
+    const ur5_dh_real c6 = cs_[5];
+    const ur5_dh_real s6 = sn_[5];
     const ur5_dh_real t0 = -c1*c2;
     const ur5_dh_real t1 = c1*s2;
     const ur5_dh_real t2 = -c2*s1;
@@ -3361,16 +3497,21 @@ static inline void ur5_dh_frame_placement_tool(const ur5_dh_real q[6], ur5_dh_re
  */
 static inline void ur5_dh_frame_jacobian_tool(const ur5_dh_real q[6], ur5_dh_real J[36])
 {
-    const ur5_dh_real c1 = ur5_dh_cos(q[0]);
-    const ur5_dh_real s1 = ur5_dh_sin(q[0]);
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
+    ur5_dh_real sn_[5], cs_[5];
+    {
+        const ur5_dh_real a_[5] = { q[0], q[1], q[2], q[3], q[4] };
+        ur5_dh_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_dh_real c1 = cs_[0];
+    const ur5_dh_real s1 = sn_[0];
+    const ur5_dh_real c2 = cs_[1];
+    const ur5_dh_real s2 = sn_[1];
+    const ur5_dh_real c3 = cs_[2];
+    const ur5_dh_real s3 = sn_[2];
+    const ur5_dh_real c4 = cs_[3];
+    const ur5_dh_real s4 = sn_[3];
+    const ur5_dh_real c5 = cs_[4];
+    const ur5_dh_real s5 = sn_[4];
     const ur5_dh_real t0 = -c1*c2;
     const ur5_dh_real x0 = ur5_dh_R(0.425)*t0;
     const ur5_dh_real t1 = c1*s2;
@@ -3467,18 +3608,23 @@ static inline void ur5_dh_frame_jacobian_tool(const ur5_dh_real q[6], ur5_dh_rea
  */
 static inline void ur5_dh_frame_drift_tool(const ur5_dh_real q[6], const ur5_dh_real qd[6], ur5_dh_real a[6])
 {
-    const ur5_dh_real c1 = ur5_dh_cos(q[0]);
-    const ur5_dh_real s1 = ur5_dh_sin(q[0]);
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
-    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
-    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    ur5_dh_real sn_[6], cs_[6];
+    {
+        const ur5_dh_real a_[6] = { q[0], q[1], q[2], q[3], q[4], q[5] };
+        ur5_dh_sincos_(a_, sn_, cs_, 6);
+    }
+    const ur5_dh_real c1 = cs_[0];
+    const ur5_dh_real s1 = sn_[0];
+    const ur5_dh_real c2 = cs_[1];
+    const ur5_dh_real s2 = sn_[1];
+    const ur5_dh_real c3 = cs_[2];
+    const ur5_dh_real s3 = sn_[2];
+    const ur5_dh_real c4 = cs_[3];
+    const ur5_dh_real s4 = sn_[3];
+    const ur5_dh_real c5 = cs_[4];
+    const ur5_dh_real s5 = sn_[4];
+    const ur5_dh_real c6 = cs_[5];
+    const ur5_dh_real s6 = sn_[5];
     const ur5_dh_real t0 = -c1*c2;
     const ur5_dh_real t1 = c1*s2;
     const ur5_dh_real t2 = -c2*s1;
@@ -3580,20 +3726,25 @@ static inline void ur5_dh_frame_drift_tool(const ur5_dh_real q[6], const ur5_dh_
  */
 static inline void ur5_dh_jacobian(const ur5_dh_real q[6], ur5_dh_real J[36])
 {
-    const ur5_dh_real c1 = ur5_dh_cos(q[0]);
-    const ur5_dh_real s1 = ur5_dh_sin(q[0]);
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
+    ur5_dh_real sn_[5], cs_[5];
+    {
+        const ur5_dh_real a_[5] = { q[0], q[1], q[2], q[3], q[4] };
+        ur5_dh_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_dh_real c1 = cs_[0];
+    const ur5_dh_real s1 = sn_[0];
+    const ur5_dh_real c2 = cs_[1];
     const ur5_dh_real x1 = ur5_dh_R(0.425)*c2;
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
+    const ur5_dh_real s2 = sn_[1];
     const ur5_dh_real x15 = ur5_dh_R(0.425)*s2;
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
+    const ur5_dh_real c3 = cs_[2];
+    const ur5_dh_real s3 = sn_[2];
+    const ur5_dh_real c4 = cs_[3];
     const ur5_dh_real x12 = ur5_dh_R(0.09465)*c4;
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
+    const ur5_dh_real s4 = sn_[3];
+    const ur5_dh_real c5 = cs_[4];
     const ur5_dh_real x28 = ur5_dh_R(0.0823)*c5;
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
+    const ur5_dh_real s5 = sn_[4];
     const ur5_dh_real x14 = ur5_dh_R(0.0823)*s5;
     const ur5_dh_real x0 = c1*c5;
     const ur5_dh_real x2 = c2*c3;
@@ -3695,30 +3846,35 @@ static inline int ur5_dh_cartesian_mass_matrix(const ur5_dh_real q[6], ur5_dh_re
 {
     ur5_dh_real J[36];
     ur5_dh_real M[36];
-    const ur5_dh_real c1 = ur5_dh_cos(q[0]);
-    const ur5_dh_real s1 = ur5_dh_sin(q[0]);
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
+    ur5_dh_real sn_[6], cs_[6];
+    {
+        const ur5_dh_real a_[6] = { q[0], q[1], q[2], q[3], q[4], q[5] };
+        ur5_dh_sincos_(a_, sn_, cs_, 6);
+    }
+    const ur5_dh_real c1 = cs_[0];
+    const ur5_dh_real s1 = sn_[0];
+    const ur5_dh_real c2 = cs_[1];
     const ur5_dh_real x24 = ur5_dh_R(0.425)*c2;
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
+    const ur5_dh_real s2 = sn_[1];
     const ur5_dh_real x35 = ur5_dh_R(0.425)*s2;
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
+    const ur5_dh_real c3 = cs_[2];
+    const ur5_dh_real s3 = sn_[2];
+    const ur5_dh_real c4 = cs_[3];
     const ur5_dh_real x10 = ur5_dh_R(0.00194120382525)*c4;
     const ur5_dh_real x11 = ur5_dh_R(0.017784735)*c4;
     const ur5_dh_real x34 = ur5_dh_R(0.09465)*c4;
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
+    const ur5_dh_real s4 = sn_[3];
     const ur5_dh_real x7 = ur5_dh_R(0.017784735)*s4;
     const ur5_dh_real x8 = -ur5_dh_R(0.00194120382525)*s4;
     const ur5_dh_real x9 = ur5_dh_R(0.0139521246075)*s4;
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
+    const ur5_dh_real c5 = cs_[4];
     const ur5_dh_real x48 = ur5_dh_R(0.0823)*c5;
     const ur5_dh_real x68 = ur5_dh_R(0.0171364731454)*c5;
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
+    const ur5_dh_real s5 = sn_[4];
     const ur5_dh_real x19 = ur5_dh_R(0.0171364731454)*s5;
     const ur5_dh_real x32 = ur5_dh_R(0.0823)*s5;
-    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
-    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    const ur5_dh_real c6 = cs_[5];
+    const ur5_dh_real s6 = sn_[5];
     const ur5_dh_real t0 = c6 + s6;
     const ur5_dh_real t1 = (-s6 + c6)*t0;
     const ur5_dh_real x0 = ur5_dh_R(0.0083427634273)*t1;
@@ -4339,32 +4495,37 @@ static inline int ur5_dh_cartesian_velocity_terms(const ur5_dh_real q[6], const 
     ur5_dh_real M[36];
     ur5_dh_real V[6];
     ur5_dh_real Jdqd[6];
-    const ur5_dh_real c1 = ur5_dh_cos(q[0]);
-    const ur5_dh_real s1 = ur5_dh_sin(q[0]);
+    ur5_dh_real sn_[6], cs_[6];
+    {
+        const ur5_dh_real a_[6] = { q[0], q[1], q[2], q[3], q[4], q[5] };
+        ur5_dh_sincos_(a_, sn_, cs_, 6);
+    }
+    const ur5_dh_real c1 = cs_[0];
+    const ur5_dh_real s1 = sn_[0];
     const ur5_dh_real x68 = ur5_dh_R(0.10915)*s1;
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
+    const ur5_dh_real c2 = cs_[1];
     const ur5_dh_real x24 = ur5_dh_R(0.425)*c2;
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
+    const ur5_dh_real s2 = sn_[1];
     const ur5_dh_real x43 = ur5_dh_R(0.425)*s2;
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
+    const ur5_dh_real c3 = cs_[2];
     const ur5_dh_real x3 = ur5_dh_R(0.425)*c3;
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
+    const ur5_dh_real s3 = sn_[2];
+    const ur5_dh_real c4 = cs_[3];
     const ur5_dh_real x1 = ur5_dh_R(0.017784735)*c4;
     const ur5_dh_real x13 = ur5_dh_R(0.00194120382525)*c4;
     const ur5_dh_real x113 = ur5_dh_R(0.09465)*c4;
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
+    const ur5_dh_real s4 = sn_[3];
     const ur5_dh_real x2 = ur5_dh_R(0.017784735)*s4;
     const ur5_dh_real x11 = -ur5_dh_R(0.00194120382525)*s4;
     const ur5_dh_real x12 = ur5_dh_R(0.0139521246075)*s4;
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
+    const ur5_dh_real c5 = cs_[4];
     const ur5_dh_real x107 = ur5_dh_R(0.0823)*c5;
     const ur5_dh_real x111 = ur5_dh_R(0.0171364731454)*c5;
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
+    const ur5_dh_real s5 = sn_[4];
     const ur5_dh_real x21 = ur5_dh_R(0.0171364731454)*s5;
     const ur5_dh_real x53 = ur5_dh_R(0.0823)*s5;
-    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
-    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    const ur5_dh_real c6 = cs_[5];
+    const ur5_dh_real s6 = sn_[5];
     const ur5_dh_real t0 = qd[0]*s2;
     const ur5_dh_real t1 = qd[0]*c2;
     const ur5_dh_real t2 = t0*t0;
@@ -4982,22 +5143,27 @@ static inline int ur5_dh_cartesian_gravity_terms(const ur5_dh_real q[6], ur5_dh_
 {
     ur5_dh_real J[36];
     ur5_dh_real G[6];
-    const ur5_dh_real c1 = ur5_dh_cos(q[0]);
-    const ur5_dh_real s1 = ur5_dh_sin(q[0]);
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
+    ur5_dh_real sn_[5], cs_[5];
+    {
+        const ur5_dh_real a_[5] = { q[0], q[1], q[2], q[3], q[4] };
+        ur5_dh_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_dh_real c1 = cs_[0];
+    const ur5_dh_real s1 = sn_[0];
+    const ur5_dh_real c2 = cs_[1];
     const ur5_dh_real x12 = ur5_dh_R(0.425)*c2;
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
+    const ur5_dh_real s2 = sn_[1];
     const ur5_dh_real x21 = ur5_dh_R(0.425)*s2;
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
+    const ur5_dh_real c3 = cs_[2];
+    const ur5_dh_real s3 = sn_[2];
+    const ur5_dh_real c4 = cs_[3];
     const ur5_dh_real x1 = ur5_dh_R(0.17446825035)*c4;
     const ur5_dh_real x20 = ur5_dh_R(0.09465)*c4;
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
+    const ur5_dh_real s4 = sn_[3];
     const ur5_dh_real x0 = ur5_dh_R(0.17446825035)*s4;
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
+    const ur5_dh_real c5 = cs_[4];
     const ur5_dh_real x34 = ur5_dh_R(0.0823)*c5;
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
+    const ur5_dh_real s5 = sn_[4];
     const ur5_dh_real x18 = ur5_dh_R(0.0823)*s5;
     const ur5_dh_real t0 = -ur5_dh_R(15.68382848775) + x0;
     const ur5_dh_real t1 = c3*t0 + s3*x1;
@@ -5267,36 +5433,41 @@ static inline int ur5_dh_cartesian_coriolis_coefficients(const ur5_dh_real q[6],
     ur5_dh_real M[36];
     ur5_dh_real B[90];
     ur5_dh_real H[90];
-    const ur5_dh_real c1 = ur5_dh_cos(q[0]);
-    const ur5_dh_real s1 = ur5_dh_sin(q[0]);
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
+    ur5_dh_real sn_[6], cs_[6];
+    {
+        const ur5_dh_real a_[6] = { q[0], q[1], q[2], q[3], q[4], q[5] };
+        ur5_dh_sincos_(a_, sn_, cs_, 6);
+    }
+    const ur5_dh_real c1 = cs_[0];
+    const ur5_dh_real s1 = sn_[0];
+    const ur5_dh_real c2 = cs_[1];
     const ur5_dh_real x55 = ur5_dh_R(0.425)*c2;
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
+    const ur5_dh_real s2 = sn_[1];
     const ur5_dh_real x27 = ur5_dh_R(0.85)*s2;
     const ur5_dh_real x66 = ur5_dh_R(0.425)*s2;
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
+    const ur5_dh_real c3 = cs_[2];
+    const ur5_dh_real s3 = sn_[2];
+    const ur5_dh_real c4 = cs_[3];
     const ur5_dh_real x10 = ur5_dh_R(0.00194120382525)*c4;
     const ur5_dh_real x11 = ur5_dh_R(0.017784735)*c4;
     const ur5_dh_real x48 = ur5_dh_R(0.0139521246075)*c4;
     const ur5_dh_real x124 = ur5_dh_R(0.1893)*c4;
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
+    const ur5_dh_real s4 = sn_[3];
     const ur5_dh_real x7 = ur5_dh_R(0.017784735)*s4;
     const ur5_dh_real x8 = -ur5_dh_R(0.00194120382525)*s4;
     const ur5_dh_real x9 = ur5_dh_R(0.0139521246075)*s4;
     const ur5_dh_real x46 = ur5_dh_R(0.03556947)*s4;
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
+    const ur5_dh_real c5 = cs_[4];
     const ur5_dh_real x40 = ur5_dh_R(2.0)*c5;
     const ur5_dh_real x117 = ur5_dh_R(0.0171364731454)*c5;
     const ur5_dh_real x122 = ur5_dh_R(0.1646)*c5;
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
+    const ur5_dh_real s5 = sn_[4];
     const ur5_dh_real x19 = ur5_dh_R(0.0171364731454)*s5;
     const ur5_dh_real x118 = ur5_dh_R(0.1646)*s5;
-    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
+    const ur5_dh_real c6 = cs_[5];
     const ur5_dh_real x37 = ur5_dh_R(0.033822)*c6;
     const ur5_dh_real x39 = ur5_dh_R(0.0004509462908)*c6;
-    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    const ur5_dh_real s6 = sn_[5];
     const ur5_dh_real x38 = ur5_dh_R(0.033822)*s6;
     const ur5_dh_real t0 = c6 + s6;
     const ur5_dh_real t1 = (-s6 + c6)*t0;
@@ -6565,34 +6736,39 @@ static inline int ur5_dh_cartesian_centrifugal_coefficients(const ur5_dh_real q[
     ur5_dh_real M[36];
     ur5_dh_real C[36];
     ur5_dh_real H[36];
-    const ur5_dh_real c1 = ur5_dh_cos(q[0]);
-    const ur5_dh_real s1 = ur5_dh_sin(q[0]);
+    ur5_dh_real sn_[6], cs_[6];
+    {
+        const ur5_dh_real a_[6] = { q[0], q[1], q[2], q[3], q[4], q[5] };
+        ur5_dh_sincos_(a_, sn_, cs_, 6);
+    }
+    const ur5_dh_real c1 = cs_[0];
+    const ur5_dh_real s1 = sn_[0];
     const ur5_dh_real x76 = ur5_dh_R(0.10915)*s1;
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
+    const ur5_dh_real c2 = cs_[1];
     const ur5_dh_real x45 = ur5_dh_R(0.425)*c2;
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
+    const ur5_dh_real s2 = sn_[1];
     const ur5_dh_real x59 = ur5_dh_R(0.425)*s2;
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
+    const ur5_dh_real c3 = cs_[2];
     const ur5_dh_real x32 = ur5_dh_R(0.425)*c3;
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
+    const ur5_dh_real s3 = sn_[2];
     const ur5_dh_real x31 = ur5_dh_R(0.425)*s3;
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
+    const ur5_dh_real c4 = cs_[3];
     const ur5_dh_real x8 = ur5_dh_R(0.00697606230375)*c4;
     const ur5_dh_real x12 = ur5_dh_R(0.00194120382525)*c4;
     const ur5_dh_real x13 = ur5_dh_R(0.017784735)*c4;
     const ur5_dh_real x55 = ur5_dh_R(0.09465)*c4;
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
+    const ur5_dh_real s4 = sn_[3];
     const ur5_dh_real x7 = ur5_dh_R(0.017784735)*s4;
     const ur5_dh_real x9 = ur5_dh_R(0.00194120382525)*s4;
     const ur5_dh_real x11 = ur5_dh_R(0.0139521246075)*s4;
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
+    const ur5_dh_real c5 = cs_[4];
     const ur5_dh_real x75 = ur5_dh_R(0.0823)*c5;
     const ur5_dh_real x105 = ur5_dh_R(0.0171364731454)*c5;
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
+    const ur5_dh_real s5 = sn_[4];
     const ur5_dh_real x23 = ur5_dh_R(0.0171364731454)*s5;
     const ur5_dh_real x54 = ur5_dh_R(0.0823)*s5;
-    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
-    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    const ur5_dh_real c6 = cs_[5];
+    const ur5_dh_real s6 = sn_[5];
     const ur5_dh_real t0 = c6 + s6;
     const ur5_dh_real t1 = (-s6 + c6)*t0;
     const ur5_dh_real x0 = ur5_dh_R(0.0083427634273)*t1;
@@ -7334,16 +7510,21 @@ static inline int ur5_dh_cartesian_centrifugal_coefficients(const ur5_dh_real q[
  */
 static inline void ur5_dh_regressor(const ur5_dh_real q[6], const ur5_dh_real qd[6], const ur5_dh_real qdd[6], ur5_dh_real Y[432])
 {
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
-    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
-    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    ur5_dh_real sn_[5], cs_[5];
+    {
+        const ur5_dh_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_dh_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_dh_real c2 = cs_[0];
+    const ur5_dh_real s2 = sn_[0];
+    const ur5_dh_real c3 = cs_[1];
+    const ur5_dh_real s3 = sn_[1];
+    const ur5_dh_real c4 = cs_[2];
+    const ur5_dh_real s4 = sn_[2];
+    const ur5_dh_real c5 = cs_[3];
+    const ur5_dh_real s5 = sn_[3];
+    const ur5_dh_real c6 = cs_[4];
+    const ur5_dh_real s6 = sn_[4];
     const ur5_dh_real t0 = qd[0]*s2;
     const ur5_dh_real t1 = qd[0]*c2;
     const ur5_dh_real x0 = qd[1]*t1;
@@ -8357,16 +8538,21 @@ static inline void ur5_dh_regressor(const ur5_dh_real q[6], const ur5_dh_real qd
  */
 static inline void ur5_dh_base_regressor(const ur5_dh_real q[6], const ur5_dh_real qd[6], const ur5_dh_real qdd[6], ur5_dh_real Yb[288])
 {
-    const ur5_dh_real c2 = ur5_dh_cos(q[1]);
-    const ur5_dh_real s2 = ur5_dh_sin(q[1]);
-    const ur5_dh_real c3 = ur5_dh_cos(q[2]);
-    const ur5_dh_real s3 = ur5_dh_sin(q[2]);
-    const ur5_dh_real c4 = ur5_dh_cos(q[3]);
-    const ur5_dh_real s4 = ur5_dh_sin(q[3]);
-    const ur5_dh_real c5 = ur5_dh_cos(q[4]);
-    const ur5_dh_real s5 = ur5_dh_sin(q[4]);
-    const ur5_dh_real c6 = ur5_dh_cos(q[5]);
-    const ur5_dh_real s6 = ur5_dh_sin(q[5]);
+    ur5_dh_real sn_[5], cs_[5];
+    {
+        const ur5_dh_real a_[5] = { q[1], q[2], q[3], q[4], q[5] };
+        ur5_dh_sincos_(a_, sn_, cs_, 5);
+    }
+    const ur5_dh_real c2 = cs_[0];
+    const ur5_dh_real s2 = sn_[0];
+    const ur5_dh_real c3 = cs_[1];
+    const ur5_dh_real s3 = sn_[1];
+    const ur5_dh_real c4 = cs_[2];
+    const ur5_dh_real s4 = sn_[2];
+    const ur5_dh_real c5 = cs_[3];
+    const ur5_dh_real s5 = sn_[3];
+    const ur5_dh_real c6 = cs_[4];
+    const ur5_dh_real s6 = sn_[4];
     const ur5_dh_real t0 = qd[0]*s2;
     const ur5_dh_real t1 = qd[0]*c2;
     const ur5_dh_real x0 = qd[1]*t1;

@@ -98,7 +98,8 @@ def _solve_names(dyn: Dynamics, spec: FunctionSpec, namer: Namer) -> dict[sp.Sym
     return names
 
 
-def _reads(dyn: Dynamics, exprs) -> frozenset[str]:
+def reads_of(dyn: Dynamics, exprs) -> frozenset[str]:
+    """The inputs ``exprs`` read: array names (``q``, ``qd``, ``qdd``, ``f_tip``) and ``p`` for a parameter."""
     free = set().union(*(e.free_symbols for e in exprs)) if exprs else set()
     out = set()
     for array, symbols in zip(("q", "qd", "qdd"), S.joint_symbols(dyn.dof)):
@@ -128,12 +129,15 @@ def _stores(outputs, arrays, symmetric, printer, names) -> list[Store]:
     return out
 
 
-def body(dyn: Dynamics, spec: FunctionSpec, printer: Callable[[Mapping[sp.Symbol, str]], object], namer: Namer) -> Body:
-    """The printed lines of ``spec``; ``printer(names)`` makes the backend's expression printer."""
+def body(dyn: Dynamics, spec: FunctionSpec, printer: Callable[[Mapping[sp.Symbol, str]], object], namer: Namer,
+         extra: Mapping[sp.Symbol, str] | None = None) -> Body:
+    """The printed lines of ``spec``; ``printer(names)`` makes the backend's expression printer;
+    ``extra``: names of symbols the backend put into the program itself (the C header's
+    precomputed sines and cosines)."""
     program = spec.program
-    names_ = names(dyn, spec, namer)
+    names_ = {**names(dyn, spec, namer), **(extra or {})}
     pr = printer(names_)
-    reads = _reads(dyn, [e for _, e in program.assignments] + [e for _, es in program.outputs for e in es])
+    reads = reads_of(dyn, [e for _, e in program.assignments] + [e for _, es in program.outputs for e in es])
     arrays = {a.name: a for a in (*spec.outputs, *spec.locals)}
     outputs = dict(program.outputs)
     check = None

@@ -91,12 +91,21 @@ def test_counts_equal_operators_in_emitted_c(name):
     for spec in gen.specs:
         body = bodies[spec.name]
         rhs = []
+        paired = 0  # PREFIX_sincos_(a_, sn_, cs_, K): the sine and the cosine of K angles
         for line in body.splitlines():
             line = line.strip()
+            angles = re.match(r"const \w+ a_\[\d+\] = \{ (.*) \};$", line)
+            if angles:  # the angles' own arithmetic (q[i] + offset)
+                rhs += [a for a in angles.group(1).split(", ")]
+                continue
+            call = re.match(rf"{name}_sincos_\(a_, sn_, cs_, (\d+)\);$", line)
+            if call:
+                paired += int(call.group(1))
+                continue
             m = re.match(r"(?:const \w+ )?[A-Za-z_]\w*(?:\[\d+\])? = (.*);$", line)
             if m and not re.match(r"^[A-Za-z_]\w*\[\d+\]$", m.group(1)):  # mirrored copies are not operations
                 rhs.append(m.group(1))
-        parsed = {"mul": 0, "add": 0, "div": 0, "calls": {}}
+        parsed = {"mul": 0, "add": 0, "div": 0, "calls": {"sin": paired, "cos": paired} if paired else {}}
         for text in rhs:
             c = _parse_counts(text, name)
             for k in ("mul", "add", "div"):

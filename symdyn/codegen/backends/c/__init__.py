@@ -8,8 +8,13 @@ context (:func:`c_context`) through the same function macro.
 
 from __future__ import annotations
 
+import dataclasses
+
+import sympy as sp
+
+from .... import symbols as S
 from ....errors import SymdynError
-from ...body import Namer, body
+from ...body import Namer, body, names, reads_of
 from ...render import _common, _template, shared_context, unused_arguments
 from .. import Backend
 from .printer import CPrinter
@@ -26,9 +31,47 @@ def _namer(spec) -> Namer:
     return Namer(element, lambda name: f"p->{name}")
 
 
+def paired_angles(dyn, spec) -> list[sp.Expr]:
+    """The joint angles whose sine and cosine a function's program both computes, in order of
+    first use: the C and C++ headers compute them together at the function's start, by one call
+    of ``NAME_sincos_`` (a loop the compiler vectorises, for double; libm's sin and cos
+    otherwise). Only plain joint angles: an angle that costs arithmetic (q1 + q2, q2 + θ) keeps
+    its own calls, so that the header's operation counts stay the executed ones."""
+    program = spec.program
+    joints = set(S.joint_symbols(dyn.dof)[0])
+    seen: dict[sp.Expr, set[str]] = {}
+    for e in [e for _, e in program.assignments] + [e for _, es in program.outputs for e in es]:
+        for f in sorted(e.atoms(sp.sin, sp.cos), key=sp.default_sort_key):
+            if f.args[0] in joints:
+                seen.setdefault(f.args[0], set()).add(f.func.__name__)
+    return [a for a, kinds in seen.items() if kinds == {"sin", "cos"}]
+
+
+def _with_angles(dyn, spec):
+    """(spec with sin(a_k), cos(a_k) of :func:`paired_angles` read from the precomputed arrays,
+    the angles, their symbols' names)."""
+    angles = paired_angles(dyn, spec)
+    if not angles:
+        return spec, [], {}
+    swap, extra = {}, {}
+    for k, a in enumerate(angles):
+        sn, cs = sp.Symbol(f"_sn{k}", real=True), sp.Symbol(f"_cs{k}", real=True)
+        swap[sp.sin(a)], swap[sp.cos(a)] = sn, cs
+        extra[sn], extra[cs] = f"sn_[{k}]", f"cs_[{k}]"
+    program = spec.program
+    program = dataclasses.replace(program, assignments=tuple((s, e.xreplace(swap)) for s, e in program.assignments),
+                                  outputs=tuple((name, tuple(e.xreplace(swap) for e in es)) for name, es in program.outputs))
+    return dataclasses.replace(spec, program=program), angles, extra
+
+
 def c_context(dyn, spec) -> dict:
     """The template values of one function for the C header (and the C++ header's kernels)."""
-    b = body(dyn, spec, lambda names: CPrinter(names, dyn.robot.name), _namer(spec))
+    printed, angles, extra = _with_angles(dyn, spec)
+    namer = _namer(spec)
+    b = body(dyn, printed, lambda names: CPrinter(names, dyn.robot.name), namer, extra)
+    angle_names = names(dyn, spec, namer)
+    pr = CPrinter(angle_names, dyn.robot.name)
+    reads = b.reads | reads_of(dyn, angles)
     ctx = shared_context(dyn, spec)
     ctx.update({
         "assignments": [*b.assignments, *([b.check] if b.check else [])],
@@ -36,8 +79,9 @@ def c_context(dyn, spec) -> dict:
         "solve": list(b.solve),
         "solve_stores": list(b.solve_stores),
         "solve_check_line": b.solve_check,
-        "unused": unused_arguments(dyn, spec, b.reads),
-        "uses_params": "p" in b.reads,
+        "angles": [pr.doprint(a) for a in angles],
+        "unused": unused_arguments(dyn, spec, reads),
+        "uses_params": "p" in reads,
     })
     return ctx
 
@@ -58,6 +102,7 @@ def check_names(dyn, names=()) -> None:
 def render_c(dyn, specs, contexts=None) -> str:
     ctx = _common(dyn, specs)
     ctx["functions"] = contexts if contexts is not None else [c_context(dyn, s) for s in specs]
+    ctx["uses_angles"] = any(f["angles"] for f in ctx["functions"])
     return _template("c/dynamics.h.j2").render(**ctx)
 
 

@@ -45,6 +45,7 @@ def render_cpp(dyn, specs, contexts=None) -> str:
     check_names(dyn)
     ctx = _common(dyn, specs)
     ctx["functions"] = contexts if contexts is not None else [c_context(dyn, s) for s in specs]
+    ctx["uses_angles"] = any(f["angles"] for f in ctx["functions"])
     return _template("cpp/dynamics.hpp.j2").render(**ctx)
 
 
