@@ -330,15 +330,18 @@ def _jacobian(chain, q, frame="tool"):
 
 
 # ----------------------------------------------------------------------------- dynamics
-def _outward(chain, q, qd, qdd, vd0):
-    """Outward iterations (6.45-6.50, prismatic 6.33/6.35), all in joint frames {i'}.
+def _outward(chain, q, qd, qdd, vd0, w0=None, wd0=None):
+    """Outward iterations (6.45-6.50, prismatic 6.33/6.35), all in joint frames {i'}; the base
+    moves with angular velocity w0 and acceleration wd0 (0 for a fixed base) and its origin
+    with acceleration vd0 (−g with gravity).
 
     Returns per link (w, wd, vd, vcd, F, N), each (3,): angular velocity, angular
     acceleration, origin acceleration, com acceleration, inertial force and moment."""
     out = []
+    root = (np.zeros(3) if w0 is None else w0, np.zeros(3) if wd0 is None else wd0, vd0)
     for i, (step, (m, pc, ic)) in enumerate(zip(_joint_steps(chain, q), _mass_props(chain))):
         par = chain.parent(i)                               # from the parent's motion
-        w, wd, vd = (np.zeros(3), np.zeros(3), vd0) if par < 0 else out[par][:3]  # 0w0 = 0w0dot = 0, 0v0dot = vd0
+        w, wd, vd = root if par < 0 else out[par][:3]       # 0w0 = 0w0dot = 0 (fixed base), 0v0dot = vd0
         rt, p = step[:3, :3].T, step[:3, 3]                # {i'}_R_{p(i)'} and p(i)'P_{i'}
         vd_new = rt @ (_cross(wd, p) + _cross(w, _cross(w, p)) + vd)   # (6.47) / (6.34)
         if chain.links[i].joint == "revolute":
@@ -655,3 +658,164 @@ def regressor(chain, q, qd, qdd, drives=(), *, gravity=True, friction=True, magn
     Y = _regressor(chain, chain.expand(q), chain.expand(qd, True), chain.expand(qdd, True), drives, gravity=gravity,
                    friction=friction, magnitudes=magnitudes)
     return (np.abs(chain.G.T) if magnitudes else chain.G.T) @ Y
+
+
+# ----------------------------------------------------------------------------- floating base
+def quaternion_rotation(quat) -> np.ndarray:
+    """R (3, 3) of the unit quaternion (x, y, z, w), Pinocchio's order (taken as given: unit)."""
+    x, y, z, w = (float(c) for c in quat)
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def floating_inverse_dynamics(chain, base, q, v, a, *, gravity=True, friction=True):
+    """τ (6 + n) of a floating-base tree in Pinocchio's free-flyer coordinates: the wrench on the
+    base body (force, then moment about its origin, base axes), then the joint torques.
+
+    ``base``: (mass, com (3,), inertia about the com (3, 3)) of the root body, in its frame; the
+    links with parent −1 hang from it. q (7 + n) = base position in the world, unit quaternion
+    (x, y, z, w), joints; v (6 + n) = the base's linear and angular velocity in its own axes,
+    joint rates; a (6 + n) = v̇ (the base's spatial acceleration, so that the classical
+    acceleration of its origin is a_lin + ω × v_lin). ``chain.gravity`` is in the world frame.
+    One Newton–Euler pass with the base as the recursion's root (Featherstone's floating-base
+    RNEA): ω_0 = ω, ω̇_0 = ω̇, v̇_0 = a_lin + ω × v_lin − Rᵀ g."""
+    n = len(chain.links)
+    q, v, a = (np.asarray(x, dtype=float) for x in (q, v, a))
+    if q.shape != (7 + n,) or v.shape != (6 + n,) or a.shape != (6 + n,):
+        raise ValueError(f"q, v, a must have {7 + n}, {6 + n}, {6 + n} entries, got {q.shape}, {v.shape}, {a.shape}")
+    m0, c0, I0 = float(base[0]), np.asarray(base[1], dtype=float), np.asarray(base[2], dtype=float)
+    R = quaternion_rotation(q[3:7])
+    vl, w0, al, wd0 = v[:3], v[3:6], a[:3], a[3:6]
+    vd0 = al + _cross(w0, vl) - (R.T @ chain.gravity if gravity else 0.0)
+    qj, qdj, qddj = q[7:], v[6:], a[6:]
+    links = _outward(chain, qj, qdj, qddj, vd0, w0, wd0)
+    props = _mass_props(chain)
+    steps = _joint_steps(chain, qj)
+    fs = [links[i][4].copy() for i in range(n)]
+    ns = [links[i][5] + _cross(props[i][1], links[i][4]) for i in range(n)]
+    F0 = m0 * (_cross(wd0, c0) + _cross(w0, _cross(w0, c0)) + vd0)              # the base body's own (6.48)-(6.50)
+    f0, n0 = F0, I0 @ wd0 + _cross(w0, I0 @ w0) + _cross(c0, F0)
+    tau = np.zeros(n)
+    for i in reversed(range(n)):                          # inward: children before parents, the roots into the base
+        f, nn = fs[i], ns[i]
+        r, p = steps[i][:3, :3], steps[i][:3, 3]
+        rf = r @ f
+        par = chain.parent(i)
+        if par >= 0:
+            ns[par] = ns[par] + r @ nn + _cross(p, rf)     # (6.52)
+            fs[par] = fs[par] + rf                         # (6.51)
+        else:
+            n0 = n0 + r @ nn + _cross(p, rf)
+            f0 = f0 + rf
+        z = _axis(chain, i)
+        tau[i] = nn @ z if chain.links[i].joint == "revolute" else f @ z       # (6.53) / (6.44)
+    tau = tau + np.array([lk.armature for lk in chain.links]) * qddj
+    if friction:
+        tau = tau + _friction_terms(chain, qdj)
+    return np.concatenate([f0, n0, tau])
+
+
+def _floating_bodies(chain, base, q, v=None):
+    """Per body (the base first, then the links): (mass, world position of its com, world
+    rotation of its frame, com in its frame, inertia about the com in its frame, ω and the com's
+    velocity in its frame (None without v)), from the base pose q[:7] and the velocities v."""
+    n = len(chain.links)
+    Rw, pw = quaternion_rotation(q[3:7]), np.asarray(q[:3], dtype=float)
+    props = _mass_props(chain)
+    poses = _joint_frames0(chain, q[7:])
+    vel = [None] * n
+    w0 = v0 = None
+    if v is not None:
+        w0, v0 = np.asarray(v[3:6], float), np.asarray(v[:3], float)
+        for i, (step, lk) in enumerate(zip(_joint_steps(chain, q[7:]), chain.links)):
+            par = chain.parent(i)
+            w, vo = (w0, v0) if par < 0 else vel[par]
+            rt, p = step[:3, :3].T, step[:3, 3]
+            z = _axis(chain, i)
+            w_i = rt @ w + (v[6 + i] * z if lk.joint == "revolute" else 0.0)              # (6.45) / (6.31)
+            v_i = rt @ (vo + _cross(w, p)) + (v[6 + i] * z if lk.joint != "revolute" else 0.0)  # (6.30) / (6.34)
+            vel[i] = (w_i, v_i)
+    m0, c0, I0 = float(base[0]), np.asarray(base[1], float), np.asarray(base[2], float)
+    out = [(m0, pw + Rw @ c0, Rw, c0, I0, None if v is None else (w0, v0 + _cross(w0, c0)))]
+    for i, (m, pc, ic) in enumerate(props):
+        R = Rw @ poses[i][:3, :3]
+        x = pw + Rw @ poses[i][:3, 3] + R @ pc
+        motion = None if v is None else (vel[i][0], vel[i][1] + _cross(vel[i][0], pc))
+        out.append((m, x, R, pc, ic, motion))
+    return out
+
+
+def floating_center_of_mass(chain, base, q) -> np.ndarray:
+    """The robot's centre of mass (3,) in the world frame (Pinocchio's centerOfMass)."""
+    bodies = _floating_bodies(chain, base, np.asarray(q, float))
+    total = sum(b[0] for b in bodies)
+    return sum(b[0] * b[1] for b in bodies) / total
+
+
+def floating_momentum(chain, base, q, v) -> np.ndarray:
+    """h_g (6,): the linear momentum, then the angular momentum about the centre of mass, in world
+    axes (Pinocchio's data.hg after ccrba)."""
+    q, v = np.asarray(q, float), np.asarray(v, float)
+    bodies = _floating_bodies(chain, base, q, v)
+    c = floating_center_of_mass(chain, base, q)
+    lin, ang = np.zeros(3), np.zeros(3)
+    for m, x, R, _, ic, (w, vc) in bodies:
+        p = m * (R @ vc)
+        lin += p
+        ang += R @ (ic @ w) + _cross(x - c, p)
+    return np.concatenate([lin, ang])
+
+
+def centroidal_momentum_matrix(chain, base, q) -> np.ndarray:
+    """A_g (6 x (6 + n)) with h_g = A_g v (Pinocchio's ccrba), column by column."""
+    nv = 6 + len(chain.links)
+    return np.column_stack([floating_momentum(chain, base, q, e) for e in np.eye(nv)])
+
+
+def integrate_floating(q, v, dt) -> np.ndarray:
+    """q ⊕ v dt on the manifold: the base pose times the SE(3) exponential of its body twist v dt
+    (Pinocchio's integrate with a free-flyer), the joints q + q̇ dt; the quaternion renormalised."""
+    q, v = np.asarray(q, float), np.asarray(v, float)
+    u, w = v[:3] * dt, v[3:6] * dt
+    th = float(np.linalg.norm(w))
+    W = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+    if th < 1e-8:  # series of the exponential's coefficients
+        a, b, c = 1 - th**2 / 6, 0.5 - th**2 / 24, 1.0 / 6 - th**2 / 120
+    else:
+        a, b, c = np.sin(th) / th, (1 - np.cos(th)) / th**2, (th - np.sin(th)) / th**3
+    dR = np.eye(3) + a * W + b * W @ W
+    V = np.eye(3) + b * W + c * W @ W
+    R = quaternion_rotation(q[3:7])
+    p = q[:3] + R @ (V @ u)
+    Rn = R @ dR
+    # quaternion (x, y, z, w) of Rn (Shepperd's method: the largest of the four first)
+    tr = np.trace(Rn)
+    cand = [tr, Rn[0, 0], Rn[1, 1], Rn[2, 2]]
+    k = int(np.argmax(cand))
+    if k == 0:
+        s = 2 * np.sqrt(1 + tr)
+        quat = [(Rn[2, 1] - Rn[1, 2]) / s, (Rn[0, 2] - Rn[2, 0]) / s, (Rn[1, 0] - Rn[0, 1]) / s, s / 4]
+    else:
+        i, j, l = k - 1, k % 3, (k + 1) % 3
+        s = 2 * np.sqrt(1 + Rn[i, i] - Rn[j, j] - Rn[l, l])
+        quat = [0.0] * 4
+        quat[i], quat[j], quat[l] = s / 4, (Rn[j, i] + Rn[i, j]) / s, (Rn[l, i] + Rn[i, l]) / s
+        quat[3] = (Rn[l, j] - Rn[j, l]) / s
+    quat = np.array(quat) / np.linalg.norm(quat)
+    return np.concatenate([p, quat, q[7:] + v[6:] * dt])
+
+
+def floating_mass_matrix(chain, base, q) -> np.ndarray:
+    """M ((6 + n) x (6 + n)) of a floating-base tree: column j = τ(q, 0, e_j) without gravity."""
+    nv = 6 + len(chain.links)
+    zero = np.zeros(nv)
+    return np.column_stack([floating_inverse_dynamics(chain, base, q, zero, e, gravity=False, friction=False) for e in np.eye(nv)])
+
+
+def floating_forward_dynamics(chain, base, q, v, tau, *, gravity=True) -> np.ndarray:
+    """a = v̇ (6 + n) = M⁻¹ (τ − h(q, v)): the base's spatial acceleration in its frame, then q̈ (a
+    robot in flight: τ's base entries are the wrench applied to the base, normally 0)."""
+    nv = 6 + len(chain.links)
+    h = floating_inverse_dynamics(chain, base, q, v, np.zeros(nv), gravity=gravity)
+    return np.linalg.solve(floating_mass_matrix(chain, base, q), np.asarray(tau, float) - h)
