@@ -108,7 +108,6 @@ def test_in_free_flight_without_gravity_the_centroidal_momentum_is_constant(solo
     """τ = 0, g = 0: no external wrench, so d h_g / dt = 0 along the motion (central differences
     of h_g along q ⊕ v t, v + a t, a = FD(q, v, 0), which match Pinocchio's aba)."""
     chain, base, model = solo12
-    data = model.createData()
     rng = np.random.default_rng(13)
     model_g0 = model.copy()
     model_g0.gravity.linear = np.zeros(3)
