@@ -41,6 +41,11 @@ class Program:
     def locals(self) -> tuple[sp.Symbol, ...]:
         return tuple(s for s, _ in self.assignments)
 
+    @property
+    def free_symbols(self) -> set[sp.Symbol]:
+        """Every symbol its assignments and outputs read (its own locals included)."""
+        return set().union(*(e.free_symbols for _, e in self.assignments), *(e.free_symbols for _, es in self.outputs for e in es))
+
 
 def _joint_index(sym: sp.Expr, n: int) -> int | None:
     for i in range(1, n + 1):

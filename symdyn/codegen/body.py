@@ -157,7 +157,7 @@ def body(dyn: Dynamics, spec: FunctionSpec, printer: Callable[[Mapping[sp.Symbol
         (det,) = solved.pop(spec.solve_check)
         solve_check = Line(namer.local(spec.solve_check), sp_.doprint(det), _read(det, solve_names))
     solve_stores = tuple(_stores(list(solved.items()), arrays, (), sp_, solve_names))
-    free = set().union(*(e.free_symbols for _, e in spec.solve.assignments), *(e.free_symbols for _, es in spec.solve.outputs for e in es))
+    free = spec.solve.free_symbols
     entries = solve_entries(spec)
     reads |= {entries[x][0] for x in free if x in entries and entries[x][0] in {a.name for a in spec.inputs}}
     return Body(assignments, stores, solve, solve_stores, check, reads, solve_check)

@@ -59,7 +59,7 @@ class FunctionSpec:
     lower triangle mirrors the upper one; status: returns 0, or 1 at a singular
     configuration; check: local holding det J for the singularity test (closed
     Cartesian forms); solve: a second straight-line program over the locals (the unrolled
-    LDLᵀ solve of forward dynamics, the normal equations of composed Cartesian forms), whose
+    LDLᵀ solve of forward dynamics, the Householder QR of J of composed Cartesian forms), whose
     locals named in ``positive`` must be > 0 (else status 1) and whose output ``solve_check``
     is the scale-free |det J| of a composed Cartesian form (below SINGULAR_TOL: status 1);
     scalar: the single output is a number (numpy returns it without the last axis).
@@ -494,8 +494,7 @@ def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array, inverse:
     if inverse:  # M^-1 = L^-T D^-1 L^-1 in pivot order
         R = u.inverse(L, invD)
         solved += (("Minv", tuple(R[order.index(i)][order.index(j)] for i in range(n) for j in range(n))),)
-    assign = u.assign
-    solve = Program(assignments=tuple(assign), outputs=solved)
+    solve = Program(assignments=tuple(u.assign), outputs=solved)
     terms = FunctionSpec(
         "dynamics_terms", FUNCTIONS["dynamics_terms"].summary, FUNCTIONS["dynamics_terms"].equation, (q, qd), (Array("M", n, n, True), Array("h", n)), program, symmetric=("M",),
     )
@@ -606,7 +605,7 @@ def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[
             need.append(("G", raw.G))
         out = Array(attr, *shape, shape[1] != 1 or attr in ("Mx", "Cx", "Bx"))
         solve = _cartesian_solve(dyn, attr, {lname: sp.Matrix(m) for lname, m in need}, out)
-        free = set().union(*(e.free_symbols for _, e in solve.assignments), *(e.free_symbols for _, es in solve.outputs for e in es))
+        free = solve.free_symbols
         read = {lname for lname, m in need if any(_entry(lname, *ij) in free for ij in _indices(sp.Matrix(m)))}
         need = [(lname, m) for lname, m in need if lname in read]  # an H of exact zeros is never filled
         locs = [Array(lname, *sp.Matrix(m).shape, lname in ("J", "M", "B", "C", "H")) for lname, m in need]
