@@ -450,14 +450,28 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg
     if g is not None and len(g) != 3:
         raise click.BadParameter(f"needs 3 components X,Y,Z, got {len(g)}", param_hint="'--gravity'")
     robot = with_overrides(robot, overrides, g)
-    n = robot.dof
+    n = robot.nv  # the rates and torques: one per joint, and the base's six on a floating base
     revolute = np.array([link.revolute for link in robot.links])
+    floating = robot.is_floating
+    # --deg: the joints' angles (a floating base's position, quaternion and twist stay SI)
     scale = np.where(revolute & deg, np.pi / 180, 1.0)
-    q = np.array(_floats(q0, "--q0")) if q0 else np.zeros(n)
+    q_scale = np.concatenate([np.ones(7), scale]) if floating else scale
+    v_scale = np.concatenate([np.ones(6), scale]) if floating else scale
+    neutral = np.zeros(robot.nq)
+    if floating:
+        neutral[6] = 1.0  # the base at the origin, the identity quaternion (x, y, z, w) = (0, 0, 0, 1)
+    q = np.array(_floats(q0, "--q0")) if q0 else neutral
     qd = np.array(_floats(qd0, "--qd0")) if qd0 else np.zeros(n)
-    for name, v in (("--q0", q), ("--qd0", qd)):
-        if v.shape != (n,):
-            raise click.BadParameter(f"needs {n} values (one per joint), got {v.size}", param_hint=f"'{name}'")
+    what = ("NQ = 7 + joints: base x, y, z, quaternion qx, qy, qz, qw, then the joints", "NV = 6 + joints: the base's twist "
+            "vx, vy, vz, wx, wy, wz in its frame, then the joint rates") if floating else ("one per joint", "one per joint")
+    for name, v, size, how in (("--q0", q, robot.nq, what[0]), ("--qd0", qd, n, what[1])):
+        if v.shape != (size,):
+            raise click.BadParameter(f"needs {size} values ({how}), got {v.size}", param_hint=f"'{name}'")
+    if floating and not abs(float(np.linalg.norm(q[3:7])) - 1.0) <= 1e-6:
+        raise click.BadParameter(f"the base quaternion q0[3:7] = {q[3:7].tolist()} must be unit (norm {np.linalg.norm(q[3:7]):.6g})",
+                                 param_hint="'--q0'")
+    if floating and method == "rk45":
+        raise click.BadParameter("a floating base is integrated on its manifold by euler or rk4", param_hint="'--method'")
     if tau_file:
         from .simulation.table import interpolator, read_torque_table
 
@@ -472,7 +486,8 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg
     else:
         tau = np.array(_floats(tau_text, "--tau")) if tau_text else np.zeros(n)
         if tau.shape != (n,):
-            raise click.BadParameter(f"needs {n} values (one per joint), got {tau.size}", param_hint="'--tau'")
+            how = "the wrench on the base, force then moment in its frame, then one per joint" if floating else "one per joint"
+            raise click.BadParameter(f"needs {n} values ({how}), got {tau.size}", param_hint="'--tau'")
     start = time.perf_counter()
     shown = {"any": False, "last": ""}
 
@@ -483,14 +498,14 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg
             shown.update(any=True, last=text)
 
     try:
-        result = run_simulation(robot, q * scale, qd * scale, tau, duration, dt, method, every, progress=progress)
+        result = run_simulation(robot, q * q_scale, qd * v_scale, tau, duration, dt, method, every, progress=progress)
     except SymdynError as exc:  # a run's own errors (it diverged, stiffened) name the description
         if exc.file is not None:
             raise
         raise SymdynError(file, exc.path, exc.message) from None
     click.echo(f"{robot.name}: {method}, dt = {dt:g} s, {len(result.t)} samples over {duration:g} s; "
                f"energy {result.energy[0]:.6g} J -> {result.energy[-1]:.6g} J")
-    last = result.q[-1] / np.where(revolute & deg, np.pi / 180, 1.0)
+    last = result.q[-1] / q_scale
     click.echo(f"final q = [{', '.join(f'{v:.6g}' for v in last)}]{' (deg)' if deg else ''}")
     outputs: dict[Path, str | bytes] = {}  # both made, then written together
     if csv_path:
@@ -545,10 +560,12 @@ def _lock_option(items: tuple[str, ...]) -> dict[str, float]:
                                             "(hands, dual arms).")
 @click.option("--frames", "frame_links", default=None, metavar="LINK,...",
               help="With --tree: the links made operational frames (default: the tree's leaves: fingertips, feet, tool links).")
+@click.option("--floating", is_flag=True, help="With --tree: the base link (the root, or --base) becomes a floating base joined to the world "
+                                                "by a free-flyer (quadrupeds, humanoids), the links fixed to it merged into it.")
 @click.option("--list", "listing", is_flag=True, help="Print the tree (links, masses, joints, axes, limits, mimic relations, leaves) and write nothing.")
 def import_urdf_command(urdf: str, base: str | None, tip: str | None, locks: tuple[str, ...], drops: tuple[str, ...], task: str | None,
                         out: str | None, symbolic: bool, name: str | None, tolerance: float | None, tree: bool,
-                        frame_links: str | None, listing: bool) -> None:
+                        frame_links: str | None, floating: bool, listing: bool) -> None:
     """Import a URDF robot as a symdyn description (convention: urdf).
 
     The chain from --base to --tip moves; every other joint below the base is locked (at 0,
@@ -581,7 +598,7 @@ def import_urdf_command(urdf: str, base: str | None, tip: str | None, locks: tup
         check_output_file(out, [urdf])
     frames = _comma_list(frame_links, "--frames") if frame_links is not None else None
     result = read_urdf(urdf, base=base, tip=tip, lock=_lock_option(locks), drop=list(drops), task=components,
-                       symbolic=symbolic, name=name, tolerance=tolerance, tree=tree, frames=frames)
+                       symbolic=symbolic, name=name, tolerance=tolerance, tree=tree, frames=frames, floating=floating)
     for w in result.warnings:
         click.echo(f"{urdf}: warning: {w}", err=True)
     try:  # what the description check finds is reported against the URDF's elements

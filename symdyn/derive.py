@@ -147,6 +147,10 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
     if frames not in FRAMES:
         raise SymdynError(robot.source, "frames", f"unknown frames {frames!r} (allowed: {', '.join(FRAMES)})")
     tolerance = resolve_tolerance(tolerance, robot.tolerance)
+    if robot.is_floating:  # a free-flyer root (symdyn.dynamics.floating)
+        if method != "newton_euler":
+            raise SymdynError(robot.source, "method", "a floating base is derived by newton_euler (the floating-base recursion)")
+        return _derive_floating(robot, fold_constants, float(tolerance))
     if robot.is_coupled:  # mimic joints: the links' dynamics, then the coupling (symdyn.coupling)
         from .coupling import coupled
 
@@ -256,3 +260,40 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
             internal, raw=RawTerms.of(**alt_raw), expand=alt_pool.full, energies=(alt_k, u)))
         dyn = dataclasses.replace(dyn, _internal=dataclasses.replace(internal, variants=(variant,)))
     return dyn
+
+
+def _derive_floating(robot: Robot, fold_constants: bool, tolerance: float) -> Dynamics:
+    """A floating-base robot (:mod:`symdyn.dynamics.floating`): q has NQ = 7 + n entries, the rates
+    and accelerations NV = 6 + n; the recursion runs in the description's joint frames."""
+    from .dynamics.floating import FloatingTerms, floating_probe, quaternion_rotation
+    from .kinematics.transforms import homogeneous
+
+    times: dict[str, float] = {}
+    q = S.q_symbols(robot.nq)
+    _, qd, qdd = S.joint_symbols(robot.nv)
+    with _stage(times, "kinematics", "joint frames"):
+        values = robot.constants() if fold_constants else {}
+        chain = chain_of(robot, values, tolerance=tolerance)
+    pool = Temporaries()
+    with _stage(times, "newton_euler", "the floating-base recursion"):
+        js, ft = floating_probe(chain, pool, q, qd, qdd)
+    with _stage(times, "kinematics", "link transforms and energies"):
+        T_base = homogeneous(quaternion_rotation(*q[3:7]), sp.Matrix(q[0:3]))
+        joints = chain.joint_transforms()
+        link_T = [T_base * T * sp.Matrix(f.post) for T, f in zip(joints, chain.frames)]
+        tool_T = T_base * joints[-1] * sp.Matrix(chain.tool)
+        transforms = tuple(sp.ImmutableMatrix(T) for T in (*link_T, tool_T))
+        v = sp.Matrix(qd)
+        k = (v.T * js.M * v)[0] / 2
+        from .symbols import BASE_GRAVITY
+
+        gw = sp.Matrix(chain.gravity)  # (6.73): u = −μ gᵀ p − (Rᵀ g) · ms, the whole robot's first moment in {0}
+        u = -ft.mass * (gw.T * sp.Matrix(q[0:3]))[0] - (sp.Matrix(BASE_GRAVITY).T * ft.first_moment)[0]
+    F = friction_terms(chain)
+    raw = {"rigid_tau": js.rigid_tau, "vg": js.vg, "M": js.M, "V": js.V, "G": js.G, "F": F, "B": js.B, "C": js.C, "wrench": js.wrench,
+           "Cm": js.Cm}
+    internal = Internals(raw=RawTerms.of(**raw), energies=(k, u), jacobian=None, jdot_qd=None, transforms=transforms,
+                         cartesian_terms=None, folded=fold_constants, expand=pool.full, tidy=lambda e: e,
+                         floating=FloatingTerms(ft.mass, sp.ImmutableMatrix(ft.first_moment)))
+    return Dynamics(robot=robot, method="newton_euler", chain=chain, q=q, qd=qd, qdd=qdd, temporaries=tuple(pool.definitions),
+                    cartesian=None, _internal=internal, stage_seconds=times)

@@ -16,8 +16,8 @@ import sympy as sp
 from . import symbols as S
 from .errors import SymdynWarning
 
-__all__ = ["Parameter", "DH", "Origin", "Limits", "Friction", "Link", "Mimic", "Frame", "Tool", "Task", "Robot", "JOINT_TYPES", "CONVENTIONS", "TASK_COMPONENTS",
-           "JointType", "Convention"]
+__all__ = ["Parameter", "DH", "Origin", "Limits", "Friction", "Link", "Mimic", "Frame", "Tool", "Task", "FloatingBase", "Robot", "JOINT_TYPES",
+           "CONVENTIONS", "TASK_COMPONENTS", "JointType", "Convention", "FREE_FLYER_NQ", "FREE_FLYER_NV"]
 
 #: a joint's type
 JointType = Literal["revolute", "prismatic"]
@@ -181,7 +181,8 @@ class Link:
 @dataclass(frozen=True)
 class Frame:
     """An operational frame fixed to a link (a foot, fingertip, tool or sensor): its origin in
-    the link frame {link} (URDF style), link a 0-based index into Robot.links."""
+    the link frame {link} (URDF style), link a 0-based index into Robot.links (−1: the floating
+    base body, in the base frame {0})."""
 
     name: str
     link: int
@@ -205,9 +206,35 @@ class Task:
     components: tuple[str, ...]
 
 
+#: configuration and velocity entries of a free-flyer: q = [x, y, z, qx, qy, qz, qw], v = [vx, vy, vz, wx, wy, wz]
+FREE_FLYER_NQ, FREE_FLYER_NV = 7, 6
+
+
+@dataclass(frozen=True)
+class FloatingBase:
+    """The root body of a floating-base robot (``base: {joint: floating, ...}``), joined to the world
+    by a free-flyer; every link hangs from it. Its frame is the base frame {0} of the links.
+
+    Coordinates follow Pinocchio's JointModelFreeFlyer: q = [x, y, z, qx, qy, qz, qw, joints…]
+    (the base origin in the world, then the unit quaternion of its orientation, NQ = 7 + n) and
+    v = [vx, vy, vz, wx, wy, wz, q̇…] (the base's linear and angular velocity, both in the base
+    frame, NV = 6 + n); the generalised force's first six entries are the wrench on the base
+    (force then moment about its origin, base frame). The quaternion is taken as given: it must
+    be unit.
+
+    mass, com (3×1 in {0}), inertia (3×3 tensor about the centre of mass, axes of {0}).
+    """
+
+    name: str
+    mass: sp.Expr
+    com: sp.ImmutableMatrix
+    inertia: sp.ImmutableMatrix
+
+
 @dataclass(frozen=True)
 class Robot:
-    """A fixed-base manipulator, a chain or a tree, as described by a file (see README, schema version 1)."""
+    """A manipulator, a chain or a tree, on a fixed base or on a floating base (``base``), as described
+    by a file (see README, schema version 1)."""
 
     name: str
     convention: Convention
@@ -225,12 +252,29 @@ class Robot:
     source: str | None = None  # file name (or <string>)
     sha256: str = ""  # of the description text
     warnings: tuple[SymdynWarning, ...] = ()
+    #: the floating base body (None: the links hang from a fixed base)
+    base: FloatingBase | None = None
 
     # -- joints -------------------------------------------------------------
     @property
     def dof(self) -> int:
         """The number of coordinates (NQ = NV): one per joint that does not mimic another."""
         return sum(1 for link in self.links if link.mimic is None)
+
+    @property
+    def is_floating(self) -> bool:
+        """The robot has a floating base (a free-flyer root, :class:`FloatingBase`)."""
+        return self.base is not None
+
+    @property
+    def nq(self) -> int:
+        """Configuration entries: 7 + dof on a floating base (position, quaternion), else dof."""
+        return self.dof + (FREE_FLYER_NQ if self.is_floating else 0)
+
+    @property
+    def nv(self) -> int:
+        """Velocity entries (and generalised forces): 6 + dof on a floating base, else dof."""
+        return self.dof + (FREE_FLYER_NV if self.is_floating else 0)
 
     @property
     def is_coupled(self) -> bool:
@@ -276,6 +320,12 @@ class Robot:
             return tuple(f.name for f in self.frames)
         return ("tool",) if (self.tool is not None or not self.is_tree) else ()
 
+    def link_name(self, i: int) -> str:
+        """The name of link i (0-based; −1: the floating base body's, else ``base``)."""
+        if i < 0:
+            return self.base.name if self.base is not None else "base"
+        return self.links[i].name
+
     @property
     def is_tree(self) -> bool:
         """Some link hangs from another than the one listed before it."""
@@ -293,15 +343,22 @@ class Robot:
 
     @property
     def q(self) -> tuple[sp.Symbol, ...]:
-        return S.joint_symbols(self.dof)[0]
+        """The configuration symbols q1..q_NQ (on a floating base q1..q7 are x, y, z, qx, qy, qz, qw)."""
+        return S.q_symbols(self.nq)
 
     @property
     def qd(self) -> tuple[sp.Symbol, ...]:
-        return S.joint_symbols(self.dof)[1]
+        """The velocity symbols qd1..qd_NV (on a floating base qd1..qd6 are the base twist)."""
+        return S.joint_symbols(self.nv)[1]
 
     @property
     def qdd(self) -> tuple[sp.Symbol, ...]:
-        return S.joint_symbols(self.dof)[2]
+        return S.joint_symbols(self.nv)[2]
+
+    @property
+    def joint_q(self) -> tuple[sp.Symbol, ...]:
+        """The joints' own configuration symbols (after the free-flyer's seven on a floating base)."""
+        return self.q[self.nq - self.dof:]
 
     # -- parameters ---------------------------------------------------------
     def parameter(self, name: str) -> Parameter:

@@ -135,6 +135,24 @@ def _trig_symbols(flat: Sequence[sp.Expr], dof: int) -> list[tuple[sp.Symbol, sp
     return trig
 
 
+def _placed(trig: Sequence[tuple[sp.Symbol, sp.Expr]], assignments: list[tuple[sp.Symbol, sp.Expr]]) -> list[tuple[sp.Symbol, sp.Expr]]:
+    """The sines and cosines first (those of inputs: the joint angles), or right after the last
+    assignment their argument reads (the half angle of a floating base's integrate)."""
+    defined_at = {sym: k for k, (sym, _) in enumerate(assignments)}
+    first, after = [], {}
+    for sym, atom in trig:
+        deps = [defined_at[s] for s in atom.free_symbols if s in defined_at]
+        if deps:
+            after.setdefault(max(deps), []).append((sym, atom))
+        else:
+            first.append((sym, atom))
+    out = list(first)
+    for k, a in enumerate(assignments):
+        out.append(a)
+        out.extend(after.get(k, ()))
+    return out
+
+
 def _fold_numbers(expr: sp.Expr, cache: dict) -> sp.Expr:
     """Every numeric subexpression that is not already a plain number (cos(0.3), sqrt(2)/2,
     products of those) folded into its double: the constants of a robot cost nothing at run time."""
@@ -310,7 +328,7 @@ def build_program(outputs: Sequence[tuple[str, Sequence[sp.Expr]]], dof: int,
         e = _hoist_powers(e, new_symbol, hoisted, cache)
         assignments.extend(hoisted)
         out.append(e)
-    assignments, out = _reuse_scaled(list(trig) + assignments, out)
+    assignments, out = _reuse_scaled(_placed(trig, assignments), out)
     trig = []
     # regroup the flat outputs by array
     grouped, k = [], 0

@@ -9,7 +9,7 @@ from typing import Callable, Literal, Mapping, Sequence
 import sympy as sp
 
 from .decompose.cartesian import CartesianTerms
-from .symbols import TIP_FORCE, TIP_MOMENT
+from .symbols import DT, TIP_FORCE, TIP_MOMENT
 from .kinematics.frames import Chain
 from .model import Robot
 
@@ -74,6 +74,9 @@ class Internals:
     coupling: object = None
     #: mimic joints: the dynamics of the links (every joint a coordinate) the coupling was applied to
     links: "Dynamics | None" = field(default=None, repr=False)
+    #: a floating base: the whole robot's mass and first moment about the base origin
+    #: (:class:`symdyn.dynamics.floating.FloatingTerms`), or None
+    floating: object = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -110,7 +113,24 @@ class Dynamics:
 
     @property
     def dof(self) -> int:
+        """The velocity entries NV (the joints on a fixed base; 6 + joints on a floating base):
+        the size of τ, M, h and every joint-space output."""
+        return len(self.qd)
+
+    @property
+    def nq(self) -> int:
+        """The configuration entries NQ (7 + joints on a floating base: position and quaternion first)."""
         return len(self.q)
+
+    @property
+    def nv(self) -> int:
+        """The velocity entries NV (= :attr:`dof`)."""
+        return len(self.qd)
+
+    @property
+    def floating(self) -> bool:
+        """The robot has a floating base (:class:`symdyn.model.FloatingBase`)."""
+        return self.chain.floating is not None
 
     @property
     def structure(self):
@@ -145,6 +165,8 @@ class Dynamics:
         joint of the other (their links, with mimic joints)."""
         topology = self.chain.topology
         c = self._internal.coupling
+        if self.floating:  # the base's six velocities move every link
+            return i < 6 or j < 6 or topology.related(i - 6, j - 6)
         if c is None:
             return topology.related(i, j)
         return any(topology.related(a, b) for a in c.links_of(i) for b in c.links_of(j))
@@ -280,6 +302,61 @@ class Dynamics:
         """∂τ/∂Θ̇, n×n: (∂τ/∂Θ̇)_kj = ∂τ_k/∂Θ̇_j = 2 (C_m)_kj + v_k δ_kj (viscous friction; the
         Coulomb term's derivative is 0 away from Θ̇ = 0)."""
         return self._full_derivative(self.derivatives.dtau_dqd)
+
+    # -- floating base: centroidal quantities (symdyn.dynamics.floating) --------------------------
+    @cached_property
+    def centroidal_raw(self) -> dict[str, sp.ImmutableMatrix]:
+        """A floating base's centre of mass (3), A_g (6 × NV) and Ȧ_g v (6) over the temporaries:
+        c = p + R ms/μ, A_g = X M[0:6, :], Ȧ_g v = X V[0:6], X = [[R, 0], [−R [ms/μ]×, R]]
+        (:mod:`symdyn.dynamics.floating`)."""
+        from .dynamics.floating import quaternion_rotation
+
+        ft = self._internal.floating
+        if ft is None:
+            raise AttributeError("centroidal quantities need a floating base")
+        R = quaternion_rotation(*self.q[3:7])
+        cb = sp.Matrix(ft.first_moment) / ft.mass
+
+        def X(m: sp.Matrix) -> sp.Matrix:  # a wrench (force, moment about the base origin, {0}) about c in world axes
+            f, n = m[0:3, :], m[3:6, :]
+            shifted = sp.Matrix(3, m.cols, lambda r, k: n[r, k] - (cb[(r + 1) % 3] * f[(r + 2) % 3, k] - cb[(r + 2) % 3] * f[(r + 1) % 3, k]))
+            return (R * f).col_join(R * shifted)
+
+        raw = self._internal.raw
+        return {"center_of_mass": sp.ImmutableMatrix(sp.Matrix(self.q[0:3]) + R * cb),
+                "centroidal_momentum_matrix": sp.ImmutableMatrix(X(sp.Matrix(raw.M)[0:6, :])),
+                "centroidal_drift": sp.ImmutableMatrix(X(sp.Matrix(raw.V)[0:6, :]))}
+
+    @cached_property
+    def integrate(self) -> sp.ImmutableMatrix:
+        """q ⊕ v dt (NQ×1) of a floating base over q, qd and the symbol ``dt``
+        (:func:`symdyn.dynamics.floating.integrate`)."""
+        return sp.ImmutableMatrix(self.integrate_program[0]).applyfunc(self.integrate_program[1].full)
+
+    @cached_property
+    def integrate_program(self):
+        """(outputs over the temporaries, the Temporaries pool) of :attr:`integrate`."""
+        from .dynamics.floating import integrate
+        from .dynamics.temporaries import Temporaries
+
+        pool = Temporaries(prefix="_i")
+        return integrate(self.q, self.qd, DT, pool), pool
+
+    @cached_property
+    def center_of_mass(self) -> sp.ImmutableMatrix:
+        """c(q) (3×1): the whole robot's centre of mass in the world frame (floating base)."""
+        return self.full(self.centroidal_raw["center_of_mass"])
+
+    @cached_property
+    def centroidal_momentum_matrix(self) -> sp.ImmutableMatrix:
+        """A_g(q) (6 × NV): h_g = A_g v, the linear momentum and the angular momentum about the
+        centre of mass, world axes (Pinocchio's ccrba; floating base)."""
+        return self.full(self.centroidal_raw["centroidal_momentum_matrix"])
+
+    @cached_property
+    def centroidal_drift(self) -> sp.ImmutableMatrix:
+        """Ȧ_g v (6×1): ḣ_g at v̇ = 0 without gravity (floating base)."""
+        return self.full(self.centroidal_raw["centroidal_drift"])
 
     # -- energy and kinematics ------------------------------------------------------------
     @cached_property

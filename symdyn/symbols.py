@@ -16,7 +16,7 @@ from itertools import combinations
 import sympy as sp
 
 __all__ = ["q", "qd", "qdd", "joint_symbols", "parameter", "JOINT_NAME_RE", "is_joint_name", "Local", "local", "TIP_FORCE", "TIP_MOMENT",
-           "velocity_pairs"]
+           "velocity_pairs", "q_symbols", "BASE_GRAVITY", "DT"]
 
 #: names that look like joint variables (reserved for every n, not just the robot's dof)
 JOINT_NAME_RE = re.compile(r"^(q|qd|qdd)[0-9]+$")
@@ -69,6 +69,17 @@ def joint_symbols(n: int) -> tuple[tuple[sp.Symbol, ...], tuple[sp.Symbol, ...],
         tuple(qdd(i) for i in range(1, n + 1)),
     )
 
+
+def q_symbols(n: int) -> tuple[sp.Symbol, ...]:
+    """``(q1, ..., qn)``."""
+    return tuple(q(i) for i in range(1, n + 1))
+
+
+#: gravity in the floating base's frame, ^0g = Rᵀ g (temporaries of the derivation, a function of the quaternion)
+BASE_GRAVITY = tuple(sp.Symbol(f"_gb{k}", real=True) for k in (1, 2, 3))
+
+#: the time step of a floating base's integrate(q, qd, dt): read from the input array dt[0]
+DT = sp.Symbol("dt", real=True)
 
 #: placeholders for the tip wrench (force then moment, tool frame) in tau_wrench
 TIP_FORCE = tuple(sp.Symbol(f"_f{k}", real=True) for k in (1, 2, 3))

@@ -74,13 +74,13 @@ class Namer:
 
 def names(dyn: Dynamics, spec: FunctionSpec, namer: Namer) -> dict[sp.Symbol, str]:
     """The backend's names of every symbol the program of ``spec`` reads (inputs, parameters, temporaries)."""
-    n = dyn.dof
     names: dict[sp.Symbol, str] = {}
-    for array, symbols in zip(("q", "qd", "qdd"), S.joint_symbols(n)):
+    for array, symbols in zip(("q", "qd", "qdd"), (dyn.q, dyn.qd, dyn.qdd)):
         for i, s in enumerate(symbols):
             names[s] = namer.element(array, i, 0, False)
     for sym, (arr, k) in wrench_names().items():
         names[sym] = namer.element(arr, k, 0, False)
+    names[S.DT] = namer.element("dt", 0, 0, False)  # a floating base's integrate(q, qd, dt)
     for p in dyn.robot.parameters:
         if p.kind != "constant":
             names[p.symbol] = namer.param(p.name)
@@ -102,11 +102,13 @@ def reads_of(dyn: Dynamics, exprs) -> frozenset[str]:
     """The inputs ``exprs`` read: array names (``q``, ``qd``, ``qdd``, ``f_tip``) and ``p`` for a parameter."""
     free = set().union(*(e.free_symbols for e in exprs)) if exprs else set()
     out = set()
-    for array, symbols in zip(("q", "qd", "qdd"), S.joint_symbols(dyn.dof)):
+    for array, symbols in zip(("q", "qd", "qdd"), (dyn.q, dyn.qd, dyn.qdd)):
         if free & set(symbols):
             out.add(array)
     if free & set(wrench_names()):
         out.add("f_tip")
+    if S.DT in free:
+        out.add("dt")
     if free & {p.symbol for p in dyn.robot.parameters if p.kind != "constant"}:
         out.add("p")
     return frozenset(out)

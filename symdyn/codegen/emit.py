@@ -52,8 +52,9 @@ def report(dyn: Dynamics, specs: Sequence[FunctionSpec]) -> str:
     data = {
         "robot": dyn.robot.name,
         "dof": dyn.dof,
-        "nq": dyn.dof,
-        "nv": dyn.dof,
+        "nq": dyn.nq,
+        "nv": dyn.nv,
+        **({"floating_base": dyn.robot.base.name} if dyn.floating else {}),
         "joints": list(dyn.robot.joint_names),
         "frames": list(dyn.frames),
         "symdyn_version": __version__,

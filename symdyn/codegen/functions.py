@@ -22,9 +22,9 @@ import sympy as sp
 from ..kinematics.operational import frame_identifiers
 
 __all__ = ["Function", "FUNCTIONS", "function", "names", "closed_form", "CARTESIAN", "IDENTIFICATION", "NEEDS", "FRAME_FUNCTIONS",
-           "frame_function", "family"]
+           "frame_function", "family", "NOT_FLOATING"]
 
-Kind = Literal["joint", "tool", "task", "frame", "identification"]
+Kind = Literal["joint", "tool", "task", "frame", "identification", "floating"]
 
 
 @dataclass(frozen=True)
@@ -39,7 +39,8 @@ class Function:
     symbolic engine; kind: "tool" functions exist for robots with a tool frame (every chain; a
     tree that sets ``tool``), "task" ones for robots with a task, "frame" ones once per operational
     frame (``NAME_frame_placement_FRAME``: :func:`frame_function`), "identification" ones are the
-    regressor family; calls: emitted functions it calls (emitted with it).
+    regressor family, "floating" ones exist for robots with a floating base (the centroidal
+    quantities); calls: emitted functions it calls (emitted with it).
     """
 
     name: str
@@ -100,6 +101,17 @@ _ALL = (
        "the numeric links' velocities"),
     _f("potential_energy", "potential energy u = -sum m_i g^T P_Ci (reference 0)", "(6.73)-(6.74)", ("q",), ("u",), "potential_energy",
        "the numeric centres of mass"),
+    _f("center_of_mass", "centre of mass c(q) of the whole robot in the world frame (3)", "c = p + R ms / m",
+       ("q",), ("com",), "center_of_mass", "the numeric links' centres of mass in the world (Pinocchio's centerOfMass)", kind="floating"),
+    _f("centroidal_momentum_matrix", "centroidal momentum matrix A_g(q), 6 x NV: h_g = A_g qd, linear momentum then angular momentum "
+       "about the centre of mass, world axes (Pinocchio's ccrba)", "A_g = X M[0:6, :]", ("q",), ("Ag",), "centroidal_momentum_matrix",
+       "the numeric links' momenta about the centre of mass", kind="floating"),
+    _f("centroidal_drift", "centroidal drift dA_g/dt qd (6): the rate of the centroidal momentum at qdd = 0 without gravity",
+       "dA_g/dt qd = X V[0:6]", ("q", "qd"), ("dhg",), "centroidal_drift",
+       "the complex-step derivative of the numeric A_g along qd", kind="floating"),
+    _f("integrate", "q_next = q (+) qd dt on the manifold: the base pose times the SE(3) exponential of its twist qd[0:6] dt, the "
+       "quaternion renormalised, the joints q + qd dt (Pinocchio's integrate of qd dt)", "exp: se(3) -> SE(3)",
+       ("q", "qd", "dt"), ("q_next",), "integrate", "the SE(3) exponential of the numeric twist", kind="floating"),
     _f("frame_placement", "placement of frame $frame (fixed to link $link) in the base frame {0}, 4 x 4 homogeneous transform",
        "(3.6), chapter 3", ("q",), ("T",), None, "the numeric links' transforms times the frame's placement", kind="frame"),
     _f("frame_jacobian", "Jacobian of frame $frame (fixed to link $link), 6 x n: rows [v; w] of its origin in the base frame's axes "
@@ -161,16 +173,24 @@ def family(name: str) -> tuple[str, str | None]:
     raise KeyError(name)
 
 
-def names(has_task: bool, has_tool: bool = True, frames: tuple[str, ...] = ()) -> list[str]:
+#: functions a floating base does not have: B and C (NV x NV(NV-1)/2 and NV x NV, their size
+#: grows as n^3) and the identification family (the base body's parameters are not in it yet)
+NOT_FLOATING = ("coriolis_coefficients", "centrifugal_coefficients", *IDENTIFICATION)
+
+
+def names(has_task: bool, has_tool: bool = True, frames: tuple[str, ...] = (), floating: bool = False) -> list[str]:
     """The functions emitted for a robot, in header order: the frame functions of each
-    operational frame (their identifiers ``frames``) after the joint-space ones."""
+    operational frame (their identifiers ``frames``) after the joint-space ones; with a floating
+    base the centroidal functions, without B, C and identification (:data:`NOT_FLOATING`)."""
     out = []
     for f in _ALL:
         if f.kind == "frame":
             if f.name == FRAME_FUNCTIONS[0]:
                 out += [frame_function(fam, ident) for ident in frames for fam in FRAME_FUNCTIONS]
             continue
-        if (f.kind == "task" and not has_task) or (f.kind == "tool" and not has_tool):
+        if (f.kind == "task" and not has_task) or (f.kind == "tool" and not has_tool) or (f.kind == "floating" and not floating):
+            continue
+        if floating and f.name in NOT_FLOATING:
             continue
         out.append(f.name)
     return out

@@ -87,7 +87,8 @@ def _common(dyn: Dynamics, specs) -> dict:
     return {
         "name": r.name,
         "NAME": r.name.upper(),
-        "dof": r.dof,
+        "dof": dyn.dof,
+        "floating": dyn.floating,
         "joints": r.joint_letters,
         "version": __version__,
         "source": _comment_safe(Path(r.source).name) if r.source else "<string>",
@@ -111,17 +112,18 @@ def c_string(text: str) -> str:
 
 
 def _model_constants(dyn: Dynamics) -> dict:
-    """NQ, NV, JOINTS and FRAMES of every target: the coordinate count (q and q̇ alike: every
-    joint is one coordinate; a continuous joint one angle), the joints' names in coordinate
-    order and the operational frames with their function identifiers."""
+    """NQ, NV, JOINTS and FRAMES of every target: the sizes of q and of q̇ (equal on a fixed base:
+    every joint is one coordinate, a continuous joint one angle; 7 + n and 6 + n on a floating
+    base), the joints' names in coordinate order (the joints only: a floating base's seven
+    coordinates come first) and the operational frames with their function identifiers."""
     from ..kinematics.operational import frame_identifiers
 
     frames = dyn.frames
     return {
-        "nq": dyn.dof,
-        "nv": dyn.dof,
+        "nq": dyn.nq,
+        "nv": dyn.nv,
         "joint_names": list(dyn.robot.joint_names),
-        "frames": [{"name": f, "ident": i, "link": dyn.robot.links[t.link].name}
+        "frames": [{"name": f, "ident": i, "link": dyn.robot.link_name(t.link)}
                    for f, i, t in zip(frames, frame_identifiers(frames), dyn.chain.operational)],
         "c_joint_names": ", ".join(c_string(j) for j in dyn.robot.joint_names),
         "c_frame_names": ", ".join(c_string(f) for f in frames),

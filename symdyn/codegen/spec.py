@@ -21,7 +21,7 @@ from .. import symbols as S
 from ..cost import OpCount
 from ..symbols import TIP_FORCE, TIP_MOMENT, velocity_pairs
 from ..result import Dynamics
-from .functions import CARTESIAN, FRAME_FUNCTIONS, FUNCTIONS, NEEDS, family, frame_function, names
+from .functions import CARTESIAN, FRAME_FUNCTIONS, FUNCTIONS, NEEDS, NOT_FLOATING, family, frame_function, names
 from ..optimize import Program, build_program
 
 __all__ = ["Array", "FunctionSpec", "function_specs", "function_names", "wrench_names"]
@@ -177,7 +177,7 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
         """Raw entries: expressions over the Newton–Euler temporaries."""
         return list(sp.Matrix(m))
 
-    q, qd, qdd = Array("q", n), Array("qd", n), Array("qdd", n)
+    q, qd, qdd = Array("q", dyn.nq), Array("qd", n), Array("qdd", n)
     raw = dyn._internal.raw
     rigid = sp.Matrix(raw.rigid_tau)
     F = sp.Matrix(raw.F)
@@ -190,11 +190,11 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
         f = FUNCTIONS[name]
         summary, equation = f.summary_for(**(fields or {})) + suffix, f.equation
         best = None
-        programs = [lambda: build_program([(a.name, e) for a, e in zip(arrays, outs)], n, temporaries)]
+        programs = [lambda: build_program([(a.name, e) for a, e in zip(arrays, outs)], dyn.nq, temporaries)]
         if small and temporaries:
-            programs.append(lambda: build_program([(a.name, [X(x) for x in e]) for a, e in zip(arrays, outs)], n))
+            programs.append(lambda: build_program([(a.name, [X(x) for x in e]) for a, e in zip(arrays, outs)], dyn.nq))
         for candidate in alternatives:
-            programs.append(lambda c=candidate: build_program([(a.name, e) for a, e in zip(arrays, c)], n))
+            programs.append(lambda c=candidate: build_program([(a.name, e) for a, e in zip(arrays, c)], dyn.nq))
         for make in programs:
             program = make()
             cost = _total(program.ops())
@@ -268,7 +268,19 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
     ])
     if dyn.robot.task is not None:
         makers.update(_cartesian_specs(dyn, spec, entries, q, qd))
-    makers.update(_identification_specs(dyn, q, qd, qdd))
+    if dyn.floating:  # the centroidal functions; no B, C, identification (functions.NOT_FLOATING)
+        cr = lambda key: entries(dyn.centroidal_raw[key])  # noqa: E731
+        makers.update({
+            "center_of_mass": lambda: spec("center_of_mass", [q], [cr("center_of_mass")], [Array("com", 3)]),
+            "centroidal_momentum_matrix": lambda: spec("centroidal_momentum_matrix", [q], [cr("centroidal_momentum_matrix")],
+                                                       [Array("Ag", 6, n, True)]),
+            "centroidal_drift": lambda: spec("centroidal_drift", [q, qd], [cr("centroidal_drift")], [Array("dhg", 6)]),
+            "integrate": lambda: _integrate_spec(dyn, q, qd),
+        })
+        for name in NOT_FLOATING:
+            makers.pop(name, None)
+    else:
+        makers.update(_identification_specs(dyn, q, qd, qdd))
     makers.update(_frame_specs(dyn, q, qd))
     if not dyn.chain.has_tool:  # a tree without a tool frame: no wrench, no forward kinematics of the tool
         for name in ("inverse_dynamics_wrench", "forward_kinematics"):
@@ -283,11 +295,19 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
     return [makers[name]() for name in known if name in set(names)]
 
 
+def _integrate_spec(dyn: Dynamics, q: Array, qd: Array) -> FunctionSpec:
+    """q ⊕ qd dt of a floating base, one program over its own temporaries (:func:`symdyn.dynamics.floating.integrate`)."""
+    outputs, pool = dyn.integrate_program
+    f = FUNCTIONS["integrate"]
+    program = build_program([("q_next", outputs)], dyn.nq, tuple(pool.definitions))
+    return FunctionSpec("integrate", f.summary, f.equation, (q, qd, Array("dt", 1)), (Array("q_next", dyn.nq),), program)
+
+
 def function_names(dyn: Dynamics) -> list[str]:
     """Names of the functions emitted for ``dyn``, in header order (nothing is built)."""
     from ..kinematics.operational import frame_identifiers
 
-    return names(dyn.robot.task is not None, dyn.chain.has_tool, frame_identifiers(dyn.frames))
+    return names(dyn.robot.task is not None, dyn.chain.has_tool, frame_identifiers(dyn.frames), dyn.floating)
 
 
 def _frame_specs(dyn: Dynamics, q: Array, qd: Array) -> list[tuple[str, Callable[[], FunctionSpec]]]:
@@ -300,17 +320,17 @@ def _frame_specs(dyn: Dynamics, q: Array, qd: Array) -> list[tuple[str, Callable
     def make(fam: str, t) -> FunctionSpec:
         terms, definitions, _ = dyn.operational
         f = FUNCTIONS[fam]
-        fields = {"frame": t.name, "link": dyn.robot.links[t.link].name}
+        fields = {"frame": t.name, "link": dyn.robot.link_name(t.link)}
         if fam == "frame_placement":
             arrays, entries, inputs = [Array("T", 4, 4, True)], list(t.placement), (q,)
         elif fam == "frame_jacobian":
             arrays, entries, inputs = [Array("J", 6, n, True)], list(t.jacobian), (q,)
         else:
             arrays, entries, inputs = [Array("a", 6)], list(t.drift), (q, qd)
-        programs = [build_program([(arrays[0].name, entries)], n, definitions)]
+        programs = [build_program([(arrays[0].name, entries)], dyn.nq, definitions)]
         if n <= 3:  # small robots: the explicit entries in canonical form too (c12, s12), when cheaper
             full = dyn.operational[2].full
-            programs.append(build_program([(arrays[0].name, [dyn._internal.tidy(full(e)) for e in entries])], n))
+            programs.append(build_program([(arrays[0].name, [dyn._internal.tidy(full(e)) for e in entries])], dyn.nq))
         program = min(programs, key=lambda p: _total(p.ops()))
         return FunctionSpec(frame_function(fam, t.ident), f.summary_for(**fields), f.equation, inputs, tuple(arrays), program)
 
@@ -335,19 +355,19 @@ def _identification_specs(dyn: Dynamics, q: Array, qd: Array, qdd: Array) -> lis
         twelve = "12n" if links == n else f"12 x {links} links"
         f = FUNCTIONS["regressor"]
         return FunctionSpec("regressor", f.summary_for(cols=twelve if not extra else f"({twelve} + {extra})", drives=drives), f.equation,
-                            (q, qd, qdd), (Array("Y", n, cols, True),), build_program([("Y", list(R.raw))], n, R.temporaries))
+                            (q, qd, qdd), (Array("Y", n, cols, True),), build_program([("Y", list(R.raw))], dyn.nq, R.temporaries))
 
     def base_regressor() -> FunctionSpec:
         R = dyn.identification
         f = FUNCTIONS["base_regressor"]
         return FunctionSpec("base_regressor", f.summary_for(p=str(R.p)), f.equation, (q, qd, qdd), (Array("Yb", n, R.p, True),),
-                            build_program([("Yb", list(R.base_raw))], n, R.temporaries))
+                            build_program([("Yb", list(R.base_raw))], dyn.nq, R.temporaries))
 
     def base_parameters() -> FunctionSpec:
         R = dyn.identification
         f = FUNCTIONS["base_parameters"]
         return FunctionSpec("base_parameters", f.summary_for(p=str(R.p)), f.equation,
-                            (), (Array("pb", R.p),), build_program([("pb", list(R.base_values))], n))
+                            (), (Array("pb", R.p),), build_program([("pb", list(R.base_values))], dyn.nq))
 
     return [("regressor", regressor), ("base_regressor", base_regressor), ("base_parameters", base_parameters)]
 
@@ -358,11 +378,11 @@ def _mass_and_h_program(dyn: Dynamics, entries) -> Program:
     raw = dyn._internal.raw
     M_upper = _upper(sp.Matrix(n, n, entries(raw.M)))
     # h = V + G + F: one recursion with rates and gravity, or V and G apart (whichever is cheaper)
-    programs = [build_program([("M", M_upper), ("h", entries(sp.Matrix(h) + sp.Matrix(raw.F)))], n, dyn.temporaries)
+    programs = [build_program([("M", M_upper), ("h", entries(sp.Matrix(h) + sp.Matrix(raw.F)))], dyn.nq, dyn.temporaries)
                 for h in (raw.vg, sp.Matrix(raw.V) + sp.Matrix(raw.G))]
     if n <= 3:  # canonical forms, when cheaper
         canonical = list((sp.Matrix(dyn.V) + sp.Matrix(dyn.G) + sp.Matrix(dyn.F)).applyfunc(dyn._internal.tidy))
-        programs.append(build_program([("M", _upper(dyn.M)), ("h", canonical)], n))
+        programs.append(build_program([("M", _upper(dyn.M)), ("h", canonical)], dyn.nq))
     return min(programs, key=lambda p: _total(p.ops()))
 
 
@@ -526,12 +546,12 @@ def _inverse_dynamics_derivatives_spec(dyn: Dynamics, q: Array, qd: Array, qdd: 
     n = dyn.dof
     D = dyn.derivatives
     arrays = [Array("dtau_dq", n, n, True), Array("dtau_dqd", n, n, True)]
-    forms = [lambda: build_program([("dtau_dq", list(D.dtau_dq)), ("dtau_dqd", list(D.dtau_dqd))], n, D.temporaries)]
+    forms = [lambda: build_program([("dtau_dq", list(D.dtau_dq)), ("dtau_dqd", list(D.dtau_dqd))], dyn.nq, D.temporaries)]
     if n <= 3:
         X = lambda m: [dyn._internal.expand(D.pool.full(e)) for e in m]  # noqa: E731
-        forms.append(lambda: build_program([("dtau_dq", X(D.dtau_dq)), ("dtau_dqd", X(D.dtau_dqd))], n))
+        forms.append(lambda: build_program([("dtau_dq", X(D.dtau_dq)), ("dtau_dqd", X(D.dtau_dqd))], dyn.nq))
         if _textbook(dyn):
-            forms.append(lambda: build_program([("dtau_dq", list(dyn.dtau_dq)), ("dtau_dqd", list(dyn.dtau_dqd))], n))
+            forms.append(lambda: build_program([("dtau_dq", list(dyn.dtau_dq)), ("dtau_dqd", list(dyn.dtau_dqd))], dyn.nq))
     program = min((make() for make in forms), key=lambda p: _total(p.ops()))
     f = FUNCTIONS["inverse_dynamics_derivatives"]
     return FunctionSpec(f.name, f.summary, f.equation, (q, qd, qdd), tuple(arrays), program)
@@ -610,7 +630,7 @@ def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[
         need = [(lname, m) for lname, m in need if lname in read]  # an H of exact zeros is never filled
         locs = [Array(lname, *sp.Matrix(m).shape, lname in ("J", "M", "B", "C", "H")) for lname, m in need]
         given = [(lname, _upper(sp.Matrix(m)) if lname == "M" else entries(m)) for lname, m in need]
-        program = build_program(given, n, dyn.temporaries)
+        program = build_program(given, dyn.nq, dyn.temporaries)
         f = FUNCTIONS[fname]
         return FunctionSpec(fname, f.summary + " (Householder QR of J)", f.equation, tuple(inputs), (out,), program,
                             locals=tuple(locs), symmetric=("M",) if attr != "Gx" else (), status=True, solve=solve,

@@ -19,7 +19,7 @@ import sympy as sp
 from .. import symbols as S
 from ..errors import SymdynError
 from ..kinematics.structure import NEAR_MISS, near_right_angle, resolve_tolerance
-from ..model import DH, Frame, Friction, Limits, Link, Mimic, Origin, Parameter, Robot, Task, Tool
+from ..model import DH, FloatingBase, Frame, Friction, Limits, Link, Mimic, Origin, Parameter, Robot, Task, Tool
 from . import inertia as inertia_lib
 from . import schema as K
 from .expressions import ExpressionError, parse_expression
@@ -99,6 +99,8 @@ class _Loader(FieldReader):
         self.angle_unit = "rad"
         self.convention = "modified_dh"
         self.tolerance: float | None = None
+        self.base_name = K.BASE_NAME
+        self.floating = False
         self.near_angles: list[tuple[str, float, float, str]] = []  # (path, angle, distance, the multiple of pi/2)
 
     # -- document -----------------------------------------------------------
@@ -121,10 +123,20 @@ class _Loader(FieldReader):
         self.tolerance = self.tolerance_field(top["tolerance"]) if "tolerance" in top else None
         self.parameters(top.get("parameters"))
         gravity = self.vector3(top["gravity"], "gravity") if "gravity" in top else sp.ImmutableMatrix([0, 0, 0])
+        base = self.floating_base(top["base"]) if top.get("base") is not None else None
+        self.base_name = base.name if base is not None else K.BASE_NAME
+        self.floating = base is not None
         links = self.links(top["links"])
         tool = self.tool(top["tool"]) if top.get("tool") is not None else None
         frames = self.frames(top["frames"], links) if top.get("frames") is not None else ()
         task = self.task(top["task"], sum(1 for link in links if link.mimic is None)) if top.get("task") is not None else None
+        if base is not None and tool is not None:
+            raise self.error("tool", "a floating base has no tool frame: declare the frames (feet, hands, sensors) under frames")
+        if base is not None and task is not None:
+            raise self.error("task", "a Cartesian task is not supported on a floating base (use frames: their Jacobians and drifts)")
+        if base is not None and any(link.mimic is not None for link in links):
+            k = next(i for i, link in enumerate(links) if link.mimic is not None)
+            raise self.error(f"links[{k}].mimic", "mimic joints are not supported on a floating base yet")
         for p in self.params:
             if p.name not in self.used:
                 self.warn(join_path("parameters", p.name), f"parameter {p.name!r} is declared but never used")
@@ -143,7 +155,27 @@ class _Loader(FieldReader):
             source=self.file,
             sha256=self.sha256,
             warnings=tuple(self.warnings),
+            base=base,
         )
+
+    def floating_base(self, block: Any) -> FloatingBase:
+        """``base``: the floating base body {joint: floating, name, mass, com, inertia} (in the base frame)."""
+        block = self.mapping(block, "base", K.BASE_KEYS, K.BASE_REQUIRED, what="a mapping {joint: floating, name, mass, com, inertia}")
+        if block["joint"] not in K.BASE_JOINTS:
+            raise self.error("base.joint", f"unknown base joint {_kind(block['joint'])} (allowed: {', '.join(K.BASE_JOINTS)}; "
+                             "a fixed base is the default: leave 'base' out)")
+        name = block.get("name", K.BASE_NAME)
+        if not isinstance(name, str) or not K.LINK_NAME_RE.fullmatch(name):
+            raise self.error("base.name", f"invalid base name {_kind(name)} (letters, digits, '_', '-', '.')")
+        mass = self.expr(block["mass"], "base.mass")
+        m = self.numeric(mass)
+        if m is not None and m <= 0:
+            raise self.error("base.mass", f"a floating base must have a positive mass, got {m:g}")
+        com = self.vector3(block["com"], "base.com") if "com" in block else sp.ImmutableMatrix([0, 0, 0])
+        for k in range(3):
+            self.check_length(com[k], f"base.com[{k}]")
+        inertia = self.inertia(block.get("inertia", "point"), mass, "base.inertia")
+        return FloatingBase(name=name, mass=mass, com=com, inertia=inertia)
 
     def version(self, top: Mapping) -> None:
         if "symdyn" not in top:
@@ -237,6 +269,8 @@ class _Loader(FieldReader):
             link = self.link(item, i)
             if link.name in seen:
                 raise self.error(f"links[{i}].name", f"duplicate link name {link.name!r} (also links[{seen[link.name]}])")
+            if link.name == self.base_name and self.floating:
+                raise self.error(f"links[{i}].name", f"link name {link.name!r} is the floating base's (base.name)")
             seen[link.name] = i
             if link.joint_name is not None:
                 same = [k for k, other in enumerate(links) if other.joint_name == link.joint_name]
@@ -285,7 +319,7 @@ class _Loader(FieldReader):
         raw, path = item["parent"], f"links[{i}].parent"
         if not isinstance(raw, str):
             raise self.error(path, f"must be a link name or {K.BASE_NAME!r}, got {_kind(raw)}")
-        if raw == K.BASE_NAME:
+        if raw == K.BASE_NAME or raw == self.base_name:
             return -1
         name = item.get("name", f"link{i + 1}")
         if raw == name:
@@ -322,6 +356,8 @@ class _Loader(FieldReader):
         if len(block) > K.MAX_FRAMES:
             raise self.error("frames", f"too many frames ({len(block)}, at most {K.MAX_FRAMES})")
         index = {link.name: k for k, link in enumerate(links)}
+        if self.floating:  # a frame may be fixed to the floating base body (link -1)
+            index.setdefault(self.base_name, -1)
         out: list[Frame] = []
         seen: dict[str, int] = {}
         for j, item in enumerate(block):

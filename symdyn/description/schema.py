@@ -13,7 +13,11 @@ from ..model import CONVENTIONS, JOINT_TYPES, TASK_COMPONENTS
 
 SCHEMA_VERSION = 1
 
-TOP_KEYS = ("symdyn", "name", "convention", "units", "tolerance", "gravity", "parameters", "links", "tool", "task", "frames")
+TOP_KEYS = ("symdyn", "name", "convention", "units", "tolerance", "gravity", "parameters", "base", "links", "tool", "task", "frames")
+#: ``base:`` a floating base body (the root every link hangs from, joined to the world by a free-flyer)
+BASE_KEYS = ("joint", "name", "mass", "com", "inertia")
+BASE_REQUIRED = ("joint", "mass")
+BASE_JOINTS = ("floating",)
 #: the largest structure-recovery tolerance a description (or --tolerance) may give, rad
 MAX_TOLERANCE = 0.1
 TOP_REQUIRED = ("symdyn", "name", "links")

@@ -150,9 +150,10 @@ def mass_matrix(chain: Chain, pool: Temporaries, params=None) -> sp.Matrix:
     return M
 
 
-def gravity_terms(chain: Chain, pool: Temporaries, params=None) -> sp.Matrix:
+def gravity_terms(chain: Chain, pool: Temporaries, params=None, *, gravity=None) -> sp.Matrix:
     """G(Θ) (6.62) from the composite first moments and the gravity vector in each frame.
-    params: as for :func:`composite_bodies`.
+    params: as for :func:`composite_bodies`; gravity: the gravity vector in {0} (by default the
+    chain's; a floating base's ^0g, :mod:`.floating`).
 
     Two savings, both exact:
 
@@ -169,7 +170,7 @@ def gravity_terms(chain: Chain, pool: Temporaries, params=None) -> sp.Matrix:
 
     n = chain.dof
     params = physical(chain) if params is None else params
-    g = sp.Matrix(chain.gravity)
+    g = sp.Matrix(chain.gravity if gravity is None else gravity)
     k = _gravity_factor(g, params)
     if k != 1:
         g = g / k

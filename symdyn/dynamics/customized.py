@@ -78,11 +78,16 @@ class Motion:
     p: sp.Matrix
 
 
-def outward(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr], pool: Temporaries, *, gravity: bool = True) -> list[Motion]:
+def outward(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr], pool: Temporaries, *, gravity: bool = True,
+            root: Motion | None = None) -> list[Motion]:
     """Outward iterations i : 0 → n−1, each link from its parent (6.45–6.47 with U, 6.33/6.35 for
-    prismatic joints)."""
+    prismatic joints). root: the motion of the base {0} (a floating base, :mod:`.floating`; gravity
+    then already in its v̇); None: a fixed base, ^0ω_0 = ^0ω̇_0 = 0 and ^0v̇_0 = −g."""
     zero = sp.zeros(3, 1)
-    base = (zero, zero, -sp.Matrix(chain.gravity) if gravity else zero, sp.zeros(3, 3))  # ^0ω_0 = ^0ω̇_0 = 0, ^0v̇_0 = −g
+    if root is not None:
+        base = (root.w, root.wd, root.vd, root.U)
+    else:
+        base = (zero, zero, -sp.Matrix(chain.gravity) if gravity else zero, sp.zeros(3, 3))  # ^0ω_0 = ^0ω̇_0 = 0, ^0v̇_0 = −g
     out: list[Motion] = []
     for i, frame in enumerate(chain.frames):
         p_i = chain.parent(i)

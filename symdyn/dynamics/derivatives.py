@@ -64,14 +64,28 @@ def torque_derivatives(rigid_tau: sp.MatrixBase, F: sp.MatrixBase, q: Sequence[s
                        pool: Temporaries) -> TorqueDerivatives:
     """∂τ/∂Θ and ∂τ/∂Θ̇ of τ = ``rigid_tau`` + ``F`` (rigid_tau over ``pool``'s temporaries: M Θ̈ + V +
     G with the drives' armature, F the friction): one tangent pass per joint variable and rate.
-    The tangents enter ``pool`` as temporaries of their own."""
-    n = len(q)
+    The tangents enter ``pool`` as temporaries of their own. On a floating base (q with one entry
+    more than qd: position, quaternion, joints) ∂τ/∂q is in the tangent space, NV columns, as
+    Pinocchio's computeRNEADerivatives."""
+    n = len(qd)
     cache: dict = {}
     tau = sp.Matrix(rigid_tau)
     dq, dqd = sp.zeros(n, n), sp.zeros(n, n)
+    floating = len(q) == n + 1  # a free-flyer's q has one entry more than v (the quaternion)
+    first = 6 if floating else 0
+    if floating:
+        # tangent space (Pinocchio's): τ does not depend on the base position (columns 0-2 are 0)
+        # and on its orientation only through ^0g = Rᵀ g: ∂τ/∂δ = ∂τ/∂^0g [^0g]× (columns 3-5)
+        from ..symbols import BASE_GRAVITY
+        from .floating import skew
+
+        gb = sp.Matrix(BASE_GRAVITY)
+        Dg = sp.Matrix(n, 3, lambda k, m: pool(derivative(pool, tau[k], gb[m], cache)))
+        dq[:, 3:6] = (Dg * skew(gb)).applyfunc(pool)
     for j in range(n):  # column by column: each pass reuses the earlier ones' tangents
-        for k in range(n):
-            dq[k, j] = pool(derivative(pool, tau[k], q[j], cache))
+        if j >= first:
+            for k in range(n):
+                dq[k, j] = pool(derivative(pool, tau[k], q[j + (1 if floating else 0)], cache))
         for k in range(n):
             dqd[k, j] = pool(derivative(pool, tau[k], qd[j], cache))
     dqd += friction_rate_derivative(F, qd)

@@ -57,7 +57,7 @@ from ..simplify import expansion_terms
 from ..kinematics.transforms import position, rotation
 from .composite import shifted_inertia
 
-__all__ = ["Inertials", "physical", "base", "nonzero_count", "joint_pose"]
+__all__ = ["Inertials", "physical", "base", "floating_base", "floating_physical", "nonzero_count", "joint_pose"]
 
 
 @dataclass(frozen=True)
@@ -138,25 +138,8 @@ def _along_z(v: sp.MatrixBase) -> bool:
 def base(chain: Chain) -> tuple[Inertials, ...]:
     """Base inertial parameters in closed form (grouping and no-effect rules of the module
     docstring): an equivalent parameter set with the fewest non-zero entries these rules give."""
-    n = chain.dof
     links = [[p.m, sp.Matrix(p.first_moment), sp.Matrix(p.origin_inertia)] for p in physical(chain)]
-    # grouping, from the tips inward, each link into its parent
-    for j in reversed(range(n)):
-        frame = chain.frames[j]
-        m, ms, J = links[j]
-        if frame.revolute:
-            mu, ms_s, Js = m, sp.Matrix([0, 0, ms[2]]), sp.diag(J[1, 1], J[1, 1], 0)
-            links[j] = [sp.S.Zero, sp.Matrix([ms[0], ms[1], 0]), J - Js]
-        else:
-            mu, ms_s, Js = sp.S.Zero, sp.zeros(3, 1), J
-            links[j] = [m, ms, sp.zeros(3, 3)]
-        p_j = chain.parent(j)
-        if p_j >= 0:
-            R, P = joint_pose(frame)
-            Rms = R * ms_s
-            links[p_j][0] = _tidy(links[p_j][0] + mu)
-            links[p_j][1] = (links[p_j][1] + Rms + mu * P).applyfunc(_tidy)
-            links[p_j][2] = (links[p_j][2] + shifted_inertia(R * Js * R.T, mu, P, Rms)).applyfunc(_tidy)
+    _group(chain, links, None)
     # no effect, from the base outward: each link's state from its parent's (the joints up to it)
     #   turned: a revolute joint up to this link; fixed_axis: every revolute joint so far parallel
     #   to this link's Z; coaxial: every joint so far revolute and on one line; gravity in {j'}
@@ -188,6 +171,47 @@ def base(chain: Chain) -> tuple[Inertials, ...]:
             links[j] = [m, sp.Matrix([ms[0], ms[1], 0]) if keep_ms else sp.zeros(3, 1), sp.diag(0, 0, J[2, 2])]
         states.append((turned, fixed_axis, coaxial, gravity))
     return tuple(_make(*p) for p in links)
+
+
+def floating_physical(chain: Chain) -> Inertials:
+    """The floating base body as described, about the origin of {0} (6.25)."""
+    b = chain.floating
+    c = sp.Matrix(b.com)
+    return _make(b.mass, b.mass * c, shifted_inertia(sp.Matrix(b.inertia), b.mass, c, sp.zeros(3, 1)))
+
+
+def floating_base(chain: Chain) -> tuple[Inertials, tuple[Inertials, ...]]:
+    """(base body, links) base parameters of a floating-base chain: the grouping rule only, what a
+    joint on the base passes going to the base body (which moves). No "no effect" rule holds: every
+    link moves with the base's six degrees of freedom."""
+    r = floating_physical(chain)
+    root = [r.m, sp.Matrix(r.first_moment), sp.Matrix(r.origin_inertia)]
+    links = [[p.m, sp.Matrix(p.first_moment), sp.Matrix(p.origin_inertia)] for p in physical(chain)]
+    _group(chain, links, root)
+    return _make(*root), tuple(_make(*p) for p in links)
+
+
+def _group(chain: Chain, links: list, root: list | None) -> None:
+    """The grouping rule (module docstring), from the tips inward, each link into its parent (into
+    ``root``, the floating base body, for a link on the base; dropped on a fixed base, which does
+    not move)."""
+    for j in reversed(range(chain.dof)):
+        frame = chain.frames[j]
+        m, ms, J = links[j]
+        if frame.revolute:
+            mu, ms_s, Js = m, sp.Matrix([0, 0, ms[2]]), sp.diag(J[1, 1], J[1, 1], 0)
+            links[j] = [sp.S.Zero, sp.Matrix([ms[0], ms[1], 0]), J - Js]
+        else:
+            mu, ms_s, Js = sp.S.Zero, sp.zeros(3, 1), J
+            links[j] = [m, ms, sp.zeros(3, 3)]
+        p_j = chain.parent(j)
+        sink = links[p_j] if p_j >= 0 else root
+        if sink is not None:
+            R, P = joint_pose(frame)
+            Rms = R * ms_s
+            sink[0] = _tidy(sink[0] + mu)
+            sink[1] = (sink[1] + Rms + mu * P).applyfunc(_tidy)
+            sink[2] = (sink[2] + shifted_inertia(R * Js * R.T, mu, P, Rms)).applyfunc(_tidy)
 
 
 def nonzero_count(params: tuple[Inertials, ...]) -> int:

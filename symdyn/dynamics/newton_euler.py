@@ -43,11 +43,13 @@ class LinkMotion:
     N: sp.Matrix  # inertial moment (6.50)
 
 
-def outward(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr], pool: Temporaries, *, gravity: bool = True) -> list[LinkMotion]:
+def outward(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr], pool: Temporaries, *, gravity: bool = True,
+            root=None) -> list[LinkMotion]:
     """Outward iterations i : 0 → n−1, each link from its parent p(i) (6.45–6.50 with 6.33/6.35
-    for prismatic joints)."""
+    for prismatic joints). root: (^0ω_0, ^0ω̇_0, ^0v̇_0) of a floating base (gravity already in
+    v̇_0); None: a fixed base, 0, 0 and −g."""
     zero = sp.zeros(3, 1)
-    base = (zero, zero, -sp.Matrix(chain.gravity) if gravity else zero)  # ^0ω_0 = ^0ω̇_0 = 0, ^0v̇_0 = −g
+    base = tuple(root) if root is not None else (zero, zero, -sp.Matrix(chain.gravity) if gravity else zero)  # ^0ω_0 = ^0ω̇_0 = 0, ^0v̇_0 = −g
     out: list[LinkMotion] = []
     for i, frame in enumerate(chain.frames):
         p_i = chain.parent(i)
@@ -107,10 +109,14 @@ def newton_euler(
     return inward(chain, own, pool, tip_force, tip_moment)
 
 
-def inward(chain: Chain, own, pool: Temporaries, tip_force=None, tip_moment=None) -> list[sp.Expr]:
+def inward(chain: Chain, own, pool: Temporaries, tip_force=None, tip_moment=None, root=None) -> list[sp.Expr]:
     """The inward iterations i : n → 1 over the children (6.51–6.53): ``own[i]`` is link i's
     (F_i, N_i + P_Ci × F_i) about the origin of {i'}; each child's f, n join its parent's by the
-    change of frame, the tip wrench (in the tool frame) the last link's."""
+    change of frame, the tip wrench (in the tool frame) the last link's.
+
+    root: a floating base body's own (F_0, N_0) about the origin of {0}: the base then takes the
+    links on it as a link takes its children, and its wrench (f_0 then n_0, in {0}) comes first
+    in the result (6 + n entries)."""
     n = chain.dof
     zero = sp.zeros(3, 1)
     f: list = [None] * n
@@ -133,4 +139,12 @@ def inward(chain: Chain, own, pool: Temporaries, tip_force=None, tip_moment=None
         f[i] = pool.vector(sum(terms_f[1:], terms_f[0]))
         # (6.53) τ_i = n_i · Z (revolute), (6.44) f_i · Z (prismatic)
         tau[i] = nn[i][2] if chain.frames[i].revolute else f[i][2]
-    return tau
+    if root is None:
+        return tau
+    f0, n0 = sp.Matrix(root[0]), sp.Matrix(root[1])
+    for c in chain.children(-1):  # (6.51), (6.52) once more, into the base body
+        R, p = chain.frames[c].rotation()
+        Rf = pool.vector(R * f[c])
+        f0 += Rf
+        n0 += R * nn[c] + _cross(p, Rf)
+    return [*pool.vector(f0), *pool.vector(n0), *tau]

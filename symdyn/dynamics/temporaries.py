@@ -106,11 +106,14 @@ class Temporaries:
         return sp.sympify(expr).xreplace(self._full)
 
 
-def derivative(pool: Temporaries, expr: sp.Expr, x: sp.Symbol, cache: dict) -> sp.Expr:
+def derivative(pool: Temporaries, expr: sp.Expr, x: sp.Symbol, cache: dict, seeds: dict | None = None) -> sp.Expr:
     """∂expr/∂x through the pool's temporaries (forward mode, the chain rule on the straight-line
     program): each temporary's derivative is itself a pooled temporary, computed once (``cache``
     maps (temporary, x) to it) and in the order of the program, so that the new temporaries come
-    in the same order on every run and no recursion deepens with the program."""
+    in the same order on every run and no recursion deepens with the program.
+
+    seeds: symbols that depend on x, with their derivatives (a directional derivative: x a time,
+    seeds {q_j: q̇_j} gives d/dt along the rates); use one ``cache`` per x and seeds."""
     expr = sp.sympify(expr)
     needed, stack = set(), [s for s in expr.free_symbols if s != x and s in pool.index]
     while stack:
@@ -120,18 +123,22 @@ def derivative(pool: Temporaries, expr: sp.Expr, x: sp.Symbol, cache: dict) -> s
         needed.add(s)
         stack.extend(a for a in pool.index[s].free_symbols if a != x and a in pool.index)
     for s in sorted(needed, key=pool.position):
-        cache[(s, x)] = pool(_chain_rule(pool, pool.index[s], x, cache))
-    return _chain_rule(pool, expr, x, cache)
+        cache[(s, x)] = pool(_chain_rule(pool, pool.index[s], x, cache, seeds))
+    return _chain_rule(pool, expr, x, cache, seeds)
 
 
-def _chain_rule(pool: Temporaries, expr: sp.Expr, x: sp.Symbol, cache: dict) -> sp.Expr:
+def _chain_rule(pool: Temporaries, expr: sp.Expr, x: sp.Symbol, cache: dict, seeds: dict | None = None) -> sp.Expr:
     """Σ_s ∂expr/∂s · ds/dx over expr's symbols, with the temporaries' ds/dx already in
     ``cache``: the sum and product rules on the tree (a temporary's definition is a short sum of
     products), sympy's diff only inside functions."""
 
     def d(e):
         if e.is_Symbol:
-            return sp.S.One if e == x else (cache[(e, x)] if e in pool.index else sp.S.Zero)
+            if e == x:
+                return sp.S.One
+            if seeds and e in seeds:
+                return seeds[e]
+            return cache[(e, x)] if e in pool.index else sp.S.Zero
         if e.is_Number or not e.free_symbols:
             return sp.S.Zero
         if e.is_Add:

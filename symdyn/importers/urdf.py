@@ -577,7 +577,7 @@ def _close(name: str, known) -> str:
 def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = None, lock: dict[str, float] | None = None,
               drop: list[str] | tuple[str, ...] = (), task: list[str] | tuple[str, ...] | None = None,
               symbolic: bool = False, name: str | None = None, tolerance: float | None = None, tree: bool = False,
-              frames: list[str] | tuple[str, ...] | None = None) -> UrdfImport:
+              frames: list[str] | tuple[str, ...] | None = None, floating: bool = False) -> UrdfImport:
     """The whole robot below ``base`` as a symdyn description: the base→tip chain moving,
     every other joint locked and its bodies merged (see the module docstring); with ``tree``,
     every moving joint below the base that is not locked moves (a kinematic tree).
@@ -597,6 +597,9 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
             name); the links carry ``parent``; there is no tool (``tip`` and ``task`` are refused).
         frames: tree mode: links made operational frames (default: the tree's leaves, the
             fingertips, feet and tool links).
+        floating: tree mode: the base link becomes a floating base body (``base: {joint:
+            floating}``), joined to the world by a free-flyer, with the links fixed to it merged
+            into it; gravity is the world's −Z (the joints above the base are ignored).
     """
     path = str(path)
     u = _Urdf(path)
@@ -615,6 +618,8 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
         raise SymdynError(path, "--tip", "with --tree every joint below the base moves and there is no tool: name the frames with --frames")
     if tree and task is not None:
         raise SymdynError(path, "--task", "a tree has no tool frame for a Cartesian task (use the frame Jacobians)")
+    if floating and not tree:
+        raise SymdynError(path, "--floating", "a floating base is imported with the whole tree: give --tree as well")
     tip_given = tip is not None
     above = u.ancestors(base)
     followers: dict[str, tuple[str, float, float]] = {}
@@ -695,15 +700,17 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
         if link not in owner or link == base:
             continue
         k = owner[link]
-        if k == 0:  # fixed to the base: it never moves, and its data are not used (nor checked)
+        if k == 0 and not floating:  # fixed to the base: it never moves, and its data are not used (nor checked)
             if link not in route_links and _has_mass(u.links[link]):
                 on_base.append(link)
             continue
         body = u.reader.inertial(u.links[link], f"link {_q(link)}", warnings)
         bodies[k] = bodies[k] + body.moved(frame[link])
-        chain_link = u.joints[moving[k - 1]].child
+        chain_link = u.joints[moving[k - 1]].child if k else base
         if link != chain_link:
             merged[link] = chain_link
+    if floating:  # the base body: the base link and what is fixed to it
+        bodies[0] = u.reader.inertial(u.links[base], f"link {_q(base)}", warnings) + bodies[0]
 
     # -- gravity: the base's orientation in the root frame, the joints above it at their values
     R_base = np.eye(3)
@@ -711,7 +718,7 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
         j = u.joints[jname]
         R_base = R_base @ (j.origin @ _motion(j.kind, j.axis, values.get(jname, 0.0)))[:3, :3]
     R_base = _snap_rotation(R_base)
-    gdir = R_base.T @ ROOT_GRAVITY
+    gdir = ROOT_GRAVITY if floating else R_base.T @ ROOT_GRAVITY  # a floating base: the world's
     gdir = np.where(np.abs(gdir) < 1e-15, 0.0, gdir)
 
     # -- the description
@@ -719,6 +726,8 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
     params: dict = {"g": 9.81}
     links = []
     written: dict[int, str] = {}  # chain link k -> its name in the description
+    if floating:
+        written[0] = _link_name(base, taken)
     for k, jname in enumerate(moving, start=1):  # every name first: a mimic joint may come before its leader
         child = u.joints[jname].child
         written[k] = _link_name(child, taken)
@@ -737,7 +746,7 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
         child_name = written[k]
         entry: dict = {"name": child_name}
         if tree and owner[j.parent] != k - 1:  # the link it hangs from, when not the one before
-            entry["parent"] = "base" if owner[j.parent] == 0 else written[owner[j.parent]]
+            entry["parent"] = (written[0] if floating else "base") if owner[j.parent] == 0 else written[owner[j.parent]]
         if tree:  # the coordinate's name (JOINTS of the generated code), as the URDF writes it
             entry["joint_name"] = jname
         if tree and jname in followers:  # q = multiplier·q_leader + offset: not a coordinate
@@ -790,12 +799,13 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
         **({"tolerance": float(tolerance)} if tolerance is not None else {}),
         "gravity": [_gravity_component(c) for c in gdir],
         "parameters": params,
+        **({"base": _floating_entry(bodies[0], written[0], symbolic, params, path)} if floating else {}),
         "links": links,
     }
     tool = frame[tip]
     frame_links: dict[str, str] = {}
     if tree:
-        frame_links = _tree_frames(u, base, frames, owner, dropped, path)
+        frame_links = _tree_frames(u, base, frames, owner, dropped, path, floating)
         doc["frames"] = []
         for fname, link in frame_links.items():
             T = frame[link]
@@ -823,10 +833,10 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
     locked = {jn: values.get(jn, 0.0) for jn in u.joints if jn in below and jn not in route and u.joints[jn].kind != "fixed"}
     everything_below = _joints_below(u, base, [])
     ignored = list(above) + [jn for jn in u.joints if jn not in above and jn not in everything_below]
-    mass = float(sum(b.mass for b in bodies[1:]))
+    mass = float(sum(b.mass for b in (bodies if floating else bodies[1:])))
     coordinates = [j for j in moving if j not in followers]
     summary = _summary(u, base, tip, coordinates, locked, merged, dropped, above, on_base, mass, gdir, len(ignored) - len(above),
-                       frame_links if tree else None)
+                       frame_links if tree else None, floating)
     if tree and followers:
         summary.insert(2, "  mimic:    " + _listing([f"{_plain(m)} = {k:g} {_plain(ld)} + {o:g}" for m, (ld, k, o) in followers.items()]))
     if not tree and not tip_given and len(moving) > 1 and _looks_like_end_effector(u, moving[-1]):
@@ -848,10 +858,11 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
             + (f" and {len(followers)} mimic joints.\n" if followers else ".\n") if tree else
             f"# the chain {_plain(base)} -> {_plain(tip)} of {len(moving)} moving joints ({names}).\n")
     header = (
-        f"# Imported by `symdyn import-urdf{' --tree' if tree else ''}` from {_plain(Path(path).name)} (robot {_plain(u.robot_name)}):\n"
+        f"# Imported by `symdyn import-urdf{' --tree' if tree else ''}{' --floating' if floating else ''}` from {_plain(Path(path).name)} (robot {_plain(u.robot_name)}):\n"
         + what +
         f"# {len(locked)} joints locked, {len(merged)} links merged into the chain links, dropped: "
-        f"{', '.join(_plain(d) for d in dropped) or 'none'}; gravity: -Z of the root link {_plain(root)}.\n"
+        f"{', '.join(_plain(d) for d in dropped) or 'none'}; gravity: "
+        + (f"-Z of the world ({_plain(base)} floats).\n" if floating else f"-Z of the root link {_plain(root)}.\n") +
         "# Joint origins, axes, centres of mass and inertias are in the URDF's link frames.\n"
     )
     text = header + yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=100, allow_unicode=False)
@@ -860,9 +871,10 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
                       frames=frame_links, tree=tree, link_joints=list(moving))
 
 
-def _tree_frames(u: _Urdf, base: str, names, owner: dict[str, int], dropped, path: str) -> dict[str, str]:
+def _tree_frames(u: _Urdf, base: str, names, owner: dict[str, int], dropped, path: str, floating: bool = False) -> dict[str, str]:
     """Frame name -> URDF link of a tree's operational frames: the links named by ``names``
-    (``--frames``), by default the leaves below the base (links without children) that move."""
+    (``--frames``), by default the leaves below the base (links without children) that move
+    (on a floating base a named frame may be fixed to the base: an IMU, the base link itself)."""
     if names is None:
         leaves = [link for link in u.pinocchio_order(base) if link in owner and link != base
                   and not any(u.joints[j].child in owner for j in u.children[link])]
@@ -874,7 +886,7 @@ def _tree_frames(u: _Urdf, base: str, names, owner: dict[str, int], dropped, pat
                 raise SymdynError(path, f"--frames {link}", f"no link named {_q(link)}{_close(link, u.links)}")
             if link not in owner:
                 raise SymdynError(path, f"--frames {link}", f"link {_q(link)} is not below the base {_q(base)} or is dropped")
-            if owner[link] == 0:
+            if owner[link] == 0 and not floating:
                 raise SymdynError(path, f"--frames {link}", f"link {_q(link)} is fixed to the base: it does not move")
             if link in chosen:
                 raise SymdynError(path, f"--frames {link}", "named twice")
@@ -884,6 +896,22 @@ def _tree_frames(u: _Urdf, base: str, names, owner: dict[str, int], dropped, pat
     for link in chosen:
         out[_link_name(link, taken)] = link
     return out
+
+
+def _floating_entry(body: "_Inertial", name: str, symbolic: bool, params: dict, path: str) -> dict:
+    """The description's ``base``: the floating base body (the base link and what is fixed to it)."""
+    entry: dict = {"joint": "floating", "name": name}
+    I = body.inertia
+    if body.mass <= 0:
+        raise SymdynError(path, "--floating", f"the base link {_q(name)} and the links fixed to it have no mass: a floating base needs one")
+    if symbolic:
+        for key in ("m", "cx", "cy", "cz", "Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz"):
+            params[f"{key}0"] = None
+        return entry | {"mass": "m0", "com": ["cx0", "cy0", "cz0"],
+                        "inertia": {key.lower(): f"{key}0" for key in ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")}}
+    return entry | {"mass": _num(body.mass), "com": [_num(v) for v in body.com],
+                    "inertia": {"ixx": _num(I[0, 0]), "iyy": _num(I[1, 1]), "izz": _num(I[2, 2]),
+                                "ixy": _num(I[0, 1]), "ixz": _num(I[0, 2]), "iyz": _num(I[1, 2])}}
 
 
 def _joints_below(u: _Urdf, base: str, dropped) -> set[str]:
@@ -911,14 +939,15 @@ def _gravity_component(c: float):
     return f"{float(c)!r}*g"
 
 
-def _summary(u: _Urdf, base, tip, moving, locked, merged, dropped, above, on_base, mass, gdir, outside, frames=None) -> list[str]:
+def _summary(u: _Urdf, base, tip, moving, locked, merged, dropped, above, on_base, mass, gdir, outside, frames=None,
+             floating: bool = False) -> list[str]:
     kinds = "".join("P" if u.joints[j].kind == "prismatic" else "R" for j in moving)
     if frames is not None:
         lines = [f"  tree:     below {_plain(base)}, {len(moving)} dof ({kinds}): {_listing([_plain(j) for j in moving], 12)}",
                  f"  frames:   {_listing([_plain(f) for f in frames], 12) if frames else 'none'}"]
     else:
         lines = [f"  chain:    {_plain(base)} -> {_plain(tip)}, {len(moving)} dof ({kinds}): {', '.join(_plain(j) for j in moving)}"]
-    lines.append(f"  mass:     {mass:.6g} kg moving")
+    lines.append(f"  mass:     {mass:.6g} kg moving" + (f" (the floating base {_plain(base)} included)" if floating else ""))
     if locked:
         items = []
         for jn, v in locked.items():
@@ -945,7 +974,7 @@ def _summary(u: _Urdf, base, tip, moving, locked, merged, dropped, above, on_bas
         ignored.append(f"{outside} joints outside the base's subtree")
     lines.append(f"  ignored:  {'; '.join(ignored) if ignored else 'none'}")
     g = ", ".join("0" if c == 0 else f"{c:.6g}" for c in gdir)
-    lines.append(f"  gravity:  g * [{g}] in {_plain(base)}")
+    lines.append(f"  gravity:  g * [{g}] in {'the world (a floating base)' if floating else _plain(base)}")
     return lines
 
 

@@ -32,7 +32,7 @@ from .structure import DEFAULT_TOLERANCE, Recovery, Structure
 from .topology import BASE, Topology
 from .transforms import align_z, dh_transform, homogeneous, origin, position, rot_x, rot_z, rotation, trans
 
-__all__ = ["JointFrame", "OperationalFrame", "Chain", "chain_of", "TOOL_FRAME"]
+__all__ = ["JointFrame", "OperationalFrame", "FloatingBody", "Chain", "chain_of", "TOOL_FRAME"]
 
 #: the name of a chain's one operational frame when the description declares none
 TOOL_FRAME = "tool"
@@ -108,6 +108,16 @@ class OperationalFrame:
 
 
 @dataclass(frozen=True)
+class FloatingBody:
+    """The floating base body of a chain in frame {0}: mass, com (3×1), inertia (3×3 about the com)."""
+
+    name: str
+    mass: sp.Expr
+    com: sp.ImmutableMatrix
+    inertia: sp.ImmutableMatrix
+
+
+@dataclass(frozen=True)
 class Chain:
     """A robot (a chain or a tree) in joint-frame form, ready for the dynamics algorithms.
 
@@ -117,7 +127,9 @@ class Chain:
     functions (the description's ``frames``, else the tool of a chain); gravity: 3×1 in {0};
     structure: the numbers taken as exact right angles and unit axes (:mod:`.structure`);
     placement: where the joint frames sit: "description" (the description's own frames) or
-    "modified_dh" (moved onto the common normals, :mod:`.reframe`).
+    "modified_dh" (moved onto the common normals, :mod:`.reframe`); floating: the floating base
+    body (None: a fixed base), whose frame is {0}: the joints' symbols are then q8.. and
+    the rates qd7.. (after the free-flyer's, :class:`symdyn.model.FloatingBase`).
     """
 
     name: str
@@ -130,6 +142,7 @@ class Chain:
     topology: Topology | None = None
     has_tool: bool = True
     operational: tuple[OperationalFrame, ...] = ()
+    floating: FloatingBody | None = None
 
     def __post_init__(self):
         if self.topology is None:
@@ -137,7 +150,18 @@ class Chain:
 
     @property
     def dof(self) -> int:
+        """The joints (the frames)."""
         return len(self.frames)
+
+    @property
+    def nv(self) -> int:
+        """Velocity entries: 6 + dof on a floating base, else dof."""
+        return self.dof + (6 if self.floating is not None else 0)
+
+    @property
+    def nq(self) -> int:
+        """Configuration entries: 7 + dof on a floating base, else dof."""
+        return self.dof + (7 if self.floating is not None else 0)
 
     def parent(self, i: int) -> int:
         """Link i's parent (0-based, −1 for the base)."""
@@ -188,6 +212,7 @@ def chain_of(robot: Robot, values: Mapping[sp.Symbol, sp.Expr] | None = None, *,
 
     frames = []
     n = robot.dof
+    offset = robot.nq - robot.dof  # a floating base's joints are q8, q9, ...
     topology = Topology(robot.parents)
     posts: list[sp.Matrix] = []
     for i, link in enumerate(robot.links):
@@ -218,7 +243,7 @@ def chain_of(robot: Robot, values: Mapping[sp.Symbol, sp.Expr] | None = None, *,
         inertia = Rp * vm(link.inertia) * Rp.T
         frames.append(
             JointFrame(
-                index=link.index,
+                index=link.index + offset,
                 joint=link.joint,
                 pre=_immutable(pre),
                 theta=theta,
@@ -243,14 +268,19 @@ def chain_of(robot: Robot, values: Mapping[sp.Symbol, sp.Expr] | None = None, *,
     else:
         tool_dh = sp.eye(4)
     tool = frames[-1].post * tool_dh if n else tool_dh
-    has_tool = robot.tool is not None or topology.is_serial
+    has_tool = (robot.tool is not None or topology.is_serial) and robot.base is None  # a floating base: frames only
     operational = []
     for j, fr in enumerate(robot.frames):
-        placement = sp.Matrix(frames[fr.link].post) * exact_origin(rec, [v(c) for c in fr.origin.xyz], [v(c) for c in fr.origin.rpy], f"frames[{j}].origin")
+        placement = sp.Matrix(frames[fr.link].post if fr.link >= 0 else sp.eye(4)) * exact_origin(rec, [v(c) for c in fr.origin.xyz], [v(c) for c in fr.origin.rpy], f"frames[{j}].origin")
         operational.append(OperationalFrame(fr.name, fr.link, _immutable(placement)))
     if not operational and has_tool:
         operational.append(OperationalFrame(TOOL_FRAME, n - 1, _immutable(tool)))
+    floating = None
+    if robot.base is not None:
+        b = robot.base
+        floating = FloatingBody(b.name, v(b.mass), _immutable(vm(b.com)), _immutable(vm(b.inertia)))
     return Chain(
+        floating=floating,
         name=robot.name,
         convention=robot.convention,
         frames=tuple(frames),

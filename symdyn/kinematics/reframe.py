@@ -141,11 +141,11 @@ def modified_dh_frames(chain: Chain, tolerance: float) -> Chain | None:
             viscous=f.viscous, coulomb=f.coulomb, coulomb_negative=f.coulomb_negative, armature=f.armature))
     found = rec.result()
     structure = Structure(chain.structure.tolerance, chain.structure.snaps + found.snaps)
-    operational = tuple(dataclasses.replace(o, placement=sp.ImmutableMatrix(inverses[o.link] * sp.Matrix(o.placement)))
-                        for o in chain.operational)  # fixed to link i: E_i⁻¹ as its post
+    operational = tuple(dataclasses.replace(o, placement=sp.ImmutableMatrix((inverses[o.link] if o.link >= 0 else sp.eye(4)) * sp.Matrix(o.placement)))
+                        for o in chain.operational)  # fixed to link i: E_i⁻¹ as its post (the base is not moved)
     return Chain(name=chain.name, convention=chain.convention, frames=tuple(out), tool=chain.tool, gravity=chain.gravity,
                  structure=structure, placement="modified_dh", topology=chain.topology, has_tool=chain.has_tool,
-                 operational=operational)
+                 operational=operational, floating=chain.floating)
 
 
 def _angle(rec: Recovery, x: float, where: str) -> sp.Expr:

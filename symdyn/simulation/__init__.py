@@ -37,7 +37,10 @@ class Model:
 
     def __init__(self, module: ModuleType, params: Mapping[str, float] | None = None):
         self.module = module
-        self.dof = int(module.DOF)
+        self.dof = int(module.DOF)  # NV: the rates and accelerations
+        self.nq = int(getattr(module, "NQ", self.dof))
+        #: a floating base (NQ = NV + 1: position and quaternion first): integrated on the manifold
+        self.floating = self.nq == self.dof + 1
         self.params = dict(params) if params else None
         missing = [k for k, v in module.PARAMS.items() if v is None and not (self.params and k in self.params)]
         if missing:
@@ -114,7 +117,8 @@ def model_of(source, params: Mapping[str, float] | None = None) -> Model:
 
 @dataclass(frozen=True)
 class SimulationResult:
-    """Samples of a simulation: t (N,), q, qd, qdd, tau (N, n), energies (N,)."""
+    """Samples of a simulation: t (N,), q (N, NQ), qd, qdd, tau (N, NV), energies (N,) (NQ = NV = n
+    on a fixed base; 7 + n and 6 + n on a floating base)."""
 
     t: np.ndarray
     q: np.ndarray
@@ -131,9 +135,14 @@ class SimulationResult:
         """Total energy k + u per sample (6.69–6.74)."""
         return self.kinetic + self.potential
 
+    @property
+    def floating(self) -> bool:
+        """A floating base's run: q has one entry more than qd (position and quaternion first)."""
+        return self.q.shape[1] == self.qd.shape[1] + 1
+
     def columns(self) -> list[str]:
-        n = self.q.shape[1]
-        return ["t", *(f"{p}{i}" for p in ("q", "qd", "qdd", "tau") for i in range(1, n + 1))]
+        nq, nv = self.q.shape[1], self.qd.shape[1]
+        return ["t", *(f"q{i}" for i in range(1, nq + 1)), *(f"{p}{i}" for p in ("qd", "qdd", "tau") for i in range(1, nv + 1))]
 
     def table(self) -> np.ndarray:
         return np.column_stack([self.t, self.q, self.qd, self.qdd, self.tau])
@@ -161,6 +170,16 @@ def _vector(x, n: int, name: str) -> np.ndarray:
     if not np.all(np.isfinite(v)):
         raise SymdynError(None, name, "must be finite")
     return v
+
+
+def _unit_quaternion(q: np.ndarray, name: str) -> np.ndarray:
+    """A floating base's q with its quaternion (entries 3-6) unit: refused when it is far from unit."""
+    norm = float(np.linalg.norm(q[3:7]))
+    if not abs(norm - 1.0) <= 1e-6:
+        raise SymdynError(None, name, f"the base quaternion q[3:7] = {np.round(q[3:7], 6).tolist()} has norm {norm:.6g}: it must be unit")
+    out = q.copy()
+    out[3:7] /= norm
+    return out
 
 
 #: a run takes at most this many steps and keeps at most this many samples (memory: n doubles each)
@@ -205,6 +224,10 @@ def simulate(robot_or_module, q0, qd0=None, tau=None, t_end: float = 1.0, dt: fl
     Args:
         robot_or_module: a Robot, a generated numpy module, or a path to either.
         q0, qd0: initial joint positions and rates (radians, metres); qd0 defaults to 0 (6.116).
+            On a floating base q0 has NQ entries (base position, unit quaternion (x, y, z, w),
+            joints) and qd0 NV (the base's twist in its frame, joint rates): the motion is
+            integrated on the manifold (q ⊕ v dt, Pinocchio's integrate) and the quaternion stays
+            unit; rk45 is refused.
         tau: constant joint torques, or a callable tau(t, q, qd); None means zero.
         t_end, dt: duration and integration step (seconds); for rk45, dt is the largest step.
         method: "euler" (exactly 6.117), "rk4" or "rk45" (adaptive).
@@ -216,7 +239,15 @@ def simulate(robot_or_module, q0, qd0=None, tau=None, t_end: float = 1.0, dt: fl
     check_times(t_end, dt, every)
     model = model_of(robot_or_module, params)
     n = model.dof
-    q, qd = _vector(q0, n, "q0"), _vector(qd0, n, "qd0")
+    q, qd = _vector(q0, model.nq, "q0"), _vector(qd0, n, "qd0")
+    manifold = None
+    if model.floating:
+        from .integrators import Manifold
+
+        q = _unit_quaternion(q, "q0")
+        manifold = Manifold()
+        if method == "rk45":
+            raise SymdynError(None, "method", "a floating base is integrated on its manifold by euler or rk4 (rk45 works on vectors)")
     torque = _torque_function(tau, n)
     steps = int(round(t_end / dt))
     if abs(steps * dt - t_end) > 1e-9 * max(1.0, t_end):
@@ -234,7 +265,7 @@ def simulate(robot_or_module, q0, qd0=None, tau=None, t_end: float = 1.0, dt: fl
         Q, QD = _adaptive(accel, q, qd, times, dt, progress)
     else:
         step = euler_step if method == "euler" else rk4_step
-        Q = np.empty((len(times), n))
+        Q = np.empty((len(times), model.nq))
         QD = np.empty((len(times), n))
         k = 0
         t = 0.0
@@ -245,7 +276,7 @@ def simulate(robot_or_module, q0, qd0=None, tau=None, t_end: float = 1.0, dt: fl
             if s == steps:
                 break
             h = min(dt, t_end - s * dt) if s == steps - 1 else dt
-            q, qd = step(accel, t, q, qd, h)
+            q, qd = step(accel, t, q, qd, h, manifold) if manifold is not None else step(accel, t, q, qd, h)
             t = (s + 1) * dt
             if progress and (s + 1) % max(1, steps // 10) == 0 and s + 1 < steps:
                 progress(t / t_end)
@@ -313,7 +344,12 @@ class Stepper:
             raise SymdynError(None, "method", f"the stepper integrates with 'euler' or 'rk4', got {method!r}")
         self.model = model_of(robot_or_module, params)
         n = self.model.dof
-        self.q = _vector(q, n, "q")
+        self.q = _vector(q, self.model.nq, "q")
+        self.manifold = None
+        if self.model.floating:
+            from .integrators import Manifold
+
+            self.q, self.manifold = _unit_quaternion(self.q, "q"), Manifold()
         self.qd = _vector(qd, n, "qd")
         self.t = 0.0
         self.dt = dt
@@ -329,6 +365,6 @@ class Stepper:
             return self.model.accel(q, qd, torque, t)
 
         for _ in range(steps):
-            self.q, self.qd = self._step(accel, self.t, self.q, self.qd, h)
+            self.q, self.qd = self._step(accel, self.t, self.q, self.qd, h, self.manifold)
             self.t += h
         return self.q.copy(), self.qd.copy()

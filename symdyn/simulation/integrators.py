@@ -13,25 +13,64 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ["euler_step", "rk4_step", "dormand_prince", "Accel"]
+__all__ = ["euler_step", "rk4_step", "dormand_prince", "Accel", "Manifold"]
 
 #: qdd = accel(t, q, qd)
 Accel = Callable[[float, np.ndarray, np.ndarray], np.ndarray]
 
 
-def euler_step(accel: Accel, t: float, q: np.ndarray, qd: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """One step of (6.117)."""
+def euler_step(accel: Accel, t: float, q: np.ndarray, qd: np.ndarray, dt: float, manifold: "Manifold | None" = None) -> tuple[np.ndarray, np.ndarray]:
+    """One step of (6.117) (on a floating base: q ⊕ (Θ̇Δt + ½Θ̈Δt²), :class:`Manifold`)."""
     qdd = accel(t, q, qd)
+    if manifold is not None:
+        return manifold.plus(q, qd * dt + 0.5 * qdd * dt * dt), qd + qdd * dt
     return q + qd * dt + 0.5 * qdd * dt * dt, qd + qdd * dt
 
 
-def rk4_step(accel: Accel, t: float, q: np.ndarray, qd: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """One classical Runge–Kutta step of the first-order system (q, qd)' = (qd, qdd)."""
+class Manifold:
+    """The configuration space of a floating base: q ⊕ δ is the base pose times the SE(3)
+    exponential of δ's first six entries (Pinocchio's integrate), the joints q + δ; dexpinv the
+    inverse of the exponential's differential to second order in δ (Munthe-Kaas), what the
+    Lie-group Runge–Kutta step (RKMK) needs to stay fourth order."""
+
+    def plus(self, q: np.ndarray, delta: np.ndarray) -> np.ndarray:
+        from ..verify.numeric_ne import integrate_floating
+
+        return integrate_floating(q, delta, 1.0)
+
+    @staticmethod
+    def dexpinv(delta: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """v + ½ [δ, v] + 1/12 [δ, [δ, v]] on the base's twist (the joints: v): the δ̇ with
+        d/dt (q ⊕ δ) = v for the body twist (q ⊕ δ = q exp(δ): δ̇ = dexp⁻¹ of −δ)."""
+        def ad(a, b):  # the Lie bracket of twists (linear first): (φ × u + ρ × w, φ × w)
+            return np.concatenate([np.cross(a[3:6], b[:3]) + np.cross(a[:3], b[3:6]), np.cross(a[3:6], b[3:6])])
+
+        out = np.array(v, dtype=float)
+        d, w = delta[:6], v[:6]
+        first = ad(d, w)
+        out[:6] = w + first / 2 + ad(d, first) / 12
+        return out
+
+
+def rk4_step(accel: Accel, t: float, q: np.ndarray, qd: np.ndarray, dt: float, manifold: Manifold | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """One classical Runge–Kutta step of the first-order system (q, qd)' = (qd, qdd); on a floating
+    base (``manifold``) the Runge–Kutta–Munthe-Kaas step: the same stages in the tangent space at
+    q, each stage's rate through dexpinv, the step q ⊕ δ."""
+    if manifold is None:
+        k1q, k1v = qd, accel(t, q, qd)
+        k2q, k2v = qd + 0.5 * dt * k1v, accel(t + 0.5 * dt, q + 0.5 * dt * k1q, qd + 0.5 * dt * k1v)
+        k3q, k3v = qd + 0.5 * dt * k2v, accel(t + 0.5 * dt, q + 0.5 * dt * k2q, qd + 0.5 * dt * k2v)
+        k4q, k4v = qd + dt * k3v, accel(t + dt, q + dt * k3q, qd + dt * k3v)
+        return (q + dt / 6 * (k1q + 2 * k2q + 2 * k3q + k4q), qd + dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v))
+    plus, dexpinv = manifold.plus, manifold.dexpinv
     k1q, k1v = qd, accel(t, q, qd)
-    k2q, k2v = qd + 0.5 * dt * k1v, accel(t + 0.5 * dt, q + 0.5 * dt * k1q, qd + 0.5 * dt * k1v)
-    k3q, k3v = qd + 0.5 * dt * k2v, accel(t + 0.5 * dt, q + 0.5 * dt * k2q, qd + 0.5 * dt * k2v)
-    k4q, k4v = qd + dt * k3v, accel(t + dt, q + dt * k3q, qd + dt * k3v)
-    return (q + dt / 6 * (k1q + 2 * k2q + 2 * k3q + k4q), qd + dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v))
+    d2, v2 = 0.5 * dt * k1q, qd + 0.5 * dt * k1v
+    k2q, k2v = dexpinv(d2, v2), accel(t + 0.5 * dt, plus(q, d2), v2)
+    d3, v3 = 0.5 * dt * k2q, qd + 0.5 * dt * k2v
+    k3q, k3v = dexpinv(d3, v3), accel(t + 0.5 * dt, plus(q, d3), v3)
+    d4, v4 = dt * k3q, qd + dt * k3v
+    k4q, k4v = dexpinv(d4, v4), accel(t + dt, plus(q, d4), v4)
+    return plus(q, dt / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)), qd + dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
 
 
 # Dormand–Prince 5(4) coefficients

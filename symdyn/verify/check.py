@@ -354,6 +354,10 @@ def _frame_reference(robot: Robot, values, name: str, inputs) -> np.ndarray | No
 
 def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs: Mapping[str, np.ndarray]) -> np.ndarray:
     """The numeric-Newton–Euler value of emitted function ``name`` at every state."""
+    if robot.is_floating:  # the numeric free-flyer recursion (symdyn.verify.floating)
+        from .floating import floating_reference
+
+        return floating_reference(robot, values, name, inputs)
     framed = _frame_reference(robot, values, name, inputs)
     if framed is not None:
         return framed
@@ -738,7 +742,12 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
 
     values = check_values(robot, seed)
     n = robot.dof
-    inputs = random_inputs(n, states, seed)
+    if robot.is_floating:
+        from .floating import floating_inputs
+
+        inputs = floating_inputs(robot, states, seed)
+    else:
+        inputs = random_inputs(n, states, seed)
     from ..kinematics.structure import resolve_tolerance
 
     tolerance = resolve_tolerance(tolerance, robot.tolerance)
@@ -747,13 +756,17 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
     if ne.structure.summary():
         echo(f"{robot.name}: {ne.structure.summary()}")
     how = None
-    if robot.is_coupled:  # sin(q/2 + 1/5) & co. of mimic joints: the numeric comparison (exact for the links' own)
+    if robot.is_floating:  # no Lagrange derivation of a free-flyer: M from the links' kinetic energy, tau numerically
+        from .floating import floating_proof
+
+        how = floating_proof(robot, ne, values, inputs)
+    elif robot.is_coupled:  # sin(q/2 + 1/5) & co. of mimic joints: the numeric comparison (exact for the links' own)
         echo(f"{robot.name}: mimic joints: Newton-Euler = Lagrange is shown numerically")
     elif n <= SYMBOLIC_PROOF_MAX_DOF and budget != 0:
         how = _symbolic_proof(robot, ne, tolerance, budget, echo)
     if how is None:  # above 3 dof, or over its budget: the Lagrange twin, evaluated numerically
         how = _numeric_proof(robot, ne, values, inputs)
-    echo(f"{robot.name}: Newton-Euler = Lagrange {how}")
+    echo(f"{robot.name}: " + (f"a floating base, shown {how}" if robot.is_floating else f"Newton-Euler = Lagrange {how}"))
     with progress.stage("build"):
         gen = build(ne, jobs=jobs,  # the derivation above, not a second one
                     targets=("c", "python", *(t for t in EXTRA_TARGETS if t in targets)))
@@ -796,8 +809,14 @@ def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str
         import pinocchio
 
         echo(f"{robot.name}: references from Pinocchio {pinocchio.__version__} where it has the quantity, else the numeric Newton-Euler")
-    singular = singular_states(numeric_chain(robot, values), inputs["q"])
-    scales = TermScales(robot, values, inputs)
+    if robot.is_floating:
+        from . import floating as FL
+
+        singular = FL.singular_states(numeric_chain(robot, values), FL.base_body(robot, values), inputs["q"])
+        scales = None  # each entry judged against max(1, the largest |reference|)
+    else:
+        singular = singular_states(numeric_chain(robot, values), inputs["q"])
+        scales = TermScales(robot, values, inputs)
     skipped: dict[str, str] = {}
     with progress.stage("compare", total=len(gen.specs)):
         for spec in gen.specs:
@@ -813,7 +832,7 @@ def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str
                 ref = PT.reference(robot, values, spec.name, inputs, twin_=pin_twin)
             else:
                 ref = reference(robot, values, spec.name, inputs)
-            terms = scales.of(spec.name)
+            terms = scales.of(spec.name) if scales is not None else 0.0
             row = {}
             for target, evaluate in evaluators.items():
                 row[target] = None

@@ -775,33 +775,26 @@ def centroidal_momentum_matrix(chain, base, q) -> np.ndarray:
 
 def integrate_floating(q, v, dt) -> np.ndarray:
     """q ⊕ v dt on the manifold: the base pose times the SE(3) exponential of its body twist v dt
-    (Pinocchio's integrate with a free-flyer), the joints q + q̇ dt; the quaternion renormalised."""
+    (Pinocchio's integrate with a free-flyer, up to the quaternion's sign), the joints q + q̇ dt; the
+    quaternion renormalised."""
     q, v = np.asarray(q, float), np.asarray(v, float)
     u, w = v[:3] * dt, v[3:6] * dt
     th = float(np.linalg.norm(w))
     W = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
     if th < 1e-8:  # series of the exponential's coefficients
-        a, b, c = 1 - th**2 / 6, 0.5 - th**2 / 24, 1.0 / 6 - th**2 / 120
+        b, c = 0.5 - th**2 / 24, 1.0 / 6 - th**2 / 120
     else:
-        a, b, c = np.sin(th) / th, (1 - np.cos(th)) / th**2, (th - np.sin(th)) / th**3
-    dR = np.eye(3) + a * W + b * W @ W
+        b, c = (1 - np.cos(th)) / th**2, (th - np.sin(th)) / th**3
     V = np.eye(3) + b * W + c * W @ W
     R = quaternion_rotation(q[3:7])
     p = q[:3] + R @ (V @ u)
-    Rn = R @ dR
-    # quaternion (x, y, z, w) of Rn (Shepperd's method: the largest of the four first)
-    tr = np.trace(Rn)
-    cand = [tr, Rn[0, 0], Rn[1, 1], Rn[2, 2]]
-    k = int(np.argmax(cand))
-    if k == 0:
-        s = 2 * np.sqrt(1 + tr)
-        quat = [(Rn[2, 1] - Rn[1, 2]) / s, (Rn[0, 2] - Rn[2, 0]) / s, (Rn[1, 0] - Rn[0, 1]) / s, s / 4]
-    else:
-        i, j, l = k - 1, k % 3, (k + 1) % 3
-        s = 2 * np.sqrt(1 + Rn[i, i] - Rn[j, j] - Rn[l, l])
-        quat = [0.0] * 4
-        quat[i], quat[j], quat[l] = s / 4, (Rn[j, i] + Rn[i, j]) / s, (Rn[l, i] + Rn[i, l]) / s
-        quat[3] = (Rn[l, j] - Rn[j, l]) / s
+    # the quaternion: q ⊗ exp(w) with exp(w) = (sin(θ/2) w/θ, cos(θ/2)) (the sign kept along a motion;
+    # Pinocchio converts the rotation matrix instead, so its quaternion may be the negative)
+    half = 0.5 - th**2 / 48 if th < 1e-8 else np.sin(th / 2) / th
+    ex, ey, ez, ew = half * w[0], half * w[1], half * w[2], np.cos(th / 2)
+    x, y, z, r = q[3:7]
+    quat = [r * ex + x * ew + y * ez - z * ey, r * ey - x * ez + y * ew + z * ex, r * ez + x * ey - y * ex + z * ew,
+            r * ew - x * ex - y * ey - z * ez]
     quat = np.array(quat) / np.linalg.norm(quat)
     return np.concatenate([p, quat, q[7:] + v[6:] * dt])
 
@@ -819,3 +812,58 @@ def floating_forward_dynamics(chain, base, q, v, tau, *, gravity=True) -> np.nda
     nv = 6 + len(chain.links)
     h = floating_inverse_dynamics(chain, base, q, v, np.zeros(nv), gravity=gravity)
     return np.linalg.solve(floating_mass_matrix(chain, base, q), np.asarray(tau, float) - h)
+
+
+def floating_kinetic_energy(chain, base, q, v) -> float:
+    """k = Σ ½ (m |v_C|² + ωᵀ I_C ω) over the base body and the links, from their velocities
+    (6.69, 6.45/6.30 out from the base's twist), and the drives' ½ armature q̇²: Lagrange's M is
+    its Hessian in v."""
+    v = np.asarray(v, float)
+    drives = sum(0.5 * lk.armature * v[6 + i] ** 2 for i, lk in enumerate(chain.links))  # the rotors' ½ I_a q̇²
+    return float(drives + sum(0.5 * (m * vc @ vc + w @ ic @ w) for m, _, _, _, ic, (w, vc) in _floating_bodies(chain, base, np.asarray(q, float), v)))
+
+
+def floating_potential_energy(chain, base, q) -> float:
+    """u = −Σ m gᵀ x_C over the base body and the links, world frame (6.73)."""
+    return float(-sum(m * (chain.gravity @ x) for m, x, *_ in _floating_bodies(chain, base, np.asarray(q, float))))
+
+
+def floating_frame_motion(chain, base, q, v, link: int, placement) -> tuple[np.ndarray, np.ndarray]:
+    """(^WT_f (4, 4), [v; ω] (6,)) of a frame fixed to ``link`` (−1: the base body) at ``placement``
+    in its link frame: its world pose and the velocity of its origin and its angular velocity in
+    world axes (LOCAL_WORLD_ALIGNED), by the velocity recursion out from the base's twist."""
+    q, v = np.asarray(q, float), np.asarray(v, float)
+    Rw, pw = quaternion_rotation(q[3:7]), q[:3]
+    w, vo, T0 = v[3:6], v[:3], np.eye(4)  # in {0}: the base's angular velocity and its origin's velocity
+    if link >= 0:
+        steps = _joint_steps(chain, q[7:])
+        vel: list = [None] * len(chain.links)
+        poses: list = [None] * len(chain.links)
+        for i in chain_support(chain, link):
+            par = chain.parent(i)
+            wp, vp, Tp = (v[3:6], v[:3], np.eye(4)) if par < 0 else vel[par] + (poses[par],)
+            rt, p = steps[i][:3, :3].T, steps[i][:3, 3]
+            z = _axis(chain, i)
+            rev = chain.links[i].joint == "revolute"
+            vel[i] = (rt @ wp + (v[6 + i] * z if rev else 0.0), rt @ (vp + _cross(wp, p)) + (0.0 if rev else v[6 + i] * z))
+            poses[i] = Tp @ steps[i]
+        w, vo = vel[link]
+        post = _post(chain, link)  # the link frame {link} in the joint frame
+        T0 = poses[link] @ post
+        w, vo = post[:3, :3].T @ w, post[:3, :3].T @ (vo + _cross(w, post[:3, 3]))  # at the link frame's origin, in its axes
+    P = np.asarray(placement, float)
+    r = P[:3, 3]
+    Rlink = Rw @ T0[:3, :3]
+    Tw = np.eye(4)
+    Tw[:3, :3], Tw[:3, 3] = Rw, pw
+    return Tw @ T0 @ P, np.concatenate([Rlink @ (vo + _cross(w, r)), Rlink @ w])
+
+
+def chain_support(chain, i: int) -> list[int]:
+    """Link i and its ancestors, from the base outward."""
+    out = []
+    while i >= 0:
+        out.append(i)
+        i = chain.parent(i)
+    return out[::-1]
+

@@ -216,9 +216,10 @@ class PinocchioTwin:
 
 
 def _friction(robot: Robot, values) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(viscous, coulomb, coulomb_negative) per joint as floats."""
-    rows = [(_f(link.friction.viscous, values), _f(link.friction.coulomb, values), _f(link.friction.negative, values))
-            for link in robot.links]
+    """(viscous, coulomb, coulomb_negative) per joint as floats (a floating base's six velocities first, without friction)."""
+    rows = [(0.0, 0.0, 0.0)] * (6 if robot.is_floating else 0)
+    rows += [(_f(link.friction.viscous, values), _f(link.friction.coulomb, values), _f(link.friction.negative, values))
+             for link in robot.links]
     return tuple(np.array(col, float).reshape(len(rows)) for col in zip(*rows)) if rows else (np.zeros(0),) * 3
 
 
@@ -294,8 +295,15 @@ def twin(robot: Robot, values: Mapping[sp.Symbol, float] | None = None, *, overr
     model.name = robot.name
     link_frames = []
     jids: list[int] = []
+    root = 0  # the universe, or a floating base's free-flyer (Pinocchio's root_joint)
+    if robot.is_floating:
+        b = robot.base
+        root = model.addJoint(0, pin.JointModelFreeFlyer(), pin.SE3.Identity(), "root_joint")
+        inertia = np.array([[_f(b.inertia[r, c], values) for c in range(3)] for r in range(3)], float)
+        model.appendBodyToJoint(root, pin.Inertia(_f(b.mass, values), np.array([_f(c, values) for c in b.com], float), inertia),
+                                pin.SE3.Identity())
     for i, (link, placement, post) in enumerate(zip(robot.links, joint_in_parent, link_in_joint), start=1):
-        parent = 0 if link.parent_index < 0 else jids[link.parent_index]  # the universe, or the parent's joint
+        parent = root if link.parent_index < 0 else jids[link.parent_index]  # the base, or the parent's joint
         jid = model.addJoint(parent, _joint_model(robot, link, values), _se3(placement), f"joint{i}")
         jids.append(jid)
         m = _f(link.mass, values)
@@ -309,12 +317,15 @@ def twin(robot: Robot, values: Mapping[sp.Symbol, float] | None = None, *, overr
 
     frames = {}
     for ident, fr in zip(frame_identifiers(fr.name for fr in robot.frames), robot.frames):  # fixed to their link frames
+        if fr.link < 0:  # fixed to the floating base body
+            frames[ident] = model.addFrame(pin.Frame(f"frame:{fr.name}", root, _se3(_origin(fr.origin, values)), pin.FrameType.OP_FRAME), False)
+            continue
         frames[ident] = model.addFrame(pin.Frame(f"frame:{fr.name}", jids[fr.link], _se3(link_in_joint[fr.link] @ _origin(fr.origin, values)),
                                                  pin.FrameType.OP_FRAME), False)
     if not robot.frames and robot.frame_names:  # a chain's one frame: its tool
         frames[frame_identifiers(robot.frame_names)[0]] = tool_id
     model.gravity.linear = np.array([_f(g, values) for g in robot.gravity], float)
-    model.armature = np.array([_f(link.armature, values) for link in robot.links], float)
+    model.armature = np.array([0.0] * (6 if robot.is_floating else 0) + [_f(link.armature, values) for link in robot.links], float)
     task = robot.task
     viscous, coulomb, negative = _friction(robot, values)
     return PinocchioTwin(
@@ -491,6 +502,11 @@ class _Algorithms:
         a = pin.getFrameClassicalAcceleration(self.m, self.d, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
         return np.concatenate([np.array(a.linear), np.array(a.angular)])
 
+    def centroidal_drift(self, q, qd):
+        """Ȧ_g v: computeCentroidalMomentumTimeVariation's dhg at a = 0."""
+        self.pin.computeCentroidalMomentumTimeVariation(self.m, self.d, q, qd, np.zeros(self.m.nv))
+        return np.array(self.d.dhg.vector)
+
     def kinetic(self, q, qd):
         return float(self.pin.computeKineticEnergy(self.m, self.d, self._q(q), self._v(qd)))
 
@@ -545,6 +561,12 @@ def functions(t: PinocchioTwin) -> dict:
         "kinetic_energy": lambda s: A.kinetic(s["q"], s["qd"]),
         "potential_energy": lambda s: A.potential(s["q"]),
     }
+    if t.model.nq == t.model.nv + 1:  # a floating base: the centroidal functions
+        table.update({
+            "center_of_mass": lambda s: np.array(A.pin.centerOfMass(A.m, A.d, s["q"])),
+            "centroidal_momentum_matrix": lambda s: np.array(A.pin.ccrba(A.m, A.d, s["q"], s["qd"])),
+            "centroidal_drift": lambda s: A.centroidal_drift(s["q"], s["qd"]),
+        })
     for ident, fid in t.frames.items():
         table[f"frame_placement_{ident}"] = lambda s, fid=fid: A.frame_placement(fid, s["q"])
         table[f"frame_jacobian_{ident}"] = lambda s, fid=fid: A.frame_jacobian(fid, s["q"])

@@ -70,7 +70,7 @@ class OctaveRunner:
         from ..codegen.render import _template
 
         workdir.mkdir(parents=True, exist_ok=True)
-        keys = [k for k in ("q", "qd", "qdd", "tau", "f_tip")]
+        keys = [k for k in ("q", "qd", "qdd", "tau", "f_tip", "dt") if k in inputs]  # dt: a floating base's integrate
         data = np.concatenate([np.asarray(inputs[k], float) for k in keys], axis=1)
         data_path = workdir / "inputs.txt"
         np.savetxt(data_path, data, fmt="%.17g")

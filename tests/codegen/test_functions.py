@@ -46,6 +46,8 @@ def test_every_function_has_a_reference_and_its_closed_form_is_the_emitted_value
     at = bind(d, values, inputs["q"], inputs["qd"], inputs["qdd"])
     at.update({s: inputs["f_tip"][:, k] for k, s in enumerate(TIP_FORCE + TIP_MOMENT)})
     for name, f in FUNCTIONS.items():
+        if f.kind == "floating":  # a floating base's own: tests/dynamics/test_floating.py
+            continue
         if name in FRAME_FUNCTIONS:  # emitted once per frame: planar_2r's one frame is its tool
             name = f"{name}_tool"
         ref = CHK.reference(r, values, name, inputs)

@@ -199,7 +199,7 @@ def test_empty_file(text):
         ({"links.1.mass": ...}, "<string>: links[1].mass: missing required field"),
         ({"links.0.inertia": {"ixx": 1, "iyy": 1}}, "<string>: links[0].inertia.izz: missing required field"),
         ({"task.components": ...}, "<string>: task.components: missing required field"),
-        ({"masss": 1}, "<string>: masss: unknown key 'masss' (allowed: symdyn, name, convention, units, tolerance, gravity, parameters, links, tool, task, frames)"),
+        ({"masss": 1}, "<string>: masss: unknown key 'masss' (allowed: symdyn, name, convention, units, tolerance, gravity, parameters, base, links, tool, task, frames)"),
         ({"gravty": [0, 0, 0]}, "<string>: gravty: unknown key 'gravty' (did you mean 'gravity'?)"),
         ({"links.0.masss": 1}, "<string>: links[0].masss: unknown key 'masss' (did you mean 'mass'?)"),
         ({"links.1.inertia": {"ixx": 1, "iyy": 1, "izz": 1, "ixz_": 0}}, "<string>: links[1].inertia.ixz_: unknown key 'ixz_' (did you mean 'ixz'?)"),

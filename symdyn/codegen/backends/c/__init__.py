@@ -38,7 +38,7 @@ def paired_angles(dyn, spec) -> list[sp.Expr]:
     otherwise). Only plain joint angles: an angle that costs arithmetic (q1 + q2, q2 + θ) keeps
     its own calls, so that the header's operation counts stay the executed ones."""
     program = spec.program
-    joints = set(S.joint_symbols(dyn.dof)[0])
+    joints = set(dyn.q)
     seen: dict[sp.Expr, set[str]] = {}
     for e in [e for _, e in program.assignments] + [e for _, es in program.outputs for e in es]:
         for f in sorted(e.atoms(sp.sin, sp.cos), key=sp.default_sort_key):

@@ -32,6 +32,8 @@ def _element(array: str, row: int, col: int, matrix: bool) -> str:
         return f"{array}{row + 1}"  # unpacked columns
     if array == "f_tip":
         return f"f_tip{row}"
+    if array == "dt":  # integrate's time step
+        return "dt0"
     return f"{array}[..., {row}, {col}]" if matrix else f"{array}[..., {row}]"
 
 
@@ -43,6 +45,8 @@ def _unpack(name: str) -> str:
         return f"p[{name[2:]!r}]"
     if name.startswith("f_tip"):
         return f"f_tip[..., {int(name[5:])}]"
+    if name == "dt0":
+        return "dt[..., 0]"
     base = name.rstrip("0123456789")
     return f"{base}[..., {int(name[len(base):]) - 1}]"
 
@@ -94,6 +98,7 @@ def numpy_context(dyn, spec) -> dict:
 def render_python(dyn, specs, contexts=None) -> str:
     ctx = _common(dyn, specs)
     ctx["linearize"] = any(s.name == "forward_dynamics_derivatives" for s in specs)
+    ctx["scalar_inputs"] = any(a.name == "dt" for s in specs for a in s.inputs)  # integrate(q, qd, dt) takes dt as a number
     ctx["functions"] = contexts if contexts is not None else [numpy_context(dyn, s) for s in specs]
     built = {s.name for s in specs}  # frame_placement(q, frame) & co. dispatch to the frames whose functions are here
     ctx["dispatch"] = [f for f in ctx["frames"] if all(frame_function(fam, f["ident"]) in built for fam in FRAME_FUNCTIONS)]
