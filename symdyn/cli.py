@@ -208,10 +208,13 @@ def _structure_note(dyn) -> None:
 @click.option("--quiet", is_flag=True, help="No progress on stderr.")
 @click.option("-j", "--jobs", type=click.IntRange(1, 256), default=None,
               help="Processes building the functions in parallel (default: the machine's cores above 4 dof, else 1).")
+@click.option("--functions", "function_list", default=None, metavar="NAME,...",
+              help="Emit only these functions (and those they call), e.g. mass_matrix,dynamics_terms,frame_jacobian_FL_FOOT "
+                   "(default: every one; `symdyn count FILE` lists them).")
 @_tolerance_option
 @click.pass_context
 def derive(ctx: click.Context, files: tuple[str, ...], out_dir: str, targets: str, method: str, strict: bool, quiet: bool,
-           jobs: int | None, tolerance: float) -> None:
+           jobs: int | None, function_list: str | None, tolerance: float) -> None:
     """Derive the dynamics of robot FILES and emit a C header, a numpy module and a report.
 
     Writes DIR/NAME/NAME_dynamics.h, DIR/NAME/NAME_dynamics.py, DIR/NAME/report.json and,
@@ -227,6 +230,20 @@ def derive(ctx: click.Context, files: tuple[str, ...], out_dir: str, targets: st
 
     chosen = _targets(targets)
     robots = [_load(path, strict, tolerance) for path in files]  # every description is checked before any work
+    wanted = _comma_list(function_list, "--functions") if function_list is not None else None
+    if wanted is not None:
+        from .codegen.functions import emitted_names
+
+        for robot in robots:
+            known = emitted_names(robot)
+            unknown = [f for f in wanted if f not in known]
+            if unknown:
+                import difflib
+
+                hint = difflib.get_close_matches(unknown[0], known, n=1, cutoff=0.6)
+                raise click.BadParameter(f"{robot.name} has no function {unknown[0]!r}" + (f" (did you mean {hint[0]!r}?)" if hint else "")
+                                         + f"; its functions: {', '.join(known[:12])}{', ...' if len(known) > 12 else ''}",
+                                         param_hint="'--functions'")
     create = ctx.get_parameter_source("out_dir") == click.core.ParameterSource.DEFAULT
     if not create:
         check_output_directory(Path(out_dir))
@@ -234,7 +251,7 @@ def derive(ctx: click.Context, files: tuple[str, ...], out_dir: str, targets: st
     for robot in robots:
         with reporting(None if quiet else Progress(robot.name)):
             gen, written = generate(robot, Path(out_dir), create=create, method=method, targets=chosen, jobs=jobs,
-                                    tolerance=tolerance)
+                                    tolerance=tolerance, functions=wanted)
         _structure_note(gen.dynamics)
         folders: dict[Path, int] = {}
         for f in written:  # the files of a target's folder (matlab/) on one line

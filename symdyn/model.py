@@ -318,6 +318,8 @@ class Robot:
         tool of a chain."""
         if self.frames:
             return tuple(f.name for f in self.frames)
+        if self.is_floating:  # no tool on a floating base: its frames are declared
+            return ()
         return ("tool",) if (self.tool is not None or not self.is_tree) else ()
 
     def link_name(self, i: int) -> str:

@@ -22,7 +22,7 @@ import sympy as sp
 from ..kinematics.operational import frame_identifiers
 
 __all__ = ["Function", "FUNCTIONS", "function", "names", "closed_form", "CARTESIAN", "IDENTIFICATION", "NEEDS", "FRAME_FUNCTIONS",
-           "frame_function", "family", "NOT_FLOATING"]
+           "frame_function", "family", "NOT_FLOATING", "emitted_names"]
 
 Kind = Literal["joint", "tool", "task", "frame", "identification", "floating"]
 
@@ -194,6 +194,15 @@ def names(has_task: bool, has_tool: bool = True, frames: tuple[str, ...] = (), f
             continue
         out.append(f.name)
     return out
+
+
+def emitted_names(robot) -> list[str]:
+    """The functions emitted for a loaded robot (:func:`names`), known before any derivation."""
+    from ..kinematics.topology import Topology
+
+    floating = robot.is_floating
+    has_tool = (robot.tool is not None or Topology(robot.parents).is_serial) and not floating
+    return names(robot.task is not None, has_tool, frame_identifiers(robot.frame_names), floating)
 
 
 def closed_form(dyn, name: str) -> sp.MatrixBase | None:

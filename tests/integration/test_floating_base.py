@@ -42,6 +42,8 @@ ROBOTS = {
     "talos": "talos_data/robots/talos_reduced.urdf",
 }
 STATES = 4
+#: each robot's tests in one worker, which derives it once
+CASES = [pytest.param(name, marks=pytest.mark.xdist_group(f"floating-{name}")) for name in sorted(ROBOTS)]
 TOL = 1e-10
 
 
@@ -76,7 +78,7 @@ def _sym(M):
     return np.triu(M) + np.triu(M, 1).T
 
 
-@pytest.mark.parametrize("name", sorted(ROBOTS))
+@pytest.mark.parametrize("name", CASES)
 def test_free_flyer_dynamics_match_pinocchio(name):
     robot, dyn, mod, model = _case(name)
     data = model.createData()
@@ -102,20 +104,21 @@ def test_free_flyer_dynamics_match_pinocchio(name):
         assert _rel(got_q, dq) < TOL and _rel(got_v - viscous, dv) < TOL
 
 
-@pytest.mark.parametrize("name", sorted(ROBOTS))
+@pytest.mark.parametrize("name", CASES)
 def test_free_flyer_forward_dynamics_derivatives_match_pinocchio(name):
+    """At tau − F(v) (Pinocchio has no friction), ∂q̈/∂v gaining −M⁻¹ diag(viscous)."""
     robot, dyn, mod, model = _case(name)
-    if any(float(lk.friction.viscous) or float(lk.friction.coulomb) for lk in robot.links):
-        pytest.skip("friction: Pinocchio's ABA derivatives have none")
     data = model.createData()
+    viscous = np.diag(np.concatenate([np.zeros(6), [float(lk.friction.viscous) for lk in robot.links]]))
     for q, v, _, tau in _states(model, 31):
         dq, dv, Minv, status = mod.forward_dynamics_derivatives(q, v, tau)
-        pin.computeABADerivatives(model, data, q, v, tau)
+        pin.computeABADerivatives(model, data, q, v, tau - mod.friction_terms(v))
+        minv = _sym(data.Minv)
         assert status == 0
-        assert _rel(dq, data.ddq_dq) < TOL and _rel(dv, data.ddq_dv) < TOL and _rel(Minv, _sym(data.Minv)) < TOL
+        assert _rel(dq, data.ddq_dq) < TOL and _rel(dv, data.ddq_dv - minv @ viscous) < TOL and _rel(Minv, minv) < TOL
 
 
-@pytest.mark.parametrize("name", sorted(ROBOTS))
+@pytest.mark.parametrize("name", CASES)
 def test_free_flyer_frames_match_pinocchio(name):
     robot, dyn, mod, model = _case(name)
     data = model.createData()
@@ -124,12 +127,10 @@ def test_free_flyer_frames_match_pinocchio(name):
         pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
         pin.updateFramePlacements(model, data)
         pin.computeJointJacobians(model, data, q)
-        for frame, ident in zip(dyn.frames, mod.FRAMES.values() if isinstance(mod.FRAMES, dict) else mod.FRAMES):
+        for frame in dyn.frames:
             fid = model.getFrameId(frame)
-            ident = ident if isinstance(mod.FRAMES, dict) else frame
-            T = mod.frame_placement(frame, q) if hasattr(mod, "frame_placement") else None
-            assert T is not None and _rel(T, data.oMf[fid].homogeneous) < TOL
-            J = mod.frame_jacobian(frame, q)
+            assert _rel(mod.frame_placement(q, frame), data.oMf[fid].homogeneous) < TOL
+            J = mod.frame_jacobian(q, frame)
             assert _rel(J, pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)) < TOL
             acc = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED).vector
-            assert _rel(mod.frame_drift(frame, q, v), acc) < TOL
+            assert _rel(mod.frame_drift(q, v, frame), acc) < TOL

@@ -12,7 +12,6 @@ import dataclasses
 
 import sympy as sp
 
-from .... import symbols as S
 from ....errors import SymdynError
 from ...body import Namer, body, names, reads_of
 from ...render import _common, _template, shared_context, unused_arguments
