@@ -40,8 +40,10 @@ C_FLAGS = ("-O3", "-march=native")
 
 
 def functions_of(context: dict) -> tuple[str, ...]:
-    """The CasADi functions generated for a robot: FUNCTIONS, and its frame's Jacobian (trees)."""
-    return FUNCTIONS + (("frame_jacobian",) if context.get("frame") else ())
+    """The CasADi functions generated for a robot: FUNCTIONS, its frame's Jacobian (trees), A_g and
+    the feet's Jacobians (a floating base)."""
+    return (FUNCTIONS + (("frame_jacobian",) if context.get("frame") else ()) + (("centroidal_map",) if context.get("floating") else ())
+            + (("feet_jacobians",) if context.get("feet") else ()))
 
 
 def casadi_dirs() -> tuple[Path, Path] | None:

@@ -87,6 +87,7 @@ from symdyn.codegen.modules import load_module  # noqa: E402
 #: symdyn's speed-up over Pinocchio (issue 8; inverse dynamics, M and forward dynamics raised by the CasADi issue)
 TARGETS = {"inverse_dynamics": 5.0, "mass_matrix": 3.0, "forward_dynamics": 3.0, "gravity_terms": 3.0, "dynamics_terms": None,
            "frame_jacobian": 3.0,  # issue 29: one frame Jacobian >= 3x getFrameJacobian (computeFrameJacobian)
+           "centroidal_momentum_matrix": 3.0, "feet_jacobians": 3.0,  # issue 30: A_g, the four feet's Jacobians
            "coriolis_matrix": 3.0,  # issue 18: Cm >= 3x pinocchio::computeCoriolisMatrix
            "inverse_dynamics_derivatives": 3.0, "forward_dynamics_derivatives": 3.0}  # issue 19: >= 3x computeRNEA/ABADerivatives
 #: symdyn's speed-up over CasADi's C of Pinocchio's algorithms: must, stretch (every cell of the JSON)
@@ -96,7 +97,8 @@ NUMPY_TARGET = 10.0
 BENCH_FUNCTIONS = ("inverse_dynamics", "mass_matrix", "gravity_terms", "forward_dynamics", "dynamics_terms", "coriolis_matrix",
                    "inverse_dynamics_derivatives", "forward_dynamics_derivatives")
 #: Cm and the derivatives against Pinocchio only ("vs_casadi": null); frame_jacobian: trees (--trees)
-JSON_FUNCTIONS = BENCH_FUNCTIONS[:4] + ("coriolis_matrix", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "frame_jacobian")
+JSON_FUNCTIONS = BENCH_FUNCTIONS[:4] + ("coriolis_matrix", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "frame_jacobian",
+                                        "centroidal_momentum_matrix", "feet_jacobians")
 #: issue 29's targets for trees: ID, M, FD and the frame Jacobian >= 3x Pinocchio (and >= 1.5x CasADi, as every robot)
 TREE_TARGET = 3.0
 #: --trees NAME: whole trees of example-robot-data (tests/support/urdf_models.py EXAMPLE_TREES), one frame's Jacobian timed
@@ -130,9 +132,9 @@ def include_dirs() -> list[Path]:
     return dirs
 
 
-def model_context(robot, prefix: str, frame: str | None = None) -> dict:
+def model_context(robot, prefix: str, frame: str | None = None, feet: tuple[str, ...] = ()) -> dict:
     """The twin's joints as numbers for the driver template (and the operational frame ``frame``
-    whose Jacobian is timed)."""
+    whose Jacobian is timed; a floating base's ``feet``, whose Jacobians are timed together)."""
     from symdyn.kinematics.operational import frame_identifiers
     from symdyn.verify import pinocchio_twin as PT
 
@@ -140,7 +142,8 @@ def model_context(robot, prefix: str, frame: str | None = None) -> dict:
     m = t.model
     joints = []
     names = {"RZ": "pinocchio::JointModelRZ()", "PZ": "pinocchio::JointModelPZ()", "RX": "pinocchio::JointModelRX()",
-             "RY": "pinocchio::JointModelRY()", "PX": "pinocchio::JointModelPX()", "PY": "pinocchio::JointModelPY()"}
+             "RY": "pinocchio::JointModelRY()", "PX": "pinocchio::JointModelPX()", "PY": "pinocchio::JointModelPY()",
+             "FreeFlyer": "pinocchio::JointModelFreeFlyer()"}
     for j in range(1, m.njoints):
         jm = m.joints[j]
         short = jm.shortname().replace("JointModel", "")
@@ -169,9 +172,16 @@ def model_context(robot, prefix: str, frame: str | None = None) -> dict:
         bench_frame = {"name": frame, "ident": ident, "joint": int(f.parentJoint),
                        "rotation": [_num(x) for x in np.asarray(f.placement.rotation).ravel()],
                        "translation": [_num(x) for x in np.asarray(f.placement.translation)]}
-    return {"name": robot.name, "prefix": prefix, "dof": robot.dof, "joints": joints,
+    idents = dict(zip(robot.frame_names, frame_identifiers(robot.frame_names)))
+    bench_feet = []
+    for name in feet:
+        f = m.frames[t.frames[idents[name]]]
+        bench_feet.append({"name": name, "ident": idents[name], "joint": int(f.parentJoint),
+                           "rotation": [_num(x) for x in np.asarray(f.placement.rotation).ravel()],
+                           "translation": [_num(x) for x in np.asarray(f.placement.translation)]})
+    return {"name": robot.name, "prefix": prefix, "dof": m.nv, "nq": m.nq, "floating": robot.is_floating, "joints": joints,
             "gravity": [_num(x) for x in np.asarray(m.gravity.linear)], "header": f"{robot.name}_dynamics.h",
-            "armature": [_num(x) for x in np.asarray(m.armature)], "frame": bench_frame}
+            "armature": [_num(x) for x in np.asarray(m.armature)], "frame": bench_frame, "feet": bench_feet}
 
 
 def without_friction(robot):
@@ -208,7 +218,7 @@ def casadi_baseline(env, cache: Path | None):
 
 
 def run_c(robots, workdir: Path, states: int, runs: int, min_seconds: float, casadi=None, python: bool = False,
-          casadi_snap: float | None = None, cache: Path | None = None, frames: dict | None = None):
+          casadi_snap: float | None = None, cache: Path | None = None, frames: dict | None = None, feet: dict | None = None):
     """Derive, compile and run the timing driver. Returns (timing rows, CasADi contexts by
     prefix or None, the numpy modules' texts by robot name when ``python``). ``cache``: where
     the driver's object is kept, keyed by its source, the generated headers and the compiler."""
@@ -216,7 +226,8 @@ def run_c(robots, workdir: Path, states: int, runs: int, min_seconds: float, cas
 
     env = template_env()
     frames = frames or {}
-    contexts = [model_context(robot, robot.name, frames.get(robot.name)) for robot in robots]
+    feet = feet or {}
+    contexts = [model_context(robot, robot.name, frames.get(robot.name), feet.get(robot.name, ())) for robot in robots]
     if any(any(p.kind != "constant" for p in robot.parameters) for robot in robots):
         raise SystemExit("the benchmark needs numeric parameters only")
     if casadi is not None:
@@ -226,6 +237,9 @@ def run_c(robots, workdir: Path, states: int, runs: int, min_seconds: float, cas
     for robot in robots:
         start = time.perf_counter()
         extra = tuple(f"frame_jacobian_{c['frame']['ident']}" for c in contexts if c["name"] == robot.name and c["frame"])
+        extra += tuple(f"frame_jacobian_{f['ident']}" for c in contexts if c["name"] == robot.name for f in c["feet"])
+        if robot.is_floating:
+            extra += ("centroidal_momentum_matrix",)
         gen = build(symdyn.derive(robot), targets=("c", "python") if python else ("c",), functions=BENCH_FUNCTIONS + extra)
         (workdir / f"{robot.name}_dynamics.h").write_text(gen.texts[f"{robot.name}_dynamics.h"])
         if python:
@@ -362,9 +376,10 @@ def _mark(ratio: float, target: float | None, stretch: float | None = None) -> s
 
 def print_table(rows, runs: int, robots, failures: list[str], trees=()) -> None:
     width = max(9, *(len(r.name) for r in robots))
+    fwidth = max(17, *(len(r["function"]) for r in rows))
     has_casadi = any(r["casadi"] for r in rows)
     print(f"\n{runs} interleaved runs; ns per call (medians), and the per-run ratio baseline/symdyn: median [smallest - largest]")
-    header = (f"{'robot':<{width}} {'function':<17} {'symdyn ns':>9} | {'Pinocchio':<25} {'ns':>8} {'ratio':>7} {'[min - max]':>13} "
+    header = (f"{'robot':<{width}} {'function':<{fwidth}} {'symdyn ns':>9} | {'Pinocchio':<25} {'ns':>8} {'ratio':>7} {'[min - max]':>13} "
               f"{'target':<12} {'max |diff|':>10}")
     if has_casadi:
         header += f" | {'CasADi (Pinocchio on SX)':<25} {'ns':>8} {'ratio':>7} {'[min - max]':>13} {'target (stretch)':<22} {'vs Pinocchio':>12}"
@@ -376,7 +391,7 @@ def print_table(rows, runs: int, robots, failures: list[str], trees=()) -> None:
             target = TREE_TARGET
         if target is not None and pin["ratio"] < target:
             failures.append(f"{r['robot']} {f}: {pin['ratio']:.2f}x Pinocchio < {target:g}x")
-        line = (f"{r['robot']:<{width}} {f:<17} {r['symdyn_ns']:>9.1f} | {pin['baseline']:<25} {pin['ns']:>8.1f} {pin['ratio']:>6.2f}x "
+        line = (f"{r['robot']:<{width}} {f:<{fwidth}} {r['symdyn_ns']:>9.1f} | {pin['baseline']:<25} {pin['ns']:>8.1f} {pin['ratio']:>6.2f}x "
                 f"{'[%.2f - %.2f]' % (pin['ratio_min'], pin['ratio_max']):>13} {_mark(pin['ratio'], target):<12} {r['max_error']:>10.2e}")
         if ca:
             ctarget = CASADI_TARGET if f in JSON_FUNCTIONS else None
@@ -431,6 +446,9 @@ def main() -> None:
     parser.add_argument("--trees", nargs="*", default=[], metavar="NAME",
                         help="whole trees from example-robot-data (EXAMPLE_TREES of tests/support/urdf_models.py: allegro, baxter, "
                              "...), imported with import-urdf --tree; one frame's Jacobian is timed too")
+    parser.add_argument("--floating", nargs="*", default=[], metavar="NAME",
+                        help="floating-base robots from example-robot-data (FLOATING_ROBOTS of tests/support/urdf_models.py: solo12, "
+                             "anymal, talos), imported with import-urdf --tree --floating; A_g and the feet's Jacobians are timed too")
     parser.add_argument("--states", type=int, default=1000, help="random states per function (default 1000)")
     parser.add_argument("--runs", type=int, default=15, help="interleaved runs per timing; the medians count (default 15)")
     parser.add_argument("--min-seconds", type=float, default=0.05, help="minimum length of one run (default 0.05 s)")
@@ -458,6 +476,11 @@ def main() -> None:
         tree, res, frame = UM.example_tree(name)
         robots.append(tree)
         bench_frames[tree.name] = frame
+    bench_feet = {}
+    for name in args.floating:
+        robot, feet = UM.floating_robot(name)
+        robots.append(robot)
+        bench_feet[robot.name] = feet
     robots = [without_friction(r) for r in robots]
     import pinocchio
 
@@ -472,11 +495,11 @@ def main() -> None:
         if args.keep:
             args.keep.mkdir(parents=True, exist_ok=True)
             rows, ca, modules = run_c(robots, args.keep, args.states, args.runs, args.min_seconds, casadi, not args.skip_numpy,
-                                      args.casadi_snap, cache, bench_frames)
+                                      args.casadi_snap, cache, bench_frames, bench_feet)
         else:
             with tempfile.TemporaryDirectory(prefix="symdyn-speed-") as tmp:
                 rows, ca, modules = run_c(robots, Path(tmp), args.states, args.runs, args.min_seconds, casadi,
-                                          not args.skip_numpy, args.casadi_snap, cache, bench_frames)
+                                          not args.skip_numpy, args.casadi_snap, cache, bench_frames, bench_feet)
         print_table(rows, args.runs, robots, failures, tuple(bench_frames))
         if ca:
             print_casadi_ops(ca)

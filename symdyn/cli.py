@@ -50,6 +50,10 @@ def describe(robot: Robot) -> list[str]:
         lines.append(f"  total mass:  {mass:.6g} kg")
     if robot.task is not None:
         lines.append(f"  task:        {', '.join(robot.task.components)} in the {robot.task.frame} frame")
+    if robot.is_floating:
+        b = robot.base
+        lines.append(f"  base:        floating ({b.name}, {_format_value(b.mass)} kg): NQ = {robot.nq} (position, quaternion, joints), "
+                     f"NV = {robot.nv}")
     if robot.is_tree:
         on_base = [link.name for link in robot.links if link.parent_index < 0]
         lines.append(f"  tree:        {len(robot.links)} links, {len(on_base)} on the base ({', '.join(on_base)})")
@@ -230,6 +234,9 @@ def derive(ctx: click.Context, files: tuple[str, ...], out_dir: str, targets: st
 
     chosen = _targets(targets)
     robots = [_load(path, strict, tolerance) for path in files]  # every description is checked before any work
+    for robot, path in zip(robots, files):
+        if robot.is_floating and "latex" in chosen:  # before any derivation
+            raise SymdynError(path, "base", "LaTeX of a floating base is not written yet (the C, C++, numpy, CasADi and MATLAB targets are)")
     wanted = _comma_list(function_list, "--functions") if function_list is not None else None
     if wanted is not None:
         from .codegen.functions import emitted_names
@@ -649,6 +656,8 @@ def regressor(file: str, as_latex: bool) -> None:
     from .identification import latex_name
 
     robot = _load(file, False)
+    if robot.is_floating:
+        raise SymdynError(file, "base", "the regressor of a floating base is not derived yet (its base body's parameters are not in it)")
     R = derive(robot, cartesian=False).identification
     n = robot.dof
     how = "exact" if R.exact else "coefficients from double precision (URDF rotations or oblique axes)"
@@ -712,6 +721,8 @@ def grade(equations: str, robot_file: str | None, rename: str | None, as_json: b
     if unknown:
         raise click.BadParameter(f"unknown kind {unknown[0]!r} (choose from {', '.join(KINDS)})", param_hint="'--what'")
     robot = _load(robot_file, False) if robot_file else None
+    if robot is not None and robot.is_floating:
+        raise SymdynError(robot_file, "base", "grading is for fixed-base arms (the chapter's): a floating base is not graded")
     result = grading(text, equations, robot=robot, rename=mapping, what=kinds)
     if result.findings or as_json:
         click.echo(report(result.findings, as_json), nl=False)

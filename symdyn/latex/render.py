@@ -177,6 +177,11 @@ def latex(dynamics: Dynamics, what=None, *, standalone: bool = False) -> str:
     """
     from ..codegen.render import _template  # templates own the layout
     from ..derive import derive
+    from ..errors import SymdynError
+
+    if dynamics.floating:
+        raise SymdynError(dynamics.robot.source, "base", "LaTeX of a floating base is not written yet (the C, C++, numpy, CasADi "
+                          "and MATLAB targets are)")
 
     robot = dynamics.robot
     items = _what(dynamics, what)

@@ -192,3 +192,46 @@ def test_frames_on_the_base_and_refusals():
         symdyn.load_robot(text + "tool: {xyz: [0, 0, 0.1]}\n")
     with pytest.raises(SymdynError, match="newton_euler"):
         symdyn.derive(symdyn.load_robot(text), method="lagrange")
+
+
+URDF = """<robot name="hopper">
+  <link name="trunk"><inertial><origin xyz="0.01 0 0.02"/><mass value="3"/>
+    <inertia ixx="0.05" iyy="0.06" izz="0.04" ixy="0" ixz="0.001" iyz="0"/></inertial></link>
+  <link name="battery"><inertial><origin xyz="0 0 0"/><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="bolt" type="fixed"><parent link="trunk"/><child link="battery"/><origin xyz="0 0 -0.1" rpy="0 0 0"/></joint>
+  <link name="thigh"><inertial><origin xyz="0 0 -0.1"/><mass value="0.5"/><inertia ixx="0.002" iyy="0.002" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="hip" type="revolute"><parent link="trunk"/><child link="thigh"/><origin xyz="0.1 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/>
+    <limit lower="-1" upper="1" effort="10" velocity="10"/></joint>
+  <link name="foot"/>
+  <joint name="ankle" type="fixed"><parent link="thigh"/><child link="foot"/><origin xyz="0 0 -0.2"/></joint>
+</robot>
+"""
+
+
+def test_import_urdf_floating(tmp_path):
+    """import-urdf --tree --floating: the root link and what is bolted to it are the base body,
+    gravity is the world's, and a frame may be the base link itself."""
+    from symdyn.importers.urdf import read_urdf
+
+    path = tmp_path / "hopper.urdf"
+    path.write_text(URDF)
+    res = read_urdf(path, tree=True, floating=True, frames=["foot", "trunk"])
+    robot = symdyn.load_robot(res.text)
+    assert robot.is_floating and robot.base.name == "trunk" and float(robot.base.mass) == 4.0
+    assert [float(c) for c in robot.base.com] == pytest.approx([0.0075, 0.0, -0.01])  # (3 * 0.02 + 1 * -0.1) / 4
+    assert [float(g.xreplace(robot.constants())) for g in robot.gravity] == [0, 0, -9.81]
+    assert robot.frame_names == ("foot", "trunk") and robot.frames[1].link == -1
+    with pytest.raises(SymdynError, match="--tree"):
+        read_urdf(path, floating=True)
+
+
+def test_refused_for_a_floating_base(tmp_path):
+    """LaTeX, the regressor and grading are not written for a floating base: one-line errors."""
+    import subprocess
+    import sys
+
+    for args in (["derive", str(BIPED), "--targets", "latex", "-o", str(tmp_path)], ["regressor", str(BIPED)]):
+        out = subprocess.run([sys.executable, "-m", "symdyn", *args], capture_output=True, text=True, cwd=ROOT)
+        lines = out.stderr.strip().splitlines()
+        assert out.returncode == 1 and len(lines) == 1 and "floating base" in lines[0], out.stderr
+    assert not list(tmp_path.iterdir())

@@ -43,6 +43,8 @@ from symdyn.verify import check as CHK
 from symdyn.verify import numeric_lagrange as NL
 from symdyn.verify import numeric_ne as NE
 from symdyn.verify.model import numeric_chain
+from symdyn.codegen.functions import frame_function
+from symdyn.kinematics.operational import frame_identifiers
 
 ROOT = Path(__file__).resolve().parents[2]
 PROFILE = os.environ.get("HYPOTHESIS_PROFILE") or ("ci" if os.environ.get("CI") else "default")
@@ -364,3 +366,88 @@ def sp_zero(e) -> bool:
     import sympy as sp
 
     return sp.sympify(e) == 0
+
+
+@st.composite
+def floating_trees(draw):
+    """A random floating-base tree: a random tree (no mimic joint) hung from a base body with a dense
+    centre of mass and inertia, frames on the links and sometimes on the base."""
+    d = draw(trees())
+    for link in d["links"]:
+        link.pop("mimic", None)
+    d["name"] = "fuzz_floating"
+    d["base"] = {"joint": "floating", "name": "body", "mass": draw(finite(0.5, 10.0)), "com": [draw(finite(-0.2, 0.2)) for _ in range(3)],
+                 "inertia": draw(inertias())}
+    if draw(st.booleans()):
+        d["frames"].append({"name": "on_body", "link": "body", "origin": {"xyz": [draw(finite(-0.3, 0.3)) for _ in range(3)]}})
+    return d
+
+
+EXAMPLES_FLOATING = {"default": 1, "ci": 20}[PROFILE if PROFILE in ("default", "ci") else "default"]
+
+
+@settings(max_examples=EXAMPLES_FLOATING, **COMMON)
+@given(floating_trees(), st.integers(0, 2**16))
+def test_random_floating_trees_all_paths_agree(description, seed):
+    """The generated numpy module of a random floating-base tree against the numeric free-flyer
+    references (symdyn.verify.floating) and the Pinocchio twin (a JointModelFreeFlyer root):
+    τ, M (its cross-branch zeros exact), forward dynamics, Pinocchio's C, A_g, the frames."""
+    from symdyn.verify import floating as FL
+
+    r = symdyn.load_robot(description)
+    dyn = symdyn.derive(r)
+    names = ["inverse_dynamics", "mass_matrix", "forward_dynamics", "coriolis_matrix", "centroidal_momentum_matrix", "center_of_mass",
+             *(f"{fam}_{i}" for i in frame_identifiers(r.frame_names)
+               for fam in ("frame_placement", "frame_jacobian", "frame_drift"))]
+    specs = function_specs(dyn, names)
+    values = CHK.check_values(r)
+    x = FL.floating_inputs(r, 3, seed)
+    tol = max(1e-10, 100 * dyn.structure.largest)
+    with tempfile.TemporaryDirectory(prefix="symdyn-fuzz-") as tmp:
+        path = Path(tmp) / "fuzz_floating_dynamics.py"
+        path.write_text(render_python(dyn, specs))
+        module = load_module(path)
+    Q, QD, QDD = x["q"], x["qd"], x["qdd"]
+    tau = module.inverse_dynamics(Q, QD, QDD)
+    assert CHK.relative_error(tau, FL.floating_reference(r, values, "inverse_dynamics", x)) < tol
+    M = module.mass_matrix(Q)
+    assert CHK.relative_error(M, FL.floating_reference(r, values, "mass_matrix", x)) < tol
+    for i in range(r.nv):
+        for j in range(r.nv):
+            if not dyn.related(i, j):
+                assert np.all(M[:, i, j] == 0.0), (i, j)
+    assert np.all(np.linalg.eigvalsh(M) > 0)
+    qdd, status = module.forward_dynamics(Q, QD, tau)
+    assert np.all(status == 0) and np.all(np.abs(qdd - QDD).max(axis=1) <= 1e-9 * np.maximum(1.0, np.linalg.cond(M)))
+    for name in ("coriolis_matrix", "centroidal_momentum_matrix", "center_of_mass"):
+        got = getattr(module, name)(Q, QD) if name == "coriolis_matrix" else getattr(module, name)(Q)
+        assert CHK.relative_error(got, FL.floating_reference(r, values, name, x)) < max(tol, 1e-9), name
+    for name in r.frame_names:
+        for k, (q, qd) in enumerate(zip(Q, QD)):
+            ident = dict(zip(r.frame_names, frame_identifiers(r.frame_names)))[name]
+            for fam, got in (("frame_placement", module.frame_placement(q, name)), ("frame_jacobian", module.frame_jacobian(q, name)),
+                             ("frame_drift", module.frame_drift(q, qd, name))):
+                ref = FL.floating_reference(r, values, frame_function(fam, ident), {key: v[k:k + 1] for key, v in x.items()})[0]
+                assert CHK.relative_error(got, ref) < max(tol, 1e-9), (fam, name)
+    try:
+        from symdyn.verify import pinocchio_twin as PT
+
+        twin = PT.twin(r, values)
+    except ImportError:
+        return
+    table = PT.functions(twin)
+    # Pinocchio's crba (and so C and A_g) needs every subtree's joints numbered contiguously (depth first);
+    # a description may list a tree in another parents-first order, which rnea and the frames take as it is
+    topology = dyn.chain.topology
+    depth_first = all(sorted(k for k in range(r.dof) if topology.is_ancestor(i, k)) == list(range(i, i + sum(
+        topology.is_ancestor(i, k) for k in range(r.dof)))) for i in range(r.dof))
+    for k in range(len(Q)):
+        state = {key: np.asarray(v[k], float) for key, v in x.items()}
+        assert CHK.relative_error(tau[k], table["inverse_dynamics"](state)) < tol
+        if depth_first:
+            assert CHK.relative_error(M[k], table["mass_matrix"](state)) < tol
+            assert CHK.relative_error(module.coriolis_matrix(Q[k], QD[k]), table["coriolis_matrix"](state)) < tol
+            assert CHK.relative_error(module.centroidal_momentum_matrix(Q[k]), table["centroidal_momentum_matrix"](state)) < tol
+        for ident, name in zip(frame_identifiers(r.frame_names), r.frame_names):
+            assert CHK.relative_error(module.frame_jacobian(Q[k], name), table[f"frame_jacobian_{ident}"](state)) < tol
+            assert CHK.relative_error(module.frame_drift(Q[k], QD[k], name), table[f"frame_drift_{ident}"](state)) < tol

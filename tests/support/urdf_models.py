@@ -258,3 +258,21 @@ def panda_arm_urdf_model(with_hand: bool = False):
     ``panda_link8``. With the hand: 9 joints (two prismatic fingers)."""
     path = example_robot_data_urdf("panda")
     return urdf_model(path) if with_hand else urdf_model(path, drop_links=PANDA_HAND_LINKS)
+
+
+#: floating-base robots of example-robot-data (import-urdf --tree --floating): name -> (URDF inside robots/, the feet)
+FLOATING_ROBOTS = {
+    "solo12": ("solo_description/robots/solo12.urdf", ("FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT")),
+    "anymal": ("anymal_c_simple_description/urdf/anymal.urdf", ("LF_FOOT", "LH_FOOT", "RF_FOOT", "RH_FOOT")),
+    "talos": ("talos_data/robots/talos_reduced.urdf", ("left_sole_link", "right_sole_link")),
+}
+
+
+def floating_robot(name: str):
+    """(robot, its feet frames) of a FLOATING_ROBOTS entry, imported whole with a floating base."""
+    import symdyn
+    from symdyn.importers.urdf import read_urdf
+
+    path, feet = FLOATING_ROBOTS[name]
+    res = read_urdf(example_robot_data_dir() / path, tree=True, floating=True, name=name, frames=list(feet))
+    return symdyn.load_robot(res.text), feet
