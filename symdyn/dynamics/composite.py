@@ -112,19 +112,25 @@ def composite_bodies(chain: Chain, pool: Temporaries, params=None, *, inertia: b
     ms: list = [None] * n
     J: list = [None] * n
     for i in reversed(range(n)):  # one loop in, over the children
-        mu_i, ms_i = params[i].m, sp.Matrix(params[i].first_moment)
         J_i = sp.Matrix(params[i].origin_inertia) if inertia else None  # J°_i
-        for c in chain.children(i):
-            R, P = steps[c]
-            Rms = pool.vector(R * ms[c])
-            mu_i = mu_i + mu[c]
-            ms_i = ms_i + Rms + mu[c] * P
-            if inertia:
-                J_i = J_i + shifted_inertia(_rotated(chain.frames[c], J[c], pool), mu[c], P, Rms)
+        mu_i, ms_i, J_i = with_children(chain, pool, steps, i, params[i].m, sp.Matrix(params[i].first_moment), J_i, mu, ms, J)
         mu[i] = sp.sympify(mu_i)
         ms[i] = pool.vector(ms_i)
         J[i] = _symmetric(pool, J_i) if inertia else None
     return mu, ms, J
+
+
+def with_children(chain: Chain, pool: Temporaries, steps, i: int, mu_i, ms_i: sp.Matrix, J_i: sp.Matrix | None, mu, ms, J):
+    """(μ, ms, J) of body i (the base −1 of a floating chain) and the composite bodies of its
+    children joined to it (the sums of the module docstring); J_i None: masses and first moments only."""
+    for c in chain.children(i):
+        R, P = steps[c]
+        Rms = pool.vector(R * ms[c])
+        mu_i = mu_i + mu[c]
+        ms_i = ms_i + Rms + mu[c] * P
+        if J_i is not None:
+            J_i = J_i + shifted_inertia(_rotated(chain.frames[c], J[c], pool), mu[c], P, Rms)
+    return mu_i, ms_i, J_i
 
 
 def mass_matrix(chain: Chain, pool: Temporaries, params=None) -> sp.Matrix:

@@ -47,7 +47,7 @@ import sympy as sp
 
 from ..kinematics.frames import Chain
 from ..symbols import BASE_GRAVITY, TIP_FORCE, TIP_MOMENT
-from .composite import _rotated, _steps, composite_bodies, gravity_terms, mass_matrix, shifted_inertia
+from .composite import _steps, composite_bodies, gravity_terms, mass_matrix, with_children
 from .coriolis import coriolis_matrix
 from .customized import Motion, link_wrench, outward, u_matrix
 from .inertials import Inertials, floating_base
@@ -90,16 +90,8 @@ class FloatingTerms:
 
 def _root_composite(chain: Chain, pool: Temporaries, root: Inertials, mu, ms, J, *, inertia: bool = True):
     """(μ, ms, J) of the whole robot about the origin of {0}: the base body and the composite bodies on it."""
-    steps = _steps(chain)
-    mu0, ms0 = root.m, sp.Matrix(root.first_moment)
     J0 = sp.Matrix(root.origin_inertia) if inertia else None
-    for c in chain.children(-1):
-        R, P = steps[c]
-        Rms = pool.vector(R * ms[c])
-        mu0 = mu0 + mu[c]
-        ms0 = ms0 + Rms + mu[c] * P
-        if inertia:
-            J0 = J0 + shifted_inertia(_rotated(chain.frames[c], J[c], pool), mu[c], P, Rms)
+    mu0, ms0, J0 = with_children(chain, pool, _steps(chain), -1, root.m, sp.Matrix(root.first_moment), J0, mu, ms, J)
     ms0 = pool.vector(ms0)
     if inertia:
         J0 = sp.Matrix(3, 3, lambda r, k: pool(J0[min(r, k), max(r, k)]))
