@@ -77,11 +77,11 @@ def torque_derivatives(rigid_tau: sp.MatrixBase, F: sp.MatrixBase, q: Sequence[s
         # tangent space (Pinocchio's): τ does not depend on the base position (columns 0-2 are 0)
         # and on its orientation only through ^0g = Rᵀ g: ∂τ/∂δ = ∂τ/∂^0g [^0g]× (columns 3-5)
         from ..symbols import BASE_GRAVITY
-        from .floating import skew
+        from .floating import orientation_derivative
 
         gb = sp.Matrix(BASE_GRAVITY)
         Dg = sp.Matrix(n, 3, lambda k, m: pool(derivative(pool, tau[k], gb[m], cache)))
-        dq[:, 3:6] = (Dg * skew(gb)).applyfunc(pool)
+        dq[:, 3:6] = orientation_derivative(Dg, gb).applyfunc(pool)
     for j in range(n):  # column by column: each pass reuses the earlier ones' tangents
         if j >= first:
             for k in range(n):

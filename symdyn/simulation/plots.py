@@ -82,13 +82,7 @@ def simulation_figure(result, *, deg: bool = False, revolute: Sequence[bool] | N
     axes[1].set_ylabel(f"joint rate ({unit}/s / m/s)")
     axes[2].set_ylabel("energy (J)")
     axes[2].set_xlabel("time t (s)")
-    for ax in axes:  # legends beside the panels, never over the curves (six joints of an arm start bunched)
-        ax.grid(True, alpha=0.3)
-        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=8)
-    if title:
-        axes[0].set_title(title)
-    fig.tight_layout()
-    return fig
+    return _finished(fig, axes, title)
 
 
 def roll_pitch_yaw(quat: np.ndarray) -> np.ndarray:
@@ -126,6 +120,12 @@ def _floating_figure(plt, result, *, deg: bool, revolute, title: str):
     axes[3].set_ylabel(f"joint rate ({unit}/s / m/s)")
     axes[4].set_ylabel("energy (J)")
     axes[4].set_xlabel("time t (s)")
+    return _finished(fig, axes, title)
+
+
+def _finished(fig, axes, title: str):
+    """Grids, legends beside the panels (never over the curves: six joints of an arm start bunched),
+    the title on the first panel, a tight layout."""
     for ax in axes:
         ax.grid(True, alpha=0.3)
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=8)
