@@ -80,6 +80,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 import jinja2  # noqa: E402
 
 import symdyn  # noqa: E402
+from symdyn.codegen.bundle import Bundle  # noqa: E402
 from symdyn.codegen.emit import build  # noqa: E402
 from symdyn.verify import check as CHK  # noqa: E402
 from symdyn.codegen.modules import load_module  # noqa: E402
@@ -139,6 +140,8 @@ def model_context(robot, prefix: str, frame: str | None = None, feet: tuple[str,
     from symdyn.verify import pinocchio_twin as PT
 
     t = PT.twin(robot)
+    if t.order is not None:  # the driver hands both sides the same q: the model's order must be the description's
+        raise SystemExit(f"{robot.name}: its links are not in depth-first order (Pinocchio's); write them so to benchmark it")
     m = t.model
     joints = []
     names = {"RZ": "pinocchio::JointModelRZ()", "PZ": "pinocchio::JointModelPZ()", "RX": "pinocchio::JointModelRX()",
@@ -240,7 +243,10 @@ def run_c(robots, workdir: Path, states: int, runs: int, min_seconds: float, cas
         extra += tuple(f"frame_jacobian_{f['ident']}" for c in contexts if c["name"] == robot.name for f in c["feet"])
         if robot.is_floating:
             extra += ("centroidal_momentum_matrix",)
-        gen = build(symdyn.derive(robot), targets=("c", "python") if python else ("c",), functions=BENCH_FUNCTIONS + extra)
+        feet_of = [f"frame_jacobian_{f['ident']}" for c in contexts if c["name"] == robot.name for f in c["feet"]]
+        bundles = (Bundle("feet", tuple(feet_of)),) if feet_of else ()  # the feet's Jacobians as one program (sd_all)
+        gen = build(symdyn.derive(robot), targets=("c", "python") if python else ("c",), functions=BENCH_FUNCTIONS + extra,
+                    bundles=bundles)
         (workdir / f"{robot.name}_dynamics.h").write_text(gen.texts[f"{robot.name}_dynamics.h"])
         if python:
             modules[robot.name] = gen.texts[f"{robot.name}_dynamics.py"]

@@ -197,6 +197,26 @@ def _tolerance_option(f):
              "description's 'tolerance', else 1e-10).")(f)
 
 
+def _bundles(values: tuple[str, ...], robots) -> list:
+    """The --bundle values, each checked against every robot before any derivation."""
+    from .codegen.bundle import bundle_problem, parse_bundle
+    from .codegen.functions import emitted_names
+
+    bundles = []
+    for value in values:
+        try:
+            bundles.append(parse_bundle(value))
+        except ValueError as exc:
+            raise click.BadParameter(str(exc), param_hint="'--bundle'") from None
+    for robot in robots:
+        known = emitted_names(robot)
+        for k, b in enumerate(bundles):
+            why = bundle_problem(b, known, [o.name for o in bundles[:k]])
+            if why is not None:
+                raise click.BadParameter(f"{robot.name}: {why}", param_hint="'--bundle'")
+    return bundles
+
+
 def _structure_note(dyn) -> None:
     line = dyn.structure.summary()
     if line:
@@ -215,10 +235,13 @@ def _structure_note(dyn) -> None:
 @click.option("--functions", "function_list", default=None, metavar="NAME,...",
               help="Emit only these functions (and those they call), e.g. mass_matrix,dynamics_terms,frame_jacobian_FL_FOOT "
                    "(default: every one; `symdyn count FILE` lists them).")
+@click.option("--bundle", "bundle_list", multiple=True, metavar="NAME=FN,...",
+              help="Also emit NAME: these functions at one state as one program sharing their subexpressions, their "
+                   "outputs in order (e.g. feet=frame_jacobian_FL_FOOT,frame_jacobian_FR_FOOT); repeatable.")
 @_tolerance_option
 @click.pass_context
 def derive(ctx: click.Context, files: tuple[str, ...], out_dir: str, targets: str, method: str, strict: bool, quiet: bool,
-           jobs: int | None, function_list: str | None, tolerance: float) -> None:
+           jobs: int | None, function_list: str | None, bundle_list: tuple[str, ...], tolerance: float) -> None:
     """Derive the dynamics of robot FILES and emit a C header, a numpy module and a report.
 
     Writes DIR/NAME/NAME_dynamics.h, DIR/NAME/NAME_dynamics.py, DIR/NAME/report.json and,
@@ -251,6 +274,7 @@ def derive(ctx: click.Context, files: tuple[str, ...], out_dir: str, targets: st
                 raise click.BadParameter(f"{robot.name} has no function {unknown[0]!r}" + (f" (did you mean {hint[0]!r}?)" if hint else "")
                                          + f"; its functions: {', '.join(known[:12])}{', ...' if len(known) > 12 else ''}",
                                          param_hint="'--functions'")
+    bundles = _bundles(bundle_list, robots)
     create = ctx.get_parameter_source("out_dir") == click.core.ParameterSource.DEFAULT
     if not create:
         check_output_directory(Path(out_dir))
@@ -258,7 +282,7 @@ def derive(ctx: click.Context, files: tuple[str, ...], out_dir: str, targets: st
     for robot in robots:
         with reporting(None if quiet else Progress(robot.name)):
             gen, written = generate(robot, Path(out_dir), create=create, method=method, targets=chosen, jobs=jobs,
-                                    tolerance=tolerance, functions=wanted)
+                                    tolerance=tolerance, functions=wanted, bundles=bundles)
         _structure_note(gen.dynamics)
         folders: dict[Path, int] = {}
         for f in written:  # the files of a target's folder (matlab/) on one line

@@ -338,3 +338,42 @@ def build_program(outputs: Sequence[tuple[str, Sequence[sp.Expr]]], dof: int,
     assert [g[0] for g in grouped] == names
     live = _live(list(trig) + assignments, out)
     return Program(assignments=tuple(live), outputs=tuple(grouped))
+
+
+def merge_programs(parts: Sequence[tuple[Program, dict[str, str]]]) -> Program:
+    """One straight-line program computing the outputs of several (a bundle): each part's output
+    arrays renamed by its map (a name missing from the map is kept), each assignment computed
+    once.
+
+    Hash-consing over the parts in order: an assignment whose expression, in the merged
+    program's names, is one already computed becomes that local, so a rotation of the base, a
+    joint's sine or a link's velocity that two functions both compute is computed once (the
+    functions were optimised alone, from the same recursion, so their shared prefixes are equal
+    expressions). A local whose name an earlier part gave to another value is renamed
+    ``<name>_<k>`` (k: the first suffix no part uses). Dead locals are dropped."""
+    taken = {s.name for program, _ in parts for s, _ in program.assignments}
+    used: set[str] = set()
+    known: dict[sp.Expr, sp.Symbol] = {}
+    assignments: list[tuple[sp.Symbol, sp.Expr]] = []
+    outputs: list[tuple[str, tuple[sp.Expr, ...]]] = []
+    for program, rename in parts:
+        sub: dict[sp.Symbol, sp.Symbol] = {}
+        for sym, e in program.assignments:
+            e = e.xreplace(sub) if sub else e
+            hit = known.get(e)
+            if hit is not None:
+                if hit != sym:
+                    sub[sym] = hit
+                continue
+            new = sym
+            if sym.name in used:
+                k = 1
+                while f"{sym.name}_{k}" in taken or f"{sym.name}_{k}" in used:
+                    k += 1
+                new = S.local(f"{sym.name}_{k}")
+                sub[sym] = new
+            used.add(new.name)
+            known[e] = new
+            assignments.append((new, e))
+        outputs += [(rename.get(name, name), tuple(e.xreplace(sub) if sub else e for e in entries)) for name, entries in program.outputs]
+    return Program(assignments=tuple(_live(assignments, [e for _, es in outputs for e in es])), outputs=tuple(outputs))

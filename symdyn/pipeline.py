@@ -46,7 +46,7 @@ def load_robot(source: str | os.PathLike | bytes | Mapping, *, strict: bool = Fa
 
 def generate(robot: Robot, out_dir: Path | str, *, method: str = "newton_euler", targets: Sequence[str] = DEFAULT_TARGETS,
              jobs: int | None = 1, tolerance: float | None = None, functions: Sequence[str] | None = None,
-             create: bool = True) -> tuple[Generated, list[Path]]:
+             create: bool = True, bundles: Sequence = ()) -> tuple[Generated, list[Path]]:
     """Derive ``robot`` and write its targets to ``out_dir/NAME/``; returns (what was built, the files written).
 
     The output directory is checked before any work (create: make it when missing; False: it
@@ -54,7 +54,7 @@ def generate(robot: Robot, out_dir: Path | str, *, method: str = "newton_euler",
     renamed into place only when all are written, so a failure leaves the previous outputs.
     """
     prepare_output(Path(out_dir), robot.name, create=create)
-    gen = build(derive(robot, method=method, tolerance=tolerance), targets=targets, jobs=jobs, functions=functions)
+    gen = build(derive(robot, method=method, tolerance=tolerance), targets=targets, jobs=jobs, functions=functions, bundles=bundles)
     return gen, write(gen, Path(out_dir), create=create)
 
 

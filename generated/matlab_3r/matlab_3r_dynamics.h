@@ -19,11 +19,11 @@
  *   matlab_3r_inverse_dynamics           (6.45)-(6.53), (6.114)
  *                                        33 mul, 23 add, 0 div, calls: cos 3, sin 3
  *   matlab_3r_forward_dynamics           (6.115)
- *                                        52 mul, 35 add, 3 div, calls: cos 3, sin 3
+ *                                        49 mul, 35 add, 3 div, calls: cos 3, sin 3
  *   matlab_3r_inverse_dynamics_derivatives (6.45)-(6.53), (6.114) differentiated
  *                                        64 mul, 38 add, 0 div, calls: cos 3, sin 3
  *   matlab_3r_forward_dynamics_derivatives (6.115) differentiated
- *                                        182 mul, 132 add, 3 div, calls: cos 6, sin 6
+ *                                        179 mul, 132 add, 3 div, calls: cos 6, sin 6
  *   matlab_3r_inverse_dynamics_wrench    (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        42 mul, 32 add, 0 div, calls: cos 3, sin 3
  *   matlab_3r_mass_matrix                (6.59)-(6.60)
@@ -132,14 +132,14 @@ static inline matlab_3r_real matlab_3r_nan_(void)
     return (matlab_3r_real)NAN;
 }
 
-/* 1 when all n values are finite (neither NaN nor infinite) */
+/* 1 when all n values are finite (neither NaN nor infinite); no early exit, one test the
+ * compiler can vectorise, as the inputs are finite nearly always */
 static inline int matlab_3r_finite_(const matlab_3r_real *x, int n)
 {
-    int i;
+    int i, bad = 0;
     for (i = 0; i < n; ++i)
-        if (!matlab_3r_isfinite(x[i]))
-            return 0;
-    return 1;
+        bad |= !matlab_3r_isfinite(x[i]);
+    return !bad;
 }
 
 #if !defined(MATLAB_3R_REAL) && !defined(MATLAB_3R_USE_FLOAT) && !defined(matlab_3r_USE_FLOAT) && !defined(MATLAB_3R_LIBM_TRIG) && !defined(matlab_3r_LIBM_TRIG)
@@ -244,7 +244,7 @@ static inline void matlab_3r_inverse_dynamics(const matlab_3r_real q[3], const m
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
- * (6.115); 52 mul, 35 add, 3 div, calls: cos 3, sin 3.
+ * (6.115); 49 mul, 35 add, 3 div, calls: cos 3, sin 3.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real tau[3], matlab_3r_real qdd[3])
@@ -252,7 +252,7 @@ static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const ma
     matlab_3r_real M[9];
     matlab_3r_real h[3];
     matlab_3r_real sn_[3], cs_[3];
-    if (!matlab_3r_finite_(q, 3) || !matlab_3r_finite_(qd, 3) || !matlab_3r_finite_(tau, 3)) {  /* a diverged state */
+    if (!(matlab_3r_finite_(q, 3) & matlab_3r_finite_(qd, 3) & matlab_3r_finite_(tau, 3))) {  /* a diverged state */
         int i;
         for (i = 0; i < 3; ++i)
             qdd[i] = matlab_3r_nan_();
@@ -311,22 +311,25 @@ static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const ma
     {
         const matlab_3r_real d0 = M[8];
         const matlab_3r_real r0 = matlab_3r_R(1.0)/d0;
-        const matlab_3r_real l1_0 = M[5]*r0;
-        const matlab_3r_real l2_0 = M[2]*r0;
-        const matlab_3r_real e1_0 = d0*l1_0;
+        const matlab_3r_real e1_0 = M[5];
+        const matlab_3r_real l1_0 = e1_0*r0;
+        const matlab_3r_real e2_0 = M[2];
+        const matlab_3r_real l2_0 = e2_0*r0;
         const matlab_3r_real d1 = M[4] - e1_0*l1_0;
         const matlab_3r_real r1 = matlab_3r_R(1.0)/d1;
-        const matlab_3r_real l2_1 = (M[1] - e1_0*l2_0)*r1;
-        const matlab_3r_real e2_0 = d0*l2_0;
-        const matlab_3r_real e2_1 = d1*l2_1;
-        const matlab_3r_real d2 = M[0] - e2_0*l2_0 - e2_1*l2_1;
+        const matlab_3r_real e2_1 = M[1] - e1_0*l2_0;
+        const matlab_3r_real l2_1 = e2_1*r1;
+        const matlab_3r_real d2_s1 = M[0] - e2_0*l2_0;
+        const matlab_3r_real d2 = -e2_1*l2_1 + d2_s1;
         const matlab_3r_real r2 = matlab_3r_R(1.0)/d2;
         const matlab_3r_real z0 = tau[2] - h[2];
         const matlab_3r_real z1 = tau[1] - h[1] - l1_0*z0;
-        const matlab_3r_real z2 = tau[0] - h[0] - l2_0*z0 - l2_1*z1;
+        const matlab_3r_real z2_s1 = tau[0] - h[0] - l2_0*z0;
+        const matlab_3r_real z2 = -l2_1*z1 + z2_s1;
         const matlab_3r_real x_2 = r2*z2;
         const matlab_3r_real x_1 = r1*z1 - l2_1*x_2;
-        if (!(d0 > 0) || !(d1 > 0) || !(d2 > 0)) {  /* M not positive definite */
+        const matlab_3r_real x_0_s1 = r0*z0 - l2_0*x_2;
+        if (!((d0 > 0) & (d1 > 0) & (d2 > 0))) {  /* M not positive definite */
             int i;
             for (i = 0; i < 3; ++i)
                 qdd[i] = matlab_3r_nan_();
@@ -334,8 +337,8 @@ static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const ma
         }
         qdd[0] = x_2;
         qdd[1] = x_1;
-        qdd[2] = r0*z0 - l1_0*x_1 - l2_0*x_2;
-        if (!matlab_3r_finite_(qdd, 3)) {  /* overflow: not a result */
+        qdd[2] = -l1_0*x_1 + x_0_s1;
+        if (!(matlab_3r_finite_(qdd, 3))) {  /* overflow: not a result */
             int i;
             for (i = 0; i < 3; ++i)
                 qdd[i] = matlab_3r_nan_();
@@ -439,7 +442,7 @@ static inline void matlab_3r_inverse_dynamics_derivatives(const matlab_3r_real q
 }
 
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
- * (6.115) differentiated; 182 mul, 132 add, 3 div, calls: cos 6, sin 6.
+ * (6.115) differentiated; 179 mul, 132 add, 3 div, calls: cos 6, sin 6.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int matlab_3r_forward_dynamics_derivatives(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real tau[3], matlab_3r_real dqdd_dq[9], matlab_3r_real dqdd_dqd[9], matlab_3r_real Minv[9])
@@ -450,7 +453,7 @@ static inline int matlab_3r_forward_dynamics_derivatives(const matlab_3r_real q[
     matlab_3r_real dtau_dq[9];
     matlab_3r_real dtau_dqd[9];
     matlab_3r_real sn_[3], cs_[3];
-    if (!matlab_3r_finite_(q, 3) || !matlab_3r_finite_(qd, 3) || !matlab_3r_finite_(tau, 3)) {  /* a diverged state */
+    if (!(matlab_3r_finite_(q, 3) & matlab_3r_finite_(qd, 3) & matlab_3r_finite_(tau, 3))) {  /* a diverged state */
         int i;
         for (i = 0; i < 9; ++i)
             dqdd_dq[i] = matlab_3r_nan_();
@@ -513,21 +516,24 @@ static inline int matlab_3r_forward_dynamics_derivatives(const matlab_3r_real q[
     {
         const matlab_3r_real d0 = M[8];
         const matlab_3r_real r0 = matlab_3r_R(1.0)/d0;
-        const matlab_3r_real l1_0 = M[5]*r0;
-        const matlab_3r_real l2_0 = M[2]*r0;
-        const matlab_3r_real e1_0 = d0*l1_0;
+        const matlab_3r_real e1_0 = M[5];
+        const matlab_3r_real l1_0 = e1_0*r0;
+        const matlab_3r_real e2_0 = M[2];
+        const matlab_3r_real l2_0 = e2_0*r0;
         const matlab_3r_real d1 = M[4] - e1_0*l1_0;
         const matlab_3r_real r1 = matlab_3r_R(1.0)/d1;
-        const matlab_3r_real l2_1 = (M[1] - e1_0*l2_0)*r1;
-        const matlab_3r_real e2_0 = d0*l2_0;
-        const matlab_3r_real e2_1 = d1*l2_1;
-        const matlab_3r_real d2 = M[0] - e2_0*l2_0 - e2_1*l2_1;
+        const matlab_3r_real e2_1 = M[1] - e1_0*l2_0;
+        const matlab_3r_real l2_1 = e2_1*r1;
+        const matlab_3r_real d2_s1 = M[0] - e2_0*l2_0;
+        const matlab_3r_real d2 = -e2_1*l2_1 + d2_s1;
         const matlab_3r_real r2 = matlab_3r_R(1.0)/d2;
         const matlab_3r_real z0 = tau[2] - h[2];
         const matlab_3r_real z1 = tau[1] - h[1] - l1_0*z0;
-        const matlab_3r_real z2 = tau[0] - h[0] - l2_0*z0 - l2_1*z1;
+        const matlab_3r_real z2_s1 = tau[0] - h[0] - l2_0*z0;
+        const matlab_3r_real z2 = -l2_1*z1 + z2_s1;
         const matlab_3r_real x_2 = r2*z2;
         const matlab_3r_real x_1 = r1*z1 - l2_1*x_2;
+        const matlab_3r_real x_0_s1 = r0*z0 - l2_0*x_2;
         const matlab_3r_real w1_0 = -l1_0;
         const matlab_3r_real w2_0 = -l2_0 - l2_1*w1_0;
         const matlab_3r_real w2_1 = -l2_1;
@@ -537,7 +543,7 @@ static inline int matlab_3r_forward_dynamics_derivatives(const matlab_3r_real q[
         const matlab_3r_real v1_1 = w2_1*w2_1*r2 + r1;
         const matlab_3r_real v1_2 = r2*w2_1;
         const matlab_3r_real v2_2 = r2;
-        if (!(d0 > 0) || !(d1 > 0) || !(d2 > 0)) {  /* M not positive definite */
+        if (!((d0 > 0) & (d1 > 0) & (d2 > 0))) {  /* M not positive definite */
             int i;
             for (i = 0; i < 9; ++i)
                 dqdd_dq[i] = matlab_3r_nan_();
@@ -549,7 +555,7 @@ static inline int matlab_3r_forward_dynamics_derivatives(const matlab_3r_real q[
         }
         qdd[0] = x_2;
         qdd[1] = x_1;
-        qdd[2] = r0*z0 - l1_0*x_1 - l2_0*x_2;
+        qdd[2] = -l1_0*x_1 + x_0_s1;
         Minv[0] = v2_2;
         Minv[1] = v1_2;
         Minv[2] = v0_2;
@@ -573,7 +579,7 @@ static inline int matlab_3r_forward_dynamics_derivatives(const matlab_3r_real q[
                     dqdd_dqd[i * 3 + j] = -sqd;
                 }
         }
-        if (!matlab_3r_finite_(dqdd_dq, 9) || !matlab_3r_finite_(dqdd_dqd, 9) || !matlab_3r_finite_(Minv, 9)) {  /* overflow: not a result */
+        if (!(matlab_3r_finite_(dqdd_dq, 9) & matlab_3r_finite_(dqdd_dqd, 9) & matlab_3r_finite_(Minv, 9))) {  /* overflow: not a result */
             int i;
             for (i = 0; i < 9; ++i)
                 dqdd_dq[i] = matlab_3r_nan_();

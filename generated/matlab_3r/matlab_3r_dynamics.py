@@ -24,11 +24,11 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   inverse_dynamics                     (6.45)-(6.53), (6.114)
                                        33 mul, 23 add, 0 div, calls: cos 3, sin 3
   forward_dynamics                     (6.115)
-                                       52 mul, 35 add, 3 div, calls: cos 3, sin 3
+                                       49 mul, 35 add, 3 div, calls: cos 3, sin 3
   inverse_dynamics_derivatives         (6.45)-(6.53), (6.114) differentiated
                                        64 mul, 38 add, 0 div, calls: cos 3, sin 3
   forward_dynamics_derivatives         (6.115) differentiated
-                                       182 mul, 132 add, 3 div, calls: cos 6, sin 6
+                                       179 mul, 132 add, 3 div, calls: cos 6, sin 6
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        42 mul, 32 add, 0 div, calls: cos 3, sin 3
   mass_matrix                          (6.59)-(6.60)
@@ -202,7 +202,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
 def forward_dynamics(q, qd, tau, params=None):
     """Joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
 
-    (6.115); 52 mul, 35 add, 3 div, calls: cos 3, sin 3.
+    (6.115); 49 mul, 35 add, 3 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -287,25 +287,28 @@ def forward_dynamics(q, qd, tau, params=None):
     h[..., 2] = x4
     d0 = M[..., 2, 2]
     r0 = 1.0/d0
-    l1_0 = M[..., 1, 2]*r0
-    l2_0 = M[..., 0, 2]*r0
-    e1_0 = d0*l1_0
+    e1_0 = M[..., 1, 2]
+    l1_0 = e1_0*r0
+    e2_0 = M[..., 0, 2]
+    l2_0 = e2_0*r0
     d1 = M[..., 1, 1] - e1_0*l1_0
     r1 = 1.0/d1
-    l2_1 = (M[..., 0, 1] - e1_0*l2_0)*r1
-    e2_0 = d0*l2_0
-    e2_1 = d1*l2_1
-    d2 = M[..., 0, 0] - e2_0*l2_0 - e2_1*l2_1
+    e2_1 = M[..., 0, 1] - e1_0*l2_0
+    l2_1 = e2_1*r1
+    d2_s1 = M[..., 0, 0] - e2_0*l2_0
+    d2 = -e2_1*l2_1 + d2_s1
     r2 = 1.0/d2
     z0 = tau[..., 2] - h[..., 2]
     z1 = tau[..., 1] - h[..., 1] - l1_0*z0
-    z2 = tau[..., 0] - h[..., 0] - l2_0*z0 - l2_1*z1
+    z2_s1 = tau[..., 0] - h[..., 0] - l2_0*z0
+    z2 = -l2_1*z1 + z2_s1
     x_2 = r2*z2
     x_1 = r1*z1 - l2_1*x_2
+    x_0_s1 = r0*z0 - l2_0*x_2
     singular = ~(d0 > 0) | ~(d1 > 0) | ~(d2 > 0)
     qdd[..., 0] = x_2
     qdd[..., 1] = x_1
-    qdd[..., 2] = r0*z0 - l1_0*x_1 - l2_0*x_2
+    qdd[..., 2] = -l1_0*x_1 + x_0_s1
     diverged = np.broadcast_to(diverged, shape)
     singular = np.broadcast_to(singular, shape) & ~diverged
     finite = np.isfinite(qdd).all(-1)
@@ -466,7 +469,7 @@ def inverse_dynamics_derivatives(q, qd, qdd, params=None):
 def forward_dynamics_derivatives(q, qd, tau, params=None):
     """Partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
 
-    (6.115) differentiated; 182 mul, 132 add, 3 div, calls: cos 6, sin 6.
+    (6.115) differentiated; 179 mul, 132 add, 3 div, calls: cos 6, sin 6.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -552,21 +555,24 @@ def forward_dynamics_derivatives(q, qd, tau, params=None):
     h[..., 2] = x4
     d0 = M[..., 2, 2]
     r0 = 1.0/d0
-    l1_0 = M[..., 1, 2]*r0
-    l2_0 = M[..., 0, 2]*r0
-    e1_0 = d0*l1_0
+    e1_0 = M[..., 1, 2]
+    l1_0 = e1_0*r0
+    e2_0 = M[..., 0, 2]
+    l2_0 = e2_0*r0
     d1 = M[..., 1, 1] - e1_0*l1_0
     r1 = 1.0/d1
-    l2_1 = (M[..., 0, 1] - e1_0*l2_0)*r1
-    e2_0 = d0*l2_0
-    e2_1 = d1*l2_1
-    d2 = M[..., 0, 0] - e2_0*l2_0 - e2_1*l2_1
+    e2_1 = M[..., 0, 1] - e1_0*l2_0
+    l2_1 = e2_1*r1
+    d2_s1 = M[..., 0, 0] - e2_0*l2_0
+    d2 = -e2_1*l2_1 + d2_s1
     r2 = 1.0/d2
     z0 = tau[..., 2] - h[..., 2]
     z1 = tau[..., 1] - h[..., 1] - l1_0*z0
-    z2 = tau[..., 0] - h[..., 0] - l2_0*z0 - l2_1*z1
+    z2_s1 = tau[..., 0] - h[..., 0] - l2_0*z0
+    z2 = -l2_1*z1 + z2_s1
     x_2 = r2*z2
     x_1 = r1*z1 - l2_1*x_2
+    x_0_s1 = r0*z0 - l2_0*x_2
     w1_0 = -l1_0
     w2_0 = -l2_0 - l2_1*w1_0
     w2_1 = -l2_1
@@ -579,7 +585,7 @@ def forward_dynamics_derivatives(q, qd, tau, params=None):
     singular = ~(d0 > 0) | ~(d1 > 0) | ~(d2 > 0)
     qdd[..., 0] = x_2
     qdd[..., 1] = x_1
-    qdd[..., 2] = r0*z0 - l1_0*x_1 - l2_0*x_2
+    qdd[..., 2] = -l1_0*x_1 + x_0_s1
     Minv[..., 0, 0] = v2_2
     Minv[..., 0, 1] = v1_2
     Minv[..., 0, 2] = v0_2

@@ -132,14 +132,14 @@ static inline one_link_real one_link_nan_(void)
     return (one_link_real)NAN;
 }
 
-/* 1 when all n values are finite (neither NaN nor infinite) */
+/* 1 when all n values are finite (neither NaN nor infinite); no early exit, one test the
+ * compiler can vectorise, as the inputs are finite nearly always */
 static inline int one_link_finite_(const one_link_real *x, int n)
 {
-    int i;
+    int i, bad = 0;
     for (i = 0; i < n; ++i)
-        if (!one_link_isfinite(x[i]))
-            return 0;
-    return 1;
+        bad |= !one_link_isfinite(x[i]);
+    return !bad;
 }
 
 #if !defined(ONE_LINK_REAL) && !defined(ONE_LINK_USE_FLOAT) && !defined(one_link_USE_FLOAT) && !defined(ONE_LINK_LIBM_TRIG) && !defined(one_link_LIBM_TRIG)
@@ -218,7 +218,7 @@ static inline int one_link_forward_dynamics(const one_link_real q[1], const one_
     (void)qd;
     one_link_real M[1];
     one_link_real h[1];
-    if (!one_link_finite_(q, 1) || !one_link_finite_(qd, 1) || !one_link_finite_(tau, 1)) {  /* a diverged state */
+    if (!(one_link_finite_(q, 1) & one_link_finite_(qd, 1) & one_link_finite_(tau, 1))) {  /* a diverged state */
         int i;
         for (i = 0; i < 1; ++i)
             qdd[i] = one_link_nan_();
@@ -230,14 +230,14 @@ static inline int one_link_forward_dynamics(const one_link_real q[1], const one_
         const one_link_real d0 = M[0];
         const one_link_real r0 = one_link_R(1.0)/d0;
         const one_link_real z0 = tau[0] - h[0];
-        if (!(d0 > 0)) {  /* M not positive definite */
+        if (!((d0 > 0))) {  /* M not positive definite */
             int i;
             for (i = 0; i < 1; ++i)
                 qdd[i] = one_link_nan_();
             return 1;
         }
         qdd[0] = r0*z0;
-        if (!one_link_finite_(qdd, 1)) {  /* overflow: not a result */
+        if (!(one_link_finite_(qdd, 1))) {  /* overflow: not a result */
             int i;
             for (i = 0; i < 1; ++i)
                 qdd[i] = one_link_nan_();
@@ -272,7 +272,7 @@ static inline int one_link_forward_dynamics_derivatives(const one_link_real q[1]
     one_link_real qdd[1];
     one_link_real dtau_dq[1];
     one_link_real dtau_dqd[1];
-    if (!one_link_finite_(q, 1) || !one_link_finite_(qd, 1) || !one_link_finite_(tau, 1)) {  /* a diverged state */
+    if (!(one_link_finite_(q, 1) & one_link_finite_(qd, 1) & one_link_finite_(tau, 1))) {  /* a diverged state */
         int i;
         for (i = 0; i < 1; ++i)
             dqdd_dq[i] = one_link_nan_();
@@ -289,7 +289,7 @@ static inline int one_link_forward_dynamics_derivatives(const one_link_real q[1]
         const one_link_real r0 = one_link_R(1.0)/d0;
         const one_link_real z0 = tau[0] - h[0];
         const one_link_real v0_0 = r0;
-        if (!(d0 > 0)) {  /* M not positive definite */
+        if (!((d0 > 0))) {  /* M not positive definite */
             int i;
             for (i = 0; i < 1; ++i)
                 dqdd_dq[i] = one_link_nan_();
@@ -315,7 +315,7 @@ static inline int one_link_forward_dynamics_derivatives(const one_link_real q[1]
                     dqdd_dqd[i * 1 + j] = -sqd;
                 }
         }
-        if (!one_link_finite_(dqdd_dq, 1) || !one_link_finite_(dqdd_dqd, 1) || !one_link_finite_(Minv, 1)) {  /* overflow: not a result */
+        if (!(one_link_finite_(dqdd_dq, 1) & one_link_finite_(dqdd_dqd, 1) & one_link_finite_(Minv, 1))) {  /* overflow: not a result */
             int i;
             for (i = 0; i < 1; ++i)
                 dqdd_dq[i] = one_link_nan_();

@@ -19,11 +19,11 @@
  *   panda_inverse_dynamics               (6.45)-(6.53), (6.114)
  *                                        315 mul, 298 add, 0 div, calls: cos 6, sin 6
  *   panda_forward_dynamics               (6.115)
- *                                        659 mul, 578 add, 7 div, calls: cos 6, sin 6
+ *                                        638 mul, 578 add, 7 div, calls: cos 6, sin 6
  *   panda_inverse_dynamics_derivatives   (6.45)-(6.53), (6.114) differentiated
  *                                        2803 mul, 2454 add, 0 div, calls: cos 6, sin 6
  *   panda_forward_dynamics_derivatives   (6.115) differentiated
- *                                        4316 mul, 3809 add, 7 div, calls: cos 12, sin 12
+ *                                        4295 mul, 3809 add, 7 div, calls: cos 12, sin 12
  *   panda_inverse_dynamics_wrench        (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        368 mul, 338 add, 0 div, calls: cos 6, sin 6
  *   panda_mass_matrix                    (6.59)-(6.60)
@@ -132,14 +132,14 @@ static inline panda_real panda_nan_(void)
     return (panda_real)NAN;
 }
 
-/* 1 when all n values are finite (neither NaN nor infinite) */
+/* 1 when all n values are finite (neither NaN nor infinite); no early exit, one test the
+ * compiler can vectorise, as the inputs are finite nearly always */
 static inline int panda_finite_(const panda_real *x, int n)
 {
-    int i;
+    int i, bad = 0;
     for (i = 0; i < n; ++i)
-        if (!panda_isfinite(x[i]))
-            return 0;
-    return 1;
+        bad |= !panda_isfinite(x[i]);
+    return !bad;
 }
 
 #if !defined(PANDA_REAL) && !defined(PANDA_USE_FLOAT) && !defined(panda_USE_FLOAT) && !defined(PANDA_LIBM_TRIG) && !defined(panda_LIBM_TRIG)
@@ -464,7 +464,7 @@ static inline void panda_inverse_dynamics(const panda_real q[7], const panda_rea
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
- * (6.115); 659 mul, 578 add, 7 div, calls: cos 6, sin 6.
+ * (6.115); 638 mul, 578 add, 7 div, calls: cos 6, sin 6.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int panda_forward_dynamics(const panda_real q[7], const panda_real qd[7], const panda_real tau[7], panda_real qdd[7])
@@ -472,7 +472,7 @@ static inline int panda_forward_dynamics(const panda_real q[7], const panda_real
     panda_real M[49];
     panda_real h[7];
     panda_real sn_[6], cs_[6];
-    if (!panda_finite_(q, 7) || !panda_finite_(qd, 7) || !panda_finite_(tau, 7)) {  /* a diverged state */
+    if (!(panda_finite_(q, 7) & panda_finite_(qd, 7) & panda_finite_(tau, 7))) {  /* a diverged state */
         int i;
         for (i = 0; i < 7; ++i)
             qdd[i] = panda_nan_();
@@ -978,74 +978,139 @@ static inline int panda_forward_dynamics(const panda_real q[7], const panda_real
     {
         const panda_real d0 = M[48];
         const panda_real r0 = panda_R(1.0)/d0;
-        const panda_real l1_0 = M[41]*r0;
-        const panda_real l2_0 = M[34]*r0;
-        const panda_real l3_0 = M[27]*r0;
-        const panda_real l4_0 = M[20]*r0;
-        const panda_real l5_0 = M[13]*r0;
-        const panda_real l6_0 = M[6]*r0;
-        const panda_real e1_0 = d0*l1_0;
+        const panda_real e1_0 = M[41];
+        const panda_real l1_0 = e1_0*r0;
+        const panda_real e2_0 = M[34];
+        const panda_real l2_0 = e2_0*r0;
+        const panda_real e3_0 = M[27];
+        const panda_real l3_0 = e3_0*r0;
+        const panda_real e4_0 = M[20];
+        const panda_real l4_0 = e4_0*r0;
+        const panda_real e5_0 = M[13];
+        const panda_real l5_0 = e5_0*r0;
+        const panda_real e6_0 = M[6];
+        const panda_real l6_0 = e6_0*r0;
         const panda_real d1 = M[40] - e1_0*l1_0;
         const panda_real r1 = panda_R(1.0)/d1;
-        const panda_real l2_1 = (M[33] - e1_0*l2_0)*r1;
-        const panda_real l3_1 = (M[26] - e1_0*l3_0)*r1;
-        const panda_real l4_1 = (M[19] - e1_0*l4_0)*r1;
-        const panda_real l5_1 = (M[12] - e1_0*l5_0)*r1;
-        const panda_real l6_1 = (M[5] - e1_0*l6_0)*r1;
-        const panda_real e2_0 = d0*l2_0;
-        const panda_real e2_1 = d1*l2_1;
-        const panda_real d2 = M[32] - e2_0*l2_0 - e2_1*l2_1;
+        const panda_real e2_1 = M[33] - e1_0*l2_0;
+        const panda_real l2_1 = e2_1*r1;
+        const panda_real e3_1 = M[26] - e1_0*l3_0;
+        const panda_real l3_1 = e3_1*r1;
+        const panda_real e4_1 = M[19] - e1_0*l4_0;
+        const panda_real l4_1 = e4_1*r1;
+        const panda_real e5_1 = M[12] - e1_0*l5_0;
+        const panda_real l5_1 = e5_1*r1;
+        const panda_real e6_1 = M[5] - e1_0*l6_0;
+        const panda_real l6_1 = e6_1*r1;
+        const panda_real d2_s1 = M[32] - e2_0*l2_0;
+        const panda_real d2 = -e2_1*l2_1 + d2_s1;
         const panda_real r2 = panda_R(1.0)/d2;
-        const panda_real l3_2 = (M[25] - e2_0*l3_0 - e2_1*l3_1)*r2;
-        const panda_real l4_2 = (M[18] - e2_0*l4_0 - e2_1*l4_1)*r2;
-        const panda_real l5_2 = (M[11] - e2_0*l5_0 - e2_1*l5_1)*r2;
-        const panda_real l6_2 = (M[4] - e2_0*l6_0 - e2_1*l6_1)*r2;
-        const panda_real e3_0 = d0*l3_0;
-        const panda_real e3_1 = d1*l3_1;
-        const panda_real e3_2 = d2*l3_2;
-        const panda_real d3 = M[24] - e3_0*l3_0 - e3_1*l3_1 - e3_2*l3_2;
+        const panda_real e3_2_s1 = M[25] - e2_0*l3_0;
+        const panda_real e3_2 = -e2_1*l3_1 + e3_2_s1;
+        const panda_real l3_2 = e3_2*r2;
+        const panda_real e4_2_s1 = M[18] - e2_0*l4_0;
+        const panda_real e4_2 = -e2_1*l4_1 + e4_2_s1;
+        const panda_real l4_2 = e4_2*r2;
+        const panda_real e5_2_s1 = M[11] - e2_0*l5_0;
+        const panda_real e5_2 = -e2_1*l5_1 + e5_2_s1;
+        const panda_real l5_2 = e5_2*r2;
+        const panda_real e6_2_s1 = M[4] - e2_0*l6_0;
+        const panda_real e6_2 = -e2_1*l6_1 + e6_2_s1;
+        const panda_real l6_2 = e6_2*r2;
+        const panda_real d3_s1 = M[24] - e3_0*l3_0;
+        const panda_real d3_s2 = -e3_1*l3_1 + d3_s1;
+        const panda_real d3 = -e3_2*l3_2 + d3_s2;
         const panda_real r3 = panda_R(1.0)/d3;
-        const panda_real l4_3 = (M[17] - e3_0*l4_0 - e3_1*l4_1 - e3_2*l4_2)*r3;
-        const panda_real l5_3 = (M[10] - e3_0*l5_0 - e3_1*l5_1 - e3_2*l5_2)*r3;
-        const panda_real l6_3 = (M[3] - e3_0*l6_0 - e3_1*l6_1 - e3_2*l6_2)*r3;
-        const panda_real e4_0 = d0*l4_0;
-        const panda_real e4_1 = d1*l4_1;
-        const panda_real e4_2 = d2*l4_2;
-        const panda_real e4_3 = d3*l4_3;
-        const panda_real d4 = M[16] - e4_0*l4_0 - e4_1*l4_1 - e4_2*l4_2 - e4_3*l4_3;
+        const panda_real e4_3_s1 = M[17] - e3_0*l4_0;
+        const panda_real e4_3_s2 = -e3_1*l4_1 + e4_3_s1;
+        const panda_real e4_3 = -e3_2*l4_2 + e4_3_s2;
+        const panda_real l4_3 = e4_3*r3;
+        const panda_real e5_3_s1 = M[10] - e3_0*l5_0;
+        const panda_real e5_3_s2 = -e3_1*l5_1 + e5_3_s1;
+        const panda_real e5_3 = -e3_2*l5_2 + e5_3_s2;
+        const panda_real l5_3 = e5_3*r3;
+        const panda_real e6_3_s1 = M[3] - e3_0*l6_0;
+        const panda_real e6_3_s2 = -e3_1*l6_1 + e6_3_s1;
+        const panda_real e6_3 = -e3_2*l6_2 + e6_3_s2;
+        const panda_real l6_3 = e6_3*r3;
+        const panda_real d4_s1 = M[16] - e4_0*l4_0;
+        const panda_real d4_s2 = -e4_1*l4_1 + d4_s1;
+        const panda_real d4_s3 = -e4_2*l4_2 + d4_s2;
+        const panda_real d4 = -e4_3*l4_3 + d4_s3;
         const panda_real r4 = panda_R(1.0)/d4;
-        const panda_real l5_4 = (M[9] - e4_0*l5_0 - e4_1*l5_1 - e4_2*l5_2 - e4_3*l5_3)*r4;
-        const panda_real l6_4 = (M[2] - e4_0*l6_0 - e4_1*l6_1 - e4_2*l6_2 - e4_3*l6_3)*r4;
-        const panda_real e5_0 = d0*l5_0;
-        const panda_real e5_1 = d1*l5_1;
-        const panda_real e5_2 = d2*l5_2;
-        const panda_real e5_3 = d3*l5_3;
-        const panda_real e5_4 = d4*l5_4;
-        const panda_real d5 = M[8] - e5_0*l5_0 - e5_1*l5_1 - e5_2*l5_2 - e5_3*l5_3 - e5_4*l5_4;
+        const panda_real e5_4_s1 = M[9] - e4_0*l5_0;
+        const panda_real e5_4_s2 = -e4_1*l5_1 + e5_4_s1;
+        const panda_real e5_4_s3 = -e4_2*l5_2 + e5_4_s2;
+        const panda_real e5_4 = -e4_3*l5_3 + e5_4_s3;
+        const panda_real l5_4 = e5_4*r4;
+        const panda_real e6_4_s1 = M[2] - e4_0*l6_0;
+        const panda_real e6_4_s2 = -e4_1*l6_1 + e6_4_s1;
+        const panda_real e6_4_s3 = -e4_2*l6_2 + e6_4_s2;
+        const panda_real e6_4 = -e4_3*l6_3 + e6_4_s3;
+        const panda_real l6_4 = e6_4*r4;
+        const panda_real d5_s1 = M[8] - e5_0*l5_0;
+        const panda_real d5_s2 = -e5_1*l5_1 + d5_s1;
+        const panda_real d5_s3 = -e5_2*l5_2 + d5_s2;
+        const panda_real d5_s4 = -e5_3*l5_3 + d5_s3;
+        const panda_real d5 = -e5_4*l5_4 + d5_s4;
         const panda_real r5 = panda_R(1.0)/d5;
-        const panda_real l6_5 = (M[1] - e5_0*l6_0 - e5_1*l6_1 - e5_2*l6_2 - e5_3*l6_3 - e5_4*l6_4)*r5;
-        const panda_real e6_0 = d0*l6_0;
-        const panda_real e6_1 = d1*l6_1;
-        const panda_real e6_2 = d2*l6_2;
-        const panda_real e6_3 = d3*l6_3;
-        const panda_real e6_4 = d4*l6_4;
-        const panda_real e6_5 = d5*l6_5;
-        const panda_real d6 = M[0] - e6_0*l6_0 - e6_1*l6_1 - e6_2*l6_2 - e6_3*l6_3 - e6_4*l6_4 - e6_5*l6_5;
+        const panda_real e6_5_s1 = M[1] - e5_0*l6_0;
+        const panda_real e6_5_s2 = -e5_1*l6_1 + e6_5_s1;
+        const panda_real e6_5_s3 = -e5_2*l6_2 + e6_5_s2;
+        const panda_real e6_5_s4 = -e5_3*l6_3 + e6_5_s3;
+        const panda_real e6_5 = -e5_4*l6_4 + e6_5_s4;
+        const panda_real l6_5 = e6_5*r5;
+        const panda_real d6_s1 = M[0] - e6_0*l6_0;
+        const panda_real d6_s2 = -e6_1*l6_1 + d6_s1;
+        const panda_real d6_s3 = -e6_2*l6_2 + d6_s2;
+        const panda_real d6_s4 = -e6_3*l6_3 + d6_s3;
+        const panda_real d6_s5 = -e6_4*l6_4 + d6_s4;
+        const panda_real d6 = -e6_5*l6_5 + d6_s5;
         const panda_real r6 = panda_R(1.0)/d6;
         const panda_real z0 = tau[6] - h[6];
         const panda_real z1 = tau[5] - h[5] - l1_0*z0;
-        const panda_real z2 = tau[4] - h[4] - l2_0*z0 - l2_1*z1;
-        const panda_real z3 = tau[3] - h[3] - l3_0*z0 - l3_1*z1 - l3_2*z2;
-        const panda_real z4 = tau[2] - h[2] - l4_0*z0 - l4_1*z1 - l4_2*z2 - l4_3*z3;
-        const panda_real z5 = tau[1] - h[1] - l5_0*z0 - l5_1*z1 - l5_2*z2 - l5_3*z3 - l5_4*z4;
-        const panda_real z6 = tau[0] - h[0] - l6_0*z0 - l6_1*z1 - l6_2*z2 - l6_3*z3 - l6_4*z4 - l6_5*z5;
+        const panda_real z2_s1 = tau[4] - h[4] - l2_0*z0;
+        const panda_real z2 = -l2_1*z1 + z2_s1;
+        const panda_real z3_s1 = tau[3] - h[3] - l3_0*z0;
+        const panda_real z3_s2 = -l3_1*z1 + z3_s1;
+        const panda_real z3 = -l3_2*z2 + z3_s2;
+        const panda_real z4_s1 = tau[2] - h[2] - l4_0*z0;
+        const panda_real z4_s2 = -l4_1*z1 + z4_s1;
+        const panda_real z4_s3 = -l4_2*z2 + z4_s2;
+        const panda_real z4 = -l4_3*z3 + z4_s3;
+        const panda_real z5_s1 = tau[1] - h[1] - l5_0*z0;
+        const panda_real z5_s2 = -l5_1*z1 + z5_s1;
+        const panda_real z5_s3 = -l5_2*z2 + z5_s2;
+        const panda_real z5_s4 = -l5_3*z3 + z5_s3;
+        const panda_real z5 = -l5_4*z4 + z5_s4;
+        const panda_real z6_s1 = tau[0] - h[0] - l6_0*z0;
+        const panda_real z6_s2 = -l6_1*z1 + z6_s1;
+        const panda_real z6_s3 = -l6_2*z2 + z6_s2;
+        const panda_real z6_s4 = -l6_3*z3 + z6_s3;
+        const panda_real z6_s5 = -l6_4*z4 + z6_s4;
+        const panda_real z6 = -l6_5*z5 + z6_s5;
         const panda_real x_6 = r6*z6;
         const panda_real x_5 = r5*z5 - l6_5*x_6;
-        const panda_real x_4 = r4*z4 - l5_4*x_5 - l6_4*x_6;
-        const panda_real x_3 = r3*z3 - l4_3*x_4 - l5_3*x_5 - l6_3*x_6;
-        const panda_real x_2 = r2*z2 - l3_2*x_3 - l4_2*x_4 - l5_2*x_5 - l6_2*x_6;
-        const panda_real x_1 = r1*z1 - l2_1*x_2 - l3_1*x_3 - l4_1*x_4 - l5_1*x_5 - l6_1*x_6;
-        if (!(d0 > 0) || !(d1 > 0) || !(d2 > 0) || !(d3 > 0) || !(d4 > 0) || !(d5 > 0) || !(d6 > 0)) {  /* M not positive definite */
+        const panda_real x_4_s1 = r4*z4 - l6_4*x_6;
+        const panda_real x_4 = -l5_4*x_5 + x_4_s1;
+        const panda_real x_3_s1 = r3*z3 - l6_3*x_6;
+        const panda_real x_3_s2 = -l5_3*x_5 + x_3_s1;
+        const panda_real x_3 = -l4_3*x_4 + x_3_s2;
+        const panda_real x_2_s1 = r2*z2 - l6_2*x_6;
+        const panda_real x_2_s2 = -l5_2*x_5 + x_2_s1;
+        const panda_real x_2_s3 = -l4_2*x_4 + x_2_s2;
+        const panda_real x_2 = -l3_2*x_3 + x_2_s3;
+        const panda_real x_1_s1 = r1*z1 - l6_1*x_6;
+        const panda_real x_1_s2 = -l5_1*x_5 + x_1_s1;
+        const panda_real x_1_s3 = -l4_1*x_4 + x_1_s2;
+        const panda_real x_1_s4 = -l3_1*x_3 + x_1_s3;
+        const panda_real x_1 = -l2_1*x_2 + x_1_s4;
+        const panda_real x_0_s1 = r0*z0 - l6_0*x_6;
+        const panda_real x_0_s2 = -l5_0*x_5 + x_0_s1;
+        const panda_real x_0_s3 = -l4_0*x_4 + x_0_s2;
+        const panda_real x_0_s4 = -l3_0*x_3 + x_0_s3;
+        const panda_real x_0_s5 = -l2_0*x_2 + x_0_s4;
+        if (!((d0 > 0) & (d1 > 0) & (d2 > 0) & (d3 > 0) & (d4 > 0) & (d5 > 0) & (d6 > 0))) {  /* M not positive definite */
             int i;
             for (i = 0; i < 7; ++i)
                 qdd[i] = panda_nan_();
@@ -1057,8 +1122,8 @@ static inline int panda_forward_dynamics(const panda_real q[7], const panda_real
         qdd[3] = x_3;
         qdd[4] = x_2;
         qdd[5] = x_1;
-        qdd[6] = r0*z0 - l1_0*x_1 - l2_0*x_2 - l3_0*x_3 - l4_0*x_4 - l5_0*x_5 - l6_0*x_6;
-        if (!panda_finite_(qdd, 7)) {  /* overflow: not a result */
+        qdd[6] = -l1_0*x_1 + x_0_s5;
+        if (!(panda_finite_(qdd, 7))) {  /* overflow: not a result */
             int i;
             for (i = 0; i < 7; ++i)
                 qdd[i] = panda_nan_();
@@ -3110,7 +3175,7 @@ static inline void panda_inverse_dynamics_derivatives(const panda_real q[7], con
 }
 
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
- * (6.115) differentiated; 4316 mul, 3809 add, 7 div, calls: cos 12, sin 12.
+ * (6.115) differentiated; 4295 mul, 3809 add, 7 div, calls: cos 12, sin 12.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int panda_forward_dynamics_derivatives(const panda_real q[7], const panda_real qd[7], const panda_real tau[7], panda_real dqdd_dq[49], panda_real dqdd_dqd[49], panda_real Minv[49])
@@ -3121,7 +3186,7 @@ static inline int panda_forward_dynamics_derivatives(const panda_real q[7], cons
     panda_real dtau_dq[49];
     panda_real dtau_dqd[49];
     panda_real sn_[6], cs_[6];
-    if (!panda_finite_(q, 7) || !panda_finite_(qd, 7) || !panda_finite_(tau, 7)) {  /* a diverged state */
+    if (!(panda_finite_(q, 7) & panda_finite_(qd, 7) & panda_finite_(tau, 7))) {  /* a diverged state */
         int i;
         for (i = 0; i < 49; ++i)
             dqdd_dq[i] = panda_nan_();
@@ -3631,73 +3696,138 @@ static inline int panda_forward_dynamics_derivatives(const panda_real q[7], cons
     {
         const panda_real d0 = M[48];
         const panda_real r0 = panda_R(1.0)/d0;
-        const panda_real l1_0 = M[41]*r0;
-        const panda_real l2_0 = M[34]*r0;
-        const panda_real l3_0 = M[27]*r0;
-        const panda_real l4_0 = M[20]*r0;
-        const panda_real l5_0 = M[13]*r0;
-        const panda_real l6_0 = M[6]*r0;
-        const panda_real e1_0 = d0*l1_0;
+        const panda_real e1_0 = M[41];
+        const panda_real l1_0 = e1_0*r0;
+        const panda_real e2_0 = M[34];
+        const panda_real l2_0 = e2_0*r0;
+        const panda_real e3_0 = M[27];
+        const panda_real l3_0 = e3_0*r0;
+        const panda_real e4_0 = M[20];
+        const panda_real l4_0 = e4_0*r0;
+        const panda_real e5_0 = M[13];
+        const panda_real l5_0 = e5_0*r0;
+        const panda_real e6_0 = M[6];
+        const panda_real l6_0 = e6_0*r0;
         const panda_real d1 = M[40] - e1_0*l1_0;
         const panda_real r1 = panda_R(1.0)/d1;
-        const panda_real l2_1 = (M[33] - e1_0*l2_0)*r1;
-        const panda_real l3_1 = (M[26] - e1_0*l3_0)*r1;
-        const panda_real l4_1 = (M[19] - e1_0*l4_0)*r1;
-        const panda_real l5_1 = (M[12] - e1_0*l5_0)*r1;
-        const panda_real l6_1 = (M[5] - e1_0*l6_0)*r1;
-        const panda_real e2_0 = d0*l2_0;
-        const panda_real e2_1 = d1*l2_1;
-        const panda_real d2 = M[32] - e2_0*l2_0 - e2_1*l2_1;
+        const panda_real e2_1 = M[33] - e1_0*l2_0;
+        const panda_real l2_1 = e2_1*r1;
+        const panda_real e3_1 = M[26] - e1_0*l3_0;
+        const panda_real l3_1 = e3_1*r1;
+        const panda_real e4_1 = M[19] - e1_0*l4_0;
+        const panda_real l4_1 = e4_1*r1;
+        const panda_real e5_1 = M[12] - e1_0*l5_0;
+        const panda_real l5_1 = e5_1*r1;
+        const panda_real e6_1 = M[5] - e1_0*l6_0;
+        const panda_real l6_1 = e6_1*r1;
+        const panda_real d2_s1 = M[32] - e2_0*l2_0;
+        const panda_real d2 = -e2_1*l2_1 + d2_s1;
         const panda_real r2 = panda_R(1.0)/d2;
-        const panda_real l3_2 = (M[25] - e2_0*l3_0 - e2_1*l3_1)*r2;
-        const panda_real l4_2 = (M[18] - e2_0*l4_0 - e2_1*l4_1)*r2;
-        const panda_real l5_2 = (M[11] - e2_0*l5_0 - e2_1*l5_1)*r2;
-        const panda_real l6_2 = (M[4] - e2_0*l6_0 - e2_1*l6_1)*r2;
-        const panda_real e3_0 = d0*l3_0;
-        const panda_real e3_1 = d1*l3_1;
-        const panda_real e3_2 = d2*l3_2;
-        const panda_real d3 = M[24] - e3_0*l3_0 - e3_1*l3_1 - e3_2*l3_2;
+        const panda_real e3_2_s1 = M[25] - e2_0*l3_0;
+        const panda_real e3_2 = -e2_1*l3_1 + e3_2_s1;
+        const panda_real l3_2 = e3_2*r2;
+        const panda_real e4_2_s1 = M[18] - e2_0*l4_0;
+        const panda_real e4_2 = -e2_1*l4_1 + e4_2_s1;
+        const panda_real l4_2 = e4_2*r2;
+        const panda_real e5_2_s1 = M[11] - e2_0*l5_0;
+        const panda_real e5_2 = -e2_1*l5_1 + e5_2_s1;
+        const panda_real l5_2 = e5_2*r2;
+        const panda_real e6_2_s1 = M[4] - e2_0*l6_0;
+        const panda_real e6_2 = -e2_1*l6_1 + e6_2_s1;
+        const panda_real l6_2 = e6_2*r2;
+        const panda_real d3_s1 = M[24] - e3_0*l3_0;
+        const panda_real d3_s2 = -e3_1*l3_1 + d3_s1;
+        const panda_real d3 = -e3_2*l3_2 + d3_s2;
         const panda_real r3 = panda_R(1.0)/d3;
-        const panda_real l4_3 = (M[17] - e3_0*l4_0 - e3_1*l4_1 - e3_2*l4_2)*r3;
-        const panda_real l5_3 = (M[10] - e3_0*l5_0 - e3_1*l5_1 - e3_2*l5_2)*r3;
-        const panda_real l6_3 = (M[3] - e3_0*l6_0 - e3_1*l6_1 - e3_2*l6_2)*r3;
-        const panda_real e4_0 = d0*l4_0;
-        const panda_real e4_1 = d1*l4_1;
-        const panda_real e4_2 = d2*l4_2;
-        const panda_real e4_3 = d3*l4_3;
-        const panda_real d4 = M[16] - e4_0*l4_0 - e4_1*l4_1 - e4_2*l4_2 - e4_3*l4_3;
+        const panda_real e4_3_s1 = M[17] - e3_0*l4_0;
+        const panda_real e4_3_s2 = -e3_1*l4_1 + e4_3_s1;
+        const panda_real e4_3 = -e3_2*l4_2 + e4_3_s2;
+        const panda_real l4_3 = e4_3*r3;
+        const panda_real e5_3_s1 = M[10] - e3_0*l5_0;
+        const panda_real e5_3_s2 = -e3_1*l5_1 + e5_3_s1;
+        const panda_real e5_3 = -e3_2*l5_2 + e5_3_s2;
+        const panda_real l5_3 = e5_3*r3;
+        const panda_real e6_3_s1 = M[3] - e3_0*l6_0;
+        const panda_real e6_3_s2 = -e3_1*l6_1 + e6_3_s1;
+        const panda_real e6_3 = -e3_2*l6_2 + e6_3_s2;
+        const panda_real l6_3 = e6_3*r3;
+        const panda_real d4_s1 = M[16] - e4_0*l4_0;
+        const panda_real d4_s2 = -e4_1*l4_1 + d4_s1;
+        const panda_real d4_s3 = -e4_2*l4_2 + d4_s2;
+        const panda_real d4 = -e4_3*l4_3 + d4_s3;
         const panda_real r4 = panda_R(1.0)/d4;
-        const panda_real l5_4 = (M[9] - e4_0*l5_0 - e4_1*l5_1 - e4_2*l5_2 - e4_3*l5_3)*r4;
-        const panda_real l6_4 = (M[2] - e4_0*l6_0 - e4_1*l6_1 - e4_2*l6_2 - e4_3*l6_3)*r4;
-        const panda_real e5_0 = d0*l5_0;
-        const panda_real e5_1 = d1*l5_1;
-        const panda_real e5_2 = d2*l5_2;
-        const panda_real e5_3 = d3*l5_3;
-        const panda_real e5_4 = d4*l5_4;
-        const panda_real d5 = M[8] - e5_0*l5_0 - e5_1*l5_1 - e5_2*l5_2 - e5_3*l5_3 - e5_4*l5_4;
+        const panda_real e5_4_s1 = M[9] - e4_0*l5_0;
+        const panda_real e5_4_s2 = -e4_1*l5_1 + e5_4_s1;
+        const panda_real e5_4_s3 = -e4_2*l5_2 + e5_4_s2;
+        const panda_real e5_4 = -e4_3*l5_3 + e5_4_s3;
+        const panda_real l5_4 = e5_4*r4;
+        const panda_real e6_4_s1 = M[2] - e4_0*l6_0;
+        const panda_real e6_4_s2 = -e4_1*l6_1 + e6_4_s1;
+        const panda_real e6_4_s3 = -e4_2*l6_2 + e6_4_s2;
+        const panda_real e6_4 = -e4_3*l6_3 + e6_4_s3;
+        const panda_real l6_4 = e6_4*r4;
+        const panda_real d5_s1 = M[8] - e5_0*l5_0;
+        const panda_real d5_s2 = -e5_1*l5_1 + d5_s1;
+        const panda_real d5_s3 = -e5_2*l5_2 + d5_s2;
+        const panda_real d5_s4 = -e5_3*l5_3 + d5_s3;
+        const panda_real d5 = -e5_4*l5_4 + d5_s4;
         const panda_real r5 = panda_R(1.0)/d5;
-        const panda_real l6_5 = (M[1] - e5_0*l6_0 - e5_1*l6_1 - e5_2*l6_2 - e5_3*l6_3 - e5_4*l6_4)*r5;
-        const panda_real e6_0 = d0*l6_0;
-        const panda_real e6_1 = d1*l6_1;
-        const panda_real e6_2 = d2*l6_2;
-        const panda_real e6_3 = d3*l6_3;
-        const panda_real e6_4 = d4*l6_4;
-        const panda_real e6_5 = d5*l6_5;
-        const panda_real d6 = M[0] - e6_0*l6_0 - e6_1*l6_1 - e6_2*l6_2 - e6_3*l6_3 - e6_4*l6_4 - e6_5*l6_5;
+        const panda_real e6_5_s1 = M[1] - e5_0*l6_0;
+        const panda_real e6_5_s2 = -e5_1*l6_1 + e6_5_s1;
+        const panda_real e6_5_s3 = -e5_2*l6_2 + e6_5_s2;
+        const panda_real e6_5_s4 = -e5_3*l6_3 + e6_5_s3;
+        const panda_real e6_5 = -e5_4*l6_4 + e6_5_s4;
+        const panda_real l6_5 = e6_5*r5;
+        const panda_real d6_s1 = M[0] - e6_0*l6_0;
+        const panda_real d6_s2 = -e6_1*l6_1 + d6_s1;
+        const panda_real d6_s3 = -e6_2*l6_2 + d6_s2;
+        const panda_real d6_s4 = -e6_3*l6_3 + d6_s3;
+        const panda_real d6_s5 = -e6_4*l6_4 + d6_s4;
+        const panda_real d6 = -e6_5*l6_5 + d6_s5;
         const panda_real r6 = panda_R(1.0)/d6;
         const panda_real z0 = tau[6] - h[6];
         const panda_real z1 = tau[5] - h[5] - l1_0*z0;
-        const panda_real z2 = tau[4] - h[4] - l2_0*z0 - l2_1*z1;
-        const panda_real z3 = tau[3] - h[3] - l3_0*z0 - l3_1*z1 - l3_2*z2;
-        const panda_real z4 = tau[2] - h[2] - l4_0*z0 - l4_1*z1 - l4_2*z2 - l4_3*z3;
-        const panda_real z5 = tau[1] - h[1] - l5_0*z0 - l5_1*z1 - l5_2*z2 - l5_3*z3 - l5_4*z4;
-        const panda_real z6 = tau[0] - h[0] - l6_0*z0 - l6_1*z1 - l6_2*z2 - l6_3*z3 - l6_4*z4 - l6_5*z5;
+        const panda_real z2_s1 = tau[4] - h[4] - l2_0*z0;
+        const panda_real z2 = -l2_1*z1 + z2_s1;
+        const panda_real z3_s1 = tau[3] - h[3] - l3_0*z0;
+        const panda_real z3_s2 = -l3_1*z1 + z3_s1;
+        const panda_real z3 = -l3_2*z2 + z3_s2;
+        const panda_real z4_s1 = tau[2] - h[2] - l4_0*z0;
+        const panda_real z4_s2 = -l4_1*z1 + z4_s1;
+        const panda_real z4_s3 = -l4_2*z2 + z4_s2;
+        const panda_real z4 = -l4_3*z3 + z4_s3;
+        const panda_real z5_s1 = tau[1] - h[1] - l5_0*z0;
+        const panda_real z5_s2 = -l5_1*z1 + z5_s1;
+        const panda_real z5_s3 = -l5_2*z2 + z5_s2;
+        const panda_real z5_s4 = -l5_3*z3 + z5_s3;
+        const panda_real z5 = -l5_4*z4 + z5_s4;
+        const panda_real z6_s1 = tau[0] - h[0] - l6_0*z0;
+        const panda_real z6_s2 = -l6_1*z1 + z6_s1;
+        const panda_real z6_s3 = -l6_2*z2 + z6_s2;
+        const panda_real z6_s4 = -l6_3*z3 + z6_s3;
+        const panda_real z6_s5 = -l6_4*z4 + z6_s4;
+        const panda_real z6 = -l6_5*z5 + z6_s5;
         const panda_real x_6 = r6*z6;
         const panda_real x_5 = r5*z5 - l6_5*x_6;
-        const panda_real x_4 = r4*z4 - l5_4*x_5 - l6_4*x_6;
-        const panda_real x_3 = r3*z3 - l4_3*x_4 - l5_3*x_5 - l6_3*x_6;
-        const panda_real x_2 = r2*z2 - l3_2*x_3 - l4_2*x_4 - l5_2*x_5 - l6_2*x_6;
-        const panda_real x_1 = r1*z1 - l2_1*x_2 - l3_1*x_3 - l4_1*x_4 - l5_1*x_5 - l6_1*x_6;
+        const panda_real x_4_s1 = r4*z4 - l6_4*x_6;
+        const panda_real x_4 = -l5_4*x_5 + x_4_s1;
+        const panda_real x_3_s1 = r3*z3 - l6_3*x_6;
+        const panda_real x_3_s2 = -l5_3*x_5 + x_3_s1;
+        const panda_real x_3 = -l4_3*x_4 + x_3_s2;
+        const panda_real x_2_s1 = r2*z2 - l6_2*x_6;
+        const panda_real x_2_s2 = -l5_2*x_5 + x_2_s1;
+        const panda_real x_2_s3 = -l4_2*x_4 + x_2_s2;
+        const panda_real x_2 = -l3_2*x_3 + x_2_s3;
+        const panda_real x_1_s1 = r1*z1 - l6_1*x_6;
+        const panda_real x_1_s2 = -l5_1*x_5 + x_1_s1;
+        const panda_real x_1_s3 = -l4_1*x_4 + x_1_s2;
+        const panda_real x_1_s4 = -l3_1*x_3 + x_1_s3;
+        const panda_real x_1 = -l2_1*x_2 + x_1_s4;
+        const panda_real x_0_s1 = r0*z0 - l6_0*x_6;
+        const panda_real x_0_s2 = -l5_0*x_5 + x_0_s1;
+        const panda_real x_0_s3 = -l4_0*x_4 + x_0_s2;
+        const panda_real x_0_s4 = -l3_0*x_3 + x_0_s3;
+        const panda_real x_0_s5 = -l2_0*x_2 + x_0_s4;
         const panda_real w1_0 = -l1_0;
         const panda_real w2_0 = -l2_0 - l2_1*w1_0;
         const panda_real w2_1 = -l2_1;
@@ -3747,7 +3877,7 @@ static inline int panda_forward_dynamics_derivatives(const panda_real q[7], cons
         const panda_real v5_5 = w6_5*w6_5*r6 + r5;
         const panda_real v5_6 = r6*w6_5;
         const panda_real v6_6 = r6;
-        if (!(d0 > 0) || !(d1 > 0) || !(d2 > 0) || !(d3 > 0) || !(d4 > 0) || !(d5 > 0) || !(d6 > 0)) {  /* M not positive definite */
+        if (!((d0 > 0) & (d1 > 0) & (d2 > 0) & (d3 > 0) & (d4 > 0) & (d5 > 0) & (d6 > 0))) {  /* M not positive definite */
             int i;
             for (i = 0; i < 49; ++i)
                 dqdd_dq[i] = panda_nan_();
@@ -3763,7 +3893,7 @@ static inline int panda_forward_dynamics_derivatives(const panda_real q[7], cons
         qdd[3] = x_3;
         qdd[4] = x_2;
         qdd[5] = x_1;
-        qdd[6] = r0*z0 - l1_0*x_1 - l2_0*x_2 - l3_0*x_3 - l4_0*x_4 - l5_0*x_5 - l6_0*x_6;
+        qdd[6] = -l1_0*x_1 + x_0_s5;
         Minv[0] = v6_6;
         Minv[1] = v5_6;
         Minv[2] = v4_6;
@@ -3827,7 +3957,7 @@ static inline int panda_forward_dynamics_derivatives(const panda_real q[7], cons
                     dqdd_dqd[i * 7 + j] = -sqd;
                 }
         }
-        if (!panda_finite_(dqdd_dq, 49) || !panda_finite_(dqdd_dqd, 49) || !panda_finite_(Minv, 49)) {  /* overflow: not a result */
+        if (!(panda_finite_(dqdd_dq, 49) & panda_finite_(dqdd_dqd, 49) & panda_finite_(Minv, 49))) {  /* overflow: not a result */
             int i;
             for (i = 0; i < 49; ++i)
                 dqdd_dq[i] = panda_nan_();

@@ -23,11 +23,11 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   inverse_dynamics                     (6.45)-(6.53), (6.114)
                                        20 mul, 11 add, 0 div, calls: cos 2, sin 2
   forward_dynamics                     (6.115)
-                                       28 mul, 14 add, 2 div, calls: cos 2, sin 2
+                                       27 mul, 14 add, 2 div, calls: cos 2, sin 2
   inverse_dynamics_derivatives         (6.45)-(6.53), (6.114) differentiated
                                        25 mul, 10 add, 0 div, calls: cos 1, sin 3
   forward_dynamics_derivatives         (6.115) differentiated
-                                       72 mul, 41 add, 2 div, calls: cos 3, sin 5
+                                       71 mul, 41 add, 2 div, calls: cos 3, sin 5
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        24 mul, 15 add, 0 div, calls: cos 2, sin 2
   mass_matrix                          (6.59)-(6.60)
@@ -181,7 +181,7 @@ def inverse_dynamics(kind="SX"):
 def forward_dynamics(kind="SX"):
     """Joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve: casadi.Function (q, qd, tau, p) -> (qdd, status).
 
-    (6.115); 28 mul, 14 add, 2 div, calls: cos 2, sin 2.
+    (6.115); 27 mul, 14 add, 2 div, calls: cos 2, sin 2.
     """
     q = ca.SX.sym("q", 2)
     qd = ca.SX.sym("qd", 2)
@@ -221,8 +221,8 @@ def forward_dynamics(kind="SX"):
     h[1] = t8
     d0 = M[1, 1]
     r0 = 1.0/d0
-    l1_0 = M[0, 1]*r0
-    e1_0 = d0*l1_0
+    e1_0 = M[0, 1]
+    l1_0 = e1_0*r0
     d1 = M[0, 0] - e1_0*l1_0
     r1 = 1.0/d1
     z0 = tau[1] - h[1]
@@ -281,7 +281,7 @@ def inverse_dynamics_derivatives(kind="SX"):
 def forward_dynamics_derivatives(kind="SX"):
     """Partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau: casadi.Function (q, qd, tau, p) -> (dqdd_dq, dqdd_dqd, Minv, status).
 
-    (6.115) differentiated; 72 mul, 41 add, 2 div, calls: cos 3, sin 5.
+    (6.115) differentiated; 71 mul, 41 add, 2 div, calls: cos 3, sin 5.
     """
     q = ca.SX.sym("q", 2)
     qd = ca.SX.sym("qd", 2)
@@ -322,8 +322,8 @@ def forward_dynamics_derivatives(kind="SX"):
     h[1] = t8
     d0 = M[1, 1]
     r0 = 1.0/d0
-    l1_0 = M[0, 1]*r0
-    e1_0 = d0*l1_0
+    e1_0 = M[0, 1]
+    l1_0 = e1_0*r0
     d1 = M[0, 0] - e1_0*l1_0
     r1 = 1.0/d1
     z0 = tau[1] - h[1]

@@ -35,11 +35,11 @@
  *   planar_2r::inverse_dynamics          (6.45)-(6.53), (6.114)
  *                                        20 mul, 11 add, 0 div, calls: cos 2, sin 2
  *   planar_2r::forward_dynamics          (6.115)
- *                                        28 mul, 14 add, 2 div, calls: cos 2, sin 2
+ *                                        27 mul, 14 add, 2 div, calls: cos 2, sin 2
  *   planar_2r::inverse_dynamics_derivatives (6.45)-(6.53), (6.114) differentiated
  *                                        25 mul, 10 add, 0 div, calls: cos 1, sin 3
  *   planar_2r::forward_dynamics_derivatives (6.115) differentiated
- *                                        72 mul, 41 add, 2 div, calls: cos 3, sin 5
+ *                                        71 mul, 41 add, 2 div, calls: cos 3, sin 5
  *   planar_2r::inverse_dynamics_wrench   (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        24 mul, 15 add, 0 div, calls: cos 2, sin 2
  *   planar_2r::mass_matrix               (6.59)-(6.60)
@@ -268,14 +268,14 @@ inline bool isfinite_(const Scalar &x)
     return d == Scalar(0);
 }
 
-/* 1 when all n values are finite */
+/* 1 when all n values are finite (no early exit: one test, as in the C header) */
 template <typename Scalar>
 inline int planar_2r_finite_(const Scalar *x, int n)
 {
+    int bad = 0;
     for (int i = 0; i < n; ++i)
-        if (!isfinite_(x[i]))
-            return 0;
-    return 1;
+        bad |= !isfinite_(x[i]);
+    return !bad;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
@@ -369,7 +369,7 @@ template <typename Scalar> inline void planar_2r_inverse_dynamics(const Scalar q
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
- * (6.115); 28 mul, 14 add, 2 div, calls: cos 2, sin 2.
+ * (6.115); 27 mul, 14 add, 2 div, calls: cos 2, sin 2.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 template <typename Scalar> inline int planar_2r_forward_dynamics(const Scalar q[2], const Scalar qd[2], const Scalar tau[2], const Params<Scalar> *p, Scalar qdd[2])
@@ -377,7 +377,7 @@ template <typename Scalar> inline int planar_2r_forward_dynamics(const Scalar q[
     Scalar M[4];
     Scalar h[2];
     Scalar sn_[2], cs_[2];
-    if (!planar_2r_finite_(q, 2) || !planar_2r_finite_(qd, 2) || !planar_2r_finite_(tau, 2)) {  /* a diverged state */
+    if (!(planar_2r_finite_(q, 2) & planar_2r_finite_(qd, 2) & planar_2r_finite_(tau, 2))) {  /* a diverged state */
         int i;
         for (i = 0; i < 2; ++i)
             qdd[i] = planar_2r_nan_();
@@ -419,14 +419,14 @@ template <typename Scalar> inline int planar_2r_forward_dynamics(const Scalar q[
     {
         const Scalar d0 = M[3];
         const Scalar r0 = planar_2r_R(1.0)/d0;
-        const Scalar l1_0 = M[1]*r0;
-        const Scalar e1_0 = d0*l1_0;
+        const Scalar e1_0 = M[1];
+        const Scalar l1_0 = e1_0*r0;
         const Scalar d1 = M[0] - e1_0*l1_0;
         const Scalar r1 = planar_2r_R(1.0)/d1;
         const Scalar z0 = tau[1] - h[1];
         const Scalar z1 = tau[0] - h[0] - l1_0*z0;
         const Scalar x_1 = r1*z1;
-        if (!(d0 > 0) || !(d1 > 0)) {  /* M not positive definite */
+        if (!((d0 > 0) & (d1 > 0))) {  /* M not positive definite */
             int i;
             for (i = 0; i < 2; ++i)
                 qdd[i] = planar_2r_nan_();
@@ -434,7 +434,7 @@ template <typename Scalar> inline int planar_2r_forward_dynamics(const Scalar q[
         }
         qdd[0] = x_1;
         qdd[1] = r0*z0 - l1_0*x_1;
-        if (!planar_2r_finite_(qdd, 2)) {  /* overflow: not a result */
+        if (!(planar_2r_finite_(qdd, 2))) {  /* overflow: not a result */
             int i;
             for (i = 0; i < 2; ++i)
                 qdd[i] = planar_2r_nan_();
@@ -480,7 +480,7 @@ template <typename Scalar> inline void planar_2r_inverse_dynamics_derivatives(co
 }
 
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
- * (6.115) differentiated; 72 mul, 41 add, 2 div, calls: cos 3, sin 5.
+ * (6.115) differentiated; 71 mul, 41 add, 2 div, calls: cos 3, sin 5.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 template <typename Scalar> inline int planar_2r_forward_dynamics_derivatives(const Scalar q[2], const Scalar qd[2], const Scalar tau[2], const Params<Scalar> *p, Scalar dqdd_dq[4], Scalar dqdd_dqd[4], Scalar Minv[4])
@@ -491,7 +491,7 @@ template <typename Scalar> inline int planar_2r_forward_dynamics_derivatives(con
     Scalar dtau_dq[4];
     Scalar dtau_dqd[4];
     Scalar sn_[2], cs_[2];
-    if (!planar_2r_finite_(q, 2) || !planar_2r_finite_(qd, 2) || !planar_2r_finite_(tau, 2)) {  /* a diverged state */
+    if (!(planar_2r_finite_(q, 2) & planar_2r_finite_(qd, 2) & planar_2r_finite_(tau, 2))) {  /* a diverged state */
         int i;
         for (i = 0; i < 4; ++i)
             dqdd_dq[i] = planar_2r_nan_();
@@ -537,8 +537,8 @@ template <typename Scalar> inline int planar_2r_forward_dynamics_derivatives(con
     {
         const Scalar d0 = M[3];
         const Scalar r0 = planar_2r_R(1.0)/d0;
-        const Scalar l1_0 = M[1]*r0;
-        const Scalar e1_0 = d0*l1_0;
+        const Scalar e1_0 = M[1];
+        const Scalar l1_0 = e1_0*r0;
         const Scalar d1 = M[0] - e1_0*l1_0;
         const Scalar r1 = planar_2r_R(1.0)/d1;
         const Scalar z0 = tau[1] - h[1];
@@ -548,7 +548,7 @@ template <typename Scalar> inline int planar_2r_forward_dynamics_derivatives(con
         const Scalar v0_0 = w1_0*w1_0*r1 + r0;
         const Scalar v0_1 = r1*w1_0;
         const Scalar v1_1 = r1;
-        if (!(d0 > 0) || !(d1 > 0)) {  /* M not positive definite */
+        if (!((d0 > 0) & (d1 > 0))) {  /* M not positive definite */
             int i;
             for (i = 0; i < 4; ++i)
                 dqdd_dq[i] = planar_2r_nan_();
@@ -578,7 +578,7 @@ template <typename Scalar> inline int planar_2r_forward_dynamics_derivatives(con
                     dqdd_dqd[i * 2 + j] = -sqd;
                 }
         }
-        if (!planar_2r_finite_(dqdd_dq, 4) || !planar_2r_finite_(dqdd_dqd, 4) || !planar_2r_finite_(Minv, 4)) {  /* overflow: not a result */
+        if (!(planar_2r_finite_(dqdd_dq, 4) & planar_2r_finite_(dqdd_dqd, 4) & planar_2r_finite_(Minv, 4))) {  /* overflow: not a result */
             int i;
             for (i = 0; i < 4; ++i)
                 dqdd_dq[i] = planar_2r_nan_();
@@ -1249,7 +1249,7 @@ inline Eigen::Matrix<Scalar, 2, 1> inverse_dynamics(const Eigen::MatrixBase<D1> 
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
- * (6.115); 28 mul, 14 add, 2 div, calls: cos 2, sin 2.
+ * (6.115); 27 mul, 14 add, 2 div, calls: cos 2, sin 2.
  * *status (when given): 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 template <typename D1, typename D2, typename D3, typename Scalar = typename D1::Scalar>
@@ -1304,7 +1304,7 @@ inline std::tuple<Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 2>> inve
 }
 
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
- * (6.115) differentiated; 72 mul, 41 add, 2 div, calls: cos 3, sin 5.
+ * (6.115) differentiated; 71 mul, 41 add, 2 div, calls: cos 3, sin 5.
  * *status (when given): 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 template <typename D1, typename D2, typename D3, typename Scalar = typename D1::Scalar>

@@ -21,11 +21,11 @@
  *   planar_2r_steel_inverse_dynamics     (6.45)-(6.53), (6.114)
  *                                        13 mul, 10 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_steel_forward_dynamics     (6.115)
- *                                        19 mul, 12 add, 2 div, calls: cos 2, sin 2
+ *                                        18 mul, 12 add, 2 div, calls: cos 2, sin 2
  *   planar_2r_steel_inverse_dynamics_derivatives (6.45)-(6.53), (6.114) differentiated
  *                                        16 mul, 10 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_steel_forward_dynamics_derivatives (6.115) differentiated
- *                                        54 mul, 39 add, 2 div, calls: cos 4, sin 4
+ *                                        53 mul, 39 add, 2 div, calls: cos 4, sin 4
  *   planar_2r_steel_inverse_dynamics_wrench (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        16 mul, 15 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_steel_mass_matrix          (6.59)-(6.60)
@@ -158,14 +158,14 @@ static inline planar_2r_steel_real planar_2r_steel_nan_(void)
     return (planar_2r_steel_real)NAN;
 }
 
-/* 1 when all n values are finite (neither NaN nor infinite) */
+/* 1 when all n values are finite (neither NaN nor infinite); no early exit, one test the
+ * compiler can vectorise, as the inputs are finite nearly always */
 static inline int planar_2r_steel_finite_(const planar_2r_steel_real *x, int n)
 {
-    int i;
+    int i, bad = 0;
     for (i = 0; i < n; ++i)
-        if (!planar_2r_steel_isfinite(x[i]))
-            return 0;
-    return 1;
+        bad |= !planar_2r_steel_isfinite(x[i]);
+    return !bad;
 }
 
 /* Parameter names are fields of planar_2r_steel_params; a macro of the same name (NAN, M_PI,
@@ -274,7 +274,7 @@ static inline void planar_2r_steel_inverse_dynamics(const planar_2r_steel_real q
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
- * (6.115); 19 mul, 12 add, 2 div, calls: cos 2, sin 2.
+ * (6.115); 18 mul, 12 add, 2 div, calls: cos 2, sin 2.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int planar_2r_steel_forward_dynamics(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_real tau[2], const planar_2r_steel_params *p, planar_2r_steel_real qdd[2])
@@ -282,7 +282,7 @@ static inline int planar_2r_steel_forward_dynamics(const planar_2r_steel_real q[
     planar_2r_steel_real M[4];
     planar_2r_steel_real h[2];
     planar_2r_steel_real sn_[2], cs_[2];
-    if (!planar_2r_steel_finite_(q, 2) || !planar_2r_steel_finite_(qd, 2) || !planar_2r_steel_finite_(tau, 2)) {  /* a diverged state */
+    if (!(planar_2r_steel_finite_(q, 2) & planar_2r_steel_finite_(qd, 2) & planar_2r_steel_finite_(tau, 2))) {  /* a diverged state */
         int i;
         for (i = 0; i < 2; ++i)
             qdd[i] = planar_2r_steel_nan_();
@@ -316,14 +316,14 @@ static inline int planar_2r_steel_forward_dynamics(const planar_2r_steel_real q[
     {
         const planar_2r_steel_real d0 = M[3];
         const planar_2r_steel_real r0 = planar_2r_steel_R(1.0)/d0;
-        const planar_2r_steel_real l1_0 = M[1]*r0;
-        const planar_2r_steel_real e1_0 = d0*l1_0;
+        const planar_2r_steel_real e1_0 = M[1];
+        const planar_2r_steel_real l1_0 = e1_0*r0;
         const planar_2r_steel_real d1 = M[0] - e1_0*l1_0;
         const planar_2r_steel_real r1 = planar_2r_steel_R(1.0)/d1;
         const planar_2r_steel_real z0 = tau[1] - h[1];
         const planar_2r_steel_real z1 = tau[0] - h[0] - l1_0*z0;
         const planar_2r_steel_real x_1 = r1*z1;
-        if (!(d0 > 0) || !(d1 > 0)) {  /* M not positive definite */
+        if (!((d0 > 0) & (d1 > 0))) {  /* M not positive definite */
             int i;
             for (i = 0; i < 2; ++i)
                 qdd[i] = planar_2r_steel_nan_();
@@ -331,7 +331,7 @@ static inline int planar_2r_steel_forward_dynamics(const planar_2r_steel_real q[
         }
         qdd[0] = x_1;
         qdd[1] = r0*z0 - l1_0*x_1;
-        if (!planar_2r_steel_finite_(qdd, 2)) {  /* overflow: not a result */
+        if (!(planar_2r_steel_finite_(qdd, 2))) {  /* overflow: not a result */
             int i;
             for (i = 0; i < 2; ++i)
                 qdd[i] = planar_2r_steel_nan_();
@@ -376,7 +376,7 @@ static inline void planar_2r_steel_inverse_dynamics_derivatives(const planar_2r_
 }
 
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
- * (6.115) differentiated; 54 mul, 39 add, 2 div, calls: cos 4, sin 4.
+ * (6.115) differentiated; 53 mul, 39 add, 2 div, calls: cos 4, sin 4.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int planar_2r_steel_forward_dynamics_derivatives(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_real tau[2], const planar_2r_steel_params *p, planar_2r_steel_real dqdd_dq[4], planar_2r_steel_real dqdd_dqd[4], planar_2r_steel_real Minv[4])
@@ -387,7 +387,7 @@ static inline int planar_2r_steel_forward_dynamics_derivatives(const planar_2r_s
     planar_2r_steel_real dtau_dq[4];
     planar_2r_steel_real dtau_dqd[4];
     planar_2r_steel_real sn_[2], cs_[2];
-    if (!planar_2r_steel_finite_(q, 2) || !planar_2r_steel_finite_(qd, 2) || !planar_2r_steel_finite_(tau, 2)) {  /* a diverged state */
+    if (!(planar_2r_steel_finite_(q, 2) & planar_2r_steel_finite_(qd, 2) & planar_2r_steel_finite_(tau, 2))) {  /* a diverged state */
         int i;
         for (i = 0; i < 4; ++i)
             dqdd_dq[i] = planar_2r_steel_nan_();
@@ -425,8 +425,8 @@ static inline int planar_2r_steel_forward_dynamics_derivatives(const planar_2r_s
     {
         const planar_2r_steel_real d0 = M[3];
         const planar_2r_steel_real r0 = planar_2r_steel_R(1.0)/d0;
-        const planar_2r_steel_real l1_0 = M[1]*r0;
-        const planar_2r_steel_real e1_0 = d0*l1_0;
+        const planar_2r_steel_real e1_0 = M[1];
+        const planar_2r_steel_real l1_0 = e1_0*r0;
         const planar_2r_steel_real d1 = M[0] - e1_0*l1_0;
         const planar_2r_steel_real r1 = planar_2r_steel_R(1.0)/d1;
         const planar_2r_steel_real z0 = tau[1] - h[1];
@@ -436,7 +436,7 @@ static inline int planar_2r_steel_forward_dynamics_derivatives(const planar_2r_s
         const planar_2r_steel_real v0_0 = w1_0*w1_0*r1 + r0;
         const planar_2r_steel_real v0_1 = r1*w1_0;
         const planar_2r_steel_real v1_1 = r1;
-        if (!(d0 > 0) || !(d1 > 0)) {  /* M not positive definite */
+        if (!((d0 > 0) & (d1 > 0))) {  /* M not positive definite */
             int i;
             for (i = 0; i < 4; ++i)
                 dqdd_dq[i] = planar_2r_steel_nan_();
@@ -466,7 +466,7 @@ static inline int planar_2r_steel_forward_dynamics_derivatives(const planar_2r_s
                     dqdd_dqd[i * 2 + j] = -sqd;
                 }
         }
-        if (!planar_2r_steel_finite_(dqdd_dq, 4) || !planar_2r_steel_finite_(dqdd_dqd, 4) || !planar_2r_steel_finite_(Minv, 4)) {  /* overflow: not a result */
+        if (!(planar_2r_steel_finite_(dqdd_dq, 4) & planar_2r_steel_finite_(dqdd_dqd, 4) & planar_2r_steel_finite_(Minv, 4))) {  /* overflow: not a result */
             int i;
             for (i = 0; i < 4; ++i)
                 dqdd_dq[i] = planar_2r_steel_nan_();

@@ -24,11 +24,11 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   inverse_dynamics                     (6.45)-(6.53), (6.114)
                                        13 mul, 10 add, 0 div, calls: cos 2, sin 2
   forward_dynamics                     (6.115)
-                                       19 mul, 12 add, 2 div, calls: cos 2, sin 2
+                                       18 mul, 12 add, 2 div, calls: cos 2, sin 2
   inverse_dynamics_derivatives         (6.45)-(6.53), (6.114) differentiated
                                        16 mul, 10 add, 0 div, calls: cos 2, sin 2
   forward_dynamics_derivatives         (6.115) differentiated
-                                       54 mul, 39 add, 2 div, calls: cos 4, sin 4
+                                       53 mul, 39 add, 2 div, calls: cos 4, sin 4
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        16 mul, 15 add, 0 div, calls: cos 2, sin 2
   mass_matrix                          (6.59)-(6.60)
@@ -191,7 +191,7 @@ def inverse_dynamics(q, qd, qdd, params=None):
 def forward_dynamics(q, qd, tau, params=None):
     """Joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
 
-    (6.115); 19 mul, 12 add, 2 div, calls: cos 2, sin 2.
+    (6.115); 18 mul, 12 add, 2 div, calls: cos 2, sin 2.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -241,8 +241,8 @@ def forward_dynamics(q, qd, tau, params=None):
     h[..., 1] = x0
     d0 = M[..., 1, 1]
     r0 = 1.0/d0
-    l1_0 = M[..., 0, 1]*r0
-    e1_0 = d0*l1_0
+    e1_0 = M[..., 0, 1]
+    l1_0 = e1_0*r0
     d1 = M[..., 0, 0] - e1_0*l1_0
     r1 = 1.0/d1
     z0 = tau[..., 1] - h[..., 1]
@@ -317,7 +317,7 @@ def inverse_dynamics_derivatives(q, qd, qdd, params=None):
 def forward_dynamics_derivatives(q, qd, tau, params=None):
     """Partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
 
-    (6.115) differentiated; 54 mul, 39 add, 2 div, calls: cos 4, sin 4.
+    (6.115) differentiated; 53 mul, 39 add, 2 div, calls: cos 4, sin 4.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -368,8 +368,8 @@ def forward_dynamics_derivatives(q, qd, tau, params=None):
     h[..., 1] = x0
     d0 = M[..., 1, 1]
     r0 = 1.0/d0
-    l1_0 = M[..., 0, 1]*r0
-    e1_0 = d0*l1_0
+    e1_0 = M[..., 0, 1]
+    l1_0 = e1_0*r0
     d1 = M[..., 0, 0] - e1_0*l1_0
     r1 = 1.0/d1
     z0 = tau[..., 1] - h[..., 1]

@@ -21,11 +21,11 @@
  *   rp_arm_inverse_dynamics              (6.45)-(6.53), (6.114)
  *                                        15 mul, 8 add, 0 div, calls: cos 1, sin 1
  *   rp_arm_forward_dynamics              (6.115)
- *                                        22 mul, 11 add, 2 div, calls: cos 1, sin 1
+ *                                        21 mul, 11 add, 2 div, calls: cos 1, sin 1
  *   rp_arm_inverse_dynamics_derivatives  (6.45)-(6.53), (6.114) differentiated
  *                                        16 mul, 3 add, 0 div, calls: cos 1, sin 1
  *   rp_arm_forward_dynamics_derivatives  (6.115) differentiated
- *                                        57 mul, 31 add, 2 div, calls: cos 2, sin 2
+ *                                        56 mul, 31 add, 2 div, calls: cos 2, sin 2
  *   rp_arm_inverse_dynamics_wrench       (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        16 mul, 11 add, 0 div, calls: cos 1, sin 1
  *   rp_arm_mass_matrix                   (6.59)-(6.60)
@@ -134,14 +134,14 @@ static inline rp_arm_real rp_arm_nan_(void)
     return (rp_arm_real)NAN;
 }
 
-/* 1 when all n values are finite (neither NaN nor infinite) */
+/* 1 when all n values are finite (neither NaN nor infinite); no early exit, one test the
+ * compiler can vectorise, as the inputs are finite nearly always */
 static inline int rp_arm_finite_(const rp_arm_real *x, int n)
 {
-    int i;
+    int i, bad = 0;
     for (i = 0; i < n; ++i)
-        if (!rp_arm_isfinite(x[i]))
-            return 0;
-    return 1;
+        bad |= !rp_arm_isfinite(x[i]);
+    return !bad;
 }
 
 /* Parameter names are fields of rp_arm_params; a macro of the same name (NAN, M_PI,
@@ -281,7 +281,7 @@ static inline void rp_arm_inverse_dynamics(const rp_arm_real q[2], const rp_arm_
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
- * (6.115); 22 mul, 11 add, 2 div, calls: cos 1, sin 1.
+ * (6.115); 21 mul, 11 add, 2 div, calls: cos 1, sin 1.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int rp_arm_forward_dynamics(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_real tau[2], const rp_arm_params *p, rp_arm_real qdd[2])
@@ -289,7 +289,7 @@ static inline int rp_arm_forward_dynamics(const rp_arm_real q[2], const rp_arm_r
     rp_arm_real M[4];
     rp_arm_real h[2];
     rp_arm_real sn_[1], cs_[1];
-    if (!rp_arm_finite_(q, 2) || !rp_arm_finite_(qd, 2) || !rp_arm_finite_(tau, 2)) {  /* a diverged state */
+    if (!(rp_arm_finite_(q, 2) & rp_arm_finite_(qd, 2) & rp_arm_finite_(tau, 2))) {  /* a diverged state */
         int i;
         for (i = 0; i < 2; ++i)
             qdd[i] = rp_arm_nan_();
@@ -320,14 +320,14 @@ static inline int rp_arm_forward_dynamics(const rp_arm_real q[2], const rp_arm_r
     {
         const rp_arm_real d0 = M[3];
         const rp_arm_real r0 = rp_arm_R(1.0)/d0;
-        const rp_arm_real l1_0 = M[1]*r0;
-        const rp_arm_real e1_0 = d0*l1_0;
+        const rp_arm_real e1_0 = M[1];
+        const rp_arm_real l1_0 = e1_0*r0;
         const rp_arm_real d1 = M[0] - e1_0*l1_0;
         const rp_arm_real r1 = rp_arm_R(1.0)/d1;
         const rp_arm_real z0 = tau[1] - h[1];
         const rp_arm_real z1 = tau[0] - h[0] - l1_0*z0;
         const rp_arm_real x_1 = r1*z1;
-        if (!(d0 > 0) || !(d1 > 0)) {  /* M not positive definite */
+        if (!((d0 > 0) & (d1 > 0))) {  /* M not positive definite */
             int i;
             for (i = 0; i < 2; ++i)
                 qdd[i] = rp_arm_nan_();
@@ -335,7 +335,7 @@ static inline int rp_arm_forward_dynamics(const rp_arm_real q[2], const rp_arm_r
         }
         qdd[0] = x_1;
         qdd[1] = r0*z0 - l1_0*x_1;
-        if (!rp_arm_finite_(qdd, 2)) {  /* overflow: not a result */
+        if (!(rp_arm_finite_(qdd, 2))) {  /* overflow: not a result */
             int i;
             for (i = 0; i < 2; ++i)
                 qdd[i] = rp_arm_nan_();
@@ -373,7 +373,7 @@ static inline void rp_arm_inverse_dynamics_derivatives(const rp_arm_real q[2], c
 }
 
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
- * (6.115) differentiated; 57 mul, 31 add, 2 div, calls: cos 2, sin 2.
+ * (6.115) differentiated; 56 mul, 31 add, 2 div, calls: cos 2, sin 2.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int rp_arm_forward_dynamics_derivatives(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_real tau[2], const rp_arm_params *p, rp_arm_real dqdd_dq[4], rp_arm_real dqdd_dqd[4], rp_arm_real Minv[4])
@@ -384,7 +384,7 @@ static inline int rp_arm_forward_dynamics_derivatives(const rp_arm_real q[2], co
     rp_arm_real dtau_dq[4];
     rp_arm_real dtau_dqd[4];
     rp_arm_real sn_[1], cs_[1];
-    if (!rp_arm_finite_(q, 2) || !rp_arm_finite_(qd, 2) || !rp_arm_finite_(tau, 2)) {  /* a diverged state */
+    if (!(rp_arm_finite_(q, 2) & rp_arm_finite_(qd, 2) & rp_arm_finite_(tau, 2))) {  /* a diverged state */
         int i;
         for (i = 0; i < 4; ++i)
             dqdd_dq[i] = rp_arm_nan_();
@@ -419,8 +419,8 @@ static inline int rp_arm_forward_dynamics_derivatives(const rp_arm_real q[2], co
     {
         const rp_arm_real d0 = M[3];
         const rp_arm_real r0 = rp_arm_R(1.0)/d0;
-        const rp_arm_real l1_0 = M[1]*r0;
-        const rp_arm_real e1_0 = d0*l1_0;
+        const rp_arm_real e1_0 = M[1];
+        const rp_arm_real l1_0 = e1_0*r0;
         const rp_arm_real d1 = M[0] - e1_0*l1_0;
         const rp_arm_real r1 = rp_arm_R(1.0)/d1;
         const rp_arm_real z0 = tau[1] - h[1];
@@ -430,7 +430,7 @@ static inline int rp_arm_forward_dynamics_derivatives(const rp_arm_real q[2], co
         const rp_arm_real v0_0 = w1_0*w1_0*r1 + r0;
         const rp_arm_real v0_1 = r1*w1_0;
         const rp_arm_real v1_1 = r1;
-        if (!(d0 > 0) || !(d1 > 0)) {  /* M not positive definite */
+        if (!((d0 > 0) & (d1 > 0))) {  /* M not positive definite */
             int i;
             for (i = 0; i < 4; ++i)
                 dqdd_dq[i] = rp_arm_nan_();
@@ -460,7 +460,7 @@ static inline int rp_arm_forward_dynamics_derivatives(const rp_arm_real q[2], co
                     dqdd_dqd[i * 2 + j] = -sqd;
                 }
         }
-        if (!rp_arm_finite_(dqdd_dq, 4) || !rp_arm_finite_(dqdd_dqd, 4) || !rp_arm_finite_(Minv, 4)) {  /* overflow: not a result */
+        if (!(rp_arm_finite_(dqdd_dq, 4) & rp_arm_finite_(dqdd_dqd, 4) & rp_arm_finite_(Minv, 4))) {  /* overflow: not a result */
             int i;
             for (i = 0; i < 4; ++i)
                 dqdd_dq[i] = rp_arm_nan_();

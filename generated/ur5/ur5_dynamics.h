@@ -19,11 +19,11 @@
  *   ur5_inverse_dynamics                 (6.45)-(6.53), (6.114)
  *                                        168 mul, 123 add, 0 div, calls: cos 5, sin 5
  *   ur5_forward_dynamics                 (6.115)
- *                                        351 mul, 266 add, 6 div, calls: cos 5, sin 5
+ *                                        336 mul, 266 add, 6 div, calls: cos 5, sin 5
  *   ur5_inverse_dynamics_derivatives     (6.45)-(6.53), (6.114) differentiated
  *                                        702 mul, 486 add, 0 div, calls: cos 5, sin 5
  *   ur5_forward_dynamics_derivatives     (6.115) differentiated
- *                                        1590 mul, 1239 add, 6 div, calls: cos 10, sin 10
+ *                                        1575 mul, 1239 add, 6 div, calls: cos 10, sin 10
  *   ur5_inverse_dynamics_wrench          (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        213 mul, 156 add, 0 div, calls: cos 5, sin 5
  *   ur5_mass_matrix                      (6.59)-(6.60)
@@ -132,14 +132,14 @@ static inline ur5_real ur5_nan_(void)
     return (ur5_real)NAN;
 }
 
-/* 1 when all n values are finite (neither NaN nor infinite) */
+/* 1 when all n values are finite (neither NaN nor infinite); no early exit, one test the
+ * compiler can vectorise, as the inputs are finite nearly always */
 static inline int ur5_finite_(const ur5_real *x, int n)
 {
-    int i;
+    int i, bad = 0;
     for (i = 0; i < n; ++i)
-        if (!ur5_isfinite(x[i]))
-            return 0;
-    return 1;
+        bad |= !ur5_isfinite(x[i]);
+    return !bad;
 }
 
 #if !defined(UR5_REAL) && !defined(UR5_USE_FLOAT) && !defined(ur5_USE_FLOAT) && !defined(UR5_LIBM_TRIG) && !defined(ur5_LIBM_TRIG)
@@ -343,7 +343,7 @@ static inline void ur5_inverse_dynamics(const ur5_real q[6], const ur5_real qd[6
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
- * (6.115); 351 mul, 266 add, 6 div, calls: cos 5, sin 5.
+ * (6.115); 336 mul, 266 add, 6 div, calls: cos 5, sin 5.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int ur5_forward_dynamics(const ur5_real q[6], const ur5_real qd[6], const ur5_real tau[6], ur5_real qdd[6])
@@ -351,7 +351,7 @@ static inline int ur5_forward_dynamics(const ur5_real q[6], const ur5_real qd[6]
     ur5_real M[36];
     ur5_real h[6];
     ur5_real sn_[5], cs_[5];
-    if (!ur5_finite_(q, 6) || !ur5_finite_(qd, 6) || !ur5_finite_(tau, 6)) {  /* a diverged state */
+    if (!(ur5_finite_(q, 6) & ur5_finite_(qd, 6) & ur5_finite_(tau, 6))) {  /* a diverged state */
         int i;
         for (i = 0; i < 6; ++i)
             qdd[i] = ur5_nan_();
@@ -633,58 +633,98 @@ static inline int ur5_forward_dynamics(const ur5_real q[6], const ur5_real qd[6]
     {
         const ur5_real d0 = M[35];
         const ur5_real r0 = ur5_R(1.0)/d0;
-        const ur5_real l1_0 = M[29]*r0;
-        const ur5_real l2_0 = M[23]*r0;
-        const ur5_real l3_0 = M[17]*r0;
-        const ur5_real l4_0 = M[11]*r0;
-        const ur5_real l5_0 = M[5]*r0;
-        const ur5_real e1_0 = d0*l1_0;
+        const ur5_real e1_0 = M[29];
+        const ur5_real l1_0 = e1_0*r0;
+        const ur5_real e2_0 = M[23];
+        const ur5_real l2_0 = e2_0*r0;
+        const ur5_real e3_0 = M[17];
+        const ur5_real l3_0 = e3_0*r0;
+        const ur5_real e4_0 = M[11];
+        const ur5_real l4_0 = e4_0*r0;
+        const ur5_real e5_0 = M[5];
+        const ur5_real l5_0 = e5_0*r0;
         const ur5_real d1 = M[28] - e1_0*l1_0;
         const ur5_real r1 = ur5_R(1.0)/d1;
-        const ur5_real l2_1 = (M[22] - e1_0*l2_0)*r1;
-        const ur5_real l3_1 = (M[16] - e1_0*l3_0)*r1;
-        const ur5_real l4_1 = (M[10] - e1_0*l4_0)*r1;
-        const ur5_real l5_1 = (M[4] - e1_0*l5_0)*r1;
-        const ur5_real e2_0 = d0*l2_0;
-        const ur5_real e2_1 = d1*l2_1;
-        const ur5_real d2 = M[21] - e2_0*l2_0 - e2_1*l2_1;
+        const ur5_real e2_1 = M[22] - e1_0*l2_0;
+        const ur5_real l2_1 = e2_1*r1;
+        const ur5_real e3_1 = M[16] - e1_0*l3_0;
+        const ur5_real l3_1 = e3_1*r1;
+        const ur5_real e4_1 = M[10] - e1_0*l4_0;
+        const ur5_real l4_1 = e4_1*r1;
+        const ur5_real e5_1 = M[4] - e1_0*l5_0;
+        const ur5_real l5_1 = e5_1*r1;
+        const ur5_real d2_s1 = M[21] - e2_0*l2_0;
+        const ur5_real d2 = -e2_1*l2_1 + d2_s1;
         const ur5_real r2 = ur5_R(1.0)/d2;
-        const ur5_real l3_2 = (M[15] - e2_0*l3_0 - e2_1*l3_1)*r2;
-        const ur5_real l4_2 = (M[9] - e2_0*l4_0 - e2_1*l4_1)*r2;
-        const ur5_real l5_2 = (M[3] - e2_0*l5_0 - e2_1*l5_1)*r2;
-        const ur5_real e3_0 = d0*l3_0;
-        const ur5_real e3_1 = d1*l3_1;
-        const ur5_real e3_2 = d2*l3_2;
-        const ur5_real d3 = M[14] - e3_0*l3_0 - e3_1*l3_1 - e3_2*l3_2;
+        const ur5_real e3_2_s1 = M[15] - e2_0*l3_0;
+        const ur5_real e3_2 = -e2_1*l3_1 + e3_2_s1;
+        const ur5_real l3_2 = e3_2*r2;
+        const ur5_real e4_2_s1 = M[9] - e2_0*l4_0;
+        const ur5_real e4_2 = -e2_1*l4_1 + e4_2_s1;
+        const ur5_real l4_2 = e4_2*r2;
+        const ur5_real e5_2_s1 = M[3] - e2_0*l5_0;
+        const ur5_real e5_2 = -e2_1*l5_1 + e5_2_s1;
+        const ur5_real l5_2 = e5_2*r2;
+        const ur5_real d3_s1 = M[14] - e3_0*l3_0;
+        const ur5_real d3_s2 = -e3_1*l3_1 + d3_s1;
+        const ur5_real d3 = -e3_2*l3_2 + d3_s2;
         const ur5_real r3 = ur5_R(1.0)/d3;
-        const ur5_real l4_3 = (M[8] - e3_0*l4_0 - e3_1*l4_1 - e3_2*l4_2)*r3;
-        const ur5_real l5_3 = (M[2] - e3_0*l5_0 - e3_1*l5_1 - e3_2*l5_2)*r3;
-        const ur5_real e4_0 = d0*l4_0;
-        const ur5_real e4_1 = d1*l4_1;
-        const ur5_real e4_2 = d2*l4_2;
-        const ur5_real e4_3 = d3*l4_3;
-        const ur5_real d4 = M[7] - e4_0*l4_0 - e4_1*l4_1 - e4_2*l4_2 - e4_3*l4_3;
+        const ur5_real e4_3_s1 = M[8] - e3_0*l4_0;
+        const ur5_real e4_3_s2 = -e3_1*l4_1 + e4_3_s1;
+        const ur5_real e4_3 = -e3_2*l4_2 + e4_3_s2;
+        const ur5_real l4_3 = e4_3*r3;
+        const ur5_real e5_3_s1 = M[2] - e3_0*l5_0;
+        const ur5_real e5_3_s2 = -e3_1*l5_1 + e5_3_s1;
+        const ur5_real e5_3 = -e3_2*l5_2 + e5_3_s2;
+        const ur5_real l5_3 = e5_3*r3;
+        const ur5_real d4_s1 = M[7] - e4_0*l4_0;
+        const ur5_real d4_s2 = -e4_1*l4_1 + d4_s1;
+        const ur5_real d4_s3 = -e4_2*l4_2 + d4_s2;
+        const ur5_real d4 = -e4_3*l4_3 + d4_s3;
         const ur5_real r4 = ur5_R(1.0)/d4;
-        const ur5_real l5_4 = (M[1] - e4_0*l5_0 - e4_1*l5_1 - e4_2*l5_2 - e4_3*l5_3)*r4;
-        const ur5_real e5_0 = d0*l5_0;
-        const ur5_real e5_1 = d1*l5_1;
-        const ur5_real e5_2 = d2*l5_2;
-        const ur5_real e5_3 = d3*l5_3;
-        const ur5_real e5_4 = d4*l5_4;
-        const ur5_real d5 = M[0] - e5_0*l5_0 - e5_1*l5_1 - e5_2*l5_2 - e5_3*l5_3 - e5_4*l5_4;
+        const ur5_real e5_4_s1 = M[1] - e4_0*l5_0;
+        const ur5_real e5_4_s2 = -e4_1*l5_1 + e5_4_s1;
+        const ur5_real e5_4_s3 = -e4_2*l5_2 + e5_4_s2;
+        const ur5_real e5_4 = -e4_3*l5_3 + e5_4_s3;
+        const ur5_real l5_4 = e5_4*r4;
+        const ur5_real d5_s1 = M[0] - e5_0*l5_0;
+        const ur5_real d5_s2 = -e5_1*l5_1 + d5_s1;
+        const ur5_real d5_s3 = -e5_2*l5_2 + d5_s2;
+        const ur5_real d5_s4 = -e5_3*l5_3 + d5_s3;
+        const ur5_real d5 = -e5_4*l5_4 + d5_s4;
         const ur5_real r5 = ur5_R(1.0)/d5;
         const ur5_real z0 = tau[5] - h[5];
         const ur5_real z1 = tau[4] - h[4] - l1_0*z0;
-        const ur5_real z2 = tau[3] - h[3] - l2_0*z0 - l2_1*z1;
-        const ur5_real z3 = tau[2] - h[2] - l3_0*z0 - l3_1*z1 - l3_2*z2;
-        const ur5_real z4 = tau[1] - h[1] - l4_0*z0 - l4_1*z1 - l4_2*z2 - l4_3*z3;
-        const ur5_real z5 = tau[0] - h[0] - l5_0*z0 - l5_1*z1 - l5_2*z2 - l5_3*z3 - l5_4*z4;
+        const ur5_real z2_s1 = tau[3] - h[3] - l2_0*z0;
+        const ur5_real z2 = -l2_1*z1 + z2_s1;
+        const ur5_real z3_s1 = tau[2] - h[2] - l3_0*z0;
+        const ur5_real z3_s2 = -l3_1*z1 + z3_s1;
+        const ur5_real z3 = -l3_2*z2 + z3_s2;
+        const ur5_real z4_s1 = tau[1] - h[1] - l4_0*z0;
+        const ur5_real z4_s2 = -l4_1*z1 + z4_s1;
+        const ur5_real z4_s3 = -l4_2*z2 + z4_s2;
+        const ur5_real z4 = -l4_3*z3 + z4_s3;
+        const ur5_real z5_s1 = tau[0] - h[0] - l5_0*z0;
+        const ur5_real z5_s2 = -l5_1*z1 + z5_s1;
+        const ur5_real z5_s3 = -l5_2*z2 + z5_s2;
+        const ur5_real z5_s4 = -l5_3*z3 + z5_s3;
+        const ur5_real z5 = -l5_4*z4 + z5_s4;
         const ur5_real x_5 = r5*z5;
         const ur5_real x_4 = r4*z4 - l5_4*x_5;
-        const ur5_real x_3 = r3*z3 - l4_3*x_4 - l5_3*x_5;
-        const ur5_real x_2 = r2*z2 - l3_2*x_3 - l4_2*x_4 - l5_2*x_5;
-        const ur5_real x_1 = r1*z1 - l2_1*x_2 - l3_1*x_3 - l4_1*x_4 - l5_1*x_5;
-        if (!(d0 > 0) || !(d1 > 0) || !(d2 > 0) || !(d3 > 0) || !(d4 > 0) || !(d5 > 0)) {  /* M not positive definite */
+        const ur5_real x_3_s1 = r3*z3 - l5_3*x_5;
+        const ur5_real x_3 = -l4_3*x_4 + x_3_s1;
+        const ur5_real x_2_s1 = r2*z2 - l5_2*x_5;
+        const ur5_real x_2_s2 = -l4_2*x_4 + x_2_s1;
+        const ur5_real x_2 = -l3_2*x_3 + x_2_s2;
+        const ur5_real x_1_s1 = r1*z1 - l5_1*x_5;
+        const ur5_real x_1_s2 = -l4_1*x_4 + x_1_s1;
+        const ur5_real x_1_s3 = -l3_1*x_3 + x_1_s2;
+        const ur5_real x_1 = -l2_1*x_2 + x_1_s3;
+        const ur5_real x_0_s1 = r0*z0 - l5_0*x_5;
+        const ur5_real x_0_s2 = -l4_0*x_4 + x_0_s1;
+        const ur5_real x_0_s3 = -l3_0*x_3 + x_0_s2;
+        const ur5_real x_0_s4 = -l2_0*x_2 + x_0_s3;
+        if (!((d0 > 0) & (d1 > 0) & (d2 > 0) & (d3 > 0) & (d4 > 0) & (d5 > 0))) {  /* M not positive definite */
             int i;
             for (i = 0; i < 6; ++i)
                 qdd[i] = ur5_nan_();
@@ -695,8 +735,8 @@ static inline int ur5_forward_dynamics(const ur5_real q[6], const ur5_real qd[6]
         qdd[2] = x_3;
         qdd[3] = x_2;
         qdd[4] = x_1;
-        qdd[5] = r0*z0 - l1_0*x_1 - l2_0*x_2 - l3_0*x_3 - l4_0*x_4 - l5_0*x_5;
-        if (!ur5_finite_(qdd, 6)) {  /* overflow: not a result */
+        qdd[5] = -l1_0*x_1 + x_0_s4;
+        if (!(ur5_finite_(qdd, 6))) {  /* overflow: not a result */
             int i;
             for (i = 0; i < 6; ++i)
                 qdd[i] = ur5_nan_();
@@ -1286,7 +1326,7 @@ static inline void ur5_inverse_dynamics_derivatives(const ur5_real q[6], const u
 }
 
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
- * (6.115) differentiated; 1590 mul, 1239 add, 6 div, calls: cos 10, sin 10.
+ * (6.115) differentiated; 1575 mul, 1239 add, 6 div, calls: cos 10, sin 10.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int ur5_forward_dynamics_derivatives(const ur5_real q[6], const ur5_real qd[6], const ur5_real tau[6], ur5_real dqdd_dq[36], ur5_real dqdd_dqd[36], ur5_real Minv[36])
@@ -1297,7 +1337,7 @@ static inline int ur5_forward_dynamics_derivatives(const ur5_real q[6], const ur
     ur5_real dtau_dq[36];
     ur5_real dtau_dqd[36];
     ur5_real sn_[5], cs_[5];
-    if (!ur5_finite_(q, 6) || !ur5_finite_(qd, 6) || !ur5_finite_(tau, 6)) {  /* a diverged state */
+    if (!(ur5_finite_(q, 6) & ur5_finite_(qd, 6) & ur5_finite_(tau, 6))) {  /* a diverged state */
         int i;
         for (i = 0; i < 36; ++i)
             dqdd_dq[i] = ur5_nan_();
@@ -1583,57 +1623,97 @@ static inline int ur5_forward_dynamics_derivatives(const ur5_real q[6], const ur
     {
         const ur5_real d0 = M[35];
         const ur5_real r0 = ur5_R(1.0)/d0;
-        const ur5_real l1_0 = M[29]*r0;
-        const ur5_real l2_0 = M[23]*r0;
-        const ur5_real l3_0 = M[17]*r0;
-        const ur5_real l4_0 = M[11]*r0;
-        const ur5_real l5_0 = M[5]*r0;
-        const ur5_real e1_0 = d0*l1_0;
+        const ur5_real e1_0 = M[29];
+        const ur5_real l1_0 = e1_0*r0;
+        const ur5_real e2_0 = M[23];
+        const ur5_real l2_0 = e2_0*r0;
+        const ur5_real e3_0 = M[17];
+        const ur5_real l3_0 = e3_0*r0;
+        const ur5_real e4_0 = M[11];
+        const ur5_real l4_0 = e4_0*r0;
+        const ur5_real e5_0 = M[5];
+        const ur5_real l5_0 = e5_0*r0;
         const ur5_real d1 = M[28] - e1_0*l1_0;
         const ur5_real r1 = ur5_R(1.0)/d1;
-        const ur5_real l2_1 = (M[22] - e1_0*l2_0)*r1;
-        const ur5_real l3_1 = (M[16] - e1_0*l3_0)*r1;
-        const ur5_real l4_1 = (M[10] - e1_0*l4_0)*r1;
-        const ur5_real l5_1 = (M[4] - e1_0*l5_0)*r1;
-        const ur5_real e2_0 = d0*l2_0;
-        const ur5_real e2_1 = d1*l2_1;
-        const ur5_real d2 = M[21] - e2_0*l2_0 - e2_1*l2_1;
+        const ur5_real e2_1 = M[22] - e1_0*l2_0;
+        const ur5_real l2_1 = e2_1*r1;
+        const ur5_real e3_1 = M[16] - e1_0*l3_0;
+        const ur5_real l3_1 = e3_1*r1;
+        const ur5_real e4_1 = M[10] - e1_0*l4_0;
+        const ur5_real l4_1 = e4_1*r1;
+        const ur5_real e5_1 = M[4] - e1_0*l5_0;
+        const ur5_real l5_1 = e5_1*r1;
+        const ur5_real d2_s1 = M[21] - e2_0*l2_0;
+        const ur5_real d2 = -e2_1*l2_1 + d2_s1;
         const ur5_real r2 = ur5_R(1.0)/d2;
-        const ur5_real l3_2 = (M[15] - e2_0*l3_0 - e2_1*l3_1)*r2;
-        const ur5_real l4_2 = (M[9] - e2_0*l4_0 - e2_1*l4_1)*r2;
-        const ur5_real l5_2 = (M[3] - e2_0*l5_0 - e2_1*l5_1)*r2;
-        const ur5_real e3_0 = d0*l3_0;
-        const ur5_real e3_1 = d1*l3_1;
-        const ur5_real e3_2 = d2*l3_2;
-        const ur5_real d3 = M[14] - e3_0*l3_0 - e3_1*l3_1 - e3_2*l3_2;
+        const ur5_real e3_2_s1 = M[15] - e2_0*l3_0;
+        const ur5_real e3_2 = -e2_1*l3_1 + e3_2_s1;
+        const ur5_real l3_2 = e3_2*r2;
+        const ur5_real e4_2_s1 = M[9] - e2_0*l4_0;
+        const ur5_real e4_2 = -e2_1*l4_1 + e4_2_s1;
+        const ur5_real l4_2 = e4_2*r2;
+        const ur5_real e5_2_s1 = M[3] - e2_0*l5_0;
+        const ur5_real e5_2 = -e2_1*l5_1 + e5_2_s1;
+        const ur5_real l5_2 = e5_2*r2;
+        const ur5_real d3_s1 = M[14] - e3_0*l3_0;
+        const ur5_real d3_s2 = -e3_1*l3_1 + d3_s1;
+        const ur5_real d3 = -e3_2*l3_2 + d3_s2;
         const ur5_real r3 = ur5_R(1.0)/d3;
-        const ur5_real l4_3 = (M[8] - e3_0*l4_0 - e3_1*l4_1 - e3_2*l4_2)*r3;
-        const ur5_real l5_3 = (M[2] - e3_0*l5_0 - e3_1*l5_1 - e3_2*l5_2)*r3;
-        const ur5_real e4_0 = d0*l4_0;
-        const ur5_real e4_1 = d1*l4_1;
-        const ur5_real e4_2 = d2*l4_2;
-        const ur5_real e4_3 = d3*l4_3;
-        const ur5_real d4 = M[7] - e4_0*l4_0 - e4_1*l4_1 - e4_2*l4_2 - e4_3*l4_3;
+        const ur5_real e4_3_s1 = M[8] - e3_0*l4_0;
+        const ur5_real e4_3_s2 = -e3_1*l4_1 + e4_3_s1;
+        const ur5_real e4_3 = -e3_2*l4_2 + e4_3_s2;
+        const ur5_real l4_3 = e4_3*r3;
+        const ur5_real e5_3_s1 = M[2] - e3_0*l5_0;
+        const ur5_real e5_3_s2 = -e3_1*l5_1 + e5_3_s1;
+        const ur5_real e5_3 = -e3_2*l5_2 + e5_3_s2;
+        const ur5_real l5_3 = e5_3*r3;
+        const ur5_real d4_s1 = M[7] - e4_0*l4_0;
+        const ur5_real d4_s2 = -e4_1*l4_1 + d4_s1;
+        const ur5_real d4_s3 = -e4_2*l4_2 + d4_s2;
+        const ur5_real d4 = -e4_3*l4_3 + d4_s3;
         const ur5_real r4 = ur5_R(1.0)/d4;
-        const ur5_real l5_4 = (M[1] - e4_0*l5_0 - e4_1*l5_1 - e4_2*l5_2 - e4_3*l5_3)*r4;
-        const ur5_real e5_0 = d0*l5_0;
-        const ur5_real e5_1 = d1*l5_1;
-        const ur5_real e5_2 = d2*l5_2;
-        const ur5_real e5_3 = d3*l5_3;
-        const ur5_real e5_4 = d4*l5_4;
-        const ur5_real d5 = M[0] - e5_0*l5_0 - e5_1*l5_1 - e5_2*l5_2 - e5_3*l5_3 - e5_4*l5_4;
+        const ur5_real e5_4_s1 = M[1] - e4_0*l5_0;
+        const ur5_real e5_4_s2 = -e4_1*l5_1 + e5_4_s1;
+        const ur5_real e5_4_s3 = -e4_2*l5_2 + e5_4_s2;
+        const ur5_real e5_4 = -e4_3*l5_3 + e5_4_s3;
+        const ur5_real l5_4 = e5_4*r4;
+        const ur5_real d5_s1 = M[0] - e5_0*l5_0;
+        const ur5_real d5_s2 = -e5_1*l5_1 + d5_s1;
+        const ur5_real d5_s3 = -e5_2*l5_2 + d5_s2;
+        const ur5_real d5_s4 = -e5_3*l5_3 + d5_s3;
+        const ur5_real d5 = -e5_4*l5_4 + d5_s4;
         const ur5_real r5 = ur5_R(1.0)/d5;
         const ur5_real z0 = tau[5] - h[5];
         const ur5_real z1 = tau[4] - h[4] - l1_0*z0;
-        const ur5_real z2 = tau[3] - h[3] - l2_0*z0 - l2_1*z1;
-        const ur5_real z3 = tau[2] - h[2] - l3_0*z0 - l3_1*z1 - l3_2*z2;
-        const ur5_real z4 = tau[1] - h[1] - l4_0*z0 - l4_1*z1 - l4_2*z2 - l4_3*z3;
-        const ur5_real z5 = tau[0] - h[0] - l5_0*z0 - l5_1*z1 - l5_2*z2 - l5_3*z3 - l5_4*z4;
+        const ur5_real z2_s1 = tau[3] - h[3] - l2_0*z0;
+        const ur5_real z2 = -l2_1*z1 + z2_s1;
+        const ur5_real z3_s1 = tau[2] - h[2] - l3_0*z0;
+        const ur5_real z3_s2 = -l3_1*z1 + z3_s1;
+        const ur5_real z3 = -l3_2*z2 + z3_s2;
+        const ur5_real z4_s1 = tau[1] - h[1] - l4_0*z0;
+        const ur5_real z4_s2 = -l4_1*z1 + z4_s1;
+        const ur5_real z4_s3 = -l4_2*z2 + z4_s2;
+        const ur5_real z4 = -l4_3*z3 + z4_s3;
+        const ur5_real z5_s1 = tau[0] - h[0] - l5_0*z0;
+        const ur5_real z5_s2 = -l5_1*z1 + z5_s1;
+        const ur5_real z5_s3 = -l5_2*z2 + z5_s2;
+        const ur5_real z5_s4 = -l5_3*z3 + z5_s3;
+        const ur5_real z5 = -l5_4*z4 + z5_s4;
         const ur5_real x_5 = r5*z5;
         const ur5_real x_4 = r4*z4 - l5_4*x_5;
-        const ur5_real x_3 = r3*z3 - l4_3*x_4 - l5_3*x_5;
-        const ur5_real x_2 = r2*z2 - l3_2*x_3 - l4_2*x_4 - l5_2*x_5;
-        const ur5_real x_1 = r1*z1 - l2_1*x_2 - l3_1*x_3 - l4_1*x_4 - l5_1*x_5;
+        const ur5_real x_3_s1 = r3*z3 - l5_3*x_5;
+        const ur5_real x_3 = -l4_3*x_4 + x_3_s1;
+        const ur5_real x_2_s1 = r2*z2 - l5_2*x_5;
+        const ur5_real x_2_s2 = -l4_2*x_4 + x_2_s1;
+        const ur5_real x_2 = -l3_2*x_3 + x_2_s2;
+        const ur5_real x_1_s1 = r1*z1 - l5_1*x_5;
+        const ur5_real x_1_s2 = -l4_1*x_4 + x_1_s1;
+        const ur5_real x_1_s3 = -l3_1*x_3 + x_1_s2;
+        const ur5_real x_1 = -l2_1*x_2 + x_1_s3;
+        const ur5_real x_0_s1 = r0*z0 - l5_0*x_5;
+        const ur5_real x_0_s2 = -l4_0*x_4 + x_0_s1;
+        const ur5_real x_0_s3 = -l3_0*x_3 + x_0_s2;
+        const ur5_real x_0_s4 = -l2_0*x_2 + x_0_s3;
         const ur5_real w1_0 = -l1_0;
         const ur5_real w2_0 = -l2_0 - l2_1*w1_0;
         const ur5_real w2_1 = -l2_1;
@@ -1670,7 +1750,7 @@ static inline int ur5_forward_dynamics_derivatives(const ur5_real q[6], const ur
         const ur5_real v4_4 = w5_4*w5_4*r5 + r4;
         const ur5_real v4_5 = r5*w5_4;
         const ur5_real v5_5 = r5;
-        if (!(d0 > 0) || !(d1 > 0) || !(d2 > 0) || !(d3 > 0) || !(d4 > 0) || !(d5 > 0)) {  /* M not positive definite */
+        if (!((d0 > 0) & (d1 > 0) & (d2 > 0) & (d3 > 0) & (d4 > 0) & (d5 > 0))) {  /* M not positive definite */
             int i;
             for (i = 0; i < 36; ++i)
                 dqdd_dq[i] = ur5_nan_();
@@ -1685,7 +1765,7 @@ static inline int ur5_forward_dynamics_derivatives(const ur5_real q[6], const ur
         qdd[2] = x_3;
         qdd[3] = x_2;
         qdd[4] = x_1;
-        qdd[5] = r0*z0 - l1_0*x_1 - l2_0*x_2 - l3_0*x_3 - l4_0*x_4 - l5_0*x_5;
+        qdd[5] = -l1_0*x_1 + x_0_s4;
         Minv[0] = v5_5;
         Minv[1] = v4_5;
         Minv[2] = v3_5;
@@ -1736,7 +1816,7 @@ static inline int ur5_forward_dynamics_derivatives(const ur5_real q[6], const ur
                     dqdd_dqd[i * 6 + j] = -sqd;
                 }
         }
-        if (!ur5_finite_(dqdd_dq, 36) || !ur5_finite_(dqdd_dqd, 36) || !ur5_finite_(Minv, 36)) {  /* overflow: not a result */
+        if (!(ur5_finite_(dqdd_dq, 36) & ur5_finite_(dqdd_dqd, 36) & ur5_finite_(Minv, 36))) {  /* overflow: not a result */
             int i;
             for (i = 0; i < 36; ++i)
                 dqdd_dq[i] = ur5_nan_();

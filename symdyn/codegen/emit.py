@@ -21,6 +21,7 @@ from ..result import Dynamics
 from .files import check_output_directory, ensure_directory, write_directory_atomic
 from .printers import ConstantOutOfRange
 from .backends import TARGETS, backend
+from .bundle import Bundle, bundle_problem, bundle_spec, parse_bundle
 from .spec import FunctionSpec, function_names, function_specs, with_needs
 
 __all__ = ["TARGETS", "Generated", "report", "build", "write", "prepare_output", "default_jobs"]
@@ -156,7 +157,7 @@ def _parallel(dyn: Dynamics, targets: Sequence[str], jobs: int, names: list[str]
 
 
 def build(dyn: Dynamics, *, targets: Sequence[str] = DEFAULT_TARGETS, jobs: int | None = 1,
-          functions: Sequence[str] | None = None) -> Generated:
+          functions: Sequence[str] | None = None, bundles: Sequence[Bundle] = ()) -> Generated:
     """Render a finished derivation (:func:`symdyn.derive`) in memory: nothing is written.
 
     Stages and functions are reported to the current progress (:mod:`symdyn.progress`) as
@@ -164,6 +165,9 @@ def build(dyn: Dynamics, *, targets: Sequence[str] = DEFAULT_TARGETS, jobs: int 
     jobs: processes building the functions in parallel (None: :func:`default_jobs`); the
     output is byte-identical for every value.
     functions: build only these functions (default: every one; simulation needs four).
+    bundles: functions made of others at one state (:mod:`symdyn.codegen.bundle`: a Bundle or its
+    text ``"NAME=fn1,fn2"``), emitted after them; their members are built for them whether or not
+    ``functions`` names them.
     """
     if not isinstance(dyn, Dynamics):
         raise TypeError(f"build takes a Dynamics (symdyn.derive(robot)), got {type(dyn).__name__}")
@@ -171,13 +175,19 @@ def build(dyn: Dynamics, *, targets: Sequence[str] = DEFAULT_TARGETS, jobs: int 
     if unknown:
         raise ValueError(f"unknown target(s) {', '.join(map(repr, unknown))}; choose from {', '.join(TARGETS)}")
     seconds: dict[str, float] = {}
+    bundles = tuple(parse_bundle(b) if isinstance(b, str) else b for b in bundles)  # "NAME=fn1,fn2" or Bundle
+    known = function_names(dyn)
+    for k, b in enumerate(bundles):
+        why = bundle_problem(b, known, [o.name for o in bundles[:k]])
+        if why is not None:
+            raise ValueError(why)
     try:
-        return _build(dyn, targets, jobs, seconds, functions)
+        return _build(dyn, targets, jobs, seconds, functions, tuple(bundles))
     except ConstantOutOfRange as exc:
         raise SymdynError(dyn.robot.source or "<robot>", "", str(exc)) from None
 
 
-def _build(dyn: Dynamics, targets, jobs, seconds, functions=None) -> Generated:
+def _build(dyn: Dynamics, targets, jobs, seconds, functions=None, bundles: tuple[Bundle, ...] = ()) -> Generated:
     robot = dyn.robot
     seconds.update(dyn.stage_seconds)
     jobs = default_jobs(robot) if jobs is None else max(1, int(jobs))
@@ -185,7 +195,9 @@ def _build(dyn: Dynamics, targets, jobs, seconds, functions=None) -> Generated:
         jobs = 1  # the workers inherit the derivation by fork; elsewhere build in this process
     contexts = None
     wanted = None if functions is None else set(with_needs(list(functions)))  # and the functions they call
-    names = [n for n in function_names(dyn) if wanted is None or n in wanted]
+    emitted = [n for n in function_names(dyn) if wanted is None or n in wanted]
+    members = {m for b in bundles for m in b.members}
+    names = [n for n in function_names(dyn) if n in emitted or n in members]  # a bundle's members are built for it
     for target in targets:  # a name a target cannot take is refused before any work
         check = backend(target).check
         if check is not None:
@@ -200,9 +212,14 @@ def _build(dyn: Dynamics, targets, jobs, seconds, functions=None) -> Generated:
                 built.update((spec.name, spec) for spec in function_specs(dyn, task))
                 progress.step(", ".join(task))
             specs = [built[name] for name in names]  # header order
-    texts: dict[str, str] = {}
     if contexts is None:
         contexts = [{} for _ in specs]
+    if bundles:  # after their members; the members no one asked for are not emitted
+        made = [bundle_spec(b, specs) for b in bundles]
+        keep = [k for k, s in enumerate(specs) if s.name in emitted]
+        specs = [specs[k] for k in keep] + made
+        contexts = [contexts[k] for k in keep] + [{} for _ in made]
+    texts: dict[str, str] = {}
     for target in TARGETS:  # the registry's order
         if target not in targets:
             continue

@@ -84,6 +84,8 @@ class FunctionSpec:
     #: arithmetic of the template's own loops (forward-dynamics derivatives: the −M⁻¹ products)
     extra: OpCount | None = None
     status_doc: str = "at a singular configuration (|det J| < SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN)"
+    #: a bundle's members and the names its outputs have in it (:mod:`symdyn.codegen.bundle`)
+    bundle: tuple[tuple[str, tuple[str, ...]], ...] = ()
 
     def ops(self) -> OpCount:
         """The arithmetic that executes: the programs and the ``fabs`` of the singularity test."""
@@ -429,6 +431,20 @@ class _Unrolled:
         self.assign.append((sym, value))
         return sym
 
+    def chain(self, name: str, first: sp.Expr, terms: list) -> sp.Expr:
+        """first − t_0 − t_1 − …, the terms subtracted in the order given (the order their operands
+        become available), each partial a named local: C may not reassociate a sum, so one
+        expression, printed in SymPy's term order, would put the latest pivot's product first and
+        make every pivot wait for the whole sum. Same operations; the last partial is returned
+        unnamed (the caller names it)."""
+        terms = [t for t in terms if t != 0]
+        value = first
+        for k, t in enumerate(terms):
+            if k:
+                value = self.local(f"{name}s{k}", value)
+            value = value - t
+        return value
+
     def program(self, outputs: tuple) -> Program:
         """The assignments the outputs need (a temporary no output reads, such as a row of R that
         multiplies a structural zero, is dropped), in order, and the outputs."""
@@ -442,18 +458,19 @@ class _Unrolled:
 
     def ldlt(self, m) -> tuple[list, list, list]:
         """m = L D Lᵀ (L unit lower triangular), pivots in the order of m's rows, no square roots:
-        one division per pivot (its reciprocal r_j), E_jk = L_jk D_k shared by the updates."""
+        one division per pivot (its reciprocal r_j); E_ij = L_ij D_j, the entry before its scaling
+        by r_j, is shared by the updates (one multiplication per entry, not two)."""
         n = len(m)
         L = [[None] * n for _ in range(n)]
         E = [[None] * n for _ in range(n)]
         D, invD = [None] * n, [None] * n
         for j in range(n):
-            for k in range(j):
-                E[j][k] = self.local(f"e{j}_{k}", L[j][k] * D[k])
-            D[j] = self.local(f"d{j}", m[j][j] - sp.Add(*(L[j][k] * E[j][k] for k in range(j))))
+            D[j] = self.local(f"d{j}", self.chain(f"d{j}_", m[j][j], [L[j][k] * E[j][k] for k in range(j)]))
             invD[j] = self.local(f"r{j}", 1 / D[j])
             for i in range(j + 1, n):
-                L[i][j] = self.local(f"l{i}_{j}", (m[i][j] - sp.Add(*(L[i][k] * E[j][k] for k in range(j)))) * invD[j])
+                # E_ij = L_ij D_j is the entry before its scaling: kept, not multiplied back
+                E[i][j] = self.local(f"e{i}_{j}", self.chain(f"e{i}_{j}_", m[i][j], [L[i][k] * E[j][k] for k in range(j)]))
+                L[i][j] = self.local(f"l{i}_{j}", E[i][j] * invD[j])
         return L, D, invD
 
     def solve(self, L, invD, b, forward: str, backward: str, last: bool = True) -> list:
@@ -462,10 +479,10 @@ class _Unrolled:
         n = len(b)
         z = [None] * n
         for i in range(n):
-            z[i] = self.local(f"{forward}{i}", b[i] - sp.Add(*(L[i][k] * z[k] for k in range(i))))
+            z[i] = self.local(f"{forward}{i}", self.chain(f"{forward}{i}_", b[i], [L[i][k] * z[k] for k in range(i)]))
         x = [None] * n
-        for i in reversed(range(n)):
-            value = z[i] * invD[i] - sp.Add(*(L[k][i] * x[k] for k in range(i + 1, n)))
+        for i in reversed(range(n)):  # x_k of the latest pivots (k = i + 1 last) are ready last
+            value = self.chain(f"{backward}{i}_", z[i] * invD[i], [L[k][i] * x[k] for k in reversed(range(i + 1, n))])
             x[i] = self.local(f"{backward}{i}", value) if (i > 0 or last) else value
         return x
 

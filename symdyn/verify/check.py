@@ -727,14 +727,16 @@ def _numeric_proof(robot: Robot, ne, values, inputs) -> str:
 
 def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s: None, workdir: Path | None = None,
                 against: str = "numeric", tolerance: float | None = None, jobs: int | None = 1,
-                targets: Sequence[str] = ("c", "python"), budget: float | None = SYMBOLIC_BUDGET) -> CheckResult:
+                targets: Sequence[str] = ("c", "python"), budget: float | None = SYMBOLIC_BUDGET,
+                bundles: Sequence = ()) -> CheckResult:
     """Both methods agree; every emitted C and numpy function (and C++, CasADi and MATLAB/Octave
     with "cpp", "casadi", "matlab" in ``targets``) matches the numeric Newton–Euler (``against="numeric"``) or Pinocchio where it
     has the quantity (``against="pinocchio"``).
     Stages and comparisons are reported to the current progress (:mod:`symdyn.progress`);
     ``jobs`` builds the functions in parallel (None: the default of ``symdyn derive``).
     ``budget``: seconds for the symbolic proof of NE ≡ Lagrange (up to 3 dof) before it gives way
-    to the numeric one (None: no limit; 0: numeric only)."""
+    to the numeric one (None: no limit; 0: numeric only). ``bundles`` (:mod:`symdyn.codegen.bundle`)
+    are emitted too, each member's outputs compared with the member's reference."""
     import tempfile
 
     from ..codegen.emit import build
@@ -768,7 +770,7 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
         how = _numeric_proof(robot, ne, values, inputs)
     echo(f"{robot.name}: " + (f"a floating base, shown {how}" if robot.is_floating else f"Newton-Euler = Lagrange {how}"))
     with progress.stage("build"):
-        gen = build(ne, jobs=jobs,  # the derivation above, not a second one
+        gen = build(ne, jobs=jobs, bundles=bundles,  # the derivation above, not a second one
                     targets=("c", "python", *(t for t in EXTRA_TARGETS if t in targets)))
     if workdir is None:  # a folder of our own, removed at the end whatever happens
         import shutil
@@ -828,22 +830,31 @@ def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str
                     errors[spec.name] = {target: None for target in evaluators}
                     progress.step(spec.name)
                     continue
-            if pin_twin is not None and spec.name in pin_names:
-                ref = PT.reference(robot, values, spec.name, inputs, twin_=pin_twin)
-            else:
-                ref = reference(robot, values, spec.name, inputs)
-            terms = scales.of(spec.name) if scales is not None else 0.0
+            # a bundle: each member's outputs against the member's reference (the largest error)
+            members = spec.bundle or ((spec.name, tuple(a.name for a in spec.outputs)),)
+            refs = []
+            for name, _ in members:
+                if pin_twin is not None and name in pin_names:
+                    refs.append(PT.reference(robot, values, name, inputs, twin_=pin_twin))
+                else:
+                    refs.append(reference(robot, values, name, inputs))
             row = {}
             for target, evaluate in evaluators.items():
                 row[target] = None
                 if evaluate is None:
                     continue
-                got = joined(evaluate(spec)[0])
-                if not spec.inputs and got.size != ref.size:  # base_parameters(params): one value for every state
-                    got = np.broadcast_to(got, ref.shape)
-                got = np.asarray(got).reshape(ref.shape)
-                row[target] = relative_error(got[keep], ref[keep], terms) if ref.ndim and len(ref) == len(keep) else \
-                    relative_error(got, ref, terms)
+                parts = list(evaluate(spec)[0])
+                worst = 0.0
+                for (name, outs), ref in zip(members, refs):
+                    got = joined(parts[:len(outs)])
+                    del parts[:len(outs)]
+                    if not spec.inputs and got.size != ref.size:  # base_parameters(params): one value for every state
+                        got = np.broadcast_to(got, ref.shape)
+                    got = np.asarray(got).reshape(ref.shape)
+                    terms = scales.of(name) if scales is not None else 0.0
+                    worst = max(worst, relative_error(got[keep], ref[keep], terms) if ref.ndim and len(ref) == len(keep) else
+                                relative_error(got, ref, terms))
+                row[target] = worst
             errors[spec.name] = row
             progress.step(spec.name)
     ok = all((v is None or v <= TOLERANCE) for row in errors.values() for v in row.values())

@@ -174,6 +174,10 @@ class PinocchioTwin:
     #: mimic joints, applied by hand: (G, offsets) with the model's q = G q_coordinates + offsets
     #: (the model has one joint per link); None: the model's joints are the coordinates
     coupling: tuple | None = None
+    #: the links in the model's joint order, when it is not theirs: Pinocchio's crba and aba take
+    #: each subtree's velocities to be contiguous (a depth-first order), which a description's
+    #: parents-first order need not be (a tree written breadth-first); None: the same order
+    order: tuple[int, ...] | None = None
 
     @property
     def dof(self) -> int:
@@ -293,8 +297,6 @@ def twin(robot: Robot, values: Mapping[sp.Symbol, float] | None = None, *, overr
     joint_in_parent, link_in_joint, tool = _link_placements(robot, values)
     model = pin.Model()
     model.name = robot.name
-    link_frames = []
-    jids: list[int] = []
     root = 0  # the universe, or a floating base's free-flyer (Pinocchio's root_joint)
     if robot.is_floating:
         b = robot.base
@@ -302,16 +304,20 @@ def twin(robot: Robot, values: Mapping[sp.Symbol, float] | None = None, *, overr
         inertia = np.array([[_f(b.inertia[r, c], values) for c in range(3)] for r in range(3)], float)
         model.appendBodyToJoint(root, pin.Inertia(_f(b.mass, values), np.array([_f(c, values) for c in b.com], float), inertia),
                                 pin.SE3.Identity())
-    for i, (link, placement, post) in enumerate(zip(robot.links, joint_in_parent, link_in_joint), start=1):
+    order = depth_first(robot)
+    jids = [0] * len(robot.links)
+    link_frames = [0] * len(robot.links)
+    for k in order:  # the joints depth first (each subtree's velocities contiguous, as crba needs)
+        link, placement, post, i = robot.links[k], joint_in_parent[k], link_in_joint[k], k + 1
         parent = root if link.parent_index < 0 else jids[link.parent_index]  # the base, or the parent's joint
         jid = model.addJoint(parent, _joint_model(robot, link, values), _se3(placement), f"joint{i}")
-        jids.append(jid)
+        jids[k] = jid
         m = _f(link.mass, values)
         com = np.array([_f(c, values) for c in link.com], float)
         inertia = np.array([[_f(link.inertia[r, c], values) for c in range(3)] for r in range(3)], float)
         R, p = post[:3, :3], post[:3, 3]
         model.appendBodyToJoint(jid, pin.Inertia(m, R @ com + p, R @ inertia @ R.T), pin.SE3.Identity())
-        link_frames.append(model.addFrame(pin.Frame(f"link{i}", jid, _se3(post), pin.FrameType.OP_FRAME), False))
+        link_frames[k] = model.addFrame(pin.Frame(f"link{i}", jid, _se3(post), pin.FrameType.OP_FRAME), False)
     tool_id = model.addFrame(pin.Frame(TOOL_FRAME, jids[-1], _se3(tool), pin.FrameType.OP_FRAME), False)
     from ..kinematics.operational import frame_identifiers
 
@@ -325,7 +331,7 @@ def twin(robot: Robot, values: Mapping[sp.Symbol, float] | None = None, *, overr
     if not robot.frames and robot.frame_names:  # a chain's one frame: its tool
         frames[frame_identifiers(robot.frame_names)[0]] = tool_id
     model.gravity.linear = np.array([_f(g, values) for g in robot.gravity], float)
-    model.armature = np.array([0.0] * (6 if robot.is_floating else 0) + [_f(link.armature, values) for link in robot.links], float)
+    model.armature = np.array([0.0] * (6 if robot.is_floating else 0) + [_f(robot.links[k].armature, values) for k in order], float)
     task = robot.task
     viscous, coulomb, negative = _friction(robot, values)
     return PinocchioTwin(
@@ -340,7 +346,23 @@ def twin(robot: Robot, values: Mapping[sp.Symbol, float] | None = None, *, overr
         coulomb_negative=negative,
         frames=frames,
         coupling=_coupling(robot, values),
+        order=None if list(order) == list(range(len(order))) else tuple(order),
     )
+
+
+def depth_first(robot: Robot) -> list[int]:
+    """The links in depth-first order (each link, then its subtrees one after another, children in
+    the description's order): the description's own order for a chain or a tree written so."""
+    children: dict[int, list[int]] = {}
+    for k, link in enumerate(robot.links):
+        children.setdefault(link.parent_index, []).append(k)
+    out: list[int] = []
+    stack = list(reversed(children.get(-1, [])))
+    while stack:
+        k = stack.pop()
+        out.append(k)
+        stack.extend(reversed(children.get(k, [])))
+    return out
 
 
 def _coupling(robot: Robot, values):
@@ -375,20 +397,41 @@ class _Algorithms:
         # mimic joints applied by hand: the model's (one joint per link) q = G q + offsets,
         # v = G qd, a = G qdd, and the coordinates' forces are Gᵀ times the model's
         self.G, self.o = t.coupling if t.coupling is not None else (None, None)
+        # the model's joints depth first (PinocchioTwin.order): its coordinates are the links'
+        # permuted (a floating base's 7 and 6 first, unmoved); qp, vp pick them, vi puts them back
+        self.qp = self.vp = self.vi = None
+        if t.order is not None:
+            base_q, base_v = (7, 6) if self.m.nq == self.m.nv + 1 else (0, 0)
+            self.qp = np.array([*range(base_q), *(base_q + k for k in t.order)])
+            self.vp = np.array([*range(base_v), *(base_v + k for k in t.order)])
+            self.vi = np.argsort(self.vp)
 
     def _q(self, q):
-        return q if self.G is None else self.G @ np.asarray(q, float) + self.o
+        q = q if self.G is None else self.G @ np.asarray(q, float) + self.o
+        return q if self.qp is None else np.asarray(q, float)[self.qp]
 
     def _v(self, v):
-        return v if self.G is None else self.G @ np.asarray(v, float)
+        v = v if self.G is None else self.G @ np.asarray(v, float)
+        return v if self.vp is None else np.asarray(v, float)[self.vp]
+
+    def _a(self, a):
+        """A vector of the model's velocity space (accelerations, forces) in the links' order."""
+        return a if self.vi is None else np.asarray(a)[self.vi]
 
     def _f(self, f):
+        f = self._a(f)
         return f if self.G is None else self.G.T @ np.asarray(f)
 
+    def _MM(self, M):
+        """A matrix over the model's velocities (rows and columns) in the links' order."""
+        return M if self.vi is None else np.asarray(M)[np.ix_(self.vi, self.vi)]
+
     def _M(self, M):
+        M = self._MM(M)
         return M if self.G is None else self.G.T @ np.asarray(M) @ self.G
 
     def _J(self, J):
+        J = J if self.vi is None else np.asarray(J)[:, self.vi]
         return J if self.G is None else np.asarray(J) @ self.G
 
     def tau(self, q, qd, qdd, f_tip=None):
@@ -433,7 +476,7 @@ class _Algorithms:
         if self.G is not None:  # coupled: M q̈ = τ − h in the coordinates (Pinocchio's M and h, projected)
             h = self._f(np.array(self.pin.nonLinearEffects(self.m, self.d, self._q(q), self._v(qd))))
             return np.linalg.solve(self.M(q), np.asarray(tau, float) - self.t.friction(qd) - h)
-        return np.array(self.pin.aba(self.m, self.d, q, qd, np.asarray(tau, float) - self.t.friction(qd)))
+        return self._a(np.array(self.pin.aba(self.m, self.d, self._q(q), self._v(qd), self._v(np.asarray(tau, float) - self.t.friction(qd)))))
 
     def _viscous(self):
         return np.diag(self.t.viscous) if self.G is None else self.G.T @ np.diag(self.t.viscous) @ self.G
@@ -452,10 +495,10 @@ class _Algorithms:
             minv = np.linalg.inv(self.M(q))
             dq, dv = self.tau_derivatives(q, qd, qdd)
             return -minv @ dq, -minv @ dv, minv
-        dq, dv, minv = self.pin.computeABADerivatives(self.m, self.d, q, qd, np.asarray(tau, float) - self.t.friction(qd))
+        dq, dv, minv = self.pin.computeABADerivatives(self.m, self.d, self._q(q), self._v(qd), self._v(np.asarray(tau, float) - self.t.friction(qd)))
         minv = np.array(minv)
-        minv = np.triu(minv) + np.triu(minv, 1).T  # the upper triangle is the one filled
-        return np.array(dq), np.array(dv) - minv @ np.diag(self.t.viscous), minv
+        minv = self._MM(np.triu(minv) + np.triu(minv, 1).T)  # the upper triangle is the one filled
+        return self._MM(np.array(dq)), self._MM(np.array(dv)) - minv @ np.diag(self.t.viscous), minv
 
     def fk(self, q):
         self.pin.framesForwardKinematics(self.m, self.d, self._q(q))
@@ -504,7 +547,7 @@ class _Algorithms:
 
     def centroidal_drift(self, q, qd):
         """Ȧ_g v: computeCentroidalMomentumTimeVariation's dhg at a = 0."""
-        self.pin.computeCentroidalMomentumTimeVariation(self.m, self.d, q, qd, np.zeros(self.m.nv))
+        self.pin.computeCentroidalMomentumTimeVariation(self.m, self.d, self._q(q), self._v(qd), np.zeros(self.m.nv))
         return np.array(self.d.dhg.vector)
 
     def kinetic(self, q, qd):
@@ -563,8 +606,8 @@ def functions(t: PinocchioTwin) -> dict:
     }
     if t.model.nq == t.model.nv + 1:  # a floating base: the centroidal functions
         table.update({
-            "center_of_mass": lambda s: np.array(A.pin.centerOfMass(A.m, A.d, s["q"])),
-            "centroidal_momentum_matrix": lambda s: np.array(A.pin.ccrba(A.m, A.d, s["q"], s["qd"])),
+            "center_of_mass": lambda s: np.array(A.pin.centerOfMass(A.m, A.d, A._q(s["q"]))),
+            "centroidal_momentum_matrix": lambda s: A._J(np.array(A.pin.ccrba(A.m, A.d, A._q(s["q"]), A._v(s["qd"])))),
             "centroidal_drift": lambda s: A.centroidal_drift(s["q"], s["qd"]),
         })
     for ident, fid in t.frames.items():
