@@ -24,12 +24,17 @@ from dataclasses import dataclass
 import re
 from typing import Sequence
 
+from ..description.schema import reserved_reason
 from ..optimize import merge_programs
 from .functions import FUNCTIONS, family
 
 __all__ = ["Bundle", "parse_bundle", "bundle_problem", "bundle_spec", "input_order", "output_names"]
 
 _NAME = re.compile(r"[a-z][a-z0-9_]{0,47}")
+#: the names the targets' modules define beside the functions (numpy and CasADi modules, the C++
+#: namespace, MATLAB's NAME_model): a bundle may not take one
+TARGET_NAMES = frozenset({"frame_placement", "frame_jacobian", "frame_drift", "linearize", "param_vector", "dof", "nq", "nv",
+                          "joints", "frames", "detail", "params", "model", "math", "np", "ca", "functools"})
 
 
 @dataclass(frozen=True)
@@ -59,6 +64,9 @@ def bundle_problem(bundle: Bundle, known: Sequence[str], taken: Sequence[str] = 
         return f"bundle name {bundle.name!r} is not a lower-case identifier (a-z, 0-9, _; at most 48 characters)"
     if bundle.name in known or bundle.name in taken:
         return f"bundle name {bundle.name!r} is already a function's name"
+    why = reserved_reason(bundle.name) or (f"{bundle.name!r} is a name the generated modules define" if bundle.name in TARGET_NAMES else None)
+    if why is not None:
+        return f"bundle name {why}"
     if len(set(bundle.members)) != len(bundle.members):
         dup = next(m for m in bundle.members if bundle.members.count(m) > 1)
         return f"bundle {bundle.name}: {dup} is listed twice"

@@ -103,6 +103,10 @@ def test_output_names_follow_the_rule():
     ("b=inverse_dynamic", ["inverse_dynamics"], "no function 'inverse_dynamic'"),
     ("b=forward_dynamics", ["forward_dynamics"], "returns a status"),
     ("b=forward_dynamics_derivatives", ["forward_dynamics_derivatives"], "returns a status"),
+    ("lambda=mass_matrix", ["mass_matrix"], "Python keyword"),
+    ("new=mass_matrix", ["mass_matrix"], "C/C++ keyword"),
+    ("linearize=mass_matrix", ["mass_matrix"], "the generated modules define"),
+    ("a__b=mass_matrix", ["mass_matrix"], "double underscore"),
 ])
 def test_refusals(text, known, problem):
     assert problem in bundle_problem(parse_bundle(text), known)
