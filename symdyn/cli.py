@@ -199,7 +199,7 @@ def _tolerance_option(f):
 
 def _bundles(values: tuple[str, ...], robots) -> list:
     """The --bundle values, each checked against every robot before any derivation."""
-    from .codegen.bundle import bundle_problem, parse_bundle
+    from .codegen.bundle import bundles_problem, parse_bundle
     from .codegen.functions import emitted_names
 
     bundles = []
@@ -209,11 +209,9 @@ def _bundles(values: tuple[str, ...], robots) -> list:
         except ValueError as exc:
             raise click.BadParameter(str(exc), param_hint="'--bundle'") from None
     for robot in robots:
-        known = emitted_names(robot)
-        for k, b in enumerate(bundles):
-            why = bundle_problem(b, known, [o.name for o in bundles[:k]])
-            if why is not None:
-                raise click.BadParameter(f"{robot.name}: {why}", param_hint="'--bundle'")
+        why = bundles_problem(bundles, emitted_names(robot))
+        if why is not None:
+            raise click.BadParameter(f"{robot.name}: {why}", param_hint="'--bundle'")
     return bundles
 
 

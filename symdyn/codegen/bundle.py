@@ -20,15 +20,16 @@ The contract, the same in every target:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import re
 from typing import Sequence
 
 from ..description.schema import reserved_reason
 from ..optimize import merge_programs
 from .functions import FUNCTIONS, family
+from .spec import FunctionSpec
 
-__all__ = ["Bundle", "parse_bundle", "bundle_problem", "bundle_spec", "input_order", "output_names"]
+__all__ = ["Bundle", "parse_bundle", "bundle_problem", "bundles_problem", "bundle_spec", "input_order", "output_names"]
 
 _NAME = re.compile(r"[a-z][a-z0-9_]{0,47}")
 #: the names the targets' modules define beside the functions (numpy and CasADi modules, the C++
@@ -80,6 +81,16 @@ def bundle_problem(bundle: Bundle, known: Sequence[str], taken: Sequence[str] = 
     return None
 
 
+def bundles_problem(bundles: Sequence[Bundle], known: Sequence[str]) -> str | None:
+    """The first reason (:func:`bundle_problem`) one of ``bundles`` cannot be emitted beside the
+    others for a robot whose functions are ``known``, or None."""
+    for k, b in enumerate(bundles):
+        why = bundle_problem(b, known, [o.name for o in bundles[:k]])
+        if why is not None:
+            return why
+    return None
+
+
 def input_order() -> list[str]:
     """Every input array name of the registry, in the order of first appearance (q, qd, qdd, tau, ...)."""
     out: list[str] = []
@@ -104,12 +115,8 @@ def output_names(members: Sequence[tuple[str, Sequence[str]]]) -> list[list[str]
     return [[named(fn, o) for o in outs] for fn, outs in members]
 
 
-def bundle_spec(bundle: Bundle, specs):
+def bundle_spec(bundle: Bundle, specs: Sequence[FunctionSpec]) -> FunctionSpec:
     """The FunctionSpec of ``bundle`` from its members' specs (in the bundle's order)."""
-    from dataclasses import replace
-
-    from .spec import FunctionSpec
-
     by_name = {s.name: s for s in specs}
     members = [by_name[m] for m in bundle.members]
     for s in members:

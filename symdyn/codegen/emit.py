@@ -21,7 +21,7 @@ from ..result import Dynamics
 from .files import check_output_directory, ensure_directory, write_directory_atomic
 from .printers import ConstantOutOfRange
 from .backends import TARGETS, backend
-from .bundle import Bundle, bundle_problem, bundle_spec, parse_bundle
+from .bundle import Bundle, bundle_spec, bundles_problem, parse_bundle
 from .spec import FunctionSpec, function_names, function_specs, with_needs
 
 __all__ = ["TARGETS", "Generated", "report", "build", "write", "prepare_output", "default_jobs"]
@@ -176,13 +176,11 @@ def build(dyn: Dynamics, *, targets: Sequence[str] = DEFAULT_TARGETS, jobs: int 
         raise ValueError(f"unknown target(s) {', '.join(map(repr, unknown))}; choose from {', '.join(TARGETS)}")
     seconds: dict[str, float] = {}
     bundles = tuple(parse_bundle(b) if isinstance(b, str) else b for b in bundles)  # "NAME=fn1,fn2" or Bundle
-    known = function_names(dyn)
-    for k, b in enumerate(bundles):
-        why = bundle_problem(b, known, [o.name for o in bundles[:k]])
-        if why is not None:
-            raise ValueError(why)
+    why = bundles_problem(bundles, function_names(dyn))
+    if why is not None:
+        raise ValueError(why)
     try:
-        return _build(dyn, targets, jobs, seconds, functions, tuple(bundles))
+        return _build(dyn, targets, jobs, seconds, functions, bundles)
     except ConstantOutOfRange as exc:
         raise SymdynError(dyn.robot.source or "<robot>", "", str(exc)) from None
 
@@ -195,9 +193,10 @@ def _build(dyn: Dynamics, targets, jobs, seconds, functions=None, bundles: tuple
         jobs = 1  # the workers inherit the derivation by fork; elsewhere build in this process
     contexts = None
     wanted = None if functions is None else set(with_needs(list(functions)))  # and the functions they call
-    emitted = [n for n in function_names(dyn) if wanted is None or n in wanted]
+    known = function_names(dyn)
+    emitted = [n for n in known if wanted is None or n in wanted]
     members = {m for b in bundles for m in b.members}
-    names = [n for n in function_names(dyn) if n in emitted or n in members]  # a bundle's members are built for it
+    names = [n for n in known if n in emitted or n in members]  # a bundle's members are built for it
     for target in targets:  # a name a target cannot take is refused before any work
         check = backend(target).check
         if check is not None:
