@@ -39,9 +39,12 @@ armature is in all (``model.armature``).
 recovered, the joint frames chosen by the derivation).
 
 ``--json FILE`` writes ``{robot: {function: {"vs_pinocchio": r, "vs_casadi": r, "spread": [lo,
-hi]}}}`` for inverse_dynamics, mass_matrix, gravity_terms and forward_dynamics: r the median
-per-run ratio (baseline time / symdyn time), spread the smallest and largest per-run ratio
-against CasADi; ``panda_hand`` (the whole panda.urdf) is named ``panda_urdf``.
+hi], "ns": t, "trig_share": f}}}`` for inverse_dynamics, mass_matrix, gravity_terms and
+forward_dynamics: r the median per-run ratio (baseline time / symdyn time), spread the smallest
+and largest per-run ratio against CasADi, t symdyn's median nanoseconds per call and f the
+fraction of it the joint trigonometry takes (``NAME_sincos_`` of the function's angles timed
+alone at the same states, interleaved with the rest; null for functions without it);
+``panda_hand`` (the whole panda.urdf) is named ``panda_urdf``.
 
 numpy: the generated module's ``inverse_dynamics`` on 10,000 states in one batched call
 against a Python loop over ``pinocchio.rnea`` on the same states, interleaved the same way.
@@ -63,6 +66,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -82,6 +86,9 @@ import jinja2  # noqa: E402
 import symdyn  # noqa: E402
 from symdyn.codegen.bundle import Bundle  # noqa: E402
 from symdyn.codegen.emit import build  # noqa: E402
+from symdyn.codegen.backends.c import _namer as c_namer, paired_angles  # noqa: E402
+from symdyn.codegen.backends.c.printer import CPrinter  # noqa: E402
+from symdyn.codegen.body import names as body_names  # noqa: E402
 from symdyn.verify import check as CHK  # noqa: E402
 from symdyn.codegen.modules import load_module  # noqa: E402
 
@@ -90,7 +97,8 @@ TARGETS = {"inverse_dynamics": 5.0, "mass_matrix": 3.0, "forward_dynamics": 3.0,
            "frame_jacobian": 3.0,  # issue 29: one frame Jacobian >= 3x getFrameJacobian (computeFrameJacobian)
            "centroidal_momentum_matrix": 3.0, "feet_jacobians": 3.0,  # issue 30: A_g, the four feet's Jacobians
            "coriolis_matrix": 3.0,  # issue 18: Cm >= 3x pinocchio::computeCoriolisMatrix
-           "inverse_dynamics_derivatives": 3.0, "forward_dynamics_derivatives": 3.0}  # issue 19: >= 3x computeRNEA/ABADerivatives
+           "inverse_dynamics_derivatives": 3.0, "forward_dynamics_derivatives": 3.0,  # issue 19: >= 3x computeRNEA/ABADerivatives
+           "all_terms": 3.0}  # issue 31: the default bundle >= 3x computeAllTerms + getFrameJacobian
 #: symdyn's speed-up over CasADi's C of Pinocchio's algorithms: must, stretch (every cell of the JSON)
 CASADI_TARGET, CASADI_STRETCH = 1.5, 2.0
 NUMPY_TARGET = 10.0
@@ -184,7 +192,8 @@ def model_context(robot, prefix: str, frame: str | None = None, feet: tuple[str,
                            "translation": [_num(x) for x in np.asarray(f.placement.translation)]})
     return {"name": robot.name, "prefix": prefix, "dof": m.nv, "nq": m.nq, "floating": robot.is_floating, "joints": joints,
             "gravity": [_num(x) for x in np.asarray(m.gravity.linear)], "header": f"{robot.name}_dynamics.h",
-            "armature": [_num(x) for x in np.asarray(m.armature)], "frame": bench_frame, "feet": bench_feet}
+            "armature": [_num(x) for x in np.asarray(m.armature)], "frame": bench_frame, "feet": bench_feet, "all_terms": None,
+            "angles": {}}
 
 
 def without_friction(robot):
@@ -245,8 +254,19 @@ def run_c(robots, workdir: Path, states: int, runs: int, min_seconds: float, cas
             extra += ("centroidal_momentum_matrix",)
         feet_of = [f"frame_jacobian_{f['ident']}" for c in contexts if c["name"] == robot.name for f in c["feet"]]
         bundles = (Bundle("feet", tuple(feet_of)),) if feet_of else ()  # the feet's Jacobians as one program (sd_all)
-        gen = build(symdyn.derive(robot), targets=("c", "python") if python else ("c",), functions=BENCH_FUNCTIONS + extra,
+        gen = build(symdyn.derive(robot), targets=("c", "python") if python else ("c",), functions=BENCH_FUNCTIONS + extra + ("all_terms",),
                     bundles=bundles)
+        angles = {}  # the q entries whose sine and cosine each function computes (trig_share)
+        for spec in gen.specs:
+            if spec.name in JSON_FUNCTIONS[:4]:
+                printer = CPrinter(body_names(gen.dynamics, spec, c_namer(spec)), robot.name)
+                angles[spec.name] = [int(re.fullmatch(r"q\[(\d+)\]", printer.doprint(a)).group(1)) for a in paired_angles(gen.dynamics, spec)]
+        at = next(s for s in gen.specs if s.name == "all_terms")  # the default bundle: M, h, G, then each frame's J and drift
+        sizes = [a.size for a in at.outputs[3:]]
+        for c in contexts:
+            if c["name"] == robot.name:
+                c["all_terms"] = {"size": max(1, sum(sizes)), "offsets": [sum(sizes[:k]) for k in range(len(sizes))]}
+                c["angles"] = angles
         (workdir / f"{robot.name}_dynamics.h").write_text(gen.texts[f"{robot.name}_dynamics.h"])
         if python:
             modules[robot.name] = gen.texts[f"{robot.name}_dynamics.py"]
@@ -331,7 +351,9 @@ def summarise(row: dict) -> dict:
     times = row["times"]
     ours = times["symdyn"]
     out = {"robot": row["robot"], "function": row["function"], "symdyn_ns": float(np.median(ours)), "runs": len(ours),
-           "max_error": row["max_error"], "casadi_error": row["casadi_error"] if row["casadi_error"] >= 0 else None}
+           "max_error": row["max_error"], "casadi_error": row["casadi_error"] if row["casadi_error"] >= 0 else None,
+           # the joint trigonometry's share of the time: NAME_sincos_ of the function's angles alone, same states
+           "trig_share": float(np.median(times["trig"]) / np.median(ours)) if "trig" in times else None}
     for side in ("pinocchio", "casadi"):
         variants = {k.split(":", 1)[1]: v for k, v in times.items() if k.startswith(side + ":")}
         if not variants:
@@ -438,6 +460,8 @@ def write_json(path: Path, rows) -> None:
             "vs_pinocchio": round(r["pinocchio"]["ratio"], 4),
             "vs_casadi": round(ca["ratio"], 4) if ca else None,
             "spread": [round(ca["ratio_min"], 4), round(ca["ratio_max"], 4)] if ca else None,
+            "ns": round(r["symdyn_ns"], 2),
+            "trig_share": round(r["trig_share"], 4) if r.get("trig_share") is not None else None,
         }
     data = {k: {f: v[f] for f in JSON_FUNCTIONS if f in v} for k, v in data.items()}
     path.write_text(json.dumps(data, indent=2) + "\n")

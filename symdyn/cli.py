@@ -232,7 +232,8 @@ def _structure_note(dyn) -> None:
               help="Processes building the functions in parallel (default: the machine's cores above 4 dof, else 1).")
 @click.option("--functions", "function_list", default=None, metavar="NAME,...",
               help="Emit only these functions (and those they call), e.g. mass_matrix,dynamics_terms,frame_jacobian_FL_FOOT "
-                   "(default: every one; `symdyn count FILE` lists them).")
+                   "(default: every one and the bundle all_terms, which this list keeps only if it names it; `symdyn count "
+                   "FILE` lists them).")
 @click.option("--bundle", "bundle_list", multiple=True, metavar="NAME=FN,...",
               help="Also emit NAME: these functions at one state as one program sharing their subexpressions, their "
                    "outputs in order (e.g. feet=frame_jacobian_FL_FOOT,frame_jacobian_FR_FOOT); repeatable.")
@@ -262,8 +263,10 @@ def derive(ctx: click.Context, files: tuple[str, ...], out_dir: str, targets: st
     if wanted is not None:
         from .codegen.functions import emitted_names
 
+        from .codegen.bundle import DEFAULT_BUNDLE
+
         for robot in robots:
-            known = emitted_names(robot)
+            known = [*emitted_names(robot), DEFAULT_BUNDLE]
             unknown = [f for f in wanted if f not in known]
             if unknown:
                 import difflib

@@ -40,6 +40,10 @@ SLOW_IDS = frozenset({
     "tests/description/test_urdf_import.py::test_cli_import_validate_derive",
     "tests/cli/test_derive.py::test_every_command_creates_one_missing_folder_and_refuses_a_missing_tree",
     "tests/test_progress.py::test_quiet_derive_and_check_print_no_progress",
+    # the default bundle and the batch kernels made the headers and checks larger (2026-12-21, issue 31)
+    "tests/codegen/test_bundle.py::test_bundles_in_every_target_match_the_references",
+    "tests/verify/test_pinocchio_twin.py::test_a_breadth_first_tree_agrees_with_pinocchio[True]",
+    "tests/codegen/test_codegen_c.py::test_cxx_and_float_modes_compile_and_run[puma560]",
 })
 
 

@@ -8,7 +8,7 @@
  *   method:      newton_euler
  *   structure:   no number changed (tolerance 1e-10); joint frames: description
  *
- * C99, self-contained (math.h only), static inline, no allocation, no state.
+ * C99, self-contained (math.h and string.h only), static inline, no allocation, no state.
  * Scalar type matlab_3r_real is double, or float when MATLAB_3R_USE_FLOAT is defined;
  * literals are written matlab_3r_R(0.5), of that type.
  * Arrays are flat; matrices are row-major. Joint variables are q1..q3
@@ -60,17 +60,25 @@
  *                                        35 mul, 24 add, 0 div, calls: cos 3, sign 3, sin 3
  *   matlab_3r_base_parameters            tau = Yb pb
  *                                        0 mul, 0 add, 0 div
+ *   matlab_3r_all_terms                  (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0
+ *                                        66 mul, 44 add, 0 div, calls: cos 5, sin 5
  */
 #ifndef MATLAB_3R_DYNAMICS_H
 #define MATLAB_3R_DYNAMICS_H
 
 #include <math.h>
+#include <string.h>
 
 #define MATLAB_3R_DOF 3
 #define matlab_3r_DOF MATLAB_3R_DOF
 /* coordinates: q has NQ entries, qd and qdd NV (one per joint; a continuous joint is one angle) */
 #define MATLAB_3R_NQ 3
 #define MATLAB_3R_NV 3
+/* states per block of the batch functions (NAME_inverse_dynamics_batch, ...): 8, or 4 when
+ * defined before the include (a kernel's arrays are on the stack: lanes x its arrays) */
+#ifndef MATLAB_3R_BATCH_LANES
+#define MATLAB_3R_BATCH_LANES 8
+#endif
 /* initialisers of the joints' names in coordinate order and of the operational frames' names:
  * const char *joints[MATLAB_3R_NV] = MATLAB_3R_JOINTS; */
 #define MATLAB_3R_JOINTS { "joint1", "joint2", "joint3" }
@@ -142,57 +150,135 @@ static inline int matlab_3r_finite_(const matlab_3r_real *x, int n)
     return !bad;
 }
 
-#if !defined(MATLAB_3R_REAL) && !defined(MATLAB_3R_USE_FLOAT) && !defined(matlab_3r_USE_FLOAT) && !defined(MATLAB_3R_LIBM_TRIG) && !defined(matlab_3r_LIBM_TRIG)
-/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
- * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
- * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
- * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
- * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
-static inline void matlab_3r_sincos_(const double *x, double *s, double *c, int n)
+#if defined(MATLAB_3R_REAL) || defined(MATLAB_3R_USE_LIBM_TRIG) || defined(matlab_3r_USE_LIBM_TRIG) || defined(MATLAB_3R_LIBM_TRIG) || defined(matlab_3r_LIBM_TRIG)
+/* *s = sin x, *c = cos x: libm's (or the scalar type's) */
+static inline void matlab_3r_sincos1_(matlab_3r_real x, matlab_3r_real *s, matlab_3r_real *c)
 {
-    int i;
-    int small = 1;
-    for (i = 0; i < n; ++i)
-        small &= fabs(x[i]) < 1e5;
-    if (small) {
-        for (i = 0; i < n; ++i) {
-            const double xi = x[i];
-            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
-            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
-            const double kd = k;
-            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
-            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
-            const double r1 = t - w;
-            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
-            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
-            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
-            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
-                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
-            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
-                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
-            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
-            s[i] = fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
-            c[i] = ((k + 1) & 2) ? -ca : ca;
-        }
-        return;
-    }
-    for (i = 0; i < n; ++i) {
-        s[i] = sin(x[i]);
-        c[i] = cos(x[i]);
-    }
+    *s = matlab_3r_sin(x);
+    *c = matlab_3r_cos(x);
 }
 
-#else
-/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
- * libm's (or the scalar type's) sin and cos. */
+/* every angle is in libm's range */
+static inline int matlab_3r_trig_ok_(matlab_3r_real x)
+{
+    (void)x;
+    return 1;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: libm's */
 static inline void matlab_3r_sincos_(const matlab_3r_real *x, matlab_3r_real *s, matlab_3r_real *c, int n)
 {
     int i;
     for (i = 0; i < n; ++i) {
         s[i] = matlab_3r_sin(x[i]);
         c[i] = matlab_3r_cos(x[i]);
+    }
+}
+
+#elif defined(MATLAB_3R_USE_FLOAT) || defined(matlab_3r_USE_FLOAT)
+/* *s = sin x, *c = cos x for |x| < 1e5 by a polynomial without branches, computed in double and
+ * rounded once to float: x = k pi/2 + r (k the nearest integer by adding 1.5 * 2^52), pi/2 in
+ * three parts (Cody-Waite), |r| <= pi/4, then the Taylor polynomials of sin r (to r^13) and
+ * cos r (to r^14), truncation below 1e-13: at most 1 ulp from the exact value; sin x = x below
+ * 2^-12, and -0 */
+static inline void matlab_3r_sincos1_(float x, float *s, float *c)
+{
+    const double xd = (double)x;
+    const double big = xd * 0.6366197723675814 + 6755399441055744.0;
+    long long k;
+    const double kd = big - 6755399441055744.0;
+    const double r = ((xd - kd * 1.5707963267341256) - kd * 6.077100506303966e-11) - kd * 2.0222662487959506e-21;
+    const double z = r * r;
+    const double sr = r + z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+        + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * 1.6059043836821613e-10)))));
+    const double cr = 1 - 0.5 * z + z * z * (0.041666666666666664 + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09 + z * -1.1470745597729725e-11)))));
+    memcpy(&k, &big, sizeof k);
+    {
+        const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+        *s = (xd < 2.44140625e-4 && xd > -2.44140625e-4) ? x : (float)((k & 2) ? -sa : sa);
+        *c = (float)(((k + 1) & 2) ? -ca : ca);
+    }
+}
+
+/* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
+static inline int matlab_3r_trig_ok_(float x)
+{
+    return (double)x < 1e5 && (double)x > -1e5;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
+ * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
+static inline void matlab_3r_sincos_(const float *x, float *s, float *c, int n)
+{
+    int i;
+    int ok = 1;
+    for (i = 0; i < n; ++i)
+        ok &= matlab_3r_trig_ok_(x[i]);
+    if (ok) {
+        for (i = 0; i < n; ++i)
+            matlab_3r_sincos1_(x[i], &s[i], &c[i]);
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sinf(x[i]);
+        c[i] = cosf(x[i]);
+    }
+}
+
+#else
+/* *s = sin x, *c = cos x for |x| < 1e5 by a polynomial without branches: x = k pi/2 + r, k the
+ * nearest integer (by adding 1.5 * 2^52, which also leaves k in the low bits of the sum), pi/2 in
+ * three parts (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the
+ * Taylor polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value); sin x = x below 2^-27, and -0 */
+static inline void matlab_3r_sincos1_(double x, double *s, double *c)
+{
+    const double big = x * 0.6366197723675814 + 6755399441055744.0;  /* x / (pi/2) + 1.5 * 2^52 */
+    long long k;
+    const double kd = big - 6755399441055744.0;
+    const double t = x - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+    const double w = kd * 6.077100506303966e-11;   /* exact: the next 33 bits */
+    const double r1 = t - w;
+    const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+    const double r = r1 + e, lo = (r1 - r) + e;    /* x - k pi/2 = r + lo */
+    const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+    const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+        + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+    const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+        + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+    memcpy(&k, &big, sizeof k);  /* k + 1.5 * 2^52 in the low bits: its parity and quadrant */
+    {
+        const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+        *s = fabs(x) < 7.450580596923828e-09 ? x : ((k & 2) ? -sa : sa);
+        *c = ((k + 1) & 2) ? -ca : ca;
+    }
+}
+
+/* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
+static inline int matlab_3r_trig_ok_(double x)
+{
+    return fabs(x) < 1e5;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
+ * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
+static inline void matlab_3r_sincos_(const double *x, double *s, double *c, int n)
+{
+    int i;
+    int ok = 1;
+    for (i = 0; i < n; ++i)
+        ok &= matlab_3r_trig_ok_(x[i]);
+    if (ok) {
+        for (i = 0; i < n; ++i)
+            matlab_3r_sincos1_(x[i], &s[i], &c[i]);
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
     }
 }
 
@@ -241,6 +327,112 @@ static inline void matlab_3r_inverse_dynamics(const matlab_3r_real q[3], const m
     tau[0] = t19;
     tau[1] = t15;
     tau[2] = t12;
+}
+
+/* matlab_3r_inverse_dynamics of MATLAB_3R_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int matlab_3r_inverse_dynamics_block_(const matlab_3r_real *qB_, const matlab_3r_real *qdB_, const matlab_3r_real *qddB_, matlab_3r_real *tauB_, int *statusB_)
+{
+    int l, i;
+    matlab_3r_real qS_[3][MATLAB_3R_BATCH_LANES];
+    matlab_3r_real qdS_[3][MATLAB_3R_BATCH_LANES];
+    matlab_3r_real qddS_[3][MATLAB_3R_BATCH_LANES];
+    matlab_3r_real tauS_[3][MATLAB_3R_BATCH_LANES];
+    int rangeS_[MATLAB_3R_BATCH_LANES];
+    matlab_3r_real aS_[3][MATLAB_3R_BATCH_LANES], snS_[3][MATLAB_3R_BATCH_LANES], csS_[3][MATLAB_3R_BATCH_LANES];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 3; ++i)
+            qS_[i][l] = qB_[l * 3 + i];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 3; ++i)
+            qdS_[i][l] = qdB_[l * 3 + i];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 3; ++i)
+            qddS_[i][l] = qddB_[l * 3 + i];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const matlab_3r_real q[3] = { qS_[0][l], qS_[1][l], qS_[2][l] };
+        aS_[0][l] = q[0];
+        aS_[1][l] = q[1];
+        aS_[2][l] = q[2];
+    }
+    for (i = 0; i < 3; ++i)
+        for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+            matlab_3r_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= matlab_3r_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const matlab_3r_real q[3] = { qS_[0][l], qS_[1][l], qS_[2][l] };
+        const matlab_3r_real qd[3] = { qdS_[0][l], qdS_[1][l], qdS_[2][l] };
+        const matlab_3r_real qdd[3] = { qddS_[0][l], qddS_[1][l], qddS_[2][l] };
+        const matlab_3r_real sn_[3] = { snS_[0][l], snS_[1][l], snS_[2][l] };
+        const matlab_3r_real cs_[3] = { csS_[0][l], csS_[1][l], csS_[2][l] };
+        matlab_3r_real tau[3];
+        (void)q;
+        const matlab_3r_real c1 = cs_[0];
+        const matlab_3r_real s1 = sn_[0];
+        const matlab_3r_real c2 = cs_[1];
+        const matlab_3r_real s2 = sn_[1];
+        const matlab_3r_real c3 = cs_[2];
+        const matlab_3r_real s3 = sn_[2];
+        const matlab_3r_real t0 = qd[0]*qd[0];
+        const matlab_3r_real t1 = qd[0] + qd[1];
+        const matlab_3r_real t2 = qdd[0] + qdd[1];
+        const matlab_3r_real x0 = -matlab_3r_R(4.0)*t0 + matlab_3r_R(9.81)*s1;
+        const matlab_3r_real x1 = matlab_3r_R(4.0)*qdd[0] + matlab_3r_R(9.81)*c1;
+        const matlab_3r_real t3 = c2*x0 + s2*x1;
+        const matlab_3r_real t4 = c2*x1 - s2*x0;
+        const matlab_3r_real t5 = t1*t1;
+        const matlab_3r_real t6 = qd[2] + t1;
+        const matlab_3r_real t7 = qdd[2] + t2;
+        const matlab_3r_real x3 = matlab_3r_R(10.0)*t7;
+        const matlab_3r_real t8 = (matlab_3r_R(3.0)*t2 + t4)*c3 - (-matlab_3r_R(3.0)*t5 + t3)*s3;
+        const matlab_3r_real t9 = t6*t6;
+        const matlab_3r_real x2 = matlab_3r_R(10.0)*t9;
+        const matlab_3r_real t10 = matlab_3r_R(480.5)*qdd[0] + matlab_3r_R(1373.4)*c1;
+        const matlab_3r_real t11 = matlab_3r_R(52.5)*t4 + matlab_3r_R(123.95)*t2;
+        const matlab_3r_real t12 = matlab_3r_R(10.0)*t8 + matlab_3r_R(10.1)*t7;
+        const matlab_3r_real t13 = -c3*x2 - s3*x3;
+        const matlab_3r_real t14 = c3*x3 - s3*x2;
+        const matlab_3r_real t15 = matlab_3r_R(3.0)*t14 + t11 + t12;
+        const matlab_3r_real t16 = -matlab_3r_R(52.5)*t5 + t13;
+        const matlab_3r_real t17 = matlab_3r_R(52.5)*t2 + t14;
+        const matlab_3r_real t18 = c2*t17 + s2*t16;
+        const matlab_3r_real t19 = matlab_3r_R(4.0)*t18 + t10 + t15;
+        tau[0] = t19;
+        tau[1] = t15;
+        tau[2] = t12;
+        tauS_[0][l] = tau[0];
+        tauS_[1][l] = tau[1];
+        tauS_[2][l] = tau[2];
+    }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 3; ++i)
+            tauB_[l * 3 + i] = tauS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd), for n states in one call: state k's arrays at q + k * 3, qd + k * 3, qdd + k * 3, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * matlab_3r_inverse_dynamics to rounding.
+ * MATLAB_3R_BATCH_LANES states at a time run as one vectorised kernel (#define MATLAB_3R_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void matlab_3r_inverse_dynamics_batch(int n, const matlab_3r_real *q, const matlab_3r_real *qd, const matlab_3r_real *qdd, matlab_3r_real *tau)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[MATLAB_3R_BATCH_LANES];
+    for (; s + MATLAB_3R_BATCH_LANES <= n; s += MATLAB_3R_BATCH_LANES)
+        if (matlab_3r_inverse_dynamics_block_(q + s * 3, qd + s * 3, qdd + s * 3, tau + s * 3, status))
+            for (k = s; k < s + MATLAB_3R_BATCH_LANES; ++k)
+matlab_3r_inverse_dynamics(q + k * 3, qd + k * 3, qdd + k * 3, tau + k * 3);
+    for (; s < n; ++s)
+matlab_3r_inverse_dynamics(q + s * 3, qd + s * 3, qdd + s * 3, tau + s * 3);
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
@@ -348,6 +540,165 @@ static inline int matlab_3r_forward_dynamics(const matlab_3r_real q[3], const ma
     return 0;
 }
 
+/* matlab_3r_forward_dynamics of MATLAB_3R_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int matlab_3r_forward_dynamics_block_(const matlab_3r_real *qB_, const matlab_3r_real *qdB_, const matlab_3r_real *tauB_, matlab_3r_real *qddB_, int *statusB_)
+{
+    int l, i;
+    matlab_3r_real qS_[3][MATLAB_3R_BATCH_LANES];
+    matlab_3r_real qdS_[3][MATLAB_3R_BATCH_LANES];
+    matlab_3r_real tauS_[3][MATLAB_3R_BATCH_LANES];
+    matlab_3r_real qddS_[3][MATLAB_3R_BATCH_LANES];
+    int rangeS_[MATLAB_3R_BATCH_LANES], okS_[MATLAB_3R_BATCH_LANES];
+    matlab_3r_real aS_[3][MATLAB_3R_BATCH_LANES], snS_[3][MATLAB_3R_BATCH_LANES], csS_[3][MATLAB_3R_BATCH_LANES];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 3; ++i)
+            qS_[i][l] = qB_[l * 3 + i];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 3; ++i)
+            qdS_[i][l] = qdB_[l * 3 + i];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 3; ++i)
+            tauS_[i][l] = tauB_[l * 3 + i];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const matlab_3r_real q[3] = { qS_[0][l], qS_[1][l], qS_[2][l] };
+        aS_[0][l] = q[0];
+        aS_[1][l] = q[1];
+        aS_[2][l] = q[2];
+    }
+    for (i = 0; i < 3; ++i)
+        for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+            matlab_3r_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= matlab_3r_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const matlab_3r_real q[3] = { qS_[0][l], qS_[1][l], qS_[2][l] };
+        const matlab_3r_real qd[3] = { qdS_[0][l], qdS_[1][l], qdS_[2][l] };
+        const matlab_3r_real tau[3] = { tauS_[0][l], tauS_[1][l], tauS_[2][l] };
+        const matlab_3r_real sn_[3] = { snS_[0][l], snS_[1][l], snS_[2][l] };
+        const matlab_3r_real cs_[3] = { csS_[0][l], csS_[1][l], csS_[2][l] };
+        matlab_3r_real qdd[3];
+        matlab_3r_real M[9];
+        matlab_3r_real h[3];
+        (void)q;
+        const matlab_3r_real c1 = cs_[0];
+        const matlab_3r_real x1 = matlab_3r_R(9.81)*c1;
+        const matlab_3r_real s1 = sn_[0];
+        const matlab_3r_real c2 = cs_[1];
+        const matlab_3r_real s2 = sn_[1];
+        const matlab_3r_real c3 = cs_[2];
+        const matlab_3r_real x2 = matlab_3r_R(10.0)*c3;
+        const matlab_3r_real s3 = sn_[2];
+        const matlab_3r_real x3 = matlab_3r_R(10.0)*s3;
+        const matlab_3r_real t0 = qd[0]*qd[0];
+        const matlab_3r_real t1 = qd[0] + qd[1];
+        const matlab_3r_real t2 = t1*t1;
+        const matlab_3r_real t3 = qd[2] + t1;
+        const matlab_3r_real t4 = t3*t3;
+        const matlab_3r_real x0 = -matlab_3r_R(4.0)*t0 + matlab_3r_R(9.81)*s1;
+        const matlab_3r_real t5 = c2*x0 + s2*x1;
+        const matlab_3r_real t6 = c2*x1 - s2*x0;
+        const matlab_3r_real t7 = c3*t6 - (-matlab_3r_R(3.0)*t2 + t5)*s3;
+        const matlab_3r_real x4 = matlab_3r_R(10.0)*t7;
+        const matlab_3r_real t8 = -t4*x2;
+        const matlab_3r_real t9 = -t4*x3;
+        const matlab_3r_real t10 = matlab_3r_R(3.0)*t9 + matlab_3r_R(52.5)*t6 + x4;
+        const matlab_3r_real t11 = -matlab_3r_R(52.5)*t2 + t8;
+        const matlab_3r_real t12 = c2*t9 + s2*t11;
+        const matlab_3r_real t13 = matlab_3r_R(4.0)*t12 + matlab_3r_R(1373.4)*c1 + t10;
+        const matlab_3r_real t14 = matlab_3r_R(52.5) + x2;
+        const matlab_3r_real t15 = matlab_3r_R(134.05) + matlab_3r_R(60.0)*c3;
+        const matlab_3r_real x5 = -s2*x3;
+        const matlab_3r_real t16 = c2*t14 + x5;
+        const matlab_3r_real t17 = matlab_3r_R(480.5) + matlab_3r_R(8.0)*t16 + t15;
+        const matlab_3r_real t18 = matlab_3r_R(4.0)*t16 + t15;
+        const matlab_3r_real t19 = matlab_3r_R(10.1) + matlab_3r_R(30.0)*c3;
+        const matlab_3r_real t20 = c2*x2 + x5;
+        const matlab_3r_real t21 = matlab_3r_R(4.0)*t20 + t19;
+        M[0] = t17;
+        M[1] = t18;
+        M[2] = t21;
+        M[3] = M[1];
+        M[4] = t15;
+        M[5] = t19;
+        M[6] = M[2];
+        M[7] = M[5];
+        M[8] = matlab_3r_R(10.1);
+        h[0] = t13;
+        h[1] = t10;
+        h[2] = x4;
+        {
+            const matlab_3r_real d0 = M[8];
+            const matlab_3r_real r0 = matlab_3r_R(1.0)/d0;
+            const matlab_3r_real e1_0 = M[5];
+            const matlab_3r_real l1_0 = e1_0*r0;
+            const matlab_3r_real e2_0 = M[2];
+            const matlab_3r_real l2_0 = e2_0*r0;
+            const matlab_3r_real d1 = M[4] - e1_0*l1_0;
+            const matlab_3r_real r1 = matlab_3r_R(1.0)/d1;
+            const matlab_3r_real e2_1 = M[1] - e1_0*l2_0;
+            const matlab_3r_real l2_1 = e2_1*r1;
+            const matlab_3r_real d2_s1 = M[0] - e2_0*l2_0;
+            const matlab_3r_real d2 = -e2_1*l2_1 + d2_s1;
+            const matlab_3r_real r2 = matlab_3r_R(1.0)/d2;
+            const matlab_3r_real z0 = tau[2] - h[2];
+            const matlab_3r_real z1 = tau[1] - h[1] - l1_0*z0;
+            const matlab_3r_real z2_s1 = tau[0] - h[0] - l2_0*z0;
+            const matlab_3r_real z2 = -l2_1*z1 + z2_s1;
+            const matlab_3r_real x_2 = r2*z2;
+            const matlab_3r_real x_1 = r1*z1 - l2_1*x_2;
+            const matlab_3r_real x_0_s1 = r0*z0 - l2_0*x_2;
+            okS_[l] = (d0 > 0) & (d1 > 0) & (d2 > 0);
+            qdd[0] = x_2;
+            qdd[1] = x_1;
+            qdd[2] = -l1_0*x_1 + x_0_s1;
+        }
+        qddS_[0][l] = qdd[0];
+        qddS_[1][l] = qdd[1];
+        qddS_[2][l] = qdd[2];
+    }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 3; ++i)
+            qddB_[l * 3 + i] = qddS_[i][l];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
+        int st = 0;
+        if (!(matlab_3r_finite_(qB_ + l * 3, 3) & matlab_3r_finite_(qdB_ + l * 3, 3) & matlab_3r_finite_(tauB_ + l * 3, 3)))
+            st = 2;
+        else if (!okS_[l])
+            st = 1;
+        else if (!(matlab_3r_finite_(qddB_ + l * 3, 3)))
+            st = 2;
+        if (st) {
+            for (i = 0; i < 3; ++i)
+                qddB_[l * 3 + i] = matlab_3r_nan_();
+        }
+        statusB_[l] = st;
+    }
+    return 0;
+}
+
+/* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve, for n states in one call: state k's arrays at q + k * 3, qd + k * 3, tau + k * 3, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * matlab_3r_forward_dynamics to rounding; status[k] is state k's return value.
+ * MATLAB_3R_BATCH_LANES states at a time run as one vectorised kernel (#define MATLAB_3R_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void matlab_3r_forward_dynamics_batch(int n, const matlab_3r_real *q, const matlab_3r_real *qd, const matlab_3r_real *tau, matlab_3r_real *qdd, int *status)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    for (; s + MATLAB_3R_BATCH_LANES <= n; s += MATLAB_3R_BATCH_LANES)
+        if (matlab_3r_forward_dynamics_block_(q + s * 3, qd + s * 3, tau + s * 3, qdd + s * 3, status + s))
+            for (k = s; k < s + MATLAB_3R_BATCH_LANES; ++k)
+status[k] = matlab_3r_forward_dynamics(q + k * 3, qd + k * 3, tau + k * 3, qdd + k * 3);
+    for (; s < n; ++s)
+status[s] = matlab_3r_forward_dynamics(q + s * 3, qd + s * 3, tau + s * 3, qdd + s * 3);
+}
+
 /* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q).
  * (6.45)-(6.53), (6.114) differentiated; 64 mul, 38 add, 0 div, calls: cos 3, sin 3.
  */
@@ -439,6 +790,180 @@ static inline void matlab_3r_inverse_dynamics_derivatives(const matlab_3r_real q
     dtau_dqd[6] = x11;
     dtau_dqd[7] = x15;
     dtau_dqd[8] = matlab_3r_R(0.0);
+}
+
+/* matlab_3r_inverse_dynamics_derivatives of MATLAB_3R_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int matlab_3r_inverse_dynamics_derivatives_block_(const matlab_3r_real *qB_, const matlab_3r_real *qdB_, const matlab_3r_real *qddB_, matlab_3r_real *dtau_dqB_, matlab_3r_real *dtau_dqdB_, int *statusB_)
+{
+    int l, i;
+    matlab_3r_real qS_[3][MATLAB_3R_BATCH_LANES];
+    matlab_3r_real qdS_[3][MATLAB_3R_BATCH_LANES];
+    matlab_3r_real qddS_[3][MATLAB_3R_BATCH_LANES];
+    matlab_3r_real dtau_dqS_[9][MATLAB_3R_BATCH_LANES];
+    matlab_3r_real dtau_dqdS_[9][MATLAB_3R_BATCH_LANES];
+    int rangeS_[MATLAB_3R_BATCH_LANES];
+    matlab_3r_real aS_[3][MATLAB_3R_BATCH_LANES], snS_[3][MATLAB_3R_BATCH_LANES], csS_[3][MATLAB_3R_BATCH_LANES];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 3; ++i)
+            qS_[i][l] = qB_[l * 3 + i];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 3; ++i)
+            qdS_[i][l] = qdB_[l * 3 + i];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 3; ++i)
+            qddS_[i][l] = qddB_[l * 3 + i];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const matlab_3r_real q[3] = { qS_[0][l], qS_[1][l], qS_[2][l] };
+        aS_[0][l] = q[0];
+        aS_[1][l] = q[1];
+        aS_[2][l] = q[2];
+    }
+    for (i = 0; i < 3; ++i)
+        for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+            matlab_3r_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= matlab_3r_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const matlab_3r_real q[3] = { qS_[0][l], qS_[1][l], qS_[2][l] };
+        const matlab_3r_real qd[3] = { qdS_[0][l], qdS_[1][l], qdS_[2][l] };
+        const matlab_3r_real qdd[3] = { qddS_[0][l], qddS_[1][l], qddS_[2][l] };
+        const matlab_3r_real sn_[3] = { snS_[0][l], snS_[1][l], snS_[2][l] };
+        const matlab_3r_real cs_[3] = { csS_[0][l], csS_[1][l], csS_[2][l] };
+        matlab_3r_real dtau_dq[9];
+        matlab_3r_real dtau_dqd[9];
+        (void)q;
+        const matlab_3r_real x7 = matlab_3r_R(8.0)*qd[0];
+        const matlab_3r_real c1 = cs_[0];
+        const matlab_3r_real x2 = matlab_3r_R(9.81)*c1;
+        const matlab_3r_real s1 = sn_[0];
+        const matlab_3r_real x0 = matlab_3r_R(9.81)*s1;
+        const matlab_3r_real c2 = cs_[1];
+        const matlab_3r_real s2 = sn_[1];
+        const matlab_3r_real c3 = cs_[2];
+        const matlab_3r_real s3 = sn_[2];
+        const matlab_3r_real t0 = qd[0]*qd[0];
+        const matlab_3r_real t1 = qd[0] + qd[1];
+        const matlab_3r_real x8 = matlab_3r_R(6.0)*t1;
+        const matlab_3r_real t2 = qdd[0] + qdd[1];
+        const matlab_3r_real x1 = -matlab_3r_R(4.0)*t0 + x0;
+        const matlab_3r_real x3 = matlab_3r_R(4.0)*qdd[0] + x2;
+        const matlab_3r_real t3 = c2*x1 + s2*x3;
+        const matlab_3r_real t4 = c2*x3 - s2*x1;
+        const matlab_3r_real t5 = t1*t1;
+        const matlab_3r_real t6 = qd[2] + t1;
+        const matlab_3r_real x9 = matlab_3r_R(20.0)*t6;
+        const matlab_3r_real t7 = qdd[2] + t2;
+        const matlab_3r_real x5 = matlab_3r_R(10.0)*t7;
+        const matlab_3r_real t8 = (-matlab_3r_R(3.0)*t5 + t3)*c3 + (matlab_3r_R(3.0)*t2 + t4)*s3;
+        const matlab_3r_real x16 = -matlab_3r_R(10.0)*t8;
+        const matlab_3r_real t9 = t6*t6;
+        const matlab_3r_real x4 = matlab_3r_R(10.0)*t9;
+        const matlab_3r_real t10 = -c3*x4 - s3*x5;
+        const matlab_3r_real t11 = c3*x5 - s3*x4;
+        const matlab_3r_real t12 = -matlab_3r_R(52.5)*t5 + t10;
+        const matlab_3r_real t13 = matlab_3r_R(52.5)*t2 + t11;
+        const matlab_3r_real t14 = c2*t12 - s2*t13;
+        const matlab_3r_real t15 = c2*x2 - s2*x0;
+        const matlab_3r_real t16 = -c2*x0 - s2*x2;
+        const matlab_3r_real t17 = c3*t16 - s3*t15;
+        const matlab_3r_real x6 = matlab_3r_R(10.0)*t17;
+        const matlab_3r_real t18 = matlab_3r_R(52.5)*t16 + x6;
+        const matlab_3r_real t19 = -matlab_3r_R(1373.4)*s1 + t18;
+        const matlab_3r_real t20 = -c2*x7;
+        const matlab_3r_real t21 = s2*x7;
+        const matlab_3r_real t22 = c3*t21 - (-x8 + t20)*s3;
+        const matlab_3r_real x11 = matlab_3r_R(10.0)*t22;
+        const matlab_3r_real t23 = -c3*x9;
+        const matlab_3r_real t24 = -s3*x9;
+        const matlab_3r_real x10 = matlab_3r_R(3.0)*t24;
+        const matlab_3r_real t25 = matlab_3r_R(52.5)*t21 + x10 + x11;
+        const matlab_3r_real t26 = -matlab_3r_R(105.0)*t1 + t23;
+        const matlab_3r_real x12 = c2*t24;
+        const matlab_3r_real t27 = s2*t26 + x12;
+        const matlab_3r_real x13 = matlab_3r_R(4.0)*t27;
+        const matlab_3r_real t28 = t25 + x13;
+        const matlab_3r_real t29 = -c3*t3 - s3*t4;
+        const matlab_3r_real x14 = matlab_3r_R(10.0)*t29;
+        const matlab_3r_real t30 = -matlab_3r_R(52.5)*t3 + x14;
+        const matlab_3r_real t31 = matlab_3r_R(4.0)*t14 + t30;
+        const matlab_3r_real t32 = s3*x8;
+        const matlab_3r_real x15 = matlab_3r_R(10.0)*t32;
+        const matlab_3r_real t33 = x10 + x15;
+        const matlab_3r_real t34 = t33 + x13;
+        const matlab_3r_real t35 = matlab_3r_R(3.0)*t10 + x16;
+        const matlab_3r_real t36 = c2*t10 - s2*t11;
+        const matlab_3r_real t37 = matlab_3r_R(4.0)*t36 + t35;
+        const matlab_3r_real t38 = s2*t23 + x12;
+        const matlab_3r_real t39 = matlab_3r_R(4.0)*t38 + x10;
+        dtau_dq[0] = t19;
+        dtau_dq[1] = t31;
+        dtau_dq[2] = t37;
+        dtau_dq[3] = t18;
+        dtau_dq[4] = t30;
+        dtau_dq[5] = t35;
+        dtau_dq[6] = x6;
+        dtau_dq[7] = x14;
+        dtau_dq[8] = x16;
+        dtau_dqd[0] = t28;
+        dtau_dqd[1] = t34;
+        dtau_dqd[2] = t39;
+        dtau_dqd[3] = t25;
+        dtau_dqd[4] = t33;
+        dtau_dqd[5] = x10;
+        dtau_dqd[6] = x11;
+        dtau_dqd[7] = x15;
+        dtau_dqd[8] = matlab_3r_R(0.0);
+        dtau_dqS_[0][l] = dtau_dq[0];
+        dtau_dqS_[1][l] = dtau_dq[1];
+        dtau_dqS_[2][l] = dtau_dq[2];
+        dtau_dqS_[3][l] = dtau_dq[3];
+        dtau_dqS_[4][l] = dtau_dq[4];
+        dtau_dqS_[5][l] = dtau_dq[5];
+        dtau_dqS_[6][l] = dtau_dq[6];
+        dtau_dqS_[7][l] = dtau_dq[7];
+        dtau_dqS_[8][l] = dtau_dq[8];
+        dtau_dqdS_[0][l] = dtau_dqd[0];
+        dtau_dqdS_[1][l] = dtau_dqd[1];
+        dtau_dqdS_[2][l] = dtau_dqd[2];
+        dtau_dqdS_[3][l] = dtau_dqd[3];
+        dtau_dqdS_[4][l] = dtau_dqd[4];
+        dtau_dqdS_[5][l] = dtau_dqd[5];
+        dtau_dqdS_[6][l] = dtau_dqd[6];
+        dtau_dqdS_[7][l] = dtau_dqd[7];
+        dtau_dqdS_[8][l] = dtau_dqd[8];
+    }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 9; ++i)
+            dtau_dqB_[l * 9 + i] = dtau_dqS_[i][l];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 9; ++i)
+            dtau_dqdB_[l * 9 + i] = dtau_dqdS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q), for n states in one call: state k's arrays at q + k * 3, qd + k * 3, qdd + k * 3, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * matlab_3r_inverse_dynamics_derivatives to rounding.
+ * MATLAB_3R_BATCH_LANES states at a time run as one vectorised kernel (#define MATLAB_3R_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void matlab_3r_inverse_dynamics_derivatives_batch(int n, const matlab_3r_real *q, const matlab_3r_real *qd, const matlab_3r_real *qdd, matlab_3r_real *dtau_dq, matlab_3r_real *dtau_dqd)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[MATLAB_3R_BATCH_LANES];
+    for (; s + MATLAB_3R_BATCH_LANES <= n; s += MATLAB_3R_BATCH_LANES)
+        if (matlab_3r_inverse_dynamics_derivatives_block_(q + s * 3, qd + s * 3, qdd + s * 3, dtau_dq + s * 9, dtau_dqd + s * 9, status))
+            for (k = s; k < s + MATLAB_3R_BATCH_LANES; ++k)
+matlab_3r_inverse_dynamics_derivatives(q + k * 3, qd + k * 3, qdd + k * 3, dtau_dq + k * 9, dtau_dqd + k * 9);
+    for (; s < n; ++s)
+matlab_3r_inverse_dynamics_derivatives(q + s * 3, qd + s * 3, qdd + s * 3, dtau_dq + s * 9, dtau_dqd + s * 9);
 }
 
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
@@ -593,6 +1118,222 @@ static inline int matlab_3r_forward_dynamics_derivatives(const matlab_3r_real q[
     return 0;
 }
 
+/* matlab_3r_forward_dynamics_derivatives of MATLAB_3R_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int matlab_3r_forward_dynamics_derivatives_block_(const matlab_3r_real *qB_, const matlab_3r_real *qdB_, const matlab_3r_real *tauB_, matlab_3r_real *dqdd_dqB_, matlab_3r_real *dqdd_dqdB_, matlab_3r_real *MinvB_, int *statusB_)
+{
+    int l, i;
+    matlab_3r_real qS_[3][MATLAB_3R_BATCH_LANES];
+    matlab_3r_real qdS_[3][MATLAB_3R_BATCH_LANES];
+    matlab_3r_real tauS_[3][MATLAB_3R_BATCH_LANES];
+    matlab_3r_real qddS_[3][MATLAB_3R_BATCH_LANES];
+    matlab_3r_real MinvS_[9][MATLAB_3R_BATCH_LANES];
+    int rangeS_[MATLAB_3R_BATCH_LANES], okS_[MATLAB_3R_BATCH_LANES];
+    matlab_3r_real qddB_[MATLAB_3R_BATCH_LANES * 3];
+    matlab_3r_real aS_[3][MATLAB_3R_BATCH_LANES], snS_[3][MATLAB_3R_BATCH_LANES], csS_[3][MATLAB_3R_BATCH_LANES];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 3; ++i)
+            qS_[i][l] = qB_[l * 3 + i];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 3; ++i)
+            qdS_[i][l] = qdB_[l * 3 + i];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 3; ++i)
+            tauS_[i][l] = tauB_[l * 3 + i];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const matlab_3r_real q[3] = { qS_[0][l], qS_[1][l], qS_[2][l] };
+        aS_[0][l] = q[0];
+        aS_[1][l] = q[1];
+        aS_[2][l] = q[2];
+    }
+    for (i = 0; i < 3; ++i)
+        for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+            matlab_3r_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= matlab_3r_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const matlab_3r_real q[3] = { qS_[0][l], qS_[1][l], qS_[2][l] };
+        const matlab_3r_real qd[3] = { qdS_[0][l], qdS_[1][l], qdS_[2][l] };
+        const matlab_3r_real tau[3] = { tauS_[0][l], tauS_[1][l], tauS_[2][l] };
+        const matlab_3r_real sn_[3] = { snS_[0][l], snS_[1][l], snS_[2][l] };
+        const matlab_3r_real cs_[3] = { csS_[0][l], csS_[1][l], csS_[2][l] };
+        matlab_3r_real qdd[3];
+        matlab_3r_real Minv[9];
+        matlab_3r_real M[9];
+        matlab_3r_real h[3];
+        (void)q;
+        const matlab_3r_real c1 = cs_[0];
+        const matlab_3r_real x1 = matlab_3r_R(9.81)*c1;
+        const matlab_3r_real s1 = sn_[0];
+        const matlab_3r_real c2 = cs_[1];
+        const matlab_3r_real s2 = sn_[1];
+        const matlab_3r_real c3 = cs_[2];
+        const matlab_3r_real x2 = matlab_3r_R(10.0)*c3;
+        const matlab_3r_real s3 = sn_[2];
+        const matlab_3r_real x3 = matlab_3r_R(10.0)*s3;
+        const matlab_3r_real t0 = qd[0]*qd[0];
+        const matlab_3r_real t1 = qd[0] + qd[1];
+        const matlab_3r_real t2 = t1*t1;
+        const matlab_3r_real t3 = qd[2] + t1;
+        const matlab_3r_real t4 = t3*t3;
+        const matlab_3r_real x0 = -matlab_3r_R(4.0)*t0 + matlab_3r_R(9.81)*s1;
+        const matlab_3r_real t5 = c2*x0 + s2*x1;
+        const matlab_3r_real t6 = c2*x1 - s2*x0;
+        const matlab_3r_real t7 = c3*t6 - (-matlab_3r_R(3.0)*t2 + t5)*s3;
+        const matlab_3r_real x4 = matlab_3r_R(10.0)*t7;
+        const matlab_3r_real t8 = -t4*x2;
+        const matlab_3r_real t9 = -t4*x3;
+        const matlab_3r_real t10 = matlab_3r_R(3.0)*t9 + matlab_3r_R(52.5)*t6 + x4;
+        const matlab_3r_real t11 = -matlab_3r_R(52.5)*t2 + t8;
+        const matlab_3r_real t12 = c2*t9 + s2*t11;
+        const matlab_3r_real t13 = matlab_3r_R(4.0)*t12 + matlab_3r_R(1373.4)*c1 + t10;
+        const matlab_3r_real t14 = matlab_3r_R(52.5) + x2;
+        const matlab_3r_real t15 = matlab_3r_R(134.05) + matlab_3r_R(60.0)*c3;
+        const matlab_3r_real x5 = -s2*x3;
+        const matlab_3r_real t16 = c2*t14 + x5;
+        const matlab_3r_real t17 = matlab_3r_R(480.5) + matlab_3r_R(8.0)*t16 + t15;
+        const matlab_3r_real t18 = matlab_3r_R(4.0)*t16 + t15;
+        const matlab_3r_real t19 = matlab_3r_R(10.1) + matlab_3r_R(30.0)*c3;
+        const matlab_3r_real t20 = c2*x2 + x5;
+        const matlab_3r_real t21 = matlab_3r_R(4.0)*t20 + t19;
+        M[0] = t17;
+        M[1] = t18;
+        M[2] = t21;
+        M[3] = M[1];
+        M[4] = t15;
+        M[5] = t19;
+        M[6] = M[2];
+        M[7] = M[5];
+        M[8] = matlab_3r_R(10.1);
+        h[0] = t13;
+        h[1] = t10;
+        h[2] = x4;
+        {
+            const matlab_3r_real d0 = M[8];
+            const matlab_3r_real r0 = matlab_3r_R(1.0)/d0;
+            const matlab_3r_real e1_0 = M[5];
+            const matlab_3r_real l1_0 = e1_0*r0;
+            const matlab_3r_real e2_0 = M[2];
+            const matlab_3r_real l2_0 = e2_0*r0;
+            const matlab_3r_real d1 = M[4] - e1_0*l1_0;
+            const matlab_3r_real r1 = matlab_3r_R(1.0)/d1;
+            const matlab_3r_real e2_1 = M[1] - e1_0*l2_0;
+            const matlab_3r_real l2_1 = e2_1*r1;
+            const matlab_3r_real d2_s1 = M[0] - e2_0*l2_0;
+            const matlab_3r_real d2 = -e2_1*l2_1 + d2_s1;
+            const matlab_3r_real r2 = matlab_3r_R(1.0)/d2;
+            const matlab_3r_real z0 = tau[2] - h[2];
+            const matlab_3r_real z1 = tau[1] - h[1] - l1_0*z0;
+            const matlab_3r_real z2_s1 = tau[0] - h[0] - l2_0*z0;
+            const matlab_3r_real z2 = -l2_1*z1 + z2_s1;
+            const matlab_3r_real x_2 = r2*z2;
+            const matlab_3r_real x_1 = r1*z1 - l2_1*x_2;
+            const matlab_3r_real x_0_s1 = r0*z0 - l2_0*x_2;
+            const matlab_3r_real w1_0 = -l1_0;
+            const matlab_3r_real w2_0 = -l2_0 - l2_1*w1_0;
+            const matlab_3r_real w2_1 = -l2_1;
+            const matlab_3r_real v0_0 = w1_0*w1_0*r1 + w2_0*w2_0*r2 + r0;
+            const matlab_3r_real v0_1 = r1*w1_0 + r2*w2_0*w2_1;
+            const matlab_3r_real v0_2 = r2*w2_0;
+            const matlab_3r_real v1_1 = w2_1*w2_1*r2 + r1;
+            const matlab_3r_real v1_2 = r2*w2_1;
+            const matlab_3r_real v2_2 = r2;
+            okS_[l] = (d0 > 0) & (d1 > 0) & (d2 > 0);
+            qdd[0] = x_2;
+            qdd[1] = x_1;
+            qdd[2] = -l1_0*x_1 + x_0_s1;
+            Minv[0] = v2_2;
+            Minv[1] = v1_2;
+            Minv[2] = v0_2;
+            Minv[3] = v1_2;
+            Minv[4] = v1_1;
+            Minv[5] = v0_1;
+            Minv[6] = v0_2;
+            Minv[7] = v0_1;
+            Minv[8] = v0_0;
+        }
+        qddS_[0][l] = qdd[0];
+        qddS_[1][l] = qdd[1];
+        qddS_[2][l] = qdd[2];
+        MinvS_[0][l] = Minv[0];
+        MinvS_[1][l] = Minv[1];
+        MinvS_[2][l] = Minv[2];
+        MinvS_[3][l] = Minv[3];
+        MinvS_[4][l] = Minv[4];
+        MinvS_[5][l] = Minv[5];
+        MinvS_[6][l] = Minv[6];
+        MinvS_[7][l] = Minv[7];
+        MinvS_[8][l] = Minv[8];
+    }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 3; ++i)
+            qddB_[l * 3 + i] = qddS_[i][l];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 9; ++i)
+            MinvB_[l * 9 + i] = MinvS_[i][l];
+    {  /* d tau/d x at qdd = FD(q, qd, tau) for the block, then d qdd/d x = -M^-1 d tau/d x state by state */
+        matlab_3r_real dtau_dq[MATLAB_3R_BATCH_LANES * 9], dtau_dqd[MATLAB_3R_BATCH_LANES * 9];
+        int j, k;
+        if (matlab_3r_inverse_dynamics_derivatives_block_(qB_, qdB_, qddB_, dtau_dq, dtau_dqd, statusB_))
+            return 1;
+        for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+            const matlab_3r_real *Minv = MinvB_ + l * 9, *gq = dtau_dq + l * 9, *gqd = dtau_dqd + l * 9;
+            matlab_3r_real *oq = dqdd_dqB_ + l * 9, *oqd = dqdd_dqdB_ + l * 9;
+            for (i = 0; i < 3; ++i)
+                for (j = 0; j < 3; ++j) {
+                    matlab_3r_real sq = 0, sqd = 0;
+                    for (k = 0; k < 3; ++k) {
+                        sq += Minv[i * 3 + k] * gq[k * 3 + j];
+                        sqd += Minv[i * 3 + k] * gqd[k * 3 + j];
+                    }
+                    oq[i * 3 + j] = -sq;
+                    oqd[i * 3 + j] = -sqd;
+                }
+        }
+    }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
+        int st = 0;
+        if (!(matlab_3r_finite_(qB_ + l * 3, 3) & matlab_3r_finite_(qdB_ + l * 3, 3) & matlab_3r_finite_(tauB_ + l * 3, 3)))
+            st = 2;
+        else if (!okS_[l])
+            st = 1;
+        else if (!(matlab_3r_finite_(dqdd_dqB_ + l * 9, 9) & matlab_3r_finite_(dqdd_dqdB_ + l * 9, 9) & matlab_3r_finite_(MinvB_ + l * 9, 9)))
+            st = 2;
+        if (st) {
+            for (i = 0; i < 9; ++i)
+                dqdd_dqB_[l * 9 + i] = matlab_3r_nan_();
+            for (i = 0; i < 9; ++i)
+                dqdd_dqdB_[l * 9 + i] = matlab_3r_nan_();
+            for (i = 0; i < 9; ++i)
+                MinvB_[l * 9 + i] = matlab_3r_nan_();
+        }
+        statusB_[l] = st;
+    }
+    return 0;
+}
+
+/* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau, for n states in one call: state k's arrays at q + k * 3, qd + k * 3, tau + k * 3, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * matlab_3r_forward_dynamics_derivatives to rounding; status[k] is state k's return value.
+ * MATLAB_3R_BATCH_LANES states at a time run as one vectorised kernel (#define MATLAB_3R_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void matlab_3r_forward_dynamics_derivatives_batch(int n, const matlab_3r_real *q, const matlab_3r_real *qd, const matlab_3r_real *tau, matlab_3r_real *dqdd_dq, matlab_3r_real *dqdd_dqd, matlab_3r_real *Minv, int *status)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    for (; s + MATLAB_3R_BATCH_LANES <= n; s += MATLAB_3R_BATCH_LANES)
+        if (matlab_3r_forward_dynamics_derivatives_block_(q + s * 3, qd + s * 3, tau + s * 3, dqdd_dq + s * 9, dqdd_dqd + s * 9, Minv + s * 9, status + s))
+            for (k = s; k < s + MATLAB_3R_BATCH_LANES; ++k)
+status[k] = matlab_3r_forward_dynamics_derivatives(q + k * 3, qd + k * 3, tau + k * 3, dqdd_dq + k * 9, dqdd_dqd + k * 9, Minv + k * 9);
+    for (; s < n; ++s)
+status[s] = matlab_3r_forward_dynamics_derivatives(q + s * 3, qd + s * 3, tau + s * 3, dqdd_dq + s * 9, dqdd_dqd + s * 9, Minv + s * 9);
+}
+
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
  * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 42 mul, 32 add, 0 div, calls: cos 3, sin 3.
  */
@@ -665,6 +1406,76 @@ static inline void matlab_3r_mass_matrix(const matlab_3r_real q[3], matlab_3r_re
     M[6] = M[2];
     M[7] = M[5];
     M[8] = matlab_3r_R(10.1);
+}
+
+/* matlab_3r_mass_matrix of MATLAB_3R_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int matlab_3r_mass_matrix_block_(const matlab_3r_real *qB_, matlab_3r_real *MB_, int *statusB_)
+{
+    int l, i;
+    matlab_3r_real qS_[3][MATLAB_3R_BATCH_LANES];
+    matlab_3r_real MS_[9][MATLAB_3R_BATCH_LANES];
+    int rangeS_[MATLAB_3R_BATCH_LANES];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 3; ++i)
+            qS_[i][l] = qB_[l * 3 + i];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const matlab_3r_real q[3] = { qS_[0][l], qS_[1][l], qS_[2][l] };
+        matlab_3r_real M[9];
+        const matlab_3r_real c2 = matlab_3r_cos(q[1]);
+        const matlab_3r_real c3 = matlab_3r_cos(q[2]);
+        const matlab_3r_real x0 = matlab_3r_R(60.0)*c3;
+        const matlab_3r_real c23 = matlab_3r_cos(q[1] + q[2]);
+        const matlab_3r_real x1 = matlab_3r_R(40.0)*c23;
+        const matlab_3r_real x2 = matlab_3r_R(134.05) + x0;
+        const matlab_3r_real x3 = matlab_3r_R(10.1) + matlab_3r_R(30.0)*c3;
+        M[0] = matlab_3r_R(614.55) + matlab_3r_R(80.0)*c23 + matlab_3r_R(420.0)*c2 + x0;
+        M[1] = matlab_3r_R(210.0)*c2 + x1 + x2;
+        M[2] = x1 + x3;
+        M[3] = M[1];
+        M[4] = x2;
+        M[5] = x3;
+        M[6] = M[2];
+        M[7] = M[5];
+        M[8] = matlab_3r_R(10.1);
+        MS_[0][l] = M[0];
+        MS_[1][l] = M[1];
+        MS_[2][l] = M[2];
+        MS_[3][l] = M[3];
+        MS_[4][l] = M[4];
+        MS_[5][l] = M[5];
+        MS_[6][l] = M[6];
+        MS_[7][l] = M[7];
+        MS_[8][l] = M[8];
+    }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 9; ++i)
+            MB_[l * 9 + i] = MS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* mass matrix M(q), n x n, symmetric positive definite, for n states in one call: state k's arrays at q + k * 3, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * matlab_3r_mass_matrix to rounding.
+ * MATLAB_3R_BATCH_LANES states at a time run as one vectorised kernel (#define MATLAB_3R_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void matlab_3r_mass_matrix_batch(int n, const matlab_3r_real *q, matlab_3r_real *M)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[MATLAB_3R_BATCH_LANES];
+    for (; s + MATLAB_3R_BATCH_LANES <= n; s += MATLAB_3R_BATCH_LANES)
+        if (matlab_3r_mass_matrix_block_(q + s * 3, M + s * 9, status))
+            for (k = s; k < s + MATLAB_3R_BATCH_LANES; ++k)
+matlab_3r_mass_matrix(q + k * 3, M + k * 9);
+    for (; s < n; ++s)
+matlab_3r_mass_matrix(q + s * 3, M + s * 9);
 }
 
 /* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
@@ -1326,6 +2137,114 @@ static inline void matlab_3r_base_parameters(matlab_3r_real pb[15])
     pb[12] = matlab_3r_R(0.0);
     pb[13] = matlab_3r_R(0.0);
     pb[14] = matlab_3r_R(0.0);
+}
+
+/* the bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+ * (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 66 mul, 44 add, 0 div, calls: cos 5, sin 5.
+ */
+static inline void matlab_3r_all_terms(const matlab_3r_real q[3], const matlab_3r_real qd[3], matlab_3r_real M[9], matlab_3r_real h[3], matlab_3r_real G[3], matlab_3r_real J_tool[18], matlab_3r_real a_tool[6])
+{
+    matlab_3r_real sn_[3], cs_[3];
+    {
+        const matlab_3r_real a_[3] = { q[0], q[1], q[2] };
+        matlab_3r_sincos_(a_, sn_, cs_, 3);
+    }
+    const matlab_3r_real c1 = cs_[0];
+    const matlab_3r_real x1 = matlab_3r_R(9.81)*c1;
+    const matlab_3r_real s1 = sn_[0];
+    const matlab_3r_real c2 = cs_[1];
+    const matlab_3r_real s2 = sn_[1];
+    const matlab_3r_real c3 = cs_[2];
+    const matlab_3r_real x2 = matlab_3r_R(10.0)*c3;
+    const matlab_3r_real s3 = sn_[2];
+    const matlab_3r_real x3 = matlab_3r_R(10.0)*s3;
+    const matlab_3r_real t0 = qd[0]*qd[0];
+    const matlab_3r_real t1 = qd[0] + qd[1];
+    const matlab_3r_real t2 = t1*t1;
+    const matlab_3r_real t3 = qd[2] + t1;
+    const matlab_3r_real t4 = t3*t3;
+    const matlab_3r_real x0 = -matlab_3r_R(4.0)*t0 + matlab_3r_R(9.81)*s1;
+    const matlab_3r_real t5 = c2*x0 + s2*x1;
+    const matlab_3r_real t6 = c2*x1 - s2*x0;
+    const matlab_3r_real t7 = c3*t6 - (-matlab_3r_R(3.0)*t2 + t5)*s3;
+    const matlab_3r_real x4 = matlab_3r_R(10.0)*t7;
+    const matlab_3r_real t8 = -t4*x2;
+    const matlab_3r_real t9 = -t4*x3;
+    const matlab_3r_real t10 = matlab_3r_R(3.0)*t9 + matlab_3r_R(52.5)*t6 + x4;
+    const matlab_3r_real t11 = -matlab_3r_R(52.5)*t2 + t8;
+    const matlab_3r_real t12 = c2*t9 + s2*t11;
+    const matlab_3r_real t13 = matlab_3r_R(4.0)*t12 + matlab_3r_R(1373.4)*c1 + t10;
+    const matlab_3r_real t14 = matlab_3r_R(52.5) + x2;
+    const matlab_3r_real t15 = matlab_3r_R(134.05) + matlab_3r_R(60.0)*c3;
+    const matlab_3r_real x5 = -s2*x3;
+    const matlab_3r_real t16 = c2*t14 + x5;
+    const matlab_3r_real t17 = matlab_3r_R(480.5) + matlab_3r_R(8.0)*t16 + t15;
+    const matlab_3r_real t18 = matlab_3r_R(4.0)*t16 + t15;
+    const matlab_3r_real t19 = matlab_3r_R(10.1) + matlab_3r_R(30.0)*c3;
+    const matlab_3r_real t20 = c2*x2 + x5;
+    const matlab_3r_real t21 = matlab_3r_R(4.0)*t20 + t19;
+    const matlab_3r_real c12 = matlab_3r_cos(q[0] + q[1]);
+    const matlab_3r_real c123 = matlab_3r_cos(q[0] + q[1] + q[2]);
+    const matlab_3r_real x0_1 = matlab_3r_R(98.1)*c123;
+    const matlab_3r_real x1_1 = matlab_3r_R(515.025)*c12 + x0_1;
+    const matlab_3r_real s12 = matlab_3r_sin(q[0] + q[1]);
+    const matlab_3r_real x2_1 = matlab_3r_R(2.0)*c123;
+    const matlab_3r_real s123 = matlab_3r_sin(q[0] + q[1] + q[2]);
+    const matlab_3r_real x0_2 = matlab_3r_R(2.0)*s123;
+    const matlab_3r_real x1_2 = matlab_3r_R(3.0)*s12 + x0_2;
+    const matlab_3r_real x3_1 = matlab_3r_R(3.0)*c12 + x2_1;
+    const matlab_3r_real t0_1 = c1*c2 - s1*s2;
+    const matlab_3r_real t1_1 = -c1*s2 - c2*s1;
+    const matlab_3r_real t2_1 = c3*t0_1 + s3*t1_1;
+    const matlab_3r_real t3_1 = c3*t1_1 - s3*t0_1;
+    const matlab_3r_real x0_3 = matlab_3r_R(4.0)*qd[0]*qd[0];
+    const matlab_3r_real t5_1 = -c2*x0_3;
+    const matlab_3r_real t6_1 = s2*x0_3;
+    const matlab_3r_real x1_3 = -matlab_3r_R(3.0)*t1*t1 + t5_1;
+    const matlab_3r_real t8_1 = c3*x1_3 + s3*t6_1;
+    const matlab_3r_real t9_1 = c3*t6_1 - s3*x1_3;
+    const matlab_3r_real t10_1 = -matlab_3r_R(2.0)*t3*t3 + t8_1;
+    const matlab_3r_real t11_1 = t10_1*t2_1 + t3_1*t9_1;
+    const matlab_3r_real t12_1 = t2_1*t9_1 - t10_1*t3_1;
+    M[0] = t17;
+    M[1] = t18;
+    M[2] = t21;
+    M[3] = M[1];
+    M[4] = t15;
+    M[5] = t19;
+    M[6] = M[2];
+    M[7] = M[5];
+    M[8] = matlab_3r_R(10.1);
+    h[0] = t13;
+    h[1] = t10;
+    h[2] = x4;
+    G[0] = matlab_3r_R(1373.4)*c1 + x1_1;
+    G[1] = x1_1;
+    G[2] = x0_1;
+    J_tool[0] = -x1_2 - matlab_3r_R(4.0)*s1;
+    J_tool[1] = -x1_2;
+    J_tool[2] = -x0_2;
+    J_tool[3] = matlab_3r_R(4.0)*c1 + x3_1;
+    J_tool[4] = x3_1;
+    J_tool[5] = x2_1;
+    J_tool[6] = matlab_3r_R(0.0);
+    J_tool[7] = matlab_3r_R(0.0);
+    J_tool[8] = matlab_3r_R(0.0);
+    J_tool[9] = matlab_3r_R(0.0);
+    J_tool[10] = matlab_3r_R(0.0);
+    J_tool[11] = matlab_3r_R(0.0);
+    J_tool[12] = matlab_3r_R(0.0);
+    J_tool[13] = matlab_3r_R(0.0);
+    J_tool[14] = matlab_3r_R(0.0);
+    J_tool[15] = matlab_3r_R(1.0);
+    J_tool[16] = matlab_3r_R(1.0);
+    J_tool[17] = matlab_3r_R(1.0);
+    a_tool[0] = t11_1;
+    a_tool[1] = t12_1;
+    a_tool[2] = matlab_3r_R(0.0);
+    a_tool[3] = matlab_3r_R(0.0);
+    a_tool[4] = matlab_3r_R(0.0);
+    a_tool[5] = matlab_3r_R(0.0);
 }
 
 #ifdef __cplusplus

@@ -65,6 +65,8 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        35 mul, 24 add, 0 div, calls: cos 3, sign 3, sin 3
   base_parameters                      tau = Yb pb
                                        0 mul, 0 add, 0 div
+  all_terms                            (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0
+                                       66 mul, 44 add, 0 div, calls: cos 5, sin 5
 """
 
 import math
@@ -83,7 +85,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-06
 
-__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "regressor", "base_regressor", "base_parameters", "linearize", "frame_placement", "frame_jacobian", "frame_drift"]
+__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "regressor", "base_regressor", "base_parameters", "all_terms", "linearize", "frame_placement", "frame_jacobian", "frame_drift"]
 
 
 def _vector(x, name, size):
@@ -1613,6 +1615,153 @@ def base_parameters(params=None):
     pb[..., 13] = 0.0
     pb[..., 14] = 0.0
     return pb
+
+
+def all_terms(q, qd, params=None):
+    """The bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+
+    (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 66 mul, 44 add, 0 div, calls: cos 5, sin 5.
+    """
+    q = _vector(q, "q", 3)
+    qd = _vector(qd, "qd", 3)
+    shape = _batch(q, qd)
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    q3 = q[..., 2]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qd3 = qd[..., 2]
+    c1 = np.cos(q1)
+    x1 = 9.81*c1
+    s1 = np.sin(q1)
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    c3 = np.cos(q3)
+    x2 = 10.0*c3
+    s3 = np.sin(q3)
+    x3 = 10.0*s3
+    t0 = qd1*qd1
+    t1 = qd1 + qd2
+    del qd2
+    t2 = t1*t1
+    t3 = qd3 + t1
+    del qd3
+    t4 = t3*t3
+    x0 = -4.0*t0 + 9.81*s1
+    del t0
+    t5 = c2*x0 + s2*x1
+    t6 = c2*x1 - s2*x0
+    del x0, x1
+    t7 = c3*t6 - (-3.0*t2 + t5)*s3
+    del t5
+    x4 = 10.0*t7
+    del t7
+    t8 = -t4*x2
+    t9 = -t4*x3
+    del t4
+    t10 = 3.0*t9 + 52.5*t6 + x4
+    del t6
+    t11 = -52.5*t2 + t8
+    del t2, t8
+    t12 = c2*t9 + s2*t11
+    del t11, t9
+    t13 = 4.0*t12 + 1373.4*c1 + t10
+    del t12
+    t14 = 52.5 + x2
+    t15 = 134.05 + 60.0*c3
+    x5 = -s2*x3
+    del x3
+    t16 = c2*t14 + x5
+    del t14
+    t17 = 480.5 + 8.0*t16 + t15
+    t18 = 4.0*t16 + t15
+    del t16
+    t19 = 10.1 + 30.0*c3
+    t20 = c2*x2 + x5
+    del x2, x5
+    t21 = 4.0*t20 + t19
+    del t20
+    c12 = np.cos(q1 + q2)
+    c123 = np.cos(q1 + q2 + q3)
+    x0_1 = 98.1*c123
+    x1_1 = 515.025*c12 + x0_1
+    s12 = np.sin(q1 + q2)
+    x2_1 = 2.0*c123
+    del c123
+    s123 = np.sin(q1 + q2 + q3)
+    del q1, q2, q3
+    x0_2 = 2.0*s123
+    del s123
+    x1_2 = 3.0*s12 + x0_2
+    del s12
+    x3_1 = 3.0*c12 + x2_1
+    del c12
+    t0_1 = c1*c2 - s1*s2
+    t1_1 = -c1*s2 - c2*s1
+    t2_1 = c3*t0_1 + s3*t1_1
+    t3_1 = c3*t1_1 - s3*t0_1
+    del t0_1, t1_1
+    x0_3 = 4.0*qd1*qd1
+    del qd1
+    t5_1 = -c2*x0_3
+    del c2
+    t6_1 = s2*x0_3
+    del s2, x0_3
+    x1_3 = -3.0*t1*t1 + t5_1
+    del t1, t5_1
+    t8_1 = c3*x1_3 + s3*t6_1
+    t9_1 = c3*t6_1 - s3*x1_3
+    del c3, s3, t6_1, x1_3
+    t10_1 = -2.0*t3*t3 + t8_1
+    del t3, t8_1
+    t11_1 = t10_1*t2_1 + t3_1*t9_1
+    t12_1 = t2_1*t9_1 - t10_1*t3_1
+    del t10_1, t2_1, t3_1, t9_1
+    M = np.empty(shape + (3, 3))
+    h = np.empty(shape + (3,))
+    G = np.empty(shape + (3,))
+    J_tool = np.empty(shape + (6, 3))
+    a_tool = np.empty(shape + (6,))
+    M[..., 0, 0] = t17
+    M[..., 0, 1] = t18
+    M[..., 0, 2] = t21
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = t15
+    M[..., 1, 2] = t19
+    M[..., 2, 0] = M[..., 0, 2]
+    M[..., 2, 1] = M[..., 1, 2]
+    M[..., 2, 2] = 10.1
+    h[..., 0] = t13
+    h[..., 1] = t10
+    h[..., 2] = x4
+    G[..., 0] = 1373.4*c1 + x1_1
+    G[..., 1] = x1_1
+    G[..., 2] = x0_1
+    J_tool[..., 0, 0] = -x1_2 - 4.0*s1
+    J_tool[..., 0, 1] = -x1_2
+    J_tool[..., 0, 2] = -x0_2
+    J_tool[..., 1, 0] = 4.0*c1 + x3_1
+    J_tool[..., 1, 1] = x3_1
+    J_tool[..., 1, 2] = x2_1
+    J_tool[..., 2, 0] = 0.0
+    J_tool[..., 2, 1] = 0.0
+    J_tool[..., 2, 2] = 0.0
+    J_tool[..., 3, 0] = 0.0
+    J_tool[..., 3, 1] = 0.0
+    J_tool[..., 3, 2] = 0.0
+    J_tool[..., 4, 0] = 0.0
+    J_tool[..., 4, 1] = 0.0
+    J_tool[..., 4, 2] = 0.0
+    J_tool[..., 5, 0] = 1.0
+    J_tool[..., 5, 1] = 1.0
+    J_tool[..., 5, 2] = 1.0
+    a_tool[..., 0] = t11_1
+    a_tool[..., 1] = t12_1
+    a_tool[..., 2] = 0.0
+    a_tool[..., 3] = 0.0
+    a_tool[..., 4] = 0.0
+    a_tool[..., 5] = 0.0
+    return M, h, G, J_tool, a_tool
 
 
 def _frame(frame, kind):

@@ -8,7 +8,7 @@
  *   method:      newton_euler
  *   structure:   no number changed (tolerance 1e-10); joint frames: description
  *
- * C99, self-contained (math.h only), static inline, no allocation, no state.
+ * C99, self-contained (math.h and string.h only), static inline, no allocation, no state.
  * Scalar type one_link_real is double, or float when ONE_LINK_USE_FLOAT is defined;
  * literals are written one_link_R(0.5), of that type.
  * Arrays are flat; matrices are row-major. Joint variables are q1..q1
@@ -60,17 +60,25 @@
  *                                        0 mul, 0 add, 0 div, calls: sign 1
  *   one_link_base_parameters             tau = Yb pb
  *                                        0 mul, 0 add, 0 div
+ *   one_link_all_terms                   (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0
+ *                                        0 mul, 0 add, 0 div
  */
 #ifndef ONE_LINK_DYNAMICS_H
 #define ONE_LINK_DYNAMICS_H
 
 #include <math.h>
+#include <string.h>
 
 #define ONE_LINK_DOF 1
 #define one_link_DOF ONE_LINK_DOF
 /* coordinates: q has NQ entries, qd and qdd NV (one per joint; a continuous joint is one angle) */
 #define ONE_LINK_NQ 1
 #define ONE_LINK_NV 1
+/* states per block of the batch functions (NAME_inverse_dynamics_batch, ...): 8, or 4 when
+ * defined before the include (a kernel's arrays are on the stack: lanes x its arrays) */
+#ifndef ONE_LINK_BATCH_LANES
+#define ONE_LINK_BATCH_LANES 8
+#endif
 /* initialisers of the joints' names in coordinate order and of the operational frames' names:
  * const char *joints[ONE_LINK_NV] = ONE_LINK_JOINTS; */
 #define ONE_LINK_JOINTS { "joint1" }
@@ -142,57 +150,135 @@ static inline int one_link_finite_(const one_link_real *x, int n)
     return !bad;
 }
 
-#if !defined(ONE_LINK_REAL) && !defined(ONE_LINK_USE_FLOAT) && !defined(one_link_USE_FLOAT) && !defined(ONE_LINK_LIBM_TRIG) && !defined(one_link_LIBM_TRIG)
-/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
- * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
- * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
- * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
- * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
-static inline void one_link_sincos_(const double *x, double *s, double *c, int n)
+#if defined(ONE_LINK_REAL) || defined(ONE_LINK_USE_LIBM_TRIG) || defined(one_link_USE_LIBM_TRIG) || defined(ONE_LINK_LIBM_TRIG) || defined(one_link_LIBM_TRIG)
+/* *s = sin x, *c = cos x: libm's (or the scalar type's) */
+static inline void one_link_sincos1_(one_link_real x, one_link_real *s, one_link_real *c)
 {
-    int i;
-    int small = 1;
-    for (i = 0; i < n; ++i)
-        small &= fabs(x[i]) < 1e5;
-    if (small) {
-        for (i = 0; i < n; ++i) {
-            const double xi = x[i];
-            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
-            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
-            const double kd = k;
-            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
-            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
-            const double r1 = t - w;
-            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
-            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
-            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
-            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
-                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
-            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
-                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
-            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
-            s[i] = fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
-            c[i] = ((k + 1) & 2) ? -ca : ca;
-        }
-        return;
-    }
-    for (i = 0; i < n; ++i) {
-        s[i] = sin(x[i]);
-        c[i] = cos(x[i]);
-    }
+    *s = one_link_sin(x);
+    *c = one_link_cos(x);
 }
 
-#else
-/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
- * libm's (or the scalar type's) sin and cos. */
+/* every angle is in libm's range */
+static inline int one_link_trig_ok_(one_link_real x)
+{
+    (void)x;
+    return 1;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: libm's */
 static inline void one_link_sincos_(const one_link_real *x, one_link_real *s, one_link_real *c, int n)
 {
     int i;
     for (i = 0; i < n; ++i) {
         s[i] = one_link_sin(x[i]);
         c[i] = one_link_cos(x[i]);
+    }
+}
+
+#elif defined(ONE_LINK_USE_FLOAT) || defined(one_link_USE_FLOAT)
+/* *s = sin x, *c = cos x for |x| < 1e5 by a polynomial without branches, computed in double and
+ * rounded once to float: x = k pi/2 + r (k the nearest integer by adding 1.5 * 2^52), pi/2 in
+ * three parts (Cody-Waite), |r| <= pi/4, then the Taylor polynomials of sin r (to r^13) and
+ * cos r (to r^14), truncation below 1e-13: at most 1 ulp from the exact value; sin x = x below
+ * 2^-12, and -0 */
+static inline void one_link_sincos1_(float x, float *s, float *c)
+{
+    const double xd = (double)x;
+    const double big = xd * 0.6366197723675814 + 6755399441055744.0;
+    long long k;
+    const double kd = big - 6755399441055744.0;
+    const double r = ((xd - kd * 1.5707963267341256) - kd * 6.077100506303966e-11) - kd * 2.0222662487959506e-21;
+    const double z = r * r;
+    const double sr = r + z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+        + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * 1.6059043836821613e-10)))));
+    const double cr = 1 - 0.5 * z + z * z * (0.041666666666666664 + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09 + z * -1.1470745597729725e-11)))));
+    memcpy(&k, &big, sizeof k);
+    {
+        const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+        *s = (xd < 2.44140625e-4 && xd > -2.44140625e-4) ? x : (float)((k & 2) ? -sa : sa);
+        *c = (float)(((k + 1) & 2) ? -ca : ca);
+    }
+}
+
+/* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
+static inline int one_link_trig_ok_(float x)
+{
+    return (double)x < 1e5 && (double)x > -1e5;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
+ * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
+static inline void one_link_sincos_(const float *x, float *s, float *c, int n)
+{
+    int i;
+    int ok = 1;
+    for (i = 0; i < n; ++i)
+        ok &= one_link_trig_ok_(x[i]);
+    if (ok) {
+        for (i = 0; i < n; ++i)
+            one_link_sincos1_(x[i], &s[i], &c[i]);
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sinf(x[i]);
+        c[i] = cosf(x[i]);
+    }
+}
+
+#else
+/* *s = sin x, *c = cos x for |x| < 1e5 by a polynomial without branches: x = k pi/2 + r, k the
+ * nearest integer (by adding 1.5 * 2^52, which also leaves k in the low bits of the sum), pi/2 in
+ * three parts (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the
+ * Taylor polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value); sin x = x below 2^-27, and -0 */
+static inline void one_link_sincos1_(double x, double *s, double *c)
+{
+    const double big = x * 0.6366197723675814 + 6755399441055744.0;  /* x / (pi/2) + 1.5 * 2^52 */
+    long long k;
+    const double kd = big - 6755399441055744.0;
+    const double t = x - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+    const double w = kd * 6.077100506303966e-11;   /* exact: the next 33 bits */
+    const double r1 = t - w;
+    const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+    const double r = r1 + e, lo = (r1 - r) + e;    /* x - k pi/2 = r + lo */
+    const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+    const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+        + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+    const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+        + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+    memcpy(&k, &big, sizeof k);  /* k + 1.5 * 2^52 in the low bits: its parity and quadrant */
+    {
+        const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+        *s = fabs(x) < 7.450580596923828e-09 ? x : ((k & 2) ? -sa : sa);
+        *c = ((k + 1) & 2) ? -ca : ca;
+    }
+}
+
+/* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
+static inline int one_link_trig_ok_(double x)
+{
+    return fabs(x) < 1e5;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
+ * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
+static inline void one_link_sincos_(const double *x, double *s, double *c, int n)
+{
+    int i;
+    int ok = 1;
+    for (i = 0; i < n; ++i)
+        ok &= one_link_trig_ok_(x[i]);
+    if (ok) {
+        for (i = 0; i < n; ++i)
+            one_link_sincos1_(x[i], &s[i], &c[i]);
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
     }
 }
 
@@ -206,6 +292,65 @@ static inline void one_link_inverse_dynamics(const one_link_real q[1], const one
     (void)q;
     (void)qd;
     tau[0] = one_link_R(6.0)*qdd[0];
+}
+
+/* one_link_inverse_dynamics of ONE_LINK_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int one_link_inverse_dynamics_block_(const one_link_real *qB_, const one_link_real *qdB_, const one_link_real *qddB_, one_link_real *tauB_, int *statusB_)
+{
+    int l, i;
+    one_link_real qS_[1][ONE_LINK_BATCH_LANES];
+    one_link_real qdS_[1][ONE_LINK_BATCH_LANES];
+    one_link_real qddS_[1][ONE_LINK_BATCH_LANES];
+    one_link_real tauS_[1][ONE_LINK_BATCH_LANES];
+    int rangeS_[ONE_LINK_BATCH_LANES];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        for (i = 0; i < 1; ++i)
+            qS_[i][l] = qB_[l * 1 + i];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        for (i = 0; i < 1; ++i)
+            qdS_[i][l] = qdB_[l * 1 + i];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        for (i = 0; i < 1; ++i)
+            qddS_[i][l] = qddB_[l * 1 + i];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const one_link_real q[1] = { qS_[0][l] };
+        const one_link_real qd[1] = { qdS_[0][l] };
+        const one_link_real qdd[1] = { qddS_[0][l] };
+        one_link_real tau[1];
+        (void)q;
+        (void)qd;
+        tau[0] = one_link_R(6.0)*qdd[0];
+        tauS_[0][l] = tau[0];
+    }
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        for (i = 0; i < 1; ++i)
+            tauB_[l * 1 + i] = tauS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd), for n states in one call: state k's arrays at q + k * 1, qd + k * 1, qdd + k * 1, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * one_link_inverse_dynamics to rounding.
+ * ONE_LINK_BATCH_LANES states at a time run as one vectorised kernel (#define ONE_LINK_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void one_link_inverse_dynamics_batch(int n, const one_link_real *q, const one_link_real *qd, const one_link_real *qdd, one_link_real *tau)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[ONE_LINK_BATCH_LANES];
+    for (; s + ONE_LINK_BATCH_LANES <= n; s += ONE_LINK_BATCH_LANES)
+        if (one_link_inverse_dynamics_block_(q + s * 1, qd + s * 1, qdd + s * 1, tau + s * 1, status))
+            for (k = s; k < s + ONE_LINK_BATCH_LANES; ++k)
+one_link_inverse_dynamics(q + k * 1, qd + k * 1, qdd + k * 1, tau + k * 1);
+    for (; s < n; ++s)
+one_link_inverse_dynamics(q + s * 1, qd + s * 1, qdd + s * 1, tau + s * 1);
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
@@ -247,6 +392,87 @@ static inline int one_link_forward_dynamics(const one_link_real q[1], const one_
     return 0;
 }
 
+/* one_link_forward_dynamics of ONE_LINK_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int one_link_forward_dynamics_block_(const one_link_real *qB_, const one_link_real *qdB_, const one_link_real *tauB_, one_link_real *qddB_, int *statusB_)
+{
+    int l, i;
+    one_link_real qS_[1][ONE_LINK_BATCH_LANES];
+    one_link_real qdS_[1][ONE_LINK_BATCH_LANES];
+    one_link_real tauS_[1][ONE_LINK_BATCH_LANES];
+    one_link_real qddS_[1][ONE_LINK_BATCH_LANES];
+    int rangeS_[ONE_LINK_BATCH_LANES], okS_[ONE_LINK_BATCH_LANES];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        for (i = 0; i < 1; ++i)
+            qS_[i][l] = qB_[l * 1 + i];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        for (i = 0; i < 1; ++i)
+            qdS_[i][l] = qdB_[l * 1 + i];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        for (i = 0; i < 1; ++i)
+            tauS_[i][l] = tauB_[l * 1 + i];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const one_link_real q[1] = { qS_[0][l] };
+        const one_link_real qd[1] = { qdS_[0][l] };
+        const one_link_real tau[1] = { tauS_[0][l] };
+        one_link_real qdd[1];
+        one_link_real M[1];
+        one_link_real h[1];
+        (void)q;
+        (void)qd;
+        M[0] = one_link_R(6.0);
+        h[0] = one_link_R(0.0);
+        {
+            const one_link_real d0 = M[0];
+            const one_link_real r0 = one_link_R(1.0)/d0;
+            const one_link_real z0 = tau[0] - h[0];
+            okS_[l] = (d0 > 0);
+            qdd[0] = r0*z0;
+        }
+        qddS_[0][l] = qdd[0];
+    }
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        for (i = 0; i < 1; ++i)
+            qddB_[l * 1 + i] = qddS_[i][l];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
+        int st = 0;
+        if (!(one_link_finite_(qB_ + l * 1, 1) & one_link_finite_(qdB_ + l * 1, 1) & one_link_finite_(tauB_ + l * 1, 1)))
+            st = 2;
+        else if (!okS_[l])
+            st = 1;
+        else if (!(one_link_finite_(qddB_ + l * 1, 1)))
+            st = 2;
+        if (st) {
+            for (i = 0; i < 1; ++i)
+                qddB_[l * 1 + i] = one_link_nan_();
+        }
+        statusB_[l] = st;
+    }
+    return 0;
+}
+
+/* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve, for n states in one call: state k's arrays at q + k * 1, qd + k * 1, tau + k * 1, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * one_link_forward_dynamics to rounding; status[k] is state k's return value.
+ * ONE_LINK_BATCH_LANES states at a time run as one vectorised kernel (#define ONE_LINK_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void one_link_forward_dynamics_batch(int n, const one_link_real *q, const one_link_real *qd, const one_link_real *tau, one_link_real *qdd, int *status)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    for (; s + ONE_LINK_BATCH_LANES <= n; s += ONE_LINK_BATCH_LANES)
+        if (one_link_forward_dynamics_block_(q + s * 1, qd + s * 1, tau + s * 1, qdd + s * 1, status + s))
+            for (k = s; k < s + ONE_LINK_BATCH_LANES; ++k)
+status[k] = one_link_forward_dynamics(q + k * 1, qd + k * 1, tau + k * 1, qdd + k * 1);
+    for (; s < n; ++s)
+status[s] = one_link_forward_dynamics(q + s * 1, qd + s * 1, tau + s * 1, qdd + s * 1);
+}
+
 /* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q).
  * (6.45)-(6.53), (6.114) differentiated; 0 mul, 0 add, 0 div.
  */
@@ -257,6 +483,73 @@ static inline void one_link_inverse_dynamics_derivatives(const one_link_real q[1
     (void)qdd;
     dtau_dq[0] = one_link_R(0.0);
     dtau_dqd[0] = one_link_R(0.0);
+}
+
+/* one_link_inverse_dynamics_derivatives of ONE_LINK_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int one_link_inverse_dynamics_derivatives_block_(const one_link_real *qB_, const one_link_real *qdB_, const one_link_real *qddB_, one_link_real *dtau_dqB_, one_link_real *dtau_dqdB_, int *statusB_)
+{
+    int l, i;
+    one_link_real qS_[1][ONE_LINK_BATCH_LANES];
+    one_link_real qdS_[1][ONE_LINK_BATCH_LANES];
+    one_link_real qddS_[1][ONE_LINK_BATCH_LANES];
+    one_link_real dtau_dqS_[1][ONE_LINK_BATCH_LANES];
+    one_link_real dtau_dqdS_[1][ONE_LINK_BATCH_LANES];
+    int rangeS_[ONE_LINK_BATCH_LANES];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        for (i = 0; i < 1; ++i)
+            qS_[i][l] = qB_[l * 1 + i];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        for (i = 0; i < 1; ++i)
+            qdS_[i][l] = qdB_[l * 1 + i];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        for (i = 0; i < 1; ++i)
+            qddS_[i][l] = qddB_[l * 1 + i];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const one_link_real q[1] = { qS_[0][l] };
+        const one_link_real qd[1] = { qdS_[0][l] };
+        const one_link_real qdd[1] = { qddS_[0][l] };
+        one_link_real dtau_dq[1];
+        one_link_real dtau_dqd[1];
+        (void)q;
+        (void)qd;
+        (void)qdd;
+        dtau_dq[0] = one_link_R(0.0);
+        dtau_dqd[0] = one_link_R(0.0);
+        dtau_dqS_[0][l] = dtau_dq[0];
+        dtau_dqdS_[0][l] = dtau_dqd[0];
+    }
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        for (i = 0; i < 1; ++i)
+            dtau_dqB_[l * 1 + i] = dtau_dqS_[i][l];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        for (i = 0; i < 1; ++i)
+            dtau_dqdB_[l * 1 + i] = dtau_dqdS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q), for n states in one call: state k's arrays at q + k * 1, qd + k * 1, qdd + k * 1, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * one_link_inverse_dynamics_derivatives to rounding.
+ * ONE_LINK_BATCH_LANES states at a time run as one vectorised kernel (#define ONE_LINK_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void one_link_inverse_dynamics_derivatives_batch(int n, const one_link_real *q, const one_link_real *qd, const one_link_real *qdd, one_link_real *dtau_dq, one_link_real *dtau_dqd)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[ONE_LINK_BATCH_LANES];
+    for (; s + ONE_LINK_BATCH_LANES <= n; s += ONE_LINK_BATCH_LANES)
+        if (one_link_inverse_dynamics_derivatives_block_(q + s * 1, qd + s * 1, qdd + s * 1, dtau_dq + s * 1, dtau_dqd + s * 1, status))
+            for (k = s; k < s + ONE_LINK_BATCH_LANES; ++k)
+one_link_inverse_dynamics_derivatives(q + k * 1, qd + k * 1, qdd + k * 1, dtau_dq + k * 1, dtau_dqd + k * 1);
+    for (; s < n; ++s)
+one_link_inverse_dynamics_derivatives(q + s * 1, qd + s * 1, qdd + s * 1, dtau_dq + s * 1, dtau_dqd + s * 1);
 }
 
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
@@ -329,6 +622,120 @@ static inline int one_link_forward_dynamics_derivatives(const one_link_real q[1]
     return 0;
 }
 
+/* one_link_forward_dynamics_derivatives of ONE_LINK_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int one_link_forward_dynamics_derivatives_block_(const one_link_real *qB_, const one_link_real *qdB_, const one_link_real *tauB_, one_link_real *dqdd_dqB_, one_link_real *dqdd_dqdB_, one_link_real *MinvB_, int *statusB_)
+{
+    int l, i;
+    one_link_real qS_[1][ONE_LINK_BATCH_LANES];
+    one_link_real qdS_[1][ONE_LINK_BATCH_LANES];
+    one_link_real tauS_[1][ONE_LINK_BATCH_LANES];
+    one_link_real qddS_[1][ONE_LINK_BATCH_LANES];
+    one_link_real MinvS_[1][ONE_LINK_BATCH_LANES];
+    int rangeS_[ONE_LINK_BATCH_LANES], okS_[ONE_LINK_BATCH_LANES];
+    one_link_real qddB_[ONE_LINK_BATCH_LANES * 1];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        for (i = 0; i < 1; ++i)
+            qS_[i][l] = qB_[l * 1 + i];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        for (i = 0; i < 1; ++i)
+            qdS_[i][l] = qdB_[l * 1 + i];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        for (i = 0; i < 1; ++i)
+            tauS_[i][l] = tauB_[l * 1 + i];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const one_link_real q[1] = { qS_[0][l] };
+        const one_link_real qd[1] = { qdS_[0][l] };
+        const one_link_real tau[1] = { tauS_[0][l] };
+        one_link_real qdd[1];
+        one_link_real Minv[1];
+        one_link_real M[1];
+        one_link_real h[1];
+        (void)q;
+        (void)qd;
+        M[0] = one_link_R(6.0);
+        h[0] = one_link_R(0.0);
+        {
+            const one_link_real d0 = M[0];
+            const one_link_real r0 = one_link_R(1.0)/d0;
+            const one_link_real z0 = tau[0] - h[0];
+            const one_link_real v0_0 = r0;
+            okS_[l] = (d0 > 0);
+            qdd[0] = r0*z0;
+            Minv[0] = v0_0;
+        }
+        qddS_[0][l] = qdd[0];
+        MinvS_[0][l] = Minv[0];
+    }
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        for (i = 0; i < 1; ++i)
+            qddB_[l * 1 + i] = qddS_[i][l];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        for (i = 0; i < 1; ++i)
+            MinvB_[l * 1 + i] = MinvS_[i][l];
+    {  /* d tau/d x at qdd = FD(q, qd, tau) for the block, then d qdd/d x = -M^-1 d tau/d x state by state */
+        one_link_real dtau_dq[ONE_LINK_BATCH_LANES * 1], dtau_dqd[ONE_LINK_BATCH_LANES * 1];
+        int j, k;
+        if (one_link_inverse_dynamics_derivatives_block_(qB_, qdB_, qddB_, dtau_dq, dtau_dqd, statusB_))
+            return 1;
+        for (l = 0; l < ONE_LINK_BATCH_LANES; ++l) {
+            const one_link_real *Minv = MinvB_ + l * 1, *gq = dtau_dq + l * 1, *gqd = dtau_dqd + l * 1;
+            one_link_real *oq = dqdd_dqB_ + l * 1, *oqd = dqdd_dqdB_ + l * 1;
+            for (i = 0; i < 1; ++i)
+                for (j = 0; j < 1; ++j) {
+                    one_link_real sq = 0, sqd = 0;
+                    for (k = 0; k < 1; ++k) {
+                        sq += Minv[i * 1 + k] * gq[k * 1 + j];
+                        sqd += Minv[i * 1 + k] * gqd[k * 1 + j];
+                    }
+                    oq[i * 1 + j] = -sq;
+                    oqd[i * 1 + j] = -sqd;
+                }
+        }
+    }
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
+        int st = 0;
+        if (!(one_link_finite_(qB_ + l * 1, 1) & one_link_finite_(qdB_ + l * 1, 1) & one_link_finite_(tauB_ + l * 1, 1)))
+            st = 2;
+        else if (!okS_[l])
+            st = 1;
+        else if (!(one_link_finite_(dqdd_dqB_ + l * 1, 1) & one_link_finite_(dqdd_dqdB_ + l * 1, 1) & one_link_finite_(MinvB_ + l * 1, 1)))
+            st = 2;
+        if (st) {
+            for (i = 0; i < 1; ++i)
+                dqdd_dqB_[l * 1 + i] = one_link_nan_();
+            for (i = 0; i < 1; ++i)
+                dqdd_dqdB_[l * 1 + i] = one_link_nan_();
+            for (i = 0; i < 1; ++i)
+                MinvB_[l * 1 + i] = one_link_nan_();
+        }
+        statusB_[l] = st;
+    }
+    return 0;
+}
+
+/* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau, for n states in one call: state k's arrays at q + k * 1, qd + k * 1, tau + k * 1, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * one_link_forward_dynamics_derivatives to rounding; status[k] is state k's return value.
+ * ONE_LINK_BATCH_LANES states at a time run as one vectorised kernel (#define ONE_LINK_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void one_link_forward_dynamics_derivatives_batch(int n, const one_link_real *q, const one_link_real *qd, const one_link_real *tau, one_link_real *dqdd_dq, one_link_real *dqdd_dqd, one_link_real *Minv, int *status)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    for (; s + ONE_LINK_BATCH_LANES <= n; s += ONE_LINK_BATCH_LANES)
+        if (one_link_forward_dynamics_derivatives_block_(q + s * 1, qd + s * 1, tau + s * 1, dqdd_dq + s * 1, dqdd_dqd + s * 1, Minv + s * 1, status + s))
+            for (k = s; k < s + ONE_LINK_BATCH_LANES; ++k)
+status[k] = one_link_forward_dynamics_derivatives(q + k * 1, qd + k * 1, tau + k * 1, dqdd_dq + k * 1, dqdd_dqd + k * 1, Minv + k * 1);
+    for (; s < n; ++s)
+status[s] = one_link_forward_dynamics_derivatives(q + s * 1, qd + s * 1, tau + s * 1, dqdd_dq + s * 1, dqdd_dqd + s * 1, Minv + s * 1);
+}
+
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
  * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 1 mul, 1 add, 0 div.
  */
@@ -346,6 +753,54 @@ static inline void one_link_mass_matrix(const one_link_real q[1], one_link_real 
 {
     (void)q;
     M[0] = one_link_R(6.0);
+}
+
+/* one_link_mass_matrix of ONE_LINK_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int one_link_mass_matrix_block_(const one_link_real *qB_, one_link_real *MB_, int *statusB_)
+{
+    int l, i;
+    one_link_real qS_[1][ONE_LINK_BATCH_LANES];
+    one_link_real MS_[1][ONE_LINK_BATCH_LANES];
+    int rangeS_[ONE_LINK_BATCH_LANES];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        for (i = 0; i < 1; ++i)
+            qS_[i][l] = qB_[l * 1 + i];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const one_link_real q[1] = { qS_[0][l] };
+        one_link_real M[1];
+        (void)q;
+        M[0] = one_link_R(6.0);
+        MS_[0][l] = M[0];
+    }
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        for (i = 0; i < 1; ++i)
+            MB_[l * 1 + i] = MS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* mass matrix M(q), n x n, symmetric positive definite, for n states in one call: state k's arrays at q + k * 1, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * one_link_mass_matrix to rounding.
+ * ONE_LINK_BATCH_LANES states at a time run as one vectorised kernel (#define ONE_LINK_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void one_link_mass_matrix_batch(int n, const one_link_real *q, one_link_real *M)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[ONE_LINK_BATCH_LANES];
+    for (; s + ONE_LINK_BATCH_LANES <= n; s += ONE_LINK_BATCH_LANES)
+        if (one_link_mass_matrix_block_(q + s * 1, M + s * 1, status))
+            for (k = s; k < s + ONE_LINK_BATCH_LANES; ++k)
+one_link_mass_matrix(q + k * 1, M + k * 1);
+    for (; s < n; ++s)
+one_link_mass_matrix(q + s * 1, M + s * 1);
 }
 
 /* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
@@ -561,6 +1016,30 @@ static inline void one_link_base_parameters(one_link_real pb[3])
     pb[0] = one_link_R(6.0);
     pb[1] = one_link_R(0.0);
     pb[2] = one_link_R(0.0);
+}
+
+/* the bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+ * (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 0 mul, 0 add, 0 div.
+ */
+static inline void one_link_all_terms(const one_link_real q[1], const one_link_real qd[1], one_link_real M[1], one_link_real h[1], one_link_real G[1], one_link_real J_tool[6], one_link_real a_tool[6])
+{
+    (void)q;
+    (void)qd;
+    M[0] = one_link_R(6.0);
+    h[0] = one_link_R(0.0);
+    G[0] = one_link_R(0.0);
+    J_tool[0] = one_link_R(0.0);
+    J_tool[1] = one_link_R(0.0);
+    J_tool[2] = one_link_R(0.0);
+    J_tool[3] = one_link_R(0.0);
+    J_tool[4] = one_link_R(0.0);
+    J_tool[5] = one_link_R(1.0);
+    a_tool[0] = one_link_R(0.0);
+    a_tool[1] = one_link_R(0.0);
+    a_tool[2] = one_link_R(0.0);
+    a_tool[3] = one_link_R(0.0);
+    a_tool[4] = one_link_R(0.0);
+    a_tool[5] = one_link_R(0.0);
 }
 
 #ifdef __cplusplus

@@ -65,6 +65,8 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        0 mul, 0 add, 0 div, calls: sign 1
   base_parameters                      tau = Yb pb
                                        0 mul, 0 add, 0 div
+  all_terms                            (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0
+                                       0 mul, 0 add, 0 div
 """
 
 import math
@@ -83,7 +85,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-06
 
-__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "regressor", "base_regressor", "base_parameters", "linearize", "frame_placement", "frame_jacobian", "frame_drift"]
+__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "regressor", "base_regressor", "base_parameters", "all_terms", "linearize", "frame_placement", "frame_jacobian", "frame_drift"]
 
 
 def _vector(x, name, size):
@@ -515,6 +517,37 @@ def base_parameters(params=None):
     pb[..., 1] = 0.0
     pb[..., 2] = 0.0
     return pb
+
+
+def all_terms(q, qd, params=None):
+    """The bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+
+    (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 0 mul, 0 add, 0 div.
+    """
+    q = _vector(q, "q", 1)
+    qd = _vector(qd, "qd", 1)
+    shape = _batch(q, qd)
+    M = np.empty(shape + (1, 1))
+    h = np.empty(shape + (1,))
+    G = np.empty(shape + (1,))
+    J_tool = np.empty(shape + (6, 1))
+    a_tool = np.empty(shape + (6,))
+    M[..., 0, 0] = 6.0
+    h[..., 0] = 0.0
+    G[..., 0] = 0.0
+    J_tool[..., 0, 0] = 0.0
+    J_tool[..., 1, 0] = 0.0
+    J_tool[..., 2, 0] = 0.0
+    J_tool[..., 3, 0] = 0.0
+    J_tool[..., 4, 0] = 0.0
+    J_tool[..., 5, 0] = 1.0
+    a_tool[..., 0] = 0.0
+    a_tool[..., 1] = 0.0
+    a_tool[..., 2] = 0.0
+    a_tool[..., 3] = 0.0
+    a_tool[..., 4] = 0.0
+    a_tool[..., 5] = 0.0
+    return M, h, G, J_tool, a_tool
 
 
 def _frame(frame, kind):

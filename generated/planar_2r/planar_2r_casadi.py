@@ -76,6 +76,8 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        16 mul, 10 add, 0 div, calls: cos 2, sign 2, sin 2
   base_parameters                      tau = Yb pb
                                        8 mul, 2 add, 0 div
+  all_terms                            (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0
+                                       46 mul, 20 add, 0 div, calls: cos 3, sin 3
 """
 
 import functools
@@ -98,7 +100,7 @@ PARAMS = {
 PARAM_NAMES = tuple(PARAMS)
 SINGULAR_TOL = 1e-06
 
-__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "PARAM_NAMES", "SINGULAR_TOL", "param_vector", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients", "regressor", "base_regressor", "base_parameters"]
+__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "PARAM_NAMES", "SINGULAR_TOL", "param_vector", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients", "regressor", "base_regressor", "base_parameters", "all_terms"]
 
 
 def param_vector(params=None):
@@ -1030,3 +1032,85 @@ def base_parameters(kind="SX"):
     pb[9] = 0.0
     return _function("base_parameters", [("p", p)],
                      [("pb", pb)], kind)
+
+
+@functools.lru_cache(maxsize=None)
+def all_terms(kind="SX"):
+    """The bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions: casadi.Function (q, qd, p) -> (M, h, G, J_tool, a_tool).
+
+    (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 46 mul, 20 add, 0 div, calls: cos 3, sin 3.
+    """
+    q = ca.SX.sym("q", 2)
+    qd = ca.SX.sym("qd", 2)
+    p = ca.SX.sym("p", 5)
+    c1 = ca.cos(q[0])
+    s1 = ca.sin(q[0])
+    c2 = ca.cos(q[1])
+    s2 = ca.sin(q[1])
+    t0 = p[4]*s1
+    t1 = p[4]*c1
+    t2 = qd[0]*qd[0]
+    t3 = qd[0] + qd[1]
+    t4 = t3*t3
+    x0 = p[1]*p[3]
+    t5 = -t4*x0
+    t6 = c2*t1 - (-p[0]*t2 + t0)*s2
+    x1 = p[2] + p[3]
+    t7 = p[0]*t1*x1
+    t8 = t6*x0
+    t9 = s2*t5
+    t10 = p[0]*t9 + t7 + t8
+    t11 = x0
+    t12 = p[3]*p[1]*p[1]
+    t13 = c2*t11
+    x2 = p[0]*t13
+    t14 = 2.0*x2 + p[0]*p[0]*x1 + t12
+    t15 = t12 + x2
+    c12 = ca.cos(q[0] + q[1])
+    x0_1 = p[4]*p[0]*c1
+    x1_1 = p[4]*p[1]*p[3]*c12
+    s12 = ca.sin(q[0] + q[1])
+    x0_2 = p[1]*s12
+    x1_2 = p[1]*c12
+    t0_1 = c1*c2 - s1*s2
+    t1_1 = -c1*s2 - c2*s1
+    x0_3 = p[0]*qd[0]*qd[0]
+    t3_1 = -c2*x0_3
+    t4_1 = s2*x0_3
+    t5_1 = p[1]*t3
+    t6_1 = -t3*t5_1 + t3_1
+    t7_1 = t0_1*t6_1 + t1_1*t4_1
+    t8_1 = t0_1*t4_1 - t1_1*t6_1
+    M = ca.SX.zeros(2, 2)
+    h = ca.SX.zeros(2, 1)
+    G = ca.SX.zeros(2, 1)
+    J_tool = ca.SX.zeros(6, 2)
+    a_tool = ca.SX.zeros(6, 1)
+    M[0, 0] = t14
+    M[0, 1] = t15
+    M[1, 0] = M[0, 1]
+    M[1, 1] = t12
+    h[0] = t10
+    h[1] = t8
+    G[0] = p[2]*x0_1 + p[3]*x0_1 + x1_1
+    G[1] = x1_1
+    J_tool[0, 0] = -x0_2 - p[0]*s1
+    J_tool[0, 1] = -x0_2
+    J_tool[1, 0] = p[0]*c1 + x1_2
+    J_tool[1, 1] = x1_2
+    J_tool[2, 0] = 0.0
+    J_tool[2, 1] = 0.0
+    J_tool[3, 0] = 0.0
+    J_tool[3, 1] = 0.0
+    J_tool[4, 0] = 0.0
+    J_tool[4, 1] = 0.0
+    J_tool[5, 0] = 1.0
+    J_tool[5, 1] = 1.0
+    a_tool[0] = t7_1
+    a_tool[1] = t8_1
+    a_tool[2] = 0.0
+    a_tool[3] = 0.0
+    a_tool[4] = 0.0
+    a_tool[5] = 0.0
+    return _function("all_terms", [("q", q), ("qd", qd), ("p", p)],
+                     [("M", M), ("h", h), ("G", G), ("J_tool", J_tool), ("a_tool", a_tool)], kind)

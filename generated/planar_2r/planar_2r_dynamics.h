@@ -8,7 +8,7 @@
  *   method:      newton_euler
  *   structure:   no number changed (tolerance 1e-10); joint frames: description
  *
- * C99, self-contained (math.h only), static inline, no allocation, no state.
+ * C99, self-contained (math.h and string.h only), static inline, no allocation, no state.
  * Scalar type planar_2r_real is double, or float when PLANAR_2R_USE_FLOAT is defined;
  * literals are written planar_2r_R(0.5), of that type.
  * Arrays are flat; matrices are row-major. Joint variables are q1..q2
@@ -74,17 +74,25 @@
  *                                        16 mul, 10 add, 0 div, calls: cos 2, sign 2, sin 2
  *   planar_2r_base_parameters            tau = Yb pb
  *                                        8 mul, 2 add, 0 div
+ *   planar_2r_all_terms                  (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0
+ *                                        46 mul, 20 add, 0 div, calls: cos 3, sin 3
  */
 #ifndef PLANAR_2R_DYNAMICS_H
 #define PLANAR_2R_DYNAMICS_H
 
 #include <math.h>
+#include <string.h>
 
 #define PLANAR_2R_DOF 2
 #define planar_2r_DOF PLANAR_2R_DOF
 /* coordinates: q has NQ entries, qd and qdd NV (one per joint; a continuous joint is one angle) */
 #define PLANAR_2R_NQ 2
 #define PLANAR_2R_NV 2
+/* states per block of the batch functions (NAME_inverse_dynamics_batch, ...): 8, or 4 when
+ * defined before the include (a kernel's arrays are on the stack: lanes x its arrays) */
+#ifndef PLANAR_2R_BATCH_LANES
+#define PLANAR_2R_BATCH_LANES 8
+#endif
 /* initialisers of the joints' names in coordinate order and of the operational frames' names:
  * const char *joints[PLANAR_2R_NV] = PLANAR_2R_JOINTS; */
 #define PLANAR_2R_JOINTS { "joint1", "joint2" }
@@ -203,57 +211,135 @@ static inline planar_2r_params planar_2r_params_default(void)
     return p;
 }
 
-#if !defined(PLANAR_2R_REAL) && !defined(PLANAR_2R_USE_FLOAT) && !defined(planar_2r_USE_FLOAT) && !defined(PLANAR_2R_LIBM_TRIG) && !defined(planar_2r_LIBM_TRIG)
-/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
- * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
- * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
- * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
- * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
-static inline void planar_2r_sincos_(const double *x, double *s, double *c, int n)
+#if defined(PLANAR_2R_REAL) || defined(PLANAR_2R_USE_LIBM_TRIG) || defined(planar_2r_USE_LIBM_TRIG) || defined(PLANAR_2R_LIBM_TRIG) || defined(planar_2r_LIBM_TRIG)
+/* *s = sin x, *c = cos x: libm's (or the scalar type's) */
+static inline void planar_2r_sincos1_(planar_2r_real x, planar_2r_real *s, planar_2r_real *c)
 {
-    int i;
-    int small = 1;
-    for (i = 0; i < n; ++i)
-        small &= fabs(x[i]) < 1e5;
-    if (small) {
-        for (i = 0; i < n; ++i) {
-            const double xi = x[i];
-            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
-            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
-            const double kd = k;
-            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
-            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
-            const double r1 = t - w;
-            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
-            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
-            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
-            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
-                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
-            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
-                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
-            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
-            s[i] = fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
-            c[i] = ((k + 1) & 2) ? -ca : ca;
-        }
-        return;
-    }
-    for (i = 0; i < n; ++i) {
-        s[i] = sin(x[i]);
-        c[i] = cos(x[i]);
-    }
+    *s = planar_2r_sin(x);
+    *c = planar_2r_cos(x);
 }
 
-#else
-/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
- * libm's (or the scalar type's) sin and cos. */
+/* every angle is in libm's range */
+static inline int planar_2r_trig_ok_(planar_2r_real x)
+{
+    (void)x;
+    return 1;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: libm's */
 static inline void planar_2r_sincos_(const planar_2r_real *x, planar_2r_real *s, planar_2r_real *c, int n)
 {
     int i;
     for (i = 0; i < n; ++i) {
         s[i] = planar_2r_sin(x[i]);
         c[i] = planar_2r_cos(x[i]);
+    }
+}
+
+#elif defined(PLANAR_2R_USE_FLOAT) || defined(planar_2r_USE_FLOAT)
+/* *s = sin x, *c = cos x for |x| < 1e5 by a polynomial without branches, computed in double and
+ * rounded once to float: x = k pi/2 + r (k the nearest integer by adding 1.5 * 2^52), pi/2 in
+ * three parts (Cody-Waite), |r| <= pi/4, then the Taylor polynomials of sin r (to r^13) and
+ * cos r (to r^14), truncation below 1e-13: at most 1 ulp from the exact value; sin x = x below
+ * 2^-12, and -0 */
+static inline void planar_2r_sincos1_(float x, float *s, float *c)
+{
+    const double xd = (double)x;
+    const double big = xd * 0.6366197723675814 + 6755399441055744.0;
+    long long k;
+    const double kd = big - 6755399441055744.0;
+    const double r = ((xd - kd * 1.5707963267341256) - kd * 6.077100506303966e-11) - kd * 2.0222662487959506e-21;
+    const double z = r * r;
+    const double sr = r + z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+        + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * 1.6059043836821613e-10)))));
+    const double cr = 1 - 0.5 * z + z * z * (0.041666666666666664 + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09 + z * -1.1470745597729725e-11)))));
+    memcpy(&k, &big, sizeof k);
+    {
+        const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+        *s = (xd < 2.44140625e-4 && xd > -2.44140625e-4) ? x : (float)((k & 2) ? -sa : sa);
+        *c = (float)(((k + 1) & 2) ? -ca : ca);
+    }
+}
+
+/* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
+static inline int planar_2r_trig_ok_(float x)
+{
+    return (double)x < 1e5 && (double)x > -1e5;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
+ * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
+static inline void planar_2r_sincos_(const float *x, float *s, float *c, int n)
+{
+    int i;
+    int ok = 1;
+    for (i = 0; i < n; ++i)
+        ok &= planar_2r_trig_ok_(x[i]);
+    if (ok) {
+        for (i = 0; i < n; ++i)
+            planar_2r_sincos1_(x[i], &s[i], &c[i]);
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sinf(x[i]);
+        c[i] = cosf(x[i]);
+    }
+}
+
+#else
+/* *s = sin x, *c = cos x for |x| < 1e5 by a polynomial without branches: x = k pi/2 + r, k the
+ * nearest integer (by adding 1.5 * 2^52, which also leaves k in the low bits of the sum), pi/2 in
+ * three parts (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the
+ * Taylor polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value); sin x = x below 2^-27, and -0 */
+static inline void planar_2r_sincos1_(double x, double *s, double *c)
+{
+    const double big = x * 0.6366197723675814 + 6755399441055744.0;  /* x / (pi/2) + 1.5 * 2^52 */
+    long long k;
+    const double kd = big - 6755399441055744.0;
+    const double t = x - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+    const double w = kd * 6.077100506303966e-11;   /* exact: the next 33 bits */
+    const double r1 = t - w;
+    const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+    const double r = r1 + e, lo = (r1 - r) + e;    /* x - k pi/2 = r + lo */
+    const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+    const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+        + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+    const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+        + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+    memcpy(&k, &big, sizeof k);  /* k + 1.5 * 2^52 in the low bits: its parity and quadrant */
+    {
+        const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+        *s = fabs(x) < 7.450580596923828e-09 ? x : ((k & 2) ? -sa : sa);
+        *c = ((k + 1) & 2) ? -ca : ca;
+    }
+}
+
+/* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
+static inline int planar_2r_trig_ok_(double x)
+{
+    return fabs(x) < 1e5;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
+ * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
+static inline void planar_2r_sincos_(const double *x, double *s, double *c, int n)
+{
+    int i;
+    int ok = 1;
+    for (i = 0; i < n; ++i)
+        ok &= planar_2r_trig_ok_(x[i]);
+    if (ok) {
+        for (i = 0; i < n; ++i)
+            planar_2r_sincos1_(x[i], &s[i], &c[i]);
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
     }
 }
 
@@ -292,6 +378,100 @@ static inline void planar_2r_inverse_dynamics(const planar_2r_real q[2], const p
     const planar_2r_real t14 = p->l1*t13 + p->l1*t3 + t12;
     tau[0] = t14;
     tau[1] = t12;
+}
+
+/* planar_2r_inverse_dynamics of PLANAR_2R_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int planar_2r_inverse_dynamics_block_(const planar_2r_real *qB_, const planar_2r_real *qdB_, const planar_2r_real *qddB_, const planar_2r_params *p, planar_2r_real *tauB_, int *statusB_)
+{
+    int l, i;
+    planar_2r_real qS_[2][PLANAR_2R_BATCH_LANES];
+    planar_2r_real qdS_[2][PLANAR_2R_BATCH_LANES];
+    planar_2r_real qddS_[2][PLANAR_2R_BATCH_LANES];
+    planar_2r_real tauS_[2][PLANAR_2R_BATCH_LANES];
+    int rangeS_[PLANAR_2R_BATCH_LANES];
+    planar_2r_real aS_[2][PLANAR_2R_BATCH_LANES], snS_[2][PLANAR_2R_BATCH_LANES], csS_[2][PLANAR_2R_BATCH_LANES];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qS_[i][l] = qB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qdS_[i][l] = qdB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qddS_[i][l] = qddB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const planar_2r_real q[2] = { qS_[0][l], qS_[1][l] };
+        aS_[0][l] = q[0];
+        aS_[1][l] = q[1];
+    }
+    for (i = 0; i < 2; ++i)
+        for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {
+            planar_2r_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= planar_2r_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const planar_2r_real q[2] = { qS_[0][l], qS_[1][l] };
+        const planar_2r_real qd[2] = { qdS_[0][l], qdS_[1][l] };
+        const planar_2r_real qdd[2] = { qddS_[0][l], qddS_[1][l] };
+        const planar_2r_real sn_[2] = { snS_[0][l], snS_[1][l] };
+        const planar_2r_real cs_[2] = { csS_[0][l], csS_[1][l] };
+        planar_2r_real tau[2];
+        (void)q;
+        const planar_2r_real c1 = cs_[0];
+        const planar_2r_real s1 = sn_[0];
+        const planar_2r_real c2 = cs_[1];
+        const planar_2r_real s2 = sn_[1];
+        const planar_2r_real t0 = p->g*s1;
+        const planar_2r_real t1 = p->g*c1;
+        const planar_2r_real x0 = p->l1*qdd[0] + t1;
+        const planar_2r_real t2 = x0;
+        const planar_2r_real t3 = p->m1*t2;
+        const planar_2r_real t4 = qd[0] + qd[1];
+        const planar_2r_real t5 = qdd[0] + qdd[1];
+        const planar_2r_real x1 = -p->l1*qd[0]*qd[0] + t0;
+        const planar_2r_real t6 = c2*x1 + s2*x0;
+        const planar_2r_real t7 = c2*x0 - s2*x1;
+        const planar_2r_real t8 = -p->l2*t4*t4 + t6;
+        const planar_2r_real t9 = p->l2*t5 + t7;
+        const planar_2r_real t10 = p->m2*t8;
+        const planar_2r_real t11 = p->m2*t9;
+        const planar_2r_real t12 = p->l2*t11;
+        const planar_2r_real t13 = c2*t11 + s2*t10;
+        const planar_2r_real t14 = p->l1*t13 + p->l1*t3 + t12;
+        tau[0] = t14;
+        tau[1] = t12;
+        tauS_[0][l] = tau[0];
+        tauS_[1][l] = tau[1];
+    }
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            tauB_[l * 2 + i] = tauS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd), for n states in one call: state k's arrays at q + k * 2, qd + k * 2, qdd + k * 2, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * planar_2r_inverse_dynamics to rounding.
+ * PLANAR_2R_BATCH_LANES states at a time run as one vectorised kernel (#define PLANAR_2R_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void planar_2r_inverse_dynamics_batch(int n, const planar_2r_real *q, const planar_2r_real *qd, const planar_2r_real *qdd, const planar_2r_params *p, planar_2r_real *tau)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[PLANAR_2R_BATCH_LANES];
+    for (; s + PLANAR_2R_BATCH_LANES <= n; s += PLANAR_2R_BATCH_LANES)
+        if (planar_2r_inverse_dynamics_block_(q + s * 2, qd + s * 2, qdd + s * 2, p, tau + s * 2, status))
+            for (k = s; k < s + PLANAR_2R_BATCH_LANES; ++k)
+planar_2r_inverse_dynamics(q + k * 2, qd + k * 2, qdd + k * 2, p, tau + k * 2);
+    for (; s < n; ++s)
+planar_2r_inverse_dynamics(q + s * 2, qd + s * 2, qdd + s * 2, p, tau + s * 2);
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
@@ -370,6 +550,134 @@ static inline int planar_2r_forward_dynamics(const planar_2r_real q[2], const pl
     return 0;
 }
 
+/* planar_2r_forward_dynamics of PLANAR_2R_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int planar_2r_forward_dynamics_block_(const planar_2r_real *qB_, const planar_2r_real *qdB_, const planar_2r_real *tauB_, const planar_2r_params *p, planar_2r_real *qddB_, int *statusB_)
+{
+    int l, i;
+    planar_2r_real qS_[2][PLANAR_2R_BATCH_LANES];
+    planar_2r_real qdS_[2][PLANAR_2R_BATCH_LANES];
+    planar_2r_real tauS_[2][PLANAR_2R_BATCH_LANES];
+    planar_2r_real qddS_[2][PLANAR_2R_BATCH_LANES];
+    int rangeS_[PLANAR_2R_BATCH_LANES], okS_[PLANAR_2R_BATCH_LANES];
+    planar_2r_real aS_[2][PLANAR_2R_BATCH_LANES], snS_[2][PLANAR_2R_BATCH_LANES], csS_[2][PLANAR_2R_BATCH_LANES];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qS_[i][l] = qB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qdS_[i][l] = qdB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            tauS_[i][l] = tauB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const planar_2r_real q[2] = { qS_[0][l], qS_[1][l] };
+        aS_[0][l] = q[0];
+        aS_[1][l] = q[1];
+    }
+    for (i = 0; i < 2; ++i)
+        for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {
+            planar_2r_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= planar_2r_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const planar_2r_real q[2] = { qS_[0][l], qS_[1][l] };
+        const planar_2r_real qd[2] = { qdS_[0][l], qdS_[1][l] };
+        const planar_2r_real tau[2] = { tauS_[0][l], tauS_[1][l] };
+        const planar_2r_real sn_[2] = { snS_[0][l], snS_[1][l] };
+        const planar_2r_real cs_[2] = { csS_[0][l], csS_[1][l] };
+        planar_2r_real qdd[2];
+        planar_2r_real M[4];
+        planar_2r_real h[2];
+        (void)q;
+        const planar_2r_real c1 = cs_[0];
+        const planar_2r_real s1 = sn_[0];
+        const planar_2r_real c2 = cs_[1];
+        const planar_2r_real s2 = sn_[1];
+        const planar_2r_real t0 = p->g*s1;
+        const planar_2r_real t1 = p->g*c1;
+        const planar_2r_real t2 = qd[0]*qd[0];
+        const planar_2r_real t3 = qd[0] + qd[1];
+        const planar_2r_real t4 = t3*t3;
+        const planar_2r_real x0 = p->l2*p->m2;
+        const planar_2r_real t5 = -t4*x0;
+        const planar_2r_real t6 = c2*t1 - (-p->l1*t2 + t0)*s2;
+        const planar_2r_real x1 = p->m1 + p->m2;
+        const planar_2r_real t7 = p->l1*t1*x1;
+        const planar_2r_real t8 = t6*x0;
+        const planar_2r_real t9 = s2*t5;
+        const planar_2r_real t10 = p->l1*t9 + t7 + t8;
+        const planar_2r_real t11 = x0;
+        const planar_2r_real t12 = p->m2*p->l2*p->l2;
+        const planar_2r_real t13 = c2*t11;
+        const planar_2r_real x2 = p->l1*t13;
+        const planar_2r_real t14 = planar_2r_R(2.0)*x2 + p->l1*p->l1*x1 + t12;
+        const planar_2r_real t15 = t12 + x2;
+        M[0] = t14;
+        M[1] = t15;
+        M[2] = M[1];
+        M[3] = t12;
+        h[0] = t10;
+        h[1] = t8;
+        {
+            const planar_2r_real d0 = M[3];
+            const planar_2r_real r0 = planar_2r_R(1.0)/d0;
+            const planar_2r_real e1_0 = M[1];
+            const planar_2r_real l1_0 = e1_0*r0;
+            const planar_2r_real d1 = M[0] - e1_0*l1_0;
+            const planar_2r_real r1 = planar_2r_R(1.0)/d1;
+            const planar_2r_real z0 = tau[1] - h[1];
+            const planar_2r_real z1 = tau[0] - h[0] - l1_0*z0;
+            const planar_2r_real x_1 = r1*z1;
+            okS_[l] = (d0 > 0) & (d1 > 0);
+            qdd[0] = x_1;
+            qdd[1] = r0*z0 - l1_0*x_1;
+        }
+        qddS_[0][l] = qdd[0];
+        qddS_[1][l] = qdd[1];
+    }
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qddB_[l * 2 + i] = qddS_[i][l];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
+        int st = 0;
+        if (!(planar_2r_finite_(qB_ + l * 2, 2) & planar_2r_finite_(qdB_ + l * 2, 2) & planar_2r_finite_(tauB_ + l * 2, 2)))
+            st = 2;
+        else if (!okS_[l])
+            st = 1;
+        else if (!(planar_2r_finite_(qddB_ + l * 2, 2)))
+            st = 2;
+        if (st) {
+            for (i = 0; i < 2; ++i)
+                qddB_[l * 2 + i] = planar_2r_nan_();
+        }
+        statusB_[l] = st;
+    }
+    return 0;
+}
+
+/* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve, for n states in one call: state k's arrays at q + k * 2, qd + k * 2, tau + k * 2, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * planar_2r_forward_dynamics to rounding; status[k] is state k's return value.
+ * PLANAR_2R_BATCH_LANES states at a time run as one vectorised kernel (#define PLANAR_2R_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void planar_2r_forward_dynamics_batch(int n, const planar_2r_real *q, const planar_2r_real *qd, const planar_2r_real *tau, const planar_2r_params *p, planar_2r_real *qdd, int *status)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    for (; s + PLANAR_2R_BATCH_LANES <= n; s += PLANAR_2R_BATCH_LANES)
+        if (planar_2r_forward_dynamics_block_(q + s * 2, qd + s * 2, tau + s * 2, p, qdd + s * 2, status + s))
+            for (k = s; k < s + PLANAR_2R_BATCH_LANES; ++k)
+status[k] = planar_2r_forward_dynamics(q + k * 2, qd + k * 2, tau + k * 2, p, qdd + k * 2);
+    for (; s < n; ++s)
+status[s] = planar_2r_forward_dynamics(q + s * 2, qd + s * 2, tau + s * 2, p, qdd + s * 2);
+}
+
 /* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q).
  * (6.45)-(6.53), (6.114) differentiated; 25 mul, 10 add, 0 div, calls: cos 1, sin 3.
  */
@@ -403,6 +711,109 @@ static inline void planar_2r_inverse_dynamics_derivatives(const planar_2r_real q
     dtau_dqd[1] = -x8 - x9;
     dtau_dqd[2] = x9;
     dtau_dqd[3] = planar_2r_R(0.0);
+}
+
+/* planar_2r_inverse_dynamics_derivatives of PLANAR_2R_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int planar_2r_inverse_dynamics_derivatives_block_(const planar_2r_real *qB_, const planar_2r_real *qdB_, const planar_2r_real *qddB_, const planar_2r_params *p, planar_2r_real *dtau_dqB_, planar_2r_real *dtau_dqdB_, int *statusB_)
+{
+    int l, i;
+    planar_2r_real qS_[2][PLANAR_2R_BATCH_LANES];
+    planar_2r_real qdS_[2][PLANAR_2R_BATCH_LANES];
+    planar_2r_real qddS_[2][PLANAR_2R_BATCH_LANES];
+    planar_2r_real dtau_dqS_[4][PLANAR_2R_BATCH_LANES];
+    planar_2r_real dtau_dqdS_[4][PLANAR_2R_BATCH_LANES];
+    int rangeS_[PLANAR_2R_BATCH_LANES];
+    planar_2r_real aS_[1][PLANAR_2R_BATCH_LANES], snS_[1][PLANAR_2R_BATCH_LANES], csS_[1][PLANAR_2R_BATCH_LANES];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qS_[i][l] = qB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qdS_[i][l] = qdB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qddS_[i][l] = qddB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const planar_2r_real q[2] = { qS_[0][l], qS_[1][l] };
+        aS_[0][l] = q[1];
+    }
+    for (i = 0; i < 1; ++i)
+        for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {
+            planar_2r_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= planar_2r_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const planar_2r_real q[2] = { qS_[0][l], qS_[1][l] };
+        const planar_2r_real qd[2] = { qdS_[0][l], qdS_[1][l] };
+        const planar_2r_real qdd[2] = { qddS_[0][l], qddS_[1][l] };
+        const planar_2r_real sn_[1] = { snS_[0][l] };
+        const planar_2r_real cs_[1] = { csS_[0][l] };
+        planar_2r_real dtau_dq[4];
+        planar_2r_real dtau_dqd[4];
+        const planar_2r_real s1 = planar_2r_sin(q[0]);
+        const planar_2r_real c2 = cs_[0];
+        const planar_2r_real s2 = sn_[0];
+        const planar_2r_real s12 = planar_2r_sin(q[0] + q[1]);
+        const planar_2r_real x0 = p->g*p->l1*s1;
+        const planar_2r_real x1 = p->l2*p->m2;
+        const planar_2r_real x2 = p->g*s12*x1;
+        const planar_2r_real x3 = p->l1*x1;
+        const planar_2r_real x4 = s2*x3;
+        const planar_2r_real x7 = planar_2r_R(2.0)*x4;
+        const planar_2r_real x5 = qdd[0]*x4;
+        const planar_2r_real x6 = c2*x3;
+        const planar_2r_real x8 = qd[1]*x7;
+        const planar_2r_real x9 = qd[0]*x7;
+        const planar_2r_real x10 = qd[0]*qd[1]*x6 + x5;
+        dtau_dq[0] = -x2 - p->m1*x0 - p->m2*x0;
+        dtau_dq[1] = -x2 - planar_2r_R(2.0)*x10 - qdd[1]*x4 - qd[1]*qd[1]*x6;
+        dtau_dq[2] = -x2;
+        dtau_dq[3] = -x2 - x5 + p->l1*p->l2*p->m2*qd[0]*qd[0]*c2;
+        dtau_dqd[0] = -x8;
+        dtau_dqd[1] = -x8 - x9;
+        dtau_dqd[2] = x9;
+        dtau_dqd[3] = planar_2r_R(0.0);
+        dtau_dqS_[0][l] = dtau_dq[0];
+        dtau_dqS_[1][l] = dtau_dq[1];
+        dtau_dqS_[2][l] = dtau_dq[2];
+        dtau_dqS_[3][l] = dtau_dq[3];
+        dtau_dqdS_[0][l] = dtau_dqd[0];
+        dtau_dqdS_[1][l] = dtau_dqd[1];
+        dtau_dqdS_[2][l] = dtau_dqd[2];
+        dtau_dqdS_[3][l] = dtau_dqd[3];
+    }
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        for (i = 0; i < 4; ++i)
+            dtau_dqB_[l * 4 + i] = dtau_dqS_[i][l];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        for (i = 0; i < 4; ++i)
+            dtau_dqdB_[l * 4 + i] = dtau_dqdS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q), for n states in one call: state k's arrays at q + k * 2, qd + k * 2, qdd + k * 2, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * planar_2r_inverse_dynamics_derivatives to rounding.
+ * PLANAR_2R_BATCH_LANES states at a time run as one vectorised kernel (#define PLANAR_2R_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void planar_2r_inverse_dynamics_derivatives_batch(int n, const planar_2r_real *q, const planar_2r_real *qd, const planar_2r_real *qdd, const planar_2r_params *p, planar_2r_real *dtau_dq, planar_2r_real *dtau_dqd)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[PLANAR_2R_BATCH_LANES];
+    for (; s + PLANAR_2R_BATCH_LANES <= n; s += PLANAR_2R_BATCH_LANES)
+        if (planar_2r_inverse_dynamics_derivatives_block_(q + s * 2, qd + s * 2, qdd + s * 2, p, dtau_dq + s * 4, dtau_dqd + s * 4, status))
+            for (k = s; k < s + PLANAR_2R_BATCH_LANES; ++k)
+planar_2r_inverse_dynamics_derivatives(q + k * 2, qd + k * 2, qdd + k * 2, p, dtau_dq + k * 4, dtau_dqd + k * 4);
+    for (; s < n; ++s)
+planar_2r_inverse_dynamics_derivatives(q + s * 2, qd + s * 2, qdd + s * 2, p, dtau_dq + s * 4, dtau_dqd + s * 4);
 }
 
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
@@ -518,6 +929,176 @@ static inline int planar_2r_forward_dynamics_derivatives(const planar_2r_real q[
     return 0;
 }
 
+/* planar_2r_forward_dynamics_derivatives of PLANAR_2R_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int planar_2r_forward_dynamics_derivatives_block_(const planar_2r_real *qB_, const planar_2r_real *qdB_, const planar_2r_real *tauB_, const planar_2r_params *p, planar_2r_real *dqdd_dqB_, planar_2r_real *dqdd_dqdB_, planar_2r_real *MinvB_, int *statusB_)
+{
+    int l, i;
+    planar_2r_real qS_[2][PLANAR_2R_BATCH_LANES];
+    planar_2r_real qdS_[2][PLANAR_2R_BATCH_LANES];
+    planar_2r_real tauS_[2][PLANAR_2R_BATCH_LANES];
+    planar_2r_real qddS_[2][PLANAR_2R_BATCH_LANES];
+    planar_2r_real MinvS_[4][PLANAR_2R_BATCH_LANES];
+    int rangeS_[PLANAR_2R_BATCH_LANES], okS_[PLANAR_2R_BATCH_LANES];
+    planar_2r_real qddB_[PLANAR_2R_BATCH_LANES * 2];
+    planar_2r_real aS_[2][PLANAR_2R_BATCH_LANES], snS_[2][PLANAR_2R_BATCH_LANES], csS_[2][PLANAR_2R_BATCH_LANES];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qS_[i][l] = qB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qdS_[i][l] = qdB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            tauS_[i][l] = tauB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const planar_2r_real q[2] = { qS_[0][l], qS_[1][l] };
+        aS_[0][l] = q[0];
+        aS_[1][l] = q[1];
+    }
+    for (i = 0; i < 2; ++i)
+        for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {
+            planar_2r_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= planar_2r_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const planar_2r_real q[2] = { qS_[0][l], qS_[1][l] };
+        const planar_2r_real qd[2] = { qdS_[0][l], qdS_[1][l] };
+        const planar_2r_real tau[2] = { tauS_[0][l], tauS_[1][l] };
+        const planar_2r_real sn_[2] = { snS_[0][l], snS_[1][l] };
+        const planar_2r_real cs_[2] = { csS_[0][l], csS_[1][l] };
+        planar_2r_real qdd[2];
+        planar_2r_real Minv[4];
+        planar_2r_real M[4];
+        planar_2r_real h[2];
+        (void)q;
+        const planar_2r_real c1 = cs_[0];
+        const planar_2r_real s1 = sn_[0];
+        const planar_2r_real c2 = cs_[1];
+        const planar_2r_real s2 = sn_[1];
+        const planar_2r_real t0 = p->g*s1;
+        const planar_2r_real t1 = p->g*c1;
+        const planar_2r_real t2 = qd[0]*qd[0];
+        const planar_2r_real t3 = qd[0] + qd[1];
+        const planar_2r_real t4 = t3*t3;
+        const planar_2r_real x0 = p->l2*p->m2;
+        const planar_2r_real t5 = -t4*x0;
+        const planar_2r_real t6 = c2*t1 - (-p->l1*t2 + t0)*s2;
+        const planar_2r_real x1 = p->m1 + p->m2;
+        const planar_2r_real t7 = p->l1*t1*x1;
+        const planar_2r_real t8 = t6*x0;
+        const planar_2r_real t9 = s2*t5;
+        const planar_2r_real t10 = p->l1*t9 + t7 + t8;
+        const planar_2r_real t11 = x0;
+        const planar_2r_real t12 = p->m2*p->l2*p->l2;
+        const planar_2r_real t13 = c2*t11;
+        const planar_2r_real x2 = p->l1*t13;
+        const planar_2r_real t14 = planar_2r_R(2.0)*x2 + p->l1*p->l1*x1 + t12;
+        const planar_2r_real t15 = t12 + x2;
+        M[0] = t14;
+        M[1] = t15;
+        M[2] = M[1];
+        M[3] = t12;
+        h[0] = t10;
+        h[1] = t8;
+        {
+            const planar_2r_real d0 = M[3];
+            const planar_2r_real r0 = planar_2r_R(1.0)/d0;
+            const planar_2r_real e1_0 = M[1];
+            const planar_2r_real l1_0 = e1_0*r0;
+            const planar_2r_real d1 = M[0] - e1_0*l1_0;
+            const planar_2r_real r1 = planar_2r_R(1.0)/d1;
+            const planar_2r_real z0 = tau[1] - h[1];
+            const planar_2r_real z1 = tau[0] - h[0] - l1_0*z0;
+            const planar_2r_real x_1 = r1*z1;
+            const planar_2r_real w1_0 = -l1_0;
+            const planar_2r_real v0_0 = w1_0*w1_0*r1 + r0;
+            const planar_2r_real v0_1 = r1*w1_0;
+            const planar_2r_real v1_1 = r1;
+            okS_[l] = (d0 > 0) & (d1 > 0);
+            qdd[0] = x_1;
+            qdd[1] = r0*z0 - l1_0*x_1;
+            Minv[0] = v1_1;
+            Minv[1] = v0_1;
+            Minv[2] = v0_1;
+            Minv[3] = v0_0;
+        }
+        qddS_[0][l] = qdd[0];
+        qddS_[1][l] = qdd[1];
+        MinvS_[0][l] = Minv[0];
+        MinvS_[1][l] = Minv[1];
+        MinvS_[2][l] = Minv[2];
+        MinvS_[3][l] = Minv[3];
+    }
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qddB_[l * 2 + i] = qddS_[i][l];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        for (i = 0; i < 4; ++i)
+            MinvB_[l * 4 + i] = MinvS_[i][l];
+    {  /* d tau/d x at qdd = FD(q, qd, tau) for the block, then d qdd/d x = -M^-1 d tau/d x state by state */
+        planar_2r_real dtau_dq[PLANAR_2R_BATCH_LANES * 4], dtau_dqd[PLANAR_2R_BATCH_LANES * 4];
+        int j, k;
+        if (planar_2r_inverse_dynamics_derivatives_block_(qB_, qdB_, qddB_, p, dtau_dq, dtau_dqd, statusB_))
+            return 1;
+        for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {
+            const planar_2r_real *Minv = MinvB_ + l * 4, *gq = dtau_dq + l * 4, *gqd = dtau_dqd + l * 4;
+            planar_2r_real *oq = dqdd_dqB_ + l * 4, *oqd = dqdd_dqdB_ + l * 4;
+            for (i = 0; i < 2; ++i)
+                for (j = 0; j < 2; ++j) {
+                    planar_2r_real sq = 0, sqd = 0;
+                    for (k = 0; k < 2; ++k) {
+                        sq += Minv[i * 2 + k] * gq[k * 2 + j];
+                        sqd += Minv[i * 2 + k] * gqd[k * 2 + j];
+                    }
+                    oq[i * 2 + j] = -sq;
+                    oqd[i * 2 + j] = -sqd;
+                }
+        }
+    }
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
+        int st = 0;
+        if (!(planar_2r_finite_(qB_ + l * 2, 2) & planar_2r_finite_(qdB_ + l * 2, 2) & planar_2r_finite_(tauB_ + l * 2, 2)))
+            st = 2;
+        else if (!okS_[l])
+            st = 1;
+        else if (!(planar_2r_finite_(dqdd_dqB_ + l * 4, 4) & planar_2r_finite_(dqdd_dqdB_ + l * 4, 4) & planar_2r_finite_(MinvB_ + l * 4, 4)))
+            st = 2;
+        if (st) {
+            for (i = 0; i < 4; ++i)
+                dqdd_dqB_[l * 4 + i] = planar_2r_nan_();
+            for (i = 0; i < 4; ++i)
+                dqdd_dqdB_[l * 4 + i] = planar_2r_nan_();
+            for (i = 0; i < 4; ++i)
+                MinvB_[l * 4 + i] = planar_2r_nan_();
+        }
+        statusB_[l] = st;
+    }
+    return 0;
+}
+
+/* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau, for n states in one call: state k's arrays at q + k * 2, qd + k * 2, tau + k * 2, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * planar_2r_forward_dynamics_derivatives to rounding; status[k] is state k's return value.
+ * PLANAR_2R_BATCH_LANES states at a time run as one vectorised kernel (#define PLANAR_2R_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void planar_2r_forward_dynamics_derivatives_batch(int n, const planar_2r_real *q, const planar_2r_real *qd, const planar_2r_real *tau, const planar_2r_params *p, planar_2r_real *dqdd_dq, planar_2r_real *dqdd_dqd, planar_2r_real *Minv, int *status)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    for (; s + PLANAR_2R_BATCH_LANES <= n; s += PLANAR_2R_BATCH_LANES)
+        if (planar_2r_forward_dynamics_derivatives_block_(q + s * 2, qd + s * 2, tau + s * 2, p, dqdd_dq + s * 4, dqdd_dqd + s * 4, Minv + s * 4, status + s))
+            for (k = s; k < s + PLANAR_2R_BATCH_LANES; ++k)
+status[k] = planar_2r_forward_dynamics_derivatives(q + k * 2, qd + k * 2, tau + k * 2, p, dqdd_dq + k * 4, dqdd_dqd + k * 4, Minv + k * 4);
+    for (; s < n; ++s)
+status[s] = planar_2r_forward_dynamics_derivatives(q + s * 2, qd + s * 2, tau + s * 2, p, dqdd_dq + s * 4, dqdd_dqd + s * 4, Minv + s * 4);
+}
+
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
  * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 24 mul, 15 add, 0 div, calls: cos 2, sin 2.
  */
@@ -557,6 +1138,66 @@ static inline void planar_2r_mass_matrix(const planar_2r_real q[2], const planar
     M[1] = t4;
     M[2] = M[1];
     M[3] = t1;
+}
+
+/* planar_2r_mass_matrix of PLANAR_2R_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int planar_2r_mass_matrix_block_(const planar_2r_real *qB_, const planar_2r_params *p, planar_2r_real *MB_, int *statusB_)
+{
+    int l, i;
+    planar_2r_real qS_[2][PLANAR_2R_BATCH_LANES];
+    planar_2r_real MS_[4][PLANAR_2R_BATCH_LANES];
+    int rangeS_[PLANAR_2R_BATCH_LANES];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qS_[i][l] = qB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const planar_2r_real q[2] = { qS_[0][l], qS_[1][l] };
+        planar_2r_real M[4];
+        const planar_2r_real c2 = planar_2r_cos(q[1]);
+        const planar_2r_real t0 = p->l2*p->m2;
+        const planar_2r_real t1 = p->m2*p->l2*p->l2;
+        const planar_2r_real t2 = c2*t0;
+        const planar_2r_real x0 = p->l1*t2;
+        const planar_2r_real t3 = planar_2r_R(2.0)*x0 + p->l1*p->l1*(p->m1 + p->m2) + t1;
+        const planar_2r_real t4 = t1 + x0;
+        M[0] = t3;
+        M[1] = t4;
+        M[2] = M[1];
+        M[3] = t1;
+        MS_[0][l] = M[0];
+        MS_[1][l] = M[1];
+        MS_[2][l] = M[2];
+        MS_[3][l] = M[3];
+    }
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
+        for (i = 0; i < 4; ++i)
+            MB_[l * 4 + i] = MS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* mass matrix M(q), n x n, symmetric positive definite, for n states in one call: state k's arrays at q + k * 2, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * planar_2r_mass_matrix to rounding.
+ * PLANAR_2R_BATCH_LANES states at a time run as one vectorised kernel (#define PLANAR_2R_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void planar_2r_mass_matrix_batch(int n, const planar_2r_real *q, const planar_2r_params *p, planar_2r_real *M)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[PLANAR_2R_BATCH_LANES];
+    for (; s + PLANAR_2R_BATCH_LANES <= n; s += PLANAR_2R_BATCH_LANES)
+        if (planar_2r_mass_matrix_block_(q + s * 2, p, M + s * 4, status))
+            for (k = s; k < s + PLANAR_2R_BATCH_LANES; ++k)
+planar_2r_mass_matrix(q + k * 2, p, M + k * 4);
+    for (; s < n; ++s)
+planar_2r_mass_matrix(q + s * 2, p, M + s * 4);
 }
 
 /* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
@@ -1148,6 +1789,82 @@ static inline void planar_2r_base_parameters(const planar_2r_params *p, planar_2
     pb[7] = planar_2r_R(0.0);
     pb[8] = planar_2r_R(0.0);
     pb[9] = planar_2r_R(0.0);
+}
+
+/* the bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+ * (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 46 mul, 20 add, 0 div, calls: cos 3, sin 3.
+ */
+static inline void planar_2r_all_terms(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_params *p, planar_2r_real M[4], planar_2r_real h[2], planar_2r_real G[2], planar_2r_real J_tool[12], planar_2r_real a_tool[6])
+{
+    planar_2r_real sn_[2], cs_[2];
+    {
+        const planar_2r_real a_[2] = { q[0], q[1] };
+        planar_2r_sincos_(a_, sn_, cs_, 2);
+    }
+    const planar_2r_real c1 = cs_[0];
+    const planar_2r_real s1 = sn_[0];
+    const planar_2r_real c2 = cs_[1];
+    const planar_2r_real s2 = sn_[1];
+    const planar_2r_real t0 = p->g*s1;
+    const planar_2r_real t1 = p->g*c1;
+    const planar_2r_real t2 = qd[0]*qd[0];
+    const planar_2r_real t3 = qd[0] + qd[1];
+    const planar_2r_real t4 = t3*t3;
+    const planar_2r_real x0 = p->l2*p->m2;
+    const planar_2r_real t5 = -t4*x0;
+    const planar_2r_real t6 = c2*t1 - (-p->l1*t2 + t0)*s2;
+    const planar_2r_real x1 = p->m1 + p->m2;
+    const planar_2r_real t7 = p->l1*t1*x1;
+    const planar_2r_real t8 = t6*x0;
+    const planar_2r_real t9 = s2*t5;
+    const planar_2r_real t10 = p->l1*t9 + t7 + t8;
+    const planar_2r_real t11 = x0;
+    const planar_2r_real t12 = p->m2*p->l2*p->l2;
+    const planar_2r_real t13 = c2*t11;
+    const planar_2r_real x2 = p->l1*t13;
+    const planar_2r_real t14 = planar_2r_R(2.0)*x2 + p->l1*p->l1*x1 + t12;
+    const planar_2r_real t15 = t12 + x2;
+    const planar_2r_real c12 = planar_2r_cos(q[0] + q[1]);
+    const planar_2r_real x0_1 = p->g*p->l1*c1;
+    const planar_2r_real x1_1 = p->g*p->l2*p->m2*c12;
+    const planar_2r_real s12 = planar_2r_sin(q[0] + q[1]);
+    const planar_2r_real x0_2 = p->l2*s12;
+    const planar_2r_real x1_2 = p->l2*c12;
+    const planar_2r_real t0_1 = c1*c2 - s1*s2;
+    const planar_2r_real t1_1 = -c1*s2 - c2*s1;
+    const planar_2r_real x0_3 = p->l1*qd[0]*qd[0];
+    const planar_2r_real t3_1 = -c2*x0_3;
+    const planar_2r_real t4_1 = s2*x0_3;
+    const planar_2r_real t5_1 = p->l2*t3;
+    const planar_2r_real t6_1 = -t3*t5_1 + t3_1;
+    const planar_2r_real t7_1 = t0_1*t6_1 + t1_1*t4_1;
+    const planar_2r_real t8_1 = t0_1*t4_1 - t1_1*t6_1;
+    M[0] = t14;
+    M[1] = t15;
+    M[2] = M[1];
+    M[3] = t12;
+    h[0] = t10;
+    h[1] = t8;
+    G[0] = p->m1*x0_1 + p->m2*x0_1 + x1_1;
+    G[1] = x1_1;
+    J_tool[0] = -x0_2 - p->l1*s1;
+    J_tool[1] = -x0_2;
+    J_tool[2] = p->l1*c1 + x1_2;
+    J_tool[3] = x1_2;
+    J_tool[4] = planar_2r_R(0.0);
+    J_tool[5] = planar_2r_R(0.0);
+    J_tool[6] = planar_2r_R(0.0);
+    J_tool[7] = planar_2r_R(0.0);
+    J_tool[8] = planar_2r_R(0.0);
+    J_tool[9] = planar_2r_R(0.0);
+    J_tool[10] = planar_2r_R(1.0);
+    J_tool[11] = planar_2r_R(1.0);
+    a_tool[0] = t7_1;
+    a_tool[1] = t8_1;
+    a_tool[2] = planar_2r_R(0.0);
+    a_tool[3] = planar_2r_R(0.0);
+    a_tool[4] = planar_2r_R(0.0);
+    a_tool[5] = planar_2r_R(0.0);
 }
 
 #pragma pop_macro("g")

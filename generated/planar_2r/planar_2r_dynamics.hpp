@@ -88,6 +88,8 @@
  *                                        16 mul, 10 add, 0 div, calls: cos 2, sign 2, sin 2
  *   planar_2r::base_parameters           tau = Yb pb
  *                                        8 mul, 2 add, 0 div
+ *   planar_2r::all_terms                 (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0
+ *                                        46 mul, 20 add, 0 div, calls: cos 3, sin 3
  */
 #ifndef PLANAR_2R_DYNAMICS_HPP
 #define PLANAR_2R_DYNAMICS_HPP
@@ -95,6 +97,7 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <cstring>
 #include <limits>
 #include <tuple>
 #include <type_traits>
@@ -278,8 +281,21 @@ inline int planar_2r_finite_(const Scalar *x, int n)
     return !bad;
 }
 
-/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
- * libm's (or the scalar type's) sin and cos. */
+/* *s = sin x, *c = cos x: libm's (or the scalar type's) */
+template <typename Scalar> inline void planar_2r_sincos1_(Scalar x, Scalar *s, Scalar *c)
+{
+    *s = sin(x);
+    *c = cos(x);
+}
+
+/* every angle is in libm's range */
+template <typename Scalar> inline int planar_2r_trig_ok_(Scalar x)
+{
+    (void)x;
+    return 1;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: libm's */
 template <typename Scalar> inline void planar_2r_sincos_(const Scalar *x, Scalar *s, Scalar *c, int n)
 {
     int i;
@@ -289,40 +305,104 @@ template <typename Scalar> inline void planar_2r_sincos_(const Scalar *x, Scalar
     }
 }
 
-#ifndef PLANAR_2R_LIBM_TRIG
-/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
- * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
- * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
- * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
- * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
+#if !defined(PLANAR_2R_USE_LIBM_TRIG) && !defined(PLANAR_2R_LIBM_TRIG)
+/* *s = sin x, *c = cos x for |x| < 1e5 by a polynomial without branches: x = k pi/2 + r, k the
+ * nearest integer (by adding 1.5 * 2^52, which also leaves k in the low bits of the sum), pi/2 in
+ * three parts (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the
+ * Taylor polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value); sin x = x below 2^-27, and -0 */
+inline void planar_2r_sincos1_(double x, double *s, double *c)
+{
+    const double big = x * 0.6366197723675814 + 6755399441055744.0;  /* x / (pi/2) + 1.5 * 2^52 */
+    long long k;
+    const double kd = big - 6755399441055744.0;
+    const double t = x - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+    const double w = kd * 6.077100506303966e-11;   /* exact: the next 33 bits */
+    const double r1 = t - w;
+    const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+    const double r = r1 + e, lo = (r1 - r) + e;    /* x - k pi/2 = r + lo */
+    const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+    const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+        + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+    const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+        + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+    memcpy(&k, &big, sizeof k);  /* k + 1.5 * 2^52 in the low bits: its parity and quadrant */
+    {
+        const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+        *s = std::fabs(x) < 7.450580596923828e-09 ? x : ((k & 2) ? -sa : sa);
+        *c = ((k + 1) & 2) ? -ca : ca;
+    }
+}
+
+/* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
+inline int planar_2r_trig_ok_(double x)
+{
+    return std::fabs(x) < 1e5;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
+ * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
 inline void planar_2r_sincos_(const double *x, double *s, double *c, int n)
 {
     int i;
-    int small = 1;
+    int ok = 1;
     for (i = 0; i < n; ++i)
-        small &= std::fabs(x[i]) < 1e5;
-    if (small) {
-        for (i = 0; i < n; ++i) {
-            const double xi = x[i];
-            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
-            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
-            const double kd = k;
-            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
-            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
-            const double r1 = t - w;
-            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
-            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
-            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
-            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
-                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
-            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
-                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
-            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
-            s[i] = std::fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
-            c[i] = ((k + 1) & 2) ? -ca : ca;
-        }
+        ok &= planar_2r_trig_ok_(x[i]);
+    if (ok) {
+        for (i = 0; i < n; ++i)
+            planar_2r_sincos1_(x[i], &s[i], &c[i]);
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = std::sin(x[i]);
+        c[i] = std::cos(x[i]);
+    }
+}
+
+/* *s = sin x, *c = cos x for |x| < 1e5 by a polynomial without branches, computed in double and
+ * rounded once to float: x = k pi/2 + r (k the nearest integer by adding 1.5 * 2^52), pi/2 in
+ * three parts (Cody-Waite), |r| <= pi/4, then the Taylor polynomials of sin r (to r^13) and
+ * cos r (to r^14), truncation below 1e-13: at most 1 ulp from the exact value; sin x = x below
+ * 2^-12, and -0 */
+inline void planar_2r_sincos1_(float x, float *s, float *c)
+{
+    const double xd = (double)x;
+    const double big = xd * 0.6366197723675814 + 6755399441055744.0;
+    long long k;
+    const double kd = big - 6755399441055744.0;
+    const double r = ((xd - kd * 1.5707963267341256) - kd * 6.077100506303966e-11) - kd * 2.0222662487959506e-21;
+    const double z = r * r;
+    const double sr = r + z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+        + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * 1.6059043836821613e-10)))));
+    const double cr = 1 - 0.5 * z + z * z * (0.041666666666666664 + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09 + z * -1.1470745597729725e-11)))));
+    memcpy(&k, &big, sizeof k);
+    {
+        const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+        *s = (xd < 2.44140625e-4 && xd > -2.44140625e-4) ? x : (float)((k & 2) ? -sa : sa);
+        *c = (float)(((k + 1) & 2) ? -ca : ca);
+    }
+}
+
+/* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
+inline int planar_2r_trig_ok_(float x)
+{
+    return (double)x < 1e5 && (double)x > -1e5;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
+ * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
+inline void planar_2r_sincos_(const float *x, float *s, float *c, int n)
+{
+    int i;
+    int ok = 1;
+    for (i = 0; i < n; ++i)
+        ok &= planar_2r_trig_ok_(x[i]);
+    if (ok) {
+        for (i = 0; i < n; ++i)
+            planar_2r_sincos1_(x[i], &s[i], &c[i]);
         return;
     }
     for (i = 0; i < n; ++i) {
@@ -1224,6 +1304,82 @@ template <typename Scalar> inline void planar_2r_base_parameters(const Params<Sc
     pb[9] = planar_2r_R(0.0);
 }
 
+/* the bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+ * (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 46 mul, 20 add, 0 div, calls: cos 3, sin 3.
+ */
+template <typename Scalar> inline void planar_2r_all_terms(const Scalar q[2], const Scalar qd[2], const Params<Scalar> *p, Scalar M[4], Scalar h[2], Scalar G[2], Scalar J_tool[12], Scalar a_tool[6])
+{
+    Scalar sn_[2], cs_[2];
+    {
+        const Scalar a_[2] = { q[0], q[1] };
+        planar_2r_sincos_(a_, sn_, cs_, 2);
+    }
+    const Scalar c1 = cs_[0];
+    const Scalar s1 = sn_[0];
+    const Scalar c2 = cs_[1];
+    const Scalar s2 = sn_[1];
+    const Scalar t0 = p->g*s1;
+    const Scalar t1 = p->g*c1;
+    const Scalar t2 = qd[0]*qd[0];
+    const Scalar t3 = qd[0] + qd[1];
+    const Scalar t4 = t3*t3;
+    const Scalar x0 = p->l2*p->m2;
+    const Scalar t5 = -t4*x0;
+    const Scalar t6 = c2*t1 - (-p->l1*t2 + t0)*s2;
+    const Scalar x1 = p->m1 + p->m2;
+    const Scalar t7 = p->l1*t1*x1;
+    const Scalar t8 = t6*x0;
+    const Scalar t9 = s2*t5;
+    const Scalar t10 = p->l1*t9 + t7 + t8;
+    const Scalar t11 = x0;
+    const Scalar t12 = p->m2*p->l2*p->l2;
+    const Scalar t13 = c2*t11;
+    const Scalar x2 = p->l1*t13;
+    const Scalar t14 = planar_2r_R(2.0)*x2 + p->l1*p->l1*x1 + t12;
+    const Scalar t15 = t12 + x2;
+    const Scalar c12 = planar_2r_cos(q[0] + q[1]);
+    const Scalar x0_1 = p->g*p->l1*c1;
+    const Scalar x1_1 = p->g*p->l2*p->m2*c12;
+    const Scalar s12 = planar_2r_sin(q[0] + q[1]);
+    const Scalar x0_2 = p->l2*s12;
+    const Scalar x1_2 = p->l2*c12;
+    const Scalar t0_1 = c1*c2 - s1*s2;
+    const Scalar t1_1 = -c1*s2 - c2*s1;
+    const Scalar x0_3 = p->l1*qd[0]*qd[0];
+    const Scalar t3_1 = -c2*x0_3;
+    const Scalar t4_1 = s2*x0_3;
+    const Scalar t5_1 = p->l2*t3;
+    const Scalar t6_1 = -t3*t5_1 + t3_1;
+    const Scalar t7_1 = t0_1*t6_1 + t1_1*t4_1;
+    const Scalar t8_1 = t0_1*t4_1 - t1_1*t6_1;
+    M[0] = t14;
+    M[1] = t15;
+    M[2] = M[1];
+    M[3] = t12;
+    h[0] = t10;
+    h[1] = t8;
+    G[0] = p->m1*x0_1 + p->m2*x0_1 + x1_1;
+    G[1] = x1_1;
+    J_tool[0] = -x0_2 - p->l1*s1;
+    J_tool[1] = -x0_2;
+    J_tool[2] = p->l1*c1 + x1_2;
+    J_tool[3] = x1_2;
+    J_tool[4] = planar_2r_R(0.0);
+    J_tool[5] = planar_2r_R(0.0);
+    J_tool[6] = planar_2r_R(0.0);
+    J_tool[7] = planar_2r_R(0.0);
+    J_tool[8] = planar_2r_R(0.0);
+    J_tool[9] = planar_2r_R(0.0);
+    J_tool[10] = planar_2r_R(1.0);
+    J_tool[11] = planar_2r_R(1.0);
+    a_tool[0] = t7_1;
+    a_tool[1] = t8_1;
+    a_tool[2] = planar_2r_R(0.0);
+    a_tool[3] = planar_2r_R(0.0);
+    a_tool[4] = planar_2r_R(0.0);
+    a_tool[5] = planar_2r_R(0.0);
+}
+
 }  // namespace detail
 
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
@@ -1806,6 +1962,29 @@ inline Eigen::Matrix<Scalar, 10, 1> base_parameters(const Params<Scalar> &p = Pa
     Scalar pb_[10];
     detail::planar_2r_base_parameters(&p_, pb_);
     return Eigen::Matrix<Scalar, 10, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 10, 1>>(pb_));
+}
+
+/* the bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+ * (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 46 mul, 20 add, 0 div, calls: cos 3, sin 3.
+ */
+template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
+inline std::tuple<Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 1>, Eigen::Matrix<Scalar, 2, 1>, Eigen::Matrix<Scalar, 6, 2>, Eigen::Matrix<Scalar, 6, 1>> all_terms(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd, const Params<Scalar> &p = Params<Scalar>())
+{
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "planar_2r::all_terms: the arguments' scalar types differ");
+    planar_2r_size_ok_(q.size() == 2);
+    Eigen::Matrix<Scalar, 2, 1> q_ = q;
+    static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "planar_2r::all_terms: the arguments' scalar types differ");
+    planar_2r_size_ok_(qd.size() == 2);
+    Eigen::Matrix<Scalar, 2, 1> qd_ = qd;
+    Params<Scalar> p_ = p;
+    detail::coherent_<Scalar>({ { q_.data(), 2 }, { qd_.data(), 2 }, { &p_.l1, 1 }, { &p_.l2, 1 }, { &p_.m1, 1 }, { &p_.m2, 1 }, { &p_.g, 1 } });
+    Scalar M_[4];
+    Scalar h_[2];
+    Scalar G_[2];
+    Scalar J_tool_[12];
+    Scalar a_tool_[6];
+    detail::planar_2r_all_terms(q_.data(), qd_.data(), &p_, M_, h_, G_, J_tool_, a_tool_);
+    return std::tuple<Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 1>, Eigen::Matrix<Scalar, 2, 1>, Eigen::Matrix<Scalar, 6, 2>, Eigen::Matrix<Scalar, 6, 1>>(Eigen::Matrix<Scalar, 2, 2>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 2, Eigen::RowMajor>>(M_)), Eigen::Matrix<Scalar, 2, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 1>>(h_)), Eigen::Matrix<Scalar, 2, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 2, 1>>(G_)), Eigen::Matrix<Scalar, 6, 2>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 2, Eigen::RowMajor>>(J_tool_)), Eigen::Matrix<Scalar, 6, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 1>>(a_tool_)));
 }
 
 }  // namespace planar_2r

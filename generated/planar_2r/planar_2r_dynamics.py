@@ -77,6 +77,8 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        16 mul, 10 add, 0 div, calls: cos 2, sign 2, sin 2
   base_parameters                      tau = Yb pb
                                        8 mul, 2 add, 0 div
+  all_terms                            (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0
+                                       46 mul, 20 add, 0 div, calls: cos 3, sin 3
 """
 
 import math
@@ -100,7 +102,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-06
 
-__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients", "regressor", "base_regressor", "base_parameters", "linearize", "frame_placement", "frame_jacobian", "frame_drift"]
+__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients", "regressor", "base_regressor", "base_parameters", "all_terms", "linearize", "frame_placement", "frame_jacobian", "frame_drift"]
 
 
 def _vector(x, name, size):
@@ -1386,6 +1388,118 @@ def base_parameters(params=None):
     pb[..., 8] = 0.0
     pb[..., 9] = 0.0
     return pb
+
+
+def all_terms(q, qd, params=None):
+    """The bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+
+    (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 46 mul, 20 add, 0 div, calls: cos 3, sin 3.
+    """
+    q = _vector(q, "q", 2)
+    qd = _vector(qd, "qd", 2)
+    shape = _batch(q, qd)
+    p = _params(params)
+    p_g = p['g']
+    p_l1 = p['l1']
+    p_l2 = p['l2']
+    p_m1 = p['m1']
+    p_m2 = p['m2']
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    t0 = p_g*s1
+    t1 = p_g*c1
+    t2 = qd1*qd1
+    t3 = qd1 + qd2
+    del qd2
+    t4 = t3*t3
+    x0 = p_l2*p_m2
+    t5 = -t4*x0
+    del t4
+    t6 = c2*t1 - (-p_l1*t2 + t0)*s2
+    del t0, t2
+    x1 = p_m1 + p_m2
+    t7 = p_l1*t1*x1
+    del t1
+    t8 = t6*x0
+    del t6
+    t9 = s2*t5
+    del t5
+    t10 = p_l1*t9 + t7 + t8
+    del t7, t9
+    t11 = x0
+    del x0
+    t12 = p_m2*p_l2*p_l2
+    t13 = c2*t11
+    del t11
+    x2 = p_l1*t13
+    del t13
+    t14 = 2.0*x2 + p_l1*p_l1*x1 + t12
+    del x1
+    t15 = t12 + x2
+    del x2
+    c12 = np.cos(q1 + q2)
+    x0_1 = p_g*p_l1*c1
+    x1_1 = p_g*p_l2*p_m2*c12
+    del p_g
+    s12 = np.sin(q1 + q2)
+    del q1, q2
+    x0_2 = p_l2*s12
+    del s12
+    x1_2 = p_l2*c12
+    del c12
+    t0_1 = c1*c2 - s1*s2
+    t1_1 = -c1*s2 - c2*s1
+    x0_3 = p_l1*qd1*qd1
+    del qd1
+    t3_1 = -c2*x0_3
+    del c2
+    t4_1 = s2*x0_3
+    del s2, x0_3
+    t5_1 = p_l2*t3
+    del p_l2
+    t6_1 = -t3*t5_1 + t3_1
+    del t3, t3_1, t5_1
+    t7_1 = t0_1*t6_1 + t1_1*t4_1
+    t8_1 = t0_1*t4_1 - t1_1*t6_1
+    del t0_1, t1_1, t4_1, t6_1
+    M = np.empty(shape + (2, 2))
+    h = np.empty(shape + (2,))
+    G = np.empty(shape + (2,))
+    J_tool = np.empty(shape + (6, 2))
+    a_tool = np.empty(shape + (6,))
+    M[..., 0, 0] = t14
+    M[..., 0, 1] = t15
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = t12
+    h[..., 0] = t10
+    h[..., 1] = t8
+    G[..., 0] = p_m1*x0_1 + p_m2*x0_1 + x1_1
+    G[..., 1] = x1_1
+    J_tool[..., 0, 0] = -x0_2 - p_l1*s1
+    J_tool[..., 0, 1] = -x0_2
+    J_tool[..., 1, 0] = p_l1*c1 + x1_2
+    J_tool[..., 1, 1] = x1_2
+    J_tool[..., 2, 0] = 0.0
+    J_tool[..., 2, 1] = 0.0
+    J_tool[..., 3, 0] = 0.0
+    J_tool[..., 3, 1] = 0.0
+    J_tool[..., 4, 0] = 0.0
+    J_tool[..., 4, 1] = 0.0
+    J_tool[..., 5, 0] = 1.0
+    J_tool[..., 5, 1] = 1.0
+    a_tool[..., 0] = t7_1
+    a_tool[..., 1] = t8_1
+    a_tool[..., 2] = 0.0
+    a_tool[..., 3] = 0.0
+    a_tool[..., 4] = 0.0
+    a_tool[..., 5] = 0.0
+    return M, h, G, J_tool, a_tool
 
 
 def _frame(frame, kind):

@@ -8,7 +8,7 @@
  *   method:      newton_euler
  *   structure:   no number changed (tolerance 1e-10); joint frames: description
  *
- * C99, self-contained (math.h only), static inline, no allocation, no state.
+ * C99, self-contained (math.h and string.h only), static inline, no allocation, no state.
  * Scalar type planar_2r_steel_real is double, or float when PLANAR_2R_STEEL_USE_FLOAT is defined;
  * literals are written planar_2r_steel_R(0.5), of that type.
  * Arrays are flat; matrices are row-major. Joint variables are q1..q2
@@ -74,17 +74,25 @@
  *                                        12 mul, 10 add, 0 div, calls: cos 2, sign 2, sin 2
  *   planar_2r_steel_base_parameters      tau = Yb pb
  *                                        0 mul, 0 add, 0 div
+ *   planar_2r_steel_all_terms            (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0
+ *                                        30 mul, 17 add, 0 div, calls: cos 3, sin 3
  */
 #ifndef PLANAR_2R_STEEL_DYNAMICS_H
 #define PLANAR_2R_STEEL_DYNAMICS_H
 
 #include <math.h>
+#include <string.h>
 
 #define PLANAR_2R_STEEL_DOF 2
 #define planar_2r_steel_DOF PLANAR_2R_STEEL_DOF
 /* coordinates: q has NQ entries, qd and qdd NV (one per joint; a continuous joint is one angle) */
 #define PLANAR_2R_STEEL_NQ 2
 #define PLANAR_2R_STEEL_NV 2
+/* states per block of the batch functions (NAME_inverse_dynamics_batch, ...): 8, or 4 when
+ * defined before the include (a kernel's arrays are on the stack: lanes x its arrays) */
+#ifndef PLANAR_2R_STEEL_BATCH_LANES
+#define PLANAR_2R_STEEL_BATCH_LANES 8
+#endif
 /* initialisers of the joints' names in coordinate order and of the operational frames' names:
  * const char *joints[PLANAR_2R_STEEL_NV] = PLANAR_2R_STEEL_JOINTS; */
 #define PLANAR_2R_STEEL_JOINTS { "joint1", "joint2" }
@@ -187,57 +195,135 @@ static inline planar_2r_steel_params planar_2r_steel_params_default(void)
     return p;
 }
 
-#if !defined(PLANAR_2R_STEEL_REAL) && !defined(PLANAR_2R_STEEL_USE_FLOAT) && !defined(planar_2r_steel_USE_FLOAT) && !defined(PLANAR_2R_STEEL_LIBM_TRIG) && !defined(planar_2r_steel_LIBM_TRIG)
-/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
- * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
- * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
- * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
- * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
-static inline void planar_2r_steel_sincos_(const double *x, double *s, double *c, int n)
+#if defined(PLANAR_2R_STEEL_REAL) || defined(PLANAR_2R_STEEL_USE_LIBM_TRIG) || defined(planar_2r_steel_USE_LIBM_TRIG) || defined(PLANAR_2R_STEEL_LIBM_TRIG) || defined(planar_2r_steel_LIBM_TRIG)
+/* *s = sin x, *c = cos x: libm's (or the scalar type's) */
+static inline void planar_2r_steel_sincos1_(planar_2r_steel_real x, planar_2r_steel_real *s, planar_2r_steel_real *c)
 {
-    int i;
-    int small = 1;
-    for (i = 0; i < n; ++i)
-        small &= fabs(x[i]) < 1e5;
-    if (small) {
-        for (i = 0; i < n; ++i) {
-            const double xi = x[i];
-            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
-            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
-            const double kd = k;
-            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
-            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
-            const double r1 = t - w;
-            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
-            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
-            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
-            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
-                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
-            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
-                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
-            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
-            s[i] = fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
-            c[i] = ((k + 1) & 2) ? -ca : ca;
-        }
-        return;
-    }
-    for (i = 0; i < n; ++i) {
-        s[i] = sin(x[i]);
-        c[i] = cos(x[i]);
-    }
+    *s = planar_2r_steel_sin(x);
+    *c = planar_2r_steel_cos(x);
 }
 
-#else
-/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
- * libm's (or the scalar type's) sin and cos. */
+/* every angle is in libm's range */
+static inline int planar_2r_steel_trig_ok_(planar_2r_steel_real x)
+{
+    (void)x;
+    return 1;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: libm's */
 static inline void planar_2r_steel_sincos_(const planar_2r_steel_real *x, planar_2r_steel_real *s, planar_2r_steel_real *c, int n)
 {
     int i;
     for (i = 0; i < n; ++i) {
         s[i] = planar_2r_steel_sin(x[i]);
         c[i] = planar_2r_steel_cos(x[i]);
+    }
+}
+
+#elif defined(PLANAR_2R_STEEL_USE_FLOAT) || defined(planar_2r_steel_USE_FLOAT)
+/* *s = sin x, *c = cos x for |x| < 1e5 by a polynomial without branches, computed in double and
+ * rounded once to float: x = k pi/2 + r (k the nearest integer by adding 1.5 * 2^52), pi/2 in
+ * three parts (Cody-Waite), |r| <= pi/4, then the Taylor polynomials of sin r (to r^13) and
+ * cos r (to r^14), truncation below 1e-13: at most 1 ulp from the exact value; sin x = x below
+ * 2^-12, and -0 */
+static inline void planar_2r_steel_sincos1_(float x, float *s, float *c)
+{
+    const double xd = (double)x;
+    const double big = xd * 0.6366197723675814 + 6755399441055744.0;
+    long long k;
+    const double kd = big - 6755399441055744.0;
+    const double r = ((xd - kd * 1.5707963267341256) - kd * 6.077100506303966e-11) - kd * 2.0222662487959506e-21;
+    const double z = r * r;
+    const double sr = r + z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+        + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * 1.6059043836821613e-10)))));
+    const double cr = 1 - 0.5 * z + z * z * (0.041666666666666664 + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09 + z * -1.1470745597729725e-11)))));
+    memcpy(&k, &big, sizeof k);
+    {
+        const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+        *s = (xd < 2.44140625e-4 && xd > -2.44140625e-4) ? x : (float)((k & 2) ? -sa : sa);
+        *c = (float)(((k + 1) & 2) ? -ca : ca);
+    }
+}
+
+/* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
+static inline int planar_2r_steel_trig_ok_(float x)
+{
+    return (double)x < 1e5 && (double)x > -1e5;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
+ * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
+static inline void planar_2r_steel_sincos_(const float *x, float *s, float *c, int n)
+{
+    int i;
+    int ok = 1;
+    for (i = 0; i < n; ++i)
+        ok &= planar_2r_steel_trig_ok_(x[i]);
+    if (ok) {
+        for (i = 0; i < n; ++i)
+            planar_2r_steel_sincos1_(x[i], &s[i], &c[i]);
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sinf(x[i]);
+        c[i] = cosf(x[i]);
+    }
+}
+
+#else
+/* *s = sin x, *c = cos x for |x| < 1e5 by a polynomial without branches: x = k pi/2 + r, k the
+ * nearest integer (by adding 1.5 * 2^52, which also leaves k in the low bits of the sum), pi/2 in
+ * three parts (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the
+ * Taylor polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value); sin x = x below 2^-27, and -0 */
+static inline void planar_2r_steel_sincos1_(double x, double *s, double *c)
+{
+    const double big = x * 0.6366197723675814 + 6755399441055744.0;  /* x / (pi/2) + 1.5 * 2^52 */
+    long long k;
+    const double kd = big - 6755399441055744.0;
+    const double t = x - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+    const double w = kd * 6.077100506303966e-11;   /* exact: the next 33 bits */
+    const double r1 = t - w;
+    const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+    const double r = r1 + e, lo = (r1 - r) + e;    /* x - k pi/2 = r + lo */
+    const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+    const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+        + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+    const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+        + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+    memcpy(&k, &big, sizeof k);  /* k + 1.5 * 2^52 in the low bits: its parity and quadrant */
+    {
+        const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+        *s = fabs(x) < 7.450580596923828e-09 ? x : ((k & 2) ? -sa : sa);
+        *c = ((k + 1) & 2) ? -ca : ca;
+    }
+}
+
+/* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
+static inline int planar_2r_steel_trig_ok_(double x)
+{
+    return fabs(x) < 1e5;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
+ * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
+static inline void planar_2r_steel_sincos_(const double *x, double *s, double *c, int n)
+{
+    int i;
+    int ok = 1;
+    for (i = 0; i < n; ++i)
+        ok &= planar_2r_steel_trig_ok_(x[i]);
+    if (ok) {
+        for (i = 0; i < n; ++i)
+            planar_2r_steel_sincos1_(x[i], &s[i], &c[i]);
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
     }
 }
 
@@ -271,6 +357,95 @@ static inline void planar_2r_steel_inverse_dynamics(const planar_2r_steel_real q
     const planar_2r_steel_real t10 = t7 + t8 + t9;
     tau[0] = t10;
     tau[1] = t8;
+}
+
+/* planar_2r_steel_inverse_dynamics of PLANAR_2R_STEEL_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int planar_2r_steel_inverse_dynamics_block_(const planar_2r_steel_real *qB_, const planar_2r_steel_real *qdB_, const planar_2r_steel_real *qddB_, const planar_2r_steel_params *p, planar_2r_steel_real *tauB_, int *statusB_)
+{
+    int l, i;
+    planar_2r_steel_real qS_[2][PLANAR_2R_STEEL_BATCH_LANES];
+    planar_2r_steel_real qdS_[2][PLANAR_2R_STEEL_BATCH_LANES];
+    planar_2r_steel_real qddS_[2][PLANAR_2R_STEEL_BATCH_LANES];
+    planar_2r_steel_real tauS_[2][PLANAR_2R_STEEL_BATCH_LANES];
+    int rangeS_[PLANAR_2R_STEEL_BATCH_LANES];
+    planar_2r_steel_real aS_[2][PLANAR_2R_STEEL_BATCH_LANES], snS_[2][PLANAR_2R_STEEL_BATCH_LANES], csS_[2][PLANAR_2R_STEEL_BATCH_LANES];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qS_[i][l] = qB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qdS_[i][l] = qdB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qddS_[i][l] = qddB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const planar_2r_steel_real q[2] = { qS_[0][l], qS_[1][l] };
+        aS_[0][l] = q[0];
+        aS_[1][l] = q[1];
+    }
+    for (i = 0; i < 2; ++i)
+        for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l) {
+            planar_2r_steel_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= planar_2r_steel_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const planar_2r_steel_real q[2] = { qS_[0][l], qS_[1][l] };
+        const planar_2r_steel_real qd[2] = { qdS_[0][l], qdS_[1][l] };
+        const planar_2r_steel_real qdd[2] = { qddS_[0][l], qddS_[1][l] };
+        const planar_2r_steel_real sn_[2] = { snS_[0][l], snS_[1][l] };
+        const planar_2r_steel_real cs_[2] = { csS_[0][l], csS_[1][l] };
+        planar_2r_steel_real tau[2];
+        (void)q;
+        const planar_2r_steel_real c1 = cs_[0];
+        const planar_2r_steel_real s1 = sn_[0];
+        const planar_2r_steel_real c2 = cs_[1];
+        const planar_2r_steel_real s2 = sn_[1];
+        const planar_2r_steel_real t0 = p->g*s1;
+        const planar_2r_steel_real t1 = p->g*c1;
+        const planar_2r_steel_real t2 = qd[0]*qd[0];
+        const planar_2r_steel_real t3 = qd[0] + qd[1];
+        const planar_2r_steel_real t4 = qdd[0] + qdd[1];
+        const planar_2r_steel_real t5 = (qdd[0] + t1)*c2 - (-t2 + t0)*s2;
+        const planar_2r_steel_real t6 = t3*t3;
+        const planar_2r_steel_real t7 = planar_2r_steel_R(19.515)*t1 + planar_2r_steel_R(16.266565625)*qdd[0];
+        const planar_2r_steel_real t8 = planar_2r_steel_R(2.439375)*t5 + planar_2r_steel_R(0.8151578125)*t4;
+        const planar_2r_steel_real x0 = c2*t4 - s2*t6;
+        const planar_2r_steel_real t9 = planar_2r_steel_R(2.439375)*x0;
+        const planar_2r_steel_real t10 = t7 + t8 + t9;
+        tau[0] = t10;
+        tau[1] = t8;
+        tauS_[0][l] = tau[0];
+        tauS_[1][l] = tau[1];
+    }
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            tauB_[l * 2 + i] = tauS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd), for n states in one call: state k's arrays at q + k * 2, qd + k * 2, qdd + k * 2, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * planar_2r_steel_inverse_dynamics to rounding.
+ * PLANAR_2R_STEEL_BATCH_LANES states at a time run as one vectorised kernel (#define PLANAR_2R_STEEL_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void planar_2r_steel_inverse_dynamics_batch(int n, const planar_2r_steel_real *q, const planar_2r_steel_real *qd, const planar_2r_steel_real *qdd, const planar_2r_steel_params *p, planar_2r_steel_real *tau)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[PLANAR_2R_STEEL_BATCH_LANES];
+    for (; s + PLANAR_2R_STEEL_BATCH_LANES <= n; s += PLANAR_2R_STEEL_BATCH_LANES)
+        if (planar_2r_steel_inverse_dynamics_block_(q + s * 2, qd + s * 2, qdd + s * 2, p, tau + s * 2, status))
+            for (k = s; k < s + PLANAR_2R_STEEL_BATCH_LANES; ++k)
+planar_2r_steel_inverse_dynamics(q + k * 2, qd + k * 2, qdd + k * 2, p, tau + k * 2);
+    for (; s < n; ++s)
+planar_2r_steel_inverse_dynamics(q + s * 2, qd + s * 2, qdd + s * 2, p, tau + s * 2);
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
@@ -341,6 +516,126 @@ static inline int planar_2r_steel_forward_dynamics(const planar_2r_steel_real q[
     return 0;
 }
 
+/* planar_2r_steel_forward_dynamics of PLANAR_2R_STEEL_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int planar_2r_steel_forward_dynamics_block_(const planar_2r_steel_real *qB_, const planar_2r_steel_real *qdB_, const planar_2r_steel_real *tauB_, const planar_2r_steel_params *p, planar_2r_steel_real *qddB_, int *statusB_)
+{
+    int l, i;
+    planar_2r_steel_real qS_[2][PLANAR_2R_STEEL_BATCH_LANES];
+    planar_2r_steel_real qdS_[2][PLANAR_2R_STEEL_BATCH_LANES];
+    planar_2r_steel_real tauS_[2][PLANAR_2R_STEEL_BATCH_LANES];
+    planar_2r_steel_real qddS_[2][PLANAR_2R_STEEL_BATCH_LANES];
+    int rangeS_[PLANAR_2R_STEEL_BATCH_LANES], okS_[PLANAR_2R_STEEL_BATCH_LANES];
+    planar_2r_steel_real aS_[2][PLANAR_2R_STEEL_BATCH_LANES], snS_[2][PLANAR_2R_STEEL_BATCH_LANES], csS_[2][PLANAR_2R_STEEL_BATCH_LANES];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qS_[i][l] = qB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qdS_[i][l] = qdB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            tauS_[i][l] = tauB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const planar_2r_steel_real q[2] = { qS_[0][l], qS_[1][l] };
+        aS_[0][l] = q[0];
+        aS_[1][l] = q[1];
+    }
+    for (i = 0; i < 2; ++i)
+        for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l) {
+            planar_2r_steel_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= planar_2r_steel_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const planar_2r_steel_real q[2] = { qS_[0][l], qS_[1][l] };
+        const planar_2r_steel_real qd[2] = { qdS_[0][l], qdS_[1][l] };
+        const planar_2r_steel_real tau[2] = { tauS_[0][l], tauS_[1][l] };
+        const planar_2r_steel_real sn_[2] = { snS_[0][l], snS_[1][l] };
+        const planar_2r_steel_real cs_[2] = { csS_[0][l], csS_[1][l] };
+        planar_2r_steel_real qdd[2];
+        planar_2r_steel_real M[4];
+        planar_2r_steel_real h[2];
+        (void)q;
+        const planar_2r_steel_real c1 = cs_[0];
+        const planar_2r_steel_real s1 = sn_[0];
+        const planar_2r_steel_real c2 = cs_[1];
+        const planar_2r_steel_real s2 = sn_[1];
+        const planar_2r_steel_real t0 = p->g*s1;
+        const planar_2r_steel_real t1 = p->g*c1;
+        const planar_2r_steel_real t2 = qd[0]*qd[0];
+        const planar_2r_steel_real t3 = qd[0] + qd[1];
+        const planar_2r_steel_real t4 = t3*t3;
+        const planar_2r_steel_real t5 = c2*t1 - (-t2 + t0)*s2;
+        const planar_2r_steel_real x0 = planar_2r_steel_R(2.439375)*t5;
+        const planar_2r_steel_real t6 = -planar_2r_steel_R(2.439375)*s2*t4;
+        const planar_2r_steel_real t7 = planar_2r_steel_R(19.515)*t1 + t6 + x0;
+        const planar_2r_steel_real t8 = planar_2r_steel_R(17.0817234375) + planar_2r_steel_R(4.87875)*c2;
+        const planar_2r_steel_real t9 = planar_2r_steel_R(0.8151578125) + planar_2r_steel_R(2.439375)*c2;
+        M[0] = t8;
+        M[1] = t9;
+        M[2] = M[1];
+        M[3] = planar_2r_steel_R(0.8151578125);
+        h[0] = t7;
+        h[1] = x0;
+        {
+            const planar_2r_steel_real d0 = M[3];
+            const planar_2r_steel_real r0 = planar_2r_steel_R(1.0)/d0;
+            const planar_2r_steel_real e1_0 = M[1];
+            const planar_2r_steel_real l1_0 = e1_0*r0;
+            const planar_2r_steel_real d1 = M[0] - e1_0*l1_0;
+            const planar_2r_steel_real r1 = planar_2r_steel_R(1.0)/d1;
+            const planar_2r_steel_real z0 = tau[1] - h[1];
+            const planar_2r_steel_real z1 = tau[0] - h[0] - l1_0*z0;
+            const planar_2r_steel_real x_1 = r1*z1;
+            okS_[l] = (d0 > 0) & (d1 > 0);
+            qdd[0] = x_1;
+            qdd[1] = r0*z0 - l1_0*x_1;
+        }
+        qddS_[0][l] = qdd[0];
+        qddS_[1][l] = qdd[1];
+    }
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qddB_[l * 2 + i] = qddS_[i][l];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
+        int st = 0;
+        if (!(planar_2r_steel_finite_(qB_ + l * 2, 2) & planar_2r_steel_finite_(qdB_ + l * 2, 2) & planar_2r_steel_finite_(tauB_ + l * 2, 2)))
+            st = 2;
+        else if (!okS_[l])
+            st = 1;
+        else if (!(planar_2r_steel_finite_(qddB_ + l * 2, 2)))
+            st = 2;
+        if (st) {
+            for (i = 0; i < 2; ++i)
+                qddB_[l * 2 + i] = planar_2r_steel_nan_();
+        }
+        statusB_[l] = st;
+    }
+    return 0;
+}
+
+/* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve, for n states in one call: state k's arrays at q + k * 2, qd + k * 2, tau + k * 2, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * planar_2r_steel_forward_dynamics to rounding; status[k] is state k's return value.
+ * PLANAR_2R_STEEL_BATCH_LANES states at a time run as one vectorised kernel (#define PLANAR_2R_STEEL_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void planar_2r_steel_forward_dynamics_batch(int n, const planar_2r_steel_real *q, const planar_2r_steel_real *qd, const planar_2r_steel_real *tau, const planar_2r_steel_params *p, planar_2r_steel_real *qdd, int *status)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    for (; s + PLANAR_2R_STEEL_BATCH_LANES <= n; s += PLANAR_2R_STEEL_BATCH_LANES)
+        if (planar_2r_steel_forward_dynamics_block_(q + s * 2, qd + s * 2, tau + s * 2, p, qdd + s * 2, status + s))
+            for (k = s; k < s + PLANAR_2R_STEEL_BATCH_LANES; ++k)
+status[k] = planar_2r_steel_forward_dynamics(q + k * 2, qd + k * 2, tau + k * 2, p, qdd + k * 2);
+    for (; s < n; ++s)
+status[s] = planar_2r_steel_forward_dynamics(q + s * 2, qd + s * 2, tau + s * 2, p, qdd + s * 2);
+}
+
 /* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q).
  * (6.45)-(6.53), (6.114) differentiated; 16 mul, 10 add, 0 div, calls: cos 2, sin 2.
  */
@@ -373,6 +668,110 @@ static inline void planar_2r_steel_inverse_dynamics_derivatives(const planar_2r_
     dtau_dqd[1] = x9;
     dtau_dqd[2] = x8;
     dtau_dqd[3] = planar_2r_steel_R(0.0);
+}
+
+/* planar_2r_steel_inverse_dynamics_derivatives of PLANAR_2R_STEEL_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int planar_2r_steel_inverse_dynamics_derivatives_block_(const planar_2r_steel_real *qB_, const planar_2r_steel_real *qdB_, const planar_2r_steel_real *qddB_, const planar_2r_steel_params *p, planar_2r_steel_real *dtau_dqB_, planar_2r_steel_real *dtau_dqdB_, int *statusB_)
+{
+    int l, i;
+    planar_2r_steel_real qS_[2][PLANAR_2R_STEEL_BATCH_LANES];
+    planar_2r_steel_real qdS_[2][PLANAR_2R_STEEL_BATCH_LANES];
+    planar_2r_steel_real qddS_[2][PLANAR_2R_STEEL_BATCH_LANES];
+    planar_2r_steel_real dtau_dqS_[4][PLANAR_2R_STEEL_BATCH_LANES];
+    planar_2r_steel_real dtau_dqdS_[4][PLANAR_2R_STEEL_BATCH_LANES];
+    int rangeS_[PLANAR_2R_STEEL_BATCH_LANES];
+    planar_2r_steel_real aS_[2][PLANAR_2R_STEEL_BATCH_LANES], snS_[2][PLANAR_2R_STEEL_BATCH_LANES], csS_[2][PLANAR_2R_STEEL_BATCH_LANES];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qS_[i][l] = qB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qdS_[i][l] = qdB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qddS_[i][l] = qddB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const planar_2r_steel_real q[2] = { qS_[0][l], qS_[1][l] };
+        aS_[0][l] = q[0];
+        aS_[1][l] = q[1];
+    }
+    for (i = 0; i < 2; ++i)
+        for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l) {
+            planar_2r_steel_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= planar_2r_steel_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const planar_2r_steel_real q[2] = { qS_[0][l], qS_[1][l] };
+        const planar_2r_steel_real qd[2] = { qdS_[0][l], qdS_[1][l] };
+        const planar_2r_steel_real qdd[2] = { qddS_[0][l], qddS_[1][l] };
+        const planar_2r_steel_real sn_[2] = { snS_[0][l], snS_[1][l] };
+        const planar_2r_steel_real cs_[2] = { csS_[0][l], csS_[1][l] };
+        planar_2r_steel_real dtau_dq[4];
+        planar_2r_steel_real dtau_dqd[4];
+        (void)q;
+        const planar_2r_steel_real c1 = cs_[0];
+        const planar_2r_steel_real s1 = sn_[0];
+        const planar_2r_steel_real c2 = cs_[1];
+        const planar_2r_steel_real x3 = planar_2r_steel_R(2.439375)*c2;
+        const planar_2r_steel_real s2 = sn_[1];
+        const planar_2r_steel_real x2 = planar_2r_steel_R(2.439375)*s2;
+        const planar_2r_steel_real x7 = planar_2r_steel_R(4.87875)*s2;
+        const planar_2r_steel_real x0 = p->g*s1;
+        const planar_2r_steel_real x1 = p->g*c1;
+        const planar_2r_steel_real x4 = x0*x3 + x1*x2;
+        const planar_2r_steel_real x5 = qd[0] + qd[1];
+        const planar_2r_steel_real x6 = (qdd[0] + x1)*x2 + (-qd[0]*qd[0] + x0)*x3;
+        const planar_2r_steel_real x8 = qd[0]*x7;
+        const planar_2r_steel_real x9 = -x5*x7;
+        dtau_dq[0] = -x4 - planar_2r_steel_R(19.515)*x0;
+        dtau_dq[1] = -x6 - x5*x5*x3 - (qdd[0] + qdd[1])*x2;
+        dtau_dq[2] = -x4;
+        dtau_dq[3] = -x6;
+        dtau_dqd[0] = x8 + x9;
+        dtau_dqd[1] = x9;
+        dtau_dqd[2] = x8;
+        dtau_dqd[3] = planar_2r_steel_R(0.0);
+        dtau_dqS_[0][l] = dtau_dq[0];
+        dtau_dqS_[1][l] = dtau_dq[1];
+        dtau_dqS_[2][l] = dtau_dq[2];
+        dtau_dqS_[3][l] = dtau_dq[3];
+        dtau_dqdS_[0][l] = dtau_dqd[0];
+        dtau_dqdS_[1][l] = dtau_dqd[1];
+        dtau_dqdS_[2][l] = dtau_dqd[2];
+        dtau_dqdS_[3][l] = dtau_dqd[3];
+    }
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 4; ++i)
+            dtau_dqB_[l * 4 + i] = dtau_dqS_[i][l];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 4; ++i)
+            dtau_dqdB_[l * 4 + i] = dtau_dqdS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q), for n states in one call: state k's arrays at q + k * 2, qd + k * 2, qdd + k * 2, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * planar_2r_steel_inverse_dynamics_derivatives to rounding.
+ * PLANAR_2R_STEEL_BATCH_LANES states at a time run as one vectorised kernel (#define PLANAR_2R_STEEL_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void planar_2r_steel_inverse_dynamics_derivatives_batch(int n, const planar_2r_steel_real *q, const planar_2r_steel_real *qd, const planar_2r_steel_real *qdd, const planar_2r_steel_params *p, planar_2r_steel_real *dtau_dq, planar_2r_steel_real *dtau_dqd)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[PLANAR_2R_STEEL_BATCH_LANES];
+    for (; s + PLANAR_2R_STEEL_BATCH_LANES <= n; s += PLANAR_2R_STEEL_BATCH_LANES)
+        if (planar_2r_steel_inverse_dynamics_derivatives_block_(q + s * 2, qd + s * 2, qdd + s * 2, p, dtau_dq + s * 4, dtau_dqd + s * 4, status))
+            for (k = s; k < s + PLANAR_2R_STEEL_BATCH_LANES; ++k)
+planar_2r_steel_inverse_dynamics_derivatives(q + k * 2, qd + k * 2, qdd + k * 2, p, dtau_dq + k * 4, dtau_dqd + k * 4);
+    for (; s < n; ++s)
+planar_2r_steel_inverse_dynamics_derivatives(q + s * 2, qd + s * 2, qdd + s * 2, p, dtau_dq + s * 4, dtau_dqd + s * 4);
 }
 
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
@@ -480,6 +879,168 @@ static inline int planar_2r_steel_forward_dynamics_derivatives(const planar_2r_s
     return 0;
 }
 
+/* planar_2r_steel_forward_dynamics_derivatives of PLANAR_2R_STEEL_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int planar_2r_steel_forward_dynamics_derivatives_block_(const planar_2r_steel_real *qB_, const planar_2r_steel_real *qdB_, const planar_2r_steel_real *tauB_, const planar_2r_steel_params *p, planar_2r_steel_real *dqdd_dqB_, planar_2r_steel_real *dqdd_dqdB_, planar_2r_steel_real *MinvB_, int *statusB_)
+{
+    int l, i;
+    planar_2r_steel_real qS_[2][PLANAR_2R_STEEL_BATCH_LANES];
+    planar_2r_steel_real qdS_[2][PLANAR_2R_STEEL_BATCH_LANES];
+    planar_2r_steel_real tauS_[2][PLANAR_2R_STEEL_BATCH_LANES];
+    planar_2r_steel_real qddS_[2][PLANAR_2R_STEEL_BATCH_LANES];
+    planar_2r_steel_real MinvS_[4][PLANAR_2R_STEEL_BATCH_LANES];
+    int rangeS_[PLANAR_2R_STEEL_BATCH_LANES], okS_[PLANAR_2R_STEEL_BATCH_LANES];
+    planar_2r_steel_real qddB_[PLANAR_2R_STEEL_BATCH_LANES * 2];
+    planar_2r_steel_real aS_[2][PLANAR_2R_STEEL_BATCH_LANES], snS_[2][PLANAR_2R_STEEL_BATCH_LANES], csS_[2][PLANAR_2R_STEEL_BATCH_LANES];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qS_[i][l] = qB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qdS_[i][l] = qdB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            tauS_[i][l] = tauB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const planar_2r_steel_real q[2] = { qS_[0][l], qS_[1][l] };
+        aS_[0][l] = q[0];
+        aS_[1][l] = q[1];
+    }
+    for (i = 0; i < 2; ++i)
+        for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l) {
+            planar_2r_steel_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= planar_2r_steel_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const planar_2r_steel_real q[2] = { qS_[0][l], qS_[1][l] };
+        const planar_2r_steel_real qd[2] = { qdS_[0][l], qdS_[1][l] };
+        const planar_2r_steel_real tau[2] = { tauS_[0][l], tauS_[1][l] };
+        const planar_2r_steel_real sn_[2] = { snS_[0][l], snS_[1][l] };
+        const planar_2r_steel_real cs_[2] = { csS_[0][l], csS_[1][l] };
+        planar_2r_steel_real qdd[2];
+        planar_2r_steel_real Minv[4];
+        planar_2r_steel_real M[4];
+        planar_2r_steel_real h[2];
+        (void)q;
+        const planar_2r_steel_real c1 = cs_[0];
+        const planar_2r_steel_real s1 = sn_[0];
+        const planar_2r_steel_real c2 = cs_[1];
+        const planar_2r_steel_real s2 = sn_[1];
+        const planar_2r_steel_real t0 = p->g*s1;
+        const planar_2r_steel_real t1 = p->g*c1;
+        const planar_2r_steel_real t2 = qd[0]*qd[0];
+        const planar_2r_steel_real t3 = qd[0] + qd[1];
+        const planar_2r_steel_real t4 = t3*t3;
+        const planar_2r_steel_real t5 = c2*t1 - (-t2 + t0)*s2;
+        const planar_2r_steel_real x0 = planar_2r_steel_R(2.439375)*t5;
+        const planar_2r_steel_real t6 = -planar_2r_steel_R(2.439375)*s2*t4;
+        const planar_2r_steel_real t7 = planar_2r_steel_R(19.515)*t1 + t6 + x0;
+        const planar_2r_steel_real t8 = planar_2r_steel_R(17.0817234375) + planar_2r_steel_R(4.87875)*c2;
+        const planar_2r_steel_real t9 = planar_2r_steel_R(0.8151578125) + planar_2r_steel_R(2.439375)*c2;
+        M[0] = t8;
+        M[1] = t9;
+        M[2] = M[1];
+        M[3] = planar_2r_steel_R(0.8151578125);
+        h[0] = t7;
+        h[1] = x0;
+        {
+            const planar_2r_steel_real d0 = M[3];
+            const planar_2r_steel_real r0 = planar_2r_steel_R(1.0)/d0;
+            const planar_2r_steel_real e1_0 = M[1];
+            const planar_2r_steel_real l1_0 = e1_0*r0;
+            const planar_2r_steel_real d1 = M[0] - e1_0*l1_0;
+            const planar_2r_steel_real r1 = planar_2r_steel_R(1.0)/d1;
+            const planar_2r_steel_real z0 = tau[1] - h[1];
+            const planar_2r_steel_real z1 = tau[0] - h[0] - l1_0*z0;
+            const planar_2r_steel_real x_1 = r1*z1;
+            const planar_2r_steel_real w1_0 = -l1_0;
+            const planar_2r_steel_real v0_0 = w1_0*w1_0*r1 + r0;
+            const planar_2r_steel_real v0_1 = r1*w1_0;
+            const planar_2r_steel_real v1_1 = r1;
+            okS_[l] = (d0 > 0) & (d1 > 0);
+            qdd[0] = x_1;
+            qdd[1] = r0*z0 - l1_0*x_1;
+            Minv[0] = v1_1;
+            Minv[1] = v0_1;
+            Minv[2] = v0_1;
+            Minv[3] = v0_0;
+        }
+        qddS_[0][l] = qdd[0];
+        qddS_[1][l] = qdd[1];
+        MinvS_[0][l] = Minv[0];
+        MinvS_[1][l] = Minv[1];
+        MinvS_[2][l] = Minv[2];
+        MinvS_[3][l] = Minv[3];
+    }
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qddB_[l * 2 + i] = qddS_[i][l];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 4; ++i)
+            MinvB_[l * 4 + i] = MinvS_[i][l];
+    {  /* d tau/d x at qdd = FD(q, qd, tau) for the block, then d qdd/d x = -M^-1 d tau/d x state by state */
+        planar_2r_steel_real dtau_dq[PLANAR_2R_STEEL_BATCH_LANES * 4], dtau_dqd[PLANAR_2R_STEEL_BATCH_LANES * 4];
+        int j, k;
+        if (planar_2r_steel_inverse_dynamics_derivatives_block_(qB_, qdB_, qddB_, p, dtau_dq, dtau_dqd, statusB_))
+            return 1;
+        for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l) {
+            const planar_2r_steel_real *Minv = MinvB_ + l * 4, *gq = dtau_dq + l * 4, *gqd = dtau_dqd + l * 4;
+            planar_2r_steel_real *oq = dqdd_dqB_ + l * 4, *oqd = dqdd_dqdB_ + l * 4;
+            for (i = 0; i < 2; ++i)
+                for (j = 0; j < 2; ++j) {
+                    planar_2r_steel_real sq = 0, sqd = 0;
+                    for (k = 0; k < 2; ++k) {
+                        sq += Minv[i * 2 + k] * gq[k * 2 + j];
+                        sqd += Minv[i * 2 + k] * gqd[k * 2 + j];
+                    }
+                    oq[i * 2 + j] = -sq;
+                    oqd[i * 2 + j] = -sqd;
+                }
+        }
+    }
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
+        int st = 0;
+        if (!(planar_2r_steel_finite_(qB_ + l * 2, 2) & planar_2r_steel_finite_(qdB_ + l * 2, 2) & planar_2r_steel_finite_(tauB_ + l * 2, 2)))
+            st = 2;
+        else if (!okS_[l])
+            st = 1;
+        else if (!(planar_2r_steel_finite_(dqdd_dqB_ + l * 4, 4) & planar_2r_steel_finite_(dqdd_dqdB_ + l * 4, 4) & planar_2r_steel_finite_(MinvB_ + l * 4, 4)))
+            st = 2;
+        if (st) {
+            for (i = 0; i < 4; ++i)
+                dqdd_dqB_[l * 4 + i] = planar_2r_steel_nan_();
+            for (i = 0; i < 4; ++i)
+                dqdd_dqdB_[l * 4 + i] = planar_2r_steel_nan_();
+            for (i = 0; i < 4; ++i)
+                MinvB_[l * 4 + i] = planar_2r_steel_nan_();
+        }
+        statusB_[l] = st;
+    }
+    return 0;
+}
+
+/* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau, for n states in one call: state k's arrays at q + k * 2, qd + k * 2, tau + k * 2, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * planar_2r_steel_forward_dynamics_derivatives to rounding; status[k] is state k's return value.
+ * PLANAR_2R_STEEL_BATCH_LANES states at a time run as one vectorised kernel (#define PLANAR_2R_STEEL_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void planar_2r_steel_forward_dynamics_derivatives_batch(int n, const planar_2r_steel_real *q, const planar_2r_steel_real *qd, const planar_2r_steel_real *tau, const planar_2r_steel_params *p, planar_2r_steel_real *dqdd_dq, planar_2r_steel_real *dqdd_dqd, planar_2r_steel_real *Minv, int *status)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    for (; s + PLANAR_2R_STEEL_BATCH_LANES <= n; s += PLANAR_2R_STEEL_BATCH_LANES)
+        if (planar_2r_steel_forward_dynamics_derivatives_block_(q + s * 2, qd + s * 2, tau + s * 2, p, dqdd_dq + s * 4, dqdd_dqd + s * 4, Minv + s * 4, status + s))
+            for (k = s; k < s + PLANAR_2R_STEEL_BATCH_LANES; ++k)
+status[k] = planar_2r_steel_forward_dynamics_derivatives(q + k * 2, qd + k * 2, tau + k * 2, p, dqdd_dq + k * 4, dqdd_dqd + k * 4, Minv + k * 4);
+    for (; s < n; ++s)
+status[s] = planar_2r_steel_forward_dynamics_derivatives(q + s * 2, qd + s * 2, tau + s * 2, p, dqdd_dq + s * 4, dqdd_dqd + s * 4, Minv + s * 4);
+}
+
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
  * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 16 mul, 15 add, 0 div, calls: cos 2, sin 2.
  */
@@ -526,6 +1087,63 @@ static inline void planar_2r_steel_mass_matrix(const planar_2r_steel_real q[2], 
     M[1] = t1;
     M[2] = M[1];
     M[3] = planar_2r_steel_R(0.8151578125);
+}
+
+/* planar_2r_steel_mass_matrix of PLANAR_2R_STEEL_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int planar_2r_steel_mass_matrix_block_(const planar_2r_steel_real *qB_, const planar_2r_steel_params *p, planar_2r_steel_real *MB_, int *statusB_)
+{
+    int l, i;
+    planar_2r_steel_real qS_[2][PLANAR_2R_STEEL_BATCH_LANES];
+    planar_2r_steel_real MS_[4][PLANAR_2R_STEEL_BATCH_LANES];
+    int rangeS_[PLANAR_2R_STEEL_BATCH_LANES];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 2; ++i)
+            qS_[i][l] = qB_[l * 2 + i];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const planar_2r_steel_real q[2] = { qS_[0][l], qS_[1][l] };
+        planar_2r_steel_real M[4];
+        (void)p;
+        const planar_2r_steel_real c2 = planar_2r_steel_cos(q[1]);
+        const planar_2r_steel_real t0 = planar_2r_steel_R(17.0817234375) + planar_2r_steel_R(4.87875)*c2;
+        const planar_2r_steel_real t1 = planar_2r_steel_R(0.8151578125) + planar_2r_steel_R(2.439375)*c2;
+        M[0] = t0;
+        M[1] = t1;
+        M[2] = M[1];
+        M[3] = planar_2r_steel_R(0.8151578125);
+        MS_[0][l] = M[0];
+        MS_[1][l] = M[1];
+        MS_[2][l] = M[2];
+        MS_[3][l] = M[3];
+    }
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 4; ++i)
+            MB_[l * 4 + i] = MS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* mass matrix M(q), n x n, symmetric positive definite, for n states in one call: state k's arrays at q + k * 2, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * planar_2r_steel_mass_matrix to rounding.
+ * PLANAR_2R_STEEL_BATCH_LANES states at a time run as one vectorised kernel (#define PLANAR_2R_STEEL_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void planar_2r_steel_mass_matrix_batch(int n, const planar_2r_steel_real *q, const planar_2r_steel_params *p, planar_2r_steel_real *M)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[PLANAR_2R_STEEL_BATCH_LANES];
+    for (; s + PLANAR_2R_STEEL_BATCH_LANES <= n; s += PLANAR_2R_STEEL_BATCH_LANES)
+        if (planar_2r_steel_mass_matrix_block_(q + s * 2, p, M + s * 4, status))
+            for (k = s; k < s + PLANAR_2R_STEEL_BATCH_LANES; ++k)
+planar_2r_steel_mass_matrix(q + k * 2, p, M + k * 4);
+    for (; s < n; ++s)
+planar_2r_steel_mass_matrix(q + s * 2, p, M + s * 4);
 }
 
 /* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
@@ -1162,6 +1780,71 @@ static inline void planar_2r_steel_base_parameters(const planar_2r_steel_params 
     pb[7] = planar_2r_steel_R(0.0);
     pb[8] = planar_2r_steel_R(0.0);
     pb[9] = planar_2r_steel_R(0.0);
+}
+
+/* the bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+ * (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 30 mul, 17 add, 0 div, calls: cos 3, sin 3.
+ */
+static inline void planar_2r_steel_all_terms(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_params *p, planar_2r_steel_real M[4], planar_2r_steel_real h[2], planar_2r_steel_real G[2], planar_2r_steel_real J_tool[12], planar_2r_steel_real a_tool[6])
+{
+    planar_2r_steel_real sn_[2], cs_[2];
+    {
+        const planar_2r_steel_real a_[2] = { q[0], q[1] };
+        planar_2r_steel_sincos_(a_, sn_, cs_, 2);
+    }
+    const planar_2r_steel_real c1 = cs_[0];
+    const planar_2r_steel_real s1 = sn_[0];
+    const planar_2r_steel_real c2 = cs_[1];
+    const planar_2r_steel_real s2 = sn_[1];
+    const planar_2r_steel_real t0 = p->g*s1;
+    const planar_2r_steel_real t1 = p->g*c1;
+    const planar_2r_steel_real t2 = qd[0]*qd[0];
+    const planar_2r_steel_real t3 = qd[0] + qd[1];
+    const planar_2r_steel_real t4 = t3*t3;
+    const planar_2r_steel_real t5 = c2*t1 - (-t2 + t0)*s2;
+    const planar_2r_steel_real x0 = planar_2r_steel_R(2.439375)*t5;
+    const planar_2r_steel_real t6 = -planar_2r_steel_R(2.439375)*s2*t4;
+    const planar_2r_steel_real t7 = planar_2r_steel_R(19.515)*t1 + t6 + x0;
+    const planar_2r_steel_real t8 = planar_2r_steel_R(17.0817234375) + planar_2r_steel_R(4.87875)*c2;
+    const planar_2r_steel_real t9 = planar_2r_steel_R(0.8151578125) + planar_2r_steel_R(2.439375)*c2;
+    const planar_2r_steel_real c12 = planar_2r_steel_cos(q[0] + q[1]);
+    const planar_2r_steel_real x0_1 = planar_2r_steel_R(2.439375)*p->g*c12;
+    const planar_2r_steel_real x1 = planar_2r_steel_R(0.5)*c12;
+    const planar_2r_steel_real s12 = planar_2r_steel_sin(q[0] + q[1]);
+    const planar_2r_steel_real x0_2 = planar_2r_steel_R(0.5)*s12;
+    const planar_2r_steel_real t0_1 = c1*c2 - s1*s2;
+    const planar_2r_steel_real t1_1 = -c1*s2 - c2*s1;
+    const planar_2r_steel_real t3_1 = -c2*t2;
+    const planar_2r_steel_real t4_1 = s2*t2;
+    const planar_2r_steel_real t5_1 = -planar_2r_steel_R(0.5)*t3*t3 + t3_1;
+    const planar_2r_steel_real t6_1 = t0_1*t5_1 + t1_1*t4_1;
+    const planar_2r_steel_real t7_1 = t0_1*t4_1 - t1_1*t5_1;
+    M[0] = t8;
+    M[1] = t9;
+    M[2] = M[1];
+    M[3] = planar_2r_steel_R(0.8151578125);
+    h[0] = t7;
+    h[1] = x0;
+    G[0] = planar_2r_steel_R(19.515)*p->g*c1 + x0_1;
+    G[1] = x0_1;
+    J_tool[0] = -s1 - x0_2;
+    J_tool[1] = -x0_2;
+    J_tool[2] = c1 + x1;
+    J_tool[3] = x1;
+    J_tool[4] = planar_2r_steel_R(0.0);
+    J_tool[5] = planar_2r_steel_R(0.0);
+    J_tool[6] = planar_2r_steel_R(0.0);
+    J_tool[7] = planar_2r_steel_R(0.0);
+    J_tool[8] = planar_2r_steel_R(0.0);
+    J_tool[9] = planar_2r_steel_R(0.0);
+    J_tool[10] = planar_2r_steel_R(1.0);
+    J_tool[11] = planar_2r_steel_R(1.0);
+    a_tool[0] = t6_1;
+    a_tool[1] = t7_1;
+    a_tool[2] = planar_2r_steel_R(0.0);
+    a_tool[3] = planar_2r_steel_R(0.0);
+    a_tool[4] = planar_2r_steel_R(0.0);
+    a_tool[5] = planar_2r_steel_R(0.0);
 }
 
 #pragma pop_macro("g")

@@ -77,6 +77,8 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        12 mul, 10 add, 0 div, calls: cos 2, sign 2, sin 2
   base_parameters                      tau = Yb pb
                                        0 mul, 0 add, 0 div
+  all_terms                            (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0
+                                       30 mul, 17 add, 0 div, calls: cos 3, sin 3
 """
 
 import math
@@ -96,7 +98,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-06
 
-__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients", "regressor", "base_regressor", "base_parameters", "linearize", "frame_placement", "frame_jacobian", "frame_drift"]
+__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients", "regressor", "base_regressor", "base_parameters", "all_terms", "linearize", "frame_placement", "frame_jacobian", "frame_drift"]
 
 
 def _vector(x, name, size):
@@ -1271,6 +1273,93 @@ def base_parameters(params=None):
     pb[..., 8] = 0.0
     pb[..., 9] = 0.0
     return pb
+
+
+def all_terms(q, qd, params=None):
+    """The bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+
+    (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 30 mul, 17 add, 0 div, calls: cos 3, sin 3.
+    """
+    q = _vector(q, "q", 2)
+    qd = _vector(qd, "qd", 2)
+    shape = _batch(q, qd)
+    p = _params(params)
+    p_g = p['g']
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    t0 = p_g*s1
+    t1 = p_g*c1
+    t2 = qd1*qd1
+    t3 = qd1 + qd2
+    del qd1, qd2
+    t4 = t3*t3
+    t5 = c2*t1 - (-t2 + t0)*s2
+    del t0
+    x0 = 2.439375*t5
+    del t5
+    t6 = -2.439375*s2*t4
+    del t4
+    t7 = 19.515*t1 + t6 + x0
+    del t1, t6
+    t8 = 17.0817234375 + 4.87875*c2
+    t9 = 0.8151578125 + 2.439375*c2
+    c12 = np.cos(q1 + q2)
+    x0_1 = 2.439375*p_g*c12
+    x1 = 0.5*c12
+    del c12
+    s12 = np.sin(q1 + q2)
+    del q1, q2
+    x0_2 = 0.5*s12
+    del s12
+    t0_1 = c1*c2 - s1*s2
+    t1_1 = -c1*s2 - c2*s1
+    t3_1 = -c2*t2
+    del c2
+    t4_1 = s2*t2
+    del s2, t2
+    t5_1 = -0.5*t3*t3 + t3_1
+    del t3, t3_1
+    t6_1 = t0_1*t5_1 + t1_1*t4_1
+    t7_1 = t0_1*t4_1 - t1_1*t5_1
+    del t0_1, t1_1, t4_1, t5_1
+    M = np.empty(shape + (2, 2))
+    h = np.empty(shape + (2,))
+    G = np.empty(shape + (2,))
+    J_tool = np.empty(shape + (6, 2))
+    a_tool = np.empty(shape + (6,))
+    M[..., 0, 0] = t8
+    M[..., 0, 1] = t9
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = 0.8151578125
+    h[..., 0] = t7
+    h[..., 1] = x0
+    G[..., 0] = 19.515*p_g*c1 + x0_1
+    G[..., 1] = x0_1
+    J_tool[..., 0, 0] = -s1 - x0_2
+    J_tool[..., 0, 1] = -x0_2
+    J_tool[..., 1, 0] = c1 + x1
+    J_tool[..., 1, 1] = x1
+    J_tool[..., 2, 0] = 0.0
+    J_tool[..., 2, 1] = 0.0
+    J_tool[..., 3, 0] = 0.0
+    J_tool[..., 3, 1] = 0.0
+    J_tool[..., 4, 0] = 0.0
+    J_tool[..., 4, 1] = 0.0
+    J_tool[..., 5, 0] = 1.0
+    J_tool[..., 5, 1] = 1.0
+    a_tool[..., 0] = t6_1
+    a_tool[..., 1] = t7_1
+    a_tool[..., 2] = 0.0
+    a_tool[..., 3] = 0.0
+    a_tool[..., 4] = 0.0
+    a_tool[..., 5] = 0.0
+    return M, h, G, J_tool, a_tool
 
 
 def _frame(frame, kind):

@@ -65,6 +65,8 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        35 mul, 24 add, 0 div, calls: cos 3, sign 3, sin 3
   base_parameters                      tau = Yb pb
                                        0 mul, 0 add, 0 div
+  all_terms                            (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0
+                                       30 mul, 17 add, 0 div, calls: cos 3, sin 3
 """
 
 import math
@@ -83,7 +85,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-06
 
-__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "regressor", "base_regressor", "base_parameters", "linearize", "frame_placement", "frame_jacobian", "frame_drift"]
+__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "regressor", "base_regressor", "base_parameters", "all_terms", "linearize", "frame_placement", "frame_jacobian", "frame_drift"]
 
 
 def _vector(x, name, size):
@@ -1211,6 +1213,79 @@ def base_parameters(params=None):
     pb[..., 13] = 0.0
     pb[..., 14] = 0.0
     return pb
+
+
+def all_terms(q, qd, params=None):
+    """The bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+
+    (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 30 mul, 17 add, 0 div, calls: cos 3, sin 3.
+    """
+    q = _vector(q, "q", 3)
+    qd = _vector(qd, "qd", 3)
+    shape = _batch(q, qd)
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    c1 = np.cos(q1)
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    x1 = 0.825*s2
+    c12 = np.cos(q1 + q2)
+    x0 = 16.17*c12
+    s1 = np.sin(q1)
+    x1_1 = 0.5*c12
+    s12 = np.sin(q1 + q2)
+    del q1, q2
+    x0_1 = 0.5*s12
+    x0_2 = qd1*qd2
+    x1_2 = 0.5*qd1*qd1
+    x2 = 0.5*qd2*qd2
+    M = np.empty(shape + (3, 3))
+    h = np.empty(shape + (3,))
+    G = np.empty(shape + (3,))
+    J_tool = np.empty(shape + (6, 3))
+    a_tool = np.empty(shape + (6,))
+    M[..., 0, 0] = 2.9 + 1.65*c2
+    M[..., 0, 1] = 0.925 + 0.825*c2
+    M[..., 0, 2] = 0.1
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = 0.925
+    M[..., 1, 2] = 0.1
+    M[..., 2, 0] = M[..., 0, 2]
+    M[..., 2, 1] = M[..., 1, 2]
+    M[..., 2, 2] = 0.1
+    h[..., 0] = 38.71*c1 - qd2*qd2*x1 - 1.65*qd1*qd2*s2 + x0
+    h[..., 1] = qd1*qd1*x1 + x0
+    h[..., 2] = 0.0
+    G[..., 0] = 38.71*c1 + x0
+    G[..., 1] = x0
+    G[..., 2] = 0.0
+    J_tool[..., 0, 0] = -x0_1 - 0.5*s1
+    J_tool[..., 0, 1] = -x0_1
+    J_tool[..., 0, 2] = 0.0
+    J_tool[..., 1, 0] = 0.5*c1 + x1_1
+    J_tool[..., 1, 1] = x1_1
+    J_tool[..., 1, 2] = 0.0
+    J_tool[..., 2, 0] = 0.0
+    J_tool[..., 2, 1] = 0.0
+    J_tool[..., 2, 2] = 0.0
+    J_tool[..., 3, 0] = 0.0
+    J_tool[..., 3, 1] = 0.0
+    J_tool[..., 3, 2] = 0.0
+    J_tool[..., 4, 0] = 0.0
+    J_tool[..., 4, 1] = 0.0
+    J_tool[..., 4, 2] = 0.0
+    J_tool[..., 5, 0] = 1.0
+    J_tool[..., 5, 1] = 1.0
+    J_tool[..., 5, 2] = 1.0
+    a_tool[..., 0] = -c1*x1_2 - c12*x0_2 - c12*x1_2 - c12*x2
+    a_tool[..., 1] = -s1*x1_2 - s12*x0_2 - s12*x1_2 - s12*x2
+    a_tool[..., 2] = 0.0
+    a_tool[..., 3] = 0.0
+    a_tool[..., 4] = 0.0
+    a_tool[..., 5] = 0.0
+    return M, h, G, J_tool, a_tool
 
 
 def _frame(frame, kind):

@@ -8,7 +8,7 @@
  *   method:      newton_euler
  *   structure:   no number changed (tolerance 1e-10); joint frames: description
  *
- * C99, self-contained (math.h only), static inline, no allocation, no state.
+ * C99, self-contained (math.h and string.h only), static inline, no allocation, no state.
  * Scalar type puma560_real is double, or float when PUMA560_USE_FLOAT is defined;
  * literals are written puma560_R(0.5), of that type.
  * Arrays are flat; matrices are row-major. Joint variables are q1..q6
@@ -60,17 +60,25 @@
  *                                        531 mul, 366 add, 0 div, calls: cos 5, sign 6, sin 5
  *   puma560_base_parameters              tau = Yb pb
  *                                        0 mul, 0 add, 0 div
+ *   puma560_all_terms                    (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0
+ *                                        429 mul, 310 add, 0 div, calls: cos 6, sin 6
  */
 #ifndef PUMA560_DYNAMICS_H
 #define PUMA560_DYNAMICS_H
 
 #include <math.h>
+#include <string.h>
 
 #define PUMA560_DOF 6
 #define puma560_DOF PUMA560_DOF
 /* coordinates: q has NQ entries, qd and qdd NV (one per joint; a continuous joint is one angle) */
 #define PUMA560_NQ 6
 #define PUMA560_NV 6
+/* states per block of the batch functions (NAME_inverse_dynamics_batch, ...): 8, or 4 when
+ * defined before the include (a kernel's arrays are on the stack: lanes x its arrays) */
+#ifndef PUMA560_BATCH_LANES
+#define PUMA560_BATCH_LANES 8
+#endif
 /* initialisers of the joints' names in coordinate order and of the operational frames' names:
  * const char *joints[PUMA560_NV] = PUMA560_JOINTS; */
 #define PUMA560_JOINTS { "joint1", "joint2", "joint3", "joint4", "joint5", "joint6" }
@@ -142,57 +150,135 @@ static inline int puma560_finite_(const puma560_real *x, int n)
     return !bad;
 }
 
-#if !defined(PUMA560_REAL) && !defined(PUMA560_USE_FLOAT) && !defined(puma560_USE_FLOAT) && !defined(PUMA560_LIBM_TRIG) && !defined(puma560_LIBM_TRIG)
-/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
- * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
- * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
- * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
- * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
-static inline void puma560_sincos_(const double *x, double *s, double *c, int n)
+#if defined(PUMA560_REAL) || defined(PUMA560_USE_LIBM_TRIG) || defined(puma560_USE_LIBM_TRIG) || defined(PUMA560_LIBM_TRIG) || defined(puma560_LIBM_TRIG)
+/* *s = sin x, *c = cos x: libm's (or the scalar type's) */
+static inline void puma560_sincos1_(puma560_real x, puma560_real *s, puma560_real *c)
 {
-    int i;
-    int small = 1;
-    for (i = 0; i < n; ++i)
-        small &= fabs(x[i]) < 1e5;
-    if (small) {
-        for (i = 0; i < n; ++i) {
-            const double xi = x[i];
-            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
-            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
-            const double kd = k;
-            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
-            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
-            const double r1 = t - w;
-            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
-            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
-            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
-            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
-                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
-            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
-                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
-            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
-            s[i] = fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
-            c[i] = ((k + 1) & 2) ? -ca : ca;
-        }
-        return;
-    }
-    for (i = 0; i < n; ++i) {
-        s[i] = sin(x[i]);
-        c[i] = cos(x[i]);
-    }
+    *s = puma560_sin(x);
+    *c = puma560_cos(x);
 }
 
-#else
-/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
- * libm's (or the scalar type's) sin and cos. */
+/* every angle is in libm's range */
+static inline int puma560_trig_ok_(puma560_real x)
+{
+    (void)x;
+    return 1;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: libm's */
 static inline void puma560_sincos_(const puma560_real *x, puma560_real *s, puma560_real *c, int n)
 {
     int i;
     for (i = 0; i < n; ++i) {
         s[i] = puma560_sin(x[i]);
         c[i] = puma560_cos(x[i]);
+    }
+}
+
+#elif defined(PUMA560_USE_FLOAT) || defined(puma560_USE_FLOAT)
+/* *s = sin x, *c = cos x for |x| < 1e5 by a polynomial without branches, computed in double and
+ * rounded once to float: x = k pi/2 + r (k the nearest integer by adding 1.5 * 2^52), pi/2 in
+ * three parts (Cody-Waite), |r| <= pi/4, then the Taylor polynomials of sin r (to r^13) and
+ * cos r (to r^14), truncation below 1e-13: at most 1 ulp from the exact value; sin x = x below
+ * 2^-12, and -0 */
+static inline void puma560_sincos1_(float x, float *s, float *c)
+{
+    const double xd = (double)x;
+    const double big = xd * 0.6366197723675814 + 6755399441055744.0;
+    long long k;
+    const double kd = big - 6755399441055744.0;
+    const double r = ((xd - kd * 1.5707963267341256) - kd * 6.077100506303966e-11) - kd * 2.0222662487959506e-21;
+    const double z = r * r;
+    const double sr = r + z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+        + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * 1.6059043836821613e-10)))));
+    const double cr = 1 - 0.5 * z + z * z * (0.041666666666666664 + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09 + z * -1.1470745597729725e-11)))));
+    memcpy(&k, &big, sizeof k);
+    {
+        const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+        *s = (xd < 2.44140625e-4 && xd > -2.44140625e-4) ? x : (float)((k & 2) ? -sa : sa);
+        *c = (float)(((k + 1) & 2) ? -ca : ca);
+    }
+}
+
+/* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
+static inline int puma560_trig_ok_(float x)
+{
+    return (double)x < 1e5 && (double)x > -1e5;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
+ * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
+static inline void puma560_sincos_(const float *x, float *s, float *c, int n)
+{
+    int i;
+    int ok = 1;
+    for (i = 0; i < n; ++i)
+        ok &= puma560_trig_ok_(x[i]);
+    if (ok) {
+        for (i = 0; i < n; ++i)
+            puma560_sincos1_(x[i], &s[i], &c[i]);
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sinf(x[i]);
+        c[i] = cosf(x[i]);
+    }
+}
+
+#else
+/* *s = sin x, *c = cos x for |x| < 1e5 by a polynomial without branches: x = k pi/2 + r, k the
+ * nearest integer (by adding 1.5 * 2^52, which also leaves k in the low bits of the sum), pi/2 in
+ * three parts (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the
+ * Taylor polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value); sin x = x below 2^-27, and -0 */
+static inline void puma560_sincos1_(double x, double *s, double *c)
+{
+    const double big = x * 0.6366197723675814 + 6755399441055744.0;  /* x / (pi/2) + 1.5 * 2^52 */
+    long long k;
+    const double kd = big - 6755399441055744.0;
+    const double t = x - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+    const double w = kd * 6.077100506303966e-11;   /* exact: the next 33 bits */
+    const double r1 = t - w;
+    const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+    const double r = r1 + e, lo = (r1 - r) + e;    /* x - k pi/2 = r + lo */
+    const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+    const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+        + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+    const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+        + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+    memcpy(&k, &big, sizeof k);  /* k + 1.5 * 2^52 in the low bits: its parity and quadrant */
+    {
+        const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+        *s = fabs(x) < 7.450580596923828e-09 ? x : ((k & 2) ? -sa : sa);
+        *c = ((k + 1) & 2) ? -ca : ca;
+    }
+}
+
+/* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
+static inline int puma560_trig_ok_(double x)
+{
+    return fabs(x) < 1e5;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
+ * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
+static inline void puma560_sincos_(const double *x, double *s, double *c, int n)
+{
+    int i;
+    int ok = 1;
+    for (i = 0; i < n; ++i)
+        ok &= puma560_trig_ok_(x[i]);
+    if (ok) {
+        for (i = 0; i < n; ++i)
+            puma560_sincos1_(x[i], &s[i], &c[i]);
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
     }
 }
 
@@ -349,6 +435,225 @@ static inline void puma560_inverse_dynamics(const puma560_real q[6], const puma5
     tau[3] = t95;
     tau[4] = t90;
     tau[5] = puma560_R(4e-05)*t72;
+}
+
+/* puma560_inverse_dynamics of PUMA560_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int puma560_inverse_dynamics_block_(const puma560_real *qB_, const puma560_real *qdB_, const puma560_real *qddB_, puma560_real *tauB_, int *statusB_)
+{
+    int l, i;
+    puma560_real qS_[6][PUMA560_BATCH_LANES];
+    puma560_real qdS_[6][PUMA560_BATCH_LANES];
+    puma560_real qddS_[6][PUMA560_BATCH_LANES];
+    puma560_real tauS_[6][PUMA560_BATCH_LANES];
+    int rangeS_[PUMA560_BATCH_LANES];
+    puma560_real aS_[5][PUMA560_BATCH_LANES], snS_[5][PUMA560_BATCH_LANES], csS_[5][PUMA560_BATCH_LANES];
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qS_[i][l] = qB_[l * 6 + i];
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qdS_[i][l] = qdB_[l * 6 + i];
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qddS_[i][l] = qddB_[l * 6 + i];
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const puma560_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        aS_[0][l] = q[1];
+        aS_[1][l] = q[2];
+        aS_[2][l] = q[3];
+        aS_[3][l] = q[4];
+        aS_[4][l] = q[5];
+    }
+    for (i = 0; i < 5; ++i)
+        for (l = 0; l < PUMA560_BATCH_LANES; ++l) {
+            puma560_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= puma560_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const puma560_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        const puma560_real qd[6] = { qdS_[0][l], qdS_[1][l], qdS_[2][l], qdS_[3][l], qdS_[4][l], qdS_[5][l] };
+        const puma560_real qdd[6] = { qddS_[0][l], qddS_[1][l], qddS_[2][l], qddS_[3][l], qddS_[4][l], qddS_[5][l] };
+        const puma560_real sn_[5] = { snS_[0][l], snS_[1][l], snS_[2][l], snS_[3][l], snS_[4][l] };
+        const puma560_real cs_[5] = { csS_[0][l], csS_[1][l], csS_[2][l], csS_[3][l], csS_[4][l] };
+        puma560_real tau[6];
+        (void)q;
+        const puma560_real c2 = cs_[0];
+        const puma560_real s2 = sn_[0];
+        const puma560_real c3 = cs_[1];
+        const puma560_real s3 = sn_[1];
+        const puma560_real c4 = cs_[2];
+        const puma560_real s4 = sn_[2];
+        const puma560_real c5 = cs_[3];
+        const puma560_real s5 = sn_[3];
+        const puma560_real c6 = cs_[4];
+        const puma560_real s6 = sn_[4];
+        const puma560_real t0 = -qd[0]*s2;
+        const puma560_real t1 = -qd[0]*c2;
+        const puma560_real t2 = qd[1]*t1 - qdd[0]*s2;
+        const puma560_real x0 = qd[1]*t0;
+        const puma560_real t3 = -x0 - qdd[0]*c2;
+        const puma560_real t4 = t0*t0;
+        const puma560_real t5 = t0*t1;
+        const puma560_real t6 = x0;
+        const puma560_real t7 = t1*t1;
+        const puma560_real t8 = qd[1]*t1;
+        const puma560_real t9 = qd[1]*qd[1];
+        const puma560_real t10 = -t7 - t9;
+        const puma560_real t11 = -qdd[1] + t5;
+        const puma560_real t12 = t3 + t6;
+        const puma560_real t13 = qdd[1] + t5;
+        const puma560_real t14 = -t4 - t9;
+        const puma560_real t15 = -t2 + t8;
+        const puma560_real t16 = -t3 + t6;
+        const puma560_real t17 = t2 + t8;
+        const puma560_real t18 = -t4 - t7;
+        const puma560_real t19 = c3*t0 + s3*t1;
+        const puma560_real t20 = c3*t1 - s3*t0;
+        const puma560_real t21 = qd[1] + qd[2];
+        const puma560_real t22 = qd[2]*t20 + c3*t2 + s3*t3;
+        const puma560_real t23 = c3*t3 - qd[2]*t19 - s3*t2;
+        const puma560_real t24 = qdd[1] + qdd[2];
+        const puma560_real x1 = -puma560_R(9.81)*c2 + puma560_R(0.4318)*t13 + puma560_R(0.15005)*t15;
+        const puma560_real x2 = -puma560_R(9.81)*s2 + puma560_R(0.4318)*t10 + puma560_R(0.15005)*t12;
+        const puma560_real t25 = c3*x2 + s3*x1;
+        const puma560_real t26 = c3*x1 - s3*x2;
+        const puma560_real t27 = puma560_R(0.4318)*t16 + puma560_R(0.15005)*t18;
+        const puma560_real t28 = t19*t19;
+        const puma560_real t29 = t19*t20;
+        const puma560_real t30 = t19*t21;
+        const puma560_real t31 = t20*t20;
+        const puma560_real t32 = t20*t21;
+        const puma560_real t33 = t21*t21;
+        const puma560_real t34 = -t31 - t33;
+        const puma560_real t35 = -t24 + t29;
+        const puma560_real t36 = t23 + t30;
+        const puma560_real t37 = t24 + t29;
+        const puma560_real t38 = -t28 - t33;
+        const puma560_real t39 = -t23 + t30;
+        const puma560_real t40 = t22 + t32;
+        const puma560_real t41 = -t28 - t31;
+        const puma560_real t42 = c4*t19 - s4*t21;
+        const puma560_real t43 = -c4*t21 - s4*t19;
+        const puma560_real t44 = qd[3] + t20;
+        const puma560_real t45 = qd[3]*t43 + c4*t22 - s4*t24;
+        const puma560_real t46 = -qd[3]*t42 - c4*t24 - s4*t22;
+        const puma560_real t47 = qdd[3] + t23;
+        const puma560_real x3 = puma560_R(0.0203)*t34 + puma560_R(0.4318)*t35 + t25;
+        const puma560_real x4 = puma560_R(0.0203)*t39 + puma560_R(0.4318)*t40 + t27;
+        const puma560_real t48 = c4*x3 - s4*x4;
+        const puma560_real t49 = -c4*x4 - s4*x3;
+        const puma560_real t50 = puma560_R(0.0203)*t37 + puma560_R(0.4318)*t38 + t26;
+        const puma560_real t51 = t42*t43;
+        const puma560_real t52 = t42*t44;
+        const puma560_real t53 = t43*t44;
+        const puma560_real t54 = c5*t42 + s5*t44;
+        const puma560_real t55 = c5*t44 - s5*t42;
+        const puma560_real t56 = qd[4] - t43;
+        const puma560_real t57 = qd[4]*t55 + c5*t45 + s5*t47;
+        const puma560_real t58 = c5*t47 - qd[4]*t54 - s5*t45;
+        const puma560_real t59 = qdd[4] - t46;
+        const puma560_real t60 = c5*t48 + s5*t50;
+        const puma560_real t61 = t54*t54;
+        const puma560_real t62 = t54*t55;
+        const puma560_real t63 = t54*t56;
+        const puma560_real t64 = t55*t56;
+        const puma560_real t65 = t56*t56;
+        const puma560_real t66 = -t59 + t62;
+        const puma560_real x8 = puma560_R(0.00288)*t66;
+        const puma560_real t67 = -t61 - t65;
+        const puma560_real x7 = puma560_R(0.00288)*t67;
+        const puma560_real t68 = t57 + t64;
+        const puma560_real x9 = puma560_R(0.00288)*t68;
+        const puma560_real t69 = c6*t54 - s6*t56;
+        const puma560_real t70 = -c6*t56 - s6*t54;
+        const puma560_real t71 = qd[5] + t55;
+        const puma560_real t72 = qdd[5] + t58;
+        const puma560_real t73 = t69*t71;
+        const puma560_real x6 = puma560_R(4e-05)*t73;
+        const puma560_real t74 = t70*t71;
+        const puma560_real x5 = puma560_R(4e-05)*t74;
+        const puma560_real x10 = -t14 + t18;
+        const puma560_real t75 = -puma560_R(0.6903913435)*t13 - puma560_R(1.601861202)*t2 + puma560_R(0.0070992)*t16 + puma560_R(0.023751)*x10 + puma560_R(1.748114002)*t8;
+        const puma560_real x11 = -t18 + t10;
+        const puma560_real t76 = -puma560_R(3.349975204)*t6 - puma560_R(0.0070992)*t17 + puma560_R(0.023751)*t11 + puma560_R(0.6903913435)*x11;
+        const puma560_real x12 = -t10 + t14;
+        const puma560_real t77 = -puma560_R(37.2347379)*c2 - puma560_R(0.023751)*t12 + puma560_R(0.0070992)*x12 + puma560_R(1.024164)*s2 + puma560_R(1.601861202)*t5 + puma560_R(1.748114002)*qdd[1] + puma560_R(0.6903913435)*t15;
+        const puma560_real t78 = puma560_R(0.025375)*t34 + puma560_R(0.89133)*t35;
+        const puma560_real t79 = puma560_R(0.025375)*t37 + puma560_R(0.89133)*t38;
+        const puma560_real t80 = puma560_R(0.025375)*t39 + puma560_R(0.89133)*t40;
+        const puma560_real x13 = -t38 + t41;
+        const puma560_real t81 = puma560_R(0.0047376)*x13 + puma560_R(0.89133)*t27 + puma560_R(0.011273199)*t39 + puma560_R(0.3251198455)*t22 + puma560_R(0.3386500705)*t32;
+        const puma560_real t82 = -puma560_R(0.011273199)*t40 - puma560_R(0.013530225)*t30 - puma560_R(0.025375)*t27 + puma560_R(0.0047376)*t35;
+        const puma560_real x14 = -t34 + t38;
+        const puma560_real t83 = -puma560_R(0.3251198455)*t29 - puma560_R(0.89133)*t25 - puma560_R(0.0047376)*t36 + puma560_R(0.025375)*t26 + puma560_R(0.011273199)*x14 + puma560_R(0.3386500705)*t24;
+        const puma560_real t84 = puma560_R(0.0016)*t53 + puma560_R(0.0003)*t45;
+        const puma560_real t85 = -puma560_R(0.0003)*t51 + puma560_R(0.0016)*t47;
+        const puma560_real t86 = -puma560_R(0.00288)*t49 + puma560_R(0.00024216)*t57 + puma560_R(0.00064216)*t64;
+        const puma560_real t87 = -puma560_R(0.00024216)*t62 - puma560_R(0.00288)*t60 + puma560_R(0.00064216)*t59;
+        const puma560_real t88 = c6*x5 + s6*x6 + t86;
+        const puma560_real t89 = -puma560_R(0.0004)*t63 + puma560_R(4e-05)*t72;
+        const puma560_real t90 = c6*x6 - s6*x5 + t87;
+        const puma560_real t91 = c5*x8 - s5*x7;
+        const puma560_real t92 = c5*x7 + s5*x8;
+        const puma560_real t93 = c5*t88 - s5*t89 + t84;
+        const puma560_real t94 = -t90 - puma560_R(0.0013)*t52;
+        const puma560_real t95 = c5*t89 + s5*t88 + t85;
+        const puma560_real t96 = c4*t91 + s4*x9;
+        const puma560_real t97 = c4*x9 - s4*t91;
+        const puma560_real t98 = puma560_R(0.4318)*t97 + c4*t93 - s4*t94 + t81;
+        const puma560_real t99 = -puma560_R(0.0203)*t97 + t82 + t95;
+        const puma560_real t100 = -puma560_R(0.4318)*t96 + puma560_R(0.0203)*t92 - c4*t94 - s4*t93 + t83;
+        const puma560_real t101 = t78 + t96;
+        const puma560_real t102 = t79 + t92;
+        const puma560_real t103 = t80 + t97;
+        const puma560_real t104 = c3*t101 - s3*t102;
+        const puma560_real t105 = c3*t102 + s3*t101;
+        const puma560_real t106 = -puma560_R(0.15005)*t105 + c3*t98 - s3*t99 + t75;
+        const puma560_real t107 = -puma560_R(0.4318)*t103 + puma560_R(0.15005)*t104 + c3*t99 + s3*t98 + t76;
+        const puma560_real t108 = puma560_R(0.4318)*t105 + t100 + t77;
+        const puma560_real t109 = puma560_R(3.153542285625)*qdd[0] - c2*t107 - s2*t106;
+        tau[0] = t109;
+        tau[1] = t108;
+        tau[2] = t100;
+        tau[3] = t95;
+        tau[4] = t90;
+        tau[5] = puma560_R(4e-05)*t72;
+        tauS_[0][l] = tau[0];
+        tauS_[1][l] = tau[1];
+        tauS_[2][l] = tau[2];
+        tauS_[3][l] = tau[3];
+        tauS_[4][l] = tau[4];
+        tauS_[5][l] = tau[5];
+    }
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            tauB_[l * 6 + i] = tauS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd), for n states in one call: state k's arrays at q + k * 6, qd + k * 6, qdd + k * 6, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * puma560_inverse_dynamics to rounding.
+ * PUMA560_BATCH_LANES states at a time run as one vectorised kernel (#define PUMA560_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void puma560_inverse_dynamics_batch(int n, const puma560_real *q, const puma560_real *qd, const puma560_real *qdd, puma560_real *tau)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[PUMA560_BATCH_LANES];
+    for (; s + PUMA560_BATCH_LANES <= n; s += PUMA560_BATCH_LANES)
+        if (puma560_inverse_dynamics_block_(q + s * 6, qd + s * 6, qdd + s * 6, tau + s * 6, status))
+            for (k = s; k < s + PUMA560_BATCH_LANES; ++k)
+puma560_inverse_dynamics(q + k * 6, qd + k * 6, qdd + k * 6, tau + k * 6);
+    for (; s < n; ++s)
+puma560_inverse_dynamics(q + s * 6, qd + s * 6, qdd + s * 6, tau + s * 6);
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
@@ -757,6 +1062,473 @@ static inline int puma560_forward_dynamics(const puma560_real q[6], const puma56
         }
     }
     return 0;
+}
+
+/* puma560_forward_dynamics of PUMA560_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int puma560_forward_dynamics_block_(const puma560_real *qB_, const puma560_real *qdB_, const puma560_real *tauB_, puma560_real *qddB_, int *statusB_)
+{
+    int l, i;
+    puma560_real qS_[6][PUMA560_BATCH_LANES];
+    puma560_real qdS_[6][PUMA560_BATCH_LANES];
+    puma560_real tauS_[6][PUMA560_BATCH_LANES];
+    puma560_real qddS_[6][PUMA560_BATCH_LANES];
+    int rangeS_[PUMA560_BATCH_LANES], okS_[PUMA560_BATCH_LANES];
+    puma560_real aS_[5][PUMA560_BATCH_LANES], snS_[5][PUMA560_BATCH_LANES], csS_[5][PUMA560_BATCH_LANES];
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qS_[i][l] = qB_[l * 6 + i];
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qdS_[i][l] = qdB_[l * 6 + i];
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            tauS_[i][l] = tauB_[l * 6 + i];
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const puma560_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        aS_[0][l] = q[1];
+        aS_[1][l] = q[2];
+        aS_[2][l] = q[3];
+        aS_[3][l] = q[4];
+        aS_[4][l] = q[5];
+    }
+    for (i = 0; i < 5; ++i)
+        for (l = 0; l < PUMA560_BATCH_LANES; ++l) {
+            puma560_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= puma560_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const puma560_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        const puma560_real qd[6] = { qdS_[0][l], qdS_[1][l], qdS_[2][l], qdS_[3][l], qdS_[4][l], qdS_[5][l] };
+        const puma560_real tau[6] = { tauS_[0][l], tauS_[1][l], tauS_[2][l], tauS_[3][l], tauS_[4][l], tauS_[5][l] };
+        const puma560_real sn_[5] = { snS_[0][l], snS_[1][l], snS_[2][l], snS_[3][l], snS_[4][l] };
+        const puma560_real cs_[5] = { csS_[0][l], csS_[1][l], csS_[2][l], csS_[3][l], csS_[4][l] };
+        puma560_real qdd[6];
+        puma560_real M[36];
+        puma560_real h[6];
+        (void)q;
+        const puma560_real c2 = cs_[0];
+        const puma560_real s2 = sn_[0];
+        const puma560_real c3 = cs_[1];
+        const puma560_real s3 = sn_[1];
+        const puma560_real c4 = cs_[2];
+        const puma560_real s4 = sn_[2];
+        const puma560_real c5 = cs_[3];
+        const puma560_real x7 = puma560_R(0.00288)*c5;
+        const puma560_real x14 = puma560_R(0.002487168)*c5;
+        const puma560_real x31 = puma560_R(4e-05)*c5;
+        const puma560_real s5 = sn_[3];
+        const puma560_real x6 = puma560_R(0.00288)*s5;
+        const puma560_real x30 = puma560_R(4e-05)*s5;
+        const puma560_real c6 = cs_[4];
+        const puma560_real s6 = sn_[4];
+        const puma560_real t0 = -qd[0]*s2;
+        const puma560_real t1 = -qd[0]*c2;
+        const puma560_real t2 = t0*t0;
+        const puma560_real t3 = t0*t1;
+        const puma560_real t4 = qd[1]*t0;
+        const puma560_real t5 = t1*t1;
+        const puma560_real t6 = qd[1]*t1;
+        const puma560_real t7 = qd[1]*qd[1];
+        const puma560_real t8 = -t5 - t7;
+        const puma560_real t9 = -t2 - t7;
+        const puma560_real t10 = -t2 - t5;
+        const puma560_real t11 = c3*t0 + s3*t1;
+        const puma560_real t12 = c3*t1 - s3*t0;
+        const puma560_real t13 = qd[1] + qd[2];
+        const puma560_real t14 = t11*t11;
+        const puma560_real t15 = t11*t12;
+        const puma560_real t16 = t11*t13;
+        const puma560_real t17 = t12*t12;
+        const puma560_real t18 = t12*t13;
+        const puma560_real t19 = t13*t13;
+        const puma560_real t20 = -t17 - t19;
+        const puma560_real t21 = -t14 - t19;
+        const puma560_real t22 = -t14 - t17;
+        const puma560_real t23 = c4*t11 - s4*t13;
+        const puma560_real t24 = -c4*t13 - s4*t11;
+        const puma560_real t25 = qd[3] + t12;
+        const puma560_real t26 = t23*t24;
+        const puma560_real t27 = t23*t25;
+        const puma560_real t28 = t24*t25;
+        const puma560_real t29 = c5*t23 + s5*t25;
+        const puma560_real t30 = c5*t25 - s5*t23;
+        const puma560_real t31 = qd[4] - t24;
+        const puma560_real t32 = t29*t29;
+        const puma560_real t33 = t29*t30;
+        const puma560_real t34 = t29*t31;
+        const puma560_real t35 = t30*t31;
+        const puma560_real t36 = t31*t31;
+        const puma560_real t37 = -t32 - t36;
+        const puma560_real t38 = c6*t29 - s6*t31;
+        const puma560_real t39 = -c6*t31 - s6*t29;
+        const puma560_real t40 = qd[5] + t30;
+        const puma560_real t41 = t38*t40;
+        const puma560_real x5 = puma560_R(4e-05)*t41;
+        const puma560_real t42 = t39*t40;
+        const puma560_real x4 = puma560_R(4e-05)*t42;
+        const puma560_real t43 = qd[2]*t12 + c3*t6 - s3*t4;
+        const puma560_real t44 = -qd[2]*t11 - c3*t4 - s3*t6;
+        const puma560_real x0 = -puma560_R(9.81)*c2 + puma560_R(0.4318)*t3;
+        const puma560_real x1 = -puma560_R(9.81)*s2 + puma560_R(0.4318)*t8;
+        const puma560_real t45 = c3*x1 + s3*x0;
+        const puma560_real t46 = c3*x0 - s3*x1;
+        const puma560_real t47 = puma560_R(0.8636)*t4 + puma560_R(0.15005)*t10;
+        const puma560_real t48 = t16 + t44;
+        const puma560_real t49 = -t44 + t16;
+        const puma560_real t50 = t18 + t43;
+        const puma560_real t51 = qd[3]*t24 + c4*t43;
+        const puma560_real t52 = -qd[3]*t23 - s4*t43;
+        const puma560_real x2 = puma560_R(0.0203)*t20 + puma560_R(0.4318)*t15 + t45;
+        const puma560_real x3 = puma560_R(0.0203)*t49 + puma560_R(0.4318)*t50 + t47;
+        const puma560_real t53 = c4*x2 - s4*x3;
+        const puma560_real t54 = -c4*x3 - s4*x2;
+        const puma560_real t55 = puma560_R(0.0203)*t15 + puma560_R(0.4318)*t21 + t46;
+        const puma560_real t56 = qd[4]*t30 + c5*t51 + s5*t44;
+        const puma560_real t57 = c5*t44 - qd[4]*t29 - s5*t51;
+        const puma560_real t58 = c5*t53 + s5*t55;
+        const puma560_real t59 = t33 + t52;
+        const puma560_real t60 = t35 + t56;
+        const puma560_real x8 = puma560_R(0.00288)*t60;
+        const puma560_real x32 = -t9 + t10;
+        const puma560_real t61 = -puma560_R(0.6903913435)*t3 + puma560_R(0.0141984)*t4 + puma560_R(0.1462528)*t6 + puma560_R(0.023751)*x32;
+        const puma560_real x33 = -t10 + t8;
+        const puma560_real t62 = -puma560_R(3.349975204)*t4 - puma560_R(0.0141984)*t6 + puma560_R(0.023751)*t3 + puma560_R(0.6903913435)*x33;
+        const puma560_real x34 = -t8 + t9;
+        const puma560_real t63 = -puma560_R(37.2347379)*c2 + puma560_R(0.0070992)*x34 + puma560_R(1.024164)*s2 + puma560_R(1.601861202)*t3;
+        const puma560_real t64 = puma560_R(0.025375)*t20 + puma560_R(0.89133)*t15;
+        const puma560_real t65 = puma560_R(0.025375)*t15 + puma560_R(0.89133)*t21;
+        const puma560_real t66 = puma560_R(0.025375)*t49 + puma560_R(0.89133)*t50;
+        const puma560_real x35 = -t21 + t22;
+        const puma560_real t67 = puma560_R(0.0047376)*x35 + puma560_R(0.89133)*t47 + puma560_R(0.011273199)*t49 + puma560_R(0.3251198455)*t43 + puma560_R(0.3386500705)*t18;
+        const puma560_real t68 = -puma560_R(0.011273199)*t50 - puma560_R(0.013530225)*t16 - puma560_R(0.025375)*t47 + puma560_R(0.0047376)*t15;
+        const puma560_real x36 = -t20 + t21;
+        const puma560_real t69 = -puma560_R(0.3251198455)*t15 - puma560_R(0.89133)*t45 - puma560_R(0.0047376)*t48 + puma560_R(0.025375)*t46 + puma560_R(0.011273199)*x36;
+        const puma560_real t70 = puma560_R(0.0016)*t28 + puma560_R(0.0003)*t51;
+        const puma560_real t71 = -puma560_R(0.0003)*t26 + puma560_R(0.0016)*t44;
+        const puma560_real t72 = -puma560_R(0.00288)*t54 + puma560_R(0.00024216)*t56 + puma560_R(0.00064216)*t35;
+        const puma560_real t73 = -puma560_R(0.00064216)*t52 - puma560_R(0.00024216)*t33 - puma560_R(0.00288)*t58;
+        const puma560_real t74 = c6*x4 + s6*x5 + t72;
+        const puma560_real t75 = -puma560_R(0.0004)*t34 + puma560_R(4e-05)*t57;
+        const puma560_real t76 = c6*x5 - s6*x4 + t73;
+        const puma560_real t77 = t59*x7 - t37*x6;
+        const puma560_real t78 = t37*x7 + t59*x6;
+        const puma560_real t79 = c5*t74 - s5*t75 + t70;
+        const puma560_real t80 = -t76 - puma560_R(0.0013)*t27;
+        const puma560_real t81 = c5*t75 + s5*t74 + t71;
+        const puma560_real t82 = c4*t77 + s4*x8;
+        const puma560_real t83 = c4*x8 - s4*t77;
+        const puma560_real t84 = puma560_R(0.4318)*t83 + c4*t79 - s4*t80 + t67;
+        const puma560_real t85 = -puma560_R(0.0203)*t83 + t68 + t81;
+        const puma560_real t86 = -puma560_R(0.4318)*t82 + puma560_R(0.0203)*t78 - c4*t80 - s4*t79 + t69;
+        const puma560_real t87 = t64 + t82;
+        const puma560_real t88 = t65 + t78;
+        const puma560_real t89 = t66 + t83;
+        const puma560_real t90 = c3*t87 - s3*t88;
+        const puma560_real t91 = c3*t88 + s3*t87;
+        const puma560_real t92 = -puma560_R(0.15005)*t91 + c3*t84 - s3*t85 + t61;
+        const puma560_real t93 = -puma560_R(0.4318)*t89 + puma560_R(0.15005)*t90 + c3*t85 + s3*t84 + t62;
+        const puma560_real t94 = puma560_R(0.4318)*t91 + t63 + t86;
+        const puma560_real t95 = -c2*t93 - s2*t92;
+        const puma560_real t96 = c5 + s5;
+        const puma560_real t97 = (-s5 + c5)*t96;
+        const puma560_real x9 = puma560_R(0.00010108)*t97;
+        const puma560_real t98 = -puma560_R(1.0) + t96*t96;
+        const puma560_real x11 = puma560_R(0.00010108)*t98;
+        const puma560_real t99 = puma560_R(0.00014108) + x9;
+        const puma560_real t100 = puma560_R(0.00014108) - x9;
+        const puma560_real t101 = puma560_R(0.0003) + t99;
+        const puma560_real x10 = puma560_R(0.5)*t101;
+        const puma560_real t102 = puma560_R(0.0016) + t100;
+        const puma560_real t103 = -c4*x6;
+        const puma560_real x15 = puma560_R(0.4318)*t103;
+        const puma560_real x16 = puma560_R(0.0406)*t103;
+        const puma560_real t104 = s4*x6;
+        const puma560_real x17 = puma560_R(0.4318)*t104;
+        const puma560_real x22 = puma560_R(0.3001)*t104;
+        const puma560_real t105 = c4 + s4;
+        const puma560_real t106 = (-s4 + c4)*t105;
+        const puma560_real t107 = -puma560_R(1.0) + t105*t105;
+        const puma560_real t108 = puma560_R(0.00032108) + x10;
+        const puma560_real t109 = -puma560_R(0.00032108) + x10;
+        const puma560_real t110 = t106*t109;
+        const puma560_real t111 = t107*t109;
+        const puma560_real x12 = c4*x11;
+        const puma560_real t112 = x12;
+        const puma560_real x13 = s4*x11;
+        const puma560_real t113 = x13;
+        const puma560_real t114 = t108 + t110;
+        const puma560_real t115 = -t110 + t108;
+        const puma560_real t116 = puma560_R(0.025375) + t103;
+        const puma560_real t117 = puma560_R(0.89133) + x7;
+        const puma560_real t118 = puma560_R(0.3251198455) + t114 + x14;
+        const puma560_real x18 = puma560_R(0.5)*t118;
+        const puma560_real t119 = -puma560_R(0.011273199) - x15 - puma560_R(5.8464e-05)*c5 + t112;
+        const puma560_real t120 = -t111 - puma560_R(0.0203)*t104;
+        const puma560_real t121 = t102 + x16;
+        const puma560_real x19 = puma560_R(0.5)*t121;
+        const puma560_real t122 = -puma560_R(0.0047376) - t113 - x17;
+        const puma560_real t123 = puma560_R(0.3386500705) + t115 + x14 + x16;
+        const puma560_real t124 = c3*t116 - s3*t117;
+        const puma560_real x23 = puma560_R(0.15005)*t124;
+        const puma560_real x24 = puma560_R(0.8636)*t124;
+        const puma560_real t125 = c3*t117 + s3*t116;
+        const puma560_real x25 = puma560_R(0.15005)*t125;
+        const puma560_real t126 = c3 + s3;
+        const puma560_real t127 = (-s3 + c3)*t126;
+        const puma560_real t128 = -puma560_R(1.0) + t126*t126;
+        const puma560_real t129 = x18 + x19;
+        const puma560_real t130 = -x19 + x18;
+        const puma560_real t131 = t127*t130;
+        const puma560_real t132 = t128*t130;
+        const puma560_real t133 = t119*t127;
+        const puma560_real t134 = t119*t128;
+        const puma560_real x20 = s3*t122;
+        const puma560_real t135 = -x20 + c3*t120;
+        const puma560_real x21 = c3*t122 + s3*t120;
+        const puma560_real t136 = x21;
+        const puma560_real t137 = -t134 + t129 + t131;
+        const puma560_real t138 = t132 + t133;
+        const puma560_real t139 = -t131 + t129 + t134;
+        const puma560_real t140 = -puma560_R(1.601861202) + t137 + x22;
+        const puma560_real x26 = puma560_R(0.5)*t140;
+        const puma560_real t141 = -puma560_R(0.0070992) - puma560_R(0.4318)*t125 + t138;
+        const puma560_real t142 = -puma560_R(0.6903913435) - x17 - x23 + t135;
+        const puma560_real t143 = t139 + x22 + x24;
+        const puma560_real x27 = puma560_R(0.5)*t143;
+        const puma560_real t144 = -puma560_R(0.023751) - x25 + t136;
+        const puma560_real t145 = puma560_R(1.748114002) + t123 + x24;
+        const puma560_real t146 = c2 + s2;
+        const puma560_real t147 = (-s2 + c2)*t146;
+        const puma560_real t148 = -puma560_R(1.0) + t146*t146;
+        const puma560_real t149 = x26 + x27;
+        const puma560_real t150 = -x27 + x26;
+        const puma560_real t151 = t147*t150;
+        const puma560_real t152 = t141*t148;
+        const puma560_real t153 = c2*t144 + s2*t142;
+        const puma560_real t154 = -t151 + t149 + t152;
+        const puma560_real t155 = puma560_R(3.153542285625) + t154;
+        const puma560_real t156 = -x20 - x23 + c3*t120;
+        const puma560_real t157 = -x25 + x21;
+        const puma560_real t158 = puma560_R(0.4318)*t124 + t123;
+        const puma560_real t159 = -c2*t157 - s2*t156;
+        const puma560_real t160 = -x15 + x12;
+        const puma560_real t161 = puma560_R(0.0203)*t103 + t102;
+        const puma560_real t162 = -x13 - x17;
+        const puma560_real t163 = c3*t104;
+        const puma560_real t164 = s3*t104;
+        const puma560_real t165 = -puma560_R(0.15005)*t164 + c3*t160 - s3*t161;
+        const puma560_real t166 = puma560_R(0.15005)*t163 + c3*t161 + s3*t160 + x15;
+        const puma560_real t167 = puma560_R(0.4318)*t164 + t162;
+        const puma560_real t168 = -c2*t166 - s2*t165;
+        const puma560_real t169 = -c4*x7;
+        const puma560_real t170 = s4*x7;
+        const puma560_real x28 = puma560_R(0.4318)*t170;
+        const puma560_real x29 = puma560_R(0.0203)*t170;
+        const puma560_real t171 = puma560_R(0.00064216)*s4 + x28;
+        const puma560_real t172 = -puma560_R(0.4318)*t169 - puma560_R(5.8464e-05)*s5 + puma560_R(0.00064216)*c4;
+        const puma560_real t173 = c3*t169 + s3*x6;
+        const puma560_real t174 = s3*t169 - c3*x6;
+        const puma560_real t175 = -puma560_R(0.15005)*t174 + c3*t171 + s3*x29;
+        const puma560_real t176 = -x28 + puma560_R(0.15005)*t173 + s3*t171 - c3*x29;
+        const puma560_real t177 = puma560_R(0.4318)*t174 + t172;
+        const puma560_real t178 = -c2*t176 - s2*t175;
+        const puma560_real t179 = -c4*x30;
+        const puma560_real t180 = s4*x30;
+        const puma560_real t181 = c3*t179 - s3*x31;
+        const puma560_real t182 = c3*x31 + s3*t179;
+        const puma560_real t183 = -c2*t182 - s2*t181;
+        M[0] = t155;
+        M[1] = -t153;
+        M[2] = t159;
+        M[3] = t168;
+        M[4] = t178;
+        M[5] = t183;
+        M[6] = M[1];
+        M[7] = t145;
+        M[8] = t158;
+        M[9] = t167;
+        M[10] = t177;
+        M[11] = t180;
+        M[12] = M[2];
+        M[13] = M[8];
+        M[14] = t123;
+        M[15] = t162;
+        M[16] = t172;
+        M[17] = t180;
+        M[18] = M[3];
+        M[19] = M[9];
+        M[20] = M[15];
+        M[21] = t102;
+        M[22] = puma560_R(0.0);
+        M[23] = x31;
+        M[24] = M[4];
+        M[25] = M[10];
+        M[26] = M[16];
+        M[27] = M[22];
+        M[28] = puma560_R(0.00064216);
+        M[29] = puma560_R(0.0);
+        M[30] = M[5];
+        M[31] = M[11];
+        M[32] = M[17];
+        M[33] = M[23];
+        M[34] = M[29];
+        M[35] = puma560_R(4e-05);
+        h[0] = t95;
+        h[1] = t94;
+        h[2] = t86;
+        h[3] = t81;
+        h[4] = t76;
+        h[5] = puma560_R(4e-05)*t57;
+        {
+            const puma560_real d0 = M[35];
+            const puma560_real r0 = puma560_R(1.0)/d0;
+            const puma560_real e1_0 = M[29];
+            const puma560_real l1_0 = e1_0*r0;
+            const puma560_real e2_0 = M[23];
+            const puma560_real l2_0 = e2_0*r0;
+            const puma560_real e3_0 = M[17];
+            const puma560_real l3_0 = e3_0*r0;
+            const puma560_real e4_0 = M[11];
+            const puma560_real l4_0 = e4_0*r0;
+            const puma560_real e5_0 = M[5];
+            const puma560_real l5_0 = e5_0*r0;
+            const puma560_real d1 = M[28] - e1_0*l1_0;
+            const puma560_real r1 = puma560_R(1.0)/d1;
+            const puma560_real e2_1 = M[22] - e1_0*l2_0;
+            const puma560_real l2_1 = e2_1*r1;
+            const puma560_real e3_1 = M[16] - e1_0*l3_0;
+            const puma560_real l3_1 = e3_1*r1;
+            const puma560_real e4_1 = M[10] - e1_0*l4_0;
+            const puma560_real l4_1 = e4_1*r1;
+            const puma560_real e5_1 = M[4] - e1_0*l5_0;
+            const puma560_real l5_1 = e5_1*r1;
+            const puma560_real d2_s1 = M[21] - e2_0*l2_0;
+            const puma560_real d2 = -e2_1*l2_1 + d2_s1;
+            const puma560_real r2 = puma560_R(1.0)/d2;
+            const puma560_real e3_2_s1 = M[15] - e2_0*l3_0;
+            const puma560_real e3_2 = -e2_1*l3_1 + e3_2_s1;
+            const puma560_real l3_2 = e3_2*r2;
+            const puma560_real e4_2_s1 = M[9] - e2_0*l4_0;
+            const puma560_real e4_2 = -e2_1*l4_1 + e4_2_s1;
+            const puma560_real l4_2 = e4_2*r2;
+            const puma560_real e5_2_s1 = M[3] - e2_0*l5_0;
+            const puma560_real e5_2 = -e2_1*l5_1 + e5_2_s1;
+            const puma560_real l5_2 = e5_2*r2;
+            const puma560_real d3_s1 = M[14] - e3_0*l3_0;
+            const puma560_real d3_s2 = -e3_1*l3_1 + d3_s1;
+            const puma560_real d3 = -e3_2*l3_2 + d3_s2;
+            const puma560_real r3 = puma560_R(1.0)/d3;
+            const puma560_real e4_3_s1 = M[8] - e3_0*l4_0;
+            const puma560_real e4_3_s2 = -e3_1*l4_1 + e4_3_s1;
+            const puma560_real e4_3 = -e3_2*l4_2 + e4_3_s2;
+            const puma560_real l4_3 = e4_3*r3;
+            const puma560_real e5_3_s1 = M[2] - e3_0*l5_0;
+            const puma560_real e5_3_s2 = -e3_1*l5_1 + e5_3_s1;
+            const puma560_real e5_3 = -e3_2*l5_2 + e5_3_s2;
+            const puma560_real l5_3 = e5_3*r3;
+            const puma560_real d4_s1 = M[7] - e4_0*l4_0;
+            const puma560_real d4_s2 = -e4_1*l4_1 + d4_s1;
+            const puma560_real d4_s3 = -e4_2*l4_2 + d4_s2;
+            const puma560_real d4 = -e4_3*l4_3 + d4_s3;
+            const puma560_real r4 = puma560_R(1.0)/d4;
+            const puma560_real e5_4_s1 = M[1] - e4_0*l5_0;
+            const puma560_real e5_4_s2 = -e4_1*l5_1 + e5_4_s1;
+            const puma560_real e5_4_s3 = -e4_2*l5_2 + e5_4_s2;
+            const puma560_real e5_4 = -e4_3*l5_3 + e5_4_s3;
+            const puma560_real l5_4 = e5_4*r4;
+            const puma560_real d5_s1 = M[0] - e5_0*l5_0;
+            const puma560_real d5_s2 = -e5_1*l5_1 + d5_s1;
+            const puma560_real d5_s3 = -e5_2*l5_2 + d5_s2;
+            const puma560_real d5_s4 = -e5_3*l5_3 + d5_s3;
+            const puma560_real d5 = -e5_4*l5_4 + d5_s4;
+            const puma560_real r5 = puma560_R(1.0)/d5;
+            const puma560_real z0 = tau[5] - h[5];
+            const puma560_real z1 = tau[4] - h[4] - l1_0*z0;
+            const puma560_real z2_s1 = tau[3] - h[3] - l2_0*z0;
+            const puma560_real z2 = -l2_1*z1 + z2_s1;
+            const puma560_real z3_s1 = tau[2] - h[2] - l3_0*z0;
+            const puma560_real z3_s2 = -l3_1*z1 + z3_s1;
+            const puma560_real z3 = -l3_2*z2 + z3_s2;
+            const puma560_real z4_s1 = tau[1] - h[1] - l4_0*z0;
+            const puma560_real z4_s2 = -l4_1*z1 + z4_s1;
+            const puma560_real z4_s3 = -l4_2*z2 + z4_s2;
+            const puma560_real z4 = -l4_3*z3 + z4_s3;
+            const puma560_real z5_s1 = tau[0] - h[0] - l5_0*z0;
+            const puma560_real z5_s2 = -l5_1*z1 + z5_s1;
+            const puma560_real z5_s3 = -l5_2*z2 + z5_s2;
+            const puma560_real z5_s4 = -l5_3*z3 + z5_s3;
+            const puma560_real z5 = -l5_4*z4 + z5_s4;
+            const puma560_real x_5 = r5*z5;
+            const puma560_real x_4 = r4*z4 - l5_4*x_5;
+            const puma560_real x_3_s1 = r3*z3 - l5_3*x_5;
+            const puma560_real x_3 = -l4_3*x_4 + x_3_s1;
+            const puma560_real x_2_s1 = r2*z2 - l5_2*x_5;
+            const puma560_real x_2_s2 = -l4_2*x_4 + x_2_s1;
+            const puma560_real x_2 = -l3_2*x_3 + x_2_s2;
+            const puma560_real x_1_s1 = r1*z1 - l5_1*x_5;
+            const puma560_real x_1_s2 = -l4_1*x_4 + x_1_s1;
+            const puma560_real x_1_s3 = -l3_1*x_3 + x_1_s2;
+            const puma560_real x_1 = -l2_1*x_2 + x_1_s3;
+            const puma560_real x_0_s1 = r0*z0 - l5_0*x_5;
+            const puma560_real x_0_s2 = -l4_0*x_4 + x_0_s1;
+            const puma560_real x_0_s3 = -l3_0*x_3 + x_0_s2;
+            const puma560_real x_0_s4 = -l2_0*x_2 + x_0_s3;
+            okS_[l] = (d0 > 0) & (d1 > 0) & (d2 > 0) & (d3 > 0) & (d4 > 0) & (d5 > 0);
+            qdd[0] = x_5;
+            qdd[1] = x_4;
+            qdd[2] = x_3;
+            qdd[3] = x_2;
+            qdd[4] = x_1;
+            qdd[5] = -l1_0*x_1 + x_0_s4;
+        }
+        qddS_[0][l] = qdd[0];
+        qddS_[1][l] = qdd[1];
+        qddS_[2][l] = qdd[2];
+        qddS_[3][l] = qdd[3];
+        qddS_[4][l] = qdd[4];
+        qddS_[5][l] = qdd[5];
+    }
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qddB_[l * 6 + i] = qddS_[i][l];
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
+        int st = 0;
+        if (!(puma560_finite_(qB_ + l * 6, 6) & puma560_finite_(qdB_ + l * 6, 6) & puma560_finite_(tauB_ + l * 6, 6)))
+            st = 2;
+        else if (!okS_[l])
+            st = 1;
+        else if (!(puma560_finite_(qddB_ + l * 6, 6)))
+            st = 2;
+        if (st) {
+            for (i = 0; i < 6; ++i)
+                qddB_[l * 6 + i] = puma560_nan_();
+        }
+        statusB_[l] = st;
+    }
+    return 0;
+}
+
+/* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve, for n states in one call: state k's arrays at q + k * 6, qd + k * 6, tau + k * 6, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * puma560_forward_dynamics to rounding; status[k] is state k's return value.
+ * PUMA560_BATCH_LANES states at a time run as one vectorised kernel (#define PUMA560_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void puma560_forward_dynamics_batch(int n, const puma560_real *q, const puma560_real *qd, const puma560_real *tau, puma560_real *qdd, int *status)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    for (; s + PUMA560_BATCH_LANES <= n; s += PUMA560_BATCH_LANES)
+        if (puma560_forward_dynamics_block_(q + s * 6, qd + s * 6, tau + s * 6, qdd + s * 6, status + s))
+            for (k = s; k < s + PUMA560_BATCH_LANES; ++k)
+status[k] = puma560_forward_dynamics(q + k * 6, qd + k * 6, tau + k * 6, qdd + k * 6);
+    for (; s < n; ++s)
+status[s] = puma560_forward_dynamics(q + s * 6, qd + s * 6, tau + s * 6, qdd + s * 6);
 }
 
 /* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q).
@@ -1487,6 +2259,871 @@ static inline void puma560_inverse_dynamics_derivatives(const puma560_real q[6],
     dtau_dqd[35] = puma560_R(0.0);
 }
 
+/* puma560_inverse_dynamics_derivatives of PUMA560_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int puma560_inverse_dynamics_derivatives_block_(const puma560_real *qB_, const puma560_real *qdB_, const puma560_real *qddB_, puma560_real *dtau_dqB_, puma560_real *dtau_dqdB_, int *statusB_)
+{
+    int l, i;
+    puma560_real qS_[6][PUMA560_BATCH_LANES];
+    puma560_real qdS_[6][PUMA560_BATCH_LANES];
+    puma560_real qddS_[6][PUMA560_BATCH_LANES];
+    puma560_real dtau_dqS_[36][PUMA560_BATCH_LANES];
+    puma560_real dtau_dqdS_[36][PUMA560_BATCH_LANES];
+    int rangeS_[PUMA560_BATCH_LANES];
+    puma560_real aS_[5][PUMA560_BATCH_LANES], snS_[5][PUMA560_BATCH_LANES], csS_[5][PUMA560_BATCH_LANES];
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qS_[i][l] = qB_[l * 6 + i];
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qdS_[i][l] = qdB_[l * 6 + i];
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qddS_[i][l] = qddB_[l * 6 + i];
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const puma560_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        aS_[0][l] = q[1];
+        aS_[1][l] = q[2];
+        aS_[2][l] = q[3];
+        aS_[3][l] = q[4];
+        aS_[4][l] = q[5];
+    }
+    for (i = 0; i < 5; ++i)
+        for (l = 0; l < PUMA560_BATCH_LANES; ++l) {
+            puma560_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= puma560_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const puma560_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        const puma560_real qd[6] = { qdS_[0][l], qdS_[1][l], qdS_[2][l], qdS_[3][l], qdS_[4][l], qdS_[5][l] };
+        const puma560_real qdd[6] = { qddS_[0][l], qddS_[1][l], qddS_[2][l], qddS_[3][l], qddS_[4][l], qddS_[5][l] };
+        const puma560_real sn_[5] = { snS_[0][l], snS_[1][l], snS_[2][l], snS_[3][l], snS_[4][l] };
+        const puma560_real cs_[5] = { csS_[0][l], csS_[1][l], csS_[2][l], csS_[3][l], csS_[4][l] };
+        puma560_real dtau_dq[36];
+        puma560_real dtau_dqd[36];
+        (void)q;
+        const puma560_real x81 = puma560_R(0.8636)*qd[1];
+        const puma560_real c2 = cs_[0];
+        const puma560_real s2 = sn_[0];
+        const puma560_real x6 = puma560_R(9.81)*s2;
+        const puma560_real c3 = cs_[1];
+        const puma560_real x37 = puma560_R(0.4318)*c3;
+        const puma560_real s3 = sn_[1];
+        const puma560_real c4 = cs_[2];
+        const puma560_real s4 = sn_[2];
+        const puma560_real c5 = cs_[3];
+        const puma560_real x124 = puma560_R(0.00288)*c5;
+        const puma560_real s5 = sn_[3];
+        const puma560_real x125 = puma560_R(0.00288)*s5;
+        const puma560_real c6 = cs_[4];
+        const puma560_real s6 = sn_[4];
+        const puma560_real t0 = -qd[0]*s2;
+        const puma560_real t1 = -qd[0]*c2;
+        const puma560_real t2 = qd[1]*t1 - qdd[0]*s2;
+        const puma560_real x0 = qd[1]*t0;
+        const puma560_real t3 = -x0 - qdd[0]*c2;
+        const puma560_real x1 = t0*t0;
+        const puma560_real t4 = x1;
+        const puma560_real x2 = t0*t1;
+        const puma560_real t197 = puma560_R(2.0)*x2;
+        const puma560_real t5 = x2;
+        const puma560_real t6 = x0;
+        const puma560_real x3 = t1*t1;
+        const puma560_real t7 = x3;
+        const puma560_real t8 = qd[1]*t1;
+        const puma560_real t9 = qd[1]*qd[1];
+        const puma560_real t10 = -t7 - t9;
+        const puma560_real t11 = -qdd[1] + t5;
+        const puma560_real t12 = t3 + t6;
+        const puma560_real x7 = puma560_R(0.15005)*t12;
+        const puma560_real t13 = qdd[1] + t5;
+        const puma560_real t14 = -t4 - t9;
+        const puma560_real t15 = -t2 + t8;
+        const puma560_real t16 = -t3 + t6;
+        const puma560_real t17 = t2 + t8;
+        const puma560_real x17 = puma560_R(0.0070992)*t17;
+        const puma560_real t18 = -t4 - t7;
+        const puma560_real t19 = c3*t0 + s3*t1;
+        const puma560_real t20 = c3*t1 - s3*t0;
+        const puma560_real t21 = qd[1] + qd[2];
+        const puma560_real x85 = puma560_R(0.8636)*t21;
+        const puma560_real t22 = qd[2]*t20 + c3*t2 + s3*t3;
+        const puma560_real t23 = c3*t3 - qd[2]*t19 - s3*t2;
+        const puma560_real t24 = qdd[1] + qdd[2];
+        const puma560_real x4 = -puma560_R(9.81)*c2 + puma560_R(0.15005)*t15;
+        const puma560_real x5 = puma560_R(0.4318)*t13 + x4;
+        const puma560_real x8 = -x6 + puma560_R(0.4318)*t10 + x7;
+        const puma560_real t25 = c3*x8 + s3*x5;
+        const puma560_real t26 = c3*x5 - s3*x8;
+        const puma560_real t27 = puma560_R(0.4318)*t16 + puma560_R(0.15005)*t18;
+        const puma560_real x9 = t19*t19;
+        const puma560_real t28 = x9;
+        const puma560_real x10 = t19*t20;
+        const puma560_real t201 = puma560_R(2.0)*x10;
+        const puma560_real x56 = puma560_R(0.4318)*t201;
+        const puma560_real t29 = x10;
+        const puma560_real t30 = t19*t21;
+        const puma560_real x11 = t20*t20;
+        const puma560_real t31 = x11;
+        const puma560_real t32 = t20*t21;
+        const puma560_real x60 = puma560_R(0.013530225)*t32;
+        const puma560_real t33 = t21*t21;
+        const puma560_real t34 = -t31 - t33;
+        const puma560_real t35 = -t24 + t29;
+        const puma560_real t36 = t24 + t29;
+        const puma560_real t37 = -t28 - t33;
+        const puma560_real t38 = -t22 + t32;
+        const puma560_real t39 = -t23 + t30;
+        const puma560_real x18 = puma560_R(0.011273199)*t39;
+        const puma560_real x54 = puma560_R(0.4318)*t39;
+        const puma560_real t40 = t22 + t32;
+        const puma560_real x19 = puma560_R(0.011273199)*t40;
+        const puma560_real t41 = -t28 - t31;
+        const puma560_real t42 = c4*t19 - s4*t21;
+        const puma560_real x12 = c4*t21;
+        const puma560_real t43 = -x12 - s4*t19;
+        const puma560_real t44 = qd[3] + t20;
+        const puma560_real t45 = qd[3]*t43 + c4*t22 - s4*t24;
+        const puma560_real t46 = -qd[3]*t42 - c4*t24 - s4*t22;
+        const puma560_real t47 = qdd[3] + t23;
+        const puma560_real x13 = puma560_R(0.0203)*t34 + puma560_R(0.4318)*t35 + t25;
+        const puma560_real x14 = puma560_R(0.0203)*t39 + puma560_R(0.4318)*t40 + t27;
+        const puma560_real t48 = c4*x13 - s4*x14;
+        const puma560_real t49 = -c4*x14 - s4*x13;
+        const puma560_real t50 = puma560_R(0.0203)*t36 + puma560_R(0.4318)*t37 + t26;
+        const puma560_real t51 = t42*t43;
+        const puma560_real t52 = t42*t44;
+        const puma560_real t53 = t43*t44;
+        const puma560_real t54 = c5*t42 + s5*t44;
+        const puma560_real x40 = puma560_R(2.0)*t54;
+        const puma560_real t55 = c5*t44 - s5*t42;
+        const puma560_real t56 = qd[4] - t43;
+        const puma560_real x41 = puma560_R(2.0)*t56;
+        const puma560_real t57 = qd[4]*t55 + c5*t45 + s5*t47;
+        const puma560_real x130 = puma560_R(4e-05)*t57;
+        const puma560_real t58 = c5*t47 - qd[4]*t54 - s5*t45;
+        const puma560_real t59 = qdd[4] - t46;
+        const puma560_real t60 = c5*t48 + s5*t50;
+        const puma560_real t61 = c5*t50 - s5*t48;
+        const puma560_real x15 = t54*t54;
+        const puma560_real t62 = x15;
+        const puma560_real x16 = t54*t55;
+        const puma560_real t433 = puma560_R(2.0)*x16;
+        const puma560_real t63 = x16;
+        const puma560_real t64 = t54*t56;
+        const puma560_real t65 = t55*t56;
+        const puma560_real t66 = t56*t56;
+        const puma560_real t67 = -t59 + t63;
+        const puma560_real x24 = puma560_R(0.00288)*t67;
+        const puma560_real t68 = -t62 - t66;
+        const puma560_real x22 = puma560_R(0.00288)*t68;
+        const puma560_real t69 = -t58 + t64;
+        const puma560_real x131 = puma560_R(0.00288)*t69;
+        const puma560_real t70 = t57 + t65;
+        const puma560_real x29 = puma560_R(0.00288)*t70;
+        const puma560_real t71 = c6*t54 - s6*t56;
+        const puma560_real x137 = puma560_R(4e-05)*t71;
+        const puma560_real t72 = -c6*t56 - s6*t54;
+        const puma560_real x136 = puma560_R(4e-05)*t72;
+        const puma560_real t73 = qd[5] + t55;
+        const puma560_real t74 = qdd[5] + t58;
+        const puma560_real t75 = t71*t73;
+        const puma560_real x21 = puma560_R(4e-05)*t75;
+        const puma560_real t76 = t72*t73;
+        const puma560_real x20 = puma560_R(4e-05)*t76;
+        const puma560_real x138 = -t14 + t18;
+        const puma560_real t77 = -puma560_R(0.6903913435)*t13 - puma560_R(1.601861202)*t2 + puma560_R(0.0070992)*t16 + puma560_R(0.023751)*x138 + puma560_R(1.748114002)*t8;
+        const puma560_real x139 = -t18 + t10;
+        const puma560_real t78 = -x17 - puma560_R(3.349975204)*t6 + puma560_R(0.023751)*t11 + puma560_R(0.6903913435)*x139;
+        const puma560_real t79 = puma560_R(0.025375)*t34 + puma560_R(0.89133)*t35;
+        const puma560_real t80 = puma560_R(0.025375)*t36 + puma560_R(0.89133)*t37;
+        const puma560_real t81 = puma560_R(0.025375)*t39 + puma560_R(0.89133)*t40;
+        const puma560_real x140 = -t37 + t41;
+        const puma560_real t82 = puma560_R(0.0047376)*x140 + puma560_R(0.89133)*t27 + puma560_R(0.3251198455)*t22 + puma560_R(0.3386500705)*t32 + x18;
+        const puma560_real t83 = -x19 - puma560_R(0.013530225)*t30 - puma560_R(0.025375)*t27 + puma560_R(0.0047376)*t35;
+        const puma560_real t84 = puma560_R(0.0016)*t53 + puma560_R(0.0003)*t45;
+        const puma560_real t85 = -puma560_R(0.0003)*t51 + puma560_R(0.0016)*t47;
+        const puma560_real t86 = -puma560_R(0.00288)*t49 + puma560_R(0.00024216)*t57 + puma560_R(0.00064216)*t65;
+        const puma560_real t87 = -puma560_R(0.00024216)*t63 - puma560_R(0.00288)*t60 + puma560_R(0.00064216)*t59;
+        const puma560_real t88 = c6*x20 + s6*x21 + t86;
+        const puma560_real t89 = -puma560_R(0.0004)*t64 + puma560_R(4e-05)*t74;
+        const puma560_real t90 = c6*x21 - s6*x20 + t87;
+        const puma560_real x23 = s5*x22;
+        const puma560_real t91 = -x23 + c5*x24;
+        const puma560_real x25 = c5*x22;
+        const puma560_real x26 = s5*x24;
+        const puma560_real t92 = x25 + x26;
+        const puma560_real x27 = c5*t88 - s5*t89;
+        const puma560_real t93 = t84 + x27;
+        const puma560_real t94 = -t90 - puma560_R(0.0013)*t52;
+        const puma560_real x28 = c5*t89 + s5*t88;
+        const puma560_real t95 = t85 + x28;
+        const puma560_real x30 = c4*t91 + s4*x29;
+        const puma560_real t96 = x30;
+        const puma560_real x31 = c4*x29 - s4*t91;
+        const puma560_real t97 = x31;
+        const puma560_real x32 = c4*t93 - s4*t94;
+        const puma560_real t98 = puma560_R(0.4318)*t97 + t82 + x32;
+        const puma560_real t99 = -puma560_R(0.0203)*t97 + t83 + t95;
+        const puma560_real t100 = t79 + t96;
+        const puma560_real t101 = t80 + t92;
+        const puma560_real t102 = t81 + t97;
+        const puma560_real x33 = c3*t100 - s3*t101;
+        const puma560_real t103 = x33;
+        const puma560_real x34 = c3*t101 + s3*t100;
+        const puma560_real t104 = x34;
+        const puma560_real x35 = c3*t98 - s3*t99;
+        const puma560_real t105 = -puma560_R(0.15005)*t104 + t77 + x35;
+        const puma560_real x36 = c3*t99 + s3*t98;
+        const puma560_real t106 = -puma560_R(0.4318)*t102 + puma560_R(0.15005)*t103 + t78 + x36;
+        const puma560_real t107 = c2*s3 + c3*s2;
+        const puma560_real t108 = c2*c3 - s2*s3;
+        const puma560_real t109 = c4*t107;
+        const puma560_real t110 = -s4*t107;
+        const puma560_real t111 = c5*t109 + s5*t108;
+        const puma560_real t112 = c5*t108 - s5*t109;
+        const puma560_real t113 = c6*t111 + s6*t110;
+        const puma560_real t114 = c6*t110 - s6*t111;
+        const puma560_real t115 = -c5*s4;
+        const puma560_real t116 = s4*s5;
+        const puma560_real t117 = c6*t115 - c4*s6;
+        const puma560_real t118 = -c4*c6 - s6*t115;
+        const puma560_real t119 = c6*s5;
+        const puma560_real t120 = -s5*s6;
+        const puma560_real t121 = -qd[1]*c2;
+        const puma560_real t122 = qd[1]*s2;
+        const puma560_real t123 = -puma560_R(2.0)*s2*t0;
+        const puma560_real t124 = -c2*t0 - s2*t1;
+        const puma560_real t125 = -puma560_R(2.0)*c2*t1;
+        const puma560_real t126 = -t123 - t125;
+        const puma560_real t127 = c3*t121 + s3*t122 - qd[2]*t108;
+        const puma560_real t128 = qd[2]*t107 + c3*t122 - s3*t121;
+        const puma560_real t129 = -t125*x37 + puma560_R(0.4318)*s3*t124;
+        const puma560_real t130 = t124*x37 + puma560_R(0.4318)*s3*t125;
+        const puma560_real t131 = -puma560_R(0.8636)*t122 + puma560_R(0.15005)*t126;
+        const puma560_real t132 = -puma560_R(2.0)*t107*t19;
+        const puma560_real t133 = -t107*t20 - t108*t19;
+        const puma560_real t134 = -t107*t21;
+        const puma560_real t135 = -puma560_R(2.0)*t108*t20;
+        const puma560_real t136 = -t108*t21;
+        const puma560_real t137 = -t128 + t134;
+        const puma560_real t138 = t127 + t136;
+        const puma560_real t139 = -t132 - t135;
+        const puma560_real t140 = c4*t127 - qd[3]*t110;
+        const puma560_real t141 = qd[3]*t109 - s4*t127;
+        const puma560_real x38 = -puma560_R(0.0203)*t135 + puma560_R(0.4318)*t133 + t129;
+        const puma560_real x39 = puma560_R(0.0203)*t137 + puma560_R(0.4318)*t138 + t131;
+        const puma560_real t142 = c4*x38 - s4*x39;
+        const puma560_real t143 = -c4*x39 - s4*x38;
+        const puma560_real t144 = -puma560_R(0.4318)*t132 + puma560_R(0.0203)*t133 + t130;
+        const puma560_real t145 = -t109*t43 - t110*t42;
+        const puma560_real t146 = -t108*t42 - t109*t44;
+        const puma560_real t147 = -t108*t43 - t110*t44;
+        const puma560_real t148 = c5*t140 + s5*t128 - qd[4]*t112;
+        const puma560_real t149 = qd[4]*t111 + c5*t128 - s5*t140;
+        const puma560_real x44 = puma560_R(4e-05)*t149;
+        const puma560_real t150 = c5*t142 + s5*t144;
+        const puma560_real t151 = -t111*x40;
+        const puma560_real t152 = -t111*t55 - t112*t54;
+        const puma560_real t153 = t110*t54 - t111*t56;
+        const puma560_real t154 = t110*t55 - t112*t56;
+        const puma560_real t155 = t110*x41;
+        const puma560_real t156 = t141 + t152;
+        const puma560_real x46 = puma560_R(0.00288)*t156;
+        const puma560_real t157 = -t151 - t155;
+        const puma560_real x45 = puma560_R(0.00288)*t157;
+        const puma560_real t158 = t148 + t154;
+        const puma560_real x47 = puma560_R(0.00288)*t158;
+        const puma560_real t159 = -t112*t71 - t113*t73;
+        const puma560_real x43 = puma560_R(4e-05)*t159;
+        const puma560_real t160 = -t112*t72 - t114*t73;
+        const puma560_real x42 = puma560_R(4e-05)*t160;
+        const puma560_real x141 = t123 + t126;
+        const puma560_real t161 = -puma560_R(0.6903913435)*t124 - puma560_R(0.0141984)*t122 + puma560_R(0.1462528)*t121 + puma560_R(0.023751)*x141;
+        const puma560_real x142 = t125 + t126;
+        const puma560_real t162 = -puma560_R(0.6903913435)*x142 - puma560_R(0.0141984)*t121 + puma560_R(0.023751)*t124 + puma560_R(3.349975204)*t122;
+        const puma560_real t163 = -puma560_R(0.025375)*t135 + puma560_R(0.89133)*t133;
+        const puma560_real t164 = -puma560_R(0.89133)*t132 + puma560_R(0.025375)*t133;
+        const puma560_real t165 = puma560_R(0.025375)*t137 + puma560_R(0.89133)*t138;
+        const puma560_real x143 = t132 + t139;
+        const puma560_real t166 = puma560_R(0.0047376)*x143 + puma560_R(0.89133)*t131 + puma560_R(0.011273199)*t137 + puma560_R(0.3251198455)*t127 + puma560_R(0.3386500705)*t136;
+        const puma560_real t167 = -puma560_R(0.011273199)*t138 - puma560_R(0.013530225)*t134 - puma560_R(0.025375)*t131 + puma560_R(0.0047376)*t133;
+        const puma560_real t168 = puma560_R(0.0016)*t147 + puma560_R(0.0003)*t140;
+        const puma560_real t169 = -puma560_R(0.0003)*t145 + puma560_R(0.0016)*t128;
+        const puma560_real t170 = -puma560_R(0.00288)*t143 + puma560_R(0.00024216)*t148 + puma560_R(0.00064216)*t154;
+        const puma560_real t171 = -puma560_R(0.00064216)*t141 - puma560_R(0.00024216)*t152 - puma560_R(0.00288)*t150;
+        const puma560_real t172 = c6*x42 + s6*x43 + t170;
+        const puma560_real t173 = -puma560_R(0.0004)*t153 + x44;
+        const puma560_real t174 = c6*x43 - s6*x42 + t171;
+        const puma560_real t175 = c5*x46 - s5*x45;
+        const puma560_real t176 = c5*x45 + s5*x46;
+        const puma560_real t177 = c5*t172 - s5*t173 + t168;
+        const puma560_real t178 = -t174 - puma560_R(0.0013)*t146;
+        const puma560_real t179 = c5*t173 + s5*t172 + t169;
+        const puma560_real t180 = c4*t175 + s4*x47;
+        const puma560_real t181 = c4*x47 - s4*t175;
+        const puma560_real t182 = puma560_R(0.4318)*t181 + c4*t177 - s4*t178 + t166;
+        const puma560_real t183 = -puma560_R(0.0203)*t181 + t167 + t179;
+        const puma560_real t184 = t163 + t180;
+        const puma560_real t185 = t164 + t176;
+        const puma560_real t186 = t165 + t181;
+        const puma560_real t187 = c3*t184 - s3*t185;
+        const puma560_real t188 = c3*t185 + s3*t184;
+        const puma560_real t189 = -puma560_R(0.15005)*t188 + c3*t182 - s3*t183 + t161;
+        const puma560_real t190 = -puma560_R(0.4318)*t186 + puma560_R(0.15005)*t187 + c3*t183 + s3*t182 + t162;
+        const puma560_real t191 = -c2*t190 - s2*t189;
+        const puma560_real t192 = t128 + t134;
+        const puma560_real x144 = -t123 + t125;
+        const puma560_real t193 = puma560_R(0.0070992)*x144 + puma560_R(1.601861202)*t124;
+        const puma560_real x145 = -t132 + t135;
+        const puma560_real t194 = -puma560_R(0.3251198455)*t133 - puma560_R(0.89133)*t129 - puma560_R(0.0047376)*t192 + puma560_R(0.025375)*t130 + puma560_R(0.011273199)*x145;
+        const puma560_real t195 = -puma560_R(0.4318)*t180 + puma560_R(0.0203)*t176 - c4*t178 - s4*t177 + t194;
+        const puma560_real t196 = puma560_R(0.4318)*t188 + t193 + t195;
+        const puma560_real t198 = -x1 + x3;
+        const puma560_real x48 = -x7 + puma560_R(0.4318)*t198 + x6;
+        const puma560_real x49 = puma560_R(0.4318)*t197 + x4;
+        const puma560_real t199 = c3*x49 + s3*x48;
+        const puma560_real t200 = c3*x48 - s3*x49;
+        const puma560_real t202 = -x9 + x11;
+        const puma560_real x50 = c4*t20;
+        const puma560_real t203 = x50;
+        const puma560_real x51 = s4*t20;
+        const puma560_real t204 = -x51;
+        const puma560_real t205 = qd[3]*t204 + c4*t23;
+        const puma560_real t206 = -qd[3]*t203 - s4*t23;
+        const puma560_real x52 = puma560_R(0.0203)*t201 + puma560_R(0.4318)*t202;
+        const puma560_real x53 = t199 + x52;
+        const puma560_real x55 = -x54 + puma560_R(0.0203)*t40 + puma560_R(0.4318)*t17;
+        const puma560_real t207 = c4*x53 - s4*x55;
+        const puma560_real t208 = -c4*x55 - s4*x53;
+        const puma560_real t209 = -x56 + puma560_R(0.0203)*t202 + t200;
+        const puma560_real t210 = t203*t43 + t204*t42;
+        const puma560_real t211 = t203*t44 - t19*t42;
+        const puma560_real x71 = puma560_R(0.0013)*t211;
+        const puma560_real t212 = t204*t44 - t19*t43;
+        const puma560_real x57 = -s5*t19;
+        const puma560_real t213 = c5*t203 + x57;
+        const puma560_real x58 = c5*t19;
+        const puma560_real t214 = -x58 - s5*t203;
+        const puma560_real t215 = qd[4]*t214 + c5*t205 - s5*t22;
+        const puma560_real t216 = -qd[4]*t213 - c5*t22 - s5*t205;
+        const puma560_real x66 = puma560_R(4e-05)*t216;
+        const puma560_real t217 = c5*t207 + s5*t209;
+        const puma560_real t218 = t213*x40;
+        const puma560_real t219 = t213*t55 + t214*t54;
+        const puma560_real t220 = t213*t56 - t204*t54;
+        const puma560_real t221 = t214*t56 - t204*t55;
+        const puma560_real t222 = -t204*x41;
+        const puma560_real t223 = t206 + t219;
+        const puma560_real x69 = puma560_R(0.00288)*t223;
+        const puma560_real t224 = -t218 - t222;
+        const puma560_real x68 = puma560_R(0.00288)*t224;
+        const puma560_real t225 = t215 + t221;
+        const puma560_real x73 = puma560_R(0.00288)*t225;
+        const puma560_real t226 = c6*t213 + s6*t204;
+        const puma560_real t227 = c6*t204 - s6*t213;
+        const puma560_real t228 = t214*t71 + t226*t73;
+        const puma560_real x64 = puma560_R(4e-05)*t228;
+        const puma560_real t229 = t214*t72 + t227*t73;
+        const puma560_real x63 = puma560_R(4e-05)*t229;
+        const puma560_real t230 = -puma560_R(0.6903913435)*t198 - puma560_R(1.748114002)*t6 - puma560_R(1.601861202)*t3 + puma560_R(0.023751)*t197 + x17;
+        const puma560_real t231 = -puma560_R(3.349975204)*t8 + puma560_R(0.0070992)*t16 + puma560_R(0.023751)*t198 + puma560_R(0.6903913435)*t197;
+        const puma560_real t232 = puma560_R(0.025375)*t201 + puma560_R(0.89133)*t202;
+        const puma560_real t233 = -puma560_R(0.89133)*t201 + puma560_R(0.025375)*t202;
+        const puma560_real t234 = -puma560_R(0.89133)*t39 + puma560_R(0.025375)*t40;
+        const puma560_real x59 = -puma560_R(0.3386500705)*t30 + puma560_R(0.0047376)*t201 + puma560_R(0.3251198455)*t23 + x19;
+        const puma560_real t235 = puma560_R(0.384876294)*t17 + x59;
+        const puma560_real t236 = -x60 - puma560_R(0.010956925)*t17 + puma560_R(0.0047376)*t202 + puma560_R(0.011273199)*t39;
+        const puma560_real t237 = puma560_R(0.0016)*t212 + puma560_R(0.0003)*t205;
+        const puma560_real t238 = -puma560_R(0.0003)*t210 - puma560_R(0.0016)*t22;
+        const puma560_real x61 = puma560_R(0.00024216)*t215 + puma560_R(0.00064216)*t221;
+        const puma560_real t239 = -puma560_R(0.00288)*t208 + x61;
+        const puma560_real x62 = puma560_R(0.00024216)*t219 + puma560_R(0.00064216)*t206;
+        const puma560_real t240 = -x62 - puma560_R(0.00288)*t217;
+        const puma560_real x65 = c6*x63 + s6*x64;
+        const puma560_real t241 = t239 + x65;
+        const puma560_real t242 = -puma560_R(0.0004)*t220 + x66;
+        const puma560_real x67 = c6*x64 - s6*x63;
+        const puma560_real t243 = t240 + x67;
+        const puma560_real t244 = c5*x69 - s5*x68;
+        const puma560_real t245 = c5*x68 + s5*x69;
+        const puma560_real x70 = -s5*t242 + t237;
+        const puma560_real t246 = c5*t241 + x70;
+        const puma560_real t247 = -t243 - x71;
+        const puma560_real x72 = c5*t242 + t238;
+        const puma560_real t248 = s5*t241 + x72;
+        const puma560_real t249 = c4*t244 + s4*x73;
+        const puma560_real t250 = c4*x73 - s4*t244;
+        const puma560_real x74 = puma560_R(0.4318)*t250;
+        const puma560_real x75 = -puma560_R(0.0203)*t250;
+        const puma560_real t251 = c4*t246 - s4*t247 + t235 + x74;
+        const puma560_real t252 = t236 + t248 + x75;
+        const puma560_real t253 = t232 + t249;
+        const puma560_real t254 = t233 + t245;
+        const puma560_real t255 = t234 + t250;
+        const puma560_real x78 = -puma560_R(0.4318)*t255;
+        const puma560_real x76 = s3*t254;
+        const puma560_real t256 = -x76 + c3*t253;
+        const puma560_real x77 = c3*t254 + s3*t253;
+        const puma560_real t257 = x77;
+        const puma560_real t258 = -puma560_R(0.15005)*t257 + c3*t251 - s3*t252 + t230;
+        const puma560_real t259 = puma560_R(0.15005)*t256 + c3*t252 + s3*t251 + t231 + x78;
+        const puma560_real t260 = s2*t106 - c2*t105 - c2*t259 - s2*t258;
+        const puma560_real t261 = -puma560_R(0.6903913435)*t12 - puma560_R(0.023751)*t15 - puma560_R(0.0141984)*t197 + puma560_R(1.024164)*c2 + puma560_R(37.2347379)*s2 + puma560_R(1.601861202)*t198;
+        const puma560_real x79 = puma560_R(0.0047376)*t38 + puma560_R(0.022546398)*t201 + puma560_R(0.3251198455)*t202;
+        const puma560_real t262 = -x79 - puma560_R(0.89133)*t199 + puma560_R(0.025375)*t200;
+        const puma560_real x80 = -puma560_R(0.0203)*t245 + puma560_R(0.4318)*t249;
+        const puma560_real t263 = -x80 - c4*t247 - s4*t246 + t262;
+        const puma560_real t264 = puma560_R(0.4318)*t257 + t261 + t263;
+        const puma560_real t265 = -c3*x81;
+        const puma560_real t266 = s3*x81;
+        const puma560_real t267 = -qd[3]*c4 + x50;
+        const puma560_real t268 = -x51 + qd[3]*s4;
+        const puma560_real x82 = -puma560_R(0.0406)*t21 + t265;
+        const puma560_real x83 = puma560_R(0.0406)*t19 + puma560_R(0.8636)*t20;
+        const puma560_real x84 = puma560_R(0.8636)*t0 + x83;
+        const puma560_real t269 = c4*x82 - s4*x84;
+        const puma560_real t270 = -c4*x84 - s4*x82;
+        const puma560_real t271 = -x85 + t266;
+        const puma560_real t272 = -c4*t42 - s4*t43;
+        const puma560_real t273 = -s4*t44;
+        const puma560_real x99 = puma560_R(0.0013)*t273;
+        const puma560_real t274 = -c4*t44;
+        const puma560_real t275 = qd[4]*t116 + c5*t267 + x57;
+        const puma560_real t276 = -x58 - qd[4]*t115 - s5*t267;
+        const puma560_real x94 = puma560_R(4e-05)*t276;
+        const puma560_real t277 = c5*t269 + s5*t271;
+        const puma560_real t278 = t115*x40;
+        const puma560_real t279 = t115*t55 + t116*t54;
+        const puma560_real t280 = c4*t54 + t115*t56;
+        const puma560_real x86 = c4*t55;
+        const puma560_real t281 = t116*t56 + x86;
+        const puma560_real t282 = c4*x41;
+        const puma560_real t283 = t268 + t279;
+        const puma560_real x97 = puma560_R(0.00288)*t283;
+        const puma560_real t284 = -t278 - t282;
+        const puma560_real x96 = puma560_R(0.00288)*t284;
+        const puma560_real t285 = t275 + t281;
+        const puma560_real x101 = puma560_R(0.00288)*t285;
+        const puma560_real t286 = t116*t71 + t117*t73;
+        const puma560_real x92 = puma560_R(4e-05)*t286;
+        const puma560_real t287 = t116*t72 + t118*t73;
+        const puma560_real x91 = puma560_R(4e-05)*t287;
+        const puma560_real t288 = puma560_R(0.0141984)*t0 + puma560_R(0.1462528)*t1 + puma560_R(0.047502)*qd[1];
+        const puma560_real t289 = -puma560_R(1.380782687)*qd[1] - puma560_R(3.349975204)*t0 - puma560_R(0.0141984)*t1;
+        const puma560_real t290 = puma560_R(0.05075)*t19 + puma560_R(1.78266)*t20;
+        const puma560_real x87 = puma560_R(0.0094752)*t21 + puma560_R(0.022546398)*t19 + puma560_R(0.663769916)*t20;
+        const puma560_real t291 = puma560_R(0.769752588)*t0 + x87;
+        const puma560_real x88 = puma560_R(0.013530225)*t19 + puma560_R(0.022546398)*t20;
+        const puma560_real t292 = -x88 - puma560_R(0.02191385)*t0;
+        const puma560_real t293 = puma560_R(0.0016)*t274 + puma560_R(0.0003)*t267;
+        const puma560_real t294 = -puma560_R(0.0003)*t272 - puma560_R(0.0016)*t19;
+        const puma560_real x89 = puma560_R(0.00024216)*t275 + puma560_R(0.00064216)*t281;
+        const puma560_real t295 = -puma560_R(0.00288)*t270 + x89;
+        const puma560_real x90 = puma560_R(0.00024216)*t279 + puma560_R(0.00064216)*t268;
+        const puma560_real t296 = -x90 - puma560_R(0.00288)*t277;
+        const puma560_real x93 = c6*x91 + s6*x92;
+        const puma560_real t297 = t295 + x93;
+        const puma560_real t298 = -puma560_R(0.0004)*t280 + x94;
+        const puma560_real x95 = c6*x92 - s6*x91;
+        const puma560_real t299 = t296 + x95;
+        const puma560_real t300 = c5*x97 - s5*x96;
+        const puma560_real t301 = c5*x96 + s5*x97;
+        const puma560_real x98 = -s5*t298 + t293;
+        const puma560_real t302 = c5*t297 + x98;
+        const puma560_real t303 = -t299 - x99;
+        const puma560_real x100 = c5*t298 + t294;
+        const puma560_real t304 = s5*t297 + x100;
+        const puma560_real t305 = c4*t300 + s4*x101;
+        const puma560_real t306 = c4*x101 - s4*t300;
+        const puma560_real x102 = puma560_R(0.4318)*t306;
+        const puma560_real x103 = -puma560_R(0.0203)*t306;
+        const puma560_real t307 = c4*t302 - s4*t303 + t291 + x102;
+        const puma560_real t308 = t292 + t304 + x103;
+        const puma560_real t309 = -puma560_R(0.05075)*t21 + t305;
+        const puma560_real t310 = -puma560_R(1.78266)*t21 + t301;
+        const puma560_real t311 = t290 + t306;
+        const puma560_real t312 = c3*t309 - s3*t310;
+        const puma560_real t313 = c3*t310 + s3*t309;
+        const puma560_real x104 = puma560_R(0.15005)*t313;
+        const puma560_real x107 = puma560_R(0.4318)*t313;
+        const puma560_real t314 = -x104 + c3*t307 - s3*t308 + t288;
+        const puma560_real x105 = -puma560_R(0.4318)*t311 + puma560_R(0.15005)*t312;
+        const puma560_real t315 = c3*t308 + s3*t307 + t289 + x105;
+        const puma560_real t316 = -c2*t315 - s2*t314;
+        const puma560_real t317 = -puma560_R(0.89133)*t265 + puma560_R(0.025375)*t266;
+        const puma560_real x106 = -puma560_R(0.0203)*t301 + puma560_R(0.4318)*t305;
+        const puma560_real t318 = -x106 - c4*t303 - s4*t302 + t317;
+        const puma560_real t319 = t318 + x107;
+        const puma560_real x108 = t26 + x52;
+        const puma560_real x109 = -x54 + puma560_R(0.0203)*t40;
+        const puma560_real t320 = c4*x108 - s4*x109;
+        const puma560_real t321 = -c4*x109 - s4*x108;
+        const puma560_real t322 = -t25 - x56 + puma560_R(0.0203)*t202;
+        const puma560_real t323 = c5*t320 + s5*t322;
+        const puma560_real t324 = x59;
+        const puma560_real t325 = -x60 + puma560_R(0.0047376)*t202 + x18;
+        const puma560_real t326 = -puma560_R(0.00288)*t321 + x61;
+        const puma560_real t327 = -x62 - puma560_R(0.00288)*t323;
+        const puma560_real t328 = t326 + x65;
+        const puma560_real t329 = t327 + x67;
+        const puma560_real t330 = c5*t328 + x70;
+        const puma560_real t331 = -t329 - x71;
+        const puma560_real t332 = s5*t328 + x72;
+        const puma560_real t333 = c4*t330 - s4*t331 + t324 + x74;
+        const puma560_real t334 = t325 + t332 + x75;
+        const puma560_real t335 = -x34 - x76 + c3*t253;
+        const puma560_real t336 = x33 + x77;
+        const puma560_real t337 = -x36 - puma560_R(0.15005)*t336 + c3*t333 - s3*t334;
+        const puma560_real t338 = puma560_R(0.15005)*t335 + c3*t334 + s3*t333 + x35 + x78;
+        const puma560_real t339 = -c2*t338 - s2*t337;
+        const puma560_real t340 = -x79 - puma560_R(0.89133)*t26 - puma560_R(0.025375)*t25;
+        const puma560_real t341 = -x80 - c4*t331 - s4*t330 + t340;
+        const puma560_real t342 = puma560_R(0.4318)*t336 + t341;
+        const puma560_real t343 = -puma560_R(0.0406)*x12 - s4*x83;
+        const puma560_real t344 = -c4*x83 + puma560_R(0.0406)*s4*t21;
+        const puma560_real t345 = c5*t343 - s5*x85;
+        const puma560_real t346 = x87;
+        const puma560_real t347 = -x88;
+        const puma560_real t348 = -puma560_R(0.00288)*t344 + x89;
+        const puma560_real t349 = -x90 - puma560_R(0.00288)*t345;
+        const puma560_real t350 = t348 + x93;
+        const puma560_real t351 = t349 + x95;
+        const puma560_real t352 = c5*t350 + x98;
+        const puma560_real t353 = -t351 - x99;
+        const puma560_real t354 = s5*t350 + x100;
+        const puma560_real t355 = c4*t352 - s4*t353 + t346 + x102;
+        const puma560_real t356 = t347 + t354 + x103;
+        const puma560_real t357 = -x104 + c3*t355 - s3*t356;
+        const puma560_real t358 = c3*t356 + s3*t355 + x105;
+        const puma560_real t359 = -c2*t358 - s2*t357;
+        const puma560_real t360 = -x106 - c4*t353 - s4*t352;
+        const puma560_real t361 = t360 + x107;
+        const puma560_real t362 = t43*t43 - t42*t42;
+        const puma560_real x110 = c5*t43;
+        const puma560_real t363 = x110;
+        const puma560_real x111 = s5*t43;
+        const puma560_real t364 = -x111;
+        const puma560_real t365 = qd[4]*t364 + c5*t46;
+        const puma560_real t366 = -qd[4]*t363 - s5*t46;
+        const puma560_real x114 = puma560_R(4e-05)*t366;
+        const puma560_real t367 = c5*t49;
+        const puma560_real t368 = t363*x40;
+        const puma560_real t369 = t363*t55 + t364*t54;
+        const puma560_real t370 = t363*t56 + t42*t54;
+        const puma560_real t371 = t364*t56 + t42*t55;
+        const puma560_real t372 = t42*x41;
+        const puma560_real t373 = -t45 + t369;
+        const puma560_real x116 = puma560_R(0.00288)*t373;
+        const puma560_real t374 = -t368 - t372;
+        const puma560_real x115 = puma560_R(0.00288)*t374;
+        const puma560_real t375 = t365 + t371;
+        const puma560_real t376 = c6*t363 - s6*t42;
+        const puma560_real t377 = -c6*t42 - s6*t363;
+        const puma560_real t378 = t364*t71 + t376*t73;
+        const puma560_real x113 = puma560_R(4e-05)*t378;
+        const puma560_real t379 = t364*t72 + t377*t73;
+        const puma560_real x112 = puma560_R(4e-05)*t379;
+        const puma560_real t380 = -puma560_R(0.0016)*t52 + puma560_R(0.0003)*t46;
+        const puma560_real t381 = puma560_R(0.00288)*t48 + puma560_R(0.00024216)*t365 + puma560_R(0.00064216)*t371;
+        const puma560_real t382 = -puma560_R(0.00024216)*t369 - puma560_R(0.00288)*t367 + puma560_R(0.00064216)*t45;
+        const puma560_real t383 = c6*x112 + s6*x113 + t381;
+        const puma560_real t384 = -puma560_R(0.0004)*t370 + x114;
+        const puma560_real t385 = c6*x113 - s6*x112 + t382;
+        const puma560_real t386 = c5*x116 - s5*x115;
+        const puma560_real t387 = c5*x115 + s5*x116;
+        const puma560_real t388 = c5*t383 - s5*t384 + t380;
+        const puma560_real t389 = -t385 - puma560_R(0.0013)*t53;
+        const puma560_real t390 = -puma560_R(0.0003)*t362 + c5*t384 + s5*t383;
+        const puma560_real t391 = c4*t386 + puma560_R(0.00288)*s4*t375 + x31;
+        const puma560_real t392 = -x30 - s4*t386 + puma560_R(0.00288)*c4*t375;
+        const puma560_real x117 = -puma560_R(0.4318)*t392;
+        const puma560_real t393 = -x117 + c4*t388 - c4*t94 - s4*t389 - s4*t93;
+        const puma560_real t394 = -puma560_R(0.0203)*t392 + t390;
+        const puma560_real t395 = c3*t391 - s3*t387;
+        const puma560_real t396 = c3*t387 + s3*t391;
+        const puma560_real t397 = -puma560_R(0.15005)*t396 + c3*t393 - s3*t394;
+        const puma560_real t398 = puma560_R(0.15005)*t395 + c3*t394 + s3*t393 + x117;
+        const puma560_real t399 = -c2*t398 - s2*t397;
+        const puma560_real t400 = -x32 - puma560_R(0.4318)*t391 + puma560_R(0.0203)*t387 - c4*t389 - s4*t388;
+        const puma560_real t401 = puma560_R(0.4318)*t396 + t400;
+        const puma560_real t402 = qd[4]*c5 + x110;
+        const puma560_real t403 = -x111 - qd[4]*s5;
+        const puma560_real x123 = puma560_R(4e-05)*t403;
+        const puma560_real t404 = s5*x40;
+        const puma560_real x118 = c5*t54;
+        const puma560_real t405 = s5*t55 + x118;
+        const puma560_real x119 = s5*t56;
+        const puma560_real t463 = puma560_R(0.00576)*x119;
+        const puma560_real t406 = x119;
+        const puma560_real x120 = c5*t56;
+        const puma560_real t464 = -puma560_R(0.00576)*x120;
+        const puma560_real t407 = x120;
+        const puma560_real t408 = -t42 + t405;
+        const puma560_real t409 = t402 + t407;
+        const puma560_real x126 = puma560_R(0.00288)*t409;
+        const puma560_real t410 = c5*t71 + t119*t73;
+        const puma560_real x122 = puma560_R(4e-05)*t410;
+        const puma560_real t411 = c5*t72 + t120*t73;
+        const puma560_real x121 = puma560_R(4e-05)*t411;
+        const puma560_real t412 = puma560_R(0.00024216)*t402 + puma560_R(0.00064216)*t407;
+        const puma560_real t413 = -puma560_R(0.00024216)*t405 + puma560_R(0.00064216)*t42;
+        const puma560_real t414 = c6*x121 + s6*x122 + t412;
+        const puma560_real t415 = -puma560_R(0.0004)*t406 + x123;
+        const puma560_real t416 = c6*x122 - s6*x121 + t413;
+        const puma560_real t417 = t404*x125 + t408*x124;
+        const puma560_real t418 = t408*x125 - t404*x124;
+        const puma560_real t419 = puma560_R(0.0019)*t43 + c5*t414 - s5*t415;
+        const puma560_real t420 = -t416 - puma560_R(0.0013)*t42;
+        const puma560_real t421 = c5*t415 + s5*t414;
+        const puma560_real t422 = c4*t417 + s4*x126;
+        const puma560_real t423 = c4*x126 - s4*t417;
+        const puma560_real x127 = puma560_R(0.4318)*t423;
+        const puma560_real t424 = c4*t419 - s4*t420 + x127;
+        const puma560_real t425 = -puma560_R(0.0203)*t423 + t421;
+        const puma560_real t426 = c3*t422 - s3*t418;
+        const puma560_real t427 = c3*t418 + s3*t422;
+        const puma560_real t428 = -puma560_R(0.15005)*t427 + c3*t424 - s3*t425;
+        const puma560_real t429 = -x127 + puma560_R(0.15005)*t426 + c3*t425 + s3*t424;
+        const puma560_real t430 = -c2*t429 - s2*t428;
+        const puma560_real t431 = -puma560_R(0.4318)*t422 + puma560_R(0.0203)*t418 - c4*t420 - s4*t419;
+        const puma560_real t432 = puma560_R(0.4318)*t427 + t431;
+        const puma560_real t434 = t55*t55 - x15;
+        const puma560_real t435 = c6*t55;
+        const puma560_real t436 = -s6*t55;
+        const puma560_real t437 = t435*t73 - t54*t71;
+        const puma560_real x129 = puma560_R(4e-05)*t437;
+        const puma560_real t438 = t436*t73 - t54*t72;
+        const puma560_real x128 = puma560_R(4e-05)*t438;
+        const puma560_real t439 = -puma560_R(0.00064216)*t64 + puma560_R(0.00024216)*t58;
+        const puma560_real t440 = -puma560_R(0.00024216)*t434 - puma560_R(0.00288)*t61;
+        const puma560_real t441 = c6*x128 + s6*x129 + t439;
+        const puma560_real t442 = -x130 - puma560_R(0.0004)*t65;
+        const puma560_real t443 = c6*x129 - s6*x128 + t440;
+        const puma560_real t444 = -x25 - x26 + t433*x125 + t434*x124;
+        const puma560_real x146 = c5*t67 + s5*t434;
+        const puma560_real t445 = -x23 + puma560_R(0.00288)*x146 - t433*x124;
+        const puma560_real t446 = -x28 + c5*t441 - s5*t442;
+        const puma560_real t447 = c5*t442 + s5*t441 + x27;
+        const puma560_real t448 = c4*t444 - s4*x131;
+        const puma560_real t449 = -c4*x131 - s4*t444;
+        const puma560_real x132 = puma560_R(0.4318)*t449;
+        const puma560_real t450 = c4*t446 + s4*t443 + x132;
+        const puma560_real t451 = -puma560_R(0.0203)*t449 + t447;
+        const puma560_real t452 = c3*t448 - s3*t445;
+        const puma560_real t453 = c3*t445 + s3*t448;
+        const puma560_real t454 = -puma560_R(0.15005)*t453 + c3*t450 - s3*t451;
+        const puma560_real t455 = -x132 + puma560_R(0.15005)*t452 + c3*t451 + s3*t450;
+        const puma560_real t456 = -c2*t455 - s2*t454;
+        const puma560_real t457 = -puma560_R(0.4318)*t448 + puma560_R(0.0203)*t445 + c4*t443 - s4*t446;
+        const puma560_real t458 = puma560_R(0.4318)*t453 + t457;
+        const puma560_real t459 = -s6*t73;
+        const puma560_real x134 = puma560_R(4e-05)*t459;
+        const puma560_real t460 = -c6*t73;
+        const puma560_real x133 = puma560_R(4e-05)*t460;
+        const puma560_real t461 = puma560_R(0.00088432)*t55 + c6*x133 + s6*x134;
+        const puma560_real t462 = c6*x134 - s6*x133;
+        const puma560_real t465 = c5*t461 + puma560_R(0.00044)*s5*t54;
+        const puma560_real t466 = -puma560_R(0.00044)*x118 + s5*t461;
+        const puma560_real t467 = c4*t463 + puma560_R(0.00576)*s4*t55;
+        const puma560_real t468 = puma560_R(0.00576)*x86 - s4*t463;
+        const puma560_real x135 = puma560_R(0.4318)*t468;
+        const puma560_real t469 = c4*t465 + s4*t462 + x135;
+        const puma560_real t470 = -puma560_R(0.0203)*t468 + t466;
+        const puma560_real t471 = c3*t467 - s3*t464;
+        const puma560_real t472 = c3*t464 + s3*t467;
+        const puma560_real t473 = -puma560_R(0.15005)*t472 + c3*t469 - s3*t470;
+        const puma560_real t474 = -x135 + puma560_R(0.15005)*t471 + c3*t470 + s3*t469;
+        const puma560_real t475 = -c2*t474 - s2*t473;
+        const puma560_real t476 = -puma560_R(0.4318)*t467 + puma560_R(0.0203)*t464 + c4*t462 - s4*t465;
+        const puma560_real t477 = puma560_R(0.4318)*t472 + t476;
+        const puma560_real t478 = c6*x136 + s6*x137;
+        const puma560_real t479 = c6*x137 - s6*x136;
+        const puma560_real t480 = c5*t478;
+        const puma560_real t481 = s5*t478;
+        const puma560_real t482 = c4*t480 + s4*t479;
+        const puma560_real t483 = c3*t482 - s3*t481;
+        const puma560_real t484 = c3*t481 + s3*t482;
+        const puma560_real t485 = -c2*t484 - s2*t483;
+        const puma560_real t486 = c4*t479 - s4*t480;
+        dtau_dq[0] = puma560_R(0.0);
+        dtau_dq[1] = t260;
+        dtau_dq[2] = t339;
+        dtau_dq[3] = t399;
+        dtau_dq[4] = t456;
+        dtau_dq[5] = puma560_R(0.0);
+        dtau_dq[6] = puma560_R(0.0);
+        dtau_dq[7] = t264;
+        dtau_dq[8] = t342;
+        dtau_dq[9] = t401;
+        dtau_dq[10] = t458;
+        dtau_dq[11] = puma560_R(0.0);
+        dtau_dq[12] = puma560_R(0.0);
+        dtau_dq[13] = t263;
+        dtau_dq[14] = t341;
+        dtau_dq[15] = t400;
+        dtau_dq[16] = t457;
+        dtau_dq[17] = puma560_R(0.0);
+        dtau_dq[18] = puma560_R(0.0);
+        dtau_dq[19] = t248;
+        dtau_dq[20] = t332;
+        dtau_dq[21] = t390;
+        dtau_dq[22] = t447;
+        dtau_dq[23] = puma560_R(0.0);
+        dtau_dq[24] = puma560_R(0.0);
+        dtau_dq[25] = t243;
+        dtau_dq[26] = t329;
+        dtau_dq[27] = t385;
+        dtau_dq[28] = t443;
+        dtau_dq[29] = puma560_R(0.0);
+        dtau_dq[30] = puma560_R(0.0);
+        dtau_dq[31] = x66;
+        dtau_dq[32] = x66;
+        dtau_dq[33] = x114;
+        dtau_dq[34] = -x130;
+        dtau_dq[35] = puma560_R(0.0);
+        dtau_dqd[0] = t191;
+        dtau_dqd[1] = t316;
+        dtau_dqd[2] = t359;
+        dtau_dqd[3] = t430;
+        dtau_dqd[4] = t475;
+        dtau_dqd[5] = t485;
+        dtau_dqd[6] = t196;
+        dtau_dqd[7] = t319;
+        dtau_dqd[8] = t361;
+        dtau_dqd[9] = t432;
+        dtau_dqd[10] = t477;
+        dtau_dqd[11] = t486;
+        dtau_dqd[12] = t195;
+        dtau_dqd[13] = t318;
+        dtau_dqd[14] = t360;
+        dtau_dqd[15] = t431;
+        dtau_dqd[16] = t476;
+        dtau_dqd[17] = t486;
+        dtau_dqd[18] = t179;
+        dtau_dqd[19] = t304;
+        dtau_dqd[20] = t354;
+        dtau_dqd[21] = t421;
+        dtau_dqd[22] = t466;
+        dtau_dqd[23] = t481;
+        dtau_dqd[24] = t174;
+        dtau_dqd[25] = t299;
+        dtau_dqd[26] = t351;
+        dtau_dqd[27] = t416;
+        dtau_dqd[28] = t462;
+        dtau_dqd[29] = t479;
+        dtau_dqd[30] = x44;
+        dtau_dqd[31] = x94;
+        dtau_dqd[32] = x94;
+        dtau_dqd[33] = x123;
+        dtau_dqd[34] = -puma560_R(4e-05)*t54;
+        dtau_dqd[35] = puma560_R(0.0);
+        dtau_dqS_[0][l] = dtau_dq[0];
+        dtau_dqS_[1][l] = dtau_dq[1];
+        dtau_dqS_[2][l] = dtau_dq[2];
+        dtau_dqS_[3][l] = dtau_dq[3];
+        dtau_dqS_[4][l] = dtau_dq[4];
+        dtau_dqS_[5][l] = dtau_dq[5];
+        dtau_dqS_[6][l] = dtau_dq[6];
+        dtau_dqS_[7][l] = dtau_dq[7];
+        dtau_dqS_[8][l] = dtau_dq[8];
+        dtau_dqS_[9][l] = dtau_dq[9];
+        dtau_dqS_[10][l] = dtau_dq[10];
+        dtau_dqS_[11][l] = dtau_dq[11];
+        dtau_dqS_[12][l] = dtau_dq[12];
+        dtau_dqS_[13][l] = dtau_dq[13];
+        dtau_dqS_[14][l] = dtau_dq[14];
+        dtau_dqS_[15][l] = dtau_dq[15];
+        dtau_dqS_[16][l] = dtau_dq[16];
+        dtau_dqS_[17][l] = dtau_dq[17];
+        dtau_dqS_[18][l] = dtau_dq[18];
+        dtau_dqS_[19][l] = dtau_dq[19];
+        dtau_dqS_[20][l] = dtau_dq[20];
+        dtau_dqS_[21][l] = dtau_dq[21];
+        dtau_dqS_[22][l] = dtau_dq[22];
+        dtau_dqS_[23][l] = dtau_dq[23];
+        dtau_dqS_[24][l] = dtau_dq[24];
+        dtau_dqS_[25][l] = dtau_dq[25];
+        dtau_dqS_[26][l] = dtau_dq[26];
+        dtau_dqS_[27][l] = dtau_dq[27];
+        dtau_dqS_[28][l] = dtau_dq[28];
+        dtau_dqS_[29][l] = dtau_dq[29];
+        dtau_dqS_[30][l] = dtau_dq[30];
+        dtau_dqS_[31][l] = dtau_dq[31];
+        dtau_dqS_[32][l] = dtau_dq[32];
+        dtau_dqS_[33][l] = dtau_dq[33];
+        dtau_dqS_[34][l] = dtau_dq[34];
+        dtau_dqS_[35][l] = dtau_dq[35];
+        dtau_dqdS_[0][l] = dtau_dqd[0];
+        dtau_dqdS_[1][l] = dtau_dqd[1];
+        dtau_dqdS_[2][l] = dtau_dqd[2];
+        dtau_dqdS_[3][l] = dtau_dqd[3];
+        dtau_dqdS_[4][l] = dtau_dqd[4];
+        dtau_dqdS_[5][l] = dtau_dqd[5];
+        dtau_dqdS_[6][l] = dtau_dqd[6];
+        dtau_dqdS_[7][l] = dtau_dqd[7];
+        dtau_dqdS_[8][l] = dtau_dqd[8];
+        dtau_dqdS_[9][l] = dtau_dqd[9];
+        dtau_dqdS_[10][l] = dtau_dqd[10];
+        dtau_dqdS_[11][l] = dtau_dqd[11];
+        dtau_dqdS_[12][l] = dtau_dqd[12];
+        dtau_dqdS_[13][l] = dtau_dqd[13];
+        dtau_dqdS_[14][l] = dtau_dqd[14];
+        dtau_dqdS_[15][l] = dtau_dqd[15];
+        dtau_dqdS_[16][l] = dtau_dqd[16];
+        dtau_dqdS_[17][l] = dtau_dqd[17];
+        dtau_dqdS_[18][l] = dtau_dqd[18];
+        dtau_dqdS_[19][l] = dtau_dqd[19];
+        dtau_dqdS_[20][l] = dtau_dqd[20];
+        dtau_dqdS_[21][l] = dtau_dqd[21];
+        dtau_dqdS_[22][l] = dtau_dqd[22];
+        dtau_dqdS_[23][l] = dtau_dqd[23];
+        dtau_dqdS_[24][l] = dtau_dqd[24];
+        dtau_dqdS_[25][l] = dtau_dqd[25];
+        dtau_dqdS_[26][l] = dtau_dqd[26];
+        dtau_dqdS_[27][l] = dtau_dqd[27];
+        dtau_dqdS_[28][l] = dtau_dqd[28];
+        dtau_dqdS_[29][l] = dtau_dqd[29];
+        dtau_dqdS_[30][l] = dtau_dqd[30];
+        dtau_dqdS_[31][l] = dtau_dqd[31];
+        dtau_dqdS_[32][l] = dtau_dqd[32];
+        dtau_dqdS_[33][l] = dtau_dqd[33];
+        dtau_dqdS_[34][l] = dtau_dqd[34];
+        dtau_dqdS_[35][l] = dtau_dqd[35];
+    }
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        for (i = 0; i < 36; ++i)
+            dtau_dqB_[l * 36 + i] = dtau_dqS_[i][l];
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        for (i = 0; i < 36; ++i)
+            dtau_dqdB_[l * 36 + i] = dtau_dqdS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q), for n states in one call: state k's arrays at q + k * 6, qd + k * 6, qdd + k * 6, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * puma560_inverse_dynamics_derivatives to rounding.
+ * PUMA560_BATCH_LANES states at a time run as one vectorised kernel (#define PUMA560_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void puma560_inverse_dynamics_derivatives_batch(int n, const puma560_real *q, const puma560_real *qd, const puma560_real *qdd, puma560_real *dtau_dq, puma560_real *dtau_dqd)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[PUMA560_BATCH_LANES];
+    for (; s + PUMA560_BATCH_LANES <= n; s += PUMA560_BATCH_LANES)
+        if (puma560_inverse_dynamics_derivatives_block_(q + s * 6, qd + s * 6, qdd + s * 6, dtau_dq + s * 36, dtau_dqd + s * 36, status))
+            for (k = s; k < s + PUMA560_BATCH_LANES; ++k)
+puma560_inverse_dynamics_derivatives(q + k * 6, qd + k * 6, qdd + k * 6, dtau_dq + k * 36, dtau_dqd + k * 36);
+    for (; s < n; ++s)
+puma560_inverse_dynamics_derivatives(q + s * 6, qd + s * 6, qdd + s * 6, dtau_dq + s * 36, dtau_dqd + s * 36);
+}
+
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
  * (6.115) differentiated; 1797 mul, 1416 add, 6 div, calls: cos 10, sin 10.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
@@ -1996,6 +3633,611 @@ static inline int puma560_forward_dynamics_derivatives(const puma560_real q[6], 
     return 0;
 }
 
+/* puma560_forward_dynamics_derivatives of PUMA560_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int puma560_forward_dynamics_derivatives_block_(const puma560_real *qB_, const puma560_real *qdB_, const puma560_real *tauB_, puma560_real *dqdd_dqB_, puma560_real *dqdd_dqdB_, puma560_real *MinvB_, int *statusB_)
+{
+    int l, i;
+    puma560_real qS_[6][PUMA560_BATCH_LANES];
+    puma560_real qdS_[6][PUMA560_BATCH_LANES];
+    puma560_real tauS_[6][PUMA560_BATCH_LANES];
+    puma560_real qddS_[6][PUMA560_BATCH_LANES];
+    puma560_real MinvS_[36][PUMA560_BATCH_LANES];
+    int rangeS_[PUMA560_BATCH_LANES], okS_[PUMA560_BATCH_LANES];
+    puma560_real qddB_[PUMA560_BATCH_LANES * 6];
+    puma560_real aS_[5][PUMA560_BATCH_LANES], snS_[5][PUMA560_BATCH_LANES], csS_[5][PUMA560_BATCH_LANES];
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qS_[i][l] = qB_[l * 6 + i];
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qdS_[i][l] = qdB_[l * 6 + i];
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            tauS_[i][l] = tauB_[l * 6 + i];
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const puma560_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        aS_[0][l] = q[1];
+        aS_[1][l] = q[2];
+        aS_[2][l] = q[3];
+        aS_[3][l] = q[4];
+        aS_[4][l] = q[5];
+    }
+    for (i = 0; i < 5; ++i)
+        for (l = 0; l < PUMA560_BATCH_LANES; ++l) {
+            puma560_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= puma560_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const puma560_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        const puma560_real qd[6] = { qdS_[0][l], qdS_[1][l], qdS_[2][l], qdS_[3][l], qdS_[4][l], qdS_[5][l] };
+        const puma560_real tau[6] = { tauS_[0][l], tauS_[1][l], tauS_[2][l], tauS_[3][l], tauS_[4][l], tauS_[5][l] };
+        const puma560_real sn_[5] = { snS_[0][l], snS_[1][l], snS_[2][l], snS_[3][l], snS_[4][l] };
+        const puma560_real cs_[5] = { csS_[0][l], csS_[1][l], csS_[2][l], csS_[3][l], csS_[4][l] };
+        puma560_real qdd[6];
+        puma560_real Minv[36];
+        puma560_real M[36];
+        puma560_real h[6];
+        (void)q;
+        const puma560_real c2 = cs_[0];
+        const puma560_real s2 = sn_[0];
+        const puma560_real c3 = cs_[1];
+        const puma560_real s3 = sn_[1];
+        const puma560_real c4 = cs_[2];
+        const puma560_real s4 = sn_[2];
+        const puma560_real c5 = cs_[3];
+        const puma560_real x7 = puma560_R(0.00288)*c5;
+        const puma560_real x14 = puma560_R(0.002487168)*c5;
+        const puma560_real x31 = puma560_R(4e-05)*c5;
+        const puma560_real s5 = sn_[3];
+        const puma560_real x6 = puma560_R(0.00288)*s5;
+        const puma560_real x30 = puma560_R(4e-05)*s5;
+        const puma560_real c6 = cs_[4];
+        const puma560_real s6 = sn_[4];
+        const puma560_real t0 = -qd[0]*s2;
+        const puma560_real t1 = -qd[0]*c2;
+        const puma560_real t2 = t0*t0;
+        const puma560_real t3 = t0*t1;
+        const puma560_real t4 = qd[1]*t0;
+        const puma560_real t5 = t1*t1;
+        const puma560_real t6 = qd[1]*t1;
+        const puma560_real t7 = qd[1]*qd[1];
+        const puma560_real t8 = -t5 - t7;
+        const puma560_real t9 = -t2 - t7;
+        const puma560_real t10 = -t2 - t5;
+        const puma560_real t11 = c3*t0 + s3*t1;
+        const puma560_real t12 = c3*t1 - s3*t0;
+        const puma560_real t13 = qd[1] + qd[2];
+        const puma560_real t14 = t11*t11;
+        const puma560_real t15 = t11*t12;
+        const puma560_real t16 = t11*t13;
+        const puma560_real t17 = t12*t12;
+        const puma560_real t18 = t12*t13;
+        const puma560_real t19 = t13*t13;
+        const puma560_real t20 = -t17 - t19;
+        const puma560_real t21 = -t14 - t19;
+        const puma560_real t22 = -t14 - t17;
+        const puma560_real t23 = c4*t11 - s4*t13;
+        const puma560_real t24 = -c4*t13 - s4*t11;
+        const puma560_real t25 = qd[3] + t12;
+        const puma560_real t26 = t23*t24;
+        const puma560_real t27 = t23*t25;
+        const puma560_real t28 = t24*t25;
+        const puma560_real t29 = c5*t23 + s5*t25;
+        const puma560_real t30 = c5*t25 - s5*t23;
+        const puma560_real t31 = qd[4] - t24;
+        const puma560_real t32 = t29*t29;
+        const puma560_real t33 = t29*t30;
+        const puma560_real t34 = t29*t31;
+        const puma560_real t35 = t30*t31;
+        const puma560_real t36 = t31*t31;
+        const puma560_real t37 = -t32 - t36;
+        const puma560_real t38 = c6*t29 - s6*t31;
+        const puma560_real t39 = -c6*t31 - s6*t29;
+        const puma560_real t40 = qd[5] + t30;
+        const puma560_real t41 = t38*t40;
+        const puma560_real x5 = puma560_R(4e-05)*t41;
+        const puma560_real t42 = t39*t40;
+        const puma560_real x4 = puma560_R(4e-05)*t42;
+        const puma560_real t43 = qd[2]*t12 + c3*t6 - s3*t4;
+        const puma560_real t44 = -qd[2]*t11 - c3*t4 - s3*t6;
+        const puma560_real x0 = -puma560_R(9.81)*c2 + puma560_R(0.4318)*t3;
+        const puma560_real x1 = -puma560_R(9.81)*s2 + puma560_R(0.4318)*t8;
+        const puma560_real t45 = c3*x1 + s3*x0;
+        const puma560_real t46 = c3*x0 - s3*x1;
+        const puma560_real t47 = puma560_R(0.8636)*t4 + puma560_R(0.15005)*t10;
+        const puma560_real t48 = t16 + t44;
+        const puma560_real t49 = -t44 + t16;
+        const puma560_real t50 = t18 + t43;
+        const puma560_real t51 = qd[3]*t24 + c4*t43;
+        const puma560_real t52 = -qd[3]*t23 - s4*t43;
+        const puma560_real x2 = puma560_R(0.0203)*t20 + puma560_R(0.4318)*t15 + t45;
+        const puma560_real x3 = puma560_R(0.0203)*t49 + puma560_R(0.4318)*t50 + t47;
+        const puma560_real t53 = c4*x2 - s4*x3;
+        const puma560_real t54 = -c4*x3 - s4*x2;
+        const puma560_real t55 = puma560_R(0.0203)*t15 + puma560_R(0.4318)*t21 + t46;
+        const puma560_real t56 = qd[4]*t30 + c5*t51 + s5*t44;
+        const puma560_real t57 = c5*t44 - qd[4]*t29 - s5*t51;
+        const puma560_real t58 = c5*t53 + s5*t55;
+        const puma560_real t59 = t33 + t52;
+        const puma560_real t60 = t35 + t56;
+        const puma560_real x8 = puma560_R(0.00288)*t60;
+        const puma560_real x32 = -t9 + t10;
+        const puma560_real t61 = -puma560_R(0.6903913435)*t3 + puma560_R(0.0141984)*t4 + puma560_R(0.1462528)*t6 + puma560_R(0.023751)*x32;
+        const puma560_real x33 = -t10 + t8;
+        const puma560_real t62 = -puma560_R(3.349975204)*t4 - puma560_R(0.0141984)*t6 + puma560_R(0.023751)*t3 + puma560_R(0.6903913435)*x33;
+        const puma560_real x34 = -t8 + t9;
+        const puma560_real t63 = -puma560_R(37.2347379)*c2 + puma560_R(0.0070992)*x34 + puma560_R(1.024164)*s2 + puma560_R(1.601861202)*t3;
+        const puma560_real t64 = puma560_R(0.025375)*t20 + puma560_R(0.89133)*t15;
+        const puma560_real t65 = puma560_R(0.025375)*t15 + puma560_R(0.89133)*t21;
+        const puma560_real t66 = puma560_R(0.025375)*t49 + puma560_R(0.89133)*t50;
+        const puma560_real x35 = -t21 + t22;
+        const puma560_real t67 = puma560_R(0.0047376)*x35 + puma560_R(0.89133)*t47 + puma560_R(0.011273199)*t49 + puma560_R(0.3251198455)*t43 + puma560_R(0.3386500705)*t18;
+        const puma560_real t68 = -puma560_R(0.011273199)*t50 - puma560_R(0.013530225)*t16 - puma560_R(0.025375)*t47 + puma560_R(0.0047376)*t15;
+        const puma560_real x36 = -t20 + t21;
+        const puma560_real t69 = -puma560_R(0.3251198455)*t15 - puma560_R(0.89133)*t45 - puma560_R(0.0047376)*t48 + puma560_R(0.025375)*t46 + puma560_R(0.011273199)*x36;
+        const puma560_real t70 = puma560_R(0.0016)*t28 + puma560_R(0.0003)*t51;
+        const puma560_real t71 = -puma560_R(0.0003)*t26 + puma560_R(0.0016)*t44;
+        const puma560_real t72 = -puma560_R(0.00288)*t54 + puma560_R(0.00024216)*t56 + puma560_R(0.00064216)*t35;
+        const puma560_real t73 = -puma560_R(0.00064216)*t52 - puma560_R(0.00024216)*t33 - puma560_R(0.00288)*t58;
+        const puma560_real t74 = c6*x4 + s6*x5 + t72;
+        const puma560_real t75 = -puma560_R(0.0004)*t34 + puma560_R(4e-05)*t57;
+        const puma560_real t76 = c6*x5 - s6*x4 + t73;
+        const puma560_real t77 = t59*x7 - t37*x6;
+        const puma560_real t78 = t37*x7 + t59*x6;
+        const puma560_real t79 = c5*t74 - s5*t75 + t70;
+        const puma560_real t80 = -t76 - puma560_R(0.0013)*t27;
+        const puma560_real t81 = c5*t75 + s5*t74 + t71;
+        const puma560_real t82 = c4*t77 + s4*x8;
+        const puma560_real t83 = c4*x8 - s4*t77;
+        const puma560_real t84 = puma560_R(0.4318)*t83 + c4*t79 - s4*t80 + t67;
+        const puma560_real t85 = -puma560_R(0.0203)*t83 + t68 + t81;
+        const puma560_real t86 = -puma560_R(0.4318)*t82 + puma560_R(0.0203)*t78 - c4*t80 - s4*t79 + t69;
+        const puma560_real t87 = t64 + t82;
+        const puma560_real t88 = t65 + t78;
+        const puma560_real t89 = t66 + t83;
+        const puma560_real t90 = c3*t87 - s3*t88;
+        const puma560_real t91 = c3*t88 + s3*t87;
+        const puma560_real t92 = -puma560_R(0.15005)*t91 + c3*t84 - s3*t85 + t61;
+        const puma560_real t93 = -puma560_R(0.4318)*t89 + puma560_R(0.15005)*t90 + c3*t85 + s3*t84 + t62;
+        const puma560_real t94 = puma560_R(0.4318)*t91 + t63 + t86;
+        const puma560_real t95 = -c2*t93 - s2*t92;
+        const puma560_real t96 = c5 + s5;
+        const puma560_real t97 = (-s5 + c5)*t96;
+        const puma560_real x9 = puma560_R(0.00010108)*t97;
+        const puma560_real t98 = -puma560_R(1.0) + t96*t96;
+        const puma560_real x11 = puma560_R(0.00010108)*t98;
+        const puma560_real t99 = puma560_R(0.00014108) + x9;
+        const puma560_real t100 = puma560_R(0.00014108) - x9;
+        const puma560_real t101 = puma560_R(0.0003) + t99;
+        const puma560_real x10 = puma560_R(0.5)*t101;
+        const puma560_real t102 = puma560_R(0.0016) + t100;
+        const puma560_real t103 = -c4*x6;
+        const puma560_real x15 = puma560_R(0.4318)*t103;
+        const puma560_real x16 = puma560_R(0.0406)*t103;
+        const puma560_real t104 = s4*x6;
+        const puma560_real x17 = puma560_R(0.4318)*t104;
+        const puma560_real x22 = puma560_R(0.3001)*t104;
+        const puma560_real t105 = c4 + s4;
+        const puma560_real t106 = (-s4 + c4)*t105;
+        const puma560_real t107 = -puma560_R(1.0) + t105*t105;
+        const puma560_real t108 = puma560_R(0.00032108) + x10;
+        const puma560_real t109 = -puma560_R(0.00032108) + x10;
+        const puma560_real t110 = t106*t109;
+        const puma560_real t111 = t107*t109;
+        const puma560_real x12 = c4*x11;
+        const puma560_real t112 = x12;
+        const puma560_real x13 = s4*x11;
+        const puma560_real t113 = x13;
+        const puma560_real t114 = t108 + t110;
+        const puma560_real t115 = -t110 + t108;
+        const puma560_real t116 = puma560_R(0.025375) + t103;
+        const puma560_real t117 = puma560_R(0.89133) + x7;
+        const puma560_real t118 = puma560_R(0.3251198455) + t114 + x14;
+        const puma560_real x18 = puma560_R(0.5)*t118;
+        const puma560_real t119 = -puma560_R(0.011273199) - x15 - puma560_R(5.8464e-05)*c5 + t112;
+        const puma560_real t120 = -t111 - puma560_R(0.0203)*t104;
+        const puma560_real t121 = t102 + x16;
+        const puma560_real x19 = puma560_R(0.5)*t121;
+        const puma560_real t122 = -puma560_R(0.0047376) - t113 - x17;
+        const puma560_real t123 = puma560_R(0.3386500705) + t115 + x14 + x16;
+        const puma560_real t124 = c3*t116 - s3*t117;
+        const puma560_real x23 = puma560_R(0.15005)*t124;
+        const puma560_real x24 = puma560_R(0.8636)*t124;
+        const puma560_real t125 = c3*t117 + s3*t116;
+        const puma560_real x25 = puma560_R(0.15005)*t125;
+        const puma560_real t126 = c3 + s3;
+        const puma560_real t127 = (-s3 + c3)*t126;
+        const puma560_real t128 = -puma560_R(1.0) + t126*t126;
+        const puma560_real t129 = x18 + x19;
+        const puma560_real t130 = -x19 + x18;
+        const puma560_real t131 = t127*t130;
+        const puma560_real t132 = t128*t130;
+        const puma560_real t133 = t119*t127;
+        const puma560_real t134 = t119*t128;
+        const puma560_real x20 = s3*t122;
+        const puma560_real t135 = -x20 + c3*t120;
+        const puma560_real x21 = c3*t122 + s3*t120;
+        const puma560_real t136 = x21;
+        const puma560_real t137 = -t134 + t129 + t131;
+        const puma560_real t138 = t132 + t133;
+        const puma560_real t139 = -t131 + t129 + t134;
+        const puma560_real t140 = -puma560_R(1.601861202) + t137 + x22;
+        const puma560_real x26 = puma560_R(0.5)*t140;
+        const puma560_real t141 = -puma560_R(0.0070992) - puma560_R(0.4318)*t125 + t138;
+        const puma560_real t142 = -puma560_R(0.6903913435) - x17 - x23 + t135;
+        const puma560_real t143 = t139 + x22 + x24;
+        const puma560_real x27 = puma560_R(0.5)*t143;
+        const puma560_real t144 = -puma560_R(0.023751) - x25 + t136;
+        const puma560_real t145 = puma560_R(1.748114002) + t123 + x24;
+        const puma560_real t146 = c2 + s2;
+        const puma560_real t147 = (-s2 + c2)*t146;
+        const puma560_real t148 = -puma560_R(1.0) + t146*t146;
+        const puma560_real t149 = x26 + x27;
+        const puma560_real t150 = -x27 + x26;
+        const puma560_real t151 = t147*t150;
+        const puma560_real t152 = t141*t148;
+        const puma560_real t153 = c2*t144 + s2*t142;
+        const puma560_real t154 = -t151 + t149 + t152;
+        const puma560_real t155 = puma560_R(3.153542285625) + t154;
+        const puma560_real t156 = -x20 - x23 + c3*t120;
+        const puma560_real t157 = -x25 + x21;
+        const puma560_real t158 = puma560_R(0.4318)*t124 + t123;
+        const puma560_real t159 = -c2*t157 - s2*t156;
+        const puma560_real t160 = -x15 + x12;
+        const puma560_real t161 = puma560_R(0.0203)*t103 + t102;
+        const puma560_real t162 = -x13 - x17;
+        const puma560_real t163 = c3*t104;
+        const puma560_real t164 = s3*t104;
+        const puma560_real t165 = -puma560_R(0.15005)*t164 + c3*t160 - s3*t161;
+        const puma560_real t166 = puma560_R(0.15005)*t163 + c3*t161 + s3*t160 + x15;
+        const puma560_real t167 = puma560_R(0.4318)*t164 + t162;
+        const puma560_real t168 = -c2*t166 - s2*t165;
+        const puma560_real t169 = -c4*x7;
+        const puma560_real t170 = s4*x7;
+        const puma560_real x28 = puma560_R(0.4318)*t170;
+        const puma560_real x29 = puma560_R(0.0203)*t170;
+        const puma560_real t171 = puma560_R(0.00064216)*s4 + x28;
+        const puma560_real t172 = -puma560_R(0.4318)*t169 - puma560_R(5.8464e-05)*s5 + puma560_R(0.00064216)*c4;
+        const puma560_real t173 = c3*t169 + s3*x6;
+        const puma560_real t174 = s3*t169 - c3*x6;
+        const puma560_real t175 = -puma560_R(0.15005)*t174 + c3*t171 + s3*x29;
+        const puma560_real t176 = -x28 + puma560_R(0.15005)*t173 + s3*t171 - c3*x29;
+        const puma560_real t177 = puma560_R(0.4318)*t174 + t172;
+        const puma560_real t178 = -c2*t176 - s2*t175;
+        const puma560_real t179 = -c4*x30;
+        const puma560_real t180 = s4*x30;
+        const puma560_real t181 = c3*t179 - s3*x31;
+        const puma560_real t182 = c3*x31 + s3*t179;
+        const puma560_real t183 = -c2*t182 - s2*t181;
+        M[0] = t155;
+        M[1] = -t153;
+        M[2] = t159;
+        M[3] = t168;
+        M[4] = t178;
+        M[5] = t183;
+        M[6] = M[1];
+        M[7] = t145;
+        M[8] = t158;
+        M[9] = t167;
+        M[10] = t177;
+        M[11] = t180;
+        M[12] = M[2];
+        M[13] = M[8];
+        M[14] = t123;
+        M[15] = t162;
+        M[16] = t172;
+        M[17] = t180;
+        M[18] = M[3];
+        M[19] = M[9];
+        M[20] = M[15];
+        M[21] = t102;
+        M[22] = puma560_R(0.0);
+        M[23] = x31;
+        M[24] = M[4];
+        M[25] = M[10];
+        M[26] = M[16];
+        M[27] = M[22];
+        M[28] = puma560_R(0.00064216);
+        M[29] = puma560_R(0.0);
+        M[30] = M[5];
+        M[31] = M[11];
+        M[32] = M[17];
+        M[33] = M[23];
+        M[34] = M[29];
+        M[35] = puma560_R(4e-05);
+        h[0] = t95;
+        h[1] = t94;
+        h[2] = t86;
+        h[3] = t81;
+        h[4] = t76;
+        h[5] = puma560_R(4e-05)*t57;
+        {
+            const puma560_real d0 = M[35];
+            const puma560_real r0 = puma560_R(1.0)/d0;
+            const puma560_real e1_0 = M[29];
+            const puma560_real l1_0 = e1_0*r0;
+            const puma560_real e2_0 = M[23];
+            const puma560_real l2_0 = e2_0*r0;
+            const puma560_real e3_0 = M[17];
+            const puma560_real l3_0 = e3_0*r0;
+            const puma560_real e4_0 = M[11];
+            const puma560_real l4_0 = e4_0*r0;
+            const puma560_real e5_0 = M[5];
+            const puma560_real l5_0 = e5_0*r0;
+            const puma560_real d1 = M[28] - e1_0*l1_0;
+            const puma560_real r1 = puma560_R(1.0)/d1;
+            const puma560_real e2_1 = M[22] - e1_0*l2_0;
+            const puma560_real l2_1 = e2_1*r1;
+            const puma560_real e3_1 = M[16] - e1_0*l3_0;
+            const puma560_real l3_1 = e3_1*r1;
+            const puma560_real e4_1 = M[10] - e1_0*l4_0;
+            const puma560_real l4_1 = e4_1*r1;
+            const puma560_real e5_1 = M[4] - e1_0*l5_0;
+            const puma560_real l5_1 = e5_1*r1;
+            const puma560_real d2_s1 = M[21] - e2_0*l2_0;
+            const puma560_real d2 = -e2_1*l2_1 + d2_s1;
+            const puma560_real r2 = puma560_R(1.0)/d2;
+            const puma560_real e3_2_s1 = M[15] - e2_0*l3_0;
+            const puma560_real e3_2 = -e2_1*l3_1 + e3_2_s1;
+            const puma560_real l3_2 = e3_2*r2;
+            const puma560_real e4_2_s1 = M[9] - e2_0*l4_0;
+            const puma560_real e4_2 = -e2_1*l4_1 + e4_2_s1;
+            const puma560_real l4_2 = e4_2*r2;
+            const puma560_real e5_2_s1 = M[3] - e2_0*l5_0;
+            const puma560_real e5_2 = -e2_1*l5_1 + e5_2_s1;
+            const puma560_real l5_2 = e5_2*r2;
+            const puma560_real d3_s1 = M[14] - e3_0*l3_0;
+            const puma560_real d3_s2 = -e3_1*l3_1 + d3_s1;
+            const puma560_real d3 = -e3_2*l3_2 + d3_s2;
+            const puma560_real r3 = puma560_R(1.0)/d3;
+            const puma560_real e4_3_s1 = M[8] - e3_0*l4_0;
+            const puma560_real e4_3_s2 = -e3_1*l4_1 + e4_3_s1;
+            const puma560_real e4_3 = -e3_2*l4_2 + e4_3_s2;
+            const puma560_real l4_3 = e4_3*r3;
+            const puma560_real e5_3_s1 = M[2] - e3_0*l5_0;
+            const puma560_real e5_3_s2 = -e3_1*l5_1 + e5_3_s1;
+            const puma560_real e5_3 = -e3_2*l5_2 + e5_3_s2;
+            const puma560_real l5_3 = e5_3*r3;
+            const puma560_real d4_s1 = M[7] - e4_0*l4_0;
+            const puma560_real d4_s2 = -e4_1*l4_1 + d4_s1;
+            const puma560_real d4_s3 = -e4_2*l4_2 + d4_s2;
+            const puma560_real d4 = -e4_3*l4_3 + d4_s3;
+            const puma560_real r4 = puma560_R(1.0)/d4;
+            const puma560_real e5_4_s1 = M[1] - e4_0*l5_0;
+            const puma560_real e5_4_s2 = -e4_1*l5_1 + e5_4_s1;
+            const puma560_real e5_4_s3 = -e4_2*l5_2 + e5_4_s2;
+            const puma560_real e5_4 = -e4_3*l5_3 + e5_4_s3;
+            const puma560_real l5_4 = e5_4*r4;
+            const puma560_real d5_s1 = M[0] - e5_0*l5_0;
+            const puma560_real d5_s2 = -e5_1*l5_1 + d5_s1;
+            const puma560_real d5_s3 = -e5_2*l5_2 + d5_s2;
+            const puma560_real d5_s4 = -e5_3*l5_3 + d5_s3;
+            const puma560_real d5 = -e5_4*l5_4 + d5_s4;
+            const puma560_real r5 = puma560_R(1.0)/d5;
+            const puma560_real z0 = tau[5] - h[5];
+            const puma560_real z1 = tau[4] - h[4] - l1_0*z0;
+            const puma560_real z2_s1 = tau[3] - h[3] - l2_0*z0;
+            const puma560_real z2 = -l2_1*z1 + z2_s1;
+            const puma560_real z3_s1 = tau[2] - h[2] - l3_0*z0;
+            const puma560_real z3_s2 = -l3_1*z1 + z3_s1;
+            const puma560_real z3 = -l3_2*z2 + z3_s2;
+            const puma560_real z4_s1 = tau[1] - h[1] - l4_0*z0;
+            const puma560_real z4_s2 = -l4_1*z1 + z4_s1;
+            const puma560_real z4_s3 = -l4_2*z2 + z4_s2;
+            const puma560_real z4 = -l4_3*z3 + z4_s3;
+            const puma560_real z5_s1 = tau[0] - h[0] - l5_0*z0;
+            const puma560_real z5_s2 = -l5_1*z1 + z5_s1;
+            const puma560_real z5_s3 = -l5_2*z2 + z5_s2;
+            const puma560_real z5_s4 = -l5_3*z3 + z5_s3;
+            const puma560_real z5 = -l5_4*z4 + z5_s4;
+            const puma560_real x_5 = r5*z5;
+            const puma560_real x_4 = r4*z4 - l5_4*x_5;
+            const puma560_real x_3_s1 = r3*z3 - l5_3*x_5;
+            const puma560_real x_3 = -l4_3*x_4 + x_3_s1;
+            const puma560_real x_2_s1 = r2*z2 - l5_2*x_5;
+            const puma560_real x_2_s2 = -l4_2*x_4 + x_2_s1;
+            const puma560_real x_2 = -l3_2*x_3 + x_2_s2;
+            const puma560_real x_1_s1 = r1*z1 - l5_1*x_5;
+            const puma560_real x_1_s2 = -l4_1*x_4 + x_1_s1;
+            const puma560_real x_1_s3 = -l3_1*x_3 + x_1_s2;
+            const puma560_real x_1 = -l2_1*x_2 + x_1_s3;
+            const puma560_real x_0_s1 = r0*z0 - l5_0*x_5;
+            const puma560_real x_0_s2 = -l4_0*x_4 + x_0_s1;
+            const puma560_real x_0_s3 = -l3_0*x_3 + x_0_s2;
+            const puma560_real x_0_s4 = -l2_0*x_2 + x_0_s3;
+            const puma560_real w1_0 = -l1_0;
+            const puma560_real w2_0 = -l2_0 - l2_1*w1_0;
+            const puma560_real w2_1 = -l2_1;
+            const puma560_real w3_0 = -l3_0 - l3_1*w1_0 - l3_2*w2_0;
+            const puma560_real w3_1 = -l3_1 - l3_2*w2_1;
+            const puma560_real w3_2 = -l3_2;
+            const puma560_real w4_0 = -l4_0 - l4_1*w1_0 - l4_2*w2_0 - l4_3*w3_0;
+            const puma560_real w4_1 = -l4_1 - l4_2*w2_1 - l4_3*w3_1;
+            const puma560_real w4_2 = -l4_2 - l4_3*w3_2;
+            const puma560_real w4_3 = -l4_3;
+            const puma560_real w5_0 = -l5_0 - l5_1*w1_0 - l5_2*w2_0 - l5_3*w3_0 - l5_4*w4_0;
+            const puma560_real w5_1 = -l5_1 - l5_2*w2_1 - l5_3*w3_1 - l5_4*w4_1;
+            const puma560_real w5_2 = -l5_2 - l5_3*w3_2 - l5_4*w4_2;
+            const puma560_real w5_3 = -l5_3 - l5_4*w4_3;
+            const puma560_real w5_4 = -l5_4;
+            const puma560_real v0_0 = w1_0*w1_0*r1 + w2_0*w2_0*r2 + w3_0*w3_0*r3 + w4_0*w4_0*r4 + w5_0*w5_0*r5 + r0;
+            const puma560_real v0_1 = r1*w1_0 + r2*w2_0*w2_1 + r3*w3_0*w3_1 + r4*w4_0*w4_1 + r5*w5_0*w5_1;
+            const puma560_real v0_2 = r2*w2_0 + r3*w3_0*w3_2 + r4*w4_0*w4_2 + r5*w5_0*w5_2;
+            const puma560_real v0_3 = r3*w3_0 + r4*w4_0*w4_3 + r5*w5_0*w5_3;
+            const puma560_real v0_4 = r4*w4_0 + r5*w5_0*w5_4;
+            const puma560_real v0_5 = r5*w5_0;
+            const puma560_real v1_1 = w2_1*w2_1*r2 + w3_1*w3_1*r3 + w4_1*w4_1*r4 + w5_1*w5_1*r5 + r1;
+            const puma560_real v1_2 = r2*w2_1 + r3*w3_1*w3_2 + r4*w4_1*w4_2 + r5*w5_1*w5_2;
+            const puma560_real v1_3 = r3*w3_1 + r4*w4_1*w4_3 + r5*w5_1*w5_3;
+            const puma560_real v1_4 = r4*w4_1 + r5*w5_1*w5_4;
+            const puma560_real v1_5 = r5*w5_1;
+            const puma560_real v2_2 = w3_2*w3_2*r3 + w4_2*w4_2*r4 + w5_2*w5_2*r5 + r2;
+            const puma560_real v2_3 = r3*w3_2 + r4*w4_2*w4_3 + r5*w5_2*w5_3;
+            const puma560_real v2_4 = r4*w4_2 + r5*w5_2*w5_4;
+            const puma560_real v2_5 = r5*w5_2;
+            const puma560_real v3_3 = w4_3*w4_3*r4 + w5_3*w5_3*r5 + r3;
+            const puma560_real v3_4 = r4*w4_3 + r5*w5_3*w5_4;
+            const puma560_real v3_5 = r5*w5_3;
+            const puma560_real v4_4 = w5_4*w5_4*r5 + r4;
+            const puma560_real v4_5 = r5*w5_4;
+            const puma560_real v5_5 = r5;
+            okS_[l] = (d0 > 0) & (d1 > 0) & (d2 > 0) & (d3 > 0) & (d4 > 0) & (d5 > 0);
+            qdd[0] = x_5;
+            qdd[1] = x_4;
+            qdd[2] = x_3;
+            qdd[3] = x_2;
+            qdd[4] = x_1;
+            qdd[5] = -l1_0*x_1 + x_0_s4;
+            Minv[0] = v5_5;
+            Minv[1] = v4_5;
+            Minv[2] = v3_5;
+            Minv[3] = v2_5;
+            Minv[4] = v1_5;
+            Minv[5] = v0_5;
+            Minv[6] = v4_5;
+            Minv[7] = v4_4;
+            Minv[8] = v3_4;
+            Minv[9] = v2_4;
+            Minv[10] = v1_4;
+            Minv[11] = v0_4;
+            Minv[12] = v3_5;
+            Minv[13] = v3_4;
+            Minv[14] = v3_3;
+            Minv[15] = v2_3;
+            Minv[16] = v1_3;
+            Minv[17] = v0_3;
+            Minv[18] = v2_5;
+            Minv[19] = v2_4;
+            Minv[20] = v2_3;
+            Minv[21] = v2_2;
+            Minv[22] = v1_2;
+            Minv[23] = v0_2;
+            Minv[24] = v1_5;
+            Minv[25] = v1_4;
+            Minv[26] = v1_3;
+            Minv[27] = v1_2;
+            Minv[28] = v1_1;
+            Minv[29] = v0_1;
+            Minv[30] = v0_5;
+            Minv[31] = v0_4;
+            Minv[32] = v0_3;
+            Minv[33] = v0_2;
+            Minv[34] = v0_1;
+            Minv[35] = v0_0;
+        }
+        qddS_[0][l] = qdd[0];
+        qddS_[1][l] = qdd[1];
+        qddS_[2][l] = qdd[2];
+        qddS_[3][l] = qdd[3];
+        qddS_[4][l] = qdd[4];
+        qddS_[5][l] = qdd[5];
+        MinvS_[0][l] = Minv[0];
+        MinvS_[1][l] = Minv[1];
+        MinvS_[2][l] = Minv[2];
+        MinvS_[3][l] = Minv[3];
+        MinvS_[4][l] = Minv[4];
+        MinvS_[5][l] = Minv[5];
+        MinvS_[6][l] = Minv[6];
+        MinvS_[7][l] = Minv[7];
+        MinvS_[8][l] = Minv[8];
+        MinvS_[9][l] = Minv[9];
+        MinvS_[10][l] = Minv[10];
+        MinvS_[11][l] = Minv[11];
+        MinvS_[12][l] = Minv[12];
+        MinvS_[13][l] = Minv[13];
+        MinvS_[14][l] = Minv[14];
+        MinvS_[15][l] = Minv[15];
+        MinvS_[16][l] = Minv[16];
+        MinvS_[17][l] = Minv[17];
+        MinvS_[18][l] = Minv[18];
+        MinvS_[19][l] = Minv[19];
+        MinvS_[20][l] = Minv[20];
+        MinvS_[21][l] = Minv[21];
+        MinvS_[22][l] = Minv[22];
+        MinvS_[23][l] = Minv[23];
+        MinvS_[24][l] = Minv[24];
+        MinvS_[25][l] = Minv[25];
+        MinvS_[26][l] = Minv[26];
+        MinvS_[27][l] = Minv[27];
+        MinvS_[28][l] = Minv[28];
+        MinvS_[29][l] = Minv[29];
+        MinvS_[30][l] = Minv[30];
+        MinvS_[31][l] = Minv[31];
+        MinvS_[32][l] = Minv[32];
+        MinvS_[33][l] = Minv[33];
+        MinvS_[34][l] = Minv[34];
+        MinvS_[35][l] = Minv[35];
+    }
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qddB_[l * 6 + i] = qddS_[i][l];
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        for (i = 0; i < 36; ++i)
+            MinvB_[l * 36 + i] = MinvS_[i][l];
+    {  /* d tau/d x at qdd = FD(q, qd, tau) for the block, then d qdd/d x = -M^-1 d tau/d x state by state */
+        puma560_real dtau_dq[PUMA560_BATCH_LANES * 36], dtau_dqd[PUMA560_BATCH_LANES * 36];
+        int j, k;
+        if (puma560_inverse_dynamics_derivatives_block_(qB_, qdB_, qddB_, dtau_dq, dtau_dqd, statusB_))
+            return 1;
+        for (l = 0; l < PUMA560_BATCH_LANES; ++l) {
+            const puma560_real *Minv = MinvB_ + l * 36, *gq = dtau_dq + l * 36, *gqd = dtau_dqd + l * 36;
+            puma560_real *oq = dqdd_dqB_ + l * 36, *oqd = dqdd_dqdB_ + l * 36;
+            for (i = 0; i < 6; ++i)
+                for (j = 0; j < 6; ++j) {
+                    puma560_real sq = 0, sqd = 0;
+                    for (k = 0; k < 6; ++k) {
+                        sq += Minv[i * 6 + k] * gq[k * 6 + j];
+                        sqd += Minv[i * 6 + k] * gqd[k * 6 + j];
+                    }
+                    oq[i * 6 + j] = -sq;
+                    oqd[i * 6 + j] = -sqd;
+                }
+        }
+    }
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
+        int st = 0;
+        if (!(puma560_finite_(qB_ + l * 6, 6) & puma560_finite_(qdB_ + l * 6, 6) & puma560_finite_(tauB_ + l * 6, 6)))
+            st = 2;
+        else if (!okS_[l])
+            st = 1;
+        else if (!(puma560_finite_(dqdd_dqB_ + l * 36, 36) & puma560_finite_(dqdd_dqdB_ + l * 36, 36) & puma560_finite_(MinvB_ + l * 36, 36)))
+            st = 2;
+        if (st) {
+            for (i = 0; i < 36; ++i)
+                dqdd_dqB_[l * 36 + i] = puma560_nan_();
+            for (i = 0; i < 36; ++i)
+                dqdd_dqdB_[l * 36 + i] = puma560_nan_();
+            for (i = 0; i < 36; ++i)
+                MinvB_[l * 36 + i] = puma560_nan_();
+        }
+        statusB_[l] = st;
+    }
+    return 0;
+}
+
+/* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau, for n states in one call: state k's arrays at q + k * 6, qd + k * 6, tau + k * 6, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * puma560_forward_dynamics_derivatives to rounding; status[k] is state k's return value.
+ * PUMA560_BATCH_LANES states at a time run as one vectorised kernel (#define PUMA560_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void puma560_forward_dynamics_derivatives_batch(int n, const puma560_real *q, const puma560_real *qd, const puma560_real *tau, puma560_real *dqdd_dq, puma560_real *dqdd_dqd, puma560_real *Minv, int *status)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    for (; s + PUMA560_BATCH_LANES <= n; s += PUMA560_BATCH_LANES)
+        if (puma560_forward_dynamics_derivatives_block_(q + s * 6, qd + s * 6, tau + s * 6, dqdd_dq + s * 36, dqdd_dqd + s * 36, Minv + s * 36, status + s))
+            for (k = s; k < s + PUMA560_BATCH_LANES; ++k)
+status[k] = puma560_forward_dynamics_derivatives(q + k * 6, qd + k * 6, tau + k * 6, dqdd_dq + k * 36, dqdd_dqd + k * 36, Minv + k * 36);
+    for (; s < n; ++s)
+status[s] = puma560_forward_dynamics_derivatives(q + s * 6, qd + s * 6, tau + s * 6, dqdd_dq + s * 36, dqdd_dqd + s * 36, Minv + s * 36);
+}
+
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
  * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 221 mul, 175 add, 0 div, calls: cos 5, sin 5.
  */
@@ -2336,6 +4578,260 @@ static inline void puma560_mass_matrix(const puma560_real q[6], puma560_real M[3
     M[33] = M[23];
     M[34] = M[29];
     M[35] = puma560_R(4e-05);
+}
+
+/* puma560_mass_matrix of PUMA560_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int puma560_mass_matrix_block_(const puma560_real *qB_, puma560_real *MB_, int *statusB_)
+{
+    int l, i;
+    puma560_real qS_[6][PUMA560_BATCH_LANES];
+    puma560_real MS_[36][PUMA560_BATCH_LANES];
+    int rangeS_[PUMA560_BATCH_LANES];
+    puma560_real aS_[4][PUMA560_BATCH_LANES], snS_[4][PUMA560_BATCH_LANES], csS_[4][PUMA560_BATCH_LANES];
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qS_[i][l] = qB_[l * 6 + i];
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const puma560_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        aS_[0][l] = q[1];
+        aS_[1][l] = q[2];
+        aS_[2][l] = q[3];
+        aS_[3][l] = q[4];
+    }
+    for (i = 0; i < 4; ++i)
+        for (l = 0; l < PUMA560_BATCH_LANES; ++l) {
+            puma560_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= puma560_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const puma560_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        const puma560_real sn_[4] = { snS_[0][l], snS_[1][l], snS_[2][l], snS_[3][l] };
+        const puma560_real cs_[4] = { csS_[0][l], csS_[1][l], csS_[2][l], csS_[3][l] };
+        puma560_real M[36];
+        (void)q;
+        const puma560_real c2 = cs_[0];
+        const puma560_real s2 = sn_[0];
+        const puma560_real c3 = cs_[1];
+        const puma560_real s3 = sn_[1];
+        const puma560_real c4 = cs_[2];
+        const puma560_real s4 = sn_[2];
+        const puma560_real c5 = cs_[3];
+        const puma560_real x6 = puma560_R(0.00288)*c5;
+        const puma560_real x7 = puma560_R(0.002487168)*c5;
+        const puma560_real x24 = puma560_R(4e-05)*c5;
+        const puma560_real s5 = sn_[3];
+        const puma560_real x1 = puma560_R(0.00288)*s5;
+        const puma560_real x23 = puma560_R(4e-05)*s5;
+        const puma560_real t0 = c5 + s5;
+        const puma560_real t1 = (-s5 + c5)*t0;
+        const puma560_real x0 = puma560_R(0.00010108)*t1;
+        const puma560_real t2 = -puma560_R(1.0) + t0*t0;
+        const puma560_real x3 = puma560_R(0.00010108)*t2;
+        const puma560_real t3 = puma560_R(0.00014108) + x0;
+        const puma560_real t4 = puma560_R(0.00014108) - x0;
+        const puma560_real t5 = puma560_R(0.0003) + t3;
+        const puma560_real x2 = puma560_R(0.5)*t5;
+        const puma560_real t6 = puma560_R(0.0016) + t4;
+        const puma560_real t7 = -c4*x1;
+        const puma560_real x8 = puma560_R(0.4318)*t7;
+        const puma560_real x9 = puma560_R(0.0406)*t7;
+        const puma560_real t8 = s4*x1;
+        const puma560_real x10 = puma560_R(0.4318)*t8;
+        const puma560_real x15 = puma560_R(0.3001)*t8;
+        const puma560_real t9 = c4 + s4;
+        const puma560_real t10 = (-s4 + c4)*t9;
+        const puma560_real t11 = -puma560_R(1.0) + t9*t9;
+        const puma560_real t12 = puma560_R(0.00032108) + x2;
+        const puma560_real t13 = -puma560_R(0.00032108) + x2;
+        const puma560_real t14 = t10*t13;
+        const puma560_real t15 = t11*t13;
+        const puma560_real x4 = c4*x3;
+        const puma560_real t16 = x4;
+        const puma560_real x5 = s4*x3;
+        const puma560_real t17 = x5;
+        const puma560_real t18 = t12 + t14;
+        const puma560_real t19 = -t14 + t12;
+        const puma560_real t20 = puma560_R(0.025375) + t7;
+        const puma560_real t21 = puma560_R(0.89133) + x6;
+        const puma560_real t22 = puma560_R(0.3251198455) + t18 + x7;
+        const puma560_real x11 = puma560_R(0.5)*t22;
+        const puma560_real t23 = -puma560_R(0.011273199) - x8 - puma560_R(5.8464e-05)*c5 + t16;
+        const puma560_real t24 = -t15 - puma560_R(0.0203)*t8;
+        const puma560_real t25 = t6 + x9;
+        const puma560_real x12 = puma560_R(0.5)*t25;
+        const puma560_real t26 = -puma560_R(0.0047376) - t17 - x10;
+        const puma560_real t27 = puma560_R(0.3386500705) + t19 + x7 + x9;
+        const puma560_real t28 = c3*t20 - s3*t21;
+        const puma560_real x16 = puma560_R(0.15005)*t28;
+        const puma560_real x17 = puma560_R(0.8636)*t28;
+        const puma560_real t29 = c3*t21 + s3*t20;
+        const puma560_real x18 = puma560_R(0.15005)*t29;
+        const puma560_real t30 = c3 + s3;
+        const puma560_real t31 = (-s3 + c3)*t30;
+        const puma560_real t32 = -puma560_R(1.0) + t30*t30;
+        const puma560_real t33 = x11 + x12;
+        const puma560_real t34 = -x12 + x11;
+        const puma560_real t35 = t31*t34;
+        const puma560_real t36 = t32*t34;
+        const puma560_real t37 = t23*t31;
+        const puma560_real t38 = t23*t32;
+        const puma560_real x13 = s3*t26;
+        const puma560_real t39 = -x13 + c3*t24;
+        const puma560_real x14 = c3*t26 + s3*t24;
+        const puma560_real t40 = x14;
+        const puma560_real t41 = -t38 + t33 + t35;
+        const puma560_real t42 = t36 + t37;
+        const puma560_real t43 = -t35 + t33 + t38;
+        const puma560_real t44 = -puma560_R(1.601861202) + t41 + x15;
+        const puma560_real x19 = puma560_R(0.5)*t44;
+        const puma560_real t45 = -puma560_R(0.0070992) - puma560_R(0.4318)*t29 + t42;
+        const puma560_real t46 = -puma560_R(0.6903913435) - x10 - x16 + t39;
+        const puma560_real t47 = t43 + x15 + x17;
+        const puma560_real x20 = puma560_R(0.5)*t47;
+        const puma560_real t48 = -puma560_R(0.023751) - x18 + t40;
+        const puma560_real t49 = puma560_R(1.748114002) + t27 + x17;
+        const puma560_real t50 = c2 + s2;
+        const puma560_real t51 = (-s2 + c2)*t50;
+        const puma560_real t52 = -puma560_R(1.0) + t50*t50;
+        const puma560_real t53 = x19 + x20;
+        const puma560_real t54 = -x20 + x19;
+        const puma560_real t55 = t51*t54;
+        const puma560_real t56 = t45*t52;
+        const puma560_real t57 = c2*t48 + s2*t46;
+        const puma560_real t58 = -t55 + t53 + t56;
+        const puma560_real t59 = puma560_R(3.153542285625) + t58;
+        const puma560_real t60 = -x13 - x16 + c3*t24;
+        const puma560_real t61 = -x18 + x14;
+        const puma560_real t62 = puma560_R(0.4318)*t28 + t27;
+        const puma560_real t63 = -c2*t61 - s2*t60;
+        const puma560_real t64 = -x8 + x4;
+        const puma560_real t65 = puma560_R(0.0203)*t7 + t6;
+        const puma560_real t66 = -x10 - x5;
+        const puma560_real t67 = c3*t8;
+        const puma560_real t68 = s3*t8;
+        const puma560_real t69 = -puma560_R(0.15005)*t68 + c3*t64 - s3*t65;
+        const puma560_real t70 = puma560_R(0.15005)*t67 + c3*t65 + s3*t64 + x8;
+        const puma560_real t71 = puma560_R(0.4318)*t68 + t66;
+        const puma560_real t72 = -c2*t70 - s2*t69;
+        const puma560_real t73 = -c4*x6;
+        const puma560_real t74 = s4*x6;
+        const puma560_real x21 = puma560_R(0.4318)*t74;
+        const puma560_real x22 = puma560_R(0.0203)*t74;
+        const puma560_real t75 = puma560_R(0.00064216)*s4 + x21;
+        const puma560_real t76 = -puma560_R(0.4318)*t73 - puma560_R(5.8464e-05)*s5 + puma560_R(0.00064216)*c4;
+        const puma560_real t77 = c3*t73 + s3*x1;
+        const puma560_real t78 = s3*t73 - c3*x1;
+        const puma560_real t79 = -puma560_R(0.15005)*t78 + c3*t75 + s3*x22;
+        const puma560_real t80 = -x21 + puma560_R(0.15005)*t77 + s3*t75 - c3*x22;
+        const puma560_real t81 = puma560_R(0.4318)*t78 + t76;
+        const puma560_real t82 = -c2*t80 - s2*t79;
+        const puma560_real t83 = -c4*x23;
+        const puma560_real t84 = s4*x23;
+        const puma560_real t85 = c3*t83 - s3*x24;
+        const puma560_real t86 = c3*x24 + s3*t83;
+        const puma560_real t87 = -c2*t86 - s2*t85;
+        M[0] = t59;
+        M[1] = -t57;
+        M[2] = t63;
+        M[3] = t72;
+        M[4] = t82;
+        M[5] = t87;
+        M[6] = M[1];
+        M[7] = t49;
+        M[8] = t62;
+        M[9] = t71;
+        M[10] = t81;
+        M[11] = t84;
+        M[12] = M[2];
+        M[13] = M[8];
+        M[14] = t27;
+        M[15] = t66;
+        M[16] = t76;
+        M[17] = t84;
+        M[18] = M[3];
+        M[19] = M[9];
+        M[20] = M[15];
+        M[21] = t6;
+        M[22] = puma560_R(0.0);
+        M[23] = x24;
+        M[24] = M[4];
+        M[25] = M[10];
+        M[26] = M[16];
+        M[27] = M[22];
+        M[28] = puma560_R(0.00064216);
+        M[29] = puma560_R(0.0);
+        M[30] = M[5];
+        M[31] = M[11];
+        M[32] = M[17];
+        M[33] = M[23];
+        M[34] = M[29];
+        M[35] = puma560_R(4e-05);
+        MS_[0][l] = M[0];
+        MS_[1][l] = M[1];
+        MS_[2][l] = M[2];
+        MS_[3][l] = M[3];
+        MS_[4][l] = M[4];
+        MS_[5][l] = M[5];
+        MS_[6][l] = M[6];
+        MS_[7][l] = M[7];
+        MS_[8][l] = M[8];
+        MS_[9][l] = M[9];
+        MS_[10][l] = M[10];
+        MS_[11][l] = M[11];
+        MS_[12][l] = M[12];
+        MS_[13][l] = M[13];
+        MS_[14][l] = M[14];
+        MS_[15][l] = M[15];
+        MS_[16][l] = M[16];
+        MS_[17][l] = M[17];
+        MS_[18][l] = M[18];
+        MS_[19][l] = M[19];
+        MS_[20][l] = M[20];
+        MS_[21][l] = M[21];
+        MS_[22][l] = M[22];
+        MS_[23][l] = M[23];
+        MS_[24][l] = M[24];
+        MS_[25][l] = M[25];
+        MS_[26][l] = M[26];
+        MS_[27][l] = M[27];
+        MS_[28][l] = M[28];
+        MS_[29][l] = M[29];
+        MS_[30][l] = M[30];
+        MS_[31][l] = M[31];
+        MS_[32][l] = M[32];
+        MS_[33][l] = M[33];
+        MS_[34][l] = M[34];
+        MS_[35][l] = M[35];
+    }
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < PUMA560_BATCH_LANES; ++l)
+        for (i = 0; i < 36; ++i)
+            MB_[l * 36 + i] = MS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* mass matrix M(q), n x n, symmetric positive definite, for n states in one call: state k's arrays at q + k * 6, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * puma560_mass_matrix to rounding.
+ * PUMA560_BATCH_LANES states at a time run as one vectorised kernel (#define PUMA560_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void puma560_mass_matrix_batch(int n, const puma560_real *q, puma560_real *M)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[PUMA560_BATCH_LANES];
+    for (; s + PUMA560_BATCH_LANES <= n; s += PUMA560_BATCH_LANES)
+        if (puma560_mass_matrix_block_(q + s * 6, M + s * 36, status))
+            for (k = s; k < s + PUMA560_BATCH_LANES; ++k)
+puma560_mass_matrix(q + k * 6, M + k * 36);
+    for (; s < n; ++s)
+puma560_mass_matrix(q + s * 6, M + s * 36);
 }
 
 /* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
@@ -6119,6 +8615,435 @@ static inline void puma560_base_parameters(puma560_real pb[48])
     pb[45] = puma560_R(0.0);
     pb[46] = puma560_R(0.0);
     pb[47] = puma560_R(0.0);
+}
+
+/* the bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+ * (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 429 mul, 310 add, 0 div, calls: cos 6, sin 6.
+ */
+static inline void puma560_all_terms(const puma560_real q[6], const puma560_real qd[6], puma560_real M[36], puma560_real h[6], puma560_real G[6], puma560_real J_tool[36], puma560_real a_tool[6])
+{
+    puma560_real sn_[6], cs_[6];
+    {
+        const puma560_real a_[6] = { q[1], q[2], q[3], q[4], q[5], q[0] };
+        puma560_sincos_(a_, sn_, cs_, 6);
+    }
+    const puma560_real c2 = cs_[0];
+    const puma560_real s2 = sn_[0];
+    const puma560_real c3 = cs_[1];
+    const puma560_real s3 = sn_[1];
+    const puma560_real c4 = cs_[2];
+    const puma560_real s4 = sn_[2];
+    const puma560_real c5 = cs_[3];
+    const puma560_real x7 = puma560_R(0.00288)*c5;
+    const puma560_real x14 = puma560_R(0.002487168)*c5;
+    const puma560_real x31 = puma560_R(4e-05)*c5;
+    const puma560_real s5 = sn_[3];
+    const puma560_real x6 = puma560_R(0.00288)*s5;
+    const puma560_real x30 = puma560_R(4e-05)*s5;
+    const puma560_real c6 = cs_[4];
+    const puma560_real s6 = sn_[4];
+    const puma560_real t0 = -qd[0]*s2;
+    const puma560_real t1 = -qd[0]*c2;
+    const puma560_real t2 = t0*t0;
+    const puma560_real t3 = t0*t1;
+    const puma560_real t4 = qd[1]*t0;
+    const puma560_real t5 = t1*t1;
+    const puma560_real t6 = qd[1]*t1;
+    const puma560_real t7 = qd[1]*qd[1];
+    const puma560_real t8 = -t5 - t7;
+    const puma560_real t9 = -t2 - t7;
+    const puma560_real t10 = -t2 - t5;
+    const puma560_real t11 = c3*t0 + s3*t1;
+    const puma560_real t12 = c3*t1 - s3*t0;
+    const puma560_real t13 = qd[1] + qd[2];
+    const puma560_real t14 = t11*t11;
+    const puma560_real t15 = t11*t12;
+    const puma560_real t16 = t11*t13;
+    const puma560_real t17 = t12*t12;
+    const puma560_real t18 = t12*t13;
+    const puma560_real t19 = t13*t13;
+    const puma560_real t20 = -t17 - t19;
+    const puma560_real t21 = -t14 - t19;
+    const puma560_real t22 = -t14 - t17;
+    const puma560_real t23 = c4*t11 - s4*t13;
+    const puma560_real t24 = -c4*t13 - s4*t11;
+    const puma560_real t25 = qd[3] + t12;
+    const puma560_real t26 = t23*t24;
+    const puma560_real t27 = t23*t25;
+    const puma560_real t28 = t24*t25;
+    const puma560_real t29 = c5*t23 + s5*t25;
+    const puma560_real t30 = c5*t25 - s5*t23;
+    const puma560_real t31 = qd[4] - t24;
+    const puma560_real t32 = t29*t29;
+    const puma560_real t33 = t29*t30;
+    const puma560_real t34 = t29*t31;
+    const puma560_real t35 = t30*t31;
+    const puma560_real t36 = t31*t31;
+    const puma560_real t37 = -t32 - t36;
+    const puma560_real t38 = c6*t29 - s6*t31;
+    const puma560_real t39 = -c6*t31 - s6*t29;
+    const puma560_real t40 = qd[5] + t30;
+    const puma560_real t41 = t38*t40;
+    const puma560_real x5 = puma560_R(4e-05)*t41;
+    const puma560_real t42 = t39*t40;
+    const puma560_real x4 = puma560_R(4e-05)*t42;
+    const puma560_real t43 = qd[2]*t12 + c3*t6 - s3*t4;
+    const puma560_real t44 = -qd[2]*t11 - c3*t4 - s3*t6;
+    const puma560_real x0 = -puma560_R(9.81)*c2 + puma560_R(0.4318)*t3;
+    const puma560_real x1 = -puma560_R(9.81)*s2 + puma560_R(0.4318)*t8;
+    const puma560_real t45 = c3*x1 + s3*x0;
+    const puma560_real t46 = c3*x0 - s3*x1;
+    const puma560_real t47 = puma560_R(0.8636)*t4 + puma560_R(0.15005)*t10;
+    const puma560_real t48 = t16 + t44;
+    const puma560_real t49 = -t44 + t16;
+    const puma560_real t50 = t18 + t43;
+    const puma560_real t51 = qd[3]*t24 + c4*t43;
+    const puma560_real t52 = -qd[3]*t23 - s4*t43;
+    const puma560_real x2 = puma560_R(0.0203)*t20 + puma560_R(0.4318)*t15 + t45;
+    const puma560_real x3 = puma560_R(0.0203)*t49 + puma560_R(0.4318)*t50 + t47;
+    const puma560_real t53 = c4*x2 - s4*x3;
+    const puma560_real t54 = -c4*x3 - s4*x2;
+    const puma560_real t55 = puma560_R(0.0203)*t15 + puma560_R(0.4318)*t21 + t46;
+    const puma560_real t56 = qd[4]*t30 + c5*t51 + s5*t44;
+    const puma560_real t57 = c5*t44 - qd[4]*t29 - s5*t51;
+    const puma560_real t58 = c5*t53 + s5*t55;
+    const puma560_real t59 = t33 + t52;
+    const puma560_real t60 = t35 + t56;
+    const puma560_real x8 = puma560_R(0.00288)*t60;
+    const puma560_real x32 = -t9 + t10;
+    const puma560_real t61 = -puma560_R(0.6903913435)*t3 + puma560_R(0.0141984)*t4 + puma560_R(0.1462528)*t6 + puma560_R(0.023751)*x32;
+    const puma560_real x33 = -t10 + t8;
+    const puma560_real t62 = -puma560_R(3.349975204)*t4 - puma560_R(0.0141984)*t6 + puma560_R(0.023751)*t3 + puma560_R(0.6903913435)*x33;
+    const puma560_real x34 = -t8 + t9;
+    const puma560_real t63 = -puma560_R(37.2347379)*c2 + puma560_R(0.0070992)*x34 + puma560_R(1.024164)*s2 + puma560_R(1.601861202)*t3;
+    const puma560_real t64 = puma560_R(0.025375)*t20 + puma560_R(0.89133)*t15;
+    const puma560_real t65 = puma560_R(0.025375)*t15 + puma560_R(0.89133)*t21;
+    const puma560_real t66 = puma560_R(0.025375)*t49 + puma560_R(0.89133)*t50;
+    const puma560_real x35 = -t21 + t22;
+    const puma560_real t67 = puma560_R(0.0047376)*x35 + puma560_R(0.89133)*t47 + puma560_R(0.011273199)*t49 + puma560_R(0.3251198455)*t43 + puma560_R(0.3386500705)*t18;
+    const puma560_real t68 = -puma560_R(0.011273199)*t50 - puma560_R(0.013530225)*t16 - puma560_R(0.025375)*t47 + puma560_R(0.0047376)*t15;
+    const puma560_real x36 = -t20 + t21;
+    const puma560_real t69 = -puma560_R(0.3251198455)*t15 - puma560_R(0.89133)*t45 - puma560_R(0.0047376)*t48 + puma560_R(0.025375)*t46 + puma560_R(0.011273199)*x36;
+    const puma560_real t70 = puma560_R(0.0016)*t28 + puma560_R(0.0003)*t51;
+    const puma560_real t71 = -puma560_R(0.0003)*t26 + puma560_R(0.0016)*t44;
+    const puma560_real t72 = -puma560_R(0.00288)*t54 + puma560_R(0.00024216)*t56 + puma560_R(0.00064216)*t35;
+    const puma560_real t73 = -puma560_R(0.00064216)*t52 - puma560_R(0.00024216)*t33 - puma560_R(0.00288)*t58;
+    const puma560_real t74 = c6*x4 + s6*x5 + t72;
+    const puma560_real t75 = -puma560_R(0.0004)*t34 + puma560_R(4e-05)*t57;
+    const puma560_real t76 = c6*x5 - s6*x4 + t73;
+    const puma560_real t77 = t59*x7 - t37*x6;
+    const puma560_real t78 = t37*x7 + t59*x6;
+    const puma560_real t79 = c5*t74 - s5*t75 + t70;
+    const puma560_real t80 = -t76 - puma560_R(0.0013)*t27;
+    const puma560_real t81 = c5*t75 + s5*t74 + t71;
+    const puma560_real t82 = c4*t77 + s4*x8;
+    const puma560_real t83 = c4*x8 - s4*t77;
+    const puma560_real t84 = puma560_R(0.4318)*t83 + c4*t79 - s4*t80 + t67;
+    const puma560_real t85 = -puma560_R(0.0203)*t83 + t68 + t81;
+    const puma560_real t86 = -puma560_R(0.4318)*t82 + puma560_R(0.0203)*t78 - c4*t80 - s4*t79 + t69;
+    const puma560_real t87 = t64 + t82;
+    const puma560_real t88 = t65 + t78;
+    const puma560_real t89 = t66 + t83;
+    const puma560_real t90 = c3*t87 - s3*t88;
+    const puma560_real t91 = c3*t88 + s3*t87;
+    const puma560_real t92 = -puma560_R(0.15005)*t91 + c3*t84 - s3*t85 + t61;
+    const puma560_real t93 = -puma560_R(0.4318)*t89 + puma560_R(0.15005)*t90 + c3*t85 + s3*t84 + t62;
+    const puma560_real t94 = puma560_R(0.4318)*t91 + t63 + t86;
+    const puma560_real t95 = -c2*t93 - s2*t92;
+    const puma560_real t96 = c5 + s5;
+    const puma560_real t97 = (-s5 + c5)*t96;
+    const puma560_real x9 = puma560_R(0.00010108)*t97;
+    const puma560_real t98 = -puma560_R(1.0) + t96*t96;
+    const puma560_real x11 = puma560_R(0.00010108)*t98;
+    const puma560_real t99 = puma560_R(0.00014108) + x9;
+    const puma560_real t100 = puma560_R(0.00014108) - x9;
+    const puma560_real t101 = puma560_R(0.0003) + t99;
+    const puma560_real x10 = puma560_R(0.5)*t101;
+    const puma560_real t102 = puma560_R(0.0016) + t100;
+    const puma560_real t103 = -c4*x6;
+    const puma560_real x15 = puma560_R(0.4318)*t103;
+    const puma560_real x16 = puma560_R(0.0406)*t103;
+    const puma560_real t104 = s4*x6;
+    const puma560_real x17 = puma560_R(0.4318)*t104;
+    const puma560_real x22 = puma560_R(0.3001)*t104;
+    const puma560_real t105 = c4 + s4;
+    const puma560_real t106 = (-s4 + c4)*t105;
+    const puma560_real t107 = -puma560_R(1.0) + t105*t105;
+    const puma560_real t108 = puma560_R(0.00032108) + x10;
+    const puma560_real t109 = -puma560_R(0.00032108) + x10;
+    const puma560_real t110 = t106*t109;
+    const puma560_real t111 = t107*t109;
+    const puma560_real x12 = c4*x11;
+    const puma560_real t112 = x12;
+    const puma560_real x13 = s4*x11;
+    const puma560_real t113 = x13;
+    const puma560_real t114 = t108 + t110;
+    const puma560_real t115 = -t110 + t108;
+    const puma560_real t116 = puma560_R(0.025375) + t103;
+    const puma560_real t117 = puma560_R(0.89133) + x7;
+    const puma560_real t118 = puma560_R(0.3251198455) + t114 + x14;
+    const puma560_real x18 = puma560_R(0.5)*t118;
+    const puma560_real t119 = -puma560_R(0.011273199) - x15 - puma560_R(5.8464e-05)*c5 + t112;
+    const puma560_real t120 = -t111 - puma560_R(0.0203)*t104;
+    const puma560_real t121 = t102 + x16;
+    const puma560_real x19 = puma560_R(0.5)*t121;
+    const puma560_real t122 = -puma560_R(0.0047376) - t113 - x17;
+    const puma560_real t123 = puma560_R(0.3386500705) + t115 + x14 + x16;
+    const puma560_real t124 = c3*t116 - s3*t117;
+    const puma560_real x23 = puma560_R(0.15005)*t124;
+    const puma560_real x24 = puma560_R(0.8636)*t124;
+    const puma560_real t125 = c3*t117 + s3*t116;
+    const puma560_real x25 = puma560_R(0.15005)*t125;
+    const puma560_real t126 = c3 + s3;
+    const puma560_real t127 = (-s3 + c3)*t126;
+    const puma560_real t128 = -puma560_R(1.0) + t126*t126;
+    const puma560_real t129 = x18 + x19;
+    const puma560_real t130 = -x19 + x18;
+    const puma560_real t131 = t127*t130;
+    const puma560_real t132 = t128*t130;
+    const puma560_real t133 = t119*t127;
+    const puma560_real t134 = t119*t128;
+    const puma560_real x20 = s3*t122;
+    const puma560_real t135 = -x20 + c3*t120;
+    const puma560_real x21 = c3*t122 + s3*t120;
+    const puma560_real t136 = x21;
+    const puma560_real t137 = -t134 + t129 + t131;
+    const puma560_real t138 = t132 + t133;
+    const puma560_real t139 = -t131 + t129 + t134;
+    const puma560_real t140 = -puma560_R(1.601861202) + t137 + x22;
+    const puma560_real x26 = puma560_R(0.5)*t140;
+    const puma560_real t141 = -puma560_R(0.0070992) - puma560_R(0.4318)*t125 + t138;
+    const puma560_real t142 = -puma560_R(0.6903913435) - x17 - x23 + t135;
+    const puma560_real t143 = t139 + x22 + x24;
+    const puma560_real x27 = puma560_R(0.5)*t143;
+    const puma560_real t144 = -puma560_R(0.023751) - x25 + t136;
+    const puma560_real t145 = puma560_R(1.748114002) + t123 + x24;
+    const puma560_real t146 = c2 + s2;
+    const puma560_real t147 = (-s2 + c2)*t146;
+    const puma560_real t148 = -puma560_R(1.0) + t146*t146;
+    const puma560_real t149 = x26 + x27;
+    const puma560_real t150 = -x27 + x26;
+    const puma560_real t151 = t147*t150;
+    const puma560_real t152 = t141*t148;
+    const puma560_real t153 = c2*t144 + s2*t142;
+    const puma560_real t154 = -t151 + t149 + t152;
+    const puma560_real t155 = puma560_R(3.153542285625) + t154;
+    const puma560_real t156 = -x20 - x23 + c3*t120;
+    const puma560_real t157 = -x25 + x21;
+    const puma560_real t158 = puma560_R(0.4318)*t124 + t123;
+    const puma560_real t159 = -c2*t157 - s2*t156;
+    const puma560_real t160 = -x15 + x12;
+    const puma560_real t161 = puma560_R(0.0203)*t103 + t102;
+    const puma560_real t162 = -x13 - x17;
+    const puma560_real t163 = c3*t104;
+    const puma560_real t164 = s3*t104;
+    const puma560_real t165 = -puma560_R(0.15005)*t164 + c3*t160 - s3*t161;
+    const puma560_real t166 = puma560_R(0.15005)*t163 + c3*t161 + s3*t160 + x15;
+    const puma560_real t167 = puma560_R(0.4318)*t164 + t162;
+    const puma560_real t168 = -c2*t166 - s2*t165;
+    const puma560_real t169 = -c4*x7;
+    const puma560_real t170 = s4*x7;
+    const puma560_real x28 = puma560_R(0.4318)*t170;
+    const puma560_real x29 = puma560_R(0.0203)*t170;
+    const puma560_real t171 = puma560_R(0.00064216)*s4 + x28;
+    const puma560_real t172 = -puma560_R(0.4318)*t169 - puma560_R(5.8464e-05)*s5 + puma560_R(0.00064216)*c4;
+    const puma560_real t173 = c3*t169 + s3*x6;
+    const puma560_real t174 = s3*t169 - c3*x6;
+    const puma560_real t175 = -puma560_R(0.15005)*t174 + c3*t171 + s3*x29;
+    const puma560_real t176 = -x28 + puma560_R(0.15005)*t173 + s3*t171 - c3*x29;
+    const puma560_real t177 = puma560_R(0.4318)*t174 + t172;
+    const puma560_real t178 = -c2*t176 - s2*t175;
+    const puma560_real t179 = -c4*x30;
+    const puma560_real t180 = s4*x30;
+    const puma560_real t181 = c3*t179 - s3*x31;
+    const puma560_real t182 = c3*x31 + s3*t179;
+    const puma560_real t183 = -c2*t182 - s2*t181;
+    const puma560_real x1_1 = puma560_R(0.0282528)*c5;
+    const puma560_real x0_1 = puma560_R(0.0282528)*s5;
+    const puma560_real t0_1 = -c4*x0_1;
+    const puma560_real t1_1 = s4*x0_1;
+    const puma560_real t2_1 = puma560_R(0.24892875) + t0_1;
+    const puma560_real t3_1 = puma560_R(8.7439473) + x1_1;
+    const puma560_real t4_1 = c3*t2_1 - s3*t3_1;
+    const puma560_real t5_1 = c3*t3_1 + s3*t2_1;
+    const puma560_real t6_1 = puma560_R(37.2347379) + t4_1;
+    const puma560_real t7_1 = puma560_R(1.024164) + t5_1;
+    const puma560_real t8_1 = c2*t6_1 - s2*t7_1;
+    const puma560_real t9_1 = s2*t5_1 - c2*t4_1;
+    const puma560_real t10_1 = c2*s3 + c3*s2;
+    const puma560_real t11_1 = c2*c3 - s2*s3;
+    const puma560_real t12_1 = -t10_1*t1_1;
+    const puma560_real t13_1 = c4*t10_1;
+    const puma560_real t14_1 = t11_1*x0_1 + t13_1*x1_1;
+    const puma560_real c1 = cs_[5];
+    const puma560_real s1 = sn_[5];
+    const puma560_real x0_2 = puma560_R(0.4318)*s2;
+    const puma560_real t0_2 = c1*c2;
+    const puma560_real t1_2 = -c1*s2;
+    const puma560_real t2_2 = c2*s1;
+    const puma560_real t3_2 = -s1*s2;
+    const puma560_real t4_2 = c3*t0_2 + s3*t1_2;
+    const puma560_real t5_2 = c3*t1_2 - s3*t0_2;
+    const puma560_real t6_2 = -puma560_R(0.15005)*s1 + puma560_R(0.4318)*t0_2;
+    const puma560_real t7_2 = c3*t2_2 + s3*t3_2;
+    const puma560_real t8_2 = c3*t3_2 - s3*t2_2;
+    const puma560_real t9_2 = puma560_R(0.4318)*t2_2 + puma560_R(0.15005)*c1;
+    const puma560_real t10_2 = -c2*s3 - c3*s2;
+    const puma560_real t11_2 = s2*s3 - c2*c3;
+    const puma560_real t12_2 = c4*t4_2 + s1*s4;
+    const puma560_real t13_2 = c4*s1 - s4*t4_2;
+    const puma560_real t14_2 = puma560_R(0.0203)*t4_2 + puma560_R(0.4318)*t5_2 + t6_2;
+    const puma560_real t15_1 = c4*t7_2 - c1*s4;
+    const puma560_real t16_1 = -c1*c4 - s4*t7_2;
+    const puma560_real t17_1 = puma560_R(0.0203)*t7_2 + puma560_R(0.4318)*t8_2 + t9_2;
+    const puma560_real t18_1 = c4*t10_2;
+    const puma560_real t19_1 = -s4*t10_2;
+    const puma560_real t20_1 = -x0_2 + puma560_R(0.0203)*t10_2 + puma560_R(0.4318)*t11_2;
+    const puma560_real t21_1 = c5*t5_2 - s5*t12_2;
+    const puma560_real t22_1 = c5*t8_2 - s5*t15_1;
+    const puma560_real t23_1 = c5*t11_2 - s5*t18_1;
+    const puma560_real t24_1 = c1*t20_1;
+    const puma560_real t25_1 = s1*t20_1;
+    const puma560_real t26_1 = -c1*t14_2 - s1*t17_1;
+    const puma560_real x1_2 = t20_1 + x0_2;
+    const puma560_real t27_1 = c1*x1_2;
+    const puma560_real t28_1 = s1*x1_2;
+    const puma560_real t29_1 = -(-t6_2 + t14_2)*c1 - (-t9_2 + t17_1)*s1;
+    const puma560_real x2_1 = -s1;
+    const puma560_real t16_2 = c5*t12_2 + s5*t5_2;
+    const puma560_real t18_2 = c5*t15_1 + s5*t8_2;
+    const puma560_real t20_2 = c5*t18_1 + s5*t11_2;
+    const puma560_real t22_2 = c6*t16_2 + s6*t13_2;
+    const puma560_real t23_2 = c6*t13_2 - s6*t16_2;
+    const puma560_real t24_2 = c6*t18_2 + s6*t16_1;
+    const puma560_real t25_2 = c6*t16_1 - s6*t18_2;
+    const puma560_real t26_2 = c6*t20_2 + s6*t19_1;
+    const puma560_real t27_2 = c6*t19_1 - s6*t20_2;
+    const puma560_real t30_1 = t6;
+    const puma560_real t31_1 = -qd[1]*t0;
+    const puma560_real t35_1 = qd[2]*t12 + c3*t30_1 + s3*t31_1;
+    const puma560_real t36_1 = c3*t31_1 - qd[2]*t11 - s3*t30_1;
+    const puma560_real x9_1 = -t30_1 + t6;
+    const puma560_real x1_3 = puma560_R(0.15005)*x9_1 + puma560_R(0.4318)*t0*t1;
+    const puma560_real x3_1 = -puma560_R(0.15005)*t0 + puma560_R(0.4318)*qd[1];
+    const puma560_real x4_1 = -puma560_R(0.4318)*t5 + puma560_R(0.15005)*t31_1 - qd[1]*x3_1;
+    const puma560_real t37_1 = c3*x4_1 + s3*x1_3;
+    const puma560_real t38_1 = c3*x1_3 - s3*x4_1;
+    const puma560_real t39_1 = -puma560_R(0.15005)*t5 - puma560_R(0.4318)*t31_1 + t0*x3_1;
+    const puma560_real t43_1 = qd[3]*t24 + c4*t35_1;
+    const puma560_real t44_1 = -qd[3]*t23 - s4*t35_1;
+    const puma560_real x6_1 = -puma560_R(0.0203)*t12 + puma560_R(0.4318)*t11;
+    const puma560_real x7_1 = -puma560_R(0.0203)*t19 + t12*x6_1 + t37_1;
+    const puma560_real x10_1 = -t36_1 + t11*t13;
+    const puma560_real x11_1 = t12*t13 + t35_1;
+    const puma560_real x8_1 = puma560_R(0.0203)*x10_1 + puma560_R(0.4318)*x11_1 + t39_1;
+    const puma560_real t45_1 = c4*x7_1 - s4*x8_1;
+    const puma560_real t46_1 = -c4*x8_1 - s4*x7_1;
+    const puma560_real t47_1 = -puma560_R(0.4318)*t19 - t11*x6_1 + t38_1;
+    const puma560_real t51_1 = qd[4]*t30 + c5*t43_1 + s5*t36_1;
+    const puma560_real t52_1 = c5*t36_1 - qd[4]*t29 - s5*t43_1;
+    const puma560_real t53_1 = c5*t45_1 + s5*t47_1;
+    const puma560_real t54_1 = c5*t47_1 - s5*t45_1;
+    const puma560_real t57_1 = qd[5]*t39 + c6*t51_1 + s6*t44_1;
+    const puma560_real t58_1 = c6*t44_1 - qd[5]*t38 - s6*t51_1;
+    const puma560_real t59_1 = c6*t53_1 + s6*t46_1;
+    const puma560_real t60_1 = c6*t46_1 - s6*t53_1;
+    const puma560_real t61_1 = t21_1*t54_1 + t22_2*t59_1 + t23_2*t60_1;
+    const puma560_real t62_1 = t22_1*t54_1 + t24_2*t59_1 + t25_2*t60_1;
+    const puma560_real t63_1 = t23_1*t54_1 + t26_2*t59_1 + t27_2*t60_1;
+    const puma560_real t64_1 = t21_1*t52_1 + t22_2*t57_1 + t23_2*t58_1;
+    const puma560_real t65_1 = t22_1*t52_1 + t24_2*t57_1 + t25_2*t58_1;
+    const puma560_real t66_1 = t23_1*t52_1 + t26_2*t57_1 + t27_2*t58_1;
+    M[0] = t155;
+    M[1] = -t153;
+    M[2] = t159;
+    M[3] = t168;
+    M[4] = t178;
+    M[5] = t183;
+    M[6] = M[1];
+    M[7] = t145;
+    M[8] = t158;
+    M[9] = t167;
+    M[10] = t177;
+    M[11] = t180;
+    M[12] = M[2];
+    M[13] = M[8];
+    M[14] = t123;
+    M[15] = t162;
+    M[16] = t172;
+    M[17] = t180;
+    M[18] = M[3];
+    M[19] = M[9];
+    M[20] = M[15];
+    M[21] = t102;
+    M[22] = puma560_R(0.0);
+    M[23] = x31;
+    M[24] = M[4];
+    M[25] = M[10];
+    M[26] = M[16];
+    M[27] = M[22];
+    M[28] = puma560_R(0.00064216);
+    M[29] = puma560_R(0.0);
+    M[30] = M[5];
+    M[31] = M[11];
+    M[32] = M[17];
+    M[33] = M[23];
+    M[34] = M[29];
+    M[35] = puma560_R(4e-05);
+    h[0] = t95;
+    h[1] = t94;
+    h[2] = t86;
+    h[3] = t81;
+    h[4] = t76;
+    h[5] = puma560_R(4e-05)*t57;
+    G[0] = puma560_R(0.0);
+    G[1] = -t8_1;
+    G[2] = t9_1;
+    G[3] = t12_1;
+    G[4] = t14_1;
+    G[5] = puma560_R(0.0);
+    J_tool[0] = -t17_1;
+    J_tool[1] = t24_1;
+    J_tool[2] = t27_1;
+    J_tool[3] = puma560_R(0.0);
+    J_tool[4] = puma560_R(0.0);
+    J_tool[5] = puma560_R(0.0);
+    J_tool[6] = t14_2;
+    J_tool[7] = t25_1;
+    J_tool[8] = t28_1;
+    J_tool[9] = puma560_R(0.0);
+    J_tool[10] = puma560_R(0.0);
+    J_tool[11] = puma560_R(0.0);
+    J_tool[12] = puma560_R(0.0);
+    J_tool[13] = t26_1;
+    J_tool[14] = t29_1;
+    J_tool[15] = puma560_R(0.0);
+    J_tool[16] = puma560_R(0.0);
+    J_tool[17] = puma560_R(0.0);
+    J_tool[18] = puma560_R(0.0);
+    J_tool[19] = x2_1;
+    J_tool[20] = x2_1;
+    J_tool[21] = t5_2;
+    J_tool[22] = -t13_2;
+    J_tool[23] = t21_1;
+    J_tool[24] = puma560_R(0.0);
+    J_tool[25] = c1;
+    J_tool[26] = c1;
+    J_tool[27] = t8_2;
+    J_tool[28] = -t16_1;
+    J_tool[29] = t22_1;
+    J_tool[30] = puma560_R(1.0);
+    J_tool[31] = puma560_R(0.0);
+    J_tool[32] = puma560_R(0.0);
+    J_tool[33] = t11_2;
+    J_tool[34] = -t19_1;
+    J_tool[35] = t23_1;
+    a_tool[0] = t61_1;
+    a_tool[1] = t62_1;
+    a_tool[2] = t63_1;
+    a_tool[3] = t64_1;
+    a_tool[4] = t65_1;
+    a_tool[5] = t66_1;
 }
 
 #ifdef __cplusplus

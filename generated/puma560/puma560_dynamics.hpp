@@ -72,6 +72,8 @@
  *                                        531 mul, 366 add, 0 div, calls: cos 5, sign 6, sin 5
  *   puma560::base_parameters             tau = Yb pb
  *                                        0 mul, 0 add, 0 div
+ *   puma560::all_terms                   (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0
+ *                                        429 mul, 310 add, 0 div, calls: cos 6, sin 6
  */
 #ifndef PUMA560_DYNAMICS_HPP
 #define PUMA560_DYNAMICS_HPP
@@ -79,6 +81,7 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <cstring>
 #include <limits>
 #include <tuple>
 #include <type_traits>
@@ -235,8 +238,21 @@ inline int puma560_finite_(const Scalar *x, int n)
     return !bad;
 }
 
-/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
- * libm's (or the scalar type's) sin and cos. */
+/* *s = sin x, *c = cos x: libm's (or the scalar type's) */
+template <typename Scalar> inline void puma560_sincos1_(Scalar x, Scalar *s, Scalar *c)
+{
+    *s = sin(x);
+    *c = cos(x);
+}
+
+/* every angle is in libm's range */
+template <typename Scalar> inline int puma560_trig_ok_(Scalar x)
+{
+    (void)x;
+    return 1;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: libm's */
 template <typename Scalar> inline void puma560_sincos_(const Scalar *x, Scalar *s, Scalar *c, int n)
 {
     int i;
@@ -246,40 +262,104 @@ template <typename Scalar> inline void puma560_sincos_(const Scalar *x, Scalar *
     }
 }
 
-#ifndef PUMA560_LIBM_TRIG
-/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
- * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
- * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
- * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
- * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
+#if !defined(PUMA560_USE_LIBM_TRIG) && !defined(PUMA560_LIBM_TRIG)
+/* *s = sin x, *c = cos x for |x| < 1e5 by a polynomial without branches: x = k pi/2 + r, k the
+ * nearest integer (by adding 1.5 * 2^52, which also leaves k in the low bits of the sum), pi/2 in
+ * three parts (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the
+ * Taylor polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value); sin x = x below 2^-27, and -0 */
+inline void puma560_sincos1_(double x, double *s, double *c)
+{
+    const double big = x * 0.6366197723675814 + 6755399441055744.0;  /* x / (pi/2) + 1.5 * 2^52 */
+    long long k;
+    const double kd = big - 6755399441055744.0;
+    const double t = x - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+    const double w = kd * 6.077100506303966e-11;   /* exact: the next 33 bits */
+    const double r1 = t - w;
+    const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+    const double r = r1 + e, lo = (r1 - r) + e;    /* x - k pi/2 = r + lo */
+    const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+    const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+        + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+    const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+        + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+    memcpy(&k, &big, sizeof k);  /* k + 1.5 * 2^52 in the low bits: its parity and quadrant */
+    {
+        const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+        *s = std::fabs(x) < 7.450580596923828e-09 ? x : ((k & 2) ? -sa : sa);
+        *c = ((k + 1) & 2) ? -ca : ca;
+    }
+}
+
+/* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
+inline int puma560_trig_ok_(double x)
+{
+    return std::fabs(x) < 1e5;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
+ * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
 inline void puma560_sincos_(const double *x, double *s, double *c, int n)
 {
     int i;
-    int small = 1;
+    int ok = 1;
     for (i = 0; i < n; ++i)
-        small &= std::fabs(x[i]) < 1e5;
-    if (small) {
-        for (i = 0; i < n; ++i) {
-            const double xi = x[i];
-            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
-            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
-            const double kd = k;
-            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
-            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
-            const double r1 = t - w;
-            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
-            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
-            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
-            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
-                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
-            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
-                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
-            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
-            s[i] = std::fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
-            c[i] = ((k + 1) & 2) ? -ca : ca;
-        }
+        ok &= puma560_trig_ok_(x[i]);
+    if (ok) {
+        for (i = 0; i < n; ++i)
+            puma560_sincos1_(x[i], &s[i], &c[i]);
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = std::sin(x[i]);
+        c[i] = std::cos(x[i]);
+    }
+}
+
+/* *s = sin x, *c = cos x for |x| < 1e5 by a polynomial without branches, computed in double and
+ * rounded once to float: x = k pi/2 + r (k the nearest integer by adding 1.5 * 2^52), pi/2 in
+ * three parts (Cody-Waite), |r| <= pi/4, then the Taylor polynomials of sin r (to r^13) and
+ * cos r (to r^14), truncation below 1e-13: at most 1 ulp from the exact value; sin x = x below
+ * 2^-12, and -0 */
+inline void puma560_sincos1_(float x, float *s, float *c)
+{
+    const double xd = (double)x;
+    const double big = xd * 0.6366197723675814 + 6755399441055744.0;
+    long long k;
+    const double kd = big - 6755399441055744.0;
+    const double r = ((xd - kd * 1.5707963267341256) - kd * 6.077100506303966e-11) - kd * 2.0222662487959506e-21;
+    const double z = r * r;
+    const double sr = r + z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+        + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * 1.6059043836821613e-10)))));
+    const double cr = 1 - 0.5 * z + z * z * (0.041666666666666664 + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09 + z * -1.1470745597729725e-11)))));
+    memcpy(&k, &big, sizeof k);
+    {
+        const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+        *s = (xd < 2.44140625e-4 && xd > -2.44140625e-4) ? x : (float)((k & 2) ? -sa : sa);
+        *c = (float)(((k + 1) & 2) ? -ca : ca);
+    }
+}
+
+/* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
+inline int puma560_trig_ok_(float x)
+{
+    return (double)x < 1e5 && (double)x > -1e5;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
+ * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
+inline void puma560_sincos_(const float *x, float *s, float *c, int n)
+{
+    int i;
+    int ok = 1;
+    for (i = 0; i < n; ++i)
+        ok &= puma560_trig_ok_(x[i]);
+    if (ok) {
+        for (i = 0; i < n; ++i)
+            puma560_sincos1_(x[i], &s[i], &c[i]);
         return;
     }
     for (i = 0; i < n; ++i) {
@@ -6213,6 +6293,435 @@ template <typename Scalar> inline void puma560_base_parameters(Scalar pb[48])
     pb[47] = puma560_R(0.0);
 }
 
+/* the bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+ * (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 429 mul, 310 add, 0 div, calls: cos 6, sin 6.
+ */
+template <typename Scalar> inline void puma560_all_terms(const Scalar q[6], const Scalar qd[6], Scalar M[36], Scalar h[6], Scalar G[6], Scalar J_tool[36], Scalar a_tool[6])
+{
+    Scalar sn_[6], cs_[6];
+    {
+        const Scalar a_[6] = { q[1], q[2], q[3], q[4], q[5], q[0] };
+        puma560_sincos_(a_, sn_, cs_, 6);
+    }
+    const Scalar c2 = cs_[0];
+    const Scalar s2 = sn_[0];
+    const Scalar c3 = cs_[1];
+    const Scalar s3 = sn_[1];
+    const Scalar c4 = cs_[2];
+    const Scalar s4 = sn_[2];
+    const Scalar c5 = cs_[3];
+    const Scalar x7 = puma560_R(0.00288)*c5;
+    const Scalar x14 = puma560_R(0.002487168)*c5;
+    const Scalar x31 = puma560_R(4e-05)*c5;
+    const Scalar s5 = sn_[3];
+    const Scalar x6 = puma560_R(0.00288)*s5;
+    const Scalar x30 = puma560_R(4e-05)*s5;
+    const Scalar c6 = cs_[4];
+    const Scalar s6 = sn_[4];
+    const Scalar t0 = -qd[0]*s2;
+    const Scalar t1 = -qd[0]*c2;
+    const Scalar t2 = t0*t0;
+    const Scalar t3 = t0*t1;
+    const Scalar t4 = qd[1]*t0;
+    const Scalar t5 = t1*t1;
+    const Scalar t6 = qd[1]*t1;
+    const Scalar t7 = qd[1]*qd[1];
+    const Scalar t8 = -t5 - t7;
+    const Scalar t9 = -t2 - t7;
+    const Scalar t10 = -t2 - t5;
+    const Scalar t11 = c3*t0 + s3*t1;
+    const Scalar t12 = c3*t1 - s3*t0;
+    const Scalar t13 = qd[1] + qd[2];
+    const Scalar t14 = t11*t11;
+    const Scalar t15 = t11*t12;
+    const Scalar t16 = t11*t13;
+    const Scalar t17 = t12*t12;
+    const Scalar t18 = t12*t13;
+    const Scalar t19 = t13*t13;
+    const Scalar t20 = -t17 - t19;
+    const Scalar t21 = -t14 - t19;
+    const Scalar t22 = -t14 - t17;
+    const Scalar t23 = c4*t11 - s4*t13;
+    const Scalar t24 = -c4*t13 - s4*t11;
+    const Scalar t25 = qd[3] + t12;
+    const Scalar t26 = t23*t24;
+    const Scalar t27 = t23*t25;
+    const Scalar t28 = t24*t25;
+    const Scalar t29 = c5*t23 + s5*t25;
+    const Scalar t30 = c5*t25 - s5*t23;
+    const Scalar t31 = qd[4] - t24;
+    const Scalar t32 = t29*t29;
+    const Scalar t33 = t29*t30;
+    const Scalar t34 = t29*t31;
+    const Scalar t35 = t30*t31;
+    const Scalar t36 = t31*t31;
+    const Scalar t37 = -t32 - t36;
+    const Scalar t38 = c6*t29 - s6*t31;
+    const Scalar t39 = -c6*t31 - s6*t29;
+    const Scalar t40 = qd[5] + t30;
+    const Scalar t41 = t38*t40;
+    const Scalar x5 = puma560_R(4e-05)*t41;
+    const Scalar t42 = t39*t40;
+    const Scalar x4 = puma560_R(4e-05)*t42;
+    const Scalar t43 = qd[2]*t12 + c3*t6 - s3*t4;
+    const Scalar t44 = -qd[2]*t11 - c3*t4 - s3*t6;
+    const Scalar x0 = -puma560_R(9.81)*c2 + puma560_R(0.4318)*t3;
+    const Scalar x1 = -puma560_R(9.81)*s2 + puma560_R(0.4318)*t8;
+    const Scalar t45 = c3*x1 + s3*x0;
+    const Scalar t46 = c3*x0 - s3*x1;
+    const Scalar t47 = puma560_R(0.8636)*t4 + puma560_R(0.15005)*t10;
+    const Scalar t48 = t16 + t44;
+    const Scalar t49 = -t44 + t16;
+    const Scalar t50 = t18 + t43;
+    const Scalar t51 = qd[3]*t24 + c4*t43;
+    const Scalar t52 = -qd[3]*t23 - s4*t43;
+    const Scalar x2 = puma560_R(0.0203)*t20 + puma560_R(0.4318)*t15 + t45;
+    const Scalar x3 = puma560_R(0.0203)*t49 + puma560_R(0.4318)*t50 + t47;
+    const Scalar t53 = c4*x2 - s4*x3;
+    const Scalar t54 = -c4*x3 - s4*x2;
+    const Scalar t55 = puma560_R(0.0203)*t15 + puma560_R(0.4318)*t21 + t46;
+    const Scalar t56 = qd[4]*t30 + c5*t51 + s5*t44;
+    const Scalar t57 = c5*t44 - qd[4]*t29 - s5*t51;
+    const Scalar t58 = c5*t53 + s5*t55;
+    const Scalar t59 = t33 + t52;
+    const Scalar t60 = t35 + t56;
+    const Scalar x8 = puma560_R(0.00288)*t60;
+    const Scalar x32 = -t9 + t10;
+    const Scalar t61 = -puma560_R(0.6903913435)*t3 + puma560_R(0.0141984)*t4 + puma560_R(0.1462528)*t6 + puma560_R(0.023751)*x32;
+    const Scalar x33 = -t10 + t8;
+    const Scalar t62 = -puma560_R(3.349975204)*t4 - puma560_R(0.0141984)*t6 + puma560_R(0.023751)*t3 + puma560_R(0.6903913435)*x33;
+    const Scalar x34 = -t8 + t9;
+    const Scalar t63 = -puma560_R(37.2347379)*c2 + puma560_R(0.0070992)*x34 + puma560_R(1.024164)*s2 + puma560_R(1.601861202)*t3;
+    const Scalar t64 = puma560_R(0.025375)*t20 + puma560_R(0.89133)*t15;
+    const Scalar t65 = puma560_R(0.025375)*t15 + puma560_R(0.89133)*t21;
+    const Scalar t66 = puma560_R(0.025375)*t49 + puma560_R(0.89133)*t50;
+    const Scalar x35 = -t21 + t22;
+    const Scalar t67 = puma560_R(0.0047376)*x35 + puma560_R(0.89133)*t47 + puma560_R(0.011273199)*t49 + puma560_R(0.3251198455)*t43 + puma560_R(0.3386500705)*t18;
+    const Scalar t68 = -puma560_R(0.011273199)*t50 - puma560_R(0.013530225)*t16 - puma560_R(0.025375)*t47 + puma560_R(0.0047376)*t15;
+    const Scalar x36 = -t20 + t21;
+    const Scalar t69 = -puma560_R(0.3251198455)*t15 - puma560_R(0.89133)*t45 - puma560_R(0.0047376)*t48 + puma560_R(0.025375)*t46 + puma560_R(0.011273199)*x36;
+    const Scalar t70 = puma560_R(0.0016)*t28 + puma560_R(0.0003)*t51;
+    const Scalar t71 = -puma560_R(0.0003)*t26 + puma560_R(0.0016)*t44;
+    const Scalar t72 = -puma560_R(0.00288)*t54 + puma560_R(0.00024216)*t56 + puma560_R(0.00064216)*t35;
+    const Scalar t73 = -puma560_R(0.00064216)*t52 - puma560_R(0.00024216)*t33 - puma560_R(0.00288)*t58;
+    const Scalar t74 = c6*x4 + s6*x5 + t72;
+    const Scalar t75 = -puma560_R(0.0004)*t34 + puma560_R(4e-05)*t57;
+    const Scalar t76 = c6*x5 - s6*x4 + t73;
+    const Scalar t77 = t59*x7 - t37*x6;
+    const Scalar t78 = t37*x7 + t59*x6;
+    const Scalar t79 = c5*t74 - s5*t75 + t70;
+    const Scalar t80 = -t76 - puma560_R(0.0013)*t27;
+    const Scalar t81 = c5*t75 + s5*t74 + t71;
+    const Scalar t82 = c4*t77 + s4*x8;
+    const Scalar t83 = c4*x8 - s4*t77;
+    const Scalar t84 = puma560_R(0.4318)*t83 + c4*t79 - s4*t80 + t67;
+    const Scalar t85 = -puma560_R(0.0203)*t83 + t68 + t81;
+    const Scalar t86 = -puma560_R(0.4318)*t82 + puma560_R(0.0203)*t78 - c4*t80 - s4*t79 + t69;
+    const Scalar t87 = t64 + t82;
+    const Scalar t88 = t65 + t78;
+    const Scalar t89 = t66 + t83;
+    const Scalar t90 = c3*t87 - s3*t88;
+    const Scalar t91 = c3*t88 + s3*t87;
+    const Scalar t92 = -puma560_R(0.15005)*t91 + c3*t84 - s3*t85 + t61;
+    const Scalar t93 = -puma560_R(0.4318)*t89 + puma560_R(0.15005)*t90 + c3*t85 + s3*t84 + t62;
+    const Scalar t94 = puma560_R(0.4318)*t91 + t63 + t86;
+    const Scalar t95 = -c2*t93 - s2*t92;
+    const Scalar t96 = c5 + s5;
+    const Scalar t97 = (-s5 + c5)*t96;
+    const Scalar x9 = puma560_R(0.00010108)*t97;
+    const Scalar t98 = -puma560_R(1.0) + t96*t96;
+    const Scalar x11 = puma560_R(0.00010108)*t98;
+    const Scalar t99 = puma560_R(0.00014108) + x9;
+    const Scalar t100 = puma560_R(0.00014108) - x9;
+    const Scalar t101 = puma560_R(0.0003) + t99;
+    const Scalar x10 = puma560_R(0.5)*t101;
+    const Scalar t102 = puma560_R(0.0016) + t100;
+    const Scalar t103 = -c4*x6;
+    const Scalar x15 = puma560_R(0.4318)*t103;
+    const Scalar x16 = puma560_R(0.0406)*t103;
+    const Scalar t104 = s4*x6;
+    const Scalar x17 = puma560_R(0.4318)*t104;
+    const Scalar x22 = puma560_R(0.3001)*t104;
+    const Scalar t105 = c4 + s4;
+    const Scalar t106 = (-s4 + c4)*t105;
+    const Scalar t107 = -puma560_R(1.0) + t105*t105;
+    const Scalar t108 = puma560_R(0.00032108) + x10;
+    const Scalar t109 = -puma560_R(0.00032108) + x10;
+    const Scalar t110 = t106*t109;
+    const Scalar t111 = t107*t109;
+    const Scalar x12 = c4*x11;
+    const Scalar t112 = x12;
+    const Scalar x13 = s4*x11;
+    const Scalar t113 = x13;
+    const Scalar t114 = t108 + t110;
+    const Scalar t115 = -t110 + t108;
+    const Scalar t116 = puma560_R(0.025375) + t103;
+    const Scalar t117 = puma560_R(0.89133) + x7;
+    const Scalar t118 = puma560_R(0.3251198455) + t114 + x14;
+    const Scalar x18 = puma560_R(0.5)*t118;
+    const Scalar t119 = -puma560_R(0.011273199) - x15 - puma560_R(5.8464e-05)*c5 + t112;
+    const Scalar t120 = -t111 - puma560_R(0.0203)*t104;
+    const Scalar t121 = t102 + x16;
+    const Scalar x19 = puma560_R(0.5)*t121;
+    const Scalar t122 = -puma560_R(0.0047376) - t113 - x17;
+    const Scalar t123 = puma560_R(0.3386500705) + t115 + x14 + x16;
+    const Scalar t124 = c3*t116 - s3*t117;
+    const Scalar x23 = puma560_R(0.15005)*t124;
+    const Scalar x24 = puma560_R(0.8636)*t124;
+    const Scalar t125 = c3*t117 + s3*t116;
+    const Scalar x25 = puma560_R(0.15005)*t125;
+    const Scalar t126 = c3 + s3;
+    const Scalar t127 = (-s3 + c3)*t126;
+    const Scalar t128 = -puma560_R(1.0) + t126*t126;
+    const Scalar t129 = x18 + x19;
+    const Scalar t130 = -x19 + x18;
+    const Scalar t131 = t127*t130;
+    const Scalar t132 = t128*t130;
+    const Scalar t133 = t119*t127;
+    const Scalar t134 = t119*t128;
+    const Scalar x20 = s3*t122;
+    const Scalar t135 = -x20 + c3*t120;
+    const Scalar x21 = c3*t122 + s3*t120;
+    const Scalar t136 = x21;
+    const Scalar t137 = -t134 + t129 + t131;
+    const Scalar t138 = t132 + t133;
+    const Scalar t139 = -t131 + t129 + t134;
+    const Scalar t140 = -puma560_R(1.601861202) + t137 + x22;
+    const Scalar x26 = puma560_R(0.5)*t140;
+    const Scalar t141 = -puma560_R(0.0070992) - puma560_R(0.4318)*t125 + t138;
+    const Scalar t142 = -puma560_R(0.6903913435) - x17 - x23 + t135;
+    const Scalar t143 = t139 + x22 + x24;
+    const Scalar x27 = puma560_R(0.5)*t143;
+    const Scalar t144 = -puma560_R(0.023751) - x25 + t136;
+    const Scalar t145 = puma560_R(1.748114002) + t123 + x24;
+    const Scalar t146 = c2 + s2;
+    const Scalar t147 = (-s2 + c2)*t146;
+    const Scalar t148 = -puma560_R(1.0) + t146*t146;
+    const Scalar t149 = x26 + x27;
+    const Scalar t150 = -x27 + x26;
+    const Scalar t151 = t147*t150;
+    const Scalar t152 = t141*t148;
+    const Scalar t153 = c2*t144 + s2*t142;
+    const Scalar t154 = -t151 + t149 + t152;
+    const Scalar t155 = puma560_R(3.153542285625) + t154;
+    const Scalar t156 = -x20 - x23 + c3*t120;
+    const Scalar t157 = -x25 + x21;
+    const Scalar t158 = puma560_R(0.4318)*t124 + t123;
+    const Scalar t159 = -c2*t157 - s2*t156;
+    const Scalar t160 = -x15 + x12;
+    const Scalar t161 = puma560_R(0.0203)*t103 + t102;
+    const Scalar t162 = -x13 - x17;
+    const Scalar t163 = c3*t104;
+    const Scalar t164 = s3*t104;
+    const Scalar t165 = -puma560_R(0.15005)*t164 + c3*t160 - s3*t161;
+    const Scalar t166 = puma560_R(0.15005)*t163 + c3*t161 + s3*t160 + x15;
+    const Scalar t167 = puma560_R(0.4318)*t164 + t162;
+    const Scalar t168 = -c2*t166 - s2*t165;
+    const Scalar t169 = -c4*x7;
+    const Scalar t170 = s4*x7;
+    const Scalar x28 = puma560_R(0.4318)*t170;
+    const Scalar x29 = puma560_R(0.0203)*t170;
+    const Scalar t171 = puma560_R(0.00064216)*s4 + x28;
+    const Scalar t172 = -puma560_R(0.4318)*t169 - puma560_R(5.8464e-05)*s5 + puma560_R(0.00064216)*c4;
+    const Scalar t173 = c3*t169 + s3*x6;
+    const Scalar t174 = s3*t169 - c3*x6;
+    const Scalar t175 = -puma560_R(0.15005)*t174 + c3*t171 + s3*x29;
+    const Scalar t176 = -x28 + puma560_R(0.15005)*t173 + s3*t171 - c3*x29;
+    const Scalar t177 = puma560_R(0.4318)*t174 + t172;
+    const Scalar t178 = -c2*t176 - s2*t175;
+    const Scalar t179 = -c4*x30;
+    const Scalar t180 = s4*x30;
+    const Scalar t181 = c3*t179 - s3*x31;
+    const Scalar t182 = c3*x31 + s3*t179;
+    const Scalar t183 = -c2*t182 - s2*t181;
+    const Scalar x1_1 = puma560_R(0.0282528)*c5;
+    const Scalar x0_1 = puma560_R(0.0282528)*s5;
+    const Scalar t0_1 = -c4*x0_1;
+    const Scalar t1_1 = s4*x0_1;
+    const Scalar t2_1 = puma560_R(0.24892875) + t0_1;
+    const Scalar t3_1 = puma560_R(8.7439473) + x1_1;
+    const Scalar t4_1 = c3*t2_1 - s3*t3_1;
+    const Scalar t5_1 = c3*t3_1 + s3*t2_1;
+    const Scalar t6_1 = puma560_R(37.2347379) + t4_1;
+    const Scalar t7_1 = puma560_R(1.024164) + t5_1;
+    const Scalar t8_1 = c2*t6_1 - s2*t7_1;
+    const Scalar t9_1 = s2*t5_1 - c2*t4_1;
+    const Scalar t10_1 = c2*s3 + c3*s2;
+    const Scalar t11_1 = c2*c3 - s2*s3;
+    const Scalar t12_1 = -t10_1*t1_1;
+    const Scalar t13_1 = c4*t10_1;
+    const Scalar t14_1 = t11_1*x0_1 + t13_1*x1_1;
+    const Scalar c1 = cs_[5];
+    const Scalar s1 = sn_[5];
+    const Scalar x0_2 = puma560_R(0.4318)*s2;
+    const Scalar t0_2 = c1*c2;
+    const Scalar t1_2 = -c1*s2;
+    const Scalar t2_2 = c2*s1;
+    const Scalar t3_2 = -s1*s2;
+    const Scalar t4_2 = c3*t0_2 + s3*t1_2;
+    const Scalar t5_2 = c3*t1_2 - s3*t0_2;
+    const Scalar t6_2 = -puma560_R(0.15005)*s1 + puma560_R(0.4318)*t0_2;
+    const Scalar t7_2 = c3*t2_2 + s3*t3_2;
+    const Scalar t8_2 = c3*t3_2 - s3*t2_2;
+    const Scalar t9_2 = puma560_R(0.4318)*t2_2 + puma560_R(0.15005)*c1;
+    const Scalar t10_2 = -c2*s3 - c3*s2;
+    const Scalar t11_2 = s2*s3 - c2*c3;
+    const Scalar t12_2 = c4*t4_2 + s1*s4;
+    const Scalar t13_2 = c4*s1 - s4*t4_2;
+    const Scalar t14_2 = puma560_R(0.0203)*t4_2 + puma560_R(0.4318)*t5_2 + t6_2;
+    const Scalar t15_1 = c4*t7_2 - c1*s4;
+    const Scalar t16_1 = -c1*c4 - s4*t7_2;
+    const Scalar t17_1 = puma560_R(0.0203)*t7_2 + puma560_R(0.4318)*t8_2 + t9_2;
+    const Scalar t18_1 = c4*t10_2;
+    const Scalar t19_1 = -s4*t10_2;
+    const Scalar t20_1 = -x0_2 + puma560_R(0.0203)*t10_2 + puma560_R(0.4318)*t11_2;
+    const Scalar t21_1 = c5*t5_2 - s5*t12_2;
+    const Scalar t22_1 = c5*t8_2 - s5*t15_1;
+    const Scalar t23_1 = c5*t11_2 - s5*t18_1;
+    const Scalar t24_1 = c1*t20_1;
+    const Scalar t25_1 = s1*t20_1;
+    const Scalar t26_1 = -c1*t14_2 - s1*t17_1;
+    const Scalar x1_2 = t20_1 + x0_2;
+    const Scalar t27_1 = c1*x1_2;
+    const Scalar t28_1 = s1*x1_2;
+    const Scalar t29_1 = -(-t6_2 + t14_2)*c1 - (-t9_2 + t17_1)*s1;
+    const Scalar x2_1 = -s1;
+    const Scalar t16_2 = c5*t12_2 + s5*t5_2;
+    const Scalar t18_2 = c5*t15_1 + s5*t8_2;
+    const Scalar t20_2 = c5*t18_1 + s5*t11_2;
+    const Scalar t22_2 = c6*t16_2 + s6*t13_2;
+    const Scalar t23_2 = c6*t13_2 - s6*t16_2;
+    const Scalar t24_2 = c6*t18_2 + s6*t16_1;
+    const Scalar t25_2 = c6*t16_1 - s6*t18_2;
+    const Scalar t26_2 = c6*t20_2 + s6*t19_1;
+    const Scalar t27_2 = c6*t19_1 - s6*t20_2;
+    const Scalar t30_1 = t6;
+    const Scalar t31_1 = -qd[1]*t0;
+    const Scalar t35_1 = qd[2]*t12 + c3*t30_1 + s3*t31_1;
+    const Scalar t36_1 = c3*t31_1 - qd[2]*t11 - s3*t30_1;
+    const Scalar x9_1 = -t30_1 + t6;
+    const Scalar x1_3 = puma560_R(0.15005)*x9_1 + puma560_R(0.4318)*t0*t1;
+    const Scalar x3_1 = -puma560_R(0.15005)*t0 + puma560_R(0.4318)*qd[1];
+    const Scalar x4_1 = -puma560_R(0.4318)*t5 + puma560_R(0.15005)*t31_1 - qd[1]*x3_1;
+    const Scalar t37_1 = c3*x4_1 + s3*x1_3;
+    const Scalar t38_1 = c3*x1_3 - s3*x4_1;
+    const Scalar t39_1 = -puma560_R(0.15005)*t5 - puma560_R(0.4318)*t31_1 + t0*x3_1;
+    const Scalar t43_1 = qd[3]*t24 + c4*t35_1;
+    const Scalar t44_1 = -qd[3]*t23 - s4*t35_1;
+    const Scalar x6_1 = -puma560_R(0.0203)*t12 + puma560_R(0.4318)*t11;
+    const Scalar x7_1 = -puma560_R(0.0203)*t19 + t12*x6_1 + t37_1;
+    const Scalar x10_1 = -t36_1 + t11*t13;
+    const Scalar x11_1 = t12*t13 + t35_1;
+    const Scalar x8_1 = puma560_R(0.0203)*x10_1 + puma560_R(0.4318)*x11_1 + t39_1;
+    const Scalar t45_1 = c4*x7_1 - s4*x8_1;
+    const Scalar t46_1 = -c4*x8_1 - s4*x7_1;
+    const Scalar t47_1 = -puma560_R(0.4318)*t19 - t11*x6_1 + t38_1;
+    const Scalar t51_1 = qd[4]*t30 + c5*t43_1 + s5*t36_1;
+    const Scalar t52_1 = c5*t36_1 - qd[4]*t29 - s5*t43_1;
+    const Scalar t53_1 = c5*t45_1 + s5*t47_1;
+    const Scalar t54_1 = c5*t47_1 - s5*t45_1;
+    const Scalar t57_1 = qd[5]*t39 + c6*t51_1 + s6*t44_1;
+    const Scalar t58_1 = c6*t44_1 - qd[5]*t38 - s6*t51_1;
+    const Scalar t59_1 = c6*t53_1 + s6*t46_1;
+    const Scalar t60_1 = c6*t46_1 - s6*t53_1;
+    const Scalar t61_1 = t21_1*t54_1 + t22_2*t59_1 + t23_2*t60_1;
+    const Scalar t62_1 = t22_1*t54_1 + t24_2*t59_1 + t25_2*t60_1;
+    const Scalar t63_1 = t23_1*t54_1 + t26_2*t59_1 + t27_2*t60_1;
+    const Scalar t64_1 = t21_1*t52_1 + t22_2*t57_1 + t23_2*t58_1;
+    const Scalar t65_1 = t22_1*t52_1 + t24_2*t57_1 + t25_2*t58_1;
+    const Scalar t66_1 = t23_1*t52_1 + t26_2*t57_1 + t27_2*t58_1;
+    M[0] = t155;
+    M[1] = -t153;
+    M[2] = t159;
+    M[3] = t168;
+    M[4] = t178;
+    M[5] = t183;
+    M[6] = M[1];
+    M[7] = t145;
+    M[8] = t158;
+    M[9] = t167;
+    M[10] = t177;
+    M[11] = t180;
+    M[12] = M[2];
+    M[13] = M[8];
+    M[14] = t123;
+    M[15] = t162;
+    M[16] = t172;
+    M[17] = t180;
+    M[18] = M[3];
+    M[19] = M[9];
+    M[20] = M[15];
+    M[21] = t102;
+    M[22] = puma560_R(0.0);
+    M[23] = x31;
+    M[24] = M[4];
+    M[25] = M[10];
+    M[26] = M[16];
+    M[27] = M[22];
+    M[28] = puma560_R(0.00064216);
+    M[29] = puma560_R(0.0);
+    M[30] = M[5];
+    M[31] = M[11];
+    M[32] = M[17];
+    M[33] = M[23];
+    M[34] = M[29];
+    M[35] = puma560_R(4e-05);
+    h[0] = t95;
+    h[1] = t94;
+    h[2] = t86;
+    h[3] = t81;
+    h[4] = t76;
+    h[5] = puma560_R(4e-05)*t57;
+    G[0] = puma560_R(0.0);
+    G[1] = -t8_1;
+    G[2] = t9_1;
+    G[3] = t12_1;
+    G[4] = t14_1;
+    G[5] = puma560_R(0.0);
+    J_tool[0] = -t17_1;
+    J_tool[1] = t24_1;
+    J_tool[2] = t27_1;
+    J_tool[3] = puma560_R(0.0);
+    J_tool[4] = puma560_R(0.0);
+    J_tool[5] = puma560_R(0.0);
+    J_tool[6] = t14_2;
+    J_tool[7] = t25_1;
+    J_tool[8] = t28_1;
+    J_tool[9] = puma560_R(0.0);
+    J_tool[10] = puma560_R(0.0);
+    J_tool[11] = puma560_R(0.0);
+    J_tool[12] = puma560_R(0.0);
+    J_tool[13] = t26_1;
+    J_tool[14] = t29_1;
+    J_tool[15] = puma560_R(0.0);
+    J_tool[16] = puma560_R(0.0);
+    J_tool[17] = puma560_R(0.0);
+    J_tool[18] = puma560_R(0.0);
+    J_tool[19] = x2_1;
+    J_tool[20] = x2_1;
+    J_tool[21] = t5_2;
+    J_tool[22] = -t13_2;
+    J_tool[23] = t21_1;
+    J_tool[24] = puma560_R(0.0);
+    J_tool[25] = c1;
+    J_tool[26] = c1;
+    J_tool[27] = t8_2;
+    J_tool[28] = -t16_1;
+    J_tool[29] = t22_1;
+    J_tool[30] = puma560_R(1.0);
+    J_tool[31] = puma560_R(0.0);
+    J_tool[32] = puma560_R(0.0);
+    J_tool[33] = t11_2;
+    J_tool[34] = -t19_1;
+    J_tool[35] = t23_1;
+    a_tool[0] = t61_1;
+    a_tool[1] = t62_1;
+    a_tool[2] = t63_1;
+    a_tool[3] = t64_1;
+    a_tool[4] = t65_1;
+    a_tool[5] = t66_1;
+}
+
 }  // namespace detail
 
 /* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd).
@@ -6609,6 +7118,28 @@ inline Eigen::Matrix<Scalar, 48, 1> base_parameters()
     Scalar pb_[48];
     detail::puma560_base_parameters(pb_);
     return Eigen::Matrix<Scalar, 48, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 48, 1>>(pb_));
+}
+
+/* the bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+ * (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 429 mul, 310 add, 0 div, calls: cos 6, sin 6.
+ */
+template <typename D1, typename D2, typename Scalar = typename D1::Scalar>
+inline std::tuple<Eigen::Matrix<Scalar, 6, 6>, Eigen::Matrix<Scalar, 6, 1>, Eigen::Matrix<Scalar, 6, 1>, Eigen::Matrix<Scalar, 6, 6>, Eigen::Matrix<Scalar, 6, 1>> all_terms(const Eigen::MatrixBase<D1> &q, const Eigen::MatrixBase<D2> &qd)
+{
+    static_assert(std::is_same<typename D1::Scalar, Scalar>::value, "puma560::all_terms: the arguments' scalar types differ");
+    puma560_size_ok_(q.size() == 6);
+    Eigen::Matrix<Scalar, 6, 1> q_ = q;
+    static_assert(std::is_same<typename D2::Scalar, Scalar>::value, "puma560::all_terms: the arguments' scalar types differ");
+    puma560_size_ok_(qd.size() == 6);
+    Eigen::Matrix<Scalar, 6, 1> qd_ = qd;
+    detail::coherent_<Scalar>({ { q_.data(), 6 }, { qd_.data(), 6 } });
+    Scalar M_[36];
+    Scalar h_[6];
+    Scalar G_[6];
+    Scalar J_tool_[36];
+    Scalar a_tool_[6];
+    detail::puma560_all_terms(q_.data(), qd_.data(), M_, h_, G_, J_tool_, a_tool_);
+    return std::tuple<Eigen::Matrix<Scalar, 6, 6>, Eigen::Matrix<Scalar, 6, 1>, Eigen::Matrix<Scalar, 6, 1>, Eigen::Matrix<Scalar, 6, 6>, Eigen::Matrix<Scalar, 6, 1>>(Eigen::Matrix<Scalar, 6, 6>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 6, Eigen::RowMajor>>(M_)), Eigen::Matrix<Scalar, 6, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 1>>(h_)), Eigen::Matrix<Scalar, 6, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 1>>(G_)), Eigen::Matrix<Scalar, 6, 6>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 6, Eigen::RowMajor>>(J_tool_)), Eigen::Matrix<Scalar, 6, 1>(Eigen::Map<const Eigen::Matrix<Scalar, 6, 1>>(a_tool_)));
 }
 
 }  // namespace puma560

@@ -65,6 +65,8 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        531 mul, 366 add, 0 div, calls: cos 5, sign 6, sin 5
   base_parameters                      tau = Yb pb
                                        0 mul, 0 add, 0 div
+  all_terms                            (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0
+                                       429 mul, 310 add, 0 div, calls: cos 6, sin 6
 """
 
 import math
@@ -83,7 +85,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-06
 
-__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "regressor", "base_regressor", "base_parameters", "linearize", "frame_placement", "frame_jacobian", "frame_drift"]
+__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "regressor", "base_regressor", "base_parameters", "all_terms", "linearize", "frame_placement", "frame_jacobian", "frame_drift"]
 
 
 def _vector(x, name, size):
@@ -8358,6 +8360,616 @@ def base_parameters(params=None):
     pb[..., 46] = 0.0
     pb[..., 47] = 0.0
     return pb
+
+
+def all_terms(q, qd, params=None):
+    """The bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+
+    (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 429 mul, 310 add, 0 div, calls: cos 6, sin 6.
+    """
+    q = _vector(q, "q", 6)
+    qd = _vector(qd, "qd", 6)
+    shape = _batch(q, qd)
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    q3 = q[..., 2]
+    q4 = q[..., 3]
+    q5 = q[..., 4]
+    q6 = q[..., 5]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qd3 = qd[..., 2]
+    qd4 = qd[..., 3]
+    qd5 = qd[..., 4]
+    qd6 = qd[..., 5]
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    del q2
+    c3 = np.cos(q3)
+    s3 = np.sin(q3)
+    del q3
+    c4 = np.cos(q4)
+    s4 = np.sin(q4)
+    del q4
+    c5 = np.cos(q5)
+    x7 = 0.00288*c5
+    x14 = 0.002487168*c5
+    x31 = 4e-05*c5
+    s5 = np.sin(q5)
+    del q5
+    x6 = 0.00288*s5
+    x30 = 4e-05*s5
+    c6 = np.cos(q6)
+    s6 = np.sin(q6)
+    del q6
+    t0 = -qd1*s2
+    t1 = -qd1*c2
+    del qd1
+    t2 = t0*t0
+    t3 = t0*t1
+    t4 = qd2*t0
+    t5 = t1*t1
+    t6 = qd2*t1
+    t7 = qd2*qd2
+    t8 = -t5 - t7
+    t9 = -t2 - t7
+    del t7
+    t10 = -t2 - t5
+    del t2
+    t11 = c3*t0 + s3*t1
+    t12 = c3*t1 - s3*t0
+    t13 = qd2 + qd3
+    t14 = t11*t11
+    t15 = t11*t12
+    t16 = t11*t13
+    t17 = t12*t12
+    t18 = t12*t13
+    t19 = t13*t13
+    t20 = -t17 - t19
+    t21 = -t14 - t19
+    t22 = -t14 - t17
+    del t14, t17
+    t23 = c4*t11 - s4*t13
+    t24 = -c4*t13 - s4*t11
+    t25 = qd4 + t12
+    t26 = t23*t24
+    t27 = t23*t25
+    t28 = t24*t25
+    t29 = c5*t23 + s5*t25
+    t30 = c5*t25 - s5*t23
+    del t25
+    t31 = qd5 - t24
+    t32 = t29*t29
+    t33 = t29*t30
+    t34 = t29*t31
+    t35 = t30*t31
+    t36 = t31*t31
+    t37 = -t32 - t36
+    del t32, t36
+    t38 = c6*t29 - s6*t31
+    t39 = -c6*t31 - s6*t29
+    del t31
+    t40 = qd6 + t30
+    t41 = t38*t40
+    x5 = 4e-05*t41
+    del t41
+    t42 = t39*t40
+    del t40
+    x4 = 4e-05*t42
+    del t42
+    t43 = qd3*t12 + c3*t6 - s3*t4
+    t44 = -qd3*t11 - c3*t4 - s3*t6
+    x0 = -9.81*c2 + 0.4318*t3
+    x1 = -9.81*s2 + 0.4318*t8
+    t45 = c3*x1 + s3*x0
+    t46 = c3*x0 - s3*x1
+    del x0, x1
+    t47 = 0.8636*t4 + 0.15005*t10
+    t48 = t16 + t44
+    t49 = -t44 + t16
+    t50 = t18 + t43
+    t51 = qd4*t24 + c4*t43
+    t52 = -qd4*t23 - s4*t43
+    x2 = 0.0203*t20 + 0.4318*t15 + t45
+    x3 = 0.0203*t49 + 0.4318*t50 + t47
+    t53 = c4*x2 - s4*x3
+    t54 = -c4*x3 - s4*x2
+    del x2, x3
+    t55 = 0.0203*t15 + 0.4318*t21 + t46
+    t56 = qd5*t30 + c5*t51 + s5*t44
+    t57 = c5*t44 - qd5*t29 - s5*t51
+    t58 = c5*t53 + s5*t55
+    del t53, t55
+    t59 = t33 + t52
+    t60 = t35 + t56
+    x8 = 0.00288*t60
+    del t60
+    x32 = -t9 + t10
+    t61 = -0.6903913435*t3 + 0.0141984*t4 + 0.1462528*t6 + 0.023751*x32
+    del x32
+    x33 = -t10 + t8
+    del t10
+    t62 = -3.349975204*t4 - 0.0141984*t6 + 0.023751*t3 + 0.6903913435*x33
+    del t4, x33
+    x34 = -t8 + t9
+    del t8, t9
+    t63 = -37.2347379*c2 + 0.0070992*x34 + 1.024164*s2 + 1.601861202*t3
+    del t3, x34
+    t64 = 0.025375*t20 + 0.89133*t15
+    t65 = 0.025375*t15 + 0.89133*t21
+    t66 = 0.025375*t49 + 0.89133*t50
+    x35 = -t21 + t22
+    del t22
+    t67 = 0.0047376*x35 + 0.89133*t47 + 0.011273199*t49 + 0.3251198455*t43 + 0.3386500705*t18
+    del t18, t43, t49, x35
+    t68 = -0.011273199*t50 - 0.013530225*t16 - 0.025375*t47 + 0.0047376*t15
+    del t16, t47, t50
+    x36 = -t20 + t21
+    del t20, t21
+    t69 = -0.3251198455*t15 - 0.89133*t45 - 0.0047376*t48 + 0.025375*t46 + 0.011273199*x36
+    del t15, t45, t46, t48, x36
+    t70 = 0.0016*t28 + 0.0003*t51
+    del t28, t51
+    t71 = -0.0003*t26 + 0.0016*t44
+    del t26, t44
+    t72 = -0.00288*t54 + 0.00024216*t56 + 0.00064216*t35
+    del t35, t54, t56
+    t73 = -0.00064216*t52 - 0.00024216*t33 - 0.00288*t58
+    del t33, t52, t58
+    t74 = c6*x4 + s6*x5 + t72
+    del t72
+    t75 = -0.0004*t34 + 4e-05*t57
+    del t34
+    t76 = c6*x5 - s6*x4 + t73
+    del t73, x4, x5
+    t77 = t59*x7 - t37*x6
+    t78 = t37*x7 + t59*x6
+    del t37, t59
+    t79 = c5*t74 - s5*t75 + t70
+    del t70
+    t80 = -t76 - 0.0013*t27
+    del t27
+    t81 = c5*t75 + s5*t74 + t71
+    del t71, t74, t75
+    t82 = c4*t77 + s4*x8
+    t83 = c4*x8 - s4*t77
+    del t77, x8
+    t84 = 0.4318*t83 + c4*t79 - s4*t80 + t67
+    del t67
+    t85 = -0.0203*t83 + t68 + t81
+    del t68
+    t86 = -0.4318*t82 + 0.0203*t78 - c4*t80 - s4*t79 + t69
+    del t69, t79, t80
+    t87 = t64 + t82
+    del t64, t82
+    t88 = t65 + t78
+    del t65, t78
+    t89 = t66 + t83
+    del t66, t83
+    t90 = c3*t87 - s3*t88
+    t91 = c3*t88 + s3*t87
+    del t87, t88
+    t92 = -0.15005*t91 + c3*t84 - s3*t85 + t61
+    del t61
+    t93 = -0.4318*t89 + 0.15005*t90 + c3*t85 + s3*t84 + t62
+    del t62, t84, t85, t89, t90
+    t94 = 0.4318*t91 + t63 + t86
+    del t63, t91
+    t95 = -c2*t93 - s2*t92
+    del t92, t93
+    t96 = c5 + s5
+    t97 = (-s5 + c5)*t96
+    x9 = 0.00010108*t97
+    del t97
+    t98 = -1.0 + t96*t96
+    del t96
+    x11 = 0.00010108*t98
+    del t98
+    t99 = 0.00014108 + x9
+    t100 = 0.00014108 - x9
+    del x9
+    t101 = 0.0003 + t99
+    del t99
+    x10 = 0.5*t101
+    del t101
+    t102 = 0.0016 + t100
+    del t100
+    t103 = -c4*x6
+    x15 = 0.4318*t103
+    x16 = 0.0406*t103
+    t104 = s4*x6
+    x17 = 0.4318*t104
+    x22 = 0.3001*t104
+    t105 = c4 + s4
+    t106 = (-s4 + c4)*t105
+    t107 = -1.0 + t105*t105
+    del t105
+    t108 = 0.00032108 + x10
+    t109 = -0.00032108 + x10
+    del x10
+    t110 = t106*t109
+    del t106
+    t111 = t107*t109
+    del t107, t109
+    x12 = c4*x11
+    t112 = x12
+    x13 = s4*x11
+    del x11
+    t113 = x13
+    t114 = t108 + t110
+    t115 = -t110 + t108
+    del t108, t110
+    t116 = 0.025375 + t103
+    t117 = 0.89133 + x7
+    t118 = 0.3251198455 + t114 + x14
+    del t114
+    x18 = 0.5*t118
+    del t118
+    t119 = -0.011273199 - x15 - 5.8464e-05*c5 + t112
+    del t112
+    t120 = -t111 - 0.0203*t104
+    del t111
+    t121 = t102 + x16
+    x19 = 0.5*t121
+    del t121
+    t122 = -0.0047376 - t113 - x17
+    del t113
+    t123 = 0.3386500705 + t115 + x14 + x16
+    del t115, x14, x16
+    t124 = c3*t116 - s3*t117
+    x23 = 0.15005*t124
+    x24 = 0.8636*t124
+    t125 = c3*t117 + s3*t116
+    del t116, t117
+    x25 = 0.15005*t125
+    t126 = c3 + s3
+    t127 = (-s3 + c3)*t126
+    t128 = -1.0 + t126*t126
+    del t126
+    t129 = x18 + x19
+    t130 = -x19 + x18
+    del x18, x19
+    t131 = t127*t130
+    t132 = t128*t130
+    del t130
+    t133 = t119*t127
+    del t127
+    t134 = t119*t128
+    del t119, t128
+    x20 = s3*t122
+    t135 = -x20 + c3*t120
+    x21 = c3*t122 + s3*t120
+    del t122
+    t136 = x21
+    t137 = -t134 + t129 + t131
+    t138 = t132 + t133
+    del t132, t133
+    t139 = -t131 + t129 + t134
+    del t129, t131, t134
+    t140 = -1.601861202 + t137 + x22
+    del t137
+    x26 = 0.5*t140
+    del t140
+    t141 = -0.0070992 - 0.4318*t125 + t138
+    del t125, t138
+    t142 = -0.6903913435 - x17 - x23 + t135
+    del t135
+    t143 = t139 + x22 + x24
+    del t139, x22
+    x27 = 0.5*t143
+    del t143
+    t144 = -0.023751 - x25 + t136
+    del t136
+    t145 = 1.748114002 + t123 + x24
+    del x24
+    t146 = c2 + s2
+    t147 = (-s2 + c2)*t146
+    t148 = -1.0 + t146*t146
+    del t146
+    t149 = x26 + x27
+    t150 = -x27 + x26
+    del x26, x27
+    t151 = t147*t150
+    del t147, t150
+    t152 = t141*t148
+    del t141, t148
+    t153 = c2*t144 + s2*t142
+    del t142, t144
+    t154 = -t151 + t149 + t152
+    del t149, t151, t152
+    t155 = 3.153542285625 + t154
+    del t154
+    t156 = -x20 - x23 + c3*t120
+    del t120, x20, x23
+    t157 = -x25 + x21
+    del x21, x25
+    t158 = 0.4318*t124 + t123
+    del t124
+    t159 = -c2*t157 - s2*t156
+    del t156, t157
+    t160 = -x15 + x12
+    del x12
+    t161 = 0.0203*t103 + t102
+    del t103
+    t162 = -x13 - x17
+    del x13, x17
+    t163 = c3*t104
+    t164 = s3*t104
+    del t104
+    t165 = -0.15005*t164 + c3*t160 - s3*t161
+    t166 = 0.15005*t163 + c3*t161 + s3*t160 + x15
+    del t160, t161, t163, x15
+    t167 = 0.4318*t164 + t162
+    del t164
+    t168 = -c2*t166 - s2*t165
+    del t165, t166
+    t169 = -c4*x7
+    t170 = s4*x7
+    del x7
+    x28 = 0.4318*t170
+    x29 = 0.0203*t170
+    del t170
+    t171 = 0.00064216*s4 + x28
+    t172 = -0.4318*t169 - 5.8464e-05*s5 + 0.00064216*c4
+    t173 = c3*t169 + s3*x6
+    t174 = s3*t169 - c3*x6
+    del t169, x6
+    t175 = -0.15005*t174 + c3*t171 + s3*x29
+    t176 = -x28 + 0.15005*t173 + s3*t171 - c3*x29
+    del t171, t173, x28, x29
+    t177 = 0.4318*t174 + t172
+    del t174
+    t178 = -c2*t176 - s2*t175
+    del t175, t176
+    t179 = -c4*x30
+    t180 = s4*x30
+    del x30
+    t181 = c3*t179 - s3*x31
+    t182 = c3*x31 + s3*t179
+    del t179
+    t183 = -c2*t182 - s2*t181
+    del t181, t182
+    x1_1 = 0.0282528*c5
+    x0_1 = 0.0282528*s5
+    t0_1 = -c4*x0_1
+    t1_1 = s4*x0_1
+    t2_1 = 0.24892875 + t0_1
+    del t0_1
+    t3_1 = 8.7439473 + x1_1
+    t4_1 = c3*t2_1 - s3*t3_1
+    t5_1 = c3*t3_1 + s3*t2_1
+    del t2_1, t3_1
+    t6_1 = 37.2347379 + t4_1
+    t7_1 = 1.024164 + t5_1
+    t8_1 = c2*t6_1 - s2*t7_1
+    del t6_1, t7_1
+    t9_1 = s2*t5_1 - c2*t4_1
+    del t4_1, t5_1
+    t10_1 = c2*s3 + c3*s2
+    t11_1 = c2*c3 - s2*s3
+    t12_1 = -t10_1*t1_1
+    del t1_1
+    t13_1 = c4*t10_1
+    del t10_1
+    t14_1 = t11_1*x0_1 + t13_1*x1_1
+    del t11_1, t13_1, x0_1, x1_1
+    c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
+    x0_2 = 0.4318*s2
+    t0_2 = c1*c2
+    t1_2 = -c1*s2
+    t2_2 = c2*s1
+    t3_2 = -s1*s2
+    t4_2 = c3*t0_2 + s3*t1_2
+    t5_2 = c3*t1_2 - s3*t0_2
+    del t1_2
+    t6_2 = -0.15005*s1 + 0.4318*t0_2
+    del t0_2
+    t7_2 = c3*t2_2 + s3*t3_2
+    t8_2 = c3*t3_2 - s3*t2_2
+    del t3_2
+    t9_2 = 0.4318*t2_2 + 0.15005*c1
+    del t2_2
+    t10_2 = -c2*s3 - c3*s2
+    t11_2 = s2*s3 - c2*c3
+    del c2, s2
+    t12_2 = c4*t4_2 + s1*s4
+    t13_2 = c4*s1 - s4*t4_2
+    t14_2 = 0.0203*t4_2 + 0.4318*t5_2 + t6_2
+    del t4_2
+    t15_1 = c4*t7_2 - c1*s4
+    t16_1 = -c1*c4 - s4*t7_2
+    t17_1 = 0.0203*t7_2 + 0.4318*t8_2 + t9_2
+    del t7_2
+    t18_1 = c4*t10_2
+    t19_1 = -s4*t10_2
+    t20_1 = -x0_2 + 0.0203*t10_2 + 0.4318*t11_2
+    del t10_2
+    t21_1 = c5*t5_2 - s5*t12_2
+    t22_1 = c5*t8_2 - s5*t15_1
+    t23_1 = c5*t11_2 - s5*t18_1
+    t24_1 = c1*t20_1
+    t25_1 = s1*t20_1
+    t26_1 = -c1*t14_2 - s1*t17_1
+    x1_2 = t20_1 + x0_2
+    del t20_1, x0_2
+    t27_1 = c1*x1_2
+    t28_1 = s1*x1_2
+    del x1_2
+    t29_1 = -(-t6_2 + t14_2)*c1 - (-t9_2 + t17_1)*s1
+    del t6_2, t9_2
+    x2_1 = -s1
+    del s1
+    t16_2 = c5*t12_2 + s5*t5_2
+    del t12_2
+    t18_2 = c5*t15_1 + s5*t8_2
+    del t15_1
+    t20_2 = c5*t18_1 + s5*t11_2
+    del t18_1
+    t22_2 = c6*t16_2 + s6*t13_2
+    t23_2 = c6*t13_2 - s6*t16_2
+    del t16_2
+    t24_2 = c6*t18_2 + s6*t16_1
+    t25_2 = c6*t16_1 - s6*t18_2
+    del t18_2
+    t26_2 = c6*t20_2 + s6*t19_1
+    t27_2 = c6*t19_1 - s6*t20_2
+    del t20_2
+    t30_1 = t6
+    t31_1 = -qd2*t0
+    t35_1 = qd3*t12 + c3*t30_1 + s3*t31_1
+    t36_1 = c3*t31_1 - qd3*t11 - s3*t30_1
+    del qd3
+    x9_1 = -t30_1 + t6
+    del t30_1, t6
+    x1_3 = 0.15005*x9_1 + 0.4318*t0*t1
+    del t1, x9_1
+    x3_1 = -0.15005*t0 + 0.4318*qd2
+    x4_1 = -0.4318*t5 + 0.15005*t31_1 - qd2*x3_1
+    del qd2
+    t37_1 = c3*x4_1 + s3*x1_3
+    t38_1 = c3*x1_3 - s3*x4_1
+    del c3, s3, x1_3, x4_1
+    t39_1 = -0.15005*t5 - 0.4318*t31_1 + t0*x3_1
+    del t0, t31_1, t5, x3_1
+    t43_1 = qd4*t24 + c4*t35_1
+    del t24
+    t44_1 = -qd4*t23 - s4*t35_1
+    del qd4, t23
+    x6_1 = -0.0203*t12 + 0.4318*t11
+    x7_1 = -0.0203*t19 + t12*x6_1 + t37_1
+    del t37_1
+    x10_1 = -t36_1 + t11*t13
+    x11_1 = t12*t13 + t35_1
+    del t12, t13, t35_1
+    x8_1 = 0.0203*x10_1 + 0.4318*x11_1 + t39_1
+    del t39_1, x10_1, x11_1
+    t45_1 = c4*x7_1 - s4*x8_1
+    t46_1 = -c4*x8_1 - s4*x7_1
+    del c4, s4, x7_1, x8_1
+    t47_1 = -0.4318*t19 - t11*x6_1 + t38_1
+    del t11, t19, t38_1, x6_1
+    t51_1 = qd5*t30 + c5*t43_1 + s5*t36_1
+    del t30
+    t52_1 = c5*t36_1 - qd5*t29 - s5*t43_1
+    del qd5, t29, t36_1, t43_1
+    t53_1 = c5*t45_1 + s5*t47_1
+    t54_1 = c5*t47_1 - s5*t45_1
+    del c5, s5, t45_1, t47_1
+    t57_1 = qd6*t39 + c6*t51_1 + s6*t44_1
+    del t39
+    t58_1 = c6*t44_1 - qd6*t38 - s6*t51_1
+    del qd6, t38, t44_1, t51_1
+    t59_1 = c6*t53_1 + s6*t46_1
+    t60_1 = c6*t46_1 - s6*t53_1
+    del c6, s6, t46_1, t53_1
+    t61_1 = t21_1*t54_1 + t22_2*t59_1 + t23_2*t60_1
+    t62_1 = t22_1*t54_1 + t24_2*t59_1 + t25_2*t60_1
+    t63_1 = t23_1*t54_1 + t26_2*t59_1 + t27_2*t60_1
+    del t54_1, t59_1, t60_1
+    t64_1 = t21_1*t52_1 + t22_2*t57_1 + t23_2*t58_1
+    del t22_2, t23_2
+    t65_1 = t22_1*t52_1 + t24_2*t57_1 + t25_2*t58_1
+    del t24_2, t25_2
+    t66_1 = t23_1*t52_1 + t26_2*t57_1 + t27_2*t58_1
+    del t26_2, t27_2, t52_1, t57_1, t58_1
+    M = np.empty(shape + (6, 6))
+    h = np.empty(shape + (6,))
+    G = np.empty(shape + (6,))
+    J_tool = np.empty(shape + (6, 6))
+    a_tool = np.empty(shape + (6,))
+    M[..., 0, 0] = t155
+    M[..., 0, 1] = -t153
+    M[..., 0, 2] = t159
+    M[..., 0, 3] = t168
+    M[..., 0, 4] = t178
+    M[..., 0, 5] = t183
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = t145
+    M[..., 1, 2] = t158
+    M[..., 1, 3] = t167
+    M[..., 1, 4] = t177
+    M[..., 1, 5] = t180
+    M[..., 2, 0] = M[..., 0, 2]
+    M[..., 2, 1] = M[..., 1, 2]
+    M[..., 2, 2] = t123
+    M[..., 2, 3] = t162
+    M[..., 2, 4] = t172
+    M[..., 2, 5] = t180
+    M[..., 3, 0] = M[..., 0, 3]
+    M[..., 3, 1] = M[..., 1, 3]
+    M[..., 3, 2] = M[..., 2, 3]
+    M[..., 3, 3] = t102
+    M[..., 3, 4] = 0.0
+    M[..., 3, 5] = x31
+    M[..., 4, 0] = M[..., 0, 4]
+    M[..., 4, 1] = M[..., 1, 4]
+    M[..., 4, 2] = M[..., 2, 4]
+    M[..., 4, 3] = M[..., 3, 4]
+    M[..., 4, 4] = 0.00064216
+    M[..., 4, 5] = 0.0
+    M[..., 5, 0] = M[..., 0, 5]
+    M[..., 5, 1] = M[..., 1, 5]
+    M[..., 5, 2] = M[..., 2, 5]
+    M[..., 5, 3] = M[..., 3, 5]
+    M[..., 5, 4] = M[..., 4, 5]
+    M[..., 5, 5] = 4e-05
+    h[..., 0] = t95
+    h[..., 1] = t94
+    h[..., 2] = t86
+    h[..., 3] = t81
+    h[..., 4] = t76
+    h[..., 5] = 4e-05*t57
+    G[..., 0] = 0.0
+    G[..., 1] = -t8_1
+    G[..., 2] = t9_1
+    G[..., 3] = t12_1
+    G[..., 4] = t14_1
+    G[..., 5] = 0.0
+    J_tool[..., 0, 0] = -t17_1
+    J_tool[..., 0, 1] = t24_1
+    J_tool[..., 0, 2] = t27_1
+    J_tool[..., 0, 3] = 0.0
+    J_tool[..., 0, 4] = 0.0
+    J_tool[..., 0, 5] = 0.0
+    J_tool[..., 1, 0] = t14_2
+    J_tool[..., 1, 1] = t25_1
+    J_tool[..., 1, 2] = t28_1
+    J_tool[..., 1, 3] = 0.0
+    J_tool[..., 1, 4] = 0.0
+    J_tool[..., 1, 5] = 0.0
+    J_tool[..., 2, 0] = 0.0
+    J_tool[..., 2, 1] = t26_1
+    J_tool[..., 2, 2] = t29_1
+    J_tool[..., 2, 3] = 0.0
+    J_tool[..., 2, 4] = 0.0
+    J_tool[..., 2, 5] = 0.0
+    J_tool[..., 3, 0] = 0.0
+    J_tool[..., 3, 1] = x2_1
+    J_tool[..., 3, 2] = x2_1
+    J_tool[..., 3, 3] = t5_2
+    J_tool[..., 3, 4] = -t13_2
+    J_tool[..., 3, 5] = t21_1
+    J_tool[..., 4, 0] = 0.0
+    J_tool[..., 4, 1] = c1
+    J_tool[..., 4, 2] = c1
+    J_tool[..., 4, 3] = t8_2
+    J_tool[..., 4, 4] = -t16_1
+    J_tool[..., 4, 5] = t22_1
+    J_tool[..., 5, 0] = 1.0
+    J_tool[..., 5, 1] = 0.0
+    J_tool[..., 5, 2] = 0.0
+    J_tool[..., 5, 3] = t11_2
+    J_tool[..., 5, 4] = -t19_1
+    J_tool[..., 5, 5] = t23_1
+    a_tool[..., 0] = t61_1
+    a_tool[..., 1] = t62_1
+    a_tool[..., 2] = t63_1
+    a_tool[..., 3] = t64_1
+    a_tool[..., 4] = t65_1
+    a_tool[..., 5] = t66_1
+    return M, h, G, J_tool, a_tool
 
 
 def _frame(frame, kind):

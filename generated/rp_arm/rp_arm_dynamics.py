@@ -65,6 +65,8 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        8 mul, 6 add, 0 div, calls: cos 1, sign 2, sin 1
   base_parameters                      tau = Yb pb
                                        3 mul, 2 add, 0 div
+  all_terms                            (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0
+                                       29 mul, 9 add, 0 div, calls: cos 1, sin 1
 """
 
 import math
@@ -93,7 +95,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-06
 
-__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "regressor", "base_regressor", "base_parameters", "linearize", "frame_placement", "frame_jacobian", "frame_drift"]
+__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "regressor", "base_regressor", "base_parameters", "all_terms", "linearize", "frame_placement", "frame_jacobian", "frame_drift"]
 
 
 def _vector(x, name, size):
@@ -996,6 +998,93 @@ def base_parameters(params=None):
     pb[..., 8] = 0.0
     pb[..., 9] = 0.0
     return pb
+
+
+def all_terms(q, qd, params=None):
+    """The bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+
+    (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 29 mul, 9 add, 0 div, calls: cos 1, sin 1.
+    """
+    q = _vector(q, "q", 2)
+    qd = _vector(qd, "qd", 2)
+    shape = _batch(q, qd)
+    p = _params(params)
+    p_Izz1 = p['Izz1']
+    p_Izz2 = p['Izz2']
+    p_g = p['g']
+    p_l1 = p['l1']
+    p_m1 = p['m1']
+    p_m2 = p['m2']
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
+    t0 = -p_g*c1
+    t1 = p_g*s1
+    del p_g
+    t2 = qd1*qd1
+    t3 = -2.0*qd1*qd2 + t0
+    t4 = -q2*t2 + t1
+    del t2
+    t5 = -p_l1*p_m1*t0
+    t6 = p_m2*t3
+    del t3
+    t7 = p_m2*t4
+    del t4
+    t8 = -q2*t6 + t5
+    del t5, t6
+    t9 = p_Izz1 + p_Izz2 + p_m1*p_l1*p_l1 + p_m2*q2*q2
+    del p_Izz1, p_Izz2
+    t2_1 = p_l1*p_m1 + p_m2*q2
+    del p_l1, p_m1
+    t3_1 = -t0*t2_1
+    del t0, t2_1
+    t4_1 = p_m2*t1
+    del t1
+    t0_1 = q2*c1
+    t1_1 = q2*s1
+    t0_2 = -2.0*qd1*qd2
+    del qd2
+    t1_2 = -q2*qd1*qd1
+    del q2, qd1
+    t2_2 = c1*t1_2 + s1*t0_2
+    t3_2 = s1*t1_2 - c1*t0_2
+    del t0_2, t1_2
+    M = np.empty(shape + (2, 2))
+    h = np.empty(shape + (2,))
+    G = np.empty(shape + (2,))
+    J_tool = np.empty(shape + (6, 2))
+    a_tool = np.empty(shape + (6,))
+    M[..., 0, 0] = t9
+    M[..., 0, 1] = 0.0
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = p_m2
+    h[..., 0] = t8
+    h[..., 1] = t7
+    G[..., 0] = t3_1
+    G[..., 1] = t4_1
+    J_tool[..., 0, 0] = -t1_1
+    J_tool[..., 0, 1] = c1
+    J_tool[..., 1, 0] = t0_1
+    J_tool[..., 1, 1] = s1
+    J_tool[..., 2, 0] = 0.0
+    J_tool[..., 2, 1] = 0.0
+    J_tool[..., 3, 0] = 0.0
+    J_tool[..., 3, 1] = 0.0
+    J_tool[..., 4, 0] = 0.0
+    J_tool[..., 4, 1] = 0.0
+    J_tool[..., 5, 0] = 1.0
+    J_tool[..., 5, 1] = 0.0
+    a_tool[..., 0] = t2_2
+    a_tool[..., 1] = t3_2
+    a_tool[..., 2] = 0.0
+    a_tool[..., 3] = 0.0
+    a_tool[..., 4] = 0.0
+    a_tool[..., 5] = 0.0
+    return M, h, G, J_tool, a_tool
 
 
 def _frame(frame, kind):

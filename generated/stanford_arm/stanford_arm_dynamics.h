@@ -8,7 +8,7 @@
  *   method:      newton_euler
  *   structure:   no number changed (tolerance 1e-10); joint frames: description
  *
- * C99, self-contained (math.h only), static inline, no allocation, no state.
+ * C99, self-contained (math.h and string.h only), static inline, no allocation, no state.
  * Scalar type stanford_arm_real is double, or float when STANFORD_ARM_USE_FLOAT is defined;
  * literals are written stanford_arm_R(0.5), of that type.
  * Arrays are flat; matrices are row-major. Joint variables are q1..q6
@@ -72,17 +72,25 @@
  *                                        368 mul, 250 add, 0 div, calls: cos 4, sign 6, sin 4
  *   stanford_arm_base_parameters         tau = Yb pb
  *                                        0 mul, 0 add, 0 div
+ *   stanford_arm_all_terms               (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0
+ *                                        331 mul, 211 add, 0 div, calls: cos 5, sin 5
  */
 #ifndef STANFORD_ARM_DYNAMICS_H
 #define STANFORD_ARM_DYNAMICS_H
 
 #include <math.h>
+#include <string.h>
 
 #define STANFORD_ARM_DOF 6
 #define stanford_arm_DOF STANFORD_ARM_DOF
 /* coordinates: q has NQ entries, qd and qdd NV (one per joint; a continuous joint is one angle) */
 #define STANFORD_ARM_NQ 6
 #define STANFORD_ARM_NV 6
+/* states per block of the batch functions (NAME_inverse_dynamics_batch, ...): 8, or 4 when
+ * defined before the include (a kernel's arrays are on the stack: lanes x its arrays) */
+#ifndef STANFORD_ARM_BATCH_LANES
+#define STANFORD_ARM_BATCH_LANES 8
+#endif
 /* initialisers of the joints' names in coordinate order and of the operational frames' names:
  * const char *joints[STANFORD_ARM_NV] = STANFORD_ARM_JOINTS; */
 #define STANFORD_ARM_JOINTS { "joint1", "joint2", "joint3", "joint4", "joint5", "joint6" }
@@ -166,57 +174,135 @@ static inline int stanford_arm_finite_(const stanford_arm_real *x, int n)
     return !bad;
 }
 
-#if !defined(STANFORD_ARM_REAL) && !defined(STANFORD_ARM_USE_FLOAT) && !defined(stanford_arm_USE_FLOAT) && !defined(STANFORD_ARM_LIBM_TRIG) && !defined(stanford_arm_LIBM_TRIG)
-/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
- * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
- * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
- * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
- * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
-static inline void stanford_arm_sincos_(const double *x, double *s, double *c, int n)
+#if defined(STANFORD_ARM_REAL) || defined(STANFORD_ARM_USE_LIBM_TRIG) || defined(stanford_arm_USE_LIBM_TRIG) || defined(STANFORD_ARM_LIBM_TRIG) || defined(stanford_arm_LIBM_TRIG)
+/* *s = sin x, *c = cos x: libm's (or the scalar type's) */
+static inline void stanford_arm_sincos1_(stanford_arm_real x, stanford_arm_real *s, stanford_arm_real *c)
 {
-    int i;
-    int small = 1;
-    for (i = 0; i < n; ++i)
-        small &= fabs(x[i]) < 1e5;
-    if (small) {
-        for (i = 0; i < n; ++i) {
-            const double xi = x[i];
-            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
-            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
-            const double kd = k;
-            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
-            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
-            const double r1 = t - w;
-            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
-            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
-            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
-            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
-                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
-            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
-                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
-            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
-            s[i] = fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
-            c[i] = ((k + 1) & 2) ? -ca : ca;
-        }
-        return;
-    }
-    for (i = 0; i < n; ++i) {
-        s[i] = sin(x[i]);
-        c[i] = cos(x[i]);
-    }
+    *s = stanford_arm_sin(x);
+    *c = stanford_arm_cos(x);
 }
 
-#else
-/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
- * libm's (or the scalar type's) sin and cos. */
+/* every angle is in libm's range */
+static inline int stanford_arm_trig_ok_(stanford_arm_real x)
+{
+    (void)x;
+    return 1;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: libm's */
 static inline void stanford_arm_sincos_(const stanford_arm_real *x, stanford_arm_real *s, stanford_arm_real *c, int n)
 {
     int i;
     for (i = 0; i < n; ++i) {
         s[i] = stanford_arm_sin(x[i]);
         c[i] = stanford_arm_cos(x[i]);
+    }
+}
+
+#elif defined(STANFORD_ARM_USE_FLOAT) || defined(stanford_arm_USE_FLOAT)
+/* *s = sin x, *c = cos x for |x| < 1e5 by a polynomial without branches, computed in double and
+ * rounded once to float: x = k pi/2 + r (k the nearest integer by adding 1.5 * 2^52), pi/2 in
+ * three parts (Cody-Waite), |r| <= pi/4, then the Taylor polynomials of sin r (to r^13) and
+ * cos r (to r^14), truncation below 1e-13: at most 1 ulp from the exact value; sin x = x below
+ * 2^-12, and -0 */
+static inline void stanford_arm_sincos1_(float x, float *s, float *c)
+{
+    const double xd = (double)x;
+    const double big = xd * 0.6366197723675814 + 6755399441055744.0;
+    long long k;
+    const double kd = big - 6755399441055744.0;
+    const double r = ((xd - kd * 1.5707963267341256) - kd * 6.077100506303966e-11) - kd * 2.0222662487959506e-21;
+    const double z = r * r;
+    const double sr = r + z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+        + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * 1.6059043836821613e-10)))));
+    const double cr = 1 - 0.5 * z + z * z * (0.041666666666666664 + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09 + z * -1.1470745597729725e-11)))));
+    memcpy(&k, &big, sizeof k);
+    {
+        const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+        *s = (xd < 2.44140625e-4 && xd > -2.44140625e-4) ? x : (float)((k & 2) ? -sa : sa);
+        *c = (float)(((k + 1) & 2) ? -ca : ca);
+    }
+}
+
+/* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
+static inline int stanford_arm_trig_ok_(float x)
+{
+    return (double)x < 1e5 && (double)x > -1e5;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
+ * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
+static inline void stanford_arm_sincos_(const float *x, float *s, float *c, int n)
+{
+    int i;
+    int ok = 1;
+    for (i = 0; i < n; ++i)
+        ok &= stanford_arm_trig_ok_(x[i]);
+    if (ok) {
+        for (i = 0; i < n; ++i)
+            stanford_arm_sincos1_(x[i], &s[i], &c[i]);
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sinf(x[i]);
+        c[i] = cosf(x[i]);
+    }
+}
+
+#else
+/* *s = sin x, *c = cos x for |x| < 1e5 by a polynomial without branches: x = k pi/2 + r, k the
+ * nearest integer (by adding 1.5 * 2^52, which also leaves k in the low bits of the sum), pi/2 in
+ * three parts (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the
+ * Taylor polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value); sin x = x below 2^-27, and -0 */
+static inline void stanford_arm_sincos1_(double x, double *s, double *c)
+{
+    const double big = x * 0.6366197723675814 + 6755399441055744.0;  /* x / (pi/2) + 1.5 * 2^52 */
+    long long k;
+    const double kd = big - 6755399441055744.0;
+    const double t = x - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+    const double w = kd * 6.077100506303966e-11;   /* exact: the next 33 bits */
+    const double r1 = t - w;
+    const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+    const double r = r1 + e, lo = (r1 - r) + e;    /* x - k pi/2 = r + lo */
+    const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+    const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+        + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+    const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+        + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+    memcpy(&k, &big, sizeof k);  /* k + 1.5 * 2^52 in the low bits: its parity and quadrant */
+    {
+        const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+        *s = fabs(x) < 7.450580596923828e-09 ? x : ((k & 2) ? -sa : sa);
+        *c = ((k + 1) & 2) ? -ca : ca;
+    }
+}
+
+/* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
+static inline int stanford_arm_trig_ok_(double x)
+{
+    return fabs(x) < 1e5;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
+ * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
+static inline void stanford_arm_sincos_(const double *x, double *s, double *c, int n)
+{
+    int i;
+    int ok = 1;
+    for (i = 0; i < n; ++i)
+        ok &= stanford_arm_trig_ok_(x[i]);
+    if (ok) {
+        for (i = 0; i < n; ++i)
+            stanford_arm_sincos1_(x[i], &s[i], &c[i]);
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
     }
 }
 
@@ -346,6 +432,196 @@ static inline void stanford_arm_inverse_dynamics(const stanford_arm_real q[6], c
     tau[3] = t74;
     tau[4] = t69;
     tau[5] = x5;
+}
+
+/* stanford_arm_inverse_dynamics of STANFORD_ARM_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int stanford_arm_inverse_dynamics_block_(const stanford_arm_real *qB_, const stanford_arm_real *qdB_, const stanford_arm_real *qddB_, stanford_arm_real *tauB_, int *statusB_)
+{
+    int l, i;
+    stanford_arm_real qS_[6][STANFORD_ARM_BATCH_LANES];
+    stanford_arm_real qdS_[6][STANFORD_ARM_BATCH_LANES];
+    stanford_arm_real qddS_[6][STANFORD_ARM_BATCH_LANES];
+    stanford_arm_real tauS_[6][STANFORD_ARM_BATCH_LANES];
+    int rangeS_[STANFORD_ARM_BATCH_LANES];
+    stanford_arm_real aS_[4][STANFORD_ARM_BATCH_LANES], snS_[4][STANFORD_ARM_BATCH_LANES], csS_[4][STANFORD_ARM_BATCH_LANES];
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qS_[i][l] = qB_[l * 6 + i];
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qdS_[i][l] = qdB_[l * 6 + i];
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qddS_[i][l] = qddB_[l * 6 + i];
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const stanford_arm_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        aS_[0][l] = q[1];
+        aS_[1][l] = q[3];
+        aS_[2][l] = q[4];
+        aS_[3][l] = q[5];
+    }
+    for (i = 0; i < 4; ++i)
+        for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l) {
+            stanford_arm_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= stanford_arm_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const stanford_arm_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        const stanford_arm_real qd[6] = { qdS_[0][l], qdS_[1][l], qdS_[2][l], qdS_[3][l], qdS_[4][l], qdS_[5][l] };
+        const stanford_arm_real qdd[6] = { qddS_[0][l], qddS_[1][l], qddS_[2][l], qddS_[3][l], qddS_[4][l], qddS_[5][l] };
+        const stanford_arm_real sn_[4] = { snS_[0][l], snS_[1][l], snS_[2][l], snS_[3][l] };
+        const stanford_arm_real cs_[4] = { csS_[0][l], csS_[1][l], csS_[2][l], csS_[3][l] };
+        stanford_arm_real tau[6];
+        const stanford_arm_real x2 = stanford_arm_R(2.0)*qd[2];
+        const stanford_arm_real c2 = cs_[0];
+        const stanford_arm_real s2 = sn_[0];
+        const stanford_arm_real c4 = cs_[1];
+        const stanford_arm_real s4 = sn_[1];
+        const stanford_arm_real c5 = cs_[2];
+        const stanford_arm_real x6 = stanford_arm_R(0.029187648)*c5;
+        const stanford_arm_real s5 = sn_[2];
+        const stanford_arm_real c6 = cs_[3];
+        const stanford_arm_real x3 = stanford_arm_R(0.0003)*c6;
+        const stanford_arm_real s6 = sn_[3];
+        const stanford_arm_real x4 = stanford_arm_R(0.0003)*s6;
+        const stanford_arm_real t0 = qd[0]*qd[0];
+        const stanford_arm_real t1 = -qd[0]*s2;
+        const stanford_arm_real t2 = -qd[0]*c2;
+        const stanford_arm_real t3 = qd[1]*t2 - qdd[0]*s2;
+        const stanford_arm_real x0 = qd[1]*t1;
+        const stanford_arm_real x1 = qdd[0]*c2;
+        const stanford_arm_real t4 = -x0 - x1;
+        const stanford_arm_real t5 = -stanford_arm_R(9.81)*s2 - stanford_arm_R(0.154)*x1;
+        const stanford_arm_real t6 = -stanford_arm_R(9.81)*c2 + stanford_arm_R(0.154)*qdd[0]*s2;
+        const stanford_arm_real t7 = t1*t1;
+        const stanford_arm_real t8 = t1*t2;
+        const stanford_arm_real t9 = x0;
+        const stanford_arm_real t10 = qd[1]*t2;
+        const stanford_arm_real t11 = qd[1]*qd[1];
+        const stanford_arm_real t12 = -qdd[1] + t8;
+        const stanford_arm_real t13 = -t11 - t7;
+        const stanford_arm_real t14 = t10 + t3;
+        const stanford_arm_real t15 = stanford_arm_R(0.154)*t0 + q[2]*t14 + t1*x2;
+        const stanford_arm_real t16 = qd[1]*x2 - q[2]*t12 + t5;
+        const stanford_arm_real t17 = qdd[2] - t6 + q[2]*t13;
+        const stanford_arm_real t18 = s4*t1 - qd[1]*c4;
+        const stanford_arm_real t19 = qd[1]*s4 + c4*t1;
+        const stanford_arm_real t20 = qd[3] - t2;
+        const stanford_arm_real t21 = qd[3]*t19 + s4*t3 - qdd[1]*c4;
+        const stanford_arm_real t22 = qdd[1]*s4 + c4*t3 - qd[3]*t18;
+        const stanford_arm_real t23 = qdd[3] - t4;
+        const stanford_arm_real t24 = c4*t15 + s4*t16;
+        const stanford_arm_real t25 = c4*t16 - s4*t15;
+        const stanford_arm_real t26 = t18*t18;
+        const stanford_arm_real t27 = t18*t19;
+        const stanford_arm_real t28 = t18*t20;
+        const stanford_arm_real t29 = t19*t19;
+        const stanford_arm_real t30 = t19*t20;
+        const stanford_arm_real t31 = t20*t20;
+        const stanford_arm_real t32 = -t23 + t27;
+        const stanford_arm_real t33 = t22 + t28;
+        const stanford_arm_real t34 = -t26 - t31;
+        const stanford_arm_real t35 = t21 + t30;
+        const stanford_arm_real t36 = -t26 - t29;
+        const stanford_arm_real t37 = c5*t18 - s5*t20;
+        const stanford_arm_real t38 = -c5*t20 - s5*t18;
+        const stanford_arm_real t39 = qd[4] + t19;
+        const stanford_arm_real t40 = qd[4]*t38 + c5*t21 - s5*t23;
+        const stanford_arm_real t41 = -qd[4]*t37 - c5*t23 - s5*t21;
+        const stanford_arm_real t42 = qdd[4] + t22;
+        const stanford_arm_real t43 = c5*t24 - s5*t17;
+        const stanford_arm_real t44 = t37*t37;
+        const stanford_arm_real t45 = t37*t38;
+        const stanford_arm_real t46 = t37*t39;
+        const stanford_arm_real t47 = t38*t39;
+        const stanford_arm_real t48 = t39*t39;
+        const stanford_arm_real t49 = -t42 + t45;
+        const stanford_arm_real t50 = -t44 - t48;
+        const stanford_arm_real t51 = t40 + t47;
+        const stanford_arm_real t52 = c6*t37 + s6*t39;
+        const stanford_arm_real t53 = c6*t39 - s6*t37;
+        const stanford_arm_real t54 = qd[5] - t38;
+        const stanford_arm_real t55 = qdd[5] - t41;
+        const stanford_arm_real x5 = stanford_arm_R(0.0003)*t55;
+        const stanford_arm_real t56 = t52*t54;
+        const stanford_arm_real t57 = t53*t54;
+        const stanford_arm_real t58 = stanford_arm_R(2.63610617481137)*t3 + stanford_arm_R(2.65210617481137)*t10;
+        const stanford_arm_real t59 = -stanford_arm_R(2.63610617481137)*t8 + stanford_arm_R(2.65210617481137)*qdd[1];
+        const stanford_arm_real t60 = -stanford_arm_R(0.79531365)*t14 + stanford_arm_R(6.47)*t15;
+        const stanford_arm_real t61 = stanford_arm_R(6.47)*t16 + stanford_arm_R(0.79531365)*t12;
+        const stanford_arm_real t62 = -stanford_arm_R(0.79531365)*t13 + stanford_arm_R(6.47)*t17;
+        const stanford_arm_real x7 = t21 + t30;
+        const stanford_arm_real x8 = -t34 + t36;
+        const stanford_arm_real t63 = -stanford_arm_R(0.05832)*t17 + stanford_arm_R(0.00536544)*x8 + stanford_arm_R(0.00454928)*x7;
+        const stanford_arm_real x9 = -t27 + t23;
+        const stanford_arm_real t64 = -stanford_arm_R(0.00536544)*t33 + stanford_arm_R(0.05832)*t24 + stanford_arm_R(0.00454928)*x9;
+        const stanford_arm_real t65 = -stanford_arm_R(0.029187648)*t25 + stanford_arm_R(0.0165247926278304)*t40 + stanford_arm_R(0.0169247926278304)*t47;
+        const stanford_arm_real t66 = -stanford_arm_R(0.0165247926278304)*t45 + stanford_arm_R(0.029187648)*t43 + stanford_arm_R(0.0169247926278304)*t42;
+        const stanford_arm_real t67 = t56*x4 + t57*x3 + t65;
+        const stanford_arm_real t68 = -x5 - stanford_arm_R(0.0004)*t46;
+        const stanford_arm_real t69 = t57*x4 - t56*x3 + t66;
+        const stanford_arm_real t70 = -t49*x6 + stanford_arm_R(0.029187648)*s5*t50;
+        const stanford_arm_real t71 = t50*x6 + stanford_arm_R(0.029187648)*s5*t49;
+        const stanford_arm_real t72 = c5*t67 - s5*t68 + t63;
+        const stanford_arm_real t73 = stanford_arm_R(0.00536544)*t32 + t69;
+        const stanford_arm_real t74 = -c5*t68 - s5*t67 + t64;
+        const stanford_arm_real t75 = -stanford_arm_R(0.05832)*t32 + t70;
+        const stanford_arm_real t76 = -stanford_arm_R(0.029187648)*t51 - stanford_arm_R(0.05832)*t34;
+        const stanford_arm_real t77 = -stanford_arm_R(0.05832)*t35 + t71;
+        const stanford_arm_real t78 = c4*t75 - s4*t76;
+        const stanford_arm_real t79 = c4*t76 + s4*t75;
+        const stanford_arm_real t80 = stanford_arm_R(0.79531365)*t16 + c4*t72 - s4*t73;
+        const stanford_arm_real t81 = -stanford_arm_R(0.79531365)*t15 + c4*t73 + s4*t72;
+        const stanford_arm_real t82 = t60 + t78;
+        const stanford_arm_real t83 = t61 + t79;
+        const stanford_arm_real t84 = t62 + t77;
+        const stanford_arm_real t85 = q[2]*t82 + t58 + t81;
+        const stanford_arm_real t86 = -t74 - stanford_arm_R(0.016)*t9;
+        const stanford_arm_real t87 = -t80 + q[2]*t83 + t59;
+        const stanford_arm_real t88 = c2*t83 + s2*t84;
+        const stanford_arm_real t89 = -stanford_arm_R(0.154)*t88 + stanford_arm_R(0.5555304219904657)*qdd[0] - c2*t86 - s2*t85;
+        tau[0] = t89;
+        tau[1] = t87;
+        tau[2] = t84;
+        tau[3] = t74;
+        tau[4] = t69;
+        tau[5] = x5;
+        tauS_[0][l] = tau[0];
+        tauS_[1][l] = tau[1];
+        tauS_[2][l] = tau[2];
+        tauS_[3][l] = tau[3];
+        tauS_[4][l] = tau[4];
+        tauS_[5][l] = tau[5];
+    }
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            tauB_[l * 6 + i] = tauS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd), for n states in one call: state k's arrays at q + k * 6, qd + k * 6, qdd + k * 6, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * stanford_arm_inverse_dynamics to rounding.
+ * STANFORD_ARM_BATCH_LANES states at a time run as one vectorised kernel (#define STANFORD_ARM_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void stanford_arm_inverse_dynamics_batch(int n, const stanford_arm_real *q, const stanford_arm_real *qd, const stanford_arm_real *qdd, stanford_arm_real *tau)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[STANFORD_ARM_BATCH_LANES];
+    for (; s + STANFORD_ARM_BATCH_LANES <= n; s += STANFORD_ARM_BATCH_LANES)
+        if (stanford_arm_inverse_dynamics_block_(q + s * 6, qd + s * 6, qdd + s * 6, tau + s * 6, status))
+            for (k = s; k < s + STANFORD_ARM_BATCH_LANES; ++k)
+stanford_arm_inverse_dynamics(q + k * 6, qd + k * 6, qdd + k * 6, tau + k * 6);
+    for (; s < n; ++s)
+stanford_arm_inverse_dynamics(q + s * 6, qd + s * 6, qdd + s * 6, tau + s * 6);
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
@@ -682,6 +958,399 @@ static inline int stanford_arm_forward_dynamics(const stanford_arm_real q[6], co
         }
     }
     return 0;
+}
+
+/* stanford_arm_forward_dynamics of STANFORD_ARM_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int stanford_arm_forward_dynamics_block_(const stanford_arm_real *qB_, const stanford_arm_real *qdB_, const stanford_arm_real *tauB_, stanford_arm_real *qddB_, int *statusB_)
+{
+    int l, i;
+    stanford_arm_real qS_[6][STANFORD_ARM_BATCH_LANES];
+    stanford_arm_real qdS_[6][STANFORD_ARM_BATCH_LANES];
+    stanford_arm_real tauS_[6][STANFORD_ARM_BATCH_LANES];
+    stanford_arm_real qddS_[6][STANFORD_ARM_BATCH_LANES];
+    int rangeS_[STANFORD_ARM_BATCH_LANES], okS_[STANFORD_ARM_BATCH_LANES];
+    stanford_arm_real aS_[4][STANFORD_ARM_BATCH_LANES], snS_[4][STANFORD_ARM_BATCH_LANES], csS_[4][STANFORD_ARM_BATCH_LANES];
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qS_[i][l] = qB_[l * 6 + i];
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qdS_[i][l] = qdB_[l * 6 + i];
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            tauS_[i][l] = tauB_[l * 6 + i];
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const stanford_arm_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        aS_[0][l] = q[1];
+        aS_[1][l] = q[3];
+        aS_[2][l] = q[4];
+        aS_[3][l] = q[5];
+    }
+    for (i = 0; i < 4; ++i)
+        for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l) {
+            stanford_arm_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= stanford_arm_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const stanford_arm_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        const stanford_arm_real qd[6] = { qdS_[0][l], qdS_[1][l], qdS_[2][l], qdS_[3][l], qdS_[4][l], qdS_[5][l] };
+        const stanford_arm_real tau[6] = { tauS_[0][l], tauS_[1][l], tauS_[2][l], tauS_[3][l], tauS_[4][l], tauS_[5][l] };
+        const stanford_arm_real sn_[4] = { snS_[0][l], snS_[1][l], snS_[2][l], snS_[3][l] };
+        const stanford_arm_real cs_[4] = { csS_[0][l], csS_[1][l], csS_[2][l], csS_[3][l] };
+        stanford_arm_real qdd[6];
+        stanford_arm_real M[36];
+        stanford_arm_real h[6];
+        const stanford_arm_real x0 = stanford_arm_R(2.0)*q[2];
+        const stanford_arm_real c2 = cs_[0];
+        const stanford_arm_real s2 = sn_[0];
+        const stanford_arm_real c4 = cs_[1];
+        const stanford_arm_real s4 = sn_[1];
+        const stanford_arm_real c5 = cs_[2];
+        const stanford_arm_real x4 = stanford_arm_R(0.029187648)*c5;
+        const stanford_arm_real x15 = stanford_arm_R(0.0003)*c5;
+        const stanford_arm_real s5 = sn_[2];
+        const stanford_arm_real x5 = stanford_arm_R(0.029187648)*s5;
+        const stanford_arm_real x14 = stanford_arm_R(0.0003)*s5;
+        const stanford_arm_real c6 = cs_[3];
+        const stanford_arm_real x1 = stanford_arm_R(0.0003)*c6;
+        const stanford_arm_real s6 = sn_[3];
+        const stanford_arm_real x2 = stanford_arm_R(0.0003)*s6;
+        const stanford_arm_real t0 = qd[0]*qd[0];
+        const stanford_arm_real t1 = -qd[0]*s2;
+        const stanford_arm_real t2 = -qd[0]*c2;
+        const stanford_arm_real t3 = t1*t1;
+        const stanford_arm_real t4 = t1*t2;
+        const stanford_arm_real t5 = qd[1]*t1;
+        const stanford_arm_real t6 = qd[1]*t2;
+        const stanford_arm_real t7 = qd[1]*qd[1];
+        const stanford_arm_real t8 = -t3 - t7;
+        const stanford_arm_real t9 = s4*t1 - qd[1]*c4;
+        const stanford_arm_real t10 = qd[1]*s4 + c4*t1;
+        const stanford_arm_real t11 = qd[3] - t2;
+        const stanford_arm_real t12 = t9*t9;
+        const stanford_arm_real t13 = t10*t9;
+        const stanford_arm_real t14 = t11*t9;
+        const stanford_arm_real t15 = t10*t10;
+        const stanford_arm_real t16 = t10*t11;
+        const stanford_arm_real t17 = t11*t11;
+        const stanford_arm_real t18 = -t12 - t17;
+        const stanford_arm_real t19 = -t12 - t15;
+        const stanford_arm_real t20 = c5*t9 - s5*t11;
+        const stanford_arm_real t21 = -c5*t11 - s5*t9;
+        const stanford_arm_real t22 = qd[4] + t10;
+        const stanford_arm_real t23 = t20*t20;
+        const stanford_arm_real t24 = t20*t21;
+        const stanford_arm_real t25 = t20*t22;
+        const stanford_arm_real t26 = t21*t22;
+        const stanford_arm_real t27 = t22*t22;
+        const stanford_arm_real t28 = -t23 - t27;
+        const stanford_arm_real t29 = c6*t20 + s6*t22;
+        const stanford_arm_real t30 = c6*t22 - s6*t20;
+        const stanford_arm_real t31 = qd[5] - t21;
+        const stanford_arm_real t32 = t29*t31;
+        const stanford_arm_real t33 = t30*t31;
+        const stanford_arm_real t34 = stanford_arm_R(0.154)*t0 + t6*x0 + stanford_arm_R(2.0)*qd[2]*t1;
+        const stanford_arm_real t35 = -stanford_arm_R(9.81)*s2 - q[2]*t4 + stanford_arm_R(2.0)*qd[1]*qd[2];
+        const stanford_arm_real t36 = stanford_arm_R(9.81)*c2 + q[2]*t8;
+        const stanford_arm_real t37 = qd[3]*t10 + s4*t6;
+        const stanford_arm_real t38 = c4*t6 - qd[3]*t9;
+        const stanford_arm_real t39 = c4*t34 + s4*t35;
+        const stanford_arm_real t40 = c4*t35 - s4*t34;
+        const stanford_arm_real t41 = -t5 + t13;
+        const stanford_arm_real t42 = t14 + t38;
+        const stanford_arm_real t43 = t16 + t37;
+        const stanford_arm_real t44 = qd[4]*t21 + c5*t37 - s5*t5;
+        const stanford_arm_real t45 = -qd[4]*t20 - c5*t5 - s5*t37;
+        const stanford_arm_real x3 = -stanford_arm_R(0.0003)*t45;
+        const stanford_arm_real t46 = c5*t39 - s5*t36;
+        const stanford_arm_real t47 = -t38 + t24;
+        const stanford_arm_real t48 = t26 + t44;
+        const stanford_arm_real t49 = -stanford_arm_R(1.5906273)*t6 + stanford_arm_R(6.47)*t34;
+        const stanford_arm_real t50 = stanford_arm_R(6.47)*t35 + stanford_arm_R(0.79531365)*t4;
+        const stanford_arm_real t51 = -stanford_arm_R(0.79531365)*t8 + stanford_arm_R(6.47)*t36;
+        const stanford_arm_real x16 = t16 + t37;
+        const stanford_arm_real x17 = -t18 + t19;
+        const stanford_arm_real t52 = -stanford_arm_R(0.05832)*t36 + stanford_arm_R(0.00536544)*x17 + stanford_arm_R(0.00454928)*x16;
+        const stanford_arm_real x18 = -t13 + t5;
+        const stanford_arm_real t53 = -stanford_arm_R(0.00536544)*t42 + stanford_arm_R(0.05832)*t39 + stanford_arm_R(0.00454928)*x18;
+        const stanford_arm_real t54 = -stanford_arm_R(0.029187648)*t40 + stanford_arm_R(0.0165247926278304)*t44 + stanford_arm_R(0.0169247926278304)*t26;
+        const stanford_arm_real t55 = -stanford_arm_R(0.0165247926278304)*t24 + stanford_arm_R(0.029187648)*t46 + stanford_arm_R(0.0169247926278304)*t38;
+        const stanford_arm_real t56 = t32*x2 + t33*x1 + t54;
+        const stanford_arm_real t57 = -x3 - stanford_arm_R(0.0004)*t25;
+        const stanford_arm_real t58 = t33*x2 - t32*x1 + t55;
+        const stanford_arm_real t59 = t28*x5 - t47*x4;
+        const stanford_arm_real t60 = t28*x4 + t47*x5;
+        const stanford_arm_real t61 = c5*t56 - s5*t57 + t52;
+        const stanford_arm_real t62 = stanford_arm_R(0.00536544)*t41 + t58;
+        const stanford_arm_real t63 = -c5*t57 - s5*t56 + t53;
+        const stanford_arm_real t64 = -stanford_arm_R(0.05832)*t41 + t59;
+        const stanford_arm_real t65 = -stanford_arm_R(0.029187648)*t48 - stanford_arm_R(0.05832)*t18;
+        const stanford_arm_real t66 = -stanford_arm_R(0.05832)*t43 + t60;
+        const stanford_arm_real t67 = c4*t64 - s4*t65;
+        const stanford_arm_real t68 = c4*t65 + s4*t64;
+        const stanford_arm_real t69 = stanford_arm_R(0.79531365)*t35 + c4*t61 - s4*t62;
+        const stanford_arm_real t70 = -stanford_arm_R(0.79531365)*t34 + c4*t62 + s4*t61;
+        const stanford_arm_real t71 = t49 + t67;
+        const stanford_arm_real t72 = t50 + t68;
+        const stanford_arm_real t73 = t51 + t66;
+        const stanford_arm_real t74 = stanford_arm_R(5.28821234962274)*t6 + q[2]*t71 + t70;
+        const stanford_arm_real t75 = -t63 - stanford_arm_R(0.016)*t5;
+        const stanford_arm_real t76 = -t69 - stanford_arm_R(2.63610617481137)*t4 + q[2]*t72;
+        const stanford_arm_real t77 = c2*t72 + s2*t73;
+        const stanford_arm_real t78 = -stanford_arm_R(0.154)*t77 - c2*t75 - s2*t74;
+        const stanford_arm_real t79 = c5 + s5;
+        const stanford_arm_real t80 = (-s5 + c5)*t79;
+        const stanford_arm_real x6 = stanford_arm_R(0.0081123963139152)*t80;
+        const stanford_arm_real t81 = -stanford_arm_R(1.0) + t79*t79;
+        const stanford_arm_real x8 = stanford_arm_R(0.0081123963139152)*t81;
+        const stanford_arm_real t82 = stanford_arm_R(0.0084123963139152) + x6;
+        const stanford_arm_real t83 = stanford_arm_R(0.0084123963139152) - x6;
+        const stanford_arm_real t84 = stanford_arm_R(0.00454928) + t82;
+        const stanford_arm_real x7 = stanford_arm_R(0.5)*t84;
+        const stanford_arm_real t85 = stanford_arm_R(0.00454928) + t83;
+        const stanford_arm_real x13 = stanford_arm_R(0.5)*t85;
+        const stanford_arm_real t86 = stanford_arm_R(0.05832)*s4 + c4*x5;
+        const stanford_arm_real t87 = -stanford_arm_R(0.05832)*c4 + s4*x5;
+        const stanford_arm_real t88 = c4 + s4;
+        const stanford_arm_real t89 = (-s4 + c4)*t88;
+        const stanford_arm_real t90 = -stanford_arm_R(1.0) + t88*t88;
+        const stanford_arm_real t91 = stanford_arm_R(0.0084623963139152) + x7;
+        const stanford_arm_real t92 = -stanford_arm_R(0.0084623963139152) + x7;
+        const stanford_arm_real t93 = t89*t92;
+        const stanford_arm_real t94 = t90*t92;
+        const stanford_arm_real t95 = stanford_arm_R(0.00536544)*s4 - c4*x8;
+        const stanford_arm_real t96 = -stanford_arm_R(0.00536544)*c4 - s4*x8;
+        const stanford_arm_real t97 = t91 + t93;
+        const stanford_arm_real x9 = stanford_arm_R(0.5)*t97;
+        const stanford_arm_real t98 = -t93 + t91;
+        const stanford_arm_real x10 = stanford_arm_R(0.5)*t98;
+        const stanford_arm_real t99 = -stanford_arm_R(0.79531365) + x4;
+        const stanford_arm_real t100 = x10 + x9;
+        const stanford_arm_real t101 = -x10 + x9;
+        const stanford_arm_real t102 = -t101 + t100;
+        const stanford_arm_real t103 = t100 + t101;
+        const stanford_arm_real t104 = -t99 - stanford_arm_R(6.47)*q[2];
+        const stanford_arm_real x11 = stanford_arm_R(6.47)*q[2]*q[2] + t99*x0;
+        const stanford_arm_real t105 = stanford_arm_R(2.63610617481137) + t102 + x11;
+        const stanford_arm_real x12 = stanford_arm_R(0.5)*t105;
+        const stanford_arm_real t106 = -t96 + q[2]*t87;
+        const stanford_arm_real t107 = -q[2]*t86 + t95;
+        const stanford_arm_real t108 = stanford_arm_R(2.65210617481137) + t103 + x11;
+        const stanford_arm_real t109 = -c2*t104 - s2*t87;
+        const stanford_arm_real t110 = c2 + s2;
+        const stanford_arm_real t111 = (-s2 + c2)*t110;
+        const stanford_arm_real t112 = -stanford_arm_R(1.0) + t110*t110;
+        const stanford_arm_real t113 = x12 + x13;
+        const stanford_arm_real t114 = -x13 + x12;
+        const stanford_arm_real t115 = t111*t114;
+        const stanford_arm_real t116 = t106*t112;
+        const stanford_arm_real t117 = -t115 + t113 + t116;
+        const stanford_arm_real t118 = stanford_arm_R(0.7089729419904656) - stanford_arm_R(0.308)*t86 + t117;
+        const stanford_arm_real t119 = -stanford_arm_R(0.154)*t109 + s2*t94 - c2*t107;
+        const stanford_arm_real t120 = -stanford_arm_R(0.99638)*s2 + s2*t86;
+        const stanford_arm_real t121 = c2*t86;
+        const stanford_arm_real t122 = -stanford_arm_R(0.154)*t121 + c2*t85 + s2*t106;
+        const stanford_arm_real t123 = c4*x4;
+        const stanford_arm_real t124 = s4*x4;
+        const stanford_arm_real t125 = stanford_arm_R(0.0169247926278304)*c4 + q[2]*t123;
+        const stanford_arm_real t126 = stanford_arm_R(0.0169247926278304)*s4 + q[2]*t124;
+        const stanford_arm_real t127 = c2*t124 - s2*x5;
+        const stanford_arm_real t128 = -stanford_arm_R(0.154)*t127 - s2*t125;
+        const stanford_arm_real t129 = c4*x14;
+        const stanford_arm_real t130 = s4*x14;
+        const stanford_arm_real t131 = c2*x15 - s2*t130;
+        M[0] = t118;
+        M[1] = t119;
+        M[2] = t120;
+        M[3] = t122;
+        M[4] = t128;
+        M[5] = t131;
+        M[6] = M[1];
+        M[7] = t108;
+        M[8] = -t87;
+        M[9] = -t107;
+        M[10] = t126;
+        M[11] = -t129;
+        M[12] = M[2];
+        M[13] = M[8];
+        M[14] = stanford_arm_R(6.47);
+        M[15] = stanford_arm_R(0.0);
+        M[16] = -x5;
+        M[17] = stanford_arm_R(0.0);
+        M[18] = M[3];
+        M[19] = M[9];
+        M[20] = M[15];
+        M[21] = t85;
+        M[22] = stanford_arm_R(0.0);
+        M[23] = x15;
+        M[24] = M[4];
+        M[25] = M[10];
+        M[26] = M[16];
+        M[27] = M[22];
+        M[28] = stanford_arm_R(0.0169247926278304);
+        M[29] = stanford_arm_R(0.0);
+        M[30] = M[5];
+        M[31] = M[11];
+        M[32] = M[17];
+        M[33] = M[23];
+        M[34] = M[29];
+        M[35] = stanford_arm_R(0.0003);
+        h[0] = t78;
+        h[1] = t76;
+        h[2] = t73;
+        h[3] = t63;
+        h[4] = t58;
+        h[5] = x3;
+        {
+            const stanford_arm_real d0 = M[35];
+            const stanford_arm_real r0 = stanford_arm_R(1.0)/d0;
+            const stanford_arm_real e1_0 = M[29];
+            const stanford_arm_real l1_0 = e1_0*r0;
+            const stanford_arm_real e2_0 = M[23];
+            const stanford_arm_real l2_0 = e2_0*r0;
+            const stanford_arm_real e3_0 = M[17];
+            const stanford_arm_real l3_0 = e3_0*r0;
+            const stanford_arm_real e4_0 = M[11];
+            const stanford_arm_real l4_0 = e4_0*r0;
+            const stanford_arm_real e5_0 = M[5];
+            const stanford_arm_real l5_0 = e5_0*r0;
+            const stanford_arm_real d1 = M[28] - e1_0*l1_0;
+            const stanford_arm_real r1 = stanford_arm_R(1.0)/d1;
+            const stanford_arm_real e2_1 = M[22] - e1_0*l2_0;
+            const stanford_arm_real l2_1 = e2_1*r1;
+            const stanford_arm_real e3_1 = M[16] - e1_0*l3_0;
+            const stanford_arm_real l3_1 = e3_1*r1;
+            const stanford_arm_real e4_1 = M[10] - e1_0*l4_0;
+            const stanford_arm_real l4_1 = e4_1*r1;
+            const stanford_arm_real e5_1 = M[4] - e1_0*l5_0;
+            const stanford_arm_real l5_1 = e5_1*r1;
+            const stanford_arm_real d2_s1 = M[21] - e2_0*l2_0;
+            const stanford_arm_real d2 = -e2_1*l2_1 + d2_s1;
+            const stanford_arm_real r2 = stanford_arm_R(1.0)/d2;
+            const stanford_arm_real e3_2_s1 = M[15] - e2_0*l3_0;
+            const stanford_arm_real e3_2 = -e2_1*l3_1 + e3_2_s1;
+            const stanford_arm_real l3_2 = e3_2*r2;
+            const stanford_arm_real e4_2_s1 = M[9] - e2_0*l4_0;
+            const stanford_arm_real e4_2 = -e2_1*l4_1 + e4_2_s1;
+            const stanford_arm_real l4_2 = e4_2*r2;
+            const stanford_arm_real e5_2_s1 = M[3] - e2_0*l5_0;
+            const stanford_arm_real e5_2 = -e2_1*l5_1 + e5_2_s1;
+            const stanford_arm_real l5_2 = e5_2*r2;
+            const stanford_arm_real d3_s1 = M[14] - e3_0*l3_0;
+            const stanford_arm_real d3_s2 = -e3_1*l3_1 + d3_s1;
+            const stanford_arm_real d3 = -e3_2*l3_2 + d3_s2;
+            const stanford_arm_real r3 = stanford_arm_R(1.0)/d3;
+            const stanford_arm_real e4_3_s1 = M[8] - e3_0*l4_0;
+            const stanford_arm_real e4_3_s2 = -e3_1*l4_1 + e4_3_s1;
+            const stanford_arm_real e4_3 = -e3_2*l4_2 + e4_3_s2;
+            const stanford_arm_real l4_3 = e4_3*r3;
+            const stanford_arm_real e5_3_s1 = M[2] - e3_0*l5_0;
+            const stanford_arm_real e5_3_s2 = -e3_1*l5_1 + e5_3_s1;
+            const stanford_arm_real e5_3 = -e3_2*l5_2 + e5_3_s2;
+            const stanford_arm_real l5_3 = e5_3*r3;
+            const stanford_arm_real d4_s1 = M[7] - e4_0*l4_0;
+            const stanford_arm_real d4_s2 = -e4_1*l4_1 + d4_s1;
+            const stanford_arm_real d4_s3 = -e4_2*l4_2 + d4_s2;
+            const stanford_arm_real d4 = -e4_3*l4_3 + d4_s3;
+            const stanford_arm_real r4 = stanford_arm_R(1.0)/d4;
+            const stanford_arm_real e5_4_s1 = M[1] - e4_0*l5_0;
+            const stanford_arm_real e5_4_s2 = -e4_1*l5_1 + e5_4_s1;
+            const stanford_arm_real e5_4_s3 = -e4_2*l5_2 + e5_4_s2;
+            const stanford_arm_real e5_4 = -e4_3*l5_3 + e5_4_s3;
+            const stanford_arm_real l5_4 = e5_4*r4;
+            const stanford_arm_real d5_s1 = M[0] - e5_0*l5_0;
+            const stanford_arm_real d5_s2 = -e5_1*l5_1 + d5_s1;
+            const stanford_arm_real d5_s3 = -e5_2*l5_2 + d5_s2;
+            const stanford_arm_real d5_s4 = -e5_3*l5_3 + d5_s3;
+            const stanford_arm_real d5 = -e5_4*l5_4 + d5_s4;
+            const stanford_arm_real r5 = stanford_arm_R(1.0)/d5;
+            const stanford_arm_real z0 = tau[5] - h[5];
+            const stanford_arm_real z1 = tau[4] - h[4] - l1_0*z0;
+            const stanford_arm_real z2_s1 = tau[3] - h[3] - l2_0*z0;
+            const stanford_arm_real z2 = -l2_1*z1 + z2_s1;
+            const stanford_arm_real z3_s1 = tau[2] - h[2] - l3_0*z0;
+            const stanford_arm_real z3_s2 = -l3_1*z1 + z3_s1;
+            const stanford_arm_real z3 = -l3_2*z2 + z3_s2;
+            const stanford_arm_real z4_s1 = tau[1] - h[1] - l4_0*z0;
+            const stanford_arm_real z4_s2 = -l4_1*z1 + z4_s1;
+            const stanford_arm_real z4_s3 = -l4_2*z2 + z4_s2;
+            const stanford_arm_real z4 = -l4_3*z3 + z4_s3;
+            const stanford_arm_real z5_s1 = tau[0] - h[0] - l5_0*z0;
+            const stanford_arm_real z5_s2 = -l5_1*z1 + z5_s1;
+            const stanford_arm_real z5_s3 = -l5_2*z2 + z5_s2;
+            const stanford_arm_real z5_s4 = -l5_3*z3 + z5_s3;
+            const stanford_arm_real z5 = -l5_4*z4 + z5_s4;
+            const stanford_arm_real x_5 = r5*z5;
+            const stanford_arm_real x_4 = r4*z4 - l5_4*x_5;
+            const stanford_arm_real x_3_s1 = r3*z3 - l5_3*x_5;
+            const stanford_arm_real x_3 = -l4_3*x_4 + x_3_s1;
+            const stanford_arm_real x_2_s1 = r2*z2 - l5_2*x_5;
+            const stanford_arm_real x_2_s2 = -l4_2*x_4 + x_2_s1;
+            const stanford_arm_real x_2 = -l3_2*x_3 + x_2_s2;
+            const stanford_arm_real x_1_s1 = r1*z1 - l5_1*x_5;
+            const stanford_arm_real x_1_s2 = -l4_1*x_4 + x_1_s1;
+            const stanford_arm_real x_1_s3 = -l3_1*x_3 + x_1_s2;
+            const stanford_arm_real x_1 = -l2_1*x_2 + x_1_s3;
+            const stanford_arm_real x_0_s1 = r0*z0 - l5_0*x_5;
+            const stanford_arm_real x_0_s2 = -l4_0*x_4 + x_0_s1;
+            const stanford_arm_real x_0_s3 = -l3_0*x_3 + x_0_s2;
+            const stanford_arm_real x_0_s4 = -l2_0*x_2 + x_0_s3;
+            okS_[l] = (d0 > 0) & (d1 > 0) & (d2 > 0) & (d3 > 0) & (d4 > 0) & (d5 > 0);
+            qdd[0] = x_5;
+            qdd[1] = x_4;
+            qdd[2] = x_3;
+            qdd[3] = x_2;
+            qdd[4] = x_1;
+            qdd[5] = -l1_0*x_1 + x_0_s4;
+        }
+        qddS_[0][l] = qdd[0];
+        qddS_[1][l] = qdd[1];
+        qddS_[2][l] = qdd[2];
+        qddS_[3][l] = qdd[3];
+        qddS_[4][l] = qdd[4];
+        qddS_[5][l] = qdd[5];
+    }
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qddB_[l * 6 + i] = qddS_[i][l];
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
+        int st = 0;
+        if (!(stanford_arm_finite_(qB_ + l * 6, 6) & stanford_arm_finite_(qdB_ + l * 6, 6) & stanford_arm_finite_(tauB_ + l * 6, 6)))
+            st = 2;
+        else if (!okS_[l])
+            st = 1;
+        else if (!(stanford_arm_finite_(qddB_ + l * 6, 6)))
+            st = 2;
+        if (st) {
+            for (i = 0; i < 6; ++i)
+                qddB_[l * 6 + i] = stanford_arm_nan_();
+        }
+        statusB_[l] = st;
+    }
+    return 0;
+}
+
+/* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve, for n states in one call: state k's arrays at q + k * 6, qd + k * 6, tau + k * 6, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * stanford_arm_forward_dynamics to rounding; status[k] is state k's return value.
+ * STANFORD_ARM_BATCH_LANES states at a time run as one vectorised kernel (#define STANFORD_ARM_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void stanford_arm_forward_dynamics_batch(int n, const stanford_arm_real *q, const stanford_arm_real *qd, const stanford_arm_real *tau, stanford_arm_real *qdd, int *status)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    for (; s + STANFORD_ARM_BATCH_LANES <= n; s += STANFORD_ARM_BATCH_LANES)
+        if (stanford_arm_forward_dynamics_block_(q + s * 6, qd + s * 6, tau + s * 6, qdd + s * 6, status + s))
+            for (k = s; k < s + STANFORD_ARM_BATCH_LANES; ++k)
+status[k] = stanford_arm_forward_dynamics(q + k * 6, qd + k * 6, tau + k * 6, qdd + k * 6);
+    for (; s < n; ++s)
+status[s] = stanford_arm_forward_dynamics(q + s * 6, qd + s * 6, tau + s * 6, qdd + s * 6);
 }
 
 /* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q).
@@ -1284,6 +1953,741 @@ static inline void stanford_arm_inverse_dynamics_derivatives(const stanford_arm_
     dtau_dqd[35] = stanford_arm_R(0.0);
 }
 
+/* stanford_arm_inverse_dynamics_derivatives of STANFORD_ARM_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int stanford_arm_inverse_dynamics_derivatives_block_(const stanford_arm_real *qB_, const stanford_arm_real *qdB_, const stanford_arm_real *qddB_, stanford_arm_real *dtau_dqB_, stanford_arm_real *dtau_dqdB_, int *statusB_)
+{
+    int l, i;
+    stanford_arm_real qS_[6][STANFORD_ARM_BATCH_LANES];
+    stanford_arm_real qdS_[6][STANFORD_ARM_BATCH_LANES];
+    stanford_arm_real qddS_[6][STANFORD_ARM_BATCH_LANES];
+    stanford_arm_real dtau_dqS_[36][STANFORD_ARM_BATCH_LANES];
+    stanford_arm_real dtau_dqdS_[36][STANFORD_ARM_BATCH_LANES];
+    int rangeS_[STANFORD_ARM_BATCH_LANES];
+    stanford_arm_real aS_[4][STANFORD_ARM_BATCH_LANES], snS_[4][STANFORD_ARM_BATCH_LANES], csS_[4][STANFORD_ARM_BATCH_LANES];
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qS_[i][l] = qB_[l * 6 + i];
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qdS_[i][l] = qdB_[l * 6 + i];
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qddS_[i][l] = qddB_[l * 6 + i];
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const stanford_arm_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        aS_[0][l] = q[1];
+        aS_[1][l] = q[3];
+        aS_[2][l] = q[4];
+        aS_[3][l] = q[5];
+    }
+    for (i = 0; i < 4; ++i)
+        for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l) {
+            stanford_arm_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= stanford_arm_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const stanford_arm_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        const stanford_arm_real qd[6] = { qdS_[0][l], qdS_[1][l], qdS_[2][l], qdS_[3][l], qdS_[4][l], qdS_[5][l] };
+        const stanford_arm_real qdd[6] = { qddS_[0][l], qddS_[1][l], qddS_[2][l], qddS_[3][l], qddS_[4][l], qddS_[5][l] };
+        const stanford_arm_real sn_[4] = { snS_[0][l], snS_[1][l], snS_[2][l], snS_[3][l] };
+        const stanford_arm_real cs_[4] = { csS_[0][l], csS_[1][l], csS_[2][l], csS_[3][l] };
+        stanford_arm_real dtau_dq[36];
+        stanford_arm_real dtau_dqd[36];
+        const stanford_arm_real x5 = stanford_arm_R(2.0)*qd[2];
+        const stanford_arm_real x31 = stanford_arm_R(2.0)*q[2];
+        const stanford_arm_real x44 = stanford_arm_R(1.5906273)*qd[1];
+        const stanford_arm_real c2 = cs_[0];
+        const stanford_arm_real s2 = sn_[0];
+        const stanford_arm_real c4 = cs_[1];
+        const stanford_arm_real s4 = sn_[1];
+        const stanford_arm_real x42 = stanford_arm_R(2.0)*s4;
+        const stanford_arm_real c5 = cs_[2];
+        const stanford_arm_real x22 = stanford_arm_R(0.029187648)*c5;
+        const stanford_arm_real s5 = sn_[2];
+        const stanford_arm_real x20 = stanford_arm_R(0.029187648)*s5;
+        const stanford_arm_real c6 = cs_[3];
+        const stanford_arm_real x18 = stanford_arm_R(0.0003)*c6;
+        const stanford_arm_real s6 = sn_[3];
+        const stanford_arm_real x19 = stanford_arm_R(0.0003)*s6;
+        const stanford_arm_real t0 = qd[0]*qd[0];
+        const stanford_arm_real t1 = -qd[0]*s2;
+        const stanford_arm_real x30 = stanford_arm_R(2.0)*t1;
+        const stanford_arm_real t2 = -qd[0]*c2;
+        const stanford_arm_real t3 = qd[1]*t2 - qdd[0]*s2;
+        const stanford_arm_real x0 = qd[1]*t1;
+        const stanford_arm_real x1 = qdd[0]*c2;
+        const stanford_arm_real t4 = -x0 - x1;
+        const stanford_arm_real t5 = -stanford_arm_R(9.81)*s2 - stanford_arm_R(0.154)*x1;
+        const stanford_arm_real t6 = -stanford_arm_R(9.81)*c2 + stanford_arm_R(0.154)*qdd[0]*s2;
+        const stanford_arm_real x2 = t1*t1;
+        const stanford_arm_real t7 = x2;
+        const stanford_arm_real x3 = t1*t2;
+        const stanford_arm_real t167 = stanford_arm_R(2.0)*x3;
+        const stanford_arm_real t8 = x3;
+        const stanford_arm_real t9 = x0;
+        const stanford_arm_real t10 = qd[1]*t2;
+        const stanford_arm_real t11 = qd[1]*qd[1];
+        const stanford_arm_real t12 = -qdd[1] + t8;
+        const stanford_arm_real x17 = stanford_arm_R(0.79531365)*t12;
+        const stanford_arm_real t13 = -t11 - t7;
+        const stanford_arm_real t14 = -t4 + t9;
+        const stanford_arm_real t15 = t10 + t3;
+        const stanford_arm_real x16 = stanford_arm_R(0.79531365)*t15;
+        const stanford_arm_real x4 = q[2]*t15;
+        const stanford_arm_real t16 = stanford_arm_R(0.154)*t0 + t1*x5 + x4;
+        const stanford_arm_real x6 = q[2]*t12;
+        const stanford_arm_real t17 = -x6 + qd[1]*x5 + t5;
+        const stanford_arm_real x7 = -t6;
+        const stanford_arm_real t18 = qdd[2] + q[2]*t13 + x7;
+        const stanford_arm_real x8 = qd[1]*c4;
+        const stanford_arm_real t19 = -x8 + s4*t1;
+        const stanford_arm_real x32 = stanford_arm_R(2.0)*t19;
+        const stanford_arm_real x9 = qd[1]*s4;
+        const stanford_arm_real x10 = c4*t1;
+        const stanford_arm_real t20 = x10 + x9;
+        const stanford_arm_real t21 = qd[3] - t2;
+        const stanford_arm_real t22 = qd[3]*t20 + s4*t3 - qdd[1]*c4;
+        const stanford_arm_real t23 = qdd[1]*s4 + c4*t3 - qd[3]*t19;
+        const stanford_arm_real t24 = qdd[3] - t4;
+        const stanford_arm_real t25 = c4*t16 + s4*t17;
+        const stanford_arm_real t26 = c4*t17 - s4*t16;
+        const stanford_arm_real x11 = t19*t19;
+        const stanford_arm_real t27 = x11;
+        const stanford_arm_real x12 = t19*t20;
+        const stanford_arm_real t316 = stanford_arm_R(2.0)*x12;
+        const stanford_arm_real t28 = x12;
+        const stanford_arm_real t29 = t19*t21;
+        const stanford_arm_real x13 = t20*t20;
+        const stanford_arm_real t30 = x13;
+        const stanford_arm_real t31 = t20*t21;
+        const stanford_arm_real t32 = t21*t21;
+        const stanford_arm_real t33 = -t24 + t28;
+        const stanford_arm_real t34 = t23 + t29;
+        const stanford_arm_real t35 = -t27 - t32;
+        const stanford_arm_real t36 = -t22 + t31;
+        const stanford_arm_real t37 = -t23 + t29;
+        const stanford_arm_real t38 = t22 + t31;
+        const stanford_arm_real t39 = -t27 - t30;
+        const stanford_arm_real t40 = c5*t19 - s5*t21;
+        const stanford_arm_real x34 = stanford_arm_R(2.0)*t40;
+        const stanford_arm_real t41 = -c5*t21 - s5*t19;
+        const stanford_arm_real t42 = qd[4] + t20;
+        const stanford_arm_real t43 = qd[4]*t41 + c5*t22 - s5*t24;
+        const stanford_arm_real x55 = stanford_arm_R(0.0003)*t43;
+        const stanford_arm_real t44 = -qd[4]*t40 - c5*t24 - s5*t22;
+        const stanford_arm_real t45 = qdd[4] + t23;
+        const stanford_arm_real t46 = c5*t25 - s5*t18;
+        const stanford_arm_real t47 = -c5*t18 - s5*t25;
+        const stanford_arm_real x14 = t40*t40;
+        const stanford_arm_real t48 = x14;
+        const stanford_arm_real x15 = t40*t41;
+        const stanford_arm_real t388 = stanford_arm_R(2.0)*x15;
+        const stanford_arm_real t49 = x15;
+        const stanford_arm_real t50 = t40*t42;
+        const stanford_arm_real t51 = t41*t42;
+        const stanford_arm_real t52 = t42*t42;
+        const stanford_arm_real t53 = -t45 + t49;
+        const stanford_arm_real t54 = -t48 - t52;
+        const stanford_arm_real t55 = -t44 + t50;
+        const stanford_arm_real x56 = stanford_arm_R(0.029187648)*t55;
+        const stanford_arm_real t56 = t43 + t51;
+        const stanford_arm_real t57 = c6*t40 + s6*t42;
+        const stanford_arm_real t58 = c6*t42 - s6*t40;
+        const stanford_arm_real t59 = qd[5] - t41;
+        const stanford_arm_real t60 = qdd[5] - t44;
+        const stanford_arm_real t61 = t57*t59;
+        const stanford_arm_real t62 = t58*t59;
+        const stanford_arm_real t63 = stanford_arm_R(2.63610617481137)*t3 + stanford_arm_R(2.65210617481137)*t10;
+        const stanford_arm_real t64 = -x16 + stanford_arm_R(6.47)*t16;
+        const stanford_arm_real t65 = stanford_arm_R(6.47)*t17 + x17;
+        const stanford_arm_real t66 = -stanford_arm_R(0.79531365)*t13 + stanford_arm_R(6.47)*t18;
+        const stanford_arm_real x57 = t22 + t31;
+        const stanford_arm_real x58 = -t35 + t39;
+        const stanford_arm_real t67 = -stanford_arm_R(0.05832)*t18 + stanford_arm_R(0.00536544)*x58 + stanford_arm_R(0.00454928)*x57;
+        const stanford_arm_real x59 = -t28 + t24;
+        const stanford_arm_real t68 = -stanford_arm_R(0.00536544)*t34 + stanford_arm_R(0.05832)*t25 + stanford_arm_R(0.00454928)*x59;
+        const stanford_arm_real t69 = -stanford_arm_R(0.029187648)*t26 + stanford_arm_R(0.0165247926278304)*t43 + stanford_arm_R(0.0169247926278304)*t51;
+        const stanford_arm_real t70 = -stanford_arm_R(0.0165247926278304)*t49 + stanford_arm_R(0.029187648)*t46 + stanford_arm_R(0.0169247926278304)*t45;
+        const stanford_arm_real t71 = t61*x19 + t62*x18 + t69;
+        const stanford_arm_real t72 = -stanford_arm_R(0.0003)*t60 - stanford_arm_R(0.0004)*t50;
+        const stanford_arm_real t73 = t62*x19 - t61*x18 + t70;
+        const stanford_arm_real x21 = t54*x20;
+        const stanford_arm_real x23 = t53*x22;
+        const stanford_arm_real t74 = -x23 + x21;
+        const stanford_arm_real t75 = t53*x20 + t54*x22;
+        const stanford_arm_real x24 = c5*t71 - s5*t72;
+        const stanford_arm_real t76 = t67 + x24;
+        const stanford_arm_real t77 = stanford_arm_R(0.00536544)*t33 + t73;
+        const stanford_arm_real x25 = c5*t72 + s5*t71;
+        const stanford_arm_real t78 = -x25 + t68;
+        const stanford_arm_real t79 = -stanford_arm_R(0.05832)*t33 + t74;
+        const stanford_arm_real t80 = -stanford_arm_R(0.029187648)*t56 - stanford_arm_R(0.05832)*t35;
+        const stanford_arm_real t81 = -stanford_arm_R(0.05832)*t38 + t75;
+        const stanford_arm_real x26 = c4*t79 - s4*t80;
+        const stanford_arm_real t82 = x26;
+        const stanford_arm_real x27 = c4*t80 + s4*t79;
+        const stanford_arm_real t83 = x27;
+        const stanford_arm_real x28 = c4*t77 + s4*t76;
+        const stanford_arm_real t84 = -stanford_arm_R(0.79531365)*t16 + x28;
+        const stanford_arm_real t85 = t64 + t82;
+        const stanford_arm_real t86 = t65 + t83;
+        const stanford_arm_real t87 = t66 + t81;
+        const stanford_arm_real t88 = q[2]*t85 + t63 + t84;
+        const stanford_arm_real t89 = -t78 - stanford_arm_R(0.016)*t9;
+        const stanford_arm_real t90 = s2*s4;
+        const stanford_arm_real t91 = c4*s2;
+        const stanford_arm_real x33 = stanford_arm_R(2.0)*t91;
+        const stanford_arm_real t92 = c2*s5 + c5*t90;
+        const stanford_arm_real t93 = c2*c5 - s5*t90;
+        const stanford_arm_real t94 = c6*t92 + s6*t91;
+        const stanford_arm_real t95 = c6*t91 - s6*t92;
+        const stanford_arm_real t96 = -c4*c5;
+        const stanford_arm_real t97 = c4*s5;
+        const stanford_arm_real t98 = c6*t96 + s4*s6;
+        const stanford_arm_real t99 = c6*s4 - s6*t96;
+        const stanford_arm_real t100 = -c6*s5;
+        const stanford_arm_real t101 = s5*s6;
+        const stanford_arm_real x29 = qd[1]*c2;
+        const stanford_arm_real t312 = stanford_arm_R(12.94)*x29;
+        const stanford_arm_real t102 = -x29;
+        const stanford_arm_real t103 = qd[1]*s2;
+        const stanford_arm_real t104 = -s2*x30;
+        const stanford_arm_real t105 = -c2*t1 - s2*t2;
+        const stanford_arm_real t106 = stanford_arm_R(0.308)*qd[0] + t102*x31 - s2*x5;
+        const stanford_arm_real t107 = -q[2]*t105;
+        const stanford_arm_real t108 = -q[2]*t104;
+        const stanford_arm_real t109 = s4*t102 - qd[3]*t91;
+        const stanford_arm_real t110 = qd[3]*t90 + c4*t102;
+        const stanford_arm_real t111 = c4*t106 + s4*t107;
+        const stanford_arm_real t112 = c4*t107 - s4*t106;
+        const stanford_arm_real t113 = -t90*x32;
+        const stanford_arm_real t114 = -t19*t91 - t20*t90;
+        const stanford_arm_real t115 = c2*t19 - t21*t90;
+        const stanford_arm_real t116 = -t20*x33;
+        const stanford_arm_real t117 = c2*t20 - t21*t91;
+        const stanford_arm_real t118 = stanford_arm_R(2.0)*c2*t21;
+        const stanford_arm_real t119 = t103 + t114;
+        const stanford_arm_real t120 = t110 + t115;
+        const stanford_arm_real t121 = -t113 - t118;
+        const stanford_arm_real t122 = t109 + t117;
+        const stanford_arm_real t123 = -t113 - t116;
+        const stanford_arm_real t124 = c5*t109 + s5*t103 - qd[4]*t93;
+        const stanford_arm_real t125 = qd[4]*t92 + c5*t103 - s5*t109;
+        const stanford_arm_real x35 = stanford_arm_R(0.0003)*t125;
+        const stanford_arm_real t126 = c5*t111 - s5*t108;
+        const stanford_arm_real t127 = -t92*x34;
+        const stanford_arm_real t128 = -t40*t93 - t41*t92;
+        const stanford_arm_real t129 = -t40*t91 - t42*t92;
+        const stanford_arm_real t130 = -t41*t91 - t42*t93;
+        const stanford_arm_real t131 = -t42*x33;
+        const stanford_arm_real t132 = -t110 + t128;
+        const stanford_arm_real t133 = -t127 - t131;
+        const stanford_arm_real t134 = t124 + t130;
+        const stanford_arm_real t135 = t57*t93 - t59*t94;
+        const stanford_arm_real t136 = t58*t93 - t59*t95;
+        const stanford_arm_real t137 = -stanford_arm_R(1.5906273)*t102 + stanford_arm_R(6.47)*t106;
+        const stanford_arm_real t138 = stanford_arm_R(6.47)*t107 + stanford_arm_R(0.79531365)*t105;
+        const stanford_arm_real t139 = stanford_arm_R(6.47)*t108 + stanford_arm_R(0.79531365)*t104;
+        const stanford_arm_real x60 = t109 + t117;
+        const stanford_arm_real x61 = -t121 + t123;
+        const stanford_arm_real t140 = -stanford_arm_R(0.05832)*t108 + stanford_arm_R(0.00536544)*x61 + stanford_arm_R(0.00454928)*x60;
+        const stanford_arm_real x62 = t103 + t114;
+        const stanford_arm_real t141 = -stanford_arm_R(0.00454928)*x62 - stanford_arm_R(0.00536544)*t120 + stanford_arm_R(0.05832)*t111;
+        const stanford_arm_real t142 = -stanford_arm_R(0.029187648)*t112 + stanford_arm_R(0.0165247926278304)*t124 + stanford_arm_R(0.0169247926278304)*t130;
+        const stanford_arm_real t143 = -stanford_arm_R(0.0165247926278304)*t128 + stanford_arm_R(0.029187648)*t126 + stanford_arm_R(0.0169247926278304)*t110;
+        const stanford_arm_real t144 = t135*x19 + t136*x18 + t142;
+        const stanford_arm_real t145 = -stanford_arm_R(0.0004)*t129 + x35;
+        const stanford_arm_real t146 = t136*x19 - t135*x18 + t143;
+        const stanford_arm_real t147 = t133*x20 - t132*x22;
+        const stanford_arm_real t148 = t132*x20 + t133*x22;
+        const stanford_arm_real t149 = c5*t144 - s5*t145 + t140;
+        const stanford_arm_real t150 = stanford_arm_R(0.00536544)*t119 + t146;
+        const stanford_arm_real t151 = -c5*t145 - s5*t144 + t141;
+        const stanford_arm_real t152 = -stanford_arm_R(0.05832)*t119 + t147;
+        const stanford_arm_real t153 = -stanford_arm_R(0.029187648)*t134 - stanford_arm_R(0.05832)*t121;
+        const stanford_arm_real t154 = -stanford_arm_R(0.05832)*t122 + t148;
+        const stanford_arm_real t155 = c4*t152 - s4*t153;
+        const stanford_arm_real t156 = c4*t153 + s4*t152;
+        const stanford_arm_real t157 = -stanford_arm_R(0.79531365)*t106 + c4*t150 + s4*t149;
+        const stanford_arm_real t158 = t137 + t155;
+        const stanford_arm_real t159 = t138 + t156;
+        const stanford_arm_real t160 = t139 + t154;
+        const stanford_arm_real t161 = stanford_arm_R(5.28821234962274)*t102 + q[2]*t158 + t157;
+        const stanford_arm_real t162 = -t151 + stanford_arm_R(0.016)*t103;
+        const stanford_arm_real t163 = c2*t159 + s2*t160;
+        const stanford_arm_real t164 = -stanford_arm_R(0.154)*t163 - c2*t162 - s2*t161;
+        const stanford_arm_real t165 = stanford_arm_R(0.79531365)*t107 + c4*t149 - s4*t150;
+        const stanford_arm_real t166 = -t165 - stanford_arm_R(2.63610617481137)*t105 + q[2]*t159;
+        const stanford_arm_real t168 = t2*t2 - x2;
+        const stanford_arm_real t169 = t2*x5 - q[2]*t14;
+        const stanford_arm_real t170 = -x7 - q[2]*t168;
+        const stanford_arm_real t171 = -q[2]*t167 + t5;
+        const stanford_arm_real x36 = s4*t2;
+        const stanford_arm_real t172 = x36;
+        const stanford_arm_real x37 = c4*t2;
+        const stanford_arm_real t173 = x37;
+        const stanford_arm_real x38 = stanford_arm_R(2.0)*t173;
+        const stanford_arm_real t174 = qd[3]*t173 + s4*t4;
+        const stanford_arm_real t175 = c4*t4 - qd[3]*t172;
+        const stanford_arm_real t176 = c4*t169 + s4*t170;
+        const stanford_arm_real t177 = c4*t170 - s4*t169;
+        const stanford_arm_real t178 = t172*x32;
+        const stanford_arm_real t179 = t172*t20 + t173*t19;
+        const stanford_arm_real t180 = t1*t19 + t172*t21;
+        const stanford_arm_real t181 = t20*x38;
+        const stanford_arm_real t182 = t1*t20 + t173*t21;
+        const stanford_arm_real t183 = t21*x30;
+        const stanford_arm_real t184 = -t3 + t179;
+        const stanford_arm_real t185 = t175 + t180;
+        const stanford_arm_real t186 = -t178 - t183;
+        const stanford_arm_real t187 = t174 + t182;
+        const stanford_arm_real t188 = -t178 - t181;
+        const stanford_arm_real x39 = -s5*t1;
+        const stanford_arm_real t189 = c5*t172 + x39;
+        const stanford_arm_real x40 = c5*t1;
+        const stanford_arm_real t190 = -x40 - s5*t172;
+        const stanford_arm_real t191 = qd[4]*t190 + c5*t174 - s5*t3;
+        const stanford_arm_real t192 = -qd[4]*t189 - c5*t3 - s5*t174;
+        const stanford_arm_real x41 = stanford_arm_R(0.0003)*t192;
+        const stanford_arm_real t193 = c5*t176 - s5*t171;
+        const stanford_arm_real t194 = t189*x34;
+        const stanford_arm_real t195 = t189*t41 + t190*t40;
+        const stanford_arm_real t196 = t173*t40 + t189*t42;
+        const stanford_arm_real t197 = t173*t41 + t190*t42;
+        const stanford_arm_real t198 = t42*x38;
+        const stanford_arm_real t199 = -t175 + t195;
+        const stanford_arm_real t200 = -t194 - t198;
+        const stanford_arm_real t201 = t191 + t197;
+        const stanford_arm_real t202 = c6*t189 + s6*t173;
+        const stanford_arm_real t203 = c6*t173 - s6*t189;
+        const stanford_arm_real t204 = t202*t59 - t190*t57;
+        const stanford_arm_real t205 = t203*t59 - t190*t58;
+        const stanford_arm_real t206 = -stanford_arm_R(2.65210617481137)*t9 + stanford_arm_R(2.63610617481137)*t4;
+        const stanford_arm_real t207 = stanford_arm_R(6.47)*t169 + stanford_arm_R(0.79531365)*t14;
+        const stanford_arm_real t208 = stanford_arm_R(6.47)*t170 + stanford_arm_R(0.79531365)*t168;
+        const stanford_arm_real t209 = stanford_arm_R(6.47)*t171 + stanford_arm_R(0.79531365)*t167;
+        const stanford_arm_real x63 = t174 + t182;
+        const stanford_arm_real x64 = -t186 + t188;
+        const stanford_arm_real t210 = -stanford_arm_R(0.05832)*t171 + stanford_arm_R(0.00536544)*x64 + stanford_arm_R(0.00454928)*x63;
+        const stanford_arm_real x65 = -t179 + t3;
+        const stanford_arm_real t211 = -stanford_arm_R(0.00536544)*t185 + stanford_arm_R(0.05832)*t176 + stanford_arm_R(0.00454928)*x65;
+        const stanford_arm_real t212 = -stanford_arm_R(0.029187648)*t177 + stanford_arm_R(0.0165247926278304)*t191 + stanford_arm_R(0.0169247926278304)*t197;
+        const stanford_arm_real t213 = -stanford_arm_R(0.0165247926278304)*t195 + stanford_arm_R(0.029187648)*t193 + stanford_arm_R(0.0169247926278304)*t175;
+        const stanford_arm_real t214 = t204*x19 + t205*x18 + t212;
+        const stanford_arm_real t215 = -stanford_arm_R(0.0004)*t196 + x41;
+        const stanford_arm_real t216 = t205*x19 - t204*x18 + t213;
+        const stanford_arm_real t217 = t200*x20 - t199*x22;
+        const stanford_arm_real t218 = t199*x20 + t200*x22;
+        const stanford_arm_real t219 = c5*t214 - s5*t215 + t210;
+        const stanford_arm_real t220 = stanford_arm_R(0.00536544)*t184 + t216;
+        const stanford_arm_real t221 = -c5*t215 - s5*t214 + t211;
+        const stanford_arm_real t222 = -stanford_arm_R(0.05832)*t184 + t217;
+        const stanford_arm_real t223 = -stanford_arm_R(0.029187648)*t201 - stanford_arm_R(0.05832)*t186;
+        const stanford_arm_real t224 = -stanford_arm_R(0.05832)*t187 + t218;
+        const stanford_arm_real t225 = c4*t222 - s4*t223;
+        const stanford_arm_real t226 = c4*t223 + s4*t222;
+        const stanford_arm_real t227 = -stanford_arm_R(0.79531365)*t169 + c4*t220 + s4*t219;
+        const stanford_arm_real t228 = t207 + t225;
+        const stanford_arm_real t229 = t208 + t226;
+        const stanford_arm_real t230 = t209 + t224;
+        const stanford_arm_real t231 = q[2]*t228 + t206 + t227;
+        const stanford_arm_real t232 = -t221 - stanford_arm_R(0.016)*t10;
+        const stanford_arm_real t233 = c2*t229 + c2*t87 + s2*t230 - s2*t86;
+        const stanford_arm_real t234 = -stanford_arm_R(0.154)*t233 + s2*t89 - c2*t232 - c2*t88 - s2*t231;
+        const stanford_arm_real t235 = stanford_arm_R(0.79531365)*t170 + c4*t219 - s4*t220;
+        const stanford_arm_real t236 = -t235 - stanford_arm_R(2.63610617481137)*t168 + q[2]*t229;
+        const stanford_arm_real t237 = t2*x31;
+        const stanford_arm_real t238 = -qd[1]*x31;
+        const stanford_arm_real t239 = qd[3]*s4 + x36;
+        const stanford_arm_real t240 = qd[3]*c4 + x37;
+        const stanford_arm_real t241 = c4*t237 + s4*x5;
+        const stanford_arm_real t242 = c4*x5 - s4*t237;
+        const stanford_arm_real t243 = -c4*x32;
+        const stanford_arm_real t244 = s4*t19 - c4*t20;
+        const stanford_arm_real t245 = -c4*t21;
+        const stanford_arm_real t246 = t20*x42;
+        const stanford_arm_real t247 = s4*t21;
+        const stanford_arm_real t248 = -t1 + t244;
+        const stanford_arm_real t249 = t240 + t245;
+        const stanford_arm_real t250 = t239 + t247;
+        const stanford_arm_real t251 = -t243 - t246;
+        const stanford_arm_real t252 = qd[4]*t97 + c5*t239 + x39;
+        const stanford_arm_real t253 = -x40 - qd[4]*t96 - s5*t239;
+        const stanford_arm_real x45 = stanford_arm_R(0.0003)*t253;
+        const stanford_arm_real t254 = c5*t241 - s5*t238;
+        const stanford_arm_real t255 = t96*x34;
+        const stanford_arm_real t256 = t40*t97 + t41*t96;
+        const stanford_arm_real t257 = s4*t40 + t42*t96;
+        const stanford_arm_real x43 = s4*t41;
+        const stanford_arm_real t258 = t42*t97 + x43;
+        const stanford_arm_real t259 = t42*x42;
+        const stanford_arm_real t260 = -t240 + t256;
+        const stanford_arm_real t261 = -t255 - t259;
+        const stanford_arm_real t262 = t252 + t258;
+        const stanford_arm_real t263 = t59*t98 - t57*t97;
+        const stanford_arm_real t264 = t59*t99 - t58*t97;
+        const stanford_arm_real t265 = -stanford_arm_R(1.5906273)*t2 + stanford_arm_R(6.47)*t237;
+        const stanford_arm_real t266 = stanford_arm_R(6.47)*t238 + x44;
+        const stanford_arm_real x66 = t239 + t247;
+        const stanford_arm_real x67 = t243 + t251;
+        const stanford_arm_real t267 = -stanford_arm_R(0.05832)*t238 + stanford_arm_R(0.00536544)*x67 + stanford_arm_R(0.00454928)*x66;
+        const stanford_arm_real x68 = -t244 + t1;
+        const stanford_arm_real t268 = -stanford_arm_R(0.00536544)*t249 + stanford_arm_R(0.05832)*t241 + stanford_arm_R(0.00454928)*x68;
+        const stanford_arm_real t269 = -stanford_arm_R(0.029187648)*t242 + stanford_arm_R(0.0165247926278304)*t252 + stanford_arm_R(0.0169247926278304)*t258;
+        const stanford_arm_real t270 = -stanford_arm_R(0.0165247926278304)*t256 + stanford_arm_R(0.029187648)*t254 + stanford_arm_R(0.0169247926278304)*t240;
+        const stanford_arm_real t271 = t263*x19 + t264*x18 + t269;
+        const stanford_arm_real t272 = -stanford_arm_R(0.0004)*t257 + x45;
+        const stanford_arm_real t273 = t264*x19 - t263*x18 + t270;
+        const stanford_arm_real t274 = t261*x20 - t260*x22;
+        const stanford_arm_real t275 = t260*x20 + t261*x22;
+        const stanford_arm_real t276 = c5*t271 - s5*t272 + t267;
+        const stanford_arm_real t277 = stanford_arm_R(0.00536544)*t248 + t273;
+        const stanford_arm_real t278 = -c5*t272 - s5*t271 + t268;
+        const stanford_arm_real t279 = -stanford_arm_R(0.05832)*t248 + t274;
+        const stanford_arm_real t280 = -stanford_arm_R(0.029187648)*t262 + stanford_arm_R(0.05832)*t243;
+        const stanford_arm_real t281 = -stanford_arm_R(0.05832)*t250 + t275;
+        const stanford_arm_real t282 = c4*t279 - s4*t280;
+        const stanford_arm_real t283 = c4*t280 + s4*t279;
+        const stanford_arm_real t284 = -stanford_arm_R(0.79531365)*t237 + c4*t277 + s4*t276;
+        const stanford_arm_real t285 = t265 + t282;
+        const stanford_arm_real t286 = stanford_arm_R(12.94)*qd[2] + t283;
+        const stanford_arm_real t287 = t266 + t281;
+        const stanford_arm_real t288 = stanford_arm_R(5.28821234962274)*t2 + q[2]*t285 + t284;
+        const stanford_arm_real t289 = -t278 - stanford_arm_R(0.016)*t1;
+        const stanford_arm_real t290 = c2*t286 + s2*t287;
+        const stanford_arm_real t291 = -stanford_arm_R(0.154)*t290 - c2*t289 - s2*t288;
+        const stanford_arm_real t292 = stanford_arm_R(1.5906273)*qd[2] + c4*t276 - s4*t277;
+        const stanford_arm_real t293 = -t292 + q[2]*t286;
+        const stanford_arm_real t294 = c4*t15 - s4*t12;
+        const stanford_arm_real t295 = -c4*t12 - s4*t15;
+        const stanford_arm_real t296 = c5*t294 - s5*t13;
+        const stanford_arm_real x46 = stanford_arm_R(0.029187648)*t296;
+        const stanford_arm_real t297 = -stanford_arm_R(0.05832)*t13 - t295*x22;
+        const stanford_arm_real t298 = stanford_arm_R(0.05832)*t294 + t295*x20;
+        const stanford_arm_real t299 = -x16 + c4*x46 + s4*t297;
+        const stanford_arm_real t300 = stanford_arm_R(6.47)*x4 + t299 + t85;
+        const stanford_arm_real x69 = s2*t13 - c2*t12;
+        const stanford_arm_real t301 = stanford_arm_R(6.47)*x69;
+        const stanford_arm_real t302 = -stanford_arm_R(0.154)*t301 + c2*t298 - s2*t300;
+        const stanford_arm_real t303 = -x17 + c4*t297 - s4*x46;
+        const stanford_arm_real t304 = -t303 - stanford_arm_R(6.47)*x6 + t86;
+        const stanford_arm_real x70 = x10 + x9;
+        const stanford_arm_real t305 = stanford_arm_R(2.0)*x70;
+        const stanford_arm_real x71 = -s4*t1 + x8;
+        const stanford_arm_real t306 = stanford_arm_R(2.0)*x71;
+        const stanford_arm_real t307 = c5*t305;
+        const stanford_arm_real x47 = stanford_arm_R(0.029187648)*t307;
+        const stanford_arm_real t308 = -t306*x22;
+        const stanford_arm_real t309 = stanford_arm_R(0.05832)*t305 + t306*x20;
+        const stanford_arm_real t310 = -stanford_arm_R(1.5906273)*t1 + c4*x47 + s4*t308;
+        const stanford_arm_real t311 = stanford_arm_R(12.94)*q[2]*t1 + t310;
+        const stanford_arm_real t313 = -stanford_arm_R(0.154)*t312 + c2*t309 - s2*t311;
+        const stanford_arm_real t314 = c4*t308 - s4*x47 + x44;
+        const stanford_arm_real t315 = -t314 + stanford_arm_R(12.94)*q[2]*qd[1];
+        const stanford_arm_real t317 = -x11 + x13;
+        const stanford_arm_real x48 = c5*t20;
+        const stanford_arm_real t318 = x48;
+        const stanford_arm_real x49 = s5*t20;
+        const stanford_arm_real t319 = -x49;
+        const stanford_arm_real t320 = qd[4]*t319 + c5*t23;
+        const stanford_arm_real t321 = -qd[4]*t318 - s5*t23;
+        const stanford_arm_real x50 = stanford_arm_R(0.0003)*t321;
+        const stanford_arm_real t322 = c5*t26;
+        const stanford_arm_real t323 = t318*x34;
+        const stanford_arm_real t324 = t318*t41 + t319*t40;
+        const stanford_arm_real t325 = t318*t42 - t19*t40;
+        const stanford_arm_real t326 = t319*t42 - t19*t41;
+        const stanford_arm_real t327 = -t42*x32;
+        const stanford_arm_real t328 = t22 + t324;
+        const stanford_arm_real t329 = -t323 - t327;
+        const stanford_arm_real t330 = t320 + t326;
+        const stanford_arm_real t331 = c6*t318 - s6*t19;
+        const stanford_arm_real t332 = -c6*t19 - s6*t318;
+        const stanford_arm_real t333 = t331*t59 - t319*t57;
+        const stanford_arm_real t334 = t332*t59 - t319*t58;
+        const stanford_arm_real x72 = -t29 + t23;
+        const stanford_arm_real t335 = stanford_arm_R(0.00536544)*t316 + stanford_arm_R(0.00454928)*x72;
+        const stanford_arm_real t336 = -stanford_arm_R(0.00454928)*t317 - stanford_arm_R(0.00536544)*t36 + stanford_arm_R(0.05832)*t26;
+        const stanford_arm_real t337 = stanford_arm_R(0.029187648)*t25 + stanford_arm_R(0.0165247926278304)*t320 + stanford_arm_R(0.0169247926278304)*t326;
+        const stanford_arm_real t338 = -stanford_arm_R(0.0169247926278304)*t22 - stanford_arm_R(0.0165247926278304)*t324 + stanford_arm_R(0.029187648)*t322;
+        const stanford_arm_real t339 = t333*x19 + t334*x18 + t337;
+        const stanford_arm_real t340 = -stanford_arm_R(0.0004)*t325 + x50;
+        const stanford_arm_real t341 = t334*x19 - t333*x18 + t338;
+        const stanford_arm_real t342 = t329*x20 - t328*x22;
+        const stanford_arm_real t343 = t328*x20 + t329*x22;
+        const stanford_arm_real t344 = c5*t339 - s5*t340 + t335;
+        const stanford_arm_real t345 = stanford_arm_R(0.00536544)*t317 + t341;
+        const stanford_arm_real t346 = -c5*t340 - s5*t339 + t336;
+        const stanford_arm_real t347 = -stanford_arm_R(0.05832)*t317 + t342;
+        const stanford_arm_real t348 = -stanford_arm_R(0.029187648)*t330 + stanford_arm_R(0.05832)*t316;
+        const stanford_arm_real t349 = stanford_arm_R(0.05832)*t37 + t343;
+        const stanford_arm_real t350 = -x27 + c4*t347 - s4*t348;
+        const stanford_arm_real t351 = c4*t348 + s4*t347 + x26;
+        const stanford_arm_real t352 = c4*t345 + c4*t76 + s4*t344 - s4*t77;
+        const stanford_arm_real t353 = q[2]*t350 + t352;
+        const stanford_arm_real t354 = c2*t351 + s2*t349;
+        const stanford_arm_real t355 = -stanford_arm_R(0.154)*t354 + c2*t346 - s2*t353;
+        const stanford_arm_real t356 = -x28 + c4*t344 - s4*t345;
+        const stanford_arm_real t357 = -t356 + q[2]*t351;
+        const stanford_arm_real t358 = -qd[4]*c5 + x48;
+        const stanford_arm_real t359 = -x49 + qd[4]*s5;
+        const stanford_arm_real x54 = stanford_arm_R(0.0003)*t359;
+        const stanford_arm_real t360 = -s5*x34;
+        const stanford_arm_real x51 = c5*t40;
+        const stanford_arm_real t361 = -x51 - s5*t41;
+        const stanford_arm_real x52 = s5*t42;
+        const stanford_arm_real t415 = -stanford_arm_R(0.058375296)*x52;
+        const stanford_arm_real t362 = -x52;
+        const stanford_arm_real x53 = c5*t42;
+        const stanford_arm_real t416 = -stanford_arm_R(0.058375296)*x53;
+        const stanford_arm_real t363 = -x53;
+        const stanford_arm_real t364 = t19 + t361;
+        const stanford_arm_real t365 = t358 + t363;
+        const stanford_arm_real t366 = c5*t57 + t100*t59;
+        const stanford_arm_real t367 = c5*t58 + t101*t59;
+        const stanford_arm_real t368 = stanford_arm_R(0.01073088)*t21 + stanford_arm_R(0.00909856)*t20;
+        const stanford_arm_real t369 = stanford_arm_R(0.0165247926278304)*t358 + stanford_arm_R(0.0169247926278304)*t363;
+        const stanford_arm_real t370 = -stanford_arm_R(0.0169247926278304)*t19 - stanford_arm_R(0.0165247926278304)*t361;
+        const stanford_arm_real t371 = t366*x19 + t367*x18 + t369;
+        const stanford_arm_real t372 = -stanford_arm_R(0.0004)*t362 + x54;
+        const stanford_arm_real t373 = t367*x19 - t366*x18 + t370;
+        const stanford_arm_real t374 = -t360*x20 - t364*x22;
+        const stanford_arm_real t375 = t364*x20 - t360*x22;
+        const stanford_arm_real t376 = c5*t371 - s5*t372 + t368;
+        const stanford_arm_real t377 = -c5*t372 - s5*t371;
+        const stanford_arm_real t378 = -stanford_arm_R(0.029187648)*t365 + stanford_arm_R(0.11664)*t21;
+        const stanford_arm_real t379 = -stanford_arm_R(0.11664)*t20 + t375;
+        const stanford_arm_real t380 = c4*t374 - s4*t378;
+        const stanford_arm_real t381 = c4*t378 + s4*t374;
+        const stanford_arm_real t382 = c4*t373 + s4*t376;
+        const stanford_arm_real t383 = q[2]*t380 + t382;
+        const stanford_arm_real t384 = c2*t381 + s2*t379;
+        const stanford_arm_real t385 = -stanford_arm_R(0.154)*t384 + c2*t377 - s2*t383;
+        const stanford_arm_real t386 = c4*t376 - s4*t373;
+        const stanford_arm_real t387 = -t386 + q[2]*t381;
+        const stanford_arm_real t389 = t41*t41 - x14;
+        const stanford_arm_real t390 = c6*t41;
+        const stanford_arm_real t391 = -s6*t41;
+        const stanford_arm_real t392 = t390*t59 + t40*t57;
+        const stanford_arm_real t393 = t391*t59 + t40*t58;
+        const stanford_arm_real t394 = -stanford_arm_R(0.0169247926278304)*t50 + stanford_arm_R(0.0165247926278304)*t44;
+        const stanford_arm_real t395 = -stanford_arm_R(0.0165247926278304)*t389 + stanford_arm_R(0.029187648)*t47;
+        const stanford_arm_real t396 = t392*x19 + t393*x18 + t394;
+        const stanford_arm_real t397 = -x55 - stanford_arm_R(0.0004)*t51;
+        const stanford_arm_real t398 = t393*x19 - t392*x18 + t395;
+        const stanford_arm_real x73 = c5*t54 + s5*t53;
+        const stanford_arm_real t399 = stanford_arm_R(0.029187648)*x73 - t388*x20 - t389*x22;
+        const stanford_arm_real t400 = -x21 + t389*x20 - t388*x22 + x23;
+        const stanford_arm_real t401 = -x25 + c5*t396 - s5*t397;
+        const stanford_arm_real t402 = -x24 - c5*t397 - s5*t396;
+        const stanford_arm_real t403 = c4*t399 - s4*x56;
+        const stanford_arm_real t404 = c4*x56 + s4*t399;
+        const stanford_arm_real t405 = c4*t398 + s4*t401;
+        const stanford_arm_real t406 = q[2]*t403 + t405;
+        const stanford_arm_real t407 = c2*t404 + s2*t400;
+        const stanford_arm_real t408 = -stanford_arm_R(0.154)*t407 + c2*t402 - s2*t406;
+        const stanford_arm_real t409 = c4*t401 - s4*t398;
+        const stanford_arm_real t410 = -t409 + q[2]*t404;
+        const stanford_arm_real t411 = s6*t59;
+        const stanford_arm_real t412 = c6*t59;
+        const stanford_arm_real t413 = stanford_arm_R(0.0334495852556608)*t41 + t411*x19 + t412*x18;
+        const stanford_arm_real t414 = t412*x19 - t411*x18;
+        const stanford_arm_real t417 = c5*t413 + stanford_arm_R(0.0007)*s5*t40;
+        const stanford_arm_real t418 = stanford_arm_R(0.0007)*x51 - s5*t413;
+        const stanford_arm_real t419 = stanford_arm_R(0.058375296)*x43 + c4*t415;
+        const stanford_arm_real t420 = s4*t415 - stanford_arm_R(0.058375296)*c4*t41;
+        const stanford_arm_real t421 = c4*t414 + s4*t417;
+        const stanford_arm_real t422 = q[2]*t419 + t421;
+        const stanford_arm_real t423 = c2*t420 + s2*t416;
+        const stanford_arm_real t424 = -stanford_arm_R(0.154)*t423 + c2*t418 - s2*t422;
+        const stanford_arm_real t425 = c4*t417 - s4*t414;
+        const stanford_arm_real t426 = -t425 + q[2]*t420;
+        const stanford_arm_real t427 = t57*x19 + t58*x18;
+        const stanford_arm_real t428 = t58*x19 - t57*x18;
+        const stanford_arm_real t429 = c5*t427;
+        const stanford_arm_real t430 = -s5*t427;
+        const stanford_arm_real t431 = c4*t428 + s4*t429;
+        const stanford_arm_real t432 = c2*t430 - s2*t431;
+        const stanford_arm_real t433 = c4*t429 - s4*t428;
+        dtau_dq[0] = stanford_arm_R(0.0);
+        dtau_dq[1] = t234;
+        dtau_dq[2] = t302;
+        dtau_dq[3] = t355;
+        dtau_dq[4] = t408;
+        dtau_dq[5] = stanford_arm_R(0.0);
+        dtau_dq[6] = stanford_arm_R(0.0);
+        dtau_dq[7] = t236;
+        dtau_dq[8] = t304;
+        dtau_dq[9] = t357;
+        dtau_dq[10] = t410;
+        dtau_dq[11] = stanford_arm_R(0.0);
+        dtau_dq[12] = stanford_arm_R(0.0);
+        dtau_dq[13] = t230;
+        dtau_dq[14] = stanford_arm_R(6.47)*t13;
+        dtau_dq[15] = t349;
+        dtau_dq[16] = t400;
+        dtau_dq[17] = stanford_arm_R(0.0);
+        dtau_dq[18] = stanford_arm_R(0.0);
+        dtau_dq[19] = t221;
+        dtau_dq[20] = t298;
+        dtau_dq[21] = t346;
+        dtau_dq[22] = t402;
+        dtau_dq[23] = stanford_arm_R(0.0);
+        dtau_dq[24] = stanford_arm_R(0.0);
+        dtau_dq[25] = t216;
+        dtau_dq[26] = x46;
+        dtau_dq[27] = t341;
+        dtau_dq[28] = t398;
+        dtau_dq[29] = stanford_arm_R(0.0);
+        dtau_dq[30] = stanford_arm_R(0.0);
+        dtau_dq[31] = -x41;
+        dtau_dq[32] = stanford_arm_R(0.0);
+        dtau_dq[33] = -x50;
+        dtau_dq[34] = x55;
+        dtau_dq[35] = stanford_arm_R(0.0);
+        dtau_dqd[0] = t164;
+        dtau_dqd[1] = t291;
+        dtau_dqd[2] = t313;
+        dtau_dqd[3] = t385;
+        dtau_dqd[4] = t424;
+        dtau_dqd[5] = t432;
+        dtau_dqd[6] = t166;
+        dtau_dqd[7] = t293;
+        dtau_dqd[8] = t315;
+        dtau_dqd[9] = t387;
+        dtau_dqd[10] = t426;
+        dtau_dqd[11] = -t433;
+        dtau_dqd[12] = t160;
+        dtau_dqd[13] = t287;
+        dtau_dqd[14] = stanford_arm_R(0.0);
+        dtau_dqd[15] = t379;
+        dtau_dqd[16] = t416;
+        dtau_dqd[17] = stanford_arm_R(0.0);
+        dtau_dqd[18] = t151;
+        dtau_dqd[19] = t278;
+        dtau_dqd[20] = t309;
+        dtau_dqd[21] = t377;
+        dtau_dqd[22] = t418;
+        dtau_dqd[23] = t430;
+        dtau_dqd[24] = t146;
+        dtau_dqd[25] = t273;
+        dtau_dqd[26] = x47;
+        dtau_dqd[27] = t373;
+        dtau_dqd[28] = t414;
+        dtau_dqd[29] = t428;
+        dtau_dqd[30] = -x35;
+        dtau_dqd[31] = -x45;
+        dtau_dqd[32] = stanford_arm_R(0.0);
+        dtau_dqd[33] = -x54;
+        dtau_dqd[34] = stanford_arm_R(0.0003)*t40;
+        dtau_dqd[35] = stanford_arm_R(0.0);
+        dtau_dqS_[0][l] = dtau_dq[0];
+        dtau_dqS_[1][l] = dtau_dq[1];
+        dtau_dqS_[2][l] = dtau_dq[2];
+        dtau_dqS_[3][l] = dtau_dq[3];
+        dtau_dqS_[4][l] = dtau_dq[4];
+        dtau_dqS_[5][l] = dtau_dq[5];
+        dtau_dqS_[6][l] = dtau_dq[6];
+        dtau_dqS_[7][l] = dtau_dq[7];
+        dtau_dqS_[8][l] = dtau_dq[8];
+        dtau_dqS_[9][l] = dtau_dq[9];
+        dtau_dqS_[10][l] = dtau_dq[10];
+        dtau_dqS_[11][l] = dtau_dq[11];
+        dtau_dqS_[12][l] = dtau_dq[12];
+        dtau_dqS_[13][l] = dtau_dq[13];
+        dtau_dqS_[14][l] = dtau_dq[14];
+        dtau_dqS_[15][l] = dtau_dq[15];
+        dtau_dqS_[16][l] = dtau_dq[16];
+        dtau_dqS_[17][l] = dtau_dq[17];
+        dtau_dqS_[18][l] = dtau_dq[18];
+        dtau_dqS_[19][l] = dtau_dq[19];
+        dtau_dqS_[20][l] = dtau_dq[20];
+        dtau_dqS_[21][l] = dtau_dq[21];
+        dtau_dqS_[22][l] = dtau_dq[22];
+        dtau_dqS_[23][l] = dtau_dq[23];
+        dtau_dqS_[24][l] = dtau_dq[24];
+        dtau_dqS_[25][l] = dtau_dq[25];
+        dtau_dqS_[26][l] = dtau_dq[26];
+        dtau_dqS_[27][l] = dtau_dq[27];
+        dtau_dqS_[28][l] = dtau_dq[28];
+        dtau_dqS_[29][l] = dtau_dq[29];
+        dtau_dqS_[30][l] = dtau_dq[30];
+        dtau_dqS_[31][l] = dtau_dq[31];
+        dtau_dqS_[32][l] = dtau_dq[32];
+        dtau_dqS_[33][l] = dtau_dq[33];
+        dtau_dqS_[34][l] = dtau_dq[34];
+        dtau_dqS_[35][l] = dtau_dq[35];
+        dtau_dqdS_[0][l] = dtau_dqd[0];
+        dtau_dqdS_[1][l] = dtau_dqd[1];
+        dtau_dqdS_[2][l] = dtau_dqd[2];
+        dtau_dqdS_[3][l] = dtau_dqd[3];
+        dtau_dqdS_[4][l] = dtau_dqd[4];
+        dtau_dqdS_[5][l] = dtau_dqd[5];
+        dtau_dqdS_[6][l] = dtau_dqd[6];
+        dtau_dqdS_[7][l] = dtau_dqd[7];
+        dtau_dqdS_[8][l] = dtau_dqd[8];
+        dtau_dqdS_[9][l] = dtau_dqd[9];
+        dtau_dqdS_[10][l] = dtau_dqd[10];
+        dtau_dqdS_[11][l] = dtau_dqd[11];
+        dtau_dqdS_[12][l] = dtau_dqd[12];
+        dtau_dqdS_[13][l] = dtau_dqd[13];
+        dtau_dqdS_[14][l] = dtau_dqd[14];
+        dtau_dqdS_[15][l] = dtau_dqd[15];
+        dtau_dqdS_[16][l] = dtau_dqd[16];
+        dtau_dqdS_[17][l] = dtau_dqd[17];
+        dtau_dqdS_[18][l] = dtau_dqd[18];
+        dtau_dqdS_[19][l] = dtau_dqd[19];
+        dtau_dqdS_[20][l] = dtau_dqd[20];
+        dtau_dqdS_[21][l] = dtau_dqd[21];
+        dtau_dqdS_[22][l] = dtau_dqd[22];
+        dtau_dqdS_[23][l] = dtau_dqd[23];
+        dtau_dqdS_[24][l] = dtau_dqd[24];
+        dtau_dqdS_[25][l] = dtau_dqd[25];
+        dtau_dqdS_[26][l] = dtau_dqd[26];
+        dtau_dqdS_[27][l] = dtau_dqd[27];
+        dtau_dqdS_[28][l] = dtau_dqd[28];
+        dtau_dqdS_[29][l] = dtau_dqd[29];
+        dtau_dqdS_[30][l] = dtau_dqd[30];
+        dtau_dqdS_[31][l] = dtau_dqd[31];
+        dtau_dqdS_[32][l] = dtau_dqd[32];
+        dtau_dqdS_[33][l] = dtau_dqd[33];
+        dtau_dqdS_[34][l] = dtau_dqd[34];
+        dtau_dqdS_[35][l] = dtau_dqd[35];
+    }
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 36; ++i)
+            dtau_dqB_[l * 36 + i] = dtau_dqS_[i][l];
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 36; ++i)
+            dtau_dqdB_[l * 36 + i] = dtau_dqdS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q), for n states in one call: state k's arrays at q + k * 6, qd + k * 6, qdd + k * 6, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * stanford_arm_inverse_dynamics_derivatives to rounding.
+ * STANFORD_ARM_BATCH_LANES states at a time run as one vectorised kernel (#define STANFORD_ARM_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void stanford_arm_inverse_dynamics_derivatives_batch(int n, const stanford_arm_real *q, const stanford_arm_real *qd, const stanford_arm_real *qdd, stanford_arm_real *dtau_dq, stanford_arm_real *dtau_dqd)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[STANFORD_ARM_BATCH_LANES];
+    for (; s + STANFORD_ARM_BATCH_LANES <= n; s += STANFORD_ARM_BATCH_LANES)
+        if (stanford_arm_inverse_dynamics_derivatives_block_(q + s * 6, qd + s * 6, qdd + s * 6, dtau_dq + s * 36, dtau_dqd + s * 36, status))
+            for (k = s; k < s + STANFORD_ARM_BATCH_LANES; ++k)
+stanford_arm_inverse_dynamics_derivatives(q + k * 6, qd + k * 6, qdd + k * 6, dtau_dq + k * 36, dtau_dqd + k * 36);
+    for (; s < n; ++s)
+stanford_arm_inverse_dynamics_derivatives(q + s * 6, qd + s * 6, qdd + s * 6, dtau_dq + s * 36, dtau_dqd + s * 36);
+}
+
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
  * (6.115) differentiated; 1508 mul, 1162 add, 6 div, calls: cos 8, sin 8.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
@@ -1721,6 +3125,537 @@ static inline int stanford_arm_forward_dynamics_derivatives(const stanford_arm_r
     return 0;
 }
 
+/* stanford_arm_forward_dynamics_derivatives of STANFORD_ARM_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int stanford_arm_forward_dynamics_derivatives_block_(const stanford_arm_real *qB_, const stanford_arm_real *qdB_, const stanford_arm_real *tauB_, stanford_arm_real *dqdd_dqB_, stanford_arm_real *dqdd_dqdB_, stanford_arm_real *MinvB_, int *statusB_)
+{
+    int l, i;
+    stanford_arm_real qS_[6][STANFORD_ARM_BATCH_LANES];
+    stanford_arm_real qdS_[6][STANFORD_ARM_BATCH_LANES];
+    stanford_arm_real tauS_[6][STANFORD_ARM_BATCH_LANES];
+    stanford_arm_real qddS_[6][STANFORD_ARM_BATCH_LANES];
+    stanford_arm_real MinvS_[36][STANFORD_ARM_BATCH_LANES];
+    int rangeS_[STANFORD_ARM_BATCH_LANES], okS_[STANFORD_ARM_BATCH_LANES];
+    stanford_arm_real qddB_[STANFORD_ARM_BATCH_LANES * 6];
+    stanford_arm_real aS_[4][STANFORD_ARM_BATCH_LANES], snS_[4][STANFORD_ARM_BATCH_LANES], csS_[4][STANFORD_ARM_BATCH_LANES];
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qS_[i][l] = qB_[l * 6 + i];
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qdS_[i][l] = qdB_[l * 6 + i];
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            tauS_[i][l] = tauB_[l * 6 + i];
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const stanford_arm_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        aS_[0][l] = q[1];
+        aS_[1][l] = q[3];
+        aS_[2][l] = q[4];
+        aS_[3][l] = q[5];
+    }
+    for (i = 0; i < 4; ++i)
+        for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l) {
+            stanford_arm_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= stanford_arm_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const stanford_arm_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        const stanford_arm_real qd[6] = { qdS_[0][l], qdS_[1][l], qdS_[2][l], qdS_[3][l], qdS_[4][l], qdS_[5][l] };
+        const stanford_arm_real tau[6] = { tauS_[0][l], tauS_[1][l], tauS_[2][l], tauS_[3][l], tauS_[4][l], tauS_[5][l] };
+        const stanford_arm_real sn_[4] = { snS_[0][l], snS_[1][l], snS_[2][l], snS_[3][l] };
+        const stanford_arm_real cs_[4] = { csS_[0][l], csS_[1][l], csS_[2][l], csS_[3][l] };
+        stanford_arm_real qdd[6];
+        stanford_arm_real Minv[36];
+        stanford_arm_real M[36];
+        stanford_arm_real h[6];
+        const stanford_arm_real x0 = stanford_arm_R(2.0)*q[2];
+        const stanford_arm_real c2 = cs_[0];
+        const stanford_arm_real s2 = sn_[0];
+        const stanford_arm_real c4 = cs_[1];
+        const stanford_arm_real s4 = sn_[1];
+        const stanford_arm_real c5 = cs_[2];
+        const stanford_arm_real x4 = stanford_arm_R(0.029187648)*c5;
+        const stanford_arm_real x15 = stanford_arm_R(0.0003)*c5;
+        const stanford_arm_real s5 = sn_[2];
+        const stanford_arm_real x5 = stanford_arm_R(0.029187648)*s5;
+        const stanford_arm_real x14 = stanford_arm_R(0.0003)*s5;
+        const stanford_arm_real c6 = cs_[3];
+        const stanford_arm_real x1 = stanford_arm_R(0.0003)*c6;
+        const stanford_arm_real s6 = sn_[3];
+        const stanford_arm_real x2 = stanford_arm_R(0.0003)*s6;
+        const stanford_arm_real t0 = qd[0]*qd[0];
+        const stanford_arm_real t1 = -qd[0]*s2;
+        const stanford_arm_real t2 = -qd[0]*c2;
+        const stanford_arm_real t3 = t1*t1;
+        const stanford_arm_real t4 = t1*t2;
+        const stanford_arm_real t5 = qd[1]*t1;
+        const stanford_arm_real t6 = qd[1]*t2;
+        const stanford_arm_real t7 = qd[1]*qd[1];
+        const stanford_arm_real t8 = -t3 - t7;
+        const stanford_arm_real t9 = s4*t1 - qd[1]*c4;
+        const stanford_arm_real t10 = qd[1]*s4 + c4*t1;
+        const stanford_arm_real t11 = qd[3] - t2;
+        const stanford_arm_real t12 = t9*t9;
+        const stanford_arm_real t13 = t10*t9;
+        const stanford_arm_real t14 = t11*t9;
+        const stanford_arm_real t15 = t10*t10;
+        const stanford_arm_real t16 = t10*t11;
+        const stanford_arm_real t17 = t11*t11;
+        const stanford_arm_real t18 = -t12 - t17;
+        const stanford_arm_real t19 = -t12 - t15;
+        const stanford_arm_real t20 = c5*t9 - s5*t11;
+        const stanford_arm_real t21 = -c5*t11 - s5*t9;
+        const stanford_arm_real t22 = qd[4] + t10;
+        const stanford_arm_real t23 = t20*t20;
+        const stanford_arm_real t24 = t20*t21;
+        const stanford_arm_real t25 = t20*t22;
+        const stanford_arm_real t26 = t21*t22;
+        const stanford_arm_real t27 = t22*t22;
+        const stanford_arm_real t28 = -t23 - t27;
+        const stanford_arm_real t29 = c6*t20 + s6*t22;
+        const stanford_arm_real t30 = c6*t22 - s6*t20;
+        const stanford_arm_real t31 = qd[5] - t21;
+        const stanford_arm_real t32 = t29*t31;
+        const stanford_arm_real t33 = t30*t31;
+        const stanford_arm_real t34 = stanford_arm_R(0.154)*t0 + t6*x0 + stanford_arm_R(2.0)*qd[2]*t1;
+        const stanford_arm_real t35 = -stanford_arm_R(9.81)*s2 - q[2]*t4 + stanford_arm_R(2.0)*qd[1]*qd[2];
+        const stanford_arm_real t36 = stanford_arm_R(9.81)*c2 + q[2]*t8;
+        const stanford_arm_real t37 = qd[3]*t10 + s4*t6;
+        const stanford_arm_real t38 = c4*t6 - qd[3]*t9;
+        const stanford_arm_real t39 = c4*t34 + s4*t35;
+        const stanford_arm_real t40 = c4*t35 - s4*t34;
+        const stanford_arm_real t41 = -t5 + t13;
+        const stanford_arm_real t42 = t14 + t38;
+        const stanford_arm_real t43 = t16 + t37;
+        const stanford_arm_real t44 = qd[4]*t21 + c5*t37 - s5*t5;
+        const stanford_arm_real t45 = -qd[4]*t20 - c5*t5 - s5*t37;
+        const stanford_arm_real x3 = -stanford_arm_R(0.0003)*t45;
+        const stanford_arm_real t46 = c5*t39 - s5*t36;
+        const stanford_arm_real t47 = -t38 + t24;
+        const stanford_arm_real t48 = t26 + t44;
+        const stanford_arm_real t49 = -stanford_arm_R(1.5906273)*t6 + stanford_arm_R(6.47)*t34;
+        const stanford_arm_real t50 = stanford_arm_R(6.47)*t35 + stanford_arm_R(0.79531365)*t4;
+        const stanford_arm_real t51 = -stanford_arm_R(0.79531365)*t8 + stanford_arm_R(6.47)*t36;
+        const stanford_arm_real x16 = t16 + t37;
+        const stanford_arm_real x17 = -t18 + t19;
+        const stanford_arm_real t52 = -stanford_arm_R(0.05832)*t36 + stanford_arm_R(0.00536544)*x17 + stanford_arm_R(0.00454928)*x16;
+        const stanford_arm_real x18 = -t13 + t5;
+        const stanford_arm_real t53 = -stanford_arm_R(0.00536544)*t42 + stanford_arm_R(0.05832)*t39 + stanford_arm_R(0.00454928)*x18;
+        const stanford_arm_real t54 = -stanford_arm_R(0.029187648)*t40 + stanford_arm_R(0.0165247926278304)*t44 + stanford_arm_R(0.0169247926278304)*t26;
+        const stanford_arm_real t55 = -stanford_arm_R(0.0165247926278304)*t24 + stanford_arm_R(0.029187648)*t46 + stanford_arm_R(0.0169247926278304)*t38;
+        const stanford_arm_real t56 = t32*x2 + t33*x1 + t54;
+        const stanford_arm_real t57 = -x3 - stanford_arm_R(0.0004)*t25;
+        const stanford_arm_real t58 = t33*x2 - t32*x1 + t55;
+        const stanford_arm_real t59 = t28*x5 - t47*x4;
+        const stanford_arm_real t60 = t28*x4 + t47*x5;
+        const stanford_arm_real t61 = c5*t56 - s5*t57 + t52;
+        const stanford_arm_real t62 = stanford_arm_R(0.00536544)*t41 + t58;
+        const stanford_arm_real t63 = -c5*t57 - s5*t56 + t53;
+        const stanford_arm_real t64 = -stanford_arm_R(0.05832)*t41 + t59;
+        const stanford_arm_real t65 = -stanford_arm_R(0.029187648)*t48 - stanford_arm_R(0.05832)*t18;
+        const stanford_arm_real t66 = -stanford_arm_R(0.05832)*t43 + t60;
+        const stanford_arm_real t67 = c4*t64 - s4*t65;
+        const stanford_arm_real t68 = c4*t65 + s4*t64;
+        const stanford_arm_real t69 = stanford_arm_R(0.79531365)*t35 + c4*t61 - s4*t62;
+        const stanford_arm_real t70 = -stanford_arm_R(0.79531365)*t34 + c4*t62 + s4*t61;
+        const stanford_arm_real t71 = t49 + t67;
+        const stanford_arm_real t72 = t50 + t68;
+        const stanford_arm_real t73 = t51 + t66;
+        const stanford_arm_real t74 = stanford_arm_R(5.28821234962274)*t6 + q[2]*t71 + t70;
+        const stanford_arm_real t75 = -t63 - stanford_arm_R(0.016)*t5;
+        const stanford_arm_real t76 = -t69 - stanford_arm_R(2.63610617481137)*t4 + q[2]*t72;
+        const stanford_arm_real t77 = c2*t72 + s2*t73;
+        const stanford_arm_real t78 = -stanford_arm_R(0.154)*t77 - c2*t75 - s2*t74;
+        const stanford_arm_real t79 = c5 + s5;
+        const stanford_arm_real t80 = (-s5 + c5)*t79;
+        const stanford_arm_real x6 = stanford_arm_R(0.0081123963139152)*t80;
+        const stanford_arm_real t81 = -stanford_arm_R(1.0) + t79*t79;
+        const stanford_arm_real x8 = stanford_arm_R(0.0081123963139152)*t81;
+        const stanford_arm_real t82 = stanford_arm_R(0.0084123963139152) + x6;
+        const stanford_arm_real t83 = stanford_arm_R(0.0084123963139152) - x6;
+        const stanford_arm_real t84 = stanford_arm_R(0.00454928) + t82;
+        const stanford_arm_real x7 = stanford_arm_R(0.5)*t84;
+        const stanford_arm_real t85 = stanford_arm_R(0.00454928) + t83;
+        const stanford_arm_real x13 = stanford_arm_R(0.5)*t85;
+        const stanford_arm_real t86 = stanford_arm_R(0.05832)*s4 + c4*x5;
+        const stanford_arm_real t87 = -stanford_arm_R(0.05832)*c4 + s4*x5;
+        const stanford_arm_real t88 = c4 + s4;
+        const stanford_arm_real t89 = (-s4 + c4)*t88;
+        const stanford_arm_real t90 = -stanford_arm_R(1.0) + t88*t88;
+        const stanford_arm_real t91 = stanford_arm_R(0.0084623963139152) + x7;
+        const stanford_arm_real t92 = -stanford_arm_R(0.0084623963139152) + x7;
+        const stanford_arm_real t93 = t89*t92;
+        const stanford_arm_real t94 = t90*t92;
+        const stanford_arm_real t95 = stanford_arm_R(0.00536544)*s4 - c4*x8;
+        const stanford_arm_real t96 = -stanford_arm_R(0.00536544)*c4 - s4*x8;
+        const stanford_arm_real t97 = t91 + t93;
+        const stanford_arm_real x9 = stanford_arm_R(0.5)*t97;
+        const stanford_arm_real t98 = -t93 + t91;
+        const stanford_arm_real x10 = stanford_arm_R(0.5)*t98;
+        const stanford_arm_real t99 = -stanford_arm_R(0.79531365) + x4;
+        const stanford_arm_real t100 = x10 + x9;
+        const stanford_arm_real t101 = -x10 + x9;
+        const stanford_arm_real t102 = -t101 + t100;
+        const stanford_arm_real t103 = t100 + t101;
+        const stanford_arm_real t104 = -t99 - stanford_arm_R(6.47)*q[2];
+        const stanford_arm_real x11 = stanford_arm_R(6.47)*q[2]*q[2] + t99*x0;
+        const stanford_arm_real t105 = stanford_arm_R(2.63610617481137) + t102 + x11;
+        const stanford_arm_real x12 = stanford_arm_R(0.5)*t105;
+        const stanford_arm_real t106 = -t96 + q[2]*t87;
+        const stanford_arm_real t107 = -q[2]*t86 + t95;
+        const stanford_arm_real t108 = stanford_arm_R(2.65210617481137) + t103 + x11;
+        const stanford_arm_real t109 = -c2*t104 - s2*t87;
+        const stanford_arm_real t110 = c2 + s2;
+        const stanford_arm_real t111 = (-s2 + c2)*t110;
+        const stanford_arm_real t112 = -stanford_arm_R(1.0) + t110*t110;
+        const stanford_arm_real t113 = x12 + x13;
+        const stanford_arm_real t114 = -x13 + x12;
+        const stanford_arm_real t115 = t111*t114;
+        const stanford_arm_real t116 = t106*t112;
+        const stanford_arm_real t117 = -t115 + t113 + t116;
+        const stanford_arm_real t118 = stanford_arm_R(0.7089729419904656) - stanford_arm_R(0.308)*t86 + t117;
+        const stanford_arm_real t119 = -stanford_arm_R(0.154)*t109 + s2*t94 - c2*t107;
+        const stanford_arm_real t120 = -stanford_arm_R(0.99638)*s2 + s2*t86;
+        const stanford_arm_real t121 = c2*t86;
+        const stanford_arm_real t122 = -stanford_arm_R(0.154)*t121 + c2*t85 + s2*t106;
+        const stanford_arm_real t123 = c4*x4;
+        const stanford_arm_real t124 = s4*x4;
+        const stanford_arm_real t125 = stanford_arm_R(0.0169247926278304)*c4 + q[2]*t123;
+        const stanford_arm_real t126 = stanford_arm_R(0.0169247926278304)*s4 + q[2]*t124;
+        const stanford_arm_real t127 = c2*t124 - s2*x5;
+        const stanford_arm_real t128 = -stanford_arm_R(0.154)*t127 - s2*t125;
+        const stanford_arm_real t129 = c4*x14;
+        const stanford_arm_real t130 = s4*x14;
+        const stanford_arm_real t131 = c2*x15 - s2*t130;
+        M[0] = t118;
+        M[1] = t119;
+        M[2] = t120;
+        M[3] = t122;
+        M[4] = t128;
+        M[5] = t131;
+        M[6] = M[1];
+        M[7] = t108;
+        M[8] = -t87;
+        M[9] = -t107;
+        M[10] = t126;
+        M[11] = -t129;
+        M[12] = M[2];
+        M[13] = M[8];
+        M[14] = stanford_arm_R(6.47);
+        M[15] = stanford_arm_R(0.0);
+        M[16] = -x5;
+        M[17] = stanford_arm_R(0.0);
+        M[18] = M[3];
+        M[19] = M[9];
+        M[20] = M[15];
+        M[21] = t85;
+        M[22] = stanford_arm_R(0.0);
+        M[23] = x15;
+        M[24] = M[4];
+        M[25] = M[10];
+        M[26] = M[16];
+        M[27] = M[22];
+        M[28] = stanford_arm_R(0.0169247926278304);
+        M[29] = stanford_arm_R(0.0);
+        M[30] = M[5];
+        M[31] = M[11];
+        M[32] = M[17];
+        M[33] = M[23];
+        M[34] = M[29];
+        M[35] = stanford_arm_R(0.0003);
+        h[0] = t78;
+        h[1] = t76;
+        h[2] = t73;
+        h[3] = t63;
+        h[4] = t58;
+        h[5] = x3;
+        {
+            const stanford_arm_real d0 = M[35];
+            const stanford_arm_real r0 = stanford_arm_R(1.0)/d0;
+            const stanford_arm_real e1_0 = M[29];
+            const stanford_arm_real l1_0 = e1_0*r0;
+            const stanford_arm_real e2_0 = M[23];
+            const stanford_arm_real l2_0 = e2_0*r0;
+            const stanford_arm_real e3_0 = M[17];
+            const stanford_arm_real l3_0 = e3_0*r0;
+            const stanford_arm_real e4_0 = M[11];
+            const stanford_arm_real l4_0 = e4_0*r0;
+            const stanford_arm_real e5_0 = M[5];
+            const stanford_arm_real l5_0 = e5_0*r0;
+            const stanford_arm_real d1 = M[28] - e1_0*l1_0;
+            const stanford_arm_real r1 = stanford_arm_R(1.0)/d1;
+            const stanford_arm_real e2_1 = M[22] - e1_0*l2_0;
+            const stanford_arm_real l2_1 = e2_1*r1;
+            const stanford_arm_real e3_1 = M[16] - e1_0*l3_0;
+            const stanford_arm_real l3_1 = e3_1*r1;
+            const stanford_arm_real e4_1 = M[10] - e1_0*l4_0;
+            const stanford_arm_real l4_1 = e4_1*r1;
+            const stanford_arm_real e5_1 = M[4] - e1_0*l5_0;
+            const stanford_arm_real l5_1 = e5_1*r1;
+            const stanford_arm_real d2_s1 = M[21] - e2_0*l2_0;
+            const stanford_arm_real d2 = -e2_1*l2_1 + d2_s1;
+            const stanford_arm_real r2 = stanford_arm_R(1.0)/d2;
+            const stanford_arm_real e3_2_s1 = M[15] - e2_0*l3_0;
+            const stanford_arm_real e3_2 = -e2_1*l3_1 + e3_2_s1;
+            const stanford_arm_real l3_2 = e3_2*r2;
+            const stanford_arm_real e4_2_s1 = M[9] - e2_0*l4_0;
+            const stanford_arm_real e4_2 = -e2_1*l4_1 + e4_2_s1;
+            const stanford_arm_real l4_2 = e4_2*r2;
+            const stanford_arm_real e5_2_s1 = M[3] - e2_0*l5_0;
+            const stanford_arm_real e5_2 = -e2_1*l5_1 + e5_2_s1;
+            const stanford_arm_real l5_2 = e5_2*r2;
+            const stanford_arm_real d3_s1 = M[14] - e3_0*l3_0;
+            const stanford_arm_real d3_s2 = -e3_1*l3_1 + d3_s1;
+            const stanford_arm_real d3 = -e3_2*l3_2 + d3_s2;
+            const stanford_arm_real r3 = stanford_arm_R(1.0)/d3;
+            const stanford_arm_real e4_3_s1 = M[8] - e3_0*l4_0;
+            const stanford_arm_real e4_3_s2 = -e3_1*l4_1 + e4_3_s1;
+            const stanford_arm_real e4_3 = -e3_2*l4_2 + e4_3_s2;
+            const stanford_arm_real l4_3 = e4_3*r3;
+            const stanford_arm_real e5_3_s1 = M[2] - e3_0*l5_0;
+            const stanford_arm_real e5_3_s2 = -e3_1*l5_1 + e5_3_s1;
+            const stanford_arm_real e5_3 = -e3_2*l5_2 + e5_3_s2;
+            const stanford_arm_real l5_3 = e5_3*r3;
+            const stanford_arm_real d4_s1 = M[7] - e4_0*l4_0;
+            const stanford_arm_real d4_s2 = -e4_1*l4_1 + d4_s1;
+            const stanford_arm_real d4_s3 = -e4_2*l4_2 + d4_s2;
+            const stanford_arm_real d4 = -e4_3*l4_3 + d4_s3;
+            const stanford_arm_real r4 = stanford_arm_R(1.0)/d4;
+            const stanford_arm_real e5_4_s1 = M[1] - e4_0*l5_0;
+            const stanford_arm_real e5_4_s2 = -e4_1*l5_1 + e5_4_s1;
+            const stanford_arm_real e5_4_s3 = -e4_2*l5_2 + e5_4_s2;
+            const stanford_arm_real e5_4 = -e4_3*l5_3 + e5_4_s3;
+            const stanford_arm_real l5_4 = e5_4*r4;
+            const stanford_arm_real d5_s1 = M[0] - e5_0*l5_0;
+            const stanford_arm_real d5_s2 = -e5_1*l5_1 + d5_s1;
+            const stanford_arm_real d5_s3 = -e5_2*l5_2 + d5_s2;
+            const stanford_arm_real d5_s4 = -e5_3*l5_3 + d5_s3;
+            const stanford_arm_real d5 = -e5_4*l5_4 + d5_s4;
+            const stanford_arm_real r5 = stanford_arm_R(1.0)/d5;
+            const stanford_arm_real z0 = tau[5] - h[5];
+            const stanford_arm_real z1 = tau[4] - h[4] - l1_0*z0;
+            const stanford_arm_real z2_s1 = tau[3] - h[3] - l2_0*z0;
+            const stanford_arm_real z2 = -l2_1*z1 + z2_s1;
+            const stanford_arm_real z3_s1 = tau[2] - h[2] - l3_0*z0;
+            const stanford_arm_real z3_s2 = -l3_1*z1 + z3_s1;
+            const stanford_arm_real z3 = -l3_2*z2 + z3_s2;
+            const stanford_arm_real z4_s1 = tau[1] - h[1] - l4_0*z0;
+            const stanford_arm_real z4_s2 = -l4_1*z1 + z4_s1;
+            const stanford_arm_real z4_s3 = -l4_2*z2 + z4_s2;
+            const stanford_arm_real z4 = -l4_3*z3 + z4_s3;
+            const stanford_arm_real z5_s1 = tau[0] - h[0] - l5_0*z0;
+            const stanford_arm_real z5_s2 = -l5_1*z1 + z5_s1;
+            const stanford_arm_real z5_s3 = -l5_2*z2 + z5_s2;
+            const stanford_arm_real z5_s4 = -l5_3*z3 + z5_s3;
+            const stanford_arm_real z5 = -l5_4*z4 + z5_s4;
+            const stanford_arm_real x_5 = r5*z5;
+            const stanford_arm_real x_4 = r4*z4 - l5_4*x_5;
+            const stanford_arm_real x_3_s1 = r3*z3 - l5_3*x_5;
+            const stanford_arm_real x_3 = -l4_3*x_4 + x_3_s1;
+            const stanford_arm_real x_2_s1 = r2*z2 - l5_2*x_5;
+            const stanford_arm_real x_2_s2 = -l4_2*x_4 + x_2_s1;
+            const stanford_arm_real x_2 = -l3_2*x_3 + x_2_s2;
+            const stanford_arm_real x_1_s1 = r1*z1 - l5_1*x_5;
+            const stanford_arm_real x_1_s2 = -l4_1*x_4 + x_1_s1;
+            const stanford_arm_real x_1_s3 = -l3_1*x_3 + x_1_s2;
+            const stanford_arm_real x_1 = -l2_1*x_2 + x_1_s3;
+            const stanford_arm_real x_0_s1 = r0*z0 - l5_0*x_5;
+            const stanford_arm_real x_0_s2 = -l4_0*x_4 + x_0_s1;
+            const stanford_arm_real x_0_s3 = -l3_0*x_3 + x_0_s2;
+            const stanford_arm_real x_0_s4 = -l2_0*x_2 + x_0_s3;
+            const stanford_arm_real w1_0 = -l1_0;
+            const stanford_arm_real w2_0 = -l2_0 - l2_1*w1_0;
+            const stanford_arm_real w2_1 = -l2_1;
+            const stanford_arm_real w3_0 = -l3_0 - l3_1*w1_0 - l3_2*w2_0;
+            const stanford_arm_real w3_1 = -l3_1 - l3_2*w2_1;
+            const stanford_arm_real w3_2 = -l3_2;
+            const stanford_arm_real w4_0 = -l4_0 - l4_1*w1_0 - l4_2*w2_0 - l4_3*w3_0;
+            const stanford_arm_real w4_1 = -l4_1 - l4_2*w2_1 - l4_3*w3_1;
+            const stanford_arm_real w4_2 = -l4_2 - l4_3*w3_2;
+            const stanford_arm_real w4_3 = -l4_3;
+            const stanford_arm_real w5_0 = -l5_0 - l5_1*w1_0 - l5_2*w2_0 - l5_3*w3_0 - l5_4*w4_0;
+            const stanford_arm_real w5_1 = -l5_1 - l5_2*w2_1 - l5_3*w3_1 - l5_4*w4_1;
+            const stanford_arm_real w5_2 = -l5_2 - l5_3*w3_2 - l5_4*w4_2;
+            const stanford_arm_real w5_3 = -l5_3 - l5_4*w4_3;
+            const stanford_arm_real w5_4 = -l5_4;
+            const stanford_arm_real v0_0 = w1_0*w1_0*r1 + w2_0*w2_0*r2 + w3_0*w3_0*r3 + w4_0*w4_0*r4 + w5_0*w5_0*r5 + r0;
+            const stanford_arm_real v0_1 = r1*w1_0 + r2*w2_0*w2_1 + r3*w3_0*w3_1 + r4*w4_0*w4_1 + r5*w5_0*w5_1;
+            const stanford_arm_real v0_2 = r2*w2_0 + r3*w3_0*w3_2 + r4*w4_0*w4_2 + r5*w5_0*w5_2;
+            const stanford_arm_real v0_3 = r3*w3_0 + r4*w4_0*w4_3 + r5*w5_0*w5_3;
+            const stanford_arm_real v0_4 = r4*w4_0 + r5*w5_0*w5_4;
+            const stanford_arm_real v0_5 = r5*w5_0;
+            const stanford_arm_real v1_1 = w2_1*w2_1*r2 + w3_1*w3_1*r3 + w4_1*w4_1*r4 + w5_1*w5_1*r5 + r1;
+            const stanford_arm_real v1_2 = r2*w2_1 + r3*w3_1*w3_2 + r4*w4_1*w4_2 + r5*w5_1*w5_2;
+            const stanford_arm_real v1_3 = r3*w3_1 + r4*w4_1*w4_3 + r5*w5_1*w5_3;
+            const stanford_arm_real v1_4 = r4*w4_1 + r5*w5_1*w5_4;
+            const stanford_arm_real v1_5 = r5*w5_1;
+            const stanford_arm_real v2_2 = w3_2*w3_2*r3 + w4_2*w4_2*r4 + w5_2*w5_2*r5 + r2;
+            const stanford_arm_real v2_3 = r3*w3_2 + r4*w4_2*w4_3 + r5*w5_2*w5_3;
+            const stanford_arm_real v2_4 = r4*w4_2 + r5*w5_2*w5_4;
+            const stanford_arm_real v2_5 = r5*w5_2;
+            const stanford_arm_real v3_3 = w4_3*w4_3*r4 + w5_3*w5_3*r5 + r3;
+            const stanford_arm_real v3_4 = r4*w4_3 + r5*w5_3*w5_4;
+            const stanford_arm_real v3_5 = r5*w5_3;
+            const stanford_arm_real v4_4 = w5_4*w5_4*r5 + r4;
+            const stanford_arm_real v4_5 = r5*w5_4;
+            const stanford_arm_real v5_5 = r5;
+            okS_[l] = (d0 > 0) & (d1 > 0) & (d2 > 0) & (d3 > 0) & (d4 > 0) & (d5 > 0);
+            qdd[0] = x_5;
+            qdd[1] = x_4;
+            qdd[2] = x_3;
+            qdd[3] = x_2;
+            qdd[4] = x_1;
+            qdd[5] = -l1_0*x_1 + x_0_s4;
+            Minv[0] = v5_5;
+            Minv[1] = v4_5;
+            Minv[2] = v3_5;
+            Minv[3] = v2_5;
+            Minv[4] = v1_5;
+            Minv[5] = v0_5;
+            Minv[6] = v4_5;
+            Minv[7] = v4_4;
+            Minv[8] = v3_4;
+            Minv[9] = v2_4;
+            Minv[10] = v1_4;
+            Minv[11] = v0_4;
+            Minv[12] = v3_5;
+            Minv[13] = v3_4;
+            Minv[14] = v3_3;
+            Minv[15] = v2_3;
+            Minv[16] = v1_3;
+            Minv[17] = v0_3;
+            Minv[18] = v2_5;
+            Minv[19] = v2_4;
+            Minv[20] = v2_3;
+            Minv[21] = v2_2;
+            Minv[22] = v1_2;
+            Minv[23] = v0_2;
+            Minv[24] = v1_5;
+            Minv[25] = v1_4;
+            Minv[26] = v1_3;
+            Minv[27] = v1_2;
+            Minv[28] = v1_1;
+            Minv[29] = v0_1;
+            Minv[30] = v0_5;
+            Minv[31] = v0_4;
+            Minv[32] = v0_3;
+            Minv[33] = v0_2;
+            Minv[34] = v0_1;
+            Minv[35] = v0_0;
+        }
+        qddS_[0][l] = qdd[0];
+        qddS_[1][l] = qdd[1];
+        qddS_[2][l] = qdd[2];
+        qddS_[3][l] = qdd[3];
+        qddS_[4][l] = qdd[4];
+        qddS_[5][l] = qdd[5];
+        MinvS_[0][l] = Minv[0];
+        MinvS_[1][l] = Minv[1];
+        MinvS_[2][l] = Minv[2];
+        MinvS_[3][l] = Minv[3];
+        MinvS_[4][l] = Minv[4];
+        MinvS_[5][l] = Minv[5];
+        MinvS_[6][l] = Minv[6];
+        MinvS_[7][l] = Minv[7];
+        MinvS_[8][l] = Minv[8];
+        MinvS_[9][l] = Minv[9];
+        MinvS_[10][l] = Minv[10];
+        MinvS_[11][l] = Minv[11];
+        MinvS_[12][l] = Minv[12];
+        MinvS_[13][l] = Minv[13];
+        MinvS_[14][l] = Minv[14];
+        MinvS_[15][l] = Minv[15];
+        MinvS_[16][l] = Minv[16];
+        MinvS_[17][l] = Minv[17];
+        MinvS_[18][l] = Minv[18];
+        MinvS_[19][l] = Minv[19];
+        MinvS_[20][l] = Minv[20];
+        MinvS_[21][l] = Minv[21];
+        MinvS_[22][l] = Minv[22];
+        MinvS_[23][l] = Minv[23];
+        MinvS_[24][l] = Minv[24];
+        MinvS_[25][l] = Minv[25];
+        MinvS_[26][l] = Minv[26];
+        MinvS_[27][l] = Minv[27];
+        MinvS_[28][l] = Minv[28];
+        MinvS_[29][l] = Minv[29];
+        MinvS_[30][l] = Minv[30];
+        MinvS_[31][l] = Minv[31];
+        MinvS_[32][l] = Minv[32];
+        MinvS_[33][l] = Minv[33];
+        MinvS_[34][l] = Minv[34];
+        MinvS_[35][l] = Minv[35];
+    }
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qddB_[l * 6 + i] = qddS_[i][l];
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 36; ++i)
+            MinvB_[l * 36 + i] = MinvS_[i][l];
+    {  /* d tau/d x at qdd = FD(q, qd, tau) for the block, then d qdd/d x = -M^-1 d tau/d x state by state */
+        stanford_arm_real dtau_dq[STANFORD_ARM_BATCH_LANES * 36], dtau_dqd[STANFORD_ARM_BATCH_LANES * 36];
+        int j, k;
+        if (stanford_arm_inverse_dynamics_derivatives_block_(qB_, qdB_, qddB_, dtau_dq, dtau_dqd, statusB_))
+            return 1;
+        for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l) {
+            const stanford_arm_real *Minv = MinvB_ + l * 36, *gq = dtau_dq + l * 36, *gqd = dtau_dqd + l * 36;
+            stanford_arm_real *oq = dqdd_dqB_ + l * 36, *oqd = dqdd_dqdB_ + l * 36;
+            for (i = 0; i < 6; ++i)
+                for (j = 0; j < 6; ++j) {
+                    stanford_arm_real sq = 0, sqd = 0;
+                    for (k = 0; k < 6; ++k) {
+                        sq += Minv[i * 6 + k] * gq[k * 6 + j];
+                        sqd += Minv[i * 6 + k] * gqd[k * 6 + j];
+                    }
+                    oq[i * 6 + j] = -sq;
+                    oqd[i * 6 + j] = -sqd;
+                }
+        }
+    }
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
+        int st = 0;
+        if (!(stanford_arm_finite_(qB_ + l * 6, 6) & stanford_arm_finite_(qdB_ + l * 6, 6) & stanford_arm_finite_(tauB_ + l * 6, 6)))
+            st = 2;
+        else if (!okS_[l])
+            st = 1;
+        else if (!(stanford_arm_finite_(dqdd_dqB_ + l * 36, 36) & stanford_arm_finite_(dqdd_dqdB_ + l * 36, 36) & stanford_arm_finite_(MinvB_ + l * 36, 36)))
+            st = 2;
+        if (st) {
+            for (i = 0; i < 36; ++i)
+                dqdd_dqB_[l * 36 + i] = stanford_arm_nan_();
+            for (i = 0; i < 36; ++i)
+                dqdd_dqdB_[l * 36 + i] = stanford_arm_nan_();
+            for (i = 0; i < 36; ++i)
+                MinvB_[l * 36 + i] = stanford_arm_nan_();
+        }
+        statusB_[l] = st;
+    }
+    return 0;
+}
+
+/* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau, for n states in one call: state k's arrays at q + k * 6, qd + k * 6, tau + k * 6, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * stanford_arm_forward_dynamics_derivatives to rounding; status[k] is state k's return value.
+ * STANFORD_ARM_BATCH_LANES states at a time run as one vectorised kernel (#define STANFORD_ARM_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void stanford_arm_forward_dynamics_derivatives_batch(int n, const stanford_arm_real *q, const stanford_arm_real *qd, const stanford_arm_real *tau, stanford_arm_real *dqdd_dq, stanford_arm_real *dqdd_dqd, stanford_arm_real *Minv, int *status)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    for (; s + STANFORD_ARM_BATCH_LANES <= n; s += STANFORD_ARM_BATCH_LANES)
+        if (stanford_arm_forward_dynamics_derivatives_block_(q + s * 6, qd + s * 6, tau + s * 6, dqdd_dq + s * 36, dqdd_dqd + s * 36, Minv + s * 36, status + s))
+            for (k = s; k < s + STANFORD_ARM_BATCH_LANES; ++k)
+status[k] = stanford_arm_forward_dynamics_derivatives(q + k * 6, qd + k * 6, tau + k * 6, dqdd_dq + k * 36, dqdd_dqd + k * 36, Minv + k * 36);
+    for (; s < n; ++s)
+status[s] = stanford_arm_forward_dynamics_derivatives(q + s * 6, qd + s * 6, tau + s * 6, dqdd_dq + s * 36, dqdd_dqd + s * 36, Minv + s * 36);
+}
+
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
  * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 164 mul, 118 add, 0 div, calls: cos 4, sin 4.
  */
@@ -1982,6 +3917,208 @@ static inline void stanford_arm_mass_matrix(const stanford_arm_real q[6], stanfo
     M[33] = M[23];
     M[34] = M[29];
     M[35] = stanford_arm_R(0.0003);
+}
+
+/* stanford_arm_mass_matrix of STANFORD_ARM_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int stanford_arm_mass_matrix_block_(const stanford_arm_real *qB_, stanford_arm_real *MB_, int *statusB_)
+{
+    int l, i;
+    stanford_arm_real qS_[6][STANFORD_ARM_BATCH_LANES];
+    stanford_arm_real MS_[36][STANFORD_ARM_BATCH_LANES];
+    int rangeS_[STANFORD_ARM_BATCH_LANES];
+    stanford_arm_real aS_[3][STANFORD_ARM_BATCH_LANES], snS_[3][STANFORD_ARM_BATCH_LANES], csS_[3][STANFORD_ARM_BATCH_LANES];
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qS_[i][l] = qB_[l * 6 + i];
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const stanford_arm_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        aS_[0][l] = q[1];
+        aS_[1][l] = q[3];
+        aS_[2][l] = q[4];
+    }
+    for (i = 0; i < 3; ++i)
+        for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l) {
+            stanford_arm_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= stanford_arm_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const stanford_arm_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        const stanford_arm_real sn_[3] = { snS_[0][l], snS_[1][l], snS_[2][l] };
+        const stanford_arm_real cs_[3] = { csS_[0][l], csS_[1][l], csS_[2][l] };
+        stanford_arm_real M[36];
+        const stanford_arm_real c2 = cs_[0];
+        const stanford_arm_real s2 = sn_[0];
+        const stanford_arm_real c4 = cs_[1];
+        const stanford_arm_real s4 = sn_[1];
+        const stanford_arm_real c5 = cs_[2];
+        const stanford_arm_real x4 = stanford_arm_R(0.029187648)*c5;
+        const stanford_arm_real x11 = stanford_arm_R(0.0003)*c5;
+        const stanford_arm_real s5 = sn_[2];
+        const stanford_arm_real x1 = stanford_arm_R(0.029187648)*s5;
+        const stanford_arm_real x10 = stanford_arm_R(0.0003)*s5;
+        const stanford_arm_real t0 = c5 + s5;
+        const stanford_arm_real t1 = (-s5 + c5)*t0;
+        const stanford_arm_real x0 = stanford_arm_R(0.0081123963139152)*t1;
+        const stanford_arm_real t2 = -stanford_arm_R(1.0) + t0*t0;
+        const stanford_arm_real x3 = stanford_arm_R(0.0081123963139152)*t2;
+        const stanford_arm_real t3 = stanford_arm_R(0.0084123963139152) + x0;
+        const stanford_arm_real t4 = stanford_arm_R(0.0084123963139152) - x0;
+        const stanford_arm_real t5 = stanford_arm_R(0.00454928) + t3;
+        const stanford_arm_real x2 = stanford_arm_R(0.5)*t5;
+        const stanford_arm_real t6 = stanford_arm_R(0.00454928) + t4;
+        const stanford_arm_real x9 = stanford_arm_R(0.5)*t6;
+        const stanford_arm_real t7 = stanford_arm_R(0.05832)*s4 + c4*x1;
+        const stanford_arm_real t8 = -stanford_arm_R(0.05832)*c4 + s4*x1;
+        const stanford_arm_real t9 = c4 + s4;
+        const stanford_arm_real t10 = (-s4 + c4)*t9;
+        const stanford_arm_real t11 = -stanford_arm_R(1.0) + t9*t9;
+        const stanford_arm_real t12 = stanford_arm_R(0.0084623963139152) + x2;
+        const stanford_arm_real t13 = -stanford_arm_R(0.0084623963139152) + x2;
+        const stanford_arm_real t14 = t10*t13;
+        const stanford_arm_real t15 = t11*t13;
+        const stanford_arm_real t16 = stanford_arm_R(0.00536544)*s4 - c4*x3;
+        const stanford_arm_real t17 = -stanford_arm_R(0.00536544)*c4 - s4*x3;
+        const stanford_arm_real t18 = t12 + t14;
+        const stanford_arm_real x5 = stanford_arm_R(0.5)*t18;
+        const stanford_arm_real t19 = -t14 + t12;
+        const stanford_arm_real x6 = stanford_arm_R(0.5)*t19;
+        const stanford_arm_real t20 = -stanford_arm_R(0.79531365) + x4;
+        const stanford_arm_real t21 = x5 + x6;
+        const stanford_arm_real t22 = -x6 + x5;
+        const stanford_arm_real t23 = -t22 + t21;
+        const stanford_arm_real t24 = t21 + t22;
+        const stanford_arm_real t25 = -t20 - stanford_arm_R(6.47)*q[2];
+        const stanford_arm_real x7 = stanford_arm_R(6.47)*q[2]*q[2] + stanford_arm_R(2.0)*q[2]*t20;
+        const stanford_arm_real t26 = stanford_arm_R(2.63610617481137) + t23 + x7;
+        const stanford_arm_real x8 = stanford_arm_R(0.5)*t26;
+        const stanford_arm_real t27 = -t17 + q[2]*t8;
+        const stanford_arm_real t28 = -q[2]*t7 + t16;
+        const stanford_arm_real t29 = stanford_arm_R(2.65210617481137) + t24 + x7;
+        const stanford_arm_real t30 = -c2*t25 - s2*t8;
+        const stanford_arm_real t31 = c2 + s2;
+        const stanford_arm_real t32 = (-s2 + c2)*t31;
+        const stanford_arm_real t33 = -stanford_arm_R(1.0) + t31*t31;
+        const stanford_arm_real t34 = x8 + x9;
+        const stanford_arm_real t35 = -x9 + x8;
+        const stanford_arm_real t36 = t32*t35;
+        const stanford_arm_real t37 = t27*t33;
+        const stanford_arm_real t38 = -t36 + t34 + t37;
+        const stanford_arm_real t39 = stanford_arm_R(0.7089729419904656) - stanford_arm_R(0.308)*t7 + t38;
+        const stanford_arm_real t40 = -stanford_arm_R(0.154)*t30 + s2*t15 - c2*t28;
+        const stanford_arm_real t41 = -stanford_arm_R(0.99638)*s2 + s2*t7;
+        const stanford_arm_real t42 = c2*t7;
+        const stanford_arm_real t43 = -stanford_arm_R(0.154)*t42 + c2*t6 + s2*t27;
+        const stanford_arm_real t44 = c4*x4;
+        const stanford_arm_real t45 = s4*x4;
+        const stanford_arm_real t46 = stanford_arm_R(0.0169247926278304)*c4 + q[2]*t44;
+        const stanford_arm_real t47 = stanford_arm_R(0.0169247926278304)*s4 + q[2]*t45;
+        const stanford_arm_real t48 = c2*t45 - s2*x1;
+        const stanford_arm_real t49 = -stanford_arm_R(0.154)*t48 - s2*t46;
+        const stanford_arm_real t50 = c4*x10;
+        const stanford_arm_real t51 = s4*x10;
+        const stanford_arm_real t52 = c2*x11 - s2*t51;
+        M[0] = t39;
+        M[1] = t40;
+        M[2] = t41;
+        M[3] = t43;
+        M[4] = t49;
+        M[5] = t52;
+        M[6] = M[1];
+        M[7] = t29;
+        M[8] = -t8;
+        M[9] = -t28;
+        M[10] = t47;
+        M[11] = -t50;
+        M[12] = M[2];
+        M[13] = M[8];
+        M[14] = stanford_arm_R(6.47);
+        M[15] = stanford_arm_R(0.0);
+        M[16] = -x1;
+        M[17] = stanford_arm_R(0.0);
+        M[18] = M[3];
+        M[19] = M[9];
+        M[20] = M[15];
+        M[21] = t6;
+        M[22] = stanford_arm_R(0.0);
+        M[23] = x11;
+        M[24] = M[4];
+        M[25] = M[10];
+        M[26] = M[16];
+        M[27] = M[22];
+        M[28] = stanford_arm_R(0.0169247926278304);
+        M[29] = stanford_arm_R(0.0);
+        M[30] = M[5];
+        M[31] = M[11];
+        M[32] = M[17];
+        M[33] = M[23];
+        M[34] = M[29];
+        M[35] = stanford_arm_R(0.0003);
+        MS_[0][l] = M[0];
+        MS_[1][l] = M[1];
+        MS_[2][l] = M[2];
+        MS_[3][l] = M[3];
+        MS_[4][l] = M[4];
+        MS_[5][l] = M[5];
+        MS_[6][l] = M[6];
+        MS_[7][l] = M[7];
+        MS_[8][l] = M[8];
+        MS_[9][l] = M[9];
+        MS_[10][l] = M[10];
+        MS_[11][l] = M[11];
+        MS_[12][l] = M[12];
+        MS_[13][l] = M[13];
+        MS_[14][l] = M[14];
+        MS_[15][l] = M[15];
+        MS_[16][l] = M[16];
+        MS_[17][l] = M[17];
+        MS_[18][l] = M[18];
+        MS_[19][l] = M[19];
+        MS_[20][l] = M[20];
+        MS_[21][l] = M[21];
+        MS_[22][l] = M[22];
+        MS_[23][l] = M[23];
+        MS_[24][l] = M[24];
+        MS_[25][l] = M[25];
+        MS_[26][l] = M[26];
+        MS_[27][l] = M[27];
+        MS_[28][l] = M[28];
+        MS_[29][l] = M[29];
+        MS_[30][l] = M[30];
+        MS_[31][l] = M[31];
+        MS_[32][l] = M[32];
+        MS_[33][l] = M[33];
+        MS_[34][l] = M[34];
+        MS_[35][l] = M[35];
+    }
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < STANFORD_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 36; ++i)
+            MB_[l * 36 + i] = MS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* mass matrix M(q), n x n, symmetric positive definite, for n states in one call: state k's arrays at q + k * 6, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * stanford_arm_mass_matrix to rounding.
+ * STANFORD_ARM_BATCH_LANES states at a time run as one vectorised kernel (#define STANFORD_ARM_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void stanford_arm_mass_matrix_batch(int n, const stanford_arm_real *q, stanford_arm_real *M)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[STANFORD_ARM_BATCH_LANES];
+    for (; s + STANFORD_ARM_BATCH_LANES <= n; s += STANFORD_ARM_BATCH_LANES)
+        if (stanford_arm_mass_matrix_block_(q + s * 6, M + s * 36, status))
+            for (k = s; k < s + STANFORD_ARM_BATCH_LANES; ++k)
+stanford_arm_mass_matrix(q + k * 6, M + k * 36);
+    for (; s < n; ++s)
+stanford_arm_mass_matrix(q + s * 6, M + s * 36);
 }
 
 /* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
@@ -9172,6 +11309,359 @@ static inline void stanford_arm_base_parameters(stanford_arm_real pb[45])
     pb[42] = stanford_arm_R(0.0);
     pb[43] = stanford_arm_R(0.0);
     pb[44] = stanford_arm_R(0.0);
+}
+
+/* the bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+ * (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 331 mul, 211 add, 0 div, calls: cos 5, sin 5.
+ */
+static inline void stanford_arm_all_terms(const stanford_arm_real q[6], const stanford_arm_real qd[6], stanford_arm_real M[36], stanford_arm_real h[6], stanford_arm_real G[6], stanford_arm_real J_tool[36], stanford_arm_real a_tool[6])
+{
+    stanford_arm_real sn_[5], cs_[5];
+    {
+        const stanford_arm_real a_[5] = { q[1], q[3], q[4], q[5], q[0] };
+        stanford_arm_sincos_(a_, sn_, cs_, 5);
+    }
+    const stanford_arm_real x0 = stanford_arm_R(2.0)*q[2];
+    const stanford_arm_real c2 = cs_[0];
+    const stanford_arm_real s2 = sn_[0];
+    const stanford_arm_real c4 = cs_[1];
+    const stanford_arm_real s4 = sn_[1];
+    const stanford_arm_real c5 = cs_[2];
+    const stanford_arm_real x4 = stanford_arm_R(0.029187648)*c5;
+    const stanford_arm_real x15 = stanford_arm_R(0.0003)*c5;
+    const stanford_arm_real s5 = sn_[2];
+    const stanford_arm_real x5 = stanford_arm_R(0.029187648)*s5;
+    const stanford_arm_real x14 = stanford_arm_R(0.0003)*s5;
+    const stanford_arm_real c6 = cs_[3];
+    const stanford_arm_real x1 = stanford_arm_R(0.0003)*c6;
+    const stanford_arm_real s6 = sn_[3];
+    const stanford_arm_real x2 = stanford_arm_R(0.0003)*s6;
+    const stanford_arm_real t0 = qd[0]*qd[0];
+    const stanford_arm_real t1 = -qd[0]*s2;
+    const stanford_arm_real t2 = -qd[0]*c2;
+    const stanford_arm_real t3 = t1*t1;
+    const stanford_arm_real t4 = t1*t2;
+    const stanford_arm_real t5 = qd[1]*t1;
+    const stanford_arm_real t6 = qd[1]*t2;
+    const stanford_arm_real t7 = qd[1]*qd[1];
+    const stanford_arm_real t8 = -t3 - t7;
+    const stanford_arm_real t9 = s4*t1 - qd[1]*c4;
+    const stanford_arm_real t10 = qd[1]*s4 + c4*t1;
+    const stanford_arm_real t11 = qd[3] - t2;
+    const stanford_arm_real t12 = t9*t9;
+    const stanford_arm_real t13 = t10*t9;
+    const stanford_arm_real t14 = t11*t9;
+    const stanford_arm_real t15 = t10*t10;
+    const stanford_arm_real t16 = t10*t11;
+    const stanford_arm_real t17 = t11*t11;
+    const stanford_arm_real t18 = -t12 - t17;
+    const stanford_arm_real t19 = -t12 - t15;
+    const stanford_arm_real t20 = c5*t9 - s5*t11;
+    const stanford_arm_real t21 = -c5*t11 - s5*t9;
+    const stanford_arm_real t22 = qd[4] + t10;
+    const stanford_arm_real t23 = t20*t20;
+    const stanford_arm_real t24 = t20*t21;
+    const stanford_arm_real t25 = t20*t22;
+    const stanford_arm_real t26 = t21*t22;
+    const stanford_arm_real t27 = t22*t22;
+    const stanford_arm_real t28 = -t23 - t27;
+    const stanford_arm_real t29 = c6*t20 + s6*t22;
+    const stanford_arm_real t30 = c6*t22 - s6*t20;
+    const stanford_arm_real t31 = qd[5] - t21;
+    const stanford_arm_real t32 = t29*t31;
+    const stanford_arm_real t33 = t30*t31;
+    const stanford_arm_real t34 = stanford_arm_R(0.154)*t0 + t6*x0 + stanford_arm_R(2.0)*qd[2]*t1;
+    const stanford_arm_real t35 = -stanford_arm_R(9.81)*s2 - q[2]*t4 + stanford_arm_R(2.0)*qd[1]*qd[2];
+    const stanford_arm_real t36 = stanford_arm_R(9.81)*c2 + q[2]*t8;
+    const stanford_arm_real t37 = qd[3]*t10 + s4*t6;
+    const stanford_arm_real t38 = c4*t6 - qd[3]*t9;
+    const stanford_arm_real t39 = c4*t34 + s4*t35;
+    const stanford_arm_real t40 = c4*t35 - s4*t34;
+    const stanford_arm_real t41 = -t5 + t13;
+    const stanford_arm_real t42 = t14 + t38;
+    const stanford_arm_real t43 = t16 + t37;
+    const stanford_arm_real t44 = qd[4]*t21 + c5*t37 - s5*t5;
+    const stanford_arm_real t45 = -qd[4]*t20 - c5*t5 - s5*t37;
+    const stanford_arm_real x3 = -stanford_arm_R(0.0003)*t45;
+    const stanford_arm_real t46 = c5*t39 - s5*t36;
+    const stanford_arm_real t47 = -t38 + t24;
+    const stanford_arm_real t48 = t26 + t44;
+    const stanford_arm_real t49 = -stanford_arm_R(1.5906273)*t6 + stanford_arm_R(6.47)*t34;
+    const stanford_arm_real t50 = stanford_arm_R(6.47)*t35 + stanford_arm_R(0.79531365)*t4;
+    const stanford_arm_real t51 = -stanford_arm_R(0.79531365)*t8 + stanford_arm_R(6.47)*t36;
+    const stanford_arm_real x17 = -t18 + t19;
+    const stanford_arm_real t52 = -stanford_arm_R(0.05832)*t36 + stanford_arm_R(0.00536544)*x17 + stanford_arm_R(0.00454928)*t43;
+    const stanford_arm_real x18 = -t13 + t5;
+    const stanford_arm_real t53 = -stanford_arm_R(0.00536544)*t42 + stanford_arm_R(0.05832)*t39 + stanford_arm_R(0.00454928)*x18;
+    const stanford_arm_real t54 = -stanford_arm_R(0.029187648)*t40 + stanford_arm_R(0.0165247926278304)*t44 + stanford_arm_R(0.0169247926278304)*t26;
+    const stanford_arm_real t55 = -stanford_arm_R(0.0165247926278304)*t24 + stanford_arm_R(0.029187648)*t46 + stanford_arm_R(0.0169247926278304)*t38;
+    const stanford_arm_real t56 = t32*x2 + t33*x1 + t54;
+    const stanford_arm_real t57 = -x3 - stanford_arm_R(0.0004)*t25;
+    const stanford_arm_real t58 = t33*x2 - t32*x1 + t55;
+    const stanford_arm_real t59 = t28*x5 - t47*x4;
+    const stanford_arm_real t60 = t28*x4 + t47*x5;
+    const stanford_arm_real t61 = c5*t56 - s5*t57 + t52;
+    const stanford_arm_real t62 = stanford_arm_R(0.00536544)*t41 + t58;
+    const stanford_arm_real t63 = -c5*t57 - s5*t56 + t53;
+    const stanford_arm_real t64 = -stanford_arm_R(0.05832)*t41 + t59;
+    const stanford_arm_real t65 = -stanford_arm_R(0.029187648)*t48 - stanford_arm_R(0.05832)*t18;
+    const stanford_arm_real t66 = -stanford_arm_R(0.05832)*t43 + t60;
+    const stanford_arm_real t67 = c4*t64 - s4*t65;
+    const stanford_arm_real t68 = c4*t65 + s4*t64;
+    const stanford_arm_real t69 = stanford_arm_R(0.79531365)*t35 + c4*t61 - s4*t62;
+    const stanford_arm_real t70 = -stanford_arm_R(0.79531365)*t34 + c4*t62 + s4*t61;
+    const stanford_arm_real t71 = t49 + t67;
+    const stanford_arm_real t72 = t50 + t68;
+    const stanford_arm_real t73 = t51 + t66;
+    const stanford_arm_real t74 = stanford_arm_R(5.28821234962274)*t6 + q[2]*t71 + t70;
+    const stanford_arm_real t75 = -t63 - stanford_arm_R(0.016)*t5;
+    const stanford_arm_real t76 = -t69 - stanford_arm_R(2.63610617481137)*t4 + q[2]*t72;
+    const stanford_arm_real t77 = c2*t72 + s2*t73;
+    const stanford_arm_real t78 = -stanford_arm_R(0.154)*t77 - c2*t75 - s2*t74;
+    const stanford_arm_real t79 = c5 + s5;
+    const stanford_arm_real t80 = (-s5 + c5)*t79;
+    const stanford_arm_real x6 = stanford_arm_R(0.0081123963139152)*t80;
+    const stanford_arm_real t81 = -stanford_arm_R(1.0) + t79*t79;
+    const stanford_arm_real x8 = stanford_arm_R(0.0081123963139152)*t81;
+    const stanford_arm_real t82 = stanford_arm_R(0.0084123963139152) + x6;
+    const stanford_arm_real t83 = stanford_arm_R(0.0084123963139152) - x6;
+    const stanford_arm_real t84 = stanford_arm_R(0.00454928) + t82;
+    const stanford_arm_real x7 = stanford_arm_R(0.5)*t84;
+    const stanford_arm_real t85 = stanford_arm_R(0.00454928) + t83;
+    const stanford_arm_real x13 = stanford_arm_R(0.5)*t85;
+    const stanford_arm_real t86 = stanford_arm_R(0.05832)*s4 + c4*x5;
+    const stanford_arm_real t87 = -stanford_arm_R(0.05832)*c4 + s4*x5;
+    const stanford_arm_real t88 = c4 + s4;
+    const stanford_arm_real t89 = (-s4 + c4)*t88;
+    const stanford_arm_real t90 = -stanford_arm_R(1.0) + t88*t88;
+    const stanford_arm_real t91 = stanford_arm_R(0.0084623963139152) + x7;
+    const stanford_arm_real t92 = -stanford_arm_R(0.0084623963139152) + x7;
+    const stanford_arm_real t93 = t89*t92;
+    const stanford_arm_real t94 = t90*t92;
+    const stanford_arm_real t95 = stanford_arm_R(0.00536544)*s4 - c4*x8;
+    const stanford_arm_real t96 = -stanford_arm_R(0.00536544)*c4 - s4*x8;
+    const stanford_arm_real t97 = t91 + t93;
+    const stanford_arm_real x9 = stanford_arm_R(0.5)*t97;
+    const stanford_arm_real t98 = -t93 + t91;
+    const stanford_arm_real x10 = stanford_arm_R(0.5)*t98;
+    const stanford_arm_real t99 = -stanford_arm_R(0.79531365) + x4;
+    const stanford_arm_real t100 = x10 + x9;
+    const stanford_arm_real t101 = -x10 + x9;
+    const stanford_arm_real t102 = -t101 + t100;
+    const stanford_arm_real t103 = t100 + t101;
+    const stanford_arm_real t104 = -t99 - stanford_arm_R(6.47)*q[2];
+    const stanford_arm_real x11 = stanford_arm_R(6.47)*q[2]*q[2] + t99*x0;
+    const stanford_arm_real t105 = stanford_arm_R(2.63610617481137) + t102 + x11;
+    const stanford_arm_real x12 = stanford_arm_R(0.5)*t105;
+    const stanford_arm_real t106 = -t96 + q[2]*t87;
+    const stanford_arm_real t107 = -q[2]*t86 + t95;
+    const stanford_arm_real t108 = stanford_arm_R(2.65210617481137) + t103 + x11;
+    const stanford_arm_real t109 = -c2*t104 - s2*t87;
+    const stanford_arm_real t110 = c2 + s2;
+    const stanford_arm_real t111 = (-s2 + c2)*t110;
+    const stanford_arm_real t112 = -stanford_arm_R(1.0) + t110*t110;
+    const stanford_arm_real t113 = x12 + x13;
+    const stanford_arm_real t114 = -x13 + x12;
+    const stanford_arm_real t115 = t111*t114;
+    const stanford_arm_real t116 = t106*t112;
+    const stanford_arm_real t117 = -t115 + t113 + t116;
+    const stanford_arm_real t118 = stanford_arm_R(0.7089729419904656) - stanford_arm_R(0.308)*t86 + t117;
+    const stanford_arm_real t119 = -stanford_arm_R(0.154)*t109 + s2*t94 - c2*t107;
+    const stanford_arm_real t120 = -stanford_arm_R(0.99638)*s2 + s2*t86;
+    const stanford_arm_real t121 = c2*t86;
+    const stanford_arm_real t122 = -stanford_arm_R(0.154)*t121 + c2*t85 + s2*t106;
+    const stanford_arm_real t123 = c4*x4;
+    const stanford_arm_real t124 = s4*x4;
+    const stanford_arm_real t125 = stanford_arm_R(0.0169247926278304)*c4 + q[2]*t123;
+    const stanford_arm_real t126 = stanford_arm_R(0.0169247926278304)*s4 + q[2]*t124;
+    const stanford_arm_real t127 = c2*t124 - s2*x5;
+    const stanford_arm_real t128 = -stanford_arm_R(0.154)*t127 - s2*t125;
+    const stanford_arm_real t129 = c4*x14;
+    const stanford_arm_real t130 = s4*x14;
+    const stanford_arm_real t131 = c2*x15 - s2*t130;
+    const stanford_arm_real x1_1 = stanford_arm_R(0.28633082688)*c5;
+    const stanford_arm_real x0_1 = stanford_arm_R(0.28633082688)*s5;
+    const stanford_arm_real t0_1 = stanford_arm_R(0.5721192)*s4 + c4*x0_1;
+    const stanford_arm_real t1_1 = -stanford_arm_R(0.5721192)*c4 + s4*x0_1;
+    const stanford_arm_real t2_1 = -stanford_arm_R(7.8020269065) + x1_1;
+    const stanford_arm_real t3_1 = -t2_1 - stanford_arm_R(63.4707)*q[2];
+    const stanford_arm_real t4_1 = c2*t1_1 - s2*t3_1;
+    const stanford_arm_real t5_1 = -s2*t0_1;
+    const stanford_arm_real t6_1 = s2*s4;
+    const stanford_arm_real t7_1 = -c2*x0_1 - t6_1*x1_1;
+    const stanford_arm_real c1 = cs_[4];
+    const stanford_arm_real x1_2 = stanford_arm_R(0.154)*c1;
+    const stanford_arm_real s1 = sn_[4];
+    const stanford_arm_real x0_2 = stanford_arm_R(0.154)*s1;
+    const stanford_arm_real t0_2 = c1*c2;
+    const stanford_arm_real t1_2 = -c1*s2;
+    const stanford_arm_real t2_2 = c2*s1;
+    const stanford_arm_real t3_2 = -s1*s2;
+    const stanford_arm_real t4_2 = -x0_2 - q[2]*t1_2;
+    const stanford_arm_real t5_2 = -q[2]*t3_2 + x1_2;
+    const stanford_arm_real t6_2 = stanford_arm_R(0.412) + q[2]*c2;
+    const stanford_arm_real t7_2 = c4*s1 + s4*t0_2;
+    const stanford_arm_real t8_1 = c4*t0_2 - s1*s4;
+    const stanford_arm_real t9_1 = s4*t2_2 - c1*c4;
+    const stanford_arm_real t10_1 = c1*s4 + c4*t2_2;
+    const stanford_arm_real t11_1 = -s2*s4;
+    const stanford_arm_real t12_1 = -c4*s2;
+    const stanford_arm_real t13_1 = c5*t1_2 - s5*t7_2;
+    const stanford_arm_real t14_1 = c5*t3_2 - s5*t9_1;
+    const stanford_arm_real t15_1 = -c2*c5 - s5*t11_1;
+    const stanford_arm_real x2_1 = -t4_2;
+    const stanford_arm_real t16_1 = -x2_1 - stanford_arm_R(0.263)*t13_1;
+    const stanford_arm_real x3_1 = -t5_2;
+    const stanford_arm_real t17_1 = -x3_1 - stanford_arm_R(0.263)*t14_1;
+    const stanford_arm_real x4_1 = -t6_2;
+    const stanford_arm_real t18_1 = -x4_1 - stanford_arm_R(0.263)*t15_1;
+    const stanford_arm_real x5_1 = -stanford_arm_R(0.412) + t18_1;
+    const stanford_arm_real t19_1 = c1*x5_1;
+    const stanford_arm_real t20_1 = s1*x5_1;
+    const stanford_arm_real x6_1 = -t17_1;
+    const stanford_arm_real t21_1 = -(-x1_2 - x6_1)*s1 - (t16_1 + x0_2)*c1;
+    const stanford_arm_real x7_1 = t17_1 + x3_1;
+    const stanford_arm_real x8_1 = t18_1 + x4_1;
+    const stanford_arm_real t22_1 = -c2*x7_1 - t3_2*x8_1;
+    const stanford_arm_real x9_1 = t16_1 + x2_1;
+    const stanford_arm_real t23_1 = c2*x9_1 + t1_2*x8_1;
+    const stanford_arm_real t24_1 = t3_2*x9_1 - t1_2*x7_1;
+    const stanford_arm_real t25_1 = t10_1*x8_1 - t12_1*x7_1;
+    const stanford_arm_real t26_1 = t12_1*x9_1 - t8_1*x8_1;
+    const stanford_arm_real t27_1 = t8_1*x7_1 - t10_1*x9_1;
+    const stanford_arm_real t28_1 = t15_1*x7_1 - t14_1*x8_1;
+    const stanford_arm_real t29_1 = t13_1*x8_1 - t15_1*x9_1;
+    const stanford_arm_real t30_1 = t14_1*x9_1 - t13_1*x7_1;
+    const stanford_arm_real x10_1 = -t1_2;
+    const stanford_arm_real x11_1 = -t3_2;
+    const stanford_arm_real t10_2 = c5*t7_2 + s5*t1_2;
+    const stanford_arm_real t12_2 = c5*t9_1 + s5*t3_2;
+    const stanford_arm_real t14_2 = c5*t11_1 - c2*s5;
+    const stanford_arm_real t16_2 = c6*t10_2 + s6*t8_1;
+    const stanford_arm_real t17_2 = c6*t8_1 - s6*t10_2;
+    const stanford_arm_real t18_2 = c6*t12_2 + s6*t10_1;
+    const stanford_arm_real t19_2 = c6*t10_1 - s6*t12_2;
+    const stanford_arm_real t20_2 = c6*t14_2 + s6*t12_1;
+    const stanford_arm_real t21_2 = c6*t12_1 - s6*t14_2;
+    const stanford_arm_real t24_2 = t6;
+    const stanford_arm_real t25_2 = -qd[1]*t1;
+    const stanford_arm_real t26_2 = -stanford_arm_R(0.154)*qd[0]*qd[0];
+    const stanford_arm_real t27_2 = -t26_2 + q[2]*t24_2 + q[2]*t6 + stanford_arm_R(2.0)*qd[2]*t1;
+    const stanford_arm_real t28_2 = stanford_arm_R(2.0)*qd[1]*qd[2] - q[2]*t1*t2;
+    const stanford_arm_real t29_2 = -q[2]*qd[1]*qd[1] - q[2]*t1*t1;
+    const stanford_arm_real t33_1 = qd[3]*t10 + s4*t24_2;
+    const stanford_arm_real t34_1 = c4*t24_2 - qd[3]*t9;
+    const stanford_arm_real t35_1 = c4*t27_2 + s4*t28_2;
+    const stanford_arm_real t36_1 = c4*t28_2 - s4*t27_2;
+    const stanford_arm_real t40_1 = qd[4]*t21 + c5*t33_1 + s5*t25_2;
+    const stanford_arm_real t41_1 = c5*t25_2 - qd[4]*t20 - s5*t33_1;
+    const stanford_arm_real t42_1 = c5*t35_1 - s5*t29_2;
+    const stanford_arm_real t43_1 = -c5*t29_2 - s5*t35_1;
+    const stanford_arm_real x1_3 = stanford_arm_R(0.263)*t31;
+    const stanford_arm_real t47_1 = qd[5]*t30 + c6*t40_1 + s6*t34_1;
+    const stanford_arm_real t48_1 = c6*t34_1 - qd[5]*t29 - s6*t40_1;
+    const stanford_arm_real t49_1 = c6*t42_1 + s6*t36_1;
+    const stanford_arm_real t50_1 = c6*t36_1 - s6*t42_1;
+    const stanford_arm_real t51_1 = stanford_arm_R(0.263)*t48_1 + t29*x1_3 + t49_1;
+    const stanford_arm_real t52_1 = -stanford_arm_R(0.263)*t47_1 + t30*x1_3 + t50_1;
+    const stanford_arm_real x2_2 = t29*t29 + t30*t30;
+    const stanford_arm_real t53_1 = -t43_1 - stanford_arm_R(0.263)*x2_2;
+    const stanford_arm_real t54_1 = t16_2*t51_1 + t17_2*t52_1 - t13_1*t53_1;
+    const stanford_arm_real t55_1 = t18_2*t51_1 + t19_2*t52_1 - t14_1*t53_1;
+    const stanford_arm_real t56_1 = t20_2*t51_1 + t21_2*t52_1 - t15_1*t53_1;
+    const stanford_arm_real t57_1 = t13_1*t41_1 + t16_2*t47_1 + t17_2*t48_1;
+    const stanford_arm_real t58_1 = t14_1*t41_1 + t18_2*t47_1 + t19_2*t48_1;
+    const stanford_arm_real t59_1 = t15_1*t41_1 + t20_2*t47_1 + t21_2*t48_1;
+    M[0] = t118;
+    M[1] = t119;
+    M[2] = t120;
+    M[3] = t122;
+    M[4] = t128;
+    M[5] = t131;
+    M[6] = M[1];
+    M[7] = t108;
+    M[8] = -t87;
+    M[9] = -t107;
+    M[10] = t126;
+    M[11] = -t129;
+    M[12] = M[2];
+    M[13] = M[8];
+    M[14] = stanford_arm_R(6.47);
+    M[15] = stanford_arm_R(0.0);
+    M[16] = -x5;
+    M[17] = stanford_arm_R(0.0);
+    M[18] = M[3];
+    M[19] = M[9];
+    M[20] = M[15];
+    M[21] = t85;
+    M[22] = stanford_arm_R(0.0);
+    M[23] = x15;
+    M[24] = M[4];
+    M[25] = M[10];
+    M[26] = M[16];
+    M[27] = M[22];
+    M[28] = stanford_arm_R(0.0169247926278304);
+    M[29] = stanford_arm_R(0.0);
+    M[30] = M[5];
+    M[31] = M[11];
+    M[32] = M[17];
+    M[33] = M[23];
+    M[34] = M[29];
+    M[35] = stanford_arm_R(0.0003);
+    h[0] = t78;
+    h[1] = t76;
+    h[2] = t73;
+    h[3] = t63;
+    h[4] = t58;
+    h[5] = x3;
+    G[0] = stanford_arm_R(0.0);
+    G[1] = -t4_1;
+    G[2] = stanford_arm_R(63.4707)*c2;
+    G[3] = t5_1;
+    G[4] = t7_1;
+    G[5] = stanford_arm_R(0.0);
+    J_tool[0] = x6_1;
+    J_tool[1] = t19_1;
+    J_tool[2] = x10_1;
+    J_tool[3] = t22_1;
+    J_tool[4] = t25_1;
+    J_tool[5] = t28_1;
+    J_tool[6] = t16_1;
+    J_tool[7] = t20_1;
+    J_tool[8] = x11_1;
+    J_tool[9] = t23_1;
+    J_tool[10] = t26_1;
+    J_tool[11] = t29_1;
+    J_tool[12] = stanford_arm_R(0.0);
+    J_tool[13] = t21_1;
+    J_tool[14] = c2;
+    J_tool[15] = t24_1;
+    J_tool[16] = t27_1;
+    J_tool[17] = t30_1;
+    J_tool[18] = stanford_arm_R(0.0);
+    J_tool[19] = -s1;
+    J_tool[20] = stanford_arm_R(0.0);
+    J_tool[21] = x10_1;
+    J_tool[22] = t8_1;
+    J_tool[23] = -t13_1;
+    J_tool[24] = stanford_arm_R(0.0);
+    J_tool[25] = c1;
+    J_tool[26] = stanford_arm_R(0.0);
+    J_tool[27] = x11_1;
+    J_tool[28] = t10_1;
+    J_tool[29] = -t14_1;
+    J_tool[30] = stanford_arm_R(1.0);
+    J_tool[31] = stanford_arm_R(0.0);
+    J_tool[32] = stanford_arm_R(0.0);
+    J_tool[33] = c2;
+    J_tool[34] = t12_1;
+    J_tool[35] = -t15_1;
+    a_tool[0] = t54_1;
+    a_tool[1] = t55_1;
+    a_tool[2] = t56_1;
+    a_tool[3] = t57_1;
+    a_tool[4] = t58_1;
+    a_tool[5] = t59_1;
 }
 
 #ifdef __cplusplus

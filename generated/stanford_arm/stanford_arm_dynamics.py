@@ -77,6 +77,8 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        368 mul, 250 add, 0 div, calls: cos 4, sign 6, sin 4
   base_parameters                      tau = Yb pb
                                        0 mul, 0 add, 0 div
+  all_terms                            (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0
+                                       331 mul, 211 add, 0 div, calls: cos 5, sin 5
 """
 
 import math
@@ -95,7 +97,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-06
 
-__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients", "regressor", "base_regressor", "base_parameters", "linearize", "frame_placement", "frame_jacobian", "frame_drift"]
+__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients", "regressor", "base_regressor", "base_parameters", "all_terms", "linearize", "frame_placement", "frame_jacobian", "frame_drift"]
 
 
 def _vector(x, name, size):
@@ -11470,6 +11472,501 @@ def base_parameters(params=None):
     pb[..., 43] = 0.0
     pb[..., 44] = 0.0
     return pb
+
+
+def all_terms(q, qd, params=None):
+    """The bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+
+    (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 331 mul, 211 add, 0 div, calls: cos 5, sin 5.
+    """
+    q = _vector(q, "q", 6)
+    qd = _vector(qd, "qd", 6)
+    shape = _batch(q, qd)
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    q3 = q[..., 2]
+    q4 = q[..., 3]
+    q5 = q[..., 4]
+    q6 = q[..., 5]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qd3 = qd[..., 2]
+    qd4 = qd[..., 3]
+    qd5 = qd[..., 4]
+    qd6 = qd[..., 5]
+    x0 = 2.0*q3
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    del q2
+    c4 = np.cos(q4)
+    s4 = np.sin(q4)
+    del q4
+    c5 = np.cos(q5)
+    x4 = 0.029187648*c5
+    x15 = 0.0003*c5
+    s5 = np.sin(q5)
+    del q5
+    x5 = 0.029187648*s5
+    x14 = 0.0003*s5
+    c6 = np.cos(q6)
+    x1 = 0.0003*c6
+    s6 = np.sin(q6)
+    del q6
+    x2 = 0.0003*s6
+    t0 = qd1*qd1
+    t1 = -qd1*s2
+    t2 = -qd1*c2
+    t3 = t1*t1
+    t4 = t1*t2
+    t5 = qd2*t1
+    t6 = qd2*t2
+    t7 = qd2*qd2
+    t8 = -t3 - t7
+    del t3, t7
+    t9 = s4*t1 - qd2*c4
+    t10 = qd2*s4 + c4*t1
+    t11 = qd4 - t2
+    t12 = t9*t9
+    t13 = t10*t9
+    t14 = t11*t9
+    t15 = t10*t10
+    t16 = t10*t11
+    t17 = t11*t11
+    t18 = -t12 - t17
+    del t17
+    t19 = -t12 - t15
+    del t12, t15
+    t20 = c5*t9 - s5*t11
+    t21 = -c5*t11 - s5*t9
+    del t11
+    t22 = qd5 + t10
+    t23 = t20*t20
+    t24 = t20*t21
+    t25 = t20*t22
+    t26 = t21*t22
+    t27 = t22*t22
+    t28 = -t23 - t27
+    del t23, t27
+    t29 = c6*t20 + s6*t22
+    t30 = c6*t22 - s6*t20
+    del t22
+    t31 = qd6 - t21
+    t32 = t29*t31
+    t33 = t30*t31
+    t34 = 0.154*t0 + t6*x0 + 2.0*qd3*t1
+    del t0
+    t35 = -9.81*s2 - q3*t4 + 2.0*qd2*qd3
+    t36 = 9.81*c2 + q3*t8
+    t37 = qd4*t10 + s4*t6
+    t38 = c4*t6 - qd4*t9
+    t39 = c4*t34 + s4*t35
+    t40 = c4*t35 - s4*t34
+    t41 = -t5 + t13
+    t42 = t14 + t38
+    del t14
+    t43 = t16 + t37
+    del t16
+    t44 = qd5*t21 + c5*t37 - s5*t5
+    t45 = -qd5*t20 - c5*t5 - s5*t37
+    del t37
+    x3 = -0.0003*t45
+    del t45
+    t46 = c5*t39 - s5*t36
+    t47 = -t38 + t24
+    t48 = t26 + t44
+    t49 = -1.5906273*t6 + 6.47*t34
+    t50 = 6.47*t35 + 0.79531365*t4
+    t51 = -0.79531365*t8 + 6.47*t36
+    del t8
+    x17 = -t18 + t19
+    del t19
+    t52 = -0.05832*t36 + 0.00536544*x17 + 0.00454928*t43
+    del t36, x17
+    x18 = -t13 + t5
+    del t13
+    t53 = -0.00536544*t42 + 0.05832*t39 + 0.00454928*x18
+    del t39, t42, x18
+    t54 = -0.029187648*t40 + 0.0165247926278304*t44 + 0.0169247926278304*t26
+    del t26, t40, t44
+    t55 = -0.0165247926278304*t24 + 0.029187648*t46 + 0.0169247926278304*t38
+    del t24, t38, t46
+    t56 = t32*x2 + t33*x1 + t54
+    del t54
+    t57 = -x3 - 0.0004*t25
+    del t25
+    t58 = t33*x2 - t32*x1 + t55
+    del t32, t33, t55, x1, x2
+    t59 = t28*x5 - t47*x4
+    t60 = t28*x4 + t47*x5
+    del t28, t47
+    t61 = c5*t56 - s5*t57 + t52
+    del t52
+    t62 = 0.00536544*t41 + t58
+    t63 = -c5*t57 - s5*t56 + t53
+    del t53, t56, t57
+    t64 = -0.05832*t41 + t59
+    del t41, t59
+    t65 = -0.029187648*t48 - 0.05832*t18
+    del t18, t48
+    t66 = -0.05832*t43 + t60
+    del t43, t60
+    t67 = c4*t64 - s4*t65
+    t68 = c4*t65 + s4*t64
+    del t64, t65
+    t69 = 0.79531365*t35 + c4*t61 - s4*t62
+    del t35
+    t70 = -0.79531365*t34 + c4*t62 + s4*t61
+    del t34, t61, t62
+    t71 = t49 + t67
+    del t49, t67
+    t72 = t50 + t68
+    del t50, t68
+    t73 = t51 + t66
+    del t51, t66
+    t74 = 5.28821234962274*t6 + q3*t71 + t70
+    del t70, t71
+    t75 = -t63 - 0.016*t5
+    del t5
+    t76 = -t69 - 2.63610617481137*t4 + q3*t72
+    del t4, t69
+    t77 = c2*t72 + s2*t73
+    del t72
+    t78 = -0.154*t77 - c2*t75 - s2*t74
+    del t74, t75, t77
+    t79 = c5 + s5
+    t80 = (-s5 + c5)*t79
+    x6 = 0.0081123963139152*t80
+    del t80
+    t81 = -1.0 + t79*t79
+    del t79
+    x8 = 0.0081123963139152*t81
+    del t81
+    t82 = 0.0084123963139152 + x6
+    t83 = 0.0084123963139152 - x6
+    del x6
+    t84 = 0.00454928 + t82
+    del t82
+    x7 = 0.5*t84
+    del t84
+    t85 = 0.00454928 + t83
+    del t83
+    x13 = 0.5*t85
+    t86 = 0.05832*s4 + c4*x5
+    t87 = -0.05832*c4 + s4*x5
+    t88 = c4 + s4
+    t89 = (-s4 + c4)*t88
+    t90 = -1.0 + t88*t88
+    del t88
+    t91 = 0.0084623963139152 + x7
+    t92 = -0.0084623963139152 + x7
+    del x7
+    t93 = t89*t92
+    del t89
+    t94 = t90*t92
+    del t90, t92
+    t95 = 0.00536544*s4 - c4*x8
+    t96 = -0.00536544*c4 - s4*x8
+    del x8
+    t97 = t91 + t93
+    x9 = 0.5*t97
+    del t97
+    t98 = -t93 + t91
+    del t91, t93
+    x10 = 0.5*t98
+    del t98
+    t99 = -0.79531365 + x4
+    t100 = x10 + x9
+    t101 = -x10 + x9
+    del x10, x9
+    t102 = -t101 + t100
+    t103 = t100 + t101
+    del t100, t101
+    t104 = -t99 - 6.47*q3
+    x11 = 6.47*q3*q3 + t99*x0
+    del t99, x0
+    t105 = 2.63610617481137 + t102 + x11
+    del t102
+    x12 = 0.5*t105
+    del t105
+    t106 = -t96 + q3*t87
+    del t96
+    t107 = -q3*t86 + t95
+    del t95
+    t108 = 2.65210617481137 + t103 + x11
+    del t103, x11
+    t109 = -c2*t104 - s2*t87
+    del t104
+    t110 = c2 + s2
+    t111 = (-s2 + c2)*t110
+    t112 = -1.0 + t110*t110
+    del t110
+    t113 = x12 + x13
+    t114 = -x13 + x12
+    del x12, x13
+    t115 = t111*t114
+    del t111, t114
+    t116 = t106*t112
+    del t112
+    t117 = -t115 + t113 + t116
+    del t113, t115, t116
+    t118 = 0.7089729419904656 - 0.308*t86 + t117
+    del t117
+    t119 = -0.154*t109 + s2*t94 - c2*t107
+    del t109, t94
+    t120 = -0.99638*s2 + s2*t86
+    t121 = c2*t86
+    del t86
+    t122 = -0.154*t121 + c2*t85 + s2*t106
+    del t106, t121
+    t123 = c4*x4
+    t124 = s4*x4
+    del x4
+    t125 = 0.0169247926278304*c4 + q3*t123
+    del t123
+    t126 = 0.0169247926278304*s4 + q3*t124
+    t127 = c2*t124 - s2*x5
+    del t124
+    t128 = -0.154*t127 - s2*t125
+    del t125, t127
+    t129 = c4*x14
+    t130 = s4*x14
+    del x14
+    t131 = c2*x15 - s2*t130
+    del t130
+    x1_1 = 0.28633082688*c5
+    x0_1 = 0.28633082688*s5
+    t0_1 = 0.5721192*s4 + c4*x0_1
+    t1_1 = -0.5721192*c4 + s4*x0_1
+    t2_1 = -7.8020269065 + x1_1
+    t3_1 = -t2_1 - 63.4707*q3
+    del t2_1
+    t4_1 = c2*t1_1 - s2*t3_1
+    del t1_1, t3_1
+    t5_1 = -s2*t0_1
+    del t0_1
+    t6_1 = s2*s4
+    t7_1 = -c2*x0_1 - t6_1*x1_1
+    del t6_1, x0_1, x1_1
+    c1 = np.cos(q1)
+    x1_2 = 0.154*c1
+    s1 = np.sin(q1)
+    del q1
+    x0_2 = 0.154*s1
+    t0_2 = c1*c2
+    t1_2 = -c1*s2
+    t2_2 = c2*s1
+    t3_2 = -s1*s2
+    t4_2 = -x0_2 - q3*t1_2
+    t5_2 = -q3*t3_2 + x1_2
+    t6_2 = 0.412 + q3*c2
+    t7_2 = c4*s1 + s4*t0_2
+    t8_1 = c4*t0_2 - s1*s4
+    del t0_2
+    t9_1 = s4*t2_2 - c1*c4
+    t10_1 = c1*s4 + c4*t2_2
+    del t2_2
+    t11_1 = -s2*s4
+    t12_1 = -c4*s2
+    del s2
+    t13_1 = c5*t1_2 - s5*t7_2
+    t14_1 = c5*t3_2 - s5*t9_1
+    t15_1 = -c2*c5 - s5*t11_1
+    x2_1 = -t4_2
+    del t4_2
+    t16_1 = -x2_1 - 0.263*t13_1
+    x3_1 = -t5_2
+    del t5_2
+    t17_1 = -x3_1 - 0.263*t14_1
+    x4_1 = -t6_2
+    del t6_2
+    t18_1 = -x4_1 - 0.263*t15_1
+    x5_1 = -0.412 + t18_1
+    t19_1 = c1*x5_1
+    t20_1 = s1*x5_1
+    del x5_1
+    x6_1 = -t17_1
+    t21_1 = -(-x1_2 - x6_1)*s1 - (t16_1 + x0_2)*c1
+    del x0_2, x1_2
+    x7_1 = t17_1 + x3_1
+    del t17_1, x3_1
+    x8_1 = t18_1 + x4_1
+    del t18_1, x4_1
+    t22_1 = -c2*x7_1 - t3_2*x8_1
+    x9_1 = t16_1 + x2_1
+    del x2_1
+    t23_1 = c2*x9_1 + t1_2*x8_1
+    t24_1 = t3_2*x9_1 - t1_2*x7_1
+    t25_1 = t10_1*x8_1 - t12_1*x7_1
+    t26_1 = t12_1*x9_1 - t8_1*x8_1
+    t27_1 = t8_1*x7_1 - t10_1*x9_1
+    t28_1 = t15_1*x7_1 - t14_1*x8_1
+    t29_1 = t13_1*x8_1 - t15_1*x9_1
+    del x8_1
+    t30_1 = t14_1*x9_1 - t13_1*x7_1
+    del x7_1, x9_1
+    x10_1 = -t1_2
+    x11_1 = -t3_2
+    t10_2 = c5*t7_2 + s5*t1_2
+    del t1_2, t7_2
+    t12_2 = c5*t9_1 + s5*t3_2
+    del t3_2, t9_1
+    t14_2 = c5*t11_1 - c2*s5
+    del t11_1
+    t16_2 = c6*t10_2 + s6*t8_1
+    t17_2 = c6*t8_1 - s6*t10_2
+    del t10_2
+    t18_2 = c6*t12_2 + s6*t10_1
+    t19_2 = c6*t10_1 - s6*t12_2
+    del t12_2
+    t20_2 = c6*t14_2 + s6*t12_1
+    t21_2 = c6*t12_1 - s6*t14_2
+    del t14_2
+    t24_2 = t6
+    t25_2 = -qd2*t1
+    t26_2 = -0.154*qd1*qd1
+    del qd1
+    t27_2 = -t26_2 + q3*t24_2 + q3*t6 + 2.0*qd3*t1
+    del t26_2, t6
+    t28_2 = 2.0*qd2*qd3 - q3*t1*t2
+    del qd3, t2
+    t29_2 = -q3*qd2*qd2 - q3*t1*t1
+    del q3, qd2, t1
+    t33_1 = qd4*t10 + s4*t24_2
+    del t10
+    t34_1 = c4*t24_2 - qd4*t9
+    del qd4, t24_2, t9
+    t35_1 = c4*t27_2 + s4*t28_2
+    t36_1 = c4*t28_2 - s4*t27_2
+    del c4, s4, t27_2, t28_2
+    t40_1 = qd5*t21 + c5*t33_1 + s5*t25_2
+    del t21
+    t41_1 = c5*t25_2 - qd5*t20 - s5*t33_1
+    del qd5, t20, t25_2, t33_1
+    t42_1 = c5*t35_1 - s5*t29_2
+    t43_1 = -c5*t29_2 - s5*t35_1
+    del c5, s5, t29_2, t35_1
+    x1_3 = 0.263*t31
+    del t31
+    t47_1 = qd6*t30 + c6*t40_1 + s6*t34_1
+    t48_1 = c6*t34_1 - qd6*t29 - s6*t40_1
+    del qd6, t34_1, t40_1
+    t49_1 = c6*t42_1 + s6*t36_1
+    t50_1 = c6*t36_1 - s6*t42_1
+    del c6, s6, t36_1, t42_1
+    t51_1 = 0.263*t48_1 + t29*x1_3 + t49_1
+    del t49_1
+    t52_1 = -0.263*t47_1 + t30*x1_3 + t50_1
+    del t50_1, x1_3
+    x2_2 = t29*t29 + t30*t30
+    del t29, t30
+    t53_1 = -t43_1 - 0.263*x2_2
+    del t43_1, x2_2
+    t54_1 = t16_2*t51_1 + t17_2*t52_1 - t13_1*t53_1
+    t55_1 = t18_2*t51_1 + t19_2*t52_1 - t14_1*t53_1
+    t56_1 = t20_2*t51_1 + t21_2*t52_1 - t15_1*t53_1
+    del t51_1, t52_1, t53_1
+    t57_1 = t13_1*t41_1 + t16_2*t47_1 + t17_2*t48_1
+    del t16_2, t17_2
+    t58_1 = t14_1*t41_1 + t18_2*t47_1 + t19_2*t48_1
+    del t18_2, t19_2
+    t59_1 = t15_1*t41_1 + t20_2*t47_1 + t21_2*t48_1
+    del t20_2, t21_2, t41_1, t47_1, t48_1
+    M = np.empty(shape + (6, 6))
+    h = np.empty(shape + (6,))
+    G = np.empty(shape + (6,))
+    J_tool = np.empty(shape + (6, 6))
+    a_tool = np.empty(shape + (6,))
+    M[..., 0, 0] = t118
+    M[..., 0, 1] = t119
+    M[..., 0, 2] = t120
+    M[..., 0, 3] = t122
+    M[..., 0, 4] = t128
+    M[..., 0, 5] = t131
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = t108
+    M[..., 1, 2] = -t87
+    M[..., 1, 3] = -t107
+    M[..., 1, 4] = t126
+    M[..., 1, 5] = -t129
+    M[..., 2, 0] = M[..., 0, 2]
+    M[..., 2, 1] = M[..., 1, 2]
+    M[..., 2, 2] = 6.47
+    M[..., 2, 3] = 0.0
+    M[..., 2, 4] = -x5
+    M[..., 2, 5] = 0.0
+    M[..., 3, 0] = M[..., 0, 3]
+    M[..., 3, 1] = M[..., 1, 3]
+    M[..., 3, 2] = M[..., 2, 3]
+    M[..., 3, 3] = t85
+    M[..., 3, 4] = 0.0
+    M[..., 3, 5] = x15
+    M[..., 4, 0] = M[..., 0, 4]
+    M[..., 4, 1] = M[..., 1, 4]
+    M[..., 4, 2] = M[..., 2, 4]
+    M[..., 4, 3] = M[..., 3, 4]
+    M[..., 4, 4] = 0.0169247926278304
+    M[..., 4, 5] = 0.0
+    M[..., 5, 0] = M[..., 0, 5]
+    M[..., 5, 1] = M[..., 1, 5]
+    M[..., 5, 2] = M[..., 2, 5]
+    M[..., 5, 3] = M[..., 3, 5]
+    M[..., 5, 4] = M[..., 4, 5]
+    M[..., 5, 5] = 0.0003
+    h[..., 0] = t78
+    h[..., 1] = t76
+    h[..., 2] = t73
+    h[..., 3] = t63
+    h[..., 4] = t58
+    h[..., 5] = x3
+    G[..., 0] = 0.0
+    G[..., 1] = -t4_1
+    G[..., 2] = 63.4707*c2
+    G[..., 3] = t5_1
+    G[..., 4] = t7_1
+    G[..., 5] = 0.0
+    J_tool[..., 0, 0] = x6_1
+    J_tool[..., 0, 1] = t19_1
+    J_tool[..., 0, 2] = x10_1
+    J_tool[..., 0, 3] = t22_1
+    J_tool[..., 0, 4] = t25_1
+    J_tool[..., 0, 5] = t28_1
+    J_tool[..., 1, 0] = t16_1
+    J_tool[..., 1, 1] = t20_1
+    J_tool[..., 1, 2] = x11_1
+    J_tool[..., 1, 3] = t23_1
+    J_tool[..., 1, 4] = t26_1
+    J_tool[..., 1, 5] = t29_1
+    J_tool[..., 2, 0] = 0.0
+    J_tool[..., 2, 1] = t21_1
+    J_tool[..., 2, 2] = c2
+    J_tool[..., 2, 3] = t24_1
+    J_tool[..., 2, 4] = t27_1
+    J_tool[..., 2, 5] = t30_1
+    J_tool[..., 3, 0] = 0.0
+    J_tool[..., 3, 1] = -s1
+    J_tool[..., 3, 2] = 0.0
+    J_tool[..., 3, 3] = x10_1
+    J_tool[..., 3, 4] = t8_1
+    J_tool[..., 3, 5] = -t13_1
+    J_tool[..., 4, 0] = 0.0
+    J_tool[..., 4, 1] = c1
+    J_tool[..., 4, 2] = 0.0
+    J_tool[..., 4, 3] = x11_1
+    J_tool[..., 4, 4] = t10_1
+    J_tool[..., 4, 5] = -t14_1
+    J_tool[..., 5, 0] = 1.0
+    J_tool[..., 5, 1] = 0.0
+    J_tool[..., 5, 2] = 0.0
+    J_tool[..., 5, 3] = c2
+    J_tool[..., 5, 4] = t12_1
+    J_tool[..., 5, 5] = -t15_1
+    a_tool[..., 0] = t54_1
+    a_tool[..., 1] = t55_1
+    a_tool[..., 2] = t56_1
+    a_tool[..., 3] = t57_1
+    a_tool[..., 4] = t58_1
+    a_tool[..., 5] = t59_1
+    return M, h, G, J_tool, a_tool
 
 
 def _frame(frame, kind):

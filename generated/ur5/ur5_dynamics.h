@@ -8,7 +8,7 @@
  *   method:      newton_euler
  *   structure:   13 numbers taken as exact (largest change 4.9e-12; tolerance 1e-10); joint frames: modified_dh
  *
- * C99, self-contained (math.h only), static inline, no allocation, no state.
+ * C99, self-contained (math.h and string.h only), static inline, no allocation, no state.
  * Scalar type ur5_real is double, or float when UR5_USE_FLOAT is defined;
  * literals are written ur5_R(0.5), of that type.
  * Arrays are flat; matrices are row-major. Joint variables are q1..q6
@@ -60,17 +60,25 @@
  *                                        591 mul, 406 add, 0 div, calls: cos 5, sign 6, sin 5
  *   ur5_base_parameters                  tau = Yb pb
  *                                        0 mul, 0 add, 0 div
+ *   ur5_all_terms                        (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0
+ *                                        437 mul, 309 add, 0 div, calls: cos 6, sin 6
  */
 #ifndef UR5_DYNAMICS_H
 #define UR5_DYNAMICS_H
 
 #include <math.h>
+#include <string.h>
 
 #define UR5_DOF 6
 #define ur5_DOF UR5_DOF
 /* coordinates: q has NQ entries, qd and qdd NV (one per joint; a continuous joint is one angle) */
 #define UR5_NQ 6
 #define UR5_NV 6
+/* states per block of the batch functions (NAME_inverse_dynamics_batch, ...): 8, or 4 when
+ * defined before the include (a kernel's arrays are on the stack: lanes x its arrays) */
+#ifndef UR5_BATCH_LANES
+#define UR5_BATCH_LANES 8
+#endif
 /* initialisers of the joints' names in coordinate order and of the operational frames' names:
  * const char *joints[UR5_NV] = UR5_JOINTS; */
 #define UR5_JOINTS { "joint1", "joint2", "joint3", "joint4", "joint5", "joint6" }
@@ -142,57 +150,135 @@ static inline int ur5_finite_(const ur5_real *x, int n)
     return !bad;
 }
 
-#if !defined(UR5_REAL) && !defined(UR5_USE_FLOAT) && !defined(ur5_USE_FLOAT) && !defined(UR5_LIBM_TRIG) && !defined(ur5_LIBM_TRIG)
-/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
- * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
- * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
- * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
- * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
-static inline void ur5_sincos_(const double *x, double *s, double *c, int n)
+#if defined(UR5_REAL) || defined(UR5_USE_LIBM_TRIG) || defined(ur5_USE_LIBM_TRIG) || defined(UR5_LIBM_TRIG) || defined(ur5_LIBM_TRIG)
+/* *s = sin x, *c = cos x: libm's (or the scalar type's) */
+static inline void ur5_sincos1_(ur5_real x, ur5_real *s, ur5_real *c)
 {
-    int i;
-    int small = 1;
-    for (i = 0; i < n; ++i)
-        small &= fabs(x[i]) < 1e5;
-    if (small) {
-        for (i = 0; i < n; ++i) {
-            const double xi = x[i];
-            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
-            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
-            const double kd = k;
-            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
-            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
-            const double r1 = t - w;
-            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
-            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
-            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
-            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
-                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
-            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
-                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
-            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
-            s[i] = fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
-            c[i] = ((k + 1) & 2) ? -ca : ca;
-        }
-        return;
-    }
-    for (i = 0; i < n; ++i) {
-        s[i] = sin(x[i]);
-        c[i] = cos(x[i]);
-    }
+    *s = ur5_sin(x);
+    *c = ur5_cos(x);
 }
 
-#else
-/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
- * libm's (or the scalar type's) sin and cos. */
+/* every angle is in libm's range */
+static inline int ur5_trig_ok_(ur5_real x)
+{
+    (void)x;
+    return 1;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: libm's */
 static inline void ur5_sincos_(const ur5_real *x, ur5_real *s, ur5_real *c, int n)
 {
     int i;
     for (i = 0; i < n; ++i) {
         s[i] = ur5_sin(x[i]);
         c[i] = ur5_cos(x[i]);
+    }
+}
+
+#elif defined(UR5_USE_FLOAT) || defined(ur5_USE_FLOAT)
+/* *s = sin x, *c = cos x for |x| < 1e5 by a polynomial without branches, computed in double and
+ * rounded once to float: x = k pi/2 + r (k the nearest integer by adding 1.5 * 2^52), pi/2 in
+ * three parts (Cody-Waite), |r| <= pi/4, then the Taylor polynomials of sin r (to r^13) and
+ * cos r (to r^14), truncation below 1e-13: at most 1 ulp from the exact value; sin x = x below
+ * 2^-12, and -0 */
+static inline void ur5_sincos1_(float x, float *s, float *c)
+{
+    const double xd = (double)x;
+    const double big = xd * 0.6366197723675814 + 6755399441055744.0;
+    long long k;
+    const double kd = big - 6755399441055744.0;
+    const double r = ((xd - kd * 1.5707963267341256) - kd * 6.077100506303966e-11) - kd * 2.0222662487959506e-21;
+    const double z = r * r;
+    const double sr = r + z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+        + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * 1.6059043836821613e-10)))));
+    const double cr = 1 - 0.5 * z + z * z * (0.041666666666666664 + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09 + z * -1.1470745597729725e-11)))));
+    memcpy(&k, &big, sizeof k);
+    {
+        const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+        *s = (xd < 2.44140625e-4 && xd > -2.44140625e-4) ? x : (float)((k & 2) ? -sa : sa);
+        *c = (float)(((k + 1) & 2) ? -ca : ca);
+    }
+}
+
+/* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
+static inline int ur5_trig_ok_(float x)
+{
+    return (double)x < 1e5 && (double)x > -1e5;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
+ * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
+static inline void ur5_sincos_(const float *x, float *s, float *c, int n)
+{
+    int i;
+    int ok = 1;
+    for (i = 0; i < n; ++i)
+        ok &= ur5_trig_ok_(x[i]);
+    if (ok) {
+        for (i = 0; i < n; ++i)
+            ur5_sincos1_(x[i], &s[i], &c[i]);
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sinf(x[i]);
+        c[i] = cosf(x[i]);
+    }
+}
+
+#else
+/* *s = sin x, *c = cos x for |x| < 1e5 by a polynomial without branches: x = k pi/2 + r, k the
+ * nearest integer (by adding 1.5 * 2^52, which also leaves k in the low bits of the sum), pi/2 in
+ * three parts (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the
+ * Taylor polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value); sin x = x below 2^-27, and -0 */
+static inline void ur5_sincos1_(double x, double *s, double *c)
+{
+    const double big = x * 0.6366197723675814 + 6755399441055744.0;  /* x / (pi/2) + 1.5 * 2^52 */
+    long long k;
+    const double kd = big - 6755399441055744.0;
+    const double t = x - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+    const double w = kd * 6.077100506303966e-11;   /* exact: the next 33 bits */
+    const double r1 = t - w;
+    const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+    const double r = r1 + e, lo = (r1 - r) + e;    /* x - k pi/2 = r + lo */
+    const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+    const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+        + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+    const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+        + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+    memcpy(&k, &big, sizeof k);  /* k + 1.5 * 2^52 in the low bits: its parity and quadrant */
+    {
+        const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+        *s = fabs(x) < 7.450580596923828e-09 ? x : ((k & 2) ? -sa : sa);
+        *c = ((k + 1) & 2) ? -ca : ca;
+    }
+}
+
+/* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
+static inline int ur5_trig_ok_(double x)
+{
+    return fabs(x) < 1e5;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
+ * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
+static inline void ur5_sincos_(const double *x, double *s, double *c, int n)
+{
+    int i;
+    int ok = 1;
+    for (i = 0; i < n; ++i)
+        ok &= ur5_trig_ok_(x[i]);
+    if (ok) {
+        for (i = 0; i < n; ++i)
+            ur5_sincos1_(x[i], &s[i], &c[i]);
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
     }
 }
 
@@ -340,6 +426,216 @@ static inline void ur5_inverse_dynamics(const ur5_real q[6], const ur5_real qd[6
     tau[3] = t89;
     tau[4] = t86;
     tau[5] = t83;
+}
+
+/* ur5_inverse_dynamics of UR5_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int ur5_inverse_dynamics_block_(const ur5_real *qB_, const ur5_real *qdB_, const ur5_real *qddB_, ur5_real *tauB_, int *statusB_)
+{
+    int l, i;
+    ur5_real qS_[6][UR5_BATCH_LANES];
+    ur5_real qdS_[6][UR5_BATCH_LANES];
+    ur5_real qddS_[6][UR5_BATCH_LANES];
+    ur5_real tauS_[6][UR5_BATCH_LANES];
+    int rangeS_[UR5_BATCH_LANES];
+    ur5_real aS_[5][UR5_BATCH_LANES], snS_[5][UR5_BATCH_LANES], csS_[5][UR5_BATCH_LANES];
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qS_[i][l] = qB_[l * 6 + i];
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qdS_[i][l] = qdB_[l * 6 + i];
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qddS_[i][l] = qddB_[l * 6 + i];
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const ur5_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        aS_[0][l] = q[1];
+        aS_[1][l] = q[2];
+        aS_[2][l] = q[3];
+        aS_[3][l] = q[4];
+        aS_[4][l] = q[5];
+    }
+    for (i = 0; i < 5; ++i)
+        for (l = 0; l < UR5_BATCH_LANES; ++l) {
+            ur5_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= ur5_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const ur5_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        const ur5_real qd[6] = { qdS_[0][l], qdS_[1][l], qdS_[2][l], qdS_[3][l], qdS_[4][l], qdS_[5][l] };
+        const ur5_real qdd[6] = { qddS_[0][l], qddS_[1][l], qddS_[2][l], qddS_[3][l], qddS_[4][l], qddS_[5][l] };
+        const ur5_real sn_[5] = { snS_[0][l], snS_[1][l], snS_[2][l], snS_[3][l], snS_[4][l] };
+        const ur5_real cs_[5] = { csS_[0][l], csS_[1][l], csS_[2][l], csS_[3][l], csS_[4][l] };
+        ur5_real tau[6];
+        (void)q;
+        const ur5_real c2 = cs_[0];
+        const ur5_real s2 = sn_[0];
+        const ur5_real c3 = cs_[1];
+        const ur5_real s3 = sn_[1];
+        const ur5_real c4 = cs_[2];
+        const ur5_real s4 = sn_[2];
+        const ur5_real c5 = cs_[3];
+        const ur5_real s5 = sn_[3];
+        const ur5_real c6 = cs_[4];
+        const ur5_real s6 = sn_[4];
+        const ur5_real t0 = qd[0]*qd[0];
+        const ur5_real t1 = -qd[0]*s2;
+        const ur5_real t2 = -qd[0]*c2;
+        const ur5_real t3 = qd[1]*t2 - qdd[0]*s2;
+        const ur5_real x0 = qd[1]*t1;
+        const ur5_real x1 = qdd[0]*c2;
+        const ur5_real t4 = -x0 - x1;
+        const ur5_real t5 = -ur5_R(0.016149999999999998)*x1 - ur5_R(9.81)*s2;
+        const ur5_real t6 = -ur5_R(9.81)*c2 + ur5_R(0.016149999999999998)*qdd[0]*s2;
+        const ur5_real t7 = t1*t1;
+        const ur5_real t8 = t1*t2;
+        const ur5_real t9 = x0;
+        const ur5_real t10 = t2*t2;
+        const ur5_real t11 = qd[1]*t2;
+        const ur5_real t12 = qd[1]*qd[1];
+        const ur5_real t13 = -t10 - t12;
+        const ur5_real t14 = qdd[1] + t8;
+        const ur5_real t15 = -t3 + t11;
+        const ur5_real t16 = -t4 + t9;
+        const ur5_real t17 = -t10 - t7;
+        const ur5_real t18 = c3*t1 + s3*t2;
+        const ur5_real t19 = c3*t2 - s3*t1;
+        const ur5_real t20 = qd[1] + qd[2];
+        const ur5_real t21 = qd[2]*t19 + c3*t3 + s3*t4;
+        const ur5_real t22 = c3*t4 - qd[2]*t18 - s3*t3;
+        const ur5_real t23 = qdd[1] + qdd[2];
+        const ur5_real x2 = ur5_R(0.425)*t13 + t5;
+        const ur5_real x3 = ur5_R(0.425)*t14 + t6;
+        const ur5_real t24 = c3*x2 + s3*x3;
+        const ur5_real t25 = c3*x3 - s3*x2;
+        const ur5_real t26 = -ur5_R(0.016149999999999998)*t0 + ur5_R(0.425)*t16;
+        const ur5_real t27 = t18*t18;
+        const ur5_real t28 = t18*t19;
+        const ur5_real t29 = t18*t20;
+        const ur5_real t30 = t19*t19;
+        const ur5_real t31 = t19*t20;
+        const ur5_real t32 = t20*t20;
+        const ur5_real t33 = -t30 - t32;
+        const ur5_real t34 = t22 + t29;
+        const ur5_real t35 = t23 + t28;
+        const ur5_real t36 = -t21 + t31;
+        const ur5_real t37 = -t22 + t29;
+        const ur5_real t38 = -t27 - t30;
+        const ur5_real t39 = -c4*t18 - s4*t19;
+        const ur5_real t40 = s4*t18 - c4*t19;
+        const ur5_real t41 = qd[3] + t20;
+        const ur5_real t42 = qd[3]*t40 - c4*t21 - s4*t22;
+        const ur5_real t43 = s4*t21 - qd[3]*t39 - c4*t22;
+        const ur5_real t44 = qdd[3] + t23;
+        const ur5_real t45 = -(ur5_R(0.093)*t34 + ur5_R(0.39225)*t33 + t24)*c4 - (ur5_R(0.093)*t36 + ur5_R(0.39225)*t35 + t25)*s4;
+        const ur5_real t46 = ur5_R(0.093)*t38 + ur5_R(0.39225)*t37 + t26;
+        const ur5_real t47 = t39*t39;
+        const ur5_real t48 = t39*t40;
+        const ur5_real t49 = t39*t41;
+        const ur5_real t50 = t40*t41;
+        const ur5_real t51 = t41*t41;
+        const ur5_real t52 = -t44 + t48;
+        const ur5_real x6 = ur5_R(0.017784735)*t52;
+        const ur5_real t53 = -t47 - t51;
+        const ur5_real x5 = ur5_R(0.017784735)*t53;
+        const ur5_real t54 = t42 + t50;
+        const ur5_real t55 = -c5*t39 - s5*t41;
+        const ur5_real t56 = s5*t39 - c5*t41;
+        const ur5_real t57 = qd[4] - t40;
+        const ur5_real t58 = qd[4]*t56 - c5*t42 - s5*t44;
+        const ur5_real t59 = s5*t42 - qd[4]*t55 - c5*t44;
+        const ur5_real t60 = qdd[4] - t43;
+        const ur5_real t61 = t55*t56;
+        const ur5_real t62 = t55*t57;
+        const ur5_real t63 = t56*t57;
+        const ur5_real t64 = -c6*t55 - s6*t57;
+        const ur5_real t65 = s6*t55 - c6*t57;
+        const ur5_real t66 = qd[5] - t56;
+        const ur5_real t67 = qd[5]*t65 - c6*t58 - s6*t60;
+        const ur5_real t68 = qdd[5] - t59;
+        const ur5_real t69 = t64*t65;
+        const ur5_real t70 = t64*t66;
+        const ur5_real x4 = ur5_R(0.033822)*t70;
+        const ur5_real t71 = t65*t66;
+        const ur5_real t72 = -ur5_R(1.75501953841)*t3 - ur5_R(0.3369075105)*t14 + ur5_R(1.77012693841)*t11;
+        const ur5_real x7 = -t17 + t13;
+        const ur5_real t73 = -ur5_R(3.52514647682)*t9 + ur5_R(0.3369075105)*x7 + ur5_R(0.07159169837499998)*t0;
+        const ur5_real t74 = ur5_R(4.4329225)*t6 + ur5_R(0.3369075105)*t15 + ur5_R(1.75501953841)*t8 + ur5_R(1.77012693841)*qdd[1];
+        const ur5_real t75 = -ur5_R(0.59155695167475)*t21 - ur5_R(0.051322656825)*t35 + ur5_R(0.59565195167475)*t31;
+        const ur5_real x8 = -t38 + t33;
+        const ur5_real t76 = -ur5_R(1.1872089033495)*t29 - ur5_R(1.598759275)*t26 + ur5_R(0.051322656825)*x8;
+        const ur5_real t77 = ur5_R(1.598759275)*t25 + ur5_R(0.051322656825)*t36 + ur5_R(0.59155695167475)*t28 + ur5_R(0.59565195167475)*t23;
+        const ur5_real t78 = -ur5_R(0.017784735)*t46 + ur5_R(0.00460883622975)*t42 + ur5_R(0.22402883622975)*t50;
+        const ur5_real t79 = -ur5_R(0.00460883622975)*t48 + ur5_R(0.017784735)*t45 + ur5_R(0.22402883622975)*t44;
+        const ur5_real t80 = ur5_R(0.033822)*t58 + ur5_R(0.253242)*t63;
+        const ur5_real t81 = -ur5_R(0.033822)*t61 + ur5_R(0.253242)*t60;
+        const ur5_real t82 = -ur5_R(0.0166855268546)*t67 + ur5_R(0.0171364731454)*t71;
+        const ur5_real t83 = ur5_R(0.0166855268546)*t69 + ur5_R(0.0171364731454)*t68;
+        const ur5_real t84 = -c6*t82 - s6*x4 + t80;
+        const ur5_real t85 = -t83 - ur5_R(0.21942)*t62;
+        const ur5_real t86 = c6*x4 - s6*t82 + t81;
+        const ur5_real t87 = s5*t85 - c5*t84 + t78;
+        const ur5_real t88 = -t86 - ur5_R(0.21942)*t49;
+        const ur5_real t89 = -c5*t85 - s5*t84 + t79;
+        const ur5_real t90 = c4*x6 - s4*x5;
+        const ur5_real t91 = c4*x5 + s4*x6;
+        const ur5_real t92 = -ur5_R(0.093)*t91 + s4*t88 - c4*t87 + t75;
+        const ur5_real t93 = ur5_R(0.093)*t90 + ur5_R(0.00697606230375)*t54 - c4*t88 - s4*t87 + t76;
+        const ur5_real t94 = ur5_R(0.39225)*t91 + t77 + t89;
+        const ur5_real t95 = ur5_R(1.598759275)*t33 + t90;
+        const ur5_real t96 = ur5_R(1.598759275)*t35 + t91;
+        const ur5_real t97 = -ur5_R(0.017784735)*t54 + ur5_R(1.598759275)*t37;
+        const ur5_real t98 = c3*t95 - s3*t96;
+        const ur5_real t99 = c3*t96 + s3*t95;
+        const ur5_real t100 = c3*t92 - s3*t93 + t72;
+        const ur5_real t101 = -ur5_R(0.425)*t97 + c3*t93 + s3*t92 + t73;
+        const ur5_real t102 = ur5_R(0.425)*t99 + t74 + t94;
+        const ur5_real t103 = ur5_R(4.4329225)*t13 + t98;
+        const ur5_real t104 = ur5_R(4.4329225)*t14 + t99;
+        const ur5_real t105 = s2*t104 - c2*t103;
+        const ur5_real t106 = ur5_R(0.016149999999999998)*t105 + ur5_R(2.7644263025275)*qdd[0] - c2*t101 - s2*t100;
+        tau[0] = t106;
+        tau[1] = t102;
+        tau[2] = t94;
+        tau[3] = t89;
+        tau[4] = t86;
+        tau[5] = t83;
+        tauS_[0][l] = tau[0];
+        tauS_[1][l] = tau[1];
+        tauS_[2][l] = tau[2];
+        tauS_[3][l] = tau[3];
+        tauS_[4][l] = tau[4];
+        tauS_[5][l] = tau[5];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            tauB_[l * 6 + i] = tauS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd), for n states in one call: state k's arrays at q + k * 6, qd + k * 6, qdd + k * 6, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * ur5_inverse_dynamics to rounding.
+ * UR5_BATCH_LANES states at a time run as one vectorised kernel (#define UR5_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void ur5_inverse_dynamics_batch(int n, const ur5_real *q, const ur5_real *qd, const ur5_real *qdd, ur5_real *tau)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[UR5_BATCH_LANES];
+    for (; s + UR5_BATCH_LANES <= n; s += UR5_BATCH_LANES)
+        if (ur5_inverse_dynamics_block_(q + s * 6, qd + s * 6, qdd + s * 6, tau + s * 6, status))
+            for (k = s; k < s + UR5_BATCH_LANES; ++k)
+ur5_inverse_dynamics(q + k * 6, qd + k * 6, qdd + k * 6, tau + k * 6);
+    for (; s < n; ++s)
+ur5_inverse_dynamics(q + s * 6, qd + s * 6, qdd + s * 6, tau + s * 6);
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
@@ -744,6 +1040,469 @@ static inline int ur5_forward_dynamics(const ur5_real q[6], const ur5_real qd[6]
         }
     }
     return 0;
+}
+
+/* ur5_forward_dynamics of UR5_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int ur5_forward_dynamics_block_(const ur5_real *qB_, const ur5_real *qdB_, const ur5_real *tauB_, ur5_real *qddB_, int *statusB_)
+{
+    int l, i;
+    ur5_real qS_[6][UR5_BATCH_LANES];
+    ur5_real qdS_[6][UR5_BATCH_LANES];
+    ur5_real tauS_[6][UR5_BATCH_LANES];
+    ur5_real qddS_[6][UR5_BATCH_LANES];
+    int rangeS_[UR5_BATCH_LANES], okS_[UR5_BATCH_LANES];
+    ur5_real aS_[5][UR5_BATCH_LANES], snS_[5][UR5_BATCH_LANES], csS_[5][UR5_BATCH_LANES];
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qS_[i][l] = qB_[l * 6 + i];
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qdS_[i][l] = qdB_[l * 6 + i];
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            tauS_[i][l] = tauB_[l * 6 + i];
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const ur5_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        aS_[0][l] = q[1];
+        aS_[1][l] = q[2];
+        aS_[2][l] = q[3];
+        aS_[3][l] = q[4];
+        aS_[4][l] = q[5];
+    }
+    for (i = 0; i < 5; ++i)
+        for (l = 0; l < UR5_BATCH_LANES; ++l) {
+            ur5_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= ur5_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const ur5_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        const ur5_real qd[6] = { qdS_[0][l], qdS_[1][l], qdS_[2][l], qdS_[3][l], qdS_[4][l], qdS_[5][l] };
+        const ur5_real tau[6] = { tauS_[0][l], tauS_[1][l], tauS_[2][l], tauS_[3][l], tauS_[4][l], tauS_[5][l] };
+        const ur5_real sn_[5] = { snS_[0][l], snS_[1][l], snS_[2][l], snS_[3][l], snS_[4][l] };
+        const ur5_real cs_[5] = { csS_[0][l], csS_[1][l], csS_[2][l], csS_[3][l], csS_[4][l] };
+        ur5_real qdd[6];
+        ur5_real M[36];
+        ur5_real h[6];
+        (void)q;
+        const ur5_real c2 = cs_[0];
+        const ur5_real s2 = sn_[0];
+        const ur5_real c3 = cs_[1];
+        const ur5_real s3 = sn_[1];
+        const ur5_real c4 = cs_[2];
+        const ur5_real x4 = ur5_R(0.017784735)*c4;
+        const ur5_real x12 = ur5_R(0.001653980355)*c4;
+        const ur5_real s4 = sn_[2];
+        const ur5_real x3 = ur5_R(0.017784735)*s4;
+        const ur5_real x11 = ur5_R(0.0139521246075)*s4;
+        const ur5_real c5 = cs_[3];
+        const ur5_real x23 = ur5_R(0.0171364731454)*c5;
+        const ur5_real s5 = sn_[3];
+        const ur5_real x22 = ur5_R(0.0171364731454)*s5;
+        const ur5_real c6 = cs_[4];
+        const ur5_real s6 = sn_[4];
+        const ur5_real t0 = qd[0]*qd[0];
+        const ur5_real t1 = -qd[0]*s2;
+        const ur5_real t2 = -qd[0]*c2;
+        const ur5_real t3 = t1*t1;
+        const ur5_real t4 = t1*t2;
+        const ur5_real t5 = qd[1]*t1;
+        const ur5_real t6 = t2*t2;
+        const ur5_real t7 = qd[1]*t2;
+        const ur5_real t8 = qd[1]*qd[1];
+        const ur5_real t9 = -t6 - t8;
+        const ur5_real t10 = -t3 - t6;
+        const ur5_real t11 = c3*t1 + s3*t2;
+        const ur5_real t12 = c3*t2 - s3*t1;
+        const ur5_real t13 = qd[1] + qd[2];
+        const ur5_real t14 = t11*t11;
+        const ur5_real t15 = t11*t12;
+        const ur5_real t16 = t11*t13;
+        const ur5_real t17 = t12*t12;
+        const ur5_real t18 = t12*t13;
+        const ur5_real t19 = t13*t13;
+        const ur5_real t20 = -t17 - t19;
+        const ur5_real t21 = -t14 - t17;
+        const ur5_real t22 = -c4*t11 - s4*t12;
+        const ur5_real t23 = s4*t11 - c4*t12;
+        const ur5_real t24 = qd[3] + t13;
+        const ur5_real t25 = t22*t22;
+        const ur5_real t26 = t22*t23;
+        const ur5_real t27 = t22*t24;
+        const ur5_real t28 = t23*t24;
+        const ur5_real t29 = t24*t24;
+        const ur5_real t30 = -t25 - t29;
+        const ur5_real t31 = -c5*t22 - s5*t24;
+        const ur5_real t32 = s5*t22 - c5*t24;
+        const ur5_real t33 = qd[4] - t23;
+        const ur5_real t34 = t31*t32;
+        const ur5_real t35 = t31*t33;
+        const ur5_real t36 = t32*t33;
+        const ur5_real t37 = -c6*t31 - s6*t33;
+        const ur5_real t38 = s6*t31 - c6*t33;
+        const ur5_real t39 = qd[5] - t32;
+        const ur5_real t40 = t37*t38;
+        const ur5_real t41 = t37*t39;
+        const ur5_real x2 = ur5_R(0.033822)*t41;
+        const ur5_real t42 = t38*t39;
+        const ur5_real x24 = -t10 + t9;
+        const ur5_real t43 = -ur5_R(3.52514647682)*t5 + ur5_R(0.3369075105)*x24 + ur5_R(0.07159169837499998)*t0;
+        const ur5_real t44 = qd[2]*t12 + c3*t7 - s3*t5;
+        const ur5_real t45 = -qd[2]*t11 - c3*t5 - s3*t7;
+        const ur5_real x0 = -ur5_R(9.81)*c2 + ur5_R(0.425)*t4;
+        const ur5_real x1 = -ur5_R(9.81)*s2 + ur5_R(0.425)*t9;
+        const ur5_real t46 = c3*x1 + s3*x0;
+        const ur5_real t47 = c3*x0 - s3*x1;
+        const ur5_real t48 = -ur5_R(0.016149999999999998)*t0 + ur5_R(0.85)*t5;
+        const ur5_real t49 = t16 + t45;
+        const ur5_real t50 = -t44 + t18;
+        const ur5_real t51 = -t45 + t16;
+        const ur5_real t52 = qd[3]*t23 - c4*t44 - s4*t45;
+        const ur5_real t53 = s4*t44 - qd[3]*t22 - c4*t45;
+        const ur5_real t54 = -(ur5_R(0.093)*t49 + ur5_R(0.39225)*t20 + t46)*c4 - (ur5_R(0.093)*t50 + ur5_R(0.39225)*t15 + t47)*s4;
+        const ur5_real t55 = ur5_R(0.093)*t21 + ur5_R(0.39225)*t51 + t48;
+        const ur5_real t56 = t28 + t52;
+        const ur5_real t57 = qd[4]*t32 - c5*t52;
+        const ur5_real t58 = s5*t52 - qd[4]*t31;
+        const ur5_real t59 = qd[5]*t38 + s6*t53 - c6*t57;
+        const ur5_real t60 = -ur5_R(0.3369075105)*t4 + ur5_R(0.0151074)*t7;
+        const ur5_real t61 = -ur5_R(43.486969725)*c2 + ur5_R(1.75501953841)*t4;
+        const ur5_real t62 = -ur5_R(0.59155695167475)*t44 - ur5_R(0.051322656825)*t15 + ur5_R(0.59565195167475)*t18;
+        const ur5_real x25 = -t21 + t20;
+        const ur5_real t63 = -ur5_R(1.1872089033495)*t16 - ur5_R(1.598759275)*t48 + ur5_R(0.051322656825)*x25;
+        const ur5_real t64 = ur5_R(1.598759275)*t47 + ur5_R(0.051322656825)*t50 + ur5_R(0.59155695167475)*t15;
+        const ur5_real t65 = -ur5_R(0.017784735)*t55 + ur5_R(0.00460883622975)*t52 + ur5_R(0.22402883622975)*t28;
+        const ur5_real t66 = -ur5_R(0.00460883622975)*t26 + ur5_R(0.017784735)*t54;
+        const ur5_real t67 = ur5_R(0.033822)*t57 + ur5_R(0.253242)*t36;
+        const ur5_real t68 = -ur5_R(0.253242)*t53 - ur5_R(0.033822)*t34;
+        const ur5_real t69 = -ur5_R(0.0166855268546)*t59 + ur5_R(0.0171364731454)*t42;
+        const ur5_real t70 = -ur5_R(0.0171364731454)*t58 + ur5_R(0.0166855268546)*t40;
+        const ur5_real t71 = -c6*t69 - s6*x2 + t67;
+        const ur5_real t72 = -t70 - ur5_R(0.21942)*t35;
+        const ur5_real t73 = c6*x2 - s6*t69 + t68;
+        const ur5_real t74 = s5*t72 - c5*t71 + t65;
+        const ur5_real t75 = -t73 - ur5_R(0.21942)*t27;
+        const ur5_real t76 = -c5*t72 - s5*t71 + t66;
+        const ur5_real t77 = t26*x4 - t30*x3;
+        const ur5_real t78 = t26*x3 + t30*x4;
+        const ur5_real t79 = -ur5_R(0.093)*t78 + s4*t75 - c4*t74 + t62;
+        const ur5_real t80 = ur5_R(0.093)*t77 + ur5_R(0.00697606230375)*t56 - c4*t75 - s4*t74 + t63;
+        const ur5_real t81 = ur5_R(0.39225)*t78 + t64 + t76;
+        const ur5_real t82 = ur5_R(1.598759275)*t20 + t77;
+        const ur5_real t83 = ur5_R(1.598759275)*t15 + t78;
+        const ur5_real t84 = -ur5_R(0.017784735)*t56 + ur5_R(1.598759275)*t51;
+        const ur5_real t85 = c3*t82 - s3*t83;
+        const ur5_real t86 = c3*t83 + s3*t82;
+        const ur5_real t87 = c3*t79 - s3*t80 + t60;
+        const ur5_real t88 = -ur5_R(0.425)*t84 + c3*t80 + s3*t79 + t43;
+        const ur5_real t89 = ur5_R(0.425)*t86 + t61 + t81;
+        const ur5_real t90 = ur5_R(4.4329225)*t9 + t85;
+        const ur5_real t91 = ur5_R(4.4329225)*t4 + t86;
+        const ur5_real t92 = s2*t91 - c2*t90;
+        const ur5_real t93 = ur5_R(0.016149999999999998)*t92 - c2*t88 - s2*t87;
+        const ur5_real t94 = -c6 - s6;
+        const ur5_real t95 = (-c6 + s6)*t94;
+        const ur5_real x5 = ur5_R(0.0083427634273)*t95;
+        const ur5_real t96 = -ur5_R(1.0) + t94*t94;
+        const ur5_real x7 = ur5_R(0.0083427634273)*t96;
+        const ur5_real t97 = -ur5_R(0.0083427634273) - x5;
+        const ur5_real t98 = -ur5_R(0.0083427634273) + x5;
+        const ur5_real t99 = ur5_R(0.033822) + t97;
+        const ur5_real x6 = ur5_R(0.5)*t99;
+        const ur5_real t100 = ur5_R(0.253242) + t98;
+        const ur5_real x8 = ur5_R(0.5)*t100;
+        const ur5_real t101 = -c5 - s5;
+        const ur5_real t102 = (-c5 + s5)*t101;
+        const ur5_real t103 = -ur5_R(1.0) + t101*t101;
+        const ur5_real t104 = ur5_R(0.0085682365727) + x6;
+        const ur5_real t105 = -ur5_R(0.0085682365727) + x6;
+        const ur5_real t106 = t102*t105;
+        const ur5_real t107 = t103*t105;
+        const ur5_real t108 = c5*x7;
+        const ur5_real t109 = s5*x7;
+        const ur5_real t110 = t104 + t106;
+        const ur5_real t111 = -t106 + t104;
+        const ur5_real t112 = ur5_R(0.00460883622975) + t110;
+        const ur5_real t113 = ur5_R(0.22402883622975) + t111;
+        const ur5_real t114 = -c4 - s4;
+        const ur5_real t115 = (-c4 + s4)*t114;
+        const ur5_real t116 = -ur5_R(1.0) + t114*t114;
+        const ur5_real t117 = ur5_R(0.5)*t112 + x8;
+        const ur5_real t118 = ur5_R(0.5)*t112 - x8;
+        const ur5_real t119 = t115*t118;
+        const ur5_real t120 = t116*t118;
+        const ur5_real t121 = -t108*t115;
+        const ur5_real t122 = -t108*t116;
+        const ur5_real x9 = c4*t107 + s4*t109;
+        const ur5_real t123 = -x9;
+        const ur5_real x10 = s4*t107;
+        const ur5_real t124 = -x10 + c4*t109;
+        const ur5_real t125 = -t122 + t117 + t119;
+        const ur5_real t126 = t120 + t121;
+        const ur5_real t127 = -t119 + t117 + t122;
+        const ur5_real t128 = ur5_R(1.598759275) - x3;
+        const ur5_real t129 = -ur5_R(0.59155695167475) + t125;
+        const ur5_real x15 = ur5_R(0.5)*t129;
+        const ur5_real t130 = -ur5_R(0.00697606230375)*c4 + t126;
+        const ur5_real t131 = -ur5_R(0.051322656825) + ur5_R(0.001653980355)*s4 + t123;
+        const ur5_real t132 = -x11 + t127;
+        const ur5_real x16 = ur5_R(0.5)*t132;
+        const ur5_real t133 = -x12 + t124;
+        const ur5_real t134 = ur5_R(0.59565195167475) - x11 + t113;
+        const ur5_real x13 = s3*x4;
+        const ur5_real t135 = -x13 + c3*t128;
+        const ur5_real x17 = ur5_R(0.85)*t135;
+        const ur5_real x14 = c3*x4;
+        const ur5_real t136 = s3*t128 + x14;
+        const ur5_real t137 = c3 + s3;
+        const ur5_real t138 = (-s3 + c3)*t137;
+        const ur5_real t139 = -ur5_R(1.0) + t137*t137;
+        const ur5_real t140 = x15 + x16;
+        const ur5_real t141 = -x16 + x15;
+        const ur5_real t142 = t138*t141;
+        const ur5_real t143 = t139*t141;
+        const ur5_real t144 = t130*t138;
+        const ur5_real t145 = t130*t139;
+        const ur5_real t146 = c3*t131 - s3*t133;
+        const ur5_real t147 = c3*t133 + s3*t131;
+        const ur5_real t148 = -t145 + t140 + t142;
+        const ur5_real t149 = t143 + t144;
+        const ur5_real t150 = -t142 + t140 + t145;
+        const ur5_real t151 = ur5_R(4.4329225) + t135;
+        const ur5_real t152 = -ur5_R(1.75501953841) + t148;
+        const ur5_real x19 = ur5_R(0.5)*t152;
+        const ur5_real t153 = -ur5_R(0.425)*t136 + t149;
+        const ur5_real t154 = -ur5_R(0.3369075105) + t146;
+        const ur5_real t155 = t150 + x17;
+        const ur5_real x20 = ur5_R(0.5)*t155;
+        const ur5_real t156 = ur5_R(1.77012693841) + t134 + x17;
+        const ur5_real x18 = c2*t136;
+        const ur5_real t157 = -x18 - s2*t151;
+        const ur5_real t158 = -c2 - s2;
+        const ur5_real t159 = (-c2 + s2)*t158;
+        const ur5_real t160 = -ur5_R(1.0) + t158*t158;
+        const ur5_real t161 = x19 + x20;
+        const ur5_real t162 = -x20 + x19;
+        const ur5_real t163 = t159*t162;
+        const ur5_real t164 = t153*t160;
+        const ur5_real t165 = -t163 + t161 + t164;
+        const ur5_real t166 = ur5_R(2.7644263025275) + t165;
+        const ur5_real x21 = c2*t147;
+        const ur5_real t167 = -x21 - ur5_R(0.016149999999999998)*t157 - s2*t154;
+        const ur5_real t168 = ur5_R(0.425)*t135 + t134;
+        const ur5_real t169 = s2*t135 + x18;
+        const ur5_real t170 = -x21 + ur5_R(0.016149999999999998)*t169 - s2*t146;
+        const ur5_real t171 = -x9 + ur5_R(0.001653980355)*s4;
+        const ur5_real t172 = -x10 - x12 + c4*t109;
+        const ur5_real t173 = -ur5_R(0.00697606230375)*s4 + t113;
+        const ur5_real t174 = -x14 + s3*x3;
+        const ur5_real t175 = -x13 - c3*x3;
+        const ur5_real t176 = c3*t171 - s3*t172;
+        const ur5_real t177 = c3*t172 + s3*t171;
+        const ur5_real t178 = ur5_R(0.425)*t175 + t173;
+        const ur5_real t179 = s2*t175 - c2*t174;
+        const ur5_real t180 = ur5_R(0.016149999999999998)*t179 - c2*t177 - s2*t176;
+        const ur5_real t181 = -c4*t108 - s4*t100;
+        const ur5_real t182 = c4*t100 - s4*t108;
+        const ur5_real t183 = c3*t181 - s3*t182;
+        const ur5_real t184 = c3*t182 + s3*t181;
+        const ur5_real t185 = -c2*t184 - s2*t183;
+        const ur5_real t186 = c4*x22;
+        const ur5_real t187 = s4*x22;
+        const ur5_real t188 = c3*t186 - s3*t187;
+        const ur5_real t189 = c3*t187 + s3*t186;
+        const ur5_real t190 = -c2*t189 - s2*t188;
+        M[0] = t166;
+        M[1] = t167;
+        M[2] = t170;
+        M[3] = t180;
+        M[4] = t185;
+        M[5] = t190;
+        M[6] = M[1];
+        M[7] = t156;
+        M[8] = t168;
+        M[9] = t178;
+        M[10] = t109;
+        M[11] = x23;
+        M[12] = M[2];
+        M[13] = M[8];
+        M[14] = t134;
+        M[15] = t173;
+        M[16] = t109;
+        M[17] = x23;
+        M[18] = M[3];
+        M[19] = M[9];
+        M[20] = M[15];
+        M[21] = t113;
+        M[22] = t109;
+        M[23] = x23;
+        M[24] = M[4];
+        M[25] = M[10];
+        M[26] = M[16];
+        M[27] = M[22];
+        M[28] = t100;
+        M[29] = ur5_R(0.0);
+        M[30] = M[5];
+        M[31] = M[11];
+        M[32] = M[17];
+        M[33] = M[23];
+        M[34] = M[29];
+        M[35] = ur5_R(0.0171364731454);
+        h[0] = t93;
+        h[1] = t89;
+        h[2] = t81;
+        h[3] = t76;
+        h[4] = t73;
+        h[5] = t70;
+        {
+            const ur5_real d0 = M[35];
+            const ur5_real r0 = ur5_R(1.0)/d0;
+            const ur5_real e1_0 = M[29];
+            const ur5_real l1_0 = e1_0*r0;
+            const ur5_real e2_0 = M[23];
+            const ur5_real l2_0 = e2_0*r0;
+            const ur5_real e3_0 = M[17];
+            const ur5_real l3_0 = e3_0*r0;
+            const ur5_real e4_0 = M[11];
+            const ur5_real l4_0 = e4_0*r0;
+            const ur5_real e5_0 = M[5];
+            const ur5_real l5_0 = e5_0*r0;
+            const ur5_real d1 = M[28] - e1_0*l1_0;
+            const ur5_real r1 = ur5_R(1.0)/d1;
+            const ur5_real e2_1 = M[22] - e1_0*l2_0;
+            const ur5_real l2_1 = e2_1*r1;
+            const ur5_real e3_1 = M[16] - e1_0*l3_0;
+            const ur5_real l3_1 = e3_1*r1;
+            const ur5_real e4_1 = M[10] - e1_0*l4_0;
+            const ur5_real l4_1 = e4_1*r1;
+            const ur5_real e5_1 = M[4] - e1_0*l5_0;
+            const ur5_real l5_1 = e5_1*r1;
+            const ur5_real d2_s1 = M[21] - e2_0*l2_0;
+            const ur5_real d2 = -e2_1*l2_1 + d2_s1;
+            const ur5_real r2 = ur5_R(1.0)/d2;
+            const ur5_real e3_2_s1 = M[15] - e2_0*l3_0;
+            const ur5_real e3_2 = -e2_1*l3_1 + e3_2_s1;
+            const ur5_real l3_2 = e3_2*r2;
+            const ur5_real e4_2_s1 = M[9] - e2_0*l4_0;
+            const ur5_real e4_2 = -e2_1*l4_1 + e4_2_s1;
+            const ur5_real l4_2 = e4_2*r2;
+            const ur5_real e5_2_s1 = M[3] - e2_0*l5_0;
+            const ur5_real e5_2 = -e2_1*l5_1 + e5_2_s1;
+            const ur5_real l5_2 = e5_2*r2;
+            const ur5_real d3_s1 = M[14] - e3_0*l3_0;
+            const ur5_real d3_s2 = -e3_1*l3_1 + d3_s1;
+            const ur5_real d3 = -e3_2*l3_2 + d3_s2;
+            const ur5_real r3 = ur5_R(1.0)/d3;
+            const ur5_real e4_3_s1 = M[8] - e3_0*l4_0;
+            const ur5_real e4_3_s2 = -e3_1*l4_1 + e4_3_s1;
+            const ur5_real e4_3 = -e3_2*l4_2 + e4_3_s2;
+            const ur5_real l4_3 = e4_3*r3;
+            const ur5_real e5_3_s1 = M[2] - e3_0*l5_0;
+            const ur5_real e5_3_s2 = -e3_1*l5_1 + e5_3_s1;
+            const ur5_real e5_3 = -e3_2*l5_2 + e5_3_s2;
+            const ur5_real l5_3 = e5_3*r3;
+            const ur5_real d4_s1 = M[7] - e4_0*l4_0;
+            const ur5_real d4_s2 = -e4_1*l4_1 + d4_s1;
+            const ur5_real d4_s3 = -e4_2*l4_2 + d4_s2;
+            const ur5_real d4 = -e4_3*l4_3 + d4_s3;
+            const ur5_real r4 = ur5_R(1.0)/d4;
+            const ur5_real e5_4_s1 = M[1] - e4_0*l5_0;
+            const ur5_real e5_4_s2 = -e4_1*l5_1 + e5_4_s1;
+            const ur5_real e5_4_s3 = -e4_2*l5_2 + e5_4_s2;
+            const ur5_real e5_4 = -e4_3*l5_3 + e5_4_s3;
+            const ur5_real l5_4 = e5_4*r4;
+            const ur5_real d5_s1 = M[0] - e5_0*l5_0;
+            const ur5_real d5_s2 = -e5_1*l5_1 + d5_s1;
+            const ur5_real d5_s3 = -e5_2*l5_2 + d5_s2;
+            const ur5_real d5_s4 = -e5_3*l5_3 + d5_s3;
+            const ur5_real d5 = -e5_4*l5_4 + d5_s4;
+            const ur5_real r5 = ur5_R(1.0)/d5;
+            const ur5_real z0 = tau[5] - h[5];
+            const ur5_real z1 = tau[4] - h[4] - l1_0*z0;
+            const ur5_real z2_s1 = tau[3] - h[3] - l2_0*z0;
+            const ur5_real z2 = -l2_1*z1 + z2_s1;
+            const ur5_real z3_s1 = tau[2] - h[2] - l3_0*z0;
+            const ur5_real z3_s2 = -l3_1*z1 + z3_s1;
+            const ur5_real z3 = -l3_2*z2 + z3_s2;
+            const ur5_real z4_s1 = tau[1] - h[1] - l4_0*z0;
+            const ur5_real z4_s2 = -l4_1*z1 + z4_s1;
+            const ur5_real z4_s3 = -l4_2*z2 + z4_s2;
+            const ur5_real z4 = -l4_3*z3 + z4_s3;
+            const ur5_real z5_s1 = tau[0] - h[0] - l5_0*z0;
+            const ur5_real z5_s2 = -l5_1*z1 + z5_s1;
+            const ur5_real z5_s3 = -l5_2*z2 + z5_s2;
+            const ur5_real z5_s4 = -l5_3*z3 + z5_s3;
+            const ur5_real z5 = -l5_4*z4 + z5_s4;
+            const ur5_real x_5 = r5*z5;
+            const ur5_real x_4 = r4*z4 - l5_4*x_5;
+            const ur5_real x_3_s1 = r3*z3 - l5_3*x_5;
+            const ur5_real x_3 = -l4_3*x_4 + x_3_s1;
+            const ur5_real x_2_s1 = r2*z2 - l5_2*x_5;
+            const ur5_real x_2_s2 = -l4_2*x_4 + x_2_s1;
+            const ur5_real x_2 = -l3_2*x_3 + x_2_s2;
+            const ur5_real x_1_s1 = r1*z1 - l5_1*x_5;
+            const ur5_real x_1_s2 = -l4_1*x_4 + x_1_s1;
+            const ur5_real x_1_s3 = -l3_1*x_3 + x_1_s2;
+            const ur5_real x_1 = -l2_1*x_2 + x_1_s3;
+            const ur5_real x_0_s1 = r0*z0 - l5_0*x_5;
+            const ur5_real x_0_s2 = -l4_0*x_4 + x_0_s1;
+            const ur5_real x_0_s3 = -l3_0*x_3 + x_0_s2;
+            const ur5_real x_0_s4 = -l2_0*x_2 + x_0_s3;
+            okS_[l] = (d0 > 0) & (d1 > 0) & (d2 > 0) & (d3 > 0) & (d4 > 0) & (d5 > 0);
+            qdd[0] = x_5;
+            qdd[1] = x_4;
+            qdd[2] = x_3;
+            qdd[3] = x_2;
+            qdd[4] = x_1;
+            qdd[5] = -l1_0*x_1 + x_0_s4;
+        }
+        qddS_[0][l] = qdd[0];
+        qddS_[1][l] = qdd[1];
+        qddS_[2][l] = qdd[2];
+        qddS_[3][l] = qdd[3];
+        qddS_[4][l] = qdd[4];
+        qddS_[5][l] = qdd[5];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qddB_[l * 6 + i] = qddS_[i][l];
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
+        int st = 0;
+        if (!(ur5_finite_(qB_ + l * 6, 6) & ur5_finite_(qdB_ + l * 6, 6) & ur5_finite_(tauB_ + l * 6, 6)))
+            st = 2;
+        else if (!okS_[l])
+            st = 1;
+        else if (!(ur5_finite_(qddB_ + l * 6, 6)))
+            st = 2;
+        if (st) {
+            for (i = 0; i < 6; ++i)
+                qddB_[l * 6 + i] = ur5_nan_();
+        }
+        statusB_[l] = st;
+    }
+    return 0;
+}
+
+/* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve, for n states in one call: state k's arrays at q + k * 6, qd + k * 6, tau + k * 6, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * ur5_forward_dynamics to rounding; status[k] is state k's return value.
+ * UR5_BATCH_LANES states at a time run as one vectorised kernel (#define UR5_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void ur5_forward_dynamics_batch(int n, const ur5_real *q, const ur5_real *qd, const ur5_real *tau, ur5_real *qdd, int *status)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    for (; s + UR5_BATCH_LANES <= n; s += UR5_BATCH_LANES)
+        if (ur5_forward_dynamics_block_(q + s * 6, qd + s * 6, tau + s * 6, qdd + s * 6, status + s))
+            for (k = s; k < s + UR5_BATCH_LANES; ++k)
+status[k] = ur5_forward_dynamics(q + k * 6, qd + k * 6, tau + k * 6, qdd + k * 6);
+    for (; s < n; ++s)
+status[s] = ur5_forward_dynamics(q + s * 6, qd + s * 6, tau + s * 6, qdd + s * 6);
 }
 
 /* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q).
@@ -1325,6 +2084,722 @@ static inline void ur5_inverse_dynamics_derivatives(const ur5_real q[6], const u
     dtau_dqd[35] = ur5_R(0.0);
 }
 
+/* ur5_inverse_dynamics_derivatives of UR5_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int ur5_inverse_dynamics_derivatives_block_(const ur5_real *qB_, const ur5_real *qdB_, const ur5_real *qddB_, ur5_real *dtau_dqB_, ur5_real *dtau_dqdB_, int *statusB_)
+{
+    int l, i;
+    ur5_real qS_[6][UR5_BATCH_LANES];
+    ur5_real qdS_[6][UR5_BATCH_LANES];
+    ur5_real qddS_[6][UR5_BATCH_LANES];
+    ur5_real dtau_dqS_[36][UR5_BATCH_LANES];
+    ur5_real dtau_dqdS_[36][UR5_BATCH_LANES];
+    int rangeS_[UR5_BATCH_LANES];
+    ur5_real aS_[5][UR5_BATCH_LANES], snS_[5][UR5_BATCH_LANES], csS_[5][UR5_BATCH_LANES];
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qS_[i][l] = qB_[l * 6 + i];
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qdS_[i][l] = qdB_[l * 6 + i];
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qddS_[i][l] = qddB_[l * 6 + i];
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const ur5_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        aS_[0][l] = q[1];
+        aS_[1][l] = q[2];
+        aS_[2][l] = q[3];
+        aS_[3][l] = q[4];
+        aS_[4][l] = q[5];
+    }
+    for (i = 0; i < 5; ++i)
+        for (l = 0; l < UR5_BATCH_LANES; ++l) {
+            ur5_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= ur5_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const ur5_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        const ur5_real qd[6] = { qdS_[0][l], qdS_[1][l], qdS_[2][l], qdS_[3][l], qdS_[4][l], qdS_[5][l] };
+        const ur5_real qdd[6] = { qddS_[0][l], qddS_[1][l], qddS_[2][l], qddS_[3][l], qddS_[4][l], qddS_[5][l] };
+        const ur5_real sn_[5] = { snS_[0][l], snS_[1][l], snS_[2][l], snS_[3][l], snS_[4][l] };
+        const ur5_real cs_[5] = { csS_[0][l], csS_[1][l], csS_[2][l], csS_[3][l], csS_[4][l] };
+        ur5_real dtau_dq[36];
+        ur5_real dtau_dqd[36];
+        (void)q;
+        const ur5_real x72 = ur5_R(0.85)*qd[1];
+        const ur5_real c2 = cs_[0];
+        const ur5_real s2 = sn_[0];
+        const ur5_real c3 = cs_[1];
+        const ur5_real x35 = ur5_R(0.425)*c3;
+        const ur5_real s3 = sn_[1];
+        const ur5_real c4 = cs_[2];
+        const ur5_real x33 = ur5_R(0.017784735)*c4;
+        const ur5_real s4 = sn_[2];
+        const ur5_real x34 = ur5_R(0.017784735)*s4;
+        const ur5_real c5 = cs_[3];
+        const ur5_real s5 = sn_[3];
+        const ur5_real c6 = cs_[4];
+        const ur5_real s6 = sn_[4];
+        const ur5_real t0 = qd[0]*qd[0];
+        const ur5_real t1 = -qd[0]*s2;
+        const ur5_real t2 = -qd[0]*c2;
+        const ur5_real t3 = qd[1]*t2 - qdd[0]*s2;
+        const ur5_real x0 = qd[1]*t1;
+        const ur5_real x1 = qdd[0]*c2;
+        const ur5_real t4 = -x0 - x1;
+        const ur5_real t5 = -ur5_R(0.016149999999999998)*x1 - ur5_R(9.81)*s2;
+        const ur5_real t6 = -ur5_R(9.81)*c2 + ur5_R(0.016149999999999998)*qdd[0]*s2;
+        const ur5_real x2 = t1*t1;
+        const ur5_real t7 = x2;
+        const ur5_real x3 = t1*t2;
+        const ur5_real t185 = ur5_R(2.0)*x3;
+        const ur5_real t8 = x3;
+        const ur5_real t9 = x0;
+        const ur5_real x4 = t2*t2;
+        const ur5_real t10 = x4;
+        const ur5_real t11 = qd[1]*t2;
+        const ur5_real t12 = qd[1]*qd[1];
+        const ur5_real t13 = -t10 - t12;
+        const ur5_real t14 = t4 + t9;
+        const ur5_real t15 = qdd[1] + t8;
+        const ur5_real t16 = -t4 + t9;
+        const ur5_real t17 = t11 + t3;
+        const ur5_real t18 = -t10 - t7;
+        const ur5_real t19 = c3*t1 + s3*t2;
+        const ur5_real t20 = c3*t2 - s3*t1;
+        const ur5_real t21 = qd[1] + qd[2];
+        const ur5_real x73 = ur5_R(0.7845)*t21;
+        const ur5_real t22 = qd[2]*t20 + c3*t3 + s3*t4;
+        const ur5_real t23 = c3*t4 - qd[2]*t19 - s3*t3;
+        const ur5_real t24 = qdd[1] + qdd[2];
+        const ur5_real x5 = ur5_R(0.425)*t13 + t5;
+        const ur5_real x6 = ur5_R(0.425)*t15 + t6;
+        const ur5_real t25 = c3*x5 + s3*x6;
+        const ur5_real t26 = c3*x6 - s3*x5;
+        const ur5_real t27 = -ur5_R(0.016149999999999998)*t0 + ur5_R(0.425)*t16;
+        const ur5_real x7 = t19*t19;
+        const ur5_real t28 = x7;
+        const ur5_real x8 = t19*t20;
+        const ur5_real t187 = ur5_R(2.0)*x8;
+        const ur5_real x54 = ur5_R(0.39225)*t187;
+        const ur5_real t29 = x8;
+        const ur5_real t30 = t19*t21;
+        const ur5_real x9 = t20*t20;
+        const ur5_real t31 = x9;
+        const ur5_real t32 = t20*t21;
+        const ur5_real x39 = ur5_R(1.1872089033495)*t32;
+        const ur5_real t33 = t21*t21;
+        const ur5_real t34 = -t31 - t33;
+        const ur5_real t35 = t23 + t30;
+        const ur5_real x12 = ur5_R(0.093)*t35;
+        const ur5_real x55 = ur5_R(0.051322656825)*t35;
+        const ur5_real t36 = t24 + t29;
+        const ur5_real t37 = -t22 + t32;
+        const ur5_real x10 = ur5_R(0.093)*t37;
+        const ur5_real t38 = -t23 + t30;
+        const ur5_real t39 = t22 + t32;
+        const ur5_real t40 = -t28 - t31;
+        const ur5_real t41 = -c4*t19 - s4*t20;
+        const ur5_real t42 = s4*t19 - c4*t20;
+        const ur5_real x60 = -ur5_R(0.2286376724595)*t42;
+        const ur5_real t43 = qd[3] + t21;
+        const ur5_real x63 = ur5_R(0.03556947)*t43;
+        const ur5_real t44 = qd[3]*t42 - c4*t22 - s4*t23;
+        const ur5_real t45 = s4*t22 - qd[3]*t41 - c4*t23;
+        const ur5_real t46 = qdd[3] + t24;
+        const ur5_real x11 = t26 + x10;
+        const ur5_real x13 = t25 + x12;
+        const ur5_real t47 = (ur5_R(0.39225)*t34 + x13)*s4 - (ur5_R(0.39225)*t36 + x11)*c4;
+        const ur5_real t48 = ur5_R(0.093)*t40 + ur5_R(0.39225)*t38 + t27;
+        const ur5_real x14 = t41*t41;
+        const ur5_real t49 = x14;
+        const ur5_real x15 = t41*t42;
+        const ur5_real t190 = ur5_R(2.0)*x15;
+        const ur5_real t50 = x15;
+        const ur5_real t51 = t41*t43;
+        const ur5_real x40 = ur5_R(0.22402883622975)*t51;
+        const ur5_real t52 = t42*t43;
+        const ur5_real t53 = t43*t43;
+        const ur5_real t54 = -t46 + t50;
+        const ur5_real x22 = ur5_R(0.017784735)*t54;
+        const ur5_real t55 = -t49 - t53;
+        const ur5_real x20 = ur5_R(0.017784735)*t55;
+        const ur5_real t56 = -t45 + t51;
+        const ur5_real t57 = t44 + t52;
+        const ur5_real t58 = -c5*t41 - s5*t43;
+        const ur5_real t59 = s5*t41 - c5*t43;
+        const ur5_real t60 = qd[4] - t42;
+        const ur5_real t61 = qd[4]*t59 - c5*t44 - s5*t46;
+        const ur5_real t62 = s5*t44 - qd[4]*t58 - c5*t46;
+        const ur5_real t63 = qdd[4] - t45;
+        const ur5_real t64 = t58*t59;
+        const ur5_real t65 = t58*t60;
+        const ur5_real t66 = t59*t60;
+        const ur5_real t67 = -c6*t58 - s6*t60;
+        const ur5_real t68 = s6*t58 - c6*t60;
+        const ur5_real t69 = qd[5] - t59;
+        const ur5_real t70 = qd[5]*t68 - c6*t61 - s6*t63;
+        const ur5_real t71 = s6*t61 - qd[5]*t67 - c6*t63;
+        const ur5_real t72 = qdd[5] - t62;
+        const ur5_real t73 = t67*t68;
+        const ur5_real t74 = t67*t69;
+        const ur5_real x16 = ur5_R(0.033822)*t74;
+        const ur5_real t75 = t68*t69;
+        const ur5_real t76 = -ur5_R(1.75501953841)*t3 - ur5_R(0.3369075105)*t15 + ur5_R(1.77012693841)*t11;
+        const ur5_real x82 = -t18 + t13;
+        const ur5_real t77 = -ur5_R(3.52514647682)*t9 + ur5_R(0.3369075105)*x82 + ur5_R(0.07159169837499998)*t0;
+        const ur5_real t78 = -ur5_R(0.59155695167475)*t22 - ur5_R(0.051322656825)*t36 + ur5_R(0.59565195167475)*t32;
+        const ur5_real x83 = -t40 + t34;
+        const ur5_real t79 = -ur5_R(1.1872089033495)*t30 - ur5_R(1.598759275)*t27 + ur5_R(0.051322656825)*x83;
+        const ur5_real t80 = -ur5_R(0.017784735)*t48 + ur5_R(0.00460883622975)*t44 + ur5_R(0.22402883622975)*t52;
+        const ur5_real t81 = ur5_R(0.033822)*t61 + ur5_R(0.253242)*t66;
+        const ur5_real t82 = -ur5_R(0.033822)*t64 + ur5_R(0.253242)*t63;
+        const ur5_real t83 = -ur5_R(0.0166855268546)*t70 + ur5_R(0.0171364731454)*t75;
+        const ur5_real t84 = ur5_R(0.0166855268546)*t73 + ur5_R(0.0171364731454)*t72;
+        const ur5_real x17 = c6*t83 + s6*x16;
+        const ur5_real t85 = -x17 + t81;
+        const ur5_real t86 = -t84 - ur5_R(0.21942)*t65;
+        const ur5_real x18 = c6*x16 - s6*t83;
+        const ur5_real t87 = t82 + x18;
+        const ur5_real x19 = c5*t85;
+        const ur5_real t88 = -x19 + s5*t86 + t80;
+        const ur5_real t89 = -t87 - ur5_R(0.21942)*t51;
+        const ur5_real x21 = s4*x20;
+        const ur5_real t90 = -x21 + c4*x22;
+        const ur5_real x23 = c4*x20;
+        const ur5_real x24 = s4*x22;
+        const ur5_real t91 = x23 + x24;
+        const ur5_real x25 = c4*t88 - s4*t89;
+        const ur5_real t92 = -x25 - ur5_R(0.093)*t91 + t78;
+        const ur5_real x26 = c4*t89;
+        const ur5_real x27 = s4*t88;
+        const ur5_real t93 = -x26 - x27 + ur5_R(0.093)*t90 + ur5_R(0.00697606230375)*t57 + t79;
+        const ur5_real t94 = ur5_R(1.598759275)*t34 + t90;
+        const ur5_real t95 = ur5_R(1.598759275)*t36 + t91;
+        const ur5_real t96 = -ur5_R(0.017784735)*t57 + ur5_R(1.598759275)*t38;
+        const ur5_real x28 = c3*t94 - s3*t95;
+        const ur5_real t97 = x28;
+        const ur5_real x29 = c3*t95 + s3*t94;
+        const ur5_real t98 = x29;
+        const ur5_real x30 = c3*t92 - s3*t93;
+        const ur5_real t99 = t76 + x30;
+        const ur5_real x31 = c3*t93 + s3*t92;
+        const ur5_real t100 = -ur5_R(0.425)*t96 + t77 + x31;
+        const ur5_real t101 = ur5_R(4.4329225)*t13 + t97;
+        const ur5_real t102 = ur5_R(4.4329225)*t15 + t98;
+        const ur5_real t103 = c2*s3 + c3*s2;
+        const ur5_real t104 = c2*c3 - s2*s3;
+        const ur5_real t105 = -c4*t103 - s4*t104;
+        const ur5_real t106 = s4*t103 - c4*t104;
+        const ur5_real t107 = -c5*t105;
+        const ur5_real t108 = s5*t105;
+        const ur5_real t109 = s6*t106 - c6*t107;
+        const ur5_real t110 = c6*t106 + s6*t107;
+        const ur5_real t111 = c6*s5;
+        const ur5_real t112 = -s5*s6;
+        const ur5_real t113 = -qd[1]*c2;
+        const ur5_real t114 = qd[1]*s2;
+        const ur5_real t115 = -ur5_R(2.0)*s2*t1;
+        const ur5_real t116 = -c2*t1 - s2*t2;
+        const ur5_real t117 = -ur5_R(2.0)*c2*t2;
+        const ur5_real t118 = -t115 - t117;
+        const ur5_real t119 = c3*t113 + s3*t114 - qd[2]*t104;
+        const ur5_real t120 = qd[2]*t103 + c3*t114 - s3*t113;
+        const ur5_real t121 = -ur5_R(0.032299999999999995)*qd[0] - ur5_R(0.85)*t114;
+        const ur5_real t122 = -ur5_R(2.0)*t103*t19;
+        const ur5_real t123 = -t103*t20 - t104*t19;
+        const ur5_real t124 = -t103*t21;
+        const ur5_real t125 = -ur5_R(2.0)*t104*t20;
+        const ur5_real t126 = -t104*t21;
+        const ur5_real t127 = -t120 + t124;
+        const ur5_real t128 = -t122 - t125;
+        const ur5_real t129 = -qd[3]*t106 - c4*t119 - s4*t120;
+        const ur5_real t130 = qd[3]*t105 + s4*t119 - c4*t120;
+        const ur5_real t131 = ur5_R(0.093)*t128 + ur5_R(0.39225)*t127 + t121;
+        const ur5_real t132 = -ur5_R(2.0)*t105*t41;
+        const ur5_real t133 = -t105*t42 - t106*t41;
+        const ur5_real t134 = -t105*t43;
+        const ur5_real t135 = -t106*t43;
+        const ur5_real t136 = t129 + t135;
+        const ur5_real t137 = -qd[4]*t108 - c5*t129;
+        const ur5_real t138 = qd[4]*t107 + s5*t129;
+        const ur5_real t139 = -t107*t59 - t108*t58;
+        const ur5_real t140 = t106*t58 - t107*t60;
+        const ur5_real t141 = t106*t59 - t108*t60;
+        const ur5_real t142 = s6*t130 - qd[5]*t110 - c6*t137;
+        const ur5_real t143 = -t109*t68 - t110*t67;
+        const ur5_real t144 = t108*t67 - t109*t69;
+        const ur5_real x32 = ur5_R(0.033822)*t144;
+        const ur5_real t145 = t108*t68 - t110*t69;
+        const ur5_real t146 = -ur5_R(0.3369075105)*t116 + ur5_R(0.0151074)*t113;
+        const ur5_real x84 = t117 + t118;
+        const ur5_real t147 = -ur5_R(0.3369075105)*x84 + ur5_R(3.52514647682)*t114 + ur5_R(0.14318339674999997)*qd[0];
+        const ur5_real t148 = -ur5_R(0.59155695167475)*t119 - ur5_R(0.051322656825)*t123 + ur5_R(0.59565195167475)*t126;
+        const ur5_real x85 = t125 + t128;
+        const ur5_real t149 = -ur5_R(1.1872089033495)*t124 - ur5_R(0.051322656825)*x85 - ur5_R(1.598759275)*t121;
+        const ur5_real t150 = -ur5_R(0.017784735)*t131 + ur5_R(0.00460883622975)*t129 + ur5_R(0.22402883622975)*t135;
+        const ur5_real t151 = ur5_R(0.033822)*t137 + ur5_R(0.253242)*t141;
+        const ur5_real t152 = -ur5_R(0.253242)*t130 - ur5_R(0.033822)*t139;
+        const ur5_real t153 = -ur5_R(0.0166855268546)*t142 + ur5_R(0.0171364731454)*t145;
+        const ur5_real t154 = -ur5_R(0.0171364731454)*t138 + ur5_R(0.0166855268546)*t143;
+        const ur5_real t155 = -c6*t153 - s6*x32 + t151;
+        const ur5_real t156 = -t154 - ur5_R(0.21942)*t140;
+        const ur5_real t157 = c6*x32 - s6*t153 + t152;
+        const ur5_real t158 = s5*t156 - c5*t155 + t150;
+        const ur5_real t159 = -t157 - ur5_R(0.21942)*t134;
+        const ur5_real t160 = t132*x34 + t133*x33;
+        const ur5_real t161 = t133*x34 - t132*x33;
+        const ur5_real t162 = -ur5_R(0.093)*t161 + s4*t159 - c4*t158 + t148;
+        const ur5_real t163 = ur5_R(0.093)*t160 + ur5_R(0.00697606230375)*t136 - c4*t159 - s4*t158 + t149;
+        const ur5_real t164 = -ur5_R(1.598759275)*t125 + t160;
+        const ur5_real t165 = ur5_R(1.598759275)*t123 + t161;
+        const ur5_real t166 = -ur5_R(0.017784735)*t136 + ur5_R(1.598759275)*t127;
+        const ur5_real t167 = c3*t164 - s3*t165;
+        const ur5_real t168 = c3*t165 + s3*t164;
+        const ur5_real t169 = c3*t162 - s3*t163 + t146;
+        const ur5_real t170 = -ur5_R(0.425)*t166 + c3*t163 + s3*t162 + t147;
+        const ur5_real t171 = -ur5_R(4.4329225)*t117 + t167;
+        const ur5_real t172 = ur5_R(4.4329225)*t116 + t168;
+        const ur5_real t173 = s2*t172 - c2*t171;
+        const ur5_real t174 = ur5_R(0.016149999999999998)*t173 - c2*t170 - s2*t169;
+        const ur5_real t175 = -t117*x35 + ur5_R(0.425)*s3*t116;
+        const ur5_real t176 = t116*x35 + ur5_R(0.425)*s3*t117;
+        const ur5_real t177 = t120 + t124;
+        const ur5_real t178 = -t119 + t126;
+        const ur5_real t179 = -(-ur5_R(0.39225)*t125 + ur5_R(0.093)*t177 + t175)*c4 - (ur5_R(0.093)*t178 + ur5_R(0.39225)*t123 + t176)*s4;
+        const ur5_real t180 = ur5_R(1.598759275)*t176 + ur5_R(0.051322656825)*t178 + ur5_R(0.59155695167475)*t123;
+        const ur5_real t181 = -ur5_R(0.00460883622975)*t133 + ur5_R(0.017784735)*t179;
+        const ur5_real t182 = -c5*t156 - s5*t155 + t181;
+        const ur5_real t183 = ur5_R(0.39225)*t161 + t180 + t182;
+        const ur5_real t184 = ur5_R(0.425)*t168 + ur5_R(1.75501953841)*t116 + t183;
+        const ur5_real t186 = -x2 + x4;
+        const ur5_real t188 = -x7 + x9;
+        const ur5_real t189 = ur5_R(0.425)*t17 + ur5_R(0.39225)*t39;
+        const ur5_real t191 = t42*t42 - x14;
+        const ur5_real x56 = ur5_R(0.00460883622975)*t191;
+        const ur5_real x36 = c5*t42;
+        const ur5_real t192 = -x36;
+        const ur5_real x37 = s5*t42;
+        const ur5_real t193 = x37;
+        const ur5_real t194 = qd[4]*t193 - c5*t45;
+        const ur5_real t195 = s5*t45 - qd[4]*t192;
+        const ur5_real t196 = t192*t59 + t193*t58;
+        const ur5_real t197 = t192*t60 + t41*t58;
+        const ur5_real t198 = t193*t60 + t41*t59;
+        const ur5_real x38 = s6*t41;
+        const ur5_real t199 = -x38 - c6*t192;
+        const ur5_real t200 = s6*t192 - c6*t41;
+        const ur5_real t201 = qd[5]*t200 - c6*t194 - s6*t44;
+        const ur5_real t202 = t199*t68 + t200*t67;
+        const ur5_real t203 = t199*t69 - t193*t67;
+        const ur5_real x42 = ur5_R(0.033822)*t203;
+        const ur5_real t204 = t200*t69 - t193*t68;
+        const ur5_real t205 = -ur5_R(1.77012693841)*t9 - ur5_R(1.75501953841)*t4 - ur5_R(0.3369075105)*t186;
+        const ur5_real t206 = -ur5_R(3.52514647682)*t11 + ur5_R(0.3369075105)*t185;
+        const ur5_real t207 = -ur5_R(0.59565195167475)*t30 - ur5_R(0.59155695167475)*t23 - ur5_R(0.051322656825)*t188;
+        const ur5_real t208 = -x39 - ur5_R(0.679472691875)*t17 + ur5_R(0.051322656825)*t187;
+        const ur5_real x41 = -ur5_R(0.00460883622975)*t45 + x40;
+        const ur5_real t209 = -x41 - ur5_R(0.017784735)*t189;
+        const ur5_real t210 = ur5_R(0.033822)*t194 + ur5_R(0.253242)*t198;
+        const ur5_real t211 = -ur5_R(0.033822)*t196 + ur5_R(0.253242)*t44;
+        const ur5_real t212 = -ur5_R(0.0166855268546)*t201 + ur5_R(0.0171364731454)*t204;
+        const ur5_real t213 = -ur5_R(0.0171364731454)*t195 + ur5_R(0.0166855268546)*t202;
+        const ur5_real t214 = -c6*t212 - s6*x42 + t210;
+        const ur5_real t215 = -t213 - ur5_R(0.21942)*t197;
+        const ur5_real t216 = c6*x42 - s6*t212 + t211;
+        const ur5_real x43 = s5*t215 - c5*t214;
+        const ur5_real t217 = t209 + x43;
+        const ur5_real t218 = -t216 - ur5_R(0.21942)*t52;
+        const ur5_real x44 = t190*x34 + t191*x33;
+        const ur5_real t219 = x44;
+        const ur5_real x45 = t190*x33 - t191*x34;
+        const ur5_real t220 = -x45;
+        const ur5_real x58 = ur5_R(0.39225)*t220;
+        const ur5_real x46 = -t207 + ur5_R(0.093)*t220 - s4*t218;
+        const ur5_real t221 = -x46 - c4*t217;
+        const ur5_real x47 = ur5_R(0.00697606230375)*t56 + c4*t218;
+        const ur5_real x48 = -ur5_R(0.093)*t219 + x47;
+        const ur5_real t222 = -x48 - s4*t217 + t208;
+        const ur5_real t223 = ur5_R(1.598759275)*t187 + t219;
+        const ur5_real t224 = ur5_R(1.598759275)*t188 + t220;
+        const ur5_real t225 = ur5_R(0.017784735)*t56 + ur5_R(1.598759275)*t39;
+        const ur5_real x51 = -ur5_R(0.425)*t225;
+        const ur5_real x49 = s3*t224;
+        const ur5_real t226 = -x49 + c3*t223;
+        const ur5_real x50 = c3*t224 + s3*t223;
+        const ur5_real t227 = x50;
+        const ur5_real t228 = c3*t221 - s3*t222 + t205;
+        const ur5_real t229 = c3*t222 + s3*t221 + t206 + x51;
+        const ur5_real t230 = ur5_R(4.4329225)*t185 + t226;
+        const ur5_real t231 = ur5_R(4.4329225)*t186 + t227;
+        const ur5_real t232 = c2*t102 + s2*t101 + s2*t231 - c2*t230;
+        const ur5_real t233 = ur5_R(0.016149999999999998)*t232 + s2*t100 - c2*t229 - c2*t99 - s2*t228;
+        const ur5_real x52 = -t5 + ur5_R(0.425)*t186;
+        const ur5_real x53 = ur5_R(0.425)*t185 + t6;
+        const ur5_real t234 = c3*x53 + s3*x52;
+        const ur5_real t235 = c3*x52 - s3*x53;
+        const ur5_real t236 = -(-x12 + ur5_R(0.39225)*t188 + t235)*s4 - (t234 + x10 + x54)*c4;
+        const ur5_real t237 = -ur5_R(0.3369075105)*t14 - ur5_R(4.4329225)*t5 + ur5_R(1.75501953841)*t186;
+        const ur5_real t238 = -x55 + ur5_R(1.598759275)*t235 + ur5_R(0.59155695167475)*t188;
+        const ur5_real t239 = -x56 + ur5_R(0.017784735)*t236;
+        const ur5_real x57 = c5*t215 + s5*t214;
+        const ur5_real t240 = -x57 + t239;
+        const ur5_real t241 = t238 + t240 + x58;
+        const ur5_real t242 = ur5_R(0.425)*t227 + t237 + t241;
+        const ur5_real t243 = ur5_R(0.85)*t1 + ur5_R(0.7845)*t19;
+        const ur5_real t244 = -x36 - qd[4]*c5;
+        const ur5_real t245 = qd[4]*s5 + x37;
+        const ur5_real t246 = -c5*t58 - s5*t59;
+        const ur5_real t247 = -s5*t60;
+        const ur5_real t248 = -c5*t60;
+        const ur5_real t249 = -x38 + qd[5]*t112 - c6*t244;
+        const ur5_real t250 = t111*t68 + t112*t67;
+        const ur5_real t251 = c5*t67 + t111*t69;
+        const ur5_real x61 = ur5_R(0.033822)*t251;
+        const ur5_real t252 = c5*t68 + t112*t69;
+        const ur5_real t253 = -ur5_R(3.52514647682)*t1 - ur5_R(0.673815021)*qd[1];
+        const ur5_real x59 = ur5_R(0.10264531365)*t21 + ur5_R(1.1872089033495)*t19;
+        const ur5_real t254 = -x59 - ur5_R(1.35894538375)*t1;
+        const ur5_real t255 = -x60 - ur5_R(0.017784735)*t243;
+        const ur5_real t256 = ur5_R(0.033822)*t244 + ur5_R(0.253242)*t248;
+        const ur5_real t257 = -ur5_R(0.033822)*t246 + ur5_R(0.253242)*t41;
+        const ur5_real t258 = -ur5_R(0.0166855268546)*t249 + ur5_R(0.0171364731454)*t252;
+        const ur5_real t259 = -ur5_R(0.0171364731454)*t245 + ur5_R(0.0166855268546)*t250;
+        const ur5_real t260 = -c6*t258 - s6*x61 + t256;
+        const ur5_real t261 = -t259 - ur5_R(0.21942)*t247;
+        const ur5_real t262 = c6*x61 - s6*t258 + t257;
+        const ur5_real x62 = s5*t261 - c5*t260;
+        const ur5_real t263 = t255 + x62;
+        const ur5_real t264 = -t262 - ur5_R(0.21942)*t41;
+        const ur5_real t265 = s4*x63;
+        const ur5_real t266 = -c4*x63;
+        const ur5_real x75 = ur5_R(0.39225)*t266;
+        const ur5_real x64 = ur5_R(0.093)*t266 - s4*t264;
+        const ur5_real x65 = -ur5_R(0.004095)*t20 + x64;
+        const ur5_real t267 = -x65 - c4*t263;
+        const ur5_real x66 = c4*t264;
+        const ur5_real x67 = -x66 + ur5_R(0.093)*t265 + ur5_R(0.0139521246075)*t42;
+        const ur5_real t268 = -s4*t263 + t254 + x67;
+        const ur5_real t269 = -ur5_R(3.19751855)*t21 + t265;
+        const ur5_real t270 = -ur5_R(0.03556947)*t42 + ur5_R(3.19751855)*t19;
+        const ur5_real x70 = -ur5_R(0.425)*t270;
+        const ur5_real x68 = -s3*t266;
+        const ur5_real t271 = c3*t269 + x68;
+        const ur5_real x69 = c3*t266;
+        const ur5_real t272 = s3*t269 + x69;
+        const ur5_real x76 = ur5_R(0.425)*t272;
+        const ur5_real t273 = ur5_R(0.0151074)*t2 + c3*t267 - s3*t268;
+        const ur5_real t274 = c3*t268 + s3*t267 + t253 + x70;
+        const ur5_real t275 = -ur5_R(8.865845)*qd[1] + t271;
+        const ur5_real x71 = -s2*t272;
+        const ur5_real t276 = -x71 - c2*t275;
+        const ur5_real t277 = ur5_R(0.016149999999999998)*t276 - c2*t274 - s2*t273;
+        const ur5_real t278 = -c3*x72;
+        const ur5_real t279 = s3*x72;
+        const ur5_real t280 = -(-x73 + t278)*c4 - s4*t279;
+        const ur5_real x74 = c5*t261 + s5*t260;
+        const ur5_real t281 = -x74 + ur5_R(0.017784735)*t280;
+        const ur5_real t282 = ur5_R(1.598759275)*t279 + t281 + x75;
+        const ur5_real t283 = t282 + x76;
+        const ur5_real t284 = -x39 + ur5_R(0.051322656825)*t187;
+        const ur5_real t285 = -x41 - ur5_R(0.00697606230375)*t39;
+        const ur5_real t286 = t285 + x43;
+        const ur5_real t287 = -x46 - c4*t286;
+        const ur5_real t288 = -x48 - s4*t286 + t284;
+        const ur5_real t289 = -x29 - x49 + c3*t223;
+        const ur5_real t290 = x28 + x50;
+        const ur5_real t291 = -x31 + c3*t287 - s3*t288;
+        const ur5_real t292 = c3*t288 + s3*t287 + x30 + x51;
+        const ur5_real t293 = s2*t290 - c2*t289;
+        const ur5_real t294 = ur5_R(0.016149999999999998)*t293 - c2*t292 - s2*t291;
+        const ur5_real t295 = -(-x13 + ur5_R(0.39225)*t188)*s4 - (x11 + x54)*c4;
+        const ur5_real t296 = -x55 - ur5_R(1.598759275)*t25 + ur5_R(0.59155695167475)*t188;
+        const ur5_real t297 = -x56 + ur5_R(0.017784735)*t295;
+        const ur5_real t298 = -x57 + t297;
+        const ur5_real t299 = t296 + t298 + x58;
+        const ur5_real t300 = ur5_R(0.425)*t290 + t299;
+        const ur5_real t301 = -x59;
+        const ur5_real t302 = -x60 - ur5_R(0.0139521246075)*t19;
+        const ur5_real t303 = t302 + x62;
+        const ur5_real t304 = -x65 - c4*t303;
+        const ur5_real t305 = -s4*t303 + t301 + x67;
+        const ur5_real t306 = c3*t304 - s3*t305;
+        const ur5_real t307 = c3*t305 + s3*t304 + x70;
+        const ur5_real t308 = -x71 - c2*t271;
+        const ur5_real t309 = ur5_R(0.016149999999999998)*t308 - c2*t307 - s2*t306;
+        const ur5_real t310 = c4*x73;
+        const ur5_real t311 = -x74 + ur5_R(0.017784735)*t310;
+        const ur5_real t312 = t311 + x75;
+        const ur5_real t313 = t312 + x76;
+        const ur5_real t314 = -x40 + ur5_R(0.00460883622975)*t45;
+        const ur5_real t315 = t314 + x43;
+        const ur5_real t316 = -x23 - x24 + x44;
+        const ur5_real t317 = -x21 - x45 + t54*x33;
+        const ur5_real t318 = -ur5_R(0.093)*t317 + s4*t218 - c4*t315 + x26 + x27;
+        const ur5_real t319 = -x25 - x47 + ur5_R(0.093)*t316 - s4*t315;
+        const ur5_real t320 = c3*t316 - s3*t317;
+        const ur5_real t321 = c3*t317 + s3*t316;
+        const ur5_real t322 = c3*t318 - s3*t319;
+        const ur5_real t323 = -ur5_R(0.007558512375)*t56 + c3*t319 + s3*t318;
+        const ur5_real t324 = s2*t321 - c2*t320;
+        const ur5_real t325 = ur5_R(0.016149999999999998)*t324 - c2*t323 - s2*t322;
+        const ur5_real t326 = -x56 + ur5_R(0.017784735)*t47;
+        const ur5_real t327 = -x57 + t326;
+        const ur5_real t328 = ur5_R(0.39225)*t317 + t327;
+        const ur5_real t329 = ur5_R(0.425)*t321 + t328;
+        const ur5_real t330 = ur5_R(0.2286376724595)*t42 + x62;
+        const ur5_real t331 = -x64 - c4*t330;
+        const ur5_real t332 = -x66 + ur5_R(0.093)*t265 + ur5_R(0.0139521246075)*t42 - s4*t330;
+        const ur5_real t333 = c3*t265 + x68;
+        const ur5_real t334 = s3*t265 + x69;
+        const ur5_real t335 = c3*t331 - s3*t332;
+        const ur5_real t336 = ur5_R(0.01511702475)*t42 + c3*t332 + s3*t331;
+        const ur5_real t337 = s2*t334 - c2*t333;
+        const ur5_real t338 = ur5_R(0.016149999999999998)*t337 - c2*t336 - s2*t335;
+        const ur5_real t339 = -x74;
+        const ur5_real t340 = t339 + x75;
+        const ur5_real t341 = ur5_R(0.425)*t334 + t340;
+        const ur5_real t342 = t59*t59 - t58*t58;
+        const ur5_real x77 = c6*t59;
+        const ur5_real t343 = -x77;
+        const ur5_real t344 = s6*t59;
+        const ur5_real t345 = qd[5]*t344 - c6*t62;
+        const ur5_real t346 = t343*t68 + t344*t67;
+        const ur5_real t347 = t343*t69 + t58*t67;
+        const ur5_real t348 = t344*t69 + t58*t68;
+        const ur5_real t349 = -ur5_R(0.253242)*t65 + ur5_R(0.033822)*t62;
+        const ur5_real t350 = -ur5_R(0.0166855268546)*t345 + ur5_R(0.0171364731454)*t348;
+        const ur5_real t351 = ur5_R(0.0166855268546)*t346 + ur5_R(0.0171364731454)*t61;
+        const ur5_real t352 = -c6*t350 - ur5_R(0.033822)*s6*t347 + t349;
+        const ur5_real t353 = -t351 - ur5_R(0.21942)*t66;
+        const ur5_real x86 = -t342 + c6*t347;
+        const ur5_real t354 = ur5_R(0.033822)*x86 - s6*t350;
+        const ur5_real t355 = c5*t86 + s5*t353 + s5*t85 - c5*t352;
+        const ur5_real t356 = -c4*t355 - s4*t354;
+        const ur5_real t357 = c4*t354 - s4*t355;
+        const ur5_real t358 = c3*t356 - s3*t357;
+        const ur5_real t359 = c3*t357 + s3*t356;
+        const ur5_real t360 = -c2*t359 - s2*t358;
+        const ur5_real t361 = -x19 + s5*t86 - c5*t353 - s5*t352;
+        const ur5_real t362 = -x77 - qd[5]*c6;
+        const ur5_real x78 = c6*t67;
+        const ur5_real x79 = s6*t68;
+        const ur5_real t363 = -x78 - x79;
+        const ur5_real t364 = -s6*t69;
+        const ur5_real x80 = ur5_R(0.033822)*t364;
+        const ur5_real t365 = -c6*t69;
+        const ur5_real t366 = -ur5_R(0.0166855268546)*t362 + ur5_R(0.0171364731454)*t365;
+        const ur5_real t367 = ur5_R(0.0166855268546)*t363 + ur5_R(0.0171364731454)*t58;
+        const ur5_real t368 = ur5_R(0.287064)*t59 - c6*t366 - s6*x80;
+        const ur5_real t369 = -t367 - ur5_R(0.21942)*t58;
+        const ur5_real t370 = c6*x80 - s6*t366;
+        const ur5_real t371 = s5*t369 - c5*t368;
+        const ur5_real t372 = -c4*t371 - s4*t370;
+        const ur5_real t373 = c4*t370 - s4*t371;
+        const ur5_real t374 = c3*t372 - s3*t373;
+        const ur5_real t375 = c3*t373 + s3*t372;
+        const ur5_real t376 = -c2*t375 - s2*t374;
+        const ur5_real t377 = -c5*t369 - s5*t368;
+        const ur5_real t378 = t68*t68 - t67*t67;
+        const ur5_real x81 = ur5_R(0.0166855268546)*t378;
+        const ur5_real t379 = -ur5_R(0.0171364731454)*t74 - ur5_R(0.0166855268546)*t71;
+        const ur5_real t380 = -x18 - c6*t379 - ur5_R(0.033822)*s6*t75;
+        const ur5_real t381 = -x17 - s6*t379 + ur5_R(0.033822)*c6*t75;
+        const ur5_real t382 = -c5*t380 - s5*x81;
+        const ur5_real t383 = -c4*t382 - s4*t381;
+        const ur5_real t384 = c4*t381 - s4*t382;
+        const ur5_real t385 = c3*t383 - s3*t384;
+        const ur5_real t386 = c3*t384 + s3*t383;
+        const ur5_real t387 = -c2*t386 - s2*t385;
+        const ur5_real t388 = c5*x81 - s5*t380;
+        const ur5_real t389 = -ur5_R(0.0004509462908)*c6*t68 - ur5_R(0.033822)*s6*t67;
+        const ur5_real t390 = -ur5_R(0.0004509462908)*x79 + ur5_R(0.033822)*x78;
+        const ur5_real t391 = -c5*t389;
+        const ur5_real t392 = -c4*t391 - s4*t390;
+        const ur5_real t393 = c4*t390 - s4*t391;
+        const ur5_real t394 = c3*t392 - s3*t393;
+        const ur5_real t395 = c3*t393 + s3*t392;
+        const ur5_real t396 = -c2*t395 - s2*t394;
+        const ur5_real t397 = -s5*t389;
+        dtau_dq[0] = ur5_R(0.0);
+        dtau_dq[1] = t233;
+        dtau_dq[2] = t294;
+        dtau_dq[3] = t325;
+        dtau_dq[4] = t360;
+        dtau_dq[5] = t387;
+        dtau_dq[6] = ur5_R(0.0);
+        dtau_dq[7] = t242;
+        dtau_dq[8] = t300;
+        dtau_dq[9] = t329;
+        dtau_dq[10] = t361;
+        dtau_dq[11] = t388;
+        dtau_dq[12] = ur5_R(0.0);
+        dtau_dq[13] = t241;
+        dtau_dq[14] = t299;
+        dtau_dq[15] = t328;
+        dtau_dq[16] = t361;
+        dtau_dq[17] = t388;
+        dtau_dq[18] = ur5_R(0.0);
+        dtau_dq[19] = t240;
+        dtau_dq[20] = t298;
+        dtau_dq[21] = t327;
+        dtau_dq[22] = t361;
+        dtau_dq[23] = t388;
+        dtau_dq[24] = ur5_R(0.0);
+        dtau_dq[25] = t216;
+        dtau_dq[26] = t216;
+        dtau_dq[27] = t216;
+        dtau_dq[28] = t354;
+        dtau_dq[29] = t381;
+        dtau_dq[30] = ur5_R(0.0);
+        dtau_dq[31] = t213;
+        dtau_dq[32] = t213;
+        dtau_dq[33] = t213;
+        dtau_dq[34] = t351;
+        dtau_dq[35] = x81;
+        dtau_dqd[0] = t174;
+        dtau_dqd[1] = t277;
+        dtau_dqd[2] = t309;
+        dtau_dqd[3] = t338;
+        dtau_dqd[4] = t376;
+        dtau_dqd[5] = t396;
+        dtau_dqd[6] = t184;
+        dtau_dqd[7] = t283;
+        dtau_dqd[8] = t313;
+        dtau_dqd[9] = t341;
+        dtau_dqd[10] = t377;
+        dtau_dqd[11] = t397;
+        dtau_dqd[12] = t183;
+        dtau_dqd[13] = t282;
+        dtau_dqd[14] = t312;
+        dtau_dqd[15] = t340;
+        dtau_dqd[16] = t377;
+        dtau_dqd[17] = t397;
+        dtau_dqd[18] = t182;
+        dtau_dqd[19] = t281;
+        dtau_dqd[20] = t311;
+        dtau_dqd[21] = t339;
+        dtau_dqd[22] = t377;
+        dtau_dqd[23] = t397;
+        dtau_dqd[24] = t157;
+        dtau_dqd[25] = t262;
+        dtau_dqd[26] = t262;
+        dtau_dqd[27] = t262;
+        dtau_dqd[28] = t370;
+        dtau_dqd[29] = t390;
+        dtau_dqd[30] = t154;
+        dtau_dqd[31] = t259;
+        dtau_dqd[32] = t259;
+        dtau_dqd[33] = t259;
+        dtau_dqd[34] = t367;
+        dtau_dqd[35] = ur5_R(0.0);
+        dtau_dqS_[0][l] = dtau_dq[0];
+        dtau_dqS_[1][l] = dtau_dq[1];
+        dtau_dqS_[2][l] = dtau_dq[2];
+        dtau_dqS_[3][l] = dtau_dq[3];
+        dtau_dqS_[4][l] = dtau_dq[4];
+        dtau_dqS_[5][l] = dtau_dq[5];
+        dtau_dqS_[6][l] = dtau_dq[6];
+        dtau_dqS_[7][l] = dtau_dq[7];
+        dtau_dqS_[8][l] = dtau_dq[8];
+        dtau_dqS_[9][l] = dtau_dq[9];
+        dtau_dqS_[10][l] = dtau_dq[10];
+        dtau_dqS_[11][l] = dtau_dq[11];
+        dtau_dqS_[12][l] = dtau_dq[12];
+        dtau_dqS_[13][l] = dtau_dq[13];
+        dtau_dqS_[14][l] = dtau_dq[14];
+        dtau_dqS_[15][l] = dtau_dq[15];
+        dtau_dqS_[16][l] = dtau_dq[16];
+        dtau_dqS_[17][l] = dtau_dq[17];
+        dtau_dqS_[18][l] = dtau_dq[18];
+        dtau_dqS_[19][l] = dtau_dq[19];
+        dtau_dqS_[20][l] = dtau_dq[20];
+        dtau_dqS_[21][l] = dtau_dq[21];
+        dtau_dqS_[22][l] = dtau_dq[22];
+        dtau_dqS_[23][l] = dtau_dq[23];
+        dtau_dqS_[24][l] = dtau_dq[24];
+        dtau_dqS_[25][l] = dtau_dq[25];
+        dtau_dqS_[26][l] = dtau_dq[26];
+        dtau_dqS_[27][l] = dtau_dq[27];
+        dtau_dqS_[28][l] = dtau_dq[28];
+        dtau_dqS_[29][l] = dtau_dq[29];
+        dtau_dqS_[30][l] = dtau_dq[30];
+        dtau_dqS_[31][l] = dtau_dq[31];
+        dtau_dqS_[32][l] = dtau_dq[32];
+        dtau_dqS_[33][l] = dtau_dq[33];
+        dtau_dqS_[34][l] = dtau_dq[34];
+        dtau_dqS_[35][l] = dtau_dq[35];
+        dtau_dqdS_[0][l] = dtau_dqd[0];
+        dtau_dqdS_[1][l] = dtau_dqd[1];
+        dtau_dqdS_[2][l] = dtau_dqd[2];
+        dtau_dqdS_[3][l] = dtau_dqd[3];
+        dtau_dqdS_[4][l] = dtau_dqd[4];
+        dtau_dqdS_[5][l] = dtau_dqd[5];
+        dtau_dqdS_[6][l] = dtau_dqd[6];
+        dtau_dqdS_[7][l] = dtau_dqd[7];
+        dtau_dqdS_[8][l] = dtau_dqd[8];
+        dtau_dqdS_[9][l] = dtau_dqd[9];
+        dtau_dqdS_[10][l] = dtau_dqd[10];
+        dtau_dqdS_[11][l] = dtau_dqd[11];
+        dtau_dqdS_[12][l] = dtau_dqd[12];
+        dtau_dqdS_[13][l] = dtau_dqd[13];
+        dtau_dqdS_[14][l] = dtau_dqd[14];
+        dtau_dqdS_[15][l] = dtau_dqd[15];
+        dtau_dqdS_[16][l] = dtau_dqd[16];
+        dtau_dqdS_[17][l] = dtau_dqd[17];
+        dtau_dqdS_[18][l] = dtau_dqd[18];
+        dtau_dqdS_[19][l] = dtau_dqd[19];
+        dtau_dqdS_[20][l] = dtau_dqd[20];
+        dtau_dqdS_[21][l] = dtau_dqd[21];
+        dtau_dqdS_[22][l] = dtau_dqd[22];
+        dtau_dqdS_[23][l] = dtau_dqd[23];
+        dtau_dqdS_[24][l] = dtau_dqd[24];
+        dtau_dqdS_[25][l] = dtau_dqd[25];
+        dtau_dqdS_[26][l] = dtau_dqd[26];
+        dtau_dqdS_[27][l] = dtau_dqd[27];
+        dtau_dqdS_[28][l] = dtau_dqd[28];
+        dtau_dqdS_[29][l] = dtau_dqd[29];
+        dtau_dqdS_[30][l] = dtau_dqd[30];
+        dtau_dqdS_[31][l] = dtau_dqd[31];
+        dtau_dqdS_[32][l] = dtau_dqd[32];
+        dtau_dqdS_[33][l] = dtau_dqd[33];
+        dtau_dqdS_[34][l] = dtau_dqd[34];
+        dtau_dqdS_[35][l] = dtau_dqd[35];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        for (i = 0; i < 36; ++i)
+            dtau_dqB_[l * 36 + i] = dtau_dqS_[i][l];
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        for (i = 0; i < 36; ++i)
+            dtau_dqdB_[l * 36 + i] = dtau_dqdS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q), for n states in one call: state k's arrays at q + k * 6, qd + k * 6, qdd + k * 6, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * ur5_inverse_dynamics_derivatives to rounding.
+ * UR5_BATCH_LANES states at a time run as one vectorised kernel (#define UR5_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void ur5_inverse_dynamics_derivatives_batch(int n, const ur5_real *q, const ur5_real *qd, const ur5_real *qdd, ur5_real *dtau_dq, ur5_real *dtau_dqd)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[UR5_BATCH_LANES];
+    for (; s + UR5_BATCH_LANES <= n; s += UR5_BATCH_LANES)
+        if (ur5_inverse_dynamics_derivatives_block_(q + s * 6, qd + s * 6, qdd + s * 6, dtau_dq + s * 36, dtau_dqd + s * 36, status))
+            for (k = s; k < s + UR5_BATCH_LANES; ++k)
+ur5_inverse_dynamics_derivatives(q + k * 6, qd + k * 6, qdd + k * 6, dtau_dq + k * 36, dtau_dqd + k * 36);
+    for (; s < n; ++s)
+ur5_inverse_dynamics_derivatives(q + s * 6, qd + s * 6, qdd + s * 6, dtau_dq + s * 36, dtau_dqd + s * 36);
+}
+
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
  * (6.115) differentiated; 1575 mul, 1239 add, 6 div, calls: cos 10, sin 10.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
@@ -1830,6 +3305,607 @@ static inline int ur5_forward_dynamics_derivatives(const ur5_real q[6], const ur
     return 0;
 }
 
+/* ur5_forward_dynamics_derivatives of UR5_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int ur5_forward_dynamics_derivatives_block_(const ur5_real *qB_, const ur5_real *qdB_, const ur5_real *tauB_, ur5_real *dqdd_dqB_, ur5_real *dqdd_dqdB_, ur5_real *MinvB_, int *statusB_)
+{
+    int l, i;
+    ur5_real qS_[6][UR5_BATCH_LANES];
+    ur5_real qdS_[6][UR5_BATCH_LANES];
+    ur5_real tauS_[6][UR5_BATCH_LANES];
+    ur5_real qddS_[6][UR5_BATCH_LANES];
+    ur5_real MinvS_[36][UR5_BATCH_LANES];
+    int rangeS_[UR5_BATCH_LANES], okS_[UR5_BATCH_LANES];
+    ur5_real qddB_[UR5_BATCH_LANES * 6];
+    ur5_real aS_[5][UR5_BATCH_LANES], snS_[5][UR5_BATCH_LANES], csS_[5][UR5_BATCH_LANES];
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qS_[i][l] = qB_[l * 6 + i];
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qdS_[i][l] = qdB_[l * 6 + i];
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            tauS_[i][l] = tauB_[l * 6 + i];
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const ur5_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        aS_[0][l] = q[1];
+        aS_[1][l] = q[2];
+        aS_[2][l] = q[3];
+        aS_[3][l] = q[4];
+        aS_[4][l] = q[5];
+    }
+    for (i = 0; i < 5; ++i)
+        for (l = 0; l < UR5_BATCH_LANES; ++l) {
+            ur5_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= ur5_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const ur5_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        const ur5_real qd[6] = { qdS_[0][l], qdS_[1][l], qdS_[2][l], qdS_[3][l], qdS_[4][l], qdS_[5][l] };
+        const ur5_real tau[6] = { tauS_[0][l], tauS_[1][l], tauS_[2][l], tauS_[3][l], tauS_[4][l], tauS_[5][l] };
+        const ur5_real sn_[5] = { snS_[0][l], snS_[1][l], snS_[2][l], snS_[3][l], snS_[4][l] };
+        const ur5_real cs_[5] = { csS_[0][l], csS_[1][l], csS_[2][l], csS_[3][l], csS_[4][l] };
+        ur5_real qdd[6];
+        ur5_real Minv[36];
+        ur5_real M[36];
+        ur5_real h[6];
+        (void)q;
+        const ur5_real c2 = cs_[0];
+        const ur5_real s2 = sn_[0];
+        const ur5_real c3 = cs_[1];
+        const ur5_real s3 = sn_[1];
+        const ur5_real c4 = cs_[2];
+        const ur5_real x4 = ur5_R(0.017784735)*c4;
+        const ur5_real x12 = ur5_R(0.001653980355)*c4;
+        const ur5_real s4 = sn_[2];
+        const ur5_real x3 = ur5_R(0.017784735)*s4;
+        const ur5_real x11 = ur5_R(0.0139521246075)*s4;
+        const ur5_real c5 = cs_[3];
+        const ur5_real x23 = ur5_R(0.0171364731454)*c5;
+        const ur5_real s5 = sn_[3];
+        const ur5_real x22 = ur5_R(0.0171364731454)*s5;
+        const ur5_real c6 = cs_[4];
+        const ur5_real s6 = sn_[4];
+        const ur5_real t0 = qd[0]*qd[0];
+        const ur5_real t1 = -qd[0]*s2;
+        const ur5_real t2 = -qd[0]*c2;
+        const ur5_real t3 = t1*t1;
+        const ur5_real t4 = t1*t2;
+        const ur5_real t5 = qd[1]*t1;
+        const ur5_real t6 = t2*t2;
+        const ur5_real t7 = qd[1]*t2;
+        const ur5_real t8 = qd[1]*qd[1];
+        const ur5_real t9 = -t6 - t8;
+        const ur5_real t10 = -t3 - t6;
+        const ur5_real t11 = c3*t1 + s3*t2;
+        const ur5_real t12 = c3*t2 - s3*t1;
+        const ur5_real t13 = qd[1] + qd[2];
+        const ur5_real t14 = t11*t11;
+        const ur5_real t15 = t11*t12;
+        const ur5_real t16 = t11*t13;
+        const ur5_real t17 = t12*t12;
+        const ur5_real t18 = t12*t13;
+        const ur5_real t19 = t13*t13;
+        const ur5_real t20 = -t17 - t19;
+        const ur5_real t21 = -t14 - t17;
+        const ur5_real t22 = -c4*t11 - s4*t12;
+        const ur5_real t23 = s4*t11 - c4*t12;
+        const ur5_real t24 = qd[3] + t13;
+        const ur5_real t25 = t22*t22;
+        const ur5_real t26 = t22*t23;
+        const ur5_real t27 = t22*t24;
+        const ur5_real t28 = t23*t24;
+        const ur5_real t29 = t24*t24;
+        const ur5_real t30 = -t25 - t29;
+        const ur5_real t31 = -c5*t22 - s5*t24;
+        const ur5_real t32 = s5*t22 - c5*t24;
+        const ur5_real t33 = qd[4] - t23;
+        const ur5_real t34 = t31*t32;
+        const ur5_real t35 = t31*t33;
+        const ur5_real t36 = t32*t33;
+        const ur5_real t37 = -c6*t31 - s6*t33;
+        const ur5_real t38 = s6*t31 - c6*t33;
+        const ur5_real t39 = qd[5] - t32;
+        const ur5_real t40 = t37*t38;
+        const ur5_real t41 = t37*t39;
+        const ur5_real x2 = ur5_R(0.033822)*t41;
+        const ur5_real t42 = t38*t39;
+        const ur5_real x24 = -t10 + t9;
+        const ur5_real t43 = -ur5_R(3.52514647682)*t5 + ur5_R(0.3369075105)*x24 + ur5_R(0.07159169837499998)*t0;
+        const ur5_real t44 = qd[2]*t12 + c3*t7 - s3*t5;
+        const ur5_real t45 = -qd[2]*t11 - c3*t5 - s3*t7;
+        const ur5_real x0 = -ur5_R(9.81)*c2 + ur5_R(0.425)*t4;
+        const ur5_real x1 = -ur5_R(9.81)*s2 + ur5_R(0.425)*t9;
+        const ur5_real t46 = c3*x1 + s3*x0;
+        const ur5_real t47 = c3*x0 - s3*x1;
+        const ur5_real t48 = -ur5_R(0.016149999999999998)*t0 + ur5_R(0.85)*t5;
+        const ur5_real t49 = t16 + t45;
+        const ur5_real t50 = -t44 + t18;
+        const ur5_real t51 = -t45 + t16;
+        const ur5_real t52 = qd[3]*t23 - c4*t44 - s4*t45;
+        const ur5_real t53 = s4*t44 - qd[3]*t22 - c4*t45;
+        const ur5_real t54 = -(ur5_R(0.093)*t49 + ur5_R(0.39225)*t20 + t46)*c4 - (ur5_R(0.093)*t50 + ur5_R(0.39225)*t15 + t47)*s4;
+        const ur5_real t55 = ur5_R(0.093)*t21 + ur5_R(0.39225)*t51 + t48;
+        const ur5_real t56 = t28 + t52;
+        const ur5_real t57 = qd[4]*t32 - c5*t52;
+        const ur5_real t58 = s5*t52 - qd[4]*t31;
+        const ur5_real t59 = qd[5]*t38 + s6*t53 - c6*t57;
+        const ur5_real t60 = -ur5_R(0.3369075105)*t4 + ur5_R(0.0151074)*t7;
+        const ur5_real t61 = -ur5_R(43.486969725)*c2 + ur5_R(1.75501953841)*t4;
+        const ur5_real t62 = -ur5_R(0.59155695167475)*t44 - ur5_R(0.051322656825)*t15 + ur5_R(0.59565195167475)*t18;
+        const ur5_real x25 = -t21 + t20;
+        const ur5_real t63 = -ur5_R(1.1872089033495)*t16 - ur5_R(1.598759275)*t48 + ur5_R(0.051322656825)*x25;
+        const ur5_real t64 = ur5_R(1.598759275)*t47 + ur5_R(0.051322656825)*t50 + ur5_R(0.59155695167475)*t15;
+        const ur5_real t65 = -ur5_R(0.017784735)*t55 + ur5_R(0.00460883622975)*t52 + ur5_R(0.22402883622975)*t28;
+        const ur5_real t66 = -ur5_R(0.00460883622975)*t26 + ur5_R(0.017784735)*t54;
+        const ur5_real t67 = ur5_R(0.033822)*t57 + ur5_R(0.253242)*t36;
+        const ur5_real t68 = -ur5_R(0.253242)*t53 - ur5_R(0.033822)*t34;
+        const ur5_real t69 = -ur5_R(0.0166855268546)*t59 + ur5_R(0.0171364731454)*t42;
+        const ur5_real t70 = -ur5_R(0.0171364731454)*t58 + ur5_R(0.0166855268546)*t40;
+        const ur5_real t71 = -c6*t69 - s6*x2 + t67;
+        const ur5_real t72 = -t70 - ur5_R(0.21942)*t35;
+        const ur5_real t73 = c6*x2 - s6*t69 + t68;
+        const ur5_real t74 = s5*t72 - c5*t71 + t65;
+        const ur5_real t75 = -t73 - ur5_R(0.21942)*t27;
+        const ur5_real t76 = -c5*t72 - s5*t71 + t66;
+        const ur5_real t77 = t26*x4 - t30*x3;
+        const ur5_real t78 = t26*x3 + t30*x4;
+        const ur5_real t79 = -ur5_R(0.093)*t78 + s4*t75 - c4*t74 + t62;
+        const ur5_real t80 = ur5_R(0.093)*t77 + ur5_R(0.00697606230375)*t56 - c4*t75 - s4*t74 + t63;
+        const ur5_real t81 = ur5_R(0.39225)*t78 + t64 + t76;
+        const ur5_real t82 = ur5_R(1.598759275)*t20 + t77;
+        const ur5_real t83 = ur5_R(1.598759275)*t15 + t78;
+        const ur5_real t84 = -ur5_R(0.017784735)*t56 + ur5_R(1.598759275)*t51;
+        const ur5_real t85 = c3*t82 - s3*t83;
+        const ur5_real t86 = c3*t83 + s3*t82;
+        const ur5_real t87 = c3*t79 - s3*t80 + t60;
+        const ur5_real t88 = -ur5_R(0.425)*t84 + c3*t80 + s3*t79 + t43;
+        const ur5_real t89 = ur5_R(0.425)*t86 + t61 + t81;
+        const ur5_real t90 = ur5_R(4.4329225)*t9 + t85;
+        const ur5_real t91 = ur5_R(4.4329225)*t4 + t86;
+        const ur5_real t92 = s2*t91 - c2*t90;
+        const ur5_real t93 = ur5_R(0.016149999999999998)*t92 - c2*t88 - s2*t87;
+        const ur5_real t94 = -c6 - s6;
+        const ur5_real t95 = (-c6 + s6)*t94;
+        const ur5_real x5 = ur5_R(0.0083427634273)*t95;
+        const ur5_real t96 = -ur5_R(1.0) + t94*t94;
+        const ur5_real x7 = ur5_R(0.0083427634273)*t96;
+        const ur5_real t97 = -ur5_R(0.0083427634273) - x5;
+        const ur5_real t98 = -ur5_R(0.0083427634273) + x5;
+        const ur5_real t99 = ur5_R(0.033822) + t97;
+        const ur5_real x6 = ur5_R(0.5)*t99;
+        const ur5_real t100 = ur5_R(0.253242) + t98;
+        const ur5_real x8 = ur5_R(0.5)*t100;
+        const ur5_real t101 = -c5 - s5;
+        const ur5_real t102 = (-c5 + s5)*t101;
+        const ur5_real t103 = -ur5_R(1.0) + t101*t101;
+        const ur5_real t104 = ur5_R(0.0085682365727) + x6;
+        const ur5_real t105 = -ur5_R(0.0085682365727) + x6;
+        const ur5_real t106 = t102*t105;
+        const ur5_real t107 = t103*t105;
+        const ur5_real t108 = c5*x7;
+        const ur5_real t109 = s5*x7;
+        const ur5_real t110 = t104 + t106;
+        const ur5_real t111 = -t106 + t104;
+        const ur5_real t112 = ur5_R(0.00460883622975) + t110;
+        const ur5_real t113 = ur5_R(0.22402883622975) + t111;
+        const ur5_real t114 = -c4 - s4;
+        const ur5_real t115 = (-c4 + s4)*t114;
+        const ur5_real t116 = -ur5_R(1.0) + t114*t114;
+        const ur5_real t117 = ur5_R(0.5)*t112 + x8;
+        const ur5_real t118 = ur5_R(0.5)*t112 - x8;
+        const ur5_real t119 = t115*t118;
+        const ur5_real t120 = t116*t118;
+        const ur5_real t121 = -t108*t115;
+        const ur5_real t122 = -t108*t116;
+        const ur5_real x9 = c4*t107 + s4*t109;
+        const ur5_real t123 = -x9;
+        const ur5_real x10 = s4*t107;
+        const ur5_real t124 = -x10 + c4*t109;
+        const ur5_real t125 = -t122 + t117 + t119;
+        const ur5_real t126 = t120 + t121;
+        const ur5_real t127 = -t119 + t117 + t122;
+        const ur5_real t128 = ur5_R(1.598759275) - x3;
+        const ur5_real t129 = -ur5_R(0.59155695167475) + t125;
+        const ur5_real x15 = ur5_R(0.5)*t129;
+        const ur5_real t130 = -ur5_R(0.00697606230375)*c4 + t126;
+        const ur5_real t131 = -ur5_R(0.051322656825) + ur5_R(0.001653980355)*s4 + t123;
+        const ur5_real t132 = -x11 + t127;
+        const ur5_real x16 = ur5_R(0.5)*t132;
+        const ur5_real t133 = -x12 + t124;
+        const ur5_real t134 = ur5_R(0.59565195167475) - x11 + t113;
+        const ur5_real x13 = s3*x4;
+        const ur5_real t135 = -x13 + c3*t128;
+        const ur5_real x17 = ur5_R(0.85)*t135;
+        const ur5_real x14 = c3*x4;
+        const ur5_real t136 = s3*t128 + x14;
+        const ur5_real t137 = c3 + s3;
+        const ur5_real t138 = (-s3 + c3)*t137;
+        const ur5_real t139 = -ur5_R(1.0) + t137*t137;
+        const ur5_real t140 = x15 + x16;
+        const ur5_real t141 = -x16 + x15;
+        const ur5_real t142 = t138*t141;
+        const ur5_real t143 = t139*t141;
+        const ur5_real t144 = t130*t138;
+        const ur5_real t145 = t130*t139;
+        const ur5_real t146 = c3*t131 - s3*t133;
+        const ur5_real t147 = c3*t133 + s3*t131;
+        const ur5_real t148 = -t145 + t140 + t142;
+        const ur5_real t149 = t143 + t144;
+        const ur5_real t150 = -t142 + t140 + t145;
+        const ur5_real t151 = ur5_R(4.4329225) + t135;
+        const ur5_real t152 = -ur5_R(1.75501953841) + t148;
+        const ur5_real x19 = ur5_R(0.5)*t152;
+        const ur5_real t153 = -ur5_R(0.425)*t136 + t149;
+        const ur5_real t154 = -ur5_R(0.3369075105) + t146;
+        const ur5_real t155 = t150 + x17;
+        const ur5_real x20 = ur5_R(0.5)*t155;
+        const ur5_real t156 = ur5_R(1.77012693841) + t134 + x17;
+        const ur5_real x18 = c2*t136;
+        const ur5_real t157 = -x18 - s2*t151;
+        const ur5_real t158 = -c2 - s2;
+        const ur5_real t159 = (-c2 + s2)*t158;
+        const ur5_real t160 = -ur5_R(1.0) + t158*t158;
+        const ur5_real t161 = x19 + x20;
+        const ur5_real t162 = -x20 + x19;
+        const ur5_real t163 = t159*t162;
+        const ur5_real t164 = t153*t160;
+        const ur5_real t165 = -t163 + t161 + t164;
+        const ur5_real t166 = ur5_R(2.7644263025275) + t165;
+        const ur5_real x21 = c2*t147;
+        const ur5_real t167 = -x21 - ur5_R(0.016149999999999998)*t157 - s2*t154;
+        const ur5_real t168 = ur5_R(0.425)*t135 + t134;
+        const ur5_real t169 = s2*t135 + x18;
+        const ur5_real t170 = -x21 + ur5_R(0.016149999999999998)*t169 - s2*t146;
+        const ur5_real t171 = -x9 + ur5_R(0.001653980355)*s4;
+        const ur5_real t172 = -x10 - x12 + c4*t109;
+        const ur5_real t173 = -ur5_R(0.00697606230375)*s4 + t113;
+        const ur5_real t174 = -x14 + s3*x3;
+        const ur5_real t175 = -x13 - c3*x3;
+        const ur5_real t176 = c3*t171 - s3*t172;
+        const ur5_real t177 = c3*t172 + s3*t171;
+        const ur5_real t178 = ur5_R(0.425)*t175 + t173;
+        const ur5_real t179 = s2*t175 - c2*t174;
+        const ur5_real t180 = ur5_R(0.016149999999999998)*t179 - c2*t177 - s2*t176;
+        const ur5_real t181 = -c4*t108 - s4*t100;
+        const ur5_real t182 = c4*t100 - s4*t108;
+        const ur5_real t183 = c3*t181 - s3*t182;
+        const ur5_real t184 = c3*t182 + s3*t181;
+        const ur5_real t185 = -c2*t184 - s2*t183;
+        const ur5_real t186 = c4*x22;
+        const ur5_real t187 = s4*x22;
+        const ur5_real t188 = c3*t186 - s3*t187;
+        const ur5_real t189 = c3*t187 + s3*t186;
+        const ur5_real t190 = -c2*t189 - s2*t188;
+        M[0] = t166;
+        M[1] = t167;
+        M[2] = t170;
+        M[3] = t180;
+        M[4] = t185;
+        M[5] = t190;
+        M[6] = M[1];
+        M[7] = t156;
+        M[8] = t168;
+        M[9] = t178;
+        M[10] = t109;
+        M[11] = x23;
+        M[12] = M[2];
+        M[13] = M[8];
+        M[14] = t134;
+        M[15] = t173;
+        M[16] = t109;
+        M[17] = x23;
+        M[18] = M[3];
+        M[19] = M[9];
+        M[20] = M[15];
+        M[21] = t113;
+        M[22] = t109;
+        M[23] = x23;
+        M[24] = M[4];
+        M[25] = M[10];
+        M[26] = M[16];
+        M[27] = M[22];
+        M[28] = t100;
+        M[29] = ur5_R(0.0);
+        M[30] = M[5];
+        M[31] = M[11];
+        M[32] = M[17];
+        M[33] = M[23];
+        M[34] = M[29];
+        M[35] = ur5_R(0.0171364731454);
+        h[0] = t93;
+        h[1] = t89;
+        h[2] = t81;
+        h[3] = t76;
+        h[4] = t73;
+        h[5] = t70;
+        {
+            const ur5_real d0 = M[35];
+            const ur5_real r0 = ur5_R(1.0)/d0;
+            const ur5_real e1_0 = M[29];
+            const ur5_real l1_0 = e1_0*r0;
+            const ur5_real e2_0 = M[23];
+            const ur5_real l2_0 = e2_0*r0;
+            const ur5_real e3_0 = M[17];
+            const ur5_real l3_0 = e3_0*r0;
+            const ur5_real e4_0 = M[11];
+            const ur5_real l4_0 = e4_0*r0;
+            const ur5_real e5_0 = M[5];
+            const ur5_real l5_0 = e5_0*r0;
+            const ur5_real d1 = M[28] - e1_0*l1_0;
+            const ur5_real r1 = ur5_R(1.0)/d1;
+            const ur5_real e2_1 = M[22] - e1_0*l2_0;
+            const ur5_real l2_1 = e2_1*r1;
+            const ur5_real e3_1 = M[16] - e1_0*l3_0;
+            const ur5_real l3_1 = e3_1*r1;
+            const ur5_real e4_1 = M[10] - e1_0*l4_0;
+            const ur5_real l4_1 = e4_1*r1;
+            const ur5_real e5_1 = M[4] - e1_0*l5_0;
+            const ur5_real l5_1 = e5_1*r1;
+            const ur5_real d2_s1 = M[21] - e2_0*l2_0;
+            const ur5_real d2 = -e2_1*l2_1 + d2_s1;
+            const ur5_real r2 = ur5_R(1.0)/d2;
+            const ur5_real e3_2_s1 = M[15] - e2_0*l3_0;
+            const ur5_real e3_2 = -e2_1*l3_1 + e3_2_s1;
+            const ur5_real l3_2 = e3_2*r2;
+            const ur5_real e4_2_s1 = M[9] - e2_0*l4_0;
+            const ur5_real e4_2 = -e2_1*l4_1 + e4_2_s1;
+            const ur5_real l4_2 = e4_2*r2;
+            const ur5_real e5_2_s1 = M[3] - e2_0*l5_0;
+            const ur5_real e5_2 = -e2_1*l5_1 + e5_2_s1;
+            const ur5_real l5_2 = e5_2*r2;
+            const ur5_real d3_s1 = M[14] - e3_0*l3_0;
+            const ur5_real d3_s2 = -e3_1*l3_1 + d3_s1;
+            const ur5_real d3 = -e3_2*l3_2 + d3_s2;
+            const ur5_real r3 = ur5_R(1.0)/d3;
+            const ur5_real e4_3_s1 = M[8] - e3_0*l4_0;
+            const ur5_real e4_3_s2 = -e3_1*l4_1 + e4_3_s1;
+            const ur5_real e4_3 = -e3_2*l4_2 + e4_3_s2;
+            const ur5_real l4_3 = e4_3*r3;
+            const ur5_real e5_3_s1 = M[2] - e3_0*l5_0;
+            const ur5_real e5_3_s2 = -e3_1*l5_1 + e5_3_s1;
+            const ur5_real e5_3 = -e3_2*l5_2 + e5_3_s2;
+            const ur5_real l5_3 = e5_3*r3;
+            const ur5_real d4_s1 = M[7] - e4_0*l4_0;
+            const ur5_real d4_s2 = -e4_1*l4_1 + d4_s1;
+            const ur5_real d4_s3 = -e4_2*l4_2 + d4_s2;
+            const ur5_real d4 = -e4_3*l4_3 + d4_s3;
+            const ur5_real r4 = ur5_R(1.0)/d4;
+            const ur5_real e5_4_s1 = M[1] - e4_0*l5_0;
+            const ur5_real e5_4_s2 = -e4_1*l5_1 + e5_4_s1;
+            const ur5_real e5_4_s3 = -e4_2*l5_2 + e5_4_s2;
+            const ur5_real e5_4 = -e4_3*l5_3 + e5_4_s3;
+            const ur5_real l5_4 = e5_4*r4;
+            const ur5_real d5_s1 = M[0] - e5_0*l5_0;
+            const ur5_real d5_s2 = -e5_1*l5_1 + d5_s1;
+            const ur5_real d5_s3 = -e5_2*l5_2 + d5_s2;
+            const ur5_real d5_s4 = -e5_3*l5_3 + d5_s3;
+            const ur5_real d5 = -e5_4*l5_4 + d5_s4;
+            const ur5_real r5 = ur5_R(1.0)/d5;
+            const ur5_real z0 = tau[5] - h[5];
+            const ur5_real z1 = tau[4] - h[4] - l1_0*z0;
+            const ur5_real z2_s1 = tau[3] - h[3] - l2_0*z0;
+            const ur5_real z2 = -l2_1*z1 + z2_s1;
+            const ur5_real z3_s1 = tau[2] - h[2] - l3_0*z0;
+            const ur5_real z3_s2 = -l3_1*z1 + z3_s1;
+            const ur5_real z3 = -l3_2*z2 + z3_s2;
+            const ur5_real z4_s1 = tau[1] - h[1] - l4_0*z0;
+            const ur5_real z4_s2 = -l4_1*z1 + z4_s1;
+            const ur5_real z4_s3 = -l4_2*z2 + z4_s2;
+            const ur5_real z4 = -l4_3*z3 + z4_s3;
+            const ur5_real z5_s1 = tau[0] - h[0] - l5_0*z0;
+            const ur5_real z5_s2 = -l5_1*z1 + z5_s1;
+            const ur5_real z5_s3 = -l5_2*z2 + z5_s2;
+            const ur5_real z5_s4 = -l5_3*z3 + z5_s3;
+            const ur5_real z5 = -l5_4*z4 + z5_s4;
+            const ur5_real x_5 = r5*z5;
+            const ur5_real x_4 = r4*z4 - l5_4*x_5;
+            const ur5_real x_3_s1 = r3*z3 - l5_3*x_5;
+            const ur5_real x_3 = -l4_3*x_4 + x_3_s1;
+            const ur5_real x_2_s1 = r2*z2 - l5_2*x_5;
+            const ur5_real x_2_s2 = -l4_2*x_4 + x_2_s1;
+            const ur5_real x_2 = -l3_2*x_3 + x_2_s2;
+            const ur5_real x_1_s1 = r1*z1 - l5_1*x_5;
+            const ur5_real x_1_s2 = -l4_1*x_4 + x_1_s1;
+            const ur5_real x_1_s3 = -l3_1*x_3 + x_1_s2;
+            const ur5_real x_1 = -l2_1*x_2 + x_1_s3;
+            const ur5_real x_0_s1 = r0*z0 - l5_0*x_5;
+            const ur5_real x_0_s2 = -l4_0*x_4 + x_0_s1;
+            const ur5_real x_0_s3 = -l3_0*x_3 + x_0_s2;
+            const ur5_real x_0_s4 = -l2_0*x_2 + x_0_s3;
+            const ur5_real w1_0 = -l1_0;
+            const ur5_real w2_0 = -l2_0 - l2_1*w1_0;
+            const ur5_real w2_1 = -l2_1;
+            const ur5_real w3_0 = -l3_0 - l3_1*w1_0 - l3_2*w2_0;
+            const ur5_real w3_1 = -l3_1 - l3_2*w2_1;
+            const ur5_real w3_2 = -l3_2;
+            const ur5_real w4_0 = -l4_0 - l4_1*w1_0 - l4_2*w2_0 - l4_3*w3_0;
+            const ur5_real w4_1 = -l4_1 - l4_2*w2_1 - l4_3*w3_1;
+            const ur5_real w4_2 = -l4_2 - l4_3*w3_2;
+            const ur5_real w4_3 = -l4_3;
+            const ur5_real w5_0 = -l5_0 - l5_1*w1_0 - l5_2*w2_0 - l5_3*w3_0 - l5_4*w4_0;
+            const ur5_real w5_1 = -l5_1 - l5_2*w2_1 - l5_3*w3_1 - l5_4*w4_1;
+            const ur5_real w5_2 = -l5_2 - l5_3*w3_2 - l5_4*w4_2;
+            const ur5_real w5_3 = -l5_3 - l5_4*w4_3;
+            const ur5_real w5_4 = -l5_4;
+            const ur5_real v0_0 = w1_0*w1_0*r1 + w2_0*w2_0*r2 + w3_0*w3_0*r3 + w4_0*w4_0*r4 + w5_0*w5_0*r5 + r0;
+            const ur5_real v0_1 = r1*w1_0 + r2*w2_0*w2_1 + r3*w3_0*w3_1 + r4*w4_0*w4_1 + r5*w5_0*w5_1;
+            const ur5_real v0_2 = r2*w2_0 + r3*w3_0*w3_2 + r4*w4_0*w4_2 + r5*w5_0*w5_2;
+            const ur5_real v0_3 = r3*w3_0 + r4*w4_0*w4_3 + r5*w5_0*w5_3;
+            const ur5_real v0_4 = r4*w4_0 + r5*w5_0*w5_4;
+            const ur5_real v0_5 = r5*w5_0;
+            const ur5_real v1_1 = w2_1*w2_1*r2 + w3_1*w3_1*r3 + w4_1*w4_1*r4 + w5_1*w5_1*r5 + r1;
+            const ur5_real v1_2 = r2*w2_1 + r3*w3_1*w3_2 + r4*w4_1*w4_2 + r5*w5_1*w5_2;
+            const ur5_real v1_3 = r3*w3_1 + r4*w4_1*w4_3 + r5*w5_1*w5_3;
+            const ur5_real v1_4 = r4*w4_1 + r5*w5_1*w5_4;
+            const ur5_real v1_5 = r5*w5_1;
+            const ur5_real v2_2 = w3_2*w3_2*r3 + w4_2*w4_2*r4 + w5_2*w5_2*r5 + r2;
+            const ur5_real v2_3 = r3*w3_2 + r4*w4_2*w4_3 + r5*w5_2*w5_3;
+            const ur5_real v2_4 = r4*w4_2 + r5*w5_2*w5_4;
+            const ur5_real v2_5 = r5*w5_2;
+            const ur5_real v3_3 = w4_3*w4_3*r4 + w5_3*w5_3*r5 + r3;
+            const ur5_real v3_4 = r4*w4_3 + r5*w5_3*w5_4;
+            const ur5_real v3_5 = r5*w5_3;
+            const ur5_real v4_4 = w5_4*w5_4*r5 + r4;
+            const ur5_real v4_5 = r5*w5_4;
+            const ur5_real v5_5 = r5;
+            okS_[l] = (d0 > 0) & (d1 > 0) & (d2 > 0) & (d3 > 0) & (d4 > 0) & (d5 > 0);
+            qdd[0] = x_5;
+            qdd[1] = x_4;
+            qdd[2] = x_3;
+            qdd[3] = x_2;
+            qdd[4] = x_1;
+            qdd[5] = -l1_0*x_1 + x_0_s4;
+            Minv[0] = v5_5;
+            Minv[1] = v4_5;
+            Minv[2] = v3_5;
+            Minv[3] = v2_5;
+            Minv[4] = v1_5;
+            Minv[5] = v0_5;
+            Minv[6] = v4_5;
+            Minv[7] = v4_4;
+            Minv[8] = v3_4;
+            Minv[9] = v2_4;
+            Minv[10] = v1_4;
+            Minv[11] = v0_4;
+            Minv[12] = v3_5;
+            Minv[13] = v3_4;
+            Minv[14] = v3_3;
+            Minv[15] = v2_3;
+            Minv[16] = v1_3;
+            Minv[17] = v0_3;
+            Minv[18] = v2_5;
+            Minv[19] = v2_4;
+            Minv[20] = v2_3;
+            Minv[21] = v2_2;
+            Minv[22] = v1_2;
+            Minv[23] = v0_2;
+            Minv[24] = v1_5;
+            Minv[25] = v1_4;
+            Minv[26] = v1_3;
+            Minv[27] = v1_2;
+            Minv[28] = v1_1;
+            Minv[29] = v0_1;
+            Minv[30] = v0_5;
+            Minv[31] = v0_4;
+            Minv[32] = v0_3;
+            Minv[33] = v0_2;
+            Minv[34] = v0_1;
+            Minv[35] = v0_0;
+        }
+        qddS_[0][l] = qdd[0];
+        qddS_[1][l] = qdd[1];
+        qddS_[2][l] = qdd[2];
+        qddS_[3][l] = qdd[3];
+        qddS_[4][l] = qdd[4];
+        qddS_[5][l] = qdd[5];
+        MinvS_[0][l] = Minv[0];
+        MinvS_[1][l] = Minv[1];
+        MinvS_[2][l] = Minv[2];
+        MinvS_[3][l] = Minv[3];
+        MinvS_[4][l] = Minv[4];
+        MinvS_[5][l] = Minv[5];
+        MinvS_[6][l] = Minv[6];
+        MinvS_[7][l] = Minv[7];
+        MinvS_[8][l] = Minv[8];
+        MinvS_[9][l] = Minv[9];
+        MinvS_[10][l] = Minv[10];
+        MinvS_[11][l] = Minv[11];
+        MinvS_[12][l] = Minv[12];
+        MinvS_[13][l] = Minv[13];
+        MinvS_[14][l] = Minv[14];
+        MinvS_[15][l] = Minv[15];
+        MinvS_[16][l] = Minv[16];
+        MinvS_[17][l] = Minv[17];
+        MinvS_[18][l] = Minv[18];
+        MinvS_[19][l] = Minv[19];
+        MinvS_[20][l] = Minv[20];
+        MinvS_[21][l] = Minv[21];
+        MinvS_[22][l] = Minv[22];
+        MinvS_[23][l] = Minv[23];
+        MinvS_[24][l] = Minv[24];
+        MinvS_[25][l] = Minv[25];
+        MinvS_[26][l] = Minv[26];
+        MinvS_[27][l] = Minv[27];
+        MinvS_[28][l] = Minv[28];
+        MinvS_[29][l] = Minv[29];
+        MinvS_[30][l] = Minv[30];
+        MinvS_[31][l] = Minv[31];
+        MinvS_[32][l] = Minv[32];
+        MinvS_[33][l] = Minv[33];
+        MinvS_[34][l] = Minv[34];
+        MinvS_[35][l] = Minv[35];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qddB_[l * 6 + i] = qddS_[i][l];
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        for (i = 0; i < 36; ++i)
+            MinvB_[l * 36 + i] = MinvS_[i][l];
+    {  /* d tau/d x at qdd = FD(q, qd, tau) for the block, then d qdd/d x = -M^-1 d tau/d x state by state */
+        ur5_real dtau_dq[UR5_BATCH_LANES * 36], dtau_dqd[UR5_BATCH_LANES * 36];
+        int j, k;
+        if (ur5_inverse_dynamics_derivatives_block_(qB_, qdB_, qddB_, dtau_dq, dtau_dqd, statusB_))
+            return 1;
+        for (l = 0; l < UR5_BATCH_LANES; ++l) {
+            const ur5_real *Minv = MinvB_ + l * 36, *gq = dtau_dq + l * 36, *gqd = dtau_dqd + l * 36;
+            ur5_real *oq = dqdd_dqB_ + l * 36, *oqd = dqdd_dqdB_ + l * 36;
+            for (i = 0; i < 6; ++i)
+                for (j = 0; j < 6; ++j) {
+                    ur5_real sq = 0, sqd = 0;
+                    for (k = 0; k < 6; ++k) {
+                        sq += Minv[i * 6 + k] * gq[k * 6 + j];
+                        sqd += Minv[i * 6 + k] * gqd[k * 6 + j];
+                    }
+                    oq[i * 6 + j] = -sq;
+                    oqd[i * 6 + j] = -sqd;
+                }
+        }
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
+        int st = 0;
+        if (!(ur5_finite_(qB_ + l * 6, 6) & ur5_finite_(qdB_ + l * 6, 6) & ur5_finite_(tauB_ + l * 6, 6)))
+            st = 2;
+        else if (!okS_[l])
+            st = 1;
+        else if (!(ur5_finite_(dqdd_dqB_ + l * 36, 36) & ur5_finite_(dqdd_dqdB_ + l * 36, 36) & ur5_finite_(MinvB_ + l * 36, 36)))
+            st = 2;
+        if (st) {
+            for (i = 0; i < 36; ++i)
+                dqdd_dqB_[l * 36 + i] = ur5_nan_();
+            for (i = 0; i < 36; ++i)
+                dqdd_dqdB_[l * 36 + i] = ur5_nan_();
+            for (i = 0; i < 36; ++i)
+                MinvB_[l * 36 + i] = ur5_nan_();
+        }
+        statusB_[l] = st;
+    }
+    return 0;
+}
+
+/* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau, for n states in one call: state k's arrays at q + k * 6, qd + k * 6, tau + k * 6, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * ur5_forward_dynamics_derivatives to rounding; status[k] is state k's return value.
+ * UR5_BATCH_LANES states at a time run as one vectorised kernel (#define UR5_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void ur5_forward_dynamics_derivatives_batch(int n, const ur5_real *q, const ur5_real *qd, const ur5_real *tau, ur5_real *dqdd_dq, ur5_real *dqdd_dqd, ur5_real *Minv, int *status)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    for (; s + UR5_BATCH_LANES <= n; s += UR5_BATCH_LANES)
+        if (ur5_forward_dynamics_derivatives_block_(q + s * 6, qd + s * 6, tau + s * 6, dqdd_dq + s * 36, dqdd_dqd + s * 36, Minv + s * 36, status + s))
+            for (k = s; k < s + UR5_BATCH_LANES; ++k)
+status[k] = ur5_forward_dynamics_derivatives(q + k * 6, qd + k * 6, tau + k * 6, dqdd_dq + k * 36, dqdd_dqd + k * 36, Minv + k * 36);
+    for (; s < n; ++s)
+status[s] = ur5_forward_dynamics_derivatives(q + s * 6, qd + s * 6, tau + s * 6, dqdd_dq + s * 36, dqdd_dqd + s * 36, Minv + s * 36);
+}
+
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
  * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 213 mul, 156 add, 0 div, calls: cos 5, sin 5.
  */
@@ -2169,6 +4245,269 @@ static inline void ur5_mass_matrix(const ur5_real q[6], ur5_real M[36])
     M[33] = M[23];
     M[34] = M[29];
     M[35] = ur5_R(0.0171364731454);
+}
+
+/* ur5_mass_matrix of UR5_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int ur5_mass_matrix_block_(const ur5_real *qB_, ur5_real *MB_, int *statusB_)
+{
+    int l, i;
+    ur5_real qS_[6][UR5_BATCH_LANES];
+    ur5_real MS_[36][UR5_BATCH_LANES];
+    int rangeS_[UR5_BATCH_LANES];
+    ur5_real aS_[5][UR5_BATCH_LANES], snS_[5][UR5_BATCH_LANES], csS_[5][UR5_BATCH_LANES];
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qS_[i][l] = qB_[l * 6 + i];
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const ur5_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        aS_[0][l] = q[1];
+        aS_[1][l] = q[2];
+        aS_[2][l] = q[3];
+        aS_[3][l] = q[4];
+        aS_[4][l] = q[5];
+    }
+    for (i = 0; i < 5; ++i)
+        for (l = 0; l < UR5_BATCH_LANES; ++l) {
+            ur5_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= ur5_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const ur5_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        const ur5_real sn_[5] = { snS_[0][l], snS_[1][l], snS_[2][l], snS_[3][l], snS_[4][l] };
+        const ur5_real cs_[5] = { csS_[0][l], csS_[1][l], csS_[2][l], csS_[3][l], csS_[4][l] };
+        ur5_real M[36];
+        (void)q;
+        const ur5_real c2 = cs_[0];
+        const ur5_real s2 = sn_[0];
+        const ur5_real c3 = cs_[1];
+        const ur5_real s3 = sn_[1];
+        const ur5_real c4 = cs_[2];
+        const ur5_real x9 = ur5_R(0.001653980355)*c4;
+        const ur5_real x10 = ur5_R(0.017784735)*c4;
+        const ur5_real s4 = sn_[2];
+        const ur5_real x7 = ur5_R(0.017784735)*s4;
+        const ur5_real x8 = ur5_R(0.0139521246075)*s4;
+        const ur5_real c5 = cs_[3];
+        const ur5_real x21 = ur5_R(0.0171364731454)*c5;
+        const ur5_real s5 = sn_[3];
+        const ur5_real x20 = ur5_R(0.0171364731454)*s5;
+        const ur5_real c6 = cs_[4];
+        const ur5_real s6 = sn_[4];
+        const ur5_real t0 = -c6 - s6;
+        const ur5_real t1 = (-c6 + s6)*t0;
+        const ur5_real x0 = ur5_R(0.0083427634273)*t1;
+        const ur5_real t2 = -ur5_R(1.0) + t0*t0;
+        const ur5_real x2 = ur5_R(0.0083427634273)*t2;
+        const ur5_real t3 = -ur5_R(0.0083427634273) - x0;
+        const ur5_real t4 = -ur5_R(0.0083427634273) + x0;
+        const ur5_real t5 = ur5_R(0.033822) + t3;
+        const ur5_real x1 = ur5_R(0.5)*t5;
+        const ur5_real t6 = ur5_R(0.253242) + t4;
+        const ur5_real x4 = ur5_R(0.5)*t6;
+        const ur5_real t7 = -c5 - s5;
+        const ur5_real t8 = (-c5 + s5)*t7;
+        const ur5_real t9 = -ur5_R(1.0) + t7*t7;
+        const ur5_real t10 = ur5_R(0.0085682365727) + x1;
+        const ur5_real t11 = -ur5_R(0.0085682365727) + x1;
+        const ur5_real t12 = t11*t8;
+        const ur5_real t13 = t11*t9;
+        const ur5_real t14 = c5*x2;
+        const ur5_real t15 = s5*x2;
+        const ur5_real t16 = t10 + t12;
+        const ur5_real t17 = -t12 + t10;
+        const ur5_real t18 = ur5_R(0.00460883622975) + t16;
+        const ur5_real x3 = ur5_R(0.5)*t18;
+        const ur5_real t19 = ur5_R(0.22402883622975) + t17;
+        const ur5_real t20 = -c4 - s4;
+        const ur5_real t21 = (-c4 + s4)*t20;
+        const ur5_real t22 = -ur5_R(1.0) + t20*t20;
+        const ur5_real t23 = x3 + x4;
+        const ur5_real t24 = -x4 + x3;
+        const ur5_real t25 = t21*t24;
+        const ur5_real t26 = t22*t24;
+        const ur5_real t27 = -t14*t21;
+        const ur5_real t28 = -t14*t22;
+        const ur5_real x5 = c4*t13 + s4*t15;
+        const ur5_real t29 = -x5;
+        const ur5_real x6 = s4*t13;
+        const ur5_real t30 = -x6 + c4*t15;
+        const ur5_real t31 = -t28 + t23 + t25;
+        const ur5_real t32 = t26 + t27;
+        const ur5_real t33 = -t25 + t23 + t28;
+        const ur5_real t34 = ur5_R(1.598759275) - x7;
+        const ur5_real t35 = -ur5_R(0.59155695167475) + t31;
+        const ur5_real x13 = ur5_R(0.5)*t35;
+        const ur5_real t36 = -ur5_R(0.00697606230375)*c4 + t32;
+        const ur5_real t37 = -ur5_R(0.051322656825) + ur5_R(0.001653980355)*s4 + t29;
+        const ur5_real t38 = -x8 + t33;
+        const ur5_real x14 = ur5_R(0.5)*t38;
+        const ur5_real t39 = -x9 + t30;
+        const ur5_real t40 = ur5_R(0.59565195167475) - x8 + t19;
+        const ur5_real x11 = s3*x10;
+        const ur5_real t41 = -x11 + c3*t34;
+        const ur5_real x15 = ur5_R(0.85)*t41;
+        const ur5_real x12 = c3*x10;
+        const ur5_real t42 = s3*t34 + x12;
+        const ur5_real t43 = c3 + s3;
+        const ur5_real t44 = (-s3 + c3)*t43;
+        const ur5_real t45 = -ur5_R(1.0) + t43*t43;
+        const ur5_real t46 = x13 + x14;
+        const ur5_real t47 = -x14 + x13;
+        const ur5_real t48 = t44*t47;
+        const ur5_real t49 = t45*t47;
+        const ur5_real t50 = t36*t44;
+        const ur5_real t51 = t36*t45;
+        const ur5_real t52 = c3*t37 - s3*t39;
+        const ur5_real t53 = c3*t39 + s3*t37;
+        const ur5_real t54 = -t51 + t46 + t48;
+        const ur5_real t55 = t49 + t50;
+        const ur5_real t56 = -t48 + t46 + t51;
+        const ur5_real t57 = ur5_R(4.4329225) + t41;
+        const ur5_real t58 = -ur5_R(1.75501953841) + t54;
+        const ur5_real x17 = ur5_R(0.5)*t58;
+        const ur5_real t59 = -ur5_R(0.425)*t42 + t55;
+        const ur5_real t60 = -ur5_R(0.3369075105) + t52;
+        const ur5_real t61 = t56 + x15;
+        const ur5_real x18 = ur5_R(0.5)*t61;
+        const ur5_real t62 = ur5_R(1.77012693841) + t40 + x15;
+        const ur5_real x16 = c2*t42;
+        const ur5_real t63 = -x16 - s2*t57;
+        const ur5_real t64 = -c2 - s2;
+        const ur5_real t65 = (-c2 + s2)*t64;
+        const ur5_real t66 = -ur5_R(1.0) + t64*t64;
+        const ur5_real t67 = x17 + x18;
+        const ur5_real t68 = -x18 + x17;
+        const ur5_real t69 = t65*t68;
+        const ur5_real t70 = t59*t66;
+        const ur5_real t71 = -t69 + t67 + t70;
+        const ur5_real t72 = ur5_R(2.7644263025275) + t71;
+        const ur5_real x19 = c2*t53;
+        const ur5_real t73 = -x19 - ur5_R(0.016149999999999998)*t63 - s2*t60;
+        const ur5_real t74 = ur5_R(0.425)*t41 + t40;
+        const ur5_real t75 = s2*t41 + x16;
+        const ur5_real t76 = -x19 + ur5_R(0.016149999999999998)*t75 - s2*t52;
+        const ur5_real t77 = -x5 + ur5_R(0.001653980355)*s4;
+        const ur5_real t78 = -x6 - x9 + c4*t15;
+        const ur5_real t79 = -ur5_R(0.00697606230375)*s4 + t19;
+        const ur5_real t80 = -x12 + s3*x7;
+        const ur5_real t81 = -x11 - c3*x7;
+        const ur5_real t82 = c3*t77 - s3*t78;
+        const ur5_real t83 = c3*t78 + s3*t77;
+        const ur5_real t84 = ur5_R(0.425)*t81 + t79;
+        const ur5_real t85 = s2*t81 - c2*t80;
+        const ur5_real t86 = ur5_R(0.016149999999999998)*t85 - c2*t83 - s2*t82;
+        const ur5_real t87 = -c4*t14 - s4*t6;
+        const ur5_real t88 = c4*t6 - s4*t14;
+        const ur5_real t89 = c3*t87 - s3*t88;
+        const ur5_real t90 = c3*t88 + s3*t87;
+        const ur5_real t91 = -c2*t90 - s2*t89;
+        const ur5_real t92 = c4*x20;
+        const ur5_real t93 = s4*x20;
+        const ur5_real t94 = c3*t92 - s3*t93;
+        const ur5_real t95 = c3*t93 + s3*t92;
+        const ur5_real t96 = -c2*t95 - s2*t94;
+        M[0] = t72;
+        M[1] = t73;
+        M[2] = t76;
+        M[3] = t86;
+        M[4] = t91;
+        M[5] = t96;
+        M[6] = M[1];
+        M[7] = t62;
+        M[8] = t74;
+        M[9] = t84;
+        M[10] = t15;
+        M[11] = x21;
+        M[12] = M[2];
+        M[13] = M[8];
+        M[14] = t40;
+        M[15] = t79;
+        M[16] = t15;
+        M[17] = x21;
+        M[18] = M[3];
+        M[19] = M[9];
+        M[20] = M[15];
+        M[21] = t19;
+        M[22] = t15;
+        M[23] = x21;
+        M[24] = M[4];
+        M[25] = M[10];
+        M[26] = M[16];
+        M[27] = M[22];
+        M[28] = t6;
+        M[29] = ur5_R(0.0);
+        M[30] = M[5];
+        M[31] = M[11];
+        M[32] = M[17];
+        M[33] = M[23];
+        M[34] = M[29];
+        M[35] = ur5_R(0.0171364731454);
+        MS_[0][l] = M[0];
+        MS_[1][l] = M[1];
+        MS_[2][l] = M[2];
+        MS_[3][l] = M[3];
+        MS_[4][l] = M[4];
+        MS_[5][l] = M[5];
+        MS_[6][l] = M[6];
+        MS_[7][l] = M[7];
+        MS_[8][l] = M[8];
+        MS_[9][l] = M[9];
+        MS_[10][l] = M[10];
+        MS_[11][l] = M[11];
+        MS_[12][l] = M[12];
+        MS_[13][l] = M[13];
+        MS_[14][l] = M[14];
+        MS_[15][l] = M[15];
+        MS_[16][l] = M[16];
+        MS_[17][l] = M[17];
+        MS_[18][l] = M[18];
+        MS_[19][l] = M[19];
+        MS_[20][l] = M[20];
+        MS_[21][l] = M[21];
+        MS_[22][l] = M[22];
+        MS_[23][l] = M[23];
+        MS_[24][l] = M[24];
+        MS_[25][l] = M[25];
+        MS_[26][l] = M[26];
+        MS_[27][l] = M[27];
+        MS_[28][l] = M[28];
+        MS_[29][l] = M[29];
+        MS_[30][l] = M[30];
+        MS_[31][l] = M[31];
+        MS_[32][l] = M[32];
+        MS_[33][l] = M[33];
+        MS_[34][l] = M[34];
+        MS_[35][l] = M[35];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < UR5_BATCH_LANES; ++l)
+        for (i = 0; i < 36; ++i)
+            MB_[l * 36 + i] = MS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* mass matrix M(q), n x n, symmetric positive definite, for n states in one call: state k's arrays at q + k * 6, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * ur5_mass_matrix to rounding.
+ * UR5_BATCH_LANES states at a time run as one vectorised kernel (#define UR5_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void ur5_mass_matrix_batch(int n, const ur5_real *q, ur5_real *M)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[UR5_BATCH_LANES];
+    for (; s + UR5_BATCH_LANES <= n; s += UR5_BATCH_LANES)
+        if (ur5_mass_matrix_block_(q + s * 6, M + s * 36, status))
+            for (k = s; k < s + UR5_BATCH_LANES; ++k)
+ur5_mass_matrix(q + k * 6, M + k * 36);
+    for (; s < n; ++s)
+ur5_mass_matrix(q + s * 6, M + s * 36);
 }
 
 /* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
@@ -5763,6 +8102,451 @@ static inline void ur5_base_parameters(ur5_real pb[48])
     pb[45] = ur5_R(0.0);
     pb[46] = ur5_R(0.0);
     pb[47] = ur5_R(0.0);
+}
+
+/* the bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+ * (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 437 mul, 309 add, 0 div, calls: cos 6, sin 6.
+ */
+static inline void ur5_all_terms(const ur5_real q[6], const ur5_real qd[6], ur5_real M[36], ur5_real h[6], ur5_real G[6], ur5_real J_tool[36], ur5_real a_tool[6])
+{
+    ur5_real sn_[6], cs_[6];
+    {
+        const ur5_real a_[6] = { q[1], q[2], q[3], q[4], q[5], q[0] };
+        ur5_sincos_(a_, sn_, cs_, 6);
+    }
+    const ur5_real c2 = cs_[0];
+    const ur5_real s2 = sn_[0];
+    const ur5_real c3 = cs_[1];
+    const ur5_real s3 = sn_[1];
+    const ur5_real c4 = cs_[2];
+    const ur5_real x4 = ur5_R(0.017784735)*c4;
+    const ur5_real x12 = ur5_R(0.001653980355)*c4;
+    const ur5_real s4 = sn_[2];
+    const ur5_real x3 = ur5_R(0.017784735)*s4;
+    const ur5_real x11 = ur5_R(0.0139521246075)*s4;
+    const ur5_real c5 = cs_[3];
+    const ur5_real x23 = ur5_R(0.0171364731454)*c5;
+    const ur5_real s5 = sn_[3];
+    const ur5_real x22 = ur5_R(0.0171364731454)*s5;
+    const ur5_real c6 = cs_[4];
+    const ur5_real s6 = sn_[4];
+    const ur5_real t0 = qd[0]*qd[0];
+    const ur5_real t1 = -qd[0]*s2;
+    const ur5_real t2 = -qd[0]*c2;
+    const ur5_real t3 = t1*t1;
+    const ur5_real t4 = t1*t2;
+    const ur5_real t5 = qd[1]*t1;
+    const ur5_real t6 = t2*t2;
+    const ur5_real t7 = qd[1]*t2;
+    const ur5_real t8 = qd[1]*qd[1];
+    const ur5_real t9 = -t6 - t8;
+    const ur5_real t10 = -t3 - t6;
+    const ur5_real t11 = c3*t1 + s3*t2;
+    const ur5_real t12 = c3*t2 - s3*t1;
+    const ur5_real t13 = qd[1] + qd[2];
+    const ur5_real t14 = t11*t11;
+    const ur5_real t15 = t11*t12;
+    const ur5_real t16 = t11*t13;
+    const ur5_real t17 = t12*t12;
+    const ur5_real t18 = t12*t13;
+    const ur5_real t19 = t13*t13;
+    const ur5_real t20 = -t17 - t19;
+    const ur5_real t21 = -t14 - t17;
+    const ur5_real t22 = -c4*t11 - s4*t12;
+    const ur5_real t23 = s4*t11 - c4*t12;
+    const ur5_real t24 = qd[3] + t13;
+    const ur5_real t25 = t22*t22;
+    const ur5_real t26 = t22*t23;
+    const ur5_real t27 = t22*t24;
+    const ur5_real t28 = t23*t24;
+    const ur5_real t29 = t24*t24;
+    const ur5_real t30 = -t25 - t29;
+    const ur5_real t31 = -c5*t22 - s5*t24;
+    const ur5_real t32 = s5*t22 - c5*t24;
+    const ur5_real t33 = qd[4] - t23;
+    const ur5_real t34 = t31*t32;
+    const ur5_real t35 = t31*t33;
+    const ur5_real t36 = t32*t33;
+    const ur5_real t37 = -c6*t31 - s6*t33;
+    const ur5_real t38 = s6*t31 - c6*t33;
+    const ur5_real t39 = qd[5] - t32;
+    const ur5_real t40 = t37*t38;
+    const ur5_real t41 = t37*t39;
+    const ur5_real x2 = ur5_R(0.033822)*t41;
+    const ur5_real t42 = t38*t39;
+    const ur5_real x24 = -t10 + t9;
+    const ur5_real t43 = -ur5_R(3.52514647682)*t5 + ur5_R(0.3369075105)*x24 + ur5_R(0.07159169837499998)*t0;
+    const ur5_real t44 = qd[2]*t12 + c3*t7 - s3*t5;
+    const ur5_real t45 = -qd[2]*t11 - c3*t5 - s3*t7;
+    const ur5_real x0 = -ur5_R(9.81)*c2 + ur5_R(0.425)*t4;
+    const ur5_real x1 = -ur5_R(9.81)*s2 + ur5_R(0.425)*t9;
+    const ur5_real t46 = c3*x1 + s3*x0;
+    const ur5_real t47 = c3*x0 - s3*x1;
+    const ur5_real t48 = -ur5_R(0.016149999999999998)*t0 + ur5_R(0.85)*t5;
+    const ur5_real t49 = t16 + t45;
+    const ur5_real t50 = -t44 + t18;
+    const ur5_real t51 = -t45 + t16;
+    const ur5_real t52 = qd[3]*t23 - c4*t44 - s4*t45;
+    const ur5_real t53 = s4*t44 - qd[3]*t22 - c4*t45;
+    const ur5_real t54 = -(ur5_R(0.093)*t49 + ur5_R(0.39225)*t20 + t46)*c4 - (ur5_R(0.093)*t50 + ur5_R(0.39225)*t15 + t47)*s4;
+    const ur5_real t55 = ur5_R(0.093)*t21 + ur5_R(0.39225)*t51 + t48;
+    const ur5_real t56 = t28 + t52;
+    const ur5_real t57 = qd[4]*t32 - c5*t52;
+    const ur5_real t58 = s5*t52 - qd[4]*t31;
+    const ur5_real t59 = qd[5]*t38 + s6*t53 - c6*t57;
+    const ur5_real t60 = -ur5_R(0.3369075105)*t4 + ur5_R(0.0151074)*t7;
+    const ur5_real t61 = -ur5_R(43.486969725)*c2 + ur5_R(1.75501953841)*t4;
+    const ur5_real t62 = -ur5_R(0.59155695167475)*t44 - ur5_R(0.051322656825)*t15 + ur5_R(0.59565195167475)*t18;
+    const ur5_real x25 = -t21 + t20;
+    const ur5_real t63 = -ur5_R(1.1872089033495)*t16 - ur5_R(1.598759275)*t48 + ur5_R(0.051322656825)*x25;
+    const ur5_real t64 = ur5_R(1.598759275)*t47 + ur5_R(0.051322656825)*t50 + ur5_R(0.59155695167475)*t15;
+    const ur5_real t65 = -ur5_R(0.017784735)*t55 + ur5_R(0.00460883622975)*t52 + ur5_R(0.22402883622975)*t28;
+    const ur5_real t66 = -ur5_R(0.00460883622975)*t26 + ur5_R(0.017784735)*t54;
+    const ur5_real t67 = ur5_R(0.033822)*t57 + ur5_R(0.253242)*t36;
+    const ur5_real t68 = -ur5_R(0.253242)*t53 - ur5_R(0.033822)*t34;
+    const ur5_real t69 = -ur5_R(0.0166855268546)*t59 + ur5_R(0.0171364731454)*t42;
+    const ur5_real t70 = -ur5_R(0.0171364731454)*t58 + ur5_R(0.0166855268546)*t40;
+    const ur5_real t71 = -c6*t69 - s6*x2 + t67;
+    const ur5_real t72 = -t70 - ur5_R(0.21942)*t35;
+    const ur5_real t73 = c6*x2 - s6*t69 + t68;
+    const ur5_real t74 = s5*t72 - c5*t71 + t65;
+    const ur5_real t75 = -t73 - ur5_R(0.21942)*t27;
+    const ur5_real t76 = -c5*t72 - s5*t71 + t66;
+    const ur5_real t77 = t26*x4 - t30*x3;
+    const ur5_real t78 = t26*x3 + t30*x4;
+    const ur5_real t79 = -ur5_R(0.093)*t78 + s4*t75 - c4*t74 + t62;
+    const ur5_real t80 = ur5_R(0.093)*t77 + ur5_R(0.00697606230375)*t56 - c4*t75 - s4*t74 + t63;
+    const ur5_real t81 = ur5_R(0.39225)*t78 + t64 + t76;
+    const ur5_real t82 = ur5_R(1.598759275)*t20 + t77;
+    const ur5_real t83 = ur5_R(1.598759275)*t15 + t78;
+    const ur5_real t84 = -ur5_R(0.017784735)*t56 + ur5_R(1.598759275)*t51;
+    const ur5_real t85 = c3*t82 - s3*t83;
+    const ur5_real t86 = c3*t83 + s3*t82;
+    const ur5_real t87 = c3*t79 - s3*t80 + t60;
+    const ur5_real t88 = -ur5_R(0.425)*t84 + c3*t80 + s3*t79 + t43;
+    const ur5_real t89 = ur5_R(0.425)*t86 + t61 + t81;
+    const ur5_real t90 = ur5_R(4.4329225)*t9 + t85;
+    const ur5_real t91 = ur5_R(4.4329225)*t4 + t86;
+    const ur5_real t92 = s2*t91 - c2*t90;
+    const ur5_real t93 = ur5_R(0.016149999999999998)*t92 - c2*t88 - s2*t87;
+    const ur5_real t94 = -c6 - s6;
+    const ur5_real t95 = (-c6 + s6)*t94;
+    const ur5_real x5 = ur5_R(0.0083427634273)*t95;
+    const ur5_real t96 = -ur5_R(1.0) + t94*t94;
+    const ur5_real x7 = ur5_R(0.0083427634273)*t96;
+    const ur5_real t97 = -ur5_R(0.0083427634273) - x5;
+    const ur5_real t98 = -ur5_R(0.0083427634273) + x5;
+    const ur5_real t99 = ur5_R(0.033822) + t97;
+    const ur5_real x6 = ur5_R(0.5)*t99;
+    const ur5_real t100 = ur5_R(0.253242) + t98;
+    const ur5_real x8 = ur5_R(0.5)*t100;
+    const ur5_real t101 = -c5 - s5;
+    const ur5_real t102 = (-c5 + s5)*t101;
+    const ur5_real t103 = -ur5_R(1.0) + t101*t101;
+    const ur5_real t104 = ur5_R(0.0085682365727) + x6;
+    const ur5_real t105 = -ur5_R(0.0085682365727) + x6;
+    const ur5_real t106 = t102*t105;
+    const ur5_real t107 = t103*t105;
+    const ur5_real t108 = c5*x7;
+    const ur5_real t109 = s5*x7;
+    const ur5_real t110 = t104 + t106;
+    const ur5_real t111 = -t106 + t104;
+    const ur5_real t112 = ur5_R(0.00460883622975) + t110;
+    const ur5_real t113 = ur5_R(0.22402883622975) + t111;
+    const ur5_real t114 = -c4 - s4;
+    const ur5_real t115 = (-c4 + s4)*t114;
+    const ur5_real t116 = -ur5_R(1.0) + t114*t114;
+    const ur5_real t117 = ur5_R(0.5)*t112 + x8;
+    const ur5_real t118 = ur5_R(0.5)*t112 - x8;
+    const ur5_real t119 = t115*t118;
+    const ur5_real t120 = t116*t118;
+    const ur5_real t121 = -t108*t115;
+    const ur5_real t122 = -t108*t116;
+    const ur5_real x9 = c4*t107 + s4*t109;
+    const ur5_real t123 = -x9;
+    const ur5_real x10 = s4*t107;
+    const ur5_real t124 = -x10 + c4*t109;
+    const ur5_real t125 = -t122 + t117 + t119;
+    const ur5_real t126 = t120 + t121;
+    const ur5_real t127 = -t119 + t117 + t122;
+    const ur5_real t128 = ur5_R(1.598759275) - x3;
+    const ur5_real t129 = -ur5_R(0.59155695167475) + t125;
+    const ur5_real x15 = ur5_R(0.5)*t129;
+    const ur5_real t130 = -ur5_R(0.00697606230375)*c4 + t126;
+    const ur5_real t131 = -ur5_R(0.051322656825) + ur5_R(0.001653980355)*s4 + t123;
+    const ur5_real t132 = -x11 + t127;
+    const ur5_real x16 = ur5_R(0.5)*t132;
+    const ur5_real t133 = -x12 + t124;
+    const ur5_real t134 = ur5_R(0.59565195167475) - x11 + t113;
+    const ur5_real x13 = s3*x4;
+    const ur5_real t135 = -x13 + c3*t128;
+    const ur5_real x17 = ur5_R(0.85)*t135;
+    const ur5_real x14 = c3*x4;
+    const ur5_real t136 = s3*t128 + x14;
+    const ur5_real t137 = c3 + s3;
+    const ur5_real t138 = (-s3 + c3)*t137;
+    const ur5_real t139 = -ur5_R(1.0) + t137*t137;
+    const ur5_real t140 = x15 + x16;
+    const ur5_real t141 = -x16 + x15;
+    const ur5_real t142 = t138*t141;
+    const ur5_real t143 = t139*t141;
+    const ur5_real t144 = t130*t138;
+    const ur5_real t145 = t130*t139;
+    const ur5_real t146 = c3*t131 - s3*t133;
+    const ur5_real t147 = c3*t133 + s3*t131;
+    const ur5_real t148 = -t145 + t140 + t142;
+    const ur5_real t149 = t143 + t144;
+    const ur5_real t150 = -t142 + t140 + t145;
+    const ur5_real t151 = ur5_R(4.4329225) + t135;
+    const ur5_real t152 = -ur5_R(1.75501953841) + t148;
+    const ur5_real x19 = ur5_R(0.5)*t152;
+    const ur5_real t153 = -ur5_R(0.425)*t136 + t149;
+    const ur5_real t154 = -ur5_R(0.3369075105) + t146;
+    const ur5_real t155 = t150 + x17;
+    const ur5_real x20 = ur5_R(0.5)*t155;
+    const ur5_real t156 = ur5_R(1.77012693841) + t134 + x17;
+    const ur5_real x18 = c2*t136;
+    const ur5_real t157 = -x18 - s2*t151;
+    const ur5_real t158 = -c2 - s2;
+    const ur5_real t159 = (-c2 + s2)*t158;
+    const ur5_real t160 = -ur5_R(1.0) + t158*t158;
+    const ur5_real t161 = x19 + x20;
+    const ur5_real t162 = -x20 + x19;
+    const ur5_real t163 = t159*t162;
+    const ur5_real t164 = t153*t160;
+    const ur5_real t165 = -t163 + t161 + t164;
+    const ur5_real t166 = ur5_R(2.7644263025275) + t165;
+    const ur5_real x21 = c2*t147;
+    const ur5_real t167 = -x21 - ur5_R(0.016149999999999998)*t157 - s2*t154;
+    const ur5_real t168 = ur5_R(0.425)*t135 + t134;
+    const ur5_real t169 = s2*t135 + x18;
+    const ur5_real t170 = -x21 + ur5_R(0.016149999999999998)*t169 - s2*t146;
+    const ur5_real t171 = -x9 + ur5_R(0.001653980355)*s4;
+    const ur5_real t172 = -x10 - x12 + c4*t109;
+    const ur5_real t173 = -ur5_R(0.00697606230375)*s4 + t113;
+    const ur5_real t174 = -x14 + s3*x3;
+    const ur5_real t175 = -x13 - c3*x3;
+    const ur5_real t176 = c3*t171 - s3*t172;
+    const ur5_real t177 = c3*t172 + s3*t171;
+    const ur5_real t178 = ur5_R(0.425)*t175 + t173;
+    const ur5_real t179 = s2*t175 - c2*t174;
+    const ur5_real t180 = ur5_R(0.016149999999999998)*t179 - c2*t177 - s2*t176;
+    const ur5_real t181 = -c4*t108 - s4*t100;
+    const ur5_real t182 = c4*t100 - s4*t108;
+    const ur5_real t183 = c3*t181 - s3*t182;
+    const ur5_real t184 = c3*t182 + s3*t181;
+    const ur5_real t185 = -c2*t184 - s2*t183;
+    const ur5_real t186 = c4*x22;
+    const ur5_real t187 = s4*x22;
+    const ur5_real t188 = c3*t186 - s3*t187;
+    const ur5_real t189 = c3*t187 + s3*t186;
+    const ur5_real t190 = -c2*t189 - s2*t188;
+    const ur5_real x1_1 = ur5_R(0.17446825035)*c4;
+    const ur5_real x0_1 = ur5_R(0.17446825035)*s4;
+    const ur5_real t0_1 = ur5_R(15.68382848775) - x0_1;
+    const ur5_real t1_1 = c3*t0_1 - s3*x1_1;
+    const ur5_real t2_1 = c3*x1_1 + s3*t0_1;
+    const ur5_real t3_1 = ur5_R(43.486969725) + t1_1;
+    const ur5_real x2_1 = -s2*t2_1;
+    const ur5_real t4_1 = -x2_1 - c2*t3_1;
+    const ur5_real t5_1 = -x2_1 - c2*t1_1;
+    const ur5_real t6_1 = c2*s3 + c3*s2;
+    const ur5_real t7_1 = c2*c3 - s2*s3;
+    const ur5_real t8_1 = t6_1*x1_1 + t7_1*x0_1;
+    const ur5_real c1 = cs_[5];
+    const ur5_real x1_2 = ur5_R(0.016149999999999998)*c1;
+    const ur5_real s1 = sn_[5];
+    const ur5_real x0_2 = ur5_R(0.016149999999999998)*s1;
+    const ur5_real t0_2 = c1*c2;
+    const ur5_real t1_2 = -c1*s2;
+    const ur5_real t2_2 = c2*s1;
+    const ur5_real t3_2 = -s1*s2;
+    const ur5_real t4_2 = c3*t0_2 + s3*t1_2;
+    const ur5_real t5_2 = c3*t1_2 - s3*t0_2;
+    const ur5_real t6_2 = -x0_2 + ur5_R(0.425)*t0_2;
+    const ur5_real t7_2 = c3*t2_2 + s3*t3_2;
+    const ur5_real t8_2 = c3*t3_2 - s3*t2_2;
+    const ur5_real t9_1 = ur5_R(0.425)*t2_2 + x1_2;
+    const ur5_real t10_1 = -c2*s3 - c3*s2;
+    const ur5_real t11_1 = s2*s3 - c2*c3;
+    const ur5_real t12_1 = ur5_R(0.089159) - ur5_R(0.425)*s2;
+    const ur5_real t13_1 = -c4*t4_2 - s4*t5_2;
+    const ur5_real t14_1 = s4*t4_2 - c4*t5_2;
+    const ur5_real t15_1 = -ur5_R(0.093)*s1 + ur5_R(0.39225)*t4_2 + t6_2;
+    const ur5_real t16_1 = -c4*t7_2 - s4*t8_2;
+    const ur5_real t17_1 = s4*t7_2 - c4*t8_2;
+    const ur5_real t18_1 = ur5_R(0.093)*c1 + ur5_R(0.39225)*t7_2 + t9_1;
+    const ur5_real t19_1 = -c4*t10_1 - s4*t11_1;
+    const ur5_real t20_1 = s4*t10_1 - c4*t11_1;
+    const ur5_real t21_1 = ur5_R(0.39225)*t10_1 + t12_1;
+    const ur5_real t22_1 = c5*s1 + s5*t13_1;
+    const ur5_real t23_1 = -ur5_R(0.09465)*t14_1 + t15_1;
+    const ur5_real t24_1 = s5*t16_1 - c1*c5;
+    const ur5_real t25_1 = -ur5_R(0.09465)*t17_1 + t18_1;
+    const ur5_real t26_1 = s5*t19_1;
+    const ur5_real t27_1 = -ur5_R(0.09465)*t20_1 + t21_1;
+    const ur5_real x2_2 = -ur5_R(0.089159) + t27_1;
+    const ur5_real t28_1 = c1*x2_2;
+    const ur5_real t29_1 = s1*x2_2;
+    const ur5_real x3_1 = -t25_1;
+    const ur5_real t30_1 = -(-x1_2 - x3_1)*s1 - (t23_1 + x0_2)*c1;
+    const ur5_real x4_1 = -t27_1;
+    const ur5_real x5_1 = -t12_1 - x4_1;
+    const ur5_real t31_1 = c1*x5_1;
+    const ur5_real t32_1 = s1*x5_1;
+    const ur5_real t33_1 = -(-t6_2 + t23_1)*c1 - (-t9_1 + t25_1)*s1;
+    const ur5_real x6_1 = -t21_1 - x4_1;
+    const ur5_real t34_1 = c1*x6_1;
+    const ur5_real t35_1 = s1*x6_1;
+    const ur5_real t36_1 = -(-t15_1 + t23_1)*c1 - (-t18_1 - x3_1)*s1;
+    const ur5_real x7_1 = -s1;
+    const ur5_real t16_2 = s1*s5 - c5*t13_1;
+    const ur5_real t18_2 = -c1*s5 - c5*t16_1;
+    const ur5_real t20_2 = -c5*t19_1;
+    const ur5_real t22_2 = s6*t14_1 - c6*t16_2;
+    const ur5_real t23_2 = c6*t14_1 + s6*t16_2;
+    const ur5_real t24_2 = s6*t17_1 - c6*t18_2;
+    const ur5_real t25_2 = c6*t17_1 + s6*t18_2;
+    const ur5_real t26_2 = s6*t20_1 - c6*t20_2;
+    const ur5_real t27_2 = c6*t20_1 + s6*t20_2;
+    const ur5_real t31_2 = -t5;
+    const ur5_real t32_2 = -ur5_R(0.016149999999999998)*qd[0]*qd[0];
+    const ur5_real x1_3 = c3*t1;
+    const ur5_real x2_3 = s3*t2;
+    const ur5_real t33_2 = x1_3 + x2_3;
+    const ur5_real t36_2 = qd[2]*t12 + c3*t7 + s3*t31_2;
+    const ur5_real t37_1 = c3*t31_2 - qd[2]*t33_2 - s3*t7;
+    const ur5_real x11_1 = qd[1]*qd[1] + t2*t2;
+    const ur5_real x3_2 = -ur5_R(0.425)*x11_1;
+    const ur5_real t38_1 = c3*x3_2 + ur5_R(0.425)*t1*x2_3;
+    const ur5_real t39_1 = -s3*x3_2 + ur5_R(0.425)*t2*x1_3;
+    const ur5_real x12_1 = -t31_2 + t5;
+    const ur5_real t40_1 = ur5_R(0.425)*x12_1 + t32_2;
+    const ur5_real t41_1 = -c4*t33_2 - s4*t12;
+    const ur5_real t42_1 = s4*t33_2 - c4*t12;
+    const ur5_real x8_1 = ur5_R(0.09465)*t42_1;
+    const ur5_real t44_1 = qd[3]*t42_1 - c4*t36_2 - s4*t37_1;
+    const ur5_real t45_1 = s4*t36_2 - qd[3]*t41_1 - c4*t37_1;
+    const ur5_real x5_2 = -ur5_R(0.093)*t33_2 + ur5_R(0.39225)*t13;
+    const ur5_real x6_2 = -ur5_R(0.39225)*t17 + ur5_R(0.093)*t37_1 - t13*x5_2 + t38_1;
+    const ur5_real x13_1 = -t36_2 + t12*t13;
+    const ur5_real x7_2 = ur5_R(0.093)*x13_1 + ur5_R(0.39225)*t12*t33_2 + t39_1;
+    const ur5_real t46_1 = -c4*x6_2 - s4*x7_2;
+    const ur5_real t47_1 = s4*x6_2 - c4*x7_2;
+    const ur5_real t48_1 = -ur5_R(0.39225)*t37_1 - ur5_R(0.093)*t17 + t33_2*x5_2 + t40_1;
+    const ur5_real t49_1 = -c5*t41_1 - s5*t24;
+    const ur5_real t50_1 = s5*t41_1 - c5*t24;
+    const ur5_real t51_1 = qd[4] - t42_1;
+    const ur5_real t52_1 = qd[4]*t50_1 - c5*t44_1;
+    const ur5_real t53_1 = s5*t44_1 - qd[4]*t49_1;
+    const ur5_real x9_1 = -t41_1*x8_1 + t46_1;
+    const ur5_real x10_1 = -ur5_R(0.09465)*t44_1 - t24*x8_1 + t48_1;
+    const ur5_real t54_1 = -c5*x9_1 - s5*x10_1;
+    const ur5_real t55_1 = s5*x9_1 - c5*x10_1;
+    const ur5_real x14_1 = t24*t24 + t41_1*t41_1;
+    const ur5_real t56_1 = -t47_1 - ur5_R(0.09465)*x14_1;
+    const ur5_real t57_1 = -c6*t49_1 - s6*t51_1;
+    const ur5_real t58_1 = s6*t49_1 - c6*t51_1;
+    const ur5_real t59_1 = qd[5]*t58_1 + s6*t45_1 - c6*t52_1;
+    const ur5_real t60_1 = c6*t45_1 + s6*t52_1 - qd[5]*t57_1;
+    const ur5_real t61_1 = -c6*t54_1 - s6*t56_1;
+    const ur5_real t62_1 = s6*t54_1 - c6*t56_1;
+    const ur5_real t63_1 = t22_1*t55_1 + t22_2*t61_1 + t23_2*t62_1;
+    const ur5_real t64_1 = t24_1*t55_1 + t24_2*t61_1 + t25_2*t62_1;
+    const ur5_real t65_1 = t26_1*t55_1 + t26_2*t61_1 + t27_2*t62_1;
+    const ur5_real t66_1 = t22_1*t53_1 + t22_2*t59_1 + t23_2*t60_1;
+    const ur5_real t67_1 = t24_1*t53_1 + t24_2*t59_1 + t25_2*t60_1;
+    const ur5_real t68_1 = t26_1*t53_1 + t26_2*t59_1 + t27_2*t60_1;
+    M[0] = t166;
+    M[1] = t167;
+    M[2] = t170;
+    M[3] = t180;
+    M[4] = t185;
+    M[5] = t190;
+    M[6] = M[1];
+    M[7] = t156;
+    M[8] = t168;
+    M[9] = t178;
+    M[10] = t109;
+    M[11] = x23;
+    M[12] = M[2];
+    M[13] = M[8];
+    M[14] = t134;
+    M[15] = t173;
+    M[16] = t109;
+    M[17] = x23;
+    M[18] = M[3];
+    M[19] = M[9];
+    M[20] = M[15];
+    M[21] = t113;
+    M[22] = t109;
+    M[23] = x23;
+    M[24] = M[4];
+    M[25] = M[10];
+    M[26] = M[16];
+    M[27] = M[22];
+    M[28] = t100;
+    M[29] = ur5_R(0.0);
+    M[30] = M[5];
+    M[31] = M[11];
+    M[32] = M[17];
+    M[33] = M[23];
+    M[34] = M[29];
+    M[35] = ur5_R(0.0171364731454);
+    h[0] = t93;
+    h[1] = t89;
+    h[2] = t81;
+    h[3] = t76;
+    h[4] = t73;
+    h[5] = t70;
+    G[0] = ur5_R(0.0);
+    G[1] = t4_1;
+    G[2] = t5_1;
+    G[3] = t8_1;
+    G[4] = ur5_R(0.0);
+    G[5] = ur5_R(0.0);
+    J_tool[0] = x3_1;
+    J_tool[1] = t28_1;
+    J_tool[2] = t31_1;
+    J_tool[3] = t34_1;
+    J_tool[4] = ur5_R(0.0);
+    J_tool[5] = ur5_R(0.0);
+    J_tool[6] = t23_1;
+    J_tool[7] = t29_1;
+    J_tool[8] = t32_1;
+    J_tool[9] = t35_1;
+    J_tool[10] = ur5_R(0.0);
+    J_tool[11] = ur5_R(0.0);
+    J_tool[12] = ur5_R(0.0);
+    J_tool[13] = t30_1;
+    J_tool[14] = t33_1;
+    J_tool[15] = t36_1;
+    J_tool[16] = ur5_R(0.0);
+    J_tool[17] = ur5_R(0.0);
+    J_tool[18] = ur5_R(0.0);
+    J_tool[19] = x7_1;
+    J_tool[20] = x7_1;
+    J_tool[21] = x7_1;
+    J_tool[22] = -t14_1;
+    J_tool[23] = -t22_1;
+    J_tool[24] = ur5_R(0.0);
+    J_tool[25] = c1;
+    J_tool[26] = c1;
+    J_tool[27] = c1;
+    J_tool[28] = -t17_1;
+    J_tool[29] = -t24_1;
+    J_tool[30] = ur5_R(1.0);
+    J_tool[31] = ur5_R(0.0);
+    J_tool[32] = ur5_R(0.0);
+    J_tool[33] = ur5_R(0.0);
+    J_tool[34] = -t20_1;
+    J_tool[35] = -t26_1;
+    a_tool[0] = t63_1;
+    a_tool[1] = t64_1;
+    a_tool[2] = t65_1;
+    a_tool[3] = t66_1;
+    a_tool[4] = t67_1;
+    a_tool[5] = t68_1;
 }
 
 #ifdef __cplusplus

@@ -65,6 +65,8 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        591 mul, 406 add, 0 div, calls: cos 5, sign 6, sin 5
   base_parameters                      tau = Yb pb
                                        0 mul, 0 add, 0 div
+  all_terms                            (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0
+                                       437 mul, 309 add, 0 div, calls: cos 6, sin 6
 """
 
 import math
@@ -83,7 +85,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-06
 
-__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "regressor", "base_regressor", "base_parameters", "linearize", "frame_placement", "frame_jacobian", "frame_drift"]
+__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "regressor", "base_regressor", "base_parameters", "all_terms", "linearize", "frame_placement", "frame_jacobian", "frame_drift"]
 
 
 def _vector(x, name, size):
@@ -7887,6 +7889,658 @@ def base_parameters(params=None):
     pb[..., 46] = 0.0
     pb[..., 47] = 0.0
     return pb
+
+
+def all_terms(q, qd, params=None):
+    """The bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+
+    (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 437 mul, 309 add, 0 div, calls: cos 6, sin 6.
+    """
+    q = _vector(q, "q", 6)
+    qd = _vector(qd, "qd", 6)
+    shape = _batch(q, qd)
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    q3 = q[..., 2]
+    q4 = q[..., 3]
+    q5 = q[..., 4]
+    q6 = q[..., 5]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qd3 = qd[..., 2]
+    qd4 = qd[..., 3]
+    qd5 = qd[..., 4]
+    qd6 = qd[..., 5]
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    del q2
+    c3 = np.cos(q3)
+    s3 = np.sin(q3)
+    del q3
+    c4 = np.cos(q4)
+    x4 = 0.017784735*c4
+    x12 = 0.001653980355*c4
+    s4 = np.sin(q4)
+    del q4
+    x3 = 0.017784735*s4
+    x11 = 0.0139521246075*s4
+    c5 = np.cos(q5)
+    x23 = 0.0171364731454*c5
+    s5 = np.sin(q5)
+    del q5
+    x22 = 0.0171364731454*s5
+    c6 = np.cos(q6)
+    s6 = np.sin(q6)
+    del q6
+    t0 = qd1*qd1
+    t1 = -qd1*s2
+    t2 = -qd1*c2
+    t3 = t1*t1
+    t4 = t1*t2
+    t5 = qd2*t1
+    t6 = t2*t2
+    t7 = qd2*t2
+    t8 = qd2*qd2
+    t9 = -t6 - t8
+    del t8
+    t10 = -t3 - t6
+    del t3, t6
+    t11 = c3*t1 + s3*t2
+    t12 = c3*t2 - s3*t1
+    t13 = qd2 + qd3
+    t14 = t11*t11
+    t15 = t11*t12
+    t16 = t11*t13
+    t17 = t12*t12
+    t18 = t12*t13
+    t19 = t13*t13
+    t20 = -t17 - t19
+    del t19
+    t21 = -t14 - t17
+    del t14
+    t22 = -c4*t11 - s4*t12
+    t23 = s4*t11 - c4*t12
+    t24 = qd4 + t13
+    t25 = t22*t22
+    t26 = t22*t23
+    t27 = t22*t24
+    t28 = t23*t24
+    t29 = t24*t24
+    t30 = -t25 - t29
+    del t25, t29
+    t31 = -c5*t22 - s5*t24
+    t32 = s5*t22 - c5*t24
+    t33 = qd5 - t23
+    t34 = t31*t32
+    t35 = t31*t33
+    t36 = t32*t33
+    t37 = -c6*t31 - s6*t33
+    t38 = s6*t31 - c6*t33
+    del t33
+    t39 = qd6 - t32
+    t40 = t37*t38
+    t41 = t37*t39
+    del t37
+    x2 = 0.033822*t41
+    del t41
+    t42 = t38*t39
+    del t39
+    x24 = -t10 + t9
+    del t10
+    t43 = -3.52514647682*t5 + 0.3369075105*x24 + 0.07159169837499998*t0
+    del x24
+    t44 = qd3*t12 + c3*t7 - s3*t5
+    t45 = -qd3*t11 - c3*t5 - s3*t7
+    del t11
+    x0 = -9.81*c2 + 0.425*t4
+    x1 = -9.81*s2 + 0.425*t9
+    t46 = c3*x1 + s3*x0
+    t47 = c3*x0 - s3*x1
+    del x0, x1
+    t48 = -0.016149999999999998*t0 + 0.85*t5
+    del t0
+    t49 = t16 + t45
+    t50 = -t44 + t18
+    t51 = -t45 + t16
+    t52 = qd4*t23 - c4*t44 - s4*t45
+    del t23
+    t53 = s4*t44 - qd4*t22 - c4*t45
+    del t22, t45
+    t54 = -(0.093*t49 + 0.39225*t20 + t46)*c4 - (0.093*t50 + 0.39225*t15 + t47)*s4
+    del t46, t49
+    t55 = 0.093*t21 + 0.39225*t51 + t48
+    t56 = t28 + t52
+    t57 = qd5*t32 - c5*t52
+    del t32
+    t58 = s5*t52 - qd5*t31
+    del t31
+    t59 = qd6*t38 + s6*t53 - c6*t57
+    del t38
+    t60 = -0.3369075105*t4 + 0.0151074*t7
+    t61 = -43.486969725*c2 + 1.75501953841*t4
+    t62 = -0.59155695167475*t44 - 0.051322656825*t15 + 0.59565195167475*t18
+    del t18, t44
+    x25 = -t21 + t20
+    del t21
+    t63 = -1.1872089033495*t16 - 1.598759275*t48 + 0.051322656825*x25
+    del t16, t48, x25
+    t64 = 1.598759275*t47 + 0.051322656825*t50 + 0.59155695167475*t15
+    del t47, t50
+    t65 = -0.017784735*t55 + 0.00460883622975*t52 + 0.22402883622975*t28
+    del t28, t52, t55
+    t66 = -0.00460883622975*t26 + 0.017784735*t54
+    del t54
+    t67 = 0.033822*t57 + 0.253242*t36
+    del t36, t57
+    t68 = -0.253242*t53 - 0.033822*t34
+    del t34, t53
+    t69 = -0.0166855268546*t59 + 0.0171364731454*t42
+    del t42, t59
+    t70 = -0.0171364731454*t58 + 0.0166855268546*t40
+    del t40, t58
+    t71 = -c6*t69 - s6*x2 + t67
+    del t67
+    t72 = -t70 - 0.21942*t35
+    del t35
+    t73 = c6*x2 - s6*t69 + t68
+    del t68, t69, x2
+    t74 = s5*t72 - c5*t71 + t65
+    del t65
+    t75 = -t73 - 0.21942*t27
+    del t27
+    t76 = -c5*t72 - s5*t71 + t66
+    del t66, t71, t72
+    t77 = t26*x4 - t30*x3
+    t78 = t26*x3 + t30*x4
+    del t26, t30
+    t79 = -0.093*t78 + s4*t75 - c4*t74 + t62
+    del t62
+    t80 = 0.093*t77 + 0.00697606230375*t56 - c4*t75 - s4*t74 + t63
+    del t63, t74, t75
+    t81 = 0.39225*t78 + t64 + t76
+    del t64
+    t82 = 1.598759275*t20 + t77
+    del t20, t77
+    t83 = 1.598759275*t15 + t78
+    del t15, t78
+    t84 = -0.017784735*t56 + 1.598759275*t51
+    del t51, t56
+    t85 = c3*t82 - s3*t83
+    t86 = c3*t83 + s3*t82
+    del t82, t83
+    t87 = c3*t79 - s3*t80 + t60
+    del t60
+    t88 = -0.425*t84 + c3*t80 + s3*t79 + t43
+    del t43, t79, t80, t84
+    t89 = 0.425*t86 + t61 + t81
+    del t61
+    t90 = 4.4329225*t9 + t85
+    del t85, t9
+    t91 = 4.4329225*t4 + t86
+    del t4, t86
+    t92 = s2*t91 - c2*t90
+    del t90, t91
+    t93 = 0.016149999999999998*t92 - c2*t88 - s2*t87
+    del t87, t88, t92
+    t94 = -c6 - s6
+    t95 = (-c6 + s6)*t94
+    x5 = 0.0083427634273*t95
+    del t95
+    t96 = -1.0 + t94*t94
+    del t94
+    x7 = 0.0083427634273*t96
+    del t96
+    t97 = -0.0083427634273 - x5
+    t98 = -0.0083427634273 + x5
+    del x5
+    t99 = 0.033822 + t97
+    del t97
+    x6 = 0.5*t99
+    del t99
+    t100 = 0.253242 + t98
+    del t98
+    x8 = 0.5*t100
+    t101 = -c5 - s5
+    t102 = (-c5 + s5)*t101
+    t103 = -1.0 + t101*t101
+    del t101
+    t104 = 0.0085682365727 + x6
+    t105 = -0.0085682365727 + x6
+    del x6
+    t106 = t102*t105
+    del t102
+    t107 = t103*t105
+    del t103, t105
+    t108 = c5*x7
+    t109 = s5*x7
+    del x7
+    t110 = t104 + t106
+    t111 = -t106 + t104
+    del t104, t106
+    t112 = 0.00460883622975 + t110
+    del t110
+    t113 = 0.22402883622975 + t111
+    del t111
+    t114 = -c4 - s4
+    t115 = (-c4 + s4)*t114
+    t116 = -1.0 + t114*t114
+    del t114
+    t117 = 0.5*t112 + x8
+    t118 = 0.5*t112 - x8
+    del t112, x8
+    t119 = t115*t118
+    t120 = t116*t118
+    del t118
+    t121 = -t108*t115
+    del t115
+    t122 = -t108*t116
+    del t116
+    x9 = c4*t107 + s4*t109
+    t123 = -x9
+    x10 = s4*t107
+    del t107
+    t124 = -x10 + c4*t109
+    t125 = -t122 + t117 + t119
+    t126 = t120 + t121
+    del t120, t121
+    t127 = -t119 + t117 + t122
+    del t117, t119, t122
+    t128 = 1.598759275 - x3
+    t129 = -0.59155695167475 + t125
+    del t125
+    x15 = 0.5*t129
+    del t129
+    t130 = -0.00697606230375*c4 + t126
+    del t126
+    t131 = -0.051322656825 + 0.001653980355*s4 + t123
+    del t123
+    t132 = -x11 + t127
+    del t127
+    x16 = 0.5*t132
+    del t132
+    t133 = -x12 + t124
+    del t124
+    t134 = 0.59565195167475 - x11 + t113
+    del x11
+    x13 = s3*x4
+    t135 = -x13 + c3*t128
+    x17 = 0.85*t135
+    x14 = c3*x4
+    del x4
+    t136 = s3*t128 + x14
+    del t128
+    t137 = c3 + s3
+    t138 = (-s3 + c3)*t137
+    t139 = -1.0 + t137*t137
+    del t137
+    t140 = x15 + x16
+    t141 = -x16 + x15
+    del x15, x16
+    t142 = t138*t141
+    t143 = t139*t141
+    del t141
+    t144 = t130*t138
+    del t138
+    t145 = t130*t139
+    del t130, t139
+    t146 = c3*t131 - s3*t133
+    t147 = c3*t133 + s3*t131
+    del t131, t133
+    t148 = -t145 + t140 + t142
+    t149 = t143 + t144
+    del t143, t144
+    t150 = -t142 + t140 + t145
+    del t140, t142, t145
+    t151 = 4.4329225 + t135
+    t152 = -1.75501953841 + t148
+    del t148
+    x19 = 0.5*t152
+    del t152
+    t153 = -0.425*t136 + t149
+    del t149
+    t154 = -0.3369075105 + t146
+    t155 = t150 + x17
+    del t150
+    x20 = 0.5*t155
+    del t155
+    t156 = 1.77012693841 + t134 + x17
+    del x17
+    x18 = c2*t136
+    del t136
+    t157 = -x18 - s2*t151
+    del t151
+    t158 = -c2 - s2
+    t159 = (-c2 + s2)*t158
+    t160 = -1.0 + t158*t158
+    del t158
+    t161 = x19 + x20
+    t162 = -x20 + x19
+    del x19, x20
+    t163 = t159*t162
+    del t159, t162
+    t164 = t153*t160
+    del t153, t160
+    t165 = -t163 + t161 + t164
+    del t161, t163, t164
+    t166 = 2.7644263025275 + t165
+    del t165
+    x21 = c2*t147
+    del t147
+    t167 = -x21 - 0.016149999999999998*t157 - s2*t154
+    del t154, t157
+    t168 = 0.425*t135 + t134
+    t169 = s2*t135 + x18
+    del t135, x18
+    t170 = -x21 + 0.016149999999999998*t169 - s2*t146
+    del t146, t169, x21
+    t171 = -x9 + 0.001653980355*s4
+    del x9
+    t172 = -x10 - x12 + c4*t109
+    del x10, x12
+    t173 = -0.00697606230375*s4 + t113
+    t174 = -x14 + s3*x3
+    del x14
+    t175 = -x13 - c3*x3
+    del x13, x3
+    t176 = c3*t171 - s3*t172
+    t177 = c3*t172 + s3*t171
+    del t171, t172
+    t178 = 0.425*t175 + t173
+    t179 = s2*t175 - c2*t174
+    del t174, t175
+    t180 = 0.016149999999999998*t179 - c2*t177 - s2*t176
+    del t176, t177, t179
+    t181 = -c4*t108 - s4*t100
+    t182 = c4*t100 - s4*t108
+    del t108
+    t183 = c3*t181 - s3*t182
+    t184 = c3*t182 + s3*t181
+    del t181, t182
+    t185 = -c2*t184 - s2*t183
+    del t183, t184
+    t186 = c4*x22
+    t187 = s4*x22
+    del x22
+    t188 = c3*t186 - s3*t187
+    t189 = c3*t187 + s3*t186
+    del t186, t187
+    t190 = -c2*t189 - s2*t188
+    del t188, t189
+    x1_1 = 0.17446825035*c4
+    x0_1 = 0.17446825035*s4
+    t0_1 = 15.68382848775 - x0_1
+    t1_1 = c3*t0_1 - s3*x1_1
+    t2_1 = c3*x1_1 + s3*t0_1
+    del t0_1
+    t3_1 = 43.486969725 + t1_1
+    x2_1 = -s2*t2_1
+    del t2_1
+    t4_1 = -x2_1 - c2*t3_1
+    del t3_1
+    t5_1 = -x2_1 - c2*t1_1
+    del t1_1, x2_1
+    t6_1 = c2*s3 + c3*s2
+    t7_1 = c2*c3 - s2*s3
+    t8_1 = t6_1*x1_1 + t7_1*x0_1
+    del t6_1, t7_1, x0_1, x1_1
+    c1 = np.cos(q1)
+    x1_2 = 0.016149999999999998*c1
+    s1 = np.sin(q1)
+    del q1
+    x0_2 = 0.016149999999999998*s1
+    t0_2 = c1*c2
+    t1_2 = -c1*s2
+    t2_2 = c2*s1
+    t3_2 = -s1*s2
+    t4_2 = c3*t0_2 + s3*t1_2
+    t5_2 = c3*t1_2 - s3*t0_2
+    del t1_2
+    t6_2 = -x0_2 + 0.425*t0_2
+    del t0_2
+    t7_2 = c3*t2_2 + s3*t3_2
+    t8_2 = c3*t3_2 - s3*t2_2
+    del t3_2
+    t9_1 = 0.425*t2_2 + x1_2
+    del t2_2
+    t10_1 = -c2*s3 - c3*s2
+    t11_1 = s2*s3 - c2*c3
+    del c2
+    t12_1 = 0.089159 - 0.425*s2
+    del s2
+    t13_1 = -c4*t4_2 - s4*t5_2
+    t14_1 = s4*t4_2 - c4*t5_2
+    del t5_2
+    t15_1 = -0.093*s1 + 0.39225*t4_2 + t6_2
+    del t4_2
+    t16_1 = -c4*t7_2 - s4*t8_2
+    t17_1 = s4*t7_2 - c4*t8_2
+    del t8_2
+    t18_1 = 0.093*c1 + 0.39225*t7_2 + t9_1
+    del t7_2
+    t19_1 = -c4*t10_1 - s4*t11_1
+    t20_1 = s4*t10_1 - c4*t11_1
+    del t11_1
+    t21_1 = 0.39225*t10_1 + t12_1
+    del t10_1
+    t22_1 = c5*s1 + s5*t13_1
+    t23_1 = -0.09465*t14_1 + t15_1
+    t24_1 = s5*t16_1 - c1*c5
+    t25_1 = -0.09465*t17_1 + t18_1
+    t26_1 = s5*t19_1
+    t27_1 = -0.09465*t20_1 + t21_1
+    x2_2 = -0.089159 + t27_1
+    t28_1 = c1*x2_2
+    t29_1 = s1*x2_2
+    del x2_2
+    x3_1 = -t25_1
+    t30_1 = -(-x1_2 - x3_1)*s1 - (t23_1 + x0_2)*c1
+    del x0_2, x1_2
+    x4_1 = -t27_1
+    del t27_1
+    x5_1 = -t12_1 - x4_1
+    del t12_1
+    t31_1 = c1*x5_1
+    t32_1 = s1*x5_1
+    del x5_1
+    t33_1 = -(-t6_2 + t23_1)*c1 - (-t9_1 + t25_1)*s1
+    del t25_1, t6_2, t9_1
+    x6_1 = -t21_1 - x4_1
+    del t21_1, x4_1
+    t34_1 = c1*x6_1
+    t35_1 = s1*x6_1
+    del x6_1
+    t36_1 = -(-t15_1 + t23_1)*c1 - (-t18_1 - x3_1)*s1
+    del t15_1, t18_1
+    x7_1 = -s1
+    t16_2 = s1*s5 - c5*t13_1
+    del s1, t13_1
+    t18_2 = -c1*s5 - c5*t16_1
+    del t16_1
+    t20_2 = -c5*t19_1
+    del t19_1
+    t22_2 = s6*t14_1 - c6*t16_2
+    t23_2 = c6*t14_1 + s6*t16_2
+    del t16_2
+    t24_2 = s6*t17_1 - c6*t18_2
+    t25_2 = c6*t17_1 + s6*t18_2
+    del t18_2
+    t26_2 = s6*t20_1 - c6*t20_2
+    t27_2 = c6*t20_1 + s6*t20_2
+    del t20_2
+    t31_2 = -t5
+    t32_2 = -0.016149999999999998*qd1*qd1
+    del qd1
+    x1_3 = c3*t1
+    x2_3 = s3*t2
+    t33_2 = x1_3 + x2_3
+    t36_2 = qd3*t12 + c3*t7 + s3*t31_2
+    t37_1 = c3*t31_2 - qd3*t33_2 - s3*t7
+    del qd3, t7
+    x11_1 = qd2*qd2 + t2*t2
+    del qd2
+    x3_2 = -0.425*x11_1
+    del x11_1
+    t38_1 = c3*x3_2 + 0.425*t1*x2_3
+    del c3, t1, x2_3
+    t39_1 = -s3*x3_2 + 0.425*t2*x1_3
+    del s3, t2, x1_3, x3_2
+    x12_1 = -t31_2 + t5
+    del t31_2, t5
+    t40_1 = 0.425*x12_1 + t32_2
+    del t32_2, x12_1
+    t41_1 = -c4*t33_2 - s4*t12
+    t42_1 = s4*t33_2 - c4*t12
+    x8_1 = 0.09465*t42_1
+    t44_1 = qd4*t42_1 - c4*t36_2 - s4*t37_1
+    t45_1 = s4*t36_2 - qd4*t41_1 - c4*t37_1
+    del qd4
+    x5_2 = -0.093*t33_2 + 0.39225*t13
+    x6_2 = -0.39225*t17 + 0.093*t37_1 - t13*x5_2 + t38_1
+    del t38_1
+    x13_1 = -t36_2 + t12*t13
+    del t13, t36_2
+    x7_2 = 0.093*x13_1 + 0.39225*t12*t33_2 + t39_1
+    del t12, t39_1, x13_1
+    t46_1 = -c4*x6_2 - s4*x7_2
+    t47_1 = s4*x6_2 - c4*x7_2
+    del c4, s4, x6_2, x7_2
+    t48_1 = -0.39225*t37_1 - 0.093*t17 + t33_2*x5_2 + t40_1
+    del t17, t33_2, t37_1, t40_1, x5_2
+    t49_1 = -c5*t41_1 - s5*t24
+    t50_1 = s5*t41_1 - c5*t24
+    t51_1 = qd5 - t42_1
+    del t42_1
+    t52_1 = qd5*t50_1 - c5*t44_1
+    del t50_1
+    t53_1 = s5*t44_1 - qd5*t49_1
+    del qd5
+    x9_1 = -t41_1*x8_1 + t46_1
+    del t46_1
+    x10_1 = -0.09465*t44_1 - t24*x8_1 + t48_1
+    del t44_1, t48_1, x8_1
+    t54_1 = -c5*x9_1 - s5*x10_1
+    t55_1 = s5*x9_1 - c5*x10_1
+    del c5, s5, x10_1, x9_1
+    x14_1 = t24*t24 + t41_1*t41_1
+    del t24, t41_1
+    t56_1 = -t47_1 - 0.09465*x14_1
+    del t47_1, x14_1
+    t57_1 = -c6*t49_1 - s6*t51_1
+    t58_1 = s6*t49_1 - c6*t51_1
+    del t49_1, t51_1
+    t59_1 = qd6*t58_1 + s6*t45_1 - c6*t52_1
+    del t58_1
+    t60_1 = c6*t45_1 + s6*t52_1 - qd6*t57_1
+    del qd6, t45_1, t52_1, t57_1
+    t61_1 = -c6*t54_1 - s6*t56_1
+    t62_1 = s6*t54_1 - c6*t56_1
+    del c6, s6, t54_1, t56_1
+    t63_1 = t22_1*t55_1 + t22_2*t61_1 + t23_2*t62_1
+    t64_1 = t24_1*t55_1 + t24_2*t61_1 + t25_2*t62_1
+    t65_1 = t26_1*t55_1 + t26_2*t61_1 + t27_2*t62_1
+    del t55_1, t61_1, t62_1
+    t66_1 = t22_1*t53_1 + t22_2*t59_1 + t23_2*t60_1
+    del t22_2, t23_2
+    t67_1 = t24_1*t53_1 + t24_2*t59_1 + t25_2*t60_1
+    del t24_2, t25_2
+    t68_1 = t26_1*t53_1 + t26_2*t59_1 + t27_2*t60_1
+    del t26_2, t27_2, t53_1, t59_1, t60_1
+    M = np.empty(shape + (6, 6))
+    h = np.empty(shape + (6,))
+    G = np.empty(shape + (6,))
+    J_tool = np.empty(shape + (6, 6))
+    a_tool = np.empty(shape + (6,))
+    M[..., 0, 0] = t166
+    M[..., 0, 1] = t167
+    M[..., 0, 2] = t170
+    M[..., 0, 3] = t180
+    M[..., 0, 4] = t185
+    M[..., 0, 5] = t190
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = t156
+    M[..., 1, 2] = t168
+    M[..., 1, 3] = t178
+    M[..., 1, 4] = t109
+    M[..., 1, 5] = x23
+    M[..., 2, 0] = M[..., 0, 2]
+    M[..., 2, 1] = M[..., 1, 2]
+    M[..., 2, 2] = t134
+    M[..., 2, 3] = t173
+    M[..., 2, 4] = t109
+    M[..., 2, 5] = x23
+    M[..., 3, 0] = M[..., 0, 3]
+    M[..., 3, 1] = M[..., 1, 3]
+    M[..., 3, 2] = M[..., 2, 3]
+    M[..., 3, 3] = t113
+    M[..., 3, 4] = t109
+    M[..., 3, 5] = x23
+    M[..., 4, 0] = M[..., 0, 4]
+    M[..., 4, 1] = M[..., 1, 4]
+    M[..., 4, 2] = M[..., 2, 4]
+    M[..., 4, 3] = M[..., 3, 4]
+    M[..., 4, 4] = t100
+    M[..., 4, 5] = 0.0
+    M[..., 5, 0] = M[..., 0, 5]
+    M[..., 5, 1] = M[..., 1, 5]
+    M[..., 5, 2] = M[..., 2, 5]
+    M[..., 5, 3] = M[..., 3, 5]
+    M[..., 5, 4] = M[..., 4, 5]
+    M[..., 5, 5] = 0.0171364731454
+    h[..., 0] = t93
+    h[..., 1] = t89
+    h[..., 2] = t81
+    h[..., 3] = t76
+    h[..., 4] = t73
+    h[..., 5] = t70
+    G[..., 0] = 0.0
+    G[..., 1] = t4_1
+    G[..., 2] = t5_1
+    G[..., 3] = t8_1
+    G[..., 4] = 0.0
+    G[..., 5] = 0.0
+    J_tool[..., 0, 0] = x3_1
+    J_tool[..., 0, 1] = t28_1
+    J_tool[..., 0, 2] = t31_1
+    J_tool[..., 0, 3] = t34_1
+    J_tool[..., 0, 4] = 0.0
+    J_tool[..., 0, 5] = 0.0
+    J_tool[..., 1, 0] = t23_1
+    J_tool[..., 1, 1] = t29_1
+    J_tool[..., 1, 2] = t32_1
+    J_tool[..., 1, 3] = t35_1
+    J_tool[..., 1, 4] = 0.0
+    J_tool[..., 1, 5] = 0.0
+    J_tool[..., 2, 0] = 0.0
+    J_tool[..., 2, 1] = t30_1
+    J_tool[..., 2, 2] = t33_1
+    J_tool[..., 2, 3] = t36_1
+    J_tool[..., 2, 4] = 0.0
+    J_tool[..., 2, 5] = 0.0
+    J_tool[..., 3, 0] = 0.0
+    J_tool[..., 3, 1] = x7_1
+    J_tool[..., 3, 2] = x7_1
+    J_tool[..., 3, 3] = x7_1
+    J_tool[..., 3, 4] = -t14_1
+    J_tool[..., 3, 5] = -t22_1
+    J_tool[..., 4, 0] = 0.0
+    J_tool[..., 4, 1] = c1
+    J_tool[..., 4, 2] = c1
+    J_tool[..., 4, 3] = c1
+    J_tool[..., 4, 4] = -t17_1
+    J_tool[..., 4, 5] = -t24_1
+    J_tool[..., 5, 0] = 1.0
+    J_tool[..., 5, 1] = 0.0
+    J_tool[..., 5, 2] = 0.0
+    J_tool[..., 5, 3] = 0.0
+    J_tool[..., 5, 4] = -t20_1
+    J_tool[..., 5, 5] = -t26_1
+    a_tool[..., 0] = t63_1
+    a_tool[..., 1] = t64_1
+    a_tool[..., 2] = t65_1
+    a_tool[..., 3] = t66_1
+    a_tool[..., 4] = t67_1
+    a_tool[..., 5] = t68_1
+    return M, h, G, J_tool, a_tool
 
 
 def _frame(frame, kind):

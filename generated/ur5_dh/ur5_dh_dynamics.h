@@ -8,7 +8,7 @@
  *   method:      newton_euler
  *   structure:   no number changed (tolerance 1e-10); joint frames: description
  *
- * C99, self-contained (math.h only), static inline, no allocation, no state.
+ * C99, self-contained (math.h and string.h only), static inline, no allocation, no state.
  * Scalar type ur5_dh_real is double, or float when UR5_DH_USE_FLOAT is defined;
  * literals are written ur5_dh_R(0.5), of that type.
  * Arrays are flat; matrices are row-major. Joint variables are q1..q6
@@ -72,17 +72,25 @@
  *                                        555 mul, 379 add, 0 div, calls: cos 5, sign 6, sin 5
  *   ur5_dh_base_parameters               tau = Yb pb
  *                                        0 mul, 0 add, 0 div
+ *   ur5_dh_all_terms                     (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0
+ *                                        429 mul, 304 add, 0 div, calls: cos 6, sin 6
  */
 #ifndef UR5_DH_DYNAMICS_H
 #define UR5_DH_DYNAMICS_H
 
 #include <math.h>
+#include <string.h>
 
 #define UR5_DH_DOF 6
 #define ur5_dh_DOF UR5_DH_DOF
 /* coordinates: q has NQ entries, qd and qdd NV (one per joint; a continuous joint is one angle) */
 #define UR5_DH_NQ 6
 #define UR5_DH_NV 6
+/* states per block of the batch functions (NAME_inverse_dynamics_batch, ...): 8, or 4 when
+ * defined before the include (a kernel's arrays are on the stack: lanes x its arrays) */
+#ifndef UR5_DH_BATCH_LANES
+#define UR5_DH_BATCH_LANES 8
+#endif
 /* initialisers of the joints' names in coordinate order and of the operational frames' names:
  * const char *joints[UR5_DH_NV] = UR5_DH_JOINTS; */
 #define UR5_DH_JOINTS { "joint1", "joint2", "joint3", "joint4", "joint5", "joint6" }
@@ -166,57 +174,135 @@ static inline int ur5_dh_finite_(const ur5_dh_real *x, int n)
     return !bad;
 }
 
-#if !defined(UR5_DH_REAL) && !defined(UR5_DH_USE_FLOAT) && !defined(ur5_dh_USE_FLOAT) && !defined(UR5_DH_LIBM_TRIG) && !defined(ur5_dh_LIBM_TRIG)
-/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
- * For |x| < 1e5 one loop the compiler vectorises: x = k pi/2 + r with pi/2 in three parts
- * (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the Taylor
- * polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
- * rounded (at most 1 ulp from the exact value). Any other x (large, infinite, NaN): libm's. */
-static inline void ur5_dh_sincos_(const double *x, double *s, double *c, int n)
+#if defined(UR5_DH_REAL) || defined(UR5_DH_USE_LIBM_TRIG) || defined(ur5_dh_USE_LIBM_TRIG) || defined(UR5_DH_LIBM_TRIG) || defined(ur5_dh_LIBM_TRIG)
+/* *s = sin x, *c = cos x: libm's (or the scalar type's) */
+static inline void ur5_dh_sincos1_(ur5_dh_real x, ur5_dh_real *s, ur5_dh_real *c)
 {
-    int i;
-    int small = 1;
-    for (i = 0; i < n; ++i)
-        small &= fabs(x[i]) < 1e5;
-    if (small) {
-        for (i = 0; i < n; ++i) {
-            const double xi = x[i];
-            const double y = xi * 0.6366197723675814;  /* x / (pi/2) */
-            const int k = (int)(y + (y >= 0 ? 0.5 : -0.5));
-            const double kd = k;
-            const double t = xi - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
-            const double w = kd * 6.077100506303966e-11;    /* exact: the next 33 bits */
-            const double r1 = t - w;
-            const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
-            const double r = r1 + e, lo = (r1 - r) + e;     /* x - k pi/2 = r + lo */
-            const double z = r * r, hz = 0.5 * z, u = 1 - hz;
-            const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
-                + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-                + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
-            const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
-                + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-                + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
-            const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
-            s[i] = fabs(xi) < 7.450580596923828e-09 ? xi : ((k & 2) ? -sa : sa);  /* sin x = x, and -0 */
-            c[i] = ((k + 1) & 2) ? -ca : ca;
-        }
-        return;
-    }
-    for (i = 0; i < n; ++i) {
-        s[i] = sin(x[i]);
-        c[i] = cos(x[i]);
-    }
+    *s = ur5_dh_sin(x);
+    *c = ur5_dh_cos(x);
 }
 
-#else
-/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start.
- * libm's (or the scalar type's) sin and cos. */
+/* every angle is in libm's range */
+static inline int ur5_dh_trig_ok_(ur5_dh_real x)
+{
+    (void)x;
+    return 1;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: libm's */
 static inline void ur5_dh_sincos_(const ur5_dh_real *x, ur5_dh_real *s, ur5_dh_real *c, int n)
 {
     int i;
     for (i = 0; i < n; ++i) {
         s[i] = ur5_dh_sin(x[i]);
         c[i] = ur5_dh_cos(x[i]);
+    }
+}
+
+#elif defined(UR5_DH_USE_FLOAT) || defined(ur5_dh_USE_FLOAT)
+/* *s = sin x, *c = cos x for |x| < 1e5 by a polynomial without branches, computed in double and
+ * rounded once to float: x = k pi/2 + r (k the nearest integer by adding 1.5 * 2^52), pi/2 in
+ * three parts (Cody-Waite), |r| <= pi/4, then the Taylor polynomials of sin r (to r^13) and
+ * cos r (to r^14), truncation below 1e-13: at most 1 ulp from the exact value; sin x = x below
+ * 2^-12, and -0 */
+static inline void ur5_dh_sincos1_(float x, float *s, float *c)
+{
+    const double xd = (double)x;
+    const double big = xd * 0.6366197723675814 + 6755399441055744.0;
+    long long k;
+    const double kd = big - 6755399441055744.0;
+    const double r = ((xd - kd * 1.5707963267341256) - kd * 6.077100506303966e-11) - kd * 2.0222662487959506e-21;
+    const double z = r * r;
+    const double sr = r + z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+        + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * 1.6059043836821613e-10)))));
+    const double cr = 1 - 0.5 * z + z * z * (0.041666666666666664 + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09 + z * -1.1470745597729725e-11)))));
+    memcpy(&k, &big, sizeof k);
+    {
+        const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+        *s = (xd < 2.44140625e-4 && xd > -2.44140625e-4) ? x : (float)((k & 2) ? -sa : sa);
+        *c = (float)(((k + 1) & 2) ? -ca : ca);
+    }
+}
+
+/* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
+static inline int ur5_dh_trig_ok_(float x)
+{
+    return (double)x < 1e5 && (double)x > -1e5;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
+ * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
+static inline void ur5_dh_sincos_(const float *x, float *s, float *c, int n)
+{
+    int i;
+    int ok = 1;
+    for (i = 0; i < n; ++i)
+        ok &= ur5_dh_trig_ok_(x[i]);
+    if (ok) {
+        for (i = 0; i < n; ++i)
+            ur5_dh_sincos1_(x[i], &s[i], &c[i]);
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sinf(x[i]);
+        c[i] = cosf(x[i]);
+    }
+}
+
+#else
+/* *s = sin x, *c = cos x for |x| < 1e5 by a polynomial without branches: x = k pi/2 + r, k the
+ * nearest integer (by adding 1.5 * 2^52, which also leaves k in the low bits of the sum), pi/2 in
+ * three parts (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the
+ * Taylor polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
+ * rounded (at most 1 ulp from the exact value); sin x = x below 2^-27, and -0 */
+static inline void ur5_dh_sincos1_(double x, double *s, double *c)
+{
+    const double big = x * 0.6366197723675814 + 6755399441055744.0;  /* x / (pi/2) + 1.5 * 2^52 */
+    long long k;
+    const double kd = big - 6755399441055744.0;
+    const double t = x - kd * 1.5707963267341256;  /* exact: 33 bits of pi/2 */
+    const double w = kd * 6.077100506303966e-11;   /* exact: the next 33 bits */
+    const double r1 = t - w;
+    const double e = ((t - r1) - w) - kd * 2.0222662487959506e-21;
+    const double r = r1 + e, lo = (r1 - r) + e;    /* x - k pi/2 = r + lo */
+    const double z = r * r, hz = 0.5 * z, u = 1 - hz;
+    const double sr = r + (z * r * (-0.16666666666666666 + z * (0.008333333333333333 + z * (-0.0001984126984126984
+        + z * (2.7557319223985893e-06 + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + lo * u);
+    const double cr = u + (((1 - u) - hz) + (z * z * (0.041666666666666664 + z * (-0.001388888888888889
+        + z * (2.48015873015873e-05 + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14 + z * -1.5619206968586225e-16))))))) - r * lo));
+    memcpy(&k, &big, sizeof k);  /* k + 1.5 * 2^52 in the low bits: its parity and quadrant */
+    {
+        const double sa = (k & 1) ? cr : sr, ca = (k & 1) ? sr : cr;
+        *s = fabs(x) < 7.450580596923828e-09 ? x : ((k & 2) ? -sa : sa);
+        *c = ((k + 1) & 2) ? -ca : ca;
+    }
+}
+
+/* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
+static inline int ur5_dh_trig_ok_(double x)
+{
+    return fabs(x) < 1e5;
+}
+
+/* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
+ * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
+static inline void ur5_dh_sincos_(const double *x, double *s, double *c, int n)
+{
+    int i;
+    int ok = 1;
+    for (i = 0; i < n; ++i)
+        ok &= ur5_dh_trig_ok_(x[i]);
+    if (ok) {
+        for (i = 0; i < n; ++i)
+            ur5_dh_sincos1_(x[i], &s[i], &c[i]);
+        return;
+    }
+    for (i = 0; i < n; ++i) {
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
     }
 }
 
@@ -355,6 +441,207 @@ static inline void ur5_dh_inverse_dynamics(const ur5_dh_real q[6], const ur5_dh_
     tau[3] = t85;
     tau[4] = t82;
     tau[5] = t79;
+}
+
+/* ur5_dh_inverse_dynamics of UR5_DH_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int ur5_dh_inverse_dynamics_block_(const ur5_dh_real *qB_, const ur5_dh_real *qdB_, const ur5_dh_real *qddB_, ur5_dh_real *tauB_, int *statusB_)
+{
+    int l, i;
+    ur5_dh_real qS_[6][UR5_DH_BATCH_LANES];
+    ur5_dh_real qdS_[6][UR5_DH_BATCH_LANES];
+    ur5_dh_real qddS_[6][UR5_DH_BATCH_LANES];
+    ur5_dh_real tauS_[6][UR5_DH_BATCH_LANES];
+    int rangeS_[UR5_DH_BATCH_LANES];
+    ur5_dh_real aS_[5][UR5_DH_BATCH_LANES], snS_[5][UR5_DH_BATCH_LANES], csS_[5][UR5_DH_BATCH_LANES];
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qS_[i][l] = qB_[l * 6 + i];
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qdS_[i][l] = qdB_[l * 6 + i];
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qddS_[i][l] = qddB_[l * 6 + i];
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const ur5_dh_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        aS_[0][l] = q[1];
+        aS_[1][l] = q[2];
+        aS_[2][l] = q[3];
+        aS_[3][l] = q[4];
+        aS_[4][l] = q[5];
+    }
+    for (i = 0; i < 5; ++i)
+        for (l = 0; l < UR5_DH_BATCH_LANES; ++l) {
+            ur5_dh_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= ur5_dh_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const ur5_dh_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        const ur5_dh_real qd[6] = { qdS_[0][l], qdS_[1][l], qdS_[2][l], qdS_[3][l], qdS_[4][l], qdS_[5][l] };
+        const ur5_dh_real qdd[6] = { qddS_[0][l], qddS_[1][l], qddS_[2][l], qddS_[3][l], qddS_[4][l], qddS_[5][l] };
+        const ur5_dh_real sn_[5] = { snS_[0][l], snS_[1][l], snS_[2][l], snS_[3][l], snS_[4][l] };
+        const ur5_dh_real cs_[5] = { csS_[0][l], csS_[1][l], csS_[2][l], csS_[3][l], csS_[4][l] };
+        ur5_dh_real tau[6];
+        (void)q;
+        const ur5_dh_real c2 = cs_[0];
+        const ur5_dh_real s2 = sn_[0];
+        const ur5_dh_real c3 = cs_[1];
+        const ur5_dh_real s3 = sn_[1];
+        const ur5_dh_real c4 = cs_[2];
+        const ur5_dh_real x5 = ur5_dh_R(0.017784735)*c4;
+        const ur5_dh_real s4 = sn_[2];
+        const ur5_dh_real c5 = cs_[3];
+        const ur5_dh_real s5 = sn_[3];
+        const ur5_dh_real c6 = cs_[4];
+        const ur5_dh_real s6 = sn_[4];
+        const ur5_dh_real t0 = qd[0]*s2;
+        const ur5_dh_real t1 = qd[0]*c2;
+        const ur5_dh_real x0 = qd[1]*t1;
+        const ur5_dh_real t2 = qdd[0]*s2 + x0;
+        const ur5_dh_real x1 = qd[1]*t0;
+        const ur5_dh_real t3 = -x1 + qdd[0]*c2;
+        const ur5_dh_real t4 = t0*t0;
+        const ur5_dh_real t5 = t0*t1;
+        const ur5_dh_real t6 = x1;
+        const ur5_dh_real t7 = t1*t1;
+        const ur5_dh_real t8 = x0;
+        const ur5_dh_real t9 = qd[1]*qd[1];
+        const ur5_dh_real t10 = -t7 - t9;
+        const ur5_dh_real t11 = qdd[1] + t5;
+        const ur5_dh_real t12 = -t2 + t8;
+        const ur5_dh_real t13 = -t3 + t6;
+        const ur5_dh_real t14 = -t4 - t7;
+        const ur5_dh_real t15 = c3*t0 + s3*t1;
+        const ur5_dh_real t16 = c3*t1 - s3*t0;
+        const ur5_dh_real t17 = qd[1] + qd[2];
+        const ur5_dh_real t18 = qd[2]*t16 + c3*t2 + s3*t3;
+        const ur5_dh_real t19 = c3*t3 - qd[2]*t15 - s3*t2;
+        const ur5_dh_real t20 = qdd[1] + qdd[2];
+        const ur5_dh_real x2 = -ur5_dh_R(0.425)*t10 + ur5_dh_R(9.81)*s2;
+        const ur5_dh_real x3 = -ur5_dh_R(0.425)*t11 + ur5_dh_R(9.81)*c2;
+        const ur5_dh_real t21 = c3*x2 + s3*x3;
+        const ur5_dh_real t22 = c3*x3 - s3*x2;
+        const ur5_dh_real t23 = t15*t15;
+        const ur5_dh_real t24 = t15*t16;
+        const ur5_dh_real t25 = t15*t17;
+        const ur5_dh_real t26 = t16*t16;
+        const ur5_dh_real t27 = t16*t17;
+        const ur5_dh_real t28 = t17*t17;
+        const ur5_dh_real t29 = -t26 - t28;
+        const ur5_dh_real t30 = t19 + t25;
+        const ur5_dh_real t31 = t20 + t24;
+        const ur5_dh_real t32 = -t18 + t27;
+        const ur5_dh_real t33 = -t19 + t25;
+        const ur5_dh_real t34 = -t23 - t26;
+        const ur5_dh_real t35 = c4*t15 + s4*t16;
+        const ur5_dh_real t36 = c4*t16 - s4*t15;
+        const ur5_dh_real t37 = qd[3] + t17;
+        const ur5_dh_real t38 = qd[3]*t36 + c4*t18 + s4*t19;
+        const ur5_dh_real t39 = c4*t19 - qd[3]*t35 - s4*t18;
+        const ur5_dh_real t40 = qdd[3] + t20;
+        const ur5_dh_real t41 = (-ur5_dh_R(0.39225)*t29 + ur5_dh_R(0.10915)*t30 + t21)*c4 + (-ur5_dh_R(0.39225)*t31 + ur5_dh_R(0.10915)*t32 + t22)*s4;
+        const ur5_dh_real t42 = -ur5_dh_R(0.39225)*t33 - ur5_dh_R(0.425)*t13 + ur5_dh_R(0.10915)*t34;
+        const ur5_dh_real t43 = t35*t35;
+        const ur5_dh_real t44 = t35*t36;
+        const ur5_dh_real t45 = t35*t37;
+        const ur5_dh_real t46 = t36*t37;
+        const ur5_dh_real t47 = t37*t37;
+        const ur5_dh_real t48 = -t40 + t44;
+        const ur5_dh_real t49 = -t43 - t47;
+        const ur5_dh_real t50 = t38 + t46;
+        const ur5_dh_real t51 = c5*t35 + s5*t37;
+        const ur5_dh_real t52 = c5*t37 - s5*t35;
+        const ur5_dh_real t53 = qd[4] - t36;
+        const ur5_dh_real t54 = qd[4]*t52 + c5*t38 + s5*t40;
+        const ur5_dh_real t55 = c5*t40 - qd[4]*t51 - s5*t38;
+        const ur5_dh_real t56 = qdd[4] - t39;
+        const ur5_dh_real t57 = t51*t52;
+        const ur5_dh_real t58 = t51*t53;
+        const ur5_dh_real t59 = t52*t53;
+        const ur5_dh_real t60 = c6*t51 - s6*t53;
+        const ur5_dh_real t61 = -c6*t53 - s6*t51;
+        const ur5_dh_real t62 = qd[5] + t52;
+        const ur5_dh_real t63 = qd[5]*t61 + c6*t54 - s6*t56;
+        const ur5_dh_real t64 = qdd[5] + t55;
+        const ur5_dh_real t65 = t60*t61;
+        const ur5_dh_real t66 = t60*t62;
+        const ur5_dh_real x4 = ur5_dh_R(0.033822)*t66;
+        const ur5_dh_real t67 = t61*t62;
+        const ur5_dh_real t68 = -ur5_dh_R(1.75501953841)*t2 + ur5_dh_R(0.408499208875)*t11 + ur5_dh_R(1.77012693841)*t8;
+        const ur5_dh_real x6 = -t10 + t14;
+        const ur5_dh_real t69 = -ur5_dh_R(3.52514647682)*t6 + ur5_dh_R(0.408499208875)*x6;
+        const ur5_dh_real t70 = -ur5_dh_R(0.408499208875)*t12 - ur5_dh_R(43.486969725)*c2 + ur5_dh_R(1.75501953841)*t5 + ur5_dh_R(1.77012693841)*qdd[1];
+        const ur5_dh_real t71 = -ur5_dh_R(0.59155695167475)*t18 + ur5_dh_R(0.07714261911625)*t31 + ur5_dh_R(0.59565195167475)*t27;
+        const ur5_dh_real x7 = -t29 + t34;
+        const ur5_dh_real t72 = -ur5_dh_R(1.1872089033495)*t25 - ur5_dh_R(0.679472691875)*t13 + ur5_dh_R(0.07714261911625)*x7;
+        const ur5_dh_real t73 = -ur5_dh_R(0.07714261911625)*t32 - ur5_dh_R(1.598759275)*t22 + ur5_dh_R(0.59155695167475)*t24 + ur5_dh_R(0.59565195167475)*t20;
+        const ur5_dh_real t74 = -ur5_dh_R(0.017784735)*t42 + ur5_dh_R(0.00460883622975)*t38 + ur5_dh_R(0.22402883622975)*t46;
+        const ur5_dh_real t75 = -ur5_dh_R(0.00460883622975)*t44 + ur5_dh_R(0.017784735)*t41 + ur5_dh_R(0.22402883622975)*t40;
+        const ur5_dh_real t76 = ur5_dh_R(0.033822)*t54 + ur5_dh_R(0.253242)*t59;
+        const ur5_dh_real t77 = -ur5_dh_R(0.033822)*t57 + ur5_dh_R(0.253242)*t56;
+        const ur5_dh_real t78 = -ur5_dh_R(0.0166855268546)*t63 + ur5_dh_R(0.0171364731454)*t67;
+        const ur5_dh_real t79 = ur5_dh_R(0.0166855268546)*t65 + ur5_dh_R(0.0171364731454)*t64;
+        const ur5_dh_real t80 = c6*t78 + s6*x4 + t76;
+        const ur5_dh_real t81 = -ur5_dh_R(0.21942)*t58 + t79;
+        const ur5_dh_real t82 = c6*x4 - s6*t78 + t77;
+        const ur5_dh_real t83 = c5*t80 - s5*t81 + t74;
+        const ur5_dh_real t84 = -t82 - ur5_dh_R(0.21942)*t45;
+        const ur5_dh_real t85 = c5*t81 + s5*t80 + t75;
+        const ur5_dh_real t86 = -t48*x5 + ur5_dh_R(0.017784735)*s4*t49;
+        const ur5_dh_real t87 = -t49*x5 - ur5_dh_R(0.017784735)*s4*t48;
+        const ur5_dh_real t88 = -ur5_dh_R(0.10915)*t87 + c4*t83 - s4*t84 + t71;
+        const ur5_dh_real t89 = -ur5_dh_R(0.00697606230375)*t50 + ur5_dh_R(0.10915)*t86 + c4*t84 + s4*t83 + t72;
+        const ur5_dh_real t90 = -ur5_dh_R(0.39225)*t87 + t73 + t85;
+        const ur5_dh_real t91 = -ur5_dh_R(1.598759275)*t29 + t86;
+        const ur5_dh_real t92 = -ur5_dh_R(1.598759275)*t31 + t87;
+        const ur5_dh_real t93 = -ur5_dh_R(1.598759275)*t33 - ur5_dh_R(0.017784735)*t50;
+        const ur5_dh_real t94 = c3*t92 + s3*t91;
+        const ur5_dh_real t95 = c3*t88 - s3*t89 + t68;
+        const ur5_dh_real t96 = ur5_dh_R(0.425)*t93 + c3*t89 + s3*t88 + t69;
+        const ur5_dh_real t97 = -ur5_dh_R(0.425)*t94 + t70 + t90;
+        const ur5_dh_real t98 = ur5_dh_R(2.7644263025275)*qdd[0] + c2*t96 + s2*t95;
+        tau[0] = t98;
+        tau[1] = t97;
+        tau[2] = t90;
+        tau[3] = t85;
+        tau[4] = t82;
+        tau[5] = t79;
+        tauS_[0][l] = tau[0];
+        tauS_[1][l] = tau[1];
+        tauS_[2][l] = tau[2];
+        tauS_[3][l] = tau[3];
+        tauS_[4][l] = tau[4];
+        tauS_[5][l] = tau[5];
+    }
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            tauB_[l * 6 + i] = tauS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* joint torques tau = M(q) qdd + V(q, qd) + G(q) + F(qd), for n states in one call: state k's arrays at q + k * 6, qd + k * 6, qdd + k * 6, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * ur5_dh_inverse_dynamics to rounding.
+ * UR5_DH_BATCH_LANES states at a time run as one vectorised kernel (#define UR5_DH_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void ur5_dh_inverse_dynamics_batch(int n, const ur5_dh_real *q, const ur5_dh_real *qd, const ur5_dh_real *qdd, ur5_dh_real *tau)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[UR5_DH_BATCH_LANES];
+    for (; s + UR5_DH_BATCH_LANES <= n; s += UR5_DH_BATCH_LANES)
+        if (ur5_dh_inverse_dynamics_block_(q + s * 6, qd + s * 6, qdd + s * 6, tau + s * 6, status))
+            for (k = s; k < s + UR5_DH_BATCH_LANES; ++k)
+ur5_dh_inverse_dynamics(q + k * 6, qd + k * 6, qdd + k * 6, tau + k * 6);
+    for (; s < n; ++s)
+ur5_dh_inverse_dynamics(q + s * 6, qd + s * 6, qdd + s * 6, tau + s * 6);
 }
 
 /* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve.
@@ -748,6 +1035,458 @@ static inline int ur5_dh_forward_dynamics(const ur5_dh_real q[6], const ur5_dh_r
         }
     }
     return 0;
+}
+
+/* ur5_dh_forward_dynamics of UR5_DH_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int ur5_dh_forward_dynamics_block_(const ur5_dh_real *qB_, const ur5_dh_real *qdB_, const ur5_dh_real *tauB_, ur5_dh_real *qddB_, int *statusB_)
+{
+    int l, i;
+    ur5_dh_real qS_[6][UR5_DH_BATCH_LANES];
+    ur5_dh_real qdS_[6][UR5_DH_BATCH_LANES];
+    ur5_dh_real tauS_[6][UR5_DH_BATCH_LANES];
+    ur5_dh_real qddS_[6][UR5_DH_BATCH_LANES];
+    int rangeS_[UR5_DH_BATCH_LANES], okS_[UR5_DH_BATCH_LANES];
+    ur5_dh_real aS_[5][UR5_DH_BATCH_LANES], snS_[5][UR5_DH_BATCH_LANES], csS_[5][UR5_DH_BATCH_LANES];
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qS_[i][l] = qB_[l * 6 + i];
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qdS_[i][l] = qdB_[l * 6 + i];
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            tauS_[i][l] = tauB_[l * 6 + i];
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const ur5_dh_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        aS_[0][l] = q[1];
+        aS_[1][l] = q[2];
+        aS_[2][l] = q[3];
+        aS_[3][l] = q[4];
+        aS_[4][l] = q[5];
+    }
+    for (i = 0; i < 5; ++i)
+        for (l = 0; l < UR5_DH_BATCH_LANES; ++l) {
+            ur5_dh_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= ur5_dh_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const ur5_dh_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        const ur5_dh_real qd[6] = { qdS_[0][l], qdS_[1][l], qdS_[2][l], qdS_[3][l], qdS_[4][l], qdS_[5][l] };
+        const ur5_dh_real tau[6] = { tauS_[0][l], tauS_[1][l], tauS_[2][l], tauS_[3][l], tauS_[4][l], tauS_[5][l] };
+        const ur5_dh_real sn_[5] = { snS_[0][l], snS_[1][l], snS_[2][l], snS_[3][l], snS_[4][l] };
+        const ur5_dh_real cs_[5] = { csS_[0][l], csS_[1][l], csS_[2][l], csS_[3][l], csS_[4][l] };
+        ur5_dh_real qdd[6];
+        ur5_dh_real M[36];
+        ur5_dh_real h[6];
+        (void)q;
+        const ur5_dh_real c2 = cs_[0];
+        const ur5_dh_real s2 = sn_[0];
+        const ur5_dh_real c3 = cs_[1];
+        const ur5_dh_real s3 = sn_[1];
+        const ur5_dh_real c4 = cs_[2];
+        const ur5_dh_real x3 = ur5_dh_R(0.017784735)*c4;
+        const ur5_dh_real x14 = ur5_dh_R(0.00194120382525)*c4;
+        const ur5_dh_real s4 = sn_[2];
+        const ur5_dh_real x4 = ur5_dh_R(0.017784735)*s4;
+        const ur5_dh_real x12 = -ur5_dh_R(0.00194120382525)*s4;
+        const ur5_dh_real x13 = ur5_dh_R(0.0139521246075)*s4;
+        const ur5_dh_real c5 = cs_[3];
+        const ur5_dh_real x23 = ur5_dh_R(0.0171364731454)*c5;
+        const ur5_dh_real s5 = sn_[3];
+        const ur5_dh_real x22 = ur5_dh_R(0.0171364731454)*s5;
+        const ur5_dh_real c6 = cs_[4];
+        const ur5_dh_real s6 = sn_[4];
+        const ur5_dh_real t0 = qd[0]*s2;
+        const ur5_dh_real t1 = qd[0]*c2;
+        const ur5_dh_real t2 = t0*t0;
+        const ur5_dh_real t3 = t0*t1;
+        const ur5_dh_real t4 = qd[1]*t0;
+        const ur5_dh_real t5 = t1*t1;
+        const ur5_dh_real t6 = qd[1]*t1;
+        const ur5_dh_real t7 = qd[1]*qd[1];
+        const ur5_dh_real t8 = -t5 - t7;
+        const ur5_dh_real t9 = -t2 - t5;
+        const ur5_dh_real t10 = c3*t0 + s3*t1;
+        const ur5_dh_real t11 = c3*t1 - s3*t0;
+        const ur5_dh_real t12 = qd[1] + qd[2];
+        const ur5_dh_real t13 = t10*t10;
+        const ur5_dh_real t14 = t10*t11;
+        const ur5_dh_real t15 = t10*t12;
+        const ur5_dh_real t16 = t11*t11;
+        const ur5_dh_real t17 = t11*t12;
+        const ur5_dh_real t18 = t12*t12;
+        const ur5_dh_real t19 = -t16 - t18;
+        const ur5_dh_real t20 = -t13 - t16;
+        const ur5_dh_real t21 = c4*t10 + s4*t11;
+        const ur5_dh_real t22 = c4*t11 - s4*t10;
+        const ur5_dh_real t23 = qd[3] + t12;
+        const ur5_dh_real t24 = t21*t21;
+        const ur5_dh_real t25 = t21*t22;
+        const ur5_dh_real t26 = t21*t23;
+        const ur5_dh_real t27 = t22*t23;
+        const ur5_dh_real t28 = t23*t23;
+        const ur5_dh_real t29 = -t24 - t28;
+        const ur5_dh_real t30 = c5*t21 + s5*t23;
+        const ur5_dh_real t31 = c5*t23 - s5*t21;
+        const ur5_dh_real t32 = qd[4] - t22;
+        const ur5_dh_real t33 = t30*t31;
+        const ur5_dh_real t34 = t30*t32;
+        const ur5_dh_real t35 = t31*t32;
+        const ur5_dh_real t36 = c6*t30 - s6*t32;
+        const ur5_dh_real t37 = -c6*t32 - s6*t30;
+        const ur5_dh_real t38 = qd[5] + t31;
+        const ur5_dh_real t39 = t36*t37;
+        const ur5_dh_real t40 = t36*t38;
+        const ur5_dh_real x2 = ur5_dh_R(0.033822)*t40;
+        const ur5_dh_real t41 = t37*t38;
+        const ur5_dh_real x24 = -t8 + t9;
+        const ur5_dh_real t42 = -ur5_dh_R(3.52514647682)*t4 + ur5_dh_R(0.408499208875)*x24;
+        const ur5_dh_real t43 = qd[2]*t11 + c3*t6 - s3*t4;
+        const ur5_dh_real t44 = -qd[2]*t10 - c3*t4 - s3*t6;
+        const ur5_dh_real x0 = -ur5_dh_R(0.425)*t3 + ur5_dh_R(9.81)*c2;
+        const ur5_dh_real x1 = -ur5_dh_R(0.425)*t8 + ur5_dh_R(9.81)*s2;
+        const ur5_dh_real t45 = c3*x1 + s3*x0;
+        const ur5_dh_real t46 = c3*x0 - s3*x1;
+        const ur5_dh_real t47 = t15 + t44;
+        const ur5_dh_real t48 = -t43 + t17;
+        const ur5_dh_real t49 = -t44 + t15;
+        const ur5_dh_real t50 = qd[3]*t22 + c4*t43 + s4*t44;
+        const ur5_dh_real t51 = c4*t44 - qd[3]*t21 - s4*t43;
+        const ur5_dh_real t52 = (-ur5_dh_R(0.39225)*t14 + ur5_dh_R(0.10915)*t48 + t46)*s4 + (-ur5_dh_R(0.39225)*t19 + ur5_dh_R(0.10915)*t47 + t45)*c4;
+        const ur5_dh_real t53 = -ur5_dh_R(0.39225)*t49 - ur5_dh_R(0.85)*t4 + ur5_dh_R(0.10915)*t20;
+        const ur5_dh_real t54 = t27 + t50;
+        const ur5_dh_real t55 = qd[4]*t31 + c5*t50;
+        const ur5_dh_real t56 = -qd[4]*t30 - s5*t50;
+        const ur5_dh_real t57 = qd[5]*t37 + c6*t55 + s6*t51;
+        const ur5_dh_real t58 = ur5_dh_R(0.0151074)*t6 + ur5_dh_R(0.408499208875)*t3;
+        const ur5_dh_real t59 = -ur5_dh_R(43.486969725)*c2 + ur5_dh_R(1.75501953841)*t3;
+        const ur5_dh_real t60 = -ur5_dh_R(0.59155695167475)*t43 + ur5_dh_R(0.07714261911625)*t14 + ur5_dh_R(0.59565195167475)*t17;
+        const ur5_dh_real x25 = -t19 + t20;
+        const ur5_dh_real t61 = -ur5_dh_R(1.1872089033495)*t15 - ur5_dh_R(1.35894538375)*t4 + ur5_dh_R(0.07714261911625)*x25;
+        const ur5_dh_real t62 = -ur5_dh_R(0.07714261911625)*t48 - ur5_dh_R(1.598759275)*t46 + ur5_dh_R(0.59155695167475)*t14;
+        const ur5_dh_real t63 = -ur5_dh_R(0.017784735)*t53 + ur5_dh_R(0.00460883622975)*t50 + ur5_dh_R(0.22402883622975)*t27;
+        const ur5_dh_real t64 = -ur5_dh_R(0.00460883622975)*t25 + ur5_dh_R(0.017784735)*t52;
+        const ur5_dh_real t65 = ur5_dh_R(0.033822)*t55 + ur5_dh_R(0.253242)*t35;
+        const ur5_dh_real t66 = -ur5_dh_R(0.253242)*t51 - ur5_dh_R(0.033822)*t33;
+        const ur5_dh_real t67 = -ur5_dh_R(0.0166855268546)*t57 + ur5_dh_R(0.0171364731454)*t41;
+        const ur5_dh_real t68 = ur5_dh_R(0.0166855268546)*t39 + ur5_dh_R(0.0171364731454)*t56;
+        const ur5_dh_real t69 = c6*t67 + s6*x2 + t65;
+        const ur5_dh_real t70 = -ur5_dh_R(0.21942)*t34 + t68;
+        const ur5_dh_real t71 = c6*x2 - s6*t67 + t66;
+        const ur5_dh_real t72 = c5*t69 - s5*t70 + t63;
+        const ur5_dh_real t73 = -t71 - ur5_dh_R(0.21942)*t26;
+        const ur5_dh_real t74 = c5*t70 + s5*t69 + t64;
+        const ur5_dh_real t75 = t29*x4 - t25*x3;
+        const ur5_dh_real t76 = -t25*x4 - t29*x3;
+        const ur5_dh_real t77 = -ur5_dh_R(0.10915)*t76 + c4*t72 - s4*t73 + t60;
+        const ur5_dh_real t78 = -ur5_dh_R(0.00697606230375)*t54 + ur5_dh_R(0.10915)*t75 + c4*t73 + s4*t72 + t61;
+        const ur5_dh_real t79 = -ur5_dh_R(0.39225)*t76 + t62 + t74;
+        const ur5_dh_real t80 = -ur5_dh_R(1.598759275)*t19 + t75;
+        const ur5_dh_real t81 = -ur5_dh_R(1.598759275)*t14 + t76;
+        const ur5_dh_real t82 = -ur5_dh_R(1.598759275)*t49 - ur5_dh_R(0.017784735)*t54;
+        const ur5_dh_real t83 = c3*t81 + s3*t80;
+        const ur5_dh_real t84 = c3*t77 - s3*t78 + t58;
+        const ur5_dh_real t85 = ur5_dh_R(0.425)*t82 + c3*t78 + s3*t77 + t42;
+        const ur5_dh_real t86 = -ur5_dh_R(0.425)*t83 + t59 + t79;
+        const ur5_dh_real t87 = c2*t85 + s2*t84;
+        const ur5_dh_real t88 = c6 + s6;
+        const ur5_dh_real t89 = (-s6 + c6)*t88;
+        const ur5_dh_real x5 = ur5_dh_R(0.0083427634273)*t89;
+        const ur5_dh_real t90 = -ur5_dh_R(1.0) + t88*t88;
+        const ur5_dh_real x7 = ur5_dh_R(0.0083427634273)*t90;
+        const ur5_dh_real t91 = -ur5_dh_R(0.0083427634273) - x5;
+        const ur5_dh_real t92 = -ur5_dh_R(0.0083427634273) + x5;
+        const ur5_dh_real t93 = ur5_dh_R(0.033822) + t91;
+        const ur5_dh_real x6 = ur5_dh_R(0.5)*t93;
+        const ur5_dh_real t94 = ur5_dh_R(0.253242) + t92;
+        const ur5_dh_real x9 = ur5_dh_R(0.5)*t94;
+        const ur5_dh_real t95 = c5 + s5;
+        const ur5_dh_real t96 = (-s5 + c5)*t95;
+        const ur5_dh_real t97 = -ur5_dh_R(1.0) + t95*t95;
+        const ur5_dh_real t98 = ur5_dh_R(0.0085682365727) + x6;
+        const ur5_dh_real t99 = -ur5_dh_R(0.0085682365727) + x6;
+        const ur5_dh_real t100 = t96*t99;
+        const ur5_dh_real t101 = t97*t99;
+        const ur5_dh_real t102 = c5*x7;
+        const ur5_dh_real t103 = s5*x7;
+        const ur5_dh_real t104 = t100 + t98;
+        const ur5_dh_real t105 = -t100 + t98;
+        const ur5_dh_real t106 = ur5_dh_R(0.00460883622975) + t104;
+        const ur5_dh_real x8 = ur5_dh_R(0.5)*t106;
+        const ur5_dh_real t107 = ur5_dh_R(0.22402883622975) + t105;
+        const ur5_dh_real t108 = c4 + s4;
+        const ur5_dh_real t109 = (-s4 + c4)*t108;
+        const ur5_dh_real t110 = -ur5_dh_R(1.0) + t108*t108;
+        const ur5_dh_real t111 = x8 + x9;
+        const ur5_dh_real t112 = -x9 + x8;
+        const ur5_dh_real t113 = t109*t112;
+        const ur5_dh_real t114 = t110*t112;
+        const ur5_dh_real t115 = -t102*t109;
+        const ur5_dh_real t116 = -t102*t110;
+        const ur5_dh_real x10 = c4*t101 + s4*t103;
+        const ur5_dh_real t117 = x10;
+        const ur5_dh_real x11 = c4*t103;
+        const ur5_dh_real t118 = -x11 + s4*t101;
+        const ur5_dh_real t119 = -t116 + t111 + t113;
+        const ur5_dh_real t120 = t114 + t115;
+        const ur5_dh_real t121 = -t113 + t111 + t116;
+        const ur5_dh_real t122 = -ur5_dh_R(1.598759275) + x4;
+        const ur5_dh_real t123 = -ur5_dh_R(0.59155695167475) + t119;
+        const ur5_dh_real x16 = ur5_dh_R(0.5)*t123;
+        const ur5_dh_real t124 = -ur5_dh_R(0.00697606230375)*c4 + t120;
+        const ur5_dh_real t125 = ur5_dh_R(0.07714261911625) + t117 + x12;
+        const ur5_dh_real t126 = -x13 + t121;
+        const ur5_dh_real x17 = ur5_dh_R(0.5)*t126;
+        const ur5_dh_real t127 = t118 + x14;
+        const ur5_dh_real t128 = ur5_dh_R(0.59565195167475) - x13 + t107;
+        const ur5_dh_real x15 = s3*x3;
+        const ur5_dh_real t129 = c3*t122 + x15;
+        const ur5_dh_real x18 = ur5_dh_R(0.85)*t129;
+        const ur5_dh_real t130 = s3*t122 - c3*x3;
+        const ur5_dh_real t131 = c3 + s3;
+        const ur5_dh_real t132 = (-s3 + c3)*t131;
+        const ur5_dh_real t133 = -ur5_dh_R(1.0) + t131*t131;
+        const ur5_dh_real t134 = x16 + x17;
+        const ur5_dh_real t135 = -x17 + x16;
+        const ur5_dh_real t136 = t132*t135;
+        const ur5_dh_real t137 = t133*t135;
+        const ur5_dh_real t138 = t124*t132;
+        const ur5_dh_real t139 = t124*t133;
+        const ur5_dh_real t140 = c3*t125 - s3*t127;
+        const ur5_dh_real t141 = c3*t127 + s3*t125;
+        const ur5_dh_real t142 = -t139 + t134 + t136;
+        const ur5_dh_real t143 = t137 + t138;
+        const ur5_dh_real t144 = -t136 + t134 + t139;
+        const ur5_dh_real t145 = -ur5_dh_R(1.75501953841) + t142;
+        const ur5_dh_real x19 = ur5_dh_R(0.5)*t145;
+        const ur5_dh_real t146 = ur5_dh_R(0.425)*t130 + t143;
+        const ur5_dh_real t147 = ur5_dh_R(0.408499208875) + t140;
+        const ur5_dh_real t148 = -x18 + t144;
+        const ur5_dh_real x20 = ur5_dh_R(0.5)*t148;
+        const ur5_dh_real t149 = ur5_dh_R(1.77012693841) - x18 + t128;
+        const ur5_dh_real t150 = c2 + s2;
+        const ur5_dh_real t151 = (-s2 + c2)*t150;
+        const ur5_dh_real t152 = -ur5_dh_R(1.0) + t150*t150;
+        const ur5_dh_real t153 = x19 + x20;
+        const ur5_dh_real t154 = -x20 + x19;
+        const ur5_dh_real t155 = t151*t154;
+        const ur5_dh_real t156 = t146*t152;
+        const ur5_dh_real x21 = c2*t141;
+        const ur5_dh_real t157 = s2*t147 + x21;
+        const ur5_dh_real t158 = -t155 + t153 + t156;
+        const ur5_dh_real t159 = ur5_dh_R(2.7644263025275) + t158;
+        const ur5_dh_real t160 = -ur5_dh_R(0.425)*t129 + t128;
+        const ur5_dh_real t161 = s2*t140 + x21;
+        const ur5_dh_real t162 = x10 + x12;
+        const ur5_dh_real t163 = -x11 + s4*t101 + x14;
+        const ur5_dh_real t164 = -ur5_dh_R(0.00697606230375)*s4 + t107;
+        const ur5_dh_real t165 = c3*x4 + x15;
+        const ur5_dh_real t166 = c3*t162 - s3*t163;
+        const ur5_dh_real t167 = c3*t163 + s3*t162;
+        const ur5_dh_real t168 = -ur5_dh_R(0.425)*t165 + t164;
+        const ur5_dh_real t169 = c2*t167 + s2*t166;
+        const ur5_dh_real t170 = c4*t102 + s4*t94;
+        const ur5_dh_real t171 = s4*t102 - c4*t94;
+        const ur5_dh_real t172 = c3*t170 - s3*t171;
+        const ur5_dh_real t173 = c3*t171 + s3*t170;
+        const ur5_dh_real t174 = c2*t173 + s2*t172;
+        const ur5_dh_real t175 = -c4*x22;
+        const ur5_dh_real t176 = -s4*x22;
+        const ur5_dh_real t177 = c3*t175 - s3*t176;
+        const ur5_dh_real t178 = c3*t176 + s3*t175;
+        const ur5_dh_real t179 = c2*t178 + s2*t177;
+        M[0] = t159;
+        M[1] = t157;
+        M[2] = t161;
+        M[3] = t169;
+        M[4] = t174;
+        M[5] = t179;
+        M[6] = M[1];
+        M[7] = t149;
+        M[8] = t160;
+        M[9] = t168;
+        M[10] = t103;
+        M[11] = x23;
+        M[12] = M[2];
+        M[13] = M[8];
+        M[14] = t128;
+        M[15] = t164;
+        M[16] = t103;
+        M[17] = x23;
+        M[18] = M[3];
+        M[19] = M[9];
+        M[20] = M[15];
+        M[21] = t107;
+        M[22] = t103;
+        M[23] = x23;
+        M[24] = M[4];
+        M[25] = M[10];
+        M[26] = M[16];
+        M[27] = M[22];
+        M[28] = t94;
+        M[29] = ur5_dh_R(0.0);
+        M[30] = M[5];
+        M[31] = M[11];
+        M[32] = M[17];
+        M[33] = M[23];
+        M[34] = M[29];
+        M[35] = ur5_dh_R(0.0171364731454);
+        h[0] = t87;
+        h[1] = t86;
+        h[2] = t79;
+        h[3] = t74;
+        h[4] = t71;
+        h[5] = t68;
+        {
+            const ur5_dh_real d0 = M[35];
+            const ur5_dh_real r0 = ur5_dh_R(1.0)/d0;
+            const ur5_dh_real e1_0 = M[29];
+            const ur5_dh_real l1_0 = e1_0*r0;
+            const ur5_dh_real e2_0 = M[23];
+            const ur5_dh_real l2_0 = e2_0*r0;
+            const ur5_dh_real e3_0 = M[17];
+            const ur5_dh_real l3_0 = e3_0*r0;
+            const ur5_dh_real e4_0 = M[11];
+            const ur5_dh_real l4_0 = e4_0*r0;
+            const ur5_dh_real e5_0 = M[5];
+            const ur5_dh_real l5_0 = e5_0*r0;
+            const ur5_dh_real d1 = M[28] - e1_0*l1_0;
+            const ur5_dh_real r1 = ur5_dh_R(1.0)/d1;
+            const ur5_dh_real e2_1 = M[22] - e1_0*l2_0;
+            const ur5_dh_real l2_1 = e2_1*r1;
+            const ur5_dh_real e3_1 = M[16] - e1_0*l3_0;
+            const ur5_dh_real l3_1 = e3_1*r1;
+            const ur5_dh_real e4_1 = M[10] - e1_0*l4_0;
+            const ur5_dh_real l4_1 = e4_1*r1;
+            const ur5_dh_real e5_1 = M[4] - e1_0*l5_0;
+            const ur5_dh_real l5_1 = e5_1*r1;
+            const ur5_dh_real d2_s1 = M[21] - e2_0*l2_0;
+            const ur5_dh_real d2 = -e2_1*l2_1 + d2_s1;
+            const ur5_dh_real r2 = ur5_dh_R(1.0)/d2;
+            const ur5_dh_real e3_2_s1 = M[15] - e2_0*l3_0;
+            const ur5_dh_real e3_2 = -e2_1*l3_1 + e3_2_s1;
+            const ur5_dh_real l3_2 = e3_2*r2;
+            const ur5_dh_real e4_2_s1 = M[9] - e2_0*l4_0;
+            const ur5_dh_real e4_2 = -e2_1*l4_1 + e4_2_s1;
+            const ur5_dh_real l4_2 = e4_2*r2;
+            const ur5_dh_real e5_2_s1 = M[3] - e2_0*l5_0;
+            const ur5_dh_real e5_2 = -e2_1*l5_1 + e5_2_s1;
+            const ur5_dh_real l5_2 = e5_2*r2;
+            const ur5_dh_real d3_s1 = M[14] - e3_0*l3_0;
+            const ur5_dh_real d3_s2 = -e3_1*l3_1 + d3_s1;
+            const ur5_dh_real d3 = -e3_2*l3_2 + d3_s2;
+            const ur5_dh_real r3 = ur5_dh_R(1.0)/d3;
+            const ur5_dh_real e4_3_s1 = M[8] - e3_0*l4_0;
+            const ur5_dh_real e4_3_s2 = -e3_1*l4_1 + e4_3_s1;
+            const ur5_dh_real e4_3 = -e3_2*l4_2 + e4_3_s2;
+            const ur5_dh_real l4_3 = e4_3*r3;
+            const ur5_dh_real e5_3_s1 = M[2] - e3_0*l5_0;
+            const ur5_dh_real e5_3_s2 = -e3_1*l5_1 + e5_3_s1;
+            const ur5_dh_real e5_3 = -e3_2*l5_2 + e5_3_s2;
+            const ur5_dh_real l5_3 = e5_3*r3;
+            const ur5_dh_real d4_s1 = M[7] - e4_0*l4_0;
+            const ur5_dh_real d4_s2 = -e4_1*l4_1 + d4_s1;
+            const ur5_dh_real d4_s3 = -e4_2*l4_2 + d4_s2;
+            const ur5_dh_real d4 = -e4_3*l4_3 + d4_s3;
+            const ur5_dh_real r4 = ur5_dh_R(1.0)/d4;
+            const ur5_dh_real e5_4_s1 = M[1] - e4_0*l5_0;
+            const ur5_dh_real e5_4_s2 = -e4_1*l5_1 + e5_4_s1;
+            const ur5_dh_real e5_4_s3 = -e4_2*l5_2 + e5_4_s2;
+            const ur5_dh_real e5_4 = -e4_3*l5_3 + e5_4_s3;
+            const ur5_dh_real l5_4 = e5_4*r4;
+            const ur5_dh_real d5_s1 = M[0] - e5_0*l5_0;
+            const ur5_dh_real d5_s2 = -e5_1*l5_1 + d5_s1;
+            const ur5_dh_real d5_s3 = -e5_2*l5_2 + d5_s2;
+            const ur5_dh_real d5_s4 = -e5_3*l5_3 + d5_s3;
+            const ur5_dh_real d5 = -e5_4*l5_4 + d5_s4;
+            const ur5_dh_real r5 = ur5_dh_R(1.0)/d5;
+            const ur5_dh_real z0 = tau[5] - h[5];
+            const ur5_dh_real z1 = tau[4] - h[4] - l1_0*z0;
+            const ur5_dh_real z2_s1 = tau[3] - h[3] - l2_0*z0;
+            const ur5_dh_real z2 = -l2_1*z1 + z2_s1;
+            const ur5_dh_real z3_s1 = tau[2] - h[2] - l3_0*z0;
+            const ur5_dh_real z3_s2 = -l3_1*z1 + z3_s1;
+            const ur5_dh_real z3 = -l3_2*z2 + z3_s2;
+            const ur5_dh_real z4_s1 = tau[1] - h[1] - l4_0*z0;
+            const ur5_dh_real z4_s2 = -l4_1*z1 + z4_s1;
+            const ur5_dh_real z4_s3 = -l4_2*z2 + z4_s2;
+            const ur5_dh_real z4 = -l4_3*z3 + z4_s3;
+            const ur5_dh_real z5_s1 = tau[0] - h[0] - l5_0*z0;
+            const ur5_dh_real z5_s2 = -l5_1*z1 + z5_s1;
+            const ur5_dh_real z5_s3 = -l5_2*z2 + z5_s2;
+            const ur5_dh_real z5_s4 = -l5_3*z3 + z5_s3;
+            const ur5_dh_real z5 = -l5_4*z4 + z5_s4;
+            const ur5_dh_real x_5 = r5*z5;
+            const ur5_dh_real x_4 = r4*z4 - l5_4*x_5;
+            const ur5_dh_real x_3_s1 = r3*z3 - l5_3*x_5;
+            const ur5_dh_real x_3 = -l4_3*x_4 + x_3_s1;
+            const ur5_dh_real x_2_s1 = r2*z2 - l5_2*x_5;
+            const ur5_dh_real x_2_s2 = -l4_2*x_4 + x_2_s1;
+            const ur5_dh_real x_2 = -l3_2*x_3 + x_2_s2;
+            const ur5_dh_real x_1_s1 = r1*z1 - l5_1*x_5;
+            const ur5_dh_real x_1_s2 = -l4_1*x_4 + x_1_s1;
+            const ur5_dh_real x_1_s3 = -l3_1*x_3 + x_1_s2;
+            const ur5_dh_real x_1 = -l2_1*x_2 + x_1_s3;
+            const ur5_dh_real x_0_s1 = r0*z0 - l5_0*x_5;
+            const ur5_dh_real x_0_s2 = -l4_0*x_4 + x_0_s1;
+            const ur5_dh_real x_0_s3 = -l3_0*x_3 + x_0_s2;
+            const ur5_dh_real x_0_s4 = -l2_0*x_2 + x_0_s3;
+            okS_[l] = (d0 > 0) & (d1 > 0) & (d2 > 0) & (d3 > 0) & (d4 > 0) & (d5 > 0);
+            qdd[0] = x_5;
+            qdd[1] = x_4;
+            qdd[2] = x_3;
+            qdd[3] = x_2;
+            qdd[4] = x_1;
+            qdd[5] = -l1_0*x_1 + x_0_s4;
+        }
+        qddS_[0][l] = qdd[0];
+        qddS_[1][l] = qdd[1];
+        qddS_[2][l] = qdd[2];
+        qddS_[3][l] = qdd[3];
+        qddS_[4][l] = qdd[4];
+        qddS_[5][l] = qdd[5];
+    }
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qddB_[l * 6 + i] = qddS_[i][l];
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
+        int st = 0;
+        if (!(ur5_dh_finite_(qB_ + l * 6, 6) & ur5_dh_finite_(qdB_ + l * 6, 6) & ur5_dh_finite_(tauB_ + l * 6, 6)))
+            st = 2;
+        else if (!okS_[l])
+            st = 1;
+        else if (!(ur5_dh_finite_(qddB_ + l * 6, 6)))
+            st = 2;
+        if (st) {
+            for (i = 0; i < 6; ++i)
+                qddB_[l * 6 + i] = ur5_dh_nan_();
+        }
+        statusB_[l] = st;
+    }
+    return 0;
+}
+
+/* joint accelerations qdd = M(q)^-1 (tau - V(q, qd) - G(q) - F(qd)) by an unrolled LDL^T solve, for n states in one call: state k's arrays at q + k * 6, qd + k * 6, tau + k * 6, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * ur5_dh_forward_dynamics to rounding; status[k] is state k's return value.
+ * UR5_DH_BATCH_LANES states at a time run as one vectorised kernel (#define UR5_DH_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void ur5_dh_forward_dynamics_batch(int n, const ur5_dh_real *q, const ur5_dh_real *qd, const ur5_dh_real *tau, ur5_dh_real *qdd, int *status)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    for (; s + UR5_DH_BATCH_LANES <= n; s += UR5_DH_BATCH_LANES)
+        if (ur5_dh_forward_dynamics_block_(q + s * 6, qd + s * 6, tau + s * 6, qdd + s * 6, status + s))
+            for (k = s; k < s + UR5_DH_BATCH_LANES; ++k)
+status[k] = ur5_dh_forward_dynamics(q + k * 6, qd + k * 6, tau + k * 6, qdd + k * 6);
+    for (; s < n; ++s)
+status[s] = ur5_dh_forward_dynamics(q + s * 6, qd + s * 6, tau + s * 6, qdd + s * 6);
 }
 
 /* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q).
@@ -1299,6 +2038,692 @@ static inline void ur5_dh_inverse_dynamics_derivatives(const ur5_dh_real q[6], c
     dtau_dqd[35] = ur5_dh_R(0.0);
 }
 
+/* ur5_dh_inverse_dynamics_derivatives of UR5_DH_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int ur5_dh_inverse_dynamics_derivatives_block_(const ur5_dh_real *qB_, const ur5_dh_real *qdB_, const ur5_dh_real *qddB_, ur5_dh_real *dtau_dqB_, ur5_dh_real *dtau_dqdB_, int *statusB_)
+{
+    int l, i;
+    ur5_dh_real qS_[6][UR5_DH_BATCH_LANES];
+    ur5_dh_real qdS_[6][UR5_DH_BATCH_LANES];
+    ur5_dh_real qddS_[6][UR5_DH_BATCH_LANES];
+    ur5_dh_real dtau_dqS_[36][UR5_DH_BATCH_LANES];
+    ur5_dh_real dtau_dqdS_[36][UR5_DH_BATCH_LANES];
+    int rangeS_[UR5_DH_BATCH_LANES];
+    ur5_dh_real aS_[5][UR5_DH_BATCH_LANES], snS_[5][UR5_DH_BATCH_LANES], csS_[5][UR5_DH_BATCH_LANES];
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qS_[i][l] = qB_[l * 6 + i];
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qdS_[i][l] = qdB_[l * 6 + i];
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qddS_[i][l] = qddB_[l * 6 + i];
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const ur5_dh_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        aS_[0][l] = q[1];
+        aS_[1][l] = q[2];
+        aS_[2][l] = q[3];
+        aS_[3][l] = q[4];
+        aS_[4][l] = q[5];
+    }
+    for (i = 0; i < 5; ++i)
+        for (l = 0; l < UR5_DH_BATCH_LANES; ++l) {
+            ur5_dh_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= ur5_dh_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const ur5_dh_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        const ur5_dh_real qd[6] = { qdS_[0][l], qdS_[1][l], qdS_[2][l], qdS_[3][l], qdS_[4][l], qdS_[5][l] };
+        const ur5_dh_real qdd[6] = { qddS_[0][l], qddS_[1][l], qddS_[2][l], qddS_[3][l], qddS_[4][l], qddS_[5][l] };
+        const ur5_dh_real sn_[5] = { snS_[0][l], snS_[1][l], snS_[2][l], snS_[3][l], snS_[4][l] };
+        const ur5_dh_real cs_[5] = { csS_[0][l], csS_[1][l], csS_[2][l], csS_[3][l], csS_[4][l] };
+        ur5_dh_real dtau_dq[36];
+        ur5_dh_real dtau_dqd[36];
+        (void)q;
+        const ur5_dh_real x66 = ur5_dh_R(0.85)*qd[1];
+        const ur5_dh_real c2 = cs_[0];
+        const ur5_dh_real x7 = ur5_dh_R(9.81)*c2;
+        const ur5_dh_real s2 = sn_[0];
+        const ur5_dh_real x5 = ur5_dh_R(9.81)*s2;
+        const ur5_dh_real c3 = cs_[1];
+        const ur5_dh_real s3 = sn_[1];
+        const ur5_dh_real c4 = cs_[2];
+        const ur5_dh_real x22 = ur5_dh_R(0.017784735)*c4;
+        const ur5_dh_real s4 = sn_[2];
+        const ur5_dh_real x25 = ur5_dh_R(0.017784735)*s4;
+        const ur5_dh_real c5 = cs_[3];
+        const ur5_dh_real s5 = sn_[3];
+        const ur5_dh_real c6 = cs_[4];
+        const ur5_dh_real s6 = sn_[4];
+        const ur5_dh_real t0 = qd[0]*s2;
+        const ur5_dh_real t1 = qd[0]*c2;
+        const ur5_dh_real x0 = qd[1]*t1;
+        const ur5_dh_real t2 = qdd[0]*s2 + x0;
+        const ur5_dh_real x1 = qd[1]*t0;
+        const ur5_dh_real t3 = -x1 + qdd[0]*c2;
+        const ur5_dh_real x2 = t0*t0;
+        const ur5_dh_real t4 = x2;
+        const ur5_dh_real x3 = t0*t1;
+        const ur5_dh_real t172 = ur5_dh_R(2.0)*x3;
+        const ur5_dh_real t5 = x3;
+        const ur5_dh_real t6 = x1;
+        const ur5_dh_real x4 = t1*t1;
+        const ur5_dh_real t7 = x4;
+        const ur5_dh_real t8 = x0;
+        const ur5_dh_real t9 = qd[1]*qd[1];
+        const ur5_dh_real t10 = -t7 - t9;
+        const ur5_dh_real t11 = t3 + t6;
+        const ur5_dh_real t12 = qdd[1] + t5;
+        const ur5_dh_real t13 = -t3 + t6;
+        const ur5_dh_real t14 = t2 + t8;
+        const ur5_dh_real t15 = -t4 - t7;
+        const ur5_dh_real t16 = c3*t0 + s3*t1;
+        const ur5_dh_real t17 = c3*t1 - s3*t0;
+        const ur5_dh_real t18 = qd[1] + qd[2];
+        const ur5_dh_real x67 = ur5_dh_R(0.7845)*t18;
+        const ur5_dh_real t19 = qd[2]*t17 + c3*t2 + s3*t3;
+        const ur5_dh_real t20 = c3*t3 - qd[2]*t16 - s3*t2;
+        const ur5_dh_real t21 = qdd[1] + qdd[2];
+        const ur5_dh_real x6 = -ur5_dh_R(0.425)*t10 + x5;
+        const ur5_dh_real x8 = -ur5_dh_R(0.425)*t12 + x7;
+        const ur5_dh_real t22 = c3*x6 + s3*x8;
+        const ur5_dh_real t23 = c3*x8 - s3*x6;
+        const ur5_dh_real x9 = t16*t16;
+        const ur5_dh_real t24 = x9;
+        const ur5_dh_real x10 = t16*t17;
+        const ur5_dh_real t174 = ur5_dh_R(2.0)*x10;
+        const ur5_dh_real x51 = -ur5_dh_R(0.39225)*t174;
+        const ur5_dh_real t25 = x10;
+        const ur5_dh_real t26 = t16*t18;
+        const ur5_dh_real x11 = t17*t17;
+        const ur5_dh_real t27 = x11;
+        const ur5_dh_real t28 = t17*t18;
+        const ur5_dh_real t29 = t18*t18;
+        const ur5_dh_real t30 = -t27 - t29;
+        const ur5_dh_real t31 = t20 + t26;
+        const ur5_dh_real x14 = ur5_dh_R(0.10915)*t31;
+        const ur5_dh_real t32 = t21 + t25;
+        const ur5_dh_real t33 = -t19 + t28;
+        const ur5_dh_real x12 = ur5_dh_R(0.10915)*t33;
+        const ur5_dh_real t34 = -t20 + t26;
+        const ur5_dh_real t35 = t19 + t28;
+        const ur5_dh_real t36 = -t24 - t27;
+        const ur5_dh_real t37 = c4*t16 + s4*t17;
+        const ur5_dh_real t38 = c4*t17 - s4*t16;
+        const ur5_dh_real x73 = ur5_dh_R(0.2286376724595)*t38;
+        const ur5_dh_real t39 = qd[3] + t18;
+        const ur5_dh_real x60 = ur5_dh_R(0.03556947)*t39;
+        const ur5_dh_real t40 = qd[3]*t38 + c4*t19 + s4*t20;
+        const ur5_dh_real t41 = c4*t20 - qd[3]*t37 - s4*t19;
+        const ur5_dh_real t42 = qdd[3] + t21;
+        const ur5_dh_real x13 = t23 + x12;
+        const ur5_dh_real x15 = t22 + x14;
+        const ur5_dh_real t43 = (-ur5_dh_R(0.39225)*t32 + x13)*c4 - (-ur5_dh_R(0.39225)*t30 + x15)*s4;
+        const ur5_dh_real t44 = -ur5_dh_R(0.39225)*t34 - ur5_dh_R(0.425)*t13 + ur5_dh_R(0.10915)*t36;
+        const ur5_dh_real x16 = t37*t37;
+        const ur5_dh_real t45 = x16;
+        const ur5_dh_real x17 = t37*t38;
+        const ur5_dh_real t177 = ur5_dh_R(2.0)*x17;
+        const ur5_dh_real t46 = x17;
+        const ur5_dh_real t47 = t37*t39;
+        const ur5_dh_real x38 = ur5_dh_R(0.22402883622975)*t47;
+        const ur5_dh_real t48 = t38*t39;
+        const ur5_dh_real t49 = t39*t39;
+        const ur5_dh_real t50 = -t42 + t46;
+        const ur5_dh_real t51 = -t45 - t49;
+        const ur5_dh_real t52 = -t41 + t47;
+        const ur5_dh_real t53 = t40 + t48;
+        const ur5_dh_real t54 = c5*t37 + s5*t39;
+        const ur5_dh_real t55 = c5*t39 - s5*t37;
+        const ur5_dh_real t56 = qd[4] - t38;
+        const ur5_dh_real t57 = qd[4]*t55 + c5*t40 + s5*t42;
+        const ur5_dh_real t58 = c5*t42 - qd[4]*t54 - s5*t40;
+        const ur5_dh_real t59 = qdd[4] - t41;
+        const ur5_dh_real t60 = t54*t55;
+        const ur5_dh_real t61 = t54*t56;
+        const ur5_dh_real t62 = t55*t56;
+        const ur5_dh_real t63 = c6*t54 - s6*t56;
+        const ur5_dh_real t64 = -c6*t56 - s6*t54;
+        const ur5_dh_real t65 = qd[5] + t55;
+        const ur5_dh_real t66 = qd[5]*t64 + c6*t57 - s6*t59;
+        const ur5_dh_real t67 = -qd[5]*t63 - c6*t59 - s6*t57;
+        const ur5_dh_real t68 = qdd[5] + t58;
+        const ur5_dh_real t69 = t63*t64;
+        const ur5_dh_real t70 = t63*t65;
+        const ur5_dh_real x18 = ur5_dh_R(0.033822)*t70;
+        const ur5_dh_real t71 = t64*t65;
+        const ur5_dh_real t72 = -ur5_dh_R(1.75501953841)*t2 + ur5_dh_R(0.408499208875)*t12 + ur5_dh_R(1.77012693841)*t8;
+        const ur5_dh_real x79 = -t10 + t15;
+        const ur5_dh_real t73 = -ur5_dh_R(3.52514647682)*t6 + ur5_dh_R(0.408499208875)*x79;
+        const ur5_dh_real t74 = -ur5_dh_R(0.59155695167475)*t19 + ur5_dh_R(0.07714261911625)*t32 + ur5_dh_R(0.59565195167475)*t28;
+        const ur5_dh_real x80 = -t30 + t36;
+        const ur5_dh_real t75 = -ur5_dh_R(1.1872089033495)*t26 - ur5_dh_R(0.679472691875)*t13 + ur5_dh_R(0.07714261911625)*x80;
+        const ur5_dh_real t76 = -ur5_dh_R(0.017784735)*t44 + ur5_dh_R(0.00460883622975)*t40 + ur5_dh_R(0.22402883622975)*t48;
+        const ur5_dh_real t77 = ur5_dh_R(0.033822)*t57 + ur5_dh_R(0.253242)*t62;
+        const ur5_dh_real t78 = -ur5_dh_R(0.033822)*t60 + ur5_dh_R(0.253242)*t59;
+        const ur5_dh_real t79 = -ur5_dh_R(0.0166855268546)*t66 + ur5_dh_R(0.0171364731454)*t71;
+        const ur5_dh_real t80 = ur5_dh_R(0.0166855268546)*t69 + ur5_dh_R(0.0171364731454)*t68;
+        const ur5_dh_real x19 = c6*t79 + s6*x18;
+        const ur5_dh_real t81 = t77 + x19;
+        const ur5_dh_real t82 = -ur5_dh_R(0.21942)*t61 + t80;
+        const ur5_dh_real x20 = c6*x18 - s6*t79;
+        const ur5_dh_real t83 = t78 + x20;
+        const ur5_dh_real x21 = c5*t81 - s5*t82;
+        const ur5_dh_real t84 = t76 + x21;
+        const ur5_dh_real t85 = -t83 - ur5_dh_R(0.21942)*t47;
+        const ur5_dh_real x23 = t50*x22;
+        const ur5_dh_real t86 = -x23 + t51*x25;
+        const ur5_dh_real x24 = t51*x22;
+        const ur5_dh_real x26 = t50*x25;
+        const ur5_dh_real t87 = -x24 - x26;
+        const ur5_dh_real x27 = c4*t84 - s4*t85;
+        const ur5_dh_real t88 = -ur5_dh_R(0.10915)*t87 + t74 + x27;
+        const ur5_dh_real x28 = c4*t85 + s4*t84;
+        const ur5_dh_real t89 = -ur5_dh_R(0.00697606230375)*t53 + ur5_dh_R(0.10915)*t86 + t75 + x28;
+        const ur5_dh_real t90 = -ur5_dh_R(1.598759275)*t30 + t86;
+        const ur5_dh_real t91 = -ur5_dh_R(1.598759275)*t32 + t87;
+        const ur5_dh_real t92 = -ur5_dh_R(1.598759275)*t34 - ur5_dh_R(0.017784735)*t53;
+        const ur5_dh_real x29 = c3*t88 - s3*t89;
+        const ur5_dh_real t93 = t72 + x29;
+        const ur5_dh_real x30 = c3*t89 + s3*t88;
+        const ur5_dh_real t94 = ur5_dh_R(0.425)*t92 + t73 + x30;
+        const ur5_dh_real t95 = -c2*s3 - c3*s2;
+        const ur5_dh_real t96 = s2*s3 - c2*c3;
+        const ur5_dh_real t97 = c4*t95 + s4*t96;
+        const ur5_dh_real t98 = c4*t96 - s4*t95;
+        const ur5_dh_real t99 = c5*t97;
+        const ur5_dh_real t100 = -s5*t97;
+        const ur5_dh_real t101 = c6*t99 + s6*t98;
+        const ur5_dh_real t102 = c6*t98 - s6*t99;
+        const ur5_dh_real t103 = c6*s5;
+        const ur5_dh_real t104 = -s5*s6;
+        const ur5_dh_real t105 = qd[1]*c2;
+        const ur5_dh_real t106 = -qd[1]*s2;
+        const ur5_dh_real t107 = ur5_dh_R(2.0)*s2*t0;
+        const ur5_dh_real t108 = c2*t0 + s2*t1;
+        const ur5_dh_real x32 = ur5_dh_R(0.425)*t108;
+        const ur5_dh_real t109 = ur5_dh_R(2.0)*c2*t1;
+        const ur5_dh_real x33 = ur5_dh_R(0.425)*t109;
+        const ur5_dh_real t110 = -t107 - t109;
+        const ur5_dh_real t111 = c3*t105 + s3*t106 - qd[2]*t96;
+        const ur5_dh_real t112 = qd[2]*t95 + c3*t106 - s3*t105;
+        const ur5_dh_real t113 = -ur5_dh_R(2.0)*t16*t95;
+        const ur5_dh_real t114 = -t16*t96 - t17*t95;
+        const ur5_dh_real t115 = -t18*t95;
+        const ur5_dh_real t116 = -ur5_dh_R(2.0)*t17*t96;
+        const ur5_dh_real t117 = -t18*t96;
+        const ur5_dh_real t118 = -t112 + t115;
+        const ur5_dh_real t119 = -t113 - t116;
+        const ur5_dh_real t120 = c4*t111 + s4*t112 - qd[3]*t98;
+        const ur5_dh_real t121 = qd[3]*t97 + c4*t112 - s4*t111;
+        const ur5_dh_real t122 = -ur5_dh_R(0.39225)*t118 + ur5_dh_R(0.85)*t106 + ur5_dh_R(0.10915)*t119;
+        const ur5_dh_real t123 = -ur5_dh_R(2.0)*t37*t97;
+        const ur5_dh_real t124 = -t37*t98 - t38*t97;
+        const ur5_dh_real t125 = -t39*t97;
+        const ur5_dh_real t126 = -t39*t98;
+        const ur5_dh_real t127 = t120 + t126;
+        const ur5_dh_real t128 = c5*t120 - qd[4]*t100;
+        const ur5_dh_real t129 = qd[4]*t99 - s5*t120;
+        const ur5_dh_real t130 = -t100*t54 - t55*t99;
+        const ur5_dh_real t131 = t54*t98 - t56*t99;
+        const ur5_dh_real t132 = t55*t98 - t100*t56;
+        const ur5_dh_real t133 = c6*t128 + s6*t121 - qd[5]*t102;
+        const ur5_dh_real t134 = -t101*t64 - t102*t63;
+        const ur5_dh_real t135 = -t100*t63 - t101*t65;
+        const ur5_dh_real x31 = ur5_dh_R(0.033822)*t135;
+        const ur5_dh_real t136 = -t100*t64 - t102*t65;
+        const ur5_dh_real t137 = ur5_dh_R(0.0151074)*t105 + ur5_dh_R(0.408499208875)*t108;
+        const ur5_dh_real x81 = t109 + t110;
+        const ur5_dh_real t138 = ur5_dh_R(0.408499208875)*x81 + ur5_dh_R(3.52514647682)*t106;
+        const ur5_dh_real t139 = -ur5_dh_R(0.59155695167475)*t111 + ur5_dh_R(0.07714261911625)*t114 + ur5_dh_R(0.59565195167475)*t117;
+        const ur5_dh_real x82 = t116 + t119;
+        const ur5_dh_real t140 = -ur5_dh_R(1.1872089033495)*t115 + ur5_dh_R(1.35894538375)*t106 + ur5_dh_R(0.07714261911625)*x82;
+        const ur5_dh_real t141 = -ur5_dh_R(0.017784735)*t122 + ur5_dh_R(0.00460883622975)*t120 + ur5_dh_R(0.22402883622975)*t126;
+        const ur5_dh_real t142 = ur5_dh_R(0.033822)*t128 + ur5_dh_R(0.253242)*t132;
+        const ur5_dh_real t143 = -ur5_dh_R(0.253242)*t121 - ur5_dh_R(0.033822)*t130;
+        const ur5_dh_real t144 = -ur5_dh_R(0.0166855268546)*t133 + ur5_dh_R(0.0171364731454)*t136;
+        const ur5_dh_real t145 = ur5_dh_R(0.0166855268546)*t134 + ur5_dh_R(0.0171364731454)*t129;
+        const ur5_dh_real t146 = c6*t144 + s6*x31 + t142;
+        const ur5_dh_real t147 = -ur5_dh_R(0.21942)*t131 + t145;
+        const ur5_dh_real t148 = c6*x31 - s6*t144 + t143;
+        const ur5_dh_real t149 = c5*t146 - s5*t147 + t141;
+        const ur5_dh_real t150 = -t148 - ur5_dh_R(0.21942)*t125;
+        const ur5_dh_real t151 = -t123*x25 - t124*x22;
+        const ur5_dh_real t152 = t123*x22 - t124*x25;
+        const ur5_dh_real t153 = -ur5_dh_R(0.10915)*t152 + c4*t149 - s4*t150 + t139;
+        const ur5_dh_real t154 = -ur5_dh_R(0.00697606230375)*t127 + ur5_dh_R(0.10915)*t151 + c4*t150 + s4*t149 + t140;
+        const ur5_dh_real t155 = -ur5_dh_R(1.598759275)*t118 - ur5_dh_R(0.017784735)*t127;
+        const ur5_dh_real t156 = c3*t153 - s3*t154 + t137;
+        const ur5_dh_real t157 = ur5_dh_R(0.425)*t155 + c3*t154 + s3*t153 + t138;
+        const ur5_dh_real t158 = c2*t157 + s2*t156;
+        const ur5_dh_real t159 = c3*x33 - s3*x32;
+        const ur5_dh_real t160 = -c3*x32 - s3*x33;
+        const ur5_dh_real t161 = t112 + t115;
+        const ur5_dh_real t162 = -t111 + t117;
+        const ur5_dh_real t163 = (-ur5_dh_R(0.39225)*t114 + ur5_dh_R(0.10915)*t162 + t160)*s4 + (ur5_dh_R(0.39225)*t116 + ur5_dh_R(0.10915)*t161 + t159)*c4;
+        const ur5_dh_real t164 = -ur5_dh_R(0.07714261911625)*t162 - ur5_dh_R(1.598759275)*t160 + ur5_dh_R(0.59155695167475)*t114;
+        const ur5_dh_real t165 = -ur5_dh_R(0.00460883622975)*t124 + ur5_dh_R(0.017784735)*t163;
+        const ur5_dh_real t166 = c5*t147 + s5*t146 + t165;
+        const ur5_dh_real t167 = -ur5_dh_R(0.39225)*t152 + t164 + t166;
+        const ur5_dh_real t168 = ur5_dh_R(1.598759275)*t116 + t151;
+        const ur5_dh_real t169 = -ur5_dh_R(1.598759275)*t114 + t152;
+        const ur5_dh_real t170 = c3*t169 + s3*t168;
+        const ur5_dh_real t171 = -ur5_dh_R(0.425)*t170 + ur5_dh_R(1.75501953841)*t108 + t167;
+        const ur5_dh_real t173 = -x2 + x4;
+        const ur5_dh_real t175 = -x9 + x11;
+        const ur5_dh_real x50 = ur5_dh_R(0.39225)*t175;
+        const ur5_dh_real t176 = -ur5_dh_R(0.39225)*t35 - ur5_dh_R(0.425)*t14;
+        const ur5_dh_real t178 = t38*t38 - x16;
+        const ur5_dh_real x53 = ur5_dh_R(0.00460883622975)*t178;
+        const ur5_dh_real x34 = c5*t38;
+        const ur5_dh_real t179 = x34;
+        const ur5_dh_real x35 = s5*t38;
+        const ur5_dh_real t180 = -x35;
+        const ur5_dh_real t181 = qd[4]*t180 + c5*t41;
+        const ur5_dh_real t182 = -qd[4]*t179 - s5*t41;
+        const ur5_dh_real t183 = t179*t55 + t180*t54;
+        const ur5_dh_real t184 = t179*t56 + t37*t54;
+        const ur5_dh_real t185 = t180*t56 + t37*t55;
+        const ur5_dh_real x36 = -s6*t37;
+        const ur5_dh_real t186 = c6*t179 + x36;
+        const ur5_dh_real t187 = -c6*t37 - s6*t179;
+        const ur5_dh_real t188 = qd[5]*t187 + c6*t181 - s6*t40;
+        const ur5_dh_real t189 = t186*t64 + t187*t63;
+        const ur5_dh_real t190 = t180*t63 + t186*t65;
+        const ur5_dh_real x39 = ur5_dh_R(0.033822)*t190;
+        const ur5_dh_real t191 = t180*t64 + t187*t65;
+        const ur5_dh_real t192 = -ur5_dh_R(1.77012693841)*t6 - ur5_dh_R(1.75501953841)*t3 + ur5_dh_R(0.408499208875)*t173;
+        const ur5_dh_real t193 = -ur5_dh_R(3.52514647682)*t8 - ur5_dh_R(0.408499208875)*t172;
+        const ur5_dh_real t194 = -ur5_dh_R(0.59565195167475)*t26 - ur5_dh_R(0.59155695167475)*t20 + ur5_dh_R(0.07714261911625)*t175;
+        const ur5_dh_real x37 = ur5_dh_R(0.07714261911625)*t174 + ur5_dh_R(1.1872089033495)*t28;
+        const ur5_dh_real t195 = -x37 - ur5_dh_R(0.679472691875)*t14;
+        const ur5_dh_real t196 = -x38 - ur5_dh_R(0.017784735)*t176 + ur5_dh_R(0.00460883622975)*t41;
+        const ur5_dh_real t197 = ur5_dh_R(0.033822)*t181 + ur5_dh_R(0.253242)*t185;
+        const ur5_dh_real t198 = -ur5_dh_R(0.033822)*t183 + ur5_dh_R(0.253242)*t40;
+        const ur5_dh_real t199 = -ur5_dh_R(0.0166855268546)*t188 + ur5_dh_R(0.0171364731454)*t191;
+        const ur5_dh_real t200 = ur5_dh_R(0.0166855268546)*t189 + ur5_dh_R(0.0171364731454)*t182;
+        const ur5_dh_real t201 = c6*t199 + s6*x39 + t197;
+        const ur5_dh_real t202 = -ur5_dh_R(0.21942)*t184 + t200;
+        const ur5_dh_real t203 = c6*x39 - s6*t199 + t198;
+        const ur5_dh_real x40 = c5*t201 - s5*t202;
+        const ur5_dh_real t204 = t196 + x40;
+        const ur5_dh_real t205 = -t203 - ur5_dh_R(0.21942)*t48;
+        const ur5_dh_real x41 = t177*x25 + t178*x22;
+        const ur5_dh_real t206 = -x41;
+        const ur5_dh_real x42 = t177*x22 - t178*x25;
+        const ur5_dh_real t207 = x42;
+        const ur5_dh_real x55 = -ur5_dh_R(0.39225)*t207;
+        const ur5_dh_real x43 = s4*t205;
+        const ur5_dh_real x44 = -x43 - ur5_dh_R(0.10915)*t207 + t194;
+        const ur5_dh_real t208 = c4*t204 + x44;
+        const ur5_dh_real x45 = ur5_dh_R(0.00697606230375)*t52 + c4*t205;
+        const ur5_dh_real x46 = ur5_dh_R(0.10915)*t206 + x45;
+        const ur5_dh_real t209 = s4*t204 + t195 + x46;
+        const ur5_dh_real t210 = -ur5_dh_R(1.598759275)*t35 + ur5_dh_R(0.017784735)*t52;
+        const ur5_dh_real x47 = ur5_dh_R(0.425)*t210;
+        const ur5_dh_real t211 = c3*t208 - s3*t209 + t192;
+        const ur5_dh_real t212 = c3*t209 + s3*t208 + t193 + x47;
+        const ur5_dh_real t213 = c2*t212 + c2*t93 + s2*t211 - s2*t94;
+        const ur5_dh_real x48 = -x5 - ur5_dh_R(0.425)*t173;
+        const ur5_dh_real x49 = -ur5_dh_R(0.425)*t172 + x7;
+        const ur5_dh_real t214 = c3*x49 + s3*x48;
+        const ur5_dh_real t215 = c3*x48 - s3*x49;
+        const ur5_dh_real t216 = (-x14 - x50 + t215)*s4 + (t214 + x12 + x51)*c4;
+        const ur5_dh_real t217 = ur5_dh_R(43.486969725)*s2 + ur5_dh_R(0.408499208875)*t11 + ur5_dh_R(1.75501953841)*t173;
+        const ur5_dh_real x52 = ur5_dh_R(0.07714261911625)*t31 + ur5_dh_R(0.59155695167475)*t175;
+        const ur5_dh_real t218 = -ur5_dh_R(1.598759275)*t215 + x52;
+        const ur5_dh_real t219 = -x53 + ur5_dh_R(0.017784735)*t216;
+        const ur5_dh_real x54 = c5*t202 + s5*t201;
+        const ur5_dh_real t220 = t219 + x54;
+        const ur5_dh_real t221 = t218 + t220 + x55;
+        const ur5_dh_real t222 = -ur5_dh_R(1.598759275)*t174 + t206;
+        const ur5_dh_real t223 = -ur5_dh_R(1.598759275)*t175 + t207;
+        const ur5_dh_real x56 = c3*t223 + s3*t222;
+        const ur5_dh_real t224 = x56;
+        const ur5_dh_real t225 = -ur5_dh_R(0.425)*t224 + t217 + t221;
+        const ur5_dh_real t226 = -ur5_dh_R(0.7845)*t16 - ur5_dh_R(0.85)*t0;
+        const ur5_dh_real t227 = qd[4]*c5 + x34;
+        const ur5_dh_real t228 = -x35 - qd[4]*s5;
+        const ur5_dh_real t229 = c5*t54 + s5*t55;
+        const ur5_dh_real t230 = s5*t56;
+        const ur5_dh_real t231 = c5*t56;
+        const ur5_dh_real t232 = qd[5]*t104 + c6*t227 + x36;
+        const ur5_dh_real t233 = t103*t64 + t104*t63;
+        const ur5_dh_real t234 = c5*t63 + t103*t65;
+        const ur5_dh_real x58 = ur5_dh_R(0.033822)*t234;
+        const ur5_dh_real t235 = c5*t64 + t104*t65;
+        const ur5_dh_real t236 = -ur5_dh_R(3.52514647682)*t0 + ur5_dh_R(0.81699841775)*qd[1];
+        const ur5_dh_real x57 = -ur5_dh_R(0.1542852382325)*t18 + ur5_dh_R(1.1872089033495)*t16;
+        const ur5_dh_real t237 = -x57 - ur5_dh_R(1.35894538375)*t0;
+        const ur5_dh_real t238 = -ur5_dh_R(0.017784735)*t226 + ur5_dh_R(0.2286376724595)*t38;
+        const ur5_dh_real t239 = ur5_dh_R(0.033822)*t227 + ur5_dh_R(0.253242)*t231;
+        const ur5_dh_real t240 = -ur5_dh_R(0.033822)*t229 + ur5_dh_R(0.253242)*t37;
+        const ur5_dh_real t241 = -ur5_dh_R(0.0166855268546)*t232 + ur5_dh_R(0.0171364731454)*t235;
+        const ur5_dh_real t242 = ur5_dh_R(0.0166855268546)*t233 + ur5_dh_R(0.0171364731454)*t228;
+        const ur5_dh_real t243 = c6*t241 + s6*x58 + t239;
+        const ur5_dh_real t244 = -ur5_dh_R(0.21942)*t230 + t242;
+        const ur5_dh_real t245 = c6*x58 - s6*t241 + t240;
+        const ur5_dh_real x59 = c5*t243 - s5*t244;
+        const ur5_dh_real t246 = t238 + x59;
+        const ur5_dh_real t247 = -t245 - ur5_dh_R(0.21942)*t37;
+        const ur5_dh_real t248 = -s4*x60;
+        const ur5_dh_real t249 = c4*x60;
+        const ur5_dh_real x61 = ur5_dh_R(0.10915)*t249;
+        const ur5_dh_real x69 = ur5_dh_R(0.39225)*t249;
+        const ur5_dh_real x62 = s4*t247;
+        const ur5_dh_real x63 = -x61 - x62 + ur5_dh_R(0.004095)*t17;
+        const ur5_dh_real t250 = c4*t246 + x63;
+        const ur5_dh_real x64 = -ur5_dh_R(0.0139521246075)*t38 + ur5_dh_R(0.10915)*t248 + c4*t247;
+        const ur5_dh_real t251 = s4*t246 + t237 + x64;
+        const ur5_dh_real t252 = -ur5_dh_R(3.19751855)*t16 - ur5_dh_R(0.03556947)*t38;
+        const ur5_dh_real x65 = ur5_dh_R(0.425)*t252;
+        const ur5_dh_real t253 = ur5_dh_R(0.0151074)*t1 + c3*t250 - s3*t251;
+        const ur5_dh_real t254 = c3*t251 + s3*t250 + t236 + x65;
+        const ur5_dh_real t255 = c2*t254 + s2*t253;
+        const ur5_dh_real t256 = c3*x66;
+        const ur5_dh_real t257 = -s3*x66;
+        const ur5_dh_real t258 = (t256 + x67)*c4 + s4*t257;
+        const ur5_dh_real x68 = c5*t244 + s5*t243;
+        const ur5_dh_real t259 = ur5_dh_R(0.017784735)*t258 + x68;
+        const ur5_dh_real t260 = -x69 - ur5_dh_R(1.598759275)*t257 + t259;
+        const ur5_dh_real t261 = ur5_dh_R(3.19751855)*t18 + t248;
+        const ur5_dh_real x70 = c3*t249;
+        const ur5_dh_real t262 = s3*t261 + x70;
+        const ur5_dh_real x71 = ur5_dh_R(0.425)*t262;
+        const ur5_dh_real t263 = -x71 + t260;
+        const ur5_dh_real t264 = -x37;
+        const ur5_dh_real x72 = -x38 + ur5_dh_R(0.00460883622975)*t41;
+        const ur5_dh_real t265 = ur5_dh_R(0.00697606230375)*t35 + x72;
+        const ur5_dh_real t266 = t265 + x40;
+        const ur5_dh_real t267 = c4*t266 + x44;
+        const ur5_dh_real t268 = s4*t266 + t264 + x46;
+        const ur5_dh_real t269 = -x30 + c3*t267 - s3*t268;
+        const ur5_dh_real t270 = c3*t268 + s3*t267 + x29 + x47;
+        const ur5_dh_real t271 = c2*t270 + s2*t269;
+        const ur5_dh_real t272 = (-x15 - x50)*s4 + (x13 + x51)*c4;
+        const ur5_dh_real t273 = ur5_dh_R(1.598759275)*t22 + x52;
+        const ur5_dh_real t274 = -x53 + ur5_dh_R(0.017784735)*t272;
+        const ur5_dh_real t275 = t274 + x54;
+        const ur5_dh_real t276 = t273 + t275 + x55;
+        const ur5_dh_real t277 = c3*t90 - s3*t91 + x56;
+        const ur5_dh_real t278 = -ur5_dh_R(0.425)*t277 + t276;
+        const ur5_dh_real t279 = -x57;
+        const ur5_dh_real t280 = ur5_dh_R(0.0139521246075)*t16 + x73;
+        const ur5_dh_real t281 = t280 + x59;
+        const ur5_dh_real t282 = c4*t281 + x63;
+        const ur5_dh_real t283 = s4*t281 + t279 + x64;
+        const ur5_dh_real t284 = c3*t282 - s3*t283;
+        const ur5_dh_real t285 = c3*t283 + s3*t282 + x65;
+        const ur5_dh_real t286 = c2*t285 + s2*t284;
+        const ur5_dh_real t287 = c4*x67;
+        const ur5_dh_real t288 = ur5_dh_R(0.017784735)*t287 + x68;
+        const ur5_dh_real t289 = -x69 + t288;
+        const ur5_dh_real t290 = -x71 + t289;
+        const ur5_dh_real t291 = x72;
+        const ur5_dh_real t292 = t291 + x40;
+        const ur5_dh_real t293 = -x41 + x24 + x26;
+        const ur5_dh_real t294 = -x23 + t51*x25 + x42;
+        const ur5_dh_real t295 = -x28 - x43 - ur5_dh_R(0.10915)*t294 + c4*t292;
+        const ur5_dh_real t296 = ur5_dh_R(0.10915)*t293 + s4*t292 + x27 + x45;
+        const ur5_dh_real t297 = c3*t295 - s3*t296;
+        const ur5_dh_real t298 = ur5_dh_R(0.007558512375)*t52 + c3*t296 + s3*t295;
+        const ur5_dh_real t299 = c2*t298 + s2*t297;
+        const ur5_dh_real t300 = -x53 + ur5_dh_R(0.017784735)*t43;
+        const ur5_dh_real t301 = t300 + x54;
+        const ur5_dh_real t302 = -ur5_dh_R(0.39225)*t294 + t301;
+        const ur5_dh_real t303 = c3*t294 + s3*t293;
+        const ur5_dh_real t304 = -ur5_dh_R(0.425)*t303 + t302;
+        const ur5_dh_real t305 = x59 + x73;
+        const ur5_dh_real t306 = -x61 - x62 + c4*t305;
+        const ur5_dh_real t307 = s4*t305 + x64;
+        const ur5_dh_real t308 = c3*t306 - s3*t307;
+        const ur5_dh_real t309 = -ur5_dh_R(0.01511702475)*t38 + c3*t307 + s3*t306;
+        const ur5_dh_real t310 = c2*t309 + s2*t308;
+        const ur5_dh_real t311 = x68;
+        const ur5_dh_real t312 = -x69 + t311;
+        const ur5_dh_real t313 = s3*t248 + x70;
+        const ur5_dh_real t314 = -ur5_dh_R(0.425)*t313 + t312;
+        const ur5_dh_real t315 = t55*t55 - t54*t54;
+        const ur5_dh_real x74 = c6*t55;
+        const ur5_dh_real t316 = x74;
+        const ur5_dh_real t317 = -s6*t55;
+        const ur5_dh_real t318 = qd[5]*t317 + c6*t58;
+        const ur5_dh_real t319 = t316*t64 + t317*t63;
+        const ur5_dh_real t320 = t316*t65 - t54*t63;
+        const ur5_dh_real t321 = t317*t65 - t54*t64;
+        const ur5_dh_real t322 = -ur5_dh_R(0.253242)*t61 + ur5_dh_R(0.033822)*t58;
+        const ur5_dh_real t323 = -ur5_dh_R(0.0166855268546)*t318 + ur5_dh_R(0.0171364731454)*t321;
+        const ur5_dh_real t324 = -ur5_dh_R(0.0171364731454)*t57 + ur5_dh_R(0.0166855268546)*t319;
+        const ur5_dh_real t325 = c6*t323 + ur5_dh_R(0.033822)*s6*t320 + t322;
+        const ur5_dh_real t326 = -ur5_dh_R(0.21942)*t62 + t324;
+        const ur5_dh_real x83 = -t315 + c6*t320;
+        const ur5_dh_real t327 = ur5_dh_R(0.033822)*x83 - s6*t323;
+        const ur5_dh_real t328 = c5*t325 - c5*t82 - s5*t326 - s5*t81;
+        const ur5_dh_real t329 = c4*t328 + s4*t327;
+        const ur5_dh_real t330 = s4*t328 - c4*t327;
+        const ur5_dh_real t331 = c3*t329 - s3*t330;
+        const ur5_dh_real t332 = c3*t330 + s3*t329;
+        const ur5_dh_real t333 = c2*t332 + s2*t331;
+        const ur5_dh_real t334 = c5*t326 + s5*t325 + x21;
+        const ur5_dh_real t335 = -qd[5]*c6 + x74;
+        const ur5_dh_real x75 = c6*t63;
+        const ur5_dh_real x76 = s6*t64;
+        const ur5_dh_real t336 = -x75 - x76;
+        const ur5_dh_real t337 = -s6*t65;
+        const ur5_dh_real x77 = ur5_dh_R(0.033822)*t337;
+        const ur5_dh_real t338 = -c6*t65;
+        const ur5_dh_real t339 = -ur5_dh_R(0.0166855268546)*t335 + ur5_dh_R(0.0171364731454)*t338;
+        const ur5_dh_real t340 = -ur5_dh_R(0.0171364731454)*t54 + ur5_dh_R(0.0166855268546)*t336;
+        const ur5_dh_real t341 = ur5_dh_R(0.287064)*t55 + c6*t339 + s6*x77;
+        const ur5_dh_real t342 = -ur5_dh_R(0.21942)*t54 + t340;
+        const ur5_dh_real t343 = c6*x77 - s6*t339;
+        const ur5_dh_real t344 = c5*t341 - s5*t342;
+        const ur5_dh_real t345 = c4*t344 + s4*t343;
+        const ur5_dh_real t346 = s4*t344 - c4*t343;
+        const ur5_dh_real t347 = c3*t345 - s3*t346;
+        const ur5_dh_real t348 = c3*t346 + s3*t345;
+        const ur5_dh_real t349 = c2*t348 + s2*t347;
+        const ur5_dh_real t350 = c5*t342 + s5*t341;
+        const ur5_dh_real t351 = t64*t64 - t63*t63;
+        const ur5_dh_real x78 = ur5_dh_R(0.0166855268546)*t351;
+        const ur5_dh_real t352 = -ur5_dh_R(0.0171364731454)*t70 - ur5_dh_R(0.0166855268546)*t67;
+        const ur5_dh_real t353 = c6*t352 + ur5_dh_R(0.033822)*s6*t71 + x20;
+        const ur5_dh_real t354 = -x19 - s6*t352 + ur5_dh_R(0.033822)*c6*t71;
+        const ur5_dh_real t355 = c5*t353 - s5*x78;
+        const ur5_dh_real t356 = c4*t355 + s4*t354;
+        const ur5_dh_real t357 = s4*t355 - c4*t354;
+        const ur5_dh_real t358 = c3*t356 - s3*t357;
+        const ur5_dh_real t359 = c3*t357 + s3*t356;
+        const ur5_dh_real t360 = c2*t359 + s2*t358;
+        const ur5_dh_real t361 = c5*x78 + s5*t353;
+        const ur5_dh_real t362 = ur5_dh_R(0.033822)*s6*t63 + ur5_dh_R(0.0004509462908)*c6*t64;
+        const ur5_dh_real t363 = -ur5_dh_R(0.0004509462908)*x76 + ur5_dh_R(0.033822)*x75;
+        const ur5_dh_real t364 = c5*t362;
+        const ur5_dh_real t365 = c4*t364 + s4*t363;
+        const ur5_dh_real t366 = s4*t364 - c4*t363;
+        const ur5_dh_real t367 = c3*t365 - s3*t366;
+        const ur5_dh_real t368 = c3*t366 + s3*t365;
+        const ur5_dh_real t369 = c2*t368 + s2*t367;
+        const ur5_dh_real t370 = s5*t362;
+        dtau_dq[0] = ur5_dh_R(0.0);
+        dtau_dq[1] = t213;
+        dtau_dq[2] = t271;
+        dtau_dq[3] = t299;
+        dtau_dq[4] = t333;
+        dtau_dq[5] = t360;
+        dtau_dq[6] = ur5_dh_R(0.0);
+        dtau_dq[7] = t225;
+        dtau_dq[8] = t278;
+        dtau_dq[9] = t304;
+        dtau_dq[10] = t334;
+        dtau_dq[11] = t361;
+        dtau_dq[12] = ur5_dh_R(0.0);
+        dtau_dq[13] = t221;
+        dtau_dq[14] = t276;
+        dtau_dq[15] = t302;
+        dtau_dq[16] = t334;
+        dtau_dq[17] = t361;
+        dtau_dq[18] = ur5_dh_R(0.0);
+        dtau_dq[19] = t220;
+        dtau_dq[20] = t275;
+        dtau_dq[21] = t301;
+        dtau_dq[22] = t334;
+        dtau_dq[23] = t361;
+        dtau_dq[24] = ur5_dh_R(0.0);
+        dtau_dq[25] = t203;
+        dtau_dq[26] = t203;
+        dtau_dq[27] = t203;
+        dtau_dq[28] = t327;
+        dtau_dq[29] = t354;
+        dtau_dq[30] = ur5_dh_R(0.0);
+        dtau_dq[31] = t200;
+        dtau_dq[32] = t200;
+        dtau_dq[33] = t200;
+        dtau_dq[34] = t324;
+        dtau_dq[35] = x78;
+        dtau_dqd[0] = t158;
+        dtau_dqd[1] = t255;
+        dtau_dqd[2] = t286;
+        dtau_dqd[3] = t310;
+        dtau_dqd[4] = t349;
+        dtau_dqd[5] = t369;
+        dtau_dqd[6] = t171;
+        dtau_dqd[7] = t263;
+        dtau_dqd[8] = t290;
+        dtau_dqd[9] = t314;
+        dtau_dqd[10] = t350;
+        dtau_dqd[11] = t370;
+        dtau_dqd[12] = t167;
+        dtau_dqd[13] = t260;
+        dtau_dqd[14] = t289;
+        dtau_dqd[15] = t312;
+        dtau_dqd[16] = t350;
+        dtau_dqd[17] = t370;
+        dtau_dqd[18] = t166;
+        dtau_dqd[19] = t259;
+        dtau_dqd[20] = t288;
+        dtau_dqd[21] = t311;
+        dtau_dqd[22] = t350;
+        dtau_dqd[23] = t370;
+        dtau_dqd[24] = t148;
+        dtau_dqd[25] = t245;
+        dtau_dqd[26] = t245;
+        dtau_dqd[27] = t245;
+        dtau_dqd[28] = t343;
+        dtau_dqd[29] = t363;
+        dtau_dqd[30] = t145;
+        dtau_dqd[31] = t242;
+        dtau_dqd[32] = t242;
+        dtau_dqd[33] = t242;
+        dtau_dqd[34] = t340;
+        dtau_dqd[35] = ur5_dh_R(0.0);
+        dtau_dqS_[0][l] = dtau_dq[0];
+        dtau_dqS_[1][l] = dtau_dq[1];
+        dtau_dqS_[2][l] = dtau_dq[2];
+        dtau_dqS_[3][l] = dtau_dq[3];
+        dtau_dqS_[4][l] = dtau_dq[4];
+        dtau_dqS_[5][l] = dtau_dq[5];
+        dtau_dqS_[6][l] = dtau_dq[6];
+        dtau_dqS_[7][l] = dtau_dq[7];
+        dtau_dqS_[8][l] = dtau_dq[8];
+        dtau_dqS_[9][l] = dtau_dq[9];
+        dtau_dqS_[10][l] = dtau_dq[10];
+        dtau_dqS_[11][l] = dtau_dq[11];
+        dtau_dqS_[12][l] = dtau_dq[12];
+        dtau_dqS_[13][l] = dtau_dq[13];
+        dtau_dqS_[14][l] = dtau_dq[14];
+        dtau_dqS_[15][l] = dtau_dq[15];
+        dtau_dqS_[16][l] = dtau_dq[16];
+        dtau_dqS_[17][l] = dtau_dq[17];
+        dtau_dqS_[18][l] = dtau_dq[18];
+        dtau_dqS_[19][l] = dtau_dq[19];
+        dtau_dqS_[20][l] = dtau_dq[20];
+        dtau_dqS_[21][l] = dtau_dq[21];
+        dtau_dqS_[22][l] = dtau_dq[22];
+        dtau_dqS_[23][l] = dtau_dq[23];
+        dtau_dqS_[24][l] = dtau_dq[24];
+        dtau_dqS_[25][l] = dtau_dq[25];
+        dtau_dqS_[26][l] = dtau_dq[26];
+        dtau_dqS_[27][l] = dtau_dq[27];
+        dtau_dqS_[28][l] = dtau_dq[28];
+        dtau_dqS_[29][l] = dtau_dq[29];
+        dtau_dqS_[30][l] = dtau_dq[30];
+        dtau_dqS_[31][l] = dtau_dq[31];
+        dtau_dqS_[32][l] = dtau_dq[32];
+        dtau_dqS_[33][l] = dtau_dq[33];
+        dtau_dqS_[34][l] = dtau_dq[34];
+        dtau_dqS_[35][l] = dtau_dq[35];
+        dtau_dqdS_[0][l] = dtau_dqd[0];
+        dtau_dqdS_[1][l] = dtau_dqd[1];
+        dtau_dqdS_[2][l] = dtau_dqd[2];
+        dtau_dqdS_[3][l] = dtau_dqd[3];
+        dtau_dqdS_[4][l] = dtau_dqd[4];
+        dtau_dqdS_[5][l] = dtau_dqd[5];
+        dtau_dqdS_[6][l] = dtau_dqd[6];
+        dtau_dqdS_[7][l] = dtau_dqd[7];
+        dtau_dqdS_[8][l] = dtau_dqd[8];
+        dtau_dqdS_[9][l] = dtau_dqd[9];
+        dtau_dqdS_[10][l] = dtau_dqd[10];
+        dtau_dqdS_[11][l] = dtau_dqd[11];
+        dtau_dqdS_[12][l] = dtau_dqd[12];
+        dtau_dqdS_[13][l] = dtau_dqd[13];
+        dtau_dqdS_[14][l] = dtau_dqd[14];
+        dtau_dqdS_[15][l] = dtau_dqd[15];
+        dtau_dqdS_[16][l] = dtau_dqd[16];
+        dtau_dqdS_[17][l] = dtau_dqd[17];
+        dtau_dqdS_[18][l] = dtau_dqd[18];
+        dtau_dqdS_[19][l] = dtau_dqd[19];
+        dtau_dqdS_[20][l] = dtau_dqd[20];
+        dtau_dqdS_[21][l] = dtau_dqd[21];
+        dtau_dqdS_[22][l] = dtau_dqd[22];
+        dtau_dqdS_[23][l] = dtau_dqd[23];
+        dtau_dqdS_[24][l] = dtau_dqd[24];
+        dtau_dqdS_[25][l] = dtau_dqd[25];
+        dtau_dqdS_[26][l] = dtau_dqd[26];
+        dtau_dqdS_[27][l] = dtau_dqd[27];
+        dtau_dqdS_[28][l] = dtau_dqd[28];
+        dtau_dqdS_[29][l] = dtau_dqd[29];
+        dtau_dqdS_[30][l] = dtau_dqd[30];
+        dtau_dqdS_[31][l] = dtau_dqd[31];
+        dtau_dqdS_[32][l] = dtau_dqd[32];
+        dtau_dqdS_[33][l] = dtau_dqd[33];
+        dtau_dqdS_[34][l] = dtau_dqd[34];
+        dtau_dqdS_[35][l] = dtau_dqd[35];
+    }
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        for (i = 0; i < 36; ++i)
+            dtau_dqB_[l * 36 + i] = dtau_dqS_[i][l];
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        for (i = 0; i < 36; ++i)
+            dtau_dqdB_[l * 36 + i] = dtau_dqdS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* partial derivatives of the inverse dynamics: dtau_dq = d tau/d q and dtau_dqd = d tau/d qd (n x n, row k = tau_k, column j = q_j); friction included (viscous on the diagonal, Coulomb 0 away from qd = 0); d tau/d qdd = M(q), for n states in one call: state k's arrays at q + k * 6, qd + k * 6, qdd + k * 6, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * ur5_dh_inverse_dynamics_derivatives to rounding.
+ * UR5_DH_BATCH_LANES states at a time run as one vectorised kernel (#define UR5_DH_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void ur5_dh_inverse_dynamics_derivatives_batch(int n, const ur5_dh_real *q, const ur5_dh_real *qd, const ur5_dh_real *qdd, ur5_dh_real *dtau_dq, ur5_dh_real *dtau_dqd)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[UR5_DH_BATCH_LANES];
+    for (; s + UR5_DH_BATCH_LANES <= n; s += UR5_DH_BATCH_LANES)
+        if (ur5_dh_inverse_dynamics_derivatives_block_(q + s * 6, qd + s * 6, qdd + s * 6, dtau_dq + s * 36, dtau_dqd + s * 36, status))
+            for (k = s; k < s + UR5_DH_BATCH_LANES; ++k)
+ur5_dh_inverse_dynamics_derivatives(q + k * 6, qd + k * 6, qdd + k * 6, dtau_dq + k * 36, dtau_dqd + k * 36);
+    for (; s < n; ++s)
+ur5_dh_inverse_dynamics_derivatives(q + s * 6, qd + s * 6, qdd + s * 6, dtau_dq + s * 36, dtau_dqd + s * 36);
+}
+
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
  * (6.115) differentiated; 1494 mul, 1182 add, 6 div, calls: cos 10, sin 10.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
@@ -1793,6 +3218,596 @@ static inline int ur5_dh_forward_dynamics_derivatives(const ur5_dh_real q[6], co
     return 0;
 }
 
+/* ur5_dh_forward_dynamics_derivatives of UR5_DH_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int ur5_dh_forward_dynamics_derivatives_block_(const ur5_dh_real *qB_, const ur5_dh_real *qdB_, const ur5_dh_real *tauB_, ur5_dh_real *dqdd_dqB_, ur5_dh_real *dqdd_dqdB_, ur5_dh_real *MinvB_, int *statusB_)
+{
+    int l, i;
+    ur5_dh_real qS_[6][UR5_DH_BATCH_LANES];
+    ur5_dh_real qdS_[6][UR5_DH_BATCH_LANES];
+    ur5_dh_real tauS_[6][UR5_DH_BATCH_LANES];
+    ur5_dh_real qddS_[6][UR5_DH_BATCH_LANES];
+    ur5_dh_real MinvS_[36][UR5_DH_BATCH_LANES];
+    int rangeS_[UR5_DH_BATCH_LANES], okS_[UR5_DH_BATCH_LANES];
+    ur5_dh_real qddB_[UR5_DH_BATCH_LANES * 6];
+    ur5_dh_real aS_[5][UR5_DH_BATCH_LANES], snS_[5][UR5_DH_BATCH_LANES], csS_[5][UR5_DH_BATCH_LANES];
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qS_[i][l] = qB_[l * 6 + i];
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qdS_[i][l] = qdB_[l * 6 + i];
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            tauS_[i][l] = tauB_[l * 6 + i];
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const ur5_dh_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        aS_[0][l] = q[1];
+        aS_[1][l] = q[2];
+        aS_[2][l] = q[3];
+        aS_[3][l] = q[4];
+        aS_[4][l] = q[5];
+    }
+    for (i = 0; i < 5; ++i)
+        for (l = 0; l < UR5_DH_BATCH_LANES; ++l) {
+            ur5_dh_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= ur5_dh_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const ur5_dh_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        const ur5_dh_real qd[6] = { qdS_[0][l], qdS_[1][l], qdS_[2][l], qdS_[3][l], qdS_[4][l], qdS_[5][l] };
+        const ur5_dh_real tau[6] = { tauS_[0][l], tauS_[1][l], tauS_[2][l], tauS_[3][l], tauS_[4][l], tauS_[5][l] };
+        const ur5_dh_real sn_[5] = { snS_[0][l], snS_[1][l], snS_[2][l], snS_[3][l], snS_[4][l] };
+        const ur5_dh_real cs_[5] = { csS_[0][l], csS_[1][l], csS_[2][l], csS_[3][l], csS_[4][l] };
+        ur5_dh_real qdd[6];
+        ur5_dh_real Minv[36];
+        ur5_dh_real M[36];
+        ur5_dh_real h[6];
+        (void)q;
+        const ur5_dh_real c2 = cs_[0];
+        const ur5_dh_real s2 = sn_[0];
+        const ur5_dh_real c3 = cs_[1];
+        const ur5_dh_real s3 = sn_[1];
+        const ur5_dh_real c4 = cs_[2];
+        const ur5_dh_real x3 = ur5_dh_R(0.017784735)*c4;
+        const ur5_dh_real x14 = ur5_dh_R(0.00194120382525)*c4;
+        const ur5_dh_real s4 = sn_[2];
+        const ur5_dh_real x4 = ur5_dh_R(0.017784735)*s4;
+        const ur5_dh_real x12 = -ur5_dh_R(0.00194120382525)*s4;
+        const ur5_dh_real x13 = ur5_dh_R(0.0139521246075)*s4;
+        const ur5_dh_real c5 = cs_[3];
+        const ur5_dh_real x23 = ur5_dh_R(0.0171364731454)*c5;
+        const ur5_dh_real s5 = sn_[3];
+        const ur5_dh_real x22 = ur5_dh_R(0.0171364731454)*s5;
+        const ur5_dh_real c6 = cs_[4];
+        const ur5_dh_real s6 = sn_[4];
+        const ur5_dh_real t0 = qd[0]*s2;
+        const ur5_dh_real t1 = qd[0]*c2;
+        const ur5_dh_real t2 = t0*t0;
+        const ur5_dh_real t3 = t0*t1;
+        const ur5_dh_real t4 = qd[1]*t0;
+        const ur5_dh_real t5 = t1*t1;
+        const ur5_dh_real t6 = qd[1]*t1;
+        const ur5_dh_real t7 = qd[1]*qd[1];
+        const ur5_dh_real t8 = -t5 - t7;
+        const ur5_dh_real t9 = -t2 - t5;
+        const ur5_dh_real t10 = c3*t0 + s3*t1;
+        const ur5_dh_real t11 = c3*t1 - s3*t0;
+        const ur5_dh_real t12 = qd[1] + qd[2];
+        const ur5_dh_real t13 = t10*t10;
+        const ur5_dh_real t14 = t10*t11;
+        const ur5_dh_real t15 = t10*t12;
+        const ur5_dh_real t16 = t11*t11;
+        const ur5_dh_real t17 = t11*t12;
+        const ur5_dh_real t18 = t12*t12;
+        const ur5_dh_real t19 = -t16 - t18;
+        const ur5_dh_real t20 = -t13 - t16;
+        const ur5_dh_real t21 = c4*t10 + s4*t11;
+        const ur5_dh_real t22 = c4*t11 - s4*t10;
+        const ur5_dh_real t23 = qd[3] + t12;
+        const ur5_dh_real t24 = t21*t21;
+        const ur5_dh_real t25 = t21*t22;
+        const ur5_dh_real t26 = t21*t23;
+        const ur5_dh_real t27 = t22*t23;
+        const ur5_dh_real t28 = t23*t23;
+        const ur5_dh_real t29 = -t24 - t28;
+        const ur5_dh_real t30 = c5*t21 + s5*t23;
+        const ur5_dh_real t31 = c5*t23 - s5*t21;
+        const ur5_dh_real t32 = qd[4] - t22;
+        const ur5_dh_real t33 = t30*t31;
+        const ur5_dh_real t34 = t30*t32;
+        const ur5_dh_real t35 = t31*t32;
+        const ur5_dh_real t36 = c6*t30 - s6*t32;
+        const ur5_dh_real t37 = -c6*t32 - s6*t30;
+        const ur5_dh_real t38 = qd[5] + t31;
+        const ur5_dh_real t39 = t36*t37;
+        const ur5_dh_real t40 = t36*t38;
+        const ur5_dh_real x2 = ur5_dh_R(0.033822)*t40;
+        const ur5_dh_real t41 = t37*t38;
+        const ur5_dh_real x24 = -t8 + t9;
+        const ur5_dh_real t42 = -ur5_dh_R(3.52514647682)*t4 + ur5_dh_R(0.408499208875)*x24;
+        const ur5_dh_real t43 = qd[2]*t11 + c3*t6 - s3*t4;
+        const ur5_dh_real t44 = -qd[2]*t10 - c3*t4 - s3*t6;
+        const ur5_dh_real x0 = -ur5_dh_R(0.425)*t3 + ur5_dh_R(9.81)*c2;
+        const ur5_dh_real x1 = -ur5_dh_R(0.425)*t8 + ur5_dh_R(9.81)*s2;
+        const ur5_dh_real t45 = c3*x1 + s3*x0;
+        const ur5_dh_real t46 = c3*x0 - s3*x1;
+        const ur5_dh_real t47 = t15 + t44;
+        const ur5_dh_real t48 = -t43 + t17;
+        const ur5_dh_real t49 = -t44 + t15;
+        const ur5_dh_real t50 = qd[3]*t22 + c4*t43 + s4*t44;
+        const ur5_dh_real t51 = c4*t44 - qd[3]*t21 - s4*t43;
+        const ur5_dh_real t52 = (-ur5_dh_R(0.39225)*t14 + ur5_dh_R(0.10915)*t48 + t46)*s4 + (-ur5_dh_R(0.39225)*t19 + ur5_dh_R(0.10915)*t47 + t45)*c4;
+        const ur5_dh_real t53 = -ur5_dh_R(0.39225)*t49 - ur5_dh_R(0.85)*t4 + ur5_dh_R(0.10915)*t20;
+        const ur5_dh_real t54 = t27 + t50;
+        const ur5_dh_real t55 = qd[4]*t31 + c5*t50;
+        const ur5_dh_real t56 = -qd[4]*t30 - s5*t50;
+        const ur5_dh_real t57 = qd[5]*t37 + c6*t55 + s6*t51;
+        const ur5_dh_real t58 = ur5_dh_R(0.0151074)*t6 + ur5_dh_R(0.408499208875)*t3;
+        const ur5_dh_real t59 = -ur5_dh_R(43.486969725)*c2 + ur5_dh_R(1.75501953841)*t3;
+        const ur5_dh_real t60 = -ur5_dh_R(0.59155695167475)*t43 + ur5_dh_R(0.07714261911625)*t14 + ur5_dh_R(0.59565195167475)*t17;
+        const ur5_dh_real x25 = -t19 + t20;
+        const ur5_dh_real t61 = -ur5_dh_R(1.1872089033495)*t15 - ur5_dh_R(1.35894538375)*t4 + ur5_dh_R(0.07714261911625)*x25;
+        const ur5_dh_real t62 = -ur5_dh_R(0.07714261911625)*t48 - ur5_dh_R(1.598759275)*t46 + ur5_dh_R(0.59155695167475)*t14;
+        const ur5_dh_real t63 = -ur5_dh_R(0.017784735)*t53 + ur5_dh_R(0.00460883622975)*t50 + ur5_dh_R(0.22402883622975)*t27;
+        const ur5_dh_real t64 = -ur5_dh_R(0.00460883622975)*t25 + ur5_dh_R(0.017784735)*t52;
+        const ur5_dh_real t65 = ur5_dh_R(0.033822)*t55 + ur5_dh_R(0.253242)*t35;
+        const ur5_dh_real t66 = -ur5_dh_R(0.253242)*t51 - ur5_dh_R(0.033822)*t33;
+        const ur5_dh_real t67 = -ur5_dh_R(0.0166855268546)*t57 + ur5_dh_R(0.0171364731454)*t41;
+        const ur5_dh_real t68 = ur5_dh_R(0.0166855268546)*t39 + ur5_dh_R(0.0171364731454)*t56;
+        const ur5_dh_real t69 = c6*t67 + s6*x2 + t65;
+        const ur5_dh_real t70 = -ur5_dh_R(0.21942)*t34 + t68;
+        const ur5_dh_real t71 = c6*x2 - s6*t67 + t66;
+        const ur5_dh_real t72 = c5*t69 - s5*t70 + t63;
+        const ur5_dh_real t73 = -t71 - ur5_dh_R(0.21942)*t26;
+        const ur5_dh_real t74 = c5*t70 + s5*t69 + t64;
+        const ur5_dh_real t75 = t29*x4 - t25*x3;
+        const ur5_dh_real t76 = -t25*x4 - t29*x3;
+        const ur5_dh_real t77 = -ur5_dh_R(0.10915)*t76 + c4*t72 - s4*t73 + t60;
+        const ur5_dh_real t78 = -ur5_dh_R(0.00697606230375)*t54 + ur5_dh_R(0.10915)*t75 + c4*t73 + s4*t72 + t61;
+        const ur5_dh_real t79 = -ur5_dh_R(0.39225)*t76 + t62 + t74;
+        const ur5_dh_real t80 = -ur5_dh_R(1.598759275)*t19 + t75;
+        const ur5_dh_real t81 = -ur5_dh_R(1.598759275)*t14 + t76;
+        const ur5_dh_real t82 = -ur5_dh_R(1.598759275)*t49 - ur5_dh_R(0.017784735)*t54;
+        const ur5_dh_real t83 = c3*t81 + s3*t80;
+        const ur5_dh_real t84 = c3*t77 - s3*t78 + t58;
+        const ur5_dh_real t85 = ur5_dh_R(0.425)*t82 + c3*t78 + s3*t77 + t42;
+        const ur5_dh_real t86 = -ur5_dh_R(0.425)*t83 + t59 + t79;
+        const ur5_dh_real t87 = c2*t85 + s2*t84;
+        const ur5_dh_real t88 = c6 + s6;
+        const ur5_dh_real t89 = (-s6 + c6)*t88;
+        const ur5_dh_real x5 = ur5_dh_R(0.0083427634273)*t89;
+        const ur5_dh_real t90 = -ur5_dh_R(1.0) + t88*t88;
+        const ur5_dh_real x7 = ur5_dh_R(0.0083427634273)*t90;
+        const ur5_dh_real t91 = -ur5_dh_R(0.0083427634273) - x5;
+        const ur5_dh_real t92 = -ur5_dh_R(0.0083427634273) + x5;
+        const ur5_dh_real t93 = ur5_dh_R(0.033822) + t91;
+        const ur5_dh_real x6 = ur5_dh_R(0.5)*t93;
+        const ur5_dh_real t94 = ur5_dh_R(0.253242) + t92;
+        const ur5_dh_real x9 = ur5_dh_R(0.5)*t94;
+        const ur5_dh_real t95 = c5 + s5;
+        const ur5_dh_real t96 = (-s5 + c5)*t95;
+        const ur5_dh_real t97 = -ur5_dh_R(1.0) + t95*t95;
+        const ur5_dh_real t98 = ur5_dh_R(0.0085682365727) + x6;
+        const ur5_dh_real t99 = -ur5_dh_R(0.0085682365727) + x6;
+        const ur5_dh_real t100 = t96*t99;
+        const ur5_dh_real t101 = t97*t99;
+        const ur5_dh_real t102 = c5*x7;
+        const ur5_dh_real t103 = s5*x7;
+        const ur5_dh_real t104 = t100 + t98;
+        const ur5_dh_real t105 = -t100 + t98;
+        const ur5_dh_real t106 = ur5_dh_R(0.00460883622975) + t104;
+        const ur5_dh_real x8 = ur5_dh_R(0.5)*t106;
+        const ur5_dh_real t107 = ur5_dh_R(0.22402883622975) + t105;
+        const ur5_dh_real t108 = c4 + s4;
+        const ur5_dh_real t109 = (-s4 + c4)*t108;
+        const ur5_dh_real t110 = -ur5_dh_R(1.0) + t108*t108;
+        const ur5_dh_real t111 = x8 + x9;
+        const ur5_dh_real t112 = -x9 + x8;
+        const ur5_dh_real t113 = t109*t112;
+        const ur5_dh_real t114 = t110*t112;
+        const ur5_dh_real t115 = -t102*t109;
+        const ur5_dh_real t116 = -t102*t110;
+        const ur5_dh_real x10 = c4*t101 + s4*t103;
+        const ur5_dh_real t117 = x10;
+        const ur5_dh_real x11 = c4*t103;
+        const ur5_dh_real t118 = -x11 + s4*t101;
+        const ur5_dh_real t119 = -t116 + t111 + t113;
+        const ur5_dh_real t120 = t114 + t115;
+        const ur5_dh_real t121 = -t113 + t111 + t116;
+        const ur5_dh_real t122 = -ur5_dh_R(1.598759275) + x4;
+        const ur5_dh_real t123 = -ur5_dh_R(0.59155695167475) + t119;
+        const ur5_dh_real x16 = ur5_dh_R(0.5)*t123;
+        const ur5_dh_real t124 = -ur5_dh_R(0.00697606230375)*c4 + t120;
+        const ur5_dh_real t125 = ur5_dh_R(0.07714261911625) + t117 + x12;
+        const ur5_dh_real t126 = -x13 + t121;
+        const ur5_dh_real x17 = ur5_dh_R(0.5)*t126;
+        const ur5_dh_real t127 = t118 + x14;
+        const ur5_dh_real t128 = ur5_dh_R(0.59565195167475) - x13 + t107;
+        const ur5_dh_real x15 = s3*x3;
+        const ur5_dh_real t129 = c3*t122 + x15;
+        const ur5_dh_real x18 = ur5_dh_R(0.85)*t129;
+        const ur5_dh_real t130 = s3*t122 - c3*x3;
+        const ur5_dh_real t131 = c3 + s3;
+        const ur5_dh_real t132 = (-s3 + c3)*t131;
+        const ur5_dh_real t133 = -ur5_dh_R(1.0) + t131*t131;
+        const ur5_dh_real t134 = x16 + x17;
+        const ur5_dh_real t135 = -x17 + x16;
+        const ur5_dh_real t136 = t132*t135;
+        const ur5_dh_real t137 = t133*t135;
+        const ur5_dh_real t138 = t124*t132;
+        const ur5_dh_real t139 = t124*t133;
+        const ur5_dh_real t140 = c3*t125 - s3*t127;
+        const ur5_dh_real t141 = c3*t127 + s3*t125;
+        const ur5_dh_real t142 = -t139 + t134 + t136;
+        const ur5_dh_real t143 = t137 + t138;
+        const ur5_dh_real t144 = -t136 + t134 + t139;
+        const ur5_dh_real t145 = -ur5_dh_R(1.75501953841) + t142;
+        const ur5_dh_real x19 = ur5_dh_R(0.5)*t145;
+        const ur5_dh_real t146 = ur5_dh_R(0.425)*t130 + t143;
+        const ur5_dh_real t147 = ur5_dh_R(0.408499208875) + t140;
+        const ur5_dh_real t148 = -x18 + t144;
+        const ur5_dh_real x20 = ur5_dh_R(0.5)*t148;
+        const ur5_dh_real t149 = ur5_dh_R(1.77012693841) - x18 + t128;
+        const ur5_dh_real t150 = c2 + s2;
+        const ur5_dh_real t151 = (-s2 + c2)*t150;
+        const ur5_dh_real t152 = -ur5_dh_R(1.0) + t150*t150;
+        const ur5_dh_real t153 = x19 + x20;
+        const ur5_dh_real t154 = -x20 + x19;
+        const ur5_dh_real t155 = t151*t154;
+        const ur5_dh_real t156 = t146*t152;
+        const ur5_dh_real x21 = c2*t141;
+        const ur5_dh_real t157 = s2*t147 + x21;
+        const ur5_dh_real t158 = -t155 + t153 + t156;
+        const ur5_dh_real t159 = ur5_dh_R(2.7644263025275) + t158;
+        const ur5_dh_real t160 = -ur5_dh_R(0.425)*t129 + t128;
+        const ur5_dh_real t161 = s2*t140 + x21;
+        const ur5_dh_real t162 = x10 + x12;
+        const ur5_dh_real t163 = -x11 + s4*t101 + x14;
+        const ur5_dh_real t164 = -ur5_dh_R(0.00697606230375)*s4 + t107;
+        const ur5_dh_real t165 = c3*x4 + x15;
+        const ur5_dh_real t166 = c3*t162 - s3*t163;
+        const ur5_dh_real t167 = c3*t163 + s3*t162;
+        const ur5_dh_real t168 = -ur5_dh_R(0.425)*t165 + t164;
+        const ur5_dh_real t169 = c2*t167 + s2*t166;
+        const ur5_dh_real t170 = c4*t102 + s4*t94;
+        const ur5_dh_real t171 = s4*t102 - c4*t94;
+        const ur5_dh_real t172 = c3*t170 - s3*t171;
+        const ur5_dh_real t173 = c3*t171 + s3*t170;
+        const ur5_dh_real t174 = c2*t173 + s2*t172;
+        const ur5_dh_real t175 = -c4*x22;
+        const ur5_dh_real t176 = -s4*x22;
+        const ur5_dh_real t177 = c3*t175 - s3*t176;
+        const ur5_dh_real t178 = c3*t176 + s3*t175;
+        const ur5_dh_real t179 = c2*t178 + s2*t177;
+        M[0] = t159;
+        M[1] = t157;
+        M[2] = t161;
+        M[3] = t169;
+        M[4] = t174;
+        M[5] = t179;
+        M[6] = M[1];
+        M[7] = t149;
+        M[8] = t160;
+        M[9] = t168;
+        M[10] = t103;
+        M[11] = x23;
+        M[12] = M[2];
+        M[13] = M[8];
+        M[14] = t128;
+        M[15] = t164;
+        M[16] = t103;
+        M[17] = x23;
+        M[18] = M[3];
+        M[19] = M[9];
+        M[20] = M[15];
+        M[21] = t107;
+        M[22] = t103;
+        M[23] = x23;
+        M[24] = M[4];
+        M[25] = M[10];
+        M[26] = M[16];
+        M[27] = M[22];
+        M[28] = t94;
+        M[29] = ur5_dh_R(0.0);
+        M[30] = M[5];
+        M[31] = M[11];
+        M[32] = M[17];
+        M[33] = M[23];
+        M[34] = M[29];
+        M[35] = ur5_dh_R(0.0171364731454);
+        h[0] = t87;
+        h[1] = t86;
+        h[2] = t79;
+        h[3] = t74;
+        h[4] = t71;
+        h[5] = t68;
+        {
+            const ur5_dh_real d0 = M[35];
+            const ur5_dh_real r0 = ur5_dh_R(1.0)/d0;
+            const ur5_dh_real e1_0 = M[29];
+            const ur5_dh_real l1_0 = e1_0*r0;
+            const ur5_dh_real e2_0 = M[23];
+            const ur5_dh_real l2_0 = e2_0*r0;
+            const ur5_dh_real e3_0 = M[17];
+            const ur5_dh_real l3_0 = e3_0*r0;
+            const ur5_dh_real e4_0 = M[11];
+            const ur5_dh_real l4_0 = e4_0*r0;
+            const ur5_dh_real e5_0 = M[5];
+            const ur5_dh_real l5_0 = e5_0*r0;
+            const ur5_dh_real d1 = M[28] - e1_0*l1_0;
+            const ur5_dh_real r1 = ur5_dh_R(1.0)/d1;
+            const ur5_dh_real e2_1 = M[22] - e1_0*l2_0;
+            const ur5_dh_real l2_1 = e2_1*r1;
+            const ur5_dh_real e3_1 = M[16] - e1_0*l3_0;
+            const ur5_dh_real l3_1 = e3_1*r1;
+            const ur5_dh_real e4_1 = M[10] - e1_0*l4_0;
+            const ur5_dh_real l4_1 = e4_1*r1;
+            const ur5_dh_real e5_1 = M[4] - e1_0*l5_0;
+            const ur5_dh_real l5_1 = e5_1*r1;
+            const ur5_dh_real d2_s1 = M[21] - e2_0*l2_0;
+            const ur5_dh_real d2 = -e2_1*l2_1 + d2_s1;
+            const ur5_dh_real r2 = ur5_dh_R(1.0)/d2;
+            const ur5_dh_real e3_2_s1 = M[15] - e2_0*l3_0;
+            const ur5_dh_real e3_2 = -e2_1*l3_1 + e3_2_s1;
+            const ur5_dh_real l3_2 = e3_2*r2;
+            const ur5_dh_real e4_2_s1 = M[9] - e2_0*l4_0;
+            const ur5_dh_real e4_2 = -e2_1*l4_1 + e4_2_s1;
+            const ur5_dh_real l4_2 = e4_2*r2;
+            const ur5_dh_real e5_2_s1 = M[3] - e2_0*l5_0;
+            const ur5_dh_real e5_2 = -e2_1*l5_1 + e5_2_s1;
+            const ur5_dh_real l5_2 = e5_2*r2;
+            const ur5_dh_real d3_s1 = M[14] - e3_0*l3_0;
+            const ur5_dh_real d3_s2 = -e3_1*l3_1 + d3_s1;
+            const ur5_dh_real d3 = -e3_2*l3_2 + d3_s2;
+            const ur5_dh_real r3 = ur5_dh_R(1.0)/d3;
+            const ur5_dh_real e4_3_s1 = M[8] - e3_0*l4_0;
+            const ur5_dh_real e4_3_s2 = -e3_1*l4_1 + e4_3_s1;
+            const ur5_dh_real e4_3 = -e3_2*l4_2 + e4_3_s2;
+            const ur5_dh_real l4_3 = e4_3*r3;
+            const ur5_dh_real e5_3_s1 = M[2] - e3_0*l5_0;
+            const ur5_dh_real e5_3_s2 = -e3_1*l5_1 + e5_3_s1;
+            const ur5_dh_real e5_3 = -e3_2*l5_2 + e5_3_s2;
+            const ur5_dh_real l5_3 = e5_3*r3;
+            const ur5_dh_real d4_s1 = M[7] - e4_0*l4_0;
+            const ur5_dh_real d4_s2 = -e4_1*l4_1 + d4_s1;
+            const ur5_dh_real d4_s3 = -e4_2*l4_2 + d4_s2;
+            const ur5_dh_real d4 = -e4_3*l4_3 + d4_s3;
+            const ur5_dh_real r4 = ur5_dh_R(1.0)/d4;
+            const ur5_dh_real e5_4_s1 = M[1] - e4_0*l5_0;
+            const ur5_dh_real e5_4_s2 = -e4_1*l5_1 + e5_4_s1;
+            const ur5_dh_real e5_4_s3 = -e4_2*l5_2 + e5_4_s2;
+            const ur5_dh_real e5_4 = -e4_3*l5_3 + e5_4_s3;
+            const ur5_dh_real l5_4 = e5_4*r4;
+            const ur5_dh_real d5_s1 = M[0] - e5_0*l5_0;
+            const ur5_dh_real d5_s2 = -e5_1*l5_1 + d5_s1;
+            const ur5_dh_real d5_s3 = -e5_2*l5_2 + d5_s2;
+            const ur5_dh_real d5_s4 = -e5_3*l5_3 + d5_s3;
+            const ur5_dh_real d5 = -e5_4*l5_4 + d5_s4;
+            const ur5_dh_real r5 = ur5_dh_R(1.0)/d5;
+            const ur5_dh_real z0 = tau[5] - h[5];
+            const ur5_dh_real z1 = tau[4] - h[4] - l1_0*z0;
+            const ur5_dh_real z2_s1 = tau[3] - h[3] - l2_0*z0;
+            const ur5_dh_real z2 = -l2_1*z1 + z2_s1;
+            const ur5_dh_real z3_s1 = tau[2] - h[2] - l3_0*z0;
+            const ur5_dh_real z3_s2 = -l3_1*z1 + z3_s1;
+            const ur5_dh_real z3 = -l3_2*z2 + z3_s2;
+            const ur5_dh_real z4_s1 = tau[1] - h[1] - l4_0*z0;
+            const ur5_dh_real z4_s2 = -l4_1*z1 + z4_s1;
+            const ur5_dh_real z4_s3 = -l4_2*z2 + z4_s2;
+            const ur5_dh_real z4 = -l4_3*z3 + z4_s3;
+            const ur5_dh_real z5_s1 = tau[0] - h[0] - l5_0*z0;
+            const ur5_dh_real z5_s2 = -l5_1*z1 + z5_s1;
+            const ur5_dh_real z5_s3 = -l5_2*z2 + z5_s2;
+            const ur5_dh_real z5_s4 = -l5_3*z3 + z5_s3;
+            const ur5_dh_real z5 = -l5_4*z4 + z5_s4;
+            const ur5_dh_real x_5 = r5*z5;
+            const ur5_dh_real x_4 = r4*z4 - l5_4*x_5;
+            const ur5_dh_real x_3_s1 = r3*z3 - l5_3*x_5;
+            const ur5_dh_real x_3 = -l4_3*x_4 + x_3_s1;
+            const ur5_dh_real x_2_s1 = r2*z2 - l5_2*x_5;
+            const ur5_dh_real x_2_s2 = -l4_2*x_4 + x_2_s1;
+            const ur5_dh_real x_2 = -l3_2*x_3 + x_2_s2;
+            const ur5_dh_real x_1_s1 = r1*z1 - l5_1*x_5;
+            const ur5_dh_real x_1_s2 = -l4_1*x_4 + x_1_s1;
+            const ur5_dh_real x_1_s3 = -l3_1*x_3 + x_1_s2;
+            const ur5_dh_real x_1 = -l2_1*x_2 + x_1_s3;
+            const ur5_dh_real x_0_s1 = r0*z0 - l5_0*x_5;
+            const ur5_dh_real x_0_s2 = -l4_0*x_4 + x_0_s1;
+            const ur5_dh_real x_0_s3 = -l3_0*x_3 + x_0_s2;
+            const ur5_dh_real x_0_s4 = -l2_0*x_2 + x_0_s3;
+            const ur5_dh_real w1_0 = -l1_0;
+            const ur5_dh_real w2_0 = -l2_0 - l2_1*w1_0;
+            const ur5_dh_real w2_1 = -l2_1;
+            const ur5_dh_real w3_0 = -l3_0 - l3_1*w1_0 - l3_2*w2_0;
+            const ur5_dh_real w3_1 = -l3_1 - l3_2*w2_1;
+            const ur5_dh_real w3_2 = -l3_2;
+            const ur5_dh_real w4_0 = -l4_0 - l4_1*w1_0 - l4_2*w2_0 - l4_3*w3_0;
+            const ur5_dh_real w4_1 = -l4_1 - l4_2*w2_1 - l4_3*w3_1;
+            const ur5_dh_real w4_2 = -l4_2 - l4_3*w3_2;
+            const ur5_dh_real w4_3 = -l4_3;
+            const ur5_dh_real w5_0 = -l5_0 - l5_1*w1_0 - l5_2*w2_0 - l5_3*w3_0 - l5_4*w4_0;
+            const ur5_dh_real w5_1 = -l5_1 - l5_2*w2_1 - l5_3*w3_1 - l5_4*w4_1;
+            const ur5_dh_real w5_2 = -l5_2 - l5_3*w3_2 - l5_4*w4_2;
+            const ur5_dh_real w5_3 = -l5_3 - l5_4*w4_3;
+            const ur5_dh_real w5_4 = -l5_4;
+            const ur5_dh_real v0_0 = w1_0*w1_0*r1 + w2_0*w2_0*r2 + w3_0*w3_0*r3 + w4_0*w4_0*r4 + w5_0*w5_0*r5 + r0;
+            const ur5_dh_real v0_1 = r1*w1_0 + r2*w2_0*w2_1 + r3*w3_0*w3_1 + r4*w4_0*w4_1 + r5*w5_0*w5_1;
+            const ur5_dh_real v0_2 = r2*w2_0 + r3*w3_0*w3_2 + r4*w4_0*w4_2 + r5*w5_0*w5_2;
+            const ur5_dh_real v0_3 = r3*w3_0 + r4*w4_0*w4_3 + r5*w5_0*w5_3;
+            const ur5_dh_real v0_4 = r4*w4_0 + r5*w5_0*w5_4;
+            const ur5_dh_real v0_5 = r5*w5_0;
+            const ur5_dh_real v1_1 = w2_1*w2_1*r2 + w3_1*w3_1*r3 + w4_1*w4_1*r4 + w5_1*w5_1*r5 + r1;
+            const ur5_dh_real v1_2 = r2*w2_1 + r3*w3_1*w3_2 + r4*w4_1*w4_2 + r5*w5_1*w5_2;
+            const ur5_dh_real v1_3 = r3*w3_1 + r4*w4_1*w4_3 + r5*w5_1*w5_3;
+            const ur5_dh_real v1_4 = r4*w4_1 + r5*w5_1*w5_4;
+            const ur5_dh_real v1_5 = r5*w5_1;
+            const ur5_dh_real v2_2 = w3_2*w3_2*r3 + w4_2*w4_2*r4 + w5_2*w5_2*r5 + r2;
+            const ur5_dh_real v2_3 = r3*w3_2 + r4*w4_2*w4_3 + r5*w5_2*w5_3;
+            const ur5_dh_real v2_4 = r4*w4_2 + r5*w5_2*w5_4;
+            const ur5_dh_real v2_5 = r5*w5_2;
+            const ur5_dh_real v3_3 = w4_3*w4_3*r4 + w5_3*w5_3*r5 + r3;
+            const ur5_dh_real v3_4 = r4*w4_3 + r5*w5_3*w5_4;
+            const ur5_dh_real v3_5 = r5*w5_3;
+            const ur5_dh_real v4_4 = w5_4*w5_4*r5 + r4;
+            const ur5_dh_real v4_5 = r5*w5_4;
+            const ur5_dh_real v5_5 = r5;
+            okS_[l] = (d0 > 0) & (d1 > 0) & (d2 > 0) & (d3 > 0) & (d4 > 0) & (d5 > 0);
+            qdd[0] = x_5;
+            qdd[1] = x_4;
+            qdd[2] = x_3;
+            qdd[3] = x_2;
+            qdd[4] = x_1;
+            qdd[5] = -l1_0*x_1 + x_0_s4;
+            Minv[0] = v5_5;
+            Minv[1] = v4_5;
+            Minv[2] = v3_5;
+            Minv[3] = v2_5;
+            Minv[4] = v1_5;
+            Minv[5] = v0_5;
+            Minv[6] = v4_5;
+            Minv[7] = v4_4;
+            Minv[8] = v3_4;
+            Minv[9] = v2_4;
+            Minv[10] = v1_4;
+            Minv[11] = v0_4;
+            Minv[12] = v3_5;
+            Minv[13] = v3_4;
+            Minv[14] = v3_3;
+            Minv[15] = v2_3;
+            Minv[16] = v1_3;
+            Minv[17] = v0_3;
+            Minv[18] = v2_5;
+            Minv[19] = v2_4;
+            Minv[20] = v2_3;
+            Minv[21] = v2_2;
+            Minv[22] = v1_2;
+            Minv[23] = v0_2;
+            Minv[24] = v1_5;
+            Minv[25] = v1_4;
+            Minv[26] = v1_3;
+            Minv[27] = v1_2;
+            Minv[28] = v1_1;
+            Minv[29] = v0_1;
+            Minv[30] = v0_5;
+            Minv[31] = v0_4;
+            Minv[32] = v0_3;
+            Minv[33] = v0_2;
+            Minv[34] = v0_1;
+            Minv[35] = v0_0;
+        }
+        qddS_[0][l] = qdd[0];
+        qddS_[1][l] = qdd[1];
+        qddS_[2][l] = qdd[2];
+        qddS_[3][l] = qdd[3];
+        qddS_[4][l] = qdd[4];
+        qddS_[5][l] = qdd[5];
+        MinvS_[0][l] = Minv[0];
+        MinvS_[1][l] = Minv[1];
+        MinvS_[2][l] = Minv[2];
+        MinvS_[3][l] = Minv[3];
+        MinvS_[4][l] = Minv[4];
+        MinvS_[5][l] = Minv[5];
+        MinvS_[6][l] = Minv[6];
+        MinvS_[7][l] = Minv[7];
+        MinvS_[8][l] = Minv[8];
+        MinvS_[9][l] = Minv[9];
+        MinvS_[10][l] = Minv[10];
+        MinvS_[11][l] = Minv[11];
+        MinvS_[12][l] = Minv[12];
+        MinvS_[13][l] = Minv[13];
+        MinvS_[14][l] = Minv[14];
+        MinvS_[15][l] = Minv[15];
+        MinvS_[16][l] = Minv[16];
+        MinvS_[17][l] = Minv[17];
+        MinvS_[18][l] = Minv[18];
+        MinvS_[19][l] = Minv[19];
+        MinvS_[20][l] = Minv[20];
+        MinvS_[21][l] = Minv[21];
+        MinvS_[22][l] = Minv[22];
+        MinvS_[23][l] = Minv[23];
+        MinvS_[24][l] = Minv[24];
+        MinvS_[25][l] = Minv[25];
+        MinvS_[26][l] = Minv[26];
+        MinvS_[27][l] = Minv[27];
+        MinvS_[28][l] = Minv[28];
+        MinvS_[29][l] = Minv[29];
+        MinvS_[30][l] = Minv[30];
+        MinvS_[31][l] = Minv[31];
+        MinvS_[32][l] = Minv[32];
+        MinvS_[33][l] = Minv[33];
+        MinvS_[34][l] = Minv[34];
+        MinvS_[35][l] = Minv[35];
+    }
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qddB_[l * 6 + i] = qddS_[i][l];
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        for (i = 0; i < 36; ++i)
+            MinvB_[l * 36 + i] = MinvS_[i][l];
+    {  /* d tau/d x at qdd = FD(q, qd, tau) for the block, then d qdd/d x = -M^-1 d tau/d x state by state */
+        ur5_dh_real dtau_dq[UR5_DH_BATCH_LANES * 36], dtau_dqd[UR5_DH_BATCH_LANES * 36];
+        int j, k;
+        if (ur5_dh_inverse_dynamics_derivatives_block_(qB_, qdB_, qddB_, dtau_dq, dtau_dqd, statusB_))
+            return 1;
+        for (l = 0; l < UR5_DH_BATCH_LANES; ++l) {
+            const ur5_dh_real *Minv = MinvB_ + l * 36, *gq = dtau_dq + l * 36, *gqd = dtau_dqd + l * 36;
+            ur5_dh_real *oq = dqdd_dqB_ + l * 36, *oqd = dqdd_dqdB_ + l * 36;
+            for (i = 0; i < 6; ++i)
+                for (j = 0; j < 6; ++j) {
+                    ur5_dh_real sq = 0, sqd = 0;
+                    for (k = 0; k < 6; ++k) {
+                        sq += Minv[i * 6 + k] * gq[k * 6 + j];
+                        sqd += Minv[i * 6 + k] * gqd[k * 6 + j];
+                    }
+                    oq[i * 6 + j] = -sq;
+                    oqd[i * 6 + j] = -sqd;
+                }
+        }
+    }
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
+        int st = 0;
+        if (!(ur5_dh_finite_(qB_ + l * 6, 6) & ur5_dh_finite_(qdB_ + l * 6, 6) & ur5_dh_finite_(tauB_ + l * 6, 6)))
+            st = 2;
+        else if (!okS_[l])
+            st = 1;
+        else if (!(ur5_dh_finite_(dqdd_dqB_ + l * 36, 36) & ur5_dh_finite_(dqdd_dqdB_ + l * 36, 36) & ur5_dh_finite_(MinvB_ + l * 36, 36)))
+            st = 2;
+        if (st) {
+            for (i = 0; i < 36; ++i)
+                dqdd_dqB_[l * 36 + i] = ur5_dh_nan_();
+            for (i = 0; i < 36; ++i)
+                dqdd_dqdB_[l * 36 + i] = ur5_dh_nan_();
+            for (i = 0; i < 36; ++i)
+                MinvB_[l * 36 + i] = ur5_dh_nan_();
+        }
+        statusB_[l] = st;
+    }
+    return 0;
+}
+
+/* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau, for n states in one call: state k's arrays at q + k * 6, qd + k * 6, tau + k * 6, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * ur5_dh_forward_dynamics_derivatives to rounding; status[k] is state k's return value.
+ * UR5_DH_BATCH_LANES states at a time run as one vectorised kernel (#define UR5_DH_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void ur5_dh_forward_dynamics_derivatives_batch(int n, const ur5_dh_real *q, const ur5_dh_real *qd, const ur5_dh_real *tau, ur5_dh_real *dqdd_dq, ur5_dh_real *dqdd_dqd, ur5_dh_real *Minv, int *status)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    for (; s + UR5_DH_BATCH_LANES <= n; s += UR5_DH_BATCH_LANES)
+        if (ur5_dh_forward_dynamics_derivatives_block_(q + s * 6, qd + s * 6, tau + s * 6, dqdd_dq + s * 36, dqdd_dqd + s * 36, Minv + s * 36, status + s))
+            for (k = s; k < s + UR5_DH_BATCH_LANES; ++k)
+status[k] = ur5_dh_forward_dynamics_derivatives(q + k * 6, qd + k * 6, tau + k * 6, dqdd_dq + k * 36, dqdd_dqd + k * 36, Minv + k * 36);
+    for (; s < n; ++s)
+status[s] = ur5_dh_forward_dynamics_derivatives(q + s * 6, qd + s * 6, tau + s * 6, dqdd_dq + s * 36, dqdd_dqd + s * 36, Minv + s * 36);
+}
+
 /* joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment.
  * (6.45)-(6.53) with f_{n+1}, n_{n+1}; 197 mul, 146 add, 0 div, calls: cos 5, sin 5.
  */
@@ -2115,6 +4130,263 @@ static inline void ur5_dh_mass_matrix(const ur5_dh_real q[6], ur5_dh_real M[36])
     M[33] = M[23];
     M[34] = M[29];
     M[35] = ur5_dh_R(0.0171364731454);
+}
+
+/* ur5_dh_mass_matrix of UR5_DH_BATCH_LANES states (a block of the batch): 1 when an angle is out of the
+ * fast trigonometry's range (the block is then done state by state), else 0 */
+static inline int ur5_dh_mass_matrix_block_(const ur5_dh_real *qB_, ur5_dh_real *MB_, int *statusB_)
+{
+    int l, i;
+    ur5_dh_real qS_[6][UR5_DH_BATCH_LANES];
+    ur5_dh_real MS_[36][UR5_DH_BATCH_LANES];
+    int rangeS_[UR5_DH_BATCH_LANES];
+    ur5_dh_real aS_[5][UR5_DH_BATCH_LANES], snS_[5][UR5_DH_BATCH_LANES], csS_[5][UR5_DH_BATCH_LANES];
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        for (i = 0; i < 6; ++i)
+            qS_[i][l] = qB_[l * 6 + i];
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        rangeS_[l] = 1;
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l) {  /* the angles, then their sines and cosines, lane by lane */
+        const ur5_dh_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        aS_[0][l] = q[1];
+        aS_[1][l] = q[2];
+        aS_[2][l] = q[3];
+        aS_[3][l] = q[4];
+        aS_[4][l] = q[5];
+    }
+    for (i = 0; i < 5; ++i)
+        for (l = 0; l < UR5_DH_BATCH_LANES; ++l) {
+            ur5_dh_sincos1_(aS_[i][l], &snS_[i][l], &csS_[i][l]);
+            rangeS_[l] &= ur5_dh_trig_ok_(aS_[i][l]);
+        }
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l) {  /* the states of the block: straight-line code, vectorised across them */
+        const ur5_dh_real q[6] = { qS_[0][l], qS_[1][l], qS_[2][l], qS_[3][l], qS_[4][l], qS_[5][l] };
+        const ur5_dh_real sn_[5] = { snS_[0][l], snS_[1][l], snS_[2][l], snS_[3][l], snS_[4][l] };
+        const ur5_dh_real cs_[5] = { csS_[0][l], csS_[1][l], csS_[2][l], csS_[3][l], csS_[4][l] };
+        ur5_dh_real M[36];
+        (void)q;
+        const ur5_dh_real c2 = cs_[0];
+        const ur5_dh_real s2 = sn_[0];
+        const ur5_dh_real c3 = cs_[1];
+        const ur5_dh_real s3 = sn_[1];
+        const ur5_dh_real c4 = cs_[2];
+        const ur5_dh_real x10 = ur5_dh_R(0.00194120382525)*c4;
+        const ur5_dh_real x11 = ur5_dh_R(0.017784735)*c4;
+        const ur5_dh_real s4 = sn_[2];
+        const ur5_dh_real x7 = ur5_dh_R(0.017784735)*s4;
+        const ur5_dh_real x8 = -ur5_dh_R(0.00194120382525)*s4;
+        const ur5_dh_real x9 = ur5_dh_R(0.0139521246075)*s4;
+        const ur5_dh_real c5 = cs_[3];
+        const ur5_dh_real x20 = ur5_dh_R(0.0171364731454)*c5;
+        const ur5_dh_real s5 = sn_[3];
+        const ur5_dh_real x19 = ur5_dh_R(0.0171364731454)*s5;
+        const ur5_dh_real c6 = cs_[4];
+        const ur5_dh_real s6 = sn_[4];
+        const ur5_dh_real t0 = c6 + s6;
+        const ur5_dh_real t1 = (-s6 + c6)*t0;
+        const ur5_dh_real x0 = ur5_dh_R(0.0083427634273)*t1;
+        const ur5_dh_real t2 = -ur5_dh_R(1.0) + t0*t0;
+        const ur5_dh_real x2 = ur5_dh_R(0.0083427634273)*t2;
+        const ur5_dh_real t3 = -ur5_dh_R(0.0083427634273) - x0;
+        const ur5_dh_real t4 = -ur5_dh_R(0.0083427634273) + x0;
+        const ur5_dh_real t5 = ur5_dh_R(0.033822) + t3;
+        const ur5_dh_real x1 = ur5_dh_R(0.5)*t5;
+        const ur5_dh_real t6 = ur5_dh_R(0.253242) + t4;
+        const ur5_dh_real x4 = ur5_dh_R(0.5)*t6;
+        const ur5_dh_real t7 = c5 + s5;
+        const ur5_dh_real t8 = (-s5 + c5)*t7;
+        const ur5_dh_real t9 = -ur5_dh_R(1.0) + t7*t7;
+        const ur5_dh_real t10 = ur5_dh_R(0.0085682365727) + x1;
+        const ur5_dh_real t11 = -ur5_dh_R(0.0085682365727) + x1;
+        const ur5_dh_real t12 = t11*t8;
+        const ur5_dh_real t13 = t11*t9;
+        const ur5_dh_real t14 = c5*x2;
+        const ur5_dh_real t15 = s5*x2;
+        const ur5_dh_real t16 = t10 + t12;
+        const ur5_dh_real t17 = -t12 + t10;
+        const ur5_dh_real t18 = ur5_dh_R(0.00460883622975) + t16;
+        const ur5_dh_real x3 = ur5_dh_R(0.5)*t18;
+        const ur5_dh_real t19 = ur5_dh_R(0.22402883622975) + t17;
+        const ur5_dh_real t20 = c4 + s4;
+        const ur5_dh_real t21 = (-s4 + c4)*t20;
+        const ur5_dh_real t22 = -ur5_dh_R(1.0) + t20*t20;
+        const ur5_dh_real t23 = x3 + x4;
+        const ur5_dh_real t24 = -x4 + x3;
+        const ur5_dh_real t25 = t21*t24;
+        const ur5_dh_real t26 = t22*t24;
+        const ur5_dh_real t27 = -t14*t21;
+        const ur5_dh_real t28 = -t14*t22;
+        const ur5_dh_real x5 = c4*t13 + s4*t15;
+        const ur5_dh_real t29 = x5;
+        const ur5_dh_real x6 = c4*t15;
+        const ur5_dh_real t30 = -x6 + s4*t13;
+        const ur5_dh_real t31 = -t28 + t23 + t25;
+        const ur5_dh_real t32 = t26 + t27;
+        const ur5_dh_real t33 = -t25 + t23 + t28;
+        const ur5_dh_real t34 = -ur5_dh_R(1.598759275) + x7;
+        const ur5_dh_real t35 = -ur5_dh_R(0.59155695167475) + t31;
+        const ur5_dh_real x13 = ur5_dh_R(0.5)*t35;
+        const ur5_dh_real t36 = -ur5_dh_R(0.00697606230375)*c4 + t32;
+        const ur5_dh_real t37 = ur5_dh_R(0.07714261911625) + t29 + x8;
+        const ur5_dh_real t38 = -x9 + t33;
+        const ur5_dh_real x14 = ur5_dh_R(0.5)*t38;
+        const ur5_dh_real t39 = t30 + x10;
+        const ur5_dh_real t40 = ur5_dh_R(0.59565195167475) - x9 + t19;
+        const ur5_dh_real x12 = s3*x11;
+        const ur5_dh_real t41 = c3*t34 + x12;
+        const ur5_dh_real x15 = ur5_dh_R(0.85)*t41;
+        const ur5_dh_real t42 = s3*t34 - c3*x11;
+        const ur5_dh_real t43 = c3 + s3;
+        const ur5_dh_real t44 = (-s3 + c3)*t43;
+        const ur5_dh_real t45 = -ur5_dh_R(1.0) + t43*t43;
+        const ur5_dh_real t46 = x13 + x14;
+        const ur5_dh_real t47 = -x14 + x13;
+        const ur5_dh_real t48 = t44*t47;
+        const ur5_dh_real t49 = t45*t47;
+        const ur5_dh_real t50 = t36*t44;
+        const ur5_dh_real t51 = t36*t45;
+        const ur5_dh_real t52 = c3*t37 - s3*t39;
+        const ur5_dh_real t53 = c3*t39 + s3*t37;
+        const ur5_dh_real t54 = -t51 + t46 + t48;
+        const ur5_dh_real t55 = t49 + t50;
+        const ur5_dh_real t56 = -t48 + t46 + t51;
+        const ur5_dh_real t57 = -ur5_dh_R(1.75501953841) + t54;
+        const ur5_dh_real x16 = ur5_dh_R(0.5)*t57;
+        const ur5_dh_real t58 = ur5_dh_R(0.425)*t42 + t55;
+        const ur5_dh_real t59 = ur5_dh_R(0.408499208875) + t52;
+        const ur5_dh_real t60 = -x15 + t56;
+        const ur5_dh_real x17 = ur5_dh_R(0.5)*t60;
+        const ur5_dh_real t61 = ur5_dh_R(1.77012693841) - x15 + t40;
+        const ur5_dh_real t62 = c2 + s2;
+        const ur5_dh_real t63 = (-s2 + c2)*t62;
+        const ur5_dh_real t64 = -ur5_dh_R(1.0) + t62*t62;
+        const ur5_dh_real t65 = x16 + x17;
+        const ur5_dh_real t66 = -x17 + x16;
+        const ur5_dh_real t67 = t63*t66;
+        const ur5_dh_real t68 = t58*t64;
+        const ur5_dh_real x18 = c2*t53;
+        const ur5_dh_real t69 = s2*t59 + x18;
+        const ur5_dh_real t70 = -t67 + t65 + t68;
+        const ur5_dh_real t71 = ur5_dh_R(2.7644263025275) + t70;
+        const ur5_dh_real t72 = -ur5_dh_R(0.425)*t41 + t40;
+        const ur5_dh_real t73 = s2*t52 + x18;
+        const ur5_dh_real t74 = x5 + x8;
+        const ur5_dh_real t75 = -x6 + s4*t13 + x10;
+        const ur5_dh_real t76 = -ur5_dh_R(0.00697606230375)*s4 + t19;
+        const ur5_dh_real t77 = c3*x7 + x12;
+        const ur5_dh_real t78 = c3*t74 - s3*t75;
+        const ur5_dh_real t79 = c3*t75 + s3*t74;
+        const ur5_dh_real t80 = -ur5_dh_R(0.425)*t77 + t76;
+        const ur5_dh_real t81 = c2*t79 + s2*t78;
+        const ur5_dh_real t82 = c4*t14 + s4*t6;
+        const ur5_dh_real t83 = s4*t14 - c4*t6;
+        const ur5_dh_real t84 = c3*t82 - s3*t83;
+        const ur5_dh_real t85 = c3*t83 + s3*t82;
+        const ur5_dh_real t86 = c2*t85 + s2*t84;
+        const ur5_dh_real t87 = -c4*x19;
+        const ur5_dh_real t88 = -s4*x19;
+        const ur5_dh_real t89 = c3*t87 - s3*t88;
+        const ur5_dh_real t90 = c3*t88 + s3*t87;
+        const ur5_dh_real t91 = c2*t90 + s2*t89;
+        M[0] = t71;
+        M[1] = t69;
+        M[2] = t73;
+        M[3] = t81;
+        M[4] = t86;
+        M[5] = t91;
+        M[6] = M[1];
+        M[7] = t61;
+        M[8] = t72;
+        M[9] = t80;
+        M[10] = t15;
+        M[11] = x20;
+        M[12] = M[2];
+        M[13] = M[8];
+        M[14] = t40;
+        M[15] = t76;
+        M[16] = t15;
+        M[17] = x20;
+        M[18] = M[3];
+        M[19] = M[9];
+        M[20] = M[15];
+        M[21] = t19;
+        M[22] = t15;
+        M[23] = x20;
+        M[24] = M[4];
+        M[25] = M[10];
+        M[26] = M[16];
+        M[27] = M[22];
+        M[28] = t6;
+        M[29] = ur5_dh_R(0.0);
+        M[30] = M[5];
+        M[31] = M[11];
+        M[32] = M[17];
+        M[33] = M[23];
+        M[34] = M[29];
+        M[35] = ur5_dh_R(0.0171364731454);
+        MS_[0][l] = M[0];
+        MS_[1][l] = M[1];
+        MS_[2][l] = M[2];
+        MS_[3][l] = M[3];
+        MS_[4][l] = M[4];
+        MS_[5][l] = M[5];
+        MS_[6][l] = M[6];
+        MS_[7][l] = M[7];
+        MS_[8][l] = M[8];
+        MS_[9][l] = M[9];
+        MS_[10][l] = M[10];
+        MS_[11][l] = M[11];
+        MS_[12][l] = M[12];
+        MS_[13][l] = M[13];
+        MS_[14][l] = M[14];
+        MS_[15][l] = M[15];
+        MS_[16][l] = M[16];
+        MS_[17][l] = M[17];
+        MS_[18][l] = M[18];
+        MS_[19][l] = M[19];
+        MS_[20][l] = M[20];
+        MS_[21][l] = M[21];
+        MS_[22][l] = M[22];
+        MS_[23][l] = M[23];
+        MS_[24][l] = M[24];
+        MS_[25][l] = M[25];
+        MS_[26][l] = M[26];
+        MS_[27][l] = M[27];
+        MS_[28][l] = M[28];
+        MS_[29][l] = M[29];
+        MS_[30][l] = M[30];
+        MS_[31][l] = M[31];
+        MS_[32][l] = M[32];
+        MS_[33][l] = M[33];
+        MS_[34][l] = M[34];
+        MS_[35][l] = M[35];
+    }
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        if (!rangeS_[l])
+            return 1;
+    for (l = 0; l < UR5_DH_BATCH_LANES; ++l)
+        for (i = 0; i < 36; ++i)
+            MB_[l * 36 + i] = MS_[i][l];
+    (void)statusB_;
+    return 0;
+}
+
+/* mass matrix M(q), n x n, symmetric positive definite, for n states in one call: state k's arrays at q + k * 6, ...
+ * (n x size, row-major, one state after another as in numpy), the same values as n calls of
+ * ur5_dh_mass_matrix to rounding.
+ * UR5_DH_BATCH_LANES states at a time run as one vectorised kernel (#define UR5_DH_BATCH_LANES 4 or 8 before the
+ * include; default 8), the rest and any block with an angle beyond the fast trigonometry's
+ * range state by state. */
+static inline void ur5_dh_mass_matrix_batch(int n, const ur5_dh_real *q, ur5_dh_real *M)
+{
+    long s = 0, k;  /* long: s * size stays exact for any n */
+    int status[UR5_DH_BATCH_LANES];
+    for (; s + UR5_DH_BATCH_LANES <= n; s += UR5_DH_BATCH_LANES)
+        if (ur5_dh_mass_matrix_block_(q + s * 6, M + s * 36, status))
+            for (k = s; k < s + UR5_DH_BATCH_LANES; ++k)
+ur5_dh_mass_matrix(q + k * 6, M + k * 36);
+    for (; s < n; ++s)
+ur5_dh_mass_matrix(q + s * 6, M + s * 36);
 }
 
 /* mass matrix M(q) (n x n) and h(q, qd) = V(q, qd) + G(q) + F(qd) together, sharing every subexpression.
@@ -9404,6 +11676,452 @@ static inline void ur5_dh_base_parameters(ur5_dh_real pb[48])
     pb[45] = ur5_dh_R(0.0);
     pb[46] = ur5_dh_R(0.0);
     pb[47] = ur5_dh_R(0.0);
+}
+
+/* the bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+ * (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 429 mul, 304 add, 0 div, calls: cos 6, sin 6.
+ */
+static inline void ur5_dh_all_terms(const ur5_dh_real q[6], const ur5_dh_real qd[6], ur5_dh_real M[36], ur5_dh_real h[6], ur5_dh_real G[6], ur5_dh_real J_tool[36], ur5_dh_real a_tool[6])
+{
+    ur5_dh_real sn_[6], cs_[6];
+    {
+        const ur5_dh_real a_[6] = { q[1], q[2], q[3], q[4], q[5], q[0] };
+        ur5_dh_sincos_(a_, sn_, cs_, 6);
+    }
+    const ur5_dh_real c2 = cs_[0];
+    const ur5_dh_real s2 = sn_[0];
+    const ur5_dh_real c3 = cs_[1];
+    const ur5_dh_real s3 = sn_[1];
+    const ur5_dh_real c4 = cs_[2];
+    const ur5_dh_real x3 = ur5_dh_R(0.017784735)*c4;
+    const ur5_dh_real x14 = ur5_dh_R(0.00194120382525)*c4;
+    const ur5_dh_real s4 = sn_[2];
+    const ur5_dh_real x4 = ur5_dh_R(0.017784735)*s4;
+    const ur5_dh_real x12 = -ur5_dh_R(0.00194120382525)*s4;
+    const ur5_dh_real x13 = ur5_dh_R(0.0139521246075)*s4;
+    const ur5_dh_real c5 = cs_[3];
+    const ur5_dh_real x23 = ur5_dh_R(0.0171364731454)*c5;
+    const ur5_dh_real s5 = sn_[3];
+    const ur5_dh_real x22 = ur5_dh_R(0.0171364731454)*s5;
+    const ur5_dh_real c6 = cs_[4];
+    const ur5_dh_real s6 = sn_[4];
+    const ur5_dh_real t0 = qd[0]*s2;
+    const ur5_dh_real t1 = qd[0]*c2;
+    const ur5_dh_real t2 = t0*t0;
+    const ur5_dh_real t3 = t0*t1;
+    const ur5_dh_real t4 = qd[1]*t0;
+    const ur5_dh_real t5 = t1*t1;
+    const ur5_dh_real t6 = qd[1]*t1;
+    const ur5_dh_real t7 = qd[1]*qd[1];
+    const ur5_dh_real t8 = -t5 - t7;
+    const ur5_dh_real t9 = -t2 - t5;
+    const ur5_dh_real t10 = c3*t0 + s3*t1;
+    const ur5_dh_real t11 = c3*t1 - s3*t0;
+    const ur5_dh_real t12 = qd[1] + qd[2];
+    const ur5_dh_real t13 = t10*t10;
+    const ur5_dh_real t14 = t10*t11;
+    const ur5_dh_real t15 = t10*t12;
+    const ur5_dh_real t16 = t11*t11;
+    const ur5_dh_real t17 = t11*t12;
+    const ur5_dh_real t18 = t12*t12;
+    const ur5_dh_real t19 = -t16 - t18;
+    const ur5_dh_real t20 = -t13 - t16;
+    const ur5_dh_real t21 = c4*t10 + s4*t11;
+    const ur5_dh_real t22 = c4*t11 - s4*t10;
+    const ur5_dh_real t23 = qd[3] + t12;
+    const ur5_dh_real t24 = t21*t21;
+    const ur5_dh_real t25 = t21*t22;
+    const ur5_dh_real t26 = t21*t23;
+    const ur5_dh_real t27 = t22*t23;
+    const ur5_dh_real t28 = t23*t23;
+    const ur5_dh_real t29 = -t24 - t28;
+    const ur5_dh_real t30 = c5*t21 + s5*t23;
+    const ur5_dh_real t31 = c5*t23 - s5*t21;
+    const ur5_dh_real t32 = qd[4] - t22;
+    const ur5_dh_real t33 = t30*t31;
+    const ur5_dh_real t34 = t30*t32;
+    const ur5_dh_real t35 = t31*t32;
+    const ur5_dh_real t36 = c6*t30 - s6*t32;
+    const ur5_dh_real t37 = -c6*t32 - s6*t30;
+    const ur5_dh_real t38 = qd[5] + t31;
+    const ur5_dh_real t39 = t36*t37;
+    const ur5_dh_real t40 = t36*t38;
+    const ur5_dh_real x2 = ur5_dh_R(0.033822)*t40;
+    const ur5_dh_real t41 = t37*t38;
+    const ur5_dh_real x24 = -t8 + t9;
+    const ur5_dh_real t42 = -ur5_dh_R(3.52514647682)*t4 + ur5_dh_R(0.408499208875)*x24;
+    const ur5_dh_real t43 = qd[2]*t11 + c3*t6 - s3*t4;
+    const ur5_dh_real t44 = -qd[2]*t10 - c3*t4 - s3*t6;
+    const ur5_dh_real x0 = -ur5_dh_R(0.425)*t3 + ur5_dh_R(9.81)*c2;
+    const ur5_dh_real x1 = -ur5_dh_R(0.425)*t8 + ur5_dh_R(9.81)*s2;
+    const ur5_dh_real t45 = c3*x1 + s3*x0;
+    const ur5_dh_real t46 = c3*x0 - s3*x1;
+    const ur5_dh_real t47 = t15 + t44;
+    const ur5_dh_real t48 = -t43 + t17;
+    const ur5_dh_real t49 = -t44 + t15;
+    const ur5_dh_real t50 = qd[3]*t22 + c4*t43 + s4*t44;
+    const ur5_dh_real t51 = c4*t44 - qd[3]*t21 - s4*t43;
+    const ur5_dh_real t52 = (-ur5_dh_R(0.39225)*t14 + ur5_dh_R(0.10915)*t48 + t46)*s4 + (-ur5_dh_R(0.39225)*t19 + ur5_dh_R(0.10915)*t47 + t45)*c4;
+    const ur5_dh_real t53 = -ur5_dh_R(0.39225)*t49 - ur5_dh_R(0.85)*t4 + ur5_dh_R(0.10915)*t20;
+    const ur5_dh_real t54 = t27 + t50;
+    const ur5_dh_real t55 = qd[4]*t31 + c5*t50;
+    const ur5_dh_real t56 = -qd[4]*t30 - s5*t50;
+    const ur5_dh_real t57 = qd[5]*t37 + c6*t55 + s6*t51;
+    const ur5_dh_real t58 = ur5_dh_R(0.0151074)*t6 + ur5_dh_R(0.408499208875)*t3;
+    const ur5_dh_real t59 = -ur5_dh_R(43.486969725)*c2 + ur5_dh_R(1.75501953841)*t3;
+    const ur5_dh_real t60 = -ur5_dh_R(0.59155695167475)*t43 + ur5_dh_R(0.07714261911625)*t14 + ur5_dh_R(0.59565195167475)*t17;
+    const ur5_dh_real x25 = -t19 + t20;
+    const ur5_dh_real t61 = -ur5_dh_R(1.1872089033495)*t15 - ur5_dh_R(1.35894538375)*t4 + ur5_dh_R(0.07714261911625)*x25;
+    const ur5_dh_real t62 = -ur5_dh_R(0.07714261911625)*t48 - ur5_dh_R(1.598759275)*t46 + ur5_dh_R(0.59155695167475)*t14;
+    const ur5_dh_real t63 = -ur5_dh_R(0.017784735)*t53 + ur5_dh_R(0.00460883622975)*t50 + ur5_dh_R(0.22402883622975)*t27;
+    const ur5_dh_real t64 = -ur5_dh_R(0.00460883622975)*t25 + ur5_dh_R(0.017784735)*t52;
+    const ur5_dh_real t65 = ur5_dh_R(0.033822)*t55 + ur5_dh_R(0.253242)*t35;
+    const ur5_dh_real t66 = -ur5_dh_R(0.253242)*t51 - ur5_dh_R(0.033822)*t33;
+    const ur5_dh_real t67 = -ur5_dh_R(0.0166855268546)*t57 + ur5_dh_R(0.0171364731454)*t41;
+    const ur5_dh_real t68 = ur5_dh_R(0.0166855268546)*t39 + ur5_dh_R(0.0171364731454)*t56;
+    const ur5_dh_real t69 = c6*t67 + s6*x2 + t65;
+    const ur5_dh_real t70 = -ur5_dh_R(0.21942)*t34 + t68;
+    const ur5_dh_real t71 = c6*x2 - s6*t67 + t66;
+    const ur5_dh_real t72 = c5*t69 - s5*t70 + t63;
+    const ur5_dh_real t73 = -t71 - ur5_dh_R(0.21942)*t26;
+    const ur5_dh_real t74 = c5*t70 + s5*t69 + t64;
+    const ur5_dh_real t75 = t29*x4 - t25*x3;
+    const ur5_dh_real t76 = -t25*x4 - t29*x3;
+    const ur5_dh_real t77 = -ur5_dh_R(0.10915)*t76 + c4*t72 - s4*t73 + t60;
+    const ur5_dh_real t78 = -ur5_dh_R(0.00697606230375)*t54 + ur5_dh_R(0.10915)*t75 + c4*t73 + s4*t72 + t61;
+    const ur5_dh_real t79 = -ur5_dh_R(0.39225)*t76 + t62 + t74;
+    const ur5_dh_real t80 = -ur5_dh_R(1.598759275)*t19 + t75;
+    const ur5_dh_real t81 = -ur5_dh_R(1.598759275)*t14 + t76;
+    const ur5_dh_real t82 = -ur5_dh_R(1.598759275)*t49 - ur5_dh_R(0.017784735)*t54;
+    const ur5_dh_real t83 = c3*t81 + s3*t80;
+    const ur5_dh_real t84 = c3*t77 - s3*t78 + t58;
+    const ur5_dh_real t85 = ur5_dh_R(0.425)*t82 + c3*t78 + s3*t77 + t42;
+    const ur5_dh_real t86 = -ur5_dh_R(0.425)*t83 + t59 + t79;
+    const ur5_dh_real t87 = c2*t85 + s2*t84;
+    const ur5_dh_real t88 = c6 + s6;
+    const ur5_dh_real t89 = (-s6 + c6)*t88;
+    const ur5_dh_real x5 = ur5_dh_R(0.0083427634273)*t89;
+    const ur5_dh_real t90 = -ur5_dh_R(1.0) + t88*t88;
+    const ur5_dh_real x7 = ur5_dh_R(0.0083427634273)*t90;
+    const ur5_dh_real t91 = -ur5_dh_R(0.0083427634273) - x5;
+    const ur5_dh_real t92 = -ur5_dh_R(0.0083427634273) + x5;
+    const ur5_dh_real t93 = ur5_dh_R(0.033822) + t91;
+    const ur5_dh_real x6 = ur5_dh_R(0.5)*t93;
+    const ur5_dh_real t94 = ur5_dh_R(0.253242) + t92;
+    const ur5_dh_real x9 = ur5_dh_R(0.5)*t94;
+    const ur5_dh_real t95 = c5 + s5;
+    const ur5_dh_real t96 = (-s5 + c5)*t95;
+    const ur5_dh_real t97 = -ur5_dh_R(1.0) + t95*t95;
+    const ur5_dh_real t98 = ur5_dh_R(0.0085682365727) + x6;
+    const ur5_dh_real t99 = -ur5_dh_R(0.0085682365727) + x6;
+    const ur5_dh_real t100 = t96*t99;
+    const ur5_dh_real t101 = t97*t99;
+    const ur5_dh_real t102 = c5*x7;
+    const ur5_dh_real t103 = s5*x7;
+    const ur5_dh_real t104 = t100 + t98;
+    const ur5_dh_real t105 = -t100 + t98;
+    const ur5_dh_real t106 = ur5_dh_R(0.00460883622975) + t104;
+    const ur5_dh_real x8 = ur5_dh_R(0.5)*t106;
+    const ur5_dh_real t107 = ur5_dh_R(0.22402883622975) + t105;
+    const ur5_dh_real t108 = c4 + s4;
+    const ur5_dh_real t109 = (-s4 + c4)*t108;
+    const ur5_dh_real t110 = -ur5_dh_R(1.0) + t108*t108;
+    const ur5_dh_real t111 = x8 + x9;
+    const ur5_dh_real t112 = -x9 + x8;
+    const ur5_dh_real t113 = t109*t112;
+    const ur5_dh_real t114 = t110*t112;
+    const ur5_dh_real t115 = -t102*t109;
+    const ur5_dh_real t116 = -t102*t110;
+    const ur5_dh_real x10 = c4*t101 + s4*t103;
+    const ur5_dh_real t117 = x10;
+    const ur5_dh_real x11 = c4*t103;
+    const ur5_dh_real t118 = -x11 + s4*t101;
+    const ur5_dh_real t119 = -t116 + t111 + t113;
+    const ur5_dh_real t120 = t114 + t115;
+    const ur5_dh_real t121 = -t113 + t111 + t116;
+    const ur5_dh_real t122 = -ur5_dh_R(1.598759275) + x4;
+    const ur5_dh_real t123 = -ur5_dh_R(0.59155695167475) + t119;
+    const ur5_dh_real x16 = ur5_dh_R(0.5)*t123;
+    const ur5_dh_real t124 = -ur5_dh_R(0.00697606230375)*c4 + t120;
+    const ur5_dh_real t125 = ur5_dh_R(0.07714261911625) + t117 + x12;
+    const ur5_dh_real t126 = -x13 + t121;
+    const ur5_dh_real x17 = ur5_dh_R(0.5)*t126;
+    const ur5_dh_real t127 = t118 + x14;
+    const ur5_dh_real t128 = ur5_dh_R(0.59565195167475) - x13 + t107;
+    const ur5_dh_real x15 = s3*x3;
+    const ur5_dh_real t129 = c3*t122 + x15;
+    const ur5_dh_real x18 = ur5_dh_R(0.85)*t129;
+    const ur5_dh_real t130 = s3*t122 - c3*x3;
+    const ur5_dh_real t131 = c3 + s3;
+    const ur5_dh_real t132 = (-s3 + c3)*t131;
+    const ur5_dh_real t133 = -ur5_dh_R(1.0) + t131*t131;
+    const ur5_dh_real t134 = x16 + x17;
+    const ur5_dh_real t135 = -x17 + x16;
+    const ur5_dh_real t136 = t132*t135;
+    const ur5_dh_real t137 = t133*t135;
+    const ur5_dh_real t138 = t124*t132;
+    const ur5_dh_real t139 = t124*t133;
+    const ur5_dh_real t140 = c3*t125 - s3*t127;
+    const ur5_dh_real t141 = c3*t127 + s3*t125;
+    const ur5_dh_real t142 = -t139 + t134 + t136;
+    const ur5_dh_real t143 = t137 + t138;
+    const ur5_dh_real t144 = -t136 + t134 + t139;
+    const ur5_dh_real t145 = -ur5_dh_R(1.75501953841) + t142;
+    const ur5_dh_real x19 = ur5_dh_R(0.5)*t145;
+    const ur5_dh_real t146 = ur5_dh_R(0.425)*t130 + t143;
+    const ur5_dh_real t147 = ur5_dh_R(0.408499208875) + t140;
+    const ur5_dh_real t148 = -x18 + t144;
+    const ur5_dh_real x20 = ur5_dh_R(0.5)*t148;
+    const ur5_dh_real t149 = ur5_dh_R(1.77012693841) - x18 + t128;
+    const ur5_dh_real t150 = c2 + s2;
+    const ur5_dh_real t151 = (-s2 + c2)*t150;
+    const ur5_dh_real t152 = -ur5_dh_R(1.0) + t150*t150;
+    const ur5_dh_real t153 = x19 + x20;
+    const ur5_dh_real t154 = -x20 + x19;
+    const ur5_dh_real t155 = t151*t154;
+    const ur5_dh_real t156 = t146*t152;
+    const ur5_dh_real x21 = c2*t141;
+    const ur5_dh_real t157 = s2*t147 + x21;
+    const ur5_dh_real t158 = -t155 + t153 + t156;
+    const ur5_dh_real t159 = ur5_dh_R(2.7644263025275) + t158;
+    const ur5_dh_real t160 = -ur5_dh_R(0.425)*t129 + t128;
+    const ur5_dh_real t161 = s2*t140 + x21;
+    const ur5_dh_real t162 = x10 + x12;
+    const ur5_dh_real t163 = -x11 + s4*t101 + x14;
+    const ur5_dh_real t164 = -ur5_dh_R(0.00697606230375)*s4 + t107;
+    const ur5_dh_real t165 = c3*x4 + x15;
+    const ur5_dh_real t166 = c3*t162 - s3*t163;
+    const ur5_dh_real t167 = c3*t163 + s3*t162;
+    const ur5_dh_real t168 = -ur5_dh_R(0.425)*t165 + t164;
+    const ur5_dh_real t169 = c2*t167 + s2*t166;
+    const ur5_dh_real t170 = c4*t102 + s4*t94;
+    const ur5_dh_real t171 = s4*t102 - c4*t94;
+    const ur5_dh_real t172 = c3*t170 - s3*t171;
+    const ur5_dh_real t173 = c3*t171 + s3*t170;
+    const ur5_dh_real t174 = c2*t173 + s2*t172;
+    const ur5_dh_real t175 = -c4*x22;
+    const ur5_dh_real t176 = -s4*x22;
+    const ur5_dh_real t177 = c3*t175 - s3*t176;
+    const ur5_dh_real t178 = c3*t176 + s3*t175;
+    const ur5_dh_real t179 = c2*t178 + s2*t177;
+    const ur5_dh_real x1_1 = ur5_dh_R(0.17446825035)*c4;
+    const ur5_dh_real x0_1 = ur5_dh_R(0.17446825035)*s4;
+    const ur5_dh_real t0_1 = -ur5_dh_R(15.68382848775) + x0_1;
+    const ur5_dh_real t1_1 = c3*t0_1 + s3*x1_1;
+    const ur5_dh_real t2_1 = s3*t0_1 - c3*x1_1;
+    const ur5_dh_real t3_1 = -ur5_dh_R(43.486969725) + t1_1;
+    const ur5_dh_real x2_1 = -s2*t2_1;
+    const ur5_dh_real t4_1 = c2*t3_1 + x2_1;
+    const ur5_dh_real t5_1 = c2*t1_1 + x2_1;
+    const ur5_dh_real t6_1 = -c2*s3 - c3*s2;
+    const ur5_dh_real t7_1 = s2*s3 - c2*c3;
+    const ur5_dh_real t8_1 = -t6_1*x1_1 - t7_1*x0_1;
+    const ur5_dh_real c1 = cs_[5];
+    const ur5_dh_real s1 = sn_[5];
+    const ur5_dh_real t0_2 = -c1*c2;
+    const ur5_dh_real x0_2 = ur5_dh_R(0.425)*t0_2;
+    const ur5_dh_real t1_2 = c1*s2;
+    const ur5_dh_real t2_2 = -c2*s1;
+    const ur5_dh_real x1_2 = ur5_dh_R(0.425)*t2_2;
+    const ur5_dh_real t3_2 = s1*s2;
+    const ur5_dh_real t4_2 = c3*t0_2 + s3*t1_2;
+    const ur5_dh_real t5_2 = c3*t1_2 - s3*t0_2;
+    const ur5_dh_real t6_2 = c3*t2_2 + s3*t3_2;
+    const ur5_dh_real t7_2 = c3*t3_2 - s3*t2_2;
+    const ur5_dh_real t8_2 = c2*s3 + c3*s2;
+    const ur5_dh_real t9_1 = c2*c3 - s2*s3;
+    const ur5_dh_real t10_1 = ur5_dh_R(0.089159) - ur5_dh_R(0.425)*s2;
+    const ur5_dh_real t11_1 = c4*t4_2 + s4*t5_2;
+    const ur5_dh_real t12_1 = c4*t5_2 - s4*t4_2;
+    const ur5_dh_real t13_1 = -x0_2 - ur5_dh_R(0.10915)*s1 - ur5_dh_R(0.39225)*t4_2;
+    const ur5_dh_real t14_1 = c4*t6_2 + s4*t7_2;
+    const ur5_dh_real t15_1 = c4*t7_2 - s4*t6_2;
+    const ur5_dh_real t16_1 = -x1_2 - ur5_dh_R(0.39225)*t6_2 + ur5_dh_R(0.10915)*c1;
+    const ur5_dh_real t17_1 = c4*t8_2 + s4*t9_1;
+    const ur5_dh_real t18_1 = c4*t9_1 - s4*t8_2;
+    const ur5_dh_real t19_1 = -ur5_dh_R(0.39225)*t8_2 + t10_1;
+    const ur5_dh_real t20_1 = -c5*s1 - s5*t11_1;
+    const ur5_dh_real t21_1 = -ur5_dh_R(0.09465)*t12_1 + t13_1;
+    const ur5_dh_real t22_1 = c1*c5 - s5*t14_1;
+    const ur5_dh_real t23_1 = -ur5_dh_R(0.09465)*t15_1 + t16_1;
+    const ur5_dh_real t24_1 = -s5*t17_1;
+    const ur5_dh_real t25_1 = -ur5_dh_R(0.09465)*t18_1 + t19_1;
+    const ur5_dh_real t26_1 = ur5_dh_R(0.0823)*t20_1 + t21_1;
+    const ur5_dh_real t27_1 = ur5_dh_R(0.0823)*t22_1 + t23_1;
+    const ur5_dh_real t28_1 = ur5_dh_R(0.0823)*t24_1 + t25_1;
+    const ur5_dh_real x2_2 = -ur5_dh_R(0.089159) + t28_1;
+    const ur5_dh_real t29_1 = c1*x2_2;
+    const ur5_dh_real t30_1 = s1*x2_2;
+    const ur5_dh_real t31_1 = -c1*t26_1 - s1*t27_1;
+    const ur5_dh_real x3_1 = -t28_1;
+    const ur5_dh_real x4_1 = -t10_1 - x3_1;
+    const ur5_dh_real t32_1 = c1*x4_1;
+    const ur5_dh_real t33_1 = s1*x4_1;
+    const ur5_dh_real t34_1 = -(t26_1 + x0_2)*c1 - (t27_1 + x1_2)*s1;
+    const ur5_dh_real x5_1 = -t19_1 - x3_1;
+    const ur5_dh_real t35_1 = c1*x5_1;
+    const ur5_dh_real t36_1 = s1*x5_1;
+    const ur5_dh_real x6_1 = -t26_1;
+    const ur5_dh_real x7_1 = -t27_1;
+    const ur5_dh_real t37_1 = -(-t13_1 - x6_1)*c1 - (-t16_1 - x7_1)*s1;
+    const ur5_dh_real x8_1 = -t25_1 - x3_1;
+    const ur5_dh_real x9_1 = -t23_1 - x7_1;
+    const ur5_dh_real t38_1 = t18_1*x9_1 - t15_1*x8_1;
+    const ur5_dh_real x10_1 = -t21_1 - x6_1;
+    const ur5_dh_real t39_1 = t12_1*x8_1 - t18_1*x10_1;
+    const ur5_dh_real t40_1 = t15_1*x10_1 - t12_1*x9_1;
+    const ur5_dh_real x11_1 = -s1;
+    const ur5_dh_real t16_2 = c5*t11_1 - s1*s5;
+    const ur5_dh_real t18_2 = c1*s5 + c5*t14_1;
+    const ur5_dh_real t20_2 = c5*t17_1;
+    const ur5_dh_real t22_2 = c6*t16_2 + s6*t12_1;
+    const ur5_dh_real t23_2 = c6*t12_1 - s6*t16_2;
+    const ur5_dh_real t24_2 = c6*t18_2 + s6*t15_1;
+    const ur5_dh_real t25_2 = c6*t15_1 - s6*t18_2;
+    const ur5_dh_real t26_2 = c6*t20_2 + s6*t18_1;
+    const ur5_dh_real t27_2 = c6*t18_1 - s6*t20_2;
+    const ur5_dh_real t31_2 = -t4;
+    const ur5_dh_real x1_3 = c3*t0;
+    const ur5_dh_real x2_3 = s3*t1;
+    const ur5_dh_real t32_2 = x1_3 + x2_3;
+    const ur5_dh_real t35_2 = qd[2]*t11 + c3*t6 + s3*t31_2;
+    const ur5_dh_real t36_2 = c3*t31_2 - qd[2]*t32_2 - s3*t6;
+    const ur5_dh_real x14_1 = qd[1]*qd[1] + t1*t1;
+    const ur5_dh_real x3_2 = ur5_dh_R(0.425)*x14_1;
+    const ur5_dh_real t37_2 = c3*x3_2 - ur5_dh_R(0.425)*t0*x2_3;
+    const ur5_dh_real t38_2 = -s3*x3_2 - ur5_dh_R(0.425)*t1*x1_3;
+    const ur5_dh_real x15_1 = -t4 + t31_2;
+    const ur5_dh_real t39_2 = ur5_dh_R(0.425)*x15_1;
+    const ur5_dh_real t40_2 = c4*t32_2 + s4*t11;
+    const ur5_dh_real t41_1 = c4*t11 - s4*t32_2;
+    const ur5_dh_real x8_2 = ur5_dh_R(0.09465)*t41_1;
+    const ur5_dh_real t43_1 = qd[3]*t41_1 + c4*t35_2 + s4*t36_2;
+    const ur5_dh_real t44_1 = c4*t36_2 - qd[3]*t40_2 - s4*t35_2;
+    const ur5_dh_real x16_1 = -t35_2 + t11*t12;
+    const ur5_dh_real x4_2 = ur5_dh_R(0.10915)*x16_1 - ur5_dh_R(0.39225)*t11*t32_2 + t38_2;
+    const ur5_dh_real x6_2 = -ur5_dh_R(0.10915)*t32_2 - ur5_dh_R(0.39225)*t12;
+    const ur5_dh_real x7_2 = ur5_dh_R(0.39225)*t16 + ur5_dh_R(0.10915)*t36_2 - t12*x6_2 + t37_2;
+    const ur5_dh_real t45_1 = c4*x7_2 + s4*x4_2;
+    const ur5_dh_real t46_1 = c4*x4_2 - s4*x7_2;
+    const ur5_dh_real t47_1 = -ur5_dh_R(0.10915)*t16 + ur5_dh_R(0.39225)*t36_2 + t32_2*x6_2 + t39_2;
+    const ur5_dh_real t48_1 = c5*t40_2 + s5*t23;
+    const ur5_dh_real t49_1 = c5*t23 - s5*t40_2;
+    const ur5_dh_real x11_2 = ur5_dh_R(0.0823)*t49_1;
+    const ur5_dh_real t50_1 = qd[4] - t41_1;
+    const ur5_dh_real t51_1 = qd[4]*t49_1 + c5*t43_1;
+    const ur5_dh_real t52_1 = -qd[4]*t48_1 - s5*t43_1;
+    const ur5_dh_real x9_2 = -t40_2*x8_2 + t45_1;
+    const ur5_dh_real x10_2 = -ur5_dh_R(0.09465)*t43_1 - t23*x8_2 + t47_1;
+    const ur5_dh_real t53_1 = c5*x9_2 + s5*x10_2;
+    const ur5_dh_real t54_1 = c5*x10_2 - s5*x9_2;
+    const ur5_dh_real x17_1 = t23*t23 + t40_2*t40_2;
+    const ur5_dh_real t55_1 = -t46_1 - ur5_dh_R(0.09465)*x17_1;
+    const ur5_dh_real t56_1 = c6*t48_1 - s6*t50_1;
+    const ur5_dh_real t57_1 = -c6*t50_1 - s6*t48_1;
+    const ur5_dh_real t58_1 = qd[5]*t57_1 + c6*t51_1 + s6*t44_1;
+    const ur5_dh_real t59_1 = c6*t44_1 - qd[5]*t56_1 - s6*t51_1;
+    const ur5_dh_real x12_1 = ur5_dh_R(0.0823)*t44_1 + t48_1*x11_2 + t53_1;
+    const ur5_dh_real x13_1 = ur5_dh_R(0.0823)*t51_1 + t50_1*x11_2 + t55_1;
+    const ur5_dh_real t60_1 = c6*x12_1 - s6*x13_1;
+    const ur5_dh_real t61_1 = -c6*x13_1 - s6*x12_1;
+    const ur5_dh_real x18_1 = t48_1*t48_1 + t50_1*t50_1;
+    const ur5_dh_real t62_1 = -ur5_dh_R(0.0823)*x18_1 + t54_1;
+    const ur5_dh_real t63_1 = t20_1*t62_1 + t22_2*t60_1 + t23_2*t61_1;
+    const ur5_dh_real t64_1 = t22_1*t62_1 + t24_2*t60_1 + t25_2*t61_1;
+    const ur5_dh_real t65_1 = t24_1*t62_1 + t26_2*t60_1 + t27_2*t61_1;
+    const ur5_dh_real t66_1 = t20_1*t52_1 + t22_2*t58_1 + t23_2*t59_1;
+    const ur5_dh_real t67_1 = t22_1*t52_1 + t24_2*t58_1 + t25_2*t59_1;
+    const ur5_dh_real t68_1 = t24_1*t52_1 + t26_2*t58_1 + t27_2*t59_1;
+    M[0] = t159;
+    M[1] = t157;
+    M[2] = t161;
+    M[3] = t169;
+    M[4] = t174;
+    M[5] = t179;
+    M[6] = M[1];
+    M[7] = t149;
+    M[8] = t160;
+    M[9] = t168;
+    M[10] = t103;
+    M[11] = x23;
+    M[12] = M[2];
+    M[13] = M[8];
+    M[14] = t128;
+    M[15] = t164;
+    M[16] = t103;
+    M[17] = x23;
+    M[18] = M[3];
+    M[19] = M[9];
+    M[20] = M[15];
+    M[21] = t107;
+    M[22] = t103;
+    M[23] = x23;
+    M[24] = M[4];
+    M[25] = M[10];
+    M[26] = M[16];
+    M[27] = M[22];
+    M[28] = t94;
+    M[29] = ur5_dh_R(0.0);
+    M[30] = M[5];
+    M[31] = M[11];
+    M[32] = M[17];
+    M[33] = M[23];
+    M[34] = M[29];
+    M[35] = ur5_dh_R(0.0171364731454);
+    h[0] = t87;
+    h[1] = t86;
+    h[2] = t79;
+    h[3] = t74;
+    h[4] = t71;
+    h[5] = t68;
+    G[0] = ur5_dh_R(0.0);
+    G[1] = t4_1;
+    G[2] = t5_1;
+    G[3] = t8_1;
+    G[4] = ur5_dh_R(0.0);
+    G[5] = ur5_dh_R(0.0);
+    J_tool[0] = x7_1;
+    J_tool[1] = t29_1;
+    J_tool[2] = t32_1;
+    J_tool[3] = t35_1;
+    J_tool[4] = t38_1;
+    J_tool[5] = ur5_dh_R(0.0);
+    J_tool[6] = t26_1;
+    J_tool[7] = t30_1;
+    J_tool[8] = t33_1;
+    J_tool[9] = t36_1;
+    J_tool[10] = t39_1;
+    J_tool[11] = ur5_dh_R(0.0);
+    J_tool[12] = ur5_dh_R(0.0);
+    J_tool[13] = t31_1;
+    J_tool[14] = t34_1;
+    J_tool[15] = t37_1;
+    J_tool[16] = t40_1;
+    J_tool[17] = ur5_dh_R(0.0);
+    J_tool[18] = ur5_dh_R(0.0);
+    J_tool[19] = x11_1;
+    J_tool[20] = x11_1;
+    J_tool[21] = x11_1;
+    J_tool[22] = -t12_1;
+    J_tool[23] = t20_1;
+    J_tool[24] = ur5_dh_R(0.0);
+    J_tool[25] = c1;
+    J_tool[26] = c1;
+    J_tool[27] = c1;
+    J_tool[28] = -t15_1;
+    J_tool[29] = t22_1;
+    J_tool[30] = ur5_dh_R(1.0);
+    J_tool[31] = ur5_dh_R(0.0);
+    J_tool[32] = ur5_dh_R(0.0);
+    J_tool[33] = ur5_dh_R(0.0);
+    J_tool[34] = -t18_1;
+    J_tool[35] = t24_1;
+    a_tool[0] = t63_1;
+    a_tool[1] = t64_1;
+    a_tool[2] = t65_1;
+    a_tool[3] = t66_1;
+    a_tool[4] = t67_1;
+    a_tool[5] = t68_1;
 }
 
 #ifdef __cplusplus

@@ -77,6 +77,8 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
                                        555 mul, 379 add, 0 div, calls: cos 5, sign 6, sin 5
   base_parameters                      tau = Yb pb
                                        0 mul, 0 add, 0 div
+  all_terms                            (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0
+                                       429 mul, 304 add, 0 div, calls: cos 6, sin 6
 """
 
 import math
@@ -95,7 +97,7 @@ PARAMS = {
 }
 SINGULAR_TOL = 1e-06
 
-__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients", "regressor", "base_regressor", "base_parameters", "linearize", "frame_placement", "frame_jacobian", "frame_drift"]
+__all__ = ["DOF", "NQ", "NV", "JOINTS", "FRAMES", "PARAMS", "SINGULAR_TOL", "inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms", "velocity_terms", "gravity_terms", "friction_terms", "coriolis_coefficients", "centrifugal_coefficients", "coriolis_matrix", "forward_kinematics", "kinetic_energy", "potential_energy", "frame_placement_tool", "frame_jacobian_tool", "frame_drift_tool", "jacobian", "cartesian_mass_matrix", "cartesian_velocity_terms", "cartesian_gravity_terms", "cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients", "regressor", "base_regressor", "base_parameters", "all_terms", "linearize", "frame_placement", "frame_jacobian", "frame_drift"]
 
 
 def _vector(x, name, size):
@@ -12160,6 +12162,659 @@ def base_parameters(params=None):
     pb[..., 46] = 0.0
     pb[..., 47] = 0.0
     return pb
+
+
+def all_terms(q, qd, params=None):
+    """The bundle of dynamics_terms, gravity_terms, frame_jacobian_tool, frame_drift_tool: their outputs at one state, one program sharing their subexpressions.
+
+    (6.59), (6.114); (6.59), (6.62); (5.64)-(5.66); (6.47)-(6.48) at qdd = 0; 429 mul, 304 add, 0 div, calls: cos 6, sin 6.
+    """
+    q = _vector(q, "q", 6)
+    qd = _vector(qd, "qd", 6)
+    shape = _batch(q, qd)
+    q1 = q[..., 0]
+    q2 = q[..., 1]
+    q3 = q[..., 2]
+    q4 = q[..., 3]
+    q5 = q[..., 4]
+    q6 = q[..., 5]
+    qd1 = qd[..., 0]
+    qd2 = qd[..., 1]
+    qd3 = qd[..., 2]
+    qd4 = qd[..., 3]
+    qd5 = qd[..., 4]
+    qd6 = qd[..., 5]
+    c2 = np.cos(q2)
+    s2 = np.sin(q2)
+    del q2
+    c3 = np.cos(q3)
+    s3 = np.sin(q3)
+    del q3
+    c4 = np.cos(q4)
+    x3 = 0.017784735*c4
+    x14 = 0.00194120382525*c4
+    s4 = np.sin(q4)
+    del q4
+    x4 = 0.017784735*s4
+    x12 = -0.00194120382525*s4
+    x13 = 0.0139521246075*s4
+    c5 = np.cos(q5)
+    x23 = 0.0171364731454*c5
+    s5 = np.sin(q5)
+    del q5
+    x22 = 0.0171364731454*s5
+    c6 = np.cos(q6)
+    s6 = np.sin(q6)
+    del q6
+    t0 = qd1*s2
+    t1 = qd1*c2
+    del qd1
+    t2 = t0*t0
+    t3 = t0*t1
+    t4 = qd2*t0
+    t5 = t1*t1
+    t6 = qd2*t1
+    t7 = qd2*qd2
+    t8 = -t5 - t7
+    del t7
+    t9 = -t2 - t5
+    del t2, t5
+    t10 = c3*t0 + s3*t1
+    t11 = c3*t1 - s3*t0
+    t12 = qd2 + qd3
+    t13 = t10*t10
+    t14 = t10*t11
+    t15 = t10*t12
+    t16 = t11*t11
+    t17 = t11*t12
+    t18 = t12*t12
+    t19 = -t16 - t18
+    del t18
+    t20 = -t13 - t16
+    del t13
+    t21 = c4*t10 + s4*t11
+    t22 = c4*t11 - s4*t10
+    t23 = qd4 + t12
+    t24 = t21*t21
+    t25 = t21*t22
+    t26 = t21*t23
+    t27 = t22*t23
+    t28 = t23*t23
+    t29 = -t24 - t28
+    del t24, t28
+    t30 = c5*t21 + s5*t23
+    t31 = c5*t23 - s5*t21
+    t32 = qd5 - t22
+    t33 = t30*t31
+    t34 = t30*t32
+    t35 = t31*t32
+    t36 = c6*t30 - s6*t32
+    t37 = -c6*t32 - s6*t30
+    del t32
+    t38 = qd6 + t31
+    t39 = t36*t37
+    t40 = t36*t38
+    del t36
+    x2 = 0.033822*t40
+    del t40
+    t41 = t37*t38
+    del t38
+    x24 = -t8 + t9
+    del t9
+    t42 = -3.52514647682*t4 + 0.408499208875*x24
+    del x24
+    t43 = qd3*t11 + c3*t6 - s3*t4
+    t44 = -qd3*t10 - c3*t4 - s3*t6
+    del t10
+    x0 = -0.425*t3 + 9.81*c2
+    x1 = -0.425*t8 + 9.81*s2
+    del t8
+    t45 = c3*x1 + s3*x0
+    t46 = c3*x0 - s3*x1
+    del x0, x1
+    t47 = t15 + t44
+    t48 = -t43 + t17
+    t49 = -t44 + t15
+    t50 = qd4*t22 + c4*t43 + s4*t44
+    del t22
+    t51 = c4*t44 - qd4*t21 - s4*t43
+    del t21, t44
+    t52 = (-0.39225*t14 + 0.10915*t48 + t46)*s4 + (-0.39225*t19 + 0.10915*t47 + t45)*c4
+    del t45, t47
+    t53 = -0.39225*t49 - 0.85*t4 + 0.10915*t20
+    t54 = t27 + t50
+    t55 = qd5*t31 + c5*t50
+    del t31
+    t56 = -qd5*t30 - s5*t50
+    del t30
+    t57 = qd6*t37 + c6*t55 + s6*t51
+    del t37
+    t58 = 0.0151074*t6 + 0.408499208875*t3
+    t59 = -43.486969725*c2 + 1.75501953841*t3
+    del t3
+    t60 = -0.59155695167475*t43 + 0.07714261911625*t14 + 0.59565195167475*t17
+    del t17, t43
+    x25 = -t19 + t20
+    del t20
+    t61 = -1.1872089033495*t15 - 1.35894538375*t4 + 0.07714261911625*x25
+    del t15, x25
+    t62 = -0.07714261911625*t48 - 1.598759275*t46 + 0.59155695167475*t14
+    del t46, t48
+    t63 = -0.017784735*t53 + 0.00460883622975*t50 + 0.22402883622975*t27
+    del t27, t50, t53
+    t64 = -0.00460883622975*t25 + 0.017784735*t52
+    del t52
+    t65 = 0.033822*t55 + 0.253242*t35
+    del t35, t55
+    t66 = -0.253242*t51 - 0.033822*t33
+    del t33, t51
+    t67 = -0.0166855268546*t57 + 0.0171364731454*t41
+    del t41, t57
+    t68 = 0.0166855268546*t39 + 0.0171364731454*t56
+    del t39, t56
+    t69 = c6*t67 + s6*x2 + t65
+    del t65
+    t70 = -0.21942*t34 + t68
+    del t34
+    t71 = c6*x2 - s6*t67 + t66
+    del t66, t67, x2
+    t72 = c5*t69 - s5*t70 + t63
+    del t63
+    t73 = -t71 - 0.21942*t26
+    del t26
+    t74 = c5*t70 + s5*t69 + t64
+    del t64, t69, t70
+    t75 = t29*x4 - t25*x3
+    t76 = -t25*x4 - t29*x3
+    del t25, t29
+    t77 = -0.10915*t76 + c4*t72 - s4*t73 + t60
+    del t60
+    t78 = -0.00697606230375*t54 + 0.10915*t75 + c4*t73 + s4*t72 + t61
+    del t61, t72, t73
+    t79 = -0.39225*t76 + t62 + t74
+    del t62
+    t80 = -1.598759275*t19 + t75
+    del t19, t75
+    t81 = -1.598759275*t14 + t76
+    del t14, t76
+    t82 = -1.598759275*t49 - 0.017784735*t54
+    del t49, t54
+    t83 = c3*t81 + s3*t80
+    del t80, t81
+    t84 = c3*t77 - s3*t78 + t58
+    del t58
+    t85 = 0.425*t82 + c3*t78 + s3*t77 + t42
+    del t42, t77, t78, t82
+    t86 = -0.425*t83 + t59 + t79
+    del t59, t83
+    t87 = c2*t85 + s2*t84
+    del t84, t85
+    t88 = c6 + s6
+    t89 = (-s6 + c6)*t88
+    x5 = 0.0083427634273*t89
+    del t89
+    t90 = -1.0 + t88*t88
+    del t88
+    x7 = 0.0083427634273*t90
+    del t90
+    t91 = -0.0083427634273 - x5
+    t92 = -0.0083427634273 + x5
+    del x5
+    t93 = 0.033822 + t91
+    del t91
+    x6 = 0.5*t93
+    del t93
+    t94 = 0.253242 + t92
+    del t92
+    x9 = 0.5*t94
+    t95 = c5 + s5
+    t96 = (-s5 + c5)*t95
+    t97 = -1.0 + t95*t95
+    del t95
+    t98 = 0.0085682365727 + x6
+    t99 = -0.0085682365727 + x6
+    del x6
+    t100 = t96*t99
+    del t96
+    t101 = t97*t99
+    del t97, t99
+    t102 = c5*x7
+    t103 = s5*x7
+    del x7
+    t104 = t100 + t98
+    t105 = -t100 + t98
+    del t100, t98
+    t106 = 0.00460883622975 + t104
+    del t104
+    x8 = 0.5*t106
+    del t106
+    t107 = 0.22402883622975 + t105
+    del t105
+    t108 = c4 + s4
+    t109 = (-s4 + c4)*t108
+    t110 = -1.0 + t108*t108
+    del t108
+    t111 = x8 + x9
+    t112 = -x9 + x8
+    del x8, x9
+    t113 = t109*t112
+    t114 = t110*t112
+    del t112
+    t115 = -t102*t109
+    del t109
+    t116 = -t102*t110
+    del t110
+    x10 = c4*t101 + s4*t103
+    t117 = x10
+    x11 = c4*t103
+    t118 = -x11 + s4*t101
+    t119 = -t116 + t111 + t113
+    t120 = t114 + t115
+    del t114, t115
+    t121 = -t113 + t111 + t116
+    del t111, t113, t116
+    t122 = -1.598759275 + x4
+    t123 = -0.59155695167475 + t119
+    del t119
+    x16 = 0.5*t123
+    del t123
+    t124 = -0.00697606230375*c4 + t120
+    del t120
+    t125 = 0.07714261911625 + t117 + x12
+    del t117
+    t126 = -x13 + t121
+    del t121
+    x17 = 0.5*t126
+    del t126
+    t127 = t118 + x14
+    del t118
+    t128 = 0.59565195167475 - x13 + t107
+    del x13
+    x15 = s3*x3
+    t129 = c3*t122 + x15
+    x18 = 0.85*t129
+    t130 = s3*t122 - c3*x3
+    del t122, x3
+    t131 = c3 + s3
+    t132 = (-s3 + c3)*t131
+    t133 = -1.0 + t131*t131
+    del t131
+    t134 = x16 + x17
+    t135 = -x17 + x16
+    del x16, x17
+    t136 = t132*t135
+    t137 = t133*t135
+    del t135
+    t138 = t124*t132
+    del t132
+    t139 = t124*t133
+    del t124, t133
+    t140 = c3*t125 - s3*t127
+    t141 = c3*t127 + s3*t125
+    del t125, t127
+    t142 = -t139 + t134 + t136
+    t143 = t137 + t138
+    del t137, t138
+    t144 = -t136 + t134 + t139
+    del t134, t136, t139
+    t145 = -1.75501953841 + t142
+    del t142
+    x19 = 0.5*t145
+    del t145
+    t146 = 0.425*t130 + t143
+    del t130, t143
+    t147 = 0.408499208875 + t140
+    t148 = -x18 + t144
+    del t144
+    x20 = 0.5*t148
+    del t148
+    t149 = 1.77012693841 - x18 + t128
+    del x18
+    t150 = c2 + s2
+    t151 = (-s2 + c2)*t150
+    t152 = -1.0 + t150*t150
+    del t150
+    t153 = x19 + x20
+    t154 = -x20 + x19
+    del x19, x20
+    t155 = t151*t154
+    del t151, t154
+    t156 = t146*t152
+    del t146, t152
+    x21 = c2*t141
+    del t141
+    t157 = s2*t147 + x21
+    del t147
+    t158 = -t155 + t153 + t156
+    del t153, t155, t156
+    t159 = 2.7644263025275 + t158
+    del t158
+    t160 = -0.425*t129 + t128
+    del t129
+    t161 = s2*t140 + x21
+    del t140, x21
+    t162 = x10 + x12
+    del x10, x12
+    t163 = -x11 + s4*t101 + x14
+    del t101, x11, x14
+    t164 = -0.00697606230375*s4 + t107
+    t165 = c3*x4 + x15
+    del x15, x4
+    t166 = c3*t162 - s3*t163
+    t167 = c3*t163 + s3*t162
+    del t162, t163
+    t168 = -0.425*t165 + t164
+    del t165
+    t169 = c2*t167 + s2*t166
+    del t166, t167
+    t170 = c4*t102 + s4*t94
+    t171 = s4*t102 - c4*t94
+    del t102
+    t172 = c3*t170 - s3*t171
+    t173 = c3*t171 + s3*t170
+    del t170, t171
+    t174 = c2*t173 + s2*t172
+    del t172, t173
+    t175 = -c4*x22
+    t176 = -s4*x22
+    del x22
+    t177 = c3*t175 - s3*t176
+    t178 = c3*t176 + s3*t175
+    del t175, t176
+    t179 = c2*t178 + s2*t177
+    del t177, t178
+    x1_1 = 0.17446825035*c4
+    x0_1 = 0.17446825035*s4
+    t0_1 = -15.68382848775 + x0_1
+    t1_1 = c3*t0_1 + s3*x1_1
+    t2_1 = s3*t0_1 - c3*x1_1
+    del t0_1
+    t3_1 = -43.486969725 + t1_1
+    x2_1 = -s2*t2_1
+    del t2_1
+    t4_1 = c2*t3_1 + x2_1
+    del t3_1
+    t5_1 = c2*t1_1 + x2_1
+    del t1_1, x2_1
+    t6_1 = -c2*s3 - c3*s2
+    t7_1 = s2*s3 - c2*c3
+    t8_1 = -t6_1*x1_1 - t7_1*x0_1
+    del t6_1, t7_1, x0_1, x1_1
+    c1 = np.cos(q1)
+    s1 = np.sin(q1)
+    del q1
+    t0_2 = -c1*c2
+    x0_2 = 0.425*t0_2
+    t1_2 = c1*s2
+    t2_2 = -c2*s1
+    x1_2 = 0.425*t2_2
+    t3_2 = s1*s2
+    t4_2 = c3*t0_2 + s3*t1_2
+    t5_2 = c3*t1_2 - s3*t0_2
+    del t0_2, t1_2
+    t6_2 = c3*t2_2 + s3*t3_2
+    t7_2 = c3*t3_2 - s3*t2_2
+    del t2_2, t3_2
+    t8_2 = c2*s3 + c3*s2
+    t9_1 = c2*c3 - s2*s3
+    del c2
+    t10_1 = 0.089159 - 0.425*s2
+    del s2
+    t11_1 = c4*t4_2 + s4*t5_2
+    t12_1 = c4*t5_2 - s4*t4_2
+    del t5_2
+    t13_1 = -x0_2 - 0.10915*s1 - 0.39225*t4_2
+    del t4_2
+    t14_1 = c4*t6_2 + s4*t7_2
+    t15_1 = c4*t7_2 - s4*t6_2
+    del t7_2
+    t16_1 = -x1_2 - 0.39225*t6_2 + 0.10915*c1
+    del t6_2
+    t17_1 = c4*t8_2 + s4*t9_1
+    t18_1 = c4*t9_1 - s4*t8_2
+    del t9_1
+    t19_1 = -0.39225*t8_2 + t10_1
+    del t8_2
+    t20_1 = -c5*s1 - s5*t11_1
+    t21_1 = -0.09465*t12_1 + t13_1
+    t22_1 = c1*c5 - s5*t14_1
+    t23_1 = -0.09465*t15_1 + t16_1
+    t24_1 = -s5*t17_1
+    t25_1 = -0.09465*t18_1 + t19_1
+    t26_1 = 0.0823*t20_1 + t21_1
+    t27_1 = 0.0823*t22_1 + t23_1
+    t28_1 = 0.0823*t24_1 + t25_1
+    x2_2 = -0.089159 + t28_1
+    t29_1 = c1*x2_2
+    t30_1 = s1*x2_2
+    del x2_2
+    t31_1 = -c1*t26_1 - s1*t27_1
+    x3_1 = -t28_1
+    del t28_1
+    x4_1 = -t10_1 - x3_1
+    del t10_1
+    t32_1 = c1*x4_1
+    t33_1 = s1*x4_1
+    del x4_1
+    t34_1 = -(t26_1 + x0_2)*c1 - (t27_1 + x1_2)*s1
+    del x0_2, x1_2
+    x5_1 = -t19_1 - x3_1
+    del t19_1
+    t35_1 = c1*x5_1
+    t36_1 = s1*x5_1
+    del x5_1
+    x6_1 = -t26_1
+    x7_1 = -t27_1
+    del t27_1
+    t37_1 = -(-t13_1 - x6_1)*c1 - (-t16_1 - x7_1)*s1
+    del t13_1, t16_1
+    x8_1 = -t25_1 - x3_1
+    del t25_1, x3_1
+    x9_1 = -t23_1 - x7_1
+    del t23_1
+    t38_1 = t18_1*x9_1 - t15_1*x8_1
+    x10_1 = -t21_1 - x6_1
+    del t21_1, x6_1
+    t39_1 = t12_1*x8_1 - t18_1*x10_1
+    del x8_1
+    t40_1 = t15_1*x10_1 - t12_1*x9_1
+    del x10_1, x9_1
+    x11_1 = -s1
+    t16_2 = c5*t11_1 - s1*s5
+    del s1, t11_1
+    t18_2 = c1*s5 + c5*t14_1
+    del t14_1
+    t20_2 = c5*t17_1
+    del t17_1
+    t22_2 = c6*t16_2 + s6*t12_1
+    t23_2 = c6*t12_1 - s6*t16_2
+    del t16_2
+    t24_2 = c6*t18_2 + s6*t15_1
+    t25_2 = c6*t15_1 - s6*t18_2
+    del t18_2
+    t26_2 = c6*t20_2 + s6*t18_1
+    t27_2 = c6*t18_1 - s6*t20_2
+    del t20_2
+    t31_2 = -t4
+    x1_3 = c3*t0
+    x2_3 = s3*t1
+    t32_2 = x1_3 + x2_3
+    t35_2 = qd3*t11 + c3*t6 + s3*t31_2
+    t36_2 = c3*t31_2 - qd3*t32_2 - s3*t6
+    del qd3, t6
+    x14_1 = qd2*qd2 + t1*t1
+    del qd2
+    x3_2 = 0.425*x14_1
+    del x14_1
+    t37_2 = c3*x3_2 - 0.425*t0*x2_3
+    del c3, t0, x2_3
+    t38_2 = -s3*x3_2 - 0.425*t1*x1_3
+    del s3, t1, x1_3, x3_2
+    x15_1 = -t4 + t31_2
+    del t31_2, t4
+    t39_2 = 0.425*x15_1
+    del x15_1
+    t40_2 = c4*t32_2 + s4*t11
+    t41_1 = c4*t11 - s4*t32_2
+    x8_2 = 0.09465*t41_1
+    t43_1 = qd4*t41_1 + c4*t35_2 + s4*t36_2
+    t44_1 = c4*t36_2 - qd4*t40_2 - s4*t35_2
+    del qd4
+    x16_1 = -t35_2 + t11*t12
+    del t35_2
+    x4_2 = 0.10915*x16_1 - 0.39225*t11*t32_2 + t38_2
+    del t11, t38_2, x16_1
+    x6_2 = -0.10915*t32_2 - 0.39225*t12
+    x7_2 = 0.39225*t16 + 0.10915*t36_2 - t12*x6_2 + t37_2
+    del t12, t37_2
+    t45_1 = c4*x7_2 + s4*x4_2
+    t46_1 = c4*x4_2 - s4*x7_2
+    del c4, s4, x4_2, x7_2
+    t47_1 = -0.10915*t16 + 0.39225*t36_2 + t32_2*x6_2 + t39_2
+    del t16, t32_2, t36_2, t39_2, x6_2
+    t48_1 = c5*t40_2 + s5*t23
+    t49_1 = c5*t23 - s5*t40_2
+    x11_2 = 0.0823*t49_1
+    t50_1 = qd5 - t41_1
+    del t41_1
+    t51_1 = qd5*t49_1 + c5*t43_1
+    del t49_1
+    t52_1 = -qd5*t48_1 - s5*t43_1
+    del qd5
+    x9_2 = -t40_2*x8_2 + t45_1
+    del t45_1
+    x10_2 = -0.09465*t43_1 - t23*x8_2 + t47_1
+    del t43_1, t47_1, x8_2
+    t53_1 = c5*x9_2 + s5*x10_2
+    t54_1 = c5*x10_2 - s5*x9_2
+    del c5, s5, x10_2, x9_2
+    x17_1 = t23*t23 + t40_2*t40_2
+    del t23, t40_2
+    t55_1 = -t46_1 - 0.09465*x17_1
+    del t46_1, x17_1
+    t56_1 = c6*t48_1 - s6*t50_1
+    t57_1 = -c6*t50_1 - s6*t48_1
+    t58_1 = qd6*t57_1 + c6*t51_1 + s6*t44_1
+    del t57_1
+    t59_1 = c6*t44_1 - qd6*t56_1 - s6*t51_1
+    del qd6, t56_1
+    x12_1 = 0.0823*t44_1 + t48_1*x11_2 + t53_1
+    del t44_1, t53_1
+    x13_1 = 0.0823*t51_1 + t50_1*x11_2 + t55_1
+    del t51_1, t55_1, x11_2
+    t60_1 = c6*x12_1 - s6*x13_1
+    t61_1 = -c6*x13_1 - s6*x12_1
+    del c6, s6, x12_1, x13_1
+    x18_1 = t48_1*t48_1 + t50_1*t50_1
+    del t48_1, t50_1
+    t62_1 = -0.0823*x18_1 + t54_1
+    del t54_1, x18_1
+    t63_1 = t20_1*t62_1 + t22_2*t60_1 + t23_2*t61_1
+    t64_1 = t22_1*t62_1 + t24_2*t60_1 + t25_2*t61_1
+    t65_1 = t24_1*t62_1 + t26_2*t60_1 + t27_2*t61_1
+    del t60_1, t61_1, t62_1
+    t66_1 = t20_1*t52_1 + t22_2*t58_1 + t23_2*t59_1
+    del t22_2, t23_2
+    t67_1 = t22_1*t52_1 + t24_2*t58_1 + t25_2*t59_1
+    del t24_2, t25_2
+    t68_1 = t24_1*t52_1 + t26_2*t58_1 + t27_2*t59_1
+    del t26_2, t27_2, t52_1, t58_1, t59_1
+    M = np.empty(shape + (6, 6))
+    h = np.empty(shape + (6,))
+    G = np.empty(shape + (6,))
+    J_tool = np.empty(shape + (6, 6))
+    a_tool = np.empty(shape + (6,))
+    M[..., 0, 0] = t159
+    M[..., 0, 1] = t157
+    M[..., 0, 2] = t161
+    M[..., 0, 3] = t169
+    M[..., 0, 4] = t174
+    M[..., 0, 5] = t179
+    M[..., 1, 0] = M[..., 0, 1]
+    M[..., 1, 1] = t149
+    M[..., 1, 2] = t160
+    M[..., 1, 3] = t168
+    M[..., 1, 4] = t103
+    M[..., 1, 5] = x23
+    M[..., 2, 0] = M[..., 0, 2]
+    M[..., 2, 1] = M[..., 1, 2]
+    M[..., 2, 2] = t128
+    M[..., 2, 3] = t164
+    M[..., 2, 4] = t103
+    M[..., 2, 5] = x23
+    M[..., 3, 0] = M[..., 0, 3]
+    M[..., 3, 1] = M[..., 1, 3]
+    M[..., 3, 2] = M[..., 2, 3]
+    M[..., 3, 3] = t107
+    M[..., 3, 4] = t103
+    M[..., 3, 5] = x23
+    M[..., 4, 0] = M[..., 0, 4]
+    M[..., 4, 1] = M[..., 1, 4]
+    M[..., 4, 2] = M[..., 2, 4]
+    M[..., 4, 3] = M[..., 3, 4]
+    M[..., 4, 4] = t94
+    M[..., 4, 5] = 0.0
+    M[..., 5, 0] = M[..., 0, 5]
+    M[..., 5, 1] = M[..., 1, 5]
+    M[..., 5, 2] = M[..., 2, 5]
+    M[..., 5, 3] = M[..., 3, 5]
+    M[..., 5, 4] = M[..., 4, 5]
+    M[..., 5, 5] = 0.0171364731454
+    h[..., 0] = t87
+    h[..., 1] = t86
+    h[..., 2] = t79
+    h[..., 3] = t74
+    h[..., 4] = t71
+    h[..., 5] = t68
+    G[..., 0] = 0.0
+    G[..., 1] = t4_1
+    G[..., 2] = t5_1
+    G[..., 3] = t8_1
+    G[..., 4] = 0.0
+    G[..., 5] = 0.0
+    J_tool[..., 0, 0] = x7_1
+    J_tool[..., 0, 1] = t29_1
+    J_tool[..., 0, 2] = t32_1
+    J_tool[..., 0, 3] = t35_1
+    J_tool[..., 0, 4] = t38_1
+    J_tool[..., 0, 5] = 0.0
+    J_tool[..., 1, 0] = t26_1
+    J_tool[..., 1, 1] = t30_1
+    J_tool[..., 1, 2] = t33_1
+    J_tool[..., 1, 3] = t36_1
+    J_tool[..., 1, 4] = t39_1
+    J_tool[..., 1, 5] = 0.0
+    J_tool[..., 2, 0] = 0.0
+    J_tool[..., 2, 1] = t31_1
+    J_tool[..., 2, 2] = t34_1
+    J_tool[..., 2, 3] = t37_1
+    J_tool[..., 2, 4] = t40_1
+    J_tool[..., 2, 5] = 0.0
+    J_tool[..., 3, 0] = 0.0
+    J_tool[..., 3, 1] = x11_1
+    J_tool[..., 3, 2] = x11_1
+    J_tool[..., 3, 3] = x11_1
+    J_tool[..., 3, 4] = -t12_1
+    J_tool[..., 3, 5] = t20_1
+    J_tool[..., 4, 0] = 0.0
+    J_tool[..., 4, 1] = c1
+    J_tool[..., 4, 2] = c1
+    J_tool[..., 4, 3] = c1
+    J_tool[..., 4, 4] = -t15_1
+    J_tool[..., 4, 5] = t22_1
+    J_tool[..., 5, 0] = 1.0
+    J_tool[..., 5, 1] = 0.0
+    J_tool[..., 5, 2] = 0.0
+    J_tool[..., 5, 3] = 0.0
+    J_tool[..., 5, 4] = -t18_1
+    J_tool[..., 5, 5] = t24_1
+    a_tool[..., 0] = t63_1
+    a_tool[..., 1] = t64_1
+    a_tool[..., 2] = t65_1
+    a_tool[..., 3] = t66_1
+    a_tool[..., 4] = t67_1
+    a_tool[..., 5] = t68_1
+    return M, h, G, J_tool, a_tool
 
 
 def _frame(frame, kind):

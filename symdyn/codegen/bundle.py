@@ -16,6 +16,10 @@ The contract, the same in every target:
   (``M_mass_matrix``, ``M_dynamics_terms``);
 - members are functions without a status and without calls (forward dynamics and the functions
   that solve with M or J, and the forward-dynamics derivatives, are not bundled).
+
+The shipped default, emitted unless ``--functions`` leaves it out, is :data:`DEFAULT_BUNDLE`
+(``all_terms``): what a whole-body controller reads at every tick, M and h (``dynamics_terms``),
+G, and every operational frame's Jacobian and drift (:func:`default_bundle`).
 """
 
 from __future__ import annotations
@@ -29,7 +33,8 @@ from ..optimize import merge_programs
 from .functions import FUNCTIONS, family
 from .spec import FunctionSpec
 
-__all__ = ["Bundle", "parse_bundle", "bundle_problem", "bundles_problem", "bundle_spec", "input_order", "output_names"]
+__all__ = ["Bundle", "parse_bundle", "bundle_problem", "bundles_problem", "bundle_spec", "input_order", "output_names",
+           "DEFAULT_BUNDLE", "default_bundle", "with_default"]
 
 _NAME = re.compile(r"[a-z][a-z0-9_]{0,47}")
 #: the names the targets' modules define beside the functions (numpy and CasADi modules, the C++
@@ -44,6 +49,31 @@ class Bundle:
 
     name: str
     members: tuple[str, ...]
+
+
+#: the name of the bundle emitted by default
+DEFAULT_BUNDLE = "all_terms"
+
+
+def default_bundle(known: Sequence[str]) -> Bundle | None:
+    """``all_terms`` for a robot whose functions are ``known``: M and h (``dynamics_terms``: outputs
+    M, h), G (``gravity_terms``: G), then each operational frame's Jacobian and drift
+    (``frame_jacobian_X``, ``frame_drift_X``: outputs J_X, a_X), in the header's order; None when
+    the robot has no ``dynamics_terms``."""
+    if "dynamics_terms" not in known:
+        return None
+    frames = [m for m in known if family(m)[0] in ("frame_jacobian", "frame_drift")]
+    return Bundle(DEFAULT_BUNDLE, ("dynamics_terms", *(["gravity_terms"] if "gravity_terms" in known else []), *frames))
+
+
+def with_default(bundles: Sequence[Bundle], known: Sequence[str], functions: Sequence[str] | None) -> tuple[Bundle, ...]:
+    """``bundles`` and, first, the default one (:func:`default_bundle`) when ``functions`` (the
+    functions asked for; None: every one) does not leave it out and no bundle of ``bundles``
+    takes its name."""
+    if any(b.name == DEFAULT_BUNDLE for b in bundles) or (functions is not None and DEFAULT_BUNDLE not in functions):
+        return tuple(bundles)
+    made = default_bundle(known)
+    return tuple(bundles) if made is None else (made, *bundles)
 
 
 def parse_bundle(text: str) -> Bundle:

@@ -21,7 +21,7 @@ from ..result import Dynamics
 from .files import check_output_directory, ensure_directory, write_directory_atomic
 from .printers import ConstantOutOfRange
 from .backends import TARGETS, backend
-from .bundle import Bundle, bundle_spec, bundles_problem, parse_bundle
+from .bundle import DEFAULT_BUNDLE, Bundle, bundle_spec, bundles_problem, parse_bundle, with_default
 from .spec import FunctionSpec, function_names, function_specs, with_needs
 
 __all__ = ["TARGETS", "Generated", "report", "build", "write", "prepare_output", "default_jobs"]
@@ -164,10 +164,13 @@ def build(dyn: Dynamics, *, targets: Sequence[str] = DEFAULT_TARGETS, jobs: int 
     they end, and their seconds (the derivation's too) kept in ``Generated.seconds``.
     jobs: processes building the functions in parallel (None: :func:`default_jobs`); the
     output is byte-identical for every value.
-    functions: build only these functions (default: every one; simulation needs four).
+    functions: build only these functions (default: every one; simulation needs four); the name
+    ``all_terms`` in it keeps the default bundle.
     bundles: functions made of others at one state (:mod:`symdyn.codegen.bundle`: a Bundle or its
     text ``"NAME=fn1,fn2"``), emitted after them; their members are built for them whether or not
-    ``functions`` names them.
+    ``functions`` names them. The default bundle ``all_terms`` (M, h, G, the frames' Jacobians and
+    drifts: :func:`~symdyn.codegen.bundle.default_bundle`) comes first, unless ``functions`` leaves
+    it out or a bundle of that name is given.
     """
     if not isinstance(dyn, Dynamics):
         raise TypeError(f"build takes a Dynamics (symdyn.derive(robot)), got {type(dyn).__name__}")
@@ -176,9 +179,13 @@ def build(dyn: Dynamics, *, targets: Sequence[str] = DEFAULT_TARGETS, jobs: int 
         raise ValueError(f"unknown target(s) {', '.join(map(repr, unknown))}; choose from {', '.join(TARGETS)}")
     seconds: dict[str, float] = {}
     bundles = tuple(parse_bundle(b) if isinstance(b, str) else b for b in bundles)  # "NAME=fn1,fn2" or Bundle
-    why = bundles_problem(bundles, function_names(dyn))
+    known = function_names(dyn)
+    why = bundles_problem(bundles, known)
     if why is not None:
         raise ValueError(why)
+    bundles = with_default(bundles, known, functions)
+    if functions is not None:
+        functions = [f for f in functions if f != DEFAULT_BUNDLE]
     try:
         return _build(dyn, targets, jobs, seconds, functions, bundles)
     except ConstantOutOfRange as exc:

@@ -22,7 +22,7 @@ import sympy as sp
 from ..kinematics.operational import frame_identifiers
 
 __all__ = ["Function", "FUNCTIONS", "function", "names", "closed_form", "CARTESIAN", "IDENTIFICATION", "NEEDS", "FRAME_FUNCTIONS",
-           "frame_function", "family", "NOT_FLOATING", "emitted_names"]
+           "frame_function", "family", "NOT_FLOATING", "emitted_names", "BATCHED"]
 
 Kind = Literal["joint", "tool", "task", "frame", "identification", "floating"]
 
@@ -173,6 +173,10 @@ def family(name: str) -> tuple[str, str | None]:
     raise KeyError(name)
 
 
+#: the functions the C header also emits for n states in one call (``NAME_<name>_batch``): what
+#: sampling-based MPC, learning and identification evaluate at thousands of states
+BATCHED = ("inverse_dynamics", "mass_matrix", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives")
+
 #: functions a floating base does not have: B and C (NV x NV(NV-1)/2 and NV x NV, their size
 #: grows as n^3) and the identification family (the base body's parameters are not in it yet)
 NOT_FLOATING = ("coriolis_coefficients", "centrifugal_coefficients", *IDENTIFICATION)
@@ -209,6 +213,11 @@ def closed_form(dyn, name: str) -> sp.MatrixBase | None:
     """The symbolic closed form function ``name`` emits, from its Dynamics attribute (entries in
     the order of its flat outputs); None where it has none (a numeric solve, or a quantity that
     is only symbolic for small robots)."""
+    if name == "all_terms":  # the default bundle (symdyn.codegen.bundle): its members' closed forms in output order
+        from .bundle import default_bundle
+
+        parts = [closed_form(dyn, m) for m in default_bundle(emitted_names(dyn.robot)).members]
+        return None if any(p is None for p in parts) else sp.Matrix([e for p in parts for e in p])
     fam, ident = family(name)
     if ident is not None:
         frame = dict(zip(frame_identifiers(dyn.frames), dyn.frames))[ident]

@@ -132,3 +132,38 @@ def test_cli_emits_a_bundle_and_refuses_a_bad_one(tmp_path):
     assert bad.returncode == 2 and "Traceback" not in bad.stderr
     assert "planar_2r: bundle ctl: forward_dynamics returns a status" in bad.stderr
     assert not (tmp_path / "x").exists()
+
+
+def test_all_terms_is_the_default_bundle():
+    """Every build emits all_terms (M, h, G, every frame's Jacobian and drift) unless --functions
+    leaves it out; naming it keeps it alone; a bundle of that name replaces it."""
+    from symdyn.codegen.bundle import default_bundle
+    from symdyn.codegen.emit import build
+
+    robot = symdyn.load_robot(BIPED)
+    dyn = symdyn.derive(robot)
+    known = function_names(dyn)
+    frames = [n for n in known if n.startswith(("frame_jacobian_", "frame_drift_"))]
+    assert frames and default_bundle(known) == Bundle("all_terms", ("dynamics_terms", "gravity_terms", *frames))
+    gen = build(dyn, targets=("c",), functions=("all_terms",))
+    assert [s.name for s in gen.specs] == ["all_terms"]
+    spec = gen.specs[0]
+    idents = [f.split("_", 2)[2] for f in frames]
+    assert [a.name for a in spec.outputs] == ["M", "h", "G", *(("J_" if f.startswith("frame_jacobian") else "a_") + i
+                                                                for f, i in zip(frames, idents))]
+    assert "static inline void floating_biped_all_terms(const floating_biped_real q[" in gen.texts["floating_biped_dynamics.h"]
+    assert [s.name for s in build(dyn, targets=("c",), functions=("mass_matrix",)).specs] == ["mass_matrix"]
+    mine = build(dyn, targets=("c",), functions=("mass_matrix",), bundles=("all_terms=gravity_terms",))
+    assert [s.name for s in mine.specs] == ["mass_matrix", "all_terms"] and [a.name for a in mine.specs[1].outputs] == ["G"]
+    assert default_bundle(["mass_matrix"]) is None
+
+
+def test_cli_functions_may_name_all_terms(tmp_path):
+    out = subprocess.run([sys.executable, "-m", "symdyn", "derive", str(ROOT / "robots" / "planar_2r.yaml"), "-o", str(tmp_path), "--quiet",
+                          "--functions", "mass_matrix,all_terms"], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert [line.split(":")[0].strip() for line in out.stdout.splitlines() if line.startswith("  ")] == ["planar_2r_mass_matrix",
+                                                                                                        "planar_2r_all_terms"]
+    header = (tmp_path / "planar_2r" / "planar_2r_dynamics.h").read_text()
+    assert ("planar_2r_all_terms(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_params *p, planar_2r_real M[4], "
+            "planar_2r_real h[2], planar_2r_real G[2], planar_2r_real J_tool[12], planar_2r_real a_tool[6])") in header

@@ -118,7 +118,7 @@ def test_header_is_self_contained():
     _, header, _ = generated("spatial_4dof")
     text = header.read_text()
     includes = [line for line in text.splitlines() if line.startswith("#include")]
-    assert includes == ["#include <math.h>"]
+    assert includes == ["#include <math.h>", "#include <string.h>"]  # memcpy: the fast sines' quadrant bits
     assert "malloc" not in text and "static inline" in text and 'extern "C"' in text
     for word in ("\nstatic double", "\nstatic float", "\ndouble ", "\nfloat "):
         assert word not in text  # no globals or static state

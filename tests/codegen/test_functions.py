@@ -20,9 +20,12 @@ from support.shared import ROOT, dynamics, generated, robot
 def test_every_spec_is_its_registry_entry_in_registry_order(name):
     gen, _, _ = generated(name)
     has_task = robot(name).task is not None
-    assert [s.name for s in gen.specs] == names(has_task, True, ("tool",)) == function_names(gen.dynamics)
+    # the registry's functions in its order, then the default bundle all_terms (symdyn.codegen.bundle)
+    assert [s.name for s in gen.specs] == [*names(has_task, True, ("tool",)), "all_terms"] == [*function_names(gen.dynamics), "all_terms"]
     assert {f"{fam}_tool" for fam in FRAME_FUNCTIONS} <= {s.name for s in gen.specs}  # a chain's one frame: its tool
     for s in gen.specs:
+        if s.bundle:
+            continue
         f = function(s.name)
         assert (tuple(a.name for a in s.inputs), tuple(a.name for a in s.outputs), s.status) == (f.inputs, f.outputs, f.status)
         assert s.equation == f.equation
@@ -70,6 +73,6 @@ def test_the_pinocchio_twin_and_the_readme_name_registered_functions_only():
     assert {fam for fam in FRAME_FUNCTIONS if f'table[f"{fam}_{{ident}}"]' in source} == set(FRAME_FUNCTIONS)
     readme = (ROOT / "README.md").read_text()
     listed = set(re.findall(r"`NAME_([a-z_]+)\(", readme)) | set(re.findall(r"`NAME_(frame_[a-z]+)_FRAME\(", readme))
-    helpers = {"params", "params_default", "model"}  # the MATLAB and C parameter helpers, MATLAB's NAME_model()
+    helpers = {"params", "params_default", "model", "all_terms"}  # the MATLAB and C parameter helpers, MATLAB's NAME_model(), the default bundle
     assert set(FUNCTIONS) <= listed, set(FUNCTIONS) - listed
     assert listed - set(FUNCTIONS) <= helpers, listed - set(FUNCTIONS)

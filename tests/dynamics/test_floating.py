@@ -128,7 +128,7 @@ def test_every_emitted_function_in_c_and_numpy():
     assert not {"coriolis_coefficients", "centrifugal_coefficients", "regressor"} & set(names)
     result = check_robot(robot, states=4, seed=3)
     assert result.ok, result.errors
-    assert set(result.errors) == set(names)
+    assert set(result.errors) == {*names, "all_terms"}  # and the default bundle
     assert all(e["python"] < 1e-9 for e in result.errors.values())
 
 

@@ -14,6 +14,7 @@ import sympy as sp
 
 from ....errors import SymdynError
 from ...body import Namer, body, names, reads_of
+from ...functions import BATCHED
 from ...render import _common, _template, shared_context, unused_arguments
 from .. import Backend
 from .printer import CPrinter
@@ -82,6 +83,19 @@ def c_context(dyn, spec) -> dict:
         "unused": unused_arguments(dyn, spec, reads),
         "uses_params": "p" in reads,
     })
+    if spec.name in BATCHED:  # the batch kernel's lane-private arrays (templates/c/function.j2, batch)
+        arrays = {a.name: a for a in (*spec.outputs, *spec.locals)}
+        solved = [arrays[n] for n in dict.fromkeys(s.array for s in b.solve_stores)]
+        lane_out = solved if spec.calls else list(spec.outputs)
+        called = {o.name for c in spec.calls for o in c.outputs}
+        ctx.update({
+            "batch": True,
+            "solve_outputs": solved,
+            "lane_locals": [a for a in spec.locals if a not in lane_out and a.name not in called and a.name != spec.check],
+            "lane_unused": [v for v in unused_arguments(dyn, spec, b.reads) if v not in {a.name for a in spec.outputs}],
+        })
+    else:
+        ctx["batch"] = False
     return ctx
 
 
