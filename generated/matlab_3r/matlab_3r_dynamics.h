@@ -425,13 +425,14 @@ static inline int matlab_3r_inverse_dynamics_block_(const matlab_3r_real *qB_, c
  * range state by state. */
 static inline void matlab_3r_inverse_dynamics_batch(int n, const matlab_3r_real *q, const matlab_3r_real *qd, const matlab_3r_real *qdd, matlab_3r_real *tau)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % MATLAB_3R_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[MATLAB_3R_BATCH_LANES];
-    for (; s + MATLAB_3R_BATCH_LANES <= n; s += MATLAB_3R_BATCH_LANES)
+    for (; s < blocks; s += MATLAB_3R_BATCH_LANES)
         if (matlab_3r_inverse_dynamics_block_(q + s * 3, qd + s * 3, qdd + s * 3, tau + s * 3, status))
             for (k = s; k < s + MATLAB_3R_BATCH_LANES; ++k)
 matlab_3r_inverse_dynamics(q + k * 3, qd + k * 3, qdd + k * 3, tau + k * 3);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 matlab_3r_inverse_dynamics(q + s * 3, qd + s * 3, qdd + s * 3, tau + s * 3);
 }
 
@@ -690,12 +691,13 @@ static inline int matlab_3r_forward_dynamics_block_(const matlab_3r_real *qB_, c
  * range state by state. */
 static inline void matlab_3r_forward_dynamics_batch(int n, const matlab_3r_real *q, const matlab_3r_real *qd, const matlab_3r_real *tau, matlab_3r_real *qdd, int *status)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
-    for (; s + MATLAB_3R_BATCH_LANES <= n; s += MATLAB_3R_BATCH_LANES)
+    const long blocks = n > 0 ? n - n % MATLAB_3R_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
+    for (; s < blocks; s += MATLAB_3R_BATCH_LANES)
         if (matlab_3r_forward_dynamics_block_(q + s * 3, qd + s * 3, tau + s * 3, qdd + s * 3, status + s))
             for (k = s; k < s + MATLAB_3R_BATCH_LANES; ++k)
 status[k] = matlab_3r_forward_dynamics(q + k * 3, qd + k * 3, tau + k * 3, qdd + k * 3);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 status[s] = matlab_3r_forward_dynamics(q + s * 3, qd + s * 3, tau + s * 3, qdd + s * 3);
 }
 
@@ -956,13 +958,14 @@ static inline int matlab_3r_inverse_dynamics_derivatives_block_(const matlab_3r_
  * range state by state. */
 static inline void matlab_3r_inverse_dynamics_derivatives_batch(int n, const matlab_3r_real *q, const matlab_3r_real *qd, const matlab_3r_real *qdd, matlab_3r_real *dtau_dq, matlab_3r_real *dtau_dqd)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % MATLAB_3R_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[MATLAB_3R_BATCH_LANES];
-    for (; s + MATLAB_3R_BATCH_LANES <= n; s += MATLAB_3R_BATCH_LANES)
+    for (; s < blocks; s += MATLAB_3R_BATCH_LANES)
         if (matlab_3r_inverse_dynamics_derivatives_block_(q + s * 3, qd + s * 3, qdd + s * 3, dtau_dq + s * 9, dtau_dqd + s * 9, status))
             for (k = s; k < s + MATLAB_3R_BATCH_LANES; ++k)
 matlab_3r_inverse_dynamics_derivatives(q + k * 3, qd + k * 3, qdd + k * 3, dtau_dq + k * 9, dtau_dqd + k * 9);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 matlab_3r_inverse_dynamics_derivatives(q + s * 3, qd + s * 3, qdd + s * 3, dtau_dq + s * 9, dtau_dqd + s * 9);
 }
 
@@ -1325,12 +1328,13 @@ static inline int matlab_3r_forward_dynamics_derivatives_block_(const matlab_3r_
  * range state by state. */
 static inline void matlab_3r_forward_dynamics_derivatives_batch(int n, const matlab_3r_real *q, const matlab_3r_real *qd, const matlab_3r_real *tau, matlab_3r_real *dqdd_dq, matlab_3r_real *dqdd_dqd, matlab_3r_real *Minv, int *status)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
-    for (; s + MATLAB_3R_BATCH_LANES <= n; s += MATLAB_3R_BATCH_LANES)
+    const long blocks = n > 0 ? n - n % MATLAB_3R_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
+    for (; s < blocks; s += MATLAB_3R_BATCH_LANES)
         if (matlab_3r_forward_dynamics_derivatives_block_(q + s * 3, qd + s * 3, tau + s * 3, dqdd_dq + s * 9, dqdd_dqd + s * 9, Minv + s * 9, status + s))
             for (k = s; k < s + MATLAB_3R_BATCH_LANES; ++k)
 status[k] = matlab_3r_forward_dynamics_derivatives(q + k * 3, qd + k * 3, tau + k * 3, dqdd_dq + k * 9, dqdd_dqd + k * 9, Minv + k * 9);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 status[s] = matlab_3r_forward_dynamics_derivatives(q + s * 3, qd + s * 3, tau + s * 3, dqdd_dq + s * 9, dqdd_dqd + s * 9, Minv + s * 9);
 }
 
@@ -1468,13 +1472,14 @@ static inline int matlab_3r_mass_matrix_block_(const matlab_3r_real *qB_, matlab
  * range state by state. */
 static inline void matlab_3r_mass_matrix_batch(int n, const matlab_3r_real *q, matlab_3r_real *M)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % MATLAB_3R_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[MATLAB_3R_BATCH_LANES];
-    for (; s + MATLAB_3R_BATCH_LANES <= n; s += MATLAB_3R_BATCH_LANES)
+    for (; s < blocks; s += MATLAB_3R_BATCH_LANES)
         if (matlab_3r_mass_matrix_block_(q + s * 3, M + s * 9, status))
             for (k = s; k < s + MATLAB_3R_BATCH_LANES; ++k)
 matlab_3r_mass_matrix(q + k * 3, M + k * 9);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 matlab_3r_mass_matrix(q + s * 3, M + s * 9);
 }
 

@@ -343,13 +343,14 @@ static inline int one_link_inverse_dynamics_block_(const one_link_real *qB_, con
  * range state by state. */
 static inline void one_link_inverse_dynamics_batch(int n, const one_link_real *q, const one_link_real *qd, const one_link_real *qdd, one_link_real *tau)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % ONE_LINK_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[ONE_LINK_BATCH_LANES];
-    for (; s + ONE_LINK_BATCH_LANES <= n; s += ONE_LINK_BATCH_LANES)
+    for (; s < blocks; s += ONE_LINK_BATCH_LANES)
         if (one_link_inverse_dynamics_block_(q + s * 1, qd + s * 1, qdd + s * 1, tau + s * 1, status))
             for (k = s; k < s + ONE_LINK_BATCH_LANES; ++k)
 one_link_inverse_dynamics(q + k * 1, qd + k * 1, qdd + k * 1, tau + k * 1);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 one_link_inverse_dynamics(q + s * 1, qd + s * 1, qdd + s * 1, tau + s * 1);
 }
 
@@ -464,12 +465,13 @@ static inline int one_link_forward_dynamics_block_(const one_link_real *qB_, con
  * range state by state. */
 static inline void one_link_forward_dynamics_batch(int n, const one_link_real *q, const one_link_real *qd, const one_link_real *tau, one_link_real *qdd, int *status)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
-    for (; s + ONE_LINK_BATCH_LANES <= n; s += ONE_LINK_BATCH_LANES)
+    const long blocks = n > 0 ? n - n % ONE_LINK_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
+    for (; s < blocks; s += ONE_LINK_BATCH_LANES)
         if (one_link_forward_dynamics_block_(q + s * 1, qd + s * 1, tau + s * 1, qdd + s * 1, status + s))
             for (k = s; k < s + ONE_LINK_BATCH_LANES; ++k)
 status[k] = one_link_forward_dynamics(q + k * 1, qd + k * 1, tau + k * 1, qdd + k * 1);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 status[s] = one_link_forward_dynamics(q + s * 1, qd + s * 1, tau + s * 1, qdd + s * 1);
 }
 
@@ -542,13 +544,14 @@ static inline int one_link_inverse_dynamics_derivatives_block_(const one_link_re
  * range state by state. */
 static inline void one_link_inverse_dynamics_derivatives_batch(int n, const one_link_real *q, const one_link_real *qd, const one_link_real *qdd, one_link_real *dtau_dq, one_link_real *dtau_dqd)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % ONE_LINK_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[ONE_LINK_BATCH_LANES];
-    for (; s + ONE_LINK_BATCH_LANES <= n; s += ONE_LINK_BATCH_LANES)
+    for (; s < blocks; s += ONE_LINK_BATCH_LANES)
         if (one_link_inverse_dynamics_derivatives_block_(q + s * 1, qd + s * 1, qdd + s * 1, dtau_dq + s * 1, dtau_dqd + s * 1, status))
             for (k = s; k < s + ONE_LINK_BATCH_LANES; ++k)
 one_link_inverse_dynamics_derivatives(q + k * 1, qd + k * 1, qdd + k * 1, dtau_dq + k * 1, dtau_dqd + k * 1);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 one_link_inverse_dynamics_derivatives(q + s * 1, qd + s * 1, qdd + s * 1, dtau_dq + s * 1, dtau_dqd + s * 1);
 }
 
@@ -727,12 +730,13 @@ static inline int one_link_forward_dynamics_derivatives_block_(const one_link_re
  * range state by state. */
 static inline void one_link_forward_dynamics_derivatives_batch(int n, const one_link_real *q, const one_link_real *qd, const one_link_real *tau, one_link_real *dqdd_dq, one_link_real *dqdd_dqd, one_link_real *Minv, int *status)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
-    for (; s + ONE_LINK_BATCH_LANES <= n; s += ONE_LINK_BATCH_LANES)
+    const long blocks = n > 0 ? n - n % ONE_LINK_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
+    for (; s < blocks; s += ONE_LINK_BATCH_LANES)
         if (one_link_forward_dynamics_derivatives_block_(q + s * 1, qd + s * 1, tau + s * 1, dqdd_dq + s * 1, dqdd_dqd + s * 1, Minv + s * 1, status + s))
             for (k = s; k < s + ONE_LINK_BATCH_LANES; ++k)
 status[k] = one_link_forward_dynamics_derivatives(q + k * 1, qd + k * 1, tau + k * 1, dqdd_dq + k * 1, dqdd_dqd + k * 1, Minv + k * 1);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 status[s] = one_link_forward_dynamics_derivatives(q + s * 1, qd + s * 1, tau + s * 1, dqdd_dq + s * 1, dqdd_dqd + s * 1, Minv + s * 1);
 }
 
@@ -793,13 +797,14 @@ static inline int one_link_mass_matrix_block_(const one_link_real *qB_, one_link
  * range state by state. */
 static inline void one_link_mass_matrix_batch(int n, const one_link_real *q, one_link_real *M)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % ONE_LINK_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[ONE_LINK_BATCH_LANES];
-    for (; s + ONE_LINK_BATCH_LANES <= n; s += ONE_LINK_BATCH_LANES)
+    for (; s < blocks; s += ONE_LINK_BATCH_LANES)
         if (one_link_mass_matrix_block_(q + s * 1, M + s * 1, status))
             for (k = s; k < s + ONE_LINK_BATCH_LANES; ++k)
 one_link_mass_matrix(q + k * 1, M + k * 1);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 one_link_mass_matrix(q + s * 1, M + s * 1);
 }
 

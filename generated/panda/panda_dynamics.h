@@ -872,13 +872,14 @@ static inline int panda_inverse_dynamics_block_(const panda_real *qB_, const pan
  * range state by state. */
 static inline void panda_inverse_dynamics_batch(int n, const panda_real *q, const panda_real *qd, const panda_real *qdd, panda_real *tau)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % PANDA_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[PANDA_BATCH_LANES];
-    for (; s + PANDA_BATCH_LANES <= n; s += PANDA_BATCH_LANES)
+    for (; s < blocks; s += PANDA_BATCH_LANES)
         if (panda_inverse_dynamics_block_(q + s * 7, qd + s * 7, qdd + s * 7, tau + s * 7, status))
             for (k = s; k < s + PANDA_BATCH_LANES; ++k)
 panda_inverse_dynamics(q + k * 7, qd + k * 7, qdd + k * 7, tau + k * 7);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 panda_inverse_dynamics(q + s * 7, qd + s * 7, qdd + s * 7, tau + s * 7);
 }
 
@@ -2274,12 +2275,13 @@ static inline int panda_forward_dynamics_block_(const panda_real *qB_, const pan
  * range state by state. */
 static inline void panda_forward_dynamics_batch(int n, const panda_real *q, const panda_real *qd, const panda_real *tau, panda_real *qdd, int *status)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
-    for (; s + PANDA_BATCH_LANES <= n; s += PANDA_BATCH_LANES)
+    const long blocks = n > 0 ? n - n % PANDA_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
+    for (; s < blocks; s += PANDA_BATCH_LANES)
         if (panda_forward_dynamics_block_(q + s * 7, qd + s * 7, tau + s * 7, qdd + s * 7, status + s))
             for (k = s; k < s + PANDA_BATCH_LANES; ++k)
 status[k] = panda_forward_dynamics(q + k * 7, qd + k * 7, tau + k * 7, qdd + k * 7);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 status[s] = panda_forward_dynamics(q + s * 7, qd + s * 7, tau + s * 7, qdd + s * 7);
 }
 
@@ -6519,13 +6521,14 @@ static inline int panda_inverse_dynamics_derivatives_block_(const panda_real *qB
  * range state by state. */
 static inline void panda_inverse_dynamics_derivatives_batch(int n, const panda_real *q, const panda_real *qd, const panda_real *qdd, panda_real *dtau_dq, panda_real *dtau_dqd)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % PANDA_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[PANDA_BATCH_LANES];
-    for (; s + PANDA_BATCH_LANES <= n; s += PANDA_BATCH_LANES)
+    for (; s < blocks; s += PANDA_BATCH_LANES)
         if (panda_inverse_dynamics_derivatives_block_(q + s * 7, qd + s * 7, qdd + s * 7, dtau_dq + s * 49, dtau_dqd + s * 49, status))
             for (k = s; k < s + PANDA_BATCH_LANES; ++k)
 panda_inverse_dynamics_derivatives(q + k * 7, qd + k * 7, qdd + k * 7, dtau_dq + k * 49, dtau_dqd + k * 49);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 panda_inverse_dynamics_derivatives(q + s * 7, qd + s * 7, qdd + s * 7, dtau_dq + s * 49, dtau_dqd + s * 49);
 }
 
@@ -8225,12 +8228,13 @@ static inline int panda_forward_dynamics_derivatives_block_(const panda_real *qB
  * range state by state. */
 static inline void panda_forward_dynamics_derivatives_batch(int n, const panda_real *q, const panda_real *qd, const panda_real *tau, panda_real *dqdd_dq, panda_real *dqdd_dqd, panda_real *Minv, int *status)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
-    for (; s + PANDA_BATCH_LANES <= n; s += PANDA_BATCH_LANES)
+    const long blocks = n > 0 ? n - n % PANDA_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
+    for (; s < blocks; s += PANDA_BATCH_LANES)
         if (panda_forward_dynamics_derivatives_block_(q + s * 7, qd + s * 7, tau + s * 7, dqdd_dq + s * 49, dqdd_dqd + s * 49, Minv + s * 49, status + s))
             for (k = s; k < s + PANDA_BATCH_LANES; ++k)
 status[k] = panda_forward_dynamics_derivatives(q + k * 7, qd + k * 7, tau + k * 7, dqdd_dq + k * 49, dqdd_dqd + k * 49, Minv + k * 49);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 status[s] = panda_forward_dynamics_derivatives(q + s * 7, qd + s * 7, tau + s * 7, dqdd_dq + s * 49, dqdd_dqd + s * 49, Minv + s * 49);
 }
 
@@ -9166,13 +9170,14 @@ static inline int panda_mass_matrix_block_(const panda_real *qB_, panda_real *MB
  * range state by state. */
 static inline void panda_mass_matrix_batch(int n, const panda_real *q, panda_real *M)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % PANDA_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[PANDA_BATCH_LANES];
-    for (; s + PANDA_BATCH_LANES <= n; s += PANDA_BATCH_LANES)
+    for (; s < blocks; s += PANDA_BATCH_LANES)
         if (panda_mass_matrix_block_(q + s * 7, M + s * 49, status))
             for (k = s; k < s + PANDA_BATCH_LANES; ++k)
 panda_mass_matrix(q + k * 7, M + k * 49);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 panda_mass_matrix(q + s * 7, M + s * 49);
 }
 

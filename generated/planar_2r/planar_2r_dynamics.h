@@ -464,13 +464,14 @@ static inline int planar_2r_inverse_dynamics_block_(const planar_2r_real *qB_, c
  * range state by state. */
 static inline void planar_2r_inverse_dynamics_batch(int n, const planar_2r_real *q, const planar_2r_real *qd, const planar_2r_real *qdd, const planar_2r_params *p, planar_2r_real *tau)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % PLANAR_2R_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[PLANAR_2R_BATCH_LANES];
-    for (; s + PLANAR_2R_BATCH_LANES <= n; s += PLANAR_2R_BATCH_LANES)
+    for (; s < blocks; s += PLANAR_2R_BATCH_LANES)
         if (planar_2r_inverse_dynamics_block_(q + s * 2, qd + s * 2, qdd + s * 2, p, tau + s * 2, status))
             for (k = s; k < s + PLANAR_2R_BATCH_LANES; ++k)
 planar_2r_inverse_dynamics(q + k * 2, qd + k * 2, qdd + k * 2, p, tau + k * 2);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 planar_2r_inverse_dynamics(q + s * 2, qd + s * 2, qdd + s * 2, p, tau + s * 2);
 }
 
@@ -669,12 +670,13 @@ static inline int planar_2r_forward_dynamics_block_(const planar_2r_real *qB_, c
  * range state by state. */
 static inline void planar_2r_forward_dynamics_batch(int n, const planar_2r_real *q, const planar_2r_real *qd, const planar_2r_real *tau, const planar_2r_params *p, planar_2r_real *qdd, int *status)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
-    for (; s + PLANAR_2R_BATCH_LANES <= n; s += PLANAR_2R_BATCH_LANES)
+    const long blocks = n > 0 ? n - n % PLANAR_2R_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
+    for (; s < blocks; s += PLANAR_2R_BATCH_LANES)
         if (planar_2r_forward_dynamics_block_(q + s * 2, qd + s * 2, tau + s * 2, p, qdd + s * 2, status + s))
             for (k = s; k < s + PLANAR_2R_BATCH_LANES; ++k)
 status[k] = planar_2r_forward_dynamics(q + k * 2, qd + k * 2, tau + k * 2, p, qdd + k * 2);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 status[s] = planar_2r_forward_dynamics(q + s * 2, qd + s * 2, tau + s * 2, p, qdd + s * 2);
 }
 
@@ -806,13 +808,14 @@ static inline int planar_2r_inverse_dynamics_derivatives_block_(const planar_2r_
  * range state by state. */
 static inline void planar_2r_inverse_dynamics_derivatives_batch(int n, const planar_2r_real *q, const planar_2r_real *qd, const planar_2r_real *qdd, const planar_2r_params *p, planar_2r_real *dtau_dq, planar_2r_real *dtau_dqd)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % PLANAR_2R_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[PLANAR_2R_BATCH_LANES];
-    for (; s + PLANAR_2R_BATCH_LANES <= n; s += PLANAR_2R_BATCH_LANES)
+    for (; s < blocks; s += PLANAR_2R_BATCH_LANES)
         if (planar_2r_inverse_dynamics_derivatives_block_(q + s * 2, qd + s * 2, qdd + s * 2, p, dtau_dq + s * 4, dtau_dqd + s * 4, status))
             for (k = s; k < s + PLANAR_2R_BATCH_LANES; ++k)
 planar_2r_inverse_dynamics_derivatives(q + k * 2, qd + k * 2, qdd + k * 2, p, dtau_dq + k * 4, dtau_dqd + k * 4);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 planar_2r_inverse_dynamics_derivatives(q + s * 2, qd + s * 2, qdd + s * 2, p, dtau_dq + s * 4, dtau_dqd + s * 4);
 }
 
@@ -1090,12 +1093,13 @@ static inline int planar_2r_forward_dynamics_derivatives_block_(const planar_2r_
  * range state by state. */
 static inline void planar_2r_forward_dynamics_derivatives_batch(int n, const planar_2r_real *q, const planar_2r_real *qd, const planar_2r_real *tau, const planar_2r_params *p, planar_2r_real *dqdd_dq, planar_2r_real *dqdd_dqd, planar_2r_real *Minv, int *status)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
-    for (; s + PLANAR_2R_BATCH_LANES <= n; s += PLANAR_2R_BATCH_LANES)
+    const long blocks = n > 0 ? n - n % PLANAR_2R_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
+    for (; s < blocks; s += PLANAR_2R_BATCH_LANES)
         if (planar_2r_forward_dynamics_derivatives_block_(q + s * 2, qd + s * 2, tau + s * 2, p, dqdd_dq + s * 4, dqdd_dqd + s * 4, Minv + s * 4, status + s))
             for (k = s; k < s + PLANAR_2R_BATCH_LANES; ++k)
 status[k] = planar_2r_forward_dynamics_derivatives(q + k * 2, qd + k * 2, tau + k * 2, p, dqdd_dq + k * 4, dqdd_dqd + k * 4, Minv + k * 4);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 status[s] = planar_2r_forward_dynamics_derivatives(q + s * 2, qd + s * 2, tau + s * 2, p, dqdd_dq + s * 4, dqdd_dqd + s * 4, Minv + s * 4);
 }
 
@@ -1190,13 +1194,14 @@ static inline int planar_2r_mass_matrix_block_(const planar_2r_real *qB_, const 
  * range state by state. */
 static inline void planar_2r_mass_matrix_batch(int n, const planar_2r_real *q, const planar_2r_params *p, planar_2r_real *M)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % PLANAR_2R_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[PLANAR_2R_BATCH_LANES];
-    for (; s + PLANAR_2R_BATCH_LANES <= n; s += PLANAR_2R_BATCH_LANES)
+    for (; s < blocks; s += PLANAR_2R_BATCH_LANES)
         if (planar_2r_mass_matrix_block_(q + s * 2, p, M + s * 4, status))
             for (k = s; k < s + PLANAR_2R_BATCH_LANES; ++k)
 planar_2r_mass_matrix(q + k * 2, p, M + k * 4);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 planar_2r_mass_matrix(q + s * 2, p, M + s * 4);
 }
 

@@ -398,13 +398,14 @@ static inline int planar_3r_inverse_dynamics_block_(const planar_3r_real *qB_, c
  * range state by state. */
 static inline void planar_3r_inverse_dynamics_batch(int n, const planar_3r_real *q, const planar_3r_real *qd, const planar_3r_real *qdd, planar_3r_real *tau)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % PLANAR_3R_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[PLANAR_3R_BATCH_LANES];
-    for (; s + PLANAR_3R_BATCH_LANES <= n; s += PLANAR_3R_BATCH_LANES)
+    for (; s < blocks; s += PLANAR_3R_BATCH_LANES)
         if (planar_3r_inverse_dynamics_block_(q + s * 3, qd + s * 3, qdd + s * 3, tau + s * 3, status))
             for (k = s; k < s + PLANAR_3R_BATCH_LANES; ++k)
 planar_3r_inverse_dynamics(q + k * 3, qd + k * 3, qdd + k * 3, tau + k * 3);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 planar_3r_inverse_dynamics(q + s * 3, qd + s * 3, qdd + s * 3, tau + s * 3);
 }
 
@@ -604,12 +605,13 @@ static inline int planar_3r_forward_dynamics_block_(const planar_3r_real *qB_, c
  * range state by state. */
 static inline void planar_3r_forward_dynamics_batch(int n, const planar_3r_real *q, const planar_3r_real *qd, const planar_3r_real *tau, planar_3r_real *qdd, int *status)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
-    for (; s + PLANAR_3R_BATCH_LANES <= n; s += PLANAR_3R_BATCH_LANES)
+    const long blocks = n > 0 ? n - n % PLANAR_3R_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
+    for (; s < blocks; s += PLANAR_3R_BATCH_LANES)
         if (planar_3r_forward_dynamics_block_(q + s * 3, qd + s * 3, tau + s * 3, qdd + s * 3, status + s))
             for (k = s; k < s + PLANAR_3R_BATCH_LANES; ++k)
 status[k] = planar_3r_forward_dynamics(q + k * 3, qd + k * 3, tau + k * 3, qdd + k * 3);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 status[s] = planar_3r_forward_dynamics(q + s * 3, qd + s * 3, tau + s * 3, qdd + s * 3);
 }
 
@@ -765,13 +767,14 @@ static inline int planar_3r_inverse_dynamics_derivatives_block_(const planar_3r_
  * range state by state. */
 static inline void planar_3r_inverse_dynamics_derivatives_batch(int n, const planar_3r_real *q, const planar_3r_real *qd, const planar_3r_real *qdd, planar_3r_real *dtau_dq, planar_3r_real *dtau_dqd)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % PLANAR_3R_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[PLANAR_3R_BATCH_LANES];
-    for (; s + PLANAR_3R_BATCH_LANES <= n; s += PLANAR_3R_BATCH_LANES)
+    for (; s < blocks; s += PLANAR_3R_BATCH_LANES)
         if (planar_3r_inverse_dynamics_derivatives_block_(q + s * 3, qd + s * 3, qdd + s * 3, dtau_dq + s * 9, dtau_dqd + s * 9, status))
             for (k = s; k < s + PLANAR_3R_BATCH_LANES; ++k)
 planar_3r_inverse_dynamics_derivatives(q + k * 3, qd + k * 3, qdd + k * 3, dtau_dq + k * 9, dtau_dqd + k * 9);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 planar_3r_inverse_dynamics_derivatives(q + s * 3, qd + s * 3, qdd + s * 3, dtau_dq + s * 9, dtau_dqd + s * 9);
 }
 
@@ -1075,12 +1078,13 @@ static inline int planar_3r_forward_dynamics_derivatives_block_(const planar_3r_
  * range state by state. */
 static inline void planar_3r_forward_dynamics_derivatives_batch(int n, const planar_3r_real *q, const planar_3r_real *qd, const planar_3r_real *tau, planar_3r_real *dqdd_dq, planar_3r_real *dqdd_dqd, planar_3r_real *Minv, int *status)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
-    for (; s + PLANAR_3R_BATCH_LANES <= n; s += PLANAR_3R_BATCH_LANES)
+    const long blocks = n > 0 ? n - n % PLANAR_3R_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
+    for (; s < blocks; s += PLANAR_3R_BATCH_LANES)
         if (planar_3r_forward_dynamics_derivatives_block_(q + s * 3, qd + s * 3, tau + s * 3, dqdd_dq + s * 9, dqdd_dqd + s * 9, Minv + s * 9, status + s))
             for (k = s; k < s + PLANAR_3R_BATCH_LANES; ++k)
 status[k] = planar_3r_forward_dynamics_derivatives(q + k * 3, qd + k * 3, tau + k * 3, dqdd_dq + k * 9, dqdd_dqd + k * 9, Minv + k * 9);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 status[s] = planar_3r_forward_dynamics_derivatives(q + s * 3, qd + s * 3, tau + s * 3, dqdd_dq + s * 9, dqdd_dqd + s * 9, Minv + s * 9);
 }
 
@@ -1198,13 +1202,14 @@ static inline int planar_3r_mass_matrix_block_(const planar_3r_real *qB_, planar
  * range state by state. */
 static inline void planar_3r_mass_matrix_batch(int n, const planar_3r_real *q, planar_3r_real *M)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % PLANAR_3R_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[PLANAR_3R_BATCH_LANES];
-    for (; s + PLANAR_3R_BATCH_LANES <= n; s += PLANAR_3R_BATCH_LANES)
+    for (; s < blocks; s += PLANAR_3R_BATCH_LANES)
         if (planar_3r_mass_matrix_block_(q + s * 3, M + s * 9, status))
             for (k = s; k < s + PLANAR_3R_BATCH_LANES; ++k)
 planar_3r_mass_matrix(q + k * 3, M + k * 9);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 planar_3r_mass_matrix(q + s * 3, M + s * 9);
 }
 

@@ -646,13 +646,14 @@ static inline int puma560_inverse_dynamics_block_(const puma560_real *qB_, const
  * range state by state. */
 static inline void puma560_inverse_dynamics_batch(int n, const puma560_real *q, const puma560_real *qd, const puma560_real *qdd, puma560_real *tau)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % PUMA560_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[PUMA560_BATCH_LANES];
-    for (; s + PUMA560_BATCH_LANES <= n; s += PUMA560_BATCH_LANES)
+    for (; s < blocks; s += PUMA560_BATCH_LANES)
         if (puma560_inverse_dynamics_block_(q + s * 6, qd + s * 6, qdd + s * 6, tau + s * 6, status))
             for (k = s; k < s + PUMA560_BATCH_LANES; ++k)
 puma560_inverse_dynamics(q + k * 6, qd + k * 6, qdd + k * 6, tau + k * 6);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 puma560_inverse_dynamics(q + s * 6, qd + s * 6, qdd + s * 6, tau + s * 6);
 }
 
@@ -1522,12 +1523,13 @@ static inline int puma560_forward_dynamics_block_(const puma560_real *qB_, const
  * range state by state. */
 static inline void puma560_forward_dynamics_batch(int n, const puma560_real *q, const puma560_real *qd, const puma560_real *tau, puma560_real *qdd, int *status)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
-    for (; s + PUMA560_BATCH_LANES <= n; s += PUMA560_BATCH_LANES)
+    const long blocks = n > 0 ? n - n % PUMA560_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
+    for (; s < blocks; s += PUMA560_BATCH_LANES)
         if (puma560_forward_dynamics_block_(q + s * 6, qd + s * 6, tau + s * 6, qdd + s * 6, status + s))
             for (k = s; k < s + PUMA560_BATCH_LANES; ++k)
 status[k] = puma560_forward_dynamics(q + k * 6, qd + k * 6, tau + k * 6, qdd + k * 6);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 status[s] = puma560_forward_dynamics(q + s * 6, qd + s * 6, tau + s * 6, qdd + s * 6);
 }
 
@@ -3114,13 +3116,14 @@ static inline int puma560_inverse_dynamics_derivatives_block_(const puma560_real
  * range state by state. */
 static inline void puma560_inverse_dynamics_derivatives_batch(int n, const puma560_real *q, const puma560_real *qd, const puma560_real *qdd, puma560_real *dtau_dq, puma560_real *dtau_dqd)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % PUMA560_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[PUMA560_BATCH_LANES];
-    for (; s + PUMA560_BATCH_LANES <= n; s += PUMA560_BATCH_LANES)
+    for (; s < blocks; s += PUMA560_BATCH_LANES)
         if (puma560_inverse_dynamics_derivatives_block_(q + s * 6, qd + s * 6, qdd + s * 6, dtau_dq + s * 36, dtau_dqd + s * 36, status))
             for (k = s; k < s + PUMA560_BATCH_LANES; ++k)
 puma560_inverse_dynamics_derivatives(q + k * 6, qd + k * 6, qdd + k * 6, dtau_dq + k * 36, dtau_dqd + k * 36);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 puma560_inverse_dynamics_derivatives(q + s * 6, qd + s * 6, qdd + s * 6, dtau_dq + s * 36, dtau_dqd + s * 36);
 }
 
@@ -4229,12 +4232,13 @@ static inline int puma560_forward_dynamics_derivatives_block_(const puma560_real
  * range state by state. */
 static inline void puma560_forward_dynamics_derivatives_batch(int n, const puma560_real *q, const puma560_real *qd, const puma560_real *tau, puma560_real *dqdd_dq, puma560_real *dqdd_dqd, puma560_real *Minv, int *status)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
-    for (; s + PUMA560_BATCH_LANES <= n; s += PUMA560_BATCH_LANES)
+    const long blocks = n > 0 ? n - n % PUMA560_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
+    for (; s < blocks; s += PUMA560_BATCH_LANES)
         if (puma560_forward_dynamics_derivatives_block_(q + s * 6, qd + s * 6, tau + s * 6, dqdd_dq + s * 36, dqdd_dqd + s * 36, Minv + s * 36, status + s))
             for (k = s; k < s + PUMA560_BATCH_LANES; ++k)
 status[k] = puma560_forward_dynamics_derivatives(q + k * 6, qd + k * 6, tau + k * 6, dqdd_dq + k * 36, dqdd_dqd + k * 36, Minv + k * 36);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 status[s] = puma560_forward_dynamics_derivatives(q + s * 6, qd + s * 6, tau + s * 6, dqdd_dq + s * 36, dqdd_dqd + s * 36, Minv + s * 36);
 }
 
@@ -4824,13 +4828,14 @@ static inline int puma560_mass_matrix_block_(const puma560_real *qB_, puma560_re
  * range state by state. */
 static inline void puma560_mass_matrix_batch(int n, const puma560_real *q, puma560_real *M)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % PUMA560_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[PUMA560_BATCH_LANES];
-    for (; s + PUMA560_BATCH_LANES <= n; s += PUMA560_BATCH_LANES)
+    for (; s < blocks; s += PUMA560_BATCH_LANES)
         if (puma560_mass_matrix_block_(q + s * 6, M + s * 36, status))
             for (k = s; k < s + PUMA560_BATCH_LANES; ++k)
 puma560_mass_matrix(q + k * 6, M + k * 36);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 puma560_mass_matrix(q + s * 6, M + s * 36);
 }
 

@@ -658,13 +658,14 @@ static inline int puma560_drive_inverse_dynamics_block_(const puma560_drive_real
  * range state by state. */
 static inline void puma560_drive_inverse_dynamics_batch(int n, const puma560_drive_real *q, const puma560_drive_real *qd, const puma560_drive_real *qdd, puma560_drive_real *tau)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % PUMA560_DRIVE_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[PUMA560_DRIVE_BATCH_LANES];
-    for (; s + PUMA560_DRIVE_BATCH_LANES <= n; s += PUMA560_DRIVE_BATCH_LANES)
+    for (; s < blocks; s += PUMA560_DRIVE_BATCH_LANES)
         if (puma560_drive_inverse_dynamics_block_(q + s * 6, qd + s * 6, qdd + s * 6, tau + s * 6, status))
             for (k = s; k < s + PUMA560_DRIVE_BATCH_LANES; ++k)
 puma560_drive_inverse_dynamics(q + k * 6, qd + k * 6, qdd + k * 6, tau + k * 6);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 puma560_drive_inverse_dynamics(q + s * 6, qd + s * 6, qdd + s * 6, tau + s * 6);
 }
 
@@ -1546,12 +1547,13 @@ static inline int puma560_drive_forward_dynamics_block_(const puma560_drive_real
  * range state by state. */
 static inline void puma560_drive_forward_dynamics_batch(int n, const puma560_drive_real *q, const puma560_drive_real *qd, const puma560_drive_real *tau, puma560_drive_real *qdd, int *status)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
-    for (; s + PUMA560_DRIVE_BATCH_LANES <= n; s += PUMA560_DRIVE_BATCH_LANES)
+    const long blocks = n > 0 ? n - n % PUMA560_DRIVE_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
+    for (; s < blocks; s += PUMA560_DRIVE_BATCH_LANES)
         if (puma560_drive_forward_dynamics_block_(q + s * 6, qd + s * 6, tau + s * 6, qdd + s * 6, status + s))
             for (k = s; k < s + PUMA560_DRIVE_BATCH_LANES; ++k)
 status[k] = puma560_drive_forward_dynamics(q + k * 6, qd + k * 6, tau + k * 6, qdd + k * 6);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 status[s] = puma560_drive_forward_dynamics(q + s * 6, qd + s * 6, tau + s * 6, qdd + s * 6);
 }
 
@@ -3138,13 +3140,14 @@ static inline int puma560_drive_inverse_dynamics_derivatives_block_(const puma56
  * range state by state. */
 static inline void puma560_drive_inverse_dynamics_derivatives_batch(int n, const puma560_drive_real *q, const puma560_drive_real *qd, const puma560_drive_real *qdd, puma560_drive_real *dtau_dq, puma560_drive_real *dtau_dqd)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % PUMA560_DRIVE_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[PUMA560_DRIVE_BATCH_LANES];
-    for (; s + PUMA560_DRIVE_BATCH_LANES <= n; s += PUMA560_DRIVE_BATCH_LANES)
+    for (; s < blocks; s += PUMA560_DRIVE_BATCH_LANES)
         if (puma560_drive_inverse_dynamics_derivatives_block_(q + s * 6, qd + s * 6, qdd + s * 6, dtau_dq + s * 36, dtau_dqd + s * 36, status))
             for (k = s; k < s + PUMA560_DRIVE_BATCH_LANES; ++k)
 puma560_drive_inverse_dynamics_derivatives(q + k * 6, qd + k * 6, qdd + k * 6, dtau_dq + k * 36, dtau_dqd + k * 36);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 puma560_drive_inverse_dynamics_derivatives(q + s * 6, qd + s * 6, qdd + s * 6, dtau_dq + s * 36, dtau_dqd + s * 36);
 }
 
@@ -4265,12 +4268,13 @@ static inline int puma560_drive_forward_dynamics_derivatives_block_(const puma56
  * range state by state. */
 static inline void puma560_drive_forward_dynamics_derivatives_batch(int n, const puma560_drive_real *q, const puma560_drive_real *qd, const puma560_drive_real *tau, puma560_drive_real *dqdd_dq, puma560_drive_real *dqdd_dqd, puma560_drive_real *Minv, int *status)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
-    for (; s + PUMA560_DRIVE_BATCH_LANES <= n; s += PUMA560_DRIVE_BATCH_LANES)
+    const long blocks = n > 0 ? n - n % PUMA560_DRIVE_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
+    for (; s < blocks; s += PUMA560_DRIVE_BATCH_LANES)
         if (puma560_drive_forward_dynamics_derivatives_block_(q + s * 6, qd + s * 6, tau + s * 6, dqdd_dq + s * 36, dqdd_dqd + s * 36, Minv + s * 36, status + s))
             for (k = s; k < s + PUMA560_DRIVE_BATCH_LANES; ++k)
 status[k] = puma560_drive_forward_dynamics_derivatives(q + k * 6, qd + k * 6, tau + k * 6, dqdd_dq + k * 36, dqdd_dqd + k * 36, Minv + k * 36);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 status[s] = puma560_drive_forward_dynamics_derivatives(q + s * 6, qd + s * 6, tau + s * 6, dqdd_dq + s * 36, dqdd_dqd + s * 36, Minv + s * 36);
 }
 
@@ -4866,13 +4870,14 @@ static inline int puma560_drive_mass_matrix_block_(const puma560_drive_real *qB_
  * range state by state. */
 static inline void puma560_drive_mass_matrix_batch(int n, const puma560_drive_real *q, puma560_drive_real *M)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % PUMA560_DRIVE_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[PUMA560_DRIVE_BATCH_LANES];
-    for (; s + PUMA560_DRIVE_BATCH_LANES <= n; s += PUMA560_DRIVE_BATCH_LANES)
+    for (; s < blocks; s += PUMA560_DRIVE_BATCH_LANES)
         if (puma560_drive_mass_matrix_block_(q + s * 6, M + s * 36, status))
             for (k = s; k < s + PUMA560_DRIVE_BATCH_LANES; ++k)
 puma560_drive_mass_matrix(q + k * 6, M + k * 36);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 puma560_drive_mass_matrix(q + s * 6, M + s * 36);
 }
 

@@ -438,13 +438,14 @@ static inline int rp_arm_inverse_dynamics_block_(const rp_arm_real *qB_, const r
  * range state by state. */
 static inline void rp_arm_inverse_dynamics_batch(int n, const rp_arm_real *q, const rp_arm_real *qd, const rp_arm_real *qdd, const rp_arm_params *p, rp_arm_real *tau)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % RP_ARM_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[RP_ARM_BATCH_LANES];
-    for (; s + RP_ARM_BATCH_LANES <= n; s += RP_ARM_BATCH_LANES)
+    for (; s < blocks; s += RP_ARM_BATCH_LANES)
         if (rp_arm_inverse_dynamics_block_(q + s * 2, qd + s * 2, qdd + s * 2, p, tau + s * 2, status))
             for (k = s; k < s + RP_ARM_BATCH_LANES; ++k)
 rp_arm_inverse_dynamics(q + k * 2, qd + k * 2, qdd + k * 2, p, tau + k * 2);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 rp_arm_inverse_dynamics(q + s * 2, qd + s * 2, qdd + s * 2, p, tau + s * 2);
 }
 
@@ -619,12 +620,13 @@ static inline int rp_arm_forward_dynamics_block_(const rp_arm_real *qB_, const r
  * range state by state. */
 static inline void rp_arm_forward_dynamics_batch(int n, const rp_arm_real *q, const rp_arm_real *qd, const rp_arm_real *tau, const rp_arm_params *p, rp_arm_real *qdd, int *status)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
-    for (; s + RP_ARM_BATCH_LANES <= n; s += RP_ARM_BATCH_LANES)
+    const long blocks = n > 0 ? n - n % RP_ARM_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
+    for (; s < blocks; s += RP_ARM_BATCH_LANES)
         if (rp_arm_forward_dynamics_block_(q + s * 2, qd + s * 2, tau + s * 2, p, qdd + s * 2, status + s))
             for (k = s; k < s + RP_ARM_BATCH_LANES; ++k)
 status[k] = rp_arm_forward_dynamics(q + k * 2, qd + k * 2, tau + k * 2, p, qdd + k * 2);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 status[s] = rp_arm_forward_dynamics(q + s * 2, qd + s * 2, tau + s * 2, p, qdd + s * 2);
 }
 
@@ -740,13 +742,14 @@ static inline int rp_arm_inverse_dynamics_derivatives_block_(const rp_arm_real *
  * range state by state. */
 static inline void rp_arm_inverse_dynamics_derivatives_batch(int n, const rp_arm_real *q, const rp_arm_real *qd, const rp_arm_real *qdd, const rp_arm_params *p, rp_arm_real *dtau_dq, rp_arm_real *dtau_dqd)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % RP_ARM_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[RP_ARM_BATCH_LANES];
-    for (; s + RP_ARM_BATCH_LANES <= n; s += RP_ARM_BATCH_LANES)
+    for (; s < blocks; s += RP_ARM_BATCH_LANES)
         if (rp_arm_inverse_dynamics_derivatives_block_(q + s * 2, qd + s * 2, qdd + s * 2, p, dtau_dq + s * 4, dtau_dqd + s * 4, status))
             for (k = s; k < s + RP_ARM_BATCH_LANES; ++k)
 rp_arm_inverse_dynamics_derivatives(q + k * 2, qd + k * 2, qdd + k * 2, p, dtau_dq + k * 4, dtau_dqd + k * 4);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 rp_arm_inverse_dynamics_derivatives(q + s * 2, qd + s * 2, qdd + s * 2, p, dtau_dq + s * 4, dtau_dqd + s * 4);
 }
 
@@ -1000,12 +1003,13 @@ static inline int rp_arm_forward_dynamics_derivatives_block_(const rp_arm_real *
  * range state by state. */
 static inline void rp_arm_forward_dynamics_derivatives_batch(int n, const rp_arm_real *q, const rp_arm_real *qd, const rp_arm_real *tau, const rp_arm_params *p, rp_arm_real *dqdd_dq, rp_arm_real *dqdd_dqd, rp_arm_real *Minv, int *status)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
-    for (; s + RP_ARM_BATCH_LANES <= n; s += RP_ARM_BATCH_LANES)
+    const long blocks = n > 0 ? n - n % RP_ARM_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
+    for (; s < blocks; s += RP_ARM_BATCH_LANES)
         if (rp_arm_forward_dynamics_derivatives_block_(q + s * 2, qd + s * 2, tau + s * 2, p, dqdd_dq + s * 4, dqdd_dqd + s * 4, Minv + s * 4, status + s))
             for (k = s; k < s + RP_ARM_BATCH_LANES; ++k)
 status[k] = rp_arm_forward_dynamics_derivatives(q + k * 2, qd + k * 2, tau + k * 2, p, dqdd_dq + k * 4, dqdd_dqd + k * 4, Minv + k * 4);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 status[s] = rp_arm_forward_dynamics_derivatives(q + s * 2, qd + s * 2, tau + s * 2, p, dqdd_dq + s * 4, dqdd_dqd + s * 4, Minv + s * 4);
 }
 
@@ -1091,13 +1095,14 @@ static inline int rp_arm_mass_matrix_block_(const rp_arm_real *qB_, const rp_arm
  * range state by state. */
 static inline void rp_arm_mass_matrix_batch(int n, const rp_arm_real *q, const rp_arm_params *p, rp_arm_real *M)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % RP_ARM_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[RP_ARM_BATCH_LANES];
-    for (; s + RP_ARM_BATCH_LANES <= n; s += RP_ARM_BATCH_LANES)
+    for (; s < blocks; s += RP_ARM_BATCH_LANES)
         if (rp_arm_mass_matrix_block_(q + s * 2, p, M + s * 4, status))
             for (k = s; k < s + RP_ARM_BATCH_LANES; ++k)
 rp_arm_mass_matrix(q + k * 2, p, M + k * 4);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 rp_arm_mass_matrix(q + s * 2, p, M + s * 4);
 }
 

@@ -614,13 +614,14 @@ static inline int stanford_arm_inverse_dynamics_block_(const stanford_arm_real *
  * range state by state. */
 static inline void stanford_arm_inverse_dynamics_batch(int n, const stanford_arm_real *q, const stanford_arm_real *qd, const stanford_arm_real *qdd, stanford_arm_real *tau)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % STANFORD_ARM_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[STANFORD_ARM_BATCH_LANES];
-    for (; s + STANFORD_ARM_BATCH_LANES <= n; s += STANFORD_ARM_BATCH_LANES)
+    for (; s < blocks; s += STANFORD_ARM_BATCH_LANES)
         if (stanford_arm_inverse_dynamics_block_(q + s * 6, qd + s * 6, qdd + s * 6, tau + s * 6, status))
             for (k = s; k < s + STANFORD_ARM_BATCH_LANES; ++k)
 stanford_arm_inverse_dynamics(q + k * 6, qd + k * 6, qdd + k * 6, tau + k * 6);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 stanford_arm_inverse_dynamics(q + s * 6, qd + s * 6, qdd + s * 6, tau + s * 6);
 }
 
@@ -1344,12 +1345,13 @@ static inline int stanford_arm_forward_dynamics_block_(const stanford_arm_real *
  * range state by state. */
 static inline void stanford_arm_forward_dynamics_batch(int n, const stanford_arm_real *q, const stanford_arm_real *qd, const stanford_arm_real *tau, stanford_arm_real *qdd, int *status)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
-    for (; s + STANFORD_ARM_BATCH_LANES <= n; s += STANFORD_ARM_BATCH_LANES)
+    const long blocks = n > 0 ? n - n % STANFORD_ARM_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
+    for (; s < blocks; s += STANFORD_ARM_BATCH_LANES)
         if (stanford_arm_forward_dynamics_block_(q + s * 6, qd + s * 6, tau + s * 6, qdd + s * 6, status + s))
             for (k = s; k < s + STANFORD_ARM_BATCH_LANES; ++k)
 status[k] = stanford_arm_forward_dynamics(q + k * 6, qd + k * 6, tau + k * 6, qdd + k * 6);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 status[s] = stanford_arm_forward_dynamics(q + s * 6, qd + s * 6, tau + s * 6, qdd + s * 6);
 }
 
@@ -2678,13 +2680,14 @@ static inline int stanford_arm_inverse_dynamics_derivatives_block_(const stanfor
  * range state by state. */
 static inline void stanford_arm_inverse_dynamics_derivatives_batch(int n, const stanford_arm_real *q, const stanford_arm_real *qd, const stanford_arm_real *qdd, stanford_arm_real *dtau_dq, stanford_arm_real *dtau_dqd)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % STANFORD_ARM_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[STANFORD_ARM_BATCH_LANES];
-    for (; s + STANFORD_ARM_BATCH_LANES <= n; s += STANFORD_ARM_BATCH_LANES)
+    for (; s < blocks; s += STANFORD_ARM_BATCH_LANES)
         if (stanford_arm_inverse_dynamics_derivatives_block_(q + s * 6, qd + s * 6, qdd + s * 6, dtau_dq + s * 36, dtau_dqd + s * 36, status))
             for (k = s; k < s + STANFORD_ARM_BATCH_LANES; ++k)
 stanford_arm_inverse_dynamics_derivatives(q + k * 6, qd + k * 6, qdd + k * 6, dtau_dq + k * 36, dtau_dqd + k * 36);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 stanford_arm_inverse_dynamics_derivatives(q + s * 6, qd + s * 6, qdd + s * 6, dtau_dq + s * 36, dtau_dqd + s * 36);
 }
 
@@ -3647,12 +3650,13 @@ static inline int stanford_arm_forward_dynamics_derivatives_block_(const stanfor
  * range state by state. */
 static inline void stanford_arm_forward_dynamics_derivatives_batch(int n, const stanford_arm_real *q, const stanford_arm_real *qd, const stanford_arm_real *tau, stanford_arm_real *dqdd_dq, stanford_arm_real *dqdd_dqd, stanford_arm_real *Minv, int *status)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
-    for (; s + STANFORD_ARM_BATCH_LANES <= n; s += STANFORD_ARM_BATCH_LANES)
+    const long blocks = n > 0 ? n - n % STANFORD_ARM_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
+    for (; s < blocks; s += STANFORD_ARM_BATCH_LANES)
         if (stanford_arm_forward_dynamics_derivatives_block_(q + s * 6, qd + s * 6, tau + s * 6, dqdd_dq + s * 36, dqdd_dqd + s * 36, Minv + s * 36, status + s))
             for (k = s; k < s + STANFORD_ARM_BATCH_LANES; ++k)
 status[k] = stanford_arm_forward_dynamics_derivatives(q + k * 6, qd + k * 6, tau + k * 6, dqdd_dq + k * 36, dqdd_dqd + k * 36, Minv + k * 36);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 status[s] = stanford_arm_forward_dynamics_derivatives(q + s * 6, qd + s * 6, tau + s * 6, dqdd_dq + s * 36, dqdd_dqd + s * 36, Minv + s * 36);
 }
 
@@ -4111,13 +4115,14 @@ static inline int stanford_arm_mass_matrix_block_(const stanford_arm_real *qB_, 
  * range state by state. */
 static inline void stanford_arm_mass_matrix_batch(int n, const stanford_arm_real *q, stanford_arm_real *M)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % STANFORD_ARM_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[STANFORD_ARM_BATCH_LANES];
-    for (; s + STANFORD_ARM_BATCH_LANES <= n; s += STANFORD_ARM_BATCH_LANES)
+    for (; s < blocks; s += STANFORD_ARM_BATCH_LANES)
         if (stanford_arm_mass_matrix_block_(q + s * 6, M + s * 36, status))
             for (k = s; k < s + STANFORD_ARM_BATCH_LANES; ++k)
 stanford_arm_mass_matrix(q + k * 6, M + k * 36);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 stanford_arm_mass_matrix(q + s * 6, M + s * 36);
 }
 

@@ -634,13 +634,14 @@ static inline int ur5_dh_inverse_dynamics_block_(const ur5_dh_real *qB_, const u
  * range state by state. */
 static inline void ur5_dh_inverse_dynamics_batch(int n, const ur5_dh_real *q, const ur5_dh_real *qd, const ur5_dh_real *qdd, ur5_dh_real *tau)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % UR5_DH_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[UR5_DH_BATCH_LANES];
-    for (; s + UR5_DH_BATCH_LANES <= n; s += UR5_DH_BATCH_LANES)
+    for (; s < blocks; s += UR5_DH_BATCH_LANES)
         if (ur5_dh_inverse_dynamics_block_(q + s * 6, qd + s * 6, qdd + s * 6, tau + s * 6, status))
             for (k = s; k < s + UR5_DH_BATCH_LANES; ++k)
 ur5_dh_inverse_dynamics(q + k * 6, qd + k * 6, qdd + k * 6, tau + k * 6);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 ur5_dh_inverse_dynamics(q + s * 6, qd + s * 6, qdd + s * 6, tau + s * 6);
 }
 
@@ -1480,12 +1481,13 @@ static inline int ur5_dh_forward_dynamics_block_(const ur5_dh_real *qB_, const u
  * range state by state. */
 static inline void ur5_dh_forward_dynamics_batch(int n, const ur5_dh_real *q, const ur5_dh_real *qd, const ur5_dh_real *tau, ur5_dh_real *qdd, int *status)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
-    for (; s + UR5_DH_BATCH_LANES <= n; s += UR5_DH_BATCH_LANES)
+    const long blocks = n > 0 ? n - n % UR5_DH_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
+    for (; s < blocks; s += UR5_DH_BATCH_LANES)
         if (ur5_dh_forward_dynamics_block_(q + s * 6, qd + s * 6, tau + s * 6, qdd + s * 6, status + s))
             for (k = s; k < s + UR5_DH_BATCH_LANES; ++k)
 status[k] = ur5_dh_forward_dynamics(q + k * 6, qd + k * 6, tau + k * 6, qdd + k * 6);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 status[s] = ur5_dh_forward_dynamics(q + s * 6, qd + s * 6, tau + s * 6, qdd + s * 6);
 }
 
@@ -2714,13 +2716,14 @@ static inline int ur5_dh_inverse_dynamics_derivatives_block_(const ur5_dh_real *
  * range state by state. */
 static inline void ur5_dh_inverse_dynamics_derivatives_batch(int n, const ur5_dh_real *q, const ur5_dh_real *qd, const ur5_dh_real *qdd, ur5_dh_real *dtau_dq, ur5_dh_real *dtau_dqd)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % UR5_DH_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[UR5_DH_BATCH_LANES];
-    for (; s + UR5_DH_BATCH_LANES <= n; s += UR5_DH_BATCH_LANES)
+    for (; s < blocks; s += UR5_DH_BATCH_LANES)
         if (ur5_dh_inverse_dynamics_derivatives_block_(q + s * 6, qd + s * 6, qdd + s * 6, dtau_dq + s * 36, dtau_dqd + s * 36, status))
             for (k = s; k < s + UR5_DH_BATCH_LANES; ++k)
 ur5_dh_inverse_dynamics_derivatives(q + k * 6, qd + k * 6, qdd + k * 6, dtau_dq + k * 36, dtau_dqd + k * 36);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 ur5_dh_inverse_dynamics_derivatives(q + s * 6, qd + s * 6, qdd + s * 6, dtau_dq + s * 36, dtau_dqd + s * 36);
 }
 
@@ -3799,12 +3802,13 @@ static inline int ur5_dh_forward_dynamics_derivatives_block_(const ur5_dh_real *
  * range state by state. */
 static inline void ur5_dh_forward_dynamics_derivatives_batch(int n, const ur5_dh_real *q, const ur5_dh_real *qd, const ur5_dh_real *tau, ur5_dh_real *dqdd_dq, ur5_dh_real *dqdd_dqd, ur5_dh_real *Minv, int *status)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
-    for (; s + UR5_DH_BATCH_LANES <= n; s += UR5_DH_BATCH_LANES)
+    const long blocks = n > 0 ? n - n % UR5_DH_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
+    for (; s < blocks; s += UR5_DH_BATCH_LANES)
         if (ur5_dh_forward_dynamics_derivatives_block_(q + s * 6, qd + s * 6, tau + s * 6, dqdd_dq + s * 36, dqdd_dqd + s * 36, Minv + s * 36, status + s))
             for (k = s; k < s + UR5_DH_BATCH_LANES; ++k)
 status[k] = ur5_dh_forward_dynamics_derivatives(q + k * 6, qd + k * 6, tau + k * 6, dqdd_dq + k * 36, dqdd_dqd + k * 36, Minv + k * 36);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 status[s] = ur5_dh_forward_dynamics_derivatives(q + s * 6, qd + s * 6, tau + s * 6, dqdd_dq + s * 36, dqdd_dqd + s * 36, Minv + s * 36);
 }
 
@@ -4379,13 +4383,14 @@ static inline int ur5_dh_mass_matrix_block_(const ur5_dh_real *qB_, ur5_dh_real 
  * range state by state. */
 static inline void ur5_dh_mass_matrix_batch(int n, const ur5_dh_real *q, ur5_dh_real *M)
 {
-    long s = 0, k;  /* long: s * size stays exact for any n */
+    const long blocks = n > 0 ? n - n % UR5_DH_BATCH_LANES : 0;  /* long: s * size stays exact for any n */
+    long s = 0, k;
     int status[UR5_DH_BATCH_LANES];
-    for (; s + UR5_DH_BATCH_LANES <= n; s += UR5_DH_BATCH_LANES)
+    for (; s < blocks; s += UR5_DH_BATCH_LANES)
         if (ur5_dh_mass_matrix_block_(q + s * 6, M + s * 36, status))
             for (k = s; k < s + UR5_DH_BATCH_LANES; ++k)
 ur5_dh_mass_matrix(q + k * 6, M + k * 36);
-    for (; s < n; ++s)
+    for (s = blocks; s < n; ++s)
 ur5_dh_mass_matrix(q + s * 6, M + s * 36);
 }
 

@@ -43,7 +43,7 @@ static void rel(const real *x, const real *y, long m)
     }
 }
 static int same(int n) { int k, ok = 1; for (k = 0; k < n; ++k) ok &= s1[k] == s2[k]; return ok; }
-static real uniform(real w) { return (real)(w * (2.0 * rand() / RAND_MAX - 1)); }
+static real uniform(double w) { return (real)(w * (2.0 * rand() / RAND_MAX - 1)); }
 int main(int argc, char **argv)
 {
     int n = argc > 1 ? atoi(argv[1]) : 0, k, i;
