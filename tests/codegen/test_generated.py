@@ -70,7 +70,7 @@ def test_outputs_are_byte_identical_across_runs_and_hash_seeds(tmp_path):
             texts.update(backend(target).texts(gen.dynamics, gen.specs, None))
         here.update({f"{name}/{fname}": text for fname, text in texts.items()})
     assert sorted(other) == sorted(here) and len([p for p in here if "/matlab/" not in p]) == 10  # report.json: no timings
-    assert len([p for p in here if "/matlab/" in p]) == 2 * 30  # one file per function (25, and 3 of the tool frame), the params and NAME_model
+    assert len([p for p in here if "/matlab/" in p]) == 2 * 31  # one file per function (25, 3 of the tool frame, all_terms), the params and NAME_model
     for path, text in here.items():
         assert other[path] == text.encode(), path
 
