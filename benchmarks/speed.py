@@ -86,9 +86,7 @@ import jinja2  # noqa: E402
 import symdyn  # noqa: E402
 from symdyn.codegen.bundle import Bundle  # noqa: E402
 from symdyn.codegen.emit import build  # noqa: E402
-from symdyn.codegen.backends.c import _namer as c_namer, paired_angles  # noqa: E402
-from symdyn.codegen.backends.c.printer import CPrinter  # noqa: E402
-from symdyn.codegen.body import names as body_names  # noqa: E402
+from symdyn.codegen.backends.c import printed_angles  # noqa: E402
 from symdyn.verify import check as CHK  # noqa: E402
 from symdyn.codegen.modules import load_module  # noqa: E402
 
@@ -259,8 +257,7 @@ def run_c(robots, workdir: Path, states: int, runs: int, min_seconds: float, cas
         angles = {}  # the q entries whose sine and cosine each function computes (trig_share)
         for spec in gen.specs:
             if spec.name in JSON_FUNCTIONS[:4]:
-                printer = CPrinter(body_names(gen.dynamics, spec, c_namer(spec)), robot.name)
-                angles[spec.name] = [int(re.fullmatch(r"q\[(\d+)\]", printer.doprint(a)).group(1)) for a in paired_angles(gen.dynamics, spec)]
+                angles[spec.name] = [int(re.fullmatch(r"q\[(\d+)\]", a).group(1)) for a in printed_angles(gen.dynamics, spec)]
         at = next(s for s in gen.specs if s.name == "all_terms")  # the default bundle: M, h, G, then each frame's J and drift
         sizes = [a.size for a in at.outputs[3:]]
         for c in contexts:

@@ -261,9 +261,8 @@ def derive(ctx: click.Context, files: tuple[str, ...], out_dir: str, targets: st
             raise SymdynError(path, "base", "LaTeX of a floating base is not written yet (the C, C++, numpy, CasADi and MATLAB targets are)")
     wanted = _comma_list(function_list, "--functions") if function_list is not None else None
     if wanted is not None:
-        from .codegen.functions import emitted_names
-
         from .codegen.bundle import DEFAULT_BUNDLE
+        from .codegen.functions import emitted_names
 
         for robot in robots:
             known = [*emitted_names(robot), DEFAULT_BUNDLE]

@@ -34,7 +34,7 @@ from .functions import FUNCTIONS, family
 from .spec import FunctionSpec
 
 __all__ = ["Bundle", "parse_bundle", "bundle_problem", "bundles_problem", "bundle_spec", "input_order", "output_names",
-           "DEFAULT_BUNDLE", "default_bundle", "with_default"]
+           "DEFAULT_BUNDLE", "default_bundle", "default_members", "with_default"]
 
 _NAME = re.compile(r"[a-z][a-z0-9_]{0,47}")
 #: the names the targets' modules define beside the functions (numpy and CasADi modules, the C++
@@ -64,6 +64,15 @@ def default_bundle(known: Sequence[str]) -> Bundle | None:
         return None
     frames = [m for m in known if family(m)[0] in ("frame_jacobian", "frame_drift")]
     return Bundle(DEFAULT_BUNDLE, ("dynamics_terms", *(["gravity_terms"] if "gravity_terms" in known else []), *frames))
+
+
+def default_members(robot) -> tuple[str, ...]:
+    """The members of a loaded robot's ``all_terms`` (:func:`default_bundle` of its emitted
+    functions), for the references that take a function by name (``check.reference``,
+    ``functions.closed_form``)."""
+    from .functions import emitted_names
+
+    return default_bundle(emitted_names(robot)).members
 
 
 def with_default(bundles: Sequence[Bundle], known: Sequence[str], functions: Sequence[str] | None) -> tuple[Bundle, ...]:

@@ -213,10 +213,10 @@ def closed_form(dyn, name: str) -> sp.MatrixBase | None:
     """The symbolic closed form function ``name`` emits, from its Dynamics attribute (entries in
     the order of its flat outputs); None where it has none (a numeric solve, or a quantity that
     is only symbolic for small robots)."""
-    if name == "all_terms":  # the default bundle (symdyn.codegen.bundle): its members' closed forms in output order
-        from .bundle import default_bundle
+    from .bundle import DEFAULT_BUNDLE, default_members
 
-        parts = [closed_form(dyn, m) for m in default_bundle(emitted_names(dyn.robot)).members]
+    if name == DEFAULT_BUNDLE:  # its members' closed forms in output order
+        parts = [closed_form(dyn, m) for m in default_members(dyn.robot)]
         return None if any(p is None for p in parts) else sp.Matrix([e for p in parts for e in p])
     fam, ident = family(name)
     if ident is not None:

@@ -355,13 +355,10 @@ def _frame_reference(robot: Robot, values, name: str, inputs) -> np.ndarray | No
 def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs: Mapping[str, np.ndarray]) -> np.ndarray:
     """The numeric-Newton–Euler value of emitted function ``name`` at every state (the default
     bundle ``all_terms``: its members' values, state by state, in its output order)."""
-    from ..codegen.bundle import DEFAULT_BUNDLE, default_bundle
+    from ..codegen.bundle import DEFAULT_BUNDLE, default_members
 
     if name == DEFAULT_BUNDLE:
-        from ..codegen.functions import emitted_names
-
-        members = default_bundle(emitted_names(robot)).members
-        parts = [np.asarray(reference(robot, values, m, inputs)).reshape(len(inputs["q"]), -1) for m in members]
+        parts = [np.asarray(reference(robot, values, m, inputs)).reshape(len(inputs["q"]), -1) for m in default_members(robot)]
         return np.concatenate(parts, axis=1)
     if robot.is_floating:  # the numeric free-flyer recursion (symdyn.verify.floating)
         from .floating import floating_reference

@@ -64,13 +64,18 @@ def _with_angles(dyn, spec):
     return dataclasses.replace(spec, program=program), angles, extra
 
 
+def printed_angles(dyn, spec, angles=None) -> list[str]:
+    """The C expressions (``q[1]``, ...) of the angles whose sines and cosines ``spec`` computes
+    at its start (:func:`paired_angles` unless given)."""
+    pr = CPrinter(names(dyn, spec, _namer(spec)), dyn.robot.name)
+    return [pr.doprint(a) for a in (paired_angles(dyn, spec) if angles is None else angles)]
+
+
 def c_context(dyn, spec) -> dict:
     """The template values of one function for the C header (and the C++ header's kernels)."""
     printed, angles, extra = _with_angles(dyn, spec)
     namer = _namer(spec)
     b = body(dyn, printed, lambda names: CPrinter(names, dyn.robot.name), namer, extra)
-    angle_names = names(dyn, spec, namer)
-    pr = CPrinter(angle_names, dyn.robot.name)
     reads = b.reads | reads_of(dyn, angles)
     ctx = shared_context(dyn, spec)
     ctx.update({
@@ -79,7 +84,7 @@ def c_context(dyn, spec) -> dict:
         "solve": list(b.solve),
         "solve_stores": list(b.solve_stores),
         "solve_check_line": b.solve_check,
-        "angles": [pr.doprint(a) for a in angles],
+        "angles": printed_angles(dyn, spec, angles),
         "unused": unused_arguments(dyn, spec, reads),
         "uses_params": "p" in reads,
     })
