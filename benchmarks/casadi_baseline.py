@@ -6,8 +6,9 @@ Route (C++ headers; the ``pin`` wheel has no ``pinocchio.casadi`` Python module)
    robot's Pinocchio model with the same macro (``speed_model.j2``) and the same numbers as the
    timing driver, casts it to ``casadi::SX`` (``pinocchio/autodiff/casadi.hpp`` from the pin wheel),
    runs ``rnea``, ``crba`` (LOCAL and WORLD; the upper triangle mirrored so the output is the full
-   M), ``aba`` (LOCAL and WORLD), ``computeGeneralizedGravity`` and ``crba`` + ``nonLinearEffects``
-   on symbolic q, v, a, makes ``casadi::Function`` s of them (SX, option ``"cse": true``) and
+   M), ``aba`` (LOCAL and WORLD), ``computeGeneralizedGravity``, ``crba`` + ``nonLinearEffects``, and
+   symdyn's ``all_terms`` (M, h, G and the frames' Jacobians and classical accelerations at a = 0,
+   in one function) on symbolic q, v, a, makes ``casadi::Function`` s of them (SX, option ``"cse": true``) and
    writes them with CasADi's ``CodeGenerator``: ``<robot>_casadi.c`` and ``.h``, and the
    functions' operation counts.
 2. The generator is compiled against the casadi wheel's ``include/`` and ``libcasadi.so`` and run.
@@ -35,7 +36,7 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 #: The functions each robot's CasADi code has (``<prefix>_ca_<name>``).
-FUNCTIONS = ("rnea", "crba_local", "crba_world", "aba_local", "aba_world", "gravity", "terms")
+FUNCTIONS = ("rnea", "crba_local", "crba_world", "aba_local", "aba_world", "gravity", "terms", "all_terms")
 C_FLAGS = ("-O3", "-march=native")
 
 

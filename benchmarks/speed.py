@@ -105,7 +105,7 @@ BENCH_FUNCTIONS = ("inverse_dynamics", "mass_matrix", "gravity_terms", "forward_
                    "inverse_dynamics_derivatives", "forward_dynamics_derivatives")
 #: Cm and the derivatives against Pinocchio only ("vs_casadi": null); frame_jacobian: trees (--trees)
 JSON_FUNCTIONS = BENCH_FUNCTIONS[:4] + ("coriolis_matrix", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "frame_jacobian",
-                                        "centroidal_momentum_matrix", "feet_jacobians")
+                                        "centroidal_momentum_matrix", "feet_jacobians", "all_terms")
 #: issue 29's targets for trees: ID, M, FD and the frame Jacobian >= 3x Pinocchio (and >= 1.5x CasADi, as every robot)
 TREE_TARGET = 3.0
 #: --trees NAME: whole trees of example-robot-data (tests/support/urdf_models.py EXAMPLE_TREES), one frame's Jacobian timed

@@ -340,7 +340,14 @@ def build_program(outputs: Sequence[tuple[str, Sequence[sp.Expr]]], dof: int,
     return Program(assignments=tuple(live), outputs=tuple(grouped))
 
 
-def merge_programs(parts: Sequence[tuple[Program, dict[str, str]]]) -> Program:
+def keep_outputs(program: Program, names: Sequence[str], read_after: Sequence[sp.Expr] = ()) -> Program:
+    """``program`` with only the output arrays in ``names`` and the assignments they, or the
+    expressions ``read_after`` (a second program in the same scope), depend on."""
+    outputs = tuple((name, es) for name, es in program.outputs if name in names)
+    return Program(assignments=tuple(_live(program.assignments, [e for _, es in outputs for e in es] + list(read_after))), outputs=outputs)
+
+
+def merge_programs(parts: Sequence[tuple[Program, dict[str, str]]], after: Program | None = None) -> Program:
     """One straight-line program computing the outputs of several (a bundle): each part's output
     arrays renamed by its map (a name missing from the map is kept), each assignment computed
     once.
@@ -350,10 +357,16 @@ def merge_programs(parts: Sequence[tuple[Program, dict[str, str]]]) -> Program:
     joint's sine or a link's velocity that two functions both compute is computed once (the
     functions were optimised alone, from the same recursion, so their shared prefixes are equal
     expressions). A local whose name an earlier part gave to another value is renamed
-    ``<name>_<k>`` (k: the first suffix no part uses). Dead locals are dropped."""
-    taken = {s.name for program, _ in parts for s, _ in program.assignments}
-    used: set[str] = set()
-    known: dict[sp.Expr, sp.Symbol] = {}
+    ``<name>_<k>`` (k: the first suffix no part uses). Dead locals are dropped.
+
+    ``after``: a program already executed in the same scope (the first program of a function
+    whose second program this is, :attr:`~symdyn.codegen.spec.FunctionSpec.solve`). Its
+    assignments count as computed, so an equal expression reads its local instead, and its
+    names are not reused; the result holds only the new assignments."""
+    before = after.assignments if after is not None else ()
+    taken = {s.name for program, _ in parts for s, _ in program.assignments} | {s.name for s, _ in before}
+    used: set[str] = {s.name for s, _ in before}
+    known: dict[sp.Expr, sp.Symbol] = {e: s for s, e in before}
     assignments: list[tuple[sp.Symbol, sp.Expr]] = []
     outputs: list[tuple[str, tuple[sp.Expr, ...]]] = []
     for program, rename in parts:

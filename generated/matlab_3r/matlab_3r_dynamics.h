@@ -23,7 +23,7 @@
  *   matlab_3r_inverse_dynamics_derivatives (6.45)-(6.53), (6.114) differentiated
  *                                        64 mul, 38 add, 0 div, calls: cos 3, sin 3
  *   matlab_3r_forward_dynamics_derivatives (6.115) differentiated
- *                                        179 mul, 132 add, 3 div, calls: cos 6, sin 6
+ *                                        175 mul, 130 add, 3 div, calls: cos 3, sin 3
  *   matlab_3r_inverse_dynamics_wrench    (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        42 mul, 32 add, 0 div, calls: cos 3, sin 3
  *   matlab_3r_mass_matrix                (6.59)-(6.60)
@@ -970,14 +970,13 @@ matlab_3r_inverse_dynamics_derivatives(q + s * 3, qd + s * 3, qdd + s * 3, dtau_
 }
 
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
- * (6.115) differentiated; 179 mul, 132 add, 3 div, calls: cos 6, sin 6.
+ * (6.115) differentiated; 175 mul, 130 add, 3 div, calls: cos 3, sin 3.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int matlab_3r_forward_dynamics_derivatives(const matlab_3r_real q[3], const matlab_3r_real qd[3], const matlab_3r_real tau[3], matlab_3r_real dqdd_dq[9], matlab_3r_real dqdd_dqd[9], matlab_3r_real Minv[9])
 {
     matlab_3r_real M[9];
     matlab_3r_real h[3];
-    matlab_3r_real qdd[3];
     matlab_3r_real dtau_dq[9];
     matlab_3r_real dtau_dqd[9];
     matlab_3r_real sn_[3], cs_[3];
@@ -1071,6 +1070,58 @@ static inline int matlab_3r_forward_dynamics_derivatives(const matlab_3r_real q[
         const matlab_3r_real v1_1 = w2_1*w2_1*r2 + r1;
         const matlab_3r_real v1_2 = r2*w2_1;
         const matlab_3r_real v2_2 = r2;
+        const matlab_3r_real qdd_2 = -l1_0*x_1 + x_0_s1;
+        const matlab_3r_real x7 = matlab_3r_R(8.0)*qd[0];
+        const matlab_3r_real x0_1 = matlab_3r_R(9.81)*s1;
+        const matlab_3r_real x8 = matlab_3r_R(6.0)*t1;
+        const matlab_3r_real t2_1 = x_1 + x_2;
+        const matlab_3r_real x1_1 = -matlab_3r_R(4.0)*t0 + x0_1;
+        const matlab_3r_real x3_1 = matlab_3r_R(4.0)*x_2 + x1;
+        const matlab_3r_real t3_1 = c2*x1_1 + s2*x3_1;
+        const matlab_3r_real t4_1 = c2*x3_1 - s2*x1_1;
+        const matlab_3r_real x9 = matlab_3r_R(20.0)*t3;
+        const matlab_3r_real t7_1 = qdd_2 + t2_1;
+        const matlab_3r_real x5_1 = matlab_3r_R(10.0)*t7_1;
+        const matlab_3r_real t8_1 = (-matlab_3r_R(3.0)*t2 + t3_1)*c3 + (matlab_3r_R(3.0)*t2_1 + t4_1)*s3;
+        const matlab_3r_real x16 = -matlab_3r_R(10.0)*t8_1;
+        const matlab_3r_real x4_1 = matlab_3r_R(10.0)*t4;
+        const matlab_3r_real t10_1 = -c3*x4_1 - s3*x5_1;
+        const matlab_3r_real t11_1 = c3*x5_1 - s3*x4_1;
+        const matlab_3r_real t12_1 = -matlab_3r_R(52.5)*t2 + t10_1;
+        const matlab_3r_real t13_1 = matlab_3r_R(52.5)*t2_1 + t11_1;
+        const matlab_3r_real t14_1 = c2*t12_1 - s2*t13_1;
+        const matlab_3r_real t15_1 = c2*x1 - s2*x0_1;
+        const matlab_3r_real t16_1 = -c2*x0_1 - s2*x1;
+        const matlab_3r_real t17_1 = c3*t16_1 - s3*t15_1;
+        const matlab_3r_real x6 = matlab_3r_R(10.0)*t17_1;
+        const matlab_3r_real t18_1 = matlab_3r_R(52.5)*t16_1 + x6;
+        const matlab_3r_real t19_1 = -matlab_3r_R(1373.4)*s1 + t18_1;
+        const matlab_3r_real t20_1 = -c2*x7;
+        const matlab_3r_real t21_1 = s2*x7;
+        const matlab_3r_real t22 = c3*t21_1 - (-x8 + t20_1)*s3;
+        const matlab_3r_real x11 = matlab_3r_R(10.0)*t22;
+        const matlab_3r_real t23 = -c3*x9;
+        const matlab_3r_real t24 = -s3*x9;
+        const matlab_3r_real x10 = matlab_3r_R(3.0)*t24;
+        const matlab_3r_real t25 = matlab_3r_R(52.5)*t21_1 + x10 + x11;
+        const matlab_3r_real t26 = -matlab_3r_R(105.0)*t1 + t23;
+        const matlab_3r_real x12 = c2*t24;
+        const matlab_3r_real t27 = s2*t26 + x12;
+        const matlab_3r_real x13 = matlab_3r_R(4.0)*t27;
+        const matlab_3r_real t28 = t25 + x13;
+        const matlab_3r_real t29 = -c3*t3_1 - s3*t4_1;
+        const matlab_3r_real x14 = matlab_3r_R(10.0)*t29;
+        const matlab_3r_real t30 = -matlab_3r_R(52.5)*t3_1 + x14;
+        const matlab_3r_real t31 = matlab_3r_R(4.0)*t14_1 + t30;
+        const matlab_3r_real t32 = s3*x8;
+        const matlab_3r_real x15 = matlab_3r_R(10.0)*t32;
+        const matlab_3r_real t33 = x10 + x15;
+        const matlab_3r_real t34 = t33 + x13;
+        const matlab_3r_real t35 = matlab_3r_R(3.0)*t10_1 + x16;
+        const matlab_3r_real t36 = c2*t10_1 - s2*t11_1;
+        const matlab_3r_real t37 = matlab_3r_R(4.0)*t36 + t35;
+        const matlab_3r_real t38 = s2*t23 + x12;
+        const matlab_3r_real t39 = matlab_3r_R(4.0)*t38 + x10;
         if (!((d0 > 0) & (d1 > 0) & (d2 > 0))) {  /* M not positive definite */
             int i;
             for (i = 0; i < 9; ++i)
@@ -1081,9 +1132,6 @@ static inline int matlab_3r_forward_dynamics_derivatives(const matlab_3r_real q[
                 Minv[i] = matlab_3r_nan_();
             return 1;
         }
-        qdd[0] = x_2;
-        qdd[1] = x_1;
-        qdd[2] = -l1_0*x_1 + x_0_s1;
         Minv[0] = v2_2;
         Minv[1] = v1_2;
         Minv[2] = v0_2;
@@ -1093,9 +1141,26 @@ static inline int matlab_3r_forward_dynamics_derivatives(const matlab_3r_real q[
         Minv[6] = v0_2;
         Minv[7] = v0_1;
         Minv[8] = v0_0;
-        {  /* d tau/d x at qdd = FD(q, qd, tau), then d qdd/d x = -M^-1 d tau/d x */
+        dtau_dq[0] = t19_1;
+        dtau_dq[1] = t31;
+        dtau_dq[2] = t37;
+        dtau_dq[3] = t18_1;
+        dtau_dq[4] = t30;
+        dtau_dq[5] = t35;
+        dtau_dq[6] = x6;
+        dtau_dq[7] = x14;
+        dtau_dq[8] = x16;
+        dtau_dqd[0] = t28;
+        dtau_dqd[1] = t34;
+        dtau_dqd[2] = t39;
+        dtau_dqd[3] = t25;
+        dtau_dqd[4] = t33;
+        dtau_dqd[5] = x10;
+        dtau_dqd[6] = x11;
+        dtau_dqd[7] = x15;
+        dtau_dqd[8] = matlab_3r_R(0.0);
+        {  /* d qdd/d x = -M^-1 d tau/d x, d tau/d x at qdd = FD(q, qd, tau) (the solve's) */
             int i, j, k;
-            matlab_3r_inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd);
             for (i = 0; i < 3; ++i)
                 for (j = 0; j < 3; ++j) {
                     matlab_3r_real sq = 0, sqd = 0;
@@ -1129,10 +1194,12 @@ static inline int matlab_3r_forward_dynamics_derivatives_block_(const matlab_3r_
     matlab_3r_real qS_[3][MATLAB_3R_BATCH_LANES];
     matlab_3r_real qdS_[3][MATLAB_3R_BATCH_LANES];
     matlab_3r_real tauS_[3][MATLAB_3R_BATCH_LANES];
-    matlab_3r_real qddS_[3][MATLAB_3R_BATCH_LANES];
     matlab_3r_real MinvS_[9][MATLAB_3R_BATCH_LANES];
+    matlab_3r_real dtau_dqS_[9][MATLAB_3R_BATCH_LANES];
+    matlab_3r_real dtau_dqdS_[9][MATLAB_3R_BATCH_LANES];
     int rangeS_[MATLAB_3R_BATCH_LANES], okS_[MATLAB_3R_BATCH_LANES];
-    matlab_3r_real qddB_[MATLAB_3R_BATCH_LANES * 3];
+    matlab_3r_real dtau_dqB_[MATLAB_3R_BATCH_LANES * 9];
+    matlab_3r_real dtau_dqdB_[MATLAB_3R_BATCH_LANES * 9];
     matlab_3r_real aS_[3][MATLAB_3R_BATCH_LANES], snS_[3][MATLAB_3R_BATCH_LANES], csS_[3][MATLAB_3R_BATCH_LANES];
     for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
         for (i = 0; i < 3; ++i)
@@ -1162,8 +1229,9 @@ static inline int matlab_3r_forward_dynamics_derivatives_block_(const matlab_3r_
         const matlab_3r_real tau[3] = { tauS_[0][l], tauS_[1][l], tauS_[2][l] };
         const matlab_3r_real sn_[3] = { snS_[0][l], snS_[1][l], snS_[2][l] };
         const matlab_3r_real cs_[3] = { csS_[0][l], csS_[1][l], csS_[2][l] };
-        matlab_3r_real qdd[3];
         matlab_3r_real Minv[9];
+        matlab_3r_real dtau_dq[9];
+        matlab_3r_real dtau_dqd[9];
         matlab_3r_real M[9];
         matlab_3r_real h[3];
         (void)q;
@@ -1243,10 +1311,59 @@ static inline int matlab_3r_forward_dynamics_derivatives_block_(const matlab_3r_
             const matlab_3r_real v1_1 = w2_1*w2_1*r2 + r1;
             const matlab_3r_real v1_2 = r2*w2_1;
             const matlab_3r_real v2_2 = r2;
+            const matlab_3r_real qdd_2 = -l1_0*x_1 + x_0_s1;
+            const matlab_3r_real x7 = matlab_3r_R(8.0)*qd[0];
+            const matlab_3r_real x0_1 = matlab_3r_R(9.81)*s1;
+            const matlab_3r_real x8 = matlab_3r_R(6.0)*t1;
+            const matlab_3r_real t2_1 = x_1 + x_2;
+            const matlab_3r_real x1_1 = -matlab_3r_R(4.0)*t0 + x0_1;
+            const matlab_3r_real x3_1 = matlab_3r_R(4.0)*x_2 + x1;
+            const matlab_3r_real t3_1 = c2*x1_1 + s2*x3_1;
+            const matlab_3r_real t4_1 = c2*x3_1 - s2*x1_1;
+            const matlab_3r_real x9 = matlab_3r_R(20.0)*t3;
+            const matlab_3r_real t7_1 = qdd_2 + t2_1;
+            const matlab_3r_real x5_1 = matlab_3r_R(10.0)*t7_1;
+            const matlab_3r_real t8_1 = (-matlab_3r_R(3.0)*t2 + t3_1)*c3 + (matlab_3r_R(3.0)*t2_1 + t4_1)*s3;
+            const matlab_3r_real x16 = -matlab_3r_R(10.0)*t8_1;
+            const matlab_3r_real x4_1 = matlab_3r_R(10.0)*t4;
+            const matlab_3r_real t10_1 = -c3*x4_1 - s3*x5_1;
+            const matlab_3r_real t11_1 = c3*x5_1 - s3*x4_1;
+            const matlab_3r_real t12_1 = -matlab_3r_R(52.5)*t2 + t10_1;
+            const matlab_3r_real t13_1 = matlab_3r_R(52.5)*t2_1 + t11_1;
+            const matlab_3r_real t14_1 = c2*t12_1 - s2*t13_1;
+            const matlab_3r_real t15_1 = c2*x1 - s2*x0_1;
+            const matlab_3r_real t16_1 = -c2*x0_1 - s2*x1;
+            const matlab_3r_real t17_1 = c3*t16_1 - s3*t15_1;
+            const matlab_3r_real x6 = matlab_3r_R(10.0)*t17_1;
+            const matlab_3r_real t18_1 = matlab_3r_R(52.5)*t16_1 + x6;
+            const matlab_3r_real t19_1 = -matlab_3r_R(1373.4)*s1 + t18_1;
+            const matlab_3r_real t20_1 = -c2*x7;
+            const matlab_3r_real t21_1 = s2*x7;
+            const matlab_3r_real t22 = c3*t21_1 - (-x8 + t20_1)*s3;
+            const matlab_3r_real x11 = matlab_3r_R(10.0)*t22;
+            const matlab_3r_real t23 = -c3*x9;
+            const matlab_3r_real t24 = -s3*x9;
+            const matlab_3r_real x10 = matlab_3r_R(3.0)*t24;
+            const matlab_3r_real t25 = matlab_3r_R(52.5)*t21_1 + x10 + x11;
+            const matlab_3r_real t26 = -matlab_3r_R(105.0)*t1 + t23;
+            const matlab_3r_real x12 = c2*t24;
+            const matlab_3r_real t27 = s2*t26 + x12;
+            const matlab_3r_real x13 = matlab_3r_R(4.0)*t27;
+            const matlab_3r_real t28 = t25 + x13;
+            const matlab_3r_real t29 = -c3*t3_1 - s3*t4_1;
+            const matlab_3r_real x14 = matlab_3r_R(10.0)*t29;
+            const matlab_3r_real t30 = -matlab_3r_R(52.5)*t3_1 + x14;
+            const matlab_3r_real t31 = matlab_3r_R(4.0)*t14_1 + t30;
+            const matlab_3r_real t32 = s3*x8;
+            const matlab_3r_real x15 = matlab_3r_R(10.0)*t32;
+            const matlab_3r_real t33 = x10 + x15;
+            const matlab_3r_real t34 = t33 + x13;
+            const matlab_3r_real t35 = matlab_3r_R(3.0)*t10_1 + x16;
+            const matlab_3r_real t36 = c2*t10_1 - s2*t11_1;
+            const matlab_3r_real t37 = matlab_3r_R(4.0)*t36 + t35;
+            const matlab_3r_real t38 = s2*t23 + x12;
+            const matlab_3r_real t39 = matlab_3r_R(4.0)*t38 + x10;
             okS_[l] = (d0 > 0) & (d1 > 0) & (d2 > 0);
-            qdd[0] = x_2;
-            qdd[1] = x_1;
-            qdd[2] = -l1_0*x_1 + x_0_s1;
             Minv[0] = v2_2;
             Minv[1] = v1_2;
             Minv[2] = v0_2;
@@ -1256,10 +1373,25 @@ static inline int matlab_3r_forward_dynamics_derivatives_block_(const matlab_3r_
             Minv[6] = v0_2;
             Minv[7] = v0_1;
             Minv[8] = v0_0;
+            dtau_dq[0] = t19_1;
+            dtau_dq[1] = t31;
+            dtau_dq[2] = t37;
+            dtau_dq[3] = t18_1;
+            dtau_dq[4] = t30;
+            dtau_dq[5] = t35;
+            dtau_dq[6] = x6;
+            dtau_dq[7] = x14;
+            dtau_dq[8] = x16;
+            dtau_dqd[0] = t28;
+            dtau_dqd[1] = t34;
+            dtau_dqd[2] = t39;
+            dtau_dqd[3] = t25;
+            dtau_dqd[4] = t33;
+            dtau_dqd[5] = x10;
+            dtau_dqd[6] = x11;
+            dtau_dqd[7] = x15;
+            dtau_dqd[8] = matlab_3r_R(0.0);
         }
-        qddS_[0][l] = qdd[0];
-        qddS_[1][l] = qdd[1];
-        qddS_[2][l] = qdd[2];
         MinvS_[0][l] = Minv[0];
         MinvS_[1][l] = Minv[1];
         MinvS_[2][l] = Minv[2];
@@ -1269,23 +1401,41 @@ static inline int matlab_3r_forward_dynamics_derivatives_block_(const matlab_3r_
         MinvS_[6][l] = Minv[6];
         MinvS_[7][l] = Minv[7];
         MinvS_[8][l] = Minv[8];
+        dtau_dqS_[0][l] = dtau_dq[0];
+        dtau_dqS_[1][l] = dtau_dq[1];
+        dtau_dqS_[2][l] = dtau_dq[2];
+        dtau_dqS_[3][l] = dtau_dq[3];
+        dtau_dqS_[4][l] = dtau_dq[4];
+        dtau_dqS_[5][l] = dtau_dq[5];
+        dtau_dqS_[6][l] = dtau_dq[6];
+        dtau_dqS_[7][l] = dtau_dq[7];
+        dtau_dqS_[8][l] = dtau_dq[8];
+        dtau_dqdS_[0][l] = dtau_dqd[0];
+        dtau_dqdS_[1][l] = dtau_dqd[1];
+        dtau_dqdS_[2][l] = dtau_dqd[2];
+        dtau_dqdS_[3][l] = dtau_dqd[3];
+        dtau_dqdS_[4][l] = dtau_dqd[4];
+        dtau_dqdS_[5][l] = dtau_dqd[5];
+        dtau_dqdS_[6][l] = dtau_dqd[6];
+        dtau_dqdS_[7][l] = dtau_dqd[7];
+        dtau_dqdS_[8][l] = dtau_dqd[8];
     }
     for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
     for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
-        for (i = 0; i < 3; ++i)
-            qddB_[l * 3 + i] = qddS_[i][l];
-    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
         for (i = 0; i < 9; ++i)
             MinvB_[l * 9 + i] = MinvS_[i][l];
-    {  /* d tau/d x at qdd = FD(q, qd, tau) for the block, then d qdd/d x = -M^-1 d tau/d x state by state */
-        matlab_3r_real dtau_dq[MATLAB_3R_BATCH_LANES * 9], dtau_dqd[MATLAB_3R_BATCH_LANES * 9];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 9; ++i)
+            dtau_dqB_[l * 9 + i] = dtau_dqS_[i][l];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 9; ++i)
+            dtau_dqdB_[l * 9 + i] = dtau_dqdS_[i][l];
+    {  /* d qdd/d x = -M^-1 d tau/d x state by state */
         int j, k;
-        if (matlab_3r_inverse_dynamics_derivatives_block_(qB_, qdB_, qddB_, dtau_dq, dtau_dqd, statusB_))
-            return 1;
         for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
-            const matlab_3r_real *Minv = MinvB_ + l * 9, *gq = dtau_dq + l * 9, *gqd = dtau_dqd + l * 9;
+            const matlab_3r_real *Minv = MinvB_ + l * 9, *gq = dtau_dqB_ + l * 9, *gqd = dtau_dqdB_ + l * 9;
             matlab_3r_real *oq = dqdd_dqB_ + l * 9, *oqd = dqdd_dqdB_ + l * 9;
             for (i = 0; i < 3; ++i)
                 for (j = 0; j < 3; ++j) {

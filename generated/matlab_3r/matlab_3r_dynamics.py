@@ -28,7 +28,7 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   inverse_dynamics_derivatives         (6.45)-(6.53), (6.114) differentiated
                                        64 mul, 38 add, 0 div, calls: cos 3, sin 3
   forward_dynamics_derivatives         (6.115) differentiated
-                                       179 mul, 132 add, 3 div, calls: cos 6, sin 6
+                                       175 mul, 130 add, 3 div, calls: cos 3, sin 3
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        42 mul, 32 add, 0 div, calls: cos 3, sin 3
   mass_matrix                          (6.59)-(6.60)
@@ -471,7 +471,7 @@ def inverse_dynamics_derivatives(q, qd, qdd, params=None):
 def forward_dynamics_derivatives(q, qd, tau, params=None):
     """Partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
 
-    (6.115) differentiated; 179 mul, 132 add, 3 div, calls: cos 6, sin 6.
+    (6.115) differentiated; 175 mul, 130 add, 3 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -498,28 +498,25 @@ def forward_dynamics_derivatives(q, qd, tau, params=None):
     x3 = 10.0*s3
     t0 = qd1*qd1
     t1 = qd1 + qd2
-    del qd1, qd2
+    del qd2
     t2 = t1*t1
     t3 = qd3 + t1
-    del qd3, t1
+    del qd3
     t4 = t3*t3
-    del t3
     x0 = -4.0*t0 + 9.81*s1
-    del s1, t0
     t5 = c2*x0 + s2*x1
     t6 = c2*x1 - s2*x0
-    del x0, x1
+    del x0
     t7 = c3*t6 - (-3.0*t2 + t5)*s3
-    del s3, t5
+    del t5
     x4 = 10.0*t7
     del t7
     t8 = -t4*x2
     t9 = -t4*x3
-    del t4
     t10 = 3.0*t9 + 52.5*t6 + x4
     del t6
     t11 = -52.5*t2 + t8
-    del t2, t8
+    del t8
     t12 = c2*t9 + s2*t11
     del t11, t9
     t13 = 4.0*t12 + 1373.4*c1 + t10
@@ -527,22 +524,22 @@ def forward_dynamics_derivatives(q, qd, tau, params=None):
     t14 = 52.5 + x2
     t15 = 134.05 + 60.0*c3
     x5 = -s2*x3
-    del s2, x3
+    del x3
     t16 = c2*t14 + x5
     del t14
     t17 = 480.5 + 8.0*t16 + t15
     t18 = 4.0*t16 + t15
     del t16
     t19 = 10.1 + 30.0*c3
-    del c3
     t20 = c2*x2 + x5
-    del c2, x2, x5
+    del x2, x5
     t21 = 4.0*t20 + t19
     del t20
     Minv = np.empty(shape + (3, 3))
     M = np.empty(shape + (3, 3))
     h = np.empty(shape + (3,))
-    qdd = np.empty(shape + (3,))
+    dtau_dq = np.empty(shape + (3, 3))
+    dtau_dqd = np.empty(shape + (3, 3))
     M[..., 0, 0] = t17
     M[..., 0, 1] = t18
     M[..., 0, 2] = t21
@@ -584,10 +581,59 @@ def forward_dynamics_derivatives(q, qd, tau, params=None):
     v1_1 = w2_1*w2_1*r2 + r1
     v1_2 = r2*w2_1
     v2_2 = r2
+    qdd_2 = -l1_0*x_1 + x_0_s1
+    x7 = 8.0*qd1
+    x0_1 = 9.81*s1
+    x8 = 6.0*t1
+    t2_1 = x_1 + x_2
+    x1_1 = -4.0*t0 + x0_1
+    x3_1 = 4.0*x_2 + x1
+    t3_1 = c2*x1_1 + s2*x3_1
+    t4_1 = c2*x3_1 - s2*x1_1
+    x9 = 20.0*t3
+    t7_1 = qdd_2 + t2_1
+    x5_1 = 10.0*t7_1
+    t8_1 = (-3.0*t2 + t3_1)*c3 + (3.0*t2_1 + t4_1)*s3
+    x16 = -10.0*t8_1
+    x4_1 = 10.0*t4
+    t10_1 = -c3*x4_1 - s3*x5_1
+    t11_1 = c3*x5_1 - s3*x4_1
+    t12_1 = -52.5*t2 + t10_1
+    t13_1 = 52.5*t2_1 + t11_1
+    t14_1 = c2*t12_1 - s2*t13_1
+    t15_1 = c2*x1 - s2*x0_1
+    t16_1 = -c2*x0_1 - s2*x1
+    t17_1 = c3*t16_1 - s3*t15_1
+    x6 = 10.0*t17_1
+    t18_1 = 52.5*t16_1 + x6
+    t19_1 = -1373.4*s1 + t18_1
+    t20_1 = -c2*x7
+    t21_1 = s2*x7
+    t22 = c3*t21_1 - (-x8 + t20_1)*s3
+    x11 = 10.0*t22
+    t23 = -c3*x9
+    t24 = -s3*x9
+    x10 = 3.0*t24
+    t25 = 52.5*t21_1 + x10 + x11
+    t26 = -105.0*t1 + t23
+    x12 = c2*t24
+    t27 = s2*t26 + x12
+    x13 = 4.0*t27
+    t28 = t25 + x13
+    t29 = -c3*t3_1 - s3*t4_1
+    x14 = 10.0*t29
+    t30 = -52.5*t3_1 + x14
+    t31 = 4.0*t14_1 + t30
+    t32 = s3*x8
+    x15 = 10.0*t32
+    t33 = x10 + x15
+    t34 = t33 + x13
+    t35 = 3.0*t10_1 + x16
+    t36 = c2*t10_1 - s2*t11_1
+    t37 = 4.0*t36 + t35
+    t38 = s2*t23 + x12
+    t39 = 4.0*t38 + x10
     singular = ~(d0 > 0) | ~(d1 > 0) | ~(d2 > 0)
-    qdd[..., 0] = x_2
-    qdd[..., 1] = x_1
-    qdd[..., 2] = -l1_0*x_1 + x_0_s1
     Minv[..., 0, 0] = v2_2
     Minv[..., 0, 1] = v1_2
     Minv[..., 0, 2] = v0_2
@@ -597,9 +643,26 @@ def forward_dynamics_derivatives(q, qd, tau, params=None):
     Minv[..., 2, 0] = v0_2
     Minv[..., 2, 1] = v0_1
     Minv[..., 2, 2] = v0_0
+    dtau_dq[..., 0, 0] = t19_1
+    dtau_dq[..., 0, 1] = t31
+    dtau_dq[..., 0, 2] = t37
+    dtau_dq[..., 1, 0] = t18_1
+    dtau_dq[..., 1, 1] = t30
+    dtau_dq[..., 1, 2] = t35
+    dtau_dq[..., 2, 0] = x6
+    dtau_dq[..., 2, 1] = x14
+    dtau_dq[..., 2, 2] = x16
+    dtau_dqd[..., 0, 0] = t28
+    dtau_dqd[..., 0, 1] = t34
+    dtau_dqd[..., 0, 2] = t39
+    dtau_dqd[..., 1, 0] = t25
+    dtau_dqd[..., 1, 1] = t33
+    dtau_dqd[..., 1, 2] = x10
+    dtau_dqd[..., 2, 0] = x11
+    dtau_dqd[..., 2, 1] = x15
+    dtau_dqd[..., 2, 2] = 0.0
     diverged = np.broadcast_to(diverged, shape)
     singular = np.broadcast_to(singular, shape) & ~diverged
-    dtau_dq, dtau_dqd = inverse_dynamics_derivatives(q, qd, qdd, params)  # at qdd = FD(q, qd, tau)
     dqdd_dq = -(Minv @ dtau_dq)
     dqdd_dqd = -(Minv @ dtau_dqd)
     finite = np.isfinite(dqdd_dq).all((-2, -1)) & np.isfinite(dqdd_dqd).all((-2, -1)) & np.isfinite(Minv).all((-2, -1))

@@ -23,7 +23,7 @@
  *   one_link_inverse_dynamics_derivatives (6.45)-(6.53), (6.114) differentiated
  *                                        0 mul, 0 add, 0 div
  *   one_link_forward_dynamics_derivatives (6.115) differentiated
- *                                        3 mul, 3 add, 1 div
+ *                                        2 mul, 2 add, 1 div
  *   one_link_inverse_dynamics_wrench     (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        1 mul, 1 add, 0 div
  *   one_link_mass_matrix                 (6.59)-(6.60)
@@ -556,16 +556,15 @@ one_link_inverse_dynamics_derivatives(q + s * 1, qd + s * 1, qdd + s * 1, dtau_d
 }
 
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
- * (6.115) differentiated; 3 mul, 3 add, 1 div.
+ * (6.115) differentiated; 2 mul, 2 add, 1 div.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int one_link_forward_dynamics_derivatives(const one_link_real q[1], const one_link_real qd[1], const one_link_real tau[1], one_link_real dqdd_dq[1], one_link_real dqdd_dqd[1], one_link_real Minv[1])
 {
     (void)q;
     (void)qd;
+    (void)tau;
     one_link_real M[1];
-    one_link_real h[1];
-    one_link_real qdd[1];
     one_link_real dtau_dq[1];
     one_link_real dtau_dqd[1];
     if (!(one_link_finite_(q, 1) & one_link_finite_(qd, 1) & one_link_finite_(tau, 1))) {  /* a diverged state */
@@ -579,11 +578,9 @@ static inline int one_link_forward_dynamics_derivatives(const one_link_real q[1]
         return 2;
     }
     M[0] = one_link_R(6.0);
-    h[0] = one_link_R(0.0);
     {
         const one_link_real d0 = M[0];
         const one_link_real r0 = one_link_R(1.0)/d0;
-        const one_link_real z0 = tau[0] - h[0];
         const one_link_real v0_0 = r0;
         if (!((d0 > 0))) {  /* M not positive definite */
             int i;
@@ -595,11 +592,11 @@ static inline int one_link_forward_dynamics_derivatives(const one_link_real q[1]
                 Minv[i] = one_link_nan_();
             return 1;
         }
-        qdd[0] = r0*z0;
         Minv[0] = v0_0;
-        {  /* d tau/d x at qdd = FD(q, qd, tau), then d qdd/d x = -M^-1 d tau/d x */
+        dtau_dq[0] = one_link_R(0.0);
+        dtau_dqd[0] = one_link_R(0.0);
+        {  /* d qdd/d x = -M^-1 d tau/d x, d tau/d x at qdd = FD(q, qd, tau) (the solve's) */
             int i, j, k;
-            one_link_inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd);
             for (i = 0; i < 1; ++i)
                 for (j = 0; j < 1; ++j) {
                     one_link_real sq = 0, sqd = 0;
@@ -633,10 +630,12 @@ static inline int one_link_forward_dynamics_derivatives_block_(const one_link_re
     one_link_real qS_[1][ONE_LINK_BATCH_LANES];
     one_link_real qdS_[1][ONE_LINK_BATCH_LANES];
     one_link_real tauS_[1][ONE_LINK_BATCH_LANES];
-    one_link_real qddS_[1][ONE_LINK_BATCH_LANES];
     one_link_real MinvS_[1][ONE_LINK_BATCH_LANES];
+    one_link_real dtau_dqS_[1][ONE_LINK_BATCH_LANES];
+    one_link_real dtau_dqdS_[1][ONE_LINK_BATCH_LANES];
     int rangeS_[ONE_LINK_BATCH_LANES], okS_[ONE_LINK_BATCH_LANES];
-    one_link_real qddB_[ONE_LINK_BATCH_LANES * 1];
+    one_link_real dtau_dqB_[ONE_LINK_BATCH_LANES * 1];
+    one_link_real dtau_dqdB_[ONE_LINK_BATCH_LANES * 1];
     for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
         for (i = 0; i < 1; ++i)
             qS_[i][l] = qB_[l * 1 + i];
@@ -652,42 +651,43 @@ static inline int one_link_forward_dynamics_derivatives_block_(const one_link_re
         const one_link_real q[1] = { qS_[0][l] };
         const one_link_real qd[1] = { qdS_[0][l] };
         const one_link_real tau[1] = { tauS_[0][l] };
-        one_link_real qdd[1];
         one_link_real Minv[1];
+        one_link_real dtau_dq[1];
+        one_link_real dtau_dqd[1];
         one_link_real M[1];
-        one_link_real h[1];
         (void)q;
         (void)qd;
+        (void)tau;
         M[0] = one_link_R(6.0);
-        h[0] = one_link_R(0.0);
         {
             const one_link_real d0 = M[0];
             const one_link_real r0 = one_link_R(1.0)/d0;
-            const one_link_real z0 = tau[0] - h[0];
             const one_link_real v0_0 = r0;
             okS_[l] = (d0 > 0);
-            qdd[0] = r0*z0;
             Minv[0] = v0_0;
+            dtau_dq[0] = one_link_R(0.0);
+            dtau_dqd[0] = one_link_R(0.0);
         }
-        qddS_[0][l] = qdd[0];
         MinvS_[0][l] = Minv[0];
+        dtau_dqS_[0][l] = dtau_dq[0];
+        dtau_dqdS_[0][l] = dtau_dqd[0];
     }
     for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
     for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
         for (i = 0; i < 1; ++i)
-            qddB_[l * 1 + i] = qddS_[i][l];
+            MinvB_[l * 1 + i] = MinvS_[i][l];
     for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
         for (i = 0; i < 1; ++i)
-            MinvB_[l * 1 + i] = MinvS_[i][l];
-    {  /* d tau/d x at qdd = FD(q, qd, tau) for the block, then d qdd/d x = -M^-1 d tau/d x state by state */
-        one_link_real dtau_dq[ONE_LINK_BATCH_LANES * 1], dtau_dqd[ONE_LINK_BATCH_LANES * 1];
+            dtau_dqB_[l * 1 + i] = dtau_dqS_[i][l];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
+        for (i = 0; i < 1; ++i)
+            dtau_dqdB_[l * 1 + i] = dtau_dqdS_[i][l];
+    {  /* d qdd/d x = -M^-1 d tau/d x state by state */
         int j, k;
-        if (one_link_inverse_dynamics_derivatives_block_(qB_, qdB_, qddB_, dtau_dq, dtau_dqd, statusB_))
-            return 1;
         for (l = 0; l < ONE_LINK_BATCH_LANES; ++l) {
-            const one_link_real *Minv = MinvB_ + l * 1, *gq = dtau_dq + l * 1, *gqd = dtau_dqd + l * 1;
+            const one_link_real *Minv = MinvB_ + l * 1, *gq = dtau_dqB_ + l * 1, *gqd = dtau_dqdB_ + l * 1;
             one_link_real *oq = dqdd_dqB_ + l * 1, *oqd = dqdd_dqdB_ + l * 1;
             for (i = 0; i < 1; ++i)
                 for (j = 0; j < 1; ++j) {

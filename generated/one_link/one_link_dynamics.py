@@ -28,7 +28,7 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   inverse_dynamics_derivatives         (6.45)-(6.53), (6.114) differentiated
                                        0 mul, 0 add, 0 div
   forward_dynamics_derivatives         (6.115) differentiated
-                                       3 mul, 3 add, 1 div
+                                       2 mul, 2 add, 1 div
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        1 mul, 1 add, 0 div
   mass_matrix                          (6.59)-(6.60)
@@ -188,7 +188,7 @@ def inverse_dynamics_derivatives(q, qd, qdd, params=None):
 def forward_dynamics_derivatives(q, qd, tau, params=None):
     """Partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
 
-    (6.115) differentiated; 3 mul, 3 add, 1 div.
+    (6.115) differentiated; 2 mul, 2 add, 1 div.
     """
     q = _vector(q, "q", 1)
     qd = _vector(qd, "qd", 1)
@@ -197,20 +197,18 @@ def forward_dynamics_derivatives(q, qd, tau, params=None):
     diverged = ~(np.isfinite(q).all(-1) & np.isfinite(qd).all(-1) & np.isfinite(tau).all(-1))
     Minv = np.empty(shape + (1, 1))
     M = np.empty(shape + (1, 1))
-    h = np.empty(shape + (1,))
-    qdd = np.empty(shape + (1,))
+    dtau_dq = np.empty(shape + (1, 1))
+    dtau_dqd = np.empty(shape + (1, 1))
     M[..., 0, 0] = 6.0
-    h[..., 0] = 0.0
     d0 = M[..., 0, 0]
     r0 = 1.0/d0
-    z0 = tau[..., 0] - h[..., 0]
     v0_0 = r0
     singular = ~(d0 > 0)
-    qdd[..., 0] = r0*z0
     Minv[..., 0, 0] = v0_0
+    dtau_dq[..., 0, 0] = 0.0
+    dtau_dqd[..., 0, 0] = 0.0
     diverged = np.broadcast_to(diverged, shape)
     singular = np.broadcast_to(singular, shape) & ~diverged
-    dtau_dq, dtau_dqd = inverse_dynamics_derivatives(q, qd, qdd, params)  # at qdd = FD(q, qd, tau)
     dqdd_dq = -(Minv @ dtau_dq)
     dqdd_dqd = -(Minv @ dtau_dqd)
     finite = np.isfinite(dqdd_dq).all((-2, -1)) & np.isfinite(dqdd_dqd).all((-2, -1)) & np.isfinite(Minv).all((-2, -1))

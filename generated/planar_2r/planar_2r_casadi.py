@@ -27,7 +27,7 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   inverse_dynamics_derivatives         (6.45)-(6.53), (6.114) differentiated
                                        25 mul, 10 add, 0 div, calls: cos 1, sin 3
   forward_dynamics_derivatives         (6.115) differentiated
-                                       71 mul, 41 add, 2 div, calls: cos 3, sin 5
+                                       70 mul, 41 add, 2 div, calls: cos 2, sin 3
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        24 mul, 15 add, 0 div, calls: cos 2, sin 2
   mass_matrix                          (6.59)-(6.60)
@@ -283,7 +283,7 @@ def inverse_dynamics_derivatives(kind="SX"):
 def forward_dynamics_derivatives(kind="SX"):
     """Partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau: casadi.Function (q, qd, tau, p) -> (dqdd_dq, dqdd_dqd, Minv, status).
 
-    (6.115) differentiated; 71 mul, 41 add, 2 div, calls: cos 3, sin 5.
+    (6.115) differentiated; 70 mul, 41 add, 2 div, calls: cos 2, sin 3.
     """
     q = ca.SX.sym("q", 2)
     qd = ca.SX.sym("qd", 2)
@@ -315,7 +315,8 @@ def forward_dynamics_derivatives(kind="SX"):
     Minv = ca.SX.zeros(2, 2)
     M = ca.SX.zeros(2, 2)
     h = ca.SX.zeros(2, 1)
-    qdd = ca.SX.zeros(2, 1)
+    dtau_dq = ca.SX.zeros(2, 2)
+    dtau_dqd = ca.SX.zeros(2, 2)
     M[0, 0] = t14
     M[0, 1] = t15
     M[1, 0] = M[0, 1]
@@ -335,15 +336,32 @@ def forward_dynamics_derivatives(kind="SX"):
     v0_0 = w1_0*w1_0*r1 + r0
     v0_1 = r1*w1_0
     v1_1 = r1
-    qdd[0] = x_1
-    qdd[1] = r0*z0 - l1_0*x_1
+    qdd_1 = r0*z0 - l1_0*x_1
+    s12 = ca.sin(q[0] + q[1])
+    x0_1 = p[4]*p[0]*s1
+    x2_1 = p[4]*s12*x0
+    x3 = p[0]*x0
+    x4 = s2*x3
+    x7 = 2.0*x4
+    x5 = x4*x_1
+    x6 = c2*x3
+    x8 = qd[1]*x7
+    x9 = qd[0]*x7
+    x10 = qd[0]*qd[1]*x6 + x5
     Minv[0, 0] = v1_1
     Minv[0, 1] = v0_1
     Minv[1, 0] = v0_1
     Minv[1, 1] = v0_0
+    dtau_dq[0, 0] = -x2_1 - p[2]*x0_1 - p[3]*x0_1
+    dtau_dq[0, 1] = -x2_1 - 2.0*x10 - qd[1]*qd[1]*x6 - qdd_1*x4
+    dtau_dq[1, 0] = -x2_1
+    dtau_dq[1, 1] = -x2_1 - x5 + p[0]*p[1]*p[3]*qd[0]*qd[0]*c2
+    dtau_dqd[0, 0] = -x8
+    dtau_dqd[0, 1] = -x8 - x9
+    dtau_dqd[1, 0] = x9
+    dtau_dqd[1, 1] = 0.0
     ok = d0 > 0  # M positive definite (its LDL^T pivots)
     ok = ca.logic_and(ok, d1 > 0)
-    dtau_dq, dtau_dqd = inverse_dynamics_derivatives()(q, qd, qdd, p)  # at qdd = FD(q, qd, tau)
     dqdd_dq = -ca.mtimes(Minv, dtau_dq)
     dqdd_dqd = -ca.mtimes(Minv, dtau_dqd)
     ok = ca.logic_and(ok, _finite(q, qd, tau, dqdd_dq, dqdd_dqd, Minv))  # a diverged state

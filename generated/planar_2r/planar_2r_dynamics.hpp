@@ -39,7 +39,7 @@
  *   planar_2r::inverse_dynamics_derivatives (6.45)-(6.53), (6.114) differentiated
  *                                        25 mul, 10 add, 0 div, calls: cos 1, sin 3
  *   planar_2r::forward_dynamics_derivatives (6.115) differentiated
- *                                        71 mul, 41 add, 2 div, calls: cos 3, sin 5
+ *                                        70 mul, 41 add, 2 div, calls: cos 2, sin 3
  *   planar_2r::inverse_dynamics_wrench   (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        24 mul, 15 add, 0 div, calls: cos 2, sin 2
  *   planar_2r::mass_matrix               (6.59)-(6.60)
@@ -560,14 +560,13 @@ template <typename Scalar> inline void planar_2r_inverse_dynamics_derivatives(co
 }
 
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
- * (6.115) differentiated; 71 mul, 41 add, 2 div, calls: cos 3, sin 5.
+ * (6.115) differentiated; 70 mul, 41 add, 2 div, calls: cos 2, sin 3.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 template <typename Scalar> inline int planar_2r_forward_dynamics_derivatives(const Scalar q[2], const Scalar qd[2], const Scalar tau[2], const Params<Scalar> *p, Scalar dqdd_dq[4], Scalar dqdd_dqd[4], Scalar Minv[4])
 {
     Scalar M[4];
     Scalar h[2];
-    Scalar qdd[2];
     Scalar dtau_dq[4];
     Scalar dtau_dqd[4];
     Scalar sn_[2], cs_[2];
@@ -628,6 +627,18 @@ template <typename Scalar> inline int planar_2r_forward_dynamics_derivatives(con
         const Scalar v0_0 = w1_0*w1_0*r1 + r0;
         const Scalar v0_1 = r1*w1_0;
         const Scalar v1_1 = r1;
+        const Scalar qdd_1 = r0*z0 - l1_0*x_1;
+        const Scalar s12 = planar_2r_sin(q[0] + q[1]);
+        const Scalar x0_1 = p->g*p->l1*s1;
+        const Scalar x2_1 = p->g*s12*x0;
+        const Scalar x3 = p->l1*x0;
+        const Scalar x4 = s2*x3;
+        const Scalar x7 = planar_2r_R(2.0)*x4;
+        const Scalar x5 = x4*x_1;
+        const Scalar x6 = c2*x3;
+        const Scalar x8 = qd[1]*x7;
+        const Scalar x9 = qd[0]*x7;
+        const Scalar x10 = qd[0]*qd[1]*x6 + x5;
         if (!((d0 > 0) & (d1 > 0))) {  /* M not positive definite */
             int i;
             for (i = 0; i < 4; ++i)
@@ -638,15 +649,20 @@ template <typename Scalar> inline int planar_2r_forward_dynamics_derivatives(con
                 Minv[i] = planar_2r_nan_();
             return 1;
         }
-        qdd[0] = x_1;
-        qdd[1] = r0*z0 - l1_0*x_1;
         Minv[0] = v1_1;
         Minv[1] = v0_1;
         Minv[2] = v0_1;
         Minv[3] = v0_0;
-        {  /* d tau/d x at qdd = FD(q, qd, tau), then d qdd/d x = -M^-1 d tau/d x */
+        dtau_dq[0] = -x2_1 - p->m1*x0_1 - p->m2*x0_1;
+        dtau_dq[1] = -x2_1 - planar_2r_R(2.0)*x10 - qd[1]*qd[1]*x6 - qdd_1*x4;
+        dtau_dq[2] = -x2_1;
+        dtau_dq[3] = -x2_1 - x5 + p->l1*p->l2*p->m2*qd[0]*qd[0]*c2;
+        dtau_dqd[0] = -x8;
+        dtau_dqd[1] = -x8 - x9;
+        dtau_dqd[2] = x9;
+        dtau_dqd[3] = planar_2r_R(0.0);
+        {  /* d qdd/d x = -M^-1 d tau/d x, d tau/d x at qdd = FD(q, qd, tau) (the solve's) */
             int i, j, k;
-            planar_2r_inverse_dynamics_derivatives(q, qd, qdd, p, dtau_dq, dtau_dqd);
             for (i = 0; i < 2; ++i)
                 for (j = 0; j < 2; ++j) {
                     Scalar sq = 0, sqd = 0;
@@ -1460,7 +1476,7 @@ inline std::tuple<Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 2>> inve
 }
 
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
- * (6.115) differentiated; 71 mul, 41 add, 2 div, calls: cos 3, sin 5.
+ * (6.115) differentiated; 70 mul, 41 add, 2 div, calls: cos 2, sin 3.
  * *status (when given): 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 template <typename D1, typename D2, typename D3, typename Scalar = typename D1::Scalar>

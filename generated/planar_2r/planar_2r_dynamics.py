@@ -28,7 +28,7 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   inverse_dynamics_derivatives         (6.45)-(6.53), (6.114) differentiated
                                        25 mul, 10 add, 0 div, calls: cos 1, sin 3
   forward_dynamics_derivatives         (6.115) differentiated
-                                       71 mul, 41 add, 2 div, calls: cos 3, sin 5
+                                       70 mul, 41 add, 2 div, calls: cos 2, sin 3
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        24 mul, 15 add, 0 div, calls: cos 2, sin 2
   mass_matrix                          (6.59)-(6.60)
@@ -359,7 +359,7 @@ def inverse_dynamics_derivatives(q, qd, qdd, params=None):
 def forward_dynamics_derivatives(q, qd, tau, params=None):
     """Partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
 
-    (6.115) differentiated; 71 mul, 41 add, 2 div, calls: cos 3, sin 5.
+    (6.115) differentiated; 70 mul, 41 add, 2 div, calls: cos 2, sin 3.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -378,17 +378,13 @@ def forward_dynamics_derivatives(q, qd, tau, params=None):
     qd2 = qd[..., 1]
     c1 = np.cos(q1)
     s1 = np.sin(q1)
-    del q1
     c2 = np.cos(q2)
     s2 = np.sin(q2)
-    del q2
     t0 = p_g*s1
-    del s1
     t1 = p_g*c1
-    del c1, p_g
+    del c1
     t2 = qd1*qd1
     t3 = qd1 + qd2
-    del qd1, qd2
     t4 = t3*t3
     del t3
     x0 = p_l2*p_m2
@@ -397,31 +393,29 @@ def forward_dynamics_derivatives(q, qd, tau, params=None):
     t6 = c2*t1 - (-p_l1*t2 + t0)*s2
     del t0, t2
     x1 = p_m1 + p_m2
-    del p_m1
     t7 = p_l1*t1*x1
     del t1
     t8 = t6*x0
     del t6
     t9 = s2*t5
-    del s2, t5
+    del t5
     t10 = p_l1*t9 + t7 + t8
     del t7, t9
     t11 = x0
-    del x0
     t12 = p_m2*p_l2*p_l2
-    del p_l2, p_m2
     t13 = c2*t11
-    del c2, t11
+    del t11
     x2 = p_l1*t13
     del t13
     t14 = 2.0*x2 + p_l1*p_l1*x1 + t12
-    del p_l1, x1
+    del x1
     t15 = t12 + x2
     del x2
     Minv = np.empty(shape + (2, 2))
     M = np.empty(shape + (2, 2))
     h = np.empty(shape + (2,))
-    qdd = np.empty(shape + (2,))
+    dtau_dq = np.empty(shape + (2, 2))
+    dtau_dqd = np.empty(shape + (2, 2))
     M[..., 0, 0] = t14
     M[..., 0, 1] = t15
     M[..., 1, 0] = M[..., 0, 1]
@@ -441,16 +435,33 @@ def forward_dynamics_derivatives(q, qd, tau, params=None):
     v0_0 = w1_0*w1_0*r1 + r0
     v0_1 = r1*w1_0
     v1_1 = r1
+    qdd_1 = r0*z0 - l1_0*x_1
+    s12 = np.sin(q1 + q2)
+    x0_1 = p_g*p_l1*s1
+    x2_1 = p_g*s12*x0
+    x3 = p_l1*x0
+    x4 = s2*x3
+    x7 = 2.0*x4
+    x5 = x4*x_1
+    x6 = c2*x3
+    x8 = qd2*x7
+    x9 = qd1*x7
+    x10 = qd1*qd2*x6 + x5
     singular = ~(d0 > 0) | ~(d1 > 0)
-    qdd[..., 0] = x_1
-    qdd[..., 1] = r0*z0 - l1_0*x_1
     Minv[..., 0, 0] = v1_1
     Minv[..., 0, 1] = v0_1
     Minv[..., 1, 0] = v0_1
     Minv[..., 1, 1] = v0_0
+    dtau_dq[..., 0, 0] = -x2_1 - p_m1*x0_1 - p_m2*x0_1
+    dtau_dq[..., 0, 1] = -x2_1 - 2.0*x10 - qd2*qd2*x6 - qdd_1*x4
+    dtau_dq[..., 1, 0] = -x2_1
+    dtau_dq[..., 1, 1] = -x2_1 - x5 + p_l1*p_l2*p_m2*qd1*qd1*c2
+    dtau_dqd[..., 0, 0] = -x8
+    dtau_dqd[..., 0, 1] = -x8 - x9
+    dtau_dqd[..., 1, 0] = x9
+    dtau_dqd[..., 1, 1] = 0.0
     diverged = np.broadcast_to(diverged, shape)
     singular = np.broadcast_to(singular, shape) & ~diverged
-    dtau_dq, dtau_dqd = inverse_dynamics_derivatives(q, qd, qdd, params)  # at qdd = FD(q, qd, tau)
     dqdd_dq = -(Minv @ dtau_dq)
     dqdd_dqd = -(Minv @ dtau_dqd)
     finite = np.isfinite(dqdd_dq).all((-2, -1)) & np.isfinite(dqdd_dqd).all((-2, -1)) & np.isfinite(Minv).all((-2, -1))

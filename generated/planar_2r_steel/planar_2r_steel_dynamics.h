@@ -25,7 +25,7 @@
  *   planar_2r_steel_inverse_dynamics_derivatives (6.45)-(6.53), (6.114) differentiated
  *                                        16 mul, 10 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_steel_forward_dynamics_derivatives (6.115) differentiated
- *                                        53 mul, 39 add, 2 div, calls: cos 4, sin 4
+ *                                        51 mul, 38 add, 2 div, calls: cos 2, sin 2
  *   planar_2r_steel_inverse_dynamics_wrench (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        16 mul, 15 add, 0 div, calls: cos 2, sin 2
  *   planar_2r_steel_mass_matrix          (6.59)-(6.60)
@@ -778,14 +778,13 @@ planar_2r_steel_inverse_dynamics_derivatives(q + s * 2, qd + s * 2, qdd + s * 2,
 }
 
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
- * (6.115) differentiated; 53 mul, 39 add, 2 div, calls: cos 4, sin 4.
+ * (6.115) differentiated; 51 mul, 38 add, 2 div, calls: cos 2, sin 2.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int planar_2r_steel_forward_dynamics_derivatives(const planar_2r_steel_real q[2], const planar_2r_steel_real qd[2], const planar_2r_steel_real tau[2], const planar_2r_steel_params *p, planar_2r_steel_real dqdd_dq[4], planar_2r_steel_real dqdd_dqd[4], planar_2r_steel_real Minv[4])
 {
     planar_2r_steel_real M[4];
     planar_2r_steel_real h[2];
-    planar_2r_steel_real qdd[2];
     planar_2r_steel_real dtau_dq[4];
     planar_2r_steel_real dtau_dqd[4];
     planar_2r_steel_real sn_[2], cs_[2];
@@ -838,6 +837,14 @@ static inline int planar_2r_steel_forward_dynamics_derivatives(const planar_2r_s
         const planar_2r_steel_real v0_0 = w1_0*w1_0*r1 + r0;
         const planar_2r_steel_real v0_1 = r1*w1_0;
         const planar_2r_steel_real v1_1 = r1;
+        const planar_2r_steel_real qdd_1 = r0*z0 - l1_0*x_1;
+        const planar_2r_steel_real x3 = planar_2r_steel_R(2.439375)*c2;
+        const planar_2r_steel_real x2 = planar_2r_steel_R(2.439375)*s2;
+        const planar_2r_steel_real x7 = planar_2r_steel_R(4.87875)*s2;
+        const planar_2r_steel_real x4 = t0*x3 + t1*x2;
+        const planar_2r_steel_real x6 = (-qd[0]*qd[0] + t0)*x3 + (t1 + x_1)*x2;
+        const planar_2r_steel_real x8 = qd[0]*x7;
+        const planar_2r_steel_real x9 = -t3*x7;
         if (!((d0 > 0) & (d1 > 0))) {  /* M not positive definite */
             int i;
             for (i = 0; i < 4; ++i)
@@ -848,15 +855,20 @@ static inline int planar_2r_steel_forward_dynamics_derivatives(const planar_2r_s
                 Minv[i] = planar_2r_steel_nan_();
             return 1;
         }
-        qdd[0] = x_1;
-        qdd[1] = r0*z0 - l1_0*x_1;
         Minv[0] = v1_1;
         Minv[1] = v0_1;
         Minv[2] = v0_1;
         Minv[3] = v0_0;
-        {  /* d tau/d x at qdd = FD(q, qd, tau), then d qdd/d x = -M^-1 d tau/d x */
+        dtau_dq[0] = -x4 - planar_2r_steel_R(19.515)*t0;
+        dtau_dq[1] = -x6 - t3*t3*x3 - (qdd_1 + x_1)*x2;
+        dtau_dq[2] = -x4;
+        dtau_dq[3] = -x6;
+        dtau_dqd[0] = x8 + x9;
+        dtau_dqd[1] = x9;
+        dtau_dqd[2] = x8;
+        dtau_dqd[3] = planar_2r_steel_R(0.0);
+        {  /* d qdd/d x = -M^-1 d tau/d x, d tau/d x at qdd = FD(q, qd, tau) (the solve's) */
             int i, j, k;
-            planar_2r_steel_inverse_dynamics_derivatives(q, qd, qdd, p, dtau_dq, dtau_dqd);
             for (i = 0; i < 2; ++i)
                 for (j = 0; j < 2; ++j) {
                     planar_2r_steel_real sq = 0, sqd = 0;
@@ -890,10 +902,12 @@ static inline int planar_2r_steel_forward_dynamics_derivatives_block_(const plan
     planar_2r_steel_real qS_[2][PLANAR_2R_STEEL_BATCH_LANES];
     planar_2r_steel_real qdS_[2][PLANAR_2R_STEEL_BATCH_LANES];
     planar_2r_steel_real tauS_[2][PLANAR_2R_STEEL_BATCH_LANES];
-    planar_2r_steel_real qddS_[2][PLANAR_2R_STEEL_BATCH_LANES];
     planar_2r_steel_real MinvS_[4][PLANAR_2R_STEEL_BATCH_LANES];
+    planar_2r_steel_real dtau_dqS_[4][PLANAR_2R_STEEL_BATCH_LANES];
+    planar_2r_steel_real dtau_dqdS_[4][PLANAR_2R_STEEL_BATCH_LANES];
     int rangeS_[PLANAR_2R_STEEL_BATCH_LANES], okS_[PLANAR_2R_STEEL_BATCH_LANES];
-    planar_2r_steel_real qddB_[PLANAR_2R_STEEL_BATCH_LANES * 2];
+    planar_2r_steel_real dtau_dqB_[PLANAR_2R_STEEL_BATCH_LANES * 4];
+    planar_2r_steel_real dtau_dqdB_[PLANAR_2R_STEEL_BATCH_LANES * 4];
     planar_2r_steel_real aS_[2][PLANAR_2R_STEEL_BATCH_LANES], snS_[2][PLANAR_2R_STEEL_BATCH_LANES], csS_[2][PLANAR_2R_STEEL_BATCH_LANES];
     for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
         for (i = 0; i < 2; ++i)
@@ -922,8 +936,9 @@ static inline int planar_2r_steel_forward_dynamics_derivatives_block_(const plan
         const planar_2r_steel_real tau[2] = { tauS_[0][l], tauS_[1][l] };
         const planar_2r_steel_real sn_[2] = { snS_[0][l], snS_[1][l] };
         const planar_2r_steel_real cs_[2] = { csS_[0][l], csS_[1][l] };
-        planar_2r_steel_real qdd[2];
         planar_2r_steel_real Minv[4];
+        planar_2r_steel_real dtau_dq[4];
+        planar_2r_steel_real dtau_dqd[4];
         planar_2r_steel_real M[4];
         planar_2r_steel_real h[2];
         (void)q;
@@ -962,37 +977,57 @@ static inline int planar_2r_steel_forward_dynamics_derivatives_block_(const plan
             const planar_2r_steel_real v0_0 = w1_0*w1_0*r1 + r0;
             const planar_2r_steel_real v0_1 = r1*w1_0;
             const planar_2r_steel_real v1_1 = r1;
+            const planar_2r_steel_real qdd_1 = r0*z0 - l1_0*x_1;
+            const planar_2r_steel_real x3 = planar_2r_steel_R(2.439375)*c2;
+            const planar_2r_steel_real x2 = planar_2r_steel_R(2.439375)*s2;
+            const planar_2r_steel_real x7 = planar_2r_steel_R(4.87875)*s2;
+            const planar_2r_steel_real x4 = t0*x3 + t1*x2;
+            const planar_2r_steel_real x6 = (-qd[0]*qd[0] + t0)*x3 + (t1 + x_1)*x2;
+            const planar_2r_steel_real x8 = qd[0]*x7;
+            const planar_2r_steel_real x9 = -t3*x7;
             okS_[l] = (d0 > 0) & (d1 > 0);
-            qdd[0] = x_1;
-            qdd[1] = r0*z0 - l1_0*x_1;
             Minv[0] = v1_1;
             Minv[1] = v0_1;
             Minv[2] = v0_1;
             Minv[3] = v0_0;
+            dtau_dq[0] = -x4 - planar_2r_steel_R(19.515)*t0;
+            dtau_dq[1] = -x6 - t3*t3*x3 - (qdd_1 + x_1)*x2;
+            dtau_dq[2] = -x4;
+            dtau_dq[3] = -x6;
+            dtau_dqd[0] = x8 + x9;
+            dtau_dqd[1] = x9;
+            dtau_dqd[2] = x8;
+            dtau_dqd[3] = planar_2r_steel_R(0.0);
         }
-        qddS_[0][l] = qdd[0];
-        qddS_[1][l] = qdd[1];
         MinvS_[0][l] = Minv[0];
         MinvS_[1][l] = Minv[1];
         MinvS_[2][l] = Minv[2];
         MinvS_[3][l] = Minv[3];
+        dtau_dqS_[0][l] = dtau_dq[0];
+        dtau_dqS_[1][l] = dtau_dq[1];
+        dtau_dqS_[2][l] = dtau_dq[2];
+        dtau_dqS_[3][l] = dtau_dq[3];
+        dtau_dqdS_[0][l] = dtau_dqd[0];
+        dtau_dqdS_[1][l] = dtau_dqd[1];
+        dtau_dqdS_[2][l] = dtau_dqd[2];
+        dtau_dqdS_[3][l] = dtau_dqd[3];
     }
     for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
     for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
-        for (i = 0; i < 2; ++i)
-            qddB_[l * 2 + i] = qddS_[i][l];
-    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
         for (i = 0; i < 4; ++i)
             MinvB_[l * 4 + i] = MinvS_[i][l];
-    {  /* d tau/d x at qdd = FD(q, qd, tau) for the block, then d qdd/d x = -M^-1 d tau/d x state by state */
-        planar_2r_steel_real dtau_dq[PLANAR_2R_STEEL_BATCH_LANES * 4], dtau_dqd[PLANAR_2R_STEEL_BATCH_LANES * 4];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 4; ++i)
+            dtau_dqB_[l * 4 + i] = dtau_dqS_[i][l];
+    for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l)
+        for (i = 0; i < 4; ++i)
+            dtau_dqdB_[l * 4 + i] = dtau_dqdS_[i][l];
+    {  /* d qdd/d x = -M^-1 d tau/d x state by state */
         int j, k;
-        if (planar_2r_steel_inverse_dynamics_derivatives_block_(qB_, qdB_, qddB_, p, dtau_dq, dtau_dqd, statusB_))
-            return 1;
         for (l = 0; l < PLANAR_2R_STEEL_BATCH_LANES; ++l) {
-            const planar_2r_steel_real *Minv = MinvB_ + l * 4, *gq = dtau_dq + l * 4, *gqd = dtau_dqd + l * 4;
+            const planar_2r_steel_real *Minv = MinvB_ + l * 4, *gq = dtau_dqB_ + l * 4, *gqd = dtau_dqdB_ + l * 4;
             planar_2r_steel_real *oq = dqdd_dqB_ + l * 4, *oqd = dqdd_dqdB_ + l * 4;
             for (i = 0; i < 2; ++i)
                 for (j = 0; j < 2; ++j) {

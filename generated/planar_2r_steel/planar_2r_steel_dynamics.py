@@ -28,7 +28,7 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   inverse_dynamics_derivatives         (6.45)-(6.53), (6.114) differentiated
                                        16 mul, 10 add, 0 div, calls: cos 2, sin 2
   forward_dynamics_derivatives         (6.115) differentiated
-                                       53 mul, 39 add, 2 div, calls: cos 4, sin 4
+                                       51 mul, 38 add, 2 div, calls: cos 2, sin 2
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        16 mul, 15 add, 0 div, calls: cos 2, sin 2
   mass_matrix                          (6.59)-(6.60)
@@ -319,7 +319,7 @@ def inverse_dynamics_derivatives(q, qd, qdd, params=None):
 def forward_dynamics_derivatives(q, qd, tau, params=None):
     """Partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
 
-    (6.115) differentiated; 53 mul, 39 add, 2 div, calls: cos 4, sin 4.
+    (6.115) differentiated; 51 mul, 38 add, 2 div, calls: cos 2, sin 2.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -344,24 +344,23 @@ def forward_dynamics_derivatives(q, qd, tau, params=None):
     del c1, p_g
     t2 = qd1*qd1
     t3 = qd1 + qd2
-    del qd1, qd2
+    del qd2
     t4 = t3*t3
-    del t3
     t5 = c2*t1 - (-t2 + t0)*s2
-    del t0, t2
+    del t2
     x0 = 2.439375*t5
     del t5
     t6 = -2.439375*s2*t4
-    del s2, t4
+    del t4
     t7 = 19.515*t1 + t6 + x0
-    del t1, t6
+    del t6
     t8 = 17.0817234375 + 4.87875*c2
     t9 = 0.8151578125 + 2.439375*c2
-    del c2
     Minv = np.empty(shape + (2, 2))
     M = np.empty(shape + (2, 2))
     h = np.empty(shape + (2,))
-    qdd = np.empty(shape + (2,))
+    dtau_dq = np.empty(shape + (2, 2))
+    dtau_dqd = np.empty(shape + (2, 2))
     M[..., 0, 0] = t8
     M[..., 0, 1] = t9
     M[..., 1, 0] = M[..., 0, 1]
@@ -381,16 +380,29 @@ def forward_dynamics_derivatives(q, qd, tau, params=None):
     v0_0 = w1_0*w1_0*r1 + r0
     v0_1 = r1*w1_0
     v1_1 = r1
+    qdd_1 = r0*z0 - l1_0*x_1
+    x3 = 2.439375*c2
+    x2 = 2.439375*s2
+    x7 = 4.87875*s2
+    x4 = t0*x3 + t1*x2
+    x6 = (-qd1*qd1 + t0)*x3 + (t1 + x_1)*x2
+    x8 = qd1*x7
+    x9 = -t3*x7
     singular = ~(d0 > 0) | ~(d1 > 0)
-    qdd[..., 0] = x_1
-    qdd[..., 1] = r0*z0 - l1_0*x_1
     Minv[..., 0, 0] = v1_1
     Minv[..., 0, 1] = v0_1
     Minv[..., 1, 0] = v0_1
     Minv[..., 1, 1] = v0_0
+    dtau_dq[..., 0, 0] = -x4 - 19.515*t0
+    dtau_dq[..., 0, 1] = -x6 - t3*t3*x3 - (qdd_1 + x_1)*x2
+    dtau_dq[..., 1, 0] = -x4
+    dtau_dq[..., 1, 1] = -x6
+    dtau_dqd[..., 0, 0] = x8 + x9
+    dtau_dqd[..., 0, 1] = x9
+    dtau_dqd[..., 1, 0] = x8
+    dtau_dqd[..., 1, 1] = 0.0
     diverged = np.broadcast_to(diverged, shape)
     singular = np.broadcast_to(singular, shape) & ~diverged
-    dtau_dq, dtau_dqd = inverse_dynamics_derivatives(q, qd, qdd, params)  # at qdd = FD(q, qd, tau)
     dqdd_dq = -(Minv @ dtau_dq)
     dqdd_dqd = -(Minv @ dtau_dqd)
     finite = np.isfinite(dqdd_dq).all((-2, -1)) & np.isfinite(dqdd_dqd).all((-2, -1)) & np.isfinite(Minv).all((-2, -1))

@@ -23,7 +23,7 @@
  *   planar_3r_inverse_dynamics_derivatives (6.45)-(6.53), (6.114) differentiated
  *                                        16 mul, 9 add, 0 div, calls: cos 1, sin 3
  *   planar_3r_forward_dynamics_derivatives (6.115) differentiated
- *                                        110 mul, 88 add, 3 div, calls: cos 4, sin 4
+ *                                        107 mul, 86 add, 3 div, calls: cos 3, sin 3
  *   planar_3r_inverse_dynamics_wrench    (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        25 mul, 20 add, 0 div, calls: cos 3, sin 3
  *   planar_3r_mass_matrix                (6.59)-(6.60)
@@ -779,14 +779,13 @@ planar_3r_inverse_dynamics_derivatives(q + s * 3, qd + s * 3, qdd + s * 3, dtau_
 }
 
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
- * (6.115) differentiated; 110 mul, 88 add, 3 div, calls: cos 4, sin 4.
+ * (6.115) differentiated; 107 mul, 86 add, 3 div, calls: cos 3, sin 3.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int planar_3r_forward_dynamics_derivatives(const planar_3r_real q[3], const planar_3r_real qd[3], const planar_3r_real tau[3], planar_3r_real dqdd_dq[9], planar_3r_real dqdd_dqd[9], planar_3r_real Minv[9])
 {
     planar_3r_real M[9];
     planar_3r_real h[3];
-    planar_3r_real qdd[3];
     planar_3r_real dtau_dq[9];
     planar_3r_real dtau_dqd[9];
     planar_3r_real sn_[1], cs_[1];
@@ -842,7 +841,6 @@ static inline int planar_3r_forward_dynamics_derivatives(const planar_3r_real q[
         const planar_3r_real z2 = -l2_1*z1 + z2_s1;
         const planar_3r_real x_2 = r2*z2;
         const planar_3r_real x_1 = r1*z1 - l2_1*x_2;
-        const planar_3r_real x_0_s1 = r0*z0 - l2_0*x_2;
         const planar_3r_real w1_0 = -l1_0;
         const planar_3r_real w2_0 = -l2_0 - l2_1*w1_0;
         const planar_3r_real w2_1 = -l2_1;
@@ -852,6 +850,16 @@ static inline int planar_3r_forward_dynamics_derivatives(const planar_3r_real q[
         const planar_3r_real v1_1 = w2_1*w2_1*r2 + r1;
         const planar_3r_real v1_2 = r2*w2_1;
         const planar_3r_real v2_2 = r2;
+        const planar_3r_real s1 = planar_3r_sin(q[0]);
+        const planar_3r_real x2 = planar_3r_R(1.65)*s2;
+        const planar_3r_real s12 = planar_3r_sin(q[0] + q[1]);
+        const planar_3r_real x0_1 = planar_3r_R(16.17)*s12;
+        const planar_3r_real x1_1 = s2*x_2;
+        const planar_3r_real x3 = qd[1]*x2;
+        const planar_3r_real x4 = qd[0]*x2;
+        const planar_3r_real x5 = qd[1]*qd[1]*c2 + s2*x_1;
+        const planar_3r_real x6 = qd[0]*qd[1]*c2 + x1_1;
+        const planar_3r_real x7 = -x1_1 + qd[0]*qd[0]*c2;
         if (!((d0 > 0) & (d1 > 0) & (d2 > 0))) {  /* M not positive definite */
             int i;
             for (i = 0; i < 9; ++i)
@@ -862,9 +870,6 @@ static inline int planar_3r_forward_dynamics_derivatives(const planar_3r_real q[
                 Minv[i] = planar_3r_nan_();
             return 1;
         }
-        qdd[0] = x_2;
-        qdd[1] = x_1;
-        qdd[2] = -l1_0*x_1 + x_0_s1;
         Minv[0] = v2_2;
         Minv[1] = v1_2;
         Minv[2] = v0_2;
@@ -874,9 +879,26 @@ static inline int planar_3r_forward_dynamics_derivatives(const planar_3r_real q[
         Minv[6] = v0_2;
         Minv[7] = v0_1;
         Minv[8] = v0_0;
-        {  /* d tau/d x at qdd = FD(q, qd, tau), then d qdd/d x = -M^-1 d tau/d x */
+        dtau_dq[0] = -x0_1 - planar_3r_R(38.71)*s1;
+        dtau_dq[1] = -x0_1 - planar_3r_R(1.65)*x6 - planar_3r_R(0.825)*x5;
+        dtau_dq[2] = planar_3r_R(0.0);
+        dtau_dq[3] = -x0_1;
+        dtau_dq[4] = -x0_1 + planar_3r_R(0.825)*x7;
+        dtau_dq[5] = planar_3r_R(0.0);
+        dtau_dq[6] = planar_3r_R(0.0);
+        dtau_dq[7] = planar_3r_R(0.0);
+        dtau_dq[8] = planar_3r_R(0.0);
+        dtau_dqd[0] = -x3;
+        dtau_dqd[1] = -x3 - x4;
+        dtau_dqd[2] = planar_3r_R(0.0);
+        dtau_dqd[3] = x4;
+        dtau_dqd[4] = planar_3r_R(0.0);
+        dtau_dqd[5] = planar_3r_R(0.0);
+        dtau_dqd[6] = planar_3r_R(0.0);
+        dtau_dqd[7] = planar_3r_R(0.0);
+        dtau_dqd[8] = planar_3r_R(0.0);
+        {  /* d qdd/d x = -M^-1 d tau/d x, d tau/d x at qdd = FD(q, qd, tau) (the solve's) */
             int i, j, k;
-            planar_3r_inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd);
             for (i = 0; i < 3; ++i)
                 for (j = 0; j < 3; ++j) {
                     planar_3r_real sq = 0, sqd = 0;
@@ -910,10 +932,12 @@ static inline int planar_3r_forward_dynamics_derivatives_block_(const planar_3r_
     planar_3r_real qS_[3][PLANAR_3R_BATCH_LANES];
     planar_3r_real qdS_[3][PLANAR_3R_BATCH_LANES];
     planar_3r_real tauS_[3][PLANAR_3R_BATCH_LANES];
-    planar_3r_real qddS_[3][PLANAR_3R_BATCH_LANES];
     planar_3r_real MinvS_[9][PLANAR_3R_BATCH_LANES];
+    planar_3r_real dtau_dqS_[9][PLANAR_3R_BATCH_LANES];
+    planar_3r_real dtau_dqdS_[9][PLANAR_3R_BATCH_LANES];
     int rangeS_[PLANAR_3R_BATCH_LANES], okS_[PLANAR_3R_BATCH_LANES];
-    planar_3r_real qddB_[PLANAR_3R_BATCH_LANES * 3];
+    planar_3r_real dtau_dqB_[PLANAR_3R_BATCH_LANES * 9];
+    planar_3r_real dtau_dqdB_[PLANAR_3R_BATCH_LANES * 9];
     planar_3r_real aS_[1][PLANAR_3R_BATCH_LANES], snS_[1][PLANAR_3R_BATCH_LANES], csS_[1][PLANAR_3R_BATCH_LANES];
     for (l = 0; l < PLANAR_3R_BATCH_LANES; ++l)
         for (i = 0; i < 3; ++i)
@@ -941,8 +965,9 @@ static inline int planar_3r_forward_dynamics_derivatives_block_(const planar_3r_
         const planar_3r_real tau[3] = { tauS_[0][l], tauS_[1][l], tauS_[2][l] };
         const planar_3r_real sn_[1] = { snS_[0][l] };
         const planar_3r_real cs_[1] = { csS_[0][l] };
-        planar_3r_real qdd[3];
         planar_3r_real Minv[9];
+        planar_3r_real dtau_dq[9];
+        planar_3r_real dtau_dqd[9];
         planar_3r_real M[9];
         planar_3r_real h[3];
         const planar_3r_real c1 = planar_3r_cos(q[0]);
@@ -983,7 +1008,6 @@ static inline int planar_3r_forward_dynamics_derivatives_block_(const planar_3r_
             const planar_3r_real z2 = -l2_1*z1 + z2_s1;
             const planar_3r_real x_2 = r2*z2;
             const planar_3r_real x_1 = r1*z1 - l2_1*x_2;
-            const planar_3r_real x_0_s1 = r0*z0 - l2_0*x_2;
             const planar_3r_real w1_0 = -l1_0;
             const planar_3r_real w2_0 = -l2_0 - l2_1*w1_0;
             const planar_3r_real w2_1 = -l2_1;
@@ -993,10 +1017,17 @@ static inline int planar_3r_forward_dynamics_derivatives_block_(const planar_3r_
             const planar_3r_real v1_1 = w2_1*w2_1*r2 + r1;
             const planar_3r_real v1_2 = r2*w2_1;
             const planar_3r_real v2_2 = r2;
+            const planar_3r_real s1 = planar_3r_sin(q[0]);
+            const planar_3r_real x2 = planar_3r_R(1.65)*s2;
+            const planar_3r_real s12 = planar_3r_sin(q[0] + q[1]);
+            const planar_3r_real x0_1 = planar_3r_R(16.17)*s12;
+            const planar_3r_real x1_1 = s2*x_2;
+            const planar_3r_real x3 = qd[1]*x2;
+            const planar_3r_real x4 = qd[0]*x2;
+            const planar_3r_real x5 = qd[1]*qd[1]*c2 + s2*x_1;
+            const planar_3r_real x6 = qd[0]*qd[1]*c2 + x1_1;
+            const planar_3r_real x7 = -x1_1 + qd[0]*qd[0]*c2;
             okS_[l] = (d0 > 0) & (d1 > 0) & (d2 > 0);
-            qdd[0] = x_2;
-            qdd[1] = x_1;
-            qdd[2] = -l1_0*x_1 + x_0_s1;
             Minv[0] = v2_2;
             Minv[1] = v1_2;
             Minv[2] = v0_2;
@@ -1006,10 +1037,25 @@ static inline int planar_3r_forward_dynamics_derivatives_block_(const planar_3r_
             Minv[6] = v0_2;
             Minv[7] = v0_1;
             Minv[8] = v0_0;
+            dtau_dq[0] = -x0_1 - planar_3r_R(38.71)*s1;
+            dtau_dq[1] = -x0_1 - planar_3r_R(1.65)*x6 - planar_3r_R(0.825)*x5;
+            dtau_dq[2] = planar_3r_R(0.0);
+            dtau_dq[3] = -x0_1;
+            dtau_dq[4] = -x0_1 + planar_3r_R(0.825)*x7;
+            dtau_dq[5] = planar_3r_R(0.0);
+            dtau_dq[6] = planar_3r_R(0.0);
+            dtau_dq[7] = planar_3r_R(0.0);
+            dtau_dq[8] = planar_3r_R(0.0);
+            dtau_dqd[0] = -x3;
+            dtau_dqd[1] = -x3 - x4;
+            dtau_dqd[2] = planar_3r_R(0.0);
+            dtau_dqd[3] = x4;
+            dtau_dqd[4] = planar_3r_R(0.0);
+            dtau_dqd[5] = planar_3r_R(0.0);
+            dtau_dqd[6] = planar_3r_R(0.0);
+            dtau_dqd[7] = planar_3r_R(0.0);
+            dtau_dqd[8] = planar_3r_R(0.0);
         }
-        qddS_[0][l] = qdd[0];
-        qddS_[1][l] = qdd[1];
-        qddS_[2][l] = qdd[2];
         MinvS_[0][l] = Minv[0];
         MinvS_[1][l] = Minv[1];
         MinvS_[2][l] = Minv[2];
@@ -1019,23 +1065,41 @@ static inline int planar_3r_forward_dynamics_derivatives_block_(const planar_3r_
         MinvS_[6][l] = Minv[6];
         MinvS_[7][l] = Minv[7];
         MinvS_[8][l] = Minv[8];
+        dtau_dqS_[0][l] = dtau_dq[0];
+        dtau_dqS_[1][l] = dtau_dq[1];
+        dtau_dqS_[2][l] = dtau_dq[2];
+        dtau_dqS_[3][l] = dtau_dq[3];
+        dtau_dqS_[4][l] = dtau_dq[4];
+        dtau_dqS_[5][l] = dtau_dq[5];
+        dtau_dqS_[6][l] = dtau_dq[6];
+        dtau_dqS_[7][l] = dtau_dq[7];
+        dtau_dqS_[8][l] = dtau_dq[8];
+        dtau_dqdS_[0][l] = dtau_dqd[0];
+        dtau_dqdS_[1][l] = dtau_dqd[1];
+        dtau_dqdS_[2][l] = dtau_dqd[2];
+        dtau_dqdS_[3][l] = dtau_dqd[3];
+        dtau_dqdS_[4][l] = dtau_dqd[4];
+        dtau_dqdS_[5][l] = dtau_dqd[5];
+        dtau_dqdS_[6][l] = dtau_dqd[6];
+        dtau_dqdS_[7][l] = dtau_dqd[7];
+        dtau_dqdS_[8][l] = dtau_dqd[8];
     }
     for (l = 0; l < PLANAR_3R_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
     for (l = 0; l < PLANAR_3R_BATCH_LANES; ++l)
-        for (i = 0; i < 3; ++i)
-            qddB_[l * 3 + i] = qddS_[i][l];
-    for (l = 0; l < PLANAR_3R_BATCH_LANES; ++l)
         for (i = 0; i < 9; ++i)
             MinvB_[l * 9 + i] = MinvS_[i][l];
-    {  /* d tau/d x at qdd = FD(q, qd, tau) for the block, then d qdd/d x = -M^-1 d tau/d x state by state */
-        planar_3r_real dtau_dq[PLANAR_3R_BATCH_LANES * 9], dtau_dqd[PLANAR_3R_BATCH_LANES * 9];
+    for (l = 0; l < PLANAR_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 9; ++i)
+            dtau_dqB_[l * 9 + i] = dtau_dqS_[i][l];
+    for (l = 0; l < PLANAR_3R_BATCH_LANES; ++l)
+        for (i = 0; i < 9; ++i)
+            dtau_dqdB_[l * 9 + i] = dtau_dqdS_[i][l];
+    {  /* d qdd/d x = -M^-1 d tau/d x state by state */
         int j, k;
-        if (planar_3r_inverse_dynamics_derivatives_block_(qB_, qdB_, qddB_, dtau_dq, dtau_dqd, statusB_))
-            return 1;
         for (l = 0; l < PLANAR_3R_BATCH_LANES; ++l) {
-            const planar_3r_real *Minv = MinvB_ + l * 9, *gq = dtau_dq + l * 9, *gqd = dtau_dqd + l * 9;
+            const planar_3r_real *Minv = MinvB_ + l * 9, *gq = dtau_dqB_ + l * 9, *gqd = dtau_dqdB_ + l * 9;
             planar_3r_real *oq = dqdd_dqB_ + l * 9, *oqd = dqdd_dqdB_ + l * 9;
             for (i = 0; i < 3; ++i)
                 for (j = 0; j < 3; ++j) {

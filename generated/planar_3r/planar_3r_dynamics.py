@@ -28,7 +28,7 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   inverse_dynamics_derivatives         (6.45)-(6.53), (6.114) differentiated
                                        16 mul, 9 add, 0 div, calls: cos 1, sin 3
   forward_dynamics_derivatives         (6.115) differentiated
-                                       110 mul, 88 add, 3 div, calls: cos 4, sin 4
+                                       107 mul, 86 add, 3 div, calls: cos 3, sin 3
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        25 mul, 20 add, 0 div, calls: cos 3, sin 3
   mass_matrix                          (6.59)-(6.60)
@@ -309,7 +309,7 @@ def inverse_dynamics_derivatives(q, qd, qdd, params=None):
 def forward_dynamics_derivatives(q, qd, tau, params=None):
     """Partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
 
-    (6.115) differentiated; 110 mul, 88 add, 3 div, calls: cos 4, sin 4.
+    (6.115) differentiated; 107 mul, 86 add, 3 div, calls: cos 3, sin 3.
     """
     q = _vector(q, "q", 3)
     qd = _vector(qd, "qd", 3)
@@ -325,13 +325,13 @@ def forward_dynamics_derivatives(q, qd, tau, params=None):
     s2 = np.sin(q2)
     x1 = 0.825*s2
     c12 = np.cos(q1 + q2)
-    del q1, q2
     x0 = 16.17*c12
     del c12
     Minv = np.empty(shape + (3, 3))
     M = np.empty(shape + (3, 3))
     h = np.empty(shape + (3,))
-    qdd = np.empty(shape + (3,))
+    dtau_dq = np.empty(shape + (3, 3))
+    dtau_dqd = np.empty(shape + (3, 3))
     M[..., 0, 0] = 2.9 + 1.65*c2
     M[..., 0, 1] = 0.925 + 0.825*c2
     M[..., 0, 2] = 0.1
@@ -363,7 +363,6 @@ def forward_dynamics_derivatives(q, qd, tau, params=None):
     z2 = -l2_1*z1 + z2_s1
     x_2 = r2*z2
     x_1 = r1*z1 - l2_1*x_2
-    x_0_s1 = r0*z0 - l2_0*x_2
     w1_0 = -l1_0
     w2_0 = -l2_0 - l2_1*w1_0
     w2_1 = -l2_1
@@ -373,10 +372,17 @@ def forward_dynamics_derivatives(q, qd, tau, params=None):
     v1_1 = w2_1*w2_1*r2 + r1
     v1_2 = r2*w2_1
     v2_2 = r2
+    s1 = np.sin(q1)
+    x2 = 1.65*s2
+    s12 = np.sin(q1 + q2)
+    x0_1 = 16.17*s12
+    x1_1 = s2*x_2
+    x3 = qd2*x2
+    x4 = qd1*x2
+    x5 = qd2*qd2*c2 + s2*x_1
+    x6 = qd1*qd2*c2 + x1_1
+    x7 = -x1_1 + qd1*qd1*c2
     singular = ~(d0 > 0) | ~(d1 > 0) | ~(d2 > 0)
-    qdd[..., 0] = x_2
-    qdd[..., 1] = x_1
-    qdd[..., 2] = -l1_0*x_1 + x_0_s1
     Minv[..., 0, 0] = v2_2
     Minv[..., 0, 1] = v1_2
     Minv[..., 0, 2] = v0_2
@@ -386,9 +392,26 @@ def forward_dynamics_derivatives(q, qd, tau, params=None):
     Minv[..., 2, 0] = v0_2
     Minv[..., 2, 1] = v0_1
     Minv[..., 2, 2] = v0_0
+    dtau_dq[..., 0, 0] = -x0_1 - 38.71*s1
+    dtau_dq[..., 0, 1] = -x0_1 - 1.65*x6 - 0.825*x5
+    dtau_dq[..., 0, 2] = 0.0
+    dtau_dq[..., 1, 0] = -x0_1
+    dtau_dq[..., 1, 1] = -x0_1 + 0.825*x7
+    dtau_dq[..., 1, 2] = 0.0
+    dtau_dq[..., 2, 0] = 0.0
+    dtau_dq[..., 2, 1] = 0.0
+    dtau_dq[..., 2, 2] = 0.0
+    dtau_dqd[..., 0, 0] = -x3
+    dtau_dqd[..., 0, 1] = -x3 - x4
+    dtau_dqd[..., 0, 2] = 0.0
+    dtau_dqd[..., 1, 0] = x4
+    dtau_dqd[..., 1, 1] = 0.0
+    dtau_dqd[..., 1, 2] = 0.0
+    dtau_dqd[..., 2, 0] = 0.0
+    dtau_dqd[..., 2, 1] = 0.0
+    dtau_dqd[..., 2, 2] = 0.0
     diverged = np.broadcast_to(diverged, shape)
     singular = np.broadcast_to(singular, shape) & ~diverged
-    dtau_dq, dtau_dqd = inverse_dynamics_derivatives(q, qd, qdd, params)  # at qdd = FD(q, qd, tau)
     dqdd_dq = -(Minv @ dtau_dq)
     dqdd_dqd = -(Minv @ dtau_dqd)
     finite = np.isfinite(dqdd_dq).all((-2, -1)) & np.isfinite(dqdd_dqd).all((-2, -1)) & np.isfinite(Minv).all((-2, -1))

@@ -25,7 +25,7 @@
  *   rp_arm_inverse_dynamics_derivatives  (6.45)-(6.53), (6.114) differentiated
  *                                        16 mul, 3 add, 0 div, calls: cos 1, sin 1
  *   rp_arm_forward_dynamics_derivatives  (6.115) differentiated
- *                                        56 mul, 31 add, 2 div, calls: cos 2, sin 2
+ *                                        54 mul, 30 add, 2 div, calls: cos 1, sin 1
  *   rp_arm_inverse_dynamics_wrench       (6.45)-(6.53) with f_{n+1}, n_{n+1}
  *                                        16 mul, 11 add, 0 div, calls: cos 1, sin 1
  *   rp_arm_mass_matrix                   (6.59)-(6.60)
@@ -754,14 +754,13 @@ rp_arm_inverse_dynamics_derivatives(q + s * 2, qd + s * 2, qdd + s * 2, p, dtau_
 }
 
 /* partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
- * (6.115) differentiated; 56 mul, 31 add, 2 div, calls: cos 2, sin 2.
+ * (6.115) differentiated; 54 mul, 30 add, 2 div, calls: cos 1, sin 1.
  * Returns 0, or 1 when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN.
  */
 static inline int rp_arm_forward_dynamics_derivatives(const rp_arm_real q[2], const rp_arm_real qd[2], const rp_arm_real tau[2], const rp_arm_params *p, rp_arm_real dqdd_dq[4], rp_arm_real dqdd_dqd[4], rp_arm_real Minv[4])
 {
     rp_arm_real M[4];
     rp_arm_real h[2];
-    rp_arm_real qdd[2];
     rp_arm_real dtau_dq[4];
     rp_arm_real dtau_dqd[4];
     rp_arm_real sn_[1], cs_[1];
@@ -811,6 +810,11 @@ static inline int rp_arm_forward_dynamics_derivatives(const rp_arm_real q[2], co
         const rp_arm_real v0_0 = w1_0*w1_0*r1 + r0;
         const rp_arm_real v0_1 = r1*w1_0;
         const rp_arm_real v1_1 = r1;
+        const rp_arm_real x2 = rp_arm_R(2.0)*p->m2;
+        const rp_arm_real x0 = p->g*p->m2;
+        const rp_arm_real x1 = c1*x0;
+        const rp_arm_real x3 = q[1]*x2;
+        const rp_arm_real x4 = qd[0]*x3;
         if (!((d0 > 0) & (d1 > 0))) {  /* M not positive definite */
             int i;
             for (i = 0; i < 4; ++i)
@@ -821,15 +825,20 @@ static inline int rp_arm_forward_dynamics_derivatives(const rp_arm_real q[2], co
                 Minv[i] = rp_arm_nan_();
             return 1;
         }
-        qdd[0] = x_1;
-        qdd[1] = r0*z0 - l1_0*x_1;
         Minv[0] = v1_1;
         Minv[1] = v0_1;
         Minv[2] = v0_1;
         Minv[3] = v0_0;
-        {  /* d tau/d x at qdd = FD(q, qd, tau), then d qdd/d x = -M^-1 d tau/d x */
+        dtau_dq[0] = -q[1]*s1*x0 - p->g*p->l1*p->m1*s1;
+        dtau_dq[1] = x3*x_1 + qd[0]*qd[1]*x2 + x1;
+        dtau_dq[2] = x1;
+        dtau_dq[3] = -p->m2*qd[0]*qd[0];
+        dtau_dqd[0] = qd[1]*x3;
+        dtau_dqd[1] = x4;
+        dtau_dqd[2] = -x4;
+        dtau_dqd[3] = rp_arm_R(0.0);
+        {  /* d qdd/d x = -M^-1 d tau/d x, d tau/d x at qdd = FD(q, qd, tau) (the solve's) */
             int i, j, k;
-            rp_arm_inverse_dynamics_derivatives(q, qd, qdd, p, dtau_dq, dtau_dqd);
             for (i = 0; i < 2; ++i)
                 for (j = 0; j < 2; ++j) {
                     rp_arm_real sq = 0, sqd = 0;
@@ -863,10 +872,12 @@ static inline int rp_arm_forward_dynamics_derivatives_block_(const rp_arm_real *
     rp_arm_real qS_[2][RP_ARM_BATCH_LANES];
     rp_arm_real qdS_[2][RP_ARM_BATCH_LANES];
     rp_arm_real tauS_[2][RP_ARM_BATCH_LANES];
-    rp_arm_real qddS_[2][RP_ARM_BATCH_LANES];
     rp_arm_real MinvS_[4][RP_ARM_BATCH_LANES];
+    rp_arm_real dtau_dqS_[4][RP_ARM_BATCH_LANES];
+    rp_arm_real dtau_dqdS_[4][RP_ARM_BATCH_LANES];
     int rangeS_[RP_ARM_BATCH_LANES], okS_[RP_ARM_BATCH_LANES];
-    rp_arm_real qddB_[RP_ARM_BATCH_LANES * 2];
+    rp_arm_real dtau_dqB_[RP_ARM_BATCH_LANES * 4];
+    rp_arm_real dtau_dqdB_[RP_ARM_BATCH_LANES * 4];
     rp_arm_real aS_[1][RP_ARM_BATCH_LANES], snS_[1][RP_ARM_BATCH_LANES], csS_[1][RP_ARM_BATCH_LANES];
     for (l = 0; l < RP_ARM_BATCH_LANES; ++l)
         for (i = 0; i < 2; ++i)
@@ -894,8 +905,9 @@ static inline int rp_arm_forward_dynamics_derivatives_block_(const rp_arm_real *
         const rp_arm_real tau[2] = { tauS_[0][l], tauS_[1][l] };
         const rp_arm_real sn_[1] = { snS_[0][l] };
         const rp_arm_real cs_[1] = { csS_[0][l] };
-        rp_arm_real qdd[2];
         rp_arm_real Minv[4];
+        rp_arm_real dtau_dq[4];
+        rp_arm_real dtau_dqd[4];
         rp_arm_real M[4];
         rp_arm_real h[2];
         const rp_arm_real c1 = cs_[0];
@@ -930,37 +942,54 @@ static inline int rp_arm_forward_dynamics_derivatives_block_(const rp_arm_real *
             const rp_arm_real v0_0 = w1_0*w1_0*r1 + r0;
             const rp_arm_real v0_1 = r1*w1_0;
             const rp_arm_real v1_1 = r1;
+            const rp_arm_real x2 = rp_arm_R(2.0)*p->m2;
+            const rp_arm_real x0 = p->g*p->m2;
+            const rp_arm_real x1 = c1*x0;
+            const rp_arm_real x3 = q[1]*x2;
+            const rp_arm_real x4 = qd[0]*x3;
             okS_[l] = (d0 > 0) & (d1 > 0);
-            qdd[0] = x_1;
-            qdd[1] = r0*z0 - l1_0*x_1;
             Minv[0] = v1_1;
             Minv[1] = v0_1;
             Minv[2] = v0_1;
             Minv[3] = v0_0;
+            dtau_dq[0] = -q[1]*s1*x0 - p->g*p->l1*p->m1*s1;
+            dtau_dq[1] = x3*x_1 + qd[0]*qd[1]*x2 + x1;
+            dtau_dq[2] = x1;
+            dtau_dq[3] = -p->m2*qd[0]*qd[0];
+            dtau_dqd[0] = qd[1]*x3;
+            dtau_dqd[1] = x4;
+            dtau_dqd[2] = -x4;
+            dtau_dqd[3] = rp_arm_R(0.0);
         }
-        qddS_[0][l] = qdd[0];
-        qddS_[1][l] = qdd[1];
         MinvS_[0][l] = Minv[0];
         MinvS_[1][l] = Minv[1];
         MinvS_[2][l] = Minv[2];
         MinvS_[3][l] = Minv[3];
+        dtau_dqS_[0][l] = dtau_dq[0];
+        dtau_dqS_[1][l] = dtau_dq[1];
+        dtau_dqS_[2][l] = dtau_dq[2];
+        dtau_dqS_[3][l] = dtau_dq[3];
+        dtau_dqdS_[0][l] = dtau_dqd[0];
+        dtau_dqdS_[1][l] = dtau_dqd[1];
+        dtau_dqdS_[2][l] = dtau_dqd[2];
+        dtau_dqdS_[3][l] = dtau_dqd[3];
     }
     for (l = 0; l < RP_ARM_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
     for (l = 0; l < RP_ARM_BATCH_LANES; ++l)
-        for (i = 0; i < 2; ++i)
-            qddB_[l * 2 + i] = qddS_[i][l];
-    for (l = 0; l < RP_ARM_BATCH_LANES; ++l)
         for (i = 0; i < 4; ++i)
             MinvB_[l * 4 + i] = MinvS_[i][l];
-    {  /* d tau/d x at qdd = FD(q, qd, tau) for the block, then d qdd/d x = -M^-1 d tau/d x state by state */
-        rp_arm_real dtau_dq[RP_ARM_BATCH_LANES * 4], dtau_dqd[RP_ARM_BATCH_LANES * 4];
+    for (l = 0; l < RP_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 4; ++i)
+            dtau_dqB_[l * 4 + i] = dtau_dqS_[i][l];
+    for (l = 0; l < RP_ARM_BATCH_LANES; ++l)
+        for (i = 0; i < 4; ++i)
+            dtau_dqdB_[l * 4 + i] = dtau_dqdS_[i][l];
+    {  /* d qdd/d x = -M^-1 d tau/d x state by state */
         int j, k;
-        if (rp_arm_inverse_dynamics_derivatives_block_(qB_, qdB_, qddB_, p, dtau_dq, dtau_dqd, statusB_))
-            return 1;
         for (l = 0; l < RP_ARM_BATCH_LANES; ++l) {
-            const rp_arm_real *Minv = MinvB_ + l * 4, *gq = dtau_dq + l * 4, *gqd = dtau_dqd + l * 4;
+            const rp_arm_real *Minv = MinvB_ + l * 4, *gq = dtau_dqB_ + l * 4, *gqd = dtau_dqdB_ + l * 4;
             rp_arm_real *oq = dqdd_dqB_ + l * 4, *oqd = dqdd_dqdB_ + l * 4;
             for (i = 0; i < 2; ++i)
                 for (j = 0; j < 2; ++j) {

@@ -28,7 +28,7 @@ Functions (equations of Craig, Introduction to Robotics, ch. 6) and operation co
   inverse_dynamics_derivatives         (6.45)-(6.53), (6.114) differentiated
                                        16 mul, 3 add, 0 div, calls: cos 1, sin 1
   forward_dynamics_derivatives         (6.115) differentiated
-                                       56 mul, 31 add, 2 div, calls: cos 2, sin 2
+                                       54 mul, 30 add, 2 div, calls: cos 1, sin 1
   inverse_dynamics_wrench              (6.45)-(6.53) with f_{n+1}, n_{n+1}
                                        16 mul, 11 add, 0 div, calls: cos 1, sin 1
   mass_matrix                          (6.59)-(6.60)
@@ -300,7 +300,7 @@ def inverse_dynamics_derivatives(q, qd, qdd, params=None):
 def forward_dynamics_derivatives(q, qd, tau, params=None):
     """Partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd (n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau.
 
-    (6.115) differentiated; 56 mul, 31 add, 2 div, calls: cos 2, sin 2.
+    (6.115) differentiated; 54 mul, 30 add, 2 div, calls: cos 1, sin 1.
     """
     q = _vector(q, "q", 2)
     qd = _vector(qd, "qd", 2)
@@ -322,12 +322,9 @@ def forward_dynamics_derivatives(q, qd, tau, params=None):
     s1 = np.sin(q1)
     del q1
     t0 = -p_g*c1
-    del c1
     t1 = p_g*s1
-    del p_g, s1
     t2 = qd1*qd1
     t3 = -2.0*qd1*qd2 + t0
-    del qd1, qd2
     t4 = -q2*t2 + t1
     del t1, t2
     t5 = -p_l1*p_m1*t0
@@ -339,11 +336,12 @@ def forward_dynamics_derivatives(q, qd, tau, params=None):
     t8 = -q2*t6 + t5
     del t5, t6
     t9 = p_Izz1 + p_Izz2 + p_m1*p_l1*p_l1 + p_m2*q2*q2
-    del p_Izz1, p_Izz2, p_l1, p_m1, q2
+    del p_Izz1, p_Izz2
     Minv = np.empty(shape + (2, 2))
     M = np.empty(shape + (2, 2))
     h = np.empty(shape + (2,))
-    qdd = np.empty(shape + (2,))
+    dtau_dq = np.empty(shape + (2, 2))
+    dtau_dqd = np.empty(shape + (2, 2))
     M[..., 0, 0] = t9
     M[..., 0, 1] = 0.0
     M[..., 1, 0] = M[..., 0, 1]
@@ -363,16 +361,26 @@ def forward_dynamics_derivatives(q, qd, tau, params=None):
     v0_0 = w1_0*w1_0*r1 + r0
     v0_1 = r1*w1_0
     v1_1 = r1
+    x2 = 2.0*p_m2
+    x0 = p_g*p_m2
+    x1 = c1*x0
+    x3 = q2*x2
+    x4 = qd1*x3
     singular = ~(d0 > 0) | ~(d1 > 0)
-    qdd[..., 0] = x_1
-    qdd[..., 1] = r0*z0 - l1_0*x_1
     Minv[..., 0, 0] = v1_1
     Minv[..., 0, 1] = v0_1
     Minv[..., 1, 0] = v0_1
     Minv[..., 1, 1] = v0_0
+    dtau_dq[..., 0, 0] = -q2*s1*x0 - p_g*p_l1*p_m1*s1
+    dtau_dq[..., 0, 1] = x3*x_1 + qd1*qd2*x2 + x1
+    dtau_dq[..., 1, 0] = x1
+    dtau_dq[..., 1, 1] = -p_m2*qd1*qd1
+    dtau_dqd[..., 0, 0] = qd2*x3
+    dtau_dqd[..., 0, 1] = x4
+    dtau_dqd[..., 1, 0] = -x4
+    dtau_dqd[..., 1, 1] = 0.0
     diverged = np.broadcast_to(diverged, shape)
     singular = np.broadcast_to(singular, shape) & ~diverged
-    dtau_dq, dtau_dqd = inverse_dynamics_derivatives(q, qd, qdd, params)  # at qdd = FD(q, qd, tau)
     dqdd_dq = -(Minv @ dtau_dq)
     dqdd_dqd = -(Minv @ dtau_dqd)
     finite = np.isfinite(dqdd_dq).all((-2, -1)) & np.isfinite(dqdd_dqd).all((-2, -1)) & np.isfinite(Minv).all((-2, -1))

@@ -90,8 +90,9 @@ def names(dyn: Dynamics, spec: FunctionSpec, namer: Namer) -> dict[sp.Symbol, st
 
 
 def _solve_names(dyn: Dynamics, spec: FunctionSpec, namer: Namer) -> dict[sp.Symbol, str]:
-    """The backend's names of what ``spec.solve`` reads: entries of the arrays the first program
-    filled (and of the inputs), and its own temporaries."""
+    """The backend's names of what ``spec.solve`` reads besides what the first program reads
+    (:func:`names`): entries of the arrays the first program filled (and of the inputs), and its
+    own temporaries."""
     names = {sym: namer.element(array, i, j, matrix) for sym, (array, i, j, matrix) in solve_entries(spec).items()}
     for sym in spec.solve.locals:
         names[sym] = namer.local(sym.name)
@@ -150,7 +151,7 @@ def body(dyn: Dynamics, spec: FunctionSpec, printer: Callable[[Mapping[sp.Symbol
     stores = tuple(_stores(list(outputs.items()), arrays, spec.symmetric, pr, names_))
     if spec.solve is None:
         return Body(assignments, stores, check=check, reads=reads)
-    solve_names = _solve_names(dyn, spec, namer)
+    solve_names = {**names_, **_solve_names(dyn, spec, namer)}  # it may read the first program's locals
     sp_ = printer(solve_names)
     solve = tuple(Line(namer.local(s.name), sp_.doprint(e), _read(e, solve_names)) for s, e in spec.solve.assignments)
     solved = dict(spec.solve.outputs)
@@ -162,6 +163,7 @@ def body(dyn: Dynamics, spec: FunctionSpec, printer: Callable[[Mapping[sp.Symbol
     free = spec.solve.free_symbols
     entries = solve_entries(spec)
     reads |= {entries[x][0] for x in free if x in entries and entries[x][0] in {a.name for a in spec.inputs}}
+    reads |= reads_of(dyn, [e for _, e in spec.solve.assignments])
     return Body(assignments, stores, solve, solve_stores, check, reads, solve_check)
 
 

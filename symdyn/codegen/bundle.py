@@ -14,8 +14,8 @@ The contract, the same in every target:
   ``frame_jacobian_FL_FOOT``, ``T_tool``, ``a_tool``); any other keeps its name (M, h, G, tau, ...)
   unless two members have an output of that name, in which case each is named after its member
   (``M_mass_matrix``, ``M_dynamics_terms``);
-- members are functions without a status and without calls (forward dynamics and the functions
-  that solve with M or J, and the forward-dynamics derivatives, are not bundled).
+- members are functions without a status (forward dynamics, its derivatives and the functions
+  that solve with M or J are not bundled).
 
 The shipped default, emitted unless ``--functions`` leaves it out, is :data:`DEFAULT_BUNDLE`
 (``all_terms``): what a whole-body controller reads at every tick, M and h (``dynamics_terms``),
@@ -114,9 +114,8 @@ def bundle_problem(bundle: Bundle, known: Sequence[str], taken: Sequence[str] = 
         if m not in known:
             return f"bundle {bundle.name}: no function {m!r} for this robot"
         f = FUNCTIONS[family(m)[0]]
-        if f.status or f.calls:
-            why = "returns a status (it solves with M or J)" if f.status else "calls other functions"
-            return f"bundle {bundle.name}: {m} {why}; bundles take the straight-line functions"
+        if f.status:
+            return f"bundle {bundle.name}: {m} returns a status (it solves with M or J); bundles take the straight-line functions"
     return None
 
 
@@ -159,7 +158,7 @@ def bundle_spec(bundle: Bundle, specs: Sequence[FunctionSpec]) -> FunctionSpec:
     by_name = {s.name: s for s in specs}
     members = [by_name[m] for m in bundle.members]
     for s in members:
-        assert s.solve is None and not s.calls and s.check is None and not s.status and s.extra is None, s.name
+        assert s.solve is None and s.check is None and not s.status and s.extra is None, s.name
     names = output_names([(s.name, [a.name for a in s.outputs]) for s in members])
     order = input_order()
     inputs = {a.name: a for s in members for a in s.inputs}

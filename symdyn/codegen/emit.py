@@ -22,7 +22,7 @@ from .files import check_output_directory, ensure_directory, write_directory_ato
 from .printers import ConstantOutOfRange
 from .backends import TARGETS, backend
 from .bundle import DEFAULT_BUNDLE, Bundle, bundle_spec, bundles_problem, parse_bundle, with_default
-from .spec import FunctionSpec, function_names, function_specs, with_needs
+from .spec import FunctionSpec, function_names, function_specs
 
 __all__ = ["TARGETS", "Generated", "report", "build", "write", "prepare_output", "default_jobs"]
 
@@ -199,7 +199,7 @@ def _build(dyn: Dynamics, targets, jobs, seconds, functions=None, bundles: tuple
     if jobs > 1 and "fork" not in _start_methods():
         jobs = 1  # the workers inherit the derivation by fork; elsewhere build in this process
     contexts = None
-    wanted = None if functions is None else set(with_needs(list(functions)))  # and the functions they call
+    wanted = None if functions is None else set(functions)
     known = function_names(dyn)
     emitted = [n for n in known if wanted is None or n in wanted]
     members = {m for b in bundles for m in b.members}

@@ -21,7 +21,7 @@ import sympy as sp
 
 from ..kinematics.operational import frame_identifiers
 
-__all__ = ["Function", "FUNCTIONS", "function", "names", "closed_form", "CARTESIAN", "IDENTIFICATION", "NEEDS", "FRAME_FUNCTIONS",
+__all__ = ["Function", "FUNCTIONS", "function", "names", "closed_form", "CARTESIAN", "IDENTIFICATION", "FRAME_FUNCTIONS",
            "frame_function", "family", "NOT_FLOATING", "emitted_names", "BATCHED"]
 
 Kind = Literal["joint", "tool", "task", "frame", "identification", "floating"]
@@ -40,7 +40,7 @@ class Function:
     tree that sets ``tool``), "task" ones for robots with a task, "frame" ones once per operational
     frame (``NAME_frame_placement_FRAME``: :func:`frame_function`), "identification" ones are the
     regressor family, "floating" ones exist for robots with a floating base (the centroidal
-    quantities); calls: emitted functions it calls (emitted with it).
+    quantities).
     """
 
     name: str
@@ -52,7 +52,6 @@ class Function:
     reference: str
     kind: Kind = "joint"
     status: bool = False
-    calls: tuple[str, ...] = ()
 
     def summary_for(self, **fields: str) -> str:
         return Template(self.summary).substitute(fields)
@@ -76,8 +75,7 @@ _ALL = (
        "partial derivatives of the forward dynamics at qdd = M^-1 (tau - h): dqdd_dq = -M^-1 d tau/d q, dqdd_dqd = -M^-1 d tau/d qd "
        "(n x n, row k = qdd_k) and Minv = M(q)^-1 = d qdd/d tau",
        "(6.115) differentiated", ("q", "qd", "tau"), ("dqdd_dq", "dqdd_dqd", "Minv"), None,
-       "implicit differentiation of the numeric Newton-Euler at the numeric forward dynamics", status=True,
-       calls=("inverse_dynamics_derivatives",)),
+       "implicit differentiation of the numeric Newton-Euler at the numeric forward dynamics", status=True),
     _f("inverse_dynamics_wrench", "joint torques with the end-effector applying f_tip = (force, moment) in the tool frame on the environment",
        "(6.45)-(6.53) with f_{n+1}, n_{n+1}", ("q", "qd", "qdd", "f_tip"), ("tau",), "tau_wrench",
        "the numeric Newton-Euler with the tip wrench", kind="tool"),
@@ -148,8 +146,6 @@ CARTESIAN: tuple[str, ...] = tuple(f.name for f in _ALL if f.kind == "task" and 
 IDENTIFICATION: tuple[str, ...] = tuple(f.name for f in _ALL if f.kind == "identification")
 #: the per-frame functions, emitted as ``<family>_<frame identifier>``
 FRAME_FUNCTIONS: tuple[str, ...] = tuple(f.name for f in _ALL if f.kind == "frame")
-#: emitted functions that call others (which are then emitted with them, before them)
-NEEDS: dict[str, tuple[str, ...]] = {f.name: f.calls for f in _ALL if f.calls}
 
 
 def function(name: str) -> Function:

@@ -131,13 +131,10 @@ def _model_constants(dyn: Dynamics) -> dict:
 
 
 def _filled(spec: FunctionSpec) -> list:
-    """The arrays a function allocates and fills itself: its outputs and locals, except the
-    arrays a called function fills (its outputs, and the derivative blocks of q̈ that
-    ``forward_dynamics_derivatives`` takes from its call)."""
-    called = {o.name for c in spec.calls for o in c.outputs}
+    """The arrays a function's programs fill: its outputs and locals, except the derivative blocks
+    of q̈ that ``forward_dynamics_derivatives`` forms by products (``products``)."""
     return [a for a in (*spec.outputs, *spec.locals)
-            if a.name != spec.check and a.name not in called
-            and not (spec.calls and a.name in ("dqdd_dq", "dqdd_dqd"))]
+            if a.name != spec.check and not (spec.products and a.name in ("dqdd_dq", "dqdd_dqd"))]
 
 
 def shared_context(dyn: Dynamics, spec: FunctionSpec) -> dict:
@@ -157,7 +154,7 @@ def shared_context(dyn: Dynamics, spec: FunctionSpec) -> dict:
         "check": spec.check,
         "positive": list(spec.positive),
         "solve_check": spec.solve_check,
-        "derivatives": spec.calls[0].name if spec.calls else None,
+        "products": spec.products,
         "scalar": spec.scalar,
         "with_params": bool(_param_list(dyn)),
     }

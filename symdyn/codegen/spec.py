@@ -11,7 +11,6 @@ as forward dynamics does: every target prints the same two programs.
 from __future__ import annotations
 
 from collections import Counter
-import dataclasses
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
@@ -21,8 +20,8 @@ from .. import symbols as S
 from ..cost import OpCount
 from ..symbols import TIP_FORCE, TIP_MOMENT, velocity_pairs
 from ..result import Dynamics
-from .functions import CARTESIAN, FRAME_FUNCTIONS, FUNCTIONS, NEEDS, NOT_FLOATING, family, frame_function, names
-from ..optimize import Program, build_program
+from .functions import CARTESIAN, FRAME_FUNCTIONS, FUNCTIONS, NOT_FLOATING, family, frame_function, names
+from ..optimize import Program, build_program, keep_outputs, merge_programs
 
 __all__ = ["Array", "FunctionSpec", "function_specs", "function_names", "wrench_names"]
 
@@ -79,8 +78,9 @@ class FunctionSpec:
     solve_check: str | None = None
     positive: tuple[str, ...] = ()
     scalar: bool = False
-    #: other emitted functions this one calls (their operations are counted in :meth:`ops`)
-    calls: tuple["FunctionSpec", ...] = ()
+    #: the template forms dqdd_dq = −Minv dtau_dq and dqdd_dqd = −Minv dtau_dqd from the solve's
+    #: locals (forward-dynamics derivatives; their arithmetic is ``extra``)
+    products: bool = False
     #: arithmetic of the template's own loops (forward-dynamics derivatives: the −M⁻¹ products)
     extra: OpCount | None = None
     status_doc: str = "at a singular configuration (|det J| < SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN)"
@@ -94,8 +94,6 @@ class FunctionSpec:
             total += self.solve.ops()
         if self.check is not None or self.solve_check is not None:
             total += OpCount(calls=Counter({"fabs": 1}))
-        for callee in self.calls:
-            total += callee.ops()
         if self.extra is not None:
             total += self.extra
         return total
@@ -130,22 +128,11 @@ RECURSION_FUNCTIONS = ("inverse_dynamics", "forward_dynamics", "inverse_dynamics
                        "coriolis_matrix", "kinetic_energy")
 
 
-def with_needs(names: Sequence[str]) -> list[str]:
-    """``names`` and the functions they call (:data:`NEEDS`)."""
-    out = list(names)
-    for name in names:
-        out += [d for d in NEEDS.get(name, ()) if d not in out]
-    return out
-
-
 def function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[FunctionSpec]:
-    """The specs of every function emitted for ``dyn`` (or of those in ``names`` and the functions
-    they call, :data:`NEEDS`), in header order.
+    """The specs of every function emitted for ``dyn`` (or of those in ``names``), in header order.
 
     When the derivation carries variants (the same terms by another recursion,
     :attr:`Internals.variants`), each function's program is the cheapest of them."""
-    if names is not None:
-        names = with_needs(names)
     specs = _function_specs(dyn, names)
     for variant in dyn._internal.variants:
         wanted = [s.name for s in specs if s.name in RECURSION_FUNCTIONS]
@@ -155,9 +142,7 @@ def function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[Fu
         specs = [other[s.name] if s.name in other and _total(other[s.name].ops()) < _total(s.ops()) else s for s in specs]
     for s in specs:
         _registered(s)
-    chosen = {s.name: s for s in specs}  # a function calls the variant of its callee that is emitted (NEEDS)
-    return [dataclasses.replace(s, calls=tuple(chosen[c] for c in NEEDS[s.name])) if s.calls and all(c in chosen for c in NEEDS[s.name])
-            else s for s in specs]
+    return specs
 
 
 def _registered(s: FunctionSpec) -> None:
@@ -225,7 +210,7 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
         return mh[0]
 
     def derivatives_id() -> FunctionSpec:
-        if not id_derivatives:  # built once: forward_dynamics_derivatives calls it
+        if not id_derivatives:  # built once: forward_dynamics_derivatives computes it too
             id_derivatives.append(_inverse_dynamics_derivatives_spec(dyn, q, qd, qdd))
         return id_derivatives[0]
 
@@ -576,17 +561,36 @@ def _inverse_dynamics_derivatives_spec(dyn: Dynamics, q: Array, qd: Array, qdd: 
 
 def _forward_dynamics_derivatives_spec(dyn: Dynamics, entries, q: Array, qd: Array, id_spec: FunctionSpec, program: Program) -> FunctionSpec:
     """∂qdd/∂q, ∂qdd/∂qd and M⁻¹ = ∂qdd/∂tau at qdd = FD(q, qd, tau): the forward-dynamics program
-    with the LDLᵀ factor also giving M⁻¹, then ``inverse_dynamics_derivatives`` at that qdd and
-    ∂qdd/∂x = −M⁻¹ ∂tau/∂x (the template's loops)."""
+    (M and h), then one second program: the LDLᵀ factor giving qdd (locals) and M⁻¹, and the program of
+    ``inverse_dynamics_derivatives`` at that qdd, merged into what the first program computed
+    (:func:`~symdyn.optimize.merge_programs` with ``after``), so the joint sines and the
+    recursion's velocities are computed once; then ∂qdd/∂x = −M⁻¹ ∂tau/∂x (the template's loops,
+    ``products``)."""
     n = dyn.dof
     fd, _ = _forward_dynamics_spec(dyn, entries, q, qd, inverse=True, program=program)
-    locals_ = (*fd.locals, Array("qdd", n), *id_spec.outputs)
+    solved = dict(fd.solve.outputs)
+    named, given = [], {}
+    for j, e in enumerate(solved["qdd"]):  # qdd as locals of the solve: the derivatives read them
+        if not isinstance(e, sp.Symbol):
+            e_sym = S.local(f"qdd_{j}")
+            named.append((e_sym, e))
+            e = e_sym
+        given[S.qdd(j + 1)] = e
+    first = Program(assignments=fd.solve.assignments + tuple(named), outputs=(("Minv", solved["Minv"]),))
+    derivatives = Program(assignments=tuple((s_, e.xreplace(given)) for s_, e in id_spec.program.assignments),
+                          outputs=tuple((name, tuple(e.xreplace(given) for e in es)) for name, es in id_spec.program.outputs))
+    solve = merge_programs([(first, {}), (derivatives, {})], after=program)
+    # h is not read when the derivatives do not depend on qdd (a one-link arm): not computed then
+    read = [e for _, e in solve.assignments] + [e for _, es in solve.outputs for e in es]
+    free = set().union(*(e.free_symbols for e in read))
+    kept = [a for a in fd.locals if any(_entry(a.name, k) in free or _entry(a.name, *divmod(k, a.cols)) in free for k in range(a.size))]
+    program = keep_outputs(program, [a.name for a in kept], read)
     f = FUNCTIONS["forward_dynamics_derivatives"]
     return FunctionSpec(
         f.name, f.summary, f.equation, fd.inputs,
-        (Array("dqdd_dq", n, n, True), Array("dqdd_dqd", n, n, True), Array("Minv", n, n, True)), fd.program,
-        locals=locals_, symmetric=fd.symmetric, status=True, solve=fd.solve, positive=fd.positive, calls=(id_spec,),
-        extra=OpCount(mul=2 * n ** 3, add=2 * n ** 3), status_doc=fd.status_doc,
+        (Array("dqdd_dq", n, n, True), Array("dqdd_dqd", n, n, True), Array("Minv", n, n, True)), program,
+        locals=(*kept, *id_spec.outputs), symmetric=fd.symmetric, status=True, solve=solve,
+        positive=fd.positive, products=True, extra=OpCount(mul=2 * n ** 3, add=2 * n ** 3), status_doc=fd.status_doc,
     )
 
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from symdyn.codegen.functions import CARTESIAN, FRAME_FUNCTIONS, FUNCTIONS, IDENTIFICATION, NEEDS, closed_form, function, names
+from symdyn.codegen.functions import CARTESIAN, FRAME_FUNCTIONS, FUNCTIONS, IDENTIFICATION, closed_form, function, names
 from symdyn.codegen.spec import function_names
 from symdyn.verify import check as CHK
 
@@ -30,9 +30,28 @@ def test_every_spec_is_its_registry_entry_in_registry_order(name):
         assert (tuple(a.name for a in s.inputs), tuple(a.name for a in s.outputs), s.status) == (f.inputs, f.outputs, f.status)
         assert s.equation == f.equation
         assert s.summary.startswith(f.summary.split("$")[0]) and "$" not in s.summary
-        assert [c.name for c in s.calls] == list(f.calls)
     assert set(names(False)) == set(names(True)) - set(CARTESIAN) - {"jacobian"}
-    assert set(IDENTIFICATION) <= set(names(False)) and set(NEEDS) <= set(FUNCTIONS)
+    assert set(IDENTIFICATION) <= set(names(False)) <= set(FUNCTIONS)
+
+
+@pytest.mark.parametrize("name", ["planar_2r", "puma560", "panda"])
+def test_each_angle_gets_one_sine_and_one_cosine_per_function(name):
+    """Issue 31: a function evaluates sin and cos once per distinct argument, its second program
+    (the forward-dynamics derivatives' solve, which used to call the inverse-dynamics derivatives
+    and their trigonometry again) included: the counted calls are the distinct arguments."""
+    gen, _, _ = generated(name)
+
+    def arguments(s, fn) -> set:
+        exprs = [e for p in (s.program, s.solve) if p is not None for e in (*(e for _, e in p.assignments), *(e for _, es in p.outputs for e in es))]
+        return {a.args[0] for e in exprs for a in e.atoms(fn)}
+
+    for s in gen.specs:
+        for fn in (sp.sin, sp.cos):
+            assert s.ops().calls.get(fn.__name__, 0) == len(arguments(s, fn)), (s.name, fn)
+    spec = {s.name: s for s in gen.specs}
+    fdd, fd, idd = spec["forward_dynamics_derivatives"], spec["forward_dynamics"], spec["inverse_dynamics_derivatives"]
+    for fn in (sp.sin, sp.cos):  # the angles of forward dynamics and of the derivatives, each once
+        assert arguments(fdd, fn) == arguments(fd, fn) | arguments(idd, fn)
 
 
 def test_every_function_has_a_reference_and_its_closed_form_is_the_emitted_value():

@@ -343,12 +343,16 @@ def test_derivative_functions_are_counted_with_what_they_call():
 
 
 @pytest.mark.compiler
-def test_a_subset_with_the_forward_derivatives_brings_the_function_it_calls(tmp_path):
+def test_the_forward_derivatives_alone_are_self_contained(tmp_path):
+    """forward_dynamics_derivatives computes d tau/d x in its own second program (no call of
+    inverse_dynamics_derivatives, whose trigonometry it would repeat): emitted alone, it compiles
+    and is right."""
     r = robot("planar_2r")
     from symdyn.codegen.emit import build
 
     gen = build(symdyn.derive(r), functions=["forward_dynamics_derivatives"], targets=("c", "python"))
-    assert [s.name for s in gen.specs] == ["inverse_dynamics_derivatives", "forward_dynamics_derivatives"]
+    assert [s.name for s in gen.specs] == ["forward_dynamics_derivatives"]
+    assert "planar_2r_inverse_dynamics_derivatives" not in gen.texts["planar_2r_dynamics.h"]
     header = tmp_path / "planar_2r_dynamics.h"
     header.write_text(gen.texts[header.name])
     lib = CHK.compile_library(header, gen.specs, r, tmp_path) if CHK.find_compiler() else None

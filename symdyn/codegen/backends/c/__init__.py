@@ -91,12 +91,12 @@ def c_context(dyn, spec) -> dict:
     if spec.name in BATCHED:  # the batch kernel's lane-private arrays (templates/c/function.j2, batch)
         arrays = {a.name: a for a in (*spec.outputs, *spec.locals)}
         solved = [arrays[n] for n in dict.fromkeys(s.array for s in b.solve_stores)]
-        lane_out = solved if spec.calls else list(spec.outputs)
-        called = {o.name for c in spec.calls for o in c.outputs}
+        # what leaves the lane loop: the outputs, or (products) the arrays the products read
+        lane_out = [a for a in solved if a in spec.outputs or a.name in ("dtau_dq", "dtau_dqd")] if spec.products else list(spec.outputs)
         ctx.update({
             "batch": True,
-            "solve_outputs": solved,
-            "lane_locals": [a for a in spec.locals if a not in lane_out and a.name not in called and a.name != spec.check],
+            "lane_outputs": lane_out,
+            "lane_locals": [a for a in spec.locals if a not in lane_out and a.name != spec.check],
             "lane_unused": [v for v in unused_arguments(dyn, spec, b.reads) if v not in {a.name for a in spec.outputs}],
         })
     else:

@@ -72,10 +72,12 @@ def numpy_context(dyn, spec) -> dict:
     b = body(dyn, spec, NumpyPrinter, NAMER)
     locals_ = {s.name for s in spec.program.locals}
     program_lines = [*b.assignments, *([b.check] if b.check else [])]
-    read = frozenset().union(*(x.reads for x in (*program_lines, *b.stores)))
-    inputs = sorted(nm for nm in read if nm not in locals_)
+    solve_reads = frozenset().union(*(x.reads for x in (*b.solve, *b.solve_stores)))  # the solve may read inputs and locals
+    read = frozenset().union(*(x.reads for x in (*program_lines, *b.stores))) | solve_reads
+    solve_locals = {s.name for s in spec.solve.locals} if spec.solve is not None else set()
+    inputs = sorted(nm for nm in read if nm not in locals_ and nm not in solve_locals and "[" not in nm)
     unpack = [Statement(nm, _unpack(nm)) for nm in inputs]
-    later = set().union(*(s.reads for s in b.stores))  # read by the stores, after the statements
+    later = set().union(*(s.reads for s in b.stores)) | solve_reads  # read by the stores and the solve, after the statements
     if b.check:
         later.add(b.check.name)
     if spec.solve is not None:
