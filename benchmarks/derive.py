@@ -71,7 +71,7 @@ def measure_lagrange(spec: str) -> dict:
         for syms, key in ((d.q, "q"), (d.qd, "qd"), (d.qdd, "qdd")):
             for i, sym in enumerate(syms):
                 bind[sym] = x[key][:, i]
-        taus.append(evaluate_matrix(d._internal.raw.rigid_tau, bind, temporaries=d.temporaries))
+        taus.append(evaluate_matrix(d.working.raw.rigid_tau, bind, temporaries=d.temporaries))
     err = float(np.max(np.abs(taus[0] - taus[1])) / np.max(np.abs(taus[1])))
     rss_kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     return {"name": robot.name, "dof": robot.dof, "total": total, "error": err, "temporaries": len(la.temporaries), "rss_mb": rss_kb / 1024.0}

@@ -114,7 +114,7 @@ def main() -> None:
             from symdyn.kinematics.operational import frame_identifiers
 
             bench_frame = "frame_jacobian_" + dict(zip(robot.frame_names, frame_identifiers(robot.frame_names)))[frames[name]]
-            zeros = sum(1 for e in dyn._internal.raw.M if e == 0)
+            zeros = sum(1 for e in dyn.working.raw.M if e == 0)
             print(f"{name:<16} {robot.dof:>3} {'M: exact zeros':<26} {zeros:>6} of {robot.dof ** 2} entries (joints on different branches)")
         for spec in specs:
             if (not args.all_functions and spec.name not in MAIN and not (spec.name in MAIN_EXTRA and name in EXTRA)

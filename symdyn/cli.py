@@ -448,7 +448,10 @@ def _floats(text: str | None, what: str) -> list[float] | None:
                    "the first row and after the last).")
 @click.option("--duration", default=1.0, show_default=True, type=float, help="Simulated time T in seconds.")
 @click.option("--dt", default=1e-3, show_default=True, type=float, help="Integration step (largest step for rk45).")
-@click.option("--method", default="rk4", show_default=True, type=click.Choice(["euler", "rk4", "rk45"]))
+@click.option("--integrator", "method", default="rk4", show_default=True, type=click.Choice(["euler", "rk4", "rk45"]),
+              help="Time integrator (fixed-step euler or rk4, adaptive rk45).")
+@click.option("--method", "old_method", default=None, type=click.Choice(["euler", "rk4", "rk45"]), hidden=True,
+              help="Deprecated alias of --integrator (elsewhere --method is the formulation).")
 @click.option("--every", default=None, type=float, help="Sample period in seconds (default: every step).")
 @click.option("--deg", is_flag=True, help="--q0/--qd0 and plot axes in degrees (the CSV stays SI, radians).")
 @click.option("--set", "sets", multiple=True, help="Override a parameter for this run: NAME=VALUE (repeatable).")
@@ -456,7 +459,7 @@ def _floats(text: str | None, what: str) -> list[float] | None:
 @click.option("--csv", "csv_path", default=None, type=click.Path(dir_okay=False, path_type=str), help="Write samples to OUT.csv.")
 @click.option("--plot", "plot_path", default=None, type=click.Path(dir_okay=False, path_type=str), help="Plot to OUT.png (needs matplotlib).")
 @click.option("--quiet", is_flag=True, help="No progress on stderr.")
-def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg, sets, gravity, csv_path, plot_path, quiet) -> None:
+def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, old_method, every, deg, sets, gravity, csv_path, plot_path, quiet) -> None:
     """Simulate robot FILE from rest or a given state under constant or tabulated torques (6.115-6.117).
 
     By default: from q = 0 at rest, no torque (the arm falls under gravity), for 1 s. Runtime
@@ -469,6 +472,13 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg
     from .simulation import check_times, with_overrides
     from .simulation import simulate as run_simulation
 
+    if old_method is not None:  # the old name of --integrator
+        if method != "rk4" and method != old_method:
+            raise click.BadParameter(f"--method {old_method} and --integrator {method} disagree; give --integrator only",
+                                     param_hint="'--integrator'")
+        method = old_method
+        if not quiet:
+            click.echo("symdyn: simulate --method is deprecated: use --integrator", err=True)
     if tau_text is not None and tau_file is not None:
         raise click.UsageError("give at most one of --tau and --tau-file")
     try:  # bad option values are usage errors, before any work
@@ -519,7 +529,7 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, every, deg
         raise click.BadParameter(f"the base quaternion q0[3:7] = {q[3:7].tolist()} must be unit (norm {np.linalg.norm(q[3:7]):.6g})",
                                  param_hint="'--q0'")
     if floating and method == "rk45":
-        raise click.BadParameter("a floating base is integrated on its manifold by euler or rk4", param_hint="'--method'")
+        raise click.BadParameter("a floating base is integrated on its manifold by euler or rk4", param_hint="'--integrator'")
     if tau_file:
         from .simulation.table import interpolator, read_torque_table
 

@@ -29,7 +29,7 @@ import sympy as sp
 
 from . import symbols as S
 from .model import Robot
-from .result import Dynamics, Internals, RawTerms
+from .result import Dynamics, WorkingTerms, RawTerms
 
 __all__ = ["coupled", "Coupling"]
 
@@ -58,6 +58,21 @@ class Coupling:
         for i, (c, k, _) in enumerate(self.per_link):
             G[i, c] = k
         return G
+
+    def frames(self, terms, pool):
+        """The operational frames' terms (:func:`symdyn.kinematics.operational.frame_terms` of the
+        links' chain) in the coordinates: placements and drifts at q_b = G q + o, Jacobians J_b G;
+        (terms, definitions, pool) as :attr:`symdyn.result.Dynamics.operational`."""
+        from .dynamics.temporaries import Temporaries
+
+        subs = self.subs
+        definitions = tuple((sym, d.xreplace(subs)) for sym, d in pool.definitions)
+        new_pool = Temporaries.restored(definitions, prefix="_o")
+        G = self.matrix()
+        out = tuple(dataclasses.replace(t, placement=sp.ImmutableMatrix(sp.Matrix(t.placement).xreplace(subs)),
+                                        jacobian=sp.ImmutableMatrix(sp.Matrix(t.jacobian).xreplace(subs) * G),
+                                        drift=sp.ImmutableMatrix(sp.Matrix(t.drift).xreplace(subs))) for t in terms)
+        return out, definitions, new_pool
 
     def links_of(self, c: int) -> tuple[int, ...]:
         return tuple(i for i, (ci, _, _) in enumerate(self.per_link) if ci == c)
@@ -111,7 +126,7 @@ def coupled(body: Dynamics, robot: Robot) -> Dynamics:
     q, qd, qdd = S.joint_symbols(robot.dof)
     definitions = tuple((sym, d.xreplace(subs)) for sym, d in body.temporaries)
     pool = Temporaries.restored(definitions, prefix="_m")
-    raw = body._internal.raw
+    raw = body.working.raw
 
     def put(m):
         return sp.Matrix(m).xreplace(subs)
@@ -122,7 +137,7 @@ def coupled(body: Dynamics, robot: Robot) -> Dynamics:
         "V": coupling.forces(put(raw.V)), "G": coupling.forces(put(raw.G)), "F": coupling.forces(put(raw.F)), "B": B, "C": C,
         "wrench": coupling.forces(put(raw.wrench)), "Cm": coupling.congruent(put(raw.Cm)),
     }
-    k, u = (sp.sympify(e).xreplace(subs) for e in body._internal.energies)
+    k, u = (sp.sympify(e).xreplace(subs) for e in body.working.energies)
     jac = jdot = None
     mode = None
     if robot.task is not None:  # the task Jacobian of the links' chain, in the coordinates: J_b G
@@ -132,33 +147,18 @@ def coupled(body: Dynamics, robot: Robot) -> Dynamics:
             Jdot += J.diff(q[i]) * qd[i]
         jac, jdot = sp.ImmutableMatrix(J), sp.ImmutableMatrix(Jdot * sp.Matrix(qd))
         mode = "composed"
-    internal = Internals(
+    internal = WorkingTerms(
         raw=RawTerms.of(**terms),
         energies=(k, u),
         jacobian=jac,
         jdot_qd=jdot,
-        transforms=tuple(sp.ImmutableMatrix(put(T)) for T in body._internal.transforms),
+        transforms=tuple(sp.ImmutableMatrix(put(T)) for T in body.working.transforms),
         cartesian_terms=None,
-        folded=body._internal.folded,
+        folded=body.working.folded,
         expand=pool.full if definitions else (lambda e: e),
-        tidy=body._internal.tidy,
+        tidy=body.working.tidy,
         coupling=coupling,
         links=body,
     )
     return Dynamics(robot=robot, method=body.method, chain=body.chain, q=q, qd=qd, qdd=qdd, temporaries=definitions,
-                    cartesian=mode, _internal=internal, stage_seconds=body.stage_seconds)
-
-
-def coupled_frames(terms, pool, coupling: Coupling):
-    """The operational frames' terms (:func:`symdyn.kinematics.operational.frame_terms` of the
-    links' chain) in the coordinates: placements and drifts at q_b = G q + o, Jacobians J_b G."""
-    from .dynamics.temporaries import Temporaries
-
-    subs = coupling.subs
-    definitions = tuple((sym, d.xreplace(subs)) for sym, d in pool.definitions)
-    new_pool = Temporaries.restored(definitions, prefix="_o")
-    G = coupling.matrix()
-    out = tuple(dataclasses.replace(t, placement=sp.ImmutableMatrix(sp.Matrix(t.placement).xreplace(subs)),
-                                    jacobian=sp.ImmutableMatrix(sp.Matrix(t.jacobian).xreplace(subs) * G),
-                                    drift=sp.ImmutableMatrix(sp.Matrix(t.drift).xreplace(subs))) for t in terms)
-    return out, definitions, new_pool
+                    cartesian=mode, working=internal, stage_seconds=body.stage_seconds)

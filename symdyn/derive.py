@@ -20,7 +20,7 @@ from .kinematics.structure import resolve_tolerance
 from .kinematics.jacobian import task_jacobian, tool_jacobian
 from .kinematics.transforms import position, rotation
 from .model import Robot
-from .result import Dynamics, Internals, RawTerms
+from .result import Dynamics, WorkingTerms, RawTerms
 from .simplify import rational_canonical, size, textbook_rational, tidy
 
 __all__ = ["derive", "METHODS", "FRAMES", "CLOSED_FORM_MAX_DOF", "CLOSED_FORM_MAX_OPS"]
@@ -232,7 +232,7 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
             if not cartesian:
                 mode = "composed"
 
-    internal = Internals(
+    internal = WorkingTerms(
         raw=RawTerms.of(**raw),
         energies=(k, u),
         jacobian=jac,
@@ -244,7 +244,7 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
         tidy=tidy_fn,
     )
     dyn = Dynamics(robot=robot, method=method, chain=chain, q=q, qd=qd, qdd=qdd, temporaries=tuple(pool.definitions),
-                   cartesian=mode, _internal=internal, stage_seconds=times)
+                   cartesian=mode, working=internal, stage_seconds=times)
     symbolic_links = any((sp.sympify(f.mass).free_symbols or sp.Matrix(f.com).free_symbols or sp.Matrix(f.inertia).free_symbols)
                          for f in chain.frames)
     if method == "newton_euler" and n <= VARIANT_MAX_DOF and symbolic_links:
@@ -256,9 +256,9 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
             alt = probe(chain, alt_pool, recursion="craig")
         alt_raw = dict(raw, rigid_tau=alt.rigid_tau, vg=alt.vg, M=alt.M, V=alt.V, G=alt.G, B=alt.B, C=alt.C, wrench=alt.wrench, Cm=alt.Cm)
         alt_k = (sp.Matrix(qd).T * alt.M * sp.Matrix(qd))[0] / 2
-        variant = dataclasses.replace(dyn, temporaries=tuple(alt_pool.definitions), _internal=dataclasses.replace(
+        variant = dataclasses.replace(dyn, temporaries=tuple(alt_pool.definitions), working=dataclasses.replace(
             internal, raw=RawTerms.of(**alt_raw), expand=alt_pool.full, energies=(alt_k, u)))
-        dyn = dataclasses.replace(dyn, _internal=dataclasses.replace(internal, variants=(variant,)))
+        dyn = dataclasses.replace(dyn, working=dataclasses.replace(internal, variants=(variant,)))
     return dyn
 
 
@@ -292,8 +292,8 @@ def _derive_floating(robot: Robot, fold_constants: bool, tolerance: float) -> Dy
     F = friction_terms(chain)
     raw = {"rigid_tau": js.rigid_tau, "vg": js.vg, "M": js.M, "V": js.V, "G": js.G, "F": F, "B": js.B, "C": js.C, "wrench": js.wrench,
            "Cm": js.Cm}
-    internal = Internals(raw=RawTerms.of(**raw), energies=(k, u), jacobian=None, jdot_qd=None, transforms=transforms,
+    internal = WorkingTerms(raw=RawTerms.of(**raw), energies=(k, u), jacobian=None, jdot_qd=None, transforms=transforms,
                          cartesian_terms=None, folded=fold_constants, expand=pool.full, tidy=lambda e: e,
                          floating=FloatingTerms(ft.mass, sp.ImmutableMatrix(ft.first_moment)))
     return Dynamics(robot=robot, method="newton_euler", chain=chain, q=q, qd=qd, qdd=qdd, temporaries=tuple(pool.definitions),
-                    cartesian=None, _internal=internal, stage_seconds=times)
+                    cartesian=None, working=internal, stage_seconds=times)

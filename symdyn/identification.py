@@ -131,9 +131,9 @@ def _columns(dyn):
     over the Newton–Euler temporaries (the outward kinematics reused). With mimic joints, the
     links' regressor in the coordinates: Y = Gᵀ Y_links(G q + o, G q̇, G q̈) (virtual work, as for τ;
     :mod:`symdyn.coupling`)."""
-    coupling = dyn._internal.coupling
+    coupling = dyn.working.coupling
     if coupling is not None:
-        Yb, definitions, _ = _columns(dyn._internal.links)
+        Yb, definitions, _ = _columns(dyn.working.links)
         subs = coupling.subs
         definitions = tuple((sym, e.xreplace(subs)) for sym, e in definitions)
         Y = coupling.matrix().T * sp.Matrix(Yb).xreplace(subs)
@@ -152,7 +152,7 @@ def regressor(dyn) -> Regressor:
     q, qd, qdd = dyn.q, dyn.qd, dyn.qdd
     drives = drive_columns(dyn.robot)
     Y, temporaries, expand = _columns(dyn)
-    values = dyn.robot.constants() if dyn._internal.folded else {}
+    values = dyn.robot.constants() if dyn.working.folded else {}
     pi_values = link_parameters(dyn.robot, values)
     symbols = parameter_symbols(len(dyn.robot.links), drives)
     ncol = Y.shape[1]

@@ -13,7 +13,7 @@ from .symbols import DT, TIP_FORCE, TIP_MOMENT
 from .kinematics.frames import Chain
 from .model import Robot
 
-__all__ = ["Dynamics", "Method", "CartesianForm"]  # RawTerms and Internals: the private part (Dynamics._internal)
+__all__ = ["Dynamics", "Method", "CartesianForm", "WorkingTerms", "RawTerms"]
 
 #: the derivation methods of :func:`symdyn.derive`
 Method = Literal["newton_euler", "lagrange"]
@@ -49,8 +49,11 @@ class RawTerms:
 
 
 @dataclass(frozen=True, eq=False)
-class Internals:
-    """What the code generators need of a derivation beyond its public terms (not an API).
+class WorkingTerms:
+    """The derivation's working form, :attr:`Dynamics.working`: what the code generators, the
+    identification and the LaTeX writer read beyond the expanded terms. The terms stay over the
+    named temporaries (:attr:`Dynamics.temporaries`) instead of being expanded, which is what
+    keeps the generated programs small.
 
     raw: the terms over the temporaries; energies: (k, u) over them; jacobian, jdot_qd: the task
     Jacobian and J̇q̇ (None without a task); transforms: ^0T of the link frames and the tool;
@@ -97,7 +100,8 @@ class Dynamics:
 
     Expressions of robots up to 3 dof are in canonical collected form (s12, c12, …); larger ones
     are nested expressions over the Newton–Euler intermediates, whose straight-line program is
-    ``temporaries`` (the code generators use it directly).
+    ``temporaries`` (the code generators use it directly). ``working`` (:class:`WorkingTerms`) holds
+    the terms over those temporaries, unexpanded, and what the code generators need besides.
     """
 
     robot: Robot
@@ -108,7 +112,7 @@ class Dynamics:
     qdd: tuple[sp.Symbol, ...]
     temporaries: tuple[tuple[sp.Symbol, sp.Expr], ...]
     cartesian: CartesianForm | None
-    _internal: Internals = field(repr=False)
+    working: WorkingTerms = field(repr=False)
     stage_seconds: Mapping[str, float] = field(default_factory=dict)
 
     @property
@@ -154,17 +158,15 @@ class Dynamics:
 
         pool = Temporaries(prefix="_o")  # not _f, _n: the tip wrench placeholders
         terms = frame_terms(self.chain, pool)
-        if self._internal.coupling is not None:  # the links' frames, in the coordinates
-            from .coupling import coupled_frames
-
-            return coupled_frames(terms, pool, self._internal.coupling)
+        if self.working.coupling is not None:  # the links' frames, in the coordinates
+            return self.working.coupling.frames(terms, pool)
         return terms, tuple(pool.definitions), pool
 
     def related(self, i: int, j: int) -> bool:
         """Coordinates i and j can couple in M (M_ij may differ from 0): a joint of one supports a
         joint of the other (their links, with mimic joints)."""
         topology = self.chain.topology
-        c = self._internal.coupling
+        c = self.working.coupling
         if self.floating:  # the base's six velocities move every link
             return i < 6 or j < 6 or topology.related(i - 6, j - 6)
         if c is None:
@@ -224,56 +226,56 @@ class Dynamics:
 
     def full(self, m) -> sp.ImmutableMatrix:
         """A raw matrix with the temporaries substituted and tidied."""
-        return _matrix(sp.Matrix(m).applyfunc(lambda e: self._internal.tidy(self._internal.expand(e))))
+        return _matrix(sp.Matrix(m).applyfunc(lambda e: self.working.tidy(self.working.expand(e))))
 
     # -- joint space ----------------------------------------------------------------
     @cached_property
     def M(self) -> sp.ImmutableMatrix:
         """Mass matrix M(Θ), n×n, symmetric positive definite (6.59–6.60)."""
-        return self.full(self._internal.raw.M)
+        return self.full(self.working.raw.M)
 
     @cached_property
     def V(self) -> sp.ImmutableMatrix:
         """Centrifugal and Coriolis terms V(Θ,Θ̇), n×1 (6.61)."""
-        return self.full(self._internal.raw.V)
+        return self.full(self.working.raw.V)
 
     @cached_property
     def G(self) -> sp.ImmutableMatrix:
         """Gravity terms G(Θ), n×1 (6.62)."""
-        return self.full(self._internal.raw.G)
+        return self.full(self.working.raw.G)
 
     @cached_property
     def F(self) -> sp.ImmutableMatrix:
         """Friction F(Θ̇) = v Θ̇ + c sgn(Θ̇), n×1 (6.110–6.114)."""
-        return _matrix(self._internal.raw.F)
+        return _matrix(self.working.raw.F)
 
     @cached_property
     def B(self) -> sp.ImmutableMatrix:
         """Coriolis coefficients B(Θ), n × n(n−1)/2 (6.63–6.64)."""
-        return self.full(self._internal.raw.B)
+        return self.full(self.working.raw.B)
 
     @cached_property
     def C(self) -> sp.ImmutableMatrix:
         """Centrifugal coefficients C(Θ), n×n (6.63, 6.65)."""
-        return self.full(self._internal.raw.C)
+        return self.full(self.working.raw.C)
 
     @cached_property
     def tau(self) -> sp.ImmutableMatrix:
         """Joint torques (forces for prismatic joints) τ = M Θ̈ + V + G + F, n×1 (6.58, 6.114)."""
-        return self.full(sp.Matrix(self._internal.raw.rigid_tau) + sp.Matrix(self._internal.raw.F))
+        return self.full(sp.Matrix(self.working.raw.rigid_tau) + sp.Matrix(self.working.raw.F))
 
     @cached_property
     def coriolis_matrix(self) -> sp.ImmutableMatrix:
         """Christoffel-form Coriolis matrix C_m(Θ,Θ̇), n×n: V = C_m Θ̇, Ṁ − 2 C_m skew (Exercise 6.17)."""
-        return self.full(self._internal.raw.Cm)  # Newton-Euler: ½ ∂V/∂Θ̇ (symdyn.dynamics.coriolis); Lagrange: from B and C
+        return self.full(self.working.raw.Cm)  # Newton-Euler: ½ ∂V/∂Θ̇ (symdyn.dynamics.coriolis); Lagrange: from B and C
 
     def tau_wrench(self, f: Sequence[sp.Expr], n: Sequence[sp.Expr]) -> sp.ImmutableMatrix:
         """τ with the end-effector applying force f and moment n (3 each, tool frame) on the environment."""
         if len(f) != 3 or len(n) != 3:
             raise ValueError("tau_wrench needs a 3-vector force and a 3-vector moment")
         subs = dict(zip(TIP_FORCE + TIP_MOMENT, [sp.sympify(x) for x in (*f, *n)]))
-        extra = self.full(self._internal.raw.wrench).xreplace(subs)
-        return _matrix((sp.Matrix(self.tau) + sp.Matrix(extra)).applyfunc(self._internal.tidy))
+        extra = self.full(self.working.raw.wrench).xreplace(subs)
+        return _matrix((sp.Matrix(self.tau) + sp.Matrix(extra)).applyfunc(self.working.tidy))
 
     # -- derivatives --------------------------------------------------------------------------
     @cached_property
@@ -285,12 +287,12 @@ class Dynamics:
         from .dynamics.temporaries import Temporaries
 
         pool = Temporaries.restored(self.temporaries, prefix="_d")
-        return torque_derivatives(self._internal.raw.rigid_tau, self._internal.raw.F, self.q, self.qd, pool)
+        return torque_derivatives(self.working.raw.rigid_tau, self.working.raw.F, self.q, self.qd, pool)
 
     def _full_derivative(self, m) -> sp.ImmutableMatrix:
         pool = self.derivatives.pool
         # the tangents over the recursion's temporaries, then those through expand (identity or the pool's own)
-        return _matrix(sp.Matrix(m).applyfunc(lambda e: self._internal.tidy(self._internal.expand(pool.full(e)))))
+        return _matrix(sp.Matrix(m).applyfunc(lambda e: self.working.tidy(self.working.expand(pool.full(e)))))
 
     @cached_property
     def dtau_dq(self) -> sp.ImmutableMatrix:
@@ -311,7 +313,7 @@ class Dynamics:
         (:mod:`symdyn.dynamics.floating`)."""
         from .dynamics.floating import quaternion_rotation
 
-        ft = self._internal.floating
+        ft = self.working.floating
         if ft is None:
             raise AttributeError("centroidal quantities need a floating base")
         R = quaternion_rotation(*self.q[3:7])
@@ -322,7 +324,7 @@ class Dynamics:
             shifted = sp.Matrix(3, m.cols, lambda r, k: n[r, k] - (cb[(r + 1) % 3] * f[(r + 2) % 3, k] - cb[(r + 2) % 3] * f[(r + 1) % 3, k]))
             return (R * f).col_join(R * shifted)
 
-        raw = self._internal.raw
+        raw = self.working.raw
         return {"center_of_mass": sp.ImmutableMatrix(sp.Matrix(self.q[0:3]) + R * cb),
                 "centroidal_momentum_matrix": sp.ImmutableMatrix(X(sp.Matrix(raw.M)[0:6, :])),
                 "centroidal_drift": sp.ImmutableMatrix(X(sp.Matrix(raw.V)[0:6, :]))}
@@ -362,33 +364,33 @@ class Dynamics:
     @cached_property
     def kinetic_energy(self) -> sp.Expr:
         """k(Θ,Θ̇) = ½ Θ̇ᵀ M Θ̇ (6.69–6.71)."""
-        return self._internal.tidy(self._internal.expand(self._internal.energies[0]))
+        return self.working.tidy(self.working.expand(self.working.energies[0]))
 
     @cached_property
     def potential_energy(self) -> sp.Expr:
         """u(Θ) = −Σ m_i ⁰gᵀ ⁰P_Ci (6.73–6.74, reference 0)."""
-        return self._internal.tidy(self._internal.expand(self._internal.energies[1]))
+        return self.working.tidy(self.working.expand(self.working.energies[1]))
 
     @cached_property
     def transforms(self) -> tuple[sp.ImmutableMatrix, ...]:
         """^0T_i of each link frame {1}..{n}, then the tool frame (4×4 each)."""
-        return tuple(self.full(T) for T in self._internal.transforms)
+        return tuple(self.full(T) for T in self.working.transforms)
 
     # -- Cartesian ---------------------------------------------------------------------------
     @cached_property
     def J(self) -> sp.ImmutableMatrix | None:
         """Task Jacobian in the task frame, rows in the order of task.components (6.95)."""
-        return None if self._internal.jacobian is None else self.full(self._internal.jacobian)
+        return None if self.working.jacobian is None else self.full(self.working.jacobian)
 
     @cached_property
     def Jdot_qd(self) -> sp.ImmutableMatrix | None:
         """J̇ Θ̇ (6.96), n×1."""
-        return None if self._internal.jdot_qd is None else self.full(self._internal.jdot_qd)
+        return None if self.working.jdot_qd is None else self.full(self.working.jdot_qd)
 
     def _cart(self, name: str) -> sp.ImmutableMatrix | None:
-        if self._internal.cartesian_terms is None:
+        if self.working.cartesian_terms is None:
             return None
-        return _matrix(getattr(self._internal.cartesian_terms, name))
+        return _matrix(getattr(self.working.cartesian_terms, name))
 
     @property
     def Mx(self) -> sp.ImmutableMatrix | None:

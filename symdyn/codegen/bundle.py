@@ -24,13 +24,13 @@ G, and every operational frame's Jacobian and drift (:func:`default_bundle`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import replace
 import re
 from typing import Sequence
 
 from ..description.schema import reserved_reason
 from ..optimize import merge_programs
-from .functions import FUNCTIONS, family
+from .functions import DEFAULT_BUNDLE, FUNCTIONS, Bundle, default_bundle, default_members, family
 from .spec import FunctionSpec
 
 __all__ = ["Bundle", "parse_bundle", "bundle_problem", "bundles_problem", "bundle_spec", "input_order", "output_names",
@@ -41,38 +41,6 @@ _NAME = re.compile(r"[a-z][a-z0-9_]{0,47}")
 #: namespace, MATLAB's NAME_model): a bundle may not take one
 TARGET_NAMES = frozenset({"frame_placement", "frame_jacobian", "frame_drift", "linearize", "param_vector", "dof", "nq", "nv",
                           "joints", "frames", "detail", "params", "model", "math", "np", "ca", "functools"})
-
-
-@dataclass(frozen=True)
-class Bundle:
-    """A bundle's function name and its members (emitted function names, in output order)."""
-
-    name: str
-    members: tuple[str, ...]
-
-
-#: the name of the bundle emitted by default
-DEFAULT_BUNDLE = "all_terms"
-
-
-def default_bundle(known: Sequence[str]) -> Bundle | None:
-    """``all_terms`` for a robot whose functions are ``known``: M and h (``dynamics_terms``: outputs
-    M, h), G (``gravity_terms``: G), then each operational frame's Jacobian and drift
-    (``frame_jacobian_X``, ``frame_drift_X``: outputs J_X, a_X), in the header's order; None when
-    the robot has no ``dynamics_terms``."""
-    if "dynamics_terms" not in known:
-        return None
-    frames = [m for m in known if family(m)[0] in ("frame_jacobian", "frame_drift")]
-    return Bundle(DEFAULT_BUNDLE, ("dynamics_terms", *(["gravity_terms"] if "gravity_terms" in known else []), *frames))
-
-
-def default_members(robot) -> tuple[str, ...]:
-    """The members of a loaded robot's ``all_terms`` (:func:`default_bundle` of its emitted
-    functions), for the references that take a function by name (``check.reference``,
-    ``functions.closed_form``)."""
-    from .functions import emitted_names
-
-    return default_bundle(emitted_names(robot)).members
 
 
 def with_default(bundles: Sequence[Bundle], known: Sequence[str], functions: Sequence[str] | None) -> tuple[Bundle, ...]:

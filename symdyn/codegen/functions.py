@@ -15,14 +15,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from string import Template
-from typing import Literal
+from typing import Literal, Sequence
 
 import sympy as sp
 
 from ..kinematics.operational import frame_identifiers
 
 __all__ = ["Function", "FUNCTIONS", "function", "names", "closed_form", "CARTESIAN", "IDENTIFICATION", "FRAME_FUNCTIONS",
-           "frame_function", "family", "NOT_FLOATING", "emitted_names", "BATCHED"]
+           "frame_function", "family", "NOT_FLOATING", "emitted_names", "BATCHED", "Bundle", "DEFAULT_BUNDLE", "default_bundle",
+           "default_members"]
 
 Kind = Literal["joint", "tool", "task", "frame", "identification", "floating"]
 
@@ -205,12 +206,40 @@ def emitted_names(robot) -> list[str]:
     return names(robot.task is not None, has_tool, frame_identifiers(robot.frame_names), floating)
 
 
+@dataclass(frozen=True)
+class Bundle:
+    """A bundle's function name and its members (emitted function names, in output order)."""
+
+    name: str
+    members: tuple[str, ...]
+
+
+#: the name of the bundle emitted by default
+DEFAULT_BUNDLE = "all_terms"
+
+
+def default_bundle(known: Sequence[str]) -> Bundle | None:
+    """``all_terms`` for a robot whose functions are ``known``: M and h (``dynamics_terms``: outputs
+    M, h), G (``gravity_terms``: G), then each operational frame's Jacobian and drift
+    (``frame_jacobian_X``, ``frame_drift_X``: outputs J_X, a_X), in the header's order; None when
+    the robot has no ``dynamics_terms``."""
+    if "dynamics_terms" not in known:
+        return None
+    frames = [m for m in known if family(m)[0] in ("frame_jacobian", "frame_drift")]
+    return Bundle(DEFAULT_BUNDLE, ("dynamics_terms", *(["gravity_terms"] if "gravity_terms" in known else []), *frames))
+
+
+def default_members(robot) -> tuple[str, ...]:
+    """The members of a loaded robot's ``all_terms`` (:func:`default_bundle` of its emitted
+    functions), for the references that take a function by name (``check.reference``,
+    ``functions.closed_form``)."""
+    return default_bundle(emitted_names(robot)).members
+
+
 def closed_form(dyn, name: str) -> sp.MatrixBase | None:
     """The symbolic closed form function ``name`` emits, from its Dynamics attribute (entries in
     the order of its flat outputs); None where it has none (a numeric solve, or a quantity that
     is only symbolic for small robots)."""
-    from .bundle import DEFAULT_BUNDLE, default_members
-
     if name == DEFAULT_BUNDLE:  # its members' closed forms in output order
         parts = [closed_form(dyn, m) for m in default_members(dyn.robot)]
         return None if any(p is None for p in parts) else sp.Matrix([e for p in parts for e in p])

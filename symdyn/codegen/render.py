@@ -22,7 +22,7 @@ from ..result import Dynamics
 from .printers import literal
 from .spec import FunctionSpec
 
-__all__ = ["shared_context", "unused_arguments", "template_dir", "format_count", "SINGULAR_TOL"]
+__all__ = ["shared_context", "unused_arguments", "template_dir", "template", "common_context", "param_list", "format_count", "SINGULAR_TOL"]
 
 #: |det J| / (|J|_F / sqrt n)^n below this is a singular configuration (free of the scale of J)
 SINGULAR_TOL = 1e-6
@@ -49,7 +49,8 @@ def _environment(path: str) -> jinja2.Environment:
     )
 
 
-def _template(name: str) -> jinja2.Template:
+def template(name: str) -> jinja2.Template:
+    """The Jinja2 template ``name`` of ``templates/`` (StrictUndefined, trimmed blocks)."""
     return _environment(str(template_dir())).get_template(name)
 
 
@@ -58,7 +59,9 @@ def format_count(c: OpCount) -> str:
     return f"{c.mul} mul, {c.add} add, {c.div} div" + (f", calls: {calls}" if calls else "")
 
 
-def _param_list(dyn: Dynamics):
+def param_list(dyn: Dynamics) -> list[dict]:
+    """The robot's parameters that generated code takes at run time: name, kind ("runtime" or
+    "symbolic") and default literal (None without one), in description order."""
     out = []
     for p in dyn.robot.parameters:
         if p.kind in ("runtime", "symbolic"):
@@ -82,7 +85,9 @@ def _structure_line(dyn: Dynamics) -> str:
     return f"{exact}; joint frames: {dyn.joint_frames}"
 
 
-def _common(dyn: Dynamics, specs) -> dict:
+def common_context(dyn: Dynamics, specs) -> dict:
+    """The template values every target's file shares: the robot's names, source, structure,
+    parameters and frames (the functions' own values come from :func:`shared_context`)."""
     r = dyn.robot
     return {
         "name": r.name,
@@ -96,9 +101,9 @@ def _common(dyn: Dynamics, specs) -> dict:
         "convention": r.convention,
         "method": dyn.method,
         "structure": _structure_line(dyn),
-        "params": _param_list(dyn),
-        "has_params": bool(_param_list(dyn)),
-        "param_kinds": ", ".join(sorted({p["kind"] for p in _param_list(dyn)})),
+        "params": param_list(dyn),
+        "has_params": bool(param_list(dyn)),
+        "param_kinds": ", ".join(sorted({p["kind"] for p in param_list(dyn)})),
         "has_task": r.task is not None,
         "singular_tol": literal(SINGULAR_TOL),
         **_model_constants(dyn),
@@ -156,13 +161,13 @@ def shared_context(dyn: Dynamics, spec: FunctionSpec) -> dict:
         "solve_check": spec.solve_check,
         "products": spec.products,
         "scalar": spec.scalar,
-        "with_params": bool(_param_list(dyn)),
+        "with_params": bool(param_list(dyn)),
     }
 
 
 def unused_arguments(dyn: Dynamics, spec: FunctionSpec, reads) -> list[str]:
     """Arguments a function does not read (C: cast to void): inputs, the parameters, empty outputs."""
     unused = [a.name for a in spec.inputs if a.name not in reads]
-    if _param_list(dyn) and "p" not in reads:
+    if param_list(dyn) and "p" not in reads:
         unused.append("p")
     return unused + [a.name for a in spec.outputs if a.size == 0]

@@ -132,9 +132,9 @@ def function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[Fu
     """The specs of every function emitted for ``dyn`` (or of those in ``names``), in header order.
 
     When the derivation carries variants (the same terms by another recursion,
-    :attr:`Internals.variants`), each function's program is the cheapest of them."""
+    :attr:`WorkingTerms.variants`), each function's program is the cheapest of them."""
     specs = _function_specs(dyn, names)
-    for variant in dyn._internal.variants:
+    for variant in dyn.working.variants:
         wanted = [s.name for s in specs if s.name in RECURSION_FUNCTIONS]
         if not wanted:
             break
@@ -156,7 +156,7 @@ def _registered(s: FunctionSpec) -> None:
 def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[FunctionSpec]:
     n = dyn.dof
     npairs = n * (n - 1) // 2
-    X = dyn._internal.expand  # temporaries → expressions (identity for Lagrange)
+    X = dyn.working.expand  # temporaries → expressions (identity for Lagrange)
     temporaries = dyn.temporaries
     small = n <= 3  # small enough to also try fully expanded and canonical forms
 
@@ -165,11 +165,11 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
         return list(sp.Matrix(m))
 
     q, qd, qdd = Array("q", dyn.nq), Array("qd", n), Array("qdd", n)
-    raw = dyn._internal.raw
+    raw = dyn.working.raw
     rigid = sp.Matrix(raw.rigid_tau)
     F = sp.Matrix(raw.F)
     Cm = sp.Matrix(raw.Cm)
-    T_tool = dyn._internal.transforms[-1]
+    T_tool = dyn.working.transforms[-1]
 
     def spec(name, inputs, outs, arrays, local_names=(), alternatives=(), fields=None, suffix="", **kw) -> FunctionSpec:
         """A spec whose program is the cheapest of the given output forms; its summary and
@@ -250,7 +250,7 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
             "forward_kinematics", [q], [list(T_tool)], [Array("T", 4, 4, True)], alternatives=alt(dyn.transforms[-1] if tidy else None))),
         ("kinetic_energy", energy_k),
         ("potential_energy", lambda: spec(
-            "potential_energy", [q], [[dyn._internal.energies[1]]], [Array("u", 1)],
+            "potential_energy", [q], [[dyn.working.energies[1]]], [Array("u", 1)],
             scalar=True, alternatives=alt(sp.Matrix([dyn.potential_energy]) if tidy else None))),
     ])
     if dyn.robot.task is not None:
@@ -317,7 +317,7 @@ def _frame_specs(dyn: Dynamics, q: Array, qd: Array) -> list[tuple[str, Callable
         programs = [build_program([(arrays[0].name, entries)], dyn.nq, definitions)]
         if n <= 3:  # small robots: the explicit entries in canonical form too (c12, s12), when cheaper
             full = dyn.operational[2].full
-            programs.append(build_program([(arrays[0].name, [dyn._internal.tidy(full(e)) for e in entries])], dyn.nq))
+            programs.append(build_program([(arrays[0].name, [dyn.working.tidy(full(e)) for e in entries])], dyn.nq))
         program = min(programs, key=lambda p: _total(p.ops()))
         return FunctionSpec(frame_function(fam, t.ident), f.summary_for(**fields), f.equation, inputs, tuple(arrays), program)
 
@@ -362,13 +362,13 @@ def _identification_specs(dyn: Dynamics, q: Array, qd: Array, qdd: Array) -> lis
 def _mass_and_h_program(dyn: Dynamics, entries) -> Program:
     """M (upper triangle) and h = V + G + F in one program, the cheapest of its forms."""
     n = dyn.dof
-    raw = dyn._internal.raw
+    raw = dyn.working.raw
     M_upper = _upper(sp.Matrix(n, n, entries(raw.M)))
     # h = V + G + F: one recursion with rates and gravity, or V and G apart (whichever is cheaper)
     programs = [build_program([("M", M_upper), ("h", entries(sp.Matrix(h) + sp.Matrix(raw.F)))], dyn.nq, dyn.temporaries)
                 for h in (raw.vg, sp.Matrix(raw.V) + sp.Matrix(raw.G))]
     if n <= 3:  # canonical forms, when cheaper
-        canonical = list((sp.Matrix(dyn.V) + sp.Matrix(dyn.G) + sp.Matrix(dyn.F)).applyfunc(dyn._internal.tidy))
+        canonical = list((sp.Matrix(dyn.V) + sp.Matrix(dyn.G) + sp.Matrix(dyn.F)).applyfunc(dyn.working.tidy))
         programs.append(build_program([("M", _upper(dyn.M)), ("h", canonical)], dyn.nq))
     return min(programs, key=lambda p: _total(p.ops()))
 
@@ -534,8 +534,8 @@ def _textbook(dyn: Dynamics) -> bool:
     expanded τ entry within the canonicaliser's bounds (:func:`symdyn.simplify.tidy`)."""
     from ..simplify import TIDY_LIMIT, TIDY_TERMS, size
 
-    for e in sp.Matrix(dyn._internal.raw.rigid_tau):
-        x = dyn._internal.expand(e)
+    for e in sp.Matrix(dyn.working.raw.rigid_tau):
+        x = dyn.working.expand(e)
         if size(x) > 2 * TIDY_LIMIT or len(sp.Add.make_args(sp.expand(x))) > TIDY_TERMS:
             return False
     return True
@@ -550,7 +550,7 @@ def _inverse_dynamics_derivatives_spec(dyn: Dynamics, q: Array, qd: Array, qdd: 
     arrays = [Array("dtau_dq", n, n, True), Array("dtau_dqd", n, n, True)]
     forms = [lambda: build_program([("dtau_dq", list(D.dtau_dq)), ("dtau_dqd", list(D.dtau_dqd))], dyn.nq, D.temporaries)]
     if n <= 3:
-        X = lambda m: [dyn._internal.expand(D.pool.full(e)) for e in m]  # noqa: E731
+        X = lambda m: [dyn.working.expand(D.pool.full(e)) for e in m]  # noqa: E731
         forms.append(lambda: build_program([("dtau_dq", X(D.dtau_dq)), ("dtau_dqd", X(D.dtau_dqd))], dyn.nq))
         if _textbook(dyn):
             forms.append(lambda: build_program([("dtau_dq", list(dyn.dtau_dq)), ("dtau_dqd", list(dyn.dtau_dqd))], dyn.nq))
@@ -598,7 +598,7 @@ def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[
     """(name, builder) of the task Jacobian and the five Cartesian functions."""
     n = dyn.dof
     npairs = n * (n - 1) // 2
-    J = sp.Matrix(dyn._internal.jacobian)
+    J = sp.Matrix(dyn.working.jacobian)
     task = dyn.robot.task
     out = [("jacobian", lambda: spec("jacobian", [q], [list(J)], [Array("J", n, n, True)],
                                      fields={"components": ", ".join(task.components), "frame": task.frame}))]
@@ -614,7 +614,7 @@ def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[
                 size2 = sum(e**2 for e in sp.Matrix(J)) / n
                 det_cache.append(sp.Matrix(J).det() / (size2 ** (n // 2) * (sp.sqrt(size2) if n % 2 else 1)))
             detJ = det_cache[0]
-            m = sp.Matrix(getattr(dyn._internal.cartesian_terms, attr))
+            m = sp.Matrix(getattr(dyn.working.cartesian_terms, attr))
             arrays = [Array(attr, *shape, shape[1] != 1 or attr in ("Mx", "Cx", "Bx")), Array("detJ", 1)]
             combined = [list(m.applyfunc(lambda e: sp.cancel(sp.together(e)))), [detJ]]
             return spec(fname, inputs, [list(m), [detJ]], arrays, status=True, check="detJ",
@@ -624,14 +624,14 @@ def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[
 
     # composed: straight-line J, M, ... into locals, then a second straight-line program (solve)
     def composed(fname, inputs, attr, shape) -> FunctionSpec:
-        raw = dyn._internal.raw
+        raw = dyn.working.raw
         need: list[tuple[str, sp.MatrixBase]] = [("J", J)]
         if attr != "Gx":
             need.append(("M", raw.M))
         if attr in ("Vx", "Bx", "Cx"):
             dJ = [J.diff(qk) for qk in dyn.q]
             if attr == "Vx":
-                need += [("V", raw.V), ("Jdqd", dyn._internal.jdot_qd)]
+                need += [("V", raw.V), ("Jdqd", dyn.working.jdot_qd)]
             elif attr == "Bx":
                 HB = sp.zeros(n, npairs)
                 for c, (i, j) in enumerate(velocity_pairs(n)):

@@ -41,19 +41,11 @@ import sympy as sp
 
 from ..kinematics.frames import Chain
 from .newton_euler import Z as _Z
-from .newton_euler import _cross
+from .newton_euler import cross
+from .inertials import Inertials, physical, shifted_inertia
 from .temporaries import Temporaries
 
-__all__ = ["composite_bodies", "mass_matrix", "gravity_terms", "shifted_inertia"]
-
-
-def shifted_inertia(J_rotated: sp.Matrix, m, P: sp.Matrix, ms: sp.Matrix) -> sp.Matrix:
-    """Inertia about a point B from the inertia about A (already in B's axes, ``J_rotated``),
-    the mass m and first moment ms about A, with P the position of A relative to B
-    (parallel-axis theorem, 6.25, for a first moment that is not zero):
-    J_B = J_A + m (PᵀP 1 − P Pᵀ) + 2 (P · ms) 1 − (P msᵀ + ms Pᵀ)."""
-    eye = sp.eye(3)
-    return J_rotated + m * ((P.T * P)[0] * eye - P * P.T) + 2 * (P.T * ms)[0] * eye - (P * ms.T + ms * P.T)
+__all__ = ["composite_bodies", "mass_matrix", "gravity_terms", "parent_steps", "with_children"]
 
 
 def _symmetric(pool: Temporaries, m: sp.Matrix) -> sp.Matrix:
@@ -93,9 +85,9 @@ def _rotated(frame, J: sp.MatrixBase, pool: Temporaries) -> sp.Matrix:
     return (pre_R * inner * pre_R.T).applyfunc(pool)
 
 
-def _steps(chain: Chain) -> list[tuple[sp.Matrix, sp.Matrix]]:
+def parent_steps(chain: Chain) -> list[tuple[sp.Matrix, sp.Matrix]]:
     """(^{p(i)}_{i}R, ^{p(i)}P_{i}) of each link i in its parent's joint frame (0-based frames)."""
-    return [f.rotation() for f in chain.frames]
+    return [f.pose() for f in chain.frames]
 
 
 def composite_bodies(chain: Chain, pool: Temporaries, params=None, *, inertia: bool = True):
@@ -103,11 +95,10 @@ def composite_bodies(chain: Chain, pool: Temporaries, params=None, *, inertia: b
 
     params: each link's (m, ms, J) about its joint-frame origin (:mod:`.inertials`; by
     default the links as described, J°_i = ^C I_i + m_i (P_Cᵀ P_C 1 − P_C P_Cᵀ))."""
-    from .inertials import physical
 
     n = chain.dof
     params = physical(chain) if params is None else params
-    steps = _steps(chain)
+    steps = parent_steps(chain)
     mu: list = [None] * n
     ms: list = [None] * n
     J: list = [None] * n
@@ -138,19 +129,19 @@ def mass_matrix(chain: Chain, pool: Temporaries, params=None) -> sp.Matrix:
     diagonal; symmetric by construction. params: as for :func:`composite_bodies`."""
     n = chain.dof
     mu, ms, J = composite_bodies(chain, pool, params)
-    steps = _steps(chain)
+    steps = parent_steps(chain)
     M = sp.zeros(n, n)
     for j in range(n):
         if chain.frames[j].revolute:
-            nn, f = J[j] * _Z, _cross(_Z, ms[j])
+            nn, f = J[j] * _Z, cross(_Z, ms[j])
         else:
-            nn, f = _cross(ms[j], _Z), mu[j] * _Z
+            nn, f = cross(ms[j], _Z), mu[j] * _Z
         M[j, j] = (nn[2] if chain.frames[j].revolute else f[2]) + chain.frames[j].armature  # + reflected rotor inertia
         k = j
         for i in reversed(chain.topology.ancestors(j)):  # inward to each ancestor: change of frame only (6.51-6.52)
             R, P = steps[k]
             f = pool.vector(R * f)
-            nn = pool.vector(R * nn + _cross(P, f))
+            nn = pool.vector(R * nn + cross(P, f))
             M[i, j] = M[j, i] = nn[2] if chain.frames[i].revolute else f[2]
             k = i
     return M
@@ -172,7 +163,6 @@ def gravity_terms(chain: Chain, pool: Temporaries, params=None, *, gravity=None)
       prismatic joint). Held so, the last joint never needs the gravity vector in the last
       frame. Each joint takes the form that, with the others', needs the fewest products
       (:func:`_cheapest`)."""
-    from .inertials import Inertials, physical
 
     n = chain.dof
     params = physical(chain) if params is None else params
@@ -188,13 +178,13 @@ def gravity_terms(chain: Chain, pool: Temporaries, params=None, *, gravity=None)
     for i, f in enumerate(chain.frames):  # ^{i}g = Rᵀ ^{p(i)}g, outward over the parents
         p_i = chain.parent(i)
         g = g0 if p_i < 0 else gs[p_i]
-        R, _ = f.rotation()
+        R, _ = f.pose()
         axis = R * _Z  # Ẑ_i in {p(i)}
         if not f.revolute:
             forms.append((pool(-mu[i] * (g.T * axis)[0]),))
             gs.append(pool.vector(R.T * g))
             continue
-        before = pool(-(_cross(pool.vector(R * ms[i]), g).T * axis)[0]) if p_i >= 0 else None
+        before = pool(-(cross(pool.vector(R * ms[i]), g).T * axis)[0]) if p_i >= 0 else None
         g = pool.vector(R.T * g)
         gs.append(g)
         own = pool(-(ms[i][0] * g[1] - ms[i][1] * g[0]))

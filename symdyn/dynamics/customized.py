@@ -36,7 +36,7 @@ import sympy as sp
 
 from ..kinematics.frames import Chain
 from .inertials import Inertials
-from .newton_euler import Z, _cross, inward
+from .newton_euler import Z, cross, inward
 from .temporaries import Temporaries
 
 __all__ = ["customized_newton_euler", "outward", "link_wrench", "Motion", "u_matrix", "moment"]
@@ -92,17 +92,17 @@ def outward(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr], pool: T
     for i, frame in enumerate(chain.frames):
         p_i = chain.parent(i)
         w, wd, vd, U = base if p_i < 0 else (out[p_i].w, out[p_i].wd, out[p_i].vd, out[p_i].U)
-        R, P = frame.rotation()
+        R, P = frame.pose()
         Rt = R.T
         vd_next = Rt * (vd + U * P)  # (6.47) with U_i P = ω̇ × P + ω × (ω × P)
         Rt_w = pool.vector(Rt * w)
         if frame.revolute:  # (6.45), (6.46)
             w_next = Rt_w + qd[i] * Z
-            wd_next = Rt * wd + _cross(Rt_w, qd[i] * Z) + qdd[i] * Z
+            wd_next = Rt * wd + cross(Rt_w, qd[i] * Z) + qdd[i] * Z
         else:  # (6.33), (6.35)
             w_next = Rt_w
             wd_next = Rt * wd
-            vd_next = vd_next + 2 * _cross(w_next, qd[i] * Z) + qdd[i] * Z
+            vd_next = vd_next + 2 * cross(w_next, qd[i] * Z) + qdd[i] * Z
         w, wd, vd = pool.vector(w_next), pool.vector(wd_next), pool.vector(vd_next)
         U, p = u_matrix(w, wd, pool)
         out.append(Motion(w, wd, vd, U, p))
@@ -113,7 +113,7 @@ def link_wrench(motion: Motion, m, ms: sp.MatrixBase, J: sp.MatrixBase, pool: Te
     """(F, N) of one link about its origin: F = m v̇ + U ms (6.49), N = J ω̇ + ω × (J ω) + ms × v̇ (6.50)."""
     ms = sp.Matrix(ms)
     F = pool.vector(m * motion.vd + motion.U * ms)
-    N = pool.vector(moment(J, motion.wd, motion.U, motion.p) + _cross(ms, motion.vd))
+    N = pool.vector(moment(J, motion.wd, motion.U, motion.p) + cross(ms, motion.vd))
     return F, N
 
 

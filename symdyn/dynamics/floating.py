@@ -47,11 +47,11 @@ import sympy as sp
 
 from ..kinematics.frames import Chain
 from ..symbols import BASE_GRAVITY, TIP_FORCE, TIP_MOMENT
-from .composite import _steps, composite_bodies, gravity_terms, mass_matrix, with_children
+from .composite import parent_steps, composite_bodies, gravity_terms, mass_matrix, with_children
 from .coriolis import coriolis_matrix
 from .customized import Motion, link_wrench, outward, u_matrix
 from .inertials import Inertials, floating_base
-from .newton_euler import _cross, inward
+from .newton_euler import cross, inward
 from .temporaries import Temporaries
 
 __all__ = ["FloatingTerms", "floating_probe", "quaternion_rotation", "base_gravity", "skew", "orientation_derivative"]
@@ -91,7 +91,7 @@ class FloatingTerms:
 def _root_composite(chain: Chain, pool: Temporaries, root: Inertials, mu, ms, J, *, inertia: bool = True):
     """(μ, ms, J) of the whole robot about the origin of {0}: the base body and the composite bodies on it."""
     J0 = sp.Matrix(root.origin_inertia) if inertia else None
-    mu0, ms0, J0 = with_children(chain, pool, _steps(chain), -1, root.m, sp.Matrix(root.first_moment), J0, mu, ms, J)
+    mu0, ms0, J0 = with_children(chain, pool, parent_steps(chain), -1, root.m, sp.Matrix(root.first_moment), J0, mu, ms, J)
     ms0 = pool.vector(ms0)
     if inertia:
         J0 = sp.Matrix(3, 3, lambda r, k: pool(J0[min(r, k), max(r, k)]))
@@ -113,16 +113,16 @@ def _mass_matrix(chain: Chain, pool: Temporaries, root: Inertials, params) -> tu
     M[0:3, 3:6] = -S
     M[3:6, 0:3] = S
     M[3:6, 3:6] = J0
-    steps = _steps(chain)
+    steps = parent_steps(chain)
     for j in range(n):
         if chain.frames[j].revolute:
-            nn, f = J[j] * Z, _cross(Z, ms[j])
+            nn, f = J[j] * Z, cross(Z, ms[j])
         else:
-            nn, f = _cross(ms[j], Z), mu[j] * Z
+            nn, f = cross(ms[j], Z), mu[j] * Z
         for k in reversed(chain.topology.support(j)):  # inward through link j and its ancestors to {0} (6.51-6.52)
             R, P = steps[k]
             f = pool.vector(R * f)
-            nn = pool.vector(R * nn + _cross(P, f))
+            nn = pool.vector(R * nn + cross(P, f))
         col = [*f, *nn]
         for r in range(6):
             M[r, 6 + j] = M[6 + j, r] = col[r]
@@ -135,7 +135,7 @@ def _gravity(chain: Chain, pool: Temporaries, root: Inertials, params, gb: sp.Ma
     mu, ms, _ = composite_bodies(chain, pool, params, inertia=False)
     mu0, ms0, _ = _root_composite(chain, pool, root, mu, ms, None, inertia=False)
     Gj = gravity_terms(chain, pool, params, gravity=gb)
-    return sp.Matrix([*pool.vector(-mu0 * gb), *pool.vector(-_cross(ms0, gb)), *Gj])
+    return sp.Matrix([*pool.vector(-mu0 * gb), *pool.vector(-cross(ms0, gb)), *Gj])
 
 
 def floating_probe(chain: Chain, pool: Temporaries, q: Sequence[sp.Symbol], qd: Sequence[sp.Symbol], qdd: Sequence[sp.Symbol]):
@@ -154,7 +154,7 @@ def floating_probe(chain: Chain, pool: Temporaries, q: Sequence[sp.Symbol], qd: 
 
     def ne(rates, accels, gravity=False, tip=False) -> sp.Matrix:
         w0, wd0 = sp.Matrix(rates[3:6]), sp.Matrix(accels[3:6])
-        vd0 = sp.Matrix(accels[0:3]) + _cross(w0, sp.Matrix(rates[0:3])) - (gb if gravity else sp.zeros(3, 1))
+        vd0 = sp.Matrix(accels[0:3]) + cross(w0, sp.Matrix(rates[0:3])) - (gb if gravity else sp.zeros(3, 1))
         w0, wd0, vd0 = pool.vector(w0), pool.vector(wd0), pool.vector(vd0)
         U0, p0 = u_matrix(w0, wd0, pool)
         base = Motion(w0, wd0, vd0, U0, p0)

@@ -55,9 +55,17 @@ import sympy as sp
 from ..kinematics.frames import Chain, JointFrame
 from ..simplify import expansion_terms
 from ..kinematics.transforms import position, rotation
-from .composite import shifted_inertia
 
-__all__ = ["Inertials", "physical", "base", "floating_base", "floating_physical", "nonzero_count", "joint_pose"]
+__all__ = ["Inertials", "physical", "base", "floating_base", "floating_physical", "nonzero_count", "joint_pose", "shifted_inertia"]
+
+
+def shifted_inertia(J_rotated: sp.Matrix, m, P: sp.Matrix, ms: sp.Matrix) -> sp.Matrix:
+    """Inertia about a point B from the inertia about A (already in B's axes, ``J_rotated``),
+    the mass m and first moment ms about A, with P the position of A relative to B
+    (parallel-axis theorem, 6.25, for a first moment that is not zero):
+    J_B = J_A + m (PᵀP 1 − P Pᵀ) + 2 (P · ms) 1 − (P msᵀ + ms Pᵀ)."""
+    eye = sp.eye(3)
+    return J_rotated + m * ((P.T * P)[0] * eye - P * P.T) + 2 * (P.T * ms)[0] * eye - (P * ms.T + ms * P.T)
 
 
 @dataclass(frozen=True)

@@ -22,12 +22,12 @@ from ..kinematics.frames import Chain
 from ..kinematics.transforms import position, rotation
 from .temporaries import Temporaries
 
-__all__ = ["newton_euler", "outward", "inward", "LinkMotion", "Z"]
+__all__ = ["newton_euler", "outward", "inward", "LinkMotion", "Z", "cross"]
 
 Z = sp.Matrix([0, 0, 1])
 
 
-def _cross(a: sp.Matrix, b: sp.Matrix) -> sp.Matrix:
+def cross(a: sp.Matrix, b: sp.Matrix) -> sp.Matrix:
     return sp.Matrix([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
@@ -54,29 +54,29 @@ def outward(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr], pool: T
     for i, frame in enumerate(chain.frames):
         p_i = chain.parent(i)
         w, wd, vd = base if p_i < 0 else (out[p_i].w, out[p_i].wd, out[p_i].vd)
-        R, p = frame.rotation()  # ^{p}_{i}R and ^{p}P_{i}
+        R, p = frame.pose()  # ^{p}_{i}R and ^{p}P_{i}
         Rt = R.T
         # (6.47): ^{i+1}v̇_{i+1} = R^T (ω̇_i × P + ω_i × (ω_i × P) + v̇_i)
-        vd_next = Rt * (_cross(wd, p) + _cross(w, _cross(w, p)) + vd)
+        vd_next = Rt * (cross(wd, p) + cross(w, cross(w, p)) + vd)
         Rt_w = pool.vector(Rt * w)
         if frame.revolute:
             # (6.45): ω_{i+1} = R^T ω_i + θ̇ Z ;  (6.46): ω̇_{i+1} = R^T ω̇_i + R^T ω_i × θ̇ Z + θ̈ Z
             w_next = Rt_w + qd[i] * Z
-            wd_next = Rt * wd + _cross(Rt_w, qd[i] * Z) + qdd[i] * Z
+            wd_next = Rt * wd + cross(Rt_w, qd[i] * Z) + qdd[i] * Z
         else:
             # (6.33): ω_{i+1} = R^T ω_i ;  ω̇_{i+1} = R^T ω̇_i
             w_next = Rt_w
             wd_next = Rt * wd
             # (6.35): + 2 ω_{i+1} × ḋ Z + d̈ Z
-            vd_next = vd_next + 2 * _cross(w_next, qd[i] * Z) + qdd[i] * Z
+            vd_next = vd_next + 2 * cross(w_next, qd[i] * Z) + qdd[i] * Z
         w, wd, vd = pool.vector(w_next), pool.vector(wd_next), pool.vector(vd_next)
         pc, Ic, m = sp.Matrix(frame.com), sp.Matrix(frame.inertia), frame.mass
         # (6.48): v̇_C = ω̇ × P_C + ω × (ω × P_C) + v̇
-        vcd = pool.vector(_cross(wd, pc) + _cross(w, _cross(w, pc)) + vd)
+        vcd = pool.vector(cross(wd, pc) + cross(w, cross(w, pc)) + vd)
         # (6.49) F = m v̇_C ;  (6.50) N = I ω̇ + ω × I ω
         F = pool.vector(m * vcd)
         Iw = pool.vector(Ic * w)
-        N = pool.vector(Ic * wd + _cross(w, Iw))
+        N = pool.vector(Ic * wd + cross(w, Iw))
         out.append(LinkMotion(w, wd, vd, vcd, F, N))
     return out
 
@@ -105,7 +105,7 @@ def newton_euler(
         n expressions over q, the given rates and the pool's temporaries.
     """
     links = outward(chain, qd, qdd, pool, gravity=gravity)
-    own = [(lk.F, lk.N + _cross(sp.Matrix(f.com), lk.F)) for lk, f in zip(links, chain.frames)]  # about the origin of {i'}
+    own = [(lk.F, lk.N + cross(sp.Matrix(f.com), lk.F)) for lk, f in zip(links, chain.frames)]  # about the origin of {i'}
     return inward(chain, own, pool, tip_force, tip_moment)
 
 
@@ -125,14 +125,14 @@ def inward(chain: Chain, own, pool: Temporaries, tip_force=None, tip_moment=None
     for i in reversed(range(n)):
         fi, ni = own[i]
         terms_f, terms_n = [fi], [ni]
-        outboard = [(f[c], nn[c], chain.frames[c].rotation()) for c in chain.children(i)]
+        outboard = [(f[c], nn[c], chain.frames[c].pose()) for c in chain.children(i)]
         if i == n - 1 and (tip_force is not None or tip_moment is not None):
             tip = (sp.Matrix(tip_force) if tip_force is not None else zero, sp.Matrix(tip_moment) if tip_moment is not None else zero)
             outboard.append((*tip, (rotation(chain.tool), position(chain.tool))))
         for fc, nc, (R, p) in outboard:  # ^{i}_{c}R, ^{i}P_{c}
             Rf = pool.vector(R * fc)
             # (6.52): n_i = N_i + P_C × F_i + Σ_c (R n_c + P_c × R f_c)
-            terms_n.append(R * nc + _cross(p, Rf))
+            terms_n.append(R * nc + cross(p, Rf))
             # (6.51): f_i = F_i + Σ_c R f_c
             terms_f.append(Rf)
         nn[i] = pool.vector(sum(terms_n[1:], terms_n[0]))
@@ -143,8 +143,8 @@ def inward(chain: Chain, own, pool: Temporaries, tip_force=None, tip_moment=None
         return tau
     f0, n0 = sp.Matrix(root[0]), sp.Matrix(root[1])
     for c in chain.children(-1):  # (6.51), (6.52) once more, into the base body
-        R, p = chain.frames[c].rotation()
+        R, p = chain.frames[c].pose()
         Rf = pool.vector(R * f[c])
         f0 += Rf
-        n0 += R * nn[c] + _cross(p, Rf)
+        n0 += R * nn[c] + cross(p, Rf)
     return [*pool.vector(f0), *pool.vector(n0), *tau]

@@ -38,9 +38,9 @@ import sympy as sp
 
 from ..kinematics.frames import Chain
 from ..kinematics.transforms import position, rotation
-from .composite import shifted_inertia
+from .inertials import shifted_inertia
 from .customized import link_wrench, outward
-from .newton_euler import _cross
+from .newton_euler import cross
 from .temporaries import Temporaries
 
 __all__ = ["PARAMETER_NAMES", "parameter_symbols", "regressor_columns", "link_parameters", "drive_columns"]
@@ -99,7 +99,7 @@ def regressor_columns(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr
     friction and drive-train columns."""
     n = chain.dof
     links = outward(chain, qd, qdd, pool, gravity=True)  # ω, ω̇, v̇, U of each link (independent of π)
-    steps = [f.rotation() for f in chain.frames]  # each link in its parent's frame
+    steps = [f.pose() for f in chain.frames]  # each link in its parent's frame
     Y = sp.zeros(n, 12 * n + len(drives))
     for j, frame in enumerate(chain.frames):
         for k, name in enumerate(PARAMETER_NAMES):
@@ -112,7 +112,7 @@ def regressor_columns(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr
             for i in reversed(chain.topology.ancestors(j)):  # inward to each ancestor: change of frame only (6.51-6.52)
                 R, P = steps[k]
                 f = pool.vector(R * f)
-                nn = pool.vector(R * nn + _cross(P, f))
+                nn = pool.vector(R * nn + cross(P, f))
                 Y[i, col] = nn[2] if chain.frames[i].revolute else f[2]
                 k = i
     split = {i for kind, i in drives if kind == "fcn"}

@@ -87,7 +87,7 @@ class JointFrame:
         """T_{p(i)', i'}(q_i): the joint frame in its parent's (4×4)."""
         return sp.Matrix(self.pre) * rot_z(self.angle) * trans(0, 0, self.offset)
 
-    def rotation(self) -> tuple[sp.Matrix, sp.Matrix]:
+    def pose(self) -> tuple[sp.Matrix, sp.Matrix]:
         """(R, p) of :meth:`step` built without a 4×4 product: R = pre_R Rz, p = pre_R (0,0,offset) + pre_p."""
         pre_R = rotation(self.pre)
         c, s = sp.cos(self.angle), sp.sin(self.angle)

@@ -57,7 +57,7 @@ def frame_identifiers(names) -> tuple[str, ...]:
     return tuple(out)
 
 
-def _cross(a, b) -> sp.Matrix:
+def cross(a, b) -> sp.Matrix:
     return sp.Matrix([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
@@ -83,13 +83,13 @@ def frame_terms(chain: Chain, pool) -> tuple[FrameTerms, ...]:
         for j in chain.topology.support(fr.link):
             z, o = joints[j][:3, 2], position(joints[j])
             if chain.frames[j].revolute:
-                J[:3, j] = pool.vector(_cross(z, p - o))
+                J[:3, j] = pool.vector(cross(z, p - o))
                 J[3:, j] = z
             else:
                 J[:3, j] = z
         lk = motion[fr.link]
         r = position(sp.Matrix(fr.placement))
-        a_local = pool.vector(lk.vd + _cross(lk.wd, r) + _cross(lk.w, pool.vector(_cross(lk.w, r))))
+        a_local = pool.vector(lk.vd + cross(lk.wd, r) + cross(lk.w, pool.vector(cross(lk.w, r))))
         R0 = rotation(T0)
         drift = pool.vector(R0 * a_local).col_join(pool.vector(R0 * lk.wd))
         out.append(FrameTerms(fr.name, ident, fr.link, sp.ImmutableMatrix(T), sp.ImmutableMatrix(J), sp.ImmutableMatrix(drift)))
@@ -118,7 +118,7 @@ def _floating_frame_terms(chain: Chain, pool) -> tuple[FrameTerms, ...]:
     p_b = sp.Matrix(q[0:3])
     joints = chain.joint_transforms(pool)  # ^0T_{j'}
     w0 = sp.Matrix(qd[3:6])
-    root = (w0, sp.zeros(3, 1), pool.vector(_cross(w0, sp.Matrix(qd[0:3]))))
+    root = (w0, sp.zeros(3, 1), pool.vector(cross(w0, sp.Matrix(qd[0:3]))))
     motion = outward(chain, list(qd[6:]), [sp.S.Zero] * n, pool, gravity=False, root=root)
     out = []
     for ident, fr in zip(frame_identifiers(o.name for o in chain.operational), chain.operational):
@@ -136,7 +136,7 @@ def _floating_frame_terms(chain: Chain, pool) -> tuple[FrameTerms, ...]:
                 z, o = joints[j][:3, 2], position(joints[j])
                 Rz = pool.vector(R * z)
                 if chain.frames[j].revolute:
-                    J[:3, 6 + j] = pool.vector(_cross(Rz, pool.vector(R * (r - o))))
+                    J[:3, 6 + j] = pool.vector(cross(Rz, pool.vector(R * (r - o))))
                     J[3:, 6 + j] = Rz
                 else:
                     J[:3, 6 + j] = Rz
@@ -147,7 +147,7 @@ def _floating_frame_terms(chain: Chain, pool) -> tuple[FrameTerms, ...]:
         else:
             w, wd, vd = root
             RW, rl = R, r
-        a_local = pool.vector(vd + _cross(wd, rl) + _cross(w, pool.vector(_cross(w, rl))))
+        a_local = pool.vector(vd + cross(wd, rl) + cross(w, pool.vector(cross(w, rl))))
         drift = pool.vector(RW * a_local).col_join(pool.vector(RW * wd))
         out.append(FrameTerms(fr.name, ident, fr.link, sp.ImmutableMatrix(T), sp.ImmutableMatrix(J), sp.ImmutableMatrix(drift)))
     return tuple(out)

@@ -175,7 +175,7 @@ def latex(dynamics: Dynamics, what=None, *, standalone: bool = False) -> str:
     that needs only amsmath. Constant parameters are shown as symbols: when ``dynamics``
     has them folded in, the robot is derived again with them kept.
     """
-    from ..codegen.render import _template  # templates own the layout
+    from ..codegen.render import template  # templates own the layout
     from ..derive import derive
     from ..errors import SymdynError
 
@@ -185,7 +185,7 @@ def latex(dynamics: Dynamics, what=None, *, standalone: bool = False) -> str:
 
     robot = dynamics.robot
     items = _what(dynamics, what)
-    if dynamics._internal.folded and any(p.kind == "constant" for p in robot.parameters):
+    if dynamics.working.folded and any(p.kind == "constant" for p in robot.parameters):
         dynamics = derive(robot, method=dynamics.method, cartesian=any(w in CARTESIAN for w in items), fold_constants=False,
                           tolerance=dynamics.structure.tolerance)
     names = symbol_names(robot)
@@ -208,7 +208,7 @@ def latex(dynamics: Dynamics, what=None, *, standalone: bool = False) -> str:
                  for p in robot.parameters if p.kind in ("constant", "runtime")]
     joints = [{"index": link.index, "name": link.name.replace("_", "\\_"), "variable": names[S.q(link.index)], "kind": link.joint}
               for link in robot.links]
-    return _template("latex/document.tex.j2").render(
+    return template("latex/document.tex.j2").render(
         standalone=standalone,
         name=robot.name.replace("_", "\\_"),
         dof=robot.dof,

@@ -331,7 +331,7 @@ def _adaptive(accel, q, qd, times, max_step, progress=None):
         raise SymdynError(None, "", f"rk45 took more than {bound} steps (accepted and rejected) and reached only about "
                           f"t = {state['t']:.3g} s of {t_end:g} s: the motion is too fast or stiff for its tolerances (joint "
                           f"{state['joint'] + 1} accelerates at up to {state['qdd']:.3g}, rates reach {state['qd']:.3g}); use a "
-                          "fixed-step method (--method rk4 with a small --dt), smaller torques or a shorter --duration") from None
+                          "fixed-step integrator (--integrator rk4 with a small --dt), smaller torques or a shorter --duration") from None
     return ys[:, :n], ys[:, n:]
 
 

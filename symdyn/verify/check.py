@@ -11,12 +11,6 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-import ctypes
-import os
-import shutil
-import subprocess
-import sys
-import uuid
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Mapping, Sequence
@@ -28,35 +22,22 @@ from ..symbols import velocity_pairs
 from ..dynamics.regressor import drive_columns
 from ..kinematics.jacobian import COMPONENT_ROWS
 from .. import progress
-from ..errors import SymdynError
 from ..model import Robot
 from . import numeric_ne as NE
 from .model import numeric_chain
 from ..codegen.files import write_texts
+from .numeric_ne import frame_placements
+from .numerics import MethodsDiffer, central_jacobian, relative_error, singular_jacobian, singular_matrix
 from .runners import EXTRA_TARGETS, RUNNERS, Setup
+from .toolchain import C_FLAGS, CXX_FLAGS, FLOAT_FLAGS, CLibrary, compile_library, find_compiler, find_eigen
 
+#: the toolchain (:mod:`.toolchain`) and the numeric helpers (:mod:`.numerics`) are re-exported:
+#: the tests and benchmarks reach them here
 __all__ = [
     "find_compiler", "compile_library", "CLibrary", "reference", "check_values",
-    "C_FLAGS", "CXX_FLAGS", "find_eigen", "relative_error", "random_inputs",
+    "C_FLAGS", "CXX_FLAGS", "FLOAT_FLAGS", "find_eigen", "relative_error", "random_inputs", "central_jacobian",
+    "singular_jacobian", "singular_matrix", "MethodsDiffer", "frame_placements",
 ]
-
-C_FLAGS = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2"]
-CXX_FLAGS = ["-std=c++17", "-Wall", "-Wextra", "-Werror"]
-#: a float build must compute in float: no double literal or promotion anywhere
-FLOAT_FLAGS = ["-Wdouble-promotion", "-Wfloat-conversion"]
-
-
-def find_compiler(cxx: bool = False) -> str | None:
-    """The system C (or C++) compiler: $CC/$CXX, else cc/gcc/clang (c++/g++/clang++)."""
-    env = os.environ.get("CXX" if cxx else "CC")
-    names = [env] if env else []
-    names += ["c++", "g++", "clang++"] if cxx else ["cc", "gcc", "clang"]
-    for name in names:
-        path = shutil.which(name) if name else None
-        if path:
-            return path
-    return None
-
 
 def check_values(robot: Robot, seed: int = 0) -> dict[sp.Symbol, float]:
     """Every parameter's value for a check: defaults, seeded values in [0.5, 2] for symbolic ones."""
@@ -96,141 +77,7 @@ def joined(parts, batch: bool = True) -> np.ndarray:
     return np.concatenate([np.ravel(p) for p in parts])
 
 
-def singular_jacobian(J) -> bool:
-    """The generated code's test: |det J| below SINGULAR_TOL (|J|_F / sqrt n)^n."""
-    from ..codegen.render import SINGULAR_TOL
-
-    J = np.asarray(J, float)
-    n = J.shape[0]
-    return not abs(np.linalg.det(J)) >= SINGULAR_TOL * (np.linalg.norm(J) / np.sqrt(n)) ** n
-
-
-def relative_error(got, ref, terms=0.0) -> float:
-    """max over entries of |got − ref| / max(1, max |ref|, the entry's terms), NaN-aware (NaN where
-    ref is NaN is agreement).
-
-    ``terms``: the size of the terms that make up each entry (:class:`TermScales`: an array of one
-    state's output shape, broadcast over the states, or a number), so that an entry that cancels
-    to about 0 (G of a vertical joint, cos(pi/2) times 1e9 kg) is judged against the rounding of
-    its terms, not against its own size."""
-    got, ref = np.asarray(got, float), np.asarray(ref, float)
-    both_nan = np.isnan(got) & np.isnan(ref)
-    diff = np.where(both_nan, 0.0, np.abs(got - ref))
-    if np.any(np.isnan(diff)):
-        return float("inf")
-    scale = max(1.0, float(np.max(np.abs(np.where(np.isnan(ref), 0.0, ref)), initial=0.0)))
-    terms = np.asarray(terms, float)
-    if terms.ndim and ref.ndim and terms.shape != ref.shape[1:]:
-        terms = np.asarray(float(terms.max(initial=0.0)))  # shapes differ: the largest, for every entry
-    if not diff.size:
-        return 0.0
-    return float(np.max(diff / np.maximum(scale, terms)))
-
-
 # -- C ---------------------------------------------------------------------------------------------
-
-
-@dataclass
-class CLibrary:
-    """A compiled driver: call(function name, inputs) -> (outputs, status)."""
-
-    lib: ctypes.CDLL
-    specs: dict
-    real: type
-    params_type: type | None
-    path: Path
-
-    def params(self, robot: Robot, values: Mapping[sp.Symbol, float]):
-        if self.params_type is None:
-            return None
-        p = self.params_type()
-        for prm in robot.parameters:
-            if prm.kind != "constant":
-                setattr(p, prm.name, values[prm.symbol])
-        return p
-
-    def call(self, name: str, inputs: Mapping[str, np.ndarray], params=None) -> tuple[list[np.ndarray], np.ndarray]:
-        """Run function ``name`` at every state: inputs[name] has shape (N, size)."""
-        spec = self.specs[name]
-        fn = getattr(self.lib, f"symdyn_{name}")
-        dtype = np.float32 if self.real is ctypes.c_float else np.float64
-        count = len(next(iter(inputs.values())))
-        outs = [np.zeros((count, a.size), dtype=dtype) for a in spec.outputs]
-        status = np.zeros(count, dtype=int)
-        ptr = ctypes.POINTER(self.real)
-        for k in range(count):
-            args = []
-            keep = []
-            for a in spec.inputs:
-                arr = np.ascontiguousarray(inputs[a.name][k], dtype=dtype)
-                keep.append(arr)
-                args.append(arr.ctypes.data_as(ptr))
-            if self.params_type is not None:
-                args.append(ctypes.byref(params))
-            row = [np.zeros(max(a.size, 1), dtype=dtype) for a in spec.outputs]
-            args += [r.ctypes.data_as(ptr) for r in row]
-            status[k] = fn(*args)
-            for o, r, a in zip(outs, row, spec.outputs):
-                o[k] = r[: a.size]
-        shaped = [o.reshape(count, *a.shape) for o, a in zip(outs, spec.outputs)]
-        return [s.astype(np.float64) for s in shaped], status
-
-
-def find_eigen() -> Path | None:
-    """Eigen's include directory (the one holding ``Eigen/Core``): $EIGEN3_INCLUDE_DIR, the
-    system's (``apt-get install libeigen3-dev``), or a copy shipped in an installed wheel."""
-    candidates = [os.environ.get("EIGEN3_INCLUDE_DIR", ""), "/usr/include/eigen3", "/usr/local/include/eigen3"]
-    for site in map(Path, sys.path):
-        candidates += [site / "cmeel.prefix" / "include" / "eigen3", site / "casadi" / "include" / "eigen3"]
-    for c in candidates:
-        if c and (Path(c) / "Eigen" / "Core").is_file():
-            return Path(c)
-    return None
-
-
-def compile_library(header: Path, gen_specs, robot: Robot, workdir: Path, *, use_float: bool = False, cxx: bool = False,
-                    target: str = "c") -> CLibrary:
-    """Compile a ctypes driver for ``header`` (the flags of the contract, plus -shared -fPIC).
-
-    target "c": the C header (compiled as C, or as C++ with ``cxx``); "cpp": the C++ header,
-    whose Eigen functions the driver calls (C++17, needs Eigen: :func:`find_eigen`)."""
-    from ..codegen.render import _template  # templates own the driver layout
-
-    cxx = cxx or target == "cpp"
-    compiler = find_compiler(cxx)
-    if compiler is None:
-        raise FileNotFoundError(f"no {'C++' if cxx else 'C'} compiler found (install {'g++' if cxx else 'gcc'} or set {'CXX' if cxx else 'CC'})")
-    extra = []
-    if target == "cpp":
-        eigen = find_eigen()
-        if eigen is None:
-            raise FileNotFoundError("Eigen not found (apt-get install libeigen3-dev, or set EIGEN3_INCLUDE_DIR)")
-        extra = ["-isystem", str(eigen)]
-    workdir.mkdir(parents=True, exist_ok=True)
-    tag = uuid.uuid4().hex[:8]
-    src = workdir / f"driver_{robot.name}_{tag}.{'cpp' if cxx else 'c'}"
-    has_params = any(p.kind != "constant" for p in robot.parameters)
-    text = _template("cpp/driver.cpp.j2" if target == "cpp" else "c/driver.c.j2").render(
-        name=robot.name, NAME=robot.name.upper(), header=str(Path(header).resolve()),
-        functions=gen_specs, with_params=has_params, use_float=use_float, cxx=cxx,
-    )
-    src.write_text(text)
-    lib_path = workdir / f"lib_{robot.name}_{tag}.so"
-    flags = (CXX_FLAGS if cxx else C_FLAGS) + (FLOAT_FLAGS if use_float else []) + extra
-    cmd = [compiler, *flags, "-shared", "-fPIC", str(src), "-o", str(lib_path), "-lm"]
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    if proc.returncode != 0:
-        raise RuntimeError(f"compilation failed: {' '.join(cmd)}\n{proc.stderr}")
-    lib = ctypes.CDLL(str(lib_path))
-    real = ctypes.c_float if use_float else ctypes.c_double
-    params_type = None
-    if has_params:
-        fields = [(p.name, real) for p in robot.parameters if p.kind != "constant"]
-        params_type = type(f"{robot.name}_params", (ctypes.Structure,), {"_fields_": fields})
-        lib.symdyn_params_default.restype = params_type
-    for s in gen_specs:
-        getattr(lib, f"symdyn_{s.name}").restype = ctypes.c_int
-    return CLibrary(lib=lib, specs={s.name: s for s in gen_specs}, real=real, params_type=params_type, path=lib_path)
 
 
 # -- references ------------------------------------------------------------------------------------
@@ -287,47 +134,6 @@ def _identification(robot: Robot):
 
     return derive(robot, cartesian=False).identification
 
-
-
-def central_jacobian(f, x: np.ndarray, h: float = 1e-3, kinks: np.ndarray | None = None) -> np.ndarray:
-    """∂f/∂x (m × n) by the fourth-order central difference
-    (f(x − 2h) − 8 f(x − h) + 8 f(x + h) − f(x + 2h)) / 12h per column: truncation O(h⁴),
-    about 1e-12 relative with h = 1e-3 on the dynamics' smooth trigonometric terms. ``kinks``:
-    where column j's function has a kink at 0 (Coulomb friction's sgn of the rates), the step
-    stays within a quarter of |kinks_j| so that the stencil never crosses it."""
-    x = np.asarray(x, float)
-    cols = []
-    for j in range(len(x)):
-        hj = h if kinks is None else min(h, abs(float(kinks[j])) / 4) or h
-        e = np.zeros_like(x)
-        e[j] = hj
-        cols.append((f(x - 2 * e) - 8 * f(x - e) + 8 * f(x + e) - f(x + 2 * e)) / (12 * hj))
-    return np.column_stack(cols)
-
-
-def frame_placements(robot: Robot, values: Mapping[sp.Symbol, float]) -> dict[str, tuple[int, np.ndarray]]:
-    """Frame identifier -> (link, 4×4 placement in the link frame {link}) of every operational
-    frame, numerically: the description's ``frames``, else the tool of a chain."""
-    from ..kinematics.operational import frame_identifiers
-    from .numeric_ne import _dh, _urdf_origin
-
-    def f(e):
-        return float(sp.sympify(e).xreplace(dict(values)))
-
-    out = {}
-    if robot.frames:
-        for ident, fr in zip(frame_identifiers(fr.name for fr in robot.frames), robot.frames):
-            out[ident] = (fr.link, _urdf_origin([f(c) for c in fr.origin.xyz], [f(c) for c in fr.origin.rpy]))
-    elif robot.frame_names:
-        tool = robot.tool
-        if tool is None:
-            T = np.eye(4)
-        elif tool.origin is not None:
-            T = _urdf_origin([f(c) for c in tool.origin.xyz], [f(c) for c in tool.origin.rpy])
-        else:
-            T = _dh(robot.convention, *(f(getattr(tool.dh, k)) for k in ("alpha", "a", "d", "theta")))
-        out[frame_identifiers(robot.frame_names)[0]] = (robot.dof - 1, T)
-    return out
 
 
 def _frame_reference(robot: Robot, values, name: str, inputs) -> np.ndarray | None:
@@ -474,16 +280,6 @@ def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs
 
 #: the functions whose reference solves with M (NaN where M is singular: :func:`singular_states`)
 SOLVES_WITH_M = ("forward_dynamics", "forward_dynamics_derivatives")
-
-
-def singular_matrix(M: np.ndarray) -> bool:
-    """M is singular: its smallest eigenvalue is at most 1e-10 of the largest in size (a massless
-    tip link, a point mass on its own axis), where forward dynamics has no answer. A matrix that
-    is not finite is left to the comparison (False)."""
-    if not np.all(np.isfinite(M)):
-        return False
-    eig = np.linalg.eigvalsh((M + M.T) / 2)
-    return not eig.min() > 1e-10 * max(float(np.abs(eig).max()), 1e-300)
 
 
 def singular_states(chain, Q: np.ndarray) -> np.ndarray:
@@ -665,10 +461,6 @@ SYMBOLIC_PROOF_MAX_DOF = 3
 SYMBOLIC_BUDGET = 30.0
 #: a Lagrange output larger than this many operations is not compared symbolically
 SYMBOLIC_MAX_OPS = 20000
-
-
-class MethodsDiffer(SymdynError):
-    """Newton–Euler and Lagrange give different dynamics (a defect of symdyn: please report it)."""
 
 
 def _symbolic_proof(robot: Robot, ne, tolerance: float, budget: float | None, echo) -> str | None:

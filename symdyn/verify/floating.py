@@ -54,7 +54,7 @@ def _along(f, q, v, h: float = 1e-3):
 
 def singular_states(chain, base, Q) -> np.ndarray:
     """(N,) bool: M(q) singular at state k."""
-    from .check import singular_matrix
+    from .numerics import singular_matrix
 
     with np.errstate(all="ignore"):
         return np.array([singular_matrix(NE.floating_mass_matrix(chain, base, q)) for q in Q], dtype=bool)
@@ -88,7 +88,7 @@ def floating_proof(robot: Robot, dyn, values, inputs) -> str:
     links' kinetic energy (Lagrange's M, Σ ½ (m |v_C|² + ωᵀ I ω) from the bodies' velocities) and
     the symbolic τ against the numeric free-flyer recursion, at the check's states."""
     from ..evaluate import evaluate_matrix
-    from .check import MethodsDiffer, relative_error
+    from .numerics import MethodsDiffer, relative_error
 
     chain, base = numeric_chain(robot, values), base_body(robot, values)
     bind = dict(values)
@@ -116,7 +116,8 @@ def floating_proof(robot: Robot, dyn, values, inputs) -> str:
 def floating_reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs: Mapping[str, np.ndarray]) -> np.ndarray:
     """The numeric value of emitted function ``name`` of a floating-base robot at every state."""
     from ..codegen.functions import family
-    from .check import central_jacobian, frame_placements
+    from .numeric_ne import frame_placements
+    from .numerics import central_jacobian
 
     chain, base = numeric_chain(robot, values), base_body(robot, values)
     nv = robot.nv

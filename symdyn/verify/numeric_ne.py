@@ -25,13 +25,18 @@ re-expressing each link's com / inertia from {i} into {i'}.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
+import sympy as sp
+
+if TYPE_CHECKING:
+    from ..model import Robot
 
 __all__ = [
     "NumericLink", "NumericChain", "link_transforms", "tool_transform", "inverse_dynamics",
     "link_accelerations", "mass_matrix", "gravity_terms", "velocity_terms", "friction_terms",
-    "kinetic_energy", "potential_energy", "jacobian", "forward_dynamics", "regressor",
+    "kinetic_energy", "potential_energy", "jacobian", "forward_dynamics", "regressor", "frame_placements",
 ]
 
 _JOINTS = ("revolute", "prismatic")
@@ -39,7 +44,7 @@ _CONVENTIONS = ("modified_dh", "standard_dh", "urdf")
 _Z = np.array([0.0, 0.0, 1.0])
 
 
-def _cross(a, b):
+def cross(a, b):
     """a × b of two 3-vectors (np.cross's axis handling costs more than the product here)."""
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
@@ -320,7 +325,7 @@ def _jacobian(chain, q, frame="tool"):
             continue
         z, o = t[:3, :3] @ _axis(chain, i), t[:3, 3]   # joint axis and a point on it, in {0}
         if lk.joint == "revolute":
-            jac[:3, i], jac[3:, i] = _cross(z, p_tool - o), z
+            jac[:3, i], jac[3:, i] = cross(z, p_tool - o), z
         else:
             jac[:3, i] = z
     if frame == "tool":
@@ -343,19 +348,19 @@ def _outward(chain, q, qd, qdd, vd0, w0=None, wd0=None):
         par = chain.parent(i)                               # from the parent's motion
         w, wd, vd = root if par < 0 else out[par][:3]       # 0w0 = 0w0dot = 0 (fixed base), 0v0dot = vd0
         rt, p = step[:3, :3].T, step[:3, 3]                # {i'}_R_{p(i)'} and p(i)'P_{i'}
-        vd_new = rt @ (_cross(wd, p) + _cross(w, _cross(w, p)) + vd)   # (6.47) / (6.34)
+        vd_new = rt @ (cross(wd, p) + cross(w, cross(w, p)) + vd)   # (6.47) / (6.34)
         if chain.links[i].joint == "revolute":
             z = _axis(chain, i)
             w_new = rt @ w + qd[i] * z                                           # (6.45)
-            wd_new = rt @ wd + _cross(rt @ w, qd[i] * z) + qdd[i] * z          # (6.46)
+            wd_new = rt @ wd + cross(rt @ w, qd[i] * z) + qdd[i] * z          # (6.46)
         else:
             w_new = rt @ w                                                       # (6.31), no joint term
             wd_new = rt @ wd                                                     # (6.33)
             z = _axis(chain, i)
-            vd_new = vd_new + 2.0 * _cross(w_new, qd[i] * z) + qdd[i] * z     # (6.35)
+            vd_new = vd_new + 2.0 * cross(w_new, qd[i] * z) + qdd[i] * z     # (6.35)
         w, wd, vd = w_new, wd_new, vd_new
-        vcd = _cross(wd, pc) + _cross(w, _cross(w, pc)) + vd              # (6.48)
-        out.append((w, wd, vd, vcd, m * vcd, ic @ wd + _cross(w, ic @ w)))     # (6.49), (6.50)
+        vcd = cross(wd, pc) + cross(w, cross(w, pc)) + vd              # (6.48)
+        out.append((w, wd, vd, vcd, m * vcd, ic @ wd + cross(w, ic @ w)))     # (6.49), (6.50)
     return out
 
 
@@ -381,11 +386,11 @@ def _inverse_dynamics(chain, q, qd, qdd, f_tip=None, *, gravity=True, friction=T
     # f, n of each link about its origin: its own inertial terms, then each child's (and the
     # tool's wrench on the last link) moved in by T_{i', c'}
     fs = [links[i][4].copy() for i in range(n)]
-    ns = [links[i][5] + _cross(props[i][1], links[i][4]) for i in range(n)]
+    ns = [links[i][5] + cross(props[i][1], links[i][4]) for i in range(n)]
     tool = _tool_step(chain)
     tr, tp = tool[:3, :3], tool[:3, 3]
     fs[-1] = fs[-1] + tr @ wrench[:3]
-    ns[-1] = ns[-1] + tr @ wrench[3:] + _cross(tp, tr @ wrench[:3])
+    ns[-1] = ns[-1] + tr @ wrench[3:] + cross(tp, tr @ wrench[:3])
     tau = np.zeros(n)
     for i in reversed(range(n)):                          # inward iterations, children before parents
         f, nn = fs[i], ns[i]
@@ -393,7 +398,7 @@ def _inverse_dynamics(chain, q, qd, qdd, f_tip=None, *, gravity=True, friction=T
         if par >= 0:
             r, p = steps[i][:3, :3], steps[i][:3, 3]       # p'_R_{i'} and p'P_{i'}
             rf = r @ f
-            ns[par] = ns[par] + r @ nn + _cross(p, rf)     # (6.52)
+            ns[par] = ns[par] + r @ nn + cross(p, rf)     # (6.52)
             fs[par] = fs[par] + rf                         # (6.51)
         z = _axis(chain, i)
         tau[i] = nn @ z if chain.links[i].joint == "revolute" else f @ z       # (6.53) / (6.44)
@@ -413,7 +418,7 @@ def _link_accelerations(chain, q, qd, qdd, gravity=False):
     for i, (w, wd, vd, vcd, _, _) in enumerate(_outward(chain, q, qd, qdd, vd0)):
         e = _post(chain, i)                                # {i} = {i'} e  (identity for modified DH)
         rt, t = e[:3, :3].T, e[:3, 3]
-        vd_i = vd + _cross(wd, t) + _cross(w, _cross(w, t))             # (6.12)
+        vd_i = vd + cross(wd, t) + cross(w, cross(w, t))             # (6.12)
         result.append((rt @ w, rt @ wd, rt @ vd_i, rt @ vcd))
     return result
 
@@ -466,14 +471,14 @@ def _kinetic_energy(chain, q, qd):
         par = chain.parent(i)
         w, v = (np.zeros(3), np.zeros(3)) if par < 0 else vel[par]
         rt, p = step[:3, :3].T, step[:3, 3]
-        v = rt @ (v + _cross(w, p))                  # origin velocity (ch. 5 propagation)
+        v = rt @ (v + cross(w, p))                  # origin velocity (ch. 5 propagation)
         w = rt @ w
         if chain.links[i].joint == "revolute":
             w = w + qd[i] * _axis(chain, i)             # cf. (6.31)
         else:
             v = v + qd[i] * _axis(chain, i)             # sliding joint adds d_dot Z
         vel.append((w, v))
-        vc = v + _cross(w, pc)
+        vc = v + cross(w, pc)
         k += 0.5 * m * vc @ vc + 0.5 * w @ ic @ w                                # (6.69)
         k += 0.5 * chain.links[i].armature * qd[i] ** 2                           # the drive's rotor
     return float(k)
@@ -544,14 +549,14 @@ def _regressor(chain, q, qd, qdd, drives=(), *, gravity=True, friction=True, mag
         w, wd, vd = kin[j]
         for k in range(10):
             m, ms, J = _in_joint_frame(chain, j, *_unit_parameters(k))
-            f = m * vd + _cross(wd, ms) + _cross(w, _cross(w, ms))
-            nn = J @ wd + _cross(w, J @ w) + _cross(ms, vd)
+            f = m * vd + cross(wd, ms) + cross(w, cross(w, ms))
+            nn = J @ wd + cross(w, J @ w) + cross(ms, vd)
             below = j
             for i in reversed(topology.support(j)):
                 if i < j:  # (6.51), (6.52) with link i's own parameters zero
                     r, p = steps[below][:3, :3], steps[below][:3, 3]
                     rf = r @ f
-                    nn, f = r @ nn + _cross(p, rf), rf
+                    nn, f = r @ nn + cross(p, rf), rf
                     below = i
                 z = _axis(chain, i)
                 v = nn if chain.links[i].joint == "revolute" else f
@@ -687,15 +692,15 @@ def floating_inverse_dynamics(chain, base, q, v, a, *, gravity=True, friction=Tr
     m0, c0, I0 = float(base[0]), np.asarray(base[1], dtype=float), np.asarray(base[2], dtype=float)
     R = quaternion_rotation(q[3:7])
     vl, w0, al, wd0 = v[:3], v[3:6], a[:3], a[3:6]
-    vd0 = al + _cross(w0, vl) - (R.T @ chain.gravity if gravity else 0.0)
+    vd0 = al + cross(w0, vl) - (R.T @ chain.gravity if gravity else 0.0)
     qj, qdj, qddj = q[7:], v[6:], a[6:]
     links = _outward(chain, qj, qdj, qddj, vd0, w0, wd0)
     props = _mass_props(chain)
     steps = _joint_steps(chain, qj)
     fs = [links[i][4].copy() for i in range(n)]
-    ns = [links[i][5] + _cross(props[i][1], links[i][4]) for i in range(n)]
-    F0 = m0 * (_cross(wd0, c0) + _cross(w0, _cross(w0, c0)) + vd0)              # the base body's own (6.48)-(6.50)
-    f0, n0 = F0, I0 @ wd0 + _cross(w0, I0 @ w0) + _cross(c0, F0)
+    ns = [links[i][5] + cross(props[i][1], links[i][4]) for i in range(n)]
+    F0 = m0 * (cross(wd0, c0) + cross(w0, cross(w0, c0)) + vd0)              # the base body's own (6.48)-(6.50)
+    f0, n0 = F0, I0 @ wd0 + cross(w0, I0 @ w0) + cross(c0, F0)
     tau = np.zeros(n)
     for i in reversed(range(n)):                          # inward: children before parents, the roots into the base
         f, nn = fs[i], ns[i]
@@ -703,10 +708,10 @@ def floating_inverse_dynamics(chain, base, q, v, a, *, gravity=True, friction=Tr
         rf = r @ f
         par = chain.parent(i)
         if par >= 0:
-            ns[par] = ns[par] + r @ nn + _cross(p, rf)     # (6.52)
+            ns[par] = ns[par] + r @ nn + cross(p, rf)     # (6.52)
             fs[par] = fs[par] + rf                         # (6.51)
         else:
-            n0 = n0 + r @ nn + _cross(p, rf)
+            n0 = n0 + r @ nn + cross(p, rf)
             f0 = f0 + rf
         z = _axis(chain, i)
         tau[i] = nn @ z if chain.links[i].joint == "revolute" else f @ z       # (6.53) / (6.44)
@@ -734,14 +739,14 @@ def _floating_bodies(chain, base, q, v=None):
             rt, p = step[:3, :3].T, step[:3, 3]
             z = _axis(chain, i)
             w_i = rt @ w + (v[6 + i] * z if lk.joint == "revolute" else 0.0)              # (6.45) / (6.31)
-            v_i = rt @ (vo + _cross(w, p)) + (v[6 + i] * z if lk.joint != "revolute" else 0.0)  # (6.30) / (6.34)
+            v_i = rt @ (vo + cross(w, p)) + (v[6 + i] * z if lk.joint != "revolute" else 0.0)  # (6.30) / (6.34)
             vel[i] = (w_i, v_i)
     m0, c0, I0 = float(base[0]), np.asarray(base[1], float), np.asarray(base[2], float)
-    out = [(m0, pw + Rw @ c0, Rw, c0, I0, None if v is None else (w0, v0 + _cross(w0, c0)))]
+    out = [(m0, pw + Rw @ c0, Rw, c0, I0, None if v is None else (w0, v0 + cross(w0, c0)))]
     for i, (m, pc, ic) in enumerate(props):
         R = Rw @ poses[i][:3, :3]
         x = pw + Rw @ poses[i][:3, 3] + R @ pc
-        motion = None if v is None else (vel[i][0], vel[i][1] + _cross(vel[i][0], pc))
+        motion = None if v is None else (vel[i][0], vel[i][1] + cross(vel[i][0], pc))
         out.append((m, x, R, pc, ic, motion))
     return out
 
@@ -763,7 +768,7 @@ def floating_momentum(chain, base, q, v) -> np.ndarray:
     for m, x, R, _, ic, (w, vc) in bodies:
         p = m * (R @ vc)
         lin += p
-        ang += R @ (ic @ w) + _cross(x - c, p)
+        ang += R @ (ic @ w) + cross(x - c, p)
     return np.concatenate([lin, ang])
 
 
@@ -845,18 +850,18 @@ def floating_frame_motion(chain, base, q, v, link: int, placement) -> tuple[np.n
             rt, p = steps[i][:3, :3].T, steps[i][:3, 3]
             z = _axis(chain, i)
             rev = chain.links[i].joint == "revolute"
-            vel[i] = (rt @ wp + (v[6 + i] * z if rev else 0.0), rt @ (vp + _cross(wp, p)) + (0.0 if rev else v[6 + i] * z))
+            vel[i] = (rt @ wp + (v[6 + i] * z if rev else 0.0), rt @ (vp + cross(wp, p)) + (0.0 if rev else v[6 + i] * z))
             poses[i] = Tp @ steps[i]
         w, vo = vel[link]
         post = _post(chain, link)  # the link frame {link} in the joint frame
         T0 = poses[link] @ post
-        w, vo = post[:3, :3].T @ w, post[:3, :3].T @ (vo + _cross(w, post[:3, 3]))  # at the link frame's origin, in its axes
+        w, vo = post[:3, :3].T @ w, post[:3, :3].T @ (vo + cross(w, post[:3, 3]))  # at the link frame's origin, in its axes
     P = np.asarray(placement, float)
     r = P[:3, 3]
     Rlink = Rw @ T0[:3, :3]
     Tw = np.eye(4)
     Tw[:3, :3], Tw[:3, 3] = Rw, pw
-    return Tw @ T0 @ P, np.concatenate([Rlink @ (vo + _cross(w, r)), Rlink @ w])
+    return Tw @ T0 @ P, np.concatenate([Rlink @ (vo + cross(w, r)), Rlink @ w])
 
 
 def chain_support(chain, i: int) -> list[int]:
@@ -867,3 +872,26 @@ def chain_support(chain, i: int) -> list[int]:
         i = chain.parent(i)
     return out[::-1]
 
+
+def frame_placements(robot: Robot, values: Mapping[sp.Symbol, float]) -> dict[str, tuple[int, np.ndarray]]:
+    """Frame identifier -> (link, 4×4 placement in the link frame {link}) of every operational
+    frame, numerically: the description's ``frames``, else the tool of a chain."""
+    from ..kinematics.operational import frame_identifiers
+
+    def f(e):
+        return float(sp.sympify(e).xreplace(dict(values)))
+
+    out = {}
+    if robot.frames:
+        for ident, fr in zip(frame_identifiers(fr.name for fr in robot.frames), robot.frames):
+            out[ident] = (fr.link, _urdf_origin([f(c) for c in fr.origin.xyz], [f(c) for c in fr.origin.rpy]))
+    elif robot.frame_names:
+        tool = robot.tool
+        if tool is None:
+            T = np.eye(4)
+        elif tool.origin is not None:
+            T = _urdf_origin([f(c) for c in tool.origin.xyz], [f(c) for c in tool.origin.rpy])
+        else:
+            T = _dh(robot.convention, *(f(getattr(tool.dh, k)) for k in ("alpha", "a", "d", "theta")))
+        out[frame_identifiers(robot.frame_names)[0]] = (robot.dof - 1, T)
+    return out

@@ -559,7 +559,7 @@ class _Algorithms:
     def cartesian(self, q, qd, what):
         n = self.n
         Jq = self.J(q)
-        from .check import singular_jacobian
+        from .numerics import singular_jacobian
 
         if singular_jacobian(Jq):
             size = {"Mx": (n, n), "Vx": (n,), "Gx": (n,), "Bx": (n, len(velocity_pairs(n))), "Cx": (n, n)}[what]

@@ -67,7 +67,7 @@ class OctaveRunner:
     def run(self, inputs: Mapping[str, np.ndarray], values: Mapping[sp.Symbol, float], workdir: Path,
             timeout: float = 600.0) -> dict[str, tuple[list[np.ndarray], np.ndarray]]:
         """{function: (outputs, statuses)} for every spec at every state of ``inputs``."""
-        from ..codegen.render import _template
+        from ..codegen.render import template
 
         workdir.mkdir(parents=True, exist_ok=True)
         keys = [k for k in ("q", "qd", "qdd", "tau", "f_tip", "dt") if k in inputs]  # dt: a floating base's integrate
@@ -81,7 +81,7 @@ class OctaveRunner:
             at += width
         params = [(p.name, repr(float(values[p.symbol]))) for p in self.robot.parameters if p.kind != "constant"]
         out_path = workdir / "outputs.txt"
-        script = _template("matlab/driver.m.j2").render(
+        script = template("matlab/driver.m.j2").render(
             folder=str(Path(self.folder).resolve()), name=self.robot.name, functions=self.specs, params=params,
             data=str(data_path.resolve()), out=str(out_path.resolve()), columns=columns, count=len(data))
         driver = workdir / "symdyn_check_driver.m"
@@ -150,7 +150,7 @@ class Runner:
 
 
 def _c_missing(cxx: bool = False) -> str | None:
-    from .check import find_compiler, find_eigen
+    from .toolchain import find_compiler, find_eigen
 
     if not cxx:
         return None if find_compiler() else "no C compiler found (install gcc or set CC)"
@@ -160,7 +160,7 @@ def _c_missing(cxx: bool = False) -> str | None:
 
 
 def _c_start(setup: Setup, target: str = "c") -> Evaluate:
-    from .check import compile_library
+    from .toolchain import compile_library
 
     header = setup.file("_dynamics.hpp" if target == "cpp" else "_dynamics.h")
     lib = compile_library(header, setup.specs, setup.robot, setup.workdir / target, target=target)

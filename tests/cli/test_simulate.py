@@ -35,12 +35,12 @@ def test_set_gravity_and_tau_file(tmp_path):
     table.write_text("t,tau1,tau2,tau3\n0,20,5,1\n10,20,5,1\n")
     out = tmp_path / "run.csv"
     code, _, err = run("simulate", "robots/matlab_3r.yaml", "--q0", "-60,90,30", "--deg", "--tau-file", str(table),
-                       "--duration", "0.2", "--gravity", "0,0,0", "--csv", str(out), "--method", "rk45", "--dt", "0.01")
+                       "--duration", "0.2", "--gravity", "0,0,0", "--csv", str(out), "--integrator", "rk45", "--dt", "0.01")
     assert code == 0, err
     data = np.loadtxt(out, delimiter=",", skiprows=1)
     np.testing.assert_allclose(data[:, 10:13], np.tile([20, 5, 1], (len(data), 1)))
     code2, _, err2 = run("simulate", "robots/matlab_3r.yaml", "--q0", "-60,90,30", "--deg", "--tau", "20,5,1",
-                         "--duration", "0.2", "--set", "g=0", "--csv", str(tmp_path / "b.csv"), "--method", "rk45", "--dt", "0.01")
+                         "--duration", "0.2", "--set", "g=0", "--csv", str(tmp_path / "b.csv"), "--integrator", "rk45", "--dt", "0.01")
     assert code2 == 0, err2
     np.testing.assert_allclose(np.loadtxt(tmp_path / "b.csv", delimiter=",", skiprows=1), data, rtol=1e-12, atol=1e-12)
 
@@ -140,11 +140,11 @@ def test_a_torque_table_that_ends_early_or_starts_late_is_held_with_a_warning(tm
 
 def test_rk45_past_its_step_bound_stops_with_one_line_naming_a_fixed_step_method():
     lowered = "import symdyn.simulation as S; S.RK45_MIN_STEPS = S.RK45_STEPS_PER_SECOND = 500; "  # a short test
-    code, out, err = run("simulate", "robots/planar_2r.yaml", "--tau", "1e6,0", "--method", "rk45", "--duration", "0.1", "--quiet",
+    code, out, err = run("simulate", "robots/planar_2r.yaml", "--tau", "1e6,0", "--integrator", "rk45", "--duration", "0.1", "--quiet",
                          pre=lowered)
     assert code == 1 and err.count("\n") == 1 and "Traceback" not in err, err
     assert "robots/planar_2r.yaml: rk45 took more than 500 steps (accepted and rejected)" in err
-    assert "too fast or stiff for its tolerances" in err and "--method rk4" in err
+    assert "too fast or stiff for its tolerances" in err and "--integrator rk4" in err
 
 
 @pytest.mark.parametrize("args", [["--duration", "-1"], ["--dt", "0"], ["--every", "-0.1"], ["--q0", "0,"], ["--tau", ",1"],
@@ -162,3 +162,18 @@ def test_outputs_are_never_an_input_nor_each_other(tmp_path):
     assert code == 1 and f"{robot}: --csv: is an input of this command" in err and robot.read_bytes() == before
     code, _, err = run("simulate", str(robot), "--csv", str(tmp_path / "x.out"), "--plot", str(tmp_path / "x.out"))
     assert code == 2 and "--csv and --plot name the same file" in err
+
+
+def test_method_is_a_deprecated_alias_of_integrator(tmp_path):
+    """simulate --integrator names the time integrator (elsewhere --method is the formulation);
+    --method still works, says it is deprecated, and gives the same samples."""
+    outs = []
+    for flag in ("--integrator", "--method"):
+        csv = tmp_path / f"{flag[2:]}.csv"
+        code, out, err = run("simulate", "robots/planar_2r.yaml", flag, "euler", "--duration", "0.01", "--csv", str(csv))
+        assert code == 0, err
+        assert ("deprecated: use --integrator" in err) == (flag == "--method")
+        outs.append(csv.read_text())
+    assert outs[0] == outs[1] and "euler" in out
+    code, _, err = run("simulate", "robots/planar_2r.yaml", "--method", "euler", "--integrator", "rk45", "--duration", "0.01", "--quiet")
+    assert code != 0 and "disagree" in err and "Traceback" not in err

@@ -68,7 +68,7 @@ def test_simulation_bounds(tmp_path, extra, words):
 
 def test_a_diverged_simulation_says_so(tmp_path):
     code, out, err, _ = run_limited("simulate", "robots/planar_3r.yaml", "--q0", "0.5,0,0", "--tau", "1e150,0,0", "--duration", "1",
-                                    "--method", "euler", "--dt", "0.01", cwd=ROOT)
+                                    "--integrator", "euler", "--dt", "0.01", cwd=ROOT)
     _one_line(code, out, err, "the state diverged")
 
 

@@ -14,7 +14,7 @@ import symdyn
 from symdyn import symbols as S
 from symdyn.dynamics import inertials as IN
 from symdyn.dynamics.customized import customized_newton_euler, moment, u_matrix
-from symdyn.dynamics.newton_euler import _cross, newton_euler
+from symdyn.dynamics.newton_euler import cross, newton_euler
 from symdyn.dynamics.temporaries import Temporaries
 from symdyn.kinematics.frames import chain_of
 from symdyn.verify import check as CHK
@@ -111,8 +111,8 @@ def test_u_matrix_and_moment_identities():
     pool = Temporaries()
     U, p = u_matrix(w, wd, pool)
     full = lambda m: m.applyfunc(lambda e: sp.expand(pool.full(e)))  # noqa: E731
-    assert full(U * P - _cross(wd, P) - _cross(w, _cross(w, P))) == sp.zeros(3, 1)  # (6.47)
-    assert full(moment(J, wd, U, p) - J * wd - _cross(w, J * w)) == sp.zeros(3, 1)  # (6.50)
+    assert full(U * P - cross(wd, P) - cross(w, cross(w, P))) == sp.zeros(3, 1)  # (6.47)
+    assert full(moment(J, wd, U, p) - J * wd - cross(w, J * w)) == sp.zeros(3, 1)  # (6.50)
     assert all(sp.expand(pool.full(p[k, l]) - w[k] * w[l]) == 0 for k in range(3) for l in range(3))
 
 
@@ -135,8 +135,8 @@ def test_the_base_parameter_recursion_is_cheaper_and_small_arms_keep_the_cheaper
     from symdyn.codegen.spec import _function_specs, function_specs
 
     dyn = symdyn.derive(symdyn.load_robot(ROBOTS / "planar_2r.yaml"))
-    assert len(dyn._internal.variants) == 1
+    assert len(dyn.working.variants) == 1
     for name in ("inverse_dynamics", "mass_matrix", "gravity_terms"):
         chosen = function_specs(dyn, [name])[0].ops()
-        own, other = _function_specs(dyn, [name])[0].ops(), _function_specs(dyn._internal.variants[0], [name])[0].ops()
+        own, other = _function_specs(dyn, [name])[0].ops(), _function_specs(dyn.working.variants[0], [name])[0].ops()
         assert chosen.mul + chosen.add == min(own.mul + own.add, other.mul + other.add)

@@ -103,7 +103,7 @@ def _exact(dyn, name, state):
     env.update({s: sp.Rational(repr(v)) for s, v in parameter_values(dyn.robot).items()})  # runtime parameters, exactly
     for sym, e in dyn.temporaries:
         env[sym] = e.xreplace(trig).xreplace(env)
-    return sp.Matrix(getattr(dyn._internal.raw, name)).applyfunc(lambda e: e.xreplace(trig).xreplace(env))
+    return sp.Matrix(getattr(dyn.working.raw, name)).applyfunc(lambda e: e.xreplace(trig).xreplace(env))
 
 
 @pytest.mark.parametrize("name", ["stanford_arm", "puma560"])

@@ -79,7 +79,7 @@ def test_tree_matches_pinocchio_on_its_urdf(name):
     robot, res, reduced, dyn, m = _case(name)
     assert list(m.JOINTS) == list(res.joints) == [reduced.names[i] for i in range(1, reduced.njoints)]
     topo = Topology(robot.parents)  # joints on different branches: M_ij never computed, an exact 0
-    assert all(dyn._internal.raw.M[i, j] == 0 for i in range(robot.dof) for j in range(robot.dof) if not topo.related(i, j))
+    assert all(dyn.working.raw.M[i, j] == 0 for i in range(robot.dof) for j in range(robot.dof) if not topo.related(i, j))
     assert m.NQ == m.NV == reduced.nv == robot.dof
     data = reduced.createData()
     x = CHK.random_inputs(robot.dof, STATES, seed=29)
@@ -121,9 +121,9 @@ def test_branches_give_exact_zeros_in_M(name):
     robot, res, _, dyn, m = _case(name)
     topo = Topology(robot.parents)
     a, b = (res.joints.index(j) for j in TREES[name][3])
-    assert not topo.related(a, b) and dyn._internal.raw.M[a, b] == 0 and dyn._internal.raw.M[b, a] == 0
+    assert not topo.related(a, b) and dyn.working.raw.M[a, b] == 0 and dyn.working.raw.M[b, a] == 0
     zeros = [(i, j) for i in range(robot.dof) for j in range(robot.dof) if not topo.related(i, j)]
-    assert zeros and all(sp.sympify(dyn._internal.raw.M[i, j]) == 0 for i, j in zeros)
+    assert zeros and all(sp.sympify(dyn.working.raw.M[i, j]) == 0 for i, j in zeros)
     M = m.mass_matrix(np.random.default_rng(1).uniform(-1, 1, (3, robot.dof)))
     assert all(np.all(M[:, i, j] == 0.0) for i, j in zeros)
 

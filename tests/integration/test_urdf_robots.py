@@ -94,7 +94,7 @@ def _derived(dyn, inputs) -> dict[str, np.ndarray]:
             bind[s] = inputs[key][:, i]
     for s in TIP_FORCE + TIP_MOMENT:
         bind[s] = np.zeros(len(inputs["q"]))
-    raw, tmp = dyn._internal.raw, dyn.temporaries
+    raw, tmp = dyn.working.raw, dyn.temporaries
 
     def ev(m):
         return evaluate_matrix(m, bind, temporaries=tmp)

@@ -44,7 +44,7 @@ def _tau_error(dyn, robot, count=8, seed=4) -> float:
         for i, s in enumerate(syms):
             bind[s] = x[key][:, i]
     bind.update({s: np.zeros(count) for s in TIP_FORCE + TIP_MOMENT})
-    got = evaluate_matrix(dyn._internal.raw.rigid_tau + dyn._internal.raw.F, bind, temporaries=dyn.temporaries)[..., 0]
+    got = evaluate_matrix(dyn.working.raw.rigid_tau + dyn.working.raw.F, bind, temporaries=dyn.temporaries)[..., 0]
     chain = numeric_chain(robot, values)
     want = np.array([NE.inverse_dynamics(chain, a, b, c) for a, b, c in zip(x["q"], x["qd"], x["qdd"])])
     return rel_err(got, want)

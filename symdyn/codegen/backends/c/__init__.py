@@ -15,7 +15,7 @@ import sympy as sp
 from ....errors import SymdynError
 from ...body import Namer, body, names, reads_of
 from ...functions import BATCHED
-from ...render import _common, _template, shared_context, unused_arguments
+from ...render import common_context, template, shared_context, unused_arguments
 from .. import Backend
 from .printer import CPrinter
 
@@ -118,10 +118,10 @@ def check_names(dyn, names=()) -> None:
 
 
 def render_c(dyn, specs, contexts=None) -> str:
-    ctx = _common(dyn, specs)
+    ctx = common_context(dyn, specs)
     ctx["functions"] = contexts if contexts is not None else [c_context(dyn, s) for s in specs]
     ctx["uses_angles"] = any(f["angles"] for f in ctx["functions"])
-    return _template("c/dynamics.h.j2").render(**ctx)
+    return template("c/dynamics.h.j2").render(**ctx)
 
 
 BACKEND = Backend("c", lambda name: f"{name}_dynamics.h", render_c, context=c_context, check=check_names, summary="C99 header")

@@ -19,7 +19,7 @@ from sympy.printing.pycode import PythonCodePrinter
 
 from ...body import Namer, body
 from ...printers import Arithmetic
-from ...render import _common, _param_list, _template, shared_context
+from ...render import common_context, param_list, template, shared_context
 from .. import Backend
 
 __all__ = ["CasadiPrinter", "render_casadi", "BACKEND"]
@@ -40,7 +40,7 @@ class CasadiPrinter(Arithmetic, PythonCodePrinter):
 
 
 def _namer(dyn) -> Namer:
-    index = {p["name"]: k for k, p in enumerate(_param_list(dyn))}
+    index = {p["name"]: k for k, p in enumerate(param_list(dyn))}
 
     def element(array: str, row: int, col: int, matrix: bool) -> str:
         return f"{array}[{row}, {col}]" if matrix else f"{array}[{row}]"
@@ -56,9 +56,9 @@ def casadi_context(dyn, spec) -> dict:
 
 
 def render_casadi(dyn, specs, contexts=None) -> str:
-    ctx = _common(dyn, specs)
+    ctx = common_context(dyn, specs)
     ctx["functions"] = contexts if contexts is not None else [casadi_context(dyn, s) for s in specs]
-    return _template("casadi/module.py.j2").render(**ctx)
+    return template("casadi/module.py.j2").render(**ctx)
 
 
 BACKEND = Backend("casadi", lambda name: f"{name}_casadi.py", render_casadi, context=casadi_context,

@@ -14,7 +14,7 @@ the context is the one the C and numpy targets share.
 from __future__ import annotations
 
 from ....errors import SymdynError
-from ...render import _common, _template
+from ...render import common_context, template
 from .. import Backend
 from ..c import c_context
 
@@ -43,10 +43,10 @@ def check_names(dyn, names=()) -> None:
 
 def render_cpp(dyn, specs, contexts=None) -> str:
     check_names(dyn)
-    ctx = _common(dyn, specs)
+    ctx = common_context(dyn, specs)
     ctx["functions"] = contexts if contexts is not None else [c_context(dyn, s) for s in specs]
     ctx["uses_angles"] = any(f["angles"] for f in ctx["functions"])
-    return _template("cpp/dynamics.hpp.j2").render(**ctx)
+    return template("cpp/dynamics.hpp.j2").render(**ctx)
 
 
 BACKEND = Backend("cpp", lambda name: f"{name}_dynamics.hpp", render_cpp, context_of="c", check=check_names, summary="C++17 header (Eigen, templated scalar)")

@@ -20,7 +20,7 @@ from sympy.printing.octave import OctaveCodePrinter
 from ....errors import SymdynError
 from ...body import Namer, body
 from ...printers import Arithmetic
-from ...render import _common, _template, shared_context
+from ...render import common_context, template, shared_context
 from .. import Backend
 
 __all__ = ["MatlabPrinter", "matlab_files", "BACKEND", "KEYWORDS"]
@@ -91,15 +91,15 @@ def matlab_context(dyn, spec) -> dict:
 def matlab_files(dyn, specs, contexts=None) -> dict[str, str]:
     """{``matlab/NAME_<function>.m``: text} for every function, and ``matlab/NAME_params.m``."""
     check_names(dyn, [s.name for s in specs])
-    ctx = _common(dyn, specs)
+    ctx = common_context(dyn, specs)
     name = dyn.robot.name
     files = {}
     for k, spec in enumerate(specs):
         f = contexts[k] if contexts is not None else matlab_context(dyn, spec)
-        files[f"matlab/{name}_{spec.name}.m"] = _template("matlab/function.m.j2").render(f=f, **ctx)
+        files[f"matlab/{name}_{spec.name}.m"] = template("matlab/function.m.j2").render(f=f, **ctx)
     if ctx["has_params"]:
-        files[f"matlab/{name}_params.m"] = _template("matlab/params.m.j2").render(**ctx)
-    files[f"matlab/{name}_model.m"] = _template("matlab/model.m.j2").render(**ctx)
+        files[f"matlab/{name}_params.m"] = template("matlab/params.m.j2").render(**ctx)
+    files[f"matlab/{name}_model.m"] = template("matlab/model.m.j2").render(**ctx)
     return files
 
 

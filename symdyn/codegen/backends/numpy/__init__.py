@@ -11,7 +11,7 @@ from dataclasses import dataclass, replace
 
 from ...body import Line, Namer, body
 from ...functions import FRAME_FUNCTIONS, frame_function
-from ...render import _common, _template, shared_context
+from ...render import common_context, template, shared_context
 from .. import Backend
 from .printer import NumpyPrinter
 
@@ -98,13 +98,13 @@ def numpy_context(dyn, spec) -> dict:
 
 
 def render_python(dyn, specs, contexts=None) -> str:
-    ctx = _common(dyn, specs)
+    ctx = common_context(dyn, specs)
     ctx["linearize"] = any(s.name == "forward_dynamics_derivatives" for s in specs)
     ctx["scalar_inputs"] = any(a.name == "dt" for s in specs for a in s.inputs)  # integrate(q, qd, dt) takes dt as a number
     ctx["functions"] = contexts if contexts is not None else [numpy_context(dyn, s) for s in specs]
     built = {s.name for s in specs}  # frame_placement(q, frame) & co. dispatch to the frames whose functions are here
     ctx["dispatch"] = [f for f in ctx["frames"] if all(frame_function(fam, f["ident"]) in built for fam in FRAME_FUNCTIONS)]
-    return _template("python/dynamics.py.j2").render(**ctx)
+    return template("python/dynamics.py.j2").render(**ctx)
 
 
 BACKEND = Backend("python", lambda name: f"{name}_dynamics.py", render_python, context=numpy_context, summary="numpy module")
