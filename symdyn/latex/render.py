@@ -28,20 +28,22 @@ CARTESIAN = ("Mx", "Vx", "Gx", "Bx", "Cx")
 LINE_CHARS = 110  # LaTeX source characters per displayed line
 BMATRIX_CHARS = 40  # largest entry shown inside a bmatrix
 
+#: (title, equations): the equation numbers are the function registry's (symdyn/codegen/functions.py),
+#: ranges with an en dash (a test holds the two together)
 _TITLES = {
     "tau": ("Joint torques", "(6.58), (6.114)"),
     "M": ("Mass matrix $M(\\Theta)$", "(6.59)--(6.60)"),
-    "V": ("Centrifugal and Coriolis terms $V(\\Theta, \\dot\\Theta)$", "(6.61)"),
-    "G": ("Gravity terms $G(\\Theta)$", "(6.62)"),
-    "F": ("Friction $F(\\dot\\Theta) = v\\dot\\Theta + c\\,\\operatorname{sgn}(\\dot\\Theta)$", "(6.110)--(6.114)"),
+    "V": ("Centrifugal and Coriolis terms $V(\\Theta, \\dot\\Theta)$", "(6.59), (6.61)"),
+    "G": ("Gravity terms $G(\\Theta)$", "(6.59), (6.62)"),
+    "F": ("Friction $F(\\dot\\Theta) = v\\dot\\Theta + c\\,\\operatorname{sgn}(\\dot\\Theta)$", "(6.110)--(6.112)"),
     "B": ("Coriolis coefficients $B(\\Theta)$, $V = B[\\dot\\Theta\\dot\\Theta] + C[\\dot\\Theta^2]$", "(6.63)--(6.64)"),
     "C": ("Centrifugal coefficients $C(\\Theta)$", "(6.63), (6.65)"),
     "Cm": ("Christoffel form $C_m(\\Theta,\\dot\\Theta)$: $V = C_m\\dot\\Theta$, $\\dot M - 2C_m$ skew", "Exercise 6.17"),
-    "Mx": ("Cartesian mass matrix $M_x = J^{-T} M J^{-1}$", "(6.99), (6.103)"),
-    "Vx": ("Cartesian velocity terms $V_x$", "(6.99), (6.103)"),
-    "Gx": ("Cartesian gravity terms $G_x = J^{-T} G$", "(6.99), (6.103)"),
-    "Bx": ("Cartesian Coriolis coefficients $B_x$", "(6.105), (6.108)"),
-    "Cx": ("Cartesian centrifugal coefficients $C_x$", "(6.105), (6.109)"),
+    "Mx": ("Cartesian mass matrix $M_x = J^{-T} M J^{-1}$", "(6.99)"),
+    "Vx": ("Cartesian velocity terms $V_x$", "(6.99)"),
+    "Gx": ("Cartesian gravity terms $G_x = J^{-T} G$", "(6.99)"),
+    "Bx": ("Cartesian Coriolis coefficients $B_x$", "(6.105)--(6.106)"),
+    "Cx": ("Cartesian centrifugal coefficients $C_x$", "(6.105), (6.107)"),
 }
 _LETTER = {"tau": "\\tau", "M": "M", "V": "V", "G": "G", "F": "F", "B": "B", "C": "C", "Cm": "C_{m}",
            "Mx": "M_{x}", "Vx": "V_{x}", "Gx": "G_{x}", "Bx": "B_{x}", "Cx": "C_{x}"}
