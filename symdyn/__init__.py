@@ -2,7 +2,7 @@
 
 Public API:
     load_robot(path_or_text) -> Robot      read and validate a description
-    derive(robot, method=..., cartesian=True) -> Dynamics   closed-form dynamics
+    derive(robot, method=..., cartesian="auto") -> Dynamics   closed-form dynamics
     latex(dynamics, what=...) -> str       equations in the textbook's notation
     generate(robot, out_dir, targets=...) -> (Generated, files)   derive, emit and write every target
     check(robot, targets=...) -> CheckResult   every emitted function against the numeric references

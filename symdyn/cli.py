@@ -408,7 +408,7 @@ def latex(file: str, out: str | None, what: str | None, standalone: bool, method
         check_output_file(out, [file])
     robot = _load(file, False, tolerance)
     if as_text:
-        text = plain_equations(derive_dynamics(robot, method=method, cartesian=False, fold_constants=False, tolerance=tolerance),
+        text = plain_equations(derive_dynamics(robot, method=method, cartesian="composed", fold_constants=False, tolerance=tolerance),
                                tuple(k for k in KINDS if k in (terms or ("tau",))))
         if out is None:
             click.echo(text, nl=False)
@@ -417,7 +417,7 @@ def latex(file: str, out: str | None, what: str | None, standalone: bool, method
             click.echo(f"wrote {out}")
         return
     wants_cartesian = what is None or any(w.strip() in ("Mx", "Vx", "Gx", "Bx", "Cx") for w in what.split(","))
-    dyn = derive_dynamics(robot, method=method, cartesian=wants_cartesian, fold_constants=False, tolerance=tolerance)
+    dyn = derive_dynamics(robot, method=method, cartesian="auto" if wants_cartesian else "composed", fold_constants=False, tolerance=tolerance)
     text = to_latex(dyn, what=what, standalone=standalone)
     if out is None:
         click.echo(text, nl=False)
@@ -692,7 +692,7 @@ def regressor(file: str, as_latex: bool) -> None:
     robot = _load(file, False)
     if robot.is_floating:
         raise SymdynError(file, "base", "the regressor of a floating base is not derived yet (its base body's parameters are not in it)")
-    R = derive(robot, cartesian=False).identification
+    R = derive(robot, cartesian="composed").identification
     n = robot.dof
     how = "exact" if R.exact else "coefficients from double precision (URDF rotations or oblique axes)"
     if as_latex:

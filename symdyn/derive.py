@@ -20,13 +20,15 @@ from .kinematics.structure import resolve_tolerance
 from .kinematics.jacobian import task_jacobian, tool_jacobian
 from .kinematics.transforms import position, rotation
 from .model import Robot
-from .result import Dynamics, WorkingTerms, RawTerms
+from .result import CartesianForm, Dynamics, RawTerms, WorkingTerms
 from .simplify import rational_canonical, size, textbook_rational, tidy
 
 __all__ = ["derive", "METHODS", "FRAMES", "CLOSED_FORM_MAX_DOF", "CLOSED_FORM_MAX_OPS"]
 
 METHODS = ("newton_euler", "lagrange")
 FRAMES = ("auto", "description", "modified_dh")
+#: derive(cartesian=...): the forms of Dynamics.cartesian, or "auto"
+CARTESIAN_CHOICES = ("auto", "closed", "composed")
 #: Cartesian closed forms are derived up to this dof ...
 CLOSED_FORM_MAX_DOF = 3
 #: ... and while M, V, G and J together stay below this many operations
@@ -118,14 +120,19 @@ def _frames(robot: Robot, chain, frames: str, tolerance: float, times: dict):
     return best[1], best[2], best[3]
 
 
-def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True, fold_constants: bool = True,
+def derive(robot: Robot, *, method: str = "newton_euler", cartesian: "CartesianForm | str | bool" = "auto", fold_constants: bool = True,
            tolerance: float | None = None, frames: str = "auto") -> Dynamics:
     """Derive the closed-form dynamics of ``robot``.
 
     Args:
         robot: a loaded description (:func:`symdyn.load_robot`).
         method: "newton_euler" (iterative, 6.45–6.53) or "lagrange" (6.69–6.77).
-        cartesian: derive the Cartesian terms (6.94–6.107) when the robot has a task.
+        cartesian: how the Cartesian terms (6.94–6.107) of a robot with a task are given, the
+            values of ``Dynamics.cartesian`` (:data:`~symdyn.result.CartesianForm`): "closed"
+            (closed forms; an error where the robot is too large for them), "composed" (J, M, V,
+            G kept, the solve left to the generated code) or "auto" (the default: closed forms
+            where they are small enough, else composed). True and False, the former flag, mean
+            "auto" and "composed".
         fold_constants: substitute the constant parameters' values (as generated code does);
             False keeps them as symbols (the general form, for LaTeX).
         tolerance: numeric angles within this many radians of a multiple of π/2, axis
@@ -144,6 +151,10 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
     """
     if method not in METHODS:
         raise SymdynError(robot.source, "method", f"unknown method {method!r} (allowed: {', '.join(METHODS)})")
+    if isinstance(cartesian, bool):  # the former flag
+        cartesian = "auto" if cartesian else "composed"
+    if cartesian not in CARTESIAN_CHOICES:
+        raise SymdynError(robot.source, "cartesian", f"unknown Cartesian form {cartesian!r} (allowed: {', '.join(CARTESIAN_CHOICES)})")
     if frames not in FRAMES:
         raise SymdynError(robot.source, "frames", f"unknown frames {frames!r} (allowed: {', '.join(FRAMES)})")
     tolerance = resolve_tolerance(tolerance, robot.tolerance)
@@ -154,7 +165,7 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
     if robot.is_coupled:  # mimic joints: the links' dynamics, then the coupling (symdyn.coupling)
         from .coupling import coupled
 
-        return coupled(derive(robot.body_robot(), method=method, cartesian=False, fold_constants=fold_constants,
+        return coupled(derive(robot.body_robot(), method=method, cartesian="composed", fold_constants=fold_constants,
                               tolerance=tolerance, frames=frames), robot)
     times: dict[str, float] = {}
     n = robot.dof
@@ -218,7 +229,7 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
             jac, jdot = sp.ImmutableMatrix(J), sp.ImmutableMatrix(jdot_qd)
             _check_task(robot, J)
             mode = "composed"
-            if cartesian and n <= CLOSED_FORM_MAX_DOF:
+            if cartesian != "composed" and n <= CLOSED_FORM_MAX_DOF:
                 M_full = sp.Matrix(raw["M"]).applyfunc(lambda e: tidy_fn(expand(e)))
                 V_full = sp.Matrix(raw["V"]).applyfunc(lambda e: tidy_fn(expand(e)))
                 G_full = sp.Matrix(raw["G"]).applyfunc(lambda e: tidy_fn(expand(e)))
@@ -229,8 +240,9 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: bool = True
                         mode = "closed"
                     except _TooLarge:
                         cart_terms = None
-            if not cartesian:
-                mode = "composed"
+            if cartesian == "closed" and mode != "closed":
+                raise SymdynError(robot.source, "task", f"no closed Cartesian forms for this robot ({n} dof; they are made up to "
+                                  f"{CLOSED_FORM_MAX_DOF} dof and {CLOSED_FORM_MAX_OPS} operations of M, V, G and J): use cartesian='auto' or 'composed'")
 
     internal = WorkingTerms(
         raw=RawTerms.of(**raw),

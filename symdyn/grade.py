@@ -576,7 +576,7 @@ def grading(text: str, path: str, *, robot=None, rename: Mapping[str, str] | Non
     else:
         from .derive import derive
 
-        dyn = derive(robot, cartesian=False, fold_constants=False)  # parameters stay names, with units
+        dyn = derive(robot, cartesian="composed", fold_constants=False)  # parameters stay names, with units
         declared, joints = robot_names(robot, dyn)
         eq = read_equations(text, path, declared=declared, joints=joints, rename=rename)
         found, inconsistent = _dimensional(eq)

@@ -188,7 +188,7 @@ def latex(dynamics: Dynamics, what=None, *, standalone: bool = False) -> str:
     robot = dynamics.robot
     items = _what(dynamics, what)
     if dynamics.working.folded and any(p.kind == "constant" for p in robot.parameters):
-        dynamics = derive(robot, method=dynamics.method, cartesian=any(w in CARTESIAN for w in items), fold_constants=False,
+        dynamics = derive(robot, method=dynamics.method, cartesian="auto" if any(w in CARTESIAN for w in items) else "composed", fold_constants=False,
                           tolerance=dynamics.structure.tolerance)
     names = symbol_names(robot)
     printer = TextbookPrinter(names, robot.dof, {link.index: link.revolute for link in robot.links})

@@ -132,7 +132,7 @@ def _identification(robot: Robot):
     """The regressor of ``robot`` (its base columns and β), derived once per robot (Robot is frozen)."""
     from ..derive import derive
 
-    return derive(robot, cartesian=False).identification
+    return derive(robot, cartesian="composed").identification
 
 
 
@@ -476,7 +476,7 @@ def _symbolic_proof(robot: Robot, ne, tolerance: float, budget: float | None, ec
     try:
         with time_limit(budget):
             with progress.stage("Lagrange"):
-                la = derive(robot, method="lagrange", cartesian=False, tolerance=tolerance)
+                la = derive(robot, method="lagrange", cartesian="composed", tolerance=tolerance)
             large = max((size(e) for attr in ("tau", "M", "V", "G", "F") for e in getattr(la, attr)), default=0)
             if large > SYMBOLIC_MAX_OPS:
                 echo(f"{robot.name}: the Lagrange terms have up to {large} operations (more than {SYMBOLIC_MAX_OPS}): "

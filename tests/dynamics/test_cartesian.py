@@ -91,3 +91,19 @@ def test_large_robot_keeps_cartesian_composed():
 def test_no_task_no_cartesian():
     d = dynamics("planar_3r")
     assert d.cartesian is None and d.J is None and d.Mx is None
+
+
+def test_the_cartesian_choice_is_one_type():
+    """derive(cartesian=...) takes the values of Dynamics.cartesian ("closed", "composed") or
+    "auto"; the former flag's True and False still mean "auto" and "composed"."""
+    import symdyn
+    from symdyn.errors import SymdynError
+
+    r = robot("planar_2r")
+    assert symdyn.derive(r).cartesian == symdyn.derive(r, cartesian=True).cartesian == "closed"
+    assert symdyn.derive(r, cartesian="closed").cartesian == "closed"
+    assert symdyn.derive(r, cartesian="composed").cartesian == symdyn.derive(r, cartesian=False).cartesian == "composed"
+    with pytest.raises(SymdynError, match="unknown Cartesian form"):
+        symdyn.derive(r, cartesian="open")
+    with pytest.raises(SymdynError, match="no closed Cartesian forms"):  # 6 dof: composed only
+        symdyn.derive(robot("stanford_arm"), cartesian="closed")
