@@ -100,7 +100,7 @@ class _Group(click.Group):
 def cli() -> None:
     """symdyn: closed-form manipulator dynamics from a YAML description.
 
-    Describe a serial arm in a YAML file (see robots/ and the README), then
+    Describe a serial arm in a YAML file (see robots/ and docs/description.md), then
     validate it with `symdyn validate robot.yaml`.
     """
 

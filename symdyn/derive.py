@@ -170,108 +170,116 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: "CartesianF
     times: dict[str, float] = {}
     n = robot.dof
     q, qd, qdd = S.joint_symbols(n)
-    small = n <= TIDY_MAX_DOF
-    tidy_fn = tidy if small else (lambda e: e)
-
-    with _stage(times, "kinematics", "joint frames"):
-        values = robot.constants() if fold_constants else {}
-        if not (isinstance(tolerance, (int, float)) and 0 <= tolerance < 0.1):
-            raise SymdynError(robot.source, "tolerance", f"must be a number in [0, 0.1) rad, got {tolerance!r}")
-        chain = chain_of(robot, values, tolerance=float(tolerance))
-
+    tidy_fn = tidy if n <= TIDY_MAX_DOF else (lambda e: e)
+    # the stages, in the pipeline's order: joint frames, the recursion (or the Lagrangian), the
+    # link transforms and energies, then the Cartesian terms
+    values = robot.constants() if fold_constants else {}
+    chain = _joint_frames(robot, values, tolerance, times)
     pool = Temporaries()
+    js = None
     if method == "newton_euler":
         chain, js, pool = _frames(robot, chain, frames, float(tolerance), times)
-    with _stage(times, "kinematics", "link transforms and potential energy"):
-        joints = chain.joint_transforms()
-        link_T = [T * sp.Matrix(f.post) for T, f in zip(joints, chain.frames)]
-        tool_T = joints[-1] * sp.Matrix(chain.tool)
-        transforms = tuple(sp.ImmutableMatrix(T) for T in (*link_T, tool_T))
-        gravity = sp.Matrix(chain.gravity)
-        u = sp.S.Zero
-        for T, f in zip(joints, chain.frames):  # (6.73) in the joint frames
-            pc = rotation(T) * sp.Matrix(f.com) + position(T)
-            u += -f.mass * (gravity.T * pc)[0]
-
-    F = friction_terms(chain)
+    transforms, u = _link_transforms(chain, times)
     if method == "newton_euler":
         k = (sp.Matrix(qd).T * js.M * sp.Matrix(qd))[0] / 2
         expand = pool.full
     else:
-        with _stage(times, "lagrange"):
-            pool = Temporaries(prefix="_l")
-            terms = lagrange(robot, values, tidy_fn, float(tolerance), pool=pool)
-        with _stage(times, "decomposition"):
-            B, C = terms.B, terms.C  # from the Christoffel symbols of M (6.63-6.65)
-            J6 = tool_jacobian(chain, "tool", tidy_fn)
-            wrench = J6.T * sp.Matrix([*TIP_FORCE, *TIP_MOMENT])  # τ = Jᵀ F (6.92 / 5.105)
-        js = JointSpace(rigid_tau=terms.tau, vg=terms.V + terms.G, M=terms.M, V=terms.V, G=terms.G, B=B, C=C, wrench=wrench,
-                        Cm=christoffel_matrix(B, C, qd))
-        k, u = terms.kinetic_energy, terms.potential_energy
-        if terms.temporaries:  # over the pool's temporaries, like Newton-Euler's
-            expand = pool.full
-        else:
-            pool = Temporaries()
-            expand = lambda e: e  # noqa: E731 - identity: small arms' Lagrange terms are explicit
-
-    raw = {"rigid_tau": js.rigid_tau, "vg": js.vg, "M": js.M, "V": js.V, "G": js.G, "F": F, "B": js.B, "C": js.C, "wrench": js.wrench,
-           "Cm": js.Cm}
-    jac = jdot = None
-    mode = None
-    cart_terms = None
-    if robot.task is not None:
-        with _stage(times, "cartesian"):
-            J = task_jacobian(chain, robot.task.frame, robot.task.components, tidy_fn)
-            Jdot = sp.zeros(*J.shape)
-            for i in range(n):
-                Jdot += J.diff(q[i]) * qd[i]
-            jdot_qd = (Jdot * sp.Matrix(qd)).applyfunc(tidy_fn)
-            jac, jdot = sp.ImmutableMatrix(J), sp.ImmutableMatrix(jdot_qd)
-            _check_task(robot, J)
-            mode = "composed"
-            if cartesian != "composed" and n <= CLOSED_FORM_MAX_DOF:
-                M_full = sp.Matrix(raw["M"]).applyfunc(lambda e: tidy_fn(expand(e)))
-                V_full = sp.Matrix(raw["V"]).applyfunc(lambda e: tidy_fn(expand(e)))
-                G_full = sp.Matrix(raw["G"]).applyfunc(lambda e: tidy_fn(expand(e)))
-                ops = sum(size(e) for m in (M_full, V_full, G_full, J) for e in m)
-                if ops <= CLOSED_FORM_MAX_OPS:
-                    try:
-                        cart_terms = cartesian_closed(M_full, V_full, G_full, J, jdot_qd, qd, _guarded(rational_canonical), textbook_rational)
-                        mode = "closed"
-                    except _TooLarge:
-                        cart_terms = None
-            if cartesian == "closed" and mode != "closed":
-                raise SymdynError(robot.source, "task", f"no closed Cartesian forms for this robot ({n} dof; they are made up to "
-                                  f"{CLOSED_FORM_MAX_DOF} dof and {CLOSED_FORM_MAX_OPS} operations of M, V, G and J): use cartesian='auto' or 'composed'")
-
-    internal = WorkingTerms(
-        raw=RawTerms.of(**raw),
-        energies=(k, u),
-        jacobian=jac,
-        jdot_qd=jdot,
-        transforms=transforms,
-        cartesian_terms=cart_terms,
-        folded=fold_constants,
-        expand=expand,
-        tidy=tidy_fn,
-    )
+        js, k, u, pool, expand = _lagrange_terms(robot, chain, values, tidy_fn, float(tolerance), qd, times)
+    raw = {"rigid_tau": js.rigid_tau, "vg": js.vg, "M": js.M, "V": js.V, "G": js.G, "F": friction_terms(chain), "B": js.B, "C": js.C,
+           "wrench": js.wrench, "Cm": js.Cm}
+    jac, jdot, mode, cart_terms = _cartesian_terms(robot, chain, raw, expand, tidy_fn, cartesian, q, qd, times)
+    internal = WorkingTerms(raw=RawTerms.of(**raw), energies=(k, u), jacobian=jac, jdot_qd=jdot, transforms=transforms,
+                            cartesian_terms=cart_terms, folded=fold_constants, expand=expand, tidy=tidy_fn)
     dyn = Dynamics(robot=robot, method=method, chain=chain, q=q, qd=qd, qdd=qdd, temporaries=tuple(pool.definitions),
                    cartesian=mode, working=internal, stage_seconds=times)
+    return _with_craig_variant(dyn, raw, u, times) if method == "newton_euler" else dyn
+
+
+def _joint_frames(robot: Robot, values, tolerance, times: dict):
+    """The chain in the description's joint frames, its numbers folded (``values``) and its
+    structure recovered within ``tolerance`` (:func:`symdyn.kinematics.frames.chain_of`)."""
+    with _stage(times, "kinematics", "joint frames"):
+        if not (isinstance(tolerance, (int, float)) and 0 <= tolerance < 0.1):
+            raise SymdynError(robot.source, "tolerance", f"must be a number in [0, 0.1) rad, got {tolerance!r}")
+        return chain_of(robot, values, tolerance=float(tolerance))
+
+
+def _link_transforms(chain, times: dict):
+    """(^0T of each link frame and of the tool, the potential energy u (6.73) in the joint frames)."""
+    with _stage(times, "kinematics", "link transforms and potential energy"):
+        joints = chain.joint_transforms()
+        link_T = [T * sp.Matrix(f.post) for T, f in zip(joints, chain.frames)]
+        tool_T = joints[-1] * sp.Matrix(chain.tool)
+        gravity = sp.Matrix(chain.gravity)
+        u = sp.S.Zero
+        for T, f in zip(joints, chain.frames):  # (6.73)
+            pc = rotation(T) * sp.Matrix(f.com) + position(T)
+            u += -f.mass * (gravity.T * pc)[0]
+        return tuple(sp.ImmutableMatrix(T) for T in (*link_T, tool_T)), u
+
+
+def _lagrange_terms(robot: Robot, chain, values, tidy_fn, tolerance: float, qd, times: dict):
+    """The joint-space terms by the Lagrangian (6.69-6.77): (terms, k, u, pool, expand)."""
+    with _stage(times, "lagrange"):
+        pool = Temporaries(prefix="_l")
+        terms = lagrange(robot, values, tidy_fn, tolerance, pool=pool)
+    with _stage(times, "decomposition"):
+        B, C = terms.B, terms.C  # from the Christoffel symbols of M (6.63-6.65)
+        J6 = tool_jacobian(chain, "tool", tidy_fn)
+        wrench = J6.T * sp.Matrix([*TIP_FORCE, *TIP_MOMENT])  # τ = Jᵀ F (6.92 / 5.105)
+    js = JointSpace(rigid_tau=terms.tau, vg=terms.V + terms.G, M=terms.M, V=terms.V, G=terms.G, B=B, C=C, wrench=wrench,
+                    Cm=christoffel_matrix(B, C, qd))
+    if terms.temporaries:  # over the pool's temporaries, like Newton-Euler's
+        return js, terms.kinetic_energy, terms.potential_energy, pool, pool.full
+    return js, terms.kinetic_energy, terms.potential_energy, Temporaries(), lambda e: e  # small arms' terms are explicit
+
+
+def _cartesian_terms(robot: Robot, chain, raw, expand, tidy_fn, cartesian: str, q, qd, times: dict):
+    """(J, J̇q̇, the form, the closed Cartesian terms or None) of a robot with a task (6.94-6.107):
+    closed forms (6.99, 6.105) where ``cartesian`` allows them and they are small enough, else
+    composed; four Nones without a task."""
+    if robot.task is None:
+        return None, None, None, None
+    n = robot.dof
+    with _stage(times, "cartesian"):
+        J = task_jacobian(chain, robot.task.frame, robot.task.components, tidy_fn)
+        Jdot = sp.zeros(*J.shape)
+        for i in range(n):
+            Jdot += J.diff(q[i]) * qd[i]
+        jdot_qd = (Jdot * sp.Matrix(qd)).applyfunc(tidy_fn)
+        _check_task(robot, J)
+        mode, cart_terms = "composed", None
+        if cartesian != "composed" and n <= CLOSED_FORM_MAX_DOF:
+            full = [sp.Matrix(raw[k]).applyfunc(lambda e: tidy_fn(expand(e))) for k in ("M", "V", "G")]
+            if sum(size(e) for m in (*full, J) for e in m) <= CLOSED_FORM_MAX_OPS:
+                try:
+                    cart_terms = cartesian_closed(*full, J, jdot_qd, qd, _guarded(rational_canonical), textbook_rational)
+                    mode = "closed"
+                except _TooLarge:
+                    cart_terms = None
+        if cartesian == "closed" and mode != "closed":
+            raise SymdynError(robot.source, "task", f"no closed Cartesian forms for this robot ({n} dof; they are made up to "
+                              f"{CLOSED_FORM_MAX_DOF} dof and {CLOSED_FORM_MAX_OPS} operations of M, V, G and J): use cartesian='auto' or 'composed'")
+        return sp.ImmutableMatrix(J), sp.ImmutableMatrix(jdot_qd), mode, cart_terms
+
+
+def _with_craig_variant(dyn: Dynamics, raw: dict, u, times: dict) -> Dynamics:
+    """``dyn`` with Craig's recursion about the centres of mass as a variant (``working.variants``)
+    on small arms with symbolic links: with symbolic masses and lengths (m l, m l^2) it can be the
+    cheaper program (with numbers the base parameters never lose)."""
+    chain, qd = dyn.chain, dyn.qd
     symbolic_links = any((sp.sympify(f.mass).free_symbols or sp.Matrix(f.com).free_symbols or sp.Matrix(f.inertia).free_symbols)
                          for f in chain.frames)
-    if method == "newton_euler" and n <= VARIANT_MAX_DOF and symbolic_links:
-        # Craig's recursion about the centres of mass, with the links as described, as well:
-        # on small arms with symbolic masses and lengths (m l, m l^2) it can be the cheaper
-        # program (with numbers the base parameters never lose)
-        with _stage(times, "newton_euler", "Craig's recursion about the centres of mass"):
-            alt_pool = Temporaries(prefix="_c")  # its own names: the two pools never mix
-            alt = probe(chain, alt_pool, recursion="craig")
-        alt_raw = dict(raw, rigid_tau=alt.rigid_tau, vg=alt.vg, M=alt.M, V=alt.V, G=alt.G, B=alt.B, C=alt.C, wrench=alt.wrench, Cm=alt.Cm)
-        alt_k = (sp.Matrix(qd).T * alt.M * sp.Matrix(qd))[0] / 2
-        variant = dataclasses.replace(dyn, temporaries=tuple(alt_pool.definitions), working=dataclasses.replace(
-            internal, raw=RawTerms.of(**alt_raw), expand=alt_pool.full, energies=(alt_k, u)))
-        dyn = dataclasses.replace(dyn, working=dataclasses.replace(internal, variants=(variant,)))
-    return dyn
+    if dyn.dof > VARIANT_MAX_DOF or not symbolic_links:
+        return dyn
+    with _stage(times, "newton_euler", "Craig's recursion about the centres of mass"):
+        alt_pool = Temporaries(prefix="_c")  # its own names: the two pools never mix
+        alt = probe(chain, alt_pool, recursion="craig")
+    alt_raw = dict(raw, rigid_tau=alt.rigid_tau, vg=alt.vg, M=alt.M, V=alt.V, G=alt.G, B=alt.B, C=alt.C, wrench=alt.wrench, Cm=alt.Cm)
+    alt_k = (sp.Matrix(qd).T * alt.M * sp.Matrix(qd))[0] / 2
+    variant = dataclasses.replace(dyn, temporaries=tuple(alt_pool.definitions), working=dataclasses.replace(
+        dyn.working, raw=RawTerms.of(**alt_raw), expand=alt_pool.full, energies=(alt_k, u)))
+    return dataclasses.replace(dyn, working=dataclasses.replace(dyn.working, variants=(variant,)))
 
 
 def _derive_floating(robot: Robot, fold_constants: bool, tolerance: float) -> Dynamics:

@@ -1,7 +1,7 @@
 """Schema version 1 of robot descriptions: keys, allowed values, names.
 
 The loader (:mod:`symdyn.description.load`) walks a document with these
-tables; the README documents the same schema for users.
+tables; docs/description.md documents the same schema for users.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """The registry of emitted functions (symdyn/codegen/functions.py) is what every part reads: the
 specs of every robot are its entries (inputs, outputs, status, summary, equation), in its order;
 every entry has a numeric reference and, where it names one, a closed form on Dynamics; the
-Pinocchio twin, the targets and the README's function table name no other function."""
+Pinocchio twin, the targets and the function table of docs/generated-code.md name no other function."""
 
 import re
 
@@ -81,7 +81,7 @@ def test_every_function_has_a_reference_and_its_closed_form_is_the_emitted_value
             assert CHK.relative_error(got.reshape(ref.shape), ref) < 1e-9, name
 
 
-def test_the_pinocchio_twin_and_the_readme_name_registered_functions_only():
+def test_the_pinocchio_twin_and_the_docs_name_registered_functions_only():
     import inspect
 
     from symdyn.verify import pinocchio_twin as PT
@@ -90,8 +90,25 @@ def test_the_pinocchio_twin_and_the_readme_name_registered_functions_only():
     keys = set(re.findall(r'^\s+"([a-z_]+)": lambda', source, re.M))
     assert keys and keys <= set(FUNCTIONS)
     assert {fam for fam in FRAME_FUNCTIONS if f'table[f"{fam}_{{ident}}"]' in source} == set(FRAME_FUNCTIONS)
-    readme = (ROOT / "README.md").read_text()
-    listed = set(re.findall(r"`NAME_([a-z_]+)\(", readme)) | set(re.findall(r"`NAME_(frame_[a-z]+)_FRAME\(", readme))
+    docs = (ROOT / "docs" / "generated-code.md").read_text()  # the function table's home
+    listed = set(re.findall(r"`NAME_([a-z_]+)\(", docs)) | set(re.findall(r"`NAME_(frame_[a-z]+)_FRAME\(", docs))
     helpers = {"params", "params_default", "model", "all_terms"}  # the MATLAB and C parameter helpers, MATLAB's NAME_model(), the default bundle
     assert set(FUNCTIONS) <= listed, set(FUNCTIONS) - listed
     assert listed - set(FUNCTIONS) <= helpers, listed - set(FUNCTIONS)
+
+
+def test_the_docs_function_table_gives_each_function_its_registry_arguments():
+    """Each row of the table in docs/generated-code.md writes a function as NAME_fn(inputs, outputs)
+    in the registry's order (sizes such as f_tip[6] and the optional [p,] aside)."""
+    docs = (ROOT / "docs" / "generated-code.md").read_text()
+    start = docs.index("\n## Functions\n")
+    rows = [line for line in docs[start:docs.index("\n### ", start)].splitlines() if line.startswith("| ")]
+    seen = set()
+    for row in rows:
+        for name, args in re.findall(r"`NAME_([a-z_]+?)(?:_FRAME)?\(([^)]*)\)`", row.split(" | ")[0]):
+            args = re.sub(r"\[p,\]\s*", "", args)
+            got = tuple(re.sub(r"\[\d+\]", "", a.strip()) for a in args.split(",") if a.strip())
+            entry = function(name)
+            assert got == (*entry.inputs, *entry.outputs), (name, got)
+            seen.add(name)
+    assert seen == set(FUNCTIONS)

@@ -374,7 +374,7 @@ def test_a_cycle_apart_from_the_tree_is_refused_when_used(tmp_path):
             '<joint name="j1" type="revolute"><parent link="b"/><child link="c"/></joint>'
             '<joint name="j2" type="revolute"><parent link="c"/><child link="b"/></joint>')
     path = urdf(tmp_path, body, "cyc")
-    for base in ("r", "b"):  # a closed loop anywhere in the file is refused, as the README promises
+    for base in ("r", "b"):  # a closed loop anywhere in the file is refused, as docs/urdf.md promises
         with pytest.raises(symdyn.SymdynError, match="link 'b': the links form a cycle"):
             read_urdf(path, base=base)
 
