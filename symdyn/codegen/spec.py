@@ -582,8 +582,9 @@ def _forward_dynamics_derivatives_spec(dyn: Dynamics, entries, q: Array, qd: Arr
     solve = merge_programs([(first, {}), (derivatives, {})], after=program)
     # h is not read when the derivatives do not depend on qdd (a one-link arm): not computed then
     read = [e for _, e in solve.assignments] + [e for _, es in solve.outputs for e in es]
-    free = set().union(*(e.free_symbols for e in read))
-    kept = [a for a in fd.locals if any(_entry(a.name, k) in free or _entry(a.name, *divmod(k, a.cols)) in free for k in range(a.size))]
+    entries = solve_entries(fd)
+    arrays_read = {entries[x][0] for x in set().union(*(e.free_symbols for e in read)) if x in entries}
+    kept = [a for a in fd.locals if a.name in arrays_read]
     program = keep_outputs(program, [a.name for a in kept], read)
     f = FUNCTIONS["forward_dynamics_derivatives"]
     return FunctionSpec(
