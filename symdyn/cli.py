@@ -244,9 +244,9 @@ def derive(ctx: click.Context, files: tuple[str, ...], out_dir: str, targets: st
     """Derive the dynamics of robot FILES and emit a C header, a numpy module and a report.
 
     Writes DIR/NAME/NAME_dynamics.h, DIR/NAME/NAME_dynamics.py, DIR/NAME/report.json and,
-    with the latex target, DIR/NAME/NAME_dynamics.tex, atomically: every file is staged as
-    a temporary file and renamed into place when all are written, so a failure or Ctrl-C
-    leaves earlier outputs intact. A DIR given with -o is created if its parent exists; the
+    with the latex target, DIR/NAME/NAME_dynamics.tex. Each target is written as it finishes,
+    atomically: its files are staged as temporary files and renamed into place together, so a
+    failure or Ctrl-C keeps the targets already written and never leaves part of one. A DIR given with -o is created if its parent exists; the
     default generated/ is always created. The output is byte-identical for every --jobs.
     Progress goes to stderr: a status line on a terminal, plain lines otherwise.
     """
@@ -386,12 +386,20 @@ def check(file: str, states: int, seed: int, against: str, quiet: bool, toleranc
 @click.option("-o", "--output", "out", default=None, type=click.Path(dir_okay=False, path_type=str), help="Write to OUT.tex (default: stdout).")
 @click.option("--what", default=None, help="Comma-separated terms: tau,M,V,G,F,B,C,Cm,Mx,Vx,Gx,Bx,Cx (default: all available).")
 @click.option("--standalone", is_flag=True, help="A complete article (amsmath only) instead of a snippet.")
+@click.option("--form", default="auto", show_default=True, type=click.Choice(["auto", "closed", "recursive"]),
+              help="closed: every entry expanded; recursive: tau, M, G and F as the Newton-Euler and composite-body "
+                   "recursions, numbered equations with named intermediates; auto: recursive above 3 dof or for large entries.")
 @click.option("--method", default="newton_euler", show_default=True, type=METHOD)
 @click.option("--text", "as_text", is_flag=True, help="The plain-text twin: tau1 = ... lines (with --what: M, V, G too), an equation "
               "file for symdyn grade --robot.")
+@click.option("--quiet", is_flag=True, help="No progress on stderr.")
 @_tolerance_option
-def latex(file: str, out: str | None, what: str | None, standalone: bool, method: str, as_text: bool, tolerance: float) -> None:
-    """Equations of robot FILE in the textbook's notation (s_1, c_12, dotted joint variables)."""
+def latex(file: str, out: str | None, what: str | None, standalone: bool, form: str, method: str, as_text: bool, quiet: bool,
+          tolerance: float) -> None:
+    """Equations of robot FILE in the textbook's notation (s_1, c_12, dotted joint variables).
+
+    Robots above 3 dof get the recursive form (--form auto): the recursion as numbered
+    equations with named intermediates, as Craig works Example 6.7. Progress goes to stderr."""
     from .codegen.files import check_output_file, write_atomic
     from .derive import derive as derive_dynamics
     from .grade import KINDS, plain_equations
@@ -417,8 +425,10 @@ def latex(file: str, out: str | None, what: str | None, standalone: bool, method
             click.echo(f"wrote {out}")
         return
     wants_cartesian = what is None or any(w.strip() in ("Mx", "Vx", "Gx", "Bx", "Cx") for w in what.split(","))
-    dyn = derive_dynamics(robot, method=method, cartesian="auto" if wants_cartesian else "composed", fold_constants=False, tolerance=tolerance)
-    text = to_latex(dyn, what=what, standalone=standalone)
+    with reporting(None if quiet else Progress(robot.name)):
+        dyn = derive_dynamics(robot, method=method, cartesian="auto" if wants_cartesian and robot.dof <= 3 else "composed",
+                              fold_constants=False, tolerance=tolerance)
+        text = to_latex(dyn, what=what, standalone=standalone, form=form)
     if out is None:
         click.echo(text, nl=False)
     else:

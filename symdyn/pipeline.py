@@ -15,7 +15,8 @@ import os
 from pathlib import Path
 from typing import Mapping, Sequence
 
-from .codegen.emit import DEFAULT_TARGETS, Generated, build, prepare_output, write
+from .codegen.emit import DEFAULT_TARGETS, Generated, build, prepare_output
+from .codegen.files import write_directory_atomic
 from .derive import derive
 from .description.load import read_robot
 from .model import Robot
@@ -50,12 +51,21 @@ def generate(robot: Robot, out_dir: Path | str, *, method: str = "newton_euler",
     """Derive ``robot`` and write its targets to ``out_dir/NAME/``; returns (what was built, the files written).
 
     The output directory is checked before any work (create: make it when missing; False: it
-    must exist or have an existing parent, as the CLI's ``-o DIR``). Every file is staged and
-    renamed into place only when all are written, so a failure leaves the previous outputs.
+    must exist or have an existing parent, as the CLI's ``-o DIR``). Each target's files are
+    written as soon as that target is rendered, as one set (staged, then renamed into place), so
+    an interrupt or a failure keeps the targets already finished and the previous files of the
+    others, never part of a target.
     """
+    directory = Path(out_dir) / robot.name
     prepare_output(Path(out_dir), robot.name, create=create)
-    gen = build(derive(robot, method=method, tolerance=tolerance), targets=targets, jobs=jobs, functions=functions, bundles=bundles)
-    return gen, write(gen, Path(out_dir), create=create)
+    written: list[Path] = []
+
+    def finished(target: str, texts: dict[str, str]) -> None:
+        written.extend(write_directory_atomic(directory, texts))
+
+    gen = build(derive(robot, method=method, tolerance=tolerance), targets=targets, jobs=jobs, functions=functions, bundles=bundles,
+                on_target=finished)
+    return gen, written
 
 
 def check(robot: Robot, **kw):

@@ -11,7 +11,7 @@ import os
 import signal
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Sequence
+from typing import Callable, Sequence
 
 from .. import progress
 from .._version import __version__
@@ -157,7 +157,8 @@ def _parallel(dyn: Dynamics, targets: Sequence[str], jobs: int, names: list[str]
 
 
 def build(dyn: Dynamics, *, targets: Sequence[str] = DEFAULT_TARGETS, jobs: int | None = 1,
-          functions: Sequence[str] | None = None, bundles: Sequence[Bundle] = ()) -> Generated:
+          functions: Sequence[str] | None = None, bundles: Sequence[Bundle] = (),
+          on_target: Callable[[str, dict[str, str]], None] | None = None) -> Generated:
     """Render a finished derivation (:func:`symdyn.derive`) in memory: nothing is written.
 
     Stages and functions are reported to the current progress (:mod:`symdyn.progress`) as
@@ -171,6 +172,8 @@ def build(dyn: Dynamics, *, targets: Sequence[str] = DEFAULT_TARGETS, jobs: int 
     ``functions`` names them. The default bundle ``all_terms`` (M, h, G, the frames' Jacobians and
     drifts: :func:`~symdyn.codegen.bundle.default_bundle`) comes first, unless ``functions`` leaves
     it out or a bundle of that name is given.
+    on_target(target, texts): called with each target's files as soon as they are rendered, in
+    the registry's order (:func:`symdyn.generate` writes them then).
     """
     if not isinstance(dyn, Dynamics):
         raise TypeError(f"build takes a Dynamics (symdyn.derive(robot)), got {type(dyn).__name__}")
@@ -187,12 +190,12 @@ def build(dyn: Dynamics, *, targets: Sequence[str] = DEFAULT_TARGETS, jobs: int 
     if functions is not None:
         functions = [f for f in functions if f != DEFAULT_BUNDLE]
     try:
-        return _build(dyn, targets, jobs, seconds, functions, bundles)
+        return _build(dyn, targets, jobs, seconds, functions, bundles, on_target)
     except ConstantOutOfRange as exc:
         raise SymdynError(dyn.robot.source or "<robot>", "", str(exc)) from None
 
 
-def _build(dyn: Dynamics, targets, jobs, seconds, functions=None, bundles: tuple[Bundle, ...] = ()) -> Generated:
+def _build(dyn: Dynamics, targets, jobs, seconds, functions=None, bundles: tuple[Bundle, ...] = (), on_target=None) -> Generated:
     robot = dyn.robot
     seconds.update(dyn.stage_seconds)
     jobs = default_jobs(robot) if jobs is None else max(1, int(jobs))
@@ -235,7 +238,10 @@ def _build(dyn: Dynamics, targets, jobs, seconds, functions=None, bundles: tuple
             if key is not None and any(key not in c for c in contexts):  # printed once, in the first stage that needs them
                 for spec, c in zip(specs, contexts):
                     c[key] = backend(key).context(dyn, spec)
-            texts.update(out.texts(dyn, specs, None if key is None else [c[key] for c in contexts]))
+            made = out.texts(dyn, specs, None if key is None else [c[key] for c in contexts])
+        texts.update(made)
+        if on_target is not None:
+            on_target(target, made)
     return Generated(robot, dyn, specs, texts, seconds)
 
 

@@ -48,12 +48,15 @@ from .temporaries import Temporaries
 __all__ = ["composite_bodies", "mass_matrix", "gravity_terms", "parent_steps", "with_children"]
 
 
-def _symmetric(pool: Temporaries, m: sp.Matrix) -> sp.Matrix:
-    """m (symmetric) entry by entry through the pool, the lower triangle mirrored."""
+_UPPER = tuple((r, c) for r in range(3) for c in range(r, 3))  # xx, xy, xz, yy, yz, zz
+
+
+def _symmetric(pool: Temporaries, m: sp.Matrix, label: tuple | None = None) -> sp.Matrix:
+    """m (symmetric) entry by entry through the pool (xx, xy, xz, yy, yz, zz), the lower triangle mirrored."""
+    upper = pool.vector(sp.Matrix([sp.expand(m[r, c]) if m[r, c].is_number else m[r, c] for r, c in _UPPER]), label=label)
     out = sp.zeros(3, 3)
-    for r in range(3):
-        for c in range(r, 3):
-            out[r, c] = out[c, r] = pool(sp.expand(m[r, c]) if m[r, c].is_number else m[r, c])
+    for (r, c), value in zip(_UPPER, upper):
+        out[r, c] = out[c, r] = value
     return out
 
 
@@ -77,9 +80,13 @@ def rotated_about_z(J: sp.MatrixBase, c: sp.Expr, s: sp.Expr, pool: Temporaries)
 
 def _rotated(frame, J: sp.MatrixBase, pool: Temporaries) -> sp.Matrix:
     """R J Rᵀ with R = ^{i}_{i+1}R = pre_R Rz(angle): the rotation about Z by the double angle,
-    then the constant pre_R (a signed permutation for DH twists of 0 and ±90°: no products)."""
+    then the constant pre_R (a signed permutation for DH twists of 0 and ±90°: no products).
+    A pool that writes the equations (``pool.plain``) takes the plain product instead."""
     from ..kinematics.transforms import rotation
 
+    if getattr(pool, "plain", False):
+        R, _ = frame.pose()
+        return (R * J * R.T).applyfunc(pool)
     pre_R = rotation(frame.pre)
     inner = rotated_about_z(J, sp.cos(frame.angle), sp.sin(frame.angle), pool)
     return (pre_R * inner * pre_R.T).applyfunc(pool)
@@ -105,9 +112,9 @@ def composite_bodies(chain: Chain, pool: Temporaries, params=None, *, inertia: b
     for i in reversed(range(n)):  # one loop in, over the children
         J_i = sp.Matrix(params[i].origin_inertia) if inertia else None  # J°_i
         mu_i, ms_i, J_i = with_children(chain, pool, steps, i, params[i].m, sp.Matrix(params[i].first_moment), J_i, mu, ms, J)
-        mu[i] = sp.sympify(mu_i)
-        ms[i] = pool.vector(ms_i)
-        J[i] = _symmetric(pool, J_i) if inertia else None
+        mu[i] = pool.quantity(mu_i, ("mu", i))
+        ms[i] = pool.vector(ms_i, label=("ms", i))
+        J[i] = _symmetric(pool, J_i, ("J", i)) if inertia else None
     return mu, ms, J
 
 
@@ -140,8 +147,8 @@ def mass_matrix(chain: Chain, pool: Temporaries, params=None) -> sp.Matrix:
         k = j
         for i in reversed(chain.topology.ancestors(j)):  # inward to each ancestor: change of frame only (6.51-6.52)
             R, P = steps[k]
-            f = pool.vector(R * f)
-            nn = pool.vector(R * nn + cross(P, f))
+            f = pool.vector(R * f, label=("f_unit", i, j))
+            nn = pool.vector(R * nn + cross(P, f), label=("n_unit", i, j))
             M[i, j] = M[j, i] = nn[2] if chain.frames[i].revolute else f[2]
             k = i
     return M

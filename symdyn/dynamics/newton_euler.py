@@ -69,14 +69,15 @@ def outward(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr], pool: T
             wd_next = Rt * wd
             # (6.35): + 2 ω_{i+1} × ḋ Z + d̈ Z
             vd_next = vd_next + 2 * cross(w_next, qd[i] * Z) + qdd[i] * Z
-        w, wd, vd = pool.vector(w_next), pool.vector(wd_next), pool.vector(vd_next)
+        w = pool.vector(w_next, label=("w", i))  # labels: the names of the equations (symdyn.latex.recursive)
+        wd, vd = pool.vector(wd_next, label=("wd", i)), pool.vector(vd_next, label=("vd", i))
         pc, Ic, m = sp.Matrix(frame.com), sp.Matrix(frame.inertia), frame.mass
         # (6.48): v̇_C = ω̇ × P_C + ω × (ω × P_C) + v̇
-        vcd = pool.vector(cross(wd, pc) + cross(w, cross(w, pc)) + vd)
+        vcd = pool.vector(cross(wd, pc) + cross(w, cross(w, pc)) + vd, label=("vcd", i))
         # (6.49) F = m v̇_C ;  (6.50) N = I ω̇ + ω × I ω
-        F = pool.vector(m * vcd)
+        F = pool.vector(m * vcd, label=("F", i))
         Iw = pool.vector(Ic * w)
-        N = pool.vector(Ic * wd + cross(w, Iw))
+        N = pool.vector(Ic * wd + cross(w, Iw), label=("N", i))
         out.append(LinkMotion(w, wd, vd, vcd, F, N))
     return out
 
@@ -135,8 +136,8 @@ def inward(chain: Chain, own, pool: Temporaries, tip_force=None, tip_moment=None
             terms_n.append(R * nc + cross(p, Rf))
             # (6.51): f_i = F_i + Σ_c R f_c
             terms_f.append(Rf)
-        nn[i] = pool.vector(sum(terms_n[1:], terms_n[0]))
-        f[i] = pool.vector(sum(terms_f[1:], terms_f[0]))
+        nn[i] = pool.vector(sum(terms_n[1:], terms_n[0]), label=("n", i))
+        f[i] = pool.vector(sum(terms_f[1:], terms_f[0]), label=("f", i))
         # (6.53) τ_i = n_i · Z (revolute), (6.44) f_i · Z (prismatic)
         tau[i] = nn[i][2] if chain.frames[i].revolute else f[i][2]
     if root is None:

@@ -95,8 +95,15 @@ class Temporaries:
         self.index[sym] = expr
         return sym
 
-    def vector(self, v: sp.MatrixBase) -> sp.Matrix:
+    def vector(self, v: sp.MatrixBase, label: tuple | None = None) -> sp.Matrix:
+        """Each entry of ``v`` through the pool, as a column. label: what the recursion's
+        equations call this quantity, e.g. ("w", i) for ^{i}ω_i; the program ignores it and a
+        pool that writes the equations (:class:`symdyn.latex.recursive.Equations`) names it."""
         return sp.Matrix([self(e) for e in v])
+
+    def quantity(self, expr: sp.Expr, label: tuple) -> sp.Expr:
+        """A scalar the equations name (the composite mass μ_i) but the program keeps as it is."""
+        return sp.sympify(expr)
 
     def full(self, expr: sp.Expr) -> sp.Expr:
         """expr with every temporary replaced by its definition, recursively (no expansion)."""

@@ -11,7 +11,7 @@ from sympy.printing.latex import LatexPrinter
 from .. import symbols as S
 from ..model import Robot
 
-__all__ = ["TextbookPrinter", "parameter_latex", "symbol_names", "joint_angle_digits"]
+__all__ = ["TextbookPrinter", "DecimalPrinter", "parameter_latex", "symbol_names", "joint_angle_digits", "displayed_length"]
 
 GREEK = {
     "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa", "lambda", "mu",
@@ -115,3 +115,36 @@ class TextbookPrinter(LatexPrinter):
     def _print_sign(self, expr, exp=None):
         power = f"^{{{exp}}}" if exp else ""
         return f"\\operatorname{{sgn}}{power}\\left({self._print(expr.args[0])}\\right)"
+
+
+class DecimalPrinter(TextbookPrinter):
+    """The textbook printer for the recursive form: numbers as decimals of up to 10 significant
+    digits (the description's own numbers exactly, their products rounded), and a thin space
+    between factors, so that 17.4\\,{}^{2}\\dot{v}_{2} never reads as 17.4²."""
+
+    def __init__(self, names: Mapping[sp.Symbol, str], dof: int, revolute: Mapping[int, bool]):
+        super().__init__(names, dof, revolute)
+        self._settings["mul_symbol_latex"] = "\\,"
+        self._settings["mul_symbol_latex_numbers"] = "\\,"
+
+    def doprint(self, expr) -> str:
+        expr = sp.sympify(expr)
+        fractions = {r: sp.Float(r, 15) for r in expr.atoms(sp.Rational) if not r.is_Integer}
+        return super().doprint(expr.xreplace(fractions) if fractions else expr)
+
+    def _print_Float(self, expr) -> str:
+        text = f"{float(expr):.10g}"
+        if "e" in text:
+            mantissa, exponent = text.split("e")
+            return f"{mantissa} \\cdot 10^{{{int(exponent)}}}"
+        return text
+
+
+_MARKUP = re.compile(r"\\(?:left|right|dot|ddot|hat|frac|,)|[{}^_&]")
+_COMMAND = re.compile(r"\\[a-zA-Z]+")
+
+
+def displayed_length(text: str) -> int:
+    """About how many characters ``text`` takes when typeset: markup and braces take none, a
+    command such as \\omega one."""
+    return len(_COMMAND.sub("x", _MARKUP.sub("", text)))

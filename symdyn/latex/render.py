@@ -10,6 +10,7 @@ table of their values.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 import sympy as sp
 
@@ -18,14 +19,19 @@ from .. import symbols as S
 from ..symbols import velocity_pairs
 from ..errors import SymdynError
 from ..result import Dynamics
-from .notation import TextbookPrinter, symbol_names
+from .. import progress
+from .notation import TextbookPrinter, displayed_length, symbol_names
+from .recursive import CLOSED_TERMS, RECURSIVE, recursive_sections
 
-__all__ = ["WHAT", "latex", "Piece"]
+__all__ = ["WHAT", "FORMS", "latex", "Piece"]
 
 #: what can be asked for, in document order
 WHAT = ("tau", "M", "V", "G", "F", "B", "C", "Cm", "Mx", "Vx", "Gx", "Bx", "Cx")
 CARTESIAN = ("Mx", "Vx", "Gx", "Bx", "Cx")
+FORMS = ("auto", "closed", "recursive")
 LINE_CHARS = 110  # LaTeX source characters per displayed line
+PIECE_CHARS = 95  # typeset characters of a parenthesised coefficient beyond which it is broken across lines
+DISPLAY_CHARS = 50  # typeset characters per line in the recursive form (its names are longer to write than to read)
 BMATRIX_CHARS = 40  # largest entry shown inside a bmatrix
 
 #: (title, equations): the equation numbers are the function registry's (symdyn/codegen/functions.py),
@@ -55,6 +61,8 @@ class Piece:
 
     negative: bool
     text: str
+    #: a parenthesised sum times a factor: () -> (its terms, the factor), to break it when it is too long
+    parts: Callable[[], tuple[list["Piece"], str]] | None = None
 
 
 def _signed(printer: TextbookPrinter, expr: sp.Expr) -> list[Piece]:
@@ -73,30 +81,48 @@ def _coefficient_piece(printer: TextbookPrinter, coef: sp.Expr, factor: str) -> 
     if coef == 0:
         return []
     if coef.is_Add:
-        return [Piece(False, f"\\left({printer.doprint(coef)}\\right) {factor}")]
+        return [Piece(False, f"\\left({printer.doprint(coef)}\\right) {factor}", lambda: (_signed(printer, coef), factor))]
     negative = coef.could_extract_minus_sign()
     c = -coef if negative else coef
     text = factor if c == 1 else f"{printer.doprint(c)} {factor}"
     return [Piece(negative, text)]
 
 
-def _lines(pieces: list[Piece]) -> list[str]:
-    """Join pieces with signs into displayed lines of at most LINE_CHARS characters."""
+def _lines(pieces: list[Piece], width: int = LINE_CHARS, length=len) -> list[str]:
+    """Join pieces with signs into displayed lines of at most ``width`` characters, as
+    ``length`` counts them (the LaTeX source's by default)."""
     if not pieces:
         return ["0"]
     lines, current = [], ""
     for k, p in enumerate(pieces):
-        if k == 0:
-            chunk = ("- " if p.negative else "") + p.text
-        else:
-            chunk = (" - " if p.negative else " + ") + p.text
-        if current and len(current) + len(chunk) > LINE_CHARS:
+        sign = ("- " if p.negative else "") if k == 0 else (" - " if p.negative else " + ")
+        too_long = displayed_length(sign + p.text) > (width if length is displayed_length else PIECE_CHARS)
+        inner = _broken(p, width, length) if p.parts is not None and too_long else None
+        if inner is not None:  # (a + b + ...) f over lines: \left( ... \right. \left. ... \right) f
+            if current:
+                lines.append(current)
+            factor = p.parts()[1]
+            for m, line in enumerate(inner):
+                opening = "\\left(" if m == 0 else "\\left. "
+                closing = f"\\right) {factor}" if m == len(inner) - 1 else "\\right."
+                lines.append((sign.strip() + " " if m == 0 and sign.strip() else "") + opening + line + closing)
+            current = ""
+            continue
+        chunk = sign + p.text
+        if current and length(current) + length(chunk) > width:
             lines.append(current)
             current = chunk.lstrip()
         else:
-            current += chunk
-    lines.append(current)
+            current = current + chunk if current else chunk.lstrip()
+    if current or not lines:
+        lines.append(current)
     return lines
+
+
+def _broken(p: Piece, width: int, length) -> list[str] | None:
+    """The lines of a too long parenthesised coefficient's sum, or None when it fits one line."""
+    inner = _lines(p.parts()[0], width - 8, length)
+    return inner if len(inner) > 1 else None
 
 
 def _entry(printer, value: sp.Expr, motion=()) -> list[str]:
@@ -170,42 +196,44 @@ def _display_rows(entries: list[dict]) -> list[dict]:
     return rows
 
 
-def latex(dynamics: Dynamics, what=None, *, standalone: bool = False) -> str:
+def latex(dynamics: Dynamics, what=None, *, standalone: bool = False, form: str = "auto") -> str:
     """LaTeX of the requested terms ("tau", "M", ..., "Cx") in the textbook's notation.
 
     A snippet (no preamble) by default; ``standalone=True`` gives a complete article
     that needs only amsmath. Constant parameters are shown as symbols: when ``dynamics``
     has them folded in, the robot is derived again with them kept.
+
+    form: ``closed`` writes every entry expanded (grouped as 6.58); ``recursive`` writes τ, M, G
+    and F as the recursions that compute them, numbered equations with named intermediates
+    (:mod:`symdyn.latex.recursive`); ``auto`` (the default) takes the recursive form above 3 dof
+    or when an expanded entry has more than ``CLOSED_TERMS`` terms, else the closed one.
     """
     from ..codegen.render import template  # templates own the layout
     from ..derive import derive
-    from ..errors import SymdynError
 
     if dynamics.floating:
         raise SymdynError(dynamics.robot.source, "base", "LaTeX of a floating base is not written yet (the C, C++, numpy, CasADi "
                           "and MATLAB targets are)")
 
     robot = dynamics.robot
-    items = _what(dynamics, what)
+    form = _form(dynamics, form, what)
+    items = _what(dynamics, what, form)
     if dynamics.working.folded and any(p.kind == "constant" for p in robot.parameters):
-        dynamics = derive(robot, method=dynamics.method, cartesian="auto" if any(w in CARTESIAN for w in items) else "composed", fold_constants=False,
-                          tolerance=dynamics.structure.tolerance)
+        with progress.stage("latex: derivation with the parameters as symbols"):
+            dynamics = derive(robot, method=dynamics.method, cartesian="auto" if any(w in CARTESIAN for w in items) else "composed",
+                              fold_constants=False, tolerance=dynamics.structure.tolerance)
     names = symbol_names(robot)
     printer = TextbookPrinter(names, robot.dof, {link.index: link.revolute for link in robot.links})
-    sections = []
-    for item in items:
-        title, eq = _TITLES[item]
-        if item == "tau":
-            block = {"kind": "entries", "entries": _tau_lines(dynamics, printer, names), "note": ""}
+    with progress.stage(f"latex: {form} form", total=len(items)):
+        if form == "recursive":
+            sections = recursive_sections(dynamics, printer, items, _matrix_block,
+                                          lambda pr, value: _lines(_signed(pr, value), DISPLAY_CHARS, displayed_length),
+                                          _TITLES, DISPLAY_CHARS)
         else:
-            m = {"Cm": dynamics.coriolis_matrix}.get(item)
-            if m is None:
-                m = getattr(dynamics, item)
-            motion = dynamics.qd if item in ("V", "Vx", "Cm") else ()
-            block = _matrix_block(printer, _LETTER[item], m, symmetric=item in ("M", "Mx"), motion=motion)
-        if block["kind"] == "entries":
-            block["rows"] = _display_rows(block["entries"])
-        sections.append({"title": title, "equation": eq, "block": block})
+            sections = [_closed_section(dynamics, printer, names, item) for item in items]
+    for s in sections:
+        if s["block"]["kind"] == "entries":
+            s["block"]["rows"] = _display_rows(s["block"]["entries"])
     constants = [{"name": names[p.symbol], "value": f"{float(p.value):.10g}", "kind": p.kind}
                  for p in robot.parameters if p.kind in ("constant", "runtime")]
     joints = [{"index": link.index, "name": link.name.replace("_", "\\_"), "variable": names[S.q(link.index)], "kind": link.joint}
@@ -223,14 +251,52 @@ def latex(dynamics: Dynamics, what=None, *, standalone: bool = False) -> str:
     )
 
 
-def _what(dyn: Dynamics, what) -> list[str]:
-    if what is None:
-        items = [w for w in WHAT if w not in CARTESIAN or dyn.robot.task is not None]
+def _closed_section(dynamics: Dynamics, printer: TextbookPrinter, names, item: str) -> dict:
+    """One term written out, each entry expanded (τ grouped as 6.58)."""
+    title, eq = _TITLES[item]
+    if item == "tau":
+        block = {"kind": "entries", "entries": _tau_lines(dynamics, printer, names), "note": ""}
+    else:
+        m = {"Cm": dynamics.coriolis_matrix}.get(item)
+        if m is None:
+            m = getattr(dynamics, item)
+        motion = dynamics.qd if item in ("V", "Vx", "Cm") else ()
+        block = _matrix_block(printer, _LETTER[item], m, symmetric=item in ("M", "Mx"), motion=motion)
+    progress.step(item)
+    return {"title": title, "equation": eq, "block": block}
+
+
+def _form(dyn: Dynamics, form: str, what) -> str:
+    """The form to write: ``closed`` or ``recursive`` as asked, or what ``auto`` picks."""
+    if form not in FORMS:
+        raise SymdynError(dyn.robot.source, "--form", f"unknown form {form!r} (choose from {', '.join(FORMS)})")
+    if form == "recursive" and dyn.working.coupling is not None:
+        raise SymdynError(dyn.robot.source, "--form", "the recursive form of mimic joints is not written (--form closed is)")
+    if form != "auto":
+        return form
+    if dyn.working.coupling is not None or dyn.robot.dof <= 3 and not _too_large(dyn):
+        return "closed"
+    return "recursive"
+
+
+def _too_large(dyn: Dynamics) -> bool:
+    """Whether an entry of M, V or G has more than CLOSED_TERMS terms expanded."""
+    return any(len(sp.Add.make_args(sp.expand(e))) > CLOSED_TERMS for m in (dyn.M, dyn.V, dyn.G) for e in m)
+
+
+def _what(dyn: Dynamics, what, form: str = "closed") -> list[str]:
+    if what is None:  # the Cartesian terms have closed forms up to 3 dof
+        items = [w for w in WHAT if w not in CARTESIAN or dyn.robot.task is not None and dyn.robot.dof <= 3]
+        if form == "recursive":  # friction only when the description has some
+            items = [w for w in items if w in RECURSIVE and (w != "F" or any(f != 0 for f in dyn.F))]
     else:
         items = [w.strip() for w in (what.split(",") if isinstance(what, str) else what) if w.strip()]
     for w in items:
         if w not in WHAT:
             raise SymdynError(dyn.robot.source, "--what", f"unknown term {w!r} (choose from {', '.join(WHAT)})")
+        if form == "recursive" and w not in RECURSIVE:
+            raise SymdynError(dyn.robot.source, "--what", f"{w} has no recursive form (it writes {', '.join(RECURSIVE)}); "
+                              f"--form closed writes {w} expanded")
         if w in CARTESIAN and dyn.robot.task is None:
             raise SymdynError(dyn.robot.source, "--what", f"{w} needs a Cartesian task in the description")
         if w in CARTESIAN and dyn.robot.dof > 3:

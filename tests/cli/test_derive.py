@@ -122,7 +122,7 @@ def test_targets_all_writes_every_target(tmp_path):
                                                         "one_link_dynamics.py", "one_link_dynamics.tex", "report.json"]
     assert f"wrote {folder / 'matlab'}/ (" in out and (folder / "matlab" / "one_link_mass_matrix.m").is_file()
     code, out, err = run("derive", "robots/one_link.yaml", "-o", str(tmp_path), "--targets", "c,fortran")
-    assert code == 2 and "unknown target(s) fortran; choose from c, python, cpp, casadi, matlab, latex, report or all" in err
+    assert code == 2 and "unknown target(s) fortran; choose from c, python, cpp, casadi, matlab, report, latex or all" in err
 
 
 def test_no_output_overwrites_an_input(tmp_path):

@@ -105,25 +105,27 @@ def test_not_writable_is_reported_before_any_work(tmp_path, monkeypatch):
 # -- failures mid-emission -------------------------------------------------------------------------
 
 
-def test_failure_while_staging_the_second_file_keeps_every_old_file(previous, monkeypatch):
-    """Disk full while writing the numpy module: the header, already staged, is not renamed
-    into place either; the old header, module and report stay; no temporary is left."""
+def test_failure_while_staging_the_second_target_keeps_the_first_and_the_old_files(previous, monkeypatch):
+    """Disk full while writing the numpy module: the C header, a finished target, was written
+    (each target goes into place as it finishes); the old module and report stay; no
+    temporary is left."""
     out, before = previous
-    robot = symdyn.load_robot((ROOT / "robots" / "planar_2r.yaml").read_text().replace("name: planar_2r", "name: planar_2r"))
+    (out / "planar_2r" / "planar_2r_dynamics.h").write_text("/* an older header */\n")
+    robot = symdyn.load_robot(ROOT / "robots" / "planar_2r.yaml")
     real_stage = F._stage
     calls = []
 
     def failing_stage(path, text, *rest):
         calls.append(path.name)
-        if len(calls) == 2:
+        if path.name == "planar_2r_dynamics.py":
             raise OSError(28, "No space left on device")
         return real_stage(path, text, *rest)
 
     monkeypatch.setattr(F, "_stage", failing_stage)
     with pytest.raises(SymdynError, match="No space left on device"):
         symdyn.generate(robot, out, targets=("c", "python", "report"))
-    assert calls[:2] == ["planar_2r_dynamics.h", "planar_2r_dynamics.py"]
-    assert snapshot(out) == before and no_temporaries(out)
+    assert calls[0] == "planar_2r_dynamics.h" and "planar_2r_dynamics.py" in calls and "report.json" not in calls
+    assert snapshot(out) == before and no_temporaries(out)  # the header is the new one again, the rest untouched
 
 
 def test_failure_while_rendering_writes_nothing(previous, monkeypatch):
@@ -141,6 +143,27 @@ def test_failure_while_rendering_writes_nothing(previous, monkeypatch):
     with pytest.raises(RuntimeError, match="injected"):
         symdyn.generate(robot, out)
     assert snapshot(out) == before and no_temporaries(out)
+
+
+def test_ctrl_c_in_the_latex_target_keeps_the_finished_targets(tmp_path, monkeypatch):
+    """Each target goes into place as it finishes: Ctrl-C while the document (the last) is
+    written leaves the C header, the numpy module and the report complete, and no .tex."""
+    import dataclasses
+
+    from symdyn.codegen.backends import latex as latex_backend
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(latex_backend, "BACKEND", dataclasses.replace(latex_backend.BACKEND, render=interrupted))
+    robot = symdyn.load_robot(ROOT / "robots" / "planar_2r.yaml")
+    with pytest.raises(KeyboardInterrupt):
+        symdyn.generate(robot, tmp_path, targets=("c", "python", "latex", "report"))
+    files = snapshot(tmp_path / "planar_2r")
+    assert sorted(files) == ["planar_2r_dynamics.h", "planar_2r_dynamics.py", "report.json"]
+    for name in files:
+        assert files[name] == (ROOT / "generated" / "planar_2r" / name).read_bytes(), name
+    assert no_temporaries(tmp_path)
 
 
 def test_interrupt_while_staging_removes_the_temporaries(previous, monkeypatch):

@@ -10,17 +10,23 @@ from symdyn import symbols as S
 from symdyn.latex.notation import symbol_names
 
 
+#: the recursive form's names: {}^{2}\omega_{2,x}, {}^{3}\hat{f}_{5,y}, {}^{2}g_{x}, \bar{m}_{3}, ...
+INTERMEDIATE = re.compile(r"\{\}\^\{\d+\}(?:\\dot\{\\omega\}|\\omega|\\dot\{v\}|\\hat\{[fn]\}|[FNfnhJg])"
+                          r"(?:_\{(?:[^{}]|\{[^{}]*\})*\})?|\\bar\{m\}_\{\d+\}")
+
+
 class LatexParser:
     def __init__(self, robot):
         self.robot = robot
         self.names = {v: k for k, v in symbol_names(robot).items()}
         fixed = sorted(self.names, key=len, reverse=True)
-        alternatives = [r"\\frac", r"\\left\(", r"\\right\)", r"\\operatorname\{sgn\}", r"\\sin", r"\\cos", r"\\cdot",
-                        r"[sc]_\{[0-9,]+\}"] + [re.escape(f) for f in fixed] + [r"\d+\.\d+|\d+", r"[{}^+\-]"]
+        alternatives = [INTERMEDIATE.pattern, r"\\frac", r"\\left\(", r"\\right\)", r"\\operatorname\{sgn\}", r"\\sin",
+                        r"\\cos", r"\\cdot", r"[sc]_\{[0-9,]+\}"] + [re.escape(f) for f in fixed] + [r"\d+\.\d+|\d+", r"[{}^+\-]"]
         self.token = re.compile(r"\s*(" + "|".join(alternatives) + r")")
 
     def parse(self, text: str) -> sp.Expr:
         text = text.replace("\\\\", " ").replace("&\\quad", " ").replace("&=", " ").replace("&", " ")
+        text = text.replace("\\notag", " ").replace("\\,", " ")
         self.tokens = []
         pos = 0
         text = text.strip()
@@ -99,11 +105,14 @@ class LatexParser:
             return {"\\sin": sp.sin, "\\cos": sp.cos, "\\operatorname{sgn}": sp.sign}[tok](arg)
         m = re.fullmatch(r"([sc])_\{([0-9,]+)\}", tok)
         if m and tok not in self.names:
-            digits = m.group(2).split(",") if "," in m.group(2) else list(m.group(2))
+            many = "," in m.group(2) or self.robot.dof >= 10  # s_{10} is θ10 from 10 joints on
+            digits = m.group(2).split(",") if many else list(m.group(2))
             angle = sp.Add(*(S.q(int(d)) for d in digits))
             return sp.sin(angle) if m.group(1) == "s" else sp.cos(angle)
         if tok in self.names:
             return self.names[tok]
+        if INTERMEDIATE.fullmatch(tok):  # a name of the recursive form: a symbol of that name
+            return sp.Symbol(tok)
         if re.fullmatch(r"\d+(\.\d+)?", tok):
             return sp.Rational(tok)
         raise ValueError(f"unexpected token {tok!r}")
