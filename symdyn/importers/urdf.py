@@ -312,6 +312,22 @@ def _symdyn_description(raw: bytes) -> bool:
     return re.search(r'(?:^|[{,])\s*"?(?:symdyn|links)"?\s*:', body, re.M) is not None
 
 
+def _robot_element(path: str, raw: bytes) -> ET.Element:
+    """The file's <robot> element; an XML error, or a symdyn description given for a URDF, said as such."""
+    try:
+        root = ET.fromstring(raw)
+    except ET.ParseError as exc:
+        if _symdyn_description(raw):
+            raise SymdynError(path, "", "this is a symdyn description (YAML), not a URDF: check it with "
+                                        f"'symdyn validate {path}', derive it with 'symdyn derive {path}'") from None
+        raise SymdynError(path, f"line {exc.position[0]}", f"XML syntax error: {_plain(str(exc))}") from None
+    except (LookupError, ValueError) as exc:  # an unknown encoding declared in the XML header
+        raise SymdynError(path, "", f"cannot decode the XML ({_plain(str(exc))})") from None
+    if root.tag != "robot":
+        raise SymdynError(path, "", f"not a URDF: the root element is <{_plain(root.tag)}>, expected <robot>")
+    return root
+
+
 class _Urdf:
     """The parsed file: links, joints, and the tree between them."""
 
@@ -319,74 +335,92 @@ class _Urdf:
         self.path = path
         self.reader = _Reader(path)
         p = Path(path)
-        raw = read_limited(p, MAX_FILE_BYTES, "URDF file")
-        try:
-            root = ET.fromstring(raw)
-        except ET.ParseError as exc:
-            if _symdyn_description(raw):
-                raise SymdynError(path, "", "this is a symdyn description (YAML), not a URDF: check it with "
-                                            f"'symdyn validate {path}', derive it with 'symdyn derive {path}'") from None
-            raise SymdynError(path, f"line {exc.position[0]}", f"XML syntax error: {_plain(str(exc))}") from None
-        except (LookupError, ValueError) as exc:  # an unknown encoding declared in the XML header
-            raise SymdynError(path, "", f"cannot decode the XML ({_plain(str(exc))})") from None
-        if root.tag != "robot":
-            raise SymdynError(path, "", f"not a URDF: the root element is <{_plain(root.tag)}>, expected <robot>")
+        root = _robot_element(path, read_limited(p, MAX_FILE_BYTES, "URDF file"))
         self.robot_name = root.get("name") or p.stem
-        self.links: dict[str, ET.Element] = {}
-        for el in root.findall("link"):
-            name = el.get("name")
-            if not name:
-                raise SymdynError(path, "link", "a <link> without a name")
-            if name in self.links:
-                raise SymdynError(path, f"link {_q(name)}", "defined twice")
-            self.links[name] = el
+        self.links: dict[str, ET.Element] = self._read_links(root)
         self.joints: dict[str, _Joint] = {}
         self.parent_joint: dict[str, str] = {}
         self.children: dict[str, list[str]] = {name: [] for name in self.links}
         for el in root.findall("joint"):
-            jname = el.get("name")
-            if not jname:
-                raise SymdynError(path, "joint", "a <joint> without a name")
-            where = f"joint {_q(jname)}"
-            if jname in self.joints:
-                raise SymdynError(path, where, "defined twice (joint names must be unique)")
-            kind = el.get("type")
-            if kind not in URDF_JOINT_TYPES:
-                raise SymdynError(path, where, f"unknown joint type {_shown(str(kind))} (URDF joint types: {', '.join(URDF_JOINT_TYPES)})")
-            pe, ce = el.find("parent"), el.find("child")
-            parent = pe.get("link") if pe is not None else None
-            child = ce.get("link") if ce is not None else None
-            if parent not in self.links or child not in self.links:
-                raise SymdynError(path, where, "parent and child must name links of this file")
-            if child in self.parent_joint:
-                raise SymdynError(path, where, f"link {_q(child)} has two parent joints (a closed loop): symdyn handles tree-shaped robots")
-            if child == parent:
-                raise SymdynError(path, where, f"link {_q(child)} is its own parent")
-            T, raw = self.reader.origin(el, where)
-            axis = np.array(self.reader.numbers(el.find("axis"), "xyz", 3, f"{where} axis", (1, 0, 0)))
-            if kind in MOVING:
-                norm = float(np.linalg.norm(axis))
-                if not norm > 1e-12:
-                    raise SymdynError(path, f"{where} axis", "must not be zero")
-                axis = axis / norm
-            mimic = None
-            me = el.find("mimic")
-            if me is not None and kind in MOVING:
-                leader = me.get("joint")
-                if not leader:
-                    raise SymdynError(path, f"{where} mimic", "missing attribute 'joint'")
-                mimic = (leader, self.reader.number(me, "multiplier", f"{where} mimic", 1.0),
-                         self.reader.number(me, "offset", f"{where} mimic", 0.0))
-            self.parent_joint[child] = jname
-            self.children[parent].append(jname)
-            self.joints[jname] = _Joint(jname, kind, parent, child, T, raw, axis, el, mimic)
-        for jname, j in self.joints.items():
-            if j.mimic and j.mimic[0] not in self.joints:
-                raise SymdynError(path, f"joint {_q(jname)} mimic", f"no joint named {_q(j.mimic[0])} to follow")
+            self._add_joint(el)
+        self._check_leaders()
         self.roots = [name for name in self.links if name not in self.parent_joint]
         if not self.roots:
             raise SymdynError(path, "", "no root link: every link has a parent (a cycle)")
-        # every link must hang from a root: a cycle anywhere is a closed loop, refused
+        self._check_rooted()
+
+    def _read_links(self, root: ET.Element) -> dict[str, ET.Element]:
+        """The <link> elements by name (each one named, and once)."""
+        links: dict[str, ET.Element] = {}
+        for el in root.findall("link"):
+            name = el.get("name")
+            if not name:
+                raise SymdynError(self.path, "link", "a <link> without a name")
+            if name in links:
+                raise SymdynError(self.path, f"link {_q(name)}", "defined twice")
+            links[name] = el
+        return links
+
+    def _add_joint(self, el: ET.Element) -> None:
+        """A <joint> read and added to the tree: its name (unique), type, parent and child links
+        (a child has one parent), origin, axis (a unit vector for a moving joint) and mimic relation."""
+        path = self.path
+        jname = el.get("name")
+        if not jname:
+            raise SymdynError(path, "joint", "a <joint> without a name")
+        where = f"joint {_q(jname)}"
+        if jname in self.joints:
+            raise SymdynError(path, where, "defined twice (joint names must be unique)")
+        kind = el.get("type")
+        if kind not in URDF_JOINT_TYPES:
+            raise SymdynError(path, where, f"unknown joint type {_shown(str(kind))} "
+                                           f"(URDF joint types: {', '.join(URDF_JOINT_TYPES)})")
+        pe, ce = el.find("parent"), el.find("child")
+        parent = pe.get("link") if pe is not None else None
+        child = ce.get("link") if ce is not None else None
+        if parent not in self.links or child not in self.links:
+            raise SymdynError(path, where, "parent and child must name links of this file")
+        if child in self.parent_joint:
+            raise SymdynError(path, where, f"link {_q(child)} has two parent joints (a closed loop): "
+                                           "symdyn handles tree-shaped robots")
+        if child == parent:
+            raise SymdynError(path, where, f"link {_q(child)} is its own parent")
+        T, raw = self.reader.origin(el, where)
+        axis = self._joint_axis(el, kind, where)
+        mimic = self._joint_mimic(el, kind, where)
+        self.parent_joint[child] = jname
+        self.children[parent].append(jname)
+        self.joints[jname] = _Joint(jname, kind, parent, child, T, raw, axis, el, mimic)
+
+    def _joint_axis(self, el: ET.Element, kind: str, where: str) -> np.ndarray:
+        """The joint's <axis> (default x), normalised for a moving joint (which must not have a zero one)."""
+        axis = np.array(self.reader.numbers(el.find("axis"), "xyz", 3, f"{where} axis", (1, 0, 0)))
+        if kind in MOVING:
+            norm = float(np.linalg.norm(axis))
+            if not norm > 1e-12:
+                raise SymdynError(self.path, f"{where} axis", "must not be zero")
+            axis = axis / norm
+        return axis
+
+    def _joint_mimic(self, el: ET.Element, kind: str, where: str) -> tuple[str, float, float] | None:
+        """A moving joint's <mimic>: (leader, multiplier (default 1), offset (default 0)), or None."""
+        me = el.find("mimic")
+        if me is None or kind not in MOVING:
+            return None
+        leader = me.get("joint")
+        if not leader:
+            raise SymdynError(self.path, f"{where} mimic", "missing attribute 'joint'")
+        return (leader, self.reader.number(me, "multiplier", f"{where} mimic", 1.0),
+                self.reader.number(me, "offset", f"{where} mimic", 0.0))
+
+    def _check_leaders(self) -> None:
+        """Every mimic joint follows a joint of the file."""
+        for jname, j in self.joints.items():
+            if j.mimic and j.mimic[0] not in self.joints:
+                raise SymdynError(self.path, f"joint {_q(jname)} mimic", f"no joint named {_q(j.mimic[0])} to follow")
+
+    def _check_rooted(self) -> None:
+        """Every link hangs from a root: a cycle anywhere is a closed loop, refused."""
         state: dict[str, int] = {r: 2 for r in self.roots}  # 1 on the current walk, 2 reaches a root
         for start in self.links:
             walk, node = [], start
@@ -395,7 +429,8 @@ class _Urdf:
                 walk.append(node)
                 node = self.joints[self.parent_joint[node]].parent
             if state[node] == 1:
-                raise SymdynError(path, f"link {_q(node)}", "the links form a cycle (a closed loop): symdyn handles tree-shaped robots")
+                raise SymdynError(self.path, f"link {_q(node)}", "the links form a cycle (a closed loop): "
+                                                                 "symdyn handles tree-shaped robots")
             for w in walk:
                 state[w] = 2
 
@@ -574,6 +609,46 @@ def _close(name: str, known) -> str:
     return f" (did you mean {_q(hint[0])}?)" if hint else ""
 
 
+@dataclass(frozen=True)
+class _Selection:
+    """What of the URDF moves: ``route`` is the joints from ``base`` to ``tip`` in order (a tree:
+    its coordinates and the mimic joints that follow one, in Pinocchio's order; its tip is the
+    base), ``moving`` its revolute, continuous and prismatic ones (chain link k is the child of
+    moving[k - 1], ``index`` maps each to its k); ``above``: the joints from the root down to the
+    base; ``followers``: mimic joint -> (leader, multiplier, offset)."""
+
+    base: str
+    tip: str
+    tip_given: bool
+    above: list[str]
+    route: list[str]
+    route_links: set[str]
+    followers: dict[str, tuple[str, float, float]]
+    dropped: list[str]
+    moving: list[str]
+    index: dict[str, int]
+    tree: bool
+    floating: bool
+
+    @property
+    def coordinates(self) -> list[str]:
+        """The moving joints that are coordinates (not mimic joints)."""
+        return [j for j in self.moving if j not in self.followers]
+
+
+@dataclass(frozen=True)
+class _Placed:
+    """The bodies below the base: each link's owner (0 = the base, k = chain link k) and its frame
+    in the owner's frame; the body of each chain link (0: the base's), the links merged into a
+    chain link (link -> chain link) and the links with mass fixed to a fixed base (not used)."""
+
+    owner: dict[str, int]
+    frame: dict[str, np.ndarray]
+    bodies: list[_Inertial]
+    merged: dict[str, str]
+    on_base: list[str]
+
+
 def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = None, lock: dict[str, float] | None = None,
               drop: list[str] | tuple[str, ...] = (), task: list[str] | tuple[str, ...] | None = None,
               symbolic: bool = False, name: str | None = None, tolerance: float | None = None, tree: bool = False,
@@ -604,242 +679,397 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
     path = str(path)
     u = _Urdf(path)
     warnings: list[str] = []
-    locks = dict(lock or {})
+    base = _base_link(u, base)
+    _check_modes(path, tip, task, frames, tree, floating)
+    sel = _selected(u, base, tip, drop, lock, tree, floating)
+    below = _joints_below(u, base, sel.dropped)
+    values = _lock_values(u, dict(lock or {}), set(sel.route), below | set(sel.above), warnings)
+    _require_moving(u, sel)
+    placed = _placed_bodies(u, sel, values, warnings)
+    gdir = _gravity_direction(u, sel, values)
+
+    # -- the description
+    written = _written_names(u, sel, warnings)
+    params: dict = {"g": 9.81}
+    links = _link_entries(u, sel, placed, written, symbolic, params, warnings)
+    robot_name = _safe_name(name) if name else _safe_name(u.robot_name)
+    doc = _document(robot_name, tolerance, gdir, params)
+    if floating:
+        doc["base"] = _floating_entry(placed.bodies[0], written[0], symbolic, params, path)
+    doc["links"] = links
+    frame_links = _operational_frames(doc, u, sel, placed, written, frames)
+    if task is not None:
+        doc["task"] = {"frame": "tool", "components": _task_components(path, task, len(sel.moving))}
+
+    # -- the report
+    route = set(sel.route)
+    locked = {jn: values.get(jn, 0.0) for jn in u.joints
+              if jn in below and jn not in route and u.joints[jn].kind != "fixed"}
+    ignored = _ignored_joints(u, base, sel.above)
+    mass = float(sum(b.mass for b in (placed.bodies if floating else placed.bodies[1:])))
+    coordinates = sel.coordinates
+    summary = _summary(u, base, sel.tip, coordinates, locked, placed.merged, sel.dropped, sel.above, placed.on_base,
+                       mass, gdir, len(ignored) - len(sel.above), frame_links if tree else None, floating)
+    _summary_notes(summary, u, sel, name, robot_name)
+    _warn_millimetres(u, sel, warnings)
+    text = (_header(u, sel, path, len(locked), len(placed.merged))
+            + yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=100, allow_unicode=False))
+    return UrdfImport(text=text, warnings=warnings, summary=summary, name=robot_name, base=base, tip=sel.tip,
+                      joints=coordinates, locked=locked, merged=placed.merged, dropped=sel.dropped, ignored=ignored,
+                      mass=mass, gravity=tuple(float(c) for c in gdir), frames=frame_links, tree=tree,
+                      link_joints=list(sel.moving))
+
+
+def _base_link(u: _Urdf, base: str | None) -> str:
+    """The base link: the one given (a link of the file), else the file's only root."""
     if base is None:
         if len(u.roots) != 1:
-            raise SymdynError(path, "", f"{len(u.roots)} root links ({', '.join(u.roots[:5])}{', ...' if len(u.roots) > 5 else ''}): the file is not one tree (choose --base LINK)")
-        base = u.roots[0]
-    elif base not in u.links:
-        raise SymdynError(path, "--base", f"no link named {_q(base)}{_close(base, u.links)}")
-    below_base = set(u.subtree(base))
+            raise SymdynError(u.path, "", f"{len(u.roots)} root links ({', '.join(u.roots[:5])}"
+                                          f"{', ...' if len(u.roots) > 5 else ''}): the file is not one tree "
+                                          "(choose --base LINK)")
+        return u.roots[0]
+    if base not in u.links:
+        raise SymdynError(u.path, "--base", f"no link named {_q(base)}{_close(base, u.links)}")
+    return base
+
+
+def _check_modes(path: str, tip, task, frames, tree: bool, floating: bool) -> None:
+    """The options that go with --tree only (--frames, --floating) or with a chain only (--tip, --task)."""
     if frames is not None and not tree:
         raise SymdynError(path, "--frames", "operational frames are for trees: give --tree (a chain's frame is its --tip)")
     if tree and tip is not None:
-        raise SymdynError(path, "--tip", "with --tree every joint below the base moves and there is no tool: name the frames with --frames")
+        raise SymdynError(path, "--tip", "with --tree every joint below the base moves and there is no tool: "
+                                         "name the frames with --frames")
     if tree and task is not None:
         raise SymdynError(path, "--task", "a tree has no tool frame for a Cartesian task (use the frame Jacobians)")
     if floating and not tree:
         raise SymdynError(path, "--floating", "a floating base is imported with the whole tree: give --tree as well")
+
+
+def _selected(u: _Urdf, base: str, tip: str | None, drop, lock, tree: bool, floating: bool) -> _Selection:
+    """What moves below ``base``: a tree's coordinates and mimic joints, or the chain to ``tip``
+    (default: the end of the unique moving chain); the route's joints and the dropped links checked."""
     tip_given = tip is not None
+    below_base = set(u.subtree(base))
     above = u.ancestors(base)
-    followers: dict[str, tuple[str, float, float]] = {}
     if tree:
         tip = base
-        for link in drop:  # checked again below; a dropped subtree has no coordinates
-            if link in u.links and link in below_base and link != base:
-                below_base -= set(u.subtree(link))
-        coordinates = [u.parent_joint[link] for link in u.pinocchio_order(base)[1:] if link in below_base
-                       and u.joints[u.parent_joint[link]].kind in MOVING and u.parent_joint[link] not in (lock or {})
-                       and u.joints[u.parent_joint[link]].mimic is None]
-        followers = _followers(u, [u.parent_joint[link] for link in u.pinocchio_order(base)[1:] if link in below_base], set(coordinates))
-        route_joints = [u.parent_joint[link] for link in u.pinocchio_order(base)[1:] if link in below_base
-                        and (u.parent_joint[link] in coordinates or u.parent_joint[link] in followers)]
-        below_base = set(u.subtree(base))
+        route, followers = _tree_route(u, base, below_base, drop, lock)
     else:
-        if tip is None:
-            tip = _default_tip(u, base)
-        elif tip not in u.links:
-            raise SymdynError(path, "--tip", f"no link named {_q(tip)}{_close(tip, u.links)}")
-        if tip not in below_base:
-            raise SymdynError(path, "--tip", f"link {_q(tip)} is not below link {_q(base)}")
-        route_joints = u.ancestors(tip)[len(above):]
-    route = set(route_joints)
-    route_links = {base} | {u.joints[j].child for j in route_joints}
-    for j in route_joints:
+        tip = _chain_tip(u, base, tip, below_base)
+        route, followers = u.ancestors(tip)[len(above):], {}
+    route_links = {base} | {u.joints[j].child for j in route}
+    _check_route(u, route, base, tip, tree)
+    dropped = _dropped_links(u, drop, base, tip, below_base, route_links, tree)
+    moving = [j for j in route if u.joints[j].kind in MOVING]
+    return _Selection(base=base, tip=tip, tip_given=tip_given, above=above, route=route, route_links=route_links,
+                      followers=followers, dropped=dropped, moving=moving,
+                      index={j: k for k, j in enumerate(moving, start=1)}, tree=tree, floating=floating)
+
+
+def _tree_route(u: _Urdf, base: str, below_base: set[str], drop,
+                lock) -> tuple[list[str], dict[str, tuple[str, float, float]]]:
+    """A tree's route, in Pinocchio's order: its coordinates (the moving joints below the base,
+    outside the dropped subtrees, that are neither locked nor mimic joints) and the mimic joints
+    that follow one of them (returned too, with their leaders)."""
+    kept = set(below_base)
+    for link in drop:  # checked again below; a dropped subtree has no coordinates
+        if link in u.links and link in kept and link != base:
+            kept -= set(u.subtree(link))
+    joints = [u.parent_joint[link] for link in u.pinocchio_order(base)[1:] if link in kept]
+    coordinates = [j for j in joints
+                   if u.joints[j].kind in MOVING and j not in (lock or {}) and u.joints[j].mimic is None]
+    followers = _followers(u, joints, set(coordinates))
+    return [j for j in joints if j in coordinates or j in followers], followers
+
+
+def _chain_tip(u: _Urdf, base: str, tip: str | None, below_base: set[str]) -> str:
+    """A chain's tip: the link given (below the base), else the end of the unique moving chain."""
+    if tip is None:
+        tip = _default_tip(u, base)
+    elif tip not in u.links:
+        raise SymdynError(u.path, "--tip", f"no link named {_q(tip)}{_close(tip, u.links)}")
+    if tip not in below_base:
+        raise SymdynError(u.path, "--tip", f"link {_q(tip)} is not below link {_q(base)}")
+    return tip
+
+
+def _check_route(u: _Urdf, route: list[str], base: str, tip: str, tree: bool) -> None:
+    """No floating or planar joint on the route, and no mimic joint on a chain's."""
+    for j in route:
         kind = u.joints[j].kind
         if kind in ("floating", "planar"):
-            raise SymdynError(path, f"joint {_q(j)}", f"a {kind} joint is on the chain from {_q(base)} to {_q(tip)}: symdyn handles revolute and prismatic joints (choose a --base below it)")
+            raise SymdynError(u.path, f"joint {_q(j)}", f"a {kind} joint is on the chain from {_q(base)} to {_q(tip)}: "
+                                                        "symdyn handles revolute and prismatic joints "
+                                                        "(choose a --base below it)")
         if u.joints[j].mimic is not None and not tree:
-            raise SymdynError(path, f"joint {_q(j)}", f"follows joint {_q(u.joints[j].mimic[0])} (mimic) and is on the chain: coupled "
-                                                     "joints are not supported on a chain (import the robot with --tree)")
+            leader = u.joints[j].mimic[0]
+            raise SymdynError(u.path, f"joint {_q(j)}", f"follows joint {_q(leader)} (mimic) and is on the chain: "
+                                                        "coupled joints are not supported on a chain "
+                                                        "(import the robot with --tree)")
         if tree and kind not in MOVING:  # pragma: no cover - the tree's coordinates are moving joints
             raise AssertionError(j)
+
+
+def _dropped_links(u: _Urdf, drop, base: str, tip: str, below_base: set[str], route_links: set[str],
+                   tree: bool) -> list[str]:
+    """The --drop links, checked: links of the file below the base, and not on a chain's route."""
     dropped: list[str] = []
     for link in drop:
         if link not in u.links:
-            raise SymdynError(path, f"--drop {link}", f"no link named {_q(link)}{_close(link, u.links)}")
+            raise SymdynError(u.path, f"--drop {link}", f"no link named {_q(link)}{_close(link, u.links)}")
         if link not in below_base or link == base:
-            raise SymdynError(path, f"--drop {link}", f"link {_q(link)} is not below the base {_q(base)}")
+            raise SymdynError(u.path, f"--drop {link}", f"link {_q(link)} is not below the base {_q(base)}")
         if link in route_links and not tree:
-            raise SymdynError(path, f"--drop {link}", f"link {_q(link)} is on the chain from {_q(base)} to {_q(tip)} (choose a --tip above it)")
+            raise SymdynError(u.path, f"--drop {link}", f"link {_q(link)} is on the chain from {_q(base)} to {_q(tip)} "
+                                                        "(choose a --tip above it)")
         dropped.append(link)
-    below = _joints_below(u, base, dropped)
-    values = _lock_values(u, locks, route, below | set(above), warnings)
-    moving = [j for j in route_joints if u.joints[j].kind in MOVING]
-    if not moving:
-        if tree:
-            raise SymdynError(path, "", f"no moving (revolute, continuous or prismatic) joint below link {_q(base)} that is not locked")
-        if not tip_given:
-            raise SymdynError(path, "", f"no moving (revolute, continuous or prismatic) joint below link {_q(base)}")
-        raise SymdynError(path, "", f"no moving joint between {_q(base)} and {_q(tip)}")
-    index = {j: k for k, j in enumerate(moving, start=1)}
+    return dropped
 
-    # -- one walk down the subtree: each link's owner (0 = the base, k = chain link k) and its
-    #    frame in the owner's frame, with the locked joints at their values
-    owner: dict[str, int] = {base: 0}
-    frame: dict[str, np.ndarray] = {base: np.eye(4)}
+
+def _require_moving(u: _Urdf, sel: _Selection) -> None:
+    """At least one joint moves (in a tree, one that is not locked)."""
+    if sel.moving:
+        return
+    if sel.tree:
+        raise SymdynError(u.path, "", f"no moving (revolute, continuous or prismatic) joint below link {_q(sel.base)} "
+                                      "that is not locked")
+    if not sel.tip_given:
+        raise SymdynError(u.path, "", f"no moving (revolute, continuous or prismatic) joint below link {_q(sel.base)}")
+    raise SymdynError(u.path, "", f"no moving joint between {_q(sel.base)} and {_q(sel.tip)}")
+
+
+def _link_frames(u: _Urdf, sel: _Selection, values: dict[str, float]) -> tuple[dict[str, int], dict[str, np.ndarray]]:
+    """One walk down the subtree: each link's owner (0 = the base, k = chain link k) and its frame
+    in the owner's frame, with the locked joints at their values (the dropped subtrees left out)."""
+    owner: dict[str, int] = {sel.base: 0}
+    frame: dict[str, np.ndarray] = {sel.base: np.eye(4)}
     skipped: set[str] = set()
-    for link in u.subtree(base):
+    for link in u.subtree(sel.base):
         if link in skipped:
             continue
         for jname in u.children[link]:
             j = u.joints[jname]
-            if j.child in dropped:
+            if j.child in sel.dropped:
                 skipped.update(u.subtree(j.child))
                 continue
-            if jname in index:
-                owner[j.child], frame[j.child] = index[jname], np.eye(4)
+            if jname in sel.index:
+                owner[j.child], frame[j.child] = sel.index[jname], np.eye(4)
             else:
                 T = frame[link] @ j.origin @ _motion(j.kind, j.axis, values.get(jname, 0.0))
                 T[:3, :3] = _snap_rotation(T[:3, :3])
                 owner[j.child], frame[j.child] = owner[link], T
-    bodies = [_Inertial() for _ in range(len(moving) + 1)]
+    return owner, frame
+
+
+def _placed_bodies(u: _Urdf, sel: _Selection, values: dict[str, float], warnings: list[str]) -> _Placed:
+    """Every link below the base placed in its owner's frame, its body added to the owner's
+    (masses added, centres of mass combined, inertias moved with the parallel-axis theorem
+    (6.26)); a floating base's body is the base link's and those fixed to it."""
+    owner, frame = _link_frames(u, sel, values)
+    bodies = [_Inertial() for _ in range(len(sel.moving) + 1)]
     merged: dict[str, str] = {}
     on_base: list[str] = []
-    for link in u.subtree(base):
-        if link not in owner or link == base:
+    for link in u.subtree(sel.base):
+        if link not in owner or link == sel.base:
             continue
         k = owner[link]
-        if k == 0 and not floating:  # fixed to the base: it never moves, and its data are not used (nor checked)
-            if link not in route_links and _has_mass(u.links[link]):
+        if k == 0 and not sel.floating:  # fixed to the base: it never moves, and its data are not used (nor checked)
+            if link not in sel.route_links and _has_mass(u.links[link]):
                 on_base.append(link)
             continue
         body = u.reader.inertial(u.links[link], f"link {_q(link)}", warnings)
         bodies[k] = bodies[k] + body.moved(frame[link])
-        chain_link = u.joints[moving[k - 1]].child if k else base
+        chain_link = u.joints[sel.moving[k - 1]].child if k else sel.base
         if link != chain_link:
             merged[link] = chain_link
-    if floating:  # the base body: the base link and what is fixed to it
-        bodies[0] = u.reader.inertial(u.links[base], f"link {_q(base)}", warnings) + bodies[0]
+    if sel.floating:  # the base body: the base link and what is fixed to it
+        bodies[0] = u.reader.inertial(u.links[sel.base], f"link {_q(sel.base)}", warnings) + bodies[0]
+    return _Placed(owner=owner, frame=frame, bodies=bodies, merged=merged, on_base=on_base)
 
-    # -- gravity: the base's orientation in the root frame, the joints above it at their values
+
+def _gravity_direction(u: _Urdf, sel: _Selection, values: dict[str, float]) -> np.ndarray:
+    """Gravity's direction in the base: the base's orientation in the root frame, the joints above
+    it at their values (URDF's root frame has gravity along −Z); a floating base: the world's −Z."""
     R_base = np.eye(3)
-    for jname in above:
+    for jname in sel.above:
         j = u.joints[jname]
         R_base = R_base @ (j.origin @ _motion(j.kind, j.axis, values.get(jname, 0.0)))[:3, :3]
     R_base = _snap_rotation(R_base)
-    gdir = ROOT_GRAVITY if floating else R_base.T @ ROOT_GRAVITY  # a floating base: the world's
-    gdir = np.where(np.abs(gdir) < 1e-15, 0.0, gdir)
+    gdir = ROOT_GRAVITY if sel.floating else R_base.T @ ROOT_GRAVITY  # a floating base: the world's
+    return np.where(np.abs(gdir) < 1e-15, 0.0, gdir)
 
-    # -- the description
+
+def _written_names(u: _Urdf, sel: _Selection, warnings: list[str]) -> dict[int, str]:
+    """Chain link k -> its name in the description (0: a floating base), every name made before
+    the links are written: a mimic joint may come before its leader."""
     taken: set[str] = set()
-    params: dict = {"g": 9.81}
-    links = []
-    written: dict[int, str] = {}  # chain link k -> its name in the description
-    if floating:
-        written[0] = _link_name(base, taken)
-    for k, jname in enumerate(moving, start=1):  # every name first: a mimic joint may come before its leader
+    written: dict[int, str] = {}
+    if sel.floating:
+        written[0] = _link_name(sel.base, taken)
+    for k, jname in enumerate(sel.moving, start=1):
         child = u.joints[jname].child
         written[k] = _link_name(child, taken)
         if written[k] != child:
-            warnings.append(f"link {_plain(child)!r} is written as {_q(written[k])} (description link names are letters, digits, '_', '-', '.')")
-    for k, jname in enumerate(moving, start=1):
+            warnings.append(f"link {_plain(child)!r} is written as {_q(written[k])} "
+                            "(description link names are letters, digits, '_', '-', '.')")
+    return written
+
+
+def _link_entries(u: _Urdf, sel: _Selection, placed: _Placed, written: dict[int, str], symbolic: bool, params: dict,
+                  warnings: list[str]) -> list[dict]:
+    """The description's links, one per moving joint: its name, in a tree its parent, joint name
+    and mimic relation, then its joint, the merged body, friction and limits."""
+    links = []
+    for k, jname in enumerate(sel.moving, start=1):
         j = u.joints[jname]
-        parent_frame = frame[j.parent]
-        if owner[j.parent] != k - 1 and not tree:  # pragma: no cover - the route is a path
+        parent = placed.owner[j.parent]
+        if parent != k - 1 and not sel.tree:  # pragma: no cover - the route is a path
             raise AssertionError(jname)
-        if np.array_equal(parent_frame, np.eye(4)):
-            xyz, rpy = j.raw_origin  # the file's own numbers
-        else:
-            T = parent_frame @ j.origin
-            xyz, rpy = T[:3, 3], rpy_of(T[:3, :3])
-        child_name = written[k]
-        entry: dict = {"name": child_name}
-        if tree and owner[j.parent] != k - 1:  # the link it hangs from, when not the one before
-            entry["parent"] = (written[0] if floating else "base") if owner[j.parent] == 0 else written[owner[j.parent]]
-        if tree:  # the coordinate's name (JOINTS of the generated code), as the URDF writes it
-            entry["joint_name"] = jname
-        if tree and jname in followers:  # q = multiplier·q_leader + offset: not a coordinate
-            leader, mult, off = followers[jname]
-            entry["mimic"] = {"link": written[index[leader]], "multiplier": _num(mult), "offset": _num(off)}
-        entry |= {
-            "joint": "prismatic" if j.kind == "prismatic" else "revolute",
-            "origin": {"xyz": [_num(v) for v in xyz], "rpy": [_num(v) for v in rpy]},
-            "axis": [_num(v) for v in j.axis],
-        }
-        body = bodies[k]
-        I = body.inertia
-        if symbolic:
-            keys = {"m": body.mass, "cx": body.com[0], "cy": body.com[1], "cz": body.com[2],
-                    "Ixx": I[0, 0], "Iyy": I[1, 1], "Izz": I[2, 2], "Ixy": I[0, 1], "Ixz": I[0, 2], "Iyz": I[1, 2]}
-            for key in keys:
-                params[f"{key}{k}"] = None
-            entry["mass"] = f"m{k}"
-            entry["com"] = [f"cx{k}", f"cy{k}", f"cz{k}"]
-            entry["inertia"] = {key.lower(): f"{key}{k}" for key in ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")}
-        else:
-            entry["mass"] = _num(body.mass)
-            entry["com"] = [_num(v) for v in body.com] if body.mass > 0 else [0, 0, 0]
-            entry["inertia"] = {"ixx": _num(I[0, 0]), "iyy": _num(I[1, 1]), "izz": _num(I[2, 2]),
-                                "ixy": _num(I[0, 1]), "ixz": _num(I[0, 2]), "iyz": _num(I[1, 2])}
-        dyn = j.element.find("dynamics")
-        damping = u.reader.number(dyn, "damping", f"joint {_q(jname)} dynamics", 0.0) or 0.0
-        friction = u.reader.number(dyn, "friction", f"joint {_q(jname)} dynamics", 0.0) or 0.0
-        if damping < 0 or friction < 0:
-            raise SymdynError(path, f"joint {_q(jname)} dynamics", "damping and friction must not be negative")
-        if damping or friction:
-            entry["friction"] = {"viscous": _num(damping), "coulomb": _num(friction)}
-        limit = j.element.find("limit")
-        limits = {}
-        if limit is not None:
-            for key in ("lower", "upper", "velocity", "effort"):
-                if limit.get(key) is not None and not (j.kind == "continuous" and key in ("lower", "upper")):
-                    limits[key] = _num(u.reader.number(limit, key, f"joint {_q(jname)} limit"))
-            if "lower" in limits and "upper" in limits and limits["lower"] > limits["upper"]:
-                warnings.append(f"joint {_plain(jname)!r}: lower limit above the upper limit, limits left out")
-                limits = {key: v for key, v in limits.items() if key not in ("lower", "upper")}
-        if limits:
-            entry["limits"] = limits
+        entry: dict = {"name": written[k]}
+        if sel.tree:
+            entry |= _tree_fields(sel, written, jname, parent, k)
+        entry |= _joint_fields(j, placed.frame[j.parent])
+        entry |= _body_fields(placed.bodies[k], k, symbolic, params)
+        entry |= _friction_fields(u, j)
+        entry |= _limit_fields(u, j, warnings)
         links.append(entry)
-    robot_name = _safe_name(name) if name else _safe_name(u.robot_name)
-    doc: dict = {
+    return links
+
+
+def _tree_fields(sel: _Selection, written: dict[int, str], jname: str, parent: int, k: int) -> dict:
+    """A tree's link k: the link it hangs from (when not the one before), the name of its joint
+    and, for a mimic joint, what it follows (q = multiplier·q_leader + offset: not a coordinate)."""
+    out: dict = {}
+    if parent != k - 1:  # the link it hangs from, when not the one before
+        out["parent"] = (written[0] if sel.floating else "base") if parent == 0 else written[parent]
+    out["joint_name"] = jname  # the coordinate's name (JOINTS of the generated code), as the URDF writes it
+    if jname in sel.followers:
+        leader, mult, off = sel.followers[jname]
+        out["mimic"] = {"link": written[sel.index[leader]], "multiplier": _num(mult), "offset": _num(off)}
+    return out
+
+
+def _joint_fields(j: _Joint, parent_frame: np.ndarray) -> dict:
+    """The joint's type, its origin in the frame of the chain link it hangs from (the file's own
+    numbers when that is its parent link's frame) and its axis."""
+    if np.array_equal(parent_frame, np.eye(4)):
+        xyz, rpy = j.raw_origin  # the file's own numbers
+    else:
+        T = parent_frame @ j.origin
+        xyz, rpy = T[:3, 3], rpy_of(T[:3, :3])
+    return {
+        "joint": "prismatic" if j.kind == "prismatic" else "revolute",
+        "origin": {"xyz": [_num(v) for v in xyz], "rpy": [_num(v) for v in rpy]},
+        "axis": [_num(v) for v in j.axis],
+    }
+
+
+def _body_fields(body: _Inertial, k: int, symbolic: bool, params: dict) -> dict:
+    """Chain link k's mass, centre of mass and inertia: its merged body's numbers, or with
+    ``symbolic`` the parameters m{k}, cx{k}, ..., Iyz{k}, declared in ``params``."""
+    I = body.inertia
+    if symbolic:
+        for key in ("m", "cx", "cy", "cz", "Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz"):
+            params[f"{key}{k}"] = None
+        return {"mass": f"m{k}", "com": [f"cx{k}", f"cy{k}", f"cz{k}"],
+                "inertia": {key.lower(): f"{key}{k}" for key in ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")}}
+    return {"mass": _num(body.mass), "com": [_num(v) for v in body.com] if body.mass > 0 else [0, 0, 0],
+            "inertia": {"ixx": _num(I[0, 0]), "iyy": _num(I[1, 1]), "izz": _num(I[2, 2]),
+                        "ixy": _num(I[0, 1]), "ixz": _num(I[0, 2]), "iyz": _num(I[1, 2])}}
+
+
+def _friction_fields(u: _Urdf, j: _Joint) -> dict:
+    """The joint's friction from its <dynamics>: damping as viscous, friction as Coulomb (none when both are 0)."""
+    dyn = j.element.find("dynamics")
+    damping = u.reader.number(dyn, "damping", f"joint {_q(j.name)} dynamics", 0.0) or 0.0
+    friction = u.reader.number(dyn, "friction", f"joint {_q(j.name)} dynamics", 0.0) or 0.0
+    if damping < 0 or friction < 0:
+        raise SymdynError(u.path, f"joint {_q(j.name)} dynamics", "damping and friction must not be negative")
+    if damping or friction:
+        return {"friction": {"viscous": _num(damping), "coulomb": _num(friction)}}
+    return {}
+
+
+def _limit_fields(u: _Urdf, j: _Joint, warnings: list[str]) -> dict:
+    """The joint's limits from its <limit> (a continuous joint has no lower and upper ones; both
+    are left out, with a warning, when the lower is above the upper)."""
+    limit = j.element.find("limit")
+    limits = {}
+    if limit is not None:
+        for key in ("lower", "upper", "velocity", "effort"):
+            if limit.get(key) is not None and not (j.kind == "continuous" and key in ("lower", "upper")):
+                limits[key] = _num(u.reader.number(limit, key, f"joint {_q(j.name)} limit"))
+        if "lower" in limits and "upper" in limits and limits["lower"] > limits["upper"]:
+            warnings.append(f"joint {_plain(j.name)!r}: lower limit above the upper limit, limits left out")
+            limits = {key: v for key, v in limits.items() if key not in ("lower", "upper")}
+    return {"limits": limits} if limits else {}
+
+
+def _document(robot_name: str, tolerance: float | None, gdir: np.ndarray, params: dict) -> dict:
+    """The description's first fields: format, name, convention, tolerance, gravity and parameters."""
+    return {
         "symdyn": 1,
         "name": robot_name,
         "convention": "urdf",
         **({"tolerance": float(tolerance)} if tolerance is not None else {}),
         "gravity": [_gravity_component(c) for c in gdir],
         "parameters": params,
-        **({"base": _floating_entry(bodies[0], written[0], symbolic, params, path)} if floating else {}),
-        "links": links,
     }
-    tool = frame[tip]
-    frame_links: dict[str, str] = {}
-    if tree:
-        frame_links = _tree_frames(u, base, frames, owner, dropped, path, floating)
-        doc["frames"] = []
-        for fname, link in frame_links.items():
-            T = frame[link]
-            item: dict = {"name": fname, "link": written[owner[link]]}
-            if not np.array_equal(T, np.eye(4)):
-                item["origin"] = {"xyz": [_num(v) for v in T[:3, 3]], "rpy": [_num(v) for v in rpy_of(T[:3, :3])]}
-            doc["frames"].append(item)
-        if not doc["frames"]:
-            del doc["frames"]
-    elif not np.array_equal(tool, np.eye(4)):
-        doc["tool"] = {"xyz": [_num(v) for v in tool[:3, 3]], "rpy": [_num(v) for v in rpy_of(tool[:3, :3])]}
-    if task is not None:
-        comps = [c.strip() for c in task]
-        if not all(comps):
-            raise SymdynError(path, "--task", f"an empty component in {','.join(task)!r} (write e.g. vx,vy,vz)")
-        for c in comps:
-            if c not in TASK_COMPONENTS:
-                raise SymdynError(path, "--task", f"unknown component {_q(c)} (allowed: {', '.join(TASK_COMPONENTS)})")
-        if len(set(comps)) != len(comps):
-            raise SymdynError(path, "--task", "a component is repeated")
-        if len(comps) != len(moving):
-            raise SymdynError(path, "--task", f"needs exactly {len(moving)} components (one per joint of the chain), got {len(comps)}")
-        doc["task"] = {"frame": "tool", "components": comps}
 
-    locked = {jn: values.get(jn, 0.0) for jn in u.joints if jn in below and jn not in route and u.joints[jn].kind != "fixed"}
+
+def _operational_frames(doc: dict, u: _Urdf, sel: _Selection, placed: _Placed, written: dict[int, str],
+                        frames) -> dict[str, str]:
+    """A tree's operational frames written into ``doc`` (and returned: frame name -> URDF link),
+    or a chain's tool: the tip's frame in the last chain link's, when it is not the identity."""
+    if not sel.tree:
+        tool = placed.frame[sel.tip]
+        if not np.array_equal(tool, np.eye(4)):
+            doc["tool"] = {"xyz": [_num(v) for v in tool[:3, 3]], "rpy": [_num(v) for v in rpy_of(tool[:3, :3])]}
+        return {}
+    frame_links = _tree_frames(u, sel.base, frames, placed.owner, sel.dropped, u.path, sel.floating)
+    items = []
+    for fname, link in frame_links.items():
+        T = placed.frame[link]
+        item: dict = {"name": fname, "link": written[placed.owner[link]]}
+        if not np.array_equal(T, np.eye(4)):
+            item["origin"] = {"xyz": [_num(v) for v in T[:3, 3]], "rpy": [_num(v) for v in rpy_of(T[:3, :3])]}
+        items.append(item)
+    if items:
+        doc["frames"] = items
+    return frame_links
+
+
+def _task_components(path: str, task, dof: int) -> list[str]:
+    """The --task components, checked: known, none repeated, one per joint of the chain."""
+    comps = [c.strip() for c in task]
+    if not all(comps):
+        raise SymdynError(path, "--task", f"an empty component in {','.join(task)!r} (write e.g. vx,vy,vz)")
+    for c in comps:
+        if c not in TASK_COMPONENTS:
+            raise SymdynError(path, "--task", f"unknown component {_q(c)} (allowed: {', '.join(TASK_COMPONENTS)})")
+    if len(set(comps)) != len(comps):
+        raise SymdynError(path, "--task", "a component is repeated")
+    if len(comps) != dof:
+        raise SymdynError(path, "--task", f"needs exactly {dof} components (one per joint of the chain), "
+                                          f"got {len(comps)}")
+    return comps
+
+
+def _ignored_joints(u: _Urdf, base: str, above: list[str]) -> list[str]:
+    """The joints left out: those above the base, then those outside its subtree."""
     everything_below = _joints_below(u, base, [])
-    ignored = list(above) + [jn for jn in u.joints if jn not in above and jn not in everything_below]
-    mass = float(sum(b.mass for b in (bodies if floating else bodies[1:])))
-    coordinates = [j for j in moving if j not in followers]
-    summary = _summary(u, base, tip, coordinates, locked, merged, dropped, above, on_base, mass, gdir, len(ignored) - len(above),
-                       frame_links if tree else None, floating)
-    if tree and followers:
-        summary.insert(2, "  mimic:    " + _listing([f"{_plain(m)} = {k:g} {_plain(ld)} + {o:g}" for m, (ld, k, o) in followers.items()]))
-    if not tree and not tip_given and len(moving) > 1 and _looks_like_end_effector(u, moving[-1]):
+    return list(above) + [jn for jn in u.joints if jn not in above and jn not in everything_below]
+
+
+def _summary_notes(summary: list[str], u: _Urdf, sel: _Selection, name: str | None, robot_name: str) -> None:
+    """The summary's notes: a tree's mimic joints, a hint when a chain found by default ends in a
+    gripper or tool joint, and the robot name when it is not the one given."""
+    if sel.tree and sel.followers:
+        summary.insert(2, "  mimic:    " + _listing([f"{_plain(m)} = {k:g} {_plain(ld)} + {o:g}"
+                                                     for m, (ld, k, o) in sel.followers.items()]))
+    moving = sel.moving
+    if not sel.tree and not sel.tip_given and len(moving) > 1 and _looks_like_end_effector(u, moving[-1]):
         last = u.joints[moving[-1]]
         summary.append(f"  hint:     the chain ends in joint {_plain(moving[-1])} ({last.kind}), which looks like a gripper or tool "
                        f"joint: to model the arm with it locked and its bodies merged, give --tip {_plain(last.parent)}")
@@ -848,27 +1078,36 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
         where = f"--name {given!r}" if name else f"the URDF's robot name {_q(given)}"
         summary.append(f"  name:     {robot_name} (from {where}: a robot name starts with a letter and has lower case letters, "
                        "digits and single underscores, the prefix of its generated C names and files)")
-    reach = sum(math.hypot(*u.joints[j].origin[:3, 3]) for j in route_joints)  # hypot: no overflow in the squares
+
+
+def _warn_millimetres(u: _Urdf, sel: _Selection, warnings: list[str]) -> None:
+    """A warning when the joint origins from the base to the tip add up to more than
+    MILLIMETRE_REACH metres: a file written in millimetres?"""
+    reach = sum(math.hypot(*u.joints[j].origin[:3, 3]) for j in sel.route)  # hypot: no overflow in the squares
     if reach > MILLIMETRE_REACH:
-        warnings.append(f"the joint origins from {_q(base)} to {_q(tip)} add up to {reach:.4g} m: URDF lengths are metres "
-                        "(is the file in millimetres? scale xyz by 0.001, inertias by 1e-6)")
+        warnings.append(f"the joint origins from {_q(sel.base)} to {_q(sel.tip)} add up to {reach:.4g} m: "
+                        "URDF lengths are metres (is the file in millimetres? scale xyz by 0.001, inertias by 1e-6)")
+
+
+def _header(u: _Urdf, sel: _Selection, path: str, locked: int, merged: int) -> str:
+    """The description's comment lines: how and from what it was imported, what moves, how many
+    joints were locked and links merged, what was dropped and where gravity points."""
+    base, tip, tree, floating = sel.base, sel.tip, sel.tree, sel.floating
+    coordinates, followers = sel.coordinates, sel.followers
     names = ", ".join(_plain(j) for j in coordinates)
-    root = u.joints[above[0]].parent if above else base
+    root = u.joints[sel.above[0]].parent if sel.above else base
     what = (f"# the tree below {_plain(base)}: {len(coordinates)} coordinates ({names})"
             + (f" and {len(followers)} mimic joints.\n" if followers else ".\n") if tree else
-            f"# the chain {_plain(base)} -> {_plain(tip)} of {len(moving)} moving joints ({names}).\n")
-    header = (
-        f"# Imported by `symdyn import-urdf{' --tree' if tree else ''}{' --floating' if floating else ''}` from {_plain(Path(path).name)} (robot {_plain(u.robot_name)}):\n"
+            f"# the chain {_plain(base)} -> {_plain(tip)} of {len(sel.moving)} moving joints ({names}).\n")
+    return (
+        f"# Imported by `symdyn import-urdf{' --tree' if tree else ''}{' --floating' if floating else ''}` "
+        f"from {_plain(Path(path).name)} (robot {_plain(u.robot_name)}):\n"
         + what +
-        f"# {len(locked)} joints locked, {len(merged)} links merged into the chain links, dropped: "
-        f"{', '.join(_plain(d) for d in dropped) or 'none'}; gravity: "
+        f"# {locked} joints locked, {merged} links merged into the chain links, dropped: "
+        f"{', '.join(_plain(d) for d in sel.dropped) or 'none'}; gravity: "
         + (f"-Z of the world ({_plain(base)} floats).\n" if floating else f"-Z of the root link {_plain(root)}.\n") +
         "# Joint origins, axes, centres of mass and inertias are in the URDF's link frames.\n"
     )
-    text = header + yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=100, allow_unicode=False)
-    return UrdfImport(text=text, warnings=warnings, summary=summary, name=robot_name, base=base, tip=tip, joints=coordinates,
-                      locked=locked, merged=merged, dropped=dropped, ignored=ignored, mass=mass, gravity=tuple(float(c) for c in gdir),
-                      frames=frame_links, tree=tree, link_joints=list(moving))
 
 
 def _tree_frames(u: _Urdf, base: str, names, owner: dict[str, int], dropped, path: str, floating: bool = False) -> dict[str, str]:
