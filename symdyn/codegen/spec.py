@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections import Counter
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Callable, Sequence
 
 import sympy as sp
@@ -153,32 +154,42 @@ def _registered(s: FunctionSpec) -> None:
         raise AssertionError(f"the spec of {s.name} ({got}) differs from its registry entry ({f.inputs}, {f.outputs}, {f.status})")
 
 
-def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[FunctionSpec]:
-    n = dyn.dof
-    npairs = n * (n - 1) // 2
-    X = dyn.working.expand  # temporaries → expressions (identity for Lagrange)
-    temporaries = dyn.temporaries
-    small = n <= 3  # small enough to also try fully expanded and canonical forms
+class _Builders:
+    """The spec builders of one derivation, one per function family (:func:`_function_specs`):
+    the arrays and raw terms they read, the cheapest-program choice they share (:meth:`spec`),
+    and the programs several functions share, each built once, when first needed."""
 
+    def __init__(self, dyn: Dynamics) -> None:
+        n = dyn.dof
+        self.dyn, self.n = dyn, n
+        self.npairs = n * (n - 1) // 2
+        self.expand = dyn.working.expand  # temporaries → expressions (identity for Lagrange)
+        self.temporaries = dyn.temporaries
+        self.small = n <= 3  # small enough to also try fully expanded and canonical forms
+        self.q, self.qd, self.qdd = Array("q", dyn.nq), Array("qd", n), Array("qdd", n)
+        self.raw = dyn.working.raw
+        self.rigid = sp.Matrix(self.raw.rigid_tau)
+        self.F = sp.Matrix(self.raw.F)
+        self.Cm = sp.Matrix(self.raw.Cm)
+        self.T_tool = dyn.working.transforms[-1]
+        # robots small enough for canonical forms also offer those (collected trigonometric sums)
+        self.tidy = dyn.dof <= 3
+
+    @staticmethod
     def entries(m) -> list[sp.Expr]:
         """Raw entries: expressions over the Newton–Euler temporaries."""
         return list(sp.Matrix(m))
 
-    q, qd, qdd = Array("q", dyn.nq), Array("qd", n), Array("qdd", n)
-    raw = dyn.working.raw
-    rigid = sp.Matrix(raw.rigid_tau)
-    F = sp.Matrix(raw.F)
-    Cm = sp.Matrix(raw.Cm)
-    T_tool = dyn.working.transforms[-1]
-
-    def spec(name, inputs, outs, arrays, local_names=(), alternatives=(), fields=None, suffix="", **kw) -> FunctionSpec:
+    def spec(self, name, inputs, outs, arrays, local_names=(), alternatives=(), fields=None, suffix="",
+             **kw) -> FunctionSpec:
         """A spec whose program is the cheapest of the given output forms; its summary and
         equation are the registry's (:mod:`symdyn.codegen.functions`)."""
+        dyn, X, temporaries = self.dyn, self.expand, self.temporaries
         f = FUNCTIONS[name]
         summary, equation = f.summary_for(**(fields or {})) + suffix, f.equation
         best = None
         programs = [lambda: build_program([(a.name, e) for a, e in zip(arrays, outs)], dyn.nq, temporaries)]
-        if small and temporaries:
+        if self.small and temporaries:
             programs.append(lambda: build_program([(a.name, [X(x) for x in e]) for a, e in zip(arrays, outs)], dyn.nq))
         for candidate in alternatives:
             programs.append(lambda c=candidate: build_program([(a.name, e) for a, e in zip(arrays, c)], dyn.nq))
@@ -191,84 +202,173 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
         locals_ = tuple(a for a in arrays if a.name in local_names)
         return FunctionSpec(name, summary, equation, tuple(inputs), outputs, best[1], locals=locals_, **kw)
 
-    # robots small enough for canonical forms also offer those (collected trigonometric sums)
-    tidy = dyn.dof <= 3
-
-    def alt(attr_or_matrix, transform=list):
-        if not tidy:
+    def alt(self, attr_or_matrix, transform=list):
+        """The canonical form (a Dynamics attribute, or a matrix) as an alternative output, on small robots only."""
+        if not self.tidy:
             return ()
-        m = getattr(dyn, attr_or_matrix) if isinstance(attr_or_matrix, str) else attr_or_matrix
+        m = getattr(self.dyn, attr_or_matrix) if isinstance(attr_or_matrix, str) else attr_or_matrix
         return ([transform(sp.Matrix(m))],)
 
-    fd_pair: list = []
-    id_derivatives: list = []
-    mh: list = []
+    # -- the programs several functions share ------------------------------------------------------
+    @cached_property
+    def mass_and_h(self) -> Program:
+        """M and h = V + G + F in one program, which forward_dynamics, dynamics_terms and
+        forward_dynamics_derivatives share."""
+        return _mass_and_h_program(self.dyn, self.entries)
 
-    def mass_and_h() -> Program:
-        if not mh:  # forward_dynamics, dynamics_terms and forward_dynamics_derivatives share it
-            mh.append(_mass_and_h_program(dyn, entries))
-        return mh[0]
+    @cached_property
+    def _forward_pair(self) -> tuple[FunctionSpec, FunctionSpec]:
+        """forward_dynamics and dynamics_terms, which share one program."""
+        return _forward_dynamics_spec(self.dyn, self.entries, self.q, self.qd, program=self.mass_and_h)
 
-    def derivatives_id() -> FunctionSpec:
-        if not id_derivatives:  # built once: forward_dynamics_derivatives computes it too
-            id_derivatives.append(_inverse_dynamics_derivatives_spec(dyn, q, qd, qdd))
-        return id_derivatives[0]
+    @cached_property
+    def _tau_derivatives(self) -> FunctionSpec:
+        """inverse_dynamics_derivatives, built once: forward_dynamics_derivatives computes it too."""
+        return _inverse_dynamics_derivatives_spec(self.dyn, self.q, self.qd, self.qdd)
 
-    def fd_or_terms(k: int) -> FunctionSpec:
-        if not fd_pair:  # forward_dynamics and dynamics_terms share one program
-            fd_pair.extend(_forward_dynamics_spec(dyn, entries, q, qd, program=mass_and_h()))
-        return fd_pair[k]
+    # -- one builder per function family -----------------------------------------------------------
+    def inverse_dynamics(self) -> FunctionSpec:
+        """tau = M qdd + V + G + F (6.45)-(6.53), (6.114)."""
+        return self.spec("inverse_dynamics", [self.q, self.qd, self.qdd], [self.entries(self.rigid + self.F)],
+                         [Array("tau", self.n)], alternatives=self.alt("tau"))
 
-    def energy_k() -> FunctionSpec:
+    def forward_dynamics(self) -> FunctionSpec:
+        """qdd = M^-1 (tau - h) (6.115): the shared M and h, then an unrolled LDLᵀ solve."""
+        return self._forward_pair[0]
+
+    def inverse_dynamics_derivatives(self) -> FunctionSpec:
+        """∂τ/∂q and ∂τ/∂qd: (6.45)-(6.53), (6.114) differentiated."""
+        return self._tau_derivatives
+
+    def forward_dynamics_derivatives(self) -> FunctionSpec:
+        """∂qdd/∂q, ∂qdd/∂qd and M⁻¹: (6.115) differentiated, from the shared M, h and ∂τ/∂x."""
+        return _forward_dynamics_derivatives_spec(self.dyn, self.entries, self.q, self.qd, self._tau_derivatives,
+                                                  self.mass_and_h)
+
+    def inverse_dynamics_wrench(self) -> FunctionSpec:
+        """tau with a wrench f_tip on the tool: (6.45)-(6.53) with f_{n+1}, n_{n+1}."""
+        dyn = self.dyn
+        return self.spec("inverse_dynamics_wrench", [self.q, self.qd, self.qdd, Array("f_tip", 6)],
+                         [self.entries(self.rigid + self.F + sp.Matrix(self.raw.wrench))], [Array("tau", self.n)],
+                         alternatives=self.alt(dyn.tau_wrench(TIP_FORCE, TIP_MOMENT) if self.tidy else None))
+
+    def mass_matrix(self) -> FunctionSpec:
+        """M (6.59)-(6.60), its upper triangle computed (mirrored when emitted)."""
+        n = self.n
+        return self.spec("mass_matrix", [self.q], [_upper(sp.Matrix(n, n, self.entries(self.raw.M)))],
+                         [Array("M", n, n, True)], symmetric=("M",), alternatives=self.alt("M", _upper))
+
+    def dynamics_terms(self) -> FunctionSpec:
+        """M and h together (6.59), (6.114): forward dynamics' first program on its own."""
+        return self._forward_pair[1]
+
+    def velocity_terms(self) -> FunctionSpec:
+        """V (6.59), (6.61)."""
+        return self.spec("velocity_terms", [self.q, self.qd], [self.entries(self.raw.V)], [Array("V", self.n)],
+                         alternatives=self.alt("V"))
+
+    def gravity_terms(self) -> FunctionSpec:
+        """G (6.59), (6.62)."""
+        return self.spec("gravity_terms", [self.q], [self.entries(self.raw.G)], [Array("G", self.n)],
+                         alternatives=self.alt("G"))
+
+    def friction_terms(self) -> FunctionSpec:
+        """F (6.110)-(6.112)."""
+        return self.spec("friction_terms", [self.qd], [self.entries(self.F)], [Array("F", self.n)])
+
+    def coriolis_coefficients(self) -> FunctionSpec:
+        """B (6.63)-(6.64), its columns the velocity pairs."""
+        return self.spec("coriolis_coefficients", [self.q], [self.entries(self.raw.B)],
+                         [Array("B", self.n, self.npairs, True)], alternatives=self.alt("B"),
+                         fields={"pairs": _pair_names(self.n)})
+
+    def centrifugal_coefficients(self) -> FunctionSpec:
+        """C (6.63), (6.65)."""
+        return self.spec("centrifugal_coefficients", [self.q], [self.entries(self.raw.C)],
+                         [Array("C", self.n, self.n, True)], alternatives=self.alt("C"))
+
+    def coriolis_matrix(self) -> FunctionSpec:
+        """The Christoffel-form Coriolis matrix Cm (Exercise 6.17)."""
+        return self.spec("coriolis_matrix", [self.q, self.qd], [self.entries(self.Cm)],
+                         [Array("Cm", self.n, self.n, True)], alternatives=self.alt("coriolis_matrix"))
+
+    def forward_kinematics(self) -> FunctionSpec:
+        """The tool frame in {0} (3.6)."""
+        dyn = self.dyn
+        return self.spec("forward_kinematics", [self.q], [list(self.T_tool)], [Array("T", 4, 4, True)],
+                         alternatives=self.alt(dyn.transforms[-1] if self.tidy else None))
+
+    def kinetic_energy(self) -> FunctionSpec:
+        """k = 1/2 qdᵀ M qd (6.69)-(6.71)."""
+        dyn = self.dyn
         qdv = sp.Matrix(dyn.qd)
-        k_raw = (qdv.T * sp.Matrix(raw.M) * qdv)[0] / 2
-        return spec("kinetic_energy", [q, qd], [[k_raw]], [Array("k", 1)],
-                    scalar=True, alternatives=alt(sp.Matrix([dyn.kinetic_energy]) if tidy else None))
+        k_raw = (qdv.T * sp.Matrix(self.raw.M) * qdv)[0] / 2
+        return self.spec("kinetic_energy", [self.q, self.qd], [[k_raw]], [Array("k", 1)],
+                         scalar=True, alternatives=self.alt(sp.Matrix([dyn.kinetic_energy]) if self.tidy else None))
 
-    makers: dict[str, Callable[[], FunctionSpec]] = dict([
-        ("inverse_dynamics", lambda: spec("inverse_dynamics", [q, qd, qdd], [entries(rigid + F)], [Array("tau", n)], alternatives=alt("tau"))),
-        ("forward_dynamics", lambda: fd_or_terms(0)),
-        ("inverse_dynamics_derivatives", derivatives_id),
-        ("forward_dynamics_derivatives", lambda: _forward_dynamics_derivatives_spec(dyn, entries, q, qd, derivatives_id(), mass_and_h())),
-        ("inverse_dynamics_wrench", lambda: spec(
-            "inverse_dynamics_wrench", [q, qd, qdd, Array("f_tip", 6)], [entries(rigid + F + sp.Matrix(raw.wrench))], [Array("tau", n)],
-            alternatives=alt(dyn.tau_wrench(TIP_FORCE, TIP_MOMENT) if tidy else None))),
-        ("mass_matrix", lambda: spec(
-            "mass_matrix", [q], [_upper(sp.Matrix(n, n, entries(raw.M)))], [Array("M", n, n, True)], symmetric=("M",), alternatives=alt("M", _upper))),
-        ("dynamics_terms", lambda: fd_or_terms(1)),
-        ("velocity_terms", lambda: spec("velocity_terms", [q, qd], [entries(raw.V)], [Array("V", n)], alternatives=alt("V"))),
-        ("gravity_terms", lambda: spec("gravity_terms", [q], [entries(raw.G)], [Array("G", n)], alternatives=alt("G"))),
-        ("friction_terms", lambda: spec("friction_terms", [qd], [entries(F)], [Array("F", n)])),
-        ("coriolis_coefficients", lambda: spec(
-            "coriolis_coefficients", [q], [entries(raw.B)], [Array("B", n, npairs, True)], alternatives=alt("B"),
-            fields={"pairs": _pair_names(n)})),
-        ("centrifugal_coefficients", lambda: spec(
-            "centrifugal_coefficients", [q], [entries(raw.C)], [Array("C", n, n, True)], alternatives=alt("C"))),
-        ("coriolis_matrix", lambda: spec(
-            "coriolis_matrix", [q, qd], [entries(Cm)], [Array("Cm", n, n, True)], alternatives=alt("coriolis_matrix"))),
-        ("forward_kinematics", lambda: spec(
-            "forward_kinematics", [q], [list(T_tool)], [Array("T", 4, 4, True)], alternatives=alt(dyn.transforms[-1] if tidy else None))),
-        ("kinetic_energy", energy_k),
-        ("potential_energy", lambda: spec(
-            "potential_energy", [q], [[dyn.working.energies[1]]], [Array("u", 1)],
-            scalar=True, alternatives=alt(sp.Matrix([dyn.potential_energy]) if tidy else None))),
-    ])
+    def potential_energy(self) -> FunctionSpec:
+        """u (6.73)-(6.74)."""
+        dyn = self.dyn
+        return self.spec("potential_energy", [self.q], [[dyn.working.energies[1]]], [Array("u", 1)],
+                         scalar=True, alternatives=self.alt(sp.Matrix([dyn.potential_energy]) if self.tidy else None))
+
+    # -- a floating base's centroidal functions ---------------------------------------------------
+    def _centroidal(self, key: str) -> list[sp.Expr]:
+        """The raw entries of a centroidal term."""
+        return self.entries(self.dyn.centroidal_raw[key])
+
+    def center_of_mass(self) -> FunctionSpec:
+        """The whole robot's centre of mass in the world."""
+        return self.spec("center_of_mass", [self.q], [self._centroidal("center_of_mass")], [Array("com", 3)])
+
+    def centroidal_momentum_matrix(self) -> FunctionSpec:
+        """A_g (6 x NV): h_g = A_g qd."""
+        return self.spec("centroidal_momentum_matrix", [self.q], [self._centroidal("centroidal_momentum_matrix")],
+                         [Array("Ag", 6, self.n, True)])
+
+    def centroidal_drift(self) -> FunctionSpec:
+        """dA_g/dt qd (6)."""
+        return self.spec("centroidal_drift", [self.q, self.qd], [self._centroidal("centroidal_drift")],
+                         [Array("dhg", 6)])
+
+    def integrate(self) -> FunctionSpec:
+        """q ⊕ qd dt on the manifold."""
+        return _integrate_spec(self.dyn, self.q, self.qd)
+
+
+def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[FunctionSpec]:
+    """The specs of ``dyn``'s functions (or of those in ``names``), in the registry's order: the
+    joint-space builders (:class:`_Builders`), the Cartesian ones with a task, the centroidal
+    ones of a floating base (else identification), the operational frames'."""
+    b = _Builders(dyn)
+    makers: dict[str, Callable[[], FunctionSpec]] = {
+        "inverse_dynamics": b.inverse_dynamics,
+        "forward_dynamics": b.forward_dynamics,
+        "inverse_dynamics_derivatives": b.inverse_dynamics_derivatives,
+        "forward_dynamics_derivatives": b.forward_dynamics_derivatives,
+        "inverse_dynamics_wrench": b.inverse_dynamics_wrench,
+        "mass_matrix": b.mass_matrix,
+        "dynamics_terms": b.dynamics_terms,
+        "velocity_terms": b.velocity_terms,
+        "gravity_terms": b.gravity_terms,
+        "friction_terms": b.friction_terms,
+        "coriolis_coefficients": b.coriolis_coefficients,
+        "centrifugal_coefficients": b.centrifugal_coefficients,
+        "coriolis_matrix": b.coriolis_matrix,
+        "forward_kinematics": b.forward_kinematics,
+        "kinetic_energy": b.kinetic_energy,
+        "potential_energy": b.potential_energy,
+    }
     if dyn.robot.task is not None:
-        makers.update(_cartesian_specs(dyn, spec, entries, q, qd))
+        makers.update(_cartesian_specs(dyn, b.spec, b.entries, b.q, b.qd))
     if dyn.floating:  # the centroidal functions; no B, C, identification (functions.NOT_FLOATING)
-        cr = lambda key: entries(dyn.centroidal_raw[key])  # noqa: E731
-        makers.update({
-            "center_of_mass": lambda: spec("center_of_mass", [q], [cr("center_of_mass")], [Array("com", 3)]),
-            "centroidal_momentum_matrix": lambda: spec("centroidal_momentum_matrix", [q], [cr("centroidal_momentum_matrix")],
-                                                       [Array("Ag", 6, n, True)]),
-            "centroidal_drift": lambda: spec("centroidal_drift", [q, qd], [cr("centroidal_drift")], [Array("dhg", 6)]),
-            "integrate": lambda: _integrate_spec(dyn, q, qd),
-        })
+        makers.update({"center_of_mass": b.center_of_mass, "centroidal_momentum_matrix": b.centroidal_momentum_matrix,
+                       "centroidal_drift": b.centroidal_drift, "integrate": b.integrate})
         for name in NOT_FLOATING:
             makers.pop(name, None)
     else:
-        makers.update(_identification_specs(dyn, q, qd, qdd))
-    makers.update(_frame_specs(dyn, q, qd))
+        makers.update(_identification_specs(dyn, b.q, b.qd, b.qdd))
+    makers.update(_frame_specs(dyn, b.q, b.qd))
     if not dyn.chain.has_tool:  # a tree without a tool frame: no wrench, no forward kinematics of the tool
         for name in ("inverse_dynamics_wrench", "forward_kinematics"):
             del makers[name]
