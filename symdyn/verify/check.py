@@ -13,7 +13,7 @@ from functools import lru_cache
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Mapping, Sequence
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 import sympy as sp
@@ -173,24 +173,49 @@ def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs
     framed = _frame_reference(robot, values, name, inputs)
     if framed is not None:
         return framed
-    chain = numeric_chain(robot, values)
-    drives = drive_columns(robot)
-    n = robot.dof
-    Q, QD, QDD, W = inputs["q"], inputs["qd"], inputs["qdd"], inputs["f_tip"]
-    eye = np.eye(n)
+    ref = _ChainReference(robot, values, inputs, singular=name in SOLVES_WITH_M)
+    table = ref.table()
+    return np.array([table[name](k) for k in range(len(ref.Q))])
 
-    def V(q, qd):
-        return NE.velocity_terms(chain, q, qd)
 
-    def C(q):
-        return np.column_stack([V(q, eye[j]) for j in range(n)]) if n else np.zeros((n, n))
+class _ChainReference:
+    """The numeric Newton–Euler references of a fixed-base robot at the states ``inputs``: V, C
+    and B probed with unit rates and pairs of them (6.63)-(6.65), Cm from them, the task
+    Jacobian and J̇q̇ (exact, complex step), the Cartesian terms (6.99), (6.105)-(6.107) from
+    those, ∂τ/∂x by central differences; forward dynamics NaN where M is singular (``singular``:
+    those states are found, for the functions that solve with M)."""
 
-    def B(q):
-        cols = [V(q, eye[i] + eye[j]) - V(q, eye[i]) - V(q, eye[j]) for i, j in velocity_pairs(n)]
+    def __init__(self, robot: Robot, values: Mapping[sp.Symbol, float], inputs: Mapping[str, np.ndarray],
+                 singular: bool):
+        self.robot, self.values, self.inputs = robot, values, inputs
+        self.chain = numeric_chain(robot, values)
+        self.drives = drive_columns(robot)
+        self.n = n = robot.dof
+        self.Q, self.QD, self.QDD, self.W = inputs["q"], inputs["qd"], inputs["qdd"], inputs["f_tip"]
+        self.eye = np.eye(n)
+        self.task = robot.task
+        self.rows = [COMPONENT_ROWS[c] for c in self.task.components] if self.task else []
+        self.singular = singular_states(self.chain, self.Q) if singular else None
+
+    def V(self, q, qd):
+        """V(q, qd) (6.61): the numeric Newton–Euler at qdd = 0 without gravity and friction."""
+        return NE.velocity_terms(self.chain, q, qd)
+
+    def C(self, q):
+        """C(q) (6.65): V at each unit rate."""
+        n, eye = self.n, self.eye
+        return np.column_stack([self.V(q, eye[j]) for j in range(n)]) if n else np.zeros((n, n))
+
+    def B(self, q):
+        """B(q) (6.64): V at each pair of unit rates, less V at each of the two."""
+        n, eye = self.n, self.eye
+        cols = [self.V(q, eye[i] + eye[j]) - self.V(q, eye[i]) - self.V(q, eye[j]) for i, j in velocity_pairs(n)]
         return np.column_stack(cols) if cols else np.zeros((n, 0))
 
-    def Cm(q, qd):
-        Bq, Cq = B(q), C(q)
+    def Cm(self, q, qd):
+        """The Christoffel-form Coriolis matrix from B and C: V = Cm qd."""
+        n = self.n
+        Bq, Cq = self.B(q), self.C(q)
         pairs = {p: c for c, p in enumerate(velocity_pairs(n))}
         out = np.zeros((n, n))
         for k in range(n):
@@ -198,19 +223,20 @@ def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs
                 out[k, j] = Cq[k, j] * qd[j] + sum(Bq[k, pairs[(min(i, j), max(i, j))]] * qd[i] / 2 for i in range(n) if i != j)
         return out
 
-    task = robot.task
-    rows = [COMPONENT_ROWS[c] for c in task.components] if task else []
+    def J(self, q):
+        """The task Jacobian: the task's rows of the geometric Jacobian in the task's frame."""
+        return NE.jacobian(self.chain, q, frame=self.task.frame)[self.rows]
 
-    def J(q):
-        return NE.jacobian(chain, q, frame=task.frame)[rows]
-
-    def jdot_qd(q, qd):  # exact: complex step on the geometric Jacobian
+    def jdot_qd(self, q, qd):
+        """J̇q̇ of the task, exactly: the complex step on the geometric Jacobian."""
         from .numeric_lagrange import jacobian_dot_qd
 
-        return jacobian_dot_qd(chain, q, qd, task.frame)[rows]
+        return jacobian_dot_qd(self.chain, q, qd, self.task.frame)[self.rows]
 
-    def cart(q, qd, what):
-        Jq = J(q)
+    def cartesian(self, q, qd, what):
+        """Mx, Vx, Gx, Bx or Cx at one state, from J⁻¹ (NaN at a singular J)."""
+        n, eye, V, chain = self.n, self.eye, self.V, self.chain
+        Jq = self.J(q)
         if singular_jacobian(Jq):
             size = {"Mx": (n, n), "Vx": (n,), "Gx": (n,), "Bx": (n, len(velocity_pairs(n))), "Cx": (n, n)}[what]
             return np.full(size, np.nan)
@@ -221,61 +247,73 @@ def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs
         if what == "Gx":
             return Ji.T @ NE.gravity_terms(chain, q)
         if what == "Vx":
-            return Ji.T @ (V(q, qd) - M @ Ji @ jdot_qd(q, qd))
-        W_ = lambda v: V(q, v) - M @ Ji @ jdot_qd(q, v)  # noqa: E731 - Jᵀ Vx, quadratic in qd
+            return Ji.T @ (V(q, qd) - M @ Ji @ self.jdot_qd(q, qd))
+        W_ = lambda v: V(q, v) - M @ Ji @ self.jdot_qd(q, v)  # noqa: E731 - Jᵀ Vx, quadratic in qd
         if what == "Cx":
             return np.column_stack([W_(eye[j]) for j in range(n)])
         return np.column_stack([W_(eye[i] + eye[j]) - W_(eye[i]) - W_(eye[j]) for i, j in velocity_pairs(n)])
 
-    def tau_derivatives(q, qd, qdd):
-        f = lambda a, b: NE.inverse_dynamics(chain, a, b, qdd)  # noqa: E731
+    def tau_derivatives(self, q, qd, qdd):
+        """∂τ/∂q and ∂τ/∂qd by central differences (in qd kept off Coulomb friction's kink at 0)."""
+        f = lambda a, b: NE.inverse_dynamics(self.chain, a, b, qdd)  # noqa: E731
         return central_jacobian(lambda x: f(x, qd), q), central_jacobian(lambda x: f(q, x), qd, kinks=qd)
 
-    def id_derivatives(k):
-        return np.concatenate([d.ravel() for d in tau_derivatives(Q[k], QD[k], QDD[k])])
+    def id_derivatives(self, k):
+        """∂τ/∂q and ∂τ/∂qd at state k, flattened one after the other."""
+        return np.concatenate([d.ravel() for d in self.tau_derivatives(self.Q[k], self.QD[k], self.QDD[k])])
 
-    singular = singular_states(chain, Q) if name in SOLVES_WITH_M else None
+    def fd(self, k):
+        """qdd at state k; NaN where M is singular (the generated code's status 1): no solve with it."""
+        if self.singular[k]:
+            return np.full(self.n, np.nan)
+        return NE.forward_dynamics(self.chain, self.Q[k], self.QD[k], self.inputs["tau"][k])
 
-    def fd(k):  # NaN where M is singular (the generated code's status 1): no solve with it
-        if singular[k]:
-            return np.full(n, np.nan)
-        return NE.forward_dynamics(chain, Q[k], QD[k], inputs["tau"][k])
-
-    def fd_derivatives(k):  # implicit differentiation of tau(q, qd, FD(q, qd, tau)) = tau: d qdd = -M^-1 d tau
-        if singular[k]:
-            return np.full(3 * n * n, np.nan)
-        qdd = NE.forward_dynamics(chain, Q[k], QD[k], inputs["tau"][k])
+    def fd_derivatives(self, k):
+        """∂qdd/∂q, ∂qdd/∂qd and M⁻¹ at state k (NaN where M is singular), by implicit
+        differentiation of tau(q, qd, FD(q, qd, tau)) = tau: d qdd = -M^-1 d tau."""
+        chain, Q, QD = self.chain, self.Q, self.QD
+        if self.singular[k]:
+            return np.full(3 * self.n * self.n, np.nan)
+        qdd = NE.forward_dynamics(chain, Q[k], QD[k], self.inputs["tau"][k])
         Minv = np.linalg.inv(NE.mass_matrix(chain, Q[k]))
-        return np.concatenate([(-(Minv @ d)).ravel() for d in tau_derivatives(Q[k], QD[k], qdd)] + [Minv.ravel()])
+        return np.concatenate([(-(Minv @ d)).ravel() for d in self.tau_derivatives(Q[k], QD[k], qdd)] + [Minv.ravel()])
 
-    table = {
-        "inverse_dynamics": lambda k: NE.inverse_dynamics(chain, Q[k], QD[k], QDD[k]),
-        "inverse_dynamics_derivatives": id_derivatives,
-        "forward_dynamics_derivatives": fd_derivatives,
-        "inverse_dynamics_wrench": lambda k: NE.inverse_dynamics(chain, Q[k], QD[k], QDD[k], f_tip=W[k]),
-        "forward_dynamics": fd,
-        "kinetic_energy": lambda k: NE.kinetic_energy(chain, Q[k], QD[k]),
-        "potential_energy": lambda k: NE.potential_energy(chain, Q[k]),
-        "regressor": lambda k: numeric_regressor(chain, Q[k], QD[k], QDD[k], drives),
-        "base_regressor": lambda k: numeric_regressor(chain, Q[k], QD[k], QDD[k], drives)[:, list(_identification(robot).base)],
-        "base_parameters": lambda k: base_values(robot, values),
-        "mass_matrix": lambda k: NE.mass_matrix(chain, Q[k]),
-        "dynamics_terms": lambda k: np.concatenate([NE.mass_matrix(chain, Q[k]).ravel(), NE.inverse_dynamics(chain, Q[k], QD[k], np.zeros(n))]),
-        "velocity_terms": lambda k: V(Q[k], QD[k]),
-        "gravity_terms": lambda k: NE.gravity_terms(chain, Q[k]),
-        "friction_terms": lambda k: NE.friction_terms(chain, QD[k]),
-        "coriolis_coefficients": lambda k: B(Q[k]),
-        "centrifugal_coefficients": lambda k: C(Q[k]),
-        "coriolis_matrix": lambda k: Cm(Q[k], QD[k]),
-        "forward_kinematics": lambda k: NE.tool_transform(chain, Q[k]),
-        "jacobian": lambda k: J(Q[k]),
-        "cartesian_mass_matrix": lambda k: cart(Q[k], QD[k], "Mx"),
-        "cartesian_velocity_terms": lambda k: cart(Q[k], QD[k], "Vx"),
-        "cartesian_gravity_terms": lambda k: cart(Q[k], QD[k], "Gx"),
-        "cartesian_coriolis_coefficients": lambda k: cart(Q[k], QD[k], "Bx"),
-        "cartesian_centrifugal_coefficients": lambda k: cart(Q[k], QD[k], "Cx"),
-    }
-    return np.array([table[name](k) for k in range(len(Q))])
+    def base_columns(self) -> list[int]:
+        """The columns of Y that make Y_b (symdyn's base-parameter analysis)."""
+        return list(_identification(self.robot).base)
+
+    def table(self) -> dict[str, Callable[[int], np.ndarray]]:
+        """Emitted function name -> its reference at state k."""
+        chain, Q, QD, QDD, W, n = self.chain, self.Q, self.QD, self.QDD, self.W, self.n
+        robot, values, drives, cart = self.robot, self.values, self.drives, self.cartesian
+        return {
+            "inverse_dynamics": lambda k: NE.inverse_dynamics(chain, Q[k], QD[k], QDD[k]),
+            "inverse_dynamics_derivatives": self.id_derivatives,
+            "forward_dynamics_derivatives": self.fd_derivatives,
+            "inverse_dynamics_wrench": lambda k: NE.inverse_dynamics(chain, Q[k], QD[k], QDD[k], f_tip=W[k]),
+            "forward_dynamics": self.fd,
+            "kinetic_energy": lambda k: NE.kinetic_energy(chain, Q[k], QD[k]),
+            "potential_energy": lambda k: NE.potential_energy(chain, Q[k]),
+            "regressor": lambda k: numeric_regressor(chain, Q[k], QD[k], QDD[k], drives),
+            "base_regressor": lambda k: numeric_regressor(chain, Q[k], QD[k], QDD[k], drives)[:, self.base_columns()],
+            "base_parameters": lambda k: base_values(robot, values),
+            "mass_matrix": lambda k: NE.mass_matrix(chain, Q[k]),
+            "dynamics_terms": lambda k: np.concatenate([NE.mass_matrix(chain, Q[k]).ravel(),
+                                                        NE.inverse_dynamics(chain, Q[k], QD[k], np.zeros(n))]),
+            "velocity_terms": lambda k: self.V(Q[k], QD[k]),
+            "gravity_terms": lambda k: NE.gravity_terms(chain, Q[k]),
+            "friction_terms": lambda k: NE.friction_terms(chain, QD[k]),
+            "coriolis_coefficients": lambda k: self.B(Q[k]),
+            "centrifugal_coefficients": lambda k: self.C(Q[k]),
+            "coriolis_matrix": lambda k: self.Cm(Q[k], QD[k]),
+            "forward_kinematics": lambda k: NE.tool_transform(chain, Q[k]),
+            "jacobian": lambda k: self.J(Q[k]),
+            "cartesian_mass_matrix": lambda k: cart(Q[k], QD[k], "Mx"),
+            "cartesian_velocity_terms": lambda k: cart(Q[k], QD[k], "Vx"),
+            "cartesian_gravity_terms": lambda k: cart(Q[k], QD[k], "Gx"),
+            "cartesian_coriolis_coefficients": lambda k: cart(Q[k], QD[k], "Bx"),
+            "cartesian_centrifugal_coefficients": lambda k: cart(Q[k], QD[k], "Cx"),
+        }
 
 
 #: the functions whose reference solves with M (NaN where M is singular: :func:`singular_states`)
@@ -586,6 +624,37 @@ def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str
     or run the generated files written in ``tmp``) and compare every function with its reference.
     A target whose tools are missing is reported and left out (its column: None)."""
     setup = Setup(robot, gen.specs, write_texts(tmp, gen.texts), tmp, values, inputs)
+    evaluators = _start_runners(robot, setup, targets, echo)
+    references = _references(robot, values, inputs, against, echo)
+    singular, scales = _singular_and_scales(robot, values, inputs)
+    errors = {}
+    skipped: dict[str, str] = {}
+    with progress.stage("compare", total=len(gen.specs)):
+        for spec in gen.specs:
+            keep = np.ones(len(inputs["q"]), dtype=bool)
+            if spec.name in SOLVES_WITH_M and singular.any():
+                keep = ~singular
+                if not keep.any():  # no state to compare at: M is singular everywhere
+                    skipped[spec.name] = "singular M"
+                    errors[spec.name] = {target: None for target in evaluators}
+                    progress.step(spec.name)
+                    continue
+            errors[spec.name] = _compared(spec, evaluators, references, scales, keep)
+            progress.step(spec.name)
+    ok = all((v is None or v <= TOLERANCE) for row in errors.values() for v in row.values())
+    if skipped:
+        echo(f"{robot.name}: {', '.join(skipped)} skipped: singular M at every state "
+             "(massless links at the end of the chain?)")
+    elif singular.any():
+        echo(f"{robot.name}: M is singular at {int(singular.sum())} of {len(singular)} states: "
+             "forward dynamics compared at the others")
+    return CheckResult(equal_methods=how, errors=errors, compiler=find_compiler() if evaluators["c"] else None, ok=ok,
+                       skipped=skipped)
+
+
+def _start_runners(robot: Robot, setup: Setup, targets, echo) -> dict[str, object]:
+    """Each chosen target's evaluator, started (compiled, imported, run), or None for a target
+    whose tools are missing (reported)."""
     evaluators: dict[str, object] = {}
     for target in ("c", "python", *(t for t in EXTRA_TARGETS if t in targets)):
         runner = RUNNERS[target]
@@ -599,7 +668,12 @@ def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str
         else:
             with progress.stage(runner.stage):
                 evaluators[target] = runner.start(setup)
-    errors = {}
+    return evaluators
+
+
+def _references(robot: Robot, values, inputs, against: str, echo) -> Callable[[str], np.ndarray]:
+    """A function's reference at the check's states, by name: Pinocchio's where it has the
+    quantity (``against="pinocchio"``), else the numeric Newton-Euler's (:func:`reference`)."""
     pin_twin = pin_names = None
     if against == "pinocchio":
         from . import pinocchio_twin as PT
@@ -609,56 +683,45 @@ def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str
         import pinocchio
 
         echo(f"{robot.name}: references from Pinocchio {pinocchio.__version__} where it has the quantity, else the numeric Newton-Euler")
+
+    def of(name: str) -> np.ndarray:
+        if pin_twin is not None and name in pin_names:
+            return PT.reference(robot, values, name, inputs, twin_=pin_twin)
+        return reference(robot, values, name, inputs)
+
+    return of
+
+
+def _singular_and_scales(robot: Robot, values, inputs) -> tuple[np.ndarray, TermScales | None]:
+    """The states at which M is singular, and the term sizes each entry's error is judged against
+    (None on a floating base: each entry judged against max(1, the largest |reference|))."""
     if robot.is_floating:
         from . import floating as FL
 
-        singular = FL.singular_states(numeric_chain(robot, values), FL.base_body(robot, values), inputs["q"])
-        scales = None  # each entry judged against max(1, the largest |reference|)
-    else:
-        singular = singular_states(numeric_chain(robot, values), inputs["q"])
-        scales = TermScales(robot, values, inputs)
-    skipped: dict[str, str] = {}
-    with progress.stage("compare", total=len(gen.specs)):
-        for spec in gen.specs:
-            keep = np.ones(len(inputs["q"]), dtype=bool)
-            if spec.name in SOLVES_WITH_M and singular.any():
-                keep = ~singular
-                if not keep.any():  # no state to compare at: M is singular everywhere
-                    skipped[spec.name] = "singular M"
-                    errors[spec.name] = {target: None for target in evaluators}
-                    progress.step(spec.name)
-                    continue
-            # a bundle: each member's outputs against the member's reference (the largest error)
-            members = spec.bundle or ((spec.name, tuple(a.name for a in spec.outputs)),)
-            refs = []
-            for name, _ in members:
-                if pin_twin is not None and name in pin_names:
-                    refs.append(PT.reference(robot, values, name, inputs, twin_=pin_twin))
-                else:
-                    refs.append(reference(robot, values, name, inputs))
-            row = {}
-            for target, evaluate in evaluators.items():
-                row[target] = None
-                if evaluate is None:
-                    continue
-                parts = list(evaluate(spec)[0])
-                worst = 0.0
-                for (name, outs), ref in zip(members, refs):
-                    got = joined(parts[:len(outs)])
-                    del parts[:len(outs)]
-                    if not spec.inputs and got.size != ref.size:  # base_parameters(params): one value for every state
-                        got = np.broadcast_to(got, ref.shape)
-                    got = np.asarray(got).reshape(ref.shape)
-                    terms = scales.of(name) if scales is not None else 0.0
-                    worst = max(worst, relative_error(got[keep], ref[keep], terms) if ref.ndim and len(ref) == len(keep) else
-                                relative_error(got, ref, terms))
-                row[target] = worst
-            errors[spec.name] = row
-            progress.step(spec.name)
-    ok = all((v is None or v <= TOLERANCE) for row in errors.values() for v in row.values())
-    if skipped:
-        echo(f"{robot.name}: {', '.join(skipped)} skipped: singular M at every state (massless links at the end of the chain?)")
-    elif singular.any():
-        echo(f"{robot.name}: M is singular at {int(singular.sum())} of {len(singular)} states: forward dynamics compared at the others")
-    return CheckResult(equal_methods=how, errors=errors, compiler=find_compiler() if evaluators["c"] else None, ok=ok,
-                       skipped=skipped)
+        return FL.singular_states(numeric_chain(robot, values), FL.base_body(robot, values), inputs["q"]), None
+    return singular_states(numeric_chain(robot, values), inputs["q"]), TermScales(robot, values, inputs)
+
+
+def _compared(spec, evaluators: dict[str, object], references, scales: TermScales | None, keep: np.ndarray) -> dict:
+    """Target -> the largest relative error of its outputs of ``spec`` at the states ``keep`` (None:
+    the target is left out); a bundle: each member's outputs against the member's reference."""
+    members = spec.bundle or ((spec.name, tuple(a.name for a in spec.outputs)),)
+    refs = [references(name) for name, _ in members]
+    row = {}
+    for target, evaluate in evaluators.items():
+        row[target] = None
+        if evaluate is None:
+            continue
+        parts = list(evaluate(spec)[0])
+        worst = 0.0
+        for (name, outs), ref in zip(members, refs):
+            got = joined(parts[:len(outs)])
+            del parts[:len(outs)]
+            if not spec.inputs and got.size != ref.size:  # base_parameters(params): one value for every state
+                got = np.broadcast_to(got, ref.shape)
+            got = np.asarray(got).reshape(ref.shape)
+            terms = scales.of(name) if scales is not None else 0.0
+            worst = max(worst, relative_error(got[keep], ref[keep], terms) if ref.ndim and len(ref) == len(keep) else
+                        relative_error(got, ref, terms))
+        row[target] = worst
+    return row
