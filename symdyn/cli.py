@@ -465,13 +465,29 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, old_method
     By default: from q = 0 at rest, no torque (the arm falls under gravity), for 1 s. Runtime
     parameters take their defaults; symbolic ones need --set NAME=VALUE.
     """
-    import io
-    import time
-
-    from .codegen.files import check_output_file, same_file, write_all_atomic
-    from .simulation import check_times, with_overrides
     from .simulation import simulate as run_simulation
 
+    method = _integrator(method, old_method, quiet)
+    _check_simulate_options(file, tau_text, tau_file, duration, dt, every, csv_path, plot_path)
+    robot = _simulated_robot(file, sets, gravity)
+    q, qd, q_scale, v_scale, revolute = _start_state(robot, q0, qd0, deg, method)
+    tau = _torques(robot, tau_text, tau_file, duration)
+    progress = _progress_echo(robot.name, quiet)
+    try:
+        result = run_simulation(robot, q * q_scale, qd * v_scale, tau, duration, dt, method, every, progress=progress)
+    except SymdynError as exc:  # a run's own errors (it diverged, stiffened) name the description
+        if exc.file is not None:
+            raise
+        raise SymdynError(file, exc.path, exc.message) from None
+    click.echo(f"{robot.name}: {method}, dt = {dt:g} s, {len(result.t)} samples over {duration:g} s; "
+               f"energy {result.energy[0]:.6g} J -> {result.energy[-1]:.6g} J")
+    last = result.q[-1] / q_scale
+    click.echo(f"final q = [{', '.join(f'{v:.6g}' for v in last)}]{' (deg)' if deg else ''}")
+    _write_simulation(result, csv_path, plot_path, deg, revolute, f"{robot.name}: {method}, dt = {dt:g} s")
+
+
+def _integrator(method: str, old_method: str | None, quiet: bool) -> str:
+    """The time integrator: --integrator, or the deprecated --method (said, unless --quiet), which must agree."""
     if old_method is not None:  # the old name of --integrator
         if method != "rk4" and method != old_method:
             raise click.BadParameter(f"--method {old_method} and --integrator {method} disagree; give --integrator only",
@@ -479,6 +495,15 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, old_method
         method = old_method
         if not quiet:
             click.echo("symdyn: simulate --method is deprecated: use --integrator", err=True)
+    return method
+
+
+def _check_simulate_options(file, tau_text, tau_file, duration, dt, every, csv_path, plot_path) -> None:
+    """The usage errors, before any work: --tau with --tau-file, the times, the output files
+    (two different files, none over an input), matplotlib for --plot."""
+    from .codegen.files import check_output_file, same_file
+    from .simulation import check_times
+
     if tau_text is not None and tau_file is not None:
         raise click.UsageError("give at most one of --tau and --tau-file")
     try:  # bad option values are usage errors, before any work
@@ -494,6 +519,12 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, old_method
         from .simulation.plots import require_matplotlib
 
         require_matplotlib()  # fail before the run, with the install hint
+
+
+def _simulated_robot(file: str, sets, gravity: str | None) -> Robot:
+    """The robot of FILE with this run's --set NAME=VALUE parameters and --gravity X,Y,Z."""
+    from .simulation import with_overrides
+
     robot = _load(file, False)
     overrides = {}
     for item in sets:
@@ -507,7 +538,14 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, old_method
     g = _floats(gravity, "--gravity")
     if g is not None and len(g) != 3:
         raise click.BadParameter(f"needs 3 components X,Y,Z, got {len(g)}", param_hint="'--gravity'")
-    robot = with_overrides(robot, overrides, g)
+    return with_overrides(robot, overrides, g)
+
+
+def _start_state(robot: Robot, q0: str | None, qd0: str | None, deg: bool,
+                 method: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(q, qd, q_scale, v_scale, revolute): the initial state as given (--q0, --qd0; one value per
+    entry of q and qd, a floating base's quaternion unit, its integrator euler or rk4), the factors
+    to SI of its entries (--deg: the joints' angles) and which joints are revolute."""
     n = robot.nv  # the rates and torques: one per joint, and the base's six on a floating base
     revolute = np.array([link.revolute for link in robot.links])
     floating = robot.is_floating
@@ -526,10 +564,17 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, old_method
         if v.shape != (size,):
             raise click.BadParameter(f"needs {size} values ({how}), got {v.size}", param_hint=f"'{name}'")
     if floating and not abs(float(np.linalg.norm(q[3:7])) - 1.0) <= 1e-6:
-        raise click.BadParameter(f"the base quaternion q0[3:7] = {q[3:7].tolist()} must be unit (norm {np.linalg.norm(q[3:7]):.6g})",
-                                 param_hint="'--q0'")
+        raise click.BadParameter(f"the base quaternion q0[3:7] = {q[3:7].tolist()} must be unit "
+                                 f"(norm {np.linalg.norm(q[3:7]):.6g})", param_hint="'--q0'")
     if floating and method == "rk45":
         raise click.BadParameter("a floating base is integrated on its manifold by euler or rk4", param_hint="'--integrator'")
+    return q, qd, q_scale, v_scale, revolute
+
+
+def _torques(robot: Robot, tau_text: str | None, tau_file: str | None, duration: float):
+    """The torques: a table of --tau-file interpolated (warnings when it does not cover the run),
+    or a constant --tau (default 0), one per entry of qd."""
+    n = robot.nv
     if tau_file:
         from .simulation.table import interpolator, read_torque_table
 
@@ -540,31 +585,39 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, old_method
         if table[-1, 0] < duration:
             click.echo(f"{tau_file}: warning: the table ends at t = {table[-1, 0]:g} s, before the end of the run "
                        f"({duration:g} s): its last row is held", err=True)
-        tau = interpolator(table)
-    else:
-        tau = np.array(_floats(tau_text, "--tau")) if tau_text else np.zeros(n)
-        if tau.shape != (n,):
-            how = "the wrench on the base, force then moment in its frame, then one per joint" if floating else "one per joint"
-            raise click.BadParameter(f"needs {n} values ({how}), got {tau.size}", param_hint="'--tau'")
+        return interpolator(table)
+    tau = np.array(_floats(tau_text, "--tau")) if tau_text else np.zeros(n)
+    if tau.shape != (n,):
+        how = ("the wrench on the base, force then moment in its frame, then one per joint" if robot.is_floating
+               else "one per joint")
+        raise click.BadParameter(f"needs {n} values ({how}), got {tau.size}", param_hint="'--tau'")
+    return tau
+
+
+def _progress_echo(name: str, quiet: bool):
+    """The run's progress on stderr (unless ``quiet``): after 2 s, every tenth of the run and its
+    end (once a run has shown any)."""
+    import time
+
     start = time.perf_counter()
     shown = {"any": False, "last": ""}
 
     def progress(fraction: float) -> None:  # after 2 s, every tenth of the run and its end (once a run has shown any)
         text = f"{fraction * 100:.0f}%"
         if not quiet and text != shown["last"] and (time.perf_counter() - start > 2.0 or (shown["any"] and fraction >= 1.0)):
-            click.echo(f"{robot.name}: simulated {text}", err=True)
+            click.echo(f"{name}: simulated {text}", err=True)
             shown.update(any=True, last=text)
 
-    try:
-        result = run_simulation(robot, q * q_scale, qd * v_scale, tau, duration, dt, method, every, progress=progress)
-    except SymdynError as exc:  # a run's own errors (it diverged, stiffened) name the description
-        if exc.file is not None:
-            raise
-        raise SymdynError(file, exc.path, exc.message) from None
-    click.echo(f"{robot.name}: {method}, dt = {dt:g} s, {len(result.t)} samples over {duration:g} s; "
-               f"energy {result.energy[0]:.6g} J -> {result.energy[-1]:.6g} J")
-    last = result.q[-1] / q_scale
-    click.echo(f"final q = [{', '.join(f'{v:.6g}' for v in last)}]{' (deg)' if deg else ''}")
+    return progress
+
+
+def _write_simulation(result, csv_path: str | None, plot_path: str | None, deg: bool, revolute: np.ndarray,
+                      title: str) -> None:
+    """The samples (--csv) and the plot (--plot), both made, then written together."""
+    import io
+
+    from .codegen.files import write_all_atomic
+
     outputs: dict[Path, str | bytes] = {}  # both made, then written together
     if csv_path:
         buf = io.StringIO()
@@ -573,7 +626,7 @@ def simulate(file, q0, qd0, tau_text, tau_file, duration, dt, method, old_method
     if plot_path:
         from .simulation.plots import simulation_png
 
-        outputs[Path(plot_path)] = simulation_png(result, deg=deg, revolute=list(revolute), title=f"{robot.name}: {method}, dt = {dt:g} s")
+        outputs[Path(plot_path)] = simulation_png(result, deg=deg, revolute=list(revolute), title=title)
     write_all_atomic(outputs)
     for path in outputs:
         click.echo(f"wrote {path}")
