@@ -200,6 +200,16 @@ def read_equations(text: str, path: str = "<equations>", *, declared: Mapping[st
                    joints: Mapping[str, str] | None = None, rename: Mapping[str, str] | None = None) -> EquationFile:
     """Parse an equation file. ``declared``/``joints`` pre-declare names (from a robot);
     ``rename`` maps names of the file to declared ones (a joint's _dot/_ddot follow it)."""
+    eq = _predeclared(path, declared, joints)
+    pending = _read_statements(eq, text, joints)
+    names = _equation_names(eq, joints, rename)
+    _parse_equations(eq, pending, names)
+    eq.symbols = names
+    return eq
+
+
+def _predeclared(path: str, declared, joints) -> EquationFile:
+    """An equation file holding the names declared beforehand (a robot's), and g (m/s^2) unless given."""
     eq = EquationFile(path)
     for name, kind in (joints or {}).items():
         eq.joints[name] = kind
@@ -210,7 +220,13 @@ def read_equations(text: str, path: str = "<equations>", *, declared: Mapping[st
     if "g" not in eq.units and "g" not in eq.symbols:
         eq.symbols["g"] = sp.Symbol("g")
         eq.units["g"] = (Fraction(0), Fraction(1), Fraction(-2))
-    pending: list[tuple[int, int, str]] = []
+    return eq
+
+
+def _read_statements(eq: EquationFile, text: str, joints) -> list[tuple[int, str, str, str]]:
+    """The file's lines: its joint and units declarations made in ``eq``; its equations returned
+    as (line number, kind, digits, expression), parsed once every name is known."""
+    pending: list[tuple[int, str, str, str]] = []
     declared_here: set[str] = set()
     for number, raw in enumerate(text.splitlines(), start=1):
         line = raw.split("#", 1)[0].strip()
@@ -218,68 +234,104 @@ def read_equations(text: str, path: str = "<equations>", *, declared: Mapping[st
             continue
         words = line.split(None, 1)
         if words[0] == "joint":
-            m = re.fullmatch(r"joint\s+([A-Za-z][A-Za-z0-9_]*)\s+(revolute|prismatic)", line)
-            if not m:
-                raise _error(path, number, f"malformed joint declaration {line!r} (write: joint NAME revolute|prismatic)")
-            name, kind = m.groups()
-            if (joints or {}).get(name) == kind and name not in declared_here:
-                declared_here.add(name)  # the robot's own joint name, declared again: the same joint
-                continue
-            if name in eq.joints or name in eq.symbols:
-                raise _error(path, number, f"{name!r} is declared twice")
-            eq.joints[name] = kind
-            unit = (Fraction(0),) * 3 if kind == "revolute" else (Fraction(0), Fraction(1), Fraction(0))
-            for suffix, ds in (("", 0), ("_dot", 1), ("_ddot", 2)):
-                eq.symbols[name + suffix] = sp.Symbol(name + suffix)
-                eq.units[name + suffix] = _mul(unit, (Fraction(0), Fraction(0), Fraction(1)), -ds)
+            _declare_joint(eq, number, line, joints, declared_here)
         elif words[0] == "units":
-            body = words[1] if len(words) > 1 else ""
-            for item in filter(None, (x.strip() for x in body.split(","))):
-                name, eqs, unit = item.partition("=")
-                name = name.strip()
-                if not eqs or not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", name):
-                    raise _error(path, number, f"malformed units declaration {item!r} (write: units NAME=UNIT, ...)")
-                try:
-                    eq.units[name] = parse_units(unit)
-                except ValueError as exc:
-                    raise _error(path, number, f"{name}: {exc}") from None
-                eq.symbols.setdefault(name, sp.Symbol(name))
+            _declare_units(eq, number, words[1] if len(words) > 1 else "")
         elif re.match(r"(tau|M|V|G)[0-9_]+\s*=", line):
             m = re.match(r"(tau|M|V|G)([0-9_]+)\s*=(.*)$", line)
             pending.append((number, m.group(1), m.group(2), m.group(3)))
         else:
-            raise _error(path, number, f"malformed line {line[:40]!r} (expected 'joint', 'units', 'tauN = ...', 'MIJ = ...', "
-                                       "'VN = ...' or 'GN = ...')")
+            raise _error(eq.path, number, f"malformed line {line[:40]!r} (expected 'joint', 'units', 'tauN = ...', "
+                                          "'MIJ = ...', 'VN = ...' or 'GN = ...')")
+    return pending
+
+
+def _declare_joint(eq: EquationFile, number: int, line: str, joints, declared_here: set[str]) -> None:
+    """A ``joint NAME revolute|prismatic`` line: the joint, its _dot and _ddot, with their units
+    (a robot's own joint, declared again with its kind, is the same joint)."""
+    m = re.fullmatch(r"joint\s+([A-Za-z][A-Za-z0-9_]*)\s+(revolute|prismatic)", line)
+    if not m:
+        raise _error(eq.path, number, f"malformed joint declaration {line!r} (write: joint NAME revolute|prismatic)")
+    name, kind = m.groups()
+    if (joints or {}).get(name) == kind and name not in declared_here:
+        declared_here.add(name)  # the robot's own joint name, declared again: the same joint
+        return
+    if name in eq.joints or name in eq.symbols:
+        raise _error(eq.path, number, f"{name!r} is declared twice")
+    eq.joints[name] = kind
+    unit = (Fraction(0),) * 3 if kind == "revolute" else (Fraction(0), Fraction(1), Fraction(0))
+    for suffix, ds in (("", 0), ("_dot", 1), ("_ddot", 2)):
+        eq.symbols[name + suffix] = sp.Symbol(name + suffix)
+        eq.units[name + suffix] = _mul(unit, (Fraction(0), Fraction(0), Fraction(1)), -ds)
+
+
+def _declare_units(eq: EquationFile, number: int, body: str) -> None:
+    """A ``units NAME=UNIT, ...`` line: each name's units (the name declared, if it was not)."""
+    for item in filter(None, (x.strip() for x in body.split(","))):
+        name, eqs, unit = item.partition("=")
+        name = name.strip()
+        if not eqs or not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", name):
+            raise _error(eq.path, number, f"malformed units declaration {item!r} (write: units NAME=UNIT, ...)")
+        try:
+            eq.units[name] = parse_units(unit)
+        except ValueError as exc:
+            raise _error(eq.path, number, f"{name}: {exc}") from None
+        eq.symbols.setdefault(name, sp.Symbol(name))
+
+
+def _equation_names(eq: EquationFile, joints, rename) -> dict[str, sp.Symbol]:
+    """Name -> symbol for the equations: the declared names, with the file's own joints mapped
+    onto the robot's (:func:`_map_file_joints`) and the names ``rename`` maps."""
     names = dict(eq.symbols)
     mapping = dict(rename or {})
     robot_joints = list(joints or {})
     file_joints = [j for j in eq.joints if j not in robot_joints]
     if robot_joints and file_joints:
-        # with a robot, the file's own joint lines name the robot's joints in order (tau1 is joint 1)
-        # unless --rename maps them; their kinds must agree
-        if len(file_joints) != len(robot_joints):
-            raise SymdynError(path, "joint", f"the file declares {len(file_joints)} joint{'s' if len(file_joints) != 1 else ''} "
-                                             f"({', '.join(file_joints)}), the robot has {len(robot_joints)}")
-        for k, fj in enumerate(file_joints):
-            target = mapping.setdefault(fj, robot_joints[k])
-            if target in eq.joints and eq.joints[target] != eq.joints[fj]:
-                raise SymdynError(path, "joint", f"{fj} is declared {eq.joints[fj]}, but the robot's joint {target} is {eq.joints[target]}")
-            del eq.joints[fj]
+        _map_file_joints(eq, mapping, robot_joints, file_joints)
     for old, new in mapping.items():
-        if new not in names:
-            raise SymdynError(path, "--rename", f"{old}={new}: {new!r} is not a name of the robot")
-        names[old] = names[new]
-        eq.aliases[names[new].name] = old
-        if new in eq.units:
-            eq.units[old] = eq.units[new]
-        m = re.fullmatch(r"q(\d+)", new)
-        if m:  # theta1=q1 also maps theta1_dot -> qd1 and theta1_ddot -> qdd1, over the file's own
-            for suffix, rate in (("_dot", f"qd{m.group(1)}"), ("_ddot", f"qdd{m.group(1)}")):
-                if rate in names:
-                    names[old + suffix] = names[rate]
-                    eq.aliases[names[rate].name] = old + suffix
-                    if rate in eq.units:
-                        eq.units[old + suffix] = eq.units[rate]
+        _rename(eq, names, old, new)
+    return names
+
+
+def _map_file_joints(eq: EquationFile, mapping: dict[str, str], robot_joints: list[str],
+                     file_joints: list[str]) -> None:
+    """With a robot, the file's own joint lines name the robot's joints in order (tau1 is joint 1)
+    unless --rename maps them (into ``mapping``); their kinds must agree."""
+    path = eq.path
+    if len(file_joints) != len(robot_joints):
+        raise SymdynError(path, "joint", f"the file declares {len(file_joints)} "
+                                         f"joint{'s' if len(file_joints) != 1 else ''} "
+                                         f"({', '.join(file_joints)}), the robot has {len(robot_joints)}")
+    for k, fj in enumerate(file_joints):
+        target = mapping.setdefault(fj, robot_joints[k])
+        if target in eq.joints and eq.joints[target] != eq.joints[fj]:
+            raise SymdynError(path, "joint", f"{fj} is declared {eq.joints[fj]}, but the robot's joint {target} "
+                                             f"is {eq.joints[target]}")
+        del eq.joints[fj]
+
+
+def _rename(eq: EquationFile, names: dict[str, sp.Symbol], old: str, new: str) -> None:
+    """The file's name ``old`` stands for the robot's ``new`` (a joint's _dot and _ddot follow it)."""
+    if new not in names:
+        raise SymdynError(eq.path, "--rename", f"{old}={new}: {new!r} is not a name of the robot")
+    names[old] = names[new]
+    eq.aliases[names[new].name] = old
+    if new in eq.units:
+        eq.units[old] = eq.units[new]
+    m = re.fullmatch(r"q(\d+)", new)
+    if m:  # theta1=q1 also maps theta1_dot -> qd1 and theta1_ddot -> qdd1, over the file's own
+        for suffix, rate in (("_dot", f"qd{m.group(1)}"), ("_ddot", f"qdd{m.group(1)}")):
+            if rate in names:
+                names[old + suffix] = names[rate]
+                eq.aliases[names[rate].name] = old + suffix
+                if rate in eq.units:
+                    eq.units[old + suffix] = eq.units[rate]
+
+
+def _parse_equations(eq: EquationFile, pending: list[tuple[int, str, str, str]], names: dict[str, sp.Symbol]) -> None:
+    """Each equation parsed into ``eq``: the entry it names (each once), its expression (not empty,
+    not too large to expand and grade)."""
+    path = eq.path
     n = len(eq.joints)
     for number, kind, digits, body in pending:
         entry = _entry(path, number, kind, digits, n)
@@ -300,8 +352,6 @@ def read_equations(text: str, path: str = "<equations>", *, declared: Mapping[st
                                        f"(at most {MAX_EXPANDED_TERMS}; a joint torque of an arm has a few hundred)")
         eq.equations[entry] = (expr, number, body.strip())
         eq.labels[entry] = label if kind != "tau" else entry.name
-    eq.symbols = names
-    return eq
 
 
 def _entry(path: str, number: int, kind: str, digits: str, n: int) -> Entry:
