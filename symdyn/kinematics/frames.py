@@ -192,6 +192,32 @@ def exact_origin(rec: Recovery, xyz, rpy, where: str) -> sp.Matrix:
     return homogeneous(rec.rotation(rotation(T), f"{where}.rpy"), position(T))
 
 
+@dataclass(frozen=True)
+class _Values:
+    """The parameter values substituted into a description's numbers (none: every parameter kept symbolic)."""
+
+    subs: dict
+
+    def __call__(self, e) -> sp.Expr:
+        """A number or expression of the description, with the values substituted."""
+        return sp.sympify(e).xreplace(self.subs) if self.subs else sp.sympify(e)
+
+    def matrix(self, m):
+        """A matrix of the description, with the values substituted."""
+        return m.xreplace(self.subs) if self.subs else m
+
+
+@dataclass(frozen=True)
+class _Placement:
+    """Where a joint frame {i'} sits: pre (from the parent's joint frame to the frame before the
+    joint motion), post (from {i'} to the link frame {i}) and the motion's constant offsets."""
+
+    pre: sp.Matrix
+    post: sp.Matrix
+    theta: sp.Expr
+    d: sp.Expr
+
+
 def chain_of(robot: Robot, values: Mapping[sp.Symbol, sp.Expr] | None = None, *, tolerance: float = DEFAULT_TOLERANCE) -> Chain:
     """The joint-frame form of a robot, with ``values`` substituted.
 
@@ -201,93 +227,109 @@ def chain_of(robot: Robot, values: Mapping[sp.Symbol, sp.Expr] | None = None, *,
         within it of 0 or ±1 and rotations within it of a signed permutation are taken as
         exact (:mod:`.structure`); 0 takes every number as given.
     """
-    subs = robot.constants() if values is None else dict(values)
+    v = _Values(robot.constants() if values is None else dict(values))
     rec = Recovery(tolerance)
-
-    def v(e):
-        return sp.sympify(e).xreplace(subs) if subs else sp.sympify(e)
-
-    def vm(m):
-        return m.xreplace(subs) if subs else m
-
-    frames = []
-    n = robot.dof
     offset = robot.nq - robot.dof  # a floating base's joints are q8, q9, ...
     topology = Topology(robot.parents)
+    frames: list[JointFrame] = []
     posts: list[sp.Matrix] = []
     for i, link in enumerate(robot.links):
-        where = f"links[{i}]"
         parent = topology.parent(i)
         prev_post = posts[parent] if parent != BASE else sp.eye(4)
-        if robot.convention == "urdf":
-            A = align_z(rec.axis([v(c) for c in link.axis], f"{where}.axis"))
-            pre = prev_post * exact_origin(rec, [v(c) for c in link.origin.xyz], [v(c) for c in link.origin.rpy], f"{where}.origin") * A
-            post = A.T
-            theta = d = sp.S.Zero
-        elif robot.convention == "modified_dh":
-            dh = link.dh
-            alpha, a, d, theta = rec.angle(v(dh.alpha), f"{where}.alpha"), v(dh.a), v(dh.d), rec.angle(v(dh.theta), f"{where}.theta")
-            pre = rot_x(alpha) * trans(a, 0, 0)
-            if dh.gamma != 0 or dh.b != 0:  # Khalil-Kleinfinger: Rz(gamma) Tz(b) first
-                pre = rot_z(rec.angle(v(dh.gamma), f"{where}.gamma")) * trans(0, 0, v(dh.b)) * pre
-            post = sp.eye(4)
-        elif robot.convention == "standard_dh":
-            dh = link.dh
-            alpha, a, d, theta = rec.angle(v(dh.alpha), f"{where}.alpha"), v(dh.a), v(dh.d), rec.angle(v(dh.theta), f"{where}.theta")
-            pre = prev_post
-            post = trans(a, 0, 0) * rot_x(alpha)
-        else:  # pragma: no cover - the loader only admits the conventions above
-            raise ValueError(f"unsupported convention {robot.convention!r}")
-        Rp, tp = rotation(post), position(post)
-        com = Rp * vm(link.com) + tp
-        inertia = Rp * vm(link.inertia) * Rp.T
-        frames.append(
-            JointFrame(
-                index=link.index + offset,
-                joint=link.joint,
-                pre=_immutable(pre),
-                theta=theta,
-                d=d,
-                post=_immutable(post),
-                mass=v(link.mass),
-                com=_immutable(com),
-                inertia=_immutable(inertia.applyfunc(sp.expand)),
-                viscous=v(link.friction.viscous),
-                coulomb=v(link.friction.coulomb),
-                coulomb_negative=v(link.friction.negative),
-                armature=v(link.armature),
-            )
-        )
-        posts.append(post)
-    if robot.tool is not None and robot.tool.origin is not None:
-        o = robot.tool.origin
-        tool_dh = exact_origin(rec, [v(c) for c in o.xyz], [v(c) for c in o.rpy], "tool")
-    elif robot.tool is not None:
-        t = robot.tool.dh
-        tool_dh = dh_transform(robot.convention)(rec.angle(v(t.alpha), "tool.alpha"), v(t.a), v(t.d), rec.angle(v(t.theta), "tool.theta"))
-    else:
-        tool_dh = sp.eye(4)
-    tool = frames[-1].post * tool_dh if n else tool_dh
+        placement = _placement(robot.convention, link, f"links[{i}]", prev_post, rec, v)
+        frames.append(_joint_frame(link, link.index + offset, placement, v))
+        posts.append(placement.post)
+    tool = _tool_frame(robot, frames, rec, v)
     has_tool = (robot.tool is not None or topology.is_serial) and robot.base is None  # a floating base: frames only
-    operational = []
-    for j, fr in enumerate(robot.frames):
-        placement = sp.Matrix(frames[fr.link].post if fr.link >= 0 else sp.eye(4)) * exact_origin(rec, [v(c) for c in fr.origin.xyz], [v(c) for c in fr.origin.rpy], f"frames[{j}].origin")
-        operational.append(OperationalFrame(fr.name, fr.link, _immutable(placement)))
-    if not operational and has_tool:
-        operational.append(OperationalFrame(TOOL_FRAME, n - 1, _immutable(tool)))
+    operational = _operational_frames(robot, frames, tool, has_tool, rec, v)
     floating = None
     if robot.base is not None:
         b = robot.base
-        floating = FloatingBody(b.name, v(b.mass), _immutable(vm(b.com)), _immutable(vm(b.inertia)))
+        floating = FloatingBody(b.name, v(b.mass), _immutable(v.matrix(b.com)), _immutable(v.matrix(b.inertia)))
     return Chain(
         floating=floating,
         name=robot.name,
         convention=robot.convention,
         frames=tuple(frames),
         tool=_immutable(tool),
-        gravity=_immutable(vm(robot.gravity)),
+        gravity=_immutable(v.matrix(robot.gravity)),
         structure=rec.result(),
         topology=topology,
         has_tool=has_tool,
-        operational=tuple(operational),
+        operational=operational,
     )
+
+
+def _placement(convention: str, link, where: str, prev_post: sp.Matrix, rec: Recovery, v: _Values) -> _Placement:
+    """A link's joint frame by its convention (see the module docstring): urdf, the <origin>
+    turned by A (Z onto the axis); modified DH, Rx(alpha) Tx(a) (Khalil-Kleinfinger's Rz(gamma)
+    Tz(b) first); standard DH, the parent's post offset, then Tx(a) Rx(alpha) after the joint."""
+    if convention == "urdf":
+        A = align_z(rec.axis([v(c) for c in link.axis], f"{where}.axis"))
+        origin_ = exact_origin(rec, [v(c) for c in link.origin.xyz], [v(c) for c in link.origin.rpy], f"{where}.origin")
+        return _Placement(prev_post * origin_ * A, A.T, sp.S.Zero, sp.S.Zero)
+    if convention not in ("modified_dh", "standard_dh"):  # pragma: no cover - the loader admits the conventions above
+        raise ValueError(f"unsupported convention {convention!r}")
+    dh = link.dh
+    alpha, a, d = rec.angle(v(dh.alpha), f"{where}.alpha"), v(dh.a), v(dh.d)
+    theta = rec.angle(v(dh.theta), f"{where}.theta")
+    if convention == "standard_dh":
+        return _Placement(prev_post, trans(a, 0, 0) * rot_x(alpha), theta, d)
+    pre = rot_x(alpha) * trans(a, 0, 0)
+    if dh.gamma != 0 or dh.b != 0:  # Khalil-Kleinfinger: Rz(gamma) Tz(b) first
+        pre = rot_z(rec.angle(v(dh.gamma), f"{where}.gamma")) * trans(0, 0, v(dh.b)) * pre
+    return _Placement(pre, sp.eye(4), theta, d)
+
+
+def _joint_frame(link, index: int, placement: _Placement, v: _Values) -> JointFrame:
+    """Joint ``index`` in its joint frame {i'}: the placement, and the link's mass, centre of mass
+    and inertia re-expressed in {i'} (through post), friction and armature."""
+    post = placement.post
+    Rp, tp = rotation(post), position(post)
+    com = Rp * v.matrix(link.com) + tp
+    inertia = Rp * v.matrix(link.inertia) * Rp.T
+    return JointFrame(
+        index=index,
+        joint=link.joint,
+        pre=_immutable(placement.pre),
+        theta=placement.theta,
+        d=placement.d,
+        post=_immutable(post),
+        mass=v(link.mass),
+        com=_immutable(com),
+        inertia=_immutable(inertia.applyfunc(sp.expand)),
+        viscous=v(link.friction.viscous),
+        coulomb=v(link.friction.coulomb),
+        coulomb_negative=v(link.friction.negative),
+        armature=v(link.armature),
+    )
+
+
+def _tool_frame(robot: Robot, frames: list[JointFrame], rec: Recovery, v: _Values) -> sp.Matrix:
+    """The tool frame in the last link's joint frame {n'}: the description's tool (an origin, or
+    a DH step) after the last link frame (the identity without one)."""
+    if robot.tool is not None and robot.tool.origin is not None:
+        o = robot.tool.origin
+        tool_dh = exact_origin(rec, [v(c) for c in o.xyz], [v(c) for c in o.rpy], "tool")
+    elif robot.tool is not None:
+        t = robot.tool.dh
+        tool_dh = dh_transform(robot.convention)(rec.angle(v(t.alpha), "tool.alpha"), v(t.a), v(t.d),
+                                                 rec.angle(v(t.theta), "tool.theta"))
+    else:
+        tool_dh = sp.eye(4)
+    return frames[-1].post * tool_dh if robot.dof else tool_dh
+
+
+def _operational_frames(robot: Robot, frames: list[JointFrame], tool: sp.Matrix, has_tool: bool, rec: Recovery,
+                        v: _Values) -> tuple[OperationalFrame, ...]:
+    """The frames of the frame functions: the description's ``frames``, each placed in its
+    link's joint frame, else the tool of a robot that has one."""
+    operational = []
+    for j, fr in enumerate(robot.frames):
+        link_frame = sp.Matrix(frames[fr.link].post if fr.link >= 0 else sp.eye(4))
+        placement = link_frame * exact_origin(rec, [v(c) for c in fr.origin.xyz], [v(c) for c in fr.origin.rpy],
+                                              f"frames[{j}].origin")
+        operational.append(OperationalFrame(fr.name, fr.link, _immutable(placement)))
+    if not operational and has_tool:
+        operational.append(OperationalFrame(TOOL_FRAME, robot.dof - 1, _immutable(tool)))
+    return tuple(operational)
