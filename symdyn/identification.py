@@ -278,12 +278,26 @@ def _exact_beta(Y, temporaries, base, dep, n, q, qd, qdd, fixed, influential):
     the system is too large. ``fixed``: values of the parameters β does not depend on; the
     ``influential`` ones stay symbols, and the system is solved over the field of rational
     functions in them (sympy's DomainMatrix: no expression swell, no simplification step)."""
-    from sympy.polys.matrices import DomainMatrix
-
     if len(influential) > MAX_EXACT_SYMBOLS or len(base) > MAX_EXACT_BASE:
         return None
-    # the program must hold trigonometric functions of single joint angles only, each joint's
-    # with one constant offset at most (theta_i + q_i of a DH table: sampled as one angle)
+    angle = _joint_angles(Y, temporaries, q)
+    if angle is None:
+        return None
+    p = len(base)
+    Wx = _exact_stack(Y, temporaries, n, (q, qd, qdd), angle, fixed, influential, count=max(4, -(-p // max(n, 1)) + 3))
+    if any(not (e.free_symbols <= set(influential)) for e in Wx):
+        return None
+    Wb, Wd = Wx[:, base], Wx[:, dep]
+    chosen = _independent_rows(Wb, p, influential)
+    if chosen is None:
+        return None
+    return _solve_exact(Wb, Wd, chosen, influential)
+
+
+def _joint_angles(Y, temporaries, q) -> dict[int, sp.Expr] | None:
+    """Joint index -> the angle its sines and cosines take (q_i, or q_i plus one constant offset: theta_i + q_i of a
+    DH table, sampled as one angle), or None when the program holds other trigonometric arguments or powers that are
+    not integers."""
     angle: dict[int, sp.Expr] = {}
 
     def single(arg) -> bool:
@@ -304,11 +318,15 @@ def _exact_beta(Y, temporaries, base, dep, n, q, qd, qdd, fixed, influential):
         for f in e.atoms(sp.sin, sp.cos, sp.tan):
             if not single(f.args[0]):
                 return None
-    p = len(base)
-    count = max(4, -(-p // max(n, 1)) + 3)
-    states = _rational_states(n, count, 7)
+    return angle
+
+
+def _exact_stack(Y, temporaries, n, variables, angle, fixed, influential, count: int) -> sp.Matrix:
+    """W: Y at ``count`` states whose sines and cosines are rational (sin = 2t/(1+t²), cos = (1−t²)/(1+t²)), stacked,
+    in rational arithmetic (the ``influential`` parameters as symbols, the ``fixed`` ones at their values)."""
+    q, qd, qdd = variables
     rows = []
-    for t, rate, acc in states:
+    for t, rate, acc in _rational_states(n, count, 7):
         binding = dict(fixed)
         for i in range(n):
             ti = t[i]
@@ -325,11 +343,12 @@ def _exact_beta(Y, temporaries, base, dep, n, q, qd, qdd, fixed, influential):
             Ys = _substitute_trig(Y, temporaries, binding)
         for r in range(n):
             rows.append(Ys.row(r))
-    Wx = sp.Matrix.vstack(*rows)
-    if any(not (e.free_symbols <= set(influential)) for e in Wx):
-        return None
-    Wb, Wd = Wx[:, base], Wx[:, dep]
-    # p independent rows, chosen numerically on the exact matrix
+    return sp.Matrix.vstack(*rows)
+
+
+def _independent_rows(Wb: sp.Matrix, p: int, influential) -> list[int] | None:
+    """p independent rows of the base columns, chosen numerically on the exact matrix (the
+    ``influential`` parameters at probe values), or None when there are fewer."""
     probe = {s: 1.3 + 0.1 * k for k, s in enumerate(influential)}
     Wbn = np.array(Wb.xreplace(probe).evalf(30), dtype=float) if influential else np.array(Wb, dtype=float)
     chosen: list[int] = []
@@ -341,6 +360,14 @@ def _exact_beta(Y, temporaries, base, dep, n, q, qd, qdd, fixed, influential):
             break
     if len(chosen) < p:
         return None
+    return chosen
+
+
+def _solve_exact(Wb: sp.Matrix, Wd: sp.Matrix, chosen: list[int], influential):
+    """β with W_b β = W_d solved exactly on the ``chosen`` rows, over the field of rational functions
+    in the ``influential`` parameters, or None when it does not satisfy every row."""
+    from sympy.polys.matrices import DomainMatrix
+
     gens = list(influential)
     try:
         dWb = DomainMatrix.from_Matrix(Wb) if not gens else DomainMatrix.from_list_sympy(*Wb.shape, Wb.tolist(), gens=gens)
@@ -348,11 +375,12 @@ def _exact_beta(Y, temporaries, base, dep, n, q, qd, qdd, fixed, influential):
         dWb, dWd = dWb.unify(dWd)
         field = dWb.domain.get_field()
         dWb, dWd = dWb.convert_to(field), dWd.convert_to(field)
-        sol = dWb.extract(chosen, list(range(p))).lu_solve(dWd.extract(chosen, list(range(len(dep)))))
+        sol = dWb.extract(chosen, list(range(Wb.shape[1]))).lu_solve(dWd.extract(chosen, list(range(Wd.shape[1]))))
         # every row (not only the chosen ones) must be satisfied exactly
         if not (dWb.matmul(sol) - dWd).is_zero_matrix:
             return None
-    except (ValueError, ZeroDivisionError, NotImplementedError, sp.polys.polyerrors.PolificationFailed, sp.polys.polyerrors.CoercionFailed):
+    except (ValueError, ZeroDivisionError, NotImplementedError, sp.polys.polyerrors.PolificationFailed,
+            sp.polys.polyerrors.CoercionFailed):
         return None
     return sol.to_Matrix().applyfunc(lambda e: sp.expand(sp.cancel(e)) if e.free_symbols else e)
 
