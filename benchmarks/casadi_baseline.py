@@ -43,8 +43,12 @@ C_FLAGS = ("-O3", "-march=native")
 def functions_of(context: dict) -> tuple[str, ...]:
     """The CasADi functions generated for a robot: FUNCTIONS, its frame's Jacobian (trees), A_g and
     the feet's Jacobians (a floating base)."""
-    return (FUNCTIONS + (("frame_jacobian",) if context.get("frame") else ()) + (("centroidal_map",) if context.get("floating") else ())
-            + (("feet_jacobians",) if context.get("feet") else ()))
+    return (
+        FUNCTIONS
+        + (("frame_jacobian",) if context.get("frame") else ())
+        + (("centroidal_map",) if context.get("floating") else ())
+        + (("feet_jacobians",) if context.get("feet") else ())
+    )
 
 
 def casadi_dirs() -> tuple[Path, Path] | None:
@@ -90,6 +94,7 @@ def snapped(context: dict, tol: float) -> dict:
     """The model context with every placement and inertia number within ``tol`` of 0, 1 or -1
     taken as exactly that (``--casadi-snap``): the 6.1e-17 that cos(pi/2) leaves in a rotation
     is a multiplication CasADi keeps, while a model written with exact zeros has none."""
+
     def snap(x: str) -> str:
         v = float(x)
         for t in (0.0, 1.0, -1.0):
@@ -152,11 +157,25 @@ class CasadiBaseline:
         src.write_text(self.env.get_template("casadi_gen.cpp.j2").render(robots=[c for c, _ in self._pending]))
         exe = self._work / "casadi_gen"
         # -O1: the generator runs once per model; its speed does not matter, its build time does
-        cmd = [self.cxx, "-O1", "-std=c++17", *(f"-D{d}" for d in self.defines), *(f"-I{d}" for d in self.include_dirs),
-               f"-I{self.include}", str(src), "-o", str(exe), f"-L{self.lib}", "-lcasadi", f"-Wl,-rpath,{self.lib}"]
+        cmd = [
+            self.cxx,
+            "-O1",
+            "-std=c++17",
+            *(f"-D{d}" for d in self.defines),
+            *(f"-I{d}" for d in self.include_dirs),
+            f"-I{self.include}",
+            str(src),
+            "-o",
+            str(exe),
+            f"-L{self.lib}",
+            "-lcasadi",
+            f"-Wl,-rpath,{self.lib}",
+        ]
         names = " ".join(c["name"] for c, _ in self._pending)
-        self.log(f"CasADi {self.version}: compiling the generator (Pinocchio on casadi::SX) for {names} in the background "
-                 "(about two minutes) ...")
+        self.log(
+            f"CasADi {self.version}: compiling the generator (Pinocchio on casadi::SX) for {names} in the background "
+            "(about two minutes) ..."
+        )
         self._started = time.perf_counter()
         self._log = open(self._work / "compile.log", "w")
         self._proc = subprocess.Popen(cmd, stdout=self._log, stderr=subprocess.STDOUT)
@@ -181,7 +200,9 @@ class CasadiBaseline:
                 tmp = Path(tempfile.mkdtemp(prefix=folder.name + ".", dir=self.cache))
                 for suffix in ("_casadi.c", "_casadi.h", "_casadi_ops.json"):
                     shutil.move(str(out / f"{c['prefix']}{suffix}"), tmp / f"{c['prefix']}{suffix}")
-                (tmp / "done").write_text(json.dumps({"casadi": self.version, "pinocchio": self.pinocchio_version}) + "\n")
+                (tmp / "done").write_text(
+                    json.dumps({"casadi": self.version, "pinocchio": self.pinocchio_version}) + "\n"
+                )
                 shutil.rmtree(folder, ignore_errors=True)
                 os.replace(tmp, folder)
             self.log(f"  C generated in {time.perf_counter() - start:.1f} s")
@@ -210,12 +231,16 @@ class CasadiBaseline:
             if not obj.is_file():
                 start = time.perf_counter()
                 tmp = obj.with_suffix(f".{os.getpid()}.o")
-                done = subprocess.run([self.cc, *flags, str(c["source"]), "-o", str(tmp)], capture_output=True, text=True)
+                done = subprocess.run(
+                    [self.cc, *flags, str(c["source"]), "-o", str(tmp)], capture_output=True, text=True
+                )
                 if done.returncode != 0:
                     sys.stderr.write(done.stderr[-4000:])
                     raise RuntimeError(f"compiling {c['source']} failed")
                 os.replace(tmp, obj)
-                self.log(f"  compiled {c['source'].name} ({c['lines']} lines) with {Path(self.cc).name} {' '.join(C_FLAGS)} "
-                         f"in {time.perf_counter() - start:.1f} s")
+                self.log(
+                    f"  compiled {c['source'].name} ({c['lines']} lines) with {Path(self.cc).name} {' '.join(C_FLAGS)} "
+                    f"in {time.perf_counter() - start:.1f} s"
+                )
             objects.append(obj)
         return objects

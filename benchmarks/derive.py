@@ -43,7 +43,10 @@ STAGES = ("kinematics", "newton_euler", "cartesian", "optimize", "emit_c", "emit
 #: robot -> seconds (issue 18: full build, --jobs 1)
 TARGETS = {"puma560": 5.0, "puma_dense": 5.0, "panda": 12.0, "allegro": 30.0}
 LAGRANGE_TARGETS = {"spatial_4dof": 20.0, "puma560": 120.0, "puma_dense": 120.0, "stanford_arm": 120.0}
-EXTRA = {"puma_dense": ROOT / "benchmarks" / "robots" / "puma_dense.yaml", "spatial_4dof": ROOT / "tests" / "robots" / "spatial_4dof.yaml"}
+EXTRA = {
+    "puma_dense": ROOT / "benchmarks" / "robots" / "puma_dense.yaml",
+    "spatial_4dof": ROOT / "tests" / "robots" / "spatial_4dof.yaml",
+}
 
 
 def _robot(spec: str):
@@ -55,9 +58,9 @@ def _robot(spec: str):
 def measure_lagrange(spec: str) -> dict:
     """symdyn.derive(method="lagrange") of one robot, and its τ against Newton-Euler's."""
     import symdyn
+    from symdyn.evaluate import evaluate_matrix
     from symdyn.symbols import TIP_FORCE, TIP_MOMENT
     from symdyn.verify import check as CHK
-    from symdyn.evaluate import evaluate_matrix
 
     robot = _robot(spec)
     start = time.perf_counter()
@@ -74,14 +77,22 @@ def measure_lagrange(spec: str) -> dict:
         taus.append(evaluate_matrix(d.working.raw.rigid_tau, bind, temporaries=d.temporaries))
     err = float(np.max(np.abs(taus[0] - taus[1])) / np.max(np.abs(taus[1])))
     rss_kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    return {"name": robot.name, "dof": robot.dof, "total": total, "error": err, "temporaries": len(la.temporaries), "rss_mb": rss_kb / 1024.0}
+    return {
+        "name": robot.name,
+        "dof": robot.dof,
+        "total": total,
+        "error": err,
+        "temporaries": len(la.temporaries),
+        "rss_mb": rss_kb / 1024.0,
+    }
 
 
 def measure_one(spec: str) -> dict:
     """Build (derive + optimise + emit C and numpy) one robot in this process."""
+    from support.chains import spatial_chain
+
     import symdyn
     from symdyn.codegen.emit import build
-    from support.chains import spatial_chain
 
     if spec.startswith("chain:"):
         n = int(spec.split(":")[1])
@@ -96,12 +107,20 @@ def measure_one(spec: str) -> dict:
     gen = build(symdyn.derive(robot), targets=("c", "python", "report"), jobs=1)
     total = time.perf_counter() - start
     rss_kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    return {"name": robot.name, "dof": robot.dof, "total": total, "stages": gen.seconds,
-            "temporaries": len(gen.dynamics.temporaries), "rss_mb": rss_kb / 1024.0}
+    return {
+        "name": robot.name,
+        "dof": robot.dof,
+        "total": total,
+        "stages": gen.seconds,
+        "temporaries": len(gen.dynamics.temporaries),
+        "rss_mb": rss_kb / 1024.0,
+    }
 
 
 def run(spec: str, lagrange: bool = False) -> dict:
-    done = subprocess.run([sys.executable, __file__, "--one-lagrange" if lagrange else "--one", spec], capture_output=True, text=True)
+    done = subprocess.run(
+        [sys.executable, __file__, "--one-lagrange" if lagrange else "--one", spec], capture_output=True, text=True
+    )
     if done.returncode != 0:
         raise SystemExit(f"{spec}: {done.stderr.strip().splitlines()[-1] if done.stderr.strip() else 'failed'}")
     return json.loads(done.stdout.strip().splitlines()[-1])
@@ -114,15 +133,26 @@ def _target(m: dict, targets: dict) -> str:
 
 def row(m: dict) -> str:
     stages = " ".join(f"{m['stages'].get(s, 0.0):>8.2f}" for s in STAGES)
-    return f"{m['name']:<16} {m['dof']:>3} {m['total']:>8.2f} {stages} {m['temporaries']:>6} {m['rss_mb']:>8.0f}" + _target(m, TARGETS)
+    return (
+        f"{m['name']:<16} {m['dof']:>3} {m['total']:>8.2f} {stages} {m['temporaries']:>6} {m['rss_mb']:>8.0f}"
+        + _target(m, TARGETS)
+    )
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--max-n", type=int, default=10, help="largest generic chain (default 10)")
-    parser.add_argument("--robots", nargs="*", default=None, help="shipped robots, NAME or robots/NAME.yaml (default: every one)")
+    parser.add_argument(
+        "--robots", nargs="*", default=None, help="shipped robots, NAME or robots/NAME.yaml (default: every one)"
+    )
     parser.add_argument("--no-chains", action="store_true", help="skip the generic chains")
-    parser.add_argument("--trees", nargs="*", default=[], metavar="NAME", help="kinematic trees of example-robot-data (EXAMPLE_TREES: allegro, baxter, ...)")
+    parser.add_argument(
+        "--trees",
+        nargs="*",
+        default=[],
+        metavar="NAME",
+        help="kinematic trees of example-robot-data (EXAMPLE_TREES: allegro, baxter, ...)",
+    )
     parser.add_argument("--lagrange", action="store_true", help="time the symbolic Lagrange derivation instead")
     parser.add_argument("--one", help=argparse.SUPPRESS)
     parser.add_argument("--one-lagrange", help=argparse.SUPPRESS)
@@ -140,10 +170,22 @@ def main() -> None:
             m = run(name, lagrange=True)
             limit = LAGRANGE_TARGETS.get(name)
             goal = "" if limit is None else f"   target <= {limit:g} s: {'met' if m['total'] <= limit else 'SHORT'}"
-            print(f"{m['name']:<16} {m['dof']:>3} {m['total']:>10.2f} {m['temporaries']:>6} {m['rss_mb']:>8.0f}   {m['error']:.1e}{goal}", flush=True)
+            print(
+                f"{m['name']:<16} {m['dof']:>3} {m['total']:>10.2f} {m['temporaries']:>6} {m['rss_mb']:>8.0f}   "
+                f"{m['error']:.1e}{goal}",
+                flush=True,
+            )
         return
-    names = [Path(r).stem for r in args.robots] if args.robots is not None else sorted(p.stem for p in (ROOT / "robots").glob("*.yaml")) + ["puma_dense"]
-    header = f"{'robot':<16} {'dof':>3} {'total s':>8} " + " ".join(f"{s[:8]:>8}" for s in STAGES) + f" {'temps':>6} {'RSS MB':>8}"
+    names = (
+        [Path(r).stem for r in args.robots]
+        if args.robots is not None
+        else sorted(p.stem for p in (ROOT / "robots").glob("*.yaml")) + ["puma_dense"]
+    )
+    header = (
+        f"{'robot':<16} {'dof':>3} {'total s':>8} "
+        + " ".join(f"{s[:8]:>8}" for s in STAGES)
+        + f" {'temps':>6} {'RSS MB':>8}"
+    )
     print(header + "\n" + "-" * len(header))
     for name in names:
         print(row(run(name)), flush=True)
@@ -160,7 +202,10 @@ def main() -> None:
     if len(ns) >= 3:
         slope = np.polyfit(np.log(ns), np.log(times), 1)[0]
         tail = np.polyfit(np.log(ns[-4:]), np.log(times[-4:]), 1)[0] if len(ns) >= 4 else slope
-        print(f"\ntotal time grows as n^{slope:.2f} over n = {ns[0]}..{ns[-1]} (n^{tail:.2f} over the last four; target: at most n^3)")
+        print(
+            f"\ntotal time grows as n^{slope:.2f} over n = {ns[0]}..{ns[-1]} (n^{tail:.2f} over the last four; target: "
+            "at most n^3)"
+        )
 
 
 if __name__ == "__main__":

@@ -41,8 +41,16 @@ import symdyn  # noqa: E402
 from symdyn.codegen.spec import function_specs  # noqa: E402
 from symdyn.cost import craig_counts  # noqa: E402
 
-MAIN = ("inverse_dynamics", "mass_matrix", "gravity_terms", "velocity_terms", "dynamics_terms", "forward_dynamics",
-        "inverse_dynamics_derivatives", "forward_dynamics_derivatives")
+MAIN = (
+    "inverse_dynamics",
+    "mass_matrix",
+    "gravity_terms",
+    "velocity_terms",
+    "dynamics_terms",
+    "forward_dynamics",
+    "inverse_dynamics_derivatives",
+    "forward_dynamics_derivatives",
+)
 #: robot -> function -> (target mul, target add or None, must mul, must add)
 TARGETS = {
     "puma560": {
@@ -78,13 +86,27 @@ def _urdf_robot(name: str):
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--robots", nargs="*", default=None, help="robots/NAME.yaml (default: every shipped robot)")
-    parser.add_argument("--urdf", nargs="*", default=["panda_arm"], metavar="NAME",
-                        help="URDF robots of example-robot-data (default: panda_arm; 'none' for none)")
-    parser.add_argument("--trees", nargs="*", default=["allegro", "baxter"], metavar="NAME",
-                        help="kinematic trees of example-robot-data (EXAMPLE_TREES; default: allegro baxter; 'none' for none)")
+    parser.add_argument(
+        "--urdf",
+        nargs="*",
+        default=["panda_arm"],
+        metavar="NAME",
+        help="URDF robots of example-robot-data (default: panda_arm; 'none' for none)",
+    )
+    parser.add_argument(
+        "--trees",
+        nargs="*",
+        default=["allegro", "baxter"],
+        metavar="NAME",
+        help="kinematic trees of example-robot-data (EXAMPLE_TREES; default: allegro baxter; 'none' for none)",
+    )
     parser.add_argument("--all-functions", action="store_true", help="every emitted function, not only the main ones")
     args = parser.parse_args()
-    names = args.robots if args.robots is not None else sorted(p.stem for p in (ROOT / "robots").glob("*.yaml")) + list(EXTRA)
+    names = (
+        args.robots
+        if args.robots is not None
+        else sorted(p.stem for p in (ROOT / "robots").glob("*.yaml")) + list(EXTRA)
+    )
     urdf = [] if args.urdf in (["none"], []) else args.urdf
     counts: dict[str, dict] = {}
     header = f"{'robot':<16} {'dof':>3} {'function':<26} {'mul':>6} {'add':>6} {'div':>4} {'calls':>6}   target"
@@ -95,12 +117,14 @@ def main() -> None:
     trees = [] if args.trees in (["none"], []) else args.trees
     frames = {}
     for name in trees:
+
         def load(n=name):
             from support import urdf_models as UM
 
             robot, _, frame = UM.example_tree(n)
             frames[f"{n} (tree)"] = frame
             return robot
+
         robots.append((f"{name} (tree)", load))
     for name, load in robots:
         robot = load()
@@ -113,12 +137,21 @@ def main() -> None:
         if name in frames:
             from symdyn.kinematics.operational import frame_identifiers
 
-            bench_frame = "frame_jacobian_" + dict(zip(robot.frame_names, frame_identifiers(robot.frame_names)))[frames[name]]
+            bench_frame = (
+                "frame_jacobian_" + dict(zip(robot.frame_names, frame_identifiers(robot.frame_names)))[frames[name]]
+            )
             zeros = sum(1 for e in dyn.working.raw.M if e == 0)
-            print(f"{name:<16} {robot.dof:>3} {'M: exact zeros':<26} {zeros:>6} of {robot.dof ** 2} entries (joints on different branches)")
+            print(
+                f"{name:<16} {robot.dof:>3} {'M: exact zeros':<26} {zeros:>6} of {robot.dof**2} entries (joints on "
+                "different branches)"
+            )
         for spec in specs:
-            if (not args.all_functions and spec.name not in MAIN and not (spec.name in MAIN_EXTRA and name in EXTRA)
-                    and spec.name != bench_frame):
+            if (
+                not args.all_functions
+                and spec.name not in MAIN
+                and not (spec.name in MAIN_EXTRA and name in EXTRA)
+                and spec.name != bench_frame
+            ):
                 continue
             c = spec.ops()
             note = ""
@@ -129,21 +162,35 @@ def main() -> None:
                 must = mm is None or (c.mul <= mm and (ma is None or c.add <= ma))
                 goal = f"<= {tm} mul" + (f", <= {ta} add" if ta else "")
                 mustgoal = f" (must <= {mm}/{ma})" if mm else ""
-                note = f"{goal}{mustgoal}: " + ("met" if ok else ("must met, stretch SHORT" if must and mm else "SHORT"))
+                note = f"{goal}{mustgoal}: " + (
+                    "met" if ok else ("must met, stretch SHORT" if must and mm else "SHORT")
+                )
                 if not ok:
                     short.append(f"{name} {spec.name} {c.mul}/{c.add}")
-            print(f"{name:<16} {robot.dof:>3} {spec.name:<26} {c.mul:>6} {c.add:>6} {c.div:>4} {sum(c.calls.values()):>6}   {note}")
+            print(
+                f"{name:<16} {robot.dof:>3} {spec.name:<26} {c.mul:>6} {c.add:>6} {c.div:>4} "
+                f"{sum(c.calls.values()):>6}   {note}"
+            )
         if robot.dof:
             mul, add = craig_counts(robot.dof)
-            joint_frames = f"; {dyn.joint_frames} frames" + (f", {len(dyn.structure.snaps)} numbers made exact" if dyn.structure.snaps else "")
-            print(f"{'':<16} {'':>3} {'(Craig 6.13 for n = %d)' % robot.dof:<26} {mul:>6} {add:>6}   "
-                  f"93n-108 = {93 * robot.dof - 108} mul; derived and optimised in {seconds:.1f} s{joint_frames}")
+            joint_frames = f"; {dyn.joint_frames} frames" + (
+                f", {len(dyn.structure.snaps)} numbers made exact" if dyn.structure.snaps else ""
+            )
+            print(
+                f"{'':<16} {'':>3} {'(Craig 6.13 for n = %d)' % robot.dof:<26} {mul:>6} {add:>6}   "
+                f"93n-108 = {93 * robot.dof - 108} mul; derived and optimised in {seconds:.1f} s{joint_frames}"
+            )
     for name in urdf:
         if name not in URDF_TARGETS:
             continue
         ref, factor = URDF_TARGETS[name]
         if ref not in counts:
-            counts[ref] = {s.name: s.ops() for s in function_specs(symdyn.derive(symdyn.load_robot(ROOT / "robots" / f"{ref}.yaml")), names=list(CORE))}
+            counts[ref] = {
+                s.name: s.ops()
+                for s in function_specs(
+                    symdyn.derive(symdyn.load_robot(ROOT / "robots" / f"{ref}.yaml")), names=list(CORE)
+                )
+            }
         print(f"\n{name} (URDF) against robots/{ref}.yaml (target <= {factor:g}x):")
         for fn in CORE:
             a, b = counts[f"{name} (URDF)"][fn], counts[ref][fn]
@@ -151,8 +198,14 @@ def main() -> None:
             ok = ratio <= factor
             if not ok:
                 short.append(f"{name} {fn} {ratio:.2f}x of {ref}")
-            print(f"  {fn:<18} {a.mul:>5} mul {a.add:>5} add   vs {b.mul:>5} / {b.add:>5}   {ratio:.3f}x {'met' if ok else 'SHORT'}")
-    print("\nreferences (PUMA 560, inverse dynamics): SymPyBotics 402 mul / 303 add; recursive NE 93n - 108 = 450 mul; Craig 126n - 99 = 657 mul")
+            print(
+                f"  {fn:<18} {a.mul:>5} mul {a.add:>5} add   vs {b.mul:>5} / {b.add:>5}   {ratio:.3f}x "
+                f"{'met' if ok else 'SHORT'}"
+            )
+    print(
+        "\nreferences (PUMA 560, inverse dynamics): SymPyBotics 402 mul / 303 add; recursive NE 93n - 108 = 450 mul; "
+        "Craig 126n - 99 = 657 mul"
+    )
     print("all targets met" if not short else "short of target: " + "; ".join(short))
 
 

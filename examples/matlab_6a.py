@@ -30,7 +30,9 @@ def run(model, g: float):
         J = mod.jacobian(theta, params=params)
         theta_dot = np.linalg.solve(J, xdot)
         h = 1e-6  # Jdot = dJ/dt along theta_dot
-        Jdot = (mod.jacobian(theta + h * theta_dot, params=params) - mod.jacobian(theta - h * theta_dot, params=params)) / (2 * h)
+        Jdot = (
+            mod.jacobian(theta + h * theta_dot, params=params) - mod.jacobian(theta - h * theta_dot, params=params)
+        ) / (2 * h)
         theta_ddot = -np.linalg.solve(J, Jdot @ theta_dot)
         tau = mod.inverse_dynamics(theta, theta_dot, theta_ddot, params=params)
         T = mod.forward_kinematics(theta, params=params)
@@ -42,18 +44,58 @@ def run(model, g: float):
 
 def main() -> None:
     DOCS.mkdir(exist_ok=True)
-    model = model_of(ROOT / "generated" / "planar_2r_steel" / "planar_2r_steel_dynamics.py")  # the committed module: every function
+    model = model_of(
+        ROOT / "generated" / "planar_2r_steel" / "planar_2r_steel_dynamics.py"
+    )  # the committed module: every function
     for case, g in (("nogravity", 0.0), ("gravity", 9.81)):
         data = run(model, g)
         t = data[:, 0]
         label = "without gravity" if g == 0 else "with gravity -Y"
-        plot_series(DOCS / f"matlab6a_{case}_1.png", t, np.degrees(data[:, 1:3]), title=f"6A {label}: joint angles", ylabel="joint angle (deg)", labels=["theta1", "theta2"])
-        plot_series(DOCS / f"matlab6a_{case}_2.png", t, data[:, 3:5], title=f"6A {label}: joint rates", ylabel="joint rate (rad/s)", labels=["theta1_dot", "theta2_dot"])
-        plot_series(DOCS / f"matlab6a_{case}_3.png", t, data[:, 5:7], title=f"6A {label}: joint accelerations", ylabel="joint acceleration (rad/s^2)", labels=["theta1_ddot", "theta2_ddot"])
-        plot_series(DOCS / f"matlab6a_{case}_4.png", t, data[:, 7:10], title=f"6A {label}: Cartesian pose of the tool", ylabel="x, y (m); phi (rad)", labels=["x (m)", "y (m)", "phi (rad)"])
-        plot_series(DOCS / f"matlab6a_{case}_5.png", t, data[:, 10:12], title=f"6A {label}: joint torques", ylabel="torque (N m)", labels=["tau1", "tau2"])
-        print(f"6A {label}: tau(0) = {np.round(data[0, 10:12], 4).tolist()} N m, tau(1 s) = {np.round(data[-1, 10:12], 4).tolist()} N m; "
-              f"tip moves from ({data[0, 7]:.4f}, {data[0, 8]:.4f}) to ({data[-1, 7]:.4f}, {data[-1, 8]:.4f}) m")
+        plot_series(
+            DOCS / f"matlab6a_{case}_1.png",
+            t,
+            np.degrees(data[:, 1:3]),
+            title=f"6A {label}: joint angles",
+            ylabel="joint angle (deg)",
+            labels=["theta1", "theta2"],
+        )
+        plot_series(
+            DOCS / f"matlab6a_{case}_2.png",
+            t,
+            data[:, 3:5],
+            title=f"6A {label}: joint rates",
+            ylabel="joint rate (rad/s)",
+            labels=["theta1_dot", "theta2_dot"],
+        )
+        plot_series(
+            DOCS / f"matlab6a_{case}_3.png",
+            t,
+            data[:, 5:7],
+            title=f"6A {label}: joint accelerations",
+            ylabel="joint acceleration (rad/s^2)",
+            labels=["theta1_ddot", "theta2_ddot"],
+        )
+        plot_series(
+            DOCS / f"matlab6a_{case}_4.png",
+            t,
+            data[:, 7:10],
+            title=f"6A {label}: Cartesian pose of the tool",
+            ylabel="x, y (m); phi (rad)",
+            labels=["x (m)", "y (m)", "phi (rad)"],
+        )
+        plot_series(
+            DOCS / f"matlab6a_{case}_5.png",
+            t,
+            data[:, 10:12],
+            title=f"6A {label}: joint torques",
+            ylabel="torque (N m)",
+            labels=["tau1", "tau2"],
+        )
+        print(
+            f"6A {label}: tau(0) = {np.round(data[0, 10:12], 4).tolist()} N m, tau(1 s) = "
+            f"{np.round(data[-1, 10:12], 4).tolist()} N m; "
+            f"tip moves from ({data[0, 7]:.4f}, {data[0, 8]:.4f}) to ({data[-1, 7]:.4f}, {data[-1, 8]:.4f}) m"
+        )
 
 
 if __name__ == "__main__":

@@ -25,7 +25,9 @@ THETA_DDOT = np.array([0.5, 1.0, 1.5])
 
 def main() -> None:
     robot = symdyn.load_robot(ROOT / "robots" / "matlab_3r.yaml")
-    mod = model_of(ROOT / "generated" / "matlab_3r" / "matlab_3r_dynamics.py").module  # the committed module: every function
+    mod = model_of(
+        ROOT / "generated" / "matlab_3r" / "matlab_3r_dynamics.py"
+    ).module  # the committed module: every function
     chain = numeric_chain(robot, parameter_values(robot))
     tau = mod.inverse_dynamics(THETA, THETA_DOT, THETA_DDOT)
     gravity = mod.gravity_terms(THETA)

@@ -61,8 +61,11 @@ def main() -> None:
         plot(r, DOCS / f"exercise6_{tag}.png", title)
         drift = np.max(np.abs(r.energy - r.energy[0])) / abs(r.energy[0])
         motion = np.ptp(np.degrees(r.q), axis=0)
-        print(f"{title}: energy {r.energy[0]:.4f} J -> {r.energy[-1]:.4f} J (largest relative change {drift:.2e}); "
-              f"joint ranges {np.round(motion, 2).tolist()} deg; final angles {np.round(np.degrees(r.q[-1]), 2).tolist()} deg")
+        print(
+            f"{title}: energy {r.energy[0]:.4f} J -> {r.energy[-1]:.4f} J (largest relative change {drift:.2e}); "
+            f"joint ranges {np.round(motion, 2).tolist()} deg; final angles "
+            f"{np.round(np.degrees(r.q[-1]), 2).tolist()} deg"
+        )
 
 
 if __name__ == "__main__":

@@ -11,15 +11,14 @@ Public API:
     Robot, Link, Tool, Task, Parameter     the frozen robot model
 """
 
+from ._version import __version__  # noqa: E402
 from .derive import derive
 from .errors import SymdynError, SymdynWarning
 from .latex import latex
-from .pipeline import check, generate, load_robot
-from .simulation import SimulationResult, Stepper, simulate
 from .model import DH, Friction, Link, Parameter, Robot, Task, Tool
+from .pipeline import check, generate, load_robot
 from .result import Dynamics
-
-from ._version import __version__  # noqa: E402
+from .simulation import SimulationResult, Stepper, simulate
 
 __all__ = [
     "load_robot",

@@ -29,7 +29,7 @@ import sympy as sp
 
 from . import symbols as S
 from .model import Robot
-from .result import Dynamics, WorkingTerms, RawTerms
+from .result import Dynamics, RawTerms, WorkingTerms
 
 __all__ = ["coupled", "Coupling"]
 
@@ -69,9 +69,15 @@ class Coupling:
         definitions = tuple((sym, d.xreplace(subs)) for sym, d in pool.definitions)
         new_pool = Temporaries.restored(definitions, prefix="_o")
         G = self.matrix()
-        out = tuple(dataclasses.replace(t, placement=sp.ImmutableMatrix(sp.Matrix(t.placement).xreplace(subs)),
-                                        jacobian=sp.ImmutableMatrix(sp.Matrix(t.jacobian).xreplace(subs) * G),
-                                        drift=sp.ImmutableMatrix(sp.Matrix(t.drift).xreplace(subs))) for t in terms)
+        out = tuple(
+            dataclasses.replace(
+                t,
+                placement=sp.ImmutableMatrix(sp.Matrix(t.placement).xreplace(subs)),
+                jacobian=sp.ImmutableMatrix(sp.Matrix(t.jacobian).xreplace(subs) * G),
+                drift=sp.ImmutableMatrix(sp.Matrix(t.drift).xreplace(subs)),
+            )
+            for t in terms
+        )
         return out, definitions, new_pool
 
     def links_of(self, c: int) -> tuple[int, ...]:
@@ -133,15 +139,22 @@ def coupled(body: Dynamics, robot: Robot) -> Dynamics:
 
     B, C = _coefficients(coupling, put(raw.B), put(raw.C))
     terms = {
-        "rigid_tau": coupling.forces(put(raw.rigid_tau)), "vg": coupling.forces(put(raw.vg)), "M": coupling.congruent(put(raw.M)),
-        "V": coupling.forces(put(raw.V)), "G": coupling.forces(put(raw.G)), "F": coupling.forces(put(raw.F)), "B": B, "C": C,
-        "wrench": coupling.forces(put(raw.wrench)), "Cm": coupling.congruent(put(raw.Cm)),
+        "rigid_tau": coupling.forces(put(raw.rigid_tau)),
+        "vg": coupling.forces(put(raw.vg)),
+        "M": coupling.congruent(put(raw.M)),
+        "V": coupling.forces(put(raw.V)),
+        "G": coupling.forces(put(raw.G)),
+        "F": coupling.forces(put(raw.F)),
+        "B": B,
+        "C": C,
+        "wrench": coupling.forces(put(raw.wrench)),
+        "Cm": coupling.congruent(put(raw.Cm)),
     }
     k, u = (sp.sympify(e).xreplace(subs) for e in body.working.energies)
     jac = jdot = None
     mode = None
     if robot.task is not None:  # the task Jacobian of the links' chain, in the coordinates: J_b G
-        J = (task_jacobian(body.chain, robot.task.frame, robot.task.components).xreplace(subs) * coupling.matrix())
+        J = task_jacobian(body.chain, robot.task.frame, robot.task.components).xreplace(subs) * coupling.matrix()
         Jdot = sp.zeros(*J.shape)
         for i in range(robot.dof):
             Jdot += J.diff(q[i]) * qd[i]
@@ -160,5 +173,15 @@ def coupled(body: Dynamics, robot: Robot) -> Dynamics:
         coupling=coupling,
         links=body,
     )
-    return Dynamics(robot=robot, method=body.method, chain=body.chain, q=q, qd=qd, qdd=qdd, temporaries=definitions,
-                    cartesian=mode, working=internal, stage_seconds=body.stage_seconds)
+    return Dynamics(
+        robot=robot,
+        method=body.method,
+        chain=body.chain,
+        q=q,
+        qd=qd,
+        qdd=qdd,
+        temporaries=definitions,
+        cartesian=mode,
+        working=internal,
+        stage_seconds=body.stage_seconds,
+    )

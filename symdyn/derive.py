@@ -9,23 +9,22 @@ import sympy as sp
 from . import progress
 from . import symbols as S
 from .decompose.cartesian import cartesian_closed
-from .symbols import TIP_FORCE, TIP_MOMENT
-from .dynamics.probe import JointSpace, probe
 from .decompose.joint_space import christoffel_matrix, friction_terms
 from .dynamics.lagrange import lagrange
+from .dynamics.probe import JointSpace, probe
 from .dynamics.temporaries import Temporaries
 from .errors import SymdynError
 from .kinematics.frames import chain_of
-from .kinematics.structure import resolve_tolerance
 from .kinematics.jacobian import task_jacobian, tool_jacobian
+from .kinematics.structure import resolve_tolerance
 from .kinematics.transforms import position, rotation
 from .model import Robot
-from .result import CartesianForm, Dynamics, RawTerms, WorkingTerms
+from .result import METHODS, CartesianForm, Dynamics, RawTerms, WorkingTerms
 from .simplify import rational_canonical, size, textbook_rational, tidy
+from .symbols import TIP_FORCE, TIP_MOMENT
 
 __all__ = ["derive", "METHODS", "FRAMES", "CLOSED_FORM_MAX_DOF", "CLOSED_FORM_MAX_OPS"]
 
-METHODS = ("newton_euler", "lagrange")
 FRAMES = ("auto", "description", "modified_dh")
 #: derive(cartesian=...): the forms of Dynamics.cartesian, or "auto"
 CARTESIAN_CHOICES = ("auto", "closed", "composed")
@@ -63,16 +62,22 @@ def _check_task(robot: Robot, J: sp.Matrix) -> None:
     from .evaluate import evaluate_matrix
 
     rng = np.random.default_rng(0)
-    values = {p.symbol: (float(p.value) if p.value is not None else float(rng.uniform(0.5, 2.0))) for p in robot.parameters}
+    values = {
+        p.symbol: (float(p.value) if p.value is not None else float(rng.uniform(0.5, 2.0))) for p in robot.parameters
+    }
     qs = rng.uniform(-np.pi, np.pi, (5, robot.dof))
     for i, s in enumerate(S.joint_symbols(robot.dof)[0]):
         values[s] = qs[:, i]
     Js = evaluate_matrix(J, values)
     sv = np.linalg.svd(Js, compute_uv=False)
     if np.all(sv[:, -1] <= 1e-10 * np.maximum(1.0, sv[:, 0])):
-        raise SymdynError(robot.source, "task.components",
-                          f"the task Jacobian ({', '.join(robot.task.components)} in the {robot.task.frame} frame) is singular at every "
-                          "configuration: these components are not independent for this arm")
+        raise SymdynError(
+            robot.source,
+            "task.components",
+            f"the task Jacobian ({', '.join(robot.task.components)} in the {robot.task.frame} frame) is singular at "
+            "every "
+            "configuration: these components are not independent for this arm",
+        )
 
 
 def _stage(times: dict, name: str, part: str | None = None):
@@ -120,8 +125,15 @@ def _frames(robot: Robot, chain, frames: str, tolerance: float, times: dict):
     return best[1], best[2], best[3]
 
 
-def derive(robot: Robot, *, method: str = "newton_euler", cartesian: "CartesianForm | str | bool" = "auto", fold_constants: bool = True,
-           tolerance: float | None = None, frames: str = "auto") -> Dynamics:
+def derive(
+    robot: Robot,
+    *,
+    method: str = "newton_euler",
+    cartesian: "CartesianForm | str | bool" = "auto",
+    fold_constants: bool = True,
+    tolerance: float | None = None,
+    frames: str = "auto",
+) -> Dynamics:
     """Derive the closed-form dynamics of ``robot``.
 
     Args:
@@ -149,30 +161,62 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: "CartesianF
     Returns:
         A frozen :class:`~symdyn.result.Dynamics`.
     """
+    cartesian = _checked_options(robot, method, cartesian, frames)
+    tolerance = resolve_tolerance(tolerance, robot.tolerance)
+    if robot.is_floating:  # a free-flyer root (symdyn.dynamics.floating)
+        if method != "newton_euler":
+            raise SymdynError(
+                robot.source, "method", "a floating base is derived by newton_euler (the floating-base recursion)"
+            )
+        return _derive_floating(robot, fold_constants, float(tolerance))
+    if robot.is_coupled:  # mimic joints: the links' dynamics, then the coupling (symdyn.coupling)
+        return _derive_coupled(robot, method, fold_constants, tolerance, frames)
+    return _derive_chain(robot, method, cartesian, fold_constants, tolerance, frames)
+
+
+def _checked_options(robot: Robot, method: str, cartesian: "CartesianForm | str | bool", frames: str) -> str:
+    """``method``, ``cartesian`` and ``frames`` checked against their choices; the Cartesian form,
+    with the former flag (True, False) as "auto" or "composed"."""
     if method not in METHODS:
         raise SymdynError(robot.source, "method", f"unknown method {method!r} (allowed: {', '.join(METHODS)})")
     if isinstance(cartesian, bool):  # the former flag
         cartesian = "auto" if cartesian else "composed"
     if cartesian not in CARTESIAN_CHOICES:
-        raise SymdynError(robot.source, "cartesian", f"unknown Cartesian form {cartesian!r} (allowed: {', '.join(CARTESIAN_CHOICES)})")
+        raise SymdynError(
+            robot.source, "cartesian", f"unknown Cartesian form {cartesian!r} (allowed: {', '.join(CARTESIAN_CHOICES)})"
+        )
     if frames not in FRAMES:
         raise SymdynError(robot.source, "frames", f"unknown frames {frames!r} (allowed: {', '.join(FRAMES)})")
-    tolerance = resolve_tolerance(tolerance, robot.tolerance)
-    if robot.is_floating:  # a free-flyer root (symdyn.dynamics.floating)
-        if method != "newton_euler":
-            raise SymdynError(robot.source, "method", "a floating base is derived by newton_euler (the floating-base recursion)")
-        return _derive_floating(robot, fold_constants, float(tolerance))
-    if robot.is_coupled:  # mimic joints: the links' dynamics, then the coupling (symdyn.coupling)
-        from .coupling import coupled
+    return cartesian
 
-        return coupled(derive(robot.body_robot(), method=method, cartesian="composed", fold_constants=fold_constants,
-                              tolerance=tolerance, frames=frames), robot)
+
+def _derive_coupled(robot: Robot, method: str, fold_constants: bool, tolerance, frames: str) -> Dynamics:
+    """A robot with mimic joints (:mod:`symdyn.coupling`): the dynamics of its links, each joint a
+    coordinate (Cartesian terms composed), then the coupling of the followers to their leaders."""
+    from .coupling import coupled
+
+    return coupled(
+        derive(
+            robot.body_robot(),
+            method=method,
+            cartesian="composed",
+            fold_constants=fold_constants,
+            tolerance=tolerance,
+            frames=frames,
+        ),
+        robot,
+    )
+
+
+def _derive_chain(robot: Robot, method: str, cartesian: str, fold_constants: bool, tolerance, frames: str) -> Dynamics:
+    """A fixed-base chain (serial or a tree), the stages in the pipeline's order: the joint frames,
+    the recursion (6.45-6.53) or the Lagrangian (6.69-6.77), the link transforms and the energies
+    (6.71, 6.73), then the Cartesian terms (6.94-6.107); small arms with symbolic links also get
+    Craig's recursion as a variant."""
     times: dict[str, float] = {}
     n = robot.dof
     q, qd, qdd = S.joint_symbols(n)
     tidy_fn = tidy if n <= TIDY_MAX_DOF else (lambda e: e)
-    # the stages, in the pipeline's order: joint frames, the recursion (or the Lagrangian), the
-    # link transforms and energies, then the Cartesian terms
     values = robot.constants() if fold_constants else {}
     chain = _joint_frames(robot, values, tolerance, times)
     pool = Temporaries()
@@ -185,14 +229,50 @@ def derive(robot: Robot, *, method: str = "newton_euler", cartesian: "CartesianF
         expand = pool.full
     else:
         js, k, u, pool, expand = _lagrange_terms(robot, chain, values, tidy_fn, float(tolerance), qd, times)
-    raw = {"rigid_tau": js.rigid_tau, "vg": js.vg, "M": js.M, "V": js.V, "G": js.G, "F": friction_terms(chain), "B": js.B, "C": js.C,
-           "wrench": js.wrench, "Cm": js.Cm}
+    raw = _raw_terms(js, chain)
     jac, jdot, mode, cart_terms = _cartesian_terms(robot, chain, raw, expand, tidy_fn, cartesian, q, qd, times)
-    internal = WorkingTerms(raw=RawTerms.of(**raw), energies=(k, u), jacobian=jac, jdot_qd=jdot, transforms=transforms,
-                            cartesian_terms=cart_terms, folded=fold_constants, expand=expand, tidy=tidy_fn)
-    dyn = Dynamics(robot=robot, method=method, chain=chain, q=q, qd=qd, qdd=qdd, temporaries=tuple(pool.definitions),
-                   cartesian=mode, working=internal, stage_seconds=times)
+    internal = WorkingTerms(
+        raw=RawTerms.of(**raw),
+        energies=(k, u),
+        jacobian=jac,
+        jdot_qd=jdot,
+        transforms=transforms,
+        cartesian_terms=cart_terms,
+        folded=fold_constants,
+        expand=expand,
+        tidy=tidy_fn,
+    )
+    dyn = Dynamics(
+        robot=robot,
+        method=method,
+        chain=chain,
+        q=q,
+        qd=qd,
+        qdd=qdd,
+        temporaries=tuple(pool.definitions),
+        cartesian=mode,
+        working=internal,
+        stage_seconds=times,
+    )
     return _with_craig_variant(dyn, raw, u, times) if method == "newton_euler" else dyn
+
+
+def _raw_terms(js: JointSpace, chain) -> dict:
+    """The joint-space terms by name, as :class:`~symdyn.result.RawTerms` takes them: τ, M, V and G
+    (6.59-6.62), the friction F (6.110-6.112), B and C (6.63-6.65), the tip wrench's torque Jᵀ F
+    (6.92) and the Christoffel matrix."""
+    return {
+        "rigid_tau": js.rigid_tau,
+        "vg": js.vg,
+        "M": js.M,
+        "V": js.V,
+        "G": js.G,
+        "F": friction_terms(chain),
+        "B": js.B,
+        "C": js.C,
+        "wrench": js.wrench,
+        "Cm": js.Cm,
+    }
 
 
 def _joint_frames(robot: Robot, values, tolerance, times: dict):
@@ -227,11 +307,26 @@ def _lagrange_terms(robot: Robot, chain, values, tidy_fn, tolerance: float, qd, 
         B, C = terms.B, terms.C  # from the Christoffel symbols of M (6.63-6.65)
         J6 = tool_jacobian(chain, "tool", tidy_fn)
         wrench = J6.T * sp.Matrix([*TIP_FORCE, *TIP_MOMENT])  # τ = Jᵀ F (6.92 / 5.105)
-    js = JointSpace(rigid_tau=terms.tau, vg=terms.V + terms.G, M=terms.M, V=terms.V, G=terms.G, B=B, C=C, wrench=wrench,
-                    Cm=christoffel_matrix(B, C, qd))
+    js = JointSpace(
+        rigid_tau=terms.tau,
+        vg=terms.V + terms.G,
+        M=terms.M,
+        V=terms.V,
+        G=terms.G,
+        B=B,
+        C=C,
+        wrench=wrench,
+        Cm=christoffel_matrix(B, C, qd),
+    )
     if terms.temporaries:  # over the pool's temporaries, like Newton-Euler's
         return js, terms.kinetic_energy, terms.potential_energy, pool, pool.full
-    return js, terms.kinetic_energy, terms.potential_energy, Temporaries(), lambda e: e  # small arms' terms are explicit
+    return (
+        js,
+        terms.kinetic_energy,
+        terms.potential_energy,
+        Temporaries(),
+        lambda e: e,
+    )  # small arms' terms are explicit
 
 
 def _cartesian_terms(robot: Robot, chain, raw, expand, tidy_fn, cartesian: str, q, qd, times: dict):
@@ -253,13 +348,20 @@ def _cartesian_terms(robot: Robot, chain, raw, expand, tidy_fn, cartesian: str, 
             full = [sp.Matrix(raw[k]).applyfunc(lambda e: tidy_fn(expand(e))) for k in ("M", "V", "G")]
             if sum(size(e) for m in (*full, J) for e in m) <= CLOSED_FORM_MAX_OPS:
                 try:
-                    cart_terms = cartesian_closed(*full, J, jdot_qd, qd, _guarded(rational_canonical), textbook_rational)
+                    cart_terms = cartesian_closed(
+                        *full, J, jdot_qd, qd, _guarded(rational_canonical), textbook_rational
+                    )
                     mode = "closed"
                 except _TooLarge:
                     cart_terms = None
         if cartesian == "closed" and mode != "closed":
-            raise SymdynError(robot.source, "task", f"no closed Cartesian forms for this robot ({n} dof; they are made up to "
-                              f"{CLOSED_FORM_MAX_DOF} dof and {CLOSED_FORM_MAX_OPS} operations of M, V, G and J): use cartesian='auto' or 'composed'")
+            raise SymdynError(
+                robot.source,
+                "task",
+                f"no closed Cartesian forms for this robot ({n} dof; they are made up to "
+                f"{CLOSED_FORM_MAX_DOF} dof and {CLOSED_FORM_MAX_OPS} operations of M, V, G and J): use "
+                "cartesian='auto' or 'composed'",
+            )
         return sp.ImmutableMatrix(J), sp.ImmutableMatrix(jdot_qd), mode, cart_terms
 
 
@@ -268,17 +370,33 @@ def _with_craig_variant(dyn: Dynamics, raw: dict, u, times: dict) -> Dynamics:
     on small arms with symbolic links: with symbolic masses and lengths (m l, m l^2) it can be the
     cheaper program (with numbers the base parameters never lose)."""
     chain, qd = dyn.chain, dyn.qd
-    symbolic_links = any((sp.sympify(f.mass).free_symbols or sp.Matrix(f.com).free_symbols or sp.Matrix(f.inertia).free_symbols)
-                         for f in chain.frames)
+    symbolic_links = any(
+        (sp.sympify(f.mass).free_symbols or sp.Matrix(f.com).free_symbols or sp.Matrix(f.inertia).free_symbols)
+        for f in chain.frames
+    )
     if dyn.dof > VARIANT_MAX_DOF or not symbolic_links:
         return dyn
     with _stage(times, "newton_euler", "Craig's recursion about the centres of mass"):
         alt_pool = Temporaries(prefix="_c")  # its own names: the two pools never mix
         alt = probe(chain, alt_pool, recursion="craig")
-    alt_raw = dict(raw, rigid_tau=alt.rigid_tau, vg=alt.vg, M=alt.M, V=alt.V, G=alt.G, B=alt.B, C=alt.C, wrench=alt.wrench, Cm=alt.Cm)
+    alt_raw = dict(
+        raw,
+        rigid_tau=alt.rigid_tau,
+        vg=alt.vg,
+        M=alt.M,
+        V=alt.V,
+        G=alt.G,
+        B=alt.B,
+        C=alt.C,
+        wrench=alt.wrench,
+        Cm=alt.Cm,
+    )
     alt_k = (sp.Matrix(qd).T * alt.M * sp.Matrix(qd))[0] / 2
-    variant = dataclasses.replace(dyn, temporaries=tuple(alt_pool.definitions), working=dataclasses.replace(
-        dyn.working, raw=RawTerms.of(**alt_raw), expand=alt_pool.full, energies=(alt_k, u)))
+    variant = dataclasses.replace(
+        dyn,
+        temporaries=tuple(alt_pool.definitions),
+        working=dataclasses.replace(dyn.working, raw=RawTerms.of(**alt_raw), expand=alt_pool.full, energies=(alt_k, u)),
+    )
     return dataclasses.replace(dyn, working=dataclasses.replace(dyn.working, variants=(variant,)))
 
 
@@ -310,10 +428,39 @@ def _derive_floating(robot: Robot, fold_constants: bool, tolerance: float) -> Dy
         gw = sp.Matrix(chain.gravity)  # (6.73): u = −μ gᵀ p − (Rᵀ g) · ms, the whole robot's first moment in {0}
         u = -ft.mass * (gw.T * sp.Matrix(q[0:3]))[0] - (sp.Matrix(BASE_GRAVITY).T * ft.first_moment)[0]
     F = friction_terms(chain)
-    raw = {"rigid_tau": js.rigid_tau, "vg": js.vg, "M": js.M, "V": js.V, "G": js.G, "F": F, "B": js.B, "C": js.C, "wrench": js.wrench,
-           "Cm": js.Cm}
-    internal = WorkingTerms(raw=RawTerms.of(**raw), energies=(k, u), jacobian=None, jdot_qd=None, transforms=transforms,
-                         cartesian_terms=None, folded=fold_constants, expand=pool.full, tidy=lambda e: e,
-                         floating=FloatingTerms(ft.mass, sp.ImmutableMatrix(ft.first_moment)))
-    return Dynamics(robot=robot, method="newton_euler", chain=chain, q=q, qd=qd, qdd=qdd, temporaries=tuple(pool.definitions),
-                    cartesian=None, working=internal, stage_seconds=times)
+    raw = {
+        "rigid_tau": js.rigid_tau,
+        "vg": js.vg,
+        "M": js.M,
+        "V": js.V,
+        "G": js.G,
+        "F": F,
+        "B": js.B,
+        "C": js.C,
+        "wrench": js.wrench,
+        "Cm": js.Cm,
+    }
+    internal = WorkingTerms(
+        raw=RawTerms.of(**raw),
+        energies=(k, u),
+        jacobian=None,
+        jdot_qd=None,
+        transforms=transforms,
+        cartesian_terms=None,
+        folded=fold_constants,
+        expand=pool.full,
+        tidy=lambda e: e,
+        floating=FloatingTerms(ft.mass, sp.ImmutableMatrix(ft.first_moment)),
+    )
+    return Dynamics(
+        robot=robot,
+        method="newton_euler",
+        chain=chain,
+        q=q,
+        qd=qd,
+        qdd=qdd,
+        temporaries=tuple(pool.definitions),
+        cartesian=None,
+        working=internal,
+        stage_seconds=times,
+    )

@@ -52,8 +52,16 @@ class SymdynWarning:
 
     __slots__ = ("file", "path", "message", "line", "kind", "value")
 
-    def __init__(self, file: str | None, path: str | None, message: str, *, line: int | None = None, kind: str = "",
-                 value: float | None = None):
+    def __init__(
+        self,
+        file: str | None,
+        path: str | None,
+        message: str,
+        *,
+        line: int | None = None,
+        kind: str = "",
+        value: float | None = None,
+    ):
         self.file = file
         self.path = path or ""
         self.message = message

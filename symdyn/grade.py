@@ -40,8 +40,20 @@ import sympy as sp
 from .description.expressions import FUNCTIONS, ExpressionError, ExpressionRules, parse_expression
 from .errors import SymdynError
 
-__all__ = ["Units", "parse_units", "format_units", "EquationFile", "Entry", "read_equations", "Finding", "grade", "plain_equations",
-           "grading", "Grading", "KINDS"]
+__all__ = [
+    "Units",
+    "parse_units",
+    "format_units",
+    "EquationFile",
+    "Entry",
+    "read_equations",
+    "Finding",
+    "grade",
+    "plain_equations",
+    "grading",
+    "Grading",
+    "KINDS",
+]
 
 #: (kg, m, s) exponents
 Units = tuple[Fraction, Fraction, Fraction]
@@ -49,8 +61,13 @@ ONE: Units = (Fraction(0), Fraction(0), Fraction(0))
 _BASE = {"kg": (1, 0, 0), "m": (0, 1, 0), "s": (0, 0, 1), "rad": (0, 0, 0), "N": (1, 1, -2), "1": (0, 0, 0)}
 TORQUE: Units = (Fraction(1), Fraction(2), Fraction(-2))
 FORCE: Units = (Fraction(1), Fraction(1), Fraction(-2))
-RULES = ExpressionRules(functions={**FUNCTIONS, "sign": sp.sign}, caret_power=True, max_length=20000, max_tokens=5000,
-                        declare_hint="declare it on a 'units' line (a parameter) or a 'joint' line (a joint variable), or use --robot")
+RULES = ExpressionRules(
+    functions={**FUNCTIONS, "sign": sp.sign},
+    caret_power=True,
+    max_length=20000,
+    max_tokens=5000,
+    declare_hint="declare it on a 'units' line (a parameter) or a 'joint' line (a joint variable), or use --robot",
+)
 
 
 #: an equation whose expansion (products of sums, trigonometric functions of sums) could have more
@@ -117,6 +134,7 @@ def parse_units(text: str) -> Units:
 
 def format_units(u: Units) -> str:
     """(1, 2, −2) → 'kg*m^2/s^2'; dimensionless → '1'."""
+
     def part(name, k):
         return name if k == 1 else f"{name}^{k}" if k.denominator == 1 else f"{name}^({k})"
 
@@ -167,8 +185,11 @@ def entries_of(what: tuple[str, ...], n: int) -> list[Entry]:
     out = []
     for kind in KINDS:
         if kind in what:
-            out += [Entry("M", i, j) for i in range(1, n + 1) for j in range(i, n + 1)] if kind == "M" else \
-                [Entry(kind, i) for i in range(1, n + 1)]
+            out += (
+                [Entry("M", i, j) for i in range(1, n + 1) for j in range(i, n + 1)]
+                if kind == "M"
+                else [Entry(kind, i) for i in range(1, n + 1)]
+            )
     return out
 
 
@@ -196,8 +217,14 @@ def _error(path: str, line: int, message: str) -> SymdynError:
     return SymdynError(path, f"line {line}", message)
 
 
-def read_equations(text: str, path: str = "<equations>", *, declared: Mapping[str, tuple[sp.Symbol, Units | None]] | None = None,
-                   joints: Mapping[str, str] | None = None, rename: Mapping[str, str] | None = None) -> EquationFile:
+def read_equations(
+    text: str,
+    path: str = "<equations>",
+    *,
+    declared: Mapping[str, tuple[sp.Symbol, Units | None]] | None = None,
+    joints: Mapping[str, str] | None = None,
+    rename: Mapping[str, str] | None = None,
+) -> EquationFile:
     """Parse an equation file. ``declared``/``joints`` pre-declare names (from a robot);
     ``rename`` maps names of the file to declared ones (a joint's _dot/_ddot follow it)."""
     eq = _predeclared(path, declared, joints)
@@ -241,8 +268,12 @@ def _read_statements(eq: EquationFile, text: str, joints) -> list[tuple[int, str
             m = re.match(r"(tau|M|V|G)([0-9_]+)\s*=(.*)$", line)
             pending.append((number, m.group(1), m.group(2), m.group(3)))
         else:
-            raise _error(eq.path, number, f"malformed line {line[:40]!r} (expected 'joint', 'units', 'tauN = ...', "
-                                          "'MIJ = ...', 'VN = ...' or 'GN = ...')")
+            raise _error(
+                eq.path,
+                number,
+                f"malformed line {line[:40]!r} (expected 'joint', 'units', 'tauN = ...', "
+                "'MIJ = ...', 'VN = ...' or 'GN = ...')",
+            )
     return pending
 
 
@@ -293,20 +324,28 @@ def _equation_names(eq: EquationFile, joints, rename) -> dict[str, sp.Symbol]:
     return names
 
 
-def _map_file_joints(eq: EquationFile, mapping: dict[str, str], robot_joints: list[str],
-                     file_joints: list[str]) -> None:
+def _map_file_joints(
+    eq: EquationFile, mapping: dict[str, str], robot_joints: list[str], file_joints: list[str]
+) -> None:
     """With a robot, the file's own joint lines name the robot's joints in order (tau1 is joint 1)
     unless --rename maps them (into ``mapping``); their kinds must agree."""
     path = eq.path
     if len(file_joints) != len(robot_joints):
-        raise SymdynError(path, "joint", f"the file declares {len(file_joints)} "
-                                         f"joint{'s' if len(file_joints) != 1 else ''} "
-                                         f"({', '.join(file_joints)}), the robot has {len(robot_joints)}")
+        raise SymdynError(
+            path,
+            "joint",
+            f"the file declares {len(file_joints)} "
+            f"joint{'s' if len(file_joints) != 1 else ''} "
+            f"({', '.join(file_joints)}), the robot has {len(robot_joints)}",
+        )
     for k, fj in enumerate(file_joints):
         target = mapping.setdefault(fj, robot_joints[k])
         if target in eq.joints and eq.joints[target] != eq.joints[fj]:
-            raise SymdynError(path, "joint", f"{fj} is declared {eq.joints[fj]}, but the robot's joint {target} "
-                                             f"is {eq.joints[target]}")
+            raise SymdynError(
+                path,
+                "joint",
+                f"{fj} is declared {eq.joints[fj]}, but the robot's joint {target} is {eq.joints[target]}",
+            )
         del eq.joints[fj]
 
 
@@ -338,8 +377,13 @@ def _parse_equations(eq: EquationFile, pending: list[tuple[int, str, str, str]],
         label = f"{kind}{digits}"
         if entry in eq.equations:
             first = eq.equations[entry][1]
-            raise _error(path, number, f"{label} is given twice (line {first} gives {entry.name})" if label != entry.name or
-                         kind == "M" else f"{label} is given twice")
+            raise _error(
+                path,
+                number,
+                f"{label} is given twice (line {first} gives {entry.name})"
+                if label != entry.name or kind == "M"
+                else f"{label} is given twice",
+            )
         if not body.strip():
             raise _error(path, number, f"{label}: empty expression")
         try:
@@ -348,8 +392,12 @@ def _parse_equations(eq: EquationFile, pending: list[tuple[int, str, str, str]],
             raise _error(path, number, f"{label}: {exc}") from None
         terms = expansion_bound(expr)
         if terms > MAX_EXPANDED_TERMS:
-            raise _error(path, number, f"{label}: too large to grade: expanding it gives up to {terms:.3g} terms "
-                                       f"(at most {MAX_EXPANDED_TERMS}; a joint torque of an arm has a few hundred)")
+            raise _error(
+                path,
+                number,
+                f"{label}: too large to grade: expanding it gives up to {terms:.3g} terms "
+                f"(at most {MAX_EXPANDED_TERMS}; a joint torque of an arm has a few hundred)",
+            )
         eq.equations[entry] = (expr, number, body.strip())
         eq.labels[entry] = label if kind != "tau" else entry.name
 
@@ -366,8 +414,12 @@ def _entry(path: str, number: int, kind: str, digits: str, n: int) -> Entry:
         return Entry(kind, i)
     m = re.fullmatch(r"([0-9]+)_([0-9]+)", digits) or (re.fullmatch(r"([0-9])([0-9])", digits) if n <= 9 else None)
     if not m:
-        raise _error(path, number, f"malformed name M{digits} (write MIJ for the entry in row I, column J, or MI_J"
-                                   f"{' above 9 joints' if n > 9 else ''})")
+        raise _error(
+            path,
+            number,
+            f"malformed name M{digits} (write MIJ for the entry in row I, column J, or MI_J"
+            f"{' above 9 joints' if n > 9 else ''})",
+        )
     i, j = int(m.group(1)), int(m.group(2))
     for k in (i, j):
         if not 1 <= k <= n:
@@ -401,10 +453,18 @@ class Finding:
             return f"{self.equation}: extra term {self.found} (not in the derived equation)"
         if self.kind == "sign":
             return f"{self.equation}: sign error in the {self.term} term: found {self.found}, expected {self.expected}"
-        return f"{self.equation}: wrong coefficient of the {self.term} term: found {self.found}, expected {self.expected}"
+        return (
+            f"{self.equation}: wrong coefficient of the {self.term} term: found {self.found}, expected {self.expected}"
+        )
 
     def as_dict(self) -> dict:
-        return {"equation": self.equation, "term": self.term, "kind": self.kind, "found": self.found, "expected": self.expected}
+        return {
+            "equation": self.equation,
+            "term": self.term,
+            "kind": self.kind,
+            "found": self.found,
+            "expected": self.expected,
+        }
 
 
 class _Dims:
@@ -440,12 +500,16 @@ class _Dims:
             known = [u for u in parts if u is not None]
             if len(set(known)) > 1:
                 shown = " + ".join(format_units(u) for u in dict.fromkeys(known))
-                self.findings.append(Finding(self.equation, str(e), "unlike-sum", shown, "the terms of a sum must have the same units"))
+                self.findings.append(
+                    Finding(self.equation, str(e), "unlike-sum", shown, "the terms of a sum must have the same units")
+                )
             return known[0] if known else None
         if isinstance(e, (sp.sin, sp.cos, sp.tan)):
             u = self.of(e.args[0])
             if u is not None and u != ONE:
-                self.findings.append(Finding(self.equation, str(e.func), "angle", format_units(u), "1 (an angle in rad)"))
+                self.findings.append(
+                    Finding(self.equation, str(e.func), "angle", format_units(u), "1 (an angle in rad)")
+                )
             return ONE
         if isinstance(e, sp.sign):
             self.of(e.args[0])
@@ -484,7 +548,15 @@ def _dimensional(eq: EquationFile) -> tuple[list[Finding], dict[Entry, list[sp.E
             u = term_dims.of(term)
             if u is not None and u != expected:
                 kind = _expected_name(expected)
-                out.append(Finding(name, str(term), "units", format_units(u), f"{format_units(expected)}{f' ({kind})' if kind else ''}"))
+                out.append(
+                    Finding(
+                        name,
+                        str(term),
+                        "units",
+                        format_units(u),
+                        f"{format_units(expected)}{f' ({kind})' if kind else ''}",
+                    )
+                )
             if (u is not None and u != expected) or any(f.kind == "angle" for f in term_dims.findings):
                 bad.append(term)
         seen = set()
@@ -497,8 +569,11 @@ def _dimensional(eq: EquationFile) -> tuple[list[Finding], dict[Entry, list[sp.E
 
 def _absent(eq: EquationFile, what: tuple[str, ...]) -> list[Finding]:
     """A finding for every equation of the kinds ``what`` that the file does not give."""
-    return [Finding(e.name, "", "absent", "", f"an equation {e.name} = ...") for e in entries_of(what, len(eq.joints))
-            if e not in eq.equations]
+    return [
+        Finding(e.name, "", "absent", "", f"an equation {e.name} = ...")
+        for e in entries_of(what, len(eq.joints))
+        if e not in eq.equations
+    ]
 
 
 # -- comparison with a derivation ------------------------------------------------------------------
@@ -523,8 +598,9 @@ def _by_rates(e: sp.Expr, rates: list[sp.Symbol]) -> dict[sp.Expr, sp.Expr]:
     return {k: v for k, v in out.items() if sp.simplify(v) != 0}
 
 
-def _compare(eq: EquationFile, dyn, rates: list[sp.Symbol],
-             inconsistent: Mapping[Entry, list[sp.Expr]] | None = None) -> list[Finding]:
+def _compare(
+    eq: EquationFile, dyn, rates: list[sp.Symbol], inconsistent: Mapping[Entry, list[sp.Expr]] | None = None
+) -> list[Finding]:
     """Missing, extra, wrong and sign-flipped terms, by q̇/q̈/g monomial. The terms with unit
     errors (``inconsistent``) are reported as units already: they and the monomials they fall
     under are left out, every other monomial of the equation is compared."""
@@ -606,18 +682,27 @@ class Grading:
         names = list(self.checked)
         shown = ", ".join(names) if len(names) <= 8 else f"{', '.join(names[:6])}, ... ({len(names)} equations)"
         if self.robot is None:
-            return f"{self.path}: every equation checked and found right: the units of {shown} (--robot also compares every term)"
-        return f"{self.path}: every equation checked and found right: {shown}, term by term against {self.robot}'s derivation"
+            return (
+                f"{self.path}: every equation checked and found right: the units of {shown} (--robot also compares "
+                "every term)"
+            )
+        return (
+            f"{self.path}: every equation checked and found right: {shown}, term by term against {self.robot}'s "
+            "derivation"
+        )
 
 
-def grading(text: str, path: str, *, robot=None, rename: Mapping[str, str] | None = None,
-            what: tuple[str, ...] = ("tau",)) -> Grading:
+def grading(
+    text: str, path: str, *, robot=None, rename: Mapping[str, str] | None = None, what: tuple[str, ...] = ("tau",)
+) -> Grading:
     """Grade the equation file ``text``: dimensional findings, and with ``robot`` the comparison
     with its derivation; each equation of the kinds ``what`` (:data:`KINDS`) that the file
     leaves out is a finding too."""
     unknown = [w for w in what if w not in KINDS]
     if unknown or not what:
-        raise SymdynError(None, "--what", f"unknown kind {unknown[0] if unknown else '(none)'!r} (choose from {', '.join(KINDS)})")
+        raise SymdynError(
+            None, "--what", f"unknown kind {unknown[0] if unknown else '(none)'!r} (choose from {', '.join(KINDS)})"
+        )
     if robot is None:
         eq = read_equations(text, path)
         if not eq.joints:
@@ -631,12 +716,20 @@ def grading(text: str, path: str, *, robot=None, rename: Mapping[str, str] | Non
         eq = read_equations(text, path, declared=declared, joints=joints, rename=rename)
         found, inconsistent = _dimensional(eq)
         rates = list(dyn.qd) + list(dyn.qdd) + [p.symbol for p in robot.parameters if p.name == "g"]
-        findings = [_in_file_names(f, eq.aliases) for f in found + _compare(eq, dyn, rates, inconsistent) + _absent(eq, what)]
-    return Grading(path, findings, tuple(eq.label(e) for e in sorted(eq.equations, key=Entry.key)), None if robot is None else robot.name)
+        findings = [
+            _in_file_names(f, eq.aliases) for f in found + _compare(eq, dyn, rates, inconsistent) + _absent(eq, what)
+        ]
+    return Grading(
+        path,
+        findings,
+        tuple(eq.label(e) for e in sorted(eq.equations, key=Entry.key)),
+        None if robot is None else robot.name,
+    )
 
 
-def grade(text: str, path: str, *, robot=None, rename: Mapping[str, str] | None = None,
-          what: tuple[str, ...] = ("tau",)) -> list[Finding]:
+def grade(
+    text: str, path: str, *, robot=None, rename: Mapping[str, str] | None = None, what: tuple[str, ...] = ("tau",)
+) -> list[Finding]:
     """Every finding for the equation file ``text`` (:func:`grading`)."""
     return grading(text, path, robot=robot, rename=rename, what=what).findings
 
@@ -656,8 +749,10 @@ def _in_file_names(f: Finding, aliases: Mapping[str, str]) -> Finding:
 def plain_equations(dyn, what: tuple[str, ...] = ("tau",)) -> str:
     """The derived equations as an equation file (the plain-text twin of ``symdyn latex``):
     the kinds ``what`` of :data:`KINDS` (M as its upper triangle)."""
-    lines = [f"# {dyn.robot.name}: tau = M(q) qdd + V(q, qd) + G(q) + F(qd), derived by symdyn",
-             f"# joints q1..q{dyn.dof} (rates qd1.., accelerations qdd1..) and parameters come from the description"]
+    lines = [
+        f"# {dyn.robot.name}: tau = M(q) qdd + V(q, qd) + G(q) + F(qd), derived by symdyn",
+        f"# joints q1..q{dyn.dof} (rates qd1.., accelerations qdd1..) and parameters come from the description",
+    ]
     for entry in entries_of(tuple(what), dyn.dof):
         lines.append(f"{entry.name} = {sp.sstr(entry.derived(dyn))}")
     return "\n".join(lines) + "\n"

@@ -3,8 +3,8 @@
 ``Dynamics.regressor`` (computed on first access) is a :class:`Regressor`:
 
 * ``Y`` (n × 12n, plus one column per drive-train parameter of
-  :func:`~symdyn.dynamics.regressor.drive_columns`): column order π = (m, mx, my, mz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz) of link 1,
-  …, of link n, then fv_1, fc_1, …, fv_n, fc_n (:mod:`symdyn.dynamics.regressor`);
+  :func:`~symdyn.dynamics.regressor.drive_columns`): column order π = (m, mx, my, mz, Ixx, Ixy, Ixz,
+  Iyy, Iyz, Izz) of link 1, …, of link n, then fv_1, fc_1, …, fv_n, fc_n (:mod:`symdyn.dynamics.regressor`);
 * base parameters (Gautier's method): Y is evaluated at random states and stacked, W;
   numeric QR with column pivoting gives its rank p; the base columns are the first p
   independent columns in the natural order (the diagonal of the QR factor of W, columns
@@ -28,11 +28,11 @@ from functools import cached_property
 import numpy as np
 import sympy as sp
 
-from .symbols import TIP_FORCE, TIP_MOMENT
 from .dynamics.regressor import drive_columns, link_parameters, parameter_symbols, regressor_columns
 from .dynamics.temporaries import Temporaries
 from .errors import SymdynError
 from .evaluate import evaluate_matrix
+from .symbols import TIP_FORCE, TIP_MOMENT
 
 __all__ = ["Regressor", "regressor", "pivoted_rank", "latex_name"]
 
@@ -41,7 +41,7 @@ def latex_name(symbol: sp.Symbol) -> str:
     """LaTeX of a π symbol: m1 → m_{1}, mx2 → m_{x,2}, Izz3 → I_{zz,3}, fv1 → f_{v,1}."""
     name = symbol.name
     head = name.rstrip("0123456789")
-    index = name[len(head):]
+    index = name[len(head) :]
     if head == "m":
         return f"m_{{{index}}}"
     if head.startswith("m"):
@@ -49,6 +49,7 @@ def latex_name(symbol: sp.Symbol) -> str:
     if head.startswith("I"):
         return f"I_{{{head[1:]},{index}}}"
     return f"f_{{{head[1:]},{index}}}"
+
 
 RANK_TOL = 1e-8
 WRENCH = TIP_FORCE + TIP_MOMENT
@@ -122,7 +123,7 @@ def pivoted_rank(W: np.ndarray, tol: float = RANK_TOL) -> int:
         v[0] -= alpha
         v /= np.linalg.norm(v)
         A[j:, j:] -= 2.0 * np.outer(v, v @ A[j:, j:])
-        norms[j + 1:] = np.sum(A[j + 1:, j + 1:] ** 2, axis=0)
+        norms[j + 1 :] = np.sum(A[j + 1 :, j + 1 :] ** 2, axis=0)
     return min(m, k)
 
 
@@ -205,14 +206,27 @@ def regressor(dyn) -> Regressor:
             exact = False
             coeffs = _numeric_beta(W, base, dep)
             if influential:  # numbers in β would stand for symbols: refuse rather than be wrong
-                raise SymdynError(dyn.robot.source, "identification",
-                                  f"the base parameters depend on the parameters {', '.join(map(str, influential))} in a way too large "
-                                  "to state exactly: give them values (constant or runtime parameters)")
+                raise SymdynError(
+                    dyn.robot.source,
+                    "identification",
+                    f"the base parameters depend on the parameters {', '.join(map(str, influential))} in a way too "
+                    "large "
+                    "to state exactly: give them values (constant or runtime parameters)",
+                )
         for jj, c in enumerate(dep):
             for k in range(len(base)):
                 beta[k, c] = coeffs[k, jj]
-    return Regressor(dof=n, parameters=symbols, values=pi_values, raw=sp.ImmutableMatrix(Y), temporaries=temporaries,
-                     base=tuple(base), beta=sp.ImmutableMatrix(beta), exact=exact, _expand=expand)
+    return Regressor(
+        dof=n,
+        parameters=symbols,
+        values=pi_values,
+        raw=sp.ImmutableMatrix(Y),
+        temporaries=temporaries,
+        base=tuple(base),
+        beta=sp.ImmutableMatrix(beta),
+        exact=exact,
+        _expand=expand,
+    )
 
 
 def _numeric_beta(W: np.ndarray, base: list[int], dep: list[int]) -> sp.Matrix:
@@ -244,8 +258,13 @@ def _rational_states(n: int, count: int, seed: int):
     out = []
     for _ in range(count):
         t = [sp.Rational(rnd.randint(-9, 9), rnd.randint(1, 9)) for _ in range(n)]
-        out.append((t, [sp.Rational(rnd.randint(-20, 20), rnd.randint(1, 7)) for _ in range(n)],
-                    [sp.Rational(rnd.randint(-20, 20), rnd.randint(1, 7)) for _ in range(n)]))
+        out.append(
+            (
+                t,
+                [sp.Rational(rnd.randint(-20, 20), rnd.randint(1, 7)) for _ in range(n)],
+                [sp.Rational(rnd.randint(-20, 20), rnd.randint(1, 7)) for _ in range(n)],
+            )
+        )
     return out
 
 
@@ -370,8 +389,16 @@ def _solve_exact(Wb: sp.Matrix, Wd: sp.Matrix, chosen: list[int], influential):
 
     gens = list(influential)
     try:
-        dWb = DomainMatrix.from_Matrix(Wb) if not gens else DomainMatrix.from_list_sympy(*Wb.shape, Wb.tolist(), gens=gens)
-        dWd = DomainMatrix.from_Matrix(Wd) if not gens else DomainMatrix.from_list_sympy(*Wd.shape, Wd.tolist(), gens=gens)
+        dWb = (
+            DomainMatrix.from_Matrix(Wb)
+            if not gens
+            else DomainMatrix.from_list_sympy(*Wb.shape, Wb.tolist(), gens=gens)
+        )
+        dWd = (
+            DomainMatrix.from_Matrix(Wd)
+            if not gens
+            else DomainMatrix.from_list_sympy(*Wd.shape, Wd.tolist(), gens=gens)
+        )
         dWb, dWd = dWb.unify(dWd)
         field = dWb.domain.get_field()
         dWb, dWd = dWb.convert_to(field), dWd.convert_to(field)
@@ -379,8 +406,13 @@ def _solve_exact(Wb: sp.Matrix, Wd: sp.Matrix, chosen: list[int], influential):
         # every row (not only the chosen ones) must be satisfied exactly
         if not (dWb.matmul(sol) - dWd).is_zero_matrix:
             return None
-    except (ValueError, ZeroDivisionError, NotImplementedError, sp.polys.polyerrors.PolificationFailed,
-            sp.polys.polyerrors.CoercionFailed):
+    except (
+        ValueError,
+        ZeroDivisionError,
+        NotImplementedError,
+        sp.polys.polyerrors.PolificationFailed,
+        sp.polys.polyerrors.CoercionFailed,
+    ):
         return None
     return sol.to_Matrix().applyfunc(lambda e: sp.expand(sp.cancel(e)) if e.free_symbols else e)
 

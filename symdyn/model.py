@@ -16,8 +16,27 @@ import sympy as sp
 from . import symbols as S
 from .errors import SymdynWarning
 
-__all__ = ["Parameter", "DH", "Origin", "Limits", "Friction", "Link", "Mimic", "Frame", "Tool", "Task", "FloatingBase", "Robot", "JOINT_TYPES",
-           "CONVENTIONS", "TASK_COMPONENTS", "JointType", "Convention", "FREE_FLYER_NQ", "FREE_FLYER_NV"]
+__all__ = [
+    "Parameter",
+    "DH",
+    "Origin",
+    "Limits",
+    "Friction",
+    "Link",
+    "Mimic",
+    "Frame",
+    "Tool",
+    "Task",
+    "FloatingBase",
+    "Robot",
+    "JOINT_TYPES",
+    "CONVENTIONS",
+    "TASK_COMPONENTS",
+    "JointType",
+    "Convention",
+    "FREE_FLYER_NQ",
+    "FREE_FLYER_NV",
+]
 
 #: a joint's type
 JointType = Literal["revolute", "prismatic"]
@@ -290,16 +309,21 @@ class Robot:
         """Per link (coordinate index, multiplier, offset): q_link = multiplier·q[coordinate] + offset
         (1 and 0 for a coordinate's own link)."""
         index = {link: c for c, link in enumerate(self.coordinate_links)}
-        return tuple((index[i], sp.S.One, sp.S.Zero) if link.mimic is None else
-                     (index[link.mimic.leader], sp.sympify(link.mimic.multiplier), sp.sympify(link.mimic.offset))
-                     for i, link in enumerate(self.links))
+        return tuple(
+            (index[i], sp.S.One, sp.S.Zero)
+            if link.mimic is None
+            else (index[link.mimic.leader], sp.sympify(link.mimic.multiplier), sp.sympify(link.mimic.offset))
+            for i, link in enumerate(self.links)
+        )
 
     def body_robot(self) -> "Robot":
         """The same robot with every joint a coordinate (no mimic, no task): what a coupled robot's
         dynamics are derived from before the coupling is applied (:mod:`symdyn.coupling`)."""
         import dataclasses
 
-        return dataclasses.replace(self, links=tuple(dataclasses.replace(link, mimic=None) for link in self.links), task=None)
+        return dataclasses.replace(
+            self, links=tuple(dataclasses.replace(link, mimic=None) for link in self.links), task=None
+        )
 
     @property
     def parents(self) -> tuple[int, ...]:
@@ -360,7 +384,7 @@ class Robot:
     @property
     def joint_q(self) -> tuple[sp.Symbol, ...]:
         """The joints' own configuration symbols (after the free-flyer's seven on a floating base)."""
-        return self.q[self.nq - self.dof:]
+        return self.q[self.nq - self.dof :]
 
     # -- parameters ---------------------------------------------------------
     def parameter(self, name: str) -> Parameter:

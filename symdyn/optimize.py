@@ -44,7 +44,9 @@ class Program:
     @property
     def free_symbols(self) -> set[sp.Symbol]:
         """Every symbol its assignments and outputs read (its own locals included)."""
-        return set().union(*(e.free_symbols for _, e in self.assignments), *(e.free_symbols for _, es in self.outputs for e in es))
+        return set().union(
+            *(e.free_symbols for _, e in self.assignments), *(e.free_symbols for _, es in self.outputs for e in es)
+        )
 
 
 def _joint_index(sym: sp.Expr, n: int) -> int | None:
@@ -135,7 +137,9 @@ def _trig_symbols(flat: Sequence[sp.Expr], dof: int) -> list[tuple[sp.Symbol, sp
     return trig
 
 
-def _placed(trig: Sequence[tuple[sp.Symbol, sp.Expr]], assignments: list[tuple[sp.Symbol, sp.Expr]]) -> list[tuple[sp.Symbol, sp.Expr]]:
+def _placed(
+    trig: Sequence[tuple[sp.Symbol, sp.Expr]], assignments: list[tuple[sp.Symbol, sp.Expr]]
+) -> list[tuple[sp.Symbol, sp.Expr]]:
     """The sines and cosines first (those of inputs: the joint angles), or right after the last
     assignment their argument reads (the half angle of a floating base's integrate)."""
     defined_at = {sym: k for k, (sym, _) in enumerate(assignments)}
@@ -171,7 +175,9 @@ def _fold_numbers(expr: sp.Expr, cache: dict) -> sp.Expr:
     return out
 
 
-def _live(assignments: Sequence[tuple[sp.Symbol, sp.Expr]], outputs: Sequence[sp.Expr]) -> list[tuple[sp.Symbol, sp.Expr]]:
+def _live(
+    assignments: Sequence[tuple[sp.Symbol, sp.Expr]], outputs: Sequence[sp.Expr]
+) -> list[tuple[sp.Symbol, sp.Expr]]:
     """The assignments the outputs depend on (dead ones dropped: terms that cancelled in CSE
     can leave a local, a sine of a constant say, that nothing reads)."""
     used = set().union(*(e.free_symbols for e in outputs)) if outputs else set()
@@ -231,7 +237,7 @@ def _reuse_scaled(assignments: list[tuple[sp.Symbol, sp.Expr]], outputs: list[sp
                 for sign in (1, -1):
                     local = scaled.get((sign * c, x))
                     if local is not None and local != own:
-                        out = sign * local * sp.Mul(*(rest[:k] + rest[k + 1:]))
+                        out = sign * local * sp.Mul(*(rest[:k] + rest[k + 1 :]))
                         break
                 else:
                     continue
@@ -264,8 +270,9 @@ def _reuse_scaled(assignments: list[tuple[sp.Symbol, sp.Expr]], outputs: list[sp
     return ordered, outputs
 
 
-def build_program(outputs: Sequence[tuple[str, Sequence[sp.Expr]]], dof: int,
-                  temporaries: Sequence[tuple[sp.Symbol, sp.Expr]] = ()) -> Program:
+def build_program(
+    outputs: Sequence[tuple[str, Sequence[sp.Expr]]], dof: int, temporaries: Sequence[tuple[sp.Symbol, sp.Expr]] = ()
+) -> Program:
     """A straight-line program computing the named output arrays (flat, row-major).
 
     With ``temporaries`` (the Newton–Euler intermediates the outputs are written in), the
@@ -292,7 +299,7 @@ def build_program(outputs: Sequence[tuple[str, Sequence[sp.Expr]]], dof: int,
     # common subexpressions across every intermediate and output
     gen = sp.numbered_symbols("x", cls=S.Local, real=True)
     replacements, reduced = sp.cse(defs + flat, symbols=gen, order="canonical" if not defs else "none")
-    reduced_defs, final = reduced[: len(defs)], reduced[len(defs):]
+    reduced_defs, final = reduced[: len(defs)], reduced[len(defs) :]
     # order: each cse local right before its first use (its own inputs come earlier)
     repl_index = {sym: k for k, (sym, _) in enumerate(replacements)}
     emitted: set[sp.Symbol] = set()
@@ -344,7 +351,10 @@ def keep_outputs(program: Program, names: Sequence[str], read_after: Sequence[sp
     """``program`` with only the output arrays in ``names`` and the assignments they, or the
     expressions ``read_after`` (a second program in the same scope), depend on."""
     outputs = tuple((name, es) for name, es in program.outputs if name in names)
-    return Program(assignments=tuple(_live(program.assignments, [e for _, es in outputs for e in es] + list(read_after))), outputs=outputs)
+    return Program(
+        assignments=tuple(_live(program.assignments, [e for _, es in outputs for e in es] + list(read_after))),
+        outputs=outputs,
+    )
 
 
 def merge_programs(parts: Sequence[tuple[Program, dict[str, str]]], after: Program | None = None) -> Program:
@@ -388,5 +398,8 @@ def merge_programs(parts: Sequence[tuple[Program, dict[str, str]]], after: Progr
             used.add(new.name)
             known[e] = new
             assignments.append((new, e))
-        outputs += [(rename.get(name, name), tuple(e.xreplace(sub) if sub else e for e in entries)) for name, entries in program.outputs]
+        outputs += [
+            (rename.get(name, name), tuple(e.xreplace(sub) if sub else e for e in entries))
+            for name, entries in program.outputs
+        ]
     return Program(assignments=tuple(_live(assignments, [e for _, es in outputs for e in es])), outputs=tuple(outputs))

@@ -1,11 +1,11 @@
 """The whole pipeline in one call: description → derivation → code → files (and the check).
 
-    load_robot(source)         read the description (symdyn.description), then the checks that
-                               need the robot's numbers (a singular M: symdyn.verify.model)
-    generate(robot, out_dir)   derive (symdyn.derive), build every target (codegen.emit.build)
-                               and write DIR/NAME/... atomically
-    check(robot)               Newton–Euler = Lagrange, then every emitted function against the
-                               independent numeric references (symdyn.verify.check)
+load_robot(source)         read the description (symdyn.description), then the checks that
+                           need the robot's numbers (a singular M: symdyn.verify.model)
+generate(robot, out_dir)   derive (symdyn.derive), build every target (codegen.emit.build)
+                           and write DIR/NAME/... atomically
+check(robot)               Newton–Euler = Lagrange, then every emitted function against the
+                           independent numeric references (symdyn.verify.check)
 """
 
 from __future__ import annotations
@@ -45,9 +45,18 @@ def load_robot(source: str | os.PathLike | bytes | Mapping, *, strict: bool = Fa
     return robot
 
 
-def generate(robot: Robot, out_dir: Path | str, *, method: str = "newton_euler", targets: Sequence[str] = DEFAULT_TARGETS,
-             jobs: int | None = 1, tolerance: float | None = None, functions: Sequence[str] | None = None,
-             create: bool = True, bundles: Sequence = ()) -> tuple[Generated, list[Path]]:
+def generate(
+    robot: Robot,
+    out_dir: Path | str,
+    *,
+    method: str = "newton_euler",
+    targets: Sequence[str] = DEFAULT_TARGETS,
+    jobs: int | None = 1,
+    tolerance: float | None = None,
+    functions: Sequence[str] | None = None,
+    create: bool = True,
+    bundles: Sequence = (),
+) -> tuple[Generated, list[Path]]:
     """Derive ``robot`` and write its targets to ``out_dir/NAME/``; returns (what was built, the files written).
 
     The output directory is checked before any work (create: make it when missing; False: it
@@ -63,8 +72,14 @@ def generate(robot: Robot, out_dir: Path | str, *, method: str = "newton_euler",
     def finished(target: str, texts: dict[str, str]) -> None:
         written.extend(write_directory_atomic(directory, texts))
 
-    gen = build(derive(robot, method=method, tolerance=tolerance), targets=targets, jobs=jobs, functions=functions, bundles=bundles,
-                on_target=finished)
+    gen = build(
+        derive(robot, method=method, tolerance=tolerance),
+        targets=targets,
+        jobs=jobs,
+        functions=functions,
+        bundles=bundles,
+        on_target=finished,
+    )
     return gen, written
 
 

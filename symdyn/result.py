@@ -9,14 +9,16 @@ from typing import Callable, Literal, Mapping, Sequence
 import sympy as sp
 
 from .decompose.cartesian import CartesianTerms
-from .symbols import DT, TIP_FORCE, TIP_MOMENT
 from .kinematics.frames import Chain
 from .model import Robot
+from .symbols import DT, TIP_FORCE, TIP_MOMENT
 
 __all__ = ["Dynamics", "Method", "CartesianForm", "WorkingTerms", "RawTerms"]
 
 #: the derivation methods of :func:`symdyn.derive`
-Method = Literal["newton_euler", "lagrange"]
+#: the formulations of :func:`symdyn.derive` (iterative Newton–Euler 6.45–6.53, Lagrange 6.69–6.77)
+METHODS = ("newton_euler", "lagrange")
+Method = Literal[METHODS]
 #: how the Cartesian terms are given: closed forms, or left to a numeric solve in the generated code
 CartesianForm = Literal["closed", "composed"]
 
@@ -267,7 +269,9 @@ class Dynamics:
     @cached_property
     def coriolis_matrix(self) -> sp.ImmutableMatrix:
         """Christoffel-form Coriolis matrix C_m(Θ,Θ̇), n×n: V = C_m Θ̇, Ṁ − 2 C_m skew (Exercise 6.17)."""
-        return self.full(self.working.raw.Cm)  # Newton-Euler: ½ ∂V/∂Θ̇ (symdyn.dynamics.coriolis); Lagrange: from B and C
+        return self.full(
+            self.working.raw.Cm
+        )  # Newton-Euler: ½ ∂V/∂Θ̇ (symdyn.dynamics.coriolis); Lagrange: from B and C
 
     def tau_wrench(self, f: Sequence[sp.Expr], n: Sequence[sp.Expr]) -> sp.ImmutableMatrix:
         """τ with the end-effector applying force f and moment n (3 each, tool frame) on the environment."""
@@ -321,13 +325,19 @@ class Dynamics:
 
         def X(m: sp.Matrix) -> sp.Matrix:  # a wrench (force, moment about the base origin, {0}) about c in world axes
             f, n = m[0:3, :], m[3:6, :]
-            shifted = sp.Matrix(3, m.cols, lambda r, k: n[r, k] - (cb[(r + 1) % 3] * f[(r + 2) % 3, k] - cb[(r + 2) % 3] * f[(r + 1) % 3, k]))
+            shifted = sp.Matrix(
+                3,
+                m.cols,
+                lambda r, k: n[r, k] - (cb[(r + 1) % 3] * f[(r + 2) % 3, k] - cb[(r + 2) % 3] * f[(r + 1) % 3, k]),
+            )
             return (R * f).col_join(R * shifted)
 
         raw = self.working.raw
-        return {"center_of_mass": sp.ImmutableMatrix(sp.Matrix(self.q[0:3]) + R * cb),
-                "centroidal_momentum_matrix": sp.ImmutableMatrix(X(sp.Matrix(raw.M)[0:6, :])),
-                "centroidal_drift": sp.ImmutableMatrix(X(sp.Matrix(raw.V)[0:6, :]))}
+        return {
+            "center_of_mass": sp.ImmutableMatrix(sp.Matrix(self.q[0:3]) + R * cb),
+            "centroidal_momentum_matrix": sp.ImmutableMatrix(X(sp.Matrix(raw.M)[0:6, :])),
+            "centroidal_drift": sp.ImmutableMatrix(X(sp.Matrix(raw.V)[0:6, :])),
+        }
 
     @cached_property
     def integrate(self) -> sp.ImmutableMatrix:

@@ -17,7 +17,17 @@ import sympy as sp
 from mpmath.libmp import prec_to_dps
 from sympy.simplify.fu import TR8
 
-__all__ = ["canonical", "rational_canonical", "textbook_rational", "tidy", "is_zero", "equal", "Equality", "size", "TIDY_LIMIT"]
+__all__ = [
+    "canonical",
+    "rational_canonical",
+    "textbook_rational",
+    "tidy",
+    "is_zero",
+    "equal",
+    "Equality",
+    "size",
+    "TIDY_LIMIT",
+]
 
 #: expressions with more operations than this are not canonicalised
 TIDY_LIMIT = 400
@@ -140,7 +150,7 @@ def equal(a: sp.Expr, b: sp.Expr) -> Equality:
     # the least precise number written: a double's 15 digits at the least (a Float of 3 digits still holds a double)
     digits = max(15, min([EVAL_DIGITS] + [prec_to_dps(f._prec) for e in (a, b) for f in e.atoms(sp.Float)]))
     bound = 10.0 ** (4 - digits)
-    noise = 100 * 10.0 ** -digits  # what rounding can leave of a coefficient that cancels, per unit of the largest
+    noise = 100 * 10.0**-digits  # what rounding can leave of a coefficient that cancels, per unit of the largest
     scale = max([abs(float(c)) for c in (*left.values(), *right.values())], default=0.0)
     if scale == 0:
         return Equality(True, False, 0.0, bound)
@@ -158,11 +168,17 @@ def _numeric_form(p: sp.Expr) -> dict[sp.Expr, sp.Float]:
     """{monomial: coefficient} of polynomial ``p`` of sines, cosines and symbols, with every
     closed number a Float of EVAL_DIGITS digits (the monomials hold no number)."""
     p = sp.expand(p)
-    shifted = {f: sp.expand_trig(f) for f in p.atoms(sp.sin, sp.cos) if f.free_symbols and any(
-        t.is_number for t in sp.Add.make_args(f.args[0]))}  # sin(x + c) = sin x cos c + cos x sin c
+    shifted = {
+        f: sp.expand_trig(f)
+        for f in p.atoms(sp.sin, sp.cos)
+        if f.free_symbols and any(t.is_number for t in sp.Add.make_args(f.args[0]))
+    }  # sin(x + c) = sin x cos c + cos x sin c
     p = sp.expand(p.xreplace(shifted)) if shifted else p
-    closed = {f: sp.Float(f.evalf(EVAL_DIGITS), EVAL_DIGITS) for f in p.atoms(sp.Function, sp.Pow, sp.NumberSymbol)
-              if f.is_number and not f.is_Rational}
+    closed = {
+        f: sp.Float(f.evalf(EVAL_DIGITS), EVAL_DIGITS)
+        for f in p.atoms(sp.Function, sp.Pow, sp.NumberSymbol)
+        if f.is_number and not f.is_Rational
+    }
     p = _poly_canonical(p.xreplace(closed)) if closed else _poly_canonical(p)
     out: dict[sp.Expr, sp.Float] = {}
     for term in sp.Add.make_args(p):

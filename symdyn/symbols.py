@@ -15,8 +15,23 @@ from itertools import combinations
 
 import sympy as sp
 
-__all__ = ["q", "qd", "qdd", "joint_symbols", "parameter", "JOINT_NAME_RE", "is_joint_name", "Local", "local", "TIP_FORCE", "TIP_MOMENT",
-           "velocity_pairs", "q_symbols", "BASE_GRAVITY", "DT"]
+__all__ = [
+    "q",
+    "qd",
+    "qdd",
+    "joint_symbols",
+    "parameter",
+    "JOINT_NAME_RE",
+    "is_joint_name",
+    "Local",
+    "local",
+    "TIP_FORCE",
+    "TIP_MOMENT",
+    "velocity_pairs",
+    "q_symbols",
+    "BASE_GRAVITY",
+    "DT",
+]
 
 #: names that look like joint variables (reserved for every n, not just the robot's dof)
 JOINT_NAME_RE = re.compile(r"^(q|qd|qdd)[0-9]+$")

@@ -5,9 +5,19 @@ from symdyn.codegen.functions import FUNCTIONS
 from symdyn.latex.render import _TITLES
 
 #: LaTeX quantity -> the emitted function of the same quantity
-QUANTITY = {"M": "mass_matrix", "V": "velocity_terms", "G": "gravity_terms", "F": "friction_terms", "B": "coriolis_coefficients",
-            "C": "centrifugal_coefficients", "Mx": "cartesian_mass_matrix", "Vx": "cartesian_velocity_terms",
-            "Gx": "cartesian_gravity_terms", "Bx": "cartesian_coriolis_coefficients", "Cx": "cartesian_centrifugal_coefficients"}
+QUANTITY = {
+    "M": "mass_matrix",
+    "V": "velocity_terms",
+    "G": "gravity_terms",
+    "F": "friction_terms",
+    "B": "coriolis_coefficients",
+    "C": "centrifugal_coefficients",
+    "Mx": "cartesian_mass_matrix",
+    "Vx": "cartesian_velocity_terms",
+    "Gx": "cartesian_gravity_terms",
+    "Bx": "cartesian_coriolis_coefficients",
+    "Cx": "cartesian_centrifugal_coefficients",
+}
 
 
 def test_latex_titles_cite_the_registry_equations():

@@ -10,11 +10,10 @@ import sys
 import time
 
 import pytest
+from support.shared import ROOT
 
 from symdyn import progress
 from symdyn.progress import Progress, reporting
-
-from support.shared import ROOT
 
 
 def test_library_calls_are_silent_and_stages_are_still_timed(capsys):
@@ -36,7 +35,10 @@ def test_plain_lines_for_stages_and_steps():
             pass
     lines = out.getvalue().splitlines()
     assert [re.sub(r"\(elapsed .*\)", "", line).strip() for line in lines[:3]] == [
-        "arm: optimize 1/3 inverse_dynamics", "arm: optimize 2/3 mass_matrix", "arm: optimize 3/3 gravity_terms"]
+        "arm: optimize 1/3 inverse_dynamics",
+        "arm: optimize 2/3 mass_matrix",
+        "arm: optimize 3/3 gravity_terms",
+    ]
     assert re.fullmatch(r"arm: optimize \d+\.\d\d s \(elapsed \d+\.\d\d s\)", lines[3])
     assert lines[4].startswith("arm: emit_c ") and len(lines) == 5
     assert "\r" not in out.getvalue()
@@ -88,8 +90,9 @@ def test_an_exception_leaves_no_line_for_the_stage():
 
 
 def _timed_lines(args: list[str]) -> tuple[list[tuple[float, str]], int]:
-    proc = subprocess.Popen([sys.executable, "-m", "symdyn", *args], cwd=ROOT, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "symdyn", *args], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
+    )
     start = time.monotonic()
     lines = [(0.0, "")]
     for line in proc.stderr:
@@ -115,11 +118,21 @@ def test_a_6_dof_derive_never_goes_quiet_for_10_s(tmp_path):
 
 
 def test_quiet_derive_and_check_print_no_progress(tmp_path):
-    done = subprocess.run([sys.executable, "-m", "symdyn", "derive", "robots/planar_2r.yaml", "-o", str(tmp_path), "--quiet"],
-                          cwd=ROOT, capture_output=True, text=True, timeout=300)
+    done = subprocess.run(
+        [sys.executable, "-m", "symdyn", "derive", "robots/planar_2r.yaml", "-o", str(tmp_path), "--quiet"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert done.returncode == 0 and done.stderr == ""
-    done = subprocess.run([sys.executable, "-m", "symdyn", "check", "robots/one_link.yaml", "--quiet", "--states", "3"],
-                          cwd=ROOT, capture_output=True, text=True, timeout=300)
+    done = subprocess.run(
+        [sys.executable, "-m", "symdyn", "check", "robots/one_link.yaml", "--quiet", "--states", "3"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert done.returncode == 0 and done.stderr == "" and "one_link: ok" in done.stdout
 
 
@@ -138,10 +151,28 @@ def test_no_stage_is_listed_twice_without_saying_why():
     kind; the times still add up under the stage's name."""
     import symdyn
 
-    urdf_arm = {"symdyn": 1, "name": "u", "convention": "urdf", "gravity": [0, 0, -9.81], "links": [
-        {"joint": "revolute", "origin": {"xyz": [0, 0, 0.1], "rpy": [0, 0, 0]}, "axis": [0, 0, 1], "mass": 1, "com": [0.1, 0, 0]},
-        {"joint": "revolute", "origin": {"xyz": [0.3, 0, 0], "rpy": [1.5707963267948966, 0, 0]}, "axis": [0, 0, 1], "mass": 1,
-         "com": [0.1, 0, 0]}]}
+    urdf_arm = {
+        "symdyn": 1,
+        "name": "u",
+        "convention": "urdf",
+        "gravity": [0, 0, -9.81],
+        "links": [
+            {
+                "joint": "revolute",
+                "origin": {"xyz": [0, 0, 0.1], "rpy": [0, 0, 0]},
+                "axis": [0, 0, 1],
+                "mass": 1,
+                "com": [0.1, 0, 0],
+            },
+            {
+                "joint": "revolute",
+                "origin": {"xyz": [0.3, 0, 0], "rpy": [1.5707963267948966, 0, 0]},
+                "axis": [0, 0, 1],
+                "mass": 1,
+                "com": [0.1, 0, 0],
+            },
+        ],
+    }
     for robot in (symdyn.load_robot(urdf_arm), symdyn.load_robot(ROOT / "robots" / "planar_2r.yaml")):
         out = io.StringIO()
         with reporting(Progress(robot.name, out, tty=False)):

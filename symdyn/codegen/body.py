@@ -132,8 +132,13 @@ def _stores(outputs, arrays, symmetric, printer, names) -> list[Store]:
     return out
 
 
-def body(dyn: Dynamics, spec: FunctionSpec, printer: Callable[[Mapping[sp.Symbol, str]], object], namer: Namer,
-         extra: Mapping[sp.Symbol, str] | None = None) -> Body:
+def body(
+    dyn: Dynamics,
+    spec: FunctionSpec,
+    printer: Callable[[Mapping[sp.Symbol, str]], object],
+    namer: Namer,
+    extra: Mapping[sp.Symbol, str] | None = None,
+) -> Body:
     """The printed lines of ``spec``; ``printer(names)`` makes the backend's expression printer;
     ``extra``: names of symbols the backend put into the program itself (the C header's
     precomputed sines and cosines)."""
@@ -165,5 +170,3 @@ def body(dyn: Dynamics, spec: FunctionSpec, printer: Callable[[Mapping[sp.Symbol
     reads |= {entries[x][0] for x in free if x in entries and entries[x][0] in {a.name for a in spec.inputs}}
     reads |= reads_of(dyn, [e for _, e in spec.solve.assignments])
     return Body(assignments, stores, solve, solve_stores, check, reads, solve_check)
-
-

@@ -24,8 +24,8 @@ G, and every operational frame's Jacobian and drift (:func:`default_bundle`).
 
 from __future__ import annotations
 
-from dataclasses import replace
 import re
+from dataclasses import replace
 from typing import Sequence
 
 from ..description.schema import reserved_reason
@@ -33,17 +33,49 @@ from ..optimize import merge_programs
 from .functions import DEFAULT_BUNDLE, FUNCTIONS, Bundle, default_bundle, default_members, family
 from .spec import FunctionSpec
 
-__all__ = ["Bundle", "parse_bundle", "bundle_problem", "bundles_problem", "bundle_spec", "input_order", "output_names",
-           "DEFAULT_BUNDLE", "default_bundle", "default_members", "with_default"]
+__all__ = [
+    "Bundle",
+    "parse_bundle",
+    "bundle_problem",
+    "bundles_problem",
+    "bundle_spec",
+    "input_order",
+    "output_names",
+    "DEFAULT_BUNDLE",
+    "default_bundle",
+    "default_members",
+    "with_default",
+]
 
 _NAME = re.compile(r"[a-z][a-z0-9_]{0,47}")
 #: the names the targets' modules define beside the functions (numpy and CasADi modules, the C++
 #: namespace, MATLAB's NAME_model): a bundle may not take one
-TARGET_NAMES = frozenset({"frame_placement", "frame_jacobian", "frame_drift", "linearize", "param_vector", "dof", "nq", "nv",
-                          "joints", "frames", "detail", "params", "model", "math", "np", "ca", "functools"})
+TARGET_NAMES = frozenset(
+    {
+        "frame_placement",
+        "frame_jacobian",
+        "frame_drift",
+        "linearize",
+        "param_vector",
+        "dof",
+        "nq",
+        "nv",
+        "joints",
+        "frames",
+        "detail",
+        "params",
+        "model",
+        "math",
+        "np",
+        "ca",
+        "functools",
+    }
+)
 
 
-def with_default(bundles: Sequence[Bundle], known: Sequence[str], functions: Sequence[str] | None) -> tuple[Bundle, ...]:
+def with_default(
+    bundles: Sequence[Bundle], known: Sequence[str], functions: Sequence[str] | None
+) -> tuple[Bundle, ...]:
     """``bundles`` and, first, the default one (:func:`default_bundle`) when ``functions`` (the
     functions asked for; None: every one) does not leave it out and no bundle of ``bundles``
     takes its name."""
@@ -72,7 +104,9 @@ def bundle_problem(bundle: Bundle, known: Sequence[str], taken: Sequence[str] = 
         return f"bundle name {bundle.name!r} is not a lower-case identifier (a-z, 0-9, _; at most 48 characters)"
     if bundle.name in known or bundle.name in taken:
         return f"bundle name {bundle.name!r} is already a function's name"
-    why = reserved_reason(bundle.name) or (f"{bundle.name!r} is a name the generated modules define" if bundle.name in TARGET_NAMES else None)
+    why = reserved_reason(bundle.name) or (
+        f"{bundle.name!r} is a name the generated modules define" if bundle.name in TARGET_NAMES else None
+    )
     if why is not None:
         return f"bundle name {why}"
     if len(set(bundle.members)) != len(bundle.members):
@@ -83,7 +117,10 @@ def bundle_problem(bundle: Bundle, known: Sequence[str], taken: Sequence[str] = 
             return f"bundle {bundle.name}: no function {m!r} for this robot"
         f = FUNCTIONS[family(m)[0]]
         if f.status:
-            return f"bundle {bundle.name}: {m} returns a status (it solves with M or J); bundles take the straight-line functions"
+            return (
+                f"bundle {bundle.name}: {m} returns a status (it solves with M or J); bundles take the "
+                "straight-line functions"
+            )
     return None
 
 
@@ -130,10 +167,23 @@ def bundle_spec(bundle: Bundle, specs: Sequence[FunctionSpec]) -> FunctionSpec:
     names = output_names([(s.name, [a.name for a in s.outputs]) for s in members])
     order = input_order()
     inputs = {a.name: a for s in members for a in s.inputs}
-    program = merge_programs([(s.program, dict(zip((a.name for a in s.outputs), new))) for s, new in zip(members, names)])
+    program = merge_programs(
+        [(s.program, dict(zip((a.name for a in s.outputs), new))) for s, new in zip(members, names)]
+    )
     outputs = tuple(replace(a, name=n) for s, new in zip(members, names) for a, n in zip(s.outputs, new))
     symmetric = tuple(n for s, new in zip(members, names) for a, n in zip(s.outputs, new) if a.name in s.symmetric)
-    summary = f"the bundle of {', '.join(bundle.members)}: their outputs at one state, one program sharing their subexpressions"
+    summary = (
+        f"the bundle of {', '.join(bundle.members)}: their outputs at one state, one program sharing their "
+        "subexpressions"
+    )
     equation = "; ".join(dict.fromkeys(s.equation for s in members if s.equation))
-    return FunctionSpec(bundle.name, summary, equation, tuple(inputs[n] for n in order if n in inputs), outputs, program,
-                        symmetric=symmetric, bundle=tuple(zip(bundle.members, (tuple(n) for n in names))))
+    return FunctionSpec(
+        bundle.name,
+        summary,
+        equation,
+        tuple(inputs[n] for n in order if n in inputs),
+        outputs,
+        program,
+        symmetric=symmetric,
+        bundle=tuple(zip(bundle.members, (tuple(n) for n in names))),
+    )

@@ -18,10 +18,10 @@ from .._version import __version__
 from ..errors import SymdynError
 from ..model import Robot
 from ..result import Dynamics
-from .files import check_output_directory, ensure_directory, write_directory_atomic
-from .printers import ConstantOutOfRange
 from .backends import TARGETS, backend
 from .bundle import DEFAULT_BUNDLE, Bundle, bundle_spec, bundles_problem, parse_bundle, with_default
+from .files import check_output_directory, ensure_directory, write_directory_atomic
+from .printers import ConstantOutOfRange
 from .spec import FunctionSpec, function_names, function_specs
 
 __all__ = ["TARGETS", "Generated", "report", "build", "write", "prepare_output", "default_jobs"]
@@ -70,7 +70,6 @@ def report(dyn: Dynamics, specs: Sequence[FunctionSpec]) -> str:
 _WORK: tuple | None = None
 #: functions built in the same task: they share one program
 _TOGETHER = (("forward_dynamics", "dynamics_terms", "inverse_dynamics_derivatives", "forward_dynamics_derivatives"),)
-
 
 
 def _context_keys(targets: Sequence[str]) -> list[str]:
@@ -138,7 +137,9 @@ def _parallel(dyn: Dynamics, targets: Sequence[str], jobs: int, names: list[str]
     global _WORK
     tasks = _tasks(names)
     _WORK = (dyn, tuple(targets))
-    pool = mp.get_context("fork").Pool(processes=min(jobs, len(tasks)), initializer=_worker_init, initargs=(os.getpid(),))
+    pool = mp.get_context("fork").Pool(
+        processes=min(jobs, len(tasks)), initializer=_worker_init, initargs=(os.getpid(),)
+    )
     results = []
     try:
         for chunk in pool.imap_unordered(_build_some, tasks, chunksize=1):  # as each finishes
@@ -156,9 +157,15 @@ def _parallel(dyn: Dynamics, targets: Sequence[str], jobs: int, names: list[str]
     return [spec for spec, _ in ordered], [ctx for _, ctx in ordered]
 
 
-def build(dyn: Dynamics, *, targets: Sequence[str] = DEFAULT_TARGETS, jobs: int | None = 1,
-          functions: Sequence[str] | None = None, bundles: Sequence[Bundle] = (),
-          on_target: Callable[[str, dict[str, str]], None] | None = None) -> Generated:
+def build(
+    dyn: Dynamics,
+    *,
+    targets: Sequence[str] = DEFAULT_TARGETS,
+    jobs: int | None = 1,
+    functions: Sequence[str] | None = None,
+    bundles: Sequence[Bundle] = (),
+    on_target: Callable[[str, dict[str, str]], None] | None = None,
+) -> Generated:
     """Render a finished derivation (:func:`symdyn.derive`) in memory: nothing is written.
 
     Stages and functions are reported to the current progress (:mod:`symdyn.progress`) as
@@ -195,7 +202,9 @@ def build(dyn: Dynamics, *, targets: Sequence[str] = DEFAULT_TARGETS, jobs: int 
         raise SymdynError(dyn.robot.source or "<robot>", "", str(exc)) from None
 
 
-def _build(dyn: Dynamics, targets, jobs, seconds, functions=None, bundles: tuple[Bundle, ...] = (), on_target=None) -> Generated:
+def _build(
+    dyn: Dynamics, targets, jobs, seconds, functions=None, bundles: tuple[Bundle, ...] = (), on_target=None
+) -> Generated:
     robot = dyn.robot
     seconds.update(dyn.stage_seconds)
     jobs = default_jobs(robot) if jobs is None else max(1, int(jobs))
@@ -235,7 +244,9 @@ def _build(dyn: Dynamics, targets, jobs, seconds, functions=None, bundles: tuple
         out = backend(target)
         key = out.context_key
         with progress.stage(out.stage, times=seconds):
-            if key is not None and any(key not in c for c in contexts):  # printed once, in the first stage that needs them
+            if key is not None and any(
+                key not in c for c in contexts
+            ):  # printed once, in the first stage that needs them
                 for spec, c in zip(specs, contexts):
                     c[key] = backend(key).context(dyn, spec)
             made = out.texts(dyn, specs, None if key is None else [c[key] for c in contexts])

@@ -29,8 +29,17 @@ from typing import Mapping
 
 from ..errors import SymdynError
 
-__all__ = ["write_atomic", "write_all_atomic", "write_directory_atomic", "write_texts", "ensure_directory",
-           "check_output_directory", "check_output_file", "same_file", "TEMP_SUFFIX"]
+__all__ = [
+    "write_atomic",
+    "write_all_atomic",
+    "write_directory_atomic",
+    "write_texts",
+    "ensure_directory",
+    "check_output_directory",
+    "check_output_file",
+    "same_file",
+    "TEMP_SUFFIX",
+]
 
 #: suffix of the temporary files and directories (``.NAME.<pid>.<random>.tmp``) renamed into place
 TEMP_SUFFIX = ".tmp"
@@ -50,9 +59,13 @@ def check_output_directory(path: Path) -> None:
         return
     parent = path.absolute().parent
     if not parent.is_dir():
-        raise SymdynError(str(path), "", f"output directory does not exist, nor does its parent {parent} (create it first)")
+        raise SymdynError(
+            str(path), "", f"output directory does not exist, nor does its parent {parent} (create it first)"
+        )
     if not os.access(parent, os.W_OK | os.X_OK):
-        raise SymdynError(str(path), "", f"output directory does not exist and cannot be created: {parent} is not writable")
+        raise SymdynError(
+            str(path), "", f"output directory does not exist and cannot be created: {parent} is not writable"
+        )
 
 
 def same_file(a: str | os.PathLike, b: str | os.PathLike) -> bool:
@@ -71,16 +84,27 @@ def check_output_file(path: str | os.PathLike, inputs=(), option: str = "-o") ->
     path = Path(path)
     for source in inputs:
         if source is not None and same_file(path, source):
-            raise SymdynError(str(path), option, f"is an input of this command ({source}): refusing to overwrite it; "
-                                                 "write the output elsewhere")
+            raise SymdynError(
+                str(path),
+                option,
+                f"is an input of this command ({source}): refusing to overwrite it; write the output elsewhere",
+            )
     if path.is_dir():
         raise SymdynError(str(path), option, "is a directory, not a file to write")
     parent = path.absolute().parent
     if not parent.exists():
         if not parent.parent.is_dir():
-            raise SymdynError(str(path), option, f"its folder {parent} does not exist, nor does that folder's parent (create it first)")
+            raise SymdynError(
+                str(path),
+                option,
+                f"its folder {parent} does not exist, nor does that folder's parent (create it first)",
+            )
         if not os.access(parent.parent, os.W_OK | os.X_OK):
-            raise SymdynError(str(path), option, f"its folder {parent} does not exist and cannot be created: {parent.parent} is not writable")
+            raise SymdynError(
+                str(path),
+                option,
+                f"its folder {parent} does not exist and cannot be created: {parent.parent} is not writable",
+            )
     elif not parent.is_dir():
         raise SymdynError(str(path), option, f"a file is in the way of its folder {parent}")
     elif not os.access(parent, os.W_OK | os.X_OK) and not _special(path):
@@ -293,7 +317,7 @@ def _keep_others(source: Path, staging: Path, names: set[str], prefix: str) -> b
     """Link into ``staging`` every entry of ``source`` that is not an output (``names``: paths
     relative to the robot's directory). Folders of the outputs (``matlab/``) are kept
     recursively; False when ``source`` holds a folder of the user's (which is then left where it is)."""
-    folders = {n.split("/")[0] for n in (x[len(prefix):] for x in names if x.startswith(prefix)) if "/" in n}
+    folders = {n.split("/")[0] for n in (x[len(prefix) :] for x in names if x.startswith(prefix)) if "/" in n}
     for entry in os.scandir(source):
         rel = prefix + entry.name
         if rel in names:

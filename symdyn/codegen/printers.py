@@ -14,6 +14,7 @@ from __future__ import annotations
 from typing import Mapping
 
 import sympy as sp
+
 from ..cost import power_kind, split_mul
 
 __all__ = ["literal", "ConstantOutOfRange", "Arithmetic"]
@@ -31,8 +32,10 @@ def literal(x: sp.Expr) -> str:
         text = "inf"
     if "inf" in text or "nan" in text:
         shown = str(x) if len(str(x)) <= 30 else f"about 1e{len(str(abs(sp.Integer(sp.floor(abs(x)))))) - 1}"
-        raise ConstantOutOfRange(f"a constant of the generated code ({shown}) is beyond double precision range: "
-                                 "check the magnitudes in the description")
+        raise ConstantOutOfRange(
+            f"a constant of the generated code ({shown}) is beyond double precision range: "
+            "check the magnitudes in the description"
+        )
     return text
 
 

@@ -10,7 +10,6 @@ string. Each backend (:mod:`symdyn.codegen.backends`) adds its printed body
 from __future__ import annotations
 
 import re
-
 from functools import lru_cache
 from pathlib import Path
 
@@ -22,7 +21,16 @@ from ..result import Dynamics
 from .printers import literal
 from .spec import FunctionSpec
 
-__all__ = ["shared_context", "unused_arguments", "template_dir", "template", "common_context", "param_list", "format_count", "SINGULAR_TOL"]
+__all__ = [
+    "shared_context",
+    "unused_arguments",
+    "template_dir",
+    "template",
+    "common_context",
+    "param_list",
+    "format_count",
+    "SINGULAR_TOL",
+]
 
 #: |det J| / (|J|_F / sqrt n)^n below this is a singular configuration (free of the scale of J)
 SINGULAR_TOL = 1e-6
@@ -80,8 +88,11 @@ def _comment_safe(text: str) -> str:
 def _structure_line(dyn: Dynamics) -> str:
     """Structure recovery and joint frames, for the header comment."""
     st = dyn.structure
-    exact = (f"{len(st.snaps)} numbers taken as exact (largest change {st.largest:.2g}; tolerance {st.tolerance:g})"
-             if st.snaps else f"no number changed (tolerance {st.tolerance:g})")
+    exact = (
+        f"{len(st.snaps)} numbers taken as exact (largest change {st.largest:.2g}; tolerance {st.tolerance:g})"
+        if st.snaps
+        else f"no number changed (tolerance {st.tolerance:g})"
+    )
     return f"{exact}; joint frames: {dyn.joint_frames}"
 
 
@@ -128,8 +139,10 @@ def _model_constants(dyn: Dynamics) -> dict:
         "nq": dyn.nq,
         "nv": dyn.nv,
         "joint_names": list(dyn.robot.joint_names),
-        "frames": [{"name": f, "ident": i, "link": dyn.robot.link_name(t.link)}
-                   for f, i, t in zip(frames, frame_identifiers(frames), dyn.chain.operational)],
+        "frames": [
+            {"name": f, "ident": i, "link": dyn.robot.link_name(t.link)}
+            for f, i, t in zip(frames, frame_identifiers(frames), dyn.chain.operational)
+        ],
         "c_joint_names": ", ".join(c_string(j) for j in dyn.robot.joint_names),
         "c_frame_names": ", ".join(c_string(f) for f in frames),
     }
@@ -138,8 +151,11 @@ def _model_constants(dyn: Dynamics) -> dict:
 def _filled(spec: FunctionSpec) -> list:
     """The arrays a function's programs fill: its outputs and locals, except the derivative blocks
     of q̈ that ``forward_dynamics_derivatives`` forms by products (``products``)."""
-    return [a for a in (*spec.outputs, *spec.locals)
-            if a.name != spec.check and not (spec.products and a.name in ("dqdd_dq", "dqdd_dqd"))]
+    return [
+        a
+        for a in (*spec.outputs, *spec.locals)
+        if a.name != spec.check and not (spec.products and a.name in ("dqdd_dq", "dqdd_dqd"))
+    ]
 
 
 def shared_context(dyn: Dynamics, spec: FunctionSpec) -> dict:

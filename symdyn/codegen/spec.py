@@ -19,10 +19,10 @@ import sympy as sp
 
 from .. import symbols as S
 from ..cost import OpCount
-from ..symbols import TIP_FORCE, TIP_MOMENT, velocity_pairs
-from ..result import Dynamics
-from .functions import CARTESIAN, FRAME_FUNCTIONS, FUNCTIONS, NOT_FLOATING, family, frame_function, names
 from ..optimize import Program, build_program, keep_outputs, merge_programs
+from ..result import Dynamics
+from ..symbols import TIP_FORCE, TIP_MOMENT, velocity_pairs
+from .functions import CARTESIAN, FRAME_FUNCTIONS, FUNCTIONS, NOT_FLOATING, family, frame_function, names
 
 __all__ = ["Array", "FunctionSpec", "function_specs", "function_names", "wrench_names"]
 
@@ -84,7 +84,10 @@ class FunctionSpec:
     products: bool = False
     #: arithmetic of the template's own loops (forward-dynamics derivatives: the −M⁻¹ products)
     extra: OpCount | None = None
-    status_doc: str = "at a singular configuration (|det J| < SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the scale of J; outputs NaN)"
+    status_doc: str = (
+        "at a singular configuration (|det J| < SINGULAR_TOL (|J|_F / sqrt(n))^n, a test free of the "
+        "scale of J; outputs NaN)"
+    )
     #: a bundle's members and the names its outputs have in it (:mod:`symdyn.codegen.bundle`)
     bundle: tuple[tuple[str, tuple[str, ...]], ...] = ()
 
@@ -124,9 +127,21 @@ def _upper(m: sp.MatrixBase) -> list[sp.Expr]:
 
 
 #: functions whose programs come from the recursion's raw terms (the ones a variant can make cheaper)
-RECURSION_FUNCTIONS = ("inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "inverse_dynamics_wrench", "mass_matrix", "dynamics_terms",
-                       "velocity_terms", "gravity_terms", "coriolis_coefficients", "centrifugal_coefficients",
-                       "coriolis_matrix", "kinetic_energy")
+RECURSION_FUNCTIONS = (
+    "inverse_dynamics",
+    "forward_dynamics",
+    "inverse_dynamics_derivatives",
+    "forward_dynamics_derivatives",
+    "inverse_dynamics_wrench",
+    "mass_matrix",
+    "dynamics_terms",
+    "velocity_terms",
+    "gravity_terms",
+    "coriolis_coefficients",
+    "centrifugal_coefficients",
+    "coriolis_matrix",
+    "kinetic_energy",
+)
 
 
 def function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[FunctionSpec]:
@@ -140,7 +155,9 @@ def function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[Fu
         if not wanted:
             break
         other = {s.name: s for s in _function_specs(variant, wanted)}
-        specs = [other[s.name] if s.name in other and _total(other[s.name].ops()) < _total(s.ops()) else s for s in specs]
+        specs = [
+            other[s.name] if s.name in other and _total(other[s.name].ops()) < _total(s.ops()) else s for s in specs
+        ]
     for s in specs:
         _registered(s)
     return specs
@@ -151,7 +168,9 @@ def _registered(s: FunctionSpec) -> None:
     f = FUNCTIONS[family(s.name)[0]]
     got = (tuple(a.name for a in s.inputs), tuple(a.name for a in s.outputs), s.status)
     if got != (f.inputs, f.outputs, f.status):
-        raise AssertionError(f"the spec of {s.name} ({got}) differs from its registry entry ({f.inputs}, {f.outputs}, {f.status})")
+        raise AssertionError(
+            f"the spec of {s.name} ({got}) differs from its registry entry ({f.inputs}, {f.outputs}, {f.status})"
+        )
 
 
 class _Builders:
@@ -180,8 +199,9 @@ class _Builders:
         """Raw entries: expressions over the Newton–Euler temporaries."""
         return list(sp.Matrix(m))
 
-    def spec(self, name, inputs, outs, arrays, local_names=(), alternatives=(), fields=None, suffix="",
-             **kw) -> FunctionSpec:
+    def spec(
+        self, name, inputs, outs, arrays, local_names=(), alternatives=(), fields=None, suffix="", **kw
+    ) -> FunctionSpec:
         """A spec whose program is the cheapest of the given output forms; its summary and
         equation are the registry's (:mod:`symdyn.codegen.functions`)."""
         dyn, X, temporaries = self.dyn, self.expand, self.temporaries
@@ -229,8 +249,13 @@ class _Builders:
     # -- one builder per function family -----------------------------------------------------------
     def inverse_dynamics(self) -> FunctionSpec:
         """tau = M qdd + V + G + F (6.45)-(6.53), (6.114)."""
-        return self.spec("inverse_dynamics", [self.q, self.qd, self.qdd], [self.entries(self.rigid + self.F)],
-                         [Array("tau", self.n)], alternatives=self.alt("tau"))
+        return self.spec(
+            "inverse_dynamics",
+            [self.q, self.qd, self.qdd],
+            [self.entries(self.rigid + self.F)],
+            [Array("tau", self.n)],
+            alternatives=self.alt("tau"),
+        )
 
     def forward_dynamics(self) -> FunctionSpec:
         """qdd = M^-1 (tau - h) (6.115): the shared M and h, then an unrolled LDLᵀ solve."""
@@ -242,21 +267,32 @@ class _Builders:
 
     def forward_dynamics_derivatives(self) -> FunctionSpec:
         """∂qdd/∂q, ∂qdd/∂qd and M⁻¹: (6.115) differentiated, from the shared M, h and ∂τ/∂x."""
-        return _forward_dynamics_derivatives_spec(self.dyn, self.entries, self.q, self.qd, self._tau_derivatives,
-                                                  self.mass_and_h)
+        return _forward_dynamics_derivatives_spec(
+            self.dyn, self.entries, self.q, self.qd, self._tau_derivatives, self.mass_and_h
+        )
 
     def inverse_dynamics_wrench(self) -> FunctionSpec:
         """tau with a wrench f_tip on the tool: (6.45)-(6.53) with f_{n+1}, n_{n+1}."""
         dyn = self.dyn
-        return self.spec("inverse_dynamics_wrench", [self.q, self.qd, self.qdd, Array("f_tip", 6)],
-                         [self.entries(self.rigid + self.F + sp.Matrix(self.raw.wrench))], [Array("tau", self.n)],
-                         alternatives=self.alt(dyn.tau_wrench(TIP_FORCE, TIP_MOMENT) if self.tidy else None))
+        return self.spec(
+            "inverse_dynamics_wrench",
+            [self.q, self.qd, self.qdd, Array("f_tip", 6)],
+            [self.entries(self.rigid + self.F + sp.Matrix(self.raw.wrench))],
+            [Array("tau", self.n)],
+            alternatives=self.alt(dyn.tau_wrench(TIP_FORCE, TIP_MOMENT) if self.tidy else None),
+        )
 
     def mass_matrix(self) -> FunctionSpec:
         """M (6.59)-(6.60), its upper triangle computed (mirrored when emitted)."""
         n = self.n
-        return self.spec("mass_matrix", [self.q], [_upper(sp.Matrix(n, n, self.entries(self.raw.M)))],
-                         [Array("M", n, n, True)], symmetric=("M",), alternatives=self.alt("M", _upper))
+        return self.spec(
+            "mass_matrix",
+            [self.q],
+            [_upper(sp.Matrix(n, n, self.entries(self.raw.M)))],
+            [Array("M", n, n, True)],
+            symmetric=("M",),
+            alternatives=self.alt("M", _upper),
+        )
 
     def dynamics_terms(self) -> FunctionSpec:
         """M and h together (6.59), (6.114): forward dynamics' first program on its own."""
@@ -264,13 +300,19 @@ class _Builders:
 
     def velocity_terms(self) -> FunctionSpec:
         """V (6.59), (6.61)."""
-        return self.spec("velocity_terms", [self.q, self.qd], [self.entries(self.raw.V)], [Array("V", self.n)],
-                         alternatives=self.alt("V"))
+        return self.spec(
+            "velocity_terms",
+            [self.q, self.qd],
+            [self.entries(self.raw.V)],
+            [Array("V", self.n)],
+            alternatives=self.alt("V"),
+        )
 
     def gravity_terms(self) -> FunctionSpec:
         """G (6.59), (6.62)."""
-        return self.spec("gravity_terms", [self.q], [self.entries(self.raw.G)], [Array("G", self.n)],
-                         alternatives=self.alt("G"))
+        return self.spec(
+            "gravity_terms", [self.q], [self.entries(self.raw.G)], [Array("G", self.n)], alternatives=self.alt("G")
+        )
 
     def friction_terms(self) -> FunctionSpec:
         """F (6.110)-(6.112)."""
@@ -278,39 +320,71 @@ class _Builders:
 
     def coriolis_coefficients(self) -> FunctionSpec:
         """B (6.63)-(6.64), its columns the velocity pairs."""
-        return self.spec("coriolis_coefficients", [self.q], [self.entries(self.raw.B)],
-                         [Array("B", self.n, self.npairs, True)], alternatives=self.alt("B"),
-                         fields={"pairs": _pair_names(self.n)})
+        return self.spec(
+            "coriolis_coefficients",
+            [self.q],
+            [self.entries(self.raw.B)],
+            [Array("B", self.n, self.npairs, True)],
+            alternatives=self.alt("B"),
+            fields={"pairs": _pair_names(self.n)},
+        )
 
     def centrifugal_coefficients(self) -> FunctionSpec:
         """C (6.63), (6.65)."""
-        return self.spec("centrifugal_coefficients", [self.q], [self.entries(self.raw.C)],
-                         [Array("C", self.n, self.n, True)], alternatives=self.alt("C"))
+        return self.spec(
+            "centrifugal_coefficients",
+            [self.q],
+            [self.entries(self.raw.C)],
+            [Array("C", self.n, self.n, True)],
+            alternatives=self.alt("C"),
+        )
 
     def coriolis_matrix(self) -> FunctionSpec:
         """The Christoffel-form Coriolis matrix Cm (Exercise 6.17)."""
-        return self.spec("coriolis_matrix", [self.q, self.qd], [self.entries(self.Cm)],
-                         [Array("Cm", self.n, self.n, True)], alternatives=self.alt("coriolis_matrix"))
+        return self.spec(
+            "coriolis_matrix",
+            [self.q, self.qd],
+            [self.entries(self.Cm)],
+            [Array("Cm", self.n, self.n, True)],
+            alternatives=self.alt("coriolis_matrix"),
+        )
 
     def forward_kinematics(self) -> FunctionSpec:
         """The tool frame in {0} (3.6)."""
         dyn = self.dyn
-        return self.spec("forward_kinematics", [self.q], [list(self.T_tool)], [Array("T", 4, 4, True)],
-                         alternatives=self.alt(dyn.transforms[-1] if self.tidy else None))
+        return self.spec(
+            "forward_kinematics",
+            [self.q],
+            [list(self.T_tool)],
+            [Array("T", 4, 4, True)],
+            alternatives=self.alt(dyn.transforms[-1] if self.tidy else None),
+        )
 
     def kinetic_energy(self) -> FunctionSpec:
         """k = 1/2 qdᵀ M qd (6.69)-(6.71)."""
         dyn = self.dyn
         qdv = sp.Matrix(dyn.qd)
         k_raw = (qdv.T * sp.Matrix(self.raw.M) * qdv)[0] / 2
-        return self.spec("kinetic_energy", [self.q, self.qd], [[k_raw]], [Array("k", 1)],
-                         scalar=True, alternatives=self.alt(sp.Matrix([dyn.kinetic_energy]) if self.tidy else None))
+        return self.spec(
+            "kinetic_energy",
+            [self.q, self.qd],
+            [[k_raw]],
+            [Array("k", 1)],
+            scalar=True,
+            alternatives=self.alt(sp.Matrix([dyn.kinetic_energy]) if self.tidy else None),
+        )
 
     def potential_energy(self) -> FunctionSpec:
         """u (6.73)-(6.74)."""
         dyn = self.dyn
-        return self.spec("potential_energy", [self.q], [[dyn.working.energies[1]]], [Array("u", 1)],
-                         scalar=True, alternatives=self.alt(sp.Matrix([dyn.potential_energy]) if self.tidy else None))
+        return self.spec(
+            "potential_energy",
+            [self.q],
+            [[dyn.working.energies[1]]],
+            [Array("u", 1)],
+            scalar=True,
+            alternatives=self.alt(sp.Matrix([dyn.potential_energy]) if self.tidy else None),
+        )
 
     # -- a floating base's centroidal functions ---------------------------------------------------
     def _centroidal(self, key: str) -> list[sp.Expr]:
@@ -323,13 +397,18 @@ class _Builders:
 
     def centroidal_momentum_matrix(self) -> FunctionSpec:
         """A_g (6 x NV): h_g = A_g qd."""
-        return self.spec("centroidal_momentum_matrix", [self.q], [self._centroidal("centroidal_momentum_matrix")],
-                         [Array("Ag", 6, self.n, True)])
+        return self.spec(
+            "centroidal_momentum_matrix",
+            [self.q],
+            [self._centroidal("centroidal_momentum_matrix")],
+            [Array("Ag", 6, self.n, True)],
+        )
 
     def centroidal_drift(self) -> FunctionSpec:
         """dA_g/dt qd (6)."""
-        return self.spec("centroidal_drift", [self.q, self.qd], [self._centroidal("centroidal_drift")],
-                         [Array("dhg", 6)])
+        return self.spec(
+            "centroidal_drift", [self.q, self.qd], [self._centroidal("centroidal_drift")], [Array("dhg", 6)]
+        )
 
     def integrate(self) -> FunctionSpec:
         """q ⊕ qd dt on the manifold."""
@@ -362,8 +441,14 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
     if dyn.robot.task is not None:
         makers.update(_cartesian_specs(dyn, b.spec, b.entries, b.q, b.qd))
     if dyn.floating:  # the centroidal functions; no B, C, identification (functions.NOT_FLOATING)
-        makers.update({"center_of_mass": b.center_of_mass, "centroidal_momentum_matrix": b.centroidal_momentum_matrix,
-                       "centroidal_drift": b.centroidal_drift, "integrate": b.integrate})
+        makers.update(
+            {
+                "center_of_mass": b.center_of_mass,
+                "centroidal_momentum_matrix": b.centroidal_momentum_matrix,
+                "centroidal_drift": b.centroidal_drift,
+                "integrate": b.integrate,
+            }
+        )
         for name in NOT_FLOATING:
             makers.pop(name, None)
     else:
@@ -383,11 +468,14 @@ def _function_specs(dyn: Dynamics, names: Sequence[str] | None = None) -> list[F
 
 
 def _integrate_spec(dyn: Dynamics, q: Array, qd: Array) -> FunctionSpec:
-    """q ⊕ qd dt of a floating base, one program over its own temporaries (:func:`symdyn.dynamics.floating.integrate`)."""
+    """q ⊕ qd dt of a floating base, one program over its own temporaries
+    (:func:`symdyn.dynamics.floating.integrate`)."""
     outputs, pool = dyn.integrate_program
     f = FUNCTIONS["integrate"]
     program = build_program([("q_next", outputs)], dyn.nq, tuple(pool.definitions))
-    return FunctionSpec("integrate", f.summary, f.equation, (q, qd, Array("dt", 1)), (Array("q_next", dyn.nq),), program)
+    return FunctionSpec(
+        "integrate", f.summary, f.equation, (q, qd, Array("dt", 1)), (Array("q_next", dyn.nq),), program
+    )
 
 
 def function_names(dyn: Dynamics) -> list[str]:
@@ -419,7 +507,9 @@ def _frame_specs(dyn: Dynamics, q: Array, qd: Array) -> list[tuple[str, Callable
             full = dyn.operational[2].full
             programs.append(build_program([(arrays[0].name, [dyn.working.tidy(full(e)) for e in entries])], dyn.nq))
         program = min(programs, key=lambda p: _total(p.ops()))
-        return FunctionSpec(frame_function(fam, t.ident), f.summary_for(**fields), f.equation, inputs, tuple(arrays), program)
+        return FunctionSpec(
+            frame_function(fam, t.ident), f.summary_for(**fields), f.equation, inputs, tuple(arrays), program
+        )
 
     if not dyn.frames:
         return out
@@ -429,8 +519,11 @@ def _frame_specs(dyn: Dynamics, q: Array, qd: Array) -> list[tuple[str, Callable
     return out
 
 
-def _identification_specs(dyn: Dynamics, q: Array, qd: Array, qdd: Array) -> list[tuple[str, Callable[[], FunctionSpec]]]:
-    """The regressor Y (n x 12n, plus the drive-train columns), the base regressor Y_b (n x p) and the base parameters π_b."""
+def _identification_specs(
+    dyn: Dynamics, q: Array, qd: Array, qdd: Array
+) -> list[tuple[str, Callable[[], FunctionSpec]]]:
+    """The regressor Y (n x 12n, plus the drive-train columns), the base regressor Y_b (n x p) and the base
+    parameters π_b."""
     n = dyn.dof
 
     def regressor() -> FunctionSpec:
@@ -438,23 +531,41 @@ def _identification_specs(dyn: Dynamics, q: Array, qd: Array, qdd: Array) -> lis
         cols = R.raw.shape[1]
         links = len(dyn.robot.links)  # mimic joints: every link's parameters (12 per link), fewer coordinates
         extra = cols - 12 * links
-        drives = f", then {', '.join(str(s) for s in R.parameters[12 * links:])} (drive train)" if extra else ""
+        drives = f", then {', '.join(str(s) for s in R.parameters[12 * links :])} (drive train)" if extra else ""
         twelve = "12n" if links == n else f"12 x {links} links"
         f = FUNCTIONS["regressor"]
-        return FunctionSpec("regressor", f.summary_for(cols=twelve if not extra else f"({twelve} + {extra})", drives=drives), f.equation,
-                            (q, qd, qdd), (Array("Y", n, cols, True),), build_program([("Y", list(R.raw))], dyn.nq, R.temporaries))
+        return FunctionSpec(
+            "regressor",
+            f.summary_for(cols=twelve if not extra else f"({twelve} + {extra})", drives=drives),
+            f.equation,
+            (q, qd, qdd),
+            (Array("Y", n, cols, True),),
+            build_program([("Y", list(R.raw))], dyn.nq, R.temporaries),
+        )
 
     def base_regressor() -> FunctionSpec:
         R = dyn.identification
         f = FUNCTIONS["base_regressor"]
-        return FunctionSpec("base_regressor", f.summary_for(p=str(R.p)), f.equation, (q, qd, qdd), (Array("Yb", n, R.p, True),),
-                            build_program([("Yb", list(R.base_raw))], dyn.nq, R.temporaries))
+        return FunctionSpec(
+            "base_regressor",
+            f.summary_for(p=str(R.p)),
+            f.equation,
+            (q, qd, qdd),
+            (Array("Yb", n, R.p, True),),
+            build_program([("Yb", list(R.base_raw))], dyn.nq, R.temporaries),
+        )
 
     def base_parameters() -> FunctionSpec:
         R = dyn.identification
         f = FUNCTIONS["base_parameters"]
-        return FunctionSpec("base_parameters", f.summary_for(p=str(R.p)), f.equation,
-                            (), (Array("pb", R.p),), build_program([("pb", list(R.base_values))], dyn.nq))
+        return FunctionSpec(
+            "base_parameters",
+            f.summary_for(p=str(R.p)),
+            f.equation,
+            (),
+            (Array("pb", R.p),),
+            build_program([("pb", list(R.base_values))], dyn.nq),
+        )
 
     return [("regressor", regressor), ("base_regressor", base_regressor), ("base_parameters", base_parameters)]
 
@@ -465,8 +576,10 @@ def _mass_and_h_program(dyn: Dynamics, entries) -> Program:
     raw = dyn.working.raw
     M_upper = _upper(sp.Matrix(n, n, entries(raw.M)))
     # h = V + G + F: one recursion with rates and gravity, or V and G apart (whichever is cheaper)
-    programs = [build_program([("M", M_upper), ("h", entries(sp.Matrix(h) + sp.Matrix(raw.F)))], dyn.nq, dyn.temporaries)
-                for h in (raw.vg, sp.Matrix(raw.V) + sp.Matrix(raw.G))]
+    programs = [
+        build_program([("M", M_upper), ("h", entries(sp.Matrix(h) + sp.Matrix(raw.F)))], dyn.nq, dyn.temporaries)
+        for h in (raw.vg, sp.Matrix(raw.V) + sp.Matrix(raw.G))
+    ]
     if n <= 3:  # canonical forms, when cheaper
         canonical = list((sp.Matrix(dyn.V) + sp.Matrix(dyn.G) + sp.Matrix(dyn.F)).applyfunc(dyn.working.tidy))
         programs.append(build_program([("M", _upper(dyn.M)), ("h", canonical)], dyn.nq))
@@ -554,7 +667,9 @@ class _Unrolled:
             invD[j] = self.local(f"r{j}", 1 / D[j])
             for i in range(j + 1, n):
                 # E_ij = L_ij D_j is the entry before its scaling: kept, not multiplied back
-                E[i][j] = self.local(f"e{i}_{j}", self.chain(f"e{i}_{j}_", m[i][j], [L[i][k] * E[j][k] for k in range(j)]))
+                E[i][j] = self.local(
+                    f"e{i}_{j}", self.chain(f"e{i}_{j}_", m[i][j], [L[i][k] * E[j][k] for k in range(j)])
+                )
                 L[i][j] = self.local(f"l{i}_{j}", E[i][j] * invD[j])
         return L, D, invD
 
@@ -585,8 +700,9 @@ class _Unrolled:
         return R
 
 
-def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array, inverse: bool = False,
-                           program: Program | None = None) -> tuple[FunctionSpec, FunctionSpec]:
+def _forward_dynamics_spec(
+    dyn: Dynamics, entries, q: Array, qd: Array, inverse: bool = False, program: Program | None = None
+) -> tuple[FunctionSpec, FunctionSpec]:
     """qdd = M^-1 (tau - V - G - F) (6.115): M and h = V + G + F by one program, then an
     unrolled LDLᵀ solve (no square roots, one division per pivot).
 
@@ -618,14 +734,29 @@ def _forward_dynamics_spec(dyn: Dynamics, entries, q: Array, qd: Array, inverse:
         solved += (("Minv", tuple(R[order.index(i)][order.index(j)] for i in range(n) for j in range(n))),)
     solve = Program(assignments=tuple(u.assign), outputs=solved)
     terms = FunctionSpec(
-        "dynamics_terms", FUNCTIONS["dynamics_terms"].summary, FUNCTIONS["dynamics_terms"].equation, (q, qd), (Array("M", n, n, True), Array("h", n)), program, symmetric=("M",),
+        "dynamics_terms",
+        FUNCTIONS["dynamics_terms"].summary,
+        FUNCTIONS["dynamics_terms"].equation,
+        (q, qd),
+        (Array("M", n, n, True), Array("h", n)),
+        program,
+        symmetric=("M",),
     )
     return FunctionSpec(
-        "forward_dynamics", FUNCTIONS["forward_dynamics"].summary, FUNCTIONS["forward_dynamics"].equation, (q, qd, Array("tau", n)), (Array("qdd", n),), program,
-        locals=(Array("M", n, n, True), Array("h", n)), symmetric=("M",), status=True, solve=solve,
+        "forward_dynamics",
+        FUNCTIONS["forward_dynamics"].summary,
+        FUNCTIONS["forward_dynamics"].equation,
+        (q, qd, Array("tau", n)),
+        (Array("qdd", n),),
+        program,
+        locals=(Array("M", n, n, True), Array("h", n)),
+        symmetric=("M",),
+        status=True,
+        solve=solve,
         positive=tuple(f"d{j}" for j in range(n)),
-        status_doc="when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when an input "
-                   "or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN",
+        status_doc="when M is not positive definite numerically (a pivot of its LDL^T factorisation <= 0), or 2 when "
+        "an input "
+        "or the result is not finite (NaN or infinite: a diverged state); the outputs are then NaN",
     ), terms
 
 
@@ -648,18 +779,24 @@ def _inverse_dynamics_derivatives_spec(dyn: Dynamics, q: Array, qd: Array, qdd: 
     n = dyn.dof
     D = dyn.derivatives
     arrays = [Array("dtau_dq", n, n, True), Array("dtau_dqd", n, n, True)]
-    forms = [lambda: build_program([("dtau_dq", list(D.dtau_dq)), ("dtau_dqd", list(D.dtau_dqd))], dyn.nq, D.temporaries)]
+    forms = [
+        lambda: build_program([("dtau_dq", list(D.dtau_dq)), ("dtau_dqd", list(D.dtau_dqd))], dyn.nq, D.temporaries)
+    ]
     if n <= 3:
         X = lambda m: [dyn.working.expand(D.pool.full(e)) for e in m]  # noqa: E731
         forms.append(lambda: build_program([("dtau_dq", X(D.dtau_dq)), ("dtau_dqd", X(D.dtau_dqd))], dyn.nq))
         if _textbook(dyn):
-            forms.append(lambda: build_program([("dtau_dq", list(dyn.dtau_dq)), ("dtau_dqd", list(dyn.dtau_dqd))], dyn.nq))
+            forms.append(
+                lambda: build_program([("dtau_dq", list(dyn.dtau_dq)), ("dtau_dqd", list(dyn.dtau_dqd))], dyn.nq)
+            )
     program = min((make() for make in forms), key=lambda p: _total(p.ops()))
     f = FUNCTIONS["inverse_dynamics_derivatives"]
     return FunctionSpec(f.name, f.summary, f.equation, (q, qd, qdd), tuple(arrays), program)
 
 
-def _forward_dynamics_derivatives_spec(dyn: Dynamics, entries, q: Array, qd: Array, id_spec: FunctionSpec, program: Program) -> FunctionSpec:
+def _forward_dynamics_derivatives_spec(
+    dyn: Dynamics, entries, q: Array, qd: Array, id_spec: FunctionSpec, program: Program
+) -> FunctionSpec:
     """∂qdd/∂q, ∂qdd/∂qd and M⁻¹ = ∂qdd/∂tau at qdd = FD(q, qd, tau): the forward-dynamics program
     (M and h), then one second program: the LDLᵀ factor giving qdd (locals) and M⁻¹, and the program of
     ``inverse_dynamics_derivatives`` at that qdd, merged into what the first program computed
@@ -677,8 +814,10 @@ def _forward_dynamics_derivatives_spec(dyn: Dynamics, entries, q: Array, qd: Arr
             e = e_sym
         given[S.qdd(j + 1)] = e
     first = Program(assignments=fd.solve.assignments + tuple(named), outputs=(("Minv", solved["Minv"]),))
-    derivatives = Program(assignments=tuple((s_, e.xreplace(given)) for s_, e in id_spec.program.assignments),
-                          outputs=tuple((name, tuple(e.xreplace(given) for e in es)) for name, es in id_spec.program.outputs))
+    derivatives = Program(
+        assignments=tuple((s_, e.xreplace(given)) for s_, e in id_spec.program.assignments),
+        outputs=tuple((name, tuple(e.xreplace(given) for e in es)) for name, es in id_spec.program.outputs),
+    )
     solve = merge_programs([(first, {}), (derivatives, {})], after=program)
     # h is not read when the derivatives do not depend on qdd (a one-link arm): not computed then
     read = [e for _, e in solve.assignments] + [e for _, es in solve.outputs for e in es]
@@ -688,77 +827,149 @@ def _forward_dynamics_derivatives_spec(dyn: Dynamics, entries, q: Array, qd: Arr
     program = keep_outputs(program, [a.name for a in kept], read)
     f = FUNCTIONS["forward_dynamics_derivatives"]
     return FunctionSpec(
-        f.name, f.summary, f.equation, fd.inputs,
-        (Array("dqdd_dq", n, n, True), Array("dqdd_dqd", n, n, True), Array("Minv", n, n, True)), program,
-        locals=(*kept, *id_spec.outputs), symmetric=fd.symmetric, status=True, solve=solve,
-        positive=fd.positive, products=True, extra=OpCount(mul=2 * n ** 3, add=2 * n ** 3), status_doc=fd.status_doc,
+        f.name,
+        f.summary,
+        f.equation,
+        fd.inputs,
+        (Array("dqdd_dq", n, n, True), Array("dqdd_dqd", n, n, True), Array("Minv", n, n, True)),
+        program,
+        locals=(*kept, *id_spec.outputs),
+        symmetric=fd.symmetric,
+        status=True,
+        solve=solve,
+        positive=fd.positive,
+        products=True,
+        extra=OpCount(mul=2 * n**3, add=2 * n**3),
+        status_doc=fd.status_doc,
     )
 
 
 def _cartesian_specs(dyn: Dynamics, spec, entries, q: Array, qd: Array) -> list[tuple[str, Callable[[], FunctionSpec]]]:
     """(name, builder) of the task Jacobian and the five Cartesian functions."""
-    n = dyn.dof
-    npairs = n * (n - 1) // 2
     J = sp.Matrix(dyn.working.jacobian)
-    task = dyn.robot.task
-    out = [("jacobian", lambda: spec("jacobian", [q], [list(J)], [Array("J", n, n, True)],
-                                     fields={"components": ", ".join(task.components), "frame": task.frame}))]
-    #: (name, inputs, the Dynamics attribute of the closed form, the output's shape)
-    names = [(name, [q, qd] if "qd" in FUNCTIONS[name].inputs else [q], FUNCTIONS[name].attribute,
-              (n, n) if name in ("cartesian_mass_matrix", "cartesian_centrifugal_coefficients") else (n, npairs) if name == "cartesian_coriolis_coefficients" else (n, 1))
-             for name in CARTESIAN]
+    out = [("jacobian", lambda: _jacobian_spec(dyn, spec, J, q))]
+    rows = _cartesian_rows(dyn.dof, q, qd)
     if dyn.cartesian == "closed":
-        det_cache: list[sp.Expr] = []
-
-        def closed(fname, inputs, attr, shape) -> FunctionSpec:
-            if not det_cache:  # det J once for the five functions, relative to J's size: det / (|J|_F / sqrt n)^n
-                size2 = sum(e**2 for e in sp.Matrix(J)) / n
-                det_cache.append(sp.Matrix(J).det() / (size2 ** (n // 2) * (sp.sqrt(size2) if n % 2 else 1)))
-            detJ = det_cache[0]
-            m = sp.Matrix(getattr(dyn.working.cartesian_terms, attr))
-            arrays = [Array(attr, *shape, shape[1] != 1 or attr in ("Mx", "Cx", "Bx")), Array("detJ", 1)]
-            combined = [list(m.applyfunc(lambda e: sp.cancel(sp.together(e)))), [detJ]]
-            return spec(fname, inputs, [list(m), [detJ]], arrays, status=True, check="detJ",
-                        local_names=("detJ",), alternatives=(combined,))
-
-        return out + [(row[0], lambda row=row: closed(*row)) for row in names]
-
+        return out + _closed_cartesian_specs(dyn, spec, J, rows)
     # composed: straight-line J, M, ... into locals, then a second straight-line program (solve)
-    def composed(fname, inputs, attr, shape) -> FunctionSpec:
-        raw = dyn.working.raw
-        need: list[tuple[str, sp.MatrixBase]] = [("J", J)]
-        if attr != "Gx":
-            need.append(("M", raw.M))
-        if attr in ("Vx", "Bx", "Cx"):
-            dJ = [J.diff(qk) for qk in dyn.q]
-            if attr == "Vx":
-                need += [("V", raw.V), ("Jdqd", dyn.working.jdot_qd)]
-            elif attr == "Bx":
-                HB = sp.zeros(n, npairs)
-                for c, (i, j) in enumerate(velocity_pairs(n)):
-                    HB[:, c] = dJ[i][:, j] + dJ[j][:, i]
-                need += [("B", raw.B), ("H", HB)]
-            else:
-                HC = sp.zeros(n, n)
-                for j in range(n):
-                    HC[:, j] = dJ[j][:, j]
-                need += [("C", raw.C), ("H", HC)]
-        elif attr == "Gx":
-            need.append(("G", raw.G))
-        out = Array(attr, *shape, shape[1] != 1 or attr in ("Mx", "Cx", "Bx"))
-        solve = _cartesian_solve(dyn, attr, {lname: sp.Matrix(m) for lname, m in need}, out)
-        free = solve.free_symbols
-        read = {lname for lname, m in need if any(_entry(lname, *ij) in free for ij in _indices(sp.Matrix(m)))}
-        need = [(lname, m) for lname, m in need if lname in read]  # an H of exact zeros is never filled
-        locs = [Array(lname, *sp.Matrix(m).shape, lname in ("J", "M", "B", "C", "H")) for lname, m in need]
-        given = [(lname, _upper(sp.Matrix(m)) if lname == "M" else entries(m)) for lname, m in need]
-        program = build_program(given, dyn.nq, dyn.temporaries)
-        f = FUNCTIONS[fname]
-        return FunctionSpec(fname, f.summary + " (Householder QR of J)", f.equation, tuple(inputs), (out,), program,
-                            locals=tuple(locs), symmetric=("M",) if attr != "Gx" else (), status=True, solve=solve,
-                            solve_check="detJ")
+    return out + [(row[0], lambda row=row: _composed_cartesian_spec(dyn, entries, J, *row)) for row in rows]
 
-    return out + [(row[0], lambda row=row: composed(*row)) for row in names]
+
+def _jacobian_spec(dyn: Dynamics, spec, J: sp.Matrix, q: Array) -> FunctionSpec:
+    """The task Jacobian (6.95, 5.66): the task's components in the task's frame."""
+    n = dyn.dof
+    task = dyn.robot.task
+    return spec(
+        "jacobian",
+        [q],
+        [list(J)],
+        [Array("J", n, n, True)],
+        fields={"components": ", ".join(task.components), "frame": task.frame},
+    )
+
+
+def _cartesian_rows(n: int, q: Array, qd: Array) -> list[tuple[str, list[Array], str, tuple[int, int]]]:
+    """(name, inputs, the Dynamics attribute of the closed form, the output's shape) of the five
+    Cartesian functions: Mx, Vx and Gx (6.99), Bx and Cx (6.105-6.107)."""
+    npairs = n * (n - 1) // 2
+    return [
+        (
+            name,
+            [q, qd] if "qd" in FUNCTIONS[name].inputs else [q],
+            FUNCTIONS[name].attribute,
+            (n, n)
+            if name in ("cartesian_mass_matrix", "cartesian_centrifugal_coefficients")
+            else (n, npairs)
+            if name == "cartesian_coriolis_coefficients"
+            else (n, 1),
+        )
+        for name in CARTESIAN
+    ]
+
+
+def _closed_cartesian_specs(dyn: Dynamics, spec, J: sp.Matrix, rows) -> list[tuple[str, Callable[[], FunctionSpec]]]:
+    """(name, builder) of the five closed Cartesian forms (6.99, 6.105), each with det J relative
+    to J's size (the singularity test, computed once for the five) as its status check."""
+    n = dyn.dof
+    det_cache: list[sp.Expr] = []
+
+    def closed(fname, inputs, attr, shape) -> FunctionSpec:
+        if not det_cache:  # det J once for the five functions, relative to J's size: det / (|J|_F / sqrt n)^n
+            size2 = sum(e**2 for e in sp.Matrix(J)) / n
+            det_cache.append(sp.Matrix(J).det() / (size2 ** (n // 2) * (sp.sqrt(size2) if n % 2 else 1)))
+        detJ = det_cache[0]
+        m = sp.Matrix(getattr(dyn.working.cartesian_terms, attr))
+        arrays = [Array(attr, *shape, shape[1] != 1 or attr in ("Mx", "Cx", "Bx")), Array("detJ", 1)]
+        combined = [list(m.applyfunc(lambda e: sp.cancel(sp.together(e)))), [detJ]]
+        return spec(
+            fname,
+            inputs,
+            [list(m), [detJ]],
+            arrays,
+            status=True,
+            check="detJ",
+            local_names=("detJ",),
+            alternatives=(combined,),
+        )
+
+    return [(row[0], lambda row=row: closed(*row)) for row in rows]
+
+
+def _composed_needs(dyn: Dynamics, J: sp.Matrix, attr: str) -> list[tuple[str, sp.MatrixBase]]:
+    """The matrices the composed form ``attr`` reads (6.99, 6.105): J; M (but for Gx); then V and
+    J̇q̇ (Vx), B and H (Bx), C and H (Cx) or G (Gx), where J̇q̇ = H_B [q̇q̇] + H_C [q̇²] from the
+    derivatives ∂J/∂q_k."""
+    n = dyn.dof
+    raw = dyn.working.raw
+    need: list[tuple[str, sp.MatrixBase]] = [("J", J)]
+    if attr != "Gx":
+        need.append(("M", raw.M))
+    if attr in ("Vx", "Bx", "Cx"):
+        dJ = [J.diff(qk) for qk in dyn.q]
+        if attr == "Vx":
+            need += [("V", raw.V), ("Jdqd", dyn.working.jdot_qd)]
+        elif attr == "Bx":
+            HB = sp.zeros(n, n * (n - 1) // 2)
+            for c, (i, j) in enumerate(velocity_pairs(n)):
+                HB[:, c] = dJ[i][:, j] + dJ[j][:, i]
+            need += [("B", raw.B), ("H", HB)]
+        else:
+            HC = sp.zeros(n, n)
+            for j in range(n):
+                HC[:, j] = dJ[j][:, j]
+            need += [("C", raw.C), ("H", HC)]
+    elif attr == "Gx":
+        need.append(("G", raw.G))
+    return need
+
+
+def _composed_cartesian_spec(dyn: Dynamics, entries, J: sp.Matrix, fname, inputs, attr, shape) -> FunctionSpec:
+    """A composed Cartesian form (6.99, 6.105): a straight-line program of J, M, ... into locals
+    (only those the solve reads), then a second straight-line program, the solve by Householder QR
+    of J (:func:`_cartesian_solve`)."""
+    need = _composed_needs(dyn, J, attr)
+    out = Array(attr, *shape, shape[1] != 1 or attr in ("Mx", "Cx", "Bx"))
+    solve = _cartesian_solve(dyn, attr, {lname: sp.Matrix(m) for lname, m in need}, out)
+    free = solve.free_symbols
+    read = {lname for lname, m in need if any(_entry(lname, *ij) in free for ij in _indices(sp.Matrix(m)))}
+    need = [(lname, m) for lname, m in need if lname in read]  # an H of exact zeros is never filled
+    locs = [Array(lname, *sp.Matrix(m).shape, lname in ("J", "M", "B", "C", "H")) for lname, m in need]
+    given = [(lname, _upper(sp.Matrix(m)) if lname == "M" else entries(m)) for lname, m in need]
+    program = build_program(given, dyn.nq, dyn.temporaries)
+    f = FUNCTIONS[fname]
+    return FunctionSpec(
+        fname,
+        f.summary + " (Householder QR of J)",
+        f.equation,
+        tuple(inputs),
+        (out,),
+        program,
+        locals=tuple(locs),
+        symmetric=("M",) if attr != "Gx" else (),
+        status=True,
+        solve=solve,
+        solve_check="detJ",
+    )
 
 
 class _Householder:
@@ -775,8 +986,8 @@ class _Householder:
         self.u, self.n = u, n
         A = [row[:] for row in J]
         self.reflections: list[tuple[int, list, sp.Expr]] = []  # (k, v over rows k.., β)
-        self.diagonal: list[sp.Expr] = []    # R_kk
-        self.magnitude: list[sp.Expr] = []   # |R_kk|
+        self.diagonal: list[sp.Expr] = []  # R_kk
+        self.magnitude: list[sp.Expr] = []  # |R_kk|
         for k in range(n):
             x = [A[i][k] for i in range(k, n)]
             below = sp.Add(*(e * e for e in x[1:]))
@@ -795,7 +1006,9 @@ class _Householder:
                 col = self._reflect(k, v, beta, [A[i][j] for i in range(k, n)], f"{k}_{j}")
                 for i in range(k, n):
                     A[i][j] = col[i - k]
-        self.R = [[A[i][j] if j > i else (self.diagonal[i] if i == j else sp.S.Zero) for j in range(n)] for i in range(n)]
+        self.R = [
+            [A[i][j] if j > i else (self.diagonal[i] if i == j else sp.S.Zero) for j in range(n)] for i in range(n)
+        ]
         self.inverse_diagonal = [u.local(f"o{k}", 1 / self.diagonal[k]) for k in range(n)]
 
     def _reflect(self, k: int, v: list, beta: sp.Expr, x: list, tag: str) -> list:
@@ -853,8 +1066,12 @@ def _cartesian_solve(dyn: Dynamics, attr: str, given: dict[str, sp.MatrixBase], 
     def matrix(name: str) -> list[list]:
         m = given[name]
         if name == "M":
-            return [[_entry("M", min(i, j), max(i, j)) if m[i, j] != 0 else sp.S.Zero for j in range(n)] for i in range(n)]
-        return [[_entry(name, i, j) if m[i, j] != 0 else sp.S.Zero for j in range(m.shape[1])] for i in range(m.shape[0])]
+            return [
+                [_entry("M", min(i, j), max(i, j)) if m[i, j] != 0 else sp.S.Zero for j in range(n)] for i in range(n)
+            ]
+        return [
+            [_entry(name, i, j) if m[i, j] != 0 else sp.S.Zero for j in range(m.shape[1])] for i in range(m.shape[0])
+        ]
 
     def vector(name: str) -> list:
         return [_entry(name, i) if given[name][i] != 0 else sp.S.Zero for i in range(n)]
@@ -870,14 +1087,18 @@ def _cartesian_solve(dyn: Dynamics, attr: str, given: dict[str, sp.MatrixBase], 
     if attr == "Gx":
         result = qr.inverse_transpose(vector("G"), "g")
     elif attr == "Vx":
-        a = qr.inverse(vector("Jdqd"), "a")                                   # J⁻¹ J̇q̇
+        a = qr.inverse(vector("Jdqd"), "a")  # J⁻¹ J̇q̇
         Mm = matrix("M")
         w = [u.local(f"w{i}", _entry("V", i) - sp.Add(*(Mm[i][k] * a[k] for k in range(n)))) for i in range(n)]
         result = qr.inverse_transpose(w, "b")
     elif attr == "Mx":
-        K = [qr.inverse([sp.S.One if i == j else sp.S.Zero for i in range(n)], f"e{j}_") for j in range(n)]  # K[j]: column j of J⁻¹
+        K = [
+            qr.inverse([sp.S.One if i == j else sp.S.Zero for i in range(n)], f"e{j}_") for j in range(n)
+        ]  # K[j]: column j of J⁻¹
         Mm = matrix("M")
-        MK = [[u.local(f"m{i}_{j}", sp.Add(*(Mm[i][k] * K[j][k] for k in range(n)))) for j in range(n)] for i in range(n)]
+        MK = [
+            [u.local(f"m{i}_{j}", sp.Add(*(Mm[i][k] * K[j][k] for k in range(n)))) for j in range(n)] for i in range(n)
+        ]
         Mx = [[None] * n for _ in range(n)]
         for i in range(n):  # symmetric: the lower entries store the upper ones' temporaries
             for j in range(i, n):

@@ -6,7 +6,8 @@ from __future__ import annotations
 
 #: robot names whose ``namespace NAME`` collides with a global function, type, object or macro
 #: of the standard headers (C++17 and GNU C++17)
-CXX_GLOBALS: frozenset[str] = frozenset("""
+CXX_GLOBALS: frozenset[str] = frozenset(
+    """
     a64l abort abs access acct acos acosf acosf128 acosf32 acosf32x acosf64 acosf64x acosh acoshf acoshf128
     acoshf32 acoshf32x acoshf64 acoshf64x acoshl acosl adjtime alarm aligned_alloc alloca arc4random
     arc4random_buf arc4random_uniform asctime asctime_r asin asinf asinf128 asinf32 asinf32x asinf64 asinf64x
@@ -220,9 +221,12 @@ CXX_GLOBALS: frozenset[str] = frozenset("""
     wcsxfrm_l wctob wctomb wctrans wctrans_l wctrans_t wctype wctype_l wctype_t wcwidth wint_t wmemchr wmemcmp
     wmemcpy wmemmove wmempcpy wmemset wprintf write wscanf y0 y0f y0f128 y0f32 y0f32x y0f64 y0f64x y0l y1 y1f
     y1f128 y1f32 y1f32x y1f64 y1f64x y1l yn ynf ynf128 ynf32 ynf32x ynf64 ynf64x ynl
-""".split())
+""".split()
+)
 
 #: robot names for which a name of the C header (NAME_REAL, NAME_sign, ...) is one of the C headers'
-C_PREFIXES: frozenset[str] = frozenset("""
+C_PREFIXES: frozenset[str] = frozenset(
+    """
     itimer negative positive
-""".split())
+""".split()
+)

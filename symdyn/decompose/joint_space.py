@@ -47,6 +47,8 @@ def coulomb_term(positive: sp.Expr, negative: sp.Expr, rate: sp.Expr) -> sp.Expr
 
 def friction_terms(chain: Chain) -> sp.Matrix:
     """F = v Θ̇ + Coulomb per joint (6.110–6.112, 6.114), asymmetric Coulomb levels allowed."""
-    qd = S.joint_symbols(chain.nv)[1][chain.nv - chain.dof:]  # a floating base's joints after its six rates
-    joints = [f.viscous * qd[i] + coulomb_term(f.coulomb, f.coulomb_negative, qd[i]) for i, f in enumerate(chain.frames)]
+    qd = S.joint_symbols(chain.nv)[1][chain.nv - chain.dof :]  # a floating base's joints after its six rates
+    joints = [
+        f.viscous * qd[i] + coulomb_term(f.coulomb, f.coulomb_negative, qd[i]) for i, f in enumerate(chain.frames)
+    ]
     return sp.Matrix([*[sp.S.Zero] * (chain.nv - chain.dof), *joints])

@@ -47,7 +47,6 @@ _CODE_WORDS = {
 }
 
 
-
 def close_name(name: str, names: list[str]) -> str | None:
     """The declared name the user most likely meant: the same name in another case first
     (``L1`` for ``l1``), then the closest spelling."""
@@ -56,6 +55,7 @@ def close_name(name: str, names: list[str]) -> str | None:
         return same[0]
     hint = difflib.get_close_matches(name, names, n=1, cutoff=0.5)
     return hint[0] if hint else None
+
 
 class ExpressionError(ValueError):
     """An expression string that is not accepted; ``str()`` is the reason."""
@@ -130,7 +130,7 @@ def number_to_sympy(value: int | float | str, *, rules: ExpressionRules = DEFAUL
     if isinstance(value, bool):
         raise ExpressionError(f"must be a number, got {value!r}")
     if isinstance(value, int):
-        if abs(value) >= 10 ** rules.max_literal_exponent:
+        if abs(value) >= 10**rules.max_literal_exponent:
             raise ExpressionError("number out of range")
         return sp.Integer(value)
     if isinstance(value, float):  # a double already: any finite one is fine
@@ -195,7 +195,7 @@ class _Parser:
             if kind == "number":
                 nxt = text[m.end() : m.end() + 1]
                 if nxt and (nxt.isalpha() or nxt == "_"):
-                    raise ExpressionError(f"malformed number {text[pos:m.end() + 8].split()[0]!r}")
+                    raise ExpressionError(f"malformed number {text[pos : m.end() + 8].split()[0]!r}")
                 if nxt == ".":
                     raise ExpressionError(f"attribute access is not allowed (at position {m.end() + 1})")
             if kind == "name":

@@ -38,7 +38,6 @@ def kind(value: Any) -> str:
     return text if len(text) <= 40 else text[:37] + "..."
 
 
-
 class FieldReader:
     """Generic field readers over one document; errors name the file, the field path and its line."""
 
@@ -59,7 +58,9 @@ class FieldReader:
         self.warnings.append(SymdynWarning(self.file, path, message, line=self.doc.line(path), **kind))
 
     # -- generic shapes -----------------------------------------------------
-    def mapping(self, value: Any, path: str, keys: tuple[str, ...], required: tuple[str, ...] = (), what: str = "a mapping") -> Mapping:
+    def mapping(
+        self, value: Any, path: str, keys: tuple[str, ...], required: tuple[str, ...] = (), what: str = "a mapping"
+    ) -> Mapping:
         if not isinstance(value, Mapping):
             raise self.error(path, f"must be {what}, got {kind(value)}")
         for key in value:
@@ -85,15 +86,20 @@ class FieldReader:
         v = e.xreplace(self.values) if self.values else e
         if v.has(sp.zoo, sp.oo, -sp.oo, sp.nan):
             raise self.error(path, "not finite with the declared parameter values (division by zero?)")
-        for number in (v.atoms(sp.Number) | ({v} if v.is_number else set())):
+        for number in v.atoms(sp.Number) | ({v} if v.is_number else set()):
             try:
                 x = abs(complex(number))
             except (OverflowError, TypeError, ValueError):
                 x = math.inf
             if not x <= MAX_MAGNITUDE:
-                raise self.error(path, f"out of range: magnitude above {MAX_MAGNITUDE:g} (generated code computes in double precision)")
+                raise self.error(
+                    path,
+                    f"out of range: magnitude above {MAX_MAGNITUDE:g} (generated code computes in double precision)",
+                )
         if v.is_number and (v.has(sp.I) or v.is_real is False or not v.is_extended_real):
-            raise self.error(path, "not real with the declared parameter values (square root or power of a negative number?)")
+            raise self.error(
+                path, "not real with the declared parameter values (square root or power of a negative number?)"
+            )
 
     def _expr(self, value: Any, path: str) -> sp.Expr:
         try:

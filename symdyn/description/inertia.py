@@ -20,8 +20,18 @@ import numpy as np
 import sympy as sp
 
 __all__ = [
-    "tensor", "point", "box", "cylinder", "rod", "sphere", "parallel_axis", "to_com",
-    "rotate", "principal_moments", "PhysicalCheck", "check_physical",
+    "tensor",
+    "point",
+    "box",
+    "cylinder",
+    "rod",
+    "sphere",
+    "parallel_axis",
+    "to_com",
+    "rotate",
+    "principal_moments",
+    "PhysicalCheck",
+    "check_physical",
 ]
 
 Scalar = Union[sp.Expr, int, float]
@@ -60,8 +70,9 @@ def _axial(m: Scalar, axial: Scalar, transverse: Scalar, axis: str) -> sp.Immuta
     return sp.ImmutableMatrix(sp.diag(*d))
 
 
-def tensor(ixx: Scalar, iyy: Scalar, izz: Scalar,
-           ixy: Scalar = 0, ixz: Scalar = 0, iyz: Scalar = 0) -> sp.ImmutableMatrix:
+def tensor(
+    ixx: Scalar, iyy: Scalar, izz: Scalar, ixy: Scalar = 0, ixz: Scalar = 0, iyz: Scalar = 0
+) -> sp.ImmutableMatrix:
     """Symmetric inertia tensor (6.16) from the schema's TENSOR elements.
 
     ``ixy, ixz, iyz`` are the off-diagonal tensor elements, i.e. the negated

@@ -18,13 +18,14 @@ import sympy as sp
 
 from .. import symbols as S
 from ..errors import SymdynError
+from ..inputs import read_limited
 from ..kinematics.structure import NEAR_MISS, near_right_angle, resolve_tolerance
 from ..model import DH, FloatingBase, Frame, Friction, Limits, Link, Mimic, Origin, Parameter, Robot, Task, Tool
 from . import inertia as inertia_lib
 from . import schema as K
 from .expressions import ExpressionError, parse_expression
-from .fields import FieldReader, kind as _kind
-from ..inputs import read_limited
+from .fields import FieldReader
+from .fields import kind as _kind
 from .yamlio import MAX_FILE_BYTES, Document, decode, join_path, read_yaml
 
 __all__ = ["read_robot", "read_description"]
@@ -82,11 +83,19 @@ def _refuse_xml(label: str, text: str) -> None:
     if not head.startswith("<"):
         return
     if "xmlns:xacro" in head or label.endswith(".xacro"):
-        raise SymdynError(label, "", "is a xacro file, not a symdyn description: expand it (xacro FILE > arm.urdf), "
-                                     "then import it with `symdyn import-urdf arm.urdf -o robots/NAME.yaml`")
+        raise SymdynError(
+            label,
+            "",
+            "is a xacro file, not a symdyn description: expand it (xacro FILE > arm.urdf), "
+            "then import it with `symdyn import-urdf arm.urdf -o robots/NAME.yaml`",
+        )
     if "<robot" in head or label.endswith(".urdf"):
-        raise SymdynError(label, "", "is a URDF file, not a symdyn description: import it first with "
-                                     "`symdyn import-urdf FILE --name NAME -o robots/NAME.yaml`")
+        raise SymdynError(
+            label,
+            "",
+            "is a URDF file, not a symdyn description: import it first with "
+            "`symdyn import-urdf FILE --name NAME -o robots/NAME.yaml`",
+        )
     raise SymdynError(label, "", "is XML, not a symdyn description (YAML)")
 
 
@@ -113,13 +122,17 @@ class _Loader(FieldReader):
         name = self.robot_name(top["name"])
         convention = top.get("convention", "modified_dh")
         if convention not in K.CONVENTIONS:
-            raise self.error("convention", f"unknown convention {_kind(convention)} (allowed: {', '.join(K.CONVENTIONS)})")
+            raise self.error(
+                "convention", f"unknown convention {_kind(convention)} (allowed: {', '.join(K.CONVENTIONS)})"
+            )
         self.convention = convention
         if "units" in top:
             units = self.mapping(top["units"], "units", K.UNITS_KEYS)
             self.angle_unit = units.get("angle", "rad")
             if self.angle_unit not in K.ANGLE_UNITS:
-                raise self.error("units.angle", f"unknown angle unit {_kind(self.angle_unit)} (allowed: {', '.join(K.ANGLE_UNITS)})")
+                raise self.error(
+                    "units.angle", f"unknown angle unit {_kind(self.angle_unit)} (allowed: {', '.join(K.ANGLE_UNITS)})"
+                )
         self.tolerance = self.tolerance_field(top["tolerance"]) if "tolerance" in top else None
         self.parameters(top.get("parameters"))
         gravity = self.vector3(top["gravity"], "gravity") if "gravity" in top else sp.ImmutableMatrix([0, 0, 0])
@@ -129,11 +142,19 @@ class _Loader(FieldReader):
         links = self.links(top["links"])
         tool = self.tool(top["tool"]) if top.get("tool") is not None else None
         frames = self.frames(top["frames"], links) if top.get("frames") is not None else ()
-        task = self.task(top["task"], sum(1 for link in links if link.mimic is None)) if top.get("task") is not None else None
+        task = (
+            self.task(top["task"], sum(1 for link in links if link.mimic is None))
+            if top.get("task") is not None
+            else None
+        )
         if base is not None and tool is not None:
-            raise self.error("tool", "a floating base has no tool frame: declare the frames (feet, hands, sensors) under frames")
+            raise self.error(
+                "tool", "a floating base has no tool frame: declare the frames (feet, hands, sensors) under frames"
+            )
         if base is not None and task is not None:
-            raise self.error("task", "a Cartesian task is not supported on a floating base (use frames: their Jacobians and drifts)")
+            raise self.error(
+                "task", "a Cartesian task is not supported on a floating base (use frames: their Jacobians and drifts)"
+            )
         if base is not None and any(link.mimic is not None for link in links):
             k = next(i for i, link in enumerate(links) if link.mimic is not None)
             raise self.error(f"links[{k}].mimic", "mimic joints are not supported on a floating base yet")
@@ -160,10 +181,15 @@ class _Loader(FieldReader):
 
     def floating_base(self, block: Any) -> FloatingBase:
         """``base``: the floating base body {joint: floating, name, mass, com, inertia} (in the base frame)."""
-        block = self.mapping(block, "base", K.BASE_KEYS, K.BASE_REQUIRED, what="a mapping {joint: floating, name, mass, com, inertia}")
+        block = self.mapping(
+            block, "base", K.BASE_KEYS, K.BASE_REQUIRED, what="a mapping {joint: floating, name, mass, com, inertia}"
+        )
         if block["joint"] not in K.BASE_JOINTS:
-            raise self.error("base.joint", f"unknown base joint {_kind(block['joint'])} (allowed: {', '.join(K.BASE_JOINTS)}; "
-                             "a fixed base is the default: leave 'base' out)")
+            raise self.error(
+                "base.joint",
+                f"unknown base joint {_kind(block['joint'])} (allowed: {', '.join(K.BASE_JOINTS)}; "
+                "a fixed base is the default: leave 'base' out)",
+            )
         name = block.get("name", K.BASE_NAME)
         if not isinstance(name, str) or not K.LINK_NAME_RE.fullmatch(name):
             raise self.error("base.name", f"invalid base name {_kind(name)} (letters, digits, '_', '-', '.')")
@@ -179,14 +205,21 @@ class _Loader(FieldReader):
 
     def version(self, top: Mapping) -> None:
         if "symdyn" not in top:
-            raise self.error("symdyn", f"missing required field (the schema version: write 'symdyn: {K.SCHEMA_VERSION}' first)")
+            raise self.error(
+                "symdyn", f"missing required field (the schema version: write 'symdyn: {K.SCHEMA_VERSION}' first)"
+            )
         v = top["symdyn"]
         if type(v) is not int or v != K.SCHEMA_VERSION:
-            raise self.error("symdyn", f"unsupported schema version {_kind(v)} (this symdyn reads version {K.SCHEMA_VERSION})")
+            raise self.error(
+                "symdyn", f"unsupported schema version {_kind(v)} (this symdyn reads version {K.SCHEMA_VERSION})"
+            )
 
     def robot_name(self, name: Any) -> str:
         if not isinstance(name, str) or not K.ROBOT_NAME_RE.fullmatch(name):
-            raise self.error("name", f"must match [a-z_][a-z0-9_]* (lower case, digits, underscores; it is the C prefix), got {_kind(name)}")
+            raise self.error(
+                "name",
+                f"must match [a-z_][a-z0-9_]* (lower case, digits, underscores; it is the C prefix), got {_kind(name)}",
+            )
         if len(name) > K.MAX_NAME_LENGTH:
             raise self.error("name", f"too long ({len(name)} characters, at most {K.MAX_NAME_LENGTH})")
         reason = K.reserved_reason(name)
@@ -213,7 +246,9 @@ class _Loader(FieldReader):
                 if not isinstance(runtime, bool):
                     raise self.error(join_path(path, "runtime"), f"must be true or false, got {_kind(runtime)}")
                 if "value" not in spec and not runtime:
-                    raise self.error(join_path(path, "value"), "missing required field (or write null for a symbolic parameter)")
+                    raise self.error(
+                        join_path(path, "value"), "missing required field (or write null for a symbolic parameter)"
+                    )
                 raw, vpath = spec.get("value"), join_path(path, "value")
             else:
                 raw, vpath = spec, path
@@ -228,7 +263,9 @@ class _Loader(FieldReader):
 
     def check_parameter_name(self, name: Any, path: str) -> None:
         if not isinstance(name, str) or not K.PARAMETER_NAME_RE.fullmatch(name):
-            raise self.error(path, f"invalid parameter name {_kind(name)} (letters, digits and underscores, starting with a letter)")
+            raise self.error(
+                path, f"invalid parameter name {_kind(name)} (letters, digits and underscores, starting with a letter)"
+            )
         if len(name) > K.MAX_NAME_LENGTH:
             raise self.error(path, f"parameter name too long (at most {K.MAX_NAME_LENGTH} characters)")
         if S.is_joint_name(name):
@@ -236,7 +273,10 @@ class _Loader(FieldReader):
         reason = K.reserved_reason(name)
         prefix = self.robot_prefix
         if prefix and name.lower().startswith(prefix + "_"):
-            reason = f"names beginning with '{prefix}_' or '{prefix.upper()}_' belong to the generated header ({prefix.upper()}_DOF, {prefix}_params, ...)"
+            reason = (
+                f"names beginning with '{prefix}_' or '{prefix.upper()}_' belong to the generated header "
+                f"({prefix.upper()}_DOF, {prefix}_params, ...)"
+            )
         if reason:
             raise self.error(path, f"parameter name {name!r} is not allowed: {reason}")
 
@@ -250,7 +290,9 @@ class _Loader(FieldReader):
                 raise self.error(path, f"invalid expression {raw!r}: {exc}") from None
             value = value.xreplace({S.parameter(n): v for n, v in constants.items()})
             if not value.is_number:
-                raise self.error(path, f"value {raw!r} must be a number or an expression of constant parameters declared before it")
+                raise self.error(
+                    path, f"value {raw!r} must be a number or an expression of constant parameters declared before it"
+                )
             self.check_value(value, path)
             return value
         return self.expr(raw, path)
@@ -268,14 +310,18 @@ class _Loader(FieldReader):
         for i, item in enumerate(block):
             link = self.link(item, i)
             if link.name in seen:
-                raise self.error(f"links[{i}].name", f"duplicate link name {link.name!r} (also links[{seen[link.name]}])")
+                raise self.error(
+                    f"links[{i}].name", f"duplicate link name {link.name!r} (also links[{seen[link.name]}])"
+                )
             if link.name == self.base_name and self.floating:
                 raise self.error(f"links[{i}].name", f"link name {link.name!r} is the floating base's (base.name)")
             seen[link.name] = i
             if link.joint_name is not None:
                 same = [k for k, other in enumerate(links) if other.joint_name == link.joint_name]
                 if same:
-                    raise self.error(f"links[{i}].joint_name", f"duplicate joint name {link.joint_name!r} (also links[{same[0]}])")
+                    raise self.error(
+                        f"links[{i}].joint_name", f"duplicate joint name {link.joint_name!r} (also links[{same[0]}])"
+                    )
             parent = self.parent(item, i, seen, block)
             if parent is not None:
                 link = dataclasses.replace(link, parent=parent)
@@ -292,10 +338,14 @@ class _Loader(FieldReader):
             if not isinstance(item, Mapping) or item.get("mimic") is None:
                 continue
             path = f"links[{i}].mimic"
-            spec = self.mapping(item["mimic"], path, K.MIMIC_KEYS, ("link",), what="a mapping of link, multiplier and offset")
+            spec = self.mapping(
+                item["mimic"], path, K.MIMIC_KEYS, ("link",), what="a mapping of link, multiplier and offset"
+            )
             leader = spec["link"]
             if not isinstance(leader, str) or leader not in index:
-                raise self.error(f"{path}.link", f"unknown link {_kind(leader)} (the link whose joint this one follows)")
+                raise self.error(
+                    f"{path}.link", f"unknown link {_kind(leader)} (the link whose joint this one follows)"
+                )
             k = index[leader]
             if k == i:
                 raise self.error(f"{path}.link", "a joint cannot follow itself")
@@ -306,7 +356,10 @@ class _Loader(FieldReader):
             offset = self.expr(spec.get("offset", 0), f"{path}.offset")
             m = self.numeric(multiplier)
             if m is not None and m == 0:
-                raise self.error(f"{path}.multiplier", "must not be 0 (a joint that does not move is a fixed one: merge it, or lock it in import-urdf)")
+                raise self.error(
+                    f"{path}.multiplier",
+                    "must not be 0 (a joint that does not move is a fixed one: merge it, or lock it in import-urdf)",
+                )
             if self.numeric(offset) is not None and links[i].revolute:
                 offset = self.angle(offset, spec.get("offset", 0), f"{path}.offset")
             links[i] = dataclasses.replace(links[i], mimic=Mimic(leader=k, multiplier=multiplier, offset=offset))
@@ -326,13 +379,24 @@ class _Loader(FieldReader):
             raise self.error(path, f"link {raw!r} cannot hang from itself (a cycle)")
         if raw in seen and seen[raw] < i:
             return seen[raw]
-        later = [k for k, other in enumerate(block) if isinstance(other, Mapping) and other.get("name", f"link{k + 1}") == raw]
+        later = [
+            k
+            for k, other in enumerate(block)
+            if isinstance(other, Mapping) and other.get("name", f"link{k + 1}") == raw
+        ]
         if later:
-            raise self.error(path, f"link {raw!r} is listed after this link (links[{later[0]}]): list links parents first")
+            raise self.error(
+                path, f"link {raw!r} is listed after this link (links[{later[0]}]): list links parents first"
+            )
         import difflib
 
         hint = difflib.get_close_matches(raw, list(seen), n=1, cutoff=0.6)
-        raise self.error(path, f"unknown link {raw!r}" + (f" (did you mean {hint[0]!r}?)" if hint else "") + f" (a link listed before, or {K.BASE_NAME!r})")
+        raise self.error(
+            path,
+            f"unknown link {raw!r}"
+            + (f" (did you mean {hint[0]!r}?)" if hint else "")
+            + f" (a link listed before, or {K.BASE_NAME!r})",
+        )
 
     def tree_conventions(self, links: list[Link]) -> None:
         """A tree in standard DH: a child frame is placed from its parent's link frame, which
@@ -344,9 +408,12 @@ class _Loader(FieldReader):
             children.setdefault(link.parent_index, []).append(k)
         for p, kids in children.items():
             if len(kids) > 1:
-                raise self.error(f"links[{kids[1]}].parent", f"links[{kids[0]}] and links[{kids[1]}] hang from the same "
-                                 f"{'base' if p < 0 else 'link ' + repr(links[p].name)}: standard DH cannot place siblings "
-                                 "(use convention modified_dh with gamma and b, or urdf)")
+                raise self.error(
+                    f"links[{kids[1]}].parent",
+                    f"links[{kids[0]}] and links[{kids[1]}] hang from the same "
+                    f"{'base' if p < 0 else 'link ' + repr(links[p].name)}: standard DH cannot place siblings "
+                    "(use convention modified_dh with gamma and b, or urdf)",
+                )
 
     # -- operational frames --------------------------------------------------
     def frames(self, block: Any, links: tuple[Link, ...]) -> tuple[Frame, ...]:
@@ -373,8 +440,12 @@ class _Loader(FieldReader):
             if not isinstance(link, str) or link not in index:
                 import difflib
 
-                hint = difflib.get_close_matches(str(link), list(index), n=1, cutoff=0.6) if isinstance(link, str) else []
-                raise self.error(f"{path}.link", f"unknown link {_kind(link)}" + (f" (did you mean {hint[0]!r}?)" if hint else ""))
+                hint = (
+                    difflib.get_close_matches(str(link), list(index), n=1, cutoff=0.6) if isinstance(link, str) else []
+                )
+                raise self.error(
+                    f"{path}.link", f"unknown link {_kind(link)}" + (f" (did you mean {hint[0]!r}?)" if hint else "")
+                )
             origin = self.origin(item.get("origin"), f"{path}.origin")  # in the link frame {link}, every convention
             out.append(Frame(name=name, link=index[link], origin=origin))
         return tuple(out)
@@ -382,19 +453,18 @@ class _Loader(FieldReader):
     def link(self, item: Any, i: int) -> Link:
         path = f"links[{i}]"
         urdf = self.convention == "urdf"
-        if isinstance(item, Mapping):
-            for key in item:
-                if urdf and key in K.DH_KEYS:
-                    raise self.error(f"{path}.{key}", f"unknown key {key!r}: convention urdf places joints with origin and axis")
-                if not urdf and key in ("origin", "axis"):
-                    raise self.error(f"{path}.{key}", f"unknown key {key!r}: only convention urdf has origin and axis (this file uses {self.convention})")
-        item = self.mapping(item, path, K.URDF_LINK_KEYS if urdf else K.LINK_KEYS, K.LINK_REQUIRED, what="a mapping of link fields")
+        self._link_keys(item, path)
+        item = self.mapping(
+            item, path, K.URDF_LINK_KEYS if urdf else K.LINK_KEYS, K.LINK_REQUIRED, what="a mapping of link fields"
+        )
         name = item.get("name", f"link{i + 1}")
         if not isinstance(name, str) or not K.LINK_NAME_RE.fullmatch(name):
             raise self.error(f"{path}.name", f"invalid link name {_kind(name)} (letters, digits, '_', '-', '.')")
         joint = item["joint"]
         if joint not in K.JOINT_TYPES:
-            raise self.error(f"{path}.joint", f"unknown joint type {_kind(joint)} (allowed: {', '.join(K.JOINT_TYPES)})")
+            raise self.error(
+                f"{path}.joint", f"unknown joint type {_kind(joint)} (allowed: {', '.join(K.JOINT_TYPES)})"
+            )
         dh = origin = axis = None
         if urdf:
             origin = self.origin(item.get("origin"), f"{path}.origin")
@@ -402,6 +472,50 @@ class _Loader(FieldReader):
         else:
             dh = self.dh(item, path)
         limits = self.limits(item["limits"], f"{path}.limits") if item.get("limits") is not None else None
+        mass, com, inertia = self._link_body(item, path)
+        friction, armature = self._link_drive(item, path)
+        joint_name = item.get("joint_name")
+        if joint_name is not None and not (isinstance(joint_name, str) and K.JOINT_NAME_RE.fullmatch(joint_name)):
+            raise self.error(
+                f"{path}.joint_name",
+                f"invalid joint name {_kind(joint_name)} (1 to 128 printable characters, no quotes or backslashes)",
+            )
+        return Link(
+            index=i + 1,
+            name=name,
+            joint=joint,
+            dh=dh,
+            joint_name=joint_name,
+            mass=mass,
+            com=com,
+            inertia=inertia,
+            friction=friction,
+            origin=origin,
+            axis=axis,
+            limits=limits,
+            armature=armature,
+        )
+
+    def _link_keys(self, item: Any, path: str) -> None:
+        """A link's keys of the other conventions refused: DH fields under convention urdf, origin
+        and axis under the DH conventions."""
+        urdf = self.convention == "urdf"
+        if isinstance(item, Mapping):
+            for key in item:
+                if urdf and key in K.DH_KEYS:
+                    raise self.error(
+                        f"{path}.{key}", f"unknown key {key!r}: convention urdf places joints with origin and axis"
+                    )
+                if not urdf and key in ("origin", "axis"):
+                    raise self.error(
+                        f"{path}.{key}",
+                        f"unknown key {key!r}: only convention urdf has origin and axis (this file uses "
+                        f"{self.convention})",
+                    )
+
+    def _link_body(self, item: Mapping, path: str) -> tuple[sp.Expr, sp.ImmutableMatrix, sp.ImmutableMatrix]:
+        """A link's (mass, centre of mass, inertia tensor): the mass not negative, the centre of mass
+        of finite lengths (default the frame origin), a massless link's inertia zero."""
         mass = self.expr(item["mass"], f"{path}.mass")
         m = self.numeric(mass)
         if m is not None and m < 0:
@@ -414,6 +528,11 @@ class _Loader(FieldReader):
             numeric = inertia.xreplace(self.values) if self.values else inertia
             if any(not (e.is_number and e == 0) for e in numeric):
                 raise self.error(f"{path}.inertia", "a massless link (mass 0) must have a zero inertia tensor")
+        return mass, com, inertia
+
+    def _link_drive(self, item: Mapping, path: str) -> tuple[Friction, sp.Expr]:
+        """A link's joint friction (viscous and Coulomb, 6.110-6.112) and armature (the drive's
+        reflected rotor inertia), each coefficient non-negative; none by default."""
         friction = Friction()
         if item.get("friction") is not None:
             fr = self.mapping(item["friction"], f"{path}.friction", K.FRICTION_KEYS)
@@ -427,12 +546,10 @@ class _Loader(FieldReader):
             armature = self.expr(item["armature"], f"{path}.armature")
             v = self.numeric(armature)
             if v is not None and v < 0:
-                raise self.error(f"{path}.armature", f"armature (reflected rotor inertia) must be non-negative, got {v:g}")
-        joint_name = item.get("joint_name")
-        if joint_name is not None and not (isinstance(joint_name, str) and K.JOINT_NAME_RE.fullmatch(joint_name)):
-            raise self.error(f"{path}.joint_name", f"invalid joint name {_kind(joint_name)} (1 to 128 printable characters, no quotes or backslashes)")
-        return Link(index=i + 1, name=name, joint=joint, dh=dh, joint_name=joint_name, mass=mass, com=com, inertia=inertia, friction=friction,
-                    origin=origin, axis=axis, limits=limits, armature=armature)
+                raise self.error(
+                    f"{path}.armature", f"armature (reflected rotor inertia) must be non-negative, got {v:g}"
+                )
+        return friction, armature
 
     def origin(self, block: Any, path: str) -> Origin:
         """{xyz: [x, y, z], rpy: [roll, pitch, yaw]} (URDF semantics), both optional."""
@@ -445,7 +562,9 @@ class _Loader(FieldReader):
         rpy = Origin().rpy
         if "rpy" in block:
             raw = block["rpy"]
-            rpy = tuple(self.angle(v, raw[k], f"{path}.rpy[{k}]") for k, v in enumerate(self.vector3(raw, f"{path}.rpy")))
+            rpy = tuple(
+                self.angle(v, raw[k], f"{path}.rpy[{k}]") for k, v in enumerate(self.vector3(raw, f"{path}.rpy"))
+            )
         return Origin(xyz=xyz, rpy=rpy)
 
     def axis(self, raw: Any, path: str) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
@@ -484,8 +603,11 @@ class _Loader(FieldReader):
             if self.convention != "modified_dh":
                 for key in K.TREE_DH_KEYS:
                     if key in item:
-                        raise self.error(f"{path}.{key}", f"{key} places a child from its parent's frame in convention modified_dh only "
-                                         f"(this file uses {self.convention}; in urdf each origin is given from the parent's frame)")
+                        raise self.error(
+                            f"{path}.{key}",
+                            f"{key} places a child from its parent's frame in convention modified_dh only "
+                            f"(this file uses {self.convention}; in urdf each origin is given from the parent's frame)",
+                        )
         for key in keys:
             if key not in item:
                 values[key] = sp.S.Zero
@@ -523,8 +645,11 @@ class _Loader(FieldReader):
             e = self._expr(value, "tolerance")
             value = float(e) if e.is_number and e.is_real else value
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 <= value < K.MAX_TOLERANCE:
-            raise self.error("tolerance", f"must be a number of radians in [0, {K.MAX_TOLERANCE:g}) (numbers within it of exact "
-                                          f"right angles, zeros and ones are taken as exact), got {_kind(value)}")
+            raise self.error(
+                "tolerance",
+                f"must be a number of radians in [0, {K.MAX_TOLERANCE:g}) (numbers within it of exact "
+                f"right angles, zeros and ones are taken as exact), got {_kind(value)}",
+            )
         return float(value)
 
     def near_right_angle_warning(self, links) -> None:
@@ -536,12 +661,20 @@ class _Loader(FieldReader):
         largest = max(off for _, _, off, _ in found)
         suggest = f"{10.0 ** math.ceil(math.log10(largest)):.0e}".replace("e-0", "e-")
         tolerance = resolve_tolerance(None, self.tolerance)
-        fix = (f"take them as exact with 'tolerance: {suggest}' in the description (import-urdf --tolerance {suggest} writes it) "
-               f"or --tolerance {suggest} on derive, check, count and latex")
+        fix = (
+            f"take them as exact with 'tolerance: {suggest}' in the description (import-urdf --tolerance {suggest} "
+            "writes it) "
+            f"or --tolerance {suggest} on derive, check, count and latex"
+        )
         if len(found) == 1:
             path, x, off, exact = found[0]
-            self.warn(path, f"angle {x!r} is {off:.2g} rad from {exact} (angles within {tolerance:g} rad of a multiple of pi/2 "
-                            f"are taken as exact): write {exact} if that is meant, or {fix}", kind="near_right_angle", value=largest)
+            self.warn(
+                path,
+                f"angle {x!r} is {off:.2g} rad from {exact} (angles within {tolerance:g} rad of a multiple of pi/2 "
+                f"are taken as exact): write {exact} if that is meant, or {fix}",
+                kind="near_right_angle",
+                value=largest,
+            )
             return
         names = []
         for path, *_ in found:
@@ -552,9 +685,14 @@ class _Loader(FieldReader):
         shown = ", ".join(names[:6]) + (f", ... ({len(names)} in all)" if len(names) > 6 else "")
         low = min(off for _, _, off, _ in found)
         spread = f"{low:.2g}" if f"{low:.2g}" == f"{largest:.2g}" else f"{low:.2g} to {largest:.2g}"
-        self.warn(found[0][0], f"{len(found)} angles of {shown} are {spread} rad from multiples of pi/2 (such as 1.5708 for pi/2; "
-                               f"within {tolerance:g} rad they are taken as exact): they are used as written; write pi/2 where it "
-                               f"is meant, or {fix}", kind="near_right_angle", value=largest)
+        self.warn(
+            found[0][0],
+            f"{len(found)} angles of {shown} are {spread} rad from multiples of pi/2 (such as 1.5708 for pi/2; "
+            f"within {tolerance:g} rad they are taken as exact): they are used as written; write pi/2 where it "
+            f"is meant, or {fix}",
+            kind="near_right_angle",
+            value=largest,
+        )
 
     def check_length(self, v: sp.Expr, path: str) -> None:
         x = self.numeric(v)
@@ -566,15 +704,27 @@ class _Loader(FieldReader):
         if spec == "point" or spec is None:
             return inertia_lib.point()
         if isinstance(spec, str):
-            raise self.error(path, f"unknown inertia primitive {spec!r} (allowed: {', '.join(K.PRIMITIVES)}, or the keys {', '.join(K.INERTIA_KEYS)})")
+            raise self.error(
+                path,
+                f"unknown inertia primitive {spec!r} (allowed: {', '.join(K.PRIMITIVES)}, or the keys "
+                f"{', '.join(K.INERTIA_KEYS)})",
+            )
         if isinstance(spec, (list, tuple)):
-            raise self.error(path, "must be a mapping {ixx, iyy, izz, ixy, ixz, iyz} or a primitive, not a list (element orders differ between tools)")
+            raise self.error(
+                path,
+                "must be a mapping {ixx, iyy, izz, ixy, ixz, iyz} or a primitive, not a list (element orders differ "
+                "between tools)",
+            )
         if not isinstance(spec, Mapping):
-            raise self.error(path, f"must be a mapping of ixx, iyy, izz, ixy, ixz, iyz or a primitive, got {_kind(spec)}")
+            raise self.error(
+                path, f"must be a mapping of ixx, iyy, izz, ixy, ixz, iyz or a primitive, got {_kind(spec)}"
+            )
         primitives = [k for k in spec if k in K.PRIMITIVE_KEYS]
         if primitives:
             if len(spec) != 1:
-                raise self.error(path, f"give either one primitive or the six elements, not both (found {', '.join(map(str, spec))})")
+                raise self.error(
+                    path, f"give either one primitive or the six elements, not both (found {', '.join(map(str, spec))})"
+                )
             tensor = self.primitive(primitives[0], spec[primitives[0]], mass, f"{path}.{primitives[0]}")
         else:
             spec = self.mapping(spec, path, K.INERTIA_KEYS + tuple(K.PRIMITIVE_KEYS), K.INERTIA_REQUIRED)
@@ -629,10 +779,14 @@ class _Loader(FieldReader):
             raise self.error("task.frame", f"unknown task frame {_kind(frame)} (allowed: {', '.join(K.TASK_FRAMES)})")
         comps = block["components"]
         if not isinstance(comps, list):
-            raise self.error("task.components", f"must be a list of components ({', '.join(K.TASK_COMPONENTS)}), got {_kind(comps)}")
+            raise self.error(
+                "task.components", f"must be a list of components ({', '.join(K.TASK_COMPONENTS)}), got {_kind(comps)}"
+            )
         for j, c in enumerate(comps):
             if c not in K.TASK_COMPONENTS:
-                raise self.error(f"task.components[{j}]", f"unknown component {_kind(c)} (allowed: {', '.join(K.TASK_COMPONENTS)})")
+                raise self.error(
+                    f"task.components[{j}]", f"unknown component {_kind(c)} (allowed: {', '.join(K.TASK_COMPONENTS)})"
+                )
             if c in comps[:j]:
                 raise self.error(f"task.components[{j}]", f"component {c!r} repeated")
         if len(comps) != dof:

@@ -13,7 +13,20 @@ from ..model import CONVENTIONS, JOINT_TYPES, TASK_COMPONENTS
 
 SCHEMA_VERSION = 1
 
-TOP_KEYS = ("symdyn", "name", "convention", "units", "tolerance", "gravity", "parameters", "base", "links", "tool", "task", "frames")
+TOP_KEYS = (
+    "symdyn",
+    "name",
+    "convention",
+    "units",
+    "tolerance",
+    "gravity",
+    "parameters",
+    "base",
+    "links",
+    "tool",
+    "task",
+    "frames",
+)
 #: ``base:`` a floating base body (the root every link hangs from, joined to the world by a free-flyer)
 BASE_KEYS = ("joint", "name", "mass", "com", "inertia")
 BASE_REQUIRED = ("joint", "mass")
@@ -27,8 +40,38 @@ PARAMETER_KEYS = ("value", "runtime")
 DH_KEYS = ("alpha", "a", "d", "theta")
 #: Khalil–Kleinfinger's extra pair placing a child from its parent's frame in a tree (modified DH)
 TREE_DH_KEYS = ("gamma", "b")
-LINK_KEYS = ("name", "parent", "joint", "joint_name", "mimic", *DH_KEYS, *TREE_DH_KEYS, "mass", "com", "inertia", "friction", "armature", "limits")
-URDF_LINK_KEYS = ("name", "parent", "joint", "joint_name", "mimic", "mimic", "joint_name", "origin", "axis", "mass", "com", "inertia", "friction", "armature", "limits")
+LINK_KEYS = (
+    "name",
+    "parent",
+    "joint",
+    "joint_name",
+    "mimic",
+    *DH_KEYS,
+    *TREE_DH_KEYS,
+    "mass",
+    "com",
+    "inertia",
+    "friction",
+    "armature",
+    "limits",
+)
+URDF_LINK_KEYS = (
+    "name",
+    "parent",
+    "joint",
+    "joint_name",
+    "mimic",
+    "mimic",
+    "joint_name",
+    "origin",
+    "axis",
+    "mass",
+    "com",
+    "inertia",
+    "friction",
+    "armature",
+    "limits",
+)
 #: ``links[i].parent`` naming the base
 BASE_NAME = "base"
 #: a joint's name (``links[i].joint_name``, the URDF's as written): printable, without quotes or backslashes

@@ -23,9 +23,7 @@ __all__ = ["Document", "read_yaml", "MAX_FILE_BYTES", "MAX_NODES"]
 MAX_FILE_BYTES = 1 << 20  # 1 MiB: far beyond any real robot
 MAX_NODES = 100_000  # nodes after alias expansion
 
-_PLAIN_TAGS = {
-    "tag:yaml.org,2002:" + t for t in ("str", "int", "float", "bool", "null", "seq", "map")
-}
+_PLAIN_TAGS = {"tag:yaml.org,2002:" + t for t in ("str", "int", "float", "bool", "null", "seq", "map")}
 
 
 @dataclass
@@ -48,7 +46,9 @@ class Document:
 
 _INT, _FLOAT = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"
 #: the only number forms a description may use (ASCII digits, no underscores, bases or sexagesimals)
-_PLAIN_NUMBER = re.compile(r"[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN)")
+_PLAIN_NUMBER = re.compile(
+    r"[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN)"
+)
 # (.inf and .nan are read, then refused as not finite with their own message)
 
 
@@ -57,7 +57,11 @@ def join_path(base: str, key: str | int) -> str:
     (links[0]['a b'], ['\\n']) so that a path is always one unambiguous line."""
     if isinstance(key, int):
         return f"{base}[{key}]"
-    if not isinstance(key, str) or key == "" or any(ch.isspace() or not ch.isprintable() or ch in ".[]'\"" for ch in key):
+    if (
+        not isinstance(key, str)
+        or key == ""
+        or any(ch.isspace() or not ch.isprintable() or ch in ".[]'\"" for ch in key)
+    ):
         return f"{base}[{key!r}]"
     return f"{base}.{key}" if base else key
 
@@ -69,7 +73,9 @@ def decode(raw: bytes, file: str) -> str:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         line = raw[: exc.start].count(b"\n") + 1
-        raise SymdynError(file, f"line {line}", f"not valid UTF-8 text (byte 0x{raw[exc.start]:02x})", line=line) from None
+        raise SymdynError(
+            file, f"line {line}", f"not valid UTF-8 text (byte 0x{raw[exc.start]:02x})", line=line
+        ) from None
     return text.removeprefix("\ufeff")
 
 
@@ -122,13 +128,17 @@ class _Converter:
         if node.tag not in _PLAIN_TAGS:
             tag = node.tag.replace("tag:yaml.org,2002:", "!!")
             if node.tag.startswith("tag:yaml.org,2002:") and "python" not in node.tag:
-                raise self.fail(node, path, f"unsupported YAML value of type {tag} (write numbers, names or quoted strings)")
+                raise self.fail(
+                    node, path, f"unsupported YAML value of type {tag} (write numbers, names or quoted strings)"
+                )
             raise self.fail(node, path, f"YAML tags are not allowed (found {tag})")
         self.lines.setdefault(path, node.start_mark.line + 1)
         if isinstance(node, yaml.ScalarNode):
             if node.tag in (_INT, _FLOAT) and not _PLAIN_NUMBER.fullmatch(node.value):
                 # YAML 1.1 also reads 1_0 as 10, 1:30 as 90, 0x1f, 0o17, .inf: numbers must be plain
-                raise self.fail(node, path, f"invalid number {node.value[:40]!r}: write a plain decimal number (digits, '.', 'e')")
+                raise self.fail(
+                    node, path, f"invalid number {node.value[:40]!r}: write a plain decimal number (digits, '.', 'e')"
+                )
             try:
                 return self.scalars.construct_object(node)
             except (ValueError, yaml.YAMLError) as exc:
@@ -144,7 +154,12 @@ class _Converter:
                 if key_node.tag == "tag:yaml.org,2002:merge":
                     raise self.fail(key_node, path, "YAML merge keys ('<<') are not allowed")
                 if not isinstance(key_node, yaml.ScalarNode) or key_node.tag != "tag:yaml.org,2002:str":
-                    raise self.fail(key_node, path, f"keys must be names, got {key_node.value if isinstance(key_node, yaml.ScalarNode) else 'a collection'!r}")
+                    raise self.fail(
+                        key_node,
+                        path,
+                        "keys must be names, got "
+                        f"{key_node.value if isinstance(key_node, yaml.ScalarNode) else 'a collection'!r}",
+                    )
                 key = key_node.value
                 sub = join_path(path, key)
                 if key in result:

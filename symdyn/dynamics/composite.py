@@ -40,9 +40,9 @@ from __future__ import annotations
 import sympy as sp
 
 from ..kinematics.frames import Chain
+from .inertials import Inertials, physical, shifted_inertia
 from .newton_euler import Z as _Z
 from .newton_euler import cross
-from .inertials import Inertials, physical, shifted_inertia
 from .temporaries import Temporaries
 
 __all__ = ["composite_bodies", "mass_matrix", "gravity_terms", "parent_steps", "with_children"]
@@ -53,7 +53,9 @@ _UPPER = tuple((r, c) for r in range(3) for c in range(r, 3))  # xx, xy, xz, yy,
 
 def _symmetric(pool: Temporaries, m: sp.Matrix, label: tuple | None = None) -> sp.Matrix:
     """m (symmetric) entry by entry through the pool (xx, xy, xz, yy, yz, zz), the lower triangle mirrored."""
-    upper = pool.vector(sp.Matrix([sp.expand(m[r, c]) if m[r, c].is_number else m[r, c] for r, c in _UPPER]), label=label)
+    upper = pool.vector(
+        sp.Matrix([sp.expand(m[r, c]) if m[r, c].is_number else m[r, c] for r, c in _UPPER]), label=label
+    )
     out = sp.zeros(3, 3)
     for (r, c), value in zip(_UPPER, upper):
         out[r, c] = out[c, r] = value
@@ -111,14 +113,18 @@ def composite_bodies(chain: Chain, pool: Temporaries, params=None, *, inertia: b
     J: list = [None] * n
     for i in reversed(range(n)):  # one loop in, over the children
         J_i = sp.Matrix(params[i].origin_inertia) if inertia else None  # J°_i
-        mu_i, ms_i, J_i = with_children(chain, pool, steps, i, params[i].m, sp.Matrix(params[i].first_moment), J_i, mu, ms, J)
+        mu_i, ms_i, J_i = with_children(
+            chain, pool, steps, i, params[i].m, sp.Matrix(params[i].first_moment), J_i, mu, ms, J
+        )
         mu[i] = pool.quantity(mu_i, ("mu", i))
         ms[i] = pool.vector(ms_i, label=("ms", i))
         J[i] = _symmetric(pool, J_i, ("J", i)) if inertia else None
     return mu, ms, J
 
 
-def with_children(chain: Chain, pool: Temporaries, steps, i: int, mu_i, ms_i: sp.Matrix, J_i: sp.Matrix | None, mu, ms, J):
+def with_children(
+    chain: Chain, pool: Temporaries, steps, i: int, mu_i, ms_i: sp.Matrix, J_i: sp.Matrix | None, mu, ms, J
+):
     """(μ, ms, J) of body i (the base −1 of a floating chain) and the composite bodies of its
     children joined to it (the sums of the module docstring); J_i None: masses and first moments only."""
     for c in chain.children(i):
@@ -219,7 +225,7 @@ def _cheapest(forms: list[tuple[sp.Expr, ...]], pool: Temporaries, dof: int) -> 
             for e in f:
                 if e is choice[i]:
                     continue
-                trial = choice[:i] + [e] + choice[i + 1:]
+                trial = choice[:i] + [e] + choice[i + 1 :]
                 c = cost(trial)
                 if c < best:
                     choice, best, changed = trial, c, True
@@ -232,7 +238,8 @@ def _gravity_factor(g: sp.Matrix, params) -> sp.Expr:
     """The largest component of g in magnitude when g, the masses and the first moments are
     all numbers (so that scaling them costs nothing at run time); 1 otherwise."""
     numbers = all(e.is_number for e in g) and all(
-        sp.sympify(p.m).is_number and all(e.is_number for e in p.first_moment) for p in params)
+        sp.sympify(p.m).is_number and all(e.is_number for e in p.first_moment) for p in params
+    )
     if not numbers or all(e == 0 for e in g):
         return sp.S.One
     return abs(max(g, key=lambda e: abs(float(e))))

@@ -40,7 +40,9 @@ class CoriolisTerms:
     B: sp.Matrix
 
 
-def coriolis_terms(velocity_terms: Callable[[list], sp.Matrix], qd: Sequence[sp.Symbol], pool: Temporaries) -> CoriolisTerms:
+def coriolis_terms(
+    velocity_terms: Callable[[list], sp.Matrix], qd: Sequence[sp.Symbol], pool: Temporaries
+) -> CoriolisTerms:
     """Cm = ½ ∂V/∂Θ̇ (first derivatives of the recursion, at the halved rates u = Θ̇/2) and
     B_k,(ij) = ∂²V_k/∂Θ̇_i∂Θ̇_j = ∂(Cm)_kj/∂u_i (second derivatives: the tangent program
     differentiated once more, constant in the rates). ``velocity_terms(rates)``: the recursion
@@ -58,7 +60,9 @@ def coriolis_terms(velocity_terms: Callable[[list], sp.Matrix], qd: Sequence[sp.
     return CoriolisTerms(Cm=Cm, B=B)
 
 
-def coriolis_matrix(velocity_terms: Callable[[list], sp.Matrix], qd: Sequence[sp.Symbol], pool: Temporaries) -> sp.Matrix:
+def coriolis_matrix(
+    velocity_terms: Callable[[list], sp.Matrix], qd: Sequence[sp.Symbol], pool: Temporaries
+) -> sp.Matrix:
     """C_m(Θ, Θ̇) (n×n) = ½ ∂V/∂Θ̇ alone (see :func:`coriolis_terms`)."""
     return _halved_jacobian(velocity_terms, qd, pool, {})[0]
 

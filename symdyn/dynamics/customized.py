@@ -48,11 +48,13 @@ def u_matrix(w: sp.Matrix, wd: sp.Matrix, pool: Temporaries) -> tuple[sp.Matrix,
     for k in range(3):
         for l in range(k, 3):
             p[k, l] = p[l, k] = pool(w[k] * w[l])
-    U = sp.Matrix([
-        [-(p[1, 1] + p[2, 2]), p[0, 1] - wd[2], p[0, 2] + wd[1]],
-        [p[0, 1] + wd[2], -(p[0, 0] + p[2, 2]), p[1, 2] - wd[0]],
-        [p[0, 2] - wd[1], p[1, 2] + wd[0], -(p[0, 0] + p[1, 1])],
-    ]).applyfunc(pool)
+    U = sp.Matrix(
+        [
+            [-(p[1, 1] + p[2, 2]), p[0, 1] - wd[2], p[0, 2] + wd[1]],
+            [p[0, 1] + wd[2], -(p[0, 0] + p[2, 2]), p[1, 2] - wd[0]],
+            [p[0, 2] - wd[1], p[1, 2] + wd[0], -(p[0, 0] + p[1, 1])],
+        ]
+    ).applyfunc(pool)
     return U, p
 
 
@@ -60,11 +62,13 @@ def moment(J: sp.MatrixBase, wd: sp.Matrix, U: sp.Matrix, p: sp.Matrix) -> sp.Ma
     """J ω̇ + ω × (J ω) from the entries of U and the products p (module docstring)."""
     a, b, c, d, e, f = J[0, 0], J[0, 1], J[0, 2], J[1, 1], J[1, 2], J[2, 2]
     d22_33, d33_11, d11_22 = U[1, 1] - U[2, 2], U[2, 2] - U[0, 0], U[0, 0] - U[1, 1]  # p22−p33, p33−p11, p11−p22
-    return sp.Matrix([
-        a * wd[0] + b * -U[2, 0] + c * U[1, 0] + e * d22_33 + (f - d) * p[1, 2],
-        d * wd[1] + b * U[2, 1] + e * -U[0, 1] + c * d33_11 + (a - f) * p[0, 2],
-        f * wd[2] + c * -U[1, 2] + e * U[0, 2] + b * d11_22 + (d - a) * p[0, 1],
-    ])
+    return sp.Matrix(
+        [
+            a * wd[0] + b * -U[2, 0] + c * U[1, 0] + e * d22_33 + (f - d) * p[1, 2],
+            d * wd[1] + b * U[2, 1] + e * -U[0, 1] + c * d33_11 + (a - f) * p[0, 2],
+            f * wd[2] + c * -U[1, 2] + e * U[0, 2] + b * d11_22 + (d - a) * p[0, 1],
+        ]
+    )
 
 
 @dataclass(frozen=True)
@@ -78,8 +82,15 @@ class Motion:
     p: sp.Matrix
 
 
-def outward(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr], pool: Temporaries, *, gravity: bool = True,
-            root: Motion | None = None) -> list[Motion]:
+def outward(
+    chain: Chain,
+    qd: Sequence[sp.Expr],
+    qdd: Sequence[sp.Expr],
+    pool: Temporaries,
+    *,
+    gravity: bool = True,
+    root: Motion | None = None,
+) -> list[Motion]:
     """Outward iterations i : 0 → n−1, each link from its parent (6.45–6.47 with U, 6.33/6.35 for
     prismatic joints). root: the motion of the base {0} (a floating base, :mod:`.floating`; gravity
     then already in its v̇); None: a fixed base, ^0ω_0 = ^0ω̇_0 = 0 and ^0v̇_0 = −g."""
@@ -87,7 +98,12 @@ def outward(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr], pool: T
     if root is not None:
         base = (root.w, root.wd, root.vd, root.U)
     else:
-        base = (zero, zero, -sp.Matrix(chain.gravity) if gravity else zero, sp.zeros(3, 3))  # ^0ω_0 = ^0ω̇_0 = 0, ^0v̇_0 = −g
+        base = (
+            zero,
+            zero,
+            -sp.Matrix(chain.gravity) if gravity else zero,
+            sp.zeros(3, 3),
+        )  # ^0ω_0 = ^0ω̇_0 = 0, ^0v̇_0 = −g
     out: list[Motion] = []
     for i, frame in enumerate(chain.frames):
         p_i = chain.parent(i)
@@ -109,7 +125,9 @@ def outward(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr], pool: T
     return out
 
 
-def link_wrench(motion: Motion, m, ms: sp.MatrixBase, J: sp.MatrixBase, pool: Temporaries) -> tuple[sp.Matrix, sp.Matrix]:
+def link_wrench(
+    motion: Motion, m, ms: sp.MatrixBase, J: sp.MatrixBase, pool: Temporaries
+) -> tuple[sp.Matrix, sp.Matrix]:
     """(F, N) of one link about its origin: F = m v̇ + U ms (6.49), N = J ω̇ + ω × (J ω) + ms × v̇ (6.50)."""
     ms = sp.Matrix(ms)
     F = pool.vector(m * motion.vd + motion.U * ms)

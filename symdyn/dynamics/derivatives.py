@@ -60,8 +60,9 @@ def friction_rate_derivative(F: sp.MatrixBase, qd: Sequence[sp.Symbol]) -> sp.Ma
     return out
 
 
-def torque_derivatives(rigid_tau: sp.MatrixBase, F: sp.MatrixBase, q: Sequence[sp.Symbol], qd: Sequence[sp.Symbol],
-                       pool: Temporaries) -> TorqueDerivatives:
+def torque_derivatives(
+    rigid_tau: sp.MatrixBase, F: sp.MatrixBase, q: Sequence[sp.Symbol], qd: Sequence[sp.Symbol], pool: Temporaries
+) -> TorqueDerivatives:
     """∂τ/∂Θ and ∂τ/∂Θ̇ of τ = ``rigid_tau`` + ``F`` (rigid_tau over ``pool``'s temporaries: M Θ̈ + V +
     G with the drives' armature, F the friction): one tangent pass per joint variable and rate.
     The tangents enter ``pool`` as temporaries of their own. On a floating base (q with one entry

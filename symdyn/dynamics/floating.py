@@ -47,7 +47,7 @@ import sympy as sp
 
 from ..kinematics.frames import Chain
 from ..symbols import BASE_GRAVITY, TIP_FORCE, TIP_MOMENT
-from .composite import parent_steps, composite_bodies, gravity_terms, mass_matrix, with_children
+from .composite import composite_bodies, gravity_terms, mass_matrix, parent_steps, with_children
 from .coriolis import coriolis_matrix
 from .customized import Motion, link_wrench, outward, u_matrix
 from .inertials import Inertials, floating_base
@@ -64,11 +64,13 @@ def skew(v) -> sp.Matrix:
 
 def quaternion_rotation(x, y, z, w) -> sp.Matrix:
     """R of the unit quaternion (x, y, z, w) (Eigen's, as Pinocchio's free-flyer; unit assumed)."""
-    return sp.Matrix([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])
+    return sp.Matrix(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
 
 
 def base_gravity(chain: Chain, q: Sequence[sp.Symbol], pool: Temporaries) -> sp.Matrix:
@@ -91,7 +93,9 @@ class FloatingTerms:
 def _root_composite(chain: Chain, pool: Temporaries, root: Inertials, mu, ms, J, *, inertia: bool = True):
     """(μ, ms, J) of the whole robot about the origin of {0}: the base body and the composite bodies on it."""
     J0 = sp.Matrix(root.origin_inertia) if inertia else None
-    mu0, ms0, J0 = with_children(chain, pool, parent_steps(chain), -1, root.m, sp.Matrix(root.first_moment), J0, mu, ms, J)
+    mu0, ms0, J0 = with_children(
+        chain, pool, parent_steps(chain), -1, root.m, sp.Matrix(root.first_moment), J0, mu, ms, J
+    )
     ms0 = pool.vector(ms0)
     if inertia:
         J0 = sp.Matrix(3, 3, lambda r, k: pool(J0[min(r, k), max(r, k)]))
@@ -138,7 +142,9 @@ def _gravity(chain: Chain, pool: Temporaries, root: Inertials, params, gb: sp.Ma
     return sp.Matrix([*pool.vector(-mu0 * gb), *pool.vector(-cross(ms0, gb)), *Gj])
 
 
-def floating_probe(chain: Chain, pool: Temporaries, q: Sequence[sp.Symbol], qd: Sequence[sp.Symbol], qdd: Sequence[sp.Symbol]):
+def floating_probe(
+    chain: Chain, pool: Temporaries, q: Sequence[sp.Symbol], qd: Sequence[sp.Symbol], qdd: Sequence[sp.Symbol]
+):
     """(JointSpace, FloatingTerms): every joint-space term of a floating-base chain (NV entries),
     by the customized recursion with the base parameters of :func:`~.inertials.floating_base`
     rooted at the base's motion (module docstring); M and G by the composite recursions, Cm by
@@ -172,7 +178,9 @@ def floating_probe(chain: Chain, pool: Temporaries, q: Sequence[sp.Symbol], qd: 
     G = _gravity(chain, pool, root, params, gb)
     wrench = ne(zero, zero, tip=True) if chain.has_tool else sp.zeros(nv, 1)
     Cm = floating_coriolis(M, coriolis_matrix(lambda rates: ne(rates, zero), qd, pool), chain, q, qd, pool)
-    js = JointSpace(rigid_tau=rigid_tau, vg=vg, M=M, V=V, G=G, B=sp.zeros(nv, 0), C=sp.zeros(nv, 0), wrench=wrench, Cm=Cm)
+    js = JointSpace(
+        rigid_tau=rigid_tau, vg=vg, M=M, V=V, G=G, B=sp.zeros(nv, 0), C=sp.zeros(nv, 0), wrench=wrench, Cm=Cm
+    )
     return js, FloatingTerms(mass=mu0, first_moment=ms0)
 
 
@@ -217,7 +225,9 @@ def floating_coriolis(M: sp.Matrix, Cm: sp.Matrix, chain: Chain, q, qd, pool: Te
 TINY_ANGLE2 = sp.Float("1e-30")
 
 
-def integrate(q: Sequence[sp.Expr], v: Sequence[sp.Expr], dt: sp.Expr, pool: Temporaries | None = None) -> list[sp.Expr]:
+def integrate(
+    q: Sequence[sp.Expr], v: Sequence[sp.Expr], dt: sp.Expr, pool: Temporaries | None = None
+) -> list[sp.Expr]:
     """q ⊕ v dt: the base pose (p, quaternion) times the SE(3) exponential of (u, w) = v[0:6] dt
     (Pinocchio's free-flyer integrate; the product keeps the quaternion's sign along a motion),
     the joints q + v dt. With θ² = |w|² (+ :data:`TINY_ANGLE2`), s = sin(θ/2)/θ and c = cos(θ/2),
@@ -246,10 +256,12 @@ def integrate(q: Sequence[sp.Expr], v: Sequence[sp.Expr], dt: sp.Expr, pool: Tem
     R = quaternion_rotation(x, y, z, r)
     p = sp.Matrix(q[0:3]) + R * t
     ex, ey, ez, er = e  # q ⊗ e (Hamilton product, vector part first)
-    prod = [r * ex + x * er + y * ez - z * ey,
-            r * ey - x * ez + y * er + z * ex,
-            r * ez + x * ey - y * ex + z * er,
-            r * er - x * ex - y * ey - z * ez]
+    prod = [
+        r * ex + x * er + y * ez - z * ey,
+        r * ey - x * ez + y * er + z * ex,
+        r * ez + x * ey - y * ex + z * er,
+        r * er - x * ex - y * ey - z * ez,
+    ]
     prod = [P(k) for k in prod]
     inv_norm = P(1 / sp.sqrt(sum(k * k for k in prod)))
     return [*p, *(k * inv_norm for k in prod), *(q[7 + j] + v[6 + j] * dt for j in range(len(q) - 7))]

@@ -53,10 +53,19 @@ from dataclasses import dataclass
 import sympy as sp
 
 from ..kinematics.frames import Chain, JointFrame
-from ..simplify import expansion_terms
 from ..kinematics.transforms import position, rotation
+from ..simplify import expansion_terms
 
-__all__ = ["Inertials", "physical", "base", "floating_base", "floating_physical", "nonzero_count", "joint_pose", "shifted_inertia"]
+__all__ = [
+    "Inertials",
+    "physical",
+    "base",
+    "floating_base",
+    "floating_physical",
+    "nonzero_count",
+    "joint_pose",
+    "shifted_inertia",
+]
 
 
 def shifted_inertia(J_rotated: sp.Matrix, m, P: sp.Matrix, ms: sp.Matrix) -> sp.Matrix:

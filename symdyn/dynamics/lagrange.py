@@ -46,8 +46,12 @@ class LagrangeTerms:
     temporaries: tuple = ()  # the straight-line program the terms are written over (empty: explicit)
 
 
-def joint_frames(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], tolerance: float = DEFAULT_TOLERANCE,
-                 pool: Temporaries | None = None) -> tuple[Chain, list[sp.Matrix]]:
+def joint_frames(
+    robot: Robot,
+    values: Mapping[sp.Symbol, sp.Expr],
+    tolerance: float = DEFAULT_TOLERANCE,
+    pool: Temporaries | None = None,
+) -> tuple[Chain, list[sp.Matrix]]:
     """The robot's joint frames in the description's convention (:func:`~symdyn.kinematics.frames.chain_of`,
     the one place the conventions are told apart; numeric right angles and unit axes within
     ``tolerance`` taken as exact) and ^0T_{i'} of each: its Z is joint i's axis, and link i's
@@ -57,8 +61,13 @@ def joint_frames(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], tolerance: f
     return chain, chain.joint_transforms(pool)  # out over the parents
 
 
-def lagrange(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], simplify: Callable[[sp.Expr], sp.Expr],
-             tolerance: float = DEFAULT_TOLERANCE, pool: Temporaries | None = None) -> LagrangeTerms:
+def lagrange(
+    robot: Robot,
+    values: Mapping[sp.Symbol, sp.Expr],
+    simplify: Callable[[sp.Expr], sp.Expr],
+    tolerance: float = DEFAULT_TOLERANCE,
+    pool: Temporaries | None = None,
+) -> LagrangeTerms:
     """Derive the Lagrangian terms; ``simplify`` tidies intermediate entries; ``tolerance`` as in
     :func:`~symdyn.kinematics.frames.chain_of`.
 
@@ -73,14 +82,38 @@ def lagrange(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], simplify: Callab
     def D(e, x):
         return derivative(pool, e, x, cache)
 
-    pooled = lambda m: m.applyfunc(pool)  # noqa: E731
-    if n <= 3:  # small arms: explicit, tidied frames (the symbolic comparisons with Newton-Euler use them)
-        chain, frames = joint_frames(robot, values, tolerance)
-        frames = [T.applyfunc(simplify) for T in frames]
-    else:
-        chain, frames = joint_frames(robot, values, tolerance, pool)
-    axes = [T[:3, 2] for T in frames]  # joint i's axis in {0}: Z of its joint frame
+    chain, frames = _base_frames(robot, values, simplify, tolerance, pool)
     gravity = sp.Matrix(robot.gravity).xreplace(values)
+    M, u = _mass_matrix_and_potential(chain, frames, gravity, q, simplify, pool, D)
+    qdv, qddv = sp.Matrix(qd), sp.Matrix(qdd)
+    k = (qdv.T * M * qdv)[0] / 2  # (6.71)
+    u = pool(simplify(u))
+    G = sp.Matrix([pool(simplify(D(u, qi))) for qi in q])  # ∂u/∂Θ
+    B, C, V = _velocity_terms(M, q, qd, simplify, pool, D)
+    tau = M * qddv + V + G
+    terms = LagrangeTerms(
+        kinetic_energy=k, potential_energy=u, M=M, G=G, V=V, tau=tau, B=B, C=C, temporaries=tuple(pool.definitions)
+    )
+    return _explicit(terms, pool.full, simplify) if n <= 3 else terms
+
+
+def _base_frames(robot: Robot, values, simplify, tolerance: float, pool: Temporaries) -> tuple[Chain, list[sp.Matrix]]:
+    """The joint frames and ^0T_{i'} of each (:func:`joint_frames`): small arms' explicit and tidied
+    (the symbolic comparisons with Newton-Euler use them), larger ones' over ``pool``."""
+    if robot.dof <= 3:
+        chain, frames = joint_frames(robot, values, tolerance)
+        return chain, [T.applyfunc(simplify) for T in frames]
+    return joint_frames(robot, values, tolerance, pool)
+
+
+def _mass_matrix_and_potential(chain: Chain, frames, gravity, q, simplify, pool: Temporaries, D):
+    """(M, u): M = Σ m J_vᵀ J_v + J_ωᵀ (⁰R I ⁰Rᵀ) J_ω + diag(armature), the quadratic form of the
+    kinetic energy (6.69-6.71), its entries pooled, and the potential energy u = −Σ m ⁰gᵀ ⁰P_C
+    (6.73), with v_Ci = J_v Θ̇ from the centres of mass' positions and ω_i = J_ω Θ̇ from the
+    joint axes in {0}."""
+    n = len(q)
+    pooled = lambda m: m.applyfunc(pool)  # noqa: E731
+    axes = [T[:3, 2] for T in frames]  # joint i's axis in {0}: Z of its joint frame
     M = sp.zeros(n, n)
     u = sp.S.Zero
     for i, (f, T) in enumerate(zip(chain.frames, frames)):
@@ -98,27 +131,41 @@ def lagrange(robot: Robot, values: Mapping[sp.Symbol, sp.Expr], simplify: Callab
         u += -m * (gravity.T * pc)[0]  # (6.73)
     for i, f in enumerate(chain.frames):  # the drives' reflected rotor inertia: k += ½ armature q̇²
         M[i, i] += f.armature
-    M = M.applyfunc(lambda e: pool(simplify(e)))
-    qdv, qddv = sp.Matrix(qd), sp.Matrix(qdd)
-    k = (qdv.T * M * qdv)[0] / 2  # (6.71)
-    u = pool(simplify(u))
-    G = sp.Matrix([pool(simplify(D(u, qi))) for qi in q])  # ∂u/∂Θ
-    # (6.77): d/dt ∂k/∂Θ̇ − ∂k/∂Θ = M Θ̈ + V with V_k = Σ_ij Γ_ijk Θ̇_i Θ̇_j, the Christoffel symbols
-    # Γ_ijk = ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k): C[k, j] = Γ_jjk, B[k, (i, j)] = 2 Γ_ijk
+    return M.applyfunc(lambda e: pool(simplify(e))), u
+
+
+def _velocity_terms(M: sp.Matrix, q, qd, simplify, pool: Temporaries, D):
+    """(B, C, V) of (6.77): d/dt ∂k/∂Θ̇ − ∂k/∂Θ = M Θ̈ + V with V_k = Σ_ij Γ_ijk Θ̇_i Θ̇_j, the
+    Christoffel symbols Γ_ijk = ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k): C[k, j] = Γ_jjk,
+    B[k, (i, j)] = 2 Γ_ijk, so V = B [Θ̇Θ̇] + C [Θ̇²] (6.63-6.65)."""
+    n = len(q)
     dM = [M.applyfunc(lambda e, x=x: pool(simplify(D(e, x)))) for x in q]  # ∂M/∂q_x
     pairs = [(i, j) for i in range(n) for j in range(i + 1, n)]
     C = sp.Matrix(n, n, lambda kk, j: pool(simplify(dM[j][kk, j] - dM[kk][j, j] / 2)))
-    B = sp.Matrix(n, len(pairs), lambda kk, c: pool(simplify(dM[pairs[c][1]][kk, pairs[c][0]] + dM[pairs[c][0]][kk, pairs[c][1]]
-                                                                  - dM[kk][pairs[c][0], pairs[c][1]])))
-    V = sp.Matrix([sum((B[kk, c] * qd[i] * qd[j] for c, (i, j) in enumerate(pairs)), sp.S.Zero)
-                   + sum((C[kk, j] * qd[j] ** 2 for j in range(n)), sp.S.Zero) for kk in range(n)])
-    tau = M * qddv + V + G
-    if n <= 3:  # small arms: explicit expressions, tidied (the symbolic comparisons use them)
-        full = pool.full
-        M, G, V, B, C, tau = (m.applyfunc(lambda e: simplify(full(e))) for m in (M, G, V, B, C, tau))
-        k, u = simplify(full(k)), simplify(full(u))
-        return LagrangeTerms(kinetic_energy=k, potential_energy=u, M=M, G=G, V=V, tau=tau, B=B, C=C, temporaries=())
-    return LagrangeTerms(kinetic_energy=k, potential_energy=u, M=M, G=G, V=V, tau=tau, B=B, C=C,
-                         temporaries=tuple(pool.definitions))
+    B = sp.Matrix(
+        n,
+        len(pairs),
+        lambda kk, c: pool(
+            simplify(
+                dM[pairs[c][1]][kk, pairs[c][0]] + dM[pairs[c][0]][kk, pairs[c][1]] - dM[kk][pairs[c][0], pairs[c][1]]
+            )
+        ),
+    )
+    V = sp.Matrix(
+        [
+            sum((B[kk, c] * qd[i] * qd[j] for c, (i, j) in enumerate(pairs)), sp.S.Zero)
+            + sum((C[kk, j] * qd[j] ** 2 for j in range(n)), sp.S.Zero)
+            for kk in range(n)
+        ]
+    )
+    return B, C, V
 
 
+def _explicit(terms: LagrangeTerms, full, simplify) -> LagrangeTerms:
+    """Small arms' terms as explicit expressions, tidied (the symbolic comparisons use them): the
+    pool's temporaries substituted (``full``), no straight-line program left."""
+    M, G, V, B, C, tau = (
+        m.applyfunc(lambda e: simplify(full(e))) for m in (terms.M, terms.G, terms.V, terms.B, terms.C, terms.tau)
+    )
+    k, u = simplify(full(terms.kinetic_energy)), simplify(full(terms.potential_energy))
+    return LagrangeTerms(kinetic_energy=k, potential_energy=u, M=M, G=G, V=V, tau=tau, B=B, C=C, temporaries=())

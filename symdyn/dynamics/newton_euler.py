@@ -2,8 +2,9 @@
 
 One loop out over the parents (velocities and accelerations, then the inertial
 force and moment of each link), one loop in over the children (forces and moments of
-interaction, joint torques); a chain is the tree whose parent of link i is link i − 1. Every intermediate component goes through a :class:`Temporaries`
-pool, so the result is a straight-line program rather than one huge
+interaction, joint torques); a chain is the tree whose parent of link i is link i − 1. Every
+intermediate component goes through a :class:`Temporaries` pool, so the result is a straight-line
+program rather than one huge
 expression. Gravity enters as the base acceleration ^0v̇_0 = −g.
 
 Calling the recursion with unit inputs ("probing") splits the torque:
@@ -43,13 +44,16 @@ class LinkMotion:
     N: sp.Matrix  # inertial moment (6.50)
 
 
-def outward(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr], pool: Temporaries, *, gravity: bool = True,
-            root=None) -> list[LinkMotion]:
+def outward(
+    chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr], pool: Temporaries, *, gravity: bool = True, root=None
+) -> list[LinkMotion]:
     """Outward iterations i : 0 → n−1, each link from its parent p(i) (6.45–6.50 with 6.33/6.35
     for prismatic joints). root: (^0ω_0, ^0ω̇_0, ^0v̇_0) of a floating base (gravity already in
     v̇_0); None: a fixed base, 0, 0 and −g."""
     zero = sp.zeros(3, 1)
-    base = tuple(root) if root is not None else (zero, zero, -sp.Matrix(chain.gravity) if gravity else zero)  # ^0ω_0 = ^0ω̇_0 = 0, ^0v̇_0 = −g
+    base = (
+        tuple(root) if root is not None else (zero, zero, -sp.Matrix(chain.gravity) if gravity else zero)
+    )  # ^0ω_0 = ^0ω̇_0 = 0, ^0v̇_0 = −g
     out: list[LinkMotion] = []
     for i, frame in enumerate(chain.frames):
         p_i = chain.parent(i)
@@ -106,7 +110,9 @@ def newton_euler(
         n expressions over q, the given rates and the pool's temporaries.
     """
     links = outward(chain, qd, qdd, pool, gravity=gravity)
-    own = [(lk.F, lk.N + cross(sp.Matrix(f.com), lk.F)) for lk, f in zip(links, chain.frames)]  # about the origin of {i'}
+    own = [
+        (lk.F, lk.N + cross(sp.Matrix(f.com), lk.F)) for lk, f in zip(links, chain.frames)
+    ]  # about the origin of {i'}
     return inward(chain, own, pool, tip_force, tip_moment)
 
 
@@ -128,7 +134,10 @@ def inward(chain: Chain, own, pool: Temporaries, tip_force=None, tip_moment=None
         terms_f, terms_n = [fi], [ni]
         outboard = [(f[c], nn[c], chain.frames[c].pose()) for c in chain.children(i)]
         if i == n - 1 and (tip_force is not None or tip_moment is not None):
-            tip = (sp.Matrix(tip_force) if tip_force is not None else zero, sp.Matrix(tip_moment) if tip_moment is not None else zero)
+            tip = (
+                sp.Matrix(tip_force) if tip_force is not None else zero,
+                sp.Matrix(tip_moment) if tip_moment is not None else zero,
+            )
             outboard.append((*tip, (rotation(chain.tool), position(chain.tool))))
         for fc, nc, (R, p) in outboard:  # ^{i}_{c}R, ^{i}P_{c}
             Rf = pool.vector(R * fc)

@@ -70,13 +70,21 @@ def probed_mass_gravity(chain: Chain, pool: Temporaries) -> tuple[sp.Matrix, sp.
     G = sp.Matrix(newton_euler(chain, zero, zero, pool, gravity=True))
     M = sp.zeros(n, n)
     for j in range(n):
-        col = sp.Matrix(newton_euler(chain, zero, _unit(n, j), pool, gravity=False)) + armature_terms(chain, _unit(n, j))
+        col = sp.Matrix(newton_euler(chain, zero, _unit(n, j), pool, gravity=False)) + armature_terms(
+            chain, _unit(n, j)
+        )
         for i in range(j + 1):  # upper triangle from column j, mirrored: symmetric by construction
             M[i, j] = M[j, i] = col[i]
     return M, G
 
 
-def probe(chain: Chain, pool: Temporaries, params: Sequence[Inertials] | None = None, *, recursion: Literal["customized", "craig"] = "customized") -> JointSpace:
+def probe(
+    chain: Chain,
+    pool: Temporaries,
+    params: Sequence[Inertials] | None = None,
+    *,
+    recursion: Literal["customized", "craig"] = "customized",
+) -> JointSpace:
     """All joint-space terms of a chain: τ, V, C and the wrench term by probing a
     Newton–Euler recursion, M and G by the composite-body recursions, the Christoffel-form Cm
     and the Coriolis coefficients B by differentiating the recursion with respect to the rates

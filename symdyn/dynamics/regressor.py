@@ -38,8 +38,8 @@ import sympy as sp
 
 from ..kinematics.frames import Chain
 from ..kinematics.transforms import position, rotation
-from .inertials import shifted_inertia
 from .customized import link_wrench, outward
+from .inertials import shifted_inertia
 from .newton_euler import cross
 from .temporaries import Temporaries
 
@@ -93,8 +93,13 @@ def _to_joint_frame(post: sp.MatrixBase, m, ms: sp.Matrix, J: sp.Matrix) -> tupl
     return m, Rms + m * P, shifted_inertia(R * J * R.T, m, P, Rms)
 
 
-def regressor_columns(chain: Chain, qd: Sequence[sp.Expr], qdd: Sequence[sp.Expr], pool: Temporaries,
-                      drives: Sequence[tuple[str, int]] = ()) -> sp.Matrix:
+def regressor_columns(
+    chain: Chain,
+    qd: Sequence[sp.Expr],
+    qdd: Sequence[sp.Expr],
+    pool: Temporaries,
+    drives: Sequence[tuple[str, int]] = (),
+) -> sp.Matrix:
     """Y (n × (12n + drive columns)) over the pool's temporaries, with gravity (^0v̇_0 = −g),
     friction and drive-train columns."""
     n = chain.dof

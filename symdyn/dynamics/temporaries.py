@@ -108,7 +108,7 @@ class Temporaries:
     def full(self, expr: sp.Expr) -> sp.Expr:
         """expr with every temporary replaced by its definition, recursively (no expansion)."""
         if len(self._full) < len(self.definitions):
-            for sym, definition in self.definitions[len(self._full):]:
+            for sym, definition in self.definitions[len(self._full) :]:
                 self._full[sym] = definition.xreplace(self._full)
         return sp.sympify(expr).xreplace(self._full)
 
@@ -156,7 +156,7 @@ def _chain_rule(pool: Temporaries, expr: sp.Expr, x: sp.Symbol, cache: dict, see
             for k, a in enumerate(args):
                 da = d(a)
                 if da != 0:
-                    terms.append(sp.Mul(*args[:k], da, *args[k + 1:]))
+                    terms.append(sp.Mul(*args[:k], da, *args[k + 1 :]))
             return sp.Add(*terms)
         if e.is_Pow and e.exp.is_Integer:
             db = d(e.base)

@@ -38,12 +38,12 @@ from ..description.fields import MAX_MAGNITUDE
 from ..description.inertia import NEGLIGIBLE_INERTIA
 from ..errors import SymdynError
 from ..inputs import read_limited
+from ..model import TASK_COMPONENTS
 
 __all__ = ["import_urdf", "read_urdf", "list_urdf", "UrdfImport", "URDF_JOINT_TYPES", "rpy_of", "where_in_urdf"]
 
 MOVING = ("revolute", "continuous", "prismatic")
 URDF_JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
-TASK_COMPONENTS = ("vx", "vy", "vz", "wx", "wy", "wz")
 #: URDF root frames have gravity along -Z
 ROOT_GRAVITY = np.array([0.0, 0.0, -1.0])
 MAX_FILE_BYTES = 50_000_000
@@ -117,7 +117,9 @@ def rpy_of(R: np.ndarray) -> tuple[float, float, float]:
     R = np.asarray(R, float)
     cp = math.hypot(R[0, 0], R[1, 0])
     p = math.atan2(-R[2, 0], cp)
-    r = math.atan2(R[2, 1], R[2, 2]) if (R[2, 1], R[2, 2]) != (0.0, 0.0) else 0.0  # ill-conditioned near lock, but the yaw fit absorbs it
+    r = (
+        math.atan2(R[2, 1], R[2, 2]) if (R[2, 1], R[2, 2]) != (0.0, 0.0) else 0.0
+    )  # ill-conditioned near lock, but the yaw fit absorbs it
     M = R @ _rx(r).T @ _ry(p).T
     y = math.atan2(M[1, 0], M[0, 0])
     return (r, p, y)
@@ -200,9 +202,14 @@ class _Reader:
             raise self.fail(where, f"{attr}: needs {count} numbers, got {len(values)} in {_shown(text)}")
         if not all(math.isfinite(v) for v in values):
             raise self.fail(where, f"{attr}: numbers must be finite, got {_shown(text)}")
-        if not all(abs(v) <= MAX_MAGNITUDE for v in values):  # the description's own bound, said here before any arithmetic
-            raise self.fail(where, f"{attr}: out of range: magnitude above {MAX_MAGNITUDE:g} in {_shown(text)} "
-                                   "(generated code computes in double precision)")
+        if not all(
+            abs(v) <= MAX_MAGNITUDE for v in values
+        ):  # the description's own bound, said here before any arithmetic
+            raise self.fail(
+                where,
+                f"{attr}: out of range: magnitude above {MAX_MAGNITUDE:g} in {_shown(text)} "
+                "(generated code computes in double precision)",
+            )
         return values
 
     def number(self, el, attr: str, where: str, default=None) -> float | None:
@@ -240,7 +247,10 @@ class _Reader:
         if np.abs(eig).max() <= NEGLIGIBLE_INERTIA:  # rounding noise: a point mass
             I = np.zeros((3, 3))
         elif eig.min() < -max(1e-9 * np.abs(eig).max(), NEGLIGIBLE_INERTIA):
-            raise self.fail(f"{where} inertia", f"inertia tensor is not positive semidefinite (principal moments {', '.join(f'{x:.6g}' for x in eig)})")
+            raise self.fail(
+                f"{where} inertia",
+                f"inertia tensor is not positive semidefinite (principal moments {', '.join(f'{x:.6g}' for x in eig)})",
+            )
         R = T[:3, :3]
         return _Inertial(mass, T[:3, 3].copy(), R @ I @ R.T)
 
@@ -318,8 +328,12 @@ def _robot_element(path: str, raw: bytes) -> ET.Element:
         root = ET.fromstring(raw)
     except ET.ParseError as exc:
         if _symdyn_description(raw):
-            raise SymdynError(path, "", "this is a symdyn description (YAML), not a URDF: check it with "
-                                        f"'symdyn validate {path}', derive it with 'symdyn derive {path}'") from None
+            raise SymdynError(
+                path,
+                "",
+                "this is a symdyn description (YAML), not a URDF: check it with "
+                f"'symdyn validate {path}', derive it with 'symdyn derive {path}'",
+            ) from None
         raise SymdynError(path, f"line {exc.position[0]}", f"XML syntax error: {_plain(str(exc))}") from None
     except (LookupError, ValueError) as exc:  # an unknown encoding declared in the XML header
         raise SymdynError(path, "", f"cannot decode the XML ({_plain(str(exc))})") from None
@@ -373,16 +387,20 @@ class _Urdf:
             raise SymdynError(path, where, "defined twice (joint names must be unique)")
         kind = el.get("type")
         if kind not in URDF_JOINT_TYPES:
-            raise SymdynError(path, where, f"unknown joint type {_shown(str(kind))} "
-                                           f"(URDF joint types: {', '.join(URDF_JOINT_TYPES)})")
+            raise SymdynError(
+                path, where, f"unknown joint type {_shown(str(kind))} (URDF joint types: {', '.join(URDF_JOINT_TYPES)})"
+            )
         pe, ce = el.find("parent"), el.find("child")
         parent = pe.get("link") if pe is not None else None
         child = ce.get("link") if ce is not None else None
         if parent not in self.links or child not in self.links:
             raise SymdynError(path, where, "parent and child must name links of this file")
         if child in self.parent_joint:
-            raise SymdynError(path, where, f"link {_q(child)} has two parent joints (a closed loop): "
-                                           "symdyn handles tree-shaped robots")
+            raise SymdynError(
+                path,
+                where,
+                f"link {_q(child)} has two parent joints (a closed loop): symdyn handles tree-shaped robots",
+            )
         if child == parent:
             raise SymdynError(path, where, f"link {_q(child)} is its own parent")
         T, raw = self.reader.origin(el, where)
@@ -410,8 +428,11 @@ class _Urdf:
         leader = me.get("joint")
         if not leader:
             raise SymdynError(self.path, f"{where} mimic", "missing attribute 'joint'")
-        return (leader, self.reader.number(me, "multiplier", f"{where} mimic", 1.0),
-                self.reader.number(me, "offset", f"{where} mimic", 0.0))
+        return (
+            leader,
+            self.reader.number(me, "multiplier", f"{where} mimic", 1.0),
+            self.reader.number(me, "offset", f"{where} mimic", 0.0),
+        )
 
     def _check_leaders(self) -> None:
         """Every mimic joint follows a joint of the file."""
@@ -429,8 +450,11 @@ class _Urdf:
                 walk.append(node)
                 node = self.joints[self.parent_joint[node]].parent
             if state[node] == 1:
-                raise SymdynError(self.path, f"link {_q(node)}", "the links form a cycle (a closed loop): "
-                                                                 "symdyn handles tree-shaped robots")
+                raise SymdynError(
+                    self.path,
+                    f"link {_q(node)}",
+                    "the links form a cycle (a closed loop): symdyn handles tree-shaped robots",
+                )
             for w in walk:
                 state[w] = 2
 
@@ -503,8 +527,12 @@ def _default_tip(u: _Urdf, base: str) -> str:
             break
         if len(moving_below) > 1:
             ends = [leaf for j in moving_below for leaf in _branch_ends(u, u.joints[j].child)]
-            raise SymdynError(u.path, f"link {_q(node)}", f"the chain branches (ends: {_listing([_plain(e) for e in ends], 6)}): "
-                              "choose one end with --tip LINK, or import the whole tree with --tree (--list shows it)")
+            raise SymdynError(
+                u.path,
+                f"link {_q(node)}",
+                f"the chain branches (ends: {_listing([_plain(e) for e in ends], 6)}): "
+                "choose one end with --tip LINK, or import the whole tree with --tree (--list shows it)",
+            )
         node = u.joints[moving_below[0]].child
     while True:  # a unique fixed tail (flange, tool) to the tip
         fixed = [j for j in u.children[node] if u.joints[j].kind == "fixed"]
@@ -539,12 +567,16 @@ def _branch_ends(u: _Urdf, link: str) -> list[str]:
     """The deepest links below ``link`` reached through moving joints (the ends of its branches)."""
     out = []
     for node in u.subtree(link):
-        if not any(u.has_moving(j) for j in u.children[node]) and (node == link or u.joints[u.parent_joint[node]].kind in MOVING):
+        if not any(u.has_moving(j) for j in u.children[node]) and (
+            node == link or u.joints[u.parent_joint[node]].kind in MOVING
+        ):
             out.append(node)
     return out
 
 
-def _lock_values(u: _Urdf, locks: dict[str, float], route: set[str], relevant: set[str], warnings: list[str]) -> dict[str, float]:
+def _lock_values(
+    u: _Urdf, locks: dict[str, float], route: set[str], relevant: set[str], warnings: list[str]
+) -> dict[str, float]:
     """The value of every ``relevant`` joint that does not move with the chain: 0, its --lock
     value, or for a mimic joint multiplier·leader + offset."""
     for name, value in locks.items():
@@ -552,15 +584,30 @@ def _lock_values(u: _Urdf, locks: dict[str, float], route: set[str], relevant: s
             raise SymdynError(u.path, f"--lock {name}", f"no joint named {_q(name)}{_close(name, u.joints)}")
         j = u.joints[name]
         if name in route:
-            raise SymdynError(u.path, f"--lock {name}", f"joint {_q(name)} is on the chain from the base to the tip: it moves (choose another --base or --tip to lock it)")
+            raise SymdynError(
+                u.path,
+                f"--lock {name}",
+                f"joint {_q(name)} is on the chain from the base to the tip: it moves (choose another --base or --tip "
+                "to lock it)",
+            )
         if j.kind not in MOVING:
-            raise SymdynError(u.path, f"--lock {name}", f"joint {_q(name)} is {j.kind}: only revolute, continuous and prismatic joints take a lock value")
+            raise SymdynError(
+                u.path,
+                f"--lock {name}",
+                f"joint {_q(name)} is {j.kind}: only revolute, continuous and prismatic joints take a lock value",
+            )
         if j.mimic is not None:
-            raise SymdynError(u.path, f"--lock {name}", f"joint {_q(name)} follows joint {_q(j.mimic[0])} (mimic): lock {_q(j.mimic[0])} instead")
+            raise SymdynError(
+                u.path,
+                f"--lock {name}",
+                f"joint {_q(name)} follows joint {_q(j.mimic[0])} (mimic): lock {_q(j.mimic[0])} instead",
+            )
         if not math.isfinite(value):
             raise SymdynError(u.path, f"--lock {name}", f"value must be finite, got {_q(value)}")
         if name not in relevant and not any(u.joints[m].mimic and u.joints[m].mimic[0] == name for m in relevant):
-            warnings.append(f"--lock {name}: the joint is neither below nor above the base (or is dropped): the value has no effect")
+            warnings.append(
+                f"--lock {name}: the joint is neither below nor above the base (or is dropped): the value has no effect"
+            )
         limit = j.element.find("limit")
         if j.kind != "continuous" and limit is not None:
             lo = u.reader.number(limit, "lower", f"joint {_q(name)} limit")
@@ -578,7 +625,12 @@ def _lock_values(u: _Urdf, locks: dict[str, float], route: set[str], relevant: s
         else:
             leader = j.mimic[0]
             if leader in route:
-                raise SymdynError(u.path, f"joint {_q(name)} mimic", f"follows joint {_q(leader)} of the chain: coupled joints are not supported (leave it out with --drop {j.child})")
+                raise SymdynError(
+                    u.path,
+                    f"joint {_q(name)} mimic",
+                    f"follows joint {_q(leader)} of the chain: coupled joints are not supported (leave it out with "
+                    f"--drop {j.child})",
+                )
             if leader in stack or leader == name:
                 raise SymdynError(u.path, f"joint {_q(name)} mimic", "mimic joints follow each other in a cycle")
             if len(stack) >= 64:
@@ -649,10 +701,21 @@ class _Placed:
     on_base: list[str]
 
 
-def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = None, lock: dict[str, float] | None = None,
-              drop: list[str] | tuple[str, ...] = (), task: list[str] | tuple[str, ...] | None = None,
-              symbolic: bool = False, name: str | None = None, tolerance: float | None = None, tree: bool = False,
-              frames: list[str] | tuple[str, ...] | None = None, floating: bool = False) -> UrdfImport:
+def read_urdf(
+    path: str | Path,
+    *,
+    base: str | None = None,
+    tip: str | None = None,
+    lock: dict[str, float] | None = None,
+    drop: list[str] | tuple[str, ...] = (),
+    task: list[str] | tuple[str, ...] | None = None,
+    symbolic: bool = False,
+    name: str | None = None,
+    tolerance: float | None = None,
+    tree: bool = False,
+    frames: list[str] | tuple[str, ...] | None = None,
+    floating: bool = False,
+) -> UrdfImport:
     """The whole robot below ``base`` as a symdyn description: the base→tip chain moving,
     every other joint locked and its bodies merged (see the module docstring); with ``tree``,
     every moving joint below the base that is not locked moves (a kinematic tree).
@@ -686,47 +749,118 @@ def read_urdf(path: str | Path, *, base: str | None = None, tip: str | None = No
     values = _lock_values(u, dict(lock or {}), set(sel.route), below | set(sel.above), warnings)
     _require_moving(u, sel)
     placed = _placed_bodies(u, sel, values, warnings)
-    gdir = _gravity_direction(u, sel, values)
+    read = _Read(u=u, sel=sel, below=below, values=values, placed=placed, gdir=_gravity_direction(u, sel, values))
+    described = _description(read, name, symbolic, tolerance, frames, task, warnings)
+    return _report(read, described, name, warnings)
 
-    # -- the description
+
+@dataclass(frozen=True)
+class _Read:
+    """The URDF as the import reads it: the parsed file, what moves (``sel``), the joints below the
+    base that are not dropped, the locked (and mimic) joints' values, the bodies placed on the
+    chain links and gravity's direction in the base frame."""
+
+    u: _Urdf
+    sel: _Selection
+    below: set[str]
+    values: dict[str, float]
+    placed: _Placed
+    gdir: np.ndarray
+
+
+@dataclass(frozen=True)
+class _Described:
+    """The description made of the URDF: its fields (``doc``, written as YAML), the robot's name and
+    the operational frames (frame name -> URDF link)."""
+
+    doc: dict
+    robot_name: str
+    frame_links: dict[str, str]
+
+
+def _description(read: _Read, name: str | None, symbolic: bool, tolerance, frames, task, warnings) -> _Described:
+    """The description's fields: format, name, tolerance, gravity and parameters, a floating base's
+    body, the links, a tree's operational frames and the Cartesian task."""
+    u, sel, placed = read.u, read.sel, read.placed
     written = _written_names(u, sel, warnings)
     params: dict = {"g": 9.81}
     links = _link_entries(u, sel, placed, written, symbolic, params, warnings)
     robot_name = _safe_name(name) if name else _safe_name(u.robot_name)
-    doc = _document(robot_name, tolerance, gdir, params)
-    if floating:
-        doc["base"] = _floating_entry(placed.bodies[0], written[0], symbolic, params, path)
+    doc = _document(robot_name, tolerance, read.gdir, params)
+    if sel.floating:
+        doc["base"] = _floating_entry(placed.bodies[0], written[0], symbolic, params, u.path)
     doc["links"] = links
     frame_links = _operational_frames(doc, u, sel, placed, written, frames)
     if task is not None:
-        doc["task"] = {"frame": "tool", "components": _task_components(path, task, len(sel.moving))}
+        doc["task"] = {"frame": "tool", "components": _task_components(u.path, task, len(sel.moving))}
+    return _Described(doc=doc, robot_name=robot_name, frame_links=frame_links)
 
-    # -- the report
+
+def _report(read: _Read, described: _Described, name: str | None, warnings: list[str]) -> UrdfImport:
+    """The import's result: the description's text (its header, then the YAML), what was locked,
+    merged, dropped and ignored, the summary lines and the warnings."""
+    u, sel, placed = read.u, read.sel, read.placed
     route = set(sel.route)
-    locked = {jn: values.get(jn, 0.0) for jn in u.joints
-              if jn in below and jn not in route and u.joints[jn].kind != "fixed"}
-    ignored = _ignored_joints(u, base, sel.above)
-    mass = float(sum(b.mass for b in (placed.bodies if floating else placed.bodies[1:])))
+    locked = {
+        jn: read.values.get(jn, 0.0)
+        for jn in u.joints
+        if jn in read.below and jn not in route and u.joints[jn].kind != "fixed"
+    }
+    ignored = _ignored_joints(u, sel.base, sel.above)
+    mass = float(sum(b.mass for b in (placed.bodies if sel.floating else placed.bodies[1:])))
     coordinates = sel.coordinates
-    summary = _summary(u, base, sel.tip, coordinates, locked, placed.merged, sel.dropped, sel.above, placed.on_base,
-                       mass, gdir, len(ignored) - len(sel.above), frame_links if tree else None, floating)
-    _summary_notes(summary, u, sel, name, robot_name)
+    summary = _summary(
+        u,
+        sel.base,
+        sel.tip,
+        coordinates,
+        locked,
+        placed.merged,
+        sel.dropped,
+        sel.above,
+        placed.on_base,
+        mass,
+        read.gdir,
+        len(ignored) - len(sel.above),
+        described.frame_links if sel.tree else None,
+        sel.floating,
+    )
+    _summary_notes(summary, u, sel, name, described.robot_name)
     _warn_millimetres(u, sel, warnings)
-    text = (_header(u, sel, path, len(locked), len(placed.merged))
-            + yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=100, allow_unicode=False))
-    return UrdfImport(text=text, warnings=warnings, summary=summary, name=robot_name, base=base, tip=sel.tip,
-                      joints=coordinates, locked=locked, merged=placed.merged, dropped=sel.dropped, ignored=ignored,
-                      mass=mass, gravity=tuple(float(c) for c in gdir), frames=frame_links, tree=tree,
-                      link_joints=list(sel.moving))
+    text = _header(u, sel, u.path, len(locked), len(placed.merged)) + yaml.safe_dump(
+        described.doc, sort_keys=False, default_flow_style=None, width=100, allow_unicode=False
+    )
+    return UrdfImport(
+        text=text,
+        warnings=warnings,
+        summary=summary,
+        name=described.robot_name,
+        base=sel.base,
+        tip=sel.tip,
+        joints=coordinates,
+        locked=locked,
+        merged=placed.merged,
+        dropped=sel.dropped,
+        ignored=ignored,
+        mass=mass,
+        gravity=tuple(float(c) for c in read.gdir),
+        frames=described.frame_links,
+        tree=sel.tree,
+        link_joints=list(sel.moving),
+    )
 
 
 def _base_link(u: _Urdf, base: str | None) -> str:
     """The base link: the one given (a link of the file), else the file's only root."""
     if base is None:
         if len(u.roots) != 1:
-            raise SymdynError(u.path, "", f"{len(u.roots)} root links ({', '.join(u.roots[:5])}"
-                                          f"{', ...' if len(u.roots) > 5 else ''}): the file is not one tree "
-                                          "(choose --base LINK)")
+            raise SymdynError(
+                u.path,
+                "",
+                f"{len(u.roots)} root links ({', '.join(u.roots[:5])}"
+                f"{', ...' if len(u.roots) > 5 else ''}): the file is not one tree "
+                "(choose --base LINK)",
+            )
         return u.roots[0]
     if base not in u.links:
         raise SymdynError(u.path, "--base", f"no link named {_q(base)}{_close(base, u.links)}")
@@ -736,10 +870,15 @@ def _base_link(u: _Urdf, base: str | None) -> str:
 def _check_modes(path: str, tip, task, frames, tree: bool, floating: bool) -> None:
     """The options that go with --tree only (--frames, --floating) or with a chain only (--tip, --task)."""
     if frames is not None and not tree:
-        raise SymdynError(path, "--frames", "operational frames are for trees: give --tree (a chain's frame is its --tip)")
+        raise SymdynError(
+            path, "--frames", "operational frames are for trees: give --tree (a chain's frame is its --tip)"
+        )
     if tree and tip is not None:
-        raise SymdynError(path, "--tip", "with --tree every joint below the base moves and there is no tool: "
-                                         "name the frames with --frames")
+        raise SymdynError(
+            path,
+            "--tip",
+            "with --tree every joint below the base moves and there is no tool: name the frames with --frames",
+        )
     if tree and task is not None:
         raise SymdynError(path, "--task", "a tree has no tool frame for a Cartesian task (use the frame Jacobians)")
     if floating and not tree:
@@ -757,18 +896,30 @@ def _selected(u: _Urdf, base: str, tip: str | None, drop, lock, tree: bool, floa
         route, followers = _tree_route(u, base, below_base, drop, lock)
     else:
         tip = _chain_tip(u, base, tip, below_base)
-        route, followers = u.ancestors(tip)[len(above):], {}
+        route, followers = u.ancestors(tip)[len(above) :], {}
     route_links = {base} | {u.joints[j].child for j in route}
     _check_route(u, route, base, tip, tree)
     dropped = _dropped_links(u, drop, base, tip, below_base, route_links, tree)
     moving = [j for j in route if u.joints[j].kind in MOVING]
-    return _Selection(base=base, tip=tip, tip_given=tip_given, above=above, route=route, route_links=route_links,
-                      followers=followers, dropped=dropped, moving=moving,
-                      index={j: k for k, j in enumerate(moving, start=1)}, tree=tree, floating=floating)
+    return _Selection(
+        base=base,
+        tip=tip,
+        tip_given=tip_given,
+        above=above,
+        route=route,
+        route_links=route_links,
+        followers=followers,
+        dropped=dropped,
+        moving=moving,
+        index={j: k for k, j in enumerate(moving, start=1)},
+        tree=tree,
+        floating=floating,
+    )
 
 
-def _tree_route(u: _Urdf, base: str, below_base: set[str], drop,
-                lock) -> tuple[list[str], dict[str, tuple[str, float, float]]]:
+def _tree_route(
+    u: _Urdf, base: str, below_base: set[str], drop, lock
+) -> tuple[list[str], dict[str, tuple[str, float, float]]]:
     """A tree's route, in Pinocchio's order: its coordinates (the moving joints below the base,
     outside the dropped subtrees, that are neither locked nor mimic joints) and the mimic joints
     that follow one of them (returned too, with their leaders)."""
@@ -777,8 +928,9 @@ def _tree_route(u: _Urdf, base: str, below_base: set[str], drop,
         if link in u.links and link in kept and link != base:
             kept -= set(u.subtree(link))
     joints = [u.parent_joint[link] for link in u.pinocchio_order(base)[1:] if link in kept]
-    coordinates = [j for j in joints
-                   if u.joints[j].kind in MOVING and j not in (lock or {}) and u.joints[j].mimic is None]
+    coordinates = [
+        j for j in joints if u.joints[j].kind in MOVING and j not in (lock or {}) and u.joints[j].mimic is None
+    ]
     followers = _followers(u, joints, set(coordinates))
     return [j for j in joints if j in coordinates or j in followers], followers
 
@@ -799,20 +951,29 @@ def _check_route(u: _Urdf, route: list[str], base: str, tip: str, tree: bool) ->
     for j in route:
         kind = u.joints[j].kind
         if kind in ("floating", "planar"):
-            raise SymdynError(u.path, f"joint {_q(j)}", f"a {kind} joint is on the chain from {_q(base)} to {_q(tip)}: "
-                                                        "symdyn handles revolute and prismatic joints "
-                                                        "(choose a --base below it)")
+            raise SymdynError(
+                u.path,
+                f"joint {_q(j)}",
+                f"a {kind} joint is on the chain from {_q(base)} to {_q(tip)}: "
+                "symdyn handles revolute and prismatic joints "
+                "(choose a --base below it)",
+            )
         if u.joints[j].mimic is not None and not tree:
             leader = u.joints[j].mimic[0]
-            raise SymdynError(u.path, f"joint {_q(j)}", f"follows joint {_q(leader)} (mimic) and is on the chain: "
-                                                        "coupled joints are not supported on a chain "
-                                                        "(import the robot with --tree)")
+            raise SymdynError(
+                u.path,
+                f"joint {_q(j)}",
+                f"follows joint {_q(leader)} (mimic) and is on the chain: "
+                "coupled joints are not supported on a chain "
+                "(import the robot with --tree)",
+            )
         if tree and kind not in MOVING:  # pragma: no cover - the tree's coordinates are moving joints
             raise AssertionError(j)
 
 
-def _dropped_links(u: _Urdf, drop, base: str, tip: str, below_base: set[str], route_links: set[str],
-                   tree: bool) -> list[str]:
+def _dropped_links(
+    u: _Urdf, drop, base: str, tip: str, below_base: set[str], route_links: set[str], tree: bool
+) -> list[str]:
     """The --drop links, checked: links of the file below the base, and not on a chain's route."""
     dropped: list[str] = []
     for link in drop:
@@ -821,8 +982,11 @@ def _dropped_links(u: _Urdf, drop, base: str, tip: str, below_base: set[str], ro
         if link not in below_base or link == base:
             raise SymdynError(u.path, f"--drop {link}", f"link {_q(link)} is not below the base {_q(base)}")
         if link in route_links and not tree:
-            raise SymdynError(u.path, f"--drop {link}", f"link {_q(link)} is on the chain from {_q(base)} to {_q(tip)} "
-                                                        "(choose a --tip above it)")
+            raise SymdynError(
+                u.path,
+                f"--drop {link}",
+                f"link {_q(link)} is on the chain from {_q(base)} to {_q(tip)} (choose a --tip above it)",
+            )
         dropped.append(link)
     return dropped
 
@@ -832,8 +996,11 @@ def _require_moving(u: _Urdf, sel: _Selection) -> None:
     if sel.moving:
         return
     if sel.tree:
-        raise SymdynError(u.path, "", f"no moving (revolute, continuous or prismatic) joint below link {_q(sel.base)} "
-                                      "that is not locked")
+        raise SymdynError(
+            u.path,
+            "",
+            f"no moving (revolute, continuous or prismatic) joint below link {_q(sel.base)} that is not locked",
+        )
     if not sel.tip_given:
         raise SymdynError(u.path, "", f"no moving (revolute, continuous or prismatic) joint below link {_q(sel.base)}")
     raise SymdynError(u.path, "", f"no moving joint between {_q(sel.base)} and {_q(sel.tip)}")
@@ -911,13 +1078,22 @@ def _written_names(u: _Urdf, sel: _Selection, warnings: list[str]) -> dict[int, 
         child = u.joints[jname].child
         written[k] = _link_name(child, taken)
         if written[k] != child:
-            warnings.append(f"link {_plain(child)!r} is written as {_q(written[k])} "
-                            "(description link names are letters, digits, '_', '-', '.')")
+            warnings.append(
+                f"link {_plain(child)!r} is written as {_q(written[k])} "
+                "(description link names are letters, digits, '_', '-', '.')"
+            )
     return written
 
 
-def _link_entries(u: _Urdf, sel: _Selection, placed: _Placed, written: dict[int, str], symbolic: bool, params: dict,
-                  warnings: list[str]) -> list[dict]:
+def _link_entries(
+    u: _Urdf,
+    sel: _Selection,
+    placed: _Placed,
+    written: dict[int, str],
+    symbolic: bool,
+    params: dict,
+    warnings: list[str],
+) -> list[dict]:
     """The description's links, one per moving joint: its name, in a tree its parent, joint name
     and mimic relation, then its joint, the merged body, friction and limits."""
     links = []
@@ -972,11 +1148,23 @@ def _body_fields(body: _Inertial, k: int, symbolic: bool, params: dict) -> dict:
     if symbolic:
         for key in ("m", "cx", "cy", "cz", "Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz"):
             params[f"{key}{k}"] = None
-        return {"mass": f"m{k}", "com": [f"cx{k}", f"cy{k}", f"cz{k}"],
-                "inertia": {key.lower(): f"{key}{k}" for key in ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")}}
-    return {"mass": _num(body.mass), "com": [_num(v) for v in body.com] if body.mass > 0 else [0, 0, 0],
-            "inertia": {"ixx": _num(I[0, 0]), "iyy": _num(I[1, 1]), "izz": _num(I[2, 2]),
-                        "ixy": _num(I[0, 1]), "ixz": _num(I[0, 2]), "iyz": _num(I[1, 2])}}
+        return {
+            "mass": f"m{k}",
+            "com": [f"cx{k}", f"cy{k}", f"cz{k}"],
+            "inertia": {key.lower(): f"{key}{k}" for key in ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")},
+        }
+    return {
+        "mass": _num(body.mass),
+        "com": [_num(v) for v in body.com] if body.mass > 0 else [0, 0, 0],
+        "inertia": {
+            "ixx": _num(I[0, 0]),
+            "iyy": _num(I[1, 1]),
+            "izz": _num(I[2, 2]),
+            "ixy": _num(I[0, 1]),
+            "ixz": _num(I[0, 2]),
+            "iyz": _num(I[1, 2]),
+        },
+    }
 
 
 def _friction_fields(u: _Urdf, j: _Joint) -> dict:
@@ -1018,8 +1206,9 @@ def _document(robot_name: str, tolerance: float | None, gdir: np.ndarray, params
     }
 
 
-def _operational_frames(doc: dict, u: _Urdf, sel: _Selection, placed: _Placed, written: dict[int, str],
-                        frames) -> dict[str, str]:
+def _operational_frames(
+    doc: dict, u: _Urdf, sel: _Selection, placed: _Placed, written: dict[int, str], frames
+) -> dict[str, str]:
     """A tree's operational frames written into ``doc`` (and returned: frame name -> URDF link),
     or a chain's tool: the tip's frame in the last chain link's, when it is not the identity."""
     if not sel.tree:
@@ -1051,8 +1240,9 @@ def _task_components(path: str, task, dof: int) -> list[str]:
     if len(set(comps)) != len(comps):
         raise SymdynError(path, "--task", "a component is repeated")
     if len(comps) != dof:
-        raise SymdynError(path, "--task", f"needs exactly {dof} components (one per joint of the chain), "
-                                          f"got {len(comps)}")
+        raise SymdynError(
+            path, "--task", f"needs exactly {dof} components (one per joint of the chain), got {len(comps)}"
+        )
     return comps
 
 
@@ -1066,18 +1256,26 @@ def _summary_notes(summary: list[str], u: _Urdf, sel: _Selection, name: str | No
     """The summary's notes: a tree's mimic joints, a hint when a chain found by default ends in a
     gripper or tool joint, and the robot name when it is not the one given."""
     if sel.tree and sel.followers:
-        summary.insert(2, "  mimic:    " + _listing([f"{_plain(m)} = {k:g} {_plain(ld)} + {o:g}"
-                                                     for m, (ld, k, o) in sel.followers.items()]))
+        summary.insert(
+            2,
+            "  mimic:    "
+            + _listing([f"{_plain(m)} = {k:g} {_plain(ld)} + {o:g}" for m, (ld, k, o) in sel.followers.items()]),
+        )
     moving = sel.moving
     if not sel.tree and not sel.tip_given and len(moving) > 1 and _looks_like_end_effector(u, moving[-1]):
         last = u.joints[moving[-1]]
-        summary.append(f"  hint:     the chain ends in joint {_plain(moving[-1])} ({last.kind}), which looks like a gripper or tool "
-                       f"joint: to model the arm with it locked and its bodies merged, give --tip {_plain(last.parent)}")
+        summary.append(
+            f"  hint:     the chain ends in joint {_plain(moving[-1])} ({last.kind}), which looks like a gripper or "
+            "tool "
+            f"joint: to model the arm with it locked and its bodies merged, give --tip {_plain(last.parent)}"
+        )
     given = name if name else u.robot_name
     if robot_name != given:  # robot names are lower case: say so rather than change it silently
         where = f"--name {given!r}" if name else f"the URDF's robot name {_q(given)}"
-        summary.append(f"  name:     {robot_name} (from {where}: a robot name starts with a letter and has lower case letters, "
-                       "digits and single underscores, the prefix of its generated C names and files)")
+        summary.append(
+            f"  name:     {robot_name} (from {where}: a robot name starts with a letter and has lower case letters, "
+            "digits and single underscores, the prefix of its generated C names and files)"
+        )
 
 
 def _warn_millimetres(u: _Urdf, sel: _Selection, warnings: list[str]) -> None:
@@ -1085,8 +1283,10 @@ def _warn_millimetres(u: _Urdf, sel: _Selection, warnings: list[str]) -> None:
     MILLIMETRE_REACH metres: a file written in millimetres?"""
     reach = sum(math.hypot(*u.joints[j].origin[:3, 3]) for j in sel.route)  # hypot: no overflow in the squares
     if reach > MILLIMETRE_REACH:
-        warnings.append(f"the joint origins from {_q(sel.base)} to {_q(sel.tip)} add up to {reach:.4g} m: "
-                        "URDF lengths are metres (is the file in millimetres? scale xyz by 0.001, inertias by 1e-6)")
+        warnings.append(
+            f"the joint origins from {_q(sel.base)} to {_q(sel.tip)} add up to {reach:.4g} m: "
+            "URDF lengths are metres (is the file in millimetres? scale xyz by 0.001, inertias by 1e-6)"
+        )
 
 
 def _header(u: _Urdf, sel: _Selection, path: str, locked: int, merged: int) -> str:
@@ -1096,27 +1296,35 @@ def _header(u: _Urdf, sel: _Selection, path: str, locked: int, merged: int) -> s
     coordinates, followers = sel.coordinates, sel.followers
     names = ", ".join(_plain(j) for j in coordinates)
     root = u.joints[sel.above[0]].parent if sel.above else base
-    what = (f"# the tree below {_plain(base)}: {len(coordinates)} coordinates ({names})"
-            + (f" and {len(followers)} mimic joints.\n" if followers else ".\n") if tree else
-            f"# the chain {_plain(base)} -> {_plain(tip)} of {len(sel.moving)} moving joints ({names}).\n")
+    what = (
+        f"# the tree below {_plain(base)}: {len(coordinates)} coordinates ({names})"
+        + (f" and {len(followers)} mimic joints.\n" if followers else ".\n")
+        if tree
+        else f"# the chain {_plain(base)} -> {_plain(tip)} of {len(sel.moving)} moving joints ({names}).\n"
+    )
     return (
         f"# Imported by `symdyn import-urdf{' --tree' if tree else ''}{' --floating' if floating else ''}` "
         f"from {_plain(Path(path).name)} (robot {_plain(u.robot_name)}):\n"
-        + what +
-        f"# {locked} joints locked, {merged} links merged into the chain links, dropped: "
+        + what
+        + f"# {locked} joints locked, {merged} links merged into the chain links, dropped: "
         f"{', '.join(_plain(d) for d in sel.dropped) or 'none'}; gravity: "
-        + (f"-Z of the world ({_plain(base)} floats).\n" if floating else f"-Z of the root link {_plain(root)}.\n") +
-        "# Joint origins, axes, centres of mass and inertias are in the URDF's link frames.\n"
+        + (f"-Z of the world ({_plain(base)} floats).\n" if floating else f"-Z of the root link {_plain(root)}.\n")
+        + "# Joint origins, axes, centres of mass and inertias are in the URDF's link frames.\n"
     )
 
 
-def _tree_frames(u: _Urdf, base: str, names, owner: dict[str, int], dropped, path: str, floating: bool = False) -> dict[str, str]:
+def _tree_frames(
+    u: _Urdf, base: str, names, owner: dict[str, int], dropped, path: str, floating: bool = False
+) -> dict[str, str]:
     """Frame name -> URDF link of a tree's operational frames: the links named by ``names``
     (``--frames``), by default the leaves below the base (links without children) that move
     (on a floating base a named frame may be fixed to the base: an IMU, the base link itself)."""
     if names is None:
-        leaves = [link for link in u.pinocchio_order(base) if link in owner and link != base
-                  and not any(u.joints[j].child in owner for j in u.children[link])]
+        leaves = [
+            link
+            for link in u.pinocchio_order(base)
+            if link in owner and link != base and not any(u.joints[j].child in owner for j in u.children[link])
+        ]
         chosen = [link for link in leaves if owner[link] != 0]
     else:
         chosen = []
@@ -1124,7 +1332,9 @@ def _tree_frames(u: _Urdf, base: str, names, owner: dict[str, int], dropped, pat
             if link not in u.links:
                 raise SymdynError(path, f"--frames {link}", f"no link named {_q(link)}{_close(link, u.links)}")
             if link not in owner:
-                raise SymdynError(path, f"--frames {link}", f"link {_q(link)} is not below the base {_q(base)} or is dropped")
+                raise SymdynError(
+                    path, f"--frames {link}", f"link {_q(link)} is not below the base {_q(base)} or is dropped"
+                )
             if owner[link] == 0 and not floating:
                 raise SymdynError(path, f"--frames {link}", f"link {_q(link)} is fixed to the base: it does not move")
             if link in chosen:
@@ -1142,15 +1352,31 @@ def _floating_entry(body: "_Inertial", name: str, symbolic: bool, params: dict, 
     entry: dict = {"joint": "floating", "name": name}
     I = body.inertia
     if body.mass <= 0:
-        raise SymdynError(path, "--floating", f"the base link {_q(name)} and the links fixed to it have no mass: a floating base needs one")
+        raise SymdynError(
+            path,
+            "--floating",
+            f"the base link {_q(name)} and the links fixed to it have no mass: a floating base needs one",
+        )
     if symbolic:
         for key in ("m", "cx", "cy", "cz", "Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz"):
             params[f"{key}0"] = None
-        return entry | {"mass": "m0", "com": ["cx0", "cy0", "cz0"],
-                        "inertia": {key.lower(): f"{key}0" for key in ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")}}
-    return entry | {"mass": _num(body.mass), "com": [_num(v) for v in body.com],
-                    "inertia": {"ixx": _num(I[0, 0]), "iyy": _num(I[1, 1]), "izz": _num(I[2, 2]),
-                                "ixy": _num(I[0, 1]), "ixz": _num(I[0, 2]), "iyz": _num(I[1, 2])}}
+        return entry | {
+            "mass": "m0",
+            "com": ["cx0", "cy0", "cz0"],
+            "inertia": {key.lower(): f"{key}0" for key in ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")},
+        }
+    return entry | {
+        "mass": _num(body.mass),
+        "com": [_num(v) for v in body.com],
+        "inertia": {
+            "ixx": _num(I[0, 0]),
+            "iyy": _num(I[1, 1]),
+            "izz": _num(I[2, 2]),
+            "ixy": _num(I[0, 1]),
+            "ixz": _num(I[0, 2]),
+            "iyz": _num(I[1, 2]),
+        },
+    }
 
 
 def _joints_below(u: _Urdf, base: str, dropped) -> set[str]:
@@ -1178,15 +1404,37 @@ def _gravity_component(c: float):
     return f"{float(c)!r}*g"
 
 
-def _summary(u: _Urdf, base, tip, moving, locked, merged, dropped, above, on_base, mass, gdir, outside, frames=None,
-             floating: bool = False) -> list[str]:
+def _summary(
+    u: _Urdf,
+    base,
+    tip,
+    moving,
+    locked,
+    merged,
+    dropped,
+    above,
+    on_base,
+    mass,
+    gdir,
+    outside,
+    frames=None,
+    floating: bool = False,
+) -> list[str]:
     kinds = "".join("P" if u.joints[j].kind == "prismatic" else "R" for j in moving)
     if frames is not None:
-        lines = [f"  tree:     below {_plain(base)}, {len(moving)} dof ({kinds}): {_listing([_plain(j) for j in moving], 12)}",
-                 f"  frames:   {_listing([_plain(f) for f in frames], 12) if frames else 'none'}"]
+        lines = [
+            f"  tree:     below {_plain(base)}, {len(moving)} dof ({kinds}): "
+            f"{_listing([_plain(j) for j in moving], 12)}",
+            f"  frames:   {_listing([_plain(f) for f in frames], 12) if frames else 'none'}",
+        ]
     else:
-        lines = [f"  chain:    {_plain(base)} -> {_plain(tip)}, {len(moving)} dof ({kinds}): {', '.join(_plain(j) for j in moving)}"]
-    lines.append(f"  mass:     {mass:.6g} kg moving" + (f" (the floating base {_plain(base)} included)" if floating else ""))
+        lines = [
+            f"  chain:    {_plain(base)} -> {_plain(tip)}, {len(moving)} dof ({kinds}): "
+            f"{', '.join(_plain(j) for j in moving)}"
+        ]
+    lines.append(
+        f"  mass:     {mass:.6g} kg moving" + (f" (the floating base {_plain(base)} included)" if floating else "")
+    )
     if locked:
         items = []
         for jn, v in locked.items():
@@ -1200,7 +1448,10 @@ def _summary(u: _Urdf, base, tip, moving, locked, merged, dropped, above, on_bas
         by_target: dict[str, list[str]] = {}
         for link, target in merged.items():
             by_target.setdefault(target, []).append(link)
-        lines.append("  merged:   " + "; ".join(f"{_listing([_plain(x) for x in links_])} into {_plain(t)}" for t, links_ in by_target.items()))
+        lines.append(
+            "  merged:   "
+            + "; ".join(f"{_listing([_plain(x) for x in links_])} into {_plain(t)}" for t, links_ in by_target.items())
+        )
     else:
         lines.append("  merged:   none")
     lines.append(f"  dropped:  {_listing([_plain(d) for d in dropped]) if dropped else 'none'}")
@@ -1236,8 +1487,17 @@ def where_in_urdf(result: UrdfImport, path: str) -> str:
     return {"tool": f"link {_q(result.tip)}", "gravity": f"link {_q(result.base)} (gravity)"}.get(path, path or "")
 
 
-def import_urdf(path: str | Path, *, base: str | None = None, tip: str | None = None, symbolic: bool = False,
-                name: str | None = None, lock: dict[str, float] | None = None, drop=(), task=None) -> tuple[str, list[str]]:
+def import_urdf(
+    path: str | Path,
+    *,
+    base: str | None = None,
+    tip: str | None = None,
+    symbolic: bool = False,
+    name: str | None = None,
+    lock: dict[str, float] | None = None,
+    drop=(),
+    task=None,
+) -> tuple[str, list[str]]:
     """A symdyn description (YAML text) of the URDF robot, and the importer's warnings (see :func:`read_urdf`)."""
     result = read_urdf(path, base=base, tip=tip, lock=lock, drop=drop, task=task, symbolic=symbolic, name=name)
     return result.text, result.warnings
@@ -1268,13 +1528,24 @@ def list_urdf(path: str | Path, *, base: str | None = None) -> str:
         raise SymdynError(path, "--base", f"no link named {_q(base)}{_close(base, u.links)}")
     moving = [j for j in u.joints.values() if j.kind in MOVING]
     kinds = {k: sum(1 for j in moving if j.kind == k) for k in MOVING}
-    lines = [f"robot {_plain(u.robot_name)}: {len(u.links)} links, {len(u.joints)} joints ({len(moving)} moving: "
-             + ", ".join(f"{v} {k}" for k, v in kinds.items()) + f"); root{'s' if len(u.roots) > 1 else ''} "
-             + ", ".join(_plain(r) for r in u.roots)]
+    lines = [
+        f"robot {_plain(u.robot_name)}: {len(u.links)} links, {len(u.joints)} joints ({len(moving)} moving: "
+        + ", ".join(f"{v} {k}" for k, v in kinds.items())
+        + f"); root{'s' if len(u.roots) > 1 else ''} "
+        + ", ".join(_plain(r) for r in u.roots)
+    ]
     for root in roots:
-        number = {u.parent_joint[link]: k for k, link in enumerate(
-            [x for x in u.pinocchio_order(root)[1:] if u.joints[u.parent_joint[x]].kind in MOVING
-             and u.joints[u.parent_joint[x]].mimic is None], start=1)}
+        number = {
+            u.parent_joint[link]: k
+            for k, link in enumerate(
+                [
+                    x
+                    for x in u.pinocchio_order(root)[1:]
+                    if u.joints[u.parent_joint[x]].kind in MOVING and u.joints[u.parent_joint[x]].mimic is None
+                ],
+                start=1,
+            )
+        }
         lines.append(f"{_plain(root)} ({_mass_text(u.links[root])})")
         depth = {root: 0}
         for link in u.pinocchio_order(root)[1:]:
@@ -1294,5 +1565,8 @@ def list_urdf(path: str | Path, *, base: str | None = None) -> str:
             leaf = " [leaf]" if not u.children[link] else ""
             parts.append(f"-> {_plain(link)} ({_mass_text(u.links[link])}){leaf}")
             lines.append(" ".join(p for p in parts if p))
-    lines.append("import the whole tree with: symdyn import-urdf FILE --tree [--lock JOINT=VALUE] [--frames LINK,...] -o FILE.yaml")
+    lines.append(
+        "import the whole tree with: symdyn import-urdf FILE --tree [--lock JOINT=VALUE] [--frames LINK,...] -o "
+        "FILE.yaml"
+    )
     return "\n".join(lines) + "\n"

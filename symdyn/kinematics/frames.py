@@ -218,7 +218,9 @@ class _Placement:
     d: sp.Expr
 
 
-def chain_of(robot: Robot, values: Mapping[sp.Symbol, sp.Expr] | None = None, *, tolerance: float = DEFAULT_TOLERANCE) -> Chain:
+def chain_of(
+    robot: Robot, values: Mapping[sp.Symbol, sp.Expr] | None = None, *, tolerance: float = DEFAULT_TOLERANCE
+) -> Chain:
     """The joint-frame form of a robot, with ``values`` substituted.
 
     values: parameter substitution, by default the robot's constant parameters
@@ -313,22 +315,25 @@ def _tool_frame(robot: Robot, frames: list[JointFrame], rec: Recovery, v: _Value
         tool_dh = exact_origin(rec, [v(c) for c in o.xyz], [v(c) for c in o.rpy], "tool")
     elif robot.tool is not None:
         t = robot.tool.dh
-        tool_dh = dh_transform(robot.convention)(rec.angle(v(t.alpha), "tool.alpha"), v(t.a), v(t.d),
-                                                 rec.angle(v(t.theta), "tool.theta"))
+        tool_dh = dh_transform(robot.convention)(
+            rec.angle(v(t.alpha), "tool.alpha"), v(t.a), v(t.d), rec.angle(v(t.theta), "tool.theta")
+        )
     else:
         tool_dh = sp.eye(4)
     return frames[-1].post * tool_dh if robot.dof else tool_dh
 
 
-def _operational_frames(robot: Robot, frames: list[JointFrame], tool: sp.Matrix, has_tool: bool, rec: Recovery,
-                        v: _Values) -> tuple[OperationalFrame, ...]:
+def _operational_frames(
+    robot: Robot, frames: list[JointFrame], tool: sp.Matrix, has_tool: bool, rec: Recovery, v: _Values
+) -> tuple[OperationalFrame, ...]:
     """The frames of the frame functions: the description's ``frames``, each placed in its
     link's joint frame, else the tool of a robot that has one."""
     operational = []
     for j, fr in enumerate(robot.frames):
         link_frame = sp.Matrix(frames[fr.link].post if fr.link >= 0 else sp.eye(4))
-        placement = link_frame * exact_origin(rec, [v(c) for c in fr.origin.xyz], [v(c) for c in fr.origin.rpy],
-                                              f"frames[{j}].origin")
+        placement = link_frame * exact_origin(
+            rec, [v(c) for c in fr.origin.xyz], [v(c) for c in fr.origin.rpy], f"frames[{j}].origin"
+        )
         operational.append(OperationalFrame(fr.name, fr.link, _immutable(placement)))
     if not operational and has_tool:
         operational.append(OperationalFrame(TOOL_FRAME, robot.dof - 1, _immutable(tool)))

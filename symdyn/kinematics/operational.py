@@ -92,7 +92,9 @@ def frame_terms(chain: Chain, pool) -> tuple[FrameTerms, ...]:
         a_local = pool.vector(lk.vd + cross(lk.wd, r) + cross(lk.w, pool.vector(cross(lk.w, r))))
         R0 = rotation(T0)
         drift = pool.vector(R0 * a_local).col_join(pool.vector(R0 * lk.wd))
-        out.append(FrameTerms(fr.name, ident, fr.link, sp.ImmutableMatrix(T), sp.ImmutableMatrix(J), sp.ImmutableMatrix(drift)))
+        out.append(
+            FrameTerms(fr.name, ident, fr.link, sp.ImmutableMatrix(T), sp.ImmutableMatrix(J), sp.ImmutableMatrix(drift))
+        )
     return tuple(out)
 
 
@@ -126,7 +128,9 @@ def _floating_frame_terms(chain: Chain, pool) -> tuple[FrameTerms, ...]:
         T0f = (T0 * sp.Matrix(fr.placement)).applyfunc(pool)
         r = position(T0f)
         Rf = (R * rotation(T0f)).applyfunc(pool)
-        T = sp.Matrix(4, 4, lambda i, j: (Rf[i, j] if j < 3 else pool((R * r + p_b)[i])) if i < 3 else (1 if j == 3 else 0))
+        T = sp.Matrix(
+            4, 4, lambda i, j: (Rf[i, j] if j < 3 else pool((R * r + p_b)[i])) if i < 3 else (1 if j == 3 else 0)
+        )
         J = sp.zeros(6, nv)
         J[:3, 0:3] = R
         J[:3, 3:6] = (-R * skew(r)).applyfunc(pool)
@@ -149,5 +153,7 @@ def _floating_frame_terms(chain: Chain, pool) -> tuple[FrameTerms, ...]:
             RW, rl = R, r
         a_local = pool.vector(vd + cross(wd, rl) + cross(w, pool.vector(cross(w, rl))))
         drift = pool.vector(RW * a_local).col_join(pool.vector(RW * wd))
-        out.append(FrameTerms(fr.name, ident, fr.link, sp.ImmutableMatrix(T), sp.ImmutableMatrix(J), sp.ImmutableMatrix(drift)))
+        out.append(
+            FrameTerms(fr.name, ident, fr.link, sp.ImmutableMatrix(T), sp.ImmutableMatrix(J), sp.ImmutableMatrix(drift))
+        )
     return tuple(out)

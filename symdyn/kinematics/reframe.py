@@ -29,7 +29,6 @@ ill-conditioned and the frame keeps its placement. The angles found are then mad
 from __future__ import annotations
 
 import dataclasses
-
 import math
 
 import numpy as np
@@ -91,12 +90,27 @@ def modified_dh_frames(chain: Chain, tolerance: float) -> Chain | None:
     found = rec.result()
     structure = Structure(chain.structure.tolerance, chain.structure.snaps + found.snaps)
     operational = tuple(  # fixed to link i: E_i⁻¹ as its post (the base is not moved)
-        dataclasses.replace(o, placement=sp.ImmutableMatrix((moves.inverses[o.link] if o.link >= 0 else sp.eye(4))
-                                                            * sp.Matrix(o.placement)))
-        for o in chain.operational)
-    return Chain(name=chain.name, convention=chain.convention, frames=tuple(out), tool=chain.tool,
-                 gravity=chain.gravity, structure=structure, placement="modified_dh", topology=chain.topology,
-                 has_tool=chain.has_tool, operational=operational, floating=chain.floating)
+        dataclasses.replace(
+            o,
+            placement=sp.ImmutableMatrix(
+                (moves.inverses[o.link] if o.link >= 0 else sp.eye(4)) * sp.Matrix(o.placement)
+            ),
+        )
+        for o in chain.operational
+    )
+    return Chain(
+        name=chain.name,
+        convention=chain.convention,
+        frames=tuple(out),
+        tool=chain.tool,
+        gravity=chain.gravity,
+        structure=structure,
+        placement="modified_dh",
+        topology=chain.topology,
+        has_tool=chain.has_tool,
+        operational=operational,
+        floating=chain.floating,
+    )
 
 
 def _numeric_steps(frames) -> list[np.ndarray] | None:
@@ -168,7 +182,7 @@ def _step(f: JointFrame, i: int, par: int, moves: _Moves, rec: Recovery, eps: fl
     theta0 = math.atan2(Rz0[1, 0], Rz0[0, 0])
     u = Rm[:, 2]
     # pm = (a, 0, 0) + s u; u = (0, -sin α, cos α)
-    s = (pm[2] * u[2] + pm[1] * u[1])
+    s = pm[2] * u[2] + pm[1] * u[1]
     a = pm[0]
     rest = pm - np.array([a, 0.0, 0.0]) - s * u
     if np.abs(rest).max() > 1e-9 * max(1.0, np.abs(pm).max()):  # pragma: no cover - the frames above make it (a, 0, 0)
@@ -189,10 +203,20 @@ def _moved_frame(f: JointFrame, pre, theta, d, E_inv: sp.Matrix) -> JointFrame:
     com = Rinv * sp.Matrix(f.com) + position(E_inv)
     inertia = Rinv * sp.Matrix(f.inertia) * Rinv.T
     return JointFrame(
-        index=f.index, joint=f.joint, pre=sp.ImmutableMatrix(pre), theta=sp.sympify(theta), d=sp.sympify(d),
-        post=sp.ImmutableMatrix(E_inv * sp.Matrix(f.post)), mass=f.mass,
-        com=sp.ImmutableMatrix(com.applyfunc(sp.expand)), inertia=sp.ImmutableMatrix(inertia.applyfunc(sp.expand)),
-        viscous=f.viscous, coulomb=f.coulomb, coulomb_negative=f.coulomb_negative, armature=f.armature)
+        index=f.index,
+        joint=f.joint,
+        pre=sp.ImmutableMatrix(pre),
+        theta=sp.sympify(theta),
+        d=sp.sympify(d),
+        post=sp.ImmutableMatrix(E_inv * sp.Matrix(f.post)),
+        mass=f.mass,
+        com=sp.ImmutableMatrix(com.applyfunc(sp.expand)),
+        inertia=sp.ImmutableMatrix(inertia.applyfunc(sp.expand)),
+        viscous=f.viscous,
+        coulomb=f.coulomb,
+        coulomb_negative=f.coulomb_negative,
+        armature=f.armature,
+    )
 
 
 def _angle(rec: Recovery, x: float, where: str) -> sp.Expr:

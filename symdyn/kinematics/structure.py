@@ -69,13 +69,20 @@ class Structure:
         if not self.snaps:
             return None
         worst = max(self.snaps, key=lambda s: s.change)
-        return (f"structure: {len(self.snaps)} number{'s' if len(self.snaps) != 1 else ''} taken as exact right angles, "
-                f"unit axes or axis-aligned rotations (largest change {worst.change:.2g} at {worst.where}; tolerance {self.tolerance:g})")
+        return (
+            f"structure: {len(self.snaps)} number{'s' if len(self.snaps) != 1 else ''} taken as exact right angles, "
+            f"unit axes or axis-aligned rotations (largest change {worst.change:.2g} at {worst.where}; tolerance "
+            f"{self.tolerance:g})"
+        )
 
     def as_dict(self) -> dict:
         worst = max(self.snaps, key=lambda s: s.change) if self.snaps else None
-        return {"tolerance": self.tolerance, "exact": len(self.snaps), "largest_change": float(f"{self.largest:.3g}"),
-                "largest_at": worst.where if worst else None}
+        return {
+            "tolerance": self.tolerance,
+            "exact": len(self.snaps),
+            "largest_change": float(f"{self.largest:.3g}"),
+            "largest_at": worst.where if worst else None,
+        }
 
 
 def _value(e: sp.Expr) -> float | None:

@@ -4,8 +4,22 @@ from __future__ import annotations
 
 import sympy as sp
 
-__all__ = ["rot_x", "rot_y", "rot_z", "trans", "dh_modified", "dh_standard", "dh_transform", "rotation", "position",
-           "rpy", "origin", "align_z", "axis_rotation", "homogeneous"]
+__all__ = [
+    "rot_x",
+    "rot_y",
+    "rot_z",
+    "trans",
+    "dh_modified",
+    "dh_standard",
+    "dh_transform",
+    "rotation",
+    "position",
+    "rpy",
+    "origin",
+    "align_z",
+    "axis_rotation",
+    "homogeneous",
+]
 
 
 def rot_x(angle: sp.Expr) -> sp.Matrix:

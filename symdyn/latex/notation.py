@@ -11,12 +11,50 @@ from sympy.printing.latex import LatexPrinter
 from .. import symbols as S
 from ..model import Robot
 
-__all__ = ["TextbookPrinter", "DecimalPrinter", "parameter_latex", "symbol_names", "joint_angle_digits", "displayed_length"]
+__all__ = [
+    "TextbookPrinter",
+    "DecimalPrinter",
+    "parameter_latex",
+    "symbol_names",
+    "joint_angle_digits",
+    "displayed_length",
+]
 
 GREEK = {
-    "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa", "lambda", "mu",
-    "nu", "xi", "pi", "rho", "sigma", "tau", "upsilon", "phi", "chi", "psi", "omega",
-    "Gamma", "Delta", "Theta", "Lambda", "Xi", "Pi", "Sigma", "Upsilon", "Phi", "Psi", "Omega",
+    "alpha",
+    "beta",
+    "gamma",
+    "delta",
+    "epsilon",
+    "zeta",
+    "eta",
+    "theta",
+    "iota",
+    "kappa",
+    "lambda",
+    "mu",
+    "nu",
+    "xi",
+    "pi",
+    "rho",
+    "sigma",
+    "tau",
+    "upsilon",
+    "phi",
+    "chi",
+    "psi",
+    "omega",
+    "Gamma",
+    "Delta",
+    "Theta",
+    "Lambda",
+    "Xi",
+    "Pi",
+    "Sigma",
+    "Upsilon",
+    "Phi",
+    "Psi",
+    "Omega",
 }
 
 
@@ -28,8 +66,8 @@ def parameter_latex(name: str) -> str:
     if name in GREEK:
         return f"\\{name}"
     for g in sorted(GREEK, key=len, reverse=True):
-        if name.startswith(g) and len(name) > len(g) and re.match(r"^\d+[a-z]*$", name[len(g):]):
-            return f"\\{g}_{{{name[len(g):]}}}"
+        if name.startswith(g) and len(name) > len(g) and re.match(r"^\d+[a-z]*$", name[len(g) :]):
+            return f"\\{g}_{{{name[len(g) :]}}}"
     if len(name) == 1:
         return name
     rest = name[1:]

@@ -28,9 +28,9 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
+from .. import progress
 from ..dynamics.composite import composite_bodies, mass_matrix
 from ..dynamics.newton_euler import cross, newton_euler
-from .. import progress
 from .notation import DecimalPrinter, displayed_length
 
 __all__ = ["Equations", "Equation", "recursive_sections", "RECURSIVE", "CLOSED_TERMS"]
@@ -83,7 +83,6 @@ class Equation:
     used: list[sp.Expr]
     values: list[sp.Expr]
     components: tuple[str, ...]
-
 
 
 class Equations:
@@ -157,7 +156,9 @@ class Equations:
 
 def _folded(value: sp.Expr) -> sp.Expr:
     """The functions of numbers (cos of a URDF's fixed angle, √2) as decimals."""
-    numbers = {f: sp.Float(f.evalf(17), 17) for f in value.atoms(sp.Function, sp.Pow) if f.is_number and not f.is_Rational}
+    numbers = {
+        f: sp.Float(f.evalf(17), 17) for f in value.atoms(sp.Function, sp.Pow) if f.is_number and not f.is_Rational
+    }
     return value.xreplace(numbers) if numbers else value
 
 
@@ -247,30 +248,51 @@ def recursive_sections(dyn, printer, items, closed_block, lines, titles, width: 
                     shown.add(e.label)
             if rows:
                 groups.append({"heading": heading, "rows": _finished(rows)})
-        groups.append({"heading": _ENTRIES[item], "rows": _finished(_entry_rows(dyn, item, rec.outputs[item], printer, lines))})
-        sections.append({"title": title, "equation": _EQUATIONS.get(item, eq),
-                         "block": {"kind": "recursive", "groups": groups}})
+        groups.append(
+            {"heading": _ENTRIES[item], "rows": _finished(_entry_rows(dyn, item, rec.outputs[item], printer, lines))}
+        )
+        sections.append(
+            {"title": title, "equation": _EQUATIONS.get(item, eq), "block": {"kind": "recursive", "groups": groups}}
+        )
         progress.step(item)
     return sections
 
 
 _GROUPS = {
-    "tau": (("Outward iterations, over the parents, (6.45)--(6.50); for prismatic joints, (6.33)--(6.35):",
-             ("w", "wd", "vd", "vcd", "F", "N")),
-            ("Inward iterations, over the children (6.51)--(6.52):", ("f", "n"))),
-    "M": (("Composite bodies (links $i$ and all outboard of them): mass $\\bar m_i$, first moment "
-           "${}^{i}h_i$ and inertia ${}^{i}J_i$ about the origin of $\\{i\\}$:", ("mu", "ms", "J")),
-          ("A unit acceleration of joint $j$ moves composite body $j$ rigidly; the force "
-           "${}^{j}\\hat f_j$ and moment ${}^{j}\\hat n_j$ it needs, carried inward to each "
-           "ancestor $i$ (6.51)--(6.52):", ("f_unit", "n_unit"))),
-    "G": (("Composite bodies: mass $\\bar m_i$ and first moment ${}^{i}h_i$ about the origin of $\\{i\\}$:", ("mu", "ms")),
-          ("The gravity vector in each frame, ${}^{i}g = {}^{i-1}_{\\;i}R^T\\,{}^{i-1}g$:", ("g",))),
+    "tau": (
+        (
+            "Outward iterations, over the parents, (6.45)--(6.50); for prismatic joints, (6.33)--(6.35):",
+            ("w", "wd", "vd", "vcd", "F", "N"),
+        ),
+        ("Inward iterations, over the children (6.51)--(6.52):", ("f", "n")),
+    ),
+    "M": (
+        (
+            "Composite bodies (links $i$ and all outboard of them): mass $\\bar m_i$, first moment "
+            "${}^{i}h_i$ and inertia ${}^{i}J_i$ about the origin of $\\{i\\}$:",
+            ("mu", "ms", "J"),
+        ),
+        (
+            "A unit acceleration of joint $j$ moves composite body $j$ rigidly; the force "
+            "${}^{j}\\hat f_j$ and moment ${}^{j}\\hat n_j$ it needs, carried inward to each "
+            "ancestor $i$ (6.51)--(6.52):",
+            ("f_unit", "n_unit"),
+        ),
+    ),
+    "G": (
+        (
+            "Composite bodies: mass $\\bar m_i$ and first moment ${}^{i}h_i$ about the origin of $\\{i\\}$:",
+            ("mu", "ms"),
+        ),
+        ("The gravity vector in each frame, ${}^{i}g = {}^{i-1}_{\\;i}R^T\\,{}^{i-1}g$:", ("g",)),
+    ),
 }
 _ENTRIES = {
     "tau": "Joint torques (6.53), with the drives' armature and friction where the description has them:",
     "M": "Entries, $M_{ij} = {}^{i}\\hat n_j \\cdot \\hat Z$ for revolute joint $i$ (${}^{i}\\hat f_j \\cdot \\hat Z$ "
-         "for prismatic), $j \\ge i$; $M$ is symmetric:",
-    "G": "Entries, $G_i = -({}^{i}h_i \\times {}^{i}g) \\cdot \\hat Z$ (revolute), $-\\bar m_i\\,{}^{i}g \\cdot \\hat Z$ (prismatic):",
+    "for prismatic), $j \\ge i$; $M$ is symmetric:",
+    "G": "Entries, $G_i = -({}^{i}h_i \\times {}^{i}g) \\cdot \\hat Z$ (revolute), $-\\bar m_i\\,{}^{i}g \\cdot \\hat "
+    "Z$ (prismatic):",
 }
 _EQUATIONS = {"tau": "(6.45)--(6.53)", "M": "(6.59)--(6.60), composite bodies", "G": "(6.62), composite bodies"}
 
@@ -286,7 +308,11 @@ def _equation_rows(pool: Equations, e: Equation, live: set, printer, lines, widt
         return []
     if len(shown) == len(defined):
         texts = [printer.doprint(v) for v in e.values]
-        m = [[texts[0], texts[1], texts[2]], [texts[1], texts[3], texts[4]], [texts[2], texts[4], texts[5]]] if e.label[0] == "J" else [texts]
+        m = (
+            [[texts[0], texts[1], texts[2]], [texts[1], texts[3], texts[4]], [texts[2], texts[4], texts[5]]]
+            if e.label[0] == "J"
+            else [texts]
+        )
         if e.label[0] != "mu" and all(sum(displayed_length(t) + 4 for t in row) <= width - 12 for row in m):
             if e.label[0] == "J":
                 body = " \\\\ ".join(" & ".join(r) for r in m)

@@ -14,12 +14,12 @@ from typing import Callable
 
 import sympy as sp
 
-from .._version import __version__
+from .. import progress
 from .. import symbols as S
-from ..symbols import velocity_pairs
+from .._version import __version__
 from ..errors import SymdynError
 from ..result import Dynamics
-from .. import progress
+from ..symbols import velocity_pairs
 from .notation import TextbookPrinter, displayed_length, symbol_names
 from .recursive import CLOSED_TERMS, RECURSIVE, recursive_sections
 
@@ -42,17 +42,36 @@ _TITLES = {
     "V": ("Centrifugal and Coriolis terms $V(\\Theta, \\dot\\Theta)$", "(6.59), (6.61)"),
     "G": ("Gravity terms $G(\\Theta)$", "(6.59), (6.62)"),
     "F": ("Friction $F(\\dot\\Theta) = v\\dot\\Theta + c\\,\\operatorname{sgn}(\\dot\\Theta)$", "(6.110)--(6.112)"),
-    "B": ("Coriolis coefficients $B(\\Theta)$, $V = B[\\dot\\Theta\\dot\\Theta] + C[\\dot\\Theta^2]$", "(6.63)--(6.64)"),
+    "B": (
+        "Coriolis coefficients $B(\\Theta)$, $V = B[\\dot\\Theta\\dot\\Theta] + C[\\dot\\Theta^2]$",
+        "(6.63)--(6.64)",
+    ),
     "C": ("Centrifugal coefficients $C(\\Theta)$", "(6.63), (6.65)"),
-    "Cm": ("Christoffel form $C_m(\\Theta,\\dot\\Theta)$: $V = C_m\\dot\\Theta$, $\\dot M - 2C_m$ skew", "Exercise 6.17"),
+    "Cm": (
+        "Christoffel form $C_m(\\Theta,\\dot\\Theta)$: $V = C_m\\dot\\Theta$, $\\dot M - 2C_m$ skew",
+        "Exercise 6.17",
+    ),
     "Mx": ("Cartesian mass matrix $M_x = J^{-T} M J^{-1}$", "(6.99)"),
     "Vx": ("Cartesian velocity terms $V_x$", "(6.99)"),
     "Gx": ("Cartesian gravity terms $G_x = J^{-T} G$", "(6.99)"),
     "Bx": ("Cartesian Coriolis coefficients $B_x$", "(6.105)--(6.106)"),
     "Cx": ("Cartesian centrifugal coefficients $C_x$", "(6.105), (6.107)"),
 }
-_LETTER = {"tau": "\\tau", "M": "M", "V": "V", "G": "G", "F": "F", "B": "B", "C": "C", "Cm": "C_{m}",
-           "Mx": "M_{x}", "Vx": "V_{x}", "Gx": "G_{x}", "Bx": "B_{x}", "Cx": "C_{x}"}
+_LETTER = {
+    "tau": "\\tau",
+    "M": "M",
+    "V": "V",
+    "G": "G",
+    "F": "F",
+    "B": "B",
+    "C": "C",
+    "Cm": "C_{m}",
+    "Mx": "M_{x}",
+    "Vx": "V_{x}",
+    "Gx": "G_{x}",
+    "Bx": "B_{x}",
+    "Cx": "C_{x}",
+}
 
 
 @dataclass(frozen=True)
@@ -81,7 +100,9 @@ def _coefficient_piece(printer: TextbookPrinter, coef: sp.Expr, factor: str) -> 
     if coef == 0:
         return []
     if coef.is_Add:
-        return [Piece(False, f"\\left({printer.doprint(coef)}\\right) {factor}", lambda: (_signed(printer, coef), factor))]
+        return [
+            Piece(False, f"\\left({printer.doprint(coef)}\\right) {factor}", lambda: (_signed(printer, coef), factor))
+        ]
     negative = coef.could_extract_minus_sign()
     c = -coef if negative else coef
     text = factor if c == 1 else f"{printer.doprint(c)} {factor}"
@@ -190,7 +211,11 @@ def _matrix_block(printer, letter: str, m: sp.MatrixBase, symmetric: bool = Fals
 
 def _display_rows(entries: list[dict]) -> list[dict]:
     """align rows: the first line of an entry carries its left-hand side; every row but the last ends with \\."""
-    rows = [{"lhs": e["lhs"] if k == 0 else None, "text": line, "last": False} for e in entries for k, line in enumerate(e["lines"])]
+    rows = [
+        {"lhs": e["lhs"] if k == 0 else None, "text": line, "last": False}
+        for e in entries
+        for k, line in enumerate(e["lines"])
+    ]
     if rows:
         rows[-1]["last"] = True
     return rows
@@ -212,32 +237,56 @@ def latex(dynamics: Dynamics, what=None, *, standalone: bool = False, form: str 
     from ..derive import derive
 
     if dynamics.floating:
-        raise SymdynError(dynamics.robot.source, "base", "LaTeX of a floating base is not written yet (the C, C++, numpy, CasADi "
-                          "and MATLAB targets are)")
+        raise SymdynError(
+            dynamics.robot.source,
+            "base",
+            "LaTeX of a floating base is not written yet (the C, C++, numpy, CasADi and MATLAB targets are)",
+        )
 
     robot = dynamics.robot
     form = _form(dynamics, form, what)
     items = _what(dynamics, what, form)
     if dynamics.working.folded and any(p.kind == "constant" for p in robot.parameters):
         with progress.stage("latex: derivation with the parameters as symbols"):
-            dynamics = derive(robot, method=dynamics.method, cartesian="auto" if any(w in CARTESIAN for w in items) else "composed",
-                              fold_constants=False, tolerance=dynamics.structure.tolerance)
+            dynamics = derive(
+                robot,
+                method=dynamics.method,
+                cartesian="auto" if any(w in CARTESIAN for w in items) else "composed",
+                fold_constants=False,
+                tolerance=dynamics.structure.tolerance,
+            )
     names = symbol_names(robot)
     printer = TextbookPrinter(names, robot.dof, {link.index: link.revolute for link in robot.links})
     with progress.stage(f"latex: {form} form", total=len(items)):
         if form == "recursive":
-            sections = recursive_sections(dynamics, printer, items, _matrix_block,
-                                          lambda pr, value: _lines(_signed(pr, value), DISPLAY_CHARS, displayed_length),
-                                          _TITLES, DISPLAY_CHARS)
+            sections = recursive_sections(
+                dynamics,
+                printer,
+                items,
+                _matrix_block,
+                lambda pr, value: _lines(_signed(pr, value), DISPLAY_CHARS, displayed_length),
+                _TITLES,
+                DISPLAY_CHARS,
+            )
         else:
             sections = [_closed_section(dynamics, printer, names, item) for item in items]
     for s in sections:
         if s["block"]["kind"] == "entries":
             s["block"]["rows"] = _display_rows(s["block"]["entries"])
-    constants = [{"name": names[p.symbol], "value": f"{float(p.value):.10g}", "kind": p.kind}
-                 for p in robot.parameters if p.kind in ("constant", "runtime")]
-    joints = [{"index": link.index, "name": link.name.replace("_", "\\_"), "variable": names[S.q(link.index)], "kind": link.joint}
-              for link in robot.links]
+    constants = [
+        {"name": names[p.symbol], "value": f"{float(p.value):.10g}", "kind": p.kind}
+        for p in robot.parameters
+        if p.kind in ("constant", "runtime")
+    ]
+    joints = [
+        {
+            "index": link.index,
+            "name": link.name.replace("_", "\\_"),
+            "variable": names[S.q(link.index)],
+            "kind": link.joint,
+        }
+        for link in robot.links
+    ]
     return template("latex/document.tex.j2").render(
         standalone=standalone,
         name=robot.name.replace("_", "\\_"),
@@ -247,7 +296,9 @@ def latex(dynamics: Dynamics, what=None, *, standalone: bool = False, form: str 
         sections=sections,
         constants=constants,
         joints=joints,
-        task=None if robot.task is None else {"frame": robot.task.frame, "components": ", ".join(robot.task.components)},
+        task=None
+        if robot.task is None
+        else {"frame": robot.task.frame, "components": ", ".join(robot.task.components)},
     )
 
 
@@ -271,7 +322,9 @@ def _form(dyn: Dynamics, form: str, what) -> str:
     if form not in FORMS:
         raise SymdynError(dyn.robot.source, "--form", f"unknown form {form!r} (choose from {', '.join(FORMS)})")
     if form == "recursive" and dyn.working.coupling is not None:
-        raise SymdynError(dyn.robot.source, "--form", "the recursive form of mimic joints is not written (--form closed is)")
+        raise SymdynError(
+            dyn.robot.source, "--form", "the recursive form of mimic joints is not written (--form closed is)"
+        )
     if form != "auto":
         return form
     if dyn.working.coupling is not None or dyn.robot.dof <= 3 and not _too_large(dyn):
@@ -295,10 +348,17 @@ def _what(dyn: Dynamics, what, form: str = "closed") -> list[str]:
         if w not in WHAT:
             raise SymdynError(dyn.robot.source, "--what", f"unknown term {w!r} (choose from {', '.join(WHAT)})")
         if form == "recursive" and w not in RECURSIVE:
-            raise SymdynError(dyn.robot.source, "--what", f"{w} has no recursive form (it writes {', '.join(RECURSIVE)}); "
-                              f"--form closed writes {w} expanded")
+            raise SymdynError(
+                dyn.robot.source,
+                "--what",
+                f"{w} has no recursive form (it writes {', '.join(RECURSIVE)}); --form closed writes {w} expanded",
+            )
         if w in CARTESIAN and dyn.robot.task is None:
             raise SymdynError(dyn.robot.source, "--what", f"{w} needs a Cartesian task in the description")
         if w in CARTESIAN and dyn.robot.dof > 3:
-            raise SymdynError(dyn.robot.source, "--what", f"{w} has no closed form above 3 dof (the generated code solves it numerically)")
+            raise SymdynError(
+                dyn.robot.source,
+                "--what",
+                f"{w} has no closed form above 3 dof (the generated code solves it numerically)",
+            )
     return [w for w in WHAT if w in items]

@@ -44,25 +44,38 @@ class Model:
         self.params = dict(params) if params else None
         missing = [k for k, v in module.PARAMS.items() if v is None and not (self.params and k in self.params)]
         if missing:
-            raise SymdynError(None, "params", f"parameters {', '.join(missing)} have no value: give them (CLI: --set NAME=VALUE)")
+            raise SymdynError(
+                None, "params", f"parameters {', '.join(missing)} have no value: give them (CLI: --set NAME=VALUE)"
+            )
 
     def accel(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray, t: float = 0.0) -> np.ndarray:
         qdd, status = self.module.forward_dynamics(q, qd, tau, params=self.params)
         if np.any(status == 2):
-            raise SymdynError(None, "", f"the state diverged at t = {t:.6g} s (not finite: q = {np.round(q, 6).tolist()}, "
-                                        f"qd = {np.round(qd, 6).tolist()}): a smaller --dt, or torques that do not run away?")
+            raise SymdynError(
+                None,
+                "",
+                f"the state diverged at t = {t:.6g} s (not finite: q = {np.round(q, 6).tolist()}, "
+                f"qd = {np.round(qd, 6).tolist()}): a smaller --dt, or torques that do not run away?",
+            )
         if np.any(status):
-            raise SymdynError(None, "", f"mass matrix not positive definite at t = {t:.6g} s (q = {np.round(q, 6).tolist()})")
+            raise SymdynError(
+                None, "", f"mass matrix not positive definite at t = {t:.6g} s (q = {np.round(q, 6).tolist()})"
+            )
         return qdd
 
     def energy(self, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return (self.module.kinetic_energy(q, qd, params=self.params), self.module.potential_energy(q, params=self.params))
+        return (
+            self.module.kinetic_energy(q, qd, params=self.params),
+            self.module.potential_energy(q, params=self.params),
+        )
 
     def inverse_dynamics(self, q, qd, qdd):
         return self.module.inverse_dynamics(q, qd, qdd, params=self.params)
 
 
-def with_overrides(robot: Robot, values: Mapping[str, float] | None = None, gravity: Sequence[float] | None = None) -> Robot:
+def with_overrides(
+    robot: Robot, values: Mapping[str, float] | None = None, gravity: Sequence[float] | None = None
+) -> Robot:
     """A new robot with parameter values replaced (made constants) and/or another gravity vector."""
     params = list(robot.parameters)
     for name, value in (values or {}).items():
@@ -70,7 +83,9 @@ def with_overrides(robot: Robot, values: Mapping[str, float] | None = None, grav
             idx = next(i for i, p in enumerate(params) if p.name == name)
         except StopIteration:
             known = ", ".join(p.name for p in params) or "none"
-            raise SymdynError(robot.source, f"--set {name}", f"unknown parameter {name!r} (declared: {known})") from None
+            raise SymdynError(
+                robot.source, f"--set {name}", f"unknown parameter {name!r} (declared: {known})"
+            ) from None
         params[idx] = Parameter(name, "constant", sp.Rational(repr(float(value))))
     changes: dict = {"parameters": tuple(params)}
     if gravity is not None:
@@ -98,13 +113,17 @@ def model_of(source, params: Mapping[str, float] | None = None) -> Model:
         raise TypeError(f"simulate needs a Robot, a generated numpy module or a path, got {type(source).__name__}")
     missing = [p.name for p in source.parameters if p.value is None and not (params and p.name in params)]
     if missing:  # before any derivation
-        raise SymdynError(source.source, "parameters", f"parameters {', '.join(missing)} have no value: give them (CLI: --set NAME=VALUE)")
+        raise SymdynError(
+            source.source,
+            "parameters",
+            f"parameters {', '.join(missing)} have no value: give them (CLI: --set NAME=VALUE)",
+        )
     key = (source.name, source.sha256, source.gravity, source.parameters)
     module = _MODULE_CACHE.get(key)
     if module is None:
         from ..codegen.emit import build
-        from ..derive import derive
         from ..codegen.modules import load_module
+        from ..derive import derive
 
         gen = build(derive(source), targets=("python",), functions=SIMULATION_FUNCTIONS)
         with tempfile.TemporaryDirectory(prefix="symdyn-sim-") as folder:  # the module is loaded, then the file goes
@@ -142,7 +161,11 @@ class SimulationResult:
 
     def columns(self) -> list[str]:
         nq, nv = self.q.shape[1], self.qd.shape[1]
-        return ["t", *(f"q{i}" for i in range(1, nq + 1)), *(f"{p}{i}" for p in ("qd", "qdd", "tau") for i in range(1, nv + 1))]
+        return [
+            "t",
+            *(f"q{i}" for i in range(1, nq + 1)),
+            *(f"{p}{i}" for p in ("qd", "qdd", "tau") for i in range(1, nv + 1)),
+        ]
 
     def table(self) -> np.ndarray:
         return np.column_stack([self.t, self.q, self.qd, self.qdd, self.tau])
@@ -150,6 +173,7 @@ class SimulationResult:
 
 def _torque_function(tau, n: int) -> Callable[[float, np.ndarray, np.ndarray], np.ndarray]:
     if callable(tau):
+
         def f(t, q, qd):
             value = np.asarray(tau(t, q, qd), dtype=float)
             if value.shape != (n,):
@@ -176,7 +200,11 @@ def _unit_quaternion(q: np.ndarray, name: str) -> np.ndarray:
     """A floating base's q with its quaternion (entries 3-6) unit: refused when it is far from unit."""
     norm = float(np.linalg.norm(q[3:7]))
     if not abs(norm - 1.0) <= 1e-6:
-        raise SymdynError(None, name, f"the base quaternion q[3:7] = {np.round(q[3:7], 6).tolist()} has norm {norm:.6g}: it must be unit")
+        raise SymdynError(
+            None,
+            name,
+            f"the base quaternion q[3:7] = {np.round(q[3:7], 6).tolist()} has norm {norm:.6g}: it must be unit",
+        )
     out = q.copy()
     out[3:7] /= norm
     return out
@@ -204,8 +232,12 @@ def check_times(t_end: float, dt: float, every: float | None = None) -> None:
     if dt > t_end:
         raise SymdynError(None, "dt", f"the step {dt:g} s is longer than the duration {t_end:g} s")
     if t_end / dt > MAX_STEPS:
-        raise SymdynError(None, "dt", f"{t_end:g} s in steps of {dt:g} s would take {t_end / dt:.3g} steps (at most {MAX_STEPS:.0e}): "
-                                      "a larger step or a shorter duration")
+        raise SymdynError(
+            None,
+            "dt",
+            f"{t_end:g} s in steps of {dt:g} s would take {t_end / dt:.3g} steps (at most {MAX_STEPS:.0e}): "
+            "a larger step or a shorter duration",
+        )
     if every is not None:
         if not (isinstance(every, (int, float)) and np.isfinite(every) and every > 0):
             raise SymdynError(None, "every", f"must be a positive number of seconds, got {every!r}")
@@ -213,12 +245,24 @@ def check_times(t_end: float, dt: float, every: float | None = None) -> None:
             raise SymdynError(None, "every", f"the sample period {every:g} s is longer than the duration {t_end:g} s")
     samples = t_end / max(dt, every or dt)
     if samples > MAX_SAMPLES:
-        raise SymdynError(None, "every", f"{samples:.3g} samples (at most {MAX_SAMPLES:.0e}): sample less often (every)")
+        raise SymdynError(
+            None, "every", f"{samples:.3g} samples (at most {MAX_SAMPLES:.0e}): sample less often (every)"
+        )
 
 
-def simulate(robot_or_module, q0, qd0=None, tau=None, t_end: float = 1.0, dt: float = 1e-3, method: str = "rk4",
-             every: float | None = None, *, params: Mapping[str, float] | None = None,
-             progress: Callable[[float], None] | None = None) -> SimulationResult:
+def simulate(
+    robot_or_module,
+    q0,
+    qd0=None,
+    tau=None,
+    t_end: float = 1.0,
+    dt: float = 1e-3,
+    method: str = "rk4",
+    every: float | None = None,
+    *,
+    params: Mapping[str, float] | None = None,
+    progress: Callable[[float], None] | None = None,
+) -> SimulationResult:
     """Integrate the forward dynamics (6.115) from (q0, qd0) for t_end seconds.
 
     Args:
@@ -238,8 +282,27 @@ def simulate(robot_or_module, q0, qd0=None, tau=None, t_end: float = 1.0, dt: fl
         raise SymdynError(None, "method", f"unknown method {method!r} (allowed: {', '.join(METHODS)})")
     check_times(t_end, dt, every)
     model = model_of(robot_or_module, params)
-    n = model.dof
-    q, qd = _vector(q0, model.nq, "q0"), _vector(qd0, n, "qd0")
+    q, qd, manifold = _initial_state(model, q0, qd0, method)
+    torque = _torque_function(tau, model.dof)
+    schedule = _schedule(t_end, dt, every)
+
+    def accel(t, qq, vv):
+        return model.accel(qq, vv, torque(t, qq, vv), t)
+
+    if method == "rk45":
+        Q, QD = _adaptive(accel, q, qd, schedule.times, dt, progress)
+    else:
+        step = euler_step if method == "euler" else rk4_step
+        Q, QD = _fixed_steps(step, accel, q, qd, schedule, manifold, progress)
+    if progress:
+        progress(1.0)
+    return _sampled(model, torque, schedule, Q, QD, method)
+
+
+def _initial_state(model: Model, q0, qd0, method: str):
+    """(q, qd, manifold) at t = 0: q0 and qd0 checked (qd0 = 0 when not given, 6.116); a floating
+    base's quaternion made unit and its manifold (q ⊕ v dt), on which rk45 is refused."""
+    q, qd = _vector(q0, model.nq, "q0"), _vector(qd0, model.dof, "qd0")
     manifold = None
     if model.floating:
         from .integrators import Manifold
@@ -247,8 +310,26 @@ def simulate(robot_or_module, q0, qd0=None, tau=None, t_end: float = 1.0, dt: fl
         q = _unit_quaternion(q, "q0")
         manifold = Manifold()
         if method == "rk45":
-            raise SymdynError(None, "method", "a floating base is integrated on its manifold by euler or rk4 (rk45 works on vectors)")
-    torque = _torque_function(tau, n)
+            raise SymdynError(
+                None, "method", "a floating base is integrated on its manifold by euler or rk4 (rk45 works on vectors)"
+            )
+    return q, qd, manifold
+
+
+@dataclass(frozen=True)
+class _Schedule:
+    """The steps of a run: ``steps`` steps of ``dt`` (the last one shortened to end at ``t_end``),
+    sampled after the steps ``samples`` (0 and the last included), at ``times``."""
+
+    t_end: float
+    dt: float
+    steps: int
+    samples: list[int]
+    times: np.ndarray
+
+
+def _schedule(t_end: float, dt: float, every: float | None) -> _Schedule:
+    """The run's steps and samples: every step, or the step nearest each ``every`` seconds."""
     steps = int(round(t_end / dt))
     if abs(steps * dt - t_end) > 1e-9 * max(1.0, t_end):
         steps = int(np.ceil(t_end / dt))
@@ -257,35 +338,49 @@ def simulate(robot_or_module, q0, qd0=None, tau=None, t_end: float = 1.0, dt: fl
     if sample_steps[-1] != steps:
         sample_steps.append(steps)
     times = np.array([min(k * dt, t_end) for k in sample_steps])
+    return _Schedule(t_end=t_end, dt=dt, steps=steps, samples=sample_steps, times=times)
 
-    def accel(t, qq, vv):
-        return model.accel(qq, vv, torque(t, qq, vv), t)
 
-    if method == "rk45":
-        Q, QD = _adaptive(accel, q, qd, times, dt, progress)
-    else:
-        step = euler_step if method == "euler" else rk4_step
-        Q = np.empty((len(times), model.nq))
-        QD = np.empty((len(times), n))
-        k = 0
-        t = 0.0
-        for s in range(steps + 1):
-            if k < len(sample_steps) and sample_steps[k] == s:
-                Q[k], QD[k] = q, qd
-                k += 1
-            if s == steps:
-                break
-            h = min(dt, t_end - s * dt) if s == steps - 1 else dt
-            q, qd = step(accel, t, q, qd, h, manifold) if manifold is not None else step(accel, t, q, qd, h)
-            t = (s + 1) * dt
-            if progress and (s + 1) % max(1, steps // 10) == 0 and s + 1 < steps:
-                progress(t / t_end)
-    if progress:
-        progress(1.0)
+def _fixed_steps(step, accel, q, qd, schedule: _Schedule, manifold, progress):
+    """(Q, QD) at the schedule's samples by fixed steps of ``step`` (euler: exactly 6.117, or rk4),
+    on a floating base's manifold when there is one; ``progress`` told every tenth of the run."""
+    steps, sample_steps, dt, t_end = schedule.steps, schedule.samples, schedule.dt, schedule.t_end
+    Q = np.empty((len(schedule.times), len(q)))
+    QD = np.empty((len(schedule.times), len(qd)))
+    k = 0
+    t = 0.0
+    for s in range(steps + 1):
+        if k < len(sample_steps) and sample_steps[k] == s:
+            Q[k], QD[k] = q, qd
+            k += 1
+        if s == steps:
+            break
+        h = min(dt, t_end - s * dt) if s == steps - 1 else dt
+        q, qd = step(accel, t, q, qd, h, manifold) if manifold is not None else step(accel, t, q, qd, h)
+        t = (s + 1) * dt
+        if progress and (s + 1) % max(1, steps // 10) == 0 and s + 1 < steps:
+            progress(t / t_end)
+    return Q, QD
+
+
+def _sampled(model: Model, torque, schedule: _Schedule, Q, QD, method: str) -> SimulationResult:
+    """The run's samples: time, the states, the torques and accelerations (6.115) at them and the
+    energies (6.69-6.74)."""
+    times = schedule.times
     taus = np.array([torque(t, a, b) for t, a, b in zip(times, Q, QD)])
     qdd = np.array([model.accel(a, b, c, t) for t, a, b, c in zip(times, Q, QD, taus)])
     kin, pot = model.energy(Q, QD)
-    return SimulationResult(t=times, q=Q, qd=QD, qdd=qdd, tau=taus, kinetic=np.asarray(kin), potential=np.asarray(pot), method=method, dt=dt)
+    return SimulationResult(
+        t=times,
+        q=Q,
+        qd=QD,
+        qdd=qdd,
+        tau=taus,
+        kinetic=np.asarray(kin),
+        potential=np.asarray(pot),
+        method=method,
+        dt=schedule.dt,
+    )
 
 
 class _TooManySteps(Exception):
@@ -328,10 +423,14 @@ def _adaptive(accel, q, qd, times, max_step, progress=None):
                 raise SymdynError(None, "", f"rk45 failed: {sol.message}")
             ys = sol.y.T
     except _TooManySteps:
-        raise SymdynError(None, "", f"rk45 took more than {bound} steps (accepted and rejected) and reached only about "
-                          f"t = {state['t']:.3g} s of {t_end:g} s: the motion is too fast or stiff for its tolerances (joint "
-                          f"{state['joint'] + 1} accelerates at up to {state['qdd']:.3g}, rates reach {state['qd']:.3g}); use a "
-                          "fixed-step integrator (--integrator rk4 with a small --dt), smaller torques or a shorter --duration") from None
+        raise SymdynError(
+            None,
+            "",
+            f"rk45 took more than {bound} steps (accepted and rejected) and reached only about "
+            f"t = {state['t']:.3g} s of {t_end:g} s: the motion is too fast or stiff for its tolerances (joint "
+            f"{state['joint'] + 1} accelerates at up to {state['qdd']:.3g}, rates reach {state['qd']:.3g}); use a "
+            "fixed-step integrator (--integrator rk4 with a small --dt), smaller torques or a shorter --duration",
+        ) from None
     return ys[:, :n], ys[:, n:]
 
 

@@ -19,7 +19,9 @@ __all__ = ["euler_step", "rk4_step", "dormand_prince", "Accel", "Manifold"]
 Accel = Callable[[float, np.ndarray, np.ndarray], np.ndarray]
 
 
-def euler_step(accel: Accel, t: float, q: np.ndarray, qd: np.ndarray, dt: float, manifold: "Manifold | None" = None) -> tuple[np.ndarray, np.ndarray]:
+def euler_step(
+    accel: Accel, t: float, q: np.ndarray, qd: np.ndarray, dt: float, manifold: "Manifold | None" = None
+) -> tuple[np.ndarray, np.ndarray]:
     """One step of (6.117) (on a floating base: q ⊕ (Θ̇Δt + ½Θ̈Δt²), :class:`Manifold`)."""
     qdd = accel(t, q, qd)
     if manifold is not None:
@@ -42,6 +44,7 @@ class Manifold:
     def dexpinv(delta: np.ndarray, v: np.ndarray) -> np.ndarray:
         """v + ½ [δ, v] + 1/12 [δ, [δ, v]] on the base's twist (the joints: v): the δ̇ with
         d/dt (q ⊕ δ) = v for the body twist (q ⊕ δ = q exp(δ): δ̇ = dexp⁻¹ of −δ)."""
+
         def ad(a, b):  # the Lie bracket of twists (linear first): (φ × u + ρ × w, φ × w)
             return np.concatenate([np.cross(a[3:6], b[:3]) + np.cross(a[:3], b[3:6]), np.cross(a[3:6], b[3:6])])
 
@@ -52,7 +55,9 @@ class Manifold:
         return out
 
 
-def rk4_step(accel: Accel, t: float, q: np.ndarray, qd: np.ndarray, dt: float, manifold: Manifold | None = None) -> tuple[np.ndarray, np.ndarray]:
+def rk4_step(
+    accel: Accel, t: float, q: np.ndarray, qd: np.ndarray, dt: float, manifold: Manifold | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """One classical Runge–Kutta step of the first-order system (q, qd)' = (qd, qdd); on a floating
     base (``manifold``) the Runge–Kutta–Munthe-Kaas step: the same stages in the tangent space at
     q, each stage's rate through dexpinv, the step q ⊕ δ."""
@@ -88,8 +93,17 @@ _B5 = np.array([35 / 384, 0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0])
 _B4 = np.array([5179 / 57600, 0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 / 2100, 1 / 40])
 
 
-def dormand_prince(f: Callable[[float, np.ndarray], np.ndarray], t0: float, y0: np.ndarray, t_eval: np.ndarray,
-                   *, rtol: float = 1e-9, atol: float = 1e-12, max_step: float = np.inf, first_step: float | None = None) -> np.ndarray:
+def dormand_prince(
+    f: Callable[[float, np.ndarray], np.ndarray],
+    t0: float,
+    y0: np.ndarray,
+    t_eval: np.ndarray,
+    *,
+    rtol: float = 1e-9,
+    atol: float = 1e-12,
+    max_step: float = np.inf,
+    first_step: float | None = None,
+) -> np.ndarray:
     """Solve y' = f(t, y) with adaptive Dormand–Prince steps; values at the increasing times t_eval.
 
     Each step is accepted when the embedded error estimate, scaled by atol + rtol|y|,

@@ -26,7 +26,16 @@ def require_matplotlib():
     return plt
 
 
-def plot_series(path: Path, t: np.ndarray, series: np.ndarray, *, title: str, ylabel: str, labels: Sequence[str], xlabel: str = "time t (s)") -> None:
+def plot_series(
+    path: Path,
+    t: np.ndarray,
+    series: np.ndarray,
+    *,
+    title: str,
+    ylabel: str,
+    labels: Sequence[str],
+    xlabel: str = "time t (s)",
+) -> None:
     """One labelled figure: a line and a legend entry per component."""
     plt = require_matplotlib()
     fig, ax = plt.subplots(figsize=(7, 4), dpi=110)
@@ -42,7 +51,9 @@ def plot_series(path: Path, t: np.ndarray, series: np.ndarray, *, title: str, yl
     plt.close(fig)
 
 
-def plot_simulation(path: Path, result, *, deg: bool = False, revolute: Sequence[bool] | None = None, title: str = "") -> None:
+def plot_simulation(
+    path: Path, result, *, deg: bool = False, revolute: Sequence[bool] | None = None, title: str = ""
+) -> None:
     """Joint positions, rates and total energy of a simulation, one panel each, written to ``path``
     (PNG, atomically: :func:`symdyn.codegen.files.write_atomic`)."""
     from ..codegen.files import write_atomic

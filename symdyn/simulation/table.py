@@ -53,8 +53,11 @@ def read_torque_table(path: str, n: int) -> np.ndarray:
             cells = _cells(path, line_no, stripped, width, n)
         first = False
         if not cells[0] > last_t:
-            raise SymdynError(path, f"line {line_no}, column 1 (t)", f"time {cells[0]:g} s does not increase "
-                                                                     f"(line {last_line} has {last_t:g} s)")
+            raise SymdynError(
+                path,
+                f"line {line_no}, column 1 (t)",
+                f"time {cells[0]:g} s does not increase (line {last_line} has {last_t:g} s)",
+            )
         last_line, last_t = line_no, cells[0]
         values.extend(cells)
     if not values:
@@ -75,12 +78,20 @@ def _cells(path: str, line_no: int, line: str, width: int, n: int) -> list[float
     if len(cells) == 1 and width > 1:
         for sep, name in ((";", "semicolons"), ("\t", "tabs"), (" ", "spaces")):
             if sep in line:
-                raise SymdynError(path, where, f"the cells are separated by {name}: separate them by commas (t,tau1..tau{n})")
+                raise SymdynError(
+                    path, where, f"the cells are separated by {name}: separate them by commas (t,tau1..tau{n})"
+                )
     if len(cells) != width:
         if all(_NAME.fullmatch(c) and not NUMBER.fullmatch(c) for c in cells):
-            raise SymdynError(path, where, f"the header has {len(cells)} column{'s' if len(cells) != 1 else ''}, the table "
-                                           f"needs {width} (t, tau1..tau{n})")
-        raise SymdynError(path, where, f"{len(cells)} cell{'s' if len(cells) != 1 else ''}, expected {width} (t, tau1..tau{n})")
+            raise SymdynError(
+                path,
+                where,
+                f"the header has {len(cells)} column{'s' if len(cells) != 1 else ''}, the table "
+                f"needs {width} (t, tau1..tau{n})",
+            )
+        raise SymdynError(
+            path, where, f"{len(cells)} cell{'s' if len(cells) != 1 else ''}, expected {width} (t, tau1..tau{n})"
+        )
     out = []
     for column, cell in enumerate(cells, start=1):
         what = "t" if column == 1 else f"tau{column - 1}"

@@ -9,23 +9,22 @@ probing, J̇q̇ exactly by the complex step on the geometric Jacobian).
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
 import sympy as sp
 
-from ..symbols import velocity_pairs
+from .. import progress
+from ..codegen.files import write_texts
 from ..dynamics.regressor import drive_columns
 from ..kinematics.jacobian import COMPONENT_ROWS
-from .. import progress
 from ..model import Robot
+from ..symbols import velocity_pairs
 from . import numeric_ne as NE
 from .model import numeric_chain
-from ..codegen.files import write_texts
 from .numeric_ne import frame_placements
 from .numerics import MethodsDiffer, central_jacobian, relative_error, singular_jacobian, singular_matrix
 from .runners import EXTRA_TARGETS, RUNNERS, Setup
@@ -34,15 +33,31 @@ from .toolchain import C_FLAGS, CXX_FLAGS, FLOAT_FLAGS, CLibrary, compile_librar
 #: the toolchain (:mod:`.toolchain`) and the numeric helpers (:mod:`.numerics`) are re-exported:
 #: the tests and benchmarks reach them here
 __all__ = [
-    "find_compiler", "compile_library", "CLibrary", "reference", "check_values",
-    "C_FLAGS", "CXX_FLAGS", "FLOAT_FLAGS", "find_eigen", "relative_error", "random_inputs", "central_jacobian",
-    "singular_jacobian", "singular_matrix", "MethodsDiffer", "frame_placements",
+    "find_compiler",
+    "compile_library",
+    "CLibrary",
+    "reference",
+    "check_values",
+    "C_FLAGS",
+    "CXX_FLAGS",
+    "FLOAT_FLAGS",
+    "find_eigen",
+    "relative_error",
+    "random_inputs",
+    "central_jacobian",
+    "singular_jacobian",
+    "singular_matrix",
+    "MethodsDiffer",
+    "frame_placements",
 ]
+
 
 def check_values(robot: Robot, seed: int = 0) -> dict[sp.Symbol, float]:
     """Every parameter's value for a check: defaults, seeded values in [0.5, 2] for symbolic ones."""
     rng = np.random.default_rng(seed)
-    return {p.symbol: (float(p.value) if p.value is not None else float(rng.uniform(0.5, 2.0))) for p in robot.parameters}
+    return {
+        p.symbol: (float(p.value) if p.value is not None else float(rng.uniform(0.5, 2.0))) for p in robot.parameters
+    }
 
 
 def random_inputs(n: int, count: int, seed: int = 0) -> dict[str, np.ndarray]:
@@ -109,14 +124,24 @@ def chain_with_parameters(chain, pi: np.ndarray, drives=()):
     extra = {(kind, i): pi[12 * n + k] for k, (kind, i) in enumerate(drives)}
     links = []
     for i, lk in enumerate(chain.links):
-        m, ms = pi[10 * i], np.asarray(pi[10 * i + 1: 10 * i + 4])
-        Ixx, Ixy, Ixz, Iyy, Iyz, Izz = pi[10 * i + 4: 10 * i + 10]
+        m, ms = pi[10 * i], np.asarray(pi[10 * i + 1 : 10 * i + 4])
+        Ixx, Ixy, Ixz, Iyy, Iyz, Izz = pi[10 * i + 4 : 10 * i + 10]
         J = np.array([[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]])
         c = ms / m
         Ic = J - m * (c @ c * np.eye(3) - np.outer(c, c))
         coulomb = pi[10 * n + 2 * i + 1]
-        links.append(dataclasses.replace(lk, mass=m, com=c, inertia=Ic, viscous=pi[10 * n + 2 * i], coulomb=coulomb,
-                                         coulomb_negative=extra.get(("fcn", i), coulomb), armature=extra.get(("Ia", i), 0.0)))
+        links.append(
+            dataclasses.replace(
+                lk,
+                mass=m,
+                com=c,
+                inertia=Ic,
+                viscous=pi[10 * n + 2 * i],
+                coulomb=coulomb,
+                coulomb_negative=extra.get(("fcn", i), coulomb),
+                armature=extra.get(("Ia", i), 0.0),
+            )
+        )
     return dataclasses.replace(chain, links=tuple(links))
 
 
@@ -133,7 +158,6 @@ def _identification(robot: Robot):
     from ..derive import derive
 
     return derive(robot, cartesian="composed").identification
-
 
 
 def _frame_reference(robot: Robot, values, name: str, inputs) -> np.ndarray | None:
@@ -158,13 +182,18 @@ def _frame_reference(robot: Robot, values, name: str, inputs) -> np.ndarray | No
     return np.array([NL.frame_drift(chain, q, qd, link, T) for q, qd in zip(Q, QD)])
 
 
-def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs: Mapping[str, np.ndarray]) -> np.ndarray:
+def reference(
+    robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs: Mapping[str, np.ndarray]
+) -> np.ndarray:
     """The numeric-Newton–Euler value of emitted function ``name`` at every state (the default
     bundle ``all_terms``: its members' values, state by state, in its output order)."""
     from ..codegen.bundle import DEFAULT_BUNDLE, default_members
 
     if name == DEFAULT_BUNDLE:
-        parts = [np.asarray(reference(robot, values, m, inputs)).reshape(len(inputs["q"]), -1) for m in default_members(robot)]
+        parts = [
+            np.asarray(reference(robot, values, m, inputs)).reshape(len(inputs["q"]), -1)
+            for m in default_members(robot)
+        ]
         return np.concatenate(parts, axis=1)
     if robot.is_floating:  # the numeric free-flyer recursion (symdyn.verify.floating)
         from .floating import floating_reference
@@ -185,8 +214,9 @@ class _ChainReference:
     those, ∂τ/∂x by central differences; forward dynamics NaN where M is singular (``singular``:
     those states are found, for the functions that solve with M)."""
 
-    def __init__(self, robot: Robot, values: Mapping[sp.Symbol, float], inputs: Mapping[str, np.ndarray],
-                 singular: bool):
+    def __init__(
+        self, robot: Robot, values: Mapping[sp.Symbol, float], inputs: Mapping[str, np.ndarray], singular: bool
+    ):
         self.robot, self.values, self.inputs = robot, values, inputs
         self.chain = numeric_chain(robot, values)
         self.drives = drive_columns(robot)
@@ -220,7 +250,9 @@ class _ChainReference:
         out = np.zeros((n, n))
         for k in range(n):
             for j in range(n):
-                out[k, j] = Cq[k, j] * qd[j] + sum(Bq[k, pairs[(min(i, j), max(i, j))]] * qd[i] / 2 for i in range(n) if i != j)
+                out[k, j] = Cq[k, j] * qd[j] + sum(
+                    Bq[k, pairs[(min(i, j), max(i, j))]] * qd[i] / 2 for i in range(n) if i != j
+                )
         return out
 
     def J(self, q):
@@ -298,8 +330,9 @@ class _ChainReference:
             "base_regressor": lambda k: numeric_regressor(chain, Q[k], QD[k], QDD[k], drives)[:, self.base_columns()],
             "base_parameters": lambda k: base_values(robot, values),
             "mass_matrix": lambda k: NE.mass_matrix(chain, Q[k]),
-            "dynamics_terms": lambda k: np.concatenate([NE.mass_matrix(chain, Q[k]).ravel(),
-                                                        NE.inverse_dynamics(chain, Q[k], QD[k], np.zeros(n))]),
+            "dynamics_terms": lambda k: np.concatenate(
+                [NE.mass_matrix(chain, Q[k]).ravel(), NE.inverse_dynamics(chain, Q[k], QD[k], np.zeros(n))]
+            ),
             "velocity_terms": lambda k: self.V(Q[k], QD[k]),
             "gravity_terms": lambda k: NE.gravity_terms(chain, Q[k]),
             "friction_terms": lambda k: NE.friction_terms(chain, QD[k]),
@@ -357,10 +390,15 @@ class TermScales:
 
     def _terms(self, q, qd, qdd, gravity=True, friction=True) -> np.ndarray:
         """(n,) the terms of τ at one state."""
-        return NE.regressor(self.chain, q, qd, qdd, self.drives, gravity=gravity, friction=friction, magnitudes=True) @ self.pi
+        return (
+            NE.regressor(self.chain, q, qd, qdd, self.drives, gravity=gravity, friction=friction, magnitudes=True)
+            @ self.pi
+        )
 
     def _tau(self, k):
-        return self._memo(("tau", k), lambda: self._terms(self.inputs["q"][k], self.inputs["qd"][k], self.inputs["qdd"][k]))
+        return self._memo(
+            ("tau", k), lambda: self._terms(self.inputs["q"][k], self.inputs["qd"][k], self.inputs["qdd"][k])
+        )
 
     def _h(self, k):
         return self._memo(("h", k), lambda: self._terms(self.inputs["q"][k], self.inputs["qd"][k], np.zeros(self.n)))
@@ -374,7 +412,9 @@ class TermScales:
 
     def _M(self, k) -> np.ndarray:
         eye, zero, q = np.eye(self.n), np.zeros(self.n), self.inputs["q"][k]
-        return self._memo(("M", k), lambda: np.column_stack([self._terms(q, zero, eye[j], False, False) for j in range(self.n)]))
+        return self._memo(
+            ("M", k), lambda: np.column_stack([self._terms(q, zero, eye[j], False, False) for j in range(self.n)])
+        )
 
     def _rates(self):
         """Unit rates and pairs of them: the probes of B, C and Cm (and Bx, Cx)."""
@@ -389,10 +429,12 @@ class TermScales:
         def make():
             M = NE.mass_matrix(self.chain, self.inputs["q"][k])
             return None if singular_matrix(M) else np.abs(np.linalg.inv(M))
+
         return self._memo(("Minv", k), make)
 
     def _Jinv(self, k):
         """|J⁻¹| of the task Jacobian at state k (None without a task or at a singular J)."""
+
         def make():
             task = self.robot.task
             if task is None:
@@ -402,6 +444,7 @@ class TermScales:
             if singular_jacobian(J):
                 return None
             return np.abs(np.linalg.inv(J))
+
         return self._memo(("Jinv", k), make)
 
     def _jdot(self, k, qd):
@@ -433,8 +476,12 @@ class TermScales:
             return np.array(0.5 * qd @ self._M(k) @ qd)
         if name == "potential_energy":
             g = float(np.linalg.norm(self.chain.gravity))
-            frames = zip(NE._joint_frames0(self.chain, self.chain.expand(self.inputs["q"][k])), NE._mass_props(self.chain))
-            return np.array(sum(g * (np.linalg.norm(m * T[:3, 3]) + np.linalg.norm(m * pc)) for T, (m, pc, _) in frames))
+            frames = zip(
+                NE._joint_frames0(self.chain, self.chain.expand(self.inputs["q"][k])), NE._mass_props(self.chain)
+            )
+            return np.array(
+                sum(g * (np.linalg.norm(m * T[:3, 3]) + np.linalg.norm(m * pc)) for T, (m, pc, _) in frames)
+            )
         if name == "inverse_dynamics_derivatives":  # row i of d tau / dq and d tau / dqd: the terms of tau_i
             rows = np.repeat(self._tau(k), n)
             return np.concatenate([rows, rows])
@@ -459,7 +506,10 @@ class TermScales:
             return Jinv.T @ self._G(k)
         if name == "cartesian_velocity_terms":
             return Jinv.T @ (self._V(k, self.inputs["qd"][k]) + M @ Jinv @ self._jdot(k, self.inputs["qd"][k]))
-        if name in ("cartesian_coriolis_coefficients", "cartesian_centrifugal_coefficients"):  # J^T Vx probed with unit rates
+        if name in (
+            "cartesian_coriolis_coefficients",
+            "cartesian_centrifugal_coefficients",
+        ):  # J^T Vx probed with unit rates
             rows = np.max([self._V(k, v) + M @ Jinv @ self._jdot(k, v) for v in self._rates()], axis=0)
             cols = len(velocity_pairs(n)) if name == "cartesian_coriolis_coefficients" else n
             return np.repeat(rows[:, None], cols, axis=1)
@@ -517,27 +567,37 @@ def _symbolic_proof(robot: Robot, ne, tolerance: float, budget: float | None, ec
                 la = derive(robot, method="lagrange", cartesian="composed", tolerance=tolerance)
             large = max((size(e) for attr in ("tau", "M", "V", "G", "F") for e in getattr(la, attr)), default=0)
             if large > SYMBOLIC_MAX_OPS:
-                echo(f"{robot.name}: the Lagrange terms have up to {large} operations (more than {SYMBOLIC_MAX_OPS}): "
-                     "Newton-Euler = Lagrange is shown numerically instead")
+                echo(
+                    f"{robot.name}: the Lagrange terms have up to {large} operations (more than {SYMBOLIC_MAX_OPS}): "
+                    "Newton-Euler = Lagrange is shown numerically instead"
+                )
                 return None
             with progress.stage("Newton-Euler = Lagrange", total=5):
                 for attr in ("tau", "M", "V", "G", "F"):
                     for k, (a, b) in enumerate(zip(getattr(ne, attr), getattr(la, attr))):
                         same = equal(a, b)
                         if not same:
-                            raise MethodsDiffer(robot.source, "", f"Newton-Euler and Lagrange differ in {attr}[{k}] "
-                                                f"(relative {same.residual:.3g}): a defect of symdyn, please report it")
+                            raise MethodsDiffer(
+                                robot.source,
+                                "",
+                                f"Newton-Euler and Lagrange differ in {attr}[{k}] "
+                                f"(relative {same.residual:.3g}): a defect of symdyn, please report it",
+                            )
                         kinds["exact" if same.exact else "rounding"] += 1
                         worst = max(worst, same.residual)
                     progress.step(attr)
     except OverBudget:
-        echo(f"{robot.name}: the symbolic proof ran past its budget of {budget:g} s (--budget): "
-             "Newton-Euler = Lagrange is shown numerically instead")
+        echo(
+            f"{robot.name}: the symbolic proof ran past its budget of {budget:g} s (--budget): "
+            "Newton-Euler = Lagrange is shown numerically instead"
+        )
         return None
     if not kinds["rounding"]:
         return "symbolically (tau, M, V, G, F)"
-    return (f"symbolically (tau, M, V, G, F; {kinds['rounding']} of {sum(kinds.values())} entries equal to rounding level "
-            f"of their numbers, largest relative difference {worst:.2g})")
+    return (
+        f"symbolically (tau, M, V, G, F; {kinds['rounding']} of {sum(kinds.values())} entries equal to rounding level "
+        f"of their numbers, largest relative difference {worst:.2g})"
+    )
 
 
 def _numeric_proof(robot: Robot, ne, values, inputs) -> str:
@@ -553,21 +613,40 @@ def _numeric_proof(robot: Robot, ne, values, inputs) -> str:
     with progress.stage("Newton-Euler = Lagrange (numeric)"):
         tau_ne = evaluate_matrix(ne.tau, bind)[..., 0]
         chain = numeric_chain(robot, values)
-        tau_la = np.array([NL.inverse_dynamics(chain, a, b, c) for a, b, c in zip(inputs["q"], inputs["qd"], inputs["qdd"])])
+        tau_la = np.array(
+            [NL.inverse_dynamics(chain, a, b, c) for a, b, c in zip(inputs["q"], inputs["qd"], inputs["qdd"])]
+        )
     worst = relative_error(tau_ne, tau_la)
     if worst > 1e-10:
-        raise MethodsDiffer(robot.source, "", f"Newton-Euler and Lagrange differ numerically (relative {worst:.3g}): "
-                                              "a defect of symdyn, please report it")
-    return f"numerically at {len(inputs['q'])} states (Lagrange twin, complex-step derivatives; largest relative difference {worst:.2g})"
+        raise MethodsDiffer(
+            robot.source,
+            "",
+            f"Newton-Euler and Lagrange differ numerically (relative {worst:.3g}): "
+            "a defect of symdyn, please report it",
+        )
+    return (
+        f"numerically at {len(inputs['q'])} states (Lagrange twin, complex-step derivatives; largest relative "
+        f"difference {worst:.2g})"
+    )
 
 
-def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s: None, workdir: Path | None = None,
-                against: str = "numeric", tolerance: float | None = None, jobs: int | None = 1,
-                targets: Sequence[str] = ("c", "python"), budget: float | None = SYMBOLIC_BUDGET,
-                bundles: Sequence = ()) -> CheckResult:
+def check_robot(
+    robot: Robot,
+    *,
+    states: int = 20,
+    seed: int = 0,
+    echo=lambda s: None,
+    workdir: Path | None = None,
+    against: str = "numeric",
+    tolerance: float | None = None,
+    jobs: int | None = 1,
+    targets: Sequence[str] = ("c", "python"),
+    budget: float | None = SYMBOLIC_BUDGET,
+    bundles: Sequence = (),
+) -> CheckResult:
     """Both methods agree; every emitted C and numpy function (and C++, CasADi and MATLAB/Octave
-    with "cpp", "casadi", "matlab" in ``targets``) matches the numeric Newton–Euler (``against="numeric"``) or Pinocchio where it
-    has the quantity (``against="pinocchio"``).
+    with "cpp", "casadi", "matlab" in ``targets``) matches the numeric Newton–Euler
+    (``against="numeric"``) or Pinocchio where it has the quantity (``against="pinocchio"``).
     Stages and comparisons are reported to the current progress (:mod:`symdyn.progress`);
     ``jobs`` builds the functions in parallel (None: the default of ``symdyn derive``).
     ``budget``: seconds for the symbolic proof of NE ≡ Lagrange (up to 3 dof) before it gives way
@@ -604,10 +683,16 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
         how = _symbolic_proof(robot, ne, tolerance, budget, echo)
     if how is None:  # above 3 dof, or over its budget: the Lagrange twin, evaluated numerically
         how = _numeric_proof(robot, ne, values, inputs)
-    echo(f"{robot.name}: " + (f"a floating base, shown {how}" if robot.is_floating else f"Newton-Euler = Lagrange {how}"))
+    echo(
+        f"{robot.name}: " + (f"a floating base, shown {how}" if robot.is_floating else f"Newton-Euler = Lagrange {how}")
+    )
     with progress.stage("build"):
-        gen = build(ne, jobs=jobs, bundles=bundles,  # the derivation above, not a second one
-                    targets=("c", "python", *(t for t in EXTRA_TARGETS if t in targets)))
+        gen = build(
+            ne,
+            jobs=jobs,
+            bundles=bundles,  # the derivation above, not a second one
+            targets=("c", "python", *(t for t in EXTRA_TARGETS if t in targets)),
+        )
     if workdir is None:  # a folder of our own, removed at the end whatever happens
         import shutil
 
@@ -619,7 +704,9 @@ def check_robot(robot: Robot, *, states: int = 20, seed: int = 0, echo=lambda s:
     return _check_outputs(robot, gen, Path(workdir), values, inputs, how, against, echo, targets)
 
 
-def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str, echo, targets=("c", "python")) -> CheckResult:
+def _check_outputs(
+    robot, gen, tmp: Path, values, inputs, how: str, against: str, echo, targets=("c", "python")
+) -> CheckResult:
     """Start every chosen target's runner (:data:`~symdyn.verify.runners.RUNNERS`: compile, import
     or run the generated files written in ``tmp``) and compare every function with its reference.
     A target whose tools are missing is reported and left out (its column: None)."""
@@ -643,13 +730,18 @@ def _check_outputs(robot, gen, tmp: Path, values, inputs, how: str, against: str
             progress.step(spec.name)
     ok = all((v is None or v <= TOLERANCE) for row in errors.values() for v in row.values())
     if skipped:
-        echo(f"{robot.name}: {', '.join(skipped)} skipped: singular M at every state "
-             "(massless links at the end of the chain?)")
+        echo(
+            f"{robot.name}: {', '.join(skipped)} skipped: singular M at every state "
+            "(massless links at the end of the chain?)"
+        )
     elif singular.any():
-        echo(f"{robot.name}: M is singular at {int(singular.sum())} of {len(singular)} states: "
-             "forward dynamics compared at the others")
-    return CheckResult(equal_methods=how, errors=errors, compiler=find_compiler() if evaluators["c"] else None, ok=ok,
-                       skipped=skipped)
+        echo(
+            f"{robot.name}: M is singular at {int(singular.sum())} of {len(singular)} states: "
+            "forward dynamics compared at the others"
+        )
+    return CheckResult(
+        equal_methods=how, errors=errors, compiler=find_compiler() if evaluators["c"] else None, ok=ok, skipped=skipped
+    )
 
 
 def _start_runners(robot: Robot, setup: Setup, targets, echo) -> dict[str, object]:
@@ -682,7 +774,10 @@ def _references(robot: Robot, values, inputs, against: str, echo) -> Callable[[s
         pin_names = set(PT.functions(pin_twin))
         import pinocchio
 
-        echo(f"{robot.name}: references from Pinocchio {pinocchio.__version__} where it has the quantity, else the numeric Newton-Euler")
+        echo(
+            f"{robot.name}: references from Pinocchio {pinocchio.__version__} where it has the quantity, else the "
+            "numeric Newton-Euler"
+        )
 
     def of(name: str) -> np.ndarray:
         if pin_twin is not None and name in pin_names:
@@ -715,13 +810,17 @@ def _compared(spec, evaluators: dict[str, object], references, scales: TermScale
         parts = list(evaluate(spec)[0])
         worst = 0.0
         for (name, outs), ref in zip(members, refs):
-            got = joined(parts[:len(outs)])
-            del parts[:len(outs)]
+            got = joined(parts[: len(outs)])
+            del parts[: len(outs)]
             if not spec.inputs and got.size != ref.size:  # base_parameters(params): one value for every state
                 got = np.broadcast_to(got, ref.shape)
             got = np.asarray(got).reshape(ref.shape)
             terms = scales.of(name) if scales is not None else 0.0
-            worst = max(worst, relative_error(got[keep], ref[keep], terms) if ref.ndim and len(ref) == len(keep) else
-                        relative_error(got, ref, terms))
+            worst = max(
+                worst,
+                relative_error(got[keep], ref[keep], terms)
+                if ref.ndim and len(ref) == len(keep)
+                else relative_error(got, ref, terms),
+            )
         row[target] = worst
     return row

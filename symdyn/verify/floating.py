@@ -28,7 +28,11 @@ def base_body(robot: Robot, values: Mapping[sp.Symbol, float]) -> tuple[float, n
     def f(e) -> float:
         return float(sp.sympify(e).xreplace(dict(values)))
 
-    return f(b.mass), np.array([f(c) for c in b.com]), np.array([[f(b.inertia[i, j]) for j in range(3)] for i in range(3)])
+    return (
+        f(b.mass),
+        np.array([f(c) for c in b.com]),
+        np.array([[f(b.inertia[i, j]) for j in range(3)] for i in range(3)]),
+    )
 
 
 def floating_inputs(robot: Robot, count: int, seed: int = 0) -> dict[str, np.ndarray]:
@@ -41,9 +45,14 @@ def floating_inputs(robot: Robot, count: int, seed: int = 0) -> dict[str, np.nda
     q = np.concatenate([rng.uniform(-1.0, 1.0, (count, 3)), quat, rng.uniform(-np.pi, np.pi, (count, n))], axis=1)
     qd = rng.uniform(-2.0, 2.0, (count, nv))
     qd[0, 3:6] = 0.0  # one state with the base not turning: integrate's exponential at rest
-    return {"q": q, "qd": qd, "qdd": rng.uniform(-3.0, 3.0, (count, nv)),
-            "f_tip": rng.normal(size=(count, 6)), "tau": rng.uniform(-5.0, 5.0, (count, nv)),
-            "dt": np.concatenate([[0.01], rng.uniform(1e-4, 0.5, count - 1)])[:count, None]}
+    return {
+        "q": q,
+        "qd": qd,
+        "qdd": rng.uniform(-3.0, 3.0, (count, nv)),
+        "f_tip": rng.normal(size=(count, 6)),
+        "tau": rng.uniform(-5.0, 5.0, (count, nv)),
+        "dt": np.concatenate([[0.01], rng.uniform(1e-4, 0.5, count - 1)])[:count, None],
+    }
 
 
 def _along(f, q, v, h: float = 1e-3):
@@ -100,20 +109,38 @@ def floating_proof(robot: Robot, dyn, values, inputs) -> str:
     worst = 0.0
     for k, q in enumerate(inputs["q"]):
         T = lambda x: NE.floating_kinetic_energy(chain, base, q, x)  # noqa: E731
-        M = np.array([[T(eye[i] + eye[j]) - T(eye[i]) - T(eye[j]) if i != j else 2 * T(eye[i]) for j in range(robot.nv)]
-                      for i in range(robot.nv)])
+        M = np.array(
+            [
+                [T(eye[i] + eye[j]) - T(eye[i]) - T(eye[j]) if i != j else 2 * T(eye[i]) for j in range(robot.nv)]
+                for i in range(robot.nv)
+            ]
+        )
         worst = max(worst, relative_error(M_sym[k], M))
     tau = evaluate_matrix(dyn.tau, bind)[..., 0]
-    ref = np.array([NE.floating_inverse_dynamics(chain, base, q, v, a) for q, v, a in zip(inputs["q"], inputs["qd"], inputs["qdd"])])
+    ref = np.array(
+        [
+            NE.floating_inverse_dynamics(chain, base, q, v, a)
+            for q, v, a in zip(inputs["q"], inputs["qd"], inputs["qdd"])
+        ]
+    )
     worst_tau = relative_error(tau, ref)
     if worst > 1e-10 or worst_tau > 1e-10:
-        raise MethodsDiffer(robot.source, "", f"the floating-base recursion and the kinetic energy differ (M {worst:.3g}, tau {worst_tau:.3g}): "
-                                              "a defect of symdyn, please report it")
-    return (f"numerically at {len(inputs['q'])} states (a floating base: M = the Hessian of the links' kinetic energy, largest "
-            f"relative difference {worst:.2g}; tau = the numeric free-flyer recursion, {worst_tau:.2g})")
+        raise MethodsDiffer(
+            robot.source,
+            "",
+            f"the floating-base recursion and the kinetic energy differ (M {worst:.3g}, tau {worst_tau:.3g}): "
+            "a defect of symdyn, please report it",
+        )
+    return (
+        f"numerically at {len(inputs['q'])} states (a floating base: M = the Hessian of the links' kinetic energy, "
+        "largest "
+        f"relative difference {worst:.2g}; tau = the numeric free-flyer recursion, {worst_tau:.2g})"
+    )
 
 
-def floating_reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs: Mapping[str, np.ndarray]) -> np.ndarray:
+def floating_reference(
+    robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs: Mapping[str, np.ndarray]
+) -> np.ndarray:
     """The numeric value of emitted function ``name`` of a floating-base robot at every state."""
     from ..codegen.functions import family
     from .numeric_ne import frame_placements
@@ -133,7 +160,11 @@ def floating_reference(robot: Robot, values: Mapping[sp.Symbol, float], name: st
         if fam == "frame_jacobian":
             return np.array([np.column_stack([motion(q, e)[1] for e in np.eye(nv)]) for q in Q])
         return np.array([_along(lambda x: motion(x, v)[1], q, v) for q, v in zip(Q, QD)])
-    singular = singular_states(chain, base, Q) if name in ("forward_dynamics", "forward_dynamics_derivatives") else np.zeros(len(Q), bool)
+    singular = (
+        singular_states(chain, base, Q)
+        if name in ("forward_dynamics", "forward_dynamics_derivatives")
+        else np.zeros(len(Q), bool)
+    )
 
     def tau_derivatives(q, v, a):
         kinks = np.concatenate([np.full(6, np.inf), v[6:]])
@@ -154,10 +185,14 @@ def floating_reference(robot: Robot, values: Mapping[sp.Symbol, float], name: st
     table = {
         "inverse_dynamics": lambda k: ID(Q[k], QD[k], QDD[k]),
         "forward_dynamics": fd,
-        "inverse_dynamics_derivatives": lambda k: np.concatenate([d.ravel() for d in tau_derivatives(Q[k], QD[k], QDD[k])]),
+        "inverse_dynamics_derivatives": lambda k: np.concatenate(
+            [d.ravel() for d in tau_derivatives(Q[k], QD[k], QDD[k])]
+        ),
         "forward_dynamics_derivatives": fd_derivatives,
         "mass_matrix": lambda k: NE.floating_mass_matrix(chain, base, Q[k]),
-        "dynamics_terms": lambda k: np.concatenate([NE.floating_mass_matrix(chain, base, Q[k]).ravel(), ID(Q[k], QD[k], zero)]),
+        "dynamics_terms": lambda k: np.concatenate(
+            [NE.floating_mass_matrix(chain, base, Q[k]).ravel(), ID(Q[k], QD[k], zero)]
+        ),
         "velocity_terms": lambda k: ID(Q[k], QD[k], zero, gravity=False, friction=False),
         "gravity_terms": lambda k: ID(Q[k], zero, zero, friction=False),
         "friction_terms": lambda k: np.concatenate([np.zeros(6), NE.friction_terms(chain, QD[k][6:])]),
@@ -166,7 +201,9 @@ def floating_reference(robot: Robot, values: Mapping[sp.Symbol, float], name: st
         "potential_energy": lambda k: NE.floating_potential_energy(chain, base, Q[k]),
         "center_of_mass": lambda k: NE.floating_center_of_mass(chain, base, Q[k]),
         "centroidal_momentum_matrix": lambda k: NE.centroidal_momentum_matrix(chain, base, Q[k]),
-        "centroidal_drift": lambda k: _along(lambda x: NE.centroidal_momentum_matrix(chain, base, x), Q[k], QD[k]) @ QD[k],
+        "centroidal_drift": lambda k: (
+            _along(lambda x: NE.centroidal_momentum_matrix(chain, base, x), Q[k], QD[k]) @ QD[k]
+        ),
         "integrate": lambda k: NE.integrate_floating(Q[k], QD[k], float(inputs["dt"][k][0])),
     }
     return np.array([table[name](k) for k in range(len(Q))])

@@ -42,8 +42,11 @@ def numeric_chain(robot: Robot, values: Mapping[sp.Symbol, float]) -> NumericCha
         dh = link.dh
         extra = {}
         if urdf:
-            extra = {"xyz": tuple(_f(c, values) for c in link.origin.xyz), "rpy": tuple(_f(c, values) for c in link.origin.rpy),
-                     "axis": tuple(_f(c, values) for c in link.axis)}
+            extra = {
+                "xyz": tuple(_f(c, values) for c in link.origin.xyz),
+                "rpy": tuple(_f(c, values) for c in link.origin.rpy),
+                "axis": tuple(_f(c, values) for c in link.axis),
+            }
         links.append(
             NumericLink(
                 joint=link.joint,
@@ -102,6 +105,10 @@ def singular_mass_matrix(robot: Robot) -> SymdynWarning | None:
     if eig.min() > 1e-10 * scale:
         return None
     k = int(np.argmin(eig))
-    return SymdynWarning(robot.source, "links", f"the mass matrix is singular at a random configuration (eigenvalue {eig[k]:.3g} of "
-                         f"{scale:.3g}): forward dynamics and simulation will fail; massless links at the end of the chain, "
-                         "or a point mass on its own joint axis?")
+    return SymdynWarning(
+        robot.source,
+        "links",
+        f"the mass matrix is singular at a random configuration (eigenvalue {eig[k]:.3g} of "
+        f"{scale:.3g}): forward dynamics and simulation will fail; massless links at the end of the chain, "
+        "or a point mass on its own joint axis?",
+    )

@@ -69,13 +69,27 @@ def _frames(chain: NumericChain, q):
             points.append(T[:3, 3].copy())
             T = T @ (_rot(a, q[i]) if rev else _tr(*(a * q[i])))
         elif chain.convention == "modified_dh":
-            T = T @ _rz(lk.gamma) @ _tr(0, 0, lk.b) @ _rx(lk.alpha) @ _tr(lk.a, 0, 0) @ _rz(lk.theta + (q[i] if rev else 0)) @ _tr(0, 0, lk.d + (0 if rev else q[i]))
+            T = (
+                T
+                @ _rz(lk.gamma)
+                @ _tr(0, 0, lk.b)
+                @ _rx(lk.alpha)
+                @ _tr(lk.a, 0, 0)
+                @ _rz(lk.theta + (q[i] if rev else 0))
+                @ _tr(0, 0, lk.d + (0 if rev else q[i]))
+            )
             axes.append(T[:3, 2].copy())
             points.append(T[:3, 3].copy())
         else:  # standard DH: joint i moves about z_{i-1}
             axes.append(T[:3, 2].copy())
             points.append(T[:3, 3].copy())
-            T = T @ _rz(lk.theta + (q[i] if rev else 0)) @ _tr(0, 0, lk.d + (0 if rev else q[i])) @ _tr(lk.a, 0, 0) @ _rx(lk.alpha)
+            T = (
+                T
+                @ _rz(lk.theta + (q[i] if rev else 0))
+                @ _tr(0, 0, lk.d + (0 if rev else q[i]))
+                @ _tr(lk.a, 0, 0)
+                @ _rx(lk.alpha)
+            )
         frames.append(T)
     return frames, axes, points
 

@@ -34,9 +34,22 @@ if TYPE_CHECKING:
     from ..model import Robot
 
 __all__ = [
-    "NumericLink", "NumericChain", "link_transforms", "tool_transform", "inverse_dynamics",
-    "link_accelerations", "mass_matrix", "gravity_terms", "velocity_terms", "friction_terms",
-    "kinetic_energy", "potential_energy", "jacobian", "forward_dynamics", "regressor", "frame_placements",
+    "NumericLink",
+    "NumericChain",
+    "link_transforms",
+    "tool_transform",
+    "inverse_dynamics",
+    "link_accelerations",
+    "mass_matrix",
+    "gravity_terms",
+    "velocity_terms",
+    "friction_terms",
+    "kinetic_energy",
+    "potential_energy",
+    "jacobian",
+    "forward_dynamics",
+    "regressor",
+    "frame_placements",
 ]
 
 _JOINTS = ("revolute", "prismatic")
@@ -91,8 +104,8 @@ class NumericLink:
     inertia: np.ndarray
     viscous: float = 0.0
     coulomb: float = 0.0
-    xyz: tuple | None = None   # urdf: joint origin translation in the previous link frame
-    rpy: tuple | None = None   # urdf: joint origin roll-pitch-yaw (R = Rz(y) Ry(p) Rx(r))
+    xyz: tuple | None = None  # urdf: joint origin translation in the previous link frame
+    rpy: tuple | None = None  # urdf: joint origin roll-pitch-yaw (R = Rz(y) Ry(p) Rx(r))
     axis: tuple | None = None  # urdf: joint axis in the joint frame (normalised here)
     coulomb_negative: float | None = None
     armature: float = 0.0
@@ -113,7 +126,19 @@ class NumericLink:
             raise ValueError(f"joint must be one of {_JOINTS}, got {self.joint!r}")
         if self.coulomb_negative is None:
             object.__setattr__(self, "coulomb_negative", self.coulomb)
-        for name in ("alpha", "a", "d", "theta", "gamma", "b", "mass", "viscous", "coulomb", "coulomb_negative", "armature"):
+        for name in (
+            "alpha",
+            "a",
+            "d",
+            "theta",
+            "gamma",
+            "b",
+            "mass",
+            "viscous",
+            "coulomb",
+            "coulomb_negative",
+            "armature",
+        ):
             object.__setattr__(self, name, float(_finite_array(getattr(self, name), (), name)))
         if self.mass < 0.0:
             raise ValueError(f"mass must be >= 0, got {self.mass}")
@@ -164,6 +189,7 @@ class NumericChain:
             return q
         out = self.G @ np.asarray(q)
         return out if rate else out + np.array([o for _, _, o in self.coupling])
+
     @property
     def topology(self):
         from ..kinematics.topology import Topology
@@ -182,7 +208,9 @@ class NumericChain:
         object.__setattr__(self, "links", links)
         if self.coupling is not None:
             coupling = tuple((int(c), float(k), float(o)) for c, k, o in self.coupling)
-            if len(coupling) != len(links) or sorted({c for c, _, _ in coupling}) != list(range(1 + max(c for c, _, _ in coupling))):
+            if len(coupling) != len(links) or sorted({c for c, _, _ in coupling}) != list(
+                range(1 + max(c for c, _, _ in coupling))
+            ):
                 raise ValueError(f"coupling must give each link a coordinate (0, 1, ... each used), got {coupling}")
             object.__setattr__(self, "coupling", coupling)
         if self.parents is not None:
@@ -232,7 +260,7 @@ def _trans(x, y, z):
 def _dh(convention, alpha, a, d, theta):
     """(4,4) transform of one DH row in the given convention."""
     if convention == "modified_dh":
-        return _rx(alpha) @ _trans(a, 0, 0) @ _rz(theta) @ _trans(0, 0, d)   # Craig (3.6)
+        return _rx(alpha) @ _trans(a, 0, 0) @ _rz(theta) @ _trans(0, 0, d)  # Craig (3.6)
     return _rz(theta) @ _trans(0, 0, d) @ _trans(a, 0, 0) @ _rx(alpha)
 
 
@@ -259,7 +287,9 @@ def _joint_steps(chain, q):
             continue
         qr, qp = (q[i], 0.0) if lk.joint == "revolute" else (0.0, q[i])
         if chain.convention == "modified_dh":
-            pre = _rz(lk.gamma) @ _trans(0, 0, lk.b) @ _rx(lk.alpha) @ _trans(lk.a, 0, 0)  # Khalil-Kleinfinger's gamma, b
+            pre = (
+                _rz(lk.gamma) @ _trans(0, 0, lk.b) @ _rx(lk.alpha) @ _trans(lk.a, 0, 0)
+            )  # Khalil-Kleinfinger's gamma, b
         else:  # pre_i = post_{p(i)} = Tx(a_{p(i)}) Rx(alpha_{p(i)}); identity on the base
             pre = _post(chain, chain.parent(i)) if chain.parent(i) >= 0 else np.eye(4)
         steps.append(pre @ _rz(lk.theta + qr) @ _trans(0, 0, lk.d + qp))
@@ -323,7 +353,7 @@ def _jacobian(chain, q, frame="tool"):
     for i, (lk, t) in enumerate(zip(chain.links, frames)):
         if i not in support:
             continue
-        z, o = t[:3, :3] @ _axis(chain, i), t[:3, 3]   # joint axis and a point on it, in {0}
+        z, o = t[:3, :3] @ _axis(chain, i), t[:3, 3]  # joint axis and a point on it, in {0}
         if lk.joint == "revolute":
             jac[:3, i], jac[3:, i] = cross(z, p_tool - o), z
         else:
@@ -345,22 +375,22 @@ def _outward(chain, q, qd, qdd, vd0, w0=None, wd0=None):
     out = []
     root = (np.zeros(3) if w0 is None else w0, np.zeros(3) if wd0 is None else wd0, vd0)
     for i, (step, (m, pc, ic)) in enumerate(zip(_joint_steps(chain, q), _mass_props(chain))):
-        par = chain.parent(i)                               # from the parent's motion
-        w, wd, vd = root if par < 0 else out[par][:3]       # 0w0 = 0w0dot = 0 (fixed base), 0v0dot = vd0
-        rt, p = step[:3, :3].T, step[:3, 3]                # {i'}_R_{p(i)'} and p(i)'P_{i'}
-        vd_new = rt @ (cross(wd, p) + cross(w, cross(w, p)) + vd)   # (6.47) / (6.34)
+        par = chain.parent(i)  # from the parent's motion
+        w, wd, vd = root if par < 0 else out[par][:3]  # 0w0 = 0w0dot = 0 (fixed base), 0v0dot = vd0
+        rt, p = step[:3, :3].T, step[:3, 3]  # {i'}_R_{p(i)'} and p(i)'P_{i'}
+        vd_new = rt @ (cross(wd, p) + cross(w, cross(w, p)) + vd)  # (6.47) / (6.34)
         if chain.links[i].joint == "revolute":
             z = _axis(chain, i)
-            w_new = rt @ w + qd[i] * z                                           # (6.45)
-            wd_new = rt @ wd + cross(rt @ w, qd[i] * z) + qdd[i] * z          # (6.46)
+            w_new = rt @ w + qd[i] * z  # (6.45)
+            wd_new = rt @ wd + cross(rt @ w, qd[i] * z) + qdd[i] * z  # (6.46)
         else:
-            w_new = rt @ w                                                       # (6.31), no joint term
-            wd_new = rt @ wd                                                     # (6.33)
+            w_new = rt @ w  # (6.31), no joint term
+            wd_new = rt @ wd  # (6.33)
             z = _axis(chain, i)
-            vd_new = vd_new + 2.0 * cross(w_new, qd[i] * z) + qdd[i] * z     # (6.35)
+            vd_new = vd_new + 2.0 * cross(w_new, qd[i] * z) + qdd[i] * z  # (6.35)
         w, wd, vd = w_new, wd_new, vd_new
-        vcd = cross(wd, pc) + cross(w, cross(w, pc)) + vd              # (6.48)
-        out.append((w, wd, vd, vcd, m * vcd, ic @ wd + cross(w, ic @ w)))     # (6.49), (6.50)
+        vcd = cross(wd, pc) + cross(w, cross(w, pc)) + vd  # (6.48)
+        out.append((w, wd, vd, vcd, m * vcd, ic @ wd + cross(w, ic @ w)))  # (6.49), (6.50)
     return out
 
 
@@ -392,19 +422,19 @@ def _inverse_dynamics(chain, q, qd, qdd, f_tip=None, *, gravity=True, friction=T
     fs[-1] = fs[-1] + tr @ wrench[:3]
     ns[-1] = ns[-1] + tr @ wrench[3:] + cross(tp, tr @ wrench[:3])
     tau = np.zeros(n)
-    for i in reversed(range(n)):                          # inward iterations, children before parents
+    for i in reversed(range(n)):  # inward iterations, children before parents
         f, nn = fs[i], ns[i]
         par = chain.parent(i)
         if par >= 0:
-            r, p = steps[i][:3, :3], steps[i][:3, 3]       # p'_R_{i'} and p'P_{i'}
+            r, p = steps[i][:3, :3], steps[i][:3, 3]  # p'_R_{i'} and p'P_{i'}
             rf = r @ f
-            ns[par] = ns[par] + r @ nn + cross(p, rf)     # (6.52)
-            fs[par] = fs[par] + rf                         # (6.51)
+            ns[par] = ns[par] + r @ nn + cross(p, rf)  # (6.52)
+            fs[par] = fs[par] + rf  # (6.51)
         z = _axis(chain, i)
-        tau[i] = nn @ z if chain.links[i].joint == "revolute" else f @ z       # (6.53) / (6.44)
-    tau = tau + np.array([lk.armature for lk in chain.links]) * qdd                # drives' rotor inertia
+        tau[i] = nn @ z if chain.links[i].joint == "revolute" else f @ z  # (6.53) / (6.44)
+    tau = tau + np.array([lk.armature for lk in chain.links]) * qdd  # drives' rotor inertia
     if friction:
-        tau = tau + _friction_terms(chain, qd)                                   # (6.114)
+        tau = tau + _friction_terms(chain, qd)  # (6.114)
     return tau
 
 
@@ -416,9 +446,9 @@ def _link_accelerations(chain, q, qd, qdd, gravity=False):
     vd0 = -chain.gravity if gravity else np.zeros(3)
     result = []
     for i, (w, wd, vd, vcd, _, _) in enumerate(_outward(chain, q, qd, qdd, vd0)):
-        e = _post(chain, i)                                # {i} = {i'} e  (identity for modified DH)
+        e = _post(chain, i)  # {i} = {i'} e  (identity for modified DH)
         rt, t = e[:3, :3].T, e[:3, 3]
-        vd_i = vd + cross(wd, t) + cross(w, cross(w, t))             # (6.12)
+        vd_i = vd + cross(wd, t) + cross(w, cross(w, t))  # (6.12)
         result.append((rt @ w, rt @ wd, rt @ vd_i, rt @ vcd))
     return result
 
@@ -436,9 +466,9 @@ def mass_matrix(chain, q):
     """M (n,n): column j = inverse_dynamics(q, 0, e_j) without gravity and friction (6.59), armature included."""
     n = chain.nv
     zero = np.zeros(n)
-    return np.column_stack([
-        inverse_dynamics(chain, q, zero, np.eye(n)[j], gravity=False, friction=False)
-        for j in range(n)])
+    return np.column_stack(
+        [inverse_dynamics(chain, q, zero, np.eye(n)[j], gravity=False, friction=False) for j in range(n)]
+    )
 
 
 def gravity_terms(chain, q):
@@ -471,16 +501,16 @@ def _kinetic_energy(chain, q, qd):
         par = chain.parent(i)
         w, v = (np.zeros(3), np.zeros(3)) if par < 0 else vel[par]
         rt, p = step[:3, :3].T, step[:3, 3]
-        v = rt @ (v + cross(w, p))                  # origin velocity (ch. 5 propagation)
+        v = rt @ (v + cross(w, p))  # origin velocity (ch. 5 propagation)
         w = rt @ w
         if chain.links[i].joint == "revolute":
-            w = w + qd[i] * _axis(chain, i)             # cf. (6.31)
+            w = w + qd[i] * _axis(chain, i)  # cf. (6.31)
         else:
-            v = v + qd[i] * _axis(chain, i)             # sliding joint adds d_dot Z
+            v = v + qd[i] * _axis(chain, i)  # sliding joint adds d_dot Z
         vel.append((w, v))
         vc = v + cross(w, pc)
-        k += 0.5 * m * vc @ vc + 0.5 * w @ ic @ w                                # (6.69)
-        k += 0.5 * chain.links[i].armature * qd[i] ** 2                           # the drive's rotor
+        k += 0.5 * m * vc @ vc + 0.5 * w @ ic @ w  # (6.69)
+        k += 0.5 * chain.links[i].armature * qd[i] ** 2  # the drive's rotor
     return float(k)
 
 
@@ -518,7 +548,13 @@ def _in_joint_frame(chain, i, m, ms, J):
     e = _post(chain, i)
     r, t = e[:3, :3], e[:3, 3]
     rms = r @ ms
-    J2 = r @ J @ r.T + 2.0 * (t @ rms) * np.eye(3) - np.outer(rms, t) - np.outer(t, rms) + m * ((t @ t) * np.eye(3) - np.outer(t, t))
+    J2 = (
+        r @ J @ r.T
+        + 2.0 * (t @ rms) * np.eye(3)
+        - np.outer(rms, t)
+        - np.outer(t, rms)
+        + m * ((t @ t) * np.eye(3) - np.outer(t, t))
+    )
     return m, rms + m * t, J2
 
 
@@ -560,7 +596,7 @@ def _regressor(chain, q, qd, qdd, drives=(), *, gravity=True, friction=True, mag
                     below = i
                 z = _axis(chain, i)
                 v = nn if chain.links[i].joint == "revolute" else f
-                Y[i, 10 * j + k] = np.linalg.norm(v) if magnitudes else v @ z   # (6.53) / (6.44)
+                Y[i, 10 * j + k] = np.linalg.norm(v) if magnitudes else v @ z  # (6.53) / (6.44)
     if friction:
         for i in range(n):
             Y[i, 10 * n + 2 * i] = qd[i]
@@ -593,8 +629,15 @@ def inverse_dynamics(chain, q, qd, qdd, f_tip=None, *, gravity=True, friction=Tr
     if chain.coupling is None:
         return _inverse_dynamics(chain, q, qd, qdd, f_tip, gravity=gravity, friction=friction)
     q, qd, qdd = _coordinates(chain, q, qd, qdd)
-    return chain.G.T @ _inverse_dynamics(chain, chain.expand(q), chain.expand(qd, True), chain.expand(qdd, True), f_tip,
-                                         gravity=gravity, friction=friction)
+    return chain.G.T @ _inverse_dynamics(
+        chain,
+        chain.expand(q),
+        chain.expand(qd, True),
+        chain.expand(qdd, True),
+        f_tip,
+        gravity=gravity,
+        friction=friction,
+    )
 
 
 def friction_terms(chain, qd):
@@ -660,8 +703,16 @@ def regressor(chain, q, qd, qdd, drives=(), *, gravity=True, friction=True, magn
     if chain.coupling is None:
         return _regressor(chain, q, qd, qdd, drives, gravity=gravity, friction=friction, magnitudes=magnitudes)
     q, qd, qdd = _coordinates(chain, q, qd, qdd)
-    Y = _regressor(chain, chain.expand(q), chain.expand(qd, True), chain.expand(qdd, True), drives, gravity=gravity,
-                   friction=friction, magnitudes=magnitudes)
+    Y = _regressor(
+        chain,
+        chain.expand(q),
+        chain.expand(qd, True),
+        chain.expand(qdd, True),
+        drives,
+        gravity=gravity,
+        friction=friction,
+        magnitudes=magnitudes,
+    )
     return (np.abs(chain.G.T) if magnitudes else chain.G.T) @ Y
 
 
@@ -669,9 +720,13 @@ def regressor(chain, q, qd, qdd, drives=(), *, gravity=True, friction=True, magn
 def quaternion_rotation(quat) -> np.ndarray:
     """R (3, 3) of the unit quaternion (x, y, z, w), Pinocchio's order (taken as given: unit)."""
     x, y, z, w = (float(c) for c in quat)
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
 
 
 def floating_inverse_dynamics(chain, base, q, v, a, *, gravity=True, friction=True):
@@ -699,22 +754,22 @@ def floating_inverse_dynamics(chain, base, q, v, a, *, gravity=True, friction=Tr
     steps = _joint_steps(chain, qj)
     fs = [links[i][4].copy() for i in range(n)]
     ns = [links[i][5] + cross(props[i][1], links[i][4]) for i in range(n)]
-    F0 = m0 * (cross(wd0, c0) + cross(w0, cross(w0, c0)) + vd0)              # the base body's own (6.48)-(6.50)
+    F0 = m0 * (cross(wd0, c0) + cross(w0, cross(w0, c0)) + vd0)  # the base body's own (6.48)-(6.50)
     f0, n0 = F0, I0 @ wd0 + cross(w0, I0 @ w0) + cross(c0, F0)
     tau = np.zeros(n)
-    for i in reversed(range(n)):                          # inward: children before parents, the roots into the base
+    for i in reversed(range(n)):  # inward: children before parents, the roots into the base
         f, nn = fs[i], ns[i]
         r, p = steps[i][:3, :3], steps[i][:3, 3]
         rf = r @ f
         par = chain.parent(i)
         if par >= 0:
-            ns[par] = ns[par] + r @ nn + cross(p, rf)     # (6.52)
-            fs[par] = fs[par] + rf                         # (6.51)
+            ns[par] = ns[par] + r @ nn + cross(p, rf)  # (6.52)
+            fs[par] = fs[par] + rf  # (6.51)
         else:
             n0 = n0 + r @ nn + cross(p, rf)
             f0 = f0 + rf
         z = _axis(chain, i)
-        tau[i] = nn @ z if chain.links[i].joint == "revolute" else f @ z       # (6.53) / (6.44)
+        tau[i] = nn @ z if chain.links[i].joint == "revolute" else f @ z  # (6.53) / (6.44)
     tau = tau + np.array([lk.armature for lk in chain.links]) * qddj
     if friction:
         tau = tau + _friction_terms(chain, qdj)
@@ -738,7 +793,7 @@ def _floating_bodies(chain, base, q, v=None):
             w, vo = (w0, v0) if par < 0 else vel[par]
             rt, p = step[:3, :3].T, step[:3, 3]
             z = _axis(chain, i)
-            w_i = rt @ w + (v[6 + i] * z if lk.joint == "revolute" else 0.0)              # (6.45) / (6.31)
+            w_i = rt @ w + (v[6 + i] * z if lk.joint == "revolute" else 0.0)  # (6.45) / (6.31)
             v_i = rt @ (vo + cross(w, p)) + (v[6 + i] * z if lk.joint != "revolute" else 0.0)  # (6.30) / (6.34)
             vel[i] = (w_i, v_i)
     m0, c0, I0 = float(base[0]), np.asarray(base[1], float), np.asarray(base[2], float)
@@ -798,8 +853,12 @@ def integrate_floating(q, v, dt) -> np.ndarray:
     half = 0.5 - th**2 / 48 if th < 1e-8 else np.sin(th / 2) / th
     ex, ey, ez, ew = half * w[0], half * w[1], half * w[2], np.cos(th / 2)
     x, y, z, r = q[3:7]
-    quat = [r * ex + x * ew + y * ez - z * ey, r * ey - x * ez + y * ew + z * ex, r * ez + x * ey - y * ex + z * ew,
-            r * ew - x * ex - y * ey - z * ez]
+    quat = [
+        r * ex + x * ew + y * ez - z * ey,
+        r * ey - x * ez + y * ew + z * ex,
+        r * ez + x * ey - y * ex + z * ew,
+        r * ew - x * ex - y * ey - z * ez,
+    ]
     quat = np.array(quat) / np.linalg.norm(quat)
     return np.concatenate([p, quat, q[7:] + v[6:] * dt])
 
@@ -808,7 +867,9 @@ def floating_mass_matrix(chain, base, q) -> np.ndarray:
     """M ((6 + n) x (6 + n)) of a floating-base tree: column j = τ(q, 0, e_j) without gravity."""
     nv = 6 + len(chain.links)
     zero = np.zeros(nv)
-    return np.column_stack([floating_inverse_dynamics(chain, base, q, zero, e, gravity=False, friction=False) for e in np.eye(nv)])
+    return np.column_stack(
+        [floating_inverse_dynamics(chain, base, q, zero, e, gravity=False, friction=False) for e in np.eye(nv)]
+    )
 
 
 def floating_forward_dynamics(chain, base, q, v, tau, *, gravity=True) -> np.ndarray:
@@ -825,7 +886,13 @@ def floating_kinetic_energy(chain, base, q, v) -> float:
     its Hessian in v."""
     v = np.asarray(v, float)
     drives = sum(0.5 * lk.armature * v[6 + i] ** 2 for i, lk in enumerate(chain.links))  # the rotors' ½ I_a q̇²
-    return float(drives + sum(0.5 * (m * vc @ vc + w @ ic @ w) for m, _, _, _, ic, (w, vc) in _floating_bodies(chain, base, np.asarray(q, float), v)))
+    return float(
+        drives
+        + sum(
+            0.5 * (m * vc @ vc + w @ ic @ w)
+            for m, _, _, _, ic, (w, vc) in _floating_bodies(chain, base, np.asarray(q, float), v)
+        )
+    )
 
 
 def floating_potential_energy(chain, base, q) -> float:
@@ -850,12 +917,18 @@ def floating_frame_motion(chain, base, q, v, link: int, placement) -> tuple[np.n
             rt, p = steps[i][:3, :3].T, steps[i][:3, 3]
             z = _axis(chain, i)
             rev = chain.links[i].joint == "revolute"
-            vel[i] = (rt @ wp + (v[6 + i] * z if rev else 0.0), rt @ (vp + cross(wp, p)) + (0.0 if rev else v[6 + i] * z))
+            vel[i] = (
+                rt @ wp + (v[6 + i] * z if rev else 0.0),
+                rt @ (vp + cross(wp, p)) + (0.0 if rev else v[6 + i] * z),
+            )
             poses[i] = Tp @ steps[i]
         w, vo = vel[link]
         post = _post(chain, link)  # the link frame {link} in the joint frame
         T0 = poses[link] @ post
-        w, vo = post[:3, :3].T @ w, post[:3, :3].T @ (vo + cross(w, post[:3, 3]))  # at the link frame's origin, in its axes
+        w, vo = (
+            post[:3, :3].T @ w,
+            post[:3, :3].T @ (vo + cross(w, post[:3, 3])),
+        )  # at the link frame's origin, in its axes
     P = np.asarray(placement, float)
     r = P[:3, 3]
     Rlink = Rw @ T0[:3, :3]

@@ -184,7 +184,9 @@ class PinocchioTwin:
         return self.model.nv if self.coupling is None else self.coupling[0].shape[1]
 
     @classmethod
-    def from_model(cls, model, tool: str | int, robot: Robot | None = None, values: Mapping[sp.Symbol, float] | None = None) -> "PinocchioTwin":
+    def from_model(
+        cls, model, tool: str | int, robot: Robot | None = None, values: Mapping[sp.Symbol, float] | None = None
+    ) -> "PinocchioTwin":
         """Wrap any Pinocchio model (e.g. ``pinocchio.buildModelFromUrdf``) with the tool frame ``tool``
         (name or id) so that :func:`reference` can use it; the task and the friction are
         taken from ``robot`` (with parameter ``values``) when given, else none, and so is the
@@ -205,8 +207,17 @@ class PinocchioTwin:
                 model.armature = armature
             if robot.task is not None:
                 task_frame, rows = robot.task.frame, tuple(_ROWS[c] for c in robot.task.components)
-        return cls(model=model, data=model.createData(), tool=tool_id, links=(), task_frame=task_frame,
-                   task_rows=rows, viscous=viscous, coulomb=coulomb, coulomb_negative=negative)
+        return cls(
+            model=model,
+            data=model.createData(),
+            tool=tool_id,
+            links=(),
+            task_frame=task_frame,
+            task_rows=rows,
+            viscous=viscous,
+            coulomb=coulomb,
+            coulomb_negative=negative,
+        )
 
     def friction(self, qd) -> np.ndarray:
         """symdyn's friction torque (6.110-6.112): viscous*qd, plus coulomb for qd > 0 and
@@ -220,14 +231,19 @@ class PinocchioTwin:
 
 
 def _friction(robot: Robot, values) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(viscous, coulomb, coulomb_negative) per joint as floats (a floating base's six velocities first, without friction)."""
+    """(viscous, coulomb, coulomb_negative) per joint as floats (a floating base's six velocities first, without
+    friction)."""
     rows = [(0.0, 0.0, 0.0)] * (6 if robot.is_floating else 0)
-    rows += [(_f(link.friction.viscous, values), _f(link.friction.coulomb, values), _f(link.friction.negative, values))
-             for link in robot.links]
+    rows += [
+        (_f(link.friction.viscous, values), _f(link.friction.coulomb, values), _f(link.friction.negative, values))
+        for link in robot.links
+    ]
     return tuple(np.array(col, float).reshape(len(rows)) for col in zip(*rows)) if rows else (np.zeros(0),) * 3
 
 
-def twin_model(robot: Robot, values: Mapping[sp.Symbol, float] | None = None, *, overrides: Mapping[str, float] | None = None):
+def twin_model(
+    robot: Robot, values: Mapping[sp.Symbol, float] | None = None, *, overrides: Mapping[str, float] | None = None
+):
     """``(pinocchio.Model, tool frame id)`` of ``robot`` (see the module docstring).
 
     values: every parameter's value (symbol -> float), e.g. from
@@ -285,12 +301,18 @@ def _joint_model(robot: Robot, link, values):
         axis = axis / np.linalg.norm(axis)
         for k, e in enumerate(np.eye(3)):
             if np.array_equal(axis, e):
-                return (pin.JointModelRX, pin.JointModelRY, pin.JointModelRZ)[k]() if link.revolute else (pin.JointModelPX, pin.JointModelPY, pin.JointModelPZ)[k]()
+                return (
+                    (pin.JointModelRX, pin.JointModelRY, pin.JointModelRZ)[k]()
+                    if link.revolute
+                    else (pin.JointModelPX, pin.JointModelPY, pin.JointModelPZ)[k]()
+                )
         return pin.JointModelRevoluteUnaligned(axis) if link.revolute else pin.JointModelPrismaticUnaligned(axis)
     return pin.JointModelRZ() if link.revolute else pin.JointModelPZ()
 
 
-def twin(robot: Robot, values: Mapping[sp.Symbol, float] | None = None, *, overrides: Mapping[str, float] | None = None) -> PinocchioTwin:
+def twin(
+    robot: Robot, values: Mapping[sp.Symbol, float] | None = None, *, overrides: Mapping[str, float] | None = None
+) -> PinocchioTwin:
     """A :class:`PinocchioTwin` of ``robot`` with parameter ``values`` (see :func:`twin_model`)."""
     pin = _pin()
     values = _values(robot, values, overrides)
@@ -302,8 +324,11 @@ def twin(robot: Robot, values: Mapping[sp.Symbol, float] | None = None, *, overr
         b = robot.base
         root = model.addJoint(0, pin.JointModelFreeFlyer(), pin.SE3.Identity(), "root_joint")
         inertia = np.array([[_f(b.inertia[r, c], values) for c in range(3)] for r in range(3)], float)
-        model.appendBodyToJoint(root, pin.Inertia(_f(b.mass, values), np.array([_f(c, values) for c in b.com], float), inertia),
-                                pin.SE3.Identity())
+        model.appendBodyToJoint(
+            root,
+            pin.Inertia(_f(b.mass, values), np.array([_f(c, values) for c in b.com], float), inertia),
+            pin.SE3.Identity(),
+        )
     order = depth_first(robot)
     jids = [0] * len(robot.links)
     link_frames = [0] * len(robot.links)
@@ -324,14 +349,25 @@ def twin(robot: Robot, values: Mapping[sp.Symbol, float] | None = None, *, overr
     frames = {}
     for ident, fr in zip(frame_identifiers(fr.name for fr in robot.frames), robot.frames):  # fixed to their link frames
         if fr.link < 0:  # fixed to the floating base body
-            frames[ident] = model.addFrame(pin.Frame(f"frame:{fr.name}", root, _se3(_origin(fr.origin, values)), pin.FrameType.OP_FRAME), False)
+            frames[ident] = model.addFrame(
+                pin.Frame(f"frame:{fr.name}", root, _se3(_origin(fr.origin, values)), pin.FrameType.OP_FRAME), False
+            )
             continue
-        frames[ident] = model.addFrame(pin.Frame(f"frame:{fr.name}", jids[fr.link], _se3(link_in_joint[fr.link] @ _origin(fr.origin, values)),
-                                                 pin.FrameType.OP_FRAME), False)
+        frames[ident] = model.addFrame(
+            pin.Frame(
+                f"frame:{fr.name}",
+                jids[fr.link],
+                _se3(link_in_joint[fr.link] @ _origin(fr.origin, values)),
+                pin.FrameType.OP_FRAME,
+            ),
+            False,
+        )
     if not robot.frames and robot.frame_names:  # a chain's one frame: its tool
         frames[frame_identifiers(robot.frame_names)[0]] = tool_id
     model.gravity.linear = np.array([_f(g, values) for g in robot.gravity], float)
-    model.armature = np.array([0.0] * (6 if robot.is_floating else 0) + [_f(robot.links[k].armature, values) for k in order], float)
+    model.armature = np.array(
+        [0.0] * (6 if robot.is_floating else 0) + [_f(robot.links[k].armature, values) for k in order], float
+    )
     task = robot.task
     viscous, coulomb, negative = _friction(robot, values)
     return PinocchioTwin(
@@ -458,7 +494,9 @@ class _Algorithms:
         return self._f(np.array(self.pin.computeGeneralizedGravity(self.m, self.d, self._q(q))))
 
     def V(self, q, qd):
-        return self._f(np.array(self.pin.rnea(self.m, self.d, self._q(q), self._v(qd), np.zeros(self.m.nv)))) - self.g(q)
+        return self._f(np.array(self.pin.rnea(self.m, self.d, self._q(q), self._v(qd), np.zeros(self.m.nv)))) - self.g(
+            q
+        )
 
     def Cm(self, q, qd):
         return self._M(np.array(self.pin.computeCoriolisMatrix(self.m, self.d, self._q(q), self._v(qd))))
@@ -476,7 +514,13 @@ class _Algorithms:
         if self.G is not None:  # coupled: M q̈ = τ − h in the coordinates (Pinocchio's M and h, projected)
             h = self._f(np.array(self.pin.nonLinearEffects(self.m, self.d, self._q(q), self._v(qd))))
             return np.linalg.solve(self.M(q), np.asarray(tau, float) - self.t.friction(qd) - h)
-        return self._a(np.array(self.pin.aba(self.m, self.d, self._q(q), self._v(qd), self._v(np.asarray(tau, float) - self.t.friction(qd)))))
+        return self._a(
+            np.array(
+                self.pin.aba(
+                    self.m, self.d, self._q(q), self._v(qd), self._v(np.asarray(tau, float) - self.t.friction(qd))
+                )
+            )
+        )
 
     def _viscous(self):
         return np.diag(self.t.viscous) if self.G is None else self.G.T @ np.diag(self.t.viscous) @ self.G
@@ -495,7 +539,9 @@ class _Algorithms:
             minv = np.linalg.inv(self.M(q))
             dq, dv = self.tau_derivatives(q, qd, qdd)
             return -minv @ dq, -minv @ dv, minv
-        dq, dv, minv = self.pin.computeABADerivatives(self.m, self.d, self._q(q), self._v(qd), self._v(np.asarray(tau, float) - self.t.friction(qd)))
+        dq, dv, minv = self.pin.computeABADerivatives(
+            self.m, self.d, self._q(q), self._v(qd), self._v(np.asarray(tau, float) - self.t.friction(qd))
+        )
         minv = np.array(minv)
         minv = self._MM(np.triu(minv) + np.triu(minv, 1).T)  # the upper triangle is the one filled
         return self._MM(np.array(dq)), self._MM(np.array(dv)) - minv @ np.diag(self.t.viscous), minv
@@ -590,10 +636,16 @@ def functions(t: PinocchioTwin) -> dict:
         "inverse_dynamics": lambda s: A.tau(s["q"], s["qd"], s["qdd"]),
         "inverse_dynamics_wrench": lambda s: A.tau(s["q"], s["qd"], s["qdd"], s["f_tip"]),
         "forward_dynamics": lambda s: A.fd(s["q"], s["qd"], s["tau"]),
-        "inverse_dynamics_derivatives": lambda s: np.concatenate([d.ravel() for d in A.tau_derivatives(s["q"], s["qd"], s["qdd"])]),
-        "forward_dynamics_derivatives": lambda s: np.concatenate([d.ravel() for d in A.fd_derivatives(s["q"], s["qd"], s["tau"])]),
+        "inverse_dynamics_derivatives": lambda s: np.concatenate(
+            [d.ravel() for d in A.tau_derivatives(s["q"], s["qd"], s["qdd"])]
+        ),
+        "forward_dynamics_derivatives": lambda s: np.concatenate(
+            [d.ravel() for d in A.fd_derivatives(s["q"], s["qd"], s["tau"])]
+        ),
         "mass_matrix": lambda s: A.M(s["q"]),
-        "dynamics_terms": lambda s: np.concatenate([A.M(s["q"]).ravel(), A.tau(s["q"], s["qd"], np.zeros_like(s["qd"]))]),
+        "dynamics_terms": lambda s: np.concatenate(
+            [A.M(s["q"]).ravel(), A.tau(s["q"], s["qd"], np.zeros_like(s["qd"]))]
+        ),
         "velocity_terms": lambda s: A.V(s["q"], s["qd"]),
         "gravity_terms": lambda s: A.g(s["q"]),
         "friction_terms": lambda s: t.friction(s["qd"]),
@@ -605,28 +657,41 @@ def functions(t: PinocchioTwin) -> dict:
         "potential_energy": lambda s: A.potential(s["q"]),
     }
     if t.model.nq == t.model.nv + 1:  # a floating base: the centroidal functions
-        table.update({
-            "center_of_mass": lambda s: np.array(A.pin.centerOfMass(A.m, A.d, A._q(s["q"]))),
-            "centroidal_momentum_matrix": lambda s: A._J(np.array(A.pin.ccrba(A.m, A.d, A._q(s["q"]), A._v(s["qd"])))),
-            "centroidal_drift": lambda s: A.centroidal_drift(s["q"], s["qd"]),
-        })
+        table.update(
+            {
+                "center_of_mass": lambda s: np.array(A.pin.centerOfMass(A.m, A.d, A._q(s["q"]))),
+                "centroidal_momentum_matrix": lambda s: A._J(
+                    np.array(A.pin.ccrba(A.m, A.d, A._q(s["q"]), A._v(s["qd"])))
+                ),
+                "centroidal_drift": lambda s: A.centroidal_drift(s["q"], s["qd"]),
+            }
+        )
     for ident, fid in t.frames.items():
         table[f"frame_placement_{ident}"] = lambda s, fid=fid: A.frame_placement(fid, s["q"])
         table[f"frame_jacobian_{ident}"] = lambda s, fid=fid: A.frame_jacobian(fid, s["q"])
         table[f"frame_drift_{ident}"] = lambda s, fid=fid: A.frame_drift(fid, s["q"], s["qd"])
     if t.task_frame is not None:
-        table.update({
-            "jacobian": lambda s: A.J(s["q"]),
-            "cartesian_mass_matrix": lambda s: A.cartesian(s["q"], s["qd"], "Mx"),
-            "cartesian_velocity_terms": lambda s: A.cartesian(s["q"], s["qd"], "Vx"),
-            "cartesian_gravity_terms": lambda s: A.cartesian(s["q"], s["qd"], "Gx"),
-            "cartesian_coriolis_coefficients": lambda s: A.cartesian(s["q"], s["qd"], "Bx"),
-            "cartesian_centrifugal_coefficients": lambda s: A.cartesian(s["q"], s["qd"], "Cx"),
-        })
+        table.update(
+            {
+                "jacobian": lambda s: A.J(s["q"]),
+                "cartesian_mass_matrix": lambda s: A.cartesian(s["q"], s["qd"], "Mx"),
+                "cartesian_velocity_terms": lambda s: A.cartesian(s["q"], s["qd"], "Vx"),
+                "cartesian_gravity_terms": lambda s: A.cartesian(s["q"], s["qd"], "Gx"),
+                "cartesian_coriolis_coefficients": lambda s: A.cartesian(s["q"], s["qd"], "Bx"),
+                "cartesian_centrifugal_coefficients": lambda s: A.cartesian(s["q"], s["qd"], "Cx"),
+            }
+        )
     return table
 
 
-def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs: Mapping[str, np.ndarray], *, twin_: PinocchioTwin | None = None) -> np.ndarray:
+def reference(
+    robot: Robot,
+    values: Mapping[sp.Symbol, float],
+    name: str,
+    inputs: Mapping[str, np.ndarray],
+    *,
+    twin_: PinocchioTwin | None = None,
+) -> np.ndarray:
     """Pinocchio's value of emitted function ``name`` at every state of ``inputs``.
 
     Same signature and result shapes as :func:`symdyn.verify.check.reference`: ``inputs``
@@ -643,4 +708,6 @@ def reference(robot: Robot, values: Mapping[sp.Symbol, float], name: str, inputs
     if name not in table:
         raise KeyError(f"no Pinocchio reference for {name!r}")
     fn = table[name]
-    return np.array([fn({key: np.asarray(arr[k], float) for key, arr in inputs.items()}) for k in range(len(inputs["q"]))])
+    return np.array(
+        [fn({key: np.asarray(arr[k], float) for key, arr in inputs.items()}) for k in range(len(inputs["q"]))]
+    )

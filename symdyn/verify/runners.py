@@ -64,8 +64,9 @@ class OctaveRunner:
     specs: Sequence
     octave: str
 
-    def run(self, inputs: Mapping[str, np.ndarray], values: Mapping[sp.Symbol, float], workdir: Path,
-            timeout: float = 600.0) -> dict[str, tuple[list[np.ndarray], np.ndarray]]:
+    def run(
+        self, inputs: Mapping[str, np.ndarray], values: Mapping[sp.Symbol, float], workdir: Path, timeout: float = 600.0
+    ) -> dict[str, tuple[list[np.ndarray], np.ndarray]]:
         """{function: (outputs, statuses)} for every spec at every state of ``inputs``."""
         from ..codegen.render import template
 
@@ -82,12 +83,24 @@ class OctaveRunner:
         params = [(p.name, repr(float(values[p.symbol]))) for p in self.robot.parameters if p.kind != "constant"]
         out_path = workdir / "outputs.txt"
         script = template("matlab/driver.m.j2").render(
-            folder=str(Path(self.folder).resolve()), name=self.robot.name, functions=self.specs, params=params,
-            data=str(data_path.resolve()), out=str(out_path.resolve()), columns=columns, count=len(data))
+            folder=str(Path(self.folder).resolve()),
+            name=self.robot.name,
+            functions=self.specs,
+            params=params,
+            data=str(data_path.resolve()),
+            out=str(out_path.resolve()),
+            columns=columns,
+            count=len(data),
+        )
         driver = workdir / "symdyn_check_driver.m"
         driver.write_text(script)
-        proc = subprocess.run([self.octave, "--no-gui", "--no-window-system", "--norc", "--quiet", str(driver)],
-                              capture_output=True, text=True, timeout=timeout, cwd=workdir)
+        proc = subprocess.run(
+            [self.octave, "--no-gui", "--no-window-system", "--norc", "--quiet", str(driver)],
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+            cwd=workdir,
+        )
         if proc.returncode != 0 or not out_path.is_file():
             raise RuntimeError(f"octave failed ({proc.returncode}): {proc.stderr.strip()[-2000:]}")
         results: dict[str, tuple[list[np.ndarray], np.ndarray]] = {}
@@ -102,7 +115,7 @@ class OctaveRunner:
             status[k] = st
             at = 0
             for o, a in zip(outs, by_name[name].outputs):
-                o[k] = numbers[at:at + a.size].reshape(a.shape) if a.size else 0.0
+                o[k] = numbers[at : at + a.size].reshape(a.shape) if a.size else 0.0
                 at += a.size
         return results
 
@@ -211,8 +224,13 @@ RUNNERS: dict[str, Runner] = {
     "python": Runner("python", "numpy", lambda: None, _numpy_start),
     "cpp": Runner("cpp", "C++", lambda: _c_missing(cxx=True), lambda s: _c_start(s, "cpp"), stage="compile C++"),
     "casadi": Runner("casadi", "CasADi", _casadi_missing, _casadi_start),
-    "matlab": Runner("matlab", "Octave", lambda: None if find_octave() else "GNU Octave not found (apt-get install octave)",
-                     _octave_start, stage="run Octave"),
+    "matlab": Runner(
+        "matlab",
+        "Octave",
+        lambda: None if find_octave() else "GNU Octave not found (apt-get install octave)",
+        _octave_start,
+        stage="run Octave",
+    ),
 }
 #: the targets ``symdyn check --targets`` adds to c and python
 EXTRA_TARGETS: tuple[str, ...] = tuple(t for t in RUNNERS if t not in ("c", "python"))

@@ -4,14 +4,14 @@ driver compiled for a generated header (:func:`compile_library`, the flags of th
 from __future__ import annotations
 
 import ctypes
-from dataclasses import dataclass
 import os
-from pathlib import Path
 import shutil
 import subprocess
 import sys
-from typing import Mapping
 import uuid
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Mapping
 
 import numpy as np
 import sympy as sp
@@ -96,8 +96,16 @@ def find_eigen() -> Path | None:
     return None
 
 
-def compile_library(header: Path, gen_specs, robot: Robot, workdir: Path, *, use_float: bool = False, cxx: bool = False,
-                    target: str = "c") -> CLibrary:
+def compile_library(
+    header: Path,
+    gen_specs,
+    robot: Robot,
+    workdir: Path,
+    *,
+    use_float: bool = False,
+    cxx: bool = False,
+    target: str = "c",
+) -> CLibrary:
     """Compile a ctypes driver for ``header`` (the flags of the contract, plus -shared -fPIC).
 
     target "c": the C header (compiled as C, or as C++ with ``cxx``); "cpp": the C++ header,
@@ -107,7 +115,10 @@ def compile_library(header: Path, gen_specs, robot: Robot, workdir: Path, *, use
     cxx = cxx or target == "cpp"
     compiler = find_compiler(cxx)
     if compiler is None:
-        raise FileNotFoundError(f"no {'C++' if cxx else 'C'} compiler found (install {'g++' if cxx else 'gcc'} or set {'CXX' if cxx else 'CC'})")
+        raise FileNotFoundError(
+            f"no {'C++' if cxx else 'C'} compiler found (install {'g++' if cxx else 'gcc'} or set "
+            f"{'CXX' if cxx else 'CC'})"
+        )
     extra = []
     if target == "cpp":
         eigen = find_eigen()
@@ -119,8 +130,13 @@ def compile_library(header: Path, gen_specs, robot: Robot, workdir: Path, *, use
     src = workdir / f"driver_{robot.name}_{tag}.{'cpp' if cxx else 'c'}"
     has_params = any(p.kind != "constant" for p in robot.parameters)
     text = template("cpp/driver.cpp.j2" if target == "cpp" else "c/driver.c.j2").render(
-        name=robot.name, NAME=robot.name.upper(), header=str(Path(header).resolve()),
-        functions=gen_specs, with_params=has_params, use_float=use_float, cxx=cxx,
+        name=robot.name,
+        NAME=robot.name.upper(),
+        header=str(Path(header).resolve()),
+        functions=gen_specs,
+        with_params=has_params,
+        use_float=use_float,
+        cxx=cxx,
     )
     src.write_text(text)
     lib_path = workdir / f"lib_{robot.name}_{tag}.so"

@@ -32,15 +32,26 @@ def test_derive_writes_three_files_with_progress_and_summary(tmp_path):
 
 
 def test_quiet_targets_and_method(tmp_path):
-    code, out, err = run("derive", "robots/rp_arm.yaml", "-o", str(tmp_path), "--targets", "c", "--quiet", "--method", "lagrange")
+    code, out, err = run(
+        "derive", "robots/rp_arm.yaml", "-o", str(tmp_path), "--targets", "c", "--quiet", "--method", "lagrange"
+    )
     assert code == 0 and err == ""
     assert [p.name for p in (tmp_path / "rp_arm").iterdir()] == ["rp_arm_dynamics.h"]
     assert "method:      lagrange" in (tmp_path / "rp_arm" / "rp_arm_dynamics.h").read_text()
 
 
-@pytest.mark.parametrize("args", [("derive", "robots/rp_arm.yaml", "--targets", "java"), ("derive", "robots/rp_arm.yaml", "--method", "hamilton"), ("derive",),
-                                  ("derive", "robots/rp_arm.yaml", "--targets", "c,"), ("derive", "robots/rp_arm.yaml", "--targets", ",c"),
-                                  ("latex", "robots/rp_arm.yaml", "--what", "tau,Q"), ("latex", "robots/rp_arm.yaml", "--what", "tau,")])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ("derive", "robots/rp_arm.yaml", "--targets", "java"),
+        ("derive", "robots/rp_arm.yaml", "--method", "hamilton"),
+        ("derive",),
+        ("derive", "robots/rp_arm.yaml", "--targets", "c,"),
+        ("derive", "robots/rp_arm.yaml", "--targets", ",c"),
+        ("latex", "robots/rp_arm.yaml", "--what", "tau,Q"),
+        ("latex", "robots/rp_arm.yaml", "--what", "tau,"),
+    ],
+)
 def test_usage_errors_exit_2(args):
     code, _, err = run(*args)
     assert code == 2 and "Usage:" in err
@@ -72,7 +83,9 @@ def test_check_passes_and_prints_errors():
     code, out, err = run("check", "robots/planar_2r.yaml", "--states", "4", "--seed", "3")
     assert code == 0, out + err
     assert "Newton-Euler = Lagrange symbolically" in out
-    rows = [line.split() for line in out.splitlines() if line.startswith(("inverse_dynamics ", "cartesian_mass_matrix "))]
+    rows = [
+        line.split() for line in out.splitlines() if line.startswith(("inverse_dynamics ", "cartesian_mass_matrix "))
+    ]
     assert len(rows) == 2 and all(float(r[1]) < 1e-9 and float(r[2]) < 1e-9 for r in rows)
     assert out.splitlines()[-1].startswith("planar_2r: ok, largest relative error")
 
@@ -105,8 +118,12 @@ def test_check_leaves_out_a_target_whose_tool_is_missing_and_says_how_to_install
     monkeypatch.setattr(runners, "find_octave", lambda: None)
     monkeypatch.setitem(sys.modules, "casadi", None)  # import casadi raises ImportError
     said = []
-    result = check_robot(symdyn.load_robot(ROOT / "robots" / "one_link.yaml"), states=2, echo=said.append,
-                         targets=("c", "python", "casadi", "matlab"))
+    result = check_robot(
+        symdyn.load_robot(ROOT / "robots" / "one_link.yaml"),
+        states=2,
+        echo=said.append,
+        targets=("c", "python", "casadi", "matlab"),
+    )
     assert "one_link: GNU Octave not found (apt-get install octave): skipping the Octave functions" in said
     assert "one_link: casadi is not installed (pip install 'symdyn[casadi]'): skipping the CasADi functions" in said
     assert result.ok and all(row["casadi"] is None and row["matlab"] is None for row in result.errors.values())
@@ -118,11 +135,21 @@ def test_targets_all_writes_every_target(tmp_path):
     code, out, err = run("derive", "robots/one_link.yaml", "-o", str(tmp_path), "--targets", "all", "--quiet")
     assert code == 0 and err == "", err
     folder = tmp_path / "one_link"
-    assert sorted(p.name for p in folder.iterdir()) == ["matlab", "one_link_casadi.py", "one_link_dynamics.h", "one_link_dynamics.hpp",
-                                                        "one_link_dynamics.py", "one_link_dynamics.tex", "report.json"]
+    assert sorted(p.name for p in folder.iterdir()) == [
+        "matlab",
+        "one_link_casadi.py",
+        "one_link_dynamics.h",
+        "one_link_dynamics.hpp",
+        "one_link_dynamics.py",
+        "one_link_dynamics.tex",
+        "report.json",
+    ]
     assert f"wrote {folder / 'matlab'}/ (" in out and (folder / "matlab" / "one_link_mass_matrix.m").is_file()
     code, out, err = run("derive", "robots/one_link.yaml", "-o", str(tmp_path), "--targets", "c,fortran")
-    assert code == 2 and "unknown target(s) fortran; choose from c, python, cpp, casadi, matlab, report, latex or all" in err
+    assert (
+        code == 2
+        and "unknown target(s) fortran; choose from c, python, cpp, casadi, matlab, report, latex or all" in err
+    )
 
 
 def test_no_output_overwrites_an_input(tmp_path):
@@ -134,7 +161,9 @@ def test_no_output_overwrites_an_input(tmp_path):
     for out in (robot, tmp_path / "link.yaml"):
         for args in (("latex", str(robot), "-o", str(out)), ("latex", str(robot), "--text", "-o", str(out))):
             code, _, err = run(*args)
-            assert code == 1 and err.count("\n") == 1 and f"{out}: -o: is an input of this command ({robot})" in err, err
+            assert code == 1 and err.count("\n") == 1 and f"{out}: -o: is an input of this command ({robot})" in err, (
+                err
+            )
     folder = tmp_path / "out" / "one_link"
     folder.mkdir(parents=True)
     inside = folder / "one_link_dynamics.h"
@@ -166,7 +195,11 @@ def test_every_command_creates_one_missing_folder_and_refuses_a_missing_tree(tmp
         code, _, err = run(*args, str(tmp_path / f"new{k}" / name))
         assert code == 0 and (tmp_path / f"new{k}" / name).is_file(), err
         code, _, err = run(*args, str(tmp_path / f"a{k}" / "b" / name))
-        assert code == 1 and err.count("\n") == 1 and "does not exist, nor does that folder's parent (create it first)" in err, err
+        assert (
+            code == 1
+            and err.count("\n") == 1
+            and "does not exist, nor does that folder's parent (create it first)" in err
+        ), err
         assert not (tmp_path / f"a{k}").exists()
     code, _, err = run("derive", "robots/one_link.yaml", "-o", str(tmp_path / "d" / "e"), "--quiet")
     assert code == 1 and "nor does its parent" in err and not (tmp_path / "d").exists()

@@ -59,7 +59,9 @@ def test_validate_every_shipped_robot_strict():
 
 def test_invalid_file_one_line_exit_1(tmp_path):
     bad = tmp_path / "x.yaml"
-    bad.write_text("symdyn: 1\nname: x\nlinks:\n  - {joint: revolute, mass: 1, inertia: {ixx: [1, 2], iyy: 1, izz: 1}}\n")
+    bad.write_text(
+        "symdyn: 1\nname: x\nlinks:\n  - {joint: revolute, mass: 1, inertia: {ixx: [1, 2], iyy: 1, izz: 1}}\n"
+    )
     code, out, err = run("validate", str(bad))
     assert code == 1 and out == ""
     assert err == f"{bad}: links[0].inertia.ixx: must be a number or expression, got [1, 2]\n"
@@ -83,7 +85,10 @@ def test_warning_exit_0_but_strict_exit_1(tmp_path):
     f.write_text("symdyn: 1\nname: w\nlinks:\n  - {joint: revolute, mass: 1, com: [1, 0, 0], theta: 90}\n")
     code, out, err = run("validate", str(f))
     assert code == 0 and ": ok" in out
-    assert err == f"{f}: links[0].theta: warning: angle 90 rad is larger than 2*pi: degrees? (set 'units: {{angle: deg}}')\n"
+    assert (
+        err
+        == f"{f}: links[0].theta: warning: angle 90 rad is larger than 2*pi: degrees? (set 'units: {{angle: deg}}')\n"
+    )
     code, out, err = run("validate", "--strict", str(f))
     assert code == 1 and out == ""
     assert err == f"{f}: links[0].theta: angle 90 rad is larger than 2*pi: degrees? (set 'units: {{angle: deg}}')\n"
@@ -98,8 +103,12 @@ def test_usage_errors_exit_2(args):
 def test_a_closed_pipe_ends_quietly():
     """validate robots/*.yaml | head -1: the reader goes away after one line; symdyn stops without a
     message, with the status of a program ended by SIGPIPE (128 + 13), not as a failure (1)."""
-    proc = subprocess.Popen([sys.executable, "-m", "symdyn", "validate", *map(str, ROBOTS * 4)], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, cwd=ROOT)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "symdyn", "validate", *map(str, ROBOTS * 4)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        cwd=ROOT,
+    )
     first = proc.stdout.readline()
     proc.stdout.close()
     err = proc.stderr.read()

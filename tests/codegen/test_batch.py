@@ -12,18 +12,17 @@ from __future__ import annotations
 import subprocess
 
 import pytest
-
-from symdyn.codegen.functions import BATCHED
-from symdyn.verify import check as CHK
+from support.shared import ROOT
 
 import symdyn
 from symdyn.codegen.emit import build
-
-from support.shared import ROOT
+from symdyn.codegen.functions import BATCHED
+from symdyn.verify import check as CHK
 
 #: A C program comparing every batch function of a header with n calls of its single function:
 #: prints "name max-relative-difference statuses-equal" per function.
-_PROGRAM = r"""
+#: A backslash ending a line (here and in _CHECKS) joins it to the next: no newline in the text.
+_PROGRAM = """
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -31,7 +30,8 @@ _PROGRAM = r"""
 typedef NAME_real real;
 enum { NQ = UNAME_NQ, NV = UNAME_NV, MAXN = 37 };
 static real q[MAXN * NQ], qd[MAXN * NV], x3[MAXN * NV];
-static real a1[MAXN * NV * NV], a2[MAXN * NV * NV], b1[MAXN * NV * NV], b2[MAXN * NV * NV], c1[MAXN * NV * NV], c2[MAXN * NV * NV];
+static real a1[MAXN * NV * NV], a2[MAXN * NV * NV], b1[MAXN * NV * NV], \
+b2[MAXN * NV * NV], c1[MAXN * NV * NV], c2[MAXN * NV * NV];
 static int s1[MAXN], s2[MAXN];
 static double worst;
 static void rel(const real *x, const real *y, long m)
@@ -39,7 +39,8 @@ static void rel(const real *x, const real *y, long m)
     long i;
     for (i = 0; i < m; ++i) {
         if (isnan(x[i]) != isnan(y[i])) { worst = INFINITY; return; }
-        if (!isnan(x[i])) { double d = fabs((double)x[i] - (double)y[i]) / fmax(1.0, fabs((double)x[i])); if (d > worst) worst = d; }
+        if (!isnan(x[i])) { double d = fabs((double)x[i] - (double)y[i]) / fmax(1.0, fabs((double)x[i])); \
+if (d > worst) worst = d; }
     }
 }
 static int same(int n) { int k, ok = 1; for (k = 0; k < n; ++k) ok &= s1[k] == s2[k]; return ok; }
@@ -59,7 +60,7 @@ int main(int argc, char **argv)
     q[17 * NQ + NQ - 2] = (real)1e-30;  /* a tiny angle */
     CHECKS
     if (n < 0)  /* every array and helper used whichever functions are checked */
-        printf("%g %d %d\n", (double)(b1[0] + b2[0] + c1[0] + c2[0]), s1[0] + s2[0], same(0));
+        printf("%g %d %d\\n", (double)(b1[0] + b2[0] + c1[0] + c2[0]), s1[0] + s2[0], same(0));
     return 0;
 }
 """
@@ -75,10 +76,14 @@ _CHECKS = {
     for (k = 0; k < n; ++k) s1[k] = NAME_forward_dynamics(q + k * NQ, qd + k * NV, x3 + k * NV, P a1 + k * NV);
     rel(a1, a2, (long)n * NV); printf("forward_dynamics %g %d\\n", worst, same(n));""",
     "inverse_dynamics_derivatives": """worst = 0; NAME_inverse_dynamics_derivatives_batch(n, q, qd, x3, P a2, b2);
-    for (k = 0; k < n; ++k) NAME_inverse_dynamics_derivatives(q + k * NQ, qd + k * NV, x3 + k * NV, P a1 + k * NV * NV, b1 + k * NV * NV);
-    rel(a1, a2, (long)n * NV * NV); rel(b1, b2, (long)n * NV * NV); printf("inverse_dynamics_derivatives %g 1\\n", worst);""",
-    "forward_dynamics_derivatives": """worst = 0; NAME_forward_dynamics_derivatives_batch(n, q, qd, x3, P a2, b2, c2, s2);
-    for (k = 0; k < n; ++k) s1[k] = NAME_forward_dynamics_derivatives(q + k * NQ, qd + k * NV, x3 + k * NV, P a1 + k * NV * NV, b1 + k * NV * NV, c1 + k * NV * NV);
+    for (k = 0; k < n; ++k) NAME_inverse_dynamics_derivatives(q + k * NQ, qd + k * NV, x3 + k * NV, \
+P a1 + k * NV * NV, b1 + k * NV * NV);
+    rel(a1, a2, (long)n * NV * NV); rel(b1, b2, (long)n * NV * NV); \
+printf("inverse_dynamics_derivatives %g 1\\n", worst);""",
+    "forward_dynamics_derivatives": """worst = 0; \
+NAME_forward_dynamics_derivatives_batch(n, q, qd, x3, P a2, b2, c2, s2);
+    for (k = 0; k < n; ++k) s1[k] = NAME_forward_dynamics_derivatives(q + k * NQ, qd + k * NV, x3 + k * NV, \
+P a1 + k * NV * NV, b1 + k * NV * NV, c1 + k * NV * NV);
     rel(a1, a2, (long)n * NV * NV); rel(b1, b2, (long)n * NV * NV); rel(c1, c2, (long)n * NV * NV);
     printf("forward_dynamics_derivatives %g %d\\n", worst, same(n));""",
 }
@@ -89,18 +94,32 @@ def _run(tmp_path, header, name: str, *, params: bool = False, floating: bool = 
     if cc is None:
         pytest.skip("no C compiler")
     checks = "\n    ".join(_CHECKS[f] for f in functions)
-    src = (_PROGRAM.replace("CHECKS", checks)
-           .replace("PARAMS", f"const {name}_params pp = {name}_params_default(), *pv = &pp;" if params else "")
-           .replace("QUATERNION", "{ real m = (real)sqrt((double)(q[k * NQ + 3] * q[k * NQ + 3] + q[k * NQ + 4] * q[k * NQ + 4] + "
-                                  "q[k * NQ + 5] * q[k * NQ + 5] + q[k * NQ + 6] * q[k * NQ + 6])); for (i = 3; i < 7; ++i) q[k * NQ + i] /= m; }"
-                    if floating else "")
-           .replace(" P ", " pv, " if params else " ")
-           .replace("HEADER", str(header)).replace("UNAME", name.upper()).replace("NAME", name))
+    src = (
+        _PROGRAM.replace("CHECKS", checks)
+        .replace("PARAMS", f"const {name}_params pp = {name}_params_default(), *pv = &pp;" if params else "")
+        .replace(
+            "QUATERNION",
+            "{ real m = (real)sqrt((double)(q[k * NQ + 3] * q[k * NQ + 3] + q[k * NQ + 4] * q[k * NQ + 4] + "
+            "q[k * NQ + 5] * q[k * NQ + 5] + q[k * NQ + 6] * q[k * NQ + 6])); "
+            "for (i = 3; i < 7; ++i) q[k * NQ + i] /= m; }"
+            if floating
+            else "",
+        )
+        .replace(" P ", " pv, " if params else " ")
+        .replace("HEADER", str(header))
+        .replace("UNAME", name.upper())
+        .replace("NAME", name)
+    )
     tag = "_".join(d.split("=")[0].lower() for d in defines) or "plain"
     path = tmp_path / f"batch_{name}_{tag}.c"
     path.write_text(src)
     exe = tmp_path / f"batch_{name}_{tag}"
-    flags = [*CHK.C_FLAGS, "-O2", *(f"-D{d}" for d in defines), *(CHK.FLOAT_FLAGS if any("FLOAT" in d for d in defines) else [])]
+    flags = [
+        *CHK.C_FLAGS,
+        "-O2",
+        *(f"-D{d}" for d in defines),
+        *(CHK.FLOAT_FLAGS if any("FLOAT" in d for d in defines) else []),
+    ]
     if "-pedantic" not in flags:
         flags.append("-pedantic")
     subprocess.run([cc, *flags, str(path), "-o", str(exe), "-lm"], check=True)
@@ -143,7 +162,10 @@ def test_batches_of_a_floating_base(tmp_path):
     name = robot.name
     header = tmp_path / f"{name}_dynamics.h"
     header.write_text(gen.texts[f"{name}_dynamics.h"])
-    _assert_equal(_run(tmp_path, header, name, floating=True, functions=("inverse_dynamics", "mass_matrix", "forward_dynamics")), 1e-15)
+    _assert_equal(
+        _run(tmp_path, header, name, floating=True, functions=("inverse_dynamics", "mass_matrix", "forward_dynamics")),
+        1e-15,
+    )
 
 
 def test_a_batch_block_out_of_range_is_done_state_by_state_and_statuses_are_reported(tmp_path):

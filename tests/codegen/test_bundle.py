@@ -27,7 +27,10 @@ def _evaluate(program: Program, values: dict) -> dict[str, np.ndarray]:
     env = {k: sp.Float(v, 30) for k, v in values.items()}
     for sym, e in program.assignments:
         env[sym] = sp.N(e.xreplace(env), 30)
-    return {name: np.array([float(sp.N(sp.sympify(e).xreplace(env), 30)) for e in entries]) for name, entries in program.outputs}
+    return {
+        name: np.array([float(sp.N(sp.sympify(e).xreplace(env), 30)) for e in entries])
+        for name, entries in program.outputs
+    }
 
 
 def test_merge_computes_a_shared_assignment_once_and_renames_a_clash():
@@ -53,12 +56,15 @@ def test_a_bundle_evaluates_to_its_members_and_costs_less():
     specs = function_specs(dyn, members)
     spec = bundle_spec(Bundle("control", members), specs)
     assert [a.name for a in spec.inputs] == ["q", "qd"]
-    assert [a.name for a in spec.outputs] == ["M", "h", "G", *(f"J_{f[len('frame_jacobian_'):]}" for f in frames)]
+    assert [a.name for a in spec.outputs] == ["M", "h", "G", *(f"J_{f[len('frame_jacobian_') :]}" for f in frames)]
     assert spec.symmetric == ("M",)
     assert spec.ops().mul < sum(s.ops().mul for s in specs) and spec.ops().add < sum(s.ops().add for s in specs)
     rng = np.random.default_rng(4)
     quat = rng.normal(size=4)
-    values = {s: float(v) for s, v in zip(dyn.q, [*rng.normal(size=3), *(quat / np.linalg.norm(quat)), *rng.normal(size=robot.dof)])}
+    values = {
+        s: float(v)
+        for s, v in zip(dyn.q, [*rng.normal(size=3), *(quat / np.linalg.norm(quat)), *rng.normal(size=robot.dof)])
+    }
     values.update({s: float(v) for s, v in zip(dyn.qd, rng.normal(size=len(dyn.qd)))})
     got = _evaluate(spec.program, values)
     for s in specs:
@@ -75,9 +81,13 @@ def test_bundles_in_every_target_match_the_references():
 
     targets = ("c", "python", "cpp", "casadi", "matlab")
     robot = symdyn.load_robot(BIPED)
-    frames = [n for n in symdyn.codegen.functions.emitted_names(robot) if n.startswith(("frame_jacobian_", "frame_drift_"))]
+    frames = [
+        n for n in symdyn.codegen.functions.emitted_names(robot) if n.startswith(("frame_jacobian_", "frame_drift_"))
+    ]
     feet = Bundle("feet", tuple(frames))
-    terms = Bundle("terms", ("mass_matrix", "dynamics_terms", "center_of_mass", "centroidal_momentum_matrix", "integrate"))
+    terms = Bundle(
+        "terms", ("mass_matrix", "dynamics_terms", "center_of_mass", "centroidal_momentum_matrix", "integrate")
+    )
     result = check_robot(robot, states=3, seed=5, targets=targets, bundles=(feet, terms))
     assert result.ok, {k: v for k, v in result.errors.items() if k in ("feet", "terms")}
     for name in ("feet", "terms"):
@@ -91,23 +101,29 @@ def test_bundles_in_every_target_match_the_references():
 
 
 def test_output_names_follow_the_rule():
-    assert output_names([("mass_matrix", ["M"]), ("dynamics_terms", ["M", "h"]), ("gravity_terms", ["G"])]) == \
-        [["M_mass_matrix"], ["M_dynamics_terms", "h"], ["G"]]
+    assert output_names([("mass_matrix", ["M"]), ("dynamics_terms", ["M", "h"]), ("gravity_terms", ["G"])]) == [
+        ["M_mass_matrix"],
+        ["M_dynamics_terms", "h"],
+        ["G"],
+    ]
     assert output_names([("frame_jacobian_tool", ["J"])]) == [["J_tool"]]
 
 
-@pytest.mark.parametrize("text, known, problem", [
-    ("Feet=inverse_dynamics", ["inverse_dynamics"], "lower-case identifier"),
-    ("mass_matrix=inverse_dynamics", ["inverse_dynamics", "mass_matrix"], "already a function's name"),
-    ("b=inverse_dynamics,inverse_dynamics", ["inverse_dynamics"], "listed twice"),
-    ("b=inverse_dynamic", ["inverse_dynamics"], "no function 'inverse_dynamic'"),
-    ("b=forward_dynamics", ["forward_dynamics"], "returns a status"),
-    ("b=forward_dynamics_derivatives", ["forward_dynamics_derivatives"], "returns a status"),
-    ("lambda=mass_matrix", ["mass_matrix"], "Python keyword"),
-    ("new=mass_matrix", ["mass_matrix"], "C/C++ keyword"),
-    ("linearize=mass_matrix", ["mass_matrix"], "the generated modules define"),
-    ("a__b=mass_matrix", ["mass_matrix"], "double underscore"),
-])
+@pytest.mark.parametrize(
+    "text, known, problem",
+    [
+        ("Feet=inverse_dynamics", ["inverse_dynamics"], "lower-case identifier"),
+        ("mass_matrix=inverse_dynamics", ["inverse_dynamics", "mass_matrix"], "already a function's name"),
+        ("b=inverse_dynamics,inverse_dynamics", ["inverse_dynamics"], "listed twice"),
+        ("b=inverse_dynamic", ["inverse_dynamics"], "no function 'inverse_dynamic'"),
+        ("b=forward_dynamics", ["forward_dynamics"], "returns a status"),
+        ("b=forward_dynamics_derivatives", ["forward_dynamics_derivatives"], "returns a status"),
+        ("lambda=mass_matrix", ["mass_matrix"], "Python keyword"),
+        ("new=mass_matrix", ["mass_matrix"], "C/C++ keyword"),
+        ("linearize=mass_matrix", ["mass_matrix"], "the generated modules define"),
+        ("a__b=mass_matrix", ["mass_matrix"], "double underscore"),
+    ],
+)
 def test_refusals(text, known, problem):
     assert problem in bundle_problem(parse_bundle(text), known)
 
@@ -121,14 +137,34 @@ def test_parse_refuses_malformed_values():
 
 def test_cli_emits_a_bundle_and_refuses_a_bad_one(tmp_path):
     run = lambda *a: subprocess.run([sys.executable, "-m", "symdyn", *a], capture_output=True, text=True)  # noqa: E731
-    out = run("derive", str(ROOT / "robots" / "planar_2r.yaml"), "-o", str(tmp_path), "--quiet", "--functions", "mass_matrix",
-              "--bundle", "ctl=mass_matrix,gravity_terms")
+    out = run(
+        "derive",
+        str(ROOT / "robots" / "planar_2r.yaml"),
+        "-o",
+        str(tmp_path),
+        "--quiet",
+        "--functions",
+        "mass_matrix",
+        "--bundle",
+        "ctl=mass_matrix,gravity_terms",
+    )
     assert out.returncode == 0, out.stderr
     header = (tmp_path / "planar_2r" / "planar_2r_dynamics.h").read_text()
-    assert "planar_2r_ctl(const planar_2r_real q[2], const planar_2r_params *p, planar_2r_real M[4], planar_2r_real G[2])" in header
+    assert (
+        "planar_2r_ctl(const planar_2r_real q[2], const planar_2r_params *p, planar_2r_real M[4], planar_2r_real G[2])"
+        in header
+    )
     assert "planar_2r_gravity_terms(" not in header  # a member no one asked for is built, not emitted
     assert "  planar_2r_ctl: " in out.stdout
-    bad = run("derive", str(ROOT / "robots" / "planar_2r.yaml"), "-o", str(tmp_path / "x"), "--quiet", "--bundle", "ctl=forward_dynamics")
+    bad = run(
+        "derive",
+        str(ROOT / "robots" / "planar_2r.yaml"),
+        "-o",
+        str(tmp_path / "x"),
+        "--quiet",
+        "--bundle",
+        "ctl=forward_dynamics",
+    )
     assert bad.returncode == 2 and "Traceback" not in bad.stderr
     assert "planar_2r: bundle ctl: forward_dynamics returns a status" in bad.stderr
     assert not (tmp_path / "x").exists()
@@ -149,21 +185,49 @@ def test_all_terms_is_the_default_bundle():
     assert [s.name for s in gen.specs] == ["all_terms"]
     spec = gen.specs[0]
     idents = [f.split("_", 2)[2] for f in frames]
-    assert [a.name for a in spec.outputs] == ["M", "h", "G", *(("J_" if f.startswith("frame_jacobian") else "a_") + i
-                                                                for f, i in zip(frames, idents))]
-    assert "static inline void floating_biped_all_terms(const floating_biped_real q[" in gen.texts["floating_biped_dynamics.h"]
+    assert [a.name for a in spec.outputs] == [
+        "M",
+        "h",
+        "G",
+        *(("J_" if f.startswith("frame_jacobian") else "a_") + i for f, i in zip(frames, idents)),
+    ]
+    assert (
+        "static inline void floating_biped_all_terms(const floating_biped_real q["
+        in gen.texts["floating_biped_dynamics.h"]
+    )
     assert [s.name for s in build(dyn, targets=("c",), functions=("mass_matrix",)).specs] == ["mass_matrix"]
     mine = build(dyn, targets=("c",), functions=("mass_matrix",), bundles=("all_terms=gravity_terms",))
-    assert [s.name for s in mine.specs] == ["mass_matrix", "all_terms"] and [a.name for a in mine.specs[1].outputs] == ["G"]
+    assert [s.name for s in mine.specs] == ["mass_matrix", "all_terms"] and [a.name for a in mine.specs[1].outputs] == [
+        "G"
+    ]
     assert default_bundle(["mass_matrix"]) is None
 
 
 def test_cli_functions_may_name_all_terms(tmp_path):
-    out = subprocess.run([sys.executable, "-m", "symdyn", "derive", str(ROOT / "robots" / "planar_2r.yaml"), "-o", str(tmp_path), "--quiet",
-                          "--functions", "mass_matrix,all_terms"], capture_output=True, text=True)
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "symdyn",
+            "derive",
+            str(ROOT / "robots" / "planar_2r.yaml"),
+            "-o",
+            str(tmp_path),
+            "--quiet",
+            "--functions",
+            "mass_matrix,all_terms",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert out.returncode == 0, out.stderr
-    assert [line.split(":")[0].strip() for line in out.stdout.splitlines() if line.startswith("  ")] == ["planar_2r_mass_matrix",
-                                                                                                        "planar_2r_all_terms"]
+    assert [line.split(":")[0].strip() for line in out.stdout.splitlines() if line.startswith("  ")] == [
+        "planar_2r_mass_matrix",
+        "planar_2r_all_terms",
+    ]
     header = (tmp_path / "planar_2r" / "planar_2r_dynamics.h").read_text()
-    assert ("planar_2r_all_terms(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_params *p, planar_2r_real M[4], "
-            "planar_2r_real h[2], planar_2r_real G[2], planar_2r_real J_tool[12], planar_2r_real a_tool[6])") in header
+    assert (
+        "planar_2r_all_terms(const planar_2r_real q[2], const planar_2r_real qd[2], const planar_2r_params *p, "
+        "planar_2r_real M[4], planar_2r_real h[2], planar_2r_real G[2], planar_2r_real J_tool[12], "
+        "planar_2r_real a_tool[6])"
+    ) in header

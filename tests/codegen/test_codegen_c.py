@@ -7,11 +7,21 @@ import subprocess
 import numpy as np
 import pytest
 import sympy as sp
+from support.shared import (
+    ALL_ROBOTS,
+    ROOT,
+    SHIPPED,
+    c_library,
+    dynamics,
+    generated,
+    numpy_module,
+    robot,
+    symbolic_one_link,
+    tolerance,
+)
 
 from symdyn.codegen.functions import CARTESIAN, FUNCTIONS, closed_form
 from symdyn.verify import check as CHK
-
-from support.shared import ALL_ROBOTS, ROOT, SHIPPED, c_library, dynamics, generated, numpy_module, robot, symbolic_one_link, tolerance
 
 pytestmark = pytest.mark.compiler
 
@@ -55,12 +65,16 @@ def test_c_functions_match_sympy_and_numeric_newton_euler(name):
         out = CHK.joined(outs)
         ref = CHK.reference(r, values, spec.name, inputs)
         keep = np.ones(count, bool)
-        if spec.name.startswith("cartesian_"):  # a random state may be near a singularity: status 1 where the reference is NaN
+        if spec.name.startswith(
+            "cartesian_"
+        ):  # a random state may be near a singularity: status 1 where the reference is NaN
             keep = ~np.isnan(ref.reshape(count, -1)).any(axis=1)
             assert list(np.asarray(status) != 0) == list(~keep), spec.name
         else:
             assert np.all(status == 0), spec.name
-        tol = 1e-9 if spec.name.startswith("cartesian_") else tolerance(name)  # J^-1: conditioning, finite-difference Jdot
+        tol = (
+            1e-9 if spec.name.startswith("cartesian_") else tolerance(name)
+        )  # J^-1: conditioning, finite-difference Jdot
         if spec.name.endswith("_derivatives"):  # the reference is a fourth-order central difference (about 1e-12)
             tol = max(tol, 1e-10)
         assert CHK.relative_error(out.reshape(ref.shape)[keep], ref[keep]) < tol, spec.name
@@ -101,14 +115,18 @@ def test_every_shipped_header_is_float_throughout_under_use_float(name, cxx, tmp
     assert done.returncode == 0, done.stderr[-3000:]
 
 
-@pytest.mark.parametrize("flags", [CHK.C_FLAGS, ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2", "-DSPATIAL_4DOF_USE_FLOAT"]])
+@pytest.mark.parametrize(
+    "flags", [CHK.C_FLAGS, ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2", "-DSPATIAL_4DOF_USE_FLOAT"]]
+)
 def test_header_compiles_standalone_without_warnings(tmp_path, flags):
     cc = CHK.find_compiler()
     if cc is None:
         pytest.skip("no C compiler")
     _, header, _ = generated("spatial_4dof")
     src = tmp_path / "main.c"
-    src.write_text(f'#include "{header}"\n#include "{header}"\nint main(void) {{ return SPATIAL_4DOF_DOF == 4 ? 0 : 1; }}\n')
+    src.write_text(
+        f'#include "{header}"\n#include "{header}"\nint main(void) {{ return SPATIAL_4DOF_DOF == 4 ? 0 : 1; }}\n'
+    )
     proc = subprocess.run([cc, *flags, str(src), "-o", str(tmp_path / "a.out"), "-lm"], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     assert subprocess.run([str(tmp_path / "a.out")]).returncode == 0
@@ -165,7 +183,12 @@ def test_singular_configuration_returns_status_and_nan():
     lib = c_library("planar_2r")
     r = robot("planar_2r")
     values = CHK.check_values(r, seed=0)
-    inputs = {"q": np.array([[0.3, 0.0], [0.3, 1e-13], [0.3, 0.7]]), "qd": np.ones((3, 2)), "qdd": np.zeros((3, 2)), "f_tip": np.zeros((3, 6))}
+    inputs = {
+        "q": np.array([[0.3, 0.0], [0.3, 1e-13], [0.3, 0.7]]),
+        "qd": np.ones((3, 2)),
+        "qdd": np.zeros((3, 2)),
+        "f_tip": np.zeros((3, 6)),
+    }
     for fname in CARTESIAN:
         (out,), status = lib.call(fname, inputs, lib.params(r, values))
         assert list(status) == [1, 1, 0], fname

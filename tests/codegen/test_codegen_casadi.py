@@ -9,20 +9,22 @@ from functools import lru_cache
 
 import numpy as np
 import pytest
+from support.shared import _WORK, generated, numpy_module, robot, tolerance
 
 from symdyn.codegen.backends import backend
 from symdyn.codegen.modules import load_module
 from symdyn.verify import check as CHK
 from symdyn.verify.runners import CasadiRunner
 
-from support.shared import _WORK, generated, numpy_module, robot, tolerance
-
 pytestmark = pytest.mark.casadi
 
 SLOW = pytest.mark.slow
 IN_CI = bool(os.environ.get("CI") or os.environ.get("SYMDYN_SLOW"))
 #: every convention and joint type, runtime parameters, closed and composed Cartesian forms
-ROBOTS = ["planar_2r", *(pytest.param(n, marks=SLOW) for n in ("one_link", "rp_arm", "puma560", "stanford_arm", "spatial_urdf"))]
+ROBOTS = [
+    "planar_2r",
+    *(pytest.param(n, marks=SLOW) for n in ("one_link", "rp_arm", "puma560", "stanford_arm", "spatial_urdf")),
+]
 
 
 def _casadi():
@@ -85,7 +87,9 @@ def test_casadi_status_matches_the_numpy_module_at_singular_and_indefinite_state
     ref = npm.forward_dynamics(q, [0.1, 0.2], [1.0, 2.0], params={"m2": -1.0, "m1": -1.0})
     assert int(status) == ref[1] == 1 and np.isnan(np.array(qdd)).all()
     qdd, status = mod.forward_dynamics()(q, [0.1, 0.2], [1.0, 2.0], p)
-    assert int(status) == 0 and np.allclose(np.array(qdd).ravel(), npm.forward_dynamics(q, [0.1, 0.2], [1.0, 2.0])[0], rtol=1e-13)
+    assert int(status) == 0 and np.allclose(
+        np.array(qdd).ravel(), npm.forward_dynamics(q, [0.1, 0.2], [1.0, 2.0])[0], rtol=1e-13
+    )
     inf, nan = float("inf"), float("nan")
     for x, v, u in ((q, [0.1, 0.2], [inf, 2.0]), (q, [-inf, 0.2], [1.0, 2.0]), ([nan, 0.0], [0.1, 0.2], [1.0, 2.0])):
         for kind in ("SX", "MX"):  # a diverged state: status 1 (C and numpy: 2), NaN, as the other targets
@@ -114,8 +118,17 @@ def test_automatic_differentiation_of_the_closed_forms_equals_the_emitted_deriva
     args = [q, qd, x] + ([casadi.SX(pvec)] if pvec else [])
     tau = mod.inverse_dynamics()(*args)
     qdd = mod.forward_dynamics()(*args)[0]
-    ad = casadi.Function("ad", [q, qd, x], [casadi.jacobian(tau, q), casadi.jacobian(tau, qd), casadi.jacobian(qdd, q),
-                                            casadi.jacobian(qdd, qd), casadi.jacobian(qdd, x)])
+    ad = casadi.Function(
+        "ad",
+        [q, qd, x],
+        [
+            casadi.jacobian(tau, q),
+            casadi.jacobian(tau, qd),
+            casadi.jacobian(qdd, q),
+            casadi.jacobian(qdd, qd),
+            casadi.jacobian(qdd, x),
+        ],
+    )
     rng = np.random.default_rng(7)
     for _ in range(5):
         a, b, c = rng.uniform(-2, 2, n), rng.uniform(-2, 2, n), rng.uniform(-2, 2, n)

@@ -12,18 +12,20 @@ from functools import lru_cache
 
 import numpy as np
 import pytest
+from support.shared import _WORK, c_library, generated, robot, tolerance
 
 import symdyn
 from symdyn.codegen.backends.cpp import render_cpp
 from symdyn.verify import check as CHK
 
-from support.shared import _WORK, c_library, generated, robot, tolerance
-
 pytestmark = pytest.mark.compiler
 
 #: robots of every convention and joint type, with and without runtime parameters and tasks
 SLOW = pytest.mark.slow
-CPP_ROBOTS = ["planar_2r", *(pytest.param(n, marks=SLOW) for n in ("one_link", "rp_arm", "puma560", "spatial_3dof_std", "spatial_urdf"))]
+CPP_ROBOTS = [
+    "planar_2r",
+    *(pytest.param(n, marks=SLOW) for n in ("one_link", "rp_arm", "puma560", "spatial_3dof_std", "spatial_urdf")),
+]
 IN_CI = bool(os.environ.get("CI") or os.environ.get("SYMDYN_SLOW"))
 
 
@@ -48,8 +50,14 @@ def header(name: str):
 def cpp_library(name: str, use_float: bool = False):
     _toolchain()
     gen, _, _ = generated(name)
-    return CHK.compile_library(header(name), gen.specs, robot(name), _WORK / name / ("cpp_float" if use_float else "cpp"),
-                               target="cpp", use_float=use_float)
+    return CHK.compile_library(
+        header(name),
+        gen.specs,
+        robot(name),
+        _WORK / name / ("cpp_float" if use_float else "cpp"),
+        target="cpp",
+        use_float=use_float,
+    )
 
 
 @pytest.mark.parametrize("name", CPP_ROBOTS)
@@ -68,7 +76,11 @@ def test_cpp_functions_match_the_references_and_the_c_header(name):
         ok = status == 0
         assert CHK.relative_error(out[ok], cout[ok]) <= 1e-14, spec.name
         ref = CHK.reference(r, values, spec.name, inputs)
-        tol = 1e-9 if spec.name.startswith("cartesian_") else max(tolerance(name), 1e-10 if spec.name.endswith("_derivatives") else 0)
+        tol = (
+            1e-9
+            if spec.name.startswith("cartesian_")
+            else max(tolerance(name), 1e-10 if spec.name.endswith("_derivatives") else 0)
+        )
         keep = ok & ~np.isnan(ref.reshape(count, -1)).any(axis=1)
         assert CHK.relative_error(out.reshape(ref.shape)[keep], ref[keep]) < tol, spec.name
         if spec.status:
@@ -89,7 +101,8 @@ def test_cpp_float_computes_in_float_and_agrees_with_double(name):
         assert CHK.relative_error(a, b) <= 2e-4, fname
 
 
-AUTODIFF = r"""
+# a backslash ending a line joins it to the next (no newline in the text)
+AUTODIFF = """
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 #include <cstdio>
@@ -160,7 +173,8 @@ int main()
         const auto [aq, aqd, Minv] = NAME::forward_dynamics_derivatives(q, qd, x ARGS, &status);
         if (status != 0)
             return 3;
-        worst = std::max({worst, relative(J.leftCols(N), aq), relative(J.middleCols(N, N), aqd), relative(J.rightCols(N), Minv)});
+        worst = std::max({worst, relative(J.leftCols(N), aq), relative(J.middleCols(N, N), aqd), \
+relative(J.rightCols(N), Minv)});
         /* derivatives by q only: qd and the last input are constants (and the parameters too) */
         const auto tq = NAME::inverse_dynamics(qa, seeded(qd, N, false), seeded(x, 2 * N, false) ARGS_AD);
         const auto aq_only = NAME::forward_dynamics(qa, seeded(qd, N, false), seeded(x, 2 * N, false) ARGS_AD, &status);
@@ -171,19 +185,25 @@ int main()
             J.row(i) = tq(i).derivatives().transpose();
             K.row(i) = aq_only(i).derivatives().transpose();
         }
-        worst = std::max({worst, relative(J.leftCols(N), dq), relative(J.rightCols(2 * N), Eigen::MatrixXd::Zero(N, 2 * N)),
-                          relative(K.leftCols(N), aq), relative(values(NAME::mass_matrix(qa ARGS_AD)), NAME::mass_matrix(q ARGS))});
+        worst = std::max({worst, relative(J.leftCols(N), dq), \
+relative(J.rightCols(2 * N), Eigen::MatrixXd::Zero(N, 2 * N)),
+                          relative(K.leftCols(N), aq), \
+relative(values(NAME::mass_matrix(qa ARGS_AD)), NAME::mass_matrix(q ARGS))});
         if (NAME::forward_dynamics(qa, qda, seeded(x, 2 * N, true), &status).size() != N || status != 0)
             return 5;  /* the default parameters with a status */
     }
-    std::printf("%.3e\n", worst);
+    std::printf("%.3e\\n", worst);
     return 0;
 }
 """
 
 
-@pytest.mark.parametrize("derivatives", [pytest.param("fixed", marks=SLOW), "dynamic"])  # default: dynamic, the harder case
-@pytest.mark.parametrize("name", ["planar_2r", *(pytest.param(n, marks=SLOW) for n in ("rp_arm", "puma560", "spatial_urdf"))])
+@pytest.mark.parametrize(
+    "derivatives", [pytest.param("fixed", marks=SLOW), "dynamic"]
+)  # default: dynamic, the harder case
+@pytest.mark.parametrize(
+    "name", ["planar_2r", *(pytest.param(n, marks=SLOW) for n in ("rp_arm", "puma560", "spatial_urdf"))]
+)
 def test_autodiff_through_the_cpp_header_equals_the_emitted_derivatives(name, derivatives, tmp_path):
     """Eigen::AutoDiffScalar through the templated inverse and forward dynamics (friction and
     runtime parameters included) against the closed-form derivative functions of the same header;
@@ -192,11 +212,21 @@ def test_autodiff_through_the_cpp_header_equals_the_emitted_derivatives(name, de
     cxx, eigen = _toolchain()
     r = robot(name)
     params = [p for p in r.parameters if p.kind != "constant"]
-    assign = (f"{name}::Params<double> p; {name}::Params<AD> pa; " + " ".join(f"pa.{p.name} = AD(p.{p.name});" for p in params)
-              if params else "")
+    assign = (
+        f"{name}::Params<double> p; {name}::Params<AD> pa; "
+        + " ".join(f"pa.{p.name} = AD(p.{p.name});" for p in params)
+        if params
+        else ""
+    )
     der = "Eigen::Matrix<double, 3 * N, 1>" if derivatives == "fixed" else "Eigen::VectorXd"
-    src = (AUTODIFF.replace("HEADER", str(header(name))).replace("NAME", name).replace("PARAMS_AD", assign).replace("DERIVATIVES", der)
-           .replace("ARGS_AD", ", pa" if params else "").replace("ARGS", ", p" if params else ""))
+    src = (
+        AUTODIFF.replace("HEADER", str(header(name)))
+        .replace("NAME", name)
+        .replace("PARAMS_AD", assign)
+        .replace("DERIVATIVES", der)
+        .replace("ARGS_AD", ", pa" if params else "")
+        .replace("ARGS", ", p" if params else "")
+    )
     (tmp_path / "ad.cpp").write_text(src)
     cmd = [cxx, *CHK.CXX_FLAGS, "-O1", "-isystem", str(eigen), str(tmp_path / "ad.cpp"), "-o", str(tmp_path / "ad")]
     proc = subprocess.run(cmd, capture_output=True, text=True)
@@ -206,7 +236,8 @@ def test_autodiff_through_the_cpp_header_equals_the_emitted_derivatives(name, de
     assert float(run.stdout) < 1e-10, run.stdout
 
 
-HYGIENE = r"""
+# a backslash ending a line joins it to the next (no newline in the text)
+HYGIENE = """
 #define l1 broken_l1
 #include "H"
 #include "HPP"
@@ -221,7 +252,8 @@ int main()
     planar_2r_params p = planar_2r_params_default();
     planar_2r_inverse_dynamics(q.data(), qd.data(), qdd.data(), &p, tau);
     const Eigen::Vector2d t = planar_2r::inverse_dynamics(q, qd, qdd);
-    const Eigen::Vector2d s = planar_2r::inverse_dynamics(q + 0 * qd, qd.array().matrix(), Eigen::VectorXd(qdd));  // expressions, dynamic size
+    const Eigen::Vector2d s = planar_2r::inverse_dynamics(q + 0 * qd, qd.array().matrix(), Eigen::VectorXd(qdd));  \
+// expressions, dynamic size
     return (t - Eigen::Map<Eigen::Vector2d>(tau)).norm() < 1e-14 && (s - t).norm() == 0 ? 0 : 1;
 }
 """
@@ -241,16 +273,33 @@ def test_cpp_header_sits_beside_the_c_header_and_restores_the_including_programs
 
 def test_names_the_cpp_header_takes_are_refused_with_one_line(tmp_path):
     bad = tmp_path / "bad.yaml"
-    bad.write_text("symdyn: 1\nname: bad\nconvention: modified_dh\nparameters:\n  Scalar: {value: 2.0, runtime: true}\n"
-                   "links:\n  - {joint: revolute, mass: Scalar, com: [0.5, 0, 0], inertia: {ixx: 0.1, iyy: 0.1, izz: 0.1}}\n")
+    bad.write_text(
+        "symdyn: 1\nname: bad\nconvention: modified_dh\nparameters:\n  Scalar: {value: 2.0, runtime: true}\n"
+        "links:\n  - {joint: revolute, mass: Scalar, com: [0.5, 0, 0], inertia: {ixx: 0.1, iyy: 0.1, izz: 0.1}}\n"
+    )
     r = symdyn.load_robot(bad)
     from symdyn.codegen.emit import build
 
     assert "bad_dynamics.h" in build(symdyn.derive(r), targets=("c",)).texts  # C has no such name
     with pytest.raises(symdyn.SymdynError, match=r"parameters\.Scalar: the name is taken by the C\+\+ header"):
         build(symdyn.derive(r), targets=("cpp",))
-    proc = subprocess.run([sys.executable, "-m", "symdyn", "derive", str(bad), "-o", str(tmp_path / "out"), "--targets", "c,cpp", "--quiet"],
-                          capture_output=True, text=True, cwd=tmp_path)
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "symdyn",
+            "derive",
+            str(bad),
+            "-o",
+            str(tmp_path / "out"),
+            "--targets",
+            "c,cpp",
+            "--quiet",
+        ],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
     assert proc.returncode == 1 and "Traceback" not in proc.stderr
     assert proc.stderr.strip().count("\n") == 0 and "parameters.Scalar" in proc.stderr, proc.stderr
     assert not (tmp_path / "out" / "bad").exists()  # nothing half-written

@@ -12,25 +12,27 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from support.shared import _WORK, ROOT, generated, robot, symbolic_one_link, tolerance
 
 import symdyn
 from symdyn.codegen.backends import backend
 from symdyn.codegen.emit import build
-from symdyn.errors import SymdynError
 from symdyn.codegen.files import write_texts
 from symdyn.codegen.modules import load_module
+from symdyn.errors import SymdynError
 from symdyn.verify import check as CHK
 from symdyn.verify import numeric_ne as NE
 from symdyn.verify.model import numeric_chain, parameter_values
 from symdyn.verify.runners import OctaveRunner, find_octave
 
-from support.shared import ROOT, _WORK, generated, robot, symbolic_one_link, tolerance
-
 pytestmark = pytest.mark.octave
 
 SLOW = pytest.mark.slow
 IN_CI = bool(os.environ.get("CI") or os.environ.get("SYMDYN_SLOW"))
-ROBOTS = ["planar_2r", *(pytest.param(n, marks=SLOW) for n in ("one_link", "rp_arm", "puma560", "stanford_arm", "spatial_urdf"))]
+ROBOTS = [
+    "planar_2r",
+    *(pytest.param(n, marks=SLOW) for n in ("one_link", "rp_arm", "puma560", "stanford_arm", "spatial_urdf")),
+]
 
 
 def _octave() -> str:
@@ -43,8 +45,14 @@ def _octave() -> str:
 
 
 def run_octave(code: str, cwd: Path) -> subprocess.CompletedProcess:
-    return subprocess.run([_octave(), "--no-gui", "--no-window-system", "--norc", "--quiet", "--eval", code],
-                          capture_output=True, text=True, cwd=cwd, timeout=300, env=dict(os.environ, DISPLAY=""))
+    return subprocess.run(
+        [_octave(), "--no-gui", "--no-window-system", "--norc", "--quiet", "--eval", code],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=300,
+        env=dict(os.environ, DISPLAY=""),
+    )
 
 
 @lru_cache(maxsize=None)
@@ -84,7 +92,8 @@ def test_matlab_inputs_parameters_and_statuses(tmp_path):
         f"addpath('{path}');"
         "[qdd, s] = planar_2r_forward_dynamics([0.1 0.2], [0.3; 0.4], [1 2]); printf('fd %.17g %.17g %d\\n', qdd, s);"
         "[Mx, s] = planar_2r_cartesian_mass_matrix([0.3 0]); printf('mx %d %d\\n', all(isnan(Mx(:))), s);"
-        "[qdd, s] = planar_2r_forward_dynamics([0.1 0.2], [0 0], [1 2], planar_2r_params('m1', -1, 'm2', -1)); printf('pd %d %d\\n', all(isnan(qdd)), s);"
+        "[qdd, s] = planar_2r_forward_dynamics([0.1 0.2], [0 0], [1 2], planar_2r_params('m1', -1, 'm2', -1)); "
+        "printf('pd %d %d\\n', all(isnan(qdd)), s);"
         "[qdd, s] = planar_2r_forward_dynamics([0.1 NaN], [0 0], [1 2]); printf('nan %d %d\\n', all(isnan(qdd)), s);"
         "p = planar_2r_params('g', 0); printf('g %.17g\\n', p.g);"
         "try, planar_2r_mass_matrix([1 2 3]); catch err, printf('size %s\\n', err.message); end;"
@@ -92,10 +101,12 @@ def test_matlab_inputs_parameters_and_statuses(tmp_path):
         "try, planar_2r_inverse_dynamics([1 2], [1 2]); catch err, printf('nargin %s\\n', err.message); end;"
         "try, planar_2r_inverse_dynamics([1 2], [1 2], {1, 2}); catch err, printf('cell %s\\n', err.message); end;"
         "try, planar_2r_inverse_dynamics([1 2], [1 2], [1 2], 5); catch err, printf('notp %s\\n', err.message); end;"
-        "try, planar_2r_inverse_dynamics([1 2], [1 2], [1 2], struct('g', 1)); catch err, printf('lacks %s\\n', err.message); end;"
+        "try, planar_2r_inverse_dynamics([1 2], [1 2], [1 2], struct('g', 1)); "
+        "catch err, printf('lacks %s\\n', err.message); end;"
         "p = planar_2r_params(); p.G = 1;"
         "try, planar_2r_inverse_dynamics([1 2], [1 2], [1 2], p); catch err, printf('typo %s\\n', err.message); end;",
-        tmp_path)
+        tmp_path,
+    )
     assert done.returncode == 0, done.stderr
     lines = {ln.split()[0]: ln.split(maxsplit=1)[1] for ln in done.stdout.splitlines() if ln.strip()}
     npm = load_module(generated("planar_2r")[2])
@@ -117,24 +128,40 @@ def test_a_symbolic_parameter_must_be_given(tmp_path):
     write_texts(tmp_path, backend("matlab").texts(gen.dynamics, gen.specs, None))
     values = {"m1": 1.5}
     npm = load_module(symbolic_one_link()[2])
-    done = run_octave(f"addpath('{tmp_path / 'matlab'}');"
-                      "try, sym_link_mass_matrix(0.3); catch err, printf('%s\\n', err.message); end;"
-                      "M = sym_link_mass_matrix(0.3, sym_link_params('m1', 1.5)); printf('%.17g\\n', M);", tmp_path)
+    done = run_octave(
+        f"addpath('{tmp_path / 'matlab'}');"
+        "try, sym_link_mass_matrix(0.3); catch err, printf('%s\\n', err.message); end;"
+        "M = sym_link_mass_matrix(0.3, sym_link_params('m1', 1.5)); printf('%.17g\\n', M);",
+        tmp_path,
+    )
     assert done.returncode == 0, done.stderr
     first, second = done.stdout.splitlines()
     assert first == "sym_link_params: the symbolic parameter m1 has no default: give it"
     assert float(second) == pytest.approx(float(npm.mass_matrix([0.3], params=values)[0, 0]), rel=1e-15)
 
 
-@pytest.mark.parametrize("yaml_edit, message", [
-    ({"parameters": {"end": {"value": 1.0, "runtime": True}}}, "parameters.end: the name cannot be a field of the MATLAB parameter struct"),
-    ({"name": "a" * 55}, "choose a shorter robot name"),
-])
+@pytest.mark.parametrize(
+    "yaml_edit, message",
+    [
+        (
+            {"parameters": {"end": {"value": 1.0, "runtime": True}}},
+            "parameters.end: the name cannot be a field of the MATLAB parameter struct",
+        ),
+        ({"name": "a" * 55}, "choose a shorter robot name"),
+    ],
+)
 def test_names_matlab_cannot_take_are_refused_with_one_line(yaml_edit, message, tmp_path, monkeypatch):
     import yaml
 
-    data = {"symdyn": 1, "name": "one", "gravity": [0, 0, -9.81], "parameters": {"m": 1.0},
-            "links": [{"joint": "revolute", "mass": "m", "com": [0.1, 0, 0], "inertia": {"ixx": 0.1, "iyy": 0.1, "izz": 0.1}}]}
+    data = {
+        "symdyn": 1,
+        "name": "one",
+        "gravity": [0, 0, -9.81],
+        "parameters": {"m": 1.0},
+        "links": [
+            {"joint": "revolute", "mass": "m", "com": [0.1, 0, 0], "inertia": {"ixx": 0.1, "iyy": 0.1, "izz": 0.1}}
+        ],
+    }
     for key, value in yaml_edit.items():
         data[key] = {**data[key], **value} if isinstance(value, dict) else value
     if "end" in data["parameters"]:
@@ -151,8 +178,22 @@ def test_names_matlab_cannot_take_are_refused_with_one_line(yaml_edit, message, 
         m.setattr(emit, "function_specs", no_work)  # refused before any function is built
         with pytest.raises(SymdynError, match=message):
             build(dyn, targets=("c", "matlab"), functions=["mass_matrix"])
-    proc = subprocess.run([sys.executable, "-m", "symdyn", "derive", str(bad), "-o", str(tmp_path / "out"), "--targets", "c,matlab", "--quiet"],
-                          capture_output=True, text=True)
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "symdyn",
+            "derive",
+            str(bad),
+            "-o",
+            str(tmp_path / "out"),
+            "--targets",
+            "c,matlab",
+            "--quiet",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert proc.returncode == 1 and len(proc.stderr.strip().splitlines()) == 1 and message in proc.stderr
     assert not (tmp_path / "out" / data["name"]).exists()  # nothing half-written
 
@@ -178,10 +219,18 @@ def test_matlab_exercise_6a_resolved_rate_inverse_dynamics(tmp_path):
         L1, L2 = 1.0, 0.5
         for row in data[::10]:
             th, thd, thdd, pose, tau = row[1:3], row[3:5], row[5:7], row[7:10], row[10:12]
-            J = np.array([[-L1 * np.sin(th[0]) - L2 * np.sin(th.sum()), -L2 * np.sin(th.sum())],
-                          [L1 * np.cos(th[0]) + L2 * np.cos(th.sum()), L2 * np.cos(th.sum())]])
+            J = np.array(
+                [
+                    [-L1 * np.sin(th[0]) - L2 * np.sin(th.sum()), -L2 * np.sin(th.sum())],
+                    [L1 * np.cos(th[0]) + L2 * np.cos(th.sum()), L2 * np.cos(th.sum())],
+                ]
+            )
             assert np.allclose(J @ thd, [0.0, 0.5], atol=1e-12)  # the commanded tip velocity
-            assert np.allclose(pose[:2], [L1 * np.cos(th[0]) + L2 * np.cos(th.sum()), L1 * np.sin(th[0]) + L2 * np.sin(th.sum())], atol=1e-12)
+            assert np.allclose(
+                pose[:2],
+                [L1 * np.cos(th[0]) + L2 * np.cos(th.sum()), L1 * np.sin(th[0]) + L2 * np.sin(th.sum())],
+                atol=1e-12,
+            )
             assert np.allclose(NE.inverse_dynamics(chain, th, thd, thdd), tau, rtol=1e-10, atol=1e-10)
         # theta_ddot = -J^-1 Jdot theta_dot keeps the tip velocity constant: the tip climbs 0.5 m in 1 s
         assert data[-1, 8] - data[0, 8] == pytest.approx(0.5, abs=5e-3)
@@ -206,7 +255,9 @@ def test_matlab_exercise_6c_forward_dynamics_without_gravity(tmp_path):
     data = np.loadtxt(tmp_path / "exercise_6c.csv", delimiter=",")
     assert data.shape == (401, 8)
     r = with_overrides(symdyn.load_robot(ROOT / "robots" / "matlab_3r.yaml"), {"g": 0.0})
-    sim = symdyn.simulate(r, np.radians([-60.0, 90.0, 30.0]), None, [20.0, 5.0, 1.0], t_end=4.0, dt=1e-3, method="rk4", every=0.01)
+    sim = symdyn.simulate(
+        r, np.radians([-60.0, 90.0, 30.0]), None, [20.0, 5.0, 1.0], t_end=4.0, dt=1e-3, method="rk4", every=0.01
+    )
     assert np.allclose(data[:, 0], sim.t, atol=1e-12)
     assert np.allclose(data[:, 1:4], sim.q, atol=1e-8) and np.allclose(data[:, 4:7], sim.qd, atol=1e-8)
     power = data[:, 4:7] @ np.array([20.0, 5.0, 1.0])

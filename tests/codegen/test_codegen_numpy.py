@@ -4,11 +4,10 @@ import ast
 
 import numpy as np
 import pytest
+from support.shared import ALL_ROBOTS, generated, numpy_module, robot, symbolic_one_link, tolerance
 
 from symdyn.codegen.modules import load_module
 from symdyn.verify import check as CHK
-
-from support.shared import ALL_ROBOTS, generated, numpy_module, robot, symbolic_one_link, tolerance
 
 
 @pytest.mark.parametrize("name", ALL_ROBOTS)
@@ -30,13 +29,17 @@ def test_numpy_functions_single_and_batched(name):
             *batch, status = batch
             batch = tuple(batch) if len(batch) > 1 else batch[0]
             assert status.shape == (count,)
-            if spec.name.startswith("cartesian_"):  # a random state may be near a singularity: status 1 where the reference is NaN
+            if spec.name.startswith(
+                "cartesian_"
+            ):  # a random state may be near a singularity: status 1 where the reference is NaN
                 ref = CHK.reference(r, values, spec.name, inputs)
                 assert list(status != 0) == list(np.isnan(ref.reshape(count, -1)).any(axis=1)), spec.name
             else:
                 assert np.all(status == 0)
         if len(spec.outputs) > 1:  # dynamics_terms: (M, h)
-            assert isinstance(batch, tuple) and [b.shape for b in batch] == [(count, *a.shape) for a in spec.outputs], spec.name
+            assert isinstance(batch, tuple) and [b.shape for b in batch] == [(count, *a.shape) for a in spec.outputs], (
+                spec.name
+            )
             single = fn(*[a[0] for a in args], params=params)
             if spec.status:
                 *single, st = single
@@ -46,7 +49,9 @@ def test_numpy_functions_single_and_batched(name):
                 np.testing.assert_array_equal(x, b[0])
             batch = CHK.joined(batch)
             ref = CHK.reference(r, values, spec.name, inputs)
-            tol = max(tolerance(name), 1e-10) if spec.name.endswith("_derivatives") else tolerance(name)  # central differences
+            tol = (
+                max(tolerance(name), 1e-10) if spec.name.endswith("_derivatives") else tolerance(name)
+            )  # central differences
             assert CHK.relative_error(batch.reshape(ref.shape), ref) < tol, spec.name
             continue
         out_shape = () if spec.scalar else spec.outputs[0].shape

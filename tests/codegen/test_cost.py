@@ -4,10 +4,9 @@ import re
 
 import pytest
 import sympy as sp
+from support.shared import ALL_ROBOTS, generated
 
 from symdyn.cost import count_ops, craig_counts
-
-from support.shared import ALL_ROBOTS, generated
 
 x, y, z = sp.symbols("x y z", real=True)
 
@@ -35,7 +34,9 @@ def test_craig_table_6_13():
     assert craig_counts(6) == (657, 544)
 
 
-_TOKEN = re.compile(r"\s*(?:(?P<num>\d+\.\d*(?:e[-+]?\d+)?|\d+e[-+]?\d+|\d+)|(?P<name>[A-Za-z_][A-Za-z0-9_]*)|(?P<op>->|[-+*/()\[\],=]))")
+_TOKEN = re.compile(
+    r"\s*(?:(?P<num>\d+\.\d*(?:e[-+]?\d+)?|\d+e[-+]?\d+|\d+)|(?P<name>[A-Za-z_][A-Za-z0-9_]*)|(?P<op>->|[-+*/()\[\],=]))"
+)
 
 
 def _parse_counts(text: str, prefix: str) -> dict:
@@ -48,14 +49,14 @@ def _parse_counts(text: str, prefix: str) -> dict:
     while pos < len(text):
         m = _TOKEN.match(text, pos)
         if not m or m.end() == pos:
-            raise AssertionError(f"cannot tokenise {text[pos:pos + 20]!r}")
+            raise AssertionError(f"cannot tokenise {text[pos : pos + 20]!r}")
         pos = m.end()
         kind = m.lastgroup
         tok = m.group(kind)
         if kind == "name":
             nxt = text[pos:].lstrip()[:1]
             if nxt == "(" and tok.startswith(prefix + "_") and tok != prefix + "_R":  # PREFIX_R(0.5): a literal
-                fn = tok[len(prefix) + 1:]
+                fn = tok[len(prefix) + 1 :]
                 calls[fn] = calls.get(fn, 0) + 1
             prev = "operand"
         elif kind == "num":
@@ -124,12 +125,39 @@ def test_report_json_has_the_counts():
     gen, header, _ = generated("planar_3r")
     report = json.loads(gen.texts["report.json"])
     assert report["robot"] == "planar_3r" and report["dof"] == 3 and report["method"] == "newton_euler"
-    assert set(report) == {"robot", "dof", "nq", "nv", "joints", "frames", "symdyn_version", "method", "structure", "functions"}
-    assert (report["nq"], report["nv"], report["joints"], report["frames"]) == (3, 3, ["joint1", "joint2", "joint3"], ["tool"])
-    assert report["structure"] == {"tolerance": 1e-10, "exact": 0, "largest_change": 0.0, "largest_at": None, "joint_frames": "description"}
+    assert set(report) == {
+        "robot",
+        "dof",
+        "nq",
+        "nv",
+        "joints",
+        "frames",
+        "symdyn_version",
+        "method",
+        "structure",
+        "functions",
+    }
+    assert (report["nq"], report["nv"], report["joints"], report["frames"]) == (
+        3,
+        3,
+        ["joint1", "joint2", "joint3"],
+        ["tool"],
+    )
+    assert report["structure"] == {
+        "tolerance": 1e-10,
+        "exact": 0,
+        "largest_change": 0.0,
+        "largest_at": None,
+        "joint_frames": "description",
+    }
     for spec in gen.specs:
         entry = report["functions"][spec.name]
         c = spec.ops()
-        assert (entry["mul"], entry["add"], entry["div"], entry["calls"]) == (c.mul, c.add, c.div, dict(sorted(c.calls.items())))
+        assert (entry["mul"], entry["add"], entry["div"], entry["calls"]) == (
+            c.mul,
+            c.add,
+            c.div,
+            dict(sorted(c.calls.items())),
+        )
         assert entry["temporaries"] == spec.temporaries
     assert f"{gen.specs[0].ops().mul} mul" in header.read_text()

@@ -9,10 +9,9 @@ import subprocess
 
 import numpy as np
 import pytest
+from support.shared import ALL_ROBOTS, generated, robot
 
 from symdyn.verify import check as CHK
-
-from support.shared import ALL_ROBOTS, generated, robot
 
 pytestmark = pytest.mark.compiler
 
@@ -88,7 +87,7 @@ def _driver(name: str, gen, values: dict[str, float], rng) -> str:
 def _takes_params(gen, spec) -> bool:
     header = gen.texts[f"{gen.robot.name}_dynamics.h"]
     start = header.index(f"static inline {'int' if spec.status else 'void'} {gen.robot.name}_{spec.name}(")
-    return f"const {gen.robot.name}_params *p" in header[start:header.index(")", start)]
+    return f"const {gen.robot.name}_params *p" in header[start : header.index(")", start)]
 
 
 @pytest.mark.parametrize("name", ALL_ROBOTS)
@@ -103,8 +102,12 @@ def test_counts_are_the_arithmetic_that_executes(name, tmp_path):
     src = tmp_path / "count.cpp"
     src.write_text(_driver(name, gen, values, rng))
     exe = tmp_path / "count"
-    done = subprocess.run([cxx, "-std=c++17", "-O0", "-w", f"-I{header.parent}", str(src), "-o", str(exe)],
-                          capture_output=True, text=True, timeout=600)
+    done = subprocess.run(
+        [cxx, "-std=c++17", "-O0", "-w", f"-I{header.parent}", str(src), "-o", str(exe)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert done.returncode == 0, done.stderr[-3000:]
     run = subprocess.run([str(exe)], capture_output=True, text=True, timeout=120, check=True)
     executed = {}

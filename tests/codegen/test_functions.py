@@ -8,12 +8,11 @@ import re
 import numpy as np
 import pytest
 import sympy as sp
+from support.shared import ROOT, dynamics, generated, robot
 
 from symdyn.codegen.functions import CARTESIAN, FRAME_FUNCTIONS, FUNCTIONS, IDENTIFICATION, closed_form, function, names
 from symdyn.codegen.spec import function_names
 from symdyn.verify import check as CHK
-
-from support.shared import ROOT, dynamics, generated, robot
 
 
 @pytest.mark.parametrize("name", ["planar_2r", "one_link"])
@@ -21,13 +20,21 @@ def test_every_spec_is_its_registry_entry_in_registry_order(name):
     gen, _, _ = generated(name)
     has_task = robot(name).task is not None
     # the registry's functions in its order, then the default bundle all_terms (symdyn.codegen.bundle)
-    assert [s.name for s in gen.specs] == [*names(has_task, True, ("tool",)), "all_terms"] == [*function_names(gen.dynamics), "all_terms"]
+    assert (
+        [s.name for s in gen.specs]
+        == [*names(has_task, True, ("tool",)), "all_terms"]
+        == [*function_names(gen.dynamics), "all_terms"]
+    )
     assert {f"{fam}_tool" for fam in FRAME_FUNCTIONS} <= {s.name for s in gen.specs}  # a chain's one frame: its tool
     for s in gen.specs:
         if s.bundle:
             continue
         f = function(s.name)
-        assert (tuple(a.name for a in s.inputs), tuple(a.name for a in s.outputs), s.status) == (f.inputs, f.outputs, f.status)
+        assert (tuple(a.name for a in s.inputs), tuple(a.name for a in s.outputs), s.status) == (
+            f.inputs,
+            f.outputs,
+            f.status,
+        )
         assert s.equation == f.equation
         assert s.summary.startswith(f.summary.split("$")[0]) and "$" not in s.summary
     assert set(names(False)) == set(names(True)) - set(CARTESIAN) - {"jacobian"}
@@ -42,7 +49,12 @@ def test_each_angle_gets_one_sine_and_one_cosine_per_function(name):
     gen, _, _ = generated(name)
 
     def arguments(s, fn) -> set:
-        exprs = [e for p in (s.program, s.solve) if p is not None for e in (*(e for _, e in p.assignments), *(e for _, es in p.outputs for e in es))]
+        exprs = [
+            e
+            for p in (s.program, s.solve)
+            if p is not None
+            for e in (*(e for _, e in p.assignments), *(e for _, es in p.outputs for e in es))
+        ]
         return {a.args[0] for e in exprs for a in e.atoms(fn)}
 
     for s in gen.specs:
@@ -62,8 +74,9 @@ def test_every_function_has_a_reference_and_its_closed_form_is_the_emitted_value
     r, d = robot("planar_2r"), dynamics("planar_2r")
     values = CHK.check_values(r)
     inputs = CHK.random_inputs(r.dof, 3, seed=2)
-    from symdyn.symbols import TIP_FORCE, TIP_MOMENT
     from support.shared import bind
+
+    from symdyn.symbols import TIP_FORCE, TIP_MOMENT
 
     at = bind(d, values, inputs["q"], inputs["qd"], inputs["qdd"])
     at.update({s: inputs["f_tip"][:, k] for k, s in enumerate(TIP_FORCE + TIP_MOMENT)})
@@ -92,7 +105,12 @@ def test_the_pinocchio_twin_and_the_docs_name_registered_functions_only():
     assert {fam for fam in FRAME_FUNCTIONS if f'table[f"{fam}_{{ident}}"]' in source} == set(FRAME_FUNCTIONS)
     docs = (ROOT / "docs" / "generated-code.md").read_text()  # the function table's home
     listed = set(re.findall(r"`NAME_([a-z_]+)\(", docs)) | set(re.findall(r"`NAME_(frame_[a-z]+)_FRAME\(", docs))
-    helpers = {"params", "params_default", "model", "all_terms"}  # the MATLAB and C parameter helpers, MATLAB's NAME_model(), the default bundle
+    helpers = {
+        "params",
+        "params_default",
+        "model",
+        "all_terms",
+    }  # the MATLAB and C parameter helpers, MATLAB's NAME_model(), the default bundle
     assert set(FUNCTIONS) <= listed, set(FUNCTIONS) - listed
     assert listed - set(FUNCTIONS) <= helpers, listed - set(FUNCTIONS)
 
@@ -102,7 +120,7 @@ def test_the_docs_function_table_gives_each_function_its_registry_arguments():
     in the registry's order (sizes such as f_tip[6] and the optional [p,] aside)."""
     docs = (ROOT / "docs" / "generated-code.md").read_text()
     start = docs.index("\n## Functions\n")
-    rows = [line for line in docs[start:docs.index("\n### ", start)].splitlines() if line.startswith("| ")]
+    rows = [line for line in docs[start : docs.index("\n### ", start)].splitlines() if line.startswith("| ")]
     seen = set()
     for row in rows:
         for name, args in re.findall(r"`NAME_([a-z_]+?)(?:_FRAME)?\(([^)]*)\)`", row.split(" | ")[0]):

@@ -7,21 +7,26 @@ import sys
 from pathlib import Path
 
 import pytest
+from support.shared import ROOT, SHIPPED, generated, robot_path
 
 import symdyn
 from symdyn.codegen import files as F
 from symdyn.codegen.backends import backend
-from symdyn.pipeline import generate
 from symdyn.errors import SymdynError
+from symdyn.pipeline import generate
 
-from support.shared import ROOT, SHIPPED, generated, robot_path
-
-REGENERATE = (".venv/bin/symdyn derive robots/*.yaml -o generated --quiet && .venv/bin/symdyn derive robots/planar_2r.yaml "
-              "robots/puma560.yaml -o generated --targets c,python,cpp,casadi,matlab,report --quiet && .venv/bin/symdyn derive "
-              "robots/planar_2r_steel.yaml robots/matlab_3r.yaml -o generated --targets c,python,matlab,report --quiet")
+REGENERATE = (
+    ".venv/bin/symdyn derive robots/*.yaml -o generated --quiet && .venv/bin/symdyn derive robots/planar_2r.yaml "
+    "robots/puma560.yaml -o generated --targets c,python,cpp,casadi,matlab,report --quiet && .venv/bin/symdyn derive "
+    "robots/planar_2r_steel.yaml robots/matlab_3r.yaml -o generated --targets c,python,matlab,report --quiet"
+)
 #: shipped robots whose outputs of other targets are committed too (the MATLAB exercises use the matlab ones)
-EXTRA_TARGETS = {"planar_2r": ("cpp", "casadi", "matlab"), "puma560": ("cpp", "casadi", "matlab"),
-                 "planar_2r_steel": ("matlab",), "matlab_3r": ("matlab",)}
+EXTRA_TARGETS = {
+    "planar_2r": ("cpp", "casadi", "matlab"),
+    "puma560": ("cpp", "casadi", "matlab"),
+    "planar_2r_steel": ("matlab",),
+    "matlab_3r": ("matlab",),
+}
 
 
 @pytest.mark.parametrize("name", SHIPPED)
@@ -35,7 +40,9 @@ def test_committed_outputs_match_a_fresh_derivation(name):
         path = folder / fname
         assert path.exists(), f"{path} missing: regenerate with `{REGENERATE}`"
         assert path.read_text() == text, f"{path} is stale: regenerate with `{REGENERATE}`"
-    assert {p.relative_to(folder).as_posix() for p in folder.rglob("*") if p.is_file()} == set(texts), f"stray files in {folder}"
+    assert {p.relative_to(folder).as_posix() for p in folder.rglob("*") if p.is_file()} == set(texts), (
+        f"stray files in {folder}"
+    )
 
 
 def test_no_stray_generated_folders():
@@ -50,8 +57,13 @@ ALL_TARGETS = "c,python,cpp,casadi,matlab,report"
 def _derive(out: Path, seed: str):
     env = dict(os.environ, PYTHONHASHSEED=seed)
     files = [str(robot_path(name)) for name in DETERMINISM_ROBOTS]
-    subprocess.run([sys.executable, "-m", "symdyn", "derive", *files, "-o", str(out), "--targets", ALL_TARGETS, "--quiet"],
-                   check=True, env=env, capture_output=True, cwd=ROOT)
+    subprocess.run(
+        [sys.executable, "-m", "symdyn", "derive", *files, "-o", str(out), "--targets", ALL_TARGETS, "--quiet"],
+        check=True,
+        env=env,
+        capture_output=True,
+        cwd=ROOT,
+    )
     return {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(out.rglob("*")) if p.is_file()}
 
 
@@ -69,8 +81,12 @@ def test_outputs_are_byte_identical_across_runs_and_hash_seeds(tmp_path):
         for target in ("cpp", "casadi", "matlab"):
             texts.update(backend(target).texts(gen.dynamics, gen.specs, None))
         here.update({f"{name}/{fname}": text for fname, text in texts.items()})
-    assert sorted(other) == sorted(here) and len([p for p in here if "/matlab/" not in p]) == 10  # report.json: no timings
-    assert len([p for p in here if "/matlab/" in p]) == 2 * 31  # one file per function (25, 3 of the tool frame, all_terms), the params and NAME_model
+    assert (
+        sorted(other) == sorted(here) and len([p for p in here if "/matlab/" not in p]) == 10
+    )  # report.json: no timings
+    assert (
+        len([p for p in here if "/matlab/" in p]) == 2 * 31
+    )  # one file per function (25, 3 of the tool frame, all_terms), the params and NAME_model
     for path, text in here.items():
         assert other[path] == text.encode(), path
 
@@ -88,7 +104,9 @@ def test_failed_write_leaves_previous_output_intact(tmp_path, monkeypatch):
     with pytest.raises(SymdynError, match="cannot write output .No space left on device."):
         generate(other, tmp_path)
     assert {p: p.read_bytes() for p in written} == before
-    assert sorted(p.name for p in (tmp_path / "one_link").iterdir()) == sorted(p.name for p in written)  # no temporaries left
+    assert sorted(p.name for p in (tmp_path / "one_link").iterdir()) == sorted(
+        p.name for p in written
+    )  # no temporaries left
 
 
 def test_output_directory_errors(tmp_path):
@@ -106,7 +124,11 @@ def test_a_targets_folder_is_written_as_part_of_the_set_and_keeps_the_users_file
     robot = symdyn.load_robot(ROOT / "robots" / "one_link.yaml")
     _, written = generate(robot, tmp_path, targets=("c", "matlab"), functions=["mass_matrix"])
     folder = tmp_path / "one_link"
-    assert {p.relative_to(folder).as_posix() for p in written} == {"one_link_dynamics.h", "matlab/one_link_mass_matrix.m", "matlab/one_link_model.m"}
+    assert {p.relative_to(folder).as_posix() for p in written} == {
+        "one_link_dynamics.h",
+        "matlab/one_link_mass_matrix.m",
+        "matlab/one_link_model.m",
+    }
     (folder / "mine.txt").write_text("mine")
     (folder / "matlab" / "mine.m").write_text("% mine")
     old_inode = (folder / "matlab" / "one_link_mass_matrix.m").stat().st_ino

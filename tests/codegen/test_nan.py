@@ -9,25 +9,37 @@ from functools import lru_cache
 
 import numpy as np
 import pytest
+from support.shared import _WORK
 
 import symdyn
 from symdyn.codegen.emit import build
 from symdyn.codegen.files import write_texts
 from symdyn.verify.runners import RUNNERS, Setup
 
-from support.shared import _WORK
-
 IN_CI = bool(os.environ.get("CI") or os.environ.get("SYMDYN_SLOW"))
 
 #: a two-link arm with Coulomb friction alone on joint 1 (a viscous term would be NaN anyway) and
 #: viscous and asymmetric Coulomb friction on joint 2
 ARM = {
-    "symdyn": 1, "name": "nan_arm", "gravity": [0, 0, -9.81],
+    "symdyn": 1,
+    "name": "nan_arm",
+    "gravity": [0, 0, -9.81],
     "links": [
-        {"joint": "revolute", "mass": 1.0, "com": [0.2, 0, 0], "inertia": {"ixx": 0.01, "iyy": 0.02, "izz": 0.03},
-         "friction": {"coulomb": 0.2}},
-        {"joint": "revolute", "alpha": "pi/2", "a": 0.3, "mass": 0.5, "com": [0.1, 0, 0.02],
-         "friction": {"viscous": 0.1, "coulomb": 0.3, "coulomb_negative": 0.25}},
+        {
+            "joint": "revolute",
+            "mass": 1.0,
+            "com": [0.2, 0, 0],
+            "inertia": {"ixx": 0.01, "iyy": 0.02, "izz": 0.03},
+            "friction": {"coulomb": 0.2},
+        },
+        {
+            "joint": "revolute",
+            "alpha": "pi/2",
+            "a": 0.3,
+            "mass": 0.5,
+            "com": [0.1, 0, 0.02],
+            "friction": {"viscous": 0.1, "coulomb": 0.3, "coulomb_negative": 0.25},
+        },
     ],
 }
 TARGETS = [
@@ -42,8 +54,11 @@ TARGETS = [
 @lru_cache(maxsize=None)
 def _generated():
     robot = symdyn.load_robot(ARM)
-    return robot, build(symdyn.derive(robot), targets=("c", "python", "cpp", "casadi", "matlab"),
-                        functions=("inverse_dynamics", "friction_terms", "velocity_terms"))
+    return robot, build(
+        symdyn.derive(robot),
+        targets=("c", "python", "cpp", "casadi", "matlab"),
+        functions=("inverse_dynamics", "friction_terms", "velocity_terms"),
+    )
 
 
 @pytest.mark.parametrize("target", TARGETS)
@@ -58,7 +73,13 @@ def test_a_nan_rate_gives_nan_friction_and_torque_in_every_target(target, tmp_pa
     folder = _WORK / "nan_arm" / target / tmp_path.name
     nan = float("nan")
     qd = np.array([[nan, 0.5], [0.5, nan], [nan, nan], [0.0, -0.5], [-0.5, 0.7]])
-    inputs = {"q": np.full((5, 2), 0.3), "qd": qd, "qdd": np.full((5, 2), 0.1), "tau": np.zeros((5, 2)), "f_tip": np.zeros((5, 6))}
+    inputs = {
+        "q": np.full((5, 2), 0.3),
+        "qd": qd,
+        "qdd": np.full((5, 2), 0.1),
+        "tau": np.zeros((5, 2)),
+        "f_tip": np.zeros((5, 6)),
+    }
     setup = Setup(robot, gen.specs, write_texts(folder, gen.texts), folder, {}, inputs)
     evaluate = runner.start(setup)
     specs = {s.name: s for s in gen.specs}

@@ -27,7 +27,9 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "symdyn", *args], capture_output=True, text=True, cwd=cwd or ROOT, timeout=600)
+    return subprocess.run(
+        [sys.executable, "-m", "symdyn", *args], capture_output=True, text=True, cwd=cwd or ROOT, timeout=600
+    )
 
 
 def snapshot(directory: Path) -> dict[str, bytes]:
@@ -190,9 +192,14 @@ def test_ctrl_c_during_derive_leaves_no_partial_or_temporary_files(previous, job
     before = snapshot(out)
     # Ctrl-C must reach the child even when this test runs in a worker that ignores SIGINT
     # (pytest-xdist's workers do, and an ignored signal stays ignored across exec)
-    proc = subprocess.Popen([sys.executable, "-m", "symdyn", "derive", "robots/panda.yaml", "-o", str(out), "--jobs", jobs],
-                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "symdyn", "derive", "robots/panda.yaml", "-o", str(out), "--jobs", jobs],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     deadline = time.monotonic() + 120
     line = ""
     while "newton_euler" not in line and time.monotonic() < deadline:  # the derivation is under way
@@ -205,7 +212,9 @@ def test_ctrl_c_during_derive_leaves_no_partial_or_temporary_files(previous, job
     assert snapshot(out) == before and no_temporaries(out)
     if jobs == "2":
         time.sleep(0.5)
-        leftover = subprocess.run(["pgrep", "-f", f"symdyn derive robots/panda.yaml -o {out}"], capture_output=True, text=True)
+        leftover = subprocess.run(
+            ["pgrep", "-f", f"symdyn derive robots/panda.yaml -o {out}"], capture_output=True, text=True
+        )
         assert leftover.stdout.strip() == "", "worker processes left running"
 
 
@@ -213,8 +222,18 @@ def test_ctrl_c_during_derive_leaves_no_partial_or_temporary_files(previous, job
 def test_concurrent_derives_into_one_directory_leave_complete_files(tmp_path):
     out = tmp_path / "out"
     out.mkdir()
-    args = [sys.executable, "-m", "symdyn", "derive", "robots/planar_2r.yaml", "robots/rp_arm.yaml", "robots/one_link.yaml",
-            "-o", str(out), "--quiet"]
+    args = [
+        sys.executable,
+        "-m",
+        "symdyn",
+        "derive",
+        "robots/planar_2r.yaml",
+        "robots/rp_arm.yaml",
+        "robots/one_link.yaml",
+        "-o",
+        str(out),
+        "--quiet",
+    ]
     procs = [subprocess.Popen(args, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE) for _ in range(3)]
     for p in procs:
         _, err = p.communicate(timeout=300)
@@ -235,7 +254,9 @@ def test_jobs_give_identical_bytes(tmp_path):
     for jobs in ("1", "3"):  # one process, and more workers than tasks in flight on two cores
         d = tmp_path / f"j{jobs}"
         d.mkdir()
-        done = cli("derive", "tests/robots/spatial_4dof.yaml", "robots/planar_2r.yaml", "-o", str(d), "--jobs", jobs, "--quiet")
+        done = cli(
+            "derive", "tests/robots/spatial_4dof.yaml", "robots/planar_2r.yaml", "-o", str(d), "--jobs", jobs, "--quiet"
+        )
         assert done.returncode == 0, done.stderr
         outs[jobs] = snapshot(d)
     assert outs["1"] == outs["3"] and len(outs["1"]) == 6
@@ -252,7 +273,10 @@ def test_function_names_list_the_specs_in_order():
     for name in ("planar_2r", "rp_arm"):
         dyn = symdyn.derive(symdyn.load_robot(ROOT / "robots" / f"{name}.yaml"))
         assert function_names(dyn) == [s.name for s in function_specs(dyn)]
-        assert [s.name for s in function_specs(dyn, ["gravity_terms", "inverse_dynamics"])] == ["inverse_dynamics", "gravity_terms"]
+        assert [s.name for s in function_specs(dyn, ["gravity_terms", "inverse_dynamics"])] == [
+            "inverse_dynamics",
+            "gravity_terms",
+        ]
         with pytest.raises(KeyError, match="no emitted function 'nope'"):
             function_specs(dyn, ["nope"])
 

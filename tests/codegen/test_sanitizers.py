@@ -10,10 +10,9 @@ import subprocess
 
 import numpy as np
 import pytest
+from support.shared import SHIPPED, generated, robot
 
 from symdyn.verify import check as CHK
-
-from support.shared import SHIPPED, generated, robot
 
 pytestmark = [pytest.mark.slow, pytest.mark.compiler]
 
@@ -48,11 +47,13 @@ def _driver(name: str, specs, with_params: bool, states: np.ndarray) -> str:
             body.append(f"            for (j = 0; j < {a.size}; ++j) sink += out{k}[j] == out{k}[j] ? 0.0 : 1.0;")
         body.append("        }")
     params = f"    {name}_params p = {name}_params_default();\n" if with_params else ""
-    return (f'#include <stdio.h>\n#include <math.h>\n#include "{name}_dynamics.h"\n\nint main(void)\n{{\n'
-            f"    static const double states[{count}][{width}] = {{\n{rows}\n    }};\n"
-            f"    double sink = 0;\n    int s, j, status = 0;\n{params}"
-            f"    for (s = 0; s < {count}; ++s) {{\n" + "\n".join(body) + "\n    }\n"
-            '    printf("%d %g\\n", status, sink);\n    return 0;\n}\n')
+    return (
+        f'#include <stdio.h>\n#include <math.h>\n#include "{name}_dynamics.h"\n\nint main(void)\n{{\n'
+        f"    static const double states[{count}][{width}] = {{\n{rows}\n    }};\n"
+        f"    double sink = 0;\n    int s, j, status = 0;\n{params}"
+        f"    for (s = 0; s < {count}; ++s) {{\n" + "\n".join(body) + "\n    }\n"
+        '    printf("%d %g\\n", status, sink);\n    return 0;\n}\n'
+    )
 
 
 @pytest.mark.parametrize("name", SHIPPED)
@@ -74,12 +75,34 @@ def test_generated_c_is_clean_under_sanitizers(name, tmp_path):
     src = tmp_path / "drive.c"
     src.write_text(_driver(name, gen.specs, with_params, states))
     exe = tmp_path / "drive"
-    done = subprocess.run([cc, "-std=c99", "-O1", "-g", "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
-                           "-fno-omit-frame-pointer", f"-I{header.parent}", str(src), "-o", str(exe), "-lm"],
-                          capture_output=True, text=True)
+    done = subprocess.run(
+        [
+            cc,
+            "-std=c99",
+            "-O1",
+            "-g",
+            "-fsanitize=address,undefined",
+            "-fno-sanitize-recover=all",
+            "-fno-omit-frame-pointer",
+            f"-I{header.parent}",
+            str(src),
+            "-o",
+            str(exe),
+            "-lm",
+        ],
+        capture_output=True,
+        text=True,
+    )
     if done.returncode != 0 and "asan" in done.stderr.lower() and "cannot find" in done.stderr.lower():
         pytest.skip("the compiler's sanitizer runtime is not installed")
     assert done.returncode == 0, done.stderr[-3000:]
-    run = subprocess.run([str(exe)], capture_output=True, text=True, timeout=300,
-                         env={"ASAN_OPTIONS": "detect_leaks=1:abort_on_error=0", "UBSAN_OPTIONS": "print_stacktrace=1"})
-    assert run.returncode == 0 and "runtime error" not in run.stderr and "ERROR: AddressSanitizer" not in run.stderr, run.stderr[-3000:]
+    run = subprocess.run(
+        [str(exe)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env={"ASAN_OPTIONS": "detect_leaks=1:abort_on_error=0", "UBSAN_OPTIONS": "print_stacktrace=1"},
+    )
+    assert run.returncode == 0 and "runtime error" not in run.stderr and "ERROR: AddressSanitizer" not in run.stderr, (
+        run.stderr[-3000:]
+    )

@@ -14,10 +14,9 @@ import subprocess
 
 import numpy as np
 import pytest
+from support.shared import ROOT
 
 from symdyn.verify import check as CHK
-
-from support.shared import ROOT
 
 
 def _library(tmp_path, defines=()):
@@ -25,11 +24,30 @@ def _library(tmp_path, defines=()):
     if cc is None:
         pytest.skip("no C compiler")
     src = tmp_path / "trig.c"
-    src.write_text(f'#include "{ROOT / "generated" / "puma560" / "puma560_dynamics.h"}"\n'
-                   "void trig(const double *x, double *s, double *c, int n) { puma560_sincos_(x, s, c, n); }\n")
+    src.write_text(
+        f'#include "{ROOT / "generated" / "puma560" / "puma560_dynamics.h"}"\n'
+        "void trig(const double *x, double *s, double *c, int n) { puma560_sincos_(x, s, c, n); }\n"
+    )
     lib = tmp_path / f"libtrig{len(defines)}.so"
-    subprocess.run([cc, "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic", "-shared", "-fPIC",
-                    *[f"-D{d}" for d in defines], str(src), "-o", str(lib), "-lm"], check=True)
+    subprocess.run(
+        [
+            cc,
+            "-std=c99",
+            "-O2",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+            "-shared",
+            "-fPIC",
+            *[f"-D{d}" for d in defines],
+            str(src),
+            "-o",
+            str(lib),
+            "-lm",
+        ],
+        check=True,
+    )
     f = ctypes.CDLL(str(lib)).trig
     f.argtypes = [ctypes.POINTER(ctypes.c_double)] * 3 + [ctypes.c_int]
 
@@ -58,14 +76,24 @@ def _ulps(got, want):
 def test_within_one_ulp_of_libm_and_exact_where_libm_is(tmp_path):
     call = _library(tmp_path)
     rng = np.random.default_rng(1)
-    x = np.concatenate([rng.uniform(-4, 4, 200_000), rng.uniform(-100, 100, 100_000), rng.uniform(-1e5, 1e5, 100_000),
-                        rng.uniform(-1e-3, 1e-3, 50_000), np.arange(-64, 65) * (np.pi / 4), np.arange(-64, 65) * (np.pi / 2)])
+    x = np.concatenate(
+        [
+            rng.uniform(-4, 4, 200_000),
+            rng.uniform(-100, 100, 100_000),
+            rng.uniform(-1e5, 1e5, 100_000),
+            rng.uniform(-1e-3, 1e-3, 50_000),
+            np.arange(-64, 65) * (np.pi / 4),
+            np.arange(-64, 65) * (np.pi / 2),
+        ]
+    )
     s, c = call(x)
     ls, lc = _libm(x)
     assert _ulps(s, ls).max() <= 1 and _ulps(c, lc).max() <= 1
     special = np.array([0.0, -0.0, 5e-324, -1e-300, 1e-9, 7.450580596923828e-09, 99999.99])
     s, c = call(special)
-    assert np.array_equal(np.signbit(s[:2]), [False, True]) and np.array_equal(s[:5], special[:5]) and np.all(c[:5] == 1)
+    assert (
+        np.array_equal(np.signbit(s[:2]), [False, True]) and np.array_equal(s[:5], special[:5]) and np.all(c[:5] == 1)
+    )
     ls, lc = _libm(special)
     assert _ulps(s, ls).max() <= 1 and _ulps(c, lc).max() <= 1
 
@@ -166,9 +194,26 @@ def test_ten_million_angles_within_one_ulp_of_libm(tmp_path, scalar):
     src.write_text(_TEN_MILLION.replace("HEADER", str(ROOT / "generated" / "puma560" / "puma560_dynamics.h")))
     exe = tmp_path / f"ten_{scalar}"
     defines = ["-DPUMA560_USE_FLOAT"] if scalar == "float" else []
-    subprocess.run([cc, "-std=c99", "-O2", "-march=native", "-Wall", "-Wextra", "-Werror", *defines, str(src), "-o", str(exe), "-lm"],
-                   check=True)
-    count, worst_sin, worst_cos, mismatched = subprocess.run([str(exe)], check=True, capture_output=True, text=True).stdout.split()
+    subprocess.run(
+        [
+            cc,
+            "-std=c99",
+            "-O2",
+            "-march=native",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            *defines,
+            str(src),
+            "-o",
+            str(exe),
+            "-lm",
+        ],
+        check=True,
+    )
+    count, worst_sin, worst_cos, mismatched = subprocess.run(
+        [str(exe)], check=True, capture_output=True, text=True
+    ).stdout.split()
     assert int(count) == 10_000_000
     assert float(worst_sin) <= 1 and float(worst_cos) <= 1, (worst_sin, worst_cos)
     assert int(mismatched) == 0
@@ -179,11 +224,31 @@ def _float_library(tmp_path):
     if cc is None:
         pytest.skip("no C compiler")
     src = tmp_path / "trigf.c"
-    src.write_text(f'#define PUMA560_USE_FLOAT\n#include "{ROOT / "generated" / "puma560" / "puma560_dynamics.h"}"\n'
-                   "void trig(const float *x, float *s, float *c, int n) { puma560_sincos_(x, s, c, n); }\n")
+    src.write_text(
+        f'#define PUMA560_USE_FLOAT\n#include "{ROOT / "generated" / "puma560" / "puma560_dynamics.h"}"\n'
+        "void trig(const float *x, float *s, float *c, int n) { puma560_sincos_(x, s, c, n); }\n"
+    )
     lib = tmp_path / "libtrigf.so"
-    subprocess.run([cc, "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wdouble-promotion", "-Wfloat-conversion",
-                    "-shared", "-fPIC", str(src), "-o", str(lib), "-lm"], check=True)
+    subprocess.run(
+        [
+            cc,
+            "-std=c99",
+            "-O2",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+            "-Wdouble-promotion",
+            "-Wfloat-conversion",
+            "-shared",
+            "-fPIC",
+            str(src),
+            "-o",
+            str(lib),
+            "-lm",
+        ],
+        check=True,
+    )
     f = ctypes.CDLL(str(lib)).trig
     f.argtypes = [ctypes.POINTER(ctypes.c_float)] * 3 + [ctypes.c_int]
 
@@ -200,7 +265,9 @@ def _float_library(tmp_path):
 def test_float_build_keeps_zeros_tiny_angles_and_falls_back_to_libm(tmp_path):
     call = _float_library(tmp_path)
     s, c = call(np.array([0.0, -0.0, 1e-30, -2e-4, 0.5], dtype=np.float32))
-    assert np.array_equal(np.signbit(s[:2]), [False, True]) and np.array_equal(s[:4], np.float32([0.0, -0.0, 1e-30, -2e-4]))
+    assert np.array_equal(np.signbit(s[:2]), [False, True]) and np.array_equal(
+        s[:4], np.float32([0.0, -0.0, 1e-30, -2e-4])
+    )
     assert np.all(c[:3] == 1)
     x = np.float32([1e5, 0.3, np.inf, np.nan])  # one block: out of range, so libm's sinf and cosf (NaN for inf and NaN)
     s, c = call(x)

@@ -38,16 +38,19 @@ def integrated_tensor(pos, density, limits):
 
 
 # (6.24) and (6.28) as printed (omega written w)
-EQ_6_24 = sp.Matrix([
-    [m / 3 * (l**2 + h**2), -m / 4 * w * l, -m / 4 * h * w],
-    [-m / 4 * w * l, m / 3 * (w**2 + h**2), -m / 4 * h * l],
-    [-m / 4 * h * w, -m / 4 * h * l, m / 3 * (l**2 + w**2)],
-])
+EQ_6_24 = sp.Matrix(
+    [
+        [m / 3 * (l**2 + h**2), -m / 4 * w * l, -m / 4 * h * w],
+        [-m / 4 * w * l, m / 3 * (w**2 + h**2), -m / 4 * h * l],
+        [-m / 4 * h * w, -m / 4 * h * l, m / 3 * (l**2 + w**2)],
+    ]
+)
 EQ_6_28 = sp.diag(m / 12 * (h**2 + l**2), m / 12 * (w**2 + h**2), m / 12 * (l**2 + w**2))
 PC = [w / 2, l / 2, h / 2]
 
 
 # ---------------------------------------------------------------- Example 6.1 / 6.2
+
 
 def test_example_6_1_by_integration():
     I_int = integrated_tensor([x, y, z], m / (w * l * h), [(x, 0, w), (y, 0, l), (z, 0, h)])
@@ -93,10 +96,13 @@ def test_exercise_6_1_cylinder_by_integration(axis):
     assert same(I_int, inr.cylinder(m, r, L, axis))
 
 
-@pytest.mark.parametrize("axis, R", [
-    ("x", sp.Matrix([[0, 0, 1], [0, 1, 0], [-1, 0, 0]])),  # Ry(90°): z axis -> x axis
-    ("y", sp.Matrix([[1, 0, 0], [0, 0, -1], [0, 1, 0]])),  # Rx(90°): z axis -> -y axis
-])
+@pytest.mark.parametrize(
+    "axis, R",
+    [
+        ("x", sp.Matrix([[0, 0, 1], [0, 1, 0], [-1, 0, 0]])),  # Ry(90°): z axis -> x axis
+        ("y", sp.Matrix([[1, 0, 0], [0, 0, -1], [0, 1, 0]])),  # Rx(90°): z axis -> -y axis
+    ],
+)
 def test_cylinder_axes_by_rotation(axis, R):
     assert same(inr.rotate(inr.cylinder(m, r, L, "z"), R), inr.cylinder(m, r, L, axis))
     assert same(inr.rotate(inr.rod(m, L, "z"), R), inr.rod(m, L, axis))
@@ -135,9 +141,16 @@ def test_tensor_schema_convention():
 
 
 def test_returns_immutable_matrices():
-    for M in (inr.point(), inr.box(1, 2, 3, 4), inr.cylinder(1, 2, 3), inr.rod(1, 2),
-              inr.sphere(1, 2), inr.parallel_axis(inr.point(), 1, [1, 2, 3]),
-              inr.to_com(inr.point(), 1, [1, 2, 3]), inr.rotate(inr.point(), sp.eye(3))):
+    for M in (
+        inr.point(),
+        inr.box(1, 2, 3, 4),
+        inr.cylinder(1, 2, 3),
+        inr.rod(1, 2),
+        inr.sphere(1, 2),
+        inr.parallel_axis(inr.point(), 1, [1, 2, 3]),
+        inr.to_com(inr.point(), 1, [1, 2, 3]),
+        inr.rotate(inr.point(), sp.eye(3)),
+    ):
         assert isinstance(M, sp.ImmutableMatrix) and M.shape == (3, 3)
 
 
@@ -153,6 +166,7 @@ def test_bad_arguments():
 
 
 # ---------------------------------------------------------------- invariants
+
 
 def test_parallel_axis_to_com_roundtrip():
     Ic = inr.tensor(*sp.symbols("ixx iyy izz ixy ixz iyz", real=True))
@@ -213,6 +227,7 @@ def test_principal_moments():
 
 
 # ---------------------------------------------------------------- check_physical
+
 
 def test_check_physical_valid_box():
     c = inr.check_physical(inr.box(2, 0.3, 0.5, 0.7))

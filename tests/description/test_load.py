@@ -121,7 +121,10 @@ def test_products_of_inertia_are_tensor_elements():
     [
         ("point", I.point()),
         ({"box": {"x": 0.2, "y": 0.1, "z": 0.3}}, I.box(2, sp.Rational(1, 5), sp.Rational(1, 10), sp.Rational(3, 10))),
-        ({"cylinder": {"radius": 0.1, "length": 0.5, "axis": "x"}}, I.cylinder(2, sp.Rational(1, 10), sp.Rational(1, 2), "x")),
+        (
+            {"cylinder": {"radius": 0.1, "length": 0.5, "axis": "x"}},
+            I.cylinder(2, sp.Rational(1, 10), sp.Rational(1, 2), "x"),
+        ),
         ({"cylinder": {"radius": 0.1, "length": 0.5}}, I.cylinder(2, sp.Rational(1, 10), sp.Rational(1, 2), "z")),
         ({"rod": {"length": 0.5, "axis": "y"}}, I.rod(2, sp.Rational(1, 2), "y")),
         ({"sphere": {"radius": 0.1}}, I.sphere(2, sp.Rational(1, 10))),
@@ -199,76 +202,253 @@ def test_empty_file(text):
         ({"links.1.mass": ...}, "<string>: links[1].mass: missing required field"),
         ({"links.0.inertia": {"ixx": 1, "iyy": 1}}, "<string>: links[0].inertia.izz: missing required field"),
         ({"task.components": ...}, "<string>: task.components: missing required field"),
-        ({"masss": 1}, "<string>: masss: unknown key 'masss' (allowed: symdyn, name, convention, units, tolerance, gravity, parameters, base, links, tool, task, frames)"),
+        (
+            {"masss": 1},
+            (
+                "<string>: masss: unknown key 'masss' (allowed: symdyn, name, convention, units, tolerance, gravity, "
+                "parameters, base, links, tool, task, frames)"
+            ),
+        ),
         ({"gravty": [0, 0, 0]}, "<string>: gravty: unknown key 'gravty' (did you mean 'gravity'?)"),
         ({"links.0.masss": 1}, "<string>: links[0].masss: unknown key 'masss' (did you mean 'mass'?)"),
-        ({"links.1.inertia": {"ixx": 1, "iyy": 1, "izz": 1, "ixz_": 0}}, "<string>: links[1].inertia.ixz_: unknown key 'ixz_' (did you mean 'ixz'?)"),
-        ({"links.0.friction": {"viscus": 1}}, "<string>: links[0].friction.viscus: unknown key 'viscus' (did you mean 'viscous'?)"),
+        (
+            {"links.1.inertia": {"ixx": 1, "iyy": 1, "izz": 1, "ixz_": 0}},
+            "<string>: links[1].inertia.ixz_: unknown key 'ixz_' (did you mean 'ixz'?)",
+        ),
+        (
+            {"links.0.friction": {"viscus": 1}},
+            "<string>: links[0].friction.viscus: unknown key 'viscus' (did you mean 'viscous'?)",
+        ),
         ({"tool": {"alpah": 0}}, "<string>: tool.alpah: unknown key 'alpah' (did you mean 'alpha'?)"),
-        ({"task": {"frame": "tool", "component": ["vx", "vz"]}}, "<string>: task.component: unknown key 'component' (did you mean 'components'?)"),
+        (
+            {"task": {"frame": "tool", "component": ["vx", "vz"]}},
+            "<string>: task.component: unknown key 'component' (did you mean 'components'?)",
+        ),
         ({"units": {"angles": "deg"}}, "<string>: units.angles: unknown key 'angles' (did you mean 'angle'?)"),
-        ({"parameters.m1": {"value": 1, "runtim": True}}, "<string>: parameters.m1.runtim: unknown key 'runtim' (did you mean 'runtime'?)"),
-        ({"links.1.inertia": {"box": {"x": 1, "y": 1, "zz": 1}}}, "<string>: links[1].inertia.box.zz: unknown key 'zz' (did you mean 'z'?)"),
-        ({"name": "Planar-2R"}, "<string>: name: must match [a-z_][a-z0-9_]* (lower case, digits, underscores; it is the C prefix), got 'Planar-2R'"),
-        ({"name": "2r"}, "<string>: name: must match [a-z_][a-z0-9_]* (lower case, digits, underscores; it is the C prefix), got '2r'"),
+        (
+            {"parameters.m1": {"value": 1, "runtim": True}},
+            "<string>: parameters.m1.runtim: unknown key 'runtim' (did you mean 'runtime'?)",
+        ),
+        (
+            {"links.1.inertia": {"box": {"x": 1, "y": 1, "zz": 1}}},
+            "<string>: links[1].inertia.box.zz: unknown key 'zz' (did you mean 'z'?)",
+        ),
+        (
+            {"name": "Planar-2R"},
+            (
+                "<string>: name: must match [a-z_][a-z0-9_]* (lower case, digits, underscores; it is the C prefix), "
+                "got 'Planar-2R'"
+            ),
+        ),
+        (
+            {"name": "2r"},
+            (
+                "<string>: name: must match [a-z_][a-z0-9_]* (lower case, digits, underscores; it is the C prefix), "
+                "got '2r'"
+            ),
+        ),
         ({"name": "int"}, "<string>: name: cannot be used as the robot name: 'int' is a C/C++ keyword"),
-        ({"convention": "dh"}, "<string>: convention: unknown convention 'dh' (allowed: modified_dh, standard_dh, urdf)"),
-        ({"links.0.joint": "spherical"}, "<string>: links[0].joint: unknown joint type 'spherical' (allowed: revolute, prismatic)"),
-        ({"links.1.inertia": {"ixx": [1, 2], "iyy": 1, "izz": 1}}, "<string>: links[1].inertia.ixx: must be a number or expression, got [1, 2]"),
+        (
+            {"convention": "dh"},
+            "<string>: convention: unknown convention 'dh' (allowed: modified_dh, standard_dh, urdf)",
+        ),
+        (
+            {"links.0.joint": "spherical"},
+            "<string>: links[0].joint: unknown joint type 'spherical' (allowed: revolute, prismatic)",
+        ),
+        (
+            {"links.1.inertia": {"ixx": [1, 2], "iyy": 1, "izz": 1}},
+            "<string>: links[1].inertia.ixx: must be a number or expression, got [1, 2]",
+        ),
         ({"links.0.d": True}, "<string>: links[0].d: must be a number or expression, got true"),
         ({"links.0.d": None}, "<string>: links[0].d: must be a number or expression, got null"),
         ({"links.0.d": ""}, "<string>: links[0].d: must be a number or expression, got an empty string"),
         ({"links.0.a": "l1 +"}, "<string>: links[0].a: invalid expression 'l1 +': unexpected end of expression"),
-        ({"links.0.a": "2 l1"}, "<string>: links[0].a: invalid expression '2 l1': expected an operator before 'l1' (at position 3)"),
-        ({"links.0.a": "l2"}, "<string>: links[0].a: invalid expression 'l2': undeclared symbol 'l2' (did you mean 'l1'?); declare it under 'parameters'"),
-        ({"links.0.com": ["q1", 0, 0]}, "<string>: links[0].com[0]: invalid expression 'q1': 'q1' is a joint variable; descriptions may not use joint variables"),
-        ({"links.0.a": "l1.real"}, "<string>: links[0].a: invalid expression 'l1.real': attribute access is not allowed (at position 3)"),
-        ({"links.0.a": "exp(l1)"}, "<string>: links[0].a: invalid expression 'exp(l1)': call of 'exp' is not allowed (allowed functions: cos, sin, sqrt, tan) (at position 1)"),
-        ({"links.0.a": "__import__('os').system('ls')"}, "<string>: links[0].a: invalid expression \"__import__('os').system('ls')\": forbidden name '__import__' (at position 1)"),
-        ({"links.0.a": "lambda: 0"}, "<string>: links[0].a: invalid expression 'lambda: 0': lambda expressions are not allowed (at position 1)"),
-        ({"links.0.a": "l1[0]"}, "<string>: links[0].a: invalid expression 'l1[0]': subscripts are not allowed (at position 3)"),
-        ({"links.0.a": "2**99999999"}, "<string>: links[0].a: invalid expression '2**99999999': exponent 99999999 too large (at most 64) (at position 2)"),
-        ({"links.1.mass": 0, "links.1.inertia": {"ixx": 1, "iyy": 1, "izz": 1}}, "<string>: links[1].inertia: a massless link (mass 0) must have a zero inertia tensor"),
+        (
+            {"links.0.a": "2 l1"},
+            "<string>: links[0].a: invalid expression '2 l1': expected an operator before 'l1' (at position 3)",
+        ),
+        (
+            {"links.0.a": "l2"},
+            (
+                "<string>: links[0].a: invalid expression 'l2': undeclared symbol 'l2' (did you mean 'l1'?); declare "
+                "it under 'parameters'"
+            ),
+        ),
+        (
+            {"links.0.com": ["q1", 0, 0]},
+            (
+                "<string>: links[0].com[0]: invalid expression 'q1': 'q1' is a joint variable; descriptions may not "
+                "use joint variables"
+            ),
+        ),
+        (
+            {"links.0.a": "l1.real"},
+            "<string>: links[0].a: invalid expression 'l1.real': attribute access is not allowed (at position 3)",
+        ),
+        (
+            {"links.0.a": "exp(l1)"},
+            (
+                "<string>: links[0].a: invalid expression 'exp(l1)': call of 'exp' is not allowed (allowed functions: "
+                "cos, sin, sqrt, tan) (at position 1)"
+            ),
+        ),
+        (
+            {"links.0.a": "__import__('os').system('ls')"},
+            (
+                "<string>: links[0].a: invalid expression \"__import__('os').system('ls')\": forbidden name "
+                "'__import__' (at position 1)"
+            ),
+        ),
+        (
+            {"links.0.a": "lambda: 0"},
+            "<string>: links[0].a: invalid expression 'lambda: 0': lambda expressions are not allowed (at position 1)",
+        ),
+        (
+            {"links.0.a": "l1[0]"},
+            "<string>: links[0].a: invalid expression 'l1[0]': subscripts are not allowed (at position 3)",
+        ),
+        (
+            {"links.0.a": "2**99999999"},
+            (
+                "<string>: links[0].a: invalid expression '2**99999999': exponent 99999999 too large (at most 64) (at "
+                "position 2)"
+            ),
+        ),
+        (
+            {"links.1.mass": 0, "links.1.inertia": {"ixx": 1, "iyy": 1, "izz": 1}},
+            "<string>: links[1].inertia: a massless link (mass 0) must have a zero inertia tensor",
+        ),
         ({"links.1.mass": -2}, "<string>: links[1].mass: mass must not be negative, got -2"),
         ({"links.1.mass": "l1 - 1"}, "<string>: links[1].mass: mass must not be negative, got -0.5"),
-        ({"parameters.m1": {"value": -1, "runtime": True}}, "<string>: links[0].mass: mass must not be negative, got -1"),
-        ({"links.1.armature": -0.1}, "<string>: links[1].armature: armature (reflected rotor inertia) must be non-negative, got -0.1"),
+        (
+            {"parameters.m1": {"value": -1, "runtime": True}},
+            "<string>: links[0].mass: mass must not be negative, got -1",
+        ),
+        (
+            {"links.1.armature": -0.1},
+            "<string>: links[1].armature: armature (reflected rotor inertia) must be non-negative, got -0.1",
+        ),
         ({"links.1.armature": [1]}, "<string>: links[1].armature: must be a number or expression, got [1]"),
-        ({"links.0.friction": {"coulomb": 0.1, "coulomb_negative": -0.2}}, "<string>: links[0].friction.coulomb_negative: friction coefficient must be non-negative, got -0.2"),
-        ({"links.0.friction": {"coulomb_negativ": 0.2}}, "<string>: links[0].friction.coulomb_negativ: unknown key 'coulomb_negativ' (did you mean 'coulomb_negative'?)"),
-        ({"links.1.inertia": {"ixx": 1, "iyy": 1, "izz": 1, "ixy": 2}}, "<string>: links[1].inertia: inertia tensor is not positive semidefinite (principal moments -1, 1, 3)"),
-        ({"links.1.inertia": {"ixx": -1, "iyy": 1, "izz": 1}}, "<string>: links[1].inertia: inertia tensor is not positive semidefinite (principal moments -1, 1, 1)"),
+        (
+            {"links.0.friction": {"coulomb": 0.1, "coulomb_negative": -0.2}},
+            "<string>: links[0].friction.coulomb_negative: friction coefficient must be non-negative, got -0.2",
+        ),
+        (
+            {"links.0.friction": {"coulomb_negativ": 0.2}},
+            (
+                "<string>: links[0].friction.coulomb_negativ: unknown key 'coulomb_negativ' (did you mean "
+                "'coulomb_negative'?)"
+            ),
+        ),
+        (
+            {"links.1.inertia": {"ixx": 1, "iyy": 1, "izz": 1, "ixy": 2}},
+            "<string>: links[1].inertia: inertia tensor is not positive semidefinite (principal moments -1, 1, 3)",
+        ),
+        (
+            {"links.1.inertia": {"ixx": -1, "iyy": 1, "izz": 1}},
+            "<string>: links[1].inertia: inertia tensor is not positive semidefinite (principal moments -1, 1, 1)",
+        ),
         ({"links.0.com": [1, 0]}, "<string>: links[0].com: must have length 3, got 2 items"),
         ({"gravity": [0, 0, -9.81, 0]}, "<string>: gravity: must have length 3, got 4 items"),
         ({"gravity": "down"}, "<string>: gravity: must be a list of 3 numbers or expressions, got 'down'"),
         ({"links.1.name": "upper"}, "<string>: links[1].name: duplicate link name 'upper' (also links[0])"),
-        ({"parameters.q1": 1}, "<string>: parameters.q1: parameter name 'q1' is reserved for joint variables (q1.., qd1.., qdd1..)"),
-        ({"parameters.qdd7": 1}, "<string>: parameters.qdd7: parameter name 'qdd7' is reserved for joint variables (q1.., qd1.., qdd1..)"),
-        ({"parameters.sin": 1}, "<string>: parameters.sin: parameter name 'sin' is not allowed: 'sin' is a function name"),
+        (
+            {"parameters.q1": 1},
+            "<string>: parameters.q1: parameter name 'q1' is reserved for joint variables (q1.., qd1.., qdd1..)",
+        ),
+        (
+            {"parameters.qdd7": 1},
+            "<string>: parameters.qdd7: parameter name 'qdd7' is reserved for joint variables (q1.., qd1.., qdd1..)",
+        ),
+        (
+            {"parameters.sin": 1},
+            "<string>: parameters.sin: parameter name 'sin' is not allowed: 'sin' is a function name",
+        ),
         ({"parameters.pi": 3}, "<string>: parameters.pi: parameter name 'pi' is not allowed: 'pi' is a function name"),
-        ({"parameters.double": 3}, "<string>: parameters.double: parameter name 'double' is not allowed: 'double' is a C/C++ keyword"),
-        ({"parameters.lambda": 3}, "<string>: parameters.lambda: parameter name 'lambda' is not allowed: 'lambda' is a Python keyword"),
-        ({"parameters.2x": 3}, "<string>: parameters.2x: invalid parameter name '2x' (letters, digits and underscores, starting with a letter)"),
+        (
+            {"parameters.double": 3},
+            "<string>: parameters.double: parameter name 'double' is not allowed: 'double' is a C/C++ keyword",
+        ),
+        (
+            {"parameters.lambda": 3},
+            "<string>: parameters.lambda: parameter name 'lambda' is not allowed: 'lambda' is a Python keyword",
+        ),
+        (
+            {"parameters.2x": 3},
+            (
+                "<string>: parameters.2x: invalid parameter name '2x' (letters, digits and underscores, starting with "
+                "a letter)"
+            ),
+        ),
         ({"links": []}, "<string>: links: a robot needs at least one link"),
         ({"links": "none"}, "<string>: links: must be a list of links, got 'none'"),
-        ({"task.components": ["vx", "up"]}, "<string>: task.components[1]: unknown component 'up' (allowed: vx, vy, vz, wx, wy, wz)"),
+        (
+            {"task.components": ["vx", "up"]},
+            "<string>: task.components[1]: unknown component 'up' (allowed: vx, vy, vz, wx, wy, wz)",
+        ),
         ({"task.components": ["vx", "vx"]}, "<string>: task.components[1]: component 'vx' repeated"),
-        ({"task.components": ["vx", "vy", "vz"]}, "<string>: task.components: needs exactly 2 components (one per joint), got 3"),
+        (
+            {"task.components": ["vx", "vy", "vz"]},
+            "<string>: task.components: needs exactly 2 components (one per joint), got 3",
+        ),
         ({"task.frame": "world"}, "<string>: task.frame: unknown task frame 'world' (allowed: tool, base)"),
         ({"links.1.inertia": {"box": {"x": 1, "y": 1}}}, "<string>: links[1].inertia.box.z: missing required field"),
-        ({"links.1.inertia": {"box": {"x": 1, "y": 0, "z": 1}}}, "<string>: links[1].inertia.box.y: dimension must be positive, got 0"),
-        ({"links.1.inertia": {"cylinder": {"radius": -0.1, "length": 1}}}, "<string>: links[1].inertia.cylinder.radius: dimension must be positive, got -0.1"),
-        ({"links.1.inertia": {"cylinder": {"radius": 0.1}}}, "<string>: links[1].inertia.cylinder.length: missing required field"),
-        ({"links.1.inertia": {"rod": {"length": 1, "axis": "w"}}}, "<string>: links[1].inertia.rod.axis: must be one of x, y, z, got 'w'"),
+        (
+            {"links.1.inertia": {"box": {"x": 1, "y": 0, "z": 1}}},
+            "<string>: links[1].inertia.box.y: dimension must be positive, got 0",
+        ),
+        (
+            {"links.1.inertia": {"cylinder": {"radius": -0.1, "length": 1}}},
+            "<string>: links[1].inertia.cylinder.radius: dimension must be positive, got -0.1",
+        ),
+        (
+            {"links.1.inertia": {"cylinder": {"radius": 0.1}}},
+            "<string>: links[1].inertia.cylinder.length: missing required field",
+        ),
+        (
+            {"links.1.inertia": {"rod": {"length": 1, "axis": "w"}}},
+            "<string>: links[1].inertia.rod.axis: must be one of x, y, z, got 'w'",
+        ),
         ({"links.1.inertia": {"sphere": {}}}, "<string>: links[1].inertia.sphere.radius: missing required field"),
-        ({"links.1.inertia": "disk"}, "<string>: links[1].inertia: unknown inertia primitive 'disk' (allowed: point, box, cylinder, rod, sphere, or the keys ixx, iyy, izz, ixy, ixz, iyz)"),
-        ({"links.1.inertia": [1, 1, 1, 0, 0, 0]}, "<string>: links[1].inertia: must be a mapping {ixx, iyy, izz, ixy, ixz, iyz} or a primitive, not a list (element orders differ between tools)"),
-        ({"links.1.inertia": {"box": {"x": 1, "y": 1, "z": 1}, "ixx": 1}}, "<string>: links[1].inertia: give either one primitive or the six elements, not both (found box, ixx)"),
-        ({"links.0.friction": {"viscous": -1}}, "<string>: links[0].friction.viscous: friction coefficient must be non-negative, got -1"),
+        (
+            {"links.1.inertia": "disk"},
+            (
+                "<string>: links[1].inertia: unknown inertia primitive 'disk' (allowed: point, box, cylinder, rod, "
+                "sphere, or the keys ixx, iyy, izz, ixy, ixz, iyz)"
+            ),
+        ),
+        (
+            {"links.1.inertia": [1, 1, 1, 0, 0, 0]},
+            (
+                "<string>: links[1].inertia: must be a mapping {ixx, iyy, izz, ixy, ixz, iyz} or a primitive, not a "
+                "list (element orders differ between tools)"
+            ),
+        ),
+        (
+            {"links.1.inertia": {"box": {"x": 1, "y": 1, "z": 1}, "ixx": 1}},
+            "<string>: links[1].inertia: give either one primitive or the six elements, not both (found box, ixx)",
+        ),
+        (
+            {"links.0.friction": {"viscous": -1}},
+            "<string>: links[0].friction.viscous: friction coefficient must be non-negative, got -1",
+        ),
         ({"units": {"angle": "grad"}}, "<string>: units.angle: unknown angle unit 'grad' (allowed: rad, deg)"),
-        ({"parameters.m1": {"runtime": False}}, "<string>: parameters.m1.value: missing required field (or write null for a symbolic parameter)"),
-        ({"parameters.m1": {"value": 1, "runtime": "yes"}}, "<string>: parameters.m1.runtime: must be true or false, got 'yes'"),
-        ({"parameters.k": "m1*2"}, "<string>: parameters.k: value 'm1*2' must be a number or an expression of constant parameters declared before it"),
+        (
+            {"parameters.m1": {"runtime": False}},
+            "<string>: parameters.m1.value: missing required field (or write null for a symbolic parameter)",
+        ),
+        (
+            {"parameters.m1": {"value": 1, "runtime": "yes"}},
+            "<string>: parameters.m1.runtime: must be true or false, got 'yes'",
+        ),
+        (
+            {"parameters.k": "m1*2"},
+            (
+                "<string>: parameters.k: value 'm1*2' must be a number or an expression of constant parameters "
+                "declared before it"
+            ),
+        ),
         ({"links.0.a": float("nan")}, "<string>: links[0].a: must be finite, got nan"),
         ({"links.0.a": float("inf")}, "<string>: links[0].a: must be finite, got inf"),
     ],
@@ -306,7 +486,10 @@ def test_mass_checked_with_runtime_default_but_not_symbolic():
 @pytest.mark.parametrize(
     "text, fragment",
     [
-        ("!!python/object/apply:os.system ['echo hi']\n", "YAML tags are not allowed (found !!python/object/apply:os.system)"),
+        (
+            "!!python/object/apply:os.system ['echo hi']\n",
+            "YAML tags are not allowed (found !!python/object/apply:os.system)",
+        ),
         ("symdyn: !!python/name:os.system 1\n", "YAML tags are not allowed"),
         ("symdyn: !custom 1\n", "YAML tags are not allowed (found !custom)"),
         ("symdyn: 2001-12-14\n", "unsupported YAML value of type !!timestamp"),
@@ -348,11 +531,29 @@ def test_deeply_nested_yaml():
 @pytest.mark.parametrize(
     "changes, expected",
     [
-        ({"links.1.inertia": {"ixx": 1, "iyy": 1, "izz": 3}}, "<string>: links[1].inertia: warning: principal moments 1, 1, 3 violate the triangle inequality (no rigid body has them)"),
-        ({"links.0.theta": 90}, "<string>: links[0].theta: warning: angle 90 rad is larger than 2*pi: degrees? (set 'units: {angle: deg}')"),
-        ({"links.1.alpha": -180}, "<string>: links[1].alpha: warning: angle -180 rad is larger than 2*pi: degrees? (set 'units: {angle: deg}')"),
+        (
+            {"links.1.inertia": {"ixx": 1, "iyy": 1, "izz": 3}},
+            (
+                "<string>: links[1].inertia: warning: principal moments 1, 1, 3 violate the triangle inequality (no "
+                "rigid body has them)"
+            ),
+        ),
+        (
+            {"links.0.theta": 90},
+            "<string>: links[0].theta: warning: angle 90 rad is larger than 2*pi: degrees? (set 'units: {angle: deg}')",
+        ),
+        (
+            {"links.1.alpha": -180},
+            (
+                "<string>: links[1].alpha: warning: angle -180 rad is larger than 2*pi: degrees? (set 'units: {angle: "
+                "deg}')"
+            ),
+        ),
         ({"links.1.a": 250}, "<string>: links[1].a: warning: length 250 m is longer than 10 m: millimetres or inches?"),
-        ({"links.0.com": [0, 12, 0]}, "<string>: links[0].com[1]: warning: length 12 m is longer than 10 m: millimetres or inches?"),
+        (
+            {"links.0.com": [0, 12, 0]},
+            "<string>: links[0].com[1]: warning: length 12 m is longer than 10 m: millimetres or inches?",
+        ),
         ({"tool.d": 100}, "<string>: tool.d: warning: length 100 m is longer than 10 m: millimetres or inches?"),
     ],
 )
@@ -379,12 +580,39 @@ def test_pi_in_a_degree_file_warns():
 @pytest.mark.parametrize(
     "changes, expected",
     [
-        ({"parameters.a0": 0, "links.1.inertia": {"ixx": "1/a0", "iyy": 1, "izz": 1}}, "<string>: links[1].inertia.ixx: not finite with the declared parameter values (division by zero?)"),
-        ({"parameters.a0": 0, "parameters.b0": "1/a0"}, "<string>: parameters.b0: not finite with the declared parameter values (division by zero?)"),
-        ({"parameters.a0": 0, "links.1.mass": "1/a0"}, "<string>: links[1].mass: not finite with the declared parameter values (division by zero?)"),
-        ({"links.1.mass": "(-8)**(1/3)"}, "<string>: links[1].mass: not real with the declared parameter values (square root or power of a negative number?)"),
-        ({"parameters.a0": -1, "links.0.com": ["sqrt(a0)", 0, 0]}, "<string>: links[0].com[0]: not real with the declared parameter values (square root or power of a negative number?)"),
-        ({"name": "t\n"}, "<string>: name: must match [a-z_][a-z0-9_]* (lower case, digits, underscores; it is the C prefix), got 't\\n'"),
+        (
+            {"parameters.a0": 0, "links.1.inertia": {"ixx": "1/a0", "iyy": 1, "izz": 1}},
+            "<string>: links[1].inertia.ixx: not finite with the declared parameter values (division by zero?)",
+        ),
+        (
+            {"parameters.a0": 0, "parameters.b0": "1/a0"},
+            "<string>: parameters.b0: not finite with the declared parameter values (division by zero?)",
+        ),
+        (
+            {"parameters.a0": 0, "links.1.mass": "1/a0"},
+            "<string>: links[1].mass: not finite with the declared parameter values (division by zero?)",
+        ),
+        (
+            {"links.1.mass": "(-8)**(1/3)"},
+            (
+                "<string>: links[1].mass: not real with the declared parameter values (square root or power of a "
+                "negative number?)"
+            ),
+        ),
+        (
+            {"parameters.a0": -1, "links.0.com": ["sqrt(a0)", 0, 0]},
+            (
+                "<string>: links[0].com[0]: not real with the declared parameter values (square root or power of a "
+                "negative number?)"
+            ),
+        ),
+        (
+            {"name": "t\n"},
+            (
+                "<string>: name: must match [a-z_][a-z0-9_]* (lower case, digits, underscores; it is the C prefix), "
+                "got 't\\n'"
+            ),
+        ),
         ({"symdyn": 1.0}, "<string>: symdyn: unsupported schema version 1.0 (this symdyn reads version 1)"),
     ],
 )
@@ -408,14 +636,26 @@ def test_link_and_parameter_names_cannot_end_in_newline():
 
 
 def test_symbolic_angles_in_degree_files_are_radians():
-    r = load_robot(doc(units={"angle": "deg"}, parameters={**BASE["parameters"], "th": None}, **{"links.0.theta": "th", "links.1.alpha": -90}))
+    r = load_robot(
+        doc(
+            units={"angle": "deg"},
+            parameters={**BASE["parameters"], "th": None},
+            **{"links.0.theta": "th", "links.1.alpha": -90},
+        )
+    )
     assert r.links[0].dh.theta == r.symbol("th") and r.links[1].dh.alpha == -sp.pi / 2
 
 
 def test_expansion_bound_keeps_attribute_access_fast():
     names = {f"p{k}": None for k in range(8)}
-    text = yaml.safe_dump({"symdyn": 1, "name": "big", "parameters": names,
-                           "links": [{"joint": "revolute", "mass": "(" + "+".join(names) + ")**64", "com": [1, 0, 0]}]})
+    text = yaml.safe_dump(
+        {
+            "symdyn": 1,
+            "name": "big",
+            "parameters": names,
+            "links": [{"joint": "revolute", "mass": "(" + "+".join(names) + ")**64", "com": [1, 0, 0]}],
+        }
+    )
     start = time.perf_counter()
     d = symdyn.derive(load_robot(text))
     d.M
@@ -423,8 +663,20 @@ def test_expansion_bound_keeps_attribute_access_fast():
 
 
 def test_task_singular_everywhere_is_an_error():
-    text = yaml.safe_dump({"symdyn": 1, "name": "two", "links": [{"joint": "revolute", "mass": 1, "com": [0.3, 0, 0]},
-                                                                   {"joint": "revolute", "a": 0.3, "mass": 1, "com": [0.3, 0, 0]}],
-                           "tool": {"a": 0.3}, "task": {"frame": "tool", "components": ["wx", "vz"]}})
-    with pytest.raises(SymdynError, match=r"task.components: the task Jacobian \(wx, vz in the tool frame\) is singular at every configuration"):
+    text = yaml.safe_dump(
+        {
+            "symdyn": 1,
+            "name": "two",
+            "links": [
+                {"joint": "revolute", "mass": 1, "com": [0.3, 0, 0]},
+                {"joint": "revolute", "a": 0.3, "mass": 1, "com": [0.3, 0, 0]},
+            ],
+            "tool": {"a": 0.3},
+            "task": {"frame": "tool", "components": ["wx", "vz"]},
+        }
+    )
+    with pytest.raises(
+        SymdynError,
+        match=r"task.components: the task Jacobian \(wx, vz in the tool frame\) is singular at every configuration",
+    ):
         symdyn.derive(load_robot(text))

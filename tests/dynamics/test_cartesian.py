@@ -3,11 +3,10 @@
 import numpy as np
 import pytest
 import sympy as sp
+from support.shared import dynamics, ev, parameter_values, random_states, rel_err, robot, twin
 
 from symdyn.kinematics.jacobian import COMPONENT_ROWS
 from symdyn.verify import numeric_ne as NE
-
-from support.shared import dynamics, ev, parameter_values, random_states, rel_err, robot, twin
 
 
 @pytest.fixture(scope="module")
@@ -24,7 +23,7 @@ def zero(m) -> bool:
 
 def test_jacobian_and_derivative_are_6_100_and_6_102(two_link):
     d, s = two_link
-    (q1, q2), (qd1, qd2), _ = d.q, d.qd, d.qdd
+    (_, q2), (qd1, qd2), _ = d.q, d.qd, d.qdd
     l1, l2 = s["l1"], s["l2"]
     assert zero(d.J - sp.Matrix([[l1 * sp.sin(q2), 0], [l1 * sp.cos(q2) + l2, l2]]))
     Jdot = sp.Matrix([[l1 * sp.cos(q2) * qd2, 0], [-l1 * sp.sin(q2) * qd2, 0]])
@@ -38,10 +37,14 @@ def test_Mx_Vx_Gx_are_6_103(two_link):
     m1, m2, l1, l2, g = (s[k] for k in ("m1", "m2", "l1", "l2", "g"))
     s2, c2 = sp.sin(q2), sp.cos(q2)
     Mx = sp.Matrix([[m2 + m1 / s2**2, 0], [0, m2]])
-    Vx = sp.Matrix([
-        -(m2 * l1 * c2 + m2 * l2) * qd1**2 - m2 * l2 * qd2**2 - (2 * m2 * l2 + m2 * l1 * c2 + m1 * l1 * c2 / s2**2) * qd1 * qd2,
-        m2 * l1 * s2 * qd1**2 + l1 * m2 * s2 * qd1 * qd2,
-    ])
+    Vx = sp.Matrix(
+        [
+            -(m2 * l1 * c2 + m2 * l2) * qd1**2
+            - m2 * l2 * qd2**2
+            - (2 * m2 * l2 + m2 * l1 * c2 + m1 * l1 * c2 / s2**2) * qd1 * qd2,
+            m2 * l1 * s2 * qd1**2 + l1 * m2 * s2 * qd1 * qd2,
+        ]
+    )
     Gx = sp.Matrix([m1 * g * sp.cos(q1) / s2 + m2 * g * sp.sin(q1 + q2), m2 * g * sp.cos(q1 + q2)])
     assert zero(d.Mx - Mx) and zero(d.Vx - Vx) and zero(d.Gx - Gx)
 

@@ -11,14 +11,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import sympy as sp
-
 from support.shared import ALL_ROBOTS, parameter_values, robot
+
 from symdyn import symbols as S
-from symdyn.dynamics.probe import probed_mass_gravity
 from symdyn.dynamics import composite as CB
+from symdyn.dynamics.probe import probed_mass_gravity
 from symdyn.dynamics.temporaries import Temporaries
-from symdyn.kinematics.frames import chain_of
 from symdyn.evaluate import evaluate_matrix
+from symdyn.kinematics.frames import chain_of
 
 
 def _both(r, values):

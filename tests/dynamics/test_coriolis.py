@@ -12,20 +12,20 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import sympy as sp
-
-import symdyn
-from support.shared import robot
-from symdyn import symbols as S
-from symdyn.optimize import build_program
-from symdyn.symbols import TIP_FORCE, TIP_MOMENT
-from symdyn.dynamics.probe import probe
-from symdyn.decompose.joint_space import christoffel_matrix
-from symdyn.dynamics.coriolis import coriolis_matrix
-from symdyn.dynamics.temporaries import Temporaries, derivative
-from symdyn.kinematics.frames import chain_of
-from symdyn.evaluate import evaluate_matrix
 from support.arms import COAXIAL, TILTED, _load
 from support.chains import spatial_chain
+from support.shared import robot
+
+import symdyn
+from symdyn import symbols as S
+from symdyn.decompose.joint_space import christoffel_matrix
+from symdyn.dynamics.coriolis import coriolis_matrix
+from symdyn.dynamics.probe import probe
+from symdyn.dynamics.temporaries import Temporaries, derivative
+from symdyn.evaluate import evaluate_matrix
+from symdyn.kinematics.frames import chain_of
+from symdyn.optimize import build_program
+from symdyn.symbols import TIP_FORCE, TIP_MOMENT
 
 
 @pytest.mark.parametrize("name", ["planar_2r", "rp_arm", "planar_3r"])
@@ -41,13 +41,25 @@ def test_coriolis_matrix_is_christoffel_form_of_m_symbolically(name):
     # Christoffel symbols of the first kind, straight from M
     for k in range(n):
         for j in range(n):
-            want = sum((sp.diff(M[k, j], q[i]) + sp.diff(M[k, i], q[j]) - sp.diff(M[i, j], q[k])) * qd[i] for i in range(n)) / 2
+            want = (
+                sum(
+                    (sp.diff(M[k, j], q[i]) + sp.diff(M[k, i], q[j]) - sp.diff(M[i, j], q[k])) * qd[i] for i in range(n)
+                )
+                / 2
+            )
             assert sp.simplify(sp.expand_trig(sp.expand(Cm[k, j] - want))) == 0, (k, j)
 
 
 def _cases():
-    return [("dense", "structure"), ("panda", "robot"), ("stanford_arm", "robot"), ("scara_tilted", TILTED), ("coaxial", COAXIAL),
-            ("spatial5_p", spatial_chain(5, seed=11, prismatic=(2,))), ("spatial4_std", spatial_chain(4, seed=5, convention="standard_dh"))]
+    return [
+        ("dense", "structure"),
+        ("panda", "robot"),
+        ("stanford_arm", "robot"),
+        ("scara_tilted", TILTED),
+        ("coaxial", COAXIAL),
+        ("spatial5_p", spatial_chain(5, seed=11, prismatic=(2,))),
+        ("spatial4_std", spatial_chain(4, seed=5, convention="standard_dh")),
+    ]
 
 
 @pytest.mark.parametrize("name,doc", _cases(), ids=[c[0] for c in _cases()])
@@ -60,7 +72,11 @@ def test_coriolis_matrix_numerically(name, doc):
     q, qd, qdd = S.joint_symbols(n)
     rng = np.random.default_rng(7)
     K = 6
-    bind = {s: rng.uniform(-np.pi, np.pi, K) for s in q} | {s: rng.uniform(-2, 2, K) for s in qd} | {s: np.zeros(K) for s in (*qdd, *TIP_FORCE, *TIP_MOMENT)}
+    bind = (
+        {s: rng.uniform(-np.pi, np.pi, K) for s in q}
+        | {s: rng.uniform(-2, 2, K) for s in qd}
+        | {s: np.zeros(K) for s in (*qdd, *TIP_FORCE, *TIP_MOMENT)}
+    )
     ev = lambda m, b=bind: evaluate_matrix(sp.Matrix(m), b, temporaries=pool.definitions)  # noqa: E731
     Cm, Cm0, V = ev(js.Cm), ev(christoffel_matrix(js.B, js.C, qd)), ev(js.V)
     scale = max(1.0, float(np.abs(Cm0).max()))
@@ -101,9 +117,9 @@ def test_halved_rates_give_half_the_jacobian_of_v():
 
 def _probed_b(chain, pool):
     """B by probing the recursion at unit pair rates (SymPyBotics' way): NE(e_i + e_j) − C_i − C_j."""
-    from symdyn.symbols import velocity_pairs
     from symdyn.dynamics.customized import customized_newton_euler
     from symdyn.dynamics.inertials import base
+    from symdyn.symbols import velocity_pairs
 
     n = chain.dof
     params = base(chain)
@@ -130,7 +146,9 @@ def test_coefficients_b_by_second_derivatives_equal_the_probed_ones(name, doc):
     B0 = _probed_b(chain, pool)
     q, qd, qdd = S.joint_symbols(r.dof)
     rng = np.random.default_rng(11)
-    bind = {s: rng.uniform(-np.pi, np.pi, 5) for s in (*q, *qd, *qdd)} | {s: np.zeros(5) for s in (*TIP_FORCE, *TIP_MOMENT)}
+    bind = {s: rng.uniform(-np.pi, np.pi, 5) for s in (*q, *qd, *qdd)} | {
+        s: np.zeros(5) for s in (*TIP_FORCE, *TIP_MOMENT)
+    }
     a = evaluate_matrix(sp.Matrix(js.B), bind, temporaries=pool.definitions)
     b = evaluate_matrix(B0, bind, temporaries=pool.definitions)
     assert np.abs(a - b).max() <= 1e-12 * max(1.0, float(np.abs(b).max()))

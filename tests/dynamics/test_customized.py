@@ -9,6 +9,9 @@ the numerical rank of the regressor: the closed-form rules find every reduction 
 import numpy as np
 import pytest
 import sympy as sp
+from support.arms import COAXIAL, PRISMATIC_FIRST, ROBOTS, SCARA, TILTED, _load, _robots
+from support.chains import spatial_chain
+from support.shared import rel_err
 
 import symdyn
 from symdyn import symbols as S
@@ -16,13 +19,9 @@ from symdyn.dynamics import inertials as IN
 from symdyn.dynamics.customized import customized_newton_euler, moment, u_matrix
 from symdyn.dynamics.newton_euler import cross, newton_euler
 from symdyn.dynamics.temporaries import Temporaries
+from symdyn.evaluate import evaluate_matrix
 from symdyn.kinematics.frames import chain_of
 from symdyn.verify import check as CHK
-from support.chains import spatial_chain
-from symdyn.evaluate import evaluate_matrix
-
-from support.arms import COAXIAL, PRISMATIC_FIRST, ROBOTS, SCARA, TILTED, _load, _robots
-from support.shared import rel_err
 
 
 def _tau(robot, chain, make, count=6, seed=3):
@@ -63,10 +62,18 @@ def _rank(robot) -> int:
     return pivoted_rank(np.vstack(rows))
 
 
-REVOLUTE_DENSE = [("dense", "structure"), ("coaxial", COAXIAL),
-                  pytest.param("spatial6", spatial_chain(6, seed=21), marks=pytest.mark.slow),
-                  pytest.param("spatial5_std", spatial_chain(5, seed=8, convention="standard_dh"), marks=pytest.mark.slow)]
-WITH_PRISMATIC = [("scara", SCARA), ("scara_tilted", TILTED), ("gantry", PRISMATIC_FIRST), ("spatial5_p", spatial_chain(5, seed=11, prismatic=(2,)))]
+REVOLUTE_DENSE = [
+    ("dense", "structure"),
+    ("coaxial", COAXIAL),
+    pytest.param("spatial6", spatial_chain(6, seed=21), marks=pytest.mark.slow),
+    pytest.param("spatial5_std", spatial_chain(5, seed=8, convention="standard_dh"), marks=pytest.mark.slow),
+]
+WITH_PRISMATIC = [
+    ("scara", SCARA),
+    ("scara_tilted", TILTED),
+    ("gantry", PRISMATIC_FIRST),
+    ("spatial5_p", spatial_chain(5, seed=11, prismatic=(2,))),
+]
 
 
 @pytest.mark.parametrize("name,doc", REVOLUTE_DENSE, ids=[getattr(p, "values", p)[0] for p in REVOLUTE_DENSE])
@@ -119,15 +126,18 @@ def test_u_matrix_and_moment_identities():
 def test_the_base_parameter_recursion_is_cheaper_and_small_arms_keep_the_cheaper_variant():
     """Dense 6R arm: the customized recursion with base parameters against Craig's recursion with
     the links as described; a 2R arm with symbolic masses keeps Craig's where that is cheaper."""
-    from symdyn.optimize import build_program
     from support.arms import PUMA, _doubled
+
+    from symdyn.optimize import build_program
 
     robot = symdyn.load_robot(_doubled(PUMA))
     chain = chain_of(robot, robot.constants())
     q, qd, qdd = S.joint_symbols(6)
     cost = {}
-    for label, make in (("craig", lambda pool: newton_euler(chain, list(qd), list(qdd), pool)),
-                        ("base", lambda pool: customized_newton_euler(chain, IN.base(chain), list(qd), list(qdd), pool))):
+    for label, make in (
+        ("craig", lambda pool: newton_euler(chain, list(qd), list(qdd), pool)),
+        ("base", lambda pool: customized_newton_euler(chain, IN.base(chain), list(qd), list(qdd), pool)),
+    ):
         pool = Temporaries()
         tau = make(pool)
         cost[label] = build_program([("tau", tau)], 6, tuple(pool.definitions)).ops().mul

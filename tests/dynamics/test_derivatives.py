@@ -14,27 +14,26 @@ from __future__ import annotations
 
 import math
 import subprocess
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import pytest
 import sympy as sp
+from support.chains import spatial_chain
+from support.shared import c_library, dynamics, generated, numpy_module, robot
 
 import symdyn
 from symdyn.codegen.backends.c import render_c
 from symdyn.codegen.backends.numpy import render_python
-from symdyn.codegen.spec import function_specs
 from symdyn.codegen.modules import load_module
+from symdyn.codegen.spec import function_specs
 from symdyn.verify import check as CHK
-from support.chains import spatial_chain
-
-from support.shared import ROOT, c_library, dynamics, generated, numpy_module, robot
 
 FUNCTIONS = ["inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives"]
 
 
 # -- symbolic ---------------------------------------------------------------------------------------
+
 
 def _sign_free(e):
     """d/dx of sgn is 0 away from 0: sympy writes 2 DiracDelta(x)."""
@@ -56,14 +55,25 @@ def _with_friction(joints: str) -> dict:
     """A planar arm (R and P joints as given) with viscous and (asymmetric) Coulomb friction."""
     links = []
     for i, kind in enumerate(joints):
-        link = {"joint": "revolute" if kind == "R" else "prismatic", "mass": f"m{i + 1}", "com": [0.2, 0.01 * (i + 1), 0],
-                "inertia": {"ixx": 0.01, "iyy": 0.04, "izz": 0.05}, "friction": {"viscous": f"v{i + 1}", "coulomb": 0.1 * (i + 1)}}
+        link = {
+            "joint": "revolute" if kind == "R" else "prismatic",
+            "mass": f"m{i + 1}",
+            "com": [0.2, 0.01 * (i + 1), 0],
+            "inertia": {"ixx": 0.01, "iyy": 0.04, "izz": 0.05},
+            "friction": {"viscous": f"v{i + 1}", "coulomb": 0.1 * (i + 1)},
+        }
         if i:
             link["a"] = "l1"
         if kind == "P":
             link["alpha"] = "-pi/2"
         links.append(link)
-    parameters = {"l1": 0.5, "m1": 2.0, "m2": 1.5, "v1": {"value": 0.3, "runtime": True}, "v2": {"value": 0.2, "runtime": True}}
+    parameters = {
+        "l1": 0.5,
+        "m1": 2.0,
+        "m2": 1.5,
+        "v1": {"value": 0.3, "runtime": True},
+        "v2": {"value": 0.2, "runtime": True},
+    }
     return {"symdyn": 1, "name": f"friction_{joints.lower()}", "parameters": parameters, "links": links}
 
 
@@ -73,7 +83,9 @@ def test_rate_derivative_is_twice_the_christoffel_matrix_plus_viscous(joints):
     d = symdyn.derive(symdyn.load_robot(_with_friction(joints)), cartesian=False)
     n = d.dof
     viscous = sp.diag(*[_sign_free(sp.diff(d.F[k], d.qd[k])) for k in range(n)])
-    assert sp.Matrix(viscous) == sp.diag(*sp.symbols("v1:3", real=True)) or all(v != 0 for v in sp.Matrix(viscous).diagonal())
+    assert sp.Matrix(viscous) == sp.diag(*sp.symbols("v1:3", real=True)) or all(
+        v != 0 for v in sp.Matrix(viscous).diagonal()
+    )
     diff = sp.Matrix(d.dtau_dqd) - 2 * sp.Matrix(d.coriolis_matrix) - viscous
     assert all(sp.simplify(e) == 0 for e in diff)
 
@@ -85,10 +97,11 @@ def test_derivative_temporaries_extend_the_recursion_and_are_deterministic():
     assert a.temporaries == b.temporaries and a.dtau_dq == b.dtau_dq and a.dtau_dqd == b.dtau_dqd
     d = dynamics("puma560")
     assert a.temporaries[: len(d.temporaries)] == d.temporaries  # the recursion's own program first, untouched
-    assert all(str(s).startswith("_d") for s, _ in a.temporaries[len(d.temporaries):])
+    assert all(str(s).startswith("_d") for s, _ in a.temporaries[len(d.temporaries) :])
 
 
 # -- random chains against Pinocchio ------------------------------------------------------------------
+
 
 def _urdf_chain(n: int, seed: int, prismatic: tuple[int, ...]) -> dict:
     """A random URDF-style chain: origins with offsets and rotations, tilted unit axes, dense centres
@@ -99,12 +112,21 @@ def _urdf_chain(n: int, seed: int, prismatic: tuple[int, ...]) -> dict:
     for i, lk in enumerate(base["links"]):
         axis = rng.normal(size=3) if i % 2 else np.eye(3)[int(rng.integers(0, 3))]
         axis = axis / np.linalg.norm(axis)
-        links.append({
-            "name": lk["name"], "joint": lk["joint"], "mass": lk["mass"], "com": lk["com"], "inertia": lk["inertia"],
-            "friction": lk["friction"], "axis": [float(round(x, 6)) for x in axis],
-            "origin": {"xyz": [float(round(x, 3)) for x in rng.uniform(-0.3, 0.3, 3)],
-                       "rpy": [float(round(x, 3)) for x in rng.uniform(-math.pi, math.pi, 3)]},
-        })
+        links.append(
+            {
+                "name": lk["name"],
+                "joint": lk["joint"],
+                "mass": lk["mass"],
+                "com": lk["com"],
+                "inertia": lk["inertia"],
+                "friction": lk["friction"],
+                "axis": [float(round(x, 6)) for x in axis],
+                "origin": {
+                    "xyz": [float(round(x, 3)) for x in rng.uniform(-0.3, 0.3, 3)],
+                    "rpy": [float(round(x, 3)) for x in rng.uniform(-math.pi, math.pi, 3)],
+                },
+            }
+        )
     return {"symdyn": 1, "name": f"urdf_{n}", "convention": "urdf", "gravity": [1.2, -0.7, -9.7], "links": links}
 
 
@@ -131,13 +153,20 @@ def _build(description: dict, tmp: Path):
     return r, dyn, specs, module, lib
 
 
-@pytest.mark.parametrize("convention,n,seed,prismatic", CHAINS,
-                         ids=[f"{c[0]}-{c[1]}dof-{c[2]}" for c in (getattr(p, "values", p) for p in CHAINS)])
+@pytest.mark.parametrize(
+    "convention,n,seed,prismatic",
+    CHAINS,
+    ids=[f"{c[0]}-{c[1]}dof-{c[2]}" for c in (getattr(p, "values", p) for p in CHAINS)],
+)
 @pytest.mark.compiler
 def test_random_chains_match_pinocchio_derivatives(convention, n, seed, prismatic, tmp_path):
     PT = pytest.importorskip("symdyn.verify.pinocchio_twin")
     pytest.importorskip("pinocchio")
-    description = _urdf_chain(n, seed, prismatic) if convention == "urdf" else spatial_chain(n, seed, convention=convention, prismatic=prismatic)
+    description = (
+        _urdf_chain(n, seed, prismatic)
+        if convention == "urdf"
+        else spatial_chain(n, seed, convention=convention, prismatic=prismatic)
+    )
     r, dyn, specs, module, lib = _build(description, tmp_path)
     values = CHK.check_values(r)
     x = CHK.random_inputs(n, 12, seed)
@@ -159,7 +188,9 @@ def test_random_chains_match_pinocchio_derivatives(convention, n, seed, prismati
 
     _, dqd = module.inverse_dynamics_derivatives(x["q"][0], x["qd"][0], x["qdd"][0])
     rigid = np.array(pin.computeRNEADerivatives(t.model, t.data, x["q"][0], x["qd"][0], x["qdd"][0])[1])
-    assert np.any(t.viscous > 0) and np.abs(dqd - rigid - np.diag(t.viscous)).max() <= 1e-10 * max(1.0, np.abs(rigid).max())
+    assert np.any(t.viscous > 0) and np.abs(dqd - rigid - np.diag(t.viscous)).max() <= 1e-10 * max(
+        1.0, np.abs(rigid).max()
+    )
 
 
 # -- complex step of the generated inverse and forward dynamics ----------------------------------------
@@ -207,11 +238,25 @@ def _complex_step_program(name: str, n: int, has_params: bool, states: dict) -> 
     count = len(states["q"])
     p = f"{name}_params p = {name}_params_default();" if has_params else ""
     pa = "&p, " if has_params else ""
-    lines = [f"#define {name.upper()}_REAL cs::Real", COMPLEX_STEP, f'#include "{name}_dynamics.h"', "int main(void)", "{", f"    {p}"]
+    lines = [
+        f"#define {name.upper()}_REAL cs::Real",
+        COMPLEX_STEP,
+        f'#include "{name}_dynamics.h"',
+        "int main(void)",
+        "{",
+        f"    {p}",
+    ]
     lines.append(f"    const double Q[{count}][{n}] = {{{', '.join('{' + rows('q', k) + '}' for k in range(count))}}};")
-    lines.append(f"    const double QD[{count}][{n}] = {{{', '.join('{' + rows('qd', k) + '}' for k in range(count))}}};")
-    lines.append(f"    const double QDD[{count}][{n}] = {{{', '.join('{' + rows('qdd', k) + '}' for k in range(count))}}};")
-    lines.append(f"    const double TAU[{count}][{n}] = {{{', '.join('{' + rows('tau', k) + '}' for k in range(count))}}};")
+    lines.append(
+        f"    const double QD[{count}][{n}] = {{{', '.join('{' + rows('qd', k) + '}' for k in range(count))}}};"
+    )
+    lines.append(
+        f"    const double QDD[{count}][{n}] = {{{', '.join('{' + rows('qdd', k) + '}' for k in range(count))}}};"
+    )
+    lines.append(
+        f"    const double TAU[{count}][{n}] = {{{', '.join('{' + rows('tau', k) + '}' for k in range(count))}}};"
+    )
+    # a backslash ending a line joins it to the next (no newline in the text)
     lines.append(f"""    const double h = 1e-30;
     double worst = 0, scale = 1;
     for (int s = 0; s < {count}; ++s) {{
@@ -230,7 +275,8 @@ def _complex_step_program(name: str, n: int, has_params: bool, states: dict) -> 
             for (int which = 0; which < 4; ++which) {{  /* d tau/d q_j, d tau/d qd_j, d qdd/d q_j, d qdd/d qd_j */
                 cs::Real a[{n}], b[{n}];
                 for (int i = 0; i < {n}; ++i) {{ a[i] = Q[s][i]; b[i] = QD[s][i]; }}
-                if (which % 2 == 0) a[j] = std::complex<double>(Q[s][j], h); else b[j] = std::complex<double>(QD[s][j], h);
+                if (which % 2 == 0) a[j] = std::complex<double>(Q[s][j], h); \
+else b[j] = std::complex<double>(QD[s][j], h);
                 const cs::Real *want;
                 if (which < 2) {{ {name}_inverse_dynamics(a, b, qdd, {pa}out); want = which == 0 ? dq : dqd; }}
                 else {{ if ({name}_forward_dynamics(a, b, tau, {pa}out)) return 4; want = which == 2 ? fq : fqd; }}
@@ -246,7 +292,9 @@ def _complex_step_program(name: str, n: int, has_params: bool, states: dict) -> 
 
 
 @pytest.mark.compiler
-@pytest.mark.parametrize("name", ["planar_2r", "stanford_arm", "puma560", pytest.param("panda", marks=pytest.mark.slow)])
+@pytest.mark.parametrize(
+    "name", ["planar_2r", "stanford_arm", "puma560", pytest.param("panda", marks=pytest.mark.slow)]
+)
 def test_derivatives_equal_the_complex_step_of_the_generated_code(name, tmp_path):
     cxx = CHK.find_compiler(cxx=True)
     if cxx is None:
@@ -263,7 +311,9 @@ def test_derivatives_equal_the_complex_step_of_the_generated_code(name, tmp_path
     src = tmp_path / "complex_step.cpp"
     src.write_text(_complex_step_program(name, r.dof, has_params, x))
     exe = tmp_path / "complex_step"
-    build = subprocess.run([cxx, *CHK.CXX_FLAGS, "-O0", "-I", str(tmp_path), str(src), "-o", str(exe)], capture_output=True, text=True)
+    build = subprocess.run(
+        [cxx, *CHK.CXX_FLAGS, "-O0", "-I", str(tmp_path), str(src), "-o", str(exe)], capture_output=True, text=True
+    )
     assert build.returncode == 0, build.stderr[-3000:]
     run = subprocess.run([str(exe)], capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stdout + run.stderr
@@ -272,6 +322,7 @@ def test_derivatives_equal_the_complex_step_of_the_generated_code(name, tmp_path
 
 
 # -- linearize, status, shapes ------------------------------------------------------------------------
+
 
 def test_linearize_matches_finite_differences_of_a_simulation_step():
     from symdyn.simulation.integrators import rk4_step
@@ -323,21 +374,32 @@ def test_forward_derivatives_status_and_nan():
     p = lib.params(r, {**values, **{s.symbol: 0.0 for s in r.parameters if s.name in massless}})
     outs, status = lib.call("forward_dynamics_derivatives", {"q": q[None], "qd": qd[None], "tau": tau[None]}, p)
     assert list(status) == [1] and all(np.all(np.isnan(o)) for o in outs)
-    outs, status = lib.call("forward_dynamics_derivatives", {"q": np.array([[np.inf, 0.0]]), "qd": qd[None], "tau": tau[None]}, lib.params(r, values))
+    outs, status = lib.call(
+        "forward_dynamics_derivatives",
+        {"q": np.array([[np.inf, 0.0]]), "qd": qd[None], "tau": tau[None]},
+        lib.params(r, values),
+    )
     assert list(status) == [2] and all(np.all(np.isnan(o)) for o in outs)
 
 
 def test_derivative_functions_are_counted_with_what_they_call():
     gen, _, _ = generated("puma560")
     specs = {s.name: s for s in gen.specs}
-    fdd, idd, fd = specs["forward_dynamics_derivatives"], specs["inverse_dynamics_derivatives"], specs["forward_dynamics"]
+    fdd, idd, fd = (
+        specs["forward_dynamics_derivatives"],
+        specs["inverse_dynamics_derivatives"],
+        specs["forward_dynamics"],
+    )
     total = fdd.ops()
-    assert total.mul >= idd.ops().mul + fd.ops().mul + 2 * 6 ** 3  # M^-1 products and the call included
+    assert total.mul >= idd.ops().mul + fd.ops().mul + 2 * 6**3  # M^-1 products and the call included
     import json
 
     report = json.loads(gen.texts["report.json"])
-    entry = next(f for f in report["functions"] if f["name"] == "forward_dynamics_derivatives") if isinstance(report["functions"], list) \
+    entry = (
+        next(f for f in report["functions"] if f["name"] == "forward_dynamics_derivatives")
+        if isinstance(report["functions"], list)
         else report["functions"]["forward_dynamics_derivatives"]
+    )
     assert entry["mul"] == total.mul
     assert f"{total.mul} mul" in gen.texts["puma560_dynamics.h"]
 

@@ -13,23 +13,47 @@ import copy
 import numpy as np
 import pytest
 import sympy as sp
+from support.shared import ROOT, rel_err
 
 import symdyn
-from symdyn.simplify import is_zero
 from symdyn.codegen.modules import load_module
+from symdyn.simplify import is_zero
 from symdyn.verify import check as CHK
 from symdyn.verify import numeric_ne as NE
 from symdyn.verify.model import numeric_chain, parameter_values
 
-from support.shared import ROOT, rel_err
-
 PLANAR = {
-    "symdyn": 1, "name": "drive_2r", "gravity": [0, "-g", 0],
-    "parameters": {"l1": None, "l2": None, "m1": None, "m2": None, "g": None, "Ia1": None, "Ia2": None,
-                   "fc1": None, "fn1": None, "fv2": None},
+    "symdyn": 1,
+    "name": "drive_2r",
+    "gravity": [0, "-g", 0],
+    "parameters": {
+        "l1": None,
+        "l2": None,
+        "m1": None,
+        "m2": None,
+        "g": None,
+        "Ia1": None,
+        "Ia2": None,
+        "fc1": None,
+        "fn1": None,
+        "fv2": None,
+    },
     "links": [
-        {"joint": "revolute", "mass": "m1", "com": ["l1", 0, 0], "armature": "Ia1", "friction": {"coulomb": "fc1", "coulomb_negative": "fn1"}},
-        {"joint": "revolute", "a": "l1", "mass": "m2", "com": ["l2", 0, 0], "armature": "Ia2", "friction": {"viscous": "fv2"}},
+        {
+            "joint": "revolute",
+            "mass": "m1",
+            "com": ["l1", 0, 0],
+            "armature": "Ia1",
+            "friction": {"coulomb": "fc1", "coulomb_negative": "fn1"},
+        },
+        {
+            "joint": "revolute",
+            "a": "l1",
+            "mass": "m2",
+            "com": ["l2", 0, 0],
+            "armature": "Ia2",
+            "friction": {"viscous": "fv2"},
+        },
     ],
 }
 
@@ -69,13 +93,36 @@ def test_lagrange_agrees_with_newton_euler_on_the_drive_terms():
 
 
 SPATIAL = {
-    "symdyn": 1, "name": "drive_3", "gravity": [0, 0, "-g"], "parameters": {"g": 9.81},
+    "symdyn": 1,
+    "name": "drive_3",
+    "gravity": [0, 0, "-g"],
+    "parameters": {"g": 9.81},
     "links": [
-        {"joint": "revolute", "mass": 2, "com": [0.1, 0.02, 0.05], "inertia": {"ixx": 0.02, "iyy": 0.03, "izz": 0.025, "ixy": 0.001, "ixz": -0.002, "iyz": 0.0015},
-         "armature": 0.7, "friction": {"viscous": 0.3, "coulomb": 0.5, "coulomb_negative": 0.2}},
-        {"joint": "revolute", "alpha": "-pi/2", "a": 0.05, "mass": 1.5, "com": [0.2, 0.01, -0.03], "inertia": {"ixx": 0.01, "iyy": 0.02, "izz": 0.015, "ixy": -0.001},
-         "armature": 0.2, "friction": {"viscous": 0.1, "coulomb": 0.3}},
-        {"joint": "prismatic", "alpha": "pi/2", "mass": 0, "armature": 0.1, "friction": {"coulomb": 0.1, "coulomb_negative": 0.4}},
+        {
+            "joint": "revolute",
+            "mass": 2,
+            "com": [0.1, 0.02, 0.05],
+            "inertia": {"ixx": 0.02, "iyy": 0.03, "izz": 0.025, "ixy": 0.001, "ixz": -0.002, "iyz": 0.0015},
+            "armature": 0.7,
+            "friction": {"viscous": 0.3, "coulomb": 0.5, "coulomb_negative": 0.2},
+        },
+        {
+            "joint": "revolute",
+            "alpha": "-pi/2",
+            "a": 0.05,
+            "mass": 1.5,
+            "com": [0.2, 0.01, -0.03],
+            "inertia": {"ixx": 0.01, "iyy": 0.02, "izz": 0.015, "ixy": -0.001},
+            "armature": 0.2,
+            "friction": {"viscous": 0.1, "coulomb": 0.3},
+        },
+        {
+            "joint": "prismatic",
+            "alpha": "pi/2",
+            "mass": 0,
+            "armature": 0.1,
+            "friction": {"coulomb": 0.1, "coulomb_negative": 0.4},
+        },
     ],
 }
 
@@ -93,7 +140,9 @@ def test_numeric_newton_euler_has_the_drive_terms(spatial):
     arm = np.array([0.7, 0.2, 0.1])
     for q, qd, qdd in zip(x["q"], x["qd"], x["qdd"]):
         F = NE.friction_terms(chain, qd)
-        np.testing.assert_allclose(NE.inverse_dynamics(chain, q, qd, qdd), NE.inverse_dynamics(plain, q, qd, qdd) + arm * qdd + F, atol=1e-13)
+        np.testing.assert_allclose(
+            NE.inverse_dynamics(chain, q, qd, qdd), NE.inverse_dynamics(plain, q, qd, qdd) + arm * qdd + F, atol=1e-13
+        )
         np.testing.assert_allclose(NE.mass_matrix(chain, q), NE.mass_matrix(plain, q) + np.diag(arm), atol=1e-14)
         assert NE.kinetic_energy(chain, q, qd) == pytest.approx(0.5 * qd @ NE.mass_matrix(chain, q) @ qd, rel=1e-12)
     levels = NE.friction_terms(chain, np.array([1.0, -1.0, -1.0])) - np.array([0.3, -0.1, 0.0])
@@ -110,11 +159,24 @@ def test_generated_code_with_drive_terms_matches_pinocchio(spatial, tmp_path):
     np.testing.assert_allclose(t.model.armature, [0.7, 0.2, 0.1])
     result = CHK.check_robot(r, states=12, seed=3, against="pinocchio", workdir=tmp_path)
     assert result.ok
-    for name in ("inverse_dynamics", "forward_dynamics", "mass_matrix", "dynamics_terms", "friction_terms", "kinetic_energy"):
+    for name in (
+        "inverse_dynamics",
+        "forward_dynamics",
+        "mass_matrix",
+        "dynamics_terms",
+        "friction_terms",
+        "kinetic_energy",
+    ):
         assert result.errors[name]["python"] < 1e-12 and result.errors[name]["c"] < 1e-12, name
     # Pinocchio's own algorithms with model.armature: rnea includes it, aba inverts it
     for q, qd, qdd in zip(x["q"], x["qd"], x["qdd"]):
-        tau = PT.reference(r, values, "inverse_dynamics", {k: v[:1] for k, v in {"q": q[None], "qd": qd[None], "qdd": qdd[None]}.items()}, twin_=t)[0]
+        tau = PT.reference(
+            r,
+            values,
+            "inverse_dynamics",
+            {k: v[:1] for k, v in {"q": q[None], "qd": qd[None], "qdd": qdd[None]}.items()},
+            twin_=t,
+        )[0]
         chain = numeric_chain(r, values)
         assert rel_err(tau, NE.inverse_dynamics(chain, q, qd, qdd)) < 1e-13
 
@@ -124,14 +186,14 @@ def test_regressor_has_the_drive_columns(spatial):
     d = symdyn.derive(r, cartesian=False)
     R = d.identification
     n = r.dof
-    assert [str(s) for s in R.parameters[12 * n:]] == ["Ia1", "fcn1", "Ia2", "Ia3", "fcn3"]
+    assert [str(s) for s in R.parameters[12 * n :]] == ["Ia1", "fcn1", "Ia2", "Ia3", "fcn3"]
     assert d.regressor.shape == (n, 12 * n + 5)
     chain = numeric_chain(r, values)
     from symdyn.dynamics.regressor import drive_columns
 
     drives = drive_columns(r)
     pi = CHK.chain_parameters(chain, drives)
-    np.testing.assert_allclose(pi[12 * n:], [0.7, 0.2, 0.2, 0.1, 0.4])
+    np.testing.assert_allclose(pi[12 * n :], [0.7, 0.2, 0.2, 0.1, 0.4])
     for q, qd, qdd in zip(x["q"], x["qd"], x["qdd"]):
         Y = CHK.numeric_regressor(chain, q, qd, qdd, drives)
         assert rel_err(Y @ pi, NE.inverse_dynamics(chain, q, qd, qdd)) < 1e-12
@@ -149,7 +211,11 @@ def test_energy_is_conserved_with_armature_and_no_friction(spatial):
     assert np.max(np.abs(e - e[0])) < 1e-8 * max(1.0, abs(e[0]))
     chain = numeric_chain(robot, parameter_values(robot))
     k0 = NE.kinetic_energy(chain, [0.3, -0.5, 0.1], [1.0, -0.5, 0.2])
-    assert k0 > NE.kinetic_energy(numeric_chain(symdyn.load_robot(_without_drives(doc)), parameter_values(robot)), [0.3, -0.5, 0.1], [1.0, -0.5, 0.2])
+    assert k0 > NE.kinetic_energy(
+        numeric_chain(symdyn.load_robot(_without_drives(doc)), parameter_values(robot)),
+        [0.3, -0.5, 0.1],
+        [1.0, -0.5, 0.2],
+    )
 
 
 def test_massless_link_is_accepted_and_a_singular_mass_matrix_warns():
@@ -171,8 +237,12 @@ def test_puma560_drive_is_puma560_plus_its_drives():
     np.testing.assert_allclose(arm, [0.78403, 2.32481, 0.57687, 0.19079, 0.17071, 0.19406], rtol=1e-4)
     rng = np.random.default_rng(5)
     q, qd, qdd = rng.uniform(-3, 3, (3, 30, 6))
-    np.testing.assert_allclose(a.mass_matrix(q) - b.mass_matrix(q), np.broadcast_to(np.diag(arm), (30, 6, 6)), atol=1e-12)
-    np.testing.assert_allclose(a.inverse_dynamics(q, qd, qdd) - b.inverse_dynamics(q, qd, qdd), arm * qdd + a.friction_terms(qd), atol=1e-11)
+    np.testing.assert_allclose(
+        a.mass_matrix(q) - b.mass_matrix(q), np.broadcast_to(np.diag(arm), (30, 6, 6)), atol=1e-12
+    )
+    np.testing.assert_allclose(
+        a.inverse_dynamics(q, qd, qdd) - b.inverse_dynamics(q, qd, qdd), arm * qdd + a.friction_terms(qd), atol=1e-11
+    )
     # joint 2: Coulomb 107.815 * 0.126 = 13.58 N m for qd > 0, 107.815 * 0.071 = 7.65 N m for qd < 0
     F = a.friction_terms(np.array([[0, 1e-9, 0, 0, 0, 0], [0, -1e-9, 0, 0, 0, 0]]))
     assert F[0, 1] == pytest.approx(107.815 * 0.126, rel=1e-6) and F[1, 1] == pytest.approx(-107.815 * 0.071, rel=1e-6)

@@ -66,16 +66,28 @@ def test_terms_match_the_numeric_free_flyer_recursion():
     for k in range(3):
         v = _at(dyn, x, k)
         q, qd, qdd = x["q"][k], x["qd"][k], x["qdd"][k]
-        assert np.allclose(_ev(dyn.tau, v).ravel(), NE.floating_inverse_dynamics(chain, base, q, qd, qdd), rtol=0, atol=1e-11)
+        assert np.allclose(
+            _ev(dyn.tau, v).ravel(), NE.floating_inverse_dynamics(chain, base, q, qd, qdd), rtol=0, atol=1e-11
+        )
         M = _ev(dyn.M, v)
         assert np.allclose(M, NE.floating_mass_matrix(chain, base, q), rtol=0, atol=1e-12)
         assert np.linalg.eigvalsh(M).min() > 0 and np.array_equal(M, M.T)
         G = NE.floating_inverse_dynamics(chain, base, q, 0 * qd, 0 * qdd, friction=False)
         assert np.allclose(_ev(dyn.G, v).ravel(), G, rtol=0, atol=1e-11)
         assert np.allclose(_ev(dyn.center_of_mass, v).ravel(), NE.floating_center_of_mass(chain, base, q), atol=1e-13)
-        assert np.allclose(_ev(dyn.centroidal_momentum_matrix, v), NE.centroidal_momentum_matrix(chain, base, q), atol=1e-12)
-        assert np.isclose(float(_ev(sp.Matrix([dyn.kinetic_energy]), v)[0, 0]), NE.floating_kinetic_energy(chain, base, q, qd), atol=1e-12)
-        assert np.isclose(float(_ev(sp.Matrix([dyn.potential_energy]), v)[0, 0]), NE.floating_potential_energy(chain, base, q), atol=1e-12)
+        assert np.allclose(
+            _ev(dyn.centroidal_momentum_matrix, v), NE.centroidal_momentum_matrix(chain, base, q), atol=1e-12
+        )
+        assert np.isclose(
+            float(_ev(sp.Matrix([dyn.kinetic_energy]), v)[0, 0]),
+            NE.floating_kinetic_energy(chain, base, q, qd),
+            atol=1e-12,
+        )
+        assert np.isclose(
+            float(_ev(sp.Matrix([dyn.potential_energy]), v)[0, 0]),
+            NE.floating_potential_energy(chain, base, q),
+            atol=1e-12,
+        )
 
 
 def test_coriolis_matrix_is_pinocchios():
@@ -92,8 +104,10 @@ def test_coriolis_matrix_is_pinocchios():
         V = NE.floating_inverse_dynamics(chain, base, q, qd, 0 * qd, gravity=False, friction=False)
         assert np.allclose(C @ qd, V, atol=1e-12)
         h = 1e-4
-        Md = (NE.floating_mass_matrix(chain, base, NE.integrate_floating(q, qd, h))
-              - NE.floating_mass_matrix(chain, base, NE.integrate_floating(q, qd, -h))) / (2 * h)
+        Md = (
+            NE.floating_mass_matrix(chain, base, NE.integrate_floating(q, qd, h))
+            - NE.floating_mass_matrix(chain, base, NE.integrate_floating(q, qd, -h))
+        ) / (2 * h)
         S = Md - 2 * C
         assert np.abs(S + S.T).max() < 1e-7
         assert np.allclose(C, coriolis_matrix(chain, base, q, qd), atol=1e-9)
@@ -110,9 +124,16 @@ def test_tangent_space_derivatives():
     dq = _ev(dyn.dtau_dq, v)
     assert dq.shape == (robot.nv, robot.nv) and np.all(dq[:, :3] == 0)
     h = 1e-6
-    fd = np.column_stack([(NE.floating_inverse_dynamics(chain, base, NE.integrate_floating(q, e * h, 1.0), qd, qdd)
-                           - NE.floating_inverse_dynamics(chain, base, NE.integrate_floating(q, -e * h, 1.0), qd, qdd)) / (2 * h)
-                          for e in np.eye(robot.nv)])
+    fd = np.column_stack(
+        [
+            (
+                NE.floating_inverse_dynamics(chain, base, NE.integrate_floating(q, e * h, 1.0), qd, qdd)
+                - NE.floating_inverse_dynamics(chain, base, NE.integrate_floating(q, -e * h, 1.0), qd, qdd)
+            )
+            / (2 * h)
+            for e in np.eye(robot.nv)
+        ]
+    )
     assert np.abs(dq - fd).max() < 1e-6 * max(1.0, np.abs(fd).max())
 
 
@@ -139,7 +160,9 @@ def test_zero_gravity_flight_conserves_momentum_and_energy():
 
     robot, _ = _biped()
     free = with_overrides(robot, gravity=[0, 0, 0])
-    free = dataclasses.replace(free, links=tuple(dataclasses.replace(lk, friction=Friction()) for lk in free.links), sha256="no friction")
+    free = dataclasses.replace(
+        free, links=tuple(dataclasses.replace(lk, friction=Friction()) for lk in free.links), sha256="no friction"
+    )
     rng = np.random.default_rng(2)
     quat = np.array([0.1, 0.2, -0.3, 0.9])
     q0 = np.concatenate([[0.1, -0.2, 0.3], quat / np.linalg.norm(quat), rng.uniform(-1, 1, 4)])
@@ -165,17 +188,20 @@ base: {{{fields}}}
 links:
   - {{name: l1, joint: revolute, axis: [1, 0, 0], mass: 1, com: [0, 0, -0.1]}}
 frames:
-  - {{name: f, link: {base.get('name', 'base')}}}
+  - {{name: f, link: {base.get("name", "base")}}}
 """
 
 
-@pytest.mark.parametrize("base,path,words", [
-    ({"joint": "fixed", "mass": 1}, "base.joint", "unknown base joint"),
-    ({"joint": "floating", "mass": 0}, "base.mass", "positive mass"),
-    ({"joint": "floating"}, "base.mass", "missing"),
-    ({"joint": "floating", "mass": 1, "color": 1}, "base.color", "unknown"),
-    ({"joint": "floating", "mass": 1, "name": "l1"}, "links[0].name", "floating base"),
-])
+@pytest.mark.parametrize(
+    "base,path,words",
+    [
+        ({"joint": "fixed", "mass": 1}, "base.joint", "unknown base joint"),
+        ({"joint": "floating", "mass": 0}, "base.mass", "positive mass"),
+        ({"joint": "floating"}, "base.mass", "missing"),
+        ({"joint": "floating", "mass": 1, "color": 1}, "base.color", "unknown"),
+        ({"joint": "floating", "mass": 1, "name": "l1"}, "links[0].name", "floating base"),
+    ],
+)
 def test_bad_base_is_one_line(base, path, words):
     with pytest.raises(SymdynError) as exc:
         symdyn.load_robot(_text(**base))
@@ -194,13 +220,18 @@ def test_frames_on_the_base_and_refusals():
         symdyn.derive(symdyn.load_robot(text), method="lagrange")
 
 
+# a backslash ending a line joins it to the next (no newline in the text)
 URDF = """<robot name="hopper">
   <link name="trunk"><inertial><origin xyz="0.01 0 0.02"/><mass value="3"/>
     <inertia ixx="0.05" iyy="0.06" izz="0.04" ixy="0" ixz="0.001" iyz="0"/></inertial></link>
-  <link name="battery"><inertial><origin xyz="0 0 0"/><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <joint name="bolt" type="fixed"><parent link="trunk"/><child link="battery"/><origin xyz="0 0 -0.1" rpy="0 0 0"/></joint>
-  <link name="thigh"><inertial><origin xyz="0 0 -0.1"/><mass value="0.5"/><inertia ixx="0.002" iyy="0.002" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <joint name="hip" type="revolute"><parent link="trunk"/><child link="thigh"/><origin xyz="0.1 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/>
+  <link name="battery"><inertial><origin xyz="0 0 0"/><mass value="1"/>\
+<inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="bolt" type="fixed"><parent link="trunk"/><child link="battery"/>\
+<origin xyz="0 0 -0.1" rpy="0 0 0"/></joint>
+  <link name="thigh"><inertial><origin xyz="0 0 -0.1"/><mass value="0.5"/>\
+<inertia ixx="0.002" iyy="0.002" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="hip" type="revolute"><parent link="trunk"/><child link="thigh"/><origin xyz="0.1 0 0" rpy="0 0 0"/>\
+<axis xyz="0 1 0"/>
     <limit lower="-1" upper="1" effort="10" velocity="10"/></joint>
   <link name="foot"/>
   <joint name="ankle" type="fixed"><parent link="thigh"/><child link="foot"/><origin xyz="0 0 -0.2"/></joint>

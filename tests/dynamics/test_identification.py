@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import sympy as sp
-
 from support.shared import ALL_ROBOTS, dynamics, robot, tolerance
+
 from symdyn.dynamics.regressor import drive_columns
+from symdyn.evaluate import evaluate_matrix
 from symdyn.verify import check as CHK
 from symdyn.verify import numeric_ne as NE
-from symdyn.evaluate import evaluate_matrix
 from symdyn.verify.model import numeric_chain
 
 
@@ -132,7 +132,9 @@ def test_regressor_command_prints_the_base_parameters():
     assert lines[0].startswith("planar_2r: 10 base parameters of 24") and "exact" in lines[0]
     assert lines[1].split("=")[1].split("[")[0].strip() == "l1*m2 + mx1"
     tex = CliRunner().invoke(cli, ["regressor", "robots/planar_2r.yaml", "--latex"])
-    assert tex.exit_code == 0 and tex.output.startswith("\\begin{align*}") and "I_{zz,1} + l_{1}^{2} m_{2}" in tex.output
+    assert (
+        tex.exit_code == 0 and tex.output.startswith("\\begin{align*}") and "I_{zz,1} + l_{1}^{2} m_{2}" in tex.output
+    )
 
 
 def test_dynamics_attributes_of_the_contract():
@@ -152,9 +154,9 @@ def test_a_constant_joint_angle_keeps_the_base_parameters_exact():
     import copy
 
     import yaml
+    from support.shared import ROOT
 
     import symdyn
-    from support.shared import ROOT
 
     doc = yaml.safe_load((ROOT / "robots" / "planar_2r.yaml").read_text())
     doc = copy.deepcopy(doc)

@@ -3,11 +3,10 @@
 import numpy as np
 import pytest
 import sympy as sp
+from support.shared import ALL_ROBOTS, dynamics, ev, parameter_values, random_states, rel_err, robot, tolerance, twin
 
 from symdyn.symbols import velocity_pairs
 from symdyn.verify import numeric_ne as NE
-
-from support.shared import ALL_ROBOTS, dynamics, ev, parameter_values, random_states, rel_err, robot, tolerance, twin
 
 
 def test_planar_2r_B_and_C_are_6_67_and_6_68():

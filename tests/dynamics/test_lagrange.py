@@ -3,11 +3,10 @@
 import numpy as np
 import pytest
 import sympy as sp
-
-from symdyn.symbols import TIP_FORCE, TIP_MOMENT
-from symdyn.simplify import is_zero
-
 from support.shared import ALL_ROBOTS, dynamics, ev, parameter_values, random_states, rel_err, robot, tolerance
+
+from symdyn.simplify import is_zero
+from symdyn.symbols import TIP_FORCE, TIP_MOMENT
 
 SMALL = [n for n in ALL_ROBOTS if robot(n).dof <= 3]
 LARGE = [n for n in ALL_ROBOTS if robot(n).dof > 3]
@@ -27,8 +26,9 @@ def test_newton_euler_equals_lagrange_symbolically(name):
 
 @pytest.mark.parametrize("name", LARGE)
 def test_newton_euler_equals_numeric_lagrange_twin(name):
-    from symdyn.verify import numeric_lagrange as NL
     from support.shared import twin
+
+    from symdyn.verify import numeric_lagrange as NL
 
     ne = dynamics(name)
     values = parameter_values(robot(name))
@@ -56,8 +56,13 @@ def test_planar_2r_by_lagrange_is_6_58():  # Exercise 6.20
     la = dynamics("planar_2r", "lagrange")
     r = robot("planar_2r")
     m2, l1, l2, g = (r.symbol(x) for x in ("m2", "l1", "l2", "g"))
-    (q1, q2), (qd1, qd2), (qdd1, qdd2) = la.q, la.qd, la.qdd
-    tau2 = m2 * l1 * l2 * sp.cos(q2) * qdd1 + m2 * l1 * l2 * sp.sin(q2) * qd1**2 + m2 * l2 * g * sp.cos(q1 + q2) + m2 * l2**2 * (qdd1 + qdd2)
+    (q1, q2), (qd1, _), (qdd1, qdd2) = la.q, la.qd, la.qdd
+    tau2 = (
+        m2 * l1 * l2 * sp.cos(q2) * qdd1
+        + m2 * l1 * l2 * sp.sin(q2) * qd1**2
+        + m2 * l2 * g * sp.cos(q1 + q2)
+        + m2 * l2**2 * (qdd1 + qdd2)
+    )
     assert sp.simplify(la.tau[1] - tau2) == 0
 
 
@@ -117,9 +122,11 @@ def test_lagrange_on_real_arms_equals_newton_euler_exactly(name):
     rnd = random.Random(3)
     for _ in range(2):
         n = ne.dof
-        state = ([sp.Rational(rnd.randint(-9, 9), rnd.randint(1, 9)) for _ in range(n)],
-                 [sp.Rational(rnd.randint(-9, 9), rnd.randint(1, 5)) for _ in range(n)],
-                 [sp.Rational(rnd.randint(-9, 9), rnd.randint(1, 5)) for _ in range(n)])
+        state = (
+            [sp.Rational(rnd.randint(-9, 9), rnd.randint(1, 9)) for _ in range(n)],
+            [sp.Rational(rnd.randint(-9, 9), rnd.randint(1, 5)) for _ in range(n)],
+            [sp.Rational(rnd.randint(-9, 9), rnd.randint(1, 5)) for _ in range(n)],
+        )
         for attr in ("rigid_tau", "M", "G", "B", "C"):
             a, b = _exact(ne, attr, state), _exact(la, attr, state)
             assert all(x.is_Rational for x in a), attr  # exact: no floating point anywhere

@@ -3,14 +3,13 @@
 import numpy as np
 import pytest
 import sympy as sp
+from support.shared import ALL_ROBOTS, dynamics, ev, parameter_values, random_states, rel_err, robot, tolerance, twin
 
 from symdyn.dynamics.newton_euler import newton_euler, outward
 from symdyn.dynamics.temporaries import Temporaries
 from symdyn.kinematics.frames import chain_of
 from symdyn.simplify import is_zero
 from symdyn.verify import numeric_ne as NE
-
-from support.shared import ALL_ROBOTS, dynamics, ev, parameter_values, random_states, rel_err, robot, tolerance, twin
 
 
 def equal(a, b) -> bool:
@@ -24,8 +23,13 @@ def test_planar_2r_tau_is_6_58():
     (q1, q2), (qd1, qd2), (qdd1, qdd2) = d.q, d.qd, d.qdd
     s2, c2, c1, c12 = sp.sin(q2), sp.cos(q2), sp.cos(q1), sp.cos(q1 + q2)
     tau1 = (
-        m2 * l2**2 * (qdd1 + qdd2) + m2 * l1 * l2 * c2 * (2 * qdd1 + qdd2) + (m1 + m2) * l1**2 * qdd1
-        - m2 * l1 * l2 * s2 * qd2**2 - 2 * m2 * l1 * l2 * s2 * qd1 * qd2 + m2 * l2 * g * c12 + (m1 + m2) * l1 * g * c1
+        m2 * l2**2 * (qdd1 + qdd2)
+        + m2 * l1 * l2 * c2 * (2 * qdd1 + qdd2)
+        + (m1 + m2) * l1**2 * qdd1
+        - m2 * l1 * l2 * s2 * qd2**2
+        - 2 * m2 * l1 * l2 * s2 * qd1 * qd2
+        + m2 * l2 * g * c12
+        + (m1 + m2) * l1 * g * c1
     )
     tau2 = m2 * l1 * l2 * c2 * qdd1 + m2 * l1 * l2 * s2 * qd1**2 + m2 * l2 * g * c12 + m2 * l2**2 * (qdd1 + qdd2)
     assert equal(d.tau[0], tau1) and equal(d.tau[1], tau2)
@@ -40,8 +44,12 @@ def test_planar_2r_M_V_G_are_6_60_to_6_62():
     m1, m2, l1, l2, g = (r.symbol(x) for x in ("m1", "m2", "l1", "l2", "g"))
     (q1, q2), (qd1, qd2), _ = d.q, d.qd, d.qdd
     s2, c2 = sp.sin(q2), sp.cos(q2)
-    M = sp.Matrix([[l2**2 * m2 + 2 * l1 * l2 * m2 * c2 + l1**2 * (m1 + m2), l2**2 * m2 + l1 * l2 * m2 * c2],
-                   [l2**2 * m2 + l1 * l2 * m2 * c2, l2**2 * m2]])
+    M = sp.Matrix(
+        [
+            [l2**2 * m2 + 2 * l1 * l2 * m2 * c2 + l1**2 * (m1 + m2), l2**2 * m2 + l1 * l2 * m2 * c2],
+            [l2**2 * m2 + l1 * l2 * m2 * c2, l2**2 * m2],
+        ]
+    )
     V = sp.Matrix([-m2 * l1 * l2 * s2 * qd2**2 - 2 * m2 * l1 * l2 * s2 * qd1 * qd2, m2 * l1 * l2 * s2 * qd1**2])
     G = sp.Matrix([m2 * l2 * g * sp.cos(q1 + q2) + (m1 + m2) * l1 * g * sp.cos(q1), m2 * l2 * g * sp.cos(q1 + q2)])
     assert (d.M - M).applyfunc(sp.simplify) == sp.zeros(2, 2)
@@ -132,6 +140,7 @@ def test_temporaries_are_a_straight_line_program():
 
 def test_no_expansion_in_temporaries_for_six_links():
     from support.chains import spatial_chain
+
     import symdyn
 
     d = symdyn.derive(symdyn.load_robot(spatial_chain(6, seed=2)))

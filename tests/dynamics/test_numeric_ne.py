@@ -6,9 +6,20 @@ import numpy as np
 import pytest
 
 from symdyn.verify.numeric_ne import (
-    NumericChain, NumericLink, forward_dynamics, friction_terms, gravity_terms,
-    inverse_dynamics, jacobian, kinetic_energy, link_accelerations, link_transforms,
-    mass_matrix, potential_energy, tool_transform, velocity_terms,
+    NumericChain,
+    NumericLink,
+    forward_dynamics,
+    friction_terms,
+    gravity_terms,
+    inverse_dynamics,
+    jacobian,
+    kinetic_energy,
+    link_accelerations,
+    link_transforms,
+    mass_matrix,
+    potential_energy,
+    tool_transform,
+    velocity_terms,
 )
 
 PI2 = np.pi / 2
@@ -24,8 +35,17 @@ def assert_close(actual, expected, rel=1e-12):
 
 
 def lk(joint, alpha, a, d, theta, mass=0.0, com=(0, 0, 0), inertia=None, **kw):
-    return NumericLink(joint, alpha, a, d, theta, mass, np.asarray(com, float),
-                       np.zeros((3, 3)) if inertia is None else np.asarray(inertia, float), **kw)
+    return NumericLink(
+        joint,
+        alpha,
+        a,
+        d,
+        theta,
+        mass,
+        np.asarray(com, float),
+        np.zeros((3, 3)) if inertia is None else np.asarray(inertia, float),
+        **kw,
+    )
 
 
 def rot_x(al):
@@ -35,25 +55,34 @@ def rot_x(al):
 
 # ----------------------------------------------------------------------- 1. planar 2R, section 6.7
 def planar_2r(m1, m2, l1, l2, g, convention="modified_dh"):
-    if convention == "modified_dh":   # point masses at the distal ends, com = l_i X_i
+    if convention == "modified_dh":  # point masses at the distal ends, com = l_i X_i
         links = (lk("revolute", 0, 0, 0, 0, m1, (l1, 0, 0)), lk("revolute", 0, l1, 0, 0, m2, (l2, 0, 0)))
-    else:                             # standard DH: frame {i} sits at the distal end of link i
+    else:  # standard DH: frame {i} sits at the distal end of link i
         links = (lk("revolute", 0, l1, 0, 0, m1), lk("revolute", 0, l2, 0, 0, m2))
-    return NumericChain(convention, links, np.array([0.0, -g, 0.0]))   # 0v0dot = g Y0
+    return NumericChain(convention, links, np.array([0.0, -g, 0.0]))  # 0v0dot = g Y0
 
 
 def craig_658(m1, m2, l1, l2, g, q, qd, qdd):
     (t1, t2), (d1, d2), (a1, a2) = q, qd, qdd
     c1, c2, s2, c12 = np.cos(t1), np.cos(t2), np.sin(t2), np.cos(t1 + t2)
-    tau1 = (m2 * l2**2 * (a1 + a2) + m2 * l1 * l2 * c2 * (2 * a1 + a2) + (m1 + m2) * l1**2 * a1
-            - m2 * l1 * l2 * s2 * d2**2 - 2 * m2 * l1 * l2 * s2 * d1 * d2
-            + m2 * l2 * g * c12 + (m1 + m2) * l1 * g * c1)
+    tau1 = (
+        m2 * l2**2 * (a1 + a2)
+        + m2 * l1 * l2 * c2 * (2 * a1 + a2)
+        + (m1 + m2) * l1**2 * a1
+        - m2 * l1 * l2 * s2 * d2**2
+        - 2 * m2 * l1 * l2 * s2 * d1 * d2
+        + m2 * l2 * g * c12
+        + (m1 + m2) * l1 * g * c1
+    )
     tau2 = m2 * l1 * l2 * c2 * a1 + m2 * l1 * l2 * s2 * d1**2 + m2 * l2 * g * c12 + m2 * l2**2 * (a1 + a2)
-    mm = np.array([[l2**2 * m2 + 2 * l1 * l2 * m2 * c2 + l1**2 * (m1 + m2), l2**2 * m2 + l1 * l2 * m2 * c2],
-                   [l2**2 * m2 + l1 * l2 * m2 * c2, l2**2 * m2]])                        # (6.60)
-    vv = np.array([-m2 * l1 * l2 * s2 * d2**2 - 2 * m2 * l1 * l2 * s2 * d1 * d2,
-                   m2 * l1 * l2 * s2 * d1**2])                                            # (6.61)
-    gg = np.array([m2 * l2 * g * c12 + (m1 + m2) * l1 * g * c1, m2 * l2 * g * c12])       # (6.62)
+    mm = np.array(
+        [
+            [l2**2 * m2 + 2 * l1 * l2 * m2 * c2 + l1**2 * (m1 + m2), l2**2 * m2 + l1 * l2 * m2 * c2],
+            [l2**2 * m2 + l1 * l2 * m2 * c2, l2**2 * m2],
+        ]
+    )  # (6.60)
+    vv = np.array([-m2 * l1 * l2 * s2 * d2**2 - 2 * m2 * l1 * l2 * s2 * d1 * d2, m2 * l1 * l2 * s2 * d1**2])  # (6.61)
+    gg = np.array([m2 * l2 * g * c12 + (m1 + m2) * l1 * g * c1, m2 * l2 * g * c12])  # (6.62)
     return np.array([tau1, tau2]), mm, vv, gg
 
 
@@ -89,8 +118,10 @@ def rp_arm(m1, m2, l1, izz1, izz2, g):
     # they do not enter (6.88) because both links rotate about the Z1 axis only.
     inertia1 = np.diag([0.31, 0.17, izz1])
     inertia2 = np.diag([0.23, izz2, 0.05])
-    links = (lk("revolute", 0.0, 0.0, 0.0, PI2, m1, (0, -l1, 0), inertia1),
-             lk("prismatic", PI2, 0.0, 0.0, 0.0, m2, (0, 0, 0), inertia2))
+    links = (
+        lk("revolute", 0.0, 0.0, 0.0, PI2, m1, (0, -l1, 0), inertia1),
+        lk("prismatic", PI2, 0.0, 0.0, 0.0, m2, (0, 0, 0), inertia2),
+    )
     return NumericChain("modified_dh", links, np.array([0.0, -g, 0.0]))
 
 
@@ -111,8 +142,10 @@ def test_rp_arm_matches_688_689():
         assert_close(t02[:3, 2], u)
         # (6.88) / (6.89)
         m11 = m1 * l1**2 + izz1 + izz2 + m2 * d2**2
-        tau = [m11 * t1dd + 2 * m2 * d2 * t1d * d2d + (m1 * l1 + m2 * d2) * g * np.cos(t1),
-               m2 * d2dd - m2 * d2 * t1d**2 + m2 * g * np.sin(t1)]
+        tau = [
+            m11 * t1dd + 2 * m2 * d2 * t1d * d2d + (m1 * l1 + m2 * d2) * g * np.cos(t1),
+            m2 * d2dd - m2 * d2 * t1d**2 + m2 * g * np.sin(t1),
+        ]
         assert_close(inverse_dynamics(chain, q, qd, qdd), tau)
         assert_close(mass_matrix(chain, q), np.diag([m11, m2]))
         assert_close(velocity_terms(chain, q, qd), [2 * m2 * d2 * t1d * d2d, -m2 * d2 * t1d**2])
@@ -124,19 +157,20 @@ def test_rp_arm_matches_688_689():
 
 # ----------------------------------------------------------------------- 3. exercise 6.12
 def test_exercise_612_one_link_accelerations():
-    chain = NumericChain("modified_dh", (lk("revolute", 0, 0, 0, 0, 1.0, (2, 0, 0), np.diag([1.0, 2, 2])),),
-                         np.array([0.0, 0.0, -9.81]))
+    chain = NumericChain(
+        "modified_dh", (lk("revolute", 0, 0, 0, 0, 1.0, (2, 0, 0), np.diag([1.0, 2, 2])),), np.array([0.0, 0.0, -9.81])
+    )
     rng = np.random.default_rng(612)
     for _ in range(10):
         b, c, t = rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(0, 3)
         q, qd, qdd = [b * t + c * t**2], [b + 2 * c * t], [2 * c]
-        (w, wd, vd, vcd), = link_accelerations(chain, q, qd, qdd)
+        ((w, wd, vd, vcd),) = link_accelerations(chain, q, qd, qdd)
         assert_close(w, [0, 0, b + 2 * c * t])
         assert_close(wd, [0, 0, 2 * c])
         assert_close(vd, [0, 0, 0])
         assert_close(vcd, [-2 * (b + 2 * c * t) ** 2, 4 * c, 0])
         # with gravity the fictitious base acceleration +g Z0 (= Z1) is added
-        (_, _, vd_g, vcd_g), = link_accelerations(chain, q, qd, qdd, gravity=True)
+        ((_, _, vd_g, vcd_g),) = link_accelerations(chain, q, qd, qdd, gravity=True)
         assert_close(vd_g, [0, 0, 9.81])
         assert_close(vcd_g, [-2 * (b + 2 * c * t) ** 2, 4 * c, 9.81])
         # torque about Z1: (Izz + m r^2) thetadd = (2 + 4) 2c; gravity along Z1 gives no torque
@@ -147,15 +181,13 @@ def test_exercise_612_one_link_accelerations():
 def craig_36(alpha, a, d, theta):
     """Craig (3.6), written out."""
     ca, sa, ct, st = np.cos(alpha), np.sin(alpha), np.cos(theta), np.sin(theta)
-    return np.array([[ct, -st, 0, a], [st * ca, ct * ca, -sa, -sa * d],
-                     [st * sa, ct * sa, ca, ca * d], [0, 0, 0, 1]])
+    return np.array([[ct, -st, 0, a], [st * ca, ct * ca, -sa, -sa * d], [st * sa, ct * sa, ca, ca * d], [0, 0, 0, 1]])
 
 
 def standard_a(alpha, a, d, theta):
     """Standard DH A matrix Rz(theta) Tz(d) Tx(a) Rx(alpha), written out."""
     ca, sa, ct, st = np.cos(alpha), np.sin(alpha), np.cos(theta), np.sin(theta)
-    return np.array([[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st],
-                     [0, sa, ca, d], [0, 0, 0, 1]])
+    return np.array([[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st], [0, sa, ca, d], [0, 0, 0, 1]])
 
 
 @pytest.mark.parametrize("convention,dh", [("modified_dh", craig_36), ("standard_dh", standard_a)])
@@ -185,9 +217,20 @@ def random_chain(rng, n, convention, full_tool=True):
     for i in range(n):
         joint = ("revolute", "prismatic")[i % 2] if i < 2 else rng.choice(["revolute", "prismatic"])
         alpha = rng.choice([PI2, -PI2, 0.0, rng.uniform(-np.pi, np.pi)])
-        links.append(lk(str(joint), alpha, rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5),
-                        rng.uniform(-np.pi, np.pi), rng.uniform(0.5, 3.0), rng.uniform(-0.3, 0.3, 3),
-                        random_inertia(rng), viscous=rng.uniform(0, 1), coulomb=rng.uniform(0, 1)))
+        links.append(
+            lk(
+                str(joint),
+                alpha,
+                rng.uniform(-0.5, 0.5),
+                rng.uniform(-0.5, 0.5),
+                rng.uniform(-np.pi, np.pi),
+                rng.uniform(0.5, 3.0),
+                rng.uniform(-0.3, 0.3, 3),
+                random_inertia(rng),
+                viscous=rng.uniform(0, 1),
+                coulomb=rng.uniform(0, 1),
+            )
+        )
     tool = (rng.uniform(-np.pi, np.pi), rng.uniform(-0.3, 0.3)) if full_tool else (0.0, 0.0)
     tool = tool + (rng.uniform(-0.3, 0.3), rng.uniform(-np.pi, np.pi))
     gravity = rng.normal(size=3)
@@ -198,8 +241,7 @@ def random_state(rng, n):
     return rng.uniform(-2, 2, n), rng.uniform(-2, 2, n), rng.uniform(-3, 3, n)
 
 
-CASES = [(seed, n, conv) for seed, n in [(1, 4), (2, 5), (3, 6), (4, 6)]
-         for conv in ("modified_dh", "standard_dh")]
+CASES = [(seed, n, conv) for seed, n in [(1, 4), (2, 5), (3, 6), (4, 6)] for conv in ("modified_dh", "standard_dh")]
 
 
 @pytest.mark.parametrize("seed,n,convention", CASES)
@@ -207,8 +249,12 @@ def test_identities_on_random_robots(seed, n, convention):
     rng = np.random.default_rng(seed)
     chain = random_chain(rng, n, convention)
     q, qd, qdd = random_state(rng, n)
-    mm, vv, gg, ff = (mass_matrix(chain, q), velocity_terms(chain, q, qd),
-                      gravity_terms(chain, q), friction_terms(chain, qd))
+    mm, vv, gg, ff = (
+        mass_matrix(chain, q),
+        velocity_terms(chain, q, qd),
+        gravity_terms(chain, q),
+        friction_terms(chain, qd),
+    )
     # M symmetric positive definite, 0.5 qd' M qd = kinetic energy
     assert_close(mm, mm.T)
     assert np.linalg.eigvalsh(mm).min() > 0
@@ -223,8 +269,9 @@ def test_identities_on_random_robots(seed, n, convention):
     assert_close(velocity_terms(chain, q, 2.5 * qd), 6.25 * vv)
     # G = dU/dq by central differences
     h = 1e-6
-    grad = np.array([(potential_energy(chain, q + h * e) - potential_energy(chain, q - h * e)) / (2 * h)
-                     for e in np.eye(n)])
+    grad = np.array(
+        [(potential_energy(chain, q + h * e) - potential_energy(chain, q - h * e)) / (2 * h) for e in np.eye(n)]
+    )
     assert_close(gg, grad, rel=1e-6)
     # power balance along q(t) = q + qd t + qdd t^2 / 2:  dK/dt = qd.(M qdd + V), d(K+U)/dt adds qd.G
     h = 1e-5
@@ -271,16 +318,18 @@ def test_velocity_terms_from_lagrange(seed, n, convention):
     q, qd, _ = random_state(rng, n)
     h = 1e-6
     mdot_qd = (mass_matrix(chain, q + h * qd) - mass_matrix(chain, q - h * qd)) / (2 * h) @ qd
-    dk_dq = np.array([qd @ (mass_matrix(chain, q + h * e) - mass_matrix(chain, q - h * e)) @ qd / (4 * h)
-                      for e in np.eye(n)])
+    dk_dq = np.array(
+        [qd @ (mass_matrix(chain, q + h * e) - mass_matrix(chain, q - h * e)) @ qd / (4 * h) for e in np.eye(n)]
+    )
     assert_close(velocity_terms(chain, q, qd), mdot_qd - dk_dq, rel=1e-6)
 
 
 def finite_difference_kinetic_energy(chain, q, qd, h=1e-6):
     """Kinetic energy from numerically differentiated link poses (independent of the recursions)."""
     k = 0.0
-    for link, tp, tm, t0 in zip(chain.links, link_transforms(chain, q + h * qd),
-                                link_transforms(chain, q - h * qd), link_transforms(chain, q)):
+    for link, tp, tm, t0 in zip(
+        chain.links, link_transforms(chain, q + h * qd), link_transforms(chain, q - h * qd), link_transforms(chain, q)
+    ):
         vc = ((tp[:3, :3] - tm[:3, :3]) @ link.com + tp[:3, 3] - tm[:3, 3]) / (2 * h)
         wx = (tp[:3, :3] - tm[:3, :3]) / (2 * h) @ t0[:3, :3].T
         w = np.array([wx[2, 1], wx[0, 2], wx[1, 0]])
@@ -308,9 +357,20 @@ def standard_to_modified(chain):
     links, prev = [], (0.0, 0.0)
     for link in chain.links:
         r = rot_x(link.alpha)
-        links.append(NumericLink(link.joint, prev[0], prev[1], link.d, link.theta, link.mass,
-                                 r @ link.com + [link.a, 0, 0], r @ link.inertia @ r.T,
-                                 link.viscous, link.coulomb))
+        links.append(
+            NumericLink(
+                link.joint,
+                prev[0],
+                prev[1],
+                link.d,
+                link.theta,
+                link.mass,
+                r @ link.com + [link.a, 0, 0],
+                r @ link.inertia @ r.T,
+                link.viscous,
+                link.coulomb,
+            )
+        )
         prev = (link.alpha, link.a)
     t_alpha, t_a, t_d, t_theta = chain.tool
     assert t_alpha == 0 and t_a == 0
@@ -320,10 +380,27 @@ def standard_to_modified(chain):
 def spatial_rrpr_standard():
     """3-dof spatial arm with +-pi/2 twists and offsets, plus a prismatic joint (standard DH)."""
     rng = np.random.default_rng(7)
-    rows = [("revolute", PI2, 0.10, 0.40, 0.0), ("revolute", 0.0, 0.45, 0.12, -0.3),
-            ("prismatic", -PI2, 0.05, 0.20, PI2), ("revolute", PI2, 0.0, 0.15, 0.2)]
-    links = tuple(lk(j, al, a, d, th, rng.uniform(0.5, 3), rng.uniform(-0.2, 0.2, 3), random_inertia(rng),
-                     viscous=0.3, coulomb=0.2) for j, al, a, d, th in rows)
+    rows = [
+        ("revolute", PI2, 0.10, 0.40, 0.0),
+        ("revolute", 0.0, 0.45, 0.12, -0.3),
+        ("prismatic", -PI2, 0.05, 0.20, PI2),
+        ("revolute", PI2, 0.0, 0.15, 0.2),
+    ]
+    links = tuple(
+        lk(
+            j,
+            al,
+            a,
+            d,
+            th,
+            rng.uniform(0.5, 3),
+            rng.uniform(-0.2, 0.2, 3),
+            random_inertia(rng),
+            viscous=0.3,
+            coulomb=0.2,
+        )
+        for j, al, a, d, th in rows
+    )
     return NumericChain("standard_dh", links, np.array([0, 0, -9.81]), (0.0, 0.0, 0.1, 0.4))
 
 
@@ -346,8 +423,9 @@ def test_standard_and_modified_dh_agree(std):
         for i in range(n):
             z_std = np.eye(4)[:3, 2] if i == 0 else ts[i - 1][:3, 2]
             assert_close(tm[i][:3, 2], z_std)
-            assert_close(tm[i][:3, :3] @ mod.links[i].com + tm[i][:3, 3],
-                         ts[i][:3, :3] @ std.links[i].com + ts[i][:3, 3])
+            assert_close(
+                tm[i][:3, :3] @ mod.links[i].com + tm[i][:3, 3], ts[i][:3, :3] @ std.links[i].com + ts[i][:3, 3]
+            )
         assert_close(tool_transform(mod, q), tool_transform(std, q))
         assert_close(inverse_dynamics(mod, q, qd, qdd), inverse_dynamics(std, q, qd, qdd))
         assert_close(mass_matrix(mod, q), mass_matrix(std, q))
@@ -360,7 +438,8 @@ def test_standard_and_modified_dh_agree(std):
         assert_close(inverse_dynamics(mod, q, qd, qdd, wrench), inverse_dynamics(std, q, qd, qdd, wrench))
         # per-link accelerations are frame quantities: compare them rotated into {0}
         for (w1, wd1, vd1, vc1), (w2, wd2, vd2, vc2), t1, t2 in zip(
-                link_accelerations(mod, q, qd, qdd), link_accelerations(std, q, qd, qdd), tm, ts):
+            link_accelerations(mod, q, qd, qdd), link_accelerations(std, q, qd, qdd), tm, ts
+        ):
             r1, r2 = t1[:3, :3], t2[:3, :3]
             assert_close(r1 @ w1, r2 @ w2)
             assert_close(r1 @ wd1, r2 @ wd2)
@@ -377,7 +456,7 @@ def test_link_accelerations_by_finite_differences(convention):
     h = 1e-4
     poses = [link_transforms(chain, q + qd * t + 0.5 * qdd * t**2) for t in (-2 * h, -h, 0.0, h, 2 * h)]
 
-    def omega0(i, k):   # angular velocity in {0} at sample k, from [w]x = dR/dt R^T
+    def omega0(i, k):  # angular velocity in {0} at sample k, from [w]x = dR/dt R^T
         wx = (poses[k + 1][i][:3, :3] - poses[k - 1][i][:3, :3]) / (2 * h) @ poses[k][i][:3, :3].T
         return np.array([wx[2, 1], wx[0, 2], wx[1, 0]])
 
@@ -452,11 +531,25 @@ def _urdf_chain(rng, n, drives=()):
     links = []
     for i in range(n):
         axis = rng.normal(size=3)
-        links.append(NumericLink(str(rng.choice(["revolute", "prismatic"])), 0, 0, 0, 0, rng.uniform(0.5, 3), rng.uniform(-0.3, 0.3, 3),
-                                 random_inertia(rng), viscous=rng.uniform(0, 1), coulomb=rng.uniform(0, 1),
-                                 coulomb_negative=rng.uniform(0, 1) if ("fcn", i) in drives else None,
-                                 armature=rng.uniform(0, 0.1) if ("Ia", i) in drives else 0.0,
-                                 xyz=tuple(rng.uniform(-0.4, 0.4, 3)), rpy=tuple(rng.uniform(-np.pi, np.pi, 3)), axis=tuple(axis)))
+        links.append(
+            NumericLink(
+                str(rng.choice(["revolute", "prismatic"])),
+                0,
+                0,
+                0,
+                0,
+                rng.uniform(0.5, 3),
+                rng.uniform(-0.3, 0.3, 3),
+                random_inertia(rng),
+                viscous=rng.uniform(0, 1),
+                coulomb=rng.uniform(0, 1),
+                coulomb_negative=rng.uniform(0, 1) if ("fcn", i) in drives else None,
+                armature=rng.uniform(0, 0.1) if ("Ia", i) in drives else 0.0,
+                xyz=tuple(rng.uniform(-0.4, 0.4, 3)),
+                rpy=tuple(rng.uniform(-np.pi, np.pi, 3)),
+                axis=tuple(axis),
+            )
+        )
     return NumericChain("urdf", tuple(links), np.array([0.3, -0.2, -9.8]), tuple(rng.uniform(-0.5, 0.5, 6)))
 
 
@@ -478,8 +571,10 @@ def test_the_exact_regressor_gives_the_newton_euler_torques(seed, convention):
         Y = regressor(chain, q, qd, qdd, drives)
         assert Y.shape == (n, 12 * n + len(drives))
         assert_close(Y @ pi, inverse_dynamics(chain, q, qd, qdd))
-        assert_close(regressor(chain, q, qd, qdd, drives, gravity=False, friction=False) @ pi,
-                     inverse_dynamics(chain, q, qd, qdd, gravity=False, friction=False))
+        assert_close(
+            regressor(chain, q, qd, qdd, drives, gravity=False, friction=False) @ pi,
+            inverse_dynamics(chain, q, qd, qdd, gravity=False, friction=False),
+        )
         # magnitudes: the length of each moment (force) bounds its projection on the axis
         big = regressor(chain, q, qd, qdd, drives, magnitudes=True)
         assert np.all(big >= np.abs(Y) - 1e-12)
@@ -493,9 +588,15 @@ def test_the_regressor_of_a_ton_and_a_gram_is_exact_to_the_last_digits():
 
     rng = np.random.default_rng(7)
     light = random_chain(rng, 3, "modified_dh")
-    heavy = NumericChain("modified_dh", tuple(
-        NumericLink(lk_.joint, lk_.alpha, lk_.a, lk_.d, lk_.theta, lk_.mass * f, lk_.com, lk_.inertia * f)
-        for lk_, f in zip(light.links, (1e9, 1e-3, 1e9))), light.gravity, light.tool)
+    heavy = NumericChain(
+        "modified_dh",
+        tuple(
+            NumericLink(lk_.joint, lk_.alpha, lk_.a, lk_.d, lk_.theta, lk_.mass * f, lk_.com, lk_.inertia * f)
+            for lk_, f in zip(light.links, (1e9, 1e-3, 1e9))
+        ),
+        light.gravity,
+        light.tool,
+    )
     q, qd, qdd = random_state(rng, 3)
     np.testing.assert_array_equal(regressor(heavy, q, qd, qdd), regressor(light, q, qd, qdd))
     assert_close(regressor(heavy, q, qd, qdd) @ chain_parameters(heavy), inverse_dynamics(heavy, q, qd, qdd), rel=1e-14)

@@ -14,9 +14,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from support.shared import c_library, numpy_module, robot
 
 import symdyn
-from support.shared import c_library, numpy_module, robot
 from symdyn.codegen.emit import build
 from symdyn.codegen.functions import CARTESIAN
 from symdyn.codegen.modules import load_module
@@ -29,7 +29,13 @@ def _inputs(q):
     q = np.asarray(q, float)
     k, n = q.shape
     rng = np.random.default_rng(0)
-    return {"q": q, "qd": rng.uniform(-1, 1, (k, n)), "qdd": np.zeros((k, n)), "f_tip": np.zeros((k, 6)), "tau": np.zeros((k, n))}
+    return {
+        "q": q,
+        "qd": rng.uniform(-1, 1, (k, n)),
+        "qdd": np.zeros((k, n)),
+        "f_tip": np.zeros((k, 6)),
+        "tau": np.zeros((k, n)),
+    }
 
 
 def _check(lib, module, r, values, inputs, singular):
@@ -63,7 +69,10 @@ def test_planar_2r_stretched_and_folded():
 @lru_cache(maxsize=None)
 def _puma_with_task(tmp: str):
     text = (ROOT / "robots" / "puma560.yaml").read_text()
-    text = text.replace("name: puma560", "name: puma560_twist") + "task: {frame: base, components: [vx, vy, vz, wx, wy, wz]}\n"
+    text = (
+        text.replace("name: puma560", "name: puma560_twist")
+        + "task: {frame: base, components: [vx, vy, vz, wx, wy, wz]}\n"
+    )
     r = symdyn.load_robot(text)
     gen = build(symdyn.derive(r), targets=("c", "python"))
     d = Path(tmp)
@@ -84,11 +93,11 @@ def test_puma560_wrist_singularity(tmp_path_factory):
     values = CHK.check_values(r, seed=0)
     regular = [0.3, -0.8, 0.4, 0.5, 0.9, -0.2]
     q = [
-        [0.3, -0.8, 0.4, 0.5, 0.0, -0.2],      # wrist singularity: θ5 = 0
-        [1.1, 0.2, -0.6, -1.4, 1e-13, 0.7],   # next to it
-        [0.3, -0.8, 0.4, 0.5, np.pi, -0.2],   # θ5 = π: axes 4 and 6 aligned again
+        [0.3, -0.8, 0.4, 0.5, 0.0, -0.2],  # wrist singularity: θ5 = 0
+        [1.1, 0.2, -0.6, -1.4, 1e-13, 0.7],  # next to it
+        [0.3, -0.8, 0.4, 0.5, np.pi, -0.2],  # θ5 = π: axes 4 and 6 aligned again
         regular,
-        [0.3, -0.8, 0.4, 0.5, 0.05, -0.2],    # 0.05 rad away: regular, if ill-conditioned
+        [0.3, -0.8, 0.4, 0.5, 0.05, -0.2],  # 0.05 rad away: regular, if ill-conditioned
     ]
     _check(lib, module, r, values, _inputs(q), [1, 1, 1, 0, 0])
     J = module.jacobian(np.array(q[0]))
@@ -108,10 +117,17 @@ def test_the_singularity_test_does_not_depend_on_units(tmp_path):
 
     statuses = []
     for scale in (1.0, 1000.0):
-        doc = {"symdyn": 1, "name": f"arm{int(scale)}", "gravity": [0, -9.81, 0],
-               "links": [{"joint": "revolute", "mass": 2, "com": [0.5 * scale, 0, 0]},
-                         {"joint": "revolute", "a": 0.5 * scale, "mass": 1, "com": [0.4 * scale, 0, 0]}],
-               "tool": {"a": 0.4 * scale}, "task": {"frame": "base", "components": ["vx", "vy"]}}
+        doc = {
+            "symdyn": 1,
+            "name": f"arm{int(scale)}",
+            "gravity": [0, -9.81, 0],
+            "links": [
+                {"joint": "revolute", "mass": 2, "com": [0.5 * scale, 0, 0]},
+                {"joint": "revolute", "a": 0.5 * scale, "mass": 1, "com": [0.4 * scale, 0, 0]},
+            ],
+            "tool": {"a": 0.4 * scale},
+            "task": {"frame": "base", "components": ["vx", "vy"]},
+        }
         dyn = symdyn.derive(symdyn.load_robot(doc))
         path = tmp_path / f"arm{int(scale)}.py"
         path.write_text(render_python(dyn, function_specs(dyn, ["jacobian", "cartesian_mass_matrix"])))

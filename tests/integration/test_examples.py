@@ -3,10 +3,9 @@
 import subprocess
 
 import pytest
+from support.shared import ROOT
 
 from symdyn.verify.check import C_FLAGS, find_compiler
-
-from support.shared import ROOT
 
 pytestmark = pytest.mark.compiler
 
@@ -17,7 +16,11 @@ def test_computed_torque_controller(tmp_path):
         pytest.skip("no C compiler")
     exe = tmp_path / "computed_torque"
     src = ROOT / "examples" / "controller" / "computed_torque.c"
-    build = subprocess.run([cc, *C_FLAGS, "-I", str(ROOT / "generated" / "planar_3r"), str(src), "-o", str(exe), "-lm"], capture_output=True, text=True)
+    build = subprocess.run(
+        [cc, *C_FLAGS, "-I", str(ROOT / "generated" / "planar_3r"), str(src), "-o", str(exe), "-lm"],
+        capture_output=True,
+        text=True,
+    )
     assert build.returncode == 0, build.stderr
     run = subprocess.run([str(exe)], capture_output=True, text=True, timeout=60)
     assert run.returncode == 0, run.stdout
@@ -33,11 +36,19 @@ def test_ilqr_example_on_the_puma_converges(tmp_path):
         pytest.skip("no C compiler")
     exe = tmp_path / "puma_ilqr"
     src = ROOT / "examples" / "ilqr" / "puma_ilqr.c"
-    build = subprocess.run([cc, *C_FLAGS, "-I", str(ROOT / "generated" / "puma560"), str(src), "-o", str(exe), "-lm"], capture_output=True, text=True)
+    build = subprocess.run(
+        [cc, *C_FLAGS, "-I", str(ROOT / "generated" / "puma560"), str(src), "-o", str(exe), "-lm"],
+        capture_output=True,
+        text=True,
+    )
     assert build.returncode == 0, build.stderr
     run = subprocess.run([str(exe)], capture_output=True, text=True, timeout=60)
     assert run.returncode == 0, run.stdout
-    costs = [float(line.split("cost ")[1].split()[0]) for line in run.stdout.splitlines() if line.startswith("iteration") and "cost " in line]
+    costs = [
+        float(line.split("cost ")[1].split()[0])
+        for line in run.stdout.splitlines()
+        if line.startswith("iteration") and "cost " in line
+    ]
     assert len(costs) >= 3 and all(b <= a for a, b in zip(costs, costs[1:])) and costs[-1] < costs[0] / 100
     final = [float(v) for v in run.stdout.split("final q:")[1].split("(")[0].split()]
     assert max(abs(a - b) for a, b in zip(final, [0.3, -0.4, 0.5, 0.2, -0.3, 0.1])) < 1e-2
@@ -54,12 +65,43 @@ def test_standing_quadruped_example(tmp_path):
     if cc is None:
         pytest.skip("no C compiler")
     feet = ("FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT")
-    functions = ",".join(["dynamics_terms", "forward_dynamics", *(f"frame_{k}_{f}" for k in ("jacobian", "drift") for f in feet)])
-    subprocess.run([sys.executable, "-m", "symdyn", "derive", str(ROOT / "examples" / "standing" / "solo12.yaml"), "-o", str(tmp_path),
-                    "--targets", "c", "--functions", functions, "--quiet"], check=True, capture_output=True, cwd=ROOT)
+    functions = ",".join(
+        ["dynamics_terms", "forward_dynamics", *(f"frame_{k}_{f}" for k in ("jacobian", "drift") for f in feet)]
+    )
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "symdyn",
+            "derive",
+            str(ROOT / "examples" / "standing" / "solo12.yaml"),
+            "-o",
+            str(tmp_path),
+            "--targets",
+            "c",
+            "--functions",
+            functions,
+            "--quiet",
+        ],
+        check=True,
+        capture_output=True,
+        cwd=ROOT,
+    )
     exe = tmp_path / "standing"
-    build = subprocess.run([cc, *C_FLAGS, "-I", str(tmp_path / "solo12"), str(ROOT / "examples" / "standing" / "standing.c"), "-o", str(exe),
-                            "-lm"], capture_output=True, text=True)
+    build = subprocess.run(
+        [
+            cc,
+            *C_FLAGS,
+            "-I",
+            str(tmp_path / "solo12"),
+            str(ROOT / "examples" / "standing" / "standing.c"),
+            "-o",
+            str(exe),
+            "-lm",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert build.returncode == 0, build.stderr
     run = subprocess.run([str(exe)], capture_output=True, text=True, timeout=60)
     assert run.returncode == 0, run.stdout

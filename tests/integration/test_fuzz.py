@@ -27,24 +27,25 @@ import os
 import tempfile
 from pathlib import Path
 
-import pytest
 import numpy as np
+import pytest
 import yaml
-from hypothesis import HealthCheck, given, seed as fixed_seed, settings
+from hypothesis import HealthCheck, given, settings
+from hypothesis import seed as fixed_seed
 from hypothesis import strategies as st
 
 import symdyn
 from symdyn.codegen.backends.c import render_c
 from symdyn.codegen.backends.numpy import render_python
+from symdyn.codegen.functions import frame_function
+from symdyn.codegen.modules import load_module
 from symdyn.codegen.spec import function_specs
 from symdyn.errors import SymdynError
-from symdyn.codegen.modules import load_module
+from symdyn.kinematics.operational import frame_identifiers
 from symdyn.verify import check as CHK
 from symdyn.verify import numeric_lagrange as NL
 from symdyn.verify import numeric_ne as NE
 from symdyn.verify.model import numeric_chain
-from symdyn.codegen.functions import frame_function
-from symdyn.kinematics.operational import frame_identifiers
 
 ROOT = Path(__file__).resolve().parents[2]
 PROFILE = os.environ.get("HYPOTHESIS_PROFILE") or ("ci" if os.environ.get("CI") else "default")
@@ -54,7 +55,12 @@ EXAMPLES = {
 }[PROFILE if PROFILE in ("default", "ci") else "default"]
 #: the random robots in this many tests, each a share of EXAMPLES["robots"]
 ROBOT_SHARDS = 4 if EXAMPLES["robots"] >= 40 else 1
-COMMON = dict(derandomize=True, deadline=None, database=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+COMMON = dict(
+    derandomize=True,
+    deadline=None,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+)
 
 
 def _loads_or_refuses(source) -> None:
@@ -69,13 +75,47 @@ def _loads_or_refuses(source) -> None:
 
 # -- 1. documents and expressions ------------------------------------------------------------------
 
-KEYS = ["symdyn", "name", "links", "joint", "mass", "com", "inertia", "a", "d", "alpha", "theta", "parameters",
-        "gravity", "tool", "task", "convention", "origin", "axis", "xyz", "rpy", "friction", "units", "ixx", "value", "kind"]
-scalars = st.one_of(st.none(), st.booleans(), st.integers(-10**6, 10**6), st.floats(allow_nan=True, allow_infinity=True),
-                    st.text(max_size=12), st.sampled_from(["revolute", "prismatic", "pi/2", "l1", "1e309", "-", "!!", "&a", "*a"]))
+KEYS = [
+    "symdyn",
+    "name",
+    "links",
+    "joint",
+    "mass",
+    "com",
+    "inertia",
+    "a",
+    "d",
+    "alpha",
+    "theta",
+    "parameters",
+    "gravity",
+    "tool",
+    "task",
+    "convention",
+    "origin",
+    "axis",
+    "xyz",
+    "rpy",
+    "friction",
+    "units",
+    "ixx",
+    "value",
+    "kind",
+]
+scalars = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(-(10**6), 10**6),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.text(max_size=12),
+    st.sampled_from(["revolute", "prismatic", "pi/2", "l1", "1e309", "-", "!!", "&a", "*a"]),
+)
 documents = st.recursive(
     scalars,
-    lambda children: st.one_of(st.lists(children, max_size=5), st.dictionaries(st.one_of(st.sampled_from(KEYS), st.text(max_size=6)), children, max_size=6)),
+    lambda children: st.one_of(
+        st.lists(children, max_size=5),
+        st.dictionaries(st.one_of(st.sampled_from(KEYS), st.text(max_size=6)), children, max_size=6),
+    ),
     max_leaves=40,
 )
 
@@ -92,29 +132,70 @@ SEED_FILES = [p.read_bytes() for p in sorted((ROOT / "robots").glob("*.yaml"))[:
 
 
 @settings(max_examples=EXAMPLES["mutations"], **COMMON)
-@given(st.sampled_from(range(len(SEED_FILES))), st.lists(st.tuples(st.integers(0, 10**6), st.integers(0, 8), st.binary(max_size=6)), min_size=1, max_size=4))
+@given(
+    st.sampled_from(range(len(SEED_FILES))),
+    st.lists(st.tuples(st.integers(0, 10**6), st.integers(0, 8), st.binary(max_size=6)), min_size=1, max_size=4),
+)
 def test_mutated_robot_files_load_or_raise_symdyn_error(which, edits):
     data = bytearray(SEED_FILES[which])
     for pos, delete, insert in edits:
         pos %= len(data) + 1
-        data[pos: pos + delete] = insert
+        data[pos : pos + delete] = insert
     _loads_or_refuses(bytes(data))
 
 
 EXPR_ALPHABET = "0123456789.eE+-*/^()[]{},:;!~`'\"_ lmgpisnoctaqrx=<>@#$%&|\\\n\t"
 expression_text = st.one_of(
     st.text(alphabet=EXPR_ALPHABET, max_size=60),
-    st.lists(st.sampled_from(["l1", "m1", "pi", "sin(", "cos(", "tan(", "sqrt(", "(", ")", "+", "-", "*", "/", "**", "2", "0.5", "1e3",
-                              "__import__", ".", "lambda", "[", "]", ",", "x", "=", "if", "for", "9" * 30, "1e-400", "0"]),
-             max_size=25).map("".join),
+    st.lists(
+        st.sampled_from(
+            [
+                "l1",
+                "m1",
+                "pi",
+                "sin(",
+                "cos(",
+                "tan(",
+                "sqrt(",
+                "(",
+                ")",
+                "+",
+                "-",
+                "*",
+                "/",
+                "**",
+                "2",
+                "0.5",
+                "1e3",
+                "__import__",
+                ".",
+                "lambda",
+                "[",
+                "]",
+                ",",
+                "x",
+                "=",
+                "if",
+                "for",
+                "9" * 30,
+                "1e-400",
+                "0",
+            ]
+        ),
+        max_size=25,
+    ).map("".join),
 )
 
 
 @settings(max_examples=EXAMPLES["expressions"], **COMMON)
 @given(expression_text)
 def test_random_expressions_load_or_raise_symdyn_error(text):
-    doc = {"symdyn": 1, "name": "fuzz", "parameters": {"l1": 0.7, "m1": 2.0},
-           "links": [{"joint": "revolute", "a": text, "mass": "m1"}, {"joint": "revolute", "a": "l1", "mass": 1.0}]}
+    doc = {
+        "symdyn": 1,
+        "name": "fuzz",
+        "parameters": {"l1": 0.7, "m1": 2.0},
+        "links": [{"joint": "revolute", "a": text, "mass": "m1"}, {"joint": "revolute", "a": "l1", "mass": 1.0}],
+    }
     _loads_or_refuses(doc)
 
 
@@ -133,9 +214,13 @@ def inertias(draw):
     c = lo + (hi - lo) * draw(finite(0.1, 0.9))
     quat = np.array([draw(finite(-1, 1)) for _ in range(4)]) + np.array([1e-3, 0, 0, 0])
     w, x, y, z = quat / np.linalg.norm(quat)
-    R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                  [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                  [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+    R = np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
     Ic = R @ np.diag([a, b, c]) @ R.T
     names = {"ixx": (0, 0), "iyy": (1, 1), "izz": (2, 2), "ixy": (0, 1), "ixz": (0, 2), "iyz": (1, 2)}
     # tensor elements: the off-diagonal entries of the tensor are -ixy... (the schema's sign convention)
@@ -150,12 +235,21 @@ def robots(draw):
     length = st.one_of(st.just(0.0), finite(-0.5, 0.5))
     links = []
     for i in range(n):
-        link = {"name": f"link{i + 1}", "joint": draw(st.sampled_from(["revolute", "revolute", "prismatic"])),
-                "mass": draw(finite(0.1, 5.0)), "com": [draw(finite(-0.2, 0.2)) for _ in range(3)], "inertia": draw(inertias())}
+        link = {
+            "name": f"link{i + 1}",
+            "joint": draw(st.sampled_from(["revolute", "revolute", "prismatic"])),
+            "mass": draw(finite(0.1, 5.0)),
+            "com": [draw(finite(-0.2, 0.2)) for _ in range(3)],
+            "inertia": draw(inertias()),
+        }
         if convention == "urdf":
             link["origin"] = {"xyz": [draw(length) for _ in range(3)], "rpy": [draw(angle) for _ in range(3)]}
-            axis = draw(st.one_of(st.sampled_from([[0, 0, 1], [0, 1, 0], [1, 0, 0], [0, 0, -1]]),
-                                  st.lists(finite(-1, 1), min_size=3, max_size=3).filter(lambda v: sum(x * x for x in v) > 0.1)))
+            axis = draw(
+                st.one_of(
+                    st.sampled_from([[0, 0, 1], [0, 1, 0], [1, 0, 0], [0, 0, -1]]),
+                    st.lists(finite(-1, 1), min_size=3, max_size=3).filter(lambda v: sum(x * x for x in v) > 0.1),
+                )
+            )
             link["axis"] = [float(x) for x in axis]
         else:
             link.update({"alpha": draw(angle), "a": draw(length), "d": draw(length), "theta": draw(angle)})
@@ -167,12 +261,20 @@ def robots(draw):
     return {"symdyn": 1, "name": "fuzz", "convention": convention, "gravity": gravity, "links": links}
 
 
-FUNCTIONS = ["inverse_dynamics", "forward_dynamics", "mass_matrix", "dynamics_terms", "gravity_terms", "coriolis_matrix"]
+FUNCTIONS = [
+    "inverse_dynamics",
+    "forward_dynamics",
+    "mass_matrix",
+    "dynamics_terms",
+    "gravity_terms",
+    "coriolis_matrix",
+]
 
 
 def _shard(k: int):
     """The k-th test of random robots: EXAMPLES["robots"] / ROBOT_SHARDS examples from seed k (one
     shard: derandomized, as the other fuzz tests)."""
+
     def test(description, seed):
         _all_paths_agree(description, seed)
 
@@ -226,7 +328,10 @@ def _all_paths_agree(description, seed):
                 (got,), _ = lib.call(name, x)
                 assert CHK.relative_error(got.reshape(want.shape), want) < 1e-12, name
             Ms, hs = (o.reshape(s) for o, s in zip(lib.call("dynamics_terms", x)[0], ((4, n, n), (4, n))))
-            assert CHK.relative_error(Ms, M) < 1e-12 and CHK.relative_error(hs, module.inverse_dynamics(Q, QD, 0 * QDD)) < 1e-12
+            assert (
+                CHK.relative_error(Ms, M) < 1e-12
+                and CHK.relative_error(hs, module.inverse_dynamics(Q, QD, 0 * QDD)) < 1e-12
+            )
     # identities
     assert np.allclose(M, np.swapaxes(M, 1, 2), rtol=0, atol=1e-12)
     assert np.all(np.linalg.eigvalsh(M) > 0)
@@ -242,8 +347,15 @@ def _all_paths_agree(description, seed):
     S = Mdot - 2 * Cm
     scale = max(1.0, float(np.abs(Mdot).max()))
     assert np.abs(S + np.swapaxes(S, 1, 2)).max() <= 1e-6 * scale
-    assert CHK.relative_error(np.einsum("kij,kj->ki", Cm, QD), module.inverse_dynamics(Q, QD, 0 * QDD) - module.gravity_terms(Q)
-                              - np.array([NE.friction_terms(chain, qd) for qd in QD])) < 1e-10
+    assert (
+        CHK.relative_error(
+            np.einsum("kij,kj->ki", Cm, QD),
+            module.inverse_dynamics(Q, QD, 0 * QDD)
+            - module.gravity_terms(Q)
+            - np.array([NE.friction_terms(chain, qd) for qd in QD]),
+        )
+        < 1e-10
+    )
 
 
 # -- 3. kinematic trees --------------------------------------------------------------------------------
@@ -259,18 +371,35 @@ def trees(draw):
     links = []
     for i in range(n):
         parent = draw(st.integers(-1, i - 1))
-        link = {"name": f"b{i + 1}", "joint": draw(st.sampled_from(["revolute", "revolute", "prismatic"])),
-                "mass": draw(finite(0.1, 5.0)), "com": [draw(finite(-0.2, 0.2)) for _ in range(3)], "inertia": draw(inertias())}
+        link = {
+            "name": f"b{i + 1}",
+            "joint": draw(st.sampled_from(["revolute", "revolute", "prismatic"])),
+            "mass": draw(finite(0.1, 5.0)),
+            "com": [draw(finite(-0.2, 0.2)) for _ in range(3)],
+            "inertia": draw(inertias()),
+        }
         if parent != i - 1:
             link["parent"] = "base" if parent < 0 else f"b{parent + 1}"
         if convention == "urdf":
             link["origin"] = {"xyz": [draw(length) for _ in range(3)], "rpy": [draw(angle) for _ in range(3)]}
-            axis = draw(st.one_of(st.sampled_from([[0, 0, 1], [0, 1, 0], [1, 0, 0], [0, 0, -1]]),
-                                  st.lists(finite(-1, 1), min_size=3, max_size=3).filter(lambda v: sum(x * x for x in v) > 0.1)))
+            axis = draw(
+                st.one_of(
+                    st.sampled_from([[0, 0, 1], [0, 1, 0], [1, 0, 0], [0, 0, -1]]),
+                    st.lists(finite(-1, 1), min_size=3, max_size=3).filter(lambda v: sum(x * x for x in v) > 0.1),
+                )
+            )
             link["axis"] = [float(x) for x in axis]
         else:
-            link.update({"alpha": draw(angle), "a": draw(length), "d": draw(length), "theta": draw(angle),
-                         "gamma": draw(angle), "b": draw(length)})
+            link.update(
+                {
+                    "alpha": draw(angle),
+                    "a": draw(length),
+                    "d": draw(length),
+                    "theta": draw(angle),
+                    "gamma": draw(angle),
+                    "b": draw(length),
+                }
+            )
         if draw(st.booleans()):
             link["friction"] = {"viscous": draw(finite(0, 1)), "coulomb": draw(finite(0, 0.5))}
         links.append(link)
@@ -278,14 +407,29 @@ def trees(draw):
         follower = draw(st.integers(1, n - 1))
         leaders = [k for k in range(n) if k != follower and "mimic" not in links[k]]
         leader = draw(st.sampled_from(leaders))
-        links[follower]["mimic"] = {"link": f"b{leader + 1}", "multiplier": draw(st.sampled_from([1.0, -1.0, 0.5, 2.0])),
-                                    "offset": draw(st.one_of(st.just(0.0), finite(-0.5, 0.5)))}
-    frames = [{"name": f"f{k + 1}", "link": f"b{draw(st.integers(1, n))}",
-               "origin": {"xyz": [draw(length) for _ in range(3)], "rpy": [draw(angle) for _ in range(3)]}}
-              for k in range(draw(st.integers(1, 3)))]
+        links[follower]["mimic"] = {
+            "link": f"b{leader + 1}",
+            "multiplier": draw(st.sampled_from([1.0, -1.0, 0.5, 2.0])),
+            "offset": draw(st.one_of(st.just(0.0), finite(-0.5, 0.5))),
+        }
+    frames = [
+        {
+            "name": f"f{k + 1}",
+            "link": f"b{draw(st.integers(1, n))}",
+            "origin": {"xyz": [draw(length) for _ in range(3)], "rpy": [draw(angle) for _ in range(3)]},
+        }
+        for k in range(draw(st.integers(1, 3)))
+    ]
     g = [draw(finite(-1, 1)) for _ in range(3)]
     gravity = [0.0, 0.0, -9.81] if draw(st.booleans()) else [9.81 * x for x in g]
-    return {"symdyn": 1, "name": "fuzz_tree", "convention": convention, "gravity": gravity, "links": links, "frames": frames}
+    return {
+        "symdyn": 1,
+        "name": "fuzz_tree",
+        "convention": convention,
+        "gravity": gravity,
+        "links": links,
+        "frames": frames,
+    }
 
 
 TREE_SHARDS = 2 if EXAMPLES["trees"] >= 20 else 1
@@ -376,10 +520,17 @@ def floating_trees(draw):
     for link in d["links"]:
         link.pop("mimic", None)
     d["name"] = "fuzz_floating"
-    d["base"] = {"joint": "floating", "name": "body", "mass": draw(finite(0.5, 10.0)), "com": [draw(finite(-0.2, 0.2)) for _ in range(3)],
-                 "inertia": draw(inertias())}
+    d["base"] = {
+        "joint": "floating",
+        "name": "body",
+        "mass": draw(finite(0.5, 10.0)),
+        "com": [draw(finite(-0.2, 0.2)) for _ in range(3)],
+        "inertia": draw(inertias()),
+    }
     if draw(st.booleans()):
-        d["frames"].append({"name": "on_body", "link": "body", "origin": {"xyz": [draw(finite(-0.3, 0.3)) for _ in range(3)]}})
+        d["frames"].append(
+            {"name": "on_body", "link": "body", "origin": {"xyz": [draw(finite(-0.3, 0.3)) for _ in range(3)]}}
+        )
     return d
 
 
@@ -396,9 +547,19 @@ def test_random_floating_trees_all_paths_agree(description, seed):
 
     r = symdyn.load_robot(description)
     dyn = symdyn.derive(r)
-    names = ["inverse_dynamics", "mass_matrix", "forward_dynamics", "coriolis_matrix", "centroidal_momentum_matrix", "center_of_mass",
-             *(f"{fam}_{i}" for i in frame_identifiers(r.frame_names)
-               for fam in ("frame_placement", "frame_jacobian", "frame_drift"))]
+    names = [
+        "inverse_dynamics",
+        "mass_matrix",
+        "forward_dynamics",
+        "coriolis_matrix",
+        "centroidal_momentum_matrix",
+        "center_of_mass",
+        *(
+            f"{fam}_{i}"
+            for i in frame_identifiers(r.frame_names)
+            for fam in ("frame_placement", "frame_jacobian", "frame_drift")
+        ),
+    ]
     specs = function_specs(dyn, names)
     values = CHK.check_values(r)
     x = FL.floating_inputs(r, 3, seed)
@@ -425,9 +586,14 @@ def test_random_floating_trees_all_paths_agree(description, seed):
     for name in r.frame_names:
         for k, (q, qd) in enumerate(zip(Q, QD)):
             ident = dict(zip(r.frame_names, frame_identifiers(r.frame_names)))[name]
-            for fam, got in (("frame_placement", module.frame_placement(q, name)), ("frame_jacobian", module.frame_jacobian(q, name)),
-                             ("frame_drift", module.frame_drift(q, qd, name))):
-                ref = FL.floating_reference(r, values, frame_function(fam, ident), {key: v[k:k + 1] for key, v in x.items()})[0]
+            for fam, got in (
+                ("frame_placement", module.frame_placement(q, name)),
+                ("frame_jacobian", module.frame_jacobian(q, name)),
+                ("frame_drift", module.frame_drift(q, qd, name)),
+            ):
+                ref = FL.floating_reference(
+                    r, values, frame_function(fam, ident), {key: v[k : k + 1] for key, v in x.items()}
+                )[0]
                 assert CHK.relative_error(got, ref) < max(tol, 1e-9), (fam, name)
     try:
         from symdyn.verify import pinocchio_twin as PT
@@ -439,15 +605,21 @@ def test_random_floating_trees_all_paths_agree(description, seed):
     # Pinocchio's crba (and so C and A_g) needs every subtree's joints numbered contiguously (depth first);
     # a description may list a tree in another parents-first order, which rnea and the frames take as it is
     topology = dyn.chain.topology
-    depth_first = all(sorted(k for k in range(r.dof) if topology.is_ancestor(i, k)) == list(range(i, i + sum(
-        topology.is_ancestor(i, k) for k in range(r.dof)))) for i in range(r.dof))
+    depth_first = all(
+        sorted(k for k in range(r.dof) if topology.is_ancestor(i, k))
+        == list(range(i, i + sum(topology.is_ancestor(i, k) for k in range(r.dof))))
+        for i in range(r.dof)
+    )
     for k in range(len(Q)):
         state = {key: np.asarray(v[k], float) for key, v in x.items()}
         assert CHK.relative_error(tau[k], table["inverse_dynamics"](state)) < tol
         if depth_first:
             assert CHK.relative_error(M[k], table["mass_matrix"](state)) < tol
             assert CHK.relative_error(module.coriolis_matrix(Q[k], QD[k]), table["coriolis_matrix"](state)) < tol
-            assert CHK.relative_error(module.centroidal_momentum_matrix(Q[k]), table["centroidal_momentum_matrix"](state)) < tol
+            assert (
+                CHK.relative_error(module.centroidal_momentum_matrix(Q[k]), table["centroidal_momentum_matrix"](state))
+                < tol
+            )
         for ident, name in zip(frame_identifiers(r.frame_names), r.frame_names):
             assert CHK.relative_error(module.frame_jacobian(Q[k], name), table[f"frame_jacobian_{ident}"](state)) < tol
             assert CHK.relative_error(module.frame_drift(Q[k], QD[k], name), table[f"frame_drift_{ident}"](state)) < tol

@@ -16,7 +16,7 @@ import pytest
 SECONDS = 300
 MEMORY = 3 * 1024**3
 
-SCRIPT = textwrap.dedent('''
+SCRIPT = textwrap.dedent("""
     import json, resource, sys, tempfile, time
     from pathlib import Path
     sys.path.insert(0, sys.argv[3])  # tests/: the support helpers
@@ -45,7 +45,7 @@ SCRIPT = textwrap.dedent('''
     print(json.dumps({"seconds": seconds, "functions": [s.name for s in gen.specs],
                       "tau_error": CHK.relative_error(tau, ref), "M_error": CHK.relative_error(M, refM),
                       "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
-''')
+""")
 
 
 @pytest.mark.slow
@@ -53,9 +53,17 @@ def test_twelve_dof_chain_derives_in_bounded_time_and_memory():
     def limits():
         resource.setrlimit(resource.RLIMIT_AS, (MEMORY, MEMORY))
 
-    done = subprocess.run([sys.executable, "-c", SCRIPT, "12", "2", str(Path(__file__).resolve().parents[1])], capture_output=True, text=True, timeout=SECONDS, preexec_fn=limits)
+    done = subprocess.run(
+        [sys.executable, "-c", SCRIPT, "12", "2", str(Path(__file__).resolve().parents[1])],
+        capture_output=True,
+        text=True,
+        timeout=SECONDS,
+        preexec_fn=limits,
+    )
     assert done.returncode == 0, done.stderr[-2000:]
     result = json.loads(done.stdout.strip().splitlines()[-1])
-    assert {"inverse_dynamics", "mass_matrix", "coriolis_matrix", "forward_dynamics", "dynamics_terms"} <= set(result["functions"])
+    assert {"inverse_dynamics", "mass_matrix", "coriolis_matrix", "forward_dynamics", "dynamics_terms"} <= set(
+        result["functions"]
+    )
     assert result["tau_error"] < 1e-10 and result["M_error"] < 1e-10
     assert result["seconds"] < SECONDS and result["rss_mb"] < MEMORY / 1024**2

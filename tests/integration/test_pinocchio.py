@@ -26,14 +26,13 @@ from functools import lru_cache
 
 import numpy as np
 import pytest
+from support import urdf_models as UM
+from support.shared import ALL_ROBOTS, c_library, generated, numpy_module, robot, robot_path, tolerance
 
 import symdyn
 from symdyn.codegen.functions import CARTESIAN, IDENTIFICATION, names
 from symdyn.verify import check as CHK
 from symdyn.verify import pinocchio_twin as PT
-from support import urdf_models as UM
-
-from support.shared import ALL_ROBOTS, c_library, generated, numpy_module, robot, robot_path, tolerance
 
 pytestmark = pytest.mark.pinocchio
 
@@ -43,7 +42,9 @@ if os.environ.get("CI"):
     except ImportError:  # reported by the autouse fixture below, as a failure of every test
         pin = None
 else:
-    pin = pytest.importorskip("pinocchio", reason="Pinocchio not installed (pip install pin, the 'verify' extra); CI runs these tests")
+    pin = pytest.importorskip(
+        "pinocchio", reason="Pinocchio not installed (pip install pin, the 'verify' extra); CI runs these tests"
+    )
 
 
 @pytest.fixture(autouse=True)
@@ -68,7 +69,9 @@ def _case(name: str):
     inputs = CHK.random_inputs(r.dof, STATES, seed=SEED)
     t = PT.twin(r, values)
     gen, _, _ = generated(name)
-    known = PT.functions(t)  # Pinocchio has no regressor in symdyn's parameter order: those are checked in test_identification
+    known = PT.functions(
+        t
+    )  # Pinocchio has no regressor in symdyn's parameter order: those are checked in test_identification
     refs = {s.name: PT.reference(r, values, s.name, inputs, twin_=t) for s in gen.specs if s.name in known}
     return r, values, inputs, t, refs
 
@@ -111,8 +114,17 @@ def test_generated_code_matches_pinocchio(name, target):
     r, values, inputs, t, refs = _case(name)
     got = OUTPUTS[target](name, r, values, inputs)
     checked = [f for f in JOINT_SPACE if f in got]
-    assert {"inverse_dynamics", "mass_matrix", "gravity_terms", "coriolis_matrix", "velocity_terms",
-            "forward_dynamics", "forward_kinematics", "inverse_dynamics_derivatives", "forward_dynamics_derivatives"} <= set(checked)
+    assert {
+        "inverse_dynamics",
+        "mass_matrix",
+        "gravity_terms",
+        "coriolis_matrix",
+        "velocity_terms",
+        "forward_dynamics",
+        "forward_kinematics",
+        "inverse_dynamics_derivatives",
+        "forward_dynamics_derivatives",
+    } <= set(checked)
     assert ("jacobian" in checked) == (r.task is not None)
     errors = {f: CHK.relative_error(got[f].reshape(refs[f].shape), refs[f]) for f in checked}
     # V also against Pinocchio's Christoffel matrix times qd
@@ -120,7 +132,11 @@ def test_generated_code_matches_pinocchio(name, target):
     errors["velocity_terms = Cm qd"] = CHK.relative_error(got["velocity_terms"].reshape(cm_qd.shape), cm_qd)
     # ∂q̈/∂x = −M⁻¹ ∂τ/∂x carries M's condition number (1e-12 would fail the Stanford arm's M⁻¹ by rounding alone):
     # the forward-dynamics derivatives are held to the issue's 1e-10
-    bad = {f: e for f, e in errors.items() if not e <= tolerance(name, 1e-10 if f == "forward_dynamics_derivatives" else TOL)}
+    bad = {
+        f: e
+        for f, e in errors.items()
+        if not e <= tolerance(name, 1e-10 if f == "forward_dynamics_derivatives" else TOL)
+    }
     assert not bad, f"{name} ({target}) differs from Pinocchio: " + ", ".join(f"{f} {e:.3g}" for f, e in bad.items())
 
 
@@ -148,7 +164,11 @@ def test_cartesian_functions_match_pinocchio(name):
 def test_twin_matches_the_numeric_newton_euler():
     """The twin and symdyn's independent numeric Newton-Euler agree (both conventions, a
     prismatic joint, friction, a tool)."""
-    for name in ("spatial_4dof", "spatial_3dof_std", "stanford_arm"):  # (no code is built: the twin and the references only)
+    for name in (
+        "spatial_4dof",
+        "spatial_3dof_std",
+        "stanford_arm",
+    ):  # (no code is built: the twin and the references only)
         r = robot(name)
         values = CHK.check_values(r, seed=SEED)
         inputs = CHK.random_inputs(r.dof, STATES, seed=SEED)
@@ -163,7 +183,14 @@ def test_twin_layout():
     t = PT.twin(r)
     m = t.model
     assert m.nq == m.nv == 6 and m.njoints == 7
-    assert [j.shortname() for j in m.joints[1:]] == ["JointModelRZ", "JointModelRZ", "JointModelPZ", "JointModelRZ", "JointModelRZ", "JointModelRZ"]
+    assert [j.shortname() for j in m.joints[1:]] == [
+        "JointModelRZ",
+        "JointModelRZ",
+        "JointModelPZ",
+        "JointModelRZ",
+        "JointModelRZ",
+        "JointModelRZ",
+    ]
     assert m.frames[t.tool].name == PT.TOOL_FRAME and m.frames[t.tool].type == pin.FrameType.OP_FRAME
     assert np.allclose(m.gravity.linear, [0, 0, -9.81])
     assert abs(sum(Y.mass for Y in m.inertias) - 20.77) < 1e-12
@@ -177,7 +204,9 @@ def test_module_imports_without_pinocchio():
         "import symdyn, symdyn.verify.pinocchio_twin as PT\n"
         "try:\n    PT.twin(symdyn.load_robot(sys.argv[1]))\nexcept ImportError as e:\n    print(e)\n"
     )
-    out = subprocess.run([sys.executable, "-c", code, str(robot_path("one_link"))], capture_output=True, text=True, check=True)
+    out = subprocess.run(
+        [sys.executable, "-c", code, str(robot_path("one_link"))], capture_output=True, text=True, check=True
+    )
     assert "needs Pinocchio" in out.stdout
 
 
@@ -195,13 +224,33 @@ def _urdf_or_skip(loader):
 
 URDF_CASES = {
     # robot: (URDF model loader, tool frame in the URDF, tolerance, why)
-    "ur5_dh": (lambda: UM.ur5_urdf_model(exact_right_angles=True), "tool0", TOL, "URDF rpy snapped to exact multiples of pi/2"),
-    "ur5_dh raw": (UM.ur5_urdf_model, "tool0", 1e-9, "the URDF writes pi/2 as 1.57079632679 (4.9e-12 short): differences ~1e-10"),
+    "ur5_dh": (
+        lambda: UM.ur5_urdf_model(exact_right_angles=True),
+        "tool0",
+        TOL,
+        "URDF rpy snapped to exact multiples of pi/2",
+    ),
+    "ur5_dh raw": (
+        UM.ur5_urdf_model,
+        "tool0",
+        1e-9,
+        "the URDF writes pi/2 as 1.57079632679 (4.9e-12 short): differences ~1e-10",
+    ),
     "panda": (UM.panda_arm_urdf_model, "panda_link8", TOL, "URDF without the Franka Hand"),
     # the importer's ur5.yaml (URDF joint frames; its last frame is wrist_3_link): it keeps the
     # URDF's 1.57079632679, which the derivation takes as pi/2 (structure recovery)
-    "ur5": (lambda: UM.ur5_urdf_model(exact_right_angles=True), "wrist_3_link", TOL, "URDF rpy snapped to pi/2, as the derivation does"),
-    "ur5 raw": (UM.ur5_urdf_model, "wrist_3_link", 1e-10, "the URDF's own 1.57079632679 (4.9e-12 short of pi/2): differences ~1e-11"),
+    "ur5": (
+        lambda: UM.ur5_urdf_model(exact_right_angles=True),
+        "wrist_3_link",
+        TOL,
+        "URDF rpy snapped to pi/2, as the derivation does",
+    ),
+    "ur5 raw": (
+        UM.ur5_urdf_model,
+        "wrist_3_link",
+        1e-10,
+        "the URDF's own 1.57079632679 (4.9e-12 short of pi/2): differences ~1e-11",
+    ),
 }
 URDF_CASES = {k: v for k, v in URDF_CASES.items() if k.split()[0] in ALL_ROBOTS}
 
@@ -244,11 +293,26 @@ PUMA_RTB = [
 def test_puma560_agrees_with_the_toolbox_standard_dh_model():
     """q_RTB = q - (0, pi, 0, 0, 0, 0); the Toolbox's base frame is Craig's {0} turned by pi
     about Z_0 (gravity is along that axis, so the joint-space dynamics are unchanged)."""
-    rtb = symdyn.load_robot({
-        "symdyn": 1, "name": "puma560_rtb", "convention": "standard_dh", "gravity": [0, 0, -9.81],
-        "links": [{"joint": "revolute", "d": d, "a": a, "alpha": al, "mass": m, "com": c,
-                   "inertia": {"ixx": I[0], "iyy": I[1], "izz": I[2]}} for d, a, al, c, I, m in PUMA_RTB],
-    })
+    rtb = symdyn.load_robot(
+        {
+            "symdyn": 1,
+            "name": "puma560_rtb",
+            "convention": "standard_dh",
+            "gravity": [0, 0, -9.81],
+            "links": [
+                {
+                    "joint": "revolute",
+                    "d": d,
+                    "a": a,
+                    "alpha": al,
+                    "mass": m,
+                    "com": c,
+                    "inertia": {"ixx": I[0], "iyy": I[1], "izz": I[2]},
+                }
+                for d, a, al, c, I, m in PUMA_RTB
+            ],
+        }
+    )
     t = PT.twin(rtb)
     r, values, inputs, _, _ = _case("puma560")
     shifted = dict(inputs, q=inputs["q"] - np.array([0, np.pi, 0, 0, 0, 0]))

@@ -20,15 +20,19 @@ from pathlib import Path
 
 import pytest
 import yaml
-
 from support.shared import ROOT
 
 README = ROOT / "README.md"
 DOCS = ROOT / "docs"
 PAGES = (README, *sorted(DOCS.glob("*.md")))
 
-QUICKSTART_TEXT = "python3 -m venv .venv && .venv/bin/pip install -q . && .venv/bin/symdyn derive robots/planar_2r.yaml -o generated\n"
-TEST_COMMAND_TEXT = "python3 -m venv .venv && .venv/bin/pip install -q '.[test,plot,verify,casadi]' && .venv/bin/pytest -q\n"
+QUICKSTART_TEXT = (
+    "python3 -m venv .venv && .venv/bin/pip install -q . && "
+    ".venv/bin/symdyn derive robots/planar_2r.yaml -o generated\n"
+)
+TEST_COMMAND_TEXT = (
+    "python3 -m venv .venv && .venv/bin/pip install -q '.[test,plot,verify,casadi]' && .venv/bin/pytest -q\n"
+)
 
 
 @dataclass(frozen=True)
@@ -55,8 +59,10 @@ def page_text(page: Path) -> str:
 def blocks(page: Path = README) -> tuple[Block, ...]:
     """Every fenced block of a page, in order."""
     text = page_text(page)
-    return tuple(Block(page, m.start(), text.count("\n", 0, m.start()) + 1, m.group(1), m.group(2))
-                 for m in re.finditer(r"^```(\w*)\n(.*?)^```", text, re.M | re.S))
+    return tuple(
+        Block(page, m.start(), text.count("\n", 0, m.start()) + 1, m.group(1), m.group(2))
+        for m in re.finditer(r"^```(\w*)\n(.*?)^```", text, re.M | re.S)
+    )
 
 
 #: (page, offset) of every block a test exercises
@@ -127,8 +133,16 @@ def fresh_clone(tmp_path: Path) -> Path:
         pytest.skip("not a git checkout")
     clone = tmp_path / "clone"
     subprocess.run(["git", "clone", "-q", str(ROOT), str(clone)], check=True, capture_output=True)
-    listed = subprocess.run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"], cwd=ROOT,
-                            capture_output=True, check=True).stdout.decode().split("\0")
+    listed = (
+        subprocess.run(
+            ["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
+            cwd=ROOT,
+            capture_output=True,
+            check=True,
+        )
+        .stdout.decode()
+        .split("\0")
+    )
     for name in filter(None, listed):
         src, dst = ROOT / name, clone / name
         if src.is_file():
@@ -138,12 +152,16 @@ def fresh_clone(tmp_path: Path) -> Path:
             dst.unlink()
     git = ["git", "-c", "user.name=test", "-c", "user.email=test@example.com"]
     subprocess.run([*git, "add", "-A"], cwd=clone, check=True, capture_output=True)
-    subprocess.run([*git, "commit", "-q", "--allow-empty", "-m", "working tree"], cwd=clone, check=True, capture_output=True)
+    subprocess.run(
+        [*git, "commit", "-q", "--allow-empty", "-m", "working tree"], cwd=clone, check=True, capture_output=True
+    )
     return clone
 
 
 def porcelain(clone: Path) -> str:
-    return subprocess.run(["git", "status", "--porcelain"], cwd=clone, capture_output=True, text=True, check=True).stdout
+    return subprocess.run(
+        ["git", "status", "--porcelain"], cwd=clone, capture_output=True, text=True, check=True
+    ).stdout
 
 
 # -- the blocks, claimed at import --------------------------------------------------------------
@@ -194,6 +212,7 @@ USAGE_BLOCKS = claim_all(lambda b: b.info == "" and b.text.startswith("symdyn ")
 
 # -- the page as a whole ------------------------------------------------------------------------
 
+
 def test_the_readme_starts_with_the_two_commands_and_stays_short():
     first, second = blocks(README)[:2]
     assert (first.info, first.text) == ("sh", QUICKSTART_TEXT)
@@ -208,8 +227,12 @@ def test_the_readme_starts_with_the_two_commands_and_stays_short():
 def test_every_block_is_exercised():
     """Every fenced block of README.md and docs/*.md is claimed by a test above, or listed as
     illustrative with its reason."""
-    left = [b.where for page in PAGES for b in blocks(page)
-            if (page, b.start) not in CLAIMED and (page.name, b.text.splitlines()[0]) not in ILLUSTRATIVE]
+    left = [
+        b.where
+        for page in PAGES
+        for b in blocks(page)
+        if (page, b.start) not in CLAIMED and (page.name, b.text.splitlines()[0]) not in ILLUSTRATIVE
+    ]
     assert left == [], "blocks no test exercises"
     listed = {(page.name, b.text.splitlines()[0]) for page in PAGES for b in blocks(page)}
     assert set(ILLUSTRATIVE) <= listed, "ILLUSTRATIVE names a block that is gone"
@@ -256,7 +279,9 @@ def test_every_path_named_in_the_docs_exists():
         for span in re.findall(r"`([^`\n]+)`", prose(page)):
             for word in span.split():
                 word = word.rstrip(".,;:)")
-                if not re.fullmatch(r"(symdyn|tests|benchmarks|examples|templates|robots|generated|docs)/[\w./-]*", word):
+                if not re.fullmatch(
+                    r"(symdyn|tests|benchmarks|examples|templates|robots|generated|docs)/[\w./-]*", word
+                ):
                     continue
                 if not word.startswith(MADE_BY_THE_EXAMPLES) and not (ROOT / word).exists():
                     missing.append(f"{page.name}: {word}")
@@ -264,6 +289,7 @@ def test_every_path_named_in_the_docs_exists():
 
 
 # -- README: the quickstart, the worked example and the tour ----------------------------------------
+
 
 def test_quickstart_leaves_a_fresh_clone_clean(tmp_path):
     clone = fresh_clone(tmp_path)
@@ -319,15 +345,20 @@ def test_the_worked_example_controller_compiles_and_reaches_its_goal(tmp_path):
     assert done.stdout == WORKED_OUTPUT.text
 
 
+# a backslash ending a line joins it to the next (no newline in the text)
 SMALL_ARM = """<?xml version="1.0"?>
 <robot name="acme_arm_description">
   <link name="base"/>
-  <link name="upper"><inertial><origin xyz="0 0 0.15"/><mass value="2"/><inertia ixx="0.02" iyy="0.02" izz="0.004" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <link name="fore"><inertial><origin xyz="0.12 0 0"/><mass value="1"/><inertia ixx="0.002" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="upper"><inertial><origin xyz="0 0 0.15"/><mass value="2"/>\
+<inertia ixx="0.02" iyy="0.02" izz="0.004" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="fore"><inertial><origin xyz="0.12 0 0"/><mass value="1"/>\
+<inertia ixx="0.002" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
   <link name="flange"/>
-  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/><origin xyz="0 0 0.1"/>\
+<axis xyz="0 0 1"/>
     <limit lower="-3" upper="3" velocity="2" effort="40"/></joint>
-  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="0 0 0.3" rpy="1.5707963267948966 0 0"/><axis xyz="0 0 1"/>
+  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/>\
+<origin xyz="0 0 0.3" rpy="1.5707963267948966 0 0"/><axis xyz="0 0 1"/>
     <limit lower="-2" upper="2" velocity="2" effort="20"/></joint>
   <joint name="tool" type="fixed"><parent link="fore"/><child link="flange"/><origin xyz="0.25 0 0"/></joint>
 </robot>
@@ -353,7 +384,9 @@ def test_the_tour_checks_simulates_and_typesets_the_shipped_robot(tmp_path):
     for done in (check, sim, latex):
         assert done.returncode == 0, done.stderr
     assert "planar_2r: ok" in check.stdout
-    assert re.search(r"planar_2r: rk4, dt = 0.001 s, 1001 samples over 1 s; energy -?[\d.e+-]+ J -> -?[\d.e+-]+ J", sim.stdout)
+    assert re.search(
+        r"planar_2r: rk4, dt = 0.001 s, 1001 samples over 1 s; energy -?[\d.e+-]+ J -> -?[\d.e+-]+ J", sim.stdout
+    )
     assert r"\tau_{1}" in latex.stdout and r"\ddot{\theta}_{1}" in latex.stdout
 
 
@@ -367,12 +400,20 @@ def test_the_tour_writes_every_target(tmp_path):
     done = run_tour(TOUR_TARGETS, tmp_path)
     assert done.returncode == 0, done.stderr
     out = tmp_path / "build" / "rp_arm"
-    for name in ("rp_arm_dynamics.h", "rp_arm_dynamics.py", "rp_arm_dynamics.hpp", "rp_arm_casadi.py", "rp_arm_dynamics.tex",
-                 "report.json", "matlab/rp_arm_mass_matrix.m"):
+    for name in (
+        "rp_arm_dynamics.h",
+        "rp_arm_dynamics.py",
+        "rp_arm_dynamics.hpp",
+        "rp_arm_casadi.py",
+        "rp_arm_dynamics.tex",
+        "report.json",
+        "matlab/rp_arm_mass_matrix.m",
+    ):
         assert (out / name).is_file(), name
 
 
 # -- docs/urdf.md ---------------------------------------------------------------------------------
+
 
 def test_a_urdf_goes_to_a_header_named_as_the_docs_say(tmp_path):
     (tmp_path / "my_arm.urdf").write_text(SMALL_ARM)
@@ -432,7 +473,7 @@ def tree_steps(block: Block) -> list[list[str]]:
 
 @pytest.mark.slow
 def test_the_tree_commands_run_and_print_what_the_docs_show(tmp_path):
-    """"A hand, a dual-arm robot": the --list, --tree imports, check and derive as written."""
+    """ "A hand, a dual-arm robot": the --list, --tree imports, check and derive as written."""
     pytest.importorskip("pinocchio")
     steps = tree_steps(TREE_STEPS)
     assert [w[3] for w in steps] == ["import-urdf", "import-urdf", "import-urdf", "check", "derive"]
@@ -443,13 +484,16 @@ def test_the_tree_commands_run_and_print_what_the_docs_show(tmp_path):
     assert (tmp_path / "my_robots" / "allegro.yaml").is_file() and (tmp_path / "my_robots" / "baxter.yaml").is_file()
     assert "allegro: ok" in done[3].stdout
     header = (tmp_path / "generated" / "allegro" / "allegro_dynamics.h").read_text()
-    assert "allegro_frame_jacobian_link_3_0_tip(" in header and '#define ALLEGRO_JOINTS { "joint_0.0", "joint_1.0"' in header
+    assert (
+        "allegro_frame_jacobian_link_3_0_tip(" in header
+        and '#define ALLEGRO_JOINTS { "joint_0.0", "joint_1.0"' in header
+    )
     # the summary shown: its command is the second step, its lines up to "..." the first lines printed
     shown = ALLEGRO_SUMMARY.text.splitlines()
     words = commands(shown[0])[0]
     assert words[:4] == steps[1][:4] and Path(steps[1][4]).name == words[4] and words[5:] == steps[1][5:]
     assert shown[-1] == "  ..."
-    assert done[1].stdout.splitlines()[:len(shown) - 2] == shown[1:-1]
+    assert done[1].stdout.splitlines()[: len(shown) - 2] == shown[1:-1]
 
 
 @pytest.mark.slow
@@ -464,6 +508,7 @@ def test_the_floating_base_commands_run(tmp_path):
 
 
 # -- docs/cli.md ----------------------------------------------------------------------------------
+
 
 def test_the_validate_example_is_real_output():
     lines = VALIDATE_OUTPUT.text.splitlines()
@@ -501,8 +546,13 @@ def click_commands():
 
 def options_of(command) -> set[str]:
     """The options `--help` shows (not the hidden, deprecated ones)."""
-    return {opt for param in command.params if not getattr(param, "hidden", False)
-            for opt in (*param.opts, *param.secondary_opts) if opt.startswith("-")}
+    return {
+        opt
+        for param in command.params
+        if not getattr(param, "hidden", False)
+        for opt in (*param.opts, *param.secondary_opts)
+        if opt.startswith("-")
+    }
 
 
 def test_the_usage_lines_name_real_commands_and_options():
@@ -525,12 +575,13 @@ def test_the_cli_page_documents_every_command_and_option():
     text = page_text(CLI_PAGE)
     for name, command in click_commands().items():
         at = text.index(f"\n## {name}\n")
-        section = text[at:text.find("\n## ", at + 1)]
+        section = text[at : text.find("\n## ", at + 1)]
         for opt in options_of(command) - {"-h", "--help"}:
             assert re.search(rf"`{re.escape(opt)}[` ]", section), f"{name} {opt}"
 
 
 # -- docs/description.md --------------------------------------------------------------------------
+
 
 def test_the_field_reference_names_every_field_of_the_schema():
     from symdyn.description import schema as K
@@ -539,18 +590,42 @@ def test_the_field_reference_names_every_field_of_the_schema():
     assert set(doc) == set(K.TOP_KEYS)
     link = doc["links"][0]
     assert set(link) <= set(K.LINK_KEYS) | set(K.URDF_LINK_KEYS)
-    nested = {"base": (doc["base"], K.BASE_KEYS), "units": (doc["units"], K.UNITS_KEYS), "tool": (doc["tool"], K.TOOL_KEYS),
-              "task": (doc["task"], K.TASK_KEYS), "frames": (doc["frames"][0], K.FRAME_KEYS),
-              "origin": (doc["frames"][0]["origin"], K.ORIGIN_KEYS), "mimic": (link["mimic"], K.MIMIC_KEYS),
-              "friction": (link["friction"], K.FRICTION_KEYS), "inertia": (link["inertia"], K.INERTIA_KEYS),
-              "limits": (link["limits"], K.LIMIT_KEYS), "parameters": (doc["parameters"]["m1"], K.PARAMETER_KEYS)}
+    nested = {
+        "base": (doc["base"], K.BASE_KEYS),
+        "units": (doc["units"], K.UNITS_KEYS),
+        "tool": (doc["tool"], K.TOOL_KEYS),
+        "task": (doc["task"], K.TASK_KEYS),
+        "frames": (doc["frames"][0], K.FRAME_KEYS),
+        "origin": (doc["frames"][0]["origin"], K.ORIGIN_KEYS),
+        "mimic": (link["mimic"], K.MIMIC_KEYS),
+        "friction": (link["friction"], K.FRICTION_KEYS),
+        "inertia": (link["inertia"], K.INERTIA_KEYS),
+        "limits": (link["limits"], K.LIMIT_KEYS),
+        "parameters": (doc["parameters"]["m1"], K.PARAMETER_KEYS),
+    }
     for where, (got, keys) in nested.items():
         assert set(got) == set(keys), where
     # every key has a row of the reference tables or is named in the text
     text = prose(DESCRIPTION)
-    every = {*K.TOP_KEYS, *K.LINK_KEYS, *K.URDF_LINK_KEYS, *K.BASE_KEYS, *K.FRAME_KEYS, *K.ORIGIN_KEYS, *K.MIMIC_KEYS,
-             *K.FRICTION_KEYS, *K.INERTIA_KEYS, *K.LIMIT_KEYS, *K.TASK_KEYS, *K.PARAMETER_KEYS, *K.UNITS_KEYS, *K.PRIMITIVES,
-             *K.CONVENTIONS, *K.JOINT_TYPES, *K.TASK_COMPONENTS}
+    every = {
+        *K.TOP_KEYS,
+        *K.LINK_KEYS,
+        *K.URDF_LINK_KEYS,
+        *K.BASE_KEYS,
+        *K.FRAME_KEYS,
+        *K.ORIGIN_KEYS,
+        *K.MIMIC_KEYS,
+        *K.FRICTION_KEYS,
+        *K.INERTIA_KEYS,
+        *K.LIMIT_KEYS,
+        *K.TASK_KEYS,
+        *K.PARAMETER_KEYS,
+        *K.UNITS_KEYS,
+        *K.PRIMITIVES,
+        *K.CONVENTIONS,
+        *K.JOINT_TYPES,
+        *K.TASK_COMPONENTS,
+    }
     missing = sorted(k for k in every if not re.search(rf"`[^`\n]*\b{re.escape(k)}\b[^`\n]*`", text))
     assert missing == []
     rows = {*K.TOP_KEYS, *K.LINK_KEYS, *K.URDF_LINK_KEYS}
@@ -567,12 +642,28 @@ def test_the_description_examples_load(block):
 
 # -- docs/generated-code.md -----------------------------------------------------------------------
 
+
 def test_the_regenerate_command_makes_what_is_committed():
     """The command regenerates exactly the files under generated/ (tests/codegen/test_generated.py
     compares their bytes with fresh derivations)."""
-    files = {".h": "{n}_dynamics.h", "python": "{n}_dynamics.py", "report": "report.json", "cpp": "{n}_dynamics.hpp",
-             "casadi": "{n}_casadi.py", "matlab": "matlab/", "latex": "{n}_dynamics.tex"}
-    names = {"c": ".h", "python": "python", "report": "report", "cpp": "cpp", "casadi": "casadi", "matlab": "matlab", "latex": "latex"}
+    files = {
+        ".h": "{n}_dynamics.h",
+        "python": "{n}_dynamics.py",
+        "report": "report.json",
+        "cpp": "{n}_dynamics.hpp",
+        "casadi": "{n}_casadi.py",
+        "matlab": "matlab/",
+        "latex": "{n}_dynamics.tex",
+    }
+    names = {
+        "c": ".h",
+        "python": "python",
+        "report": "report",
+        "cpp": "cpp",
+        "casadi": "casadi",
+        "matlab": "matlab",
+        "latex": "latex",
+    }
     expected: dict[str, set[str]] = {}
     for words in commands(REGENERATE.text.replace("&&", "\n")):
         assert words[3] == "derive" and words[words.index("-o") + 1] == "generated"
@@ -593,8 +684,11 @@ def committed_outputs() -> dict[str, set[str]]:
     if shutil.which("git") and (ROOT / ".git").exists():
         done = subprocess.run(["git", "ls-files", "generated"], cwd=ROOT, capture_output=True, text=True)
         names |= {Path(f).parts[1] for f in done.stdout.split()} if done.returncode == 0 else set()
-    return {d.name: {p.name + ("/" if p.is_dir() else "") for p in d.iterdir()}
-            for d in (ROOT / "generated").iterdir() if d.is_dir() and d.name in names}
+    return {
+        d.name: {p.name + ("/" if p.is_dir() else "") for p in d.iterdir()}
+        for d in (ROOT / "generated").iterdir()
+        if d.is_dir() and d.name in names
+    }
 
 
 def test_the_cpp_snippet_compiles(tmp_path):
@@ -606,12 +700,35 @@ def test_the_cpp_snippet_compiles(tmp_path):
     lines = CPP_SNIPPET.text.splitlines()
     includes = [line for line in lines if line.startswith("#include")]
     body = [line for line in lines if not line.startswith("#include")]
-    program = "\n".join([*includes, '#include "planar_2r_dynamics.hpp"', "int main() {",
-                         "Eigen::Matrix<double, 2, 1> q2 = Eigen::Matrix<double, 2, 1>::Zero(), qd2 = q2, tau2 = q2;",
-                         *body, "(void)M; (void)a; (void)b; (void)dtau_dq; (void)dtau_dqd;", "return 0;", "}", ""])
+    program = "\n".join(
+        [
+            *includes,
+            '#include "planar_2r_dynamics.hpp"',
+            "int main() {",
+            "Eigen::Matrix<double, 2, 1> q2 = Eigen::Matrix<double, 2, 1>::Zero(), qd2 = q2, tau2 = q2;",
+            *body,
+            "(void)M; (void)a; (void)b; (void)dtau_dq; (void)dtau_dqd;",
+            "return 0;",
+            "}",
+            "",
+        ]
+    )
     (tmp_path / "snippet.cpp").write_text(program)
-    done = run([cxx, "-std=c++17", "-Wall", "-c", f"-I{eigen}", f"-I{ROOT / 'generated' / 'puma560'}", f"-I{ROOT / 'generated' / 'planar_2r'}",
-                "snippet.cpp", "-o", "snippet.o"], tmp_path)
+    done = run(
+        [
+            cxx,
+            "-std=c++17",
+            "-Wall",
+            "-c",
+            f"-I{eigen}",
+            f"-I{ROOT / 'generated' / 'puma560'}",
+            f"-I{ROOT / 'generated' / 'planar_2r'}",
+            "snippet.cpp",
+            "-o",
+            "snippet.o",
+        ],
+        tmp_path,
+    )
     assert done.returncode == 0, done.stderr[-3000:]
 
 
@@ -627,6 +744,7 @@ def test_the_casadi_snippet_runs():
 
 
 # -- docs/grading.md ------------------------------------------------------------------------------
+
 
 def test_the_exercise_file_is_the_shipped_one_and_its_grading_real_output():
     assert EXERCISE_FILE.text == (DOCS / "exercise_6_14.txt").read_text()
@@ -646,6 +764,7 @@ def test_the_homework_grading_is_real_output(tmp_path):
 
 
 # -- docs/performance.md, docs/architecture.md --------------------------------------------------
+
 
 def test_the_benchmark_commands_exist_with_their_options():
     import tomllib
@@ -674,6 +793,7 @@ def test_the_pipeline_names_the_packages():
 
 # -- Python blocks everywhere ---------------------------------------------------------------------
 
+
 def test_the_python_snippets_name_what_exists():
     """Every `symdyn.X`, `dyn.X`, `R.X`, `result.X`, `stepper.X`, `gen.X` and `report.X` the Python blocks use."""
     import numpy as np
@@ -687,10 +807,15 @@ def test_the_python_snippets_name_what_exists():
     from symdyn.codegen.emit import build
     from symdyn.verify.check import CheckResult
 
-    objects = {"symdyn": symdyn, "dyn": dyn, "R": dyn.identification, "result": result,
-               "stepper": symdyn.Stepper(robot, np.zeros(2), dt=1e-3, method="euler"),
-               "gen": build(dyn, targets=(), functions=["gravity_terms"]),
-               "report": CheckResult(equal_methods="", errors={}, compiler=None, ok=True)}
+    objects = {
+        "symdyn": symdyn,
+        "dyn": dyn,
+        "R": dyn.identification,
+        "result": result,
+        "stepper": symdyn.Stepper(robot, np.zeros(2), dt=1e-3, method="euler"),
+        "gen": build(dyn, targets=(), functions=["gravity_terms"]),
+        "report": CheckResult(equal_methods="", errors={}, compiler=None, ok=True),
+    }
     used = {(who, name) for who, name in re.findall(r"\b(symdyn|dyn|R|result|stepper|gen|report)\.(\w+)", text)}
     assert len(used) > 30
     missing = sorted(f"{who}.{name}" for who, name in used if not hasattr(objects[who], name))

@@ -9,7 +9,6 @@ inequality)."""
 
 import numpy as np
 import pytest
-
 from support.shared import numpy_module
 
 OFFSET = np.array([0.0, np.pi, 0.0, 0.0, 0.0, 0.0])

@@ -51,8 +51,16 @@ TREES = UM.EXAMPLE_TREES
 QUICK: tuple[str, ...] = ()  # every tree in the slow profile (CI): the default run fuzzes one tree against the twin
 STATES = 6
 TOL = 1e-10
-FUNCTIONS = ["inverse_dynamics", "forward_dynamics", "inverse_dynamics_derivatives", "mass_matrix", "dynamics_terms",
-             "gravity_terms", "friction_terms", "coriolis_matrix"]
+FUNCTIONS = [
+    "inverse_dynamics",
+    "forward_dynamics",
+    "inverse_dynamics_derivatives",
+    "mass_matrix",
+    "dynamics_terms",
+    "gravity_terms",
+    "friction_terms",
+    "coriolis_matrix",
+]
 
 
 @lru_cache(maxsize=None)
@@ -62,7 +70,9 @@ def _case(name: str):
     reduced = UM.urdf_reduced_model(path, res.joints, res.locked)
     dyn = symdyn.derive(robot, cartesian=False)
     idents = dict(zip(robot.frame_names, frame_identifiers(robot.frame_names)))
-    names = FUNCTIONS + [f"{fam}_{i}" for i in idents.values() for fam in ("frame_placement", "frame_jacobian", "frame_drift")]
+    names = FUNCTIONS + [
+        f"{fam}_{i}" for i in idents.values() for fam in ("frame_placement", "frame_jacobian", "frame_drift")
+    ]
     with tempfile.TemporaryDirectory(prefix="symdyn-tree-") as tmp:
         file = Path(tmp) / f"{robot.name}_dynamics.py"
         file.write_text(render_python(dyn, function_specs(dyn, names)))
@@ -79,7 +89,9 @@ def test_tree_matches_pinocchio_on_its_urdf(name):
     robot, res, reduced, dyn, m = _case(name)
     assert list(m.JOINTS) == list(res.joints) == [reduced.names[i] for i in range(1, reduced.njoints)]
     topo = Topology(robot.parents)  # joints on different branches: M_ij never computed, an exact 0
-    assert all(dyn.working.raw.M[i, j] == 0 for i in range(robot.dof) for j in range(robot.dof) if not topo.related(i, j))
+    assert all(
+        dyn.working.raw.M[i, j] == 0 for i in range(robot.dof) for j in range(robot.dof) if not topo.related(i, j)
+    )
     assert m.NQ == m.NV == reduced.nv == robot.dof
     data = reduced.createData()
     x = CHK.random_inputs(robot.dof, STATES, seed=29)
@@ -89,7 +101,10 @@ def test_tree_matches_pinocchio_on_its_urdf(name):
         F = m.friction_terms(qd)
         checks = {
             "inverse_dynamics": (m.inverse_dynamics(q, qd, qdd) - F, pin.rnea(reduced, data, pq, qd, qdd)),
-            "mass_matrix": (m.mass_matrix(q), np.triu(pin.crba(reduced, data, pq)) + np.triu(pin.crba(reduced, data, pq), 1).T),
+            "mass_matrix": (
+                m.mass_matrix(q),
+                np.triu(pin.crba(reduced, data, pq)) + np.triu(pin.crba(reduced, data, pq), 1).T,
+            ),
             "gravity_terms": (m.gravity_terms(q), pin.computeGeneralizedGravity(reduced, data, pq)),
             "h": (m.dynamics_terms(q, qd)[1] - F, pin.nonLinearEffects(reduced, data, pq, qd)),
             "forward_dynamics": (m.forward_dynamics(q, qd, tau)[0], pin.aba(reduced, data, pq, qd, tau - F)),
@@ -110,7 +125,11 @@ def test_tree_matches_pinocchio_on_its_urdf(name):
             checks[f"jacobian {frame}"] = (m.frame_jacobian(q, frame), pin.getFrameJacobian(reduced, data, fid, LWA))
             checks[f"drift {frame}"] = (m.frame_drift(q, qd, frame), np.concatenate([acc.linear, acc.angular]))
         for what, (got, want) in checks.items():
-            assert CHK.relative_error(got, np.asarray(want)) < TOL, (name, what, CHK.relative_error(got, np.asarray(want)))
+            assert CHK.relative_error(got, np.asarray(want)) < TOL, (
+                name,
+                what,
+                CHK.relative_error(got, np.asarray(want)),
+            )
 
 
 @pytest.mark.slow
@@ -150,7 +169,11 @@ def test_panda_fingers_as_a_mimic_pair_match_pinocchio_with_the_coupling_by_hand
     assert robot.dof == 8 and len(robot.links) == 9 and robot.is_coupled
     assert res.joints == [f"panda_joint{k}" for k in range(1, 8)] + ["panda_finger_joint1"]
     dyn = symdyn.derive(robot, cartesian=False)
-    names = FUNCTIONS + [f"{fam}_{i}" for i in frame_identifiers(robot.frame_names) for fam in ("frame_placement", "frame_jacobian", "frame_drift")]
+    names = FUNCTIONS + [
+        f"{fam}_{i}"
+        for i in frame_identifiers(robot.frame_names)
+        for fam in ("frame_placement", "frame_jacobian", "frame_drift")
+    ]
     with tempfile.TemporaryDirectory(prefix="symdyn-tree-") as tmp:
         file = Path(tmp) / "panda_dynamics.py"
         file.write_text(render_python(dyn, function_specs(dyn, names)))

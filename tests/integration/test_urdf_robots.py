@@ -25,18 +25,19 @@ import numpy as np
 import pytest
 
 import symdyn
-from symdyn.symbols import TIP_FORCE, TIP_MOMENT
 from symdyn.decompose.joint_space import christoffel_matrix
-from symdyn.verify import check as CHK
 from symdyn.evaluate import evaluate_matrix
+from symdyn.symbols import TIP_FORCE, TIP_MOMENT
+from symdyn.verify import check as CHK
 
 if os.environ.get("CI"):
     import pinocchio as pin
 else:
     pin = pytest.importorskip("pinocchio", reason="Pinocchio not installed (the 'verify' extra); CI runs these tests")
 
-from symdyn.verify import pinocchio_twin as PT  # noqa: E402
 from support import urdf_models as UM  # noqa: E402
+
+from symdyn.verify import pinocchio_twin as PT  # noqa: E402
 
 pytestmark = pytest.mark.pinocchio
 
@@ -118,7 +119,11 @@ def test_derivation_matches_pinocchio(name):
     want = _pinocchio(reduced, robot, inputs)
     got = _derived(dyn, inputs)
     for fn in NAMES:
-        assert CHK.relative_error(got[fn], want[fn]) < TOL, (fn, CHK.relative_error(got[fn], want[fn]), dyn.structure.summary())
+        assert CHK.relative_error(got[fn], want[fn]) < TOL, (
+            fn,
+            CHK.relative_error(got[fn], want[fn]),
+            dyn.structure.summary(),
+        )
     assert dyn.structure.largest <= 1e-10
     if name in ("icub_left_arm_bent", "tiago_arm"):
         assert dyn.joint_frames == "modified_dh"

@@ -2,11 +2,10 @@
 
 import numpy as np
 import pytest
+from support.shared import ALL_ROBOTS, dynamics, ev, parameter_values, random_states, rel_err, robot, tolerance, twin
 
 from symdyn.kinematics.frames import chain_of
 from symdyn.verify import numeric_ne as NE
-
-from support.shared import ALL_ROBOTS, dynamics, ev, parameter_values, random_states, rel_err, robot, tolerance, twin
 
 
 @pytest.mark.parametrize("name", ALL_ROBOTS)

@@ -13,20 +13,19 @@ import math
 import numpy as np
 import pytest
 import sympy as sp
+from support import urdf_models as UM
+from support.arms import PUMA, _doubled
+from support.shared import rel_err
 
 import symdyn
 from symdyn.codegen.spec import function_specs
-from symdyn.symbols import TIP_FORCE, TIP_MOMENT
-from support import urdf_models as UM
+from symdyn.evaluate import evaluate_matrix
 from symdyn.kinematics.frames import chain_of
 from symdyn.kinematics.reframe import modified_dh_frames
+from symdyn.symbols import TIP_FORCE, TIP_MOMENT
 from symdyn.verify import check as CHK
 from symdyn.verify import numeric_ne as NE
-from symdyn.evaluate import evaluate_matrix
 from symdyn.verify.model import numeric_chain
-
-from support.arms import PUMA, _doubled
-from support.shared import rel_err
 
 CORE = ("inverse_dynamics", "mass_matrix", "gravity_terms")
 
@@ -55,7 +54,13 @@ def test_doubles_near_pi_over_2_cost_what_exact_angles_cost():
     exact, doubled = symdyn.load_robot(PUMA), symdyn.load_robot(_doubled(PUMA))
     assert doubled.links[1].dh.alpha == sp.Rational("-1.5707963267948966")
     de, dd = symdyn.derive(exact, cartesian=False), symdyn.derive(doubled, cartesian=False)
-    assert [s.where for s in dd.structure.snaps] == ["links[1].alpha", "links[3].alpha", "links[4].alpha", "links[5].alpha", "tool.theta"]
+    assert [s.where for s in dd.structure.snaps] == [
+        "links[1].alpha",
+        "links[3].alpha",
+        "links[4].alpha",
+        "links[5].alpha",
+        "tool.theta",
+    ]
     assert dd.structure.largest < 1e-16 and not de.structure.snaps
     assert dd.chain.frames == de.chain.frames and dd.chain.tool == de.chain.tool  # the same chain, exactly
     assert _ops(dd) == _ops(de)
@@ -68,14 +73,36 @@ def test_doubles_near_pi_over_2_cost_what_exact_angles_cost():
 
 def test_urdf_right_angles_axes_and_rotations_are_made_exact():
     doc = {
-        "symdyn": 1, "name": "u", "convention": "urdf", "gravity": [0, 0, "-g"], "parameters": {"g": 9.81},
+        "symdyn": 1,
+        "name": "u",
+        "convention": "urdf",
+        "gravity": [0, 0, "-g"],
+        "parameters": {"g": 9.81},
         "links": [
-            {"joint": "revolute", "origin": {"xyz": [0, 0, 0.3], "rpy": [0, 0, 1.57079632679]}, "axis": [1e-12, 0, 1],
-             "mass": 2, "com": [0.01, 0.02, 0.1], "inertia": {"ixx": 0.02, "iyy": 0.03, "izz": 0.01, "ixy": 0.001}},
-            {"joint": "revolute", "origin": {"xyz": [0.05, 0.1, 0], "rpy": [0.3, 1.5707963267948966, 0.3]}, "axis": [0, -1, 0],
-             "mass": 1, "com": [0.2, 0, 0.01], "inertia": {"ixx": 0.01, "iyy": 0.02, "izz": 0.02}},
-            {"joint": "prismatic", "origin": {"xyz": [0.3, 0, 0], "rpy": [-1.57079632679, 0, 0]}, "axis": [0, 0.6, 0.8],
-             "mass": 0.5, "com": [0, 0, 0.05], "inertia": {"ixx": 0.001, "iyy": 0.001, "izz": 0.002}},
+            {
+                "joint": "revolute",
+                "origin": {"xyz": [0, 0, 0.3], "rpy": [0, 0, 1.57079632679]},
+                "axis": [1e-12, 0, 1],
+                "mass": 2,
+                "com": [0.01, 0.02, 0.1],
+                "inertia": {"ixx": 0.02, "iyy": 0.03, "izz": 0.01, "ixy": 0.001},
+            },
+            {
+                "joint": "revolute",
+                "origin": {"xyz": [0.05, 0.1, 0], "rpy": [0.3, 1.5707963267948966, 0.3]},
+                "axis": [0, -1, 0],
+                "mass": 1,
+                "com": [0.2, 0, 0.01],
+                "inertia": {"ixx": 0.01, "iyy": 0.02, "izz": 0.02},
+            },
+            {
+                "joint": "prismatic",
+                "origin": {"xyz": [0.3, 0, 0], "rpy": [-1.57079632679, 0, 0]},
+                "axis": [0, 0.6, 0.8],
+                "mass": 0.5,
+                "com": [0, 0, 0.05],
+                "inertia": {"ixx": 0.001, "iyy": 0.001, "izz": 0.002},
+            },
         ],
     }
     r = symdyn.load_robot(doc)
@@ -98,14 +125,35 @@ def test_an_axis_tilted_off_z_by_more_than_the_tolerance_keeps_its_tilt():
     # [0, 1e-5, 0.99999]: z is within 1e-9 of 1 once normalised, but the 1e-5 tilt is real;
     # snapping z alone to 1 read the axis as Z (a fuzz-found 1.7e-6 error in tau)
     doc = {
-        "symdyn": 1, "name": "tilt", "convention": "urdf", "gravity": [0.3, 0, -9.81],
+        "symdyn": 1,
+        "name": "tilt",
+        "convention": "urdf",
+        "gravity": [0.3, 0, -9.81],
         "links": [
-            {"joint": "revolute", "origin": {"xyz": [0, 0, 0.3], "rpy": [0.2, 0, 0]}, "axis": [0, 1e-5, 0.99999],
-             "mass": 2, "com": [0.1, 0.02, 0.1], "inertia": {"ixx": 0.02, "iyy": 0.03, "izz": 0.01, "ixy": 0.001}},
-            {"joint": "prismatic", "origin": {"xyz": [0.05, 0.1, 0], "rpy": [0.3, 0.1, 0]}, "axis": [3e-5, 0, -1],
-             "mass": 1, "com": [0.2, 0, 0.01], "inertia": {"ixx": 0.01, "iyy": 0.02, "izz": 0.02}},
-            {"joint": "revolute", "origin": {"xyz": [0.3, 0, 0], "rpy": [0, 0, 0]}, "axis": [1e-12, 1, 1e-11],
-             "mass": 0.5, "com": [0, 0.1, 0.05], "inertia": {"ixx": 0.001, "iyy": 0.001, "izz": 0.002}},
+            {
+                "joint": "revolute",
+                "origin": {"xyz": [0, 0, 0.3], "rpy": [0.2, 0, 0]},
+                "axis": [0, 1e-5, 0.99999],
+                "mass": 2,
+                "com": [0.1, 0.02, 0.1],
+                "inertia": {"ixx": 0.02, "iyy": 0.03, "izz": 0.01, "ixy": 0.001},
+            },
+            {
+                "joint": "prismatic",
+                "origin": {"xyz": [0.05, 0.1, 0], "rpy": [0.3, 0.1, 0]},
+                "axis": [3e-5, 0, -1],
+                "mass": 1,
+                "com": [0.2, 0, 0.01],
+                "inertia": {"ixx": 0.01, "iyy": 0.02, "izz": 0.02},
+            },
+            {
+                "joint": "revolute",
+                "origin": {"xyz": [0.3, 0, 0], "rpy": [0, 0, 0]},
+                "axis": [1e-12, 1, 1e-11],
+                "mass": 0.5,
+                "com": [0, 0.1, 0.05],
+                "inertia": {"ixx": 0.001, "iyy": 0.001, "izz": 0.002},
+            },
         ],
     }
     r = symdyn.load_robot(doc)
@@ -121,9 +169,11 @@ def test_an_angle_just_outside_the_tolerance_warns_and_stays():
     doc["links"][1]["alpha"] = -1.5708
     r = symdyn.load_robot(doc)
     assert [str(w) for w in r.warnings] == [
-        "<dict>: links[1].alpha: warning: angle -1.5708 is 3.7e-06 rad from -pi/2 (angles within 1e-10 rad of a multiple of pi/2 "
-        "are taken as exact): write -pi/2 if that is meant, or take them as exact with 'tolerance: 1e-5' in the description "
-        "(import-urdf --tolerance 1e-5 writes it) or --tolerance 1e-5 on derive, check, count and latex"]
+        "<dict>: links[1].alpha: warning: angle -1.5708 is 3.7e-06 rad from -pi/2 (angles within 1e-10 rad of a "
+        "multiple of pi/2 are taken as exact): write -pi/2 if that is meant, or take them as exact with "
+        "'tolerance: 1e-5' in the description (import-urdf --tolerance 1e-5 writes it) or --tolerance 1e-5 on "
+        "derive, check, count and latex"
+    ]
     assert not chain_of(r).structure.snaps
     looser = chain_of(r, tolerance=1e-5).structure
     assert [s.where for s in looser.snaps] == ["links[1].alpha"] and looser.largest == pytest.approx(3.67e-6, rel=1e-2)
@@ -140,12 +190,32 @@ def _awkward_urdf(rng):
     for k in range(5):
         A = rng.normal(size=(3, 3))
         I = A @ A.T * 0.01 + np.eye(3) * 0.01
-        links.append({"joint": "revolute", "origin": {"xyz": xyzs[k], "rpy": rpys[k]}, "axis": [0, 0, 1],
-                      "mass": float(rng.uniform(0.5, 3)), "com": [float(c) for c in rng.uniform(-0.1, 0.1, 3)],
-                      "inertia": {"ixx": float(I[0, 0]), "iyy": float(I[1, 1]), "izz": float(I[2, 2]),
-                                  "ixy": float(I[0, 1]), "ixz": float(I[0, 2]), "iyz": float(I[1, 2])}})
-    return {"symdyn": 1, "name": "awkward", "convention": "urdf", "gravity": [0, 0, "-g"], "parameters": {"g": 9.81},
-            "links": links, "tool": {"xyz": [0.1, 0, 0.05], "rpy": [0, 0.3, 0]}}
+        links.append(
+            {
+                "joint": "revolute",
+                "origin": {"xyz": xyzs[k], "rpy": rpys[k]},
+                "axis": [0, 0, 1],
+                "mass": float(rng.uniform(0.5, 3)),
+                "com": [float(c) for c in rng.uniform(-0.1, 0.1, 3)],
+                "inertia": {
+                    "ixx": float(I[0, 0]),
+                    "iyy": float(I[1, 1]),
+                    "izz": float(I[2, 2]),
+                    "ixy": float(I[0, 1]),
+                    "ixz": float(I[0, 2]),
+                    "iyz": float(I[1, 2]),
+                },
+            }
+        )
+    return {
+        "symdyn": 1,
+        "name": "awkward",
+        "convention": "urdf",
+        "gravity": [0, 0, "-g"],
+        "parameters": {"g": 9.81},
+        "links": links,
+        "tool": {"xyz": [0.1, 0, 0.05], "rpy": [0, 0.3, 0]},
+    }
 
 
 def test_modified_dh_frames_give_the_same_dynamics():

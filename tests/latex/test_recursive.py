@@ -11,13 +11,12 @@ import sys
 import numpy as np
 import pytest
 import sympy as sp
-
-import symdyn
-from symdyn.errors import SymdynError
-
 from support.chains import spatial_chain
 from support.latex_parse import INTERMEDIATE, LatexParser
 from support.shared import ROOT, SLOW_ROBOTS, bind, dynamics, parameter_values, random_states, robot
+
+import symdyn
+from symdyn.errors import SymdynError
 
 _ROW = re.compile(r"^(?:(?P<lhs>.+?) &= |&\\quad )(?P<rhs>.*?)(?: \\notag)?(?: \\\\)?$")
 _INERTIA = ("xx", "xy", "xz", "yy", "yz", "zz")
@@ -45,7 +44,7 @@ def _components(lhs: str, rhs: str) -> list[tuple[str, str]]:
     """A column written as a (transposed) bmatrix, or J's 3 × 3, as one definition a component."""
     if not rhs.startswith("\\begin{bmatrix}"):
         return [(lhs, rhs)]
-    body = re.sub(r"\\end\{bmatrix\}(\^\{T\})?$", "", rhs[len("\\begin{bmatrix}"):]).strip()
+    body = re.sub(r"\\end\{bmatrix\}(\^\{T\})?$", "", rhs[len("\\begin{bmatrix}") :]).strip()
     rows = [[e.strip() for e in r.split("&")] for r in body.split("\\\\")]
     if len(rows) == 3:  # J
         cells = [rows[0][0], rows[0][1], rows[0][2], rows[1][1], rows[1][2], rows[2][2]]
@@ -128,7 +127,12 @@ def _check_tau_g(r, dyn, text):
     got = _evaluate(text, r, point)
     num = lambda e: float(sp.sympify(e).xreplace(point))  # noqa: E731
     M = np.array([[num(dyn.M[i, j]) for j in range(r.dof)] for i in range(r.dof)])
-    expected = M @ qdd[0] + np.array([num(e) for e in dyn.V]) + np.array([num(e) for e in dyn.G]) + np.array([num(e) for e in dyn.F])
+    expected = (
+        M @ qdd[0]
+        + np.array([num(e) for e in dyn.V])
+        + np.array([num(e) for e in dyn.G])
+        + np.array([num(e) for e in dyn.F])
+    )
     for i in range(r.dof):
         assert got[f"\\tau_{{{i + 1}}}"] == pytest.approx(expected[i], rel=1e-8, abs=1e-9), i
         assert got[f"G_{{{i + 1}}}"] == pytest.approx(num(dyn.G[i]), rel=1e-8, abs=1e-9), i
@@ -178,12 +182,31 @@ def test_every_shipped_robot_compiles(name, tmp_path):
         pytest.skip("slow robot: CI runs it")
     exe = _pdflatex()
     tex = tmp_path / f"{name}.tex"
-    proc = subprocess.run([sys.executable, "-m", "symdyn", "latex", str(ROOT / "robots" / f"{name}.yaml"), "--standalone",
-                           "-o", str(tex), "--quiet"], capture_output=True, text=True, timeout=600)
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "symdyn",
+            "latex",
+            str(ROOT / "robots" / f"{name}.yaml"),
+            "--standalone",
+            "-o",
+            str(tex),
+            "--quiet",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert proc.returncode == 0, proc.stderr
     assert proc.stderr == ""
-    run = subprocess.run([exe, "-halt-on-error", "-interaction=nonstopmode", tex.name], cwd=tmp_path, capture_output=True,
-                         text=True, timeout=300)
+    run = subprocess.run(
+        [exe, "-halt-on-error", "-interaction=nonstopmode", tex.name],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert run.returncode == 0, run.stdout[-3000:]
     pages = int(re.search(r"Output written on .*?\((\d+) pages?", run.stdout).group(1))
     if name == "puma560":

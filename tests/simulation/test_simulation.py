@@ -3,14 +3,13 @@
 import numpy as np
 import pytest
 import yaml
+from support.shared import ALL_ROBOTS, ROOT, c_library, numpy_module, robot
 
 import symdyn
 from symdyn.simulation import Model, Stepper, model_of, with_overrides
 from symdyn.verify import check as CHK
 from symdyn.verify import numeric_ne as NE
 from symdyn.verify.model import numeric_chain, parameter_values
-
-from support.shared import ALL_ROBOTS, ROOT, c_library, numpy_module, robot
 
 
 def planar_3r(viscous=0.0):
@@ -30,7 +29,9 @@ def test_energy_is_conserved_without_torque_and_friction():
 
 
 def test_energy_never_increases_with_friction():
-    r = symdyn.simulate(planar_3r(viscous=5.0), np.radians([30, 30, 10]), None, None, t_end=5.0, dt=1e-3, method="rk4", every=0.005)
+    r = symdyn.simulate(
+        planar_3r(viscous=5.0), np.radians([30, 30, 10]), None, None, t_end=5.0, dt=1e-3, method="rk4", every=0.005
+    )
     assert np.all(np.diff(r.energy) <= 1e-9)
     assert r.energy[-1] < r.energy[0] - 50  # it dissipates towards hanging down
 
@@ -53,7 +54,11 @@ def test_forward_and_inverse_dynamics_are_inverses_numpy(name):
     assert CHK.relative_error(tau, x["tau"]) < 1e-10
     # and agrees with numpy's solve of the generated M
     M = mod.mass_matrix(x["q"], params=params)
-    h = mod.velocity_terms(x["q"], x["qd"], params=params) + mod.gravity_terms(x["q"], params=params) + mod.friction_terms(x["qd"], params=params)
+    h = (
+        mod.velocity_terms(x["q"], x["qd"], params=params)
+        + mod.gravity_terms(x["q"], params=params)
+        + mod.friction_terms(x["qd"], params=params)
+    )
     want = np.linalg.solve(M, (x["tau"] - h)[..., None])[..., 0]
     assert CHK.relative_error(qdd, want) < 1e-10
 
@@ -115,7 +120,9 @@ def test_own_dormand_prince_without_scipy():
 
 def test_torque_callable_and_sampling():
     r = robot("one_link")  # Exercise 6.12 link, no gravity: (Izz + m |Pc|^2) qdd = tau = 6 qdd
-    res = symdyn.simulate(r, [0.0], [0.0], lambda t, q, qd: np.array([6.0 * t]), t_end=1.0, dt=1e-3, method="rk4", every=0.25)
+    res = symdyn.simulate(
+        r, [0.0], [0.0], lambda t, q, qd: np.array([6.0 * t]), t_end=1.0, dt=1e-3, method="rk4", every=0.25
+    )
     np.testing.assert_allclose(res.t, [0, 0.25, 0.5, 0.75, 1.0])
     np.testing.assert_allclose(res.q[:, 0], res.t**3 / 6, atol=1e-12)  # qdd = t
     np.testing.assert_allclose(res.tau[:, 0], 6.0 * res.t)
@@ -150,12 +157,18 @@ def test_exercise_6b_torques_agree_with_numeric_newton_euler():
     mod = numpy_module("matlab_3r")
     theta, thetad, thetadd = np.radians([10, 20, 30]), np.array([1.0, 2.0, 3.0]), np.array([0.5, 1.0, 1.5])
     chain = numeric_chain(r, parameter_values(r))
-    np.testing.assert_allclose(mod.inverse_dynamics(theta, thetad, thetadd), NE.inverse_dynamics(chain, theta, thetad, thetadd), rtol=1e-13)
+    np.testing.assert_allclose(
+        mod.inverse_dynamics(theta, thetad, thetadd), NE.inverse_dynamics(chain, theta, thetad, thetadd), rtol=1e-13
+    )
     np.testing.assert_allclose(mod.gravity_terms(theta), NE.gravity_terms(chain, theta), rtol=1e-13)
     # the gravity load by hand: m_i g times the horizontal lever arms of the centres of mass (+Y up)
     g, L, m = 9.81, [4, 3, 2], [20, 15, 10]
     a = np.cumsum(theta)
-    x = [L[0] / 2 * np.cos(a[0]), L[0] * np.cos(a[0]) + L[1] / 2 * np.cos(a[1]), L[0] * np.cos(a[0]) + L[1] * np.cos(a[1]) + L[2] / 2 * np.cos(a[2])]
+    x = [
+        L[0] / 2 * np.cos(a[0]),
+        L[0] * np.cos(a[0]) + L[1] / 2 * np.cos(a[1]),
+        L[0] * np.cos(a[0]) + L[1] * np.cos(a[1]) + L[2] / 2 * np.cos(a[2]),
+    ]
     G1 = g * sum(mi * xi for mi, xi in zip(m, x))
     assert mod.gravity_terms(theta)[0] == pytest.approx(G1, rel=1e-13)
 
@@ -169,7 +182,10 @@ def test_rk45_is_bounded_in_steps_and_says_what_stiffened(monkeypatch):
     monkeypatch.setattr(SIM, "RK45_MIN_STEPS", 500)
     monkeypatch.setattr(SIM, "RK45_STEPS_PER_SECOND", 500)
     model, calls = _counting(robot("planar_2r"))
-    with pytest.raises(symdyn.SymdynError, match=r"rk45 took more than 500 steps .* too fast or stiff for its tolerances \(joint \d accelerates"):
+    with pytest.raises(
+        symdyn.SymdynError,
+        match=r"rk45 took more than 500 steps .* too fast or stiff for its tolerances \(joint \d accelerates",
+    ):
         symdyn.simulate(model, [0, 0], None, [1e6, 0], t_end=0.1, dt=1e-3, method="rk45")
     assert len(calls) == 6 * 500
 

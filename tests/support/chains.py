@@ -15,10 +15,25 @@ def _inertia(rng: np.random.Generator) -> dict[str, float]:
     R, _ = np.linalg.qr(A)
     I = R @ np.diag(p) @ R.T
     r = lambda x: float(round(x, 6))  # noqa: E731
-    return {"ixx": r(I[0, 0]), "iyy": r(I[1, 1]), "izz": r(I[2, 2]), "ixy": r(I[0, 1]), "ixz": r(I[0, 2]), "iyz": r(I[1, 2])}
+    return {
+        "ixx": r(I[0, 0]),
+        "iyy": r(I[1, 1]),
+        "izz": r(I[2, 2]),
+        "ixy": r(I[0, 1]),
+        "ixz": r(I[0, 2]),
+        "iyz": r(I[1, 2]),
+    }
 
 
-def spatial_chain(n: int, seed: int = 0, *, convention: str = "modified_dh", prismatic: tuple[int, ...] = (), friction: bool = True, name: str | None = None) -> dict:
+def spatial_chain(
+    n: int,
+    seed: int = 0,
+    *,
+    convention: str = "modified_dh",
+    prismatic: tuple[int, ...] = (),
+    friction: bool = True,
+    name: str | None = None,
+) -> dict:
     """A random spatial serial chain with numeric parameters: twists of 0 and ±90°, offsets,
     centre-of-mass offsets, full inertia tensors, friction and a tool."""
     rng = np.random.default_rng(seed)

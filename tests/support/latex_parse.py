@@ -9,10 +9,11 @@ import sympy as sp
 from symdyn import symbols as S
 from symdyn.latex.notation import symbol_names
 
-
 #: the recursive form's names: {}^{2}\omega_{2,x}, {}^{3}\hat{f}_{5,y}, {}^{2}g_{x}, \bar{m}_{3}, ...
-INTERMEDIATE = re.compile(r"\{\}\^\{\d+\}(?:\\dot\{\\omega\}|\\omega|\\dot\{v\}|\\hat\{[fn]\}|[FNfnhJg])"
-                          r"(?:_\{(?:[^{}]|\{[^{}]*\})*\})?|\\bar\{m\}_\{\d+\}")
+INTERMEDIATE = re.compile(
+    r"\{\}\^\{\d+\}(?:\\dot\{\\omega\}|\\omega|\\dot\{v\}|\\hat\{[fn]\}|[FNfnhJg])"
+    r"(?:_\{(?:[^{}]|\{[^{}]*\})*\})?|\\bar\{m\}_\{\d+\}"
+)
 
 
 class LatexParser:
@@ -20,8 +21,21 @@ class LatexParser:
         self.robot = robot
         self.names = {v: k for k, v in symbol_names(robot).items()}
         fixed = sorted(self.names, key=len, reverse=True)
-        alternatives = [INTERMEDIATE.pattern, r"\\frac", r"\\left\(", r"\\right\)", r"\\operatorname\{sgn\}", r"\\sin",
-                        r"\\cos", r"\\cdot", r"[sc]_\{[0-9,]+\}"] + [re.escape(f) for f in fixed] + [r"\d+\.\d+|\d+", r"[{}^+\-]"]
+        alternatives = (
+            [
+                INTERMEDIATE.pattern,
+                r"\\frac",
+                r"\\left\(",
+                r"\\right\)",
+                r"\\operatorname\{sgn\}",
+                r"\\sin",
+                r"\\cos",
+                r"\\cdot",
+                r"[sc]_\{[0-9,]+\}",
+            ]
+            + [re.escape(f) for f in fixed]
+            + [r"\d+\.\d+|\d+", r"[{}^+\-]"]
+        )
         self.token = re.compile(r"\s*(" + "|".join(alternatives) + r")")
 
     def parse(self, text: str) -> sp.Expr:
@@ -33,7 +47,7 @@ class LatexParser:
         while pos < len(text):
             m = self.token.match(text, pos)
             if not m:
-                raise ValueError(f"cannot tokenise {text[pos:pos + 30]!r}")
+                raise ValueError(f"cannot tokenise {text[pos : pos + 30]!r}")
             self.tokens.append(m.group(1))
             pos = m.end()
             while pos < len(text) and text[pos].isspace():
@@ -41,7 +55,7 @@ class LatexParser:
         self.i = 0
         e = self.expr()
         if self.i != len(self.tokens):
-            raise ValueError(f"trailing tokens {self.tokens[self.i:]}")
+            raise ValueError(f"trailing tokens {self.tokens[self.i :]}")
         return e
 
     def peek(self):

@@ -129,14 +129,33 @@ def c_library(name: str, use_float: bool = False, cxx: bool = False):
     if CHK.find_compiler(cxx) is None:
         pytest.skip("no C/C++ compiler on this machine")
     gen, header, _ = generated(name)
-    return CHK.compile_library(header, gen.specs, robot(name), _WORK / name / ("float" if use_float else "cxx" if cxx else "c"), use_float=use_float, cxx=cxx)
+    return CHK.compile_library(
+        header,
+        gen.specs,
+        robot(name),
+        _WORK / name / ("float" if use_float else "cxx" if cxx else "c"),
+        use_float=use_float,
+        cxx=cxx,
+    )
 
 
 #: a one-link arm with a symbolic parameter (no default) beside a constant one: what the
 #: params-default tests need, built in a second instead of a slow-profile robot
-SYMBOLIC_ONE_LINK = {"symdyn": 1, "name": "sym_link", "gravity": [0, 0, "-g"], "parameters": {"g": 9.81, "m1": None},
-                     "links": [{"joint": "revolute", "alpha": "pi/2", "mass": "m1", "com": [0.1, 0, 0.02],
-                                "inertia": {"ixx": 0.01, "iyy": 0.02, "izz": 0.02}}]}
+SYMBOLIC_ONE_LINK = {
+    "symdyn": 1,
+    "name": "sym_link",
+    "gravity": [0, 0, "-g"],
+    "parameters": {"g": 9.81, "m1": None},
+    "links": [
+        {
+            "joint": "revolute",
+            "alpha": "pi/2",
+            "mass": "m1",
+            "com": [0.1, 0, 0.02],
+            "inertia": {"ixx": 0.01, "iyy": 0.02, "izz": 0.02},
+        }
+    ],
+}
 
 
 @lru_cache(maxsize=None)

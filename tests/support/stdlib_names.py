@@ -29,12 +29,12 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent.parent
 
-CXX_HEADERS = """algorithm array atomic bitset cassert cctype cerrno cfenv cfloat chrono cinttypes climits clocale cmath complex
-condition_variable csetjmp csignal cstdarg cstddef cstdint cstdio cstdlib cstring ctime cwchar cwctype deque exception fstream
-functional initializer_list iomanip iostream iterator limits list map memory mutex numeric optional queue random set sstream
-stdexcept string thread tuple type_traits unordered_map utility variant vector""".split()
-C_HEADERS = """assert.h complex.h ctype.h errno.h fenv.h float.h inttypes.h limits.h locale.h math.h setjmp.h signal.h stdarg.h
-stdbool.h stddef.h stdint.h stdio.h stdlib.h string.h time.h wchar.h wctype.h""".split()
+CXX_HEADERS = """algorithm array atomic bitset cassert cctype cerrno cfenv cfloat chrono cinttypes climits clocale cmath
+complex condition_variable csetjmp csignal cstdarg cstddef cstdint cstdio cstdlib cstring ctime cwchar cwctype deque
+exception fstream functional initializer_list iomanip iostream iterator limits list map memory mutex numeric optional
+queue random set sstream stdexcept string thread tuple type_traits unordered_map utility variant vector""".split()
+C_HEADERS = """assert.h complex.h ctype.h errno.h fenv.h float.h inttypes.h limits.h locale.h math.h setjmp.h signal.h
+stdarg.h stdbool.h stddef.h stdint.h stdio.h stdlib.h string.h time.h wchar.h wctype.h""".split()
 #: what a real-time controller includes besides
 POSIX_HEADERS = "fcntl.h pthread.h sched.h strings.h sys/mman.h sys/time.h unistd.h".split()
 EIGEN_HEADERS = ["Eigen/Core", "Eigen/Dense"]
@@ -110,7 +110,9 @@ def c_collisions(cc: str = "gcc") -> set[str]:
         src.write_text(text)
         for std in C_STANDARDS:
             for mode in ("-P", "-dM"):
-                ids |= set(re.findall(r"\b[A-Za-z_]\w*\b", _run([cc, f"-std={std}", "-E", mode, str(src)], check=True).stdout))
+                ids |= set(
+                    re.findall(r"\b[A-Za-z_]\w*\b", _run([cc, f"-std={std}", "-E", mode, str(src)], check=True).stdout)
+                )
     out = set()
     for ident in ids:
         for suffix in c_suffixes():
@@ -137,15 +139,24 @@ def _frozenset_text(name: str, doc: str, names: set[str]) -> str:
 
 def write(path: Path = ROOT / "symdyn" / "codegen" / "stdlib_names.py") -> None:
     cxx, c = cxx_collisions(), c_collisions()
-    text = ('"""Names of the C, C++ and POSIX standard libraries a robot cannot take in the C and C++\n'
-            "targets (read off glibc, libstdc++ and Eigen by tests/support/stdlib_names.py: do not edit; refresh\n"
-            'with ``.venv/bin/python tests/support/stdlib_names.py --write``)."""\n\n'
-            "from __future__ import annotations\n\n"
-            + _frozenset_text("CXX_GLOBALS", "robot names whose ``namespace NAME`` collides with a global function, type, object or "
-                              "macro\n#: of the standard headers (C++17 and GNU C++17)", cxx)
-            + "\n"
-            + _frozenset_text("C_PREFIXES", "robot names for which a name of the C header (NAME_REAL, NAME_sign, ...) is one of "
-                              "the C headers'", c))
+    text = (
+        '"""Names of the C, C++ and POSIX standard libraries a robot cannot take in the C and C++\n'
+        "targets (read off glibc, libstdc++ and Eigen by tests/support/stdlib_names.py: do not edit; refresh\n"
+        'with ``.venv/bin/python tests/support/stdlib_names.py --write``)."""\n\n'
+        "from __future__ import annotations\n\n"
+        + _frozenset_text(
+            "CXX_GLOBALS",
+            "robot names whose ``namespace NAME`` collides with a global function, type, object or "
+            "macro\n#: of the standard headers (C++17 and GNU C++17)",
+            cxx,
+        )
+        + "\n"
+        + _frozenset_text(
+            "C_PREFIXES",
+            "robot names for which a name of the C header (NAME_REAL, NAME_sign, ...) is one of the C headers'",
+            c,
+        )
+    )
     path.write_text(text)
     print(f"wrote {path}: {len(cxx)} C++ names, {len(c)} C prefixes")
 

@@ -14,8 +14,18 @@ import numpy as np
 
 from symdyn.verify.pinocchio_twin import _pin
 
-__all__ = ["urdf_model", "urdf_reduced_model", "configuration", "EXAMPLE_ROBOTS", "example_robot", "example_robot_data_dir",
-           "example_robot_data_urdf", "ur5_urdf_model", "panda_arm_urdf_model", "PANDA_HAND_LINKS"]
+__all__ = [
+    "urdf_model",
+    "urdf_reduced_model",
+    "configuration",
+    "EXAMPLE_ROBOTS",
+    "example_robot",
+    "example_robot_data_dir",
+    "example_robot_data_urdf",
+    "ur5_urdf_model",
+    "panda_arm_urdf_model",
+    "PANDA_HAND_LINKS",
+]
 
 #: Links of example-robot-data's panda.urdf beyond the flange (panda_link8): the Franka hand.
 PANDA_HAND_LINKS = ("panda_hand", "panda_hand_tcp", "panda_leftfinger", "panda_rightfinger")
@@ -49,7 +59,9 @@ def example_robot_data_dir() -> Path:
     for c in candidates:
         if c.is_dir():
             return c
-    raise FileNotFoundError("example-robot-data not found (pip install example-robot-data, or set EXAMPLE_ROBOT_DATA_DIR)")
+    raise FileNotFoundError(
+        "example-robot-data not found (pip install example-robot-data, or set EXAMPLE_ROBOT_DATA_DIR)"
+    )
 
 
 _URDFS = {
@@ -81,7 +93,12 @@ EXAMPLE_ROBOTS = {
     "pr2_right_arm": ("pr2_description/urdf/pr2.urdf", "torso_lift_link", "r_gripper_palm_link", {}),
     "romeo_left_arm": ("romeo_description/urdf/romeo.urdf", "torso", "l_wrist", {}),
     "icub_left_arm": ("icub_description/robots/icub.urdf", "chest", "l_hand", {}),
-    "icub_left_arm_bent": ("icub_description/robots/icub.urdf", "chest", "l_hand", {"torso_pitch": 0.4, "torso_yaw": -0.3}),
+    "icub_left_arm_bent": (
+        "icub_description/robots/icub.urdf",
+        "chest",
+        "l_hand",
+        {"torso_pitch": 0.4, "torso_yaw": -0.3},
+    ),
     "b1_z1": ("b1_description/urdf/b1-z1.urdf", "link00", "link06", {}),
     "human_left_arm": ("human_description/robots/human.urdf", "middle_thorax", "left_hand", {}),
 }
@@ -105,12 +122,25 @@ _LEGS = {f"leg_{side}_{k}_joint": 0.0 for side in ("left", "right") for k in ran
 #: name -> (URDF under robots/, read_urdf arguments, the frame the speed benchmark times,
 #: two joints on different branches or None)
 EXAMPLE_TREES = {
-    "allegro": ("allegro_hand_description/urdf/allegro_right_hand.urdf", {}, "link_3.0_tip", ("joint_0.0", "joint_4.0")),
+    "allegro": (
+        "allegro_hand_description/urdf/allegro_right_hand.urdf",
+        {},
+        "link_3.0_tip",
+        ("joint_0.0", "joint_4.0"),
+    ),
     "panda_tree": ("panda_description/urdf/panda.urdf", {"lock": {"panda_finger_joint1": 0.0}}, "panda_hand_tcp", None),
-    "baxter": ("baxter_description/urdf/baxter.urdf", {"lock": {"l_gripper_l_finger_joint": 0.0, "r_gripper_l_finger_joint": 0.0}},
-               "left_gripper", ("left_s0", "right_s0")),
-    "talos_upper": ("talos_data/robots/talos_reduced.urdf", {"base": "base_link", "lock": _LEGS}, "gripper_left_fingertip_1_link",
-                    ("arm_left_1_joint", "head_1_joint")),
+    "baxter": (
+        "baxter_description/urdf/baxter.urdf",
+        {"lock": {"l_gripper_l_finger_joint": 0.0, "r_gripper_l_finger_joint": 0.0}},
+        "left_gripper",
+        ("left_s0", "right_s0"),
+    ),
+    "talos_upper": (
+        "talos_data/robots/talos_reduced.urdf",
+        {"base": "base_link", "lock": _LEGS},
+        "gripper_left_fingertip_1_link",
+        ("arm_left_1_joint", "head_1_joint"),
+    ),
 }
 
 
@@ -149,7 +179,9 @@ def _remove_links(root: ET.Element, links: set[str]) -> None:
             root.remove(e)
 
 
-def urdf_model(path: str | os.PathLike, *, drop_links: Sequence[str] = (), exact_right_angles: bool = False, tol: float = 1e-9):
+def urdf_model(
+    path: str | os.PathLike, *, drop_links: Sequence[str] = (), exact_right_angles: bool = False, tol: float = 1e-9
+):
     """``pinocchio.buildModelFromUrdf`` of ``path`` (fixed base; inertias of links on fixed
     joints merged into their parent joint by Pinocchio).
 
@@ -181,8 +213,9 @@ def urdf_model(path: str | os.PathLike, *, drop_links: Sequence[str] = (), exact
     return pin.buildModelFromXML(ET.tostring(root, encoding="unicode"))
 
 
-def urdf_reduced_model(path: str | os.PathLike, moving: Sequence[str], locked: Mapping[str, float] | None = None,
-                       drop: Sequence[str] = ()):
+def urdf_reduced_model(
+    path: str | os.PathLike, moving: Sequence[str], locked: Mapping[str, float] | None = None, drop: Sequence[str] = ()
+):
     """Pinocchio's model of a whole URDF robot with every joint but ``moving`` locked
     (``pinocchio.buildReducedModel``): the reference for :func:`symdyn.importers.urdf.read_urdf`,
     built from the file by Pinocchio's own parser. ``locked`` gives joint values (default 0;

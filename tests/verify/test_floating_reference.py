@@ -8,14 +8,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from support.urdf_models import example_robot_data_dir
 
 import symdyn
 from symdyn.importers.urdf import read_urdf
 from symdyn.verify import check as CHK
 from symdyn.verify import numeric_ne as NE
 from symdyn.verify.model import numeric_chain
-
-from support.urdf_models import example_robot_data_dir
 
 try:
     import pinocchio as pin
@@ -67,8 +66,12 @@ def test_floating_base_newton_euler_matches_pinocchio_free_flyer(solo12):
         g = NE.floating_inverse_dynamics(chain, base, q, np.zeros(nv), np.zeros(nv), friction=False)
         assert _relative(g, pin.computeGeneralizedGravity(model, data, q)) < 1e-12
         # M by probing: column j = tau(q, 0, e_j) without gravity
-        M = np.column_stack([NE.floating_inverse_dynamics(chain, base, q, np.zeros(nv), e, gravity=False, friction=False)
-                             for e in np.eye(nv)])
+        M = np.column_stack(
+            [
+                NE.floating_inverse_dynamics(chain, base, q, np.zeros(nv), e, gravity=False, friction=False)
+                for e in np.eye(nv)
+            ]
+        )
         pin.crba(model, data, q)
         ref = np.triu(data.M) + np.triu(data.M, 1).T
         assert _relative(M, ref) < 1e-12 and np.allclose(M, M.T, rtol=0, atol=1e-13)
@@ -81,7 +84,9 @@ def test_the_base_position_does_not_enter_and_the_sizes_are_checked(solo12):
     v, a = rng.uniform(-1, 1, model.nv), rng.uniform(-1, 1, model.nv)
     moved = q.copy()
     moved[:3] += [10.0, -3.0, 2.0]
-    assert np.array_equal(NE.floating_inverse_dynamics(chain, base, q, v, a), NE.floating_inverse_dynamics(chain, base, moved, v, a))
+    assert np.array_equal(
+        NE.floating_inverse_dynamics(chain, base, q, v, a), NE.floating_inverse_dynamics(chain, base, moved, v, a)
+    )
     with pytest.raises(ValueError, match="19, 18, 18 entries"):
         NE.floating_inverse_dynamics(chain, base, q[:-1], v, a)
 
@@ -93,7 +98,9 @@ def test_centre_of_mass_centroidal_momentum_matrix_and_integrate_match_pinocchio
     for _ in range(5):
         q = pin.randomConfiguration(model, -3 * np.ones(model.nq), 3 * np.ones(model.nq))
         v = rng.uniform(-2, 2, model.nv)
-        assert np.allclose(NE.floating_center_of_mass(chain, base, q), pin.centerOfMass(model, data, q), rtol=0, atol=1e-14)
+        assert np.allclose(
+            NE.floating_center_of_mass(chain, base, q), pin.centerOfMass(model, data, q), rtol=0, atol=1e-14
+        )
         pin.ccrba(model, data, q, v)
         assert _relative(NE.centroidal_momentum_matrix(chain, base, q), data.Ag) < 1e-13
         assert _relative(NE.floating_momentum(chain, base, q, v), np.array(data.hg)) < 1e-13
@@ -125,4 +132,6 @@ def test_in_free_flight_without_gravity_the_centroidal_momentum_is_constant(solo
         a_g = NE.floating_forward_dynamics(chain, base, q, v, np.zeros(model.nv))
         h = [NE.floating_momentum(chain, base, NE.integrate_floating(q, v, t), v + a_g * t) for t in (-d, d)]
         total = base[0] + sum(lk.mass for lk in chain.links)
-        assert np.allclose((h[1] - h[0]) / (2 * d), np.concatenate([total * chain.gravity, np.zeros(3)]), rtol=0, atol=1e-5)
+        assert np.allclose(
+            (h[1] - h[0]) / (2 * d), np.concatenate([total * chain.gravity, np.zeros(3)]), rtol=0, atol=1e-5
+        )

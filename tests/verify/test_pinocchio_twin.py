@@ -52,7 +52,12 @@ def test_a_breadth_first_tree_agrees_with_pinocchio(floating, tmp_path):
     robot = _breadth_first(floating)
     result = CHK.check_robot(robot, states=4, seed=11, against="pinocchio", workdir=tmp_path)
     assert result.ok, {k: v for k, v in result.errors.items() if any(e is not None and e > 1e-10 for e in v.values())}
-    for name in ("mass_matrix", "forward_dynamics", "inverse_dynamics", *(["centroidal_momentum_matrix"] if floating else [])):
+    for name in (
+        "mass_matrix",
+        "forward_dynamics",
+        "inverse_dynamics",
+        *(["centroidal_momentum_matrix"] if floating else []),
+    ):
         assert result.errors[name]["c"] < 1e-10, name
 
 

@@ -64,8 +64,15 @@ class Backend:
 
 #: the registry, in emission order: ``--targets`` name -> its module under this package (imported
 #: when first used, so that a target's dependencies load only when it is chosen)
-_MODULES: dict[str, str] = {"c": "c", "python": "numpy", "cpp": "cpp", "casadi": "casadi", "matlab": "matlab",
-                            "report": "report", "latex": "latex"}  # the document, the slowest, last
+_MODULES: dict[str, str] = {
+    "c": "c",
+    "python": "numpy",
+    "cpp": "cpp",
+    "casadi": "casadi",
+    "matlab": "matlab",
+    "report": "report",
+    "latex": "latex",
+}  # the document, the slowest, last
 TARGETS: tuple[str, ...] = tuple(_MODULES)
 
 

@@ -15,7 +15,7 @@ import sympy as sp
 from ....errors import SymdynError
 from ...body import Namer, body, names, reads_of
 from ...functions import BATCHED
-from ...render import common_context, template, shared_context, unused_arguments
+from ...render import common_context, shared_context, template, unused_arguments
 from .. import Backend
 from .printer import CPrinter
 
@@ -59,8 +59,11 @@ def _with_angles(dyn, spec):
         swap[sp.sin(a)], swap[sp.cos(a)] = sn, cs
         extra[sn], extra[cs] = f"sn_[{k}]", f"cs_[{k}]"
     program = spec.program
-    program = dataclasses.replace(program, assignments=tuple((s, e.xreplace(swap)) for s, e in program.assignments),
-                                  outputs=tuple((name, tuple(e.xreplace(swap) for e in es)) for name, es in program.outputs))
+    program = dataclasses.replace(
+        program,
+        assignments=tuple((s, e.xreplace(swap)) for s, e in program.assignments),
+        outputs=tuple((name, tuple(e.xreplace(swap) for e in es)) for name, es in program.outputs),
+    )
     return dataclasses.replace(spec, program=program), angles, extra
 
 
@@ -78,27 +81,37 @@ def c_context(dyn, spec) -> dict:
     b = body(dyn, printed, lambda names: CPrinter(names, dyn.robot.name), namer, extra)
     reads = b.reads | reads_of(dyn, angles)
     ctx = shared_context(dyn, spec)
-    ctx.update({
-        "assignments": [*b.assignments, *([b.check] if b.check else [])],
-        "stores": list(b.stores),
-        "solve": list(b.solve),
-        "solve_stores": list(b.solve_stores),
-        "solve_check_line": b.solve_check,
-        "angles": printed_angles(dyn, spec, angles),
-        "unused": unused_arguments(dyn, spec, reads),
-        "uses_params": "p" in reads,
-    })
+    ctx.update(
+        {
+            "assignments": [*b.assignments, *([b.check] if b.check else [])],
+            "stores": list(b.stores),
+            "solve": list(b.solve),
+            "solve_stores": list(b.solve_stores),
+            "solve_check_line": b.solve_check,
+            "angles": printed_angles(dyn, spec, angles),
+            "unused": unused_arguments(dyn, spec, reads),
+            "uses_params": "p" in reads,
+        }
+    )
     if spec.name in BATCHED:  # the batch kernel's lane-private arrays (templates/c/function.j2, batch)
         arrays = {a.name: a for a in (*spec.outputs, *spec.locals)}
         solved = [arrays[n] for n in dict.fromkeys(s.array for s in b.solve_stores)]
         # what leaves the lane loop: the outputs, or (products) the arrays the products read
-        lane_out = [a for a in solved if a in spec.outputs or a.name in ("dtau_dq", "dtau_dqd")] if spec.products else list(spec.outputs)
-        ctx.update({
-            "batch": True,
-            "lane_outputs": lane_out,
-            "lane_locals": [a for a in spec.locals if a not in lane_out and a.name != spec.check],
-            "lane_unused": [v for v in unused_arguments(dyn, spec, b.reads) if v not in {a.name for a in spec.outputs}],
-        })
+        lane_out = (
+            [a for a in solved if a in spec.outputs or a.name in ("dtau_dq", "dtau_dqd")]
+            if spec.products
+            else list(spec.outputs)
+        )
+        ctx.update(
+            {
+                "batch": True,
+                "lane_outputs": lane_out,
+                "lane_locals": [a for a in spec.locals if a not in lane_out and a.name != spec.check],
+                "lane_unused": [
+                    v for v in unused_arguments(dyn, spec, b.reads) if v not in {a.name for a in spec.outputs}
+                ],
+            }
+        )
     else:
         ctx["batch"] = False
     return ctx
@@ -112,9 +125,13 @@ def check_names(dyn, names=()) -> None:
 
     robot = dyn.robot
     if robot.name in C_PREFIXES:
-        raise SymdynError(robot.source or "<robot>", "name", f"{robot.name!r} would make one of the C header's names "
-                          f"({robot.name}_real, {robot.name.upper()}_REAL, {robot.name}_sign, ...) a name of the C or POSIX "
-                          f"headers; rename the robot (e.g. {robot.name}_arm)")
+        raise SymdynError(
+            robot.source or "<robot>",
+            "name",
+            f"{robot.name!r} would make one of the C header's names "
+            f"({robot.name}_real, {robot.name.upper()}_REAL, {robot.name}_sign, ...) a name of the C or POSIX "
+            f"headers; rename the robot (e.g. {robot.name}_arm)",
+        )
 
 
 def render_c(dyn, specs, contexts=None) -> str:
@@ -124,4 +141,6 @@ def render_c(dyn, specs, contexts=None) -> str:
     return template("c/dynamics.h.j2").render(**ctx)
 
 
-BACKEND = Backend("c", lambda name: f"{name}_dynamics.h", render_c, context=c_context, check=check_names, summary="C99 header")
+BACKEND = Backend(
+    "c", lambda name: f"{name}_dynamics.h", render_c, context=c_context, check=check_names, summary="C99 header"
+)

@@ -19,7 +19,7 @@ from sympy.printing.pycode import PythonCodePrinter
 
 from ...body import Namer, body
 from ...printers import Arithmetic
-from ...render import common_context, param_list, template, shared_context
+from ...render import common_context, param_list, shared_context, template
 from .. import Backend
 
 __all__ = ["CasadiPrinter", "render_casadi", "BACKEND"]
@@ -28,8 +28,15 @@ __all__ = ["CasadiPrinter", "render_casadi", "BACKEND"]
 class CasadiPrinter(Arithmetic, PythonCodePrinter):
     """Python expressions over CasADi symbols (``ca.sin`` ...)."""
 
-    _NAMES = {"sin": "ca.sin", "cos": "ca.cos", "tan": "ca.tan", "sqrt": "ca.sqrt", "sign": "ca.sign", "fabs": "ca.fabs",
-              "pow": "ca.power"}
+    _NAMES = {
+        "sin": "ca.sin",
+        "cos": "ca.cos",
+        "tan": "ca.tan",
+        "sqrt": "ca.sqrt",
+        "sign": "ca.sign",
+        "fabs": "ca.fabs",
+        "pow": "ca.power",
+    }
 
     def __init__(self, names):
         super().__init__({"fully_qualified_modules": False})
@@ -61,5 +68,10 @@ def render_casadi(dyn, specs, contexts=None) -> str:
     return template("casadi/module.py.j2").render(**ctx)
 
 
-BACKEND = Backend("casadi", lambda name: f"{name}_casadi.py", render_casadi, context=casadi_context,
-                  summary="CasADi function builders (SX/MX)")
+BACKEND = Backend(
+    "casadi",
+    lambda name: f"{name}_casadi.py",
+    render_casadi,
+    context=casadi_context,
+    summary="CasADi function builders (SX/MX)",
+)

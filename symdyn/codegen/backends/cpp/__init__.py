@@ -32,13 +32,21 @@ def check_names(dyn, names=()) -> None:
     if robot.name in RESERVED_ROBOTS:
         raise SymdynError(source, "name", f"{robot.name!r} cannot name the C++ namespace of the cpp target")
     if robot.name in CXX_GLOBALS:
-        raise SymdynError(source, "name", f"{robot.name!r} is a global name of the C, C++ or POSIX standard headers (a function, "
-                          f"type, object or macro): the cpp target's 'namespace {robot.name}' would not compile; rename the robot "
-                          f"(e.g. {robot.name}_arm)")
+        raise SymdynError(
+            source,
+            "name",
+            f"{robot.name!r} is a global name of the C, C++ or POSIX standard headers (a function, "
+            f"type, object or macro): the cpp target's 'namespace {robot.name}' would not compile; rename the robot "
+            f"(e.g. {robot.name}_arm)",
+        )
     for p in robot.parameters:
         if p.kind != "constant" and p.name in RESERVED_PARAMETERS:
-            raise SymdynError(source, f"parameters.{p.name}", "the name is taken by the C++ header of the cpp target "
-                              f"(reserved there: {', '.join(sorted(RESERVED_PARAMETERS))})")
+            raise SymdynError(
+                source,
+                f"parameters.{p.name}",
+                "the name is taken by the C++ header of the cpp target "
+                f"(reserved there: {', '.join(sorted(RESERVED_PARAMETERS))})",
+            )
 
 
 def render_cpp(dyn, specs, contexts=None) -> str:
@@ -49,4 +57,11 @@ def render_cpp(dyn, specs, contexts=None) -> str:
     return template("cpp/dynamics.hpp.j2").render(**ctx)
 
 
-BACKEND = Backend("cpp", lambda name: f"{name}_dynamics.hpp", render_cpp, context_of="c", check=check_names, summary="C++17 header (Eigen, templated scalar)")
+BACKEND = Backend(
+    "cpp",
+    lambda name: f"{name}_dynamics.hpp",
+    render_cpp,
+    context_of="c",
+    check=check_names,
+    summary="C++17 header (Eigen, templated scalar)",
+)

@@ -20,20 +20,61 @@ from sympy.printing.octave import OctaveCodePrinter
 from ....errors import SymdynError
 from ...body import Namer, body
 from ...printers import Arithmetic
-from ...render import common_context, template, shared_context
+from ...render import common_context, shared_context, template
 from .. import Backend
 
 __all__ = ["MatlabPrinter", "matlab_files", "BACKEND", "KEYWORDS"]
 
 #: MATLAB's (and Octave's) keywords: they cannot name a struct field or a function
-KEYWORDS = frozenset({
-    "break", "case", "catch", "classdef", "continue", "else", "elseif", "end", "for", "function", "global", "if",
-    "otherwise", "parfor", "persistent", "return", "spmd", "switch", "try", "while",
-    # Octave's own
-    "do", "until", "unwind_protect", "unwind_protect_cleanup", "end_try_catch", "end_unwind_protect", "endfor",
-    "endfunction", "endif", "endswitch", "endwhile", "endparfor", "endspmd", "methods", "properties", "events",
-    "enumeration", "endclassdef", "endevents", "endmethods", "endproperties", "endenumeration", "__FILE__", "__LINE__",
-})
+KEYWORDS = frozenset(
+    {
+        "break",
+        "case",
+        "catch",
+        "classdef",
+        "continue",
+        "else",
+        "elseif",
+        "end",
+        "for",
+        "function",
+        "global",
+        "if",
+        "otherwise",
+        "parfor",
+        "persistent",
+        "return",
+        "spmd",
+        "switch",
+        "try",
+        "while",
+        # Octave's own
+        "do",
+        "until",
+        "unwind_protect",
+        "unwind_protect_cleanup",
+        "end_try_catch",
+        "end_unwind_protect",
+        "endfor",
+        "endfunction",
+        "endif",
+        "endswitch",
+        "endwhile",
+        "endparfor",
+        "endspmd",
+        "methods",
+        "properties",
+        "events",
+        "enumeration",
+        "endclassdef",
+        "endevents",
+        "endmethods",
+        "endproperties",
+        "endenumeration",
+        "__FILE__",
+        "__LINE__",
+    }
+)
 #: MATLAB's longest identifier (namelengthmax)
 NAME_LENGTH_MAX = 63
 
@@ -68,16 +109,28 @@ def check_names(dyn, names) -> None:
     robot = dyn.robot
     source = robot.source or "<robot>"
     if not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", robot.name):
-        raise SymdynError(source, "name", f"{robot.name!r} cannot begin the MATLAB function names of the matlab target "
-                          "(a MATLAB name starts with a letter)")
+        raise SymdynError(
+            source,
+            "name",
+            f"{robot.name!r} cannot begin the MATLAB function names of the matlab target "
+            "(a MATLAB name starts with a letter)",
+        )
     longest = max([f"{robot.name}_{name}" for name in names] + [f"{robot.name}_params"], key=len)
     if len(longest) > NAME_LENGTH_MAX:
-        raise SymdynError(source, "name", f"{robot.name!r} makes the MATLAB function name {longest!r} longer than "
-                          f"MATLAB's {NAME_LENGTH_MAX} characters (matlab target): choose a shorter robot name")
+        raise SymdynError(
+            source,
+            "name",
+            f"{robot.name!r} makes the MATLAB function name {longest!r} longer than "
+            f"MATLAB's {NAME_LENGTH_MAX} characters (matlab target): choose a shorter robot name",
+        )
     for p in robot.parameters:
         if p.kind != "constant" and (p.name in KEYWORDS or p.name.startswith("_")):
-            raise SymdynError(source, f"parameters.{p.name}", "the name cannot be a field of the MATLAB parameter struct "
-                              "of the matlab target (a MATLAB keyword, or a name starting with '_')")
+            raise SymdynError(
+                source,
+                f"parameters.{p.name}",
+                "the name cannot be a field of the MATLAB parameter struct "
+                "of the matlab target (a MATLAB keyword, or a name starting with '_')",
+            )
 
 
 def matlab_context(dyn, spec) -> dict:
@@ -103,5 +156,12 @@ def matlab_files(dyn, specs, contexts=None) -> dict[str, str]:
     return files
 
 
-BACKEND = Backend("matlab", lambda name: f"matlab/{name}_*.m", None, context=matlab_context, check=check_names,
-                  summary="MATLAB/Octave functions, one per file", files=matlab_files)
+BACKEND = Backend(
+    "matlab",
+    lambda name: f"matlab/{name}_*.m",
+    None,
+    context=matlab_context,
+    check=check_names,
+    summary="MATLAB/Octave functions, one per file",
+    files=matlab_files,
+)

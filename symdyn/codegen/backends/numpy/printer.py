@@ -15,7 +15,15 @@ __all__ = ["NumpyPrinter"]
 class NumpyPrinter(Arithmetic, NumPyPrinter):
     """numpy expressions (``np.sin`` ...), vectorised over leading batch axes."""
 
-    _NAMES = {"sin": "np.sin", "cos": "np.cos", "tan": "np.tan", "sqrt": "np.sqrt", "sign": "np.sign", "fabs": "np.abs", "pow": "np.power"}
+    _NAMES = {
+        "sin": "np.sin",
+        "cos": "np.cos",
+        "tan": "np.tan",
+        "sqrt": "np.sqrt",
+        "sign": "np.sign",
+        "fabs": "np.abs",
+        "pow": "np.power",
+    }
 
     def __init__(self, names: Mapping[sp.Symbol, str]):
         super().__init__({"fully_qualified_modules": False})

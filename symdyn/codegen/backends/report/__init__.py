@@ -1,4 +1,5 @@
-"""report.json: robot, structure recovery and the operation counts of every function (:func:`symdyn.codegen.emit.report`)."""
+"""report.json: robot, structure recovery and the operation counts of every function
+(:func:`symdyn.codegen.emit.report`)."""
 
 from .. import Backend
 
