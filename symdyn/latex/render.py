@@ -29,6 +29,7 @@ __all__ = ["WHAT", "FORMS", "latex", "Piece"]
 WHAT = ("tau", "M", "V", "G", "F", "B", "C", "Cm", "Mx", "Vx", "Gx", "Bx", "Cx")
 CARTESIAN = ("Mx", "Vx", "Gx", "Bx", "Cx")
 FORMS = ("auto", "closed", "recursive")
+METHOD_NAMES = {"newton_euler": "Newton--Euler", "lagrange": "Lagrangian"}
 LINE_CHARS = 110  # LaTeX source characters per displayed line
 PIECE_CHARS = 95  # typeset characters of a parenthesised coefficient beyond which it is broken across lines
 DISPLAY_CHARS = 50  # typeset characters per line in the recursive form (its names are longer to write than to read)
@@ -291,7 +292,7 @@ def latex(dynamics: Dynamics, what=None, *, standalone: bool = False, form: str 
         standalone=standalone,
         name=robot.name.replace("_", "\\_"),
         dof=robot.dof,
-        method={"newton_euler": "Newton--Euler", "lagrange": "Lagrangian"}[dynamics.method],
+        method="Newton--Euler" if form == "recursive" else METHOD_NAMES[dynamics.method],  # the recursions written
         version=__version__,
         sections=sections,
         constants=constants,
