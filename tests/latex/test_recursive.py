@@ -13,7 +13,7 @@ import pytest
 import sympy as sp
 from support.chains import spatial_chain
 from support.latex_parse import INTERMEDIATE, LatexParser
-from support.shared import ROOT, SLOW_ROBOTS, bind, dynamics, parameter_values, random_states, robot
+from support.shared import ROOT, bind, dynamics, parameter_values, random_states, robot
 
 import symdyn
 from symdyn.errors import SymdynError
@@ -87,8 +87,6 @@ def _check(r: symdyn.Robot, dyn: symdyn.Dynamics, text: str, states: int = 3):
 @pytest.mark.parametrize("name", ["puma560", "stanford_arm"])
 def test_recursive_form_evaluates_to_the_dynamics(name):
     """PUMA (revolute, Craig's frames) and the Stanford arm (a prismatic joint, 6.33-6.35)."""
-    if name in SLOW_ROBOTS and not os.environ.get("CI"):
-        pytest.skip("slow robot: CI runs it")
     r = robot(name)
     text = symdyn.latex(dynamics(name), standalone=True)
     assert "Outward iterations" in text and "Composite bodies" in text
@@ -104,6 +102,7 @@ def test_recursive_form_of_a_dense_chain_with_friction():
     _check(r, dyn, text, states=2)
 
 
+@pytest.mark.slow
 def test_recursive_form_of_a_tree():
     """A branching robot: the inward iterations sum over the children (6.51-6.52)."""
     from support.urdf_models import example_robot_data_dir
@@ -178,8 +177,6 @@ SHIPPED = sorted(p.stem for p in (ROOT / "robots").glob("*.yaml"))
 def test_every_shipped_robot_compiles(name, tmp_path):
     """``symdyn latex ROBOT --standalone`` through pdflatex, with no line wider than the page
     in the equations; PUMA's τ, M and G within 20 pages."""
-    if name in SLOW_ROBOTS and not os.environ.get("CI") and name != "puma560":
-        pytest.skip("slow robot: CI runs it")
     exe = _pdflatex()
     tex = tmp_path / f"{name}.tex"
     proc = subprocess.run(
