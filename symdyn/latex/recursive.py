@@ -82,7 +82,6 @@ class Equation:
     section: str
     used: list[sp.Expr]
     values: list[sp.Expr]
-    components: tuple[str, ...]
 
 
 class Equations:
@@ -113,7 +112,7 @@ class Equations:
 
     def _named(self, values: list, label: tuple) -> list[sp.Expr]:
         _, components = _QUANTITY[label[0]]
-        eq = Equation(label, self.section, [], [], components)
+        eq = Equation(label, self.section, [], [])
         for value, component in zip(values, components):
             value = _pythagoras(sp.expand(_folded(sp.sympify(value))))
             eq.values.append(value)

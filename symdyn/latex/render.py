@@ -110,20 +110,20 @@ def _coefficient_piece(printer: TextbookPrinter, coef: sp.Expr, factor: str) -> 
     return [Piece(negative, text)]
 
 
-def _lines(pieces: list[Piece], width: int = LINE_CHARS, length=len) -> list[str]:
+def _lines(pieces: list[Piece], width: int = LINE_CHARS, length=len, piece_chars: int = PIECE_CHARS) -> list[str]:
     """Join pieces with signs into displayed lines of at most ``width`` characters, as
-    ``length`` counts them (the LaTeX source's by default)."""
+    ``length`` counts them (the LaTeX source's by default); a parenthesised coefficient of more
+    than ``piece_chars`` typeset characters is broken across lines."""
     if not pieces:
         return ["0"]
     lines, current = [], ""
     for k, p in enumerate(pieces):
         sign = ("- " if p.negative else "") if k == 0 else (" - " if p.negative else " + ")
-        too_long = displayed_length(sign + p.text) > (width if length is displayed_length else PIECE_CHARS)
-        inner = _broken(p, width, length) if p.parts is not None and too_long else None
+        too_long = p.parts is not None and displayed_length(sign + p.text) > piece_chars
+        inner, factor = _broken(p, width, length) if too_long else (None, "")
         if inner is not None:  # (a + b + ...) f over lines: \left( ... \right. \left. ... \right) f
             if current:
                 lines.append(current)
-            factor = p.parts()[1]
             for m, line in enumerate(inner):
                 opening = "\\left(" if m == 0 else "\\left. "
                 closing = f"\\right) {factor}" if m == len(inner) - 1 else "\\right."
@@ -141,10 +141,11 @@ def _lines(pieces: list[Piece], width: int = LINE_CHARS, length=len) -> list[str
     return lines
 
 
-def _broken(p: Piece, width: int, length) -> list[str] | None:
-    """The lines of a too long parenthesised coefficient's sum, or None when it fits one line."""
-    inner = _lines(p.parts()[0], width - 8, length)
-    return inner if len(inner) > 1 else None
+def _broken(p: Piece, width: int, length) -> tuple[list[str] | None, str]:
+    """(the lines of a too long parenthesised coefficient's sum, or None when it fits one line; its factor)."""
+    terms, factor = p.parts()
+    inner = _lines(terms, width - 8, length)
+    return (inner if len(inner) > 1 else None), factor
 
 
 def _entry(printer, value: sp.Expr, motion=()) -> list[str]:
@@ -265,7 +266,7 @@ def latex(dynamics: Dynamics, what=None, *, standalone: bool = False, form: str 
                 printer,
                 items,
                 _matrix_block,
-                lambda pr, value: _lines(_signed(pr, value), DISPLAY_CHARS, displayed_length),
+                lambda pr, value: _lines(_signed(pr, value), DISPLAY_CHARS, displayed_length, DISPLAY_CHARS),
                 _TITLES,
                 DISPLAY_CHARS,
             )
