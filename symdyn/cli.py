@@ -788,7 +788,7 @@ def _start_state(
     entry of q and qd, a floating base's quaternion unit, its integrator euler or rk4), the factors
     to SI of its entries (--deg: the joints' angles) and which joints are revolute."""
     n = robot.nv  # the rates and torques: one per joint, and the base's six on a floating base
-    revolute = np.array([link.revolute for link in robot.links])
+    revolute = np.array([robot.links[i].revolute for i in robot.coordinate_links])  # a mimic joint is no coordinate
     floating = robot.is_floating
     # --deg: the joints' angles (a floating base's position, quaternion and twist stay SI)
     scale = np.where(revolute & deg, np.pi / 180, 1.0)

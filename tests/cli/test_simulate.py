@@ -293,3 +293,38 @@ def test_method_is_a_deprecated_alias_of_integrator(tmp_path):
         "--quiet",
     )
     assert code != 0 and "disagree" in err and "Traceback" not in err
+
+
+def test_a_robot_with_a_mimic_joint_simulates_in_its_coordinates(tmp_path):
+    """A mimic joint is no coordinate: --q0 takes one angle per coordinate (--deg converts
+    them), and the run and its CSV have the coordinates only."""
+    import yaml
+
+    link = {
+        "joint": "revolute",
+        "mass": 1.0,
+        "com": [0.1, 0.0, 0.0],
+        "inertia": {"ixx": 0.01, "iyy": 0.01, "izz": 0.01},
+    }
+    text = {
+        "symdyn": 1,
+        "name": "mimic_pair",
+        "convention": "urdf",
+        "gravity": [0, 0, -9.81],
+        "links": [
+            {"name": "a", **link, "axis": [0, 1, 0]},
+            {"name": "b", "parent": "base", **link, "axis": [0, 1, 0]},
+            {"name": "c", "parent": "a", **link, "axis": [0, 1, 0], "mimic": {"link": "a", "multiplier": -1}},
+        ],
+    }
+    path = tmp_path / "mimic_pair.yaml"
+    path.write_text(yaml.safe_dump(text))
+    out = tmp_path / "run.csv"
+    code, stdout, err = run(
+        "simulate", str(path), "--q0", "30,-20", "--deg", "--duration", "0.02", "--dt", "0.001", "--csv", str(out)
+    )
+    assert code == 0, err
+    header = out.read_text().splitlines()[0].split(",")
+    assert len(header) == 1 + 4 * 2, header  # t, then q, qd, qdd and tau of the two coordinates
+    data = np.loadtxt(out, delimiter=",", skiprows=1)
+    np.testing.assert_allclose(data[0, 1:3], np.radians([30, -20]), rtol=1e-15)
