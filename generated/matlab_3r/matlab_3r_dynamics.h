@@ -121,6 +121,21 @@ typedef double matlab_3r_real;
 #define matlab_3r_isfinite isfinite
 #endif
 
+/* The small helpers below (trigonometry, finiteness tests) are inlined into every function that
+ * calls them, whatever else the translation unit holds: a compiler stops inlining plain `static
+ * inline` functions into large ones once the unit has grown, and gcc 12 then compiles a large
+ * function such as a humanoid's forward dynamics a fifth slower (longer stack addressing, and
+ * the angles' sines one call at a time). */
+#ifndef MATLAB_3R_HELPER_
+#if defined(__GNUC__)
+#define MATLAB_3R_HELPER_ static inline __attribute__((always_inline))
+#elif defined(_MSC_VER)
+#define MATLAB_3R_HELPER_ static __forceinline
+#else
+#define MATLAB_3R_HELPER_ static inline
+#endif
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -128,21 +143,21 @@ extern "C" {
 #ifndef MATLAB_3R_REAL
 /* sgn(x) of Coulomb friction (6.111): -1, 0 or 1, and NaN for NaN (as numpy, CasADi and Octave:
  * a rate that is not a number gives a friction that is not one) */
-static inline matlab_3r_real matlab_3r_sign(matlab_3r_real x)
+MATLAB_3R_HELPER_ matlab_3r_real matlab_3r_sign(matlab_3r_real x)
 {
     return x > 0 ? (matlab_3r_real)1 : x < 0 ? (matlab_3r_real)-1 : x == 0 ? (matlab_3r_real)0 : x;
 }
 #endif
 
 /* a quiet NaN (the outputs of a failed call) */
-static inline matlab_3r_real matlab_3r_nan_(void)
+MATLAB_3R_HELPER_ matlab_3r_real matlab_3r_nan_(void)
 {
     return (matlab_3r_real)NAN;
 }
 
 /* 1 when all n values are finite (neither NaN nor infinite); no early exit, one test the
  * compiler can vectorise, as the inputs are finite nearly always */
-static inline int matlab_3r_finite_(const matlab_3r_real *x, int n)
+MATLAB_3R_HELPER_ int matlab_3r_finite_(const matlab_3r_real *x, int n)
 {
     int i, bad = 0;
     for (i = 0; i < n; ++i)
@@ -152,21 +167,21 @@ static inline int matlab_3r_finite_(const matlab_3r_real *x, int n)
 
 #if defined(MATLAB_3R_REAL) || defined(MATLAB_3R_USE_LIBM_TRIG) || defined(matlab_3r_USE_LIBM_TRIG) || defined(MATLAB_3R_LIBM_TRIG) || defined(matlab_3r_LIBM_TRIG)
 /* *s = sin x, *c = cos x: libm's (or the scalar type's) */
-static inline void matlab_3r_sincos1_(matlab_3r_real x, matlab_3r_real *s, matlab_3r_real *c)
+MATLAB_3R_HELPER_ void matlab_3r_sincos1_(matlab_3r_real x, matlab_3r_real *s, matlab_3r_real *c)
 {
     *s = matlab_3r_sin(x);
     *c = matlab_3r_cos(x);
 }
 
 /* every angle is in libm's range */
-static inline int matlab_3r_trig_ok_(matlab_3r_real x)
+MATLAB_3R_HELPER_ int matlab_3r_trig_ok_(matlab_3r_real x)
 {
     (void)x;
     return 1;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: libm's */
-static inline void matlab_3r_sincos_(const matlab_3r_real *x, matlab_3r_real *s, matlab_3r_real *c, int n)
+MATLAB_3R_HELPER_ void matlab_3r_sincos_(const matlab_3r_real *x, matlab_3r_real *s, matlab_3r_real *c, int n)
 {
     int i;
     for (i = 0; i < n; ++i) {
@@ -181,7 +196,7 @@ static inline void matlab_3r_sincos_(const matlab_3r_real *x, matlab_3r_real *s,
  * three parts (Cody-Waite), |r| <= pi/4, then the Taylor polynomials of sin r (to r^13) and
  * cos r (to r^14), truncation below 1e-13: at most 1 ulp from the exact value; sin x = x below
  * 2^-12, and -0 */
-static inline void matlab_3r_sincos1_(float x, float *s, float *c)
+MATLAB_3R_HELPER_ void matlab_3r_sincos1_(float x, float *s, float *c)
 {
     const double xd = (double)x;
     const double big = xd * 0.6366197723675814 + 6755399441055744.0;
@@ -202,14 +217,14 @@ static inline void matlab_3r_sincos1_(float x, float *s, float *c)
 }
 
 /* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
-static inline int matlab_3r_trig_ok_(float x)
+MATLAB_3R_HELPER_ int matlab_3r_trig_ok_(float x)
 {
     return (double)x < 1e5 && (double)x > -1e5;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
  * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
-static inline void matlab_3r_sincos_(const float *x, float *s, float *c, int n)
+MATLAB_3R_HELPER_ void matlab_3r_sincos_(const float *x, float *s, float *c, int n)
 {
     int i;
     int ok = 1;
@@ -232,7 +247,7 @@ static inline void matlab_3r_sincos_(const float *x, float *s, float *c, int n)
  * three parts (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the
  * Taylor polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
  * rounded (at most 1 ulp from the exact value); sin x = x below 2^-27, and -0 */
-static inline void matlab_3r_sincos1_(double x, double *s, double *c)
+MATLAB_3R_HELPER_ void matlab_3r_sincos1_(double x, double *s, double *c)
 {
     const double big = x * 0.6366197723675814 + 6755399441055744.0;  /* x / (pi/2) + 1.5 * 2^52 */
     long long k;
@@ -258,14 +273,14 @@ static inline void matlab_3r_sincos1_(double x, double *s, double *c)
 }
 
 /* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
-static inline int matlab_3r_trig_ok_(double x)
+MATLAB_3R_HELPER_ int matlab_3r_trig_ok_(double x)
 {
     return fabs(x) < 1e5;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
  * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
-static inline void matlab_3r_sincos_(const double *x, double *s, double *c, int n)
+MATLAB_3R_HELPER_ void matlab_3r_sincos_(const double *x, double *s, double *c, int n)
 {
     int i;
     int ok = 1;
@@ -410,9 +425,11 @@ static inline int matlab_3r_inverse_dynamics_block_(const matlab_3r_real *qB_, c
     for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
-        for (i = 0; i < 3; ++i)
-            tauB_[l * 3 + i] = tauS_[i][l];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+        tauB_[l * 3 + 0] = tauS_[0][l];
+        tauB_[l * 3 + 1] = tauS_[1][l];
+        tauB_[l * 3 + 2] = tauS_[2][l];
+    }
     (void)statusB_;
     return 0;
 }
@@ -663,9 +680,11 @@ static inline int matlab_3r_forward_dynamics_block_(const matlab_3r_real *qB_, c
     for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
-        for (i = 0; i < 3; ++i)
-            qddB_[l * 3 + i] = qddS_[i][l];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+        qddB_[l * 3 + 0] = qddS_[0][l];
+        qddB_[l * 3 + 1] = qddS_[1][l];
+        qddB_[l * 3 + 2] = qddS_[2][l];
+    }
     for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
         int st = 0;
         if (!(matlab_3r_finite_(qB_ + l * 3, 3) & matlab_3r_finite_(qdB_ + l * 3, 3) & matlab_3r_finite_(tauB_ + l * 3, 3)))
@@ -803,7 +822,7 @@ static inline int matlab_3r_inverse_dynamics_derivatives_block_(const matlab_3r_
     matlab_3r_real qdS_[3][MATLAB_3R_BATCH_LANES];
     matlab_3r_real qddS_[3][MATLAB_3R_BATCH_LANES];
     matlab_3r_real dtau_dqS_[9][MATLAB_3R_BATCH_LANES];
-    matlab_3r_real dtau_dqdS_[9][MATLAB_3R_BATCH_LANES];
+    matlab_3r_real dtau_dqdS_[8][MATLAB_3R_BATCH_LANES];
     int rangeS_[MATLAB_3R_BATCH_LANES];
     matlab_3r_real aS_[3][MATLAB_3R_BATCH_LANES], snS_[3][MATLAB_3R_BATCH_LANES], csS_[3][MATLAB_3R_BATCH_LANES];
     for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
@@ -935,17 +954,40 @@ static inline int matlab_3r_inverse_dynamics_derivatives_block_(const matlab_3r_
         dtau_dqdS_[5][l] = dtau_dqd[5];
         dtau_dqdS_[6][l] = dtau_dqd[6];
         dtau_dqdS_[7][l] = dtau_dqd[7];
-        dtau_dqdS_[8][l] = dtau_dqd[8];
     }
     for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
-        for (i = 0; i < 9; ++i)
-            dtau_dqB_[l * 9 + i] = dtau_dqS_[i][l];
-    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
-        for (i = 0; i < 9; ++i)
-            dtau_dqdB_[l * 9 + i] = dtau_dqdS_[i][l];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 9 + 0] = dtau_dqS_[0][l];
+        dtau_dqB_[l * 9 + 1] = dtau_dqS_[1][l];
+        dtau_dqB_[l * 9 + 2] = dtau_dqS_[2][l];
+        dtau_dqB_[l * 9 + 3] = dtau_dqS_[3][l];
+    }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 9 + 4] = dtau_dqS_[4][l];
+        dtau_dqB_[l * 9 + 5] = dtau_dqS_[5][l];
+        dtau_dqB_[l * 9 + 6] = dtau_dqS_[6][l];
+        dtau_dqB_[l * 9 + 7] = dtau_dqS_[7][l];
+    }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 9 + 8] = dtau_dqS_[8][l];
+    }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 9 + 0] = dtau_dqdS_[0][l];
+        dtau_dqdB_[l * 9 + 1] = dtau_dqdS_[1][l];
+        dtau_dqdB_[l * 9 + 2] = dtau_dqdS_[2][l];
+        dtau_dqdB_[l * 9 + 3] = dtau_dqdS_[3][l];
+    }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 9 + 4] = dtau_dqdS_[4][l];
+        dtau_dqdB_[l * 9 + 5] = dtau_dqdS_[5][l];
+        dtau_dqdB_[l * 9 + 6] = dtau_dqdS_[6][l];
+        dtau_dqdB_[l * 9 + 7] = dtau_dqdS_[7][l];
+    }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 9 + 8] = matlab_3r_R(0.0);
+    }
     (void)statusB_;
     return 0;
 }
@@ -1196,7 +1238,7 @@ static inline int matlab_3r_forward_dynamics_derivatives_block_(const matlab_3r_
     matlab_3r_real tauS_[3][MATLAB_3R_BATCH_LANES];
     matlab_3r_real MinvS_[9][MATLAB_3R_BATCH_LANES];
     matlab_3r_real dtau_dqS_[9][MATLAB_3R_BATCH_LANES];
-    matlab_3r_real dtau_dqdS_[9][MATLAB_3R_BATCH_LANES];
+    matlab_3r_real dtau_dqdS_[8][MATLAB_3R_BATCH_LANES];
     int rangeS_[MATLAB_3R_BATCH_LANES], okS_[MATLAB_3R_BATCH_LANES];
     matlab_3r_real dtau_dqB_[MATLAB_3R_BATCH_LANES * 9];
     matlab_3r_real dtau_dqdB_[MATLAB_3R_BATCH_LANES * 9];
@@ -1418,20 +1460,55 @@ static inline int matlab_3r_forward_dynamics_derivatives_block_(const matlab_3r_
         dtau_dqdS_[5][l] = dtau_dqd[5];
         dtau_dqdS_[6][l] = dtau_dqd[6];
         dtau_dqdS_[7][l] = dtau_dqd[7];
-        dtau_dqdS_[8][l] = dtau_dqd[8];
     }
     for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
-        for (i = 0; i < 9; ++i)
-            MinvB_[l * 9 + i] = MinvS_[i][l];
-    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
-        for (i = 0; i < 9; ++i)
-            dtau_dqB_[l * 9 + i] = dtau_dqS_[i][l];
-    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
-        for (i = 0; i < 9; ++i)
-            dtau_dqdB_[l * 9 + i] = dtau_dqdS_[i][l];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+        MinvB_[l * 9 + 0] = MinvS_[0][l];
+        MinvB_[l * 9 + 1] = MinvS_[1][l];
+        MinvB_[l * 9 + 2] = MinvS_[2][l];
+        MinvB_[l * 9 + 3] = MinvS_[3][l];
+    }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+        MinvB_[l * 9 + 4] = MinvS_[4][l];
+        MinvB_[l * 9 + 5] = MinvS_[5][l];
+        MinvB_[l * 9 + 6] = MinvS_[6][l];
+        MinvB_[l * 9 + 7] = MinvS_[7][l];
+    }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+        MinvB_[l * 9 + 8] = MinvS_[8][l];
+    }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 9 + 0] = dtau_dqS_[0][l];
+        dtau_dqB_[l * 9 + 1] = dtau_dqS_[1][l];
+        dtau_dqB_[l * 9 + 2] = dtau_dqS_[2][l];
+        dtau_dqB_[l * 9 + 3] = dtau_dqS_[3][l];
+    }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 9 + 4] = dtau_dqS_[4][l];
+        dtau_dqB_[l * 9 + 5] = dtau_dqS_[5][l];
+        dtau_dqB_[l * 9 + 6] = dtau_dqS_[6][l];
+        dtau_dqB_[l * 9 + 7] = dtau_dqS_[7][l];
+    }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 9 + 8] = dtau_dqS_[8][l];
+    }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 9 + 0] = dtau_dqdS_[0][l];
+        dtau_dqdB_[l * 9 + 1] = dtau_dqdS_[1][l];
+        dtau_dqdB_[l * 9 + 2] = dtau_dqdS_[2][l];
+        dtau_dqdB_[l * 9 + 3] = dtau_dqdS_[3][l];
+    }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 9 + 4] = dtau_dqdS_[4][l];
+        dtau_dqdB_[l * 9 + 5] = dtau_dqdS_[5][l];
+        dtau_dqdB_[l * 9 + 6] = dtau_dqdS_[6][l];
+        dtau_dqdB_[l * 9 + 7] = dtau_dqdS_[7][l];
+    }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 9 + 8] = matlab_3r_R(0.0);
+    }
     {  /* d qdd/d x = -M^-1 d tau/d x state by state */
         int j, k;
         for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
@@ -1568,7 +1645,7 @@ static inline int matlab_3r_mass_matrix_block_(const matlab_3r_real *qB_, matlab
 {
     int l, i;
     matlab_3r_real qS_[3][MATLAB_3R_BATCH_LANES];
-    matlab_3r_real MS_[9][MATLAB_3R_BATCH_LANES];
+    matlab_3r_real MS_[5][MATLAB_3R_BATCH_LANES];
     int rangeS_[MATLAB_3R_BATCH_LANES];
     for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
         for (i = 0; i < 3; ++i)
@@ -1597,19 +1674,27 @@ static inline int matlab_3r_mass_matrix_block_(const matlab_3r_real *qB_, matlab
         MS_[0][l] = M[0];
         MS_[1][l] = M[1];
         MS_[2][l] = M[2];
-        MS_[3][l] = M[3];
-        MS_[4][l] = M[4];
-        MS_[5][l] = M[5];
-        MS_[6][l] = M[6];
-        MS_[7][l] = M[7];
-        MS_[8][l] = M[8];
+        MS_[3][l] = M[4];
+        MS_[4][l] = M[5];
     }
     for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l)
-        for (i = 0; i < 9; ++i)
-            MB_[l * 9 + i] = MS_[i][l];
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+        MB_[l * 9 + 0] = MS_[0][l];
+        MB_[l * 9 + 1] = MS_[1][l];
+        MB_[l * 9 + 2] = MS_[2][l];
+        MB_[l * 9 + 3] = MS_[1][l];
+    }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+        MB_[l * 9 + 4] = MS_[3][l];
+        MB_[l * 9 + 5] = MS_[4][l];
+        MB_[l * 9 + 6] = MS_[2][l];
+        MB_[l * 9 + 7] = MS_[4][l];
+    }
+    for (l = 0; l < MATLAB_3R_BATCH_LANES; ++l) {
+        MB_[l * 9 + 8] = matlab_3r_R(10.1);
+    }
     (void)statusB_;
     return 0;
 }

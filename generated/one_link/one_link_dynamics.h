@@ -121,6 +121,21 @@ typedef double one_link_real;
 #define one_link_isfinite isfinite
 #endif
 
+/* The small helpers below (trigonometry, finiteness tests) are inlined into every function that
+ * calls them, whatever else the translation unit holds: a compiler stops inlining plain `static
+ * inline` functions into large ones once the unit has grown, and gcc 12 then compiles a large
+ * function such as a humanoid's forward dynamics a fifth slower (longer stack addressing, and
+ * the angles' sines one call at a time). */
+#ifndef ONE_LINK_HELPER_
+#if defined(__GNUC__)
+#define ONE_LINK_HELPER_ static inline __attribute__((always_inline))
+#elif defined(_MSC_VER)
+#define ONE_LINK_HELPER_ static __forceinline
+#else
+#define ONE_LINK_HELPER_ static inline
+#endif
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -128,21 +143,21 @@ extern "C" {
 #ifndef ONE_LINK_REAL
 /* sgn(x) of Coulomb friction (6.111): -1, 0 or 1, and NaN for NaN (as numpy, CasADi and Octave:
  * a rate that is not a number gives a friction that is not one) */
-static inline one_link_real one_link_sign(one_link_real x)
+ONE_LINK_HELPER_ one_link_real one_link_sign(one_link_real x)
 {
     return x > 0 ? (one_link_real)1 : x < 0 ? (one_link_real)-1 : x == 0 ? (one_link_real)0 : x;
 }
 #endif
 
 /* a quiet NaN (the outputs of a failed call) */
-static inline one_link_real one_link_nan_(void)
+ONE_LINK_HELPER_ one_link_real one_link_nan_(void)
 {
     return (one_link_real)NAN;
 }
 
 /* 1 when all n values are finite (neither NaN nor infinite); no early exit, one test the
  * compiler can vectorise, as the inputs are finite nearly always */
-static inline int one_link_finite_(const one_link_real *x, int n)
+ONE_LINK_HELPER_ int one_link_finite_(const one_link_real *x, int n)
 {
     int i, bad = 0;
     for (i = 0; i < n; ++i)
@@ -152,21 +167,21 @@ static inline int one_link_finite_(const one_link_real *x, int n)
 
 #if defined(ONE_LINK_REAL) || defined(ONE_LINK_USE_LIBM_TRIG) || defined(one_link_USE_LIBM_TRIG) || defined(ONE_LINK_LIBM_TRIG) || defined(one_link_LIBM_TRIG)
 /* *s = sin x, *c = cos x: libm's (or the scalar type's) */
-static inline void one_link_sincos1_(one_link_real x, one_link_real *s, one_link_real *c)
+ONE_LINK_HELPER_ void one_link_sincos1_(one_link_real x, one_link_real *s, one_link_real *c)
 {
     *s = one_link_sin(x);
     *c = one_link_cos(x);
 }
 
 /* every angle is in libm's range */
-static inline int one_link_trig_ok_(one_link_real x)
+ONE_LINK_HELPER_ int one_link_trig_ok_(one_link_real x)
 {
     (void)x;
     return 1;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: libm's */
-static inline void one_link_sincos_(const one_link_real *x, one_link_real *s, one_link_real *c, int n)
+ONE_LINK_HELPER_ void one_link_sincos_(const one_link_real *x, one_link_real *s, one_link_real *c, int n)
 {
     int i;
     for (i = 0; i < n; ++i) {
@@ -181,7 +196,7 @@ static inline void one_link_sincos_(const one_link_real *x, one_link_real *s, on
  * three parts (Cody-Waite), |r| <= pi/4, then the Taylor polynomials of sin r (to r^13) and
  * cos r (to r^14), truncation below 1e-13: at most 1 ulp from the exact value; sin x = x below
  * 2^-12, and -0 */
-static inline void one_link_sincos1_(float x, float *s, float *c)
+ONE_LINK_HELPER_ void one_link_sincos1_(float x, float *s, float *c)
 {
     const double xd = (double)x;
     const double big = xd * 0.6366197723675814 + 6755399441055744.0;
@@ -202,14 +217,14 @@ static inline void one_link_sincos1_(float x, float *s, float *c)
 }
 
 /* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
-static inline int one_link_trig_ok_(float x)
+ONE_LINK_HELPER_ int one_link_trig_ok_(float x)
 {
     return (double)x < 1e5 && (double)x > -1e5;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
  * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
-static inline void one_link_sincos_(const float *x, float *s, float *c, int n)
+ONE_LINK_HELPER_ void one_link_sincos_(const float *x, float *s, float *c, int n)
 {
     int i;
     int ok = 1;
@@ -232,7 +247,7 @@ static inline void one_link_sincos_(const float *x, float *s, float *c, int n)
  * three parts (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the
  * Taylor polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
  * rounded (at most 1 ulp from the exact value); sin x = x below 2^-27, and -0 */
-static inline void one_link_sincos1_(double x, double *s, double *c)
+ONE_LINK_HELPER_ void one_link_sincos1_(double x, double *s, double *c)
 {
     const double big = x * 0.6366197723675814 + 6755399441055744.0;  /* x / (pi/2) + 1.5 * 2^52 */
     long long k;
@@ -258,14 +273,14 @@ static inline void one_link_sincos1_(double x, double *s, double *c)
 }
 
 /* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
-static inline int one_link_trig_ok_(double x)
+ONE_LINK_HELPER_ int one_link_trig_ok_(double x)
 {
     return fabs(x) < 1e5;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
  * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
-static inline void one_link_sincos_(const double *x, double *s, double *c, int n)
+ONE_LINK_HELPER_ void one_link_sincos_(const double *x, double *s, double *c, int n)
 {
     int i;
     int ok = 1;
@@ -328,9 +343,9 @@ static inline int one_link_inverse_dynamics_block_(const one_link_real *qB_, con
     for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
-        for (i = 0; i < 1; ++i)
-            tauB_[l * 1 + i] = tauS_[i][l];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l) {
+        tauB_[l * 1 + 0] = tauS_[0][l];
+    }
     (void)statusB_;
     return 0;
 }
@@ -437,9 +452,9 @@ static inline int one_link_forward_dynamics_block_(const one_link_real *qB_, con
     for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
-        for (i = 0; i < 1; ++i)
-            qddB_[l * 1 + i] = qddS_[i][l];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l) {
+        qddB_[l * 1 + 0] = qddS_[0][l];
+    }
     for (l = 0; l < ONE_LINK_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
         int st = 0;
         if (!(one_link_finite_(qB_ + l * 1, 1) & one_link_finite_(qdB_ + l * 1, 1) & one_link_finite_(tauB_ + l * 1, 1)))
@@ -495,8 +510,6 @@ static inline int one_link_inverse_dynamics_derivatives_block_(const one_link_re
     one_link_real qS_[1][ONE_LINK_BATCH_LANES];
     one_link_real qdS_[1][ONE_LINK_BATCH_LANES];
     one_link_real qddS_[1][ONE_LINK_BATCH_LANES];
-    one_link_real dtau_dqS_[1][ONE_LINK_BATCH_LANES];
-    one_link_real dtau_dqdS_[1][ONE_LINK_BATCH_LANES];
     int rangeS_[ONE_LINK_BATCH_LANES];
     for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
         for (i = 0; i < 1; ++i)
@@ -520,18 +533,18 @@ static inline int one_link_inverse_dynamics_derivatives_block_(const one_link_re
         (void)qdd;
         dtau_dq[0] = one_link_R(0.0);
         dtau_dqd[0] = one_link_R(0.0);
-        dtau_dqS_[0][l] = dtau_dq[0];
-        dtau_dqdS_[0][l] = dtau_dqd[0];
+        (void)dtau_dq;  /* every entry a number, written below */
+        (void)dtau_dqd;  /* every entry a number, written below */
     }
     for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
-        for (i = 0; i < 1; ++i)
-            dtau_dqB_[l * 1 + i] = dtau_dqS_[i][l];
-    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
-        for (i = 0; i < 1; ++i)
-            dtau_dqdB_[l * 1 + i] = dtau_dqdS_[i][l];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 1 + 0] = one_link_R(0.0);
+    }
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 1 + 0] = one_link_R(0.0);
+    }
     (void)statusB_;
     return 0;
 }
@@ -631,8 +644,6 @@ static inline int one_link_forward_dynamics_derivatives_block_(const one_link_re
     one_link_real qdS_[1][ONE_LINK_BATCH_LANES];
     one_link_real tauS_[1][ONE_LINK_BATCH_LANES];
     one_link_real MinvS_[1][ONE_LINK_BATCH_LANES];
-    one_link_real dtau_dqS_[1][ONE_LINK_BATCH_LANES];
-    one_link_real dtau_dqdS_[1][ONE_LINK_BATCH_LANES];
     int rangeS_[ONE_LINK_BATCH_LANES], okS_[ONE_LINK_BATCH_LANES];
     one_link_real dtau_dqB_[ONE_LINK_BATCH_LANES * 1];
     one_link_real dtau_dqdB_[ONE_LINK_BATCH_LANES * 1];
@@ -669,21 +680,21 @@ static inline int one_link_forward_dynamics_derivatives_block_(const one_link_re
             dtau_dqd[0] = one_link_R(0.0);
         }
         MinvS_[0][l] = Minv[0];
-        dtau_dqS_[0][l] = dtau_dq[0];
-        dtau_dqdS_[0][l] = dtau_dqd[0];
+        (void)dtau_dq;  /* every entry a number, written below */
+        (void)dtau_dqd;  /* every entry a number, written below */
     }
     for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
-        for (i = 0; i < 1; ++i)
-            MinvB_[l * 1 + i] = MinvS_[i][l];
-    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
-        for (i = 0; i < 1; ++i)
-            dtau_dqB_[l * 1 + i] = dtau_dqS_[i][l];
-    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
-        for (i = 0; i < 1; ++i)
-            dtau_dqdB_[l * 1 + i] = dtau_dqdS_[i][l];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l) {
+        MinvB_[l * 1 + 0] = MinvS_[0][l];
+    }
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 1 + 0] = one_link_R(0.0);
+    }
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 1 + 0] = one_link_R(0.0);
+    }
     {  /* d qdd/d x = -M^-1 d tau/d x state by state */
         int j, k;
         for (l = 0; l < ONE_LINK_BATCH_LANES; ++l) {
@@ -765,7 +776,6 @@ static inline int one_link_mass_matrix_block_(const one_link_real *qB_, one_link
 {
     int l, i;
     one_link_real qS_[1][ONE_LINK_BATCH_LANES];
-    one_link_real MS_[1][ONE_LINK_BATCH_LANES];
     int rangeS_[ONE_LINK_BATCH_LANES];
     for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
         for (i = 0; i < 1; ++i)
@@ -777,14 +787,14 @@ static inline int one_link_mass_matrix_block_(const one_link_real *qB_, one_link
         one_link_real M[1];
         (void)q;
         M[0] = one_link_R(6.0);
-        MS_[0][l] = M[0];
+        (void)M;  /* every entry a number, written below */
     }
     for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l)
-        for (i = 0; i < 1; ++i)
-            MB_[l * 1 + i] = MS_[i][l];
+    for (l = 0; l < ONE_LINK_BATCH_LANES; ++l) {
+        MB_[l * 1 + 0] = one_link_R(6.0);
+    }
     (void)statusB_;
     return 0;
 }

@@ -121,6 +121,21 @@ typedef double panda_real;
 #define panda_isfinite isfinite
 #endif
 
+/* The small helpers below (trigonometry, finiteness tests) are inlined into every function that
+ * calls them, whatever else the translation unit holds: a compiler stops inlining plain `static
+ * inline` functions into large ones once the unit has grown, and gcc 12 then compiles a large
+ * function such as a humanoid's forward dynamics a fifth slower (longer stack addressing, and
+ * the angles' sines one call at a time). */
+#ifndef PANDA_HELPER_
+#if defined(__GNUC__)
+#define PANDA_HELPER_ static inline __attribute__((always_inline))
+#elif defined(_MSC_VER)
+#define PANDA_HELPER_ static __forceinline
+#else
+#define PANDA_HELPER_ static inline
+#endif
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -128,21 +143,21 @@ extern "C" {
 #ifndef PANDA_REAL
 /* sgn(x) of Coulomb friction (6.111): -1, 0 or 1, and NaN for NaN (as numpy, CasADi and Octave:
  * a rate that is not a number gives a friction that is not one) */
-static inline panda_real panda_sign(panda_real x)
+PANDA_HELPER_ panda_real panda_sign(panda_real x)
 {
     return x > 0 ? (panda_real)1 : x < 0 ? (panda_real)-1 : x == 0 ? (panda_real)0 : x;
 }
 #endif
 
 /* a quiet NaN (the outputs of a failed call) */
-static inline panda_real panda_nan_(void)
+PANDA_HELPER_ panda_real panda_nan_(void)
 {
     return (panda_real)NAN;
 }
 
 /* 1 when all n values are finite (neither NaN nor infinite); no early exit, one test the
  * compiler can vectorise, as the inputs are finite nearly always */
-static inline int panda_finite_(const panda_real *x, int n)
+PANDA_HELPER_ int panda_finite_(const panda_real *x, int n)
 {
     int i, bad = 0;
     for (i = 0; i < n; ++i)
@@ -152,21 +167,21 @@ static inline int panda_finite_(const panda_real *x, int n)
 
 #if defined(PANDA_REAL) || defined(PANDA_USE_LIBM_TRIG) || defined(panda_USE_LIBM_TRIG) || defined(PANDA_LIBM_TRIG) || defined(panda_LIBM_TRIG)
 /* *s = sin x, *c = cos x: libm's (or the scalar type's) */
-static inline void panda_sincos1_(panda_real x, panda_real *s, panda_real *c)
+PANDA_HELPER_ void panda_sincos1_(panda_real x, panda_real *s, panda_real *c)
 {
     *s = panda_sin(x);
     *c = panda_cos(x);
 }
 
 /* every angle is in libm's range */
-static inline int panda_trig_ok_(panda_real x)
+PANDA_HELPER_ int panda_trig_ok_(panda_real x)
 {
     (void)x;
     return 1;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: libm's */
-static inline void panda_sincos_(const panda_real *x, panda_real *s, panda_real *c, int n)
+PANDA_HELPER_ void panda_sincos_(const panda_real *x, panda_real *s, panda_real *c, int n)
 {
     int i;
     for (i = 0; i < n; ++i) {
@@ -181,7 +196,7 @@ static inline void panda_sincos_(const panda_real *x, panda_real *s, panda_real 
  * three parts (Cody-Waite), |r| <= pi/4, then the Taylor polynomials of sin r (to r^13) and
  * cos r (to r^14), truncation below 1e-13: at most 1 ulp from the exact value; sin x = x below
  * 2^-12, and -0 */
-static inline void panda_sincos1_(float x, float *s, float *c)
+PANDA_HELPER_ void panda_sincos1_(float x, float *s, float *c)
 {
     const double xd = (double)x;
     const double big = xd * 0.6366197723675814 + 6755399441055744.0;
@@ -202,14 +217,14 @@ static inline void panda_sincos1_(float x, float *s, float *c)
 }
 
 /* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
-static inline int panda_trig_ok_(float x)
+PANDA_HELPER_ int panda_trig_ok_(float x)
 {
     return (double)x < 1e5 && (double)x > -1e5;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
  * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
-static inline void panda_sincos_(const float *x, float *s, float *c, int n)
+PANDA_HELPER_ void panda_sincos_(const float *x, float *s, float *c, int n)
 {
     int i;
     int ok = 1;
@@ -232,7 +247,7 @@ static inline void panda_sincos_(const float *x, float *s, float *c, int n)
  * three parts (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the
  * Taylor polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
  * rounded (at most 1 ulp from the exact value); sin x = x below 2^-27, and -0 */
-static inline void panda_sincos1_(double x, double *s, double *c)
+PANDA_HELPER_ void panda_sincos1_(double x, double *s, double *c)
 {
     const double big = x * 0.6366197723675814 + 6755399441055744.0;  /* x / (pi/2) + 1.5 * 2^52 */
     long long k;
@@ -258,14 +273,14 @@ static inline void panda_sincos1_(double x, double *s, double *c)
 }
 
 /* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
-static inline int panda_trig_ok_(double x)
+PANDA_HELPER_ int panda_trig_ok_(double x)
 {
     return fabs(x) < 1e5;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
  * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
-static inline void panda_sincos_(const double *x, double *s, double *c, int n)
+PANDA_HELPER_ void panda_sincos_(const double *x, double *s, double *c, int n)
 {
     int i;
     int ok = 1;
@@ -857,9 +872,17 @@ static inline int panda_inverse_dynamics_block_(const panda_real *qB_, const pan
     for (l = 0; l < PANDA_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < PANDA_BATCH_LANES; ++l)
-        for (i = 0; i < 7; ++i)
-            tauB_[l * 7 + i] = tauS_[i][l];
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        tauB_[l * 7 + 0] = tauS_[0][l];
+        tauB_[l * 7 + 1] = tauS_[1][l];
+        tauB_[l * 7 + 2] = tauS_[2][l];
+        tauB_[l * 7 + 3] = tauS_[3][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        tauB_[l * 7 + 4] = tauS_[4][l];
+        tauB_[l * 7 + 5] = tauS_[5][l];
+        tauB_[l * 7 + 6] = tauS_[6][l];
+    }
     (void)statusB_;
     return 0;
 }
@@ -2247,9 +2270,17 @@ static inline int panda_forward_dynamics_block_(const panda_real *qB_, const pan
     for (l = 0; l < PANDA_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < PANDA_BATCH_LANES; ++l)
-        for (i = 0; i < 7; ++i)
-            qddB_[l * 7 + i] = qddS_[i][l];
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        qddB_[l * 7 + 0] = qddS_[0][l];
+        qddB_[l * 7 + 1] = qddS_[1][l];
+        qddB_[l * 7 + 2] = qddS_[2][l];
+        qddB_[l * 7 + 3] = qddS_[3][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        qddB_[l * 7 + 4] = qddS_[4][l];
+        qddB_[l * 7 + 5] = qddS_[5][l];
+        qddB_[l * 7 + 6] = qddS_[6][l];
+    }
     for (l = 0; l < PANDA_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
         int st = 0;
         if (!(panda_finite_(qB_ + l * 7, 7) & panda_finite_(qdB_ + l * 7, 7) & panda_finite_(tauB_ + l * 7, 7)))
@@ -4334,8 +4365,8 @@ static inline int panda_inverse_dynamics_derivatives_block_(const panda_real *qB
     panda_real qS_[7][PANDA_BATCH_LANES];
     panda_real qdS_[7][PANDA_BATCH_LANES];
     panda_real qddS_[7][PANDA_BATCH_LANES];
-    panda_real dtau_dqS_[49][PANDA_BATCH_LANES];
-    panda_real dtau_dqdS_[49][PANDA_BATCH_LANES];
+    panda_real dtau_dqS_[42][PANDA_BATCH_LANES];
+    panda_real dtau_dqdS_[48][PANDA_BATCH_LANES];
     int rangeS_[PANDA_BATCH_LANES];
     panda_real aS_[6][PANDA_BATCH_LANES], snS_[6][PANDA_BATCH_LANES], csS_[6][PANDA_BATCH_LANES];
     for (l = 0; l < PANDA_BATCH_LANES; ++l)
@@ -6401,55 +6432,48 @@ static inline int panda_inverse_dynamics_derivatives_block_(const panda_real *qB
         dtau_dqd[46] = t1416;
         dtau_dqd[47] = t1535;
         dtau_dqd[48] = panda_R(0.0);
-        dtau_dqS_[0][l] = dtau_dq[0];
-        dtau_dqS_[1][l] = dtau_dq[1];
-        dtau_dqS_[2][l] = dtau_dq[2];
-        dtau_dqS_[3][l] = dtau_dq[3];
-        dtau_dqS_[4][l] = dtau_dq[4];
-        dtau_dqS_[5][l] = dtau_dq[5];
-        dtau_dqS_[6][l] = dtau_dq[6];
-        dtau_dqS_[7][l] = dtau_dq[7];
-        dtau_dqS_[8][l] = dtau_dq[8];
-        dtau_dqS_[9][l] = dtau_dq[9];
-        dtau_dqS_[10][l] = dtau_dq[10];
-        dtau_dqS_[11][l] = dtau_dq[11];
-        dtau_dqS_[12][l] = dtau_dq[12];
-        dtau_dqS_[13][l] = dtau_dq[13];
-        dtau_dqS_[14][l] = dtau_dq[14];
-        dtau_dqS_[15][l] = dtau_dq[15];
-        dtau_dqS_[16][l] = dtau_dq[16];
-        dtau_dqS_[17][l] = dtau_dq[17];
-        dtau_dqS_[18][l] = dtau_dq[18];
-        dtau_dqS_[19][l] = dtau_dq[19];
-        dtau_dqS_[20][l] = dtau_dq[20];
-        dtau_dqS_[21][l] = dtau_dq[21];
-        dtau_dqS_[22][l] = dtau_dq[22];
-        dtau_dqS_[23][l] = dtau_dq[23];
-        dtau_dqS_[24][l] = dtau_dq[24];
-        dtau_dqS_[25][l] = dtau_dq[25];
-        dtau_dqS_[26][l] = dtau_dq[26];
-        dtau_dqS_[27][l] = dtau_dq[27];
-        dtau_dqS_[28][l] = dtau_dq[28];
-        dtau_dqS_[29][l] = dtau_dq[29];
-        dtau_dqS_[30][l] = dtau_dq[30];
-        dtau_dqS_[31][l] = dtau_dq[31];
-        dtau_dqS_[32][l] = dtau_dq[32];
-        dtau_dqS_[33][l] = dtau_dq[33];
-        dtau_dqS_[34][l] = dtau_dq[34];
-        dtau_dqS_[35][l] = dtau_dq[35];
-        dtau_dqS_[36][l] = dtau_dq[36];
-        dtau_dqS_[37][l] = dtau_dq[37];
-        dtau_dqS_[38][l] = dtau_dq[38];
-        dtau_dqS_[39][l] = dtau_dq[39];
-        dtau_dqS_[40][l] = dtau_dq[40];
-        dtau_dqS_[41][l] = dtau_dq[41];
-        dtau_dqS_[42][l] = dtau_dq[42];
-        dtau_dqS_[43][l] = dtau_dq[43];
-        dtau_dqS_[44][l] = dtau_dq[44];
-        dtau_dqS_[45][l] = dtau_dq[45];
-        dtau_dqS_[46][l] = dtau_dq[46];
-        dtau_dqS_[47][l] = dtau_dq[47];
-        dtau_dqS_[48][l] = dtau_dq[48];
+        dtau_dqS_[0][l] = dtau_dq[1];
+        dtau_dqS_[1][l] = dtau_dq[2];
+        dtau_dqS_[2][l] = dtau_dq[3];
+        dtau_dqS_[3][l] = dtau_dq[4];
+        dtau_dqS_[4][l] = dtau_dq[5];
+        dtau_dqS_[5][l] = dtau_dq[6];
+        dtau_dqS_[6][l] = dtau_dq[8];
+        dtau_dqS_[7][l] = dtau_dq[9];
+        dtau_dqS_[8][l] = dtau_dq[10];
+        dtau_dqS_[9][l] = dtau_dq[11];
+        dtau_dqS_[10][l] = dtau_dq[12];
+        dtau_dqS_[11][l] = dtau_dq[13];
+        dtau_dqS_[12][l] = dtau_dq[15];
+        dtau_dqS_[13][l] = dtau_dq[16];
+        dtau_dqS_[14][l] = dtau_dq[17];
+        dtau_dqS_[15][l] = dtau_dq[18];
+        dtau_dqS_[16][l] = dtau_dq[19];
+        dtau_dqS_[17][l] = dtau_dq[20];
+        dtau_dqS_[18][l] = dtau_dq[22];
+        dtau_dqS_[19][l] = dtau_dq[23];
+        dtau_dqS_[20][l] = dtau_dq[24];
+        dtau_dqS_[21][l] = dtau_dq[25];
+        dtau_dqS_[22][l] = dtau_dq[26];
+        dtau_dqS_[23][l] = dtau_dq[27];
+        dtau_dqS_[24][l] = dtau_dq[29];
+        dtau_dqS_[25][l] = dtau_dq[30];
+        dtau_dqS_[26][l] = dtau_dq[31];
+        dtau_dqS_[27][l] = dtau_dq[32];
+        dtau_dqS_[28][l] = dtau_dq[33];
+        dtau_dqS_[29][l] = dtau_dq[34];
+        dtau_dqS_[30][l] = dtau_dq[36];
+        dtau_dqS_[31][l] = dtau_dq[37];
+        dtau_dqS_[32][l] = dtau_dq[38];
+        dtau_dqS_[33][l] = dtau_dq[39];
+        dtau_dqS_[34][l] = dtau_dq[40];
+        dtau_dqS_[35][l] = dtau_dq[41];
+        dtau_dqS_[36][l] = dtau_dq[43];
+        dtau_dqS_[37][l] = dtau_dq[44];
+        dtau_dqS_[38][l] = dtau_dq[45];
+        dtau_dqS_[39][l] = dtau_dq[46];
+        dtau_dqS_[40][l] = dtau_dq[47];
+        dtau_dqS_[41][l] = dtau_dq[48];
         dtau_dqdS_[0][l] = dtau_dqd[0];
         dtau_dqdS_[1][l] = dtau_dqd[1];
         dtau_dqdS_[2][l] = dtau_dqd[2];
@@ -6498,17 +6522,160 @@ static inline int panda_inverse_dynamics_derivatives_block_(const panda_real *qB
         dtau_dqdS_[45][l] = dtau_dqd[45];
         dtau_dqdS_[46][l] = dtau_dqd[46];
         dtau_dqdS_[47][l] = dtau_dqd[47];
-        dtau_dqdS_[48][l] = dtau_dqd[48];
     }
     for (l = 0; l < PANDA_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < PANDA_BATCH_LANES; ++l)
-        for (i = 0; i < 49; ++i)
-            dtau_dqB_[l * 49 + i] = dtau_dqS_[i][l];
-    for (l = 0; l < PANDA_BATCH_LANES; ++l)
-        for (i = 0; i < 49; ++i)
-            dtau_dqdB_[l * 49 + i] = dtau_dqdS_[i][l];
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 0] = panda_R(0.0);
+        dtau_dqB_[l * 49 + 1] = dtau_dqS_[0][l];
+        dtau_dqB_[l * 49 + 2] = dtau_dqS_[1][l];
+        dtau_dqB_[l * 49 + 3] = dtau_dqS_[2][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 4] = dtau_dqS_[3][l];
+        dtau_dqB_[l * 49 + 5] = dtau_dqS_[4][l];
+        dtau_dqB_[l * 49 + 6] = dtau_dqS_[5][l];
+        dtau_dqB_[l * 49 + 7] = panda_R(0.0);
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 8] = dtau_dqS_[6][l];
+        dtau_dqB_[l * 49 + 9] = dtau_dqS_[7][l];
+        dtau_dqB_[l * 49 + 10] = dtau_dqS_[8][l];
+        dtau_dqB_[l * 49 + 11] = dtau_dqS_[9][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 12] = dtau_dqS_[10][l];
+        dtau_dqB_[l * 49 + 13] = dtau_dqS_[11][l];
+        dtau_dqB_[l * 49 + 14] = panda_R(0.0);
+        dtau_dqB_[l * 49 + 15] = dtau_dqS_[12][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 16] = dtau_dqS_[13][l];
+        dtau_dqB_[l * 49 + 17] = dtau_dqS_[14][l];
+        dtau_dqB_[l * 49 + 18] = dtau_dqS_[15][l];
+        dtau_dqB_[l * 49 + 19] = dtau_dqS_[16][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 20] = dtau_dqS_[17][l];
+        dtau_dqB_[l * 49 + 21] = panda_R(0.0);
+        dtau_dqB_[l * 49 + 22] = dtau_dqS_[18][l];
+        dtau_dqB_[l * 49 + 23] = dtau_dqS_[19][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 24] = dtau_dqS_[20][l];
+        dtau_dqB_[l * 49 + 25] = dtau_dqS_[21][l];
+        dtau_dqB_[l * 49 + 26] = dtau_dqS_[22][l];
+        dtau_dqB_[l * 49 + 27] = dtau_dqS_[23][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 28] = panda_R(0.0);
+        dtau_dqB_[l * 49 + 29] = dtau_dqS_[24][l];
+        dtau_dqB_[l * 49 + 30] = dtau_dqS_[25][l];
+        dtau_dqB_[l * 49 + 31] = dtau_dqS_[26][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 32] = dtau_dqS_[27][l];
+        dtau_dqB_[l * 49 + 33] = dtau_dqS_[28][l];
+        dtau_dqB_[l * 49 + 34] = dtau_dqS_[29][l];
+        dtau_dqB_[l * 49 + 35] = panda_R(0.0);
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 36] = dtau_dqS_[30][l];
+        dtau_dqB_[l * 49 + 37] = dtau_dqS_[31][l];
+        dtau_dqB_[l * 49 + 38] = dtau_dqS_[32][l];
+        dtau_dqB_[l * 49 + 39] = dtau_dqS_[33][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 40] = dtau_dqS_[34][l];
+        dtau_dqB_[l * 49 + 41] = dtau_dqS_[35][l];
+        dtau_dqB_[l * 49 + 42] = panda_R(0.0);
+        dtau_dqB_[l * 49 + 43] = dtau_dqS_[36][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 44] = dtau_dqS_[37][l];
+        dtau_dqB_[l * 49 + 45] = dtau_dqS_[38][l];
+        dtau_dqB_[l * 49 + 46] = dtau_dqS_[39][l];
+        dtau_dqB_[l * 49 + 47] = dtau_dqS_[40][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 48] = dtau_dqS_[41][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 0] = dtau_dqdS_[0][l];
+        dtau_dqdB_[l * 49 + 1] = dtau_dqdS_[1][l];
+        dtau_dqdB_[l * 49 + 2] = dtau_dqdS_[2][l];
+        dtau_dqdB_[l * 49 + 3] = dtau_dqdS_[3][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 4] = dtau_dqdS_[4][l];
+        dtau_dqdB_[l * 49 + 5] = dtau_dqdS_[5][l];
+        dtau_dqdB_[l * 49 + 6] = dtau_dqdS_[6][l];
+        dtau_dqdB_[l * 49 + 7] = dtau_dqdS_[7][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 8] = dtau_dqdS_[8][l];
+        dtau_dqdB_[l * 49 + 9] = dtau_dqdS_[9][l];
+        dtau_dqdB_[l * 49 + 10] = dtau_dqdS_[10][l];
+        dtau_dqdB_[l * 49 + 11] = dtau_dqdS_[11][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 12] = dtau_dqdS_[12][l];
+        dtau_dqdB_[l * 49 + 13] = dtau_dqdS_[13][l];
+        dtau_dqdB_[l * 49 + 14] = dtau_dqdS_[14][l];
+        dtau_dqdB_[l * 49 + 15] = dtau_dqdS_[15][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 16] = dtau_dqdS_[16][l];
+        dtau_dqdB_[l * 49 + 17] = dtau_dqdS_[17][l];
+        dtau_dqdB_[l * 49 + 18] = dtau_dqdS_[18][l];
+        dtau_dqdB_[l * 49 + 19] = dtau_dqdS_[19][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 20] = dtau_dqdS_[20][l];
+        dtau_dqdB_[l * 49 + 21] = dtau_dqdS_[21][l];
+        dtau_dqdB_[l * 49 + 22] = dtau_dqdS_[22][l];
+        dtau_dqdB_[l * 49 + 23] = dtau_dqdS_[23][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 24] = dtau_dqdS_[24][l];
+        dtau_dqdB_[l * 49 + 25] = dtau_dqdS_[25][l];
+        dtau_dqdB_[l * 49 + 26] = dtau_dqdS_[26][l];
+        dtau_dqdB_[l * 49 + 27] = dtau_dqdS_[27][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 28] = dtau_dqdS_[28][l];
+        dtau_dqdB_[l * 49 + 29] = dtau_dqdS_[29][l];
+        dtau_dqdB_[l * 49 + 30] = dtau_dqdS_[30][l];
+        dtau_dqdB_[l * 49 + 31] = dtau_dqdS_[31][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 32] = dtau_dqdS_[32][l];
+        dtau_dqdB_[l * 49 + 33] = dtau_dqdS_[33][l];
+        dtau_dqdB_[l * 49 + 34] = dtau_dqdS_[34][l];
+        dtau_dqdB_[l * 49 + 35] = dtau_dqdS_[35][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 36] = dtau_dqdS_[36][l];
+        dtau_dqdB_[l * 49 + 37] = dtau_dqdS_[37][l];
+        dtau_dqdB_[l * 49 + 38] = dtau_dqdS_[38][l];
+        dtau_dqdB_[l * 49 + 39] = dtau_dqdS_[39][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 40] = dtau_dqdS_[40][l];
+        dtau_dqdB_[l * 49 + 41] = dtau_dqdS_[41][l];
+        dtau_dqdB_[l * 49 + 42] = dtau_dqdS_[42][l];
+        dtau_dqdB_[l * 49 + 43] = dtau_dqdS_[43][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 44] = dtau_dqdS_[44][l];
+        dtau_dqdB_[l * 49 + 45] = dtau_dqdS_[45][l];
+        dtau_dqdB_[l * 49 + 46] = dtau_dqdS_[46][l];
+        dtau_dqdB_[l * 49 + 47] = dtau_dqdS_[47][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 48] = panda_R(0.0);
+    }
     (void)statusB_;
     return 0;
 }
@@ -9326,8 +9493,8 @@ static inline int panda_forward_dynamics_derivatives_block_(const panda_real *qB
     panda_real qdS_[7][PANDA_BATCH_LANES];
     panda_real tauS_[7][PANDA_BATCH_LANES];
     panda_real MinvS_[49][PANDA_BATCH_LANES];
-    panda_real dtau_dqS_[49][PANDA_BATCH_LANES];
-    panda_real dtau_dqdS_[49][PANDA_BATCH_LANES];
+    panda_real dtau_dqS_[42][PANDA_BATCH_LANES];
+    panda_real dtau_dqdS_[48][PANDA_BATCH_LANES];
     int rangeS_[PANDA_BATCH_LANES], okS_[PANDA_BATCH_LANES];
     panda_real dtau_dqB_[PANDA_BATCH_LANES * 49];
     panda_real dtau_dqdB_[PANDA_BATCH_LANES * 49];
@@ -12143,55 +12310,48 @@ static inline int panda_forward_dynamics_derivatives_block_(const panda_real *qB
         MinvS_[46][l] = Minv[46];
         MinvS_[47][l] = Minv[47];
         MinvS_[48][l] = Minv[48];
-        dtau_dqS_[0][l] = dtau_dq[0];
-        dtau_dqS_[1][l] = dtau_dq[1];
-        dtau_dqS_[2][l] = dtau_dq[2];
-        dtau_dqS_[3][l] = dtau_dq[3];
-        dtau_dqS_[4][l] = dtau_dq[4];
-        dtau_dqS_[5][l] = dtau_dq[5];
-        dtau_dqS_[6][l] = dtau_dq[6];
-        dtau_dqS_[7][l] = dtau_dq[7];
-        dtau_dqS_[8][l] = dtau_dq[8];
-        dtau_dqS_[9][l] = dtau_dq[9];
-        dtau_dqS_[10][l] = dtau_dq[10];
-        dtau_dqS_[11][l] = dtau_dq[11];
-        dtau_dqS_[12][l] = dtau_dq[12];
-        dtau_dqS_[13][l] = dtau_dq[13];
-        dtau_dqS_[14][l] = dtau_dq[14];
-        dtau_dqS_[15][l] = dtau_dq[15];
-        dtau_dqS_[16][l] = dtau_dq[16];
-        dtau_dqS_[17][l] = dtau_dq[17];
-        dtau_dqS_[18][l] = dtau_dq[18];
-        dtau_dqS_[19][l] = dtau_dq[19];
-        dtau_dqS_[20][l] = dtau_dq[20];
-        dtau_dqS_[21][l] = dtau_dq[21];
-        dtau_dqS_[22][l] = dtau_dq[22];
-        dtau_dqS_[23][l] = dtau_dq[23];
-        dtau_dqS_[24][l] = dtau_dq[24];
-        dtau_dqS_[25][l] = dtau_dq[25];
-        dtau_dqS_[26][l] = dtau_dq[26];
-        dtau_dqS_[27][l] = dtau_dq[27];
-        dtau_dqS_[28][l] = dtau_dq[28];
-        dtau_dqS_[29][l] = dtau_dq[29];
-        dtau_dqS_[30][l] = dtau_dq[30];
-        dtau_dqS_[31][l] = dtau_dq[31];
-        dtau_dqS_[32][l] = dtau_dq[32];
-        dtau_dqS_[33][l] = dtau_dq[33];
-        dtau_dqS_[34][l] = dtau_dq[34];
-        dtau_dqS_[35][l] = dtau_dq[35];
-        dtau_dqS_[36][l] = dtau_dq[36];
-        dtau_dqS_[37][l] = dtau_dq[37];
-        dtau_dqS_[38][l] = dtau_dq[38];
-        dtau_dqS_[39][l] = dtau_dq[39];
-        dtau_dqS_[40][l] = dtau_dq[40];
-        dtau_dqS_[41][l] = dtau_dq[41];
-        dtau_dqS_[42][l] = dtau_dq[42];
-        dtau_dqS_[43][l] = dtau_dq[43];
-        dtau_dqS_[44][l] = dtau_dq[44];
-        dtau_dqS_[45][l] = dtau_dq[45];
-        dtau_dqS_[46][l] = dtau_dq[46];
-        dtau_dqS_[47][l] = dtau_dq[47];
-        dtau_dqS_[48][l] = dtau_dq[48];
+        dtau_dqS_[0][l] = dtau_dq[1];
+        dtau_dqS_[1][l] = dtau_dq[2];
+        dtau_dqS_[2][l] = dtau_dq[3];
+        dtau_dqS_[3][l] = dtau_dq[4];
+        dtau_dqS_[4][l] = dtau_dq[5];
+        dtau_dqS_[5][l] = dtau_dq[6];
+        dtau_dqS_[6][l] = dtau_dq[8];
+        dtau_dqS_[7][l] = dtau_dq[9];
+        dtau_dqS_[8][l] = dtau_dq[10];
+        dtau_dqS_[9][l] = dtau_dq[11];
+        dtau_dqS_[10][l] = dtau_dq[12];
+        dtau_dqS_[11][l] = dtau_dq[13];
+        dtau_dqS_[12][l] = dtau_dq[15];
+        dtau_dqS_[13][l] = dtau_dq[16];
+        dtau_dqS_[14][l] = dtau_dq[17];
+        dtau_dqS_[15][l] = dtau_dq[18];
+        dtau_dqS_[16][l] = dtau_dq[19];
+        dtau_dqS_[17][l] = dtau_dq[20];
+        dtau_dqS_[18][l] = dtau_dq[22];
+        dtau_dqS_[19][l] = dtau_dq[23];
+        dtau_dqS_[20][l] = dtau_dq[24];
+        dtau_dqS_[21][l] = dtau_dq[25];
+        dtau_dqS_[22][l] = dtau_dq[26];
+        dtau_dqS_[23][l] = dtau_dq[27];
+        dtau_dqS_[24][l] = dtau_dq[29];
+        dtau_dqS_[25][l] = dtau_dq[30];
+        dtau_dqS_[26][l] = dtau_dq[31];
+        dtau_dqS_[27][l] = dtau_dq[32];
+        dtau_dqS_[28][l] = dtau_dq[33];
+        dtau_dqS_[29][l] = dtau_dq[34];
+        dtau_dqS_[30][l] = dtau_dq[36];
+        dtau_dqS_[31][l] = dtau_dq[37];
+        dtau_dqS_[32][l] = dtau_dq[38];
+        dtau_dqS_[33][l] = dtau_dq[39];
+        dtau_dqS_[34][l] = dtau_dq[40];
+        dtau_dqS_[35][l] = dtau_dq[41];
+        dtau_dqS_[36][l] = dtau_dq[43];
+        dtau_dqS_[37][l] = dtau_dq[44];
+        dtau_dqS_[38][l] = dtau_dq[45];
+        dtau_dqS_[39][l] = dtau_dq[46];
+        dtau_dqS_[40][l] = dtau_dq[47];
+        dtau_dqS_[41][l] = dtau_dq[48];
         dtau_dqdS_[0][l] = dtau_dqd[0];
         dtau_dqdS_[1][l] = dtau_dqd[1];
         dtau_dqdS_[2][l] = dtau_dqd[2];
@@ -12240,20 +12400,235 @@ static inline int panda_forward_dynamics_derivatives_block_(const panda_real *qB
         dtau_dqdS_[45][l] = dtau_dqd[45];
         dtau_dqdS_[46][l] = dtau_dqd[46];
         dtau_dqdS_[47][l] = dtau_dqd[47];
-        dtau_dqdS_[48][l] = dtau_dqd[48];
     }
     for (l = 0; l < PANDA_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < PANDA_BATCH_LANES; ++l)
-        for (i = 0; i < 49; ++i)
-            MinvB_[l * 49 + i] = MinvS_[i][l];
-    for (l = 0; l < PANDA_BATCH_LANES; ++l)
-        for (i = 0; i < 49; ++i)
-            dtau_dqB_[l * 49 + i] = dtau_dqS_[i][l];
-    for (l = 0; l < PANDA_BATCH_LANES; ++l)
-        for (i = 0; i < 49; ++i)
-            dtau_dqdB_[l * 49 + i] = dtau_dqdS_[i][l];
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MinvB_[l * 49 + 0] = MinvS_[0][l];
+        MinvB_[l * 49 + 1] = MinvS_[1][l];
+        MinvB_[l * 49 + 2] = MinvS_[2][l];
+        MinvB_[l * 49 + 3] = MinvS_[3][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MinvB_[l * 49 + 4] = MinvS_[4][l];
+        MinvB_[l * 49 + 5] = MinvS_[5][l];
+        MinvB_[l * 49 + 6] = MinvS_[6][l];
+        MinvB_[l * 49 + 7] = MinvS_[7][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MinvB_[l * 49 + 8] = MinvS_[8][l];
+        MinvB_[l * 49 + 9] = MinvS_[9][l];
+        MinvB_[l * 49 + 10] = MinvS_[10][l];
+        MinvB_[l * 49 + 11] = MinvS_[11][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MinvB_[l * 49 + 12] = MinvS_[12][l];
+        MinvB_[l * 49 + 13] = MinvS_[13][l];
+        MinvB_[l * 49 + 14] = MinvS_[14][l];
+        MinvB_[l * 49 + 15] = MinvS_[15][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MinvB_[l * 49 + 16] = MinvS_[16][l];
+        MinvB_[l * 49 + 17] = MinvS_[17][l];
+        MinvB_[l * 49 + 18] = MinvS_[18][l];
+        MinvB_[l * 49 + 19] = MinvS_[19][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MinvB_[l * 49 + 20] = MinvS_[20][l];
+        MinvB_[l * 49 + 21] = MinvS_[21][l];
+        MinvB_[l * 49 + 22] = MinvS_[22][l];
+        MinvB_[l * 49 + 23] = MinvS_[23][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MinvB_[l * 49 + 24] = MinvS_[24][l];
+        MinvB_[l * 49 + 25] = MinvS_[25][l];
+        MinvB_[l * 49 + 26] = MinvS_[26][l];
+        MinvB_[l * 49 + 27] = MinvS_[27][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MinvB_[l * 49 + 28] = MinvS_[28][l];
+        MinvB_[l * 49 + 29] = MinvS_[29][l];
+        MinvB_[l * 49 + 30] = MinvS_[30][l];
+        MinvB_[l * 49 + 31] = MinvS_[31][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MinvB_[l * 49 + 32] = MinvS_[32][l];
+        MinvB_[l * 49 + 33] = MinvS_[33][l];
+        MinvB_[l * 49 + 34] = MinvS_[34][l];
+        MinvB_[l * 49 + 35] = MinvS_[35][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MinvB_[l * 49 + 36] = MinvS_[36][l];
+        MinvB_[l * 49 + 37] = MinvS_[37][l];
+        MinvB_[l * 49 + 38] = MinvS_[38][l];
+        MinvB_[l * 49 + 39] = MinvS_[39][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MinvB_[l * 49 + 40] = MinvS_[40][l];
+        MinvB_[l * 49 + 41] = MinvS_[41][l];
+        MinvB_[l * 49 + 42] = MinvS_[42][l];
+        MinvB_[l * 49 + 43] = MinvS_[43][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MinvB_[l * 49 + 44] = MinvS_[44][l];
+        MinvB_[l * 49 + 45] = MinvS_[45][l];
+        MinvB_[l * 49 + 46] = MinvS_[46][l];
+        MinvB_[l * 49 + 47] = MinvS_[47][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MinvB_[l * 49 + 48] = MinvS_[48][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 0] = panda_R(0.0);
+        dtau_dqB_[l * 49 + 1] = dtau_dqS_[0][l];
+        dtau_dqB_[l * 49 + 2] = dtau_dqS_[1][l];
+        dtau_dqB_[l * 49 + 3] = dtau_dqS_[2][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 4] = dtau_dqS_[3][l];
+        dtau_dqB_[l * 49 + 5] = dtau_dqS_[4][l];
+        dtau_dqB_[l * 49 + 6] = dtau_dqS_[5][l];
+        dtau_dqB_[l * 49 + 7] = panda_R(0.0);
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 8] = dtau_dqS_[6][l];
+        dtau_dqB_[l * 49 + 9] = dtau_dqS_[7][l];
+        dtau_dqB_[l * 49 + 10] = dtau_dqS_[8][l];
+        dtau_dqB_[l * 49 + 11] = dtau_dqS_[9][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 12] = dtau_dqS_[10][l];
+        dtau_dqB_[l * 49 + 13] = dtau_dqS_[11][l];
+        dtau_dqB_[l * 49 + 14] = panda_R(0.0);
+        dtau_dqB_[l * 49 + 15] = dtau_dqS_[12][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 16] = dtau_dqS_[13][l];
+        dtau_dqB_[l * 49 + 17] = dtau_dqS_[14][l];
+        dtau_dqB_[l * 49 + 18] = dtau_dqS_[15][l];
+        dtau_dqB_[l * 49 + 19] = dtau_dqS_[16][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 20] = dtau_dqS_[17][l];
+        dtau_dqB_[l * 49 + 21] = panda_R(0.0);
+        dtau_dqB_[l * 49 + 22] = dtau_dqS_[18][l];
+        dtau_dqB_[l * 49 + 23] = dtau_dqS_[19][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 24] = dtau_dqS_[20][l];
+        dtau_dqB_[l * 49 + 25] = dtau_dqS_[21][l];
+        dtau_dqB_[l * 49 + 26] = dtau_dqS_[22][l];
+        dtau_dqB_[l * 49 + 27] = dtau_dqS_[23][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 28] = panda_R(0.0);
+        dtau_dqB_[l * 49 + 29] = dtau_dqS_[24][l];
+        dtau_dqB_[l * 49 + 30] = dtau_dqS_[25][l];
+        dtau_dqB_[l * 49 + 31] = dtau_dqS_[26][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 32] = dtau_dqS_[27][l];
+        dtau_dqB_[l * 49 + 33] = dtau_dqS_[28][l];
+        dtau_dqB_[l * 49 + 34] = dtau_dqS_[29][l];
+        dtau_dqB_[l * 49 + 35] = panda_R(0.0);
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 36] = dtau_dqS_[30][l];
+        dtau_dqB_[l * 49 + 37] = dtau_dqS_[31][l];
+        dtau_dqB_[l * 49 + 38] = dtau_dqS_[32][l];
+        dtau_dqB_[l * 49 + 39] = dtau_dqS_[33][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 40] = dtau_dqS_[34][l];
+        dtau_dqB_[l * 49 + 41] = dtau_dqS_[35][l];
+        dtau_dqB_[l * 49 + 42] = panda_R(0.0);
+        dtau_dqB_[l * 49 + 43] = dtau_dqS_[36][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 44] = dtau_dqS_[37][l];
+        dtau_dqB_[l * 49 + 45] = dtau_dqS_[38][l];
+        dtau_dqB_[l * 49 + 46] = dtau_dqS_[39][l];
+        dtau_dqB_[l * 49 + 47] = dtau_dqS_[40][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 49 + 48] = dtau_dqS_[41][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 0] = dtau_dqdS_[0][l];
+        dtau_dqdB_[l * 49 + 1] = dtau_dqdS_[1][l];
+        dtau_dqdB_[l * 49 + 2] = dtau_dqdS_[2][l];
+        dtau_dqdB_[l * 49 + 3] = dtau_dqdS_[3][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 4] = dtau_dqdS_[4][l];
+        dtau_dqdB_[l * 49 + 5] = dtau_dqdS_[5][l];
+        dtau_dqdB_[l * 49 + 6] = dtau_dqdS_[6][l];
+        dtau_dqdB_[l * 49 + 7] = dtau_dqdS_[7][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 8] = dtau_dqdS_[8][l];
+        dtau_dqdB_[l * 49 + 9] = dtau_dqdS_[9][l];
+        dtau_dqdB_[l * 49 + 10] = dtau_dqdS_[10][l];
+        dtau_dqdB_[l * 49 + 11] = dtau_dqdS_[11][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 12] = dtau_dqdS_[12][l];
+        dtau_dqdB_[l * 49 + 13] = dtau_dqdS_[13][l];
+        dtau_dqdB_[l * 49 + 14] = dtau_dqdS_[14][l];
+        dtau_dqdB_[l * 49 + 15] = dtau_dqdS_[15][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 16] = dtau_dqdS_[16][l];
+        dtau_dqdB_[l * 49 + 17] = dtau_dqdS_[17][l];
+        dtau_dqdB_[l * 49 + 18] = dtau_dqdS_[18][l];
+        dtau_dqdB_[l * 49 + 19] = dtau_dqdS_[19][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 20] = dtau_dqdS_[20][l];
+        dtau_dqdB_[l * 49 + 21] = dtau_dqdS_[21][l];
+        dtau_dqdB_[l * 49 + 22] = dtau_dqdS_[22][l];
+        dtau_dqdB_[l * 49 + 23] = dtau_dqdS_[23][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 24] = dtau_dqdS_[24][l];
+        dtau_dqdB_[l * 49 + 25] = dtau_dqdS_[25][l];
+        dtau_dqdB_[l * 49 + 26] = dtau_dqdS_[26][l];
+        dtau_dqdB_[l * 49 + 27] = dtau_dqdS_[27][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 28] = dtau_dqdS_[28][l];
+        dtau_dqdB_[l * 49 + 29] = dtau_dqdS_[29][l];
+        dtau_dqdB_[l * 49 + 30] = dtau_dqdS_[30][l];
+        dtau_dqdB_[l * 49 + 31] = dtau_dqdS_[31][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 32] = dtau_dqdS_[32][l];
+        dtau_dqdB_[l * 49 + 33] = dtau_dqdS_[33][l];
+        dtau_dqdB_[l * 49 + 34] = dtau_dqdS_[34][l];
+        dtau_dqdB_[l * 49 + 35] = dtau_dqdS_[35][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 36] = dtau_dqdS_[36][l];
+        dtau_dqdB_[l * 49 + 37] = dtau_dqdS_[37][l];
+        dtau_dqdB_[l * 49 + 38] = dtau_dqdS_[38][l];
+        dtau_dqdB_[l * 49 + 39] = dtau_dqdS_[39][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 40] = dtau_dqdS_[40][l];
+        dtau_dqdB_[l * 49 + 41] = dtau_dqdS_[41][l];
+        dtau_dqdB_[l * 49 + 42] = dtau_dqdS_[42][l];
+        dtau_dqdB_[l * 49 + 43] = dtau_dqdS_[43][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 44] = dtau_dqdS_[44][l];
+        dtau_dqdB_[l * 49 + 45] = dtau_dqdS_[45][l];
+        dtau_dqdB_[l * 49 + 46] = dtau_dqdS_[46][l];
+        dtau_dqdB_[l * 49 + 47] = dtau_dqdS_[47][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 49 + 48] = panda_R(0.0);
+    }
     {  /* d qdd/d x = -M^-1 d tau/d x state by state */
         int j, k;
         for (l = 0; l < PANDA_BATCH_LANES; ++l) {
@@ -12883,7 +13258,7 @@ static inline int panda_mass_matrix_block_(const panda_real *qB_, panda_real *MB
 {
     int l, i;
     panda_real qS_[7][PANDA_BATCH_LANES];
-    panda_real MS_[49][PANDA_BATCH_LANES];
+    panda_real MS_[27][PANDA_BATCH_LANES];
     int rangeS_[PANDA_BATCH_LANES];
     panda_real aS_[6][PANDA_BATCH_LANES], snS_[6][PANDA_BATCH_LANES], csS_[6][PANDA_BATCH_LANES];
     for (l = 0; l < PANDA_BATCH_LANES; ++l)
@@ -13181,55 +13556,105 @@ static inline int panda_mass_matrix_block_(const panda_real *qB_, panda_real *MB
         MS_[4][l] = M[4];
         MS_[5][l] = M[5];
         MS_[6][l] = M[6];
-        MS_[7][l] = M[7];
-        MS_[8][l] = M[8];
-        MS_[9][l] = M[9];
-        MS_[10][l] = M[10];
-        MS_[11][l] = M[11];
-        MS_[12][l] = M[12];
-        MS_[13][l] = M[13];
-        MS_[14][l] = M[14];
-        MS_[15][l] = M[15];
-        MS_[16][l] = M[16];
-        MS_[17][l] = M[17];
-        MS_[18][l] = M[18];
-        MS_[19][l] = M[19];
-        MS_[20][l] = M[20];
-        MS_[21][l] = M[21];
-        MS_[22][l] = M[22];
-        MS_[23][l] = M[23];
-        MS_[24][l] = M[24];
-        MS_[25][l] = M[25];
-        MS_[26][l] = M[26];
-        MS_[27][l] = M[27];
-        MS_[28][l] = M[28];
-        MS_[29][l] = M[29];
-        MS_[30][l] = M[30];
-        MS_[31][l] = M[31];
-        MS_[32][l] = M[32];
-        MS_[33][l] = M[33];
-        MS_[34][l] = M[34];
-        MS_[35][l] = M[35];
-        MS_[36][l] = M[36];
-        MS_[37][l] = M[37];
-        MS_[38][l] = M[38];
-        MS_[39][l] = M[39];
-        MS_[40][l] = M[40];
-        MS_[41][l] = M[41];
-        MS_[42][l] = M[42];
-        MS_[43][l] = M[43];
-        MS_[44][l] = M[44];
-        MS_[45][l] = M[45];
-        MS_[46][l] = M[46];
-        MS_[47][l] = M[47];
-        MS_[48][l] = M[48];
+        MS_[7][l] = M[8];
+        MS_[8][l] = M[9];
+        MS_[9][l] = M[10];
+        MS_[10][l] = M[11];
+        MS_[11][l] = M[12];
+        MS_[12][l] = M[13];
+        MS_[13][l] = M[16];
+        MS_[14][l] = M[17];
+        MS_[15][l] = M[18];
+        MS_[16][l] = M[19];
+        MS_[17][l] = M[20];
+        MS_[18][l] = M[24];
+        MS_[19][l] = M[25];
+        MS_[20][l] = M[26];
+        MS_[21][l] = M[27];
+        MS_[22][l] = M[32];
+        MS_[23][l] = M[33];
+        MS_[24][l] = M[34];
+        MS_[25][l] = M[40];
+        MS_[26][l] = M[41];
     }
     for (l = 0; l < PANDA_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < PANDA_BATCH_LANES; ++l)
-        for (i = 0; i < 49; ++i)
-            MB_[l * 49 + i] = MS_[i][l];
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MB_[l * 49 + 0] = MS_[0][l];
+        MB_[l * 49 + 1] = MS_[1][l];
+        MB_[l * 49 + 2] = MS_[2][l];
+        MB_[l * 49 + 3] = MS_[3][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MB_[l * 49 + 4] = MS_[4][l];
+        MB_[l * 49 + 5] = MS_[5][l];
+        MB_[l * 49 + 6] = MS_[6][l];
+        MB_[l * 49 + 7] = MS_[1][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MB_[l * 49 + 8] = MS_[7][l];
+        MB_[l * 49 + 9] = MS_[8][l];
+        MB_[l * 49 + 10] = MS_[9][l];
+        MB_[l * 49 + 11] = MS_[10][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MB_[l * 49 + 12] = MS_[11][l];
+        MB_[l * 49 + 13] = MS_[12][l];
+        MB_[l * 49 + 14] = MS_[2][l];
+        MB_[l * 49 + 15] = MS_[8][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MB_[l * 49 + 16] = MS_[13][l];
+        MB_[l * 49 + 17] = MS_[14][l];
+        MB_[l * 49 + 18] = MS_[15][l];
+        MB_[l * 49 + 19] = MS_[16][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MB_[l * 49 + 20] = MS_[17][l];
+        MB_[l * 49 + 21] = MS_[3][l];
+        MB_[l * 49 + 22] = MS_[9][l];
+        MB_[l * 49 + 23] = MS_[14][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MB_[l * 49 + 24] = MS_[18][l];
+        MB_[l * 49 + 25] = MS_[19][l];
+        MB_[l * 49 + 26] = MS_[20][l];
+        MB_[l * 49 + 27] = MS_[21][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MB_[l * 49 + 28] = MS_[4][l];
+        MB_[l * 49 + 29] = MS_[10][l];
+        MB_[l * 49 + 30] = MS_[15][l];
+        MB_[l * 49 + 31] = MS_[19][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MB_[l * 49 + 32] = MS_[22][l];
+        MB_[l * 49 + 33] = MS_[23][l];
+        MB_[l * 49 + 34] = MS_[24][l];
+        MB_[l * 49 + 35] = MS_[5][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MB_[l * 49 + 36] = MS_[11][l];
+        MB_[l * 49 + 37] = MS_[16][l];
+        MB_[l * 49 + 38] = MS_[20][l];
+        MB_[l * 49 + 39] = MS_[23][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MB_[l * 49 + 40] = MS_[25][l];
+        MB_[l * 49 + 41] = MS_[26][l];
+        MB_[l * 49 + 42] = MS_[6][l];
+        MB_[l * 49 + 43] = MS_[12][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MB_[l * 49 + 44] = MS_[17][l];
+        MB_[l * 49 + 45] = MS_[21][l];
+        MB_[l * 49 + 46] = MS_[24][l];
+        MB_[l * 49 + 47] = MS_[26][l];
+    }
+    for (l = 0; l < PANDA_BATCH_LANES; ++l) {
+        MB_[l * 49 + 48] = panda_R(0.004909651967360946);
+    }
     (void)statusB_;
     return 0;
 }

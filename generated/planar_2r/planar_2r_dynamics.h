@@ -147,6 +147,21 @@ typedef double planar_2r_real;
 #endif
 #endif
 
+/* The small helpers below (trigonometry, finiteness tests) are inlined into every function that
+ * calls them, whatever else the translation unit holds: a compiler stops inlining plain `static
+ * inline` functions into large ones once the unit has grown, and gcc 12 then compiles a large
+ * function such as a humanoid's forward dynamics a fifth slower (longer stack addressing, and
+ * the angles' sines one call at a time). */
+#ifndef PLANAR_2R_HELPER_
+#if defined(__GNUC__)
+#define PLANAR_2R_HELPER_ static inline __attribute__((always_inline))
+#elif defined(_MSC_VER)
+#define PLANAR_2R_HELPER_ static __forceinline
+#else
+#define PLANAR_2R_HELPER_ static inline
+#endif
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -154,21 +169,21 @@ extern "C" {
 #ifndef PLANAR_2R_REAL
 /* sgn(x) of Coulomb friction (6.111): -1, 0 or 1, and NaN for NaN (as numpy, CasADi and Octave:
  * a rate that is not a number gives a friction that is not one) */
-static inline planar_2r_real planar_2r_sign(planar_2r_real x)
+PLANAR_2R_HELPER_ planar_2r_real planar_2r_sign(planar_2r_real x)
 {
     return x > 0 ? (planar_2r_real)1 : x < 0 ? (planar_2r_real)-1 : x == 0 ? (planar_2r_real)0 : x;
 }
 #endif
 
 /* a quiet NaN (the outputs of a failed call) */
-static inline planar_2r_real planar_2r_nan_(void)
+PLANAR_2R_HELPER_ planar_2r_real planar_2r_nan_(void)
 {
     return (planar_2r_real)NAN;
 }
 
 /* 1 when all n values are finite (neither NaN nor infinite); no early exit, one test the
  * compiler can vectorise, as the inputs are finite nearly always */
-static inline int planar_2r_finite_(const planar_2r_real *x, int n)
+PLANAR_2R_HELPER_ int planar_2r_finite_(const planar_2r_real *x, int n)
 {
     int i, bad = 0;
     for (i = 0; i < n; ++i)
@@ -213,21 +228,21 @@ static inline planar_2r_params planar_2r_params_default(void)
 
 #if defined(PLANAR_2R_REAL) || defined(PLANAR_2R_USE_LIBM_TRIG) || defined(planar_2r_USE_LIBM_TRIG) || defined(PLANAR_2R_LIBM_TRIG) || defined(planar_2r_LIBM_TRIG)
 /* *s = sin x, *c = cos x: libm's (or the scalar type's) */
-static inline void planar_2r_sincos1_(planar_2r_real x, planar_2r_real *s, planar_2r_real *c)
+PLANAR_2R_HELPER_ void planar_2r_sincos1_(planar_2r_real x, planar_2r_real *s, planar_2r_real *c)
 {
     *s = planar_2r_sin(x);
     *c = planar_2r_cos(x);
 }
 
 /* every angle is in libm's range */
-static inline int planar_2r_trig_ok_(planar_2r_real x)
+PLANAR_2R_HELPER_ int planar_2r_trig_ok_(planar_2r_real x)
 {
     (void)x;
     return 1;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: libm's */
-static inline void planar_2r_sincos_(const planar_2r_real *x, planar_2r_real *s, planar_2r_real *c, int n)
+PLANAR_2R_HELPER_ void planar_2r_sincos_(const planar_2r_real *x, planar_2r_real *s, planar_2r_real *c, int n)
 {
     int i;
     for (i = 0; i < n; ++i) {
@@ -242,7 +257,7 @@ static inline void planar_2r_sincos_(const planar_2r_real *x, planar_2r_real *s,
  * three parts (Cody-Waite), |r| <= pi/4, then the Taylor polynomials of sin r (to r^13) and
  * cos r (to r^14), truncation below 1e-13: at most 1 ulp from the exact value; sin x = x below
  * 2^-12, and -0 */
-static inline void planar_2r_sincos1_(float x, float *s, float *c)
+PLANAR_2R_HELPER_ void planar_2r_sincos1_(float x, float *s, float *c)
 {
     const double xd = (double)x;
     const double big = xd * 0.6366197723675814 + 6755399441055744.0;
@@ -263,14 +278,14 @@ static inline void planar_2r_sincos1_(float x, float *s, float *c)
 }
 
 /* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
-static inline int planar_2r_trig_ok_(float x)
+PLANAR_2R_HELPER_ int planar_2r_trig_ok_(float x)
 {
     return (double)x < 1e5 && (double)x > -1e5;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
  * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
-static inline void planar_2r_sincos_(const float *x, float *s, float *c, int n)
+PLANAR_2R_HELPER_ void planar_2r_sincos_(const float *x, float *s, float *c, int n)
 {
     int i;
     int ok = 1;
@@ -293,7 +308,7 @@ static inline void planar_2r_sincos_(const float *x, float *s, float *c, int n)
  * three parts (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the
  * Taylor polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
  * rounded (at most 1 ulp from the exact value); sin x = x below 2^-27, and -0 */
-static inline void planar_2r_sincos1_(double x, double *s, double *c)
+PLANAR_2R_HELPER_ void planar_2r_sincos1_(double x, double *s, double *c)
 {
     const double big = x * 0.6366197723675814 + 6755399441055744.0;  /* x / (pi/2) + 1.5 * 2^52 */
     long long k;
@@ -319,14 +334,14 @@ static inline void planar_2r_sincos1_(double x, double *s, double *c)
 }
 
 /* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
-static inline int planar_2r_trig_ok_(double x)
+PLANAR_2R_HELPER_ int planar_2r_trig_ok_(double x)
 {
     return fabs(x) < 1e5;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
  * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
-static inline void planar_2r_sincos_(const double *x, double *s, double *c, int n)
+PLANAR_2R_HELPER_ void planar_2r_sincos_(const double *x, double *s, double *c, int n)
 {
     int i;
     int ok = 1;
@@ -449,9 +464,10 @@ static inline int planar_2r_inverse_dynamics_block_(const planar_2r_real *qB_, c
     for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
-        for (i = 0; i < 2; ++i)
-            tauB_[l * 2 + i] = tauS_[i][l];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {
+        tauB_[l * 2 + 0] = tauS_[0][l];
+        tauB_[l * 2 + 1] = tauS_[1][l];
+    }
     (void)statusB_;
     return 0;
 }
@@ -642,9 +658,10 @@ static inline int planar_2r_forward_dynamics_block_(const planar_2r_real *qB_, c
     for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
-        for (i = 0; i < 2; ++i)
-            qddB_[l * 2 + i] = qddS_[i][l];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {
+        qddB_[l * 2 + 0] = qddS_[0][l];
+        qddB_[l * 2 + 1] = qddS_[1][l];
+    }
     for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
         int st = 0;
         if (!(planar_2r_finite_(qB_ + l * 2, 2) & planar_2r_finite_(qdB_ + l * 2, 2) & planar_2r_finite_(tauB_ + l * 2, 2)))
@@ -724,7 +741,7 @@ static inline int planar_2r_inverse_dynamics_derivatives_block_(const planar_2r_
     planar_2r_real qdS_[2][PLANAR_2R_BATCH_LANES];
     planar_2r_real qddS_[2][PLANAR_2R_BATCH_LANES];
     planar_2r_real dtau_dqS_[4][PLANAR_2R_BATCH_LANES];
-    planar_2r_real dtau_dqdS_[4][PLANAR_2R_BATCH_LANES];
+    planar_2r_real dtau_dqdS_[3][PLANAR_2R_BATCH_LANES];
     int rangeS_[PLANAR_2R_BATCH_LANES];
     planar_2r_real aS_[1][PLANAR_2R_BATCH_LANES], snS_[1][PLANAR_2R_BATCH_LANES], csS_[1][PLANAR_2R_BATCH_LANES];
     for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
@@ -785,17 +802,22 @@ static inline int planar_2r_inverse_dynamics_derivatives_block_(const planar_2r_
         dtau_dqdS_[0][l] = dtau_dqd[0];
         dtau_dqdS_[1][l] = dtau_dqd[1];
         dtau_dqdS_[2][l] = dtau_dqd[2];
-        dtau_dqdS_[3][l] = dtau_dqd[3];
     }
     for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
-        for (i = 0; i < 4; ++i)
-            dtau_dqB_[l * 4 + i] = dtau_dqS_[i][l];
-    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
-        for (i = 0; i < 4; ++i)
-            dtau_dqdB_[l * 4 + i] = dtau_dqdS_[i][l];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 4 + 0] = dtau_dqS_[0][l];
+        dtau_dqB_[l * 4 + 1] = dtau_dqS_[1][l];
+        dtau_dqB_[l * 4 + 2] = dtau_dqS_[2][l];
+        dtau_dqB_[l * 4 + 3] = dtau_dqS_[3][l];
+    }
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 4 + 0] = dtau_dqdS_[0][l];
+        dtau_dqdB_[l * 4 + 1] = dtau_dqdS_[1][l];
+        dtau_dqdB_[l * 4 + 2] = dtau_dqdS_[2][l];
+        dtau_dqdB_[l * 4 + 3] = planar_2r_R(0.0);
+    }
     (void)statusB_;
     return 0;
 }
@@ -958,7 +980,7 @@ static inline int planar_2r_forward_dynamics_derivatives_block_(const planar_2r_
     planar_2r_real tauS_[2][PLANAR_2R_BATCH_LANES];
     planar_2r_real MinvS_[4][PLANAR_2R_BATCH_LANES];
     planar_2r_real dtau_dqS_[4][PLANAR_2R_BATCH_LANES];
-    planar_2r_real dtau_dqdS_[4][PLANAR_2R_BATCH_LANES];
+    planar_2r_real dtau_dqdS_[3][PLANAR_2R_BATCH_LANES];
     int rangeS_[PLANAR_2R_BATCH_LANES], okS_[PLANAR_2R_BATCH_LANES];
     planar_2r_real dtau_dqB_[PLANAR_2R_BATCH_LANES * 4];
     planar_2r_real dtau_dqdB_[PLANAR_2R_BATCH_LANES * 4];
@@ -1075,20 +1097,28 @@ static inline int planar_2r_forward_dynamics_derivatives_block_(const planar_2r_
         dtau_dqdS_[0][l] = dtau_dqd[0];
         dtau_dqdS_[1][l] = dtau_dqd[1];
         dtau_dqdS_[2][l] = dtau_dqd[2];
-        dtau_dqdS_[3][l] = dtau_dqd[3];
     }
     for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
-        for (i = 0; i < 4; ++i)
-            MinvB_[l * 4 + i] = MinvS_[i][l];
-    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
-        for (i = 0; i < 4; ++i)
-            dtau_dqB_[l * 4 + i] = dtau_dqS_[i][l];
-    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
-        for (i = 0; i < 4; ++i)
-            dtau_dqdB_[l * 4 + i] = dtau_dqdS_[i][l];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {
+        MinvB_[l * 4 + 0] = MinvS_[0][l];
+        MinvB_[l * 4 + 1] = MinvS_[1][l];
+        MinvB_[l * 4 + 2] = MinvS_[2][l];
+        MinvB_[l * 4 + 3] = MinvS_[3][l];
+    }
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 4 + 0] = dtau_dqS_[0][l];
+        dtau_dqB_[l * 4 + 1] = dtau_dqS_[1][l];
+        dtau_dqB_[l * 4 + 2] = dtau_dqS_[2][l];
+        dtau_dqB_[l * 4 + 3] = dtau_dqS_[3][l];
+    }
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 4 + 0] = dtau_dqdS_[0][l];
+        dtau_dqdB_[l * 4 + 1] = dtau_dqdS_[1][l];
+        dtau_dqdB_[l * 4 + 2] = dtau_dqdS_[2][l];
+        dtau_dqdB_[l * 4 + 3] = planar_2r_R(0.0);
+    }
     {  /* d qdd/d x = -M^-1 d tau/d x state by state */
         int j, k;
         for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {
@@ -1192,7 +1222,7 @@ static inline int planar_2r_mass_matrix_block_(const planar_2r_real *qB_, const 
 {
     int l, i;
     planar_2r_real qS_[2][PLANAR_2R_BATCH_LANES];
-    planar_2r_real MS_[4][PLANAR_2R_BATCH_LANES];
+    planar_2r_real MS_[3][PLANAR_2R_BATCH_LANES];
     int rangeS_[PLANAR_2R_BATCH_LANES];
     for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
         for (i = 0; i < 2; ++i)
@@ -1215,15 +1245,17 @@ static inline int planar_2r_mass_matrix_block_(const planar_2r_real *qB_, const 
         M[3] = t1;
         MS_[0][l] = M[0];
         MS_[1][l] = M[1];
-        MS_[2][l] = M[2];
-        MS_[3][l] = M[3];
+        MS_[2][l] = M[3];
     }
     for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l)
-        for (i = 0; i < 4; ++i)
-            MB_[l * 4 + i] = MS_[i][l];
+    for (l = 0; l < PLANAR_2R_BATCH_LANES; ++l) {
+        MB_[l * 4 + 0] = MS_[0][l];
+        MB_[l * 4 + 1] = MS_[1][l];
+        MB_[l * 4 + 2] = MS_[1][l];
+        MB_[l * 4 + 3] = MS_[2][l];
+    }
     (void)statusB_;
     return 0;
 }

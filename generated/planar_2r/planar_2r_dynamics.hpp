@@ -137,6 +137,8 @@ class AutoDiffScalar;  // (unsupported/Eigen/AutoDiff) declared only, for detail
 #undef planar_2r_nan_
 #pragma push_macro("planar_2r_size_ok_")
 #undef planar_2r_size_ok_
+#pragma push_macro("planar_2r_helper_")
+#undef planar_2r_helper_
 
 /* an argument's size is right (Eigen's eigen_assert, taken here, before the macros named like a
  * parameter are set aside: a parameter may be named eigen_assert) */
@@ -145,6 +147,16 @@ inline void planar_2r_size_ok_(bool ok)
     eigen_assert(ok && "wrong argument size");
     (void)ok;
 }
+/* the small helpers (trigonometry, finiteness tests) always inlined, as in the C header: the
+ * same code whatever else the translation unit holds (defined before the macros named like a
+ * parameter are set aside, as it tests the compiler's) */
+#if defined(__GNUC__)
+#define planar_2r_helper_ inline __attribute__((always_inline))
+#elif defined(_MSC_VER)
+#define planar_2r_helper_ __forceinline
+#else
+#define planar_2r_helper_ inline
+#endif
 #pragma push_macro("l1")
 #undef l1
 #pragma push_macro("l2")
@@ -273,7 +285,7 @@ inline bool isfinite_(const Scalar &x)
 
 /* 1 when all n values are finite (no early exit: one test, as in the C header) */
 template <typename Scalar>
-inline int planar_2r_finite_(const Scalar *x, int n)
+planar_2r_helper_ int planar_2r_finite_(const Scalar *x, int n)
 {
     int bad = 0;
     for (int i = 0; i < n; ++i)
@@ -282,21 +294,21 @@ inline int planar_2r_finite_(const Scalar *x, int n)
 }
 
 /* *s = sin x, *c = cos x: libm's (or the scalar type's) */
-template <typename Scalar> inline void planar_2r_sincos1_(Scalar x, Scalar *s, Scalar *c)
+template <typename Scalar> planar_2r_helper_ void planar_2r_sincos1_(Scalar x, Scalar *s, Scalar *c)
 {
     *s = sin(x);
     *c = cos(x);
 }
 
 /* every angle is in libm's range */
-template <typename Scalar> inline int planar_2r_trig_ok_(Scalar x)
+template <typename Scalar> planar_2r_helper_ int planar_2r_trig_ok_(Scalar x)
 {
     (void)x;
     return 1;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: libm's */
-template <typename Scalar> inline void planar_2r_sincos_(const Scalar *x, Scalar *s, Scalar *c, int n)
+template <typename Scalar> planar_2r_helper_ void planar_2r_sincos_(const Scalar *x, Scalar *s, Scalar *c, int n)
 {
     int i;
     for (i = 0; i < n; ++i) {
@@ -311,7 +323,7 @@ template <typename Scalar> inline void planar_2r_sincos_(const Scalar *x, Scalar
  * three parts (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the
  * Taylor polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
  * rounded (at most 1 ulp from the exact value); sin x = x below 2^-27, and -0 */
-inline void planar_2r_sincos1_(double x, double *s, double *c)
+planar_2r_helper_ void planar_2r_sincos1_(double x, double *s, double *c)
 {
     const double big = x * 0.6366197723675814 + 6755399441055744.0;  /* x / (pi/2) + 1.5 * 2^52 */
     long long k;
@@ -337,14 +349,14 @@ inline void planar_2r_sincos1_(double x, double *s, double *c)
 }
 
 /* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
-inline int planar_2r_trig_ok_(double x)
+planar_2r_helper_ int planar_2r_trig_ok_(double x)
 {
     return std::fabs(x) < 1e5;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
  * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
-inline void planar_2r_sincos_(const double *x, double *s, double *c, int n)
+planar_2r_helper_ void planar_2r_sincos_(const double *x, double *s, double *c, int n)
 {
     int i;
     int ok = 1;
@@ -366,7 +378,7 @@ inline void planar_2r_sincos_(const double *x, double *s, double *c, int n)
  * three parts (Cody-Waite), |r| <= pi/4, then the Taylor polynomials of sin r (to r^13) and
  * cos r (to r^14), truncation below 1e-13: at most 1 ulp from the exact value; sin x = x below
  * 2^-12, and -0 */
-inline void planar_2r_sincos1_(float x, float *s, float *c)
+planar_2r_helper_ void planar_2r_sincos1_(float x, float *s, float *c)
 {
     const double xd = (double)x;
     const double big = xd * 0.6366197723675814 + 6755399441055744.0;
@@ -387,14 +399,14 @@ inline void planar_2r_sincos1_(float x, float *s, float *c)
 }
 
 /* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
-inline int planar_2r_trig_ok_(float x)
+planar_2r_helper_ int planar_2r_trig_ok_(float x)
 {
     return (double)x < 1e5 && (double)x > -1e5;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
  * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
-inline void planar_2r_sincos_(const float *x, float *s, float *c, int n)
+planar_2r_helper_ void planar_2r_sincos_(const float *x, float *s, float *c, int n)
 {
     int i;
     int ok = 1;
@@ -2005,6 +2017,7 @@ inline std::tuple<Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 1>, Eige
 
 }  // namespace planar_2r
 
+#undef planar_2r_helper_
 #undef planar_2r_size_ok_
 #undef planar_2r_nan_
 #undef planar_2r_isfinite
@@ -2021,6 +2034,7 @@ inline std::tuple<Eigen::Matrix<Scalar, 2, 2>, Eigen::Matrix<Scalar, 2, 1>, Eige
 #pragma pop_macro("m1")
 #pragma pop_macro("l2")
 #pragma pop_macro("l1")
+#pragma pop_macro("planar_2r_helper_")
 #pragma pop_macro("planar_2r_size_ok_")
 #pragma pop_macro("planar_2r_nan_")
 #pragma pop_macro("planar_2r_isfinite")

@@ -121,6 +121,8 @@ class AutoDiffScalar;  // (unsupported/Eigen/AutoDiff) declared only, for detail
 #undef puma560_nan_
 #pragma push_macro("puma560_size_ok_")
 #undef puma560_size_ok_
+#pragma push_macro("puma560_helper_")
+#undef puma560_helper_
 
 /* an argument's size is right (Eigen's eigen_assert, taken here, before the macros named like a
  * parameter are set aside: a parameter may be named eigen_assert) */
@@ -129,6 +131,16 @@ inline void puma560_size_ok_(bool ok)
     eigen_assert(ok && "wrong argument size");
     (void)ok;
 }
+/* the small helpers (trigonometry, finiteness tests) always inlined, as in the C header: the
+ * same code whatever else the translation unit holds (defined before the macros named like a
+ * parameter are set aside, as it tests the compiler's) */
+#if defined(__GNUC__)
+#define puma560_helper_ inline __attribute__((always_inline))
+#elif defined(_MSC_VER)
+#define puma560_helper_ __forceinline
+#else
+#define puma560_helper_ inline
+#endif
 #define puma560_R(x) real_<Scalar>(x)
 #define puma560_sin sin
 #define puma560_cos cos
@@ -230,7 +242,7 @@ inline bool isfinite_(const Scalar &x)
 
 /* 1 when all n values are finite (no early exit: one test, as in the C header) */
 template <typename Scalar>
-inline int puma560_finite_(const Scalar *x, int n)
+puma560_helper_ int puma560_finite_(const Scalar *x, int n)
 {
     int bad = 0;
     for (int i = 0; i < n; ++i)
@@ -239,21 +251,21 @@ inline int puma560_finite_(const Scalar *x, int n)
 }
 
 /* *s = sin x, *c = cos x: libm's (or the scalar type's) */
-template <typename Scalar> inline void puma560_sincos1_(Scalar x, Scalar *s, Scalar *c)
+template <typename Scalar> puma560_helper_ void puma560_sincos1_(Scalar x, Scalar *s, Scalar *c)
 {
     *s = sin(x);
     *c = cos(x);
 }
 
 /* every angle is in libm's range */
-template <typename Scalar> inline int puma560_trig_ok_(Scalar x)
+template <typename Scalar> puma560_helper_ int puma560_trig_ok_(Scalar x)
 {
     (void)x;
     return 1;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: libm's */
-template <typename Scalar> inline void puma560_sincos_(const Scalar *x, Scalar *s, Scalar *c, int n)
+template <typename Scalar> puma560_helper_ void puma560_sincos_(const Scalar *x, Scalar *s, Scalar *c, int n)
 {
     int i;
     for (i = 0; i < n; ++i) {
@@ -268,7 +280,7 @@ template <typename Scalar> inline void puma560_sincos_(const Scalar *x, Scalar *
  * three parts (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the
  * Taylor polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
  * rounded (at most 1 ulp from the exact value); sin x = x below 2^-27, and -0 */
-inline void puma560_sincos1_(double x, double *s, double *c)
+puma560_helper_ void puma560_sincos1_(double x, double *s, double *c)
 {
     const double big = x * 0.6366197723675814 + 6755399441055744.0;  /* x / (pi/2) + 1.5 * 2^52 */
     long long k;
@@ -294,14 +306,14 @@ inline void puma560_sincos1_(double x, double *s, double *c)
 }
 
 /* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
-inline int puma560_trig_ok_(double x)
+puma560_helper_ int puma560_trig_ok_(double x)
 {
     return std::fabs(x) < 1e5;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
  * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
-inline void puma560_sincos_(const double *x, double *s, double *c, int n)
+puma560_helper_ void puma560_sincos_(const double *x, double *s, double *c, int n)
 {
     int i;
     int ok = 1;
@@ -323,7 +335,7 @@ inline void puma560_sincos_(const double *x, double *s, double *c, int n)
  * three parts (Cody-Waite), |r| <= pi/4, then the Taylor polynomials of sin r (to r^13) and
  * cos r (to r^14), truncation below 1e-13: at most 1 ulp from the exact value; sin x = x below
  * 2^-12, and -0 */
-inline void puma560_sincos1_(float x, float *s, float *c)
+puma560_helper_ void puma560_sincos1_(float x, float *s, float *c)
 {
     const double xd = (double)x;
     const double big = xd * 0.6366197723675814 + 6755399441055744.0;
@@ -344,14 +356,14 @@ inline void puma560_sincos1_(float x, float *s, float *c)
 }
 
 /* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
-inline int puma560_trig_ok_(float x)
+puma560_helper_ int puma560_trig_ok_(float x)
 {
     return (double)x < 1e5 && (double)x > -1e5;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
  * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
-inline void puma560_sincos_(const float *x, float *s, float *c, int n)
+puma560_helper_ void puma560_sincos_(const float *x, float *s, float *c, int n)
 {
     int i;
     int ok = 1;
@@ -7816,6 +7828,7 @@ inline std::tuple<Eigen::Matrix<Scalar, 6, 6>, Eigen::Matrix<Scalar, 6, 1>, Eige
 
 }  // namespace puma560
 
+#undef puma560_helper_
 #undef puma560_size_ok_
 #undef puma560_nan_
 #undef puma560_isfinite
@@ -7827,6 +7840,7 @@ inline std::tuple<Eigen::Matrix<Scalar, 6, 6>, Eigen::Matrix<Scalar, 6, 1>, Eige
 #undef puma560_cos
 #undef puma560_sin
 #undef puma560_R
+#pragma pop_macro("puma560_helper_")
 #pragma pop_macro("puma560_size_ok_")
 #pragma pop_macro("puma560_nan_")
 #pragma pop_macro("puma560_isfinite")

@@ -123,6 +123,21 @@ typedef double rp_arm_real;
 #define rp_arm_isfinite isfinite
 #endif
 
+/* The small helpers below (trigonometry, finiteness tests) are inlined into every function that
+ * calls them, whatever else the translation unit holds: a compiler stops inlining plain `static
+ * inline` functions into large ones once the unit has grown, and gcc 12 then compiles a large
+ * function such as a humanoid's forward dynamics a fifth slower (longer stack addressing, and
+ * the angles' sines one call at a time). */
+#ifndef RP_ARM_HELPER_
+#if defined(__GNUC__)
+#define RP_ARM_HELPER_ static inline __attribute__((always_inline))
+#elif defined(_MSC_VER)
+#define RP_ARM_HELPER_ static __forceinline
+#else
+#define RP_ARM_HELPER_ static inline
+#endif
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -130,21 +145,21 @@ extern "C" {
 #ifndef RP_ARM_REAL
 /* sgn(x) of Coulomb friction (6.111): -1, 0 or 1, and NaN for NaN (as numpy, CasADi and Octave:
  * a rate that is not a number gives a friction that is not one) */
-static inline rp_arm_real rp_arm_sign(rp_arm_real x)
+RP_ARM_HELPER_ rp_arm_real rp_arm_sign(rp_arm_real x)
 {
     return x > 0 ? (rp_arm_real)1 : x < 0 ? (rp_arm_real)-1 : x == 0 ? (rp_arm_real)0 : x;
 }
 #endif
 
 /* a quiet NaN (the outputs of a failed call) */
-static inline rp_arm_real rp_arm_nan_(void)
+RP_ARM_HELPER_ rp_arm_real rp_arm_nan_(void)
 {
     return (rp_arm_real)NAN;
 }
 
 /* 1 when all n values are finite (neither NaN nor infinite); no early exit, one test the
  * compiler can vectorise, as the inputs are finite nearly always */
-static inline int rp_arm_finite_(const rp_arm_real *x, int n)
+RP_ARM_HELPER_ int rp_arm_finite_(const rp_arm_real *x, int n)
 {
     int i, bad = 0;
     for (i = 0; i < n; ++i)
@@ -209,21 +224,21 @@ static inline rp_arm_params rp_arm_params_default(void)
 
 #if defined(RP_ARM_REAL) || defined(RP_ARM_USE_LIBM_TRIG) || defined(rp_arm_USE_LIBM_TRIG) || defined(RP_ARM_LIBM_TRIG) || defined(rp_arm_LIBM_TRIG)
 /* *s = sin x, *c = cos x: libm's (or the scalar type's) */
-static inline void rp_arm_sincos1_(rp_arm_real x, rp_arm_real *s, rp_arm_real *c)
+RP_ARM_HELPER_ void rp_arm_sincos1_(rp_arm_real x, rp_arm_real *s, rp_arm_real *c)
 {
     *s = rp_arm_sin(x);
     *c = rp_arm_cos(x);
 }
 
 /* every angle is in libm's range */
-static inline int rp_arm_trig_ok_(rp_arm_real x)
+RP_ARM_HELPER_ int rp_arm_trig_ok_(rp_arm_real x)
 {
     (void)x;
     return 1;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: libm's */
-static inline void rp_arm_sincos_(const rp_arm_real *x, rp_arm_real *s, rp_arm_real *c, int n)
+RP_ARM_HELPER_ void rp_arm_sincos_(const rp_arm_real *x, rp_arm_real *s, rp_arm_real *c, int n)
 {
     int i;
     for (i = 0; i < n; ++i) {
@@ -238,7 +253,7 @@ static inline void rp_arm_sincos_(const rp_arm_real *x, rp_arm_real *s, rp_arm_r
  * three parts (Cody-Waite), |r| <= pi/4, then the Taylor polynomials of sin r (to r^13) and
  * cos r (to r^14), truncation below 1e-13: at most 1 ulp from the exact value; sin x = x below
  * 2^-12, and -0 */
-static inline void rp_arm_sincos1_(float x, float *s, float *c)
+RP_ARM_HELPER_ void rp_arm_sincos1_(float x, float *s, float *c)
 {
     const double xd = (double)x;
     const double big = xd * 0.6366197723675814 + 6755399441055744.0;
@@ -259,14 +274,14 @@ static inline void rp_arm_sincos1_(float x, float *s, float *c)
 }
 
 /* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
-static inline int rp_arm_trig_ok_(float x)
+RP_ARM_HELPER_ int rp_arm_trig_ok_(float x)
 {
     return (double)x < 1e5 && (double)x > -1e5;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
  * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
-static inline void rp_arm_sincos_(const float *x, float *s, float *c, int n)
+RP_ARM_HELPER_ void rp_arm_sincos_(const float *x, float *s, float *c, int n)
 {
     int i;
     int ok = 1;
@@ -289,7 +304,7 @@ static inline void rp_arm_sincos_(const float *x, float *s, float *c, int n)
  * three parts (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the
  * Taylor polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
  * rounded (at most 1 ulp from the exact value); sin x = x below 2^-27, and -0 */
-static inline void rp_arm_sincos1_(double x, double *s, double *c)
+RP_ARM_HELPER_ void rp_arm_sincos1_(double x, double *s, double *c)
 {
     const double big = x * 0.6366197723675814 + 6755399441055744.0;  /* x / (pi/2) + 1.5 * 2^52 */
     long long k;
@@ -315,14 +330,14 @@ static inline void rp_arm_sincos1_(double x, double *s, double *c)
 }
 
 /* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
-static inline int rp_arm_trig_ok_(double x)
+RP_ARM_HELPER_ int rp_arm_trig_ok_(double x)
 {
     return fabs(x) < 1e5;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
  * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
-static inline void rp_arm_sincos_(const double *x, double *s, double *c, int n)
+RP_ARM_HELPER_ void rp_arm_sincos_(const double *x, double *s, double *c, int n)
 {
     int i;
     int ok = 1;
@@ -423,9 +438,10 @@ static inline int rp_arm_inverse_dynamics_block_(const rp_arm_real *qB_, const r
     for (l = 0; l < RP_ARM_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < RP_ARM_BATCH_LANES; ++l)
-        for (i = 0; i < 2; ++i)
-            tauB_[l * 2 + i] = tauS_[i][l];
+    for (l = 0; l < RP_ARM_BATCH_LANES; ++l) {
+        tauB_[l * 2 + 0] = tauS_[0][l];
+        tauB_[l * 2 + 1] = tauS_[1][l];
+    }
     (void)statusB_;
     return 0;
 }
@@ -592,9 +608,10 @@ static inline int rp_arm_forward_dynamics_block_(const rp_arm_real *qB_, const r
     for (l = 0; l < RP_ARM_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < RP_ARM_BATCH_LANES; ++l)
-        for (i = 0; i < 2; ++i)
-            qddB_[l * 2 + i] = qddS_[i][l];
+    for (l = 0; l < RP_ARM_BATCH_LANES; ++l) {
+        qddB_[l * 2 + 0] = qddS_[0][l];
+        qddB_[l * 2 + 1] = qddS_[1][l];
+    }
     for (l = 0; l < RP_ARM_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
         int st = 0;
         if (!(rp_arm_finite_(qB_ + l * 2, 2) & rp_arm_finite_(qdB_ + l * 2, 2) & rp_arm_finite_(tauB_ + l * 2, 2)))
@@ -666,7 +683,7 @@ static inline int rp_arm_inverse_dynamics_derivatives_block_(const rp_arm_real *
     rp_arm_real qdS_[2][RP_ARM_BATCH_LANES];
     rp_arm_real qddS_[2][RP_ARM_BATCH_LANES];
     rp_arm_real dtau_dqS_[4][RP_ARM_BATCH_LANES];
-    rp_arm_real dtau_dqdS_[4][RP_ARM_BATCH_LANES];
+    rp_arm_real dtau_dqdS_[3][RP_ARM_BATCH_LANES];
     int rangeS_[RP_ARM_BATCH_LANES];
     rp_arm_real aS_[1][RP_ARM_BATCH_LANES], snS_[1][RP_ARM_BATCH_LANES], csS_[1][RP_ARM_BATCH_LANES];
     for (l = 0; l < RP_ARM_BATCH_LANES; ++l)
@@ -719,17 +736,22 @@ static inline int rp_arm_inverse_dynamics_derivatives_block_(const rp_arm_real *
         dtau_dqdS_[0][l] = dtau_dqd[0];
         dtau_dqdS_[1][l] = dtau_dqd[1];
         dtau_dqdS_[2][l] = dtau_dqd[2];
-        dtau_dqdS_[3][l] = dtau_dqd[3];
     }
     for (l = 0; l < RP_ARM_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < RP_ARM_BATCH_LANES; ++l)
-        for (i = 0; i < 4; ++i)
-            dtau_dqB_[l * 4 + i] = dtau_dqS_[i][l];
-    for (l = 0; l < RP_ARM_BATCH_LANES; ++l)
-        for (i = 0; i < 4; ++i)
-            dtau_dqdB_[l * 4 + i] = dtau_dqdS_[i][l];
+    for (l = 0; l < RP_ARM_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 4 + 0] = dtau_dqS_[0][l];
+        dtau_dqB_[l * 4 + 1] = dtau_dqS_[1][l];
+        dtau_dqB_[l * 4 + 2] = dtau_dqS_[2][l];
+        dtau_dqB_[l * 4 + 3] = dtau_dqS_[3][l];
+    }
+    for (l = 0; l < RP_ARM_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 4 + 0] = dtau_dqdS_[0][l];
+        dtau_dqdB_[l * 4 + 1] = dtau_dqdS_[1][l];
+        dtau_dqdB_[l * 4 + 2] = dtau_dqdS_[2][l];
+        dtau_dqdB_[l * 4 + 3] = rp_arm_R(0.0);
+    }
     (void)statusB_;
     return 0;
 }
@@ -874,7 +896,7 @@ static inline int rp_arm_forward_dynamics_derivatives_block_(const rp_arm_real *
     rp_arm_real tauS_[2][RP_ARM_BATCH_LANES];
     rp_arm_real MinvS_[4][RP_ARM_BATCH_LANES];
     rp_arm_real dtau_dqS_[4][RP_ARM_BATCH_LANES];
-    rp_arm_real dtau_dqdS_[4][RP_ARM_BATCH_LANES];
+    rp_arm_real dtau_dqdS_[3][RP_ARM_BATCH_LANES];
     int rangeS_[RP_ARM_BATCH_LANES], okS_[RP_ARM_BATCH_LANES];
     rp_arm_real dtau_dqB_[RP_ARM_BATCH_LANES * 4];
     rp_arm_real dtau_dqdB_[RP_ARM_BATCH_LANES * 4];
@@ -972,20 +994,28 @@ static inline int rp_arm_forward_dynamics_derivatives_block_(const rp_arm_real *
         dtau_dqdS_[0][l] = dtau_dqd[0];
         dtau_dqdS_[1][l] = dtau_dqd[1];
         dtau_dqdS_[2][l] = dtau_dqd[2];
-        dtau_dqdS_[3][l] = dtau_dqd[3];
     }
     for (l = 0; l < RP_ARM_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < RP_ARM_BATCH_LANES; ++l)
-        for (i = 0; i < 4; ++i)
-            MinvB_[l * 4 + i] = MinvS_[i][l];
-    for (l = 0; l < RP_ARM_BATCH_LANES; ++l)
-        for (i = 0; i < 4; ++i)
-            dtau_dqB_[l * 4 + i] = dtau_dqS_[i][l];
-    for (l = 0; l < RP_ARM_BATCH_LANES; ++l)
-        for (i = 0; i < 4; ++i)
-            dtau_dqdB_[l * 4 + i] = dtau_dqdS_[i][l];
+    for (l = 0; l < RP_ARM_BATCH_LANES; ++l) {
+        MinvB_[l * 4 + 0] = MinvS_[0][l];
+        MinvB_[l * 4 + 1] = MinvS_[1][l];
+        MinvB_[l * 4 + 2] = MinvS_[2][l];
+        MinvB_[l * 4 + 3] = MinvS_[3][l];
+    }
+    for (l = 0; l < RP_ARM_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 4 + 0] = dtau_dqS_[0][l];
+        dtau_dqB_[l * 4 + 1] = dtau_dqS_[1][l];
+        dtau_dqB_[l * 4 + 2] = dtau_dqS_[2][l];
+        dtau_dqB_[l * 4 + 3] = dtau_dqS_[3][l];
+    }
+    for (l = 0; l < RP_ARM_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 4 + 0] = dtau_dqdS_[0][l];
+        dtau_dqdB_[l * 4 + 1] = dtau_dqdS_[1][l];
+        dtau_dqdB_[l * 4 + 2] = dtau_dqdS_[2][l];
+        dtau_dqdB_[l * 4 + 3] = rp_arm_R(0.0);
+    }
     {  /* d qdd/d x = -M^-1 d tau/d x state by state */
         int j, k;
         for (l = 0; l < RP_ARM_BATCH_LANES; ++l) {
@@ -1086,7 +1116,7 @@ static inline int rp_arm_mass_matrix_block_(const rp_arm_real *qB_, const rp_arm
 {
     int l, i;
     rp_arm_real qS_[2][RP_ARM_BATCH_LANES];
-    rp_arm_real MS_[4][RP_ARM_BATCH_LANES];
+    rp_arm_real MS_[2][RP_ARM_BATCH_LANES];
     int rangeS_[RP_ARM_BATCH_LANES];
     for (l = 0; l < RP_ARM_BATCH_LANES; ++l)
         for (i = 0; i < 2; ++i)
@@ -1102,16 +1132,17 @@ static inline int rp_arm_mass_matrix_block_(const rp_arm_real *qB_, const rp_arm
         M[2] = M[1];
         M[3] = p->m2;
         MS_[0][l] = M[0];
-        MS_[1][l] = M[1];
-        MS_[2][l] = M[2];
-        MS_[3][l] = M[3];
+        MS_[1][l] = M[3];
     }
     for (l = 0; l < RP_ARM_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < RP_ARM_BATCH_LANES; ++l)
-        for (i = 0; i < 4; ++i)
-            MB_[l * 4 + i] = MS_[i][l];
+    for (l = 0; l < RP_ARM_BATCH_LANES; ++l) {
+        MB_[l * 4 + 0] = MS_[0][l];
+        MB_[l * 4 + 1] = rp_arm_R(0.0);
+        MB_[l * 4 + 2] = rp_arm_R(0.0);
+        MB_[l * 4 + 3] = MS_[1][l];
+    }
     (void)statusB_;
     return 0;
 }

@@ -121,6 +121,21 @@ typedef double ur5_real;
 #define ur5_isfinite isfinite
 #endif
 
+/* The small helpers below (trigonometry, finiteness tests) are inlined into every function that
+ * calls them, whatever else the translation unit holds: a compiler stops inlining plain `static
+ * inline` functions into large ones once the unit has grown, and gcc 12 then compiles a large
+ * function such as a humanoid's forward dynamics a fifth slower (longer stack addressing, and
+ * the angles' sines one call at a time). */
+#ifndef UR5_HELPER_
+#if defined(__GNUC__)
+#define UR5_HELPER_ static inline __attribute__((always_inline))
+#elif defined(_MSC_VER)
+#define UR5_HELPER_ static __forceinline
+#else
+#define UR5_HELPER_ static inline
+#endif
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -128,21 +143,21 @@ extern "C" {
 #ifndef UR5_REAL
 /* sgn(x) of Coulomb friction (6.111): -1, 0 or 1, and NaN for NaN (as numpy, CasADi and Octave:
  * a rate that is not a number gives a friction that is not one) */
-static inline ur5_real ur5_sign(ur5_real x)
+UR5_HELPER_ ur5_real ur5_sign(ur5_real x)
 {
     return x > 0 ? (ur5_real)1 : x < 0 ? (ur5_real)-1 : x == 0 ? (ur5_real)0 : x;
 }
 #endif
 
 /* a quiet NaN (the outputs of a failed call) */
-static inline ur5_real ur5_nan_(void)
+UR5_HELPER_ ur5_real ur5_nan_(void)
 {
     return (ur5_real)NAN;
 }
 
 /* 1 when all n values are finite (neither NaN nor infinite); no early exit, one test the
  * compiler can vectorise, as the inputs are finite nearly always */
-static inline int ur5_finite_(const ur5_real *x, int n)
+UR5_HELPER_ int ur5_finite_(const ur5_real *x, int n)
 {
     int i, bad = 0;
     for (i = 0; i < n; ++i)
@@ -152,21 +167,21 @@ static inline int ur5_finite_(const ur5_real *x, int n)
 
 #if defined(UR5_REAL) || defined(UR5_USE_LIBM_TRIG) || defined(ur5_USE_LIBM_TRIG) || defined(UR5_LIBM_TRIG) || defined(ur5_LIBM_TRIG)
 /* *s = sin x, *c = cos x: libm's (or the scalar type's) */
-static inline void ur5_sincos1_(ur5_real x, ur5_real *s, ur5_real *c)
+UR5_HELPER_ void ur5_sincos1_(ur5_real x, ur5_real *s, ur5_real *c)
 {
     *s = ur5_sin(x);
     *c = ur5_cos(x);
 }
 
 /* every angle is in libm's range */
-static inline int ur5_trig_ok_(ur5_real x)
+UR5_HELPER_ int ur5_trig_ok_(ur5_real x)
 {
     (void)x;
     return 1;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: libm's */
-static inline void ur5_sincos_(const ur5_real *x, ur5_real *s, ur5_real *c, int n)
+UR5_HELPER_ void ur5_sincos_(const ur5_real *x, ur5_real *s, ur5_real *c, int n)
 {
     int i;
     for (i = 0; i < n; ++i) {
@@ -181,7 +196,7 @@ static inline void ur5_sincos_(const ur5_real *x, ur5_real *s, ur5_real *c, int 
  * three parts (Cody-Waite), |r| <= pi/4, then the Taylor polynomials of sin r (to r^13) and
  * cos r (to r^14), truncation below 1e-13: at most 1 ulp from the exact value; sin x = x below
  * 2^-12, and -0 */
-static inline void ur5_sincos1_(float x, float *s, float *c)
+UR5_HELPER_ void ur5_sincos1_(float x, float *s, float *c)
 {
     const double xd = (double)x;
     const double big = xd * 0.6366197723675814 + 6755399441055744.0;
@@ -202,14 +217,14 @@ static inline void ur5_sincos1_(float x, float *s, float *c)
 }
 
 /* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
-static inline int ur5_trig_ok_(float x)
+UR5_HELPER_ int ur5_trig_ok_(float x)
 {
     return (double)x < 1e5 && (double)x > -1e5;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
  * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
-static inline void ur5_sincos_(const float *x, float *s, float *c, int n)
+UR5_HELPER_ void ur5_sincos_(const float *x, float *s, float *c, int n)
 {
     int i;
     int ok = 1;
@@ -232,7 +247,7 @@ static inline void ur5_sincos_(const float *x, float *s, float *c, int n)
  * three parts (Cody-Waite: k pi/2 exact, r + lo carrying the rounding), |r| <= pi/4, then the
  * Taylor polynomials of sin r (to r^17) and cos r (to r^18), truncation below 1e-19: faithfully
  * rounded (at most 1 ulp from the exact value); sin x = x below 2^-27, and -0 */
-static inline void ur5_sincos1_(double x, double *s, double *c)
+UR5_HELPER_ void ur5_sincos1_(double x, double *s, double *c)
 {
     const double big = x * 0.6366197723675814 + 6755399441055744.0;  /* x / (pi/2) + 1.5 * 2^52 */
     long long k;
@@ -258,14 +273,14 @@ static inline void ur5_sincos1_(double x, double *s, double *c)
 }
 
 /* 1 when x is in the polynomial's range (|x| < 1e5; 0 for infinities and NaN) */
-static inline int ur5_trig_ok_(double x)
+UR5_HELPER_ int ur5_trig_ok_(double x)
 {
     return fabs(x) < 1e5;
 }
 
 /* s[i] = sin(x[i]), c[i] = cos(x[i]) for the angles a function reads, all at its start: one loop
  * of NAME_sincos1_ the compiler vectorises when every angle is in its range, else libm's */
-static inline void ur5_sincos_(const double *x, double *s, double *c, int n)
+UR5_HELPER_ void ur5_sincos_(const double *x, double *s, double *c, int n)
 {
     int i;
     int ok = 1;
@@ -613,9 +628,16 @@ static inline int ur5_inverse_dynamics_block_(const ur5_real *qB_, const ur5_rea
     for (l = 0; l < UR5_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < UR5_BATCH_LANES; ++l)
-        for (i = 0; i < 6; ++i)
-            tauB_[l * 6 + i] = tauS_[i][l];
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        tauB_[l * 6 + 0] = tauS_[0][l];
+        tauB_[l * 6 + 1] = tauS_[1][l];
+        tauB_[l * 6 + 2] = tauS_[2][l];
+        tauB_[l * 6 + 3] = tauS_[3][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        tauB_[l * 6 + 4] = tauS_[4][l];
+        tauB_[l * 6 + 5] = tauS_[5][l];
+    }
     (void)statusB_;
     return 0;
 }
@@ -1469,9 +1491,16 @@ static inline int ur5_forward_dynamics_block_(const ur5_real *qB_, const ur5_rea
     for (l = 0; l < UR5_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < UR5_BATCH_LANES; ++l)
-        for (i = 0; i < 6; ++i)
-            qddB_[l * 6 + i] = qddS_[i][l];
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        qddB_[l * 6 + 0] = qddS_[0][l];
+        qddB_[l * 6 + 1] = qddS_[1][l];
+        qddB_[l * 6 + 2] = qddS_[2][l];
+        qddB_[l * 6 + 3] = qddS_[3][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        qddB_[l * 6 + 4] = qddS_[4][l];
+        qddB_[l * 6 + 5] = qddS_[5][l];
+    }
     for (l = 0; l < UR5_BATCH_LANES; ++l) {  /* the single function's statuses, in its order */
         int st = 0;
         if (!(ur5_finite_(qB_ + l * 6, 6) & ur5_finite_(qdB_ + l * 6, 6) & ur5_finite_(tauB_ + l * 6, 6)))
@@ -2094,8 +2123,8 @@ static inline int ur5_inverse_dynamics_derivatives_block_(const ur5_real *qB_, c
     ur5_real qS_[6][UR5_BATCH_LANES];
     ur5_real qdS_[6][UR5_BATCH_LANES];
     ur5_real qddS_[6][UR5_BATCH_LANES];
-    ur5_real dtau_dqS_[36][UR5_BATCH_LANES];
-    ur5_real dtau_dqdS_[36][UR5_BATCH_LANES];
+    ur5_real dtau_dqS_[30][UR5_BATCH_LANES];
+    ur5_real dtau_dqdS_[35][UR5_BATCH_LANES];
     int rangeS_[UR5_BATCH_LANES];
     ur5_real aS_[5][UR5_BATCH_LANES], snS_[5][UR5_BATCH_LANES], csS_[5][UR5_BATCH_LANES];
     for (l = 0; l < UR5_BATCH_LANES; ++l)
@@ -2698,42 +2727,36 @@ static inline int ur5_inverse_dynamics_derivatives_block_(const ur5_real *qB_, c
         dtau_dqd[33] = t259;
         dtau_dqd[34] = t367;
         dtau_dqd[35] = ur5_R(0.0);
-        dtau_dqS_[0][l] = dtau_dq[0];
-        dtau_dqS_[1][l] = dtau_dq[1];
-        dtau_dqS_[2][l] = dtau_dq[2];
-        dtau_dqS_[3][l] = dtau_dq[3];
-        dtau_dqS_[4][l] = dtau_dq[4];
-        dtau_dqS_[5][l] = dtau_dq[5];
-        dtau_dqS_[6][l] = dtau_dq[6];
-        dtau_dqS_[7][l] = dtau_dq[7];
-        dtau_dqS_[8][l] = dtau_dq[8];
-        dtau_dqS_[9][l] = dtau_dq[9];
-        dtau_dqS_[10][l] = dtau_dq[10];
-        dtau_dqS_[11][l] = dtau_dq[11];
-        dtau_dqS_[12][l] = dtau_dq[12];
-        dtau_dqS_[13][l] = dtau_dq[13];
-        dtau_dqS_[14][l] = dtau_dq[14];
-        dtau_dqS_[15][l] = dtau_dq[15];
-        dtau_dqS_[16][l] = dtau_dq[16];
-        dtau_dqS_[17][l] = dtau_dq[17];
-        dtau_dqS_[18][l] = dtau_dq[18];
-        dtau_dqS_[19][l] = dtau_dq[19];
-        dtau_dqS_[20][l] = dtau_dq[20];
-        dtau_dqS_[21][l] = dtau_dq[21];
-        dtau_dqS_[22][l] = dtau_dq[22];
-        dtau_dqS_[23][l] = dtau_dq[23];
-        dtau_dqS_[24][l] = dtau_dq[24];
-        dtau_dqS_[25][l] = dtau_dq[25];
-        dtau_dqS_[26][l] = dtau_dq[26];
-        dtau_dqS_[27][l] = dtau_dq[27];
-        dtau_dqS_[28][l] = dtau_dq[28];
-        dtau_dqS_[29][l] = dtau_dq[29];
-        dtau_dqS_[30][l] = dtau_dq[30];
-        dtau_dqS_[31][l] = dtau_dq[31];
-        dtau_dqS_[32][l] = dtau_dq[32];
-        dtau_dqS_[33][l] = dtau_dq[33];
-        dtau_dqS_[34][l] = dtau_dq[34];
-        dtau_dqS_[35][l] = dtau_dq[35];
+        dtau_dqS_[0][l] = dtau_dq[1];
+        dtau_dqS_[1][l] = dtau_dq[2];
+        dtau_dqS_[2][l] = dtau_dq[3];
+        dtau_dqS_[3][l] = dtau_dq[4];
+        dtau_dqS_[4][l] = dtau_dq[5];
+        dtau_dqS_[5][l] = dtau_dq[7];
+        dtau_dqS_[6][l] = dtau_dq[8];
+        dtau_dqS_[7][l] = dtau_dq[9];
+        dtau_dqS_[8][l] = dtau_dq[10];
+        dtau_dqS_[9][l] = dtau_dq[11];
+        dtau_dqS_[10][l] = dtau_dq[13];
+        dtau_dqS_[11][l] = dtau_dq[14];
+        dtau_dqS_[12][l] = dtau_dq[15];
+        dtau_dqS_[13][l] = dtau_dq[16];
+        dtau_dqS_[14][l] = dtau_dq[17];
+        dtau_dqS_[15][l] = dtau_dq[19];
+        dtau_dqS_[16][l] = dtau_dq[20];
+        dtau_dqS_[17][l] = dtau_dq[21];
+        dtau_dqS_[18][l] = dtau_dq[22];
+        dtau_dqS_[19][l] = dtau_dq[23];
+        dtau_dqS_[20][l] = dtau_dq[25];
+        dtau_dqS_[21][l] = dtau_dq[26];
+        dtau_dqS_[22][l] = dtau_dq[27];
+        dtau_dqS_[23][l] = dtau_dq[28];
+        dtau_dqS_[24][l] = dtau_dq[29];
+        dtau_dqS_[25][l] = dtau_dq[31];
+        dtau_dqS_[26][l] = dtau_dq[32];
+        dtau_dqS_[27][l] = dtau_dq[33];
+        dtau_dqS_[28][l] = dtau_dq[34];
+        dtau_dqS_[29][l] = dtau_dq[35];
         dtau_dqdS_[0][l] = dtau_dqd[0];
         dtau_dqdS_[1][l] = dtau_dqd[1];
         dtau_dqdS_[2][l] = dtau_dqd[2];
@@ -2769,17 +2792,118 @@ static inline int ur5_inverse_dynamics_derivatives_block_(const ur5_real *qB_, c
         dtau_dqdS_[32][l] = dtau_dqd[32];
         dtau_dqdS_[33][l] = dtau_dqd[33];
         dtau_dqdS_[34][l] = dtau_dqd[34];
-        dtau_dqdS_[35][l] = dtau_dqd[35];
     }
     for (l = 0; l < UR5_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < UR5_BATCH_LANES; ++l)
-        for (i = 0; i < 36; ++i)
-            dtau_dqB_[l * 36 + i] = dtau_dqS_[i][l];
-    for (l = 0; l < UR5_BATCH_LANES; ++l)
-        for (i = 0; i < 36; ++i)
-            dtau_dqdB_[l * 36 + i] = dtau_dqdS_[i][l];
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 36 + 0] = ur5_R(0.0);
+        dtau_dqB_[l * 36 + 1] = dtau_dqS_[0][l];
+        dtau_dqB_[l * 36 + 2] = dtau_dqS_[1][l];
+        dtau_dqB_[l * 36 + 3] = dtau_dqS_[2][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 36 + 4] = dtau_dqS_[3][l];
+        dtau_dqB_[l * 36 + 5] = dtau_dqS_[4][l];
+        dtau_dqB_[l * 36 + 6] = ur5_R(0.0);
+        dtau_dqB_[l * 36 + 7] = dtau_dqS_[5][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 36 + 8] = dtau_dqS_[6][l];
+        dtau_dqB_[l * 36 + 9] = dtau_dqS_[7][l];
+        dtau_dqB_[l * 36 + 10] = dtau_dqS_[8][l];
+        dtau_dqB_[l * 36 + 11] = dtau_dqS_[9][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 36 + 12] = ur5_R(0.0);
+        dtau_dqB_[l * 36 + 13] = dtau_dqS_[10][l];
+        dtau_dqB_[l * 36 + 14] = dtau_dqS_[11][l];
+        dtau_dqB_[l * 36 + 15] = dtau_dqS_[12][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 36 + 16] = dtau_dqS_[13][l];
+        dtau_dqB_[l * 36 + 17] = dtau_dqS_[14][l];
+        dtau_dqB_[l * 36 + 18] = ur5_R(0.0);
+        dtau_dqB_[l * 36 + 19] = dtau_dqS_[15][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 36 + 20] = dtau_dqS_[16][l];
+        dtau_dqB_[l * 36 + 21] = dtau_dqS_[17][l];
+        dtau_dqB_[l * 36 + 22] = dtau_dqS_[18][l];
+        dtau_dqB_[l * 36 + 23] = dtau_dqS_[19][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 36 + 24] = ur5_R(0.0);
+        dtau_dqB_[l * 36 + 25] = dtau_dqS_[20][l];
+        dtau_dqB_[l * 36 + 26] = dtau_dqS_[21][l];
+        dtau_dqB_[l * 36 + 27] = dtau_dqS_[22][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 36 + 28] = dtau_dqS_[23][l];
+        dtau_dqB_[l * 36 + 29] = dtau_dqS_[24][l];
+        dtau_dqB_[l * 36 + 30] = ur5_R(0.0);
+        dtau_dqB_[l * 36 + 31] = dtau_dqS_[25][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 36 + 32] = dtau_dqS_[26][l];
+        dtau_dqB_[l * 36 + 33] = dtau_dqS_[27][l];
+        dtau_dqB_[l * 36 + 34] = dtau_dqS_[28][l];
+        dtau_dqB_[l * 36 + 35] = dtau_dqS_[29][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 36 + 0] = dtau_dqdS_[0][l];
+        dtau_dqdB_[l * 36 + 1] = dtau_dqdS_[1][l];
+        dtau_dqdB_[l * 36 + 2] = dtau_dqdS_[2][l];
+        dtau_dqdB_[l * 36 + 3] = dtau_dqdS_[3][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 36 + 4] = dtau_dqdS_[4][l];
+        dtau_dqdB_[l * 36 + 5] = dtau_dqdS_[5][l];
+        dtau_dqdB_[l * 36 + 6] = dtau_dqdS_[6][l];
+        dtau_dqdB_[l * 36 + 7] = dtau_dqdS_[7][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 36 + 8] = dtau_dqdS_[8][l];
+        dtau_dqdB_[l * 36 + 9] = dtau_dqdS_[9][l];
+        dtau_dqdB_[l * 36 + 10] = dtau_dqdS_[10][l];
+        dtau_dqdB_[l * 36 + 11] = dtau_dqdS_[11][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 36 + 12] = dtau_dqdS_[12][l];
+        dtau_dqdB_[l * 36 + 13] = dtau_dqdS_[13][l];
+        dtau_dqdB_[l * 36 + 14] = dtau_dqdS_[14][l];
+        dtau_dqdB_[l * 36 + 15] = dtau_dqdS_[15][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 36 + 16] = dtau_dqdS_[16][l];
+        dtau_dqdB_[l * 36 + 17] = dtau_dqdS_[17][l];
+        dtau_dqdB_[l * 36 + 18] = dtau_dqdS_[18][l];
+        dtau_dqdB_[l * 36 + 19] = dtau_dqdS_[19][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 36 + 20] = dtau_dqdS_[20][l];
+        dtau_dqdB_[l * 36 + 21] = dtau_dqdS_[21][l];
+        dtau_dqdB_[l * 36 + 22] = dtau_dqdS_[22][l];
+        dtau_dqdB_[l * 36 + 23] = dtau_dqdS_[23][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 36 + 24] = dtau_dqdS_[24][l];
+        dtau_dqdB_[l * 36 + 25] = dtau_dqdS_[25][l];
+        dtau_dqdB_[l * 36 + 26] = dtau_dqdS_[26][l];
+        dtau_dqdB_[l * 36 + 27] = dtau_dqdS_[27][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 36 + 28] = dtau_dqdS_[28][l];
+        dtau_dqdB_[l * 36 + 29] = dtau_dqdS_[29][l];
+        dtau_dqdB_[l * 36 + 30] = dtau_dqdS_[30][l];
+        dtau_dqdB_[l * 36 + 31] = dtau_dqdS_[31][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 36 + 32] = dtau_dqdS_[32][l];
+        dtau_dqdB_[l * 36 + 33] = dtau_dqdS_[33][l];
+        dtau_dqdB_[l * 36 + 34] = dtau_dqdS_[34][l];
+        dtau_dqdB_[l * 36 + 35] = ur5_R(0.0);
+    }
     (void)statusB_;
     return 0;
 }
@@ -3826,8 +3950,8 @@ static inline int ur5_forward_dynamics_derivatives_block_(const ur5_real *qB_, c
     ur5_real qdS_[6][UR5_BATCH_LANES];
     ur5_real tauS_[6][UR5_BATCH_LANES];
     ur5_real MinvS_[36][UR5_BATCH_LANES];
-    ur5_real dtau_dqS_[36][UR5_BATCH_LANES];
-    ur5_real dtau_dqdS_[36][UR5_BATCH_LANES];
+    ur5_real dtau_dqS_[30][UR5_BATCH_LANES];
+    ur5_real dtau_dqdS_[35][UR5_BATCH_LANES];
     int rangeS_[UR5_BATCH_LANES], okS_[UR5_BATCH_LANES];
     ur5_real dtau_dqB_[UR5_BATCH_LANES * 36];
     ur5_real dtau_dqdB_[UR5_BATCH_LANES * 36];
@@ -4858,42 +4982,36 @@ static inline int ur5_forward_dynamics_derivatives_block_(const ur5_real *qB_, c
         MinvS_[33][l] = Minv[33];
         MinvS_[34][l] = Minv[34];
         MinvS_[35][l] = Minv[35];
-        dtau_dqS_[0][l] = dtau_dq[0];
-        dtau_dqS_[1][l] = dtau_dq[1];
-        dtau_dqS_[2][l] = dtau_dq[2];
-        dtau_dqS_[3][l] = dtau_dq[3];
-        dtau_dqS_[4][l] = dtau_dq[4];
-        dtau_dqS_[5][l] = dtau_dq[5];
-        dtau_dqS_[6][l] = dtau_dq[6];
-        dtau_dqS_[7][l] = dtau_dq[7];
-        dtau_dqS_[8][l] = dtau_dq[8];
-        dtau_dqS_[9][l] = dtau_dq[9];
-        dtau_dqS_[10][l] = dtau_dq[10];
-        dtau_dqS_[11][l] = dtau_dq[11];
-        dtau_dqS_[12][l] = dtau_dq[12];
-        dtau_dqS_[13][l] = dtau_dq[13];
-        dtau_dqS_[14][l] = dtau_dq[14];
-        dtau_dqS_[15][l] = dtau_dq[15];
-        dtau_dqS_[16][l] = dtau_dq[16];
-        dtau_dqS_[17][l] = dtau_dq[17];
-        dtau_dqS_[18][l] = dtau_dq[18];
-        dtau_dqS_[19][l] = dtau_dq[19];
-        dtau_dqS_[20][l] = dtau_dq[20];
-        dtau_dqS_[21][l] = dtau_dq[21];
-        dtau_dqS_[22][l] = dtau_dq[22];
-        dtau_dqS_[23][l] = dtau_dq[23];
-        dtau_dqS_[24][l] = dtau_dq[24];
-        dtau_dqS_[25][l] = dtau_dq[25];
-        dtau_dqS_[26][l] = dtau_dq[26];
-        dtau_dqS_[27][l] = dtau_dq[27];
-        dtau_dqS_[28][l] = dtau_dq[28];
-        dtau_dqS_[29][l] = dtau_dq[29];
-        dtau_dqS_[30][l] = dtau_dq[30];
-        dtau_dqS_[31][l] = dtau_dq[31];
-        dtau_dqS_[32][l] = dtau_dq[32];
-        dtau_dqS_[33][l] = dtau_dq[33];
-        dtau_dqS_[34][l] = dtau_dq[34];
-        dtau_dqS_[35][l] = dtau_dq[35];
+        dtau_dqS_[0][l] = dtau_dq[1];
+        dtau_dqS_[1][l] = dtau_dq[2];
+        dtau_dqS_[2][l] = dtau_dq[3];
+        dtau_dqS_[3][l] = dtau_dq[4];
+        dtau_dqS_[4][l] = dtau_dq[5];
+        dtau_dqS_[5][l] = dtau_dq[7];
+        dtau_dqS_[6][l] = dtau_dq[8];
+        dtau_dqS_[7][l] = dtau_dq[9];
+        dtau_dqS_[8][l] = dtau_dq[10];
+        dtau_dqS_[9][l] = dtau_dq[11];
+        dtau_dqS_[10][l] = dtau_dq[13];
+        dtau_dqS_[11][l] = dtau_dq[14];
+        dtau_dqS_[12][l] = dtau_dq[15];
+        dtau_dqS_[13][l] = dtau_dq[16];
+        dtau_dqS_[14][l] = dtau_dq[17];
+        dtau_dqS_[15][l] = dtau_dq[19];
+        dtau_dqS_[16][l] = dtau_dq[20];
+        dtau_dqS_[17][l] = dtau_dq[21];
+        dtau_dqS_[18][l] = dtau_dq[22];
+        dtau_dqS_[19][l] = dtau_dq[23];
+        dtau_dqS_[20][l] = dtau_dq[25];
+        dtau_dqS_[21][l] = dtau_dq[26];
+        dtau_dqS_[22][l] = dtau_dq[27];
+        dtau_dqS_[23][l] = dtau_dq[28];
+        dtau_dqS_[24][l] = dtau_dq[29];
+        dtau_dqS_[25][l] = dtau_dq[31];
+        dtau_dqS_[26][l] = dtau_dq[32];
+        dtau_dqS_[27][l] = dtau_dq[33];
+        dtau_dqS_[28][l] = dtau_dq[34];
+        dtau_dqS_[29][l] = dtau_dq[35];
         dtau_dqdS_[0][l] = dtau_dqd[0];
         dtau_dqdS_[1][l] = dtau_dqd[1];
         dtau_dqdS_[2][l] = dtau_dqd[2];
@@ -4929,20 +5047,172 @@ static inline int ur5_forward_dynamics_derivatives_block_(const ur5_real *qB_, c
         dtau_dqdS_[32][l] = dtau_dqd[32];
         dtau_dqdS_[33][l] = dtau_dqd[33];
         dtau_dqdS_[34][l] = dtau_dqd[34];
-        dtau_dqdS_[35][l] = dtau_dqd[35];
     }
     for (l = 0; l < UR5_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < UR5_BATCH_LANES; ++l)
-        for (i = 0; i < 36; ++i)
-            MinvB_[l * 36 + i] = MinvS_[i][l];
-    for (l = 0; l < UR5_BATCH_LANES; ++l)
-        for (i = 0; i < 36; ++i)
-            dtau_dqB_[l * 36 + i] = dtau_dqS_[i][l];
-    for (l = 0; l < UR5_BATCH_LANES; ++l)
-        for (i = 0; i < 36; ++i)
-            dtau_dqdB_[l * 36 + i] = dtau_dqdS_[i][l];
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        MinvB_[l * 36 + 0] = MinvS_[0][l];
+        MinvB_[l * 36 + 1] = MinvS_[1][l];
+        MinvB_[l * 36 + 2] = MinvS_[2][l];
+        MinvB_[l * 36 + 3] = MinvS_[3][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        MinvB_[l * 36 + 4] = MinvS_[4][l];
+        MinvB_[l * 36 + 5] = MinvS_[5][l];
+        MinvB_[l * 36 + 6] = MinvS_[6][l];
+        MinvB_[l * 36 + 7] = MinvS_[7][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        MinvB_[l * 36 + 8] = MinvS_[8][l];
+        MinvB_[l * 36 + 9] = MinvS_[9][l];
+        MinvB_[l * 36 + 10] = MinvS_[10][l];
+        MinvB_[l * 36 + 11] = MinvS_[11][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        MinvB_[l * 36 + 12] = MinvS_[12][l];
+        MinvB_[l * 36 + 13] = MinvS_[13][l];
+        MinvB_[l * 36 + 14] = MinvS_[14][l];
+        MinvB_[l * 36 + 15] = MinvS_[15][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        MinvB_[l * 36 + 16] = MinvS_[16][l];
+        MinvB_[l * 36 + 17] = MinvS_[17][l];
+        MinvB_[l * 36 + 18] = MinvS_[18][l];
+        MinvB_[l * 36 + 19] = MinvS_[19][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        MinvB_[l * 36 + 20] = MinvS_[20][l];
+        MinvB_[l * 36 + 21] = MinvS_[21][l];
+        MinvB_[l * 36 + 22] = MinvS_[22][l];
+        MinvB_[l * 36 + 23] = MinvS_[23][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        MinvB_[l * 36 + 24] = MinvS_[24][l];
+        MinvB_[l * 36 + 25] = MinvS_[25][l];
+        MinvB_[l * 36 + 26] = MinvS_[26][l];
+        MinvB_[l * 36 + 27] = MinvS_[27][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        MinvB_[l * 36 + 28] = MinvS_[28][l];
+        MinvB_[l * 36 + 29] = MinvS_[29][l];
+        MinvB_[l * 36 + 30] = MinvS_[30][l];
+        MinvB_[l * 36 + 31] = MinvS_[31][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        MinvB_[l * 36 + 32] = MinvS_[32][l];
+        MinvB_[l * 36 + 33] = MinvS_[33][l];
+        MinvB_[l * 36 + 34] = MinvS_[34][l];
+        MinvB_[l * 36 + 35] = MinvS_[35][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 36 + 0] = ur5_R(0.0);
+        dtau_dqB_[l * 36 + 1] = dtau_dqS_[0][l];
+        dtau_dqB_[l * 36 + 2] = dtau_dqS_[1][l];
+        dtau_dqB_[l * 36 + 3] = dtau_dqS_[2][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 36 + 4] = dtau_dqS_[3][l];
+        dtau_dqB_[l * 36 + 5] = dtau_dqS_[4][l];
+        dtau_dqB_[l * 36 + 6] = ur5_R(0.0);
+        dtau_dqB_[l * 36 + 7] = dtau_dqS_[5][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 36 + 8] = dtau_dqS_[6][l];
+        dtau_dqB_[l * 36 + 9] = dtau_dqS_[7][l];
+        dtau_dqB_[l * 36 + 10] = dtau_dqS_[8][l];
+        dtau_dqB_[l * 36 + 11] = dtau_dqS_[9][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 36 + 12] = ur5_R(0.0);
+        dtau_dqB_[l * 36 + 13] = dtau_dqS_[10][l];
+        dtau_dqB_[l * 36 + 14] = dtau_dqS_[11][l];
+        dtau_dqB_[l * 36 + 15] = dtau_dqS_[12][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 36 + 16] = dtau_dqS_[13][l];
+        dtau_dqB_[l * 36 + 17] = dtau_dqS_[14][l];
+        dtau_dqB_[l * 36 + 18] = ur5_R(0.0);
+        dtau_dqB_[l * 36 + 19] = dtau_dqS_[15][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 36 + 20] = dtau_dqS_[16][l];
+        dtau_dqB_[l * 36 + 21] = dtau_dqS_[17][l];
+        dtau_dqB_[l * 36 + 22] = dtau_dqS_[18][l];
+        dtau_dqB_[l * 36 + 23] = dtau_dqS_[19][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 36 + 24] = ur5_R(0.0);
+        dtau_dqB_[l * 36 + 25] = dtau_dqS_[20][l];
+        dtau_dqB_[l * 36 + 26] = dtau_dqS_[21][l];
+        dtau_dqB_[l * 36 + 27] = dtau_dqS_[22][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 36 + 28] = dtau_dqS_[23][l];
+        dtau_dqB_[l * 36 + 29] = dtau_dqS_[24][l];
+        dtau_dqB_[l * 36 + 30] = ur5_R(0.0);
+        dtau_dqB_[l * 36 + 31] = dtau_dqS_[25][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqB_[l * 36 + 32] = dtau_dqS_[26][l];
+        dtau_dqB_[l * 36 + 33] = dtau_dqS_[27][l];
+        dtau_dqB_[l * 36 + 34] = dtau_dqS_[28][l];
+        dtau_dqB_[l * 36 + 35] = dtau_dqS_[29][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 36 + 0] = dtau_dqdS_[0][l];
+        dtau_dqdB_[l * 36 + 1] = dtau_dqdS_[1][l];
+        dtau_dqdB_[l * 36 + 2] = dtau_dqdS_[2][l];
+        dtau_dqdB_[l * 36 + 3] = dtau_dqdS_[3][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 36 + 4] = dtau_dqdS_[4][l];
+        dtau_dqdB_[l * 36 + 5] = dtau_dqdS_[5][l];
+        dtau_dqdB_[l * 36 + 6] = dtau_dqdS_[6][l];
+        dtau_dqdB_[l * 36 + 7] = dtau_dqdS_[7][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 36 + 8] = dtau_dqdS_[8][l];
+        dtau_dqdB_[l * 36 + 9] = dtau_dqdS_[9][l];
+        dtau_dqdB_[l * 36 + 10] = dtau_dqdS_[10][l];
+        dtau_dqdB_[l * 36 + 11] = dtau_dqdS_[11][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 36 + 12] = dtau_dqdS_[12][l];
+        dtau_dqdB_[l * 36 + 13] = dtau_dqdS_[13][l];
+        dtau_dqdB_[l * 36 + 14] = dtau_dqdS_[14][l];
+        dtau_dqdB_[l * 36 + 15] = dtau_dqdS_[15][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 36 + 16] = dtau_dqdS_[16][l];
+        dtau_dqdB_[l * 36 + 17] = dtau_dqdS_[17][l];
+        dtau_dqdB_[l * 36 + 18] = dtau_dqdS_[18][l];
+        dtau_dqdB_[l * 36 + 19] = dtau_dqdS_[19][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 36 + 20] = dtau_dqdS_[20][l];
+        dtau_dqdB_[l * 36 + 21] = dtau_dqdS_[21][l];
+        dtau_dqdB_[l * 36 + 22] = dtau_dqdS_[22][l];
+        dtau_dqdB_[l * 36 + 23] = dtau_dqdS_[23][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 36 + 24] = dtau_dqdS_[24][l];
+        dtau_dqdB_[l * 36 + 25] = dtau_dqdS_[25][l];
+        dtau_dqdB_[l * 36 + 26] = dtau_dqdS_[26][l];
+        dtau_dqdB_[l * 36 + 27] = dtau_dqdS_[27][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 36 + 28] = dtau_dqdS_[28][l];
+        dtau_dqdB_[l * 36 + 29] = dtau_dqdS_[29][l];
+        dtau_dqdB_[l * 36 + 30] = dtau_dqdS_[30][l];
+        dtau_dqdB_[l * 36 + 31] = dtau_dqdS_[31][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        dtau_dqdB_[l * 36 + 32] = dtau_dqdS_[32][l];
+        dtau_dqdB_[l * 36 + 33] = dtau_dqdS_[33][l];
+        dtau_dqdB_[l * 36 + 34] = dtau_dqdS_[34][l];
+        dtau_dqdB_[l * 36 + 35] = ur5_R(0.0);
+    }
     {  /* d qdd/d x = -M^-1 d tau/d x state by state */
         int j, k;
         for (l = 0; l < UR5_BATCH_LANES; ++l) {
@@ -5346,7 +5616,7 @@ static inline int ur5_mass_matrix_block_(const ur5_real *qB_, ur5_real *MB_, int
 {
     int l, i;
     ur5_real qS_[6][UR5_BATCH_LANES];
-    ur5_real MS_[36][UR5_BATCH_LANES];
+    ur5_real MS_[19][UR5_BATCH_LANES];
     int rangeS_[UR5_BATCH_LANES];
     ur5_real aS_[5][UR5_BATCH_LANES], snS_[5][UR5_BATCH_LANES], csS_[5][UR5_BATCH_LANES];
     for (l = 0; l < UR5_BATCH_LANES; ++l)
@@ -5544,43 +5814,77 @@ static inline int ur5_mass_matrix_block_(const ur5_real *qB_, ur5_real *MB_, int
         MS_[3][l] = M[3];
         MS_[4][l] = M[4];
         MS_[5][l] = M[5];
-        MS_[6][l] = M[6];
-        MS_[7][l] = M[7];
-        MS_[8][l] = M[8];
-        MS_[9][l] = M[9];
-        MS_[10][l] = M[10];
-        MS_[11][l] = M[11];
-        MS_[12][l] = M[12];
-        MS_[13][l] = M[13];
-        MS_[14][l] = M[14];
-        MS_[15][l] = M[15];
-        MS_[16][l] = M[16];
-        MS_[17][l] = M[17];
-        MS_[18][l] = M[18];
-        MS_[19][l] = M[19];
-        MS_[20][l] = M[20];
-        MS_[21][l] = M[21];
-        MS_[22][l] = M[22];
-        MS_[23][l] = M[23];
-        MS_[24][l] = M[24];
-        MS_[25][l] = M[25];
-        MS_[26][l] = M[26];
-        MS_[27][l] = M[27];
-        MS_[28][l] = M[28];
-        MS_[29][l] = M[29];
-        MS_[30][l] = M[30];
-        MS_[31][l] = M[31];
-        MS_[32][l] = M[32];
-        MS_[33][l] = M[33];
-        MS_[34][l] = M[34];
-        MS_[35][l] = M[35];
+        MS_[6][l] = M[7];
+        MS_[7][l] = M[8];
+        MS_[8][l] = M[9];
+        MS_[9][l] = M[10];
+        MS_[10][l] = M[11];
+        MS_[11][l] = M[14];
+        MS_[12][l] = M[15];
+        MS_[13][l] = M[16];
+        MS_[14][l] = M[17];
+        MS_[15][l] = M[21];
+        MS_[16][l] = M[22];
+        MS_[17][l] = M[23];
+        MS_[18][l] = M[28];
     }
     for (l = 0; l < UR5_BATCH_LANES; ++l)
         if (!rangeS_[l])
             return 1;
-    for (l = 0; l < UR5_BATCH_LANES; ++l)
-        for (i = 0; i < 36; ++i)
-            MB_[l * 36 + i] = MS_[i][l];
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        MB_[l * 36 + 0] = MS_[0][l];
+        MB_[l * 36 + 1] = MS_[1][l];
+        MB_[l * 36 + 2] = MS_[2][l];
+        MB_[l * 36 + 3] = MS_[3][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        MB_[l * 36 + 4] = MS_[4][l];
+        MB_[l * 36 + 5] = MS_[5][l];
+        MB_[l * 36 + 6] = MS_[1][l];
+        MB_[l * 36 + 7] = MS_[6][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        MB_[l * 36 + 8] = MS_[7][l];
+        MB_[l * 36 + 9] = MS_[8][l];
+        MB_[l * 36 + 10] = MS_[9][l];
+        MB_[l * 36 + 11] = MS_[10][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        MB_[l * 36 + 12] = MS_[2][l];
+        MB_[l * 36 + 13] = MS_[7][l];
+        MB_[l * 36 + 14] = MS_[11][l];
+        MB_[l * 36 + 15] = MS_[12][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        MB_[l * 36 + 16] = MS_[13][l];
+        MB_[l * 36 + 17] = MS_[14][l];
+        MB_[l * 36 + 18] = MS_[3][l];
+        MB_[l * 36 + 19] = MS_[8][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        MB_[l * 36 + 20] = MS_[12][l];
+        MB_[l * 36 + 21] = MS_[15][l];
+        MB_[l * 36 + 22] = MS_[16][l];
+        MB_[l * 36 + 23] = MS_[17][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        MB_[l * 36 + 24] = MS_[4][l];
+        MB_[l * 36 + 25] = MS_[9][l];
+        MB_[l * 36 + 26] = MS_[13][l];
+        MB_[l * 36 + 27] = MS_[16][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        MB_[l * 36 + 28] = MS_[18][l];
+        MB_[l * 36 + 29] = ur5_R(0.0);
+        MB_[l * 36 + 30] = MS_[5][l];
+        MB_[l * 36 + 31] = MS_[10][l];
+    }
+    for (l = 0; l < UR5_BATCH_LANES; ++l) {
+        MB_[l * 36 + 32] = MS_[14][l];
+        MB_[l * 36 + 33] = MS_[17][l];
+        MB_[l * 36 + 34] = ur5_R(0.0);
+        MB_[l * 36 + 35] = ur5_R(0.0171364731454);
+    }
     (void)statusB_;
     return 0;
 }

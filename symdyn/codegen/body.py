@@ -45,6 +45,8 @@ class Store:
     reads: frozenset[str] = frozenset()
     #: a mirror's source entry (col, row) as a flat row-major index
     mirror_index: int = -1
+    #: the entry is a number (the same for every state: a batch kernel writes it directly)
+    constant: bool = False
 
 
 @dataclass(frozen=True)
@@ -128,7 +130,9 @@ def _stores(outputs, arrays, symmetric, printer, names) -> list[Store]:
             if name in symmetric and j < i:
                 out.append(Store(name, i, j, k, "", arr.is_matrix, mirror=True, mirror_index=j * arr.cols + i))
             else:
-                out.append(Store(name, i, j, k, printer.doprint(e), arr.is_matrix, reads=_read(e, names)))
+                out.append(
+                    Store(name, i, j, k, printer.doprint(e), arr.is_matrix, reads=_read(e, names), constant=e.is_number)
+                )
     return out
 
 

@@ -174,3 +174,29 @@ def test_a_batch_block_out_of_range_is_done_state_by_state_and_statuses_are_repo
     header = ROOT / "generated" / "puma560" / "puma560_dynamics.h"
     results = _run(tmp_path, header, "puma560", functions=("forward_dynamics",))
     assert results[("forward_dynamics", 21)] == (0.0, True)
+
+
+def test_a_batch_kernel_carries_each_varying_entry_of_its_outputs_once():
+    """The lane rows of M are its distinct entries that vary by state (its upper triangle without
+    the numbers); a mirrored entry is written from its source's row, a number directly."""
+    import sympy as sp
+
+    from symdyn.codegen.backends.c import c_context
+    from symdyn.codegen.spec import function_specs
+
+    dyn = symdyn.derive(symdyn.load_robot(ROOT / "robots" / "puma560.yaml"))
+    spec = next(s for s in function_specs(dyn) if s.name == "mass_matrix")
+    (plan,) = c_context(dyn, spec)["lane_plan"]
+    n = dyn.dof
+    M = dict(spec.program.outputs)["M"]
+    varying = [i * n + j for i in range(n) for j in range(i, n) if not sp.sympify(M[i * n + j]).is_number]
+    assert plan["rows"] == varying and len(varying) < n * (n + 1) // 2  # PUMA's M has constant entries
+    entries = [e for g in plan["groups"] for e in g]
+    assert [e["index"] for e in entries] == list(range(n * n)) and all(len(g) <= 4 for g in plan["groups"])
+    for e in entries:
+        i, j = divmod(e["index"], n)
+        source = min(i, j) * n + max(i, j)
+        if e["row"] is None:
+            assert sp.sympify(M[source]).is_number and e["value"]
+        else:
+            assert plan["rows"][e["row"]] == source

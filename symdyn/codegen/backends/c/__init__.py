@@ -106,6 +106,7 @@ def c_context(dyn, spec) -> dict:
             {
                 "batch": True,
                 "lane_outputs": lane_out,
+                "lane_plan": [_lane_plan(a, (*b.stores, *b.solve_stores)) for a in lane_out],
                 "lane_locals": [a for a in spec.locals if a not in lane_out and a.name != spec.check],
                 "lane_unused": [
                     v for v in unused_arguments(dyn, spec, b.reads) if v not in {a.name for a in spec.outputs}
@@ -115,6 +116,32 @@ def c_context(dyn, spec) -> dict:
     else:
         ctx["batch"] = False
     return ctx
+
+
+#: entries of an array a batch kernel writes per loop over its states: GCC vectorises a loop
+#: whose stores are this many consecutive entries of each state (a transpose in registers)
+LANE_GROUP = 4
+
+
+def _lane_plan(array, stores) -> dict:
+    """How an array leaves a batch kernel's loop over its states. ``rows``: the entries that vary
+    by state, each once (a mirrored entry of a symmetric M is its source, a number is no row),
+    copied out of the lane loop as rows of the kernel's structure of arrays; ``groups``: every
+    entry (index, row or None, the number when no row), LANE_GROUP consecutive ones per group."""
+    of = {s.index: s for s in stores if s.array == array.name}
+    assert sorted(of) == list(range(array.size)), (array.name, sorted(of))
+    row_of: dict[int, int] = {}  # source entry -> its row
+    entries = []
+    for k in range(array.size):
+        s = of[k]
+        while s.mirror:
+            s = of[s.mirror_index]
+        if s.constant:
+            entries.append({"index": k, "row": None, "value": s.expr})
+        else:
+            entries.append({"index": k, "row": row_of.setdefault(s.index, len(row_of)), "value": None})
+    groups = [entries[k : k + LANE_GROUP] for k in range(0, len(entries), LANE_GROUP)]
+    return {"name": array.name, "size": array.size, "rows": list(row_of), "groups": groups}
 
 
 def check_names(dyn, names=()) -> None:
