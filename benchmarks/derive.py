@@ -10,8 +10,9 @@ and prints the total, the number of Newton-Euler temporaries and the peak reside
 For generic spatial chains of n = 2 ... max-n links (numeric parameters, random twists of
 0 and +-90 degrees, one prismatic joint from n = 4) it fits the growth exponent of the
 total time in n. Targets (issue 8): puma560 <= 10 s (stretch 4 s), panda <= 60 s, growth
-no faster than n^3. Issue 18: the full build (every function, C + numpy + report, ``--jobs 1``)
-of a 6R arm (puma560, and the dense benchmarks/robots/puma_dense.yaml) <= 5 s, panda <= 12 s.
+no faster than n^3. Issue 31 (issue 18 asked 5 s and 12 s): the full build (every function,
+C + numpy + report, ``--jobs 1``) of a 6R arm (puma560, and the dense
+benchmarks/robots/puma_dense.yaml) <= 4 s, panda <= 10 s.
 
 ``--trees NAME ...`` (default none; e.g. ``allegro baxter``) times whole kinematic trees of
 example-robot-data as ``symdyn import-urdf --tree`` takes them (EXAMPLE_TREES of
@@ -40,8 +41,8 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))  # the tests' support helpers (random chains)
 
 STAGES = ("kinematics", "newton_euler", "cartesian", "optimize", "emit_c", "emit_python")
-#: robot -> seconds (issue 18: full build, --jobs 1)
-TARGETS = {"puma560": 5.0, "puma_dense": 5.0, "panda": 12.0, "allegro": 30.0}
+#: robot -> seconds (issue 31: full build, --jobs 1)
+TARGETS = {"puma560": 4.0, "puma_dense": 4.0, "panda": 10.0, "allegro": 30.0}
 LAGRANGE_TARGETS = {"spatial_4dof": 20.0, "puma560": 120.0, "puma_dense": 120.0, "stanford_arm": 120.0}
 EXTRA = {
     "puma_dense": ROOT / "benchmarks" / "robots" / "puma_dense.yaml",

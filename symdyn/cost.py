@@ -21,7 +21,7 @@ from typing import Iterable
 
 import sympy as sp
 
-__all__ = ["OpCount", "count_ops", "count_program", "split_mul", "power_kind", "craig_counts"]
+__all__ = ["OpCount", "count_ops", "count_program", "split_mul", "negative_number", "power_kind", "craig_counts"]
 
 
 @dataclass
@@ -50,25 +50,36 @@ def split_mul(expr: sp.Mul) -> tuple[bool, sp.Expr | None, list[sp.Expr], list[s
     Denominator factors are returned with positive exponents.
     """
     coeff, factors = expr.as_coeff_mul()
-    negative = bool(coeff < 0)
+    negative = negative_number(coeff)
     coeff = -coeff if negative else coeff
     num: list[sp.Expr] = []
     den: list[sp.Expr] = []
     for f in factors:
-        if f.is_Pow and f.exp.is_Rational and f.exp.is_negative:
-            den.append(f.base if f.exp == -1 else sp.Pow(f.base, -f.exp, evaluate=False))
+        if f.is_Pow and f.exp.is_Rational and f.exp.p < 0:
+            den.append(f.base if f.exp is sp.S.NegativeOne else sp.Pow(f.base, -f.exp, evaluate=False))
         else:
             num.append(f)
-    return negative, (None if coeff == 1 else coeff), num, den
+    return negative, (None if coeff is sp.S.One else coeff), num, den
+
+
+def negative_number(c: sp.Expr) -> bool:
+    """``c < 0`` for a number (a product's coefficient), read from its value: sympy's
+    assumption system would deduce every fact of each new number first."""
+    if c.is_Rational:
+        return c.p < 0
+    if c.is_Float:
+        return float(c) < 0
+    return bool(c.is_negative)
 
 
 def power_kind(expr: sp.Pow) -> str:
     """How a power prints: 'mul' (x*x*...), 'recip' (1/(...)), 'sqrt', 'rsqrt' or 'pow'."""
     e = expr.exp
-    if e.is_Integer and e >= 2:
-        return "mul"
-    if e.is_Rational and e.is_negative:
-        return "recip"
+    if e.is_Rational:  # an Integer too
+        if e.is_Integer and e.p >= 2:
+            return "mul"
+        if e.p < 0:
+            return "recip"
     if e == sp.S.Half:
         return "sqrt"
     return "pow"

@@ -13,6 +13,7 @@ between (composite-body G, the cheapest of M's forms), the code generator to emi
 
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import dataclass
 from typing import Iterator, Sequence
 
@@ -32,7 +33,14 @@ class Program:
     outputs: tuple[tuple[str, tuple[sp.Expr, ...]], ...]
 
     def ops(self) -> OpCount:
-        return count_program([e for _, e in self.assignments] + [e for _, entries in self.outputs for e in entries])
+        """The operations of the program as printed (a new count each call; counted once)."""
+        counted = self.__dict__.get("_ops")
+        if counted is None:
+            counted = count_program(
+                [e for _, e in self.assignments] + [e for _, entries in self.outputs for e in entries]
+            )
+            object.__setattr__(self, "_ops", counted)
+        return OpCount(counted.mul, counted.add, counted.div, Counter(counted.calls))
 
     def output(self, name: str) -> tuple[sp.Expr, ...]:
         return dict(self.outputs)[name]
@@ -122,19 +130,6 @@ def _factor_coefficients(expr: sp.Expr, new_symbol, hoisted: list) -> sp.Expr:
                 rest.append(c * sym)
             return sp.Add(*rest)
     return expr.func(*args) if args != list(expr.args) else expr
-
-
-def _trig_symbols(flat: Sequence[sp.Expr], dof: int) -> list[tuple[sp.Symbol, sp.Expr]]:
-    """A named local for every sine and cosine, in a deterministic order."""
-    atoms: set[sp.Expr] = set()
-    for e in flat:
-        atoms |= e.atoms(sp.sin, sp.cos)
-    used: set[str] = set()
-    counter = iter(range(10**6))
-    trig = []
-    for atom in sorted(atoms, key=lambda a: (sp.default_sort_key(a.args[0]), type(a).__name__)):
-        trig.append((S.local(_trig_name(type(atom).__name__, atom.args[0], dof, used, counter)), atom))
-    return trig
 
 
 def _placed(
@@ -270,6 +265,69 @@ def _reuse_scaled(assignments: list[tuple[sp.Symbol, sp.Expr]], outputs: list[sp
     return ordered, outputs
 
 
+class _Prepared:
+    """The temporaries of one derivation made ready for its programs, each when first needed:
+    numeric subexpressions folded (:func:`_fold_numbers`) and every sine and cosine replaced by
+    a placeholder symbol of its own. Each program then renames its temporaries and names its
+    sines and cosines in one substitution, instead of rebuilding every definition three times."""
+
+    def __init__(self, temporaries: Sequence[tuple[sp.Symbol, sp.Expr]]) -> None:
+        self.source = temporaries  # held, so that its id stays its own while cached
+        self.definitions = dict(temporaries)
+        self.numbers: dict = {}
+        self.exprs: dict[sp.Symbol, sp.Expr] = {}
+        self.trig_in: dict[sp.Symbol, frozenset[sp.Symbol]] = {}  # the placeholders each one reads
+
+    def expr(self, sym: sp.Symbol) -> sp.Expr:
+        e = self.exprs.get(sym)
+        if e is None:
+            e, self.trig_in[sym] = _placeholders(_fold_numbers(self.definitions[sym], self.numbers))
+            self.exprs[sym] = e
+        return e
+
+
+#: sin/cos atom <-> its placeholder (a Dummy: never a symbol of any description)
+_PLACEHOLDER: dict[sp.Expr, sp.Dummy] = {}
+_ATOM: dict[sp.Dummy, sp.Expr] = {}
+#: the preparations of the last few temporaries (by identity)
+_PREPARED: dict[int, _Prepared] = {}
+
+
+def _placeholders(e: sp.Expr) -> tuple[sp.Expr, frozenset[sp.Dummy]]:
+    """``e`` with its sines and cosines replaced by their placeholders, and those placeholders."""
+    atoms = e.atoms(sp.sin, sp.cos)
+    if not atoms:
+        return e, frozenset()
+    for atom in atoms:
+        if atom not in _PLACEHOLDER:
+            d = sp.Dummy("trig")
+            _PLACEHOLDER[atom], _ATOM[d] = d, atom
+    return e.xreplace({a: _PLACEHOLDER[a] for a in atoms}), frozenset(_PLACEHOLDER[a] for a in atoms)
+
+
+def _prepared(temporaries: Sequence[tuple[sp.Symbol, sp.Expr]]) -> _Prepared:
+    hit = _PREPARED.get(id(temporaries))
+    if hit is not None and hit.source is temporaries:
+        return hit
+    if len(_PREPARED) >= 8:
+        del _PREPARED[next(iter(_PREPARED))]
+    _PREPARED[id(temporaries)] = made = _Prepared(temporaries)
+    return made
+
+
+def _trig_locals(placeholders: set[sp.Dummy], renamed: dict, dof: int) -> dict[sp.Dummy, tuple[sp.Symbol, sp.Expr]]:
+    """Each placeholder's named local and its sine or cosine (in the program's names), named in
+    a deterministic order: by argument, then sin before cos."""
+    atoms = {d: _ATOM[d].xreplace(renamed) if renamed else _ATOM[d] for d in placeholders}
+    used: set[str] = set()
+    counter = iter(range(10**6))
+    out = {}
+    for d in sorted(atoms, key=lambda d: (sp.default_sort_key(atoms[d].args[0]), type(atoms[d]).__name__)):
+        atom = atoms[d]
+        out[d] = (S.local(_trig_name(type(atom).__name__, atom.args[0], dof, used, counter)), atom)
+    return out
+
+
 def build_program(
     outputs: Sequence[tuple[str, Sequence[sp.Expr]]], dof: int, temporaries: Sequence[tuple[sp.Symbol, sp.Expr]] = ()
 ) -> Program:
@@ -282,20 +340,19 @@ def build_program(
     """
     names = [name for name, _ in outputs]
     flat: list[sp.Expr] = [sp.sympify(e) for _, entries in outputs for e in entries]
-    definitions = dict(temporaries)
-    needed = _needed(flat, definitions) if definitions else set()
+    prep = _prepared(temporaries)
+    needed = _needed(flat, prep.definitions) if prep.definitions else set()
     order = [sym for sym, _ in temporaries if sym in needed]
     renamed = {sym: S.local(f"t{k}") for k, sym in enumerate(order)}
-    defs = [definitions[sym].xreplace(renamed) for sym in order]
-    flat = [e.xreplace(renamed) for e in flat] if renamed else flat
     numbers: dict = {}
-    defs = [_fold_numbers(e, numbers) for e in defs]
-    flat = [_fold_numbers(e, numbers) for e in flat]
-    trig = _trig_symbols(defs + flat, dof)
-    if trig:
-        trig_map = {atom: sym for sym, atom in trig}
-        defs = [e.xreplace(trig_map) for e in defs]
-        flat = [e.xreplace(trig_map) for e in flat]
+    flat_trig = [_placeholders(_fold_numbers(e, numbers)) for e in flat]
+    defs = [prep.expr(sym) for sym in order]
+    placeholders = set().union(*(prep.trig_in[sym] for sym in order), *(t for _, t in flat_trig))
+    trig_of = _trig_locals(placeholders, renamed, dof)
+    final = {**renamed, **{d: sym for d, (sym, _) in trig_of.items()}}
+    trig = sorted(trig_of.values(), key=lambda st: (sp.default_sort_key(st[1].args[0]), type(st[1]).__name__))
+    defs = [e.xreplace(final) for e in defs] if final else defs
+    flat = [e.xreplace(final) if final else e for e, _ in flat_trig]
     # common subexpressions across every intermediate and output
     gen = sp.numbered_symbols("x", cls=S.Local, real=True)
     replacements, reduced = sp.cse(defs + flat, symbols=gen, order="canonical" if not defs else "none")

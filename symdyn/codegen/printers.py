@@ -11,11 +11,11 @@ variables, parameters, temporaries).
 
 from __future__ import annotations
 
-from typing import Mapping
+from typing import Callable, Mapping
 
 import sympy as sp
 
-from ..cost import power_kind, split_mul
+from ..cost import negative_number, power_kind, split_mul
 
 __all__ = ["literal", "ConstantOutOfRange", "Arithmetic"]
 
@@ -39,6 +39,32 @@ def literal(x: sp.Expr) -> str:
     return text
 
 
+#: (printer class, expression class) -> the printing method sympy's dispatch would choose
+_METHODS: dict[tuple[type, type], Callable] = {}
+
+
+def _method_of(printer, expr) -> Callable | None:
+    """The unbound ``_print_<Class>`` method sympy's :meth:`Printer._print` picks for ``expr``,
+    or None when that choice may depend on more than the class (an object that prints itself,
+    an undefined function, or the empty printer)."""
+    from sympy.core.function import AppliedUndef, UndefinedFunction
+
+    cls = type(expr)
+    if (printer.printmethod and hasattr(cls, printer.printmethod)) or isinstance(expr, type):
+        return None
+    mro = cls.__mro__
+    if AppliedUndef in mro or UndefinedFunction in mro:
+        return None
+    if sp.Function in mro:  # as sympy: a renamed subclass of a known function is not printed as it
+        i = mro.index(sp.Function)
+        mro = tuple(c for c in mro[:i] if c.__name__ == mro[0].__name__ or c.__name__.endswith("Base")) + mro[i:]
+    for c in mro:
+        method = getattr(type(printer), "_print_" + c.__name__, None)
+        if method is not None:
+            return method
+    return None
+
+
 class _Arithmetic:
     """Printing rules shared by the printers of every backend (a mixin before the sympy printer)."""
 
@@ -50,6 +76,36 @@ class _Arithmetic:
     def _literal(self, x) -> str:
         """A number of the generated code (the C printer gives it the scalar type)."""
         return literal(x)
+
+    # -- dispatch -------------------------------------------------------------------
+    def doprint(self, expr, assign_to=None):
+        """The expression's text: sympy's ``doprint`` without its per-call rewrite of the whole
+        tree (``re`` of ``UnevaluatedExpr``, which symdyn's expressions never hold) and
+        bookkeeping; anything it would report (an unsupported node, a named constant, an
+        assignment) goes through sympy's own path."""
+        if assign_to is not None or not self._settings.get("human", True):
+            return super().doprint(expr, assign_to)
+        self._not_supported, self._number_symbols = set(), set()
+        text = self._print(sp.sympify(expr))
+        if self._not_supported or self._number_symbols:
+            return super().doprint(expr)
+        return "\n".join(self._format_code(text.splitlines()))
+
+    def _print(self, expr, **kwargs) -> str:
+        """sympy's dispatch (the printing method of the nearest class in the MRO), looked up once
+        per class: the lookup walks the MRO on every node otherwise."""
+        cls = type(expr)
+        method = _METHODS.get((type(self), cls))
+        if method is None:
+            method = _method_of(self, expr)
+            if method is None:
+                return super()._print(expr, **kwargs)
+            _METHODS[(type(self), cls)] = method
+        self._print_level += 1
+        try:
+            return method(self, expr, **kwargs)
+        finally:
+            self._print_level -= 1
 
     # -- atoms ------------------------------------------------------------------
     def _print_Symbol(self, expr):
@@ -75,7 +131,7 @@ class _Arithmetic:
     def _print_Add(self, expr, order=None):
         parts = []
         for k, term in enumerate(expr.args):
-            neg = term.as_coeff_Mul()[0].is_negative
+            neg = negative_number(term.as_coeff_Mul()[0])
             if k == 0:
                 parts.append(self._print(term))
             elif neg:
