@@ -326,17 +326,17 @@ def _joint_angles(Y, temporaries, q) -> dict[int, sp.Expr] | None:
                 return angle.setdefault(i, arg) == arg
         return False
 
+    found: set[sp.Expr] = set()  # each distinct one looked at once
     for _, e in temporaries:
-        for f in e.atoms(sp.sin, sp.cos, sp.tan, sp.Pow):
-            if isinstance(f, sp.Pow):
-                if not f.exp.is_Integer:
-                    return None
-            elif not single(f.args[0]):
-                return None
+        found |= e.atoms(sp.sin, sp.cos, sp.tan, sp.Pow)
     for e in Y:
-        for f in e.atoms(sp.sin, sp.cos, sp.tan):
-            if not single(f.args[0]):
+        found |= e.atoms(sp.sin, sp.cos, sp.tan)
+    for f in found:  # the outcome does not depend on the order
+        if isinstance(f, sp.Pow):
+            if not f.exp.is_Integer:
                 return None
+        elif not single(f.args[0]):
+            return None
     return angle
 
 
@@ -385,20 +385,9 @@ def _independent_rows(Wb: sp.Matrix, p: int, influential) -> list[int] | None:
 def _solve_exact(Wb: sp.Matrix, Wd: sp.Matrix, chosen: list[int], influential):
     """β with W_b β = W_d solved exactly on the ``chosen`` rows, over the field of rational functions
     in the ``influential`` parameters, or None when it does not satisfy every row."""
-    from sympy.polys.matrices import DomainMatrix
-
     gens = list(influential)
     try:
-        dWb = (
-            DomainMatrix.from_Matrix(Wb)
-            if not gens
-            else DomainMatrix.from_list_sympy(*Wb.shape, Wb.tolist(), gens=gens)
-        )
-        dWd = (
-            DomainMatrix.from_Matrix(Wd)
-            if not gens
-            else DomainMatrix.from_list_sympy(*Wd.shape, Wd.tolist(), gens=gens)
-        )
+        dWb, dWd = (_domain_matrix(W, gens) for W in (Wb, Wd))
         dWb, dWd = dWb.unify(dWd)
         field = dWb.domain.get_field()
         dWb, dWd = dWb.convert_to(field), dWd.convert_to(field)
@@ -415,6 +404,21 @@ def _solve_exact(Wb: sp.Matrix, Wd: sp.Matrix, chosen: list[int], influential):
     ):
         return None
     return sol.to_Matrix().applyfunc(lambda e: sp.expand(sp.cancel(e)) if e.free_symbols else e)
+
+
+def _domain_matrix(W: sp.Matrix, gens: list):
+    """W as a DomainMatrix: over QQ, entry by entry, when every entry is a rational number
+    (sympy's domain construction inspects each entry as an expression first), else over the
+    domain sympy constructs (rational functions in ``gens``, or another)."""
+    from sympy.polys.domains import QQ
+    from sympy.polys.matrices import DomainMatrix
+
+    rows = W.tolist()
+    if gens:
+        return DomainMatrix.from_list_sympy(*W.shape, rows, gens=gens)
+    if all(e.is_Rational for row in rows for e in row):
+        return DomainMatrix([[QQ(int(e.p), int(e.q)) for e in row] for row in rows], W.shape, QQ)
+    return DomainMatrix.from_Matrix(W)
 
 
 class _NotRational(Exception):

@@ -146,7 +146,7 @@ def _chain_rule(pool: Temporaries, expr: sp.Expr, x: sp.Symbol, cache: dict, see
             if seeds and e in seeds:
                 return seeds[e]
             return cache[(e, x)] if e in pool.index else sp.S.Zero
-        if e.is_Number or not e.free_symbols:
+        if e.is_Number:  # a subtree without the variables falls through to zero below
             return sp.S.Zero
         if e.is_Add:
             return sp.Add(*[d(a) for a in e.args])
@@ -155,16 +155,16 @@ def _chain_rule(pool: Temporaries, expr: sp.Expr, x: sp.Symbol, cache: dict, see
             terms = []
             for k, a in enumerate(args):
                 da = d(a)
-                if da != 0:
+                if da is not sp.S.Zero:
                     terms.append(sp.Mul(*args[:k], da, *args[k + 1 :]))
             return sp.Add(*terms)
         if e.is_Pow and e.exp.is_Integer:
             db = d(e.base)
-            return sp.S.Zero if db == 0 else e.exp * e.base ** (e.exp - 1) * db
+            return sp.S.Zero if db is sp.S.Zero else e.exp * e.base ** (e.exp - 1) * db
         total = sp.S.Zero  # functions (sin, cos of joint angles, sign, ...), other powers
         for s in sorted(e.free_symbols, key=str):
             ds = d(s)
-            if ds != 0:
+            if ds is not sp.S.Zero:
                 total += sp.diff(e, s) * ds
         return total
 
