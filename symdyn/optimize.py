@@ -13,16 +13,18 @@ between (composite-body G, the cheapest of M's forms), the code generator to emi
 
 from __future__ import annotations
 
+import itertools
 from collections import Counter
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Iterator, Sequence
 
 import sympy as sp
 
 from . import symbols as S
-from .cost import OpCount, count_program, power_kind
+from .cost import OpCount, count_program, negative_number, power_kind
 
-__all__ = ["Program", "build_program"]
+__all__ = ["Program", "build_program", "free_of"]
 
 
 @dataclass(frozen=True)
@@ -53,8 +55,15 @@ class Program:
     def free_symbols(self) -> set[sp.Symbol]:
         """Every symbol its assignments and outputs read (its own locals included)."""
         return set().union(
-            *(e.free_symbols for _, e in self.assignments), *(e.free_symbols for _, es in self.outputs for e in es)
+            *(free_of(e) for _, e in self.assignments), *(free_of(e) for _, es in self.outputs for e in es)
         )
+
+
+@lru_cache(maxsize=1 << 16)
+def free_of(e: sp.Expr) -> frozenset[sp.Symbol]:
+    """``e.free_symbols``, remembered (sympy walks the whole tree on each call, and the programs'
+    expressions are read many times: for liveness, then by every target's printer)."""
+    return frozenset(e.free_symbols)
 
 
 def _joint_index(sym: sp.Expr, n: int) -> int | None:
@@ -175,12 +184,12 @@ def _live(
 ) -> list[tuple[sp.Symbol, sp.Expr]]:
     """The assignments the outputs depend on (dead ones dropped: terms that cancelled in CSE
     can leave a local, a sine of a constant say, that nothing reads)."""
-    used = set().union(*(e.free_symbols for e in outputs)) if outputs else set()
+    used = set().union(*(free_of(e) for e in outputs)) if outputs else set()
     kept = []
     for sym, e in reversed(assignments):
         if sym in used:
             kept.append((sym, e))
-            used |= e.free_symbols
+            used |= free_of(e)
     kept.reverse()
     return kept
 
@@ -188,13 +197,13 @@ def _live(
 def _needed(exprs: Sequence[sp.Expr], definitions: dict[sp.Symbol, sp.Expr]) -> set[sp.Symbol]:
     """Temporaries the expressions depend on, directly or through other temporaries."""
     need: set[sp.Symbol] = set()
-    stack = [x for e in exprs for x in e.free_symbols if x in definitions]
+    stack = [x for e in exprs for x in free_of(e) if x in definitions]
     while stack:
         x = stack.pop()
         if x in need:
             continue
         need.add(x)
-        stack.extend(y for y in definitions[x].free_symbols if y in definitions)
+        stack.extend(y for y in free_of(definitions[x]) if y in definitions)
     return need
 
 
@@ -328,6 +337,149 @@ def _trig_locals(placeholders: set[sp.Dummy], renamed: dict, dof: int) -> dict[s
     return out
 
 
+#: sympy's cse in its parts: its search for negations is rewritten below (remembered across
+#: programs); its common-argument matching and tree elimination are used as they are
+try:
+    from sympy.core.containers import OrderedSet
+    from sympy.core.sorting import ordered
+    from sympy.simplify.cse_main import Unevaluated, match_common_args
+except ImportError:  # pragma: no cover - another sympy layout: its cse whole
+    match_common_args = None
+
+#: expression -> its negation when sympy would extract a minus sign from it, else None
+_NEGATION: dict[sp.Expr, sp.Expr | None] = {}
+_NEGATION_LIMIT = 1 << 18
+
+
+def _negation(e: sp.Expr) -> sp.Expr | None:
+    """−e (for a sum, the sum of the negated terms) when ``e.could_extract_minus_sign()``, else
+    None; remembered, since a sum's answer costs sympy its negation and two sort keys."""
+    try:
+        return _NEGATION[e]
+    except KeyError:
+        pass
+    neg = None
+    if e.is_Add:
+        minus = sum(1 for a in e.args if _minus_sign(a))
+        if 2 * minus >= len(e.args):  # more negative terms, or as many: sympy's tie on sort keys
+            neg = sp.Add(*(-a for a in e.args))  # equal to sympy's −e
+            if 2 * minus == len(e.args) and not e.sort_key() < neg.sort_key():
+                neg = None
+    elif _minus_sign(e):
+        neg = -e
+    if len(_NEGATION) >= _NEGATION_LIMIT:
+        _NEGATION.clear()
+    _NEGATION[e] = neg
+    return neg
+
+
+def _minus_sign(e: sp.Expr) -> bool:
+    """``e.could_extract_minus_sign()`` of a term: for a product with a number in front, that
+    number's sign read from its value (sympy compares the product with its negation and asks
+    the assumption system); anything else as sympy says."""
+    if e.is_Mul:
+        c = e.args[0]
+        if c.is_Rational or c.is_Float:
+            return negative_number(c)
+        if not c.is_Number:
+            return False
+    elif e.is_Rational or e.is_Float:
+        return negative_number(e)
+    return e.could_extract_minus_sign()
+
+
+def _cse(exprs: list[sp.Expr], symbols, order: str):
+    """``sympy.cse(exprs, symbols, order=order)``: the same substitutions (sympy's ``opt_cse``:
+    a negated sum or product written as −1 times its negation, a negative power as the
+    reciprocal of the positive one, then the common arguments of sums and of products), found
+    by one walk over each distinct subexpression whose negations are remembered."""
+    if match_common_args is None:
+        return sp.cse(exprs, symbols=symbols, order=order)
+    opt_subs: dict = {}
+    adds, muls, seen = OrderedSet(), OrderedSet(), set()
+
+    def visit(e) -> bool:  # children first; False: a form this walk does not take
+        if e.is_Atom or e in seen:
+            return True
+        seen.add(e)
+        if not all(visit(a) for a in e.args):
+            return False
+        neg = _negation(e)
+        if neg is not None and not neg.is_Atom:
+            opt_subs[e] = Unevaluated(sp.Mul, (sp.S.NegativeOne, neg))
+            seen.add(neg)
+            e = neg
+        if e.is_Mul or e.is_Add:
+            if len(e.args) < 2 or not e.is_commutative:
+                return False
+            (muls if e.is_Mul else adds).add(e)
+        elif e.is_Pow and e.exp.could_extract_minus_sign():
+            opt_subs[e] = Unevaluated(sp.Pow, (sp.Pow(e.base, -e.exp), -1))
+        return True
+
+    if not all(visit(e) for e in exprs):  # a single-argument or non-commutative product: sympy's own
+        return sp.cse(exprs, symbols=symbols, order=order)
+    match_common_args(sp.Add, adds, opt_subs)
+    match_common_args(sp.Mul, muls, opt_subs)
+    return _tree_cse(exprs, symbols, opt_subs, order)
+
+
+def _tree_cse(exprs: list[sp.Expr], symbols, opt_subs: dict, order: str):
+    """sympy's ``tree_cse``: every subexpression met twice (after the substitutions
+    ``opt_subs``) becomes a local, named from ``symbols`` (skipping the names the expressions
+    already use). Unlike sympy's, a node whose arguments come back unchanged is kept, not
+    rebuilt: sympy rebuilds every node under ``order="none"``, and ``e.func(*e.args) == e``."""
+    repeated, seen, taken = set(), set(), set()
+
+    def find(e) -> None:
+        if not isinstance(e, (sp.Basic, Unevaluated)):
+            return
+        if isinstance(e, sp.Basic) and e.is_Atom:
+            if e.is_Symbol:
+                taken.add(e.name)
+            return
+        if e in seen:  # an Unevaluated too: the common arguments several sums share
+            repeated.add(e)
+            return
+        seen.add(e)
+        e = opt_subs.get(e, e)
+        for a in e.args:
+            find(a)
+
+    for e in exprs:
+        find(e)
+    names = (x for x in symbols if x.name not in taken)
+    replacements: list[tuple[sp.Symbol, sp.Expr]] = []
+    subs: dict = {}
+
+    def rebuild(e):
+        if not isinstance(e, (sp.Basic, Unevaluated)) or not e.args:
+            return e
+        if e in subs:
+            return subs[e]
+        orig, e = e, opt_subs.get(e, e)
+        if order == "none":
+            args = tuple(e.args)
+        elif isinstance(e, sp.Mul):  # (an Unevaluated product keeps its order, as in sympy)
+            c, nc = e.args_cnc()
+            args = nc if c == [1] else list(ordered(c)) + nc
+        elif isinstance(e, sp.Add):
+            args = list(ordered(e.args))
+        else:
+            args = e.args
+        new = [rebuild(a) for a in args]
+        unchanged = (tuple(new) == args) if order == "none" else (new == args)
+        made = e if unchanged and not isinstance(e, Unevaluated) else e.func(*new)
+        if orig in repeated:
+            sym = next(names)
+            subs[orig] = sym
+            replacements.append((sym, made))
+            return sym
+        return made
+
+    return replacements, [rebuild(e) for e in exprs]
+
+
 def build_program(
     outputs: Sequence[tuple[str, Sequence[sp.Expr]]], dof: int, temporaries: Sequence[tuple[sp.Symbol, sp.Expr]] = ()
 ) -> Program:
@@ -349,13 +501,13 @@ def build_program(
     defs = [prep.expr(sym) for sym in order]
     placeholders = set().union(*(prep.trig_in[sym] for sym in order), *(t for _, t in flat_trig))
     trig_of = _trig_locals(placeholders, renamed, dof)
-    final = {**renamed, **{d: sym for d, (sym, _) in trig_of.items()}}
+    names_of = {**renamed, **{d: sym for d, (sym, _) in trig_of.items()}}
     trig = sorted(trig_of.values(), key=lambda st: (sp.default_sort_key(st[1].args[0]), type(st[1]).__name__))
-    defs = [e.xreplace(final) for e in defs] if final else defs
-    flat = [e.xreplace(final) if final else e for e, _ in flat_trig]
+    defs = [e.xreplace(names_of) for e in defs] if names_of else defs
+    flat = [e.xreplace(names_of) if names_of else e for e, _ in flat_trig]
     # common subexpressions across every intermediate and output
-    gen = sp.numbered_symbols("x", cls=S.Local, real=True)
-    replacements, reduced = sp.cse(defs + flat, symbols=gen, order="canonical" if not defs else "none")
+    gen = (S.local(f"x{k}") for k in itertools.count())
+    replacements, reduced = _cse(defs + flat, gen, "canonical" if not defs else "none")
     reduced_defs, final = reduced[: len(defs)], reduced[len(defs) :]
     # order: each cse local right before its first use (its own inputs come earlier)
     repl_index = {sym: k for k, (sym, _) in enumerate(replacements)}
@@ -363,7 +515,7 @@ def build_program(
     sequence: list[tuple[sp.Symbol, sp.Expr]] = []
 
     def emit_replacements(expr: sp.Expr) -> None:
-        for x in sorted((y for y in expr.free_symbols if y in repl_index and y not in emitted), key=repl_index.get):
+        for x in sorted((y for y in free_of(expr) if y in repl_index and y not in emitted), key=repl_index.get):
             if x in emitted:
                 continue
             emit_replacements(replacements[repl_index[x]][1])

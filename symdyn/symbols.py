@@ -50,8 +50,10 @@ class Local(sp.Symbol):
     """
 
 
+@lru_cache(maxsize=None)
 def local(name: str) -> Local:
-    """The generated code's own real symbol ``name`` (see :class:`Local`)."""
+    """The generated code's own real symbol ``name`` (see :class:`Local`); one object per name
+    (sympy's own cache holds a thousand symbols, and each new one deduces its assumptions)."""
     return Local(name, real=True)
 
 

@@ -15,6 +15,7 @@ from typing import Callable, Mapping
 import sympy as sp
 
 from .. import symbols as S
+from ..optimize import free_of
 from ..result import Dynamics
 from .spec import FunctionSpec, solve_entries, wrench_names
 
@@ -103,7 +104,7 @@ def _solve_names(dyn: Dynamics, spec: FunctionSpec, namer: Namer) -> dict[sp.Sym
 
 def reads_of(dyn: Dynamics, exprs) -> frozenset[str]:
     """The inputs ``exprs`` read: array names (``q``, ``qd``, ``qdd``, ``f_tip``) and ``p`` for a parameter."""
-    free = set().union(*(e.free_symbols for e in exprs)) if exprs else set()
+    free = set().union(*(free_of(e) for e in exprs)) if exprs else set()
     out = set()
     for array, symbols in zip(("q", "qd", "qdd"), (dyn.q, dyn.qd, dyn.qdd)):
         if free & set(symbols):
@@ -118,7 +119,7 @@ def reads_of(dyn: Dynamics, exprs) -> frozenset[str]:
 
 
 def _read(e: sp.Expr, names: Mapping[sp.Symbol, str]) -> frozenset[str]:
-    return frozenset(names[x] for x in e.free_symbols if x in names)
+    return frozenset(names[x] for x in free_of(e) if x in names)
 
 
 def _stores(outputs, arrays, symmetric, printer, names) -> list[Store]:
