@@ -340,11 +340,12 @@ def _trig_locals(placeholders: set[sp.Dummy], renamed: dict, dof: int) -> dict[s
 #: sympy's cse in its parts: its search for negations is rewritten below (remembered across
 #: programs); its common-argument matching and tree elimination are used as they are
 try:
+    from sympy.core.basic import _args_sortkey as _SORT_KEY  # the order sympy's Add and Mul keep
     from sympy.core.containers import OrderedSet
     from sympy.core.sorting import ordered
     from sympy.simplify.cse_main import Unevaluated, match_common_args
-except ImportError:  # pragma: no cover - another sympy layout: its cse whole
-    match_common_args = None
+except ImportError:  # pragma: no cover - another sympy layout: its cse whole, and xreplace
+    match_common_args = _SORT_KEY = None
 
 #: expression -> its negation when sympy would extract a minus sign from it, else None
 _NEGATION: dict[sp.Expr, sp.Expr | None] = {}
@@ -480,6 +481,42 @@ def _tree_cse(exprs: list[sp.Expr], symbols, opt_subs: dict, order: str):
     return replacements, [rebuild(e) for e in exprs]
 
 
+def _renamed_all(exprs: list[sp.Expr], names: dict) -> list[sp.Expr]:
+    """``[e.xreplace(names) for e in exprs]`` for ``names`` renaming symbols (a program's
+    temporaries and sines and cosines) to new, distinct symbols. A sum or product whose
+    arguments were renamed takes them sorted as sympy's constructor sorts them, instead of
+    going through it again: renaming merges no terms or factors, so only the order can change."""
+    if not names:
+        return list(exprs)
+    if _SORT_KEY is None:  # pragma: no cover - another sympy layout
+        return [e.xreplace(names) for e in exprs]
+    targets = set(names.values())
+    if len(targets) < len(names) or any(x in targets and x not in names for e in exprs for x in free_of(e)):
+        return [e.xreplace(names) for e in exprs]  # a name that is already taken: sympy's own way
+    memo: dict = {}
+    return [_renamed(e, names, memo) for e in exprs]
+
+
+def _renamed(e: sp.Expr, names: dict, memo: dict) -> sp.Expr:
+    hit = memo.get(e)
+    if hit is not None:
+        return hit
+    if e.is_Atom:
+        out = names.get(e, e)
+    else:
+        args = [_renamed(a, names, memo) for a in e.args]
+        if all(a is b for a, b in zip(args, e.args)):
+            out = e
+        elif (e.is_Add or e.is_Mul) and e.is_commutative:
+            numbers = [a for a in args if a.is_Number]  # the coefficient stays first
+            rest = sorted((a for a in args if not a.is_Number), key=_SORT_KEY)
+            out = e.func._from_args(numbers + rest, True)
+        else:
+            out = e.func(*args)
+    memo[e] = out
+    return out
+
+
 def build_program(
     outputs: Sequence[tuple[str, Sequence[sp.Expr]]], dof: int, temporaries: Sequence[tuple[sp.Symbol, sp.Expr]] = ()
 ) -> Program:
@@ -503,8 +540,8 @@ def build_program(
     trig_of = _trig_locals(placeholders, renamed, dof)
     names_of = {**renamed, **{d: sym for d, (sym, _) in trig_of.items()}}
     trig = sorted(trig_of.values(), key=lambda st: (sp.default_sort_key(st[1].args[0]), type(st[1]).__name__))
-    defs = [e.xreplace(names_of) for e in defs] if names_of else defs
-    flat = [e.xreplace(names_of) if names_of else e for e, _ in flat_trig]
+    defs = _renamed_all(defs, names_of)
+    flat = _renamed_all([e for e, _ in flat_trig], names_of)
     # common subexpressions across every intermediate and output
     gen = (S.local(f"x{k}") for k in itertools.count())
     replacements, reduced = _cse(defs + flat, gen, "canonical" if not defs else "none")

@@ -67,3 +67,33 @@ def test_a_program_computes_its_outputs():
     got = [complex(sp.sympify(e).xreplace(env).evalf()) for e in program.output("y")]
     want = [complex(e.xreplace(values).evalf()) for e in exprs]
     assert got == pytest.approx(want, rel=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_renaming_a_programs_symbols_equals_xreplace(seed):
+    """The programs rename their temporaries by re-sorting sums and products instead of
+    rebuilding them; the result is xreplace's, argument order included."""
+    from symdyn.optimize import _renamed_all
+
+    exprs = _random_exprs(seed)
+    xs = sorted(set().union(*(e.free_symbols for e in exprs)), key=str)
+    rng = random.Random(seed)
+    targets = [S.local(f"t{k}") for k in rng.sample(range(40), len(xs))]
+    names = dict(zip(xs, targets))
+    got = _renamed_all(exprs, names)
+    want = [e.xreplace(names) for e in exprs]
+    assert [(g, g.args, str(g)) for g in got] == [(w, w.args, str(w)) for w in want]
+    assert got != exprs
+
+
+def test_renaming_onto_a_symbol_already_there_merges_as_sympy_does():
+    a, b = sp.symbols("a b", real=True)
+    t = S.local("t")
+    exprs = [a + t, a * t * b]
+    assert _renamed_all_of(exprs, {a: t}) == [2 * t, t**2 * b]
+
+
+def _renamed_all_of(exprs, names):
+    from symdyn.optimize import _renamed_all
+
+    return _renamed_all(exprs, names)
