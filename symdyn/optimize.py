@@ -362,16 +362,25 @@ def _negation(e: sp.Expr) -> sp.Expr | None:
     neg = None
     if e.is_Add:
         minus = sum(1 for a in e.args if _minus_sign(a))
-        if 2 * minus >= len(e.args):  # more negative terms, or as many: sympy's tie on sort keys
+        if 2 * minus > len(e.args) or (2 * minus == len(e.args) and _tie_negates(e)):
             neg = sp.Add(*(-a for a in e.args))  # equal to sympy's −e
-            if 2 * minus == len(e.args) and not e.sort_key() < neg.sort_key():
-                neg = None
     elif _minus_sign(e):
         neg = -e
     if len(_NEGATION) >= _NEGATION_LIMIT:
         _NEGATION.clear()
     _NEGATION[e] = neg
     return neg
+
+
+def _tie_negates(e: sp.Add) -> bool:
+    """sympy's choice for a sum with as many negative as positive terms: −e when
+    ``e.sort_key() < (-e).sort_key()``. Without a number among the terms, e and −e order their
+    terms alike (by monomial; the coefficients only break ties, and a sum has no like terms),
+    and a term's sort key ends with its coefficient: the first term's sign decides, which
+    needs one ordering of the terms instead of −e and two sort keys."""
+    if any(a.is_number for a in e.args):  # a constant term (sympy orders one before a negated product)
+        return bool(e.sort_key() < (-e).sort_key())
+    return negative_number(e.as_ordered_terms()[0].as_coeff_Mul()[0])
 
 
 def _minus_sign(e: sp.Expr) -> bool:

@@ -97,3 +97,35 @@ def _renamed_all_of(exprs, names):
     from symdyn.optimize import _renamed_all
 
     return _renamed_all(exprs, names)
+
+
+def test_a_tie_between_signs_is_decided_as_sympy_decides_it():
+    """Sums with as many negative as positive terms, of every shape the programs hold (products
+    with coefficients, powers, functions, constants, π): the shortcut of the program's cse
+    takes −e exactly when sympy's sort keys do."""
+    from symdyn.optimize import _tie_negates
+
+    rng = random.Random(5)
+    xs = sp.symbols("a b c d", real=True)
+    pieces = [
+        *xs,
+        sp.sin(xs[0]),
+        xs[1] ** 2,
+        xs[2] * xs[3],
+        sp.cos(xs[0] - xs[1]),
+        sp.Rational(3, 2),
+        sp.pi,
+        sp.sqrt(2),
+    ]
+    seen = 0
+    for _ in range(400):
+        k = rng.choice((2, 4))
+        terms = rng.sample(pieces, k)
+        signs = [1] * (k // 2) + [-1] * (k // 2)
+        rng.shuffle(signs)
+        e = sp.Add(*(s * rng.choice((1, 2, sp.Rational(1, 3), 0.5)) * t for s, t in zip(signs, terms)))
+        if not e.is_Add or 2 * sum(1 for a in e.args if a.could_extract_minus_sign()) != len(e.args):
+            continue
+        seen += 1
+        assert _tie_negates(e) == bool(e.sort_key() < (-e).sort_key()), e
+    assert seen > 100
