@@ -337,8 +337,8 @@ def _trig_locals(placeholders: set[sp.Dummy], renamed: dict, dof: int) -> dict[s
     return out
 
 
-#: sympy's cse in its parts: its search for negations is rewritten below (remembered across
-#: programs); its common-argument matching and tree elimination are used as they are
+#: sympy's cse in its parts: its search for negations (:func:`_negation`) and its tree
+#: elimination (:func:`_tree_cse`) are written below, its common-argument matching is used as it is
 try:
     from sympy.core.basic import _args_sortkey as _SORT_KEY  # the order sympy's Add and Mul keep
     from sympy.core.containers import OrderedSet
@@ -354,7 +354,7 @@ _NEGATION_LIMIT = 1 << 18
 
 def _negation(e: sp.Expr) -> sp.Expr | None:
     """−e (for a sum, the sum of the negated terms) when ``e.could_extract_minus_sign()``, else
-    None; remembered, since a sum's answer costs sympy its negation and two sort keys."""
+    None; remembered (a program's expressions share many subexpressions)."""
     try:
         return _NEGATION[e]
     except KeyError:
