@@ -1,7 +1,8 @@
-"""The straight-line programs' own common-subexpression elimination (symdyn.optimize._cse) is
+"""The straight-line programs' common-subexpression elimination (symdyn.optimize._cse) is
 sympy's cse, found faster: on expressions with every form it meets (negated sums and products,
 ties between as many negative as positive terms, shared arguments of sums and products,
-negative powers, functions), both give the same locals and the same reduced expressions."""
+negative powers, functions, unevaluated products), both give the same locals and the same
+reduced expressions."""
 
 from __future__ import annotations
 
@@ -54,6 +55,16 @@ def test_a_tie_of_signs_is_broken_as_sympy_breaks_it():
         assert _cse(exprs, gen(), "none") == tuple(sp.cse(exprs, symbols=gen(), order="none"))
 
 
+def test_an_unevaluated_product_is_taken_as_sympy_takes_it():
+    """A number times a sum written unevaluated (as the derivation can leave a parameter's
+    expression) becomes, in sympy's cse, the sum it evaluates to; the program's cse agrees."""
+    a, b, m = sp.symbols("a b m", real=True)
+    loose = sp.Mul(sp.Rational(1, 60000), 24 * m + 5203, evaluate=False)
+    exprs = [loose * a + b, loose * b - a, (m / 2500 + sp.Rational(5203, 60000)) * a * b, loose]
+    gen = lambda: (S.local(f"x{k}") for k in range(100))  # noqa: E731
+    assert _cse(exprs, gen(), "none") == tuple(sp.cse(exprs, symbols=gen(), order="none"))
+
+
 def test_a_program_computes_its_outputs():
     """build_program's assignments, executed in order, give the outputs' values."""
     exprs = _random_exprs(99, 12)
@@ -67,65 +78,3 @@ def test_a_program_computes_its_outputs():
     got = [complex(sp.sympify(e).xreplace(env).evalf()) for e in program.output("y")]
     want = [complex(e.xreplace(values).evalf()) for e in exprs]
     assert got == pytest.approx(want, rel=1e-12)
-
-
-@pytest.mark.parametrize("seed", range(8))
-def test_renaming_a_programs_symbols_equals_xreplace(seed):
-    """The programs rename their temporaries by re-sorting sums and products instead of
-    rebuilding them; the result is xreplace's, argument order included."""
-    from symdyn.optimize import _renamed_all
-
-    exprs = _random_exprs(seed)
-    xs = sorted(set().union(*(e.free_symbols for e in exprs)), key=str)
-    rng = random.Random(seed)
-    targets = [S.local(f"t{k}") for k in rng.sample(range(40), len(xs))]
-    names = dict(zip(xs, targets))
-    got = _renamed_all(exprs, names)
-    want = [e.xreplace(names) for e in exprs]
-    assert [(g, g.args, str(g)) for g in got] == [(w, w.args, str(w)) for w in want]
-    assert got != exprs
-
-
-def test_renaming_onto_a_symbol_already_there_merges_as_sympy_does():
-    a, b = sp.symbols("a b", real=True)
-    t = S.local("t")
-    exprs = [a + t, a * t * b]
-    assert _renamed_all_of(exprs, {a: t}) == [2 * t, t**2 * b]
-
-
-def _renamed_all_of(exprs, names):
-    from symdyn.optimize import _renamed_all
-
-    return _renamed_all(exprs, names)
-
-
-def test_a_tie_between_signs_is_decided_as_sympy_decides_it():
-    """Sums with as many negative as positive terms, of every shape the programs hold (products
-    with coefficients, powers, functions, constants, π): the shortcut of the program's cse
-    takes −e exactly when sympy's sort keys do."""
-    from symdyn.optimize import _tie_negates
-
-    rng = random.Random(5)
-    xs = sp.symbols("a b c d", real=True)
-    pieces = [
-        *xs,
-        sp.sin(xs[0]),
-        xs[1] ** 2,
-        xs[2] * xs[3],
-        sp.cos(xs[0] - xs[1]),
-        sp.Rational(3, 2),
-        sp.pi,
-        sp.sqrt(2),
-    ]
-    seen = 0
-    for _ in range(400):
-        k = rng.choice((2, 4))
-        terms = rng.sample(pieces, k)
-        signs = [1] * (k // 2) + [-1] * (k // 2)
-        rng.shuffle(signs)
-        e = sp.Add(*(s * rng.choice((1, 2, sp.Rational(1, 3), 0.5)) * t for s, t in zip(signs, terms)))
-        if not e.is_Add or 2 * sum(1 for a in e.args if a.could_extract_minus_sign()) != len(e.args):
-            continue
-        seen += 1
-        assert _tie_negates(e) == bool(e.sort_key() < (-e).sort_key()), e
-    assert seen > 100
