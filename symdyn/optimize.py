@@ -324,16 +324,17 @@ def _prepared(temporaries: Sequence[tuple[sp.Symbol, sp.Expr]]) -> _Prepared:
     return made
 
 
-def _trig_locals(placeholders: set[sp.Dummy], renamed: dict, dof: int) -> dict[sp.Dummy, tuple[sp.Symbol, sp.Expr]]:
-    """Each placeholder's named local and its sine or cosine (in the program's names), named in
-    a deterministic order: by argument, then sin before cos."""
+def _trig_locals(placeholders: set[sp.Dummy], renamed: dict, dof: int) -> list[tuple[sp.Dummy, sp.Symbol, sp.Expr]]:
+    """(placeholder, its named local, its sine or cosine in the program's names), in a
+    deterministic order: by argument, then sin before cos (the order the locals are named and
+    placed in)."""
     atoms = {d: _ATOM[d].xreplace(renamed) if renamed else _ATOM[d] for d in placeholders}
     used: set[str] = set()
     counter = iter(range(10**6))
-    out = {}
+    out = []
     for d in sorted(atoms, key=lambda d: (sp.default_sort_key(atoms[d].args[0]), type(atoms[d]).__name__)):
         atom = atoms[d]
-        out[d] = (S.local(_trig_name(type(atom).__name__, atom.args[0], dof, used, counter)), atom)
+        out.append((d, S.local(_trig_name(type(atom).__name__, atom.args[0], dof, used, counter)), atom))
     return out
 
 
@@ -352,7 +353,8 @@ _NEGATION_LIMIT = 1 << 18
 
 def _negation(e: sp.Expr) -> sp.Expr | None:
     """−e (for a sum, the sum of the negated terms) when ``e.could_extract_minus_sign()``, else
-    None; remembered (a program's expressions share many subexpressions)."""
+    None; remembered across programs (about a third of the lookups hit on a 6R arm: terms of
+    parameters, sines and cosines, inputs)."""
     try:
         return _NEGATION[e]
     except KeyError:
@@ -447,8 +449,8 @@ def build_program(
     defs = [prep.expr(sym) for sym in order]
     placeholders = set().union(*(prep.trig_in[sym] for sym in order), *(t for _, t in flat_trig))
     trig_of = _trig_locals(placeholders, renamed, dof)
-    names_of = {**renamed, **{d: sym for d, (sym, _) in trig_of.items()}}
-    trig = sorted(trig_of.values(), key=lambda st: (sp.default_sort_key(st[1].args[0]), type(st[1]).__name__))
+    names_of = {**renamed, **{d: sym for d, sym, _ in trig_of}}
+    trig = [(sym, atom) for _, sym, atom in trig_of]
     defs = [e.xreplace(names_of) for e in defs] if names_of else defs
     flat = [e.xreplace(names_of) if names_of else e for e, _ in flat_trig]
     # common subexpressions across every intermediate and output
