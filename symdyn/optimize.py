@@ -338,13 +338,15 @@ def _trig_locals(placeholders: set[sp.Dummy], renamed: dict, dof: int) -> list[t
     return out
 
 
-#: sympy's cse in its parts: its search for negations is written below (:func:`_negation`), its
-#: common-argument matching and tree elimination are used as they are
+#: sympy's cse in its parts: its search for negations is rewritten below (remembered across
+#: programs); its common-argument matching and tree elimination are used as they are
 try:
+    from sympy.core.basic import _args_sortkey as _SORT_KEY  # the order sympy's Add and Mul keep
     from sympy.core.containers import OrderedSet
-    from sympy.simplify.cse_main import Unevaluated, match_common_args, tree_cse
-except ImportError:  # pragma: no cover - another sympy layout: its cse whole
-    match_common_args = None
+    from sympy.core.sorting import ordered
+    from sympy.simplify.cse_main import Unevaluated, match_common_args
+except ImportError:  # pragma: no cover - another sympy layout: its cse whole, and xreplace
+    match_common_args = _SORT_KEY = None
 
 #: expression -> its negation when sympy would extract a minus sign from it, else None
 _NEGATION: dict[sp.Expr, sp.Expr | None] = {}
@@ -362,14 +364,25 @@ def _negation(e: sp.Expr) -> sp.Expr | None:
     neg = None
     if e.is_Add:
         minus = sum(1 for a in e.args if _minus_sign(a))
-        if 2 * minus > len(e.args) or (2 * minus == len(e.args) and e.sort_key() < (-e).sort_key()):
-            neg = sp.Add(*(-a for a in e.args))  # as sympy's opt_cse writes it
+        if 2 * minus > len(e.args) or (2 * minus == len(e.args) and _tie_negates(e)):
+            neg = sp.Add(*(-a for a in e.args))  # equal to sympy's −e
     elif _minus_sign(e):
         neg = -e
     if len(_NEGATION) >= _NEGATION_LIMIT:
         _NEGATION.clear()
     _NEGATION[e] = neg
     return neg
+
+
+def _tie_negates(e: sp.Add) -> bool:
+    """sympy's choice for a sum with as many negative as positive terms: −e when
+    ``e.sort_key() < (-e).sort_key()``. Without a number among the terms, e and −e order their
+    terms alike (by monomial; the coefficients only break ties, and a sum has no like terms),
+    and a term's sort key ends with its coefficient: the first term's sign decides, which
+    needs one ordering of the terms instead of −e and two sort keys."""
+    if any(a.is_number for a in e.args):  # a constant term (sympy orders one before a negated product)
+        return bool(e.sort_key() < (-e).sort_key())
+    return negative_number(e.as_ordered_terms()[0].as_coeff_Mul()[0])
 
 
 def _minus_sign(e: sp.Expr) -> bool:
@@ -387,6 +400,15 @@ def _minus_sign(e: sp.Expr) -> bool:
     return e.could_extract_minus_sign()
 
 
+def _unevaluated(e: sp.Expr) -> bool:
+    """A number times a sum held as a product (``factor_terms`` writes them): sympy would
+    distribute it. The shortcuts below (ties read from the first term, nodes kept when their
+    arguments are unchanged, renamed sums re-sorted) equal sympy only on its canonical forms,
+    which the derivations keep (:func:`symdyn.dynamics.inertials.canonical`); an expression
+    holding such a product takes sympy's own way."""
+    return e.is_Mul and len(e.args) == 2 and e.args[0].is_Number and e.args[1].is_Add
+
+
 def _cse(exprs: list[sp.Expr], symbols, order: str):
     """``sympy.cse(exprs, symbols, order=order)``: the same substitutions (sympy's ``opt_cse``:
     a negated sum or product written as −1 times its negation, a negative power as the
@@ -401,7 +423,7 @@ def _cse(exprs: list[sp.Expr], symbols, order: str):
         if e.is_Atom or e in seen:
             return True
         seen.add(e)
-        if not all(visit(a) for a in e.args):
+        if not all(visit(a) for a in e.args) or _unevaluated(e):
             return False
         neg = _negation(e)
         if neg is not None and not neg.is_Atom:
@@ -416,16 +438,103 @@ def _cse(exprs: list[sp.Expr], symbols, order: str):
             opt_subs[e] = Unevaluated(sp.Pow, (sp.Pow(e.base, -e.exp), -1))
         return True
 
-    if not all(visit(e) for e in exprs):  # a single-argument or non-commutative product: sympy's own
-        return sp.cse(exprs, symbols=symbols, order=order)
-    products = OrderedSet()  # as sympy: each product rebuilt from its factors (a product written
-    for m in muls:  # unevaluated, such as a number times a sum, becomes what sympy makes of it)
-        factors, _ = m.args_cnc(cset=False)
-        if len(factors) > 1:
-            products.add(m.func(*factors))
+    if not all(visit(e) for e in exprs):  # a single-argument, non-commutative or unevaluated
+        return sp.cse(exprs, symbols=symbols, order=order)  # product: sympy's own
     match_common_args(sp.Add, adds, opt_subs)
-    match_common_args(sp.Mul, products, opt_subs)
-    return tree_cse(exprs, symbols, opt_subs, order, ())
+    match_common_args(sp.Mul, muls, opt_subs)
+    return _tree_cse(exprs, symbols, opt_subs, order)
+
+
+def _tree_cse(exprs: list[sp.Expr], symbols, opt_subs: dict, order: str):
+    """sympy's ``tree_cse``: every subexpression met twice (after the substitutions
+    ``opt_subs``) becomes a local, named from ``symbols`` (skipping the names the expressions
+    already use). Unlike sympy's, a node whose arguments come back unchanged is kept, not
+    rebuilt: sympy rebuilds every node under ``order="none"``, and ``e.func(*e.args) == e``."""
+    repeated, seen, taken = set(), set(), set()
+
+    def find(e) -> None:
+        if not isinstance(e, (sp.Basic, Unevaluated)):
+            return
+        if isinstance(e, sp.Basic) and e.is_Atom:
+            if e.is_Symbol:
+                taken.add(e.name)
+            return
+        if e in seen:  # an Unevaluated too: the common arguments several sums share
+            repeated.add(e)
+            return
+        seen.add(e)
+        e = opt_subs.get(e, e)
+        for a in e.args:
+            find(a)
+
+    for e in exprs:
+        find(e)
+    names = (x for x in symbols if x.name not in taken)
+    replacements: list[tuple[sp.Symbol, sp.Expr]] = []
+    subs: dict = {}
+
+    def rebuild(e):
+        if not isinstance(e, (sp.Basic, Unevaluated)) or not e.args:
+            return e
+        if e in subs:
+            return subs[e]
+        orig, e = e, opt_subs.get(e, e)
+        if order == "none":
+            args = tuple(e.args)
+        elif isinstance(e, sp.Mul):  # (an Unevaluated product keeps its order, as in sympy)
+            c, nc = e.args_cnc()
+            args = nc if c == [1] else list(ordered(c)) + nc
+        elif isinstance(e, sp.Add):
+            args = list(ordered(e.args))
+        else:
+            args = e.args
+        new = [rebuild(a) for a in args]
+        unchanged = (tuple(new) == args) if order == "none" else (new == args)
+        made = e if unchanged and not isinstance(e, Unevaluated) else e.func(*new)
+        if orig in repeated:
+            sym = next(names)
+            subs[orig] = sym
+            replacements.append((sym, made))
+            return sym
+        return made
+
+    return replacements, [rebuild(e) for e in exprs]
+
+
+def _renamed_all(exprs: list[sp.Expr], names: dict) -> list[sp.Expr]:
+    """``[e.xreplace(names) for e in exprs]`` for ``names`` renaming symbols (a program's
+    temporaries and sines and cosines) to new, distinct symbols. A sum or product whose
+    arguments were renamed takes them sorted as sympy's constructor sorts them, instead of
+    going through it again: renaming merges no terms or factors, so only the order can change."""
+    if not names:
+        return list(exprs)
+    if _SORT_KEY is None:  # pragma: no cover - another sympy layout
+        return [e.xreplace(names) for e in exprs]
+    targets = set(names.values())
+    if len(targets) < len(names) or any(x in targets and x not in names for e in exprs for x in free_of(e)):
+        return [e.xreplace(names) for e in exprs]  # a name that is already taken: sympy's own way
+    memo: dict = {}
+    return [_renamed(e, names, memo) for e in exprs]
+
+
+def _renamed(e: sp.Expr, names: dict, memo: dict) -> sp.Expr:
+    hit = memo.get(e)
+    if hit is not None:
+        return hit
+    if e.is_Atom:
+        out = names.get(e, e)
+    else:
+        args = [_renamed(a, names, memo) for a in e.args]
+        if all(a is b for a, b in zip(args, e.args)):
+            out = e
+        elif (e.is_Add or e.is_Mul) and e.is_commutative and not _unevaluated(e):
+            numbers = [a for a in args if a.is_Number]  # the coefficient stays first
+            rest = sorted((a for a in args if not a.is_Number), key=_SORT_KEY)
+            out = e.func._from_args(numbers + rest, True)
+        else:
+            out = e.func(*args)
+    memo[e] = out
+    return out
 
 
 def build_program(
@@ -451,8 +560,8 @@ def build_program(
     trig_of = _trig_locals(placeholders, renamed, dof)
     names_of = {**renamed, **{d: sym for d, sym, _ in trig_of}}
     trig = [(sym, atom) for _, sym, atom in trig_of]
-    defs = [e.xreplace(names_of) for e in defs] if names_of else defs
-    flat = [e.xreplace(names_of) if names_of else e for e, _ in flat_trig]
+    defs = _renamed_all(defs, names_of)
+    flat = _renamed_all([e for e, _ in flat_trig], names_of)
     # common subexpressions across every intermediate and output
     gen = (S.local(f"x{k}") for k in itertools.count())
     replacements, reduced = _cse(defs + flat, gen, "canonical" if not defs else "none")

@@ -113,8 +113,21 @@ def _tidy(e) -> sp.Expr:
     if e.is_number:
         return _number(e)
     if expansion_terms(e) > EXPAND_TERMS:
+        return canonical(e)
+    return canonical(sp.factor_terms(sp.expand(e)))
+
+
+def canonical(e: sp.Expr) -> sp.Expr:
+    """``e`` rebuilt bottom-up with sympy's evaluation, as unpickling rebuilds it.
+
+    ``factor_terms`` writes a number times a sum unevaluated, ``(24 m + 5203)/60000``, which
+    sympy would distribute, and two such terms can hide a cancellation. Every expression the
+    recursions start from is canonical, so a derivation built in a worker process (whose
+    inputs were pickled) equals the one built in place, and the programs' cse may rely on
+    sympy's canonical order (:mod:`symdyn.optimize`)."""
+    if e.is_Atom:
         return e
-    return sp.factor_terms(sp.expand(e))
+    return e.func(*(canonical(a) for a in e.args))
 
 
 def _make(m, ms, J) -> Inertials:

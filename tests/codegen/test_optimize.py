@@ -7,6 +7,7 @@ reduced expressions."""
 from __future__ import annotations
 
 import random
+from pathlib import Path
 
 import pytest
 import sympy as sp
@@ -78,3 +79,94 @@ def test_a_program_computes_its_outputs():
     got = [complex(sp.sympify(e).xreplace(env).evalf()) for e in program.output("y")]
     want = [complex(e.xreplace(values).evalf()) for e in exprs]
     assert got == pytest.approx(want, rel=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_renaming_a_programs_symbols_equals_xreplace(seed):
+    """The programs rename their temporaries by re-sorting sums and products instead of
+    rebuilding them; the result is xreplace's, argument order included."""
+    from symdyn.optimize import _renamed_all
+
+    exprs = _random_exprs(seed)
+    xs = sorted(set().union(*(e.free_symbols for e in exprs)), key=str)
+    rng = random.Random(seed)
+    targets = [S.local(f"t{k}") for k in rng.sample(range(40), len(xs))]
+    names = dict(zip(xs, targets))
+    got = _renamed_all(exprs, names)
+    want = [e.xreplace(names) for e in exprs]
+    assert [(g, g.args, str(g)) for g in got] == [(w, w.args, str(w)) for w in want]
+    assert got != exprs
+
+
+def test_renaming_onto_a_symbol_already_there_merges_as_sympy_does():
+    a, b = sp.symbols("a b", real=True)
+    t = S.local("t")
+    exprs = [a + t, a * t * b]
+    assert _renamed_all_of(exprs, {a: t}) == [2 * t, t**2 * b]
+
+
+def _renamed_all_of(exprs, names):
+    from symdyn.optimize import _renamed_all
+
+    return _renamed_all(exprs, names)
+
+
+def test_a_tie_between_signs_is_decided_as_sympy_decides_it():
+    """Sums with as many negative as positive terms, of every shape the programs hold (products
+    with coefficients, powers, functions, constants, π): the shortcut of the program's cse
+    takes −e exactly when sympy's sort keys do."""
+    from symdyn.optimize import _tie_negates
+
+    rng = random.Random(5)
+    xs = sp.symbols("a b c d", real=True)
+    pieces = [
+        *xs,
+        sp.sin(xs[0]),
+        xs[1] ** 2,
+        xs[2] * xs[3],
+        sp.cos(xs[0] - xs[1]),
+        sp.Rational(3, 2),
+        sp.pi,
+        sp.sqrt(2),
+    ]
+    seen = 0
+    for _ in range(400):
+        k = rng.choice((2, 4))
+        terms = rng.sample(pieces, k)
+        signs = [1] * (k // 2) + [-1] * (k // 2)
+        rng.shuffle(signs)
+        e = sp.Add(*(s * rng.choice((1, 2, sp.Rational(1, 3), 0.5)) * t for s, t in zip(signs, terms)))
+        if not e.is_Add or 2 * sum(1 for a in e.args if a.could_extract_minus_sign()) != len(e.args):
+            continue
+        seen += 1
+        assert _tie_negates(e) == bool(e.sort_key() < (-e).sort_key()), e
+    assert seen > 100
+
+
+def test_renaming_an_unevaluated_product_equals_xreplace():
+    """A number times a sum held unevaluated is rebuilt when renamed, as xreplace rebuilds it
+    (sympy then distributes the number)."""
+    a, m = sp.symbols("a m", real=True)
+    t = S.local("t")
+    loose = sp.Mul(sp.Rational(1, 60000), 24 * m + 5203, evaluate=False)
+    exprs = [loose * a, loose]
+    got = _renamed_all_of(exprs, {m: t})
+    want = [e.xreplace({m: t}) for e in exprs]
+    assert [(g, g.args) for g in got] == [(w, w.args) for w in want]
+
+
+def test_the_derivations_inertials_are_canonical():
+    """The link inertials of a robot with runtime parameters are sympy's canonical forms:
+    rebuilding them changes nothing (factor_terms had left (24 m4 + 5203)/60000 unevaluated,
+    which a worker process's unpickling distributes)."""
+    import symdyn
+    from symdyn.dynamics.inertials import base, canonical
+    from symdyn.kinematics.frames import chain_of
+
+    robot = symdyn.load_robot(Path(__file__).resolve().parents[1] / "robots" / "spatial_4dof.yaml")
+    entries = [e for link in base(chain_of(robot)) for e in link.values()]
+    rebuilt = lambda e: e if e.is_Atom else e.func(*(rebuilt(a) for a in e.args))  # noqa: E731
+    assert any(not e.is_number for e in entries)
+    assert all(sp.srepr(rebuilt(e)) == sp.srepr(e) for e in entries)
+    loose = sp.Mul(sp.Rational(1, 60000), 24 * sp.Symbol("m") + 5203, evaluate=False)
+    assert canonical(loose).is_Add
