@@ -21,6 +21,7 @@
 
 from __future__ import annotations
 
+import math
 import random as _random
 from dataclasses import dataclass
 from functools import cached_property
@@ -303,7 +304,13 @@ def _exact_beta(Y, temporaries, base, dep, n, q, qd, qdd, fixed, influential):
     if angle is None:
         return None
     p = len(base)
-    Wx = _exact_stack(Y, temporaries, n, (q, qd, qdd), angle, fixed, influential, count=max(4, -(-p // max(n, 1)) + 3))
+    count = max(4, -(-p // max(n, 1)) + 3)
+    if not influential:  # numbers only: in fractions and integers, no sympy object per entry
+        rows = _fraction_stack(Y, temporaries, _state_bindings(n, (q, qd, qdd), angle, fixed, count))
+        if rows is not None:
+            chosen = _chosen_rows(np.array([[float(row[c]) for c in base] for row in rows]), p)
+            return None if chosen is None else _solve_integer(rows, base, dep, chosen)
+    Wx = _exact_stack(Y, temporaries, n, (q, qd, qdd), angle, fixed, influential, count=count)
     if any(not (e.free_symbols <= set(influential)) for e in Wx):
         return None
     Wb, Wd = Wx[:, base], Wx[:, dep]
@@ -340,11 +347,11 @@ def _joint_angles(Y, temporaries, q) -> dict[int, sp.Expr] | None:
     return angle
 
 
-def _exact_stack(Y, temporaries, n, variables, angle, fixed, influential, count: int) -> sp.Matrix:
-    """W: Y at ``count`` states whose sines and cosines are rational (sin = 2t/(1+t²), cos = (1−t²)/(1+t²)), stacked,
-    in rational arithmetic (the ``influential`` parameters as symbols, the ``fixed`` ones at their values)."""
+def _state_bindings(n, variables, angle, fixed, count: int):
+    """For each of ``count`` states: the values of the ``fixed`` parameters, of the joints'
+    sines and cosines (rational: sin = 2t/(1+t²), cos = (1−t²)/(1+t²)), of q (t), q̇ and q̈,
+    and of the wrench (0)."""
     q, qd, qdd = variables
-    rows = []
     for t, rate, acc in _rational_states(n, count, 7):
         binding = dict(fixed)
         for i in range(n):
@@ -356,20 +363,36 @@ def _exact_stack(Y, temporaries, n, variables, angle, fixed, influential, count:
             binding[qd[i]] = rate[i]
             binding[qdd[i]] = acc[i]
         binding.update({s: 0 for s in WRENCH})
-        # sign(qd) of the friction columns: exact ±1
-        Ys = _exact_rows(Y, temporaries, binding) if not influential else None
-        if Ys is None:
-            Ys = _substitute_trig(Y, temporaries, binding)
+        yield binding
+
+
+def _exact_stack(Y, temporaries, n, variables, angle, fixed, influential, count: int) -> sp.Matrix:
+    """W: Y at ``count`` states whose sines and cosines are rational (:func:`_state_bindings`), stacked,
+    in rational arithmetic (the ``influential`` parameters as symbols, the ``fixed`` ones at their values)."""
+    rows = []
+    for binding in _state_bindings(n, variables, angle, fixed, count):
+        Ys = _substitute_trig(Y, temporaries, binding)
         for r in range(n):
             rows.append(Ys.row(r))
     return sp.Matrix.vstack(*rows)
 
 
-def _independent_rows(Wb: sp.Matrix, p: int, influential) -> list[int] | None:
-    """p independent rows of the base columns, chosen numerically on the exact matrix (the
-    ``influential`` parameters at probe values), or None when there are fewer."""
-    probe = {s: 1.3 + 0.1 * k for k, s in enumerate(influential)}
-    Wbn = np.array(Wb.xreplace(probe).evalf(30), dtype=float) if influential else np.array(Wb, dtype=float)
+def _fraction_stack(Y, temporaries, bindings) -> list[list] | None:
+    """W as :func:`_exact_stack` makes it when every value is a number: rows of Python
+    fractions (sign(q̇) of the friction columns exact ±1), or None when the program holds
+    something else (a float, another function)."""
+    needed = _needed_temporaries(Y, temporaries)
+    rows: list[list] = []
+    for binding in bindings:
+        Ys = _exact_rows(Y, temporaries, binding, needed)
+        if Ys is None:
+            return None
+        rows.extend(Ys)
+    return rows
+
+
+def _chosen_rows(Wbn: np.ndarray, p: int) -> list[int] | None:
+    """The first p rows of Wbn that are independent (numerically), or None when there are fewer."""
     chosen: list[int] = []
     for r in range(Wbn.shape[0]):
         trial = chosen + [r]
@@ -377,9 +400,15 @@ def _independent_rows(Wb: sp.Matrix, p: int, influential) -> list[int] | None:
             chosen = trial
         if len(chosen) == p:
             break
-    if len(chosen) < p:
-        return None
-    return chosen
+    return chosen if len(chosen) == p else None
+
+
+def _independent_rows(Wb: sp.Matrix, p: int, influential) -> list[int] | None:
+    """p independent rows of the base columns, chosen numerically on the exact matrix (the
+    ``influential`` parameters at probe values), or None when there are fewer."""
+    probe = {s: 1.3 + 0.1 * k for k, s in enumerate(influential)}
+    Wbn = np.array(Wb.xreplace(probe).evalf(30), dtype=float) if influential else np.array(Wb, dtype=float)
+    return _chosen_rows(Wbn, p)
 
 
 def _solve_exact(Wb: sp.Matrix, Wd: sp.Matrix, chosen: list[int], influential):
@@ -406,6 +435,38 @@ def _solve_exact(Wb: sp.Matrix, Wd: sp.Matrix, chosen: list[int], influential):
     return sol.to_Matrix().applyfunc(lambda e: sp.expand(sp.cancel(e)) if e.free_symbols else e)
 
 
+def _solve_integer(rows: list[list], base: list[int], dep: list[int], chosen: list[int]):
+    """β with W_b β = W_d for W given as rows of fractions: each row scaled to integers, the
+    ``chosen`` rows of [W_b | W_d] reduced by fraction-free Gauss–Jordan over ZZ
+    (R = [den·1 | den·β]), and every row checked in integers; None when a row is not satisfied.
+    (Solving the same system over QQ, as :func:`_solve_exact` does with parameters, takes ten
+    times as long, most of it in the fractions' gcds.)"""
+    from sympy.polys.domains import ZZ
+    from sympy.polys.matrices import DomainMatrix
+
+    p, d = len(base), len(dep)
+    ints = []
+    for row in rows:
+        row = [row[c] for c in base] + [row[c] for c in dep]
+        scale = math.lcm(*(x.denominator for x in row))
+        ints.append([x.numerator * (scale // x.denominator) for x in row])
+    picked = DomainMatrix([ints[r] for r in chosen], (len(chosen), p + d), ZZ)
+    try:
+        reduced, den, pivots = picked.rref_den(method="GJ")
+    except (AttributeError, TypeError):  # pragma: no cover - sympy before 1.13: over QQ
+        W = sp.Matrix([[sp.Rational(x.numerator, x.denominator) for x in row] for row in rows])
+        return _solve_exact(W[:, base], W[:, dep], chosen, [])
+    if tuple(pivots) != tuple(range(p)):
+        return None
+    X = reduced.extract(list(range(p)), list(range(p, p + d)))
+    A = DomainMatrix([r[:p] for r in ints], (len(ints), p), ZZ)
+    B = DomainMatrix([r[p:] for r in ints], (len(ints), d), ZZ)
+    if not (A.matmul(X) - B.mul(den)).is_zero_matrix:  # every row, not only the chosen ones
+        return None
+    den = int(den)
+    return sp.Matrix(p, d, [sp.Rational(int(x), den) for row in X.to_list() for x in row])
+
+
 def _domain_matrix(W: sp.Matrix, gens: list):
     """W as a DomainMatrix: over QQ, entry by entry, when every entry is a rational number
     (sympy's domain construction inspects each entry as an expression first), else over the
@@ -425,10 +486,23 @@ class _NotRational(Exception):
     """An expression the exact evaluator does not take (a float, a function other than sign)."""
 
 
-def _exact_rows(Y, temporaries, binding):
+def _needed_temporaries(Y, temporaries) -> set:
+    """The temporaries Y reads, directly or through others."""
+    defs = dict(temporaries)
+    needed, stack = set(), [s for e in Y for s in e.free_symbols if s in defs]
+    while stack:
+        s = stack.pop()
+        if s not in needed:
+            needed.add(s)
+            stack.extend(a for a in defs[s].free_symbols if a in defs)
+    return needed
+
+
+def _exact_rows(Y, temporaries, binding, needed: set) -> list[list] | None:
     """Y at one state in rational arithmetic (Python fractions: no sympy object per operation),
-    or None when something in the program is not a rational function of the bound values. The
-    temporaries it needs are evaluated in program order, each one's short tree on its own."""
+    as rows of fractions, or None when something in the program is not a rational function of
+    the bound values. The ``needed`` temporaries are evaluated in program order, each one's
+    short tree on its own."""
     from fractions import Fraction
 
     env: dict = {}
@@ -437,7 +511,6 @@ def _exact_rows(Y, temporaries, binding):
         if not v.is_Rational:
             return None
         env[k] = Fraction(int(v.p), int(v.q))
-    defs = dict(temporaries)
 
     def value(e):
         if e in env:
@@ -461,20 +534,13 @@ def _exact_rows(Y, temporaries, binding):
             return Fraction((x > 0) - (x < 0))
         raise _NotRational(e)  # a float, another function, or a symbol without a value
 
-    needed, stack = set(), [s for e in Y for s in e.free_symbols if s in defs]
-    while stack:
-        s = stack.pop()
-        if s not in needed:
-            needed.add(s)
-            stack.extend(a for a in defs[s].free_symbols if a in defs)
     try:
         for sym, e in temporaries:
             if sym in needed and sym not in env:
                 env[sym] = value(e)
-        rows = [[value(e) for e in Y.row(r)] for r in range(Y.rows)]
+        return [[value(e) for e in Y.row(r)] for r in range(Y.rows)]
     except (_NotRational, ZeroDivisionError):
         return None
-    return sp.Matrix([[sp.Rational(x.numerator, x.denominator) for x in row] for row in rows])
 
 
 def _substitute_trig(Y, temporaries, binding):
