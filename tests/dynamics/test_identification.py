@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import random
+
 import numpy as np
 import pytest
 import sympy as sp
@@ -173,3 +175,29 @@ def test_a_constant_joint_angle_keeps_the_base_parameters_exact():
     beta = np.array(sp.Matrix(R.beta).xreplace(values).evalf(), dtype=float)
     pb = beta @ CHK.chain_parameters(chain)
     np.testing.assert_allclose(Y[:, list(R.base)] @ pb, NE.inverse_dynamics(chain, q, qd, qdd), rtol=1e-12, atol=1e-12)
+
+
+def test_the_integer_solve_finds_beta_and_checks_every_row():
+    """_solve_integer: W_b β = W_d from rows of fractions, exact; a row the chosen ones do not
+    satisfy gives None."""
+    from fractions import Fraction as Fr
+
+    from symdyn.identification import _solve_integer
+
+    rng = random.Random(3)
+    beta = sp.Matrix(3, 2, [sp.Rational(rng.randint(-9, 9), rng.randint(1, 9)) for _ in range(6)])
+    Wb = sp.Matrix(5, 3, [sp.Rational(rng.randint(-99, 99), rng.randint(1, 99)) for _ in range(15)])
+    Wd = Wb * beta
+    # base and dependent columns interleaved in W
+    base, dep = [0, 2, 4], [1, 3]
+    rows = []
+    for r in range(5):
+        row = [None] * 5
+        for k, c in enumerate(base):
+            row[c] = Fr(int(Wb[r, k].p), int(Wb[r, k].q))
+        for k, c in enumerate(dep):
+            row[c] = Fr(int(Wd[r, k].p), int(Wd[r, k].q))
+        rows.append(row)
+    assert _solve_integer(rows, base, dep, [0, 1, 2]) == beta
+    rows[4][1] += Fr(1, 7)  # a row off the solution
+    assert _solve_integer(rows, base, dep, [0, 1, 2]) is None
