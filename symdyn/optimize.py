@@ -22,6 +22,7 @@ from typing import Iterator, Sequence
 import sympy as sp
 
 from . import symbols as S
+from .canonical import SORT_KEY, negated, resorted
 from .cost import OpCount, count_program, negative_number, power_kind
 
 __all__ = ["Program", "build_program", "free_of"]
@@ -341,12 +342,11 @@ def _trig_locals(placeholders: set[sp.Dummy], renamed: dict, dof: int) -> list[t
 #: sympy's cse in its parts: its search for negations is rewritten below (remembered across
 #: programs); its common-argument matching and tree elimination are used as they are
 try:
-    from sympy.core.basic import _args_sortkey as _SORT_KEY  # the order sympy's Add and Mul keep
     from sympy.core.containers import OrderedSet
     from sympy.core.sorting import ordered
     from sympy.simplify.cse_main import Unevaluated, match_common_args
 except ImportError:  # pragma: no cover - another sympy layout: its cse whole, and xreplace
-    match_common_args = _SORT_KEY = None
+    match_common_args = None
 
 #: expression -> its negation when sympy would extract a minus sign from it, else None
 _NEGATION: dict[sp.Expr, sp.Expr | None] = {}
@@ -365,7 +365,7 @@ def _negation(e: sp.Expr) -> sp.Expr | None:
     if e.is_Add:
         minus = sum(1 for a in e.args if _minus_sign(a))
         if 2 * minus > len(e.args) or (2 * minus == len(e.args) and _tie_negates(e)):
-            neg = sp.Add(*(-a for a in e.args))  # equal to sympy's −e
+            neg = negated(e)  # sympy's −e
     elif _minus_sign(e):
         neg = -e
     if len(_NEGATION) >= _NEGATION_LIMIT:
@@ -404,7 +404,7 @@ def _unevaluated(e: sp.Expr) -> bool:
     """A number times a sum held as a product (``factor_terms`` writes them): sympy would
     distribute it. The shortcuts below (ties read from the first term, nodes kept when their
     arguments are unchanged, renamed sums re-sorted) equal sympy only on its canonical forms,
-    which the derivations keep (:func:`symdyn.dynamics.inertials.canonical`); an expression
+    which the derivations keep (:mod:`symdyn.canonical`); an expression
     holding such a product takes sympy's own way."""
     return e.is_Mul and len(e.args) == 2 and e.args[0].is_Number and e.args[1].is_Add
 
@@ -508,7 +508,7 @@ def _renamed_all(exprs: list[sp.Expr], names: dict) -> list[sp.Expr]:
     going through it again: renaming merges no terms or factors, so only the order can change."""
     if not names:
         return list(exprs)
-    if _SORT_KEY is None:  # pragma: no cover - another sympy layout
+    if SORT_KEY is None:  # pragma: no cover - another sympy layout
         return [e.xreplace(names) for e in exprs]
     targets = set(names.values())
     if len(targets) < len(names) or any(x in targets and x not in names for e in exprs for x in free_of(e)):
@@ -528,9 +528,7 @@ def _renamed(e: sp.Expr, names: dict, memo: dict) -> sp.Expr:
         if all(a is b for a, b in zip(args, e.args)):
             out = e
         elif (e.is_Add or e.is_Mul) and e.is_commutative and not _unevaluated(e):
-            numbers = [a for a in args if a.is_Number]  # the coefficient stays first
-            rest = sorted((a for a in args if not a.is_Number), key=_SORT_KEY)
-            out = e.func._from_args(numbers + rest, True)
+            out = resorted(e, args)
         else:
             out = e.func(*args)
     memo[e] = out

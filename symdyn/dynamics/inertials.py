@@ -52,6 +52,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from ..canonical import canonical
 from ..kinematics.frames import Chain, JointFrame
 from ..kinematics.transforms import position, rotation
 from ..simplify import expansion_terms
@@ -115,19 +116,6 @@ def _tidy(e) -> sp.Expr:
     if expansion_terms(e) > EXPAND_TERMS:
         return canonical(e)
     return canonical(sp.factor_terms(sp.expand(e)))
-
-
-def canonical(e: sp.Expr) -> sp.Expr:
-    """``e`` rebuilt bottom-up with sympy's evaluation, as unpickling rebuilds it.
-
-    ``factor_terms`` writes a number times a sum unevaluated, ``(24 m + 5203)/60000``, which
-    sympy would distribute, and two such terms can hide a cancellation. Every expression the
-    recursions start from is canonical, so a derivation built in a worker process (whose
-    inputs were pickled) equals the one built in place, and the programs' cse may rely on
-    sympy's canonical order (:mod:`symdyn.optimize`)."""
-    if e.is_Atom:
-        return e
-    return e.func(*(canonical(a) for a in e.args))
 
 
 def _make(m, ms, J) -> Inertials:

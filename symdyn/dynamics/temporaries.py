@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import sympy as sp
 
+from ..canonical import negated
+
 __all__ = ["Temporaries", "is_cheap", "derivative"]
 
 
@@ -64,7 +66,7 @@ class Temporaries:
         expr = sp.sympify(expr)
         if is_cheap(expr):
             return expr
-        neg = -expr
+        neg = negated(expr)
         if neg in self._by_expr:  # -x reuses x's temporary
             return -self._by_expr[neg]
         sym = self._by_expr.get(expr)

@@ -160,7 +160,8 @@ def test_the_derivations_inertials_are_canonical():
     rebuilding them changes nothing (factor_terms had left (24 m4 + 5203)/60000 unevaluated,
     which a worker process's unpickling distributes)."""
     import symdyn
-    from symdyn.dynamics.inertials import base, canonical
+    from symdyn.canonical import canonical
+    from symdyn.dynamics.inertials import base
     from symdyn.kinematics.frames import chain_of
 
     robot = symdyn.load_robot(Path(__file__).resolve().parents[1] / "robots" / "spatial_4dof.yaml")
