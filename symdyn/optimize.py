@@ -312,7 +312,8 @@ def _placeholders(e: sp.Expr) -> tuple[sp.Expr, frozenset[sp.Dummy]]:
         if atom not in _PLACEHOLDER:
             d = sp.Dummy("trig")
             _PLACEHOLDER[atom], _ATOM[d] = d, atom
-    return e.xreplace({a: _PLACEHOLDER[a] for a in atoms}), frozenset(_PLACEHOLDER[a] for a in atoms)
+    names = {a: _PLACEHOLDER[a] for a in atoms}
+    return _renamed_all([e], names)[0], frozenset(names.values())
 
 
 def _prepared(temporaries: Sequence[tuple[sp.Symbol, sp.Expr]]) -> _Prepared:
@@ -502,8 +503,8 @@ def _tree_cse(exprs: list[sp.Expr], symbols, opt_subs: dict, order: str):
 
 
 def _renamed_all(exprs: list[sp.Expr], names: dict) -> list[sp.Expr]:
-    """``[e.xreplace(names) for e in exprs]`` for ``names`` renaming symbols (a program's
-    temporaries and sines and cosines) to new, distinct symbols. A sum or product whose
+    """``[e.xreplace(names) for e in exprs]`` for ``names`` renaming symbols or sines and cosines
+    (a program's temporaries, the placeholders of its trigonometry) to new, distinct symbols. A sum or product whose
     arguments were renamed takes them sorted as sympy's constructor sorts them, instead of
     going through it again: renaming merges no terms or factors, so only the order can change."""
     if not names:
@@ -521,8 +522,11 @@ def _renamed(e: sp.Expr, names: dict, memo: dict) -> sp.Expr:
     hit = memo.get(e)
     if hit is not None:
         return hit
-    if e.is_Atom:
-        out = names.get(e, e)
+    out = names.get(e)  # a symbol, or a sine or cosine (:func:`_placeholders`)
+    if out is not None:
+        pass
+    elif e.is_Atom:
+        out = e
     else:
         args = [_renamed(a, names, memo) for a in e.args]
         if all(a is b for a, b in zip(args, e.args)):

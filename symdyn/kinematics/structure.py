@@ -121,9 +121,12 @@ class Recovery:
             return e
         exact = k * sp.pi / 2
         diff = sp.sympify(e) - exact
-        if diff == 0 or sp.simplify(diff) == 0:
+        if diff == 0:
             return exact
-        self.snaps.append(Snap(where, x, exact, float(abs(sp.N(diff, 30)))))  # exact change, not its rounding
+        change = abs(sp.N(diff, 30))  # the exact change, not its rounding
+        if change < 1e-25 and sp.simplify(diff) == 0:  # (simplify only where the value is zero)
+            return exact
+        self.snaps.append(Snap(where, x, exact, float(change)))
         return exact
 
     def axis(self, components, where: str) -> tuple[sp.Expr, ...]:

@@ -171,3 +171,16 @@ def test_the_derivations_inertials_are_canonical():
     assert all(sp.srepr(rebuilt(e)) == sp.srepr(e) for e in entries)
     loose = sp.Mul(sp.Rational(1, 60000), 24 * sp.Symbol("m") + 5203, evaluate=False)
     assert canonical(loose).is_Add
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_renaming_sines_and_cosines_equals_xreplace(seed):
+    """The placeholders of a program's trigonometry replace whole sines and cosines; the result
+    is xreplace's, argument order included."""
+    exprs = _random_exprs(seed)
+    atoms = sorted(set().union(*(e.atoms(sp.sin, sp.cos) for e in exprs)), key=sp.default_sort_key)
+    names = {a: sp.Dummy("trig") for a in atoms}
+    got = _renamed_all_of(exprs, names)
+    want = [e.xreplace(names) for e in exprs]
+    assert [(g, g.args, str(g)) for g in got] == [(w, w.args, str(w)) for w in want]
+    assert len(atoms) >= 2

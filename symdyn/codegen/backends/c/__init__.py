@@ -9,6 +9,7 @@ context (:func:`c_context`) through the same function macro.
 from __future__ import annotations
 
 import dataclasses
+from functools import lru_cache
 
 import sympy as sp
 
@@ -41,10 +42,17 @@ def paired_angles(dyn, spec) -> list[sp.Expr]:
     joints = set(dyn.q)
     seen: dict[sp.Expr, set[str]] = {}
     for e in [e for _, e in program.assignments] + [e for _, es in program.outputs for e in es]:
-        for f in sorted(e.atoms(sp.sin, sp.cos), key=sp.default_sort_key):
+        for f in _trig_atoms(e):
             if f.args[0] in joints:
                 seen.setdefault(f.args[0], set()).add(f.func.__name__)
     return [a for a, kinds in seen.items() if kinds == {"sin", "cos"}]
+
+
+@lru_cache(maxsize=1 << 16)
+def _trig_atoms(e: sp.Expr) -> tuple[sp.Expr, ...]:
+    """The sines and cosines in ``e``, sorted (remembered: the programs of one robot share most
+    of their assignments, and every header prints each function in more than one form)."""
+    return tuple(sorted(e.atoms(sp.sin, sp.cos), key=sp.default_sort_key))
 
 
 def _with_angles(dyn, spec):
@@ -59,10 +67,14 @@ def _with_angles(dyn, spec):
         swap[sp.sin(a)], swap[sp.cos(a)] = sn, cs
         extra[sn], extra[cs] = f"sn_[{k}]", f"cs_[{k}]"
     program = spec.program
+
+    def swapped(e: sp.Expr) -> sp.Expr:  # (xreplace only where a swapped sine or cosine is)
+        return e.xreplace(swap) if any(f in swap for f in _trig_atoms(e)) else e
+
     program = dataclasses.replace(
         program,
-        assignments=tuple((s, e.xreplace(swap)) for s, e in program.assignments),
-        outputs=tuple((name, tuple(e.xreplace(swap) for e in es)) for name, es in program.outputs),
+        assignments=tuple((s, swapped(e)) for s, e in program.assignments),
+        outputs=tuple((name, tuple(swapped(e) for e in es)) for name, es in program.outputs),
     )
     return dataclasses.replace(spec, program=program), angles, extra
 
