@@ -450,7 +450,8 @@ def _tree_cse(exprs: list[sp.Expr], symbols, opt_subs: dict, order: str):
     """sympy's ``tree_cse``: every subexpression met twice (after the substitutions
     ``opt_subs``) becomes a local, named from ``symbols`` (skipping the names the expressions
     already use). Unlike sympy's, a node whose arguments come back unchanged is kept, not
-    rebuilt: sympy rebuilds every node under ``order="none"``, and ``e.func(*e.args) == e``."""
+    rebuilt: sympy rebuilds every node under ``order="none"``, and ``e.func(*e.args) == e``;
+    a sum or product whose arguments were replaced by new locals is re-sorted, not rebuilt."""
     repeated, seen, taken = set(), set(), set()
 
     def find(e) -> None:
@@ -473,6 +474,7 @@ def _tree_cse(exprs: list[sp.Expr], symbols, opt_subs: dict, order: str):
     names = (x for x in symbols if x.name not in taken)
     replacements: list[tuple[sp.Symbol, sp.Expr]] = []
     subs: dict = {}
+    fresh: set = set()  # the locals made here
 
     def rebuild(e):
         if not isinstance(e, (sp.Basic, Unevaluated)) or not e.args:
@@ -490,10 +492,17 @@ def _tree_cse(exprs: list[sp.Expr], symbols, opt_subs: dict, order: str):
         else:
             args = e.args
         new = [rebuild(a) for a in args]
-        unchanged = (tuple(new) == args) if order == "none" else (new == args)
-        made = e if unchanged and not isinstance(e, Unevaluated) else e.func(*new)
+        if isinstance(e, Unevaluated):
+            made = e.func(*new)
+        elif (tuple(new) == args) if order == "none" else (new == args):
+            made = e
+        elif order == "none" and (e.is_Add or e.is_Mul) and all(n is a or n in fresh for n, a in zip(new, args)):
+            made = resorted(e, new)  # arguments replaced by new locals: nothing merges (symdyn.canonical)
+        else:
+            made = e.func(*new)
         if orig in repeated:
             sym = next(names)
+            fresh.add(sym)
             subs[orig] = sym
             replacements.append((sym, made))
             return sym
