@@ -124,12 +124,12 @@ def _factor_coefficients(expr: sp.Expr, new_symbol, hoisted: list) -> sp.Expr:
         for a in args:
             coeff, term = a.as_coeff_Mul()
             if coeff.is_Number and abs(coeff) != 1 and term != 1:
-                groups.setdefault(abs(coeff), []).append((sp.sign(coeff), term))
+                groups.setdefault(abs(coeff), []).append((coeff, term))
             else:
                 rest.append(a)
         if any(len(g) >= 2 for g in groups.values()):
             for c in sorted(groups, key=sp.default_sort_key):
-                g = groups[c]
+                g = [(sp.S.NegativeOne if negative_number(k) else sp.S.One, t) for k, t in groups[c]]
                 if len(g) == 1:
                     rest.append(g[0][0] * c * g[0][1])
                     continue
