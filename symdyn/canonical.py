@@ -27,9 +27,16 @@ def canonical(e: sp.Expr) -> sp.Expr:
     recursions start from is canonical, so a derivation built in a worker process (whose
     inputs were pickled) equals the one built in place, and the programs' cse may rely on
     sympy's canonical order (:mod:`symdyn.optimize`)."""
+    return _canonical(e, {})
+
+
+def _canonical(e: sp.Expr, memo: dict) -> sp.Expr:
     if e.is_Atom:
         return e
-    return e.func(*(canonical(a) for a in e.args))
+    hit = memo.get(e)
+    if hit is None:
+        hit = memo[e] = e.func(*(_canonical(a, memo) for a in e.args))
+    return hit
 
 
 def negated(e: sp.Expr) -> sp.Expr:

@@ -437,10 +437,10 @@ def _solve_exact(Wb: sp.Matrix, Wd: sp.Matrix, chosen: list[int], influential):
 
 def _solve_integer(rows: list[list], base: list[int], dep: list[int], chosen: list[int]):
     """β with W_b β = W_d for W given as rows of fractions: each row scaled to integers, the
-    ``chosen`` rows of [W_b | W_d] reduced by fraction-free Gauss–Jordan over ZZ
-    (R = [den·1 | den·β]), and every row checked in integers; None when a row is not satisfied.
-    (Solving the same system over QQ, as :func:`_solve_exact` does with parameters, takes ten
-    times as long, most of it in the fractions' gcds.)"""
+    ``chosen`` rows of [W_b | W_d] reduced to R = [den·1 | den·β] by sympy's ``rref_den`` (its
+    Gauss–Jordan method, which clears the denominators at the end), and every row checked in
+    integers; None when a row is not satisfied. (The LU solve over QQ and its check in
+    fractions, :func:`_solve_exact`'s way, took 0.36 s on the dense PUMA; this takes 0.08 s.)"""
     from sympy.polys.domains import ZZ
     from sympy.polys.matrices import DomainMatrix
 

@@ -340,8 +340,8 @@ def _trig_locals(placeholders: set[sp.Dummy], renamed: dict, dof: int) -> list[t
     return out
 
 
-#: sympy's cse in its parts: its search for negations is rewritten below (remembered across
-#: programs); its common-argument matching and tree elimination are used as they are
+#: sympy's cse in its parts: its search for negations and its tree elimination are rewritten
+#: below (:func:`_negation`, :func:`_tree_cse`); its common-argument matching is used as it is
 try:
     from sympy.core.containers import OrderedSet
     from sympy.core.sorting import ordered
@@ -381,9 +381,16 @@ def _tie_negates(e: sp.Add) -> bool:
     terms alike (by monomial; the coefficients only break ties, and a sum has no like terms),
     and a term's sort key ends with its coefficient: the first term's sign decides, which
     needs one ordering of the terms instead of −e and two sort keys."""
-    if any(a.is_number for a in e.args):  # a constant term (sympy orders one before a negated product)
-        return bool(e.sort_key() < (-e).sort_key())
+    if any(a.is_number or _numeric_factor(a) for a in e.args):  # a constant term (sympy orders one
+        return bool(e.sort_key() < (-e).sort_key())  # before a negated product), or x - sqrt(2) x
     return negative_number(e.as_ordered_terms()[0].as_coeff_Mul()[0])
+
+
+def _numeric_factor(term: sp.Expr) -> bool:
+    """Whether a term has a numeric factor besides its coefficient (√2 x, π x, cos(1) x): the
+    ordering of terms counts it with the coefficient, so x and √2 x are alike there."""
+    rest = term.as_coeff_Mul()[1]
+    return any(f.is_number for f in sp.Mul.make_args(rest))
 
 
 def _minus_sign(e: sp.Expr) -> bool:
@@ -524,10 +531,10 @@ def _renamed_all(exprs: list[sp.Expr], names: dict) -> list[sp.Expr]:
     if len(targets) < len(names) or any(x in targets and x not in names for e in exprs for x in free_of(e)):
         return [e.xreplace(names) for e in exprs]  # a name that is already taken: sympy's own way
     memo: dict = {}
-    return [_renamed(e, names, memo) for e in exprs]
+    return [_renamed(e, names, targets, memo) for e in exprs]
 
 
-def _renamed(e: sp.Expr, names: dict, memo: dict) -> sp.Expr:
+def _renamed(e: sp.Expr, names: dict, targets: set, memo: dict) -> sp.Expr:
     hit = memo.get(e)
     if hit is not None:
         return hit
@@ -537,10 +544,15 @@ def _renamed(e: sp.Expr, names: dict, memo: dict) -> sp.Expr:
     elif e.is_Atom:
         out = e
     else:
-        args = [_renamed(a, names, memo) for a in e.args]
+        args = [_renamed(a, names, targets, memo) for a in e.args]
         if all(a is b for a, b in zip(args, e.args)):
             out = e
-        elif (e.is_Add or e.is_Mul) and e.is_commutative and not _unevaluated(e):
+        elif (
+            (e.is_Add or e.is_Mul)
+            and e.is_commutative
+            and not _unevaluated(e)
+            and all(n is a or n in targets or n.func is a.func for n, a in zip(args, e.args))
+        ):  # (an argument that changed its kind, an unevaluated product that became a sum: rebuilt)
             out = resorted(e, args)
         else:
             out = e.func(*args)

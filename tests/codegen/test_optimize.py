@@ -184,3 +184,33 @@ def test_renaming_sines_and_cosines_equals_xreplace(seed):
     want = [e.xreplace(names) for e in exprs]
     assert [(g, g.args, str(g)) for g in got] == [(w, w.args, str(w)) for w in want]
     assert len(atoms) >= 2
+
+
+def test_a_tie_with_numeric_factors_is_decided_as_sympy_decides_it():
+    """Terms alike but for a numeric factor that is not a number (√2 x and x, π x, cos(1) x):
+    the first-term shortcut does not apply, and the choice is sympy's."""
+    from symdyn.optimize import _tie_negates
+
+    x, y = sp.symbols("x y", real=True)
+    cases = [
+        x - sp.sqrt(2) * x,
+        x - sp.pi * x,
+        x - x * sp.cos(1),
+        sp.sqrt(2) * x / 2 - sp.sqrt(3) * x / 2,
+        y * sp.sqrt(5) - 2 * x * y,
+    ]
+    for e in cases:
+        assert _tie_negates(e) == bool(e.sort_key() < (-e).sort_key()), e
+
+
+def test_renaming_inside_a_sum_that_holds_an_unevaluated_product_equals_xreplace():
+    """A sum holding a number times a sum unevaluated (sympy's Add keeps it): renamed, the
+    product distributes, and the sum flattens it as xreplace does."""
+    a, m = sp.symbols("a m", real=True)
+    t, u = S.local("t"), S.local("u")
+    loose = sp.Mul(sp.Rational(1, 60000), 24 * m + 5203, evaluate=False)
+    exprs = [a + loose, a * (a + loose)]
+    names = {m: t, a: u}
+    got = _renamed_all_of(exprs, names)
+    want = [e.xreplace(names) for e in exprs]
+    assert [(g, g.args, str(g)) for g in got] == [(w, w.args, str(w)) for w in want]
