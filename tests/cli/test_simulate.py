@@ -268,6 +268,7 @@ def test_outputs_are_never_an_input_nor_each_other(tmp_path):
     assert code == 2 and "--csv and --plot name the same file" in err
 
 
+@pytest.mark.slow  # (the default run stays within its 8 minutes; CI runs it)
 def test_method_is_a_deprecated_alias_of_integrator(tmp_path):
     """simulate --integrator names the time integrator (elsewhere --method is the formulation);
     --method still works, says it is deprecated, and gives the same samples."""

@@ -137,6 +137,7 @@ def test_tangent_space_derivatives():
     assert np.abs(dq - fd).max() < 1e-6 * max(1.0, np.abs(fd).max())
 
 
+@pytest.mark.slow  # (the default run stays within its 8 minutes; CI runs it)
 def test_every_emitted_function_in_c_and_numpy():
     """symdyn check: C and numpy against the numeric free-flyer references, B, C and the
     identification family left out."""

@@ -378,6 +378,7 @@ def test_the_tour_imports_a_urdf(tmp_path):
     assert "  chain:    base -> flange, 2 dof (RR): shoulder, elbow" in done.stdout
 
 
+@pytest.mark.slow  # (the default run stays within its 8 minutes; CI runs it)
 def test_the_tour_checks_simulates_and_typesets_the_shipped_robot(tmp_path):
     """In another directory: the robot by its path."""
     check, sim, latex = (run_tour(b, tmp_path) for b in (TOUR_CHECK, TOUR_SIMULATE, TOUR_LATEX))

@@ -208,6 +208,7 @@ def _counting(r):
     return Model(Counting()), calls
 
 
+@pytest.mark.slow  # (the default run stays within its 8 minutes; CI runs it)
 def test_rk45_bound_leaves_room_for_fast_ordinary_motion():
     """An arm spun up by a constant torque for 1 s takes thousands of steps: within the bound, which
     does not shrink with a longer largest step (dt 0.01 allowed 2,000 steps before: a false error)."""
