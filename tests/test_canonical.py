@@ -8,28 +8,16 @@ import random
 
 import pytest
 import sympy as sp
+from support.expressions import random_exprs
 
 from symdyn.canonical import canonical, negated, resorted
 
 
 def _exprs(seed: int, count: int = 40) -> list[sp.Expr]:
-    rng = random.Random(seed)
-    xs = sp.symbols("a b c d e", real=True)
-    atoms = [*xs, sp.sin(xs[0]), sp.cos(xs[1] + xs[2]), sp.Rational(3, 7), sp.Float(-0.25), sp.pi, sp.sqrt(2)]
-
-    def term(depth: int) -> sp.Expr:
-        if depth == 0 or rng.random() < 0.3:
-            return rng.choice(atoms)
-        kind = rng.random()
-        if kind < 0.45:
-            return sp.Add(*(rng.choice((1, -1, 2, -3, 0.5)) * term(depth - 1) for _ in range(rng.randint(2, 5))))
-        if kind < 0.8:
-            return sp.Mul(*(term(depth - 1) for _ in range(rng.randint(2, 3))))
-        if kind < 0.9:
-            return sp.Pow(term(depth - 1), rng.choice((-2, -1, 2, 3)))
-        return sp.cos(term(depth - 1))
-
-    return [term(4) for _ in range(count)]
+    extra = (sp.pi, sp.sqrt(2))
+    return random_exprs(
+        seed, count, names="a b c d e", extra=extra, coefficients=(1, -1, 2, -3, 0.5), terms=(2, 5), sums=0.45
+    )
 
 
 def _same(a: sp.Expr, b: sp.Expr) -> bool:

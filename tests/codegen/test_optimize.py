@@ -11,29 +11,14 @@ from pathlib import Path
 
 import pytest
 import sympy as sp
+from support.expressions import random_exprs
 
 from symdyn import symbols as S
 from symdyn.optimize import _cse, build_program
 
 
 def _random_exprs(seed: int, count: int = 30) -> list[sp.Expr]:
-    rng = random.Random(seed)
-    xs = sp.symbols("a b c d e f g", real=True)
-    atoms = [*xs, sp.sin(xs[0]), sp.cos(xs[1] + xs[2]), sp.Rational(3, 7), sp.Float(-0.25)]
-
-    def term(depth: int) -> sp.Expr:
-        if depth == 0 or rng.random() < 0.3:
-            return rng.choice(atoms)
-        kind = rng.random()
-        if kind < 0.4:
-            return sp.Add(*(rng.choice((1, -1, 2, -3)) * term(depth - 1) for _ in range(rng.randint(2, 4))))
-        if kind < 0.8:
-            return sp.Mul(*(term(depth - 1) for _ in range(rng.randint(2, 3))))
-        if kind < 0.9:
-            return sp.Pow(term(depth - 1), rng.choice((-2, -1, 2, 3)))
-        return sp.cos(term(depth - 1))
-
-    return [term(4) for _ in range(count)]
+    return random_exprs(seed, count, names="a b c d e f g")
 
 
 @pytest.mark.parametrize("seed", range(12))
