@@ -50,9 +50,7 @@ def negated(e: sp.Expr) -> sp.Expr:
     numbers = [t for t in terms if t.is_Number]
     if numbers and (len(numbers) > 1 or not numbers[0].is_finite or terms[0] is not numbers[0]):
         return -e  # not the canonical form (a number first, at most one), or an infinity
-    rest = terms[1:] if numbers else terms
-    rest.sort(key=SORT_KEY)
-    return sp.Add._from_args(numbers + rest, True)
+    return resorted(e, terms)
 
 
 def resorted(e: sp.Expr, args: list) -> sp.Expr:

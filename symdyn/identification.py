@@ -33,6 +33,7 @@ from .dynamics.regressor import drive_columns, link_parameters, parameter_symbol
 from .dynamics.temporaries import Temporaries
 from .errors import SymdynError
 from .evaluate import evaluate_matrix
+from .optimize import needed_temporaries
 from .symbols import TIP_FORCE, TIP_MOMENT
 
 __all__ = ["Regressor", "regressor", "pivoted_rank", "latex_name"]
@@ -370,8 +371,9 @@ def _exact_stack(Y, temporaries, n, variables, angle, fixed, influential, count:
     """W: Y at ``count`` states whose sines and cosines are rational (:func:`_state_bindings`), stacked,
     in rational arithmetic (the ``influential`` parameters as symbols, the ``fixed`` ones at their values)."""
     rows = []
+    needed = needed_temporaries(list(Y), dict(temporaries))
     for binding in _state_bindings(n, variables, angle, fixed, count):
-        Ys = _substitute_trig(Y, temporaries, binding)
+        Ys = _substitute_trig(Y, temporaries, binding, needed)
         for r in range(n):
             rows.append(Ys.row(r))
     return sp.Matrix.vstack(*rows)
@@ -381,7 +383,7 @@ def _fraction_stack(Y, temporaries, bindings) -> list[list] | None:
     """W as :func:`_exact_stack` makes it when every value is a number: rows of Python
     fractions (sign(q̇) of the friction columns exact ±1), or None when the program holds
     something else (a float, another function)."""
-    needed = _needed_temporaries(Y, temporaries)
+    needed = needed_temporaries(list(Y), dict(temporaries))
     rows: list[list] = []
     for binding in bindings:
         Ys = _exact_rows(Y, temporaries, binding, needed)
@@ -486,18 +488,6 @@ class _NotRational(Exception):
     """An expression the exact evaluator does not take (a float, a function other than sign)."""
 
 
-def _needed_temporaries(Y, temporaries) -> set:
-    """The temporaries Y reads, directly or through others."""
-    defs = dict(temporaries)
-    needed, stack = set(), [s for e in Y for s in e.free_symbols if s in defs]
-    while stack:
-        s = stack.pop()
-        if s not in needed:
-            needed.add(s)
-            stack.extend(a for a in defs[s].free_symbols if a in defs)
-    return needed
-
-
 def _exact_rows(Y, temporaries, binding, needed: set) -> list[list] | None:
     """Y at one state in rational arithmetic (Python fractions: no sympy object per operation),
     as rows of fractions, or None when something in the program is not a rational function of
@@ -543,17 +533,12 @@ def _exact_rows(Y, temporaries, binding, needed: set) -> list[list] | None:
         return None
 
 
-def _substitute_trig(Y, temporaries, binding):
+def _substitute_trig(Y, temporaries, binding, needed: set):
+    """Y at one state by substitution (the ``needed`` temporaries in program order), for
+    parameters kept as symbols."""
     env = {}
     trig = {k: v for k, v in binding.items() if isinstance(k, (sp.sin, sp.cos))}
     plain = {k: v for k, v in binding.items() if not isinstance(k, (sp.sin, sp.cos))}
-    defs = dict(temporaries)
-    needed, stack = set(), [s for e in Y for s in e.free_symbols]
-    while stack:
-        s = stack.pop()
-        if s in defs and s not in needed:
-            needed.add(s)
-            stack.extend(defs[s].free_symbols)
     env.update(plain)
     for sym, e in temporaries:
         if sym in needed:

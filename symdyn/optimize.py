@@ -25,7 +25,7 @@ from . import symbols as S
 from .canonical import SORT_KEY, negated, resorted
 from .cost import OpCount, count_program, negative_number, power_kind
 
-__all__ = ["Program", "build_program", "free_of"]
+__all__ = ["Program", "build_program", "free_of", "needed_temporaries"]
 
 
 @dataclass(frozen=True)
@@ -195,7 +195,7 @@ def _live(
     return kept
 
 
-def _needed(exprs: Sequence[sp.Expr], definitions: dict[sp.Symbol, sp.Expr]) -> set[sp.Symbol]:
+def needed_temporaries(exprs: Sequence[sp.Expr], definitions: dict[sp.Symbol, sp.Expr]) -> set[sp.Symbol]:
     """Temporaries the expressions depend on, directly or through other temporaries."""
     need: set[sp.Symbol] = set()
     stack = [x for e in exprs for x in free_of(e) if x in definitions]
@@ -573,7 +573,7 @@ def build_program(
     names = [name for name, _ in outputs]
     flat: list[sp.Expr] = [sp.sympify(e) for _, entries in outputs for e in entries]
     prep = _prepared(temporaries)
-    needed = _needed(flat, prep.definitions) if prep.definitions else set()
+    needed = needed_temporaries(flat, prep.definitions) if prep.definitions else set()
     order = [sym for sym, _ in temporaries if sym in needed]
     renamed = {sym: S.local(f"t{k}") for k, sym in enumerate(order)}
     numbers: dict = {}
